@@ -1,0 +1,209 @@
+//! Printing graph nodes as Rust expressions, with common subexpressions bound once.
+//!
+//! A function's outputs are the roots; every node they reach that is used more than once
+//! (and is not a bare variable or constant) becomes a `let` binding, in topological order.
+//! Everything else is printed inline, with only the parentheses precedence requires.
+
+use super::counts::OpCounts;
+use super::{Config, EmitError, MathBackend};
+use crate::ir::{Func, Graph, Node, NodeId, Var};
+use crate::rational::{Precision, Rational};
+use std::collections::HashMap;
+
+/// A function body: `let` bindings, then one expression per root.
+pub(crate) struct Body {
+    pub lets: Vec<(String, String)>,
+    pub roots: Vec<String>,
+    pub counts: OpCounts,
+    pub vars: Vec<Var>,
+}
+
+const SUM: u8 = 1;
+const PRODUCT: u8 = 2;
+const UNARY: u8 = 3;
+const ATOM: u8 = 4;
+
+struct Printer<'a> {
+    graph: &'a Graph,
+    cfg: &'a Config,
+    idents: &'a HashMap<Var, String>,
+    temps: HashMap<NodeId, String>,
+    counts: OpCounts,
+}
+
+/// Schedule and print the expressions for `roots`; `prefix` names the temporaries.
+pub(crate) fn body(
+    graph: &Graph,
+    roots: &[NodeId],
+    cfg: &Config,
+    idents: &HashMap<Var, String>,
+    prefix: &str,
+) -> Result<Body, EmitError> {
+    // Use counts over the sub-DAG the roots reach.
+    let mut uses = vec![0usize; graph.nodes().len()];
+    let mut reached = vec![false; graph.nodes().len()];
+    let mut stack: Vec<NodeId> = roots.to_vec();
+    for r in roots {
+        uses[r.index()] += 1;
+    }
+    while let Some(id) = stack.pop() {
+        if std::mem::replace(&mut reached[id.index()], true) {
+            continue;
+        }
+        for c in graph.children(id) {
+            uses[c.index()] += 1;
+            stack.push(c);
+        }
+    }
+    let mut p = Printer { graph, cfg, idents, temps: HashMap::new(), counts: OpCounts::default() };
+    let mut lets = Vec::new();
+    // Node ids are topological (children are created before parents).
+    for (i, node) in graph.nodes().iter().enumerate() {
+        if !reached[i] || uses[i] < 2 || matches!(node, Node::Num(_) | Node::Var(_)) {
+            continue;
+        }
+        let id = NodeId(i as u32);
+        let (text, _) = p.print_node(id)?;
+        let name = format!("{prefix}{}", lets.len());
+        p.temps.insert(id, name.clone());
+        lets.push((name, text));
+    }
+    let mut out = Vec::new();
+    for r in roots {
+        out.push(p.expr(*r)?.0);
+    }
+    Ok(Body { lets, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
+}
+
+impl Printer<'_> {
+    /// An operand: a temporary's name, or the node printed inline.
+    fn expr(&mut self, id: NodeId) -> Result<(String, u8), EmitError> {
+        if let Some(t) = self.temps.get(&id) {
+            return Ok((t.clone(), ATOM));
+        }
+        self.print_node(id)
+    }
+
+    fn literal(&self, r: Rational) -> Result<String, EmitError> {
+        let v = r.abs().to_float(self.cfg.precision).map_err(|e| EmitError::Literal(format!("{r}: {e}")))?;
+        Ok(match self.cfg.precision {
+            Precision::F64 => format!("{v:?}"),
+            Precision::F32 => format!("{:?}", v as f32),
+        })
+    }
+
+    fn paren(s: (String, u8), min: u8) -> String {
+        if s.1 < min { format!("({})", s.0) } else { s.0 }
+    }
+
+    /// `|c| * x` printed without its sign; the caller places the sign.
+    fn scaled_magnitude(&mut self, c: Rational, x: NodeId) -> Result<(String, u8), EmitError> {
+        let inner = self.expr(x)?;
+        if c.abs() == Rational::integer(1) {
+            return Ok(inner);
+        }
+        self.counts.muls += 1;
+        let lit = self.literal(c)?;
+        // A quotient on the right of `*` keeps its grouping.
+        let min = if matches!(self.graph.node(x), Node::Div(..)) && !self.temps.contains_key(&x) { ATOM } else { PRODUCT };
+        Ok((format!("{lit} * {}", Self::paren(inner, min)), PRODUCT))
+    }
+
+    fn call_name(&self, f: Func) -> String {
+        let base = f.name();
+        match (self.cfg.math, self.cfg.precision) {
+            (MathBackend::Libm, Precision::F64) => format!("::libm::{base}"),
+            (MathBackend::Libm, Precision::F32) => format!("::libm::{base}f"),
+            (MathBackend::Std, p) => format!("{}::{}", p.type_name(), if f == Func::Ln { "ln" } else { base }),
+        }
+    }
+
+    fn print_node(&mut self, id: NodeId) -> Result<(String, u8), EmitError> {
+        let node = self.graph.node(id).clone();
+        Ok(match node {
+            Node::Num(r) => {
+                let lit = self.literal(r)?;
+                if r.is_negative() { (format!("-{lit}"), UNARY) } else { (lit, ATOM) }
+            }
+            Node::Var(v) => (self.idents[&v].clone(), ATOM),
+            Node::Add(terms) => {
+                let mut s = String::new();
+                for (k, t) in terms.iter().enumerate() {
+                    let (negative, body) = match self.graph.node(*t).clone() {
+                        Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => {
+                            if c.abs() == Rational::integer(1) {
+                                self.counts.negs += 0; // folded into a subtraction
+                            }
+                            (true, self.scaled_magnitude(c, x)?)
+                        }
+                        Node::Num(r) if r.is_negative() => (true, (self.literal(r)?, ATOM)),
+                        _ => (false, self.expr(*t)?),
+                    };
+                    if k > 0 {
+                        self.counts.adds += 1;
+                    }
+                    match (k, negative) {
+                        (0, false) => s.push_str(&body.0),
+                        (0, true) => {
+                            self.counts.negs += 1;
+                            s.push('-');
+                            s.push_str(&Self::paren(body, UNARY));
+                        }
+                        (_, false) => {
+                            s.push_str(" + ");
+                            s.push_str(&Self::paren(body, PRODUCT));
+                        }
+                        (_, true) => {
+                            s.push_str(" - ");
+                            s.push_str(&Self::paren(body, PRODUCT));
+                        }
+                    }
+                }
+                (s, SUM)
+            }
+            Node::Mul(factors) => {
+                let mut parts = Vec::new();
+                for (k, f) in factors.iter().enumerate() {
+                    let e = self.expr(*f)?;
+                    let is_div = matches!(self.graph.node(*f), Node::Div(..)) && !self.temps.contains_key(f);
+                    let min = if k > 0 && is_div { ATOM } else { PRODUCT };
+                    parts.push(Self::paren(e, min));
+                }
+                self.counts.muls += factors.len() - 1;
+                (parts.join(" * "), PRODUCT)
+            }
+            Node::Scale(c, x) => {
+                let body = self.scaled_magnitude(c, x)?;
+                if c.is_negative() {
+                    self.counts.negs += 1;
+                    (format!("-{}", Self::paren(body, UNARY)), UNARY)
+                } else {
+                    body
+                }
+            }
+            Node::Div(a, b) => {
+                let a = self.expr(a)?;
+                let b = self.expr(b)?;
+                self.counts.divs += 1;
+                (format!("{} / {}", Self::paren(a, PRODUCT), Self::paren(b, UNARY)), PRODUCT)
+            }
+            Node::PowRational(x, e) => {
+                let x = self.expr(x)?;
+                let lit = self.literal(e)?;
+                *self.counts.calls.entry("pow").or_default() += 1;
+                let sign = if e.is_negative() { "-" } else { "" };
+                let f = match (self.cfg.math, self.cfg.precision) {
+                    (MathBackend::Libm, Precision::F64) => "::libm::pow".to_string(),
+                    (MathBackend::Libm, Precision::F32) => "::libm::powf".to_string(),
+                    (MathBackend::Std, p) => format!("{}::powf", p.type_name()),
+                };
+                (format!("{f}({}, {sign}{lit})", x.0), ATOM)
+            }
+            Node::Call(f, x) => {
+                let x = self.expr(x)?;
+                *self.counts.calls.entry(f.name()).or_default() += 1;
+                (format!("{}({})", self.call_name(f), x.0), ATOM)
+            }
+        })
+    }
+}

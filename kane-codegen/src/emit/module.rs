@@ -1,0 +1,572 @@
+//! The generated module's layout: constants, functions, the optional `Model` impl.
+
+use super::counts::OpCounts;
+use super::expr::{Body, body};
+use super::{Config, EmitError};
+use crate::equations::{Accelerations, Equations};
+use crate::ir::{NodeId, Var, VarKind};
+use crate::rational::Precision;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "out", "u_dot", "t_matrix", "rhs"];
+const KEYWORDS: &[&str] = &[
+    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
+    "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
+    "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box",
+    "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "gen",
+];
+const TEMP_PREFIX: &str = "k";
+
+fn check_ident(name: &str) -> Result<(), EmitError> {
+    let mut chars = name.chars();
+    let ok_start = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    if !ok_start || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || KEYWORDS.contains(&name) {
+        return Err(EmitError::BadName(format!("`{name}` is not a Rust identifier")));
+    }
+    Ok(())
+}
+
+/// An unsuffixed integer literal (`3`, not `3usize`).
+fn lit(n: usize) -> proc_macro2::Literal {
+    proc_macro2::Literal::usize_unsuffixed(n)
+}
+
+/// Blank lines between top-level items (prettyplease packs them).
+fn space_items(src: &str) -> String {
+    let mut out = String::with_capacity(src.len() + src.len() / 20);
+    let mut prev = "";
+    for line in src.lines() {
+        let starts_item = !line.starts_with(' ') && (line.starts_with("///") || line.starts_with("#[") || line.starts_with("pub ") || line.starts_with("fn ") || line.starts_with("impl "));
+        let prev_ends_item = prev == "}" || (!prev.starts_with(' ') && prev.ends_with(';'));
+        if starts_item && prev_ends_item {
+            out.push('\n');
+        }
+        out.push_str(line);
+        out.push('\n');
+        prev = line;
+    }
+    out
+}
+
+fn parse(s: &str) -> TokenStream {
+    s.parse().expect("the printer emits valid Rust tokens")
+}
+
+/// Everything about one function body the template needs.
+struct Function {
+    body: Body,
+}
+
+impl Function {
+    fn lets(&self, idents: &HashMap<Var, String>) -> TokenStream {
+        let mut ts = TokenStream::new();
+        for v in &self.body.vars {
+            let name = format_ident!("{}", idents[v]);
+            let idx = lit(v.index);
+            ts.extend(match v.kind {
+                VarKind::Time => quote!(),
+                VarKind::Coordinate => quote!(let #name = q[#idx];),
+                VarKind::Speed => quote!(let #name = u[#idx];),
+                VarKind::Acceleration => quote!(let #name = u_dot[#idx];),
+                VarKind::Parameter => quote!(let #name = p[#idx];),
+                VarKind::Input => quote!(let #name = w[#idx];),
+            });
+        }
+        for (name, expr) in &self.body.lets {
+            let name = format_ident!("{name}");
+            let e = parse(expr);
+            ts.extend(quote!(let #name = #e;));
+        }
+        ts
+    }
+
+    fn assign(&self, target: &str) -> TokenStream {
+        let mut ts = TokenStream::new();
+        let target = format_ident!("{target}");
+        for (i, e) in self.body.roots.iter().enumerate() {
+            let e = parse(e);
+            let i = lit(i);
+            ts.extend(quote!(#target[#i] = #e;));
+        }
+        ts
+    }
+
+    fn uses(&self, kind: VarKind) -> Vec<usize> {
+        self.body.vars.iter().filter(|v| v.kind == kind).map(|v| v.index).collect()
+    }
+}
+
+fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> String {
+    let mut s = String::new();
+    if roots.is_empty() {
+        s.push_str("(none)\n");
+    }
+    for (r, n) in roots.iter().zip(names) {
+        match eqs.graph.formula(*r, 400) {
+            Some(f) => writeln!(s, "- `{n} = {f}`").unwrap(),
+            None => writeln!(s, "- `{n}`: too large to print; see the code").unwrap(),
+        }
+    }
+    s
+}
+
+fn docs(text: &str) -> TokenStream {
+    let mut ts = TokenStream::new();
+    for line in text.lines() {
+        let line = format!(" {line}");
+        let line = line.trim_end();
+        ts.extend(quote!(#[doc = #line]));
+    }
+    ts
+}
+
+/// Emit the Rust module for `eqs`.
+///
+/// ```
+/// use kane_codegen::{Accelerations, Config, Equations, Graph, Var, VarKind};
+/// let mut g = Graph::new();
+/// let x = Var { kind: VarKind::Coordinate, index: 0 };
+/// let v = Var { kind: VarKind::Speed, index: 0 };
+/// let k = Var { kind: VarKind::Parameter, index: 0 };
+/// g.name_var(x, "x");
+/// g.name_var(v, "v");
+/// g.name_var(k, "k");
+/// let (xn, vn, kn) = (g.var(x), g.var(v), g.var(k));
+/// let kx = g.mul([kn, xn]);
+/// let acc = g.neg(kx);
+/// let eqs = Equations {
+///     name: "oscillator".into(), title: "x'' = -k x".into(),
+///     coordinates: vec!["x".into()], speeds: vec!["v".into()], n_independent: 1,
+///     parameters: vec!["k".into()], inputs: vec![], graph: g,
+///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]),
+///     constraint_forces: None, residual_position: vec![], residual_velocity: vec![],
+/// };
+/// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
+/// assert!(src.contains("out[0] = -(k * x);"));
+/// assert!(src.contains("/// - `v' = -(k*x)`"));
+/// ```
+pub fn emit(eqs: &Equations, cfg: &Config) -> Result<String, EmitError> {
+    emit_with_counts(eqs, cfg).map(|e| e.source)
+}
+
+/// An emitted module with the operation counts of each of its functions.
+#[derive(Clone, Debug)]
+pub struct Emitted {
+    /// The Rust source.
+    pub source: String,
+    /// `(function, counts)`, in the order the functions appear.
+    pub counts: Vec<(String, OpCounts)>,
+}
+
+/// [`emit`], also returning operation counts.
+pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitError> {
+    check_ident(&eqs.name)?;
+    if cfg.runtime_path.is_some() && cfg.precision != Precision::F64 {
+        return Err(EmitError::Unsupported("a kane_runtime::Model impl needs f64 code".into()));
+    }
+    let (nq, nu, np, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.parameters.len(), eqs.inputs.len());
+    if eqs.q_dot.len() != nq {
+        return Err(EmitError::Shape(format!("{} kinematic equations for {nq} coordinates", eqs.q_dot.len())));
+    }
+    if eqs.n_independent > nu {
+        return Err(EmitError::Shape(format!("{} independent speeds out of {nu}", eqs.n_independent)));
+    }
+
+    // Identifiers for every variable, checked for validity and clashes.
+    let mut idents: HashMap<Var, String> = HashMap::new();
+    let mut seen: HashMap<String, String> = HashMap::new();
+    let mut add = |var: Var, name: String, what: &str| -> Result<(), EmitError> {
+        check_ident(&name)?;
+        let is_temp = name.strip_prefix(TEMP_PREFIX).is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
+        if (var.kind != VarKind::Time && RESERVED.contains(&name.as_str())) || is_temp {
+            return Err(EmitError::NameClash(format!("{what} `{name}` is a name the generated code reserves")));
+        }
+        if let Some(prev) = seen.insert(name.clone(), what.to_string()) {
+            return Err(EmitError::NameClash(format!("{what} and {prev} are both `{name}`")));
+        }
+        idents.insert(var, name);
+        Ok(())
+    };
+    add(Var { kind: VarKind::Time, index: 0 }, "t".into(), "time")?;
+    for (i, n) in eqs.coordinates.iter().enumerate() {
+        add(Var { kind: VarKind::Coordinate, index: i }, n.clone(), "coordinate")?;
+    }
+    for (i, n) in eqs.speeds.iter().enumerate() {
+        add(Var { kind: VarKind::Speed, index: i }, n.clone(), "speed")?;
+        add(Var { kind: VarKind::Acceleration, index: i }, format!("{n}_dot"), "acceleration")?;
+    }
+    for (i, n) in eqs.parameters.iter().enumerate() {
+        add(Var { kind: VarKind::Parameter, index: i }, n.clone(), "parameter")?;
+    }
+    for (i, n) in eqs.inputs.iter().enumerate() {
+        add(Var { kind: VarKind::Input, index: i }, n.clone(), "input")?;
+    }
+
+    let g = &eqs.graph;
+    let func = |roots: &[NodeId]| -> Result<Function, EmitError> { Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? }) };
+    let ty = format_ident!("{}", cfg.precision.type_name());
+    let rt = cfg.runtime_path.as_deref().map(parse);
+    let mut items = TokenStream::new();
+    let mut counts: Vec<(&str, OpCounts)> = Vec::new();
+
+    // Names and sizes.
+    let strs = |v: &[String]| {
+        let v = v.iter().map(|s| s.as_str());
+        quote!([#(#v),*])
+    };
+    let (qn, un, pn, wn) = (strs(&eqs.coordinates), strs(&eqs.speeds), strs(&eqs.parameters), strs(&eqs.inputs));
+    let (n_ind, npos, nvel) = (lit(eqs.n_independent), lit(eqs.residual_position.len()), lit(eqs.residual_velocity.len()));
+    let (nq_l, nu_l, np_l, nw_l) = (lit(nq), lit(nu), lit(np), lit(nw));
+    let name = &eqs.name;
+    items.extend(quote! {
+        /// Model name.
+        pub const NAME: &str = #name;
+        /// Number of generalized coordinates.
+        pub const NQ: usize = #nq_l;
+        /// Number of generalized speeds (independent first).
+        pub const NU: usize = #nu_l;
+        /// Number of independent speeds (degrees of freedom).
+        pub const N_INDEPENDENT: usize = #n_ind;
+        /// Number of constant parameters.
+        pub const NP: usize = #np_l;
+        /// Number of specified inputs.
+        pub const NW: usize = #nw_l;
+        /// Number of configuration-constraint residuals.
+        pub const N_POSITION_CONSTRAINTS: usize = #npos;
+        /// Number of velocity-constraint residuals (dependent speeds).
+        pub const N_VELOCITY_CONSTRAINTS: usize = #nvel;
+        /// Coordinate names, in `q` order.
+        pub const COORDINATES: [&str; NQ] = #qn;
+        /// Speed names, in `u` order.
+        pub const SPEEDS: [&str; NU] = #un;
+        /// Parameter names, in `p` order.
+        pub const PARAMETERS: [&str; NP] = #pn;
+        /// Input names, in `w` order.
+        pub const INPUTS: [&str; NW] = #wn;
+    });
+    match &rt {
+        Some(rt) => items.extend(quote! {
+            /// Errors a generated function reports.
+            pub use #rt::EvalError;
+        }),
+        None => items.extend(quote! {
+            /// Errors a generated function reports.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            pub enum EvalError {
+                /// An output came out NaN or infinite (a singular configuration, or bad inputs).
+                NonFinite { output: &'static str, index: usize },
+                /// The numeric solve of `T u' = rhs` met a (numerically) zero pivot.
+                Singular { pivot: usize },
+                /// A slice argument has the wrong length.
+                Dimension { argument: &'static str, expected: usize, found: usize },
+                /// The model was generated without this output.
+                NotGenerated { output: &'static str },
+            }
+        }),
+    }
+    items.extend(quote! {
+        #[inline]
+        fn check_finite(values: &[#ty], output: &'static str) -> Result<(), EvalError> {
+            let mut index = 0;
+            while index < values.len() {
+                if !values[index].is_finite() {
+                    return Err(EvalError::NonFinite { output, index });
+                }
+                index += 1;
+            }
+            Ok(())
+        }
+    });
+
+    let args_doc = "\n# Arguments\n- `t`: time\n- `q`: coordinates, in the order of [`COORDINATES`]\n- `u`: speeds, in the order of [`SPEEDS`]\n- `p`: parameters, in the order of [`PARAMETERS`]\n- `w`: inputs, in the order of [`INPUTS`]\n";
+    let errors_doc = "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular\nconfigurations (a toggle position, a division by a coordinate that is zero) or when an\ninput is not finite. Inputs are not otherwise checked: pass finite values.\n";
+
+    // q' = C u + D
+    let f = func(&eqs.q_dot)?;
+    let (lets, assign) = (f.lets(&idents), f.assign("out"));
+    let d = docs(&format!(
+        "Kinematic differential equations `q' = C(q, t) u + D(q, t)`.\n\n{}{args_doc}{errors_doc}",
+        doc_list(eqs, &eqs.q_dot, &eqs.coordinates.iter().map(|c| format!("{c}'")).collect::<Vec<_>>())
+    ));
+    items.extend(quote! {
+        #d
+        #[allow(unused_variables, non_snake_case, clippy::all)]
+        pub fn q_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NQ]) -> Result<(), EvalError> {
+            #lets
+            #assign
+            check_finite(out, "q_dot")
+        }
+    });
+    counts.push(("q_dot", f.body.counts.clone()));
+    let mut uses: Vec<(&str, Vec<usize>, Vec<usize>)> =
+        vec![("q_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input))];
+
+    // u'
+    let udot_names: Vec<String> = eqs.speeds.iter().map(|s| format!("{s}'")).collect();
+    match &eqs.u_dot {
+        Accelerations::Explicit(roots) => {
+            if roots.len() != nu {
+                return Err(EmitError::Shape(format!("{} accelerations for {nu} speeds", roots.len())));
+            }
+            let f = func(roots)?;
+            let (lets, assign) = (f.lets(&idents), f.assign("out"));
+            let d = docs(&format!(
+                "Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).\n\n{}{args_doc}{errors_doc}",
+                doc_list(eqs, roots, &udot_names)
+            ));
+            items.extend(quote! {
+                #d
+                #[allow(unused_variables, non_snake_case, clippy::all)]
+                pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                    #lets
+                    #assign
+                    check_finite(out, "u_dot")
+                }
+            });
+            counts.push(("u_dot", f.body.counts.clone()));
+            uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+        }
+        Accelerations::Linear { t, rhs } => {
+            if t.len() != nu * nu || rhs.len() != nu {
+                return Err(EmitError::Shape(format!("T has {} entries and rhs {} for {nu} speeds", t.len(), rhs.len())));
+            }
+            let mut roots = t.clone();
+            roots.extend(rhs);
+            let f = func(&roots)?;
+            let lets = f.lets(&idents);
+            let mut assign = TokenStream::new();
+            for (k, e) in f.body.roots.iter().enumerate() {
+                let e = parse(e);
+                assign.extend(if k < nu * nu {
+                    let (i, j) = (lit(k / nu), lit(k % nu));
+                    quote!(t_matrix[#i][#j] = #e;)
+                } else {
+                    let i = lit(k - nu * nu);
+                    quote!(rhs[#i] = #e;)
+                });
+            }
+            let d = docs(&format!(
+                "The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.\n{args_doc}"
+            ));
+            items.extend(quote! {
+                #d
+                #[allow(unused_variables, non_snake_case, clippy::all)]
+                pub fn linear_system(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], t_matrix: &mut [[#ty; NU]; NU], rhs: &mut [#ty; NU]) {
+                    #lets
+                    #assign
+                }
+
+                /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+                /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+                #[allow(clippy::all)]
+                fn solve<const N: usize>(a: &mut [[#ty; N]; N], b: &mut [#ty; N]) -> Result<(), EvalError> {
+                    let abs = |x: #ty| if x < 0.0 { -x } else { x };
+                    let mut scale: #ty = 0.0;
+                    for row in a.iter() {
+                        for x in row.iter() {
+                            if !(abs(*x) <= scale) { scale = abs(*x); }
+                        }
+                    }
+                    if !scale.is_finite() {
+                        return Err(EvalError::NonFinite { output: "T", index: 0 });
+                    }
+                    let tiny = scale * (N as #ty) * #ty::EPSILON;
+                    for k in 0..N {
+                        let mut piv = k;
+                        for i in (k + 1)..N {
+                            if abs(a[i][k]) > abs(a[piv][k]) { piv = i; }
+                        }
+                        if !(abs(a[piv][k]) > tiny) {
+                            return Err(EvalError::Singular { pivot: k });
+                        }
+                        a.swap(k, piv);
+                        b.swap(k, piv);
+                        for i in (k + 1)..N {
+                            let f = a[i][k] / a[k][k];
+                            for j in (k + 1)..N { a[i][j] -= f * a[k][j]; }
+                            b[i] -= f * b[k];
+                        }
+                    }
+                    for k in (0..N).rev() {
+                        let mut s = b[k];
+                        for j in (k + 1)..N { s -= a[k][j] * b[j]; }
+                        b[k] = s / a[k][k];
+                    }
+                    Ok(())
+                }
+            });
+            let d = docs(&format!(
+                "Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).\n{args_doc}\n# Errors\n[`EvalError::Singular`] when `T` is numerically singular (a toggle position);\n[`EvalError::NonFinite`] as for the other functions.\n"
+            ));
+            items.extend(quote! {
+                #d
+                pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                    let mut t_matrix = [[0.0; NU]; NU];
+                    linear_system(t, q, u, p, w, &mut t_matrix, out);
+                    solve(&mut t_matrix, out)?;
+                    check_finite(out, "u_dot")
+                }
+            });
+            let mut c = f.body.counts.clone();
+            c.divs += nu * (nu + 1) / 2 + nu;
+            c.muls += nu * (nu - 1) * (2 * nu + 5) / 6 + nu * (nu - 1) / 2;
+            c.adds += nu * (nu - 1) * (2 * nu + 5) / 6 + nu * (nu - 1) / 2;
+            counts.push(("u_dot (incl. LU solve)", c));
+            uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+        }
+    }
+
+    // Constraint forces.
+    if let Some(fc) = &eqs.constraint_forces {
+        if fc.len() != nu {
+            return Err(EmitError::Shape(format!("{} constraint forces for {nu} speeds", fc.len())));
+        }
+        let f = func(fc)?;
+        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let names: Vec<String> = eqs.speeds.iter().map(|s| format!("F^c_{s}")).collect();
+        let d = docs(&format!(
+            "Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has\na closed form it is already substituted and `u_dot` is not read; otherwise pass the\naccelerations from [`u_dot`].\n\n{}{args_doc}- `u_dot`: accelerations, in the order of [`SPEEDS`]\n{errors_doc}",
+            doc_list(eqs, fc, &names)
+        ));
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn constraint_forces(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                #lets
+                #assign
+                check_finite(out, "constraint_forces")
+            }
+        });
+        counts.push(("constraint_forces", f.body.counts.clone()));
+        uses.push(("constraint_forces", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+    }
+
+    // Residuals.
+    for (fname, roots, what, sig) in [
+        ("residual_position", &eqs.residual_position, "Configuration-constraint residuals `f(q, t)`: zero on an exact motion.", false),
+        ("residual_velocity", &eqs.residual_velocity, "Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.", true),
+    ] {
+        let n = roots.len();
+        let f = func(roots)?;
+        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let names: Vec<String> = (0..n).map(|i| format!("{fname}[{i}]")).collect();
+        let d = docs(&format!("{what}\n\n{}{args_doc}", doc_list(eqs, roots, &names)));
+        let ident = format_ident!("{fname}");
+        let sig = if sig { quote!(u: &[#ty; NU],) } else { quote!() };
+        let constn = format_ident!("{}", if fname == "residual_position" { "N_POSITION_CONSTRAINTS" } else { "N_VELOCITY_CONSTRAINTS" });
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn #ident(t: #ty, q: &[#ty; NQ], #sig p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; #constn]) -> Result<(), EvalError> {
+                #lets
+                #assign
+                check_finite(out, #fname)
+            }
+        });
+        counts.push((fname, f.body.counts.clone()));
+        uses.push((fname, f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+    }
+
+    // Which parameters and inputs each output reads.
+    let mut uses_items = TokenStream::new();
+    for (fname, ps, ws) in &uses {
+        let pc = format_ident!("{}_PARAMETERS", fname.to_uppercase());
+        let wc = format_ident!("{}_INPUTS", fname.to_uppercase());
+        let (pl, wl) = (lit(ps.len()), lit(ws.len()));
+        let (ps, ws): (Vec<_>, Vec<_>) = (ps.iter().map(|i| lit(*i)).collect(), ws.iter().map(|i| lit(*i)).collect());
+        let dp = format!(" Indices of the parameters [`{fname}`] reads.");
+        let dw = format!(" Indices of the inputs [`{fname}`] reads.");
+        uses_items.extend(quote! {
+            #[doc = #dp]
+            pub const #pc: [usize; #pl] = [#(#ps),*];
+            #[doc = #dw]
+            pub const #wc: [usize; #wl] = [#(#ws),*];
+        });
+    }
+    items.extend(uses_items);
+
+    if let Some(rt) = &rt {
+        items.extend(model_impl(eqs, rt, &uses));
+    }
+
+    let file: syn::File = syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
+    let mut out = String::new();
+    writeln!(out, "// @generated by `{}` (kane-codegen {}). Do not edit by hand.", cfg.command, env!("CARGO_PKG_VERSION")).unwrap();
+    writeln!(out, "// Model `{}`: {}", eqs.name, eqs.title).unwrap();
+    writeln!(out, "// Operation counts per call:").unwrap();
+    for (n, c) in &counts {
+        writeln!(out, "//   {n}: {c}").unwrap();
+    }
+    writeln!(out).unwrap();
+    out.push_str(&space_items(&prettyplease::unparse(&file)));
+    Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
+}
+
+fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<usize>)]) -> TokenStream {
+    let has_fc = eqs.constraint_forces.is_some();
+    let fc_body = if has_fc {
+        quote! {
+            constraint_forces(t, fixed(q, "q")?, fixed(u, "u")?, fixed(u_dot, "u_dot")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+        }
+    } else {
+        quote!(Err(EvalError::NotGenerated { output: "constraint_forces" }))
+    };
+    let arms = uses.iter().map(|(fname, _, _)| {
+        let variant = format_ident!(
+            "{}",
+            fname.split('_').map(|w| { let mut c = w.chars(); c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default() }).collect::<String>()
+        );
+        let pc = format_ident!("{}_PARAMETERS", fname.to_uppercase());
+        let wc = format_ident!("{}_INPUTS", fname.to_uppercase());
+        quote!(#rt::Output::#variant => #rt::Uses { parameters: &#pc, inputs: &#wc },)
+    });
+    let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
+    quote! {
+        fn fixed<'a, const N: usize>(s: &'a [f64], argument: &'static str) -> Result<&'a [f64; N], EvalError> {
+            s.try_into().map_err(|_| EvalError::Dimension { argument, expected: N, found: s.len() })
+        }
+        fn fixed_mut<'a, const N: usize>(s: &'a mut [f64], argument: &'static str) -> Result<&'a mut [f64; N], EvalError> {
+            let found = s.len();
+            s.try_into().map_err(|_| EvalError::Dimension { argument, expected: N, found })
+        }
+
+        /// This model as a [`kane_runtime::Model`](#rt::Model).
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct Model;
+
+        impl #rt::Model for Model {
+            fn name(&self) -> &'static str { NAME }
+            fn coordinates(&self) -> &'static [&'static str] { &COORDINATES }
+            fn speeds(&self) -> &'static [&'static str] { &SPEEDS }
+            fn n_independent(&self) -> usize { N_INDEPENDENT }
+            fn parameters(&self) -> &'static [&'static str] { &PARAMETERS }
+            fn inputs(&self) -> &'static [&'static str] { &INPUTS }
+            fn n_position_constraints(&self) -> usize { N_POSITION_CONSTRAINTS }
+            fn has_constraint_forces(&self) -> bool { #has_fc }
+            fn uses(&self, output: #rt::Output) -> #rt::Uses {
+                match output {
+                    #(#arms)*
+                    #fc_arm
+                }
+            }
+            fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                q_dot(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                u_dot(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                #fc_body
+            }
+            fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                residual_position(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                residual_velocity(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! [`Equations`]: everything the code generator needs to know about one derived model.
+//!
+//! This is the contract between `kane-sym` (which derives) and `kane-codegen` (which emits). It
+//! names the model's inputs in order and holds each output as a node of one shared [`Graph`],
+//! so subexpressions shared between outputs (between `u'` and the constraint forces, say) are
+//! computed once per function.
+
+use crate::ir::{Graph, NodeId};
+
+/// How the generalized accelerations `u'` are given.
+#[derive(Clone, Debug)]
+pub enum Accelerations {
+    /// `u'` in closed form, one expression per speed (T inverted symbolically).
+    Explicit(Vec<NodeId>),
+    /// The linear system `T u' = rhs` (row-major `T`, `n × n`), solved numerically by the
+    /// generated code (partial-pivoting LU, unrolled sizes, no allocation).
+    Linear {
+        /// `T`, row-major.
+        t: Vec<NodeId>,
+        /// The right-hand side of Eq. (19).
+        rhs: Vec<NodeId>,
+    },
+}
+
+/// A derived model, ready to emit.
+#[derive(Clone, Debug)]
+pub struct Equations {
+    /// Model name, a Rust identifier (`paper_ex3`).
+    pub name: String,
+    /// One-line summary for the generated docs.
+    pub title: String,
+    /// Generalized coordinate names, in `q` order.
+    pub coordinates: Vec<String>,
+    /// Generalized speed names, in `u` order: the first `n_independent` are independent.
+    pub speeds: Vec<String>,
+    /// Number of independent speeds `p`.
+    pub n_independent: usize,
+    /// Constant parameter names, in `p` order.
+    pub parameters: Vec<String>,
+    /// Specified input names, in `w` order.
+    pub inputs: Vec<String>,
+    /// The shared expression graph.
+    pub graph: Graph,
+    /// `q' = C u + D`, one per coordinate.
+    pub q_dot: Vec<NodeId>,
+    /// `u'`.
+    pub u_dot: Accelerations,
+    /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed, written in
+    /// terms of the accelerations (`VarKind::Acceleration`) so `u'` is never recomputed.
+    pub constraint_forces: Option<Vec<NodeId>>,
+    /// Configuration constraints `f(q, t)` (zero on the motion).
+    pub residual_position: Vec<NodeId>,
+    /// Velocity-level residuals `u_D - A u_I - B` (zero on the motion).
+    pub residual_velocity: Vec<NodeId>,
+}

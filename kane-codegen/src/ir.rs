@@ -1,0 +1,567 @@
+//! The expression graph: kane's Symbolica-free description of equations.
+//!
+//! `kane-sym` lowers each symbolic result into a [`Graph`]; every structurally equal
+//! subexpression becomes one node (hash-consing), so sharing found anywhere in the derivation is
+//! kept and the code generator never sees an expanded tree. Children of sums and products are
+//! stored in a canonical order that depends only on variable *names* and structure, never on the
+//! order in which a CAS happened to create symbols, so the same model always gives the same
+//! graph and the same emitted bytes.
+
+use crate::rational::Rational;
+use std::collections::HashMap;
+
+/// Index of a node in a [`Graph`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub(crate) u32);
+
+impl NodeId {
+    /// The position of the node in [`Graph::nodes`].
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Which argument of a generated function a variable is read from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum VarKind {
+    /// Time `t`.
+    Time,
+    /// A generalized coordinate `q[i]`.
+    Coordinate,
+    /// A generalized speed `u[i]`.
+    Speed,
+    /// The time derivative of a generalized speed, `u'[i]` (inputs to constraint forces).
+    Acceleration,
+    /// A constant parameter `p[i]`.
+    Parameter,
+    /// A specified input `w[i]` (forces, prescribed functions of time and their derivatives).
+    Input,
+}
+
+/// A variable: its kind and its index within that kind's array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Var {
+    /// Which array.
+    pub kind: VarKind,
+    /// Position in that array (0 for time).
+    pub index: usize,
+}
+
+/// Elementary functions generated code may call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    /// Sine.
+    Sin,
+    /// Cosine.
+    Cos,
+    /// Tangent.
+    Tan,
+    /// Exponential.
+    Exp,
+    /// Natural logarithm.
+    Ln,
+    /// Square root.
+    Sqrt,
+}
+
+impl Func {
+    /// The function's name as written in formulas and in `libm`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Exp => "exp",
+            Func::Ln => "log",
+            Func::Sqrt => "sqrt",
+        }
+    }
+}
+
+/// One node of the graph.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// An exact rational constant.
+    Num(Rational),
+    /// An input variable.
+    Var(Var),
+    /// A sum of two or more terms.
+    Add(Vec<NodeId>),
+    /// A product of two or more factors (no numeric factor other than in `Scale`).
+    Mul(Vec<NodeId>),
+    /// A rational multiple `c * x` with `c` not 0 or 1 (`-1` prints as negation).
+    Scale(Rational, NodeId),
+    /// A quotient `a / b`.
+    Div(NodeId, NodeId),
+    /// `x^e` for a non-integer rational exponent other than 1/2.
+    PowRational(NodeId, Rational),
+    /// An elementary function.
+    Call(Func, NodeId),
+}
+
+/// A hash-consed expression DAG with names for its variables.
+#[derive(Clone, Debug, Default)]
+pub struct Graph {
+    nodes: Vec<Node>,
+    keys: Vec<u64>,
+    dedup: HashMap<Node, NodeId>,
+    names: HashMap<Var, String>,
+}
+
+/// FNV-1a, so canonical keys are the same in every process and on every platform.
+fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    h
+}
+const FNV_OFFSET: u64 = 0xcbf29ce484222325;
+
+impl Graph {
+    /// An empty graph.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Give `var` a name (used in generated `let` bindings and in formulas).
+    pub fn name_var(&mut self, var: Var, name: impl Into<String>) {
+        self.names.insert(var, name.into());
+    }
+
+    /// The name of `var` (`q[3]`-style when none was given).
+    pub fn var_name(&self, var: Var) -> String {
+        if let Some(n) = self.names.get(&var) {
+            return n.clone();
+        }
+        match var.kind {
+            VarKind::Time => "t".into(),
+            VarKind::Coordinate => format!("q{}", var.index),
+            VarKind::Speed => format!("u{}", var.index),
+            VarKind::Acceleration => format!("u{}_dot", var.index),
+            VarKind::Parameter => format!("p{}", var.index),
+            VarKind::Input => format!("w{}", var.index),
+        }
+    }
+
+    /// All nodes, in creation order (children always precede parents).
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// The node behind `id`.
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.index()]
+    }
+
+    /// The canonical key of a node: a structural hash over names, kinds and constants only.
+    pub fn key(&self, id: NodeId) -> u64 {
+        self.keys[id.index()]
+    }
+
+    fn intern(&mut self, node: Node) -> NodeId {
+        if let Some(id) = self.dedup.get(&node) {
+            return *id;
+        }
+        let key = self.compute_key(&node);
+        let id = NodeId(self.nodes.len() as u32);
+        self.nodes.push(node.clone());
+        self.keys.push(key);
+        self.dedup.insert(node, id);
+        id
+    }
+
+    fn compute_key(&self, node: &Node) -> u64 {
+        let h = FNV_OFFSET;
+        let kid = |h: u64, id: &NodeId| fnv(h, &self.keys[id.index()].to_le_bytes());
+        match node {
+            Node::Num(r) => fnv(fnv(h, b"num"), r.to_string().as_bytes()),
+            Node::Var(v) => fnv(fnv(h, b"var"), self.var_name(*v).as_bytes()),
+            Node::Add(xs) => xs.iter().fold(fnv(h, b"add"), kid),
+            Node::Mul(xs) => xs.iter().fold(fnv(h, b"mul"), kid),
+            Node::Scale(c, x) => kid(fnv(fnv(h, b"scale"), c.to_string().as_bytes()), x),
+            Node::Div(a, b) => kid(kid(fnv(h, b"div"), a), b),
+            Node::PowRational(x, e) => kid(fnv(fnv(h, b"powq"), e.to_string().as_bytes()), x),
+            Node::Call(f, x) => kid(fnv(fnv(h, b"call"), f.name().as_bytes()), x),
+        }
+    }
+
+    /// The order children of sums and products are kept in: constants, then variables by kind
+    /// and index, then compound nodes by canonical key.
+    fn canonical_rank(&self, id: NodeId) -> (u8, u8, usize, u64) {
+        match self.node(id) {
+            Node::Num(_) => (0, 0, 0, self.key(id)),
+            Node::Var(v) => (1, var_rank(v.kind), v.index, 0),
+            _ => (2, 0, 0, self.key(id)),
+        }
+    }
+
+    /// A rational constant.
+    pub fn num(&mut self, r: Rational) -> NodeId {
+        self.intern(Node::Num(r))
+    }
+
+    /// An integer constant.
+    pub fn int(&mut self, n: i128) -> NodeId {
+        self.num(Rational::integer(n))
+    }
+
+    /// A variable.
+    pub fn var(&mut self, var: Var) -> NodeId {
+        self.intern(Node::Var(var))
+    }
+
+    fn as_num(&self, id: NodeId) -> Option<Rational> {
+        match self.node(id) {
+            Node::Num(r) => Some(*r),
+            _ => None,
+        }
+    }
+
+    /// The sum of `terms` (flattened, constants folded, canonically ordered).
+    pub fn add(&mut self, terms: impl IntoIterator<Item = NodeId>) -> NodeId {
+        let mut flat = Vec::new();
+        let mut constant = Rational::integer(0);
+        for t in terms {
+            match self.node(t).clone() {
+                Node::Add(xs) => flat.extend(xs),
+                Node::Num(r) => constant = add_rational(constant, r),
+                _ => flat.push(t),
+            }
+        }
+        if constant.num() != 0 {
+            flat.push(self.num(constant));
+        }
+        match flat.len() {
+            0 => self.int(0),
+            1 => flat[0],
+            _ => {
+                flat.sort_by_key(|id| self.canonical_rank(*id));
+                self.intern(Node::Add(flat))
+            }
+        }
+    }
+
+    /// The product of `factors` (flattened, numeric factors pulled into one `Scale`).
+    pub fn mul(&mut self, factors: impl IntoIterator<Item = NodeId>) -> NodeId {
+        let mut flat = Vec::new();
+        let mut coeff = Rational::integer(1);
+        for f in factors {
+            match self.node(f).clone() {
+                Node::Mul(xs) => flat.extend(xs),
+                Node::Num(r) => coeff = mul_rational(coeff, r),
+                Node::Scale(c, x) => {
+                    coeff = mul_rational(coeff, c);
+                    match self.node(x).clone() {
+                        Node::Mul(xs) => flat.extend(xs),
+                        _ => flat.push(x),
+                    }
+                }
+                _ => flat.push(f),
+            }
+        }
+        if coeff.num() == 0 {
+            return self.int(0);
+        }
+        let body = match flat.len() {
+            0 => return self.num(coeff),
+            1 => flat[0],
+            _ => {
+                flat.sort_by_key(|id| self.canonical_rank(*id));
+                self.intern(Node::Mul(flat))
+            }
+        };
+        self.scale(coeff, body)
+    }
+
+    /// `c * x`.
+    pub fn scale(&mut self, c: Rational, x: NodeId) -> NodeId {
+        if c == Rational::integer(1) {
+            return x;
+        }
+        if c.num() == 0 {
+            return self.int(0);
+        }
+        if let Some(r) = self.as_num(x) {
+            return self.num(mul_rational(c, r));
+        }
+        if let Node::Scale(c2, y) = self.node(x).clone() {
+            return self.scale(mul_rational(c, c2), y);
+        }
+        self.intern(Node::Scale(c, x))
+    }
+
+    /// `-x`.
+    pub fn neg(&mut self, x: NodeId) -> NodeId {
+        self.scale(Rational::integer(-1), x)
+    }
+
+    /// `a / b` (a quotient by a constant becomes a `Scale`).
+    pub fn div(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        if let Some(r) = self.as_num(b) {
+            if r.num() != 0 {
+                let inv = Rational::new(r.den(), r.num()).expect("nonzero numerator");
+                return self.scale(inv, a);
+            }
+        }
+        if let Some(r) = self.as_num(a) {
+            if r.num() == 0 {
+                return a;
+            }
+        }
+        self.intern(Node::Div(a, b))
+    }
+
+    /// `x^n` for an integer `n`, as a chain of shared squarings (`x^4 = (x^2)^2`).
+    pub fn powi(&mut self, x: NodeId, n: i64) -> NodeId {
+        if n < 0 {
+            let one = self.int(1);
+            let p = self.powi(x, -n);
+            return self.div(one, p);
+        }
+        match n {
+            0 => self.int(1),
+            1 => x,
+            _ => {
+                let half = self.powi(x, n / 2);
+                let sq = self.intern_mul_pair(half, half);
+                if n % 2 == 1 { self.intern_mul_pair(sq, x) } else { sq }
+            }
+        }
+    }
+
+    fn intern_mul_pair(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        let mut v = vec![a, b];
+        v.sort_by_key(|id| self.canonical_rank(*id));
+        self.intern(Node::Mul(v))
+    }
+
+    /// `x^e` for a rational exponent (`1/2` becomes `sqrt`).
+    pub fn pow_rational(&mut self, x: NodeId, e: Rational) -> NodeId {
+        if e.is_integer() {
+            return self.powi(x, e.num() as i64);
+        }
+        if e.is_negative() {
+            let one = self.int(1);
+            let p = self.pow_rational(x, e.abs());
+            return self.div(one, p);
+        }
+        if e == Rational::new(1, 2).expect("valid") {
+            return self.call(Func::Sqrt, x);
+        }
+        self.intern(Node::PowRational(x, e))
+    }
+
+    /// `f(x)`.
+    pub fn call(&mut self, f: Func, x: NodeId) -> NodeId {
+        self.intern(Node::Call(f, x))
+    }
+
+    /// The direct children of a node.
+    pub fn children(&self, id: NodeId) -> Vec<NodeId> {
+        match self.node(id) {
+            Node::Num(_) | Node::Var(_) => vec![],
+            Node::Add(xs) | Node::Mul(xs) => xs.clone(),
+            Node::Scale(_, x) | Node::PowRational(x, _) | Node::Call(_, x) => vec![*x],
+            Node::Div(a, b) => vec![*a, *b],
+        }
+    }
+
+    /// Every variable the given roots read.
+    pub fn vars_used(&self, roots: &[NodeId]) -> Vec<Var> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = roots.to_vec();
+        let mut vars = Vec::new();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            if let Node::Var(v) = self.node(id) {
+                vars.push(*v);
+            }
+            stack.extend(self.children(id));
+        }
+        vars.sort();
+        vars
+    }
+}
+
+/// Parameters and inputs read first in products (`m*g*l*sin(q1)`), then time and state.
+fn var_rank(kind: VarKind) -> u8 {
+    match kind {
+        VarKind::Parameter => 0,
+        VarKind::Input => 1,
+        VarKind::Time => 2,
+        VarKind::Coordinate => 3,
+        VarKind::Speed => 4,
+        VarKind::Acceleration => 5,
+    }
+}
+
+fn add_rational(a: Rational, b: Rational) -> Rational {
+    Rational::new(a.num() * b.den() + b.num() * a.den(), a.den() * b.den()).expect("nonzero denominators")
+}
+
+fn mul_rational(a: Rational, b: Rational) -> Rational {
+    Rational::new(a.num() * b.num(), a.den() * b.den()).expect("nonzero denominators")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(kind: VarKind, index: usize) -> Var {
+        Var { kind, index }
+    }
+
+    #[test]
+    fn equal_subexpressions_are_one_node() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let y = g.var(v(VarKind::Speed, 1));
+        let a = g.add([x, y]);
+        let b = g.add([y, x]);
+        assert_eq!(a, b, "sums are canonically ordered, so x+y and y+x are one node");
+        let s1 = g.call(Func::Sin, a);
+        let s2 = g.call(Func::Sin, b);
+        assert_eq!(s1, s2);
+    }
+
+    #[test]
+    fn canonical_order_ignores_creation_order() {
+        let build = |first_y: bool| {
+            let mut g = Graph::new();
+            g.name_var(v(VarKind::Parameter, 0), "m");
+            let (x, y) = if first_y {
+                let y = g.var(v(VarKind::Speed, 0));
+                (g.var(v(VarKind::Coordinate, 0)), y)
+            } else {
+                let x = g.var(v(VarKind::Coordinate, 0));
+                (x, g.var(v(VarKind::Speed, 0)))
+            };
+            let m = g.var(v(VarKind::Parameter, 0));
+            let sx = g.call(Func::Cos, x);
+            let p = g.mul([y, sx, m]);
+            let s = g.add([p, y]);
+            g.key(s)
+        };
+        assert_eq!(build(true), build(false));
+    }
+
+    #[test]
+    fn constants_fold_and_scale() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let two = g.int(2);
+        let half = g.num(Rational::new(1, 2).unwrap());
+        let e = g.mul([two, x, half]);
+        assert_eq!(e, x, "2 * x * 1/2 is x");
+        let three = g.int(3);
+        let d = g.div(x, three);
+        assert_eq!(g.node(d), &Node::Scale(Rational::new(1, 3).unwrap(), x));
+        let zero = g.add([]);
+        assert_eq!(g.node(zero), &Node::Num(Rational::integer(0)));
+    }
+
+    #[test]
+    fn powers_share_squares() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let x4 = g.powi(x, 4);
+        let x2 = g.powi(x, 2);
+        assert_eq!(g.node(x4), &Node::Mul(vec![x2, x2]));
+    }
+}
+
+/// Printing a node as a formula for people (exact rationals, `^` for powers).
+impl Graph {
+    /// The node as a formula, or `None` when the tree form would exceed `max_len` characters
+    /// (a DAG with much sharing can be exponentially larger as a tree).
+    pub fn formula(&self, id: NodeId, max_len: usize) -> Option<String> {
+        let mut budget = max_len as isize;
+        self.formula_prec(id, &mut budget).map(|(s, _)| s)
+    }
+
+    fn formula_prec(&self, id: NodeId, budget: &mut isize) -> Option<(String, u8)> {
+        if *budget < 0 {
+            return None;
+        }
+        let wrap = |(s, p): (String, u8), min: u8| if p < min { format!("({s})") } else { s };
+        let out = match self.node(id) {
+            Node::Num(r) => {
+                if r.is_negative() {
+                    (r.to_string(), 3)
+                } else if r.is_integer() {
+                    (r.to_string(), 4)
+                } else {
+                    (r.to_string(), 2)
+                }
+            }
+            Node::Var(v) => (self.var_name(*v), 4),
+            Node::Add(xs) => {
+                let mut s = String::new();
+                for (k, x) in xs.iter().enumerate() {
+                    let (neg, body) = match self.node(*x) {
+                        Node::Scale(c, y) if c.is_negative() => (true, self.scaled_formula(c.abs(), *y, budget)?),
+                        Node::Num(r) if r.is_negative() => (true, (r.abs().to_string(), 2)),
+                        _ => (false, self.formula_prec(*x, budget)?),
+                    };
+                    if k == 0 {
+                        if neg {
+                            s.push('-');
+                        }
+                    } else {
+                        s.push_str(if neg { " - " } else { " + " });
+                    }
+                    s.push_str(&wrap(body, 2));
+                }
+                (s, 1)
+            }
+            Node::Mul(xs) if xs.len() == 2 && xs[0] == xs[1] => {
+                let b = self.formula_prec(xs[0], budget)?;
+                (format!("{}^2", wrap(b, 4)), 4)
+            }
+            Node::Mul(xs) => {
+                let mut parts = Vec::new();
+                for x in xs {
+                    parts.push(wrap(self.formula_prec(*x, budget)?, 2));
+                }
+                (parts.join("*"), 2)
+            }
+            Node::Scale(c, x) => {
+                let body = self.scaled_formula(c.abs(), *x, budget)?;
+                if c.is_negative() { (format!("-{}", wrap(body, 3)), 3) } else { body }
+            }
+            Node::Div(a, b) => {
+                let a = self.formula_prec(*a, budget)?;
+                let b = self.formula_prec(*b, budget)?;
+                (format!("{}/{}", wrap(a, 2), wrap(b, 3)), 2)
+            }
+            Node::PowRational(x, e) => {
+                let b = self.formula_prec(*x, budget)?;
+                (format!("{}^({e})", wrap(b, 4)), 4)
+            }
+            Node::Call(f, x) => {
+                let a = self.formula_prec(*x, budget)?;
+                (format!("{}({})", f.name(), a.0), 4)
+            }
+        };
+        *budget -= out.0.len() as isize;
+        if *budget < 0 { None } else { Some(out) }
+    }
+
+    fn scaled_formula(&self, c: Rational, x: NodeId, budget: &mut isize) -> Option<(String, u8)> {
+        let body = self.formula_prec(x, budget)?;
+        if c == Rational::integer(1) {
+            return Some(body);
+        }
+        let body = if body.1 < 2 { format!("({})", body.0) } else { body.0 };
+        if c.is_integer() {
+            Some((format!("{c}*{body}"), 2))
+        } else if c.num() == 1 {
+            Some((format!("{body}/{}", c.den()), 2))
+        } else {
+            Some((format!("({c})*{body}"), 2))
+        }
+    }
+}

@@ -1,0 +1,20 @@
+//! # kane-codegen
+//!
+//! Turns kane's equation IR ([`Equations`] over a hash-consed [`Graph`]) into a standalone Rust
+//! module: plain functions with named, documented inputs that write into caller-provided arrays,
+//! with common subexpressions bound once, exact literals rounded correctly, and nothing but
+//! `core` and `libm` underneath, so the result builds in `#![no_std]` firmware.
+//!
+//! This crate knows nothing of Symbolica: `kane-sym` lowers its symbolic results into the IR.
+//! That keeps these tests fast and parallel, and the output a pure function of the IR.
+#![warn(missing_docs)]
+
+mod emit;
+mod equations;
+mod ir;
+mod rational;
+
+pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
+pub use equations::{Accelerations, Equations};
+pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
+pub use rational::{Precision, Rational, RationalError};

@@ -1,0 +1,46 @@
+//! Integrators for `x' = f(t, x)`.
+//!
+//! Written here rather than taken from a crate such as `differential-equations` because the
+//! right-hand side is fallible (a singular `T`, a non-finite `u'` must stop the run with the
+//! model's error, not turn into NaN steps), because later stages hook into each accepted step
+//! (constraint projection, re-partitioning at toggle positions), and because these two methods
+//! are short and fully tested against analytic solutions here.
+
+mod dopri5;
+mod rk4;
+
+pub use dopri5::Dopri5;
+pub use rk4::Rk4;
+
+/// A fallible right-hand side `f(t, x, dx)`.
+pub trait Rhs {
+    /// The error a call can return.
+    type Error;
+    /// Write `x'` into `dx`.
+    fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error>;
+}
+
+impl<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>> Rhs for F {
+    type Error = E;
+    fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), E> {
+        self(t, x, dx)
+    }
+}
+
+/// Why an integration stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError<E> {
+    /// The right-hand side failed.
+    Rhs(E),
+    /// The adaptive step size fell below what `t` can resolve.
+    StepTooSmall {
+        /// Where.
+        t: f64,
+    },
+}
+
+/// An integrator that advances `x` from `t0` to `t1` exactly.
+pub trait Integrator {
+    /// Advance, counting right-hand-side calls into `calls`.
+    fn advance<R: Rhs>(&mut self, f: &mut R, t0: f64, t1: f64, x: &mut [f64], calls: &mut usize) -> Result<(), StepError<R::Error>>;
+}

@@ -1,0 +1,120 @@
+//! The interface every generated model implements.
+
+use core::fmt;
+
+/// Errors a generated function or the runtime reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EvalError {
+    /// An output came out NaN or infinite: a singular configuration (toggle position, a
+    /// division by a coordinate that is zero) or a non-finite input.
+    NonFinite {
+        /// The function (`u_dot`, `constraint_forces`, ...).
+        output: &'static str,
+        /// The index within that output.
+        index: usize,
+    },
+    /// The numeric solve of `T u' = rhs` met a (numerically) zero pivot: `T` is singular here.
+    Singular {
+        /// The elimination step.
+        pivot: usize,
+    },
+    /// A slice argument has the wrong length.
+    Dimension {
+        /// Which argument.
+        argument: &'static str,
+        /// The model's size for it.
+        expected: usize,
+        /// What was passed.
+        found: usize,
+    },
+    /// The model was generated without this output.
+    NotGenerated {
+        /// Which output.
+        output: &'static str,
+    },
+}
+
+impl fmt::Display for EvalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EvalError::NonFinite { output, index } => {
+                write!(f, "{output}[{index}] is not finite (singular configuration or non-finite input)")
+            }
+            EvalError::Singular { pivot } => write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?"),
+            EvalError::Dimension { argument, expected, found } => write!(f, "`{argument}` has length {found}, the model needs {expected}"),
+            EvalError::NotGenerated { output } => write!(f, "the model was generated without `{output}`"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for EvalError {}
+
+/// The outputs a model generates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Output {
+    /// `q'`.
+    QDot,
+    /// `u'`.
+    UDot,
+    /// Generalized constraint forces.
+    ConstraintForces,
+    /// Configuration-constraint residuals.
+    ResidualPosition,
+    /// Velocity-constraint residuals.
+    ResidualVelocity,
+}
+
+/// Which parameters and inputs (indices) an output reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Uses {
+    /// Parameter indices.
+    pub parameters: &'static [usize],
+    /// Input indices.
+    pub inputs: &'static [usize],
+}
+
+/// A compiled model: sizes, names, and the generated functions on slices.
+///
+/// Slices are checked against the model's sizes ([`EvalError::Dimension`]); use the generated
+/// module's array functions directly where the sizes are known at compile time.
+pub trait Model {
+    /// Model name.
+    fn name(&self) -> &'static str;
+    /// Coordinate names, `q` order.
+    fn coordinates(&self) -> &'static [&'static str];
+    /// Speed names, `u` order (independent first).
+    fn speeds(&self) -> &'static [&'static str];
+    /// Number of independent speeds.
+    fn n_independent(&self) -> usize;
+    /// Parameter names.
+    fn parameters(&self) -> &'static [&'static str];
+    /// Input names.
+    fn inputs(&self) -> &'static [&'static str];
+    /// Number of configuration constraints.
+    fn n_position_constraints(&self) -> usize;
+    /// Whether constraint forces were generated.
+    fn has_constraint_forces(&self) -> bool;
+    /// Which parameters and inputs an output reads.
+    fn uses(&self, output: Output) -> Uses;
+    /// `q' = C u + D`.
+    fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    /// `u'` (all speeds).
+    fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    /// `F^c = -F + Q u' + L`, given `u'`.
+    #[allow(clippy::too_many_arguments)]
+    fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    /// Configuration-constraint residuals.
+    fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    /// Velocity-constraint residuals `u_D - A u_I - B`.
+    fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+
+    /// Number of coordinates.
+    fn nq(&self) -> usize {
+        self.coordinates().len()
+    }
+    /// Number of speeds.
+    fn nu(&self) -> usize {
+        self.speeds().len()
+    }
+}

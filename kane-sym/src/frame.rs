@@ -1,0 +1,181 @@
+//! Reference frames: orientation relative to a parent by a direction cosine matrix, angular
+//! velocity relative to the parent, and re-expression of vectors between frames.
+
+use crate::error::{KaneError, Result};
+use crate::simplify::simplify;
+use crate::vector::Vector;
+use symbolica::atom::{Atom, AtomCore};
+
+/// A handle to a frame of one [`System`](crate::System).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Frame(pub(crate) usize);
+
+/// An axis of a frame's basis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// The first basis vector.
+    X = 0,
+    /// The second basis vector.
+    Y = 1,
+    /// The third basis vector.
+    Z = 2,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct FrameData {
+    pub(crate) name: String,
+    pub(crate) parent: Option<usize>,
+    /// Rows: this frame's basis vectors in the parent's basis (`b_i = sum_j dcm[i][j] a_j`).
+    pub(crate) dcm: [[Atom; 3]; 3],
+    /// Angular velocity relative to the parent, expressed in this frame.
+    pub(crate) omega: [Atom; 3],
+}
+
+/// All frames of a system, as a tree rooted at the inertial frame.
+#[derive(Clone, Debug, Default)]
+pub struct Frames {
+    pub(crate) data: Vec<FrameData>,
+}
+
+fn identity() -> [[Atom; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| Atom::num(if i == j { 1 } else { 0 })))
+}
+
+fn zero3() -> [Atom; 3] {
+    std::array::from_fn(|_| Atom::num(0))
+}
+
+fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut s = Atom::num(0);
+            for k in 0..3 {
+                s = s + &a[i][k] * &b[k][j];
+            }
+            s
+        })
+    })
+}
+
+fn transpose(a: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i].clone()))
+}
+
+impl Frames {
+    pub(crate) fn add_root(&mut self, name: &str) -> Frame {
+        self.data.push(FrameData { name: name.into(), parent: None, dcm: identity(), omega: zero3() });
+        Frame(self.data.len() - 1)
+    }
+
+    pub(crate) fn check(&self, f: Frame) -> Result<()> {
+        if f.0 < self.data.len() { Ok(()) } else { Err(KaneError::Undefined(format!("frame #{}", f.0))) }
+    }
+
+    /// The frame's name.
+    pub fn name(&self, f: Frame) -> &str {
+        &self.data[f.0].name
+    }
+
+    /// A new frame rotated from `parent` by `angle` about `axis` (a simple rotation); its
+    /// angular velocity relative to `parent` is `angle' * axis`, given by `angle_rate`.
+    pub(crate) fn add_simple(&mut self, name: &str, parent: Frame, axis: Axis, angle: &Atom, angle_rate: Atom) -> Frame {
+        let (c, s) = (angle.cos(), angle.sin());
+        let (o, z) = (Atom::num(1), Atom::num(0));
+        let ns = -&s;
+        let dcm = match axis {
+            Axis::X => [[o, z.clone(), z.clone()], [z.clone(), c.clone(), s], [z, ns, c]],
+            Axis::Y => [[c.clone(), z.clone(), ns], [z.clone(), o, z.clone()], [s, z, c]],
+            Axis::Z => [[c.clone(), s, z.clone()], [ns, c, z.clone()], [z.clone(), z, o]],
+        };
+        let mut omega = zero3();
+        omega[axis as usize] = angle_rate;
+        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega });
+        Frame(self.data.len() - 1)
+    }
+
+    /// Path from `f` up to the root, `f` first.
+    fn path(&self, f: Frame) -> Vec<usize> {
+        let mut p = vec![f.0];
+        while let Some(parent) = self.data[*p.last().expect("nonempty")].parent {
+            p.push(parent);
+        }
+        p
+    }
+
+    /// `M` with `b_i = sum_j M[i][j] a_j` for `b` in frame `from` and `a` in frame `to`,
+    /// composed through the nearest common ancestor so no needless trig products appear.
+    pub fn dcm(&self, from: Frame, to: Frame) -> [[Atom; 3]; 3] {
+        let (pf, pt) = (self.path(from), self.path(to));
+        let common = *pf.iter().find(|x| pt.contains(x)).expect("frames share the root");
+        let up = |path: &[usize]| {
+            let mut m = identity();
+            for &i in path.iter().take_while(|&&i| i != common) {
+                // m currently maps `from` into frame i; map on into i's parent.
+                m = matmul(&m, &self.data[i].dcm);
+            }
+            m
+        };
+        let m_from = up(&pf);
+        let m_to = up(&pt);
+        let m = matmul(&m_from, &transpose(&m_to));
+        std::array::from_fn(|i| std::array::from_fn(|j| simplify(&m[i][j])))
+    }
+
+    /// Re-express `v` entirely in `frame`.
+    pub fn express(&self, v: &Vector, frame: Frame) -> Vector {
+        let mut out = [Atom::num(0), Atom::num(0), Atom::num(0)];
+        for (f, c) in &v.terms {
+            if *f == frame.0 {
+                for i in 0..3 {
+                    out[i] = &out[i] + &c[i];
+                }
+            } else {
+                let m = self.dcm(Frame(*f), frame);
+                for i in 0..3 {
+                    for j in 0..3 {
+                        out[j] = &out[j] + &(&c[i] * &m[i][j]);
+                    }
+                }
+            }
+        }
+        Vector::from_components(frame, out)
+    }
+
+    /// `a · b`.
+    pub fn dot(&self, a: &Vector, b: &Vector) -> Atom {
+        let Some(frame) = a.terms.first().map(|t| Frame(t.0)) else { return Atom::num(0) };
+        let (x, y) = (self.express(a, frame), self.express(b, frame));
+        let (cx, cy) = (x.components(frame), y.components(frame));
+        &(&(&cx[0] * &cy[0]) + &(&cx[1] * &cy[1])) + &(&cx[2] * &cy[2])
+    }
+
+    /// `a × b`, expressed in the frame of `a`'s first term.
+    pub fn cross(&self, a: &Vector, b: &Vector) -> Vector {
+        let Some(frame) = a.terms.first().map(|t| Frame(t.0)) else { return Vector::zero() };
+        if b.is_zero() {
+            return Vector::zero();
+        }
+        let (x, y) = (self.express(a, frame), self.express(b, frame));
+        let (p, q) = (x.components(frame), y.components(frame));
+        Vector::from_components(
+            frame,
+            [&(&p[1] * &q[2]) - &(&p[2] * &q[1]), &(&p[2] * &q[0]) - &(&p[0] * &q[2]), &(&p[0] * &q[1]) - &(&p[1] * &q[0])],
+        )
+    }
+
+    /// Angular velocity of `f` in `base` (sum of the relative angular velocities on the path).
+    pub fn ang_vel(&self, f: Frame, base: Frame) -> Vector {
+        let mut w = Vector::zero();
+        for i in self.path(f) {
+            if self.data[i].parent.is_some() {
+                w = w + Vector::from_components(Frame(i), self.data[i].omega.clone());
+            }
+        }
+        for i in self.path(base) {
+            if self.data[i].parent.is_some() {
+                w = w - Vector::from_components(Frame(i), self.data[i].omega.clone());
+            }
+        }
+        w
+    }
+}

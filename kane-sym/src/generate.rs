@@ -1,0 +1,180 @@
+//! Deriving and emitting in one call, for `build.rs` scripts and the `kane-derive` command.
+//!
+//! ```no_run
+//! // build.rs
+//! fn main() {
+//!     kane_sym::generate::Generator::new()
+//!         .model("paper_ex3")
+//!         .out_dir(std::env::var("OUT_DIR").unwrap())
+//!         .generate()
+//!         .unwrap();
+//! }
+//! // src/lib.rs:  mod paper_ex3 { include!(concat!(env!("OUT_DIR"), "/paper_ex3.rs")); }
+//! ```
+//!
+//! Files are written atomically (a temporary file in the same directory, then a rename), and
+//! only when their contents change, so a failed or concurrent run never leaves a half-written
+//! module and unchanged models do not trigger rebuilds.
+
+use crate::error::{KaneError, Result};
+use crate::kane::{self, Inversion};
+use crate::system::System;
+use kane_codegen::{Config, OpCounts};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What to derive and emit for one model.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// How `u'` is obtained.
+    pub inversion: Inversion,
+    /// Emit the generalized constraint forces.
+    pub constraint_forces: bool,
+    /// Code generation settings.
+    pub codegen: Config,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { inversion: Inversion::Auto, constraint_forces: true, codegen: Config::new() }
+    }
+}
+
+/// The emitted module and what it cost.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// Model name (and file stem).
+    pub name: String,
+    /// The Rust source.
+    pub source: String,
+    /// Seconds spent deriving (Kane's method and solving for `u'`).
+    pub derive_seconds: f64,
+    /// Seconds spent lowering and emitting.
+    pub emit_seconds: f64,
+    /// Operation counts per generated function.
+    pub counts: Vec<(String, OpCounts)>,
+    /// Whether `u'` is in closed form.
+    pub closed_form: bool,
+}
+
+/// Derive `system` and emit its module.
+pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> {
+    let t0 = Instant::now();
+    let eqs = kane::derive(system)?;
+    let sol = eqs.solve(options.inversion)?;
+    let derive_seconds = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let ir = crate::lower::lower(&eqs, &sol, options.constraint_forces)?;
+    let emitted = kane_codegen::emit_with_counts(&ir, &options.codegen).map_err(|e| KaneError::Emit(e.to_string()))?;
+    Ok(Generated {
+        name: system.name().to_string(),
+        source: emitted.source,
+        derive_seconds,
+        emit_seconds: t1.elapsed().as_secs_f64(),
+        counts: emitted.counts,
+        closed_form: matches!(sol.u_dot, kane::Accelerations::Explicit(_)),
+    })
+}
+
+/// Write `contents` to `path` atomically, leaving the file untouched if it already matches.
+pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == contents) {
+        return Ok(());
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| KaneError::Io(format!("creating {}: {e}", dir.display())))?;
+    let tmp = dir.join(format!(".{}.{}.tmp", path.file_name().and_then(|n| n.to_str()).unwrap_or("kane"), std::process::id()));
+    std::fs::write(&tmp, contents).map_err(|e| KaneError::Io(format!("writing {}: {e}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        KaneError::Io(format!("renaming onto {}: {e}", path.display()))
+    })
+}
+
+/// A `build.rs`-friendly builder, in the style of `prost-build`.
+#[derive(Clone, Debug, Default)]
+pub struct Generator {
+    models: Vec<String>,
+    out_dir: Option<PathBuf>,
+    options: Options,
+}
+
+impl Generator {
+    /// No models yet; defaults from [`Options::default`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
+    pub fn model(&mut self, name: &str) -> &mut Self {
+        self.models.push(name.into());
+        self
+    }
+    /// Where to write `<model>.rs` (default: `$OUT_DIR`).
+    pub fn out_dir(&mut self, dir: impl Into<PathBuf>) -> &mut Self {
+        self.out_dir = Some(dir.into());
+        self
+    }
+    /// How `u'` is obtained.
+    pub fn inversion(&mut self, inversion: Inversion) -> &mut Self {
+        self.options.inversion = inversion;
+        self
+    }
+    /// Whether to emit constraint forces.
+    pub fn constraint_forces(&mut self, yes: bool) -> &mut Self {
+        self.options.constraint_forces = yes;
+        self
+    }
+    /// Code generation settings.
+    pub fn codegen(&mut self, config: Config) -> &mut Self {
+        self.options.codegen = config;
+        self
+    }
+    /// Derive, emit and write every model; returns what was generated.
+    pub fn generate(&self) -> Result<Vec<Generated>> {
+        let dir = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => PathBuf::from(std::env::var_os("OUT_DIR").ok_or_else(|| KaneError::Io("OUT_DIR is not set; call out_dir()".into()))?),
+        };
+        let mut out = Vec::new();
+        for name in &self.models {
+            let system = crate::models::by_name(name)
+                .ok_or_else(|| KaneError::Undefined(format!("no model `{name}` in the zoo (known: {})", crate::models::NAMES.join(", "))))??;
+            let g = derive_and_emit(&system, &self.options)?;
+            write_atomic(&dir.join(format!("{name}.rs")), &g.source)?;
+            out.push(g);
+        }
+        Ok(out)
+    }
+}
+
+/// The command that regenerates the models committed in `kane-runtime/src/models`.
+pub const REFRESH_COMMAND: &str = "cargo run --release -p kane-examples --bin kane-derive -- --refresh";
+
+/// Options for the models committed in kane-runtime: closed forms where the size rule allows,
+/// constraint forces, libm (no_std), a `Model` impl reached as `crate`.
+pub fn runtime_model_options() -> Options {
+    let mut o = Options::default();
+    o.codegen.model_impl("crate").command(REFRESH_COMMAND);
+    o
+}
+
+/// Regenerate the zoo models that kane-runtime compiles in, into `dir`; returns the paths
+/// whose contents changed. Works even when kane-runtime itself does not compile (for example
+/// after a change of the `Model` trait made the committed files stale): if `kane-derive`
+/// cannot build, run `cargo run -p kane-sym --example refresh_runtime_models`.
+pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut changed = Vec::new();
+    for name in RUNTIME_MODELS {
+        let system = crate::models::by_name(name).expect("runtime models are zoo models")?;
+        let g = derive_and_emit(&system, &runtime_model_options())?;
+        let path = dir.join(format!("{name}.rs"));
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(g.source.as_str()) {
+            write_atomic(&path, &g.source)?;
+            changed.push(path);
+        }
+    }
+    Ok(changed)
+}
+
+/// The zoo models kane-runtime compiles in.
+pub const RUNTIME_MODELS: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3"];

@@ -1,0 +1,533 @@
+//! Kane's method in the acceleration form of the paper.
+//!
+//! With speeds ordered `u = [u_I; u_D]` and constraints `u_D = A u_I + B`, the holonomic
+//! generalized inertia forces are split as `F* = -Q u' - L`, and the equations of motion are
+//!
+//! ```text
+//! T u' = [ A' u_I + B' ; A2 (F - L) ],   T = [ A1 ; A2 Q ],   A1 = [-A  I],   A2 = [I  A^T]
+//! ```
+//!
+//! (Eq. 19): full order, one `u'` per equation after inverting `T`, no Lagrange multipliers.
+//! Constraint forces follow as `F^c = -F + Q u' + L` (Eq. 96).
+//!
+//! The stages: kinematic equations `q' = C u + D` ([`derive`] solves them from the speed
+//! definitions), velocities and partial velocities (coefficients of the speeds), constraint
+//! matrices, generalized active forces `F`, `Q` and `L` from accelerations (as the paper
+//! recommends, not from kinetic energy), then [`KaneEquations::solve`].
+
+use crate::error::{KaneError, Result};
+use crate::frame::{Frame, Frames};
+use crate::linsolve;
+use crate::simplify::simplify;
+use crate::substitute::substitute;
+use crate::symbols::Symbols;
+use crate::system::{Body, Constraint, Inertia, Kinematic, Load, Point, PointMotion, System};
+use crate::vector::Vector;
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore, Symbol};
+
+/// The derived equations of motion, before choosing how to solve for `u'`.
+#[derive(Clone, Debug)]
+pub struct KaneEquations {
+    pub(crate) name: String,
+    pub(crate) title: String,
+    pub(crate) symbols: Symbols,
+    /// `order[k]`: the declared index of the speed at position `k` of `u = [u_I; u_D]`.
+    pub(crate) order: Vec<usize>,
+    pub(crate) n_independent: usize,
+    /// `q'` per coordinate, in terms of `q`, `u`, `t`.
+    pub q_dot: Vec<Atom>,
+    /// `A`, `(n - p) × p`.
+    pub a: Vec<Vec<Atom>>,
+    /// `B`, `n - p`.
+    pub b: Vec<Atom>,
+    /// `A'` along the motion.
+    pub a_dot: Vec<Vec<Atom>>,
+    /// `B'` along the motion.
+    pub b_dot: Vec<Atom>,
+    /// Holonomic generalized active forces `F`, one per speed in `u` order.
+    pub f: Vec<Atom>,
+    /// `Q` of `F* = -Q u' - L`.
+    pub q: Vec<Vec<Atom>>,
+    /// `L` of `F* = -Q u' - L`.
+    pub l: Vec<Atom>,
+    /// Configuration constraints `f(q, t)`.
+    pub position_residuals: Vec<Atom>,
+    /// `u_D - A u_I - B`.
+    pub velocity_residuals: Vec<Atom>,
+}
+
+/// How to obtain `u'` from `T u' = rhs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Inversion {
+    /// Closed form by symbolic inversion when there are at most [`Inversion::AUTO_MAX_DOF`]
+    /// degrees of freedom, else numeric: the inverse of a dense `p × p` matrix has `p!`-term
+    /// cofactors, so past three the closed form grows faster than it saves.
+    #[default]
+    Auto,
+    /// Always invert symbolically (closed-form `u'`).
+    Symbolic,
+    /// Keep `T` and the right-hand side; generated code solves numerically.
+    Numeric,
+}
+
+impl Inversion {
+    /// The largest number of degrees of freedom `Auto` inverts symbolically.
+    pub const AUTO_MAX_DOF: usize = 3;
+}
+
+/// `u'`, solved.
+#[derive(Clone, Debug)]
+pub enum Accelerations {
+    /// Closed form, one expression per speed in `u` order.
+    Explicit(Vec<Atom>),
+    /// `T` and the right-hand side of Eq. (19).
+    Linear {
+        /// `T`, `n × n`.
+        t: Vec<Vec<Atom>>,
+        /// The right-hand side.
+        rhs: Vec<Atom>,
+    },
+}
+
+/// The solved equations.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// `u'`.
+    pub u_dot: Accelerations,
+    /// `F^c = -F + Q u' + L`: in closed form when `u'` is (the accelerations substituted), else
+    /// in terms of the acceleration symbols ([`KaneEquations::u_dot_symbol`]).
+    pub constraint_forces: Vec<Atom>,
+}
+
+/// Derive the equations of motion of `system`.
+pub fn derive(system: &System) -> Result<KaneEquations> {
+    let sy = &system.symbols;
+    let n = sy.speeds.len();
+    let mut order: Vec<usize> = (0..n).filter(|i| !system.dependent.contains(i)).collect();
+    let n_independent = order.len();
+    order.extend(system.dependent.iter().copied());
+    let u_sym = |k: usize| sy.speeds[order[k]].1;
+
+    let q_dot = solve_kinematics(system)?;
+    let dt = |e: &Atom, acc: bool| sy.dt(e, &q_dot, acc);
+
+    // Angular velocities of the simple rotations, now that q' is known.
+    let mut frames = system.frames.clone();
+    for (i, angle) in system.angles.iter().enumerate() {
+        if let Some((axis, angle)) = angle {
+            frames.data[i].omega[*axis as usize] = simplify(&dt(angle, false)?);
+        }
+    }
+    let nf = system.inertial;
+
+    // Velocities of points (in N), memoised.
+    let mut vel: HashMap<usize, Vector> = HashMap::new();
+    fn velocity(s: &System, frames: &Frames, p: Point, nf: Frame, dt: &dyn Fn(&Atom, bool) -> Result<Atom>, memo: &mut HashMap<usize, Vector>) -> Result<Vector> {
+        if let Some(v) = memo.get(&p.0) {
+            return Ok(v.clone());
+        }
+        let v = match &s.points[p.0].motion {
+            PointMotion::Fixed => Vector::zero(),
+            PointMotion::Velocity(v) => v.clone(),
+            PointMotion::From(base, r) => velocity(s, frames, *base, nf, dt, memo)? + dt_vector(frames, r, nf, dt, false)?,
+        };
+        let v = v.map(simplify);
+        memo.insert(p.0, v.clone());
+        Ok(v)
+    }
+
+    // Partial velocities: coefficients of the speeds; the remainder must not contain speeds.
+    let partials = |v: &Vector, context: &str| -> Result<Vec<Vector>> {
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            let vk = v.map(|c| simplify(&c.derivative(u_sym(k))));
+            if vk.all_components().any(|c| sy.has_speed(c)) {
+                return Err(KaneError::NotLinearInSpeeds { context: context.into() });
+            }
+            out.push(vk);
+        }
+        Ok(out)
+    };
+
+    let mut f = vec![Atom::num(0); n];
+    let mut qm = vec![vec![Atom::num(0); n]; n];
+    let mut l = vec![Atom::num(0); n];
+
+    for load in &system.loads {
+        match load {
+            Load::Force { point, force } => {
+                let ctx = format!("the velocity of point `{}`", system.points[point.0].name);
+                let v = velocity(system, &frames, *point, nf, &dt, &mut vel)?;
+                let vr = partials(&v, &ctx)?;
+                for k in 0..n {
+                    f[k] = &f[k] + &frames.dot(&vr[k], force);
+                }
+            }
+            Load::Torque { frame, torque } => {
+                let w = frames.ang_vel(*frame, nf).map(simplify);
+                let wr = partials(&w, &format!("the angular velocity of frame `{}`", frames.name(*frame)))?;
+                for k in 0..n {
+                    f[k] = &f[k] + &frames.dot(&wr[k], torque);
+                }
+            }
+        }
+    }
+
+    for body in &system.bodies {
+        let (name, point, mass) = match body {
+            Body::Particle { name, point, mass } => (name, *point, mass),
+            Body::Rigid { name, center, mass, .. } => (name, *center, mass),
+        };
+        let ctx = format!("the velocity of `{name}`");
+        let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
+        let vr = partials(&v, &ctx)?;
+        // Acceleration without the u' terms: a = sum_s v_s u_s' + a_rem.
+        let a_rem = dt_vector(&frames, &v, nf, &dt, false)?.map(simplify);
+        for r in 0..n {
+            let mvr = &vr[r] * mass;
+            l[r] = &l[r] + &frames.dot(&mvr, &a_rem);
+            for s in 0..n {
+                qm[r][s] = &qm[r][s] + &frames.dot(&mvr, &vr[s]);
+            }
+        }
+        if let Body::Rigid { frame, inertia, .. } = body {
+            let w = frames.ang_vel(*frame, nf).map(simplify);
+            let wr = partials(&w, &format!("the angular velocity of `{name}`"))?;
+            let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
+            let iw = dyadic_dot(&frames, inertia, &w);
+            let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
+            for r in 0..n {
+                l[r] = &l[r] + &frames.dot(&wr[r], &torque_rem);
+                for s in 0..n {
+                    qm[r][s] = &qm[r][s] + &frames.dot(&wr[r], &dyadic_dot(&frames, inertia, &wr[s]));
+                }
+            }
+        }
+    }
+    let f: Vec<Atom> = f.iter().map(simplify).collect();
+    let qm: Vec<Vec<Atom>> = qm.iter().map(|r| r.iter().map(simplify).collect()).collect();
+    let l: Vec<Atom> = l.iter().map(simplify).collect();
+
+    // Constraints in velocity form, solved for the dependent speeds: u_D = A u_I + B.
+    let p = n_independent;
+    let mut rows = Vec::new();
+    let mut position_residuals = Vec::new();
+    for c in &system.constraints {
+        match c {
+            Constraint::Configuration(g) => {
+                position_residuals.push(g.clone());
+                rows.push(simplify(&dt(g, false)?));
+            }
+            Constraint::Velocity(g) => rows.push(g.clone()),
+        }
+    }
+    if rows.len() != n - p {
+        return Err(KaneError::ConstraintMismatch(format!(
+            "{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one",
+            rows.len(),
+            n - p
+        )));
+    }
+    let zero_speeds: HashMap<Symbol, Atom> = sy.speeds.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
+    let mut m_i = vec![vec![Atom::num(0); p]; n - p];
+    let mut m_d = vec![vec![Atom::num(0); n - p]; n - p];
+    let mut g0 = vec![vec![Atom::num(0)]; n - p];
+    for (k, g) in rows.iter().enumerate() {
+        for s in 0..n {
+            let c = simplify(&g.derivative(u_sym(s)));
+            if sy.has_speed(&c) {
+                return Err(KaneError::NotLinearInSpeeds { context: format!("constraint `{g}`") });
+            }
+            if s < p { m_i[k][s] = c } else { m_d[k][s - p] = c }
+        }
+        g0[k][0] = -simplify(&substitute(g, &zero_speeds));
+    }
+    let (a, b) = if n == p {
+        (vec![], vec![])
+    } else {
+        let mut rhs: Vec<Vec<Atom>> = m_i.iter().map(|r| r.iter().map(|x| -x).collect()).collect();
+        for (r, g) in rhs.iter_mut().zip(&g0) {
+            r.push(g[0].clone());
+        }
+        let x = linsolve::solve(m_d, rhs).ok_or_else(|| {
+            KaneError::ConstraintMismatch("the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)".into())
+        })?;
+        let a: Vec<Vec<Atom>> = x.iter().map(|r| r[..p].to_vec()).collect();
+        let b: Vec<Atom> = x.iter().map(|r| r[p].clone()).collect();
+        (a, b)
+    };
+    let a_dot = a.iter().map(|r| r.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
+    let b_dot = b.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>()?;
+    let velocity_residuals = (0..n - p)
+        .map(|k| {
+            let mut r = Atom::var(u_sym(p + k)) - &b[k];
+            for s in 0..p {
+                r = r - &(&a[k][s] * &Atom::var(u_sym(s)));
+            }
+            simplify(&r)
+        })
+        .collect();
+
+    Ok(KaneEquations {
+        name: system.name.clone(),
+        title: system.title.clone(),
+        symbols: system.symbols.clone(),
+        order,
+        n_independent,
+        q_dot,
+        a,
+        b,
+        a_dot,
+        b_dot,
+        f,
+        q: qm,
+        l,
+        position_residuals,
+        velocity_residuals,
+    })
+}
+
+/// `I · w` for a dyadic given in its frame.
+fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vector {
+    let c = frames.express(w, inertia.frame).components(inertia.frame);
+    let m = &inertia.matrix;
+    let row = |i: usize| &(&(&m[i][0] * &c[0]) + &(&m[i][1] * &c[1])) + &(&m[i][2] * &c[2]);
+    Vector::from_components(inertia.frame, [row(0), row(1), row(2)])
+}
+
+/// The time derivative of `v` in frame `base`: componentwise derivatives plus `ω × v` for each
+/// frame the components are written in.
+fn dt_vector(frames: &Frames, v: &Vector, base: Frame, dt: &dyn Fn(&Atom, bool) -> Result<Atom>, with_acc: bool) -> Result<Vector> {
+    let mut out = Vector::zero();
+    for (fi, c) in &v.terms {
+        let frame = Frame(*fi);
+        let dc = [dt(&c[0], with_acc)?, dt(&c[1], with_acc)?, dt(&c[2], with_acc)?];
+        out = out + Vector::from_components(frame, dc);
+        let w = frames.ang_vel(frame, base);
+        if !w.is_zero() {
+            out = out + frames.cross(&w, &Vector::from_components(frame, c.clone()));
+        }
+    }
+    Ok(out)
+}
+
+/// `q'` for every coordinate, from direct rates and speed definitions.
+fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
+    let sy = &system.symbols;
+    let nq = sy.coordinates.len();
+    let mut q_dot: Vec<Option<Atom>> = vec![None; nq];
+    for k in &system.kinematics {
+        if let Kinematic::CoordinateRate { q, rate } = k {
+            if q_dot[*q].is_some() {
+                return Err(KaneError::BadKinematics(format!("coordinate `{}` has two kinematic equations", sy.coordinates[*q].0)));
+            }
+            q_dot[*q] = Some(rate.clone());
+        }
+    }
+    let known: HashMap<Symbol, Atom> =
+        q_dot.iter().enumerate().filter_map(|(i, r)| r.as_ref().map(|r| (sy.coordinate_rates[i], r.clone()))).collect();
+    let unknown: Vec<usize> = (0..nq).filter(|i| q_dot[*i].is_none()).collect();
+    let defs: Vec<(usize, Atom)> = system
+        .kinematics
+        .iter()
+        .filter_map(|k| match k {
+            Kinematic::SpeedDefinition { u, expr } => Some((*u, substitute(expr, &known))),
+            _ => None,
+        })
+        .collect();
+    if defs.len() > unknown.len() {
+        return Err(KaneError::BadKinematics(format!("{} speed definitions for {} coordinates without a rate", defs.len(), unknown.len())));
+    }
+    if defs.len() < unknown.len() {
+        return Err(KaneError::MissingKinematics(sy.coordinates[unknown[defs.len()]].0.clone()));
+    }
+    if !defs.is_empty() {
+        // u_i = Y q' + Z  =>  Y q' = u - Z.
+        let zero_rates: HashMap<Symbol, Atom> = unknown.iter().map(|i| (sy.coordinate_rates[*i], Atom::num(0))).collect();
+        let mut y = Vec::new();
+        let mut rhs = Vec::new();
+        for (u, e) in &defs {
+            let mut row = Vec::new();
+            for &i in &unknown {
+                let c = simplify(&e.derivative(sy.coordinate_rates[i]));
+                if unknown.iter().any(|&j| c.contains_symbol(sy.coordinate_rates[j])) {
+                    return Err(KaneError::BadKinematics(format!("the definition of `{}` is not linear in the coordinate rates", sy.speeds[*u].0)));
+                }
+                row.push(c);
+            }
+            y.push(row);
+            rhs.push(vec![Atom::var(sy.speeds[*u].1) - &substitute(e, &zero_rates)]);
+        }
+        let x = linsolve::solve(y, rhs)
+            .ok_or_else(|| KaneError::BadKinematics("the speed definitions cannot be solved for the coordinate rates (C is singular)".into()))?;
+        for (k, &i) in unknown.iter().enumerate() {
+            q_dot[i] = Some(x[k][0].clone());
+        }
+    }
+    let mut out = Vec::with_capacity(nq);
+    for (i, r) in q_dot.into_iter().enumerate() {
+        let r = r.ok_or_else(|| KaneError::MissingKinematics(sy.coordinates[i].0.clone()))?;
+        if sy.coordinate_rates.iter().any(|s| r.contains_symbol(*s)) {
+            return Err(KaneError::BadKinematics(format!("the rate of `{}` refers to coordinate rates", sy.coordinates[i].0)));
+        }
+        out.push(simplify(&r));
+    }
+    Ok(out)
+}
+
+impl KaneEquations {
+    /// Number of generalized speeds `n`.
+    pub fn n_speeds(&self) -> usize {
+        self.order.len()
+    }
+
+    /// Number of independent speeds `p`.
+    pub fn n_independent(&self) -> usize {
+        self.n_independent
+    }
+
+    /// The speed at position `k` of `u = [u_I; u_D]`.
+    pub fn speed(&self, k: usize) -> Atom {
+        Atom::var(self.symbols.speeds[self.order[k]].1)
+    }
+
+    /// Speed names in `u` order.
+    pub fn speed_names(&self) -> Vec<String> {
+        self.order.iter().map(|&i| self.symbols.speeds[i].0.clone()).collect()
+    }
+
+    /// The symbol standing for `u_k'` (position `k` of `u`).
+    pub fn u_dot_symbol(&self, k: usize) -> Atom {
+        Atom::var(self.symbols.speed_rates[self.order[k]])
+    }
+
+    /// A symbol of the model by name (coordinates, speeds, parameters, inputs, `t`).
+    pub fn symbol(&self, name: &str) -> Option<Atom> {
+        let s = &self.symbols;
+        if name == "t" {
+            return Some(Atom::var(s.time));
+        }
+        s.coordinates.iter().chain(&s.speeds).chain(&s.parameters).chain(&s.inputs).find(|(n, _)| n == name).map(|(_, x)| Atom::var(*x))
+    }
+
+    /// `A1 = [-A I]`.
+    pub fn a1(&self) -> Vec<Vec<Atom>> {
+        let (n, p) = (self.n_speeds(), self.n_independent);
+        (0..n - p)
+            .map(|k| (0..n).map(|j| if j < p { -&self.a[k][j] } else { Atom::num(if j - p == k { 1 } else { 0 }) }).collect())
+            .collect()
+    }
+
+    /// `A2 = [I A^T]`.
+    pub fn a2(&self) -> Vec<Vec<Atom>> {
+        let (n, p) = (self.n_speeds(), self.n_independent);
+        (0..p).map(|r| (0..n).map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { self.a[j - p][r].clone() }).collect()).collect()
+    }
+
+    /// `T = [A1; A2 Q]` (Eq. 19).
+    pub fn t_matrix(&self) -> Vec<Vec<Atom>> {
+        let mut t = self.a1();
+        t.extend(matmul(&self.a2(), &self.q).into_iter().map(|r| r.iter().map(simplify).collect::<Vec<_>>()));
+        t
+    }
+
+    /// `[A' u_I + B'; A2 (F - L)]` (Eq. 19).
+    pub fn rhs(&self) -> Vec<Atom> {
+        let p = self.n_independent;
+        let mut out: Vec<Atom> = (0..self.n_speeds() - p)
+            .map(|k| {
+                let mut e = self.b_dot[k].clone();
+                for s in 0..p {
+                    e = e + &self.a_dot[k][s] * &self.speed(s);
+                }
+                simplify(&e)
+            })
+            .collect();
+        let fl: Vec<Vec<Atom>> = self.f.iter().zip(&self.l).map(|(f, l)| vec![f - l]).collect();
+        out.extend(matmul(&self.a2(), &fl).into_iter().map(|r| simplify(&r[0])));
+        out
+    }
+
+    /// Solve for `u'` and the constraint forces.
+    ///
+    /// The closed form uses the block structure of `T`: with `b1 = A' u_I + B'`,
+    /// `u_I' = (A2 Q A2^T)^{-1} (A2 (F - L) - A2 Q [0; b1])` and `u_D' = A u_I' + b1`, which is
+    /// `T^{-1}` applied to the right-hand side with only a `p × p` symbolic inversion.
+    pub fn solve(&self, how: Inversion) -> Result<Solution> {
+        let (n, p) = (self.n_speeds(), self.n_independent);
+        let symbolic = match how {
+            Inversion::Auto => p <= Inversion::AUTO_MAX_DOF,
+            Inversion::Symbolic => true,
+            Inversion::Numeric => false,
+        };
+        let rhs = self.rhs();
+        let u_dot = if symbolic {
+            let a2 = self.a2();
+            let a2t: Vec<Vec<Atom>> = (0..n).map(|j| (0..p).map(|r| a2[r][j].clone()).collect()).collect();
+            let a2q = matmul(&a2, &self.q);
+            let m_r: Vec<Vec<Atom>> = matmul(&a2q, &a2t).iter().map(|r| r.iter().map(simplify).collect()).collect();
+            let b1: Vec<Atom> = rhs[..n - p].to_vec();
+            let mut e_b1 = vec![vec![Atom::num(0)]; n];
+            for k in 0..n - p {
+                e_b1[p + k][0] = b1[k].clone();
+            }
+            let corr = matmul(&a2q, &e_b1);
+            let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&rhs[n - p + i] - &corr[i][0]))]).collect();
+            let x = linsolve::solve(m_r, r).ok_or_else(|| {
+                KaneError::StructurallySingular("A2 Q A2^T has no nonzero pivot: check the masses and that every independent speed moves some mass".into())
+            })?;
+            let mut ud: Vec<Atom> = x.into_iter().map(|r| r[0].clone()).collect();
+            for k in 0..n - p {
+                let mut e = b1[k].clone();
+                for s in 0..p {
+                    e = e + &self.a[k][s] * &ud[s];
+                }
+                ud.push(simplify(&e));
+            }
+            Accelerations::Explicit(ud)
+        } else {
+            Accelerations::Linear { t: self.t_matrix(), rhs }
+        };
+        // In closed form, u' is substituted into Eq. 96 so that forces that vanish identically
+        // (on unconstrained speeds) come out as exact zeros, not as cancelling sums.
+        let closed: Option<HashMap<Symbol, Atom>> = match &u_dot {
+            Accelerations::Explicit(x) => {
+                Some((0..n).map(|k| (self.u_dot_symbol(k).get_symbol().expect("a symbol"), x[k].clone())).collect())
+            }
+            Accelerations::Linear { .. } => None,
+        };
+        let constraint_forces = (0..n)
+            .map(|r| {
+                let mut e = &self.l[r] - &self.f[r];
+                for s in 0..n {
+                    e = e + &self.q[r][s] * &self.u_dot_symbol(s);
+                }
+                match &closed {
+                    Some(map) => simplify(&substitute(&e, map)),
+                    None => simplify(&e),
+                }
+            })
+            .collect();
+        Ok(Solution { u_dot, constraint_forces })
+    }
+}
+
+fn matmul(a: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
+    let m = b.first().map_or(0, |r| r.len());
+    a.iter()
+        .map(|row| {
+            (0..m)
+                .map(|j| {
+                    let mut s = Atom::num(0);
+                    for (k, x) in row.iter().enumerate() {
+                        if !x.is_zero() && !b[k][j].is_zero() {
+                            s = s + x * &b[k][j];
+                        }
+                    }
+                    s
+                })
+                .collect()
+        })
+        .collect()
+}

@@ -1,0 +1,45 @@
+//! # kane-sym
+//!
+//! Symbolic equations of motion by Kane's method, in the acceleration form of
+//! *"New Form of Kane's Equations of Motion for Constrained Systems"*: full order, separated in
+//! the accelerations, no Lagrange multipliers, with explicit generalized constraint forces.
+//!
+//! The pipeline, one module per stage:
+//! 1. describe a [`System`]: coordinates, speeds, frames ([`Frames`]), points, bodies, loads,
+//!    constraints;
+//! 2. [`kane::derive`] forms `q' = C u + D`, velocities, partial velocities, `F`, `Q`, `L`,
+//!    `A`, `B`, `A'`, `B'` ([`KaneEquations`]);
+//! 3. [`KaneEquations::solve`] inverts `T` symbolically (small systems) or keeps `T u' = rhs`;
+//! 4. [`lower()`] hands the result to `kane-codegen` as a Symbolica-free graph;
+//!    [`generate::Generator`] runs all of it for a `build.rs`.
+//!
+//! Symbolica runs restricted without a license: one Symbolica thread per user, machine-wide.
+//! Keep every call into this crate on one thread; concurrent kane *processes* wait for each
+//! other (see [`allowance`]).
+#![warn(missing_docs)]
+
+pub mod allowance;
+mod error;
+mod frame;
+pub mod generate;
+pub mod kane;
+mod linsolve;
+mod lower;
+pub mod models;
+mod simplify;
+mod substitute;
+mod symbols;
+mod system;
+mod vector;
+
+pub use error::{KaneError, Result};
+pub use frame::{Axis, Frame, Frames};
+pub use kane::{Inversion, KaneEquations, Solution};
+pub use lower::lower;
+pub use simplify::{is_zero, simplify};
+pub use substitute::substitute;
+pub use symbols::{Role, Symbols};
+pub use system::{Inertia, Point, System};
+pub use vector::Vector;
+/// Symbolica's expression type, re-exported so users need not depend on Symbolica directly.
+pub use symbolica::atom::Atom;

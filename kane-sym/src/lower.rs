@@ -1,0 +1,166 @@
+//! Lowering Symbolica expressions into kane-codegen's [`Graph`](kane_codegen::Graph).
+//!
+//! Each symbol maps to a variable of a generated function's arguments; sums, products, powers
+//! and the elementary functions map to graph nodes, where structurally equal subexpressions of
+//! all outputs become one node. Quotients are kept as quotients (`a / b`, one division) rather
+//! than products with reciprocals.
+
+use crate::error::{KaneError, Result};
+use crate::kane::{Accelerations, KaneEquations, Solution};
+use kane_codegen::{Equations, Func, Graph, NodeId, Rational, Var, VarKind};
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomView, Symbol};
+use symbolica::coefficient::CoefficientView;
+
+struct Lowerer {
+    graph: Graph,
+    vars: HashMap<Symbol, Var>,
+}
+
+impl Lowerer {
+    fn rational(v: CoefficientView<'_>) -> Result<Rational> {
+        match v {
+            CoefficientView::Natural(n, d, 0, _) => {
+                Rational::new(n as i128, d as i128).map_err(|e| KaneError::Unsupported(format!("number {n}/{d}: {e}")))
+            }
+            CoefficientView::Natural(..) => Err(KaneError::Unsupported("complex numbers in equations of motion".into())),
+            CoefficientView::Float(..) => Err(KaneError::Unsupported(
+                "floating-point numbers in a model: write exact rationals (1/2, not 0.5) so literals stay exact".into(),
+            )),
+            _ => Err(KaneError::Unsupported("a coefficient too large for 64-bit numerator and denominator".into())),
+        }
+    }
+
+    fn lower(&mut self, v: AtomView<'_>) -> Result<NodeId> {
+        Ok(match v {
+            AtomView::Num(n) => {
+                let r = Self::rational(n.get_coeff_view())?;
+                self.graph.num(r)
+            }
+            AtomView::Var(x) => {
+                let s = x.get_symbol();
+                let var = self.vars.get(&s).ok_or_else(|| KaneError::UnknownSymbol {
+                    symbol: s.get_name().to_string(),
+                    context: "the equations of motion".into(),
+                })?;
+                self.graph.var(*var)
+            }
+            AtomView::Fun(f) => {
+                let s = f.get_symbol();
+                let func = if s == Symbol::SIN {
+                    Func::Sin
+                } else if s == Symbol::COS {
+                    Func::Cos
+                } else if s == Symbol::EXP {
+                    Func::Exp
+                } else if s == Symbol::LOG {
+                    Func::Ln
+                } else if s == Symbol::SQRT {
+                    Func::Sqrt
+                } else {
+                    return Err(KaneError::Unsupported(format!("function `{}` has no code generator", s.get_name())));
+                };
+                if f.get_nargs() != 1 {
+                    return Err(KaneError::Unsupported(format!("`{}` with {} arguments", s.get_name(), f.get_nargs())));
+                }
+                let a = self.lower(f.get(0))?;
+                self.graph.call(func, a)
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let base = self.lower(b)?;
+                match e {
+                    AtomView::Num(n) => {
+                        let r = Self::rational(n.get_coeff_view())?;
+                        self.graph.pow_rational(base, r)
+                    }
+                    _ => return Err(KaneError::Unsupported(format!("symbolic exponent in `{}`", p.as_view()))),
+                }
+            }
+            AtomView::Mul(m) => {
+                let (mut num, mut den) = (Vec::new(), Vec::new());
+                for f in m.iter() {
+                    if let AtomView::Pow(p) = f {
+                        let (b, e) = p.get_base_exp();
+                        if let AtomView::Num(n) = e {
+                            let r = Self::rational(n.get_coeff_view())?;
+                            if r.is_negative() {
+                                let base = self.lower(b)?;
+                                den.push(self.graph.pow_rational(base, r.abs()));
+                                continue;
+                            }
+                        }
+                    }
+                    num.push(self.lower(f)?);
+                }
+                let top = self.graph.mul(num);
+                if den.is_empty() {
+                    top
+                } else {
+                    let bottom = self.graph.mul(den);
+                    self.graph.div(top, bottom)
+                }
+            }
+            AtomView::Add(a) => {
+                let terms = a.iter().map(|t| self.lower(t)).collect::<Result<Vec<_>>>()?;
+                self.graph.add(terms)
+            }
+        })
+    }
+
+    fn all(&mut self, xs: &[Atom]) -> Result<Vec<NodeId>> {
+        xs.iter().map(|x| self.lower(x.as_view())).collect()
+    }
+}
+
+/// The code generator's view of a solved model.
+pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
+    let s = &eqs.symbols;
+    let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new() };
+    let bind = |l: &mut Lowerer, sym: Symbol, kind: VarKind, index: usize, name: String| {
+        let v = Var { kind, index };
+        l.vars.insert(sym, v);
+        l.graph.name_var(v, name);
+    };
+    bind(&mut l, s.time, VarKind::Time, 0, "t".into());
+    for (i, (n, sym)) in s.coordinates.iter().enumerate() {
+        bind(&mut l, *sym, VarKind::Coordinate, i, n.clone());
+    }
+    for (k, &i) in eqs.order.iter().enumerate() {
+        let (n, sym) = &s.speeds[i];
+        bind(&mut l, *sym, VarKind::Speed, k, n.clone());
+        bind(&mut l, s.speed_rates[i], VarKind::Acceleration, k, format!("{n}_dot"));
+    }
+    for (i, (n, sym)) in s.parameters.iter().enumerate() {
+        bind(&mut l, *sym, VarKind::Parameter, i, n.clone());
+    }
+    for (i, (n, sym)) in s.inputs.iter().enumerate() {
+        bind(&mut l, *sym, VarKind::Input, i, n.clone());
+    }
+    let q_dot = l.all(&eqs.q_dot)?;
+    let u_dot = match &sol.u_dot {
+        Accelerations::Explicit(x) => kane_codegen::Accelerations::Explicit(l.all(x)?),
+        Accelerations::Linear { t, rhs } => {
+            let flat: Vec<Atom> = t.iter().flatten().cloned().collect();
+            kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }
+        }
+    };
+    let constraint_forces = if with_constraint_forces { Some(l.all(&sol.constraint_forces)?) } else { None };
+    let residual_position = l.all(&eqs.position_residuals)?;
+    let residual_velocity = l.all(&eqs.velocity_residuals)?;
+    Ok(Equations {
+        name: eqs.name.clone(),
+        title: eqs.title.clone(),
+        coordinates: s.coordinates.iter().map(|(n, _)| n.clone()).collect(),
+        speeds: eqs.speed_names(),
+        n_independent: eqs.n_independent,
+        parameters: s.parameters.iter().map(|(n, _)| n.clone()).collect(),
+        inputs: s.inputs.iter().map(|(n, _)| n.clone()).collect(),
+        graph: l.graph,
+        q_dot,
+        u_dot,
+        constraint_forces,
+        residual_position,
+        residual_velocity,
+    })
+}

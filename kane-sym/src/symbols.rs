@@ -1,0 +1,217 @@
+//! The model's symbols: time, coordinates `q`, speeds `u`, parameters, inputs, prescribed
+//! functions of time; and differentiation with respect to time along the motion.
+//!
+//! Every symbol lives in a Symbolica namespace named after the model, so the relative order of a
+//! model's symbols (which Symbolica's canonical forms follow) depends only on that model, not on
+//! what else the process derived before it.
+
+use crate::error::{KaneError, Result};
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::symbol;
+
+/// What a symbol stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Time.
+    Time,
+    /// Generalized coordinate `q[i]`.
+    Coordinate(usize),
+    /// `q[i]'` (only inside speed definitions).
+    CoordinateRate(usize),
+    /// Generalized speed `u[i]` (declaration order).
+    Speed(usize),
+    /// `u[i]'`.
+    SpeedRate(usize),
+    /// Constant parameter.
+    Parameter(usize),
+    /// Specified input (a force component, or a prescribed function or its derivative).
+    Input(usize),
+}
+
+/// A function of time whose value and derivatives are inputs (`alpha(t)` of Example 2).
+#[derive(Clone, Debug)]
+pub(crate) struct Prescribed {
+    /// Symbols for the value and each declared derivative, in order.
+    pub(crate) orders: Vec<Symbol>,
+}
+
+/// The symbol table of one model.
+#[derive(Clone, Debug)]
+pub struct Symbols {
+    namespace: String,
+    pub(crate) time: Symbol,
+    pub(crate) coordinates: Vec<(String, Symbol)>,
+    pub(crate) coordinate_rates: Vec<Symbol>,
+    pub(crate) speeds: Vec<(String, Symbol)>,
+    pub(crate) speed_rates: Vec<Symbol>,
+    pub(crate) parameters: Vec<(String, Symbol)>,
+    pub(crate) inputs: Vec<(String, Symbol)>,
+    pub(crate) prescribed: Vec<Prescribed>,
+    roles: HashMap<Symbol, Role>,
+    names: HashMap<String, Role>,
+}
+
+fn valid_name(name: &str) -> bool {
+    let mut c = name.chars();
+    c.next().is_some_and(|c| c.is_ascii_alphabetic()) && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+impl Symbols {
+    pub(crate) fn new(namespace: &str) -> Result<Self> {
+        if !valid_name(namespace) {
+            return Err(KaneError::BadName(namespace.into()));
+        }
+        let time = symbol!(format!("{namespace}::t"));
+        let mut s = Symbols {
+            namespace: namespace.into(),
+            time,
+            coordinates: vec![],
+            coordinate_rates: vec![],
+            speeds: vec![],
+            speed_rates: vec![],
+            parameters: vec![],
+            inputs: vec![],
+            prescribed: vec![],
+            roles: HashMap::new(),
+            names: HashMap::new(),
+        };
+        s.roles.insert(time, Role::Time);
+        s.names.insert("t".into(), Role::Time);
+        Ok(s)
+    }
+
+    fn declare(&mut self, name: &str, role: Role) -> Result<Symbol> {
+        if !valid_name(name) {
+            return Err(KaneError::BadName(name.into()));
+        }
+        if self.names.contains_key(name) {
+            return Err(KaneError::DuplicateName(name.into()));
+        }
+        let sym = symbol!(format!("{}::{name}", self.namespace));
+        self.names.insert(name.into(), role);
+        self.roles.insert(sym, role);
+        Ok(sym)
+    }
+
+    fn internal(&mut self, name: &str, role: Role) -> Symbol {
+        // Internal names carry a `__` so they can never clash with a user's name.
+        let sym = symbol!(format!("{}::{name}", self.namespace));
+        self.roles.insert(sym, role);
+        sym
+    }
+
+    pub(crate) fn add_coordinate(&mut self, name: &str) -> Result<Symbol> {
+        let i = self.coordinates.len();
+        let s = self.declare(name, Role::Coordinate(i))?;
+        let rate = self.internal(&format!("{name}__dot"), Role::CoordinateRate(i));
+        self.coordinates.push((name.into(), s));
+        self.coordinate_rates.push(rate);
+        Ok(s)
+    }
+
+    pub(crate) fn add_speed(&mut self, name: &str) -> Result<Symbol> {
+        let i = self.speeds.len();
+        let s = self.declare(name, Role::Speed(i))?;
+        let rate = self.internal(&format!("{name}__dot"), Role::SpeedRate(i));
+        self.speeds.push((name.into(), s));
+        self.speed_rates.push(rate);
+        Ok(s)
+    }
+
+    pub(crate) fn add_parameter(&mut self, name: &str) -> Result<Symbol> {
+        let i = self.parameters.len();
+        let s = self.declare(name, Role::Parameter(i))?;
+        self.parameters.push((name.into(), s));
+        Ok(s)
+    }
+
+    pub(crate) fn add_input(&mut self, name: &str) -> Result<Symbol> {
+        let i = self.inputs.len();
+        let s = self.declare(name, Role::Input(i))?;
+        self.inputs.push((name.into(), s));
+        Ok(s)
+    }
+
+    /// A prescribed function with `derivatives` derivatives; inputs named `name`, `name_dot`,
+    /// `name_ddot`, then `name_d3`, ...
+    pub(crate) fn add_prescribed(&mut self, name: &str, derivatives: usize) -> Result<Symbol> {
+        let mut orders = Vec::new();
+        for k in 0..=derivatives {
+            let n = match k {
+                0 => name.to_string(),
+                1 => format!("{name}_dot"),
+                2 => format!("{name}_ddot"),
+                k => format!("{name}_d{k}"),
+            };
+            orders.push(self.add_input(&n)?);
+        }
+        let first = orders[0];
+        self.prescribed.push(Prescribed { orders });
+        Ok(first)
+    }
+
+    /// The role of a symbol, if the model knows it.
+    pub fn role(&self, s: Symbol) -> Option<Role> {
+        self.roles.get(&s).copied()
+    }
+
+    /// The user-facing name of a symbol.
+    pub fn name(&self, s: Symbol) -> String {
+        s.get_stripped_name().to_string()
+    }
+
+    /// Check that `expr` only uses symbols of this model (and Symbolica's built-ins).
+    pub(crate) fn check_known(&self, expr: &Atom, context: &str) -> Result<()> {
+        let mut unknown: Vec<String> = expr
+            .get_all_symbols(false)
+            .into_iter()
+            .filter(|s| !s.is_builtin() && !self.roles.contains_key(s))
+            .map(|s| s.get_name().to_string())
+            .collect();
+        unknown.sort();
+        match unknown.into_iter().next() {
+            Some(symbol) => Err(KaneError::UnknownSymbol { symbol, context: context.into() }),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether `expr` contains any generalized speed.
+    pub(crate) fn has_speed(&self, expr: &Atom) -> bool {
+        self.speeds.iter().any(|(_, s)| expr.contains_symbol(*s))
+    }
+
+    /// The time derivative of `expr` along the motion: `q'` replaced by `q_dot` (the solved
+    /// kinematic equations), `u'` kept as the acceleration symbols when `with_accelerations`,
+    /// prescribed functions differentiated into their next derivative.
+    pub(crate) fn dt(&self, expr: &Atom, q_dot: &[Atom], with_accelerations: bool) -> Result<Atom> {
+        let mut out = expr.derivative(self.time);
+        for ((_, q), qd) in self.coordinates.iter().zip(q_dot) {
+            if expr.contains_symbol(*q) {
+                out = &out + &(&expr.derivative(*q) * qd);
+            }
+        }
+        if with_accelerations {
+            for ((_, u), ud) in self.speeds.iter().zip(&self.speed_rates) {
+                if expr.contains_symbol(*u) {
+                    out = &out + &(&expr.derivative(*u) * &Atom::var(*ud));
+                }
+            }
+        }
+        for p in &self.prescribed {
+            for (k, s) in p.orders.iter().enumerate() {
+                if expr.contains_symbol(*s) {
+                    let next = p.orders.get(k + 1).ok_or_else(|| {
+                        KaneError::MissingDerivative(format!(
+                            "`{}` needs its derivative of order {} (declare more derivatives of the prescribed function)",
+                            self.name(*s),
+                            k + 1
+                        ))
+                    })?;
+                    out = &out + &(&expr.derivative(*s) * &Atom::var(*next));
+                }
+            }
+        }
+        Ok(out)
+    }
+}

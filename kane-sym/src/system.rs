@@ -1,0 +1,378 @@
+//! [`System`]: a mechanical system described the way Kane's method needs it.
+//!
+//! Declare coordinates, speeds (independent, then dependent), parameters and inputs; relate
+//! speeds to coordinates by kinematic equations; build frames, points, particles and rigid
+//! bodies; apply loads; state constraints. Nothing is derived here: [`crate::kane`] does that.
+
+use crate::error::{KaneError, Result};
+use crate::frame::{Axis, Frame, Frames};
+use crate::symbols::{Role, Symbols};
+use crate::vector::Vector;
+use symbolica::atom::{Atom, AtomCore, Symbol};
+
+/// A handle to a point of one [`System`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Point(pub(crate) usize);
+
+/// How a point moves.
+#[derive(Clone, Debug)]
+pub(crate) enum PointMotion {
+    /// Fixed in the inertial frame.
+    Fixed,
+    /// Located by a position vector from another point.
+    From(Point, Vector),
+    /// Its velocity in the inertial frame is given directly (Eq. 39 style).
+    Velocity(Vector),
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct PointData {
+    pub(crate) name: String,
+    pub(crate) motion: PointMotion,
+}
+
+/// A central inertia dyadic, given by its matrix in a frame.
+#[derive(Clone, Debug)]
+pub struct Inertia {
+    pub(crate) frame: Frame,
+    pub(crate) matrix: [[Atom; 3]; 3],
+}
+
+impl Inertia {
+    /// The dyadic with `matrix` (symmetric: products of inertia off the diagonal) in `frame`.
+    pub fn new(frame: Frame, matrix: [[Atom; 3]; 3]) -> Self {
+        Inertia { frame, matrix }
+    }
+    /// Principal moments `ixx, iyy, izz` about `frame`'s axes.
+    pub fn principal(frame: Frame, ixx: Atom, iyy: Atom, izz: Atom) -> Self {
+        let z = || Atom::num(0);
+        Inertia { frame, matrix: [[ixx, z(), z()], [z(), iyy, z()], [z(), z(), izz]] }
+    }
+}
+
+/// A particle or a rigid body.
+#[derive(Clone, Debug)]
+pub(crate) enum Body {
+    Particle { name: String, point: Point, mass: Atom },
+    Rigid { name: String, frame: Frame, center: Point, mass: Atom, inertia: Inertia },
+}
+
+/// A force at a point or a torque on a frame.
+#[derive(Clone, Debug)]
+pub(crate) enum Load {
+    Force { point: Point, force: Vector },
+    Torque { frame: Frame, torque: Vector },
+}
+
+/// How a kinematic relation was given.
+#[derive(Clone, Debug)]
+pub(crate) enum Kinematic {
+    /// `q' = expr(q, u, t)`.
+    CoordinateRate { q: usize, rate: Atom },
+    /// `u = expr(q, q', t)`, linear in `q'`.
+    SpeedDefinition { u: usize, expr: Atom },
+}
+
+/// A constraint.
+#[derive(Clone, Debug)]
+pub(crate) enum Constraint {
+    /// `f(q, t) = 0`.
+    Configuration(Atom),
+    /// `f(q, u, t) = 0`, linear in the speeds.
+    Velocity(Atom),
+}
+
+/// A mechanical system to derive equations of motion for.
+///
+/// ```
+/// use kane_sym::{Axis, System, Vector};
+/// // A particle on a spring along N.x.
+/// let mut s = System::new("spring").unwrap();
+/// let x = s.coordinate("x").unwrap();
+/// let v = s.speed("v").unwrap();
+/// let (m, k) = (s.parameter("m").unwrap(), s.parameter("k").unwrap());
+/// s.kinematic(&x, v.clone()).unwrap();
+/// let n = s.inertial_frame();
+/// let o = s.origin();
+/// let p = s.point_at("P", o, Vector::unit(n, Axis::X) * &x).unwrap();
+/// s.particle("P", p, m.clone()).unwrap();
+/// s.force(p, Vector::unit(n, Axis::X) * &(-(&k * &x))).unwrap();
+/// let eqs = kane_sym::kane::derive(&s).unwrap();
+/// assert_eq!(eqs.n_speeds(), 1);
+/// ```
+#[derive(Clone, Debug)]
+pub struct System {
+    pub(crate) name: String,
+    pub(crate) title: String,
+    pub(crate) symbols: Symbols,
+    pub(crate) frames: Frames,
+    pub(crate) angles: Vec<Option<(Axis, Atom)>>,
+    pub(crate) points: Vec<PointData>,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) loads: Vec<Load>,
+    pub(crate) kinematics: Vec<Kinematic>,
+    pub(crate) constraints: Vec<Constraint>,
+    pub(crate) dependent: Vec<usize>,
+    pub(crate) inertial: Frame,
+    pub(crate) origin: Point,
+}
+
+impl System {
+    /// A new system named `name` (a Rust identifier: it names the generated module), with an
+    /// inertial frame `N` and a fixed origin `O`.
+    pub fn new(name: &str) -> Result<Self> {
+        crate::allowance::acquire()?;
+        let symbols = Symbols::new(name)?;
+        let mut frames = Frames::default();
+        let inertial = frames.add_root("N");
+        Ok(System {
+            name: name.into(),
+            title: name.into(),
+            symbols,
+            frames,
+            angles: vec![None],
+            points: vec![PointData { name: "O".into(), motion: PointMotion::Fixed }],
+            bodies: vec![],
+            loads: vec![],
+            kinematics: vec![],
+            constraints: vec![],
+            dependent: vec![],
+            inertial,
+            origin: Point(0),
+        })
+    }
+
+    /// A one-line description carried into the generated code.
+    pub fn set_title(&mut self, title: &str) {
+        self.title = title.into();
+    }
+
+    /// The model name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The symbol table.
+    pub fn symbols(&self) -> &Symbols {
+        &self.symbols
+    }
+
+    /// The frames.
+    pub fn frames(&self) -> &Frames {
+        &self.frames
+    }
+
+    /// Time `t`.
+    pub fn time(&self) -> Atom {
+        Atom::var(self.symbols.time)
+    }
+
+    /// Declare a generalized coordinate.
+    pub fn coordinate(&mut self, name: &str) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.add_coordinate(name)?))
+    }
+
+    /// Declare an independent generalized speed.
+    pub fn speed(&mut self, name: &str) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.add_speed(name)?))
+    }
+
+    /// Declare a dependent generalized speed (fixed by the constraints).
+    pub fn dependent_speed(&mut self, name: &str) -> Result<Atom> {
+        let s = self.symbols.add_speed(name)?;
+        self.dependent.push(self.symbols.speeds.len() - 1);
+        Ok(Atom::var(s))
+    }
+
+    /// Declare a constant parameter.
+    pub fn parameter(&mut self, name: &str) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.add_parameter(name)?))
+    }
+
+    /// Declare a specified input (a force component, a control).
+    pub fn input(&mut self, name: &str) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.add_input(name)?))
+    }
+
+    /// Declare a prescribed function of time with `derivatives` known derivatives; its value
+    /// and derivatives become inputs `name`, `name_dot`, ... . Returns the value's symbol.
+    pub fn prescribed(&mut self, name: &str, derivatives: usize) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.add_prescribed(name, derivatives)?))
+    }
+
+    fn symbol_of(&self, a: &Atom, what: &str) -> Result<Symbol> {
+        a.get_symbol().filter(|s| self.symbols.role(*s).is_some()).ok_or_else(|| KaneError::Undefined(format!("{what} `{a}` is not a symbol of this model")))
+    }
+
+    fn coordinate_index(&self, q: &Atom) -> Result<usize> {
+        match self.symbols.role(self.symbol_of(q, "coordinate")?) {
+            Some(Role::Coordinate(i)) => Ok(i),
+            _ => Err(KaneError::Undefined(format!("`{q}` is not a coordinate"))),
+        }
+    }
+
+    fn speed_index(&self, u: &Atom) -> Result<usize> {
+        match self.symbols.role(self.symbol_of(u, "speed")?) {
+            Some(Role::Speed(i)) => Ok(i),
+            _ => Err(KaneError::Undefined(format!("`{u}` is not a speed"))),
+        }
+    }
+
+    /// The symbol for `q'`, to write speed definitions such as `u2 = r sin(phi) theta'`.
+    pub fn rate(&self, q: &Atom) -> Result<Atom> {
+        Ok(Atom::var(self.symbols.coordinate_rates[self.coordinate_index(q)?]))
+    }
+
+    /// The kinematic differential equation `q' = rate(q, u, t)`.
+    pub fn kinematic(&mut self, q: &Atom, rate: Atom) -> Result<()> {
+        let i = self.coordinate_index(q)?;
+        self.symbols.check_known(&rate, &format!("the kinematic equation of `{q}`"))?;
+        self.kinematics.push(Kinematic::CoordinateRate { q: i, rate });
+        Ok(())
+    }
+
+    /// Define speed `u` as `expr`, linear in the coordinate rates ([`System::rate`]); the
+    /// kinematic equations `q' = C u + D` are solved from all definitions together.
+    pub fn define_speed(&mut self, u: &Atom, expr: Atom) -> Result<()> {
+        let i = self.speed_index(u)?;
+        self.symbols.check_known(&expr, &format!("the definition of speed `{u}`"))?;
+        self.kinematics.push(Kinematic::SpeedDefinition { u: i, expr });
+        Ok(())
+    }
+
+    /// The inertial frame `N`.
+    pub fn inertial_frame(&self) -> Frame {
+        self.inertial
+    }
+
+    /// The fixed origin `O`.
+    pub fn origin(&self) -> Point {
+        self.origin
+    }
+
+    /// A frame rotated from `parent` by `angle` about `parent`'s `axis` (a simple rotation).
+    /// Chains of these give body-fixed sequences (yaw, then lean, then spin).
+    pub fn orient_axis(&mut self, name: &str, parent: Frame, axis: Axis, angle: &Atom) -> Result<Frame> {
+        self.frames.check(parent)?;
+        self.symbols.check_known(angle, &format!("the angle of frame `{name}`"))?;
+        let f = self.frames.add_simple(name, parent, axis, angle, Atom::num(0));
+        self.angles.push(Some((axis, angle.clone())));
+        Ok(f)
+    }
+
+    fn check_vector(&self, v: &Vector, context: &str) -> Result<()> {
+        for (f, _) in &v.terms {
+            self.frames.check(Frame(*f))?;
+        }
+        for c in v.all_components() {
+            self.symbols.check_known(c, context)?;
+        }
+        Ok(())
+    }
+
+    fn check_point(&self, p: Point) -> Result<()> {
+        if p.0 < self.points.len() { Ok(()) } else { Err(KaneError::Undefined(format!("point #{}", p.0))) }
+    }
+
+    /// A point located at `r` from point `from`.
+    pub fn point_at(&mut self, name: &str, from: Point, r: Vector) -> Result<Point> {
+        self.check_point(from)?;
+        self.check_vector(&r, &format!("the position of point `{name}`"))?;
+        self.points.push(PointData { name: name.into(), motion: PointMotion::From(from, r) });
+        Ok(Point(self.points.len() - 1))
+    }
+
+    /// A point whose velocity in the inertial frame is `v` (linear in the speeds).
+    pub fn point_with_velocity(&mut self, name: &str, v: Vector) -> Result<Point> {
+        self.check_vector(&v, &format!("the velocity of point `{name}`"))?;
+        self.points.push(PointData { name: name.into(), motion: PointMotion::Velocity(v) });
+        Ok(Point(self.points.len() - 1))
+    }
+
+    /// The point's name.
+    pub fn point_name(&self, p: Point) -> &str {
+        &self.points[p.0].name
+    }
+
+    /// A particle of `mass` at `point`.
+    pub fn particle(&mut self, name: &str, point: Point, mass: Atom) -> Result<()> {
+        self.check_point(point)?;
+        self.symbols.check_known(&mass, &format!("the mass of `{name}`"))?;
+        self.bodies.push(Body::Particle { name: name.into(), point, mass });
+        Ok(())
+    }
+
+    /// A rigid body fixed in `frame`, mass centre `center`, central inertia `inertia`.
+    pub fn rigid_body(&mut self, name: &str, frame: Frame, center: Point, mass: Atom, inertia: Inertia) -> Result<()> {
+        self.frames.check(frame)?;
+        self.frames.check(inertia.frame)?;
+        self.check_point(center)?;
+        self.symbols.check_known(&mass, &format!("the mass of `{name}`"))?;
+        for row in &inertia.matrix {
+            for c in row {
+                self.symbols.check_known(c, &format!("the inertia of `{name}`"))?;
+            }
+        }
+        self.bodies.push(Body::Rigid { name: name.into(), frame, center, mass, inertia });
+        Ok(())
+    }
+
+    /// A force applied at `point`.
+    pub fn force(&mut self, point: Point, force: Vector) -> Result<()> {
+        self.check_point(point)?;
+        let ctx = format!("the force on point `{}`", self.points[point.0].name);
+        self.check_vector(&force, &ctx)?;
+        self.loads.push(Load::Force { point, force });
+        Ok(())
+    }
+
+    /// A torque applied to the body fixed in `frame`.
+    pub fn torque(&mut self, frame: Frame, torque: Vector) -> Result<()> {
+        self.frames.check(frame)?;
+        let ctx = format!("the torque on frame `{}`", self.frames.name(frame));
+        self.check_vector(&torque, &ctx)?;
+        self.loads.push(Load::Torque { frame, torque });
+        Ok(())
+    }
+
+    /// Gravity: the force `mass * g` at every particle and mass centre declared so far.
+    pub fn gravity(&mut self, g: Vector) -> Result<()> {
+        let applied: Vec<(Point, Atom)> = self
+            .bodies
+            .iter()
+            .map(|b| match b {
+                Body::Particle { point, mass, .. } => (*point, mass.clone()),
+                Body::Rigid { center, mass, .. } => (*center, mass.clone()),
+            })
+            .collect();
+        for (p, m) in applied {
+            self.force(p, &g * &m)?;
+        }
+        Ok(())
+    }
+
+    /// A configuration (holonomic) constraint `f(q, t) = 0`; it is differentiated into the
+    /// velocity form `u_D = A u_I + B` (and reported as a position residual).
+    pub fn configuration_constraint(&mut self, f: Atom) -> Result<()> {
+        self.symbols.check_known(&f, "a configuration constraint")?;
+        if self.symbols.has_speed(&f) {
+            return Err(KaneError::ConstraintMismatch(format!("configuration constraint `{f}` contains speeds; state it as a velocity constraint")));
+        }
+        self.constraints.push(Constraint::Configuration(f));
+        Ok(())
+    }
+
+    /// A velocity (nonholonomic, possibly time-varying) constraint `f(q, u, t) = 0`, linear in
+    /// the speeds, solved for the dependent speeds.
+    pub fn velocity_constraint(&mut self, f: Atom) -> Result<()> {
+        self.symbols.check_known(&f, "a velocity constraint")?;
+        self.constraints.push(Constraint::Velocity(f));
+        Ok(())
+    }
+
+    /// The constraint `u_dep = expr(q, u_I, t)` given directly in the paper's form (Eq. 5).
+    pub fn dependent_speed_equals(&mut self, u_dep: &Atom, expr: Atom) -> Result<()> {
+        self.speed_index(u_dep)?;
+        self.velocity_constraint(u_dep - &expr)
+    }
+}

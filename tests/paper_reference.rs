@@ -1,0 +1,123 @@
+//! The compiled generated code (what `kane-eval` runs) against an independent reference: the
+//! paper's closed forms evaluated with mpmath at 50 digits (`reference/paper_reference.py`).
+//!
+//! Tolerance: 1e-12 relative per output, the product's accuracy target. Each output is a few
+//! dozen floating-point operations on O(1) inputs, so its rounding error is a few ulps
+//! (~1e-15 relative); 1e-12 leaves three orders of margin for the condition number of the
+//! formula at the sampled states. Components whose reference is tiny compared with the
+//! terms that cancel into them are judged relative to the largest output of the same vector
+//! (a cancellation to zero cannot have a small relative error in any evaluation).
+
+use kane_examples::eval::{evaluate, parse_cases};
+use serde_json::{Value, json};
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+/// A small deterministic generator (xorshift), so failures reproduce.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn cases(model: &str, n: usize, rng: &mut Rng) -> Value {
+    let mut cs = Vec::new();
+    for k in 0..n {
+        let on_constraint = k % 2 == 0;
+        let c = match model {
+            "paper_ex1" => {
+                let (r, phi, u1) = (rng.range(0.5, 3.0), rng.range(0.2, 1.4), rng.range(-2.0, 2.0));
+                let u3 = if on_constraint { phi * u1 } else { rng.range(-2.0, 2.0) };
+                json!({"t": 0.0, "q": {"r": r, "theta": rng.range(-3.0, 3.0), "phi": phi},
+                       "u": {"u1": u1, "u2": rng.range(-2.0, 2.0), "u3": u3},
+                       "params": {"m": rng.range(0.5, 5.0), "c": r * phi},
+                       "inputs": {"F_r": rng.range(-3.0, 3.0), "F_theta": rng.range(-3.0, 3.0), "F_phi": rng.range(-3.0, 3.0)}})
+            }
+            "paper_ex2" => {
+                let (z, u1, alpha) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-1.0, 1.0));
+                let u3 = if on_constraint { z * u1 + alpha } else { rng.range(-2.0, 2.0) };
+                json!({"t": rng.range(0.0, 5.0), "q": {"x": rng.range(-2.0, 2.0), "y": rng.range(-2.0, 2.0), "z": z},
+                       "u": {"u1": u1, "u2": rng.range(-2.0, 2.0), "u3": u3},
+                       "params": {"m": rng.range(0.5, 5.0)},
+                       "inputs": {"F_x": rng.range(-3.0, 3.0), "F_y": rng.range(-3.0, 3.0), "F_z": rng.range(-3.0, 3.0),
+                                  "alpha": alpha, "alpha_dot": rng.range(-1.0, 1.0)}})
+            }
+            _ => {
+                let (a, b, c, x0) = (rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(-1.0, 1.0));
+                let th = rng.range(0.2, 2.9) * if rng.next() < 0.5 { 1.0 } else { -1.0 };
+                let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
+                let u1 = rng.range(-2.0, 2.0);
+                let u2 = if on_constraint { -a * (x - x0) / (b * y) * u1 } else { rng.range(-2.0, 2.0) };
+                json!({"t": 0.0, "q": {"x": x, "y": y}, "u": {"u1": u1, "u2": u2},
+                       "params": {"m": rng.range(0.5, 5.0), "K": rng.range(0.5, 5.0), "a": a, "b": b, "c": c, "x0": x0}})
+            }
+        };
+        cs.push(c);
+    }
+    json!({ "model": model, "cases": cs })
+}
+
+fn reference(doc: &Value) -> Value {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/reference/paper_reference.py");
+    let mut child = Command::new("python3")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("python3 is needed for the high-precision reference (.ci/run installs it with mpmath)");
+    child.stdin.take().unwrap().write_all(doc.to_string().as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "reference failed (is mpmath installed? `pip install mpmath`): {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn check(model_name: &str, seed: u64) -> f64 {
+    let mut rng = Rng(seed);
+    let doc = cases(model_name, 200, &mut rng);
+    let model = kane_runtime::models::by_name(model_name).unwrap();
+    let mut input = doc.clone();
+    input.as_object_mut().unwrap().remove("model");
+    let parsed = parse_cases(model, &input).unwrap();
+    let reference = reference(&doc);
+    let mut worst = 0.0f64;
+    for (i, c) in parsed.iter().enumerate() {
+        let ours = evaluate(model, c).unwrap();
+        for section in ["q_dot", "u_dot", "constraint_forces"] {
+            let r = &reference["cases"][i][section];
+            let scale = r.as_object().unwrap().values().map(|v| v.as_str().unwrap().parse::<f64>().unwrap().abs()).fold(0.0, f64::max);
+            for (name, v) in r.as_object().unwrap() {
+                let exact: f64 = v.as_str().unwrap().parse().unwrap();
+                let got = ours[section][name].as_f64().unwrap();
+                let denom = exact.abs().max(1e-3 * scale).max(f64::MIN_POSITIVE);
+                let rel = (got - exact).abs() / denom;
+                worst = worst.max(rel);
+                assert!(rel <= 1e-12, "{model_name} case {i} {section}.{name}: kane {got:e}, reference {exact:e}, relative error {rel:e}");
+            }
+        }
+    }
+    eprintln!("{model_name}: worst relative error {worst:e} over {} cases", parsed.len());
+    worst
+}
+
+#[test]
+fn example_1_matches_the_reference() {
+    check("paper_ex1", 0x9E3779B97F4A7C15);
+}
+
+#[test]
+fn example_2_matches_the_reference() {
+    check("paper_ex2", 0xD1B54A32D192ED03);
+}
+
+#[test]
+fn example_3_matches_the_reference() {
+    check("paper_ex3", 0x8CB92BA72F3D8DD7);
+}
