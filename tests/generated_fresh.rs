@@ -1,1 +1,39 @@
+//! The generated models committed in kane-runtime are what the generator produces now, and the
+//! generator is deterministic. When stale, this test rewrites the files (as rust-analyzer's
+//! codegen tests do) and fails, naming the refresh command: re-run and commit.
 
+use kane_sym::generate::{REFRESH_COMMAND, RUNTIME_MODELS, derive_and_emit, refresh_runtime_models, runtime_model_options};
+
+#[test]
+fn committed_runtime_models_are_fresh() {
+    let dir = kane_examples::workspace_root().join(kane_examples::COMMITTED_DIR);
+    let changed = refresh_runtime_models(&dir).unwrap();
+    assert!(
+        changed.is_empty(),
+        "generated models were stale and have been rewritten: {changed:?}\nre-run the tests and commit them (or run `{REFRESH_COMMAND}`)"
+    );
+}
+
+/// Deriving the same model twice in one process, after other models, gives the same bytes.
+#[test]
+fn generation_is_deterministic_within_a_process() {
+    let gen_all = || -> Vec<String> {
+        RUNTIME_MODELS
+            .iter()
+            .rev()
+            .map(|n| derive_and_emit(&kane_sym::models::by_name(n).unwrap().unwrap(), &runtime_model_options()).unwrap().source)
+            .collect()
+    };
+    assert_eq!(gen_all(), gen_all());
+}
+
+/// Snapshots of the emitted closed forms (doc lines) and of the whole generated source.
+#[test]
+fn snapshots_of_generated_source() {
+    for name in RUNTIME_MODELS {
+        let g = derive_and_emit(&kane_sym::models::by_name(name).unwrap().unwrap(), &runtime_model_options()).unwrap();
+        let closed_forms: String = g.source.lines().filter(|l| l.starts_with("/// - `")).map(|l| l.trim_start_matches("/// ").to_string() + "\n").collect();
+        insta::assert_snapshot!(format!("{name}_closed_forms"), closed_forms);
+        insta::assert_snapshot!(format!("{name}_source"), g.source);
+    }
+}

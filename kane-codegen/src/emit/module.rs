@@ -105,7 +105,7 @@ fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> String {
         s.push_str("(none)\n");
     }
     for (r, n) in roots.iter().zip(names) {
-        match eqs.graph.formula(*r, 400) {
+        match eqs.graph.formula(*r, 1500) {
             Some(f) => writeln!(s, "- `{n} = {f}`").unwrap(),
             None => writeln!(s, "- `{n}`: too large to print; see the code").unwrap(),
         }
