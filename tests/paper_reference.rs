@@ -1,5 +1,6 @@
 //! The compiled generated code (what `kane-eval` runs) against an independent reference: the
-//! paper's closed forms evaluated with mpmath at 50 digits (`reference/paper_reference.py`).
+//! paper's closed forms evaluated in 50-digit decimal arithmetic (`reference/paper_reference.py`,
+//! Python standard library only).
 //!
 //! Tolerance: 1e-12 relative per output, the product's accuracy target. Each output is a few
 //! dozen floating-point operations on O(1) inputs, so its rounding error is a few ulps
@@ -72,10 +73,10 @@ fn reference(doc: &Value) -> Value {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("python3 is needed for the high-precision reference (.ci/run installs it with mpmath)");
+        .expect("python3 is needed for the high-precision reference");
     child.stdin.take().unwrap().write_all(doc.to_string().as_bytes()).unwrap();
     let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "reference failed (is mpmath installed? `pip install mpmath`): {}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "reference failed: {}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).unwrap()
 }
 

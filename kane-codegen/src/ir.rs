@@ -522,9 +522,14 @@ impl Graph {
                 (format!("{}^2", wrap(b, 4)), 4)
             }
             Node::Mul(xs) => {
+                // Equal factors are adjacent (canonical order): print runs as powers.
                 let mut parts = Vec::new();
-                for x in xs {
-                    parts.push(wrap(self.formula_prec(*x, budget)?, 2));
+                let mut i = 0;
+                while i < xs.len() {
+                    let run = xs[i..].iter().take_while(|x| **x == xs[i]).count();
+                    let f = self.formula_prec(xs[i], budget)?;
+                    parts.push(if run > 1 { format!("{}^{run}", wrap(f, 4)) } else { wrap(f, 2) });
+                    i += run;
                 }
                 (parts.join("*"), 2)
             }

@@ -2,15 +2,53 @@
 """Independent high-precision reference for the paper's three examples.
 
 Reads kane-eval's input JSON ({"model": ..., "cases": [...]}) on stdin and writes kane-eval's
-output JSON, computed with mpmath at 50 significant digits from the paper's own closed forms
-(Eqs. 62-64, 83-85, 118-122 and the L of Eq. 45), typed in from the paper, not from kane.
+output JSON, computed in 50-digit decimal arithmetic (Python's standard library only, so it runs on any
+machine with python3) from the paper's own closed forms (Eqs. 62-64, 83-85, 118-122 and the
+L of Eq. 45), typed in from the paper, not from kane.
 """
 import json
 import sys
+from decimal import Decimal, getcontext
 
-from mpmath import mp, mpf, sin, cos, tan
+getcontext().prec = 60  # 10 guard digits over the 50 the results are compared at
 
-mp.dps = 50
+
+def mpf(x):
+    # JSON floats are binary64 values: Decimal(float) converts them exactly.
+    return Decimal(x) if isinstance(x, float) else Decimal(str(x))
+
+
+def cos(x):
+    """Taylor series, as in the recipes of the `decimal` module's documentation."""
+    getcontext().prec += 2
+    i, lasts, s, fact, num, sign = 0, 0, 1, 1, 1, 1
+    while s != lasts:
+        lasts = s
+        i += 2
+        fact *= i * (i - 1)
+        num *= x * x
+        sign *= -1
+        s += num / fact * sign
+    getcontext().prec -= 2
+    return +s
+
+
+def sin(x):
+    getcontext().prec += 2
+    i, lasts, s, fact, num, sign = 1, 0, x, 1, x, 1
+    while s != lasts:
+        lasts = s
+        i += 2
+        fact *= i * (i - 1)
+        num *= x * x
+        sign *= -1
+        s += num / fact * sign
+    getcontext().prec -= 2
+    return +s
+
+
+def tan(x):
+    return sin(x) / cos(x)
 
 
 def ex1(c):
@@ -74,7 +112,7 @@ def main():
     for c in doc["cases"]:
         qd, ud, fc = fn(c)
         # Print with 25 digits: far more than f64 needs, so rounding here is negligible.
-        s = lambda d: {k: mp.nstr(v, 25) for k, v in d.items()}
+        s = lambda d: {k: format(v, ".25e") for k, v in d.items()}
         out.append({"q_dot": s(qd), "u_dot": s(ud), "constraint_forces": s(fc)})
     json.dump({"cases": out}, sys.stdout)
 

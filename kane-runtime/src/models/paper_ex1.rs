@@ -100,9 +100,9 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = (F_phi*r*phi*sin(phi) + m*u2*u2*sin(phi) - m*phi*u2*u2*cos(phi) + F_r*r*sin(phi) + m*u3*u3*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
+/// - `u1' = (F_phi*r*phi*sin(phi) + m*u2^2*sin(phi) - m*phi*u2^2*cos(phi) + F_r*r*sin(phi) + m*u3^2*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
 /// - `u2' = (-m*u1*u2*sin(phi) + F_theta*r*sin(phi) + m*u2*u3*cos(phi))/(m*r*sin(phi))`
-/// - `u3' = (F_phi*r*phi*phi*sin(phi) + m*phi*u2*u2*sin(phi) + m*phi*u3*u3*sin(phi) - m*phi*phi*u1*u3*sin(phi) - m*u1*u3*sin(phi) - m*phi*phi*u2*u2*cos(phi) + F_r*r*phi*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
+/// - `u3' = (F_phi*r*phi^2*sin(phi) + m*phi*u2^2*sin(phi) + m*phi*u3^2*sin(phi) - m*phi^2*u1*u3*sin(phi) - m*u1*u3*sin(phi) - m*phi^2*u2^2*cos(phi) + F_r*r*phi*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -149,9 +149,9 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-F_phi*r*phi*sin(phi) + m*phi*u2*u2*cos(phi) + m*phi*phi*u2*u2*sin(phi) + m*phi*phi*u3*u3*sin(phi) + F_r*r*phi*phi*sin(phi))/(r*sin(phi)*(1 + phi^2))`
+/// - `F^c_u1 = -(-F_phi*r*phi*sin(phi) + m*phi*u2^2*cos(phi) + m*phi^2*u2^2*sin(phi) + m*phi^2*u3^2*sin(phi) + F_r*r*phi^2*sin(phi))/(r*sin(phi)*(1 + phi^2))`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3 = (m*phi*u2*u2*sin(phi) + m*phi*u3*u3*sin(phi) - F_phi*r*sin(phi) + F_r*r*phi*sin(phi) + m*u2*u2*cos(phi))/(r*sin(phi)*(1 + phi^2))`
+/// - `F^c_u3 = (m*phi*u2^2*sin(phi) + m*phi*u3^2*sin(phi) - F_phi*r*sin(phi) + F_r*r*phi*sin(phi) + m*u2^2*cos(phi))/(r*sin(phi)*(1 + phi^2))`
 ///
 /// # Arguments
 /// - `t`: time

@@ -100,7 +100,7 @@ pub fn q_dot(
 ///
 /// - `u1' = -(-F_y*z - F_x + m*z*u1*u2 + m*alpha_dot*z)/(m*(1 + z^2))`
 /// - `u2' = F_z/m`
-/// - `u3' = (F_x*z + F_y*z*z + m*u1*u2 + m*alpha_dot)/(m*(1 + z^2))`
+/// - `u3' = (F_x*z + F_y*z^2 + m*u1*u2 + m*alpha_dot)/(m*(1 + z^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -141,7 +141,7 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-F_y*z + m*z*u1*u2 + F_x*z*z + m*alpha_dot*z)/(1 + z^2)`
+/// - `F^c_u1 = -(-F_y*z + m*z*u1*u2 + F_x*z^2 + m*alpha_dot*z)/(1 + z^2)`
 /// - `F^c_u2 = 0`
 /// - `F^c_u3 = (F_x*z - F_y + m*u1*u2 + m*alpha_dot)/(1 + z^2)`
 ///

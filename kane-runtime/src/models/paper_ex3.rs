@@ -95,8 +95,8 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = (m*a*a*x*x*u1*u2 - 2*m*a*a*x0*x*u1*u2 + K*a*b*x*y*y^2 - K*b*b*x*y*y^2 - K*a*b*x0*y*y^2 + m*a*a*x0*y*u1*u1 - m*a*a*x*y*u1*u1 + m*a*a*x0*x0*u1*u2)/(m*y*(b*b*y*y + a*a*x0*x0 + a*a*x*x - 2*a*a*x0*x))`
-/// - `u2' = (-K*a*a*x0*x0*y - m*a*b*y*u1*u1 + K*a*b*x*x*y - K*a*a*x*x*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + 2*K*a*a*x0*x*y)/(m*(b*b*y*y + a*a*x0*x0 + a*a*x*x - 2*a*a*x0*x))`
+/// - `u1' = (m*a^2*x^2*u1*u2 - 2*m*a^2*x0*x*u1*u2 + K*a*b*x*y*y^2 - K*b^2*x*y*y^2 - K*a*b*x0*y*y^2 + m*a^2*x0*y*u1^2 - m*a^2*x*y*u1^2 + m*a^2*x0^2*u1*u2)/(m*y*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
+/// - `u2' = (-K*a^2*x0^2*y - m*a*b*y*u1^2 + K*a*b*x^2*y - K*a^2*x^2*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + 2*K*a^2*x0*x*y)/(m*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -144,8 +144,8 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = (m*a*a*x*x*u1*u2 + K*a*a*x0*x0*x*y - 2*m*a*a*x0*x*u1*u2 - 2*K*a*a*x0*x*x*y + K*a*b*x*y*y^2 - K*a*b*x0*y*y^2 + K*a*a*x*y*x^2 + m*a*a*x0*y*u1*u1 - m*a*a*x*y*u1*u1 + m*a*a*x0*x0*u1*u2)/(y*(b*b*y*y + a*a*x0*x0 + a*a*x*x - 2*a*a*x0*x))`
-/// - `F^c_u2 = (-m*a*b*y*u1*u1 + K*a*b*x*x*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + K*b*b*y*y^2)/(b*b*y*y + a*a*x0*x0 + a*a*x*x - 2*a*a*x0*x)`
+/// - `F^c_u1 = (m*a^2*x^2*u1*u2 + K*a^2*x0^2*x*y - 2*m*a^2*x0*x*u1*u2 - 2*K*a^2*x0*x^2*y + K*a*b*x*y*y^2 - K*a*b*x0*y*y^2 + K*a^2*x*y*x^2 + m*a^2*x0*y*u1^2 - m*a^2*x*y*u1^2 + m*a^2*x0^2*u1*u2)/(y*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
+/// - `F^c_u2 = (-m*a*b*y*u1^2 + K*a*b*x^2*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + K*b^2*y*y^2)/(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -193,7 +193,7 @@ pub fn constraint_forces(
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
-/// - `residual_position[0] = b*y*y - c + a*(x - x0)*(x - x0)`
+/// - `residual_position[0] = b*y^2 - c + a*(x - x0)^2`
 ///
 /// # Arguments
 /// - `t`: time

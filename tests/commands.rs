@@ -1,0 +1,111 @@
+//! The commands' contracts: `kane-derive` (concurrent runs wait for Symbolica's allowance and
+//! agree byte for byte) and `kane-eval` (JSON in, JSON out, errors on stderr only).
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn eval(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kane-eval"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The command may exit before reading stdin (an unknown model): a broken pipe is fine.
+    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
+    child.wait_with_output().unwrap()
+}
+
+const EX3_CASE: &str = r#"{"cases":[{"t":0.0,"q":{"x":1.2,"y":0.5},"u":{"u1":0.3,"u2":-0.21},"params":{"m":1.0,"K":2.0,"a":1.0,"b":2.0,"c":1.0,"x0":0.5}}]}"#;
+
+#[test]
+fn two_derivations_at_once_both_succeed_identically() {
+    let dir = std::env::temp_dir().join(format!("kane-derive-test-{}", std::process::id()));
+    let spawn = |k: usize| {
+        let out = dir.join(format!("run{k}"));
+        Command::new(env!("CARGO_BIN_EXE_kane-derive"))
+            .args(["paper_ex1", "--out"])
+            .arg(&out)
+            .arg("--report")
+            .arg(out.join("report.json"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(0), spawn(1));
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    assert!(a.status.success(), "first run: {}", String::from_utf8_lossy(&a.stderr));
+    assert!(b.status.success(), "second run: {}", String::from_utf8_lossy(&b.stderr));
+    let src0 = std::fs::read_to_string(dir.join("run0/paper_ex1.rs")).unwrap();
+    let src1 = std::fs::read_to_string(dir.join("run1/paper_ex1.rs")).unwrap();
+    assert_eq!(src0, src1);
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("run0/report.json")).unwrap()).unwrap();
+    assert!(report["derive_seconds"].as_f64().unwrap() >= 0.0);
+    assert!(report["op_counts"]["u_dot"]["total"].as_u64().unwrap() > 0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn eval_returns_every_speed_and_constraint_force() {
+    let out = eval(&["paper_ex3"], EX3_CASE);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is pure JSON (no Symbolica notice)");
+    let c = &v["cases"][0];
+    for k in ["u1", "u2"] {
+        assert!(c["u_dot"][k].is_f64() && c["constraint_forces"][k].is_f64(), "{c}");
+    }
+    assert!(c["q_dot"]["x"].is_f64() && c["q_dot"]["y"].is_f64());
+}
+
+#[test]
+fn eval_fills_omitted_dependent_speeds_from_the_constraint() {
+    let (x, y, u1) = (1.2f64, 0.5f64, 0.3f64);
+    let u2 = -(x - 0.5) / (2.0 * y) * u1;
+    let omitted = EX3_CASE.replace(r#","u2":-0.21"#, "");
+    let part = eval(&["paper_ex3"], &omitted);
+    assert!(part.status.success(), "{}", String::from_utf8_lossy(&part.stderr));
+    let with_u2 = eval(&["paper_ex3"], &EX3_CASE.replace("-0.21", &format!("{u2:?}")));
+    assert_eq!(part.stdout, with_u2.stdout);
+    let off_constraint = eval(&["paper_ex3"], &EX3_CASE.replace("-0.21", "0.9"));
+    assert_ne!(part.stdout, off_constraint.stdout, "the state matters: u2 is not simply ignored");
+}
+
+#[test]
+fn eval_list_and_describe() {
+    let out = eval(&["--list"], "");
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), "paper_ex1\npaper_ex2\npaper_ex3\n");
+    let d: serde_json::Value = serde_json::from_slice(&eval(&["--describe", "paper_ex2"], "").stdout).unwrap();
+    assert_eq!(d["u_dependent"], serde_json::json!(["u3"]));
+    assert_eq!(d["inputs"], serde_json::json!(["F_x", "F_y", "F_z", "alpha", "alpha_dot"]));
+}
+
+#[test]
+fn eval_time_reports_ns_per_call() {
+    let out = eval(&["--time", "10000", "paper_ex3"], EX3_CASE);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["ns_per_call"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["iterations"], 10000);
+}
+
+#[test]
+fn eval_errors_go_to_stderr_with_nothing_on_stdout() {
+    let bad: &[(&[&str], &str, &str)] = &[
+        (&["no_such_model"], EX3_CASE, "unknown model `no_such_model`"),
+        (&["paper_ex3"], &EX3_CASE.replace(r#""y":0.5"#, r#""z":0.5"#), "unknown name `z` in `q`"),
+        (&["paper_ex3"], &EX3_CASE.replace(r#","K":2.0"#, ""), "missing `params.K`"),
+        (&["paper_ex3"], &EX3_CASE.replace("1.2", "\"NaN\""), "`q.x` must be a number"),
+        (&["paper_ex3"], &EX3_CASE.replace("1.2", "1e999"), "malformed JSON"),
+        (&["paper_ex3"], "{\"cases\": [", "malformed JSON"),
+        (&["paper_ex3"], &EX3_CASE.replace("0.5}", "0.0}").replace(r#""y":0.5"#, r#""y":0.0"#), "not finite"),
+    ];
+    for (args, input, msg) in bad {
+        let out = eval(args, input);
+        assert!(!out.status.success(), "{args:?} should fail");
+        assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty, got {}", String::from_utf8_lossy(&out.stdout));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(msg), "{args:?}: stderr `{err}` lacks `{msg}`");
+    }
+}
