@@ -528,7 +528,8 @@ impl Graph {
                 while i < xs.len() {
                     let run = xs[i..].iter().take_while(|x| **x == xs[i]).count();
                     let f = self.formula_prec(xs[i], budget)?;
-                    parts.push(if run > 1 { format!("{}^{run}", wrap(f, 4)) } else { wrap(f, 2) });
+                    let min = if f.0.starts_with('-') { 4 } else { 2 };
+                    parts.push(if run > 1 { format!("{}^{run}", wrap(f, 4)) } else { wrap(f, min) });
                     i += run;
                 }
                 (parts.join("*"), 2)
@@ -568,5 +569,48 @@ impl Graph {
         } else {
             Some((format!("({c})*{body}"), 2))
         }
+    }
+}
+
+/// Evaluating nodes numerically (an interpreter for the IR, used for checks and tests; the
+/// generated code is what runs in production).
+impl Graph {
+    /// The values of `roots` with variables read from `value(var)`.
+    pub fn eval(&self, roots: &[NodeId], value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+        let mut vals = vec![f64::NAN; self.nodes.len()];
+        let mut need = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if !std::mem::replace(&mut need[id.index()], true) {
+                stack.extend(self.children(id));
+            }
+        }
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !need[i] {
+                continue;
+            }
+            let v = |id: &NodeId| vals[id.index()];
+            vals[i] = match node {
+                Node::Num(r) => r.num() as f64 / r.den() as f64,
+                Node::Var(x) => value(*x),
+                Node::Add(xs) => xs.iter().map(v).sum(),
+                Node::Mul(xs) => xs.iter().map(v).product(),
+                Node::Scale(c, x) => c.num() as f64 / c.den() as f64 * v(x),
+                Node::Div(a, b) => v(a) / v(b),
+                Node::PowRational(x, e) => v(x).powf(e.num() as f64 / e.den() as f64),
+                Node::Call(f, x) => {
+                    let x = v(x);
+                    match f {
+                        Func::Sin => x.sin(),
+                        Func::Cos => x.cos(),
+                        Func::Tan => x.tan(),
+                        Func::Exp => x.exp(),
+                        Func::Ln => x.ln(),
+                        Func::Sqrt => x.sqrt(),
+                    }
+                }
+            };
+        }
+        roots.iter().map(|r| vals[r.index()]).collect()
     }
 }

@@ -98,6 +98,17 @@ pub struct Solution {
     /// `F^c = -F + Q u' + L`: in closed form when `u'` is (the accelerations substituted), else
     /// in terms of the acceleration symbols ([`KaneEquations::u_dot_symbol`]).
     pub constraint_forces: Vec<Atom>,
+    /// The same closed forms written over named intermediates (entries of `A`, `A' u_I + B'`,
+    /// `Q`, `F - L`), which the code generator computes once and shares: the compact form.
+    pub(crate) compact: Option<Compact>,
+}
+
+/// Closed forms over intermediates: `defs` in dependency order, then the outputs.
+#[derive(Clone, Debug)]
+pub(crate) struct Compact {
+    pub(crate) defs: Vec<(Symbol, Atom)>,
+    pub(crate) u_dot: Vec<Atom>,
+    pub(crate) constraint_forces: Vec<Atom>,
 }
 
 /// Derive the equations of motion of `system`.
@@ -462,54 +473,75 @@ impl KaneEquations {
             Inversion::Numeric => false,
         };
         let rhs = self.rhs();
-        let u_dot = if symbolic {
-            let a2 = self.a2();
-            let a2t: Vec<Vec<Atom>> = (0..n).map(|j| (0..p).map(|r| a2[r][j].clone()).collect()).collect();
-            let a2q = matmul(&a2, &self.q);
-            let m_r: Vec<Vec<Atom>> = matmul(&a2q, &a2t).iter().map(|r| r.iter().map(simplify).collect()).collect();
-            let b1: Vec<Atom> = rhs[..n - p].to_vec();
-            let mut e_b1 = vec![vec![Atom::num(0)]; n];
-            for k in 0..n - p {
-                e_b1[p + k][0] = b1[k].clone();
+        if !symbolic {
+            let constraint_forces = (0..n)
+                .map(|r| {
+                    let mut e = &self.l[r] - &self.f[r];
+                    for s in 0..n {
+                        e = e + &self.q[r][s] * &self.u_dot_symbol(s);
+                    }
+                    simplify(&e)
+                })
+                .collect();
+            return Ok(Solution { u_dot: Accelerations::Linear { t: self.t_matrix(), rhs }, constraint_forces, compact: None });
+        }
+        // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
+        // block over those names: the closed form stays as small as the paper's.
+        let mut defs: Vec<(Symbol, Atom)> = Vec::new();
+        let mut name = |label: String, e: &Atom| -> Atom {
+            let e = simplify(e);
+            if matches!(e.as_view(), symbolica::atom::AtomView::Num(_) | symbolica::atom::AtomView::Var(_)) {
+                return e;
             }
-            let corr = matmul(&a2q, &e_b1);
-            let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&rhs[n - p + i] - &corr[i][0]))]).collect();
-            let x = linsolve::solve(m_r, r).ok_or_else(|| {
-                KaneError::StructurallySingular("A2 Q A2^T has no nonzero pivot: check the masses and that every independent speed moves some mass".into())
-            })?;
-            let mut ud: Vec<Atom> = x.into_iter().map(|r| r[0].clone()).collect();
-            for k in 0..n - p {
-                let mut e = b1[k].clone();
-                for s in 0..p {
-                    e = e + &self.a[k][s] * &ud[s];
-                }
-                ud.push(simplify(&e));
-            }
-            Accelerations::Explicit(ud)
-        } else {
-            Accelerations::Linear { t: self.t_matrix(), rhs }
+            let sym = self.symbols.intermediate(&label);
+            defs.push((sym, e));
+            Atom::var(sym)
         };
-        // In closed form, u' is substituted into Eq. 96 so that forces that vanish identically
-        // (on unconstrained speeds) come out as exact zeros, not as cancelling sums.
-        let closed: Option<HashMap<Symbol, Atom>> = match &u_dot {
-            Accelerations::Explicit(x) => {
-                Some((0..n).map(|k| (self.u_dot_symbol(k).get_symbol().expect("a symbol"), x[k].clone())).collect())
+        let a: Vec<Vec<Atom>> = (0..n - p).map(|k| (0..p).map(|s| name(format!("A_{k}_{s}"), &self.a[k][s])).collect()).collect();
+        let b1: Vec<Atom> = (0..n - p).map(|k| name(format!("b1_{k}"), &rhs[k])).collect();
+        let qm: Vec<Vec<Atom>> = (0..n).map(|r| (0..n).map(|s| name(format!("Q_{r}_{s}"), &self.q[r][s])).collect()).collect();
+        let fl: Vec<Atom> = (0..n).map(|r| name(format!("FL_{r}"), &(&self.f[r] - &self.l[r]))).collect();
+        // A2 = [I A^T] over the names.
+        let a2: Vec<Vec<Atom>> =
+            (0..p).map(|r| (0..n).map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { a[j - p][r].clone() }).collect()).collect();
+        let a2t: Vec<Vec<Atom>> = (0..n).map(|j| (0..p).map(|r| a2[r][j].clone()).collect()).collect();
+        let a2q = matmul(&a2, &qm);
+        let m_r: Vec<Vec<Atom>> = matmul(&a2q, &a2t).iter().map(|r| r.iter().map(simplify).collect()).collect();
+        let mut e_b1 = vec![vec![Atom::num(0)]; n];
+        for k in 0..n - p {
+            e_b1[p + k][0] = b1[k].clone();
+        }
+        let corr = matmul(&a2q, &e_b1);
+        let a2fl = matmul(&a2, &fl.iter().map(|x| vec![x.clone()]).collect::<Vec<_>>());
+        let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&a2fl[i][0] - &corr[i][0]))]).collect();
+        let x = linsolve::solve(m_r, r).ok_or_else(|| {
+            KaneError::StructurallySingular("A2 Q A2^T has no nonzero pivot: check the masses and that every independent speed moves some mass".into())
+        })?;
+        let mut ud: Vec<Atom> = x.into_iter().map(|r| r[0].clone()).collect();
+        for k in 0..n - p {
+            let mut e = b1[k].clone();
+            for s in 0..p {
+                e = e + &a[k][s] * &ud[s];
             }
-            Accelerations::Linear { .. } => None,
-        };
-        let constraint_forces = (0..n)
+            ud.push(simplify(&e));
+        }
+        // F^c = Q u' - (F - L) with the closed-form u': forces on unconstrained speeds cancel
+        // to exact zeros.
+        let fc: Vec<Atom> = (0..n)
             .map(|r| {
-                let mut e = &self.l[r] - &self.f[r];
+                let mut e = -&fl[r];
                 for s in 0..n {
-                    e = e + &self.q[r][s] * &self.u_dot_symbol(s);
+                    e = e + &qm[r][s] * &ud[s];
                 }
-                match &closed {
-                    Some(map) => simplify(&substitute(&e, map)),
-                    None => simplify(&e),
-                }
+                simplify(&e)
             })
             .collect();
-        Ok(Solution { u_dot, constraint_forces })
+        // The expanded forms, for people and for comparisons with published equations.
+        let def_map: HashMap<Symbol, Atom> = defs.iter().cloned().collect();
+        let full = |e: &Atom| simplify(&substitute(e, &def_map));
+        let u_dot = Accelerations::Explicit(ud.iter().map(full).collect());
+        let constraint_forces = fc.iter().map(full).collect();
+        Ok(Solution { u_dot, constraint_forces, compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc }) })
     }
 }
 

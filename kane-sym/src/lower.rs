@@ -15,6 +15,8 @@ use symbolica::coefficient::CoefficientView;
 struct Lowerer {
     graph: Graph,
     vars: HashMap<Symbol, Var>,
+    /// Intermediates (named subexpressions of the compact closed form) already lowered.
+    defs: HashMap<Symbol, NodeId>,
 }
 
 impl Lowerer {
@@ -39,6 +41,9 @@ impl Lowerer {
             }
             AtomView::Var(x) => {
                 let s = x.get_symbol();
+                if let Some(id) = self.defs.get(&s) {
+                    return Ok(*id);
+                }
                 let var = self.vars.get(&s).ok_or_else(|| KaneError::UnknownSymbol {
                     symbol: s.get_name().to_string(),
                     context: "the equations of motion".into(),
@@ -116,7 +121,7 @@ impl Lowerer {
 /// The code generator's view of a solved model.
 pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
     let s = &eqs.symbols;
-    let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new() };
+    let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new(), defs: HashMap::new() };
     let bind = |l: &mut Lowerer, sym: Symbol, kind: VarKind, index: usize, name: String| {
         let v = Var { kind, index };
         l.vars.insert(sym, v);
@@ -138,14 +143,25 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
         bind(&mut l, *sym, VarKind::Input, i, n.clone());
     }
     let q_dot = l.all(&eqs.q_dot)?;
-    let u_dot = match &sol.u_dot {
-        Accelerations::Explicit(x) => kane_codegen::Accelerations::Explicit(l.all(x)?),
-        Accelerations::Linear { t, rhs } => {
+    let (u_dot, constraint_forces) = match (&sol.compact, &sol.u_dot) {
+        (Some(c), _) => {
+            for (sym, def) in &c.defs {
+                let id = l.lower(def.as_view())?;
+                l.defs.insert(*sym, id);
+            }
+            let fc = if with_constraint_forces { Some(l.all(&c.constraint_forces)?) } else { None };
+            (kane_codegen::Accelerations::Explicit(l.all(&c.u_dot)?), fc)
+        }
+        (None, Accelerations::Explicit(x)) => {
+            let fc = if with_constraint_forces { Some(l.all(&sol.constraint_forces)?) } else { None };
+            (kane_codegen::Accelerations::Explicit(l.all(x)?), fc)
+        }
+        (None, Accelerations::Linear { t, rhs }) => {
             let flat: Vec<Atom> = t.iter().flatten().cloned().collect();
-            kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }
+            let fc = if with_constraint_forces { Some(l.all(&sol.constraint_forces)?) } else { None };
+            (kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }, fc)
         }
     };
-    let constraint_forces = if with_constraint_forces { Some(l.all(&sol.constraint_forces)?) } else { None };
     let residual_position = l.all(&eqs.position_residuals)?;
     let residual_velocity = l.all(&eqs.velocity_residuals)?;
     Ok(Equations {

@@ -101,6 +101,11 @@ impl Symbols {
         sym
     }
 
+    /// A symbol standing for an intermediate result (`__A_0_1`): never a user name.
+    pub(crate) fn intermediate(&self, name: &str) -> Symbol {
+        symbol!(format!("{}::__{name}", self.namespace))
+    }
+
     pub(crate) fn add_coordinate(&mut self, name: &str) -> Result<Symbol> {
         let i = self.coordinates.len();
         let s = self.declare(name, Role::Coordinate(i))?;

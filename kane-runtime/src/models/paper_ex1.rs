@@ -2,8 +2,8 @@
 // Model `paper_ex1`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot: 13 adds, 57 muls, 3 divs, 1 cos, 1 sin (75 total)
-//   constraint_forces: 9 adds, 40 muls, 2 divs, 1 cos, 1 sin (53 total)
+//   u_dot: 11 adds, 32 muls, 7 divs, 1 cos, 1 sin (52 total)
+//   constraint_forces: 9 adds, 23 muls, 5 divs, 1 cos, 1 sin (39 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
 
@@ -100,9 +100,9 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = (F_phi*r*phi*sin(phi) + m*u2^2*sin(phi) - m*phi*u2^2*cos(phi) + F_r*r*sin(phi) + m*u3^2*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
-/// - `u2' = (-m*u1*u2*sin(phi) + F_theta*r*sin(phi) + m*u2*u3*cos(phi))/(m*r*sin(phi))`
-/// - `u3' = (F_phi*r*phi^2*sin(phi) + m*phi*u2^2*sin(phi) + m*phi*u3^2*sin(phi) - m*phi^2*u1*u3*sin(phi) - m*u1*u3*sin(phi) - m*phi^2*u2^2*cos(phi) + F_r*r*phi*sin(phi))/(m*r*sin(phi)*(1 + phi^2))`
+/// - `u1' = -(-(m*u3^2 + m*u2^2 + F_r*r)/r + m*phi*(-(u1*u3)/r) - phi*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)))/(m*(1 + phi^2))`
+/// - `u2' = (-m*u1*u2*sin(phi) + F_theta*r*sin(phi) + m*u2*u3*cos(phi))/(r*sin(phi))/m`
+/// - `u3' = (m*(-(u1*u3)/r) + phi^2*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)) + phi*(m*u3^2 + m*u2^2 + F_r*r)/r)/(m*(1 + phi^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -134,14 +134,15 @@ pub fn u_dot(
     let F_theta = w[1];
     let F_phi = w[2];
     let k0 = ::libm::sin(phi);
-    let k1 = ::libm::cos(phi);
-    let k2 = m * r * k0 * (1.0 + phi * phi);
-    out[0] = (F_phi * r * phi * k0 + m * u2 * u2 * k0 - m * phi * u2 * u2 * k1
-        + F_r * r * k0 + m * u3 * u3 * k0) / k2;
-    out[1] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k1) / (m * r * k0);
-    out[2] = (F_phi * r * phi * phi * k0 + m * phi * u2 * u2 * k0
-        + m * phi * u3 * u3 * k0 - m * phi * phi * u1 * u3 * k0 - m * u1 * u3 * k0
-        - m * phi * phi * u2 * u2 * k1 + F_r * r * phi * k0) / k2;
+    let k1 = r * k0;
+    let k2 = -(u1 * u3) / r;
+    let k3 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
+    let k4 = ::libm::cos(phi);
+    let k5 = (-(m * u2 * u2 * k4) - m * u1 * u3 * k0 + F_phi * r * k0) / k1;
+    let k6 = m * (1.0 + phi * phi);
+    out[0] = -(-k3 + m * phi * k2 - phi * k5) / k6;
+    out[1] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k4) / k1 / m;
+    out[2] = (m * k2 + phi * phi * k5 + phi * k3) / k6;
     check_finite(out, "u_dot")
 }
 
@@ -149,9 +150,9 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-F_phi*r*phi*sin(phi) + m*phi*u2^2*cos(phi) + m*phi^2*u2^2*sin(phi) + m*phi^2*u3^2*sin(phi) + F_r*r*phi^2*sin(phi))/(r*sin(phi)*(1 + phi^2))`
+/// - `F^c_u1 = -(m*phi*(-(u1*u3)/r) + phi^2*(m*u3^2 + m*u2^2 + F_r*r)/r - phi*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)))/(1 + phi^2)`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3 = (m*phi*u2^2*sin(phi) + m*phi*u3^2*sin(phi) - F_phi*r*sin(phi) + F_r*r*phi*sin(phi) + m*u2^2*cos(phi))/(r*sin(phi)*(1 + phi^2))`
+/// - `F^c_u3 = (m*(-(u1*u3)/r) - (-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)) + phi*(m*u3^2 + m*u2^2 + F_r*r)/r)/(1 + phi^2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -177,20 +178,21 @@ pub fn constraint_forces(
 ) -> Result<(), EvalError> {
     let r = q[0];
     let phi = q[2];
+    let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
     let m = p[0];
     let F_r = w[0];
     let F_phi = w[2];
     let k0 = ::libm::sin(phi);
-    let k1 = ::libm::cos(phi);
-    let k2 = r * k0 * (1.0 + phi * phi);
-    out[0] = -(-(F_phi * r * phi * k0) + m * phi * u2 * u2 * k1
-        + m * phi * phi * u2 * u2 * k0 + m * phi * phi * u3 * u3 * k0
-        + F_r * r * phi * phi * k0) / k2;
+    let k1 = -(u1 * u3) / r;
+    let k2 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
+    let k3 = (-(m * u2 * u2 * ::libm::cos(phi)) - m * u1 * u3 * k0 + F_phi * r * k0)
+        / (r * k0);
+    let k4 = 1.0 + phi * phi;
+    out[0] = -(m * phi * k1 + phi * phi * k2 - phi * k3) / k4;
     out[1] = 0.0;
-    out[2] = (m * phi * u2 * u2 * k0 + m * phi * u3 * u3 * k0 - F_phi * r * k0
-        + F_r * r * phi * k0 + m * u2 * u2 * k1) / k2;
+    out[2] = (m * k1 - k3 + phi * k2) / k4;
     check_finite(out, "constraint_forces")
 }
 

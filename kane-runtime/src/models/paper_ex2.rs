@@ -2,8 +2,8 @@
 // Model `paper_ex2`: Paper Example 2: particle with the nonholonomic constraint y' = z x' + alpha(t)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 7 adds, 14 muls, 3 divs (24 total)
-//   constraint_forces: 7 adds, 13 muls, 2 divs (22 total)
+//   u_dot: 6 adds, 10 muls, 3 divs (19 total)
+//   constraint_forces: 6 adds, 9 muls, 2 divs (17 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 1 muls, 0 divs (3 total)
 
@@ -98,9 +98,9 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(-F_y*z - F_x + m*z*u1*u2 + m*alpha_dot*z)/(m*(1 + z^2))`
+/// - `u1' = -(-F_y*z - F_x + m*z*(alpha_dot + u1*u2))/(m*(1 + z^2))`
 /// - `u2' = F_z/m`
-/// - `u3' = (F_x*z + F_y*z^2 + m*u1*u2 + m*alpha_dot)/(m*(1 + z^2))`
+/// - `u3' = (F_x*z + m*(alpha_dot + u1*u2) + F_y*z^2)/(m*(1 + z^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -130,10 +130,11 @@ pub fn u_dot(
     let F_y = w[1];
     let F_z = w[2];
     let alpha_dot = w[4];
-    let k0 = m * (1.0 + z * z);
-    out[0] = -(-(F_y * z) - F_x + m * z * u1 * u2 + m * alpha_dot * z) / k0;
+    let k0 = alpha_dot + u1 * u2;
+    let k1 = m * (1.0 + z * z);
+    out[0] = -(-(F_y * z) - F_x + m * z * k0) / k1;
     out[1] = F_z / m;
-    out[2] = (F_x * z + F_y * z * z + m * u1 * u2 + m * alpha_dot) / k0;
+    out[2] = (F_x * z + m * k0 + F_y * z * z) / k1;
     check_finite(out, "u_dot")
 }
 
@@ -141,9 +142,9 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-F_y*z + m*z*u1*u2 + F_x*z^2 + m*alpha_dot*z)/(1 + z^2)`
+/// - `F^c_u1 = -(-F_y*z + m*z*(alpha_dot + u1*u2) + F_x*z^2)/(1 + z^2)`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3 = (F_x*z - F_y + m*u1*u2 + m*alpha_dot)/(1 + z^2)`
+/// - `F^c_u3 = (F_x*z + m*(alpha_dot + u1*u2) - F_y)/(1 + z^2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -174,10 +175,11 @@ pub fn constraint_forces(
     let F_x = w[0];
     let F_y = w[1];
     let alpha_dot = w[4];
-    let k0 = 1.0 + z * z;
-    out[0] = -(-(F_y * z) + m * z * u1 * u2 + F_x * z * z + m * alpha_dot * z) / k0;
+    let k0 = alpha_dot + u1 * u2;
+    let k1 = 1.0 + z * z;
+    out[0] = -(-(F_y * z) + m * z * k0 + F_x * z * z) / k1;
     out[1] = 0.0;
-    out[2] = (F_x * z - F_y + m * u1 * u2 + m * alpha_dot) / k0;
+    out[2] = (F_x * z + m * k0 - F_y) / k1;
     check_finite(out, "constraint_forces")
 }
 

@@ -2,8 +2,8 @@
 // Model `paper_ex3`: Paper Example 3: particle on an elliptic wire with a spring to the origin (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 17 adds, 104 muls, 2 divs (123 total)
-//   constraint_forces: 17 adds, 104 muls, 2 divs (123 total)
+//   u_dot: 8 adds, 27 muls, 4 divs (39 total)
+//   constraint_forces: 8 adds, 26 muls, 4 divs (38 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
 //   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
 
@@ -95,8 +95,8 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = (m*a^2*x^2*u1*u2 - 2*m*a^2*x0*x*u1*u2 + K*a*b*x*y*y^2 - K*b^2*x*y*y^2 - K*a*b*x0*y*y^2 + m*a^2*x0*y*u1^2 - m*a^2*x*y*u1^2 + m*a^2*x0^2*u1*u2)/(m*y*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
-/// - `u2' = (-K*a^2*x0^2*y - m*a*b*y*u1^2 + K*a*b*x^2*y - K*a^2*x^2*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + 2*K*a^2*x0*x*y)/(m*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
+/// - `u1' = -(K*x + K*y*(-(-a*x0 + a*x)/(b*y)) + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2))*(-(-a*x0 + a*x)/(b*y)))/(m*(1 + (-(-a*x0 + a*x)/(b*y))^2))`
+/// - `u2' = (m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2)) - K*x*(-(-a*x0 + a*x)/(b*y)) - K*y*(-(-a*x0 + a*x)/(b*y))^2)/(m*(1 + (-(-a*x0 + a*x)/(b*y))^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -127,16 +127,11 @@ pub fn u_dot(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = y * y;
-    let k1 = b * b * y * y + a * a * x0 * x0 + a * a * x * x - 2.0 * a * a * x0 * x;
-    out[0] = (m * a * a * x * x * u1 * u2 - 2.0 * m * a * a * x0 * x * u1 * u2
-        + K * a * b * x * y * k0 - K * b * b * x * y * k0 - K * a * b * x0 * y * k0
-        + m * a * a * x0 * y * u1 * u1 - m * a * a * x * y * u1 * u1
-        + m * a * a * x0 * x0 * u1 * u2) / (m * y * k1);
-    out[1] = (-(K * a * a * x0 * x0 * y) - m * a * b * y * u1 * u1
-        + K * a * b * x * x * y - K * a * a * x * x * y + m * a * b * x * u1 * u2
-        - K * a * b * x0 * x * y - m * a * b * x0 * u1 * u2
-        + 2.0 * K * a * a * x0 * x * y) / (m * k1);
+    let k0 = -(-(a * x0) + a * x) / (b * y);
+    let k1 = -(-(a * x * u1 * u2) + a * x0 * u1 * u2 + a * y * u1 * u1) / (b * y * y);
+    let k2 = m * (1.0 + k0 * k0);
+    out[0] = -(K * x + K * y * k0 + m * k1 * k0) / k2;
+    out[1] = (m * k1 - K * x * k0 - K * y * k0 * k0) / k2;
     check_finite(out, "u_dot")
 }
 
@@ -144,8 +139,8 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = (m*a^2*x^2*u1*u2 + K*a^2*x0^2*x*y - 2*m*a^2*x0*x*u1*u2 - 2*K*a^2*x0*x^2*y + K*a*b*x*y*y^2 - K*a*b*x0*y*y^2 + K*a^2*x*y*x^2 + m*a^2*x0*y*u1^2 - m*a^2*x*y*u1^2 + m*a^2*x0^2*u1*u2)/(y*(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x))`
-/// - `F^c_u2 = (-m*a*b*y*u1^2 + K*a*b*x^2*y + m*a*b*x*u1*u2 - K*a*b*x0*x*y - m*a*b*x0*u1*u2 + K*b^2*y*y^2)/(b^2*y^2 + a^2*x0^2 + a^2*x^2 - 2*a^2*x0*x)`
+/// - `F^c_u1 = -(-K*x*(-(-a*x0 + a*x)/(b*y))^2 + K*y*(-(-a*x0 + a*x)/(b*y)) + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2))*(-(-a*x0 + a*x)/(b*y)))/(1 + (-(-a*x0 + a*x)/(b*y))^2)`
+/// - `F^c_u2 = (K*y + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2)) - K*x*(-(-a*x0 + a*x)/(b*y)))/(1 + (-(-a*x0 + a*x)/(b*y))^2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -178,16 +173,11 @@ pub fn constraint_forces(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = y * y;
-    let k1 = b * b * y * y + a * a * x0 * x0 + a * a * x * x - 2.0 * a * a * x0 * x;
-    out[0] = (m * a * a * x * x * u1 * u2 + K * a * a * x0 * x0 * x * y
-        - 2.0 * m * a * a * x0 * x * u1 * u2 - 2.0 * K * a * a * x0 * x * x * y
-        + K * a * b * x * y * k0 - K * a * b * x0 * y * k0 + K * a * a * x * y * x * x
-        + m * a * a * x0 * y * u1 * u1 - m * a * a * x * y * u1 * u1
-        + m * a * a * x0 * x0 * u1 * u2) / (y * k1);
-    out[1] = (-(m * a * b * y * u1 * u1) + K * a * b * x * x * y
-        + m * a * b * x * u1 * u2 - K * a * b * x0 * x * y - m * a * b * x0 * u1 * u2
-        + K * b * b * y * k0) / k1;
+    let k0 = -(-(a * x0) + a * x) / (b * y);
+    let k1 = -(-(a * x * u1 * u2) + a * x0 * u1 * u2 + a * y * u1 * u1) / (b * y * y);
+    let k2 = 1.0 + k0 * k0;
+    out[0] = -(-(K * x * k0 * k0) + K * y * k0 + m * k1 * k0) / k2;
+    out[1] = (K * y + m * k1 - K * x * k0) / k2;
     check_finite(out, "constraint_forces")
 }
 
