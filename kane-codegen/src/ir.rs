@@ -352,9 +352,40 @@ impl Graph {
         self.intern(Node::PowRational(x, e))
     }
 
-    /// `f(x)`.
+    /// `f(x)`. Arguments of the odd and even functions are brought to a canonical sign
+    /// (`sin(-x) = -sin(x)`, `cos(q2 - q1) = cos(q1 - q2)`), exact in IEEE arithmetic because
+    /// libm's sine and tangent are odd and its cosine even; so equal values share one node.
     pub fn call(&mut self, f: Func, x: NodeId) -> NodeId {
+        if matches!(f, Func::Sin | Func::Cos | Func::Tan) {
+            if let Some(neg_x) = self.negated_if_leading_minus(x) {
+                let inner = self.intern(Node::Call(f, neg_x));
+                return if f == Func::Cos { inner } else { self.neg(inner) };
+            }
+        }
         self.intern(Node::Call(f, x))
+    }
+
+    /// `-x` when `x`'s canonically first term carries a minus sign.
+    fn negated_if_leading_minus(&mut self, x: NodeId) -> Option<NodeId> {
+        let leading_negative = |g: &Graph, id: NodeId| match g.node(id) {
+            Node::Scale(c, _) => c.is_negative(),
+            Node::Num(r) => r.is_negative(),
+            _ => false,
+        };
+        // The term whose unsigned part ranks first decides, so x and -x agree on it.
+        let unsigned_rank = |g: &Graph, id: NodeId| match g.node(id) {
+            Node::Scale(_, y) => g.canonical_rank(*y),
+            Node::Num(_) => (0, 0, 0, 0),
+            _ => g.canonical_rank(id),
+        };
+        match self.node(x).clone() {
+            Node::Add(terms) if leading_negative(self, *terms.iter().min_by_key(|t| unsigned_rank(self, **t)).expect("a sum has terms")) => {
+                let negated: Vec<NodeId> = terms.iter().map(|t| self.neg(*t)).collect();
+                Some(self.add(negated))
+            }
+            _ if leading_negative(self, x) => Some(self.neg(x)),
+            _ => None,
+        }
     }
 
     /// The direct children of a node.
@@ -461,6 +492,25 @@ mod tests {
         assert_eq!(g.node(d), &Node::Scale(Rational::new(1, 3).unwrap(), x));
         let zero = g.add([]);
         assert_eq!(g.node(zero), &Node::Num(Rational::integer(0)));
+    }
+
+    #[test]
+    fn trig_arguments_get_a_canonical_sign() {
+        let mut g = Graph::new();
+        let a = g.var(v(VarKind::Coordinate, 0));
+        let b = g.var(v(VarKind::Coordinate, 1));
+        let nb = g.neg(b);
+        let na = g.neg(a);
+        let ab = g.add([a, nb]);
+        let ba = g.add([b, na]);
+        assert_eq!(g.call(Func::Cos, ab), g.call(Func::Cos, ba));
+        let s1 = g.call(Func::Sin, ab);
+        let s2 = g.call(Func::Sin, ba);
+        let neg_s2 = g.neg(s2);
+        assert_eq!(s1, neg_s2);
+        let vals = g.eval(&[s1, s2], &|var| if var.index == 0 { 0.3 } else { 1.1 });
+        assert_eq!(vals[0], (0.3f64 - 1.1).sin());
+        assert_eq!(vals[1], (1.1f64 - 0.3).sin());
     }
 
     #[test]

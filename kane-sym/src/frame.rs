@@ -29,6 +29,8 @@ pub(crate) struct FrameData {
     pub(crate) dcm: [[Atom; 3]; 3],
     /// Angular velocity relative to the parent, expressed in this frame.
     pub(crate) omega: [Atom; 3],
+    /// `Some((axis, angle))` for a simple rotation from the parent.
+    pub(crate) rotation: Option<(Axis, Atom)>,
 }
 
 /// All frames of a system, as a tree rooted at the inertial frame.
@@ -43,6 +45,21 @@ fn identity() -> [[Atom; 3]; 3] {
 
 fn zero3() -> [Atom; 3] {
     std::array::from_fn(|_| Atom::num(0))
+}
+
+/// The direction cosines of a rotation by `angle` about `axis`.
+fn simple_dcm(axis: Axis, angle: &Atom) -> [[Atom; 3]; 3] {
+    if angle.is_zero() {
+        return identity();
+    }
+    let (c, s) = (angle.cos(), angle.sin());
+    let (o, z) = (Atom::num(1), Atom::num(0));
+    let ns = -&s;
+    match axis {
+        Axis::X => [[o, z.clone(), z.clone()], [z.clone(), c.clone(), s], [z, ns, c]],
+        Axis::Y => [[c.clone(), z.clone(), ns], [z.clone(), o, z.clone()], [s, z, c]],
+        Axis::Z => [[c.clone(), s, z.clone()], [ns, c, z.clone()], [z.clone(), z, o]],
+    }
 }
 
 fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
@@ -63,7 +80,7 @@ fn transpose(a: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
 
 impl Frames {
     pub(crate) fn add_root(&mut self, name: &str) -> Frame {
-        self.data.push(FrameData { name: name.into(), parent: None, dcm: identity(), omega: zero3() });
+        self.data.push(FrameData { name: name.into(), parent: None, dcm: identity(), omega: zero3(), rotation: None });
         Frame(self.data.len() - 1)
     }
 
@@ -79,17 +96,10 @@ impl Frames {
     /// A new frame rotated from `parent` by `angle` about `axis` (a simple rotation); its
     /// angular velocity relative to `parent` is `angle' * axis`, given by `angle_rate`.
     pub(crate) fn add_simple(&mut self, name: &str, parent: Frame, axis: Axis, angle: &Atom, angle_rate: Atom) -> Frame {
-        let (c, s) = (angle.cos(), angle.sin());
-        let (o, z) = (Atom::num(1), Atom::num(0));
-        let ns = -&s;
-        let dcm = match axis {
-            Axis::X => [[o, z.clone(), z.clone()], [z.clone(), c.clone(), s], [z, ns, c]],
-            Axis::Y => [[c.clone(), z.clone(), ns], [z.clone(), o, z.clone()], [s, z, c]],
-            Axis::Z => [[c.clone(), s, z.clone()], [ns, c, z.clone()], [z.clone(), z, o]],
-        };
+        let dcm = simple_dcm(axis, angle);
         let mut omega = zero3();
         omega[axis as usize] = angle_rate;
-        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega });
+        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega, rotation: Some((axis, angle.clone())) });
         Frame(self.data.len() - 1)
     }
 
@@ -107,6 +117,25 @@ impl Frames {
     pub fn dcm(&self, from: Frame, to: Frame) -> [[Atom; 3]; 3] {
         let (pf, pt) = (self.path(from), self.path(to));
         let common = *pf.iter().find(|x| pt.contains(x)).expect("frames share the root");
+        // Rotations about parallel axes (planar chains) compose into one rotation by the net
+        // angle: cos(q1 - q2) instead of cos(q1) cos(q2) + sin(q1) sin(q2).
+        let below = |path: &[usize]| path.iter().take_while(|&&i| i != common).copied().collect::<Vec<_>>();
+        let (bf, bt) = (below(&pf), below(&pt));
+        let axes: Vec<Option<Axis>> = bf.iter().chain(&bt).map(|&i| self.data[i].rotation.as_ref().map(|r| r.0)).collect();
+        if let Some(Some(axis)) = axes.first() {
+            if axes.iter().all(|a| *a == Some(*axis)) {
+                let sum = |path: &[usize]| path.iter().fold(Atom::num(0), |a, &i| a + &self.data[i].rotation.as_ref().expect("checked").1);
+                // Always compose from the later-created frame towards the earlier one and
+                // transpose otherwise: no angle is ever negated (Symbolica does not identify
+                // sin(-x) with -sin(x)), and cos(q2 - q1) is always written the same way.
+                let forward = bt.is_empty() || (!bf.is_empty() && bf[0] > bt[0]);
+                return if forward {
+                    simple_dcm(*axis, &(sum(&bf) - sum(&bt)))
+                } else {
+                    transpose(&simple_dcm(*axis, &(sum(&bt) - sum(&bf))))
+                };
+            }
+        }
         let up = |path: &[usize]| {
             let mut m = identity();
             for &i in path.iter().take_while(|&&i| i != common) {

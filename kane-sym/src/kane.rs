@@ -474,7 +474,7 @@ impl KaneEquations {
         };
         let rhs = self.rhs();
         if !symbolic {
-            let constraint_forces = (0..n)
+            let constraint_forces: Vec<Atom> = (0..n)
                 .map(|r| {
                     let mut e = &self.l[r] - &self.f[r];
                     for s in 0..n {
@@ -483,13 +483,17 @@ impl KaneEquations {
                     simplify(&e)
                 })
                 .collect();
-            return Ok(Solution { u_dot: Accelerations::Linear { t: self.t_matrix(), rhs }, constraint_forces, compact: None });
+            // Factored entries share their common parts (sums of masses, lengths) in the DAG.
+            let t = self.t_matrix().iter().map(|r| r.iter().map(factored).collect()).collect();
+            let rhs = rhs.iter().map(factored).collect();
+            let constraint_forces = constraint_forces.iter().map(factored).collect();
+            return Ok(Solution { u_dot: Accelerations::Linear { t, rhs }, constraint_forces, compact: None });
         }
         // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
         // block over those names: the closed form stays as small as the paper's.
         let mut defs: Vec<(Symbol, Atom)> = Vec::new();
         let mut name = |label: String, e: &Atom| -> Atom {
-            let e = simplify(e);
+            let e = factored(&simplify(e));
             if matches!(e.as_view(), symbolica::atom::AtomView::Num(_) | symbolica::atom::AtomView::Var(_)) {
                 return e;
             }
@@ -543,6 +547,11 @@ impl KaneEquations {
         let constraint_forces = fc.iter().map(full).collect();
         Ok(Solution { u_dot, constraint_forces, compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc }) })
     }
+}
+
+/// `e` with common factors pulled out of its sums (for code size, not for equality tests).
+fn factored(e: &Atom) -> Atom {
+    if matches!(e.as_view(), symbolica::atom::AtomView::Add(_) | symbolica::atom::AtomView::Mul(_)) { e.factor() } else { e.clone() }
 }
 
 fn matmul(a: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {

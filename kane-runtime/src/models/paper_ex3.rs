@@ -2,8 +2,8 @@
 // Model `paper_ex3`: Paper Example 3: particle on an elliptic wire with a spring to the origin (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 8 adds, 27 muls, 4 divs (39 total)
-//   constraint_forces: 8 adds, 26 muls, 4 divs (38 total)
+//   u_dot: 8 adds, 22 muls, 4 divs (34 total)
+//   constraint_forces: 8 adds, 21 muls, 4 divs (33 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
 //   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
 
@@ -95,8 +95,8 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(K*x + K*y*(-(-a*x0 + a*x)/(b*y)) + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2))*(-(-a*x0 + a*x)/(b*y)))/(m*(1 + (-(-a*x0 + a*x)/(b*y))^2))`
-/// - `u2' = (m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2)) - K*x*(-(-a*x0 + a*x)/(b*y)) - K*y*(-(-a*x0 + a*x)/(b*y))^2)/(m*(1 + (-(-a*x0 + a*x)/(b*y))^2))`
+/// - `u1' = -(K*y*(-(a*(x - x0))/(b*y)) + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2))*(-(a*(x - x0))/(b*y)) + K*x)/(m*(1 + (-(a*(x - x0))/(b*y))^2))`
+/// - `u2' = (-K*x*(-(a*(x - x0))/(b*y)) - K*y*(-(a*(x - x0))/(b*y))^2 + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2)))/(m*(1 + (-(a*(x - x0))/(b*y))^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -127,11 +127,11 @@ pub fn u_dot(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = -(-(a * x0) + a * x) / (b * y);
-    let k1 = -(-(a * x * u1 * u2) + a * x0 * u1 * u2 + a * y * u1 * u1) / (b * y * y);
+    let k0 = -(a * (x - x0)) / (b * y);
+    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
     let k2 = m * (1.0 + k0 * k0);
-    out[0] = -(K * x + K * y * k0 + m * k1 * k0) / k2;
-    out[1] = (m * k1 - K * x * k0 - K * y * k0 * k0) / k2;
+    out[0] = -(K * y * k0 + m * k1 * k0 + K * x) / k2;
+    out[1] = (-(K * x * k0) - K * y * k0 * k0 + m * k1) / k2;
     check_finite(out, "u_dot")
 }
 
@@ -139,8 +139,8 @@ pub fn u_dot(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-K*x*(-(-a*x0 + a*x)/(b*y))^2 + K*y*(-(-a*x0 + a*x)/(b*y)) + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2))*(-(-a*x0 + a*x)/(b*y)))/(1 + (-(-a*x0 + a*x)/(b*y))^2)`
-/// - `F^c_u2 = (K*y + m*(-(-a*x*u1*u2 + a*x0*u1*u2 + a*y*u1^2)/(b*y^2)) - K*x*(-(-a*x0 + a*x)/(b*y)))/(1 + (-(-a*x0 + a*x)/(b*y))^2)`
+/// - `F^c_u1 = -(-K*x*(-(a*(x - x0))/(b*y))^2 + K*y*(-(a*(x - x0))/(b*y)) + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2))*(-(a*(x - x0))/(b*y)))/(1 + (-(a*(x - x0))/(b*y))^2)`
+/// - `F^c_u2 = (-K*x*(-(a*(x - x0))/(b*y)) + K*y + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2)))/(1 + (-(a*(x - x0))/(b*y))^2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -173,11 +173,11 @@ pub fn constraint_forces(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = -(-(a * x0) + a * x) / (b * y);
-    let k1 = -(-(a * x * u1 * u2) + a * x0 * u1 * u2 + a * y * u1 * u1) / (b * y * y);
+    let k0 = -(a * (x - x0)) / (b * y);
+    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
     let k2 = 1.0 + k0 * k0;
     out[0] = -(-(K * x * k0 * k0) + K * y * k0 + m * k1 * k0) / k2;
-    out[1] = (K * y + m * k1 - K * x * k0) / k2;
+    out[1] = (-(K * x * k0) + K * y + m * k1) / k2;
     check_finite(out, "constraint_forces")
 }
 
