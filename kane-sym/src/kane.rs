@@ -518,10 +518,44 @@ impl KaneEquations {
         let corr = matmul(&a2q, &e_b1);
         let a2fl = matmul(&a2, &fl.iter().map(|x| vec![x.clone()]).collect::<Vec<_>>());
         let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&a2fl[i][0] - &corr[i][0]))]).collect();
-        let x = linsolve::solve(m_r, r).ok_or_else(|| {
-            KaneError::StructurallySingular("A2 Q A2^T has no nonzero pivot: check the masses and that every independent speed moves some mass".into())
-        })?;
-        let mut ud: Vec<Atom> = x.into_iter().map(|r| r[0].clone()).collect();
+        // A2 Q A2^T is symmetric positive definite (Q is a Gram matrix of partial velocities),
+        // so elimination on the diagonal needs no pivoting; every new entry gets a name, so the
+        // closed form is a short straight-line program instead of an expanded quotient.
+        let mut m_r = m_r;
+        let mut r: Vec<Atom> = r.into_iter().map(|x| x[0].clone()).collect();
+        for k in 0..p {
+            if m_r[k][k].is_zero() {
+                return Err(KaneError::StructurallySingular(format!(
+                    "the reduced inertia matrix A2 Q A2^T has a zero pivot at independent speed {}: does every independent speed move some mass?",
+                    k + 1
+                )));
+            }
+            for i in k + 1..p {
+                if m_r[i][k].is_zero() {
+                    continue;
+                }
+                let f = name(format!("f_{i}_{k}"), &(&m_r[i][k] / &m_r[k][k]));
+                for j in k + 1..p {
+                    if !m_r[k][j].is_zero() {
+                        m_r[i][j] = name(format!("M_{i}_{j}_{k}"), &(&m_r[i][j] - &(&f * &m_r[k][j])));
+                    }
+                }
+                if !r[k].is_zero() {
+                    r[i] = name(format!("r_{i}_{k}"), &(&r[i] - &(&f * &r[k])));
+                }
+                m_r[i][k] = Atom::num(0);
+            }
+        }
+        let mut ud: Vec<Atom> = vec![Atom::num(0); p];
+        for k in (0..p).rev() {
+            let mut e = r[k].clone();
+            for j in k + 1..p {
+                e = e - &m_r[k][j] * &ud[j];
+            }
+            let e = &e / &m_r[k][k];
+            ud[k] = simplify(&e);
+        }
+        // u_D' = A u_I' + A' u_I + B' (the acceleration form of the constraints, Eq. 12).
         for k in 0..n - p {
             let mut e = b1[k].clone();
             for s in 0..p {
@@ -541,7 +575,11 @@ impl KaneEquations {
             })
             .collect();
         // The expanded forms, for people and for comparisons with published equations.
-        let def_map: HashMap<Symbol, Atom> = defs.iter().cloned().collect();
+        let mut def_map: HashMap<Symbol, Atom> = HashMap::new();
+        for (sym, e) in &defs {
+            let v = substitute(e, &def_map);
+            def_map.insert(*sym, v);
+        }
         let full = |e: &Atom| simplify(&substitute(e, &def_map));
         let u_dot = Accelerations::Explicit(ud.iter().map(full).collect());
         let constraint_forces = fc.iter().map(full).collect();

@@ -1,8 +1,10 @@
 //! The model zoo: canonical systems shared by tests, examples, benchmarks and `kane-derive`.
 
+mod linkages;
 mod paper;
 mod pendulum_cart;
 
+pub use linkages::{chaplygin_sleigh, four_bar, rolling_disc};
 pub use paper::{paper_ex1, paper_ex2, paper_ex3};
 pub use pendulum_cart::pendulum_cart;
 
@@ -10,7 +12,7 @@ use crate::error::Result;
 use crate::system::System;
 
 /// Names of the zoo's fixed models; sized families are named `pendulum_cart_<n>` (any n >= 1).
-pub const NAMES: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3", "pendulum_cart_<n>"];
+pub const NAMES: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_<n>"];
 
 /// Build the zoo model called `name`, if there is one.
 pub fn by_name(name: &str) -> Option<Result<System>> {
@@ -24,6 +26,9 @@ pub fn by_name(name: &str) -> Option<Result<System>> {
         "paper_ex1" => paper_ex1(),
         "paper_ex2" => paper_ex2(),
         "paper_ex3" => paper_ex3(),
+        "four_bar" => four_bar(),
+        "chaplygin_sleigh" => chaplygin_sleigh(),
+        "rolling_disc" => rolling_disc(),
         _ => return None,
     })
 }
