@@ -75,7 +75,9 @@ fn eval_fills_omitted_dependent_speeds_from_the_constraint() {
 #[test]
 fn eval_list_and_describe() {
     let out = eval(&["--list"], "");
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), "paper_ex1\npaper_ex2\npaper_ex3\n");
+    let listed = String::from_utf8(out.stdout).unwrap();
+    let expected: String = kane_sym::generate::RUNTIME_MODELS.iter().map(|m| format!("{m}\n")).collect();
+    assert_eq!(listed, expected);
     let d: serde_json::Value = serde_json::from_slice(&eval(&["--describe", "paper_ex2"], "").stdout).unwrap();
     assert_eq!(d["u_dependent"], serde_json::json!(["u3"]));
     assert_eq!(d["inputs"], serde_json::json!(["F_x", "F_y", "F_z", "alpha", "alpha_dot"]));

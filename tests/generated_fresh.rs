@@ -34,6 +34,10 @@ fn snapshots_of_generated_source() {
         let g = derive_and_emit(&kane_sym::models::by_name(name).unwrap().unwrap(), &runtime_model_options()).unwrap();
         let closed_forms: String = g.source.lines().filter(|l| l.starts_with("/// - `")).map(|l| l.trim_start_matches("/// ").to_string() + "\n").collect();
         insta::assert_snapshot!(format!("{name}_closed_forms"), closed_forms);
-        insta::assert_snapshot!(format!("{name}_source"), g.source);
+        // Whole sources for the models people read; the large pendulum chains are covered by
+        // their committed files and the freshness test above.
+        if !matches!(*name, "pendulum_cart_10" | "pendulum_cart_20") {
+            insta::assert_snapshot!(format!("{name}_source"), g.source);
+        }
     }
 }

@@ -9,24 +9,8 @@
 //! terms that cancel into them are judged relative to the largest output of the same vector
 //! (a cancellation to zero cannot have a small relative error in any evaluation).
 
-use kane_examples::eval::{evaluate, parse_cases};
+use kane_tests::{Rng, compare_with_reference};
 use serde_json::{Value, json};
-use std::io::Write;
-use std::process::{Command, Stdio};
-
-/// A small deterministic generator (xorshift), so failures reproduce.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
 
 fn cases(model: &str, n: usize, rng: &mut Rng) -> Value {
     let mut cs = Vec::new();
@@ -65,47 +49,9 @@ fn cases(model: &str, n: usize, rng: &mut Rng) -> Value {
     json!({ "model": model, "cases": cs })
 }
 
-fn reference(doc: &Value) -> Value {
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/reference/paper_reference.py");
-    let mut child = Command::new("python3")
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python3 is needed for the high-precision reference");
-    child.stdin.take().unwrap().write_all(doc.to_string().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "reference failed: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
 fn check(model_name: &str, seed: u64) -> f64 {
-    let mut rng = Rng(seed);
-    let doc = cases(model_name, 200, &mut rng);
-    let model = kane_runtime::models::by_name(model_name).unwrap();
-    let mut input = doc.clone();
-    input.as_object_mut().unwrap().remove("model");
-    let parsed = parse_cases(model, &input).unwrap();
-    let reference = reference(&doc);
-    let mut worst = 0.0f64;
-    for (i, c) in parsed.iter().enumerate() {
-        let ours = evaluate(model, c).unwrap();
-        for section in ["q_dot", "u_dot", "constraint_forces"] {
-            let r = &reference["cases"][i][section];
-            let scale = r.as_object().unwrap().values().map(|v| v.as_str().unwrap().parse::<f64>().unwrap().abs()).fold(0.0, f64::max);
-            for (name, v) in r.as_object().unwrap() {
-                let exact: f64 = v.as_str().unwrap().parse().unwrap();
-                let got = ours[section][name].as_f64().unwrap();
-                let denom = exact.abs().max(1e-3 * scale).max(f64::MIN_POSITIVE);
-                let rel = (got - exact).abs() / denom;
-                worst = worst.max(rel);
-                assert!(rel <= 1e-12, "{model_name} case {i} {section}.{name}: kane {got:e}, reference {exact:e}, relative error {rel:e}");
-            }
-        }
-    }
-    eprintln!("{model_name}: worst relative error {worst:e} over {} cases", parsed.len());
-    worst
+    let doc = cases(model_name, 200, &mut Rng(seed));
+    compare_with_reference(model_name, &doc, "paper_reference.py", 1e-12)
 }
 
 #[test]

@@ -23,3 +23,102 @@ fn sym_name(a: &Atom) -> String {
     use symbolica::atom::AtomCore;
     a.get_symbol().expect("a symbol").get_name().to_string()
 }
+
+use kane_examples::eval::{evaluate, parse_cases};
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+/// A small deterministic generator (xorshift), so failures reproduce.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [a, b).
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// Run a reference script of `tests/reference/` on `{"model": .., "cases": [..]}`.
+pub fn run_reference(script: &str, doc: &Value) -> Value {
+    let path = format!("{}/reference/{script}", env!("CARGO_MANIFEST_DIR"));
+    let mut child = Command::new("python3")
+        .arg(&path)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("python3 is needed for the high-precision reference");
+    child.stdin.take().unwrap().write_all(doc.to_string().as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "reference {script} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// How an output vector's error is measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// Per component, relative to the component (or to 1e-3 of the vector's largest entry
+    /// when the component is smaller: cancellation to near zero cannot have a small relative
+    /// error in any finite-precision evaluation). For closed forms.
+    Componentwise,
+    /// Each component's error relative to the vector's largest entry: the forward-error
+    /// measure of a backward-stable linear solve (its bound is cond(T) eps in this norm). For
+    /// models whose generated code solves `T u' = rhs` numerically.
+    Normwise,
+}
+
+/// Compare the compiled model (through kane-eval's evaluation) with a reference on every
+/// output, returning the worst relative error; panics past `tolerance`.
+pub fn compare_with_reference(model_name: &str, doc: &Value, script: &str, tolerance: f64) -> f64 {
+    compare_with_reference_by(model_name, doc, script, tolerance, Metric::Componentwise)
+}
+
+/// [`compare_with_reference`] with an explicit [`Metric`].
+pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, tolerance: f64, metric: Metric) -> f64 {
+    let model = kane_runtime::models::by_name(model_name).unwrap_or_else(|| panic!("{model_name} is not compiled in"));
+    let mut input = doc.clone();
+    input.as_object_mut().unwrap().remove("model");
+    let parsed = parse_cases(model, &input).unwrap();
+    let reference = run_reference(script, doc);
+    let mut worst = 0.0f64;
+    let mut worst_norm = 0.0f64;
+    for (i, c) in parsed.iter().enumerate() {
+        let ours = evaluate(model, c).unwrap();
+        {
+            let r = reference["cases"][i]["u_dot"].as_object().unwrap();
+            let (mut num, mut den) = (0.0f64, 0.0f64);
+            for (name, v) in r {
+                let exact: f64 = v.as_str().unwrap().parse().unwrap();
+                num += (ours["u_dot"][name].as_f64().unwrap() - exact).powi(2);
+                den += exact * exact;
+            }
+            worst_norm = worst_norm.max((num / den.max(f64::MIN_POSITIVE)).sqrt());
+        }
+        for section in ["q_dot", "u_dot", "constraint_forces"] {
+            let r = &reference["cases"][i][section];
+            let parse = |v: &Value| v.as_str().unwrap().parse::<f64>().unwrap();
+            let scale = r.as_object().unwrap().values().map(|v| parse(v).abs()).fold(0.0, f64::max);
+            for (name, v) in r.as_object().unwrap() {
+                let exact = parse(v);
+                let got = ours[section][name].as_f64().unwrap();
+                let denom = match metric {
+                    Metric::Componentwise => exact.abs().max(1e-3 * scale),
+                    Metric::Normwise => scale,
+                };
+                let rel = if denom == 0.0 { got.abs() } else { (got - exact).abs() / denom };
+                worst = worst.max(rel);
+                assert!(rel <= tolerance, "{model_name} case {i} {section}.{name}: kane {got:e}, reference {exact:e}, relative error {rel:e}");
+            }
+        }
+    }
+    eprintln!("{model_name}: worst relative error {worst:e} (norm-wise on u': {worst_norm:e}) over {} cases", parsed.len());
+    worst
+}

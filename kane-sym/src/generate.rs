@@ -177,4 +177,17 @@ pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// The zoo models kane-runtime compiles in.
-pub const RUNTIME_MODELS: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3"];
+pub const RUNTIME_MODELS: &[&str] = &[
+    "paper_ex1",
+    "paper_ex2",
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "pendulum_cart_1",
+    "pendulum_cart_2",
+    "pendulum_cart_3",
+    "pendulum_cart_5",
+    "pendulum_cart_10",
+    "pendulum_cart_20",
+];

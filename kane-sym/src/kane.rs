@@ -18,7 +18,7 @@
 use crate::error::{KaneError, Result};
 use crate::frame::{Frame, Frames};
 use crate::linsolve;
-use crate::simplify::simplify;
+use crate::simplify::{is_zero, simplify};
 use crate::substitute::substitute;
 use crate::symbols::Symbols;
 use crate::system::{Body, Constraint, Inertia, Kinematic, Load, Point, PointMotion, System};
@@ -473,6 +473,8 @@ impl KaneEquations {
             Inversion::Numeric => false,
         };
         let rhs = self.rhs();
+        // Without constraints Q u' = F - L holds exactly, so F^c = 0 identically (Eq. 96).
+        let unconstrained = n == p;
         if !symbolic {
             let constraint_forces: Vec<Atom> = (0..n)
                 .map(|r| {
@@ -486,7 +488,7 @@ impl KaneEquations {
             // Factored entries share their common parts (sums of masses, lengths) in the DAG.
             let t = self.t_matrix().iter().map(|r| r.iter().map(factored).collect()).collect();
             let rhs = rhs.iter().map(factored).collect();
-            let constraint_forces = constraint_forces.iter().map(factored).collect();
+            let constraint_forces = if unconstrained { vec![Atom::num(0); n] } else { constraint_forces.iter().map(factored).collect() };
             return Ok(Solution { u_dot: Accelerations::Linear { t, rhs }, constraint_forces, compact: None });
         }
         // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
@@ -567,6 +569,9 @@ impl KaneEquations {
         // to exact zeros.
         let fc: Vec<Atom> = (0..n)
             .map(|r| {
+                if unconstrained {
+                    return Atom::num(0);
+                }
                 let mut e = -&fl[r];
                 for s in 0..n {
                     e = e + &qm[r][s] * &ud[s];
@@ -582,7 +587,10 @@ impl KaneEquations {
         }
         let full = |e: &Atom| simplify(&substitute(e, &def_map));
         let u_dot = Accelerations::Explicit(ud.iter().map(full).collect());
-        let constraint_forces = fc.iter().map(full).collect();
+        let constraint_forces: Vec<Atom> = fc.iter().map(full).collect();
+        // A force that is identically zero (the knife edge does no work on the heading speed)
+        // is emitted as an exact zero, not as a sum that cancels to rounding.
+        let fc = fc.into_iter().zip(&constraint_forces).map(|(c, f)| if is_zero(f) { Atom::num(0) } else { c }).collect();
         Ok(Solution { u_dot, constraint_forces, compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc }) })
     }
 }

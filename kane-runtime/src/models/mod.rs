@@ -1,7 +1,7 @@
-//! Models compiled into the runtime: the paper's three examples.
+//! Models compiled into the runtime: the paper's examples and the zoo's classics.
 //!
-//! The `paper_*.rs` files are generated (see their first line for the command) and committed;
-//! `cargo test` fails when they are stale. Do not edit them by hand.
+//! Every file but this one is generated (see its first line for the command) and committed;
+//! `cargo test` fails when one is stale. Do not edit them by hand.
 
 use crate::Model;
 
@@ -11,9 +11,40 @@ pub mod paper_ex1;
 pub mod paper_ex2;
 /// Paper Example 3: particle on an elliptic wire pulled by a spring (holonomic).
 pub mod paper_ex3;
+/// Planar four-bar linkage with point masses at the moving joints (two loop closures).
+pub mod four_bar;
+/// Chaplygin sleigh: a knife edge on the plane (nonholonomic).
+pub mod chaplygin_sleigh;
+/// Uniform thin disc rolling without slip (nonholonomic, 3D rigid body).
+pub mod rolling_disc;
+/// Cart with a 1-link pendulum (the cart-pole).
+pub mod pendulum_cart_1;
+/// Cart with a 2-link pendulum.
+pub mod pendulum_cart_2;
+/// Cart with a 3-link pendulum.
+pub mod pendulum_cart_3;
+/// Cart with a 5-link pendulum.
+pub mod pendulum_cart_5;
+/// Cart with a 10-link pendulum.
+pub mod pendulum_cart_10;
+/// Cart with a 20-link pendulum.
+pub mod pendulum_cart_20;
 
 /// Every compiled-in model.
-pub const ALL: &[&dyn Model] = &[&paper_ex1::Model, &paper_ex2::Model, &paper_ex3::Model];
+pub const ALL: &[&dyn Model] = &[
+    &paper_ex1::Model,
+    &paper_ex2::Model,
+    &paper_ex3::Model,
+    &four_bar::Model,
+    &chaplygin_sleigh::Model,
+    &rolling_disc::Model,
+    &pendulum_cart_1::Model,
+    &pendulum_cart_2::Model,
+    &pendulum_cart_3::Model,
+    &pendulum_cart_5::Model,
+    &pendulum_cart_10::Model,
+    &pendulum_cart_20::Model,
+];
 
 /// The compiled-in model called `name`.
 pub fn by_name(name: &str) -> Option<&'static dyn Model> {

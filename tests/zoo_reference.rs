@@ -1,0 +1,122 @@
+//! The zoo's compiled models against independent formulations in 60-digit arithmetic
+//! (`reference/zoo_reference.py`): d'Alembert with hand-written kinematics for the pendulum on
+//! a cart, Lagrange multipliers for the four-bar and the sleigh, Newton–Euler with the contact
+//! force as an unknown for the rolling disc.
+//!
+//! States satisfy the constraints (dependent speeds from the velocity constraints, the
+//! four-bar closed), because the multiplier and Newton–Euler forms coincide with the
+//! acceleration form only there. Tolerance 1e-12 relative, the product's target: each output
+//! is at most a few thousand operations on O(1) values (rounding ~1e-13 at worst), and
+//! the states avoid the toggle positions where the equations are ill-conditioned.
+
+use kane_tests::{Metric, Rng, compare_with_reference, compare_with_reference_by};
+use serde_json::{Value, json};
+
+fn pendulum_cases(n: usize, count: usize, rng: &mut Rng) -> Value {
+    let cases: Vec<Value> = (0..count)
+        .map(|_| {
+            let mut q = serde_json::Map::new();
+            let mut u = serde_json::Map::new();
+            let mut p = serde_json::Map::new();
+            for i in 0..=n {
+                q.insert(format!("q{i}"), json!(rng.range(-3.0, 3.0)));
+                u.insert(format!("u{i}"), json!(rng.range(-2.0, 2.0)));
+                p.insert(format!("m{i}"), json!(rng.range(0.5, 2.0)));
+                if i > 0 {
+                    p.insert(format!("l{i}"), json!(rng.range(0.5, 1.5)));
+                }
+            }
+            p.insert("g".into(), json!(9.81));
+            json!({"q": q, "u": u, "params": p, "inputs": {"F": rng.range(-5.0, 5.0)}})
+        })
+        .collect();
+    json!({"model": format!("pendulum_cart_{n}"), "cases": cases})
+}
+
+/// A closed four-bar: pick the crank angle, then solve the loop for the coupler and rocker.
+fn four_bar_cases(count: usize, rng: &mut Rng) -> Value {
+    let mut cases = Vec::new();
+    while cases.len() < count {
+        let (la, lb, lc, ln) = (rng.range(0.5, 1.0), rng.range(1.5, 2.5), rng.range(1.2, 2.0), rng.range(1.5, 2.5));
+        let q1: f64 = rng.range(-3.1, 3.1);
+        // The rocker end (ln + lc cos q3, lc sin q3) is at distance lb from the crank end.
+        let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
+        let d = (ax * ax + ay * ay).sqrt();
+        let cos_beta = (lc * lc + d * d - lb * lb) / (2.0 * lc * d);
+        if !(cos_beta.abs() < 0.95) {
+            continue; // not assemblable here, or too near a toggle position
+        }
+        let q3 = ay.atan2(ax) + cos_beta.acos();
+        let (bx, by) = (ln + lc * q3.cos() - la * q1.cos(), lc * q3.sin() - la * q1.sin());
+        let q2 = by.atan2(bx);
+        // Velocities: Phi_I u1 + Phi_D [u2 u3] = 0.
+        let u1 = rng.range(-2.0, 2.0);
+        let (a11, a12, a21, a22) = (-lb * q2.sin(), lc * q3.sin(), lb * q2.cos(), -lc * q3.cos());
+        let (r1, r2) = (la * q1.sin() * u1, -la * q1.cos() * u1);
+        let det = a11 * a22 - a12 * a21;
+        if det.abs() < 0.2 {
+            continue;
+        }
+        let (u2, u3) = ((r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det);
+        cases.push(json!({"q": {"q1": q1, "q2": q2, "q3": q3}, "u": {"u1": u1, "u2": u2, "u3": u3},
+            "params": {"la": la, "lb": lb, "lc": lc, "ln": ln, "m1": rng.range(0.5, 2.0), "m2": rng.range(0.5, 2.0), "g": 9.81}}));
+    }
+    json!({"model": "four_bar", "cases": cases})
+}
+
+fn sleigh_cases(count: usize, rng: &mut Rng) -> Value {
+    let cases: Vec<Value> = (0..count)
+        .map(|_| {
+            // Headings away from +-90 degrees, where u2 = tan(theta) u1 is unbounded.
+            let th = rng.range(-1.2, 1.2) + if rng.next() < 0.5 { 0.0 } else { std::f64::consts::PI };
+            let u1 = rng.range(-2.0, 2.0);
+            json!({"q": {"x": rng.range(-2.0, 2.0), "y": rng.range(-2.0, 2.0), "theta": th},
+                   "u": {"u1": u1, "u2": th.tan() * u1, "u3": rng.range(-2.0, 2.0)},
+                   "params": {"m": rng.range(0.5, 3.0), "I": rng.range(0.1, 1.0), "a": rng.range(0.1, 1.0)}})
+        })
+        .collect();
+    json!({"model": "chaplygin_sleigh", "cases": cases})
+}
+
+fn disc_cases(count: usize, rng: &mut Rng) -> Value {
+    let cases: Vec<Value> = (0..count)
+        .map(|_| {
+            let (q1, r) = (rng.range(-3.0, 3.0), rng.range(0.2, 1.0));
+            let u3 = rng.range(-3.0, 3.0);
+            json!({"q": {"q1": q1, "q2": rng.range(-1.2, 1.2), "q3": rng.range(-3.0, 3.0), "q4": rng.range(-2.0, 2.0), "q5": rng.range(-2.0, 2.0)},
+                   "u": {"u1": rng.range(-2.0, 2.0), "u2": rng.range(-2.0, 2.0), "u3": u3, "u4": r * u3 * q1.cos(), "u5": r * u3 * q1.sin()},
+                   "params": {"m": rng.range(0.5, 3.0), "r": r, "g": 9.81}})
+        })
+        .collect();
+    json!({"model": "rolling_disc", "cases": cases})
+}
+
+/// n = 1, 2 are closed forms (component-wise); from n = 3 the generated code solves
+/// `T u' = rhs` numerically (norm-wise; measured component-wise the worst is 2e-12 at n = 3 and
+/// 1.7e-11 at n = 20, on small components made by cancellation; norm-wise 4e-15 .. 6e-14).
+#[test]
+fn pendulum_on_a_cart_matches_dalembert() {
+    for (n, seed) in [(1, 11u64), (2, 12), (3, 13), (5, 15), (10, 20), (20, 30)] {
+        let count = if n >= 10 { 30 } else { 100 };
+        let closed_form = n + 1 <= kane_sym::Inversion::AUTO_MAX_DOF;
+        let metric = if closed_form { Metric::Componentwise } else { Metric::Normwise };
+        let doc = pendulum_cases(n, count, &mut Rng(0x5DEECE66D ^ seed));
+        compare_with_reference_by(&format!("pendulum_cart_{n}"), &doc, "zoo_reference.py", 1e-12, metric);
+    }
+}
+
+#[test]
+fn four_bar_matches_lagrange_multipliers() {
+    compare_with_reference("four_bar", &four_bar_cases(100, &mut Rng(0xA5A5_1234)), "zoo_reference.py", 1e-12);
+}
+
+#[test]
+fn chaplygin_sleigh_matches_lagrange_multipliers() {
+    compare_with_reference("chaplygin_sleigh", &sleigh_cases(100, &mut Rng(0xC0FFEE)), "zoo_reference.py", 1e-12);
+}
+
+#[test]
+fn rolling_disc_matches_newton_euler() {
+    compare_with_reference("rolling_disc", &disc_cases(100, &mut Rng(0xD15C)), "zoo_reference.py", 1e-12);
+}
+
