@@ -87,3 +87,46 @@ fn singular_configuration_is_an_error_not_garbage() {
     assert!(matches!(err, SimError::Eval { error: kane_runtime::EvalError::NonFinite { .. }, .. }), "{err:?}");
 }
 
+
+/// The Chaplygin sleigh passes theta = 90°, where its default partition (u2 = tan(theta) u1)
+/// is singular, by switching to u1 dependent. Its forward speed v (velocity of the knife edge
+/// along the body axis) has the closed form v(t) = V tanh(kappa t + atanh(v0 / V)), with
+/// V = sqrt(2E/m) and kappa = a m V / (I + m a^2), from m v' = m a w^2 and energy conservation.
+#[test]
+fn chaplygin_sleigh_passes_ninety_degrees_and_follows_its_closed_form() {
+    let partitioned = kane_runtime::Partitioned::new(models::CHAPLYGIN_SLEIGH_PARTITIONS).unwrap();
+    let (m, inertia, a) = (1.5, 0.4, 0.3);
+    let (th0, w0, v0): (f64, f64, f64) = (1.2, 2.0, 0.2);
+    let (u1, u2) = (v0 * th0.cos(), v0 * th0.sin());
+    let sim = Simulation {
+        params: vec![m, inertia, a],
+        inputs: vec![],
+        q0: vec![0.0, 0.0, th0],
+        u0: vec![u1, w0, u2], // u order of the default partition: u1, u3, u2
+        t0: 0.0,
+        t_end: 3.0,
+        samples: 61,
+        method: Method::Dopri5 { rtol: 1e-11, atol: 1e-13 },
+    };
+    let rec = simulate(&partitioned, &sim, &|_, _| {}).unwrap();
+    let j = inertia + m * a * a;
+    let energy = 0.5 * m * v0 * v0 + 0.5 * j * w0 * w0;
+    let vmax = (2.0 * energy / m).sqrt();
+    let kappa = a * m * vmax / j;
+    let mut worst = 0.0f64;
+    for (t, (q, u)) in rec.t.iter().zip(rec.q.iter().zip(&rec.u)) {
+        let th = q[2];
+        let v = u[0] * th.cos() + u[2] * th.sin();
+        let exact = vmax * (kappa * t + (v0 / vmax).atanh()).tanh();
+        worst = worst.max((v - exact).abs());
+    }
+    let theta_end = rec.q.last().unwrap()[2];
+    eprintln!("sleigh: theta {th0} -> {theta_end:.4} rad, worst |v - v_exact| = {worst:e}, {} rhs calls", rec.rhs_calls);
+    assert!(theta_end > std::f64::consts::FRAC_PI_2 + 0.3, "the run must pass 90 degrees (ended at {theta_end})");
+    // Local tolerance 1e-11 over ~500 steps: the global error stays within 1e-8 of V ~ 1.
+    assert!(worst < 1e-8, "forward speed error {worst:e}");
+    // Without switching, the default partition cannot pass: its A = tan(theta) blows up.
+    let single = simulate(models::by_name("chaplygin_sleigh").unwrap(), &sim, &|_, _| {});
+    eprintln!("sleigh, single partition: {:?}", single.as_ref().map(|r| r.q.last().unwrap()[2]));
+    assert!(matches!(single, Err(SimError::Eval { .. } | SimError::StepTooSmall { .. })), "the single partition should fail at 90 degrees");
+}

@@ -48,6 +48,10 @@ pub struct Equations {
     /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed, written in
     /// terms of the accelerations (`VarKind::Acceleration`) so `u'` is never recomputed.
     pub constraint_forces: Option<Vec<NodeId>>,
+    /// `A` of `u_D = A u_I + B`, row-major `(n - p) × p`: its size tells how well the
+    /// partition into independent and dependent speeds suits the configuration (it grows
+    /// without bound at a toggle position).
+    pub constraint_matrix: Vec<NodeId>,
     /// Configuration constraints `f(q, t)` (zero on the motion).
     pub residual_position: Vec<NodeId>,
     /// Velocity-level residuals `u_D - A u_I - B` (zero on the motion).

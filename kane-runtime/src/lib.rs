@@ -10,14 +10,21 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+#[cfg(feature = "std")]
+extern crate std;
+
 mod model;
 pub mod models;
 
 #[cfg(feature = "std")]
 pub mod integrate;
 #[cfg(feature = "std")]
+mod partition;
+#[cfg(feature = "std")]
 mod simulate;
 
 pub use model::{EvalError, Model, Output, Uses};
+#[cfg(feature = "std")]
+pub use partition::Partitioned;
 #[cfg(feature = "std")]
 pub use simulate::{Method, Record, SimError, Simulation, simulate};

@@ -63,6 +63,8 @@ pub enum Output {
     ResidualPosition,
     /// Velocity-constraint residuals.
     ResidualVelocity,
+    /// The constraint matrix `A`.
+    ConstraintMatrix,
 }
 
 /// Which parameters and inputs (indices) an output reads.
@@ -104,6 +106,8 @@ pub trait Model {
     /// `F^c = -F + Q u' + L`, given `u'`.
     #[allow(clippy::too_many_arguments)]
     fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    /// `A` of `u_D = A u_I + B`, row-major `(n - p) × p`.
+    fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// Configuration-constraint residuals.
     fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// Velocity-constraint residuals `u_D - A u_I - B`.

@@ -165,7 +165,7 @@ pub fn runtime_model_options() -> Options {
 pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut changed = Vec::new();
     for name in RUNTIME_MODELS {
-        let system = crate::models::by_name(name).expect("runtime models are zoo models")?;
+        let system = crate::models::by_module_name(name).expect("runtime models are zoo models")?;
         let g = derive_and_emit(&system, &runtime_model_options())?;
         let path = dir.join(format!("{name}.rs"));
         if std::fs::read_to_string(&path).ok().as_deref() != Some(g.source.as_str()) {
@@ -182,7 +182,10 @@ pub const RUNTIME_MODELS: &[&str] = &[
     "paper_ex2",
     "paper_ex3",
     "four_bar",
+    "four_bar_dep_u1_u3",
+    "four_bar_dep_u1_u2",
     "chaplygin_sleigh",
+    "chaplygin_sleigh_dep_u1",
     "rolling_disc",
     "pendulum_cart_1",
     "pendulum_cart_2",

@@ -162,6 +162,8 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
             (kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }, fc)
         }
     };
+    let a_flat: Vec<Atom> = eqs.a.iter().flatten().cloned().collect();
+    let constraint_matrix = l.all(&a_flat)?;
     let residual_position = l.all(&eqs.position_residuals)?;
     let residual_velocity = l.all(&eqs.velocity_residuals)?;
     Ok(Equations {
@@ -176,6 +178,7 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
         q_dot,
         u_dot,
         constraint_forces,
+        constraint_matrix,
         residual_position,
         residual_velocity,
     })

@@ -184,6 +184,36 @@ impl System {
         Ok(Atom::var(s))
     }
 
+    /// Choose which speeds are dependent (by name), replacing the choice made at declaration.
+    /// Deriving the same system under several choices gives the partitions a runtime can
+    /// switch between at toggle positions.
+    pub fn set_dependent_speeds(&mut self, names: &[&str]) -> Result<()> {
+        let mut dep = Vec::new();
+        for n in names {
+            let i = self
+                .symbols
+                .speeds
+                .iter()
+                .position(|(s, _)| s == n)
+                .ok_or_else(|| KaneError::Undefined(format!("`{n}` is not a speed of `{}`", self.name)))?;
+            if dep.contains(&i) {
+                return Err(KaneError::DuplicateName((*n).into()));
+            }
+            dep.push(i);
+        }
+        self.dependent = dep;
+        Ok(())
+    }
+
+    /// Rename the model (the generated module), keeping its symbols.
+    pub fn rename(&mut self, name: &str) -> Result<()> {
+        if !name.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(KaneError::BadName(name.into()));
+        }
+        self.name = name.into();
+        Ok(())
+    }
+
     /// Declare a constant parameter.
     pub fn parameter(&mut self, name: &str) -> Result<Atom> {
         Ok(Atom::var(self.symbols.add_parameter(name)?))

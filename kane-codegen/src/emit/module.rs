@@ -142,7 +142,7 @@ fn docs(text: &str) -> TokenStream {
 ///     coordinates: vec!["x".into()], speeds: vec!["v".into()], n_independent: 1,
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]),
-///     constraint_forces: None, residual_position: vec![], residual_velocity: vec![],
+///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -444,6 +444,32 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("constraint_forces", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    // The constraint matrix A (partition conditioning).
+    {
+        let (nd, ni) = (nu - eqs.n_independent, eqs.n_independent);
+        if eqs.constraint_matrix.len() != nd * ni {
+            return Err(EmitError::Shape(format!("A has {} entries for {nd} x {ni}", eqs.constraint_matrix.len())));
+        }
+        let f = func(&eqs.constraint_matrix)?;
+        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let names: Vec<String> = (0..nd * ni).map(|k| format!("A[{}][{}]", k / ni.max(1), k % ni.max(1))).collect();
+        let d = docs(&format!(
+            "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed). Its entries grow without bound near a toggle position of this choice of\nindependent speeds; a runtime can switch to a better-conditioned partition.\n\n{}{args_doc}",
+            doc_list(eqs, &eqs.constraint_matrix, &names)
+        ));
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn constraint_matrix(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT]) -> Result<(), EvalError> {
+                #lets
+                #assign
+                check_finite(out, "constraint_matrix")
+            }
+        });
+        counts.push(("constraint_matrix", f.body.counts.clone()));
+        uses.push(("constraint_matrix", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+    }
+
     // Residuals.
     for (fname, roots, what, sig) in [
         ("residual_position", &eqs.residual_position, "Configuration-constraint residuals `f(q, t)`: zero on an exact motion.", false),
@@ -560,6 +586,9 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             }
             fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 #fc_body
+            }
+            fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                constraint_matrix(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
             }
             fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 residual_position(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)

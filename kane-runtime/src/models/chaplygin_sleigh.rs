@@ -4,6 +4,7 @@
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 18 adds, 82 muls, 6 divs, 1 cos, 1 sin (108 total)
 //   constraint_forces: 18 adds, 81 muls, 5 divs, 1 cos, 1 sin (106 total)
+//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
 
@@ -201,6 +202,33 @@ pub fn constraint_forces(
     check_finite(out, "constraint_forces")
 }
 
+/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
+/// speed). Its entries grow without bound near a toggle position of this choice of
+/// independent speeds; a runtime can switch to a better-conditioned partition.
+///
+/// - `A[0][0] = sin(theta)/cos(theta)`
+/// - `A[0][1] = 0`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn constraint_matrix(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
+) -> Result<(), EvalError> {
+    let theta = q[2];
+    out[0] = ::libm::sin(theta) / ::libm::cos(theta);
+    out[1] = 0.0;
+    check_finite(out, "constraint_matrix")
+}
+
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
 /// (none)
@@ -266,6 +294,12 @@ pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_forces`] reads.
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
@@ -353,6 +387,12 @@ impl crate::Model for Model {
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
+                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                }
+            }
             crate::Output::ResidualPosition => {
                 crate::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
@@ -418,6 +458,22 @@ impl crate::Model for Model {
             fixed(q, "q")?,
             fixed(u, "u")?,
             fixed(u_dot, "u_dot")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn constraint_matrix(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        constraint_matrix(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -4,6 +4,7 @@
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 46 adds, 175 muls, 7 divs, 4 cos, 4 sin (236 total)
 //   constraint_forces: 31 adds, 150 muls, 4 divs, 4 cos, 4 sin (193 total)
+//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 
@@ -248,6 +249,45 @@ pub fn constraint_forces(
     check_finite(out, "constraint_forces")
 }
 
+/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
+/// speed). Its entries grow without bound near a toggle position of this choice of
+/// independent speeds; a runtime can switch to a better-conditioned partition.
+///
+/// - `A[0][0] = -(la*cos(q3)*sin(q1) - la*sin(q3)*cos(q1))/(lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
+/// - `A[1][0] = (-la*cos(q2)*sin(q1) + la*sin(q2)*cos(q1))/(lc*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn constraint_matrix(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    let k0 = ::libm::sin(q1);
+    let k1 = ::libm::cos(q3);
+    let k2 = ::libm::sin(q3);
+    let k3 = ::libm::cos(q1);
+    let k4 = ::libm::sin(q2);
+    let k5 = ::libm::cos(q2);
+    let k6 = k1 * k4 - k5 * k2;
+    out[0] = -(la * k1 * k0 - la * k2 * k3) / (lb * k6);
+    out[1] = (-(la * k5 * k0) + la * k4 * k3) / (lc * k6);
+    check_finite(out, "constraint_matrix")
+}
+
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
 /// - `residual_position[0] = -ln + lb*cos(q2) - lc*cos(q3) + la*cos(q1)`
@@ -340,6 +380,12 @@ pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 /// Indices of the inputs [`constraint_forces`] reads.
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [0, 1, 2];
+
+/// Indices of the inputs [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
+
 /// Indices of the parameters [`residual_position`] reads.
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
@@ -426,6 +472,12 @@ impl crate::Model for Model {
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
+                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                }
+            }
             crate::Output::ResidualPosition => {
                 crate::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
@@ -491,6 +543,22 @@ impl crate::Model for Model {
             fixed(q, "q")?,
             fixed(u, "u")?,
             fixed(u_dot, "u_dot")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn constraint_matrix(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        constraint_matrix(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

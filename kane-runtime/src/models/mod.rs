@@ -13,8 +13,14 @@ pub mod paper_ex2;
 pub mod paper_ex3;
 /// Planar four-bar linkage with point masses at the moving joints (two loop closures).
 pub mod four_bar;
+/// The four-bar with `u2` independent (for passing toggle positions of the crank).
+pub mod four_bar_dep_u1_u3;
+/// The four-bar with `u3` independent.
+pub mod four_bar_dep_u1_u2;
 /// Chaplygin sleigh: a knife edge on the plane (nonholonomic).
 pub mod chaplygin_sleigh;
+/// The sleigh with `u1` dependent (regular at `theta = ±90°`).
+pub mod chaplygin_sleigh_dep_u1;
 /// Uniform thin disc rolling without slip (nonholonomic, 3D rigid body).
 pub mod rolling_disc;
 /// Cart with a 1-link pendulum (the cart-pole).
@@ -36,7 +42,10 @@ pub const ALL: &[&dyn Model] = &[
     &paper_ex2::Model,
     &paper_ex3::Model,
     &four_bar::Model,
+    &four_bar_dep_u1_u3::Model,
+    &four_bar_dep_u1_u2::Model,
     &chaplygin_sleigh::Model,
+    &chaplygin_sleigh_dep_u1::Model,
     &rolling_disc::Model,
     &pendulum_cart_1::Model,
     &pendulum_cart_2::Model,
@@ -45,6 +54,12 @@ pub const ALL: &[&dyn Model] = &[
     &pendulum_cart_10::Model,
     &pendulum_cart_20::Model,
 ];
+
+/// The partitions of the four-bar, for [`crate::Partitioned`].
+pub const FOUR_BAR_PARTITIONS: &[&dyn Model] = &[&four_bar::Model, &four_bar_dep_u1_u3::Model, &four_bar_dep_u1_u2::Model];
+
+/// The partitions of the Chaplygin sleigh, for [`crate::Partitioned`].
+pub const CHAPLYGIN_SLEIGH_PARTITIONS: &[&dyn Model] = &[&chaplygin_sleigh::Model, &chaplygin_sleigh_dep_u1::Model];
 
 /// The compiled-in model called `name`.
 pub fn by_name(name: &str) -> Option<&'static dyn Model> {

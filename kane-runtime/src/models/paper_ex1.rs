@@ -4,6 +4,7 @@
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
 //   u_dot: 11 adds, 32 muls, 7 divs, 1 cos, 1 sin (52 total)
 //   constraint_forces: 9 adds, 23 muls, 5 divs, 1 cos, 1 sin (39 total)
+//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
 
@@ -196,6 +197,33 @@ pub fn constraint_forces(
     check_finite(out, "constraint_forces")
 }
 
+/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
+/// speed). Its entries grow without bound near a toggle position of this choice of
+/// independent speeds; a runtime can switch to a better-conditioned partition.
+///
+/// - `A[0][0] = phi`
+/// - `A[0][1] = 0`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn constraint_matrix(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
+) -> Result<(), EvalError> {
+    let phi = q[2];
+    out[0] = phi;
+    out[1] = 0.0;
+    check_finite(out, "constraint_matrix")
+}
+
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
 /// - `residual_position[0] = r*phi - c`
@@ -264,6 +292,12 @@ pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`constraint_forces`] reads.
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 2] = [0, 2];
+
+/// Indices of the parameters [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 1] = [1];
@@ -351,6 +385,12 @@ impl crate::Model for Model {
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
+                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                }
+            }
             crate::Output::ResidualPosition => {
                 crate::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
@@ -416,6 +456,22 @@ impl crate::Model for Model {
             fixed(q, "q")?,
             fixed(u, "u")?,
             fixed(u_dot, "u_dot")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn constraint_matrix(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        constraint_matrix(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

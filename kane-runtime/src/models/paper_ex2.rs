@@ -4,6 +4,7 @@
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 6 adds, 10 muls, 3 divs (19 total)
 //   constraint_forces: 6 adds, 9 muls, 2 divs (17 total)
+//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 1 muls, 0 divs (3 total)
 
@@ -183,6 +184,33 @@ pub fn constraint_forces(
     check_finite(out, "constraint_forces")
 }
 
+/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
+/// speed). Its entries grow without bound near a toggle position of this choice of
+/// independent speeds; a runtime can switch to a better-conditioned partition.
+///
+/// - `A[0][0] = z`
+/// - `A[0][1] = 0`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn constraint_matrix(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
+) -> Result<(), EvalError> {
+    let z = q[2];
+    out[0] = z;
+    out[1] = 0.0;
+    check_finite(out, "constraint_matrix")
+}
+
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
 /// (none)
@@ -248,6 +276,12 @@ pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`constraint_forces`] reads.
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 3] = [0, 1, 4];
+
+/// Indices of the parameters [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
@@ -335,6 +369,12 @@ impl crate::Model for Model {
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
+                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                }
+            }
             crate::Output::ResidualPosition => {
                 crate::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
@@ -400,6 +440,22 @@ impl crate::Model for Model {
             fixed(q, "q")?,
             fixed(u, "u")?,
             fixed(u_dot, "u_dot")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn constraint_matrix(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        constraint_matrix(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

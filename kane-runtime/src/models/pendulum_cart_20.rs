@@ -4,6 +4,7 @@
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LU solve): 6960 adds, 16051 muls, 252 divs, 210 cos, 210 sin (23683 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
+//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 
@@ -782,215 +783,215 @@ pub fn linear_system(
     let k434 = m20 * l18 * l20 * ::libm::cos(k433);
     let k435 = q19 + k92;
     let k436 = m20 * l19 * l20 * ::libm::cos(k435);
-    let k437 = ::libm::cos(q1);
-    let k438 = ::libm::cos(q2);
-    let k439 = ::libm::cos(q3);
-    let k440 = ::libm::cos(q4);
-    let k441 = ::libm::cos(q5);
-    let k442 = ::libm::cos(q6);
-    let k443 = ::libm::cos(q7);
-    let k444 = ::libm::cos(q8);
-    let k445 = ::libm::cos(q9);
-    let k446 = ::libm::cos(q10);
-    let k447 = ::libm::cos(q11);
-    let k448 = ::libm::cos(q12);
-    let k449 = ::libm::cos(q13);
-    let k450 = ::libm::cos(q14);
-    let k451 = ::libm::cos(q15);
-    let k452 = ::libm::cos(q16);
-    let k453 = ::libm::cos(q17);
-    let k454 = ::libm::cos(q18);
-    let k455 = ::libm::cos(q19);
-    let k456 = ::libm::cos(q20);
-    let k457 = ::libm::sin(k39);
-    let k458 = ::libm::sin(k42);
-    let k459 = ::libm::sin(k45);
-    let k460 = ::libm::sin(k48);
-    let k461 = ::libm::sin(k51);
-    let k462 = ::libm::sin(k54);
-    let k463 = ::libm::sin(k57);
-    let k464 = ::libm::sin(k60);
-    let k465 = ::libm::sin(k63);
-    let k466 = ::libm::sin(k66);
-    let k467 = ::libm::sin(k69);
-    let k468 = ::libm::sin(k72);
-    let k469 = ::libm::sin(k75);
-    let k470 = ::libm::sin(k78);
-    let k471 = ::libm::sin(k81);
-    let k472 = ::libm::sin(k84);
-    let k473 = ::libm::sin(k87);
-    let k474 = ::libm::sin(k90);
-    let k475 = ::libm::sin(k93);
-    let k476 = ::libm::sin(k95);
-    let k477 = ::libm::sin(k97);
-    let k478 = ::libm::sin(k99);
-    let k479 = ::libm::sin(k101);
-    let k480 = ::libm::sin(k103);
-    let k481 = ::libm::sin(k105);
-    let k482 = ::libm::sin(k107);
-    let k483 = ::libm::sin(k109);
-    let k484 = ::libm::sin(k111);
-    let k485 = ::libm::sin(k113);
-    let k486 = ::libm::sin(k115);
-    let k487 = ::libm::sin(k117);
-    let k488 = ::libm::sin(k119);
-    let k489 = ::libm::sin(k121);
-    let k490 = ::libm::sin(k123);
-    let k491 = ::libm::sin(k125);
-    let k492 = ::libm::sin(k127);
-    let k493 = ::libm::sin(k129);
-    let k494 = ::libm::sin(k131);
-    let k495 = ::libm::sin(k133);
-    let k496 = ::libm::sin(k135);
-    let k497 = ::libm::sin(k137);
-    let k498 = ::libm::sin(k139);
-    let k499 = ::libm::sin(k141);
-    let k500 = ::libm::sin(k143);
-    let k501 = ::libm::sin(k145);
-    let k502 = ::libm::sin(k147);
-    let k503 = ::libm::sin(k149);
-    let k504 = ::libm::sin(k151);
-    let k505 = ::libm::sin(k153);
-    let k506 = ::libm::sin(k155);
-    let k507 = ::libm::sin(k157);
-    let k508 = ::libm::sin(k159);
-    let k509 = ::libm::sin(k161);
-    let k510 = ::libm::sin(k163);
-    let k511 = ::libm::sin(k165);
-    let k512 = ::libm::sin(k167);
-    let k513 = ::libm::sin(k169);
-    let k514 = ::libm::sin(k171);
-    let k515 = ::libm::sin(k173);
-    let k516 = ::libm::sin(k175);
-    let k517 = ::libm::sin(k177);
-    let k518 = ::libm::sin(k179);
-    let k519 = ::libm::sin(k181);
-    let k520 = ::libm::sin(k183);
-    let k521 = ::libm::sin(k185);
-    let k522 = ::libm::sin(k187);
-    let k523 = ::libm::sin(k189);
-    let k524 = ::libm::sin(k191);
-    let k525 = ::libm::sin(k193);
-    let k526 = ::libm::sin(k195);
-    let k527 = ::libm::sin(k197);
-    let k528 = ::libm::sin(k199);
-    let k529 = ::libm::sin(k201);
-    let k530 = ::libm::sin(k203);
-    let k531 = ::libm::sin(k205);
-    let k532 = ::libm::sin(k207);
-    let k533 = ::libm::sin(k209);
-    let k534 = ::libm::sin(k211);
-    let k535 = ::libm::sin(k213);
-    let k536 = ::libm::sin(k215);
-    let k537 = ::libm::sin(k217);
-    let k538 = ::libm::sin(k219);
-    let k539 = ::libm::sin(k221);
-    let k540 = ::libm::sin(k223);
-    let k541 = ::libm::sin(k225);
-    let k542 = ::libm::sin(k227);
-    let k543 = ::libm::sin(k229);
-    let k544 = ::libm::sin(k231);
-    let k545 = ::libm::sin(k233);
-    let k546 = ::libm::sin(k235);
-    let k547 = ::libm::sin(k237);
-    let k548 = ::libm::sin(k239);
-    let k549 = ::libm::sin(k241);
-    let k550 = ::libm::sin(k243);
-    let k551 = ::libm::sin(k245);
-    let k552 = ::libm::sin(k247);
-    let k553 = ::libm::sin(k249);
-    let k554 = ::libm::sin(k251);
-    let k555 = ::libm::sin(k253);
-    let k556 = ::libm::sin(k255);
-    let k557 = ::libm::sin(k257);
-    let k558 = ::libm::sin(k259);
-    let k559 = ::libm::sin(k261);
-    let k560 = ::libm::sin(k263);
-    let k561 = ::libm::sin(k265);
-    let k562 = ::libm::sin(k267);
-    let k563 = ::libm::sin(k269);
-    let k564 = ::libm::sin(k271);
-    let k565 = ::libm::sin(k273);
-    let k566 = ::libm::sin(k275);
-    let k567 = ::libm::sin(k277);
-    let k568 = ::libm::sin(k279);
-    let k569 = ::libm::sin(k281);
-    let k570 = ::libm::sin(k283);
-    let k571 = ::libm::sin(k285);
-    let k572 = ::libm::sin(k287);
-    let k573 = ::libm::sin(k289);
-    let k574 = ::libm::sin(k291);
-    let k575 = ::libm::sin(k293);
-    let k576 = ::libm::sin(k295);
-    let k577 = ::libm::sin(k297);
-    let k578 = ::libm::sin(k299);
-    let k579 = ::libm::sin(k301);
-    let k580 = ::libm::sin(k303);
-    let k581 = ::libm::sin(k305);
-    let k582 = ::libm::sin(k307);
-    let k583 = ::libm::sin(k309);
-    let k584 = ::libm::sin(k311);
-    let k585 = ::libm::sin(k313);
-    let k586 = ::libm::sin(k315);
-    let k587 = ::libm::sin(k317);
-    let k588 = ::libm::sin(k319);
-    let k589 = ::libm::sin(k321);
-    let k590 = ::libm::sin(k323);
-    let k591 = ::libm::sin(k325);
-    let k592 = ::libm::sin(k327);
-    let k593 = ::libm::sin(k329);
-    let k594 = ::libm::sin(k331);
-    let k595 = ::libm::sin(k333);
-    let k596 = ::libm::sin(k335);
-    let k597 = ::libm::sin(k337);
-    let k598 = ::libm::sin(k339);
-    let k599 = ::libm::sin(k341);
-    let k600 = ::libm::sin(k343);
-    let k601 = ::libm::sin(k345);
-    let k602 = ::libm::sin(k347);
-    let k603 = ::libm::sin(k349);
-    let k604 = ::libm::sin(k351);
-    let k605 = ::libm::sin(k353);
-    let k606 = ::libm::sin(k355);
-    let k607 = ::libm::sin(k357);
-    let k608 = ::libm::sin(k359);
-    let k609 = ::libm::sin(k361);
-    let k610 = ::libm::sin(k363);
-    let k611 = ::libm::sin(k365);
-    let k612 = ::libm::sin(k367);
-    let k613 = ::libm::sin(k369);
-    let k614 = ::libm::sin(k371);
-    let k615 = ::libm::sin(k373);
-    let k616 = ::libm::sin(k375);
-    let k617 = ::libm::sin(k377);
-    let k618 = ::libm::sin(k379);
-    let k619 = ::libm::sin(k381);
-    let k620 = ::libm::sin(k383);
-    let k621 = ::libm::sin(k385);
-    let k622 = ::libm::sin(k387);
-    let k623 = ::libm::sin(k389);
-    let k624 = ::libm::sin(k391);
-    let k625 = ::libm::sin(k393);
-    let k626 = ::libm::sin(k395);
-    let k627 = ::libm::sin(k397);
-    let k628 = ::libm::sin(k399);
-    let k629 = ::libm::sin(k401);
-    let k630 = ::libm::sin(k403);
-    let k631 = ::libm::sin(k405);
-    let k632 = ::libm::sin(k407);
-    let k633 = ::libm::sin(k409);
-    let k634 = ::libm::sin(k411);
-    let k635 = ::libm::sin(k413);
-    let k636 = ::libm::sin(k415);
-    let k637 = ::libm::sin(k417);
-    let k638 = ::libm::sin(k419);
-    let k639 = ::libm::sin(k421);
-    let k640 = ::libm::sin(k423);
-    let k641 = ::libm::sin(k425);
-    let k642 = ::libm::sin(k427);
-    let k643 = ::libm::sin(k429);
-    let k644 = ::libm::sin(k431);
-    let k645 = ::libm::sin(k433);
+    let k437 = ::libm::cos(q20);
+    let k438 = ::libm::cos(q1);
+    let k439 = ::libm::cos(q2);
+    let k440 = ::libm::cos(q3);
+    let k441 = ::libm::cos(q4);
+    let k442 = ::libm::cos(q5);
+    let k443 = ::libm::cos(q6);
+    let k444 = ::libm::cos(q7);
+    let k445 = ::libm::cos(q8);
+    let k446 = ::libm::cos(q9);
+    let k447 = ::libm::cos(q10);
+    let k448 = ::libm::cos(q11);
+    let k449 = ::libm::cos(q12);
+    let k450 = ::libm::cos(q13);
+    let k451 = ::libm::cos(q14);
+    let k452 = ::libm::cos(q15);
+    let k453 = ::libm::cos(q16);
+    let k454 = ::libm::cos(q17);
+    let k455 = ::libm::cos(q18);
+    let k456 = ::libm::cos(q19);
+    let k457 = ::libm::sin(k93);
+    let k458 = ::libm::sin(k39);
+    let k459 = ::libm::sin(k42);
+    let k460 = ::libm::sin(k45);
+    let k461 = ::libm::sin(k48);
+    let k462 = ::libm::sin(k51);
+    let k463 = ::libm::sin(k54);
+    let k464 = ::libm::sin(k57);
+    let k465 = ::libm::sin(k60);
+    let k466 = ::libm::sin(k63);
+    let k467 = ::libm::sin(k66);
+    let k468 = ::libm::sin(k69);
+    let k469 = ::libm::sin(k72);
+    let k470 = ::libm::sin(k75);
+    let k471 = ::libm::sin(k78);
+    let k472 = ::libm::sin(k81);
+    let k473 = ::libm::sin(k84);
+    let k474 = ::libm::sin(k87);
+    let k475 = ::libm::sin(k90);
+    let k476 = ::libm::sin(k129);
+    let k477 = ::libm::sin(k95);
+    let k478 = ::libm::sin(k97);
+    let k479 = ::libm::sin(k99);
+    let k480 = ::libm::sin(k101);
+    let k481 = ::libm::sin(k103);
+    let k482 = ::libm::sin(k105);
+    let k483 = ::libm::sin(k107);
+    let k484 = ::libm::sin(k109);
+    let k485 = ::libm::sin(k111);
+    let k486 = ::libm::sin(k113);
+    let k487 = ::libm::sin(k115);
+    let k488 = ::libm::sin(k117);
+    let k489 = ::libm::sin(k119);
+    let k490 = ::libm::sin(k121);
+    let k491 = ::libm::sin(k123);
+    let k492 = ::libm::sin(k125);
+    let k493 = ::libm::sin(k127);
+    let k494 = ::libm::sin(k163);
+    let k495 = ::libm::sin(k131);
+    let k496 = ::libm::sin(k133);
+    let k497 = ::libm::sin(k135);
+    let k498 = ::libm::sin(k137);
+    let k499 = ::libm::sin(k139);
+    let k500 = ::libm::sin(k141);
+    let k501 = ::libm::sin(k143);
+    let k502 = ::libm::sin(k145);
+    let k503 = ::libm::sin(k147);
+    let k504 = ::libm::sin(k149);
+    let k505 = ::libm::sin(k151);
+    let k506 = ::libm::sin(k153);
+    let k507 = ::libm::sin(k155);
+    let k508 = ::libm::sin(k157);
+    let k509 = ::libm::sin(k159);
+    let k510 = ::libm::sin(k161);
+    let k511 = ::libm::sin(k195);
+    let k512 = ::libm::sin(k165);
+    let k513 = ::libm::sin(k167);
+    let k514 = ::libm::sin(k169);
+    let k515 = ::libm::sin(k171);
+    let k516 = ::libm::sin(k173);
+    let k517 = ::libm::sin(k175);
+    let k518 = ::libm::sin(k177);
+    let k519 = ::libm::sin(k179);
+    let k520 = ::libm::sin(k181);
+    let k521 = ::libm::sin(k183);
+    let k522 = ::libm::sin(k185);
+    let k523 = ::libm::sin(k187);
+    let k524 = ::libm::sin(k189);
+    let k525 = ::libm::sin(k191);
+    let k526 = ::libm::sin(k193);
+    let k527 = ::libm::sin(k225);
+    let k528 = ::libm::sin(k197);
+    let k529 = ::libm::sin(k199);
+    let k530 = ::libm::sin(k201);
+    let k531 = ::libm::sin(k203);
+    let k532 = ::libm::sin(k205);
+    let k533 = ::libm::sin(k207);
+    let k534 = ::libm::sin(k209);
+    let k535 = ::libm::sin(k211);
+    let k536 = ::libm::sin(k213);
+    let k537 = ::libm::sin(k215);
+    let k538 = ::libm::sin(k217);
+    let k539 = ::libm::sin(k219);
+    let k540 = ::libm::sin(k221);
+    let k541 = ::libm::sin(k223);
+    let k542 = ::libm::sin(k253);
+    let k543 = ::libm::sin(k227);
+    let k544 = ::libm::sin(k229);
+    let k545 = ::libm::sin(k231);
+    let k546 = ::libm::sin(k233);
+    let k547 = ::libm::sin(k235);
+    let k548 = ::libm::sin(k237);
+    let k549 = ::libm::sin(k239);
+    let k550 = ::libm::sin(k241);
+    let k551 = ::libm::sin(k243);
+    let k552 = ::libm::sin(k245);
+    let k553 = ::libm::sin(k247);
+    let k554 = ::libm::sin(k249);
+    let k555 = ::libm::sin(k251);
+    let k556 = ::libm::sin(k279);
+    let k557 = ::libm::sin(k255);
+    let k558 = ::libm::sin(k257);
+    let k559 = ::libm::sin(k259);
+    let k560 = ::libm::sin(k261);
+    let k561 = ::libm::sin(k263);
+    let k562 = ::libm::sin(k265);
+    let k563 = ::libm::sin(k267);
+    let k564 = ::libm::sin(k269);
+    let k565 = ::libm::sin(k271);
+    let k566 = ::libm::sin(k273);
+    let k567 = ::libm::sin(k275);
+    let k568 = ::libm::sin(k277);
+    let k569 = ::libm::sin(k303);
+    let k570 = ::libm::sin(k281);
+    let k571 = ::libm::sin(k283);
+    let k572 = ::libm::sin(k285);
+    let k573 = ::libm::sin(k287);
+    let k574 = ::libm::sin(k289);
+    let k575 = ::libm::sin(k291);
+    let k576 = ::libm::sin(k293);
+    let k577 = ::libm::sin(k295);
+    let k578 = ::libm::sin(k297);
+    let k579 = ::libm::sin(k299);
+    let k580 = ::libm::sin(k301);
+    let k581 = ::libm::sin(k325);
+    let k582 = ::libm::sin(k305);
+    let k583 = ::libm::sin(k307);
+    let k584 = ::libm::sin(k309);
+    let k585 = ::libm::sin(k311);
+    let k586 = ::libm::sin(k313);
+    let k587 = ::libm::sin(k315);
+    let k588 = ::libm::sin(k317);
+    let k589 = ::libm::sin(k319);
+    let k590 = ::libm::sin(k321);
+    let k591 = ::libm::sin(k323);
+    let k592 = ::libm::sin(k345);
+    let k593 = ::libm::sin(k327);
+    let k594 = ::libm::sin(k329);
+    let k595 = ::libm::sin(k331);
+    let k596 = ::libm::sin(k333);
+    let k597 = ::libm::sin(k335);
+    let k598 = ::libm::sin(k337);
+    let k599 = ::libm::sin(k339);
+    let k600 = ::libm::sin(k341);
+    let k601 = ::libm::sin(k343);
+    let k602 = ::libm::sin(k363);
+    let k603 = ::libm::sin(k347);
+    let k604 = ::libm::sin(k349);
+    let k605 = ::libm::sin(k351);
+    let k606 = ::libm::sin(k353);
+    let k607 = ::libm::sin(k355);
+    let k608 = ::libm::sin(k357);
+    let k609 = ::libm::sin(k359);
+    let k610 = ::libm::sin(k361);
+    let k611 = ::libm::sin(k379);
+    let k612 = ::libm::sin(k365);
+    let k613 = ::libm::sin(k367);
+    let k614 = ::libm::sin(k369);
+    let k615 = ::libm::sin(k371);
+    let k616 = ::libm::sin(k373);
+    let k617 = ::libm::sin(k375);
+    let k618 = ::libm::sin(k377);
+    let k619 = ::libm::sin(k393);
+    let k620 = ::libm::sin(k381);
+    let k621 = ::libm::sin(k383);
+    let k622 = ::libm::sin(k385);
+    let k623 = ::libm::sin(k387);
+    let k624 = ::libm::sin(k389);
+    let k625 = ::libm::sin(k391);
+    let k626 = ::libm::sin(k405);
+    let k627 = ::libm::sin(k395);
+    let k628 = ::libm::sin(k397);
+    let k629 = ::libm::sin(k399);
+    let k630 = ::libm::sin(k401);
+    let k631 = ::libm::sin(k403);
+    let k632 = ::libm::sin(k415);
+    let k633 = ::libm::sin(k407);
+    let k634 = ::libm::sin(k409);
+    let k635 = ::libm::sin(k411);
+    let k636 = ::libm::sin(k413);
+    let k637 = ::libm::sin(k423);
+    let k638 = ::libm::sin(k417);
+    let k639 = ::libm::sin(k419);
+    let k640 = ::libm::sin(k421);
+    let k641 = ::libm::sin(k429);
+    let k642 = ::libm::sin(k425);
+    let k643 = ::libm::sin(k427);
+    let k644 = ::libm::sin(k433);
+    let k645 = ::libm::sin(k431);
     let k646 = ::libm::sin(k435);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
@@ -1434,1472 +1435,1472 @@ pub fn linear_system(
     t_matrix[20][18] = k434;
     t_matrix[20][19] = k436;
     t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = F + m20 * l12 * u12 * u12 * k448 + m17 * l7 * u7 * u7 * k443
-        + m17 * l10 * u10 * u10 * k446 + m4 * l4 * u4 * u4 * k440
-        + m14 * l9 * u9 * u9 * k445 + m19 * l17 * u17 * u17 * k453
-        + m11 * l1 * u1 * u1 * k437 + m17 * l8 * u8 * u8 * k444
-        + m11 * l3 * u3 * u3 * k439 + m18 * l16 * u16 * u16 * k452
-        + m12 * l2 * u2 * u2 * k438 + m19 * l14 * u14 * u14 * k450
-        + m3 * l3 * u3 * u3 * k439 + m19 * l10 * u10 * u10 * k446
-        + m2 * l1 * u1 * u1 * k437 + m6 * l3 * u3 * u3 * k439 + m19 * l8 * u8 * u8 * k444
-        + m16 * l2 * u2 * u2 * k438 + m14 * l13 * u13 * u13 * k449
-        + m1 * l1 * u1 * u1 * k437 + m5 * l1 * u1 * u1 * k437
-        + m20 * l10 * u10 * u10 * k446 + m12 * l8 * u8 * u8 * k444
-        + m16 * l13 * u13 * u13 * k449 + m10 * l1 * u1 * u1 * k437
-        + m12 * l11 * u11 * u11 * k447 + m13 * l6 * u6 * u6 * k442
-        + m15 * l6 * u6 * u6 * k442 + m6 * l2 * u2 * u2 * k438 + m5 * l4 * u4 * u4 * k440
-        + m16 * l7 * u7 * u7 * k443 + m17 * l1 * u1 * u1 * k437
-        + m20 * l18 * u18 * u18 * k454 + m7 * l3 * u3 * u3 * k439
-        + m16 * l4 * u4 * u4 * k440 + m10 * l6 * u6 * u6 * k442
-        + m19 * l6 * u6 * u6 * k442 + m3 * l1 * u1 * u1 * k437
-        + m11 * l5 * u5 * u5 * k441 + m15 * l5 * u5 * u5 * k441
-        + m10 * l9 * u9 * u9 * k445 + m18 * l18 * u18 * u18 * k454
-        + m15 * l11 * u11 * u11 * k447 + m8 * l6 * u6 * u6 * k442
-        + m20 * l15 * u15 * u15 * k451 + m16 * l16 * u16 * u16 * k452
-        + m9 * l4 * u4 * u4 * k440 + m14 * l1 * u1 * u1 * k437
-        + m14 * l14 * u14 * u14 * k450 + m8 * l5 * u5 * u5 * k441
-        + m9 * l8 * u8 * u8 * k444 + m18 * l13 * u13 * u13 * k449
-        + m12 * l12 * u12 * u12 * k448 + m14 * l2 * u2 * u2 * k438
-        + m8 * l2 * u2 * u2 * k438 + m15 * l1 * u1 * u1 * k437
-        + m14 * l10 * u10 * u10 * k446 + m16 * l15 * u15 * u15 * k451
-        + m20 * l5 * u5 * u5 * k441 + m15 * l9 * u9 * u9 * k445
-        + m16 * l8 * u8 * u8 * k444 + m10 * l2 * u2 * u2 * k438
-        + m15 * l15 * u15 * u15 * k451 + m17 * l17 * u17 * u17 * k453
-        + m17 * l15 * u15 * u15 * k451 + m8 * l3 * u3 * u3 * k439
-        + m19 * l3 * u3 * u3 * k439 + m5 * l2 * u2 * u2 * k438
-        + m17 * l4 * u4 * u4 * k440 + m8 * l1 * u1 * u1 * k437
-        + m20 * l14 * u14 * u14 * k450 + m18 * l5 * u5 * u5 * k441
-        + m18 * l6 * u6 * u6 * k442 + m16 * l14 * u14 * u14 * k450
-        + m19 * l2 * u2 * u2 * k438 + m17 * l12 * u12 * u12 * k448
-        + m19 * l1 * u1 * u1 * k437 + m7 * l7 * u7 * u7 * k443 + m7 * l5 * u5 * u5 * k441
-        + m7 * l1 * u1 * u1 * k437 + m18 * l11 * u11 * u11 * k447
-        + m17 * l3 * u3 * u3 * k439 + m11 * l10 * u10 * u10 * k446
-        + m14 * l5 * u5 * u5 * k441 + m13 * l7 * u7 * u7 * k443
-        + m15 * l10 * u10 * u10 * k446 + m4 * l3 * u3 * u3 * k439
-        + m4 * l1 * u1 * u1 * k437 + m17 * l11 * u11 * u11 * k447
-        + m16 * l1 * u1 * u1 * k437 + m17 * l9 * u9 * u9 * k445
-        + m19 * l15 * u15 * u15 * k451 + m18 * l17 * u17 * u17 * k453
-        + m20 * l3 * u3 * u3 * k439 + m12 * l5 * u5 * u5 * k441
-        + m12 * l7 * u7 * u7 * k443 + m20 * l11 * u11 * u11 * k447
-        + m15 * l13 * u13 * u13 * k449 + m8 * l7 * u7 * u7 * k443
-        + m13 * l11 * u11 * u11 * k447 + m15 * l3 * u3 * u3 * k439
-        + m16 * l9 * u9 * u9 * k445 + m7 * l4 * u4 * u4 * k440 + m7 * l6 * u6 * u6 * k442
-        + m17 * l5 * u5 * u5 * k441 + m15 * l2 * u2 * u2 * k438
-        + m17 * l13 * u13 * u13 * k449 + m18 * l10 * u10 * u10 * k446
-        + m14 * l6 * u6 * u6 * k442 + m18 * l2 * u2 * u2 * k438
-        + m6 * l4 * u4 * u4 * k440 + m20 * l6 * u6 * u6 * k442
-        + m11 * l8 * u8 * u8 * k444 + m17 * l6 * u6 * u6 * k442
-        + m20 * l8 * u8 * u8 * k444 + m18 * l7 * u7 * u7 * k443
-        + m4 * l2 * u2 * u2 * k438 + m5 * l5 * u5 * u5 * k441 + m12 * l1 * u1 * u1 * k437
-        + m18 * l3 * u3 * u3 * k439 + m20 * l1 * u1 * u1 * k437
-        + m14 * l3 * u3 * u3 * k439 + m20 * l13 * u13 * u13 * k449
-        + m15 * l8 * u8 * u8 * k444 + m10 * l5 * u5 * u5 * k441
-        + m10 * l7 * u7 * u7 * k443 + m19 * l12 * u12 * u12 * k448
-        + m2 * l2 * u2 * u2 * k438 + m6 * l5 * u5 * u5 * k441 + m18 * l9 * u9 * u9 * k445
-        + m14 * l4 * u4 * u4 * k440 + m14 * l8 * u8 * u8 * k444
-        + m13 * l13 * u13 * u13 * k449 + m13 * l9 * u9 * u9 * k445
-        + m19 * l19 * u19 * u19 * k455 + m11 * l6 * u6 * u6 * k442
-        + m20 * l19 * u19 * u19 * k455 + m19 * l5 * u5 * u5 * k441
-        + m18 * l8 * u8 * u8 * k444 + m10 * l4 * u4 * u4 * k440
-        + m11 * l9 * u9 * u9 * k445 + m13 * l1 * u1 * u1 * k437
-        + m16 * l6 * u6 * u6 * k442 + m9 * l6 * u6 * u6 * k442
-        + m20 * l16 * u16 * u16 * k452 + m9 * l5 * u5 * u5 * k441
-        + m18 * l12 * u12 * u12 * k448 + m13 * l3 * u3 * u3 * k439
-        + m9 * l2 * u2 * u2 * k438 + m6 * l6 * u6 * u6 * k442
-        + m15 * l12 * u12 * u12 * k448 + m13 * l8 * u8 * u8 * k444
-        + m20 * l2 * u2 * u2 * k438 + m11 * l2 * u2 * u2 * k438
-        + m12 * l6 * u6 * u6 * k442 + m18 * l1 * u1 * u1 * k437
-        + m16 * l3 * u3 * u3 * k439 + m13 * l5 * u5 * u5 * k441
-        + m17 * l14 * u14 * u14 * k450 + m9 * l3 * u3 * u3 * k439
-        + m20 * l9 * u9 * u9 * k445 + m11 * l7 * u7 * u7 * k443
-        + m8 * l4 * u4 * u4 * k440 + m18 * l14 * u14 * u14 * k450
-        + m8 * l8 * u8 * u8 * k444 + m9 * l1 * u1 * u1 * k437
-        + m16 * l11 * u11 * u11 * k447 + m19 * l9 * u9 * u9 * k445
-        + m11 * l4 * u4 * u4 * k440 + m12 * l4 * u4 * u4 * k440
-        + m16 * l12 * u12 * u12 * k448 + m12 * l10 * u10 * u10 * k446
-        + m14 * l12 * u12 * u12 * k448 + m6 * l1 * u1 * u1 * k437
-        + m19 * l11 * u11 * u11 * k447 + m16 * l5 * u5 * u5 * k441
-        + m17 * l16 * u16 * u16 * k452 + m14 * l7 * u7 * u7 * k443
-        + m3 * l2 * u2 * u2 * k438 + m19 * l13 * u13 * u13 * k449
-        + m9 * l9 * u9 * u9 * k445 + m13 * l10 * u10 * u10 * k446
-        + m10 * l8 * u8 * u8 * k444 + m10 * l3 * u3 * u3 * k439
-        + m18 * l15 * u15 * u15 * k451 + m20 * l17 * u17 * u17 * k453
-        + m20 * l20 * u20 * u20 * k456 + m13 * l12 * u12 * u12 * k448
-        + m12 * l9 * u9 * u9 * k445 + m11 * l11 * u11 * u11 * k447
-        + m16 * l10 * u10 * u10 * k446 + m20 * l7 * u7 * u7 * k443
-        + m9 * l7 * u7 * u7 * k443 + m13 * l4 * u4 * u4 * k440
-        + m19 * l16 * u16 * u16 * k452 + m13 * l2 * u2 * u2 * k438
-        + m5 * l3 * u3 * u3 * k439 + m18 * l4 * u4 * u4 * k440
-        + m15 * l14 * u14 * u14 * k450 + m15 * l7 * u7 * u7 * k443
-        + m10 * l10 * u10 * u10 * k446 + m14 * l11 * u11 * u11 * k447
-        + m19 * l18 * u18 * u18 * k454 + m19 * l4 * u4 * u4 * k440
-        + m19 * l7 * u7 * u7 * k443 + m7 * l2 * u2 * u2 * k438
-        + m20 * l4 * u4 * u4 * k440 + m17 * l2 * u2 * u2 * k438
-        + m15 * l4 * u4 * u4 * k440 + m12 * l3 * u3 * u3 * k439;
+    rhs[0] = F + m20 * l12 * u12 * u12 * k449 + m17 * l7 * u7 * u7 * k444
+        + m17 * l10 * u10 * u10 * k447 + m4 * l4 * u4 * u4 * k441
+        + m14 * l9 * u9 * u9 * k446 + m19 * l17 * u17 * u17 * k454
+        + m11 * l1 * u1 * u1 * k438 + m17 * l8 * u8 * u8 * k445
+        + m11 * l3 * u3 * u3 * k440 + m18 * l16 * u16 * u16 * k453
+        + m12 * l2 * u2 * u2 * k439 + m19 * l14 * u14 * u14 * k451
+        + m3 * l3 * u3 * u3 * k440 + m19 * l10 * u10 * u10 * k447
+        + m2 * l1 * u1 * u1 * k438 + m6 * l3 * u3 * u3 * k440 + m19 * l8 * u8 * u8 * k445
+        + m16 * l2 * u2 * u2 * k439 + m14 * l13 * u13 * u13 * k450
+        + m1 * l1 * u1 * u1 * k438 + m5 * l1 * u1 * u1 * k438
+        + m20 * l10 * u10 * u10 * k447 + m12 * l8 * u8 * u8 * k445
+        + m16 * l13 * u13 * u13 * k450 + m10 * l1 * u1 * u1 * k438
+        + m12 * l11 * u11 * u11 * k448 + m13 * l6 * u6 * u6 * k443
+        + m15 * l6 * u6 * u6 * k443 + m6 * l2 * u2 * u2 * k439 + m5 * l4 * u4 * u4 * k441
+        + m16 * l7 * u7 * u7 * k444 + m17 * l1 * u1 * u1 * k438
+        + m20 * l18 * u18 * u18 * k455 + m7 * l3 * u3 * u3 * k440
+        + m16 * l4 * u4 * u4 * k441 + m10 * l6 * u6 * u6 * k443
+        + m19 * l6 * u6 * u6 * k443 + m3 * l1 * u1 * u1 * k438
+        + m11 * l5 * u5 * u5 * k442 + m15 * l5 * u5 * u5 * k442
+        + m10 * l9 * u9 * u9 * k446 + m18 * l18 * u18 * u18 * k455
+        + m15 * l11 * u11 * u11 * k448 + m8 * l6 * u6 * u6 * k443
+        + m20 * l15 * u15 * u15 * k452 + m16 * l16 * u16 * u16 * k453
+        + m9 * l4 * u4 * u4 * k441 + m14 * l1 * u1 * u1 * k438
+        + m14 * l14 * u14 * u14 * k451 + m8 * l5 * u5 * u5 * k442
+        + m9 * l8 * u8 * u8 * k445 + m18 * l13 * u13 * u13 * k450
+        + m12 * l12 * u12 * u12 * k449 + m14 * l2 * u2 * u2 * k439
+        + m8 * l2 * u2 * u2 * k439 + m15 * l1 * u1 * u1 * k438
+        + m14 * l10 * u10 * u10 * k447 + m16 * l15 * u15 * u15 * k452
+        + m20 * l5 * u5 * u5 * k442 + m15 * l9 * u9 * u9 * k446
+        + m16 * l8 * u8 * u8 * k445 + m10 * l2 * u2 * u2 * k439
+        + m15 * l15 * u15 * u15 * k452 + m17 * l17 * u17 * u17 * k454
+        + m17 * l15 * u15 * u15 * k452 + m8 * l3 * u3 * u3 * k440
+        + m19 * l3 * u3 * u3 * k440 + m5 * l2 * u2 * u2 * k439
+        + m17 * l4 * u4 * u4 * k441 + m8 * l1 * u1 * u1 * k438
+        + m20 * l14 * u14 * u14 * k451 + m18 * l5 * u5 * u5 * k442
+        + m18 * l6 * u6 * u6 * k443 + m16 * l14 * u14 * u14 * k451
+        + m19 * l2 * u2 * u2 * k439 + m17 * l12 * u12 * u12 * k449
+        + m19 * l1 * u1 * u1 * k438 + m7 * l7 * u7 * u7 * k444 + m7 * l5 * u5 * u5 * k442
+        + m7 * l1 * u1 * u1 * k438 + m18 * l11 * u11 * u11 * k448
+        + m17 * l3 * u3 * u3 * k440 + m11 * l10 * u10 * u10 * k447
+        + m14 * l5 * u5 * u5 * k442 + m13 * l7 * u7 * u7 * k444
+        + m15 * l10 * u10 * u10 * k447 + m4 * l3 * u3 * u3 * k440
+        + m4 * l1 * u1 * u1 * k438 + m17 * l11 * u11 * u11 * k448
+        + m16 * l1 * u1 * u1 * k438 + m17 * l9 * u9 * u9 * k446
+        + m19 * l15 * u15 * u15 * k452 + m18 * l17 * u17 * u17 * k454
+        + m20 * l3 * u3 * u3 * k440 + m12 * l5 * u5 * u5 * k442
+        + m12 * l7 * u7 * u7 * k444 + m20 * l11 * u11 * u11 * k448
+        + m15 * l13 * u13 * u13 * k450 + m8 * l7 * u7 * u7 * k444
+        + m13 * l11 * u11 * u11 * k448 + m15 * l3 * u3 * u3 * k440
+        + m16 * l9 * u9 * u9 * k446 + m7 * l4 * u4 * u4 * k441 + m7 * l6 * u6 * u6 * k443
+        + m17 * l5 * u5 * u5 * k442 + m15 * l2 * u2 * u2 * k439
+        + m17 * l13 * u13 * u13 * k450 + m18 * l10 * u10 * u10 * k447
+        + m14 * l6 * u6 * u6 * k443 + m18 * l2 * u2 * u2 * k439
+        + m6 * l4 * u4 * u4 * k441 + m20 * l6 * u6 * u6 * k443
+        + m11 * l8 * u8 * u8 * k445 + m17 * l6 * u6 * u6 * k443
+        + m20 * l8 * u8 * u8 * k445 + m18 * l7 * u7 * u7 * k444
+        + m4 * l2 * u2 * u2 * k439 + m5 * l5 * u5 * u5 * k442 + m12 * l1 * u1 * u1 * k438
+        + m18 * l3 * u3 * u3 * k440 + m20 * l1 * u1 * u1 * k438
+        + m14 * l3 * u3 * u3 * k440 + m20 * l13 * u13 * u13 * k450
+        + m15 * l8 * u8 * u8 * k445 + m10 * l5 * u5 * u5 * k442
+        + m10 * l7 * u7 * u7 * k444 + m19 * l12 * u12 * u12 * k449
+        + m2 * l2 * u2 * u2 * k439 + m6 * l5 * u5 * u5 * k442 + m18 * l9 * u9 * u9 * k446
+        + m14 * l4 * u4 * u4 * k441 + m14 * l8 * u8 * u8 * k445
+        + m13 * l13 * u13 * u13 * k450 + m13 * l9 * u9 * u9 * k446
+        + m19 * l19 * u19 * u19 * k456 + m11 * l6 * u6 * u6 * k443
+        + m20 * l19 * u19 * u19 * k456 + m19 * l5 * u5 * u5 * k442
+        + m18 * l8 * u8 * u8 * k445 + m10 * l4 * u4 * u4 * k441
+        + m11 * l9 * u9 * u9 * k446 + m13 * l1 * u1 * u1 * k438
+        + m16 * l6 * u6 * u6 * k443 + m9 * l6 * u6 * u6 * k443
+        + m20 * l16 * u16 * u16 * k453 + m9 * l5 * u5 * u5 * k442
+        + m18 * l12 * u12 * u12 * k449 + m13 * l3 * u3 * u3 * k440
+        + m9 * l2 * u2 * u2 * k439 + m6 * l6 * u6 * u6 * k443
+        + m15 * l12 * u12 * u12 * k449 + m13 * l8 * u8 * u8 * k445
+        + m20 * l2 * u2 * u2 * k439 + m11 * l2 * u2 * u2 * k439
+        + m12 * l6 * u6 * u6 * k443 + m18 * l1 * u1 * u1 * k438
+        + m16 * l3 * u3 * u3 * k440 + m13 * l5 * u5 * u5 * k442
+        + m17 * l14 * u14 * u14 * k451 + m9 * l3 * u3 * u3 * k440
+        + m20 * l9 * u9 * u9 * k446 + m11 * l7 * u7 * u7 * k444
+        + m8 * l4 * u4 * u4 * k441 + m18 * l14 * u14 * u14 * k451
+        + m8 * l8 * u8 * u8 * k445 + m9 * l1 * u1 * u1 * k438
+        + m16 * l11 * u11 * u11 * k448 + m19 * l9 * u9 * u9 * k446
+        + m11 * l4 * u4 * u4 * k441 + m12 * l4 * u4 * u4 * k441
+        + m16 * l12 * u12 * u12 * k449 + m12 * l10 * u10 * u10 * k447
+        + m14 * l12 * u12 * u12 * k449 + m6 * l1 * u1 * u1 * k438
+        + m19 * l11 * u11 * u11 * k448 + m16 * l5 * u5 * u5 * k442
+        + m17 * l16 * u16 * u16 * k453 + m14 * l7 * u7 * u7 * k444
+        + m3 * l2 * u2 * u2 * k439 + m19 * l13 * u13 * u13 * k450
+        + m9 * l9 * u9 * u9 * k446 + m13 * l10 * u10 * u10 * k447
+        + m10 * l8 * u8 * u8 * k445 + m10 * l3 * u3 * u3 * k440
+        + m18 * l15 * u15 * u15 * k452 + m20 * l17 * u17 * u17 * k454
+        + m20 * l20 * u20 * u20 * k437 + m13 * l12 * u12 * u12 * k449
+        + m12 * l9 * u9 * u9 * k446 + m11 * l11 * u11 * u11 * k448
+        + m16 * l10 * u10 * u10 * k447 + m20 * l7 * u7 * u7 * k444
+        + m9 * l7 * u7 * u7 * k444 + m13 * l4 * u4 * u4 * k441
+        + m19 * l16 * u16 * u16 * k453 + m13 * l2 * u2 * u2 * k439
+        + m5 * l3 * u3 * u3 * k440 + m18 * l4 * u4 * u4 * k441
+        + m15 * l14 * u14 * u14 * k451 + m15 * l7 * u7 * u7 * k444
+        + m10 * l10 * u10 * u10 * k447 + m14 * l11 * u11 * u11 * k448
+        + m19 * l18 * u18 * u18 * k455 + m19 * l4 * u4 * u4 * k441
+        + m19 * l7 * u7 * u7 * k444 + m7 * l2 * u2 * u2 * k439
+        + m20 * l4 * u4 * u4 * k441 + m17 * l2 * u2 * u2 * k439
+        + m15 * l4 * u4 * u4 * k441 + m12 * l3 * u3 * u3 * k440;
     rhs[1] = -(l1
-        * (m18 * l7 * u7 * u7 * k462 + m12 * l4 * u4 * u4 * k459
-            + m16 * l13 * u13 * u13 * k468 + m15 * l7 * u7 * u7 * k462 + m6 * g * k437
-            + m15 * l12 * u12 * u12 * k467 + m5 * l5 * u5 * u5 * k460
-            + m15 * l15 * u15 * u15 * k470 + m7 * l4 * u4 * u4 * k459
-            + m16 * l9 * u9 * u9 * k464 + m20 * l11 * u11 * u11 * k466
-            + m18 * l11 * u11 * u11 * k466 + m5 * l4 * u4 * u4 * k459
-            + m9 * l7 * u7 * u7 * k462 + m13 * l13 * u13 * u13 * k468
-            + m17 * l13 * u13 * u13 * k468 + m12 * l7 * u7 * u7 * k462
-            + m18 * l2 * u2 * u2 * k457 + m1 * g * k437 + m14 * l11 * u11 * u11 * k466
-            + m5 * l2 * u2 * u2 * k457 + m3 * l3 * u3 * u3 * k458
-            + m20 * l3 * u3 * u3 * k458 + m20 * l20 * u20 * u20 * k475
-            + m5 * l3 * u3 * u3 * k458 + m14 * g * k437 + m7 * l6 * u6 * u6 * k461
-            + m20 * l15 * u15 * u15 * k470 + m17 * l17 * u17 * u17 * k472
-            + m17 * l3 * u3 * u3 * k458 + m16 * l15 * u15 * u15 * k470
-            + m16 * l11 * u11 * u11 * k466 + m11 * g * k437 + m8 * g * k437
-            + m2 * g * k437 + m9 * l5 * u5 * u5 * k460 + m16 * l12 * u12 * u12 * k467
-            + m14 * l7 * u7 * u7 * k462 + m4 * l4 * u4 * u4 * k459
-            + m19 * l10 * u10 * u10 * k465 + m18 * l6 * u6 * u6 * k461
-            + m19 * l17 * u17 * u17 * k472 + m14 * l14 * u14 * u14 * k469
-            + m12 * l8 * u8 * u8 * k463 + m20 * l18 * u18 * u18 * k473
-            + m19 * l19 * u19 * u19 * k474 + m15 * l14 * u14 * u14 * k469
-            + m9 * l9 * u9 * u9 * k464 + m13 * l8 * u8 * u8 * k463
-            + m7 * l5 * u5 * u5 * k460 + m15 * l9 * u9 * u9 * k464
-            + m15 * l3 * u3 * u3 * k458 + m20 * l8 * u8 * u8 * k463
-            + m10 * l3 * u3 * u3 * k458 + m2 * l2 * u2 * u2 * k457
-            + m17 * l11 * u11 * u11 * k466 + m14 * l12 * u12 * u12 * k467
-            + m10 * l9 * u9 * u9 * k464 + m20 * l13 * u13 * u13 * k468
-            + m19 * l18 * u18 * u18 * k473 + m19 * l16 * u16 * u16 * k471
-            + m19 * l8 * u8 * u8 * k463 + m13 * l9 * u9 * u9 * k464
-            + m17 * l4 * u4 * u4 * k459 + m19 * l12 * u12 * u12 * k467
-            + m19 * l6 * u6 * u6 * k461 + m17 * l5 * u5 * u5 * k460
-            + m19 * l7 * u7 * u7 * k462 + m9 * l2 * u2 * u2 * k457
-            + m18 * l10 * u10 * u10 * k465 + m20 * l14 * u14 * u14 * k469
-            + m16 * l8 * u8 * u8 * k463 + m18 * l5 * u5 * u5 * k460
-            + m14 * l4 * u4 * u4 * k459 + m11 * l10 * u10 * u10 * k465
-            + m19 * l5 * u5 * u5 * k460 + m8 * l4 * u4 * u4 * k459
-            + m13 * l4 * u4 * u4 * k459 + m9 * l6 * u6 * u6 * k461
-            + m18 * l3 * u3 * u3 * k458 + m6 * l5 * u5 * u5 * k460 + m17 * g * k437
-            + m8 * l3 * u3 * u3 * k458 + m14 * l8 * u8 * u8 * k463
-            + m12 * l12 * u12 * u12 * k467 + m19 * l2 * u2 * u2 * k457
-            + m18 * l15 * u15 * u15 * k470 + m12 * l10 * u10 * u10 * k465
-            + m18 * l4 * u4 * u4 * k459 + m14 * l6 * u6 * u6 * k461
-            + m18 * l13 * u13 * u13 * k468 + m12 * l11 * u11 * u11 * k466
-            + m9 * l8 * u8 * u8 * k463 + m10 * l6 * u6 * u6 * k461
-            + m6 * l2 * u2 * u2 * k457 + m20 * l9 * u9 * u9 * k464
-            + m11 * l3 * u3 * u3 * k458 + m10 * l4 * u4 * u4 * k459
-            + m19 * l3 * u3 * u3 * k458 + m15 * l4 * u4 * u4 * k459
-            + m16 * l14 * u14 * u14 * k469 + m10 * l10 * u10 * u10 * k465
-            + m16 * l10 * u10 * u10 * k465 + m17 * l15 * u15 * u15 * k470
-            + m12 * g * k437 + m14 * l5 * u5 * u5 * k460 + m20 * l4 * u4 * u4 * k459
-            + m17 * l16 * u16 * u16 * k471 + m15 * l8 * u8 * u8 * k463
-            + m18 * l17 * u17 * u17 * k472 + m19 * l14 * u14 * u14 * k469
-            + m4 * l3 * u3 * u3 * k458 + m13 * l5 * u5 * u5 * k460
-            + m15 * l5 * u5 * u5 * k460 + m13 * g * k437 + m10 * l5 * u5 * u5 * k460
-            + m17 * l7 * u7 * u7 * k462 + m15 * l2 * u2 * u2 * k457
-            + m17 * l9 * u9 * u9 * k464 + m13 * l6 * u6 * u6 * k461
-            + m16 * l16 * u16 * u16 * k471 + m19 * l11 * u11 * u11 * k466
-            + m18 * g * k437 + m8 * l7 * u7 * u7 * k462 + m13 * l11 * u11 * u11 * k466
-            + m18 * l9 * u9 * u9 * k464 + m3 * g * k437 + m11 * l4 * u4 * u4 * k459
-            + m16 * l2 * u2 * u2 * k457 + m7 * g * k437 + m10 * l7 * u7 * u7 * k462
-            + m15 * l13 * u13 * u13 * k468 + m20 * l6 * u6 * u6 * k461
-            + m15 * l10 * u10 * u10 * k465 + m11 * l5 * u5 * u5 * k460
-            + m16 * l6 * u6 * u6 * k461 + m19 * l9 * u9 * u9 * k464
-            + m17 * l6 * u6 * u6 * k461 + m15 * l11 * u11 * u11 * k466
-            + m11 * l7 * u7 * u7 * k462 + m17 * l2 * u2 * u2 * k457
-            + m12 * l9 * u9 * u9 * k464 + m20 * l7 * u7 * u7 * k462
-            + m18 * l12 * u12 * u12 * k467 + m20 * l19 * u19 * u19 * k474
-            + m20 * l16 * u16 * u16 * k471 + m16 * l3 * u3 * u3 * k458
-            + m18 * l8 * u8 * u8 * k463 + m9 * g * k437 + m11 * l6 * u6 * u6 * k461
-            + m8 * l5 * u5 * u5 * k460 + m11 * l9 * u9 * u9 * k464
-            + m14 * l10 * u10 * u10 * k465 + m15 * g * k437 + m10 * g * k437
-            + m6 * l4 * u4 * u4 * k459 + m17 * l14 * u14 * u14 * k469
-            + m16 * l7 * u7 * u7 * k462 + m4 * g * k437 + m11 * l11 * u11 * u11 * k466
-            + m7 * l3 * u3 * u3 * k458 + m7 * l2 * u2 * u2 * k457
-            + m13 * l12 * u12 * u12 * k467 + m13 * l7 * u7 * u7 * k462
-            + m14 * l13 * u13 * u13 * k468 + m7 * l7 * u7 * u7 * k462
-            + m6 * l6 * u6 * u6 * k461 + m19 * g * k437 + m9 * l4 * u4 * u4 * k459
-            + m19 * l13 * u13 * u13 * k468 + m19 * l15 * u15 * u15 * k470
-            + m16 * g * k437 + m3 * l2 * u2 * u2 * k457 + m19 * l4 * u4 * u4 * k459
-            + m4 * l2 * u2 * u2 * k457 + m18 * l16 * u16 * u16 * k471
-            + m20 * l10 * u10 * u10 * k465 + m17 * l10 * u10 * u10 * k465
-            + m9 * l3 * u3 * u3 * k458 + m13 * l10 * u10 * u10 * k465
-            + m18 * l14 * u14 * u14 * k469 + m8 * l2 * u2 * u2 * k457
-            + m12 * l2 * u2 * u2 * k457 + m14 * l3 * u3 * u3 * k458
-            + m13 * l2 * u2 * u2 * k457 + m10 * l2 * u2 * u2 * k457
-            + m18 * l18 * u18 * u18 * k473 + m11 * l2 * u2 * u2 * k457 + m20 * g * k437
-            + m8 * l6 * u6 * u6 * k461 + m20 * l5 * u5 * u5 * k460
-            + m17 * l8 * u8 * u8 * k463 + m6 * l3 * u3 * u3 * k458
-            + m16 * l4 * u4 * u4 * k459 + m12 * l3 * u3 * u3 * k458
-            + m20 * l2 * u2 * u2 * k457 + m15 * l6 * u6 * u6 * k461
-            + m11 * l8 * u8 * u8 * k463 + m12 * l6 * u6 * u6 * k461
-            + m14 * l2 * u2 * u2 * k457 + m10 * l8 * u8 * u8 * k463
-            + m12 * l5 * u5 * u5 * k460 + m20 * l17 * u17 * u17 * k472
-            + m13 * l3 * u3 * u3 * k458 + m17 * l12 * u12 * u12 * k467
-            + m20 * l12 * u12 * u12 * k467 + m14 * l9 * u9 * u9 * k464
-            + m16 * l5 * u5 * u5 * k460 + m8 * l8 * u8 * u8 * k463 + m5 * g * k437));
+        * (m18 * l7 * u7 * u7 * k463 + m12 * l4 * u4 * u4 * k460
+            + m16 * l13 * u13 * u13 * k469 + m15 * l7 * u7 * u7 * k463 + m6 * g * k438
+            + m15 * l12 * u12 * u12 * k468 + m5 * l5 * u5 * u5 * k461
+            + m15 * l15 * u15 * u15 * k471 + m7 * l4 * u4 * u4 * k460
+            + m16 * l9 * u9 * u9 * k465 + m20 * l11 * u11 * u11 * k467
+            + m18 * l11 * u11 * u11 * k467 + m5 * l4 * u4 * u4 * k460
+            + m9 * l7 * u7 * u7 * k463 + m13 * l13 * u13 * u13 * k469
+            + m17 * l13 * u13 * u13 * k469 + m12 * l7 * u7 * u7 * k463
+            + m18 * l2 * u2 * u2 * k458 + m1 * g * k438 + m14 * l11 * u11 * u11 * k467
+            + m5 * l2 * u2 * u2 * k458 + m3 * l3 * u3 * u3 * k459
+            + m20 * l3 * u3 * u3 * k459 + m20 * l20 * u20 * u20 * k457
+            + m5 * l3 * u3 * u3 * k459 + m14 * g * k438 + m7 * l6 * u6 * u6 * k462
+            + m20 * l15 * u15 * u15 * k471 + m17 * l17 * u17 * u17 * k473
+            + m17 * l3 * u3 * u3 * k459 + m16 * l15 * u15 * u15 * k471
+            + m16 * l11 * u11 * u11 * k467 + m11 * g * k438 + m8 * g * k438
+            + m2 * g * k438 + m9 * l5 * u5 * u5 * k461 + m16 * l12 * u12 * u12 * k468
+            + m14 * l7 * u7 * u7 * k463 + m4 * l4 * u4 * u4 * k460
+            + m19 * l10 * u10 * u10 * k466 + m18 * l6 * u6 * u6 * k462
+            + m19 * l17 * u17 * u17 * k473 + m14 * l14 * u14 * u14 * k470
+            + m12 * l8 * u8 * u8 * k464 + m20 * l18 * u18 * u18 * k474
+            + m19 * l19 * u19 * u19 * k475 + m15 * l14 * u14 * u14 * k470
+            + m9 * l9 * u9 * u9 * k465 + m13 * l8 * u8 * u8 * k464
+            + m7 * l5 * u5 * u5 * k461 + m15 * l9 * u9 * u9 * k465
+            + m15 * l3 * u3 * u3 * k459 + m20 * l8 * u8 * u8 * k464
+            + m10 * l3 * u3 * u3 * k459 + m2 * l2 * u2 * u2 * k458
+            + m17 * l11 * u11 * u11 * k467 + m14 * l12 * u12 * u12 * k468
+            + m10 * l9 * u9 * u9 * k465 + m20 * l13 * u13 * u13 * k469
+            + m19 * l18 * u18 * u18 * k474 + m19 * l16 * u16 * u16 * k472
+            + m19 * l8 * u8 * u8 * k464 + m13 * l9 * u9 * u9 * k465
+            + m17 * l4 * u4 * u4 * k460 + m19 * l12 * u12 * u12 * k468
+            + m19 * l6 * u6 * u6 * k462 + m17 * l5 * u5 * u5 * k461
+            + m19 * l7 * u7 * u7 * k463 + m9 * l2 * u2 * u2 * k458
+            + m18 * l10 * u10 * u10 * k466 + m20 * l14 * u14 * u14 * k470
+            + m16 * l8 * u8 * u8 * k464 + m18 * l5 * u5 * u5 * k461
+            + m14 * l4 * u4 * u4 * k460 + m11 * l10 * u10 * u10 * k466
+            + m19 * l5 * u5 * u5 * k461 + m8 * l4 * u4 * u4 * k460
+            + m13 * l4 * u4 * u4 * k460 + m9 * l6 * u6 * u6 * k462
+            + m18 * l3 * u3 * u3 * k459 + m6 * l5 * u5 * u5 * k461 + m17 * g * k438
+            + m8 * l3 * u3 * u3 * k459 + m14 * l8 * u8 * u8 * k464
+            + m12 * l12 * u12 * u12 * k468 + m19 * l2 * u2 * u2 * k458
+            + m18 * l15 * u15 * u15 * k471 + m12 * l10 * u10 * u10 * k466
+            + m18 * l4 * u4 * u4 * k460 + m14 * l6 * u6 * u6 * k462
+            + m18 * l13 * u13 * u13 * k469 + m12 * l11 * u11 * u11 * k467
+            + m9 * l8 * u8 * u8 * k464 + m10 * l6 * u6 * u6 * k462
+            + m6 * l2 * u2 * u2 * k458 + m20 * l9 * u9 * u9 * k465
+            + m11 * l3 * u3 * u3 * k459 + m10 * l4 * u4 * u4 * k460
+            + m19 * l3 * u3 * u3 * k459 + m15 * l4 * u4 * u4 * k460
+            + m16 * l14 * u14 * u14 * k470 + m10 * l10 * u10 * u10 * k466
+            + m16 * l10 * u10 * u10 * k466 + m17 * l15 * u15 * u15 * k471
+            + m12 * g * k438 + m14 * l5 * u5 * u5 * k461 + m20 * l4 * u4 * u4 * k460
+            + m17 * l16 * u16 * u16 * k472 + m15 * l8 * u8 * u8 * k464
+            + m18 * l17 * u17 * u17 * k473 + m19 * l14 * u14 * u14 * k470
+            + m4 * l3 * u3 * u3 * k459 + m13 * l5 * u5 * u5 * k461
+            + m15 * l5 * u5 * u5 * k461 + m13 * g * k438 + m10 * l5 * u5 * u5 * k461
+            + m17 * l7 * u7 * u7 * k463 + m15 * l2 * u2 * u2 * k458
+            + m17 * l9 * u9 * u9 * k465 + m13 * l6 * u6 * u6 * k462
+            + m16 * l16 * u16 * u16 * k472 + m19 * l11 * u11 * u11 * k467
+            + m18 * g * k438 + m8 * l7 * u7 * u7 * k463 + m13 * l11 * u11 * u11 * k467
+            + m18 * l9 * u9 * u9 * k465 + m3 * g * k438 + m11 * l4 * u4 * u4 * k460
+            + m16 * l2 * u2 * u2 * k458 + m7 * g * k438 + m10 * l7 * u7 * u7 * k463
+            + m15 * l13 * u13 * u13 * k469 + m20 * l6 * u6 * u6 * k462
+            + m15 * l10 * u10 * u10 * k466 + m11 * l5 * u5 * u5 * k461
+            + m16 * l6 * u6 * u6 * k462 + m19 * l9 * u9 * u9 * k465
+            + m17 * l6 * u6 * u6 * k462 + m15 * l11 * u11 * u11 * k467
+            + m11 * l7 * u7 * u7 * k463 + m17 * l2 * u2 * u2 * k458
+            + m12 * l9 * u9 * u9 * k465 + m20 * l7 * u7 * u7 * k463
+            + m18 * l12 * u12 * u12 * k468 + m20 * l19 * u19 * u19 * k475
+            + m20 * l16 * u16 * u16 * k472 + m16 * l3 * u3 * u3 * k459
+            + m18 * l8 * u8 * u8 * k464 + m9 * g * k438 + m11 * l6 * u6 * u6 * k462
+            + m8 * l5 * u5 * u5 * k461 + m11 * l9 * u9 * u9 * k465
+            + m14 * l10 * u10 * u10 * k466 + m15 * g * k438 + m10 * g * k438
+            + m6 * l4 * u4 * u4 * k460 + m17 * l14 * u14 * u14 * k470
+            + m16 * l7 * u7 * u7 * k463 + m4 * g * k438 + m11 * l11 * u11 * u11 * k467
+            + m7 * l3 * u3 * u3 * k459 + m7 * l2 * u2 * u2 * k458
+            + m13 * l12 * u12 * u12 * k468 + m13 * l7 * u7 * u7 * k463
+            + m14 * l13 * u13 * u13 * k469 + m7 * l7 * u7 * u7 * k463
+            + m6 * l6 * u6 * u6 * k462 + m19 * g * k438 + m9 * l4 * u4 * u4 * k460
+            + m19 * l13 * u13 * u13 * k469 + m19 * l15 * u15 * u15 * k471
+            + m16 * g * k438 + m3 * l2 * u2 * u2 * k458 + m19 * l4 * u4 * u4 * k460
+            + m4 * l2 * u2 * u2 * k458 + m18 * l16 * u16 * u16 * k472
+            + m20 * l10 * u10 * u10 * k466 + m17 * l10 * u10 * u10 * k466
+            + m9 * l3 * u3 * u3 * k459 + m13 * l10 * u10 * u10 * k466
+            + m18 * l14 * u14 * u14 * k470 + m8 * l2 * u2 * u2 * k458
+            + m12 * l2 * u2 * u2 * k458 + m14 * l3 * u3 * u3 * k459
+            + m13 * l2 * u2 * u2 * k458 + m10 * l2 * u2 * u2 * k458
+            + m18 * l18 * u18 * u18 * k474 + m11 * l2 * u2 * u2 * k458 + m20 * g * k438
+            + m8 * l6 * u6 * u6 * k462 + m20 * l5 * u5 * u5 * k461
+            + m17 * l8 * u8 * u8 * k464 + m6 * l3 * u3 * u3 * k459
+            + m16 * l4 * u4 * u4 * k460 + m12 * l3 * u3 * u3 * k459
+            + m20 * l2 * u2 * u2 * k458 + m15 * l6 * u6 * u6 * k462
+            + m11 * l8 * u8 * u8 * k464 + m12 * l6 * u6 * u6 * k462
+            + m14 * l2 * u2 * u2 * k458 + m10 * l8 * u8 * u8 * k464
+            + m12 * l5 * u5 * u5 * k461 + m20 * l17 * u17 * u17 * k473
+            + m13 * l3 * u3 * u3 * k459 + m17 * l12 * u12 * u12 * k468
+            + m20 * l12 * u12 * u12 * k468 + m14 * l9 * u9 * u9 * k465
+            + m16 * l5 * u5 * u5 * k461 + m8 * l8 * u8 * u8 * k464 + m5 * g * k438));
     rhs[2] = -(l2
-        * (-(m3 * l1 * u1 * u1 * k457) + m15 * l13 * u13 * u13 * k486
-            + m19 * l6 * u6 * u6 * k479 + m18 * l16 * u16 * u16 * k489
-            + m16 * l5 * u5 * u5 * k478 + m17 * l6 * u6 * u6 * k479
-            + m8 * l7 * u7 * u7 * k480 + m15 * l11 * u11 * u11 * k484
-            + m16 * l10 * u10 * u10 * k483 + m19 * l5 * u5 * u5 * k478 + m9 * g * k438
-            + m11 * l5 * u5 * u5 * k478 + m14 * l4 * u4 * u4 * k477
-            - m15 * l1 * u1 * u1 * k457 + m13 * l10 * u10 * u10 * k483
-            + m14 * l10 * u10 * u10 * k483 + m15 * l9 * u9 * u9 * k482
-            + m19 * l14 * u14 * u14 * k487 + m9 * l9 * u9 * u9 * k482
-            + m17 * l8 * u8 * u8 * k481 + m13 * l5 * u5 * u5 * k478
-            + m18 * l4 * u4 * u4 * k477 + m10 * l3 * u3 * u3 * k476
-            + m16 * l13 * u13 * u13 * k486 + m11 * l10 * u10 * u10 * k483
-            + m12 * l9 * u9 * u9 * k482 + m9 * l6 * u6 * u6 * k479
-            + m20 * l3 * u3 * u3 * k476 + m18 * l3 * u3 * u3 * k476
-            + m15 * l6 * u6 * u6 * k479 + m20 * l16 * u16 * u16 * k489
-            + m9 * l8 * u8 * u8 * k481 + m19 * l17 * u17 * u17 * k490
-            + m16 * l12 * u12 * u12 * k485 + m20 * l12 * u12 * u12 * k485
-            - m12 * l1 * u1 * u1 * k457 + m14 * l3 * u3 * u3 * k476
-            + m12 * l11 * u11 * u11 * k484 + m20 * l5 * u5 * u5 * k478
-            + m14 * l13 * u13 * u13 * k486 + m9 * l3 * u3 * u3 * k476
-            + m13 * l13 * u13 * u13 * k486 + m18 * l5 * u5 * u5 * k478
-            + m11 * l9 * u9 * u9 * k482 + m14 * l14 * u14 * u14 * k487
-            + m5 * l3 * u3 * u3 * k476 + m19 * l9 * u9 * u9 * k482
-            + m15 * l4 * u4 * u4 * k477 + m7 * l5 * u5 * u5 * k478
-            + m13 * l12 * u12 * u12 * k485 + m11 * l3 * u3 * u3 * k476
-            + m16 * l16 * u16 * u16 * k489 + m7 * l6 * u6 * u6 * k479
-            - m6 * l1 * u1 * u1 * k457 + m18 * l18 * u18 * u18 * k491
-            + m20 * l13 * u13 * u13 * k486 + m20 * l17 * u17 * u17 * k490
-            + m17 * l13 * u13 * u13 * k486 + m18 * l10 * u10 * u10 * k483
-            + m10 * l10 * u10 * u10 * k483 + m13 * l3 * u3 * u3 * k476
-            + m14 * l5 * u5 * u5 * k478 + m19 * l7 * u7 * u7 * k480
-            - m9 * l1 * u1 * u1 * k457 + m15 * l10 * u10 * u10 * k483
-            + m19 * l19 * u19 * u19 * k492 + m20 * l7 * u7 * u7 * k480
-            + m5 * l5 * u5 * u5 * k478 + m16 * l15 * u15 * u15 * k488 + m19 * g * k438
-            + m17 * l15 * u15 * u15 * k488 + m17 * l3 * u3 * u3 * k476
-            + m19 * l4 * u4 * u4 * k477 + m17 * g * k438 - m18 * l1 * u1 * u1 * k457
-            + m9 * l5 * u5 * u5 * k478 + m13 * l7 * u7 * u7 * k480
-            + m12 * l4 * u4 * u4 * k477 + m13 * l6 * u6 * u6 * k479
-            + m7 * l7 * u7 * u7 * k480 - m19 * l1 * u1 * u1 * k457
-            + m10 * l9 * u9 * u9 * k482 + m6 * g * k438 + m13 * l11 * u11 * u11 * k484
-            + m14 * g * k438 + m3 * l3 * u3 * u3 * k476 + m17 * l16 * u16 * u16 * k489
-            + m12 * l3 * u3 * u3 * k476 + m16 * g * k438 + m8 * l4 * u4 * u4 * k477
-            + m16 * l7 * u7 * u7 * k480 + m17 * l7 * u7 * u7 * k480
-            + m9 * l7 * u7 * u7 * k480 - m20 * l1 * u1 * u1 * k457
-            + m20 * l15 * u15 * u15 * k488 + m19 * l10 * u10 * u10 * k483
-            + m19 * l8 * u8 * u8 * k481 + m6 * l3 * u3 * u3 * k476
-            - m11 * l1 * u1 * u1 * k457 + m8 * g * k438 + m6 * l5 * u5 * u5 * k478
-            - m8 * l1 * u1 * u1 * k457 + m15 * l7 * u7 * u7 * k480
-            + m7 * l4 * u4 * u4 * k477 + m15 * l3 * u3 * u3 * k476
-            + m7 * l3 * u3 * u3 * k476 + m16 * l14 * u14 * u14 * k487
-            - m5 * l1 * u1 * u1 * k457 + m17 * l12 * u12 * u12 * k485
-            + m20 * l11 * u11 * u11 * k484 + m18 * l14 * u14 * u14 * k487
-            - m10 * l1 * u1 * u1 * k457 + m19 * l15 * u15 * u15 * k488
-            + m12 * l5 * u5 * u5 * k478 + m13 * g * k438 + m6 * l6 * u6 * u6 * k479
-            + m15 * g * k438 + m19 * l3 * u3 * u3 * k476 + m3 * g * k438
-            + m14 * l6 * u6 * u6 * k479 + m13 * l4 * u4 * u4 * k477
-            + m16 * l11 * u11 * u11 * k484 - m16 * l1 * u1 * u1 * k457
-            + m15 * l12 * u12 * u12 * k485 + m18 * l7 * u7 * u7 * k480
-            + m12 * l6 * u6 * u6 * k479 + m5 * l4 * u4 * u4 * k477
-            + m18 * l13 * u13 * u13 * k486 + m13 * l8 * u8 * u8 * k481 + m10 * g * k438
-            + m16 * l3 * u3 * u3 * k476 + m18 * g * k438 + m18 * l15 * u15 * u15 * k488
-            + m17 * l4 * u4 * u4 * k477 - m7 * l1 * u1 * u1 * k457
-            + m17 * l9 * u9 * u9 * k482 + m15 * l15 * u15 * u15 * k488
-            - m4 * l1 * u1 * u1 * k457 + m18 * l17 * u17 * u17 * k490
-            + m11 * l8 * u8 * u8 * k481 + m5 * g * k438 + m19 * l18 * u18 * u18 * k491
-            + m17 * l5 * u5 * u5 * k478 + m10 * l6 * u6 * u6 * k479
-            + m19 * l12 * u12 * u12 * k485 + m20 * g * k438 + m8 * l6 * u6 * u6 * k479
-            + m16 * l9 * u9 * u9 * k482 + m18 * l6 * u6 * u6 * k479
-            + m11 * l7 * u7 * u7 * k480 + m8 * l8 * u8 * u8 * k481
-            + m14 * l11 * u11 * u11 * k484 + m10 * l7 * u7 * u7 * k480
-            + m17 * l11 * u11 * u11 * k484 + m18 * l11 * u11 * u11 * k484
-            + m20 * l10 * u10 * u10 * k483 + m16 * l4 * u4 * u4 * k477 + m11 * g * k438
-            + m16 * l8 * u8 * u8 * k481 + m20 * l4 * u4 * u4 * k477
-            + m20 * l8 * u8 * u8 * k481 + m19 * l16 * u16 * u16 * k489
-            + m8 * l3 * u3 * u3 * k476 - m13 * l1 * u1 * u1 * k457
-            + m19 * l11 * u11 * u11 * k484 + m4 * l3 * u3 * u3 * k476
-            + m15 * l14 * u14 * u14 * k487 - m17 * l1 * u1 * u1 * k457
-            + m4 * l4 * u4 * u4 * k477 + m14 * l8 * u8 * u8 * k481
-            + m19 * l13 * u13 * u13 * k486 + m14 * l12 * u12 * u12 * k485
-            + m14 * l9 * u9 * u9 * k482 + m13 * l9 * u9 * u9 * k482
-            + m12 * l12 * u12 * u12 * k485 + m15 * l8 * u8 * u8 * k481
-            + m20 * l14 * u14 * u14 * k487 + m11 * l11 * u11 * u11 * k484
-            + m18 * l9 * u9 * u9 * k482 + m20 * l9 * u9 * u9 * k482 + m7 * g * k438
-            + m18 * l8 * u8 * u8 * k481 - m2 * l1 * u1 * u1 * k457
-            + m6 * l4 * u4 * u4 * k477 + m15 * l5 * u5 * u5 * k478
-            + m17 * l17 * u17 * u17 * k490 + m14 * l7 * u7 * u7 * k480 + m2 * g * k438
-            + m12 * g * k438 + m20 * l18 * u18 * u18 * k491 + m9 * l4 * u4 * u4 * k477
-            + m11 * l4 * u4 * u4 * k477 - m14 * l1 * u1 * u1 * k457
-            + m10 * l4 * u4 * u4 * k477 + m11 * l6 * u6 * u6 * k479
-            + m8 * l5 * u5 * u5 * k478 + m20 * l20 * u20 * u20 * k493
-            + m20 * l6 * u6 * u6 * k479 + m12 * l7 * u7 * u7 * k480
-            + m12 * l10 * u10 * u10 * k483 + m20 * l19 * u19 * u19 * k492
-            + m17 * l10 * u10 * u10 * k483 + m10 * l5 * u5 * u5 * k478
-            + m10 * l8 * u8 * u8 * k481 + m12 * l8 * u8 * u8 * k481 + m4 * g * k438
-            + m17 * l14 * u14 * u14 * k487 + m16 * l6 * u6 * u6 * k479
-            + m18 * l12 * u12 * u12 * k485));
+        * (-(m3 * l1 * u1 * u1 * k458) + m15 * l13 * u13 * u13 * k487
+            + m19 * l6 * u6 * u6 * k480 + m18 * l16 * u16 * u16 * k490
+            + m16 * l5 * u5 * u5 * k479 + m17 * l6 * u6 * u6 * k480
+            + m8 * l7 * u7 * u7 * k481 + m15 * l11 * u11 * u11 * k485
+            + m16 * l10 * u10 * u10 * k484 + m19 * l5 * u5 * u5 * k479 + m9 * g * k439
+            + m11 * l5 * u5 * u5 * k479 + m14 * l4 * u4 * u4 * k478
+            - m15 * l1 * u1 * u1 * k458 + m13 * l10 * u10 * u10 * k484
+            + m14 * l10 * u10 * u10 * k484 + m15 * l9 * u9 * u9 * k483
+            + m19 * l14 * u14 * u14 * k488 + m9 * l9 * u9 * u9 * k483
+            + m17 * l8 * u8 * u8 * k482 + m13 * l5 * u5 * u5 * k479
+            + m18 * l4 * u4 * u4 * k478 + m10 * l3 * u3 * u3 * k477
+            + m16 * l13 * u13 * u13 * k487 + m11 * l10 * u10 * u10 * k484
+            + m12 * l9 * u9 * u9 * k483 + m9 * l6 * u6 * u6 * k480
+            + m20 * l3 * u3 * u3 * k477 + m18 * l3 * u3 * u3 * k477
+            + m15 * l6 * u6 * u6 * k480 + m20 * l16 * u16 * u16 * k490
+            + m9 * l8 * u8 * u8 * k482 + m19 * l17 * u17 * u17 * k491
+            + m16 * l12 * u12 * u12 * k486 + m20 * l12 * u12 * u12 * k486
+            - m12 * l1 * u1 * u1 * k458 + m14 * l3 * u3 * u3 * k477
+            + m12 * l11 * u11 * u11 * k485 + m20 * l5 * u5 * u5 * k479
+            + m14 * l13 * u13 * u13 * k487 + m9 * l3 * u3 * u3 * k477
+            + m13 * l13 * u13 * u13 * k487 + m18 * l5 * u5 * u5 * k479
+            + m11 * l9 * u9 * u9 * k483 + m14 * l14 * u14 * u14 * k488
+            + m5 * l3 * u3 * u3 * k477 + m19 * l9 * u9 * u9 * k483
+            + m15 * l4 * u4 * u4 * k478 + m7 * l5 * u5 * u5 * k479
+            + m13 * l12 * u12 * u12 * k486 + m11 * l3 * u3 * u3 * k477
+            + m16 * l16 * u16 * u16 * k490 + m7 * l6 * u6 * u6 * k480
+            - m6 * l1 * u1 * u1 * k458 + m18 * l18 * u18 * u18 * k492
+            + m20 * l13 * u13 * u13 * k487 + m20 * l17 * u17 * u17 * k491
+            + m17 * l13 * u13 * u13 * k487 + m18 * l10 * u10 * u10 * k484
+            + m10 * l10 * u10 * u10 * k484 + m13 * l3 * u3 * u3 * k477
+            + m14 * l5 * u5 * u5 * k479 + m19 * l7 * u7 * u7 * k481
+            - m9 * l1 * u1 * u1 * k458 + m15 * l10 * u10 * u10 * k484
+            + m19 * l19 * u19 * u19 * k493 + m20 * l7 * u7 * u7 * k481
+            + m5 * l5 * u5 * u5 * k479 + m16 * l15 * u15 * u15 * k489 + m19 * g * k439
+            + m17 * l15 * u15 * u15 * k489 + m17 * l3 * u3 * u3 * k477
+            + m19 * l4 * u4 * u4 * k478 + m17 * g * k439 - m18 * l1 * u1 * u1 * k458
+            + m9 * l5 * u5 * u5 * k479 + m13 * l7 * u7 * u7 * k481
+            + m12 * l4 * u4 * u4 * k478 + m13 * l6 * u6 * u6 * k480
+            + m7 * l7 * u7 * u7 * k481 - m19 * l1 * u1 * u1 * k458
+            + m10 * l9 * u9 * u9 * k483 + m6 * g * k439 + m13 * l11 * u11 * u11 * k485
+            + m14 * g * k439 + m3 * l3 * u3 * u3 * k477 + m17 * l16 * u16 * u16 * k490
+            + m12 * l3 * u3 * u3 * k477 + m16 * g * k439 + m8 * l4 * u4 * u4 * k478
+            + m16 * l7 * u7 * u7 * k481 + m17 * l7 * u7 * u7 * k481
+            + m9 * l7 * u7 * u7 * k481 - m20 * l1 * u1 * u1 * k458
+            + m20 * l15 * u15 * u15 * k489 + m19 * l10 * u10 * u10 * k484
+            + m19 * l8 * u8 * u8 * k482 + m6 * l3 * u3 * u3 * k477
+            - m11 * l1 * u1 * u1 * k458 + m8 * g * k439 + m6 * l5 * u5 * u5 * k479
+            - m8 * l1 * u1 * u1 * k458 + m15 * l7 * u7 * u7 * k481
+            + m7 * l4 * u4 * u4 * k478 + m15 * l3 * u3 * u3 * k477
+            + m7 * l3 * u3 * u3 * k477 + m16 * l14 * u14 * u14 * k488
+            - m5 * l1 * u1 * u1 * k458 + m17 * l12 * u12 * u12 * k486
+            + m20 * l11 * u11 * u11 * k485 + m18 * l14 * u14 * u14 * k488
+            - m10 * l1 * u1 * u1 * k458 + m19 * l15 * u15 * u15 * k489
+            + m12 * l5 * u5 * u5 * k479 + m13 * g * k439 + m6 * l6 * u6 * u6 * k480
+            + m15 * g * k439 + m19 * l3 * u3 * u3 * k477 + m3 * g * k439
+            + m14 * l6 * u6 * u6 * k480 + m13 * l4 * u4 * u4 * k478
+            + m16 * l11 * u11 * u11 * k485 - m16 * l1 * u1 * u1 * k458
+            + m15 * l12 * u12 * u12 * k486 + m18 * l7 * u7 * u7 * k481
+            + m12 * l6 * u6 * u6 * k480 + m5 * l4 * u4 * u4 * k478
+            + m18 * l13 * u13 * u13 * k487 + m13 * l8 * u8 * u8 * k482 + m10 * g * k439
+            + m16 * l3 * u3 * u3 * k477 + m18 * g * k439 + m18 * l15 * u15 * u15 * k489
+            + m17 * l4 * u4 * u4 * k478 - m7 * l1 * u1 * u1 * k458
+            + m17 * l9 * u9 * u9 * k483 + m15 * l15 * u15 * u15 * k489
+            - m4 * l1 * u1 * u1 * k458 + m18 * l17 * u17 * u17 * k491
+            + m11 * l8 * u8 * u8 * k482 + m5 * g * k439 + m19 * l18 * u18 * u18 * k492
+            + m17 * l5 * u5 * u5 * k479 + m10 * l6 * u6 * u6 * k480
+            + m19 * l12 * u12 * u12 * k486 + m20 * g * k439 + m8 * l6 * u6 * u6 * k480
+            + m16 * l9 * u9 * u9 * k483 + m18 * l6 * u6 * u6 * k480
+            + m11 * l7 * u7 * u7 * k481 + m8 * l8 * u8 * u8 * k482
+            + m14 * l11 * u11 * u11 * k485 + m10 * l7 * u7 * u7 * k481
+            + m17 * l11 * u11 * u11 * k485 + m18 * l11 * u11 * u11 * k485
+            + m20 * l10 * u10 * u10 * k484 + m16 * l4 * u4 * u4 * k478 + m11 * g * k439
+            + m16 * l8 * u8 * u8 * k482 + m20 * l4 * u4 * u4 * k478
+            + m20 * l8 * u8 * u8 * k482 + m19 * l16 * u16 * u16 * k490
+            + m8 * l3 * u3 * u3 * k477 - m13 * l1 * u1 * u1 * k458
+            + m19 * l11 * u11 * u11 * k485 + m4 * l3 * u3 * u3 * k477
+            + m15 * l14 * u14 * u14 * k488 - m17 * l1 * u1 * u1 * k458
+            + m4 * l4 * u4 * u4 * k478 + m14 * l8 * u8 * u8 * k482
+            + m19 * l13 * u13 * u13 * k487 + m14 * l12 * u12 * u12 * k486
+            + m14 * l9 * u9 * u9 * k483 + m13 * l9 * u9 * u9 * k483
+            + m12 * l12 * u12 * u12 * k486 + m15 * l8 * u8 * u8 * k482
+            + m20 * l14 * u14 * u14 * k488 + m11 * l11 * u11 * u11 * k485
+            + m18 * l9 * u9 * u9 * k483 + m20 * l9 * u9 * u9 * k483 + m7 * g * k439
+            + m18 * l8 * u8 * u8 * k482 - m2 * l1 * u1 * u1 * k458
+            + m6 * l4 * u4 * u4 * k478 + m15 * l5 * u5 * u5 * k479
+            + m17 * l17 * u17 * u17 * k491 + m14 * l7 * u7 * u7 * k481 + m2 * g * k439
+            + m12 * g * k439 + m20 * l18 * u18 * u18 * k492 + m9 * l4 * u4 * u4 * k478
+            + m11 * l4 * u4 * u4 * k478 - m14 * l1 * u1 * u1 * k458
+            + m10 * l4 * u4 * u4 * k478 + m11 * l6 * u6 * u6 * k480
+            + m8 * l5 * u5 * u5 * k479 + m20 * l20 * u20 * u20 * k476
+            + m20 * l6 * u6 * u6 * k480 + m12 * l7 * u7 * u7 * k481
+            + m12 * l10 * u10 * u10 * k484 + m20 * l19 * u19 * u19 * k493
+            + m17 * l10 * u10 * u10 * k484 + m10 * l5 * u5 * u5 * k479
+            + m10 * l8 * u8 * u8 * k482 + m12 * l8 * u8 * u8 * k482 + m4 * g * k439
+            + m17 * l14 * u14 * u14 * k488 + m16 * l6 * u6 * u6 * k480
+            + m18 * l12 * u12 * u12 * k486));
     rhs[3] = -(l3
-        * (-(m6 * l2 * u2 * u2 * k476) + m15 * l15 * u15 * u15 * k505
-            - m3 * l2 * u2 * u2 * k476 + m8 * g * k439 - m10 * l1 * u1 * u1 * k458
-            + m17 * l15 * u15 * u15 * k505 + m14 * l9 * u9 * u9 * k499 + m10 * g * k439
-            + m18 * l13 * u13 * u13 * k503 + m7 * g * k439 + m7 * l4 * u4 * u4 * k494
-            + m18 * l16 * u16 * u16 * k506 + m13 * l4 * u4 * u4 * k494
-            + m13 * l5 * u5 * u5 * k495 + m13 * l6 * u6 * u6 * k496
-            + m16 * l12 * u12 * u12 * k502 + m8 * l8 * u8 * u8 * k498
-            + m8 * l7 * u7 * u7 * k497 + m12 * g * k439 - m4 * l2 * u2 * u2 * k476
-            + m20 * l4 * u4 * u4 * k494 - m14 * l1 * u1 * u1 * k458
-            + m15 * l5 * u5 * u5 * k495 + m17 * l5 * u5 * u5 * k495
-            + m19 * l5 * u5 * u5 * k495 + m12 * l5 * u5 * u5 * k495
-            - m8 * l1 * u1 * u1 * k458 + m18 * l11 * u11 * u11 * k501
-            + m19 * l17 * u17 * u17 * k507 + m17 * l16 * u16 * u16 * k506
-            - m15 * l2 * u2 * u2 * k476 - m18 * l1 * u1 * u1 * k458
-            + m14 * l13 * u13 * u13 * k503 + m3 * g * k439 + m20 * l12 * u12 * u12 * k502
-            + m17 * l14 * u14 * u14 * k504 + m12 * l7 * u7 * u7 * k497
-            + m17 * l8 * u8 * u8 * k498 + m19 * l6 * u6 * u6 * k496
-            - m5 * l1 * u1 * u1 * k458 - m13 * l2 * u2 * u2 * k476
-            + m19 * l13 * u13 * u13 * k503 + m15 * l10 * u10 * u10 * k500 + m4 * g * k439
-            + m19 * l11 * u11 * u11 * k501 + m11 * l7 * u7 * u7 * k497
-            + m13 * l11 * u11 * u11 * k501 + m19 * g * k439
-            + m14 * l10 * u10 * u10 * k500 + m20 * l18 * u18 * u18 * k508
-            + m7 * l5 * u5 * u5 * k495 + m10 * l7 * u7 * u7 * k497
-            + m19 * l7 * u7 * u7 * k497 + m19 * l19 * u19 * u19 * k509
-            + m9 * l9 * u9 * u9 * k499 - m11 * l1 * u1 * u1 * k458
-            - m7 * l1 * u1 * u1 * k458 + m11 * l10 * u10 * u10 * k500
-            + m15 * l12 * u12 * u12 * k502 + m9 * l4 * u4 * u4 * k494
-            + m16 * l14 * u14 * u14 * k504 + m18 * l14 * u14 * u14 * k504
-            + m14 * l4 * u4 * u4 * k494 + m15 * l7 * u7 * u7 * k497
-            + m16 * l15 * u15 * u15 * k505 + m12 * l8 * u8 * u8 * k498
-            + m16 * l8 * u8 * u8 * k498 + m18 * g * k439 + m16 * l10 * u10 * u10 * k500
-            + m18 * l9 * u9 * u9 * k499 - m8 * l2 * u2 * u2 * k476
-            + m15 * l14 * u14 * u14 * k504 - m13 * l1 * u1 * u1 * k458
-            + m9 * l5 * u5 * u5 * k495 + m18 * l12 * u12 * u12 * k502
-            + m15 * l9 * u9 * u9 * k499 + m11 * l5 * u5 * u5 * k495
-            + m15 * l13 * u13 * u13 * k503 + m17 * l17 * u17 * u17 * k507
-            + m5 * l5 * u5 * u5 * k495 + m12 * l12 * u12 * u12 * k502
-            + m12 * l6 * u6 * u6 * k496 - m4 * l1 * u1 * u1 * k458
-            + m15 * l6 * u6 * u6 * k496 + m18 * l15 * u15 * u15 * k505
-            + m16 * l11 * u11 * u11 * k501 + m20 * l16 * u16 * u16 * k506
-            + m17 * l12 * u12 * u12 * k502 - m20 * l2 * u2 * u2 * k476
-            + m18 * l6 * u6 * u6 * k496 - m3 * l1 * u1 * u1 * k458
-            + m18 * l8 * u8 * u8 * k498 + m5 * l4 * u4 * u4 * k494
-            + m10 * l8 * u8 * u8 * k498 + m16 * l13 * u13 * u13 * k503
-            + m8 * l6 * u6 * u6 * k496 + m5 * g * k439 + m16 * l4 * u4 * u4 * k494
-            - m15 * l1 * u1 * u1 * k458 + m16 * l6 * u6 * u6 * k496
-            + m13 * l12 * u12 * u12 * k502 - m11 * l2 * u2 * u2 * k476
-            + m6 * l6 * u6 * u6 * k496 + m18 * l7 * u7 * u7 * k497
-            + m14 * l12 * u12 * u12 * k502 + m17 * l9 * u9 * u9 * k499
-            + m9 * l8 * u8 * u8 * k498 + m20 * l9 * u9 * u9 * k499
-            + m9 * l7 * u7 * u7 * k497 + m20 * l20 * u20 * u20 * k510 + m9 * g * k439
-            + m16 * g * k439 - m18 * l2 * u2 * u2 * k476 + m11 * l9 * u9 * u9 * k499
-            - m12 * l2 * u2 * u2 * k476 + m20 * l7 * u7 * u7 * k497
-            + m11 * l4 * u4 * u4 * k494 + m11 * g * k439 - m14 * l2 * u2 * u2 * k476
-            + m19 * l16 * u16 * u16 * k506 + m14 * l5 * u5 * u5 * k495
-            + m19 * l10 * u10 * u10 * k500 - m7 * l2 * u2 * u2 * k476
-            + m4 * l4 * u4 * u4 * k494 + m17 * l7 * u7 * u7 * k497
-            + m13 * l8 * u8 * u8 * k498 + m19 * l8 * u8 * u8 * k498
-            - m6 * l1 * u1 * u1 * k458 + m11 * l8 * u8 * u8 * k498
-            + m18 * l17 * u17 * u17 * k507 + m12 * l10 * u10 * u10 * k500
-            + m15 * l4 * u4 * u4 * k494 - m19 * l1 * u1 * u1 * k458
-            - m10 * l2 * u2 * u2 * k476 + m20 * g * k439 + m14 * g * k439
-            - m20 * l1 * u1 * u1 * k458 + m10 * l10 * u10 * u10 * k500
-            + m13 * l10 * u10 * u10 * k500 + m20 * l11 * u11 * u11 * k501
-            + m13 * l13 * u13 * u13 * k503 + m11 * l6 * u6 * u6 * k496
-            + m14 * l8 * u8 * u8 * k498 + m20 * l8 * u8 * u8 * k498
-            - m16 * l2 * u2 * u2 * k476 + m17 * l10 * u10 * u10 * k500
-            + m14 * l14 * u14 * u14 * k504 - m17 * l2 * u2 * u2 * k476
-            + m20 * l17 * u17 * u17 * k507 + m15 * g * k439 + m19 * l4 * u4 * u4 * k494
-            + m16 * l5 * u5 * u5 * k495 + m20 * l15 * u15 * u15 * k505 + m17 * g * k439
-            + m12 * l4 * u4 * u4 * k494 + m13 * l9 * u9 * u9 * k499
-            + m14 * l7 * u7 * u7 * k497 + m20 * l10 * u10 * u10 * k500
-            + m18 * l18 * u18 * u18 * k508 - m19 * l2 * u2 * u2 * k476
-            + m18 * l4 * u4 * u4 * k494 + m16 * l9 * u9 * u9 * k499
-            + m17 * l6 * u6 * u6 * k496 + m8 * l4 * u4 * u4 * k494
-            - m16 * l1 * u1 * u1 * k458 + m18 * l10 * u10 * u10 * k500 + m6 * g * k439
-            + m19 * l14 * u14 * u14 * k504 + m18 * l5 * u5 * u5 * k495
-            + m10 * l9 * u9 * u9 * k499 + m19 * l9 * u9 * u9 * k499
-            + m7 * l7 * u7 * u7 * k497 + m10 * l6 * u6 * u6 * k496
-            + m17 * l4 * u4 * u4 * k494 + m17 * l13 * u13 * u13 * k503
-            + m16 * l16 * u16 * u16 * k506 + m11 * l11 * u11 * u11 * k501
-            + m17 * l11 * u11 * u11 * k501 + m15 * l8 * u8 * u8 * k498
-            + m19 * l15 * u15 * u15 * k505 - m9 * l2 * u2 * u2 * k476
-            + m8 * l5 * u5 * u5 * k495 - m12 * l1 * u1 * u1 * k458
-            + m14 * l11 * u11 * u11 * k501 + m20 * l6 * u6 * u6 * k496
-            + m6 * l5 * u5 * u5 * k495 + m12 * l11 * u11 * u11 * k501
-            + m13 * l7 * u7 * u7 * k497 - m9 * l1 * u1 * u1 * k458
-            + m19 * l12 * u12 * u12 * k502 - m17 * l1 * u1 * u1 * k458
-            - m5 * l2 * u2 * u2 * k476 + m14 * l6 * u6 * u6 * k496
-            + m9 * l6 * u6 * u6 * k496 + m10 * l4 * u4 * u4 * k494
-            + m20 * l5 * u5 * u5 * k495 + m13 * g * k439 + m20 * l19 * u19 * u19 * k509
-            + m12 * l9 * u9 * u9 * k499 + m20 * l13 * u13 * u13 * k503
-            + m16 * l7 * u7 * u7 * k497 + m10 * l5 * u5 * u5 * k495
-            + m7 * l6 * u6 * u6 * k496 + m19 * l18 * u18 * u18 * k508
-            + m15 * l11 * u11 * u11 * k501 + m20 * l14 * u14 * u14 * k504
-            + m6 * l4 * u4 * u4 * k494));
+        * (-(m6 * l2 * u2 * u2 * k477) + m15 * l15 * u15 * u15 * k506
+            - m3 * l2 * u2 * u2 * k477 + m8 * g * k440 - m10 * l1 * u1 * u1 * k459
+            + m17 * l15 * u15 * u15 * k506 + m14 * l9 * u9 * u9 * k500 + m10 * g * k440
+            + m18 * l13 * u13 * u13 * k504 + m7 * g * k440 + m7 * l4 * u4 * u4 * k495
+            + m18 * l16 * u16 * u16 * k507 + m13 * l4 * u4 * u4 * k495
+            + m13 * l5 * u5 * u5 * k496 + m13 * l6 * u6 * u6 * k497
+            + m16 * l12 * u12 * u12 * k503 + m8 * l8 * u8 * u8 * k499
+            + m8 * l7 * u7 * u7 * k498 + m12 * g * k440 - m4 * l2 * u2 * u2 * k477
+            + m20 * l4 * u4 * u4 * k495 - m14 * l1 * u1 * u1 * k459
+            + m15 * l5 * u5 * u5 * k496 + m17 * l5 * u5 * u5 * k496
+            + m19 * l5 * u5 * u5 * k496 + m12 * l5 * u5 * u5 * k496
+            - m8 * l1 * u1 * u1 * k459 + m18 * l11 * u11 * u11 * k502
+            + m19 * l17 * u17 * u17 * k508 + m17 * l16 * u16 * u16 * k507
+            - m15 * l2 * u2 * u2 * k477 - m18 * l1 * u1 * u1 * k459
+            + m14 * l13 * u13 * u13 * k504 + m3 * g * k440 + m20 * l12 * u12 * u12 * k503
+            + m17 * l14 * u14 * u14 * k505 + m12 * l7 * u7 * u7 * k498
+            + m17 * l8 * u8 * u8 * k499 + m19 * l6 * u6 * u6 * k497
+            - m5 * l1 * u1 * u1 * k459 - m13 * l2 * u2 * u2 * k477
+            + m19 * l13 * u13 * u13 * k504 + m15 * l10 * u10 * u10 * k501 + m4 * g * k440
+            + m19 * l11 * u11 * u11 * k502 + m11 * l7 * u7 * u7 * k498
+            + m13 * l11 * u11 * u11 * k502 + m19 * g * k440
+            + m14 * l10 * u10 * u10 * k501 + m20 * l18 * u18 * u18 * k509
+            + m7 * l5 * u5 * u5 * k496 + m10 * l7 * u7 * u7 * k498
+            + m19 * l7 * u7 * u7 * k498 + m19 * l19 * u19 * u19 * k510
+            + m9 * l9 * u9 * u9 * k500 - m11 * l1 * u1 * u1 * k459
+            - m7 * l1 * u1 * u1 * k459 + m11 * l10 * u10 * u10 * k501
+            + m15 * l12 * u12 * u12 * k503 + m9 * l4 * u4 * u4 * k495
+            + m16 * l14 * u14 * u14 * k505 + m18 * l14 * u14 * u14 * k505
+            + m14 * l4 * u4 * u4 * k495 + m15 * l7 * u7 * u7 * k498
+            + m16 * l15 * u15 * u15 * k506 + m12 * l8 * u8 * u8 * k499
+            + m16 * l8 * u8 * u8 * k499 + m18 * g * k440 + m16 * l10 * u10 * u10 * k501
+            + m18 * l9 * u9 * u9 * k500 - m8 * l2 * u2 * u2 * k477
+            + m15 * l14 * u14 * u14 * k505 - m13 * l1 * u1 * u1 * k459
+            + m9 * l5 * u5 * u5 * k496 + m18 * l12 * u12 * u12 * k503
+            + m15 * l9 * u9 * u9 * k500 + m11 * l5 * u5 * u5 * k496
+            + m15 * l13 * u13 * u13 * k504 + m17 * l17 * u17 * u17 * k508
+            + m5 * l5 * u5 * u5 * k496 + m12 * l12 * u12 * u12 * k503
+            + m12 * l6 * u6 * u6 * k497 - m4 * l1 * u1 * u1 * k459
+            + m15 * l6 * u6 * u6 * k497 + m18 * l15 * u15 * u15 * k506
+            + m16 * l11 * u11 * u11 * k502 + m20 * l16 * u16 * u16 * k507
+            + m17 * l12 * u12 * u12 * k503 - m20 * l2 * u2 * u2 * k477
+            + m18 * l6 * u6 * u6 * k497 - m3 * l1 * u1 * u1 * k459
+            + m18 * l8 * u8 * u8 * k499 + m5 * l4 * u4 * u4 * k495
+            + m10 * l8 * u8 * u8 * k499 + m16 * l13 * u13 * u13 * k504
+            + m8 * l6 * u6 * u6 * k497 + m5 * g * k440 + m16 * l4 * u4 * u4 * k495
+            - m15 * l1 * u1 * u1 * k459 + m16 * l6 * u6 * u6 * k497
+            + m13 * l12 * u12 * u12 * k503 - m11 * l2 * u2 * u2 * k477
+            + m6 * l6 * u6 * u6 * k497 + m18 * l7 * u7 * u7 * k498
+            + m14 * l12 * u12 * u12 * k503 + m17 * l9 * u9 * u9 * k500
+            + m9 * l8 * u8 * u8 * k499 + m20 * l9 * u9 * u9 * k500
+            + m9 * l7 * u7 * u7 * k498 + m20 * l20 * u20 * u20 * k494 + m9 * g * k440
+            + m16 * g * k440 - m18 * l2 * u2 * u2 * k477 + m11 * l9 * u9 * u9 * k500
+            - m12 * l2 * u2 * u2 * k477 + m20 * l7 * u7 * u7 * k498
+            + m11 * l4 * u4 * u4 * k495 + m11 * g * k440 - m14 * l2 * u2 * u2 * k477
+            + m19 * l16 * u16 * u16 * k507 + m14 * l5 * u5 * u5 * k496
+            + m19 * l10 * u10 * u10 * k501 - m7 * l2 * u2 * u2 * k477
+            + m4 * l4 * u4 * u4 * k495 + m17 * l7 * u7 * u7 * k498
+            + m13 * l8 * u8 * u8 * k499 + m19 * l8 * u8 * u8 * k499
+            - m6 * l1 * u1 * u1 * k459 + m11 * l8 * u8 * u8 * k499
+            + m18 * l17 * u17 * u17 * k508 + m12 * l10 * u10 * u10 * k501
+            + m15 * l4 * u4 * u4 * k495 - m19 * l1 * u1 * u1 * k459
+            - m10 * l2 * u2 * u2 * k477 + m20 * g * k440 + m14 * g * k440
+            - m20 * l1 * u1 * u1 * k459 + m10 * l10 * u10 * u10 * k501
+            + m13 * l10 * u10 * u10 * k501 + m20 * l11 * u11 * u11 * k502
+            + m13 * l13 * u13 * u13 * k504 + m11 * l6 * u6 * u6 * k497
+            + m14 * l8 * u8 * u8 * k499 + m20 * l8 * u8 * u8 * k499
+            - m16 * l2 * u2 * u2 * k477 + m17 * l10 * u10 * u10 * k501
+            + m14 * l14 * u14 * u14 * k505 - m17 * l2 * u2 * u2 * k477
+            + m20 * l17 * u17 * u17 * k508 + m15 * g * k440 + m19 * l4 * u4 * u4 * k495
+            + m16 * l5 * u5 * u5 * k496 + m20 * l15 * u15 * u15 * k506 + m17 * g * k440
+            + m12 * l4 * u4 * u4 * k495 + m13 * l9 * u9 * u9 * k500
+            + m14 * l7 * u7 * u7 * k498 + m20 * l10 * u10 * u10 * k501
+            + m18 * l18 * u18 * u18 * k509 - m19 * l2 * u2 * u2 * k477
+            + m18 * l4 * u4 * u4 * k495 + m16 * l9 * u9 * u9 * k500
+            + m17 * l6 * u6 * u6 * k497 + m8 * l4 * u4 * u4 * k495
+            - m16 * l1 * u1 * u1 * k459 + m18 * l10 * u10 * u10 * k501 + m6 * g * k440
+            + m19 * l14 * u14 * u14 * k505 + m18 * l5 * u5 * u5 * k496
+            + m10 * l9 * u9 * u9 * k500 + m19 * l9 * u9 * u9 * k500
+            + m7 * l7 * u7 * u7 * k498 + m10 * l6 * u6 * u6 * k497
+            + m17 * l4 * u4 * u4 * k495 + m17 * l13 * u13 * u13 * k504
+            + m16 * l16 * u16 * u16 * k507 + m11 * l11 * u11 * u11 * k502
+            + m17 * l11 * u11 * u11 * k502 + m15 * l8 * u8 * u8 * k499
+            + m19 * l15 * u15 * u15 * k506 - m9 * l2 * u2 * u2 * k477
+            + m8 * l5 * u5 * u5 * k496 - m12 * l1 * u1 * u1 * k459
+            + m14 * l11 * u11 * u11 * k502 + m20 * l6 * u6 * u6 * k497
+            + m6 * l5 * u5 * u5 * k496 + m12 * l11 * u11 * u11 * k502
+            + m13 * l7 * u7 * u7 * k498 - m9 * l1 * u1 * u1 * k459
+            + m19 * l12 * u12 * u12 * k503 - m17 * l1 * u1 * u1 * k459
+            - m5 * l2 * u2 * u2 * k477 + m14 * l6 * u6 * u6 * k497
+            + m9 * l6 * u6 * u6 * k497 + m10 * l4 * u4 * u4 * k495
+            + m20 * l5 * u5 * u5 * k496 + m13 * g * k440 + m20 * l19 * u19 * u19 * k510
+            + m12 * l9 * u9 * u9 * k500 + m20 * l13 * u13 * u13 * k504
+            + m16 * l7 * u7 * u7 * k498 + m10 * l5 * u5 * u5 * k496
+            + m7 * l6 * u6 * u6 * k497 + m19 * l18 * u18 * u18 * k509
+            + m15 * l11 * u11 * u11 * k502 + m20 * l14 * u14 * u14 * k505
+            + m6 * l4 * u4 * u4 * k495));
     rhs[4] = -(l4
-        * (m20 * l13 * u13 * u13 * k519 + m16 * l5 * u5 * u5 * k511
-            - m17 * l1 * u1 * u1 * k459 - m6 * l3 * u3 * u3 * k494
-            - m5 * l1 * u1 * u1 * k459 + m20 * l9 * u9 * u9 * k515
-            + m6 * l5 * u5 * u5 * k511 + m18 * l7 * u7 * u7 * k513
-            + m20 * l6 * u6 * u6 * k512 - m18 * l3 * u3 * u3 * k494
-            + m16 * l9 * u9 * u9 * k515 + m15 * l12 * u12 * u12 * k518
-            + m17 * l11 * u11 * u11 * k517 - m20 * l2 * u2 * u2 * k477
-            + m9 * l7 * u7 * u7 * k513 + m11 * l6 * u6 * u6 * k512
-            + m12 * l10 * u10 * u10 * k516 + m19 * l19 * u19 * u19 * k525
-            + m20 * l20 * u20 * u20 * k526 + m15 * l7 * u7 * u7 * k513
-            - m20 * l1 * u1 * u1 * k459 + m14 * l10 * u10 * u10 * k516 + m19 * g * k440
-            - m4 * l3 * u3 * u3 * k494 + m18 * l9 * u9 * u9 * k515
-            + m12 * l5 * u5 * u5 * k511 - m9 * l2 * u2 * u2 * k477
-            + m19 * l18 * u18 * u18 * k524 + m13 * l10 * u10 * u10 * k516
-            - m5 * l3 * u3 * u3 * k494 - m17 * l2 * u2 * u2 * k477 + m12 * g * k440
-            - m15 * l1 * u1 * u1 * k459 - m8 * l2 * u2 * u2 * k477
-            + m12 * l8 * u8 * u8 * k514 + m16 * g * k440 - m12 * l3 * u3 * u3 * k494
-            + m16 * l6 * u6 * u6 * k512 - m14 * l2 * u2 * u2 * k477 + m14 * g * k440
-            - m7 * l3 * u3 * u3 * k494 + m14 * l8 * u8 * u8 * k514
-            + m16 * l13 * u13 * u13 * k519 + m8 * l6 * u6 * u6 * k512
-            + m13 * l12 * u12 * u12 * k518 - m19 * l2 * u2 * u2 * k477
-            + m19 * l7 * u7 * u7 * k513 + m18 * l14 * u14 * u14 * k520
-            - m14 * l1 * u1 * u1 * k459 - m18 * l2 * u2 * u2 * k477
-            + m17 * l7 * u7 * u7 * k513 - m12 * l1 * u1 * u1 * k459
-            + m20 * l12 * u12 * u12 * k518 + m20 * l14 * u14 * u14 * k520
-            + m20 * l18 * u18 * u18 * k524 + m17 * l15 * u15 * u15 * k521
-            + m12 * l11 * u11 * u11 * k517 - m4 * l1 * u1 * u1 * k459
-            + m19 * l11 * u11 * u11 * k517 + m17 * l16 * u16 * u16 * k522
-            + m13 * l7 * u7 * u7 * k513 + m19 * l5 * u5 * u5 * k511 + m4 * g * k440
-            + m9 * l8 * u8 * u8 * k514 - m11 * l1 * u1 * u1 * k459
-            + m11 * l11 * u11 * u11 * k517 - m19 * l3 * u3 * u3 * k494 + m18 * g * k440
-            - m15 * l3 * u3 * u3 * k494 - m17 * l3 * u3 * u3 * k494
-            + m14 * l6 * u6 * u6 * k512 - m9 * l3 * u3 * u3 * k494
-            + m17 * l10 * u10 * u10 * k516 + m15 * l9 * u9 * u9 * k515
-            + m10 * l6 * u6 * u6 * k512 + m20 * l19 * u19 * u19 * k525
-            + m16 * l10 * u10 * u10 * k516 + m17 * l9 * u9 * u9 * k515
-            + m20 * l11 * u11 * u11 * k517 + m7 * l7 * u7 * u7 * k513
-            + m15 * l14 * u14 * u14 * k520 + m13 * l13 * u13 * u13 * k519
-            + m14 * l5 * u5 * u5 * k511 + m17 * l8 * u8 * u8 * k514
-            + m15 * l13 * u13 * u13 * k519 + m12 * l6 * u6 * u6 * k512
-            + m10 * l10 * u10 * u10 * k516 + m19 * l8 * u8 * u8 * k514
-            + m15 * l15 * u15 * u15 * k521 - m13 * l3 * u3 * u3 * k494 + m11 * g * k440
-            + m18 * l15 * u15 * u15 * k521 - m11 * l2 * u2 * u2 * k477 + m5 * g * k440
-            + m18 * l11 * u11 * u11 * k517 + m11 * l9 * u9 * u9 * k515
-            + m7 * l6 * u6 * u6 * k512 + m12 * l12 * u12 * u12 * k518
-            + m11 * l7 * u7 * u7 * k513 + m15 * l10 * u10 * u10 * k516 + m9 * g * k440
-            + m8 * l5 * u5 * u5 * k511 + m16 * l12 * u12 * u12 * k518
-            + m5 * l5 * u5 * u5 * k511 + m17 * l17 * u17 * u17 * k523
-            + m18 * l10 * u10 * u10 * k516 - m16 * l2 * u2 * u2 * k477
-            + m20 * l17 * u17 * u17 * k523 + m19 * l13 * u13 * u13 * k519
-            - m6 * l2 * u2 * u2 * k477 + m16 * l16 * u16 * u16 * k522
-            + m18 * l18 * u18 * u18 * k524 + m14 * l7 * u7 * u7 * k513
-            + m13 * l11 * u11 * u11 * k517 - m19 * l1 * u1 * u1 * k459
-            - m10 * l3 * u3 * u3 * k494 - m6 * l1 * u1 * u1 * k459
-            + m19 * l10 * u10 * u10 * k516 + m18 * l17 * u17 * u17 * k523
-            - m12 * l2 * u2 * u2 * k477 + m20 * l5 * u5 * u5 * k511
-            + m11 * l8 * u8 * u8 * k514 - m10 * l2 * u2 * u2 * k477
-            - m13 * l2 * u2 * u2 * k477 + m6 * l6 * u6 * u6 * k512
-            + m19 * l15 * u15 * u15 * k521 + m16 * l15 * u15 * u15 * k521
-            + m13 * g * k440 - m18 * l1 * u1 * u1 * k459 + m8 * l7 * u7 * u7 * k513
-            + m16 * l7 * u7 * u7 * k513 + m10 * l5 * u5 * u5 * k511
-            + m14 * l13 * u13 * u13 * k519 + m19 * l16 * u16 * u16 * k522
-            + m10 * l9 * u9 * u9 * k515 + m20 * l8 * u8 * u8 * k514
-            + m20 * l16 * u16 * u16 * k522 + m19 * l9 * u9 * u9 * k515
-            + m16 * l11 * u11 * u11 * k517 - m16 * l3 * u3 * u3 * k494 + m20 * g * k440
-            + m15 * l8 * u8 * u8 * k514 + m6 * g * k440 + m10 * g * k440
-            + m9 * l6 * u6 * u6 * k512 + m9 * l9 * u9 * u9 * k515
-            + m20 * l10 * u10 * u10 * k516 + m7 * g * k440 + m18 * l6 * u6 * u6 * k512
-            + m20 * l7 * u7 * u7 * k513 + m18 * l12 * u12 * u12 * k518
-            + m16 * l8 * u8 * u8 * k514 - m15 * l2 * u2 * u2 * k477
-            + m18 * l16 * u16 * u16 * k522 - m14 * l3 * u3 * u3 * k494
-            + m13 * l5 * u5 * u5 * k511 + m17 * l5 * u5 * u5 * k511
-            - m16 * l1 * u1 * u1 * k459 + m17 * g * k440 - m10 * l1 * u1 * u1 * k459
-            + m12 * l7 * u7 * u7 * k513 + m17 * l6 * u6 * u6 * k512
-            + m15 * l11 * u11 * u11 * k517 + m18 * l13 * u13 * u13 * k519
-            - m8 * l1 * u1 * u1 * k459 + m14 * l14 * u14 * u14 * k520
-            - m20 * l3 * u3 * u3 * k494 + m12 * l9 * u9 * u9 * k515
-            + m19 * l14 * u14 * u14 * k520 - m4 * l2 * u2 * u2 * k477
-            + m19 * l6 * u6 * u6 * k512 + m19 * l12 * u12 * u12 * k518
-            - m13 * l1 * u1 * u1 * k459 + m19 * l17 * u17 * u17 * k523
-            + m8 * l8 * u8 * u8 * k514 + m11 * l5 * u5 * u5 * k511
-            + m17 * l12 * u12 * u12 * k518 + m14 * l11 * u11 * u11 * k517
-            + m13 * l6 * u6 * u6 * k512 - m11 * l3 * u3 * u3 * k494
-            + m7 * l5 * u5 * u5 * k511 + m15 * g * k440 - m5 * l2 * u2 * u2 * k477
-            + m16 * l14 * u14 * u14 * k520 + m14 * l9 * u9 * u9 * k515
-            + m13 * l9 * u9 * u9 * k515 - m7 * l2 * u2 * u2 * k477
-            + m18 * l5 * u5 * u5 * k511 + m10 * l7 * u7 * u7 * k513
-            + m18 * l8 * u8 * u8 * k514 - m9 * l1 * u1 * u1 * k459
-            + m9 * l5 * u5 * u5 * k511 + m15 * l6 * u6 * u6 * k512 + m8 * g * k440
-            + m11 * l10 * u10 * u10 * k516 + m10 * l8 * u8 * u8 * k514
-            + m15 * l5 * u5 * u5 * k511 + m14 * l12 * u12 * u12 * k518
-            + m20 * l15 * u15 * u15 * k521 - m7 * l1 * u1 * u1 * k459
-            + m17 * l14 * u14 * u14 * k520 + m17 * l13 * u13 * u13 * k519
-            + m13 * l8 * u8 * u8 * k514 - m8 * l3 * u3 * u3 * k494));
+        * (m20 * l13 * u13 * u13 * k520 + m16 * l5 * u5 * u5 * k512
+            - m17 * l1 * u1 * u1 * k460 - m6 * l3 * u3 * u3 * k495
+            - m5 * l1 * u1 * u1 * k460 + m20 * l9 * u9 * u9 * k516
+            + m6 * l5 * u5 * u5 * k512 + m18 * l7 * u7 * u7 * k514
+            + m20 * l6 * u6 * u6 * k513 - m18 * l3 * u3 * u3 * k495
+            + m16 * l9 * u9 * u9 * k516 + m15 * l12 * u12 * u12 * k519
+            + m17 * l11 * u11 * u11 * k518 - m20 * l2 * u2 * u2 * k478
+            + m9 * l7 * u7 * u7 * k514 + m11 * l6 * u6 * u6 * k513
+            + m12 * l10 * u10 * u10 * k517 + m19 * l19 * u19 * u19 * k526
+            + m20 * l20 * u20 * u20 * k511 + m15 * l7 * u7 * u7 * k514
+            - m20 * l1 * u1 * u1 * k460 + m14 * l10 * u10 * u10 * k517 + m19 * g * k441
+            - m4 * l3 * u3 * u3 * k495 + m18 * l9 * u9 * u9 * k516
+            + m12 * l5 * u5 * u5 * k512 - m9 * l2 * u2 * u2 * k478
+            + m19 * l18 * u18 * u18 * k525 + m13 * l10 * u10 * u10 * k517
+            - m5 * l3 * u3 * u3 * k495 - m17 * l2 * u2 * u2 * k478 + m12 * g * k441
+            - m15 * l1 * u1 * u1 * k460 - m8 * l2 * u2 * u2 * k478
+            + m12 * l8 * u8 * u8 * k515 + m16 * g * k441 - m12 * l3 * u3 * u3 * k495
+            + m16 * l6 * u6 * u6 * k513 - m14 * l2 * u2 * u2 * k478 + m14 * g * k441
+            - m7 * l3 * u3 * u3 * k495 + m14 * l8 * u8 * u8 * k515
+            + m16 * l13 * u13 * u13 * k520 + m8 * l6 * u6 * u6 * k513
+            + m13 * l12 * u12 * u12 * k519 - m19 * l2 * u2 * u2 * k478
+            + m19 * l7 * u7 * u7 * k514 + m18 * l14 * u14 * u14 * k521
+            - m14 * l1 * u1 * u1 * k460 - m18 * l2 * u2 * u2 * k478
+            + m17 * l7 * u7 * u7 * k514 - m12 * l1 * u1 * u1 * k460
+            + m20 * l12 * u12 * u12 * k519 + m20 * l14 * u14 * u14 * k521
+            + m20 * l18 * u18 * u18 * k525 + m17 * l15 * u15 * u15 * k522
+            + m12 * l11 * u11 * u11 * k518 - m4 * l1 * u1 * u1 * k460
+            + m19 * l11 * u11 * u11 * k518 + m17 * l16 * u16 * u16 * k523
+            + m13 * l7 * u7 * u7 * k514 + m19 * l5 * u5 * u5 * k512 + m4 * g * k441
+            + m9 * l8 * u8 * u8 * k515 - m11 * l1 * u1 * u1 * k460
+            + m11 * l11 * u11 * u11 * k518 - m19 * l3 * u3 * u3 * k495 + m18 * g * k441
+            - m15 * l3 * u3 * u3 * k495 - m17 * l3 * u3 * u3 * k495
+            + m14 * l6 * u6 * u6 * k513 - m9 * l3 * u3 * u3 * k495
+            + m17 * l10 * u10 * u10 * k517 + m15 * l9 * u9 * u9 * k516
+            + m10 * l6 * u6 * u6 * k513 + m20 * l19 * u19 * u19 * k526
+            + m16 * l10 * u10 * u10 * k517 + m17 * l9 * u9 * u9 * k516
+            + m20 * l11 * u11 * u11 * k518 + m7 * l7 * u7 * u7 * k514
+            + m15 * l14 * u14 * u14 * k521 + m13 * l13 * u13 * u13 * k520
+            + m14 * l5 * u5 * u5 * k512 + m17 * l8 * u8 * u8 * k515
+            + m15 * l13 * u13 * u13 * k520 + m12 * l6 * u6 * u6 * k513
+            + m10 * l10 * u10 * u10 * k517 + m19 * l8 * u8 * u8 * k515
+            + m15 * l15 * u15 * u15 * k522 - m13 * l3 * u3 * u3 * k495 + m11 * g * k441
+            + m18 * l15 * u15 * u15 * k522 - m11 * l2 * u2 * u2 * k478 + m5 * g * k441
+            + m18 * l11 * u11 * u11 * k518 + m11 * l9 * u9 * u9 * k516
+            + m7 * l6 * u6 * u6 * k513 + m12 * l12 * u12 * u12 * k519
+            + m11 * l7 * u7 * u7 * k514 + m15 * l10 * u10 * u10 * k517 + m9 * g * k441
+            + m8 * l5 * u5 * u5 * k512 + m16 * l12 * u12 * u12 * k519
+            + m5 * l5 * u5 * u5 * k512 + m17 * l17 * u17 * u17 * k524
+            + m18 * l10 * u10 * u10 * k517 - m16 * l2 * u2 * u2 * k478
+            + m20 * l17 * u17 * u17 * k524 + m19 * l13 * u13 * u13 * k520
+            - m6 * l2 * u2 * u2 * k478 + m16 * l16 * u16 * u16 * k523
+            + m18 * l18 * u18 * u18 * k525 + m14 * l7 * u7 * u7 * k514
+            + m13 * l11 * u11 * u11 * k518 - m19 * l1 * u1 * u1 * k460
+            - m10 * l3 * u3 * u3 * k495 - m6 * l1 * u1 * u1 * k460
+            + m19 * l10 * u10 * u10 * k517 + m18 * l17 * u17 * u17 * k524
+            - m12 * l2 * u2 * u2 * k478 + m20 * l5 * u5 * u5 * k512
+            + m11 * l8 * u8 * u8 * k515 - m10 * l2 * u2 * u2 * k478
+            - m13 * l2 * u2 * u2 * k478 + m6 * l6 * u6 * u6 * k513
+            + m19 * l15 * u15 * u15 * k522 + m16 * l15 * u15 * u15 * k522
+            + m13 * g * k441 - m18 * l1 * u1 * u1 * k460 + m8 * l7 * u7 * u7 * k514
+            + m16 * l7 * u7 * u7 * k514 + m10 * l5 * u5 * u5 * k512
+            + m14 * l13 * u13 * u13 * k520 + m19 * l16 * u16 * u16 * k523
+            + m10 * l9 * u9 * u9 * k516 + m20 * l8 * u8 * u8 * k515
+            + m20 * l16 * u16 * u16 * k523 + m19 * l9 * u9 * u9 * k516
+            + m16 * l11 * u11 * u11 * k518 - m16 * l3 * u3 * u3 * k495 + m20 * g * k441
+            + m15 * l8 * u8 * u8 * k515 + m6 * g * k441 + m10 * g * k441
+            + m9 * l6 * u6 * u6 * k513 + m9 * l9 * u9 * u9 * k516
+            + m20 * l10 * u10 * u10 * k517 + m7 * g * k441 + m18 * l6 * u6 * u6 * k513
+            + m20 * l7 * u7 * u7 * k514 + m18 * l12 * u12 * u12 * k519
+            + m16 * l8 * u8 * u8 * k515 - m15 * l2 * u2 * u2 * k478
+            + m18 * l16 * u16 * u16 * k523 - m14 * l3 * u3 * u3 * k495
+            + m13 * l5 * u5 * u5 * k512 + m17 * l5 * u5 * u5 * k512
+            - m16 * l1 * u1 * u1 * k460 + m17 * g * k441 - m10 * l1 * u1 * u1 * k460
+            + m12 * l7 * u7 * u7 * k514 + m17 * l6 * u6 * u6 * k513
+            + m15 * l11 * u11 * u11 * k518 + m18 * l13 * u13 * u13 * k520
+            - m8 * l1 * u1 * u1 * k460 + m14 * l14 * u14 * u14 * k521
+            - m20 * l3 * u3 * u3 * k495 + m12 * l9 * u9 * u9 * k516
+            + m19 * l14 * u14 * u14 * k521 - m4 * l2 * u2 * u2 * k478
+            + m19 * l6 * u6 * u6 * k513 + m19 * l12 * u12 * u12 * k519
+            - m13 * l1 * u1 * u1 * k460 + m19 * l17 * u17 * u17 * k524
+            + m8 * l8 * u8 * u8 * k515 + m11 * l5 * u5 * u5 * k512
+            + m17 * l12 * u12 * u12 * k519 + m14 * l11 * u11 * u11 * k518
+            + m13 * l6 * u6 * u6 * k513 - m11 * l3 * u3 * u3 * k495
+            + m7 * l5 * u5 * u5 * k512 + m15 * g * k441 - m5 * l2 * u2 * u2 * k478
+            + m16 * l14 * u14 * u14 * k521 + m14 * l9 * u9 * u9 * k516
+            + m13 * l9 * u9 * u9 * k516 - m7 * l2 * u2 * u2 * k478
+            + m18 * l5 * u5 * u5 * k512 + m10 * l7 * u7 * u7 * k514
+            + m18 * l8 * u8 * u8 * k515 - m9 * l1 * u1 * u1 * k460
+            + m9 * l5 * u5 * u5 * k512 + m15 * l6 * u6 * u6 * k513 + m8 * g * k441
+            + m11 * l10 * u10 * u10 * k517 + m10 * l8 * u8 * u8 * k515
+            + m15 * l5 * u5 * u5 * k512 + m14 * l12 * u12 * u12 * k519
+            + m20 * l15 * u15 * u15 * k522 - m7 * l1 * u1 * u1 * k460
+            + m17 * l14 * u14 * u14 * k521 + m17 * l13 * u13 * u13 * k520
+            + m13 * l8 * u8 * u8 * k515 - m8 * l3 * u3 * u3 * k495));
     rhs[5] = -(l5
-        * (-(m9 * l2 * u2 * u2 * k478) - m5 * l1 * u1 * u1 * k460 + m10 * g * k441
-            + m18 * l11 * u11 * u11 * k532 - m10 * l4 * u4 * u4 * k511
-            + m8 * l7 * u7 * u7 * k528 + m18 * l15 * u15 * u15 * k536
-            - m12 * l3 * u3 * u3 * k495 + m15 * l6 * u6 * u6 * k527
-            - m7 * l4 * u4 * u4 * k511 + m14 * l10 * u10 * u10 * k531
-            + m19 * l18 * u18 * u18 * k539 - m15 * l3 * u3 * u3 * k495
-            - m18 * l3 * u3 * u3 * k495 - m16 * l3 * u3 * u3 * k495
-            + m13 * l12 * u12 * u12 * k533 + m11 * l9 * u9 * u9 * k530
-            + m18 * l13 * u13 * u13 * k534 + m15 * l9 * u9 * u9 * k530
-            + m6 * l6 * u6 * u6 * k527 + m17 * l6 * u6 * u6 * k527
-            + m19 * l13 * u13 * u13 * k534 + m7 * l6 * u6 * u6 * k527
-            + m19 * l8 * u8 * u8 * k529 + m20 * l12 * u12 * u12 * k533
-            - m10 * l1 * u1 * u1 * k460 - m9 * l1 * u1 * u1 * k460
-            - m20 * l2 * u2 * u2 * k478 + m15 * l11 * u11 * u11 * k532
-            + m9 * l9 * u9 * u9 * k530 + m9 * l6 * u6 * u6 * k527
-            + m20 * l15 * u15 * u15 * k536 - m6 * l3 * u3 * u3 * k495
-            - m19 * l2 * u2 * u2 * k478 + m16 * l13 * u13 * u13 * k534
-            + m20 * l13 * u13 * u13 * k534 + m17 * l10 * u10 * u10 * k531
-            + m20 * l17 * u17 * u17 * k538 + m15 * l14 * u14 * u14 * k535
-            - m7 * l2 * u2 * u2 * k478 - m13 * l1 * u1 * u1 * k460
-            + m18 * l17 * u17 * u17 * k538 - m19 * l3 * u3 * u3 * k495
-            + m18 * l8 * u8 * u8 * k529 + m18 * l14 * u14 * u14 * k535
-            - m18 * l2 * u2 * u2 * k478 + m17 * l7 * u7 * u7 * k528
-            + m14 * l13 * u13 * u13 * k534 + m15 * g * k441
-            + m16 * l16 * u16 * u16 * k537 + m13 * g * k441 - m16 * l2 * u2 * u2 * k478
-            - m12 * l4 * u4 * u4 * k511 + m14 * l8 * u8 * u8 * k529
-            - m8 * l1 * u1 * u1 * k460 - m8 * l4 * u4 * u4 * k511
-            - m13 * l3 * u3 * u3 * k495 - m18 * l4 * u4 * u4 * k511 + m16 * g * k441
-            + m12 * l10 * u10 * u10 * k531 - m14 * l2 * u2 * u2 * k478
-            + m20 * l14 * u14 * u14 * k535 + m19 * l9 * u9 * u9 * k530
-            + m19 * l11 * u11 * u11 * k532 - m20 * l3 * u3 * u3 * k495
-            + m16 * l6 * u6 * u6 * k527 - m10 * l3 * u3 * u3 * k495
-            - m16 * l1 * u1 * u1 * k460 - m14 * l3 * u3 * u3 * k495
-            + m17 * l16 * u16 * u16 * k537 - m20 * l1 * u1 * u1 * k460
-            + m16 * l10 * u10 * u10 * k531 + m20 * l16 * u16 * u16 * k537 + m9 * g * k441
-            + m13 * l13 * u13 * u13 * k534 - m20 * l4 * u4 * u4 * k511
-            + m18 * l6 * u6 * u6 * k527 + m19 * l14 * u14 * u14 * k535
-            - m13 * l2 * u2 * u2 * k478 + m15 * l10 * u10 * u10 * k531
-            + m16 * l8 * u8 * u8 * k529 - m6 * l4 * u4 * u4 * k511
-            + m13 * l11 * u11 * u11 * k532 + m20 * l6 * u6 * u6 * k527
-            - m11 * l2 * u2 * u2 * k478 - m13 * l4 * u4 * u4 * k511
-            + m11 * l8 * u8 * u8 * k529 + m7 * g * k441 - m15 * l1 * u1 * u1 * k460
-            + m13 * l8 * u8 * u8 * k529 - m6 * l2 * u2 * u2 * k478
-            + m20 * l11 * u11 * u11 * k532 - m8 * l2 * u2 * u2 * k478
-            - m8 * l3 * u3 * u3 * k495 + m20 * l9 * u9 * u9 * k530 + m17 * g * k441
-            + m14 * g * k441 + m9 * l7 * u7 * u7 * k528 - m12 * l1 * u1 * u1 * k460
-            + m19 * l19 * u19 * u19 * k540 - m17 * l2 * u2 * u2 * k478
-            + m12 * l6 * u6 * u6 * k527 - m12 * l2 * u2 * u2 * k478
-            + m15 * l8 * u8 * u8 * k529 + m8 * l8 * u8 * u8 * k529
-            - m7 * l1 * u1 * u1 * k460 + m16 * l11 * u11 * u11 * k532
-            + m14 * l6 * u6 * u6 * k527 + m17 * l8 * u8 * u8 * k529
-            + m16 * l15 * u15 * u15 * k536 - m19 * l1 * u1 * u1 * k460
-            - m14 * l4 * u4 * u4 * k511 + m16 * l12 * u12 * u12 * k533
-            + m17 * l13 * u13 * u13 * k534 + m15 * l15 * u15 * u15 * k536
-            + m19 * l15 * u15 * u15 * k536 - m15 * l2 * u2 * u2 * k478 + m18 * g * k441
-            + m13 * l9 * u9 * u9 * k530 + m19 * g * k441 + m20 * l10 * u10 * u10 * k531
-            - m7 * l3 * u3 * u3 * k495 + m6 * g * k441 + m18 * l10 * u10 * u10 * k531
-            + m18 * l12 * u12 * u12 * k533 + m5 * g * k441 + m18 * l7 * u7 * u7 * k528
-            + m10 * l8 * u8 * u8 * k529 - m5 * l4 * u4 * u4 * k511
-            + m20 * l19 * u19 * u19 * k540 + m7 * l7 * u7 * u7 * k528
-            + m17 * l12 * u12 * u12 * k533 + m10 * l7 * u7 * u7 * k528
-            + m12 * l9 * u9 * u9 * k530 + m18 * l9 * u9 * u9 * k530 + m12 * g * k441
-            + m16 * l7 * u7 * u7 * k528 + m20 * l18 * u18 * u18 * k539
-            + m18 * l18 * u18 * u18 * k539 - m6 * l1 * u1 * u1 * k460
-            - m11 * l3 * u3 * u3 * k495 + m15 * l7 * u7 * u7 * k528
-            + m11 * l10 * u10 * u10 * k531 - m16 * l4 * u4 * u4 * k511
-            + m8 * l6 * u6 * u6 * k527 + m19 * l16 * u16 * u16 * k537
-            + m17 * l17 * u17 * u17 * k538 - m15 * l4 * u4 * u4 * k511
-            + m14 * l7 * u7 * u7 * k528 - m9 * l3 * u3 * u3 * k495
-            + m19 * l17 * u17 * u17 * k538 + m19 * l10 * u10 * u10 * k531
-            + m16 * l14 * u14 * u14 * k535 - m5 * l3 * u3 * u3 * k495
-            + m11 * l11 * u11 * u11 * k532 + m18 * l16 * u16 * u16 * k537
-            + m17 * l9 * u9 * u9 * k530 + m20 * l7 * u7 * u7 * k528 + m8 * g * k441
-            + m12 * l7 * u7 * u7 * k528 - m14 * l1 * u1 * u1 * k460
-            + m12 * l11 * u11 * u11 * k532 - m17 * l4 * u4 * u4 * k511
-            + m15 * l12 * u12 * u12 * k533 + m16 * l9 * u9 * u9 * k530
-            - m5 * l2 * u2 * u2 * k478 + m10 * l9 * u9 * u9 * k530
-            + m19 * l6 * u6 * u6 * k527 + m20 * l8 * u8 * u8 * k529
-            - m17 * l3 * u3 * u3 * k495 - m9 * l4 * u4 * u4 * k511
-            - m10 * l2 * u2 * u2 * k478 + m11 * l7 * u7 * u7 * k528
-            + m19 * l7 * u7 * u7 * k528 + m13 * l10 * u10 * u10 * k531
-            - m11 * l4 * u4 * u4 * k511 + m17 * l15 * u15 * u15 * k536
-            + m14 * l11 * u11 * u11 * k532 - m19 * l4 * u4 * u4 * k511
-            + m10 * l10 * u10 * u10 * k531 + m17 * l14 * u14 * u14 * k535
-            - m18 * l1 * u1 * u1 * k460 + m14 * l14 * u14 * u14 * k535
-            + m14 * l9 * u9 * u9 * k530 + m20 * g * k441 + m17 * l11 * u11 * u11 * k532
-            + m11 * g * k441 + m11 * l6 * u6 * u6 * k527 + m19 * l12 * u12 * u12 * k533
-            + m12 * l8 * u8 * u8 * k529 + m12 * l12 * u12 * u12 * k533
-            - m17 * l1 * u1 * u1 * k460 + m13 * l7 * u7 * u7 * k528
-            + m13 * l6 * u6 * u6 * k527 + m9 * l8 * u8 * u8 * k529
-            + m20 * l20 * u20 * u20 * k541 + m14 * l12 * u12 * u12 * k533
-            - m11 * l1 * u1 * u1 * k460 + m15 * l13 * u13 * u13 * k534
-            + m10 * l6 * u6 * u6 * k527));
+        * (-(m9 * l2 * u2 * u2 * k479) - m5 * l1 * u1 * u1 * k461 + m10 * g * k442
+            + m18 * l11 * u11 * u11 * k533 - m10 * l4 * u4 * u4 * k512
+            + m8 * l7 * u7 * u7 * k529 + m18 * l15 * u15 * u15 * k537
+            - m12 * l3 * u3 * u3 * k496 + m15 * l6 * u6 * u6 * k528
+            - m7 * l4 * u4 * u4 * k512 + m14 * l10 * u10 * u10 * k532
+            + m19 * l18 * u18 * u18 * k540 - m15 * l3 * u3 * u3 * k496
+            - m18 * l3 * u3 * u3 * k496 - m16 * l3 * u3 * u3 * k496
+            + m13 * l12 * u12 * u12 * k534 + m11 * l9 * u9 * u9 * k531
+            + m18 * l13 * u13 * u13 * k535 + m15 * l9 * u9 * u9 * k531
+            + m6 * l6 * u6 * u6 * k528 + m17 * l6 * u6 * u6 * k528
+            + m19 * l13 * u13 * u13 * k535 + m7 * l6 * u6 * u6 * k528
+            + m19 * l8 * u8 * u8 * k530 + m20 * l12 * u12 * u12 * k534
+            - m10 * l1 * u1 * u1 * k461 - m9 * l1 * u1 * u1 * k461
+            - m20 * l2 * u2 * u2 * k479 + m15 * l11 * u11 * u11 * k533
+            + m9 * l9 * u9 * u9 * k531 + m9 * l6 * u6 * u6 * k528
+            + m20 * l15 * u15 * u15 * k537 - m6 * l3 * u3 * u3 * k496
+            - m19 * l2 * u2 * u2 * k479 + m16 * l13 * u13 * u13 * k535
+            + m20 * l13 * u13 * u13 * k535 + m17 * l10 * u10 * u10 * k532
+            + m20 * l17 * u17 * u17 * k539 + m15 * l14 * u14 * u14 * k536
+            - m7 * l2 * u2 * u2 * k479 - m13 * l1 * u1 * u1 * k461
+            + m18 * l17 * u17 * u17 * k539 - m19 * l3 * u3 * u3 * k496
+            + m18 * l8 * u8 * u8 * k530 + m18 * l14 * u14 * u14 * k536
+            - m18 * l2 * u2 * u2 * k479 + m17 * l7 * u7 * u7 * k529
+            + m14 * l13 * u13 * u13 * k535 + m15 * g * k442
+            + m16 * l16 * u16 * u16 * k538 + m13 * g * k442 - m16 * l2 * u2 * u2 * k479
+            - m12 * l4 * u4 * u4 * k512 + m14 * l8 * u8 * u8 * k530
+            - m8 * l1 * u1 * u1 * k461 - m8 * l4 * u4 * u4 * k512
+            - m13 * l3 * u3 * u3 * k496 - m18 * l4 * u4 * u4 * k512 + m16 * g * k442
+            + m12 * l10 * u10 * u10 * k532 - m14 * l2 * u2 * u2 * k479
+            + m20 * l14 * u14 * u14 * k536 + m19 * l9 * u9 * u9 * k531
+            + m19 * l11 * u11 * u11 * k533 - m20 * l3 * u3 * u3 * k496
+            + m16 * l6 * u6 * u6 * k528 - m10 * l3 * u3 * u3 * k496
+            - m16 * l1 * u1 * u1 * k461 - m14 * l3 * u3 * u3 * k496
+            + m17 * l16 * u16 * u16 * k538 - m20 * l1 * u1 * u1 * k461
+            + m16 * l10 * u10 * u10 * k532 + m20 * l16 * u16 * u16 * k538 + m9 * g * k442
+            + m13 * l13 * u13 * u13 * k535 - m20 * l4 * u4 * u4 * k512
+            + m18 * l6 * u6 * u6 * k528 + m19 * l14 * u14 * u14 * k536
+            - m13 * l2 * u2 * u2 * k479 + m15 * l10 * u10 * u10 * k532
+            + m16 * l8 * u8 * u8 * k530 - m6 * l4 * u4 * u4 * k512
+            + m13 * l11 * u11 * u11 * k533 + m20 * l6 * u6 * u6 * k528
+            - m11 * l2 * u2 * u2 * k479 - m13 * l4 * u4 * u4 * k512
+            + m11 * l8 * u8 * u8 * k530 + m7 * g * k442 - m15 * l1 * u1 * u1 * k461
+            + m13 * l8 * u8 * u8 * k530 - m6 * l2 * u2 * u2 * k479
+            + m20 * l11 * u11 * u11 * k533 - m8 * l2 * u2 * u2 * k479
+            - m8 * l3 * u3 * u3 * k496 + m20 * l9 * u9 * u9 * k531 + m17 * g * k442
+            + m14 * g * k442 + m9 * l7 * u7 * u7 * k529 - m12 * l1 * u1 * u1 * k461
+            + m19 * l19 * u19 * u19 * k541 - m17 * l2 * u2 * u2 * k479
+            + m12 * l6 * u6 * u6 * k528 - m12 * l2 * u2 * u2 * k479
+            + m15 * l8 * u8 * u8 * k530 + m8 * l8 * u8 * u8 * k530
+            - m7 * l1 * u1 * u1 * k461 + m16 * l11 * u11 * u11 * k533
+            + m14 * l6 * u6 * u6 * k528 + m17 * l8 * u8 * u8 * k530
+            + m16 * l15 * u15 * u15 * k537 - m19 * l1 * u1 * u1 * k461
+            - m14 * l4 * u4 * u4 * k512 + m16 * l12 * u12 * u12 * k534
+            + m17 * l13 * u13 * u13 * k535 + m15 * l15 * u15 * u15 * k537
+            + m19 * l15 * u15 * u15 * k537 - m15 * l2 * u2 * u2 * k479 + m18 * g * k442
+            + m13 * l9 * u9 * u9 * k531 + m19 * g * k442 + m20 * l10 * u10 * u10 * k532
+            - m7 * l3 * u3 * u3 * k496 + m6 * g * k442 + m18 * l10 * u10 * u10 * k532
+            + m18 * l12 * u12 * u12 * k534 + m5 * g * k442 + m18 * l7 * u7 * u7 * k529
+            + m10 * l8 * u8 * u8 * k530 - m5 * l4 * u4 * u4 * k512
+            + m20 * l19 * u19 * u19 * k541 + m7 * l7 * u7 * u7 * k529
+            + m17 * l12 * u12 * u12 * k534 + m10 * l7 * u7 * u7 * k529
+            + m12 * l9 * u9 * u9 * k531 + m18 * l9 * u9 * u9 * k531 + m12 * g * k442
+            + m16 * l7 * u7 * u7 * k529 + m20 * l18 * u18 * u18 * k540
+            + m18 * l18 * u18 * u18 * k540 - m6 * l1 * u1 * u1 * k461
+            - m11 * l3 * u3 * u3 * k496 + m15 * l7 * u7 * u7 * k529
+            + m11 * l10 * u10 * u10 * k532 - m16 * l4 * u4 * u4 * k512
+            + m8 * l6 * u6 * u6 * k528 + m19 * l16 * u16 * u16 * k538
+            + m17 * l17 * u17 * u17 * k539 - m15 * l4 * u4 * u4 * k512
+            + m14 * l7 * u7 * u7 * k529 - m9 * l3 * u3 * u3 * k496
+            + m19 * l17 * u17 * u17 * k539 + m19 * l10 * u10 * u10 * k532
+            + m16 * l14 * u14 * u14 * k536 - m5 * l3 * u3 * u3 * k496
+            + m11 * l11 * u11 * u11 * k533 + m18 * l16 * u16 * u16 * k538
+            + m17 * l9 * u9 * u9 * k531 + m20 * l7 * u7 * u7 * k529 + m8 * g * k442
+            + m12 * l7 * u7 * u7 * k529 - m14 * l1 * u1 * u1 * k461
+            + m12 * l11 * u11 * u11 * k533 - m17 * l4 * u4 * u4 * k512
+            + m15 * l12 * u12 * u12 * k534 + m16 * l9 * u9 * u9 * k531
+            - m5 * l2 * u2 * u2 * k479 + m10 * l9 * u9 * u9 * k531
+            + m19 * l6 * u6 * u6 * k528 + m20 * l8 * u8 * u8 * k530
+            - m17 * l3 * u3 * u3 * k496 - m9 * l4 * u4 * u4 * k512
+            - m10 * l2 * u2 * u2 * k479 + m11 * l7 * u7 * u7 * k529
+            + m19 * l7 * u7 * u7 * k529 + m13 * l10 * u10 * u10 * k532
+            - m11 * l4 * u4 * u4 * k512 + m17 * l15 * u15 * u15 * k537
+            + m14 * l11 * u11 * u11 * k533 - m19 * l4 * u4 * u4 * k512
+            + m10 * l10 * u10 * u10 * k532 + m17 * l14 * u14 * u14 * k536
+            - m18 * l1 * u1 * u1 * k461 + m14 * l14 * u14 * u14 * k536
+            + m14 * l9 * u9 * u9 * k531 + m20 * g * k442 + m17 * l11 * u11 * u11 * k533
+            + m11 * g * k442 + m11 * l6 * u6 * u6 * k528 + m19 * l12 * u12 * u12 * k534
+            + m12 * l8 * u8 * u8 * k530 + m12 * l12 * u12 * u12 * k534
+            - m17 * l1 * u1 * u1 * k461 + m13 * l7 * u7 * u7 * k529
+            + m13 * l6 * u6 * u6 * k528 + m9 * l8 * u8 * u8 * k530
+            + m20 * l20 * u20 * u20 * k527 + m14 * l12 * u12 * u12 * k534
+            - m11 * l1 * u1 * u1 * k461 + m15 * l13 * u13 * u13 * k535
+            + m10 * l6 * u6 * u6 * k528));
     rhs[6] = -(l6
-        * (m13 * l8 * u8 * u8 * k543 - m7 * l3 * u3 * u3 * k496
-            + m17 * l7 * u7 * u7 * k542 + m14 * l9 * u9 * u9 * k544
-            + m20 * l14 * u14 * u14 * k549 - m6 * l1 * u1 * u1 * k461
-            + m14 * l8 * u8 * u8 * k543 - m15 * l1 * u1 * u1 * k461
-            + m16 * l11 * u11 * u11 * k546 + m9 * l9 * u9 * u9 * k544
-            - m13 * l5 * u5 * u5 * k527 - m11 * l3 * u3 * u3 * k496
-            - m17 * l5 * u5 * u5 * k527 - m19 * l2 * u2 * u2 * k479
-            - m7 * l2 * u2 * u2 * k479 + m16 * l9 * u9 * u9 * k544
-            + m19 * l7 * u7 * u7 * k542 - m15 * l5 * u5 * u5 * k527
-            + m14 * l13 * u13 * u13 * k548 - m20 * l1 * u1 * u1 * k461
-            - m17 * l4 * u4 * u4 * k512 - m8 * l2 * u2 * u2 * k479
-            + m15 * l13 * u13 * u13 * k548 + m17 * l10 * u10 * u10 * k545
-            - m19 * l5 * u5 * u5 * k527 + m8 * l8 * u8 * u8 * k543
-            + m18 * l18 * u18 * u18 * k553 + m19 * l11 * u11 * u11 * k546
-            + m11 * l9 * u9 * u9 * k544 - m14 * l4 * u4 * u4 * k512
-            - m10 * l2 * u2 * u2 * k479 + m11 * l11 * u11 * u11 * k546
-            + m14 * l14 * u14 * u14 * k549 - m12 * l1 * u1 * u1 * k461
-            - m17 * l3 * u3 * u3 * k496 - m12 * l2 * u2 * u2 * k479
-            - m12 * l3 * u3 * u3 * k496 - m20 * l4 * u4 * u4 * k512
-            + m12 * l9 * u9 * u9 * k544 + m14 * l10 * u10 * u10 * k545
-            + m13 * l9 * u9 * u9 * k544 + m17 * l14 * u14 * u14 * k549
-            - m16 * l3 * u3 * u3 * k496 - m17 * l2 * u2 * u2 * k479
-            - m13 * l3 * u3 * u3 * k496 + m19 * l9 * u9 * u9 * k544
-            + m20 * l15 * u15 * u15 * k550 - m14 * l1 * u1 * u1 * k461
-            - m6 * l5 * u5 * u5 * k527 + m9 * g * k442 - m9 * l3 * u3 * u3 * k496
-            - m9 * l1 * u1 * u1 * k461 - m14 * l3 * u3 * u3 * k496
-            + m15 * l9 * u9 * u9 * k544 + m14 * l7 * u7 * u7 * k542
-            - m13 * l2 * u2 * u2 * k479 + m14 * l11 * u11 * u11 * k546
-            + m20 * l12 * u12 * u12 * k547 - m8 * l4 * u4 * u4 * k512
-            + m17 * l12 * u12 * u12 * k547 + m16 * g * k442
-            + m18 * l13 * u13 * u13 * k548 - m16 * l4 * u4 * u4 * k512
-            + m20 * l13 * u13 * u13 * k548 + m10 * l9 * u9 * u9 * k544
-            + m13 * l12 * u12 * u12 * k547 + m15 * l15 * u15 * u15 * k550
-            - m15 * l2 * u2 * u2 * k479 + m19 * l18 * u18 * u18 * k553
-            + m20 * l17 * u17 * u17 * k552 + m12 * g * k442 + m15 * l8 * u8 * u8 * k543
-            - m18 * l1 * u1 * u1 * k461 - m16 * l2 * u2 * u2 * k479
-            + m20 * l8 * u8 * u8 * k543 + m13 * l13 * u13 * u13 * k548
-            + m18 * l7 * u7 * u7 * k542 + m19 * g * k442 + m15 * l14 * u14 * u14 * k549
-            + m18 * g * k442 - m19 * l3 * u3 * u3 * k496 + m19 * l13 * u13 * u13 * k548
-            + m19 * l8 * u8 * u8 * k543 - m15 * l3 * u3 * u3 * k496
-            + m20 * l20 * u20 * u20 * k555 - m16 * l1 * u1 * u1 * k461
-            - m11 * l2 * u2 * u2 * k479 - m13 * l1 * u1 * u1 * k461
-            + m17 * l17 * u17 * u17 * k552 - m14 * l5 * u5 * u5 * k527
-            + m12 * l11 * u11 * u11 * k546 + m19 * l10 * u10 * u10 * k545
-            + m13 * g * k442 - m8 * l1 * u1 * u1 * k461 + m12 * l7 * u7 * u7 * k542
-            - m16 * l5 * u5 * u5 * k527 + m17 * l9 * u9 * u9 * k544
-            + m14 * l12 * u12 * u12 * k547 + m13 * l7 * u7 * u7 * k542
-            + m17 * l13 * u13 * u13 * k548 + m18 * l16 * u16 * u16 * k551
-            + m18 * l15 * u15 * u15 * k550 - m6 * l3 * u3 * u3 * k496
-            + m11 * l7 * u7 * u7 * k542 + m8 * l7 * u7 * u7 * k542 + m6 * g * k442
-            + m16 * l14 * u14 * u14 * k549 + m7 * g * k442 + m18 * l11 * u11 * u11 * k546
-            - m6 * l4 * u4 * u4 * k512 + m15 * l11 * u11 * u11 * k546
-            + m17 * l15 * u15 * u15 * k550 + m20 * l10 * u10 * u10 * k545
-            + m18 * l14 * u14 * u14 * k549 + m16 * l10 * u10 * u10 * k545
-            + m19 * l14 * u14 * u14 * k549 - m10 * l4 * u4 * u4 * k512
-            - m18 * l2 * u2 * u2 * k479 + m10 * g * k442 + m17 * l11 * u11 * u11 * k546
-            + m19 * l19 * u19 * u19 * k554 + m9 * l8 * u8 * u8 * k543 + m20 * g * k442
-            + m20 * l18 * u18 * u18 * k553 + m16 * l16 * u16 * u16 * k551
-            + m7 * l7 * u7 * u7 * k542 + m19 * l17 * u17 * u17 * k552
-            + m17 * l16 * u16 * u16 * k551 + m18 * l17 * u17 * u17 * k552
-            + m15 * l7 * u7 * u7 * k542 + m19 * l16 * u16 * u16 * k551
-            + m16 * l7 * u7 * u7 * k542 - m10 * l3 * u3 * u3 * k496 + m8 * g * k442
-            + m20 * l9 * u9 * u9 * k544 - m9 * l5 * u5 * u5 * k527
-            + m13 * l11 * u11 * u11 * k546 - m20 * l2 * u2 * u2 * k479
-            - m20 * l5 * u5 * u5 * k527 + m13 * l10 * u10 * u10 * k545
-            + m17 * l8 * u8 * u8 * k543 - m8 * l5 * u5 * u5 * k527
-            - m18 * l5 * u5 * u5 * k527 + m19 * l12 * u12 * u12 * k547
-            - m10 * l5 * u5 * u5 * k527 + m15 * g * k442 + m11 * g * k442
-            - m6 * l2 * u2 * u2 * k479 - m9 * l2 * u2 * u2 * k479
-            - m15 * l4 * u4 * u4 * k512 + m10 * l7 * u7 * u7 * k542
-            - m17 * l1 * u1 * u1 * k461 - m11 * l1 * u1 * u1 * k461
-            + m15 * l12 * u12 * u12 * k547 + m16 * l8 * u8 * u8 * k543
-            - m10 * l1 * u1 * u1 * k461 - m18 * l4 * u4 * u4 * k512
-            + m11 * l10 * u10 * u10 * k545 + m12 * l12 * u12 * u12 * k547
-            + m12 * l10 * u10 * u10 * k545 + m17 * g * k442 - m13 * l4 * u4 * u4 * k512
-            + m20 * l11 * u11 * u11 * k546 + m14 * g * k442 + m18 * l9 * u9 * u9 * k544
-            + m16 * l15 * u15 * u15 * k550 + m10 * l8 * u8 * u8 * k543
-            - m19 * l1 * u1 * u1 * k461 + m11 * l8 * u8 * u8 * k543
-            + m12 * l8 * u8 * u8 * k543 - m11 * l4 * u4 * u4 * k512
-            + m15 * l10 * u10 * u10 * k545 - m18 * l3 * u3 * u3 * k496
-            + m20 * l16 * u16 * u16 * k551 + m16 * l13 * u13 * u13 * k548
-            - m11 * l5 * u5 * u5 * k527 + m18 * l8 * u8 * u8 * k543
-            + m20 * l7 * u7 * u7 * k542 + m16 * l12 * u12 * u12 * k547
-            - m12 * l4 * u4 * u4 * k512 + m18 * l10 * u10 * u10 * k545
-            + m19 * l15 * u15 * u15 * k550 - m7 * l1 * u1 * u1 * k461
-            - m14 * l2 * u2 * u2 * k479 - m9 * l4 * u4 * u4 * k512
-            - m8 * l3 * u3 * u3 * k496 - m20 * l3 * u3 * u3 * k496
-            + m9 * l7 * u7 * u7 * k542 - m12 * l5 * u5 * u5 * k527
-            + m20 * l19 * u19 * u19 * k554 - m7 * l4 * u4 * u4 * k512
-            + m18 * l12 * u12 * u12 * k547 + m10 * l10 * u10 * u10 * k545
-            - m19 * l4 * u4 * u4 * k512 - m7 * l5 * u5 * u5 * k527));
+        * (m13 * l8 * u8 * u8 * k544 - m7 * l3 * u3 * u3 * k497
+            + m17 * l7 * u7 * u7 * k543 + m14 * l9 * u9 * u9 * k545
+            + m20 * l14 * u14 * u14 * k550 - m6 * l1 * u1 * u1 * k462
+            + m14 * l8 * u8 * u8 * k544 - m15 * l1 * u1 * u1 * k462
+            + m16 * l11 * u11 * u11 * k547 + m9 * l9 * u9 * u9 * k545
+            - m13 * l5 * u5 * u5 * k528 - m11 * l3 * u3 * u3 * k497
+            - m17 * l5 * u5 * u5 * k528 - m19 * l2 * u2 * u2 * k480
+            - m7 * l2 * u2 * u2 * k480 + m16 * l9 * u9 * u9 * k545
+            + m19 * l7 * u7 * u7 * k543 - m15 * l5 * u5 * u5 * k528
+            + m14 * l13 * u13 * u13 * k549 - m20 * l1 * u1 * u1 * k462
+            - m17 * l4 * u4 * u4 * k513 - m8 * l2 * u2 * u2 * k480
+            + m15 * l13 * u13 * u13 * k549 + m17 * l10 * u10 * u10 * k546
+            - m19 * l5 * u5 * u5 * k528 + m8 * l8 * u8 * u8 * k544
+            + m18 * l18 * u18 * u18 * k554 + m19 * l11 * u11 * u11 * k547
+            + m11 * l9 * u9 * u9 * k545 - m14 * l4 * u4 * u4 * k513
+            - m10 * l2 * u2 * u2 * k480 + m11 * l11 * u11 * u11 * k547
+            + m14 * l14 * u14 * u14 * k550 - m12 * l1 * u1 * u1 * k462
+            - m17 * l3 * u3 * u3 * k497 - m12 * l2 * u2 * u2 * k480
+            - m12 * l3 * u3 * u3 * k497 - m20 * l4 * u4 * u4 * k513
+            + m12 * l9 * u9 * u9 * k545 + m14 * l10 * u10 * u10 * k546
+            + m13 * l9 * u9 * u9 * k545 + m17 * l14 * u14 * u14 * k550
+            - m16 * l3 * u3 * u3 * k497 - m17 * l2 * u2 * u2 * k480
+            - m13 * l3 * u3 * u3 * k497 + m19 * l9 * u9 * u9 * k545
+            + m20 * l15 * u15 * u15 * k551 - m14 * l1 * u1 * u1 * k462
+            - m6 * l5 * u5 * u5 * k528 + m9 * g * k443 - m9 * l3 * u3 * u3 * k497
+            - m9 * l1 * u1 * u1 * k462 - m14 * l3 * u3 * u3 * k497
+            + m15 * l9 * u9 * u9 * k545 + m14 * l7 * u7 * u7 * k543
+            - m13 * l2 * u2 * u2 * k480 + m14 * l11 * u11 * u11 * k547
+            + m20 * l12 * u12 * u12 * k548 - m8 * l4 * u4 * u4 * k513
+            + m17 * l12 * u12 * u12 * k548 + m16 * g * k443
+            + m18 * l13 * u13 * u13 * k549 - m16 * l4 * u4 * u4 * k513
+            + m20 * l13 * u13 * u13 * k549 + m10 * l9 * u9 * u9 * k545
+            + m13 * l12 * u12 * u12 * k548 + m15 * l15 * u15 * u15 * k551
+            - m15 * l2 * u2 * u2 * k480 + m19 * l18 * u18 * u18 * k554
+            + m20 * l17 * u17 * u17 * k553 + m12 * g * k443 + m15 * l8 * u8 * u8 * k544
+            - m18 * l1 * u1 * u1 * k462 - m16 * l2 * u2 * u2 * k480
+            + m20 * l8 * u8 * u8 * k544 + m13 * l13 * u13 * u13 * k549
+            + m18 * l7 * u7 * u7 * k543 + m19 * g * k443 + m15 * l14 * u14 * u14 * k550
+            + m18 * g * k443 - m19 * l3 * u3 * u3 * k497 + m19 * l13 * u13 * u13 * k549
+            + m19 * l8 * u8 * u8 * k544 - m15 * l3 * u3 * u3 * k497
+            + m20 * l20 * u20 * u20 * k542 - m16 * l1 * u1 * u1 * k462
+            - m11 * l2 * u2 * u2 * k480 - m13 * l1 * u1 * u1 * k462
+            + m17 * l17 * u17 * u17 * k553 - m14 * l5 * u5 * u5 * k528
+            + m12 * l11 * u11 * u11 * k547 + m19 * l10 * u10 * u10 * k546
+            + m13 * g * k443 - m8 * l1 * u1 * u1 * k462 + m12 * l7 * u7 * u7 * k543
+            - m16 * l5 * u5 * u5 * k528 + m17 * l9 * u9 * u9 * k545
+            + m14 * l12 * u12 * u12 * k548 + m13 * l7 * u7 * u7 * k543
+            + m17 * l13 * u13 * u13 * k549 + m18 * l16 * u16 * u16 * k552
+            + m18 * l15 * u15 * u15 * k551 - m6 * l3 * u3 * u3 * k497
+            + m11 * l7 * u7 * u7 * k543 + m8 * l7 * u7 * u7 * k543 + m6 * g * k443
+            + m16 * l14 * u14 * u14 * k550 + m7 * g * k443 + m18 * l11 * u11 * u11 * k547
+            - m6 * l4 * u4 * u4 * k513 + m15 * l11 * u11 * u11 * k547
+            + m17 * l15 * u15 * u15 * k551 + m20 * l10 * u10 * u10 * k546
+            + m18 * l14 * u14 * u14 * k550 + m16 * l10 * u10 * u10 * k546
+            + m19 * l14 * u14 * u14 * k550 - m10 * l4 * u4 * u4 * k513
+            - m18 * l2 * u2 * u2 * k480 + m10 * g * k443 + m17 * l11 * u11 * u11 * k547
+            + m19 * l19 * u19 * u19 * k555 + m9 * l8 * u8 * u8 * k544 + m20 * g * k443
+            + m20 * l18 * u18 * u18 * k554 + m16 * l16 * u16 * u16 * k552
+            + m7 * l7 * u7 * u7 * k543 + m19 * l17 * u17 * u17 * k553
+            + m17 * l16 * u16 * u16 * k552 + m18 * l17 * u17 * u17 * k553
+            + m15 * l7 * u7 * u7 * k543 + m19 * l16 * u16 * u16 * k552
+            + m16 * l7 * u7 * u7 * k543 - m10 * l3 * u3 * u3 * k497 + m8 * g * k443
+            + m20 * l9 * u9 * u9 * k545 - m9 * l5 * u5 * u5 * k528
+            + m13 * l11 * u11 * u11 * k547 - m20 * l2 * u2 * u2 * k480
+            - m20 * l5 * u5 * u5 * k528 + m13 * l10 * u10 * u10 * k546
+            + m17 * l8 * u8 * u8 * k544 - m8 * l5 * u5 * u5 * k528
+            - m18 * l5 * u5 * u5 * k528 + m19 * l12 * u12 * u12 * k548
+            - m10 * l5 * u5 * u5 * k528 + m15 * g * k443 + m11 * g * k443
+            - m6 * l2 * u2 * u2 * k480 - m9 * l2 * u2 * u2 * k480
+            - m15 * l4 * u4 * u4 * k513 + m10 * l7 * u7 * u7 * k543
+            - m17 * l1 * u1 * u1 * k462 - m11 * l1 * u1 * u1 * k462
+            + m15 * l12 * u12 * u12 * k548 + m16 * l8 * u8 * u8 * k544
+            - m10 * l1 * u1 * u1 * k462 - m18 * l4 * u4 * u4 * k513
+            + m11 * l10 * u10 * u10 * k546 + m12 * l12 * u12 * u12 * k548
+            + m12 * l10 * u10 * u10 * k546 + m17 * g * k443 - m13 * l4 * u4 * u4 * k513
+            + m20 * l11 * u11 * u11 * k547 + m14 * g * k443 + m18 * l9 * u9 * u9 * k545
+            + m16 * l15 * u15 * u15 * k551 + m10 * l8 * u8 * u8 * k544
+            - m19 * l1 * u1 * u1 * k462 + m11 * l8 * u8 * u8 * k544
+            + m12 * l8 * u8 * u8 * k544 - m11 * l4 * u4 * u4 * k513
+            + m15 * l10 * u10 * u10 * k546 - m18 * l3 * u3 * u3 * k497
+            + m20 * l16 * u16 * u16 * k552 + m16 * l13 * u13 * u13 * k549
+            - m11 * l5 * u5 * u5 * k528 + m18 * l8 * u8 * u8 * k544
+            + m20 * l7 * u7 * u7 * k543 + m16 * l12 * u12 * u12 * k548
+            - m12 * l4 * u4 * u4 * k513 + m18 * l10 * u10 * u10 * k546
+            + m19 * l15 * u15 * u15 * k551 - m7 * l1 * u1 * u1 * k462
+            - m14 * l2 * u2 * u2 * k480 - m9 * l4 * u4 * u4 * k513
+            - m8 * l3 * u3 * u3 * k497 - m20 * l3 * u3 * u3 * k497
+            + m9 * l7 * u7 * u7 * k543 - m12 * l5 * u5 * u5 * k528
+            + m20 * l19 * u19 * u19 * k555 - m7 * l4 * u4 * u4 * k513
+            + m18 * l12 * u12 * u12 * k548 + m10 * l10 * u10 * u10 * k546
+            - m19 * l4 * u4 * u4 * k513 - m7 * l5 * u5 * u5 * k528));
     rhs[7] = -(l7
-        * (-(m17 * l2 * u2 * u2 * k480) + m17 * g * k443 + m19 * l18 * u18 * u18 * k566
-            + m20 * l9 * u9 * u9 * k557 - m15 * l4 * u4 * u4 * k513
-            + m19 * l19 * u19 * u19 * k567 - m18 * l5 * u5 * u5 * k528
-            + m16 * l15 * u15 * u15 * k563 + m17 * l16 * u16 * u16 * k564
-            - m13 * l3 * u3 * u3 * k497 - m18 * l2 * u2 * u2 * k480
-            + m15 * l13 * u13 * u13 * k561 + m14 * l12 * u12 * u12 * k560
-            - m10 * l3 * u3 * u3 * k497 + m15 * l8 * u8 * u8 * k556
-            - m12 * l2 * u2 * u2 * k480 + m18 * l17 * u17 * u17 * k565
-            + m20 * l13 * u13 * u13 * k561 - m9 * l3 * u3 * u3 * k497
-            + m12 * l12 * u12 * u12 * k560 + m12 * g * k443 - m11 * l1 * u1 * u1 * k462
-            + m13 * g * k443 + m20 * l15 * u15 * u15 * k563
-            + m18 * l16 * u16 * u16 * k564 + m17 * l13 * u13 * u13 * k561
-            + m15 * l14 * u14 * u14 * k562 + m19 * l14 * u14 * u14 * k562
-            - m16 * l1 * u1 * u1 * k462 - m15 * l3 * u3 * u3 * k497
-            + m11 * l11 * u11 * u11 * k559 + m16 * l9 * u9 * u9 * k557
-            - m13 * l2 * u2 * u2 * k480 - m17 * l5 * u5 * u5 * k528
-            + m9 * l9 * u9 * u9 * k557 + m20 * l14 * u14 * u14 * k562
-            + m19 * l9 * u9 * u9 * k557 + m19 * l13 * u13 * u13 * k561
-            - m11 * l6 * u6 * u6 * k542 + m10 * l8 * u8 * u8 * k556
-            + m12 * l10 * u10 * u10 * k558 + m18 * l12 * u12 * u12 * k560
-            + m16 * l13 * u13 * u13 * k561 + m8 * l8 * u8 * u8 * k556
-            - m14 * l1 * u1 * u1 * k462 + m16 * l12 * u12 * u12 * k560
-            - m12 * l1 * u1 * u1 * k462 + m14 * l8 * u8 * u8 * k556
-            - m13 * l1 * u1 * u1 * k462 - m8 * l6 * u6 * u6 * k542
-            + m16 * l10 * u10 * u10 * k558 - m13 * l4 * u4 * u4 * k513
-            - m10 * l5 * u5 * u5 * k528 + m20 * l17 * u17 * u17 * k565
-            + m15 * l9 * u9 * u9 * k557 - m17 * l3 * u3 * u3 * k497
-            + m19 * l8 * u8 * u8 * k556 + m19 * l16 * u16 * u16 * k564 + m19 * g * k443
-            - m7 * l3 * u3 * u3 * k497 + m18 * l14 * u14 * u14 * k562
-            + m17 * l9 * u9 * u9 * k557 + m12 * l11 * u11 * u11 * k559
-            - m16 * l6 * u6 * u6 * k542 + m13 * l12 * u12 * u12 * k560
-            + m14 * l11 * u11 * u11 * k559 - m17 * l6 * u6 * u6 * k542
-            + m15 * l11 * u11 * u11 * k559 - m19 * l5 * u5 * u5 * k528
-            - m8 * l4 * u4 * u4 * k513 + m18 * l10 * u10 * u10 * k558 + m9 * g * k443
-            + m17 * l8 * u8 * u8 * k556 + m15 * l12 * u12 * u12 * k560
-            + m12 * l8 * u8 * u8 * k556 - m8 * l2 * u2 * u2 * k480
-            - m20 * l2 * u2 * u2 * k480 + m11 * l8 * u8 * u8 * k556
-            - m12 * l4 * u4 * u4 * k513 + m20 * l19 * u19 * u19 * k567 + m20 * g * k443
-            + m20 * l20 * u20 * u20 * k568 + m13 * l8 * u8 * u8 * k556
-            - m15 * l6 * u6 * u6 * k542 - m18 * l6 * u6 * u6 * k542
-            - m18 * l1 * u1 * u1 * k462 + m18 * l8 * u8 * u8 * k556
-            + m18 * l9 * u9 * u9 * k557 - m19 * l2 * u2 * u2 * k480
-            - m14 * l5 * u5 * u5 * k528 + m16 * l16 * u16 * u16 * k564
-            - m8 * l1 * u1 * u1 * k462 + m19 * l10 * u10 * u10 * k558
-            - m12 * l6 * u6 * u6 * k542 + m13 * l11 * u11 * u11 * k559
-            - m11 * l3 * u3 * u3 * k497 - m10 * l6 * u6 * u6 * k542
-            + m10 * l10 * u10 * u10 * k558 + m20 * l16 * u16 * u16 * k564
-            - m14 * l2 * u2 * u2 * k480 - m16 * l5 * u5 * u5 * k528
-            + m20 * l11 * u11 * u11 * k559 - m16 * l3 * u3 * u3 * k497
-            - m9 * l4 * u4 * u4 * k513 - m20 * l6 * u6 * u6 * k542
-            + m17 * l11 * u11 * u11 * k559 + m16 * g * k443 - m16 * l4 * u4 * u4 * k513
-            + m13 * l9 * u9 * u9 * k557 + m17 * l17 * u17 * u17 * k565
-            - m8 * l3 * u3 * u3 * k497 + m19 * l17 * u17 * u17 * k565
-            - m12 * l5 * u5 * u5 * k528 - m10 * l1 * u1 * u1 * k462
-            + m13 * l13 * u13 * u13 * k561 - m8 * l5 * u5 * u5 * k528
-            - m18 * l4 * u4 * u4 * k513 - m9 * l6 * u6 * u6 * k542
-            - m7 * l1 * u1 * u1 * k462 + m18 * l13 * u13 * u13 * k561
-            + m15 * l10 * u10 * u10 * k558 + m9 * l8 * u8 * u8 * k556
-            - m16 * l2 * u2 * u2 * k480 - m14 * l3 * u3 * u3 * k497
-            + m14 * l13 * u13 * u13 * k561 + m18 * g * k443 - m7 * l2 * u2 * u2 * k480
-            - m19 * l6 * u6 * u6 * k542 - m11 * l5 * u5 * u5 * k528
-            - m9 * l1 * u1 * u1 * k462 - m18 * l3 * u3 * u3 * k497
-            - m10 * l2 * u2 * u2 * k480 - m7 * l5 * u5 * u5 * k528
-            + m19 * l15 * u15 * u15 * k563 + m11 * g * k443
-            + m17 * l10 * u10 * u10 * k558 - m19 * l1 * u1 * u1 * k462
-            + m10 * l9 * u9 * u9 * k557 + m17 * l12 * u12 * u12 * k560
-            + m12 * l9 * u9 * u9 * k557 + m15 * g * k443 + m18 * l15 * u15 * u15 * k563
-            - m20 * l3 * u3 * u3 * k497 - m17 * l1 * u1 * u1 * k462
-            + m20 * l10 * u10 * u10 * k558 - m12 * l3 * u3 * u3 * k497
-            - m13 * l6 * u6 * u6 * k542 - m11 * l2 * u2 * u2 * k480
-            - m9 * l5 * u5 * u5 * k528 + m18 * l11 * u11 * u11 * k559
-            - m15 * l1 * u1 * u1 * k462 - m19 * l3 * u3 * u3 * k497
-            + m17 * l14 * u14 * u14 * k562 + m14 * l10 * u10 * u10 * k558
-            + m11 * l10 * u10 * u10 * k558 + m14 * l9 * u9 * u9 * k557
-            - m20 * l4 * u4 * u4 * k513 - m14 * l6 * u6 * u6 * k542 + m8 * g * k443
-            + m15 * l15 * u15 * u15 * k563 + m17 * l15 * u15 * u15 * k563
-            - m7 * l6 * u6 * u6 * k542 + m10 * g * k443 - m7 * l4 * u4 * u4 * k513
-            - m14 * l4 * u4 * u4 * k513 - m13 * l5 * u5 * u5 * k528
-            + m13 * l10 * u10 * u10 * k558 + m16 * l11 * u11 * u11 * k559
-            + m19 * l12 * u12 * u12 * k560 - m15 * l2 * u2 * u2 * k480
-            - m10 * l4 * u4 * u4 * k513 + m16 * l8 * u8 * u8 * k556
-            - m19 * l4 * u4 * u4 * k513 - m17 * l4 * u4 * u4 * k513
-            - m9 * l2 * u2 * u2 * k480 + m19 * l11 * u11 * u11 * k559
-            + m18 * l18 * u18 * u18 * k566 + m14 * g * k443 + m7 * g * k443
-            + m20 * l12 * u12 * u12 * k560 - m15 * l5 * u5 * u5 * k528
-            + m11 * l9 * u9 * u9 * k557 - m20 * l5 * u5 * u5 * k528
-            + m16 * l14 * u14 * u14 * k562 + m20 * l18 * u18 * u18 * k566
-            + m14 * l14 * u14 * u14 * k562 + m20 * l8 * u8 * u8 * k556
-            - m20 * l1 * u1 * u1 * k462 - m11 * l4 * u4 * u4 * k513));
+        * (-(m17 * l2 * u2 * u2 * k481) + m17 * g * k444 + m19 * l18 * u18 * u18 * k567
+            + m20 * l9 * u9 * u9 * k558 - m15 * l4 * u4 * u4 * k514
+            + m19 * l19 * u19 * u19 * k568 - m18 * l5 * u5 * u5 * k529
+            + m16 * l15 * u15 * u15 * k564 + m17 * l16 * u16 * u16 * k565
+            - m13 * l3 * u3 * u3 * k498 - m18 * l2 * u2 * u2 * k481
+            + m15 * l13 * u13 * u13 * k562 + m14 * l12 * u12 * u12 * k561
+            - m10 * l3 * u3 * u3 * k498 + m15 * l8 * u8 * u8 * k557
+            - m12 * l2 * u2 * u2 * k481 + m18 * l17 * u17 * u17 * k566
+            + m20 * l13 * u13 * u13 * k562 - m9 * l3 * u3 * u3 * k498
+            + m12 * l12 * u12 * u12 * k561 + m12 * g * k444 - m11 * l1 * u1 * u1 * k463
+            + m13 * g * k444 + m20 * l15 * u15 * u15 * k564
+            + m18 * l16 * u16 * u16 * k565 + m17 * l13 * u13 * u13 * k562
+            + m15 * l14 * u14 * u14 * k563 + m19 * l14 * u14 * u14 * k563
+            - m16 * l1 * u1 * u1 * k463 - m15 * l3 * u3 * u3 * k498
+            + m11 * l11 * u11 * u11 * k560 + m16 * l9 * u9 * u9 * k558
+            - m13 * l2 * u2 * u2 * k481 - m17 * l5 * u5 * u5 * k529
+            + m9 * l9 * u9 * u9 * k558 + m20 * l14 * u14 * u14 * k563
+            + m19 * l9 * u9 * u9 * k558 + m19 * l13 * u13 * u13 * k562
+            - m11 * l6 * u6 * u6 * k543 + m10 * l8 * u8 * u8 * k557
+            + m12 * l10 * u10 * u10 * k559 + m18 * l12 * u12 * u12 * k561
+            + m16 * l13 * u13 * u13 * k562 + m8 * l8 * u8 * u8 * k557
+            - m14 * l1 * u1 * u1 * k463 + m16 * l12 * u12 * u12 * k561
+            - m12 * l1 * u1 * u1 * k463 + m14 * l8 * u8 * u8 * k557
+            - m13 * l1 * u1 * u1 * k463 - m8 * l6 * u6 * u6 * k543
+            + m16 * l10 * u10 * u10 * k559 - m13 * l4 * u4 * u4 * k514
+            - m10 * l5 * u5 * u5 * k529 + m20 * l17 * u17 * u17 * k566
+            + m15 * l9 * u9 * u9 * k558 - m17 * l3 * u3 * u3 * k498
+            + m19 * l8 * u8 * u8 * k557 + m19 * l16 * u16 * u16 * k565 + m19 * g * k444
+            - m7 * l3 * u3 * u3 * k498 + m18 * l14 * u14 * u14 * k563
+            + m17 * l9 * u9 * u9 * k558 + m12 * l11 * u11 * u11 * k560
+            - m16 * l6 * u6 * u6 * k543 + m13 * l12 * u12 * u12 * k561
+            + m14 * l11 * u11 * u11 * k560 - m17 * l6 * u6 * u6 * k543
+            + m15 * l11 * u11 * u11 * k560 - m19 * l5 * u5 * u5 * k529
+            - m8 * l4 * u4 * u4 * k514 + m18 * l10 * u10 * u10 * k559 + m9 * g * k444
+            + m17 * l8 * u8 * u8 * k557 + m15 * l12 * u12 * u12 * k561
+            + m12 * l8 * u8 * u8 * k557 - m8 * l2 * u2 * u2 * k481
+            - m20 * l2 * u2 * u2 * k481 + m11 * l8 * u8 * u8 * k557
+            - m12 * l4 * u4 * u4 * k514 + m20 * l19 * u19 * u19 * k568 + m20 * g * k444
+            + m20 * l20 * u20 * u20 * k556 + m13 * l8 * u8 * u8 * k557
+            - m15 * l6 * u6 * u6 * k543 - m18 * l6 * u6 * u6 * k543
+            - m18 * l1 * u1 * u1 * k463 + m18 * l8 * u8 * u8 * k557
+            + m18 * l9 * u9 * u9 * k558 - m19 * l2 * u2 * u2 * k481
+            - m14 * l5 * u5 * u5 * k529 + m16 * l16 * u16 * u16 * k565
+            - m8 * l1 * u1 * u1 * k463 + m19 * l10 * u10 * u10 * k559
+            - m12 * l6 * u6 * u6 * k543 + m13 * l11 * u11 * u11 * k560
+            - m11 * l3 * u3 * u3 * k498 - m10 * l6 * u6 * u6 * k543
+            + m10 * l10 * u10 * u10 * k559 + m20 * l16 * u16 * u16 * k565
+            - m14 * l2 * u2 * u2 * k481 - m16 * l5 * u5 * u5 * k529
+            + m20 * l11 * u11 * u11 * k560 - m16 * l3 * u3 * u3 * k498
+            - m9 * l4 * u4 * u4 * k514 - m20 * l6 * u6 * u6 * k543
+            + m17 * l11 * u11 * u11 * k560 + m16 * g * k444 - m16 * l4 * u4 * u4 * k514
+            + m13 * l9 * u9 * u9 * k558 + m17 * l17 * u17 * u17 * k566
+            - m8 * l3 * u3 * u3 * k498 + m19 * l17 * u17 * u17 * k566
+            - m12 * l5 * u5 * u5 * k529 - m10 * l1 * u1 * u1 * k463
+            + m13 * l13 * u13 * u13 * k562 - m8 * l5 * u5 * u5 * k529
+            - m18 * l4 * u4 * u4 * k514 - m9 * l6 * u6 * u6 * k543
+            - m7 * l1 * u1 * u1 * k463 + m18 * l13 * u13 * u13 * k562
+            + m15 * l10 * u10 * u10 * k559 + m9 * l8 * u8 * u8 * k557
+            - m16 * l2 * u2 * u2 * k481 - m14 * l3 * u3 * u3 * k498
+            + m14 * l13 * u13 * u13 * k562 + m18 * g * k444 - m7 * l2 * u2 * u2 * k481
+            - m19 * l6 * u6 * u6 * k543 - m11 * l5 * u5 * u5 * k529
+            - m9 * l1 * u1 * u1 * k463 - m18 * l3 * u3 * u3 * k498
+            - m10 * l2 * u2 * u2 * k481 - m7 * l5 * u5 * u5 * k529
+            + m19 * l15 * u15 * u15 * k564 + m11 * g * k444
+            + m17 * l10 * u10 * u10 * k559 - m19 * l1 * u1 * u1 * k463
+            + m10 * l9 * u9 * u9 * k558 + m17 * l12 * u12 * u12 * k561
+            + m12 * l9 * u9 * u9 * k558 + m15 * g * k444 + m18 * l15 * u15 * u15 * k564
+            - m20 * l3 * u3 * u3 * k498 - m17 * l1 * u1 * u1 * k463
+            + m20 * l10 * u10 * u10 * k559 - m12 * l3 * u3 * u3 * k498
+            - m13 * l6 * u6 * u6 * k543 - m11 * l2 * u2 * u2 * k481
+            - m9 * l5 * u5 * u5 * k529 + m18 * l11 * u11 * u11 * k560
+            - m15 * l1 * u1 * u1 * k463 - m19 * l3 * u3 * u3 * k498
+            + m17 * l14 * u14 * u14 * k563 + m14 * l10 * u10 * u10 * k559
+            + m11 * l10 * u10 * u10 * k559 + m14 * l9 * u9 * u9 * k558
+            - m20 * l4 * u4 * u4 * k514 - m14 * l6 * u6 * u6 * k543 + m8 * g * k444
+            + m15 * l15 * u15 * u15 * k564 + m17 * l15 * u15 * u15 * k564
+            - m7 * l6 * u6 * u6 * k543 + m10 * g * k444 - m7 * l4 * u4 * u4 * k514
+            - m14 * l4 * u4 * u4 * k514 - m13 * l5 * u5 * u5 * k529
+            + m13 * l10 * u10 * u10 * k559 + m16 * l11 * u11 * u11 * k560
+            + m19 * l12 * u12 * u12 * k561 - m15 * l2 * u2 * u2 * k481
+            - m10 * l4 * u4 * u4 * k514 + m16 * l8 * u8 * u8 * k557
+            - m19 * l4 * u4 * u4 * k514 - m17 * l4 * u4 * u4 * k514
+            - m9 * l2 * u2 * u2 * k481 + m19 * l11 * u11 * u11 * k560
+            + m18 * l18 * u18 * u18 * k567 + m14 * g * k444 + m7 * g * k444
+            + m20 * l12 * u12 * u12 * k561 - m15 * l5 * u5 * u5 * k529
+            + m11 * l9 * u9 * u9 * k558 - m20 * l5 * u5 * u5 * k529
+            + m16 * l14 * u14 * u14 * k563 + m20 * l18 * u18 * u18 * k567
+            + m14 * l14 * u14 * u14 * k563 + m20 * l8 * u8 * u8 * k557
+            - m20 * l1 * u1 * u1 * k463 - m11 * l4 * u4 * u4 * k514));
     rhs[8] = -(l8
-        * (m17 * l13 * u13 * u13 * k573 - m8 * l4 * u4 * u4 * k514
-            - m16 * l3 * u3 * u3 * k498 + m18 * l18 * u18 * u18 * k578
-            - m20 * l3 * u3 * u3 * k498 - m18 * l5 * u5 * u5 * k529
-            - m12 * l6 * u6 * u6 * k543 + m15 * l15 * u15 * u15 * k575
-            - m18 * l7 * u7 * u7 * k556 - m20 * l5 * u5 * u5 * k529
-            + m18 * l17 * u17 * u17 * k577 + m20 * l17 * u17 * u17 * k577
-            - m19 * l4 * u4 * u4 * k514 + m20 * l10 * u10 * u10 * k570
-            - m17 * l2 * u2 * u2 * k481 + m15 * l12 * u12 * u12 * k572
-            + m20 * l15 * u15 * u15 * k575 - m14 * l4 * u4 * u4 * k514
-            - m16 * l5 * u5 * u5 * k529 - m17 * l3 * u3 * u3 * k498
-            - m15 * l6 * u6 * u6 * k543 - m14 * l1 * u1 * u1 * k463
-            + m11 * l11 * u11 * u11 * k571 + m13 * l11 * u11 * u11 * k571
-            + m20 * l12 * u12 * u12 * k572 - m18 * l1 * u1 * u1 * k463
-            - m14 * l3 * u3 * u3 * k498 - m10 * l2 * u2 * u2 * k481
-            + m9 * l9 * u9 * u9 * k569 - m14 * l7 * u7 * u7 * k556
-            - m19 * l6 * u6 * u6 * k543 - m8 * l1 * u1 * u1 * k463
-            + m20 * l18 * u18 * u18 * k578 - m18 * l4 * u4 * u4 * k514
-            - m13 * l1 * u1 * u1 * k463 + m8 * g * k444 + m19 * l15 * u15 * u15 * k575
-            + m15 * l10 * u10 * u10 * k570 - m11 * l4 * u4 * u4 * k514
-            + m13 * l12 * u12 * u12 * k572 - m10 * l4 * u4 * u4 * k514 + m14 * g * k444
-            + m14 * l11 * u11 * u11 * k571 + m19 * l14 * u14 * u14 * k574
-            - m13 * l7 * u7 * u7 * k556 + m10 * g * k444 - m17 * l1 * u1 * u1 * k463
-            - m13 * l3 * u3 * u3 * k498 + m16 * l12 * u12 * u12 * k572
-            - m12 * l4 * u4 * u4 * k514 + m12 * l11 * u11 * u11 * k571
-            - m20 * l7 * u7 * u7 * k556 - m9 * l6 * u6 * u6 * k543
-            - m15 * l7 * u7 * u7 * k556 + m18 * l9 * u9 * u9 * k569
-            - m8 * l3 * u3 * u3 * k498 + m17 * l15 * u15 * u15 * k575
-            + m20 * l13 * u13 * u13 * k573 - m14 * l6 * u6 * u6 * k543 + m13 * g * k444
-            - m17 * l4 * u4 * u4 * k514 - m9 * l7 * u7 * u7 * k556
-            + m20 * l9 * u9 * u9 * k569 + m18 * l14 * u14 * u14 * k574
-            - m12 * l7 * u7 * u7 * k556 - m19 * l5 * u5 * u5 * k529 + m16 * g * k444
-            - m10 * l6 * u6 * u6 * k543 + m18 * l13 * u13 * u13 * k573
-            + m13 * l9 * u9 * u9 * k569 - m12 * l5 * u5 * u5 * k529 + m19 * g * k444
-            + m17 * l9 * u9 * u9 * k569 - m20 * l4 * u4 * u4 * k514
-            - m12 * l3 * u3 * u3 * k498 + m14 * l12 * u12 * u12 * k572
-            + m14 * l13 * u13 * u13 * k573 - m11 * l2 * u2 * u2 * k481
-            + m16 * l15 * u15 * u15 * k575 + m15 * l13 * u13 * u13 * k573
-            - m9 * l5 * u5 * u5 * k529 + m19 * l13 * u13 * u13 * k573
-            + m17 * l11 * u11 * u11 * k571 - m19 * l1 * u1 * u1 * k463
-            - m9 * l4 * u4 * u4 * k514 - m16 * l7 * u7 * u7 * k556
-            - m16 * l2 * u2 * u2 * k481 + m16 * l14 * u14 * u14 * k574
-            + m18 * l11 * u11 * u11 * k571 + m18 * l16 * u16 * u16 * k576
-            + m18 * l15 * u15 * u15 * k575 + m19 * l12 * u12 * u12 * k572
-            + m19 * l16 * u16 * u16 * k576 - m20 * l2 * u2 * u2 * k481
-            + m14 * l10 * u10 * u10 * k570 + m17 * g * k444 - m9 * l3 * u3 * u3 * k498
-            - m15 * l4 * u4 * u4 * k514 - m8 * l2 * u2 * u2 * k481
-            + m20 * l11 * u11 * u11 * k571 + m19 * l10 * u10 * u10 * k570
-            + m15 * g * k444 - m18 * l2 * u2 * u2 * k481 + m18 * l12 * u12 * u12 * k572
-            - m18 * l6 * u6 * u6 * k543 + m12 * g * k444 + m16 * l10 * u10 * u10 * k570
-            - m17 * l7 * u7 * u7 * k556 + m17 * l12 * u12 * u12 * k572
-            - m12 * l2 * u2 * u2 * k481 - m11 * l3 * u3 * u3 * k498
-            - m11 * l1 * u1 * u1 * k463 - m16 * l1 * u1 * u1 * k463
-            - m9 * l2 * u2 * u2 * k481 - m12 * l1 * u1 * u1 * k463
-            + m17 * l16 * u16 * u16 * k576 + m19 * l17 * u17 * u17 * k577
-            - m10 * l1 * u1 * u1 * k463 - m17 * l5 * u5 * u5 * k529
-            - m18 * l3 * u3 * u3 * k498 - m10 * l3 * u3 * u3 * k498
-            - m10 * l7 * u7 * u7 * k556 - m8 * l5 * u5 * u5 * k529
-            + m12 * l12 * u12 * u12 * k572 - m19 * l2 * u2 * u2 * k481
-            + m14 * l14 * u14 * u14 * k574 - m13 * l4 * u4 * u4 * k514
-            - m11 * l6 * u6 * u6 * k543 + m11 * g * k444 - m13 * l6 * u6 * u6 * k543
-            + m12 * l10 * u10 * u10 * k570 + m10 * l10 * u10 * u10 * k570
-            + m12 * l9 * u9 * u9 * k569 + m15 * l11 * u11 * u11 * k571
-            - m15 * l2 * u2 * u2 * k481 + m13 * l13 * u13 * u13 * k573
-            - m8 * l6 * u6 * u6 * k543 + m9 * g * k444 - m15 * l5 * u5 * u5 * k529
-            - m8 * l7 * u7 * u7 * k556 - m13 * l5 * u5 * u5 * k529
-            + m10 * l9 * u9 * u9 * k569 - m14 * l5 * u5 * u5 * k529
-            + m19 * l18 * u18 * u18 * k578 + m20 * l20 * u20 * u20 * k580
-            + m16 * l11 * u11 * u11 * k571 + m11 * l9 * u9 * u9 * k569
-            + m14 * l9 * u9 * u9 * k569 - m20 * l6 * u6 * u6 * k543
-            + m19 * l11 * u11 * u11 * k571 + m17 * l10 * u10 * u10 * k570
-            - m15 * l3 * u3 * u3 * k498 - m15 * l1 * u1 * u1 * k463
-            - m19 * l7 * u7 * u7 * k556 - m11 * l7 * u7 * u7 * k556
-            - m10 * l5 * u5 * u5 * k529 + m20 * l14 * u14 * u14 * k574
-            - m19 * l3 * u3 * u3 * k498 + m16 * l16 * u16 * u16 * k576
-            + m13 * l10 * u10 * u10 * k570 - m9 * l1 * u1 * u1 * k463 + m18 * g * k444
-            - m16 * l4 * u4 * u4 * k514 + m15 * l14 * u14 * u14 * k574
-            + m20 * l19 * u19 * u19 * k579 - m16 * l6 * u6 * u6 * k543
-            - m20 * l1 * u1 * u1 * k463 + m17 * l14 * u14 * u14 * k574
-            - m11 * l5 * u5 * u5 * k529 + m19 * l9 * u9 * u9 * k569
-            - m13 * l2 * u2 * u2 * k481 - m17 * l6 * u6 * u6 * k543
-            + m15 * l9 * u9 * u9 * k569 + m18 * l10 * u10 * u10 * k570
-            + m19 * l19 * u19 * u19 * k579 + m20 * g * k444
-            + m20 * l16 * u16 * u16 * k576 + m17 * l17 * u17 * u17 * k577
-            + m16 * l9 * u9 * u9 * k569 - m14 * l2 * u2 * u2 * k481
-            + m16 * l13 * u13 * u13 * k573 + m11 * l10 * u10 * u10 * k570));
+        * (m17 * l13 * u13 * u13 * k574 - m8 * l4 * u4 * u4 * k515
+            - m16 * l3 * u3 * u3 * k499 + m18 * l18 * u18 * u18 * k579
+            - m20 * l3 * u3 * u3 * k499 - m18 * l5 * u5 * u5 * k530
+            - m12 * l6 * u6 * u6 * k544 + m15 * l15 * u15 * u15 * k576
+            - m18 * l7 * u7 * u7 * k557 - m20 * l5 * u5 * u5 * k530
+            + m18 * l17 * u17 * u17 * k578 + m20 * l17 * u17 * u17 * k578
+            - m19 * l4 * u4 * u4 * k515 + m20 * l10 * u10 * u10 * k571
+            - m17 * l2 * u2 * u2 * k482 + m15 * l12 * u12 * u12 * k573
+            + m20 * l15 * u15 * u15 * k576 - m14 * l4 * u4 * u4 * k515
+            - m16 * l5 * u5 * u5 * k530 - m17 * l3 * u3 * u3 * k499
+            - m15 * l6 * u6 * u6 * k544 - m14 * l1 * u1 * u1 * k464
+            + m11 * l11 * u11 * u11 * k572 + m13 * l11 * u11 * u11 * k572
+            + m20 * l12 * u12 * u12 * k573 - m18 * l1 * u1 * u1 * k464
+            - m14 * l3 * u3 * u3 * k499 - m10 * l2 * u2 * u2 * k482
+            + m9 * l9 * u9 * u9 * k570 - m14 * l7 * u7 * u7 * k557
+            - m19 * l6 * u6 * u6 * k544 - m8 * l1 * u1 * u1 * k464
+            + m20 * l18 * u18 * u18 * k579 - m18 * l4 * u4 * u4 * k515
+            - m13 * l1 * u1 * u1 * k464 + m8 * g * k445 + m19 * l15 * u15 * u15 * k576
+            + m15 * l10 * u10 * u10 * k571 - m11 * l4 * u4 * u4 * k515
+            + m13 * l12 * u12 * u12 * k573 - m10 * l4 * u4 * u4 * k515 + m14 * g * k445
+            + m14 * l11 * u11 * u11 * k572 + m19 * l14 * u14 * u14 * k575
+            - m13 * l7 * u7 * u7 * k557 + m10 * g * k445 - m17 * l1 * u1 * u1 * k464
+            - m13 * l3 * u3 * u3 * k499 + m16 * l12 * u12 * u12 * k573
+            - m12 * l4 * u4 * u4 * k515 + m12 * l11 * u11 * u11 * k572
+            - m20 * l7 * u7 * u7 * k557 - m9 * l6 * u6 * u6 * k544
+            - m15 * l7 * u7 * u7 * k557 + m18 * l9 * u9 * u9 * k570
+            - m8 * l3 * u3 * u3 * k499 + m17 * l15 * u15 * u15 * k576
+            + m20 * l13 * u13 * u13 * k574 - m14 * l6 * u6 * u6 * k544 + m13 * g * k445
+            - m17 * l4 * u4 * u4 * k515 - m9 * l7 * u7 * u7 * k557
+            + m20 * l9 * u9 * u9 * k570 + m18 * l14 * u14 * u14 * k575
+            - m12 * l7 * u7 * u7 * k557 - m19 * l5 * u5 * u5 * k530 + m16 * g * k445
+            - m10 * l6 * u6 * u6 * k544 + m18 * l13 * u13 * u13 * k574
+            + m13 * l9 * u9 * u9 * k570 - m12 * l5 * u5 * u5 * k530 + m19 * g * k445
+            + m17 * l9 * u9 * u9 * k570 - m20 * l4 * u4 * u4 * k515
+            - m12 * l3 * u3 * u3 * k499 + m14 * l12 * u12 * u12 * k573
+            + m14 * l13 * u13 * u13 * k574 - m11 * l2 * u2 * u2 * k482
+            + m16 * l15 * u15 * u15 * k576 + m15 * l13 * u13 * u13 * k574
+            - m9 * l5 * u5 * u5 * k530 + m19 * l13 * u13 * u13 * k574
+            + m17 * l11 * u11 * u11 * k572 - m19 * l1 * u1 * u1 * k464
+            - m9 * l4 * u4 * u4 * k515 - m16 * l7 * u7 * u7 * k557
+            - m16 * l2 * u2 * u2 * k482 + m16 * l14 * u14 * u14 * k575
+            + m18 * l11 * u11 * u11 * k572 + m18 * l16 * u16 * u16 * k577
+            + m18 * l15 * u15 * u15 * k576 + m19 * l12 * u12 * u12 * k573
+            + m19 * l16 * u16 * u16 * k577 - m20 * l2 * u2 * u2 * k482
+            + m14 * l10 * u10 * u10 * k571 + m17 * g * k445 - m9 * l3 * u3 * u3 * k499
+            - m15 * l4 * u4 * u4 * k515 - m8 * l2 * u2 * u2 * k482
+            + m20 * l11 * u11 * u11 * k572 + m19 * l10 * u10 * u10 * k571
+            + m15 * g * k445 - m18 * l2 * u2 * u2 * k482 + m18 * l12 * u12 * u12 * k573
+            - m18 * l6 * u6 * u6 * k544 + m12 * g * k445 + m16 * l10 * u10 * u10 * k571
+            - m17 * l7 * u7 * u7 * k557 + m17 * l12 * u12 * u12 * k573
+            - m12 * l2 * u2 * u2 * k482 - m11 * l3 * u3 * u3 * k499
+            - m11 * l1 * u1 * u1 * k464 - m16 * l1 * u1 * u1 * k464
+            - m9 * l2 * u2 * u2 * k482 - m12 * l1 * u1 * u1 * k464
+            + m17 * l16 * u16 * u16 * k577 + m19 * l17 * u17 * u17 * k578
+            - m10 * l1 * u1 * u1 * k464 - m17 * l5 * u5 * u5 * k530
+            - m18 * l3 * u3 * u3 * k499 - m10 * l3 * u3 * u3 * k499
+            - m10 * l7 * u7 * u7 * k557 - m8 * l5 * u5 * u5 * k530
+            + m12 * l12 * u12 * u12 * k573 - m19 * l2 * u2 * u2 * k482
+            + m14 * l14 * u14 * u14 * k575 - m13 * l4 * u4 * u4 * k515
+            - m11 * l6 * u6 * u6 * k544 + m11 * g * k445 - m13 * l6 * u6 * u6 * k544
+            + m12 * l10 * u10 * u10 * k571 + m10 * l10 * u10 * u10 * k571
+            + m12 * l9 * u9 * u9 * k570 + m15 * l11 * u11 * u11 * k572
+            - m15 * l2 * u2 * u2 * k482 + m13 * l13 * u13 * u13 * k574
+            - m8 * l6 * u6 * u6 * k544 + m9 * g * k445 - m15 * l5 * u5 * u5 * k530
+            - m8 * l7 * u7 * u7 * k557 - m13 * l5 * u5 * u5 * k530
+            + m10 * l9 * u9 * u9 * k570 - m14 * l5 * u5 * u5 * k530
+            + m19 * l18 * u18 * u18 * k579 + m20 * l20 * u20 * u20 * k569
+            + m16 * l11 * u11 * u11 * k572 + m11 * l9 * u9 * u9 * k570
+            + m14 * l9 * u9 * u9 * k570 - m20 * l6 * u6 * u6 * k544
+            + m19 * l11 * u11 * u11 * k572 + m17 * l10 * u10 * u10 * k571
+            - m15 * l3 * u3 * u3 * k499 - m15 * l1 * u1 * u1 * k464
+            - m19 * l7 * u7 * u7 * k557 - m11 * l7 * u7 * u7 * k557
+            - m10 * l5 * u5 * u5 * k530 + m20 * l14 * u14 * u14 * k575
+            - m19 * l3 * u3 * u3 * k499 + m16 * l16 * u16 * u16 * k577
+            + m13 * l10 * u10 * u10 * k571 - m9 * l1 * u1 * u1 * k464 + m18 * g * k445
+            - m16 * l4 * u4 * u4 * k515 + m15 * l14 * u14 * u14 * k575
+            + m20 * l19 * u19 * u19 * k580 - m16 * l6 * u6 * u6 * k544
+            - m20 * l1 * u1 * u1 * k464 + m17 * l14 * u14 * u14 * k575
+            - m11 * l5 * u5 * u5 * k530 + m19 * l9 * u9 * u9 * k570
+            - m13 * l2 * u2 * u2 * k482 - m17 * l6 * u6 * u6 * k544
+            + m15 * l9 * u9 * u9 * k570 + m18 * l10 * u10 * u10 * k571
+            + m19 * l19 * u19 * u19 * k580 + m20 * g * k445
+            + m20 * l16 * u16 * u16 * k577 + m17 * l17 * u17 * u17 * k578
+            + m16 * l9 * u9 * u9 * k570 - m14 * l2 * u2 * u2 * k482
+            + m16 * l13 * u13 * u13 * k574 + m11 * l10 * u10 * u10 * k571));
     rhs[9] = -(l9
-        * (-(m17 * l2 * u2 * u2 * k482) - m17 * l8 * u8 * u8 * k569
-            - m12 * l3 * u3 * u3 * k499 - m19 * l3 * u3 * u3 * k499
-            - m14 * l7 * u7 * u7 * k557 + m14 * l10 * u10 * u10 * k581
-            + m16 * l11 * u11 * u11 * k582 + m16 * l10 * u10 * u10 * k581
-            - m16 * l3 * u3 * u3 * k499 + m15 * l13 * u13 * u13 * k584
-            - m18 * l1 * u1 * u1 * k464 + m19 * g * k445 - m17 * l7 * u7 * u7 * k557
-            - m20 * l7 * u7 * u7 * k557 - m13 * l7 * u7 * u7 * k557
-            - m11 * l4 * u4 * u4 * k515 + m14 * l13 * u13 * u13 * k584
-            - m13 * l5 * u5 * u5 * k530 + m14 * l14 * u14 * u14 * k585
-            - m17 * l4 * u4 * u4 * k515 + m20 * l11 * u11 * u11 * k582 + m20 * g * k445
-            + m13 * l11 * u11 * u11 * k582 + m14 * l11 * u11 * u11 * k582
-            - m10 * l1 * u1 * u1 * k464 + m17 * l11 * u11 * u11 * k582
-            - m19 * l5 * u5 * u5 * k530 - m12 * l1 * u1 * u1 * k464 + m10 * g * k445
-            + m18 * l11 * u11 * u11 * k582 - m12 * l6 * u6 * u6 * k544
-            - m11 * l2 * u2 * u2 * k482 + m20 * l10 * u10 * u10 * k581
-            - m13 * l2 * u2 * u2 * k482 - m19 * l1 * u1 * u1 * k464
-            - m10 * l4 * u4 * u4 * k515 + m18 * g * k445 - m9 * l8 * u8 * u8 * k569
-            - m14 * l1 * u1 * u1 * k464 + m19 * l14 * u14 * u14 * k585
-            - m12 * l2 * u2 * u2 * k482 + m11 * l10 * u10 * u10 * k581
-            + m17 * l16 * u16 * u16 * k587 + m12 * l11 * u11 * u11 * k582
-            + m15 * l12 * u12 * u12 * k583 - m14 * l8 * u8 * u8 * k569
-            + m19 * l11 * u11 * u11 * k582 - m16 * l7 * u7 * u7 * k557
-            + m16 * l15 * u15 * u15 * k586 - m10 * l7 * u7 * u7 * k557
-            + m15 * l10 * u10 * u10 * k581 + m18 * l16 * u16 * u16 * k587
-            + m19 * l16 * u16 * u16 * k587 + m18 * l17 * u17 * u17 * k588
-            + m13 * l13 * u13 * u13 * k584 + m13 * l12 * u12 * u12 * k583
-            + m17 * l15 * u15 * u15 * k586 - m18 * l3 * u3 * u3 * k499
-            + m13 * l10 * u10 * u10 * k581 + m17 * g * k445 - m9 * l2 * u2 * u2 * k482
-            + m16 * l12 * u12 * u12 * k583 + m20 * l14 * u14 * u14 * k585
-            + m20 * l17 * u17 * u17 * k588 - m10 * l8 * u8 * u8 * k569
-            - m17 * l5 * u5 * u5 * k530 + m15 * g * k445 - m14 * l5 * u5 * u5 * k530
-            + m10 * l10 * u10 * u10 * k581 - m12 * l4 * u4 * u4 * k515
-            + m20 * l19 * u19 * u19 * k590 - m10 * l5 * u5 * u5 * k530
-            - m20 * l1 * u1 * u1 * k464 + m17 * l10 * u10 * u10 * k581
-            - m16 * l6 * u6 * u6 * k544 - m16 * l2 * u2 * u2 * k482 + m9 * g * k445
-            - m11 * l5 * u5 * u5 * k530 + m11 * l11 * u11 * u11 * k582
-            + m16 * l13 * u13 * u13 * k584 + m19 * l12 * u12 * u12 * k583
-            - m15 * l1 * u1 * u1 * k464 - m10 * l2 * u2 * u2 * k482
-            - m15 * l8 * u8 * u8 * k569 - m19 * l7 * u7 * u7 * k557
-            - m13 * l4 * u4 * u4 * k515 - m14 * l6 * u6 * u6 * k544
-            + m19 * l17 * u17 * u17 * k588 - m19 * l8 * u8 * u8 * k569
-            + m20 * l15 * u15 * u15 * k586 + m13 * g * k445 - m11 * l1 * u1 * u1 * k464
-            + m20 * l16 * u16 * u16 * k587 + m15 * l14 * u14 * u14 * k585
-            - m19 * l6 * u6 * u6 * k544 - m16 * l1 * u1 * u1 * k464
-            - m19 * l2 * u2 * u2 * k482 - m19 * l4 * u4 * u4 * k515 + m12 * g * k445
-            - m15 * l7 * u7 * u7 * k557 + m17 * l13 * u13 * u13 * k584
-            + m12 * l10 * u10 * u10 * k581 - m13 * l6 * u6 * u6 * k544
-            - m17 * l3 * u3 * u3 * k499 + m19 * l10 * u10 * u10 * k581 + m14 * g * k445
-            + m20 * l18 * u18 * u18 * k589 - m14 * l2 * u2 * u2 * k482
-            + m18 * l10 * u10 * u10 * k581 - m20 * l2 * u2 * u2 * k482
-            - m9 * l6 * u6 * u6 * k544 - m14 * l4 * u4 * u4 * k515
-            + m18 * l14 * u14 * u14 * k585 + m11 * g * k445
-            + m17 * l14 * u14 * u14 * k585 - m17 * l6 * u6 * u6 * k544
-            + m18 * l13 * u13 * u13 * k584 - m12 * l5 * u5 * u5 * k530
-            - m13 * l3 * u3 * u3 * k499 - m9 * l7 * u7 * u7 * k557
-            - m16 * l4 * u4 * u4 * k515 - m13 * l1 * u1 * u1 * k464
-            - m12 * l7 * u7 * u7 * k557 - m9 * l3 * u3 * u3 * k499
-            - m20 * l4 * u4 * u4 * k515 - m17 * l1 * u1 * u1 * k464
-            - m16 * l8 * u8 * u8 * k569 - m15 * l5 * u5 * u5 * k530
-            - m11 * l6 * u6 * u6 * k544 - m14 * l3 * u3 * u3 * k499
-            - m20 * l6 * u6 * u6 * k544 + m18 * l12 * u12 * u12 * k583
-            - m10 * l3 * u3 * u3 * k499 + m20 * l12 * u12 * u12 * k583
-            - m9 * l1 * u1 * u1 * k464 + m12 * l12 * u12 * u12 * k583
-            + m18 * l18 * u18 * u18 * k589 + m16 * l16 * u16 * u16 * k587
-            - m18 * l7 * u7 * u7 * k557 - m15 * l2 * u2 * u2 * k482
-            + m19 * l15 * u15 * u15 * k586 - m11 * l7 * u7 * u7 * k557
-            + m17 * l12 * u12 * u12 * k583 + m15 * l11 * u11 * u11 * k582
-            + m15 * l15 * u15 * u15 * k586 - m13 * l8 * u8 * u8 * k569
-            + m16 * l14 * u14 * u14 * k585 + m18 * l15 * u15 * u15 * k586
-            - m11 * l3 * u3 * u3 * k499 - m16 * l5 * u5 * u5 * k530
-            - m9 * l5 * u5 * u5 * k530 - m18 * l5 * u5 * u5 * k530
-            - m18 * l8 * u8 * u8 * k569 - m12 * l8 * u8 * u8 * k569
-            + m19 * l18 * u18 * u18 * k589 - m18 * l6 * u6 * u6 * k544
-            - m18 * l2 * u2 * u2 * k482 - m15 * l6 * u6 * u6 * k544
-            + m20 * l13 * u13 * u13 * k584 - m20 * l5 * u5 * u5 * k530
-            - m15 * l3 * u3 * u3 * k499 - m11 * l8 * u8 * u8 * k569
-            + m19 * l13 * u13 * u13 * k584 + m16 * g * k445 - m18 * l4 * u4 * u4 * k515
-            - m15 * l4 * u4 * u4 * k515 + m14 * l12 * u12 * u12 * k583
-            - m20 * l8 * u8 * u8 * k569 + m17 * l17 * u17 * u17 * k588
-            + m20 * l20 * u20 * u20 * k591 - m20 * l3 * u3 * u3 * k499
-            - m10 * l6 * u6 * u6 * k544 + m19 * l19 * u19 * u19 * k590
-            - m9 * l4 * u4 * u4 * k515));
+        * (-(m17 * l2 * u2 * u2 * k483) - m17 * l8 * u8 * u8 * k570
+            - m12 * l3 * u3 * u3 * k500 - m19 * l3 * u3 * u3 * k500
+            - m14 * l7 * u7 * u7 * k558 + m14 * l10 * u10 * u10 * k582
+            + m16 * l11 * u11 * u11 * k583 + m16 * l10 * u10 * u10 * k582
+            - m16 * l3 * u3 * u3 * k500 + m15 * l13 * u13 * u13 * k585
+            - m18 * l1 * u1 * u1 * k465 + m19 * g * k446 - m17 * l7 * u7 * u7 * k558
+            - m20 * l7 * u7 * u7 * k558 - m13 * l7 * u7 * u7 * k558
+            - m11 * l4 * u4 * u4 * k516 + m14 * l13 * u13 * u13 * k585
+            - m13 * l5 * u5 * u5 * k531 + m14 * l14 * u14 * u14 * k586
+            - m17 * l4 * u4 * u4 * k516 + m20 * l11 * u11 * u11 * k583 + m20 * g * k446
+            + m13 * l11 * u11 * u11 * k583 + m14 * l11 * u11 * u11 * k583
+            - m10 * l1 * u1 * u1 * k465 + m17 * l11 * u11 * u11 * k583
+            - m19 * l5 * u5 * u5 * k531 - m12 * l1 * u1 * u1 * k465 + m10 * g * k446
+            + m18 * l11 * u11 * u11 * k583 - m12 * l6 * u6 * u6 * k545
+            - m11 * l2 * u2 * u2 * k483 + m20 * l10 * u10 * u10 * k582
+            - m13 * l2 * u2 * u2 * k483 - m19 * l1 * u1 * u1 * k465
+            - m10 * l4 * u4 * u4 * k516 + m18 * g * k446 - m9 * l8 * u8 * u8 * k570
+            - m14 * l1 * u1 * u1 * k465 + m19 * l14 * u14 * u14 * k586
+            - m12 * l2 * u2 * u2 * k483 + m11 * l10 * u10 * u10 * k582
+            + m17 * l16 * u16 * u16 * k588 + m12 * l11 * u11 * u11 * k583
+            + m15 * l12 * u12 * u12 * k584 - m14 * l8 * u8 * u8 * k570
+            + m19 * l11 * u11 * u11 * k583 - m16 * l7 * u7 * u7 * k558
+            + m16 * l15 * u15 * u15 * k587 - m10 * l7 * u7 * u7 * k558
+            + m15 * l10 * u10 * u10 * k582 + m18 * l16 * u16 * u16 * k588
+            + m19 * l16 * u16 * u16 * k588 + m18 * l17 * u17 * u17 * k589
+            + m13 * l13 * u13 * u13 * k585 + m13 * l12 * u12 * u12 * k584
+            + m17 * l15 * u15 * u15 * k587 - m18 * l3 * u3 * u3 * k500
+            + m13 * l10 * u10 * u10 * k582 + m17 * g * k446 - m9 * l2 * u2 * u2 * k483
+            + m16 * l12 * u12 * u12 * k584 + m20 * l14 * u14 * u14 * k586
+            + m20 * l17 * u17 * u17 * k589 - m10 * l8 * u8 * u8 * k570
+            - m17 * l5 * u5 * u5 * k531 + m15 * g * k446 - m14 * l5 * u5 * u5 * k531
+            + m10 * l10 * u10 * u10 * k582 - m12 * l4 * u4 * u4 * k516
+            + m20 * l19 * u19 * u19 * k591 - m10 * l5 * u5 * u5 * k531
+            - m20 * l1 * u1 * u1 * k465 + m17 * l10 * u10 * u10 * k582
+            - m16 * l6 * u6 * u6 * k545 - m16 * l2 * u2 * u2 * k483 + m9 * g * k446
+            - m11 * l5 * u5 * u5 * k531 + m11 * l11 * u11 * u11 * k583
+            + m16 * l13 * u13 * u13 * k585 + m19 * l12 * u12 * u12 * k584
+            - m15 * l1 * u1 * u1 * k465 - m10 * l2 * u2 * u2 * k483
+            - m15 * l8 * u8 * u8 * k570 - m19 * l7 * u7 * u7 * k558
+            - m13 * l4 * u4 * u4 * k516 - m14 * l6 * u6 * u6 * k545
+            + m19 * l17 * u17 * u17 * k589 - m19 * l8 * u8 * u8 * k570
+            + m20 * l15 * u15 * u15 * k587 + m13 * g * k446 - m11 * l1 * u1 * u1 * k465
+            + m20 * l16 * u16 * u16 * k588 + m15 * l14 * u14 * u14 * k586
+            - m19 * l6 * u6 * u6 * k545 - m16 * l1 * u1 * u1 * k465
+            - m19 * l2 * u2 * u2 * k483 - m19 * l4 * u4 * u4 * k516 + m12 * g * k446
+            - m15 * l7 * u7 * u7 * k558 + m17 * l13 * u13 * u13 * k585
+            + m12 * l10 * u10 * u10 * k582 - m13 * l6 * u6 * u6 * k545
+            - m17 * l3 * u3 * u3 * k500 + m19 * l10 * u10 * u10 * k582 + m14 * g * k446
+            + m20 * l18 * u18 * u18 * k590 - m14 * l2 * u2 * u2 * k483
+            + m18 * l10 * u10 * u10 * k582 - m20 * l2 * u2 * u2 * k483
+            - m9 * l6 * u6 * u6 * k545 - m14 * l4 * u4 * u4 * k516
+            + m18 * l14 * u14 * u14 * k586 + m11 * g * k446
+            + m17 * l14 * u14 * u14 * k586 - m17 * l6 * u6 * u6 * k545
+            + m18 * l13 * u13 * u13 * k585 - m12 * l5 * u5 * u5 * k531
+            - m13 * l3 * u3 * u3 * k500 - m9 * l7 * u7 * u7 * k558
+            - m16 * l4 * u4 * u4 * k516 - m13 * l1 * u1 * u1 * k465
+            - m12 * l7 * u7 * u7 * k558 - m9 * l3 * u3 * u3 * k500
+            - m20 * l4 * u4 * u4 * k516 - m17 * l1 * u1 * u1 * k465
+            - m16 * l8 * u8 * u8 * k570 - m15 * l5 * u5 * u5 * k531
+            - m11 * l6 * u6 * u6 * k545 - m14 * l3 * u3 * u3 * k500
+            - m20 * l6 * u6 * u6 * k545 + m18 * l12 * u12 * u12 * k584
+            - m10 * l3 * u3 * u3 * k500 + m20 * l12 * u12 * u12 * k584
+            - m9 * l1 * u1 * u1 * k465 + m12 * l12 * u12 * u12 * k584
+            + m18 * l18 * u18 * u18 * k590 + m16 * l16 * u16 * u16 * k588
+            - m18 * l7 * u7 * u7 * k558 - m15 * l2 * u2 * u2 * k483
+            + m19 * l15 * u15 * u15 * k587 - m11 * l7 * u7 * u7 * k558
+            + m17 * l12 * u12 * u12 * k584 + m15 * l11 * u11 * u11 * k583
+            + m15 * l15 * u15 * u15 * k587 - m13 * l8 * u8 * u8 * k570
+            + m16 * l14 * u14 * u14 * k586 + m18 * l15 * u15 * u15 * k587
+            - m11 * l3 * u3 * u3 * k500 - m16 * l5 * u5 * u5 * k531
+            - m9 * l5 * u5 * u5 * k531 - m18 * l5 * u5 * u5 * k531
+            - m18 * l8 * u8 * u8 * k570 - m12 * l8 * u8 * u8 * k570
+            + m19 * l18 * u18 * u18 * k590 - m18 * l6 * u6 * u6 * k545
+            - m18 * l2 * u2 * u2 * k483 - m15 * l6 * u6 * u6 * k545
+            + m20 * l13 * u13 * u13 * k585 - m20 * l5 * u5 * u5 * k531
+            - m15 * l3 * u3 * u3 * k500 - m11 * l8 * u8 * u8 * k570
+            + m19 * l13 * u13 * u13 * k585 + m16 * g * k446 - m18 * l4 * u4 * u4 * k516
+            - m15 * l4 * u4 * u4 * k516 + m14 * l12 * u12 * u12 * k584
+            - m20 * l8 * u8 * u8 * k570 + m17 * l17 * u17 * u17 * k589
+            + m20 * l20 * u20 * u20 * k581 - m20 * l3 * u3 * u3 * k500
+            - m10 * l6 * u6 * u6 * k545 + m19 * l19 * u19 * u19 * k591
+            - m9 * l4 * u4 * u4 * k516));
     rhs[10] = -(l10
-        * (-(m16 * l1 * u1 * u1 * k465) + m19 * l14 * u14 * u14 * k595 + m19 * g * k446
-            - m15 * l4 * u4 * u4 * k516 - m11 * l9 * u9 * u9 * k581
-            - m13 * l8 * u8 * u8 * k570 - m15 * l8 * u8 * u8 * k570
-            - m19 * l8 * u8 * u8 * k570 + m16 * l16 * u16 * u16 * k597
-            - m12 * l3 * u3 * u3 * k500 + m15 * l15 * u15 * u15 * k596
-            + m18 * l17 * u17 * u17 * k598 + m16 * l15 * u15 * u15 * k596
-            + m19 * l11 * u11 * u11 * k592 - m19 * l3 * u3 * u3 * k500
-            + m17 * l17 * u17 * u17 * k598 - m15 * l5 * u5 * u5 * k531
-            + m20 * l12 * u12 * u12 * k593 - m15 * l9 * u9 * u9 * k581
-            + m17 * l11 * u11 * u11 * k592 + m12 * g * k446 - m10 * l9 * u9 * u9 * k581
-            - m14 * l5 * u5 * u5 * k531 - m18 * l7 * u7 * u7 * k558
-            - m12 * l7 * u7 * u7 * k558 + m18 * g * k446 - m16 * l4 * u4 * u4 * k516
-            + m19 * l19 * u19 * u19 * k600 - m12 * l9 * u9 * u9 * k581
-            - m18 * l3 * u3 * u3 * k500 + m15 * l12 * u12 * u12 * k593
-            + m18 * l11 * u11 * u11 * k592 - m16 * l3 * u3 * u3 * k500
-            + m14 * l14 * u14 * u14 * k595 - m20 * l4 * u4 * u4 * k516
-            - m17 * l3 * u3 * u3 * k500 - m17 * l8 * u8 * u8 * k570 + m11 * g * k446
-            + m20 * l20 * u20 * u20 * k601 + m17 * l13 * u13 * u13 * k594
-            + m15 * l11 * u11 * u11 * k592 + m12 * l11 * u11 * u11 * k592
-            - m13 * l6 * u6 * u6 * k545 + m19 * l12 * u12 * u12 * k593
-            - m19 * l2 * u2 * u2 * k483 - m12 * l8 * u8 * u8 * k570
-            - m19 * l6 * u6 * u6 * k545 - m17 * l2 * u2 * u2 * k483
-            - m12 * l5 * u5 * u5 * k531 + m17 * l12 * u12 * u12 * k593
-            - m17 * l6 * u6 * u6 * k545 - m16 * l5 * u5 * u5 * k531
-            - m18 * l9 * u9 * u9 * k581 - m17 * l5 * u5 * u5 * k531
-            + m12 * l12 * u12 * u12 * k593 + m15 * l13 * u13 * u13 * k594
-            - m15 * l3 * u3 * u3 * k500 + m20 * l13 * u13 * u13 * k594
-            - m10 * l4 * u4 * u4 * k516 + m15 * l14 * u14 * u14 * k595
-            - m13 * l1 * u1 * u1 * k465 - m20 * l9 * u9 * u9 * k581
-            - m15 * l2 * u2 * u2 * k483 - m13 * l5 * u5 * u5 * k531
-            + m16 * l12 * u12 * u12 * k593 + m18 * l13 * u13 * u13 * k594
-            + m20 * l15 * u15 * u15 * k596 - m20 * l2 * u2 * u2 * k483
-            - m10 * l3 * u3 * u3 * k500 - m14 * l1 * u1 * u1 * k465
-            - m18 * l4 * u4 * u4 * k516 - m17 * l4 * u4 * u4 * k516
-            - m16 * l2 * u2 * u2 * k483 + m14 * l11 * u11 * u11 * k592
-            - m19 * l1 * u1 * u1 * k465 + m19 * l18 * u18 * u18 * k599
-            + m17 * l16 * u16 * u16 * k597 - m13 * l3 * u3 * u3 * k500
-            + m16 * l14 * u14 * u14 * k595 - m13 * l2 * u2 * u2 * k483
-            - m20 * l5 * u5 * u5 * k531 + m16 * g * k446 + m18 * l12 * u12 * u12 * k593
-            - m10 * l2 * u2 * u2 * k483 - m14 * l8 * u8 * u8 * k570
-            - m17 * l1 * u1 * u1 * k465 - m14 * l6 * u6 * u6 * k545 + m14 * g * k446
-            + m17 * l14 * u14 * u14 * k595 - m11 * l8 * u8 * u8 * k570 + m13 * g * k446
-            - m16 * l8 * u8 * u8 * k570 - m14 * l9 * u9 * u9 * k581
-            - m10 * l5 * u5 * u5 * k531 - m20 * l3 * u3 * u3 * k500
-            - m19 * l9 * u9 * u9 * k581 + m20 * l16 * u16 * u16 * k597
-            - m13 * l4 * u4 * u4 * k516 + m20 * l17 * u17 * u17 * k598
-            - m20 * l6 * u6 * u6 * k545 - m17 * l7 * u7 * u7 * k558
-            - m12 * l6 * u6 * u6 * k545 - m14 * l7 * u7 * u7 * k558
-            - m16 * l6 * u6 * u6 * k545 - m11 * l3 * u3 * u3 * k500
-            - m10 * l6 * u6 * u6 * k545 - m14 * l4 * u4 * u4 * k516
-            - m14 * l2 * u2 * u2 * k483 - m12 * l1 * u1 * u1 * k465
-            - m18 * l8 * u8 * u8 * k570 - m11 * l5 * u5 * u5 * k531 + m10 * g * k446
-            - m15 * l1 * u1 * u1 * k465 - m20 * l1 * u1 * u1 * k465
-            + m18 * l18 * u18 * u18 * k599 - m12 * l4 * u4 * u4 * k516
-            + m19 * l16 * u16 * u16 * k597 - m16 * l9 * u9 * u9 * k581
-            - m11 * l7 * u7 * u7 * k558 - m10 * l1 * u1 * u1 * k465
-            + m13 * l13 * u13 * u13 * k594 - m19 * l4 * u4 * u4 * k516
-            - m16 * l7 * u7 * u7 * k558 - m10 * l8 * u8 * u8 * k570
-            - m17 * l9 * u9 * u9 * k581 - m11 * l2 * u2 * u2 * k483
-            + m20 * l14 * u14 * u14 * k595 + m18 * l14 * u14 * u14 * k595
-            + m20 * l19 * u19 * u19 * k600 + m13 * l11 * u11 * u11 * k592
-            - m18 * l6 * u6 * u6 * k545 + m14 * l13 * u13 * u13 * k594
-            - m11 * l6 * u6 * u6 * k545 - m15 * l6 * u6 * u6 * k545
-            - m19 * l5 * u5 * u5 * k531 - m18 * l5 * u5 * u5 * k531
-            - m19 * l7 * u7 * u7 * k558 + m13 * l12 * u12 * u12 * k593
-            - m20 * l8 * u8 * u8 * k570 + m11 * l11 * u11 * u11 * k592
-            + m19 * l15 * u15 * u15 * k596 - m13 * l7 * u7 * u7 * k558
-            - m10 * l7 * u7 * u7 * k558 - m11 * l4 * u4 * u4 * k516
-            - m20 * l7 * u7 * u7 * k558 - m14 * l3 * u3 * u3 * k500
-            - m13 * l9 * u9 * u9 * k581 + m19 * l13 * u13 * u13 * k594
-            - m12 * l2 * u2 * u2 * k483 + m17 * g * k446 + m20 * l18 * u18 * u18 * k599
-            + m19 * l17 * u17 * u17 * k598 - m18 * l1 * u1 * u1 * k465
-            + m18 * l16 * u16 * u16 * k597 + m16 * l11 * u11 * u11 * k592
-            + m20 * g * k446 + m20 * l11 * u11 * u11 * k592
-            + m18 * l15 * u15 * u15 * k596 + m17 * l15 * u15 * u15 * k596
-            + m14 * l12 * u12 * u12 * k593 + m15 * g * k446
-            + m16 * l13 * u13 * u13 * k594 - m18 * l2 * u2 * u2 * k483
-            - m15 * l7 * u7 * u7 * k558 - m11 * l1 * u1 * u1 * k465));
+        * (-(m16 * l1 * u1 * u1 * k466) + m19 * l14 * u14 * u14 * k596 + m19 * g * k447
+            - m15 * l4 * u4 * u4 * k517 - m11 * l9 * u9 * u9 * k582
+            - m13 * l8 * u8 * u8 * k571 - m15 * l8 * u8 * u8 * k571
+            - m19 * l8 * u8 * u8 * k571 + m16 * l16 * u16 * u16 * k598
+            - m12 * l3 * u3 * u3 * k501 + m15 * l15 * u15 * u15 * k597
+            + m18 * l17 * u17 * u17 * k599 + m16 * l15 * u15 * u15 * k597
+            + m19 * l11 * u11 * u11 * k593 - m19 * l3 * u3 * u3 * k501
+            + m17 * l17 * u17 * u17 * k599 - m15 * l5 * u5 * u5 * k532
+            + m20 * l12 * u12 * u12 * k594 - m15 * l9 * u9 * u9 * k582
+            + m17 * l11 * u11 * u11 * k593 + m12 * g * k447 - m10 * l9 * u9 * u9 * k582
+            - m14 * l5 * u5 * u5 * k532 - m18 * l7 * u7 * u7 * k559
+            - m12 * l7 * u7 * u7 * k559 + m18 * g * k447 - m16 * l4 * u4 * u4 * k517
+            + m19 * l19 * u19 * u19 * k601 - m12 * l9 * u9 * u9 * k582
+            - m18 * l3 * u3 * u3 * k501 + m15 * l12 * u12 * u12 * k594
+            + m18 * l11 * u11 * u11 * k593 - m16 * l3 * u3 * u3 * k501
+            + m14 * l14 * u14 * u14 * k596 - m20 * l4 * u4 * u4 * k517
+            - m17 * l3 * u3 * u3 * k501 - m17 * l8 * u8 * u8 * k571 + m11 * g * k447
+            + m20 * l20 * u20 * u20 * k592 + m17 * l13 * u13 * u13 * k595
+            + m15 * l11 * u11 * u11 * k593 + m12 * l11 * u11 * u11 * k593
+            - m13 * l6 * u6 * u6 * k546 + m19 * l12 * u12 * u12 * k594
+            - m19 * l2 * u2 * u2 * k484 - m12 * l8 * u8 * u8 * k571
+            - m19 * l6 * u6 * u6 * k546 - m17 * l2 * u2 * u2 * k484
+            - m12 * l5 * u5 * u5 * k532 + m17 * l12 * u12 * u12 * k594
+            - m17 * l6 * u6 * u6 * k546 - m16 * l5 * u5 * u5 * k532
+            - m18 * l9 * u9 * u9 * k582 - m17 * l5 * u5 * u5 * k532
+            + m12 * l12 * u12 * u12 * k594 + m15 * l13 * u13 * u13 * k595
+            - m15 * l3 * u3 * u3 * k501 + m20 * l13 * u13 * u13 * k595
+            - m10 * l4 * u4 * u4 * k517 + m15 * l14 * u14 * u14 * k596
+            - m13 * l1 * u1 * u1 * k466 - m20 * l9 * u9 * u9 * k582
+            - m15 * l2 * u2 * u2 * k484 - m13 * l5 * u5 * u5 * k532
+            + m16 * l12 * u12 * u12 * k594 + m18 * l13 * u13 * u13 * k595
+            + m20 * l15 * u15 * u15 * k597 - m20 * l2 * u2 * u2 * k484
+            - m10 * l3 * u3 * u3 * k501 - m14 * l1 * u1 * u1 * k466
+            - m18 * l4 * u4 * u4 * k517 - m17 * l4 * u4 * u4 * k517
+            - m16 * l2 * u2 * u2 * k484 + m14 * l11 * u11 * u11 * k593
+            - m19 * l1 * u1 * u1 * k466 + m19 * l18 * u18 * u18 * k600
+            + m17 * l16 * u16 * u16 * k598 - m13 * l3 * u3 * u3 * k501
+            + m16 * l14 * u14 * u14 * k596 - m13 * l2 * u2 * u2 * k484
+            - m20 * l5 * u5 * u5 * k532 + m16 * g * k447 + m18 * l12 * u12 * u12 * k594
+            - m10 * l2 * u2 * u2 * k484 - m14 * l8 * u8 * u8 * k571
+            - m17 * l1 * u1 * u1 * k466 - m14 * l6 * u6 * u6 * k546 + m14 * g * k447
+            + m17 * l14 * u14 * u14 * k596 - m11 * l8 * u8 * u8 * k571 + m13 * g * k447
+            - m16 * l8 * u8 * u8 * k571 - m14 * l9 * u9 * u9 * k582
+            - m10 * l5 * u5 * u5 * k532 - m20 * l3 * u3 * u3 * k501
+            - m19 * l9 * u9 * u9 * k582 + m20 * l16 * u16 * u16 * k598
+            - m13 * l4 * u4 * u4 * k517 + m20 * l17 * u17 * u17 * k599
+            - m20 * l6 * u6 * u6 * k546 - m17 * l7 * u7 * u7 * k559
+            - m12 * l6 * u6 * u6 * k546 - m14 * l7 * u7 * u7 * k559
+            - m16 * l6 * u6 * u6 * k546 - m11 * l3 * u3 * u3 * k501
+            - m10 * l6 * u6 * u6 * k546 - m14 * l4 * u4 * u4 * k517
+            - m14 * l2 * u2 * u2 * k484 - m12 * l1 * u1 * u1 * k466
+            - m18 * l8 * u8 * u8 * k571 - m11 * l5 * u5 * u5 * k532 + m10 * g * k447
+            - m15 * l1 * u1 * u1 * k466 - m20 * l1 * u1 * u1 * k466
+            + m18 * l18 * u18 * u18 * k600 - m12 * l4 * u4 * u4 * k517
+            + m19 * l16 * u16 * u16 * k598 - m16 * l9 * u9 * u9 * k582
+            - m11 * l7 * u7 * u7 * k559 - m10 * l1 * u1 * u1 * k466
+            + m13 * l13 * u13 * u13 * k595 - m19 * l4 * u4 * u4 * k517
+            - m16 * l7 * u7 * u7 * k559 - m10 * l8 * u8 * u8 * k571
+            - m17 * l9 * u9 * u9 * k582 - m11 * l2 * u2 * u2 * k484
+            + m20 * l14 * u14 * u14 * k596 + m18 * l14 * u14 * u14 * k596
+            + m20 * l19 * u19 * u19 * k601 + m13 * l11 * u11 * u11 * k593
+            - m18 * l6 * u6 * u6 * k546 + m14 * l13 * u13 * u13 * k595
+            - m11 * l6 * u6 * u6 * k546 - m15 * l6 * u6 * u6 * k546
+            - m19 * l5 * u5 * u5 * k532 - m18 * l5 * u5 * u5 * k532
+            - m19 * l7 * u7 * u7 * k559 + m13 * l12 * u12 * u12 * k594
+            - m20 * l8 * u8 * u8 * k571 + m11 * l11 * u11 * u11 * k593
+            + m19 * l15 * u15 * u15 * k597 - m13 * l7 * u7 * u7 * k559
+            - m10 * l7 * u7 * u7 * k559 - m11 * l4 * u4 * u4 * k517
+            - m20 * l7 * u7 * u7 * k559 - m14 * l3 * u3 * u3 * k501
+            - m13 * l9 * u9 * u9 * k582 + m19 * l13 * u13 * u13 * k595
+            - m12 * l2 * u2 * u2 * k484 + m17 * g * k447 + m20 * l18 * u18 * u18 * k600
+            + m19 * l17 * u17 * u17 * k599 - m18 * l1 * u1 * u1 * k466
+            + m18 * l16 * u16 * u16 * k598 + m16 * l11 * u11 * u11 * k593
+            + m20 * g * k447 + m20 * l11 * u11 * u11 * k593
+            + m18 * l15 * u15 * u15 * k597 + m17 * l15 * u15 * u15 * k597
+            + m14 * l12 * u12 * u12 * k594 + m15 * g * k447
+            + m16 * l13 * u13 * u13 * k595 - m18 * l2 * u2 * u2 * k484
+            - m15 * l7 * u7 * u7 * k559 - m11 * l1 * u1 * u1 * k466));
     rhs[11] = -(l11
-        * (m20 * l14 * u14 * u14 * k604 - m14 * l8 * u8 * u8 * k571
-            + m20 * l19 * u19 * u19 * k609 + m19 * l19 * u19 * u19 * k609
-            - m14 * l7 * u7 * u7 * k559 + m18 * g * k447 - m19 * l1 * u1 * u1 * k466
-            - m17 * l10 * u10 * u10 * k592 + m17 * g * k447 - m15 * l2 * u2 * u2 * k484
-            + m19 * l15 * u15 * u15 * k605 + m20 * l17 * u17 * u17 * k607
-            - m19 * l10 * u10 * u10 * k592 - m12 * l10 * u10 * u10 * k592
-            - m11 * l5 * u5 * u5 * k532 - m19 * l7 * u7 * u7 * k559
-            - m12 * l7 * u7 * u7 * k559 - m18 * l8 * u8 * u8 * k571
-            + m13 * l13 * u13 * u13 * k603 - m15 * l5 * u5 * u5 * k532
-            - m11 * l3 * u3 * u3 * k501 - m11 * l2 * u2 * u2 * k484
-            - m11 * l1 * u1 * u1 * k466 - m20 * l6 * u6 * u6 * k546
-            - m12 * l4 * u4 * u4 * k517 - m16 * l8 * u8 * u8 * k571
-            - m17 * l3 * u3 * u3 * k501 - m16 * l2 * u2 * u2 * k484
-            - m18 * l7 * u7 * u7 * k559 - m13 * l6 * u6 * u6 * k546
-            + m17 * l13 * u13 * u13 * k603 - m20 * l2 * u2 * u2 * k484
-            - m20 * l1 * u1 * u1 * k466 - m15 * l4 * u4 * u4 * k517
-            - m18 * l4 * u4 * u4 * k517 - m15 * l3 * u3 * u3 * k501
-            + m17 * l15 * u15 * u15 * k605 + m11 * g * k447 - m15 * l1 * u1 * u1 * k466
-            - m16 * l4 * u4 * u4 * k517 - m13 * l3 * u3 * u3 * k501
-            - m17 * l9 * u9 * u9 * k582 + m13 * l12 * u12 * u12 * k602 + m12 * g * k447
-            + m18 * l12 * u12 * u12 * k602 + m18 * l16 * u16 * u16 * k606
-            - m14 * l10 * u10 * u10 * k592 - m20 * l3 * u3 * u3 * k501
-            + m12 * l12 * u12 * u12 * k602 - m14 * l2 * u2 * u2 * k484
-            + m19 * l16 * u16 * u16 * k606 + m14 * l13 * u13 * u13 * k603
-            - m12 * l9 * u9 * u9 * k582 - m19 * l9 * u9 * u9 * k582
-            - m19 * l2 * u2 * u2 * k484 - m19 * l3 * u3 * u3 * k501
-            - m18 * l6 * u6 * u6 * k546 - m13 * l9 * u9 * u9 * k582
-            - m18 * l10 * u10 * u10 * k592 - m12 * l2 * u2 * u2 * k484 + m15 * g * k447
-            - m20 * l5 * u5 * u5 * k532 + m17 * l16 * u16 * u16 * k606
-            + m18 * l15 * u15 * u15 * k605 + m19 * l12 * u12 * u12 * k602
-            - m12 * l6 * u6 * u6 * k546 - m11 * l10 * u10 * u10 * k592
-            - m15 * l10 * u10 * u10 * k592 - m19 * l6 * u6 * u6 * k546
-            - m16 * l3 * u3 * u3 * k501 + m15 * l13 * u13 * u13 * k603
-            + m17 * l12 * u12 * u12 * k602 + m20 * l18 * u18 * u18 * k608
-            + m14 * l14 * u14 * u14 * k604 + m20 * l16 * u16 * u16 * k606
-            - m17 * l5 * u5 * u5 * k532 - m18 * l5 * u5 * u5 * k532
-            + m17 * l17 * u17 * u17 * k607 - m14 * l1 * u1 * u1 * k466
-            - m11 * l7 * u7 * u7 * k559 - m20 * l10 * u10 * u10 * k592 + m14 * g * k447
-            - m12 * l8 * u8 * u8 * k571 - m16 * l6 * u6 * u6 * k546
-            - m13 * l10 * u10 * u10 * k592 + m19 * l18 * u18 * u18 * k608
-            - m11 * l8 * u8 * u8 * k571 + m18 * l13 * u13 * u13 * k603
-            - m16 * l10 * u10 * u10 * k592 + m13 * g * k447
-            + m16 * l14 * u14 * u14 * k604 + m19 * l17 * u17 * u17 * k607
-            - m16 * l9 * u9 * u9 * k582 - m12 * l1 * u1 * u1 * k466
-            - m13 * l4 * u4 * u4 * k517 + m18 * l18 * u18 * u18 * k608
-            - m18 * l9 * u9 * u9 * k582 + m20 * l12 * u12 * u12 * k602
-            - m14 * l4 * u4 * u4 * k517 - m12 * l3 * u3 * u3 * k501
-            - m15 * l7 * u7 * u7 * k559 - m16 * l7 * u7 * u7 * k559
-            + m15 * l15 * u15 * u15 * k605 - m11 * l9 * u9 * u9 * k582
-            + m15 * l14 * u14 * u14 * k604 - m20 * l7 * u7 * u7 * k559 + m16 * g * k447
-            - m15 * l9 * u9 * u9 * k582 - m18 * l2 * u2 * u2 * k484
-            - m13 * l5 * u5 * u5 * k532 + m20 * l15 * u15 * u15 * k605
-            + m19 * l14 * u14 * u14 * k604 + m17 * l14 * u14 * u14 * k604
-            + m20 * l20 * u20 * u20 * k610 + m14 * l12 * u12 * u12 * k602
-            - m17 * l7 * u7 * u7 * k559 - m17 * l4 * u4 * u4 * k517
-            + m18 * l14 * u14 * u14 * k604 - m19 * l5 * u5 * u5 * k532
-            - m13 * l7 * u7 * u7 * k559 - m11 * l4 * u4 * u4 * k517
-            - m12 * l5 * u5 * u5 * k532 + m19 * g * k447 - m11 * l6 * u6 * u6 * k546
-            - m14 * l3 * u3 * u3 * k501 - m16 * l5 * u5 * u5 * k532
-            - m15 * l6 * u6 * u6 * k546 - m15 * l8 * u8 * u8 * k571
-            - m20 * l9 * u9 * u9 * k582 + m16 * l15 * u15 * u15 * k605
-            - m19 * l8 * u8 * u8 * k571 + m19 * l13 * u13 * u13 * k603
-            + m15 * l12 * u12 * u12 * k602 - m20 * l8 * u8 * u8 * k571
-            - m14 * l5 * u5 * u5 * k532 + m20 * g * k447 - m20 * l4 * u4 * u4 * k517
-            - m17 * l2 * u2 * u2 * k484 + m16 * l16 * u16 * u16 * k606
-            - m17 * l8 * u8 * u8 * k571 - m13 * l8 * u8 * u8 * k571
-            - m19 * l4 * u4 * u4 * k517 - m17 * l1 * u1 * u1 * k466
-            - m18 * l3 * u3 * u3 * k501 - m13 * l1 * u1 * u1 * k466
-            - m14 * l6 * u6 * u6 * k546 - m17 * l6 * u6 * u6 * k546
-            - m13 * l2 * u2 * u2 * k484 + m20 * l13 * u13 * u13 * k603
-            + m16 * l13 * u13 * u13 * k603 - m18 * l1 * u1 * u1 * k466
-            - m16 * l1 * u1 * u1 * k466 + m16 * l12 * u12 * u12 * k602
-            - m14 * l9 * u9 * u9 * k582 + m18 * l17 * u17 * u17 * k607));
+        * (m20 * l14 * u14 * u14 * k605 - m14 * l8 * u8 * u8 * k572
+            + m20 * l19 * u19 * u19 * k610 + m19 * l19 * u19 * u19 * k610
+            - m14 * l7 * u7 * u7 * k560 + m18 * g * k448 - m19 * l1 * u1 * u1 * k467
+            - m17 * l10 * u10 * u10 * k593 + m17 * g * k448 - m15 * l2 * u2 * u2 * k485
+            + m19 * l15 * u15 * u15 * k606 + m20 * l17 * u17 * u17 * k608
+            - m19 * l10 * u10 * u10 * k593 - m12 * l10 * u10 * u10 * k593
+            - m11 * l5 * u5 * u5 * k533 - m19 * l7 * u7 * u7 * k560
+            - m12 * l7 * u7 * u7 * k560 - m18 * l8 * u8 * u8 * k572
+            + m13 * l13 * u13 * u13 * k604 - m15 * l5 * u5 * u5 * k533
+            - m11 * l3 * u3 * u3 * k502 - m11 * l2 * u2 * u2 * k485
+            - m11 * l1 * u1 * u1 * k467 - m20 * l6 * u6 * u6 * k547
+            - m12 * l4 * u4 * u4 * k518 - m16 * l8 * u8 * u8 * k572
+            - m17 * l3 * u3 * u3 * k502 - m16 * l2 * u2 * u2 * k485
+            - m18 * l7 * u7 * u7 * k560 - m13 * l6 * u6 * u6 * k547
+            + m17 * l13 * u13 * u13 * k604 - m20 * l2 * u2 * u2 * k485
+            - m20 * l1 * u1 * u1 * k467 - m15 * l4 * u4 * u4 * k518
+            - m18 * l4 * u4 * u4 * k518 - m15 * l3 * u3 * u3 * k502
+            + m17 * l15 * u15 * u15 * k606 + m11 * g * k448 - m15 * l1 * u1 * u1 * k467
+            - m16 * l4 * u4 * u4 * k518 - m13 * l3 * u3 * u3 * k502
+            - m17 * l9 * u9 * u9 * k583 + m13 * l12 * u12 * u12 * k603 + m12 * g * k448
+            + m18 * l12 * u12 * u12 * k603 + m18 * l16 * u16 * u16 * k607
+            - m14 * l10 * u10 * u10 * k593 - m20 * l3 * u3 * u3 * k502
+            + m12 * l12 * u12 * u12 * k603 - m14 * l2 * u2 * u2 * k485
+            + m19 * l16 * u16 * u16 * k607 + m14 * l13 * u13 * u13 * k604
+            - m12 * l9 * u9 * u9 * k583 - m19 * l9 * u9 * u9 * k583
+            - m19 * l2 * u2 * u2 * k485 - m19 * l3 * u3 * u3 * k502
+            - m18 * l6 * u6 * u6 * k547 - m13 * l9 * u9 * u9 * k583
+            - m18 * l10 * u10 * u10 * k593 - m12 * l2 * u2 * u2 * k485 + m15 * g * k448
+            - m20 * l5 * u5 * u5 * k533 + m17 * l16 * u16 * u16 * k607
+            + m18 * l15 * u15 * u15 * k606 + m19 * l12 * u12 * u12 * k603
+            - m12 * l6 * u6 * u6 * k547 - m11 * l10 * u10 * u10 * k593
+            - m15 * l10 * u10 * u10 * k593 - m19 * l6 * u6 * u6 * k547
+            - m16 * l3 * u3 * u3 * k502 + m15 * l13 * u13 * u13 * k604
+            + m17 * l12 * u12 * u12 * k603 + m20 * l18 * u18 * u18 * k609
+            + m14 * l14 * u14 * u14 * k605 + m20 * l16 * u16 * u16 * k607
+            - m17 * l5 * u5 * u5 * k533 - m18 * l5 * u5 * u5 * k533
+            + m17 * l17 * u17 * u17 * k608 - m14 * l1 * u1 * u1 * k467
+            - m11 * l7 * u7 * u7 * k560 - m20 * l10 * u10 * u10 * k593 + m14 * g * k448
+            - m12 * l8 * u8 * u8 * k572 - m16 * l6 * u6 * u6 * k547
+            - m13 * l10 * u10 * u10 * k593 + m19 * l18 * u18 * u18 * k609
+            - m11 * l8 * u8 * u8 * k572 + m18 * l13 * u13 * u13 * k604
+            - m16 * l10 * u10 * u10 * k593 + m13 * g * k448
+            + m16 * l14 * u14 * u14 * k605 + m19 * l17 * u17 * u17 * k608
+            - m16 * l9 * u9 * u9 * k583 - m12 * l1 * u1 * u1 * k467
+            - m13 * l4 * u4 * u4 * k518 + m18 * l18 * u18 * u18 * k609
+            - m18 * l9 * u9 * u9 * k583 + m20 * l12 * u12 * u12 * k603
+            - m14 * l4 * u4 * u4 * k518 - m12 * l3 * u3 * u3 * k502
+            - m15 * l7 * u7 * u7 * k560 - m16 * l7 * u7 * u7 * k560
+            + m15 * l15 * u15 * u15 * k606 - m11 * l9 * u9 * u9 * k583
+            + m15 * l14 * u14 * u14 * k605 - m20 * l7 * u7 * u7 * k560 + m16 * g * k448
+            - m15 * l9 * u9 * u9 * k583 - m18 * l2 * u2 * u2 * k485
+            - m13 * l5 * u5 * u5 * k533 + m20 * l15 * u15 * u15 * k606
+            + m19 * l14 * u14 * u14 * k605 + m17 * l14 * u14 * u14 * k605
+            + m20 * l20 * u20 * u20 * k602 + m14 * l12 * u12 * u12 * k603
+            - m17 * l7 * u7 * u7 * k560 - m17 * l4 * u4 * u4 * k518
+            + m18 * l14 * u14 * u14 * k605 - m19 * l5 * u5 * u5 * k533
+            - m13 * l7 * u7 * u7 * k560 - m11 * l4 * u4 * u4 * k518
+            - m12 * l5 * u5 * u5 * k533 + m19 * g * k448 - m11 * l6 * u6 * u6 * k547
+            - m14 * l3 * u3 * u3 * k502 - m16 * l5 * u5 * u5 * k533
+            - m15 * l6 * u6 * u6 * k547 - m15 * l8 * u8 * u8 * k572
+            - m20 * l9 * u9 * u9 * k583 + m16 * l15 * u15 * u15 * k606
+            - m19 * l8 * u8 * u8 * k572 + m19 * l13 * u13 * u13 * k604
+            + m15 * l12 * u12 * u12 * k603 - m20 * l8 * u8 * u8 * k572
+            - m14 * l5 * u5 * u5 * k533 + m20 * g * k448 - m20 * l4 * u4 * u4 * k518
+            - m17 * l2 * u2 * u2 * k485 + m16 * l16 * u16 * u16 * k607
+            - m17 * l8 * u8 * u8 * k572 - m13 * l8 * u8 * u8 * k572
+            - m19 * l4 * u4 * u4 * k518 - m17 * l1 * u1 * u1 * k467
+            - m18 * l3 * u3 * u3 * k502 - m13 * l1 * u1 * u1 * k467
+            - m14 * l6 * u6 * u6 * k547 - m17 * l6 * u6 * u6 * k547
+            - m13 * l2 * u2 * u2 * k485 + m20 * l13 * u13 * u13 * k604
+            + m16 * l13 * u13 * u13 * k604 - m18 * l1 * u1 * u1 * k467
+            - m16 * l1 * u1 * u1 * k467 + m16 * l12 * u12 * u12 * k603
+            - m14 * l9 * u9 * u9 * k583 + m18 * l17 * u17 * u17 * k608));
     rhs[12] = -(l12
-        * (-(m18 * l11 * u11 * u11 * k602) + m16 * l15 * u15 * u15 * k613
-            + m20 * l16 * u16 * u16 * k614 + m18 * l16 * u16 * u16 * k614
-            - m15 * l11 * u11 * u11 * k602 - m17 * l9 * u9 * u9 * k583
-            - m20 * l6 * u6 * u6 * k547 - m19 * l6 * u6 * u6 * k547
-            - m16 * l4 * u4 * u4 * k518 + m20 * l17 * u17 * u17 * k615
-            - m19 * l5 * u5 * u5 * k533 - m17 * l11 * u11 * u11 * k602
-            + m15 * l14 * u14 * u14 * k612 + m12 * g * k448
-            + m17 * l16 * u16 * u16 * k614 - m12 * l10 * u10 * u10 * k593
-            + m20 * l13 * u13 * u13 * k611 - m16 * l10 * u10 * u10 * k593
-            - m20 * l1 * u1 * u1 * k467 - m12 * l1 * u1 * u1 * k467 + m19 * g * k448
-            + m13 * g * k448 - m16 * l6 * u6 * u6 * k547 + m17 * l14 * u14 * u14 * k612
-            - m20 * l5 * u5 * u5 * k533 - m12 * l2 * u2 * u2 * k485
-            - m19 * l9 * u9 * u9 * k583 + m20 * l19 * u19 * u19 * k617
-            - m16 * l5 * u5 * u5 * k533 - m19 * l2 * u2 * u2 * k485
-            + m16 * l14 * u14 * u14 * k612 - m14 * l8 * u8 * u8 * k572
-            - m17 * l5 * u5 * u5 * k533 + m18 * l18 * u18 * u18 * k616
-            - m18 * l10 * u10 * u10 * k593 - m13 * l11 * u11 * u11 * k602
-            - m13 * l4 * u4 * u4 * k518 + m16 * l13 * u13 * u13 * k611 + m17 * g * k448
-            - m20 * l8 * u8 * u8 * k572 + m17 * l17 * u17 * u17 * k615
-            + m14 * l14 * u14 * u14 * k612 - m16 * l7 * u7 * u7 * k560
-            - m15 * l6 * u6 * u6 * k547 - m19 * l8 * u8 * u8 * k572
-            - m18 * l9 * u9 * u9 * k583 - m17 * l10 * u10 * u10 * k593
-            + m19 * l15 * u15 * u15 * k613 + m18 * l17 * u17 * u17 * k615
-            - m19 * l10 * u10 * u10 * k593 - m18 * l5 * u5 * u5 * k533
-            - m15 * l4 * u4 * u4 * k518 - m13 * l10 * u10 * u10 * k593
-            - m13 * l2 * u2 * u2 * k485 - m17 * l2 * u2 * u2 * k485
-            - m14 * l7 * u7 * u7 * k560 - m18 * l1 * u1 * u1 * k467
-            - m12 * l4 * u4 * u4 * k518 - m20 * l4 * u4 * u4 * k518
-            - m13 * l7 * u7 * u7 * k560 - m16 * l11 * u11 * u11 * k602
-            - m14 * l11 * u11 * u11 * k602 - m12 * l7 * u7 * u7 * k560
-            - m14 * l3 * u3 * u3 * k502 - m20 * l7 * u7 * u7 * k560
-            - m18 * l6 * u6 * u6 * k547 - m17 * l7 * u7 * u7 * k560
-            - m20 * l2 * u2 * u2 * k485 - m16 * l8 * u8 * u8 * k572
-            + m17 * l15 * u15 * u15 * k613 - m16 * l9 * u9 * u9 * k583
-            - m16 * l1 * u1 * u1 * k467 - m19 * l7 * u7 * u7 * k560
-            - m12 * l11 * u11 * u11 * k602 + m20 * l18 * u18 * u18 * k616
-            + m14 * l13 * u13 * u13 * k611 + m18 * l13 * u13 * u13 * k611
-            - m18 * l8 * u8 * u8 * k572 - m16 * l3 * u3 * u3 * k502
-            - m20 * l3 * u3 * u3 * k502 - m17 * l1 * u1 * u1 * k467
-            + m15 * l15 * u15 * u15 * k613 - m14 * l9 * u9 * u9 * k583
-            - m14 * l4 * u4 * u4 * k518 - m20 * l11 * u11 * u11 * k602
-            + m19 * l18 * u18 * u18 * k616 - m18 * l7 * u7 * u7 * k560
-            + m15 * l13 * u13 * u13 * k611 + m18 * g * k448
-            + m18 * l14 * u14 * u14 * k612 - m13 * l5 * u5 * u5 * k533
-            + m19 * l14 * u14 * u14 * k612 - m16 * l2 * u2 * u2 * k485
-            + m19 * l17 * u17 * u17 * k615 - m19 * l11 * u11 * u11 * k602
-            - m19 * l3 * u3 * u3 * k502 - m15 * l8 * u8 * u8 * k572
-            + m18 * l15 * u15 * u15 * k613 - m14 * l10 * u10 * u10 * k593
-            - m13 * l6 * u6 * u6 * k547 - m18 * l2 * u2 * u2 * k485
-            - m18 * l3 * u3 * u3 * k502 + m20 * l20 * u20 * u20 * k618
-            + m13 * l13 * u13 * u13 * k611 - m14 * l6 * u6 * u6 * k547
-            - m14 * l1 * u1 * u1 * k467 - m17 * l6 * u6 * u6 * k547
-            - m15 * l10 * u10 * u10 * k593 - m13 * l1 * u1 * u1 * k467
-            + m19 * l13 * u13 * u13 * k611 - m20 * l10 * u10 * u10 * k593
-            - m15 * l3 * u3 * u3 * k502 - m12 * l9 * u9 * u9 * k583
-            - m14 * l5 * u5 * u5 * k533 + m16 * l16 * u16 * u16 * k614
-            - m20 * l9 * u9 * u9 * k583 - m19 * l1 * u1 * u1 * k467
-            + m19 * l16 * u16 * u16 * k614 - m13 * l9 * u9 * u9 * k583
-            - m13 * l3 * u3 * u3 * k502 - m15 * l7 * u7 * u7 * k560 + m14 * g * k448
-            - m17 * l8 * u8 * u8 * k572 - m12 * l3 * u3 * u3 * k502 + m15 * g * k448
-            - m18 * l4 * u4 * u4 * k518 - m13 * l8 * u8 * u8 * k572
-            - m15 * l5 * u5 * u5 * k533 - m17 * l3 * u3 * u3 * k502 + m16 * g * k448
-            - m15 * l1 * u1 * u1 * k467 + m20 * l14 * u14 * u14 * k612
-            - m17 * l4 * u4 * u4 * k518 - m15 * l2 * u2 * u2 * k485
-            - m12 * l5 * u5 * u5 * k533 - m12 * l6 * u6 * u6 * k547 + m20 * g * k448
-            - m14 * l2 * u2 * u2 * k485 + m19 * l19 * u19 * u19 * k617
-            + m20 * l15 * u15 * u15 * k613 - m19 * l4 * u4 * u4 * k518
-            - m15 * l9 * u9 * u9 * k583 + m17 * l13 * u13 * u13 * k611
-            - m12 * l8 * u8 * u8 * k572));
+        * (-(m18 * l11 * u11 * u11 * k603) + m16 * l15 * u15 * u15 * k614
+            + m20 * l16 * u16 * u16 * k615 + m18 * l16 * u16 * u16 * k615
+            - m15 * l11 * u11 * u11 * k603 - m17 * l9 * u9 * u9 * k584
+            - m20 * l6 * u6 * u6 * k548 - m19 * l6 * u6 * u6 * k548
+            - m16 * l4 * u4 * u4 * k519 + m20 * l17 * u17 * u17 * k616
+            - m19 * l5 * u5 * u5 * k534 - m17 * l11 * u11 * u11 * k603
+            + m15 * l14 * u14 * u14 * k613 + m12 * g * k449
+            + m17 * l16 * u16 * u16 * k615 - m12 * l10 * u10 * u10 * k594
+            + m20 * l13 * u13 * u13 * k612 - m16 * l10 * u10 * u10 * k594
+            - m20 * l1 * u1 * u1 * k468 - m12 * l1 * u1 * u1 * k468 + m19 * g * k449
+            + m13 * g * k449 - m16 * l6 * u6 * u6 * k548 + m17 * l14 * u14 * u14 * k613
+            - m20 * l5 * u5 * u5 * k534 - m12 * l2 * u2 * u2 * k486
+            - m19 * l9 * u9 * u9 * k584 + m20 * l19 * u19 * u19 * k618
+            - m16 * l5 * u5 * u5 * k534 - m19 * l2 * u2 * u2 * k486
+            + m16 * l14 * u14 * u14 * k613 - m14 * l8 * u8 * u8 * k573
+            - m17 * l5 * u5 * u5 * k534 + m18 * l18 * u18 * u18 * k617
+            - m18 * l10 * u10 * u10 * k594 - m13 * l11 * u11 * u11 * k603
+            - m13 * l4 * u4 * u4 * k519 + m16 * l13 * u13 * u13 * k612 + m17 * g * k449
+            - m20 * l8 * u8 * u8 * k573 + m17 * l17 * u17 * u17 * k616
+            + m14 * l14 * u14 * u14 * k613 - m16 * l7 * u7 * u7 * k561
+            - m15 * l6 * u6 * u6 * k548 - m19 * l8 * u8 * u8 * k573
+            - m18 * l9 * u9 * u9 * k584 - m17 * l10 * u10 * u10 * k594
+            + m19 * l15 * u15 * u15 * k614 + m18 * l17 * u17 * u17 * k616
+            - m19 * l10 * u10 * u10 * k594 - m18 * l5 * u5 * u5 * k534
+            - m15 * l4 * u4 * u4 * k519 - m13 * l10 * u10 * u10 * k594
+            - m13 * l2 * u2 * u2 * k486 - m17 * l2 * u2 * u2 * k486
+            - m14 * l7 * u7 * u7 * k561 - m18 * l1 * u1 * u1 * k468
+            - m12 * l4 * u4 * u4 * k519 - m20 * l4 * u4 * u4 * k519
+            - m13 * l7 * u7 * u7 * k561 - m16 * l11 * u11 * u11 * k603
+            - m14 * l11 * u11 * u11 * k603 - m12 * l7 * u7 * u7 * k561
+            - m14 * l3 * u3 * u3 * k503 - m20 * l7 * u7 * u7 * k561
+            - m18 * l6 * u6 * u6 * k548 - m17 * l7 * u7 * u7 * k561
+            - m20 * l2 * u2 * u2 * k486 - m16 * l8 * u8 * u8 * k573
+            + m17 * l15 * u15 * u15 * k614 - m16 * l9 * u9 * u9 * k584
+            - m16 * l1 * u1 * u1 * k468 - m19 * l7 * u7 * u7 * k561
+            - m12 * l11 * u11 * u11 * k603 + m20 * l18 * u18 * u18 * k617
+            + m14 * l13 * u13 * u13 * k612 + m18 * l13 * u13 * u13 * k612
+            - m18 * l8 * u8 * u8 * k573 - m16 * l3 * u3 * u3 * k503
+            - m20 * l3 * u3 * u3 * k503 - m17 * l1 * u1 * u1 * k468
+            + m15 * l15 * u15 * u15 * k614 - m14 * l9 * u9 * u9 * k584
+            - m14 * l4 * u4 * u4 * k519 - m20 * l11 * u11 * u11 * k603
+            + m19 * l18 * u18 * u18 * k617 - m18 * l7 * u7 * u7 * k561
+            + m15 * l13 * u13 * u13 * k612 + m18 * g * k449
+            + m18 * l14 * u14 * u14 * k613 - m13 * l5 * u5 * u5 * k534
+            + m19 * l14 * u14 * u14 * k613 - m16 * l2 * u2 * u2 * k486
+            + m19 * l17 * u17 * u17 * k616 - m19 * l11 * u11 * u11 * k603
+            - m19 * l3 * u3 * u3 * k503 - m15 * l8 * u8 * u8 * k573
+            + m18 * l15 * u15 * u15 * k614 - m14 * l10 * u10 * u10 * k594
+            - m13 * l6 * u6 * u6 * k548 - m18 * l2 * u2 * u2 * k486
+            - m18 * l3 * u3 * u3 * k503 + m20 * l20 * u20 * u20 * k611
+            + m13 * l13 * u13 * u13 * k612 - m14 * l6 * u6 * u6 * k548
+            - m14 * l1 * u1 * u1 * k468 - m17 * l6 * u6 * u6 * k548
+            - m15 * l10 * u10 * u10 * k594 - m13 * l1 * u1 * u1 * k468
+            + m19 * l13 * u13 * u13 * k612 - m20 * l10 * u10 * u10 * k594
+            - m15 * l3 * u3 * u3 * k503 - m12 * l9 * u9 * u9 * k584
+            - m14 * l5 * u5 * u5 * k534 + m16 * l16 * u16 * u16 * k615
+            - m20 * l9 * u9 * u9 * k584 - m19 * l1 * u1 * u1 * k468
+            + m19 * l16 * u16 * u16 * k615 - m13 * l9 * u9 * u9 * k584
+            - m13 * l3 * u3 * u3 * k503 - m15 * l7 * u7 * u7 * k561 + m14 * g * k449
+            - m17 * l8 * u8 * u8 * k573 - m12 * l3 * u3 * u3 * k503 + m15 * g * k449
+            - m18 * l4 * u4 * u4 * k519 - m13 * l8 * u8 * u8 * k573
+            - m15 * l5 * u5 * u5 * k534 - m17 * l3 * u3 * u3 * k503 + m16 * g * k449
+            - m15 * l1 * u1 * u1 * k468 + m20 * l14 * u14 * u14 * k613
+            - m17 * l4 * u4 * u4 * k519 - m15 * l2 * u2 * u2 * k486
+            - m12 * l5 * u5 * u5 * k534 - m12 * l6 * u6 * u6 * k548 + m20 * g * k449
+            - m14 * l2 * u2 * u2 * k486 + m19 * l19 * u19 * u19 * k618
+            + m20 * l15 * u15 * u15 * k614 - m19 * l4 * u4 * u4 * k519
+            - m15 * l9 * u9 * u9 * k584 + m17 * l13 * u13 * u13 * k612
+            - m12 * l8 * u8 * u8 * k573));
     rhs[13] = -(l13
-        * (m20 * l20 * u20 * u20 * k625 - m19 * l11 * u11 * u11 * k603 + m17 * g * k449
-            + m17 * l16 * u16 * u16 * k621 - m15 * l9 * u9 * u9 * k584
-            - m17 * l4 * u4 * u4 * k519 - m13 * l4 * u4 * u4 * k519
-            - m14 * l1 * u1 * u1 * k468 - m16 * l2 * u2 * u2 * k486
-            - m19 * l2 * u2 * u2 * k486 - m13 * l8 * u8 * u8 * k573
-            + m19 * l16 * u16 * u16 * k621 - m15 * l1 * u1 * u1 * k468
-            - m16 * l6 * u6 * u6 * k548 + m18 * l14 * u14 * u14 * k619
-            - m15 * l8 * u8 * u8 * k573 - m17 * l9 * u9 * u9 * k584
-            - m15 * l12 * u12 * u12 * k611 - m20 * l12 * u12 * u12 * k611
-            - m20 * l1 * u1 * u1 * k468 - m20 * l6 * u6 * u6 * k548
-            - m18 * l9 * u9 * u9 * k584 + m14 * g * k449 - m13 * l3 * u3 * u3 * k503
-            - m18 * l12 * u12 * u12 * k611 - m17 * l10 * u10 * u10 * k594
-            - m13 * l7 * u7 * u7 * k561 - m15 * l10 * u10 * u10 * k594
-            - m17 * l5 * u5 * u5 * k534 - m16 * l10 * u10 * u10 * k594
-            + m18 * l16 * u16 * u16 * k621 + m20 * g * k449 - m16 * l1 * u1 * u1 * k468
-            + m20 * l17 * u17 * u17 * k622 - m17 * l2 * u2 * u2 * k486
-            - m16 * l8 * u8 * u8 * k573 - m19 * l4 * u4 * u4 * k519
-            - m17 * l1 * u1 * u1 * k468 - m19 * l3 * u3 * u3 * k503
-            - m20 * l7 * u7 * u7 * k561 - m16 * l12 * u12 * u12 * k611
-            - m20 * l3 * u3 * u3 * k503 - m14 * l2 * u2 * u2 * k486
-            - m15 * l11 * u11 * u11 * k603 - m14 * l12 * u12 * u12 * k611
-            - m13 * l11 * u11 * u11 * k603 + m15 * l14 * u14 * u14 * k619
-            - m16 * l7 * u7 * u7 * k561 - m13 * l6 * u6 * u6 * k548
-            - m18 * l3 * u3 * u3 * k503 + m16 * l14 * u14 * u14 * k619
-            - m14 * l5 * u5 * u5 * k534 - m13 * l5 * u5 * u5 * k534
-            - m14 * l11 * u11 * u11 * k603 - m17 * l12 * u12 * u12 * k611
-            - m19 * l6 * u6 * u6 * k548 + m16 * l16 * u16 * u16 * k621
-            - m15 * l3 * u3 * u3 * k503 + m20 * l14 * u14 * u14 * k619
-            + m19 * l18 * u18 * u18 * k623 - m15 * l6 * u6 * u6 * k548
-            - m20 * l4 * u4 * u4 * k519 - m17 * l11 * u11 * u11 * k603
-            - m19 * l12 * u12 * u12 * k611 - m20 * l9 * u9 * u9 * k584
-            - m18 * l7 * u7 * u7 * k561 - m14 * l6 * u6 * u6 * k548
-            - m17 * l6 * u6 * u6 * k548 - m14 * l7 * u7 * u7 * k561
-            - m16 * l11 * u11 * u11 * k603 - m20 * l8 * u8 * u8 * k573
-            + m19 * l17 * u17 * u17 * k622 + m18 * l17 * u17 * u17 * k622
-            - m18 * l10 * u10 * u10 * k594 - m20 * l10 * u10 * u10 * k594
-            - m15 * l4 * u4 * u4 * k519 + m17 * l17 * u17 * u17 * k622
-            - m16 * l5 * u5 * u5 * k534 - m18 * l11 * u11 * u11 * k603
-            - m18 * l1 * u1 * u1 * k468 - m14 * l4 * u4 * u4 * k519
-            + m20 * l18 * u18 * u18 * k623 + m15 * g * k449 - m18 * l6 * u6 * u6 * k548
-            - m13 * l9 * u9 * u9 * k584 - m18 * l8 * u8 * u8 * k573
-            + m19 * l19 * u19 * u19 * k624 - m18 * l4 * u4 * u4 * k519
-            - m18 * l5 * u5 * u5 * k534 + m18 * l15 * u15 * u15 * k620
-            + m18 * l18 * u18 * u18 * k623 + m14 * l14 * u14 * u14 * k619
-            + m19 * l14 * u14 * u14 * k619 + m18 * g * k449 - m19 * l9 * u9 * u9 * k584
-            - m14 * l10 * u10 * u10 * k594 - m20 * l11 * u11 * u11 * k603
-            - m14 * l3 * u3 * u3 * k503 - m16 * l4 * u4 * u4 * k519
-            - m19 * l1 * u1 * u1 * k468 + m17 * l14 * u14 * u14 * k619 + m13 * g * k449
-            - m15 * l5 * u5 * u5 * k534 - m13 * l12 * u12 * u12 * k611
-            + m19 * l15 * u15 * u15 * k620 - m13 * l1 * u1 * u1 * k468
-            - m18 * l2 * u2 * u2 * k486 - m17 * l3 * u3 * u3 * k503
-            + m16 * l15 * u15 * u15 * k620 - m19 * l10 * u10 * u10 * k594
-            - m20 * l5 * u5 * u5 * k534 - m16 * l9 * u9 * u9 * k584
-            + m20 * l15 * u15 * u15 * k620 - m14 * l8 * u8 * u8 * k573
-            - m14 * l9 * u9 * u9 * k584 + m16 * g * k449 - m15 * l7 * u7 * u7 * k561
-            - m13 * l2 * u2 * u2 * k486 - m20 * l2 * u2 * u2 * k486
-            - m15 * l2 * u2 * u2 * k486 - m19 * l7 * u7 * u7 * k561
-            - m17 * l8 * u8 * u8 * k573 - m17 * l7 * u7 * u7 * k561
-            - m19 * l5 * u5 * u5 * k534 + m17 * l15 * u15 * u15 * k620 + m19 * g * k449
-            - m16 * l3 * u3 * u3 * k503 - m13 * l10 * u10 * u10 * k594
-            + m20 * l19 * u19 * u19 * k624 + m15 * l15 * u15 * u15 * k620
-            - m19 * l8 * u8 * u8 * k573 + m20 * l16 * u16 * u16 * k621));
-    rhs[14] = -(l14
-        * (-(m16 * l1 * u1 * u1 * k469) - m20 * l1 * u1 * u1 * k469
-            - m15 * l4 * u4 * u4 * k520 - m14 * l2 * u2 * u2 * k487
-            - m19 * l4 * u4 * u4 * k520 + m19 * g * k450 + m16 * g * k450
-            - m17 * l8 * u8 * u8 * k574 - m18 * l10 * u10 * u10 * k595
-            - m19 * l1 * u1 * u1 * k469 - m19 * l8 * u8 * u8 * k574
-            - m19 * l11 * u11 * u11 * k604 - m20 * l13 * u13 * u13 * k619
-            + m17 * l15 * u15 * u15 * k626 - m20 * l10 * u10 * u10 * k595
-            - m14 * l11 * u11 * u11 * k604 + m19 * l17 * u17 * u17 * k628
-            + m19 * l16 * u16 * u16 * k627 - m17 * l1 * u1 * u1 * k469
-            - m17 * l12 * u12 * u12 * k612 - m16 * l4 * u4 * u4 * k520
-            - m18 * l1 * u1 * u1 * k469 - m17 * l2 * u2 * u2 * k487
-            - m15 * l2 * u2 * u2 * k487 - m19 * l12 * u12 * u12 * k612
-            - m14 * l9 * u9 * u9 * k585 + m20 * l18 * u18 * u18 * k629
-            + m20 * l19 * u19 * u19 * k630 - m20 * l5 * u5 * u5 * k535
-            - m19 * l7 * u7 * u7 * k562 - m20 * l6 * u6 * u6 * k549
-            - m18 * l5 * u5 * u5 * k535 - m18 * l9 * u9 * u9 * k585
-            + m18 * l18 * u18 * u18 * k629 + m15 * l15 * u15 * u15 * k626
+        * (m20 * l20 * u20 * u20 * k619 - m19 * l11 * u11 * u11 * k604 + m17 * g * k450
+            + m17 * l16 * u16 * u16 * k622 - m15 * l9 * u9 * u9 * k585
+            - m17 * l4 * u4 * u4 * k520 - m13 * l4 * u4 * u4 * k520
+            - m14 * l1 * u1 * u1 * k469 - m16 * l2 * u2 * u2 * k487
+            - m19 * l2 * u2 * u2 * k487 - m13 * l8 * u8 * u8 * k574
+            + m19 * l16 * u16 * u16 * k622 - m15 * l1 * u1 * u1 * k469
+            - m16 * l6 * u6 * u6 * k549 + m18 * l14 * u14 * u14 * k620
+            - m15 * l8 * u8 * u8 * k574 - m17 * l9 * u9 * u9 * k585
+            - m15 * l12 * u12 * u12 * k612 - m20 * l12 * u12 * u12 * k612
+            - m20 * l1 * u1 * u1 * k469 - m20 * l6 * u6 * u6 * k549
+            - m18 * l9 * u9 * u9 * k585 + m14 * g * k450 - m13 * l3 * u3 * u3 * k504
+            - m18 * l12 * u12 * u12 * k612 - m17 * l10 * u10 * u10 * k595
+            - m13 * l7 * u7 * u7 * k562 - m15 * l10 * u10 * u10 * k595
+            - m17 * l5 * u5 * u5 * k535 - m16 * l10 * u10 * u10 * k595
+            + m18 * l16 * u16 * u16 * k622 + m20 * g * k450 - m16 * l1 * u1 * u1 * k469
+            + m20 * l17 * u17 * u17 * k623 - m17 * l2 * u2 * u2 * k487
+            - m16 * l8 * u8 * u8 * k574 - m19 * l4 * u4 * u4 * k520
+            - m17 * l1 * u1 * u1 * k469 - m19 * l3 * u3 * u3 * k504
+            - m20 * l7 * u7 * u7 * k562 - m16 * l12 * u12 * u12 * k612
+            - m20 * l3 * u3 * u3 * k504 - m14 * l2 * u2 * u2 * k487
+            - m15 * l11 * u11 * u11 * k604 - m14 * l12 * u12 * u12 * k612
+            - m13 * l11 * u11 * u11 * k604 + m15 * l14 * u14 * u14 * k620
+            - m16 * l7 * u7 * u7 * k562 - m13 * l6 * u6 * u6 * k549
+            - m18 * l3 * u3 * u3 * k504 + m16 * l14 * u14 * u14 * k620
+            - m14 * l5 * u5 * u5 * k535 - m13 * l5 * u5 * u5 * k535
+            - m14 * l11 * u11 * u11 * k604 - m17 * l12 * u12 * u12 * k612
+            - m19 * l6 * u6 * u6 * k549 + m16 * l16 * u16 * u16 * k622
+            - m15 * l3 * u3 * u3 * k504 + m20 * l14 * u14 * u14 * k620
+            + m19 * l18 * u18 * u18 * k624 - m15 * l6 * u6 * u6 * k549
+            - m20 * l4 * u4 * u4 * k520 - m17 * l11 * u11 * u11 * k604
+            - m19 * l12 * u12 * u12 * k612 - m20 * l9 * u9 * u9 * k585
+            - m18 * l7 * u7 * u7 * k562 - m14 * l6 * u6 * u6 * k549
+            - m17 * l6 * u6 * u6 * k549 - m14 * l7 * u7 * u7 * k562
+            - m16 * l11 * u11 * u11 * k604 - m20 * l8 * u8 * u8 * k574
+            + m19 * l17 * u17 * u17 * k623 + m18 * l17 * u17 * u17 * k623
+            - m18 * l10 * u10 * u10 * k595 - m20 * l10 * u10 * u10 * k595
+            - m15 * l4 * u4 * u4 * k520 + m17 * l17 * u17 * u17 * k623
             - m16 * l5 * u5 * u5 * k535 - m18 * l11 * u11 * u11 * k604
-            - m19 * l2 * u2 * u2 * k487 + m18 * l17 * u17 * u17 * k628
-            - m14 * l8 * u8 * u8 * k574 - m16 * l2 * u2 * u2 * k487
-            - m18 * l7 * u7 * u7 * k562 - m17 * l9 * u9 * u9 * k585
-            - m17 * l6 * u6 * u6 * k549 - m15 * l7 * u7 * u7 * k562
-            - m14 * l3 * u3 * u3 * k504 - m17 * l5 * u5 * u5 * k535
-            - m16 * l9 * u9 * u9 * k585 - m20 * l12 * u12 * u12 * k612
-            - m20 * l7 * u7 * u7 * k562 + m20 * l15 * u15 * u15 * k626
-            - m17 * l11 * u11 * u11 * k604 - m15 * l6 * u6 * u6 * k549
-            - m18 * l8 * u8 * u8 * k574 + m19 * l15 * u15 * u15 * k626
-            + m16 * l16 * u16 * u16 * k627 + m20 * l20 * u20 * u20 * k631
-            - m14 * l6 * u6 * u6 * k549 - m16 * l6 * u6 * u6 * k549
-            - m16 * l13 * u13 * u13 * k619 - m18 * l6 * u6 * u6 * k549
-            - m18 * l12 * u12 * u12 * k612 - m14 * l1 * u1 * u1 * k469
-            - m18 * l13 * u13 * u13 * k619 + m17 * l17 * u17 * u17 * k628
-            - m16 * l11 * u11 * u11 * k604 - m18 * l3 * u3 * u3 * k504
-            - m18 * l2 * u2 * u2 * k487 - m16 * l10 * u10 * u10 * k595
-            - m14 * l10 * u10 * u10 * k595 + m17 * g * k450
-            - m14 * l13 * u13 * u13 * k619 - m14 * l7 * u7 * u7 * k562
-            - m17 * l7 * u7 * u7 * k562 + m16 * l15 * u15 * u15 * k626
-            - m19 * l5 * u5 * u5 * k535 - m20 * l8 * u8 * u8 * k574
-            - m16 * l3 * u3 * u3 * k504 - m14 * l12 * u12 * u12 * k612
-            - m16 * l8 * u8 * u8 * k574 + m19 * l19 * u19 * u19 * k630
-            - m20 * l11 * u11 * u11 * k604 - m15 * l8 * u8 * u8 * k574
-            - m15 * l11 * u11 * u11 * k604 - m18 * l4 * u4 * u4 * k520
-            - m15 * l10 * u10 * u10 * k595 + m20 * l17 * u17 * u17 * k628
-            - m20 * l3 * u3 * u3 * k504 - m17 * l13 * u13 * u13 * k619
-            - m17 * l3 * u3 * u3 * k504 - m15 * l1 * u1 * u1 * k469
-            - m16 * l12 * u12 * u12 * k612 - m19 * l13 * u13 * u13 * k619
-            - m14 * l4 * u4 * u4 * k520 + m18 * l16 * u16 * u16 * k627
-            + m19 * l18 * u18 * u18 * k629 - m15 * l3 * u3 * u3 * k504
-            + m20 * l16 * u16 * u16 * k627 - m19 * l9 * u9 * u9 * k585
-            - m15 * l9 * u9 * u9 * k585 - m17 * l4 * u4 * u4 * k520 + m18 * g * k450
-            + m14 * g * k450 - m15 * l12 * u12 * u12 * k612 + m20 * g * k450
-            + m15 * g * k450 - m19 * l6 * u6 * u6 * k549 - m20 * l4 * u4 * u4 * k520
-            + m17 * l16 * u16 * u16 * k627 - m19 * l10 * u10 * u10 * k595
-            - m15 * l5 * u5 * u5 * k535 - m16 * l7 * u7 * u7 * k562
-            + m18 * l15 * u15 * u15 * k626 - m15 * l13 * u13 * u13 * k619
-            - m17 * l10 * u10 * u10 * k595 - m20 * l9 * u9 * u9 * k585
-            - m20 * l2 * u2 * u2 * k487 - m14 * l5 * u5 * u5 * k535
-            - m19 * l3 * u3 * u3 * k504));
+            - m18 * l1 * u1 * u1 * k469 - m14 * l4 * u4 * u4 * k520
+            + m20 * l18 * u18 * u18 * k624 + m15 * g * k450 - m18 * l6 * u6 * u6 * k549
+            - m13 * l9 * u9 * u9 * k585 - m18 * l8 * u8 * u8 * k574
+            + m19 * l19 * u19 * u19 * k625 - m18 * l4 * u4 * u4 * k520
+            - m18 * l5 * u5 * u5 * k535 + m18 * l15 * u15 * u15 * k621
+            + m18 * l18 * u18 * u18 * k624 + m14 * l14 * u14 * u14 * k620
+            + m19 * l14 * u14 * u14 * k620 + m18 * g * k450 - m19 * l9 * u9 * u9 * k585
+            - m14 * l10 * u10 * u10 * k595 - m20 * l11 * u11 * u11 * k604
+            - m14 * l3 * u3 * u3 * k504 - m16 * l4 * u4 * u4 * k520
+            - m19 * l1 * u1 * u1 * k469 + m17 * l14 * u14 * u14 * k620 + m13 * g * k450
+            - m15 * l5 * u5 * u5 * k535 - m13 * l12 * u12 * u12 * k612
+            + m19 * l15 * u15 * u15 * k621 - m13 * l1 * u1 * u1 * k469
+            - m18 * l2 * u2 * u2 * k487 - m17 * l3 * u3 * u3 * k504
+            + m16 * l15 * u15 * u15 * k621 - m19 * l10 * u10 * u10 * k595
+            - m20 * l5 * u5 * u5 * k535 - m16 * l9 * u9 * u9 * k585
+            + m20 * l15 * u15 * u15 * k621 - m14 * l8 * u8 * u8 * k574
+            - m14 * l9 * u9 * u9 * k585 + m16 * g * k450 - m15 * l7 * u7 * u7 * k562
+            - m13 * l2 * u2 * u2 * k487 - m20 * l2 * u2 * u2 * k487
+            - m15 * l2 * u2 * u2 * k487 - m19 * l7 * u7 * u7 * k562
+            - m17 * l8 * u8 * u8 * k574 - m17 * l7 * u7 * u7 * k562
+            - m19 * l5 * u5 * u5 * k535 + m17 * l15 * u15 * u15 * k621 + m19 * g * k450
+            - m16 * l3 * u3 * u3 * k504 - m13 * l10 * u10 * u10 * k595
+            + m20 * l19 * u19 * u19 * k625 + m15 * l15 * u15 * u15 * k621
+            - m19 * l8 * u8 * u8 * k574 + m20 * l16 * u16 * u16 * k622));
+    rhs[14] = -(l14
+        * (-(m16 * l1 * u1 * u1 * k470) - m20 * l1 * u1 * u1 * k470
+            - m15 * l4 * u4 * u4 * k521 - m14 * l2 * u2 * u2 * k488
+            - m19 * l4 * u4 * u4 * k521 + m19 * g * k451 + m16 * g * k451
+            - m17 * l8 * u8 * u8 * k575 - m18 * l10 * u10 * u10 * k596
+            - m19 * l1 * u1 * u1 * k470 - m19 * l8 * u8 * u8 * k575
+            - m19 * l11 * u11 * u11 * k605 - m20 * l13 * u13 * u13 * k620
+            + m17 * l15 * u15 * u15 * k627 - m20 * l10 * u10 * u10 * k596
+            - m14 * l11 * u11 * u11 * k605 + m19 * l17 * u17 * u17 * k629
+            + m19 * l16 * u16 * u16 * k628 - m17 * l1 * u1 * u1 * k470
+            - m17 * l12 * u12 * u12 * k613 - m16 * l4 * u4 * u4 * k521
+            - m18 * l1 * u1 * u1 * k470 - m17 * l2 * u2 * u2 * k488
+            - m15 * l2 * u2 * u2 * k488 - m19 * l12 * u12 * u12 * k613
+            - m14 * l9 * u9 * u9 * k586 + m20 * l18 * u18 * u18 * k630
+            + m20 * l19 * u19 * u19 * k631 - m20 * l5 * u5 * u5 * k536
+            - m19 * l7 * u7 * u7 * k563 - m20 * l6 * u6 * u6 * k550
+            - m18 * l5 * u5 * u5 * k536 - m18 * l9 * u9 * u9 * k586
+            + m18 * l18 * u18 * u18 * k630 + m15 * l15 * u15 * u15 * k627
+            - m16 * l5 * u5 * u5 * k536 - m18 * l11 * u11 * u11 * k605
+            - m19 * l2 * u2 * u2 * k488 + m18 * l17 * u17 * u17 * k629
+            - m14 * l8 * u8 * u8 * k575 - m16 * l2 * u2 * u2 * k488
+            - m18 * l7 * u7 * u7 * k563 - m17 * l9 * u9 * u9 * k586
+            - m17 * l6 * u6 * u6 * k550 - m15 * l7 * u7 * u7 * k563
+            - m14 * l3 * u3 * u3 * k505 - m17 * l5 * u5 * u5 * k536
+            - m16 * l9 * u9 * u9 * k586 - m20 * l12 * u12 * u12 * k613
+            - m20 * l7 * u7 * u7 * k563 + m20 * l15 * u15 * u15 * k627
+            - m17 * l11 * u11 * u11 * k605 - m15 * l6 * u6 * u6 * k550
+            - m18 * l8 * u8 * u8 * k575 + m19 * l15 * u15 * u15 * k627
+            + m16 * l16 * u16 * u16 * k628 + m20 * l20 * u20 * u20 * k626
+            - m14 * l6 * u6 * u6 * k550 - m16 * l6 * u6 * u6 * k550
+            - m16 * l13 * u13 * u13 * k620 - m18 * l6 * u6 * u6 * k550
+            - m18 * l12 * u12 * u12 * k613 - m14 * l1 * u1 * u1 * k470
+            - m18 * l13 * u13 * u13 * k620 + m17 * l17 * u17 * u17 * k629
+            - m16 * l11 * u11 * u11 * k605 - m18 * l3 * u3 * u3 * k505
+            - m18 * l2 * u2 * u2 * k488 - m16 * l10 * u10 * u10 * k596
+            - m14 * l10 * u10 * u10 * k596 + m17 * g * k451
+            - m14 * l13 * u13 * u13 * k620 - m14 * l7 * u7 * u7 * k563
+            - m17 * l7 * u7 * u7 * k563 + m16 * l15 * u15 * u15 * k627
+            - m19 * l5 * u5 * u5 * k536 - m20 * l8 * u8 * u8 * k575
+            - m16 * l3 * u3 * u3 * k505 - m14 * l12 * u12 * u12 * k613
+            - m16 * l8 * u8 * u8 * k575 + m19 * l19 * u19 * u19 * k631
+            - m20 * l11 * u11 * u11 * k605 - m15 * l8 * u8 * u8 * k575
+            - m15 * l11 * u11 * u11 * k605 - m18 * l4 * u4 * u4 * k521
+            - m15 * l10 * u10 * u10 * k596 + m20 * l17 * u17 * u17 * k629
+            - m20 * l3 * u3 * u3 * k505 - m17 * l13 * u13 * u13 * k620
+            - m17 * l3 * u3 * u3 * k505 - m15 * l1 * u1 * u1 * k470
+            - m16 * l12 * u12 * u12 * k613 - m19 * l13 * u13 * u13 * k620
+            - m14 * l4 * u4 * u4 * k521 + m18 * l16 * u16 * u16 * k628
+            + m19 * l18 * u18 * u18 * k630 - m15 * l3 * u3 * u3 * k505
+            + m20 * l16 * u16 * u16 * k628 - m19 * l9 * u9 * u9 * k586
+            - m15 * l9 * u9 * u9 * k586 - m17 * l4 * u4 * u4 * k521 + m18 * g * k451
+            + m14 * g * k451 - m15 * l12 * u12 * u12 * k613 + m20 * g * k451
+            + m15 * g * k451 - m19 * l6 * u6 * u6 * k550 - m20 * l4 * u4 * u4 * k521
+            + m17 * l16 * u16 * u16 * k628 - m19 * l10 * u10 * u10 * k596
+            - m15 * l5 * u5 * u5 * k536 - m16 * l7 * u7 * u7 * k563
+            + m18 * l15 * u15 * u15 * k627 - m15 * l13 * u13 * u13 * k620
+            - m17 * l10 * u10 * u10 * k596 - m20 * l9 * u9 * u9 * k586
+            - m20 * l2 * u2 * u2 * k488 - m14 * l5 * u5 * u5 * k536
+            - m19 * l3 * u3 * u3 * k505));
     rhs[15] = -(l15
-        * (-(m16 * l7 * u7 * u7 * k563) - m19 * l4 * u4 * u4 * k521 + m19 * g * k451
-            - m16 * l5 * u5 * u5 * k536 + m18 * l17 * u17 * u17 * k633
-            - m19 * l11 * u11 * u11 * k605 + m16 * l16 * u16 * u16 * k632
-            - m19 * l8 * u8 * u8 * k575 - m20 * l10 * u10 * u10 * k596
-            - m20 * l1 * u1 * u1 * k470 - m15 * l2 * u2 * u2 * k488
-            - m16 * l2 * u2 * u2 * k488 - m18 * l13 * u13 * u13 * k620
-            - m17 * l10 * u10 * u10 * k596 - m20 * l7 * u7 * u7 * k563
-            - m17 * l7 * u7 * u7 * k563 - m15 * l7 * u7 * u7 * k563
-            - m18 * l10 * u10 * u10 * k596 - m20 * l13 * u13 * u13 * k620
-            + m19 * l18 * u18 * u18 * k634 - m19 * l3 * u3 * u3 * k505
-            - m20 * l9 * u9 * u9 * k586 - m19 * l10 * u10 * u10 * k596
-            - m17 * l14 * u14 * u14 * k626 - m18 * l4 * u4 * u4 * k521
-            - m15 * l10 * u10 * u10 * k596 - m16 * l4 * u4 * u4 * k521
-            - m17 * l9 * u9 * u9 * k586 + m20 * l17 * u17 * u17 * k633
-            - m15 * l8 * u8 * u8 * k575 + m15 * g * k451 + m18 * l18 * u18 * u18 * k634
-            - m20 * l12 * u12 * u12 * k613 + m20 * l20 * u20 * u20 * k636
-            - m20 * l8 * u8 * u8 * k575 - m18 * l9 * u9 * u9 * k586
-            - m20 * l2 * u2 * u2 * k488 - m16 * l3 * u3 * u3 * k505 + m20 * g * k451
-            - m15 * l3 * u3 * u3 * k505 - m20 * l5 * u5 * u5 * k536 + m18 * g * k451
-            - m18 * l11 * u11 * u11 * k605 - m18 * l6 * u6 * u6 * k550
-            + m20 * l19 * u19 * u19 * k635 - m16 * l11 * u11 * u11 * k605
-            - m16 * l1 * u1 * u1 * k470 - m17 * l5 * u5 * u5 * k536
-            - m17 * l6 * u6 * u6 * k550 + m18 * l16 * u16 * u16 * k632
-            - m18 * l2 * u2 * u2 * k488 + m19 * l16 * u16 * u16 * k632
-            - m18 * l5 * u5 * u5 * k536 - m19 * l9 * u9 * u9 * k586
-            - m20 * l11 * u11 * u11 * k605 - m19 * l5 * u5 * u5 * k536
-            - m18 * l3 * u3 * u3 * k505 + m20 * l18 * u18 * u18 * k634
-            - m20 * l3 * u3 * u3 * k505 + m17 * l16 * u16 * u16 * k632
-            - m17 * l11 * u11 * u11 * k605 - m16 * l10 * u10 * u10 * k596
-            - m17 * l8 * u8 * u8 * k575 - m17 * l2 * u2 * u2 * k488
-            - m16 * l6 * u6 * u6 * k550 - m16 * l14 * u14 * u14 * k626
-            - m15 * l9 * u9 * u9 * k586 + m19 * l19 * u19 * u19 * k635
-            - m15 * l1 * u1 * u1 * k470 - m15 * l6 * u6 * u6 * k550
-            - m19 * l6 * u6 * u6 * k550 - m18 * l12 * u12 * u12 * k613
-            - m16 * l12 * u12 * u12 * k613 + m17 * l17 * u17 * u17 * k633
-            - m16 * l9 * u9 * u9 * k586 - m20 * l14 * u14 * u14 * k626
-            - m19 * l7 * u7 * u7 * k563 - m16 * l8 * u8 * u8 * k575
-            - m15 * l5 * u5 * u5 * k536 - m15 * l4 * u4 * u4 * k521
-            - m15 * l11 * u11 * u11 * k605 + m17 * g * k451
-            + m19 * l17 * u17 * u17 * k633 - m15 * l14 * u14 * u14 * k626
-            - m20 * l4 * u4 * u4 * k521 - m15 * l12 * u12 * u12 * k613
-            - m16 * l13 * u13 * u13 * k620 - m18 * l14 * u14 * u14 * k626
-            - m19 * l2 * u2 * u2 * k488 - m17 * l13 * u13 * u13 * k620
-            - m17 * l3 * u3 * u3 * k505 - m18 * l8 * u8 * u8 * k575
-            - m18 * l1 * u1 * u1 * k470 - m19 * l13 * u13 * u13 * k620
-            - m19 * l14 * u14 * u14 * k626 - m20 * l6 * u6 * u6 * k550
-            - m17 * l1 * u1 * u1 * k470 + m20 * l16 * u16 * u16 * k632
-            - m17 * l4 * u4 * u4 * k521 - m18 * l7 * u7 * u7 * k563
-            - m19 * l1 * u1 * u1 * k470 - m17 * l12 * u12 * u12 * k613 + m16 * g * k451
-            - m19 * l12 * u12 * u12 * k613 - m15 * l13 * u13 * u13 * k620));
+        * (-(m16 * l7 * u7 * u7 * k564) - m19 * l4 * u4 * u4 * k522 + m19 * g * k452
+            - m16 * l5 * u5 * u5 * k537 + m18 * l17 * u17 * u17 * k634
+            - m19 * l11 * u11 * u11 * k606 + m16 * l16 * u16 * u16 * k633
+            - m19 * l8 * u8 * u8 * k576 - m20 * l10 * u10 * u10 * k597
+            - m20 * l1 * u1 * u1 * k471 - m15 * l2 * u2 * u2 * k489
+            - m16 * l2 * u2 * u2 * k489 - m18 * l13 * u13 * u13 * k621
+            - m17 * l10 * u10 * u10 * k597 - m20 * l7 * u7 * u7 * k564
+            - m17 * l7 * u7 * u7 * k564 - m15 * l7 * u7 * u7 * k564
+            - m18 * l10 * u10 * u10 * k597 - m20 * l13 * u13 * u13 * k621
+            + m19 * l18 * u18 * u18 * k635 - m19 * l3 * u3 * u3 * k506
+            - m20 * l9 * u9 * u9 * k587 - m19 * l10 * u10 * u10 * k597
+            - m17 * l14 * u14 * u14 * k627 - m18 * l4 * u4 * u4 * k522
+            - m15 * l10 * u10 * u10 * k597 - m16 * l4 * u4 * u4 * k522
+            - m17 * l9 * u9 * u9 * k587 + m20 * l17 * u17 * u17 * k634
+            - m15 * l8 * u8 * u8 * k576 + m15 * g * k452 + m18 * l18 * u18 * u18 * k635
+            - m20 * l12 * u12 * u12 * k614 + m20 * l20 * u20 * u20 * k632
+            - m20 * l8 * u8 * u8 * k576 - m18 * l9 * u9 * u9 * k587
+            - m20 * l2 * u2 * u2 * k489 - m16 * l3 * u3 * u3 * k506 + m20 * g * k452
+            - m15 * l3 * u3 * u3 * k506 - m20 * l5 * u5 * u5 * k537 + m18 * g * k452
+            - m18 * l11 * u11 * u11 * k606 - m18 * l6 * u6 * u6 * k551
+            + m20 * l19 * u19 * u19 * k636 - m16 * l11 * u11 * u11 * k606
+            - m16 * l1 * u1 * u1 * k471 - m17 * l5 * u5 * u5 * k537
+            - m17 * l6 * u6 * u6 * k551 + m18 * l16 * u16 * u16 * k633
+            - m18 * l2 * u2 * u2 * k489 + m19 * l16 * u16 * u16 * k633
+            - m18 * l5 * u5 * u5 * k537 - m19 * l9 * u9 * u9 * k587
+            - m20 * l11 * u11 * u11 * k606 - m19 * l5 * u5 * u5 * k537
+            - m18 * l3 * u3 * u3 * k506 + m20 * l18 * u18 * u18 * k635
+            - m20 * l3 * u3 * u3 * k506 + m17 * l16 * u16 * u16 * k633
+            - m17 * l11 * u11 * u11 * k606 - m16 * l10 * u10 * u10 * k597
+            - m17 * l8 * u8 * u8 * k576 - m17 * l2 * u2 * u2 * k489
+            - m16 * l6 * u6 * u6 * k551 - m16 * l14 * u14 * u14 * k627
+            - m15 * l9 * u9 * u9 * k587 + m19 * l19 * u19 * u19 * k636
+            - m15 * l1 * u1 * u1 * k471 - m15 * l6 * u6 * u6 * k551
+            - m19 * l6 * u6 * u6 * k551 - m18 * l12 * u12 * u12 * k614
+            - m16 * l12 * u12 * u12 * k614 + m17 * l17 * u17 * u17 * k634
+            - m16 * l9 * u9 * u9 * k587 - m20 * l14 * u14 * u14 * k627
+            - m19 * l7 * u7 * u7 * k564 - m16 * l8 * u8 * u8 * k576
+            - m15 * l5 * u5 * u5 * k537 - m15 * l4 * u4 * u4 * k522
+            - m15 * l11 * u11 * u11 * k606 + m17 * g * k452
+            + m19 * l17 * u17 * u17 * k634 - m15 * l14 * u14 * u14 * k627
+            - m20 * l4 * u4 * u4 * k522 - m15 * l12 * u12 * u12 * k614
+            - m16 * l13 * u13 * u13 * k621 - m18 * l14 * u14 * u14 * k627
+            - m19 * l2 * u2 * u2 * k489 - m17 * l13 * u13 * u13 * k621
+            - m17 * l3 * u3 * u3 * k506 - m18 * l8 * u8 * u8 * k576
+            - m18 * l1 * u1 * u1 * k471 - m19 * l13 * u13 * u13 * k621
+            - m19 * l14 * u14 * u14 * k627 - m20 * l6 * u6 * u6 * k551
+            - m17 * l1 * u1 * u1 * k471 + m20 * l16 * u16 * u16 * k633
+            - m17 * l4 * u4 * u4 * k522 - m18 * l7 * u7 * u7 * k564
+            - m19 * l1 * u1 * u1 * k471 - m17 * l12 * u12 * u12 * k614 + m16 * g * k452
+            - m19 * l12 * u12 * u12 * k614 - m15 * l13 * u13 * u13 * k621));
     rhs[16] = -(l16
-        * (-(m18 * l11 * u11 * u11 * k606) - m19 * l13 * u13 * u13 * k621
-            - m19 * l11 * u11 * u11 * k606 - m16 * l14 * u14 * u14 * k627
-            + m17 * g * k452 - m16 * l15 * u15 * u15 * k632 - m19 * l1 * u1 * u1 * k471
-            - m17 * l12 * u12 * u12 * k614 - m20 * l5 * u5 * u5 * k537 + m20 * g * k452
-            - m20 * l10 * u10 * u10 * k597 - m20 * l7 * u7 * u7 * k564
-            + m20 * l18 * u18 * u18 * k638 - m16 * l1 * u1 * u1 * k471
-            - m18 * l9 * u9 * u9 * k587 + m19 * l19 * u19 * u19 * k639
-            - m17 * l11 * u11 * u11 * k606 - m19 * l12 * u12 * u12 * k614
-            - m17 * l4 * u4 * u4 * k522 - m16 * l13 * u13 * u13 * k621
-            + m19 * l17 * u17 * u17 * k637 - m20 * l3 * u3 * u3 * k506
-            - m16 * l11 * u11 * u11 * k606 + m20 * l20 * u20 * u20 * k640
-            + m16 * g * k452 + m20 * l17 * u17 * u17 * k637
-            - m19 * l15 * u15 * u15 * k632 - m18 * l1 * u1 * u1 * k471
-            - m20 * l1 * u1 * u1 * k471 - m16 * l7 * u7 * u7 * k564
-            - m18 * l8 * u8 * u8 * k576 - m18 * l13 * u13 * u13 * k621
-            - m19 * l4 * u4 * u4 * k522 + m18 * l18 * u18 * u18 * k638
-            - m19 * l14 * u14 * u14 * k627 - m20 * l8 * u8 * u8 * k576
-            - m18 * l2 * u2 * u2 * k489 - m19 * l10 * u10 * u10 * k597
-            + m17 * l17 * u17 * u17 * k637 + m18 * g * k452
-            - m18 * l10 * u10 * u10 * k597 - m20 * l2 * u2 * u2 * k489 + m19 * g * k452
-            - m16 * l6 * u6 * u6 * k551 - m17 * l13 * u13 * u13 * k621
-            - m19 * l3 * u3 * u3 * k506 - m16 * l9 * u9 * u9 * k587
-            + m20 * l19 * u19 * u19 * k639 - m17 * l2 * u2 * u2 * k489
-            - m16 * l3 * u3 * u3 * k506 - m17 * l1 * u1 * u1 * k471
-            - m20 * l15 * u15 * u15 * k632 - m16 * l8 * u8 * u8 * k576
-            - m17 * l7 * u7 * u7 * k564 - m18 * l12 * u12 * u12 * k614
-            - m17 * l10 * u10 * u10 * k597 - m20 * l12 * u12 * u12 * k614
-            - m16 * l2 * u2 * u2 * k489 - m19 * l6 * u6 * u6 * k551
-            - m20 * l9 * u9 * u9 * k587 - m20 * l4 * u4 * u4 * k522
-            - m17 * l6 * u6 * u6 * k551 - m17 * l15 * u15 * u15 * k632
-            - m19 * l8 * u8 * u8 * k576 - m19 * l5 * u5 * u5 * k537
-            - m20 * l14 * u14 * u14 * k627 - m17 * l3 * u3 * u3 * k506
-            - m18 * l6 * u6 * u6 * k551 - m17 * l14 * u14 * u14 * k627
-            - m17 * l9 * u9 * u9 * k587 - m20 * l6 * u6 * u6 * k551
-            - m19 * l9 * u9 * u9 * k587 - m19 * l7 * u7 * u7 * k564
-            - m18 * l3 * u3 * u3 * k506 - m18 * l14 * u14 * u14 * k627
-            - m16 * l12 * u12 * u12 * k614 + m19 * l18 * u18 * u18 * k638
-            - m20 * l11 * u11 * u11 * k606 - m18 * l7 * u7 * u7 * k564
-            + m18 * l17 * u17 * u17 * k637 - m16 * l5 * u5 * u5 * k537
-            - m16 * l10 * u10 * u10 * k597 - m19 * l2 * u2 * u2 * k489
-            - m17 * l5 * u5 * u5 * k537 - m18 * l15 * u15 * u15 * k632
-            - m20 * l13 * u13 * u13 * k621 - m17 * l8 * u8 * u8 * k576
-            - m16 * l4 * u4 * u4 * k522 - m18 * l5 * u5 * u5 * k537
-            - m18 * l4 * u4 * u4 * k522));
+        * (-(m18 * l11 * u11 * u11 * k607) - m19 * l13 * u13 * u13 * k622
+            - m19 * l11 * u11 * u11 * k607 - m16 * l14 * u14 * u14 * k628
+            + m17 * g * k453 - m16 * l15 * u15 * u15 * k633 - m19 * l1 * u1 * u1 * k472
+            - m17 * l12 * u12 * u12 * k615 - m20 * l5 * u5 * u5 * k538 + m20 * g * k453
+            - m20 * l10 * u10 * u10 * k598 - m20 * l7 * u7 * u7 * k565
+            + m20 * l18 * u18 * u18 * k639 - m16 * l1 * u1 * u1 * k472
+            - m18 * l9 * u9 * u9 * k588 + m19 * l19 * u19 * u19 * k640
+            - m17 * l11 * u11 * u11 * k607 - m19 * l12 * u12 * u12 * k615
+            - m17 * l4 * u4 * u4 * k523 - m16 * l13 * u13 * u13 * k622
+            + m19 * l17 * u17 * u17 * k638 - m20 * l3 * u3 * u3 * k507
+            - m16 * l11 * u11 * u11 * k607 + m20 * l20 * u20 * u20 * k637
+            + m16 * g * k453 + m20 * l17 * u17 * u17 * k638
+            - m19 * l15 * u15 * u15 * k633 - m18 * l1 * u1 * u1 * k472
+            - m20 * l1 * u1 * u1 * k472 - m16 * l7 * u7 * u7 * k565
+            - m18 * l8 * u8 * u8 * k577 - m18 * l13 * u13 * u13 * k622
+            - m19 * l4 * u4 * u4 * k523 + m18 * l18 * u18 * u18 * k639
+            - m19 * l14 * u14 * u14 * k628 - m20 * l8 * u8 * u8 * k577
+            - m18 * l2 * u2 * u2 * k490 - m19 * l10 * u10 * u10 * k598
+            + m17 * l17 * u17 * u17 * k638 + m18 * g * k453
+            - m18 * l10 * u10 * u10 * k598 - m20 * l2 * u2 * u2 * k490 + m19 * g * k453
+            - m16 * l6 * u6 * u6 * k552 - m17 * l13 * u13 * u13 * k622
+            - m19 * l3 * u3 * u3 * k507 - m16 * l9 * u9 * u9 * k588
+            + m20 * l19 * u19 * u19 * k640 - m17 * l2 * u2 * u2 * k490
+            - m16 * l3 * u3 * u3 * k507 - m17 * l1 * u1 * u1 * k472
+            - m20 * l15 * u15 * u15 * k633 - m16 * l8 * u8 * u8 * k577
+            - m17 * l7 * u7 * u7 * k565 - m18 * l12 * u12 * u12 * k615
+            - m17 * l10 * u10 * u10 * k598 - m20 * l12 * u12 * u12 * k615
+            - m16 * l2 * u2 * u2 * k490 - m19 * l6 * u6 * u6 * k552
+            - m20 * l9 * u9 * u9 * k588 - m20 * l4 * u4 * u4 * k523
+            - m17 * l6 * u6 * u6 * k552 - m17 * l15 * u15 * u15 * k633
+            - m19 * l8 * u8 * u8 * k577 - m19 * l5 * u5 * u5 * k538
+            - m20 * l14 * u14 * u14 * k628 - m17 * l3 * u3 * u3 * k507
+            - m18 * l6 * u6 * u6 * k552 - m17 * l14 * u14 * u14 * k628
+            - m17 * l9 * u9 * u9 * k588 - m20 * l6 * u6 * u6 * k552
+            - m19 * l9 * u9 * u9 * k588 - m19 * l7 * u7 * u7 * k565
+            - m18 * l3 * u3 * u3 * k507 - m18 * l14 * u14 * u14 * k628
+            - m16 * l12 * u12 * u12 * k615 + m19 * l18 * u18 * u18 * k639
+            - m20 * l11 * u11 * u11 * k607 - m18 * l7 * u7 * u7 * k565
+            + m18 * l17 * u17 * u17 * k638 - m16 * l5 * u5 * u5 * k538
+            - m16 * l10 * u10 * u10 * k598 - m19 * l2 * u2 * u2 * k490
+            - m17 * l5 * u5 * u5 * k538 - m18 * l15 * u15 * u15 * k633
+            - m20 * l13 * u13 * u13 * k622 - m17 * l8 * u8 * u8 * k577
+            - m16 * l4 * u4 * u4 * k523 - m18 * l5 * u5 * u5 * k538
+            - m18 * l4 * u4 * u4 * k523));
     rhs[17] = -(l17
-        * (-(m20 * l16 * u16 * u16 * k637) - m17 * l2 * u2 * u2 * k490
-            - m17 * l13 * u13 * u13 * k622 - m18 * l16 * u16 * u16 * k637
-            + m19 * g * k453 - m20 * l7 * u7 * u7 * k565 + m19 * l18 * u18 * u18 * k641
-            + m20 * l18 * u18 * u18 * k641 - m20 * l8 * u8 * u8 * k577
-            - m19 * l11 * u11 * u11 * k607 - m17 * l7 * u7 * u7 * k565
-            - m20 * l15 * u15 * u15 * k633 - m19 * l9 * u9 * u9 * k588
-            - m18 * l7 * u7 * u7 * k565 - m17 * l16 * u16 * u16 * k637
-            - m18 * l11 * u11 * u11 * k607 - m19 * l7 * u7 * u7 * k565
-            - m19 * l5 * u5 * u5 * k538 - m17 * l8 * u8 * u8 * k577
-            - m18 * l6 * u6 * u6 * k552 - m19 * l13 * u13 * u13 * k622
-            - m18 * l2 * u2 * u2 * k490 - m18 * l13 * u13 * u13 * k622
-            - m18 * l9 * u9 * u9 * k588 - m17 * l5 * u5 * u5 * k538
-            - m17 * l12 * u12 * u12 * k615 + m20 * l19 * u19 * u19 * k642
-            - m19 * l4 * u4 * u4 * k523 + m18 * g * k453 - m20 * l11 * u11 * u11 * k607
-            - m20 * l5 * u5 * u5 * k538 - m18 * l5 * u5 * u5 * k538
-            - m19 * l10 * u10 * u10 * k598 - m20 * l10 * u10 * u10 * k598
-            + m20 * l20 * u20 * u20 * k643 + m18 * l18 * u18 * u18 * k641
-            + m20 * g * k453 - m17 * l1 * u1 * u1 * k472 - m18 * l14 * u14 * u14 * k628
-            - m17 * l15 * u15 * u15 * k633 - m19 * l6 * u6 * u6 * k552
-            - m17 * l9 * u9 * u9 * k588 + m17 * g * k453 - m18 * l4 * u4 * u4 * k523
-            - m18 * l15 * u15 * u15 * k633 - m18 * l8 * u8 * u8 * k577
-            - m20 * l6 * u6 * u6 * k552 - m19 * l1 * u1 * u1 * k472
-            - m19 * l2 * u2 * u2 * k490 - m18 * l1 * u1 * u1 * k472
-            - m19 * l16 * u16 * u16 * k637 - m20 * l13 * u13 * u13 * k622
-            + m19 * l19 * u19 * u19 * k642 - m18 * l12 * u12 * u12 * k615
-            - m19 * l8 * u8 * u8 * k577 - m19 * l14 * u14 * u14 * k628
-            - m17 * l11 * u11 * u11 * k607 - m18 * l10 * u10 * u10 * k598
-            - m20 * l1 * u1 * u1 * k472 - m20 * l12 * u12 * u12 * k615
-            - m17 * l10 * u10 * u10 * k598 - m20 * l2 * u2 * u2 * k490
-            - m20 * l3 * u3 * u3 * k507 - m20 * l14 * u14 * u14 * k628
-            - m17 * l14 * u14 * u14 * k628 - m20 * l9 * u9 * u9 * k588
-            - m17 * l3 * u3 * u3 * k507 - m20 * l4 * u4 * u4 * k523
-            - m18 * l3 * u3 * u3 * k507 - m19 * l15 * u15 * u15 * k633
-            - m19 * l12 * u12 * u12 * k615 - m17 * l4 * u4 * u4 * k523
-            - m17 * l6 * u6 * u6 * k552 - m19 * l3 * u3 * u3 * k507));
+        * (-(m20 * l16 * u16 * u16 * k638) - m17 * l2 * u2 * u2 * k491
+            - m17 * l13 * u13 * u13 * k623 - m18 * l16 * u16 * u16 * k638
+            + m19 * g * k454 - m20 * l7 * u7 * u7 * k566 + m19 * l18 * u18 * u18 * k642
+            + m20 * l18 * u18 * u18 * k642 - m20 * l8 * u8 * u8 * k578
+            - m19 * l11 * u11 * u11 * k608 - m17 * l7 * u7 * u7 * k566
+            - m20 * l15 * u15 * u15 * k634 - m19 * l9 * u9 * u9 * k589
+            - m18 * l7 * u7 * u7 * k566 - m17 * l16 * u16 * u16 * k638
+            - m18 * l11 * u11 * u11 * k608 - m19 * l7 * u7 * u7 * k566
+            - m19 * l5 * u5 * u5 * k539 - m17 * l8 * u8 * u8 * k578
+            - m18 * l6 * u6 * u6 * k553 - m19 * l13 * u13 * u13 * k623
+            - m18 * l2 * u2 * u2 * k491 - m18 * l13 * u13 * u13 * k623
+            - m18 * l9 * u9 * u9 * k589 - m17 * l5 * u5 * u5 * k539
+            - m17 * l12 * u12 * u12 * k616 + m20 * l19 * u19 * u19 * k643
+            - m19 * l4 * u4 * u4 * k524 + m18 * g * k454 - m20 * l11 * u11 * u11 * k608
+            - m20 * l5 * u5 * u5 * k539 - m18 * l5 * u5 * u5 * k539
+            - m19 * l10 * u10 * u10 * k599 - m20 * l10 * u10 * u10 * k599
+            + m20 * l20 * u20 * u20 * k641 + m18 * l18 * u18 * u18 * k642
+            + m20 * g * k454 - m17 * l1 * u1 * u1 * k473 - m18 * l14 * u14 * u14 * k629
+            - m17 * l15 * u15 * u15 * k634 - m19 * l6 * u6 * u6 * k553
+            - m17 * l9 * u9 * u9 * k589 + m17 * g * k454 - m18 * l4 * u4 * u4 * k524
+            - m18 * l15 * u15 * u15 * k634 - m18 * l8 * u8 * u8 * k578
+            - m20 * l6 * u6 * u6 * k553 - m19 * l1 * u1 * u1 * k473
+            - m19 * l2 * u2 * u2 * k491 - m18 * l1 * u1 * u1 * k473
+            - m19 * l16 * u16 * u16 * k638 - m20 * l13 * u13 * u13 * k623
+            + m19 * l19 * u19 * u19 * k643 - m18 * l12 * u12 * u12 * k616
+            - m19 * l8 * u8 * u8 * k578 - m19 * l14 * u14 * u14 * k629
+            - m17 * l11 * u11 * u11 * k608 - m18 * l10 * u10 * u10 * k599
+            - m20 * l1 * u1 * u1 * k473 - m20 * l12 * u12 * u12 * k616
+            - m17 * l10 * u10 * u10 * k599 - m20 * l2 * u2 * u2 * k491
+            - m20 * l3 * u3 * u3 * k508 - m20 * l14 * u14 * u14 * k629
+            - m17 * l14 * u14 * u14 * k629 - m20 * l9 * u9 * u9 * k589
+            - m17 * l3 * u3 * u3 * k508 - m20 * l4 * u4 * u4 * k524
+            - m18 * l3 * u3 * u3 * k508 - m19 * l15 * u15 * u15 * k634
+            - m19 * l12 * u12 * u12 * k616 - m17 * l4 * u4 * u4 * k524
+            - m17 * l6 * u6 * u6 * k553 - m19 * l3 * u3 * u3 * k508));
     rhs[18] = -(l18
-        * (-(m20 * l5 * u5 * u5 * k539) - m19 * l5 * u5 * u5 * k539
-            - m19 * l2 * u2 * u2 * k491 - m18 * l16 * u16 * u16 * k638
-            - m20 * l2 * u2 * u2 * k491 - m18 * l13 * u13 * u13 * k623
-            - m20 * l7 * u7 * u7 * k566 - m19 * l16 * u16 * u16 * k638
-            - m20 * l13 * u13 * u13 * k623 - m19 * l17 * u17 * u17 * k641
-            - m18 * l3 * u3 * u3 * k508 - m20 * l16 * u16 * u16 * k638
-            - m18 * l8 * u8 * u8 * k578 + m20 * g * k454 - m18 * l14 * u14 * u14 * k629
-            - m18 * l1 * u1 * u1 * k473 - m19 * l12 * u12 * u12 * k616
-            - m20 * l9 * u9 * u9 * k589 - m20 * l3 * u3 * u3 * k508
-            - m18 * l17 * u17 * u17 * k641 - m19 * l9 * u9 * u9 * k589
-            - m19 * l1 * u1 * u1 * k473 - m20 * l14 * u14 * u14 * k629
-            + m19 * l19 * u19 * u19 * k644 - m20 * l4 * u4 * u4 * k524
-            - m20 * l6 * u6 * u6 * k553 - m19 * l15 * u15 * u15 * k634
-            - m18 * l9 * u9 * u9 * k589 - m20 * l15 * u15 * u15 * k634
-            - m18 * l15 * u15 * u15 * k634 - m18 * l4 * u4 * u4 * k524
-            - m18 * l7 * u7 * u7 * k566 - m19 * l13 * u13 * u13 * k623
-            - m20 * l8 * u8 * u8 * k578 - m18 * l6 * u6 * u6 * k553
-            - m18 * l2 * u2 * u2 * k491 - m19 * l7 * u7 * u7 * k566
-            + m20 * l20 * u20 * u20 * k645 - m20 * l17 * u17 * u17 * k641
-            - m19 * l11 * u11 * u11 * k608 - m18 * l5 * u5 * u5 * k539 + m18 * g * k454
-            - m19 * l3 * u3 * u3 * k508 - m20 * l1 * u1 * u1 * k473 + m19 * g * k454
-            - m18 * l11 * u11 * u11 * k608 - m19 * l8 * u8 * u8 * k578
-            - m19 * l14 * u14 * u14 * k629 - m18 * l10 * u10 * u10 * k599
-            + m20 * l19 * u19 * u19 * k644 - m19 * l4 * u4 * u4 * k524
-            - m20 * l11 * u11 * u11 * k608 - m19 * l6 * u6 * u6 * k553
-            - m18 * l12 * u12 * u12 * k616 - m20 * l12 * u12 * u12 * k616
-            - m20 * l10 * u10 * u10 * k599 - m19 * l10 * u10 * u10 * k599));
+        * (-(m20 * l5 * u5 * u5 * k540) - m19 * l5 * u5 * u5 * k540
+            - m19 * l2 * u2 * u2 * k492 - m18 * l16 * u16 * u16 * k639
+            - m20 * l2 * u2 * u2 * k492 - m18 * l13 * u13 * u13 * k624
+            - m20 * l7 * u7 * u7 * k567 - m19 * l16 * u16 * u16 * k639
+            - m20 * l13 * u13 * u13 * k624 - m19 * l17 * u17 * u17 * k642
+            - m18 * l3 * u3 * u3 * k509 - m20 * l16 * u16 * u16 * k639
+            - m18 * l8 * u8 * u8 * k579 + m20 * g * k455 - m18 * l14 * u14 * u14 * k630
+            - m18 * l1 * u1 * u1 * k474 - m19 * l12 * u12 * u12 * k617
+            - m20 * l9 * u9 * u9 * k590 - m20 * l3 * u3 * u3 * k509
+            - m18 * l17 * u17 * u17 * k642 - m19 * l9 * u9 * u9 * k590
+            - m19 * l1 * u1 * u1 * k474 - m20 * l14 * u14 * u14 * k630
+            + m19 * l19 * u19 * u19 * k645 - m20 * l4 * u4 * u4 * k525
+            - m20 * l6 * u6 * u6 * k554 - m19 * l15 * u15 * u15 * k635
+            - m18 * l9 * u9 * u9 * k590 - m20 * l15 * u15 * u15 * k635
+            - m18 * l15 * u15 * u15 * k635 - m18 * l4 * u4 * u4 * k525
+            - m18 * l7 * u7 * u7 * k567 - m19 * l13 * u13 * u13 * k624
+            - m20 * l8 * u8 * u8 * k579 - m18 * l6 * u6 * u6 * k554
+            - m18 * l2 * u2 * u2 * k492 - m19 * l7 * u7 * u7 * k567
+            + m20 * l20 * u20 * u20 * k644 - m20 * l17 * u17 * u17 * k642
+            - m19 * l11 * u11 * u11 * k609 - m18 * l5 * u5 * u5 * k540 + m18 * g * k455
+            - m19 * l3 * u3 * u3 * k509 - m20 * l1 * u1 * u1 * k474 + m19 * g * k455
+            - m18 * l11 * u11 * u11 * k609 - m19 * l8 * u8 * u8 * k579
+            - m19 * l14 * u14 * u14 * k630 - m18 * l10 * u10 * u10 * k600
+            + m20 * l19 * u19 * u19 * k645 - m19 * l4 * u4 * u4 * k525
+            - m20 * l11 * u11 * u11 * k609 - m19 * l6 * u6 * u6 * k554
+            - m18 * l12 * u12 * u12 * k617 - m20 * l12 * u12 * u12 * k617
+            - m20 * l10 * u10 * u10 * k600 - m19 * l10 * u10 * u10 * k600));
     rhs[19] = -(l19
-        * (-(m20 * l2 * u2 * u2 * k492) - m20 * l6 * u6 * u6 * k554
-            - m19 * l15 * u15 * u15 * k635 - m20 * l12 * u12 * u12 * k617
-            - m19 * l12 * u12 * u12 * k617 - m20 * l5 * u5 * u5 * k540
-            - m19 * l6 * u6 * u6 * k554 - m19 * l10 * u10 * u10 * k600
-            - m19 * l4 * u4 * u4 * k525 - m19 * l8 * u8 * u8 * k579
-            - m19 * l16 * u16 * u16 * k639 - m20 * l1 * u1 * u1 * k474
-            + m20 * l20 * u20 * u20 * k646 - m19 * l14 * u14 * u14 * k630
-            - m20 * l4 * u4 * u4 * k525 - m20 * l14 * u14 * u14 * k630
-            - m19 * l1 * u1 * u1 * k474 - m20 * l11 * u11 * u11 * k609
-            - m20 * l15 * u15 * u15 * k635 - m20 * l16 * u16 * u16 * k639
-            - m19 * l7 * u7 * u7 * k567 - m20 * l8 * u8 * u8 * k579
-            - m20 * l10 * u10 * u10 * k600 - m20 * l17 * u17 * u17 * k642
-            - m20 * l13 * u13 * u13 * k624 - m19 * l13 * u13 * u13 * k624
-            - m19 * l5 * u5 * u5 * k540 - m19 * l2 * u2 * u2 * k492
-            - m19 * l11 * u11 * u11 * k609 - m19 * l17 * u17 * u17 * k642
-            - m20 * l7 * u7 * u7 * k567 - m20 * l18 * u18 * u18 * k644
-            - m19 * l3 * u3 * u3 * k509 - m19 * l18 * u18 * u18 * k644 + m19 * g * k455
-            + m20 * g * k455 - m20 * l3 * u3 * u3 * k509 - m19 * l9 * u9 * u9 * k590
-            - m20 * l9 * u9 * u9 * k590));
+        * (-(m20 * l2 * u2 * u2 * k493) - m20 * l6 * u6 * u6 * k555
+            - m19 * l15 * u15 * u15 * k636 - m20 * l12 * u12 * u12 * k618
+            - m19 * l12 * u12 * u12 * k618 - m20 * l5 * u5 * u5 * k541
+            - m19 * l6 * u6 * u6 * k555 - m19 * l10 * u10 * u10 * k601
+            - m19 * l4 * u4 * u4 * k526 - m19 * l8 * u8 * u8 * k580
+            - m19 * l16 * u16 * u16 * k640 - m20 * l1 * u1 * u1 * k475
+            + m20 * l20 * u20 * u20 * k646 - m19 * l14 * u14 * u14 * k631
+            - m20 * l4 * u4 * u4 * k526 - m20 * l14 * u14 * u14 * k631
+            - m19 * l1 * u1 * u1 * k475 - m20 * l11 * u11 * u11 * k610
+            - m20 * l15 * u15 * u15 * k636 - m20 * l16 * u16 * u16 * k640
+            - m19 * l7 * u7 * u7 * k568 - m20 * l8 * u8 * u8 * k580
+            - m20 * l10 * u10 * u10 * k601 - m20 * l17 * u17 * u17 * k643
+            - m20 * l13 * u13 * u13 * k625 - m19 * l13 * u13 * u13 * k625
+            - m19 * l5 * u5 * u5 * k541 - m19 * l2 * u2 * u2 * k493
+            - m19 * l11 * u11 * u11 * k610 - m19 * l17 * u17 * u17 * k643
+            - m20 * l7 * u7 * u7 * k568 - m20 * l18 * u18 * u18 * k645
+            - m19 * l3 * u3 * u3 * k510 - m19 * l18 * u18 * u18 * k645 + m19 * g * k456
+            + m20 * g * k456 - m20 * l3 * u3 * u3 * k510 - m19 * l9 * u9 * u9 * k591
+            - m20 * l9 * u9 * u9 * k591));
     rhs[20] = -(m20 * l20
-        * (-(l19 * u19 * u19 * k646) - l9 * u9 * u9 * k591 - l5 * u5 * u5 * k541
-            - l17 * u17 * u17 * k643 - l2 * u2 * u2 * k493 - l7 * u7 * u7 * k568
-            - l12 * u12 * u12 * k618 - l11 * u11 * u11 * k610 - l16 * u16 * u16 * k640
-            + g * k456 - l6 * u6 * u6 * k555 - l18 * u18 * u18 * k645
-            - l3 * u3 * u3 * k510 - l14 * u14 * u14 * k631 - l13 * u13 * u13 * k625
-            - l1 * u1 * u1 * k475 - l8 * u8 * u8 * k580 - l10 * u10 * u10 * k601
-            - l15 * u15 * u15 * k636 - l4 * u4 * u4 * k526));
+        * (-(l19 * u19 * u19 * k646) - l9 * u9 * u9 * k581 - l5 * u5 * u5 * k527
+            - l17 * u17 * u17 * k641 - l2 * u2 * u2 * k476 - l7 * u7 * u7 * k556
+            - l12 * u12 * u12 * k611 - l11 * u11 * u11 * k602 - l16 * u16 * u16 * k637
+            + g * k437 - l6 * u6 * u6 * k542 - l18 * u18 * u18 * k644
+            - l3 * u3 * u3 * k494 - l14 * u14 * u14 * k626 - l13 * u13 * u13 * k619
+            - l1 * u1 * u1 * k457 - l8 * u8 * u8 * k569 - l10 * u10 * u10 * k592
+            - l15 * u15 * u15 * k632 - l4 * u4 * u4 * k511));
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
@@ -3054,6 +3055,29 @@ pub fn constraint_forces(
     check_finite(out, "constraint_forces")
 }
 
+/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
+/// speed). Its entries grow without bound near a toggle position of this choice of
+/// independent speeds; a runtime can switch to a better-conditioned partition.
+///
+/// (none)
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn constraint_matrix(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
+) -> Result<(), EvalError> {
+    check_finite(out, "constraint_matrix")
+}
+
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
 /// (none)
@@ -3117,6 +3141,12 @@ pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`constraint_forces`] reads.
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`constraint_matrix`] reads.
+pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
@@ -3204,6 +3234,12 @@ impl crate::Model for Model {
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
+                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                }
+            }
             crate::Output::ResidualPosition => {
                 crate::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
@@ -3269,6 +3305,22 @@ impl crate::Model for Model {
             fixed(q, "q")?,
             fixed(u, "u")?,
             fixed(u_dot, "u_dot")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn constraint_matrix(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        constraint_matrix(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -1,0 +1,45 @@
+//! Nanoseconds per call of the generated `u'` for every compiled-in model, at a fixed
+//! representative state (constraints satisfied where there are any).
+//! `cargo bench -p kane-examples --bench u_dot`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kane_runtime::Model;
+
+/// A state for `model`: angles and speeds of order one, positive parameters, consistent
+/// dependent speeds (from the velocity residual, which is linear in them with unit
+/// coefficient).
+fn state(model: &dyn Model) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q: Vec<f64> = (0..model.nq()).map(|i| 0.3 + 0.17 * i as f64).collect();
+    let mut u: Vec<f64> = (0..model.nu()).map(|i| 0.5 - 0.11 * i as f64).collect();
+    let p: Vec<f64> = (0..model.parameters().len()).map(|i| 1.0 + 0.1 * i as f64).collect();
+    let w: Vec<f64> = (0..model.inputs().len()).map(|i| 0.2 * i as f64).collect();
+    let n_ind = model.n_independent();
+    u[n_ind..].iter_mut().for_each(|x| *x = 0.0);
+    let mut r = vec![0.0; model.nu() - n_ind];
+    model.residual_velocity(0.0, &q, &u, &p, &w, &mut r).expect("finite residual");
+    for (k, x) in r.iter().enumerate() {
+        u[n_ind + k] = -x;
+    }
+    (q, u, p, w)
+}
+
+fn u_dot(c: &mut Criterion) {
+    let mut g = c.benchmark_group("u_dot");
+    for model in kane_runtime::models::ALL {
+        let (q, u, p, w) = state(*model);
+        let mut out = vec![0.0; model.nu()];
+        model.u_dot(0.0, &q, &u, &p, &w, &mut out).expect("the benchmark state is regular");
+        g.bench_function(model.name(), |b| {
+            b.iter(|| {
+                model
+                    .u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out)
+                    .expect("regular");
+                std::hint::black_box(&out);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, u_dot);
+criterion_main!(benches);
