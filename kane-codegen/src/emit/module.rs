@@ -410,10 +410,14 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                     check_finite(out, "u_dot")
                 }
             });
+            // The LU solve as emitted: n(n-1)/2 elimination factors and n back-substitution
+            // divisions; (n-1)n(n+1)/3 multiply-subtracts in elimination, n(n-1)/2 in back
+            // substitution (pivot search and the singularity check are comparisons, not counted).
             let mut c = f.body.counts.clone();
-            c.divs += nu * (nu + 1) / 2 + nu;
-            c.muls += nu * (nu - 1) * (2 * nu + 5) / 6 + nu * (nu - 1) / 2;
-            c.adds += nu * (nu - 1) * (2 * nu + 5) / 6 + nu * (nu - 1) / 2;
+            let fma = (nu - 1) * nu * (nu + 1) / 3 + nu * (nu - 1) / 2;
+            c.divs += nu * (nu + 1) / 2;
+            c.muls += fma;
+            c.adds += fma;
             counts.push(("u_dot (incl. LU solve)", c));
             uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
         }

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_10`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 1080 adds, 2376 muls, 77 divs, 55 cos, 55 sin (3643 total)
+//   u_dot (incl. LU solve): 1025 adds, 2321 muls, 66 divs, 55 cos, 55 sin (3522 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)

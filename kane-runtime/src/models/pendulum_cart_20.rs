@@ -2,7 +2,7 @@
 // Model `pendulum_cart_20`: Planar 20-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 6960 adds, 16051 muls, 252 divs, 210 cos, 210 sin (23683 total)
+//   u_dot (incl. LU solve): 6750 adds, 15841 muls, 231 divs, 210 cos, 210 sin (23242 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_3`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 58 adds, 122 muls, 14 divs, 6 cos, 6 sin (206 total)
+//   u_dot (incl. LU solve): 52 adds, 116 muls, 10 divs, 6 cos, 6 sin (190 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)

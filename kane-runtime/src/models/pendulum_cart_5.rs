@@ -2,7 +2,7 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 190 adds, 401 muls, 27 divs, 15 cos, 15 sin (648 total)
+//   u_dot (incl. LU solve): 175 adds, 386 muls, 21 divs, 15 cos, 15 sin (612 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
