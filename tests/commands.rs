@@ -1,6 +1,7 @@
 //! The commands' contracts: `kane-derive` (concurrent runs wait for Symbolica's allowance and
 //! agree byte for byte) and `kane-eval` (JSON in, JSON out, errors on stderr only).
 
+use serde_json::Value;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
@@ -107,6 +108,53 @@ fn eval_errors_go_to_stderr_with_nothing_on_stdout() {
         let out = eval(args, input);
         assert!(!out.status.success(), "{args:?} should fail");
         assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty, got {}", String::from_utf8_lossy(&out.stdout));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(msg), "{args:?}: stderr `{err}` lacks `{msg}`");
+    }
+}
+
+fn sim(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kane-sim"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
+    child.wait_with_output().unwrap()
+}
+
+const SLEIGH_START: &str = r#"{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":1.2},"u":{"u1":0.0725,"u3":2.0},"params":{"m":1.5,"I":0.4,"a":0.3}}"#;
+
+#[test]
+fn sim_passes_the_sleighs_toggle_position_and_fills_dependent_speeds() {
+    let out = sim(&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "1e-10", "--samples", "31"], SLEIGH_START);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let u2_0 = v["u"]["u2"][0].as_f64().unwrap();
+    assert!((u2_0 - 1.2f64.tan() * 0.0725).abs() < 1e-15, "u2 filled from u2 = tan(theta) u1: {u2_0}");
+    let theta_end = v["q"]["theta"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    assert!(theta_end > std::f64::consts::FRAC_PI_2, "passed 90 degrees: {theta_end}");
+    assert_eq!(v["t"].as_array().unwrap().len(), 31);
+    assert!(v["rhs_calls"].as_u64().unwrap() > 0 && v["wall_seconds"].as_f64().unwrap() >= 0.0);
+}
+
+#[test]
+fn sim_errors_name_the_problem() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["chaplygin_sleigh"], SLEIGH_START, "--method is required"),
+        (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "unknown method `euler`"),
+        (&["chaplygin_sleigh", "--method", "rk4"], SLEIGH_START, "needs --dt"),
+        (&["chaplygin_sleigh", "--method", "dopri5"], &SLEIGH_START.replace(r#""t_end":3,"#, ""), "missing `t_end`"),
+        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "projection"], SLEIGH_START, "not implemented yet"),
+        (&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "-1"], SLEIGH_START, "positive number"),
+        (&["paper_ex3", "--method", "dopri5"], r#"{"t0":0,"t_end":1,"q":{"x":0.5,"y":0.0},"u":{"u1":0.3},"params":{"m":1,"K":2,"a":1,"b":2,"c":1,"x0":0.5}}"#, "not finite"),
+    ];
+    for (args, input, msg) in cases {
+        let out = sim(args, input);
+        assert!(!out.status.success(), "{args:?} should fail");
+        assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(msg), "{args:?}: stderr `{err}` lacks `{msg}`");
     }

@@ -38,14 +38,6 @@ fn indices_needed(model: &dyn Model, kind: &str, fill_dependent: bool) -> Vec<us
     v
 }
 
-fn number(v: &Value, what: &str) -> Result<f64, String> {
-    match v.as_f64() {
-        Some(x) if x.is_finite() => Ok(x),
-        Some(x) => Err(format!("{what} is {x}, not a finite number")),
-        None => Err(format!("{what} must be a number, got {v}")),
-    }
-}
-
 fn named(obj: Option<&Value>, names: &[&str], required: &[usize], section: &str) -> Result<(Vec<f64>, Vec<bool>), String> {
     let empty = Map::new();
     let map = match obj {
@@ -82,42 +74,60 @@ pub fn parse_cases(model: &dyn Model, doc: &Value) -> Result<Vec<Case>, String> 
         }
     }
     let cases = obj.get("cases").and_then(|c| c.as_array()).ok_or("`cases` must be an array")?;
+    cases
+        .iter()
+        .enumerate()
+        .map(|(ci, c)| {
+            let co = c.as_object().ok_or_else(|| format!("case {ci}: each case must be an object"))?;
+            parse_state(model, co, "t", &[]).map_err(|e| format!("case {ci}: {e}"))
+        })
+        .collect()
+}
+
+/// Parse one state object: `t_key` (time, default 0), `q`, `u`, `params`, `inputs`, plus any
+/// `extra` keys the caller reads itself. Unknown keys and names, missing required names and
+/// non-numbers are errors that name the problem. Dependent speeds omitted from `u` are computed
+/// from the constraints.
+pub fn parse_state(model: &dyn Model, co: &Map<String, Value>, t_key: &str, extra: &[&str]) -> Result<Case, String> {
+    for k in co.keys() {
+        if !(k == t_key || ["q", "u", "params", "inputs"].contains(&k.as_str()) || extra.contains(&k.as_str())) {
+            return Err(format!("unknown key `{k}` (expected {t_key}, q, u, params, inputs{})", extra.iter().map(|e| format!(", {e}")).collect::<String>()));
+        }
+    }
+    let t = match co.get(t_key) {
+        Some(v) => number(v, &format!("`{t_key}`"))?,
+        None => 0.0,
+    };
     let all_q: Vec<usize> = (0..model.nq()).collect();
     let independent: Vec<usize> = (0..model.n_independent()).collect();
-    let mut out = Vec::with_capacity(cases.len());
-    for (ci, c) in cases.iter().enumerate() {
-        let at = |e: String| format!("case {ci}: {e}");
-        let co = c.as_object().ok_or_else(|| at("each case must be an object".into()))?;
-        for k in co.keys() {
-            if !["t", "q", "u", "params", "inputs"].contains(&k.as_str()) {
-                return Err(at(format!("unknown key `{k}` (expected t, q, u, params, inputs)")));
+    let (q, _) = named(co.get("q"), model.coordinates(), &all_q, "q")?;
+    let (mut u, u_given) = named(co.get("u"), model.speeds(), &independent, "u")?;
+    let fill = u_given.iter().any(|g| !g);
+    let (p, _) = named(co.get("params"), model.parameters(), &indices_needed(model, "params", fill), "params")?;
+    let (w, _) = named(co.get("inputs"), model.inputs(), &indices_needed(model, "inputs", fill), "inputs")?;
+    if fill {
+        // The residual u_D - A u_I - B is u_D with unit coefficient: at u_D = 0 it is -(A u_I + B).
+        let p_ind = model.n_independent();
+        let mut trial = u.clone();
+        trial[p_ind..].iter_mut().for_each(|x| *x = 0.0);
+        let mut r = vec![0.0; model.nu() - p_ind];
+        model.residual_velocity(t, &q, &trial, &p, &w, &mut r).map_err(|e| e.to_string())?;
+        for (k, g) in u_given[p_ind..].iter().enumerate() {
+            if !g {
+                u[p_ind + k] = -r[k];
             }
         }
-        let t = match co.get("t") {
-            Some(v) => number(v, "`t`").map_err(at)?,
-            None => 0.0,
-        };
-        let (q, _) = named(co.get("q"), model.coordinates(), &all_q, "q").map_err(at)?;
-        let (mut u, u_given) = named(co.get("u"), model.speeds(), &independent, "u").map_err(at)?;
-        let fill = u_given.iter().any(|g| !g);
-        let (p, _) = named(co.get("params"), model.parameters(), &indices_needed(model, "params", fill), "params").map_err(at)?;
-        let (w, _) = named(co.get("inputs"), model.inputs(), &indices_needed(model, "inputs", fill), "inputs").map_err(at)?;
-        if fill {
-            // The residual u_D - A u_I - B is u_D with unit coefficient: at u_D = 0 it is -(A u_I + B).
-            let p_ind = model.n_independent();
-            let mut trial = u.clone();
-            trial[p_ind..].iter_mut().for_each(|x| *x = 0.0);
-            let mut r = vec![0.0; model.nu() - p_ind];
-            model.residual_velocity(t, &q, &trial, &p, &w, &mut r).map_err(|e| at(e.to_string()))?;
-            for (k, g) in u_given[p_ind..].iter().enumerate() {
-                if !g {
-                    u[p_ind + k] = -r[k];
-                }
-            }
-        }
-        out.push(Case { t, q, u, p, w });
     }
-    Ok(out)
+    Ok(Case { t, q, u, p, w })
+}
+
+/// A finite number from a JSON value, or an error naming `what`.
+pub fn number(v: &Value, what: &str) -> Result<f64, String> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        Some(x) => Err(format!("{what} is {x}, not a finite number")),
+        None => Err(format!("{what} must be a number, got {v}")),
+    }
 }
 
 fn obj(names: &[&str], vals: &[f64]) -> Value {

@@ -135,11 +135,16 @@ impl Model for Partitioned {
     fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.members[0].residual_position(t, q, p, w, out)
     }
-    /// The residuals of the active partition (its dependent speeds), finite wherever some
-    /// partition is regular.
+    /// The residuals `u_D - A u_I - B` of the first partition (whose dependent speeds the
+    /// caller's speed order names); where that partition is singular, those of the active one.
     fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.check("u", u)?;
-        let k = self.choose(t, q, p, w);
-        self.members[k].residual_velocity(t, q, &self.to_member(k, u), p, w, out)
+        match self.members[0].residual_velocity(t, q, u, p, w, out) {
+            Err(EvalError::NonFinite { .. }) => {
+                let k = self.choose(t, q, p, w);
+                self.members[k].residual_velocity(t, q, &self.to_member(k, u), p, w, out)
+            }
+            r => r,
+        }
     }
 }

@@ -1,0 +1,124 @@
+//! `kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h]
+//! [--stabilize none|baumgarte|projection] [--samples k]`: simulate a compiled model.
+//!
+//! Reads `{"t0":..,"t_end":..,"q":{..},"u":{..},"params":{..},"inputs":{..}}` on stdin
+//! (dependent speeds may be omitted: they are computed from the constraints) and prints JSON
+//! with the sampled times, `q` and `u` by name, the position- and velocity-level constraint
+//! residuals, the number of right-hand-side calls and the wall time. Models with alternative
+//! partitions (the four-bar, the sleigh) switch partitions at toggle positions by themselves.
+//! Bad input: a message on stderr, a non-zero exit, nothing on stdout. Never runs Symbolica.
+
+use kane_examples::eval::{number, parse_state};
+use kane_runtime::{Method, Model, Partitioned, Simulation, simulate};
+use serde_json::{Map, Value, json};
+use std::io::Read;
+use std::process::ExitCode;
+use std::time::Instant;
+
+fn model(name: &str) -> Result<Box<dyn Model>, String> {
+    let partitions = match name {
+        "chaplygin_sleigh" => Some(kane_runtime::models::CHAPLYGIN_SLEIGH_PARTITIONS),
+        "four_bar" => Some(kane_runtime::models::FOUR_BAR_PARTITIONS),
+        _ => None,
+    };
+    if let Some(p) = partitions {
+        return Ok(Box::new(Partitioned::new(p)?));
+    }
+    struct Static(&'static dyn Model);
+    impl Model for Static {
+        fn name(&self) -> &'static str { self.0.name() }
+        fn coordinates(&self) -> &'static [&'static str] { self.0.coordinates() }
+        fn speeds(&self) -> &'static [&'static str] { self.0.speeds() }
+        fn n_independent(&self) -> usize { self.0.n_independent() }
+        fn parameters(&self) -> &'static [&'static str] { self.0.parameters() }
+        fn inputs(&self) -> &'static [&'static str] { self.0.inputs() }
+        fn n_position_constraints(&self) -> usize { self.0.n_position_constraints() }
+        fn has_constraint_forces(&self) -> bool { self.0.has_constraint_forces() }
+        fn uses(&self, o: kane_runtime::Output) -> kane_runtime::Uses { self.0.uses(o) }
+        fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.q_dot(t, q, u, p, w, out) }
+        fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.u_dot(t, q, u, p, w, out) }
+        fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], ud: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_forces(t, q, u, ud, p, w, out) }
+        fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_matrix(t, q, p, w, out) }
+        fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_position(t, q, p, w, out) }
+        fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_velocity(t, q, u, p, w, out) }
+    }
+    kane_runtime::models::by_name(name).map(|m| Box::new(Static(m)) as Box<dyn Model>).ok_or_else(|| {
+        let names: Vec<&str> = kane_runtime::models::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown model `{name}`; known: {}", names.join(", "))
+    })
+}
+
+fn run() -> Result<String, String> {
+    let usage = "usage: kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h] [--stabilize none|baumgarte|projection] [--samples k] < start.json";
+    let mut args = std::env::args().skip(1);
+    let (mut name, mut method, mut rtol, mut atol, mut dt, mut samples, mut stabilize) = (None, None, 1e-8, 1e-10, None, 101usize, "none".to_string());
+    while let Some(a) = args.next() {
+        let mut val = |flag: &str| args.next().ok_or_else(|| format!("{flag} needs a value\n{usage}"));
+        let num = |flag: &str, v: String| v.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| format!("{flag} needs a positive number, got `{v}`"));
+        match a.as_str() {
+            "--method" => method = Some(val("--method")?),
+            "--rtol" => rtol = num("--rtol", val("--rtol")?)?,
+            "--atol" => atol = num("--atol", val("--atol")?)?,
+            "--dt" => dt = Some(num("--dt", val("--dt")?)?),
+            "--samples" => {
+                let v = val("--samples")?;
+                samples = v.parse().ok().filter(|k| *k >= 2).ok_or_else(|| format!("--samples needs a whole number >= 2, got `{v}`"))?
+            }
+            "--stabilize" => stabilize = val("--stabilize")?,
+            s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{usage}")),
+            s if name.is_none() => name = Some(s.to_string()),
+            s => return Err(format!("unexpected argument `{s}`\n{usage}")),
+        }
+    }
+    let name = name.ok_or(usage)?;
+    let m = model(&name)?;
+    let method = match method.as_deref() {
+        Some("rk4") => Method::Rk4 { dt: dt.ok_or("--method rk4 needs --dt")? },
+        Some("dopri5") => Method::Dopri5 { rtol, atol },
+        Some(other) => return Err(format!("unknown method `{other}` (rk4, dopri5)")),
+        None => return Err(format!("--method is required\n{usage}")),
+    };
+    match stabilize.as_str() {
+        "none" => {}
+        "baumgarte" | "projection" => return Err(format!("--stabilize {stabilize} is not implemented yet; use none")),
+        other => return Err(format!("unknown --stabilize `{other}` (none, baumgarte, projection)")),
+    }
+    let mut s = String::new();
+    std::io::stdin().read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
+    let doc: Value = serde_json::from_str(&s).map_err(|e| format!("malformed JSON on stdin: {e}"))?;
+    let obj: &Map<String, Value> = doc.as_object().ok_or("the input must be a JSON object")?;
+    let start = parse_state(m.as_ref(), obj, "t0", &["t_end"])?;
+    let t_end = number(obj.get("t_end").ok_or("missing `t_end`")?, "`t_end`")?;
+    let sim = Simulation { params: start.p, inputs: start.w, q0: start.q, u0: start.u, t0: start.t, t_end, samples, method };
+    let t0 = Instant::now();
+    let rec = simulate(m.as_ref(), &sim, &|_, _| {}).map_err(|e| e.to_string())?;
+    let wall = t0.elapsed().as_secs_f64();
+    let by_name = |rows: &[Vec<f64>], names: &[&str]| -> Value {
+        Value::Object(names.iter().enumerate().map(|(i, n)| (n.to_string(), json!(rows.iter().map(|r| r[i]).collect::<Vec<_>>()))).collect())
+    };
+    let out = json!({
+        "model": name,
+        "t": rec.t,
+        "q": by_name(&rec.q, m.coordinates()),
+        "u": by_name(&rec.u, m.speeds()),
+        "residual_position": rec.residual_position,
+        "residual_velocity": rec.residual_velocity,
+        "energy": Value::Null,
+        "rhs_calls": rec.rhs_calls,
+        "wall_seconds": wall,
+    });
+    Ok(out.to_string() + "\n")
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(s) => {
+            print!("{s}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("kane-sim: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
