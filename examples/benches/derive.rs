@@ -16,6 +16,29 @@ fn derive(c: &mut Criterion) {
         });
     }
     g.finish();
+
+    // The same models under a scene: every parameter fixed, the input absent, no constraint
+    // forces (what a controller with known hardware links).
+    let mut g = c.benchmark_group("derive_and_emit_scene");
+    g.sample_size(10);
+    for n in [5usize, 10] {
+        let mut scene = kane_sym::Scene::new().fix("g", 981, 100).without_input("F");
+        for i in 0..=n {
+            scene = scene.fix(&format!("m{i}"), 1, 1);
+        }
+        for i in 1..=n {
+            scene = scene.fix(&format!("l{i}"), 1, 1);
+        }
+        let options = Options { scene, constraint_forces: false, ..Options::default() };
+        let name = format!("pendulum_cart_{n}");
+        let s = kane_sym::models::by_name(&name).expect("zoo").expect("builds");
+        let full = derive_and_emit(&s, &Options::default()).expect("derives");
+        let lean = derive_and_emit(&s, &options).expect("derives");
+        let ops = |g: &kane_sym::generate::Generated| g.counts.iter().filter(|(f, _)| f.starts_with("u_dot")).map(|(_, c)| c.total()).sum::<usize>();
+        eprintln!("{name}: u_dot ops {} without a scene, {} with", ops(&full), ops(&lean));
+        g.bench_function(&name, |b| b.iter(|| std::hint::black_box(derive_and_emit(&s, &options).expect("derives"))));
+    }
+    g.finish();
 }
 
 criterion_group!(benches, derive);

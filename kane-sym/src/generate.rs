@@ -26,6 +26,8 @@ use std::time::Instant;
 /// What to derive and emit for one model.
 #[derive(Clone, Debug)]
 pub struct Options {
+    /// What this use of the model needs (fixed parameters, absent inputs).
+    pub scene: crate::Scene,
     /// How `u'` is obtained.
     pub inversion: Inversion,
     /// Emit the generalized constraint forces.
@@ -36,7 +38,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { inversion: Inversion::Auto, constraint_forces: true, codegen: Config::new() }
+        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, codegen: Config::new() }
     }
 }
 
@@ -60,6 +62,13 @@ pub struct Generated {
 /// Derive `system` and emit its module.
 pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> {
     let t0 = Instant::now();
+    let scened;
+    let system = if options.scene.fixed.is_empty() && options.scene.absent_inputs.is_empty() {
+        system
+    } else {
+        scened = options.scene.apply(system)?;
+        &scened
+    };
     let eqs = kane::derive(system)?;
     let sol = eqs.solve(options.inversion)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
@@ -117,6 +126,11 @@ impl Generator {
     /// How `u'` is obtained.
     pub fn inversion(&mut self, inversion: Inversion) -> &mut Self {
         self.options.inversion = inversion;
+        self
+    }
+    /// The scene: parameters fixed to numbers, inputs that are absent.
+    pub fn scene(&mut self, scene: crate::Scene) -> &mut Self {
+        self.options.scene = scene;
         self
     }
     /// Whether to emit constraint forces.
