@@ -70,7 +70,7 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
         &scened
     };
     let eqs = kane::derive(system)?;
-    let sol = eqs.solve(options.inversion)?;
+    let sol = eqs.solve_for(options.inversion, options.constraint_forces)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let ir = crate::lower::lower(&eqs, &sol, options.constraint_forces)?;

@@ -466,6 +466,14 @@ impl KaneEquations {
     /// `u_I' = (A2 Q A2^T)^{-1} (A2 (F - L) - A2 Q [0; b1])` and `u_D' = A u_I' + b1`, which is
     /// `T^{-1}` applied to the right-hand side with only a `p × p` symbolic inversion.
     pub fn solve(&self, how: Inversion) -> Result<Solution> {
+        self.solve_for(how, true)
+    }
+
+    /// [`KaneEquations::solve`], deriving the constraint forces only when
+    /// `constraint_forces` is set (otherwise they are left empty: a scene that does not need
+    /// them does not pay for them).
+    pub fn solve_for(&self, how: Inversion, constraint_forces: bool) -> Result<Solution> {
+        let want_fc = constraint_forces;
         let (n, p) = (self.n_speeds(), self.n_independent);
         let symbolic = match how {
             Inversion::Auto => p <= Inversion::AUTO_MAX_DOF,
@@ -476,7 +484,7 @@ impl KaneEquations {
         // Without constraints Q u' = F - L holds exactly, so F^c = 0 identically (Eq. 96).
         let unconstrained = n == p;
         if !symbolic {
-            let constraint_forces: Vec<Atom> = (0..n)
+            let constraint_forces: Vec<Atom> = (0..if want_fc { n } else { 0 })
                 .map(|r| {
                     let mut e = &self.l[r] - &self.f[r];
                     for s in 0..n {
@@ -488,7 +496,13 @@ impl KaneEquations {
             // Factored entries share their common parts (sums of masses, lengths) in the DAG.
             let t = self.t_matrix().iter().map(|r| r.iter().map(factored).collect()).collect();
             let rhs = rhs.iter().map(factored).collect();
-            let constraint_forces = if unconstrained { vec![Atom::num(0); n] } else { constraint_forces.iter().map(factored).collect() };
+            let constraint_forces = if !want_fc {
+                vec![]
+            } else if unconstrained {
+                vec![Atom::num(0); n]
+            } else {
+                constraint_forces.iter().map(factored).collect()
+            };
             return Ok(Solution { u_dot: Accelerations::Linear { t, rhs }, constraint_forces, compact: None });
         }
         // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
@@ -567,7 +581,7 @@ impl KaneEquations {
         }
         // F^c = Q u' - (F - L) with the closed-form u': forces on unconstrained speeds cancel
         // to exact zeros.
-        let fc: Vec<Atom> = (0..n)
+        let fc: Vec<Atom> = (0..if want_fc { n } else { 0 })
             .map(|r| {
                 if unconstrained {
                     return Atom::num(0);
