@@ -5,17 +5,20 @@ use serde_json::Value;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-fn eval(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kane-eval"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+/// Run a command with `args`, feeding `stdin`.
+fn run(bin: &str, args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(bin).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     // The command may exit before reading stdin (an unknown model): a broken pipe is fine.
     let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
     child.wait_with_output().unwrap()
+}
+
+fn eval(args: &[&str], stdin: &str) -> Output {
+    run(env!("CARGO_BIN_EXE_kane-eval"), args, stdin)
+}
+
+fn sim(args: &[&str], stdin: &str) -> Output {
+    run(env!("CARGO_BIN_EXE_kane-sim"), args, stdin)
 }
 
 const EX3_CASE: &str = r#"{"cases":[{"t":0.0,"q":{"x":1.2,"y":0.5},"u":{"u1":0.3,"u2":-0.21},"params":{"m":1.0,"K":2.0,"a":1.0,"b":2.0,"c":1.0,"x0":0.5}}]}"#;
@@ -111,18 +114,6 @@ fn eval_errors_go_to_stderr_with_nothing_on_stdout() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(msg), "{args:?}: stderr `{err}` lacks `{msg}`");
     }
-}
-
-fn sim(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kane-sim"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
-    child.wait_with_output().unwrap()
 }
 
 const SLEIGH_START: &str = r#"{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":1.2},"u":{"u1":0.0725,"u3":2.0},"params":{"m":1.5,"I":0.4,"a":0.3}}"#;

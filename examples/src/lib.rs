@@ -9,3 +9,18 @@ pub fn workspace_root() -> std::path::PathBuf {
 }
 
 pub mod eval;
+
+/// Run a command's `run`: its output on stdout and exit 0, or `<name>: <error>` on stderr, a
+/// non-zero exit and nothing on stdout (the contract of kane-eval and kane-sim).
+pub fn exit_with(name: &str, result: Result<String, String>) -> std::process::ExitCode {
+    match result {
+        Ok(s) => {
+            print!("{s}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

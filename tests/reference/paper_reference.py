@@ -7,44 +7,18 @@ machine with python3) from the paper's own closed forms (Eqs. 62-64, 83-85, 118-
 L of Eq. 45), typed in from the paper, not from kane.
 """
 import json
+import os
 import sys
-from decimal import Decimal, getcontext
+from decimal import getcontext
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from decimal_math import cos, num, sin  # noqa: E402
 
 getcontext().prec = 60  # 10 guard digits over the 50 the results are compared at
 
 
 def mpf(x):
-    # JSON floats are binary64 values: Decimal(float) converts them exactly.
-    return Decimal(x) if isinstance(x, float) else Decimal(str(x))
-
-
-def cos(x):
-    """Taylor series, as in the recipes of the `decimal` module's documentation."""
-    getcontext().prec += 2
-    i, lasts, s, fact, num, sign = 0, 0, 1, 1, 1, 1
-    while s != lasts:
-        lasts = s
-        i += 2
-        fact *= i * (i - 1)
-        num *= x * x
-        sign *= -1
-        s += num / fact * sign
-    getcontext().prec -= 2
-    return +s
-
-
-def sin(x):
-    getcontext().prec += 2
-    i, lasts, s, fact, num, sign = 1, 0, x, 1, x, 1
-    while s != lasts:
-        lasts = s
-        i += 2
-        fact *= i * (i - 1)
-        num *= x * x
-        sign *= -1
-        s += num / fact * sign
-    getcontext().prec -= 2
-    return +s
+    return num(x)
 
 
 def tan(x):

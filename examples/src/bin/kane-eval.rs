@@ -75,14 +75,5 @@ fn run() -> Result<String, String> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(s) => {
-            print!("{s}");
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("kane-eval: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    kane_examples::exit_with("kane-eval", run())
 }

@@ -111,14 +111,5 @@ fn run() -> Result<String, String> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(s) => {
-            print!("{s}");
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("kane-sim: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    kane_examples::exit_with("kane-sim", run())
 }
