@@ -113,6 +113,13 @@ pub trait Model {
     /// Velocity-constraint residuals `u_D - A u_I - B`.
     fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
 
+    /// Called by integrators before each step from `(t, q)`: a model made of pieces
+    /// ([`Partitioned`](crate::Partitioned)) fixes its piece for the step. Returns whether the
+    /// piece changed. Generated models have one piece and do nothing.
+    fn begin_step(&self, _t: f64, _q: &[f64], _p: &[f64], _w: &[f64]) -> bool {
+        false
+    }
+
     /// Number of coordinates.
     fn nq(&self) -> usize {
         self.coordinates().len()

@@ -7,8 +7,14 @@
 //! order in every partition (all speeds, by name), and on the constraint manifold every
 //! partition gives the same `u'`, so switching changes nothing in the motion but the
 //! conditioning: no jump, no restart.
+//!
+//! Off the manifold (inside a Runge–Kutta step, whose stages stray from it by the local error)
+//! the partitions' `u'` differ slightly, so the choice is made once per step
+//! ([`Model::begin_step`]): within a step the right-hand side stays smooth, and switches happen
+//! only at step boundaries, where the state is as close to the manifold as the integration is.
 
 use crate::model::{EvalError, Model, Output, Uses};
+use core::cell::Cell;
 use std::vec::Vec;
 
 /// One system under several partitions into independent and dependent speeds.
@@ -16,6 +22,8 @@ pub struct Partitioned {
     members: Vec<&'static dyn Model>,
     /// `perm[k][i]`: position in member `k`'s `u` of speed `i` of member 0.
     perm: Vec<Vec<usize>>,
+    /// The partition fixed for the current integration step, if an integrator set one.
+    active: Cell<Option<usize>>,
 }
 
 impl Partitioned {
@@ -31,7 +39,7 @@ impl Partitioned {
             let p: Option<Vec<usize>> = first.speeds().iter().map(|s| m.speeds().iter().position(|t| t == s)).collect();
             perm.push(p.ok_or_else(|| format!("`{}` and `{}` have different speeds", m.name(), first.name()))?);
         }
-        Ok(Partitioned { members: members.to_vec(), perm })
+        Ok(Partitioned { members: members.to_vec(), perm, active: Cell::new(None) })
     }
 
     /// The index of the best-conditioned partition at `(t, q)`: the smallest `max |A_ij|`.
@@ -48,6 +56,11 @@ impl Partitioned {
             }
         }
         best.0
+    }
+
+    /// The partition to evaluate with: the one fixed for this step, else the best one here.
+    fn current(&self, t: f64, q: &[f64], p: &[f64], w: &[f64]) -> usize {
+        self.active.get().unwrap_or_else(|| self.choose(t, q, p, w))
     }
 
     /// The member models.
@@ -106,15 +119,19 @@ impl Model for Partitioned {
         // Members are one system; the first one's use sets stand for all of them.
         self.members[0].uses(output)
     }
+    fn begin_step(&self, t: f64, q: &[f64], p: &[f64], w: &[f64]) -> bool {
+        let k = self.choose(t, q, p, w);
+        self.active.replace(Some(k)) != Some(k)
+    }
     fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.check("u", u)?;
-        let k = self.choose(t, q, p, w);
+        let k = self.current(t, q, p, w);
         self.members[k].q_dot(t, q, &self.to_member(k, u), p, w, out)
     }
     fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.check("u", u)?;
         self.check("out", out)?;
-        let k = self.choose(t, q, p, w);
+        let k = self.current(t, q, p, w);
         let mut v = vec![0.0; out.len()];
         self.members[k].u_dot(t, q, &self.to_member(k, u), p, w, &mut v)?;
         self.from_member(k, &v, out);

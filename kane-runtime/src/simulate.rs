@@ -137,17 +137,32 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
     let mut x: Vec<f64> = sim.q0.iter().chain(&sim.u0).copied().collect();
     let mut w = sim.inputs.clone();
     let mut rec = Record::default();
-    let mut w_rhs = sim.inputs.clone();
-    let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| -> Result<(), (f64, EvalError)> {
-        let w = &mut w_rhs;
-        inputs_at(t, w);
-        let (q, u) = x.split_at(nq);
-        let (dq, du) = dx.split_at_mut(nq);
-        model.q_dot(t, q, u, &sim.params, w, dq).map_err(|e| (t, e))?;
-        model.u_dot(t, q, u, &sim.params, w, du).map_err(|e| (t, e))
-    };
+    /// `[q'; u']` of the model, with the step hook passed through.
+    struct ModelRhs<'a> {
+        model: &'a dyn Model,
+        sim: &'a Simulation,
+        inputs_at: &'a dyn Fn(f64, &mut [f64]),
+        w: Vec<f64>,
+        nq: usize,
+    }
+    impl crate::integrate::Rhs for ModelRhs<'_> {
+        type Error = (f64, EvalError);
+        fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
+            (self.inputs_at)(t, &mut self.w);
+            let (q, u) = x.split_at(self.nq);
+            let (dq, du) = dx.split_at_mut(self.nq);
+            self.model.q_dot(t, q, u, &self.sim.params, &self.w, dq).map_err(|e| (t, e))?;
+            self.model.u_dot(t, q, u, &self.sim.params, &self.w, du).map_err(|e| (t, e))
+        }
+        fn begin_step(&mut self, t: f64, x: &[f64]) -> bool {
+            (self.inputs_at)(t, &mut self.w);
+            self.model.begin_step(t, &x[..self.nq], &self.sim.params, &self.w)
+        }
+    }
+    let mut rhs = ModelRhs { model, sim, inputs_at, w: sim.inputs.clone(), nq };
     let record = |t: f64, x: &[f64], w: &[f64], rec: &mut Record| -> Result<(), SimError> {
         let (q, u) = x.split_at(nq);
+        model.begin_step(t, q, &sim.params, w);
         let mut du = vec![0.0; nu];
         model.u_dot(t, q, u, &sim.params, w, &mut du).map_err(|error| SimError::Eval { t, error })?;
         let mut fc = vec![0.0; if model.has_constraint_forces() { nu } else { 0 }];

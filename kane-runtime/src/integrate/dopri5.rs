@@ -46,6 +46,7 @@ impl Integrator for Dopri5 {
         if t1 <= t0 {
             return Ok(());
         }
+        f.begin_step(t, x);
         f.eval(t, x, &mut k[0]).map_err(StepError::Rhs)?;
         *calls += 1;
         if self.h <= 0.0 {
@@ -64,6 +65,11 @@ impl Integrator for Dopri5 {
             let last = h >= t1 - t;
             if h <= 1e-14 * t.abs().max(1.0) {
                 return Err(StepError::StepTooSmall { t });
+            }
+            if f.begin_step(t, x) {
+                // The right-hand side changed piece: the first-same-as-last stage is stale.
+                f.eval(t, x, &mut k[0]).map_err(StepError::Rhs)?;
+                *calls += 1;
             }
             for s in 1..7 {
                 for i in 0..n {

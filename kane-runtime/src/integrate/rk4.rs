@@ -19,6 +19,7 @@ impl Integrator for Rk4 {
             if h <= f64::EPSILON * t.abs().max(1.0) {
                 break;
             }
+            f.begin_step(t, x);
             f.eval(t, x, &mut k1).map_err(StepError::Rhs)?;
             for i in 0..n {
                 tmp[i] = x[i] + 0.5 * h * k1[i];
