@@ -150,3 +150,17 @@ fn sim_errors_name_the_problem() {
         assert!(err.contains(msg), "{args:?}: stderr `{err}` lacks `{msg}`");
     }
 }
+
+/// The README's main command: the paper end to end (derive, simulate, plot, compare).
+#[test]
+fn the_main_job_runs_end_to_end() {
+    let dir = std::env::temp_dir().join(format!("kane-paper-test-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_paper")).arg("--out").arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = std::fs::read_to_string(dir.join("ex3_report.txt")).unwrap();
+    assert!(report.contains("Eq.123 - Eq.139"), "{report}");
+    for f in ["ex3_coordinates.svg", "ex3_speeds.svg", "ex3_constraint_forces.svg", "paper_ex1.rs", "paper_ex2.rs", "paper_ex3.rs"] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -151,7 +151,7 @@ impl Generator {
         };
         let mut out = Vec::new();
         for name in &self.models {
-            let system = crate::models::by_name(name)
+            let system = crate::models::by_module_name(name)
                 .ok_or_else(|| KaneError::Undefined(format!("no model `{name}` in the zoo (known: {})", crate::models::NAMES.join(", "))))??;
             let g = derive_and_emit(&system, &self.options)?;
             write_atomic(&dir.join(format!("{name}.rs")), &g.source)?;

@@ -41,7 +41,7 @@ fn run() -> Result<(), String> {
     }
     let model = model.ok_or_else(usage)?;
     let out = out.ok_or_else(|| format!("--out is required\n{}", usage()))?;
-    let system = kane_sym::models::by_name(&model)
+    let system = kane_sym::models::by_module_name(&model)
         .ok_or_else(|| format!("unknown model `{model}`; known: {}", kane_sym::models::NAMES.join(", ")))?
         .map_err(|e| e.to_string())?;
     let mut options = Options::default();

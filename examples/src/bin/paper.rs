@@ -43,8 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&out)?;
 
     // 1. Derive and emit the three examples (this process runs Symbolica: its notice appears).
-    for name in kane_sym::models::NAMES {
-        let system = kane_sym::models::by_name(name).expect("zoo")?;
+    for name in ["paper_ex1", "paper_ex2", "paper_ex3"] {
+        let system = kane_sym::models::by_name(name).expect("the paper's examples are in the zoo")?;
         let g = kane_sym::generate::derive_and_emit(&system, &kane_sym::generate::Options::default())?;
         kane_sym::generate::write_atomic(&out.join(format!("{name}.rs")), &g.source)?;
         println!("== {name}: derived in {:.1} ms, emitted in {:.1} ms", 1e3 * g.derive_seconds, 1e3 * g.emit_seconds);
