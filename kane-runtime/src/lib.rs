@@ -15,6 +15,7 @@ extern crate std;
 
 mod model;
 pub mod models;
+pub mod support;
 
 #[cfg(feature = "std")]
 pub mod integrate;

@@ -267,7 +267,12 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             }
         }),
     }
-    items.extend(quote! {
+    if let Some(rt) = &rt {
+        items.extend(quote! {
+            use #rt::support::{check_finite, fixed, fixed_mut};
+        });
+    } else {
+        items.extend(quote! {
         #[inline]
         fn check_finite(values: &[#ty], output: &'static str) -> Result<(), EvalError> {
             let mut index = 0;
@@ -279,7 +284,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             }
             Ok(())
         }
-    });
+        });
+    }
 
     let args_doc = "\n# Arguments\n- `t`: time\n- `q`: coordinates, in the order of [`COORDINATES`]\n- `u`: speeds, in the order of [`SPEEDS`]\n- `p`: parameters, in the order of [`PARAMETERS`]\n- `w`: inputs, in the order of [`INPUTS`]\n";
     let errors_doc = "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular\nconfigurations (a toggle position, a division by a coordinate that is zero) or when an\ninput is not finite. Inputs are not otherwise checked: pass finite values.\n";
@@ -555,14 +561,6 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     });
     let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
     quote! {
-        fn fixed<'a, const N: usize>(s: &'a [f64], argument: &'static str) -> Result<&'a [f64; N], EvalError> {
-            s.try_into().map_err(|_| EvalError::Dimension { argument, expected: N, found: s.len() })
-        }
-        fn fixed_mut<'a, const N: usize>(s: &'a mut [f64], argument: &'static str) -> Result<&'a mut [f64; N], EvalError> {
-            let found = s.len();
-            s.try_into().map_err(|_| EvalError::Dimension { argument, expected: N, found })
-        }
-
         /// This model as a [`kane_runtime::Model`](#rt::Model).
         #[derive(Clone, Copy, Debug, Default)]
         pub struct Model;

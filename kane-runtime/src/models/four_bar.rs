@@ -46,21 +46,7 @@ pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
 pub use crate::EvalError;
-
-#[inline]
-fn check_finite(values: &[f64], output: &'static str) -> Result<(), EvalError> {
-    let mut index = 0;
-    while index < values.len() {
-        if !values[index].is_finite() {
-            return Err(EvalError::NonFinite {
-                output,
-                index,
-            });
-        }
-        index += 1;
-    }
-    Ok(())
-}
+use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
 ///
@@ -397,31 +383,6 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-fn fixed<'a, const N: usize>(
-    s: &'a [f64],
-    argument: &'static str,
-) -> Result<&'a [f64; N], EvalError> {
-    s.try_into()
-        .map_err(|_| EvalError::Dimension {
-            argument,
-            expected: N,
-            found: s.len(),
-        })
-}
-
-fn fixed_mut<'a, const N: usize>(
-    s: &'a mut [f64],
-    argument: &'static str,
-) -> Result<&'a mut [f64; N], EvalError> {
-    let found = s.len();
-    s.try_into()
-        .map_err(|_| EvalError::Dimension {
-            argument,
-            expected: N,
-            found,
-        })
-}
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
