@@ -130,3 +130,56 @@ fn chaplygin_sleigh_passes_ninety_degrees_and_follows_its_closed_form() {
     eprintln!("sleigh, single partition: {:?}", single.as_ref().map(|r| r.q.last().unwrap()[2]));
     assert!(matches!(single, Err(SimError::Eval { .. } | SimError::StepTooSmall { .. })), "the single partition should fail at 90 degrees");
 }
+
+/// A non-Grashof four-bar (la + ln > lb + lc): no link turns fully, and the crank reverses at
+/// the configurations where coupler and rocker are collinear (sin(q2 - q3) = 0), exactly where
+/// the crank-independent partition is singular. The partitioned model passes them, and the
+/// energy (a conservative system: gravity only) is kept to the integrator's accuracy.
+#[test]
+fn four_bar_passes_its_toggle_positions_conserving_energy() {
+    let (la, lb, lc, ln, m1, m2, g) = (1.0f64, 1.2, 1.5, 2.0, 1.0, 0.7, 9.81);
+    let q1: f64 = 1.4;
+    let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
+    let d = (ax * ax + ay * ay).sqrt();
+    let q3 = ay.atan2(ax) + ((lc * lc + d * d - lb * lb) / (2.0 * lc * d)).acos();
+    let q2 = (lc * q3.sin() - la * q1.sin()).atan2(ln + lc * q3.cos() - la * q1.cos());
+    let params = vec![la, lb, lc, ln, m1, m2, g];
+    let energy = |q: &[f64], u: &[f64]| {
+        let (v1x, v1y) = (-la * q[0].sin() * u[0], la * q[0].cos() * u[0]);
+        let (v2x, v2y) = (v1x - lb * q[1].sin() * u[1], v1y + lb * q[1].cos() * u[1]);
+        let (y1, y2) = (la * q[0].sin(), la * q[0].sin() + lb * q[1].sin());
+        0.5 * m1 * (v1x * v1x + v1y * v1y) + 0.5 * m2 * (v2x * v2x + v2y * v2y) + g * (m1 * y1 + m2 * y2)
+    };
+    let partitioned = kane_runtime::Partitioned::new(models::FOUR_BAR_PARTITIONS).unwrap();
+    // Start at rest: u = 0 satisfies the velocity constraints.
+    let sim = Simulation {
+        params: params.clone(),
+        inputs: vec![],
+        q0: vec![q1, q2, q3],
+        u0: vec![0.0, 0.0, 0.0],
+        t0: 0.0,
+        t_end: 6.0,
+        samples: 601,
+        method: Method::Dopri5 { rtol: 1e-11, atol: 1e-12 },
+    };
+    let rec = simulate(&partitioned, &sim, &|_, _| {}).unwrap();
+    let e0 = energy(&rec.q[0], &rec.u[0]);
+    let drift = rec.q.iter().zip(&rec.u).map(|(q, u)| (energy(q, u) - e0).abs()).fold(0.0, f64::max);
+    let toggles = rec.q.windows(2).filter(|w| (w[0][1] - w[0][2]).sin().signum() != (w[1][1] - w[1][2]).sin().signum()).count();
+    let closure = rec.residual_position.iter().flat_map(|r| r.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+    eprintln!("four-bar: {toggles} toggle crossings, energy drift {drift:e} (E0 = {e0:.3}), loop-closure drift {closure:e}");
+    assert!(toggles >= 2, "the motion should cross coupler-rocker collinearity (toggles: {toggles})");
+    // Dopri5 at rtol 1e-11 over ~6 s of O(1) motion: energy is kept to ~1e-9 of E0 ~ 10.
+    assert!(drift < 1e-8 * e0.abs().max(1.0), "energy drift {drift:e}");
+    // The crank-independent partition alone loses accuracy at the toggles (measured: energy
+    // drift 9.2e-4 against 6.6e-10, with 26% more right-hand-side calls): it must fail or
+    // drift at least a thousand times more.
+    match simulate(models::by_name("four_bar").unwrap(), &sim, &|_, _| {}) {
+        Err(e) => eprintln!("four-bar, crank-independent partition alone: {e}"),
+        Ok(r) => {
+            let d1 = r.q.iter().zip(&r.u).map(|(q, u)| (energy(q, u) - e0).abs()).fold(0.0, f64::max);
+            eprintln!("four-bar, crank-independent partition alone: energy drift {d1:e}, {} rhs calls (partitioned: {})", r.rhs_calls, rec.rhs_calls);
+            assert!(d1 > 1e3 * drift, "the single partition is not worse: {d1:e} vs {drift:e}");
+        }
+    }
+}
