@@ -48,7 +48,7 @@ pub struct Symbols {
     pub(crate) parameters: Vec<(String, Symbol)>,
     pub(crate) inputs: Vec<(String, Symbol)>,
     pub(crate) prescribed: Vec<Prescribed>,
-    pub(crate) roles: HashMap<Symbol, Role>,
+    roles: HashMap<Symbol, Role>,
     names: HashMap<String, Role>,
 }
 

@@ -15,37 +15,13 @@ use std::io::Read;
 use std::process::ExitCode;
 use std::time::Instant;
 
-fn model(name: &str) -> Result<Box<dyn Model>, String> {
-    let partitions = match name {
+/// The model's partitions, where it has alternatives to switch between at toggle positions.
+fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
+    match name {
         "chaplygin_sleigh" => Some(kane_runtime::models::CHAPLYGIN_SLEIGH_PARTITIONS),
         "four_bar" => Some(kane_runtime::models::FOUR_BAR_PARTITIONS),
         _ => None,
-    };
-    if let Some(p) = partitions {
-        return Ok(Box::new(Partitioned::new(p)?));
     }
-    struct Static(&'static dyn Model);
-    impl Model for Static {
-        fn name(&self) -> &'static str { self.0.name() }
-        fn coordinates(&self) -> &'static [&'static str] { self.0.coordinates() }
-        fn speeds(&self) -> &'static [&'static str] { self.0.speeds() }
-        fn n_independent(&self) -> usize { self.0.n_independent() }
-        fn parameters(&self) -> &'static [&'static str] { self.0.parameters() }
-        fn inputs(&self) -> &'static [&'static str] { self.0.inputs() }
-        fn n_position_constraints(&self) -> usize { self.0.n_position_constraints() }
-        fn has_constraint_forces(&self) -> bool { self.0.has_constraint_forces() }
-        fn uses(&self, o: kane_runtime::Output) -> kane_runtime::Uses { self.0.uses(o) }
-        fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.q_dot(t, q, u, p, w, out) }
-        fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.u_dot(t, q, u, p, w, out) }
-        fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], ud: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_forces(t, q, u, ud, p, w, out) }
-        fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_matrix(t, q, p, w, out) }
-        fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_position(t, q, p, w, out) }
-        fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_velocity(t, q, u, p, w, out) }
-    }
-    kane_runtime::models::by_name(name).map(|m| Box::new(Static(m)) as Box<dyn Model>).ok_or_else(|| {
-        let names: Vec<&str> = kane_runtime::models::ALL.iter().map(|m| m.name()).collect();
-        format!("unknown model `{name}`; known: {}", names.join(", "))
-    })
 }
 
 fn run() -> Result<String, String> {
@@ -71,7 +47,17 @@ fn run() -> Result<String, String> {
         }
     }
     let name = name.ok_or(usage)?;
-    let m = model(&name)?;
+    let partitioned;
+    let m: &dyn Model = match partitions(&name) {
+        Some(p) => {
+            partitioned = Partitioned::new(p)?;
+            &partitioned
+        }
+        None => kane_runtime::models::by_name(&name).ok_or_else(|| {
+            let names: Vec<&str> = kane_runtime::models::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown model `{name}`; known: {}", names.join(", "))
+        })?,
+    };
     let method = match method.as_deref() {
         Some("rk4") => Method::Rk4 { dt: dt.ok_or("--method rk4 needs --dt")? },
         Some("dopri5") => Method::Dopri5 { rtol, atol },
@@ -87,11 +73,11 @@ fn run() -> Result<String, String> {
     std::io::stdin().read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
     let doc: Value = serde_json::from_str(&s).map_err(|e| format!("malformed JSON on stdin: {e}"))?;
     let obj: &Map<String, Value> = doc.as_object().ok_or("the input must be a JSON object")?;
-    let start = parse_state(m.as_ref(), obj, "t0", &["t_end"])?;
+    let start = parse_state(m, obj, "t0", &["t_end"])?;
     let t_end = number(obj.get("t_end").ok_or("missing `t_end`")?, "`t_end`")?;
     let sim = Simulation { params: start.p, inputs: start.w, q0: start.q, u0: start.u, t0: start.t, t_end, samples, method };
     let t0 = Instant::now();
-    let rec = simulate(m.as_ref(), &sim, &|_, _| {}).map_err(|e| e.to_string())?;
+    let rec = simulate(m, &sim, &|_, _| {}).map_err(|e| e.to_string())?;
     let wall = t0.elapsed().as_secs_f64();
     let by_name = |rows: &[Vec<f64>], names: &[&str]| -> Value {
         Value::Object(names.iter().enumerate().map(|(i, n)| (n.to_string(), json!(rows.iter().map(|r| r[i]).collect::<Vec<_>>()))).collect())
