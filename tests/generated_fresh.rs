@@ -21,7 +21,7 @@ fn generation_is_deterministic_within_a_process() {
         RUNTIME_MODELS
             .iter()
             .rev()
-            .map(|n| derive_and_emit(&kane_sym::models::by_module_name(n).unwrap().unwrap(), &runtime_model_options()).unwrap().source)
+            .map(|n| derive_and_emit(&kane_sym::models::by_module_name(n).unwrap().unwrap(), &runtime_model_options(n)).unwrap().source)
             .collect()
     };
     assert_eq!(gen_all(), gen_all());
@@ -31,12 +31,12 @@ fn generation_is_deterministic_within_a_process() {
 #[test]
 fn snapshots_of_generated_source() {
     for name in RUNTIME_MODELS {
-        let g = derive_and_emit(&kane_sym::models::by_module_name(name).unwrap().unwrap(), &runtime_model_options()).unwrap();
+        let g = derive_and_emit(&kane_sym::models::by_module_name(name).unwrap().unwrap(), &runtime_model_options(name)).unwrap();
         let closed_forms: String = g.source.lines().filter(|l| l.starts_with("/// - `")).map(|l| l.trim_start_matches("/// ").to_string() + "\n").collect();
         insta::assert_snapshot!(format!("{name}_closed_forms"), closed_forms);
-        // Whole sources for the models people read; the large pendulum chains are covered by
+        // Whole sources for the models people read; the large pendulum chains and the bicycle are covered by
         // their committed files and the freshness test above.
-        if !matches!(*name, "pendulum_cart_10" | "pendulum_cart_20") {
+        if !matches!(*name, "pendulum_cart_10" | "pendulum_cart_20" | "whipple_bicycle") {
             insta::assert_snapshot!(format!("{name}_source"), g.source);
         }
     }

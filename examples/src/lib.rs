@@ -8,6 +8,7 @@ pub fn workspace_root() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("examples/ has a parent").to_path_buf()
 }
 
+pub mod bicycle;
 pub mod eval;
 
 /// Run a command's `run`: its output on stdout and exit 0, or `<name>: <error>` on stderr, a

@@ -56,4 +56,9 @@ pub struct Equations {
     pub residual_position: Vec<NodeId>,
     /// Velocity-level residuals `u_D - A u_I - B` (zero on the motion).
     pub residual_velocity: Vec<NodeId>,
+    /// Emit the linearization `x' = A x + B w` in the independent states
+    /// `x = [q_I; u_I]`; the value lists the dependent coordinates `q_D` (indices into `q`), one
+    /// per configuration constraint, which are eliminated along with the dependent speeds.
+    /// `None`: not wanted (a scene that does not linearize does not pay for it).
+    pub linearization: Option<Vec<usize>>,
 }

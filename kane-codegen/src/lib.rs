@@ -9,6 +9,7 @@
 //! That keeps these tests fast and parallel, and the output a pure function of the IR.
 #![warn(missing_docs)]
 
+mod derivative;
 mod emit;
 mod equations;
 mod ir;

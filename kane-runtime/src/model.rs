@@ -65,6 +65,8 @@ pub enum Output {
     ResidualVelocity,
     /// The constraint matrix `A`.
     ConstraintMatrix,
+    /// The configuration constraints' Jacobian.
+    PositionJacobian,
 }
 
 /// Which parameters and inputs (indices) an output reads.
@@ -112,6 +114,26 @@ pub trait Model {
     fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// Velocity-constraint residuals `u_D - A u_I - B`.
     fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+
+    /// `df/dq` of the configuration constraints, row-major `n_position_constraints × nq`
+    /// (exact: the differentiated generated expressions). Projection onto the constraint
+    /// manifold uses it.
+    fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+
+    /// The states `x = [q_I; u_I]` of [`Model::linearize`]; empty when the model was generated
+    /// without a linearization.
+    fn states(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// The linearization `x' = A x + B w` about `(t, q, u, w)` in the states of
+    /// [`Model::states`], dependent coordinates and speeds eliminated; `a` row-major
+    /// `n_states × n_states`, `b` row-major `n_states × n_inputs`. `q` and `u` must satisfy
+    /// the constraints.
+    #[allow(clippy::too_many_arguments)]
+    fn linearize(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _a: &mut [f64], _b: &mut [f64]) -> Result<(), EvalError> {
+        Err(EvalError::NotGenerated { output: "linearize" })
+    }
 
     /// Called by integrators before each step from `(t, q)`: a model made of pieces
     /// ([`Partitioned`](crate::Partitioned)) fixes its piece for the step. Returns whether the

@@ -152,6 +152,9 @@ impl Model for Partitioned {
     fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.members[0].residual_position(t, q, p, w, out)
     }
+    fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+        self.members[0].position_jacobian(t, q, p, w, out)
+    }
     /// The residuals `u_D - A u_I - B` of the first partition (whose dependent speeds the
     /// caller's speed order names); where that partition is singular, those of the active one.
     fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {

@@ -32,13 +32,15 @@ pub struct Options {
     pub inversion: Inversion,
     /// Emit the generalized constraint forces.
     pub constraint_forces: bool,
+    /// Emit the linearization `x' = A x + B w` in the independent states.
+    pub linearization: bool,
     /// Code generation settings.
     pub codegen: Config,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, codegen: Config::new() }
+        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, codegen: Config::new() }
     }
 }
 
@@ -73,7 +75,10 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
     let sol = eqs.solve_for(options.inversion, options.constraint_forces)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let ir = crate::lower::lower(&eqs, &sol, options.constraint_forces)?;
+    let mut ir = crate::lower::lower(&eqs, &sol, options.constraint_forces)?;
+    if options.linearization {
+        ir.linearization = Some(eqs.dependent_coordinates()?);
+    }
     let emitted = kane_codegen::emit_with_counts(&ir, &options.codegen).map_err(|e| KaneError::Emit(e.to_string()))?;
     Ok(Generated {
         name: system.name().to_string(),
@@ -138,6 +143,12 @@ impl Generator {
         self.options.constraint_forces = yes;
         self
     }
+    /// Emit the linearization (`linearize`) as well.
+    pub fn linearization(&mut self, yes: bool) -> &mut Self {
+        self.options.linearization = yes;
+        self
+    }
+
     /// Code generation settings.
     pub fn codegen(&mut self, config: Config) -> &mut Self {
         self.options.codegen = config;
@@ -164,13 +175,19 @@ impl Generator {
 /// The command that regenerates the models committed in `kane-runtime/src/models`.
 pub const REFRESH_COMMAND: &str = "cargo run --release -p kane-examples --bin kane-derive -- --refresh";
 
-/// Options for the models committed in kane-runtime: closed forms where the size rule allows,
-/// constraint forces, libm (no_std), a `Model` impl reached as `crate`.
-pub fn runtime_model_options() -> Options {
+/// Options for the model `name` committed in kane-runtime: closed forms where the size rule
+/// allows, constraint forces, libm (no_std), a `Model` impl reached as `crate`, and the
+/// linearization for the models in [`LINEARIZED_MODELS`].
+pub fn runtime_model_options(name: &str) -> Options {
     let mut o = Options::default();
     o.codegen.model_impl("crate").command(REFRESH_COMMAND);
+    o.linearization = LINEARIZED_MODELS.contains(&name);
     o
 }
+
+/// The committed models that carry a generated linearization (controllers and the bicycle
+/// benchmark use them; the large pendulums do not pay for it).
+pub const LINEARIZED_MODELS: &[&str] = &["paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_1", "pendulum_cart_2", "whipple_bicycle"];
 
 /// Regenerate the zoo models that kane-runtime compiles in, into `dir`; returns the paths
 /// whose contents changed. Works even when kane-runtime itself does not compile (for example
@@ -180,7 +197,7 @@ pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut changed = Vec::new();
     for name in RUNTIME_MODELS {
         let system = crate::models::by_module_name(name).expect("runtime models are zoo models")?;
-        let g = derive_and_emit(&system, &runtime_model_options())?;
+        let g = derive_and_emit(&system, &runtime_model_options(name))?;
         let path = dir.join(format!("{name}.rs"));
         if std::fs::read_to_string(&path).ok().as_deref() != Some(g.source.as_str()) {
             write_atomic(&path, &g.source)?;
@@ -207,4 +224,5 @@ pub const RUNTIME_MODELS: &[&str] = &[
     "pendulum_cart_5",
     "pendulum_cart_10",
     "pendulum_cart_20",
+    "whipple_bicycle",
 ];

@@ -32,6 +32,8 @@ pub struct KaneEquations {
     pub(crate) name: String,
     pub(crate) title: String,
     pub(crate) symbols: Symbols,
+    pub(crate) simplification: crate::Simplification,
+    pub(crate) declared_dependent_coordinates: Option<Vec<usize>>,
     /// `order[k]`: the declared index of the speed at position `k` of `u = [u_I; u_D]`.
     pub(crate) order: Vec<usize>,
     pub(crate) n_independent: usize,
@@ -113,6 +115,10 @@ pub(crate) struct Compact {
 
 /// Derive the equations of motion of `system`.
 pub fn derive(system: &System) -> Result<KaneEquations> {
+    crate::simplify::with_level(system.simplification, || derive_at_level(system))
+}
+
+fn derive_at_level(system: &System) -> Result<KaneEquations> {
     let sy = &system.symbols;
     let n = sy.speeds.len();
     let mut order: Vec<usize> = (0..n).filter(|i| !system.dependent.contains(i)).collect();
@@ -231,6 +237,10 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
                 rows.push(simplify(&dt(g, false)?));
             }
             Constraint::Velocity(g) => rows.push(g.clone()),
+            Constraint::NoSlip { frame, center, offset, direction } => {
+                let v = velocity(system, &frames, *center, nf, &dt, &mut vel)? + frames.cross(&frames.ang_vel(*frame, nf), offset);
+                rows.push(simplify(&frames.dot(&v, direction)));
+            }
         }
     }
     if rows.len() != n - p {
@@ -261,7 +271,7 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
         for (r, g) in rhs.iter_mut().zip(&g0) {
             r.push(g[0].clone());
         }
-        let x = linsolve::solve(m_d, rhs).ok_or_else(|| {
+        let x = linsolve::solve(m_d, rhs, &reference_configuration(sy)).ok_or_else(|| {
             KaneError::ConstraintMismatch("the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)".into())
         })?;
         let a: Vec<Vec<Atom>> = x.iter().map(|r| r[..p].to_vec()).collect();
@@ -284,6 +294,8 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
         name: system.name.clone(),
         title: system.title.clone(),
         symbols: system.symbols.clone(),
+        simplification: system.simplification,
+        declared_dependent_coordinates: system.dependent_coordinates.clone(),
         order,
         n_independent,
         q_dot,
@@ -297,6 +309,11 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
         position_residuals,
         velocity_residuals,
     })
+}
+
+/// Every coordinate at zero: the configuration pivots of symbolic solves should not vanish at.
+fn reference_configuration(sy: &Symbols) -> HashMap<Symbol, Atom> {
+    sy.coordinates.iter().map(|(_, s)| (*s, Atom::num(0))).collect()
 }
 
 /// `I · w` for a dyadic given in its frame.
@@ -370,7 +387,7 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
             y.push(row);
             rhs.push(vec![Atom::var(sy.speeds[*u].1) - &substitute(e, &zero_rates)]);
         }
-        let x = linsolve::solve(y, rhs)
+        let x = linsolve::solve(y, rhs, &reference_configuration(sy))
             .ok_or_else(|| KaneError::BadKinematics("the speed definitions cannot be solved for the coordinate rates (C is singular)".into()))?;
         for (k, &i) in unknown.iter().enumerate() {
             q_dot[i] = Some(x[k][0].clone());
@@ -420,6 +437,35 @@ impl KaneEquations {
             return Some(Atom::var(s.time));
         }
         s.coordinates.iter().chain(&s.speeds).chain(&s.parameters).chain(&s.inputs).find(|(n, _)| n == name).map(|(_, x)| Atom::var(*x))
+    }
+
+    /// The coordinates a linearization eliminates through the configuration constraints
+    /// (indices into `q`): the declared ones ([`System::set_dependent_coordinates`]), else the
+    /// coordinates whose rates are dependent speeds and that the constraints read, if there are
+    /// exactly as many as constraints.
+    pub fn dependent_coordinates(&self) -> Result<Vec<usize>> {
+        let npos = self.position_residuals.len();
+        let chosen = match &self.declared_dependent_coordinates {
+            Some(d) => d.clone(),
+            None if npos == 0 => vec![],
+            None => {
+                let dep_speeds: Vec<Atom> = (self.n_independent..self.n_speeds()).map(|k| self.speed(k)).collect();
+                (0..self.symbols.coordinates.len())
+                    .filter(|&i| {
+                        let q = self.symbols.coordinates[i].1;
+                        dep_speeds.contains(&self.q_dot[i]) && self.position_residuals.iter().any(|f| f.contains_symbol(q))
+                    })
+                    .collect()
+            }
+        };
+        if chosen.len() != npos {
+            return Err(KaneError::ConstraintMismatch(format!(
+                "{} dependent coordinate(s) for {npos} configuration constraint(s) of `{}`; choose them with System::set_dependent_coordinates",
+                chosen.len(),
+                self.name
+            )));
+        }
+        Ok(chosen)
     }
 
     /// `A1 = [-A I]`.
@@ -473,6 +519,11 @@ impl KaneEquations {
     /// `constraint_forces` is set (otherwise they are left empty: a scene that does not need
     /// them does not pay for them).
     pub fn solve_for(&self, how: Inversion, constraint_forces: bool) -> Result<Solution> {
+        crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces))
+    }
+
+    fn solve_at_level(&self, how: Inversion, constraint_forces: bool) -> Result<Solution> {
+        let structural = self.simplification == crate::Simplification::Structural;
         let want_fc = constraint_forces;
         let (n, p) = (self.n_speeds(), self.n_independent);
         let symbolic = match how {
@@ -509,7 +560,7 @@ impl KaneEquations {
         // block over those names: the closed form stays as small as the paper's.
         let mut defs: Vec<(Symbol, Atom)> = Vec::new();
         let mut name = |label: String, e: &Atom| -> Atom {
-            let e = factored(&simplify(e));
+            let e = if structural { e.clone() } else { factored(&simplify(e)) };
             if matches!(e.as_view(), symbolica::atom::AtomView::Num(_) | symbolica::atom::AtomView::Var(_)) {
                 return e;
             }
@@ -593,6 +644,12 @@ impl KaneEquations {
                 simplify(&e)
             })
             .collect();
+        if structural {
+            // Substituting the intermediates back would unshare the whole program; the closed
+            // forms stay over the intermediates.
+            let compact = Compact { defs, u_dot: ud.clone(), constraint_forces: fc.clone() };
+            return Ok(Solution { u_dot: Accelerations::Explicit(ud), constraint_forces: fc, compact: Some(compact) });
+        }
         // The expanded forms, for people and for comparisons with published equations.
         let mut def_map: HashMap<Symbol, Atom> = HashMap::new();
         for (sym, e) in &defs {
@@ -611,6 +668,9 @@ impl KaneEquations {
 
 /// `e` with common factors pulled out of its sums (for code size, not for equality tests).
 fn factored(e: &Atom) -> Atom {
+    if crate::simplify::level() == crate::Simplification::Structural {
+        return e.clone();
+    }
     if matches!(e.as_view(), symbolica::atom::AtomView::Add(_) | symbolica::atom::AtomView::Mul(_)) { e.factor() } else { e.clone() }
 }
 

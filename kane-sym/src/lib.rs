@@ -38,7 +38,7 @@ pub use frame::{Axis, Frame, Frames};
 pub use kane::{Inversion, KaneEquations, Solution};
 pub use lower::lower;
 pub use scene::Scene;
-pub use simplify::{is_zero, simplify};
+pub use simplify::{Simplification, is_zero, simplify};
 pub use substitute::substitute;
 pub use symbols::{Role, Symbols};
 pub use system::{Inertia, Point, System};

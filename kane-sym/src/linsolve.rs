@@ -2,18 +2,27 @@
 //! every entry as it goes so expressions stay compact.
 
 use crate::simplify::simplify;
-use symbolica::atom::Atom;
+use crate::substitute::substitute;
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore, Symbol};
 
 /// Solve `a x = b` for `x` (`b` may have several columns). `None` if `a` is singular
 /// structurally (no nonzero pivot in some column).
-pub fn solve(mut a: Vec<Vec<Atom>>, mut b: Vec<Vec<Atom>>) -> Option<Vec<Vec<Atom>>> {
+///
+/// Pivots are chosen symbolically, so a pivot that vanishes at some configuration makes the
+/// solution singular there even when another choice would not be. The rule: a numeric pivot
+/// first; then one that does not vanish at the `reference` configuration (the substitution
+/// given, typically every coordinate zero: the upright, hanging or straight-ahead states
+/// models are built around and linearized about); then the shortest expression.
+pub fn solve(mut a: Vec<Vec<Atom>>, mut b: Vec<Vec<Atom>>, reference: &HashMap<Symbol, Atom>) -> Option<Vec<Vec<Atom>>> {
     let n = a.len();
     let m = b.first().map_or(0, |r| r.len());
     for k in 0..n {
-        // Prefer a numeric pivot, then the shortest expression: fewer fractions downstream.
-        let piv = (k..n)
-            .filter(|&i| !a[i][k].is_zero())
-            .min_by_key(|&i| (!matches!(a[i][k].as_view(), symbolica::atom::AtomView::Num(_)), a[i][k].to_string().len()))?;
+        let piv = (k..n).filter(|&i| !a[i][k].is_zero()).min_by_key(|&i| {
+            let numeric = matches!(a[i][k].as_view(), symbolica::atom::AtomView::Num(_));
+            let vanishes = !numeric && substitute(&a[i][k], reference).expand().is_zero();
+            (!numeric, vanishes, a[i][k].to_string().len())
+        })?;
         a.swap(k, piv);
         b.swap(k, piv);
         let p = a[k][k].clone();

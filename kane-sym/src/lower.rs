@@ -181,5 +181,6 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
         constraint_matrix,
         residual_position,
         residual_velocity,
+        linearization: None,
     })
 }

@@ -96,6 +96,7 @@ impl Scene {
             *c = match c.clone() {
                 Constraint::Configuration(f) => Constraint::Configuration(e(&f)),
                 Constraint::Velocity(f) => Constraint::Velocity(e(&f)),
+                Constraint::NoSlip { frame, center, offset, direction } => Constraint::NoSlip { frame, center, offset: v(&offset), direction: v(&direction) },
             };
         }
         for a in s.angles.iter_mut().flatten() {

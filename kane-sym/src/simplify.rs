@@ -6,10 +6,50 @@
 //! numerator and denominator. For polynomials in sines and cosines that form is canonical
 //! (cosine degree at most one), so identities that hold by Pythagoras become structural.
 
+use std::cell::Cell;
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
-/// Reduce powers of cosines, then write over a common denominator and cancel.
+/// How hard the derivation works on each intermediate expression.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Simplification {
+    /// Common denominators, cancellation and `sin^2 + cos^2 = 1` at every stage: compact,
+    /// canonical closed forms (the paper's equations come out as printed). Its cost grows
+    /// quickly with the number of angles and bodies.
+    #[default]
+    Full,
+    /// Only Symbolica's automatic normalization: expressions stay as built (factored, nested)
+    /// and the code generator's shared graph finds the common subexpressions. For large
+    /// three-dimensional models (the bicycle), where full simplification does not finish.
+    Structural,
+}
+
+thread_local! {
+    static LEVEL: Cell<Simplification> = const { Cell::new(Simplification::Full) };
+}
+
+/// Run `f` with `level` as the level [`simplify`] applies (derivation stages call it).
+pub(crate) fn with_level<T>(level: Simplification, f: impl FnOnce() -> T) -> T {
+    let old = LEVEL.with(|l| l.replace(level));
+    let out = f();
+    LEVEL.with(|l| l.set(old));
+    out
+}
+
+/// The level in force.
+pub(crate) fn level() -> Simplification {
+    LEVEL.with(|l| l.get())
+}
+
+/// Reduce powers of cosines, then write over a common denominator and cancel (under
+/// [`Simplification::Structural`], only inside [`is_zero`]).
 pub fn simplify(expr: &Atom) -> Atom {
+    if LEVEL.with(|l| l.get()) == Simplification::Structural {
+        return expr.clone();
+    }
+    full(expr)
+}
+
+fn full(expr: &Atom) -> Atom {
     let t = expr.together();
     let reduced = reduce_cos_powers(t.as_view());
     reduced.expand_num().together().cancel()
@@ -18,7 +58,7 @@ pub fn simplify(expr: &Atom) -> Atom {
 /// Whether `expr` is identically zero, using [`simplify`] (sound for rational functions of
 /// coordinates, speeds and the sines and cosines of coordinates).
 pub fn is_zero(expr: &Atom) -> bool {
-    simplify(&expr.expand()).is_zero()
+    full(&expr.expand()).is_zero()
 }
 
 fn reduce_cos_powers(v: AtomView<'_>) -> Atom {

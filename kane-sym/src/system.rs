@@ -80,6 +80,9 @@ pub(crate) enum Constraint {
     Configuration(Atom),
     /// `f(q, u, t) = 0`, linear in the speeds.
     Velocity(Atom),
+    /// Rolling without slip: the material point of the body fixed in `frame` at `offset` from
+    /// `center` has no velocity along `direction`.
+    NoSlip { frame: Frame, center: Point, offset: Vector, direction: Vector },
 }
 
 /// A mechanical system to derive equations of motion for.
@@ -115,6 +118,8 @@ pub struct System {
     pub(crate) dependent: Vec<usize>,
     pub(crate) inertial: Frame,
     pub(crate) origin: Point,
+    pub(crate) simplification: crate::Simplification,
+    pub(crate) dependent_coordinates: Option<Vec<usize>>,
 }
 
 impl System {
@@ -139,12 +144,19 @@ impl System {
             dependent: vec![],
             inertial,
             origin: Point(0),
+            simplification: crate::Simplification::Full,
+            dependent_coordinates: None,
         })
     }
 
     /// A one-line description carried into the generated code.
     pub fn set_title(&mut self, title: &str) {
         self.title = title.into();
+    }
+
+    /// How hard derivation simplifies intermediate expressions ([`crate::Simplification`]).
+    pub fn set_simplification(&mut self, level: crate::Simplification) {
+        self.simplification = level;
     }
 
     /// The model name.
@@ -202,6 +214,28 @@ impl System {
             dep.push(i);
         }
         self.dependent = dep;
+        Ok(())
+    }
+
+    /// Choose the coordinates the configuration constraints eliminate in a linearization (one
+    /// per configuration constraint). Without this choice, the coordinates whose rates are
+    /// dependent speeds and that the configuration constraints read are taken, when there are
+    /// exactly as many of them as constraints.
+    pub fn set_dependent_coordinates(&mut self, names: &[&str]) -> Result<()> {
+        let mut dep = Vec::new();
+        for n in names {
+            let i = self
+                .symbols
+                .coordinates
+                .iter()
+                .position(|(s, _)| s == n)
+                .ok_or_else(|| KaneError::Undefined(format!("`{n}` is not a coordinate of `{}`", self.name)))?;
+            if dep.contains(&i) {
+                return Err(KaneError::DuplicateName((*n).into()));
+            }
+            dep.push(i);
+        }
+        self.dependent_coordinates = Some(dep);
         Ok(())
     }
 
@@ -319,6 +353,30 @@ impl System {
         Ok(Point(self.points.len() - 1))
     }
 
+    /// The position of `p` relative to `base`, following the chain of [`System::point_at`]
+    /// locations from `p` back to `base`.
+    pub fn position(&self, p: Point, base: Point) -> Result<Vector> {
+        self.check_point(p)?;
+        self.check_point(base)?;
+        let mut r = Vector::zero();
+        let mut at = p;
+        while at != base {
+            match &self.points[at.0].motion {
+                PointMotion::From(from, step) => {
+                    r = r + step.clone();
+                    at = *from;
+                }
+                _ => {
+                    return Err(KaneError::Undefined(format!(
+                        "point `{}` is not located from point `{}`",
+                        self.points[p.0].name, self.points[base.0].name
+                    )));
+                }
+            }
+        }
+        Ok(r)
+    }
+
     /// The point's name.
     pub fn point_name(&self, p: Point) -> &str {
         &self.points[p.0].name
@@ -397,6 +455,22 @@ impl System {
     pub fn velocity_constraint(&mut self, f: Atom) -> Result<()> {
         self.symbols.check_known(&f, "a velocity constraint")?;
         self.constraints.push(Constraint::Velocity(f));
+        Ok(())
+    }
+
+    /// Rolling without slip: the material point of the body fixed in `frame` that is at
+    /// `offset` from the body's point `center` (a wheel's centre, `offset` reaching the contact)
+    /// has no velocity along each of `directions` (the two tangents of the ground, say). The
+    /// velocity of `center` and the angular velocity of `frame` come from the kinematics, so the
+    /// model need not write them out: one velocity constraint per direction.
+    pub fn no_slip(&mut self, frame: Frame, center: Point, offset: Vector, directions: &[Vector]) -> Result<()> {
+        self.frames.check(frame)?;
+        self.check_point(center)?;
+        self.check_vector(&offset, "the contact offset of a rolling constraint")?;
+        for d in directions {
+            self.check_vector(d, "the direction of a rolling constraint")?;
+            self.constraints.push(Constraint::NoSlip { frame, center, offset: offset.clone(), direction: d.clone() });
+        }
         Ok(())
     }
 

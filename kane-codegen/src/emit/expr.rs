@@ -13,10 +13,26 @@ use std::collections::HashMap;
 /// A function body: `let` bindings, then one expression per root.
 pub(crate) struct Body {
     pub lets: Vec<(String, String)>,
+    /// The temporaries live in one array (`kk[i]`) rather than `let` bindings: bodies with
+    /// more than [`MAX_LETS`] temporaries, whose thousands of nested `let` scopes overflow
+    /// the compiler's stack.
+    pub array: bool,
     pub roots: Vec<String>,
     pub counts: OpCounts,
     pub vars: Vec<Var>,
 }
+
+/// The most temporaries bound with `let` in one function.
+pub(crate) const MAX_LETS: usize = 2000;
+
+/// The array that holds the temporaries of a large body.
+pub(crate) const TEMP_ARRAY: &str = "kk";
+
+/// The deepest expression printed inline before a temporary is introduced.
+const MAX_INLINE_DEPTH: usize = 24;
+
+/// The longest chain of `+` printed without grouping parentheses.
+const MAX_CHAIN: usize = 16;
 
 const SUM: u8 = 1;
 const PRODUCT: u8 = 2;
@@ -57,14 +73,29 @@ pub(crate) fn body(
     }
     let mut p = Printer { graph, cfg, idents, temps: HashMap::new(), counts: OpCounts::default() };
     let mut lets = Vec::new();
-    // Node ids are topological (children are created before parents).
+    // Node ids are topological (children are created before parents). A node is bound to a
+    // temporary when it is used twice, or when printing it inline would nest deeper than
+    // MAX_INLINE_DEPTH (compilers recurse on nesting; unexpanded forms can be deep).
+    let mut depth = vec![0usize; graph.nodes().len()];
+    let mut bound = Vec::new();
     for (i, node) in graph.nodes().iter().enumerate() {
-        if !reached[i] || uses[i] < 2 || matches!(node, Node::Num(_) | Node::Var(_)) {
+        if !reached[i] || matches!(node, Node::Num(_) | Node::Var(_)) {
             continue;
         }
-        let id = NodeId(i as u32);
+        // A chain of k operands nests k deep (grouped in MAX_CHAIN-long parts for sums).
+        let children = graph.children(NodeId(i as u32));
+        let chain = if matches!(node, Node::Add(_)) { children.len().min(MAX_CHAIN) } else { children.len() };
+        let d = chain.max(1) + children.iter().map(|c| depth[c.index()]).max().unwrap_or(0);
+        if uses[i] < 2 && d <= MAX_INLINE_DEPTH {
+            depth[i] = d;
+            continue;
+        }
+        bound.push(NodeId(i as u32));
+    }
+    let array = bound.len() > MAX_LETS;
+    for id in bound {
         let (text, _) = p.print_node(id)?;
-        let name = format!("{prefix}{}", lets.len());
+        let name = if array { format!("{TEMP_ARRAY}[{}]", lets.len()) } else { format!("{prefix}{}", lets.len()) };
         p.temps.insert(id, name.clone());
         lets.push((name, text));
     }
@@ -72,7 +103,7 @@ pub(crate) fn body(
     for r in roots {
         out.push(p.expr(*r)?.0);
     }
-    Ok(Body { lets, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
+    Ok(Body { lets, array, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
 }
 
 impl Printer<'_> {
@@ -118,6 +149,38 @@ impl Printer<'_> {
         }
     }
 
+    /// `t0 + t1 - t2 ...`: negative terms become subtractions.
+    fn sum(&mut self, terms: &[NodeId]) -> Result<String, EmitError> {
+        let mut s = String::new();
+        for (k, t) in terms.iter().enumerate() {
+            let (negative, body) = match self.graph.node(*t).clone() {
+                Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => (true, self.scaled_magnitude(c, x)?),
+                Node::Num(r) if r.is_negative() => (true, (self.literal(r)?, ATOM)),
+                _ => (false, self.expr(*t)?),
+            };
+            if k > 0 {
+                self.counts.adds += 1;
+            }
+            match (k, negative) {
+                (0, false) => s.push_str(&body.0),
+                (0, true) => {
+                    self.counts.negs += 1;
+                    s.push('-');
+                    s.push_str(&Self::paren(body, UNARY));
+                }
+                (_, false) => {
+                    s.push_str(" + ");
+                    s.push_str(&Self::paren(body, PRODUCT));
+                }
+                (_, true) => {
+                    s.push_str(" - ");
+                    s.push_str(&Self::paren(body, PRODUCT));
+                }
+            }
+        }
+        Ok(s)
+    }
+
     fn print_node(&mut self, id: NodeId) -> Result<(String, u8), EmitError> {
         let node = self.graph.node(id).clone();
         Ok(match node {
@@ -127,39 +190,23 @@ impl Printer<'_> {
             }
             Node::Var(v) => (self.idents[&v].clone(), ATOM),
             Node::Add(terms) => {
-                let mut s = String::new();
-                for (k, t) in terms.iter().enumerate() {
-                    let (negative, body) = match self.graph.node(*t).clone() {
-                        Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => {
-                            if c.abs() == Rational::integer(1) {
-                                self.counts.negs += 0; // folded into a subtraction
-                            }
-                            (true, self.scaled_magnitude(c, x)?)
-                        }
-                        Node::Num(r) if r.is_negative() => (true, (self.literal(r)?, ATOM)),
-                        _ => (false, self.expr(*t)?),
-                    };
-                    if k > 0 {
-                        self.counts.adds += 1;
-                    }
-                    match (k, negative) {
-                        (0, false) => s.push_str(&body.0),
-                        (0, true) => {
-                            self.counts.negs += 1;
-                            s.push('-');
-                            s.push_str(&Self::paren(body, UNARY));
-                        }
-                        (_, false) => {
+                // Long sums print as parenthesized groups, so the left-nested chain a compiler
+                // builds from `a + b + c + ...` stays shallow.
+                if terms.len() <= MAX_CHAIN {
+                    (self.sum(&terms)?, SUM)
+                } else {
+                    let mut s = String::new();
+                    for (k, chunk) in terms.chunks(MAX_CHAIN).enumerate() {
+                        if k > 0 {
+                            self.counts.adds += 1;
                             s.push_str(" + ");
-                            s.push_str(&Self::paren(body, PRODUCT));
                         }
-                        (_, true) => {
-                            s.push_str(" - ");
-                            s.push_str(&Self::paren(body, PRODUCT));
-                        }
+                        s.push('(');
+                        s.push_str(&self.sum(chunk)?);
+                        s.push(')');
                     }
+                    (s, SUM)
                 }
-                (s, SUM)
             }
             Node::Mul(factors) => {
                 let mut parts = Vec::new();

@@ -7,6 +7,7 @@
 
 mod counts;
 mod expr;
+mod linearize;
 mod module;
 
 pub use counts::OpCounts;

@@ -11,7 +11,7 @@ use quote::{format_ident, quote};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "out", "u_dot", "t_matrix", "rhs"];
+const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "out", "u_dot", "t_matrix", "rhs", super::expr::TEMP_ARRAY];
 const KEYWORDS: &[&str] = &[
     "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
     "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
@@ -30,7 +30,7 @@ fn check_ident(name: &str) -> Result<(), EmitError> {
 }
 
 /// An unsuffixed integer literal (`3`, not `3usize`).
-fn lit(n: usize) -> proc_macro2::Literal {
+pub(super) fn lit(n: usize) -> proc_macro2::Literal {
     proc_macro2::Literal::usize_unsuffixed(n)
 }
 
@@ -51,17 +51,17 @@ fn space_items(src: &str) -> String {
     out
 }
 
-fn parse(s: &str) -> TokenStream {
+pub(super) fn parse(s: &str) -> TokenStream {
     s.parse().expect("the printer emits valid Rust tokens")
 }
 
 /// Everything about one function body the template needs.
-struct Function {
-    body: Body,
+pub(super) struct Function {
+    pub(super) body: Body,
 }
 
 impl Function {
-    fn lets(&self, idents: &HashMap<Var, String>) -> TokenStream {
+    pub(super) fn lets(&self, idents: &HashMap<Var, String>) -> TokenStream {
         let mut ts = TokenStream::new();
         for v in &self.body.vars {
             let name = format_ident!("{}", idents[v]);
@@ -75,15 +75,25 @@ impl Function {
                 VarKind::Input => quote!(let #name = w[#idx];),
             });
         }
-        for (name, expr) in &self.body.lets {
-            let name = format_ident!("{name}");
-            let e = parse(expr);
-            ts.extend(quote!(let #name = #e;));
+        if self.body.array {
+            let arr = format_ident!("{}", super::expr::TEMP_ARRAY);
+            let n = lit(self.body.lets.len());
+            ts.extend(quote!(let mut #arr = [0.0; #n];));
+            for (name, expr) in &self.body.lets {
+                let (target, e) = (parse(name), parse(expr));
+                ts.extend(quote!(#target = #e;));
+            }
+        } else {
+            for (name, expr) in &self.body.lets {
+                let name = format_ident!("{name}");
+                let e = parse(expr);
+                ts.extend(quote!(let #name = #e;));
+            }
         }
         ts
     }
 
-    fn assign(&self, target: &str) -> TokenStream {
+    pub(super) fn assign(&self, target: &str) -> TokenStream {
         let mut ts = TokenStream::new();
         let target = format_ident!("{target}");
         for (i, e) in self.body.roots.iter().enumerate() {
@@ -113,7 +123,7 @@ fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> String {
     s
 }
 
-fn docs(text: &str) -> TokenStream {
+pub(super) fn docs(text: &str) -> TokenStream {
     let mut ts = TokenStream::new();
     for line in text.lines() {
         let line = format!(" {line}");
@@ -143,6 +153,7 @@ fn docs(text: &str) -> TokenStream {
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]),
 ///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
+///     linearization: None,
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -206,7 +217,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     }
 
     let g = &eqs.graph;
-    let func = |roots: &[NodeId]| -> Result<Function, EmitError> { Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? }) };
+    let func_in = |g: &crate::ir::Graph, roots: &[NodeId]| -> Result<Function, EmitError> { Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? }) };
+    let func = |roots: &[NodeId]| func_in(g, roots);
     let ty = format_ident!("{}", cfg.precision.type_name());
     let rt = cfg.runtime_path.as_deref().map(parse);
     let mut items = TokenStream::new();
@@ -365,44 +377,6 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                     #assign
                 }
 
-                /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-                /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-                #[allow(clippy::all)]
-                fn solve<const N: usize>(a: &mut [[#ty; N]; N], b: &mut [#ty; N]) -> Result<(), EvalError> {
-                    let abs = |x: #ty| if x < 0.0 { -x } else { x };
-                    let mut scale: #ty = 0.0;
-                    for row in a.iter() {
-                        for x in row.iter() {
-                            if !(abs(*x) <= scale) { scale = abs(*x); }
-                        }
-                    }
-                    if !scale.is_finite() {
-                        return Err(EvalError::NonFinite { output: "T", index: 0 });
-                    }
-                    let tiny = scale * (N as #ty) * #ty::EPSILON;
-                    for k in 0..N {
-                        let mut piv = k;
-                        for i in (k + 1)..N {
-                            if abs(a[i][k]) > abs(a[piv][k]) { piv = i; }
-                        }
-                        if !(abs(a[piv][k]) > tiny) {
-                            return Err(EvalError::Singular { pivot: k });
-                        }
-                        a.swap(k, piv);
-                        b.swap(k, piv);
-                        for i in (k + 1)..N {
-                            let f = a[i][k] / a[k][k];
-                            for j in (k + 1)..N { a[i][j] -= f * a[k][j]; }
-                            b[i] -= f * b[k];
-                        }
-                    }
-                    for k in (0..N).rev() {
-                        let mut s = b[k];
-                        for j in (k + 1)..N { s -= a[k][j] * b[j]; }
-                        b[k] = s / a[k][k];
-                    }
-                    Ok(())
-                }
             });
             let d = docs(&format!(
                 "Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).\n{args_doc}\n# Errors\n[`EvalError::Singular`] when `T` is numerically singular (a toggle position);\n[`EvalError::NonFinite`] as for the other functions.\n"
@@ -506,6 +480,42 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push((fname, f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    // The configuration constraints' Jacobian (for projection onto the manifold).
+    {
+        let mut g = eqs.graph.clone();
+        let mut roots = Vec::with_capacity(eqs.residual_position.len() * nq);
+        let d: Vec<Vec<NodeId>> = (0..nq).map(|i| g.derivatives(&eqs.residual_position, Var { kind: VarKind::Coordinate, index: i })).collect();
+        for r in 0..eqs.residual_position.len() {
+            roots.extend((0..nq).map(|i| d[i][r]));
+        }
+        let f = func_in(&g, &roots)?;
+        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let d = docs(&format!(
+            "`df/dq` of the configuration constraints, row-major (constraint, coordinate): exact\nderivatives of [`residual_position`], for projecting a state back onto the constraints.\n{args_doc}"
+        ));
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn position_jacobian(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_POSITION_CONSTRAINTS * NQ]) -> Result<(), EvalError> {
+                #lets
+                #assign
+                check_finite(out, "position_jacobian")
+            }
+        });
+        counts.push(("position_jacobian", f.body.counts.clone()));
+        uses.push(("position_jacobian", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+    }
+
+    let linear = matches!(eqs.u_dot, Accelerations::Linear { .. });
+    if linear || eqs.linearization.is_some() {
+        items.extend(solve_fn(&ty));
+    }
+    if let Some(dep_q) = &eqs.linearization {
+        let (f, c) = super::linearize::linearization(eqs, dep_q, &func_in, &idents, &ty)?;
+        items.extend(f);
+        counts.push(("linearize (Jacobians, before the elimination)", c));
+    }
+
     // Which parameters and inputs each output reads.
     let mut uses_items = TokenStream::new();
     for (fname, ps, ws) in &uses {
@@ -541,6 +551,52 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
 }
 
+
+/// The LU solve generated code shares (the numeric `u'` solve and the linearization).
+fn solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
+    quote! {
+                /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+                /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+                #[allow(clippy::all)]
+                fn solve<const N: usize>(a: &mut [[#ty; N]; N], b: &mut [#ty; N]) -> Result<(), EvalError> {
+                    let abs = |x: #ty| if x < 0.0 { -x } else { x };
+                    let mut scale: #ty = 0.0;
+                    for row in a.iter() {
+                        for x in row.iter() {
+                            if !(abs(*x) <= scale) { scale = abs(*x); }
+                        }
+                    }
+                    if !scale.is_finite() {
+                        return Err(EvalError::NonFinite { output: "T", index: 0 });
+                    }
+                    let tiny = scale * (N as #ty) * #ty::EPSILON;
+                    for k in 0..N {
+                        let mut piv = k;
+                        for i in (k + 1)..N {
+                            if abs(a[i][k]) > abs(a[piv][k]) { piv = i; }
+                        }
+                        if !(abs(a[piv][k]) > tiny) {
+                            return Err(EvalError::Singular { pivot: k });
+                        }
+                        a.swap(k, piv);
+                        b.swap(k, piv);
+                        for i in (k + 1)..N {
+                            let f = a[i][k] / a[k][k];
+                            for j in (k + 1)..N { a[i][j] -= f * a[k][j]; }
+                            b[i] -= f * b[k];
+                        }
+                    }
+                    for k in (0..N).rev() {
+                        let mut s = b[k];
+                        for j in (k + 1)..N { s -= a[k][j] * b[j]; }
+                        b[k] = s / a[k][k];
+                    }
+                    Ok(())
+                }
+
+    }
+}
+
 fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<usize>)]) -> TokenStream {
     let has_fc = eqs.constraint_forces.is_some();
     let fc_body = if has_fc {
@@ -560,6 +616,28 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
         quote!(#rt::Output::#variant => #rt::Uses { parameters: &#pc, inputs: &#wc },)
     });
     let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let lin_items = if eqs.linearization.is_some() {
+        quote! {
+            fn states(&self) -> &'static [&'static str] { &STATES }
+            fn linearize(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], a: &mut [f64], b: &mut [f64]) -> Result<(), EvalError> {
+                let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+                if a.len() != N_STATES * N_STATES {
+                    return Err(EvalError::Dimension { argument: "a", expected: N_STATES * N_STATES, found: a.len() });
+                }
+                if b.len() != N_STATES * NW {
+                    return Err(EvalError::Dimension { argument: "b", expected: N_STATES * NW, found: b.len() });
+                }
+                linearize(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, &mut am, &mut bm)?;
+                for i in 0..N_STATES {
+                    a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+                    b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+                }
+                Ok(())
+            }
+        }
+    } else {
+        quote!()
+    };
     quote! {
         /// This model as a [`kane_runtime::Model`](#rt::Model).
         #[derive(Clone, Copy, Debug, Default)]
@@ -598,6 +676,10 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 residual_velocity(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
             }
+            fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                position_jacobian(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            #lin_items
         }
     }
 }

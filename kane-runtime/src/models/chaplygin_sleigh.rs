@@ -7,6 +7,8 @@
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   linearize (Jacobians, before the elimination): 98 adds, 358 muls, 24 divs, 1 cos, 1 sin (482 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh";
@@ -263,6 +265,346 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
+/// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
+
+/// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+pub const STATES: [&str; N_STATES] = ["x", "y", "theta", "u1", "u3"];
+
+/// The coordinates the configuration constraints eliminate (indices into `q`).
+pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
+
+/// The coordinates that are states of [`linearize`] (indices into `q`).
+pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0, 1, 2];
+const N_JACOBIAN: usize = 42;
+const NX: usize = 6;
+const O_U: usize = 18;
+const O_G: usize = 36;
+const O_R: usize = 36;
+
+#[allow(dead_code)]
+const O_T: usize = 42;
+
+/// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
+/// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+fn linearize_jacobians(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_JACOBIAN],
+) {
+    let theta = q[2];
+    let u1 = u[0];
+    let u3 = u[1];
+    let u2 = u[2];
+    let m = p[0];
+    let I = p[1];
+    let a = p[2];
+    let k0 = ::libm::sin(theta);
+    let k1 = ::libm::cos(theta);
+    let k2 = k0 / k1;
+    let k3 = -1.0 + k0;
+    let k4 = 1.0 + k0;
+    let k5 = k4 * k3;
+    let k6 = -(u1 * u3) / k5;
+    let k7 = 1.0 + k2 * k2;
+    let k8 = m * k7;
+    let k9 = (m * a * k1 * k2 - m * a * k0) / k8;
+    let k10 = m * a * k1 * k9 * k2 - m * a * k9 * k0 - (I + m * a * a);
+    let k11 = -k10;
+    let k12 = -(m * a * u3 * u3 * k9 * k2 * k0) - m * a * u3 * u3 * k1 * k9
+        - m * a * k1 * k6 + m * k9 * k2 * k6;
+    let k13 = m * a * k1 * k2 * k12;
+    let k14 = m * a * u3 * u3 * k10 * k2 * k0;
+    let k15 = m * a * k2 * k0 * k12;
+    let k16 = m * a * u3 * u3 * k10 * k1 * k2;
+    let k17 = -(m * k10 * k7);
+    let k18 = (k1 + k2 * k0) / k1;
+    let k19 = -((k1 * k4 + k1 * k3) * k6) / k5;
+    let k20 = k18 * k2;
+    let k21 = k20 + k20;
+    let k22 = (-(m * a * k2 * k0) - m * a * k1 - m * k9 * k21 + m * a * k18 * k1) / k8;
+    let k23 = m * a * k18 * k1 * k9 - m * a * k9 * k2 * k0 + m * a * k22 * k1 * k2
+        - (m * a * k22 * k0 + m * a * k1 * k9);
+    let k24 = m * k22 * k2 * k6;
+    let k25 = m * k18 * k9 * k6;
+    let k26 = m * k9 * k19 * k2;
+    let k27 = -(m * a * u3 * u3 * k22 * k2 * k0 + m * a * u3 * u3 * k18 * k9 * k0
+        + m * a * u3 * u3 * k1 * k9 * k2);
+    let k28 = -(m * a * k1 * k19 - m * a * k6 * k0);
+    let k29 = -(m * a * u3 * u3 * k22 * k1 - m * a * u3 * u3 * k9 * k0);
+    let k30 = k27 + k29 + k25 + k24 + k26 + k28;
+    let k31 = m * k10 * k21 + m * k23 * k7;
+    let k32 = m * a * k18 * k1 * k2 * k12;
+    let k33 = m * a * u3 * u3 * k10 * k18 * k2 * k0;
+    let k34 = -(k33 + k33 + m * a * u3 * u3 * k10 * k1 * k2 * k2
+        + m * a * u3 * u3 * k23 * k2 * k2 * k0)
+        - (k32 + k32 - m * a * k2 * k2 * k0 * k12 + m * a * k30 * k1 * k2 * k2)
+        - (m * k10 * k19 + m * k23 * k6) + m * a * k18 * k0 * k12 + k13
+        + k31
+            * ((-(m * k10 * k6) - m * a * u3 * u3 * k10 * k2 * k2 * k0 + k15 - k16
+                - m * a * k1 * k2 * k2 * k12) / k17)
+        - (m * a * u3 * u3 * k23 * k1 * k2 + m * a * u3 * u3 * k10 * k18 * k1 - k14)
+        + m * a * k30 * k2 * k0;
+    let k35 = -u3 / k5;
+    let k36 = -(m * a * k1 * k35) + m * k35 * k9 * k2;
+    let k37 = -u1 / k5;
+    let k38 = m * a * u3 * k9 * k2 * k0;
+    let k39 = m * a * u3 * k1 * k9;
+    let k40 = -(k39 + k39) + m * k37 * k9 * k2 - (k38 + k38) - m * a * k37 * k1;
+    let k41 = m * a * u3 * k10 * k2 * k0;
+    let k42 = m * a * u3 * k10 * k1 * k2;
+    let k43 = m * a * u3 * k10 * k1;
+    let k44 = m * a * u3 * k10 * k2 * k2 * k0;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 0.0;
+    out[3] = 1.0;
+    out[4] = 0.0;
+    out[5] = 0.0;
+    out[6] = 0.0;
+    out[7] = 0.0;
+    out[8] = 0.0;
+    out[9] = 0.0;
+    out[10] = 0.0;
+    out[11] = 1.0;
+    out[12] = 0.0;
+    out[13] = 0.0;
+    out[14] = 0.0;
+    out[15] = 0.0;
+    out[16] = 1.0;
+    out[17] = 0.0;
+    out[18] = 0.0;
+    out[19] = 0.0;
+    out[20] = (-(m * a * u3 * u3 * k23 * k2 * k0 - k15 + k16
+        - (m * k23 * k2 * k6 + m * k10 * k18 * k6 + m * k10 * k19 * k2)
+        + m * a * k18 * k1 * k12 - m * a * u3 * u3 * k10 * k0
+        - (m * a * k30 * k0 + m * a * k1 * k12) + m * a * k30 * k1 * k2
+        + m * a * u3 * u3 * k23 * k1 + m * a * u3 * u3 * k10 * k18 * k0)
+        + k31
+            * (-(-(m * a * k0 * k12) + k14 + k13 + m * a * u3 * u3 * k10 * k1
+                - m * k10 * k2 * k6) / k17)) / k17;
+    out[21] = -(-(m * k10 * k35 * k2) + m * a * k1 * k36 * k2 - m * a * k36 * k0) / k17;
+    out[22] = -(k41 + k41 + m * a * k40 * k1 * k2 - m * a * k40 * k0 - m * k37 * k10 * k2
+        + k43 + k43) / k17;
+    out[23] = 0.0;
+    out[24] = 0.0;
+    out[25] = 0.0;
+    out[26] = (k27 + k29 + k25 + k24 + k26 + k23 * (k12 / k11) + k28) / k11;
+    out[27] = k36 / k11;
+    out[28] = k40 / k11;
+    out[29] = 0.0;
+    out[30] = 0.0;
+    out[31] = 0.0;
+    out[32] = k34 / k17;
+    out[33] = (-(m * a * k1 * k36 * k2 * k2) + m * a * k36 * k2 * k0 - m * k10 * k35)
+        / k17;
+    out[34] = (-(m * k37 * k10) - m * a * k40 * k1 * k2 * k2 + m * a * k40 * k2 * k0
+        - (k42 + k42) - (k44 + k44)) / k17;
+    out[35] = 0.0;
+    out[36] = 0.0;
+    out[37] = 0.0;
+    out[38] = (-(u1 * k0 - u2 * k1) / k1 * k0 - (u1 * k1 + u2 * k0)) / k1;
+    out[39] = -k0 / k1;
+    out[40] = 0.0;
+    out[41] = k1 / k1;
+}
+
+/// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
+/// the independent states `x` of [`STATES`] (`q_I`, then `u_I`).
+///
+/// The dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are
+/// eliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and
+/// `du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not
+/// finite differences).
+///
+/// # Preconditions
+/// `q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the
+/// result is the linearization of the motion on the constraint manifold through that point.
+///
+/// # Arguments
+/// - `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]
+/// - `a_matrix`: `A`, row `i` is the rate of state `i`
+/// - `b_matrix`: `B`, column `j` is input `j`
+///
+/// # Errors
+/// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
+/// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
+/// The Jacobian body costs 482 operations before the elimination.
+#[allow(clippy::all)]
+pub fn linearize(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    a_matrix: &mut [[f64; N_STATES]; N_STATES],
+    b_matrix: &mut [[f64; NW]; N_STATES],
+) -> Result<(), EvalError> {
+    const NIQ: usize = NQ - N_POSITION_CONSTRAINTS;
+    let mut jac = [0.0; N_JACOBIAN];
+    linearize_jacobians(t, q, u, p, w, &mut jac);
+    check_finite(&jac, "linearize")?;
+    let mut dud = [[0.0; NX]; NU];
+    for i in 0..NU {
+        for k in 0..NX {
+            dud[i][k] = jac[O_U + i * NX + k];
+        }
+    }
+    let mut e = [[0.0; NIQ]; NQ];
+    for k in 0..NIQ {
+        e[INDEPENDENT_COORDINATES[k]][k] = 1.0;
+        if N_POSITION_CONSTRAINTS > 0 {
+            let mut gd = [[0.0; N_POSITION_CONSTRAINTS]; N_POSITION_CONSTRAINTS];
+            let mut col = [0.0; N_POSITION_CONSTRAINTS];
+            for r in 0..N_POSITION_CONSTRAINTS {
+                for c in 0..N_POSITION_CONSTRAINTS {
+                    gd[r][c] = jac[O_G + r * NQ + DEPENDENT_COORDINATES[c]];
+                }
+                col[r] = -jac[O_G + r * NQ + INDEPENDENT_COORDINATES[k]];
+            }
+            solve(&mut gd, &mut col)?;
+            for c in 0..N_POSITION_CONSTRAINTS {
+                e[DEPENDENT_COORDINATES[c]][k] = col[c];
+            }
+        }
+    }
+    let mut duq = [[0.0; NQ]; NU];
+    let mut duu = [[0.0; N_INDEPENDENT]; NU];
+    let mut duw = [[0.0; NW]; NU];
+    for s in 0..N_INDEPENDENT {
+        duu[s][s] = 1.0;
+    }
+    for r in 0..N_VELOCITY_CONSTRAINTS {
+        for k in 0..NQ {
+            duq[N_INDEPENDENT + r][k] = -jac[O_R + r * NX + k];
+        }
+        for s in 0..N_INDEPENDENT {
+            duu[N_INDEPENDENT + r][s] = -jac[O_R + r * NX + NQ + s];
+        }
+        for j in 0..NW {
+            duw[N_INDEPENDENT + r][j] = -jac[O_R + r * NX + NQ + NU + j];
+        }
+    }
+    let mut reduce = |row: usize, full: &[f64; NX]| {
+        for k in 0..NIQ {
+            let mut s = 0.0;
+            for i in 0..NQ {
+                let mut dfdq = full[i];
+                for j in 0..NU {
+                    dfdq += full[NQ + j] * duq[j][i];
+                }
+                s += dfdq * e[i][k];
+            }
+            a_matrix[row][k] = s;
+        }
+        for c in 0..N_INDEPENDENT {
+            let mut s = 0.0;
+            for j in 0..NU {
+                s += full[NQ + j] * duu[j][c];
+            }
+            a_matrix[row][NIQ + c] = s;
+        }
+        for c in 0..NW {
+            let mut s = full[NQ + NU + c];
+            for j in 0..NU {
+                s += full[NQ + j] * duw[j][c];
+            }
+            b_matrix[row][c] = s;
+        }
+    };
+    let mut full = [0.0; NX];
+    for k in 0..NIQ {
+        for m in 0..NX {
+            full[m] = jac[INDEPENDENT_COORDINATES[k] * NX + m];
+        }
+        reduce(k, &full);
+    }
+    for s in 0..N_INDEPENDENT {
+        reduce(NIQ + s, &dud[s]);
+    }
+    for row in a_matrix.iter() {
+        check_finite(row, "linearize")?;
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -298,6 +640,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -364,6 +712,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -473,5 +827,64 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &STATES
+    }
+    fn linearize(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+        if a.len() != N_STATES * N_STATES {
+            return Err(EvalError::Dimension {
+                argument: "a",
+                expected: N_STATES * N_STATES,
+                found: a.len(),
+            });
+        }
+        if b.len() != N_STATES * NW {
+            return Err(EvalError::Dimension {
+                argument: "b",
+                expected: N_STATES * NW,
+                found: b.len(),
+            });
+        }
+        linearize(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            &mut am,
+            &mut bm,
+        )?;
+        for i in 0..N_STATES {
+            a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+            b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+        }
+        Ok(())
     }
 }

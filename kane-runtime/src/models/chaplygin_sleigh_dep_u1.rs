@@ -7,6 +7,7 @@
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
@@ -262,6 +263,26 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -297,6 +318,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -363,6 +390,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -468,6 +501,22 @@ impl crate::Model for Model {
             t,
             fixed(q, "q")?,
             fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

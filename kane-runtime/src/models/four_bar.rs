@@ -7,6 +7,8 @@
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
+//   linearize (Jacobians, before the elimination): 325 adds, 988 muls, 55 divs, 4 cos, 4 sin (1376 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar";
@@ -348,6 +350,526 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    out[0] = -(la * ::libm::sin(q1));
+    out[1] = -(lb * ::libm::sin(q2));
+    out[2] = lc * ::libm::sin(q3);
+    out[3] = la * ::libm::cos(q1);
+    out[4] = lb * ::libm::cos(q2);
+    out[5] = -(lc * ::libm::cos(q3));
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
+/// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
+
+/// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+pub const STATES: [&str; N_STATES] = ["q1", "u1"];
+
+/// The coordinates the configuration constraints eliminate (indices into `q`).
+pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [1, 2];
+
+/// The coordinates that are states of [`linearize`] (indices into `q`).
+pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0];
+const N_JACOBIAN: usize = 54;
+const NX: usize = 6;
+const O_U: usize = 18;
+const O_G: usize = 36;
+const O_R: usize = 42;
+
+#[allow(dead_code)]
+const O_T: usize = 54;
+
+/// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
+/// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+fn linearize_jacobians(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_JACOBIAN],
+) {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    let m1 = p[4];
+    let m2 = p[5];
+    let g = p[6];
+    let k0 = ::libm::sin(q1);
+    let k1 = ::libm::cos(q3);
+    let k2 = k1 * k0;
+    let k3 = ::libm::sin(q3);
+    let k4 = ::libm::cos(q1);
+    let k5 = k3 * k4;
+    let k6 = -k5;
+    let k7 = ::libm::sin(q2);
+    let k8 = ::libm::cos(q2);
+    let k9 = k1 * k7 - k8 * k3;
+    let k10 = lb * k9;
+    let k11 = -(la * (k6 + k2)) / k10;
+    let k12 = k8 * k0;
+    let k13 = -k12;
+    let k14 = k7 * k4;
+    let k15 = lc * k9;
+    let k16 = la * (k14 + k13) / k15;
+    let k17 = -(u2 * k1 * k7 * k3 * k0) - u1 * k7 * k3 * k3 * k4 + u3 * k8 * k0
+        - u3 * k7 * k4 + u1 * k7 * k4 - u2 * k8 * k0 - u1 * k8 * k3 * k3 * k0
+        + u2 * k7 * k3 * k3 * k4 + u2 * k8 * k3 * k3 * k0 + u2 * k1 * k8 * k3 * k4
+        - u1 * k1 * k8 * k3 * k4 + u1 * k1 * k7 * k3 * k0;
+    let k18 = lb * k9 * k9;
+    let k19 = -(la * u1 * k17) / k18;
+    let k20 = -(u3 * k1 * k7 * k7 * k0) + u2 * k3 * k4 + u3 * k1 * k0
+        + u1 * k1 * k8 * k7 * k4 - u2 * k1 * k0 - u3 * k1 * k8 * k7 * k4
+        - u3 * k7 * k7 * k3 * k4 + u1 * k7 * k7 * k3 * k4 - u1 * k3 * k4
+        - u1 * k8 * k7 * k3 * k0 + u1 * k1 * k7 * k7 * k0 + u3 * k8 * k7 * k3 * k0;
+    let k21 = lc * k9 * k9;
+    let k22 = -(la * u1 * k20) / k21;
+    let k23 = m1 + m2;
+    let k24 = q1 - q2;
+    let k25 = ::libm::cos(k24);
+    let k26 = ::libm::sin(k24);
+    let k27 = lb * m2 * u2 * u2 * k26 + m1 * g * k4 + m2 * g * k4;
+    let k28 = -(la * u1 * u1 * k26) + g * k8;
+    let k29 = la * lb * m2 * k25 * k11;
+    let k30 = lb * lb * m2 * k11 * k11 + k29 + k29 + la * la * k23;
+    let k31 = -(la * lb * m2 * k25 * k19 + la * k27 + lb * lb * m2 * k11 * k19
+        + lb * m2 * k28 * k11) / k30;
+    let k32 = (la * lb * m2 * k25 * k11 * k19 + la * la * k23 * k19 - la * k27 * k11
+        - lb * m2 * k28 * k11 * k11) / k30;
+    let k33 = la * lb * m2 * k25 * k11 * k22;
+    let k34 = (-(lb * m2 * k16 * k28 * k11) - lb * lb * m2 * k16 * k11 * k19
+        + lb * lb * m2 * k11 * k11 * k22 - la * k16 * k27 + la * la * k23 * k22 + k33
+        + k33 - la * lb * m2 * k16 * k25 * k19) / k30;
+    let k35 = (-(lb * u2 * k8 * k3) + la * u1 * k1 * k0 - la * u1 * k3 * k4
+        + lb * u2 * k1 * k7) / k10;
+    let k36 = (lc * u3 * k1 * k7 - lc * u3 * k8 * k3 - la * u1 * k7 * k4
+        + la * u1 * k8 * k0) / k15;
+    let k37 = k1 * k4;
+    let k38 = k3 * k0;
+    let k39 = -(la * (k38 + k37)) / k10;
+    let k40 = k8 * k4;
+    let k41 = k7 * k0;
+    let k42 = la * (-k41 - k40) / k15;
+    let k43 = u1 * k1 * k7 * k3 * k4;
+    let k44 = -(u1 * k8 * k3 * k3 * k4);
+    let k45 = u1 * k7 * k3 * k3 * k0;
+    let k46 = u1 * k1 * k8 * k3 * k0;
+    let k47 = u2 * k1 * k7 * k3 * k4;
+    let k48 = -k47;
+    let k49 = u2 * k8 * k3 * k3 * k4;
+    let k50 = -(u2 * k7 * k3 * k3 * k0);
+    let k51 = u2 * k1 * k8 * k3 * k0;
+    let k52 = -k51;
+    let k53 = u3 * k8 * k4;
+    let k54 = u3 * k7 * k0;
+    let k55 = -(la * u1
+        * (k52 + k45 + k46 + k53 - u1 * k7 * k0 + k44 + k54 + k43 + k49 + k50
+            - u2 * k8 * k4 + k48)) / k18;
+    let k56 = u1 * k8 * k7 * k3 * k4;
+    let k57 = -k56;
+    let k58 = u1 * k1 * k7 * k7 * k4;
+    let k59 = u1 * k1 * k8 * k7 * k0;
+    let k60 = -k59;
+    let k61 = -(u1 * k7 * k7 * k3 * k0);
+    let k62 = u2 * k1 * k4;
+    let k63 = u2 * k3 * k0;
+    let k64 = u3 * k8 * k7 * k3 * k4;
+    let k65 = -(u3 * k1 * k7 * k7 * k4);
+    let k66 = u3 * k1 * k8 * k7 * k0;
+    let k67 = u3 * k7 * k7 * k3 * k0;
+    let k68 = -(la * u1
+        * (k61 + k66 - k63 + k60 + k65 + k67 + k64 + k58 - k62 + k57 + u1 * k3 * k0
+            + u3 * k1 * k4)) / k21;
+    let k69 = -(m2 * g * k0) + lb * m2 * u2 * u2 * k25 - m1 * g * k0;
+    let k70 = la * lb * m2 * k26 * k11;
+    let k71 = -k70;
+    let k72 = la * lb * m2 * k39 * k25;
+    let k73 = lb * lb * m2 * k39 * k11;
+    let k74 = k73 + k73 + k71 + k71 + k72 + k72;
+    let k75 = la * lb * m2 * k26 * k19;
+    let k76 = la * lb * m2 * k26 * k11 * k19;
+    let k77 = lb * m2 * k28 * k39 * k11;
+    let k78 = la * lb * m2 * k26 * k11 * k22;
+    let k79 = -k78;
+    let k80 = la * lb * m2 * k39 * k25 * k22;
+    let k81 = la * lb * m2 * k68 * k25 * k11;
+    let k82 = la * lb * m2 * k26 * k16 * k19;
+    let k83 = lb * lb * m2 * k39 * k11 * k22;
+    let k84 = -(k74 * k34) + k81 + k81 + k83 + k83 + k80 + k80
+        - (-(la * lb * m2 * u1 * u1 * k16 * k25 * k11) + lb * m2 * k28 * k42 * k11
+            + lb * m2 * k16 * k28 * k39)
+        - (-k82 + la * lb * m2 * k42 * k25 * k19 + la * lb * m2 * k16 * k25 * k55)
+        - (lb * lb * m2 * k42 * k11 * k19 + lb * lb * m2 * k16 * k39 * k19
+            + lb * lb * m2 * k16 * k11 * k55) + k79 + k79
+        + lb * lb * m2 * k68 * k11 * k11 + la * la * k68 * k23
+        - (la * k27 * k42 + la * k16 * k69);
+    let k85 = la * u1 * k1 * k4;
+    let k86 = la * u1 * k3 * k0;
+    let k87 = la * u1 * k8 * k4;
+    let k88 = la * u1 * k7 * k0;
+    let k89 = k1 * k8;
+    let k90 = k7 * k3;
+    let k91 = k89 + k90;
+    let k92 = -(lb * k91 * k11) / k10;
+    let k93 = (la * (k40 + k41) - lc * k91 * k16) / k15;
+    let k94 = lb * k9 * k91;
+    let k95 = (-(la * u1
+        * (k52 + k45 + k46 - k53 - k54 + u2 * k7 * k0 + u1 * k8 * k4 + k44 + k43 + k49
+            + k50 + k48)) - (k94 + k94) * k19) / k18;
+    let k96 = lc * k9 * k91;
+    let k97 = -(la * u1
+        * (u1 * k1 * k8 * k8 * k4 - k58 + k56 + k56 - (k61 + u1 * k8 * k8 * k3 * k0)
+            - (u3 * k1 * k8 * k8 * k4 + k65) + k59 + k59 - k67 - (k64 + k64)
+            - (k66 + k66) + u3 * k8 * k8 * k3 * k0)) - k22 * (k96 + k96);
+    let k98 = k97 / k21;
+    let k99 = -(g * k7) + la * u1 * u1 * k25;
+    let k100 = la * lb * m2 * k25 * k92;
+    let k101 = lb * lb * m2 * k11 * k92;
+    let k102 = k100 + k100 + k101 + k101 + k70 + k70;
+    let k103 = lb * m2 * k28 * k11 * k92;
+    let k104 = la * lb * m2 * k25 * k22 * k92;
+    let k105 = la * lb * m2 * k25 * k98 * k11;
+    let k106 = lb * lb * m2 * k11 * k22 * k92;
+    let k107 = k78 + k78
+        - (lb * lb * m2 * k16 * k19 * k92 + lb * lb * m2 * k16 * k11 * k95
+            + lb * lb * m2 * k11 * k93 * k19) + k104 + k104
+        - (lb * m2 * k28 * k11 * k93 + lb * m2 * k16 * k11 * k99
+            + lb * m2 * k16 * k28 * k92) + k106 + k106 + k105 + k105
+        - (la * lb * m2 * k25 * k93 * k19 + k82 + la * lb * m2 * k16 * k25 * k95)
+        - k102 * k34 + lb * lb * m2 * k98 * k11 * k11 + la * la * k98 * k23
+        - (-(la * lb * m2 * u2 * u2 * k16 * k25) + la * k27 * k93);
+    let k108 = lb * u2 * k1 * k8;
+    let k109 = lb * u2 * k7 * k3;
+    let k110 = lc * u3 * k1 * k8;
+    let k111 = lc * u3 * k7 * k3;
+    let k112 = -k90 - k89;
+    let k113 = (-(la * (-k37 - k38)) - lb * k11 * k112) / k10;
+    let k114 = -(lc * k16 * k112) / k15;
+    let k115 = lb * k9 * k112;
+    let k116 = -(la * u1
+        * (-(k44 + u1 * k1 * k1 * k8 * k4) + u2 * k1 * k1 * k8 * k4 + k47 + k47
+            - (u2 * k1 * k1 * k7 * k0 + k50) + u1 * k1 * k1 * k7 * k0 - k45 - (k46 + k46)
+            + k51 + k51 - (k43 + k43) - k49)) - k19 * (k115 + k115);
+    let k117 = k116 / k18;
+    let k118 = lc * k9 * k112;
+    let k119 = (-((k118 + k118) * k22)
+        - la * u1
+            * (k62 + k61 - u1 * k1 * k4 + k66 + k60 + k65 + k67 + k64 - u3 * k3 * k0
+                + k58 + k57 + k63)) / k21;
+    let k120 = la * lb * m2 * k25 * k113;
+    let k121 = lb * lb * m2 * k11 * k113;
+    let k122 = k120 + k120 + k121 + k121;
+    let k123 = lb * m2 * k28 * k11 * k113;
+    let k124 = la * lb * m2 * k25 * k113 * k22;
+    let k125 = la * lb * m2 * k119 * k25 * k11;
+    let k126 = lb * lb * m2 * k11 * k113 * k22;
+    let k127 = (lb * lb * m2 * k119 * k11 * k11
+        - (lb * m2 * k28 * k114 * k11 + lb * m2 * k16 * k28 * k113) + k125 + k125
+        - (lb * lb * m2 * k16 * k19 * k113 + lb * lb * m2 * k16 * k117 * k11
+            + lb * lb * m2 * k114 * k11 * k19) + la * la * k119 * k23
+        - (la * lb * m2 * k114 * k25 * k19 + la * lb * m2 * k16 * k117 * k25) + k124
+        + k124 - k122 * k34 - la * k27 * k114 + k126 + k126) / k30;
+    let k128 = k1 * k7 * k3 * k0;
+    let k129 = k8 * k3 * k3 * k0;
+    let k130 = k7 * k3 * k3 * k4;
+    let k131 = k1 * k8 * k3 * k4;
+    let k132 = -(la * u1 * (k128 + k14 - k130 - k131 - k129) + la * k17) / k18;
+    let k133 = k8 * k7 * k3 * k0;
+    let k134 = k1 * k7 * k7 * k0;
+    let k135 = k1 * k8 * k7 * k4;
+    let k136 = k7 * k7 * k3 * k4;
+    let k137 = -(la * u1 * (k6 + k135 + k134 - k133 + k136) + la * k20) / k21;
+    let k138 = la * u1 * k26;
+    let k139 = k138 + k138;
+    let k140 = la * lb * m2 * k25 * k11 * k137;
+    let k141 = -(la * u1 * (k129 + k13 - k128 + k130 + k131)) / k18;
+    let k142 = -(la * u1 * (-k2 + k5)) / k21;
+    let k143 = lb * m2 * u2 * k26;
+    let k144 = k143 + k143;
+    let k145 = la * lb * m2 * k142 * k25 * k11;
+    let k146 = -(la * u1 * (k12 - k14)) / k18;
+    let k147 = -(la * u1 * (k133 + k2 - k134 - k135 - k136)) / k21;
+    let k148 = la * lb * m2 * k147 * k25 * k11;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 0.0;
+    out[3] = 1.0;
+    out[4] = 0.0;
+    out[5] = 0.0;
+    out[6] = 0.0;
+    out[7] = 0.0;
+    out[8] = 0.0;
+    out[9] = 0.0;
+    out[10] = 1.0;
+    out[11] = 0.0;
+    out[12] = 0.0;
+    out[13] = 0.0;
+    out[14] = 0.0;
+    out[15] = 0.0;
+    out[16] = 0.0;
+    out[17] = 1.0;
+    out[18] = (-(lb * lb * m2 * k39 * k19 - la * lb * m2 * u1 * u1 * k25 * k11 - k75
+        + la * lb * m2 * k25 * k55 + la * k69 + lb * m2 * k28 * k39
+        + lb * lb * m2 * k11 * k55) - k31 * k74) / k30;
+    out[19] = (-(lb * lb * m2 * k11 * k95 - la * lb * m2 * u2 * u2 * k25 + k75
+        + lb * m2 * k11 * k99 + lb * m2 * k28 * k92 + la * lb * m2 * k25 * k95
+        + lb * lb * m2 * k19 * k92) - k31 * k102) / k30;
+    out[20] = (-(k31 * k122)
+        - (lb * m2 * k28 * k113 + la * lb * m2 * k117 * k25 + lb * lb * m2 * k117 * k11
+            + lb * lb * m2 * k19 * k113)) / k30;
+    out[21] = -(la * lb * m2 * k132 * k25 + lb * lb * m2 * k132 * k11
+        - lb * m2 * k139 * k11) / k30;
+    out[22] = -(la * k144 + la * lb * m2 * k141 * k25 + lb * lb * m2 * k141 * k11) / k30;
+    out[23] = -(lb * lb * m2 * k146 * k11 + la * lb * m2 * k146 * k25) / k30;
+    out[24] = (la * lb * m2 * k39 * k25 * k19 - k76 + la * lb * m2 * k25 * k11 * k55
+        - (la * k11 * k69 + la * k39 * k27) + la * la * k23 * k55 - k74 * k32
+        - (-(la * lb * m2 * u1 * u1 * k25 * k11 * k11) + k77 + k77)) / k30;
+    out[25] = (-(k103 + k103 + lb * m2 * k11 * k11 * k99) - k102 * k32
+        + la * lb * m2 * k25 * k11 * k95 + k76 + la * la * k23 * k95
+        + la * lb * m2 * k25 * k19 * k92
+        - (-(la * lb * m2 * u2 * u2 * k25 * k11) + la * k27 * k92)) / k30;
+    out[26] = (-(k32 * k122) - (k123 + k123) + la * la * k117 * k23
+        + la * lb * m2 * k117 * k25 * k11 + la * lb * m2 * k25 * k19 * k113
+        - la * k27 * k113) / k30;
+    out[27] = (la * lb * m2 * k132 * k25 * k11 + lb * m2 * k139 * k11 * k11
+        + la * la * k132 * k23) / k30;
+    out[28] = (la * lb * m2 * k141 * k25 * k11 - la * k144 * k11 + la * la * k141 * k23)
+        / k30;
+    out[29] = (la * la * k146 * k23 + la * lb * m2 * k146 * k25 * k11) / k30;
+    out[30] = k84 / k30;
+    out[31] = k107 / k30;
+    out[32] = k127;
+    out[33] = (-(la * lb * m2 * k132 * k16 * k25) - lb * lb * m2 * k132 * k16 * k11
+        + k140 + k140 + la * la * k23 * k137 + lb * lb * m2 * k11 * k11 * k137
+        + lb * m2 * k139 * k16 * k11) / k30;
+    out[34] = (-(lb * lb * m2 * k141 * k16 * k11) - la * lb * m2 * k141 * k16 * k25
+        + lb * lb * m2 * k142 * k11 * k11 - la * k144 * k16 + la * la * k142 * k23 + k145
+        + k145) / k30;
+    out[35] = (-(la * lb * m2 * k146 * k16 * k25) + k148 + k148
+        + lb * lb * m2 * k147 * k11 * k11 + la * la * k147 * k23
+        - lb * lb * m2 * k146 * k16 * k11) / k30;
+    out[36] = -(la * k0);
+    out[37] = -(lb * k7);
+    out[38] = lc * k3;
+    out[39] = la * k4;
+    out[40] = lb * k8;
+    out[41] = -(lc * k1);
+    out[42] = (k85 + k86) / k10;
+    out[43] = (k108 - lb * k35 * k91 + k109) / k10;
+    out[44] = (-(lb * k35 * k112) - k86 - k109 - k108 - k85) / k10;
+    out[45] = (la * k1 * k0 - la * k3 * k4) / k10;
+    out[46] = (-(lb * k8 * k3) + lb * k1 * k7) / k10;
+    out[47] = 0.0;
+    out[48] = (k87 + k88) / k15;
+    out[49] = (-k87 - lc * k36 * k91 + k111 - k88 + k110) / k15;
+    out[50] = (-k110 - lc * k36 * k112 - k111) / k15;
+    out[51] = (-(la * k7 * k4) + la * k8 * k0) / k15;
+    out[52] = 0.0;
+    out[53] = (lc * k1 * k7 - lc * k8 * k3) / k15;
+}
+
+/// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
+/// the independent states `x` of [`STATES`] (`q_I`, then `u_I`).
+///
+/// The dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are
+/// eliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and
+/// `du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not
+/// finite differences).
+///
+/// # Preconditions
+/// `q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the
+/// result is the linearization of the motion on the constraint manifold through that point.
+///
+/// # Arguments
+/// - `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]
+/// - `a_matrix`: `A`, row `i` is the rate of state `i`
+/// - `b_matrix`: `B`, column `j` is input `j`
+///
+/// # Errors
+/// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
+/// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
+/// The Jacobian body costs 1376 operations before the elimination.
+#[allow(clippy::all)]
+pub fn linearize(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    a_matrix: &mut [[f64; N_STATES]; N_STATES],
+    b_matrix: &mut [[f64; NW]; N_STATES],
+) -> Result<(), EvalError> {
+    const NIQ: usize = NQ - N_POSITION_CONSTRAINTS;
+    let mut jac = [0.0; N_JACOBIAN];
+    linearize_jacobians(t, q, u, p, w, &mut jac);
+    check_finite(&jac, "linearize")?;
+    let mut dud = [[0.0; NX]; NU];
+    for i in 0..NU {
+        for k in 0..NX {
+            dud[i][k] = jac[O_U + i * NX + k];
+        }
+    }
+    let mut e = [[0.0; NIQ]; NQ];
+    for k in 0..NIQ {
+        e[INDEPENDENT_COORDINATES[k]][k] = 1.0;
+        if N_POSITION_CONSTRAINTS > 0 {
+            let mut gd = [[0.0; N_POSITION_CONSTRAINTS]; N_POSITION_CONSTRAINTS];
+            let mut col = [0.0; N_POSITION_CONSTRAINTS];
+            for r in 0..N_POSITION_CONSTRAINTS {
+                for c in 0..N_POSITION_CONSTRAINTS {
+                    gd[r][c] = jac[O_G + r * NQ + DEPENDENT_COORDINATES[c]];
+                }
+                col[r] = -jac[O_G + r * NQ + INDEPENDENT_COORDINATES[k]];
+            }
+            solve(&mut gd, &mut col)?;
+            for c in 0..N_POSITION_CONSTRAINTS {
+                e[DEPENDENT_COORDINATES[c]][k] = col[c];
+            }
+        }
+    }
+    let mut duq = [[0.0; NQ]; NU];
+    let mut duu = [[0.0; N_INDEPENDENT]; NU];
+    let mut duw = [[0.0; NW]; NU];
+    for s in 0..N_INDEPENDENT {
+        duu[s][s] = 1.0;
+    }
+    for r in 0..N_VELOCITY_CONSTRAINTS {
+        for k in 0..NQ {
+            duq[N_INDEPENDENT + r][k] = -jac[O_R + r * NX + k];
+        }
+        for s in 0..N_INDEPENDENT {
+            duu[N_INDEPENDENT + r][s] = -jac[O_R + r * NX + NQ + s];
+        }
+        for j in 0..NW {
+            duw[N_INDEPENDENT + r][j] = -jac[O_R + r * NX + NQ + NU + j];
+        }
+    }
+    let mut reduce = |row: usize, full: &[f64; NX]| {
+        for k in 0..NIQ {
+            let mut s = 0.0;
+            for i in 0..NQ {
+                let mut dfdq = full[i];
+                for j in 0..NU {
+                    dfdq += full[NQ + j] * duq[j][i];
+                }
+                s += dfdq * e[i][k];
+            }
+            a_matrix[row][k] = s;
+        }
+        for c in 0..N_INDEPENDENT {
+            let mut s = 0.0;
+            for j in 0..NU {
+                s += full[NQ + j] * duu[j][c];
+            }
+            a_matrix[row][NIQ + c] = s;
+        }
+        for c in 0..NW {
+            let mut s = full[NQ + NU + c];
+            for j in 0..NU {
+                s += full[NQ + j] * duw[j][c];
+            }
+            b_matrix[row][c] = s;
+        }
+    };
+    let mut full = [0.0; NX];
+    for k in 0..NIQ {
+        for m in 0..NX {
+            full[m] = jac[INDEPENDENT_COORDINATES[k] * NX + m];
+        }
+        reduce(k, &full);
+    }
+    for s in 0..N_INDEPENDENT {
+        reduce(NIQ + s, &dud[s]);
+    }
+    for row in a_matrix.iter() {
+        check_finite(row, "linearize")?;
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -383,6 +905,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -449,6 +977,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -558,5 +1092,64 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &STATES
+    }
+    fn linearize(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+        if a.len() != N_STATES * N_STATES {
+            return Err(EvalError::Dimension {
+                argument: "a",
+                expected: N_STATES * N_STATES,
+                found: a.len(),
+            });
+        }
+        if b.len() != N_STATES * NW {
+            return Err(EvalError::Dimension {
+                argument: "b",
+                expected: N_STATES * NW,
+                found: b.len(),
+            });
+        }
+        linearize(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            &mut am,
+            &mut bm,
+        )?;
+        for i in 0..N_STATES {
+            a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+            b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+        }
+        Ok(())
     }
 }

@@ -7,6 +7,7 @@
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u3";
@@ -346,6 +347,38 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    out[0] = -(la * ::libm::sin(q1));
+    out[1] = -(lb * ::libm::sin(q2));
+    out[2] = lc * ::libm::sin(q3);
+    out[3] = la * ::libm::cos(q1);
+    out[4] = lb * ::libm::cos(q2);
+    out[5] = -(lc * ::libm::cos(q3));
+    check_finite(out, "position_jacobian")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -381,6 +414,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -447,6 +486,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -552,6 +597,22 @@ impl crate::Model for Model {
             t,
             fixed(q, "q")?,
             fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -35,6 +35,8 @@ pub mod pendulum_cart_5;
 pub mod pendulum_cart_10;
 /// Cart with a 20-link pendulum.
 pub mod pendulum_cart_20;
+/// The Whipple bicycle of the Meijaard et al. (2007) benchmark (rolling wheels, 3D).
+pub mod whipple_bicycle;
 
 /// Every compiled-in model.
 pub const ALL: &[&dyn Model] = &[
@@ -53,6 +55,7 @@ pub const ALL: &[&dyn Model] = &[
     &pendulum_cart_5::Model,
     &pendulum_cart_10::Model,
     &pendulum_cart_20::Model,
+    &whipple_bicycle::Model,
 ];
 
 /// The partitions of the four-bar, for [`crate::Partitioned`].

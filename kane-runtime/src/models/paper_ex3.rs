@@ -7,6 +7,8 @@
 //   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
 //   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
+//   position_jacobian: 3 adds, 2 muls, 0 divs (5 total)
+//   linearize (Jacobians, before the elimination): 37 adds, 87 muls, 23 divs (147 total)
 
 /// Model name.
 pub const NAME: &str = "paper_ex3";
@@ -256,6 +258,294 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    let x = q[0];
+    let y = q[1];
+    let a = p[2];
+    let b = p[3];
+    let x0 = p[5];
+    let k0 = a * (x - x0);
+    let k1 = b * y;
+    out[0] = k0 + k0;
+    out[1] = k1 + k1;
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
+/// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
+
+/// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+pub const STATES: [&str; N_STATES] = ["x", "u1"];
+
+/// The coordinates the configuration constraints eliminate (indices into `q`).
+pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [1];
+
+/// The coordinates that are states of [`linearize`] (indices into `q`).
+pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0];
+const N_JACOBIAN: usize = 22;
+const NX: usize = 4;
+const O_U: usize = 8;
+const O_G: usize = 16;
+const O_R: usize = 18;
+
+#[allow(dead_code)]
+const O_T: usize = 22;
+
+/// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
+/// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+fn linearize_jacobians(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_JACOBIAN],
+) {
+    let x = q[0];
+    let y = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let m = p[0];
+    let K = p[1];
+    let a = p[2];
+    let b = p[3];
+    let x0 = p[5];
+    let k0 = a * (x - x0);
+    let k1 = b * y;
+    let k2 = -k0 / k1;
+    let k3 = x0 * u2 - x * u2 + y * u1;
+    let k4 = b * y * y;
+    let k5 = -(a * u1 * k3) / k4;
+    let k6 = m * (1.0 + k2 * k2);
+    let k7 = -(K * y * k2 + m * k5 * k2 + K * x) / k6;
+    let k8 = (-(K * x * k2) - K * y * k2 * k2 + m * k5) / k6;
+    let k9 = -a / k1;
+    let k10 = a * u1 * u2 / k4;
+    let k11 = k9 * k2;
+    let k12 = k11 + k11;
+    let k13 = K * k2;
+    let k14 = K * y * k9 * k2;
+    let k15 = -(b * k2) / k1;
+    let k16 = k1 + k1;
+    let k17 = (-(k5 * k16) - a * u1 * u1) / k4;
+    let k18 = k15 * k2;
+    let k19 = k18 + k18;
+    let k20 = K * y * k15 * k2;
+    let k21 = -(a * k3 + a * y * u1) / k4;
+    let k22 = -(a * u1 * (x0 - x)) / k4;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 1.0;
+    out[3] = 0.0;
+    out[4] = 0.0;
+    out[5] = 0.0;
+    out[6] = 0.0;
+    out[7] = 1.0;
+    out[8] = (-(K + m * k9 * k5 + m * k2 * k10 + K * y * k9) - m * k7 * k12) / k6;
+    out[9] = (-(k13 + K * y * k15 + m * k2 * k17 + m * k5 * k15) - m * k19 * k7) / k6;
+    out[10] = -(m * k2 * k21) / k6;
+    out[11] = -(m * k2 * k22) / k6;
+    out[12] = (m * k10 - m * k8 * k12 - (k14 + k14) - (k13 + K * x * k9)) / k6;
+    out[13] = (-(m * k8 * k19) - (k20 + k20 + K * k2 * k2) + m * k17 - K * x * k15) / k6;
+    out[14] = m * k21 / k6;
+    out[15] = m * k22 / k6;
+    out[16] = k0 + k0;
+    out[17] = k16;
+    out[18] = a * u1 / k1;
+    out[19] = (b * u2 - b * ((b * y * u2 + a * x * u1 - a * x0 * u1) / k1)) / k1;
+    out[20] = (-(a * x0) + a * x) / k1;
+    out[21] = k1 / k1;
+}
+
+/// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
+/// the independent states `x` of [`STATES`] (`q_I`, then `u_I`).
+///
+/// The dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are
+/// eliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and
+/// `du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not
+/// finite differences).
+///
+/// # Preconditions
+/// `q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the
+/// result is the linearization of the motion on the constraint manifold through that point.
+///
+/// # Arguments
+/// - `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]
+/// - `a_matrix`: `A`, row `i` is the rate of state `i`
+/// - `b_matrix`: `B`, column `j` is input `j`
+///
+/// # Errors
+/// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
+/// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
+/// The Jacobian body costs 147 operations before the elimination.
+#[allow(clippy::all)]
+pub fn linearize(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    a_matrix: &mut [[f64; N_STATES]; N_STATES],
+    b_matrix: &mut [[f64; NW]; N_STATES],
+) -> Result<(), EvalError> {
+    const NIQ: usize = NQ - N_POSITION_CONSTRAINTS;
+    let mut jac = [0.0; N_JACOBIAN];
+    linearize_jacobians(t, q, u, p, w, &mut jac);
+    check_finite(&jac, "linearize")?;
+    let mut dud = [[0.0; NX]; NU];
+    for i in 0..NU {
+        for k in 0..NX {
+            dud[i][k] = jac[O_U + i * NX + k];
+        }
+    }
+    let mut e = [[0.0; NIQ]; NQ];
+    for k in 0..NIQ {
+        e[INDEPENDENT_COORDINATES[k]][k] = 1.0;
+        if N_POSITION_CONSTRAINTS > 0 {
+            let mut gd = [[0.0; N_POSITION_CONSTRAINTS]; N_POSITION_CONSTRAINTS];
+            let mut col = [0.0; N_POSITION_CONSTRAINTS];
+            for r in 0..N_POSITION_CONSTRAINTS {
+                for c in 0..N_POSITION_CONSTRAINTS {
+                    gd[r][c] = jac[O_G + r * NQ + DEPENDENT_COORDINATES[c]];
+                }
+                col[r] = -jac[O_G + r * NQ + INDEPENDENT_COORDINATES[k]];
+            }
+            solve(&mut gd, &mut col)?;
+            for c in 0..N_POSITION_CONSTRAINTS {
+                e[DEPENDENT_COORDINATES[c]][k] = col[c];
+            }
+        }
+    }
+    let mut duq = [[0.0; NQ]; NU];
+    let mut duu = [[0.0; N_INDEPENDENT]; NU];
+    let mut duw = [[0.0; NW]; NU];
+    for s in 0..N_INDEPENDENT {
+        duu[s][s] = 1.0;
+    }
+    for r in 0..N_VELOCITY_CONSTRAINTS {
+        for k in 0..NQ {
+            duq[N_INDEPENDENT + r][k] = -jac[O_R + r * NX + k];
+        }
+        for s in 0..N_INDEPENDENT {
+            duu[N_INDEPENDENT + r][s] = -jac[O_R + r * NX + NQ + s];
+        }
+        for j in 0..NW {
+            duw[N_INDEPENDENT + r][j] = -jac[O_R + r * NX + NQ + NU + j];
+        }
+    }
+    let mut reduce = |row: usize, full: &[f64; NX]| {
+        for k in 0..NIQ {
+            let mut s = 0.0;
+            for i in 0..NQ {
+                let mut dfdq = full[i];
+                for j in 0..NU {
+                    dfdq += full[NQ + j] * duq[j][i];
+                }
+                s += dfdq * e[i][k];
+            }
+            a_matrix[row][k] = s;
+        }
+        for c in 0..N_INDEPENDENT {
+            let mut s = 0.0;
+            for j in 0..NU {
+                s += full[NQ + j] * duu[j][c];
+            }
+            a_matrix[row][NIQ + c] = s;
+        }
+        for c in 0..NW {
+            let mut s = full[NQ + NU + c];
+            for j in 0..NU {
+                s += full[NQ + j] * duw[j][c];
+            }
+            b_matrix[row][c] = s;
+        }
+    };
+    let mut full = [0.0; NX];
+    for k in 0..NIQ {
+        for m in 0..NX {
+            full[m] = jac[INDEPENDENT_COORDINATES[k] * NX + m];
+        }
+        reduce(k, &full);
+    }
+    for s in 0..N_INDEPENDENT {
+        reduce(NIQ + s, &dud[s]);
+    }
+    for row in a_matrix.iter() {
+        check_finite(row, "linearize")?;
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -291,6 +581,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [2, 3, 5];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -357,6 +653,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -466,5 +768,64 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &STATES
+    }
+    fn linearize(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+        if a.len() != N_STATES * N_STATES {
+            return Err(EvalError::Dimension {
+                argument: "a",
+                expected: N_STATES * N_STATES,
+                found: a.len(),
+            });
+        }
+        if b.len() != N_STATES * NW {
+            return Err(EvalError::Dimension {
+                argument: "b",
+                expected: N_STATES * NW,
+                found: b.len(),
+            });
+        }
+        linearize(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            &mut am,
+            &mut bm,
+        )?;
+        for i in 0..N_STATES {
+            a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+            b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+        }
+        Ok(())
     }
 }

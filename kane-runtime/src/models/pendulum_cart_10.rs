@@ -7,6 +7,7 @@
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_10";
@@ -359,34 +360,189 @@ pub fn linear_system(
     let k141 = ::libm::sin(k55);
     let k142 = ::libm::sin(k57);
     let k143 = ::libm::sin(k59);
-    let k144 = ::libm::sin(k61);
-    let k145 = ::libm::sin(k63);
-    let k146 = ::libm::sin(k65);
-    let k147 = ::libm::sin(k67);
-    let k148 = ::libm::sin(k69);
-    let k149 = ::libm::sin(k71);
-    let k150 = ::libm::sin(k73);
-    let k151 = ::libm::sin(k75);
-    let k152 = ::libm::sin(k77);
-    let k153 = ::libm::sin(k79);
-    let k154 = ::libm::sin(k81);
-    let k155 = ::libm::sin(k83);
-    let k156 = ::libm::sin(k85);
-    let k157 = ::libm::sin(k87);
-    let k158 = ::libm::sin(k89);
-    let k159 = ::libm::sin(k91);
-    let k160 = ::libm::sin(k93);
-    let k161 = ::libm::sin(k95);
-    let k162 = ::libm::sin(k97);
-    let k163 = ::libm::sin(k99);
-    let k164 = ::libm::sin(k101);
-    let k165 = ::libm::sin(k103);
-    let k166 = ::libm::sin(k105);
-    let k167 = ::libm::sin(k107);
-    let k168 = ::libm::sin(k109);
-    let k169 = ::libm::sin(k111);
-    let k170 = ::libm::sin(k113);
-    let k171 = ::libm::sin(k115);
+    let k144 = -(l2
+        * ((-(m3 * l1 * u1 * u1 * k127) + m8 * l7 * u7 * u7 * k140 + m9 * g * k118
+            + m9 * l9 * u9 * u9 * k142 + m10 * l3 * u3 * u3 * k136
+            + m9 * l6 * u6 * u6 * k139 + m9 * l8 * u8 * u8 * k141
+            + m9 * l3 * u3 * u3 * k136 + m5 * l3 * u3 * u3 * k136
+            + m7 * l5 * u5 * u5 * k138 + m7 * l6 * u6 * u6 * k139
+            - m6 * l1 * u1 * u1 * k127 + m10 * l10 * u10 * u10 * k143
+            - m9 * l1 * u1 * u1 * k127 + m5 * l5 * u5 * u5 * k138
+            + m9 * l5 * u5 * u5 * k138)
+            + (m7 * l7 * u7 * u7 * k140 + m10 * l9 * u9 * u9 * k142 + m6 * g * k118
+                + m3 * l3 * u3 * u3 * k136 + m8 * l4 * u4 * u4 * k137
+                + m9 * l7 * u7 * u7 * k140 + m6 * l3 * u3 * u3 * k136 + m8 * g * k118
+                + m6 * l5 * u5 * u5 * k138 - m8 * l1 * u1 * u1 * k127
+                + m7 * l4 * u4 * u4 * k137 + m7 * l3 * u3 * u3 * k136
+                - m5 * l1 * u1 * u1 * k127 - m10 * l1 * u1 * u1 * k127
+                + m6 * l6 * u6 * u6 * k139 + m3 * g * k118)
+            + (m5 * l4 * u4 * u4 * k137 + m10 * g * k118 - m7 * l1 * u1 * u1 * k127
+                - m4 * l1 * u1 * u1 * k127 + m5 * g * k118 + m10 * l6 * u6 * u6 * k139
+                + m8 * l6 * u6 * u6 * k139 + m8 * l8 * u8 * u8 * k141
+                + m10 * l7 * u7 * u7 * k140 + m8 * l3 * u3 * u3 * k136
+                + m4 * l3 * u3 * u3 * k136 + m4 * l4 * u4 * u4 * k137 + m7 * g * k118
+                - m2 * l1 * u1 * u1 * k127 + m6 * l4 * u4 * u4 * k137 + m2 * g * k118)
+            + (m9 * l4 * u4 * u4 * k137 + m10 * l4 * u4 * u4 * k137
+                + m8 * l5 * u5 * u5 * k138 + m10 * l5 * u5 * u5 * k138
+                + m10 * l8 * u8 * u8 * k141 + m4 * g * k118)));
+    let k145 = ::libm::sin(k61);
+    let k146 = ::libm::sin(k63);
+    let k147 = ::libm::sin(k65);
+    let k148 = ::libm::sin(k67);
+    let k149 = ::libm::sin(k69);
+    let k150 = ::libm::sin(k71);
+    let k151 = ::libm::sin(k73);
+    let k152 = -(l3
+        * ((-(m6 * l2 * u2 * u2 * k136) - m3 * l2 * u2 * u2 * k136 + m8 * g * k119
+            - m10 * l1 * u1 * u1 * k128 + m10 * g * k119 + m7 * g * k119
+            + m7 * l4 * u4 * u4 * k145 + m8 * l8 * u8 * u8 * k149
+            + m8 * l7 * u7 * u7 * k148 - m4 * l2 * u2 * u2 * k136
+            - m8 * l1 * u1 * u1 * k128 + m3 * g * k119 - m5 * l1 * u1 * u1 * k128
+            + m4 * g * k119 + m7 * l5 * u5 * u5 * k146 + m10 * l7 * u7 * u7 * k148)
+            + (m9 * l9 * u9 * u9 * k150 - m7 * l1 * u1 * u1 * k128
+                + m9 * l4 * u4 * u4 * k145 - m8 * l2 * u2 * u2 * k136
+                + m9 * l5 * u5 * u5 * k146 + m5 * l5 * u5 * u5 * k146
+                - m4 * l1 * u1 * u1 * k128 - m3 * l1 * u1 * u1 * k128
+                + m5 * l4 * u4 * u4 * k145 + m10 * l8 * u8 * u8 * k149
+                + m8 * l6 * u6 * u6 * k147 + m5 * g * k119 + m6 * l6 * u6 * u6 * k147
+                + m9 * l8 * u8 * u8 * k149 + m9 * l7 * u7 * u7 * k148 + m9 * g * k119)
+            + (-(m7 * l2 * u2 * u2 * k136) + m4 * l4 * u4 * u4 * k145
+                - m6 * l1 * u1 * u1 * k128 - m10 * l2 * u2 * u2 * k136
+                + m10 * l10 * u10 * u10 * k151 + m8 * l4 * u4 * u4 * k145 + m6 * g * k119
+                + m10 * l9 * u9 * u9 * k150 + m7 * l7 * u7 * u7 * k148
+                + m10 * l6 * u6 * u6 * k147 - m9 * l2 * u2 * u2 * k136
+                + m8 * l5 * u5 * u5 * k146 + m6 * l5 * u5 * u5 * k146
+                - m9 * l1 * u1 * u1 * k128 - m5 * l2 * u2 * u2 * k136
+                + m9 * l6 * u6 * u6 * k147)
+            + (m10 * l4 * u4 * u4 * k145 + m10 * l5 * u5 * u5 * k146
+                + m7 * l6 * u6 * u6 * k147 + m6 * l4 * u4 * u4 * k145)));
+    let k153 = ::libm::sin(k75);
+    let k154 = ::libm::sin(k77);
+    let k155 = ::libm::sin(k79);
+    let k156 = ::libm::sin(k81);
+    let k157 = ::libm::sin(k83);
+    let k158 = ::libm::sin(k85);
+    let k159 = -(l4
+        * ((-(m6 * l3 * u3 * u3 * k145) - m5 * l1 * u1 * u1 * k129
+            + m6 * l5 * u5 * u5 * k153 + m9 * l7 * u7 * u7 * k155
+            - m4 * l3 * u3 * u3 * k145 - m9 * l2 * u2 * u2 * k137
+            - m5 * l3 * u3 * u3 * k145 - m8 * l2 * u2 * u2 * k137
+            - m7 * l3 * u3 * u3 * k145 + m8 * l6 * u6 * u6 * k154
+            - m4 * l1 * u1 * u1 * k129 + m4 * g * k120 + m9 * l8 * u8 * u8 * k156
+            - m9 * l3 * u3 * u3 * k145 + m10 * l6 * u6 * u6 * k154
+            + m7 * l7 * u7 * u7 * k155)
+            + (m10 * l10 * u10 * u10 * k158 + m5 * g * k120 + m7 * l6 * u6 * u6 * k154
+                + m9 * g * k120 + m8 * l5 * u5 * u5 * k153 + m5 * l5 * u5 * u5 * k153
+                - m6 * l2 * u2 * u2 * k137 - m10 * l3 * u3 * u3 * k145
+                - m6 * l1 * u1 * u1 * k129 - m10 * l2 * u2 * u2 * k137
+                + m6 * l6 * u6 * u6 * k154 + m8 * l7 * u7 * u7 * k155
+                + m10 * l5 * u5 * u5 * k153 + m10 * l9 * u9 * u9 * k157 + m6 * g * k120
+                + m10 * g * k120)
+            + (m9 * l6 * u6 * u6 * k154 + m9 * l9 * u9 * u9 * k157 + m7 * g * k120
+                - m10 * l1 * u1 * u1 * k129 - m8 * l1 * u1 * u1 * k129
+                - m4 * l2 * u2 * u2 * k137 + m8 * l8 * u8 * u8 * k156
+                + m7 * l5 * u5 * u5 * k153 - m5 * l2 * u2 * u2 * k137
+                - m7 * l2 * u2 * u2 * k137 + m10 * l7 * u7 * u7 * k155
+                - m9 * l1 * u1 * u1 * k129 + m9 * l5 * u5 * u5 * k153 + m8 * g * k120
+                + m10 * l8 * u8 * u8 * k156 - m7 * l1 * u1 * u1 * k129)
+            + (-(m8 * l3 * u3 * u3 * k145))));
+    let k160 = ::libm::sin(k87);
+    let k161 = ::libm::sin(k89);
+    let k162 = ::libm::sin(k91);
+    let k163 = ::libm::sin(k93);
+    let k164 = ::libm::sin(k95);
+    let k165 = -(l5
+        * ((-(m9 * l2 * u2 * u2 * k138) - m5 * l1 * u1 * u1 * k130 + m10 * g * k121
+            - m10 * l4 * u4 * u4 * k153 + m8 * l7 * u7 * u7 * k161
+            - m7 * l4 * u4 * u4 * k153 + m6 * l6 * u6 * u6 * k160
+            + m7 * l6 * u6 * u6 * k160 - m10 * l1 * u1 * u1 * k130
+            - m9 * l1 * u1 * u1 * k130 + m9 * l9 * u9 * u9 * k163
+            + m9 * l6 * u6 * u6 * k160 - m6 * l3 * u3 * u3 * k146
+            - m7 * l2 * u2 * u2 * k138 - m8 * l1 * u1 * u1 * k130
+            - m8 * l4 * u4 * u4 * k153)
+            + (-(m10 * l3 * u3 * u3 * k146) + m9 * g * k121 - m6 * l4 * u4 * u4 * k153
+                + m7 * g * k121 - m6 * l2 * u2 * u2 * k138 - m8 * l2 * u2 * u2 * k138
+                - m8 * l3 * u3 * u3 * k146 + m9 * l7 * u7 * u7 * k161
+                + m8 * l8 * u8 * u8 * k162 - m7 * l1 * u1 * u1 * k130
+                - m7 * l3 * u3 * u3 * k146 + m6 * g * k121 + m5 * g * k121
+                + m10 * l8 * u8 * u8 * k162 - m5 * l4 * u4 * u4 * k153
+                + m7 * l7 * u7 * u7 * k161)
+            + (m10 * l7 * u7 * u7 * k161 - m6 * l1 * u1 * u1 * k130
+                + m8 * l6 * u6 * u6 * k160 - m9 * l3 * u3 * u3 * k146
+                - m5 * l3 * u3 * u3 * k146 + m8 * g * k121 - m5 * l2 * u2 * u2 * k138
+                + m10 * l9 * u9 * u9 * k163 - m9 * l4 * u4 * u4 * k153
+                - m10 * l2 * u2 * u2 * k138 + m10 * l10 * u10 * u10 * k164
+                + m9 * l8 * u8 * u8 * k162 + m10 * l6 * u6 * u6 * k160)));
+    let k166 = ::libm::sin(k97);
+    let k167 = ::libm::sin(k99);
+    let k168 = ::libm::sin(k101);
+    let k169 = ::libm::sin(k103);
+    let k170 = -(l6
+        * ((-(m7 * l3 * u3 * u3 * k147) - m6 * l1 * u1 * u1 * k131
+            + m9 * l9 * u9 * u9 * k168 - m7 * l2 * u2 * u2 * k139
+            - m8 * l2 * u2 * u2 * k139 + m8 * l8 * u8 * u8 * k167
+            - m10 * l2 * u2 * u2 * k139 - m6 * l5 * u5 * u5 * k160 + m9 * g * k122
+            - m9 * l3 * u3 * u3 * k147 - m9 * l1 * u1 * u1 * k131
+            - m8 * l4 * u4 * u4 * k154 + m10 * l9 * u9 * u9 * k168
+            - m8 * l1 * u1 * u1 * k131 - m6 * l3 * u3 * u3 * k147
+            + m8 * l7 * u7 * u7 * k166)
+            + (m6 * g * k122 + m7 * g * k122 - m6 * l4 * u4 * u4 * k154
+                - m10 * l4 * u4 * u4 * k154 + m10 * g * k122 + m9 * l8 * u8 * u8 * k167
+                + m7 * l7 * u7 * u7 * k166 - m10 * l3 * u3 * u3 * k147 + m8 * g * k122
+                - m9 * l5 * u5 * u5 * k160 - m8 * l5 * u5 * u5 * k160
+                - m10 * l5 * u5 * u5 * k160 - m6 * l2 * u2 * u2 * k139
+                - m9 * l2 * u2 * u2 * k139 + m10 * l7 * u7 * u7 * k166
+                - m10 * l1 * u1 * u1 * k131)
+            + (m10 * l8 * u8 * u8 * k167 - m7 * l1 * u1 * u1 * k131
+                - m9 * l4 * u4 * u4 * k154 - m8 * l3 * u3 * u3 * k147
+                + m9 * l7 * u7 * u7 * k166 - m7 * l4 * u4 * u4 * k154
+                + m10 * l10 * u10 * u10 * k169 - m7 * l5 * u5 * u5 * k160)));
+    let k171 = ::libm::sin(k105);
+    let k172 = ::libm::sin(k107);
+    let k173 = ::libm::sin(k109);
+    let k174 = -(l7
+        * ((-(m10 * l3 * u3 * u3 * k148) - m9 * l3 * u3 * u3 * k148
+            + m9 * l9 * u9 * u9 * k172 + m10 * l8 * u8 * u8 * k171
+            + m8 * l8 * u8 * u8 * k171 - m8 * l6 * u6 * u6 * k166
+            - m10 * l5 * u5 * u5 * k161 - m7 * l3 * u3 * u3 * k148
+            - m8 * l4 * u4 * u4 * k155 + m9 * g * k123 - m8 * l2 * u2 * u2 * k140
+            - m8 * l1 * u1 * u1 * k132 - m10 * l6 * u6 * u6 * k166
+            + m10 * l10 * u10 * u10 * k173 - m9 * l4 * u4 * u4 * k155
+            - m8 * l3 * u3 * u3 * k148)
+            + (-(m10 * l1 * u1 * u1 * k132) - m8 * l5 * u5 * u5 * k161
+                - m9 * l6 * u6 * u6 * k166 - m7 * l1 * u1 * u1 * k132
+                + m9 * l8 * u8 * u8 * k171 - m7 * l2 * u2 * u2 * k140
+                - m9 * l1 * u1 * u1 * k132 - m10 * l2 * u2 * u2 * k140
+                - m7 * l5 * u5 * u5 * k161 + m10 * l9 * u9 * u9 * k172
+                - m9 * l5 * u5 * u5 * k161 + m8 * g * k123 - m7 * l6 * u6 * u6 * k166
+                + m10 * g * k123 - m7 * l4 * u4 * u4 * k155 - m10 * l4 * u4 * u4 * k155)
+            + (-(m9 * l2 * u2 * u2 * k140) + m7 * g * k123)));
+    let k175 = ::libm::sin(k111);
+    let k176 = ::libm::sin(k113);
+    let k177 = -(l8
+        * ((-(m8 * l4 * u4 * u4 * k156) - m10 * l2 * u2 * u2 * k141
+            + m9 * l9 * u9 * u9 * k175 - m8 * l1 * u1 * u1 * k133 + m8 * g * k124
+            - m10 * l4 * u4 * u4 * k156 + m10 * g * k124 - m9 * l6 * u6 * u6 * k167
+            - m8 * l3 * u3 * u3 * k149 - m9 * l7 * u7 * u7 * k171
+            - m10 * l6 * u6 * u6 * k167 - m9 * l5 * u5 * u5 * k162
+            - m9 * l4 * u4 * u4 * k156 - m9 * l3 * u3 * u3 * k149
+            - m8 * l2 * u2 * u2 * k141 - m9 * l2 * u2 * u2 * k141)
+            + (-(m10 * l1 * u1 * u1 * k133) - m10 * l3 * u3 * u3 * k149
+                - m10 * l7 * u7 * u7 * k171 - m8 * l5 * u5 * u5 * k162
+                + m10 * l10 * u10 * u10 * k176 - m8 * l6 * u6 * u6 * k167 + m9 * g * k124
+                - m8 * l7 * u7 * u7 * k171 + m10 * l9 * u9 * u9 * k175
+                - m10 * l5 * u5 * u5 * k162 - m9 * l1 * u1 * u1 * k133)));
+    let k178 = ::libm::sin(k115);
+    let k179 = -(l9
+        * ((-(m10 * l1 * u1 * u1 * k134) + m10 * g * k125 - m10 * l4 * u4 * u4 * k157
+            - m9 * l8 * u8 * u8 * k175 - m10 * l7 * u7 * u7 * k172
+            - m9 * l2 * u2 * u2 * k142 - m10 * l8 * u8 * u8 * k175
+            + m10 * l10 * u10 * u10 * k178 - m10 * l5 * u5 * u5 * k163 + m9 * g * k125
+            - m10 * l2 * u2 * u2 * k142 - m9 * l6 * u6 * u6 * k168
+            - m9 * l7 * u7 * u7 * k172 - m9 * l3 * u3 * u3 * k150
+            - m10 * l3 * u3 * u3 * k150 - m9 * l1 * u1 * u1 * k134)
+            + (-(m9 * l5 * u5 * u5 * k163) - m10 * l6 * u6 * u6 * k168
+                - m9 * l4 * u4 * u4 * k157)));
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
     t_matrix[0][1] = k1;
     t_matrix[0][2] = k3;
@@ -508,258 +664,70 @@ pub fn linear_system(
     t_matrix[10][8] = k114;
     t_matrix[10][9] = k116;
     t_matrix[10][10] = m10 * l10 * l10;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k120 + m3 * l3 * u3 * u3 * k119
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k120 + m3 * l3 * u3 * u3 * k119
         + m2 * l1 * u1 * u1 * k117 + m6 * l3 * u3 * u3 * k119 + m1 * l1 * u1 * u1 * k117
         + m5 * l1 * u1 * u1 * k117 + m10 * l1 * u1 * u1 * k117 + m6 * l2 * u2 * u2 * k118
         + m5 * l4 * u4 * u4 * k120 + m7 * l3 * u3 * u3 * k119 + m10 * l6 * u6 * u6 * k122
         + m3 * l1 * u1 * u1 * k117 + m10 * l9 * u9 * u9 * k125 + m8 * l6 * u6 * u6 * k122
-        + m9 * l4 * u4 * u4 * k120 + m8 * l5 * u5 * u5 * k121 + m9 * l8 * u8 * u8 * k124
-        + m8 * l2 * u2 * u2 * k118 + m10 * l2 * u2 * u2 * k118 + m8 * l3 * u3 * u3 * k119
-        + m5 * l2 * u2 * u2 * k118 + m8 * l1 * u1 * u1 * k117 + m7 * l7 * u7 * u7 * k123
-        + m7 * l5 * u5 * u5 * k121 + m7 * l1 * u1 * u1 * k117 + m4 * l3 * u3 * u3 * k119
-        + m4 * l1 * u1 * u1 * k117 + m8 * l7 * u7 * u7 * k123 + m7 * l4 * u4 * u4 * k120
-        + m7 * l6 * u6 * u6 * k122 + m6 * l4 * u4 * u4 * k120 + m4 * l2 * u2 * u2 * k118
-        + m5 * l5 * u5 * u5 * k121 + m10 * l5 * u5 * u5 * k121
-        + m10 * l7 * u7 * u7 * k123 + m2 * l2 * u2 * u2 * k118 + m6 * l5 * u5 * u5 * k121
-        + m10 * l4 * u4 * u4 * k120 + m9 * l6 * u6 * u6 * k122 + m9 * l5 * u5 * u5 * k121
-        + m9 * l2 * u2 * u2 * k118 + m6 * l6 * u6 * u6 * k122 + m9 * l3 * u3 * u3 * k119
-        + m8 * l4 * u4 * u4 * k120 + m8 * l8 * u8 * u8 * k124 + m9 * l1 * u1 * u1 * k117
-        + m6 * l1 * u1 * u1 * k117 + m3 * l2 * u2 * u2 * k118 + m9 * l9 * u9 * u9 * k125
-        + m10 * l8 * u8 * u8 * k124 + m10 * l3 * u3 * u3 * k119
-        + m9 * l7 * u7 * u7 * k123 + m5 * l3 * u3 * u3 * k119
-        + m10 * l10 * u10 * u10 * k126 + m7 * l2 * u2 * u2 * k118;
+        + m9 * l4 * u4 * u4 * k120)
+        + (m8 * l5 * u5 * u5 * k121 + m9 * l8 * u8 * u8 * k124 + m8 * l2 * u2 * u2 * k118
+            + m10 * l2 * u2 * u2 * k118 + m8 * l3 * u3 * u3 * k119
+            + m5 * l2 * u2 * u2 * k118 + m8 * l1 * u1 * u1 * k117
+            + m7 * l7 * u7 * u7 * k123 + m7 * l5 * u5 * u5 * k121
+            + m7 * l1 * u1 * u1 * k117 + m4 * l3 * u3 * u3 * k119
+            + m4 * l1 * u1 * u1 * k117 + m8 * l7 * u7 * u7 * k123
+            + m7 * l4 * u4 * u4 * k120 + m7 * l6 * u6 * u6 * k122
+            + m6 * l4 * u4 * u4 * k120)
+        + (m4 * l2 * u2 * u2 * k118 + m5 * l5 * u5 * u5 * k121
+            + m10 * l5 * u5 * u5 * k121 + m10 * l7 * u7 * u7 * k123
+            + m2 * l2 * u2 * u2 * k118 + m6 * l5 * u5 * u5 * k121
+            + m10 * l4 * u4 * u4 * k120 + m9 * l6 * u6 * u6 * k122
+            + m9 * l5 * u5 * u5 * k121 + m9 * l2 * u2 * u2 * k118
+            + m6 * l6 * u6 * u6 * k122 + m9 * l3 * u3 * u3 * k119
+            + m8 * l4 * u4 * u4 * k120 + m8 * l8 * u8 * u8 * k124
+            + m9 * l1 * u1 * u1 * k117 + m6 * l1 * u1 * u1 * k117)
+        + (m3 * l2 * u2 * u2 * k118 + m9 * l9 * u9 * u9 * k125
+            + m10 * l8 * u8 * u8 * k124 + m10 * l3 * u3 * u3 * k119
+            + m9 * l7 * u7 * u7 * k123 + m5 * l3 * u3 * u3 * k119
+            + m10 * l10 * u10 * u10 * k126 + m7 * l2 * u2 * u2 * k118);
     rhs[1] = -(l1
-        * (m6 * g * k117 + m5 * l5 * u5 * u5 * k130 + m7 * l4 * u4 * u4 * k129
+        * ((m6 * g * k117 + m5 * l5 * u5 * u5 * k130 + m7 * l4 * u4 * u4 * k129
             + m5 * l4 * u4 * u4 * k129 + m9 * l7 * u7 * u7 * k132 + m1 * g * k117
             + m5 * l2 * u2 * u2 * k127 + m3 * l3 * u3 * u3 * k128
             + m5 * l3 * u3 * u3 * k128 + m7 * l6 * u6 * u6 * k131 + m8 * g * k117
             + m2 * g * k117 + m9 * l5 * u5 * u5 * k130 + m4 * l4 * u4 * u4 * k129
-            + m9 * l9 * u9 * u9 * k134 + m7 * l5 * u5 * u5 * k130
-            + m10 * l3 * u3 * u3 * k128 + m2 * l2 * u2 * u2 * k127
-            + m10 * l9 * u9 * u9 * k134 + m9 * l2 * u2 * u2 * k127
-            + m8 * l4 * u4 * u4 * k129 + m9 * l6 * u6 * u6 * k131
-            + m6 * l5 * u5 * u5 * k130 + m8 * l3 * u3 * u3 * k128
-            + m9 * l8 * u8 * u8 * k133 + m10 * l6 * u6 * u6 * k131
-            + m6 * l2 * u2 * u2 * k127 + m10 * l4 * u4 * u4 * k129
-            + m10 * l10 * u10 * u10 * k135 + m4 * l3 * u3 * u3 * k128
-            + m10 * l5 * u5 * u5 * k130 + m8 * l7 * u7 * u7 * k132 + m3 * g * k117
-            + m7 * g * k117 + m10 * l7 * u7 * u7 * k132 + m9 * g * k117
-            + m8 * l5 * u5 * u5 * k130 + m10 * g * k117 + m6 * l4 * u4 * u4 * k129
-            + m4 * g * k117 + m7 * l3 * u3 * u3 * k128 + m7 * l2 * u2 * u2 * k127
-            + m7 * l7 * u7 * u7 * k132 + m6 * l6 * u6 * u6 * k131
-            + m9 * l4 * u4 * u4 * k129 + m3 * l2 * u2 * u2 * k127
-            + m4 * l2 * u2 * u2 * k127 + m9 * l3 * u3 * u3 * k128
-            + m8 * l2 * u2 * u2 * k127 + m10 * l2 * u2 * u2 * k127
-            + m8 * l6 * u6 * u6 * k131 + m6 * l3 * u3 * u3 * k128
-            + m10 * l8 * u8 * u8 * k133 + m8 * l8 * u8 * u8 * k133 + m5 * g * k117));
-    rhs[2] = -(l2
-        * (-(m3 * l1 * u1 * u1 * k127) + m8 * l7 * u7 * u7 * k140 + m9 * g * k118
-            + m9 * l9 * u9 * u9 * k142 + m10 * l3 * u3 * u3 * k136
-            + m9 * l6 * u6 * u6 * k139 + m9 * l8 * u8 * u8 * k141
-            + m9 * l3 * u3 * u3 * k136 + m5 * l3 * u3 * u3 * k136
-            + m7 * l5 * u5 * u5 * k138 + m7 * l6 * u6 * u6 * k139
-            - m6 * l1 * u1 * u1 * k127 + m10 * l10 * u10 * u10 * k143
-            - m9 * l1 * u1 * u1 * k127 + m5 * l5 * u5 * u5 * k138
-            + m9 * l5 * u5 * u5 * k138 + m7 * l7 * u7 * u7 * k140
-            + m10 * l9 * u9 * u9 * k142 + m6 * g * k118 + m3 * l3 * u3 * u3 * k136
-            + m8 * l4 * u4 * u4 * k137 + m9 * l7 * u7 * u7 * k140
-            + m6 * l3 * u3 * u3 * k136 + m8 * g * k118 + m6 * l5 * u5 * u5 * k138
-            - m8 * l1 * u1 * u1 * k127 + m7 * l4 * u4 * u4 * k137
-            + m7 * l3 * u3 * u3 * k136 - m5 * l1 * u1 * u1 * k127
-            - m10 * l1 * u1 * u1 * k127 + m6 * l6 * u6 * u6 * k139 + m3 * g * k118
-            + m5 * l4 * u4 * u4 * k137 + m10 * g * k118 - m7 * l1 * u1 * u1 * k127
-            - m4 * l1 * u1 * u1 * k127 + m5 * g * k118 + m10 * l6 * u6 * u6 * k139
-            + m8 * l6 * u6 * u6 * k139 + m8 * l8 * u8 * u8 * k141
-            + m10 * l7 * u7 * u7 * k140 + m8 * l3 * u3 * u3 * k136
-            + m4 * l3 * u3 * u3 * k136 + m4 * l4 * u4 * u4 * k137 + m7 * g * k118
-            - m2 * l1 * u1 * u1 * k127 + m6 * l4 * u4 * u4 * k137 + m2 * g * k118
-            + m9 * l4 * u4 * u4 * k137 + m10 * l4 * u4 * u4 * k137
-            + m8 * l5 * u5 * u5 * k138 + m10 * l5 * u5 * u5 * k138
-            + m10 * l8 * u8 * u8 * k141 + m4 * g * k118));
-    rhs[3] = -(l3
-        * (-(m6 * l2 * u2 * u2 * k136) - m3 * l2 * u2 * u2 * k136 + m8 * g * k119
-            - m10 * l1 * u1 * u1 * k128 + m10 * g * k119 + m7 * g * k119
-            + m7 * l4 * u4 * u4 * k144 + m8 * l8 * u8 * u8 * k148
-            + m8 * l7 * u7 * u7 * k147 - m4 * l2 * u2 * u2 * k136
-            - m8 * l1 * u1 * u1 * k128 + m3 * g * k119 - m5 * l1 * u1 * u1 * k128
-            + m4 * g * k119 + m7 * l5 * u5 * u5 * k145 + m10 * l7 * u7 * u7 * k147
-            + m9 * l9 * u9 * u9 * k149 - m7 * l1 * u1 * u1 * k128
-            + m9 * l4 * u4 * u4 * k144 - m8 * l2 * u2 * u2 * k136
-            + m9 * l5 * u5 * u5 * k145 + m5 * l5 * u5 * u5 * k145
-            - m4 * l1 * u1 * u1 * k128 - m3 * l1 * u1 * u1 * k128
-            + m5 * l4 * u4 * u4 * k144 + m10 * l8 * u8 * u8 * k148
-            + m8 * l6 * u6 * u6 * k146 + m5 * g * k119 + m6 * l6 * u6 * u6 * k146
-            + m9 * l8 * u8 * u8 * k148 + m9 * l7 * u7 * u7 * k147 + m9 * g * k119
-            - m7 * l2 * u2 * u2 * k136 + m4 * l4 * u4 * u4 * k144
-            - m6 * l1 * u1 * u1 * k128 - m10 * l2 * u2 * u2 * k136
-            + m10 * l10 * u10 * u10 * k150 + m8 * l4 * u4 * u4 * k144 + m6 * g * k119
-            + m10 * l9 * u9 * u9 * k149 + m7 * l7 * u7 * u7 * k147
-            + m10 * l6 * u6 * u6 * k146 - m9 * l2 * u2 * u2 * k136
-            + m8 * l5 * u5 * u5 * k145 + m6 * l5 * u5 * u5 * k145
-            - m9 * l1 * u1 * u1 * k128 - m5 * l2 * u2 * u2 * k136
-            + m9 * l6 * u6 * u6 * k146 + m10 * l4 * u4 * u4 * k144
-            + m10 * l5 * u5 * u5 * k145 + m7 * l6 * u6 * u6 * k146
-            + m6 * l4 * u4 * u4 * k144));
-    rhs[4] = -(l4
-        * (-(m6 * l3 * u3 * u3 * k144) - m5 * l1 * u1 * u1 * k129
-            + m6 * l5 * u5 * u5 * k151 + m9 * l7 * u7 * u7 * k153
-            - m4 * l3 * u3 * u3 * k144 - m9 * l2 * u2 * u2 * k137
-            - m5 * l3 * u3 * u3 * k144 - m8 * l2 * u2 * u2 * k137
-            - m7 * l3 * u3 * u3 * k144 + m8 * l6 * u6 * u6 * k152
-            - m4 * l1 * u1 * u1 * k129 + m4 * g * k120 + m9 * l8 * u8 * u8 * k154
-            - m9 * l3 * u3 * u3 * k144 + m10 * l6 * u6 * u6 * k152
-            + m7 * l7 * u7 * u7 * k153 + m10 * l10 * u10 * u10 * k156 + m5 * g * k120
-            + m7 * l6 * u6 * u6 * k152 + m9 * g * k120 + m8 * l5 * u5 * u5 * k151
-            + m5 * l5 * u5 * u5 * k151 - m6 * l2 * u2 * u2 * k137
-            - m10 * l3 * u3 * u3 * k144 - m6 * l1 * u1 * u1 * k129
-            - m10 * l2 * u2 * u2 * k137 + m6 * l6 * u6 * u6 * k152
-            + m8 * l7 * u7 * u7 * k153 + m10 * l5 * u5 * u5 * k151
-            + m10 * l9 * u9 * u9 * k155 + m6 * g * k120 + m10 * g * k120
-            + m9 * l6 * u6 * u6 * k152 + m9 * l9 * u9 * u9 * k155 + m7 * g * k120
-            - m10 * l1 * u1 * u1 * k129 - m8 * l1 * u1 * u1 * k129
-            - m4 * l2 * u2 * u2 * k137 + m8 * l8 * u8 * u8 * k154
-            + m7 * l5 * u5 * u5 * k151 - m5 * l2 * u2 * u2 * k137
-            - m7 * l2 * u2 * u2 * k137 + m10 * l7 * u7 * u7 * k153
-            - m9 * l1 * u1 * u1 * k129 + m9 * l5 * u5 * u5 * k151 + m8 * g * k120
-            + m10 * l8 * u8 * u8 * k154 - m7 * l1 * u1 * u1 * k129
-            - m8 * l3 * u3 * u3 * k144));
-    rhs[5] = -(l5
-        * (-(m9 * l2 * u2 * u2 * k138) - m5 * l1 * u1 * u1 * k130 + m10 * g * k121
-            - m10 * l4 * u4 * u4 * k151 + m8 * l7 * u7 * u7 * k158
-            - m7 * l4 * u4 * u4 * k151 + m6 * l6 * u6 * u6 * k157
-            + m7 * l6 * u6 * u6 * k157 - m10 * l1 * u1 * u1 * k130
-            - m9 * l1 * u1 * u1 * k130 + m9 * l9 * u9 * u9 * k160
-            + m9 * l6 * u6 * u6 * k157 - m6 * l3 * u3 * u3 * k145
-            - m7 * l2 * u2 * u2 * k138 - m8 * l1 * u1 * u1 * k130
-            - m8 * l4 * u4 * u4 * k151 - m10 * l3 * u3 * u3 * k145 + m9 * g * k121
-            - m6 * l4 * u4 * u4 * k151 + m7 * g * k121 - m6 * l2 * u2 * u2 * k138
-            - m8 * l2 * u2 * u2 * k138 - m8 * l3 * u3 * u3 * k145
-            + m9 * l7 * u7 * u7 * k158 + m8 * l8 * u8 * u8 * k159
-            - m7 * l1 * u1 * u1 * k130 - m7 * l3 * u3 * u3 * k145 + m6 * g * k121
-            + m5 * g * k121 + m10 * l8 * u8 * u8 * k159 - m5 * l4 * u4 * u4 * k151
-            + m7 * l7 * u7 * u7 * k158 + m10 * l7 * u7 * u7 * k158
-            - m6 * l1 * u1 * u1 * k130 + m8 * l6 * u6 * u6 * k157
-            - m9 * l3 * u3 * u3 * k145 - m5 * l3 * u3 * u3 * k145 + m8 * g * k121
-            - m5 * l2 * u2 * u2 * k138 + m10 * l9 * u9 * u9 * k160
-            - m9 * l4 * u4 * u4 * k151 - m10 * l2 * u2 * u2 * k138
-            + m10 * l10 * u10 * u10 * k161 + m9 * l8 * u8 * u8 * k159
-            + m10 * l6 * u6 * u6 * k157));
-    rhs[6] = -(l6
-        * (-(m7 * l3 * u3 * u3 * k146) - m6 * l1 * u1 * u1 * k131
-            + m9 * l9 * u9 * u9 * k164 - m7 * l2 * u2 * u2 * k139
-            - m8 * l2 * u2 * u2 * k139 + m8 * l8 * u8 * u8 * k163
-            - m10 * l2 * u2 * u2 * k139 - m6 * l5 * u5 * u5 * k157 + m9 * g * k122
-            - m9 * l3 * u3 * u3 * k146 - m9 * l1 * u1 * u1 * k131
-            - m8 * l4 * u4 * u4 * k152 + m10 * l9 * u9 * u9 * k164
-            - m8 * l1 * u1 * u1 * k131 - m6 * l3 * u3 * u3 * k146
-            + m8 * l7 * u7 * u7 * k162 + m6 * g * k122 + m7 * g * k122
-            - m6 * l4 * u4 * u4 * k152 - m10 * l4 * u4 * u4 * k152 + m10 * g * k122
-            + m9 * l8 * u8 * u8 * k163 + m7 * l7 * u7 * u7 * k162
-            - m10 * l3 * u3 * u3 * k146 + m8 * g * k122 - m9 * l5 * u5 * u5 * k157
-            - m8 * l5 * u5 * u5 * k157 - m10 * l5 * u5 * u5 * k157
-            - m6 * l2 * u2 * u2 * k139 - m9 * l2 * u2 * u2 * k139
-            + m10 * l7 * u7 * u7 * k162 - m10 * l1 * u1 * u1 * k131
-            + m10 * l8 * u8 * u8 * k163 - m7 * l1 * u1 * u1 * k131
-            - m9 * l4 * u4 * u4 * k152 - m8 * l3 * u3 * u3 * k146
-            + m9 * l7 * u7 * u7 * k162 - m7 * l4 * u4 * u4 * k152
-            + m10 * l10 * u10 * u10 * k165 - m7 * l5 * u5 * u5 * k157));
-    rhs[7] = -(l7
-        * (-(m10 * l3 * u3 * u3 * k147) - m9 * l3 * u3 * u3 * k147
-            + m9 * l9 * u9 * u9 * k167 + m10 * l8 * u8 * u8 * k166
-            + m8 * l8 * u8 * u8 * k166 - m8 * l6 * u6 * u6 * k162
-            - m10 * l5 * u5 * u5 * k158 - m7 * l3 * u3 * u3 * k147
-            - m8 * l4 * u4 * u4 * k153 + m9 * g * k123 - m8 * l2 * u2 * u2 * k140
-            - m8 * l1 * u1 * u1 * k132 - m10 * l6 * u6 * u6 * k162
-            + m10 * l10 * u10 * u10 * k168 - m9 * l4 * u4 * u4 * k153
-            - m8 * l3 * u3 * u3 * k147 - m10 * l1 * u1 * u1 * k132
-            - m8 * l5 * u5 * u5 * k158 - m9 * l6 * u6 * u6 * k162
-            - m7 * l1 * u1 * u1 * k132 + m9 * l8 * u8 * u8 * k166
-            - m7 * l2 * u2 * u2 * k140 - m9 * l1 * u1 * u1 * k132
-            - m10 * l2 * u2 * u2 * k140 - m7 * l5 * u5 * u5 * k158
-            + m10 * l9 * u9 * u9 * k167 - m9 * l5 * u5 * u5 * k158 + m8 * g * k123
-            - m7 * l6 * u6 * u6 * k162 + m10 * g * k123 - m7 * l4 * u4 * u4 * k153
-            - m10 * l4 * u4 * u4 * k153 - m9 * l2 * u2 * u2 * k140 + m7 * g * k123));
-    rhs[8] = -(l8
-        * (-(m8 * l4 * u4 * u4 * k154) - m10 * l2 * u2 * u2 * k141
-            + m9 * l9 * u9 * u9 * k169 - m8 * l1 * u1 * u1 * k133 + m8 * g * k124
-            - m10 * l4 * u4 * u4 * k154 + m10 * g * k124 - m9 * l6 * u6 * u6 * k163
-            - m8 * l3 * u3 * u3 * k148 - m9 * l7 * u7 * u7 * k166
-            - m10 * l6 * u6 * u6 * k163 - m9 * l5 * u5 * u5 * k159
-            - m9 * l4 * u4 * u4 * k154 - m9 * l3 * u3 * u3 * k148
-            - m8 * l2 * u2 * u2 * k141 - m9 * l2 * u2 * u2 * k141
-            - m10 * l1 * u1 * u1 * k133 - m10 * l3 * u3 * u3 * k148
-            - m10 * l7 * u7 * u7 * k166 - m8 * l5 * u5 * u5 * k159
-            + m10 * l10 * u10 * u10 * k170 - m8 * l6 * u6 * u6 * k163 + m9 * g * k124
-            - m8 * l7 * u7 * u7 * k166 + m10 * l9 * u9 * u9 * k169
-            - m10 * l5 * u5 * u5 * k159 - m9 * l1 * u1 * u1 * k133));
-    rhs[9] = -(l9
-        * (-(m10 * l1 * u1 * u1 * k134) + m10 * g * k125 - m10 * l4 * u4 * u4 * k155
-            - m9 * l8 * u8 * u8 * k169 - m10 * l7 * u7 * u7 * k167
-            - m9 * l2 * u2 * u2 * k142 - m10 * l8 * u8 * u8 * k169
-            + m10 * l10 * u10 * u10 * k171 - m10 * l5 * u5 * u5 * k160 + m9 * g * k125
-            - m10 * l2 * u2 * u2 * k142 - m9 * l6 * u6 * u6 * k164
-            - m9 * l7 * u7 * u7 * k167 - m9 * l3 * u3 * u3 * k149
-            - m10 * l3 * u3 * u3 * k149 - m9 * l1 * u1 * u1 * k134
-            - m9 * l5 * u5 * u5 * k160 - m10 * l6 * u6 * u6 * k164
-            - m9 * l4 * u4 * u4 * k155));
+            + m9 * l9 * u9 * u9 * k134 + m7 * l5 * u5 * u5 * k130)
+            + (m10 * l3 * u3 * u3 * k128 + m2 * l2 * u2 * u2 * k127
+                + m10 * l9 * u9 * u9 * k134 + m9 * l2 * u2 * u2 * k127
+                + m8 * l4 * u4 * u4 * k129 + m9 * l6 * u6 * u6 * k131
+                + m6 * l5 * u5 * u5 * k130 + m8 * l3 * u3 * u3 * k128
+                + m9 * l8 * u8 * u8 * k133 + m10 * l6 * u6 * u6 * k131
+                + m6 * l2 * u2 * u2 * k127 + m10 * l4 * u4 * u4 * k129
+                + m10 * l10 * u10 * u10 * k135 + m4 * l3 * u3 * u3 * k128
+                + m10 * l5 * u5 * u5 * k130 + m8 * l7 * u7 * u7 * k132)
+            + (m3 * g * k117 + m7 * g * k117 + m10 * l7 * u7 * u7 * k132 + m9 * g * k117
+                + m8 * l5 * u5 * u5 * k130 + m10 * g * k117 + m6 * l4 * u4 * u4 * k129
+                + m4 * g * k117 + m7 * l3 * u3 * u3 * k128 + m7 * l2 * u2 * u2 * k127
+                + m7 * l7 * u7 * u7 * k132 + m6 * l6 * u6 * u6 * k131
+                + m9 * l4 * u4 * u4 * k129 + m3 * l2 * u2 * u2 * k127
+                + m4 * l2 * u2 * u2 * k127 + m9 * l3 * u3 * u3 * k128)
+            + (m8 * l2 * u2 * u2 * k127 + m10 * l2 * u2 * u2 * k127
+                + m8 * l6 * u6 * u6 * k131 + m6 * l3 * u3 * u3 * k128
+                + m10 * l8 * u8 * u8 * k133 + m8 * l8 * u8 * u8 * k133
+                + m5 * g * k117)));
+    rhs[2] = k144;
+    rhs[3] = k152;
+    rhs[4] = k159;
+    rhs[5] = k165;
+    rhs[6] = k170;
+    rhs[7] = k174;
+    rhs[8] = k177;
+    rhs[9] = k179;
     rhs[10] = -(m10 * l10
-        * (-(l3 * u3 * u3 * k150) - l5 * u5 * u5 * k161 - l6 * u6 * u6 * k165
-            - l7 * u7 * u7 * k168 - l9 * u9 * u9 * k171 - l8 * u8 * u8 * k170
-            - l1 * u1 * u1 * k135 + g * k126 - l4 * u4 * u4 * k156
+        * (-(l3 * u3 * u3 * k151) - l5 * u5 * u5 * k164 - l6 * u6 * u6 * k169
+            - l7 * u7 * u7 * k173 - l9 * u9 * u9 * k178 - l8 * u8 * u8 * k176
+            - l1 * u1 * u1 * k135 + g * k126 - l4 * u4 * u4 * k158
             - l2 * u2 * u2 * k143));
-}
-
-/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-#[allow(clippy::all)]
-fn solve<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let abs = |x: f64| if x < 0.0 { -x } else { x };
-    let mut scale: f64 = 0.0;
-    for row in a.iter() {
-        for x in row.iter() {
-            if !(abs(*x) <= scale) {
-                scale = abs(*x);
-            }
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    for k in 0..N {
-        let mut piv = k;
-        for i in (k + 1)..N {
-            if abs(a[i][k]) > abs(a[piv][k]) {
-                piv = i;
-            }
-        }
-        if !(abs(a[piv][k]) > tiny) {
-            return Err(EvalError::Singular { pivot: k });
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in (k + 1)..N {
-            let f = a[i][k] / a[k][k];
-            for j in (k + 1)..N {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * b[j];
-        }
-        b[k] = s / a[k][k];
-    }
-    Ok(())
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
@@ -907,6 +875,79 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -944,6 +985,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -1010,6 +1057,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -1115,6 +1168,22 @@ impl crate::Model for Model {
             t,
             fixed(q, "q")?,
             fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

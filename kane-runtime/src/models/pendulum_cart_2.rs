@@ -7,6 +7,8 @@
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   linearize (Jacobians, before the elimination): 100 adds, 325 muls, 25 divs, 3 cos, 3 sin (456 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_2";
@@ -248,6 +250,355 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
+/// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
+
+/// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+pub const STATES: [&str; N_STATES] = ["q0", "q1", "q2", "u0", "u1", "u2"];
+
+/// The coordinates the configuration constraints eliminate (indices into `q`).
+pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
+
+/// The coordinates that are states of [`linearize`] (indices into `q`).
+pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0, 1, 2];
+const N_JACOBIAN: usize = 42;
+const NX: usize = 7;
+const O_U: usize = 21;
+const O_G: usize = 42;
+const O_R: usize = 42;
+
+#[allow(dead_code)]
+const O_T: usize = 42;
+
+/// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
+/// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+fn linearize_jacobians(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_JACOBIAN],
+) {
+    let q1 = q[1];
+    let q2 = q[2];
+    let u1 = u[1];
+    let u2 = u[2];
+    let m0 = p[0];
+    let m1 = p[1];
+    let m2 = p[2];
+    let l1 = p[3];
+    let l2 = p[4];
+    let g = p[5];
+    let F = w[0];
+    let k0 = m0 + m1 + m2;
+    let k1 = m1 + m2;
+    let k2 = ::libm::sin(q1);
+    let k3 = ::libm::sin(q2);
+    let k4 = q1 - q2;
+    let k5 = ::libm::cos(k4);
+    let k6 = ::libm::cos(q1);
+    let k7 = ::libm::cos(q2);
+    let k8 = F + m2 * l1 * u1 * u1 * k6 + m1 * l1 * u1 * u1 * k6
+        + m2 * l2 * u2 * u2 * k7;
+    let k9 = ::libm::sin(k4);
+    let k10 = -(l1 * k2 * k1) / k0;
+    let k11 = -(l1 * l1 * k1) - l1 * k10 * k2 * k1;
+    let k12 = -k11;
+    let k13 = -(m2 * l1 * l2 * k5);
+    let k14 = -(m2 * l2 * k10 * k3) + k13;
+    let k15 = k10 * k8 + l1 * (m1 * g * k6 + m2 * g * k6 + m2 * l2 * u2 * u2 * k9);
+    let k16 = -(m2 * l2 * k3) / k0;
+    let k17 = -(-(l1 * k16 * k2 * k1) + k13) / k12;
+    let k18 = -(m2 * l2 * l2) - k17 * k14 - m2 * l2 * k3 * k16;
+    let k19 = -k18;
+    let k20 = -(k15 * k17) + m2 * l2 * (-(l1 * u1 * u1 * k9) + g * k7) + k16 * k8;
+    let k21 = k0 * k11 * k18;
+    let k22 = (k11 * k8 * k18 + m2 * l2 * k3 * k20 * k11 - l1 * k2 * k20 * k1 * k14
+        + l1 * k2 * k1 * k15 * k18) / k21;
+    let k23 = k11 * k18;
+    let k24 = (-(k20 * k14) + k15 * k18) / k23;
+    let k25 = -k20 / k19;
+    let k26 = m2 * l1 * l2 * k9;
+    let k27 = -k26;
+    let k28 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
+    let k29 = -(l1 * k1 * k6) / k0;
+    let k30 = l1 * k10 * k1 * k6 + l1 * k29 * k2 * k1;
+    let k31 = k26 - m2 * l2 * k29 * k3;
+    let k32 = k10 * k28 + k29 * k8
+        + l1 * (-(m2 * g * k2) + m2 * l2 * u2 * u2 * k5 - m1 * g * k2);
+    let k33 = (-(k17 * k30) - (k26 - l1 * k16 * k1 * k6)) / k12;
+    let k34 = k17 * k31 + k33 * k14;
+    let k35 = -(m2 * l1 * l2 * u1 * u1 * k5) + k16 * k28 - (k32 * k17 + k33 * k15);
+    let k36 = -(m2 * l2 * k7 * k10) + k27;
+    let k37 = -(m2 * l1 * l2 * u2 * u2 * k5) - m2 * l2 * u2 * u2 * k10 * k3;
+    let k38 = -(m2 * l2 * k7) / k0;
+    let k39 = -(-(l1 * k2 * k38 * k1) + k27) / k12;
+    let k40 = -(k39 * k14 + k36 * k17) - (m2 * l2 * k3 * k38 + m2 * l2 * k7 * k16);
+    let k41 = k38 * k8 + m2 * l2 * (l1 * u1 * u1 * k5 - g * k3) - (k17 * k37 + k39 * k15)
+        - m2 * l2 * u2 * u2 * k3 * k16;
+    let k42 = m1 * l1 * u1 * k6;
+    let k43 = m2 * l1 * u1 * k6;
+    let k44 = k43 + k43 + k42 + k42;
+    let k45 = l1 * u1 * k9;
+    let k46 = -(m2 * l2 * (k45 + k45)) + k16 * k44 - k10 * k17 * k44;
+    let k47 = m2 * l2 * u2 * k7;
+    let k48 = k47 + k47;
+    let k49 = m2 * l2 * u2 * k9;
+    let k50 = k10 * k48 + l1 * (k49 + k49);
+    let k51 = k16 * k48 - k50 * k17;
+    let k52 = k16 - k10 * k17;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 0.0;
+    out[3] = 1.0;
+    out[4] = 0.0;
+    out[5] = 0.0;
+    out[6] = 0.0;
+    out[7] = 0.0;
+    out[8] = 0.0;
+    out[9] = 0.0;
+    out[10] = 0.0;
+    out[11] = 1.0;
+    out[12] = 0.0;
+    out[13] = 0.0;
+    out[14] = 0.0;
+    out[15] = 0.0;
+    out[16] = 0.0;
+    out[17] = 0.0;
+    out[18] = 0.0;
+    out[19] = 1.0;
+    out[20] = 0.0;
+    out[21] = 0.0;
+    out[22] = (-(m2 * l2 * k3 * k20 * k30) + l1 * k32 * k2 * k1 * k18
+        + m2 * l2 * k3 * k35 * k11 - k8 * k18 * k30
+        - k22 * (-(k0 * k18 * k30) - k34 * k0 * k11) + k11 * k18 * k28 - k34 * k11 * k8
+        - (l1 * k35 * k2 * k1 * k14 + l1 * k20 * k1 * k14 * k6
+            + l1 * k2 * k20 * k1 * k31) - l1 * k34 * k2 * k1 * k15
+        + l1 * k1 * k15 * k18 * k6) / k21;
+    out[23] = (-(k22 * k0 * k11 * k40) + l1 * k2 * k1 * k18 * k37 + k11 * k8 * k40
+        + m2 * l2 * k41 * k3 * k11
+        - (l1 * k2 * k20 * k1 * k36 + l1 * k41 * k2 * k1 * k14)
+        + l1 * k2 * k1 * k15 * k40 + m2 * l2 * k7 * k20 * k11
+        - m2 * l2 * u2 * u2 * k3 * k11 * k18) / k21;
+    out[24] = 0.0;
+    out[25] = (k11 * k18 * k44 + l1 * k10 * k2 * k1 * k18 * k44
+        + m2 * l2 * k46 * k3 * k11 - l1 * k46 * k2 * k1 * k14) / k21;
+    out[26] = (l1 * k50 * k2 * k1 * k18 - l1 * k51 * k2 * k1 * k14 + k11 * k18 * k48
+        + m2 * l2 * k51 * k3 * k11) / k21;
+    out[27] = (k23 - l1 * k2 * k1 * k52 * k14 + m2 * l2 * k3 * k11 * k52
+        + l1 * k10 * k2 * k1 * k18) / k21;
+    out[28] = 0.0;
+    out[29] = (-(k34 * k15) - (k20 * k31 + k35 * k14) - k24 * (-(k34 * k11) - k18 * k30)
+        + k32 * k18) / k23;
+    out[30] = (-(k24 * k11 * k40) + k18 * k37 + k15 * k40 - (k41 * k14 + k20 * k36))
+        / k23;
+    out[31] = 0.0;
+    out[32] = (-(k46 * k14) + k10 * k18 * k44) / k23;
+    out[33] = (k50 * k18 - k51 * k14) / k23;
+    out[34] = (-(k52 * k14) + k10 * k18) / k23;
+    out[35] = 0.0;
+    out[36] = (-(k25 * k34) - k35) / k19;
+    out[37] = (-k41 + k25 * k40) / k19;
+    out[38] = 0.0;
+    out[39] = -k46 / k19;
+    out[40] = -k51 / k19;
+    out[41] = -k52 / k19;
+}
+
+/// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
+/// the independent states `x` of [`STATES`] (`q_I`, then `u_I`).
+///
+/// The dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are
+/// eliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and
+/// `du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not
+/// finite differences).
+///
+/// # Preconditions
+/// `q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the
+/// result is the linearization of the motion on the constraint manifold through that point.
+///
+/// # Arguments
+/// - `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]
+/// - `a_matrix`: `A`, row `i` is the rate of state `i`
+/// - `b_matrix`: `B`, column `j` is input `j`
+///
+/// # Errors
+/// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
+/// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
+/// The Jacobian body costs 456 operations before the elimination.
+#[allow(clippy::all)]
+pub fn linearize(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    a_matrix: &mut [[f64; N_STATES]; N_STATES],
+    b_matrix: &mut [[f64; NW]; N_STATES],
+) -> Result<(), EvalError> {
+    const NIQ: usize = NQ - N_POSITION_CONSTRAINTS;
+    let mut jac = [0.0; N_JACOBIAN];
+    linearize_jacobians(t, q, u, p, w, &mut jac);
+    check_finite(&jac, "linearize")?;
+    let mut dud = [[0.0; NX]; NU];
+    for i in 0..NU {
+        for k in 0..NX {
+            dud[i][k] = jac[O_U + i * NX + k];
+        }
+    }
+    let mut e = [[0.0; NIQ]; NQ];
+    for k in 0..NIQ {
+        e[INDEPENDENT_COORDINATES[k]][k] = 1.0;
+        if N_POSITION_CONSTRAINTS > 0 {
+            let mut gd = [[0.0; N_POSITION_CONSTRAINTS]; N_POSITION_CONSTRAINTS];
+            let mut col = [0.0; N_POSITION_CONSTRAINTS];
+            for r in 0..N_POSITION_CONSTRAINTS {
+                for c in 0..N_POSITION_CONSTRAINTS {
+                    gd[r][c] = jac[O_G + r * NQ + DEPENDENT_COORDINATES[c]];
+                }
+                col[r] = -jac[O_G + r * NQ + INDEPENDENT_COORDINATES[k]];
+            }
+            solve(&mut gd, &mut col)?;
+            for c in 0..N_POSITION_CONSTRAINTS {
+                e[DEPENDENT_COORDINATES[c]][k] = col[c];
+            }
+        }
+    }
+    let mut duq = [[0.0; NQ]; NU];
+    let mut duu = [[0.0; N_INDEPENDENT]; NU];
+    let mut duw = [[0.0; NW]; NU];
+    for s in 0..N_INDEPENDENT {
+        duu[s][s] = 1.0;
+    }
+    for r in 0..N_VELOCITY_CONSTRAINTS {
+        for k in 0..NQ {
+            duq[N_INDEPENDENT + r][k] = -jac[O_R + r * NX + k];
+        }
+        for s in 0..N_INDEPENDENT {
+            duu[N_INDEPENDENT + r][s] = -jac[O_R + r * NX + NQ + s];
+        }
+        for j in 0..NW {
+            duw[N_INDEPENDENT + r][j] = -jac[O_R + r * NX + NQ + NU + j];
+        }
+    }
+    let mut reduce = |row: usize, full: &[f64; NX]| {
+        for k in 0..NIQ {
+            let mut s = 0.0;
+            for i in 0..NQ {
+                let mut dfdq = full[i];
+                for j in 0..NU {
+                    dfdq += full[NQ + j] * duq[j][i];
+                }
+                s += dfdq * e[i][k];
+            }
+            a_matrix[row][k] = s;
+        }
+        for c in 0..N_INDEPENDENT {
+            let mut s = 0.0;
+            for j in 0..NU {
+                s += full[NQ + j] * duu[j][c];
+            }
+            a_matrix[row][NIQ + c] = s;
+        }
+        for c in 0..NW {
+            let mut s = full[NQ + NU + c];
+            for j in 0..NU {
+                s += full[NQ + j] * duw[j][c];
+            }
+            b_matrix[row][c] = s;
+        }
+    };
+    let mut full = [0.0; NX];
+    for k in 0..NIQ {
+        for m in 0..NX {
+            full[m] = jac[INDEPENDENT_COORDINATES[k] * NX + m];
+        }
+        reduce(k, &full);
+    }
+    for s in 0..N_INDEPENDENT {
+        reduce(NIQ + s, &dud[s]);
+    }
+    for row in a_matrix.iter() {
+        check_finite(row, "linearize")?;
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -283,6 +634,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -349,6 +706,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -458,5 +821,64 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &STATES
+    }
+    fn linearize(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+        if a.len() != N_STATES * N_STATES {
+            return Err(EvalError::Dimension {
+                argument: "a",
+                expected: N_STATES * N_STATES,
+                found: a.len(),
+            });
+        }
+        if b.len() != N_STATES * NW {
+            return Err(EvalError::Dimension {
+                argument: "b",
+                expected: N_STATES * NW,
+                found: b.len(),
+            });
+        }
+        linearize(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            &mut am,
+            &mut bm,
+        )?;
+        for i in 0..N_STATES {
+            a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+            b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+        }
+        Ok(())
     }
 }

@@ -7,6 +7,7 @@
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_20";
@@ -325,17 +326,17 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-        + m15 + m16 + m17 + m18 + m19 + m20;
+    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16) + (m17 + m18 + m19 + m20);
     let k1 = -(l1 * ::libm::sin(q1) * k0);
-    let k2 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-        + m16 + m17 + m18 + m19 + m20;
+    let k2 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17) + (m18 + m19 + m20);
     let k3 = -(l2 * ::libm::sin(q2) * k2);
-    let k4 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-        + m17 + m18 + m19 + m20;
+    let k4 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18) + (m19 + m20);
     let k5 = -(l3 * k4 * ::libm::sin(q3));
-    let k6 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-        + m18 + m19 + m20;
+    let k6 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18 + m19) + (m20);
     let k7 = -(l4 * k6 * ::libm::sin(q4));
     let k8 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19 + m20;
@@ -826,161 +827,1487 @@ pub fn linear_system(
     let k491 = ::libm::sin(k123);
     let k492 = ::libm::sin(k125);
     let k493 = ::libm::sin(k127);
-    let k494 = ::libm::sin(k163);
-    let k495 = ::libm::sin(k131);
-    let k496 = ::libm::sin(k133);
-    let k497 = ::libm::sin(k135);
-    let k498 = ::libm::sin(k137);
-    let k499 = ::libm::sin(k139);
-    let k500 = ::libm::sin(k141);
-    let k501 = ::libm::sin(k143);
-    let k502 = ::libm::sin(k145);
-    let k503 = ::libm::sin(k147);
-    let k504 = ::libm::sin(k149);
-    let k505 = ::libm::sin(k151);
-    let k506 = ::libm::sin(k153);
-    let k507 = ::libm::sin(k155);
-    let k508 = ::libm::sin(k157);
-    let k509 = ::libm::sin(k159);
-    let k510 = ::libm::sin(k161);
-    let k511 = ::libm::sin(k195);
-    let k512 = ::libm::sin(k165);
-    let k513 = ::libm::sin(k167);
-    let k514 = ::libm::sin(k169);
-    let k515 = ::libm::sin(k171);
-    let k516 = ::libm::sin(k173);
-    let k517 = ::libm::sin(k175);
-    let k518 = ::libm::sin(k177);
-    let k519 = ::libm::sin(k179);
-    let k520 = ::libm::sin(k181);
-    let k521 = ::libm::sin(k183);
-    let k522 = ::libm::sin(k185);
-    let k523 = ::libm::sin(k187);
-    let k524 = ::libm::sin(k189);
-    let k525 = ::libm::sin(k191);
-    let k526 = ::libm::sin(k193);
-    let k527 = ::libm::sin(k225);
-    let k528 = ::libm::sin(k197);
-    let k529 = ::libm::sin(k199);
-    let k530 = ::libm::sin(k201);
-    let k531 = ::libm::sin(k203);
-    let k532 = ::libm::sin(k205);
-    let k533 = ::libm::sin(k207);
-    let k534 = ::libm::sin(k209);
-    let k535 = ::libm::sin(k211);
-    let k536 = ::libm::sin(k213);
-    let k537 = ::libm::sin(k215);
-    let k538 = ::libm::sin(k217);
-    let k539 = ::libm::sin(k219);
-    let k540 = ::libm::sin(k221);
-    let k541 = ::libm::sin(k223);
-    let k542 = ::libm::sin(k253);
-    let k543 = ::libm::sin(k227);
-    let k544 = ::libm::sin(k229);
-    let k545 = ::libm::sin(k231);
-    let k546 = ::libm::sin(k233);
-    let k547 = ::libm::sin(k235);
-    let k548 = ::libm::sin(k237);
-    let k549 = ::libm::sin(k239);
-    let k550 = ::libm::sin(k241);
-    let k551 = ::libm::sin(k243);
-    let k552 = ::libm::sin(k245);
-    let k553 = ::libm::sin(k247);
-    let k554 = ::libm::sin(k249);
-    let k555 = ::libm::sin(k251);
-    let k556 = ::libm::sin(k279);
-    let k557 = ::libm::sin(k255);
-    let k558 = ::libm::sin(k257);
-    let k559 = ::libm::sin(k259);
-    let k560 = ::libm::sin(k261);
-    let k561 = ::libm::sin(k263);
-    let k562 = ::libm::sin(k265);
-    let k563 = ::libm::sin(k267);
-    let k564 = ::libm::sin(k269);
-    let k565 = ::libm::sin(k271);
-    let k566 = ::libm::sin(k273);
-    let k567 = ::libm::sin(k275);
-    let k568 = ::libm::sin(k277);
-    let k569 = ::libm::sin(k303);
-    let k570 = ::libm::sin(k281);
-    let k571 = ::libm::sin(k283);
-    let k572 = ::libm::sin(k285);
-    let k573 = ::libm::sin(k287);
-    let k574 = ::libm::sin(k289);
-    let k575 = ::libm::sin(k291);
-    let k576 = ::libm::sin(k293);
-    let k577 = ::libm::sin(k295);
-    let k578 = ::libm::sin(k297);
-    let k579 = ::libm::sin(k299);
-    let k580 = ::libm::sin(k301);
-    let k581 = ::libm::sin(k325);
-    let k582 = ::libm::sin(k305);
-    let k583 = ::libm::sin(k307);
-    let k584 = ::libm::sin(k309);
-    let k585 = ::libm::sin(k311);
-    let k586 = ::libm::sin(k313);
-    let k587 = ::libm::sin(k315);
-    let k588 = ::libm::sin(k317);
-    let k589 = ::libm::sin(k319);
-    let k590 = ::libm::sin(k321);
-    let k591 = ::libm::sin(k323);
-    let k592 = ::libm::sin(k345);
-    let k593 = ::libm::sin(k327);
-    let k594 = ::libm::sin(k329);
-    let k595 = ::libm::sin(k331);
-    let k596 = ::libm::sin(k333);
-    let k597 = ::libm::sin(k335);
-    let k598 = ::libm::sin(k337);
-    let k599 = ::libm::sin(k339);
-    let k600 = ::libm::sin(k341);
-    let k601 = ::libm::sin(k343);
-    let k602 = ::libm::sin(k363);
-    let k603 = ::libm::sin(k347);
-    let k604 = ::libm::sin(k349);
-    let k605 = ::libm::sin(k351);
-    let k606 = ::libm::sin(k353);
-    let k607 = ::libm::sin(k355);
-    let k608 = ::libm::sin(k357);
-    let k609 = ::libm::sin(k359);
-    let k610 = ::libm::sin(k361);
-    let k611 = ::libm::sin(k379);
-    let k612 = ::libm::sin(k365);
-    let k613 = ::libm::sin(k367);
-    let k614 = ::libm::sin(k369);
-    let k615 = ::libm::sin(k371);
-    let k616 = ::libm::sin(k373);
-    let k617 = ::libm::sin(k375);
-    let k618 = ::libm::sin(k377);
-    let k619 = ::libm::sin(k393);
-    let k620 = ::libm::sin(k381);
-    let k621 = ::libm::sin(k383);
-    let k622 = ::libm::sin(k385);
-    let k623 = ::libm::sin(k387);
-    let k624 = ::libm::sin(k389);
-    let k625 = ::libm::sin(k391);
-    let k626 = ::libm::sin(k405);
-    let k627 = ::libm::sin(k395);
-    let k628 = ::libm::sin(k397);
-    let k629 = ::libm::sin(k399);
-    let k630 = ::libm::sin(k401);
-    let k631 = ::libm::sin(k403);
-    let k632 = ::libm::sin(k415);
-    let k633 = ::libm::sin(k407);
-    let k634 = ::libm::sin(k409);
-    let k635 = ::libm::sin(k411);
-    let k636 = ::libm::sin(k413);
-    let k637 = ::libm::sin(k423);
-    let k638 = ::libm::sin(k417);
-    let k639 = ::libm::sin(k419);
-    let k640 = ::libm::sin(k421);
-    let k641 = ::libm::sin(k429);
-    let k642 = ::libm::sin(k425);
-    let k643 = ::libm::sin(k427);
-    let k644 = ::libm::sin(k433);
-    let k645 = ::libm::sin(k431);
-    let k646 = ::libm::sin(k435);
-    t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
-        + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k494 = -(l2
+        * ((-(m3 * l1 * u1 * u1 * k458) + m15 * l13 * u13 * u13 * k487
+            + m19 * l6 * u6 * u6 * k480 + m18 * l16 * u16 * u16 * k490
+            + m16 * l5 * u5 * u5 * k479 + m17 * l6 * u6 * u6 * k480
+            + m8 * l7 * u7 * u7 * k481 + m15 * l11 * u11 * u11 * k485
+            + m16 * l10 * u10 * u10 * k484 + m19 * l5 * u5 * u5 * k479 + m9 * g * k439
+            + m11 * l5 * u5 * u5 * k479 + m14 * l4 * u4 * u4 * k478
+            - m15 * l1 * u1 * u1 * k458 + m13 * l10 * u10 * u10 * k484
+            + m14 * l10 * u10 * u10 * k484)
+            + (m15 * l9 * u9 * u9 * k483 + m19 * l14 * u14 * u14 * k488
+                + m9 * l9 * u9 * u9 * k483 + m17 * l8 * u8 * u8 * k482
+                + m13 * l5 * u5 * u5 * k479 + m18 * l4 * u4 * u4 * k478
+                + m10 * l3 * u3 * u3 * k477 + m16 * l13 * u13 * u13 * k487
+                + m11 * l10 * u10 * u10 * k484 + m12 * l9 * u9 * u9 * k483
+                + m9 * l6 * u6 * u6 * k480 + m20 * l3 * u3 * u3 * k477
+                + m18 * l3 * u3 * u3 * k477 + m15 * l6 * u6 * u6 * k480
+                + m20 * l16 * u16 * u16 * k490 + m9 * l8 * u8 * u8 * k482)
+            + (m19 * l17 * u17 * u17 * k491 + m16 * l12 * u12 * u12 * k486
+                + m20 * l12 * u12 * u12 * k486 - m12 * l1 * u1 * u1 * k458
+                + m14 * l3 * u3 * u3 * k477 + m12 * l11 * u11 * u11 * k485
+                + m20 * l5 * u5 * u5 * k479 + m14 * l13 * u13 * u13 * k487
+                + m9 * l3 * u3 * u3 * k477 + m13 * l13 * u13 * u13 * k487
+                + m18 * l5 * u5 * u5 * k479 + m11 * l9 * u9 * u9 * k483
+                + m14 * l14 * u14 * u14 * k488 + m5 * l3 * u3 * u3 * k477
+                + m19 * l9 * u9 * u9 * k483 + m15 * l4 * u4 * u4 * k478)
+            + (m7 * l5 * u5 * u5 * k479 + m13 * l12 * u12 * u12 * k486
+                + m11 * l3 * u3 * u3 * k477 + m16 * l16 * u16 * u16 * k490
+                + m7 * l6 * u6 * u6 * k480 - m6 * l1 * u1 * u1 * k458
+                + m18 * l18 * u18 * u18 * k492 + m20 * l13 * u13 * u13 * k487
+                + m20 * l17 * u17 * u17 * k491 + m17 * l13 * u13 * u13 * k487
+                + m18 * l10 * u10 * u10 * k484 + m10 * l10 * u10 * u10 * k484
+                + m13 * l3 * u3 * u3 * k477 + m14 * l5 * u5 * u5 * k479
+                + m19 * l7 * u7 * u7 * k481 - m9 * l1 * u1 * u1 * k458)
+            + (m15 * l10 * u10 * u10 * k484 + m19 * l19 * u19 * u19 * k493
+                + m20 * l7 * u7 * u7 * k481 + m5 * l5 * u5 * u5 * k479
+                + m16 * l15 * u15 * u15 * k489 + m19 * g * k439
+                + m17 * l15 * u15 * u15 * k489 + m17 * l3 * u3 * u3 * k477
+                + m19 * l4 * u4 * u4 * k478 + m17 * g * k439 - m18 * l1 * u1 * u1 * k458
+                + m9 * l5 * u5 * u5 * k479 + m13 * l7 * u7 * u7 * k481
+                + m12 * l4 * u4 * u4 * k478 + m13 * l6 * u6 * u6 * k480
+                + m7 * l7 * u7 * u7 * k481)
+            + (-(m19 * l1 * u1 * u1 * k458) + m10 * l9 * u9 * u9 * k483 + m6 * g * k439
+                + m13 * l11 * u11 * u11 * k485 + m14 * g * k439
+                + m3 * l3 * u3 * u3 * k477 + m17 * l16 * u16 * u16 * k490
+                + m12 * l3 * u3 * u3 * k477 + m16 * g * k439 + m8 * l4 * u4 * u4 * k478
+                + m16 * l7 * u7 * u7 * k481 + m17 * l7 * u7 * u7 * k481
+                + m9 * l7 * u7 * u7 * k481 - m20 * l1 * u1 * u1 * k458
+                + m20 * l15 * u15 * u15 * k489 + m19 * l10 * u10 * u10 * k484)
+            + (m19 * l8 * u8 * u8 * k482 + m6 * l3 * u3 * u3 * k477
+                - m11 * l1 * u1 * u1 * k458 + m8 * g * k439 + m6 * l5 * u5 * u5 * k479
+                - m8 * l1 * u1 * u1 * k458 + m15 * l7 * u7 * u7 * k481
+                + m7 * l4 * u4 * u4 * k478 + m15 * l3 * u3 * u3 * k477
+                + m7 * l3 * u3 * u3 * k477 + m16 * l14 * u14 * u14 * k488
+                - m5 * l1 * u1 * u1 * k458 + m17 * l12 * u12 * u12 * k486
+                + m20 * l11 * u11 * u11 * k485 + m18 * l14 * u14 * u14 * k488
+                - m10 * l1 * u1 * u1 * k458)
+            + (m19 * l15 * u15 * u15 * k489 + m12 * l5 * u5 * u5 * k479 + m13 * g * k439
+                + m6 * l6 * u6 * u6 * k480 + m15 * g * k439 + m19 * l3 * u3 * u3 * k477
+                + m3 * g * k439 + m14 * l6 * u6 * u6 * k480 + m13 * l4 * u4 * u4 * k478
+                + m16 * l11 * u11 * u11 * k485 - m16 * l1 * u1 * u1 * k458
+                + m15 * l12 * u12 * u12 * k486 + m18 * l7 * u7 * u7 * k481
+                + m12 * l6 * u6 * u6 * k480 + m5 * l4 * u4 * u4 * k478
+                + m18 * l13 * u13 * u13 * k487)
+            + (m13 * l8 * u8 * u8 * k482 + m10 * g * k439 + m16 * l3 * u3 * u3 * k477
+                + m18 * g * k439 + m18 * l15 * u15 * u15 * k489
+                + m17 * l4 * u4 * u4 * k478 - m7 * l1 * u1 * u1 * k458
+                + m17 * l9 * u9 * u9 * k483 + m15 * l15 * u15 * u15 * k489
+                - m4 * l1 * u1 * u1 * k458 + m18 * l17 * u17 * u17 * k491
+                + m11 * l8 * u8 * u8 * k482 + m5 * g * k439
+                + m19 * l18 * u18 * u18 * k492 + m17 * l5 * u5 * u5 * k479
+                + m10 * l6 * u6 * u6 * k480)
+            + (m19 * l12 * u12 * u12 * k486 + m20 * g * k439 + m8 * l6 * u6 * u6 * k480
+                + m16 * l9 * u9 * u9 * k483 + m18 * l6 * u6 * u6 * k480
+                + m11 * l7 * u7 * u7 * k481 + m8 * l8 * u8 * u8 * k482
+                + m14 * l11 * u11 * u11 * k485 + m10 * l7 * u7 * u7 * k481
+                + m17 * l11 * u11 * u11 * k485 + m18 * l11 * u11 * u11 * k485
+                + m20 * l10 * u10 * u10 * k484 + m16 * l4 * u4 * u4 * k478
+                + m11 * g * k439 + m16 * l8 * u8 * u8 * k482 + m20 * l4 * u4 * u4 * k478)
+            + (m20 * l8 * u8 * u8 * k482 + m19 * l16 * u16 * u16 * k490
+                + m8 * l3 * u3 * u3 * k477 - m13 * l1 * u1 * u1 * k458
+                + m19 * l11 * u11 * u11 * k485 + m4 * l3 * u3 * u3 * k477
+                + m15 * l14 * u14 * u14 * k488 - m17 * l1 * u1 * u1 * k458
+                + m4 * l4 * u4 * u4 * k478 + m14 * l8 * u8 * u8 * k482
+                + m19 * l13 * u13 * u13 * k487 + m14 * l12 * u12 * u12 * k486
+                + m14 * l9 * u9 * u9 * k483 + m13 * l9 * u9 * u9 * k483
+                + m12 * l12 * u12 * u12 * k486 + m15 * l8 * u8 * u8 * k482)
+            + (m20 * l14 * u14 * u14 * k488 + m11 * l11 * u11 * u11 * k485
+                + m18 * l9 * u9 * u9 * k483 + m20 * l9 * u9 * u9 * k483 + m7 * g * k439
+                + m18 * l8 * u8 * u8 * k482 - m2 * l1 * u1 * u1 * k458
+                + m6 * l4 * u4 * u4 * k478 + m15 * l5 * u5 * u5 * k479
+                + m17 * l17 * u17 * u17 * k491 + m14 * l7 * u7 * u7 * k481
+                + m2 * g * k439 + m12 * g * k439 + m20 * l18 * u18 * u18 * k492
+                + m9 * l4 * u4 * u4 * k478 + m11 * l4 * u4 * u4 * k478)
+            + (-(m14 * l1 * u1 * u1 * k458) + m10 * l4 * u4 * u4 * k478
+                + m11 * l6 * u6 * u6 * k480 + m8 * l5 * u5 * u5 * k479
+                + m20 * l20 * u20 * u20 * k476 + m20 * l6 * u6 * u6 * k480
+                + m12 * l7 * u7 * u7 * k481 + m12 * l10 * u10 * u10 * k484
+                + m20 * l19 * u19 * u19 * k493 + m17 * l10 * u10 * u10 * k484
+                + m10 * l5 * u5 * u5 * k479 + m10 * l8 * u8 * u8 * k482
+                + m12 * l8 * u8 * u8 * k482 + m4 * g * k439
+                + m17 * l14 * u14 * u14 * k488 + m16 * l6 * u6 * u6 * k480)
+            + (m18 * l12 * u12 * u12 * k486)));
+    let k495 = ::libm::sin(k163);
+    let k496 = ::libm::sin(k131);
+    let k497 = ::libm::sin(k133);
+    let k498 = ::libm::sin(k135);
+    let k499 = ::libm::sin(k137);
+    let k500 = ::libm::sin(k139);
+    let k501 = ::libm::sin(k141);
+    let k502 = ::libm::sin(k143);
+    let k503 = ::libm::sin(k145);
+    let k504 = ::libm::sin(k147);
+    let k505 = ::libm::sin(k149);
+    let k506 = ::libm::sin(k151);
+    let k507 = ::libm::sin(k153);
+    let k508 = ::libm::sin(k155);
+    let k509 = ::libm::sin(k157);
+    let k510 = ::libm::sin(k159);
+    let k511 = ::libm::sin(k161);
+    let k512 = -(l3
+        * ((-(m6 * l2 * u2 * u2 * k477) + m15 * l15 * u15 * u15 * k507
+            - m3 * l2 * u2 * u2 * k477 + m8 * g * k440 - m10 * l1 * u1 * u1 * k459
+            + m17 * l15 * u15 * u15 * k507 + m14 * l9 * u9 * u9 * k501 + m10 * g * k440
+            + m18 * l13 * u13 * u13 * k505 + m7 * g * k440 + m7 * l4 * u4 * u4 * k496
+            + m18 * l16 * u16 * u16 * k508 + m13 * l4 * u4 * u4 * k496
+            + m13 * l5 * u5 * u5 * k497 + m13 * l6 * u6 * u6 * k498
+            + m16 * l12 * u12 * u12 * k504)
+            + (m8 * l8 * u8 * u8 * k500 + m8 * l7 * u7 * u7 * k499 + m12 * g * k440
+                - m4 * l2 * u2 * u2 * k477 + m20 * l4 * u4 * u4 * k496
+                - m14 * l1 * u1 * u1 * k459 + m15 * l5 * u5 * u5 * k497
+                + m17 * l5 * u5 * u5 * k497 + m19 * l5 * u5 * u5 * k497
+                + m12 * l5 * u5 * u5 * k497 - m8 * l1 * u1 * u1 * k459
+                + m18 * l11 * u11 * u11 * k503 + m19 * l17 * u17 * u17 * k509
+                + m17 * l16 * u16 * u16 * k508 - m15 * l2 * u2 * u2 * k477
+                - m18 * l1 * u1 * u1 * k459)
+            + (m14 * l13 * u13 * u13 * k505 + m3 * g * k440
+                + m20 * l12 * u12 * u12 * k504 + m17 * l14 * u14 * u14 * k506
+                + m12 * l7 * u7 * u7 * k499 + m17 * l8 * u8 * u8 * k500
+                + m19 * l6 * u6 * u6 * k498 - m5 * l1 * u1 * u1 * k459
+                - m13 * l2 * u2 * u2 * k477 + m19 * l13 * u13 * u13 * k505
+                + m15 * l10 * u10 * u10 * k502 + m4 * g * k440
+                + m19 * l11 * u11 * u11 * k503 + m11 * l7 * u7 * u7 * k499
+                + m13 * l11 * u11 * u11 * k503 + m19 * g * k440)
+            + (m14 * l10 * u10 * u10 * k502 + m20 * l18 * u18 * u18 * k510
+                + m7 * l5 * u5 * u5 * k497 + m10 * l7 * u7 * u7 * k499
+                + m19 * l7 * u7 * u7 * k499 + m19 * l19 * u19 * u19 * k511
+                + m9 * l9 * u9 * u9 * k501 - m11 * l1 * u1 * u1 * k459
+                - m7 * l1 * u1 * u1 * k459 + m11 * l10 * u10 * u10 * k502
+                + m15 * l12 * u12 * u12 * k504 + m9 * l4 * u4 * u4 * k496
+                + m16 * l14 * u14 * u14 * k506 + m18 * l14 * u14 * u14 * k506
+                + m14 * l4 * u4 * u4 * k496 + m15 * l7 * u7 * u7 * k499)
+            + (m16 * l15 * u15 * u15 * k507 + m12 * l8 * u8 * u8 * k500
+                + m16 * l8 * u8 * u8 * k500 + m18 * g * k440
+                + m16 * l10 * u10 * u10 * k502 + m18 * l9 * u9 * u9 * k501
+                - m8 * l2 * u2 * u2 * k477 + m15 * l14 * u14 * u14 * k506
+                - m13 * l1 * u1 * u1 * k459 + m9 * l5 * u5 * u5 * k497
+                + m18 * l12 * u12 * u12 * k504 + m15 * l9 * u9 * u9 * k501
+                + m11 * l5 * u5 * u5 * k497 + m15 * l13 * u13 * u13 * k505
+                + m17 * l17 * u17 * u17 * k509 + m5 * l5 * u5 * u5 * k497)
+            + (m12 * l12 * u12 * u12 * k504 + m12 * l6 * u6 * u6 * k498
+                - m4 * l1 * u1 * u1 * k459 + m15 * l6 * u6 * u6 * k498
+                + m18 * l15 * u15 * u15 * k507 + m16 * l11 * u11 * u11 * k503
+                + m20 * l16 * u16 * u16 * k508 + m17 * l12 * u12 * u12 * k504
+                - m20 * l2 * u2 * u2 * k477 + m18 * l6 * u6 * u6 * k498
+                - m3 * l1 * u1 * u1 * k459 + m18 * l8 * u8 * u8 * k500
+                + m5 * l4 * u4 * u4 * k496 + m10 * l8 * u8 * u8 * k500
+                + m16 * l13 * u13 * u13 * k505 + m8 * l6 * u6 * u6 * k498)
+            + (m5 * g * k440 + m16 * l4 * u4 * u4 * k496 - m15 * l1 * u1 * u1 * k459
+                + m16 * l6 * u6 * u6 * k498 + m13 * l12 * u12 * u12 * k504
+                - m11 * l2 * u2 * u2 * k477 + m6 * l6 * u6 * u6 * k498
+                + m18 * l7 * u7 * u7 * k499 + m14 * l12 * u12 * u12 * k504
+                + m17 * l9 * u9 * u9 * k501 + m9 * l8 * u8 * u8 * k500
+                + m20 * l9 * u9 * u9 * k501 + m9 * l7 * u7 * u7 * k499
+                + m20 * l20 * u20 * u20 * k495 + m9 * g * k440 + m16 * g * k440)
+            + (-(m18 * l2 * u2 * u2 * k477) + m11 * l9 * u9 * u9 * k501
+                - m12 * l2 * u2 * u2 * k477 + m20 * l7 * u7 * u7 * k499
+                + m11 * l4 * u4 * u4 * k496 + m11 * g * k440 - m14 * l2 * u2 * u2 * k477
+                + m19 * l16 * u16 * u16 * k508 + m14 * l5 * u5 * u5 * k497
+                + m19 * l10 * u10 * u10 * k502 - m7 * l2 * u2 * u2 * k477
+                + m4 * l4 * u4 * u4 * k496 + m17 * l7 * u7 * u7 * k499
+                + m13 * l8 * u8 * u8 * k500 + m19 * l8 * u8 * u8 * k500
+                - m6 * l1 * u1 * u1 * k459)
+            + (m11 * l8 * u8 * u8 * k500 + m18 * l17 * u17 * u17 * k509
+                + m12 * l10 * u10 * u10 * k502 + m15 * l4 * u4 * u4 * k496
+                - m19 * l1 * u1 * u1 * k459 - m10 * l2 * u2 * u2 * k477 + m20 * g * k440
+                + m14 * g * k440 - m20 * l1 * u1 * u1 * k459
+                + m10 * l10 * u10 * u10 * k502 + m13 * l10 * u10 * u10 * k502
+                + m20 * l11 * u11 * u11 * k503 + m13 * l13 * u13 * u13 * k505
+                + m11 * l6 * u6 * u6 * k498 + m14 * l8 * u8 * u8 * k500
+                + m20 * l8 * u8 * u8 * k500)
+            + (-(m16 * l2 * u2 * u2 * k477) + m17 * l10 * u10 * u10 * k502
+                + m14 * l14 * u14 * u14 * k506 - m17 * l2 * u2 * u2 * k477
+                + m20 * l17 * u17 * u17 * k509 + m15 * g * k440
+                + m19 * l4 * u4 * u4 * k496 + m16 * l5 * u5 * u5 * k497
+                + m20 * l15 * u15 * u15 * k507 + m17 * g * k440
+                + m12 * l4 * u4 * u4 * k496 + m13 * l9 * u9 * u9 * k501
+                + m14 * l7 * u7 * u7 * k499 + m20 * l10 * u10 * u10 * k502
+                + m18 * l18 * u18 * u18 * k510 - m19 * l2 * u2 * u2 * k477)
+            + (m18 * l4 * u4 * u4 * k496 + m16 * l9 * u9 * u9 * k501
+                + m17 * l6 * u6 * u6 * k498 + m8 * l4 * u4 * u4 * k496
+                - m16 * l1 * u1 * u1 * k459 + m18 * l10 * u10 * u10 * k502
+                + m6 * g * k440 + m19 * l14 * u14 * u14 * k506
+                + m18 * l5 * u5 * u5 * k497 + m10 * l9 * u9 * u9 * k501
+                + m19 * l9 * u9 * u9 * k501 + m7 * l7 * u7 * u7 * k499
+                + m10 * l6 * u6 * u6 * k498 + m17 * l4 * u4 * u4 * k496
+                + m17 * l13 * u13 * u13 * k505 + m16 * l16 * u16 * u16 * k508)
+            + (m11 * l11 * u11 * u11 * k503 + m17 * l11 * u11 * u11 * k503
+                + m15 * l8 * u8 * u8 * k500 + m19 * l15 * u15 * u15 * k507
+                - m9 * l2 * u2 * u2 * k477 + m8 * l5 * u5 * u5 * k497
+                - m12 * l1 * u1 * u1 * k459 + m14 * l11 * u11 * u11 * k503
+                + m20 * l6 * u6 * u6 * k498 + m6 * l5 * u5 * u5 * k497
+                + m12 * l11 * u11 * u11 * k503 + m13 * l7 * u7 * u7 * k499
+                - m9 * l1 * u1 * u1 * k459 + m19 * l12 * u12 * u12 * k504
+                - m17 * l1 * u1 * u1 * k459 - m5 * l2 * u2 * u2 * k477)
+            + (m14 * l6 * u6 * u6 * k498 + m9 * l6 * u6 * u6 * k498
+                + m10 * l4 * u4 * u4 * k496 + m20 * l5 * u5 * u5 * k497 + m13 * g * k440
+                + m20 * l19 * u19 * u19 * k511 + m12 * l9 * u9 * u9 * k501
+                + m20 * l13 * u13 * u13 * k505 + m16 * l7 * u7 * u7 * k499
+                + m10 * l5 * u5 * u5 * k497 + m7 * l6 * u6 * u6 * k498
+                + m19 * l18 * u18 * u18 * k510 + m15 * l11 * u11 * u11 * k503
+                + m20 * l14 * u14 * u14 * k506 + m6 * l4 * u4 * u4 * k496)));
+    let k513 = ::libm::sin(k195);
+    let k514 = ::libm::sin(k165);
+    let k515 = ::libm::sin(k167);
+    let k516 = ::libm::sin(k169);
+    let k517 = ::libm::sin(k171);
+    let k518 = ::libm::sin(k173);
+    let k519 = ::libm::sin(k175);
+    let k520 = ::libm::sin(k177);
+    let k521 = ::libm::sin(k179);
+    let k522 = ::libm::sin(k181);
+    let k523 = ::libm::sin(k183);
+    let k524 = ::libm::sin(k185);
+    let k525 = ::libm::sin(k187);
+    let k526 = ::libm::sin(k189);
+    let k527 = ::libm::sin(k191);
+    let k528 = ::libm::sin(k193);
+    let k529 = -(l4
+        * ((m20 * l13 * u13 * u13 * k522 + m16 * l5 * u5 * u5 * k514
+            - m17 * l1 * u1 * u1 * k460 - m6 * l3 * u3 * u3 * k496
+            - m5 * l1 * u1 * u1 * k460 + m20 * l9 * u9 * u9 * k518
+            + m6 * l5 * u5 * u5 * k514 + m18 * l7 * u7 * u7 * k516
+            + m20 * l6 * u6 * u6 * k515 - m18 * l3 * u3 * u3 * k496
+            + m16 * l9 * u9 * u9 * k518 + m15 * l12 * u12 * u12 * k521
+            + m17 * l11 * u11 * u11 * k520 - m20 * l2 * u2 * u2 * k478
+            + m9 * l7 * u7 * u7 * k516 + m11 * l6 * u6 * u6 * k515)
+            + (m12 * l10 * u10 * u10 * k519 + m19 * l19 * u19 * u19 * k528
+                + m20 * l20 * u20 * u20 * k513 + m15 * l7 * u7 * u7 * k516
+                - m20 * l1 * u1 * u1 * k460 + m14 * l10 * u10 * u10 * k519
+                + m19 * g * k441 - m4 * l3 * u3 * u3 * k496 + m18 * l9 * u9 * u9 * k518
+                + m12 * l5 * u5 * u5 * k514 - m9 * l2 * u2 * u2 * k478
+                + m19 * l18 * u18 * u18 * k527 + m13 * l10 * u10 * u10 * k519
+                - m5 * l3 * u3 * u3 * k496 - m17 * l2 * u2 * u2 * k478 + m12 * g * k441)
+            + (-(m15 * l1 * u1 * u1 * k460) - m8 * l2 * u2 * u2 * k478
+                + m12 * l8 * u8 * u8 * k517 + m16 * g * k441 - m12 * l3 * u3 * u3 * k496
+                + m16 * l6 * u6 * u6 * k515 - m14 * l2 * u2 * u2 * k478 + m14 * g * k441
+                - m7 * l3 * u3 * u3 * k496 + m14 * l8 * u8 * u8 * k517
+                + m16 * l13 * u13 * u13 * k522 + m8 * l6 * u6 * u6 * k515
+                + m13 * l12 * u12 * u12 * k521 - m19 * l2 * u2 * u2 * k478
+                + m19 * l7 * u7 * u7 * k516 + m18 * l14 * u14 * u14 * k523)
+            + (-(m14 * l1 * u1 * u1 * k460) - m18 * l2 * u2 * u2 * k478
+                + m17 * l7 * u7 * u7 * k516 - m12 * l1 * u1 * u1 * k460
+                + m20 * l12 * u12 * u12 * k521 + m20 * l14 * u14 * u14 * k523
+                + m20 * l18 * u18 * u18 * k527 + m17 * l15 * u15 * u15 * k524
+                + m12 * l11 * u11 * u11 * k520 - m4 * l1 * u1 * u1 * k460
+                + m19 * l11 * u11 * u11 * k520 + m17 * l16 * u16 * u16 * k525
+                + m13 * l7 * u7 * u7 * k516 + m19 * l5 * u5 * u5 * k514 + m4 * g * k441
+                + m9 * l8 * u8 * u8 * k517)
+            + (-(m11 * l1 * u1 * u1 * k460) + m11 * l11 * u11 * u11 * k520
+                - m19 * l3 * u3 * u3 * k496 + m18 * g * k441 - m15 * l3 * u3 * u3 * k496
+                - m17 * l3 * u3 * u3 * k496 + m14 * l6 * u6 * u6 * k515
+                - m9 * l3 * u3 * u3 * k496 + m17 * l10 * u10 * u10 * k519
+                + m15 * l9 * u9 * u9 * k518 + m10 * l6 * u6 * u6 * k515
+                + m20 * l19 * u19 * u19 * k528 + m16 * l10 * u10 * u10 * k519
+                + m17 * l9 * u9 * u9 * k518 + m20 * l11 * u11 * u11 * k520
+                + m7 * l7 * u7 * u7 * k516)
+            + (m15 * l14 * u14 * u14 * k523 + m13 * l13 * u13 * u13 * k522
+                + m14 * l5 * u5 * u5 * k514 + m17 * l8 * u8 * u8 * k517
+                + m15 * l13 * u13 * u13 * k522 + m12 * l6 * u6 * u6 * k515
+                + m10 * l10 * u10 * u10 * k519 + m19 * l8 * u8 * u8 * k517
+                + m15 * l15 * u15 * u15 * k524 - m13 * l3 * u3 * u3 * k496
+                + m11 * g * k441 + m18 * l15 * u15 * u15 * k524
+                - m11 * l2 * u2 * u2 * k478 + m5 * g * k441
+                + m18 * l11 * u11 * u11 * k520 + m11 * l9 * u9 * u9 * k518)
+            + (m7 * l6 * u6 * u6 * k515 + m12 * l12 * u12 * u12 * k521
+                + m11 * l7 * u7 * u7 * k516 + m15 * l10 * u10 * u10 * k519
+                + m9 * g * k441 + m8 * l5 * u5 * u5 * k514 + m16 * l12 * u12 * u12 * k521
+                + m5 * l5 * u5 * u5 * k514 + m17 * l17 * u17 * u17 * k526
+                + m18 * l10 * u10 * u10 * k519 - m16 * l2 * u2 * u2 * k478
+                + m20 * l17 * u17 * u17 * k526 + m19 * l13 * u13 * u13 * k522
+                - m6 * l2 * u2 * u2 * k478 + m16 * l16 * u16 * u16 * k525
+                + m18 * l18 * u18 * u18 * k527)
+            + (m14 * l7 * u7 * u7 * k516 + m13 * l11 * u11 * u11 * k520
+                - m19 * l1 * u1 * u1 * k460 - m10 * l3 * u3 * u3 * k496
+                - m6 * l1 * u1 * u1 * k460 + m19 * l10 * u10 * u10 * k519
+                + m18 * l17 * u17 * u17 * k526 - m12 * l2 * u2 * u2 * k478
+                + m20 * l5 * u5 * u5 * k514 + m11 * l8 * u8 * u8 * k517
+                - m10 * l2 * u2 * u2 * k478 - m13 * l2 * u2 * u2 * k478
+                + m6 * l6 * u6 * u6 * k515 + m19 * l15 * u15 * u15 * k524
+                + m16 * l15 * u15 * u15 * k524 + m13 * g * k441)
+            + (-(m18 * l1 * u1 * u1 * k460) + m8 * l7 * u7 * u7 * k516
+                + m16 * l7 * u7 * u7 * k516 + m10 * l5 * u5 * u5 * k514
+                + m14 * l13 * u13 * u13 * k522 + m19 * l16 * u16 * u16 * k525
+                + m10 * l9 * u9 * u9 * k518 + m20 * l8 * u8 * u8 * k517
+                + m20 * l16 * u16 * u16 * k525 + m19 * l9 * u9 * u9 * k518
+                + m16 * l11 * u11 * u11 * k520 - m16 * l3 * u3 * u3 * k496
+                + m20 * g * k441 + m15 * l8 * u8 * u8 * k517 + m6 * g * k441
+                + m10 * g * k441)
+            + (m9 * l6 * u6 * u6 * k515 + m9 * l9 * u9 * u9 * k518
+                + m20 * l10 * u10 * u10 * k519 + m7 * g * k441
+                + m18 * l6 * u6 * u6 * k515 + m20 * l7 * u7 * u7 * k516
+                + m18 * l12 * u12 * u12 * k521 + m16 * l8 * u8 * u8 * k517
+                - m15 * l2 * u2 * u2 * k478 + m18 * l16 * u16 * u16 * k525
+                - m14 * l3 * u3 * u3 * k496 + m13 * l5 * u5 * u5 * k514
+                + m17 * l5 * u5 * u5 * k514 - m16 * l1 * u1 * u1 * k460 + m17 * g * k441
+                - m10 * l1 * u1 * u1 * k460)
+            + (m12 * l7 * u7 * u7 * k516 + m17 * l6 * u6 * u6 * k515
+                + m15 * l11 * u11 * u11 * k520 + m18 * l13 * u13 * u13 * k522
+                - m8 * l1 * u1 * u1 * k460 + m14 * l14 * u14 * u14 * k523
+                - m20 * l3 * u3 * u3 * k496 + m12 * l9 * u9 * u9 * k518
+                + m19 * l14 * u14 * u14 * k523 - m4 * l2 * u2 * u2 * k478
+                + m19 * l6 * u6 * u6 * k515 + m19 * l12 * u12 * u12 * k521
+                - m13 * l1 * u1 * u1 * k460 + m19 * l17 * u17 * u17 * k526
+                + m8 * l8 * u8 * u8 * k517 + m11 * l5 * u5 * u5 * k514)
+            + (m17 * l12 * u12 * u12 * k521 + m14 * l11 * u11 * u11 * k520
+                + m13 * l6 * u6 * u6 * k515 - m11 * l3 * u3 * u3 * k496
+                + m7 * l5 * u5 * u5 * k514 + m15 * g * k441 - m5 * l2 * u2 * u2 * k478
+                + m16 * l14 * u14 * u14 * k523 + m14 * l9 * u9 * u9 * k518
+                + m13 * l9 * u9 * u9 * k518 - m7 * l2 * u2 * u2 * k478
+                + m18 * l5 * u5 * u5 * k514 + m10 * l7 * u7 * u7 * k516
+                + m18 * l8 * u8 * u8 * k517 - m9 * l1 * u1 * u1 * k460
+                + m9 * l5 * u5 * u5 * k514)
+            + (m15 * l6 * u6 * u6 * k515 + m8 * g * k441 + m11 * l10 * u10 * u10 * k519
+                + m10 * l8 * u8 * u8 * k517 + m15 * l5 * u5 * u5 * k514
+                + m14 * l12 * u12 * u12 * k521 + m20 * l15 * u15 * u15 * k524
+                - m7 * l1 * u1 * u1 * k460 + m17 * l14 * u14 * u14 * k523
+                + m17 * l13 * u13 * u13 * k522 + m13 * l8 * u8 * u8 * k517
+                - m8 * l3 * u3 * u3 * k496)));
+    let k530 = ::libm::sin(k225);
+    let k531 = ::libm::sin(k197);
+    let k532 = ::libm::sin(k199);
+    let k533 = ::libm::sin(k201);
+    let k534 = ::libm::sin(k203);
+    let k535 = ::libm::sin(k205);
+    let k536 = ::libm::sin(k207);
+    let k537 = ::libm::sin(k209);
+    let k538 = ::libm::sin(k211);
+    let k539 = ::libm::sin(k213);
+    let k540 = ::libm::sin(k215);
+    let k541 = ::libm::sin(k217);
+    let k542 = ::libm::sin(k219);
+    let k543 = ::libm::sin(k221);
+    let k544 = ::libm::sin(k223);
+    let k545 = -(l5
+        * ((-(m9 * l2 * u2 * u2 * k479) - m5 * l1 * u1 * u1 * k461 + m10 * g * k442
+            + m18 * l11 * u11 * u11 * k536 - m10 * l4 * u4 * u4 * k514
+            + m8 * l7 * u7 * u7 * k532 + m18 * l15 * u15 * u15 * k540
+            - m12 * l3 * u3 * u3 * k497 + m15 * l6 * u6 * u6 * k531
+            - m7 * l4 * u4 * u4 * k514 + m14 * l10 * u10 * u10 * k535
+            + m19 * l18 * u18 * u18 * k543 - m15 * l3 * u3 * u3 * k497
+            - m18 * l3 * u3 * u3 * k497 - m16 * l3 * u3 * u3 * k497
+            + m13 * l12 * u12 * u12 * k537)
+            + (m11 * l9 * u9 * u9 * k534 + m18 * l13 * u13 * u13 * k538
+                + m15 * l9 * u9 * u9 * k534 + m6 * l6 * u6 * u6 * k531
+                + m17 * l6 * u6 * u6 * k531 + m19 * l13 * u13 * u13 * k538
+                + m7 * l6 * u6 * u6 * k531 + m19 * l8 * u8 * u8 * k533
+                + m20 * l12 * u12 * u12 * k537 - m10 * l1 * u1 * u1 * k461
+                - m9 * l1 * u1 * u1 * k461 - m20 * l2 * u2 * u2 * k479
+                + m15 * l11 * u11 * u11 * k536 + m9 * l9 * u9 * u9 * k534
+                + m9 * l6 * u6 * u6 * k531 + m20 * l15 * u15 * u15 * k540)
+            + (-(m6 * l3 * u3 * u3 * k497) - m19 * l2 * u2 * u2 * k479
+                + m16 * l13 * u13 * u13 * k538 + m20 * l13 * u13 * u13 * k538
+                + m17 * l10 * u10 * u10 * k535 + m20 * l17 * u17 * u17 * k542
+                + m15 * l14 * u14 * u14 * k539 - m7 * l2 * u2 * u2 * k479
+                - m13 * l1 * u1 * u1 * k461 + m18 * l17 * u17 * u17 * k542
+                - m19 * l3 * u3 * u3 * k497 + m18 * l8 * u8 * u8 * k533
+                + m18 * l14 * u14 * u14 * k539 - m18 * l2 * u2 * u2 * k479
+                + m17 * l7 * u7 * u7 * k532 + m14 * l13 * u13 * u13 * k538)
+            + (m15 * g * k442 + m16 * l16 * u16 * u16 * k541 + m13 * g * k442
+                - m16 * l2 * u2 * u2 * k479 - m12 * l4 * u4 * u4 * k514
+                + m14 * l8 * u8 * u8 * k533 - m8 * l1 * u1 * u1 * k461
+                - m8 * l4 * u4 * u4 * k514 - m13 * l3 * u3 * u3 * k497
+                - m18 * l4 * u4 * u4 * k514 + m16 * g * k442
+                + m12 * l10 * u10 * u10 * k535 - m14 * l2 * u2 * u2 * k479
+                + m20 * l14 * u14 * u14 * k539 + m19 * l9 * u9 * u9 * k534
+                + m19 * l11 * u11 * u11 * k536)
+            + (-(m20 * l3 * u3 * u3 * k497) + m16 * l6 * u6 * u6 * k531
+                - m10 * l3 * u3 * u3 * k497 - m16 * l1 * u1 * u1 * k461
+                - m14 * l3 * u3 * u3 * k497 + m17 * l16 * u16 * u16 * k541
+                - m20 * l1 * u1 * u1 * k461 + m16 * l10 * u10 * u10 * k535
+                + m20 * l16 * u16 * u16 * k541 + m9 * g * k442
+                + m13 * l13 * u13 * u13 * k538 - m20 * l4 * u4 * u4 * k514
+                + m18 * l6 * u6 * u6 * k531 + m19 * l14 * u14 * u14 * k539
+                - m13 * l2 * u2 * u2 * k479 + m15 * l10 * u10 * u10 * k535)
+            + (m16 * l8 * u8 * u8 * k533 - m6 * l4 * u4 * u4 * k514
+                + m13 * l11 * u11 * u11 * k536 + m20 * l6 * u6 * u6 * k531
+                - m11 * l2 * u2 * u2 * k479 - m13 * l4 * u4 * u4 * k514
+                + m11 * l8 * u8 * u8 * k533 + m7 * g * k442 - m15 * l1 * u1 * u1 * k461
+                + m13 * l8 * u8 * u8 * k533 - m6 * l2 * u2 * u2 * k479
+                + m20 * l11 * u11 * u11 * k536 - m8 * l2 * u2 * u2 * k479
+                - m8 * l3 * u3 * u3 * k497 + m20 * l9 * u9 * u9 * k534 + m17 * g * k442)
+            + (m14 * g * k442 + m9 * l7 * u7 * u7 * k532 - m12 * l1 * u1 * u1 * k461
+                + m19 * l19 * u19 * u19 * k544 - m17 * l2 * u2 * u2 * k479
+                + m12 * l6 * u6 * u6 * k531 - m12 * l2 * u2 * u2 * k479
+                + m15 * l8 * u8 * u8 * k533 + m8 * l8 * u8 * u8 * k533
+                - m7 * l1 * u1 * u1 * k461 + m16 * l11 * u11 * u11 * k536
+                + m14 * l6 * u6 * u6 * k531 + m17 * l8 * u8 * u8 * k533
+                + m16 * l15 * u15 * u15 * k540 - m19 * l1 * u1 * u1 * k461
+                - m14 * l4 * u4 * u4 * k514)
+            + (m16 * l12 * u12 * u12 * k537 + m17 * l13 * u13 * u13 * k538
+                + m15 * l15 * u15 * u15 * k540 + m19 * l15 * u15 * u15 * k540
+                - m15 * l2 * u2 * u2 * k479 + m18 * g * k442 + m13 * l9 * u9 * u9 * k534
+                + m19 * g * k442 + m20 * l10 * u10 * u10 * k535
+                - m7 * l3 * u3 * u3 * k497 + m6 * g * k442 + m18 * l10 * u10 * u10 * k535
+                + m18 * l12 * u12 * u12 * k537 + m5 * g * k442
+                + m18 * l7 * u7 * u7 * k532 + m10 * l8 * u8 * u8 * k533)
+            + (-(m5 * l4 * u4 * u4 * k514) + m20 * l19 * u19 * u19 * k544
+                + m7 * l7 * u7 * u7 * k532 + m17 * l12 * u12 * u12 * k537
+                + m10 * l7 * u7 * u7 * k532 + m12 * l9 * u9 * u9 * k534
+                + m18 * l9 * u9 * u9 * k534 + m12 * g * k442 + m16 * l7 * u7 * u7 * k532
+                + m20 * l18 * u18 * u18 * k543 + m18 * l18 * u18 * u18 * k543
+                - m6 * l1 * u1 * u1 * k461 - m11 * l3 * u3 * u3 * k497
+                + m15 * l7 * u7 * u7 * k532 + m11 * l10 * u10 * u10 * k535
+                - m16 * l4 * u4 * u4 * k514)
+            + (m8 * l6 * u6 * u6 * k531 + m19 * l16 * u16 * u16 * k541
+                + m17 * l17 * u17 * u17 * k542 - m15 * l4 * u4 * u4 * k514
+                + m14 * l7 * u7 * u7 * k532 - m9 * l3 * u3 * u3 * k497
+                + m19 * l17 * u17 * u17 * k542 + m19 * l10 * u10 * u10 * k535
+                + m16 * l14 * u14 * u14 * k539 - m5 * l3 * u3 * u3 * k497
+                + m11 * l11 * u11 * u11 * k536 + m18 * l16 * u16 * u16 * k541
+                + m17 * l9 * u9 * u9 * k534 + m20 * l7 * u7 * u7 * k532 + m8 * g * k442
+                + m12 * l7 * u7 * u7 * k532)
+            + (-(m14 * l1 * u1 * u1 * k461) + m12 * l11 * u11 * u11 * k536
+                - m17 * l4 * u4 * u4 * k514 + m15 * l12 * u12 * u12 * k537
+                + m16 * l9 * u9 * u9 * k534 - m5 * l2 * u2 * u2 * k479
+                + m10 * l9 * u9 * u9 * k534 + m19 * l6 * u6 * u6 * k531
+                + m20 * l8 * u8 * u8 * k533 - m17 * l3 * u3 * u3 * k497
+                - m9 * l4 * u4 * u4 * k514 - m10 * l2 * u2 * u2 * k479
+                + m11 * l7 * u7 * u7 * k532 + m19 * l7 * u7 * u7 * k532
+                + m13 * l10 * u10 * u10 * k535 - m11 * l4 * u4 * u4 * k514)
+            + (m17 * l15 * u15 * u15 * k540 + m14 * l11 * u11 * u11 * k536
+                - m19 * l4 * u4 * u4 * k514 + m10 * l10 * u10 * u10 * k535
+                + m17 * l14 * u14 * u14 * k539 - m18 * l1 * u1 * u1 * k461
+                + m14 * l14 * u14 * u14 * k539 + m14 * l9 * u9 * u9 * k534
+                + m20 * g * k442 + m17 * l11 * u11 * u11 * k536 + m11 * g * k442
+                + m11 * l6 * u6 * u6 * k531 + m19 * l12 * u12 * u12 * k537
+                + m12 * l8 * u8 * u8 * k533 + m12 * l12 * u12 * u12 * k537
+                - m17 * l1 * u1 * u1 * k461)
+            + (m13 * l7 * u7 * u7 * k532 + m13 * l6 * u6 * u6 * k531
+                + m9 * l8 * u8 * u8 * k533 + m20 * l20 * u20 * u20 * k530
+                + m14 * l12 * u12 * u12 * k537 - m11 * l1 * u1 * u1 * k461
+                + m15 * l13 * u13 * u13 * k538 + m10 * l6 * u6 * u6 * k531)));
+    let k546 = ::libm::sin(k253);
+    let k547 = ::libm::sin(k227);
+    let k548 = ::libm::sin(k229);
+    let k549 = ::libm::sin(k231);
+    let k550 = ::libm::sin(k233);
+    let k551 = ::libm::sin(k235);
+    let k552 = ::libm::sin(k237);
+    let k553 = ::libm::sin(k239);
+    let k554 = ::libm::sin(k241);
+    let k555 = ::libm::sin(k243);
+    let k556 = ::libm::sin(k245);
+    let k557 = ::libm::sin(k247);
+    let k558 = ::libm::sin(k249);
+    let k559 = ::libm::sin(k251);
+    let k560 = -(l6
+        * ((m13 * l8 * u8 * u8 * k548 - m7 * l3 * u3 * u3 * k498
+            + m17 * l7 * u7 * u7 * k547 + m14 * l9 * u9 * u9 * k549
+            + m20 * l14 * u14 * u14 * k554 - m6 * l1 * u1 * u1 * k462
+            + m14 * l8 * u8 * u8 * k548 - m15 * l1 * u1 * u1 * k462
+            + m16 * l11 * u11 * u11 * k551 + m9 * l9 * u9 * u9 * k549
+            - m13 * l5 * u5 * u5 * k531 - m11 * l3 * u3 * u3 * k498
+            - m17 * l5 * u5 * u5 * k531 - m19 * l2 * u2 * u2 * k480
+            - m7 * l2 * u2 * u2 * k480 + m16 * l9 * u9 * u9 * k549)
+            + (m19 * l7 * u7 * u7 * k547 - m15 * l5 * u5 * u5 * k531
+                + m14 * l13 * u13 * u13 * k553 - m20 * l1 * u1 * u1 * k462
+                - m17 * l4 * u4 * u4 * k515 - m8 * l2 * u2 * u2 * k480
+                + m15 * l13 * u13 * u13 * k553 + m17 * l10 * u10 * u10 * k550
+                - m19 * l5 * u5 * u5 * k531 + m8 * l8 * u8 * u8 * k548
+                + m18 * l18 * u18 * u18 * k558 + m19 * l11 * u11 * u11 * k551
+                + m11 * l9 * u9 * u9 * k549 - m14 * l4 * u4 * u4 * k515
+                - m10 * l2 * u2 * u2 * k480 + m11 * l11 * u11 * u11 * k551)
+            + (m14 * l14 * u14 * u14 * k554 - m12 * l1 * u1 * u1 * k462
+                - m17 * l3 * u3 * u3 * k498 - m12 * l2 * u2 * u2 * k480
+                - m12 * l3 * u3 * u3 * k498 - m20 * l4 * u4 * u4 * k515
+                + m12 * l9 * u9 * u9 * k549 + m14 * l10 * u10 * u10 * k550
+                + m13 * l9 * u9 * u9 * k549 + m17 * l14 * u14 * u14 * k554
+                - m16 * l3 * u3 * u3 * k498 - m17 * l2 * u2 * u2 * k480
+                - m13 * l3 * u3 * u3 * k498 + m19 * l9 * u9 * u9 * k549
+                + m20 * l15 * u15 * u15 * k555 - m14 * l1 * u1 * u1 * k462)
+            + (-(m6 * l5 * u5 * u5 * k531) + m9 * g * k443 - m9 * l3 * u3 * u3 * k498
+                - m9 * l1 * u1 * u1 * k462 - m14 * l3 * u3 * u3 * k498
+                + m15 * l9 * u9 * u9 * k549 + m14 * l7 * u7 * u7 * k547
+                - m13 * l2 * u2 * u2 * k480 + m14 * l11 * u11 * u11 * k551
+                + m20 * l12 * u12 * u12 * k552 - m8 * l4 * u4 * u4 * k515
+                + m17 * l12 * u12 * u12 * k552 + m16 * g * k443
+                + m18 * l13 * u13 * u13 * k553 - m16 * l4 * u4 * u4 * k515
+                + m20 * l13 * u13 * u13 * k553)
+            + (m10 * l9 * u9 * u9 * k549 + m13 * l12 * u12 * u12 * k552
+                + m15 * l15 * u15 * u15 * k555 - m15 * l2 * u2 * u2 * k480
+                + m19 * l18 * u18 * u18 * k558 + m20 * l17 * u17 * u17 * k557
+                + m12 * g * k443 + m15 * l8 * u8 * u8 * k548 - m18 * l1 * u1 * u1 * k462
+                - m16 * l2 * u2 * u2 * k480 + m20 * l8 * u8 * u8 * k548
+                + m13 * l13 * u13 * u13 * k553 + m18 * l7 * u7 * u7 * k547
+                + m19 * g * k443 + m15 * l14 * u14 * u14 * k554 + m18 * g * k443)
+            + (-(m19 * l3 * u3 * u3 * k498) + m19 * l13 * u13 * u13 * k553
+                + m19 * l8 * u8 * u8 * k548 - m15 * l3 * u3 * u3 * k498
+                + m20 * l20 * u20 * u20 * k546 - m16 * l1 * u1 * u1 * k462
+                - m11 * l2 * u2 * u2 * k480 - m13 * l1 * u1 * u1 * k462
+                + m17 * l17 * u17 * u17 * k557 - m14 * l5 * u5 * u5 * k531
+                + m12 * l11 * u11 * u11 * k551 + m19 * l10 * u10 * u10 * k550
+                + m13 * g * k443 - m8 * l1 * u1 * u1 * k462 + m12 * l7 * u7 * u7 * k547
+                - m16 * l5 * u5 * u5 * k531)
+            + (m17 * l9 * u9 * u9 * k549 + m14 * l12 * u12 * u12 * k552
+                + m13 * l7 * u7 * u7 * k547 + m17 * l13 * u13 * u13 * k553
+                + m18 * l16 * u16 * u16 * k556 + m18 * l15 * u15 * u15 * k555
+                - m6 * l3 * u3 * u3 * k498 + m11 * l7 * u7 * u7 * k547
+                + m8 * l7 * u7 * u7 * k547 + m6 * g * k443 + m16 * l14 * u14 * u14 * k554
+                + m7 * g * k443 + m18 * l11 * u11 * u11 * k551 - m6 * l4 * u4 * u4 * k515
+                + m15 * l11 * u11 * u11 * k551 + m17 * l15 * u15 * u15 * k555)
+            + (m20 * l10 * u10 * u10 * k550 + m18 * l14 * u14 * u14 * k554
+                + m16 * l10 * u10 * u10 * k550 + m19 * l14 * u14 * u14 * k554
+                - m10 * l4 * u4 * u4 * k515 - m18 * l2 * u2 * u2 * k480 + m10 * g * k443
+                + m17 * l11 * u11 * u11 * k551 + m19 * l19 * u19 * u19 * k559
+                + m9 * l8 * u8 * u8 * k548 + m20 * g * k443
+                + m20 * l18 * u18 * u18 * k558 + m16 * l16 * u16 * u16 * k556
+                + m7 * l7 * u7 * u7 * k547 + m19 * l17 * u17 * u17 * k557
+                + m17 * l16 * u16 * u16 * k556)
+            + (m18 * l17 * u17 * u17 * k557 + m15 * l7 * u7 * u7 * k547
+                + m19 * l16 * u16 * u16 * k556 + m16 * l7 * u7 * u7 * k547
+                - m10 * l3 * u3 * u3 * k498 + m8 * g * k443 + m20 * l9 * u9 * u9 * k549
+                - m9 * l5 * u5 * u5 * k531 + m13 * l11 * u11 * u11 * k551
+                - m20 * l2 * u2 * u2 * k480 - m20 * l5 * u5 * u5 * k531
+                + m13 * l10 * u10 * u10 * k550 + m17 * l8 * u8 * u8 * k548
+                - m8 * l5 * u5 * u5 * k531 - m18 * l5 * u5 * u5 * k531
+                + m19 * l12 * u12 * u12 * k552)
+            + (-(m10 * l5 * u5 * u5 * k531) + m15 * g * k443 + m11 * g * k443
+                - m6 * l2 * u2 * u2 * k480 - m9 * l2 * u2 * u2 * k480
+                - m15 * l4 * u4 * u4 * k515 + m10 * l7 * u7 * u7 * k547
+                - m17 * l1 * u1 * u1 * k462 - m11 * l1 * u1 * u1 * k462
+                + m15 * l12 * u12 * u12 * k552 + m16 * l8 * u8 * u8 * k548
+                - m10 * l1 * u1 * u1 * k462 - m18 * l4 * u4 * u4 * k515
+                + m11 * l10 * u10 * u10 * k550 + m12 * l12 * u12 * u12 * k552
+                + m12 * l10 * u10 * u10 * k550)
+            + (m17 * g * k443 - m13 * l4 * u4 * u4 * k515 + m20 * l11 * u11 * u11 * k551
+                + m14 * g * k443 + m18 * l9 * u9 * u9 * k549
+                + m16 * l15 * u15 * u15 * k555 + m10 * l8 * u8 * u8 * k548
+                - m19 * l1 * u1 * u1 * k462 + m11 * l8 * u8 * u8 * k548
+                + m12 * l8 * u8 * u8 * k548 - m11 * l4 * u4 * u4 * k515
+                + m15 * l10 * u10 * u10 * k550 - m18 * l3 * u3 * u3 * k498
+                + m20 * l16 * u16 * u16 * k556 + m16 * l13 * u13 * u13 * k553
+                - m11 * l5 * u5 * u5 * k531)
+            + (m18 * l8 * u8 * u8 * k548 + m20 * l7 * u7 * u7 * k547
+                + m16 * l12 * u12 * u12 * k552 - m12 * l4 * u4 * u4 * k515
+                + m18 * l10 * u10 * u10 * k550 + m19 * l15 * u15 * u15 * k555
+                - m7 * l1 * u1 * u1 * k462 - m14 * l2 * u2 * u2 * k480
+                - m9 * l4 * u4 * u4 * k515 - m8 * l3 * u3 * u3 * k498
+                - m20 * l3 * u3 * u3 * k498 + m9 * l7 * u7 * u7 * k547
+                - m12 * l5 * u5 * u5 * k531 + m20 * l19 * u19 * u19 * k559
+                - m7 * l4 * u4 * u4 * k515 + m18 * l12 * u12 * u12 * k552)
+            + (m10 * l10 * u10 * u10 * k550 - m19 * l4 * u4 * u4 * k515
+                - m7 * l5 * u5 * u5 * k531)));
+    let k561 = ::libm::sin(k279);
+    let k562 = ::libm::sin(k255);
+    let k563 = ::libm::sin(k257);
+    let k564 = ::libm::sin(k259);
+    let k565 = ::libm::sin(k261);
+    let k566 = ::libm::sin(k263);
+    let k567 = ::libm::sin(k265);
+    let k568 = ::libm::sin(k267);
+    let k569 = ::libm::sin(k269);
+    let k570 = ::libm::sin(k271);
+    let k571 = ::libm::sin(k273);
+    let k572 = ::libm::sin(k275);
+    let k573 = ::libm::sin(k277);
+    let k574 = -(l7
+        * ((-(m17 * l2 * u2 * u2 * k481) + m17 * g * k444 + m19 * l18 * u18 * u18 * k572
+            + m20 * l9 * u9 * u9 * k563 - m15 * l4 * u4 * u4 * k516
+            + m19 * l19 * u19 * u19 * k573 - m18 * l5 * u5 * u5 * k532
+            + m16 * l15 * u15 * u15 * k569 + m17 * l16 * u16 * u16 * k570
+            - m13 * l3 * u3 * u3 * k499 - m18 * l2 * u2 * u2 * k481
+            + m15 * l13 * u13 * u13 * k567 + m14 * l12 * u12 * u12 * k566
+            - m10 * l3 * u3 * u3 * k499 + m15 * l8 * u8 * u8 * k562
+            - m12 * l2 * u2 * u2 * k481)
+            + (m18 * l17 * u17 * u17 * k571 + m20 * l13 * u13 * u13 * k567
+                - m9 * l3 * u3 * u3 * k499 + m12 * l12 * u12 * u12 * k566
+                + m12 * g * k444 - m11 * l1 * u1 * u1 * k463 + m13 * g * k444
+                + m20 * l15 * u15 * u15 * k569 + m18 * l16 * u16 * u16 * k570
+                + m17 * l13 * u13 * u13 * k567 + m15 * l14 * u14 * u14 * k568
+                + m19 * l14 * u14 * u14 * k568 - m16 * l1 * u1 * u1 * k463
+                - m15 * l3 * u3 * u3 * k499 + m11 * l11 * u11 * u11 * k565
+                + m16 * l9 * u9 * u9 * k563)
+            + (-(m13 * l2 * u2 * u2 * k481) - m17 * l5 * u5 * u5 * k532
+                + m9 * l9 * u9 * u9 * k563 + m20 * l14 * u14 * u14 * k568
+                + m19 * l9 * u9 * u9 * k563 + m19 * l13 * u13 * u13 * k567
+                - m11 * l6 * u6 * u6 * k547 + m10 * l8 * u8 * u8 * k562
+                + m12 * l10 * u10 * u10 * k564 + m18 * l12 * u12 * u12 * k566
+                + m16 * l13 * u13 * u13 * k567 + m8 * l8 * u8 * u8 * k562
+                - m14 * l1 * u1 * u1 * k463 + m16 * l12 * u12 * u12 * k566
+                - m12 * l1 * u1 * u1 * k463 + m14 * l8 * u8 * u8 * k562)
+            + (-(m13 * l1 * u1 * u1 * k463) - m8 * l6 * u6 * u6 * k547
+                + m16 * l10 * u10 * u10 * k564 - m13 * l4 * u4 * u4 * k516
+                - m10 * l5 * u5 * u5 * k532 + m20 * l17 * u17 * u17 * k571
+                + m15 * l9 * u9 * u9 * k563 - m17 * l3 * u3 * u3 * k499
+                + m19 * l8 * u8 * u8 * k562 + m19 * l16 * u16 * u16 * k570
+                + m19 * g * k444 - m7 * l3 * u3 * u3 * k499
+                + m18 * l14 * u14 * u14 * k568 + m17 * l9 * u9 * u9 * k563
+                + m12 * l11 * u11 * u11 * k565 - m16 * l6 * u6 * u6 * k547)
+            + (m13 * l12 * u12 * u12 * k566 + m14 * l11 * u11 * u11 * k565
+                - m17 * l6 * u6 * u6 * k547 + m15 * l11 * u11 * u11 * k565
+                - m19 * l5 * u5 * u5 * k532 - m8 * l4 * u4 * u4 * k516
+                + m18 * l10 * u10 * u10 * k564 + m9 * g * k444
+                + m17 * l8 * u8 * u8 * k562 + m15 * l12 * u12 * u12 * k566
+                + m12 * l8 * u8 * u8 * k562 - m8 * l2 * u2 * u2 * k481
+                - m20 * l2 * u2 * u2 * k481 + m11 * l8 * u8 * u8 * k562
+                - m12 * l4 * u4 * u4 * k516 + m20 * l19 * u19 * u19 * k573)
+            + (m20 * g * k444 + m20 * l20 * u20 * u20 * k561 + m13 * l8 * u8 * u8 * k562
+                - m15 * l6 * u6 * u6 * k547 - m18 * l6 * u6 * u6 * k547
+                - m18 * l1 * u1 * u1 * k463 + m18 * l8 * u8 * u8 * k562
+                + m18 * l9 * u9 * u9 * k563 - m19 * l2 * u2 * u2 * k481
+                - m14 * l5 * u5 * u5 * k532 + m16 * l16 * u16 * u16 * k570
+                - m8 * l1 * u1 * u1 * k463 + m19 * l10 * u10 * u10 * k564
+                - m12 * l6 * u6 * u6 * k547 + m13 * l11 * u11 * u11 * k565
+                - m11 * l3 * u3 * u3 * k499)
+            + (-(m10 * l6 * u6 * u6 * k547) + m10 * l10 * u10 * u10 * k564
+                + m20 * l16 * u16 * u16 * k570 - m14 * l2 * u2 * u2 * k481
+                - m16 * l5 * u5 * u5 * k532 + m20 * l11 * u11 * u11 * k565
+                - m16 * l3 * u3 * u3 * k499 - m9 * l4 * u4 * u4 * k516
+                - m20 * l6 * u6 * u6 * k547 + m17 * l11 * u11 * u11 * k565
+                + m16 * g * k444 - m16 * l4 * u4 * u4 * k516 + m13 * l9 * u9 * u9 * k563
+                + m17 * l17 * u17 * u17 * k571 - m8 * l3 * u3 * u3 * k499
+                + m19 * l17 * u17 * u17 * k571)
+            + (-(m12 * l5 * u5 * u5 * k532) - m10 * l1 * u1 * u1 * k463
+                + m13 * l13 * u13 * u13 * k567 - m8 * l5 * u5 * u5 * k532
+                - m18 * l4 * u4 * u4 * k516 - m9 * l6 * u6 * u6 * k547
+                - m7 * l1 * u1 * u1 * k463 + m18 * l13 * u13 * u13 * k567
+                + m15 * l10 * u10 * u10 * k564 + m9 * l8 * u8 * u8 * k562
+                - m16 * l2 * u2 * u2 * k481 - m14 * l3 * u3 * u3 * k499
+                + m14 * l13 * u13 * u13 * k567 + m18 * g * k444
+                - m7 * l2 * u2 * u2 * k481 - m19 * l6 * u6 * u6 * k547)
+            + (-(m11 * l5 * u5 * u5 * k532) - m9 * l1 * u1 * u1 * k463
+                - m18 * l3 * u3 * u3 * k499 - m10 * l2 * u2 * u2 * k481
+                - m7 * l5 * u5 * u5 * k532 + m19 * l15 * u15 * u15 * k569
+                + m11 * g * k444 + m17 * l10 * u10 * u10 * k564
+                - m19 * l1 * u1 * u1 * k463 + m10 * l9 * u9 * u9 * k563
+                + m17 * l12 * u12 * u12 * k566 + m12 * l9 * u9 * u9 * k563
+                + m15 * g * k444 + m18 * l15 * u15 * u15 * k569
+                - m20 * l3 * u3 * u3 * k499 - m17 * l1 * u1 * u1 * k463)
+            + (m20 * l10 * u10 * u10 * k564 - m12 * l3 * u3 * u3 * k499
+                - m13 * l6 * u6 * u6 * k547 - m11 * l2 * u2 * u2 * k481
+                - m9 * l5 * u5 * u5 * k532 + m18 * l11 * u11 * u11 * k565
+                - m15 * l1 * u1 * u1 * k463 - m19 * l3 * u3 * u3 * k499
+                + m17 * l14 * u14 * u14 * k568 + m14 * l10 * u10 * u10 * k564
+                + m11 * l10 * u10 * u10 * k564 + m14 * l9 * u9 * u9 * k563
+                - m20 * l4 * u4 * u4 * k516 - m14 * l6 * u6 * u6 * k547 + m8 * g * k444
+                + m15 * l15 * u15 * u15 * k569)
+            + (m17 * l15 * u15 * u15 * k569 - m7 * l6 * u6 * u6 * k547 + m10 * g * k444
+                - m7 * l4 * u4 * u4 * k516 - m14 * l4 * u4 * u4 * k516
+                - m13 * l5 * u5 * u5 * k532 + m13 * l10 * u10 * u10 * k564
+                + m16 * l11 * u11 * u11 * k565 + m19 * l12 * u12 * u12 * k566
+                - m15 * l2 * u2 * u2 * k481 - m10 * l4 * u4 * u4 * k516
+                + m16 * l8 * u8 * u8 * k562 - m19 * l4 * u4 * u4 * k516
+                - m17 * l4 * u4 * u4 * k516 - m9 * l2 * u2 * u2 * k481
+                + m19 * l11 * u11 * u11 * k565)
+            + (m18 * l18 * u18 * u18 * k572 + m14 * g * k444 + m7 * g * k444
+                + m20 * l12 * u12 * u12 * k566 - m15 * l5 * u5 * u5 * k532
+                + m11 * l9 * u9 * u9 * k563 - m20 * l5 * u5 * u5 * k532
+                + m16 * l14 * u14 * u14 * k568 + m20 * l18 * u18 * u18 * k572
+                + m14 * l14 * u14 * u14 * k568 + m20 * l8 * u8 * u8 * k562
+                - m20 * l1 * u1 * u1 * k463 - m11 * l4 * u4 * u4 * k516)));
+    let k575 = ::libm::sin(k303);
+    let k576 = ::libm::sin(k281);
+    let k577 = ::libm::sin(k283);
+    let k578 = ::libm::sin(k285);
+    let k579 = ::libm::sin(k287);
+    let k580 = ::libm::sin(k289);
+    let k581 = ::libm::sin(k291);
+    let k582 = ::libm::sin(k293);
+    let k583 = ::libm::sin(k295);
+    let k584 = ::libm::sin(k297);
+    let k585 = ::libm::sin(k299);
+    let k586 = ::libm::sin(k301);
+    let k587 = -(l8
+        * ((m17 * l13 * u13 * u13 * k580 - m8 * l4 * u4 * u4 * k517
+            - m16 * l3 * u3 * u3 * k500 + m18 * l18 * u18 * u18 * k585
+            - m20 * l3 * u3 * u3 * k500 - m18 * l5 * u5 * u5 * k533
+            - m12 * l6 * u6 * u6 * k548 + m15 * l15 * u15 * u15 * k582
+            - m18 * l7 * u7 * u7 * k562 - m20 * l5 * u5 * u5 * k533
+            + m18 * l17 * u17 * u17 * k584 + m20 * l17 * u17 * u17 * k584
+            - m19 * l4 * u4 * u4 * k517 + m20 * l10 * u10 * u10 * k577
+            - m17 * l2 * u2 * u2 * k482 + m15 * l12 * u12 * u12 * k579)
+            + (m20 * l15 * u15 * u15 * k582 - m14 * l4 * u4 * u4 * k517
+                - m16 * l5 * u5 * u5 * k533 - m17 * l3 * u3 * u3 * k500
+                - m15 * l6 * u6 * u6 * k548 - m14 * l1 * u1 * u1 * k464
+                + m11 * l11 * u11 * u11 * k578 + m13 * l11 * u11 * u11 * k578
+                + m20 * l12 * u12 * u12 * k579 - m18 * l1 * u1 * u1 * k464
+                - m14 * l3 * u3 * u3 * k500 - m10 * l2 * u2 * u2 * k482
+                + m9 * l9 * u9 * u9 * k576 - m14 * l7 * u7 * u7 * k562
+                - m19 * l6 * u6 * u6 * k548 - m8 * l1 * u1 * u1 * k464)
+            + (m20 * l18 * u18 * u18 * k585 - m18 * l4 * u4 * u4 * k517
+                - m13 * l1 * u1 * u1 * k464 + m8 * g * k445
+                + m19 * l15 * u15 * u15 * k582 + m15 * l10 * u10 * u10 * k577
+                - m11 * l4 * u4 * u4 * k517 + m13 * l12 * u12 * u12 * k579
+                - m10 * l4 * u4 * u4 * k517 + m14 * g * k445
+                + m14 * l11 * u11 * u11 * k578 + m19 * l14 * u14 * u14 * k581
+                - m13 * l7 * u7 * u7 * k562 + m10 * g * k445 - m17 * l1 * u1 * u1 * k464
+                - m13 * l3 * u3 * u3 * k500)
+            + (m16 * l12 * u12 * u12 * k579 - m12 * l4 * u4 * u4 * k517
+                + m12 * l11 * u11 * u11 * k578 - m20 * l7 * u7 * u7 * k562
+                - m9 * l6 * u6 * u6 * k548 - m15 * l7 * u7 * u7 * k562
+                + m18 * l9 * u9 * u9 * k576 - m8 * l3 * u3 * u3 * k500
+                + m17 * l15 * u15 * u15 * k582 + m20 * l13 * u13 * u13 * k580
+                - m14 * l6 * u6 * u6 * k548 + m13 * g * k445 - m17 * l4 * u4 * u4 * k517
+                - m9 * l7 * u7 * u7 * k562 + m20 * l9 * u9 * u9 * k576
+                + m18 * l14 * u14 * u14 * k581)
+            + (-(m12 * l7 * u7 * u7 * k562) - m19 * l5 * u5 * u5 * k533 + m16 * g * k445
+                - m10 * l6 * u6 * u6 * k548 + m18 * l13 * u13 * u13 * k580
+                + m13 * l9 * u9 * u9 * k576 - m12 * l5 * u5 * u5 * k533 + m19 * g * k445
+                + m17 * l9 * u9 * u9 * k576 - m20 * l4 * u4 * u4 * k517
+                - m12 * l3 * u3 * u3 * k500 + m14 * l12 * u12 * u12 * k579
+                + m14 * l13 * u13 * u13 * k580 - m11 * l2 * u2 * u2 * k482
+                + m16 * l15 * u15 * u15 * k582 + m15 * l13 * u13 * u13 * k580)
+            + (-(m9 * l5 * u5 * u5 * k533) + m19 * l13 * u13 * u13 * k580
+                + m17 * l11 * u11 * u11 * k578 - m19 * l1 * u1 * u1 * k464
+                - m9 * l4 * u4 * u4 * k517 - m16 * l7 * u7 * u7 * k562
+                - m16 * l2 * u2 * u2 * k482 + m16 * l14 * u14 * u14 * k581
+                + m18 * l11 * u11 * u11 * k578 + m18 * l16 * u16 * u16 * k583
+                + m18 * l15 * u15 * u15 * k582 + m19 * l12 * u12 * u12 * k579
+                + m19 * l16 * u16 * u16 * k583 - m20 * l2 * u2 * u2 * k482
+                + m14 * l10 * u10 * u10 * k577 + m17 * g * k445)
+            + (-(m9 * l3 * u3 * u3 * k500) - m15 * l4 * u4 * u4 * k517
+                - m8 * l2 * u2 * u2 * k482 + m20 * l11 * u11 * u11 * k578
+                + m19 * l10 * u10 * u10 * k577 + m15 * g * k445
+                - m18 * l2 * u2 * u2 * k482 + m18 * l12 * u12 * u12 * k579
+                - m18 * l6 * u6 * u6 * k548 + m12 * g * k445
+                + m16 * l10 * u10 * u10 * k577 - m17 * l7 * u7 * u7 * k562
+                + m17 * l12 * u12 * u12 * k579 - m12 * l2 * u2 * u2 * k482
+                - m11 * l3 * u3 * u3 * k500 - m11 * l1 * u1 * u1 * k464)
+            + (-(m16 * l1 * u1 * u1 * k464) - m9 * l2 * u2 * u2 * k482
+                - m12 * l1 * u1 * u1 * k464 + m17 * l16 * u16 * u16 * k583
+                + m19 * l17 * u17 * u17 * k584 - m10 * l1 * u1 * u1 * k464
+                - m17 * l5 * u5 * u5 * k533 - m18 * l3 * u3 * u3 * k500
+                - m10 * l3 * u3 * u3 * k500 - m10 * l7 * u7 * u7 * k562
+                - m8 * l5 * u5 * u5 * k533 + m12 * l12 * u12 * u12 * k579
+                - m19 * l2 * u2 * u2 * k482 + m14 * l14 * u14 * u14 * k581
+                - m13 * l4 * u4 * u4 * k517 - m11 * l6 * u6 * u6 * k548)
+            + (m11 * g * k445 - m13 * l6 * u6 * u6 * k548 + m12 * l10 * u10 * u10 * k577
+                + m10 * l10 * u10 * u10 * k577 + m12 * l9 * u9 * u9 * k576
+                + m15 * l11 * u11 * u11 * k578 - m15 * l2 * u2 * u2 * k482
+                + m13 * l13 * u13 * u13 * k580 - m8 * l6 * u6 * u6 * k548 + m9 * g * k445
+                - m15 * l5 * u5 * u5 * k533 - m8 * l7 * u7 * u7 * k562
+                - m13 * l5 * u5 * u5 * k533 + m10 * l9 * u9 * u9 * k576
+                - m14 * l5 * u5 * u5 * k533 + m19 * l18 * u18 * u18 * k585)
+            + (m20 * l20 * u20 * u20 * k575 + m16 * l11 * u11 * u11 * k578
+                + m11 * l9 * u9 * u9 * k576 + m14 * l9 * u9 * u9 * k576
+                - m20 * l6 * u6 * u6 * k548 + m19 * l11 * u11 * u11 * k578
+                + m17 * l10 * u10 * u10 * k577 - m15 * l3 * u3 * u3 * k500
+                - m15 * l1 * u1 * u1 * k464 - m19 * l7 * u7 * u7 * k562
+                - m11 * l7 * u7 * u7 * k562 - m10 * l5 * u5 * u5 * k533
+                + m20 * l14 * u14 * u14 * k581 - m19 * l3 * u3 * u3 * k500
+                + m16 * l16 * u16 * u16 * k583 + m13 * l10 * u10 * u10 * k577)
+            + (-(m9 * l1 * u1 * u1 * k464) + m18 * g * k445 - m16 * l4 * u4 * u4 * k517
+                + m15 * l14 * u14 * u14 * k581 + m20 * l19 * u19 * u19 * k586
+                - m16 * l6 * u6 * u6 * k548 - m20 * l1 * u1 * u1 * k464
+                + m17 * l14 * u14 * u14 * k581 - m11 * l5 * u5 * u5 * k533
+                + m19 * l9 * u9 * u9 * k576 - m13 * l2 * u2 * u2 * k482
+                - m17 * l6 * u6 * u6 * k548 + m15 * l9 * u9 * u9 * k576
+                + m18 * l10 * u10 * u10 * k577 + m19 * l19 * u19 * u19 * k586
+                + m20 * g * k445)
+            + (m20 * l16 * u16 * u16 * k583 + m17 * l17 * u17 * u17 * k584
+                + m16 * l9 * u9 * u9 * k576 - m14 * l2 * u2 * u2 * k482
+                + m16 * l13 * u13 * u13 * k580 + m11 * l10 * u10 * u10 * k577)));
+    let k588 = ::libm::sin(k325);
+    let k589 = ::libm::sin(k305);
+    let k590 = ::libm::sin(k307);
+    let k591 = ::libm::sin(k309);
+    let k592 = ::libm::sin(k311);
+    let k593 = ::libm::sin(k313);
+    let k594 = ::libm::sin(k315);
+    let k595 = ::libm::sin(k317);
+    let k596 = ::libm::sin(k319);
+    let k597 = ::libm::sin(k321);
+    let k598 = ::libm::sin(k323);
+    let k599 = -(l9
+        * ((-(m17 * l2 * u2 * u2 * k483) - m17 * l8 * u8 * u8 * k576
+            - m12 * l3 * u3 * u3 * k501 - m19 * l3 * u3 * u3 * k501
+            - m14 * l7 * u7 * u7 * k563 + m14 * l10 * u10 * u10 * k589
+            + m16 * l11 * u11 * u11 * k590 + m16 * l10 * u10 * u10 * k589
+            - m16 * l3 * u3 * u3 * k501 + m15 * l13 * u13 * u13 * k592
+            - m18 * l1 * u1 * u1 * k465 + m19 * g * k446 - m17 * l7 * u7 * u7 * k563
+            - m20 * l7 * u7 * u7 * k563 - m13 * l7 * u7 * u7 * k563
+            - m11 * l4 * u4 * u4 * k518)
+            + (m14 * l13 * u13 * u13 * k592 - m13 * l5 * u5 * u5 * k534
+                + m14 * l14 * u14 * u14 * k593 - m17 * l4 * u4 * u4 * k518
+                + m20 * l11 * u11 * u11 * k590 + m20 * g * k446
+                + m13 * l11 * u11 * u11 * k590 + m14 * l11 * u11 * u11 * k590
+                - m10 * l1 * u1 * u1 * k465 + m17 * l11 * u11 * u11 * k590
+                - m19 * l5 * u5 * u5 * k534 - m12 * l1 * u1 * u1 * k465 + m10 * g * k446
+                + m18 * l11 * u11 * u11 * k590 - m12 * l6 * u6 * u6 * k549
+                - m11 * l2 * u2 * u2 * k483)
+            + (m20 * l10 * u10 * u10 * k589 - m13 * l2 * u2 * u2 * k483
+                - m19 * l1 * u1 * u1 * k465 - m10 * l4 * u4 * u4 * k518 + m18 * g * k446
+                - m9 * l8 * u8 * u8 * k576 - m14 * l1 * u1 * u1 * k465
+                + m19 * l14 * u14 * u14 * k593 - m12 * l2 * u2 * u2 * k483
+                + m11 * l10 * u10 * u10 * k589 + m17 * l16 * u16 * u16 * k595
+                + m12 * l11 * u11 * u11 * k590 + m15 * l12 * u12 * u12 * k591
+                - m14 * l8 * u8 * u8 * k576 + m19 * l11 * u11 * u11 * k590
+                - m16 * l7 * u7 * u7 * k563)
+            + (m16 * l15 * u15 * u15 * k594 - m10 * l7 * u7 * u7 * k563
+                + m15 * l10 * u10 * u10 * k589 + m18 * l16 * u16 * u16 * k595
+                + m19 * l16 * u16 * u16 * k595 + m18 * l17 * u17 * u17 * k596
+                + m13 * l13 * u13 * u13 * k592 + m13 * l12 * u12 * u12 * k591
+                + m17 * l15 * u15 * u15 * k594 - m18 * l3 * u3 * u3 * k501
+                + m13 * l10 * u10 * u10 * k589 + m17 * g * k446
+                - m9 * l2 * u2 * u2 * k483 + m16 * l12 * u12 * u12 * k591
+                + m20 * l14 * u14 * u14 * k593 + m20 * l17 * u17 * u17 * k596)
+            + (-(m10 * l8 * u8 * u8 * k576) - m17 * l5 * u5 * u5 * k534 + m15 * g * k446
+                - m14 * l5 * u5 * u5 * k534 + m10 * l10 * u10 * u10 * k589
+                - m12 * l4 * u4 * u4 * k518 + m20 * l19 * u19 * u19 * k598
+                - m10 * l5 * u5 * u5 * k534 - m20 * l1 * u1 * u1 * k465
+                + m17 * l10 * u10 * u10 * k589 - m16 * l6 * u6 * u6 * k549
+                - m16 * l2 * u2 * u2 * k483 + m9 * g * k446 - m11 * l5 * u5 * u5 * k534
+                + m11 * l11 * u11 * u11 * k590 + m16 * l13 * u13 * u13 * k592)
+            + (m19 * l12 * u12 * u12 * k591 - m15 * l1 * u1 * u1 * k465
+                - m10 * l2 * u2 * u2 * k483 - m15 * l8 * u8 * u8 * k576
+                - m19 * l7 * u7 * u7 * k563 - m13 * l4 * u4 * u4 * k518
+                - m14 * l6 * u6 * u6 * k549 + m19 * l17 * u17 * u17 * k596
+                - m19 * l8 * u8 * u8 * k576 + m20 * l15 * u15 * u15 * k594
+                + m13 * g * k446 - m11 * l1 * u1 * u1 * k465
+                + m20 * l16 * u16 * u16 * k595 + m15 * l14 * u14 * u14 * k593
+                - m19 * l6 * u6 * u6 * k549 - m16 * l1 * u1 * u1 * k465)
+            + (-(m19 * l2 * u2 * u2 * k483) - m19 * l4 * u4 * u4 * k518 + m12 * g * k446
+                - m15 * l7 * u7 * u7 * k563 + m17 * l13 * u13 * u13 * k592
+                + m12 * l10 * u10 * u10 * k589 - m13 * l6 * u6 * u6 * k549
+                - m17 * l3 * u3 * u3 * k501 + m19 * l10 * u10 * u10 * k589
+                + m14 * g * k446 + m20 * l18 * u18 * u18 * k597
+                - m14 * l2 * u2 * u2 * k483 + m18 * l10 * u10 * u10 * k589
+                - m20 * l2 * u2 * u2 * k483 - m9 * l6 * u6 * u6 * k549
+                - m14 * l4 * u4 * u4 * k518)
+            + (m18 * l14 * u14 * u14 * k593 + m11 * g * k446
+                + m17 * l14 * u14 * u14 * k593 - m17 * l6 * u6 * u6 * k549
+                + m18 * l13 * u13 * u13 * k592 - m12 * l5 * u5 * u5 * k534
+                - m13 * l3 * u3 * u3 * k501 - m9 * l7 * u7 * u7 * k563
+                - m16 * l4 * u4 * u4 * k518 - m13 * l1 * u1 * u1 * k465
+                - m12 * l7 * u7 * u7 * k563 - m9 * l3 * u3 * u3 * k501
+                - m20 * l4 * u4 * u4 * k518 - m17 * l1 * u1 * u1 * k465
+                - m16 * l8 * u8 * u8 * k576 - m15 * l5 * u5 * u5 * k534)
+            + (-(m11 * l6 * u6 * u6 * k549) - m14 * l3 * u3 * u3 * k501
+                - m20 * l6 * u6 * u6 * k549 + m18 * l12 * u12 * u12 * k591
+                - m10 * l3 * u3 * u3 * k501 + m20 * l12 * u12 * u12 * k591
+                - m9 * l1 * u1 * u1 * k465 + m12 * l12 * u12 * u12 * k591
+                + m18 * l18 * u18 * u18 * k597 + m16 * l16 * u16 * u16 * k595
+                - m18 * l7 * u7 * u7 * k563 - m15 * l2 * u2 * u2 * k483
+                + m19 * l15 * u15 * u15 * k594 - m11 * l7 * u7 * u7 * k563
+                + m17 * l12 * u12 * u12 * k591 + m15 * l11 * u11 * u11 * k590)
+            + (m15 * l15 * u15 * u15 * k594 - m13 * l8 * u8 * u8 * k576
+                + m16 * l14 * u14 * u14 * k593 + m18 * l15 * u15 * u15 * k594
+                - m11 * l3 * u3 * u3 * k501 - m16 * l5 * u5 * u5 * k534
+                - m9 * l5 * u5 * u5 * k534 - m18 * l5 * u5 * u5 * k534
+                - m18 * l8 * u8 * u8 * k576 - m12 * l8 * u8 * u8 * k576
+                + m19 * l18 * u18 * u18 * k597 - m18 * l6 * u6 * u6 * k549
+                - m18 * l2 * u2 * u2 * k483 - m15 * l6 * u6 * u6 * k549
+                + m20 * l13 * u13 * u13 * k592 - m20 * l5 * u5 * u5 * k534)
+            + (-(m15 * l3 * u3 * u3 * k501) - m11 * l8 * u8 * u8 * k576
+                + m19 * l13 * u13 * u13 * k592 + m16 * g * k446
+                - m18 * l4 * u4 * u4 * k518 - m15 * l4 * u4 * u4 * k518
+                + m14 * l12 * u12 * u12 * k591 - m20 * l8 * u8 * u8 * k576
+                + m17 * l17 * u17 * u17 * k596 + m20 * l20 * u20 * u20 * k588
+                - m20 * l3 * u3 * u3 * k501 - m10 * l6 * u6 * u6 * k549
+                + m19 * l19 * u19 * u19 * k598 - m9 * l4 * u4 * u4 * k518)));
+    let k600 = ::libm::sin(k345);
+    let k601 = ::libm::sin(k327);
+    let k602 = ::libm::sin(k329);
+    let k603 = ::libm::sin(k331);
+    let k604 = ::libm::sin(k333);
+    let k605 = ::libm::sin(k335);
+    let k606 = ::libm::sin(k337);
+    let k607 = ::libm::sin(k339);
+    let k608 = ::libm::sin(k341);
+    let k609 = ::libm::sin(k343);
+    let k610 = -(l10
+        * ((-(m16 * l1 * u1 * u1 * k466) + m19 * l14 * u14 * u14 * k604 + m19 * g * k447
+            - m15 * l4 * u4 * u4 * k519 - m11 * l9 * u9 * u9 * k589
+            - m13 * l8 * u8 * u8 * k577 - m15 * l8 * u8 * u8 * k577
+            - m19 * l8 * u8 * u8 * k577 + m16 * l16 * u16 * u16 * k606
+            - m12 * l3 * u3 * u3 * k502 + m15 * l15 * u15 * u15 * k605
+            + m18 * l17 * u17 * u17 * k607 + m16 * l15 * u15 * u15 * k605
+            + m19 * l11 * u11 * u11 * k601 - m19 * l3 * u3 * u3 * k502
+            + m17 * l17 * u17 * u17 * k607)
+            + (-(m15 * l5 * u5 * u5 * k535) + m20 * l12 * u12 * u12 * k602
+                - m15 * l9 * u9 * u9 * k589 + m17 * l11 * u11 * u11 * k601
+                + m12 * g * k447 - m10 * l9 * u9 * u9 * k589 - m14 * l5 * u5 * u5 * k535
+                - m18 * l7 * u7 * u7 * k564 - m12 * l7 * u7 * u7 * k564 + m18 * g * k447
+                - m16 * l4 * u4 * u4 * k519 + m19 * l19 * u19 * u19 * k609
+                - m12 * l9 * u9 * u9 * k589 - m18 * l3 * u3 * u3 * k502
+                + m15 * l12 * u12 * u12 * k602 + m18 * l11 * u11 * u11 * k601)
+            + (-(m16 * l3 * u3 * u3 * k502) + m14 * l14 * u14 * u14 * k604
+                - m20 * l4 * u4 * u4 * k519 - m17 * l3 * u3 * u3 * k502
+                - m17 * l8 * u8 * u8 * k577 + m11 * g * k447
+                + m20 * l20 * u20 * u20 * k600 + m17 * l13 * u13 * u13 * k603
+                + m15 * l11 * u11 * u11 * k601 + m12 * l11 * u11 * u11 * k601
+                - m13 * l6 * u6 * u6 * k550 + m19 * l12 * u12 * u12 * k602
+                - m19 * l2 * u2 * u2 * k484 - m12 * l8 * u8 * u8 * k577
+                - m19 * l6 * u6 * u6 * k550 - m17 * l2 * u2 * u2 * k484)
+            + (-(m12 * l5 * u5 * u5 * k535) + m17 * l12 * u12 * u12 * k602
+                - m17 * l6 * u6 * u6 * k550 - m16 * l5 * u5 * u5 * k535
+                - m18 * l9 * u9 * u9 * k589 - m17 * l5 * u5 * u5 * k535
+                + m12 * l12 * u12 * u12 * k602 + m15 * l13 * u13 * u13 * k603
+                - m15 * l3 * u3 * u3 * k502 + m20 * l13 * u13 * u13 * k603
+                - m10 * l4 * u4 * u4 * k519 + m15 * l14 * u14 * u14 * k604
+                - m13 * l1 * u1 * u1 * k466 - m20 * l9 * u9 * u9 * k589
+                - m15 * l2 * u2 * u2 * k484 - m13 * l5 * u5 * u5 * k535)
+            + (m16 * l12 * u12 * u12 * k602 + m18 * l13 * u13 * u13 * k603
+                + m20 * l15 * u15 * u15 * k605 - m20 * l2 * u2 * u2 * k484
+                - m10 * l3 * u3 * u3 * k502 - m14 * l1 * u1 * u1 * k466
+                - m18 * l4 * u4 * u4 * k519 - m17 * l4 * u4 * u4 * k519
+                - m16 * l2 * u2 * u2 * k484 + m14 * l11 * u11 * u11 * k601
+                - m19 * l1 * u1 * u1 * k466 + m19 * l18 * u18 * u18 * k608
+                + m17 * l16 * u16 * u16 * k606 - m13 * l3 * u3 * u3 * k502
+                + m16 * l14 * u14 * u14 * k604 - m13 * l2 * u2 * u2 * k484)
+            + (-(m20 * l5 * u5 * u5 * k535) + m16 * g * k447
+                + m18 * l12 * u12 * u12 * k602 - m10 * l2 * u2 * u2 * k484
+                - m14 * l8 * u8 * u8 * k577 - m17 * l1 * u1 * u1 * k466
+                - m14 * l6 * u6 * u6 * k550 + m14 * g * k447
+                + m17 * l14 * u14 * u14 * k604 - m11 * l8 * u8 * u8 * k577
+                + m13 * g * k447 - m16 * l8 * u8 * u8 * k577 - m14 * l9 * u9 * u9 * k589
+                - m10 * l5 * u5 * u5 * k535 - m20 * l3 * u3 * u3 * k502
+                - m19 * l9 * u9 * u9 * k589)
+            + (m20 * l16 * u16 * u16 * k606 - m13 * l4 * u4 * u4 * k519
+                + m20 * l17 * u17 * u17 * k607 - m20 * l6 * u6 * u6 * k550
+                - m17 * l7 * u7 * u7 * k564 - m12 * l6 * u6 * u6 * k550
+                - m14 * l7 * u7 * u7 * k564 - m16 * l6 * u6 * u6 * k550
+                - m11 * l3 * u3 * u3 * k502 - m10 * l6 * u6 * u6 * k550
+                - m14 * l4 * u4 * u4 * k519 - m14 * l2 * u2 * u2 * k484
+                - m12 * l1 * u1 * u1 * k466 - m18 * l8 * u8 * u8 * k577
+                - m11 * l5 * u5 * u5 * k535 + m10 * g * k447)
+            + (-(m15 * l1 * u1 * u1 * k466) - m20 * l1 * u1 * u1 * k466
+                + m18 * l18 * u18 * u18 * k608 - m12 * l4 * u4 * u4 * k519
+                + m19 * l16 * u16 * u16 * k606 - m16 * l9 * u9 * u9 * k589
+                - m11 * l7 * u7 * u7 * k564 - m10 * l1 * u1 * u1 * k466
+                + m13 * l13 * u13 * u13 * k603 - m19 * l4 * u4 * u4 * k519
+                - m16 * l7 * u7 * u7 * k564 - m10 * l8 * u8 * u8 * k577
+                - m17 * l9 * u9 * u9 * k589 - m11 * l2 * u2 * u2 * k484
+                + m20 * l14 * u14 * u14 * k604 + m18 * l14 * u14 * u14 * k604)
+            + (m20 * l19 * u19 * u19 * k609 + m13 * l11 * u11 * u11 * k601
+                - m18 * l6 * u6 * u6 * k550 + m14 * l13 * u13 * u13 * k603
+                - m11 * l6 * u6 * u6 * k550 - m15 * l6 * u6 * u6 * k550
+                - m19 * l5 * u5 * u5 * k535 - m18 * l5 * u5 * u5 * k535
+                - m19 * l7 * u7 * u7 * k564 + m13 * l12 * u12 * u12 * k602
+                - m20 * l8 * u8 * u8 * k577 + m11 * l11 * u11 * u11 * k601
+                + m19 * l15 * u15 * u15 * k605 - m13 * l7 * u7 * u7 * k564
+                - m10 * l7 * u7 * u7 * k564 - m11 * l4 * u4 * u4 * k519)
+            + (-(m20 * l7 * u7 * u7 * k564) - m14 * l3 * u3 * u3 * k502
+                - m13 * l9 * u9 * u9 * k589 + m19 * l13 * u13 * u13 * k603
+                - m12 * l2 * u2 * u2 * k484 + m17 * g * k447
+                + m20 * l18 * u18 * u18 * k608 + m19 * l17 * u17 * u17 * k607
+                - m18 * l1 * u1 * u1 * k466 + m18 * l16 * u16 * u16 * k606
+                + m16 * l11 * u11 * u11 * k601 + m20 * g * k447
+                + m20 * l11 * u11 * u11 * k601 + m18 * l15 * u15 * u15 * k605
+                + m17 * l15 * u15 * u15 * k605 + m14 * l12 * u12 * u12 * k602)
+            + (m15 * g * k447 + m16 * l13 * u13 * u13 * k603 - m18 * l2 * u2 * u2 * k484
+                - m15 * l7 * u7 * u7 * k564 - m11 * l1 * u1 * u1 * k466)));
+    let k611 = ::libm::sin(k363);
+    let k612 = ::libm::sin(k347);
+    let k613 = ::libm::sin(k349);
+    let k614 = ::libm::sin(k351);
+    let k615 = ::libm::sin(k353);
+    let k616 = ::libm::sin(k355);
+    let k617 = ::libm::sin(k357);
+    let k618 = ::libm::sin(k359);
+    let k619 = ::libm::sin(k361);
+    let k620 = -(l11
+        * ((m20 * l14 * u14 * u14 * k614 - m14 * l8 * u8 * u8 * k578
+            + m20 * l19 * u19 * u19 * k619 + m19 * l19 * u19 * u19 * k619
+            - m14 * l7 * u7 * u7 * k565 + m18 * g * k448 - m19 * l1 * u1 * u1 * k467
+            - m17 * l10 * u10 * u10 * k601 + m17 * g * k448 - m15 * l2 * u2 * u2 * k485
+            + m19 * l15 * u15 * u15 * k615 + m20 * l17 * u17 * u17 * k617
+            - m19 * l10 * u10 * u10 * k601 - m12 * l10 * u10 * u10 * k601
+            - m11 * l5 * u5 * u5 * k536 - m19 * l7 * u7 * u7 * k565)
+            + (-(m12 * l7 * u7 * u7 * k565) - m18 * l8 * u8 * u8 * k578
+                + m13 * l13 * u13 * u13 * k613 - m15 * l5 * u5 * u5 * k536
+                - m11 * l3 * u3 * u3 * k503 - m11 * l2 * u2 * u2 * k485
+                - m11 * l1 * u1 * u1 * k467 - m20 * l6 * u6 * u6 * k551
+                - m12 * l4 * u4 * u4 * k520 - m16 * l8 * u8 * u8 * k578
+                - m17 * l3 * u3 * u3 * k503 - m16 * l2 * u2 * u2 * k485
+                - m18 * l7 * u7 * u7 * k565 - m13 * l6 * u6 * u6 * k551
+                + m17 * l13 * u13 * u13 * k613 - m20 * l2 * u2 * u2 * k485)
+            + (-(m20 * l1 * u1 * u1 * k467) - m15 * l4 * u4 * u4 * k520
+                - m18 * l4 * u4 * u4 * k520 - m15 * l3 * u3 * u3 * k503
+                + m17 * l15 * u15 * u15 * k615 + m11 * g * k448
+                - m15 * l1 * u1 * u1 * k467 - m16 * l4 * u4 * u4 * k520
+                - m13 * l3 * u3 * u3 * k503 - m17 * l9 * u9 * u9 * k590
+                + m13 * l12 * u12 * u12 * k612 + m12 * g * k448
+                + m18 * l12 * u12 * u12 * k612 + m18 * l16 * u16 * u16 * k616
+                - m14 * l10 * u10 * u10 * k601 - m20 * l3 * u3 * u3 * k503)
+            + (m12 * l12 * u12 * u12 * k612 - m14 * l2 * u2 * u2 * k485
+                + m19 * l16 * u16 * u16 * k616 + m14 * l13 * u13 * u13 * k613
+                - m12 * l9 * u9 * u9 * k590 - m19 * l9 * u9 * u9 * k590
+                - m19 * l2 * u2 * u2 * k485 - m19 * l3 * u3 * u3 * k503
+                - m18 * l6 * u6 * u6 * k551 - m13 * l9 * u9 * u9 * k590
+                - m18 * l10 * u10 * u10 * k601 - m12 * l2 * u2 * u2 * k485
+                + m15 * g * k448 - m20 * l5 * u5 * u5 * k536
+                + m17 * l16 * u16 * u16 * k616 + m18 * l15 * u15 * u15 * k615)
+            + (m19 * l12 * u12 * u12 * k612 - m12 * l6 * u6 * u6 * k551
+                - m11 * l10 * u10 * u10 * k601 - m15 * l10 * u10 * u10 * k601
+                - m19 * l6 * u6 * u6 * k551 - m16 * l3 * u3 * u3 * k503
+                + m15 * l13 * u13 * u13 * k613 + m17 * l12 * u12 * u12 * k612
+                + m20 * l18 * u18 * u18 * k618 + m14 * l14 * u14 * u14 * k614
+                + m20 * l16 * u16 * u16 * k616 - m17 * l5 * u5 * u5 * k536
+                - m18 * l5 * u5 * u5 * k536 + m17 * l17 * u17 * u17 * k617
+                - m14 * l1 * u1 * u1 * k467 - m11 * l7 * u7 * u7 * k565)
+            + (-(m20 * l10 * u10 * u10 * k601) + m14 * g * k448
+                - m12 * l8 * u8 * u8 * k578 - m16 * l6 * u6 * u6 * k551
+                - m13 * l10 * u10 * u10 * k601 + m19 * l18 * u18 * u18 * k618
+                - m11 * l8 * u8 * u8 * k578 + m18 * l13 * u13 * u13 * k613
+                - m16 * l10 * u10 * u10 * k601 + m13 * g * k448
+                + m16 * l14 * u14 * u14 * k614 + m19 * l17 * u17 * u17 * k617
+                - m16 * l9 * u9 * u9 * k590 - m12 * l1 * u1 * u1 * k467
+                - m13 * l4 * u4 * u4 * k520 + m18 * l18 * u18 * u18 * k618)
+            + (-(m18 * l9 * u9 * u9 * k590) + m20 * l12 * u12 * u12 * k612
+                - m14 * l4 * u4 * u4 * k520 - m12 * l3 * u3 * u3 * k503
+                - m15 * l7 * u7 * u7 * k565 - m16 * l7 * u7 * u7 * k565
+                + m15 * l15 * u15 * u15 * k615 - m11 * l9 * u9 * u9 * k590
+                + m15 * l14 * u14 * u14 * k614 - m20 * l7 * u7 * u7 * k565
+                + m16 * g * k448 - m15 * l9 * u9 * u9 * k590 - m18 * l2 * u2 * u2 * k485
+                - m13 * l5 * u5 * u5 * k536 + m20 * l15 * u15 * u15 * k615
+                + m19 * l14 * u14 * u14 * k614)
+            + (m17 * l14 * u14 * u14 * k614 + m20 * l20 * u20 * u20 * k611
+                + m14 * l12 * u12 * u12 * k612 - m17 * l7 * u7 * u7 * k565
+                - m17 * l4 * u4 * u4 * k520 + m18 * l14 * u14 * u14 * k614
+                - m19 * l5 * u5 * u5 * k536 - m13 * l7 * u7 * u7 * k565
+                - m11 * l4 * u4 * u4 * k520 - m12 * l5 * u5 * u5 * k536 + m19 * g * k448
+                - m11 * l6 * u6 * u6 * k551 - m14 * l3 * u3 * u3 * k503
+                - m16 * l5 * u5 * u5 * k536 - m15 * l6 * u6 * u6 * k551
+                - m15 * l8 * u8 * u8 * k578)
+            + (-(m20 * l9 * u9 * u9 * k590) + m16 * l15 * u15 * u15 * k615
+                - m19 * l8 * u8 * u8 * k578 + m19 * l13 * u13 * u13 * k613
+                + m15 * l12 * u12 * u12 * k612 - m20 * l8 * u8 * u8 * k578
+                - m14 * l5 * u5 * u5 * k536 + m20 * g * k448 - m20 * l4 * u4 * u4 * k520
+                - m17 * l2 * u2 * u2 * k485 + m16 * l16 * u16 * u16 * k616
+                - m17 * l8 * u8 * u8 * k578 - m13 * l8 * u8 * u8 * k578
+                - m19 * l4 * u4 * u4 * k520 - m17 * l1 * u1 * u1 * k467
+                - m18 * l3 * u3 * u3 * k503)
+            + (-(m13 * l1 * u1 * u1 * k467) - m14 * l6 * u6 * u6 * k551
+                - m17 * l6 * u6 * u6 * k551 - m13 * l2 * u2 * u2 * k485
+                + m20 * l13 * u13 * u13 * k613 + m16 * l13 * u13 * u13 * k613
+                - m18 * l1 * u1 * u1 * k467 - m16 * l1 * u1 * u1 * k467
+                + m16 * l12 * u12 * u12 * k612 - m14 * l9 * u9 * u9 * k590
+                + m18 * l17 * u17 * u17 * k617)));
+    let k621 = ::libm::sin(k379);
+    let k622 = ::libm::sin(k365);
+    let k623 = ::libm::sin(k367);
+    let k624 = ::libm::sin(k369);
+    let k625 = ::libm::sin(k371);
+    let k626 = ::libm::sin(k373);
+    let k627 = ::libm::sin(k375);
+    let k628 = ::libm::sin(k377);
+    let k629 = -(l12
+        * ((-(m18 * l11 * u11 * u11 * k612) + m16 * l15 * u15 * u15 * k624
+            + m20 * l16 * u16 * u16 * k625 + m18 * l16 * u16 * u16 * k625
+            - m15 * l11 * u11 * u11 * k612 - m17 * l9 * u9 * u9 * k591
+            - m20 * l6 * u6 * u6 * k552 - m19 * l6 * u6 * u6 * k552
+            - m16 * l4 * u4 * u4 * k521 + m20 * l17 * u17 * u17 * k626
+            - m19 * l5 * u5 * u5 * k537 - m17 * l11 * u11 * u11 * k612
+            + m15 * l14 * u14 * u14 * k623 + m12 * g * k449
+            + m17 * l16 * u16 * u16 * k625 - m12 * l10 * u10 * u10 * k602)
+            + (m20 * l13 * u13 * u13 * k622 - m16 * l10 * u10 * u10 * k602
+                - m20 * l1 * u1 * u1 * k468 - m12 * l1 * u1 * u1 * k468 + m19 * g * k449
+                + m13 * g * k449 - m16 * l6 * u6 * u6 * k552
+                + m17 * l14 * u14 * u14 * k623 - m20 * l5 * u5 * u5 * k537
+                - m12 * l2 * u2 * u2 * k486 - m19 * l9 * u9 * u9 * k591
+                + m20 * l19 * u19 * u19 * k628 - m16 * l5 * u5 * u5 * k537
+                - m19 * l2 * u2 * u2 * k486 + m16 * l14 * u14 * u14 * k623
+                - m14 * l8 * u8 * u8 * k579)
+            + (-(m17 * l5 * u5 * u5 * k537) + m18 * l18 * u18 * u18 * k627
+                - m18 * l10 * u10 * u10 * k602 - m13 * l11 * u11 * u11 * k612
+                - m13 * l4 * u4 * u4 * k521 + m16 * l13 * u13 * u13 * k622
+                + m17 * g * k449 - m20 * l8 * u8 * u8 * k579
+                + m17 * l17 * u17 * u17 * k626 + m14 * l14 * u14 * u14 * k623
+                - m16 * l7 * u7 * u7 * k566 - m15 * l6 * u6 * u6 * k552
+                - m19 * l8 * u8 * u8 * k579 - m18 * l9 * u9 * u9 * k591
+                - m17 * l10 * u10 * u10 * k602 + m19 * l15 * u15 * u15 * k624)
+            + (m18 * l17 * u17 * u17 * k626 - m19 * l10 * u10 * u10 * k602
+                - m18 * l5 * u5 * u5 * k537 - m15 * l4 * u4 * u4 * k521
+                - m13 * l10 * u10 * u10 * k602 - m13 * l2 * u2 * u2 * k486
+                - m17 * l2 * u2 * u2 * k486 - m14 * l7 * u7 * u7 * k566
+                - m18 * l1 * u1 * u1 * k468 - m12 * l4 * u4 * u4 * k521
+                - m20 * l4 * u4 * u4 * k521 - m13 * l7 * u7 * u7 * k566
+                - m16 * l11 * u11 * u11 * k612 - m14 * l11 * u11 * u11 * k612
+                - m12 * l7 * u7 * u7 * k566 - m14 * l3 * u3 * u3 * k504)
+            + (-(m20 * l7 * u7 * u7 * k566) - m18 * l6 * u6 * u6 * k552
+                - m17 * l7 * u7 * u7 * k566 - m20 * l2 * u2 * u2 * k486
+                - m16 * l8 * u8 * u8 * k579 + m17 * l15 * u15 * u15 * k624
+                - m16 * l9 * u9 * u9 * k591 - m16 * l1 * u1 * u1 * k468
+                - m19 * l7 * u7 * u7 * k566 - m12 * l11 * u11 * u11 * k612
+                + m20 * l18 * u18 * u18 * k627 + m14 * l13 * u13 * u13 * k622
+                + m18 * l13 * u13 * u13 * k622 - m18 * l8 * u8 * u8 * k579
+                - m16 * l3 * u3 * u3 * k504 - m20 * l3 * u3 * u3 * k504)
+            + (-(m17 * l1 * u1 * u1 * k468) + m15 * l15 * u15 * u15 * k624
+                - m14 * l9 * u9 * u9 * k591 - m14 * l4 * u4 * u4 * k521
+                - m20 * l11 * u11 * u11 * k612 + m19 * l18 * u18 * u18 * k627
+                - m18 * l7 * u7 * u7 * k566 + m15 * l13 * u13 * u13 * k622
+                + m18 * g * k449 + m18 * l14 * u14 * u14 * k623
+                - m13 * l5 * u5 * u5 * k537 + m19 * l14 * u14 * u14 * k623
+                - m16 * l2 * u2 * u2 * k486 + m19 * l17 * u17 * u17 * k626
+                - m19 * l11 * u11 * u11 * k612 - m19 * l3 * u3 * u3 * k504)
+            + (-(m15 * l8 * u8 * u8 * k579) + m18 * l15 * u15 * u15 * k624
+                - m14 * l10 * u10 * u10 * k602 - m13 * l6 * u6 * u6 * k552
+                - m18 * l2 * u2 * u2 * k486 - m18 * l3 * u3 * u3 * k504
+                + m20 * l20 * u20 * u20 * k621 + m13 * l13 * u13 * u13 * k622
+                - m14 * l6 * u6 * u6 * k552 - m14 * l1 * u1 * u1 * k468
+                - m17 * l6 * u6 * u6 * k552 - m15 * l10 * u10 * u10 * k602
+                - m13 * l1 * u1 * u1 * k468 + m19 * l13 * u13 * u13 * k622
+                - m20 * l10 * u10 * u10 * k602 - m15 * l3 * u3 * u3 * k504)
+            + (-(m12 * l9 * u9 * u9 * k591) - m14 * l5 * u5 * u5 * k537
+                + m16 * l16 * u16 * u16 * k625 - m20 * l9 * u9 * u9 * k591
+                - m19 * l1 * u1 * u1 * k468 + m19 * l16 * u16 * u16 * k625
+                - m13 * l9 * u9 * u9 * k591 - m13 * l3 * u3 * u3 * k504
+                - m15 * l7 * u7 * u7 * k566 + m14 * g * k449 - m17 * l8 * u8 * u8 * k579
+                - m12 * l3 * u3 * u3 * k504 + m15 * g * k449 - m18 * l4 * u4 * u4 * k521
+                - m13 * l8 * u8 * u8 * k579 - m15 * l5 * u5 * u5 * k537)
+            + (-(m17 * l3 * u3 * u3 * k504) + m16 * g * k449 - m15 * l1 * u1 * u1 * k468
+                + m20 * l14 * u14 * u14 * k623 - m17 * l4 * u4 * u4 * k521
+                - m15 * l2 * u2 * u2 * k486 - m12 * l5 * u5 * u5 * k537
+                - m12 * l6 * u6 * u6 * k552 + m20 * g * k449 - m14 * l2 * u2 * u2 * k486
+                + m19 * l19 * u19 * u19 * k628 + m20 * l15 * u15 * u15 * k624
+                - m19 * l4 * u4 * u4 * k521 - m15 * l9 * u9 * u9 * k591
+                + m17 * l13 * u13 * u13 * k622 - m12 * l8 * u8 * u8 * k579)));
+    let k630 = ::libm::sin(k393);
+    let k631 = ::libm::sin(k381);
+    let k632 = ::libm::sin(k383);
+    let k633 = ::libm::sin(k385);
+    let k634 = ::libm::sin(k387);
+    let k635 = ::libm::sin(k389);
+    let k636 = ::libm::sin(k391);
+    let k637 = -(l13
+        * ((m20 * l20 * u20 * u20 * k630 - m19 * l11 * u11 * u11 * k613 + m17 * g * k450
+            + m17 * l16 * u16 * u16 * k633 - m15 * l9 * u9 * u9 * k592
+            - m17 * l4 * u4 * u4 * k522 - m13 * l4 * u4 * u4 * k522
+            - m14 * l1 * u1 * u1 * k469 - m16 * l2 * u2 * u2 * k487
+            - m19 * l2 * u2 * u2 * k487 - m13 * l8 * u8 * u8 * k580
+            + m19 * l16 * u16 * u16 * k633 - m15 * l1 * u1 * u1 * k469
+            - m16 * l6 * u6 * u6 * k553 + m18 * l14 * u14 * u14 * k631
+            - m15 * l8 * u8 * u8 * k580)
+            + (-(m17 * l9 * u9 * u9 * k592) - m15 * l12 * u12 * u12 * k622
+                - m20 * l12 * u12 * u12 * k622 - m20 * l1 * u1 * u1 * k469
+                - m20 * l6 * u6 * u6 * k553 - m18 * l9 * u9 * u9 * k592 + m14 * g * k450
+                - m13 * l3 * u3 * u3 * k505 - m18 * l12 * u12 * u12 * k622
+                - m17 * l10 * u10 * u10 * k603 - m13 * l7 * u7 * u7 * k567
+                - m15 * l10 * u10 * u10 * k603 - m17 * l5 * u5 * u5 * k538
+                - m16 * l10 * u10 * u10 * k603 + m18 * l16 * u16 * u16 * k633
+                + m20 * g * k450)
+            + (-(m16 * l1 * u1 * u1 * k469) + m20 * l17 * u17 * u17 * k634
+                - m17 * l2 * u2 * u2 * k487 - m16 * l8 * u8 * u8 * k580
+                - m19 * l4 * u4 * u4 * k522 - m17 * l1 * u1 * u1 * k469
+                - m19 * l3 * u3 * u3 * k505 - m20 * l7 * u7 * u7 * k567
+                - m16 * l12 * u12 * u12 * k622 - m20 * l3 * u3 * u3 * k505
+                - m14 * l2 * u2 * u2 * k487 - m15 * l11 * u11 * u11 * k613
+                - m14 * l12 * u12 * u12 * k622 - m13 * l11 * u11 * u11 * k613
+                + m15 * l14 * u14 * u14 * k631 - m16 * l7 * u7 * u7 * k567)
+            + (-(m13 * l6 * u6 * u6 * k553) - m18 * l3 * u3 * u3 * k505
+                + m16 * l14 * u14 * u14 * k631 - m14 * l5 * u5 * u5 * k538
+                - m13 * l5 * u5 * u5 * k538 - m14 * l11 * u11 * u11 * k613
+                - m17 * l12 * u12 * u12 * k622 - m19 * l6 * u6 * u6 * k553
+                + m16 * l16 * u16 * u16 * k633 - m15 * l3 * u3 * u3 * k505
+                + m20 * l14 * u14 * u14 * k631 + m19 * l18 * u18 * u18 * k635
+                - m15 * l6 * u6 * u6 * k553 - m20 * l4 * u4 * u4 * k522
+                - m17 * l11 * u11 * u11 * k613 - m19 * l12 * u12 * u12 * k622)
+            + (-(m20 * l9 * u9 * u9 * k592) - m18 * l7 * u7 * u7 * k567
+                - m14 * l6 * u6 * u6 * k553 - m17 * l6 * u6 * u6 * k553
+                - m14 * l7 * u7 * u7 * k567 - m16 * l11 * u11 * u11 * k613
+                - m20 * l8 * u8 * u8 * k580 + m19 * l17 * u17 * u17 * k634
+                + m18 * l17 * u17 * u17 * k634 - m18 * l10 * u10 * u10 * k603
+                - m20 * l10 * u10 * u10 * k603 - m15 * l4 * u4 * u4 * k522
+                + m17 * l17 * u17 * u17 * k634 - m16 * l5 * u5 * u5 * k538
+                - m18 * l11 * u11 * u11 * k613 - m18 * l1 * u1 * u1 * k469)
+            + (-(m14 * l4 * u4 * u4 * k522) + m20 * l18 * u18 * u18 * k635
+                + m15 * g * k450 - m18 * l6 * u6 * u6 * k553 - m13 * l9 * u9 * u9 * k592
+                - m18 * l8 * u8 * u8 * k580 + m19 * l19 * u19 * u19 * k636
+                - m18 * l4 * u4 * u4 * k522 - m18 * l5 * u5 * u5 * k538
+                + m18 * l15 * u15 * u15 * k632 + m18 * l18 * u18 * u18 * k635
+                + m14 * l14 * u14 * u14 * k631 + m19 * l14 * u14 * u14 * k631
+                + m18 * g * k450 - m19 * l9 * u9 * u9 * k592
+                - m14 * l10 * u10 * u10 * k603)
+            + (-(m20 * l11 * u11 * u11 * k613) - m14 * l3 * u3 * u3 * k505
+                - m16 * l4 * u4 * u4 * k522 - m19 * l1 * u1 * u1 * k469
+                + m17 * l14 * u14 * u14 * k631 + m13 * g * k450
+                - m15 * l5 * u5 * u5 * k538 - m13 * l12 * u12 * u12 * k622
+                + m19 * l15 * u15 * u15 * k632 - m13 * l1 * u1 * u1 * k469
+                - m18 * l2 * u2 * u2 * k487 - m17 * l3 * u3 * u3 * k505
+                + m16 * l15 * u15 * u15 * k632 - m19 * l10 * u10 * u10 * k603
+                - m20 * l5 * u5 * u5 * k538 - m16 * l9 * u9 * u9 * k592)
+            + (m20 * l15 * u15 * u15 * k632 - m14 * l8 * u8 * u8 * k580
+                - m14 * l9 * u9 * u9 * k592 + m16 * g * k450 - m15 * l7 * u7 * u7 * k567
+                - m13 * l2 * u2 * u2 * k487 - m20 * l2 * u2 * u2 * k487
+                - m15 * l2 * u2 * u2 * k487 - m19 * l7 * u7 * u7 * k567
+                - m17 * l8 * u8 * u8 * k580 - m17 * l7 * u7 * u7 * k567
+                - m19 * l5 * u5 * u5 * k538 + m17 * l15 * u15 * u15 * k632
+                + m19 * g * k450 - m16 * l3 * u3 * u3 * k505
+                - m13 * l10 * u10 * u10 * k603)
+            + (m20 * l19 * u19 * u19 * k636 + m15 * l15 * u15 * u15 * k632
+                - m19 * l8 * u8 * u8 * k580 + m20 * l16 * u16 * u16 * k633)));
+    let k638 = ::libm::sin(k405);
+    let k639 = ::libm::sin(k395);
+    let k640 = ::libm::sin(k397);
+    let k641 = ::libm::sin(k399);
+    let k642 = ::libm::sin(k401);
+    let k643 = ::libm::sin(k403);
+    let k644 = -(l14
+        * ((-(m16 * l1 * u1 * u1 * k470) - m20 * l1 * u1 * u1 * k470
+            - m15 * l4 * u4 * u4 * k523 - m14 * l2 * u2 * u2 * k488
+            - m19 * l4 * u4 * u4 * k523 + m19 * g * k451 + m16 * g * k451
+            - m17 * l8 * u8 * u8 * k581 - m18 * l10 * u10 * u10 * k604
+            - m19 * l1 * u1 * u1 * k470 - m19 * l8 * u8 * u8 * k581
+            - m19 * l11 * u11 * u11 * k614 - m20 * l13 * u13 * u13 * k631
+            + m17 * l15 * u15 * u15 * k639 - m20 * l10 * u10 * u10 * k604
+            - m14 * l11 * u11 * u11 * k614)
+            + (m19 * l17 * u17 * u17 * k641 + m19 * l16 * u16 * u16 * k640
+                - m17 * l1 * u1 * u1 * k470 - m17 * l12 * u12 * u12 * k623
+                - m16 * l4 * u4 * u4 * k523 - m18 * l1 * u1 * u1 * k470
+                - m17 * l2 * u2 * u2 * k488 - m15 * l2 * u2 * u2 * k488
+                - m19 * l12 * u12 * u12 * k623 - m14 * l9 * u9 * u9 * k593
+                + m20 * l18 * u18 * u18 * k642 + m20 * l19 * u19 * u19 * k643
+                - m20 * l5 * u5 * u5 * k539 - m19 * l7 * u7 * u7 * k568
+                - m20 * l6 * u6 * u6 * k554 - m18 * l5 * u5 * u5 * k539)
+            + (-(m18 * l9 * u9 * u9 * k593) + m18 * l18 * u18 * u18 * k642
+                + m15 * l15 * u15 * u15 * k639 - m16 * l5 * u5 * u5 * k539
+                - m18 * l11 * u11 * u11 * k614 - m19 * l2 * u2 * u2 * k488
+                + m18 * l17 * u17 * u17 * k641 - m14 * l8 * u8 * u8 * k581
+                - m16 * l2 * u2 * u2 * k488 - m18 * l7 * u7 * u7 * k568
+                - m17 * l9 * u9 * u9 * k593 - m17 * l6 * u6 * u6 * k554
+                - m15 * l7 * u7 * u7 * k568 - m14 * l3 * u3 * u3 * k506
+                - m17 * l5 * u5 * u5 * k539 - m16 * l9 * u9 * u9 * k593)
+            + (-(m20 * l12 * u12 * u12 * k623) - m20 * l7 * u7 * u7 * k568
+                + m20 * l15 * u15 * u15 * k639 - m17 * l11 * u11 * u11 * k614
+                - m15 * l6 * u6 * u6 * k554 - m18 * l8 * u8 * u8 * k581
+                + m19 * l15 * u15 * u15 * k639 + m16 * l16 * u16 * u16 * k640
+                + m20 * l20 * u20 * u20 * k638 - m14 * l6 * u6 * u6 * k554
+                - m16 * l6 * u6 * u6 * k554 - m16 * l13 * u13 * u13 * k631
+                - m18 * l6 * u6 * u6 * k554 - m18 * l12 * u12 * u12 * k623
+                - m14 * l1 * u1 * u1 * k470 - m18 * l13 * u13 * u13 * k631)
+            + (m17 * l17 * u17 * u17 * k641 - m16 * l11 * u11 * u11 * k614
+                - m18 * l3 * u3 * u3 * k506 - m18 * l2 * u2 * u2 * k488
+                - m16 * l10 * u10 * u10 * k604 - m14 * l10 * u10 * u10 * k604
+                + m17 * g * k451 - m14 * l13 * u13 * u13 * k631
+                - m14 * l7 * u7 * u7 * k568 - m17 * l7 * u7 * u7 * k568
+                + m16 * l15 * u15 * u15 * k639 - m19 * l5 * u5 * u5 * k539
+                - m20 * l8 * u8 * u8 * k581 - m16 * l3 * u3 * u3 * k506
+                - m14 * l12 * u12 * u12 * k623 - m16 * l8 * u8 * u8 * k581)
+            + (m19 * l19 * u19 * u19 * k643 - m20 * l11 * u11 * u11 * k614
+                - m15 * l8 * u8 * u8 * k581 - m15 * l11 * u11 * u11 * k614
+                - m18 * l4 * u4 * u4 * k523 - m15 * l10 * u10 * u10 * k604
+                + m20 * l17 * u17 * u17 * k641 - m20 * l3 * u3 * u3 * k506
+                - m17 * l13 * u13 * u13 * k631 - m17 * l3 * u3 * u3 * k506
+                - m15 * l1 * u1 * u1 * k470 - m16 * l12 * u12 * u12 * k623
+                - m19 * l13 * u13 * u13 * k631 - m14 * l4 * u4 * u4 * k523
+                + m18 * l16 * u16 * u16 * k640 + m19 * l18 * u18 * u18 * k642)
+            + (-(m15 * l3 * u3 * u3 * k506) + m20 * l16 * u16 * u16 * k640
+                - m19 * l9 * u9 * u9 * k593 - m15 * l9 * u9 * u9 * k593
+                - m17 * l4 * u4 * u4 * k523 + m18 * g * k451 + m14 * g * k451
+                - m15 * l12 * u12 * u12 * k623 + m20 * g * k451 + m15 * g * k451
+                - m19 * l6 * u6 * u6 * k554 - m20 * l4 * u4 * u4 * k523
+                + m17 * l16 * u16 * u16 * k640 - m19 * l10 * u10 * u10 * k604
+                - m15 * l5 * u5 * u5 * k539 - m16 * l7 * u7 * u7 * k568)
+            + (m18 * l15 * u15 * u15 * k639 - m15 * l13 * u13 * u13 * k631
+                - m17 * l10 * u10 * u10 * k604 - m20 * l9 * u9 * u9 * k593
+                - m20 * l2 * u2 * u2 * k488 - m14 * l5 * u5 * u5 * k539
+                - m19 * l3 * u3 * u3 * k506)));
+    let k645 = ::libm::sin(k415);
+    let k646 = ::libm::sin(k407);
+    let k647 = ::libm::sin(k409);
+    let k648 = ::libm::sin(k411);
+    let k649 = ::libm::sin(k413);
+    let k650 = -(l15
+        * ((-(m16 * l7 * u7 * u7 * k569) - m19 * l4 * u4 * u4 * k524 + m19 * g * k452
+            - m16 * l5 * u5 * u5 * k540 + m18 * l17 * u17 * u17 * k647
+            - m19 * l11 * u11 * u11 * k615 + m16 * l16 * u16 * u16 * k646
+            - m19 * l8 * u8 * u8 * k582 - m20 * l10 * u10 * u10 * k605
+            - m20 * l1 * u1 * u1 * k471 - m15 * l2 * u2 * u2 * k489
+            - m16 * l2 * u2 * u2 * k489 - m18 * l13 * u13 * u13 * k632
+            - m17 * l10 * u10 * u10 * k605 - m20 * l7 * u7 * u7 * k569
+            - m17 * l7 * u7 * u7 * k569)
+            + (-(m15 * l7 * u7 * u7 * k569) - m18 * l10 * u10 * u10 * k605
+                - m20 * l13 * u13 * u13 * k632 + m19 * l18 * u18 * u18 * k648
+                - m19 * l3 * u3 * u3 * k507 - m20 * l9 * u9 * u9 * k594
+                - m19 * l10 * u10 * u10 * k605 - m17 * l14 * u14 * u14 * k639
+                - m18 * l4 * u4 * u4 * k524 - m15 * l10 * u10 * u10 * k605
+                - m16 * l4 * u4 * u4 * k524 - m17 * l9 * u9 * u9 * k594
+                + m20 * l17 * u17 * u17 * k647 - m15 * l8 * u8 * u8 * k582
+                + m15 * g * k452 + m18 * l18 * u18 * u18 * k648)
+            + (-(m20 * l12 * u12 * u12 * k624) + m20 * l20 * u20 * u20 * k645
+                - m20 * l8 * u8 * u8 * k582 - m18 * l9 * u9 * u9 * k594
+                - m20 * l2 * u2 * u2 * k489 - m16 * l3 * u3 * u3 * k507 + m20 * g * k452
+                - m15 * l3 * u3 * u3 * k507 - m20 * l5 * u5 * u5 * k540 + m18 * g * k452
+                - m18 * l11 * u11 * u11 * k615 - m18 * l6 * u6 * u6 * k555
+                + m20 * l19 * u19 * u19 * k649 - m16 * l11 * u11 * u11 * k615
+                - m16 * l1 * u1 * u1 * k471 - m17 * l5 * u5 * u5 * k540)
+            + (-(m17 * l6 * u6 * u6 * k555) + m18 * l16 * u16 * u16 * k646
+                - m18 * l2 * u2 * u2 * k489 + m19 * l16 * u16 * u16 * k646
+                - m18 * l5 * u5 * u5 * k540 - m19 * l9 * u9 * u9 * k594
+                - m20 * l11 * u11 * u11 * k615 - m19 * l5 * u5 * u5 * k540
+                - m18 * l3 * u3 * u3 * k507 + m20 * l18 * u18 * u18 * k648
+                - m20 * l3 * u3 * u3 * k507 + m17 * l16 * u16 * u16 * k646
+                - m17 * l11 * u11 * u11 * k615 - m16 * l10 * u10 * u10 * k605
+                - m17 * l8 * u8 * u8 * k582 - m17 * l2 * u2 * u2 * k489)
+            + (-(m16 * l6 * u6 * u6 * k555) - m16 * l14 * u14 * u14 * k639
+                - m15 * l9 * u9 * u9 * k594 + m19 * l19 * u19 * u19 * k649
+                - m15 * l1 * u1 * u1 * k471 - m15 * l6 * u6 * u6 * k555
+                - m19 * l6 * u6 * u6 * k555 - m18 * l12 * u12 * u12 * k624
+                - m16 * l12 * u12 * u12 * k624 + m17 * l17 * u17 * u17 * k647
+                - m16 * l9 * u9 * u9 * k594 - m20 * l14 * u14 * u14 * k639
+                - m19 * l7 * u7 * u7 * k569 - m16 * l8 * u8 * u8 * k582
+                - m15 * l5 * u5 * u5 * k540 - m15 * l4 * u4 * u4 * k524)
+            + (-(m15 * l11 * u11 * u11 * k615) + m17 * g * k452
+                + m19 * l17 * u17 * u17 * k647 - m15 * l14 * u14 * u14 * k639
+                - m20 * l4 * u4 * u4 * k524 - m15 * l12 * u12 * u12 * k624
+                - m16 * l13 * u13 * u13 * k632 - m18 * l14 * u14 * u14 * k639
+                - m19 * l2 * u2 * u2 * k489 - m17 * l13 * u13 * u13 * k632
+                - m17 * l3 * u3 * u3 * k507 - m18 * l8 * u8 * u8 * k582
+                - m18 * l1 * u1 * u1 * k471 - m19 * l13 * u13 * u13 * k632
+                - m19 * l14 * u14 * u14 * k639 - m20 * l6 * u6 * u6 * k555)
+            + (-(m17 * l1 * u1 * u1 * k471) + m20 * l16 * u16 * u16 * k646
+                - m17 * l4 * u4 * u4 * k524 - m18 * l7 * u7 * u7 * k569
+                - m19 * l1 * u1 * u1 * k471 - m17 * l12 * u12 * u12 * k624
+                + m16 * g * k452 - m19 * l12 * u12 * u12 * k624
+                - m15 * l13 * u13 * u13 * k632)));
+    let k651 = ::libm::sin(k423);
+    let k652 = ::libm::sin(k417);
+    let k653 = ::libm::sin(k419);
+    let k654 = ::libm::sin(k421);
+    let k655 = -(l16
+        * ((-(m18 * l11 * u11 * u11 * k616) - m19 * l13 * u13 * u13 * k633
+            - m19 * l11 * u11 * u11 * k616 - m16 * l14 * u14 * u14 * k640
+            + m17 * g * k453 - m16 * l15 * u15 * u15 * k646 - m19 * l1 * u1 * u1 * k472
+            - m17 * l12 * u12 * u12 * k625 - m20 * l5 * u5 * u5 * k541 + m20 * g * k453
+            - m20 * l10 * u10 * u10 * k606 - m20 * l7 * u7 * u7 * k570
+            + m20 * l18 * u18 * u18 * k653 - m16 * l1 * u1 * u1 * k472
+            - m18 * l9 * u9 * u9 * k595 + m19 * l19 * u19 * u19 * k654)
+            + (-(m17 * l11 * u11 * u11 * k616) - m19 * l12 * u12 * u12 * k625
+                - m17 * l4 * u4 * u4 * k525 - m16 * l13 * u13 * u13 * k633
+                + m19 * l17 * u17 * u17 * k652 - m20 * l3 * u3 * u3 * k508
+                - m16 * l11 * u11 * u11 * k616 + m20 * l20 * u20 * u20 * k651
+                + m16 * g * k453 + m20 * l17 * u17 * u17 * k652
+                - m19 * l15 * u15 * u15 * k646 - m18 * l1 * u1 * u1 * k472
+                - m20 * l1 * u1 * u1 * k472 - m16 * l7 * u7 * u7 * k570
+                - m18 * l8 * u8 * u8 * k583 - m18 * l13 * u13 * u13 * k633)
+            + (-(m19 * l4 * u4 * u4 * k525) + m18 * l18 * u18 * u18 * k653
+                - m19 * l14 * u14 * u14 * k640 - m20 * l8 * u8 * u8 * k583
+                - m18 * l2 * u2 * u2 * k490 - m19 * l10 * u10 * u10 * k606
+                + m17 * l17 * u17 * u17 * k652 + m18 * g * k453
+                - m18 * l10 * u10 * u10 * k606 - m20 * l2 * u2 * u2 * k490
+                + m19 * g * k453 - m16 * l6 * u6 * u6 * k556
+                - m17 * l13 * u13 * u13 * k633 - m19 * l3 * u3 * u3 * k508
+                - m16 * l9 * u9 * u9 * k595 + m20 * l19 * u19 * u19 * k654)
+            + (-(m17 * l2 * u2 * u2 * k490) - m16 * l3 * u3 * u3 * k508
+                - m17 * l1 * u1 * u1 * k472 - m20 * l15 * u15 * u15 * k646
+                - m16 * l8 * u8 * u8 * k583 - m17 * l7 * u7 * u7 * k570
+                - m18 * l12 * u12 * u12 * k625 - m17 * l10 * u10 * u10 * k606
+                - m20 * l12 * u12 * u12 * k625 - m16 * l2 * u2 * u2 * k490
+                - m19 * l6 * u6 * u6 * k556 - m20 * l9 * u9 * u9 * k595
+                - m20 * l4 * u4 * u4 * k525 - m17 * l6 * u6 * u6 * k556
+                - m17 * l15 * u15 * u15 * k646 - m19 * l8 * u8 * u8 * k583)
+            + (-(m19 * l5 * u5 * u5 * k541) - m20 * l14 * u14 * u14 * k640
+                - m17 * l3 * u3 * u3 * k508 - m18 * l6 * u6 * u6 * k556
+                - m17 * l14 * u14 * u14 * k640 - m17 * l9 * u9 * u9 * k595
+                - m20 * l6 * u6 * u6 * k556 - m19 * l9 * u9 * u9 * k595
+                - m19 * l7 * u7 * u7 * k570 - m18 * l3 * u3 * u3 * k508
+                - m18 * l14 * u14 * u14 * k640 - m16 * l12 * u12 * u12 * k625
+                + m19 * l18 * u18 * u18 * k653 - m20 * l11 * u11 * u11 * k616
+                - m18 * l7 * u7 * u7 * k570 + m18 * l17 * u17 * u17 * k652)
+            + (-(m16 * l5 * u5 * u5 * k541) - m16 * l10 * u10 * u10 * k606
+                - m19 * l2 * u2 * u2 * k490 - m17 * l5 * u5 * u5 * k541
+                - m18 * l15 * u15 * u15 * k646 - m20 * l13 * u13 * u13 * k633
+                - m17 * l8 * u8 * u8 * k583 - m16 * l4 * u4 * u4 * k525
+                - m18 * l5 * u5 * u5 * k541 - m18 * l4 * u4 * u4 * k525)));
+    let k656 = ::libm::sin(k429);
+    let k657 = ::libm::sin(k425);
+    let k658 = ::libm::sin(k427);
+    let k659 = -(l17
+        * ((-(m20 * l16 * u16 * u16 * k652) - m17 * l2 * u2 * u2 * k491
+            - m17 * l13 * u13 * u13 * k634 - m18 * l16 * u16 * u16 * k652
+            + m19 * g * k454 - m20 * l7 * u7 * u7 * k571 + m19 * l18 * u18 * u18 * k657
+            + m20 * l18 * u18 * u18 * k657 - m20 * l8 * u8 * u8 * k584
+            - m19 * l11 * u11 * u11 * k617 - m17 * l7 * u7 * u7 * k571
+            - m20 * l15 * u15 * u15 * k647 - m19 * l9 * u9 * u9 * k596
+            - m18 * l7 * u7 * u7 * k571 - m17 * l16 * u16 * u16 * k652
+            - m18 * l11 * u11 * u11 * k617)
+            + (-(m19 * l7 * u7 * u7 * k571) - m19 * l5 * u5 * u5 * k542
+                - m17 * l8 * u8 * u8 * k584 - m18 * l6 * u6 * u6 * k557
+                - m19 * l13 * u13 * u13 * k634 - m18 * l2 * u2 * u2 * k491
+                - m18 * l13 * u13 * u13 * k634 - m18 * l9 * u9 * u9 * k596
+                - m17 * l5 * u5 * u5 * k542 - m17 * l12 * u12 * u12 * k626
+                + m20 * l19 * u19 * u19 * k658 - m19 * l4 * u4 * u4 * k526
+                + m18 * g * k454 - m20 * l11 * u11 * u11 * k617
+                - m20 * l5 * u5 * u5 * k542 - m18 * l5 * u5 * u5 * k542)
+            + (-(m19 * l10 * u10 * u10 * k607) - m20 * l10 * u10 * u10 * k607
+                + m20 * l20 * u20 * u20 * k656 + m18 * l18 * u18 * u18 * k657
+                + m20 * g * k454 - m17 * l1 * u1 * u1 * k473
+                - m18 * l14 * u14 * u14 * k641 - m17 * l15 * u15 * u15 * k647
+                - m19 * l6 * u6 * u6 * k557 - m17 * l9 * u9 * u9 * k596 + m17 * g * k454
+                - m18 * l4 * u4 * u4 * k526 - m18 * l15 * u15 * u15 * k647
+                - m18 * l8 * u8 * u8 * k584 - m20 * l6 * u6 * u6 * k557
+                - m19 * l1 * u1 * u1 * k473)
+            + (-(m19 * l2 * u2 * u2 * k491) - m18 * l1 * u1 * u1 * k473
+                - m19 * l16 * u16 * u16 * k652 - m20 * l13 * u13 * u13 * k634
+                + m19 * l19 * u19 * u19 * k658 - m18 * l12 * u12 * u12 * k626
+                - m19 * l8 * u8 * u8 * k584 - m19 * l14 * u14 * u14 * k641
+                - m17 * l11 * u11 * u11 * k617 - m18 * l10 * u10 * u10 * k607
+                - m20 * l1 * u1 * u1 * k473 - m20 * l12 * u12 * u12 * k626
+                - m17 * l10 * u10 * u10 * k607 - m20 * l2 * u2 * u2 * k491
+                - m20 * l3 * u3 * u3 * k509 - m20 * l14 * u14 * u14 * k641)
+            + (-(m17 * l14 * u14 * u14 * k641) - m20 * l9 * u9 * u9 * k596
+                - m17 * l3 * u3 * u3 * k509 - m20 * l4 * u4 * u4 * k526
+                - m18 * l3 * u3 * u3 * k509 - m19 * l15 * u15 * u15 * k647
+                - m19 * l12 * u12 * u12 * k626 - m17 * l4 * u4 * u4 * k526
+                - m17 * l6 * u6 * u6 * k557 - m19 * l3 * u3 * u3 * k509)));
+    let k660 = ::libm::sin(k433);
+    let k661 = ::libm::sin(k431);
+    let k662 = -(l18
+        * ((-(m20 * l5 * u5 * u5 * k543) - m19 * l5 * u5 * u5 * k543
+            - m19 * l2 * u2 * u2 * k492 - m18 * l16 * u16 * u16 * k653
+            - m20 * l2 * u2 * u2 * k492 - m18 * l13 * u13 * u13 * k635
+            - m20 * l7 * u7 * u7 * k572 - m19 * l16 * u16 * u16 * k653
+            - m20 * l13 * u13 * u13 * k635 - m19 * l17 * u17 * u17 * k657
+            - m18 * l3 * u3 * u3 * k510 - m20 * l16 * u16 * u16 * k653
+            - m18 * l8 * u8 * u8 * k585 + m20 * g * k455 - m18 * l14 * u14 * u14 * k642
+            - m18 * l1 * u1 * u1 * k474)
+            + (-(m19 * l12 * u12 * u12 * k627) - m20 * l9 * u9 * u9 * k597
+                - m20 * l3 * u3 * u3 * k510 - m18 * l17 * u17 * u17 * k657
+                - m19 * l9 * u9 * u9 * k597 - m19 * l1 * u1 * u1 * k474
+                - m20 * l14 * u14 * u14 * k642 + m19 * l19 * u19 * u19 * k661
+                - m20 * l4 * u4 * u4 * k527 - m20 * l6 * u6 * u6 * k558
+                - m19 * l15 * u15 * u15 * k648 - m18 * l9 * u9 * u9 * k597
+                - m20 * l15 * u15 * u15 * k648 - m18 * l15 * u15 * u15 * k648
+                - m18 * l4 * u4 * u4 * k527 - m18 * l7 * u7 * u7 * k572)
+            + (-(m19 * l13 * u13 * u13 * k635) - m20 * l8 * u8 * u8 * k585
+                - m18 * l6 * u6 * u6 * k558 - m18 * l2 * u2 * u2 * k492
+                - m19 * l7 * u7 * u7 * k572 + m20 * l20 * u20 * u20 * k660
+                - m20 * l17 * u17 * u17 * k657 - m19 * l11 * u11 * u11 * k618
+                - m18 * l5 * u5 * u5 * k543 + m18 * g * k455 - m19 * l3 * u3 * u3 * k510
+                - m20 * l1 * u1 * u1 * k474 + m19 * g * k455
+                - m18 * l11 * u11 * u11 * k618 - m19 * l8 * u8 * u8 * k585
+                - m19 * l14 * u14 * u14 * k642)
+            + (-(m18 * l10 * u10 * u10 * k608) + m20 * l19 * u19 * u19 * k661
+                - m19 * l4 * u4 * u4 * k527 - m20 * l11 * u11 * u11 * k618
+                - m19 * l6 * u6 * u6 * k558 - m18 * l12 * u12 * u12 * k627
+                - m20 * l12 * u12 * u12 * k627 - m20 * l10 * u10 * u10 * k608
+                - m19 * l10 * u10 * u10 * k608)));
+    let k663 = ::libm::sin(k435);
+    let k664 = -(l19
+        * ((-(m20 * l2 * u2 * u2 * k493) - m20 * l6 * u6 * u6 * k559
+            - m19 * l15 * u15 * u15 * k649 - m20 * l12 * u12 * u12 * k628
+            - m19 * l12 * u12 * u12 * k628 - m20 * l5 * u5 * u5 * k544
+            - m19 * l6 * u6 * u6 * k559 - m19 * l10 * u10 * u10 * k609
+            - m19 * l4 * u4 * u4 * k528 - m19 * l8 * u8 * u8 * k586
+            - m19 * l16 * u16 * u16 * k654 - m20 * l1 * u1 * u1 * k475
+            + m20 * l20 * u20 * u20 * k663 - m19 * l14 * u14 * u14 * k643
+            - m20 * l4 * u4 * u4 * k528 - m20 * l14 * u14 * u14 * k643)
+            + (-(m19 * l1 * u1 * u1 * k475) - m20 * l11 * u11 * u11 * k619
+                - m20 * l15 * u15 * u15 * k649 - m20 * l16 * u16 * u16 * k654
+                - m19 * l7 * u7 * u7 * k573 - m20 * l8 * u8 * u8 * k586
+                - m20 * l10 * u10 * u10 * k609 - m20 * l17 * u17 * u17 * k658
+                - m20 * l13 * u13 * u13 * k636 - m19 * l13 * u13 * u13 * k636
+                - m19 * l5 * u5 * u5 * k544 - m19 * l2 * u2 * u2 * k493
+                - m19 * l11 * u11 * u11 * k619 - m19 * l17 * u17 * u17 * k658
+                - m20 * l7 * u7 * u7 * k573 - m20 * l18 * u18 * u18 * k661)
+            + (-(m19 * l3 * u3 * u3 * k511) - m19 * l18 * u18 * u18 * k661
+                + m19 * g * k456 + m20 * g * k456 - m20 * l3 * u3 * u3 * k511
+                - m19 * l9 * u9 * u9 * k598 - m20 * l9 * u9 * u9 * k598)));
+    let k665 = -(m20 * l20
+        * ((-(l19 * u19 * u19 * k663) - l9 * u9 * u9 * k588 - l5 * u5 * u5 * k530
+            - l17 * u17 * u17 * k656 - l2 * u2 * u2 * k476 - l7 * u7 * u7 * k561
+            - l12 * u12 * u12 * k621 - l11 * u11 * u11 * k611 - l16 * u16 * u16 * k651
+            + g * k437 - l6 * u6 * u6 * k546 - l18 * u18 * u18 * k660
+            - l3 * u3 * u3 * k495 - l14 * u14 * u14 * k638 - l13 * u13 * u13 * k630
+            - l1 * u1 * u1 * k457)
+            + (-(l8 * u8 * u8 * k575) - l10 * u10 * u10 * k600 - l15 * u15 * u15 * k645
+                - l4 * u4 * u4 * k513)));
+    t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
+        + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
     t_matrix[0][1] = k1;
     t_matrix[0][2] = k3;
     t_matrix[0][3] = k5;
@@ -1421,1525 +2748,233 @@ pub fn linear_system(
     t_matrix[20][18] = k434;
     t_matrix[20][19] = k436;
     t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = F + m20 * l12 * u12 * u12 * k449 + m17 * l7 * u7 * u7 * k444
+    rhs[0] = (F + m20 * l12 * u12 * u12 * k449 + m17 * l7 * u7 * u7 * k444
         + m17 * l10 * u10 * u10 * k447 + m4 * l4 * u4 * u4 * k441
         + m14 * l9 * u9 * u9 * k446 + m19 * l17 * u17 * u17 * k454
         + m11 * l1 * u1 * u1 * k438 + m17 * l8 * u8 * u8 * k445
         + m11 * l3 * u3 * u3 * k440 + m18 * l16 * u16 * u16 * k453
         + m12 * l2 * u2 * u2 * k439 + m19 * l14 * u14 * u14 * k451
         + m3 * l3 * u3 * u3 * k440 + m19 * l10 * u10 * u10 * k447
-        + m2 * l1 * u1 * u1 * k438 + m6 * l3 * u3 * u3 * k440 + m19 * l8 * u8 * u8 * k445
-        + m16 * l2 * u2 * u2 * k439 + m14 * l13 * u13 * u13 * k450
-        + m1 * l1 * u1 * u1 * k438 + m5 * l1 * u1 * u1 * k438
-        + m20 * l10 * u10 * u10 * k447 + m12 * l8 * u8 * u8 * k445
-        + m16 * l13 * u13 * u13 * k450 + m10 * l1 * u1 * u1 * k438
-        + m12 * l11 * u11 * u11 * k448 + m13 * l6 * u6 * u6 * k443
-        + m15 * l6 * u6 * u6 * k443 + m6 * l2 * u2 * u2 * k439 + m5 * l4 * u4 * u4 * k441
-        + m16 * l7 * u7 * u7 * k444 + m17 * l1 * u1 * u1 * k438
-        + m20 * l18 * u18 * u18 * k455 + m7 * l3 * u3 * u3 * k440
-        + m16 * l4 * u4 * u4 * k441 + m10 * l6 * u6 * u6 * k443
-        + m19 * l6 * u6 * u6 * k443 + m3 * l1 * u1 * u1 * k438
-        + m11 * l5 * u5 * u5 * k442 + m15 * l5 * u5 * u5 * k442
-        + m10 * l9 * u9 * u9 * k446 + m18 * l18 * u18 * u18 * k455
-        + m15 * l11 * u11 * u11 * k448 + m8 * l6 * u6 * u6 * k443
-        + m20 * l15 * u15 * u15 * k452 + m16 * l16 * u16 * u16 * k453
-        + m9 * l4 * u4 * u4 * k441 + m14 * l1 * u1 * u1 * k438
-        + m14 * l14 * u14 * u14 * k451 + m8 * l5 * u5 * u5 * k442
-        + m9 * l8 * u8 * u8 * k445 + m18 * l13 * u13 * u13 * k450
-        + m12 * l12 * u12 * u12 * k449 + m14 * l2 * u2 * u2 * k439
-        + m8 * l2 * u2 * u2 * k439 + m15 * l1 * u1 * u1 * k438
-        + m14 * l10 * u10 * u10 * k447 + m16 * l15 * u15 * u15 * k452
-        + m20 * l5 * u5 * u5 * k442 + m15 * l9 * u9 * u9 * k446
-        + m16 * l8 * u8 * u8 * k445 + m10 * l2 * u2 * u2 * k439
-        + m15 * l15 * u15 * u15 * k452 + m17 * l17 * u17 * u17 * k454
-        + m17 * l15 * u15 * u15 * k452 + m8 * l3 * u3 * u3 * k440
-        + m19 * l3 * u3 * u3 * k440 + m5 * l2 * u2 * u2 * k439
-        + m17 * l4 * u4 * u4 * k441 + m8 * l1 * u1 * u1 * k438
-        + m20 * l14 * u14 * u14 * k451 + m18 * l5 * u5 * u5 * k442
-        + m18 * l6 * u6 * u6 * k443 + m16 * l14 * u14 * u14 * k451
-        + m19 * l2 * u2 * u2 * k439 + m17 * l12 * u12 * u12 * k449
-        + m19 * l1 * u1 * u1 * k438 + m7 * l7 * u7 * u7 * k444 + m7 * l5 * u5 * u5 * k442
-        + m7 * l1 * u1 * u1 * k438 + m18 * l11 * u11 * u11 * k448
-        + m17 * l3 * u3 * u3 * k440 + m11 * l10 * u10 * u10 * k447
-        + m14 * l5 * u5 * u5 * k442 + m13 * l7 * u7 * u7 * k444
-        + m15 * l10 * u10 * u10 * k447 + m4 * l3 * u3 * u3 * k440
-        + m4 * l1 * u1 * u1 * k438 + m17 * l11 * u11 * u11 * k448
-        + m16 * l1 * u1 * u1 * k438 + m17 * l9 * u9 * u9 * k446
-        + m19 * l15 * u15 * u15 * k452 + m18 * l17 * u17 * u17 * k454
-        + m20 * l3 * u3 * u3 * k440 + m12 * l5 * u5 * u5 * k442
-        + m12 * l7 * u7 * u7 * k444 + m20 * l11 * u11 * u11 * k448
-        + m15 * l13 * u13 * u13 * k450 + m8 * l7 * u7 * u7 * k444
-        + m13 * l11 * u11 * u11 * k448 + m15 * l3 * u3 * u3 * k440
-        + m16 * l9 * u9 * u9 * k446 + m7 * l4 * u4 * u4 * k441 + m7 * l6 * u6 * u6 * k443
-        + m17 * l5 * u5 * u5 * k442 + m15 * l2 * u2 * u2 * k439
-        + m17 * l13 * u13 * u13 * k450 + m18 * l10 * u10 * u10 * k447
-        + m14 * l6 * u6 * u6 * k443 + m18 * l2 * u2 * u2 * k439
-        + m6 * l4 * u4 * u4 * k441 + m20 * l6 * u6 * u6 * k443
-        + m11 * l8 * u8 * u8 * k445 + m17 * l6 * u6 * u6 * k443
-        + m20 * l8 * u8 * u8 * k445 + m18 * l7 * u7 * u7 * k444
-        + m4 * l2 * u2 * u2 * k439 + m5 * l5 * u5 * u5 * k442 + m12 * l1 * u1 * u1 * k438
-        + m18 * l3 * u3 * u3 * k440 + m20 * l1 * u1 * u1 * k438
-        + m14 * l3 * u3 * u3 * k440 + m20 * l13 * u13 * u13 * k450
-        + m15 * l8 * u8 * u8 * k445 + m10 * l5 * u5 * u5 * k442
-        + m10 * l7 * u7 * u7 * k444 + m19 * l12 * u12 * u12 * k449
-        + m2 * l2 * u2 * u2 * k439 + m6 * l5 * u5 * u5 * k442 + m18 * l9 * u9 * u9 * k446
-        + m14 * l4 * u4 * u4 * k441 + m14 * l8 * u8 * u8 * k445
-        + m13 * l13 * u13 * u13 * k450 + m13 * l9 * u9 * u9 * k446
-        + m19 * l19 * u19 * u19 * k456 + m11 * l6 * u6 * u6 * k443
-        + m20 * l19 * u19 * u19 * k456 + m19 * l5 * u5 * u5 * k442
-        + m18 * l8 * u8 * u8 * k445 + m10 * l4 * u4 * u4 * k441
-        + m11 * l9 * u9 * u9 * k446 + m13 * l1 * u1 * u1 * k438
-        + m16 * l6 * u6 * u6 * k443 + m9 * l6 * u6 * u6 * k443
-        + m20 * l16 * u16 * u16 * k453 + m9 * l5 * u5 * u5 * k442
-        + m18 * l12 * u12 * u12 * k449 + m13 * l3 * u3 * u3 * k440
-        + m9 * l2 * u2 * u2 * k439 + m6 * l6 * u6 * u6 * k443
-        + m15 * l12 * u12 * u12 * k449 + m13 * l8 * u8 * u8 * k445
-        + m20 * l2 * u2 * u2 * k439 + m11 * l2 * u2 * u2 * k439
-        + m12 * l6 * u6 * u6 * k443 + m18 * l1 * u1 * u1 * k438
-        + m16 * l3 * u3 * u3 * k440 + m13 * l5 * u5 * u5 * k442
-        + m17 * l14 * u14 * u14 * k451 + m9 * l3 * u3 * u3 * k440
-        + m20 * l9 * u9 * u9 * k446 + m11 * l7 * u7 * u7 * k444
-        + m8 * l4 * u4 * u4 * k441 + m18 * l14 * u14 * u14 * k451
-        + m8 * l8 * u8 * u8 * k445 + m9 * l1 * u1 * u1 * k438
-        + m16 * l11 * u11 * u11 * k448 + m19 * l9 * u9 * u9 * k446
-        + m11 * l4 * u4 * u4 * k441 + m12 * l4 * u4 * u4 * k441
-        + m16 * l12 * u12 * u12 * k449 + m12 * l10 * u10 * u10 * k447
-        + m14 * l12 * u12 * u12 * k449 + m6 * l1 * u1 * u1 * k438
-        + m19 * l11 * u11 * u11 * k448 + m16 * l5 * u5 * u5 * k442
-        + m17 * l16 * u16 * u16 * k453 + m14 * l7 * u7 * u7 * k444
-        + m3 * l2 * u2 * u2 * k439 + m19 * l13 * u13 * u13 * k450
-        + m9 * l9 * u9 * u9 * k446 + m13 * l10 * u10 * u10 * k447
-        + m10 * l8 * u8 * u8 * k445 + m10 * l3 * u3 * u3 * k440
-        + m18 * l15 * u15 * u15 * k452 + m20 * l17 * u17 * u17 * k454
-        + m20 * l20 * u20 * u20 * k437 + m13 * l12 * u12 * u12 * k449
-        + m12 * l9 * u9 * u9 * k446 + m11 * l11 * u11 * u11 * k448
-        + m16 * l10 * u10 * u10 * k447 + m20 * l7 * u7 * u7 * k444
-        + m9 * l7 * u7 * u7 * k444 + m13 * l4 * u4 * u4 * k441
-        + m19 * l16 * u16 * u16 * k453 + m13 * l2 * u2 * u2 * k439
-        + m5 * l3 * u3 * u3 * k440 + m18 * l4 * u4 * u4 * k441
-        + m15 * l14 * u14 * u14 * k451 + m15 * l7 * u7 * u7 * k444
-        + m10 * l10 * u10 * u10 * k447 + m14 * l11 * u11 * u11 * k448
-        + m19 * l18 * u18 * u18 * k455 + m19 * l4 * u4 * u4 * k441
-        + m19 * l7 * u7 * u7 * k444 + m7 * l2 * u2 * u2 * k439
-        + m20 * l4 * u4 * u4 * k441 + m17 * l2 * u2 * u2 * k439
-        + m15 * l4 * u4 * u4 * k441 + m12 * l3 * u3 * u3 * k440;
+        + m2 * l1 * u1 * u1 * k438)
+        + (m6 * l3 * u3 * u3 * k440 + m19 * l8 * u8 * u8 * k445
+            + m16 * l2 * u2 * u2 * k439 + m14 * l13 * u13 * u13 * k450
+            + m1 * l1 * u1 * u1 * k438 + m5 * l1 * u1 * u1 * k438
+            + m20 * l10 * u10 * u10 * k447 + m12 * l8 * u8 * u8 * k445
+            + m16 * l13 * u13 * u13 * k450 + m10 * l1 * u1 * u1 * k438
+            + m12 * l11 * u11 * u11 * k448 + m13 * l6 * u6 * u6 * k443
+            + m15 * l6 * u6 * u6 * k443 + m6 * l2 * u2 * u2 * k439
+            + m5 * l4 * u4 * u4 * k441 + m16 * l7 * u7 * u7 * k444)
+        + (m17 * l1 * u1 * u1 * k438 + m20 * l18 * u18 * u18 * k455
+            + m7 * l3 * u3 * u3 * k440 + m16 * l4 * u4 * u4 * k441
+            + m10 * l6 * u6 * u6 * k443 + m19 * l6 * u6 * u6 * k443
+            + m3 * l1 * u1 * u1 * k438 + m11 * l5 * u5 * u5 * k442
+            + m15 * l5 * u5 * u5 * k442 + m10 * l9 * u9 * u9 * k446
+            + m18 * l18 * u18 * u18 * k455 + m15 * l11 * u11 * u11 * k448
+            + m8 * l6 * u6 * u6 * k443 + m20 * l15 * u15 * u15 * k452
+            + m16 * l16 * u16 * u16 * k453 + m9 * l4 * u4 * u4 * k441)
+        + (m14 * l1 * u1 * u1 * k438 + m14 * l14 * u14 * u14 * k451
+            + m8 * l5 * u5 * u5 * k442 + m9 * l8 * u8 * u8 * k445
+            + m18 * l13 * u13 * u13 * k450 + m12 * l12 * u12 * u12 * k449
+            + m14 * l2 * u2 * u2 * k439 + m8 * l2 * u2 * u2 * k439
+            + m15 * l1 * u1 * u1 * k438 + m14 * l10 * u10 * u10 * k447
+            + m16 * l15 * u15 * u15 * k452 + m20 * l5 * u5 * u5 * k442
+            + m15 * l9 * u9 * u9 * k446 + m16 * l8 * u8 * u8 * k445
+            + m10 * l2 * u2 * u2 * k439 + m15 * l15 * u15 * u15 * k452)
+        + (m17 * l17 * u17 * u17 * k454 + m17 * l15 * u15 * u15 * k452
+            + m8 * l3 * u3 * u3 * k440 + m19 * l3 * u3 * u3 * k440
+            + m5 * l2 * u2 * u2 * k439 + m17 * l4 * u4 * u4 * k441
+            + m8 * l1 * u1 * u1 * k438 + m20 * l14 * u14 * u14 * k451
+            + m18 * l5 * u5 * u5 * k442 + m18 * l6 * u6 * u6 * k443
+            + m16 * l14 * u14 * u14 * k451 + m19 * l2 * u2 * u2 * k439
+            + m17 * l12 * u12 * u12 * k449 + m19 * l1 * u1 * u1 * k438
+            + m7 * l7 * u7 * u7 * k444 + m7 * l5 * u5 * u5 * k442)
+        + (m7 * l1 * u1 * u1 * k438 + m18 * l11 * u11 * u11 * k448
+            + m17 * l3 * u3 * u3 * k440 + m11 * l10 * u10 * u10 * k447
+            + m14 * l5 * u5 * u5 * k442 + m13 * l7 * u7 * u7 * k444
+            + m15 * l10 * u10 * u10 * k447 + m4 * l3 * u3 * u3 * k440
+            + m4 * l1 * u1 * u1 * k438 + m17 * l11 * u11 * u11 * k448
+            + m16 * l1 * u1 * u1 * k438 + m17 * l9 * u9 * u9 * k446
+            + m19 * l15 * u15 * u15 * k452 + m18 * l17 * u17 * u17 * k454
+            + m20 * l3 * u3 * u3 * k440 + m12 * l5 * u5 * u5 * k442)
+        + (m12 * l7 * u7 * u7 * k444 + m20 * l11 * u11 * u11 * k448
+            + m15 * l13 * u13 * u13 * k450 + m8 * l7 * u7 * u7 * k444
+            + m13 * l11 * u11 * u11 * k448 + m15 * l3 * u3 * u3 * k440
+            + m16 * l9 * u9 * u9 * k446 + m7 * l4 * u4 * u4 * k441
+            + m7 * l6 * u6 * u6 * k443 + m17 * l5 * u5 * u5 * k442
+            + m15 * l2 * u2 * u2 * k439 + m17 * l13 * u13 * u13 * k450
+            + m18 * l10 * u10 * u10 * k447 + m14 * l6 * u6 * u6 * k443
+            + m18 * l2 * u2 * u2 * k439 + m6 * l4 * u4 * u4 * k441)
+        + (m20 * l6 * u6 * u6 * k443 + m11 * l8 * u8 * u8 * k445
+            + m17 * l6 * u6 * u6 * k443 + m20 * l8 * u8 * u8 * k445
+            + m18 * l7 * u7 * u7 * k444 + m4 * l2 * u2 * u2 * k439
+            + m5 * l5 * u5 * u5 * k442 + m12 * l1 * u1 * u1 * k438
+            + m18 * l3 * u3 * u3 * k440 + m20 * l1 * u1 * u1 * k438
+            + m14 * l3 * u3 * u3 * k440 + m20 * l13 * u13 * u13 * k450
+            + m15 * l8 * u8 * u8 * k445 + m10 * l5 * u5 * u5 * k442
+            + m10 * l7 * u7 * u7 * k444 + m19 * l12 * u12 * u12 * k449)
+        + (m2 * l2 * u2 * u2 * k439 + m6 * l5 * u5 * u5 * k442
+            + m18 * l9 * u9 * u9 * k446 + m14 * l4 * u4 * u4 * k441
+            + m14 * l8 * u8 * u8 * k445 + m13 * l13 * u13 * u13 * k450
+            + m13 * l9 * u9 * u9 * k446 + m19 * l19 * u19 * u19 * k456
+            + m11 * l6 * u6 * u6 * k443 + m20 * l19 * u19 * u19 * k456
+            + m19 * l5 * u5 * u5 * k442 + m18 * l8 * u8 * u8 * k445
+            + m10 * l4 * u4 * u4 * k441 + m11 * l9 * u9 * u9 * k446
+            + m13 * l1 * u1 * u1 * k438 + m16 * l6 * u6 * u6 * k443)
+        + (m9 * l6 * u6 * u6 * k443 + m20 * l16 * u16 * u16 * k453
+            + m9 * l5 * u5 * u5 * k442 + m18 * l12 * u12 * u12 * k449
+            + m13 * l3 * u3 * u3 * k440 + m9 * l2 * u2 * u2 * k439
+            + m6 * l6 * u6 * u6 * k443 + m15 * l12 * u12 * u12 * k449
+            + m13 * l8 * u8 * u8 * k445 + m20 * l2 * u2 * u2 * k439
+            + m11 * l2 * u2 * u2 * k439 + m12 * l6 * u6 * u6 * k443
+            + m18 * l1 * u1 * u1 * k438 + m16 * l3 * u3 * u3 * k440
+            + m13 * l5 * u5 * u5 * k442 + m17 * l14 * u14 * u14 * k451)
+        + (m9 * l3 * u3 * u3 * k440 + m20 * l9 * u9 * u9 * k446
+            + m11 * l7 * u7 * u7 * k444 + m8 * l4 * u4 * u4 * k441
+            + m18 * l14 * u14 * u14 * k451 + m8 * l8 * u8 * u8 * k445
+            + m9 * l1 * u1 * u1 * k438 + m16 * l11 * u11 * u11 * k448
+            + m19 * l9 * u9 * u9 * k446 + m11 * l4 * u4 * u4 * k441
+            + m12 * l4 * u4 * u4 * k441 + m16 * l12 * u12 * u12 * k449
+            + m12 * l10 * u10 * u10 * k447 + m14 * l12 * u12 * u12 * k449
+            + m6 * l1 * u1 * u1 * k438 + m19 * l11 * u11 * u11 * k448)
+        + (m16 * l5 * u5 * u5 * k442 + m17 * l16 * u16 * u16 * k453
+            + m14 * l7 * u7 * u7 * k444 + m3 * l2 * u2 * u2 * k439
+            + m19 * l13 * u13 * u13 * k450 + m9 * l9 * u9 * u9 * k446
+            + m13 * l10 * u10 * u10 * k447 + m10 * l8 * u8 * u8 * k445
+            + m10 * l3 * u3 * u3 * k440 + m18 * l15 * u15 * u15 * k452
+            + m20 * l17 * u17 * u17 * k454 + m20 * l20 * u20 * u20 * k437
+            + m13 * l12 * u12 * u12 * k449 + m12 * l9 * u9 * u9 * k446
+            + m11 * l11 * u11 * u11 * k448 + m16 * l10 * u10 * u10 * k447)
+        + (m20 * l7 * u7 * u7 * k444 + m9 * l7 * u7 * u7 * k444
+            + m13 * l4 * u4 * u4 * k441 + m19 * l16 * u16 * u16 * k453
+            + m13 * l2 * u2 * u2 * k439 + m5 * l3 * u3 * u3 * k440
+            + m18 * l4 * u4 * u4 * k441 + m15 * l14 * u14 * u14 * k451
+            + m15 * l7 * u7 * u7 * k444 + m10 * l10 * u10 * u10 * k447
+            + m14 * l11 * u11 * u11 * k448 + m19 * l18 * u18 * u18 * k455
+            + m19 * l4 * u4 * u4 * k441 + m19 * l7 * u7 * u7 * k444
+            + m7 * l2 * u2 * u2 * k439 + m20 * l4 * u4 * u4 * k441)
+        + (m17 * l2 * u2 * u2 * k439 + m15 * l4 * u4 * u4 * k441
+            + m12 * l3 * u3 * u3 * k440);
     rhs[1] = -(l1
-        * (m18 * l7 * u7 * u7 * k463 + m12 * l4 * u4 * u4 * k460
+        * ((m18 * l7 * u7 * u7 * k463 + m12 * l4 * u4 * u4 * k460
             + m16 * l13 * u13 * u13 * k469 + m15 * l7 * u7 * u7 * k463 + m6 * g * k438
             + m15 * l12 * u12 * u12 * k468 + m5 * l5 * u5 * u5 * k461
             + m15 * l15 * u15 * u15 * k471 + m7 * l4 * u4 * u4 * k460
             + m16 * l9 * u9 * u9 * k465 + m20 * l11 * u11 * u11 * k467
             + m18 * l11 * u11 * u11 * k467 + m5 * l4 * u4 * u4 * k460
             + m9 * l7 * u7 * u7 * k463 + m13 * l13 * u13 * u13 * k469
-            + m17 * l13 * u13 * u13 * k469 + m12 * l7 * u7 * u7 * k463
-            + m18 * l2 * u2 * u2 * k458 + m1 * g * k438 + m14 * l11 * u11 * u11 * k467
-            + m5 * l2 * u2 * u2 * k458 + m3 * l3 * u3 * u3 * k459
-            + m20 * l3 * u3 * u3 * k459 + m20 * l20 * u20 * u20 * k457
-            + m5 * l3 * u3 * u3 * k459 + m14 * g * k438 + m7 * l6 * u6 * u6 * k462
-            + m20 * l15 * u15 * u15 * k471 + m17 * l17 * u17 * u17 * k473
-            + m17 * l3 * u3 * u3 * k459 + m16 * l15 * u15 * u15 * k471
-            + m16 * l11 * u11 * u11 * k467 + m11 * g * k438 + m8 * g * k438
-            + m2 * g * k438 + m9 * l5 * u5 * u5 * k461 + m16 * l12 * u12 * u12 * k468
-            + m14 * l7 * u7 * u7 * k463 + m4 * l4 * u4 * u4 * k460
-            + m19 * l10 * u10 * u10 * k466 + m18 * l6 * u6 * u6 * k462
-            + m19 * l17 * u17 * u17 * k473 + m14 * l14 * u14 * u14 * k470
-            + m12 * l8 * u8 * u8 * k464 + m20 * l18 * u18 * u18 * k474
-            + m19 * l19 * u19 * u19 * k475 + m15 * l14 * u14 * u14 * k470
-            + m9 * l9 * u9 * u9 * k465 + m13 * l8 * u8 * u8 * k464
-            + m7 * l5 * u5 * u5 * k461 + m15 * l9 * u9 * u9 * k465
-            + m15 * l3 * u3 * u3 * k459 + m20 * l8 * u8 * u8 * k464
-            + m10 * l3 * u3 * u3 * k459 + m2 * l2 * u2 * u2 * k458
-            + m17 * l11 * u11 * u11 * k467 + m14 * l12 * u12 * u12 * k468
-            + m10 * l9 * u9 * u9 * k465 + m20 * l13 * u13 * u13 * k469
-            + m19 * l18 * u18 * u18 * k474 + m19 * l16 * u16 * u16 * k472
-            + m19 * l8 * u8 * u8 * k464 + m13 * l9 * u9 * u9 * k465
-            + m17 * l4 * u4 * u4 * k460 + m19 * l12 * u12 * u12 * k468
-            + m19 * l6 * u6 * u6 * k462 + m17 * l5 * u5 * u5 * k461
-            + m19 * l7 * u7 * u7 * k463 + m9 * l2 * u2 * u2 * k458
-            + m18 * l10 * u10 * u10 * k466 + m20 * l14 * u14 * u14 * k470
-            + m16 * l8 * u8 * u8 * k464 + m18 * l5 * u5 * u5 * k461
-            + m14 * l4 * u4 * u4 * k460 + m11 * l10 * u10 * u10 * k466
-            + m19 * l5 * u5 * u5 * k461 + m8 * l4 * u4 * u4 * k460
-            + m13 * l4 * u4 * u4 * k460 + m9 * l6 * u6 * u6 * k462
-            + m18 * l3 * u3 * u3 * k459 + m6 * l5 * u5 * u5 * k461 + m17 * g * k438
-            + m8 * l3 * u3 * u3 * k459 + m14 * l8 * u8 * u8 * k464
-            + m12 * l12 * u12 * u12 * k468 + m19 * l2 * u2 * u2 * k458
-            + m18 * l15 * u15 * u15 * k471 + m12 * l10 * u10 * u10 * k466
-            + m18 * l4 * u4 * u4 * k460 + m14 * l6 * u6 * u6 * k462
-            + m18 * l13 * u13 * u13 * k469 + m12 * l11 * u11 * u11 * k467
-            + m9 * l8 * u8 * u8 * k464 + m10 * l6 * u6 * u6 * k462
-            + m6 * l2 * u2 * u2 * k458 + m20 * l9 * u9 * u9 * k465
-            + m11 * l3 * u3 * u3 * k459 + m10 * l4 * u4 * u4 * k460
-            + m19 * l3 * u3 * u3 * k459 + m15 * l4 * u4 * u4 * k460
-            + m16 * l14 * u14 * u14 * k470 + m10 * l10 * u10 * u10 * k466
-            + m16 * l10 * u10 * u10 * k466 + m17 * l15 * u15 * u15 * k471
-            + m12 * g * k438 + m14 * l5 * u5 * u5 * k461 + m20 * l4 * u4 * u4 * k460
-            + m17 * l16 * u16 * u16 * k472 + m15 * l8 * u8 * u8 * k464
-            + m18 * l17 * u17 * u17 * k473 + m19 * l14 * u14 * u14 * k470
-            + m4 * l3 * u3 * u3 * k459 + m13 * l5 * u5 * u5 * k461
-            + m15 * l5 * u5 * u5 * k461 + m13 * g * k438 + m10 * l5 * u5 * u5 * k461
-            + m17 * l7 * u7 * u7 * k463 + m15 * l2 * u2 * u2 * k458
-            + m17 * l9 * u9 * u9 * k465 + m13 * l6 * u6 * u6 * k462
-            + m16 * l16 * u16 * u16 * k472 + m19 * l11 * u11 * u11 * k467
-            + m18 * g * k438 + m8 * l7 * u7 * u7 * k463 + m13 * l11 * u11 * u11 * k467
-            + m18 * l9 * u9 * u9 * k465 + m3 * g * k438 + m11 * l4 * u4 * u4 * k460
-            + m16 * l2 * u2 * u2 * k458 + m7 * g * k438 + m10 * l7 * u7 * u7 * k463
-            + m15 * l13 * u13 * u13 * k469 + m20 * l6 * u6 * u6 * k462
-            + m15 * l10 * u10 * u10 * k466 + m11 * l5 * u5 * u5 * k461
-            + m16 * l6 * u6 * u6 * k462 + m19 * l9 * u9 * u9 * k465
-            + m17 * l6 * u6 * u6 * k462 + m15 * l11 * u11 * u11 * k467
-            + m11 * l7 * u7 * u7 * k463 + m17 * l2 * u2 * u2 * k458
-            + m12 * l9 * u9 * u9 * k465 + m20 * l7 * u7 * u7 * k463
-            + m18 * l12 * u12 * u12 * k468 + m20 * l19 * u19 * u19 * k475
-            + m20 * l16 * u16 * u16 * k472 + m16 * l3 * u3 * u3 * k459
-            + m18 * l8 * u8 * u8 * k464 + m9 * g * k438 + m11 * l6 * u6 * u6 * k462
-            + m8 * l5 * u5 * u5 * k461 + m11 * l9 * u9 * u9 * k465
-            + m14 * l10 * u10 * u10 * k466 + m15 * g * k438 + m10 * g * k438
-            + m6 * l4 * u4 * u4 * k460 + m17 * l14 * u14 * u14 * k470
-            + m16 * l7 * u7 * u7 * k463 + m4 * g * k438 + m11 * l11 * u11 * u11 * k467
-            + m7 * l3 * u3 * u3 * k459 + m7 * l2 * u2 * u2 * k458
-            + m13 * l12 * u12 * u12 * k468 + m13 * l7 * u7 * u7 * k463
-            + m14 * l13 * u13 * u13 * k469 + m7 * l7 * u7 * u7 * k463
-            + m6 * l6 * u6 * u6 * k462 + m19 * g * k438 + m9 * l4 * u4 * u4 * k460
-            + m19 * l13 * u13 * u13 * k469 + m19 * l15 * u15 * u15 * k471
-            + m16 * g * k438 + m3 * l2 * u2 * u2 * k458 + m19 * l4 * u4 * u4 * k460
-            + m4 * l2 * u2 * u2 * k458 + m18 * l16 * u16 * u16 * k472
-            + m20 * l10 * u10 * u10 * k466 + m17 * l10 * u10 * u10 * k466
-            + m9 * l3 * u3 * u3 * k459 + m13 * l10 * u10 * u10 * k466
-            + m18 * l14 * u14 * u14 * k470 + m8 * l2 * u2 * u2 * k458
-            + m12 * l2 * u2 * u2 * k458 + m14 * l3 * u3 * u3 * k459
-            + m13 * l2 * u2 * u2 * k458 + m10 * l2 * u2 * u2 * k458
-            + m18 * l18 * u18 * u18 * k474 + m11 * l2 * u2 * u2 * k458 + m20 * g * k438
-            + m8 * l6 * u6 * u6 * k462 + m20 * l5 * u5 * u5 * k461
-            + m17 * l8 * u8 * u8 * k464 + m6 * l3 * u3 * u3 * k459
-            + m16 * l4 * u4 * u4 * k460 + m12 * l3 * u3 * u3 * k459
-            + m20 * l2 * u2 * u2 * k458 + m15 * l6 * u6 * u6 * k462
-            + m11 * l8 * u8 * u8 * k464 + m12 * l6 * u6 * u6 * k462
-            + m14 * l2 * u2 * u2 * k458 + m10 * l8 * u8 * u8 * k464
-            + m12 * l5 * u5 * u5 * k461 + m20 * l17 * u17 * u17 * k473
-            + m13 * l3 * u3 * u3 * k459 + m17 * l12 * u12 * u12 * k468
-            + m20 * l12 * u12 * u12 * k468 + m14 * l9 * u9 * u9 * k465
-            + m16 * l5 * u5 * u5 * k461 + m8 * l8 * u8 * u8 * k464 + m5 * g * k438));
-    rhs[2] = -(l2
-        * (-(m3 * l1 * u1 * u1 * k458) + m15 * l13 * u13 * u13 * k487
-            + m19 * l6 * u6 * u6 * k480 + m18 * l16 * u16 * u16 * k490
-            + m16 * l5 * u5 * u5 * k479 + m17 * l6 * u6 * u6 * k480
-            + m8 * l7 * u7 * u7 * k481 + m15 * l11 * u11 * u11 * k485
-            + m16 * l10 * u10 * u10 * k484 + m19 * l5 * u5 * u5 * k479 + m9 * g * k439
-            + m11 * l5 * u5 * u5 * k479 + m14 * l4 * u4 * u4 * k478
-            - m15 * l1 * u1 * u1 * k458 + m13 * l10 * u10 * u10 * k484
-            + m14 * l10 * u10 * u10 * k484 + m15 * l9 * u9 * u9 * k483
-            + m19 * l14 * u14 * u14 * k488 + m9 * l9 * u9 * u9 * k483
-            + m17 * l8 * u8 * u8 * k482 + m13 * l5 * u5 * u5 * k479
-            + m18 * l4 * u4 * u4 * k478 + m10 * l3 * u3 * u3 * k477
-            + m16 * l13 * u13 * u13 * k487 + m11 * l10 * u10 * u10 * k484
-            + m12 * l9 * u9 * u9 * k483 + m9 * l6 * u6 * u6 * k480
-            + m20 * l3 * u3 * u3 * k477 + m18 * l3 * u3 * u3 * k477
-            + m15 * l6 * u6 * u6 * k480 + m20 * l16 * u16 * u16 * k490
-            + m9 * l8 * u8 * u8 * k482 + m19 * l17 * u17 * u17 * k491
-            + m16 * l12 * u12 * u12 * k486 + m20 * l12 * u12 * u12 * k486
-            - m12 * l1 * u1 * u1 * k458 + m14 * l3 * u3 * u3 * k477
-            + m12 * l11 * u11 * u11 * k485 + m20 * l5 * u5 * u5 * k479
-            + m14 * l13 * u13 * u13 * k487 + m9 * l3 * u3 * u3 * k477
-            + m13 * l13 * u13 * u13 * k487 + m18 * l5 * u5 * u5 * k479
-            + m11 * l9 * u9 * u9 * k483 + m14 * l14 * u14 * u14 * k488
-            + m5 * l3 * u3 * u3 * k477 + m19 * l9 * u9 * u9 * k483
-            + m15 * l4 * u4 * u4 * k478 + m7 * l5 * u5 * u5 * k479
-            + m13 * l12 * u12 * u12 * k486 + m11 * l3 * u3 * u3 * k477
-            + m16 * l16 * u16 * u16 * k490 + m7 * l6 * u6 * u6 * k480
-            - m6 * l1 * u1 * u1 * k458 + m18 * l18 * u18 * u18 * k492
-            + m20 * l13 * u13 * u13 * k487 + m20 * l17 * u17 * u17 * k491
-            + m17 * l13 * u13 * u13 * k487 + m18 * l10 * u10 * u10 * k484
-            + m10 * l10 * u10 * u10 * k484 + m13 * l3 * u3 * u3 * k477
-            + m14 * l5 * u5 * u5 * k479 + m19 * l7 * u7 * u7 * k481
-            - m9 * l1 * u1 * u1 * k458 + m15 * l10 * u10 * u10 * k484
-            + m19 * l19 * u19 * u19 * k493 + m20 * l7 * u7 * u7 * k481
-            + m5 * l5 * u5 * u5 * k479 + m16 * l15 * u15 * u15 * k489 + m19 * g * k439
-            + m17 * l15 * u15 * u15 * k489 + m17 * l3 * u3 * u3 * k477
-            + m19 * l4 * u4 * u4 * k478 + m17 * g * k439 - m18 * l1 * u1 * u1 * k458
-            + m9 * l5 * u5 * u5 * k479 + m13 * l7 * u7 * u7 * k481
-            + m12 * l4 * u4 * u4 * k478 + m13 * l6 * u6 * u6 * k480
-            + m7 * l7 * u7 * u7 * k481 - m19 * l1 * u1 * u1 * k458
-            + m10 * l9 * u9 * u9 * k483 + m6 * g * k439 + m13 * l11 * u11 * u11 * k485
-            + m14 * g * k439 + m3 * l3 * u3 * u3 * k477 + m17 * l16 * u16 * u16 * k490
-            + m12 * l3 * u3 * u3 * k477 + m16 * g * k439 + m8 * l4 * u4 * u4 * k478
-            + m16 * l7 * u7 * u7 * k481 + m17 * l7 * u7 * u7 * k481
-            + m9 * l7 * u7 * u7 * k481 - m20 * l1 * u1 * u1 * k458
-            + m20 * l15 * u15 * u15 * k489 + m19 * l10 * u10 * u10 * k484
-            + m19 * l8 * u8 * u8 * k482 + m6 * l3 * u3 * u3 * k477
-            - m11 * l1 * u1 * u1 * k458 + m8 * g * k439 + m6 * l5 * u5 * u5 * k479
-            - m8 * l1 * u1 * u1 * k458 + m15 * l7 * u7 * u7 * k481
-            + m7 * l4 * u4 * u4 * k478 + m15 * l3 * u3 * u3 * k477
-            + m7 * l3 * u3 * u3 * k477 + m16 * l14 * u14 * u14 * k488
-            - m5 * l1 * u1 * u1 * k458 + m17 * l12 * u12 * u12 * k486
-            + m20 * l11 * u11 * u11 * k485 + m18 * l14 * u14 * u14 * k488
-            - m10 * l1 * u1 * u1 * k458 + m19 * l15 * u15 * u15 * k489
-            + m12 * l5 * u5 * u5 * k479 + m13 * g * k439 + m6 * l6 * u6 * u6 * k480
-            + m15 * g * k439 + m19 * l3 * u3 * u3 * k477 + m3 * g * k439
-            + m14 * l6 * u6 * u6 * k480 + m13 * l4 * u4 * u4 * k478
-            + m16 * l11 * u11 * u11 * k485 - m16 * l1 * u1 * u1 * k458
-            + m15 * l12 * u12 * u12 * k486 + m18 * l7 * u7 * u7 * k481
-            + m12 * l6 * u6 * u6 * k480 + m5 * l4 * u4 * u4 * k478
-            + m18 * l13 * u13 * u13 * k487 + m13 * l8 * u8 * u8 * k482 + m10 * g * k439
-            + m16 * l3 * u3 * u3 * k477 + m18 * g * k439 + m18 * l15 * u15 * u15 * k489
-            + m17 * l4 * u4 * u4 * k478 - m7 * l1 * u1 * u1 * k458
-            + m17 * l9 * u9 * u9 * k483 + m15 * l15 * u15 * u15 * k489
-            - m4 * l1 * u1 * u1 * k458 + m18 * l17 * u17 * u17 * k491
-            + m11 * l8 * u8 * u8 * k482 + m5 * g * k439 + m19 * l18 * u18 * u18 * k492
-            + m17 * l5 * u5 * u5 * k479 + m10 * l6 * u6 * u6 * k480
-            + m19 * l12 * u12 * u12 * k486 + m20 * g * k439 + m8 * l6 * u6 * u6 * k480
-            + m16 * l9 * u9 * u9 * k483 + m18 * l6 * u6 * u6 * k480
-            + m11 * l7 * u7 * u7 * k481 + m8 * l8 * u8 * u8 * k482
-            + m14 * l11 * u11 * u11 * k485 + m10 * l7 * u7 * u7 * k481
-            + m17 * l11 * u11 * u11 * k485 + m18 * l11 * u11 * u11 * k485
-            + m20 * l10 * u10 * u10 * k484 + m16 * l4 * u4 * u4 * k478 + m11 * g * k439
-            + m16 * l8 * u8 * u8 * k482 + m20 * l4 * u4 * u4 * k478
-            + m20 * l8 * u8 * u8 * k482 + m19 * l16 * u16 * u16 * k490
-            + m8 * l3 * u3 * u3 * k477 - m13 * l1 * u1 * u1 * k458
-            + m19 * l11 * u11 * u11 * k485 + m4 * l3 * u3 * u3 * k477
-            + m15 * l14 * u14 * u14 * k488 - m17 * l1 * u1 * u1 * k458
-            + m4 * l4 * u4 * u4 * k478 + m14 * l8 * u8 * u8 * k482
-            + m19 * l13 * u13 * u13 * k487 + m14 * l12 * u12 * u12 * k486
-            + m14 * l9 * u9 * u9 * k483 + m13 * l9 * u9 * u9 * k483
-            + m12 * l12 * u12 * u12 * k486 + m15 * l8 * u8 * u8 * k482
-            + m20 * l14 * u14 * u14 * k488 + m11 * l11 * u11 * u11 * k485
-            + m18 * l9 * u9 * u9 * k483 + m20 * l9 * u9 * u9 * k483 + m7 * g * k439
-            + m18 * l8 * u8 * u8 * k482 - m2 * l1 * u1 * u1 * k458
-            + m6 * l4 * u4 * u4 * k478 + m15 * l5 * u5 * u5 * k479
-            + m17 * l17 * u17 * u17 * k491 + m14 * l7 * u7 * u7 * k481 + m2 * g * k439
-            + m12 * g * k439 + m20 * l18 * u18 * u18 * k492 + m9 * l4 * u4 * u4 * k478
-            + m11 * l4 * u4 * u4 * k478 - m14 * l1 * u1 * u1 * k458
-            + m10 * l4 * u4 * u4 * k478 + m11 * l6 * u6 * u6 * k480
-            + m8 * l5 * u5 * u5 * k479 + m20 * l20 * u20 * u20 * k476
-            + m20 * l6 * u6 * u6 * k480 + m12 * l7 * u7 * u7 * k481
-            + m12 * l10 * u10 * u10 * k484 + m20 * l19 * u19 * u19 * k493
-            + m17 * l10 * u10 * u10 * k484 + m10 * l5 * u5 * u5 * k479
-            + m10 * l8 * u8 * u8 * k482 + m12 * l8 * u8 * u8 * k482 + m4 * g * k439
-            + m17 * l14 * u14 * u14 * k488 + m16 * l6 * u6 * u6 * k480
-            + m18 * l12 * u12 * u12 * k486));
-    rhs[3] = -(l3
-        * (-(m6 * l2 * u2 * u2 * k477) + m15 * l15 * u15 * u15 * k506
-            - m3 * l2 * u2 * u2 * k477 + m8 * g * k440 - m10 * l1 * u1 * u1 * k459
-            + m17 * l15 * u15 * u15 * k506 + m14 * l9 * u9 * u9 * k500 + m10 * g * k440
-            + m18 * l13 * u13 * u13 * k504 + m7 * g * k440 + m7 * l4 * u4 * u4 * k495
-            + m18 * l16 * u16 * u16 * k507 + m13 * l4 * u4 * u4 * k495
-            + m13 * l5 * u5 * u5 * k496 + m13 * l6 * u6 * u6 * k497
-            + m16 * l12 * u12 * u12 * k503 + m8 * l8 * u8 * u8 * k499
-            + m8 * l7 * u7 * u7 * k498 + m12 * g * k440 - m4 * l2 * u2 * u2 * k477
-            + m20 * l4 * u4 * u4 * k495 - m14 * l1 * u1 * u1 * k459
-            + m15 * l5 * u5 * u5 * k496 + m17 * l5 * u5 * u5 * k496
-            + m19 * l5 * u5 * u5 * k496 + m12 * l5 * u5 * u5 * k496
-            - m8 * l1 * u1 * u1 * k459 + m18 * l11 * u11 * u11 * k502
-            + m19 * l17 * u17 * u17 * k508 + m17 * l16 * u16 * u16 * k507
-            - m15 * l2 * u2 * u2 * k477 - m18 * l1 * u1 * u1 * k459
-            + m14 * l13 * u13 * u13 * k504 + m3 * g * k440 + m20 * l12 * u12 * u12 * k503
-            + m17 * l14 * u14 * u14 * k505 + m12 * l7 * u7 * u7 * k498
-            + m17 * l8 * u8 * u8 * k499 + m19 * l6 * u6 * u6 * k497
-            - m5 * l1 * u1 * u1 * k459 - m13 * l2 * u2 * u2 * k477
-            + m19 * l13 * u13 * u13 * k504 + m15 * l10 * u10 * u10 * k501 + m4 * g * k440
-            + m19 * l11 * u11 * u11 * k502 + m11 * l7 * u7 * u7 * k498
-            + m13 * l11 * u11 * u11 * k502 + m19 * g * k440
-            + m14 * l10 * u10 * u10 * k501 + m20 * l18 * u18 * u18 * k509
-            + m7 * l5 * u5 * u5 * k496 + m10 * l7 * u7 * u7 * k498
-            + m19 * l7 * u7 * u7 * k498 + m19 * l19 * u19 * u19 * k510
-            + m9 * l9 * u9 * u9 * k500 - m11 * l1 * u1 * u1 * k459
-            - m7 * l1 * u1 * u1 * k459 + m11 * l10 * u10 * u10 * k501
-            + m15 * l12 * u12 * u12 * k503 + m9 * l4 * u4 * u4 * k495
-            + m16 * l14 * u14 * u14 * k505 + m18 * l14 * u14 * u14 * k505
-            + m14 * l4 * u4 * u4 * k495 + m15 * l7 * u7 * u7 * k498
-            + m16 * l15 * u15 * u15 * k506 + m12 * l8 * u8 * u8 * k499
-            + m16 * l8 * u8 * u8 * k499 + m18 * g * k440 + m16 * l10 * u10 * u10 * k501
-            + m18 * l9 * u9 * u9 * k500 - m8 * l2 * u2 * u2 * k477
-            + m15 * l14 * u14 * u14 * k505 - m13 * l1 * u1 * u1 * k459
-            + m9 * l5 * u5 * u5 * k496 + m18 * l12 * u12 * u12 * k503
-            + m15 * l9 * u9 * u9 * k500 + m11 * l5 * u5 * u5 * k496
-            + m15 * l13 * u13 * u13 * k504 + m17 * l17 * u17 * u17 * k508
-            + m5 * l5 * u5 * u5 * k496 + m12 * l12 * u12 * u12 * k503
-            + m12 * l6 * u6 * u6 * k497 - m4 * l1 * u1 * u1 * k459
-            + m15 * l6 * u6 * u6 * k497 + m18 * l15 * u15 * u15 * k506
-            + m16 * l11 * u11 * u11 * k502 + m20 * l16 * u16 * u16 * k507
-            + m17 * l12 * u12 * u12 * k503 - m20 * l2 * u2 * u2 * k477
-            + m18 * l6 * u6 * u6 * k497 - m3 * l1 * u1 * u1 * k459
-            + m18 * l8 * u8 * u8 * k499 + m5 * l4 * u4 * u4 * k495
-            + m10 * l8 * u8 * u8 * k499 + m16 * l13 * u13 * u13 * k504
-            + m8 * l6 * u6 * u6 * k497 + m5 * g * k440 + m16 * l4 * u4 * u4 * k495
-            - m15 * l1 * u1 * u1 * k459 + m16 * l6 * u6 * u6 * k497
-            + m13 * l12 * u12 * u12 * k503 - m11 * l2 * u2 * u2 * k477
-            + m6 * l6 * u6 * u6 * k497 + m18 * l7 * u7 * u7 * k498
-            + m14 * l12 * u12 * u12 * k503 + m17 * l9 * u9 * u9 * k500
-            + m9 * l8 * u8 * u8 * k499 + m20 * l9 * u9 * u9 * k500
-            + m9 * l7 * u7 * u7 * k498 + m20 * l20 * u20 * u20 * k494 + m9 * g * k440
-            + m16 * g * k440 - m18 * l2 * u2 * u2 * k477 + m11 * l9 * u9 * u9 * k500
-            - m12 * l2 * u2 * u2 * k477 + m20 * l7 * u7 * u7 * k498
-            + m11 * l4 * u4 * u4 * k495 + m11 * g * k440 - m14 * l2 * u2 * u2 * k477
-            + m19 * l16 * u16 * u16 * k507 + m14 * l5 * u5 * u5 * k496
-            + m19 * l10 * u10 * u10 * k501 - m7 * l2 * u2 * u2 * k477
-            + m4 * l4 * u4 * u4 * k495 + m17 * l7 * u7 * u7 * k498
-            + m13 * l8 * u8 * u8 * k499 + m19 * l8 * u8 * u8 * k499
-            - m6 * l1 * u1 * u1 * k459 + m11 * l8 * u8 * u8 * k499
-            + m18 * l17 * u17 * u17 * k508 + m12 * l10 * u10 * u10 * k501
-            + m15 * l4 * u4 * u4 * k495 - m19 * l1 * u1 * u1 * k459
-            - m10 * l2 * u2 * u2 * k477 + m20 * g * k440 + m14 * g * k440
-            - m20 * l1 * u1 * u1 * k459 + m10 * l10 * u10 * u10 * k501
-            + m13 * l10 * u10 * u10 * k501 + m20 * l11 * u11 * u11 * k502
-            + m13 * l13 * u13 * u13 * k504 + m11 * l6 * u6 * u6 * k497
-            + m14 * l8 * u8 * u8 * k499 + m20 * l8 * u8 * u8 * k499
-            - m16 * l2 * u2 * u2 * k477 + m17 * l10 * u10 * u10 * k501
-            + m14 * l14 * u14 * u14 * k505 - m17 * l2 * u2 * u2 * k477
-            + m20 * l17 * u17 * u17 * k508 + m15 * g * k440 + m19 * l4 * u4 * u4 * k495
-            + m16 * l5 * u5 * u5 * k496 + m20 * l15 * u15 * u15 * k506 + m17 * g * k440
-            + m12 * l4 * u4 * u4 * k495 + m13 * l9 * u9 * u9 * k500
-            + m14 * l7 * u7 * u7 * k498 + m20 * l10 * u10 * u10 * k501
-            + m18 * l18 * u18 * u18 * k509 - m19 * l2 * u2 * u2 * k477
-            + m18 * l4 * u4 * u4 * k495 + m16 * l9 * u9 * u9 * k500
-            + m17 * l6 * u6 * u6 * k497 + m8 * l4 * u4 * u4 * k495
-            - m16 * l1 * u1 * u1 * k459 + m18 * l10 * u10 * u10 * k501 + m6 * g * k440
-            + m19 * l14 * u14 * u14 * k505 + m18 * l5 * u5 * u5 * k496
-            + m10 * l9 * u9 * u9 * k500 + m19 * l9 * u9 * u9 * k500
-            + m7 * l7 * u7 * u7 * k498 + m10 * l6 * u6 * u6 * k497
-            + m17 * l4 * u4 * u4 * k495 + m17 * l13 * u13 * u13 * k504
-            + m16 * l16 * u16 * u16 * k507 + m11 * l11 * u11 * u11 * k502
-            + m17 * l11 * u11 * u11 * k502 + m15 * l8 * u8 * u8 * k499
-            + m19 * l15 * u15 * u15 * k506 - m9 * l2 * u2 * u2 * k477
-            + m8 * l5 * u5 * u5 * k496 - m12 * l1 * u1 * u1 * k459
-            + m14 * l11 * u11 * u11 * k502 + m20 * l6 * u6 * u6 * k497
-            + m6 * l5 * u5 * u5 * k496 + m12 * l11 * u11 * u11 * k502
-            + m13 * l7 * u7 * u7 * k498 - m9 * l1 * u1 * u1 * k459
-            + m19 * l12 * u12 * u12 * k503 - m17 * l1 * u1 * u1 * k459
-            - m5 * l2 * u2 * u2 * k477 + m14 * l6 * u6 * u6 * k497
-            + m9 * l6 * u6 * u6 * k497 + m10 * l4 * u4 * u4 * k495
-            + m20 * l5 * u5 * u5 * k496 + m13 * g * k440 + m20 * l19 * u19 * u19 * k510
-            + m12 * l9 * u9 * u9 * k500 + m20 * l13 * u13 * u13 * k504
-            + m16 * l7 * u7 * u7 * k498 + m10 * l5 * u5 * u5 * k496
-            + m7 * l6 * u6 * u6 * k497 + m19 * l18 * u18 * u18 * k509
-            + m15 * l11 * u11 * u11 * k502 + m20 * l14 * u14 * u14 * k505
-            + m6 * l4 * u4 * u4 * k495));
-    rhs[4] = -(l4
-        * (m20 * l13 * u13 * u13 * k520 + m16 * l5 * u5 * u5 * k512
-            - m17 * l1 * u1 * u1 * k460 - m6 * l3 * u3 * u3 * k495
-            - m5 * l1 * u1 * u1 * k460 + m20 * l9 * u9 * u9 * k516
-            + m6 * l5 * u5 * u5 * k512 + m18 * l7 * u7 * u7 * k514
-            + m20 * l6 * u6 * u6 * k513 - m18 * l3 * u3 * u3 * k495
-            + m16 * l9 * u9 * u9 * k516 + m15 * l12 * u12 * u12 * k519
-            + m17 * l11 * u11 * u11 * k518 - m20 * l2 * u2 * u2 * k478
-            + m9 * l7 * u7 * u7 * k514 + m11 * l6 * u6 * u6 * k513
-            + m12 * l10 * u10 * u10 * k517 + m19 * l19 * u19 * u19 * k526
-            + m20 * l20 * u20 * u20 * k511 + m15 * l7 * u7 * u7 * k514
-            - m20 * l1 * u1 * u1 * k460 + m14 * l10 * u10 * u10 * k517 + m19 * g * k441
-            - m4 * l3 * u3 * u3 * k495 + m18 * l9 * u9 * u9 * k516
-            + m12 * l5 * u5 * u5 * k512 - m9 * l2 * u2 * u2 * k478
-            + m19 * l18 * u18 * u18 * k525 + m13 * l10 * u10 * u10 * k517
-            - m5 * l3 * u3 * u3 * k495 - m17 * l2 * u2 * u2 * k478 + m12 * g * k441
-            - m15 * l1 * u1 * u1 * k460 - m8 * l2 * u2 * u2 * k478
-            + m12 * l8 * u8 * u8 * k515 + m16 * g * k441 - m12 * l3 * u3 * u3 * k495
-            + m16 * l6 * u6 * u6 * k513 - m14 * l2 * u2 * u2 * k478 + m14 * g * k441
-            - m7 * l3 * u3 * u3 * k495 + m14 * l8 * u8 * u8 * k515
-            + m16 * l13 * u13 * u13 * k520 + m8 * l6 * u6 * u6 * k513
-            + m13 * l12 * u12 * u12 * k519 - m19 * l2 * u2 * u2 * k478
-            + m19 * l7 * u7 * u7 * k514 + m18 * l14 * u14 * u14 * k521
-            - m14 * l1 * u1 * u1 * k460 - m18 * l2 * u2 * u2 * k478
-            + m17 * l7 * u7 * u7 * k514 - m12 * l1 * u1 * u1 * k460
-            + m20 * l12 * u12 * u12 * k519 + m20 * l14 * u14 * u14 * k521
-            + m20 * l18 * u18 * u18 * k525 + m17 * l15 * u15 * u15 * k522
-            + m12 * l11 * u11 * u11 * k518 - m4 * l1 * u1 * u1 * k460
-            + m19 * l11 * u11 * u11 * k518 + m17 * l16 * u16 * u16 * k523
-            + m13 * l7 * u7 * u7 * k514 + m19 * l5 * u5 * u5 * k512 + m4 * g * k441
-            + m9 * l8 * u8 * u8 * k515 - m11 * l1 * u1 * u1 * k460
-            + m11 * l11 * u11 * u11 * k518 - m19 * l3 * u3 * u3 * k495 + m18 * g * k441
-            - m15 * l3 * u3 * u3 * k495 - m17 * l3 * u3 * u3 * k495
-            + m14 * l6 * u6 * u6 * k513 - m9 * l3 * u3 * u3 * k495
-            + m17 * l10 * u10 * u10 * k517 + m15 * l9 * u9 * u9 * k516
-            + m10 * l6 * u6 * u6 * k513 + m20 * l19 * u19 * u19 * k526
-            + m16 * l10 * u10 * u10 * k517 + m17 * l9 * u9 * u9 * k516
-            + m20 * l11 * u11 * u11 * k518 + m7 * l7 * u7 * u7 * k514
-            + m15 * l14 * u14 * u14 * k521 + m13 * l13 * u13 * u13 * k520
-            + m14 * l5 * u5 * u5 * k512 + m17 * l8 * u8 * u8 * k515
-            + m15 * l13 * u13 * u13 * k520 + m12 * l6 * u6 * u6 * k513
-            + m10 * l10 * u10 * u10 * k517 + m19 * l8 * u8 * u8 * k515
-            + m15 * l15 * u15 * u15 * k522 - m13 * l3 * u3 * u3 * k495 + m11 * g * k441
-            + m18 * l15 * u15 * u15 * k522 - m11 * l2 * u2 * u2 * k478 + m5 * g * k441
-            + m18 * l11 * u11 * u11 * k518 + m11 * l9 * u9 * u9 * k516
-            + m7 * l6 * u6 * u6 * k513 + m12 * l12 * u12 * u12 * k519
-            + m11 * l7 * u7 * u7 * k514 + m15 * l10 * u10 * u10 * k517 + m9 * g * k441
-            + m8 * l5 * u5 * u5 * k512 + m16 * l12 * u12 * u12 * k519
-            + m5 * l5 * u5 * u5 * k512 + m17 * l17 * u17 * u17 * k524
-            + m18 * l10 * u10 * u10 * k517 - m16 * l2 * u2 * u2 * k478
-            + m20 * l17 * u17 * u17 * k524 + m19 * l13 * u13 * u13 * k520
-            - m6 * l2 * u2 * u2 * k478 + m16 * l16 * u16 * u16 * k523
-            + m18 * l18 * u18 * u18 * k525 + m14 * l7 * u7 * u7 * k514
-            + m13 * l11 * u11 * u11 * k518 - m19 * l1 * u1 * u1 * k460
-            - m10 * l3 * u3 * u3 * k495 - m6 * l1 * u1 * u1 * k460
-            + m19 * l10 * u10 * u10 * k517 + m18 * l17 * u17 * u17 * k524
-            - m12 * l2 * u2 * u2 * k478 + m20 * l5 * u5 * u5 * k512
-            + m11 * l8 * u8 * u8 * k515 - m10 * l2 * u2 * u2 * k478
-            - m13 * l2 * u2 * u2 * k478 + m6 * l6 * u6 * u6 * k513
-            + m19 * l15 * u15 * u15 * k522 + m16 * l15 * u15 * u15 * k522
-            + m13 * g * k441 - m18 * l1 * u1 * u1 * k460 + m8 * l7 * u7 * u7 * k514
-            + m16 * l7 * u7 * u7 * k514 + m10 * l5 * u5 * u5 * k512
-            + m14 * l13 * u13 * u13 * k520 + m19 * l16 * u16 * u16 * k523
-            + m10 * l9 * u9 * u9 * k516 + m20 * l8 * u8 * u8 * k515
-            + m20 * l16 * u16 * u16 * k523 + m19 * l9 * u9 * u9 * k516
-            + m16 * l11 * u11 * u11 * k518 - m16 * l3 * u3 * u3 * k495 + m20 * g * k441
-            + m15 * l8 * u8 * u8 * k515 + m6 * g * k441 + m10 * g * k441
-            + m9 * l6 * u6 * u6 * k513 + m9 * l9 * u9 * u9 * k516
-            + m20 * l10 * u10 * u10 * k517 + m7 * g * k441 + m18 * l6 * u6 * u6 * k513
-            + m20 * l7 * u7 * u7 * k514 + m18 * l12 * u12 * u12 * k519
-            + m16 * l8 * u8 * u8 * k515 - m15 * l2 * u2 * u2 * k478
-            + m18 * l16 * u16 * u16 * k523 - m14 * l3 * u3 * u3 * k495
-            + m13 * l5 * u5 * u5 * k512 + m17 * l5 * u5 * u5 * k512
-            - m16 * l1 * u1 * u1 * k460 + m17 * g * k441 - m10 * l1 * u1 * u1 * k460
-            + m12 * l7 * u7 * u7 * k514 + m17 * l6 * u6 * u6 * k513
-            + m15 * l11 * u11 * u11 * k518 + m18 * l13 * u13 * u13 * k520
-            - m8 * l1 * u1 * u1 * k460 + m14 * l14 * u14 * u14 * k521
-            - m20 * l3 * u3 * u3 * k495 + m12 * l9 * u9 * u9 * k516
-            + m19 * l14 * u14 * u14 * k521 - m4 * l2 * u2 * u2 * k478
-            + m19 * l6 * u6 * u6 * k513 + m19 * l12 * u12 * u12 * k519
-            - m13 * l1 * u1 * u1 * k460 + m19 * l17 * u17 * u17 * k524
-            + m8 * l8 * u8 * u8 * k515 + m11 * l5 * u5 * u5 * k512
-            + m17 * l12 * u12 * u12 * k519 + m14 * l11 * u11 * u11 * k518
-            + m13 * l6 * u6 * u6 * k513 - m11 * l3 * u3 * u3 * k495
-            + m7 * l5 * u5 * u5 * k512 + m15 * g * k441 - m5 * l2 * u2 * u2 * k478
-            + m16 * l14 * u14 * u14 * k521 + m14 * l9 * u9 * u9 * k516
-            + m13 * l9 * u9 * u9 * k516 - m7 * l2 * u2 * u2 * k478
-            + m18 * l5 * u5 * u5 * k512 + m10 * l7 * u7 * u7 * k514
-            + m18 * l8 * u8 * u8 * k515 - m9 * l1 * u1 * u1 * k460
-            + m9 * l5 * u5 * u5 * k512 + m15 * l6 * u6 * u6 * k513 + m8 * g * k441
-            + m11 * l10 * u10 * u10 * k517 + m10 * l8 * u8 * u8 * k515
-            + m15 * l5 * u5 * u5 * k512 + m14 * l12 * u12 * u12 * k519
-            + m20 * l15 * u15 * u15 * k522 - m7 * l1 * u1 * u1 * k460
-            + m17 * l14 * u14 * u14 * k521 + m17 * l13 * u13 * u13 * k520
-            + m13 * l8 * u8 * u8 * k515 - m8 * l3 * u3 * u3 * k495));
-    rhs[5] = -(l5
-        * (-(m9 * l2 * u2 * u2 * k479) - m5 * l1 * u1 * u1 * k461 + m10 * g * k442
-            + m18 * l11 * u11 * u11 * k533 - m10 * l4 * u4 * u4 * k512
-            + m8 * l7 * u7 * u7 * k529 + m18 * l15 * u15 * u15 * k537
-            - m12 * l3 * u3 * u3 * k496 + m15 * l6 * u6 * u6 * k528
-            - m7 * l4 * u4 * u4 * k512 + m14 * l10 * u10 * u10 * k532
-            + m19 * l18 * u18 * u18 * k540 - m15 * l3 * u3 * u3 * k496
-            - m18 * l3 * u3 * u3 * k496 - m16 * l3 * u3 * u3 * k496
-            + m13 * l12 * u12 * u12 * k534 + m11 * l9 * u9 * u9 * k531
-            + m18 * l13 * u13 * u13 * k535 + m15 * l9 * u9 * u9 * k531
-            + m6 * l6 * u6 * u6 * k528 + m17 * l6 * u6 * u6 * k528
-            + m19 * l13 * u13 * u13 * k535 + m7 * l6 * u6 * u6 * k528
-            + m19 * l8 * u8 * u8 * k530 + m20 * l12 * u12 * u12 * k534
-            - m10 * l1 * u1 * u1 * k461 - m9 * l1 * u1 * u1 * k461
-            - m20 * l2 * u2 * u2 * k479 + m15 * l11 * u11 * u11 * k533
-            + m9 * l9 * u9 * u9 * k531 + m9 * l6 * u6 * u6 * k528
-            + m20 * l15 * u15 * u15 * k537 - m6 * l3 * u3 * u3 * k496
-            - m19 * l2 * u2 * u2 * k479 + m16 * l13 * u13 * u13 * k535
-            + m20 * l13 * u13 * u13 * k535 + m17 * l10 * u10 * u10 * k532
-            + m20 * l17 * u17 * u17 * k539 + m15 * l14 * u14 * u14 * k536
-            - m7 * l2 * u2 * u2 * k479 - m13 * l1 * u1 * u1 * k461
-            + m18 * l17 * u17 * u17 * k539 - m19 * l3 * u3 * u3 * k496
-            + m18 * l8 * u8 * u8 * k530 + m18 * l14 * u14 * u14 * k536
-            - m18 * l2 * u2 * u2 * k479 + m17 * l7 * u7 * u7 * k529
-            + m14 * l13 * u13 * u13 * k535 + m15 * g * k442
-            + m16 * l16 * u16 * u16 * k538 + m13 * g * k442 - m16 * l2 * u2 * u2 * k479
-            - m12 * l4 * u4 * u4 * k512 + m14 * l8 * u8 * u8 * k530
-            - m8 * l1 * u1 * u1 * k461 - m8 * l4 * u4 * u4 * k512
-            - m13 * l3 * u3 * u3 * k496 - m18 * l4 * u4 * u4 * k512 + m16 * g * k442
-            + m12 * l10 * u10 * u10 * k532 - m14 * l2 * u2 * u2 * k479
-            + m20 * l14 * u14 * u14 * k536 + m19 * l9 * u9 * u9 * k531
-            + m19 * l11 * u11 * u11 * k533 - m20 * l3 * u3 * u3 * k496
-            + m16 * l6 * u6 * u6 * k528 - m10 * l3 * u3 * u3 * k496
-            - m16 * l1 * u1 * u1 * k461 - m14 * l3 * u3 * u3 * k496
-            + m17 * l16 * u16 * u16 * k538 - m20 * l1 * u1 * u1 * k461
-            + m16 * l10 * u10 * u10 * k532 + m20 * l16 * u16 * u16 * k538 + m9 * g * k442
-            + m13 * l13 * u13 * u13 * k535 - m20 * l4 * u4 * u4 * k512
-            + m18 * l6 * u6 * u6 * k528 + m19 * l14 * u14 * u14 * k536
-            - m13 * l2 * u2 * u2 * k479 + m15 * l10 * u10 * u10 * k532
-            + m16 * l8 * u8 * u8 * k530 - m6 * l4 * u4 * u4 * k512
-            + m13 * l11 * u11 * u11 * k533 + m20 * l6 * u6 * u6 * k528
-            - m11 * l2 * u2 * u2 * k479 - m13 * l4 * u4 * u4 * k512
-            + m11 * l8 * u8 * u8 * k530 + m7 * g * k442 - m15 * l1 * u1 * u1 * k461
-            + m13 * l8 * u8 * u8 * k530 - m6 * l2 * u2 * u2 * k479
-            + m20 * l11 * u11 * u11 * k533 - m8 * l2 * u2 * u2 * k479
-            - m8 * l3 * u3 * u3 * k496 + m20 * l9 * u9 * u9 * k531 + m17 * g * k442
-            + m14 * g * k442 + m9 * l7 * u7 * u7 * k529 - m12 * l1 * u1 * u1 * k461
-            + m19 * l19 * u19 * u19 * k541 - m17 * l2 * u2 * u2 * k479
-            + m12 * l6 * u6 * u6 * k528 - m12 * l2 * u2 * u2 * k479
-            + m15 * l8 * u8 * u8 * k530 + m8 * l8 * u8 * u8 * k530
-            - m7 * l1 * u1 * u1 * k461 + m16 * l11 * u11 * u11 * k533
-            + m14 * l6 * u6 * u6 * k528 + m17 * l8 * u8 * u8 * k530
-            + m16 * l15 * u15 * u15 * k537 - m19 * l1 * u1 * u1 * k461
-            - m14 * l4 * u4 * u4 * k512 + m16 * l12 * u12 * u12 * k534
-            + m17 * l13 * u13 * u13 * k535 + m15 * l15 * u15 * u15 * k537
-            + m19 * l15 * u15 * u15 * k537 - m15 * l2 * u2 * u2 * k479 + m18 * g * k442
-            + m13 * l9 * u9 * u9 * k531 + m19 * g * k442 + m20 * l10 * u10 * u10 * k532
-            - m7 * l3 * u3 * u3 * k496 + m6 * g * k442 + m18 * l10 * u10 * u10 * k532
-            + m18 * l12 * u12 * u12 * k534 + m5 * g * k442 + m18 * l7 * u7 * u7 * k529
-            + m10 * l8 * u8 * u8 * k530 - m5 * l4 * u4 * u4 * k512
-            + m20 * l19 * u19 * u19 * k541 + m7 * l7 * u7 * u7 * k529
-            + m17 * l12 * u12 * u12 * k534 + m10 * l7 * u7 * u7 * k529
-            + m12 * l9 * u9 * u9 * k531 + m18 * l9 * u9 * u9 * k531 + m12 * g * k442
-            + m16 * l7 * u7 * u7 * k529 + m20 * l18 * u18 * u18 * k540
-            + m18 * l18 * u18 * u18 * k540 - m6 * l1 * u1 * u1 * k461
-            - m11 * l3 * u3 * u3 * k496 + m15 * l7 * u7 * u7 * k529
-            + m11 * l10 * u10 * u10 * k532 - m16 * l4 * u4 * u4 * k512
-            + m8 * l6 * u6 * u6 * k528 + m19 * l16 * u16 * u16 * k538
-            + m17 * l17 * u17 * u17 * k539 - m15 * l4 * u4 * u4 * k512
-            + m14 * l7 * u7 * u7 * k529 - m9 * l3 * u3 * u3 * k496
-            + m19 * l17 * u17 * u17 * k539 + m19 * l10 * u10 * u10 * k532
-            + m16 * l14 * u14 * u14 * k536 - m5 * l3 * u3 * u3 * k496
-            + m11 * l11 * u11 * u11 * k533 + m18 * l16 * u16 * u16 * k538
-            + m17 * l9 * u9 * u9 * k531 + m20 * l7 * u7 * u7 * k529 + m8 * g * k442
-            + m12 * l7 * u7 * u7 * k529 - m14 * l1 * u1 * u1 * k461
-            + m12 * l11 * u11 * u11 * k533 - m17 * l4 * u4 * u4 * k512
-            + m15 * l12 * u12 * u12 * k534 + m16 * l9 * u9 * u9 * k531
-            - m5 * l2 * u2 * u2 * k479 + m10 * l9 * u9 * u9 * k531
-            + m19 * l6 * u6 * u6 * k528 + m20 * l8 * u8 * u8 * k530
-            - m17 * l3 * u3 * u3 * k496 - m9 * l4 * u4 * u4 * k512
-            - m10 * l2 * u2 * u2 * k479 + m11 * l7 * u7 * u7 * k529
-            + m19 * l7 * u7 * u7 * k529 + m13 * l10 * u10 * u10 * k532
-            - m11 * l4 * u4 * u4 * k512 + m17 * l15 * u15 * u15 * k537
-            + m14 * l11 * u11 * u11 * k533 - m19 * l4 * u4 * u4 * k512
-            + m10 * l10 * u10 * u10 * k532 + m17 * l14 * u14 * u14 * k536
-            - m18 * l1 * u1 * u1 * k461 + m14 * l14 * u14 * u14 * k536
-            + m14 * l9 * u9 * u9 * k531 + m20 * g * k442 + m17 * l11 * u11 * u11 * k533
-            + m11 * g * k442 + m11 * l6 * u6 * u6 * k528 + m19 * l12 * u12 * u12 * k534
-            + m12 * l8 * u8 * u8 * k530 + m12 * l12 * u12 * u12 * k534
-            - m17 * l1 * u1 * u1 * k461 + m13 * l7 * u7 * u7 * k529
-            + m13 * l6 * u6 * u6 * k528 + m9 * l8 * u8 * u8 * k530
-            + m20 * l20 * u20 * u20 * k527 + m14 * l12 * u12 * u12 * k534
-            - m11 * l1 * u1 * u1 * k461 + m15 * l13 * u13 * u13 * k535
-            + m10 * l6 * u6 * u6 * k528));
-    rhs[6] = -(l6
-        * (m13 * l8 * u8 * u8 * k544 - m7 * l3 * u3 * u3 * k497
-            + m17 * l7 * u7 * u7 * k543 + m14 * l9 * u9 * u9 * k545
-            + m20 * l14 * u14 * u14 * k550 - m6 * l1 * u1 * u1 * k462
-            + m14 * l8 * u8 * u8 * k544 - m15 * l1 * u1 * u1 * k462
-            + m16 * l11 * u11 * u11 * k547 + m9 * l9 * u9 * u9 * k545
-            - m13 * l5 * u5 * u5 * k528 - m11 * l3 * u3 * u3 * k497
-            - m17 * l5 * u5 * u5 * k528 - m19 * l2 * u2 * u2 * k480
-            - m7 * l2 * u2 * u2 * k480 + m16 * l9 * u9 * u9 * k545
-            + m19 * l7 * u7 * u7 * k543 - m15 * l5 * u5 * u5 * k528
-            + m14 * l13 * u13 * u13 * k549 - m20 * l1 * u1 * u1 * k462
-            - m17 * l4 * u4 * u4 * k513 - m8 * l2 * u2 * u2 * k480
-            + m15 * l13 * u13 * u13 * k549 + m17 * l10 * u10 * u10 * k546
-            - m19 * l5 * u5 * u5 * k528 + m8 * l8 * u8 * u8 * k544
-            + m18 * l18 * u18 * u18 * k554 + m19 * l11 * u11 * u11 * k547
-            + m11 * l9 * u9 * u9 * k545 - m14 * l4 * u4 * u4 * k513
-            - m10 * l2 * u2 * u2 * k480 + m11 * l11 * u11 * u11 * k547
-            + m14 * l14 * u14 * u14 * k550 - m12 * l1 * u1 * u1 * k462
-            - m17 * l3 * u3 * u3 * k497 - m12 * l2 * u2 * u2 * k480
-            - m12 * l3 * u3 * u3 * k497 - m20 * l4 * u4 * u4 * k513
-            + m12 * l9 * u9 * u9 * k545 + m14 * l10 * u10 * u10 * k546
-            + m13 * l9 * u9 * u9 * k545 + m17 * l14 * u14 * u14 * k550
-            - m16 * l3 * u3 * u3 * k497 - m17 * l2 * u2 * u2 * k480
-            - m13 * l3 * u3 * u3 * k497 + m19 * l9 * u9 * u9 * k545
-            + m20 * l15 * u15 * u15 * k551 - m14 * l1 * u1 * u1 * k462
-            - m6 * l5 * u5 * u5 * k528 + m9 * g * k443 - m9 * l3 * u3 * u3 * k497
-            - m9 * l1 * u1 * u1 * k462 - m14 * l3 * u3 * u3 * k497
-            + m15 * l9 * u9 * u9 * k545 + m14 * l7 * u7 * u7 * k543
-            - m13 * l2 * u2 * u2 * k480 + m14 * l11 * u11 * u11 * k547
-            + m20 * l12 * u12 * u12 * k548 - m8 * l4 * u4 * u4 * k513
-            + m17 * l12 * u12 * u12 * k548 + m16 * g * k443
-            + m18 * l13 * u13 * u13 * k549 - m16 * l4 * u4 * u4 * k513
-            + m20 * l13 * u13 * u13 * k549 + m10 * l9 * u9 * u9 * k545
-            + m13 * l12 * u12 * u12 * k548 + m15 * l15 * u15 * u15 * k551
-            - m15 * l2 * u2 * u2 * k480 + m19 * l18 * u18 * u18 * k554
-            + m20 * l17 * u17 * u17 * k553 + m12 * g * k443 + m15 * l8 * u8 * u8 * k544
-            - m18 * l1 * u1 * u1 * k462 - m16 * l2 * u2 * u2 * k480
-            + m20 * l8 * u8 * u8 * k544 + m13 * l13 * u13 * u13 * k549
-            + m18 * l7 * u7 * u7 * k543 + m19 * g * k443 + m15 * l14 * u14 * u14 * k550
-            + m18 * g * k443 - m19 * l3 * u3 * u3 * k497 + m19 * l13 * u13 * u13 * k549
-            + m19 * l8 * u8 * u8 * k544 - m15 * l3 * u3 * u3 * k497
-            + m20 * l20 * u20 * u20 * k542 - m16 * l1 * u1 * u1 * k462
-            - m11 * l2 * u2 * u2 * k480 - m13 * l1 * u1 * u1 * k462
-            + m17 * l17 * u17 * u17 * k553 - m14 * l5 * u5 * u5 * k528
-            + m12 * l11 * u11 * u11 * k547 + m19 * l10 * u10 * u10 * k546
-            + m13 * g * k443 - m8 * l1 * u1 * u1 * k462 + m12 * l7 * u7 * u7 * k543
-            - m16 * l5 * u5 * u5 * k528 + m17 * l9 * u9 * u9 * k545
-            + m14 * l12 * u12 * u12 * k548 + m13 * l7 * u7 * u7 * k543
-            + m17 * l13 * u13 * u13 * k549 + m18 * l16 * u16 * u16 * k552
-            + m18 * l15 * u15 * u15 * k551 - m6 * l3 * u3 * u3 * k497
-            + m11 * l7 * u7 * u7 * k543 + m8 * l7 * u7 * u7 * k543 + m6 * g * k443
-            + m16 * l14 * u14 * u14 * k550 + m7 * g * k443 + m18 * l11 * u11 * u11 * k547
-            - m6 * l4 * u4 * u4 * k513 + m15 * l11 * u11 * u11 * k547
-            + m17 * l15 * u15 * u15 * k551 + m20 * l10 * u10 * u10 * k546
-            + m18 * l14 * u14 * u14 * k550 + m16 * l10 * u10 * u10 * k546
-            + m19 * l14 * u14 * u14 * k550 - m10 * l4 * u4 * u4 * k513
-            - m18 * l2 * u2 * u2 * k480 + m10 * g * k443 + m17 * l11 * u11 * u11 * k547
-            + m19 * l19 * u19 * u19 * k555 + m9 * l8 * u8 * u8 * k544 + m20 * g * k443
-            + m20 * l18 * u18 * u18 * k554 + m16 * l16 * u16 * u16 * k552
-            + m7 * l7 * u7 * u7 * k543 + m19 * l17 * u17 * u17 * k553
-            + m17 * l16 * u16 * u16 * k552 + m18 * l17 * u17 * u17 * k553
-            + m15 * l7 * u7 * u7 * k543 + m19 * l16 * u16 * u16 * k552
-            + m16 * l7 * u7 * u7 * k543 - m10 * l3 * u3 * u3 * k497 + m8 * g * k443
-            + m20 * l9 * u9 * u9 * k545 - m9 * l5 * u5 * u5 * k528
-            + m13 * l11 * u11 * u11 * k547 - m20 * l2 * u2 * u2 * k480
-            - m20 * l5 * u5 * u5 * k528 + m13 * l10 * u10 * u10 * k546
-            + m17 * l8 * u8 * u8 * k544 - m8 * l5 * u5 * u5 * k528
-            - m18 * l5 * u5 * u5 * k528 + m19 * l12 * u12 * u12 * k548
-            - m10 * l5 * u5 * u5 * k528 + m15 * g * k443 + m11 * g * k443
-            - m6 * l2 * u2 * u2 * k480 - m9 * l2 * u2 * u2 * k480
-            - m15 * l4 * u4 * u4 * k513 + m10 * l7 * u7 * u7 * k543
-            - m17 * l1 * u1 * u1 * k462 - m11 * l1 * u1 * u1 * k462
-            + m15 * l12 * u12 * u12 * k548 + m16 * l8 * u8 * u8 * k544
-            - m10 * l1 * u1 * u1 * k462 - m18 * l4 * u4 * u4 * k513
-            + m11 * l10 * u10 * u10 * k546 + m12 * l12 * u12 * u12 * k548
-            + m12 * l10 * u10 * u10 * k546 + m17 * g * k443 - m13 * l4 * u4 * u4 * k513
-            + m20 * l11 * u11 * u11 * k547 + m14 * g * k443 + m18 * l9 * u9 * u9 * k545
-            + m16 * l15 * u15 * u15 * k551 + m10 * l8 * u8 * u8 * k544
-            - m19 * l1 * u1 * u1 * k462 + m11 * l8 * u8 * u8 * k544
-            + m12 * l8 * u8 * u8 * k544 - m11 * l4 * u4 * u4 * k513
-            + m15 * l10 * u10 * u10 * k546 - m18 * l3 * u3 * u3 * k497
-            + m20 * l16 * u16 * u16 * k552 + m16 * l13 * u13 * u13 * k549
-            - m11 * l5 * u5 * u5 * k528 + m18 * l8 * u8 * u8 * k544
-            + m20 * l7 * u7 * u7 * k543 + m16 * l12 * u12 * u12 * k548
-            - m12 * l4 * u4 * u4 * k513 + m18 * l10 * u10 * u10 * k546
-            + m19 * l15 * u15 * u15 * k551 - m7 * l1 * u1 * u1 * k462
-            - m14 * l2 * u2 * u2 * k480 - m9 * l4 * u4 * u4 * k513
-            - m8 * l3 * u3 * u3 * k497 - m20 * l3 * u3 * u3 * k497
-            + m9 * l7 * u7 * u7 * k543 - m12 * l5 * u5 * u5 * k528
-            + m20 * l19 * u19 * u19 * k555 - m7 * l4 * u4 * u4 * k513
-            + m18 * l12 * u12 * u12 * k548 + m10 * l10 * u10 * u10 * k546
-            - m19 * l4 * u4 * u4 * k513 - m7 * l5 * u5 * u5 * k528));
-    rhs[7] = -(l7
-        * (-(m17 * l2 * u2 * u2 * k481) + m17 * g * k444 + m19 * l18 * u18 * u18 * k567
-            + m20 * l9 * u9 * u9 * k558 - m15 * l4 * u4 * u4 * k514
-            + m19 * l19 * u19 * u19 * k568 - m18 * l5 * u5 * u5 * k529
-            + m16 * l15 * u15 * u15 * k564 + m17 * l16 * u16 * u16 * k565
-            - m13 * l3 * u3 * u3 * k498 - m18 * l2 * u2 * u2 * k481
-            + m15 * l13 * u13 * u13 * k562 + m14 * l12 * u12 * u12 * k561
-            - m10 * l3 * u3 * u3 * k498 + m15 * l8 * u8 * u8 * k557
-            - m12 * l2 * u2 * u2 * k481 + m18 * l17 * u17 * u17 * k566
-            + m20 * l13 * u13 * u13 * k562 - m9 * l3 * u3 * u3 * k498
-            + m12 * l12 * u12 * u12 * k561 + m12 * g * k444 - m11 * l1 * u1 * u1 * k463
-            + m13 * g * k444 + m20 * l15 * u15 * u15 * k564
-            + m18 * l16 * u16 * u16 * k565 + m17 * l13 * u13 * u13 * k562
-            + m15 * l14 * u14 * u14 * k563 + m19 * l14 * u14 * u14 * k563
-            - m16 * l1 * u1 * u1 * k463 - m15 * l3 * u3 * u3 * k498
-            + m11 * l11 * u11 * u11 * k560 + m16 * l9 * u9 * u9 * k558
-            - m13 * l2 * u2 * u2 * k481 - m17 * l5 * u5 * u5 * k529
-            + m9 * l9 * u9 * u9 * k558 + m20 * l14 * u14 * u14 * k563
-            + m19 * l9 * u9 * u9 * k558 + m19 * l13 * u13 * u13 * k562
-            - m11 * l6 * u6 * u6 * k543 + m10 * l8 * u8 * u8 * k557
-            + m12 * l10 * u10 * u10 * k559 + m18 * l12 * u12 * u12 * k561
-            + m16 * l13 * u13 * u13 * k562 + m8 * l8 * u8 * u8 * k557
-            - m14 * l1 * u1 * u1 * k463 + m16 * l12 * u12 * u12 * k561
-            - m12 * l1 * u1 * u1 * k463 + m14 * l8 * u8 * u8 * k557
-            - m13 * l1 * u1 * u1 * k463 - m8 * l6 * u6 * u6 * k543
-            + m16 * l10 * u10 * u10 * k559 - m13 * l4 * u4 * u4 * k514
-            - m10 * l5 * u5 * u5 * k529 + m20 * l17 * u17 * u17 * k566
-            + m15 * l9 * u9 * u9 * k558 - m17 * l3 * u3 * u3 * k498
-            + m19 * l8 * u8 * u8 * k557 + m19 * l16 * u16 * u16 * k565 + m19 * g * k444
-            - m7 * l3 * u3 * u3 * k498 + m18 * l14 * u14 * u14 * k563
-            + m17 * l9 * u9 * u9 * k558 + m12 * l11 * u11 * u11 * k560
-            - m16 * l6 * u6 * u6 * k543 + m13 * l12 * u12 * u12 * k561
-            + m14 * l11 * u11 * u11 * k560 - m17 * l6 * u6 * u6 * k543
-            + m15 * l11 * u11 * u11 * k560 - m19 * l5 * u5 * u5 * k529
-            - m8 * l4 * u4 * u4 * k514 + m18 * l10 * u10 * u10 * k559 + m9 * g * k444
-            + m17 * l8 * u8 * u8 * k557 + m15 * l12 * u12 * u12 * k561
-            + m12 * l8 * u8 * u8 * k557 - m8 * l2 * u2 * u2 * k481
-            - m20 * l2 * u2 * u2 * k481 + m11 * l8 * u8 * u8 * k557
-            - m12 * l4 * u4 * u4 * k514 + m20 * l19 * u19 * u19 * k568 + m20 * g * k444
-            + m20 * l20 * u20 * u20 * k556 + m13 * l8 * u8 * u8 * k557
-            - m15 * l6 * u6 * u6 * k543 - m18 * l6 * u6 * u6 * k543
-            - m18 * l1 * u1 * u1 * k463 + m18 * l8 * u8 * u8 * k557
-            + m18 * l9 * u9 * u9 * k558 - m19 * l2 * u2 * u2 * k481
-            - m14 * l5 * u5 * u5 * k529 + m16 * l16 * u16 * u16 * k565
-            - m8 * l1 * u1 * u1 * k463 + m19 * l10 * u10 * u10 * k559
-            - m12 * l6 * u6 * u6 * k543 + m13 * l11 * u11 * u11 * k560
-            - m11 * l3 * u3 * u3 * k498 - m10 * l6 * u6 * u6 * k543
-            + m10 * l10 * u10 * u10 * k559 + m20 * l16 * u16 * u16 * k565
-            - m14 * l2 * u2 * u2 * k481 - m16 * l5 * u5 * u5 * k529
-            + m20 * l11 * u11 * u11 * k560 - m16 * l3 * u3 * u3 * k498
-            - m9 * l4 * u4 * u4 * k514 - m20 * l6 * u6 * u6 * k543
-            + m17 * l11 * u11 * u11 * k560 + m16 * g * k444 - m16 * l4 * u4 * u4 * k514
-            + m13 * l9 * u9 * u9 * k558 + m17 * l17 * u17 * u17 * k566
-            - m8 * l3 * u3 * u3 * k498 + m19 * l17 * u17 * u17 * k566
-            - m12 * l5 * u5 * u5 * k529 - m10 * l1 * u1 * u1 * k463
-            + m13 * l13 * u13 * u13 * k562 - m8 * l5 * u5 * u5 * k529
-            - m18 * l4 * u4 * u4 * k514 - m9 * l6 * u6 * u6 * k543
-            - m7 * l1 * u1 * u1 * k463 + m18 * l13 * u13 * u13 * k562
-            + m15 * l10 * u10 * u10 * k559 + m9 * l8 * u8 * u8 * k557
-            - m16 * l2 * u2 * u2 * k481 - m14 * l3 * u3 * u3 * k498
-            + m14 * l13 * u13 * u13 * k562 + m18 * g * k444 - m7 * l2 * u2 * u2 * k481
-            - m19 * l6 * u6 * u6 * k543 - m11 * l5 * u5 * u5 * k529
-            - m9 * l1 * u1 * u1 * k463 - m18 * l3 * u3 * u3 * k498
-            - m10 * l2 * u2 * u2 * k481 - m7 * l5 * u5 * u5 * k529
-            + m19 * l15 * u15 * u15 * k564 + m11 * g * k444
-            + m17 * l10 * u10 * u10 * k559 - m19 * l1 * u1 * u1 * k463
-            + m10 * l9 * u9 * u9 * k558 + m17 * l12 * u12 * u12 * k561
-            + m12 * l9 * u9 * u9 * k558 + m15 * g * k444 + m18 * l15 * u15 * u15 * k564
-            - m20 * l3 * u3 * u3 * k498 - m17 * l1 * u1 * u1 * k463
-            + m20 * l10 * u10 * u10 * k559 - m12 * l3 * u3 * u3 * k498
-            - m13 * l6 * u6 * u6 * k543 - m11 * l2 * u2 * u2 * k481
-            - m9 * l5 * u5 * u5 * k529 + m18 * l11 * u11 * u11 * k560
-            - m15 * l1 * u1 * u1 * k463 - m19 * l3 * u3 * u3 * k498
-            + m17 * l14 * u14 * u14 * k563 + m14 * l10 * u10 * u10 * k559
-            + m11 * l10 * u10 * u10 * k559 + m14 * l9 * u9 * u9 * k558
-            - m20 * l4 * u4 * u4 * k514 - m14 * l6 * u6 * u6 * k543 + m8 * g * k444
-            + m15 * l15 * u15 * u15 * k564 + m17 * l15 * u15 * u15 * k564
-            - m7 * l6 * u6 * u6 * k543 + m10 * g * k444 - m7 * l4 * u4 * u4 * k514
-            - m14 * l4 * u4 * u4 * k514 - m13 * l5 * u5 * u5 * k529
-            + m13 * l10 * u10 * u10 * k559 + m16 * l11 * u11 * u11 * k560
-            + m19 * l12 * u12 * u12 * k561 - m15 * l2 * u2 * u2 * k481
-            - m10 * l4 * u4 * u4 * k514 + m16 * l8 * u8 * u8 * k557
-            - m19 * l4 * u4 * u4 * k514 - m17 * l4 * u4 * u4 * k514
-            - m9 * l2 * u2 * u2 * k481 + m19 * l11 * u11 * u11 * k560
-            + m18 * l18 * u18 * u18 * k567 + m14 * g * k444 + m7 * g * k444
-            + m20 * l12 * u12 * u12 * k561 - m15 * l5 * u5 * u5 * k529
-            + m11 * l9 * u9 * u9 * k558 - m20 * l5 * u5 * u5 * k529
-            + m16 * l14 * u14 * u14 * k563 + m20 * l18 * u18 * u18 * k567
-            + m14 * l14 * u14 * u14 * k563 + m20 * l8 * u8 * u8 * k557
-            - m20 * l1 * u1 * u1 * k463 - m11 * l4 * u4 * u4 * k514));
-    rhs[8] = -(l8
-        * (m17 * l13 * u13 * u13 * k574 - m8 * l4 * u4 * u4 * k515
-            - m16 * l3 * u3 * u3 * k499 + m18 * l18 * u18 * u18 * k579
-            - m20 * l3 * u3 * u3 * k499 - m18 * l5 * u5 * u5 * k530
-            - m12 * l6 * u6 * u6 * k544 + m15 * l15 * u15 * u15 * k576
-            - m18 * l7 * u7 * u7 * k557 - m20 * l5 * u5 * u5 * k530
-            + m18 * l17 * u17 * u17 * k578 + m20 * l17 * u17 * u17 * k578
-            - m19 * l4 * u4 * u4 * k515 + m20 * l10 * u10 * u10 * k571
-            - m17 * l2 * u2 * u2 * k482 + m15 * l12 * u12 * u12 * k573
-            + m20 * l15 * u15 * u15 * k576 - m14 * l4 * u4 * u4 * k515
-            - m16 * l5 * u5 * u5 * k530 - m17 * l3 * u3 * u3 * k499
-            - m15 * l6 * u6 * u6 * k544 - m14 * l1 * u1 * u1 * k464
-            + m11 * l11 * u11 * u11 * k572 + m13 * l11 * u11 * u11 * k572
-            + m20 * l12 * u12 * u12 * k573 - m18 * l1 * u1 * u1 * k464
-            - m14 * l3 * u3 * u3 * k499 - m10 * l2 * u2 * u2 * k482
-            + m9 * l9 * u9 * u9 * k570 - m14 * l7 * u7 * u7 * k557
-            - m19 * l6 * u6 * u6 * k544 - m8 * l1 * u1 * u1 * k464
-            + m20 * l18 * u18 * u18 * k579 - m18 * l4 * u4 * u4 * k515
-            - m13 * l1 * u1 * u1 * k464 + m8 * g * k445 + m19 * l15 * u15 * u15 * k576
-            + m15 * l10 * u10 * u10 * k571 - m11 * l4 * u4 * u4 * k515
-            + m13 * l12 * u12 * u12 * k573 - m10 * l4 * u4 * u4 * k515 + m14 * g * k445
-            + m14 * l11 * u11 * u11 * k572 + m19 * l14 * u14 * u14 * k575
-            - m13 * l7 * u7 * u7 * k557 + m10 * g * k445 - m17 * l1 * u1 * u1 * k464
-            - m13 * l3 * u3 * u3 * k499 + m16 * l12 * u12 * u12 * k573
-            - m12 * l4 * u4 * u4 * k515 + m12 * l11 * u11 * u11 * k572
-            - m20 * l7 * u7 * u7 * k557 - m9 * l6 * u6 * u6 * k544
-            - m15 * l7 * u7 * u7 * k557 + m18 * l9 * u9 * u9 * k570
-            - m8 * l3 * u3 * u3 * k499 + m17 * l15 * u15 * u15 * k576
-            + m20 * l13 * u13 * u13 * k574 - m14 * l6 * u6 * u6 * k544 + m13 * g * k445
-            - m17 * l4 * u4 * u4 * k515 - m9 * l7 * u7 * u7 * k557
-            + m20 * l9 * u9 * u9 * k570 + m18 * l14 * u14 * u14 * k575
-            - m12 * l7 * u7 * u7 * k557 - m19 * l5 * u5 * u5 * k530 + m16 * g * k445
-            - m10 * l6 * u6 * u6 * k544 + m18 * l13 * u13 * u13 * k574
-            + m13 * l9 * u9 * u9 * k570 - m12 * l5 * u5 * u5 * k530 + m19 * g * k445
-            + m17 * l9 * u9 * u9 * k570 - m20 * l4 * u4 * u4 * k515
-            - m12 * l3 * u3 * u3 * k499 + m14 * l12 * u12 * u12 * k573
-            + m14 * l13 * u13 * u13 * k574 - m11 * l2 * u2 * u2 * k482
-            + m16 * l15 * u15 * u15 * k576 + m15 * l13 * u13 * u13 * k574
-            - m9 * l5 * u5 * u5 * k530 + m19 * l13 * u13 * u13 * k574
-            + m17 * l11 * u11 * u11 * k572 - m19 * l1 * u1 * u1 * k464
-            - m9 * l4 * u4 * u4 * k515 - m16 * l7 * u7 * u7 * k557
-            - m16 * l2 * u2 * u2 * k482 + m16 * l14 * u14 * u14 * k575
-            + m18 * l11 * u11 * u11 * k572 + m18 * l16 * u16 * u16 * k577
-            + m18 * l15 * u15 * u15 * k576 + m19 * l12 * u12 * u12 * k573
-            + m19 * l16 * u16 * u16 * k577 - m20 * l2 * u2 * u2 * k482
-            + m14 * l10 * u10 * u10 * k571 + m17 * g * k445 - m9 * l3 * u3 * u3 * k499
-            - m15 * l4 * u4 * u4 * k515 - m8 * l2 * u2 * u2 * k482
-            + m20 * l11 * u11 * u11 * k572 + m19 * l10 * u10 * u10 * k571
-            + m15 * g * k445 - m18 * l2 * u2 * u2 * k482 + m18 * l12 * u12 * u12 * k573
-            - m18 * l6 * u6 * u6 * k544 + m12 * g * k445 + m16 * l10 * u10 * u10 * k571
-            - m17 * l7 * u7 * u7 * k557 + m17 * l12 * u12 * u12 * k573
-            - m12 * l2 * u2 * u2 * k482 - m11 * l3 * u3 * u3 * k499
-            - m11 * l1 * u1 * u1 * k464 - m16 * l1 * u1 * u1 * k464
-            - m9 * l2 * u2 * u2 * k482 - m12 * l1 * u1 * u1 * k464
-            + m17 * l16 * u16 * u16 * k577 + m19 * l17 * u17 * u17 * k578
-            - m10 * l1 * u1 * u1 * k464 - m17 * l5 * u5 * u5 * k530
-            - m18 * l3 * u3 * u3 * k499 - m10 * l3 * u3 * u3 * k499
-            - m10 * l7 * u7 * u7 * k557 - m8 * l5 * u5 * u5 * k530
-            + m12 * l12 * u12 * u12 * k573 - m19 * l2 * u2 * u2 * k482
-            + m14 * l14 * u14 * u14 * k575 - m13 * l4 * u4 * u4 * k515
-            - m11 * l6 * u6 * u6 * k544 + m11 * g * k445 - m13 * l6 * u6 * u6 * k544
-            + m12 * l10 * u10 * u10 * k571 + m10 * l10 * u10 * u10 * k571
-            + m12 * l9 * u9 * u9 * k570 + m15 * l11 * u11 * u11 * k572
-            - m15 * l2 * u2 * u2 * k482 + m13 * l13 * u13 * u13 * k574
-            - m8 * l6 * u6 * u6 * k544 + m9 * g * k445 - m15 * l5 * u5 * u5 * k530
-            - m8 * l7 * u7 * u7 * k557 - m13 * l5 * u5 * u5 * k530
-            + m10 * l9 * u9 * u9 * k570 - m14 * l5 * u5 * u5 * k530
-            + m19 * l18 * u18 * u18 * k579 + m20 * l20 * u20 * u20 * k569
-            + m16 * l11 * u11 * u11 * k572 + m11 * l9 * u9 * u9 * k570
-            + m14 * l9 * u9 * u9 * k570 - m20 * l6 * u6 * u6 * k544
-            + m19 * l11 * u11 * u11 * k572 + m17 * l10 * u10 * u10 * k571
-            - m15 * l3 * u3 * u3 * k499 - m15 * l1 * u1 * u1 * k464
-            - m19 * l7 * u7 * u7 * k557 - m11 * l7 * u7 * u7 * k557
-            - m10 * l5 * u5 * u5 * k530 + m20 * l14 * u14 * u14 * k575
-            - m19 * l3 * u3 * u3 * k499 + m16 * l16 * u16 * u16 * k577
-            + m13 * l10 * u10 * u10 * k571 - m9 * l1 * u1 * u1 * k464 + m18 * g * k445
-            - m16 * l4 * u4 * u4 * k515 + m15 * l14 * u14 * u14 * k575
-            + m20 * l19 * u19 * u19 * k580 - m16 * l6 * u6 * u6 * k544
-            - m20 * l1 * u1 * u1 * k464 + m17 * l14 * u14 * u14 * k575
-            - m11 * l5 * u5 * u5 * k530 + m19 * l9 * u9 * u9 * k570
-            - m13 * l2 * u2 * u2 * k482 - m17 * l6 * u6 * u6 * k544
-            + m15 * l9 * u9 * u9 * k570 + m18 * l10 * u10 * u10 * k571
-            + m19 * l19 * u19 * u19 * k580 + m20 * g * k445
-            + m20 * l16 * u16 * u16 * k577 + m17 * l17 * u17 * u17 * k578
-            + m16 * l9 * u9 * u9 * k570 - m14 * l2 * u2 * u2 * k482
-            + m16 * l13 * u13 * u13 * k574 + m11 * l10 * u10 * u10 * k571));
-    rhs[9] = -(l9
-        * (-(m17 * l2 * u2 * u2 * k483) - m17 * l8 * u8 * u8 * k570
-            - m12 * l3 * u3 * u3 * k500 - m19 * l3 * u3 * u3 * k500
-            - m14 * l7 * u7 * u7 * k558 + m14 * l10 * u10 * u10 * k582
-            + m16 * l11 * u11 * u11 * k583 + m16 * l10 * u10 * u10 * k582
-            - m16 * l3 * u3 * u3 * k500 + m15 * l13 * u13 * u13 * k585
-            - m18 * l1 * u1 * u1 * k465 + m19 * g * k446 - m17 * l7 * u7 * u7 * k558
-            - m20 * l7 * u7 * u7 * k558 - m13 * l7 * u7 * u7 * k558
-            - m11 * l4 * u4 * u4 * k516 + m14 * l13 * u13 * u13 * k585
-            - m13 * l5 * u5 * u5 * k531 + m14 * l14 * u14 * u14 * k586
-            - m17 * l4 * u4 * u4 * k516 + m20 * l11 * u11 * u11 * k583 + m20 * g * k446
-            + m13 * l11 * u11 * u11 * k583 + m14 * l11 * u11 * u11 * k583
-            - m10 * l1 * u1 * u1 * k465 + m17 * l11 * u11 * u11 * k583
-            - m19 * l5 * u5 * u5 * k531 - m12 * l1 * u1 * u1 * k465 + m10 * g * k446
-            + m18 * l11 * u11 * u11 * k583 - m12 * l6 * u6 * u6 * k545
-            - m11 * l2 * u2 * u2 * k483 + m20 * l10 * u10 * u10 * k582
-            - m13 * l2 * u2 * u2 * k483 - m19 * l1 * u1 * u1 * k465
-            - m10 * l4 * u4 * u4 * k516 + m18 * g * k446 - m9 * l8 * u8 * u8 * k570
-            - m14 * l1 * u1 * u1 * k465 + m19 * l14 * u14 * u14 * k586
-            - m12 * l2 * u2 * u2 * k483 + m11 * l10 * u10 * u10 * k582
-            + m17 * l16 * u16 * u16 * k588 + m12 * l11 * u11 * u11 * k583
-            + m15 * l12 * u12 * u12 * k584 - m14 * l8 * u8 * u8 * k570
-            + m19 * l11 * u11 * u11 * k583 - m16 * l7 * u7 * u7 * k558
-            + m16 * l15 * u15 * u15 * k587 - m10 * l7 * u7 * u7 * k558
-            + m15 * l10 * u10 * u10 * k582 + m18 * l16 * u16 * u16 * k588
-            + m19 * l16 * u16 * u16 * k588 + m18 * l17 * u17 * u17 * k589
-            + m13 * l13 * u13 * u13 * k585 + m13 * l12 * u12 * u12 * k584
-            + m17 * l15 * u15 * u15 * k587 - m18 * l3 * u3 * u3 * k500
-            + m13 * l10 * u10 * u10 * k582 + m17 * g * k446 - m9 * l2 * u2 * u2 * k483
-            + m16 * l12 * u12 * u12 * k584 + m20 * l14 * u14 * u14 * k586
-            + m20 * l17 * u17 * u17 * k589 - m10 * l8 * u8 * u8 * k570
-            - m17 * l5 * u5 * u5 * k531 + m15 * g * k446 - m14 * l5 * u5 * u5 * k531
-            + m10 * l10 * u10 * u10 * k582 - m12 * l4 * u4 * u4 * k516
-            + m20 * l19 * u19 * u19 * k591 - m10 * l5 * u5 * u5 * k531
-            - m20 * l1 * u1 * u1 * k465 + m17 * l10 * u10 * u10 * k582
-            - m16 * l6 * u6 * u6 * k545 - m16 * l2 * u2 * u2 * k483 + m9 * g * k446
-            - m11 * l5 * u5 * u5 * k531 + m11 * l11 * u11 * u11 * k583
-            + m16 * l13 * u13 * u13 * k585 + m19 * l12 * u12 * u12 * k584
-            - m15 * l1 * u1 * u1 * k465 - m10 * l2 * u2 * u2 * k483
-            - m15 * l8 * u8 * u8 * k570 - m19 * l7 * u7 * u7 * k558
-            - m13 * l4 * u4 * u4 * k516 - m14 * l6 * u6 * u6 * k545
-            + m19 * l17 * u17 * u17 * k589 - m19 * l8 * u8 * u8 * k570
-            + m20 * l15 * u15 * u15 * k587 + m13 * g * k446 - m11 * l1 * u1 * u1 * k465
-            + m20 * l16 * u16 * u16 * k588 + m15 * l14 * u14 * u14 * k586
-            - m19 * l6 * u6 * u6 * k545 - m16 * l1 * u1 * u1 * k465
-            - m19 * l2 * u2 * u2 * k483 - m19 * l4 * u4 * u4 * k516 + m12 * g * k446
-            - m15 * l7 * u7 * u7 * k558 + m17 * l13 * u13 * u13 * k585
-            + m12 * l10 * u10 * u10 * k582 - m13 * l6 * u6 * u6 * k545
-            - m17 * l3 * u3 * u3 * k500 + m19 * l10 * u10 * u10 * k582 + m14 * g * k446
-            + m20 * l18 * u18 * u18 * k590 - m14 * l2 * u2 * u2 * k483
-            + m18 * l10 * u10 * u10 * k582 - m20 * l2 * u2 * u2 * k483
-            - m9 * l6 * u6 * u6 * k545 - m14 * l4 * u4 * u4 * k516
-            + m18 * l14 * u14 * u14 * k586 + m11 * g * k446
-            + m17 * l14 * u14 * u14 * k586 - m17 * l6 * u6 * u6 * k545
-            + m18 * l13 * u13 * u13 * k585 - m12 * l5 * u5 * u5 * k531
-            - m13 * l3 * u3 * u3 * k500 - m9 * l7 * u7 * u7 * k558
-            - m16 * l4 * u4 * u4 * k516 - m13 * l1 * u1 * u1 * k465
-            - m12 * l7 * u7 * u7 * k558 - m9 * l3 * u3 * u3 * k500
-            - m20 * l4 * u4 * u4 * k516 - m17 * l1 * u1 * u1 * k465
-            - m16 * l8 * u8 * u8 * k570 - m15 * l5 * u5 * u5 * k531
-            - m11 * l6 * u6 * u6 * k545 - m14 * l3 * u3 * u3 * k500
-            - m20 * l6 * u6 * u6 * k545 + m18 * l12 * u12 * u12 * k584
-            - m10 * l3 * u3 * u3 * k500 + m20 * l12 * u12 * u12 * k584
-            - m9 * l1 * u1 * u1 * k465 + m12 * l12 * u12 * u12 * k584
-            + m18 * l18 * u18 * u18 * k590 + m16 * l16 * u16 * u16 * k588
-            - m18 * l7 * u7 * u7 * k558 - m15 * l2 * u2 * u2 * k483
-            + m19 * l15 * u15 * u15 * k587 - m11 * l7 * u7 * u7 * k558
-            + m17 * l12 * u12 * u12 * k584 + m15 * l11 * u11 * u11 * k583
-            + m15 * l15 * u15 * u15 * k587 - m13 * l8 * u8 * u8 * k570
-            + m16 * l14 * u14 * u14 * k586 + m18 * l15 * u15 * u15 * k587
-            - m11 * l3 * u3 * u3 * k500 - m16 * l5 * u5 * u5 * k531
-            - m9 * l5 * u5 * u5 * k531 - m18 * l5 * u5 * u5 * k531
-            - m18 * l8 * u8 * u8 * k570 - m12 * l8 * u8 * u8 * k570
-            + m19 * l18 * u18 * u18 * k590 - m18 * l6 * u6 * u6 * k545
-            - m18 * l2 * u2 * u2 * k483 - m15 * l6 * u6 * u6 * k545
-            + m20 * l13 * u13 * u13 * k585 - m20 * l5 * u5 * u5 * k531
-            - m15 * l3 * u3 * u3 * k500 - m11 * l8 * u8 * u8 * k570
-            + m19 * l13 * u13 * u13 * k585 + m16 * g * k446 - m18 * l4 * u4 * u4 * k516
-            - m15 * l4 * u4 * u4 * k516 + m14 * l12 * u12 * u12 * k584
-            - m20 * l8 * u8 * u8 * k570 + m17 * l17 * u17 * u17 * k589
-            + m20 * l20 * u20 * u20 * k581 - m20 * l3 * u3 * u3 * k500
-            - m10 * l6 * u6 * u6 * k545 + m19 * l19 * u19 * u19 * k591
-            - m9 * l4 * u4 * u4 * k516));
-    rhs[10] = -(l10
-        * (-(m16 * l1 * u1 * u1 * k466) + m19 * l14 * u14 * u14 * k596 + m19 * g * k447
-            - m15 * l4 * u4 * u4 * k517 - m11 * l9 * u9 * u9 * k582
-            - m13 * l8 * u8 * u8 * k571 - m15 * l8 * u8 * u8 * k571
-            - m19 * l8 * u8 * u8 * k571 + m16 * l16 * u16 * u16 * k598
-            - m12 * l3 * u3 * u3 * k501 + m15 * l15 * u15 * u15 * k597
-            + m18 * l17 * u17 * u17 * k599 + m16 * l15 * u15 * u15 * k597
-            + m19 * l11 * u11 * u11 * k593 - m19 * l3 * u3 * u3 * k501
-            + m17 * l17 * u17 * u17 * k599 - m15 * l5 * u5 * u5 * k532
-            + m20 * l12 * u12 * u12 * k594 - m15 * l9 * u9 * u9 * k582
-            + m17 * l11 * u11 * u11 * k593 + m12 * g * k447 - m10 * l9 * u9 * u9 * k582
-            - m14 * l5 * u5 * u5 * k532 - m18 * l7 * u7 * u7 * k559
-            - m12 * l7 * u7 * u7 * k559 + m18 * g * k447 - m16 * l4 * u4 * u4 * k517
-            + m19 * l19 * u19 * u19 * k601 - m12 * l9 * u9 * u9 * k582
-            - m18 * l3 * u3 * u3 * k501 + m15 * l12 * u12 * u12 * k594
-            + m18 * l11 * u11 * u11 * k593 - m16 * l3 * u3 * u3 * k501
-            + m14 * l14 * u14 * u14 * k596 - m20 * l4 * u4 * u4 * k517
-            - m17 * l3 * u3 * u3 * k501 - m17 * l8 * u8 * u8 * k571 + m11 * g * k447
-            + m20 * l20 * u20 * u20 * k592 + m17 * l13 * u13 * u13 * k595
-            + m15 * l11 * u11 * u11 * k593 + m12 * l11 * u11 * u11 * k593
-            - m13 * l6 * u6 * u6 * k546 + m19 * l12 * u12 * u12 * k594
-            - m19 * l2 * u2 * u2 * k484 - m12 * l8 * u8 * u8 * k571
-            - m19 * l6 * u6 * u6 * k546 - m17 * l2 * u2 * u2 * k484
-            - m12 * l5 * u5 * u5 * k532 + m17 * l12 * u12 * u12 * k594
-            - m17 * l6 * u6 * u6 * k546 - m16 * l5 * u5 * u5 * k532
-            - m18 * l9 * u9 * u9 * k582 - m17 * l5 * u5 * u5 * k532
-            + m12 * l12 * u12 * u12 * k594 + m15 * l13 * u13 * u13 * k595
-            - m15 * l3 * u3 * u3 * k501 + m20 * l13 * u13 * u13 * k595
-            - m10 * l4 * u4 * u4 * k517 + m15 * l14 * u14 * u14 * k596
-            - m13 * l1 * u1 * u1 * k466 - m20 * l9 * u9 * u9 * k582
-            - m15 * l2 * u2 * u2 * k484 - m13 * l5 * u5 * u5 * k532
-            + m16 * l12 * u12 * u12 * k594 + m18 * l13 * u13 * u13 * k595
-            + m20 * l15 * u15 * u15 * k597 - m20 * l2 * u2 * u2 * k484
-            - m10 * l3 * u3 * u3 * k501 - m14 * l1 * u1 * u1 * k466
-            - m18 * l4 * u4 * u4 * k517 - m17 * l4 * u4 * u4 * k517
-            - m16 * l2 * u2 * u2 * k484 + m14 * l11 * u11 * u11 * k593
-            - m19 * l1 * u1 * u1 * k466 + m19 * l18 * u18 * u18 * k600
-            + m17 * l16 * u16 * u16 * k598 - m13 * l3 * u3 * u3 * k501
-            + m16 * l14 * u14 * u14 * k596 - m13 * l2 * u2 * u2 * k484
-            - m20 * l5 * u5 * u5 * k532 + m16 * g * k447 + m18 * l12 * u12 * u12 * k594
-            - m10 * l2 * u2 * u2 * k484 - m14 * l8 * u8 * u8 * k571
-            - m17 * l1 * u1 * u1 * k466 - m14 * l6 * u6 * u6 * k546 + m14 * g * k447
-            + m17 * l14 * u14 * u14 * k596 - m11 * l8 * u8 * u8 * k571 + m13 * g * k447
-            - m16 * l8 * u8 * u8 * k571 - m14 * l9 * u9 * u9 * k582
-            - m10 * l5 * u5 * u5 * k532 - m20 * l3 * u3 * u3 * k501
-            - m19 * l9 * u9 * u9 * k582 + m20 * l16 * u16 * u16 * k598
-            - m13 * l4 * u4 * u4 * k517 + m20 * l17 * u17 * u17 * k599
-            - m20 * l6 * u6 * u6 * k546 - m17 * l7 * u7 * u7 * k559
-            - m12 * l6 * u6 * u6 * k546 - m14 * l7 * u7 * u7 * k559
-            - m16 * l6 * u6 * u6 * k546 - m11 * l3 * u3 * u3 * k501
-            - m10 * l6 * u6 * u6 * k546 - m14 * l4 * u4 * u4 * k517
-            - m14 * l2 * u2 * u2 * k484 - m12 * l1 * u1 * u1 * k466
-            - m18 * l8 * u8 * u8 * k571 - m11 * l5 * u5 * u5 * k532 + m10 * g * k447
-            - m15 * l1 * u1 * u1 * k466 - m20 * l1 * u1 * u1 * k466
-            + m18 * l18 * u18 * u18 * k600 - m12 * l4 * u4 * u4 * k517
-            + m19 * l16 * u16 * u16 * k598 - m16 * l9 * u9 * u9 * k582
-            - m11 * l7 * u7 * u7 * k559 - m10 * l1 * u1 * u1 * k466
-            + m13 * l13 * u13 * u13 * k595 - m19 * l4 * u4 * u4 * k517
-            - m16 * l7 * u7 * u7 * k559 - m10 * l8 * u8 * u8 * k571
-            - m17 * l9 * u9 * u9 * k582 - m11 * l2 * u2 * u2 * k484
-            + m20 * l14 * u14 * u14 * k596 + m18 * l14 * u14 * u14 * k596
-            + m20 * l19 * u19 * u19 * k601 + m13 * l11 * u11 * u11 * k593
-            - m18 * l6 * u6 * u6 * k546 + m14 * l13 * u13 * u13 * k595
-            - m11 * l6 * u6 * u6 * k546 - m15 * l6 * u6 * u6 * k546
-            - m19 * l5 * u5 * u5 * k532 - m18 * l5 * u5 * u5 * k532
-            - m19 * l7 * u7 * u7 * k559 + m13 * l12 * u12 * u12 * k594
-            - m20 * l8 * u8 * u8 * k571 + m11 * l11 * u11 * u11 * k593
-            + m19 * l15 * u15 * u15 * k597 - m13 * l7 * u7 * u7 * k559
-            - m10 * l7 * u7 * u7 * k559 - m11 * l4 * u4 * u4 * k517
-            - m20 * l7 * u7 * u7 * k559 - m14 * l3 * u3 * u3 * k501
-            - m13 * l9 * u9 * u9 * k582 + m19 * l13 * u13 * u13 * k595
-            - m12 * l2 * u2 * u2 * k484 + m17 * g * k447 + m20 * l18 * u18 * u18 * k600
-            + m19 * l17 * u17 * u17 * k599 - m18 * l1 * u1 * u1 * k466
-            + m18 * l16 * u16 * u16 * k598 + m16 * l11 * u11 * u11 * k593
-            + m20 * g * k447 + m20 * l11 * u11 * u11 * k593
-            + m18 * l15 * u15 * u15 * k597 + m17 * l15 * u15 * u15 * k597
-            + m14 * l12 * u12 * u12 * k594 + m15 * g * k447
-            + m16 * l13 * u13 * u13 * k595 - m18 * l2 * u2 * u2 * k484
-            - m15 * l7 * u7 * u7 * k559 - m11 * l1 * u1 * u1 * k466));
-    rhs[11] = -(l11
-        * (m20 * l14 * u14 * u14 * k605 - m14 * l8 * u8 * u8 * k572
-            + m20 * l19 * u19 * u19 * k610 + m19 * l19 * u19 * u19 * k610
-            - m14 * l7 * u7 * u7 * k560 + m18 * g * k448 - m19 * l1 * u1 * u1 * k467
-            - m17 * l10 * u10 * u10 * k593 + m17 * g * k448 - m15 * l2 * u2 * u2 * k485
-            + m19 * l15 * u15 * u15 * k606 + m20 * l17 * u17 * u17 * k608
-            - m19 * l10 * u10 * u10 * k593 - m12 * l10 * u10 * u10 * k593
-            - m11 * l5 * u5 * u5 * k533 - m19 * l7 * u7 * u7 * k560
-            - m12 * l7 * u7 * u7 * k560 - m18 * l8 * u8 * u8 * k572
-            + m13 * l13 * u13 * u13 * k604 - m15 * l5 * u5 * u5 * k533
-            - m11 * l3 * u3 * u3 * k502 - m11 * l2 * u2 * u2 * k485
-            - m11 * l1 * u1 * u1 * k467 - m20 * l6 * u6 * u6 * k547
-            - m12 * l4 * u4 * u4 * k518 - m16 * l8 * u8 * u8 * k572
-            - m17 * l3 * u3 * u3 * k502 - m16 * l2 * u2 * u2 * k485
-            - m18 * l7 * u7 * u7 * k560 - m13 * l6 * u6 * u6 * k547
-            + m17 * l13 * u13 * u13 * k604 - m20 * l2 * u2 * u2 * k485
-            - m20 * l1 * u1 * u1 * k467 - m15 * l4 * u4 * u4 * k518
-            - m18 * l4 * u4 * u4 * k518 - m15 * l3 * u3 * u3 * k502
-            + m17 * l15 * u15 * u15 * k606 + m11 * g * k448 - m15 * l1 * u1 * u1 * k467
-            - m16 * l4 * u4 * u4 * k518 - m13 * l3 * u3 * u3 * k502
-            - m17 * l9 * u9 * u9 * k583 + m13 * l12 * u12 * u12 * k603 + m12 * g * k448
-            + m18 * l12 * u12 * u12 * k603 + m18 * l16 * u16 * u16 * k607
-            - m14 * l10 * u10 * u10 * k593 - m20 * l3 * u3 * u3 * k502
-            + m12 * l12 * u12 * u12 * k603 - m14 * l2 * u2 * u2 * k485
-            + m19 * l16 * u16 * u16 * k607 + m14 * l13 * u13 * u13 * k604
-            - m12 * l9 * u9 * u9 * k583 - m19 * l9 * u9 * u9 * k583
-            - m19 * l2 * u2 * u2 * k485 - m19 * l3 * u3 * u3 * k502
-            - m18 * l6 * u6 * u6 * k547 - m13 * l9 * u9 * u9 * k583
-            - m18 * l10 * u10 * u10 * k593 - m12 * l2 * u2 * u2 * k485 + m15 * g * k448
-            - m20 * l5 * u5 * u5 * k533 + m17 * l16 * u16 * u16 * k607
-            + m18 * l15 * u15 * u15 * k606 + m19 * l12 * u12 * u12 * k603
-            - m12 * l6 * u6 * u6 * k547 - m11 * l10 * u10 * u10 * k593
-            - m15 * l10 * u10 * u10 * k593 - m19 * l6 * u6 * u6 * k547
-            - m16 * l3 * u3 * u3 * k502 + m15 * l13 * u13 * u13 * k604
-            + m17 * l12 * u12 * u12 * k603 + m20 * l18 * u18 * u18 * k609
-            + m14 * l14 * u14 * u14 * k605 + m20 * l16 * u16 * u16 * k607
-            - m17 * l5 * u5 * u5 * k533 - m18 * l5 * u5 * u5 * k533
-            + m17 * l17 * u17 * u17 * k608 - m14 * l1 * u1 * u1 * k467
-            - m11 * l7 * u7 * u7 * k560 - m20 * l10 * u10 * u10 * k593 + m14 * g * k448
-            - m12 * l8 * u8 * u8 * k572 - m16 * l6 * u6 * u6 * k547
-            - m13 * l10 * u10 * u10 * k593 + m19 * l18 * u18 * u18 * k609
-            - m11 * l8 * u8 * u8 * k572 + m18 * l13 * u13 * u13 * k604
-            - m16 * l10 * u10 * u10 * k593 + m13 * g * k448
-            + m16 * l14 * u14 * u14 * k605 + m19 * l17 * u17 * u17 * k608
-            - m16 * l9 * u9 * u9 * k583 - m12 * l1 * u1 * u1 * k467
-            - m13 * l4 * u4 * u4 * k518 + m18 * l18 * u18 * u18 * k609
-            - m18 * l9 * u9 * u9 * k583 + m20 * l12 * u12 * u12 * k603
-            - m14 * l4 * u4 * u4 * k518 - m12 * l3 * u3 * u3 * k502
-            - m15 * l7 * u7 * u7 * k560 - m16 * l7 * u7 * u7 * k560
-            + m15 * l15 * u15 * u15 * k606 - m11 * l9 * u9 * u9 * k583
-            + m15 * l14 * u14 * u14 * k605 - m20 * l7 * u7 * u7 * k560 + m16 * g * k448
-            - m15 * l9 * u9 * u9 * k583 - m18 * l2 * u2 * u2 * k485
-            - m13 * l5 * u5 * u5 * k533 + m20 * l15 * u15 * u15 * k606
-            + m19 * l14 * u14 * u14 * k605 + m17 * l14 * u14 * u14 * k605
-            + m20 * l20 * u20 * u20 * k602 + m14 * l12 * u12 * u12 * k603
-            - m17 * l7 * u7 * u7 * k560 - m17 * l4 * u4 * u4 * k518
-            + m18 * l14 * u14 * u14 * k605 - m19 * l5 * u5 * u5 * k533
-            - m13 * l7 * u7 * u7 * k560 - m11 * l4 * u4 * u4 * k518
-            - m12 * l5 * u5 * u5 * k533 + m19 * g * k448 - m11 * l6 * u6 * u6 * k547
-            - m14 * l3 * u3 * u3 * k502 - m16 * l5 * u5 * u5 * k533
-            - m15 * l6 * u6 * u6 * k547 - m15 * l8 * u8 * u8 * k572
-            - m20 * l9 * u9 * u9 * k583 + m16 * l15 * u15 * u15 * k606
-            - m19 * l8 * u8 * u8 * k572 + m19 * l13 * u13 * u13 * k604
-            + m15 * l12 * u12 * u12 * k603 - m20 * l8 * u8 * u8 * k572
-            - m14 * l5 * u5 * u5 * k533 + m20 * g * k448 - m20 * l4 * u4 * u4 * k518
-            - m17 * l2 * u2 * u2 * k485 + m16 * l16 * u16 * u16 * k607
-            - m17 * l8 * u8 * u8 * k572 - m13 * l8 * u8 * u8 * k572
-            - m19 * l4 * u4 * u4 * k518 - m17 * l1 * u1 * u1 * k467
-            - m18 * l3 * u3 * u3 * k502 - m13 * l1 * u1 * u1 * k467
-            - m14 * l6 * u6 * u6 * k547 - m17 * l6 * u6 * u6 * k547
-            - m13 * l2 * u2 * u2 * k485 + m20 * l13 * u13 * u13 * k604
-            + m16 * l13 * u13 * u13 * k604 - m18 * l1 * u1 * u1 * k467
-            - m16 * l1 * u1 * u1 * k467 + m16 * l12 * u12 * u12 * k603
-            - m14 * l9 * u9 * u9 * k583 + m18 * l17 * u17 * u17 * k608));
-    rhs[12] = -(l12
-        * (-(m18 * l11 * u11 * u11 * k603) + m16 * l15 * u15 * u15 * k614
-            + m20 * l16 * u16 * u16 * k615 + m18 * l16 * u16 * u16 * k615
-            - m15 * l11 * u11 * u11 * k603 - m17 * l9 * u9 * u9 * k584
-            - m20 * l6 * u6 * u6 * k548 - m19 * l6 * u6 * u6 * k548
-            - m16 * l4 * u4 * u4 * k519 + m20 * l17 * u17 * u17 * k616
-            - m19 * l5 * u5 * u5 * k534 - m17 * l11 * u11 * u11 * k603
-            + m15 * l14 * u14 * u14 * k613 + m12 * g * k449
-            + m17 * l16 * u16 * u16 * k615 - m12 * l10 * u10 * u10 * k594
-            + m20 * l13 * u13 * u13 * k612 - m16 * l10 * u10 * u10 * k594
-            - m20 * l1 * u1 * u1 * k468 - m12 * l1 * u1 * u1 * k468 + m19 * g * k449
-            + m13 * g * k449 - m16 * l6 * u6 * u6 * k548 + m17 * l14 * u14 * u14 * k613
-            - m20 * l5 * u5 * u5 * k534 - m12 * l2 * u2 * u2 * k486
-            - m19 * l9 * u9 * u9 * k584 + m20 * l19 * u19 * u19 * k618
-            - m16 * l5 * u5 * u5 * k534 - m19 * l2 * u2 * u2 * k486
-            + m16 * l14 * u14 * u14 * k613 - m14 * l8 * u8 * u8 * k573
-            - m17 * l5 * u5 * u5 * k534 + m18 * l18 * u18 * u18 * k617
-            - m18 * l10 * u10 * u10 * k594 - m13 * l11 * u11 * u11 * k603
-            - m13 * l4 * u4 * u4 * k519 + m16 * l13 * u13 * u13 * k612 + m17 * g * k449
-            - m20 * l8 * u8 * u8 * k573 + m17 * l17 * u17 * u17 * k616
-            + m14 * l14 * u14 * u14 * k613 - m16 * l7 * u7 * u7 * k561
-            - m15 * l6 * u6 * u6 * k548 - m19 * l8 * u8 * u8 * k573
-            - m18 * l9 * u9 * u9 * k584 - m17 * l10 * u10 * u10 * k594
-            + m19 * l15 * u15 * u15 * k614 + m18 * l17 * u17 * u17 * k616
-            - m19 * l10 * u10 * u10 * k594 - m18 * l5 * u5 * u5 * k534
-            - m15 * l4 * u4 * u4 * k519 - m13 * l10 * u10 * u10 * k594
-            - m13 * l2 * u2 * u2 * k486 - m17 * l2 * u2 * u2 * k486
-            - m14 * l7 * u7 * u7 * k561 - m18 * l1 * u1 * u1 * k468
-            - m12 * l4 * u4 * u4 * k519 - m20 * l4 * u4 * u4 * k519
-            - m13 * l7 * u7 * u7 * k561 - m16 * l11 * u11 * u11 * k603
-            - m14 * l11 * u11 * u11 * k603 - m12 * l7 * u7 * u7 * k561
-            - m14 * l3 * u3 * u3 * k503 - m20 * l7 * u7 * u7 * k561
-            - m18 * l6 * u6 * u6 * k548 - m17 * l7 * u7 * u7 * k561
-            - m20 * l2 * u2 * u2 * k486 - m16 * l8 * u8 * u8 * k573
-            + m17 * l15 * u15 * u15 * k614 - m16 * l9 * u9 * u9 * k584
-            - m16 * l1 * u1 * u1 * k468 - m19 * l7 * u7 * u7 * k561
-            - m12 * l11 * u11 * u11 * k603 + m20 * l18 * u18 * u18 * k617
-            + m14 * l13 * u13 * u13 * k612 + m18 * l13 * u13 * u13 * k612
-            - m18 * l8 * u8 * u8 * k573 - m16 * l3 * u3 * u3 * k503
-            - m20 * l3 * u3 * u3 * k503 - m17 * l1 * u1 * u1 * k468
-            + m15 * l15 * u15 * u15 * k614 - m14 * l9 * u9 * u9 * k584
-            - m14 * l4 * u4 * u4 * k519 - m20 * l11 * u11 * u11 * k603
-            + m19 * l18 * u18 * u18 * k617 - m18 * l7 * u7 * u7 * k561
-            + m15 * l13 * u13 * u13 * k612 + m18 * g * k449
-            + m18 * l14 * u14 * u14 * k613 - m13 * l5 * u5 * u5 * k534
-            + m19 * l14 * u14 * u14 * k613 - m16 * l2 * u2 * u2 * k486
-            + m19 * l17 * u17 * u17 * k616 - m19 * l11 * u11 * u11 * k603
-            - m19 * l3 * u3 * u3 * k503 - m15 * l8 * u8 * u8 * k573
-            + m18 * l15 * u15 * u15 * k614 - m14 * l10 * u10 * u10 * k594
-            - m13 * l6 * u6 * u6 * k548 - m18 * l2 * u2 * u2 * k486
-            - m18 * l3 * u3 * u3 * k503 + m20 * l20 * u20 * u20 * k611
-            + m13 * l13 * u13 * u13 * k612 - m14 * l6 * u6 * u6 * k548
-            - m14 * l1 * u1 * u1 * k468 - m17 * l6 * u6 * u6 * k548
-            - m15 * l10 * u10 * u10 * k594 - m13 * l1 * u1 * u1 * k468
-            + m19 * l13 * u13 * u13 * k612 - m20 * l10 * u10 * u10 * k594
-            - m15 * l3 * u3 * u3 * k503 - m12 * l9 * u9 * u9 * k584
-            - m14 * l5 * u5 * u5 * k534 + m16 * l16 * u16 * u16 * k615
-            - m20 * l9 * u9 * u9 * k584 - m19 * l1 * u1 * u1 * k468
-            + m19 * l16 * u16 * u16 * k615 - m13 * l9 * u9 * u9 * k584
-            - m13 * l3 * u3 * u3 * k503 - m15 * l7 * u7 * u7 * k561 + m14 * g * k449
-            - m17 * l8 * u8 * u8 * k573 - m12 * l3 * u3 * u3 * k503 + m15 * g * k449
-            - m18 * l4 * u4 * u4 * k519 - m13 * l8 * u8 * u8 * k573
-            - m15 * l5 * u5 * u5 * k534 - m17 * l3 * u3 * u3 * k503 + m16 * g * k449
-            - m15 * l1 * u1 * u1 * k468 + m20 * l14 * u14 * u14 * k613
-            - m17 * l4 * u4 * u4 * k519 - m15 * l2 * u2 * u2 * k486
-            - m12 * l5 * u5 * u5 * k534 - m12 * l6 * u6 * u6 * k548 + m20 * g * k449
-            - m14 * l2 * u2 * u2 * k486 + m19 * l19 * u19 * u19 * k618
-            + m20 * l15 * u15 * u15 * k614 - m19 * l4 * u4 * u4 * k519
-            - m15 * l9 * u9 * u9 * k584 + m17 * l13 * u13 * u13 * k612
-            - m12 * l8 * u8 * u8 * k573));
-    rhs[13] = -(l13
-        * (m20 * l20 * u20 * u20 * k619 - m19 * l11 * u11 * u11 * k604 + m17 * g * k450
-            + m17 * l16 * u16 * u16 * k622 - m15 * l9 * u9 * u9 * k585
-            - m17 * l4 * u4 * u4 * k520 - m13 * l4 * u4 * u4 * k520
-            - m14 * l1 * u1 * u1 * k469 - m16 * l2 * u2 * u2 * k487
-            - m19 * l2 * u2 * u2 * k487 - m13 * l8 * u8 * u8 * k574
-            + m19 * l16 * u16 * u16 * k622 - m15 * l1 * u1 * u1 * k469
-            - m16 * l6 * u6 * u6 * k549 + m18 * l14 * u14 * u14 * k620
-            - m15 * l8 * u8 * u8 * k574 - m17 * l9 * u9 * u9 * k585
-            - m15 * l12 * u12 * u12 * k612 - m20 * l12 * u12 * u12 * k612
-            - m20 * l1 * u1 * u1 * k469 - m20 * l6 * u6 * u6 * k549
-            - m18 * l9 * u9 * u9 * k585 + m14 * g * k450 - m13 * l3 * u3 * u3 * k504
-            - m18 * l12 * u12 * u12 * k612 - m17 * l10 * u10 * u10 * k595
-            - m13 * l7 * u7 * u7 * k562 - m15 * l10 * u10 * u10 * k595
-            - m17 * l5 * u5 * u5 * k535 - m16 * l10 * u10 * u10 * k595
-            + m18 * l16 * u16 * u16 * k622 + m20 * g * k450 - m16 * l1 * u1 * u1 * k469
-            + m20 * l17 * u17 * u17 * k623 - m17 * l2 * u2 * u2 * k487
-            - m16 * l8 * u8 * u8 * k574 - m19 * l4 * u4 * u4 * k520
-            - m17 * l1 * u1 * u1 * k469 - m19 * l3 * u3 * u3 * k504
-            - m20 * l7 * u7 * u7 * k562 - m16 * l12 * u12 * u12 * k612
-            - m20 * l3 * u3 * u3 * k504 - m14 * l2 * u2 * u2 * k487
-            - m15 * l11 * u11 * u11 * k604 - m14 * l12 * u12 * u12 * k612
-            - m13 * l11 * u11 * u11 * k604 + m15 * l14 * u14 * u14 * k620
-            - m16 * l7 * u7 * u7 * k562 - m13 * l6 * u6 * u6 * k549
-            - m18 * l3 * u3 * u3 * k504 + m16 * l14 * u14 * u14 * k620
-            - m14 * l5 * u5 * u5 * k535 - m13 * l5 * u5 * u5 * k535
-            - m14 * l11 * u11 * u11 * k604 - m17 * l12 * u12 * u12 * k612
-            - m19 * l6 * u6 * u6 * k549 + m16 * l16 * u16 * u16 * k622
-            - m15 * l3 * u3 * u3 * k504 + m20 * l14 * u14 * u14 * k620
-            + m19 * l18 * u18 * u18 * k624 - m15 * l6 * u6 * u6 * k549
-            - m20 * l4 * u4 * u4 * k520 - m17 * l11 * u11 * u11 * k604
-            - m19 * l12 * u12 * u12 * k612 - m20 * l9 * u9 * u9 * k585
-            - m18 * l7 * u7 * u7 * k562 - m14 * l6 * u6 * u6 * k549
-            - m17 * l6 * u6 * u6 * k549 - m14 * l7 * u7 * u7 * k562
-            - m16 * l11 * u11 * u11 * k604 - m20 * l8 * u8 * u8 * k574
-            + m19 * l17 * u17 * u17 * k623 + m18 * l17 * u17 * u17 * k623
-            - m18 * l10 * u10 * u10 * k595 - m20 * l10 * u10 * u10 * k595
-            - m15 * l4 * u4 * u4 * k520 + m17 * l17 * u17 * u17 * k623
-            - m16 * l5 * u5 * u5 * k535 - m18 * l11 * u11 * u11 * k604
-            - m18 * l1 * u1 * u1 * k469 - m14 * l4 * u4 * u4 * k520
-            + m20 * l18 * u18 * u18 * k624 + m15 * g * k450 - m18 * l6 * u6 * u6 * k549
-            - m13 * l9 * u9 * u9 * k585 - m18 * l8 * u8 * u8 * k574
-            + m19 * l19 * u19 * u19 * k625 - m18 * l4 * u4 * u4 * k520
-            - m18 * l5 * u5 * u5 * k535 + m18 * l15 * u15 * u15 * k621
-            + m18 * l18 * u18 * u18 * k624 + m14 * l14 * u14 * u14 * k620
-            + m19 * l14 * u14 * u14 * k620 + m18 * g * k450 - m19 * l9 * u9 * u9 * k585
-            - m14 * l10 * u10 * u10 * k595 - m20 * l11 * u11 * u11 * k604
-            - m14 * l3 * u3 * u3 * k504 - m16 * l4 * u4 * u4 * k520
-            - m19 * l1 * u1 * u1 * k469 + m17 * l14 * u14 * u14 * k620 + m13 * g * k450
-            - m15 * l5 * u5 * u5 * k535 - m13 * l12 * u12 * u12 * k612
-            + m19 * l15 * u15 * u15 * k621 - m13 * l1 * u1 * u1 * k469
-            - m18 * l2 * u2 * u2 * k487 - m17 * l3 * u3 * u3 * k504
-            + m16 * l15 * u15 * u15 * k621 - m19 * l10 * u10 * u10 * k595
-            - m20 * l5 * u5 * u5 * k535 - m16 * l9 * u9 * u9 * k585
-            + m20 * l15 * u15 * u15 * k621 - m14 * l8 * u8 * u8 * k574
-            - m14 * l9 * u9 * u9 * k585 + m16 * g * k450 - m15 * l7 * u7 * u7 * k562
-            - m13 * l2 * u2 * u2 * k487 - m20 * l2 * u2 * u2 * k487
-            - m15 * l2 * u2 * u2 * k487 - m19 * l7 * u7 * u7 * k562
-            - m17 * l8 * u8 * u8 * k574 - m17 * l7 * u7 * u7 * k562
-            - m19 * l5 * u5 * u5 * k535 + m17 * l15 * u15 * u15 * k621 + m19 * g * k450
-            - m16 * l3 * u3 * u3 * k504 - m13 * l10 * u10 * u10 * k595
-            + m20 * l19 * u19 * u19 * k625 + m15 * l15 * u15 * u15 * k621
-            - m19 * l8 * u8 * u8 * k574 + m20 * l16 * u16 * u16 * k622));
-    rhs[14] = -(l14
-        * (-(m16 * l1 * u1 * u1 * k470) - m20 * l1 * u1 * u1 * k470
-            - m15 * l4 * u4 * u4 * k521 - m14 * l2 * u2 * u2 * k488
-            - m19 * l4 * u4 * u4 * k521 + m19 * g * k451 + m16 * g * k451
-            - m17 * l8 * u8 * u8 * k575 - m18 * l10 * u10 * u10 * k596
-            - m19 * l1 * u1 * u1 * k470 - m19 * l8 * u8 * u8 * k575
-            - m19 * l11 * u11 * u11 * k605 - m20 * l13 * u13 * u13 * k620
-            + m17 * l15 * u15 * u15 * k627 - m20 * l10 * u10 * u10 * k596
-            - m14 * l11 * u11 * u11 * k605 + m19 * l17 * u17 * u17 * k629
-            + m19 * l16 * u16 * u16 * k628 - m17 * l1 * u1 * u1 * k470
-            - m17 * l12 * u12 * u12 * k613 - m16 * l4 * u4 * u4 * k521
-            - m18 * l1 * u1 * u1 * k470 - m17 * l2 * u2 * u2 * k488
-            - m15 * l2 * u2 * u2 * k488 - m19 * l12 * u12 * u12 * k613
-            - m14 * l9 * u9 * u9 * k586 + m20 * l18 * u18 * u18 * k630
-            + m20 * l19 * u19 * u19 * k631 - m20 * l5 * u5 * u5 * k536
-            - m19 * l7 * u7 * u7 * k563 - m20 * l6 * u6 * u6 * k550
-            - m18 * l5 * u5 * u5 * k536 - m18 * l9 * u9 * u9 * k586
-            + m18 * l18 * u18 * u18 * k630 + m15 * l15 * u15 * u15 * k627
-            - m16 * l5 * u5 * u5 * k536 - m18 * l11 * u11 * u11 * k605
-            - m19 * l2 * u2 * u2 * k488 + m18 * l17 * u17 * u17 * k629
-            - m14 * l8 * u8 * u8 * k575 - m16 * l2 * u2 * u2 * k488
-            - m18 * l7 * u7 * u7 * k563 - m17 * l9 * u9 * u9 * k586
-            - m17 * l6 * u6 * u6 * k550 - m15 * l7 * u7 * u7 * k563
-            - m14 * l3 * u3 * u3 * k505 - m17 * l5 * u5 * u5 * k536
-            - m16 * l9 * u9 * u9 * k586 - m20 * l12 * u12 * u12 * k613
-            - m20 * l7 * u7 * u7 * k563 + m20 * l15 * u15 * u15 * k627
-            - m17 * l11 * u11 * u11 * k605 - m15 * l6 * u6 * u6 * k550
-            - m18 * l8 * u8 * u8 * k575 + m19 * l15 * u15 * u15 * k627
-            + m16 * l16 * u16 * u16 * k628 + m20 * l20 * u20 * u20 * k626
-            - m14 * l6 * u6 * u6 * k550 - m16 * l6 * u6 * u6 * k550
-            - m16 * l13 * u13 * u13 * k620 - m18 * l6 * u6 * u6 * k550
-            - m18 * l12 * u12 * u12 * k613 - m14 * l1 * u1 * u1 * k470
-            - m18 * l13 * u13 * u13 * k620 + m17 * l17 * u17 * u17 * k629
-            - m16 * l11 * u11 * u11 * k605 - m18 * l3 * u3 * u3 * k505
-            - m18 * l2 * u2 * u2 * k488 - m16 * l10 * u10 * u10 * k596
-            - m14 * l10 * u10 * u10 * k596 + m17 * g * k451
-            - m14 * l13 * u13 * u13 * k620 - m14 * l7 * u7 * u7 * k563
-            - m17 * l7 * u7 * u7 * k563 + m16 * l15 * u15 * u15 * k627
-            - m19 * l5 * u5 * u5 * k536 - m20 * l8 * u8 * u8 * k575
-            - m16 * l3 * u3 * u3 * k505 - m14 * l12 * u12 * u12 * k613
-            - m16 * l8 * u8 * u8 * k575 + m19 * l19 * u19 * u19 * k631
-            - m20 * l11 * u11 * u11 * k605 - m15 * l8 * u8 * u8 * k575
-            - m15 * l11 * u11 * u11 * k605 - m18 * l4 * u4 * u4 * k521
-            - m15 * l10 * u10 * u10 * k596 + m20 * l17 * u17 * u17 * k629
-            - m20 * l3 * u3 * u3 * k505 - m17 * l13 * u13 * u13 * k620
-            - m17 * l3 * u3 * u3 * k505 - m15 * l1 * u1 * u1 * k470
-            - m16 * l12 * u12 * u12 * k613 - m19 * l13 * u13 * u13 * k620
-            - m14 * l4 * u4 * u4 * k521 + m18 * l16 * u16 * u16 * k628
-            + m19 * l18 * u18 * u18 * k630 - m15 * l3 * u3 * u3 * k505
-            + m20 * l16 * u16 * u16 * k628 - m19 * l9 * u9 * u9 * k586
-            - m15 * l9 * u9 * u9 * k586 - m17 * l4 * u4 * u4 * k521 + m18 * g * k451
-            + m14 * g * k451 - m15 * l12 * u12 * u12 * k613 + m20 * g * k451
-            + m15 * g * k451 - m19 * l6 * u6 * u6 * k550 - m20 * l4 * u4 * u4 * k521
-            + m17 * l16 * u16 * u16 * k628 - m19 * l10 * u10 * u10 * k596
-            - m15 * l5 * u5 * u5 * k536 - m16 * l7 * u7 * u7 * k563
-            + m18 * l15 * u15 * u15 * k627 - m15 * l13 * u13 * u13 * k620
-            - m17 * l10 * u10 * u10 * k596 - m20 * l9 * u9 * u9 * k586
-            - m20 * l2 * u2 * u2 * k488 - m14 * l5 * u5 * u5 * k536
-            - m19 * l3 * u3 * u3 * k505));
-    rhs[15] = -(l15
-        * (-(m16 * l7 * u7 * u7 * k564) - m19 * l4 * u4 * u4 * k522 + m19 * g * k452
-            - m16 * l5 * u5 * u5 * k537 + m18 * l17 * u17 * u17 * k634
-            - m19 * l11 * u11 * u11 * k606 + m16 * l16 * u16 * u16 * k633
-            - m19 * l8 * u8 * u8 * k576 - m20 * l10 * u10 * u10 * k597
-            - m20 * l1 * u1 * u1 * k471 - m15 * l2 * u2 * u2 * k489
-            - m16 * l2 * u2 * u2 * k489 - m18 * l13 * u13 * u13 * k621
-            - m17 * l10 * u10 * u10 * k597 - m20 * l7 * u7 * u7 * k564
-            - m17 * l7 * u7 * u7 * k564 - m15 * l7 * u7 * u7 * k564
-            - m18 * l10 * u10 * u10 * k597 - m20 * l13 * u13 * u13 * k621
-            + m19 * l18 * u18 * u18 * k635 - m19 * l3 * u3 * u3 * k506
-            - m20 * l9 * u9 * u9 * k587 - m19 * l10 * u10 * u10 * k597
-            - m17 * l14 * u14 * u14 * k627 - m18 * l4 * u4 * u4 * k522
-            - m15 * l10 * u10 * u10 * k597 - m16 * l4 * u4 * u4 * k522
-            - m17 * l9 * u9 * u9 * k587 + m20 * l17 * u17 * u17 * k634
-            - m15 * l8 * u8 * u8 * k576 + m15 * g * k452 + m18 * l18 * u18 * u18 * k635
-            - m20 * l12 * u12 * u12 * k614 + m20 * l20 * u20 * u20 * k632
-            - m20 * l8 * u8 * u8 * k576 - m18 * l9 * u9 * u9 * k587
-            - m20 * l2 * u2 * u2 * k489 - m16 * l3 * u3 * u3 * k506 + m20 * g * k452
-            - m15 * l3 * u3 * u3 * k506 - m20 * l5 * u5 * u5 * k537 + m18 * g * k452
-            - m18 * l11 * u11 * u11 * k606 - m18 * l6 * u6 * u6 * k551
-            + m20 * l19 * u19 * u19 * k636 - m16 * l11 * u11 * u11 * k606
-            - m16 * l1 * u1 * u1 * k471 - m17 * l5 * u5 * u5 * k537
-            - m17 * l6 * u6 * u6 * k551 + m18 * l16 * u16 * u16 * k633
-            - m18 * l2 * u2 * u2 * k489 + m19 * l16 * u16 * u16 * k633
-            - m18 * l5 * u5 * u5 * k537 - m19 * l9 * u9 * u9 * k587
-            - m20 * l11 * u11 * u11 * k606 - m19 * l5 * u5 * u5 * k537
-            - m18 * l3 * u3 * u3 * k506 + m20 * l18 * u18 * u18 * k635
-            - m20 * l3 * u3 * u3 * k506 + m17 * l16 * u16 * u16 * k633
-            - m17 * l11 * u11 * u11 * k606 - m16 * l10 * u10 * u10 * k597
-            - m17 * l8 * u8 * u8 * k576 - m17 * l2 * u2 * u2 * k489
-            - m16 * l6 * u6 * u6 * k551 - m16 * l14 * u14 * u14 * k627
-            - m15 * l9 * u9 * u9 * k587 + m19 * l19 * u19 * u19 * k636
-            - m15 * l1 * u1 * u1 * k471 - m15 * l6 * u6 * u6 * k551
-            - m19 * l6 * u6 * u6 * k551 - m18 * l12 * u12 * u12 * k614
-            - m16 * l12 * u12 * u12 * k614 + m17 * l17 * u17 * u17 * k634
-            - m16 * l9 * u9 * u9 * k587 - m20 * l14 * u14 * u14 * k627
-            - m19 * l7 * u7 * u7 * k564 - m16 * l8 * u8 * u8 * k576
-            - m15 * l5 * u5 * u5 * k537 - m15 * l4 * u4 * u4 * k522
-            - m15 * l11 * u11 * u11 * k606 + m17 * g * k452
-            + m19 * l17 * u17 * u17 * k634 - m15 * l14 * u14 * u14 * k627
-            - m20 * l4 * u4 * u4 * k522 - m15 * l12 * u12 * u12 * k614
-            - m16 * l13 * u13 * u13 * k621 - m18 * l14 * u14 * u14 * k627
-            - m19 * l2 * u2 * u2 * k489 - m17 * l13 * u13 * u13 * k621
-            - m17 * l3 * u3 * u3 * k506 - m18 * l8 * u8 * u8 * k576
-            - m18 * l1 * u1 * u1 * k471 - m19 * l13 * u13 * u13 * k621
-            - m19 * l14 * u14 * u14 * k627 - m20 * l6 * u6 * u6 * k551
-            - m17 * l1 * u1 * u1 * k471 + m20 * l16 * u16 * u16 * k633
-            - m17 * l4 * u4 * u4 * k522 - m18 * l7 * u7 * u7 * k564
-            - m19 * l1 * u1 * u1 * k471 - m17 * l12 * u12 * u12 * k614 + m16 * g * k452
-            - m19 * l12 * u12 * u12 * k614 - m15 * l13 * u13 * u13 * k621));
-    rhs[16] = -(l16
-        * (-(m18 * l11 * u11 * u11 * k607) - m19 * l13 * u13 * u13 * k622
-            - m19 * l11 * u11 * u11 * k607 - m16 * l14 * u14 * u14 * k628
-            + m17 * g * k453 - m16 * l15 * u15 * u15 * k633 - m19 * l1 * u1 * u1 * k472
-            - m17 * l12 * u12 * u12 * k615 - m20 * l5 * u5 * u5 * k538 + m20 * g * k453
-            - m20 * l10 * u10 * u10 * k598 - m20 * l7 * u7 * u7 * k565
-            + m20 * l18 * u18 * u18 * k639 - m16 * l1 * u1 * u1 * k472
-            - m18 * l9 * u9 * u9 * k588 + m19 * l19 * u19 * u19 * k640
-            - m17 * l11 * u11 * u11 * k607 - m19 * l12 * u12 * u12 * k615
-            - m17 * l4 * u4 * u4 * k523 - m16 * l13 * u13 * u13 * k622
-            + m19 * l17 * u17 * u17 * k638 - m20 * l3 * u3 * u3 * k507
-            - m16 * l11 * u11 * u11 * k607 + m20 * l20 * u20 * u20 * k637
-            + m16 * g * k453 + m20 * l17 * u17 * u17 * k638
-            - m19 * l15 * u15 * u15 * k633 - m18 * l1 * u1 * u1 * k472
-            - m20 * l1 * u1 * u1 * k472 - m16 * l7 * u7 * u7 * k565
-            - m18 * l8 * u8 * u8 * k577 - m18 * l13 * u13 * u13 * k622
-            - m19 * l4 * u4 * u4 * k523 + m18 * l18 * u18 * u18 * k639
-            - m19 * l14 * u14 * u14 * k628 - m20 * l8 * u8 * u8 * k577
-            - m18 * l2 * u2 * u2 * k490 - m19 * l10 * u10 * u10 * k598
-            + m17 * l17 * u17 * u17 * k638 + m18 * g * k453
-            - m18 * l10 * u10 * u10 * k598 - m20 * l2 * u2 * u2 * k490 + m19 * g * k453
-            - m16 * l6 * u6 * u6 * k552 - m17 * l13 * u13 * u13 * k622
-            - m19 * l3 * u3 * u3 * k507 - m16 * l9 * u9 * u9 * k588
-            + m20 * l19 * u19 * u19 * k640 - m17 * l2 * u2 * u2 * k490
-            - m16 * l3 * u3 * u3 * k507 - m17 * l1 * u1 * u1 * k472
-            - m20 * l15 * u15 * u15 * k633 - m16 * l8 * u8 * u8 * k577
-            - m17 * l7 * u7 * u7 * k565 - m18 * l12 * u12 * u12 * k615
-            - m17 * l10 * u10 * u10 * k598 - m20 * l12 * u12 * u12 * k615
-            - m16 * l2 * u2 * u2 * k490 - m19 * l6 * u6 * u6 * k552
-            - m20 * l9 * u9 * u9 * k588 - m20 * l4 * u4 * u4 * k523
-            - m17 * l6 * u6 * u6 * k552 - m17 * l15 * u15 * u15 * k633
-            - m19 * l8 * u8 * u8 * k577 - m19 * l5 * u5 * u5 * k538
-            - m20 * l14 * u14 * u14 * k628 - m17 * l3 * u3 * u3 * k507
-            - m18 * l6 * u6 * u6 * k552 - m17 * l14 * u14 * u14 * k628
-            - m17 * l9 * u9 * u9 * k588 - m20 * l6 * u6 * u6 * k552
-            - m19 * l9 * u9 * u9 * k588 - m19 * l7 * u7 * u7 * k565
-            - m18 * l3 * u3 * u3 * k507 - m18 * l14 * u14 * u14 * k628
-            - m16 * l12 * u12 * u12 * k615 + m19 * l18 * u18 * u18 * k639
-            - m20 * l11 * u11 * u11 * k607 - m18 * l7 * u7 * u7 * k565
-            + m18 * l17 * u17 * u17 * k638 - m16 * l5 * u5 * u5 * k538
-            - m16 * l10 * u10 * u10 * k598 - m19 * l2 * u2 * u2 * k490
-            - m17 * l5 * u5 * u5 * k538 - m18 * l15 * u15 * u15 * k633
-            - m20 * l13 * u13 * u13 * k622 - m17 * l8 * u8 * u8 * k577
-            - m16 * l4 * u4 * u4 * k523 - m18 * l5 * u5 * u5 * k538
-            - m18 * l4 * u4 * u4 * k523));
-    rhs[17] = -(l17
-        * (-(m20 * l16 * u16 * u16 * k638) - m17 * l2 * u2 * u2 * k491
-            - m17 * l13 * u13 * u13 * k623 - m18 * l16 * u16 * u16 * k638
-            + m19 * g * k454 - m20 * l7 * u7 * u7 * k566 + m19 * l18 * u18 * u18 * k642
-            + m20 * l18 * u18 * u18 * k642 - m20 * l8 * u8 * u8 * k578
-            - m19 * l11 * u11 * u11 * k608 - m17 * l7 * u7 * u7 * k566
-            - m20 * l15 * u15 * u15 * k634 - m19 * l9 * u9 * u9 * k589
-            - m18 * l7 * u7 * u7 * k566 - m17 * l16 * u16 * u16 * k638
-            - m18 * l11 * u11 * u11 * k608 - m19 * l7 * u7 * u7 * k566
-            - m19 * l5 * u5 * u5 * k539 - m17 * l8 * u8 * u8 * k578
-            - m18 * l6 * u6 * u6 * k553 - m19 * l13 * u13 * u13 * k623
-            - m18 * l2 * u2 * u2 * k491 - m18 * l13 * u13 * u13 * k623
-            - m18 * l9 * u9 * u9 * k589 - m17 * l5 * u5 * u5 * k539
-            - m17 * l12 * u12 * u12 * k616 + m20 * l19 * u19 * u19 * k643
-            - m19 * l4 * u4 * u4 * k524 + m18 * g * k454 - m20 * l11 * u11 * u11 * k608
-            - m20 * l5 * u5 * u5 * k539 - m18 * l5 * u5 * u5 * k539
-            - m19 * l10 * u10 * u10 * k599 - m20 * l10 * u10 * u10 * k599
-            + m20 * l20 * u20 * u20 * k641 + m18 * l18 * u18 * u18 * k642
-            + m20 * g * k454 - m17 * l1 * u1 * u1 * k473 - m18 * l14 * u14 * u14 * k629
-            - m17 * l15 * u15 * u15 * k634 - m19 * l6 * u6 * u6 * k553
-            - m17 * l9 * u9 * u9 * k589 + m17 * g * k454 - m18 * l4 * u4 * u4 * k524
-            - m18 * l15 * u15 * u15 * k634 - m18 * l8 * u8 * u8 * k578
-            - m20 * l6 * u6 * u6 * k553 - m19 * l1 * u1 * u1 * k473
-            - m19 * l2 * u2 * u2 * k491 - m18 * l1 * u1 * u1 * k473
-            - m19 * l16 * u16 * u16 * k638 - m20 * l13 * u13 * u13 * k623
-            + m19 * l19 * u19 * u19 * k643 - m18 * l12 * u12 * u12 * k616
-            - m19 * l8 * u8 * u8 * k578 - m19 * l14 * u14 * u14 * k629
-            - m17 * l11 * u11 * u11 * k608 - m18 * l10 * u10 * u10 * k599
-            - m20 * l1 * u1 * u1 * k473 - m20 * l12 * u12 * u12 * k616
-            - m17 * l10 * u10 * u10 * k599 - m20 * l2 * u2 * u2 * k491
-            - m20 * l3 * u3 * u3 * k508 - m20 * l14 * u14 * u14 * k629
-            - m17 * l14 * u14 * u14 * k629 - m20 * l9 * u9 * u9 * k589
-            - m17 * l3 * u3 * u3 * k508 - m20 * l4 * u4 * u4 * k524
-            - m18 * l3 * u3 * u3 * k508 - m19 * l15 * u15 * u15 * k634
-            - m19 * l12 * u12 * u12 * k616 - m17 * l4 * u4 * u4 * k524
-            - m17 * l6 * u6 * u6 * k553 - m19 * l3 * u3 * u3 * k508));
-    rhs[18] = -(l18
-        * (-(m20 * l5 * u5 * u5 * k540) - m19 * l5 * u5 * u5 * k540
-            - m19 * l2 * u2 * u2 * k492 - m18 * l16 * u16 * u16 * k639
-            - m20 * l2 * u2 * u2 * k492 - m18 * l13 * u13 * u13 * k624
-            - m20 * l7 * u7 * u7 * k567 - m19 * l16 * u16 * u16 * k639
-            - m20 * l13 * u13 * u13 * k624 - m19 * l17 * u17 * u17 * k642
-            - m18 * l3 * u3 * u3 * k509 - m20 * l16 * u16 * u16 * k639
-            - m18 * l8 * u8 * u8 * k579 + m20 * g * k455 - m18 * l14 * u14 * u14 * k630
-            - m18 * l1 * u1 * u1 * k474 - m19 * l12 * u12 * u12 * k617
-            - m20 * l9 * u9 * u9 * k590 - m20 * l3 * u3 * u3 * k509
-            - m18 * l17 * u17 * u17 * k642 - m19 * l9 * u9 * u9 * k590
-            - m19 * l1 * u1 * u1 * k474 - m20 * l14 * u14 * u14 * k630
-            + m19 * l19 * u19 * u19 * k645 - m20 * l4 * u4 * u4 * k525
-            - m20 * l6 * u6 * u6 * k554 - m19 * l15 * u15 * u15 * k635
-            - m18 * l9 * u9 * u9 * k590 - m20 * l15 * u15 * u15 * k635
-            - m18 * l15 * u15 * u15 * k635 - m18 * l4 * u4 * u4 * k525
-            - m18 * l7 * u7 * u7 * k567 - m19 * l13 * u13 * u13 * k624
-            - m20 * l8 * u8 * u8 * k579 - m18 * l6 * u6 * u6 * k554
-            - m18 * l2 * u2 * u2 * k492 - m19 * l7 * u7 * u7 * k567
-            + m20 * l20 * u20 * u20 * k644 - m20 * l17 * u17 * u17 * k642
-            - m19 * l11 * u11 * u11 * k609 - m18 * l5 * u5 * u5 * k540 + m18 * g * k455
-            - m19 * l3 * u3 * u3 * k509 - m20 * l1 * u1 * u1 * k474 + m19 * g * k455
-            - m18 * l11 * u11 * u11 * k609 - m19 * l8 * u8 * u8 * k579
-            - m19 * l14 * u14 * u14 * k630 - m18 * l10 * u10 * u10 * k600
-            + m20 * l19 * u19 * u19 * k645 - m19 * l4 * u4 * u4 * k525
-            - m20 * l11 * u11 * u11 * k609 - m19 * l6 * u6 * u6 * k554
-            - m18 * l12 * u12 * u12 * k617 - m20 * l12 * u12 * u12 * k617
-            - m20 * l10 * u10 * u10 * k600 - m19 * l10 * u10 * u10 * k600));
-    rhs[19] = -(l19
-        * (-(m20 * l2 * u2 * u2 * k493) - m20 * l6 * u6 * u6 * k555
-            - m19 * l15 * u15 * u15 * k636 - m20 * l12 * u12 * u12 * k618
-            - m19 * l12 * u12 * u12 * k618 - m20 * l5 * u5 * u5 * k541
-            - m19 * l6 * u6 * u6 * k555 - m19 * l10 * u10 * u10 * k601
-            - m19 * l4 * u4 * u4 * k526 - m19 * l8 * u8 * u8 * k580
-            - m19 * l16 * u16 * u16 * k640 - m20 * l1 * u1 * u1 * k475
-            + m20 * l20 * u20 * u20 * k646 - m19 * l14 * u14 * u14 * k631
-            - m20 * l4 * u4 * u4 * k526 - m20 * l14 * u14 * u14 * k631
-            - m19 * l1 * u1 * u1 * k475 - m20 * l11 * u11 * u11 * k610
-            - m20 * l15 * u15 * u15 * k636 - m20 * l16 * u16 * u16 * k640
-            - m19 * l7 * u7 * u7 * k568 - m20 * l8 * u8 * u8 * k580
-            - m20 * l10 * u10 * u10 * k601 - m20 * l17 * u17 * u17 * k643
-            - m20 * l13 * u13 * u13 * k625 - m19 * l13 * u13 * u13 * k625
-            - m19 * l5 * u5 * u5 * k541 - m19 * l2 * u2 * u2 * k493
-            - m19 * l11 * u11 * u11 * k610 - m19 * l17 * u17 * u17 * k643
-            - m20 * l7 * u7 * u7 * k568 - m20 * l18 * u18 * u18 * k645
-            - m19 * l3 * u3 * u3 * k510 - m19 * l18 * u18 * u18 * k645 + m19 * g * k456
-            + m20 * g * k456 - m20 * l3 * u3 * u3 * k510 - m19 * l9 * u9 * u9 * k591
-            - m20 * l9 * u9 * u9 * k591));
-    rhs[20] = -(m20 * l20
-        * (-(l19 * u19 * u19 * k646) - l9 * u9 * u9 * k581 - l5 * u5 * u5 * k527
-            - l17 * u17 * u17 * k641 - l2 * u2 * u2 * k476 - l7 * u7 * u7 * k556
-            - l12 * u12 * u12 * k611 - l11 * u11 * u11 * k602 - l16 * u16 * u16 * k637
-            + g * k437 - l6 * u6 * u6 * k542 - l18 * u18 * u18 * k644
-            - l3 * u3 * u3 * k494 - l14 * u14 * u14 * k626 - l13 * u13 * u13 * k619
-            - l1 * u1 * u1 * k457 - l8 * u8 * u8 * k569 - l10 * u10 * u10 * k592
-            - l15 * u15 * u15 * k632 - l4 * u4 * u4 * k511));
-}
-
-/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-#[allow(clippy::all)]
-fn solve<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let abs = |x: f64| if x < 0.0 { -x } else { x };
-    let mut scale: f64 = 0.0;
-    for row in a.iter() {
-        for x in row.iter() {
-            if !(abs(*x) <= scale) {
-                scale = abs(*x);
-            }
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    for k in 0..N {
-        let mut piv = k;
-        for i in (k + 1)..N {
-            if abs(a[i][k]) > abs(a[piv][k]) {
-                piv = i;
-            }
-        }
-        if !(abs(a[piv][k]) > tiny) {
-            return Err(EvalError::Singular { pivot: k });
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in (k + 1)..N {
-            let f = a[i][k] / a[k][k];
-            for j in (k + 1)..N {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * b[j];
-        }
-        b[k] = s / a[k][k];
-    }
-    Ok(())
+            + m17 * l13 * u13 * u13 * k469)
+            + (m12 * l7 * u7 * u7 * k463 + m18 * l2 * u2 * u2 * k458 + m1 * g * k438
+                + m14 * l11 * u11 * u11 * k467 + m5 * l2 * u2 * u2 * k458
+                + m3 * l3 * u3 * u3 * k459 + m20 * l3 * u3 * u3 * k459
+                + m20 * l20 * u20 * u20 * k457 + m5 * l3 * u3 * u3 * k459
+                + m14 * g * k438 + m7 * l6 * u6 * u6 * k462
+                + m20 * l15 * u15 * u15 * k471 + m17 * l17 * u17 * u17 * k473
+                + m17 * l3 * u3 * u3 * k459 + m16 * l15 * u15 * u15 * k471
+                + m16 * l11 * u11 * u11 * k467)
+            + (m11 * g * k438 + m8 * g * k438 + m2 * g * k438 + m9 * l5 * u5 * u5 * k461
+                + m16 * l12 * u12 * u12 * k468 + m14 * l7 * u7 * u7 * k463
+                + m4 * l4 * u4 * u4 * k460 + m19 * l10 * u10 * u10 * k466
+                + m18 * l6 * u6 * u6 * k462 + m19 * l17 * u17 * u17 * k473
+                + m14 * l14 * u14 * u14 * k470 + m12 * l8 * u8 * u8 * k464
+                + m20 * l18 * u18 * u18 * k474 + m19 * l19 * u19 * u19 * k475
+                + m15 * l14 * u14 * u14 * k470 + m9 * l9 * u9 * u9 * k465)
+            + (m13 * l8 * u8 * u8 * k464 + m7 * l5 * u5 * u5 * k461
+                + m15 * l9 * u9 * u9 * k465 + m15 * l3 * u3 * u3 * k459
+                + m20 * l8 * u8 * u8 * k464 + m10 * l3 * u3 * u3 * k459
+                + m2 * l2 * u2 * u2 * k458 + m17 * l11 * u11 * u11 * k467
+                + m14 * l12 * u12 * u12 * k468 + m10 * l9 * u9 * u9 * k465
+                + m20 * l13 * u13 * u13 * k469 + m19 * l18 * u18 * u18 * k474
+                + m19 * l16 * u16 * u16 * k472 + m19 * l8 * u8 * u8 * k464
+                + m13 * l9 * u9 * u9 * k465 + m17 * l4 * u4 * u4 * k460)
+            + (m19 * l12 * u12 * u12 * k468 + m19 * l6 * u6 * u6 * k462
+                + m17 * l5 * u5 * u5 * k461 + m19 * l7 * u7 * u7 * k463
+                + m9 * l2 * u2 * u2 * k458 + m18 * l10 * u10 * u10 * k466
+                + m20 * l14 * u14 * u14 * k470 + m16 * l8 * u8 * u8 * k464
+                + m18 * l5 * u5 * u5 * k461 + m14 * l4 * u4 * u4 * k460
+                + m11 * l10 * u10 * u10 * k466 + m19 * l5 * u5 * u5 * k461
+                + m8 * l4 * u4 * u4 * k460 + m13 * l4 * u4 * u4 * k460
+                + m9 * l6 * u6 * u6 * k462 + m18 * l3 * u3 * u3 * k459)
+            + (m6 * l5 * u5 * u5 * k461 + m17 * g * k438 + m8 * l3 * u3 * u3 * k459
+                + m14 * l8 * u8 * u8 * k464 + m12 * l12 * u12 * u12 * k468
+                + m19 * l2 * u2 * u2 * k458 + m18 * l15 * u15 * u15 * k471
+                + m12 * l10 * u10 * u10 * k466 + m18 * l4 * u4 * u4 * k460
+                + m14 * l6 * u6 * u6 * k462 + m18 * l13 * u13 * u13 * k469
+                + m12 * l11 * u11 * u11 * k467 + m9 * l8 * u8 * u8 * k464
+                + m10 * l6 * u6 * u6 * k462 + m6 * l2 * u2 * u2 * k458
+                + m20 * l9 * u9 * u9 * k465)
+            + (m11 * l3 * u3 * u3 * k459 + m10 * l4 * u4 * u4 * k460
+                + m19 * l3 * u3 * u3 * k459 + m15 * l4 * u4 * u4 * k460
+                + m16 * l14 * u14 * u14 * k470 + m10 * l10 * u10 * u10 * k466
+                + m16 * l10 * u10 * u10 * k466 + m17 * l15 * u15 * u15 * k471
+                + m12 * g * k438 + m14 * l5 * u5 * u5 * k461 + m20 * l4 * u4 * u4 * k460
+                + m17 * l16 * u16 * u16 * k472 + m15 * l8 * u8 * u8 * k464
+                + m18 * l17 * u17 * u17 * k473 + m19 * l14 * u14 * u14 * k470
+                + m4 * l3 * u3 * u3 * k459)
+            + (m13 * l5 * u5 * u5 * k461 + m15 * l5 * u5 * u5 * k461 + m13 * g * k438
+                + m10 * l5 * u5 * u5 * k461 + m17 * l7 * u7 * u7 * k463
+                + m15 * l2 * u2 * u2 * k458 + m17 * l9 * u9 * u9 * k465
+                + m13 * l6 * u6 * u6 * k462 + m16 * l16 * u16 * u16 * k472
+                + m19 * l11 * u11 * u11 * k467 + m18 * g * k438
+                + m8 * l7 * u7 * u7 * k463 + m13 * l11 * u11 * u11 * k467
+                + m18 * l9 * u9 * u9 * k465 + m3 * g * k438 + m11 * l4 * u4 * u4 * k460)
+            + (m16 * l2 * u2 * u2 * k458 + m7 * g * k438 + m10 * l7 * u7 * u7 * k463
+                + m15 * l13 * u13 * u13 * k469 + m20 * l6 * u6 * u6 * k462
+                + m15 * l10 * u10 * u10 * k466 + m11 * l5 * u5 * u5 * k461
+                + m16 * l6 * u6 * u6 * k462 + m19 * l9 * u9 * u9 * k465
+                + m17 * l6 * u6 * u6 * k462 + m15 * l11 * u11 * u11 * k467
+                + m11 * l7 * u7 * u7 * k463 + m17 * l2 * u2 * u2 * k458
+                + m12 * l9 * u9 * u9 * k465 + m20 * l7 * u7 * u7 * k463
+                + m18 * l12 * u12 * u12 * k468)
+            + (m20 * l19 * u19 * u19 * k475 + m20 * l16 * u16 * u16 * k472
+                + m16 * l3 * u3 * u3 * k459 + m18 * l8 * u8 * u8 * k464 + m9 * g * k438
+                + m11 * l6 * u6 * u6 * k462 + m8 * l5 * u5 * u5 * k461
+                + m11 * l9 * u9 * u9 * k465 + m14 * l10 * u10 * u10 * k466
+                + m15 * g * k438 + m10 * g * k438 + m6 * l4 * u4 * u4 * k460
+                + m17 * l14 * u14 * u14 * k470 + m16 * l7 * u7 * u7 * k463
+                + m4 * g * k438 + m11 * l11 * u11 * u11 * k467)
+            + (m7 * l3 * u3 * u3 * k459 + m7 * l2 * u2 * u2 * k458
+                + m13 * l12 * u12 * u12 * k468 + m13 * l7 * u7 * u7 * k463
+                + m14 * l13 * u13 * u13 * k469 + m7 * l7 * u7 * u7 * k463
+                + m6 * l6 * u6 * u6 * k462 + m19 * g * k438 + m9 * l4 * u4 * u4 * k460
+                + m19 * l13 * u13 * u13 * k469 + m19 * l15 * u15 * u15 * k471
+                + m16 * g * k438 + m3 * l2 * u2 * u2 * k458 + m19 * l4 * u4 * u4 * k460
+                + m4 * l2 * u2 * u2 * k458 + m18 * l16 * u16 * u16 * k472)
+            + (m20 * l10 * u10 * u10 * k466 + m17 * l10 * u10 * u10 * k466
+                + m9 * l3 * u3 * u3 * k459 + m13 * l10 * u10 * u10 * k466
+                + m18 * l14 * u14 * u14 * k470 + m8 * l2 * u2 * u2 * k458
+                + m12 * l2 * u2 * u2 * k458 + m14 * l3 * u3 * u3 * k459
+                + m13 * l2 * u2 * u2 * k458 + m10 * l2 * u2 * u2 * k458
+                + m18 * l18 * u18 * u18 * k474 + m11 * l2 * u2 * u2 * k458
+                + m20 * g * k438 + m8 * l6 * u6 * u6 * k462 + m20 * l5 * u5 * u5 * k461
+                + m17 * l8 * u8 * u8 * k464)
+            + (m6 * l3 * u3 * u3 * k459 + m16 * l4 * u4 * u4 * k460
+                + m12 * l3 * u3 * u3 * k459 + m20 * l2 * u2 * u2 * k458
+                + m15 * l6 * u6 * u6 * k462 + m11 * l8 * u8 * u8 * k464
+                + m12 * l6 * u6 * u6 * k462 + m14 * l2 * u2 * u2 * k458
+                + m10 * l8 * u8 * u8 * k464 + m12 * l5 * u5 * u5 * k461
+                + m20 * l17 * u17 * u17 * k473 + m13 * l3 * u3 * u3 * k459
+                + m17 * l12 * u12 * u12 * k468 + m20 * l12 * u12 * u12 * k468
+                + m14 * l9 * u9 * u9 * k465 + m16 * l5 * u5 * u5 * k461)
+            + (m8 * l8 * u8 * u8 * k464 + m5 * g * k438)));
+    rhs[2] = k494;
+    rhs[3] = k512;
+    rhs[4] = k529;
+    rhs[5] = k545;
+    rhs[6] = k560;
+    rhs[7] = k574;
+    rhs[8] = k587;
+    rhs[9] = k599;
+    rhs[10] = k610;
+    rhs[11] = k620;
+    rhs[12] = k629;
+    rhs[13] = k637;
+    rhs[14] = k644;
+    rhs[15] = k650;
+    rhs[16] = k655;
+    rhs[17] = k659;
+    rhs[18] = k662;
+    rhs[19] = k664;
+    rhs[20] = k665;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
@@ -3107,6 +3142,79 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -3145,6 +3253,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -3211,6 +3325,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -3316,6 +3436,22 @@ impl crate::Model for Model {
             t,
             fixed(q, "q")?,
             fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -7,6 +7,8 @@
 //   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 cos, 1 sin (4 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 4 muls, 0 divs, 1 cos, 1 sin (8 total)
+//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   linearize (Jacobians, before the elimination): 247 adds, 1087 muls, 36 divs, 2 cos, 2 sin (1374 total)
 
 /// Model name.
 pub const NAME: &str = "rolling_disc";
@@ -235,19 +237,7 @@ pub fn constraint_forces(
     let k20 = m * m * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k18 * k0;
     let k21 = m * m * m * r * r * r * r * r * k5 * k7 * k7 * k19 * k2 * k2 * k0;
     let k22 = m * m * m * r * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k18 * k0 * k0;
-    let k23 = -(0.3125 * m * m * r * r * r * r * k5 * k18);
-    let k24 = m * m * m * r * r * r * r * r * k5 * k7 * k7 * k19 * k2 * k0 * k0;
-    let k25 = m * m * m * r * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k2 * k18 * k0;
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = -(0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k0 * k0
-        + 0.25 * m * m * r * r * r * r * k4 * k4 * k19 + 0.5 * k20
-        + 0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k2 * k2
-        - 0.125 * m * m * r * r * r * r * k5 * k19
-        + 0.125 * m * m * r * r * r * r * u1 * u2 * k5 * k7 * k18 - 0.5 * k20
-        - 0.25 * m * m * r * r * r * r * u2 * k7 * k4 * k8 * k18)
-        / -(0.25 * m * r * r * k5 * k18);
-    out[3] = (-(0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k2 * k18)
+    let k23 = -(0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k2 * k18)
         + 0.3125 * m * m * m * r * r * r * r * r * k5 * k18 * k10
         - 0.625 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k0
         + 0.3125 * m * m * m * r * r * r * r * r * k5 * k19 * k0
@@ -258,20 +248,34 @@ pub fn constraint_forces(
         - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k0 * k0 * k0
         + 0.625 * m * m * m * r * r * r * r * r * u2 * k7 * k4 * k8 * k18 * k0
         - 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k2 * k2 * k2
-            * k18 + 1.25 * k22) / k23;
-    out[4] = (0.625 * m * m * m * r * r * r * r * r * u2 * k7 * k4 * k8 * k2 * k18
+            * k18 + 1.25 * k22;
+    let k24 = -(0.3125 * m * m * r * r * r * r * k5 * k18);
+    let k25 = m * m * m * r * r * r * r * r * k5 * k7 * k7 * k19 * k2 * k0 * k0;
+    let k26 = m * m * m * r * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k2 * k18 * k0;
+    let k27 = 0.625 * m * m * m * r * r * r * r * r * u2 * k7 * k4 * k8 * k2 * k18
         - 0.3125 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k18 * k0
         - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2 * k0 * k0
         + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k2 * k2 * k18
             * k0
         + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k18 * k0 * k0
-            * k0 - 0.25 * k24
+            * k0 - 0.25 * k25
         - 0.625 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2
         + 0.3125 * m * m * m * r * r * r * r * r * k5 * k19 * k2
-        + 0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k18 * k0 + 1.25 * k25
-        + 0.25 * k24 - 1.25 * k25
+        + 0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k18 * k0 + 1.25 * k26
+        + 0.25 * k25 - 1.25 * k26
         - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2 * k2 * k2
-        - 0.3125 * m * m * m * r * r * r * r * r * k5 * k18 * k11) / k23;
+        - 0.3125 * m * m * m * r * r * r * r * r * k5 * k18 * k11;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = -(0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k0 * k0
+        + 0.25 * m * m * r * r * r * r * k4 * k4 * k19 + 0.5 * k20
+        + 0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k2 * k2
+        - 0.125 * m * m * r * r * r * r * k5 * k19
+        + 0.125 * m * m * r * r * r * r * u1 * u2 * k5 * k7 * k18 - 0.5 * k20
+        - 0.25 * m * m * r * r * r * r * u2 * k7 * k4 * k8 * k18)
+        / -(0.25 * m * r * r * k5 * k18);
+    out[3] = k23 / k24;
+    out[4] = k27 / k24;
     check_finite(out, "constraint_forces")
 }
 
@@ -362,6 +366,538 @@ pub fn residual_velocity(
     check_finite(out, "residual_velocity")
 }
 
+/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
+/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn position_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
+) -> Result<(), EvalError> {
+    check_finite(out, "position_jacobian")
+}
+
+/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
+/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
+#[allow(clippy::all)]
+fn solve<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let abs = |x: f64| if x < 0.0 { -x } else { x };
+    let mut scale: f64 = 0.0;
+    for row in a.iter() {
+        for x in row.iter() {
+            if !(abs(*x) <= scale) {
+                scale = abs(*x);
+            }
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    for k in 0..N {
+        let mut piv = k;
+        for i in (k + 1)..N {
+            if abs(a[i][k]) > abs(a[piv][k]) {
+                piv = i;
+            }
+        }
+        if !(abs(a[piv][k]) > tiny) {
+            return Err(EvalError::Singular { pivot: k });
+        }
+        a.swap(k, piv);
+        b.swap(k, piv);
+        for i in (k + 1)..N {
+            let f = a[i][k] / a[k][k];
+            for j in (k + 1)..N {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in (k + 1)..N {
+            s -= a[k][j] * b[j];
+        }
+        b[k] = s / a[k][k];
+    }
+    Ok(())
+}
+
+/// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
+
+/// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+pub const STATES: [&str; N_STATES] = ["q1", "q2", "q3", "q4", "q5", "u1", "u2", "u3"];
+
+/// The coordinates the configuration constraints eliminate (indices into `q`).
+pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
+
+/// The coordinates that are states of [`linearize`] (indices into `q`).
+pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [
+    0, 1, 2, 3, 4,
+];
+const N_JACOBIAN: usize = 120;
+const NX: usize = 10;
+const O_U: usize = 50;
+const O_G: usize = 100;
+const O_R: usize = 100;
+
+#[allow(dead_code)]
+const O_T: usize = 120;
+
+/// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
+/// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+fn linearize_jacobians(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; N_JACOBIAN],
+) {
+    let q1 = q[0];
+    let q2 = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let m = p[0];
+    let r = p[1];
+    let g = p[2];
+    let k0 = ::libm::cos(q1);
+    let k1 = r * k0;
+    let k2 = ::libm::sin(q1);
+    let k3 = r * k2;
+    let k4 = ::libm::sin(q2);
+    let k5 = 1.0 + 5.0 * k4 * k4;
+    let k6 = 0.25 * m * r * r * k5;
+    let k7 = m * r * r;
+    let k8 = 1.25 * k7;
+    let k9 = ::libm::cos(q2);
+    let k10 = u3 + 5.0 * u1 * k4;
+    let k11 = 4.0 * g * k4 + 2.0 * r * u1 * u3 * k9 + 5.0 * r * u1 * u1 * k9 * k4;
+    let k12 = u1 * u2 * k9 * k0;
+    let k13 = u1 * u1 * k4 * k2;
+    let k14 = u2 * u2 * k4 * k2;
+    let k15 = k13 + k14 - 2.0 * k12;
+    let k16 = u2 * u2 * k4 * k0 + 2.0 * u1 * u2 * k9 * k2 + u1 * u1 * k4 * k0;
+    let k17 = (m * r * r * k4 * k2 * k2 + m * r * r * k4 * k0 * k0
+        + 0.5 * m * r * r * k4) / k6;
+    let k18 = m * r * r * u1 * u3 * k2 * k0;
+    let k19 = m * r * r * u1 * u3 * k17 * k4 * k2 * k0;
+    let k20 = m * r * r * k9 * k2 * k0;
+    let k21 = (-k20 + k20) / k8;
+    let k22 = m * r * r * k9 * k21 * k2 * k0;
+    let k23 = -(-(m * r * r * k17 * k4 * k0 * k0) - m * r * r * k17 * k4 * k2 * k2
+        - 0.5 * m * r * r * k17 * k4 + m * k1 * k1 + m * k3 * k3 + 0.5 * k7) - k22 + k22;
+    let k24 = -k23;
+    let k25 = -(m * r * r * u1 * u3 * k9 * k21 * k0 * k0) - 0.25 * m * r * k11 * k21
+        - (m * r * r * k2 * k16 + 0.5 * m * r * r * u1 * u2 * k9 + k18
+            - 0.5 * m * r * r * u2 * k17 * k9 * k10 - k18 - m * r * r * k15 * k0 - k19
+            + k19) - m * r * r * u1 * u3 * k9 * k21 * k2 * k2;
+    let k26 = -(0.25 * m * r * r * k5 * k23);
+    let k27 = m * r * r * u1 * u3 * k4 * k2 * k23 * k0;
+    let k28 = -(-(0.5 * m * r * r * u2 * k9 * k10 * k23) + k27
+        + m * r * r * k4 * k25 * k2 * k2 + m * r * r * k4 * k25 * k0 * k0
+        + 0.5 * m * r * r * k4 * k25 - k27) / k26;
+    let k29 = m * r * r * k9 * k25 * k2 * k0;
+    let k30 = -(1.25 * m * r * r * k23);
+    let k31 = -(m * r * r * u1 * u3 * k9 * k23 * k0 * k0 + k29
+        + m * r * r * u1 * u3 * k9 * k2 * k2 * k23 - k29 + 0.25 * m * r * k11 * k23)
+        / k30;
+    let k32 = k25 / k24;
+    let k33 = r * k25 * k0;
+    let k34 = r * u1 * u3 * k2 * k23;
+    let k35 = (k33 + k34) / k24;
+    let k36 = r * k25 * k2;
+    let k37 = r * u1 * u3 * k23 * k0;
+    let k38 = (k36 - k37) / k24;
+    let k39 = m * r * r * k4 * k2 * k0;
+    let k40 = -k39;
+    let k41 = (k39 + k39 + k40 + k40) / k6;
+    let k42 = m * r * r * k2 * k0;
+    let k43 = -k42;
+    let k44 = m * r * r * k17 * k4 * k2 * k0;
+    let k45 = -k44;
+    let k46 = m * r * r * u1 * u3 * k0 * k0;
+    let k47 = -(m * r * r * u1 * u3 * k2 * k2);
+    let k48 = m * r * r * k16 * k0;
+    let k49 = m * r * r * u1 * u3 * k41 * k4 * k2 * k0;
+    let k50 = m * r * r * u1 * u3 * k17 * k4 * k0 * k0;
+    let k51 = -(m * r * r * u1 * u3 * k17 * k4 * k2 * k2);
+    let k52 = -(-(k50 + k51 + k49) + k50 + k48 - 0.5 * m * r * r * u2 * k9 * k41 * k10
+        + k51 + k47 + m * r * r * (2.0 * k12 - k13 - k14) * k2 + k46 - (k47 + k46)
+        - (k48 - m * r * r * k2 * k15) + k49);
+    let k53 = m * r * r * k9 * k0 * k0;
+    let k54 = m * r * r * k9 * k2 * k2;
+    let k55 = -k54;
+    let k56 = (k55 - (k55 + k53) + k53) / k8;
+    let k57 = m * r * r * k9 * k2 * k56 * k0;
+    let k58 = m * r * r * k9 * k21 * k0 * k0;
+    let k59 = -(m * r * r * k9 * k21 * k2 * k2);
+    let k60 = k58 + k59 + k57 - (k58 + k59 + k57)
+        - (-(0.5 * m * r * r * k41 * k4) - (m * r * r * k41 * k4 * k0 * k0 + k45 + k45)
+            + k42 + k42 - (k44 + k44 + m * r * r * k41 * k4 * k2 * k2) + k43 + k43);
+    let k61 = m * r * r * u1 * u3 * k9 * k21 * k2 * k0;
+    let k62 = -(m * r * r * u1 * u3 * k9 * k2 * k2 * k56 + k61 + k61);
+    let k63 = -k61;
+    let k64 = -(m * r * r * u1 * u3 * k9 * k56 * k0 * k0 + k63 + k63);
+    let k65 = -(0.25 * m * r * k11 * k56);
+    let k66 = k64 + k65 + k62 + k52;
+    let k67 = m * r * r * k4 * k25 * k2 * k0;
+    let k68 = -k67;
+    let k69 = m * r * r * u1 * u3 * k4 * k23 * k0 * k0;
+    let k70 = m * r * r * u1 * u3 * k60 * k4 * k2 * k0;
+    let k71 = -(m * r * r * u1 * u3 * k4 * k2 * k2 * k23);
+    let k72 = (-(-(0.5 * m * r * r * u2 * k9 * k60 * k10) + k68 + k68 + k71 + k67 + k67
+        + m * r * r * k4 * k66 * k2 * k2 + k69 + k70 - (k71 + k69 + k70)
+        + 0.5 * m * r * r * k4 * k66 + m * r * r * k4 * k66 * k0 * k0)
+        + 0.25 * m * r * r * k5 * k60 * k28) / k26;
+    let k73 = m * r * r * k9 * k66 * k2 * k0;
+    let k74 = m * r * r * k9 * k25 * k0 * k0;
+    let k75 = m * r * r * k9 * k25 * k2 * k2;
+    let k76 = -k75;
+    let k77 = m * r * r * u1 * u3 * k9 * k2 * k23 * k0;
+    let k78 = -k77;
+    let k79 = (-(k76 + m * r * r * u1 * u3 * k9 * k60 * k0 * k0 + k77 + k77
+        + 0.25 * m * r * k60 * k11 - (k76 + k74 + k73) + k74
+        + m * r * r * u1 * u3 * k9 * k60 * k2 * k2 + k73 + k78 + k78)
+        + 1.25 * m * r * r * k31 * k60) / k30;
+    let k80 = k9 * k4;
+    let k81 = k80 + k80;
+    let k82 = 5.0 * (r * u1 * u1 * k9 * k9 - r * u1 * u1 * k4 * k4) + 4.0 * g * k9
+        - 2.0 * r * u1 * u3 * k4;
+    let k83 = (k54 - 1.25 * m * r * r * k17 * k81 + k53 + 0.5 * m * r * r * k9) / k6;
+    let k84 = m * r * r * u1 * u3 * k83 * k4 * k2 * k0;
+    let k85 = m * r * r * u1 * u3 * k17 * k9 * k2 * k0;
+    let k86 = -(k85 + k84
+        + m * r * r * k2
+            * (u1 * u1 * k9 * k0 - 2.0 * u1 * u2 * k4 * k2 + u2 * u2 * k9 * k0)
+        - (k85 + k84)
+        - 0.5
+            * (5.0 * m * r * r * u1 * u2 * k17 * k9 * k9
+                + m * r * r * u2 * k9 * k83 * k10 - m * r * r * u2 * k17 * k4 * k10)
+        - m * r * r * (2.0 * u1 * u2 * k4 * k0 + u2 * u2 * k9 * k2 + u1 * u1 * k9 * k2)
+            * k0 - 0.5 * m * r * r * u1 * u2 * k4);
+    let k87 = (k39 + k40) / k8;
+    let k88 = -(m * r * r * k4 * k21 * k2 * k0);
+    let k89 = m * r * r * k9 * k87 * k2 * k0;
+    let k90 = -(k88 + k89)
+        - (-(0.5 * (m * r * r * k83 * k4 + m * r * r * k17 * k9))
+            - (m * r * r * k17 * k9 * k2 * k2 + m * r * r * k83 * k4 * k2 * k2)
+            - (m * r * r * k83 * k4 * k0 * k0 + m * r * r * k17 * k9 * k0 * k0)) + k88
+        + k89;
+    let k91 = -(-(m * r * r * u1 * u3 * k4 * k21 * k2 * k2)
+        + m * r * r * u1 * u3 * k9 * k87 * k2 * k2);
+    let k92 = -(-(m * r * r * u1 * u3 * k4 * k21 * k0 * k0)
+        + m * r * r * u1 * u3 * k9 * k87 * k0 * k0);
+    let k93 = -(0.25 * (m * r * k21 * k82 + m * r * k11 * k87));
+    let k94 = k86 + k92 + k91 + k93;
+    let k95 = m * r * r * u1 * u3 * k4 * k90 * k2 * k0;
+    let k96 = 0.25 * k28 * (m * r * r * k5 * k90 + 5.0 * m * r * r * k81 * k23)
+        - (k77 + k75 + k74 - (k77 + k95)
+            + 0.5 * (m * r * r * k9 * k25 + m * r * r * k4 * k94)
+            - 0.5
+                * (m * r * r * u2 * k9 * k10 * k90
+                    + 5.0 * m * r * r * u1 * u2 * k9 * k9 * k23
+                    - m * r * r * u2 * k4 * k10 * k23) + k95
+            + m * r * r * k4 * k2 * k2 * k94 + m * r * r * k4 * k0 * k0 * k94);
+    let k97 = m * r * r * k9 * k2 * k0 * k94;
+    let k98 = r * u1 * k9 * k4;
+    let k99 = 2.0 * r * u3 * k9 + 5.0 * (k98 + k98);
+    let k100 = u1 * k4 * k2;
+    let k101 = u1 * k4 * k0;
+    let k102 = m * r * r * u3 * k2 * k0;
+    let k103 = m * r * r * u3 * k17 * k4 * k2 * k0;
+    let k104 = -(k102 + k103 - k103 - 2.5 * m * r * r * u2 * k17 * k9 * k4
+        - m * r * r * (k100 + k100 - 2.0 * u2 * k9 * k0) * k0 - k102
+        + m * r * r * k2 * (k101 + k101 + 2.0 * u2 * k9 * k2)
+        + 0.5 * m * r * r * u2 * k9) - m * r * r * u3 * k9 * k21 * k2 * k2
+        - 0.25 * m * r * k99 * k21 - m * r * r * u3 * k9 * k21 * k0 * k0;
+    let k105 = m * r * r * u3 * k4 * k2 * k23 * k0;
+    let k106 = m * r * r * k9 * k104 * k2 * k0;
+    let k107 = u2 * k4 * k2;
+    let k108 = u2 * k4 * k0;
+    let k109 = 0.5 * m * r * r * u1 * k9
+        - m * r * r * (-(2.0 * u1 * k9 * k0) + k107 + k107) * k0
+        + m * r * r * (2.0 * u1 * k9 * k2 + k108 + k108) * k2
+        - 0.5 * m * r * r * k17 * k9 * k10;
+    let k110 = m * r * r * k9 * k109 * k2 * k0;
+    let k111 = m * r * r * u1 * k2 * k0;
+    let k112 = m * r * r * u1 * k17 * k4 * k2 * k0;
+    let k113 = -(m * r * r * u1 * k9 * k21 * k0 * k0) - 0.5 * m * r * r * u1 * k9 * k21
+        - (k111 - k112 + k112 - k111 - 0.5 * m * r * r * u2 * k17 * k9)
+        - m * r * r * u1 * k9 * k21 * k2 * k2;
+    let k114 = m * r * r * u1 * k4 * k2 * k23 * k0;
+    let k115 = m * r * r * k9 * k113 * k2 * k0;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 0.0;
+    out[3] = 0.0;
+    out[4] = 0.0;
+    out[5] = 1.0;
+    out[6] = 0.0;
+    out[7] = 0.0;
+    out[8] = 0.0;
+    out[9] = 0.0;
+    out[10] = 0.0;
+    out[11] = 0.0;
+    out[12] = 0.0;
+    out[13] = 0.0;
+    out[14] = 0.0;
+    out[15] = 0.0;
+    out[16] = 1.0;
+    out[17] = 0.0;
+    out[18] = 0.0;
+    out[19] = 0.0;
+    out[20] = 0.0;
+    out[21] = 0.0;
+    out[22] = 0.0;
+    out[23] = 0.0;
+    out[24] = 0.0;
+    out[25] = 0.0;
+    out[26] = 0.0;
+    out[27] = 1.0;
+    out[28] = 0.0;
+    out[29] = 0.0;
+    out[30] = 0.0;
+    out[31] = 0.0;
+    out[32] = 0.0;
+    out[33] = 0.0;
+    out[34] = 0.0;
+    out[35] = 0.0;
+    out[36] = 0.0;
+    out[37] = 0.0;
+    out[38] = 1.0;
+    out[39] = 0.0;
+    out[40] = 0.0;
+    out[41] = 0.0;
+    out[42] = 0.0;
+    out[43] = 0.0;
+    out[44] = 0.0;
+    out[45] = 0.0;
+    out[46] = 0.0;
+    out[47] = 0.0;
+    out[48] = 0.0;
+    out[49] = 1.0;
+    out[50] = k72;
+    out[51] = k96 / k26;
+    out[52] = 0.0;
+    out[53] = 0.0;
+    out[54] = 0.0;
+    out[55] = -(m * r * r * k4 * k104 * k0 * k0 + k105 + 0.5 * m * r * r * k4 * k104
+        + m * r * r * k4 * k104 * k2 * k2 - k105 - 2.5 * m * r * r * u2 * k9 * k4 * k23)
+        / k26;
+    out[56] = -(-(0.5 * m * r * r * k109 * k4) - 0.5 * m * r * r * k9 * k10 * k23
+        - m * r * r * k109 * k4 * k2 * k2 - m * r * r * k109 * k4 * k0 * k0) / k26;
+    out[57] = -(m * r * r * k4 * k113 * k2 * k2 - 0.5 * m * r * r * u2 * k9 * k23
+        + m * r * r * k4 * k113 * k0 * k0 - k114 + k114 + 0.5 * m * r * r * k4 * k113)
+        / k26;
+    out[58] = 0.0;
+    out[59] = 0.0;
+    out[60] = k79;
+    out[61] = (-(k68 + m * r * r * u1 * u3 * k9 * k90 * k0 * k0 + k71
+        + 0.25 * (m * r * k23 * k82 + m * r * k11 * k90) + k97 - (k68 + k97)
+        + m * r * r * u1 * u3 * k9 * k90 * k2 * k2 - k69) + 1.25 * m * r * r * k31 * k90)
+        / k30;
+    out[62] = 0.0;
+    out[63] = 0.0;
+    out[64] = 0.0;
+    out[65] = -(0.25 * m * r * k99 * k23 - k106 + m * r * r * u3 * k9 * k23 * k0 * k0
+        + k106 + m * r * r * u3 * k9 * k2 * k2 * k23) / k30;
+    out[66] = -(-k110 + k110) / k30;
+    out[67] = -(-k115 + 0.5 * m * r * r * u1 * k9 * k23 + k115
+        + m * r * r * u1 * k9 * k23 * k0 * k0 + m * r * r * u1 * k9 * k2 * k2 * k23)
+        / k30;
+    out[68] = 0.0;
+    out[69] = 0.0;
+    out[70] = (k64 + k65 + k62 + k60 * k32 + k52) / k24;
+    out[71] = (k86 + k92 + k91 + k90 * k32 + k93) / k24;
+    out[72] = 0.0;
+    out[73] = 0.0;
+    out[74] = 0.0;
+    out[75] = k104 / k24;
+    out[76] = -k109 / k24;
+    out[77] = k113 / k24;
+    out[78] = 0.0;
+    out[79] = 0.0;
+    out[80] = (k37 - k36 + k60 * k35 + r * k66 * k0 + r * u1 * u3 * k60 * k2) / k24;
+    out[81] = (k90 * k35 + r * u1 * u3 * k90 * k2 + r * k0 * k94) / k24;
+    out[82] = 0.0;
+    out[83] = 0.0;
+    out[84] = 0.0;
+    out[85] = (r * u3 * k2 * k23 + r * k104 * k0) / k24;
+    out[86] = -(r * k109 * k0) / k24;
+    out[87] = (r * u1 * k2 * k23 + r * k113 * k0) / k24;
+    out[88] = 0.0;
+    out[89] = 0.0;
+    out[90] = (k33 - (r * u1 * u3 * k60 * k0 - k34) + r * k66 * k2 + k60 * k38) / k24;
+    out[91] = (k90 * k38 - r * u1 * u3 * k90 * k0 + r * k2 * k94) / k24;
+    out[92] = 0.0;
+    out[93] = 0.0;
+    out[94] = 0.0;
+    out[95] = (-(r * u3 * k23 * k0) + r * k104 * k2) / k24;
+    out[96] = -(r * k109 * k2) / k24;
+    out[97] = (r * k113 * k2 - r * u1 * k23 * k0) / k24;
+    out[98] = 0.0;
+    out[99] = 0.0;
+    out[100] = r * u3 * k2;
+    out[101] = 0.0;
+    out[102] = 0.0;
+    out[103] = 0.0;
+    out[104] = 0.0;
+    out[105] = 0.0;
+    out[106] = 0.0;
+    out[107] = -k1;
+    out[108] = 1.0;
+    out[109] = 0.0;
+    out[110] = -(r * u3 * k0);
+    out[111] = 0.0;
+    out[112] = 0.0;
+    out[113] = 0.0;
+    out[114] = 0.0;
+    out[115] = 0.0;
+    out[116] = 0.0;
+    out[117] = -k3;
+    out[118] = 0.0;
+    out[119] = 1.0;
+}
+
+/// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
+/// the independent states `x` of [`STATES`] (`q_I`, then `u_I`).
+///
+/// The dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are
+/// eliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and
+/// `du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not
+/// finite differences).
+///
+/// # Preconditions
+/// `q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the
+/// result is the linearization of the motion on the constraint manifold through that point.
+///
+/// # Arguments
+/// - `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]
+/// - `a_matrix`: `A`, row `i` is the rate of state `i`
+/// - `b_matrix`: `B`, column `j` is input `j`
+///
+/// # Errors
+/// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
+/// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
+/// The Jacobian body costs 1374 operations before the elimination.
+#[allow(clippy::all)]
+pub fn linearize(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    a_matrix: &mut [[f64; N_STATES]; N_STATES],
+    b_matrix: &mut [[f64; NW]; N_STATES],
+) -> Result<(), EvalError> {
+    const NIQ: usize = NQ - N_POSITION_CONSTRAINTS;
+    let mut jac = [0.0; N_JACOBIAN];
+    linearize_jacobians(t, q, u, p, w, &mut jac);
+    check_finite(&jac, "linearize")?;
+    let mut dud = [[0.0; NX]; NU];
+    for i in 0..NU {
+        for k in 0..NX {
+            dud[i][k] = jac[O_U + i * NX + k];
+        }
+    }
+    let mut e = [[0.0; NIQ]; NQ];
+    for k in 0..NIQ {
+        e[INDEPENDENT_COORDINATES[k]][k] = 1.0;
+        if N_POSITION_CONSTRAINTS > 0 {
+            let mut gd = [[0.0; N_POSITION_CONSTRAINTS]; N_POSITION_CONSTRAINTS];
+            let mut col = [0.0; N_POSITION_CONSTRAINTS];
+            for r in 0..N_POSITION_CONSTRAINTS {
+                for c in 0..N_POSITION_CONSTRAINTS {
+                    gd[r][c] = jac[O_G + r * NQ + DEPENDENT_COORDINATES[c]];
+                }
+                col[r] = -jac[O_G + r * NQ + INDEPENDENT_COORDINATES[k]];
+            }
+            solve(&mut gd, &mut col)?;
+            for c in 0..N_POSITION_CONSTRAINTS {
+                e[DEPENDENT_COORDINATES[c]][k] = col[c];
+            }
+        }
+    }
+    let mut duq = [[0.0; NQ]; NU];
+    let mut duu = [[0.0; N_INDEPENDENT]; NU];
+    let mut duw = [[0.0; NW]; NU];
+    for s in 0..N_INDEPENDENT {
+        duu[s][s] = 1.0;
+    }
+    for r in 0..N_VELOCITY_CONSTRAINTS {
+        for k in 0..NQ {
+            duq[N_INDEPENDENT + r][k] = -jac[O_R + r * NX + k];
+        }
+        for s in 0..N_INDEPENDENT {
+            duu[N_INDEPENDENT + r][s] = -jac[O_R + r * NX + NQ + s];
+        }
+        for j in 0..NW {
+            duw[N_INDEPENDENT + r][j] = -jac[O_R + r * NX + NQ + NU + j];
+        }
+    }
+    let mut reduce = |row: usize, full: &[f64; NX]| {
+        for k in 0..NIQ {
+            let mut s = 0.0;
+            for i in 0..NQ {
+                let mut dfdq = full[i];
+                for j in 0..NU {
+                    dfdq += full[NQ + j] * duq[j][i];
+                }
+                s += dfdq * e[i][k];
+            }
+            a_matrix[row][k] = s;
+        }
+        for c in 0..N_INDEPENDENT {
+            let mut s = 0.0;
+            for j in 0..NU {
+                s += full[NQ + j] * duu[j][c];
+            }
+            a_matrix[row][NIQ + c] = s;
+        }
+        for c in 0..NW {
+            let mut s = full[NQ + NU + c];
+            for j in 0..NU {
+                s += full[NQ + j] * duw[j][c];
+            }
+            b_matrix[row][c] = s;
+        }
+    };
+    let mut full = [0.0; NX];
+    for k in 0..NIQ {
+        for m in 0..NX {
+            full[m] = jac[INDEPENDENT_COORDINATES[k] * NX + m];
+        }
+        reduce(k, &full);
+    }
+    for s in 0..N_INDEPENDENT {
+        reduce(NIQ + s, &dud[s]);
+    }
+    for row in a_matrix.iter() {
+        check_finite(row, "linearize")?;
+    }
+    Ok(())
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -397,6 +933,12 @@ pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`residual_velocity`] reads.
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`position_jacobian`] reads.
+pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -463,6 +1005,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &POSITION_JACOBIAN_PARAMETERS,
+                    inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
         }
@@ -572,5 +1120,64 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
+    }
+    fn position_jacobian(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        position_jacobian(
+            t,
+            fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &STATES
+    }
+    fn linearize(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (mut am, mut bm) = ([[0.0; N_STATES]; N_STATES], [[0.0; NW]; N_STATES]);
+        if a.len() != N_STATES * N_STATES {
+            return Err(EvalError::Dimension {
+                argument: "a",
+                expected: N_STATES * N_STATES,
+                found: a.len(),
+            });
+        }
+        if b.len() != N_STATES * NW {
+            return Err(EvalError::Dimension {
+                argument: "b",
+                expected: N_STATES * NW,
+                found: b.len(),
+            });
+        }
+        linearize(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            &mut am,
+            &mut bm,
+        )?;
+        for i in 0..N_STATES {
+            a[i * N_STATES..(i + 1) * N_STATES].copy_from_slice(&am[i]);
+            b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
+        }
+        Ok(())
     }
 }

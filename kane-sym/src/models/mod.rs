@@ -1,9 +1,11 @@
 //! The model zoo: canonical systems shared by tests, examples, benchmarks and `kane-derive`.
 
+mod bicycle;
 mod linkages;
 mod paper;
 mod pendulum_cart;
 
+pub use bicycle::{BENCHMARK_PARAMETERS, whipple_bicycle};
 pub use linkages::{chaplygin_sleigh, four_bar, rolling_disc};
 pub use paper::{paper_ex1, paper_ex2, paper_ex3};
 pub use pendulum_cart::pendulum_cart;
@@ -12,7 +14,7 @@ use crate::error::Result;
 use crate::system::System;
 
 /// Names of the zoo's fixed models; sized families are named `pendulum_cart_<n>` (any n >= 1).
-pub const NAMES: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_<n>"];
+pub const NAMES: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "whipple_bicycle", "pendulum_cart_<n>"];
 
 /// The alternative choices of dependent speeds of a zoo model, for switching at toggle
 /// positions: `(module name, dependent speeds)`. The first alternative is the model itself.
@@ -57,6 +59,7 @@ pub fn by_name(name: &str) -> Option<Result<System>> {
         "four_bar" => four_bar(),
         "chaplygin_sleigh" => chaplygin_sleigh(),
         "rolling_disc" => rolling_disc(),
+        "whipple_bicycle" => whipple_bicycle(),
         _ => return None,
     })
 }
