@@ -18,7 +18,7 @@ fn particle(name: &str) -> (System, kane_sym::Atom, kane_sym::Atom, kane_sym::Po
 #[test]
 fn speed_declared_twice() {
     let mut s = System::new("dup_speed").unwrap();
-    s.speed("u1").unwrap();
+    let _ = s.speed("u1").unwrap();
     assert_eq!(s.speed("u1").unwrap_err(), KaneError::DuplicateName("u1".into()));
 }
 

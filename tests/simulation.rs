@@ -4,6 +4,10 @@ use kane_runtime::{Method, SimError, Simulation, models, simulate};
 
 /// Example 3 from a consistent state: the ellipse a (x-x0)^2 + b y^2 = c with u2 = -eps u1.
 fn ex3_run(method: Method, t_end: f64) -> kane_runtime::Record {
+    ex3_run_with(method, t_end, kane_runtime::Stabilization::None)
+}
+
+fn ex3_run_with(method: Method, t_end: f64, stabilization: kane_runtime::Stabilization) -> kane_runtime::Record {
     let (a, b, c, x0) = (1.0, 2.0, 1.0, 0.5);
     let th: f64 = 0.7;
     let (x, y) = (x0 + (c / a as f64).sqrt() * th.cos(), (c / b as f64).sqrt() * th.sin());
@@ -18,8 +22,74 @@ fn ex3_run(method: Method, t_end: f64) -> kane_runtime::Record {
         t_end,
         samples: 101,
         method,
+        stabilization,
     };
     simulate(models::by_name("paper_ex3").unwrap(), &sim, &|_, _| {}).unwrap()
+}
+
+/// Projection after every step holds Example 3 on its ellipse to rounding over 100 s, where
+/// the plain acceleration form at the same tolerance drifts by orders of magnitude more.
+/// Bounds: the Gauss–Newton stop is 4 eps of the coordinates' scale (~1e-15); the velocity
+/// residual is set exactly, then one step of integration error accrues before the sample
+/// (rtol 1e-8), hence the looser velocity bound.
+#[test]
+fn projection_removes_example_3_drift() {
+    let m = Method::Dopri5 { rtol: 1e-8, atol: 1e-10 };
+    let worst = |rec: &kane_runtime::Record| {
+        let p = rec.residual_position.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+        let v = rec.residual_velocity.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+        (p, v)
+    };
+    let plain = worst(&ex3_run_with(m.clone(), 100.0, kane_runtime::Stabilization::None));
+    let projected_rec = ex3_run_with(m, 100.0, kane_runtime::Stabilization::Projection);
+    let projected = worst(&projected_rec);
+    println!("Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, projected {projected:?}, {} projections", projected_rec.projections);
+    assert!(projected_rec.projections > 0);
+    assert!(projected.0 < 1e-6 && projected.0 < plain.0 / 100.0, "position drift {plain:?} -> {projected:?}");
+    assert!(projected.1 < plain.1, "velocity drift {plain:?} -> {projected:?}");
+}
+
+/// The benchmark bicycle at 5 m/s (between the weave and capsize speeds, so self-stable by the
+/// linear theory) recovers from a lean-rate kick on the nonlinear model, and conserves energy
+/// (rolling without slip and gravity do no net work): an independent physical check of the
+/// nonlinear equations away from the upright state the benchmark matrices test.
+#[test]
+fn bicycle_is_self_stable_at_5_m_per_s_and_conserves_energy() {
+    let m = models::by_name("whipple_bicycle").unwrap();
+    let p = kane_examples::bicycle::benchmark_parameters().unwrap().to_vec();
+    let (v, r_r) = (5.0, 0.3);
+    let mut u = vec![0.0; m.nu()];
+    u[0] = 0.5; // lean rate, rad/s
+    u[2] = -v / r_r;
+    let q = vec![0.0; m.nq()];
+    // Dependent speeds from the constraints.
+    let mut x: Vec<f64> = q.iter().chain(&u).copied().collect();
+    kane_runtime::project(m, 0.0, &mut x, &p, &[0.0; 3]);
+    let sim = Simulation {
+        params: p,
+        inputs: vec![0.0; 3],
+        q0: x[..m.nq()].to_vec(),
+        u0: x[m.nq()..].to_vec(),
+        t0: 0.0,
+        t_end: 10.0,
+        samples: 201,
+        method: Method::Dopri5 { rtol: 1e-10, atol: 1e-12 },
+        stabilization: kane_runtime::Stabilization::None,
+    };
+    let rec = simulate(m, &sim, &|_, _| {}).unwrap();
+    let lean = |k: usize| rec.q[k][3];
+    let peak = (0..rec.t.len()).map(|k| lean(k).abs()).fold(0.0, f64::max);
+    let last = (rec.t.len() - 20..rec.t.len()).map(|k| lean(k).abs()).fold(0.0, f64::max);
+    let e: Vec<f64> = rec.energy.iter().map(|e| e[0] + e[1]).collect();
+    let drift = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max) / e[0].abs();
+    let contact = rec.residual_position.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+    println!("bicycle at 5 m/s: peak lean {peak:.3e}, lean over the last second {last:.3e}, relative energy drift {drift:.1e}, contact residual {contact:.1e}");
+    // The slowest mode at 5 m/s decays at ~0.8/s (weave) or ~0.3/s (the barely stable
+    // capsize mode): over 10 s the lean falls well below a tenth of its peak.
+    assert!(last < peak / 10.0, "lean {peak} -> {last}: not self-stable");
+    // Energy: integration error at rtol 1e-10 over 10 s, relative to E ~ 1e3 J.
+    assert!(drift < 1e-8, "relative energy drift {drift}");
+    assert!(contact < 1e-8, "front contact left the ground by {contact}");
 }
 
 /// The acceleration-level form drifts off the constraint (the paper's closing remark); the
@@ -65,6 +135,7 @@ fn nan_state_is_named() {
         t_end: 1.0,
         samples: 2,
         method: Method::Rk4 { dt: 0.01 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let err = simulate(models::by_name("paper_ex3").unwrap(), &sim, &|_, _| {}).unwrap_err();
     assert_eq!(err, SimError::Invalid("coordinate `y` is NaN, not a finite number".into()));
@@ -82,6 +153,7 @@ fn singular_configuration_is_an_error_not_garbage() {
         t_end: 1.0,
         samples: 2,
         method: Method::Rk4 { dt: 0.01 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let err = simulate(models::by_name("paper_ex3").unwrap(), &sim, &|_, _| {}).unwrap_err();
     assert!(matches!(err, SimError::Eval { error: kane_runtime::EvalError::NonFinite { .. }, .. }), "{err:?}");
@@ -107,6 +179,7 @@ fn chaplygin_sleigh_passes_ninety_degrees_and_follows_its_closed_form() {
         t_end: 3.0,
         samples: 61,
         method: Method::Dopri5 { rtol: 1e-11, atol: 1e-13 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let rec = simulate(&partitioned, &sim, &|_, _| {}).unwrap();
     let j = inertia + m * a * a;
@@ -161,6 +234,7 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
         t_end: 6.0,
         samples: 601,
         method: Method::Dopri5 { rtol: 1e-11, atol: 1e-12 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let rec = simulate(&partitioned, &sim, &|_, _| {}).unwrap();
     let e0 = energy(&rec.q[0], &rec.u[0]);

@@ -61,4 +61,6 @@ pub struct Equations {
     /// per configuration constraint, which are eliminated along with the dependent speeds.
     /// `None`: not wanted (a scene that does not linearize does not pay for it).
     pub linearization: Option<Vec<usize>>,
+    /// Kinetic and potential energy `[T, V]` (emitted as `energy`), when wanted and defined.
+    pub energy: Option<[NodeId; 2]>,
 }

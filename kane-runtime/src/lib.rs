@@ -28,4 +28,4 @@ pub use model::{EvalError, Model, Output, Uses};
 #[cfg(feature = "std")]
 pub use partition::Partitioned;
 #[cfg(feature = "std")]
-pub use simulate::{Method, Record, SimError, Simulation, simulate};
+pub use simulate::{Method, Record, SimError, Simulation, Stabilization, project, simulate};

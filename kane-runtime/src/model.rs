@@ -67,6 +67,8 @@ pub enum Output {
     ConstraintMatrix,
     /// The configuration constraints' Jacobian.
     PositionJacobian,
+    /// Kinetic and potential energy.
+    Energy,
 }
 
 /// Which parameters and inputs (indices) an output reads.
@@ -119,6 +121,17 @@ pub trait Model {
     /// (exact: the differentiated generated expressions). Projection onto the constraint
     /// manifold uses it.
     fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+
+    /// Whether [`Model::energy`] was generated (the model's loads other than gravity vanish
+    /// with the inputs).
+    fn has_energy(&self) -> bool {
+        false
+    }
+
+    /// Kinetic and potential energy `[T, V]`.
+    fn energy(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
+        Err(EvalError::NotGenerated { output: "energy" })
+    }
 
     /// The states `x = [q_I; u_I]` of [`Model::linearize`]; empty when the model was generated
     /// without a linearization.

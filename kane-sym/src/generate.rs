@@ -34,13 +34,15 @@ pub struct Options {
     pub constraint_forces: bool,
     /// Emit the linearization `x' = A x + B w` in the independent states.
     pub linearization: bool,
+    /// Emit kinetic and potential energy, where the model defines them.
+    pub energy: bool,
     /// Code generation settings.
     pub codegen: Config,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, codegen: Config::new() }
+        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, energy: false, codegen: Config::new() }
     }
 }
 
@@ -75,7 +77,7 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
     let sol = eqs.solve_for(options.inversion, options.constraint_forces)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut ir = crate::lower::lower(&eqs, &sol, options.constraint_forces)?;
+    let mut ir = crate::lower::lower_with_energy(&eqs, &sol, options.constraint_forces, options.energy)?;
     if options.linearization {
         ir.linearization = Some(eqs.dependent_coordinates()?);
     }
@@ -143,6 +145,12 @@ impl Generator {
         self.options.constraint_forces = yes;
         self
     }
+    /// Emit the energies (`energy`) where the model defines them.
+    pub fn energy(&mut self, yes: bool) -> &mut Self {
+        self.options.energy = yes;
+        self
+    }
+
     /// Emit the linearization (`linearize`) as well.
     pub fn linearization(&mut self, yes: bool) -> &mut Self {
         self.options.linearization = yes;
@@ -182,6 +190,7 @@ pub fn runtime_model_options(name: &str) -> Options {
     let mut o = Options::default();
     o.codegen.model_impl("crate").command(REFRESH_COMMAND);
     o.linearization = LINEARIZED_MODELS.contains(&name);
+    o.energy = true;
     o
 }
 

@@ -57,6 +57,10 @@ pub struct KaneEquations {
     pub position_residuals: Vec<Atom>,
     /// `u_D - A u_I - B`.
     pub velocity_residuals: Vec<Atom>,
+    /// Kinetic and potential energy `[T, V]`, when every load other than uniform gravity
+    /// vanishes with the inputs (so `T + V` is conserved in unforced motion with workless,
+    /// scleronomic constraints) and every weighed point has a position from the origin.
+    pub energy: Option<[Atom; 2]>,
 }
 
 /// How to obtain `u'` from `T u' = rhs`.
@@ -290,7 +294,45 @@ fn derive_at_level(system: &System) -> Result<KaneEquations> {
         })
         .collect();
 
+    // Energies: T = 1/2 sum (m v.v + w.I.w); V = -sum f.r for uniform gravity forces f. Defined
+    // when every other load vanishes with the inputs (conserved in unforced motion).
+    let no_inputs: HashMap<Symbol, Atom> = sy.inputs.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
+    let vanishes = |v: &Vector| v.all_components().all(|c| substitute(c, &no_inputs).expand().is_zero());
+    let others_vanish = system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
+        Load::Force { force, .. } => vanishes(force),
+        Load::Torque { torque, .. } => vanishes(torque),
+    });
+    let energy = if others_vanish {
+        let mut ke = Atom::num(0);
+        let mut pe = Atom::num(0);
+        let mut ok = true;
+        for body in &system.bodies {
+            let (point, mass) = match body {
+                Body::Particle { point, mass, .. } => (*point, mass),
+                Body::Rigid { center, mass, .. } => (*center, mass),
+            };
+            let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
+            ke = ke + &frames.dot(&v, &v) * mass;
+            if let Body::Rigid { frame, inertia, .. } = body {
+                let w = frames.ang_vel(*frame, nf);
+                ke = ke + frames.dot(&w, &dyadic_dot(&frames, inertia, &w));
+            }
+        }
+        for (_, load) in system.loads.iter().enumerate().filter(|(i, _)| system.gravity_loads.contains(i)) {
+            if let Load::Force { point, force } = load {
+                match system.position(*point, system.origin) {
+                    Ok(r) => pe = pe - frames.dot(force, &r),
+                    Err(_) => ok = false,
+                }
+            }
+        }
+        ok.then(|| [simplify(&(ke / Atom::num(2))), simplify(&pe)])
+    } else {
+        None
+    };
+
     Ok(KaneEquations {
+        energy,
         name: system.name.clone(),
         title: system.title.clone(),
         symbols: system.symbols.clone(),

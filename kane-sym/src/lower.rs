@@ -118,8 +118,9 @@ impl Lowerer {
     }
 }
 
-/// The code generator's view of a solved model.
-pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
+/// The code generator's view of a solved model, with the energies when `with_energy` and the
+/// model defines them.
+pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool, with_energy: bool) -> Result<Equations> {
     let s = &eqs.symbols;
     let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new(), defs: HashMap::new() };
     let bind = |l: &mut Lowerer, sym: Symbol, kind: VarKind, index: usize, name: String| {
@@ -166,6 +167,13 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
     let constraint_matrix = l.all(&a_flat)?;
     let residual_position = l.all(&eqs.position_residuals)?;
     let residual_velocity = l.all(&eqs.velocity_residuals)?;
+    let energy = match &eqs.energy {
+        Some(e) if with_energy => {
+            let v = l.all(e)?;
+            Some([v[0], v[1]])
+        }
+        _ => None,
+    };
     Ok(Equations {
         name: eqs.name.clone(),
         title: eqs.title.clone(),
@@ -182,5 +190,11 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) 
         residual_position,
         residual_velocity,
         linearization: None,
+        energy,
     })
+}
+
+/// The code generator's view of a solved model (no energies).
+pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
+    lower_with_energy(eqs, sol, with_constraint_forces, false)
 }

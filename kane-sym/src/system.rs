@@ -120,6 +120,8 @@ pub struct System {
     pub(crate) origin: Point,
     pub(crate) simplification: crate::Simplification,
     pub(crate) dependent_coordinates: Option<Vec<usize>>,
+    /// How many of `loads` (the first ones pushed by [`System::gravity`]) are gravity, by index.
+    pub(crate) gravity_loads: Vec<usize>,
 }
 
 impl System {
@@ -146,6 +148,7 @@ impl System {
             origin: Point(0),
             simplification: crate::Simplification::Full,
             dependent_coordinates: None,
+            gravity_loads: vec![],
         })
     }
 
@@ -435,6 +438,7 @@ impl System {
             .collect();
         for (p, m) in applied {
             self.force(p, &g * &m)?;
+            self.gravity_loads.push(self.loads.len() - 1);
         }
         Ok(())
     }

@@ -64,18 +64,19 @@ fn run() -> Result<String, String> {
         Some(other) => return Err(format!("unknown method `{other}` (rk4, dopri5)")),
         None => return Err(format!("--method is required\n{usage}")),
     };
-    match stabilize.as_str() {
-        "none" => {}
-        "baumgarte" | "projection" => return Err(format!("--stabilize {stabilize} is not implemented yet; use none")),
+    let stabilization = match stabilize.as_str() {
+        "none" => kane_runtime::Stabilization::None,
+        "projection" => kane_runtime::Stabilization::Projection,
+        "baumgarte" => return Err("--stabilize baumgarte is not implemented (use projection, or none)".into()),
         other => return Err(format!("unknown --stabilize `{other}` (none, baumgarte, projection)")),
-    }
+    };
     let mut s = String::new();
     std::io::stdin().read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
     let doc: Value = serde_json::from_str(&s).map_err(|e| format!("malformed JSON on stdin: {e}"))?;
     let obj: &Map<String, Value> = doc.as_object().ok_or("the input must be a JSON object")?;
     let start = parse_state(m, obj, "t0", &["t_end"])?;
     let t_end = number(obj.get("t_end").ok_or("missing `t_end`")?, "`t_end`")?;
-    let sim = Simulation { params: start.p, inputs: start.w, q0: start.q, u0: start.u, t0: start.t, t_end, samples, method };
+    let sim = Simulation { params: start.p, inputs: start.w, q0: start.q, u0: start.u, t0: start.t, t_end, samples, method, stabilization };
     let t0 = Instant::now();
     let rec = simulate(m, &sim, &|_, _| {}).map_err(|e| e.to_string())?;
     let wall = t0.elapsed().as_secs_f64();
@@ -89,7 +90,12 @@ fn run() -> Result<String, String> {
         "u": by_name(&rec.u, m.speeds()),
         "residual_position": rec.residual_position,
         "residual_velocity": rec.residual_velocity,
-        "energy": Value::Null,
+        "energy": if m.has_energy() {
+            json!({"kinetic": rec.energy.iter().map(|e| e[0]).collect::<Vec<_>>(), "potential": rec.energy.iter().map(|e| e[1]).collect::<Vec<_>>(), "total": rec.energy.iter().map(|e| e[0] + e[1]).collect::<Vec<_>>()})
+        } else {
+            Value::Null
+        },
+        "projections": rec.projections,
         "rhs_calls": rec.rhs_calls,
         "wall_seconds": wall,
     });

@@ -69,6 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t_end: 10.0,
         samples: 1001,
         method: Method::Dopri5 { rtol: 1e-12, atol: 1e-14 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let rec = simulate(models::by_name("paper_ex3").expect("compiled in"), &sim, &|_, _| {})?;
     let col = |rows: &[Vec<f64>], i: usize| rows.iter().map(|r| r[i]).collect::<Vec<_>>();

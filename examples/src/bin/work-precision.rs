@@ -41,6 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t_end,
             samples: 2,
             method,
+        stabilization: kane_runtime::Stabilization::None,
         };
         let mut best = f64::INFINITY;
         let mut rec = None;

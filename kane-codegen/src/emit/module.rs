@@ -153,7 +153,7 @@ pub(super) fn docs(text: &str) -> TokenStream {
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]),
 ///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
-///     linearization: None,
+///     linearization: None, energy: None,
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -506,6 +506,27 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("position_jacobian", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    // Energies.
+    if let Some(e) = &eqs.energy {
+        let f = func(e)?;
+        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let d = docs(&format!(
+            "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.\n\n{}{args_doc}{errors_doc}",
+            doc_list(eqs, e, &["T".to_string(), "V".to_string()])
+        ));
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn energy(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; 2]) -> Result<(), EvalError> {
+                #lets
+                #assign
+                check_finite(out, "energy")
+            }
+        });
+        counts.push(("energy", f.body.counts.clone()));
+        uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
+    }
+
     let linear = matches!(eqs.u_dot, Accelerations::Linear { .. });
     if linear || eqs.linearization.is_some() {
         items.extend(solve_fn(&ty));
@@ -616,6 +637,17 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
         quote!(#rt::Output::#variant => #rt::Uses { parameters: &#pc, inputs: &#wc },)
     });
     let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let energy_items = if eqs.energy.is_some() {
+        quote! {
+            fn has_energy(&self) -> bool { true }
+            fn energy(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                energy(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+        }
+    } else {
+        quote!()
+    };
+    let energy_arm = if eqs.energy.is_some() { quote!() } else { quote!(#rt::Output::Energy => #rt::Uses { parameters: &[], inputs: &[] },) };
     let lin_items = if eqs.linearization.is_some() {
         quote! {
             fn states(&self) -> &'static [&'static str] { &STATES }
@@ -656,6 +688,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
                 match output {
                     #(#arms)*
                     #fc_arm
+                    #energy_arm
                 }
             }
             fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
@@ -680,6 +713,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
                 position_jacobian(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
             }
             #lin_items
+            #energy_items
         }
     }
 }

@@ -20,9 +20,10 @@ pub trait Rhs {
     fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error>;
     /// Called before each step (attempt) from `(t, x)`, so a right-hand side that is piecewise
     /// defined (a partitioned model) can fix its piece for the whole step and stay smooth
-    /// within it. Returns whether the piece changed (cached evaluations at `(t, x)` are then
-    /// stale). The default does nothing.
-    fn begin_step(&mut self, _t: f64, _x: &[f64]) -> bool {
+    /// within it, and so a stabilized simulation can project `x` back onto its constraints
+    /// after each accepted step. Returns whether the piece or `x` changed (cached evaluations
+    /// at `(t, x)` are then stale). The default does nothing.
+    fn begin_step(&mut self, _t: f64, _x: &mut [f64]) -> bool {
         false
     }
 }

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 5 adds, 21 muls, 0 divs, 1 cos, 1 sin (28 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
@@ -283,6 +284,47 @@ pub fn position_jacobian(
     check_finite(out, "position_jacobian")
 }
 
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T = (I*u3^2 + 2*m*a*u3*u2*cos(theta) + m*u1^2 + m*u2^2 - 2*m*a*u3*u1*sin(theta) + m*a^2*u3^2)/2`
+/// - `V = 0`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let theta = q[2];
+    let u3 = u[0];
+    let u2 = u[1];
+    let u1 = u[2];
+    let m = p[0];
+    let I = p[1];
+    let a = p[2];
+    out[0] = 0.5
+        * (I * u3 * u3 + 2.0 * m * a * u3 * u2 * ::libm::cos(theta) + m * u1 * u1
+            + m * u2 * u2 - 2.0 * m * a * u3 * u1 * ::libm::sin(theta)
+            + m * a * a * u3 * u3);
+    out[1] = 0.0;
+    check_finite(out, "energy")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -324,6 +366,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 3] = [0, 1, 2];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -396,6 +444,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -517,6 +571,27 @@ impl crate::Model for Model {
         position_jacobian(
             t,
             fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

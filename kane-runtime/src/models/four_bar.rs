@@ -8,6 +8,7 @@
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
+//   energy: 6 adds, 28 muls, 0 divs, 1 cos, 2 sin (37 total)
 //   linearize (Jacobians, before the elimination): 325 adds, 988 muls, 55 divs, 4 cos, 4 sin (1376 total)
 
 /// Model name.
@@ -380,6 +381,49 @@ pub fn position_jacobian(
     out[4] = lb * ::libm::cos(q2);
     out[5] = -(lc * ::libm::cos(q3));
     check_finite(out, "position_jacobian")
+}
+
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T = (2*la*lb*m2*u1*u2*cos(q1 - q2) + lb^2*m2*u2^2 + la^2*m2*u1^2 + la^2*m1*u1^2)/2`
+/// - `V = la*m2*g*sin(q1) + lb*m2*g*sin(q2) + la*m1*g*sin(q1)`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let la = p[0];
+    let lb = p[1];
+    let m1 = p[4];
+    let m2 = p[5];
+    let g = p[6];
+    let k0 = ::libm::sin(q1);
+    out[0] = 0.5
+        * (2.0 * la * lb * m2 * u1 * u2 * ::libm::cos(q1 - q2) + lb * lb * m2 * u2 * u2
+            + la * la * m2 * u1 * u1 + la * la * m1 * u1 * u1);
+    out[1] = la * m2 * g * k0 + lb * m2 * g * ::libm::sin(q2) + la * m1 * g * k0;
+    check_finite(out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
@@ -912,6 +956,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -983,6 +1033,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -1151,5 +1207,26 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
     }
 }

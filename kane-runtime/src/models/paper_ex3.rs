@@ -661,6 +661,12 @@ impl crate::Model for Model {
                     inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
         }
     }
     fn q_dot(

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 3 adds, 17 muls, 0 divs, 1 sin (21 total)
 //   linearize (Jacobians, before the elimination): 16 adds, 61 muls, 10 divs, 1 cos, 1 sin (89 total)
 
 /// Model name.
@@ -244,6 +245,47 @@ pub fn position_jacobian(
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
     check_finite(out, "position_jacobian")
+}
+
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T = (-2*m1*l1*u0*u1*sin(q1) + m1*u0^2 + m0*u0^2 + m1*l1^2*u1^2)/2`
+/// - `V = m1*l1*g*sin(q1)`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[1];
+    let u0 = u[0];
+    let u1 = u[1];
+    let m0 = p[0];
+    let m1 = p[1];
+    let l1 = p[2];
+    let g = p[3];
+    let k0 = ::libm::sin(q1);
+    out[0] = 0.5
+        * (-(2.0 * m1 * l1 * u0 * u1 * k0) + m1 * u0 * u0 + m0 * u0 * u0
+            + m1 * l1 * l1 * u1 * u1);
+    out[1] = m1 * l1 * g * k0;
+    check_finite(out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
@@ -537,6 +579,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -608,6 +656,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -776,5 +830,26 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
     }
 }

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 504 adds, 2993 muls, 0 divs, 10 cos, 10 sin (3517 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_10";
@@ -895,6 +896,464 @@ pub fn position_jacobian(
     check_finite(out, "position_jacobian")
 }
 
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T`: too large to print; see the code
+/// - `V`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[1];
+    let q2 = q[2];
+    let q3 = q[3];
+    let q4 = q[4];
+    let q5 = q[5];
+    let q6 = q[6];
+    let q7 = q[7];
+    let q8 = q[8];
+    let q9 = q[9];
+    let q10 = q[10];
+    let u0 = u[0];
+    let u1 = u[1];
+    let u2 = u[2];
+    let u3 = u[3];
+    let u4 = u[4];
+    let u5 = u[5];
+    let u6 = u[6];
+    let u7 = u[7];
+    let u8 = u[8];
+    let u9 = u[9];
+    let u10 = u[10];
+    let m0 = p[0];
+    let m1 = p[1];
+    let m2 = p[2];
+    let m3 = p[3];
+    let m4 = p[4];
+    let m5 = p[5];
+    let m6 = p[6];
+    let m7 = p[7];
+    let m8 = p[8];
+    let m9 = p[9];
+    let m10 = p[10];
+    let l1 = p[11];
+    let l2 = p[12];
+    let l3 = p[13];
+    let l4 = p[14];
+    let l5 = p[15];
+    let l6 = p[16];
+    let l7 = p[17];
+    let l8 = p[18];
+    let l9 = p[19];
+    let l10 = p[20];
+    let g = p[21];
+    let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::sin(q3);
+    let k3 = ::libm::sin(q4);
+    let k4 = ::libm::sin(q5);
+    let k5 = ::libm::sin(q6);
+    let k6 = ::libm::sin(q7);
+    let k7 = ::libm::sin(q8);
+    let k8 = ::libm::sin(q9);
+    let k9 = ::libm::sin(q10);
+    let k10 = ::libm::cos(q1);
+    let k11 = ::libm::cos(q2);
+    let k12 = ::libm::cos(q3);
+    let k13 = ::libm::cos(q4);
+    let k14 = ::libm::cos(q5);
+    let k15 = ::libm::cos(q6);
+    let k16 = ::libm::cos(q7);
+    let k17 = ::libm::cos(q8);
+    let k18 = ::libm::cos(q9);
+    let k19 = ::libm::cos(q10);
+    let k20 = 0.5
+        * ((-(2.0 * m9 * l2 * u0 * u2 * k1) - 2.0 * m6 * l4 * u0 * u4 * k3
+            + 2.0 * m9 * l1 * l6 * u1 * u6 * k15 * k10 - 2.0 * m8 * l1 * u0 * u1 * k0
+            + 2.0 * m6 * l2 * l3 * u2 * u3 * k1 * k2
+            + 2.0 * m5 * l2 * l3 * u2 * u3 * k1 * k2 + m9 * l6 * l6 * u6 * u6
+            + 2.0 * m10 * l5 * l10 * u5 * u10 * k14 * k19
+            + 2.0 * m6 * l1 * l3 * u1 * u3 * k12 * k10
+            + 2.0 * m8 * l5 * l6 * u5 * u6 * k5 * k4
+            + 2.0 * m10 * l1 * l3 * u1 * u3 * k12 * k10
+            + 2.0 * m9 * l1 * l6 * u1 * u6 * k5 * k0
+            + 2.0 * m9 * l3 * l6 * u3 * u6 * k5 * k2
+            + 2.0 * m8 * l5 * l7 * u5 * u7 * k16 * k14
+            + 2.0 * m9 * l1 * l2 * u1 * u2 * k11 * k10 - 2.0 * m8 * l8 * u0 * u8 * k7)
+            + (2.0 * m9 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m10 * l1 * l7 * u1 * u7 * k16 * k10
+                + 2.0 * m10 * l3 * l9 * u3 * u9 * k18 * k12
+                - 2.0 * m4 * l3 * u0 * u3 * k2 + 2.0 * m4 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m7 * l1 * l6 * u1 * u6 * k5 * k0
+                + 2.0 * m9 * l2 * l5 * u2 * u5 * k11 * k14
+                + 2.0 * m3 * l1 * l3 * u1 * u3 * k12 * k10 + m5 * u0 * u0
+                + 2.0 * m10 * l9 * l10 * u9 * u10 * k18 * k19
+                + 2.0 * m6 * l4 * l5 * u4 * u5 * k14 * k13
+                + 2.0 * m10 * l4 * l9 * u4 * u9 * k8 * k3
+                + 2.0 * m7 * l4 * l7 * u4 * u7 * k16 * k13
+                + 2.0 * m6 * l4 * l6 * u4 * u6 * k15 * k13
+                + 2.0 * m8 * l6 * l8 * u6 * u8 * k5 * k7
+                + 2.0 * m9 * l4 * l8 * u4 * u8 * k17 * k13)
+            + (2.0 * m10 * l1 * l8 * u1 * u8 * k0 * k7
+                + 2.0 * m10 * l4 * l7 * u4 * u7 * k16 * k13 + m8 * l5 * l5 * u5 * u5
+                + 2.0 * m8 * l2 * l8 * u2 * u8 * k1 * k7 - 2.0 * m7 * l1 * u0 * u1 * k0
+                + 2.0 * m9 * l1 * l9 * u1 * u9 * k18 * k10
+                + 2.0 * m8 * l4 * l8 * u4 * u8 * k3 * k7
+                + 2.0 * m10 * l4 * l6 * u4 * u6 * k15 * k13 + m9 * l9 * l9 * u9 * u9
+                + 2.0 * m10 * l7 * l10 * u7 * u10 * k16 * k19
+                - 2.0 * m7 * l3 * u0 * u3 * k2 + 2.0 * m9 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m10 * l3 * l5 * u3 * u5 * k12 * k14 + m4 * l4 * l4 * u4 * u4
+                + 2.0 * m6 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m9 * l7 * l8 * u7 * u8 * k17 * k16)
+            + (2.0 * m10 * l5 * l7 * u5 * u7 * k16 * k14
+                + 2.0 * m10 * l4 * l9 * u4 * u9 * k18 * k13
+                + 2.0 * m8 * l1 * l4 * u1 * u4 * k13 * k10 + m6 * l1 * l1 * u1 * u1
+                + 2.0 * m9 * l6 * l8 * u6 * u8 * k5 * k7
+                + 2.0 * m3 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m10 * l6 * l10 * u6 * u10 * k15 * k19
+                + 2.0 * m7 * l1 * l5 * u1 * u5 * k0 * k4
+                + 2.0 * m8 * l1 * l3 * u1 * u3 * k12 * k10
+                + 2.0 * m6 * l2 * l6 * u2 * u6 * k11 * k15 - 2.0 * m8 * l5 * u0 * u5 * k4
+                - 2.0 * m9 * l7 * u0 * u7 * k6 + m9 * l1 * l1 * u1 * u1
+                + 2.0 * m4 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m10 * l6 * l9 * u6 * u9 * k5 * k8 + m2 * l1 * l1 * u1 * u1)
+            + (-(2.0 * m6 * l3 * u0 * u3 * k2) + 2.0 * m4 * l1 * l3 * u1 * u3 * k12 * k10
+                + 2.0 * m3 * l2 * l3 * u2 * u3 * k12 * k11 + m7 * u0 * u0
+                + 2.0 * m6 * l3 * l6 * u3 * u6 * k5 * k2 + m10 * l9 * l9 * u9 * u9
+                + 2.0 * m7 * l3 * l4 * u3 * u4 * k12 * k13
+                + 2.0 * m5 * l3 * l5 * u3 * u5 * k12 * k14
+                + 2.0 * m4 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m7 * l2 * l7 * u2 * u7 * k11 * k16
+                + 2.0 * m8 * l3 * l6 * u3 * u6 * k12 * k15
+                + 2.0 * m9 * l2 * l7 * u2 * u7 * k6 * k1 + m8 * l8 * l8 * u8 * u8
+                + 2.0 * m6 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m6 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m10 * l2 * l8 * u2 * u8 * k1 * k7)
+            + (-(2.0 * m7 * l5 * u0 * u5 * k4) - 2.0 * m8 * l2 * u0 * u2 * k1
+                + m6 * l3 * l3 * u3 * u3 + 2.0 * m10 * l2 * l8 * u2 * u8 * k11 * k17
+                + m10 * l8 * l8 * u8 * u8 + 2.0 * m5 * l1 * l4 * u1 * u4 * k0 * k3
+                - 2.0 * m5 * l2 * u0 * u2 * k1 + 2.0 * m6 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m10 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m10 * l3 * l4 * u3 * u4 * k12 * k13 + m10 * l7 * l7 * u7 * u7
+                + 2.0 * m9 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m10 * l2 * l6 * u2 * u6 * k5 * k1
+                + 2.0 * m7 * l4 * l5 * u4 * u5 * k14 * k13 + m3 * u0 * u0
+                + 2.0 * m8 * l4 * l6 * u4 * u6 * k5 * k3)
+            + (m7 * l4 * l4 * u4 * u4 + 2.0 * m10 * l7 * l9 * u7 * u9 * k18 * k16
+                - 2.0 * m5 * l4 * u0 * u4 * k3 + 2.0 * m8 * l4 * l7 * u4 * u7 * k6 * k3
+                + 2.0 * m8 * l7 * l8 * u7 * u8 * k6 * k7
+                + 2.0 * m6 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m7 * l5 * l6 * u5 * u6 * k14 * k15
+                + 2.0 * m8 * l7 * l8 * u7 * u8 * k17 * k16
+                + 2.0 * m6 * l3 * l6 * u3 * u6 * k12 * k15
+                + 2.0 * m9 * l7 * l8 * u7 * u8 * k6 * k7
+                + 2.0 * m9 * l1 * l5 * u1 * u5 * k0 * k4 + m5 * l4 * l4 * u4 * u4
+                + 2.0 * m9 * l2 * l6 * u2 * u6 * k5 * k1
+                + 2.0 * m3 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m2 * l1 * u0 * u1 * k0
+                + m10 * l1 * l1 * u1 * u1)
+            + (2.0 * m7 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m7 * l2 * l7 * u2 * u7 * k6 * k1 + m9 * l2 * l2 * u2 * u2
+                + 2.0 * m8 * l2 * l7 * u2 * u7 * k6 * k1
+                + 2.0 * m9 * l5 * l7 * u5 * u7 * k6 * k4
+                + 2.0 * m7 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m9 * l3 * l8 * u3 * u8 * k2 * k7
+                + 2.0 * m10 * l1 * l4 * u1 * u4 * k13 * k10
+                + 2.0 * m9 * l2 * l4 * u2 * u4 * k11 * k13 - 2.0 * m1 * l1 * u0 * u1 * k0
+                - 2.0 * m10 * l5 * u0 * u5 * k4 + m10 * l2 * l2 * u2 * u2
+                + m8 * l4 * l4 * u4 * u4 + 2.0 * m9 * l3 * l7 * u3 * u7 * k6 * k2
+                + m7 * l1 * l1 * u1 * u1 + 2.0 * m9 * l4 * l7 * u4 * u7 * k16 * k13)
+            + (2.0 * m9 * l3 * l5 * u3 * u5 * k2 * k4
+                + 2.0 * m5 * l2 * l5 * u2 * u5 * k11 * k14
+                + 2.0 * m8 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m10 * l2 * l9 * u2 * u9 * k18 * k11
+                + 2.0 * m7 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m9 * l6 * l8 * u6 * u8 * k17 * k15 + m1 * u0 * u0
+                + 2.0 * m9 * l6 * l9 * u6 * u9 * k5 * k8
+                + 2.0 * m10 * l3 * l9 * u3 * u9 * k2 * k8
+                + 2.0 * m7 * l2 * l3 * u2 * u3 * k12 * k11 + m5 * l1 * l1 * u1 * u1
+                + 2.0 * m10 * l2 * l5 * u2 * u5 * k11 * k14
+                + 2.0 * m10 * l2 * l9 * u2 * u9 * k1 * k8 - 2.0 * m6 * l6 * u0 * u6 * k5
+                + 2.0 * m9 * l6 * l9 * u6 * u9 * k18 * k15
+                + 2.0 * m9 * l6 * l7 * u6 * u7 * k16 * k15)
+            + (2.0 * m10 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m9 * l2 * l6 * u2 * u6 * k11 * k15
+                + 2.0 * m9 * l1 * l3 * u1 * u3 * k12 * k10
+                + 2.0 * m8 * l3 * l8 * u3 * u8 * k12 * k17
+                + 2.0 * m9 * l2 * l8 * u2 * u8 * k11 * k17
+                + 2.0 * m7 * l1 * l6 * u1 * u6 * k15 * k10 + m0 * u0 * u0
+                + 2.0 * m10 * l6 * l8 * u6 * u8 * k5 * k7 - 2.0 * m3 * l1 * u0 * u1 * k0
+                - 2.0 * m9 * l4 * u0 * u4 * k3 + 2.0 * m7 * l1 * l5 * u1 * u5 * k14 * k10
+                + m9 * l3 * l3 * u3 * u3 + 2.0 * m6 * l1 * l6 * u1 * u6 * k5 * k0
+                + m2 * u0 * u0 + 2.0 * m10 * l5 * l7 * u5 * u7 * k6 * k4
+                + 2.0 * m10 * l3 * l10 * u3 * u10 * k2 * k9)
+            + (2.0 * m7 * l6 * l7 * u6 * u7 * k5 * k6 + m8 * u0 * u0
+                + 2.0 * m9 * l3 * l4 * u3 * u4 * k12 * k13 + m8 * l7 * l7 * u7 * u7
+                + 2.0 * m6 * l4 * l5 * u4 * u5 * k3 * k4 - 2.0 * m5 * l3 * u0 * u3 * k2
+                + 2.0 * m10 * l9 * l10 * u9 * u10 * k9 * k8
+                + 2.0 * m6 * l3 * l5 * u3 * u5 * k12 * k14
+                + 2.0 * m10 * l1 * l10 * u1 * u10 * k9 * k0
+                + 2.0 * m9 * l8 * l9 * u8 * u9 * k18 * k17
+                + 2.0 * m8 * l4 * l8 * u4 * u8 * k17 * k13
+                + 2.0 * m7 * l3 * l4 * u3 * u4 * k2 * k3 - 2.0 * m5 * l5 * u0 * u5 * k4
+                + 2.0 * m9 * l3 * l7 * u3 * u7 * k12 * k16
+                + 2.0 * m7 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m8 * l2 * l4 * u2 * u4 * k1 * k3)
+            + (2.0 * m10 * l5 * l8 * u5 * u8 * k17 * k14
+                + 2.0 * m10 * l8 * l9 * u8 * u9 * k8 * k7
+                + 2.0 * m8 * l2 * l6 * u2 * u6 * k5 * k1
+                + 2.0 * m6 * l1 * l4 * u1 * u4 * k13 * k10 - 2.0 * m7 * l6 * u0 * u6 * k5
+                + 2.0 * m7 * l5 * l7 * u5 * u7 * k6 * k4 + m3 * l2 * l2 * u2 * u2
+                - 2.0 * m6 * l5 * u0 * u5 * k4
+                + 2.0 * m10 * l1 * l10 * u1 * u10 * k10 * k19 + m6 * l6 * l6 * u6 * u6
+                + 2.0 * m7 * l1 * l7 * u1 * u7 * k6 * k0
+                + 2.0 * m7 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m7 * l3 * l5 * u3 * u5 * k2 * k4
+                + 2.0 * m4 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m7 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m5 * l1 * l5 * u1 * u5 * k14 * k10)
+            + (2.0 * m10 * l2 * l3 * u2 * u3 * k12 * k11
+                + 2.0 * m8 * l3 * l5 * u3 * u5 * k12 * k14 + m4 * l2 * l2 * u2 * u2
+                + 2.0 * m8 * l1 * l5 * u1 * u5 * k14 * k10
+                - 2.0 * m10 * l8 * u0 * u8 * k7
+                + 2.0 * m10 * l1 * l6 * u1 * u6 * k15 * k10
+                + 2.0 * m5 * l4 * l5 * u4 * u5 * k14 * k13
+                + 2.0 * m8 * l1 * l5 * u1 * u5 * k0 * k4
+                + 2.0 * m9 * l3 * l6 * u3 * u6 * k12 * k15
+                + 2.0 * m10 * l2 * l7 * u2 * u7 * k6 * k1
+                + 2.0 * m9 * l3 * l8 * u3 * u8 * k12 * k17
+                + 2.0 * m9 * l5 * l6 * u5 * u6 * k5 * k4 - 2.0 * m9 * l1 * u0 * u1 * k0
+                - 2.0 * m9 * l3 * u0 * u3 * k2 + 2.0 * m7 * l3 * l6 * u3 * u6 * k5 * k2
+                + m10 * l5 * l5 * u5 * u5)
+            + (2.0 * m10 * l5 * l9 * u5 * u9 * k18 * k14 + m4 * l1 * l1 * u1 * u1
+                + 2.0 * m10 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m9 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m7 * l5 * l7 * u5 * u7 * k16 * k14 - 2.0 * m2 * l2 * u0 * u2 * k1
+                - 2.0 * m6 * l1 * u0 * u1 * k0 - 2.0 * m4 * l4 * u0 * u4 * k3
+                + m10 * l10 * l10 * u10 * u10 + 2.0 * m9 * l3 * l9 * u3 * u9 * k18 * k12
+                + 2.0 * m10 * l3 * l6 * u3 * u6 * k5 * k2
+                + 2.0 * m8 * l2 * l6 * u2 * u6 * k11 * k15 + m1 * l1 * l1 * u1 * u1
+                + 2.0 * m10 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m10 * l7 * l8 * u7 * u8 * k17 * k16
+                + 2.0 * m10 * l6 * l10 * u6 * u10 * k5 * k9)
+            + (2.0 * m4 * l2 * l3 * u2 * u3 * k12 * k11 + m7 * l2 * l2 * u2 * u2
+                - 2.0 * m9 * l8 * u0 * u8 * k7 + 2.0 * m8 * l2 * l3 * u2 * u3 * k12 * k11
+                + 2.0 * m8 * l3 * l8 * u3 * u8 * k2 * k7 - 2.0 * m9 * l5 * u0 * u5 * k4
+                + 2.0 * m8 * l4 * l7 * u4 * u7 * k16 * k13
+                - 2.0 * m10 * l1 * u0 * u1 * k0 + 2.0 * m7 * l4 * l6 * u4 * u6 * k5 * k3
+                + 2.0 * m7 * l3 * l6 * u3 * u6 * k12 * k15
+                + 2.0 * m2 * l1 * l2 * u1 * u2 * k11 * k10 + m5 * l3 * l3 * u3 * u3
+                + 2.0 * m8 * l3 * l7 * u3 * u7 * k12 * k16
+                + 2.0 * m9 * l7 * l9 * u7 * u9 * k18 * k16
+                + 2.0 * m9 * l8 * l9 * u8 * u9 * k8 * k7
+                + 2.0 * m6 * l2 * l5 * u2 * u5 * k11 * k14)
+            + (2.0 * m9 * l5 * l6 * u5 * u6 * k14 * k15
+                + 2.0 * m5 * l1 * l4 * u1 * u4 * k13 * k10
+                + 2.0 * m9 * l4 * l8 * u4 * u8 * k3 * k7
+                - 2.0 * m10 * l10 * u0 * u10 * k9
+                + 2.0 * m7 * l2 * l4 * u2 * u4 * k11 * k13 - 2.0 * m4 * l2 * u0 * u2 * k1
+                + 2.0 * m10 * l7 * l9 * u7 * u9 * k6 * k8
+                + 2.0 * m10 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m9 * l1 * l9 * u1 * u9 * k0 * k8 - 2.0 * m8 * l6 * u0 * u6 * k5
+                + 2.0 * m9 * l5 * l9 * u5 * u9 * k18 * k14
+                + 2.0 * m8 * l5 * l8 * u5 * u8 * k17 * k14 - 2.0 * m8 * l3 * u0 * u3 * k2
+                - 2.0 * m10 * l4 * u0 * u4 * k3 + m9 * l5 * l5 * u5 * u5
+                + m8 * l6 * l6 * u6 * u6)
+            + (2.0 * m9 * l1 * l4 * u1 * u4 * k13 * k10
+                + 2.0 * m8 * l3 * l4 * u3 * u4 * k12 * k13
+                + 2.0 * m9 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m9 * l2 * l8 * u2 * u8 * k1 * k7
+                + 2.0 * m6 * l2 * l4 * u2 * u4 * k11 * k13
+                + 2.0 * m10 * l3 * l7 * u3 * u7 * k12 * k16
+                + 2.0 * m9 * l4 * l7 * u4 * u7 * k6 * k3
+                + 2.0 * m10 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m7 * l1 * l7 * u1 * u7 * k16 * k10
+                + 2.0 * m9 * l4 * l5 * u4 * u5 * k14 * k13
+                + 2.0 * m10 * l2 * l10 * u2 * u10 * k11 * k19
+                + 2.0 * m10 * l4 * l7 * u4 * u7 * k6 * k3 + m2 * l2 * l2 * u2 * u2
+                + 2.0 * m9 * l2 * l3 * u2 * u3 * k12 * k11 - 2.0 * m6 * l2 * u0 * u2 * k1
+                + 2.0 * m6 * l2 * l6 * u2 * u6 * k5 * k1)
+            + (m10 * l6 * l6 * u6 * u6 + 2.0 * m4 * l2 * l4 * u2 * u4 * k1 * k3
+                + m6 * l5 * l5 * u5 * u5 + 2.0 * m7 * l4 * l6 * u4 * u6 * k15 * k13
+                + m6 * l4 * l4 * u4 * u4 + 2.0 * m9 * l6 * l7 * u6 * u7 * k5 * k6
+                - 2.0 * m9 * l6 * u0 * u6 * k5 + 2.0 * m10 * l3 * l7 * u3 * u7 * k6 * k2
+                + 2.0 * m6 * l5 * l6 * u5 * u6 * k14 * k15
+                + 2.0 * m5 * l3 * l4 * u3 * u4 * k12 * k13
+                + 2.0 * m10 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m8 * l1 * l6 * u1 * u6 * k15 * k10
+                + 2.0 * m5 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m8 * l1 * l8 * u1 * u8 * k0 * k7
+                + 2.0 * m9 * l2 * l9 * u2 * u9 * k18 * k11 + m10 * l3 * l3 * u3 * u3)
+            + (2.0 * m7 * l1 * l3 * u1 * u3 * k12 * k10 + m6 * u0 * u0
+                - 2.0 * m9 * l9 * u0 * u9 * k8 + 2.0 * m5 * l1 * l5 * u1 * u5 * k0 * k4
+                + 2.0 * m5 * l1 * l3 * u1 * u3 * k12 * k10 + m9 * l8 * l8 * u8 * u8
+                + 2.0 * m10 * l4 * l10 * u4 * u10 * k13 * k19
+                + 2.0 * m4 * l3 * l4 * u3 * u4 * k12 * k13
+                + 2.0 * m8 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m7 * l2 * l6 * u2 * u6 * k11 * k15
+                + 2.0 * m6 * l4 * l6 * u4 * u6 * k5 * k3
+                + 2.0 * m6 * l3 * l5 * u3 * u5 * k2 * k4
+                + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m8 * l6 * l7 * u6 * u7 * k5 * k6
+                + 2.0 * m9 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m8 * l5 * l7 * u5 * u7 * k6 * k4)
+            + (2.0 * m10 * l5 * l10 * u5 * u10 * k9 * k4
+                + 2.0 * m10 * l3 * l8 * u3 * u8 * k12 * k17
+                + 2.0 * m5 * l1 * l2 * u1 * u2 * k1 * k0 + m4 * u0 * u0
+                + 2.0 * m6 * l5 * l6 * u5 * u6 * k5 * k4 + m3 * l1 * l1 * u1 * u1
+                + 2.0 * m9 * l3 * l5 * u3 * u5 * k12 * k14
+                + 2.0 * m7 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m8 * l5 * l6 * u5 * u6 * k14 * k15
+                + 2.0 * m6 * l3 * l4 * u3 * u4 * k12 * k13
+                + 2.0 * m5 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m10 * l1 * l5 * u1 * u5 * k0 * k4
+                + 2.0 * m10 * l6 * l8 * u6 * u8 * k17 * k15
+                + 2.0 * m10 * l5 * l8 * u5 * u8 * k4 * k7 + m8 * l1 * l1 * u1 * u1
+                - 2.0 * m8 * l4 * u0 * u4 * k3)
+            + (2.0 * m8 * l2 * l5 * u2 * u5 * k1 * k4 - 2.0 * m10 * l6 * u0 * u6 * k5
+                + 2.0 * m9 * l1 * l7 * u1 * u7 * k6 * k0
+                + 2.0 * m9 * l1 * l8 * u1 * u8 * k0 * k7
+                + 2.0 * m10 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m10 * l8 * l10 * u8 * u10 * k9 * k7
+                + 2.0 * m7 * l3 * l7 * u3 * u7 * k12 * k16
+                + 2.0 * m9 * l4 * l9 * u4 * u9 * k8 * k3
+                + 2.0 * m10 * l8 * l9 * u8 * u9 * k18 * k17 + m7 * l5 * l5 * u5 * u5
+                + 2.0 * m8 * l3 * l7 * u3 * u7 * k6 * k2 - 2.0 * m7 * l4 * u0 * u4 * k3
+                - 2.0 * m10 * l3 * u0 * u3 * k2 + 2.0 * m10 * l1 * l6 * u1 * u6 * k5 * k0
+                + 2.0 * m8 * l2 * l5 * u2 * u5 * k11 * k14
+                + 2.0 * m6 * l1 * l3 * u1 * u3 * k2 * k0)
+            + (2.0 * m7 * l5 * l6 * u5 * u6 * k5 * k4
+                + 2.0 * m9 * l1 * l7 * u1 * u7 * k16 * k10
+                + 2.0 * m10 * l2 * l7 * u2 * u7 * k11 * k16
+                + 2.0 * m9 * l1 * l8 * u1 * u8 * k17 * k10
+                + 2.0 * m10 * l3 * l5 * u3 * u5 * k2 * k4
+                + 2.0 * m8 * l1 * l8 * u1 * u8 * k17 * k10
+                + 2.0 * m3 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m10 * l1 * l8 * u1 * u8 * k17 * k10 + m9 * l4 * l4 * u4 * u4
+                + 2.0 * m10 * l2 * l4 * u2 * u4 * k11 * k13
+                + 2.0 * m10 * l4 * l5 * u4 * u5 * k14 * k13
+                + 2.0 * m9 * l5 * l8 * u5 * u8 * k17 * k14
+                + 2.0 * m6 * l2 * l3 * u2 * u3 * k12 * k11
+                + 2.0 * m10 * l3 * l8 * u3 * u8 * k2 * k7
+                + 2.0 * m8 * l6 * l7 * u6 * u7 * k16 * k15
+                + 2.0 * m8 * l1 * l7 * u1 * u7 * k6 * k0)
+            + (2.0 * m6 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m8 * l2 * l7 * u2 * u7 * k11 * k16
+                + 2.0 * m6 * l1 * l6 * u1 * u6 * k15 * k10
+                + 2.0 * m5 * l2 * l3 * u2 * u3 * k12 * k11
+                + 2.0 * m7 * l3 * l7 * u3 * u7 * k6 * k2
+                + 2.0 * m8 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m10 * l3 * l6 * u3 * u6 * k12 * k15
+                + 2.0 * m8 * l3 * l6 * u3 * u6 * k5 * k2 + m8 * l2 * l2 * u2 * u2
+                + 2.0 * m7 * l4 * l7 * u4 * u7 * k6 * k3 + m4 * l3 * l3 * u3 * u3
+                + 2.0 * m10 * l5 * l9 * u5 * u9 * k8 * k4
+                + 2.0 * m10 * l1 * l9 * u1 * u9 * k0 * k8 + m9 * l7 * l7 * u7 * u7
+                + 2.0 * m4 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m10 * l1 * l7 * u1 * u7 * k6 * k0)
+            + (2.0 * m10 * l4 * l8 * u4 * u8 * k3 * k7
+                + 2.0 * m9 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m10 * l6 * l7 * u6 * u7 * k5 * k6
+                + 2.0 * m7 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m8 * l4 * l6 * u4 * u6 * k15 * k13
+                + 2.0 * m9 * l4 * l6 * u4 * u6 * k15 * k13 + m5 * l2 * l2 * u2 * u2
+                + m7 * l7 * l7 * u7 * u7 + 2.0 * m10 * l1 * l5 * u1 * u5 * k14 * k10
+                + 2.0 * m5 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m8 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m3 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m4 * l2 * l4 * u2 * u4 * k11 * k13
+                + 2.0 * m5 * l3 * l5 * u3 * u5 * k2 * k4
+                + 2.0 * m10 * l8 * l10 * u8 * u10 * k17 * k19
+                - 2.0 * m7 * l7 * u0 * u7 * k6)
+            + (2.0 * m5 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m7 * l2 * l5 * u2 * u5 * k11 * k14
+                + 2.0 * m4 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m8 * l6 * l8 * u6 * u8 * k17 * k15 + m6 * l2 * l2 * u2 * u2
+                + 2.0 * m8 * l5 * l8 * u5 * u8 * k4 * k7
+                + 2.0 * m5 * l2 * l4 * u2 * u4 * k11 * k13
+                + 2.0 * m8 * l4 * l5 * u4 * u5 * k14 * k13 - 2.0 * m8 * l7 * u0 * u7 * k6
+                + 2.0 * m10 * l5 * l6 * u5 * u6 * k14 * k15 + m10 * l4 * l4 * u4 * u4
+                - 2.0 * m10 * l9 * u0 * u9 * k8
+                + 2.0 * m10 * l2 * l6 * u2 * u6 * k11 * k15
+                + 2.0 * m8 * l1 * l6 * u1 * u6 * k5 * k0
+                + 2.0 * m8 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m10 * l3 * l10 * u3 * u10 * k12 * k19)
+            + (2.0 * m8 * l1 * l4 * u1 * u4 * k0 * k3
+                + 2.0 * m7 * l3 * l5 * u3 * u5 * k12 * k14
+                + 2.0 * m5 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m8 * l2 * l8 * u2 * u8 * k11 * k17 + m9 * u0 * u0
+                + 2.0 * m9 * l5 * l9 * u5 * u9 * k8 * k4 + m8 * l3 * l3 * u3 * u3
+                + 2.0 * m10 * l6 * l7 * u6 * u7 * k16 * k15
+                + 2.0 * m9 * l5 * l8 * u5 * u8 * k4 * k7
+                + 2.0 * m10 * l4 * l6 * u4 * u6 * k5 * k3
+                + 2.0 * m7 * l1 * l4 * u1 * u4 * k13 * k10
+                + 2.0 * m9 * l4 * l9 * u4 * u9 * k18 * k13
+                + 2.0 * m5 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m8 * l1 * l2 * u1 * u2 * k11 * k10
+                + 2.0 * m10 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m9 * l7 * l9 * u7 * u9 * k6 * k8)
+            + (2.0 * m10 * l7 * l10 * u7 * u10 * k6 * k9
+                + 2.0 * m9 * l2 * l9 * u2 * u9 * k1 * k8 - 2.0 * m3 * l2 * u0 * u2 * k1
+                + 2.0 * m9 * l3 * l9 * u3 * u9 * k2 * k8 - 2.0 * m5 * l1 * u0 * u1 * k0
+                + 2.0 * m9 * l2 * l7 * u2 * u7 * k11 * k16
+                + 2.0 * m10 * l6 * l9 * u6 * u9 * k18 * k15
+                + 2.0 * m6 * l1 * l5 * u1 * u5 * k0 * k4
+                + 2.0 * m7 * l2 * l6 * u2 * u6 * k5 * k1 - 2.0 * m10 * l2 * u0 * u2 * k1
+                - 2.0 * m7 * l2 * u0 * u2 * k1
+                + 2.0 * m10 * l2 * l10 * u2 * u10 * k1 * k9
+                + 2.0 * m4 * l1 * l4 * u1 * u4 * k13 * k10
+                + 2.0 * m8 * l3 * l5 * u3 * u5 * k2 * k4 + m7 * l6 * l6 * u6 * u6
+                + m10 * u0 * u0)
+            + (m5 * l5 * l5 * u5 * u5 + 2.0 * m10 * l7 * l8 * u7 * u8 * k6 * k7
+                + 2.0 * m9 * l5 * l7 * u5 * u7 * k16 * k14
+                + 2.0 * m8 * l1 * l7 * u1 * u7 * k16 * k10
+                + 2.0 * m9 * l4 * l6 * u4 * u6 * k5 * k3
+                + 2.0 * m9 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m10 * l1 * l9 * u1 * u9 * k18 * k10 + m7 * l3 * l3 * u3 * u3
+                - 2.0 * m10 * l7 * u0 * u7 * k6 + m3 * l3 * l3 * u3 * u3
+                + 2.0 * m10 * l4 * l8 * u4 * u8 * k17 * k13
+                + 2.0 * m9 * l1 * l5 * u1 * u5 * k14 * k10
+                + 2.0 * m6 * l1 * l5 * u1 * u5 * k14 * k10
+                + 2.0 * m8 * l2 * l4 * u2 * u4 * k11 * k13
+                + 2.0 * m7 * l6 * l7 * u6 * u7 * k16 * k15
+                - 2.0 * m3 * l3 * u0 * u3 * k2)
+            + (2.0 * m10 * l5 * l6 * u5 * u6 * k5 * k4
+                + 2.0 * m10 * l4 * l10 * u4 * u10 * k9 * k3
+                - 2.0 * m4 * l1 * u0 * u1 * k0));
+    out[0] = k20;
+    out[1] = (m5 * l3 * g * k2 + m7 * l4 * g * k3 + m9 * l4 * g * k3 + m9 * l3 * g * k2
+        + m6 * l5 * g * k4 + m8 * l1 * g * k0 + m4 * l4 * g * k3 + m7 * l5 * g * k4
+        + m10 * l8 * g * k7 + m9 * l2 * g * k1 + m7 * l1 * g * k0 + m10 * l7 * g * k6
+        + m5 * l4 * g * k3 + m7 * l3 * g * k2 + m8 * l8 * g * k7 + m8 * l5 * g * k4)
+        + (m10 * l6 * g * k5 + m8 * l7 * g * k6 + m4 * l2 * g * k1 + m7 * l2 * g * k1
+            + m10 * l9 * g * k8 + m8 * l6 * g * k5 + m4 * l1 * g * k0 + m10 * l5 * g * k4
+            + m9 * l1 * g * k0 + m6 * l6 * g * k5 + m8 * l4 * g * k3 + m8 * l3 * g * k2
+            + m6 * l1 * g * k0 + m5 * l2 * g * k1 + m10 * l4 * g * k3 + m3 * l1 * g * k0)
+        + (m6 * l4 * g * k3 + m2 * l1 * g * k0 + m3 * l3 * g * k2 + m10 * l10 * g * k9
+            + m1 * l1 * g * k0 + m6 * l3 * g * k2 + m6 * l2 * g * k1 + m10 * l2 * g * k1
+            + m2 * l2 * g * k1 + m10 * l3 * g * k2 + m9 * l9 * g * k8 + m4 * l3 * g * k2
+            + m9 * l8 * g * k7 + m9 * l5 * g * k4 + m8 * l2 * g * k1 + m10 * l1 * g * k0)
+        + (m7 * l6 * g * k5 + m7 * l7 * g * k6 + m9 * l7 * g * k6 + m5 * l5 * g * k4
+            + m5 * l1 * g * k0 + m3 * l2 * g * k1 + m9 * l6 * g * k5);
+    check_finite(out, "energy")
+}
+
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
@@ -992,6 +1451,14 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 22] = [
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -1063,6 +1530,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -1184,6 +1657,27 @@ impl crate::Model for Model {
         position_jacobian(
             t,
             fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 28 adds, 137 muls, 0 divs, 3 cos, 3 sin (171 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_3";
@@ -317,6 +318,72 @@ pub fn position_jacobian(
     check_finite(out, "position_jacobian")
 }
 
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T`: too large to print; see the code
+/// - `V = m3*l1*g*sin(q1) + m2*l1*g*sin(q1) + m3*l3*g*sin(q3) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2) + m3*l2*g*sin(q2)`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[1];
+    let q2 = q[2];
+    let q3 = q[3];
+    let u0 = u[0];
+    let u1 = u[1];
+    let u2 = u[2];
+    let u3 = u[3];
+    let m0 = p[0];
+    let m1 = p[1];
+    let m2 = p[2];
+    let m3 = p[3];
+    let l1 = p[4];
+    let l2 = p[5];
+    let l3 = p[6];
+    let g = p[7];
+    let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::sin(q3);
+    let k3 = ::libm::cos(q1);
+    let k4 = ::libm::cos(q2);
+    let k5 = ::libm::cos(q3);
+    let k6 = 0.5
+        * ((2.0 * m3 * l1 * l3 * u1 * u3 * k5 * k3
+            + 2.0 * m3 * l1 * l2 * u1 * u2 * k1 * k0 + m2 * l1 * l1 * u1 * u1
+            + 2.0 * m3 * l2 * l3 * u2 * u3 * k5 * k4 + m3 * u0 * u0
+            + 2.0 * m3 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m2 * l1 * u0 * u1 * k0
+            - 2.0 * m1 * l1 * u0 * u1 * k0 + m1 * u0 * u0 + m0 * u0 * u0
+            - 2.0 * m3 * l1 * u0 * u1 * k0 + m2 * u0 * u0 + m3 * l2 * l2 * u2 * u2
+            - 2.0 * m2 * l2 * u0 * u2 * k1 + m1 * l1 * l1 * u1 * u1
+            + 2.0 * m2 * l1 * l2 * u1 * u2 * k4 * k3)
+            + (m2 * l2 * l2 * u2 * u2 + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0
+                + m3 * l1 * l1 * u1 * u1 + 2.0 * m3 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m3 * l1 * l2 * u1 * u2 * k4 * k3 - 2.0 * m3 * l2 * u0 * u2 * k1
+                + m3 * l3 * l3 * u3 * u3 - 2.0 * m3 * l3 * u0 * u3 * k2));
+    out[0] = k6;
+    out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k2 + m1 * l1 * g * k0
+        + m2 * l2 * g * k1 + m3 * l2 * g * k1;
+    check_finite(out, "energy")
+}
+
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
@@ -412,6 +479,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -483,6 +556,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -604,6 +683,27 @@ impl crate::Model for Model {
         position_jacobian(
             t,
             fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 89 adds, 473 muls, 0 divs, 5 cos, 5 sin (572 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_5";
@@ -418,6 +419,123 @@ pub fn position_jacobian(
     check_finite(out, "position_jacobian")
 }
 
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T`: too large to print; see the code
+/// - `V = m5*l3*g*sin(q3) + m4*l4*g*sin(q4) + m5*l4*g*sin(q4) + m4*l2*g*sin(q2) + m4*l1*g*sin(q1) + m5*l2*g*sin(q2) + m3*l1*g*sin(q1) + m2*l1*g*sin(q1) + m3*l3*g*sin(q3) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2) + m4*l3*g*sin(q3) + m5*l5*g*sin(q5) + m5*l1*g*sin(q1) + m3*l2*g*sin(q2)`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[1];
+    let q2 = q[2];
+    let q3 = q[3];
+    let q4 = q[4];
+    let q5 = q[5];
+    let u0 = u[0];
+    let u1 = u[1];
+    let u2 = u[2];
+    let u3 = u[3];
+    let u4 = u[4];
+    let u5 = u[5];
+    let m0 = p[0];
+    let m1 = p[1];
+    let m2 = p[2];
+    let m3 = p[3];
+    let m4 = p[4];
+    let m5 = p[5];
+    let l1 = p[6];
+    let l2 = p[7];
+    let l3 = p[8];
+    let l4 = p[9];
+    let l5 = p[10];
+    let g = p[11];
+    let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::sin(q3);
+    let k3 = ::libm::sin(q4);
+    let k4 = ::libm::sin(q5);
+    let k5 = ::libm::cos(q1);
+    let k6 = ::libm::cos(q2);
+    let k7 = ::libm::cos(q3);
+    let k8 = ::libm::cos(q4);
+    let k9 = ::libm::cos(q5);
+    let k10 = 0.5
+        * ((2.0 * m5 * l2 * l3 * u2 * u3 * k1 * k2 - 2.0 * m4 * l3 * u0 * u3 * k2
+            + 2.0 * m4 * l1 * l4 * u1 * u4 * k0 * k3
+            + 2.0 * m3 * l1 * l3 * u1 * u3 * k7 * k5 + m5 * u0 * u0
+            + m4 * l4 * l4 * u4 * u4 + 2.0 * m3 * l1 * l2 * u1 * u2 * k1 * k0
+            + 2.0 * m4 * l1 * l2 * u1 * u2 * k1 * k0 + m2 * l1 * l1 * u1 * u1
+            + 2.0 * m4 * l1 * l3 * u1 * u3 * k7 * k5
+            + 2.0 * m3 * l2 * l3 * u2 * u3 * k7 * k6
+            + 2.0 * m5 * l3 * l5 * u3 * u5 * k7 * k9
+            + 2.0 * m4 * l1 * l2 * u1 * u2 * k6 * k5
+            + 2.0 * m5 * l1 * l4 * u1 * u4 * k0 * k3 - 2.0 * m5 * l2 * u0 * u2 * k1
+            + m3 * u0 * u0)
+            + (-(2.0 * m5 * l4 * u0 * u4 * k3) + m5 * l4 * l4 * u4 * u4
+                + 2.0 * m3 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m2 * l1 * u0 * u1 * k0
+                - 2.0 * m1 * l1 * u0 * u1 * k0 + 2.0 * m5 * l2 * l5 * u2 * u5 * k6 * k9
+                + m1 * u0 * u0 + m5 * l1 * l1 * u1 * u1 + m0 * u0 * u0
+                - 2.0 * m3 * l1 * u0 * u1 * k0 + m2 * u0 * u0
+                - 2.0 * m5 * l3 * u0 * u3 * k2 - 2.0 * m5 * l5 * u0 * u5 * k4
+                + m3 * l2 * l2 * u2 * u2 + 2.0 * m4 * l1 * l3 * u1 * u3 * k2 * k0
+                + 2.0 * m5 * l1 * l5 * u1 * u5 * k9 * k5)
+            + (m4 * l2 * l2 * u2 * u2 + 2.0 * m5 * l4 * l5 * u4 * u5 * k9 * k8
+                + m4 * l1 * l1 * u1 * u1 - 2.0 * m2 * l2 * u0 * u2 * k1
+                - 2.0 * m4 * l4 * u0 * u4 * k3 + m1 * l1 * l1 * u1 * u1
+                + 2.0 * m4 * l2 * l3 * u2 * u3 * k7 * k6
+                + 2.0 * m2 * l1 * l2 * u1 * u2 * k6 * k5 + m5 * l3 * l3 * u3 * u3
+                + 2.0 * m5 * l1 * l4 * u1 * u4 * k8 * k5 - 2.0 * m4 * l2 * u0 * u2 * k1
+                + m2 * l2 * l2 * u2 * u2 + 2.0 * m4 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m5 * l3 * l4 * u3 * u4 * k7 * k8
+                + 2.0 * m5 * l2 * l4 * u2 * u4 * k1 * k3
+                + 2.0 * m5 * l1 * l5 * u1 * u5 * k0 * k4)
+            + (2.0 * m5 * l1 * l3 * u1 * u3 * k7 * k5
+                + 2.0 * m4 * l3 * l4 * u3 * u4 * k7 * k8
+                + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0
+                + 2.0 * m5 * l1 * l2 * u1 * u2 * k1 * k0 + m4 * u0 * u0
+                + m3 * l1 * l1 * u1 * u1 + 2.0 * m5 * l4 * l5 * u4 * u5 * k3 * k4
+                + 2.0 * m3 * l2 * l3 * u2 * u3 * k1 * k2
+                + 2.0 * m5 * l2 * l3 * u2 * u3 * k7 * k6 + m4 * l3 * l3 * u3 * u3
+                + 2.0 * m4 * l2 * l3 * u2 * u3 * k1 * k2 + m5 * l2 * l2 * u2 * u2
+                + 2.0 * m5 * l2 * l5 * u2 * u5 * k1 * k4
+                + 2.0 * m3 * l1 * l2 * u1 * u2 * k6 * k5
+                + 2.0 * m4 * l2 * l4 * u2 * u4 * k6 * k8
+                + 2.0 * m5 * l3 * l5 * u3 * u5 * k2 * k4)
+            + (2.0 * m5 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m4 * l3 * l4 * u3 * u4 * k2 * k3
+                + 2.0 * m5 * l2 * l4 * u2 * u4 * k6 * k8
+                + 2.0 * m5 * l1 * l2 * u1 * u2 * k6 * k5
+                + 2.0 * m5 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m3 * l2 * u0 * u2 * k1
+                - 2.0 * m5 * l1 * u0 * u1 * k0 + 2.0 * m4 * l1 * l4 * u1 * u4 * k8 * k5
+                + m5 * l5 * l5 * u5 * u5 + m3 * l3 * l3 * u3 * u3
+                - 2.0 * m3 * l3 * u0 * u3 * k2 - 2.0 * m4 * l1 * u0 * u1 * k0));
+    out[0] = k10;
+    out[1] = m5 * l3 * g * k2 + m4 * l4 * g * k3 + m5 * l4 * g * k3 + m4 * l2 * g * k1
+        + m4 * l1 * g * k0 + m5 * l2 * g * k1 + m3 * l1 * g * k0 + m2 * l1 * g * k0
+        + m3 * l3 * g * k2 + m1 * l1 * g * k0 + m2 * l2 * g * k1 + m4 * l3 * g * k2
+        + m5 * l5 * g * k4 + m5 * l1 * g * k0 + m3 * l2 * g * k1;
+    check_finite(out, "energy")
+}
+
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
@@ -513,6 +631,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -584,6 +708,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -705,6 +835,27 @@ impl crate::Model for Model {
         position_jacobian(
             t,
             fixed(q, "q")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
             fixed_mut(out, "out")?,

@@ -8,6 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 4 muls, 0 divs, 1 cos, 1 sin (8 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
+//   energy: 10 adds, 61 muls, 0 divs, 2 cos, 2 sin (75 total)
 //   linearize (Jacobians, before the elimination): 247 adds, 1087 muls, 36 divs, 2 cos, 2 sin (1374 total)
 
 /// Model name.
@@ -384,6 +385,56 @@ pub fn position_jacobian(
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
     check_finite(out, "position_jacobian")
+}
+
+/// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
+/// exact motion (every other load vanishes then), so its drift measures integration error.
+///
+/// - `T = (8*m*r*u1*u4*sin(q2)*cos(q1) + 5*m*r^2*u1^2*sin(q2)^2 + 4*m*u4^2 + 8*m*r*u2*u4*cos(q2)*sin(q1) + 8*m*r*u1*u5*sin(q2)*sin(q1) + 4*m*r^2*u1*u3*sin(q2) + m*r^2*u1^2 + 5*m*r^2*u2^2 + 4*m*u5^2 + 2*m*r^2*u3^2 - 8*m*r*u2*u5*cos(q2)*cos(q1))/8`
+/// - `V = m*r*g*cos(q2)`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn energy(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; 2],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let u4 = u[3];
+    let u5 = u[4];
+    let m = p[0];
+    let r = p[1];
+    let g = p[2];
+    let k0 = ::libm::cos(q1);
+    let k1 = ::libm::sin(q1);
+    let k2 = ::libm::sin(q2);
+    let k3 = ::libm::cos(q2);
+    out[0] = 0.125
+        * (8.0 * m * r * u1 * u4 * k2 * k0 + 5.0 * m * r * r * u1 * u1 * k2 * k2
+            + 4.0 * m * u4 * u4 + 8.0 * m * r * u2 * u4 * k3 * k1
+            + 8.0 * m * r * u1 * u5 * k2 * k1 + 4.0 * m * r * r * u1 * u3 * k2
+            + m * r * r * u1 * u1 + 5.0 * m * r * r * u2 * u2 + 4.0 * m * u5 * u5
+            + 2.0 * m * r * r * u3 * u3 - 8.0 * m * r * u2 * u5 * k3 * k0);
+    out[1] = m * r * g * k3;
+    check_finite(out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
@@ -940,6 +991,12 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Indices of the parameters [`energy`] reads.
+pub const ENERGY_PARAMETERS: [usize; 3] = [0, 1, 2];
+
+/// Indices of the inputs [`energy`] reads.
+pub const ENERGY_INPUTS: [usize; 0] = [];
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -1011,6 +1068,12 @@ impl crate::Model for Model {
                 crate::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
+                }
+            }
+            crate::Output::Energy => {
+                crate::Uses {
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -1179,5 +1242,26 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
+    }
+    fn has_energy(&self) -> bool {
+        true
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
     }
 }
