@@ -132,13 +132,33 @@ fn sim_passes_the_sleighs_toggle_position_and_fills_dependent_speeds() {
 }
 
 #[test]
+fn sim_projection_holds_the_four_bar_and_reports_energy() {
+    let start = r#"{"t0":0,"t_end":20,"q":{"q1":0.8,"q2":0.3,"q3":1.4},"u":{"u1":1.0},"params":{"la":1,"lb":2.2,"lc":1.8,"ln":2.5,"m1":1,"m2":1,"g":9.81}}"#;
+    // The start is off the loop closure on purpose (q2, q3 guessed): projection puts it on.
+    let out = sim(&["four_bar", "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--stabilize", "projection", "--samples", "11"], start);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["projections"].as_u64().unwrap() > 0);
+    let total = v["energy"]["total"].as_array().unwrap();
+    assert_eq!(total.len(), 11);
+    // After the first step the state is on the constraints; loop closure is then held to the
+    // projection's stopping rule plus one step of integration error (rtol 1e-6).
+    for r in v["residual_position"].as_array().unwrap().iter().skip(1) {
+        for x in r.as_array().unwrap() {
+            assert!(x.as_f64().unwrap().abs() < 1e-5, "loop closure residual {x}");
+        }
+    }
+}
+
+#[test]
 fn sim_errors_name_the_problem() {
     let cases: &[(&[&str], &str, &str)] = &[
         (&["chaplygin_sleigh"], SLEIGH_START, "--method is required"),
         (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "unknown method `euler`"),
         (&["chaplygin_sleigh", "--method", "rk4"], SLEIGH_START, "needs --dt"),
         (&["chaplygin_sleigh", "--method", "dopri5"], &SLEIGH_START.replace(r#""t_end":3,"#, ""), "missing `t_end`"),
-        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "projection"], SLEIGH_START, "not implemented yet"),
+        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte"], SLEIGH_START, "baumgarte is not implemented"),
+        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "yes"], SLEIGH_START, "unknown --stabilize `yes`"),
         (&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "-1"], SLEIGH_START, "positive number"),
         (&["paper_ex3", "--method", "dopri5"], r#"{"t0":0,"t_end":1,"q":{"x":0.5,"y":0.0},"u":{"u1":0.3},"params":{"m":1,"K":2,"a":1,"b":2,"c":1,"x0":0.5}}"#, "not finite"),
     ];
@@ -162,5 +182,42 @@ fn the_main_job_runs_end_to_end() {
     for f in ["ex3_coordinates.svg", "ex3_speeds.svg", "ex3_constraint_forces.svg", "paper_ex1.rs", "paper_ex2.rs", "paper_ex3.rs"] {
         assert!(dir.join(f).exists(), "{f} missing");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn whipple_benchmark_prints_the_published_form() {
+    let out = run(env!("CARGO_BIN_EXE_whipple-benchmark"), &[], "");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("stdout is pure JSON");
+    for key in ["M", "C1", "K0", "K2"] {
+        let m = v[key].as_array().unwrap_or_else(|| panic!("{key} is a matrix"));
+        assert!(m.len() == 2 && m.iter().all(|r| r.as_array().is_some_and(|r| r.len() == 2 && r.iter().all(|x| x.is_f64()))), "{key}: {m:?}");
+    }
+    // The values themselves are checked against the paper in tests/bicycle_benchmark.rs.
+    assert!(v["v_weave"].as_f64().unwrap() < v["v_capsize"].as_f64().unwrap());
+    let eig = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 21);
+    for (k, e) in eig.iter().enumerate() {
+        assert_eq!(e["v"].as_f64().unwrap(), 0.5 * k as f64);
+        assert_eq!(e["re"].as_array().unwrap().len(), 4);
+        assert_eq!(e["im"].as_array().unwrap().len(), 4);
+    }
+    let bad = run(env!("CARGO_BIN_EXE_whipple-benchmark"), &["--bogus"], "");
+    assert!(!bad.status.success() && bad.stdout.is_empty());
+}
+
+#[test]
+fn cart_pole_lqr_recovers_the_upright() {
+    let dir = std::env::temp_dir().join(format!("kane-lqr-{}", std::process::id()));
+    let out = run(env!("CARGO_BIN_EXE_cart-pole-lqr"), &["--out", dir.to_str().unwrap()], "");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // From 0.4 rad off upright, the closed loop (discrete poles inside radius ~0.99 at 100 Hz,
+    // time constants below ~1 s) is within 1e-3 rad of upright over the last second of 8 s.
+    assert!(v["closed_loop_spectral_radius"].as_f64().unwrap() < 1.0);
+    assert!((v["initial_angle_error"].as_f64().unwrap() - 0.4).abs() < 1e-12);
+    assert!(v["final_second_max_angle_error"].as_f64().unwrap() < 1e-3, "{v}");
+    assert!(dir.join("cart_pole_lqr.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -155,6 +155,13 @@ impl Model for Partitioned {
     fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.members[0].position_jacobian(t, q, p, w, out)
     }
+    fn has_energy(&self) -> bool {
+        self.members[0].has_energy()
+    }
+    /// The energy does not depend on the partition: the first one's (caller's speed order).
+    fn energy(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+        self.members[0].energy(t, q, u, p, w, out)
+    }
     /// The residuals `u_D - A u_I - B` of the first partition (whose dependent speeds the
     /// caller's speed order names); where that partition is singular, those of the active one.
     fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {

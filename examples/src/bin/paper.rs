@@ -6,32 +6,7 @@
 //! Usage: `cargo run --release -p kane-examples --bin paper [-- --out <dir>]` (default `out/paper`).
 
 use kane_runtime::{Method, Simulation, models, simulate};
-use plotters::prelude::*;
-use std::path::{Path, PathBuf};
-
-fn plot(path: &Path, title: &str, t: &[f64], series: &[(&str, Vec<f64>)]) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (lo, hi) = series.iter().flat_map(|(_, v)| v.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-    let pad = 0.05 * (hi - lo).max(1e-12);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
-        .build_cartesian_2d(t[0]..*t.last().unwrap(), (lo - pad)..(hi + pad))?;
-    chart.configure_mesh().x_desc("t [s]").draw()?;
-    let colors = [RED, BLUE, GREEN, MAGENTA];
-    for (k, (name, v)) in series.iter().enumerate() {
-        let c = colors[k % colors.len()];
-        chart.draw_series(LineSeries::new(t.iter().copied().zip(v.iter().copied()), c.stroke_width(2)))?.label(*name).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-        });
-    }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
-    root.present()?;
-    Ok(())
-}
+use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -73,9 +48,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let rec = simulate(models::by_name("paper_ex3").expect("compiled in"), &sim, &|_, _| {})?;
     let col = |rows: &[Vec<f64>], i: usize| rows.iter().map(|r| r[i]).collect::<Vec<_>>();
-    plot(&out.join("ex3_coordinates.svg"), "Example 3: generalized coordinates (Fig. 3)", &rec.t, &[("x", col(&rec.q, 0)), ("y", col(&rec.q, 1))])?;
-    plot(&out.join("ex3_speeds.svg"), "Example 3: generalized speeds (Fig. 4)", &rec.t, &[("u1", col(&rec.u, 0)), ("u2", col(&rec.u, 1))])?;
-    plot(
+    kane_examples::plot::lines(&out.join("ex3_coordinates.svg"), "Example 3: generalized coordinates (Fig. 3)", &rec.t, &[("x", col(&rec.q, 0)), ("y", col(&rec.q, 1))])?;
+    kane_examples::plot::lines(&out.join("ex3_speeds.svg"), "Example 3: generalized speeds (Fig. 4)", &rec.t, &[("u1", col(&rec.u, 0)), ("u2", col(&rec.u, 1))])?;
+    kane_examples::plot::lines(
         &out.join("ex3_constraint_forces.svg"),
         "Example 3: constraint forces, Eq. 123 (Fig. 5)",
         &rec.t,
