@@ -120,3 +120,37 @@ fn rolling_disc_matches_newton_euler() {
     compare_with_reference("rolling_disc", &disc_cases(100, &mut Rng(0xD15C)), "zoo_reference.py", 1e-12);
 }
 
+
+/// The emitted LDL^T solve of `T = Q` (unconstrained chains) against a general partial-pivoting
+/// LU of the same `T` and right-hand side (nalgebra), at random states. Both are backward
+/// stable, so they agree to about cond(T) * eps relative, norm-wise; cond(T) of these chains
+/// at random angles and masses in [0.5, 2] stays below ~1e4, hence 1e-11.
+#[test]
+fn ldlt_solve_matches_general_lu() {
+    use kane_runtime::models::{pendulum_cart_3 as p3, pendulum_cart_10 as p10, pendulum_cart_20 as p20};
+    let mut rng = Rng(0xc401_e5a7);
+    macro_rules! check {
+        ($m:ident) => {{
+            let mut worst = 0.0f64;
+            for _ in 0..50 {
+                let q: [f64; $m::NQ] = std::array::from_fn(|_| rng.range(-3.0, 3.0));
+                let u: [f64; $m::NU] = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+                let p: [f64; $m::NP] = std::array::from_fn(|_| rng.range(0.5, 2.0));
+                let w: [f64; $m::NW] = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+                let mut ud = [0.0; $m::NU];
+                $m::u_dot(0.0, &q, &u, &p, &w, &mut ud).unwrap();
+                let (mut t, mut rhs) = ([[0.0; $m::NU]; $m::NU], [0.0; $m::NU]);
+                $m::linear_system(0.0, &q, &u, &p, &w, &mut t, &mut rhs);
+                let tm = nalgebra::DMatrix::from_fn($m::NU, $m::NU, |i, j| t[i][j]);
+                let x = tm.lu().solve(&nalgebra::DVector::from_column_slice(&rhs)).unwrap();
+                let diff = (0..$m::NU).map(|i| (ud[i] - x[i]).powi(2)).sum::<f64>().sqrt() / x.norm();
+                worst = worst.max(diff);
+            }
+            println!("{}: LDL^T vs LU, worst norm-wise relative difference {worst:.1e}", $m::NAME);
+            assert!(worst < 1e-11, "{}: {worst}", $m::NAME);
+        }};
+    }
+    check!(p3);
+    check!(p10);
+    check!(p20);
+}

@@ -327,6 +327,36 @@ impl System {
         Ok(f)
     }
 
+    /// A frame reached from `parent` by a body-fixed sequence of simple rotations: the first
+    /// about `parent`'s axis, each next one about the axis of the frame the previous rotation
+    /// produced (yaw, then lean, then spin). Intermediate frames are named `name_1`, `name_2`.
+    ///
+    /// ```
+    /// use kane_sym::{Axis, System};
+    /// let mut s = System::new("gimbal").unwrap();
+    /// let q: Vec<_> = ["a", "b", "c"].iter().map(|n| s.coordinate(n).unwrap()).collect();
+    /// let n = s.inertial_frame();
+    /// let body = s.orient_body_fixed("B", n, [(Axis::Z, &q[0]), (Axis::X, &q[1]), (Axis::Y, &q[2])]).unwrap();
+    /// assert_eq!(s.frames().name(body), "B");
+    /// ```
+    pub fn orient_body_fixed<const K: usize>(&mut self, name: &str, parent: Frame, rotations: [(Axis, &Atom); K]) -> Result<Frame> {
+        let mut f = parent;
+        for (k, (axis, angle)) in rotations.iter().enumerate() {
+            let n = if k + 1 == K { name.to_string() } else { format!("{name}_{}", k + 1) };
+            f = self.orient_axis(&n, f, *axis, angle)?;
+        }
+        Ok(f)
+    }
+
+    /// A frame reached from `parent` by a space-fixed sequence: each rotation about an axis of
+    /// `parent` (fixed in space), in the order given. A space-fixed sequence equals the
+    /// body-fixed sequence of the same rotations in reverse order, which is how it is built.
+    pub fn orient_space_fixed<const K: usize>(&mut self, name: &str, parent: Frame, rotations: [(Axis, &Atom); K]) -> Result<Frame> {
+        let mut reversed = rotations;
+        reversed.reverse();
+        self.orient_body_fixed(name, parent, reversed)
+    }
+
     fn check_vector(&self, v: &Vector, context: &str) -> Result<()> {
         for (f, _) in &v.terms {
             self.frames.check(Frame(*f))?;
@@ -482,5 +512,39 @@ impl System {
     pub fn dependent_speed_equals(&mut self, u_dep: &Atom, expr: Atom) -> Result<()> {
         self.speed_index(u_dep)?;
         self.velocity_constraint(u_dep - &expr)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simplify::is_zero;
+
+    /// A space-fixed X(a)-then-Y(b) sequence against its rotation matrix written out by hand:
+    /// `R = R_y(b) R_x(a)` rotates N onto B, so B's basis in N (the DCM's rows) is `R^T`.
+    #[test]
+    fn space_fixed_sequence_matches_the_rotation_matrix() {
+        let mut s = System::new("space_fixed_check").unwrap();
+        let a = s.coordinate("a").unwrap();
+        let b = s.coordinate("b").unwrap();
+        let n = s.inertial_frame();
+        let body = s.orient_space_fixed("B", n, [(Axis::X, &a), (Axis::Y, &b)]).unwrap();
+        let (ca, sa, cb, sb) = (a.cos(), a.sin(), b.cos(), b.sin());
+        let z = || Atom::num(0);
+        let one = || Atom::num(1);
+        let rx = [[one(), z(), z()], [z(), ca.clone(), -sa.clone()], [z(), sa.clone(), ca.clone()]];
+        let ry = [[cb.clone(), z(), sb.clone()], [z(), one(), z()], [-sb.clone(), z(), cb.clone()]];
+        let dcm = s.frames().dcm(body, n);
+        for i in 0..3 {
+            for j in 0..3 {
+                // R[j][i] = sum_k ry[j][k] rx[k][i]
+                let r = (0..3).fold(Atom::num(0), |acc, k| acc + &ry[j][k] * &rx[k][i]);
+                assert!(is_zero(&(&dcm[i][j] - &r)), "dcm[{i}][{j}] = {} but R^T = {}", dcm[i][j], r);
+            }
+        }
+        // And it is not the body-fixed X-then-Y sequence (the check can fail).
+        let other = s.orient_body_fixed("C", n, [(Axis::X, &a), (Axis::Y, &b)]).unwrap();
+        let d2 = s.frames().dcm(other, n);
+        assert!((0..3).any(|i| (0..3).any(|j| !is_zero(&(&d2[i][j] - &dcm[i][j])))));
     }
 }

@@ -378,27 +378,58 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 }
 
             });
+            // Without constraints T = Q, a Gram matrix of partial velocities: symmetric positive
+            // definite, so an LDL^T factorization (no pivoting, no square roots, half the work
+            // of LU) solves it; with constraints T = [A1; A2 Q] is not symmetric and LU with
+            // partial pivoting is used.
+            let spd = eqs.n_independent == nu;
+            let (how, solver) = if spd {
+                ("LDL^T factorization of the symmetric positive definite `T = Q`", quote!(solve_spd(&mut t_matrix, out)?;))
+            } else {
+                ("LU, partial pivoting", quote!(solve(&mut t_matrix, out)?;))
+            };
             let d = docs(&format!(
-                "Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).\n{args_doc}\n# Errors\n[`EvalError::Singular`] when `T` is numerically singular (a toggle position);\n[`EvalError::NonFinite`] as for the other functions.\n"
+                "Generalized accelerations `u'`: [`linear_system`] solved numerically ({how}).\n{args_doc}\n# Errors\n[`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a\nspeed that moves no mass); [`EvalError::NonFinite`] as for the other functions.\n"
             ));
             items.extend(quote! {
                 #d
                 pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
                     let mut t_matrix = [[0.0; NU]; NU];
                     linear_system(t, q, u, p, w, &mut t_matrix, out);
-                    solve(&mut t_matrix, out)?;
+                    #solver
                     check_finite(out, "u_dot")
                 }
             });
-            // The LU solve as emitted: n(n-1)/2 elimination factors and n back-substitution
-            // divisions; (n-1)n(n+1)/3 multiply-subtracts in elimination, n(n-1)/2 in back
-            // substitution (pivot search and the singularity check are comparisons, not counted).
             let mut c = f.body.counts.clone();
-            let fma = (nu - 1) * nu * (nu + 1) / 3 + nu * (nu - 1) / 2;
-            c.divs += nu * (nu + 1) / 2;
-            c.muls += fma;
-            c.adds += fma;
-            counts.push(("u_dot (incl. LU solve)", c));
+            if spd {
+                items.extend(spd_solve_fn(&ty));
+                // LDL^T as emitted: per column j, j products l*d, j multiply-adds for the pivot,
+                // (n-1-j) * j multiply-adds and one division per subdiagonal entry; solves:
+                // n(n-1)/2 multiply-adds forward and back, n divisions by the pivots.
+                let n = nu;
+                let (mut muls, mut adds, mut divs) = (0, 0, 0);
+                for j in 0..n {
+                    muls += j + j + (n - 1 - j) * j;
+                    adds += j + (n - 1 - j) * j;
+                    divs += n - 1 - j;
+                }
+                muls += n * (n - 1);
+                adds += n * (n - 1);
+                divs += n;
+                c.muls += muls;
+                c.adds += adds;
+                c.divs += divs;
+                counts.push(("u_dot (incl. LDL^T solve)", c));
+            } else {
+                // The LU solve as emitted: n(n-1)/2 elimination factors and n back-substitution
+                // divisions; (n-1)n(n+1)/3 multiply-subtracts in elimination, n(n-1)/2 in back
+                // substitution (pivot search and the singularity check are comparisons, not counted).
+                let fma = (nu - 1) * nu * (nu + 1) / 3 + nu * (nu - 1) / 2;
+                c.divs += nu * (nu + 1) / 2;
+                c.muls += fma;
+                c.adds += fma;
+                counts.push(("u_dot (incl. LU solve)", c));
+            }
             uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
         }
     }
@@ -572,6 +603,56 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
 }
 
+
+/// The LDL^T solve of a symmetric positive definite `T` (unconstrained systems, `T = Q`).
+fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
+    quote! {
+        /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
+        /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
+        /// diagonal entry means `a` is not (numerically) positive definite.
+        #[allow(clippy::all)]
+        fn solve_spd<const N: usize>(a: &mut [[#ty; N]; N], b: &mut [#ty; N]) -> Result<(), EvalError> {
+            let mut scale: #ty = 0.0;
+            for i in 0..N {
+                if !(a[i][i] <= scale) { scale = a[i][i]; }
+            }
+            if !scale.is_finite() {
+                return Err(EvalError::NonFinite { output: "T", index: 0 });
+            }
+            let tiny = scale * (N as #ty) * #ty::EPSILON;
+            let mut ld = [0.0; N];
+            for j in 0..N {
+                // l[j][k] d[k] for k < j, then the pivot d[j].
+                let mut d = a[j][j];
+                for k in 0..j {
+                    ld[k] = a[j][k] * a[k][k];
+                    d -= a[j][k] * ld[k];
+                }
+                if !(d > tiny) {
+                    return Err(EvalError::Singular { pivot: j });
+                }
+                a[j][j] = d;
+                for i in (j + 1)..N {
+                    let mut s = a[i][j];
+                    for k in 0..j { s -= a[i][k] * ld[k]; }
+                    a[i][j] = s / d;
+                }
+            }
+            for i in 0..N {
+                let mut s = b[i];
+                for k in 0..i { s -= a[i][k] * b[k]; }
+                b[i] = s;
+            }
+            for i in 0..N { b[i] /= a[i][i]; }
+            for i in (0..N).rev() {
+                let mut s = b[i];
+                for k in (i + 1)..N { s -= a[k][i] * b[k]; }
+                b[i] = s;
+            }
+            Ok(())
+        }
+    }
+}
 
 /// The LU solve generated code shares (the numeric `u'` solve and the linearization).
 fn solve_fn(ty: &proc_macro2::Ident) -> TokenStream {

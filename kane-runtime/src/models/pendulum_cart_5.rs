@@ -2,7 +2,7 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 175 adds, 386 muls, 21 divs, 15 cos, 15 sin (612 total)
+//   u_dot (incl. LDL^T solve): 155 adds, 381 muls, 21 divs, 15 cos, 15 sin (587 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -264,7 +264,7 @@ pub fn linear_system(
             - l1 * u1 * u1 * k40));
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
 ///
 /// # Arguments
 /// - `t`: time
@@ -274,9 +274,8 @@ pub fn linear_system(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position);
-
-/// [`EvalError::NonFinite`] as for the other functions.
+/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
+/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -287,8 +286,68 @@ pub fn u_dot(
 ) -> Result<(), EvalError> {
     let mut t_matrix = [[0.0; NU]; NU];
     linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve(&mut t_matrix, out)?;
+    solve_spd(&mut t_matrix, out)?;
     check_finite(out, "u_dot")
+}
+
+/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
+/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
+/// diagonal entry means `a` is not (numerically) positive definite.
+#[allow(clippy::all)]
+fn solve_spd<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let mut scale: f64 = 0.0;
+    for i in 0..N {
+        if !(a[i][i] <= scale) {
+            scale = a[i][i];
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    let mut ld = [0.0; N];
+    for j in 0..N {
+        let mut d = a[j][j];
+        for k in 0..j {
+            ld[k] = a[j][k] * a[k][k];
+            d -= a[j][k] * ld[k];
+        }
+        if !(d > tiny) {
+            return Err(EvalError::Singular { pivot: j });
+        }
+        a[j][j] = d;
+        for i in (j + 1)..N {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * ld[k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s;
+    }
+    for i in 0..N {
+        b[i] /= a[i][i];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..N {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s;
+    }
+    Ok(())
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
