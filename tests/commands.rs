@@ -48,6 +48,9 @@ fn two_derivations_at_once_both_succeed_identically() {
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("run0/report.json")).unwrap()).unwrap();
     assert!(report["derive_seconds"].as_f64().unwrap() >= 0.0);
     assert!(report["op_counts"]["u_dot"]["total"].as_u64().unwrap() > 0);
+    assert!(report["total_seconds"].as_f64().unwrap() >= report["derive_seconds"].as_f64().unwrap());
+    // A process that ran Symbolica holds at least a megabyte.
+    assert!(report["peak_memory_bytes"].as_u64().unwrap() > 1 << 20);
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -65,6 +65,7 @@ fn run() -> Result<(), String> {
             "derive_seconds": g.derive_seconds,
             "emit_seconds": g.emit_seconds,
             "total_seconds": t0.elapsed().as_secs_f64(),
+            "peak_memory_bytes": peak_memory_bytes(),
             "op_counts": counts,
         });
         write_atomic(&report, &(serde_json::to_string_pretty(&json).expect("json") + "\n")).map_err(|e| e.to_string())?;
@@ -80,4 +81,12 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The process's peak resident set size (Linux `VmHWM`), or `null` where it is not available.
+fn peak_memory_bytes() -> serde_json::Value {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)).and_then(|kb| kb.parse::<u64>().ok()))
+        .map_or(serde_json::Value::Null, |kb| (kb * 1024).into())
 }

@@ -558,8 +558,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
-    let linear = matches!(eqs.u_dot, Accelerations::Linear { .. });
-    if linear || eqs.linearization.is_some() {
+    // The general LU: for constrained numeric u' (T is not symmetric) and for the
+    // linearization's eliminations.
+    let lu_for_u_dot = matches!(eqs.u_dot, Accelerations::Linear { .. }) && eqs.n_independent != nu;
+    if lu_for_u_dot || eqs.linearization.is_some() {
         items.extend(solve_fn(&ty));
     }
     if let Some(dep_q) = &eqs.linearization {
