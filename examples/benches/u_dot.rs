@@ -39,6 +39,45 @@ fn u_dot(c: &mut Criterion) {
         });
     }
     g.finish();
+    write_summary();
+}
+
+/// A machine-readable summary of this run: ns per call of every model's `u'`, timed here with
+/// a plain loop (best of 5 batches of ~50 ms) so the file does not depend on criterion's
+/// internal layout. Written to `target/bench-summary/u_dot.json`.
+fn write_summary() {
+    let mut rows = serde_json::Map::new();
+    for model in kane_runtime::models::ALL {
+        let (q, u, p, w) = state(*model);
+        let mut out = vec![0.0; model.nu()];
+        let mut n = 1usize;
+        loop {
+            let t = std::time::Instant::now();
+            for _ in 0..n {
+                model.u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
+            }
+            if t.elapsed().as_secs_f64() > 0.05 {
+                break;
+            }
+            n *= 2;
+        }
+        let best = (0..5)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..n {
+                    model.u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
+                }
+                t.elapsed().as_secs_f64() * 1e9 / n as f64
+            })
+            .fold(f64::INFINITY, f64::min);
+        rows.insert(model.name().to_string(), serde_json::json!({"ns_per_call": best, "speeds": model.nu(), "independent": model.n_independent()}));
+    }
+    let doc = serde_json::json!({"bench": "u_dot", "unit": "ns per call, best of 5 batches", "models": rows});
+    let dir = kane_examples::workspace_root().join("target/bench-summary");
+    std::fs::create_dir_all(&dir).expect("target is writable");
+    let path = dir.join("u_dot.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&doc).expect("json") + "\n").expect("writes");
+    eprintln!("summary: {}", path.display());
 }
 
 criterion_group!(benches, u_dot);
