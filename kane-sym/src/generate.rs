@@ -73,7 +73,7 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
         scened = options.scene.apply(system)?;
         &scened
     };
-    let eqs = kane::derive(system)?;
+    let eqs = kane::derive_with(system, options.energy)?;
     let sol = eqs.solve_for(options.inversion, options.constraint_forces)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();

@@ -57,7 +57,7 @@ pub struct KaneEquations {
     pub position_residuals: Vec<Atom>,
     /// `u_D - A u_I - B`.
     pub velocity_residuals: Vec<Atom>,
-    /// Kinetic and potential energy `[T, V]`, when every load other than uniform gravity
+    /// Kinetic and potential energy `[T, V]` (derived only by [`derive_with`] on request), when every load other than uniform gravity
     /// vanishes with the inputs (so `T + V` is conserved in unforced motion with workless,
     /// scleronomic constraints) and every weighed point has a position from the origin.
     pub energy: Option<[Atom; 2]>,
@@ -119,10 +119,17 @@ pub(crate) struct Compact {
 
 /// Derive the equations of motion of `system`.
 pub fn derive(system: &System) -> Result<KaneEquations> {
-    crate::simplify::with_level(system.simplification, || derive_at_level(system))
+    derive_with(system, false)
 }
 
-fn derive_at_level(system: &System) -> Result<KaneEquations> {
+/// [`derive`], also deriving the energies ([`KaneEquations::energy`]) when `energy` is set:
+/// a use that does not ask for them does not pay for them (their simplification is a large
+/// part of a long chain's derivation).
+pub fn derive_with(system: &System, energy: bool) -> Result<KaneEquations> {
+    crate::simplify::with_level(system.simplification, || derive_at_level(system, energy))
+}
+
+fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> {
     let sy = &system.symbols;
     let n = sy.speeds.len();
     let mut order: Vec<usize> = (0..n).filter(|i| !system.dependent.contains(i)).collect();
@@ -298,11 +305,11 @@ fn derive_at_level(system: &System) -> Result<KaneEquations> {
     // when every other load vanishes with the inputs (conserved in unforced motion).
     let no_inputs: HashMap<Symbol, Atom> = sy.inputs.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
     let vanishes = |v: &Vector| v.all_components().all(|c| substitute(c, &no_inputs).expand().is_zero());
-    let others_vanish = system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
+    let others_vanish = || system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
         Load::Force { force, .. } => vanishes(force),
         Load::Torque { torque, .. } => vanishes(torque),
     });
-    let energy = if others_vanish {
+    let energy = if want_energy && others_vanish() {
         let mut ke = Atom::num(0);
         let mut pe = Atom::num(0);
         let mut ok = true;

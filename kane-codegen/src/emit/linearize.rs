@@ -9,7 +9,7 @@
 //! `u_I'`.
 
 use super::counts::OpCounts;
-use super::module::{Function, docs, lit, parse};
+use super::module::{Function, docs, lit};
 use super::EmitError;
 use crate::equations::{Accelerations, Equations};
 use crate::ir::{NodeId, Var, VarKind};
@@ -89,7 +89,6 @@ pub(super) fn linearization(
     let state_names = state_names.iter().map(|s| s.as_str());
     let (dep_l, ind_l) = (dep_q.iter().map(|&i| lit(i)), ind_q.iter().map(|&i| lit(i)));
     let (n_jac_l, nx_l, o_u_l, o_g_l, o_r_l, o_t_l) = (lit(n_jac), lit(nx), lit(o_u), lit(o_g), lit(o_r), lit(o_t));
-    let _ = p;
 
     let (jac_sig, jac_call) = if t_entries.is_empty() {
         (quote!(), quote!(linearize_jacobians(t, q, u, p, w, &mut jac);))
@@ -223,6 +222,5 @@ pub(super) fn linearization(
             Ok(())
         }
     };
-    let _ = parse;
     Ok((ts, f.body.counts.clone()))
 }
