@@ -4,6 +4,8 @@
 use crate::error::{KaneError, Result};
 use crate::simplify::simplify;
 use crate::vector::Vector;
+use std::cell::RefCell;
+use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomCore};
 
 /// A handle to a frame of one [`System`](crate::System).
@@ -34,9 +36,19 @@ pub(crate) struct FrameData {
 }
 
 /// All frames of a system, as a tree rooted at the inertial frame.
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 pub struct Frames {
     pub(crate) data: Vec<FrameData>,
+    /// Direction cosine matrices already composed, by `(from, to, simplification level)`: a
+    /// chain's dot products ask for the same pairs O(n^3) times. Cleared whenever `data`
+    /// changes hands (a clone starts empty).
+    dcm_cache: RefCell<HashMap<(usize, usize, crate::Simplification), [[Atom; 3]; 3]>>,
+}
+
+impl Clone for Frames {
+    fn clone(&self) -> Self {
+        Frames { data: self.data.clone(), dcm_cache: RefCell::default() }
+    }
 }
 
 fn identity() -> [[Atom; 3]; 3] {
@@ -115,6 +127,21 @@ impl Frames {
     /// `M` with `b_i = sum_j M[i][j] a_j` for `b` in frame `from` and `a` in frame `to`,
     /// composed through the nearest common ancestor so no needless trig products appear.
     pub fn dcm(&self, from: Frame, to: Frame) -> [[Atom; 3]; 3] {
+        let key = (from.0, to.0, crate::simplify::level());
+        if let Some(m) = self.dcm_cache.borrow().get(&key) {
+            return m.clone();
+        }
+        let m = self.compose_dcm(from, to);
+        self.dcm_cache.borrow_mut().insert(key, m.clone());
+        m
+    }
+
+    /// Forget composed matrices (after frame data changed in place).
+    pub(crate) fn invalidate(&mut self) {
+        self.dcm_cache.get_mut().clear();
+    }
+
+    fn compose_dcm(&self, from: Frame, to: Frame) -> [[Atom; 3]; 3] {
         let (pf, pt) = (self.path(from), self.path(to));
         let common = *pf.iter().find(|x| pt.contains(x)).expect("frames share the root");
         // Rotations about parallel axes (planar chains) compose into one rotation by the net
@@ -152,22 +179,31 @@ impl Frames {
 
     /// Re-express `v` entirely in `frame`.
     pub fn express(&self, v: &Vector, frame: Frame) -> Vector {
-        let mut out = [Atom::num(0), Atom::num(0), Atom::num(0)];
+        // Gather every product first and add once (an n-way merge, not repeated
+        // re-normalization of a growing sum); zero entries of the DCMs are skipped.
+        let mut terms: [Vec<Atom>; 3] = Default::default();
         for (f, c) in &v.terms {
             if *f == frame.0 {
                 for i in 0..3 {
-                    out[i] = &out[i] + &c[i];
+                    if !c[i].is_zero() {
+                        terms[i].push(c[i].clone());
+                    }
                 }
             } else {
                 let m = self.dcm(Frame(*f), frame);
                 for i in 0..3 {
+                    if c[i].is_zero() {
+                        continue;
+                    }
                     for j in 0..3 {
-                        out[j] = &out[j] + &(&c[i] * &m[i][j]);
+                        if !m[i][j].is_zero() {
+                            terms[j].push(&c[i] * &m[i][j]);
+                        }
                     }
                 }
             }
         }
-        Vector::from_components(frame, out)
+        Vector::from_components(frame, terms.map(|t| Atom::add_many(t.iter())))
     }
 
     /// `a · b`.
@@ -175,7 +211,7 @@ impl Frames {
         let Some(frame) = a.terms.first().map(|t| Frame(t.0)) else { return Atom::num(0) };
         let (x, y) = (self.express(a, frame), self.express(b, frame));
         let (cx, cy) = (x.components(frame), y.components(frame));
-        &(&(&cx[0] * &cy[0]) + &(&cx[1] * &cy[1])) + &(&cx[2] * &cy[2])
+        Atom::add_many((0..3).filter(|&i| !cx[i].is_zero() && !cy[i].is_zero()).map(|i| &cx[i] * &cy[i]).collect::<Vec<_>>().iter())
     }
 
     /// `a × b`, expressed in the frame of `a`'s first term.

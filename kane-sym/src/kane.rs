@@ -178,9 +178,11 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         Ok(out)
     };
 
-    let mut f = vec![Atom::num(0); n];
-    let mut qm = vec![vec![Atom::num(0); n]; n];
-    let mut l = vec![Atom::num(0); n];
+    // Terms of F, Q and L, summed once at the end (one n-way merge per entry instead of a
+    // re-normalization of a growing sum for every body).
+    let mut f: Vec<Vec<Atom>> = vec![vec![]; n];
+    let mut qm: Vec<Vec<Vec<Atom>>> = vec![vec![vec![]; n]; n];
+    let mut l: Vec<Vec<Atom>> = vec![vec![]; n];
 
     for load in &system.loads {
         match load {
@@ -189,14 +191,14 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
                 let v = velocity(system, &frames, *point, nf, &dt, &mut vel)?;
                 let vr = partials(&v, &ctx)?;
                 for k in 0..n {
-                    f[k] = &f[k] + &frames.dot(&vr[k], force);
+                    f[k].push(frames.dot(&vr[k], force));
                 }
             }
             Load::Torque { frame, torque } => {
                 let w = frames.ang_vel(*frame, nf).map(simplify);
                 let wr = partials(&w, &format!("the angular velocity of frame `{}`", frames.name(*frame)))?;
                 for k in 0..n {
-                    f[k] = &f[k] + &frames.dot(&wr[k], torque);
+                    f[k].push(frames.dot(&wr[k], torque));
                 }
             }
         }
@@ -213,10 +215,20 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         // Acceleration without the u' terms: a = sum_s v_s u_s' + a_rem.
         let a_rem = dt_vector(&frames, &v, nf, &dt, false)?.map(simplify);
         for r in 0..n {
+            if vr[r].is_zero() {
+                continue;
+            }
             let mvr = &vr[r] * mass;
-            l[r] = &l[r] + &frames.dot(&mvr, &a_rem);
-            for s in 0..n {
-                qm[r][s] = &qm[r][s] + &frames.dot(&mvr, &vr[s]);
+            l[r].push(frames.dot(&mvr, &a_rem));
+            // Q is symmetric: each pair once.
+            for s in r..n {
+                if !vr[s].is_zero() {
+                    let d = frames.dot(&mvr, &vr[s]);
+                    if s != r {
+                        qm[s][r].push(d.clone());
+                    }
+                    qm[r][s].push(d);
+                }
             }
         }
         if let Body::Rigid { frame, inertia, .. } = body {
@@ -225,17 +237,28 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
             let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
             let iw = dyadic_dot(&frames, inertia, &w);
             let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
+            let iwr: Vec<Vector> = wr.iter().map(|w| dyadic_dot(&frames, inertia, w)).collect();
             for r in 0..n {
-                l[r] = &l[r] + &frames.dot(&wr[r], &torque_rem);
-                for s in 0..n {
-                    qm[r][s] = &qm[r][s] + &frames.dot(&wr[r], &dyadic_dot(&frames, inertia, &wr[s]));
+                if wr[r].is_zero() {
+                    continue;
+                }
+                l[r].push(frames.dot(&wr[r], &torque_rem));
+                for s in r..n {
+                    if !wr[s].is_zero() {
+                        let d = frames.dot(&wr[r], &iwr[s]);
+                        if s != r {
+                            qm[s][r].push(d.clone());
+                        }
+                        qm[r][s].push(d);
+                    }
                 }
             }
         }
     }
-    let f: Vec<Atom> = f.iter().map(simplify).collect();
-    let qm: Vec<Vec<Atom>> = qm.iter().map(|r| r.iter().map(simplify).collect()).collect();
-    let l: Vec<Atom> = l.iter().map(simplify).collect();
+    let sum = |t: &Vec<Atom>| simplify(&Atom::add_many(t.iter()));
+    let f: Vec<Atom> = f.iter().map(sum).collect();
+    let qm: Vec<Vec<Atom>> = qm.iter().map(|r| r.iter().map(sum).collect()).collect();
+    let l: Vec<Atom> = l.iter().map(sum).collect();
 
     // Constraints in velocity form, solved for the dependent speeds: u_D = A u_I + B.
     let p = n_independent;
@@ -584,7 +607,7 @@ impl KaneEquations {
         // Without constraints Q u' = F - L holds exactly, so F^c = 0 identically (Eq. 96).
         let unconstrained = n == p;
         if !symbolic {
-            let constraint_forces: Vec<Atom> = (0..if want_fc { n } else { 0 })
+            let constraint_forces: Vec<Atom> = (0..if want_fc && !unconstrained { n } else { 0 })
                 .map(|r| {
                     let mut e = &self.l[r] - &self.f[r];
                     for s in 0..n {
@@ -594,8 +617,8 @@ impl KaneEquations {
                 })
                 .collect();
             // Factored entries share their common parts (sums of masses, lengths) in the DAG.
-            let t = self.t_matrix().iter().map(|r| r.iter().map(factored).collect()).collect();
-            let rhs = rhs.iter().map(factored).collect();
+            let t = self.t_matrix().iter().map(|r| r.iter().map(|e| e.collect_factors()).collect()).collect();
+            let rhs = rhs.iter().map(|e| e.collect_factors()).collect();
             let constraint_forces = if !want_fc {
                 vec![]
             } else if unconstrained {

@@ -112,6 +112,7 @@ impl Scene {
                 }
             }
         }
+        s.frames.invalidate();
         Ok(s)
     }
 }

@@ -10,7 +10,7 @@ use std::cell::Cell;
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
 /// How hard the derivation works on each intermediate expression.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Simplification {
     /// Common denominators, cancellation and `sin^2 + cos^2 = 1` at every stage: compact,
     /// canonical closed forms (the paper's equations come out as printed). Its cost grows
@@ -50,6 +50,12 @@ pub fn simplify(expr: &Atom) -> Atom {
 }
 
 fn full(expr: &Atom) -> Atom {
+    if !has_division(expr.as_view()) {
+        // A polynomial in coordinates, speeds, parameters and sines and cosines: expanding is
+        // canonical once cosine powers are reduced, and skips the multivariate GCDs of
+        // `together`/`cancel` (most of a long chain's derivation time).
+        return reduce_cos_powers(expr.expand().as_view()).expand();
+    }
     let t = expr.together();
     let reduced = reduce_cos_powers(t.as_view());
     reduced.expand_num().together().cancel()
@@ -62,6 +68,9 @@ pub fn is_zero(expr: &Atom) -> bool {
 }
 
 fn reduce_cos_powers(v: AtomView<'_>) -> Atom {
+    if !has_cos_power(v) {
+        return v.to_owned();
+    }
     match v {
         AtomView::Num(_) | AtomView::Var(_) => v.to_owned(),
         AtomView::Fun(f) => {
@@ -81,20 +90,38 @@ fn reduce_cos_powers(v: AtomView<'_>) -> Atom {
             }
             base.pow(reduce_cos_powers(e))
         }
-        AtomView::Mul(m) => {
-            let mut out = Atom::num(1);
-            for f in m.iter() {
-                out = out * reduce_cos_powers(f);
-            }
-            out
+        // One n-way merge, not n re-normalizations of a growing sum.
+        AtomView::Mul(m) => Atom::mul_many(m.iter().map(reduce_cos_powers).collect::<Vec<_>>().iter()),
+        AtomView::Add(a) => Atom::add_many(a.iter().map(reduce_cos_powers).collect::<Vec<_>>().iter()),
+    }
+}
+
+/// Whether `v` holds some `cos(x)^n` with `|n| >= 2` (most terms do not: leave them as built).
+fn has_cos_power(v: AtomView<'_>) -> bool {
+    match v {
+        AtomView::Num(_) | AtomView::Var(_) => false,
+        AtomView::Fun(f) => f.iter().any(has_cos_power),
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            let cos_base = matches!(b, AtomView::Fun(f) if f.get_symbol() == Symbol::COS);
+            (cos_base && small_int(e).is_none_or(|n| n.abs() >= 2)) || has_cos_power(b) || has_cos_power(e)
         }
-        AtomView::Add(a) => {
-            let mut out = Atom::num(0);
-            for t in a.iter() {
-                out = out + reduce_cos_powers(t);
-            }
-            out
+        AtomView::Mul(m) => m.iter().any(has_cos_power),
+        AtomView::Add(a) => a.iter().any(has_cos_power),
+    }
+}
+
+/// Whether `v` divides anywhere (a negative or non-integer power).
+fn has_division(v: AtomView<'_>) -> bool {
+    match v {
+        AtomView::Num(_) | AtomView::Var(_) => false,
+        AtomView::Fun(f) => f.iter().any(has_division),
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            !small_int(e).is_some_and(|n| n >= 0) || has_division(b)
         }
+        AtomView::Mul(m) => m.iter().any(has_division),
+        AtomView::Add(a) => a.iter().any(has_division),
     }
 }
 

@@ -8,7 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 5 adds, 21 muls, 0 divs, 1 cos, 1 sin (28 total)
+//   energy: 5 adds, 22 muls, 0 divs, 1 cos, 1 sin (29 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
@@ -287,7 +287,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (I*u3^2 + 2*m*a*u3*u2*cos(theta) + m*u1^2 + m*u2^2 - 2*m*a*u3*u1*sin(theta) + m*a^2*u3^2)/2`
+/// - `T = m*a*u3*u2*cos(theta) + I*u3^2/2 + m*u2^2/2 + m*u1^2/2 - m*a*u3*u1*sin(theta) + m*a^2*u3^2/2`
 /// - `V = 0`
 ///
 /// # Arguments
@@ -317,10 +317,9 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    out[0] = 0.5
-        * (I * u3 * u3 + 2.0 * m * a * u3 * u2 * ::libm::cos(theta) + m * u1 * u1
-            + m * u2 * u2 - 2.0 * m * a * u3 * u1 * ::libm::sin(theta)
-            + m * a * a * u3 * u3);
+    out[0] = m * a * u3 * u2 * ::libm::cos(theta) + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
+        + 0.5 * m * u1 * u1 - m * a * u3 * u1 * ::libm::sin(theta)
+        + 0.5 * m * a * a * u3 * u3;
     out[1] = 0.0;
     check_finite(out, "energy")
 }

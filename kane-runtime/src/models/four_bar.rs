@@ -8,7 +8,7 @@
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 28 muls, 0 divs, 1 cos, 2 sin (37 total)
+//   energy: 6 adds, 29 muls, 0 divs, 1 cos, 2 sin (38 total)
 //   linearize (Jacobians, before the elimination): 325 adds, 988 muls, 55 divs, 4 cos, 4 sin (1376 total)
 
 /// Model name.
@@ -386,7 +386,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (2*la*lb*m2*u1*u2*cos(q1 - q2) + lb^2*m2*u2^2 + la^2*m2*u1^2 + la^2*m1*u1^2)/2`
+/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u1*u2*cos(q1 - q2)`
 /// - `V = la*m2*g*sin(q1) + lb*m2*g*sin(q2) + la*m1*g*sin(q1)`
 ///
 /// # Arguments
@@ -419,9 +419,8 @@ pub fn energy(
     let m2 = p[5];
     let g = p[6];
     let k0 = ::libm::sin(q1);
-    out[0] = 0.5
-        * (2.0 * la * lb * m2 * u1 * u2 * ::libm::cos(q1 - q2) + lb * lb * m2 * u2 * u2
-            + la * la * m2 * u1 * u1 + la * la * m1 * u1 * u1);
+    out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
+        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * ::libm::cos(q1 - q2);
     out[1] = la * m2 * g * k0 + lb * m2 * g * ::libm::sin(q2) + la * m1 * g * k0;
     check_finite(out, "energy")
 }

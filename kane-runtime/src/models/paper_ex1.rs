@@ -8,7 +8,7 @@
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 2 adds, 7 muls, 0 divs (9 total)
+//   energy: 2 adds, 9 muls, 0 divs (11 total)
 
 /// Model name.
 pub const NAME: &str = "paper_ex1";
@@ -239,7 +239,7 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = -(-u3 + phi*u1)`
+/// - `residual_velocity[0] = u3 - phi*u1`
 ///
 /// # Arguments
 /// - `t`: time
@@ -259,7 +259,7 @@ pub fn residual_velocity(
     let phi = q[2];
     let u1 = u[0];
     let u3 = u[2];
-    out[0] = -(-u3 + phi * u1);
+    out[0] = u3 - phi * u1;
     check_finite(out, "residual_velocity")
 }
 
@@ -291,7 +291,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (m*u1^2 + m*u3^2 + m*u2^2)/2`
+/// - `T = m*u2^2/2 + m*u1^2/2 + m*u3^2/2`
 /// - `V = 0`
 ///
 /// # Arguments
@@ -318,7 +318,7 @@ pub fn energy(
     let u2 = u[1];
     let u3 = u[2];
     let m = p[0];
-    out[0] = 0.5 * (m * u1 * u1 + m * u3 * u3 + m * u2 * u2);
+    out[0] = 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 + 0.5 * m * u3 * u3;
     out[1] = 0.0;
     check_finite(out, "energy")
 }

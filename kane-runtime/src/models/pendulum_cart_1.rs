@@ -8,7 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 3 adds, 17 muls, 0 divs, 1 sin (21 total)
+//   energy: 3 adds, 18 muls, 0 divs, 1 sin (22 total)
 //   linearize (Jacobians, before the elimination): 16 adds, 61 muls, 10 divs, 1 cos, 1 sin (89 total)
 
 /// Model name.
@@ -250,7 +250,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (-2*m1*l1*u0*u1*sin(q1) + m1*u0^2 + m0*u0^2 + m1*l1^2*u1^2)/2`
+/// - `T = -m1*l1*u0*u1*sin(q1) + m1*l1^2*u1^2/2 + m0*u0^2/2 + m1*u0^2/2`
 /// - `V = m1*l1*g*sin(q1)`
 ///
 /// # Arguments
@@ -281,9 +281,8 @@ pub fn energy(
     let l1 = p[2];
     let g = p[3];
     let k0 = ::libm::sin(q1);
-    out[0] = 0.5
-        * (-(2.0 * m1 * l1 * u0 * u1 * k0) + m1 * u0 * u0 + m0 * u0 * u0
-            + m1 * l1 * l1 * u1 * u1);
+    out[0] = -(m1 * l1 * u0 * u1 * k0) + 0.5 * m1 * l1 * l1 * u1 * u1
+        + 0.5 * m0 * u0 * u0 + 0.5 * m1 * u0 * u0;
     out[1] = m1 * l1 * g * k0;
     check_finite(out, "energy")
 }

@@ -274,7 +274,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (m2*l1^2*u1^2 - 2*m2*l1*u0*u1*sin(q1) - 2*m1*l1*u0*u1*sin(q1) + m1*u0^2 + m0*u0^2 + m2*u0^2 - 2*m2*l2*u0*u2*sin(q2) + m1*l1^2*u1^2 + 2*m2*l1*l2*u1*u2*cos(q2)*cos(q1) + m2*l2^2*u2^2 + 2*m2*l1*l2*u1*u2*sin(q2)*sin(q1))/2`
+/// - `T = -m2*l1*u0*u1*sin(q1) - m1*l1*u0*u1*sin(q1) + m2*l1*l2*u1*u2*sin(q2)*sin(q1) - m2*l2*u0*u2*sin(q2) + m2*u0^2/2 + m2*l1^2*u1^2/2 + m2*l2^2*u2^2/2 + m1*l1^2*u1^2/2 + m0*u0^2/2 + m1*u0^2/2 + m2*l1*l2*u1*u2*cos(q2)*cos(q1)`
 /// - `V = m2*l1*g*sin(q1) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2)`
 ///
 /// # Arguments
@@ -310,12 +310,11 @@ pub fn energy(
     let g = p[5];
     let k0 = ::libm::sin(q1);
     let k1 = ::libm::sin(q2);
-    out[0] = 0.5
-        * (m2 * l1 * l1 * u1 * u1 - 2.0 * m2 * l1 * u0 * u1 * k0
-            - 2.0 * m1 * l1 * u0 * u1 * k0 + m1 * u0 * u0 + m0 * u0 * u0 + m2 * u0 * u0
-            - 2.0 * m2 * l2 * u0 * u2 * k1 + m1 * l1 * l1 * u1 * u1
-            + 2.0 * m2 * l1 * l2 * u1 * u2 * ::libm::cos(q2) * ::libm::cos(q1)
-            + m2 * l2 * l2 * u2 * u2 + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0);
+    out[0] = -(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
+        + m2 * l1 * l2 * u1 * u2 * k1 * k0 - m2 * l2 * u0 * u2 * k1 + 0.5 * m2 * u0 * u0
+        + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m2 * l2 * l2 * u2 * u2
+        + 0.5 * m1 * l1 * l1 * u1 * u1 + 0.5 * m0 * u0 * u0 + 0.5 * m1 * u0 * u0
+        + m2 * l1 * l2 * u1 * u2 * ::libm::cos(q2) * ::libm::cos(q1);
     out[1] = m2 * l1 * g * k0 + m1 * l1 * g * k0 + m2 * l2 * g * k1;
     check_finite(out, "energy")
 }

@@ -8,7 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 28 adds, 137 muls, 0 divs, 3 cos, 3 sin (171 total)
+//   energy: 28 adds, 132 muls, 0 divs, 3 cos, 3 sin (166 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_3";
@@ -158,12 +158,12 @@ pub fn linear_system(
     rhs[0] = F + m3 * l3 * u3 * u3 * k14 + m2 * l1 * u1 * u1 * k12
         + m1 * l1 * u1 * u1 * k12 + m3 * l1 * u1 * u1 * k12 + m2 * l2 * u2 * u2 * k13
         + m3 * l2 * u2 * u2 * k13;
-    rhs[1] = -(l1
-        * (m1 * g * k12 + m3 * l3 * u3 * u3 * k16 + m2 * g * k12
-            + m2 * l2 * u2 * u2 * k15 + m3 * g * k12 + m3 * l2 * u2 * u2 * k15));
-    rhs[2] = -(l2
-        * (-(m3 * l1 * u1 * u1 * k15) + m3 * l3 * u3 * u3 * k17 + m3 * g * k13
-            - m2 * l1 * u1 * u1 * k15 + m2 * g * k13));
+    rhs[1] = l1
+        * (-(m2 * l2 * u2 * u2 * k15) - m2 * g * k12 - m1 * g * k12
+            - m3 * l2 * u2 * u2 * k15 - m3 * l3 * u3 * u3 * k16 - m3 * g * k12);
+    rhs[2] = l2
+        * (m3 * l1 * u1 * u1 * k15 - m3 * l3 * u3 * u3 * k17 - m2 * g * k13
+            + m2 * l1 * u1 * u1 * k15 - m3 * g * k13);
     rhs[3] = -(m3 * l3 * (-(l2 * u2 * u2 * k17) - l1 * u1 * u1 * k16 + g * k14));
 }
 
@@ -380,7 +380,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T`: too large to print; see the code
+/// - `T = -m2*l1*u0*u1*sin(q1) - m1*l1*u0*u1*sin(q1) + m2*l1*l2*u1*u2*sin(q2)*sin(q1) + m3*l1*l2*u1*u2*sin(q2)*sin(q1) - m2*l2*u0*u2*sin(q2) + m3*l2*l3*u2*u3*sin(q2)*sin(q3) + m3*l3^2*u3^2/2 + m2*u0^2/2 - m3*l2*u0*u2*sin(q2) + m2*l1^2*u1^2/2 + m3*l1*l3*u1*u3*sin(q3)*sin(q1) + m2*l2^2*u2^2/2 + m3*l2*l3*u2*u3*cos(q3)*cos(q2) + m3*l2^2*u2^2/2 + m1*l1^2*u1^2/2 + m3*u0^2/2 + m3*l1*l2*u1*u2*cos(q2)*cos(q1) + m0*u0^2/2 + m3*l1*l3*u1*u3*cos(q3)*cos(q1) + m1*u0^2/2 - m3*l1*u0*u1*sin(q1) + m3*l1^2*u1^2/2 + m2*l1*l2*u1*u2*cos(q2)*cos(q1) - m3*l3*u0*u3*sin(q3)`
 /// - `V = m3*l1*g*sin(q1) + m2*l1*g*sin(q1) + m3*l3*g*sin(q3) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2) + m3*l2*g*sin(q2)`
 ///
 /// # Arguments
@@ -424,20 +424,18 @@ pub fn energy(
     let k3 = ::libm::cos(q1);
     let k4 = ::libm::cos(q2);
     let k5 = ::libm::cos(q3);
-    let k6 = 0.5
-        * ((2.0 * m3 * l1 * l3 * u1 * u3 * k5 * k3
-            + 2.0 * m3 * l1 * l2 * u1 * u2 * k1 * k0 + m2 * l1 * l1 * u1 * u1
-            + 2.0 * m3 * l2 * l3 * u2 * u3 * k5 * k4 + m3 * u0 * u0
-            + 2.0 * m3 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m2 * l1 * u0 * u1 * k0
-            - 2.0 * m1 * l1 * u0 * u1 * k0 + m1 * u0 * u0 + m0 * u0 * u0
-            - 2.0 * m3 * l1 * u0 * u1 * k0 + m2 * u0 * u0 + m3 * l2 * l2 * u2 * u2
-            - 2.0 * m2 * l2 * u0 * u2 * k1 + m1 * l1 * l1 * u1 * u1
-            + 2.0 * m2 * l1 * l2 * u1 * u2 * k4 * k3)
-            + (m2 * l2 * l2 * u2 * u2 + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0
-                + m3 * l1 * l1 * u1 * u1 + 2.0 * m3 * l2 * l3 * u2 * u3 * k1 * k2
-                + 2.0 * m3 * l1 * l2 * u1 * u2 * k4 * k3 - 2.0 * m3 * l2 * u0 * u2 * k1
-                + m3 * l3 * l3 * u3 * u3 - 2.0 * m3 * l3 * u0 * u3 * k2));
-    out[0] = k6;
+    out[0] = (-(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
+        + m2 * l1 * l2 * u1 * u2 * k1 * k0 + m3 * l1 * l2 * u1 * u2 * k1 * k0
+        - m2 * l2 * u0 * u2 * k1 + m3 * l2 * l3 * u2 * u3 * k1 * k2
+        + 0.5 * m3 * l3 * l3 * u3 * u3 + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k1
+        + 0.5 * m2 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k2 * k0
+        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k5 * k4
+        + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m1 * l1 * l1 * u1 * u1
+        + 0.5 * m3 * u0 * u0)
+        + (m3 * l1 * l2 * u1 * u2 * k4 * k3 + 0.5 * m0 * u0 * u0
+            + m3 * l1 * l3 * u1 * u3 * k5 * k3 + 0.5 * m1 * u0 * u0
+            - m3 * l1 * u0 * u1 * k0 + 0.5 * m3 * l1 * l1 * u1 * u1
+            + m2 * l1 * l2 * u1 * u2 * k4 * k3 - m3 * l3 * u0 * u3 * k2);
     out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k2 + m1 * l1 * g * k0
         + m2 * l2 * g * k1 + m3 * l2 * g * k1;
     check_finite(out, "energy")

@@ -8,7 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 89 adds, 473 muls, 0 divs, 5 cos, 5 sin (572 total)
+//   energy: 89 adds, 438 muls, 0 divs, 5 cos, 5 sin (537 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_5";
@@ -237,28 +237,27 @@ pub fn linear_system(
         + m4 * l3 * u3 * u3 * k34 + m4 * l1 * u1 * u1 * k32 + m4 * l2 * u2 * u2 * k33
         + m5 * l5 * u5 * u5 * k36 + m2 * l2 * u2 * u2 * k33 + m3 * l2 * u2 * u2 * k33
         + m5 * l3 * u3 * u3 * k34;
-    rhs[1] = -(l1
-        * (m5 * l5 * u5 * u5 * k40 + m5 * l4 * u4 * u4 * k39 + m1 * g * k32
-            + m5 * l2 * u2 * u2 * k37 + m3 * l3 * u3 * u3 * k38 + m5 * l3 * u3 * u3 * k38
-            + m2 * g * k32 + m4 * l4 * u4 * u4 * k39 + m2 * l2 * u2 * u2 * k37
-            + m4 * l3 * u3 * u3 * k38 + m3 * g * k32 + m4 * g * k32
-            + m3 * l2 * u2 * u2 * k37 + m4 * l2 * u2 * u2 * k37 + m5 * g * k32));
-    rhs[2] = -(l2
-        * (-(m3 * l1 * u1 * u1 * k37) + m5 * l3 * u3 * u3 * k41 + m5 * l5 * u5 * u5 * k43
-            + m3 * l3 * u3 * u3 * k41 - m5 * l1 * u1 * u1 * k37 + m3 * g * k33
-            + m5 * l4 * u4 * u4 * k42 - m4 * l1 * u1 * u1 * k37 + m5 * g * k33
-            + m4 * l3 * u3 * u3 * k41 + m4 * l4 * u4 * u4 * k42 - m2 * l1 * u1 * u1 * k37
-            + m2 * g * k33 + m4 * g * k33));
-    rhs[3] = -(l3
-        * (-(m3 * l2 * u2 * u2 * k41) - m4 * l2 * u2 * u2 * k41 + m3 * g * k34
-            - m5 * l1 * u1 * u1 * k38 + m4 * g * k34 + m5 * l5 * u5 * u5 * k45
-            - m4 * l1 * u1 * u1 * k38 - m3 * l1 * u1 * u1 * k38 + m5 * l4 * u4 * u4 * k44
-            + m5 * g * k34 + m4 * l4 * u4 * u4 * k44 - m5 * l2 * u2 * u2 * k41));
-    rhs[4] = -(l4
-        * (-(m5 * l1 * u1 * u1 * k39) - m4 * l3 * u3 * u3 * k44 - m5 * l3 * u3 * u3 * k44
-            - m4 * l1 * u1 * u1 * k39 + m4 * g * k35 + m5 * g * k35
-            + m5 * l5 * u5 * u5 * k46 - m4 * l2 * u2 * u2 * k42
-            - m5 * l2 * u2 * u2 * k42));
+    rhs[1] = l1
+        * (-(m5 * l4 * u4 * u4 * k39) - m4 * l3 * u3 * u3 * k38 - m2 * l2 * u2 * u2 * k37
+            - m2 * g * k32 - m4 * g * k32 - m4 * l2 * u2 * u2 * k37 - m1 * g * k32
+            - m3 * l2 * u2 * u2 * k37 - m5 * l3 * u3 * u3 * k38 - m5 * l2 * u2 * u2 * k37
+            - m3 * l3 * u3 * u3 * k38 - m5 * l5 * u5 * u5 * k40 - m4 * l4 * u4 * u4 * k39
+            - m3 * g * k32 - m5 * g * k32);
+    rhs[2] = l2
+        * (m3 * l1 * u1 * u1 * k37 - m3 * l3 * u3 * u3 * k41 - m2 * g * k33
+            + m4 * l1 * u1 * u1 * k37 - m5 * g * k33 - m4 * g * k33
+            + m5 * l1 * u1 * u1 * k37 - m5 * l3 * u3 * u3 * k41 - m5 * l5 * u5 * u5 * k43
+            - m4 * l3 * u3 * u3 * k41 + m2 * l1 * u1 * u1 * k37 - m5 * l4 * u4 * u4 * k42
+            - m4 * l4 * u4 * u4 * k42 - m3 * g * k33);
+    rhs[3] = l3
+        * (m5 * l2 * u2 * u2 * k41 - m4 * g * k34 + m3 * l2 * u2 * u2 * k41
+            - m4 * l4 * u4 * u4 * k44 + m4 * l1 * u1 * u1 * k38 - m5 * l5 * u5 * u5 * k45
+            + m5 * l1 * u1 * u1 * k38 + m3 * l1 * u1 * u1 * k38 - m5 * l4 * u4 * u4 * k44
+            + m4 * l2 * u2 * u2 * k41 - m3 * g * k34 - m5 * g * k34);
+    rhs[4] = l4
+        * (m5 * l2 * u2 * u2 * k42 + m4 * l3 * u3 * u3 * k44 - m5 * l5 * u5 * u5 * k46
+            + m5 * l1 * u1 * u1 * k39 - m5 * g * k35 + m4 * l2 * u2 * u2 * k42
+            + m4 * l1 * u1 * u1 * k39 - m4 * g * k35 + m5 * l3 * u3 * u3 * k44);
     rhs[5] = -(m5 * l5
         * (g * k36 - l3 * u3 * u3 * k45 - l2 * u2 * u2 * k43 - l4 * u4 * u4 * k46
             - l1 * u1 * u1 * k40));
@@ -537,57 +536,44 @@ pub fn energy(
     let k7 = ::libm::cos(q3);
     let k8 = ::libm::cos(q4);
     let k9 = ::libm::cos(q5);
-    let k10 = 0.5
-        * ((2.0 * m5 * l2 * l3 * u2 * u3 * k1 * k2 - 2.0 * m4 * l3 * u0 * u3 * k2
-            + 2.0 * m4 * l1 * l4 * u1 * u4 * k0 * k3
-            + 2.0 * m3 * l1 * l3 * u1 * u3 * k7 * k5 + m5 * u0 * u0
-            + m4 * l4 * l4 * u4 * u4 + 2.0 * m3 * l1 * l2 * u1 * u2 * k1 * k0
-            + 2.0 * m4 * l1 * l2 * u1 * u2 * k1 * k0 + m2 * l1 * l1 * u1 * u1
-            + 2.0 * m4 * l1 * l3 * u1 * u3 * k7 * k5
-            + 2.0 * m3 * l2 * l3 * u2 * u3 * k7 * k6
-            + 2.0 * m5 * l3 * l5 * u3 * u5 * k7 * k9
-            + 2.0 * m4 * l1 * l2 * u1 * u2 * k6 * k5
-            + 2.0 * m5 * l1 * l4 * u1 * u4 * k0 * k3 - 2.0 * m5 * l2 * u0 * u2 * k1
-            + m3 * u0 * u0)
-            + (-(2.0 * m5 * l4 * u0 * u4 * k3) + m5 * l4 * l4 * u4 * u4
-                + 2.0 * m3 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m2 * l1 * u0 * u1 * k0
-                - 2.0 * m1 * l1 * u0 * u1 * k0 + 2.0 * m5 * l2 * l5 * u2 * u5 * k6 * k9
-                + m1 * u0 * u0 + m5 * l1 * l1 * u1 * u1 + m0 * u0 * u0
-                - 2.0 * m3 * l1 * u0 * u1 * k0 + m2 * u0 * u0
-                - 2.0 * m5 * l3 * u0 * u3 * k2 - 2.0 * m5 * l5 * u0 * u5 * k4
-                + m3 * l2 * l2 * u2 * u2 + 2.0 * m4 * l1 * l3 * u1 * u3 * k2 * k0
-                + 2.0 * m5 * l1 * l5 * u1 * u5 * k9 * k5)
-            + (m4 * l2 * l2 * u2 * u2 + 2.0 * m5 * l4 * l5 * u4 * u5 * k9 * k8
-                + m4 * l1 * l1 * u1 * u1 - 2.0 * m2 * l2 * u0 * u2 * k1
-                - 2.0 * m4 * l4 * u0 * u4 * k3 + m1 * l1 * l1 * u1 * u1
-                + 2.0 * m4 * l2 * l3 * u2 * u3 * k7 * k6
-                + 2.0 * m2 * l1 * l2 * u1 * u2 * k6 * k5 + m5 * l3 * l3 * u3 * u3
-                + 2.0 * m5 * l1 * l4 * u1 * u4 * k8 * k5 - 2.0 * m4 * l2 * u0 * u2 * k1
-                + m2 * l2 * l2 * u2 * u2 + 2.0 * m4 * l2 * l4 * u2 * u4 * k1 * k3
-                + 2.0 * m5 * l3 * l4 * u3 * u4 * k7 * k8
-                + 2.0 * m5 * l2 * l4 * u2 * u4 * k1 * k3
-                + 2.0 * m5 * l1 * l5 * u1 * u5 * k0 * k4)
-            + (2.0 * m5 * l1 * l3 * u1 * u3 * k7 * k5
-                + 2.0 * m4 * l3 * l4 * u3 * u4 * k7 * k8
-                + 2.0 * m2 * l1 * l2 * u1 * u2 * k1 * k0
-                + 2.0 * m5 * l1 * l2 * u1 * u2 * k1 * k0 + m4 * u0 * u0
-                + m3 * l1 * l1 * u1 * u1 + 2.0 * m5 * l4 * l5 * u4 * u5 * k3 * k4
-                + 2.0 * m3 * l2 * l3 * u2 * u3 * k1 * k2
-                + 2.0 * m5 * l2 * l3 * u2 * u3 * k7 * k6 + m4 * l3 * l3 * u3 * u3
-                + 2.0 * m4 * l2 * l3 * u2 * u3 * k1 * k2 + m5 * l2 * l2 * u2 * u2
-                + 2.0 * m5 * l2 * l5 * u2 * u5 * k1 * k4
-                + 2.0 * m3 * l1 * l2 * u1 * u2 * k6 * k5
-                + 2.0 * m4 * l2 * l4 * u2 * u4 * k6 * k8
-                + 2.0 * m5 * l3 * l5 * u3 * u5 * k2 * k4)
-            + (2.0 * m5 * l3 * l4 * u3 * u4 * k2 * k3
-                + 2.0 * m4 * l3 * l4 * u3 * u4 * k2 * k3
-                + 2.0 * m5 * l2 * l4 * u2 * u4 * k6 * k8
-                + 2.0 * m5 * l1 * l2 * u1 * u2 * k6 * k5
-                + 2.0 * m5 * l1 * l3 * u1 * u3 * k2 * k0 - 2.0 * m3 * l2 * u0 * u2 * k1
-                - 2.0 * m5 * l1 * u0 * u1 * k0 + 2.0 * m4 * l1 * l4 * u1 * u4 * k8 * k5
-                + m5 * l5 * l5 * u5 * u5 + m3 * l3 * l3 * u3 * u3
-                - 2.0 * m3 * l3 * u0 * u3 * k2 - 2.0 * m4 * l1 * u0 * u1 * k0));
-    out[0] = k10;
+    out[0] = (m4 * l1 * l2 * u1 * u2 * k6 * k5 - m2 * l1 * u0 * u1 * k0
+        + m4 * l1 * l3 * u1 * u3 * k2 * k0 + 0.5 * m5 * l4 * l4 * u4 * u4
+        + m4 * l3 * l4 * u3 * u4 * k7 * k8 + m5 * l2 * l5 * u2 * u5 * k6 * k9
+        - m1 * l1 * u0 * u1 * k0 + m2 * l1 * l2 * u1 * u2 * k1 * k0
+        - m5 * l5 * u0 * u5 * k4 + m4 * l1 * l4 * u1 * u4 * k0 * k3
+        + m5 * l1 * l3 * u1 * u3 * k2 * k0 + m4 * l3 * l4 * u3 * u4 * k2 * k3
+        + m3 * l1 * l2 * u1 * u2 * k1 * k0 + m5 * l1 * l5 * u1 * u5 * k0 * k4
+        - m2 * l2 * u0 * u2 * k1 + m5 * l1 * l5 * u1 * u5 * k9 * k5)
+        + (m3 * l2 * l3 * u2 * u3 * k1 * k2 + m5 * l1 * l3 * u1 * u3 * k7 * k5
+            + 0.5 * m3 * l3 * l3 * u3 * u3 + m5 * l1 * l2 * u1 * u2 * k6 * k5
+            + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k1
+            + m5 * l1 * l4 * u1 * u4 * k0 * k3 - m4 * l1 * u0 * u1 * k0
+            + m5 * l3 * l4 * u3 * u4 * k7 * k8 + 0.5 * m5 * l3 * l3 * u3 * u3
+            + m5 * l2 * l3 * u2 * u3 * k7 * k6 + 0.5 * m5 * u0 * u0
+            + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m4 * l1 * l1 * u1 * u1
+            + m3 * l1 * l3 * u1 * u3 * k2 * k0 + 0.5 * m2 * l2 * l2 * u2 * u2)
+        + (-(m5 * l4 * u0 * u4 * k3) + 0.5 * m5 * l5 * l5 * u5 * u5
+            + m3 * l2 * l3 * u2 * u3 * k7 * k6 + 0.5 * m4 * l3 * l3 * u3 * u3
+            + m5 * l3 * l5 * u3 * u5 * k2 * k4 - m5 * l1 * u0 * u1 * k0
+            + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m5 * l2 * l2 * u2 * u2
+            + m4 * l1 * l2 * u1 * u2 * k1 * k0 + m5 * l2 * l5 * u2 * u5 * k1 * k4
+            + m4 * l1 * l3 * u1 * u3 * k7 * k5 - m5 * l3 * u0 * u3 * k2
+            + m5 * l1 * l2 * u1 * u2 * k1 * k0 + m4 * l1 * l4 * u1 * u4 * k8 * k5
+            + 0.5 * m1 * l1 * l1 * u1 * u1 + m5 * l2 * l4 * u2 * u4 * k1 * k3)
+        + (m5 * l4 * l5 * u4 * u5 * k9 * k8 + 0.5 * m3 * u0 * u0 - m4 * l3 * u0 * u3 * k2
+            + 0.5 * m5 * l1 * l1 * u1 * u1 + 0.5 * m4 * l4 * l4 * u4 * u4
+            + 0.5 * m4 * l2 * l2 * u2 * u2 - m4 * l2 * u0 * u2 * k1
+            + m3 * l1 * l2 * u1 * u2 * k6 * k5 + m5 * l2 * l3 * u2 * u3 * k1 * k2
+            + m5 * l2 * l4 * u2 * u4 * k6 * k8 + m4 * l2 * l3 * u2 * u3 * k1 * k2
+            + m4 * l2 * l4 * u2 * u4 * k6 * k8 - m4 * l4 * u0 * u4 * k3
+            + 0.5 * m0 * u0 * u0 + m3 * l1 * l3 * u1 * u3 * k7 * k5
+            + m5 * l4 * l5 * u4 * u5 * k3 * k4)
+        + (m5 * l1 * l4 * u1 * u4 * k8 * k5 + m4 * l2 * l3 * u2 * u3 * k7 * k6
+            + m5 * l3 * l4 * u3 * u4 * k2 * k3 + 0.5 * m1 * u0 * u0 + 0.5 * m4 * u0 * u0
+            - m5 * l2 * u0 * u2 * k1 - m3 * l1 * u0 * u1 * k0
+            + m4 * l2 * l4 * u2 * u4 * k1 * k3 + 0.5 * m3 * l1 * l1 * u1 * u1
+            + m2 * l1 * l2 * u1 * u2 * k6 * k5 + m5 * l3 * l5 * u3 * u5 * k7 * k9
+            - m3 * l3 * u0 * u3 * k2);
     out[1] = m5 * l3 * g * k2 + m4 * l4 * g * k3 + m5 * l4 * g * k3 + m4 * l2 * g * k1
         + m4 * l1 * g * k0 + m5 * l2 * g * k1 + m3 * l1 * g * k0 + m2 * l1 * g * k0
         + m3 * l3 * g * k2 + m1 * l1 * g * k0 + m2 * l2 * g * k1 + m4 * l3 * g * k2

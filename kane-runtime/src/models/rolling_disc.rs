@@ -8,7 +8,7 @@
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 4 muls, 0 divs, 1 cos, 1 sin (8 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 10 adds, 61 muls, 0 divs, 2 cos, 2 sin (75 total)
+//   energy: 10 adds, 57 muls, 0 divs, 2 cos, 2 sin (71 total)
 //   linearize (Jacobians, before the elimination): 247 adds, 1087 muls, 36 divs, 2 cos, 2 sin (1374 total)
 
 /// Model name.
@@ -339,8 +339,8 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = -(r*u3*cos(q1) - u4)`
-/// - `residual_velocity[1] = -(-u5 + r*u3*sin(q1))`
+/// - `residual_velocity[0] = u4 - r*u3*cos(q1)`
+/// - `residual_velocity[1] = u5 - r*u3*sin(q1)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -362,8 +362,8 @@ pub fn residual_velocity(
     let u4 = u[3];
     let u5 = u[4];
     let r = p[1];
-    out[0] = -(r * u3 * ::libm::cos(q1) - u4);
-    out[1] = -(-u5 + r * u3 * ::libm::sin(q1));
+    out[0] = u4 - r * u3 * ::libm::cos(q1);
+    out[1] = u5 - r * u3 * ::libm::sin(q1);
     check_finite(out, "residual_velocity")
 }
 
@@ -390,7 +390,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = (8*m*r*u1*u4*sin(q2)*cos(q1) + 5*m*r^2*u1^2*sin(q2)^2 + 4*m*u4^2 + 8*m*r*u2*u4*cos(q2)*sin(q1) + 8*m*r*u1*u5*sin(q2)*sin(q1) + 4*m*r^2*u1*u3*sin(q2) + m*r^2*u1^2 + 5*m*r^2*u2^2 + 4*m*u5^2 + 2*m*r^2*u3^2 - 8*m*r*u2*u5*cos(q2)*cos(q1))/8`
+/// - `T = -m*r*u2*u5*cos(q2)*cos(q1) + (5/8)*m*r^2*u2^2 + m*r*u1*u5*sin(q2)*sin(q1) + (5/8)*m*r^2*u1^2*sin(q2)^2 + m*r*u2*u4*cos(q2)*sin(q1) + m*r*u1*u4*sin(q2)*cos(q1) + m*u5^2/2 + m*u4^2/2 + m*r^2*u1*u3*sin(q2)/2 + m*r^2*u3^2/4 + m*r^2*u1^2/8`
 /// - `V = m*r*g*cos(q2)`
 ///
 /// # Arguments
@@ -427,12 +427,11 @@ pub fn energy(
     let k1 = ::libm::sin(q1);
     let k2 = ::libm::sin(q2);
     let k3 = ::libm::cos(q2);
-    out[0] = 0.125
-        * (8.0 * m * r * u1 * u4 * k2 * k0 + 5.0 * m * r * r * u1 * u1 * k2 * k2
-            + 4.0 * m * u4 * u4 + 8.0 * m * r * u2 * u4 * k3 * k1
-            + 8.0 * m * r * u1 * u5 * k2 * k1 + 4.0 * m * r * r * u1 * u3 * k2
-            + m * r * r * u1 * u1 + 5.0 * m * r * r * u2 * u2 + 4.0 * m * u5 * u5
-            + 2.0 * m * r * r * u3 * u3 - 8.0 * m * r * u2 * u5 * k3 * k0);
+    out[0] = -(m * r * u2 * u5 * k3 * k0) + 0.625 * m * r * r * u2 * u2
+        + m * r * u1 * u5 * k2 * k1 + 0.625 * m * r * r * u1 * u1 * k2 * k2
+        + m * r * u2 * u4 * k3 * k1 + m * r * u1 * u4 * k2 * k0 + 0.5 * m * u5 * u5
+        + 0.5 * m * u4 * u4 + 0.5 * m * r * r * u1 * u3 * k2 + 0.25 * m * r * r * u3 * u3
+        + 0.125 * m * r * r * u1 * u1;
     out[1] = m * r * g * k3;
     check_finite(out, "energy")
 }
