@@ -14,6 +14,17 @@ fn committed_runtime_models_are_fresh() {
     );
 }
 
+/// The benchmark-only variants (examples/benches/models) are fresh too.
+#[test]
+fn committed_bench_models_are_fresh() {
+    let dir = kane_examples::workspace_root().join(kane_sym::generate::BENCH_MODELS_DIR);
+    let changed = kane_sym::generate::refresh_bench_models(&dir).unwrap();
+    assert!(
+        changed.is_empty(),
+        "benchmark models were stale and have been rewritten: {changed:?}\nre-run the tests and commit them (or run `{REFRESH_COMMAND}`)"
+    );
+}
+
 /// Deriving the same model twice in one process, after other models, gives the same bytes.
 #[test]
 fn generation_is_deterministic_within_a_process() {

@@ -94,3 +94,16 @@ fn bad_names_are_rejected() {
     let mut s = System::new("bad_names").unwrap();
     assert_eq!(s.coordinate("2x").unwrap_err(), KaneError::BadName("2x".into()));
 }
+
+/// Asking for a closed form too large to build is an error naming the size, not an
+/// out-of-memory abort (a 6-DOF chain's fully simplified closed form exhausted 24 GiB).
+#[test]
+fn symbolic_inversion_beyond_its_limit_is_refused() {
+    let s = kane_sym::models::pendulum_cart(5).unwrap();
+    let eqs = derive(&s).unwrap();
+    let err = eqs.solve(Inversion::Symbolic).unwrap_err();
+    assert!(matches!(&err, KaneError::Unsupported(m) if m.contains("6 degrees of freedom")), "{err}");
+    // The limit itself still inverts (p = 4), and Auto still works for p = 6.
+    assert!(derive(&kane_sym::models::pendulum_cart(3).unwrap()).unwrap().solve(Inversion::Symbolic).is_ok());
+    assert!(eqs.solve(Inversion::Auto).is_ok());
+}

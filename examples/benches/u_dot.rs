@@ -1,6 +1,11 @@
-//! Nanoseconds per call of the generated `u'` for every compiled-in model, at a fixed
-//! representative state (constraints satisfied where there are any).
+//! Nanoseconds per call of the generated `u'` for every compiled-in model and every
+//! benchmark-only variant (`models/`: the remaining pendulum chains up to n = 20, the other
+//! inversion of each small model, the benchmark scenes), at a fixed representative state
+//! (constraints satisfied where there are any).
 //! `cargo bench -p kane-examples --bench u_dot`
+
+#[path = "models/mod.rs"]
+mod bench_models;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kane_runtime::Model;
@@ -25,8 +30,8 @@ fn state(model: &dyn Model) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 
 fn u_dot(c: &mut Criterion) {
     let mut g = c.benchmark_group("u_dot");
-    for model in kane_runtime::models::ALL {
-        let (q, u, p, w) = state(*model);
+    for model in every_model() {
+        let (q, u, p, w) = state(model);
         let mut out = vec![0.0; model.nu()];
         model.u_dot(0.0, &q, &u, &p, &w, &mut out).expect("the benchmark state is regular");
         g.bench_function(model.name(), |b| {
@@ -42,13 +47,40 @@ fn u_dot(c: &mut Criterion) {
     write_summary();
 }
 
+/// kane-runtime's models, then the benchmark-only variants.
+fn every_model() -> impl Iterator<Item = &'static dyn Model> {
+    kane_runtime::models::ALL.iter().chain(bench_models::ALL).copied()
+}
+
+/// The machine's scalar f64 arithmetic rate in operations per nanosecond: eight independent
+/// multiply-add chains (no dependency stalls, no FMA contraction at the default target), the
+/// best of 5 runs. The floor of a generated function is its operation count at this rate.
+fn arithmetic_rate() -> f64 {
+    let n = 20_000_000usize;
+    let (m, c) = (std::hint::black_box(1.000_000_1f64), std::hint::black_box(1e-9f64));
+    (0..5)
+        .map(|_| {
+            let mut a = std::hint::black_box([1.0f64; 8]);
+            let t = std::time::Instant::now();
+            for _ in 0..n {
+                for x in a.iter_mut() {
+                    *x = *x * m + c;
+                }
+            }
+            std::hint::black_box(a);
+            (16 * n) as f64 / (t.elapsed().as_secs_f64() * 1e9)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// A machine-readable summary of this run: ns per call of every model's `u'`, timed here with
 /// a plain loop (best of 5 batches of ~50 ms) so the file does not depend on criterion's
 /// internal layout. Written to `target/bench-summary/u_dot.json`.
 fn write_summary() {
     let mut rows = serde_json::Map::new();
-    for model in kane_runtime::models::ALL {
-        let (q, u, p, w) = state(*model);
+    let rate = arithmetic_rate();
+    for model in every_model() {
+        let (q, u, p, w) = state(model);
         let mut out = vec![0.0; model.nu()];
         let mut n = 1usize;
         loop {
@@ -70,13 +102,27 @@ fn write_summary() {
                 t.elapsed().as_secs_f64() * 1e9 / n as f64
             })
             .fold(f64::INFINITY, f64::min);
-        rows.insert(model.name().to_string(), serde_json::json!({"ns_per_call": best, "speeds": model.nu(), "independent": model.n_independent()}));
+        let ops = model.u_dot_ops();
+        let floor = ops.map(|o| o as f64 / rate);
+        rows.insert(
+            model.name().to_string(),
+            serde_json::json!({"ns_per_call": best, "speeds": model.nu(), "independent": model.n_independent(), "ops": ops, "u_dot": out,
+                "floor_ns": floor, "times_floor": floor.map(|f| best / f)}),
+        );
+        eprintln!("{:32} {:>12.1} ns {:>8} ops  {:>6.2} x floor", model.name(), best, ops.unwrap_or(0), floor.map_or(f64::NAN, |f| best / f));
     }
-    let doc = serde_json::json!({"bench": "u_dot", "unit": "ns per call, best of 5 batches", "models": rows});
+    let doc = serde_json::json!({"bench": "u_dot", "unit": "ns per call, best of 5 batches",
+        "arithmetic_rate_ops_per_ns": rate, "floor": "ops / arithmetic_rate (scalar f64 add and mul; divisions and libm calls cost more, so the floor is optimistic)",
+        "models": rows.clone()});
     let dir = kane_examples::workspace_root().join("target/bench-summary");
     std::fs::create_dir_all(&dir).expect("target is writable");
     let path = dir.join("u_dot.json");
     std::fs::write(&path, serde_json::to_string_pretty(&doc).expect("json") + "\n").expect("writes");
+    let chain = |k: &str| -> Vec<(f64, f64)> {
+        (1..=20).filter_map(|n| rows.get(&format!("pendulum_cart_{n}")).and_then(|r| r[k].as_f64()).map(|v| (n as f64, v))).collect()
+    };
+    kane_examples::plot::loglog(&dir.join("u_dot_chain.svg"), "pendulum_cart_<n>: one call of u'", "n (links)", "ns", &[("ns per call", chain("ns_per_call")), ("floor (ops at the arithmetic rate)", chain("floor_ns"))])
+        .expect("plot");
     eprintln!("summary: {}", path.display());
 }
 

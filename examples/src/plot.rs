@@ -28,3 +28,29 @@ pub fn lines(path: &Path, title: &str, t: &[f64], series: &[(&str, Vec<f64>)]) -
     Ok(())
 }
 
+
+/// A log-log plot into an SVG file at `path`: one line with markers per `(label, points)`.
+pub fn loglog(path: &Path, title: &str, x_desc: &str, y_desc: &str, series: &[(&str, Vec<(f64, f64)>)]) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let pts = || series.iter().flat_map(|(_, v)| v.iter()).filter(|p| p.0 > 0.0 && p.1 > 0.0);
+    let (xmin, xmax) = pts().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (ymin, ymax) = pts().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d((xmin * 0.8..xmax * 1.25).log_scale(), (ymin * 0.5..ymax * 2.0).log_scale())?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw()?;
+    let colors = [RED, BLUE, GREEN, MAGENTA, BLACK, CYAN];
+    for (k, (label, v)) in series.iter().enumerate() {
+        let c = colors[k % colors.len()];
+        let v: Vec<(f64, f64)> = v.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+        chart.draw_series(LineSeries::new(v.clone(), c.stroke_width(2)))?.label(*label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        chart.draw_series(v.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    root.present()?;
+    Ok(())
+}

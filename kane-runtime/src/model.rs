@@ -128,6 +128,12 @@ pub trait Model {
         false
     }
 
+    /// Floating-point operations of one [`Model::u_dot`] call as emitted (the generated
+    /// `U_DOT_OPS`), where known: benchmarks compare run time against it.
+    fn u_dot_ops(&self) -> Option<usize> {
+        None
+    }
+
     /// Kinetic and potential energy `[T, V]`.
     fn energy(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
         Err(EvalError::NotGenerated { output: "energy" })

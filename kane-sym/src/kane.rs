@@ -80,6 +80,10 @@ pub enum Inversion {
 impl Inversion {
     /// The largest number of degrees of freedom `Auto` inverts symbolically.
     pub const AUTO_MAX_DOF: usize = 3;
+    /// The largest number of degrees of freedom `Symbolic` accepts under
+    /// [`Simplification::Full`](crate::Simplification::Full): the fully substituted closed
+    /// forms of a 6-link chain (p = 6) did not fit in 24 GiB, p = 4 takes milliseconds.
+    pub const SYMBOLIC_MAX_DOF: usize = 4;
 }
 
 /// `u'`, solved.
@@ -603,6 +607,12 @@ impl KaneEquations {
             Inversion::Symbolic => true,
             Inversion::Numeric => false,
         };
+        if symbolic && !structural && p > Inversion::SYMBOLIC_MAX_DOF {
+            return Err(KaneError::Unsupported(format!(
+                "symbolic inversion of {p} degrees of freedom: fully simplified closed forms past {} grow beyond memory; use Inversion::Auto or Inversion::Numeric (or Simplification::Structural)",
+                Inversion::SYMBOLIC_MAX_DOF
+            )));
+        }
         let rhs = self.rhs();
         // Without constraints Q u' = F - L holds exactly, so F^c = 0 identically (Eq. 96).
         let unconstrained = n == p;

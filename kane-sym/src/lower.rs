@@ -68,6 +68,11 @@ impl Lowerer {
                 if f.get_nargs() != 1 {
                     return Err(KaneError::Unsupported(format!("`{}` with {} arguments", s.get_name(), f.get_nargs())));
                 }
+                if matches!(func, Func::Sin | Func::Cos) {
+                    if let Some((sin, cos)) = self.angle_sum(f.get(0))? {
+                        return Ok(if func == Func::Sin { sin } else { cos });
+                    }
+                }
                 let a = self.lower(f.get(0))?;
                 self.graph.call(func, a)
             }
@@ -111,6 +116,44 @@ impl Lowerer {
                 self.graph.add(terms)
             }
         })
+    }
+
+    /// `(sin, cos)` of a sum of two or three angles `±x_k` by the angle-addition formulas, over
+    /// the shared `sin x_k`, `cos x_k`: a chain's `cos(q_i - q_j)` for every pair costs two
+    /// products and a sum instead of a libm call each (n(n+1) calls become 2n). `None` when
+    /// `arg` is not such a sum.
+    fn angle_sum(&mut self, arg: AtomView<'_>) -> Result<Option<(NodeId, NodeId)>> {
+        let AtomView::Add(a) = arg else { return Ok(None) };
+        if !(2..=3).contains(&a.get_nargs()) {
+            return Ok(None);
+        }
+        let mut terms = Vec::new();
+        for t in a.iter() {
+            let (x, negated) = match t {
+                AtomView::Var(_) => (t, false),
+                AtomView::Mul(m) if m.get_nargs() == 2 => {
+                    let (f0, f1) = (m.iter().next().expect("two factors"), m.iter().nth(1).expect("two factors"));
+                    match (f0, f1) {
+                        (AtomView::Var(_), AtomView::Num(n)) | (AtomView::Num(n), AtomView::Var(_)) if Self::rational(n.get_coeff_view())? == Rational::new(-1, 1).expect("nonzero denominator") => {
+                            (if matches!(f0, AtomView::Var(_)) { f0 } else { f1 }, true)
+                        }
+                        _ => return Ok(None),
+                    }
+                }
+                _ => return Ok(None),
+            };
+            let xn = self.lower(x)?;
+            let (sin, cos) = (self.graph.call(Func::Sin, xn), self.graph.call(Func::Cos, xn));
+            terms.push((if negated { self.graph.neg(sin) } else { sin }, cos));
+        }
+        let mut acc = terms[0];
+        for &(s2, c2) in &terms[1..] {
+            let (s1, c1) = acc;
+            let (sc, cs, cc, ss) = (self.graph.mul([s1, c2]), self.graph.mul([c1, s2]), self.graph.mul([c1, c2]), self.graph.mul([s1, s2]));
+            let nss = self.graph.neg(ss);
+            acc = (self.graph.add([sc, cs]), self.graph.add([cc, nss]));
+        }
+        Ok(Some(acc))
     }
 
     fn all(&mut self, xs: &[Atom]) -> Result<Vec<NodeId>> {

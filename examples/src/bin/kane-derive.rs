@@ -1,6 +1,7 @@
 //! `kane-derive <model> --out <dir> --report <file>`: derive a zoo model, write its generated
 //! module to `<dir>/<model>.rs` and a JSON report (timings, operation counts) to `<file>`.
-//! `kane-derive --refresh` regenerates the models committed in kane-runtime.
+//! `kane-derive --refresh` regenerates the models committed in kane-runtime and the
+//! benchmark-only variants in `examples/benches/models`.
 //!
 //! Nothing goes to stdout: Symbolica prints its licence notice there, so machine-readable
 //! output is written to files.
@@ -22,7 +23,10 @@ fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.iter().any(|a| a == "--refresh") {
         let dir = kane_examples::workspace_root().join(kane_examples::COMMITTED_DIR);
-        for p in kane_sym::generate::refresh_runtime_models(&dir).map_err(|e| e.to_string())? {
+        let bench = kane_examples::workspace_root().join(kane_sym::generate::BENCH_MODELS_DIR);
+        let mut changed = kane_sym::generate::refresh_runtime_models(&dir).map_err(|e| e.to_string())?;
+        changed.extend(kane_sym::generate::refresh_bench_models(&bench).map_err(|e| e.to_string())?);
+        for p in changed {
             eprintln!("refreshed {}", p.display());
         }
         return Ok(());

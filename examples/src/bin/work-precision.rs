@@ -15,7 +15,6 @@
 //! `cargo run --release -p kane-examples --bin work-precision [scenario ...]`
 
 use kane_runtime::{Method, Model, Partitioned, Record, Simulation, Stabilization, models, simulate};
-use plotters::prelude::*;
 use std::time::Instant;
 
 struct Scenario {
@@ -160,23 +159,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn plot(svg: &std::path::Path, title: &str, rows: &[(String, f64, usize, f64)]) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(svg, (800, 500)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (wmin, wmax) = rows.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r.3), b.max(r.3)));
-    let emax = rows.iter().fold(1e-16f64, |m, r| m.max(r.1)).max(1.0);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d((wmin * 0.5..wmax * 2.0).log_scale(), (1e-17f64..emax * 10.0).log_scale())?;
-    chart.configure_mesh().x_desc("wall time [s]").y_desc("error").draw()?;
-    for (prefix, color) in [("rk4", RED), ("dopri5", BLUE)] {
-        let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.0.starts_with(prefix)).map(|r| (r.3, r.1)).collect();
-        chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?.label(prefix).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
-    }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
-    root.present()?;
-    Ok(())
+    let series: Vec<(&str, Vec<(f64, f64)>)> =
+        ["rk4", "dopri5"].iter().map(|prefix| (*prefix, rows.iter().filter(|r| r.0.starts_with(prefix)).map(|r| (r.3, r.1.max(1e-17))).collect())).collect();
+    kane_examples::plot::loglog(svg, title, "wall time [s]", "error", &series)
 }

@@ -587,6 +587,14 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         });
     }
     items.extend(uses_items);
+    if let Some((_, c)) = counts.iter().find(|(n, _)| n.starts_with("u_dot")) {
+        let total = lit(c.total());
+        items.extend(quote! {
+            /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+            /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+            pub const U_DOT_OPS: usize = #total;
+        });
+    }
 
     if let Some(rt) = &rt {
         items.extend(model_impl(eqs, rt, &uses));
@@ -763,6 +771,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             fn coordinates(&self) -> &'static [&'static str] { &COORDINATES }
             fn speeds(&self) -> &'static [&'static str] { &SPEEDS }
             fn n_independent(&self) -> usize { N_INDEPENDENT }
+            fn u_dot_ops(&self) -> Option<usize> { Some(U_DOT_OPS) }
             fn parameters(&self) -> &'static [&'static str] { &PARAMETERS }
             fn inputs(&self) -> &'static [&'static str] { &INPUTS }
             fn n_position_constraints(&self) -> usize { N_POSITION_CONSTRAINTS }

@@ -2,14 +2,14 @@
 // Model `four_bar`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 46 adds, 175 muls, 7 divs, 4 cos, 4 sin (236 total)
-//   constraint_forces: 31 adds, 150 muls, 4 divs, 4 cos, 4 sin (193 total)
+//   u_dot: 46 adds, 177 muls, 7 divs, 3 cos, 3 sin (236 total)
+//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 cos, 3 sin (196 total)
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 29 muls, 0 divs, 1 cos, 2 sin (38 total)
-//   linearize (Jacobians, before the elimination): 325 adds, 988 muls, 55 divs, 4 cos, 4 sin (1376 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
+//   linearize (Jacobians, before the elimination): 324 adds, 1011 muls, 55 divs, 3 cos, 3 sin (1396 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar";
@@ -132,34 +132,33 @@ pub fn u_dot(
     let k5 = ::libm::cos(q2);
     let k6 = k1 * k4 - k5 * k2;
     let k7 = -(la * (-(k2 * k3) + k1 * k0)) / (lb * k6);
-    let k8 = la * (k4 * k3 - k5 * k0) / (lc * k6);
-    let k9 = -(la * u1
+    let k8 = k4 * k3 - k5 * k0;
+    let k9 = la * k8 / (lc * k6);
+    let k10 = -(la * u1
         * (-(u2 * k1 * k4 * k2 * k0) - u1 * k4 * k2 * k2 * k3 + u3 * k5 * k0
             - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k0 - u1 * k5 * k2 * k2 * k0
             + u2 * k4 * k2 * k2 * k3 + u2 * k5 * k2 * k2 * k0 + u2 * k1 * k5 * k2 * k3
             - u1 * k1 * k5 * k2 * k3 + u1 * k1 * k4 * k2 * k0)) / (lb * k6 * k6);
-    let k10 = -(la * u1
+    let k11 = -(la * u1
         * (-(u3 * k1 * k4 * k4 * k0) + u2 * k2 * k3 + u3 * k1 * k0
             + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k0 - u3 * k1 * k5 * k4 * k3
             - u3 * k4 * k4 * k2 * k3 + u1 * k4 * k4 * k2 * k3 - u1 * k2 * k3
             - u1 * k5 * k4 * k2 * k0 + u1 * k1 * k4 * k4 * k0 + u3 * k5 * k4 * k2 * k0))
         / (lc * k6 * k6);
-    let k11 = m1 + m2;
-    let k12 = q1 - q2;
-    let k13 = ::libm::cos(k12);
-    let k14 = ::libm::sin(k12);
-    let k15 = lb * m2 * u2 * u2 * k14 + m1 * g * k3 + m2 * g * k3;
-    let k16 = -(la * u1 * u1 * k14) + g * k5;
-    let k17 = la * lb * m2 * k13 * k7;
-    let k18 = lb * lb * m2 * k7 * k7 + k17 + k17 + la * la * k11;
-    let k19 = la * lb * m2 * k13 * k7 * k10;
-    out[0] = -(la * lb * m2 * k13 * k9 + la * k15 + lb * lb * m2 * k7 * k9
-        + lb * m2 * k16 * k7) / k18;
-    out[1] = (la * lb * m2 * k13 * k7 * k9 + la * la * k11 * k9 - la * k15 * k7
-        - lb * m2 * k16 * k7 * k7) / k18;
-    out[2] = (-(lb * m2 * k8 * k16 * k7) - lb * lb * m2 * k8 * k7 * k9
-        + lb * lb * m2 * k7 * k7 * k10 - la * k8 * k15 + la * la * k11 * k10 + k19 + k19
-        - la * lb * m2 * k8 * k13 * k9) / k18;
+    let k12 = m1 + m2;
+    let k13 = k5 * k3 + k4 * k0;
+    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
+    let k15 = g * k5 + la * u1 * u1 * k8;
+    let k16 = la * lb * m2 * k13 * k7;
+    let k17 = lb * lb * m2 * k7 * k7 + la * la * k12 + k16 + k16;
+    let k18 = la * lb * m2 * k13 * k7 * k11;
+    out[0] = -(lb * m2 * k7 * k15 + la * k14 + la * lb * m2 * k13 * k10
+        + lb * lb * m2 * k7 * k10) / k17;
+    out[1] = (la * la * k12 * k10 - la * k7 * k14 - lb * m2 * k7 * k7 * k15
+        + la * lb * m2 * k13 * k7 * k10) / k17;
+    out[2] = (-(lb * lb * m2 * k9 * k7 * k10) + lb * lb * m2 * k7 * k7 * k11
+        - la * lb * m2 * k13 * k9 * k10 + la * la * k12 * k11 - lb * m2 * k9 * k7 * k15
+        - la * k9 * k14 + k18 + k18) / k17;
     check_finite(out, "u_dot")
 }
 
@@ -212,28 +211,27 @@ pub fn constraint_forces(
     let k5 = ::libm::cos(q2);
     let k6 = k1 * k4 - k5 * k2;
     let k7 = -(la * (-(k2 * k3) + k1 * k0)) / (lb * k6);
-    let k8 = -(la * u1
+    let k8 = k4 * k3 - k5 * k0;
+    let k9 = -(la * u1
         * (-(u2 * k1 * k4 * k2 * k0) - u1 * k4 * k2 * k2 * k3 + u3 * k5 * k0
             - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k0 - u1 * k5 * k2 * k2 * k0
             + u2 * k4 * k2 * k2 * k3 + u2 * k5 * k2 * k2 * k0 + u2 * k1 * k5 * k2 * k3
             - u1 * k1 * k5 * k2 * k3 + u1 * k1 * k4 * k2 * k0)) / (lb * k6 * k6);
-    let k9 = m1 + m2;
-    let k10 = q1 - q2;
-    let k11 = ::libm::cos(k10);
-    let k12 = ::libm::sin(k10);
-    let k13 = lb * m2 * u2 * u2 * k12 + m1 * g * k3 + m2 * g * k3;
-    let k14 = -(la * u1 * u1 * k12) + g * k5;
-    let k15 = la * lb * m2 * k11 * k7;
-    let k16 = lb * lb * m2 * k7 * k7 + k15 + k15 + la * la * k9;
-    out[0] = (-(la * la * lb * lb * m2 * k7 * k9 * k8)
-        + la * lb * lb * m2 * k13 * k7 * k7 + la * la * lb * m2 * k13 * k11 * k7
-        - la * lb * lb * m2 * m2 * k14 * k11 * k7 * k7
-        + la * la * lb * lb * m2 * m2 * k11 * k11 * k7 * k8
-        - la * la * lb * m2 * k14 * k7 * k9) / k16;
-    out[1] = -(-(la * lb * lb * m2 * m2 * k14 * k11 * k7)
-        + la * la * lb * lb * m2 * m2 * k11 * k11 * k8 - la * la * lb * lb * m2 * k9 * k8
-        + la * lb * lb * m2 * k13 * k7 - la * la * lb * m2 * k14 * k9
-        + la * la * lb * m2 * k13 * k11) / k16;
+    let k10 = m1 + m2;
+    let k11 = k5 * k3 + k4 * k0;
+    let k12 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
+    let k13 = g * k5 + la * u1 * u1 * k8;
+    let k14 = la * lb * m2 * k11 * k7;
+    let k15 = lb * lb * m2 * k7 * k7 + la * la * k10 + k14 + k14;
+    out[0] = (-(la * la * lb * m2 * k7 * k10 * k13)
+        - la * la * lb * lb * m2 * k7 * k10 * k9 + la * lb * lb * m2 * k7 * k7 * k12
+        + la * la * lb * lb * m2 * m2 * k11 * k11 * k7 * k9
+        + la * la * lb * m2 * k11 * k7 * k12
+        - la * lb * lb * m2 * m2 * k11 * k7 * k7 * k13) / k15;
+    out[1] = -(la * la * lb * lb * m2 * m2 * k11 * k11 * k9
+        + la * la * lb * m2 * k11 * k12 - la * la * lb * lb * m2 * k10 * k9
+        - la * la * lb * m2 * k10 * k13 - la * lb * lb * m2 * m2 * k11 * k7 * k13
+        + la * lb * lb * m2 * k7 * k12) / k15;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -386,7 +384,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u1*u2*cos(q1 - q2)`
+/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u1*u2*(cos(q2)*cos(q1) + sin(q2)*sin(q1))`
 /// - `V = la*m2*g*sin(q1) + lb*m2*g*sin(q2) + la*m1*g*sin(q1)`
 ///
 /// # Arguments
@@ -419,9 +417,11 @@ pub fn energy(
     let m2 = p[5];
     let g = p[6];
     let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * ::libm::cos(q1 - q2);
-    out[1] = la * m2 * g * k0 + lb * m2 * g * ::libm::sin(q2) + la * m1 * g * k0;
+        + 0.5 * la * la * m2 * u1 * u1
+        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0);
+    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
     check_finite(out, "energy")
 }
 
@@ -536,46 +536,46 @@ fn linearize_jacobians(
     let k12 = k8 * k0;
     let k13 = -k12;
     let k14 = k7 * k4;
-    let k15 = lc * k9;
-    let k16 = la * (k14 + k13) / k15;
-    let k17 = -(u2 * k1 * k7 * k3 * k0) - u1 * k7 * k3 * k3 * k4 + u3 * k8 * k0
+    let k15 = k14 + k13;
+    let k16 = lc * k9;
+    let k17 = la * k15 / k16;
+    let k18 = -(u2 * k1 * k7 * k3 * k0) - u1 * k7 * k3 * k3 * k4 + u3 * k8 * k0
         - u3 * k7 * k4 + u1 * k7 * k4 - u2 * k8 * k0 - u1 * k8 * k3 * k3 * k0
         + u2 * k7 * k3 * k3 * k4 + u2 * k8 * k3 * k3 * k0 + u2 * k1 * k8 * k3 * k4
         - u1 * k1 * k8 * k3 * k4 + u1 * k1 * k7 * k3 * k0;
-    let k18 = lb * k9 * k9;
-    let k19 = -(la * u1 * k17) / k18;
-    let k20 = -(u3 * k1 * k7 * k7 * k0) + u2 * k3 * k4 + u3 * k1 * k0
+    let k19 = lb * k9 * k9;
+    let k20 = -(la * u1 * k18) / k19;
+    let k21 = -(u3 * k1 * k7 * k7 * k0) + u2 * k3 * k4 + u3 * k1 * k0
         + u1 * k1 * k8 * k7 * k4 - u2 * k1 * k0 - u3 * k1 * k8 * k7 * k4
         - u3 * k7 * k7 * k3 * k4 + u1 * k7 * k7 * k3 * k4 - u1 * k3 * k4
         - u1 * k8 * k7 * k3 * k0 + u1 * k1 * k7 * k7 * k0 + u3 * k8 * k7 * k3 * k0;
-    let k21 = lc * k9 * k9;
-    let k22 = -(la * u1 * k20) / k21;
-    let k23 = m1 + m2;
-    let k24 = q1 - q2;
-    let k25 = ::libm::cos(k24);
-    let k26 = ::libm::sin(k24);
-    let k27 = lb * m2 * u2 * u2 * k26 + m1 * g * k4 + m2 * g * k4;
-    let k28 = -(la * u1 * u1 * k26) + g * k8;
-    let k29 = la * lb * m2 * k25 * k11;
-    let k30 = lb * lb * m2 * k11 * k11 + k29 + k29 + la * la * k23;
-    let k31 = -(la * lb * m2 * k25 * k19 + la * k27 + lb * lb * m2 * k11 * k19
-        + lb * m2 * k28 * k11) / k30;
-    let k32 = (la * lb * m2 * k25 * k11 * k19 + la * la * k23 * k19 - la * k27 * k11
-        - lb * m2 * k28 * k11 * k11) / k30;
-    let k33 = la * lb * m2 * k25 * k11 * k22;
-    let k34 = (-(lb * m2 * k16 * k28 * k11) - lb * lb * m2 * k16 * k11 * k19
-        + lb * lb * m2 * k11 * k11 * k22 - la * k16 * k27 + la * la * k23 * k22 + k33
-        + k33 - la * lb * m2 * k16 * k25 * k19) / k30;
-    let k35 = (-(lb * u2 * k8 * k3) + la * u1 * k1 * k0 - la * u1 * k3 * k4
+    let k22 = lc * k9 * k9;
+    let k23 = -(la * u1 * k21) / k22;
+    let k24 = m1 + m2;
+    let k25 = k8 * k4;
+    let k26 = k7 * k0;
+    let k27 = k25 + k26;
+    let k28 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k15;
+    let k29 = g * k8 + la * u1 * u1 * k15;
+    let k30 = la * lb * m2 * k27 * k11;
+    let k31 = lb * lb * m2 * k11 * k11 + la * la * k24 + k30 + k30;
+    let k32 = -(lb * m2 * k11 * k29 + la * k28 + la * lb * m2 * k27 * k20
+        + lb * lb * m2 * k11 * k20) / k31;
+    let k33 = (la * la * k24 * k20 - la * k11 * k28 - lb * m2 * k11 * k11 * k29
+        + la * lb * m2 * k27 * k11 * k20) / k31;
+    let k34 = la * lb * m2 * k27 * k11 * k23;
+    let k35 = (-(lb * lb * m2 * k17 * k11 * k20) + lb * lb * m2 * k11 * k11 * k23
+        - la * lb * m2 * k27 * k17 * k20 + la * la * k24 * k23
+        - lb * m2 * k17 * k11 * k29 - la * k17 * k28 + k34 + k34) / k31;
+    let k36 = (-(lb * u2 * k8 * k3) + la * u1 * k1 * k0 - la * u1 * k3 * k4
         + lb * u2 * k1 * k7) / k10;
-    let k36 = (lc * u3 * k1 * k7 - lc * u3 * k8 * k3 - la * u1 * k7 * k4
-        + la * u1 * k8 * k0) / k15;
-    let k37 = k1 * k4;
-    let k38 = k3 * k0;
-    let k39 = -(la * (k38 + k37)) / k10;
-    let k40 = k8 * k4;
-    let k41 = k7 * k0;
-    let k42 = la * (-k41 - k40) / k15;
+    let k37 = (lc * u3 * k1 * k7 - lc * u3 * k8 * k3 - la * u1 * k7 * k4
+        + la * u1 * k8 * k0) / k16;
+    let k38 = k1 * k4;
+    let k39 = k3 * k0;
+    let k40 = -(la * (k39 + k38)) / k10;
+    let k41 = -k26 - k25;
+    let k42 = la * k41 / k16;
     let k43 = u1 * k1 * k7 * k3 * k4;
     let k44 = -(u1 * k8 * k3 * k3 * k4);
     let k45 = u1 * k7 * k3 * k3 * k0;
@@ -590,7 +590,7 @@ fn linearize_jacobians(
     let k54 = u3 * k7 * k0;
     let k55 = -(la * u1
         * (k52 + k45 + k46 + k53 - u1 * k7 * k0 + k44 + k54 + k43 + k49 + k50
-            - u2 * k8 * k4 + k48)) / k18;
+            - u2 * k8 * k4 + k48)) / k19;
     let k56 = u1 * k8 * k7 * k3 * k4;
     let k57 = -k56;
     let k58 = u1 * k1 * k7 * k7 * k4;
@@ -605,117 +605,116 @@ fn linearize_jacobians(
     let k67 = u3 * k7 * k7 * k3 * k0;
     let k68 = -(la * u1
         * (k61 + k66 - k63 + k60 + k65 + k67 + k64 + k58 - k62 + k57 + u1 * k3 * k0
-            + u3 * k1 * k4)) / k21;
-    let k69 = -(m2 * g * k0) + lb * m2 * u2 * u2 * k25 - m1 * g * k0;
-    let k70 = la * lb * m2 * k26 * k11;
-    let k71 = -k70;
-    let k72 = la * lb * m2 * k39 * k25;
-    let k73 = lb * lb * m2 * k39 * k11;
-    let k74 = k73 + k73 + k71 + k71 + k72 + k72;
-    let k75 = la * lb * m2 * k26 * k19;
-    let k76 = la * lb * m2 * k26 * k11 * k19;
-    let k77 = lb * m2 * k28 * k39 * k11;
-    let k78 = la * lb * m2 * k26 * k11 * k22;
-    let k79 = -k78;
-    let k80 = la * lb * m2 * k39 * k25 * k22;
-    let k81 = la * lb * m2 * k68 * k25 * k11;
-    let k82 = la * lb * m2 * k26 * k16 * k19;
-    let k83 = lb * lb * m2 * k39 * k11 * k22;
-    let k84 = -(k74 * k34) + k81 + k81 + k83 + k83 + k80 + k80
-        - (-(la * lb * m2 * u1 * u1 * k16 * k25 * k11) + lb * m2 * k28 * k42 * k11
-            + lb * m2 * k16 * k28 * k39)
-        - (-k82 + la * lb * m2 * k42 * k25 * k19 + la * lb * m2 * k16 * k25 * k55)
-        - (lb * lb * m2 * k42 * k11 * k19 + lb * lb * m2 * k16 * k39 * k19
-            + lb * lb * m2 * k16 * k11 * k55) + k79 + k79
-        + lb * lb * m2 * k68 * k11 * k11 + la * la * k68 * k23
-        - (la * k27 * k42 + la * k16 * k69);
-    let k85 = la * u1 * k1 * k4;
-    let k86 = la * u1 * k3 * k0;
-    let k87 = la * u1 * k8 * k4;
-    let k88 = la * u1 * k7 * k0;
-    let k89 = k1 * k8;
-    let k90 = k7 * k3;
-    let k91 = k89 + k90;
-    let k92 = -(lb * k91 * k11) / k10;
-    let k93 = (la * (k40 + k41) - lc * k91 * k16) / k15;
-    let k94 = lb * k9 * k91;
-    let k95 = (-(la * u1
+            + u3 * k1 * k4)) / k22;
+    let k69 = -(lb * m2 * u2 * u2 * k41) - m2 * g * k0 - m1 * g * k0;
+    let k70 = la * lb * m2 * k11 * k15;
+    let k71 = la * lb * m2 * k27 * k40;
+    let k72 = lb * lb * m2 * k40 * k11;
+    let k73 = k71 + k71 + k72 + k72 + k70 + k70;
+    let k74 = lb * m2 * k40 * k11 * k29;
+    let k75 = la * lb * m2 * k11 * k23 * k15;
+    let k76 = la * lb * m2 * k27 * k40 * k23;
+    let k77 = la * lb * m2 * k68 * k27 * k11;
+    let k78 = lb * lb * m2 * k40 * k11 * k23;
+    let k79 = k76 + k76
+        - (la * lb * m2 * k27 * k42 * k20 + la * lb * m2 * k27 * k17 * k55
+            + la * lb * m2 * k17 * k20 * k15) + k78 + k78 - k73 * k35 + k77 + k77 + k75
+        + k75
+        - (lb * m2 * k17 * k40 * k29 + la * lb * m2 * u1 * u1 * k41 * k17 * k11
+            + lb * m2 * k42 * k11 * k29)
+        - (lb * lb * m2 * k42 * k11 * k20 + lb * lb * m2 * k17 * k40 * k20
+            + lb * lb * m2 * k17 * k11 * k55) - (la * k42 * k28 + la * k17 * k69)
+        + lb * lb * m2 * k68 * k11 * k11 + la * la * k68 * k24;
+    let k80 = la * u1 * k1 * k4;
+    let k81 = la * u1 * k3 * k0;
+    let k82 = la * u1 * k8 * k4;
+    let k83 = la * u1 * k7 * k0;
+    let k84 = k1 * k8;
+    let k85 = k7 * k3;
+    let k86 = k84 + k85;
+    let k87 = -(lb * k86 * k11) / k10;
+    let k88 = (la * k27 - lc * k86 * k17) / k16;
+    let k89 = lb * k9 * k86;
+    let k90 = (-(la * u1
         * (k52 + k45 + k46 - k53 - k54 + u2 * k7 * k0 + u1 * k8 * k4 + k44 + k43 + k49
-            + k50 + k48)) - (k94 + k94) * k19) / k18;
-    let k96 = lc * k9 * k91;
-    let k97 = -(la * u1
+            + k50 + k48)) - (k89 + k89) * k20) / k19;
+    let k91 = lc * k9 * k86;
+    let k92 = -(la * u1
         * (u1 * k1 * k8 * k8 * k4 - k58 + k56 + k56 - (k61 + u1 * k8 * k8 * k3 * k0)
             - (u3 * k1 * k8 * k8 * k4 + k65) + k59 + k59 - k67 - (k64 + k64)
-            - (k66 + k66) + u3 * k8 * k8 * k3 * k0)) - k22 * (k96 + k96);
-    let k98 = k97 / k21;
-    let k99 = -(g * k7) + la * u1 * u1 * k25;
-    let k100 = la * lb * m2 * k25 * k92;
-    let k101 = lb * lb * m2 * k11 * k92;
-    let k102 = k100 + k100 + k101 + k101 + k70 + k70;
-    let k103 = lb * m2 * k28 * k11 * k92;
-    let k104 = la * lb * m2 * k25 * k22 * k92;
-    let k105 = la * lb * m2 * k25 * k98 * k11;
-    let k106 = lb * lb * m2 * k11 * k22 * k92;
-    let k107 = k78 + k78
-        - (lb * lb * m2 * k16 * k19 * k92 + lb * lb * m2 * k16 * k11 * k95
-            + lb * lb * m2 * k11 * k93 * k19) + k104 + k104
-        - (lb * m2 * k28 * k11 * k93 + lb * m2 * k16 * k11 * k99
-            + lb * m2 * k16 * k28 * k92) + k106 + k106 + k105 + k105
-        - (la * lb * m2 * k25 * k93 * k19 + k82 + la * lb * m2 * k16 * k25 * k95)
-        - k102 * k34 + lb * lb * m2 * k98 * k11 * k11 + la * la * k98 * k23
-        - (-(la * lb * m2 * u2 * u2 * k16 * k25) + la * k27 * k93);
-    let k108 = lb * u2 * k1 * k8;
-    let k109 = lb * u2 * k7 * k3;
-    let k110 = lc * u3 * k1 * k8;
-    let k111 = lc * u3 * k7 * k3;
-    let k112 = -k90 - k89;
-    let k113 = (-(la * (-k37 - k38)) - lb * k11 * k112) / k10;
-    let k114 = -(lc * k16 * k112) / k15;
-    let k115 = lb * k9 * k112;
-    let k116 = -(la * u1
+            - (k66 + k66) + u3 * k8 * k8 * k3 * k0)) - k23 * (k91 + k91);
+    let k93 = k92 / k22;
+    let k94 = k12 - k14;
+    let k95 = la * u1 * u1 * k27 - g * k7;
+    let k96 = la * lb * m2 * k11 * k94;
+    let k97 = la * lb * m2 * k27 * k87;
+    let k98 = lb * lb * m2 * k11 * k87;
+    let k99 = k97 + k97 + k96 + k96 + k98 + k98;
+    let k100 = lb * m2 * k11 * k29 * k87;
+    let k101 = la * lb * m2 * k11 * k23 * k94;
+    let k102 = la * lb * m2 * k27 * k23 * k87;
+    let k103 = la * lb * m2 * k27 * k93 * k11;
+    let k104 = lb * lb * m2 * k11 * k23 * k87;
+    let k105 = -(lb * lb * m2 * k17 * k20 * k87 + lb * lb * m2 * k17 * k11 * k90
+        + lb * lb * m2 * k11 * k88 * k20) + k104 + k104
+        - (lb * m2 * k11 * k88 * k29 + lb * m2 * k17 * k29 * k87
+            + lb * m2 * k17 * k95 * k11) + lb * lb * m2 * k93 * k11 * k11 + k101 + k101
+        + k103 + k103 + la * la * k93 * k24 - k35 * k99
+        - (la * lb * m2 * k17 * k20 * k94 + la * lb * m2 * k27 * k17 * k90
+            + la * lb * m2 * k27 * k88 * k20) + k102 + k102
+        - (la * k88 * k28 - la * lb * m2 * u2 * u2 * k27 * k17);
+    let k106 = lb * u2 * k1 * k8;
+    let k107 = lb * u2 * k7 * k3;
+    let k108 = lc * u3 * k1 * k8;
+    let k109 = lc * u3 * k7 * k3;
+    let k110 = -k85 - k84;
+    let k111 = (-(la * (-k38 - k39)) - lb * k11 * k110) / k10;
+    let k112 = -(lc * k17 * k110) / k16;
+    let k113 = lb * k9 * k110;
+    let k114 = -(la * u1
         * (-(k44 + u1 * k1 * k1 * k8 * k4) + u2 * k1 * k1 * k8 * k4 + k47 + k47
             - (u2 * k1 * k1 * k7 * k0 + k50) + u1 * k1 * k1 * k7 * k0 - k45 - (k46 + k46)
-            + k51 + k51 - (k43 + k43) - k49)) - k19 * (k115 + k115);
-    let k117 = k116 / k18;
-    let k118 = lc * k9 * k112;
-    let k119 = (-((k118 + k118) * k22)
+            + k51 + k51 - (k43 + k43) - k49)) - k20 * (k113 + k113);
+    let k115 = k114 / k19;
+    let k116 = lc * k9 * k110;
+    let k117 = (-((k116 + k116) * k23)
         - la * u1
             * (k62 + k61 - u1 * k1 * k4 + k66 + k60 + k65 + k67 + k64 - u3 * k3 * k0
-                + k58 + k57 + k63)) / k21;
-    let k120 = la * lb * m2 * k25 * k113;
-    let k121 = lb * lb * m2 * k11 * k113;
-    let k122 = k120 + k120 + k121 + k121;
-    let k123 = lb * m2 * k28 * k11 * k113;
-    let k124 = la * lb * m2 * k25 * k113 * k22;
-    let k125 = la * lb * m2 * k119 * k25 * k11;
-    let k126 = lb * lb * m2 * k11 * k113 * k22;
-    let k127 = (lb * lb * m2 * k119 * k11 * k11
-        - (lb * m2 * k28 * k114 * k11 + lb * m2 * k16 * k28 * k113) + k125 + k125
-        - (lb * lb * m2 * k16 * k19 * k113 + lb * lb * m2 * k16 * k117 * k11
-            + lb * lb * m2 * k114 * k11 * k19) + la * la * k119 * k23
-        - (la * lb * m2 * k114 * k25 * k19 + la * lb * m2 * k16 * k117 * k25) + k124
-        + k124 - k122 * k34 - la * k27 * k114 + k126 + k126) / k30;
-    let k128 = k1 * k7 * k3 * k0;
-    let k129 = k8 * k3 * k3 * k0;
-    let k130 = k7 * k3 * k3 * k4;
-    let k131 = k1 * k8 * k3 * k4;
-    let k132 = -(la * u1 * (k128 + k14 - k130 - k131 - k129) + la * k17) / k18;
-    let k133 = k8 * k7 * k3 * k0;
-    let k134 = k1 * k7 * k7 * k0;
-    let k135 = k1 * k8 * k7 * k4;
-    let k136 = k7 * k7 * k3 * k4;
-    let k137 = -(la * u1 * (k6 + k135 + k134 - k133 + k136) + la * k20) / k21;
-    let k138 = la * u1 * k26;
-    let k139 = k138 + k138;
-    let k140 = la * lb * m2 * k25 * k11 * k137;
-    let k141 = -(la * u1 * (k129 + k13 - k128 + k130 + k131)) / k18;
-    let k142 = -(la * u1 * (-k2 + k5)) / k21;
-    let k143 = lb * m2 * u2 * k26;
-    let k144 = k143 + k143;
-    let k145 = la * lb * m2 * k142 * k25 * k11;
-    let k146 = -(la * u1 * (k12 - k14)) / k18;
-    let k147 = -(la * u1 * (k133 + k2 - k134 - k135 - k136)) / k21;
-    let k148 = la * lb * m2 * k147 * k25 * k11;
+                + k58 + k57 + k63)) / k22;
+    let k118 = la * lb * m2 * k27 * k111;
+    let k119 = lb * lb * m2 * k11 * k111;
+    let k120 = k118 + k118 + k119 + k119;
+    let k121 = lb * m2 * k11 * k111 * k29;
+    let k122 = la * lb * m2 * k27 * k111 * k23;
+    let k123 = la * lb * m2 * k27 * k117 * k11;
+    let k124 = lb * lb * m2 * k11 * k111 * k23;
+    let k125 = (lb * lb * m2 * k117 * k11 * k11 + k123 + k123 - la * k112 * k28
+        - (lb * m2 * k17 * k111 * k29 + lb * m2 * k112 * k11 * k29)
+        - (lb * lb * m2 * k17 * k20 * k111 + lb * lb * m2 * k17 * k115 * k11
+            + lb * lb * m2 * k112 * k11 * k20) + la * la * k117 * k24 - k120 * k35
+        - (la * lb * m2 * k27 * k112 * k20 + la * lb * m2 * k27 * k17 * k115) + k122
+        + k122 + k124 + k124) / k31;
+    let k126 = k1 * k7 * k3 * k0;
+    let k127 = k8 * k3 * k3 * k0;
+    let k128 = k7 * k3 * k3 * k4;
+    let k129 = k1 * k8 * k3 * k4;
+    let k130 = -(la * u1 * (k126 + k14 - k128 - k129 - k127) + la * k18) / k19;
+    let k131 = k8 * k7 * k3 * k0;
+    let k132 = k1 * k7 * k7 * k0;
+    let k133 = k1 * k8 * k7 * k4;
+    let k134 = k7 * k7 * k3 * k4;
+    let k135 = -(la * u1 * (k6 + k133 + k132 - k131 + k134) + la * k21) / k22;
+    let k136 = la * u1 * k15;
+    let k137 = k136 + k136;
+    let k138 = la * lb * m2 * k27 * k11 * k135;
+    let k139 = -(la * u1 * (k127 + k13 - k126 + k128 + k129)) / k19;
+    let k140 = -(la * u1 * (-k2 + k5)) / k22;
+    let k141 = lb * m2 * u2 * k15;
+    let k142 = k141 + k141;
+    let k143 = la * lb * m2 * k140 * k27 * k11;
+    let k144 = -(la * u1 * k94) / k19;
+    let k145 = -(la * u1 * (k131 + k2 - k132 - k133 - k134)) / k22;
+    let k146 = la * lb * m2 * k145 * k27 * k11;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -734,64 +733,64 @@ fn linearize_jacobians(
     out[15] = 0.0;
     out[16] = 0.0;
     out[17] = 1.0;
-    out[18] = (-(lb * lb * m2 * k39 * k19 - la * lb * m2 * u1 * u1 * k25 * k11 - k75
-        + la * lb * m2 * k25 * k55 + la * k69 + lb * m2 * k28 * k39
-        + lb * lb * m2 * k11 * k55) - k31 * k74) / k30;
-    out[19] = (-(lb * lb * m2 * k11 * k95 - la * lb * m2 * u2 * u2 * k25 + k75
-        + lb * m2 * k11 * k99 + lb * m2 * k28 * k92 + la * lb * m2 * k25 * k95
-        + lb * lb * m2 * k19 * k92) - k31 * k102) / k30;
-    out[20] = (-(k31 * k122)
-        - (lb * m2 * k28 * k113 + la * lb * m2 * k117 * k25 + lb * lb * m2 * k117 * k11
-            + lb * lb * m2 * k19 * k113)) / k30;
-    out[21] = -(la * lb * m2 * k132 * k25 + lb * lb * m2 * k132 * k11
-        - lb * m2 * k139 * k11) / k30;
-    out[22] = -(la * k144 + la * lb * m2 * k141 * k25 + lb * lb * m2 * k141 * k11) / k30;
-    out[23] = -(lb * lb * m2 * k146 * k11 + la * lb * m2 * k146 * k25) / k30;
-    out[24] = (la * lb * m2 * k39 * k25 * k19 - k76 + la * lb * m2 * k25 * k11 * k55
-        - (la * k11 * k69 + la * k39 * k27) + la * la * k23 * k55 - k74 * k32
-        - (-(la * lb * m2 * u1 * u1 * k25 * k11 * k11) + k77 + k77)) / k30;
-    out[25] = (-(k103 + k103 + lb * m2 * k11 * k11 * k99) - k102 * k32
-        + la * lb * m2 * k25 * k11 * k95 + k76 + la * la * k23 * k95
-        + la * lb * m2 * k25 * k19 * k92
-        - (-(la * lb * m2 * u2 * u2 * k25 * k11) + la * k27 * k92)) / k30;
-    out[26] = (-(k32 * k122) - (k123 + k123) + la * la * k117 * k23
-        + la * lb * m2 * k117 * k25 * k11 + la * lb * m2 * k25 * k19 * k113
-        - la * k27 * k113) / k30;
-    out[27] = (la * lb * m2 * k132 * k25 * k11 + lb * m2 * k139 * k11 * k11
-        + la * la * k132 * k23) / k30;
-    out[28] = (la * lb * m2 * k141 * k25 * k11 - la * k144 * k11 + la * la * k141 * k23)
-        / k30;
-    out[29] = (la * la * k146 * k23 + la * lb * m2 * k146 * k25 * k11) / k30;
-    out[30] = k84 / k30;
-    out[31] = k107 / k30;
-    out[32] = k127;
-    out[33] = (-(la * lb * m2 * k132 * k16 * k25) - lb * lb * m2 * k132 * k16 * k11
-        + k140 + k140 + la * la * k23 * k137 + lb * lb * m2 * k11 * k11 * k137
-        + lb * m2 * k139 * k16 * k11) / k30;
-    out[34] = (-(lb * lb * m2 * k141 * k16 * k11) - la * lb * m2 * k141 * k16 * k25
-        + lb * lb * m2 * k142 * k11 * k11 - la * k144 * k16 + la * la * k142 * k23 + k145
-        + k145) / k30;
-    out[35] = (-(la * lb * m2 * k146 * k16 * k25) + k148 + k148
-        + lb * lb * m2 * k147 * k11 * k11 + la * la * k147 * k23
-        - lb * lb * m2 * k146 * k16 * k11) / k30;
+    out[18] = (-(k73 * k32)
+        - (la * lb * m2 * k27 * k55 + lb * lb * m2 * k40 * k20 + la * k69
+            + la * lb * m2 * u1 * u1 * k41 * k11 + la * lb * m2 * k20 * k15
+            + lb * m2 * k40 * k29 + lb * lb * m2 * k11 * k55)) / k31;
+    out[19] = (-(lb * lb * m2 * k11 * k90 - la * lb * m2 * u2 * u2 * k27
+        + lb * m2 * k95 * k11 + lb * m2 * k29 * k87 + la * lb * m2 * k27 * k90
+        + lb * lb * m2 * k20 * k87 + la * lb * m2 * k20 * k94) - k32 * k99) / k31;
+    out[20] = (-(k120 * k32)
+        - (la * lb * m2 * k27 * k115 + lb * lb * m2 * k115 * k11 + lb * m2 * k111 * k29
+            + lb * lb * m2 * k20 * k111)) / k31;
+    out[21] = -(lb * m2 * k11 * k137 + la * lb * m2 * k130 * k27
+        + lb * lb * m2 * k130 * k11) / k31;
+    out[22] = -(lb * lb * m2 * k139 * k11 + la * lb * m2 * k139 * k27 - la * k142) / k31;
+    out[23] = -(lb * lb * m2 * k144 * k11 + la * lb * m2 * k144 * k27) / k31;
+    out[24] = (la * lb * m2 * k27 * k40 * k20
+        - (la * lb * m2 * u1 * u1 * k41 * k11 * k11 + k74 + k74) - k73 * k33
+        + la * la * k24 * k55 + la * lb * m2 * k11 * k20 * k15
+        + la * lb * m2 * k27 * k11 * k55 - (la * k40 * k28 + la * k11 * k69)) / k31;
+    out[25] = (la * lb * m2 * k11 * k20 * k94 + la * lb * m2 * k27 * k11 * k90
+        - (la * k28 * k87 - la * lb * m2 * u2 * u2 * k27 * k11)
+        - (k100 + k100 + lb * m2 * k95 * k11 * k11) + la * la * k24 * k90 - k99 * k33
+        + la * lb * m2 * k27 * k20 * k87) / k31;
+    out[26] = (la * lb * m2 * k27 * k115 * k11 + la * la * k115 * k24 - la * k28 * k111
+        - (k121 + k121) + la * lb * m2 * k27 * k20 * k111 - k120 * k33) / k31;
+    out[27] = (-(lb * m2 * k11 * k11 * k137) + la * lb * m2 * k130 * k27 * k11
+        + la * la * k130 * k24) / k31;
+    out[28] = (la * la * k139 * k24 + la * lb * m2 * k139 * k27 * k11 + la * k11 * k142)
+        / k31;
+    out[29] = (la * la * k144 * k24 + la * lb * m2 * k144 * k27 * k11) / k31;
+    out[30] = k79 / k31;
+    out[31] = k105 / k31;
+    out[32] = k125;
+    out[33] = (-(la * lb * m2 * k130 * k27 * k17) - lb * lb * m2 * k130 * k17 * k11
+        + k138 + k138 + la * la * k24 * k135 + lb * lb * m2 * k11 * k11 * k135
+        - lb * m2 * k17 * k11 * k137) / k31;
+    out[34] = (-(lb * lb * m2 * k139 * k17 * k11) - la * lb * m2 * k139 * k27 * k17
+        + lb * lb * m2 * k140 * k11 * k11 + k143 + k143 + la * la * k140 * k24
+        + la * k17 * k142) / k31;
+    out[35] = (lb * lb * m2 * k145 * k11 * k11 - la * lb * m2 * k144 * k27 * k17
+        + la * la * k145 * k24 + k146 + k146 - lb * lb * m2 * k144 * k17 * k11) / k31;
     out[36] = -(la * k0);
     out[37] = -(lb * k7);
     out[38] = lc * k3;
     out[39] = la * k4;
     out[40] = lb * k8;
     out[41] = -(lc * k1);
-    out[42] = (k85 + k86) / k10;
-    out[43] = (k108 - lb * k35 * k91 + k109) / k10;
-    out[44] = (-(lb * k35 * k112) - k86 - k109 - k108 - k85) / k10;
+    out[42] = (k80 + k81) / k10;
+    out[43] = (k106 - lb * k36 * k86 + k107) / k10;
+    out[44] = (-(lb * k36 * k110) - k81 - k107 - k106 - k80) / k10;
     out[45] = (la * k1 * k0 - la * k3 * k4) / k10;
     out[46] = (-(lb * k8 * k3) + lb * k1 * k7) / k10;
     out[47] = 0.0;
-    out[48] = (k87 + k88) / k15;
-    out[49] = (-k87 - lc * k36 * k91 + k111 - k88 + k110) / k15;
-    out[50] = (-k110 - lc * k36 * k112 - k111) / k15;
-    out[51] = (-(la * k7 * k4) + la * k8 * k0) / k15;
+    out[48] = (k82 + k83) / k16;
+    out[49] = (-k82 - lc * k37 * k86 + k109 - k83 + k108) / k16;
+    out[50] = (-k108 - lc * k37 * k110 - k109) / k16;
+    out[51] = (-(la * k7 * k4) + la * k8 * k0) / k16;
     out[52] = 0.0;
-    out[53] = (lc * k1 * k7 - lc * k8 * k3) / k15;
+    out[53] = (lc * k1 * k7 - lc * k8 * k3) / k16;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -814,7 +813,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 1376 operations before the elimination.
+/// The Jacobian body costs 1396 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -961,6 +960,10 @@ pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 236;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -977,6 +980,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

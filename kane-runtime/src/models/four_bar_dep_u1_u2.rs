@@ -2,13 +2,13 @@
 // Model `four_bar_dep_u1_u2`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 48 adds, 204 muls, 7 divs, 4 cos, 4 sin (267 total)
-//   constraint_forces: 47 adds, 251 muls, 6 divs, 4 cos, 4 sin (312 total)
+//   u_dot: 49 adds, 206 muls, 7 divs, 3 cos, 3 sin (268 total)
+//   constraint_forces: 48 adds, 253 muls, 6 divs, 3 cos, 3 sin (313 total)
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 29 muls, 0 divs, 1 cos, 2 sin (38 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u2";
@@ -125,42 +125,43 @@ pub fn u_dot(
     let g = p[6];
     let k0 = ::libm::sin(q1);
     let k1 = ::libm::cos(q2);
-    let k2 = ::libm::sin(q2);
-    let k3 = ::libm::cos(q1);
-    let k4 = k1 * k0 - k2 * k3;
-    let k5 = ::libm::cos(q3);
-    let k6 = ::libm::sin(q3);
-    let k7 = lc * (-(k5 * k2) + k1 * k6) / (la * k4);
-    let k8 = lc * (-(k6 * k3) + k5 * k0) / (lb * k4);
-    let k9 = -(lc * u3
-        * (-(u3 * k1 * k2 * k6 * k0) + u2 * k5 * k0 + u1 * k6 * k3
-            - u1 * k5 * k1 * k2 * k3 - u1 * k5 * k2 * k2 * k0 + u3 * k2 * k2 * k6 * k3
-            - u1 * k2 * k2 * k6 * k3 + u3 * k5 * k2 * k2 * k0 - u2 * k6 * k3
-            - u3 * k5 * k0 + u1 * k1 * k2 * k6 * k0 + u3 * k5 * k1 * k2 * k3))
-        / (la * k4 * k4);
-    let k10 = -(lc * u3
-        * (-(u3 * k2 * k6 * k0 * k3) + u1 * k5 * k2 + u3 * k5 * k2 * k0 * k0
-            - u3 * k5 * k2 + u3 * k5 * k1 * k0 * k3 + u2 * k2 * k6 * k0 * k3
-            + u3 * k1 * k6 * k0 * k0 + u2 * k1 * k6 - u2 * k1 * k6 * k0 * k0
-            - u2 * k5 * k1 * k0 * k3 - u2 * k5 * k2 * k0 * k0 - u1 * k1 * k6))
-        / (lb * k4 * k4);
-    let k11 = m1 + m2;
-    let k12 = q1 - q2;
-    let k13 = ::libm::cos(k12);
-    let k14 = ::libm::sin(k12);
-    let k15 = lb * m2 * u2 * u2 * k14 + m1 * g * k3 + m2 * g * k3;
-    let k16 = -(la * u1 * u1 * k14) + g * k1;
-    let k17 = la * lb * m2 * k8 * k7 * k13;
-    let k18 = lb * lb * m2 * k8 * k8 + la * la * k7 * k7 * k11 + k17 + k17;
-    out[0] = -(la * lb * m2 * k8 * k13 * k9 + la * lb * m2 * k10 * k7 * k13
-        + la * la * k7 * k11 * k9 + la * k15 * k7 + lb * m2 * k8 * k16
-        + lb * lb * m2 * k10 * k8) / k18;
-    out[1] = -(la * k15 * k7 * k7 + la * lb * m2 * k10 * k7 * k7 * k13
-        + lb * lb * m2 * k10 * k8 * k7 - la * lb * m2 * k8 * k7 * k13 * k9
-        + lb * m2 * k8 * k16 * k7 - lb * lb * m2 * k8 * k8 * k9) / k18;
-    out[2] = (la * la * k10 * k7 * k7 * k11 - la * la * k8 * k7 * k11 * k9
-        - lb * m2 * k8 * k8 * k16 - la * k8 * k15 * k7
-        + la * lb * m2 * k10 * k8 * k7 * k13 - la * lb * m2 * k8 * k8 * k13 * k9) / k18;
+    let k2 = k1 * k0;
+    let k3 = ::libm::sin(q2);
+    let k4 = ::libm::cos(q1);
+    let k5 = k3 * k4;
+    let k6 = k2 - k5;
+    let k7 = ::libm::cos(q3);
+    let k8 = ::libm::sin(q3);
+    let k9 = lc * (-(k7 * k3) + k1 * k8) / (la * k6);
+    let k10 = lc * (-(k8 * k4) + k7 * k0) / (lb * k6);
+    let k11 = -(lc * u3
+        * (-(u3 * k1 * k3 * k8 * k0) + u2 * k7 * k0 + u1 * k8 * k4
+            - u1 * k7 * k1 * k3 * k4 - u1 * k7 * k3 * k3 * k0 + u3 * k3 * k3 * k8 * k4
+            - u1 * k3 * k3 * k8 * k4 + u3 * k7 * k3 * k3 * k0 - u2 * k8 * k4
+            - u3 * k7 * k0 + u1 * k1 * k3 * k8 * k0 + u3 * k7 * k1 * k3 * k4))
+        / (la * k6 * k6);
+    let k12 = -(lc * u3
+        * (-(u3 * k3 * k8 * k0 * k4) + u1 * k7 * k3 + u3 * k7 * k3 * k0 * k0
+            - u3 * k7 * k3 + u3 * k7 * k1 * k0 * k4 + u2 * k3 * k8 * k0 * k4
+            + u3 * k1 * k8 * k0 * k0 + u2 * k1 * k8 - u2 * k1 * k8 * k0 * k0
+            - u2 * k7 * k1 * k0 * k4 - u2 * k7 * k3 * k0 * k0 - u1 * k1 * k8))
+        / (lb * k6 * k6);
+    let k13 = m1 + m2;
+    let k14 = k5 - k2;
+    let k15 = k1 * k4 + k3 * k0;
+    let k16 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k14;
+    let k17 = g * k1 + la * u1 * u1 * k14;
+    let k18 = la * lb * m2 * k10 * k15 * k9;
+    let k19 = lb * lb * m2 * k10 * k10 + la * la * k9 * k9 * k13 + k18 + k18;
+    out[0] = -(la * lb * m2 * k12 * k15 * k9 + la * k9 * k16 + la * la * k9 * k13 * k11
+        + lb * m2 * k10 * k17 + lb * lb * m2 * k12 * k10
+        + la * lb * m2 * k10 * k15 * k11) / k19;
+    out[1] = -(-(la * lb * m2 * k10 * k15 * k9 * k11) + lb * lb * m2 * k12 * k10 * k9
+        + lb * m2 * k10 * k9 * k17 + la * k9 * k9 * k16 - lb * lb * m2 * k10 * k10 * k11
+        + la * lb * m2 * k12 * k15 * k9 * k9) / k19;
+    out[2] = (la * la * k12 * k9 * k9 * k13 - la * lb * m2 * k10 * k10 * k15 * k11
+        - la * la * k10 * k9 * k13 * k11 + la * lb * m2 * k12 * k10 * k15 * k9
+        - la * k10 * k9 * k16 - lb * m2 * k10 * k10 * k17) / k19;
     check_finite(out, "u_dot")
 }
 
@@ -208,49 +209,50 @@ pub fn constraint_forces(
     let g = p[6];
     let k0 = ::libm::sin(q1);
     let k1 = ::libm::cos(q2);
-    let k2 = ::libm::sin(q2);
-    let k3 = ::libm::cos(q1);
-    let k4 = k1 * k0 - k2 * k3;
-    let k5 = ::libm::cos(q3);
-    let k6 = ::libm::sin(q3);
-    let k7 = lc * (-(k5 * k2) + k1 * k6) / (la * k4);
-    let k8 = lc * (-(k6 * k3) + k5 * k0) / (lb * k4);
-    let k9 = -(lc * u3
-        * (-(u3 * k1 * k2 * k6 * k0) + u2 * k5 * k0 + u1 * k6 * k3
-            - u1 * k5 * k1 * k2 * k3 - u1 * k5 * k2 * k2 * k0 + u3 * k2 * k2 * k6 * k3
-            - u1 * k2 * k2 * k6 * k3 + u3 * k5 * k2 * k2 * k0 - u2 * k6 * k3
-            - u3 * k5 * k0 + u1 * k1 * k2 * k6 * k0 + u3 * k5 * k1 * k2 * k3))
-        / (la * k4 * k4);
-    let k10 = -(lc * u3
-        * (-(u3 * k2 * k6 * k0 * k3) + u1 * k5 * k2 + u3 * k5 * k2 * k0 * k0
-            - u3 * k5 * k2 + u3 * k5 * k1 * k0 * k3 + u2 * k2 * k6 * k0 * k3
-            + u3 * k1 * k6 * k0 * k0 + u2 * k1 * k6 - u2 * k1 * k6 * k0 * k0
-            - u2 * k5 * k1 * k0 * k3 - u2 * k5 * k2 * k0 * k0 - u1 * k1 * k6))
-        / (lb * k4 * k4);
-    let k11 = m1 + m2;
-    let k12 = q1 - q2;
-    let k13 = ::libm::cos(k12);
-    let k14 = ::libm::sin(k12);
-    let k15 = lb * m2 * u2 * u2 * k14 + m1 * g * k3 + m2 * g * k3;
-    let k16 = -(la * u1 * u1 * k14) + g * k1;
-    let k17 = la * lb * m2 * k8 * k7 * k13;
-    let k18 = lb * lb * m2 * k8 * k8 + la * la * k7 * k7 * k11 + k17 + k17;
+    let k2 = k1 * k0;
+    let k3 = ::libm::sin(q2);
+    let k4 = ::libm::cos(q1);
+    let k5 = k3 * k4;
+    let k6 = k2 - k5;
+    let k7 = ::libm::cos(q3);
+    let k8 = ::libm::sin(q3);
+    let k9 = lc * (-(k7 * k3) + k1 * k8) / (la * k6);
+    let k10 = lc * (-(k8 * k4) + k7 * k0) / (lb * k6);
+    let k11 = -(lc * u3
+        * (-(u3 * k1 * k3 * k8 * k0) + u2 * k7 * k0 + u1 * k8 * k4
+            - u1 * k7 * k1 * k3 * k4 - u1 * k7 * k3 * k3 * k0 + u3 * k3 * k3 * k8 * k4
+            - u1 * k3 * k3 * k8 * k4 + u3 * k7 * k3 * k3 * k0 - u2 * k8 * k4
+            - u3 * k7 * k0 + u1 * k1 * k3 * k8 * k0 + u3 * k7 * k1 * k3 * k4))
+        / (la * k6 * k6);
+    let k12 = -(lc * u3
+        * (-(u3 * k3 * k8 * k0 * k4) + u1 * k7 * k3 + u3 * k7 * k3 * k0 * k0
+            - u3 * k7 * k3 + u3 * k7 * k1 * k0 * k4 + u2 * k3 * k8 * k0 * k4
+            + u3 * k1 * k8 * k0 * k0 + u2 * k1 * k8 - u2 * k1 * k8 * k0 * k0
+            - u2 * k7 * k1 * k0 * k4 - u2 * k7 * k3 * k0 * k0 - u1 * k1 * k8))
+        / (lb * k6 * k6);
+    let k13 = m1 + m2;
+    let k14 = k5 - k2;
+    let k15 = k1 * k4 + k3 * k0;
+    let k16 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k14;
+    let k17 = g * k1 + la * u1 * u1 * k14;
+    let k18 = la * lb * m2 * k10 * k15 * k9;
+    let k19 = lb * lb * m2 * k10 * k10 + la * la * k9 * k9 * k13 + k18 + k18;
     out[0] = 0.0;
-    out[1] = (la * la * lb * m2 * k8 * k15 * k7 * k13 + la * lb * lb * m2 * k8 * k8 * k15
-        - la * la * lb * m2 * k8 * k16 * k7 * k11
-        + la * la * lb * lb * m2 * m2 * k10 * k8 * k7 * k13 * k13
-        - la * lb * lb * m2 * m2 * k8 * k8 * k16 * k13
-        - la * la * lb * lb * m2 * m2 * k8 * k8 * k13 * k13 * k9
-        + la * la * lb * lb * m2 * k8 * k8 * k11 * k9
-        - la * la * lb * lb * m2 * k10 * k8 * k7 * k11) / k18;
-    out[2] = -(-(la * lb * lb * m2 * m2 * k8 * k16 * k7 * k13)
-        + la * lb * lb * m2 * k8 * k15 * k7
-        - la * la * lb * lb * m2 * m2 * k8 * k7 * k13 * k13 * k9
-        - la * la * lb * m2 * k16 * k7 * k7 * k11
-        + la * la * lb * lb * m2 * m2 * k10 * k7 * k7 * k13 * k13
-        + la * la * lb * m2 * k15 * k7 * k7 * k13
-        - la * la * lb * lb * m2 * k10 * k7 * k7 * k11
-        + la * la * lb * lb * m2 * k8 * k7 * k11 * k9) / k18;
+    out[1] = (la * la * lb * lb * m2 * m2 * k12 * k10 * k15 * k15 * k9
+        - la * la * lb * m2 * k10 * k9 * k13 * k17
+        + la * la * lb * m2 * k10 * k15 * k9 * k16
+        - la * la * lb * lb * m2 * m2 * k10 * k10 * k15 * k15 * k11
+        - la * lb * lb * m2 * m2 * k10 * k10 * k15 * k17
+        + la * lb * lb * m2 * k10 * k10 * k16
+        + la * la * lb * lb * m2 * k10 * k10 * k13 * k11
+        - la * la * lb * lb * m2 * k12 * k10 * k9 * k13) / k19;
+    out[2] = -(-(la * lb * lb * m2 * m2 * k10 * k15 * k9 * k17)
+        - la * la * lb * lb * m2 * m2 * k10 * k15 * k15 * k9 * k11
+        + la * la * lb * lb * m2 * m2 * k12 * k15 * k15 * k9 * k9
+        + la * lb * lb * m2 * k10 * k9 * k16 + la * la * lb * m2 * k15 * k9 * k9 * k16
+        - la * la * lb * lb * m2 * k12 * k9 * k9 * k13
+        + la * la * lb * lb * m2 * k10 * k9 * k13 * k11
+        - la * la * lb * m2 * k9 * k9 * k13 * k17) / k19;
     check_finite(out, "constraint_forces")
 }
 
@@ -402,7 +404,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u1*u2*cos(q1 - q2)`
+/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u1*u2*(cos(q2)*cos(q1) + sin(q2)*sin(q1))`
 /// - `V = la*m2*g*sin(q1) + lb*m2*g*sin(q2) + la*m1*g*sin(q1)`
 ///
 /// # Arguments
@@ -435,9 +437,11 @@ pub fn energy(
     let m2 = p[5];
     let g = p[6];
     let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * ::libm::cos(q1 - q2);
-    out[1] = la * m2 * g * k0 + lb * m2 * g * ::libm::sin(q2) + la * m1 * g * k0;
+        + 0.5 * la * la * m2 * u1 * u1
+        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0);
+    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
     check_finite(out, "energy")
 }
 
@@ -489,6 +493,10 @@ pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 268;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -505,6 +513,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -2,13 +2,13 @@
 // Model `four_bar_dep_u1_u3`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 46 adds, 175 muls, 7 divs, 4 cos, 4 sin (236 total)
-//   constraint_forces: 31 adds, 150 muls, 4 divs, 4 cos, 4 sin (193 total)
+//   u_dot: 47 adds, 177 muls, 7 divs, 3 cos, 3 sin (237 total)
+//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 cos, 3 sin (196 total)
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 29 muls, 0 divs, 1 cos, 2 sin (38 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u3";
@@ -131,33 +131,34 @@ pub fn u_dot(
     let k5 = ::libm::sin(q2);
     let k6 = ::libm::cos(q2);
     let k7 = -(lb * (k1 * k5 - k6 * k2)) / (la * k4);
-    let k8 = lb * (k6 * k0 - k5 * k3) / (lc * k4);
-    let k9 = lb * u2
+    let k8 = k6 * k0;
+    let k9 = k5 * k3;
+    let k10 = lb * (k8 - k9) / (lc * k4);
+    let k11 = lb * u2
         * (-(u2 * k1 * k5 * k2 * k0) - u1 * k5 * k2 * k2 * k3 + u3 * k6 * k0
             - u3 * k5 * k3 + u1 * k5 * k3 - u2 * k6 * k0 - u1 * k6 * k2 * k2 * k0
             + u2 * k5 * k2 * k2 * k3 + u2 * k6 * k2 * k2 * k0 + u2 * k1 * k6 * k2 * k3
             - u1 * k1 * k6 * k2 * k3 + u1 * k1 * k5 * k2 * k0) / (la * k4 * k4);
-    let k10 = -(lb * u2
+    let k12 = -(lb * u2
         * (u2 * k1 * k5 * k0 * k0 - u1 * k1 * k5 - u3 * k1 * k5 * k0 * k0 + u3 * k1 * k5
             - u3 * k1 * k6 * k0 * k3 - u2 * k6 * k2 + u2 * k6 * k2 * k0 * k0
             - u2 * k5 * k2 * k0 * k3 + u2 * k1 * k6 * k0 * k3 + u1 * k6 * k2
             - u3 * k6 * k2 * k0 * k0 + u3 * k5 * k2 * k0 * k3)) / (lc * k4 * k4);
-    let k11 = q1 - q2;
-    let k12 = ::libm::cos(k11);
-    let k13 = m1 + m2;
-    let k14 = ::libm::sin(k11);
-    let k15 = -(la * u1 * u1 * k14) + g * k6;
-    let k16 = lb * m2 * u2 * u2 * k14 + m1 * g * k3 + m2 * g * k3;
-    let k17 = la * lb * m2 * k12 * k7;
-    let k18 = lb * lb * m2 + k17 + k17 + la * la * k13 * k7 * k7;
-    let k19 = la * lb * m2 * k12 * k7 * k10;
-    out[0] = -(la * lb * m2 * k9 * k12 + la * k16 * k7 + lb * m2 * k15
-        + la * la * k9 * k13 * k7) / k18;
-    out[1] = (-(la * k16 * k7 * k7) + lb * lb * m2 * k9 + la * lb * m2 * k9 * k12 * k7
-        - lb * m2 * k15 * k7) / k18;
-    out[2] = (-(lb * m2 * k15 * k8) - la * lb * m2 * k9 * k12 * k8 - la * k16 * k8 * k7
-        + lb * lb * m2 * k10 + k19 + k19 - la * la * k9 * k8 * k13 * k7
-        + la * la * k13 * k7 * k7 * k10) / k18;
+    let k13 = k9 - k8;
+    let k14 = k6 * k3 + k5 * k0;
+    let k15 = m1 + m2;
+    let k16 = g * k6 + la * u1 * u1 * k13;
+    let k17 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k13;
+    let k18 = la * lb * m2 * k14 * k7;
+    let k19 = lb * lb * m2 + la * la * k15 * k7 * k7 + k18 + k18;
+    let k20 = la * lb * m2 * k14 * k7 * k12;
+    out[0] = -(lb * m2 * k16 + la * la * k11 * k15 * k7 + la * k17 * k7
+        + la * lb * m2 * k11 * k14) / k19;
+    out[1] = (-(lb * m2 * k16 * k7) + la * lb * m2 * k11 * k14 * k7 + lb * lb * m2 * k11
+        - la * k17 * k7 * k7) / k19;
+    out[2] = (-(lb * m2 * k10 * k16) + lb * lb * m2 * k12 - la * k10 * k17 * k7
+        - la * la * k11 * k10 * k15 * k7 + la * la * k15 * k7 * k7 * k12 + k20 + k20
+        - la * lb * m2 * k11 * k14 * k10) / k19;
     check_finite(out, "u_dot")
 }
 
@@ -215,22 +216,22 @@ pub fn constraint_forces(
             - u3 * k5 * k3 + u1 * k5 * k3 - u2 * k6 * k0 - u1 * k6 * k2 * k2 * k0
             + u2 * k5 * k2 * k2 * k3 + u2 * k6 * k2 * k2 * k0 + u2 * k1 * k6 * k2 * k3
             - u1 * k1 * k6 * k2 * k3 + u1 * k1 * k5 * k2 * k0) / (la * k4 * k4);
-    let k9 = q1 - q2;
-    let k10 = ::libm::cos(k9);
+    let k9 = k5 * k3 - k6 * k0;
+    let k10 = k6 * k3 + k5 * k0;
     let k11 = m1 + m2;
-    let k12 = ::libm::sin(k9);
-    let k13 = -(la * u1 * u1 * k12) + g * k6;
-    let k14 = lb * m2 * u2 * u2 * k12 + m1 * g * k3 + m2 * g * k3;
-    let k15 = la * lb * m2 * k10 * k7;
-    let k16 = lb * lb * m2 + k15 + k15 + la * la * k11 * k7 * k7;
+    let k12 = g * k6 + la * u1 * u1 * k9;
+    let k13 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k9;
+    let k14 = la * lb * m2 * k10 * k7;
+    let k15 = lb * lb * m2 + la * la * k11 * k7 * k7 + k14 + k14;
     out[0] = (la * la * lb * lb * m2 * m2 * k8 * k10 * k10 * k7
-        - la * la * lb * m2 * k14 * k10 * k7 * k7
-        + la * lb * lb * m2 * m2 * k13 * k10 * k7
-        + la * la * lb * m2 * k13 * k11 * k7 * k7
-        - la * la * lb * lb * m2 * k8 * k11 * k7 - la * lb * lb * m2 * k14 * k7) / k16;
-    out[1] = -(-(la * lb * lb * m2 * k14) + la * la * lb * lb * m2 * m2 * k8 * k10 * k10
-        - la * la * lb * lb * m2 * k8 * k11 + la * la * lb * m2 * k13 * k11 * k7
-        + la * lb * lb * m2 * m2 * k13 * k10 - la * la * lb * m2 * k14 * k10 * k7) / k16;
+        - la * la * lb * lb * m2 * k8 * k11 * k7 - la * lb * lb * m2 * k13 * k7
+        + la * la * lb * m2 * k11 * k12 * k7 * k7
+        + la * lb * lb * m2 * m2 * k10 * k12 * k7
+        - la * la * lb * m2 * k10 * k13 * k7 * k7) / k15;
+    out[1] = -(la * lb * lb * m2 * m2 * k10 * k12 - la * la * lb * m2 * k10 * k13 * k7
+        - la * lb * lb * m2 * k13 + la * la * lb * m2 * k11 * k12 * k7
+        - la * la * lb * lb * m2 * k8 * k11
+        + la * la * lb * lb * m2 * m2 * k8 * k10 * k10) / k15;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -383,7 +384,7 @@ pub fn position_jacobian(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la^2*m2*u1^2/2 + la*lb*m2*u2*u1*cos(q1 - q2)`
+/// - `T = lb^2*m2*u2^2/2 + la^2*m1*u1^2/2 + la*lb*m2*u2*u1*(cos(q2)*cos(q1) + sin(q2)*sin(q1)) + la^2*m2*u1^2/2`
 /// - `V = la*m2*g*sin(q1) + lb*m2*g*sin(q2) + la*m1*g*sin(q1)`
 ///
 /// # Arguments
@@ -416,9 +417,11 @@ pub fn energy(
     let m2 = p[5];
     let g = p[6];
     let k0 = ::libm::sin(q1);
+    let k1 = ::libm::sin(q2);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u2 * u1 * ::libm::cos(q1 - q2);
-    out[1] = la * m2 * g * k0 + lb * m2 * g * ::libm::sin(q2) + la * m1 * g * k0;
+        + la * lb * m2 * u2 * u1 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0)
+        + 0.5 * la * la * m2 * u1 * u1;
+    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
     check_finite(out, "energy")
 }
 
@@ -470,6 +473,10 @@ pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 237;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -486,6 +493,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -588,6 +588,10 @@ pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [2, 3, 5];
 /// Indices of the inputs [`position_jacobian`] reads.
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 34;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -604,6 +608,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_10`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 860 adds, 2211 muls, 66 divs, 55 cos, 55 sin (3247 total)
+//   u_dot (incl. LDL^T solve): 905 adds, 2391 muls, 66 divs, 10 cos, 10 sin (3382 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -218,510 +218,457 @@ pub fn linear_system(
     let g = p[21];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k1 = -(l1 * k0 * ::libm::sin(q1));
-    let k2 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k3 = -(l2 * ::libm::sin(q2) * k2);
-    let k4 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k5 = -(l3 * k4 * ::libm::sin(q3));
-    let k6 = m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k7 = -(l4 * ::libm::sin(q4) * k6);
-    let k8 = m5 + m6 + m7 + m8 + m9 + m10;
-    let k9 = -(l5 * k8 * ::libm::sin(q5));
-    let k10 = m6 + m7 + m8 + m9 + m10;
-    let k11 = -(l6 * ::libm::sin(q6) * k10);
-    let k12 = m7 + m8 + m9 + m10;
-    let k13 = -(l7 * ::libm::sin(q7) * k12);
-    let k14 = m8 + m9 + m10;
-    let k15 = -(l8 * k14 * ::libm::sin(q8));
-    let k16 = m9 + m10;
-    let k17 = -(l9 * k16 * ::libm::sin(q9));
-    let k18 = -(m10 * l10 * ::libm::sin(q10));
-    let k19 = q1 - q2;
-    let k20 = l1 * l2 * ::libm::cos(k19) * k2;
-    let k21 = -q3;
-    let k22 = q1 + k21;
-    let k23 = l1 * l3 * k4 * ::libm::cos(k22);
-    let k24 = -q4;
-    let k25 = q1 + k24;
-    let k26 = l1 * l4 * ::libm::cos(k25) * k6;
-    let k27 = -q5;
-    let k28 = q1 + k27;
-    let k29 = l1 * l5 * k8 * ::libm::cos(k28);
-    let k30 = -q6;
-    let k31 = q1 + k30;
-    let k32 = l1 * l6 * ::libm::cos(k31) * k10;
-    let k33 = -q7;
-    let k34 = q1 + k33;
-    let k35 = l1 * l7 * ::libm::cos(k34) * k12;
-    let k36 = -q8;
-    let k37 = q1 + k36;
-    let k38 = l1 * l8 * k14 * ::libm::cos(k37);
-    let k39 = -q9;
-    let k40 = q1 + k39;
-    let k41 = l1 * l9 * ::libm::cos(k40) * k16;
-    let k42 = -q10;
-    let k43 = q1 + k42;
-    let k44 = m10 * l1 * l10 * ::libm::cos(k43);
-    let k45 = q2 + k21;
-    let k46 = l2 * l3 * k4 * ::libm::cos(k45);
-    let k47 = q2 + k24;
-    let k48 = l2 * l4 * ::libm::cos(k47) * k6;
-    let k49 = q2 + k27;
-    let k50 = l2 * l5 * k8 * ::libm::cos(k49);
-    let k51 = q2 + k30;
-    let k52 = l2 * l6 * ::libm::cos(k51) * k10;
-    let k53 = q2 + k33;
-    let k54 = l2 * l7 * k12 * ::libm::cos(k53);
-    let k55 = q2 + k36;
-    let k56 = l2 * l8 * ::libm::cos(k55) * k14;
-    let k57 = q2 + k39;
-    let k58 = l2 * l9 * k16 * ::libm::cos(k57);
-    let k59 = q2 + k42;
-    let k60 = m10 * l2 * l10 * ::libm::cos(k59);
-    let k61 = q3 + k24;
-    let k62 = l3 * l4 * ::libm::cos(k61) * k6;
-    let k63 = q3 + k27;
-    let k64 = l3 * l5 * ::libm::cos(k63) * k8;
-    let k65 = q3 + k30;
-    let k66 = l3 * l6 * ::libm::cos(k65) * k10;
-    let k67 = q3 + k33;
-    let k68 = l3 * l7 * k12 * ::libm::cos(k67);
-    let k69 = q3 + k36;
-    let k70 = l3 * l8 * k14 * ::libm::cos(k69);
-    let k71 = q3 + k39;
-    let k72 = l3 * l9 * ::libm::cos(k71) * k16;
-    let k73 = q3 + k42;
-    let k74 = m10 * l3 * l10 * ::libm::cos(k73);
-    let k75 = q4 + k27;
-    let k76 = l4 * l5 * k8 * ::libm::cos(k75);
-    let k77 = q4 + k30;
-    let k78 = l4 * l6 * ::libm::cos(k77) * k10;
-    let k79 = q4 + k33;
-    let k80 = l4 * l7 * k12 * ::libm::cos(k79);
-    let k81 = q4 + k36;
-    let k82 = l4 * l8 * ::libm::cos(k81) * k14;
-    let k83 = q4 + k39;
-    let k84 = l4 * l9 * ::libm::cos(k83) * k16;
-    let k85 = q4 + k42;
-    let k86 = m10 * l4 * l10 * ::libm::cos(k85);
-    let k87 = q5 + k30;
-    let k88 = l5 * l6 * ::libm::cos(k87) * k10;
-    let k89 = q5 + k33;
-    let k90 = l5 * l7 * ::libm::cos(k89) * k12;
-    let k91 = q5 + k36;
-    let k92 = l5 * l8 * k14 * ::libm::cos(k91);
-    let k93 = q5 + k39;
-    let k94 = l5 * l9 * k16 * ::libm::cos(k93);
-    let k95 = q5 + k42;
-    let k96 = m10 * l5 * l10 * ::libm::cos(k95);
-    let k97 = q6 + k33;
-    let k98 = l6 * l7 * k12 * ::libm::cos(k97);
-    let k99 = q6 + k36;
-    let k100 = l6 * l8 * k14 * ::libm::cos(k99);
-    let k101 = q6 + k39;
-    let k102 = l6 * l9 * ::libm::cos(k101) * k16;
-    let k103 = q6 + k42;
-    let k104 = m10 * l6 * l10 * ::libm::cos(k103);
-    let k105 = q7 + k36;
-    let k106 = l7 * l8 * ::libm::cos(k105) * k14;
-    let k107 = q7 + k39;
-    let k108 = l7 * l9 * ::libm::cos(k107) * k16;
-    let k109 = q7 + k42;
-    let k110 = m10 * l7 * l10 * ::libm::cos(k109);
-    let k111 = q8 + k39;
-    let k112 = l8 * l9 * k16 * ::libm::cos(k111);
-    let k113 = q8 + k42;
-    let k114 = m10 * l8 * l10 * ::libm::cos(k113);
-    let k115 = q9 + k42;
-    let k116 = m10 * l9 * l10 * ::libm::cos(k115);
-    let k117 = ::libm::cos(q1);
-    let k118 = ::libm::cos(q2);
-    let k119 = ::libm::cos(q3);
-    let k120 = ::libm::cos(q4);
-    let k121 = ::libm::cos(q5);
-    let k122 = ::libm::cos(q6);
-    let k123 = ::libm::cos(q7);
-    let k124 = ::libm::cos(q8);
-    let k125 = ::libm::cos(q9);
-    let k126 = ::libm::cos(q10);
-    let k127 = ::libm::sin(k19);
-    let k128 = ::libm::sin(k22);
-    let k129 = ::libm::sin(k25);
-    let k130 = ::libm::sin(k28);
-    let k131 = ::libm::sin(k31);
-    let k132 = ::libm::sin(k34);
-    let k133 = ::libm::sin(k37);
-    let k134 = ::libm::sin(k40);
-    let k135 = ::libm::sin(k43);
-    let k136 = ::libm::sin(k45);
-    let k137 = ::libm::sin(k47);
-    let k138 = ::libm::sin(k49);
-    let k139 = ::libm::sin(k51);
-    let k140 = ::libm::sin(k53);
-    let k141 = ::libm::sin(k55);
-    let k142 = ::libm::sin(k57);
-    let k143 = ::libm::sin(k59);
-    let k144 = ::libm::sin(k61);
-    let k145 = ::libm::sin(k63);
-    let k146 = ::libm::sin(k65);
-    let k147 = ::libm::sin(k67);
-    let k148 = ::libm::sin(k69);
-    let k149 = ::libm::sin(k71);
-    let k150 = ::libm::sin(k73);
-    let k151 = ::libm::sin(k75);
-    let k152 = ::libm::sin(k77);
-    let k153 = ::libm::sin(k79);
-    let k154 = ::libm::sin(k81);
-    let k155 = ::libm::sin(k83);
-    let k156 = ::libm::sin(k85);
-    let k157 = ::libm::sin(k87);
-    let k158 = ::libm::sin(k89);
-    let k159 = ::libm::sin(k91);
-    let k160 = ::libm::sin(k93);
-    let k161 = ::libm::sin(k95);
-    let k162 = ::libm::sin(k97);
-    let k163 = ::libm::sin(k99);
-    let k164 = ::libm::sin(k101);
-    let k165 = ::libm::sin(k103);
-    let k166 = ::libm::sin(k105);
-    let k167 = ::libm::sin(k107);
-    let k168 = ::libm::sin(k109);
-    let k169 = ::libm::sin(k111);
-    let k170 = ::libm::sin(k113);
-    let k171 = ::libm::sin(k115);
+    let k1 = ::libm::sin(q1);
+    let k2 = -(l1 * k0 * k1);
+    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k4 = ::libm::sin(q2);
+    let k5 = -(l2 * k4 * k3);
+    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k7 = ::libm::sin(q3);
+    let k8 = -(l3 * k6 * k7);
+    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k10 = ::libm::sin(q4);
+    let k11 = -(l4 * k10 * k9);
+    let k12 = m5 + m6 + m7 + m8 + m9 + m10;
+    let k13 = ::libm::sin(q5);
+    let k14 = -(l5 * k12 * k13);
+    let k15 = m6 + m7 + m8 + m9 + m10;
+    let k16 = ::libm::sin(q6);
+    let k17 = -(l6 * k16 * k15);
+    let k18 = m7 + m8 + m9 + m10;
+    let k19 = ::libm::sin(q7);
+    let k20 = -(l7 * k19 * k18);
+    let k21 = m8 + m9 + m10;
+    let k22 = ::libm::sin(q8);
+    let k23 = -(l8 * k21 * k22);
+    let k24 = m9 + m10;
+    let k25 = ::libm::sin(q9);
+    let k26 = -(l9 * k24 * k25);
+    let k27 = ::libm::sin(q10);
+    let k28 = -(m10 * l10 * k27);
+    let k29 = ::libm::cos(q1);
+    let k30 = ::libm::cos(q2);
+    let k31 = k4 * k29 - k30 * k1;
+    let k32 = l1 * l2 * (k30 * k29 + k4 * k1) * k3;
+    let k33 = ::libm::cos(q3);
+    let k34 = -(k33 * k1) + k7 * k29;
+    let k35 = l1 * l3 * (k7 * k1 + k33 * k29) * k6;
+    let k36 = ::libm::cos(q4);
+    let k37 = k10 * k29 - k36 * k1;
+    let k38 = l1 * l4 * k9 * (k36 * k29 + k1 * k10);
+    let k39 = ::libm::cos(q5);
+    let k40 = -(k39 * k1) + k13 * k29;
+    let k41 = l1 * l5 * k12 * (k39 * k29 + k1 * k13);
+    let k42 = ::libm::cos(q6);
+    let k43 = -(k42 * k1) + k16 * k29;
+    let k44 = l1 * l6 * (k16 * k1 + k42 * k29) * k15;
+    let k45 = ::libm::cos(q7);
+    let k46 = -(k45 * k1) + k19 * k29;
+    let k47 = l1 * l7 * (k19 * k1 + k45 * k29) * k18;
+    let k48 = ::libm::cos(q8);
+    let k49 = -(k48 * k1) + k22 * k29;
+    let k50 = l1 * l8 * (k1 * k22 + k48 * k29) * k21;
+    let k51 = ::libm::cos(q9);
+    let k52 = k25 * k29 - k51 * k1;
+    let k53 = l1 * l9 * k24 * (k1 * k25 + k51 * k29);
+    let k54 = ::libm::cos(q10);
+    let k55 = k27 * k29 - k1 * k54;
+    let k56 = m10 * l1 * l10 * (k29 * k54 + k27 * k1);
+    let k57 = -(k33 * k4) + k30 * k7;
+    let k58 = l2 * l3 * (k33 * k30 + k4 * k7) * k6;
+    let k59 = k30 * k10 - k4 * k36;
+    let k60 = l2 * l4 * (k4 * k10 + k30 * k36) * k9;
+    let k61 = -(k4 * k39) + k30 * k13;
+    let k62 = l2 * l5 * (k30 * k39 + k4 * k13) * k12;
+    let k63 = -(k4 * k42) + k30 * k16;
+    let k64 = l2 * l6 * (k30 * k42 + k16 * k4) * k15;
+    let k65 = k30 * k19 - k45 * k4;
+    let k66 = l2 * l7 * (k30 * k45 + k19 * k4) * k18;
+    let k67 = -(k48 * k4) + k30 * k22;
+    let k68 = l2 * l8 * k21 * (k4 * k22 + k30 * k48);
+    let k69 = k30 * k25 - k51 * k4;
+    let k70 = l2 * l9 * (k51 * k30 + k4 * k25) * k24;
+    let k71 = -(k4 * k54) + k30 * k27;
+    let k72 = m10 * l2 * l10 * (k30 * k54 + k4 * k27);
+    let k73 = k33 * k10 - k7 * k36;
+    let k74 = l3 * l4 * (k33 * k36 + k7 * k10) * k9;
+    let k75 = k33 * k13 - k39 * k7;
+    let k76 = l3 * l5 * k12 * (k7 * k13 + k33 * k39);
+    let k77 = k33 * k16 - k7 * k42;
+    let k78 = l3 * l6 * k15 * (k16 * k7 + k33 * k42);
+    let k79 = k33 * k19 - k45 * k7;
+    let k80 = l3 * l7 * (k19 * k7 + k33 * k45) * k18;
+    let k81 = k33 * k22 - k48 * k7;
+    let k82 = l3 * l8 * k21 * (k7 * k22 + k33 * k48);
+    let k83 = k33 * k25 - k51 * k7;
+    let k84 = l3 * l9 * k24 * (k7 * k25 + k51 * k33);
+    let k85 = -(k7 * k54) + k33 * k27;
+    let k86 = m10 * l3 * l10 * (k7 * k27 + k33 * k54);
+    let k87 = -(k39 * k10) + k36 * k13;
+    let k88 = l4 * l5 * (k39 * k36 + k10 * k13) * k12;
+    let k89 = k16 * k36 - k42 * k10;
+    let k90 = l4 * l6 * k15 * (k16 * k10 + k42 * k36);
+    let k91 = -(k45 * k10) + k19 * k36;
+    let k92 = l4 * l7 * k18 * (k45 * k36 + k19 * k10);
+    let k93 = k36 * k22 - k48 * k10;
+    let k94 = l4 * l8 * (k48 * k36 + k10 * k22) * k21;
+    let k95 = k36 * k25 - k51 * k10;
+    let k96 = l4 * l9 * (k25 * k10 + k51 * k36) * k24;
+    let k97 = -(k10 * k54) + k36 * k27;
+    let k98 = m10 * l4 * l10 * (k27 * k10 + k36 * k54);
+    let k99 = -(k42 * k13) + k16 * k39;
+    let k100 = l5 * l6 * (k16 * k13 + k39 * k42) * k15;
+    let k101 = -(k45 * k13) + k19 * k39;
+    let k102 = l5 * l7 * k18 * (k45 * k39 + k19 * k13);
+    let k103 = -(k48 * k13) + k39 * k22;
+    let k104 = l5 * l8 * k21 * (k48 * k39 + k13 * k22);
+    let k105 = k39 * k25 - k51 * k13;
+    let k106 = l5 * l9 * k24 * (k25 * k13 + k51 * k39);
+    let k107 = k39 * k27 - k13 * k54;
+    let k108 = m10 * l5 * l10 * (k39 * k54 + k27 * k13);
+    let k109 = -(k16 * k45) + k19 * k42;
+    let k110 = l6 * l7 * (k16 * k19 + k45 * k42) * k18;
+    let k111 = k42 * k22 - k48 * k16;
+    let k112 = l6 * l8 * (k48 * k42 + k16 * k22) * k21;
+    let k113 = -(k51 * k16) + k42 * k25;
+    let k114 = l6 * l9 * k24 * (k51 * k42 + k16 * k25);
+    let k115 = -(k16 * k54) + k42 * k27;
+    let k116 = m10 * l6 * l10 * (k42 * k54 + k16 * k27);
+    let k117 = k45 * k22 - k48 * k19;
+    let k118 = l7 * l8 * k21 * (k48 * k45 + k19 * k22);
+    let k119 = -(k51 * k19) + k45 * k25;
+    let k120 = l7 * l9 * k24 * (k19 * k25 + k51 * k45);
+    let k121 = -(k19 * k54) + k45 * k27;
+    let k122 = m10 * l7 * l10 * (k19 * k27 + k45 * k54);
+    let k123 = -(k51 * k22) + k48 * k25;
+    let k124 = l8 * l9 * (k51 * k48 + k25 * k22) * k24;
+    let k125 = k48 * k27 - k22 * k54;
+    let k126 = m10 * l8 * l10 * (k48 * k54 + k27 * k22);
+    let k127 = -(k25 * k54) + k51 * k27;
+    let k128 = m10 * l9 * l10 * (k27 * k25 + k51 * k54);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    t_matrix[0][1] = k1;
-    t_matrix[0][2] = k3;
-    t_matrix[0][3] = k5;
-    t_matrix[0][4] = k7;
-    t_matrix[0][5] = k9;
-    t_matrix[0][6] = k11;
-    t_matrix[0][7] = k13;
-    t_matrix[0][8] = k15;
-    t_matrix[0][9] = k17;
-    t_matrix[0][10] = k18;
-    t_matrix[1][0] = k1;
+    t_matrix[0][1] = k2;
+    t_matrix[0][2] = k5;
+    t_matrix[0][3] = k8;
+    t_matrix[0][4] = k11;
+    t_matrix[0][5] = k14;
+    t_matrix[0][6] = k17;
+    t_matrix[0][7] = k20;
+    t_matrix[0][8] = k23;
+    t_matrix[0][9] = k26;
+    t_matrix[0][10] = k28;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k20;
-    t_matrix[1][3] = k23;
-    t_matrix[1][4] = k26;
-    t_matrix[1][5] = k29;
-    t_matrix[1][6] = k32;
-    t_matrix[1][7] = k35;
-    t_matrix[1][8] = k38;
-    t_matrix[1][9] = k41;
-    t_matrix[1][10] = k44;
-    t_matrix[2][0] = k3;
-    t_matrix[2][1] = k20;
-    t_matrix[2][2] = l2 * l2 * k2;
-    t_matrix[2][3] = k46;
-    t_matrix[2][4] = k48;
-    t_matrix[2][5] = k50;
-    t_matrix[2][6] = k52;
-    t_matrix[2][7] = k54;
-    t_matrix[2][8] = k56;
-    t_matrix[2][9] = k58;
-    t_matrix[2][10] = k60;
-    t_matrix[3][0] = k5;
-    t_matrix[3][1] = k23;
-    t_matrix[3][2] = k46;
-    t_matrix[3][3] = l3 * l3 * k4;
-    t_matrix[3][4] = k62;
-    t_matrix[3][5] = k64;
-    t_matrix[3][6] = k66;
-    t_matrix[3][7] = k68;
-    t_matrix[3][8] = k70;
-    t_matrix[3][9] = k72;
-    t_matrix[3][10] = k74;
-    t_matrix[4][0] = k7;
-    t_matrix[4][1] = k26;
-    t_matrix[4][2] = k48;
-    t_matrix[4][3] = k62;
-    t_matrix[4][4] = l4 * l4 * k6;
-    t_matrix[4][5] = k76;
-    t_matrix[4][6] = k78;
-    t_matrix[4][7] = k80;
-    t_matrix[4][8] = k82;
-    t_matrix[4][9] = k84;
-    t_matrix[4][10] = k86;
-    t_matrix[5][0] = k9;
-    t_matrix[5][1] = k29;
-    t_matrix[5][2] = k50;
-    t_matrix[5][3] = k64;
-    t_matrix[5][4] = k76;
-    t_matrix[5][5] = l5 * l5 * k8;
-    t_matrix[5][6] = k88;
-    t_matrix[5][7] = k90;
-    t_matrix[5][8] = k92;
-    t_matrix[5][9] = k94;
-    t_matrix[5][10] = k96;
-    t_matrix[6][0] = k11;
-    t_matrix[6][1] = k32;
-    t_matrix[6][2] = k52;
-    t_matrix[6][3] = k66;
-    t_matrix[6][4] = k78;
-    t_matrix[6][5] = k88;
-    t_matrix[6][6] = l6 * l6 * k10;
-    t_matrix[6][7] = k98;
-    t_matrix[6][8] = k100;
-    t_matrix[6][9] = k102;
-    t_matrix[6][10] = k104;
-    t_matrix[7][0] = k13;
-    t_matrix[7][1] = k35;
-    t_matrix[7][2] = k54;
-    t_matrix[7][3] = k68;
-    t_matrix[7][4] = k80;
-    t_matrix[7][5] = k90;
-    t_matrix[7][6] = k98;
-    t_matrix[7][7] = l7 * l7 * k12;
-    t_matrix[7][8] = k106;
-    t_matrix[7][9] = k108;
-    t_matrix[7][10] = k110;
-    t_matrix[8][0] = k15;
-    t_matrix[8][1] = k38;
-    t_matrix[8][2] = k56;
-    t_matrix[8][3] = k70;
-    t_matrix[8][4] = k82;
-    t_matrix[8][5] = k92;
-    t_matrix[8][6] = k100;
-    t_matrix[8][7] = k106;
-    t_matrix[8][8] = l8 * l8 * k14;
-    t_matrix[8][9] = k112;
-    t_matrix[8][10] = k114;
-    t_matrix[9][0] = k17;
-    t_matrix[9][1] = k41;
-    t_matrix[9][2] = k58;
-    t_matrix[9][3] = k72;
-    t_matrix[9][4] = k84;
-    t_matrix[9][5] = k94;
-    t_matrix[9][6] = k102;
-    t_matrix[9][7] = k108;
-    t_matrix[9][8] = k112;
-    t_matrix[9][9] = l9 * l9 * k16;
-    t_matrix[9][10] = k116;
-    t_matrix[10][0] = k18;
-    t_matrix[10][1] = k44;
-    t_matrix[10][2] = k60;
-    t_matrix[10][3] = k74;
-    t_matrix[10][4] = k86;
-    t_matrix[10][5] = k96;
-    t_matrix[10][6] = k104;
-    t_matrix[10][7] = k110;
-    t_matrix[10][8] = k114;
-    t_matrix[10][9] = k116;
+    t_matrix[1][2] = k32;
+    t_matrix[1][3] = k35;
+    t_matrix[1][4] = k38;
+    t_matrix[1][5] = k41;
+    t_matrix[1][6] = k44;
+    t_matrix[1][7] = k47;
+    t_matrix[1][8] = k50;
+    t_matrix[1][9] = k53;
+    t_matrix[1][10] = k56;
+    t_matrix[2][0] = k5;
+    t_matrix[2][1] = k32;
+    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][3] = k58;
+    t_matrix[2][4] = k60;
+    t_matrix[2][5] = k62;
+    t_matrix[2][6] = k64;
+    t_matrix[2][7] = k66;
+    t_matrix[2][8] = k68;
+    t_matrix[2][9] = k70;
+    t_matrix[2][10] = k72;
+    t_matrix[3][0] = k8;
+    t_matrix[3][1] = k35;
+    t_matrix[3][2] = k58;
+    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][4] = k74;
+    t_matrix[3][5] = k76;
+    t_matrix[3][6] = k78;
+    t_matrix[3][7] = k80;
+    t_matrix[3][8] = k82;
+    t_matrix[3][9] = k84;
+    t_matrix[3][10] = k86;
+    t_matrix[4][0] = k11;
+    t_matrix[4][1] = k38;
+    t_matrix[4][2] = k60;
+    t_matrix[4][3] = k74;
+    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][5] = k88;
+    t_matrix[4][6] = k90;
+    t_matrix[4][7] = k92;
+    t_matrix[4][8] = k94;
+    t_matrix[4][9] = k96;
+    t_matrix[4][10] = k98;
+    t_matrix[5][0] = k14;
+    t_matrix[5][1] = k41;
+    t_matrix[5][2] = k62;
+    t_matrix[5][3] = k76;
+    t_matrix[5][4] = k88;
+    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][6] = k100;
+    t_matrix[5][7] = k102;
+    t_matrix[5][8] = k104;
+    t_matrix[5][9] = k106;
+    t_matrix[5][10] = k108;
+    t_matrix[6][0] = k17;
+    t_matrix[6][1] = k44;
+    t_matrix[6][2] = k64;
+    t_matrix[6][3] = k78;
+    t_matrix[6][4] = k90;
+    t_matrix[6][5] = k100;
+    t_matrix[6][6] = l6 * l6 * k15;
+    t_matrix[6][7] = k110;
+    t_matrix[6][8] = k112;
+    t_matrix[6][9] = k114;
+    t_matrix[6][10] = k116;
+    t_matrix[7][0] = k20;
+    t_matrix[7][1] = k47;
+    t_matrix[7][2] = k66;
+    t_matrix[7][3] = k80;
+    t_matrix[7][4] = k92;
+    t_matrix[7][5] = k102;
+    t_matrix[7][6] = k110;
+    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][8] = k118;
+    t_matrix[7][9] = k120;
+    t_matrix[7][10] = k122;
+    t_matrix[8][0] = k23;
+    t_matrix[8][1] = k50;
+    t_matrix[8][2] = k68;
+    t_matrix[8][3] = k82;
+    t_matrix[8][4] = k94;
+    t_matrix[8][5] = k104;
+    t_matrix[8][6] = k112;
+    t_matrix[8][7] = k118;
+    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][9] = k124;
+    t_matrix[8][10] = k126;
+    t_matrix[9][0] = k26;
+    t_matrix[9][1] = k53;
+    t_matrix[9][2] = k70;
+    t_matrix[9][3] = k84;
+    t_matrix[9][4] = k96;
+    t_matrix[9][5] = k106;
+    t_matrix[9][6] = k114;
+    t_matrix[9][7] = k120;
+    t_matrix[9][8] = k124;
+    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][10] = k128;
+    t_matrix[10][0] = k28;
+    t_matrix[10][1] = k56;
+    t_matrix[10][2] = k72;
+    t_matrix[10][3] = k86;
+    t_matrix[10][4] = k98;
+    t_matrix[10][5] = k108;
+    t_matrix[10][6] = k116;
+    t_matrix[10][7] = k122;
+    t_matrix[10][8] = k126;
+    t_matrix[10][9] = k128;
     t_matrix[10][10] = m10 * l10 * l10;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k120 + m3 * l3 * u3 * u3 * k119
-        + m2 * l1 * u1 * u1 * k117 + m6 * l3 * u3 * u3 * k119 + m1 * l1 * u1 * u1 * k117
-        + m5 * l1 * u1 * u1 * k117 + m10 * l1 * u1 * u1 * k117 + m6 * l2 * u2 * u2 * k118
-        + m5 * l4 * u4 * u4 * k120 + m7 * l3 * u3 * u3 * k119 + m10 * l6 * u6 * u6 * k122
-        + m3 * l1 * u1 * u1 * k117 + m10 * l9 * u9 * u9 * k125 + m8 * l6 * u6 * u6 * k122
-        + m9 * l4 * u4 * u4 * k120)
-        + (m8 * l5 * u5 * u5 * k121 + m9 * l8 * u8 * u8 * k124 + m8 * l2 * u2 * u2 * k118
-            + m10 * l2 * u2 * u2 * k118 + m8 * l3 * u3 * u3 * k119
-            + m5 * l2 * u2 * u2 * k118 + m8 * l1 * u1 * u1 * k117
-            + m7 * l7 * u7 * u7 * k123 + m7 * l5 * u5 * u5 * k121
-            + m7 * l1 * u1 * u1 * k117 + m4 * l3 * u3 * u3 * k119
-            + m4 * l1 * u1 * u1 * k117 + m8 * l7 * u7 * u7 * k123
-            + m7 * l4 * u4 * u4 * k120 + m7 * l6 * u6 * u6 * k122
-            + m6 * l4 * u4 * u4 * k120)
-        + (m4 * l2 * u2 * u2 * k118 + m5 * l5 * u5 * u5 * k121
-            + m10 * l5 * u5 * u5 * k121 + m10 * l7 * u7 * u7 * k123
-            + m2 * l2 * u2 * u2 * k118 + m6 * l5 * u5 * u5 * k121
-            + m10 * l4 * u4 * u4 * k120 + m9 * l6 * u6 * u6 * k122
-            + m9 * l5 * u5 * u5 * k121 + m9 * l2 * u2 * u2 * k118
-            + m6 * l6 * u6 * u6 * k122 + m9 * l3 * u3 * u3 * k119
-            + m8 * l4 * u4 * u4 * k120 + m8 * l8 * u8 * u8 * k124
-            + m9 * l1 * u1 * u1 * k117 + m6 * l1 * u1 * u1 * k117)
-        + (m3 * l2 * u2 * u2 * k118 + m9 * l9 * u9 * u9 * k125
-            + m10 * l8 * u8 * u8 * k124 + m10 * l3 * u3 * u3 * k119
-            + m9 * l7 * u7 * u7 * k123 + m5 * l3 * u3 * u3 * k119
-            + m10 * l10 * u10 * u10 * k126 + m7 * l2 * u2 * u2 * k118);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k36 + m3 * l3 * u3 * u3 * k33
+        + m2 * l1 * u1 * u1 * k29 + m6 * l3 * u3 * u3 * k33 + m1 * l1 * u1 * u1 * k29
+        + m5 * l1 * u1 * u1 * k29 + m10 * l1 * u1 * u1 * k29 + m6 * l2 * u2 * u2 * k30
+        + m5 * l4 * u4 * u4 * k36 + m7 * l3 * u3 * u3 * k33 + m10 * l6 * u6 * u6 * k42
+        + m3 * l1 * u1 * u1 * k29 + m10 * l9 * u9 * u9 * k51 + m8 * l6 * u6 * u6 * k42
+        + m9 * l4 * u4 * u4 * k36)
+        + (m8 * l5 * u5 * u5 * k39 + m9 * l8 * u8 * u8 * k48 + m8 * l2 * u2 * u2 * k30
+            + m10 * l2 * u2 * u2 * k30 + m8 * l3 * u3 * u3 * k33
+            + m5 * l2 * u2 * u2 * k30 + m8 * l1 * u1 * u1 * k29 + m7 * l7 * u7 * u7 * k45
+            + m7 * l5 * u5 * u5 * k39 + m7 * l1 * u1 * u1 * k29 + m4 * l3 * u3 * u3 * k33
+            + m4 * l1 * u1 * u1 * k29 + m8 * l7 * u7 * u7 * k45 + m7 * l4 * u4 * u4 * k36
+            + m7 * l6 * u6 * u6 * k42 + m6 * l4 * u4 * u4 * k36)
+        + (m4 * l2 * u2 * u2 * k30 + m5 * l5 * u5 * u5 * k39 + m10 * l5 * u5 * u5 * k39
+            + m10 * l7 * u7 * u7 * k45 + m2 * l2 * u2 * u2 * k30
+            + m6 * l5 * u5 * u5 * k39 + m10 * l4 * u4 * u4 * k36
+            + m9 * l6 * u6 * u6 * k42 + m9 * l5 * u5 * u5 * k39 + m9 * l2 * u2 * u2 * k30
+            + m6 * l6 * u6 * u6 * k42 + m9 * l3 * u3 * u3 * k33 + m8 * l4 * u4 * u4 * k36
+            + m8 * l8 * u8 * u8 * k48 + m9 * l1 * u1 * u1 * k29
+            + m6 * l1 * u1 * u1 * k29)
+        + (m3 * l2 * u2 * u2 * k30 + m9 * l9 * u9 * u9 * k51 + m10 * l8 * u8 * u8 * k48
+            + m10 * l3 * u3 * u3 * k33 + m9 * l7 * u7 * u7 * k45
+            + m5 * l3 * u3 * u3 * k33 + m10 * l10 * u10 * u10 * k54
+            + m7 * l2 * u2 * u2 * k30);
     rhs[1] = l1
-        * ((-(m10 * l9 * u9 * u9 * k134) - m7 * l6 * u6 * u6 * k131
-            - m10 * l5 * u5 * u5 * k130 - m5 * l4 * u4 * u4 * k129
-            - m10 * l6 * u6 * u6 * k131 - m9 * l6 * u6 * u6 * k131
-            - m4 * l3 * u3 * u3 * k128 - m8 * g * k117 - m9 * l3 * u3 * u3 * k128
-            - m8 * l6 * u6 * u6 * k131 - m2 * l2 * u2 * u2 * k127 - m2 * g * k117
-            - m8 * l3 * u3 * u3 * k128 - m8 * l7 * u7 * u7 * k132 - m4 * g * k117
-            - m9 * l5 * u5 * u5 * k130)
-            + (-(m4 * l2 * u2 * u2 * k127) - m8 * l4 * u4 * u4 * k129
-                - m9 * l8 * u8 * u8 * k133 - m9 * l7 * u7 * u7 * k132
-                - m6 * l3 * u3 * u3 * k128 - m7 * l7 * u7 * u7 * k132
-                - m10 * l2 * u2 * u2 * k127 - m1 * g * k117 - m7 * l2 * u2 * u2 * k127
-                - m10 * l3 * u3 * u3 * k128 - m9 * g * k117 - m3 * l2 * u2 * u2 * k127
-                - m9 * l2 * u2 * u2 * k127 - m5 * l3 * u3 * u3 * k128
-                - m8 * l8 * u8 * u8 * k133 - m5 * l2 * u2 * u2 * k127)
-            + (-(m8 * l2 * u2 * u2 * k127) - m7 * l5 * u5 * u5 * k130
-                - m3 * l3 * u3 * u3 * k128 - m10 * l8 * u8 * u8 * k133
-                - m6 * l4 * u4 * u4 * k129 - m5 * l5 * u5 * u5 * k130
-                - m10 * l7 * u7 * u7 * k132 - m6 * l2 * u2 * u2 * k127
-                - m9 * l9 * u9 * u9 * k134 - m9 * l4 * u4 * u4 * k129
-                - m7 * l3 * u3 * u3 * k128 - m6 * g * k117 - m6 * l5 * u5 * u5 * k130
-                - m4 * l4 * u4 * u4 * k129 - m7 * l4 * u4 * u4 * k129
-                - m6 * l6 * u6 * u6 * k131)
-            + (-(m10 * l4 * u4 * u4 * k129) - m8 * l5 * u5 * u5 * k130 - m10 * g * k117
-                - m7 * g * k117 - m3 * g * k117 - m5 * g * k117
-                - m10 * l10 * u10 * u10 * k135));
+        * ((m5 * l2 * u2 * u2 * k31 + m8 * l8 * u8 * u8 * k49 + m9 * l5 * u5 * u5 * k40
+            + m7 * l2 * u2 * u2 * k31 + m7 * l7 * u7 * u7 * k46
+            + m10 * l6 * u6 * u6 * k43 + m4 * l2 * u2 * u2 * k31
+            + m5 * l4 * u4 * u4 * k37 + m8 * l6 * u6 * u6 * k43
+            + m10 * l10 * u10 * u10 * k55 + m9 * l9 * u9 * u9 * k52 - m8 * g * k29
+            + m5 * l5 * u5 * u5 * k40 - m2 * g * k29 + m6 * l6 * u6 * u6 * k43
+            - m4 * g * k29)
+            + (m9 * l2 * u2 * u2 * k31 + m6 * l3 * u3 * u3 * k34
+                + m6 * l4 * u4 * u4 * k37 + m10 * l4 * u4 * u4 * k37
+                + m8 * l4 * u4 * u4 * k37 + m4 * l4 * u4 * u4 * k37
+                + m7 * l3 * u3 * u3 * k34 + m9 * l3 * u3 * u3 * k34 - m1 * g * k29
+                + m7 * l5 * u5 * u5 * k40 - m9 * g * k29 + m9 * l8 * u8 * u8 * k49
+                + m5 * l3 * u3 * u3 * k34 + m10 * l8 * u8 * u8 * k49
+                + m8 * l7 * u7 * u7 * k46 + m7 * l4 * u4 * u4 * k37)
+            + (m9 * l6 * u6 * u6 * k43 + m8 * l5 * u5 * u5 * k40
+                + m3 * l2 * u2 * u2 * k31 + m10 * l9 * u9 * u9 * k52
+                + m2 * l2 * u2 * u2 * k31 + m7 * l6 * u6 * u6 * k43 - m6 * g * k29
+                + m10 * l2 * u2 * u2 * k31 + m9 * l4 * u4 * u4 * k37
+                + m8 * l2 * u2 * u2 * k31 + m3 * l3 * u3 * u3 * k34
+                + m10 * l3 * u3 * u3 * k34 + m6 * l2 * u2 * u2 * k31 - m10 * g * k29
+                + m6 * l5 * u5 * u5 * k40 - m7 * g * k29)
+            + (m4 * l3 * u3 * u3 * k34 + m10 * l7 * u7 * u7 * k46 - m3 * g * k29
+                + m8 * l3 * u3 * u3 * k34 - m5 * g * k29 + m10 * l5 * u5 * u5 * k40
+                + m9 * l7 * u7 * u7 * k46));
     rhs[2] = l2
-        * ((m3 * l1 * u1 * u1 * k127 - m3 * l3 * u3 * u3 * k136
-            + m10 * l1 * u1 * u1 * k127 - m10 * l8 * u8 * u8 * k141
-            - m10 * l10 * u10 * u10 * k143 - m7 * l4 * u4 * u4 * k137 - m2 * g * k118
-            - m8 * l6 * u6 * u6 * k139 - m7 * l3 * u3 * u3 * k136
-            - m6 * l4 * u4 * u4 * k137 + m4 * l1 * u1 * u1 * k127
-            - m9 * l4 * u4 * u4 * k137 - m10 * l4 * u4 * u4 * k137 - m5 * g * k118
-            - m9 * l9 * u9 * u9 * k142 - m4 * g * k118)
-            + (-(m7 * l7 * u7 * u7 * k140) + m7 * l1 * u1 * u1 * k127
-                - m6 * l6 * u6 * u6 * k139 - m9 * l5 * u5 * u5 * k138
-                + m5 * l1 * u1 * u1 * k127 + m9 * l1 * u1 * u1 * k127
-                - m9 * l7 * u7 * u7 * k140 - m7 * l6 * u6 * u6 * k139
-                - m8 * l4 * u4 * u4 * k137 - m5 * l3 * u3 * u3 * k136
-                - m8 * l7 * u7 * u7 * k140 - m5 * l5 * u5 * u5 * k138
-                - m6 * l3 * u3 * u3 * k136 - m9 * g * k118 - m8 * l5 * u5 * u5 * k138
-                - m8 * l8 * u8 * u8 * k141)
-            + (m6 * l1 * u1 * u1 * k127 - m7 * g * k118 - m10 * g * k118
-                - m9 * l8 * u8 * u8 * k141 - m10 * l5 * u5 * u5 * k138
-                - m9 * l3 * u3 * u3 * k136 - m4 * l3 * u3 * u3 * k136
-                - m9 * l6 * u6 * u6 * k139 - m8 * g * k118 - m6 * l5 * u5 * u5 * k138
-                - m8 * l3 * u3 * u3 * k136 - m10 * l3 * u3 * u3 * k136
-                + m2 * l1 * u1 * u1 * k127 - m5 * l4 * u4 * u4 * k137
-                - m4 * l4 * u4 * u4 * k137 + m8 * l1 * u1 * u1 * k127)
-            + (-(m7 * l5 * u5 * u5 * k138) - m6 * g * k118 - m10 * l6 * u6 * u6 * k139
-                - m10 * l7 * u7 * u7 * k140 - m3 * g * k118
-                - m10 * l9 * u9 * u9 * k142));
+        * ((-(m3 * l1 * u1 * u1 * k31) - m6 * l1 * u1 * u1 * k31
+            + m9 * l7 * u7 * u7 * k65 + m10 * l5 * u5 * u5 * k61
+            + m7 * l7 * u7 * u7 * k65 + m6 * l3 * u3 * u3 * k57
+            + m10 * l3 * u3 * u3 * k57 + m5 * l3 * u3 * u3 * k57
+            - m5 * l1 * u1 * u1 * k31 - m2 * g * k30 + m3 * l3 * u3 * u3 * k57
+            + m7 * l6 * u6 * u6 * k63 + m6 * l6 * u6 * u6 * k63 + m8 * l8 * u8 * u8 * k67
+            - m5 * g * k30 + m10 * l7 * u7 * u7 * k65)
+            + (-(m4 * g * k30) + m9 * l5 * u5 * u5 * k61 + m8 * l3 * u3 * u3 * k57
+                + m5 * l5 * u5 * u5 * k61 + m8 * l6 * u6 * u6 * k63
+                + m7 * l5 * u5 * u5 * k61 + m8 * l4 * u4 * u4 * k59
+                + m5 * l4 * u4 * u4 * k59 + m4 * l3 * u3 * u3 * k57
+                - m7 * l1 * u1 * u1 * k31 + m7 * l4 * u4 * u4 * k59
+                - m4 * l1 * u1 * u1 * k31 - m9 * g * k30 + m10 * l9 * u9 * u9 * k69
+                + m10 * l10 * u10 * u10 * k71 + m8 * l7 * u7 * u7 * k65)
+            + (-(m7 * g * k30) - m9 * l1 * u1 * u1 * k31 - m10 * g * k30
+                + m9 * l8 * u8 * u8 * k67 - m8 * l1 * u1 * u1 * k31
+                + m6 * l4 * u4 * u4 * k59 + m10 * l6 * u6 * u6 * k63
+                + m9 * l3 * u3 * u3 * k57 + m10 * l8 * u8 * u8 * k67
+                + m9 * l6 * u6 * u6 * k63 - m8 * g * k30 + m9 * l4 * u4 * u4 * k59
+                + m8 * l5 * u5 * u5 * k61 + m9 * l9 * u9 * u9 * k69
+                - m10 * l1 * u1 * u1 * k31 - m6 * g * k30)
+            + (m10 * l4 * u4 * u4 * k59 + m7 * l3 * u3 * u3 * k57
+                - m2 * l1 * u1 * u1 * k31 + m6 * l5 * u5 * u5 * k61 - m3 * g * k30
+                + m4 * l4 * u4 * u4 * k59));
     rhs[3] = l3
-        * ((m5 * l2 * u2 * u2 * k136 - m4 * g * k119 + m7 * l1 * u1 * u1 * k128
-            + m3 * l2 * u2 * u2 * k136 - m10 * g * k119 - m9 * l9 * u9 * u9 * k149
-            - m8 * l5 * u5 * u5 * k145 - m10 * l4 * u4 * u4 * k144
-            - m6 * l4 * u4 * u4 * k144 + m8 * l2 * u2 * u2 * k136
-            - m10 * l8 * u8 * u8 * k148 - m8 * l4 * u4 * u4 * k144
-            - m4 * l4 * u4 * u4 * k144 + m10 * l2 * u2 * u2 * k136
-            - m8 * l7 * u7 * u7 * k147 - m8 * g * k119)
-            + (-(m8 * l6 * u6 * u6 * k146) - m10 * l5 * u5 * u5 * k145
-                + m4 * l1 * u1 * u1 * k128 - m5 * l5 * u5 * u5 * k145
-                - m8 * l8 * u8 * u8 * k148 + m5 * l1 * u1 * u1 * k128 - m6 * g * k119
-                + m3 * l1 * u1 * u1 * k128 + m8 * l1 * u1 * u1 * k128
-                - m10 * l10 * u10 * u10 * k150 + m6 * l2 * u2 * u2 * k136
-                - m9 * l8 * u8 * u8 * k148 - m7 * l4 * u4 * u4 * k144
-                - m9 * l6 * u6 * u6 * k146 + m10 * l1 * u1 * u1 * k128
-                - m10 * l7 * u7 * u7 * k147)
-            + (m9 * l2 * u2 * u2 * k136 - m5 * l4 * u4 * u4 * k144
-                - m10 * l6 * u6 * u6 * k146 - m7 * l6 * u6 * u6 * k146
-                - m9 * l7 * u7 * u7 * k147 - m9 * l4 * u4 * u4 * k144
-                + m6 * l1 * u1 * u1 * k128 + m4 * l2 * u2 * u2 * k136 - m7 * g * k119
-                - m6 * l5 * u5 * u5 * k145 + m7 * l2 * u2 * u2 * k136
-                - m9 * l5 * u5 * u5 * k145 - m3 * g * k119 - m10 * l9 * u9 * u9 * k149
-                + m9 * l1 * u1 * u1 * k128 - m7 * l5 * u5 * u5 * k145)
-            + (-(m7 * l7 * u7 * u7 * k147) - m9 * g * k119 - m5 * g * k119
-                - m6 * l6 * u6 * u6 * k146));
+        * ((-(m4 * g * k33) + m10 * l4 * u4 * u4 * k73 + m10 * l8 * u8 * u8 * k81
+            + m10 * l5 * u5 * u5 * k75 - m4 * l2 * u2 * u2 * k57
+            + m7 * l7 * u7 * u7 * k79 + m6 * l4 * u4 * u4 * k73 - m6 * l1 * u1 * u1 * k34
+            - m10 * l2 * u2 * u2 * k57 - m10 * g * k33 + m9 * l8 * u8 * u8 * k81
+            + m5 * l4 * u4 * u4 * k73 + m7 * l5 * u5 * u5 * k75 + m8 * l6 * u6 * u6 * k77
+            + m10 * l7 * u7 * u7 * k79 + m9 * l9 * u9 * u9 * k83)
+            + (-(m3 * l2 * u2 * u2 * k57) - m7 * l2 * u2 * u2 * k57
+                + m10 * l10 * u10 * u10 * k85 - m9 * l2 * u2 * u2 * k57 - m8 * g * k33
+                - m8 * l2 * u2 * u2 * k57 - m4 * l1 * u1 * u1 * k34
+                + m8 * l5 * u5 * u5 * k75 + m6 * l6 * u6 * u6 * k77
+                - m5 * l2 * u2 * u2 * k57 - m6 * g * k33 + m5 * l5 * u5 * u5 * k75
+                + m7 * l4 * u4 * u4 * k73 + m9 * l7 * u7 * u7 * k79
+                + m8 * l4 * u4 * u4 * k73 + m10 * l6 * u6 * u6 * k77)
+            + (-(m9 * l1 * u1 * u1 * k34) + m9 * l6 * u6 * u6 * k77
+                + m10 * l9 * u9 * u9 * k83 + m8 * l8 * u8 * u8 * k81
+                - m10 * l1 * u1 * u1 * k34 - m3 * l1 * u1 * u1 * k34 - m7 * g * k33
+                - m8 * l1 * u1 * u1 * k34 + m9 * l5 * u5 * u5 * k75 - m3 * g * k33
+                + m4 * l4 * u4 * u4 * k73 - m7 * l1 * u1 * u1 * k34
+                + m6 * l5 * u5 * u5 * k75 - m6 * l2 * u2 * u2 * k57
+                + m7 * l6 * u6 * u6 * k77 - m9 * g * k33)
+            + (m9 * l4 * u4 * u4 * k73 - m5 * g * k33 + m8 * l7 * u7 * u7 * k79
+                - m5 * l1 * u1 * u1 * k34));
     rhs[4] = l4
-        * ((-(m7 * g * k120) + m8 * l1 * u1 * u1 * k129 + m8 * l3 * u3 * u3 * k144
-            - m8 * g * k120 - m8 * l6 * u6 * u6 * k152 - m6 * g * k120
-            - m9 * l5 * u5 * u5 * k151 + m6 * l3 * u3 * u3 * k144
-            - m10 * l8 * u8 * u8 * k154 - m10 * l10 * u10 * u10 * k156
-            + m5 * l2 * u2 * u2 * k137 - m9 * l8 * u8 * u8 * k154
-            - m10 * l9 * u9 * u9 * k155 + m9 * l2 * u2 * u2 * k137
-            - m6 * l5 * u5 * u5 * k151 - m8 * l7 * u7 * u7 * k153)
-            + (m6 * l1 * u1 * u1 * k129 + m4 * l3 * u3 * u3 * k144 - m9 * g * k120
-                - m10 * l7 * u7 * u7 * k153 - m7 * l7 * u7 * u7 * k153
-                + m7 * l1 * u1 * u1 * k129 + m7 * l2 * u2 * u2 * k137
-                - m9 * l6 * u6 * u6 * k152 + m9 * l1 * u1 * u1 * k129
-                + m9 * l3 * u3 * u3 * k144 - m10 * l5 * u5 * u5 * k151
-                + m10 * l2 * u2 * u2 * k137 - m5 * l5 * u5 * u5 * k151 - m10 * g * k120
-                + m10 * l3 * u3 * u3 * k144 + m5 * l1 * u1 * u1 * k129)
-            + (-(m8 * l8 * u8 * u8 * k154) - m8 * l5 * u5 * u5 * k151
-                + m8 * l2 * u2 * u2 * k137 - m5 * g * k120 - m9 * l9 * u9 * u9 * k155
-                - m6 * l6 * u6 * u6 * k152 + m6 * l2 * u2 * u2 * k137
-                - m9 * l7 * u7 * u7 * k153 - m7 * l5 * u5 * u5 * k151
-                + m4 * l2 * u2 * u2 * k137 - m10 * l6 * u6 * u6 * k152
-                + m10 * l1 * u1 * u1 * k129 + m4 * l1 * u1 * u1 * k129
-                + m7 * l3 * u3 * u3 * k144 - m7 * l6 * u6 * u6 * k152 - m4 * g * k120)
-            + (m5 * l3 * u3 * u3 * k144));
+        * ((-(m4 * l2 * u2 * u2 * k59) - m7 * g * k36 - m8 * g * k36
+            + m7 * l5 * u5 * u5 * k87 - m7 * l2 * u2 * u2 * k59 - m6 * g * k36
+            + m9 * l6 * u6 * u6 * k89 + m9 * l9 * u9 * u9 * k95 - m7 * l3 * u3 * u3 * k73
+            + m9 * l8 * u8 * u8 * k93 - m4 * l1 * u1 * u1 * k37 - m6 * l3 * u3 * u3 * k73
+            - m5 * l1 * u1 * u1 * k37 + m10 * l10 * u10 * u10 * k97
+            - m5 * l2 * u2 * u2 * k59 - m6 * l1 * u1 * u1 * k37)
+            + (-(m9 * l3 * u3 * u3 * k73) + m8 * l7 * u7 * u7 * k91 - m9 * g * k36
+                + m8 * l5 * u5 * u5 * k87 + m10 * l5 * u5 * u5 * k87
+                + m7 * l6 * u6 * u6 * k89 + m6 * l5 * u5 * u5 * k87
+                - m10 * l1 * u1 * u1 * k37 + m10 * l8 * u8 * u8 * k93
+                + m10 * l7 * u7 * u7 * k91 - m10 * g * k36 + m5 * l5 * u5 * u5 * k87
+                + m6 * l6 * u6 * u6 * k89 + m8 * l6 * u6 * u6 * k89
+                - m9 * l1 * u1 * u1 * k37 - m8 * l3 * u3 * u3 * k73)
+            + (-(m6 * l2 * u2 * u2 * k59) - m9 * l2 * u2 * u2 * k59
+                + m8 * l8 * u8 * u8 * k93 - m10 * l3 * u3 * u3 * k73
+                + m9 * l7 * u7 * u7 * k91 + m10 * l6 * u6 * u6 * k89
+                - m8 * l1 * u1 * u1 * k37 - m5 * g * k36 - m7 * l1 * u1 * u1 * k37
+                + m10 * l9 * u9 * u9 * k95 - m5 * l3 * u3 * u3 * k73
+                - m10 * l2 * u2 * u2 * k59 + m9 * l5 * u5 * u5 * k87
+                - m8 * l2 * u2 * u2 * k59 - m4 * l3 * u3 * u3 * k73
+                + m7 * l7 * u7 * u7 * k91) + (-(m4 * g * k36)));
     rhs[5] = l5
-        * ((-(m8 * l8 * u8 * u8 * k159) - m7 * g * k121 + m6 * l1 * u1 * u1 * k130
-            - m9 * l8 * u8 * u8 * k159 + m9 * l2 * u2 * u2 * k138 - m6 * g * k121
-            + m7 * l3 * u3 * u3 * k145 + m9 * l4 * u4 * u4 * k151
-            + m10 * l1 * u1 * u1 * k130 + m5 * l1 * u1 * u1 * k130
-            - m7 * l6 * u6 * u6 * k157 - m10 * l7 * u7 * u7 * k158 - m5 * g * k121
-            + m5 * l4 * u4 * u4 * k151 + m6 * l2 * u2 * u2 * k138
-            + m8 * l3 * u3 * u3 * k145)
-            + (-(m6 * l6 * u6 * u6 * k157) - m9 * l7 * u7 * u7 * k158
-                + m8 * l1 * u1 * u1 * k130 - m9 * g * k121 - m10 * l10 * u10 * u10 * k161
-                - m8 * g * k121 + m5 * l2 * u2 * u2 * k138 - m10 * g * k121
-                - m10 * l9 * u9 * u9 * k160 + m10 * l3 * u3 * u3 * k145
-                - m7 * l7 * u7 * u7 * k158 + m6 * l4 * u4 * u4 * k151
-                + m10 * l4 * u4 * u4 * k151 - m10 * l8 * u8 * u8 * k159
-                + m10 * l2 * u2 * u2 * k138 + m8 * l2 * u2 * u2 * k138)
-            + (-(m9 * l6 * u6 * u6 * k157) + m7 * l2 * u2 * u2 * k138
-                - m10 * l6 * u6 * u6 * k157 + m8 * l4 * u4 * u4 * k151
-                + m7 * l1 * u1 * u1 * k130 + m7 * l4 * u4 * u4 * k151
-                - m8 * l6 * u6 * u6 * k157 - m9 * l9 * u9 * u9 * k160
-                + m5 * l3 * u3 * u3 * k145 + m9 * l3 * u3 * u3 * k145
-                - m8 * l7 * u7 * u7 * k158 + m6 * l3 * u3 * u3 * k145
-                + m9 * l1 * u1 * u1 * k130));
+        * ((-(m9 * l1 * u1 * u1 * k40) + m9 * l8 * u8 * u8 * k103
+            + m7 * l6 * u6 * u6 * k99 - m5 * l2 * u2 * u2 * k61 + m9 * l6 * u6 * u6 * k99
+            - m5 * l4 * u4 * u4 * k87 + m10 * l10 * u10 * u10 * k107
+            - m8 * l4 * u4 * u4 * k87 - m9 * l3 * u3 * u3 * k75 - m7 * g * k39
+            + m10 * l8 * u8 * u8 * k103 - m6 * g * k39 + m9 * l7 * u7 * u7 * k101
+            + m10 * l6 * u6 * u6 * k99 - m6 * l1 * u1 * u1 * k40 - m5 * g * k39)
+            + (-(m6 * l3 * u3 * u3 * k75) - m8 * l1 * u1 * u1 * k40
+                - m10 * l1 * u1 * u1 * k40 + m7 * l7 * u7 * u7 * k101
+                - m7 * l2 * u2 * u2 * k61 - m8 * l2 * u2 * u2 * k61
+                - m10 * l2 * u2 * u2 * k61 + m9 * l9 * u9 * u9 * k105
+                - m6 * l4 * u4 * u4 * k87 - m9 * g * k39 - m8 * g * k39 - m10 * g * k39
+                + m8 * l8 * u8 * u8 * k103 - m5 * l1 * u1 * u1 * k40
+                + m8 * l6 * u6 * u6 * k99 - m9 * l4 * u4 * u4 * k87)
+            + (-(m10 * l3 * u3 * u3 * k75) - m7 * l1 * u1 * u1 * k40
+                - m5 * l3 * u3 * u3 * k75 + m6 * l6 * u6 * u6 * k99
+                + m10 * l9 * u9 * u9 * k105 + m8 * l7 * u7 * u7 * k101
+                - m6 * l2 * u2 * u2 * k61 - m7 * l3 * u3 * u3 * k75
+                - m9 * l2 * u2 * u2 * k61 + m10 * l7 * u7 * u7 * k101
+                - m10 * l4 * u4 * u4 * k87 - m7 * l4 * u4 * u4 * k87
+                - m8 * l3 * u3 * u3 * k75));
     rhs[6] = l6
-        * ((m6 * l1 * u1 * u1 * k131 - m10 * l8 * u8 * u8 * k163
-            + m8 * l3 * u3 * u3 * k146 + m10 * l3 * u3 * u3 * k146
-            + m7 * l1 * u1 * u1 * k131 + m8 * l2 * u2 * u2 * k139
-            - m9 * l9 * u9 * u9 * k164 - m10 * l10 * u10 * u10 * k165
-            + m8 * l5 * u5 * u5 * k157 - m8 * g * k122 + m8 * l4 * u4 * u4 * k152
-            + m7 * l4 * u4 * u4 * k152 + m7 * l3 * u3 * u3 * k146
-            + m10 * l4 * u4 * u4 * k152 + m9 * l1 * u1 * u1 * k131
-            - m8 * l8 * u8 * u8 * k163)
-            + (m9 * l3 * u3 * u3 * k146 + m10 * l5 * u5 * u5 * k157
-                + m6 * l3 * u3 * u3 * k146 + m9 * l2 * u2 * u2 * k139
-                - m9 * l7 * u7 * u7 * k162 - m9 * g * k122 - m10 * g * k122
-                + m10 * l2 * u2 * u2 * k139 + m9 * l5 * u5 * u5 * k157
-                - m10 * l9 * u9 * u9 * k164 + m9 * l4 * u4 * u4 * k152
-                + m7 * l2 * u2 * u2 * k139 - m8 * l7 * u7 * u7 * k162
-                + m10 * l1 * u1 * u1 * k131 + m7 * l5 * u5 * u5 * k157
-                - m9 * l8 * u8 * u8 * k163)
-            + (m6 * l2 * u2 * u2 * k139 - m7 * g * k122 - m7 * l7 * u7 * u7 * k162
-                + m8 * l1 * u1 * u1 * k131 - m6 * g * k122 + m6 * l4 * u4 * u4 * k152
-                - m10 * l7 * u7 * u7 * k162 + m6 * l5 * u5 * u5 * k157));
+        * ((-(m7 * l2 * u2 * u2 * k63) - m9 * l4 * u4 * u4 * k89
+            - m8 * l3 * u3 * u3 * k77 - m8 * l4 * u4 * u4 * k89
+            - m10 * l5 * u5 * u5 * k99 - m9 * l5 * u5 * u5 * k99
+            - m7 * l5 * u5 * u5 * k99 - m8 * l5 * u5 * u5 * k99
+            + m10 * l8 * u8 * u8 * k111 + m10 * l10 * u10 * u10 * k115 - m8 * g * k42
+            - m9 * l1 * u1 * u1 * k43 - m6 * l2 * u2 * u2 * k63 - m9 * l3 * u3 * u3 * k77
+            + m8 * l8 * u8 * u8 * k111 + m8 * l7 * u7 * u7 * k109)
+            + (-(m6 * l3 * u3 * u3 * k77) + m9 * l9 * u9 * u9 * k113
+                - m10 * l3 * u3 * u3 * k77 - m9 * l2 * u2 * u2 * k63
+                - m7 * l4 * u4 * u4 * k89 - m6 * l5 * u5 * u5 * k99
+                - m10 * l1 * u1 * u1 * k43 - m9 * g * k42 - m10 * g * k42
+                + m10 * l9 * u9 * u9 * k113 - m7 * l3 * u3 * u3 * k77
+                - m7 * l1 * u1 * u1 * k43 - m6 * l1 * u1 * u1 * k43
+                + m7 * l7 * u7 * u7 * k109 + m10 * l7 * u7 * u7 * k109
+                - m6 * l4 * u4 * u4 * k89)
+            + (-(m10 * l2 * u2 * u2 * k63) + m9 * l8 * u8 * u8 * k111
+                + m9 * l7 * u7 * u7 * k109 - m7 * g * k42 - m6 * g * k42
+                - m8 * l1 * u1 * u1 * k43 - m10 * l4 * u4 * u4 * k89
+                - m8 * l2 * u2 * u2 * k63));
     rhs[7] = l7
-        * ((m9 * l3 * u3 * u3 * k147 + m9 * l6 * u6 * u6 * k162
-            + m9 * l5 * u5 * u5 * k158 - m9 * l9 * u9 * u9 * k167
-            + m7 * l2 * u2 * u2 * k140 + m9 * l4 * u4 * u4 * k153
-            + m10 * l3 * u3 * u3 * k147 - m10 * g * k123 + m10 * l1 * u1 * u1 * k132
-            + m9 * l2 * u2 * u2 * k140 + m8 * l1 * u1 * u1 * k132
-            + m10 * l2 * u2 * u2 * k140 - m10 * l10 * u10 * u10 * k168
-            - m10 * l9 * u9 * u9 * k167 - m9 * g * k123 + m8 * l3 * u3 * u3 * k147)
-            + (m10 * l5 * u5 * u5 * k158 + m7 * l6 * u6 * u6 * k162
-                + m10 * l6 * u6 * u6 * k162 + m8 * l6 * u6 * u6 * k162
-                + m7 * l5 * u5 * u5 * k158 + m8 * l5 * u5 * u5 * k158 - m7 * g * k123
-                + m7 * l4 * u4 * u4 * k153 - m10 * l8 * u8 * u8 * k166
-                + m7 * l3 * u3 * u3 * k147 - m9 * l8 * u8 * u8 * k166
-                + m8 * l4 * u4 * u4 * k153 + m7 * l1 * u1 * u1 * k132
-                + m9 * l1 * u1 * u1 * k132 + m10 * l4 * u4 * u4 * k153 - m8 * g * k123)
-            + (m8 * l2 * u2 * u2 * k140 - m8 * l8 * u8 * u8 * k166));
+        * ((-(m7 * l5 * u5 * u5 * k101) - m10 * l1 * u1 * u1 * k46
+            - m8 * l3 * u3 * u3 * k79 - m10 * l6 * u6 * u6 * k109
+            - m8 * l5 * u5 * u5 * k101 - m7 * l2 * u2 * u2 * k65 - m10 * g * k45
+            + m10 * l8 * u8 * u8 * k117 - m9 * l3 * u3 * u3 * k79
+            - m7 * l1 * u1 * u1 * k46 - m7 * l4 * u4 * u4 * k91 - m8 * l4 * u4 * u4 * k91
+            + m8 * l8 * u8 * u8 * k117 - m10 * l3 * u3 * u3 * k79
+            + m10 * l10 * u10 * u10 * k121 - m9 * l5 * u5 * u5 * k101)
+            + (-(m9 * l2 * u2 * u2 * k65) - m9 * g * k45 - m9 * l4 * u4 * u4 * k91
+                - m10 * l5 * u5 * u5 * k101 - m8 * l2 * u2 * u2 * k65
+                - m10 * l2 * u2 * u2 * k65 - m7 * g * k45 - m8 * l6 * u6 * u6 * k109
+                - m7 * l3 * u3 * u3 * k79 - m8 * l1 * u1 * u1 * k46
+                - m9 * l6 * u6 * u6 * k109 - m10 * l4 * u4 * u4 * k91
+                + m9 * l9 * u9 * u9 * k119 + m9 * l8 * u8 * u8 * k117
+                - m7 * l6 * u6 * u6 * k109 - m9 * l1 * u1 * u1 * k46)
+            + (-(m8 * g * k45) + m10 * l9 * u9 * u9 * k119));
     rhs[8] = l8
-        * ((m8 * l5 * u5 * u5 * k159 + m10 * l7 * u7 * u7 * k166
-            - m10 * l10 * u10 * u10 * k170 + m8 * l3 * u3 * u3 * k148
-            + m9 * l7 * u7 * u7 * k166 + m9 * l2 * u2 * u2 * k141
-            + m10 * l4 * u4 * u4 * k154 - m9 * g * k124 - m9 * l9 * u9 * u9 * k169
-            + m9 * l6 * u6 * u6 * k163 + m8 * l4 * u4 * u4 * k154
-            + m8 * l1 * u1 * u1 * k133 - m10 * l9 * u9 * u9 * k169
-            + m9 * l5 * u5 * u5 * k159 - m10 * g * k124 + m10 * l6 * u6 * u6 * k163)
-            + (m10 * l2 * u2 * u2 * k141 + m9 * l3 * u3 * u3 * k148
-                + m8 * l7 * u7 * u7 * k166 + m8 * l2 * u2 * u2 * k141
-                + m9 * l4 * u4 * u4 * k154 + m9 * l1 * u1 * u1 * k133 - m8 * g * k124
-                + m8 * l6 * u6 * u6 * k163 + m10 * l3 * u3 * u3 * k148
-                + m10 * l5 * u5 * u5 * k159 + m10 * l1 * u1 * u1 * k133));
+        * ((-(m10 * l7 * u7 * u7 * k117) - m9 * l5 * u5 * u5 * k103
+            - m10 * l3 * u3 * u3 * k81 - m9 * l2 * u2 * u2 * k67
+            - m8 * l3 * u3 * u3 * k81 - m8 * l1 * u1 * u1 * k49 - m9 * g * k48
+            - m8 * l2 * u2 * u2 * k67 - m8 * l4 * u4 * u4 * k93
+            + m10 * l10 * u10 * u10 * k125 - m10 * l5 * u5 * u5 * k103
+            - m8 * l6 * u6 * u6 * k111 + m9 * l9 * u9 * u9 * k123 - m10 * g * k48
+            - m9 * l4 * u4 * u4 * k93 - m10 * l6 * u6 * u6 * k111)
+            + (-(m9 * l7 * u7 * u7 * k117) - m9 * l3 * u3 * u3 * k81
+                - m8 * l5 * u5 * u5 * k103 - m9 * l1 * u1 * u1 * k49
+                - m9 * l6 * u6 * u6 * k111 - m10 * l4 * u4 * u4 * k93
+                - m10 * l2 * u2 * u2 * k67 - m8 * l7 * u7 * u7 * k117 - m8 * g * k48
+                + m10 * l9 * u9 * u9 * k123 - m10 * l1 * u1 * u1 * k49));
     rhs[9] = l9
-        * ((m10 * l1 * u1 * u1 * k134 - m9 * g * k125 + m9 * l3 * u3 * u3 * k149
-            + m10 * l2 * u2 * u2 * k142 + m10 * l7 * u7 * u7 * k167
-            + m9 * l5 * u5 * u5 * k160 + m9 * l2 * u2 * u2 * k142
-            + m10 * l6 * u6 * u6 * k164 - m10 * l10 * u10 * u10 * k171
-            + m9 * l1 * u1 * u1 * k134 + m9 * l4 * u4 * u4 * k155 - m10 * g * k125
-            + m10 * l8 * u8 * u8 * k169 + m9 * l8 * u8 * u8 * k169
-            + m10 * l5 * u5 * u5 * k160 + m9 * l7 * u7 * u7 * k167)
-            + (m9 * l6 * u6 * u6 * k164 + m10 * l4 * u4 * u4 * k155
-                + m10 * l3 * u3 * u3 * k149));
+        * ((-(m9 * g * k51) - m9 * l6 * u6 * u6 * k113 + m10 * l10 * u10 * u10 * k127
+            - m10 * l8 * u8 * u8 * k123 - m9 * l3 * u3 * u3 * k83
+            - m9 * l8 * u8 * u8 * k123 - m9 * l7 * u7 * u7 * k119
+            - m10 * l5 * u5 * u5 * k105 - m9 * l4 * u4 * u4 * k95 - m10 * g * k51
+            - m10 * l7 * u7 * u7 * k119 - m9 * l2 * u2 * u2 * k69
+            - m9 * l1 * u1 * u1 * k52 - m10 * l6 * u6 * u6 * k113
+            - m10 * l2 * u2 * u2 * k69 - m10 * l1 * u1 * u1 * k52)
+            + (-(m10 * l4 * u4 * u4 * k95) - m9 * l5 * u5 * u5 * k105
+                - m10 * l3 * u3 * u3 * k83));
     rhs[10] = -(m10 * l10
-        * (-(l3 * u3 * u3 * k150) - l5 * u5 * u5 * k161 - l6 * u6 * u6 * k165
-            - l7 * u7 * u7 * k168 - l9 * u9 * u9 * k171 - l8 * u8 * u8 * k170
-            - l1 * u1 * u1 * k135 + g * k126 - l4 * u4 * u4 * k156
-            - l2 * u2 * u2 * k143));
+        * (l1 * u1 * u1 * k55 + l6 * u6 * u6 * k115 + l2 * u2 * u2 * k71
+            + l8 * u8 * u8 * k125 + l7 * u7 * u7 * k121 + l4 * u4 * u4 * k97
+            + l5 * u5 * u5 * k107 + l9 * u9 * u9 * k127 + g * k54 + l3 * u3 * u3 * k85));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1332,6 +1279,10 @@ pub const ENERGY_PARAMETERS: [usize; 22] = [
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 3382;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -1348,6 +1299,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

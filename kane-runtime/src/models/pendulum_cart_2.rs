@@ -2,14 +2,14 @@
 // Model `pendulum_cart_2`: Planar 2-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 22 adds, 73 muls, 6 divs, 3 cos, 3 sin (107 total)
+//   u_dot: 23 adds, 77 muls, 6 divs, 2 cos, 2 sin (110 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 12 adds, 57 muls, 0 divs, 2 cos, 2 sin (73 total)
-//   linearize (Jacobians, before the elimination): 100 adds, 325 muls, 25 divs, 3 cos, 3 sin (456 total)
+//   linearize (Jacobians, before the elimination): 103 adds, 332 muls, 25 divs, 2 cos, 2 sin (464 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_2";
@@ -127,25 +127,24 @@ pub fn u_dot(
     let k1 = m1 + m2;
     let k2 = ::libm::sin(q1);
     let k3 = ::libm::sin(q2);
-    let k4 = q1 - q2;
-    let k5 = ::libm::cos(q1);
-    let k6 = ::libm::cos(q2);
-    let k7 = F + m2 * l1 * u1 * u1 * k5 + m1 * l1 * u1 * u1 * k5
-        + m2 * l2 * u2 * u2 * k6;
-    let k8 = ::libm::sin(k4);
-    let k9 = -(l1 * k2 * k1) / k0;
-    let k10 = -(l1 * l1 * k1) - l1 * k9 * k2 * k1;
-    let k11 = -(m2 * l1 * l2 * ::libm::cos(k4));
-    let k12 = -(m2 * l2 * k9 * k3) + k11;
-    let k13 = k9 * k7 + l1 * (m1 * g * k5 + m2 * g * k5 + m2 * l2 * u2 * u2 * k8);
-    let k14 = -(m2 * l2 * k3) / k0;
-    let k15 = -(-(l1 * k14 * k2 * k1) + k11) / -k10;
-    let k16 = -(m2 * l2 * l2) - k15 * k12 - m2 * l2 * k3 * k14;
-    let k17 = -(k13 * k15) + m2 * l2 * (-(l1 * u1 * u1 * k8) + g * k6) + k14 * k7;
-    out[0] = (k10 * k7 * k16 + m2 * l2 * k3 * k17 * k10 - l1 * k2 * k17 * k1 * k12
-        + l1 * k2 * k1 * k13 * k16) / (k0 * k10 * k16);
-    out[1] = (-(k17 * k12) + k13 * k16) / (k10 * k16);
-    out[2] = -k17 / -k16;
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::cos(q2);
+    let k6 = k3 * k4 - k5 * k2;
+    let k7 = F + m2 * l1 * u1 * u1 * k4 + m1 * l1 * u1 * u1 * k4
+        + m2 * l2 * u2 * u2 * k5;
+    let k8 = -(l1 * k2 * k1) / k0;
+    let k9 = -(l1 * l1 * k1) - l1 * k8 * k2 * k1;
+    let k10 = -(m2 * l1 * l2 * (k5 * k4 + k3 * k2));
+    let k11 = -(m2 * l2 * k8 * k3) + k10;
+    let k12 = k8 * k7 + l1 * (m1 * g * k4 + m2 * g * k4 - m2 * l2 * u2 * u2 * k6);
+    let k13 = -(m2 * l2 * k3) / k0;
+    let k14 = -(k10 - l1 * k13 * k2 * k1) / -k9;
+    let k15 = -(k11 * k14) - m2 * l2 * l2 - m2 * l2 * k3 * k13;
+    let k16 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k5) - k14 * k12 + k13 * k7;
+    out[0] = (l1 * k15 * k2 * k1 * k12 + k15 * k9 * k7 - l1 * k11 * k2 * k1 * k16
+        + m2 * l2 * k3 * k16 * k9) / (k15 * k0 * k9);
+    out[1] = (k15 * k12 - k11 * k16) / (k15 * k9);
+    out[2] = -k16 / -k15;
     check_finite(out, "u_dot")
 }
 
@@ -418,59 +417,63 @@ fn linearize_jacobians(
     let k1 = m1 + m2;
     let k2 = ::libm::sin(q1);
     let k3 = ::libm::sin(q2);
-    let k4 = q1 - q2;
-    let k5 = ::libm::cos(k4);
-    let k6 = ::libm::cos(q1);
-    let k7 = ::libm::cos(q2);
-    let k8 = F + m2 * l1 * u1 * u1 * k6 + m1 * l1 * u1 * u1 * k6
-        + m2 * l2 * u2 * u2 * k7;
-    let k9 = ::libm::sin(k4);
-    let k10 = -(l1 * k2 * k1) / k0;
-    let k11 = -(l1 * l1 * k1) - l1 * k10 * k2 * k1;
-    let k12 = -k11;
-    let k13 = -(m2 * l1 * l2 * k5);
-    let k14 = -(m2 * l2 * k10 * k3) + k13;
-    let k15 = k10 * k8 + l1 * (m1 * g * k6 + m2 * g * k6 + m2 * l2 * u2 * u2 * k9);
-    let k16 = -(m2 * l2 * k3) / k0;
-    let k17 = -(-(l1 * k16 * k2 * k1) + k13) / k12;
-    let k18 = -(m2 * l2 * l2) - k17 * k14 - m2 * l2 * k3 * k16;
-    let k19 = -k18;
-    let k20 = -(k15 * k17) + m2 * l2 * (-(l1 * u1 * u1 * k9) + g * k7) + k16 * k8;
-    let k21 = k0 * k11 * k18;
-    let k22 = (k11 * k8 * k18 + m2 * l2 * k3 * k20 * k11 - l1 * k2 * k20 * k1 * k14
-        + l1 * k2 * k1 * k15 * k18) / k21;
-    let k23 = k11 * k18;
-    let k24 = (-(k20 * k14) + k15 * k18) / k23;
-    let k25 = -k20 / k19;
-    let k26 = m2 * l1 * l2 * k9;
-    let k27 = -k26;
-    let k28 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
-    let k29 = -(l1 * k1 * k6) / k0;
-    let k30 = l1 * k10 * k1 * k6 + l1 * k29 * k2 * k1;
-    let k31 = k26 - m2 * l2 * k29 * k3;
-    let k32 = k10 * k28 + k29 * k8
-        + l1 * (-(m2 * g * k2) + m2 * l2 * u2 * u2 * k5 - m1 * g * k2);
-    let k33 = (-(k17 * k30) - (k26 - l1 * k16 * k1 * k6)) / k12;
-    let k34 = k17 * k31 + k33 * k14;
-    let k35 = -(m2 * l1 * l2 * u1 * u1 * k5) + k16 * k28 - (k32 * k17 + k33 * k15);
-    let k36 = -(m2 * l2 * k7 * k10) + k27;
-    let k37 = -(m2 * l1 * l2 * u2 * u2 * k5) - m2 * l2 * u2 * u2 * k10 * k3;
-    let k38 = -(m2 * l2 * k7) / k0;
-    let k39 = -(-(l1 * k2 * k38 * k1) + k27) / k12;
-    let k40 = -(k39 * k14 + k36 * k17) - (m2 * l2 * k3 * k38 + m2 * l2 * k7 * k16);
-    let k41 = k38 * k8 + m2 * l2 * (l1 * u1 * u1 * k5 - g * k3) - (k17 * k37 + k39 * k15)
-        - m2 * l2 * u2 * u2 * k3 * k16;
-    let k42 = m1 * l1 * u1 * k6;
-    let k43 = m2 * l1 * u1 * k6;
-    let k44 = k43 + k43 + k42 + k42;
-    let k45 = l1 * u1 * k9;
-    let k46 = -(m2 * l2 * (k45 + k45)) + k16 * k44 - k10 * k17 * k44;
-    let k47 = m2 * l2 * u2 * k7;
-    let k48 = k47 + k47;
-    let k49 = m2 * l2 * u2 * k9;
-    let k50 = k10 * k48 + l1 * (k49 + k49);
-    let k51 = k16 * k48 - k50 * k17;
-    let k52 = k16 - k10 * k17;
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::cos(q2);
+    let k6 = k5 * k2;
+    let k7 = k3 * k4;
+    let k8 = k5 * k4;
+    let k9 = k3 * k2;
+    let k10 = k7 - k6;
+    let k11 = k8 + k9;
+    let k12 = F + m2 * l1 * u1 * u1 * k4 + m1 * l1 * u1 * u1 * k4
+        + m2 * l2 * u2 * u2 * k5;
+    let k13 = -(l1 * k2 * k1) / k0;
+    let k14 = -(l1 * l1 * k1) - l1 * k13 * k2 * k1;
+    let k15 = -k14;
+    let k16 = -(m2 * l1 * l2 * k11);
+    let k17 = -(m2 * l2 * k13 * k3) + k16;
+    let k18 = k13 * k12 + l1 * (m1 * g * k4 + m2 * g * k4 - m2 * l2 * u2 * u2 * k10);
+    let k19 = -(m2 * l2 * k3) / k0;
+    let k20 = -(k16 - l1 * k19 * k2 * k1) / k15;
+    let k21 = -(k17 * k20) - m2 * l2 * l2 - m2 * l2 * k3 * k19;
+    let k22 = -k21;
+    let k23 = m2 * l2 * (l1 * u1 * u1 * k10 + g * k5) - k20 * k18 + k19 * k12;
+    let k24 = k21 * k0 * k14;
+    let k25 = (l1 * k21 * k2 * k1 * k18 + k21 * k14 * k12 - l1 * k17 * k2 * k1 * k23
+        + m2 * l2 * k3 * k23 * k14) / k24;
+    let k26 = k21 * k14;
+    let k27 = (k21 * k18 - k17 * k23) / k26;
+    let k28 = -k23 / k22;
+    let k29 = -k9 - k8;
+    let k30 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
+    let k31 = -(l1 * k1 * k4) / k0;
+    let k32 = l1 * k13 * k1 * k4 + l1 * k31 * k2 * k1;
+    let k33 = -(m2 * l1 * l2 * k10);
+    let k34 = k33 - m2 * l2 * k31 * k3;
+    let k35 = l1 * (-(m2 * g * k2) - m1 * g * k2 - m2 * l2 * u2 * u2 * k29) + k13 * k30
+        + k31 * k12;
+    let k36 = (-(k33 - l1 * k19 * k1 * k4) - k20 * k32) / k15;
+    let k37 = k34 * k20 + k17 * k36;
+    let k38 = m2 * l1 * l2 * u1 * u1 * k29 - (k36 * k18 + k35 * k20) + k19 * k30;
+    let k39 = -(m2 * l1 * l2 * (k6 - k7));
+    let k40 = -(m2 * l2 * k5 * k13) + k39;
+    let k41 = -(m2 * l1 * l2 * u2 * u2 * k11) - m2 * l2 * u2 * u2 * k13 * k3;
+    let k42 = -(m2 * l2 * k5) / k0;
+    let k43 = -(-(l1 * k2 * k42 * k1) + k39) / k15;
+    let k44 = -(k43 * k17 + k20 * k40) - (m2 * l2 * k3 * k42 + m2 * l2 * k5 * k19);
+    let k45 = k42 * k12 + m2 * l2 * (l1 * u1 * u1 * k11 - g * k3)
+        - (k43 * k18 + k41 * k20) - m2 * l2 * u2 * u2 * k3 * k19;
+    let k46 = m1 * l1 * u1 * k4;
+    let k47 = m2 * l1 * u1 * k4;
+    let k48 = k47 + k47 + k46 + k46;
+    let k49 = l1 * u1 * k10;
+    let k50 = m2 * l2 * (k49 + k49) - k13 * k20 * k48 + k19 * k48;
+    let k51 = m2 * l2 * u2 * k5;
+    let k52 = k51 + k51;
+    let k53 = m2 * l2 * u2 * k10;
+    let k54 = k13 * k52 - l1 * (k53 + k53);
+    let k55 = -(k54 * k20) + k19 * k52;
+    let k56 = k19 - k13 * k20;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -493,40 +496,38 @@ fn linearize_jacobians(
     out[19] = 1.0;
     out[20] = 0.0;
     out[21] = 0.0;
-    out[22] = (-(m2 * l2 * k3 * k20 * k30) + l1 * k32 * k2 * k1 * k18
-        + m2 * l2 * k3 * k35 * k11 - k8 * k18 * k30
-        - k22 * (-(k0 * k18 * k30) - k34 * k0 * k11) + k11 * k18 * k28 - k34 * k11 * k8
-        - (l1 * k35 * k2 * k1 * k14 + l1 * k20 * k1 * k14 * k6
-            + l1 * k2 * k20 * k1 * k31) - l1 * k34 * k2 * k1 * k15
-        + l1 * k1 * k15 * k18 * k6) / k21;
-    out[23] = (-(k22 * k0 * k11 * k40) + l1 * k2 * k1 * k18 * k37 + k11 * k8 * k40
-        + m2 * l2 * k41 * k3 * k11
-        - (l1 * k2 * k20 * k1 * k36 + l1 * k41 * k2 * k1 * k14)
-        + l1 * k2 * k1 * k15 * k40 + m2 * l2 * k7 * k20 * k11
-        - m2 * l2 * u2 * u2 * k3 * k11 * k18) / k21;
+    out[22] = (-(k37 * k14 * k12) - m2 * l2 * k3 * k23 * k32 - l1 * k2 * k37 * k1 * k18
+        + m2 * l2 * k3 * k38 * k14 - k21 * k12 * k32
+        - k25 * (-(k0 * k37 * k14) - k21 * k0 * k32) + l1 * k21 * k1 * k18 * k4
+        - (l1 * k17 * k2 * k1 * k38 + l1 * k17 * k1 * k23 * k4
+            + l1 * k2 * k34 * k1 * k23) + k21 * k14 * k30 + l1 * k35 * k21 * k2 * k1)
+        / k24;
+    out[23] = (m2 * l2 * k3 * k14 * k45 - m2 * l2 * u2 * u2 * k3 * k21 * k14
+        + k44 * k14 * k12 - k25 * k44 * k0 * k14 + m2 * l2 * k5 * k23 * k14
+        - (l1 * k2 * k1 * k23 * k40 + l1 * k17 * k2 * k1 * k45)
+        + l1 * k44 * k2 * k1 * k18 + l1 * k21 * k41 * k2 * k1) / k24;
     out[24] = 0.0;
-    out[25] = (k11 * k18 * k44 + l1 * k10 * k2 * k1 * k18 * k44
-        + m2 * l2 * k46 * k3 * k11 - l1 * k46 * k2 * k1 * k14) / k21;
-    out[26] = (l1 * k50 * k2 * k1 * k18 - l1 * k51 * k2 * k1 * k14 + k11 * k18 * k48
-        + m2 * l2 * k51 * k3 * k11) / k21;
-    out[27] = (k23 - l1 * k2 * k1 * k52 * k14 + m2 * l2 * k3 * k11 * k52
-        + l1 * k10 * k2 * k1 * k18) / k21;
+    out[25] = (m2 * l2 * k3 * k50 * k14 - l1 * k17 * k2 * k50 * k1
+        + l1 * k13 * k21 * k2 * k1 * k48 + k21 * k14 * k48) / k24;
+    out[26] = (l1 * k54 * k21 * k2 * k1 + m2 * l2 * k3 * k55 * k14
+        - l1 * k55 * k17 * k2 * k1 + k21 * k14 * k52) / k24;
+    out[27] = (l1 * k13 * k21 * k2 * k1 + k26 + m2 * l2 * k56 * k3 * k14
+        - l1 * k56 * k17 * k2 * k1) / k24;
     out[28] = 0.0;
-    out[29] = (-(k34 * k15) - (k20 * k31 + k35 * k14) - k24 * (-(k34 * k11) - k18 * k30)
-        + k32 * k18) / k23;
-    out[30] = (-(k24 * k11 * k40) + k18 * k37 + k15 * k40 - (k41 * k14 + k20 * k36))
-        / k23;
+    out[29] = (k35 * k21 - (-(k21 * k32) - k37 * k14) * k27 - (k34 * k23 + k17 * k38)
+        - k37 * k18) / k26;
+    out[30] = (k44 * k18 - (k17 * k45 + k23 * k40) - k44 * k14 * k27 + k21 * k41) / k26;
     out[31] = 0.0;
-    out[32] = (-(k46 * k14) + k10 * k18 * k44) / k23;
-    out[33] = (k50 * k18 - k51 * k14) / k23;
-    out[34] = (-(k52 * k14) + k10 * k18) / k23;
+    out[32] = (k13 * k21 * k48 - k17 * k50) / k26;
+    out[33] = (-(k55 * k17) + k54 * k21) / k26;
+    out[34] = (k13 * k21 - k56 * k17) / k26;
     out[35] = 0.0;
-    out[36] = (-(k25 * k34) - k35) / k19;
-    out[37] = (-k41 + k25 * k40) / k19;
+    out[36] = (-k38 - k28 * k37) / k22;
+    out[37] = (-k45 + k28 * k44) / k22;
     out[38] = 0.0;
-    out[39] = -k46 / k19;
-    out[40] = -k51 / k19;
-    out[41] = -k52 / k19;
+    out[39] = -k50 / k22;
+    out[40] = -k55 / k22;
+    out[41] = -k56 / k22;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -549,7 +550,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 456 operations before the elimination.
+/// The Jacobian body costs 464 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -696,6 +697,10 @@ pub const ENERGY_PARAMETERS: [usize; 6] = [0, 1, 2, 3, 4, 5];
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 110;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -712,6 +717,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_20`: Planar 20-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5420 adds, 14721 muls, 231 divs, 210 cos, 210 sin (20792 total)
+//   u_dot (incl. LDL^T solve): 5610 adds, 15481 muls, 231 divs, 20 cos, 20 sin (21362 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -329,2641 +329,2443 @@ pub fn linear_system(
     let F = w[0];
     let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19 + m20);
-    let k1 = -(l1 * ::libm::sin(q1) * k0);
-    let k2 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k1 = ::libm::sin(q1);
+    let k2 = -(l1 * k1 * k0);
+    let k3 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19 + m20);
-    let k3 = -(l2 * ::libm::sin(q2) * k2);
-    let k4 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k4 = ::libm::sin(q2);
+    let k5 = -(l2 * k4 * k3);
+    let k6 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18) + (m19 + m20);
-    let k5 = -(l3 * k4 * ::libm::sin(q3));
-    let k6 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k7 = ::libm::sin(q3);
+    let k8 = -(l3 * k6 * k7);
+    let k9 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19) + (m20);
-    let k7 = -(l4 * k6 * ::libm::sin(q4));
-    let k8 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+    let k10 = ::libm::sin(q4);
+    let k11 = -(l4 * k9 * k10);
+    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18 + m19 + m20;
+    let k13 = ::libm::sin(q5);
+    let k14 = -(l5 * k12 * k13);
+    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19 + m20;
-    let k9 = -(l5 * k8 * ::libm::sin(q5));
-    let k10 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
-        + m19 + m20;
-    let k11 = -(l6 * k10 * ::libm::sin(q6));
-    let k12 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
+    let k16 = ::libm::sin(q6);
+    let k17 = -(l6 * k15 * k16);
+    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
         + m20;
-    let k13 = -(l7 * ::libm::sin(q7) * k12);
-    let k14 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k15 = -(l8 * k14 * ::libm::sin(q8));
-    let k16 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k17 = -(l9 * k16 * ::libm::sin(q9));
-    let k18 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k19 = -(l10 * k18 * ::libm::sin(q10));
-    let k20 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k21 = -(l11 * ::libm::sin(q11) * k20);
-    let k22 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k23 = -(l12 * k22 * ::libm::sin(q12));
-    let k24 = m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k25 = -(l13 * k24 * ::libm::sin(q13));
-    let k26 = m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k27 = -(l14 * k26 * ::libm::sin(q14));
-    let k28 = m15 + m16 + m17 + m18 + m19 + m20;
-    let k29 = -(l15 * k28 * ::libm::sin(q15));
-    let k30 = m16 + m17 + m18 + m19 + m20;
-    let k31 = -(l16 * k30 * ::libm::sin(q16));
-    let k32 = m17 + m18 + m19 + m20;
-    let k33 = -(l17 * ::libm::sin(q17) * k32);
-    let k34 = m18 + m19 + m20;
-    let k35 = -(l18 * k34 * ::libm::sin(q18));
-    let k36 = m19 + m20;
-    let k37 = -(l19 * ::libm::sin(q19) * k36);
-    let k38 = -(m20 * l20 * ::libm::sin(q20));
-    let k39 = q1 - q2;
-    let k40 = l1 * l2 * ::libm::cos(k39) * k2;
-    let k41 = -q3;
-    let k42 = q1 + k41;
-    let k43 = l1 * l3 * k4 * ::libm::cos(k42);
-    let k44 = -q4;
-    let k45 = q1 + k44;
-    let k46 = l1 * l4 * ::libm::cos(k45) * k6;
-    let k47 = -q5;
-    let k48 = q1 + k47;
-    let k49 = l1 * l5 * k8 * ::libm::cos(k48);
-    let k50 = -q6;
-    let k51 = q1 + k50;
-    let k52 = l1 * l6 * k10 * ::libm::cos(k51);
-    let k53 = -q7;
-    let k54 = q1 + k53;
-    let k55 = l1 * l7 * ::libm::cos(k54) * k12;
-    let k56 = -q8;
-    let k57 = q1 + k56;
-    let k58 = l1 * l8 * k14 * ::libm::cos(k57);
-    let k59 = -q9;
-    let k60 = q1 + k59;
-    let k61 = l1 * l9 * k16 * ::libm::cos(k60);
-    let k62 = -q10;
-    let k63 = q1 + k62;
-    let k64 = l1 * l10 * k18 * ::libm::cos(k63);
-    let k65 = -q11;
-    let k66 = q1 + k65;
-    let k67 = l1 * l11 * k20 * ::libm::cos(k66);
-    let k68 = -q12;
-    let k69 = q1 + k68;
-    let k70 = l1 * l12 * k22 * ::libm::cos(k69);
-    let k71 = -q13;
-    let k72 = q1 + k71;
-    let k73 = l1 * l13 * k24 * ::libm::cos(k72);
-    let k74 = -q14;
-    let k75 = q1 + k74;
-    let k76 = l1 * l14 * ::libm::cos(k75) * k26;
-    let k77 = -q15;
-    let k78 = q1 + k77;
-    let k79 = l1 * l15 * k28 * ::libm::cos(k78);
-    let k80 = -q16;
-    let k81 = q1 + k80;
-    let k82 = l1 * l16 * k30 * ::libm::cos(k81);
-    let k83 = -q17;
-    let k84 = q1 + k83;
-    let k85 = l1 * l17 * ::libm::cos(k84) * k32;
-    let k86 = -q18;
-    let k87 = q1 + k86;
-    let k88 = l1 * l18 * ::libm::cos(k87) * k34;
-    let k89 = -q19;
-    let k90 = q1 + k89;
-    let k91 = l1 * l19 * ::libm::cos(k90) * k36;
-    let k92 = -q20;
-    let k93 = q1 + k92;
-    let k94 = m20 * l1 * l20 * ::libm::cos(k93);
-    let k95 = q2 + k41;
-    let k96 = l2 * l3 * k4 * ::libm::cos(k95);
-    let k97 = q2 + k44;
-    let k98 = l2 * l4 * ::libm::cos(k97) * k6;
-    let k99 = q2 + k47;
-    let k100 = l2 * l5 * k8 * ::libm::cos(k99);
-    let k101 = q2 + k50;
-    let k102 = l2 * l6 * k10 * ::libm::cos(k101);
-    let k103 = q2 + k53;
-    let k104 = l2 * l7 * k12 * ::libm::cos(k103);
-    let k105 = q2 + k56;
-    let k106 = l2 * l8 * k14 * ::libm::cos(k105);
-    let k107 = q2 + k59;
-    let k108 = l2 * l9 * k16 * ::libm::cos(k107);
-    let k109 = q2 + k62;
-    let k110 = l2 * l10 * k18 * ::libm::cos(k109);
-    let k111 = q2 + k65;
-    let k112 = l2 * l11 * ::libm::cos(k111) * k20;
-    let k113 = q2 + k68;
-    let k114 = l2 * l12 * k22 * ::libm::cos(k113);
-    let k115 = q2 + k71;
-    let k116 = l2 * l13 * k24 * ::libm::cos(k115);
-    let k117 = q2 + k74;
-    let k118 = l2 * l14 * ::libm::cos(k117) * k26;
-    let k119 = q2 + k77;
-    let k120 = l2 * l15 * ::libm::cos(k119) * k28;
-    let k121 = q2 + k80;
-    let k122 = l2 * l16 * k30 * ::libm::cos(k121);
-    let k123 = q2 + k83;
-    let k124 = l2 * l17 * ::libm::cos(k123) * k32;
-    let k125 = q2 + k86;
-    let k126 = l2 * l18 * ::libm::cos(k125) * k34;
-    let k127 = q2 + k89;
-    let k128 = l2 * l19 * ::libm::cos(k127) * k36;
-    let k129 = q2 + k92;
-    let k130 = m20 * l2 * l20 * ::libm::cos(k129);
-    let k131 = q3 + k44;
-    let k132 = l3 * l4 * ::libm::cos(k131) * k6;
-    let k133 = q3 + k47;
-    let k134 = l3 * l5 * ::libm::cos(k133) * k8;
-    let k135 = q3 + k50;
-    let k136 = l3 * l6 * k10 * ::libm::cos(k135);
-    let k137 = q3 + k53;
-    let k138 = l3 * l7 * k12 * ::libm::cos(k137);
-    let k139 = q3 + k56;
-    let k140 = l3 * l8 * k14 * ::libm::cos(k139);
-    let k141 = q3 + k59;
-    let k142 = l3 * l9 * k16 * ::libm::cos(k141);
-    let k143 = q3 + k62;
-    let k144 = l3 * l10 * k18 * ::libm::cos(k143);
-    let k145 = q3 + k65;
-    let k146 = l3 * l11 * k20 * ::libm::cos(k145);
-    let k147 = q3 + k68;
-    let k148 = l3 * l12 * k22 * ::libm::cos(k147);
-    let k149 = q3 + k71;
-    let k150 = l3 * l13 * k24 * ::libm::cos(k149);
-    let k151 = q3 + k74;
-    let k152 = l3 * l14 * k26 * ::libm::cos(k151);
-    let k153 = q3 + k77;
-    let k154 = l3 * l15 * ::libm::cos(k153) * k28;
-    let k155 = q3 + k80;
-    let k156 = l3 * l16 * k30 * ::libm::cos(k155);
-    let k157 = q3 + k83;
-    let k158 = l3 * l17 * ::libm::cos(k157) * k32;
-    let k159 = q3 + k86;
-    let k160 = l3 * l18 * ::libm::cos(k159) * k34;
-    let k161 = q3 + k89;
-    let k162 = l3 * l19 * ::libm::cos(k161) * k36;
-    let k163 = q3 + k92;
-    let k164 = m20 * l3 * l20 * ::libm::cos(k163);
-    let k165 = q4 + k47;
-    let k166 = l4 * l5 * ::libm::cos(k165) * k8;
-    let k167 = q4 + k50;
-    let k168 = l4 * l6 * k10 * ::libm::cos(k167);
-    let k169 = q4 + k53;
-    let k170 = l4 * l7 * k12 * ::libm::cos(k169);
-    let k171 = q4 + k56;
-    let k172 = l4 * l8 * k14 * ::libm::cos(k171);
-    let k173 = q4 + k59;
-    let k174 = l4 * l9 * ::libm::cos(k173) * k16;
-    let k175 = q4 + k62;
-    let k176 = l4 * l10 * k18 * ::libm::cos(k175);
-    let k177 = q4 + k65;
-    let k178 = l4 * l11 * ::libm::cos(k177) * k20;
-    let k179 = q4 + k68;
-    let k180 = l4 * l12 * k22 * ::libm::cos(k179);
-    let k181 = q4 + k71;
-    let k182 = l4 * l13 * ::libm::cos(k181) * k24;
-    let k183 = q4 + k74;
-    let k184 = l4 * l14 * ::libm::cos(k183) * k26;
-    let k185 = q4 + k77;
-    let k186 = l4 * l15 * k28 * ::libm::cos(k185);
-    let k187 = q4 + k80;
-    let k188 = l4 * l16 * k30 * ::libm::cos(k187);
-    let k189 = q4 + k83;
-    let k190 = l4 * l17 * ::libm::cos(k189) * k32;
-    let k191 = q4 + k86;
-    let k192 = l4 * l18 * ::libm::cos(k191) * k34;
-    let k193 = q4 + k89;
-    let k194 = l4 * l19 * ::libm::cos(k193) * k36;
-    let k195 = q4 + k92;
-    let k196 = m20 * l4 * l20 * ::libm::cos(k195);
-    let k197 = q5 + k50;
-    let k198 = l5 * l6 * k10 * ::libm::cos(k197);
-    let k199 = q5 + k53;
-    let k200 = l5 * l7 * ::libm::cos(k199) * k12;
-    let k201 = q5 + k56;
-    let k202 = l5 * l8 * k14 * ::libm::cos(k201);
-    let k203 = q5 + k59;
-    let k204 = l5 * l9 * k16 * ::libm::cos(k203);
-    let k205 = q5 + k62;
-    let k206 = l5 * l10 * k18 * ::libm::cos(k205);
-    let k207 = q5 + k65;
-    let k208 = l5 * l11 * ::libm::cos(k207) * k20;
-    let k209 = q5 + k68;
-    let k210 = l5 * l12 * k22 * ::libm::cos(k209);
-    let k211 = q5 + k71;
-    let k212 = l5 * l13 * ::libm::cos(k211) * k24;
-    let k213 = q5 + k74;
-    let k214 = l5 * l14 * ::libm::cos(k213) * k26;
-    let k215 = q5 + k77;
-    let k216 = l5 * l15 * k28 * ::libm::cos(k215);
-    let k217 = q5 + k80;
-    let k218 = l5 * l16 * k30 * ::libm::cos(k217);
-    let k219 = q5 + k83;
-    let k220 = l5 * l17 * ::libm::cos(k219) * k32;
-    let k221 = q5 + k86;
-    let k222 = l5 * l18 * k34 * ::libm::cos(k221);
-    let k223 = q5 + k89;
-    let k224 = l5 * l19 * ::libm::cos(k223) * k36;
-    let k225 = q5 + k92;
-    let k226 = m20 * l5 * l20 * ::libm::cos(k225);
-    let k227 = q6 + k53;
-    let k228 = l6 * l7 * k12 * ::libm::cos(k227);
-    let k229 = q6 + k56;
-    let k230 = l6 * l8 * k14 * ::libm::cos(k229);
-    let k231 = q6 + k59;
-    let k232 = l6 * l9 * k16 * ::libm::cos(k231);
-    let k233 = q6 + k62;
-    let k234 = l6 * l10 * k18 * ::libm::cos(k233);
-    let k235 = q6 + k65;
-    let k236 = l6 * l11 * k20 * ::libm::cos(k235);
-    let k237 = q6 + k68;
-    let k238 = l6 * l12 * k22 * ::libm::cos(k237);
-    let k239 = q6 + k71;
-    let k240 = l6 * l13 * k24 * ::libm::cos(k239);
-    let k241 = q6 + k74;
-    let k242 = l6 * l14 * k26 * ::libm::cos(k241);
-    let k243 = q6 + k77;
-    let k244 = l6 * l15 * k28 * ::libm::cos(k243);
-    let k245 = q6 + k80;
-    let k246 = l6 * l16 * k30 * ::libm::cos(k245);
-    let k247 = q6 + k83;
-    let k248 = l6 * l17 * ::libm::cos(k247) * k32;
-    let k249 = q6 + k86;
-    let k250 = l6 * l18 * k34 * ::libm::cos(k249);
-    let k251 = q6 + k89;
-    let k252 = l6 * l19 * k36 * ::libm::cos(k251);
-    let k253 = q6 + k92;
-    let k254 = m20 * l6 * l20 * ::libm::cos(k253);
-    let k255 = q7 + k56;
-    let k256 = l7 * l8 * k14 * ::libm::cos(k255);
-    let k257 = q7 + k59;
-    let k258 = l7 * l9 * k16 * ::libm::cos(k257);
-    let k259 = q7 + k62;
-    let k260 = l7 * l10 * k18 * ::libm::cos(k259);
-    let k261 = q7 + k65;
-    let k262 = l7 * l11 * k20 * ::libm::cos(k261);
-    let k263 = q7 + k68;
-    let k264 = l7 * l12 * k22 * ::libm::cos(k263);
-    let k265 = q7 + k71;
-    let k266 = l7 * l13 * k24 * ::libm::cos(k265);
-    let k267 = q7 + k74;
-    let k268 = l7 * l14 * ::libm::cos(k267) * k26;
-    let k269 = q7 + k77;
-    let k270 = l7 * l15 * ::libm::cos(k269) * k28;
-    let k271 = q7 + k80;
-    let k272 = l7 * l16 * k30 * ::libm::cos(k271);
-    let k273 = q7 + k83;
-    let k274 = l7 * l17 * ::libm::cos(k273) * k32;
-    let k275 = q7 + k86;
-    let k276 = l7 * l18 * k34 * ::libm::cos(k275);
-    let k277 = q7 + k89;
-    let k278 = l7 * l19 * ::libm::cos(k277) * k36;
-    let k279 = q7 + k92;
-    let k280 = m20 * l7 * l20 * ::libm::cos(k279);
-    let k281 = q8 + k59;
-    let k282 = l8 * l9 * k16 * ::libm::cos(k281);
-    let k283 = q8 + k62;
-    let k284 = l8 * l10 * k18 * ::libm::cos(k283);
-    let k285 = q8 + k65;
-    let k286 = l8 * l11 * ::libm::cos(k285) * k20;
-    let k287 = q8 + k68;
-    let k288 = l8 * l12 * k22 * ::libm::cos(k287);
-    let k289 = q8 + k71;
-    let k290 = l8 * l13 * k24 * ::libm::cos(k289);
-    let k291 = q8 + k74;
-    let k292 = l8 * l14 * k26 * ::libm::cos(k291);
-    let k293 = q8 + k77;
-    let k294 = l8 * l15 * k28 * ::libm::cos(k293);
-    let k295 = q8 + k80;
-    let k296 = l8 * l16 * k30 * ::libm::cos(k295);
-    let k297 = q8 + k83;
-    let k298 = l8 * l17 * ::libm::cos(k297) * k32;
-    let k299 = q8 + k86;
-    let k300 = l8 * l18 * k34 * ::libm::cos(k299);
-    let k301 = q8 + k89;
-    let k302 = l8 * l19 * ::libm::cos(k301) * k36;
-    let k303 = q8 + k92;
-    let k304 = m20 * l8 * l20 * ::libm::cos(k303);
-    let k305 = q9 + k62;
-    let k306 = l9 * l10 * ::libm::cos(k305) * k18;
-    let k307 = q9 + k65;
-    let k308 = l9 * l11 * ::libm::cos(k307) * k20;
-    let k309 = q9 + k68;
-    let k310 = l9 * l12 * k22 * ::libm::cos(k309);
-    let k311 = q9 + k71;
-    let k312 = l9 * l13 * k24 * ::libm::cos(k311);
-    let k313 = q9 + k74;
-    let k314 = l9 * l14 * ::libm::cos(k313) * k26;
-    let k315 = q9 + k77;
-    let k316 = l9 * l15 * k28 * ::libm::cos(k315);
-    let k317 = q9 + k80;
-    let k318 = l9 * l16 * k30 * ::libm::cos(k317);
-    let k319 = q9 + k83;
-    let k320 = l9 * l17 * ::libm::cos(k319) * k32;
-    let k321 = q9 + k86;
-    let k322 = l9 * l18 * ::libm::cos(k321) * k34;
-    let k323 = q9 + k89;
-    let k324 = l9 * l19 * ::libm::cos(k323) * k36;
-    let k325 = q9 + k92;
-    let k326 = m20 * l9 * l20 * ::libm::cos(k325);
-    let k327 = q10 + k65;
-    let k328 = l10 * l11 * ::libm::cos(k327) * k20;
-    let k329 = q10 + k68;
-    let k330 = l10 * l12 * k22 * ::libm::cos(k329);
-    let k331 = q10 + k71;
-    let k332 = l10 * l13 * k24 * ::libm::cos(k331);
-    let k333 = q10 + k74;
-    let k334 = l10 * l14 * ::libm::cos(k333) * k26;
-    let k335 = q10 + k77;
-    let k336 = l10 * l15 * ::libm::cos(k335) * k28;
-    let k337 = q10 + k80;
-    let k338 = l10 * l16 * k30 * ::libm::cos(k337);
-    let k339 = q10 + k83;
-    let k340 = l10 * l17 * ::libm::cos(k339) * k32;
-    let k341 = q10 + k86;
-    let k342 = l10 * l18 * ::libm::cos(k341) * k34;
-    let k343 = q10 + k89;
-    let k344 = l10 * l19 * ::libm::cos(k343) * k36;
-    let k345 = q10 + k92;
-    let k346 = m20 * l10 * l20 * ::libm::cos(k345);
-    let k347 = q11 + k68;
-    let k348 = l11 * l12 * k22 * ::libm::cos(k347);
-    let k349 = q11 + k71;
-    let k350 = l11 * l13 * k24 * ::libm::cos(k349);
-    let k351 = q11 + k74;
-    let k352 = l11 * l14 * ::libm::cos(k351) * k26;
-    let k353 = q11 + k77;
-    let k354 = l11 * l15 * k28 * ::libm::cos(k353);
-    let k355 = q11 + k80;
-    let k356 = l11 * l16 * k30 * ::libm::cos(k355);
-    let k357 = q11 + k83;
-    let k358 = l11 * l17 * ::libm::cos(k357) * k32;
-    let k359 = q11 + k86;
-    let k360 = l11 * l18 * ::libm::cos(k359) * k34;
-    let k361 = q11 + k89;
-    let k362 = l11 * l19 * ::libm::cos(k361) * k36;
-    let k363 = q11 + k92;
-    let k364 = m20 * l11 * l20 * ::libm::cos(k363);
-    let k365 = q12 + k71;
-    let k366 = l12 * l13 * k24 * ::libm::cos(k365);
-    let k367 = q12 + k74;
-    let k368 = l12 * l14 * ::libm::cos(k367) * k26;
-    let k369 = q12 + k77;
-    let k370 = l12 * l15 * ::libm::cos(k369) * k28;
-    let k371 = q12 + k80;
-    let k372 = l12 * l16 * k30 * ::libm::cos(k371);
-    let k373 = q12 + k83;
-    let k374 = l12 * l17 * ::libm::cos(k373) * k32;
-    let k375 = q12 + k86;
-    let k376 = l12 * l18 * k34 * ::libm::cos(k375);
-    let k377 = q12 + k89;
-    let k378 = l12 * l19 * ::libm::cos(k377) * k36;
-    let k379 = q12 + k92;
-    let k380 = m20 * l12 * l20 * ::libm::cos(k379);
-    let k381 = q13 + k74;
-    let k382 = l13 * l14 * k26 * ::libm::cos(k381);
-    let k383 = q13 + k77;
-    let k384 = l13 * l15 * ::libm::cos(k383) * k28;
-    let k385 = q13 + k80;
-    let k386 = l13 * l16 * k30 * ::libm::cos(k385);
-    let k387 = q13 + k83;
-    let k388 = l13 * l17 * ::libm::cos(k387) * k32;
-    let k389 = q13 + k86;
-    let k390 = l13 * l18 * k34 * ::libm::cos(k389);
-    let k391 = q13 + k89;
-    let k392 = l13 * l19 * ::libm::cos(k391) * k36;
-    let k393 = q13 + k92;
-    let k394 = m20 * l13 * l20 * ::libm::cos(k393);
-    let k395 = q14 + k77;
-    let k396 = l14 * l15 * k28 * ::libm::cos(k395);
-    let k397 = q14 + k80;
-    let k398 = l14 * l16 * k30 * ::libm::cos(k397);
-    let k399 = q14 + k83;
-    let k400 = l14 * l17 * ::libm::cos(k399) * k32;
-    let k401 = q14 + k86;
-    let k402 = l14 * l18 * ::libm::cos(k401) * k34;
-    let k403 = q14 + k89;
-    let k404 = l14 * l19 * ::libm::cos(k403) * k36;
-    let k405 = q14 + k92;
-    let k406 = m20 * l14 * l20 * ::libm::cos(k405);
-    let k407 = q15 + k80;
-    let k408 = l15 * l16 * ::libm::cos(k407) * k30;
-    let k409 = q15 + k83;
-    let k410 = l15 * l17 * ::libm::cos(k409) * k32;
-    let k411 = q15 + k86;
-    let k412 = l15 * l18 * k34 * ::libm::cos(k411);
-    let k413 = q15 + k89;
-    let k414 = l15 * l19 * ::libm::cos(k413) * k36;
-    let k415 = q15 + k92;
-    let k416 = m20 * l15 * l20 * ::libm::cos(k415);
-    let k417 = q16 + k83;
-    let k418 = l16 * l17 * ::libm::cos(k417) * k32;
-    let k419 = q16 + k86;
-    let k420 = l16 * l18 * k34 * ::libm::cos(k419);
-    let k421 = q16 + k89;
-    let k422 = l16 * l19 * ::libm::cos(k421) * k36;
-    let k423 = q16 + k92;
-    let k424 = m20 * l16 * l20 * ::libm::cos(k423);
-    let k425 = q17 + k86;
-    let k426 = l17 * l18 * k34 * ::libm::cos(k425);
-    let k427 = q17 + k89;
-    let k428 = l17 * l19 * ::libm::cos(k427) * k36;
-    let k429 = q17 + k92;
-    let k430 = m20 * l17 * l20 * ::libm::cos(k429);
-    let k431 = q18 + k89;
-    let k432 = l18 * l19 * ::libm::cos(k431) * k36;
-    let k433 = q18 + k92;
-    let k434 = m20 * l18 * l20 * ::libm::cos(k433);
-    let k435 = q19 + k92;
-    let k436 = m20 * l19 * l20 * ::libm::cos(k435);
-    let k437 = ::libm::cos(q20);
-    let k438 = ::libm::cos(q1);
-    let k439 = ::libm::cos(q2);
-    let k440 = ::libm::cos(q3);
-    let k441 = ::libm::cos(q4);
-    let k442 = ::libm::cos(q5);
-    let k443 = ::libm::cos(q6);
-    let k444 = ::libm::cos(q7);
-    let k445 = ::libm::cos(q8);
-    let k446 = ::libm::cos(q9);
-    let k447 = ::libm::cos(q10);
-    let k448 = ::libm::cos(q11);
-    let k449 = ::libm::cos(q12);
-    let k450 = ::libm::cos(q13);
-    let k451 = ::libm::cos(q14);
-    let k452 = ::libm::cos(q15);
-    let k453 = ::libm::cos(q16);
-    let k454 = ::libm::cos(q17);
-    let k455 = ::libm::cos(q18);
-    let k456 = ::libm::cos(q19);
-    let k457 = ::libm::sin(k93);
-    let k458 = ::libm::sin(k39);
-    let k459 = ::libm::sin(k42);
-    let k460 = ::libm::sin(k45);
-    let k461 = ::libm::sin(k48);
-    let k462 = ::libm::sin(k51);
-    let k463 = ::libm::sin(k54);
-    let k464 = ::libm::sin(k57);
-    let k465 = ::libm::sin(k60);
-    let k466 = ::libm::sin(k63);
-    let k467 = ::libm::sin(k66);
-    let k468 = ::libm::sin(k69);
-    let k469 = ::libm::sin(k72);
-    let k470 = ::libm::sin(k75);
-    let k471 = ::libm::sin(k78);
-    let k472 = ::libm::sin(k81);
-    let k473 = ::libm::sin(k84);
-    let k474 = ::libm::sin(k87);
-    let k475 = ::libm::sin(k90);
-    let k476 = ::libm::sin(k129);
-    let k477 = ::libm::sin(k95);
-    let k478 = ::libm::sin(k97);
-    let k479 = ::libm::sin(k99);
-    let k480 = ::libm::sin(k101);
-    let k481 = ::libm::sin(k103);
-    let k482 = ::libm::sin(k105);
-    let k483 = ::libm::sin(k107);
-    let k484 = ::libm::sin(k109);
-    let k485 = ::libm::sin(k111);
-    let k486 = ::libm::sin(k113);
-    let k487 = ::libm::sin(k115);
-    let k488 = ::libm::sin(k117);
-    let k489 = ::libm::sin(k119);
-    let k490 = ::libm::sin(k121);
-    let k491 = ::libm::sin(k123);
-    let k492 = ::libm::sin(k125);
-    let k493 = ::libm::sin(k127);
-    let k494 = ::libm::sin(k163);
-    let k495 = ::libm::sin(k131);
-    let k496 = ::libm::sin(k133);
-    let k497 = ::libm::sin(k135);
-    let k498 = ::libm::sin(k137);
-    let k499 = ::libm::sin(k139);
-    let k500 = ::libm::sin(k141);
-    let k501 = ::libm::sin(k143);
-    let k502 = ::libm::sin(k145);
-    let k503 = ::libm::sin(k147);
-    let k504 = ::libm::sin(k149);
-    let k505 = ::libm::sin(k151);
-    let k506 = ::libm::sin(k153);
-    let k507 = ::libm::sin(k155);
-    let k508 = ::libm::sin(k157);
-    let k509 = ::libm::sin(k159);
-    let k510 = ::libm::sin(k161);
-    let k511 = ::libm::sin(k195);
-    let k512 = ::libm::sin(k165);
-    let k513 = ::libm::sin(k167);
-    let k514 = ::libm::sin(k169);
-    let k515 = ::libm::sin(k171);
-    let k516 = ::libm::sin(k173);
-    let k517 = ::libm::sin(k175);
-    let k518 = ::libm::sin(k177);
-    let k519 = ::libm::sin(k179);
-    let k520 = ::libm::sin(k181);
-    let k521 = ::libm::sin(k183);
-    let k522 = ::libm::sin(k185);
-    let k523 = ::libm::sin(k187);
-    let k524 = ::libm::sin(k189);
-    let k525 = ::libm::sin(k191);
-    let k526 = ::libm::sin(k193);
-    let k527 = ::libm::sin(k225);
-    let k528 = ::libm::sin(k197);
-    let k529 = ::libm::sin(k199);
-    let k530 = ::libm::sin(k201);
-    let k531 = ::libm::sin(k203);
-    let k532 = ::libm::sin(k205);
-    let k533 = ::libm::sin(k207);
-    let k534 = ::libm::sin(k209);
-    let k535 = ::libm::sin(k211);
-    let k536 = ::libm::sin(k213);
-    let k537 = ::libm::sin(k215);
-    let k538 = ::libm::sin(k217);
-    let k539 = ::libm::sin(k219);
-    let k540 = ::libm::sin(k221);
-    let k541 = ::libm::sin(k223);
-    let k542 = ::libm::sin(k253);
-    let k543 = ::libm::sin(k227);
-    let k544 = ::libm::sin(k229);
-    let k545 = ::libm::sin(k231);
-    let k546 = ::libm::sin(k233);
-    let k547 = ::libm::sin(k235);
-    let k548 = ::libm::sin(k237);
-    let k549 = ::libm::sin(k239);
-    let k550 = ::libm::sin(k241);
-    let k551 = ::libm::sin(k243);
-    let k552 = ::libm::sin(k245);
-    let k553 = ::libm::sin(k247);
-    let k554 = ::libm::sin(k249);
-    let k555 = ::libm::sin(k251);
-    let k556 = ::libm::sin(k279);
-    let k557 = ::libm::sin(k255);
-    let k558 = ::libm::sin(k257);
-    let k559 = ::libm::sin(k259);
-    let k560 = ::libm::sin(k261);
-    let k561 = ::libm::sin(k263);
-    let k562 = ::libm::sin(k265);
-    let k563 = ::libm::sin(k267);
-    let k564 = ::libm::sin(k269);
-    let k565 = ::libm::sin(k271);
-    let k566 = ::libm::sin(k273);
-    let k567 = ::libm::sin(k275);
-    let k568 = ::libm::sin(k277);
-    let k569 = ::libm::sin(k303);
-    let k570 = ::libm::sin(k281);
-    let k571 = ::libm::sin(k283);
-    let k572 = ::libm::sin(k285);
-    let k573 = ::libm::sin(k287);
-    let k574 = ::libm::sin(k289);
-    let k575 = ::libm::sin(k291);
-    let k576 = ::libm::sin(k293);
-    let k577 = ::libm::sin(k295);
-    let k578 = ::libm::sin(k297);
-    let k579 = ::libm::sin(k299);
-    let k580 = ::libm::sin(k301);
-    let k581 = ::libm::sin(k325);
-    let k582 = ::libm::sin(k305);
-    let k583 = ::libm::sin(k307);
-    let k584 = ::libm::sin(k309);
-    let k585 = ::libm::sin(k311);
-    let k586 = ::libm::sin(k313);
-    let k587 = ::libm::sin(k315);
-    let k588 = ::libm::sin(k317);
-    let k589 = ::libm::sin(k319);
-    let k590 = ::libm::sin(k321);
-    let k591 = ::libm::sin(k323);
-    let k592 = ::libm::sin(k345);
-    let k593 = ::libm::sin(k327);
-    let k594 = ::libm::sin(k329);
-    let k595 = ::libm::sin(k331);
-    let k596 = ::libm::sin(k333);
-    let k597 = ::libm::sin(k335);
-    let k598 = ::libm::sin(k337);
-    let k599 = ::libm::sin(k339);
-    let k600 = ::libm::sin(k341);
-    let k601 = ::libm::sin(k343);
-    let k602 = ::libm::sin(k363);
-    let k603 = ::libm::sin(k347);
-    let k604 = ::libm::sin(k349);
-    let k605 = ::libm::sin(k351);
-    let k606 = ::libm::sin(k353);
-    let k607 = ::libm::sin(k355);
-    let k608 = ::libm::sin(k357);
-    let k609 = ::libm::sin(k359);
-    let k610 = ::libm::sin(k361);
-    let k611 = ::libm::sin(k379);
-    let k612 = ::libm::sin(k365);
-    let k613 = ::libm::sin(k367);
-    let k614 = ::libm::sin(k369);
-    let k615 = ::libm::sin(k371);
-    let k616 = ::libm::sin(k373);
-    let k617 = ::libm::sin(k375);
-    let k618 = ::libm::sin(k377);
-    let k619 = ::libm::sin(k393);
-    let k620 = ::libm::sin(k381);
-    let k621 = ::libm::sin(k383);
-    let k622 = ::libm::sin(k385);
-    let k623 = ::libm::sin(k387);
-    let k624 = ::libm::sin(k389);
-    let k625 = ::libm::sin(k391);
-    let k626 = ::libm::sin(k405);
-    let k627 = ::libm::sin(k395);
-    let k628 = ::libm::sin(k397);
-    let k629 = ::libm::sin(k399);
-    let k630 = ::libm::sin(k401);
-    let k631 = ::libm::sin(k403);
-    let k632 = ::libm::sin(k415);
-    let k633 = ::libm::sin(k407);
-    let k634 = ::libm::sin(k409);
-    let k635 = ::libm::sin(k411);
-    let k636 = ::libm::sin(k413);
-    let k637 = ::libm::sin(k423);
-    let k638 = ::libm::sin(k417);
-    let k639 = ::libm::sin(k419);
-    let k640 = ::libm::sin(k421);
-    let k641 = ::libm::sin(k429);
-    let k642 = ::libm::sin(k425);
-    let k643 = ::libm::sin(k427);
-    let k644 = ::libm::sin(k433);
-    let k645 = ::libm::sin(k431);
-    let k646 = ::libm::sin(k435);
-    let k647 = -(m20 * l20
-        * ((-(l19 * u19 * u19 * k646) - l9 * u9 * u9 * k581 - l5 * u5 * u5 * k527
-            - l17 * u17 * u17 * k641 - l2 * u2 * u2 * k476 - l7 * u7 * u7 * k556
-            - l12 * u12 * u12 * k611 - l11 * u11 * u11 * k602 - l16 * u16 * u16 * k637
-            + g * k437 - l6 * u6 * u6 * k542 - l18 * u18 * u18 * k644
-            - l3 * u3 * u3 * k494 - l14 * u14 * u14 * k626 - l13 * u13 * u13 * k619
-            - l1 * u1 * u1 * k457)
-            + (-(l8 * u8 * u8 * k569) - l10 * u10 * u10 * k592 - l15 * u15 * u15 * k632
-                - l4 * u4 * u4 * k511)));
+    let k19 = ::libm::sin(q7);
+    let k20 = -(l7 * k19 * k18);
+    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k22 = ::libm::sin(q8);
+    let k23 = -(l8 * k21 * k22);
+    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k25 = ::libm::sin(q9);
+    let k26 = -(l9 * k24 * k25);
+    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k28 = ::libm::sin(q10);
+    let k29 = -(l10 * k27 * k28);
+    let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k31 = ::libm::sin(q11);
+    let k32 = -(l11 * k31 * k30);
+    let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k34 = ::libm::sin(q12);
+    let k35 = -(l12 * k33 * k34);
+    let k36 = m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k37 = ::libm::sin(q13);
+    let k38 = -(l13 * k36 * k37);
+    let k39 = m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k40 = ::libm::sin(q14);
+    let k41 = -(l14 * k39 * k40);
+    let k42 = m15 + m16 + m17 + m18 + m19 + m20;
+    let k43 = ::libm::sin(q15);
+    let k44 = -(l15 * k42 * k43);
+    let k45 = m16 + m17 + m18 + m19 + m20;
+    let k46 = ::libm::sin(q16);
+    let k47 = -(l16 * k45 * k46);
+    let k48 = m17 + m18 + m19 + m20;
+    let k49 = ::libm::sin(q17);
+    let k50 = -(l17 * k49 * k48);
+    let k51 = m18 + m19 + m20;
+    let k52 = ::libm::sin(q18);
+    let k53 = -(l18 * k51 * k52);
+    let k54 = m19 + m20;
+    let k55 = ::libm::sin(q19);
+    let k56 = -(l19 * k55 * k54);
+    let k57 = ::libm::sin(q20);
+    let k58 = -(m20 * l20 * k57);
+    let k59 = ::libm::cos(q1);
+    let k60 = ::libm::cos(q2);
+    let k61 = k4 * k59 - k60 * k1;
+    let k62 = l1 * l2 * (k60 * k59 + k4 * k1) * k3;
+    let k63 = ::libm::cos(q3);
+    let k64 = -(k63 * k1) + k7 * k59;
+    let k65 = l1 * l3 * (k7 * k1 + k63 * k59) * k6;
+    let k66 = ::libm::cos(q4);
+    let k67 = k10 * k59 - k66 * k1;
+    let k68 = l1 * l4 * k9 * (k66 * k59 + k1 * k10);
+    let k69 = ::libm::cos(q5);
+    let k70 = -(k69 * k1) + k13 * k59;
+    let k71 = l1 * l5 * k12 * (k69 * k59 + k1 * k13);
+    let k72 = ::libm::cos(q6);
+    let k73 = -(k72 * k1) + k16 * k59;
+    let k74 = l1 * l6 * k15 * (k16 * k1 + k72 * k59);
+    let k75 = ::libm::cos(q7);
+    let k76 = -(k75 * k1) + k19 * k59;
+    let k77 = l1 * l7 * (k19 * k1 + k75 * k59) * k18;
+    let k78 = ::libm::cos(q8);
+    let k79 = -(k78 * k1) + k22 * k59;
+    let k80 = l1 * l8 * k21 * (k1 * k22 + k78 * k59);
+    let k81 = ::libm::cos(q9);
+    let k82 = k25 * k59 - k81 * k1;
+    let k83 = l1 * l9 * k24 * (k1 * k25 + k81 * k59);
+    let k84 = ::libm::cos(q10);
+    let k85 = k28 * k59 - k1 * k84;
+    let k86 = l1 * l10 * (k59 * k84 + k28 * k1) * k27;
+    let k87 = ::libm::cos(q11);
+    let k88 = -(k1 * k87) + k31 * k59;
+    let k89 = l1 * l11 * (k31 * k1 + k87 * k59) * k30;
+    let k90 = ::libm::cos(q12);
+    let k91 = k34 * k59 - k90 * k1;
+    let k92 = l1 * l12 * k33 * (k90 * k59 + k34 * k1);
+    let k93 = ::libm::cos(q13);
+    let k94 = k37 * k59 - k93 * k1;
+    let k95 = l1 * l13 * k36 * (k93 * k59 + k37 * k1);
+    let k96 = ::libm::cos(q14);
+    let k97 = k59 * k40 - k96 * k1;
+    let k98 = l1 * l14 * k39 * (k96 * k59 + k1 * k40);
+    let k99 = ::libm::cos(q15);
+    let k100 = -(k1 * k99) + k43 * k59;
+    let k101 = l1 * l15 * (k43 * k1 + k99 * k59) * k42;
+    let k102 = ::libm::cos(q16);
+    let k103 = -(k102 * k1) + k46 * k59;
+    let k104 = l1 * l16 * k45 * (k46 * k1 + k102 * k59);
+    let k105 = ::libm::cos(q17);
+    let k106 = k49 * k59 - k105 * k1;
+    let k107 = l1 * l17 * (k1 * k49 + k105 * k59) * k48;
+    let k108 = ::libm::cos(q18);
+    let k109 = -(k1 * k108) + k52 * k59;
+    let k110 = l1 * l18 * k51 * (k1 * k52 + k108 * k59);
+    let k111 = ::libm::cos(q19);
+    let k112 = -(k111 * k1) + k55 * k59;
+    let k113 = l1 * l19 * (k55 * k1 + k111 * k59) * k54;
+    let k114 = ::libm::cos(q20);
+    let k115 = -(k1 * k114) + k57 * k59;
+    let k116 = m20 * l1 * l20 * (k1 * k57 + k114 * k59);
+    let k117 = -(k63 * k4) + k60 * k7;
+    let k118 = l2 * l3 * (k63 * k60 + k4 * k7) * k6;
+    let k119 = k60 * k10 - k4 * k66;
+    let k120 = l2 * l4 * k9 * (k4 * k10 + k60 * k66);
+    let k121 = -(k4 * k69) + k60 * k13;
+    let k122 = l2 * l5 * (k60 * k69 + k4 * k13) * k12;
+    let k123 = -(k4 * k72) + k60 * k16;
+    let k124 = l2 * l6 * k15 * (k60 * k72 + k16 * k4);
+    let k125 = k60 * k19 - k75 * k4;
+    let k126 = l2 * l7 * (k60 * k75 + k19 * k4) * k18;
+    let k127 = -(k78 * k4) + k60 * k22;
+    let k128 = l2 * l8 * k21 * (k4 * k22 + k60 * k78);
+    let k129 = k60 * k25 - k81 * k4;
+    let k130 = l2 * l9 * (k81 * k60 + k4 * k25) * k24;
+    let k131 = -(k4 * k84) + k60 * k28;
+    let k132 = l2 * l10 * k27 * (k60 * k84 + k4 * k28);
+    let k133 = -(k4 * k87) + k60 * k31;
+    let k134 = l2 * l11 * (k31 * k4 + k60 * k87) * k30;
+    let k135 = -(k4 * k90) + k60 * k34;
+    let k136 = l2 * l12 * k33 * (k4 * k34 + k60 * k90);
+    let k137 = -(k4 * k93) + k60 * k37;
+    let k138 = l2 * l13 * (k37 * k4 + k60 * k93) * k36;
+    let k139 = k60 * k40 - k4 * k96;
+    let k140 = l2 * l14 * (k4 * k40 + k60 * k96) * k39;
+    let k141 = k60 * k43 - k4 * k99;
+    let k142 = l2 * l15 * k42 * (k60 * k99 + k4 * k43);
+    let k143 = k60 * k46 - k4 * k102;
+    let k144 = l2 * l16 * k45 * (k60 * k102 + k4 * k46);
+    let k145 = -(k105 * k4) + k60 * k49;
+    let k146 = l2 * l17 * (k4 * k49 + k60 * k105) * k48;
+    let k147 = k60 * k52 - k4 * k108;
+    let k148 = l2 * l18 * (k60 * k108 + k4 * k52) * k51;
+    let k149 = k60 * k55 - k4 * k111;
+    let k150 = l2 * l19 * (k60 * k111 + k55 * k4) * k54;
+    let k151 = k60 * k57 - k4 * k114;
+    let k152 = m20 * l2 * l20 * (k4 * k57 + k60 * k114);
+    let k153 = k63 * k10 - k7 * k66;
+    let k154 = l3 * l4 * (k63 * k66 + k7 * k10) * k9;
+    let k155 = k63 * k13 - k69 * k7;
+    let k156 = l3 * l5 * k12 * (k7 * k13 + k63 * k69);
+    let k157 = k63 * k16 - k7 * k72;
+    let k158 = l3 * l6 * k15 * (k16 * k7 + k63 * k72);
+    let k159 = k63 * k19 - k75 * k7;
+    let k160 = l3 * l7 * (k19 * k7 + k63 * k75) * k18;
+    let k161 = k63 * k22 - k78 * k7;
+    let k162 = l3 * l8 * k21 * (k7 * k22 + k63 * k78);
+    let k163 = k63 * k25 - k81 * k7;
+    let k164 = l3 * l9 * k24 * (k7 * k25 + k81 * k63);
+    let k165 = -(k7 * k84) + k63 * k28;
+    let k166 = l3 * l10 * k27 * (k7 * k28 + k63 * k84);
+    let k167 = k63 * k31 - k7 * k87;
+    let k168 = l3 * l11 * k30 * (k31 * k7 + k63 * k87);
+    let k169 = -(k7 * k90) + k63 * k34;
+    let k170 = l3 * l12 * k33 * (k7 * k34 + k63 * k90);
+    let k171 = -(k93 * k7) + k63 * k37;
+    let k172 = l3 * l13 * k36 * (k37 * k7 + k63 * k93);
+    let k173 = k63 * k40 - k7 * k96;
+    let k174 = l3 * l14 * k39 * (k7 * k40 + k63 * k96);
+    let k175 = -(k7 * k99) + k63 * k43;
+    let k176 = l3 * l15 * (k63 * k99 + k7 * k43) * k42;
+    let k177 = -(k102 * k7) + k63 * k46;
+    let k178 = l3 * l16 * k45 * (k63 * k102 + k7 * k46);
+    let k179 = k63 * k49 - k105 * k7;
+    let k180 = l3 * l17 * (k7 * k49 + k63 * k105) * k48;
+    let k181 = k63 * k52 - k7 * k108;
+    let k182 = l3 * l18 * k51 * (k7 * k52 + k63 * k108);
+    let k183 = k63 * k55 - k7 * k111;
+    let k184 = l3 * l19 * (k63 * k111 + k55 * k7) * k54;
+    let k185 = k63 * k57 - k7 * k114;
+    let k186 = m20 * l3 * l20 * (k63 * k114 + k7 * k57);
+    let k187 = -(k69 * k10) + k66 * k13;
+    let k188 = l4 * l5 * (k69 * k66 + k10 * k13) * k12;
+    let k189 = k16 * k66 - k72 * k10;
+    let k190 = l4 * l6 * k15 * (k16 * k10 + k72 * k66);
+    let k191 = -(k75 * k10) + k19 * k66;
+    let k192 = l4 * l7 * (k75 * k66 + k19 * k10) * k18;
+    let k193 = k66 * k22 - k78 * k10;
+    let k194 = l4 * l8 * (k78 * k66 + k10 * k22) * k21;
+    let k195 = k66 * k25 - k81 * k10;
+    let k196 = l4 * l9 * k24 * (k25 * k10 + k81 * k66);
+    let k197 = -(k10 * k84) + k66 * k28;
+    let k198 = l4 * l10 * k27 * (k28 * k10 + k66 * k84);
+    let k199 = -(k10 * k87) + k31 * k66;
+    let k200 = l4 * l11 * (k31 * k10 + k66 * k87) * k30;
+    let k201 = -(k90 * k10) + k34 * k66;
+    let k202 = l4 * l12 * k33 * (k90 * k66 + k34 * k10);
+    let k203 = k37 * k66 - k93 * k10;
+    let k204 = l4 * l13 * (k37 * k10 + k93 * k66) * k36;
+    let k205 = k66 * k40 - k96 * k10;
+    let k206 = l4 * l14 * k39 * (k66 * k96 + k10 * k40);
+    let k207 = k43 * k66 - k10 * k99;
+    let k208 = l4 * l15 * (k43 * k10 + k66 * k99) * k42;
+    let k209 = k46 * k66 - k102 * k10;
+    let k210 = l4 * l16 * k45 * (k102 * k66 + k46 * k10);
+    let k211 = -(k105 * k10) + k66 * k49;
+    let k212 = l4 * l17 * (k49 * k10 + k105 * k66) * k48;
+    let k213 = -(k10 * k108) + k66 * k52;
+    let k214 = l4 * l18 * k51 * (k52 * k10 + k66 * k108);
+    let k215 = k55 * k66 - k111 * k10;
+    let k216 = l4 * l19 * (k66 * k111 + k55 * k10) * k54;
+    let k217 = k66 * k57 - k114 * k10;
+    let k218 = m20 * l4 * l20 * (k57 * k10 + k66 * k114);
+    let k219 = -(k72 * k13) + k16 * k69;
+    let k220 = l5 * l6 * k15 * (k16 * k13 + k69 * k72);
+    let k221 = -(k75 * k13) + k19 * k69;
+    let k222 = l5 * l7 * k18 * (k75 * k69 + k19 * k13);
+    let k223 = -(k78 * k13) + k69 * k22;
+    let k224 = l5 * l8 * k21 * (k78 * k69 + k13 * k22);
+    let k225 = k69 * k25 - k81 * k13;
+    let k226 = l5 * l9 * k24 * (k25 * k13 + k81 * k69);
+    let k227 = k69 * k28 - k13 * k84;
+    let k228 = l5 * l10 * k27 * (k69 * k84 + k28 * k13);
+    let k229 = -(k87 * k13) + k31 * k69;
+    let k230 = l5 * l11 * k30 * (k31 * k13 + k69 * k87);
+    let k231 = k69 * k34 - k90 * k13;
+    let k232 = l5 * l12 * k33 * (k34 * k13 + k69 * k90);
+    let k233 = -(k93 * k13) + k37 * k69;
+    let k234 = l5 * l13 * k36 * (k69 * k93 + k37 * k13);
+    let k235 = -(k96 * k13) + k69 * k40;
+    let k236 = l5 * l14 * (k13 * k40 + k69 * k96) * k39;
+    let k237 = k69 * k43 - k99 * k13;
+    let k238 = l5 * l15 * k42 * (k43 * k13 + k69 * k99);
+    let k239 = k69 * k46 - k102 * k13;
+    let k240 = l5 * l16 * k45 * (k46 * k13 + k69 * k102);
+    let k241 = k69 * k49 - k105 * k13;
+    let k242 = l5 * l17 * (k105 * k69 + k49 * k13) * k48;
+    let k243 = k69 * k52 - k108 * k13;
+    let k244 = l5 * l18 * k51 * (k52 * k13 + k69 * k108);
+    let k245 = k55 * k69 - k111 * k13;
+    let k246 = l5 * l19 * k54 * (k69 * k111 + k55 * k13);
+    let k247 = k69 * k57 - k114 * k13;
+    let k248 = m20 * l5 * l20 * (k69 * k114 + k57 * k13);
+    let k249 = -(k16 * k75) + k19 * k72;
+    let k250 = l6 * l7 * (k16 * k19 + k75 * k72) * k18;
+    let k251 = k72 * k22 - k78 * k16;
+    let k252 = l6 * l8 * (k78 * k72 + k16 * k22) * k21;
+    let k253 = -(k81 * k16) + k72 * k25;
+    let k254 = l6 * l9 * k24 * (k81 * k72 + k16 * k25);
+    let k255 = -(k16 * k84) + k72 * k28;
+    let k256 = l6 * l10 * k27 * (k72 * k84 + k16 * k28);
+    let k257 = -(k16 * k87) + k31 * k72;
+    let k258 = l6 * l11 * k30 * (k72 * k87 + k16 * k31);
+    let k259 = k72 * k34 - k16 * k90;
+    let k260 = l6 * l12 * k33 * (k90 * k72 + k16 * k34);
+    let k261 = -(k16 * k93) + k37 * k72;
+    let k262 = l6 * l13 * (k93 * k72 + k16 * k37) * k36;
+    let k263 = k72 * k40 - k16 * k96;
+    let k264 = l6 * l14 * (k72 * k96 + k16 * k40) * k39;
+    let k265 = -(k16 * k99) + k72 * k43;
+    let k266 = l6 * l15 * k42 * (k16 * k43 + k72 * k99);
+    let k267 = k72 * k46 - k16 * k102;
+    let k268 = l6 * l16 * k45 * (k16 * k46 + k102 * k72);
+    let k269 = k72 * k49 - k16 * k105;
+    let k270 = l6 * l17 * (k105 * k72 + k16 * k49) * k48;
+    let k271 = k72 * k52 - k16 * k108;
+    let k272 = l6 * l18 * (k16 * k52 + k72 * k108) * k51;
+    let k273 = -(k16 * k111) + k55 * k72;
+    let k274 = l6 * l19 * (k55 * k16 + k72 * k111) * k54;
+    let k275 = k72 * k57 - k16 * k114;
+    let k276 = m20 * l6 * l20 * (k72 * k114 + k16 * k57);
+    let k277 = k75 * k22 - k78 * k19;
+    let k278 = l7 * l8 * k21 * (k78 * k75 + k19 * k22);
+    let k279 = -(k81 * k19) + k75 * k25;
+    let k280 = l7 * l9 * k24 * (k19 * k25 + k81 * k75);
+    let k281 = -(k19 * k84) + k75 * k28;
+    let k282 = l7 * l10 * k27 * (k19 * k28 + k75 * k84);
+    let k283 = k31 * k75 - k19 * k87;
+    let k284 = l7 * l11 * (k31 * k19 + k75 * k87) * k30;
+    let k285 = -(k19 * k90) + k75 * k34;
+    let k286 = l7 * l12 * k33 * (k19 * k34 + k75 * k90);
+    let k287 = k37 * k75 - k19 * k93;
+    let k288 = l7 * l13 * k36 * (k19 * k37 + k75 * k93);
+    let k289 = -(k19 * k96) + k75 * k40;
+    let k290 = l7 * l14 * (k75 * k96 + k19 * k40) * k39;
+    let k291 = k75 * k43 - k19 * k99;
+    let k292 = l7 * l15 * k42 * (k75 * k99 + k19 * k43);
+    let k293 = -(k19 * k102) + k75 * k46;
+    let k294 = l7 * l16 * k45 * (k75 * k102 + k19 * k46);
+    let k295 = k75 * k49 - k19 * k105;
+    let k296 = l7 * l17 * (k105 * k75 + k19 * k49) * k48;
+    let k297 = -(k19 * k108) + k75 * k52;
+    let k298 = l7 * l18 * (k19 * k52 + k75 * k108) * k51;
+    let k299 = k55 * k75 - k19 * k111;
+    let k300 = l7 * l19 * (k55 * k19 + k75 * k111) * k54;
+    let k301 = k75 * k57 - k19 * k114;
+    let k302 = m20 * l7 * l20 * (k75 * k114 + k19 * k57);
+    let k303 = -(k81 * k22) + k78 * k25;
+    let k304 = l8 * l9 * k24 * (k81 * k78 + k25 * k22);
+    let k305 = k78 * k28 - k22 * k84;
+    let k306 = l8 * l10 * k27 * (k78 * k84 + k28 * k22);
+    let k307 = -(k87 * k22) + k78 * k31;
+    let k308 = l8 * l11 * k30 * (k31 * k22 + k78 * k87);
+    let k309 = -(k90 * k22) + k78 * k34;
+    let k310 = l8 * l12 * k33 * (k34 * k22 + k78 * k90);
+    let k311 = -(k93 * k22) + k78 * k37;
+    let k312 = l8 * l13 * k36 * (k37 * k22 + k78 * k93);
+    let k313 = -(k96 * k22) + k78 * k40;
+    let k314 = l8 * l14 * k39 * (k78 * k96 + k22 * k40);
+    let k315 = k78 * k43 - k99 * k22;
+    let k316 = l8 * l15 * k42 * (k78 * k99 + k43 * k22);
+    let k317 = k78 * k46 - k102 * k22;
+    let k318 = l8 * l16 * k45 * (k78 * k102 + k46 * k22);
+    let k319 = -(k105 * k22) + k78 * k49;
+    let k320 = l8 * l17 * (k78 * k105 + k49 * k22) * k48;
+    let k321 = k78 * k52 - k108 * k22;
+    let k322 = l8 * l18 * k51 * (k52 * k22 + k78 * k108);
+    let k323 = k78 * k55 - k111 * k22;
+    let k324 = l8 * l19 * (k78 * k111 + k55 * k22) * k54;
+    let k325 = k78 * k57 - k114 * k22;
+    let k326 = m20 * l8 * l20 * (k78 * k114 + k57 * k22);
+    let k327 = -(k25 * k84) + k81 * k28;
+    let k328 = l9 * l10 * (k28 * k25 + k81 * k84) * k27;
+    let k329 = -(k25 * k87) + k81 * k31;
+    let k330 = l9 * l11 * (k81 * k87 + k31 * k25) * k30;
+    let k331 = k81 * k34 - k90 * k25;
+    let k332 = l9 * l12 * k33 * (k34 * k25 + k81 * k90);
+    let k333 = -(k93 * k25) + k81 * k37;
+    let k334 = l9 * l13 * k36 * (k81 * k93 + k37 * k25);
+    let k335 = k81 * k40 - k96 * k25;
+    let k336 = l9 * l14 * (k81 * k96 + k25 * k40) * k39;
+    let k337 = -(k25 * k99) + k81 * k43;
+    let k338 = l9 * l15 * (k81 * k99 + k43 * k25) * k42;
+    let k339 = -(k102 * k25) + k81 * k46;
+    let k340 = l9 * l16 * k45 * (k81 * k102 + k46 * k25);
+    let k341 = k81 * k49 - k105 * k25;
+    let k342 = l9 * l17 * (k81 * k105 + k49 * k25) * k48;
+    let k343 = -(k25 * k108) + k81 * k52;
+    let k344 = l9 * l18 * k51 * (k81 * k108 + k52 * k25);
+    let k345 = -(k111 * k25) + k81 * k55;
+    let k346 = l9 * l19 * (k55 * k25 + k81 * k111) * k54;
+    let k347 = -(k114 * k25) + k81 * k57;
+    let k348 = m20 * l9 * l20 * (k57 * k25 + k81 * k114);
+    let k349 = -(k28 * k87) + k31 * k84;
+    let k350 = l10 * l11 * (k31 * k28 + k87 * k84) * k30;
+    let k351 = -(k90 * k28) + k34 * k84;
+    let k352 = l10 * l12 * k33 * (k34 * k28 + k90 * k84);
+    let k353 = -(k93 * k28) + k37 * k84;
+    let k354 = l10 * l13 * k36 * (k93 * k84 + k37 * k28);
+    let k355 = k40 * k84 - k96 * k28;
+    let k356 = l10 * l14 * k39 * (k28 * k40 + k96 * k84);
+    let k357 = -(k28 * k99) + k43 * k84;
+    let k358 = l10 * l15 * k42 * (k99 * k84 + k43 * k28);
+    let k359 = k46 * k84 - k102 * k28;
+    let k360 = l10 * l16 * k45 * (k46 * k28 + k102 * k84);
+    let k361 = -(k105 * k28) + k49 * k84;
+    let k362 = l10 * l17 * (k28 * k49 + k105 * k84) * k48;
+    let k363 = k52 * k84 - k28 * k108;
+    let k364 = l10 * l18 * (k108 * k84 + k28 * k52) * k51;
+    let k365 = k55 * k84 - k28 * k111;
+    let k366 = l10 * l19 * k54 * (k111 * k84 + k55 * k28);
+    let k367 = k57 * k84 - k28 * k114;
+    let k368 = m20 * l10 * l20 * (k28 * k57 + k114 * k84);
+    let k369 = k34 * k87 - k31 * k90;
+    let k370 = l11 * l12 * k33 * (k90 * k87 + k31 * k34);
+    let k371 = k37 * k87 - k31 * k93;
+    let k372 = l11 * l13 * k36 * (k31 * k37 + k93 * k87);
+    let k373 = k87 * k40 - k31 * k96;
+    let k374 = l11 * l14 * (k96 * k87 + k31 * k40) * k39;
+    let k375 = k43 * k87 - k31 * k99;
+    let k376 = l11 * l15 * k42 * (k87 * k99 + k31 * k43);
+    let k377 = -(k31 * k102) + k46 * k87;
+    let k378 = l11 * l16 * k45 * (k31 * k46 + k102 * k87);
+    let k379 = k49 * k87 - k31 * k105;
+    let k380 = l11 * l17 * (k105 * k87 + k31 * k49) * k48;
+    let k381 = -(k31 * k108) + k52 * k87;
+    let k382 = l11 * l18 * (k31 * k52 + k87 * k108) * k51;
+    let k383 = -(k31 * k111) + k55 * k87;
+    let k384 = l11 * l19 * (k55 * k31 + k111 * k87) * k54;
+    let k385 = k57 * k87 - k31 * k114;
+    let k386 = m20 * l11 * l20 * (k114 * k87 + k31 * k57);
+    let k387 = -(k93 * k34) + k37 * k90;
+    let k388 = l12 * l13 * k36 * (k37 * k34 + k93 * k90);
+    let k389 = k90 * k40 - k34 * k96;
+    let k390 = l12 * l14 * k39 * (k34 * k40 + k90 * k96);
+    let k391 = k90 * k43 - k34 * k99;
+    let k392 = l12 * l15 * k42 * (k90 * k99 + k34 * k43);
+    let k393 = k90 * k46 - k102 * k34;
+    let k394 = l12 * l16 * k45 * (k102 * k90 + k34 * k46);
+    let k395 = -(k105 * k34) + k90 * k49;
+    let k396 = l12 * l17 * (k34 * k49 + k105 * k90) * k48;
+    let k397 = -(k34 * k108) + k90 * k52;
+    let k398 = l12 * l18 * k51 * (k90 * k108 + k34 * k52);
+    let k399 = -(k34 * k111) + k55 * k90;
+    let k400 = l12 * l19 * (k55 * k34 + k90 * k111) * k54;
+    let k401 = -(k34 * k114) + k90 * k57;
+    let k402 = m20 * l12 * l20 * (k90 * k114 + k34 * k57);
+    let k403 = k93 * k40 - k37 * k96;
+    let k404 = l13 * l14 * (k37 * k40 + k93 * k96) * k39;
+    let k405 = k93 * k43 - k37 * k99;
+    let k406 = l13 * l15 * k42 * (k37 * k43 + k93 * k99);
+    let k407 = k93 * k46 - k37 * k102;
+    let k408 = l13 * l16 * k45 * (k93 * k102 + k37 * k46);
+    let k409 = -(k37 * k105) + k93 * k49;
+    let k410 = l13 * l17 * (k37 * k49 + k105 * k93) * k48;
+    let k411 = k93 * k52 - k37 * k108;
+    let k412 = l13 * l18 * k51 * (k93 * k108 + k37 * k52);
+    let k413 = k55 * k93 - k37 * k111;
+    let k414 = l13 * l19 * (k93 * k111 + k55 * k37) * k54;
+    let k415 = k93 * k57 - k37 * k114;
+    let k416 = m20 * l13 * l20 * (k37 * k57 + k93 * k114);
+    let k417 = -(k99 * k40) + k43 * k96;
+    let k418 = l14 * l15 * k42 * (k43 * k40 + k96 * k99);
+    let k419 = -(k102 * k40) + k46 * k96;
+    let k420 = l14 * l16 * k45 * (k46 * k40 + k102 * k96);
+    let k421 = k96 * k49 - k105 * k40;
+    let k422 = l14 * l17 * (k105 * k96 + k49 * k40) * k48;
+    let k423 = -(k108 * k40) + k96 * k52;
+    let k424 = l14 * l18 * k51 * (k96 * k108 + k52 * k40);
+    let k425 = -(k111 * k40) + k55 * k96;
+    let k426 = l14 * l19 * (k55 * k40 + k96 * k111) * k54;
+    let k427 = -(k114 * k40) + k96 * k57;
+    let k428 = m20 * l14 * l20 * (k96 * k114 + k57 * k40);
+    let k429 = -(k102 * k43) + k46 * k99;
+    let k430 = l15 * l16 * k45 * (k102 * k99 + k43 * k46);
+    let k431 = k49 * k99 - k105 * k43;
+    let k432 = l15 * l17 * (k105 * k99 + k43 * k49) * k48;
+    let k433 = -(k43 * k108) + k52 * k99;
+    let k434 = l15 * l18 * k51 * (k108 * k99 + k43 * k52);
+    let k435 = -(k43 * k111) + k55 * k99;
+    let k436 = l15 * l19 * (k55 * k43 + k111 * k99) * k54;
+    let k437 = -(k43 * k114) + k57 * k99;
+    let k438 = m20 * l15 * l20 * (k114 * k99 + k43 * k57);
+    let k439 = -(k105 * k46) + k102 * k49;
+    let k440 = l16 * l17 * (k105 * k102 + k46 * k49) * k48;
+    let k441 = k102 * k52 - k46 * k108;
+    let k442 = l16 * l18 * (k102 * k108 + k46 * k52) * k51;
+    let k443 = k55 * k102 - k46 * k111;
+    let k444 = l16 * l19 * (k102 * k111 + k55 * k46) * k54;
+    let k445 = k102 * k57 - k46 * k114;
+    let k446 = m20 * l16 * l20 * (k102 * k114 + k46 * k57);
+    let k447 = k105 * k52 - k49 * k108;
+    let k448 = l17 * l18 * (k105 * k108 + k52 * k49) * k51;
+    let k449 = -(k111 * k49) + k55 * k105;
+    let k450 = l17 * l19 * (k105 * k111 + k55 * k49) * k54;
+    let k451 = k105 * k57 - k114 * k49;
+    let k452 = m20 * l17 * l20 * (k105 * k114 + k57 * k49);
+    let k453 = k55 * k108 - k111 * k52;
+    let k454 = l18 * l19 * (k111 * k108 + k55 * k52) * k54;
+    let k455 = k57 * k108 - k52 * k114;
+    let k456 = m20 * l18 * l20 * (k114 * k108 + k57 * k52);
+    let k457 = -(k55 * k114) + k111 * k57;
+    let k458 = m20 * l19 * l20 * (k55 * k57 + k111 * k114);
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
-    t_matrix[0][1] = k1;
-    t_matrix[0][2] = k3;
-    t_matrix[0][3] = k5;
-    t_matrix[0][4] = k7;
-    t_matrix[0][5] = k9;
-    t_matrix[0][6] = k11;
-    t_matrix[0][7] = k13;
-    t_matrix[0][8] = k15;
-    t_matrix[0][9] = k17;
-    t_matrix[0][10] = k19;
-    t_matrix[0][11] = k21;
-    t_matrix[0][12] = k23;
-    t_matrix[0][13] = k25;
-    t_matrix[0][14] = k27;
-    t_matrix[0][15] = k29;
-    t_matrix[0][16] = k31;
-    t_matrix[0][17] = k33;
-    t_matrix[0][18] = k35;
-    t_matrix[0][19] = k37;
-    t_matrix[0][20] = k38;
-    t_matrix[1][0] = k1;
+    t_matrix[0][1] = k2;
+    t_matrix[0][2] = k5;
+    t_matrix[0][3] = k8;
+    t_matrix[0][4] = k11;
+    t_matrix[0][5] = k14;
+    t_matrix[0][6] = k17;
+    t_matrix[0][7] = k20;
+    t_matrix[0][8] = k23;
+    t_matrix[0][9] = k26;
+    t_matrix[0][10] = k29;
+    t_matrix[0][11] = k32;
+    t_matrix[0][12] = k35;
+    t_matrix[0][13] = k38;
+    t_matrix[0][14] = k41;
+    t_matrix[0][15] = k44;
+    t_matrix[0][16] = k47;
+    t_matrix[0][17] = k50;
+    t_matrix[0][18] = k53;
+    t_matrix[0][19] = k56;
+    t_matrix[0][20] = k58;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k40;
-    t_matrix[1][3] = k43;
-    t_matrix[1][4] = k46;
-    t_matrix[1][5] = k49;
-    t_matrix[1][6] = k52;
-    t_matrix[1][7] = k55;
-    t_matrix[1][8] = k58;
-    t_matrix[1][9] = k61;
-    t_matrix[1][10] = k64;
-    t_matrix[1][11] = k67;
-    t_matrix[1][12] = k70;
-    t_matrix[1][13] = k73;
-    t_matrix[1][14] = k76;
-    t_matrix[1][15] = k79;
-    t_matrix[1][16] = k82;
-    t_matrix[1][17] = k85;
-    t_matrix[1][18] = k88;
-    t_matrix[1][19] = k91;
-    t_matrix[1][20] = k94;
-    t_matrix[2][0] = k3;
-    t_matrix[2][1] = k40;
-    t_matrix[2][2] = l2 * l2 * k2;
-    t_matrix[2][3] = k96;
-    t_matrix[2][4] = k98;
-    t_matrix[2][5] = k100;
-    t_matrix[2][6] = k102;
-    t_matrix[2][7] = k104;
-    t_matrix[2][8] = k106;
-    t_matrix[2][9] = k108;
-    t_matrix[2][10] = k110;
-    t_matrix[2][11] = k112;
-    t_matrix[2][12] = k114;
-    t_matrix[2][13] = k116;
-    t_matrix[2][14] = k118;
-    t_matrix[2][15] = k120;
-    t_matrix[2][16] = k122;
-    t_matrix[2][17] = k124;
-    t_matrix[2][18] = k126;
-    t_matrix[2][19] = k128;
-    t_matrix[2][20] = k130;
-    t_matrix[3][0] = k5;
-    t_matrix[3][1] = k43;
-    t_matrix[3][2] = k96;
-    t_matrix[3][3] = l3 * l3 * k4;
-    t_matrix[3][4] = k132;
-    t_matrix[3][5] = k134;
-    t_matrix[3][6] = k136;
-    t_matrix[3][7] = k138;
-    t_matrix[3][8] = k140;
-    t_matrix[3][9] = k142;
-    t_matrix[3][10] = k144;
-    t_matrix[3][11] = k146;
-    t_matrix[3][12] = k148;
-    t_matrix[3][13] = k150;
-    t_matrix[3][14] = k152;
-    t_matrix[3][15] = k154;
-    t_matrix[3][16] = k156;
-    t_matrix[3][17] = k158;
-    t_matrix[3][18] = k160;
-    t_matrix[3][19] = k162;
-    t_matrix[3][20] = k164;
-    t_matrix[4][0] = k7;
-    t_matrix[4][1] = k46;
-    t_matrix[4][2] = k98;
-    t_matrix[4][3] = k132;
-    t_matrix[4][4] = l4 * l4 * k6;
-    t_matrix[4][5] = k166;
-    t_matrix[4][6] = k168;
-    t_matrix[4][7] = k170;
-    t_matrix[4][8] = k172;
-    t_matrix[4][9] = k174;
-    t_matrix[4][10] = k176;
-    t_matrix[4][11] = k178;
-    t_matrix[4][12] = k180;
-    t_matrix[4][13] = k182;
-    t_matrix[4][14] = k184;
-    t_matrix[4][15] = k186;
-    t_matrix[4][16] = k188;
-    t_matrix[4][17] = k190;
-    t_matrix[4][18] = k192;
-    t_matrix[4][19] = k194;
-    t_matrix[4][20] = k196;
-    t_matrix[5][0] = k9;
-    t_matrix[5][1] = k49;
-    t_matrix[5][2] = k100;
-    t_matrix[5][3] = k134;
-    t_matrix[5][4] = k166;
-    t_matrix[5][5] = l5 * l5 * k8;
-    t_matrix[5][6] = k198;
-    t_matrix[5][7] = k200;
-    t_matrix[5][8] = k202;
-    t_matrix[5][9] = k204;
-    t_matrix[5][10] = k206;
-    t_matrix[5][11] = k208;
-    t_matrix[5][12] = k210;
-    t_matrix[5][13] = k212;
-    t_matrix[5][14] = k214;
-    t_matrix[5][15] = k216;
-    t_matrix[5][16] = k218;
-    t_matrix[5][17] = k220;
-    t_matrix[5][18] = k222;
-    t_matrix[5][19] = k224;
-    t_matrix[5][20] = k226;
-    t_matrix[6][0] = k11;
-    t_matrix[6][1] = k52;
-    t_matrix[6][2] = k102;
-    t_matrix[6][3] = k136;
-    t_matrix[6][4] = k168;
-    t_matrix[6][5] = k198;
-    t_matrix[6][6] = l6 * l6 * k10;
-    t_matrix[6][7] = k228;
-    t_matrix[6][8] = k230;
-    t_matrix[6][9] = k232;
-    t_matrix[6][10] = k234;
-    t_matrix[6][11] = k236;
-    t_matrix[6][12] = k238;
-    t_matrix[6][13] = k240;
-    t_matrix[6][14] = k242;
-    t_matrix[6][15] = k244;
-    t_matrix[6][16] = k246;
-    t_matrix[6][17] = k248;
-    t_matrix[6][18] = k250;
-    t_matrix[6][19] = k252;
-    t_matrix[6][20] = k254;
-    t_matrix[7][0] = k13;
-    t_matrix[7][1] = k55;
-    t_matrix[7][2] = k104;
-    t_matrix[7][3] = k138;
-    t_matrix[7][4] = k170;
-    t_matrix[7][5] = k200;
-    t_matrix[7][6] = k228;
-    t_matrix[7][7] = l7 * l7 * k12;
-    t_matrix[7][8] = k256;
-    t_matrix[7][9] = k258;
-    t_matrix[7][10] = k260;
-    t_matrix[7][11] = k262;
-    t_matrix[7][12] = k264;
-    t_matrix[7][13] = k266;
-    t_matrix[7][14] = k268;
-    t_matrix[7][15] = k270;
-    t_matrix[7][16] = k272;
-    t_matrix[7][17] = k274;
-    t_matrix[7][18] = k276;
-    t_matrix[7][19] = k278;
-    t_matrix[7][20] = k280;
-    t_matrix[8][0] = k15;
-    t_matrix[8][1] = k58;
-    t_matrix[8][2] = k106;
-    t_matrix[8][3] = k140;
-    t_matrix[8][4] = k172;
-    t_matrix[8][5] = k202;
-    t_matrix[8][6] = k230;
-    t_matrix[8][7] = k256;
-    t_matrix[8][8] = l8 * l8 * k14;
-    t_matrix[8][9] = k282;
-    t_matrix[8][10] = k284;
-    t_matrix[8][11] = k286;
-    t_matrix[8][12] = k288;
-    t_matrix[8][13] = k290;
-    t_matrix[8][14] = k292;
-    t_matrix[8][15] = k294;
-    t_matrix[8][16] = k296;
-    t_matrix[8][17] = k298;
-    t_matrix[8][18] = k300;
-    t_matrix[8][19] = k302;
-    t_matrix[8][20] = k304;
-    t_matrix[9][0] = k17;
-    t_matrix[9][1] = k61;
-    t_matrix[9][2] = k108;
-    t_matrix[9][3] = k142;
-    t_matrix[9][4] = k174;
-    t_matrix[9][5] = k204;
-    t_matrix[9][6] = k232;
-    t_matrix[9][7] = k258;
-    t_matrix[9][8] = k282;
-    t_matrix[9][9] = l9 * l9 * k16;
-    t_matrix[9][10] = k306;
-    t_matrix[9][11] = k308;
-    t_matrix[9][12] = k310;
-    t_matrix[9][13] = k312;
-    t_matrix[9][14] = k314;
-    t_matrix[9][15] = k316;
-    t_matrix[9][16] = k318;
-    t_matrix[9][17] = k320;
-    t_matrix[9][18] = k322;
-    t_matrix[9][19] = k324;
-    t_matrix[9][20] = k326;
-    t_matrix[10][0] = k19;
-    t_matrix[10][1] = k64;
-    t_matrix[10][2] = k110;
-    t_matrix[10][3] = k144;
-    t_matrix[10][4] = k176;
-    t_matrix[10][5] = k206;
-    t_matrix[10][6] = k234;
-    t_matrix[10][7] = k260;
-    t_matrix[10][8] = k284;
-    t_matrix[10][9] = k306;
-    t_matrix[10][10] = l10 * l10 * k18;
-    t_matrix[10][11] = k328;
-    t_matrix[10][12] = k330;
-    t_matrix[10][13] = k332;
-    t_matrix[10][14] = k334;
-    t_matrix[10][15] = k336;
-    t_matrix[10][16] = k338;
-    t_matrix[10][17] = k340;
-    t_matrix[10][18] = k342;
-    t_matrix[10][19] = k344;
-    t_matrix[10][20] = k346;
-    t_matrix[11][0] = k21;
-    t_matrix[11][1] = k67;
-    t_matrix[11][2] = k112;
-    t_matrix[11][3] = k146;
-    t_matrix[11][4] = k178;
-    t_matrix[11][5] = k208;
-    t_matrix[11][6] = k236;
-    t_matrix[11][7] = k262;
-    t_matrix[11][8] = k286;
-    t_matrix[11][9] = k308;
-    t_matrix[11][10] = k328;
-    t_matrix[11][11] = l11 * l11 * k20;
-    t_matrix[11][12] = k348;
-    t_matrix[11][13] = k350;
-    t_matrix[11][14] = k352;
-    t_matrix[11][15] = k354;
-    t_matrix[11][16] = k356;
-    t_matrix[11][17] = k358;
-    t_matrix[11][18] = k360;
-    t_matrix[11][19] = k362;
-    t_matrix[11][20] = k364;
-    t_matrix[12][0] = k23;
-    t_matrix[12][1] = k70;
-    t_matrix[12][2] = k114;
-    t_matrix[12][3] = k148;
-    t_matrix[12][4] = k180;
-    t_matrix[12][5] = k210;
-    t_matrix[12][6] = k238;
-    t_matrix[12][7] = k264;
-    t_matrix[12][8] = k288;
-    t_matrix[12][9] = k310;
-    t_matrix[12][10] = k330;
-    t_matrix[12][11] = k348;
-    t_matrix[12][12] = l12 * l12 * k22;
-    t_matrix[12][13] = k366;
-    t_matrix[12][14] = k368;
-    t_matrix[12][15] = k370;
-    t_matrix[12][16] = k372;
-    t_matrix[12][17] = k374;
-    t_matrix[12][18] = k376;
-    t_matrix[12][19] = k378;
-    t_matrix[12][20] = k380;
-    t_matrix[13][0] = k25;
-    t_matrix[13][1] = k73;
-    t_matrix[13][2] = k116;
-    t_matrix[13][3] = k150;
-    t_matrix[13][4] = k182;
-    t_matrix[13][5] = k212;
-    t_matrix[13][6] = k240;
-    t_matrix[13][7] = k266;
-    t_matrix[13][8] = k290;
-    t_matrix[13][9] = k312;
-    t_matrix[13][10] = k332;
-    t_matrix[13][11] = k350;
-    t_matrix[13][12] = k366;
-    t_matrix[13][13] = l13 * l13 * k24;
-    t_matrix[13][14] = k382;
-    t_matrix[13][15] = k384;
-    t_matrix[13][16] = k386;
-    t_matrix[13][17] = k388;
-    t_matrix[13][18] = k390;
-    t_matrix[13][19] = k392;
-    t_matrix[13][20] = k394;
-    t_matrix[14][0] = k27;
-    t_matrix[14][1] = k76;
-    t_matrix[14][2] = k118;
-    t_matrix[14][3] = k152;
-    t_matrix[14][4] = k184;
-    t_matrix[14][5] = k214;
-    t_matrix[14][6] = k242;
-    t_matrix[14][7] = k268;
-    t_matrix[14][8] = k292;
-    t_matrix[14][9] = k314;
-    t_matrix[14][10] = k334;
-    t_matrix[14][11] = k352;
-    t_matrix[14][12] = k368;
-    t_matrix[14][13] = k382;
-    t_matrix[14][14] = l14 * l14 * k26;
-    t_matrix[14][15] = k396;
-    t_matrix[14][16] = k398;
-    t_matrix[14][17] = k400;
-    t_matrix[14][18] = k402;
-    t_matrix[14][19] = k404;
-    t_matrix[14][20] = k406;
-    t_matrix[15][0] = k29;
-    t_matrix[15][1] = k79;
-    t_matrix[15][2] = k120;
-    t_matrix[15][3] = k154;
-    t_matrix[15][4] = k186;
-    t_matrix[15][5] = k216;
-    t_matrix[15][6] = k244;
-    t_matrix[15][7] = k270;
-    t_matrix[15][8] = k294;
-    t_matrix[15][9] = k316;
-    t_matrix[15][10] = k336;
-    t_matrix[15][11] = k354;
-    t_matrix[15][12] = k370;
-    t_matrix[15][13] = k384;
-    t_matrix[15][14] = k396;
-    t_matrix[15][15] = l15 * l15 * k28;
-    t_matrix[15][16] = k408;
-    t_matrix[15][17] = k410;
-    t_matrix[15][18] = k412;
-    t_matrix[15][19] = k414;
-    t_matrix[15][20] = k416;
-    t_matrix[16][0] = k31;
-    t_matrix[16][1] = k82;
-    t_matrix[16][2] = k122;
-    t_matrix[16][3] = k156;
-    t_matrix[16][4] = k188;
-    t_matrix[16][5] = k218;
-    t_matrix[16][6] = k246;
-    t_matrix[16][7] = k272;
-    t_matrix[16][8] = k296;
-    t_matrix[16][9] = k318;
-    t_matrix[16][10] = k338;
-    t_matrix[16][11] = k356;
-    t_matrix[16][12] = k372;
-    t_matrix[16][13] = k386;
-    t_matrix[16][14] = k398;
-    t_matrix[16][15] = k408;
-    t_matrix[16][16] = l16 * l16 * k30;
-    t_matrix[16][17] = k418;
-    t_matrix[16][18] = k420;
-    t_matrix[16][19] = k422;
-    t_matrix[16][20] = k424;
-    t_matrix[17][0] = k33;
-    t_matrix[17][1] = k85;
-    t_matrix[17][2] = k124;
-    t_matrix[17][3] = k158;
-    t_matrix[17][4] = k190;
-    t_matrix[17][5] = k220;
-    t_matrix[17][6] = k248;
-    t_matrix[17][7] = k274;
-    t_matrix[17][8] = k298;
-    t_matrix[17][9] = k320;
-    t_matrix[17][10] = k340;
-    t_matrix[17][11] = k358;
-    t_matrix[17][12] = k374;
-    t_matrix[17][13] = k388;
-    t_matrix[17][14] = k400;
-    t_matrix[17][15] = k410;
-    t_matrix[17][16] = k418;
-    t_matrix[17][17] = l17 * l17 * k32;
-    t_matrix[17][18] = k426;
-    t_matrix[17][19] = k428;
-    t_matrix[17][20] = k430;
-    t_matrix[18][0] = k35;
-    t_matrix[18][1] = k88;
-    t_matrix[18][2] = k126;
-    t_matrix[18][3] = k160;
-    t_matrix[18][4] = k192;
-    t_matrix[18][5] = k222;
-    t_matrix[18][6] = k250;
-    t_matrix[18][7] = k276;
-    t_matrix[18][8] = k300;
-    t_matrix[18][9] = k322;
-    t_matrix[18][10] = k342;
-    t_matrix[18][11] = k360;
-    t_matrix[18][12] = k376;
-    t_matrix[18][13] = k390;
-    t_matrix[18][14] = k402;
-    t_matrix[18][15] = k412;
-    t_matrix[18][16] = k420;
-    t_matrix[18][17] = k426;
-    t_matrix[18][18] = l18 * l18 * k34;
-    t_matrix[18][19] = k432;
-    t_matrix[18][20] = k434;
-    t_matrix[19][0] = k37;
-    t_matrix[19][1] = k91;
-    t_matrix[19][2] = k128;
-    t_matrix[19][3] = k162;
-    t_matrix[19][4] = k194;
-    t_matrix[19][5] = k224;
-    t_matrix[19][6] = k252;
-    t_matrix[19][7] = k278;
-    t_matrix[19][8] = k302;
-    t_matrix[19][9] = k324;
-    t_matrix[19][10] = k344;
-    t_matrix[19][11] = k362;
-    t_matrix[19][12] = k378;
-    t_matrix[19][13] = k392;
-    t_matrix[19][14] = k404;
-    t_matrix[19][15] = k414;
-    t_matrix[19][16] = k422;
-    t_matrix[19][17] = k428;
-    t_matrix[19][18] = k432;
-    t_matrix[19][19] = l19 * l19 * k36;
-    t_matrix[19][20] = k436;
-    t_matrix[20][0] = k38;
-    t_matrix[20][1] = k94;
-    t_matrix[20][2] = k130;
-    t_matrix[20][3] = k164;
-    t_matrix[20][4] = k196;
-    t_matrix[20][5] = k226;
-    t_matrix[20][6] = k254;
-    t_matrix[20][7] = k280;
-    t_matrix[20][8] = k304;
-    t_matrix[20][9] = k326;
-    t_matrix[20][10] = k346;
-    t_matrix[20][11] = k364;
-    t_matrix[20][12] = k380;
-    t_matrix[20][13] = k394;
-    t_matrix[20][14] = k406;
-    t_matrix[20][15] = k416;
-    t_matrix[20][16] = k424;
-    t_matrix[20][17] = k430;
-    t_matrix[20][18] = k434;
-    t_matrix[20][19] = k436;
+    t_matrix[1][2] = k62;
+    t_matrix[1][3] = k65;
+    t_matrix[1][4] = k68;
+    t_matrix[1][5] = k71;
+    t_matrix[1][6] = k74;
+    t_matrix[1][7] = k77;
+    t_matrix[1][8] = k80;
+    t_matrix[1][9] = k83;
+    t_matrix[1][10] = k86;
+    t_matrix[1][11] = k89;
+    t_matrix[1][12] = k92;
+    t_matrix[1][13] = k95;
+    t_matrix[1][14] = k98;
+    t_matrix[1][15] = k101;
+    t_matrix[1][16] = k104;
+    t_matrix[1][17] = k107;
+    t_matrix[1][18] = k110;
+    t_matrix[1][19] = k113;
+    t_matrix[1][20] = k116;
+    t_matrix[2][0] = k5;
+    t_matrix[2][1] = k62;
+    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][3] = k118;
+    t_matrix[2][4] = k120;
+    t_matrix[2][5] = k122;
+    t_matrix[2][6] = k124;
+    t_matrix[2][7] = k126;
+    t_matrix[2][8] = k128;
+    t_matrix[2][9] = k130;
+    t_matrix[2][10] = k132;
+    t_matrix[2][11] = k134;
+    t_matrix[2][12] = k136;
+    t_matrix[2][13] = k138;
+    t_matrix[2][14] = k140;
+    t_matrix[2][15] = k142;
+    t_matrix[2][16] = k144;
+    t_matrix[2][17] = k146;
+    t_matrix[2][18] = k148;
+    t_matrix[2][19] = k150;
+    t_matrix[2][20] = k152;
+    t_matrix[3][0] = k8;
+    t_matrix[3][1] = k65;
+    t_matrix[3][2] = k118;
+    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][4] = k154;
+    t_matrix[3][5] = k156;
+    t_matrix[3][6] = k158;
+    t_matrix[3][7] = k160;
+    t_matrix[3][8] = k162;
+    t_matrix[3][9] = k164;
+    t_matrix[3][10] = k166;
+    t_matrix[3][11] = k168;
+    t_matrix[3][12] = k170;
+    t_matrix[3][13] = k172;
+    t_matrix[3][14] = k174;
+    t_matrix[3][15] = k176;
+    t_matrix[3][16] = k178;
+    t_matrix[3][17] = k180;
+    t_matrix[3][18] = k182;
+    t_matrix[3][19] = k184;
+    t_matrix[3][20] = k186;
+    t_matrix[4][0] = k11;
+    t_matrix[4][1] = k68;
+    t_matrix[4][2] = k120;
+    t_matrix[4][3] = k154;
+    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][5] = k188;
+    t_matrix[4][6] = k190;
+    t_matrix[4][7] = k192;
+    t_matrix[4][8] = k194;
+    t_matrix[4][9] = k196;
+    t_matrix[4][10] = k198;
+    t_matrix[4][11] = k200;
+    t_matrix[4][12] = k202;
+    t_matrix[4][13] = k204;
+    t_matrix[4][14] = k206;
+    t_matrix[4][15] = k208;
+    t_matrix[4][16] = k210;
+    t_matrix[4][17] = k212;
+    t_matrix[4][18] = k214;
+    t_matrix[4][19] = k216;
+    t_matrix[4][20] = k218;
+    t_matrix[5][0] = k14;
+    t_matrix[5][1] = k71;
+    t_matrix[5][2] = k122;
+    t_matrix[5][3] = k156;
+    t_matrix[5][4] = k188;
+    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][6] = k220;
+    t_matrix[5][7] = k222;
+    t_matrix[5][8] = k224;
+    t_matrix[5][9] = k226;
+    t_matrix[5][10] = k228;
+    t_matrix[5][11] = k230;
+    t_matrix[5][12] = k232;
+    t_matrix[5][13] = k234;
+    t_matrix[5][14] = k236;
+    t_matrix[5][15] = k238;
+    t_matrix[5][16] = k240;
+    t_matrix[5][17] = k242;
+    t_matrix[5][18] = k244;
+    t_matrix[5][19] = k246;
+    t_matrix[5][20] = k248;
+    t_matrix[6][0] = k17;
+    t_matrix[6][1] = k74;
+    t_matrix[6][2] = k124;
+    t_matrix[6][3] = k158;
+    t_matrix[6][4] = k190;
+    t_matrix[6][5] = k220;
+    t_matrix[6][6] = l6 * l6 * k15;
+    t_matrix[6][7] = k250;
+    t_matrix[6][8] = k252;
+    t_matrix[6][9] = k254;
+    t_matrix[6][10] = k256;
+    t_matrix[6][11] = k258;
+    t_matrix[6][12] = k260;
+    t_matrix[6][13] = k262;
+    t_matrix[6][14] = k264;
+    t_matrix[6][15] = k266;
+    t_matrix[6][16] = k268;
+    t_matrix[6][17] = k270;
+    t_matrix[6][18] = k272;
+    t_matrix[6][19] = k274;
+    t_matrix[6][20] = k276;
+    t_matrix[7][0] = k20;
+    t_matrix[7][1] = k77;
+    t_matrix[7][2] = k126;
+    t_matrix[7][3] = k160;
+    t_matrix[7][4] = k192;
+    t_matrix[7][5] = k222;
+    t_matrix[7][6] = k250;
+    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][8] = k278;
+    t_matrix[7][9] = k280;
+    t_matrix[7][10] = k282;
+    t_matrix[7][11] = k284;
+    t_matrix[7][12] = k286;
+    t_matrix[7][13] = k288;
+    t_matrix[7][14] = k290;
+    t_matrix[7][15] = k292;
+    t_matrix[7][16] = k294;
+    t_matrix[7][17] = k296;
+    t_matrix[7][18] = k298;
+    t_matrix[7][19] = k300;
+    t_matrix[7][20] = k302;
+    t_matrix[8][0] = k23;
+    t_matrix[8][1] = k80;
+    t_matrix[8][2] = k128;
+    t_matrix[8][3] = k162;
+    t_matrix[8][4] = k194;
+    t_matrix[8][5] = k224;
+    t_matrix[8][6] = k252;
+    t_matrix[8][7] = k278;
+    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][9] = k304;
+    t_matrix[8][10] = k306;
+    t_matrix[8][11] = k308;
+    t_matrix[8][12] = k310;
+    t_matrix[8][13] = k312;
+    t_matrix[8][14] = k314;
+    t_matrix[8][15] = k316;
+    t_matrix[8][16] = k318;
+    t_matrix[8][17] = k320;
+    t_matrix[8][18] = k322;
+    t_matrix[8][19] = k324;
+    t_matrix[8][20] = k326;
+    t_matrix[9][0] = k26;
+    t_matrix[9][1] = k83;
+    t_matrix[9][2] = k130;
+    t_matrix[9][3] = k164;
+    t_matrix[9][4] = k196;
+    t_matrix[9][5] = k226;
+    t_matrix[9][6] = k254;
+    t_matrix[9][7] = k280;
+    t_matrix[9][8] = k304;
+    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][10] = k328;
+    t_matrix[9][11] = k330;
+    t_matrix[9][12] = k332;
+    t_matrix[9][13] = k334;
+    t_matrix[9][14] = k336;
+    t_matrix[9][15] = k338;
+    t_matrix[9][16] = k340;
+    t_matrix[9][17] = k342;
+    t_matrix[9][18] = k344;
+    t_matrix[9][19] = k346;
+    t_matrix[9][20] = k348;
+    t_matrix[10][0] = k29;
+    t_matrix[10][1] = k86;
+    t_matrix[10][2] = k132;
+    t_matrix[10][3] = k166;
+    t_matrix[10][4] = k198;
+    t_matrix[10][5] = k228;
+    t_matrix[10][6] = k256;
+    t_matrix[10][7] = k282;
+    t_matrix[10][8] = k306;
+    t_matrix[10][9] = k328;
+    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][11] = k350;
+    t_matrix[10][12] = k352;
+    t_matrix[10][13] = k354;
+    t_matrix[10][14] = k356;
+    t_matrix[10][15] = k358;
+    t_matrix[10][16] = k360;
+    t_matrix[10][17] = k362;
+    t_matrix[10][18] = k364;
+    t_matrix[10][19] = k366;
+    t_matrix[10][20] = k368;
+    t_matrix[11][0] = k32;
+    t_matrix[11][1] = k89;
+    t_matrix[11][2] = k134;
+    t_matrix[11][3] = k168;
+    t_matrix[11][4] = k200;
+    t_matrix[11][5] = k230;
+    t_matrix[11][6] = k258;
+    t_matrix[11][7] = k284;
+    t_matrix[11][8] = k308;
+    t_matrix[11][9] = k330;
+    t_matrix[11][10] = k350;
+    t_matrix[11][11] = l11 * l11 * k30;
+    t_matrix[11][12] = k370;
+    t_matrix[11][13] = k372;
+    t_matrix[11][14] = k374;
+    t_matrix[11][15] = k376;
+    t_matrix[11][16] = k378;
+    t_matrix[11][17] = k380;
+    t_matrix[11][18] = k382;
+    t_matrix[11][19] = k384;
+    t_matrix[11][20] = k386;
+    t_matrix[12][0] = k35;
+    t_matrix[12][1] = k92;
+    t_matrix[12][2] = k136;
+    t_matrix[12][3] = k170;
+    t_matrix[12][4] = k202;
+    t_matrix[12][5] = k232;
+    t_matrix[12][6] = k260;
+    t_matrix[12][7] = k286;
+    t_matrix[12][8] = k310;
+    t_matrix[12][9] = k332;
+    t_matrix[12][10] = k352;
+    t_matrix[12][11] = k370;
+    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][13] = k388;
+    t_matrix[12][14] = k390;
+    t_matrix[12][15] = k392;
+    t_matrix[12][16] = k394;
+    t_matrix[12][17] = k396;
+    t_matrix[12][18] = k398;
+    t_matrix[12][19] = k400;
+    t_matrix[12][20] = k402;
+    t_matrix[13][0] = k38;
+    t_matrix[13][1] = k95;
+    t_matrix[13][2] = k138;
+    t_matrix[13][3] = k172;
+    t_matrix[13][4] = k204;
+    t_matrix[13][5] = k234;
+    t_matrix[13][6] = k262;
+    t_matrix[13][7] = k288;
+    t_matrix[13][8] = k312;
+    t_matrix[13][9] = k334;
+    t_matrix[13][10] = k354;
+    t_matrix[13][11] = k372;
+    t_matrix[13][12] = k388;
+    t_matrix[13][13] = l13 * l13 * k36;
+    t_matrix[13][14] = k404;
+    t_matrix[13][15] = k406;
+    t_matrix[13][16] = k408;
+    t_matrix[13][17] = k410;
+    t_matrix[13][18] = k412;
+    t_matrix[13][19] = k414;
+    t_matrix[13][20] = k416;
+    t_matrix[14][0] = k41;
+    t_matrix[14][1] = k98;
+    t_matrix[14][2] = k140;
+    t_matrix[14][3] = k174;
+    t_matrix[14][4] = k206;
+    t_matrix[14][5] = k236;
+    t_matrix[14][6] = k264;
+    t_matrix[14][7] = k290;
+    t_matrix[14][8] = k314;
+    t_matrix[14][9] = k336;
+    t_matrix[14][10] = k356;
+    t_matrix[14][11] = k374;
+    t_matrix[14][12] = k390;
+    t_matrix[14][13] = k404;
+    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][15] = k418;
+    t_matrix[14][16] = k420;
+    t_matrix[14][17] = k422;
+    t_matrix[14][18] = k424;
+    t_matrix[14][19] = k426;
+    t_matrix[14][20] = k428;
+    t_matrix[15][0] = k44;
+    t_matrix[15][1] = k101;
+    t_matrix[15][2] = k142;
+    t_matrix[15][3] = k176;
+    t_matrix[15][4] = k208;
+    t_matrix[15][5] = k238;
+    t_matrix[15][6] = k266;
+    t_matrix[15][7] = k292;
+    t_matrix[15][8] = k316;
+    t_matrix[15][9] = k338;
+    t_matrix[15][10] = k358;
+    t_matrix[15][11] = k376;
+    t_matrix[15][12] = k392;
+    t_matrix[15][13] = k406;
+    t_matrix[15][14] = k418;
+    t_matrix[15][15] = l15 * l15 * k42;
+    t_matrix[15][16] = k430;
+    t_matrix[15][17] = k432;
+    t_matrix[15][18] = k434;
+    t_matrix[15][19] = k436;
+    t_matrix[15][20] = k438;
+    t_matrix[16][0] = k47;
+    t_matrix[16][1] = k104;
+    t_matrix[16][2] = k144;
+    t_matrix[16][3] = k178;
+    t_matrix[16][4] = k210;
+    t_matrix[16][5] = k240;
+    t_matrix[16][6] = k268;
+    t_matrix[16][7] = k294;
+    t_matrix[16][8] = k318;
+    t_matrix[16][9] = k340;
+    t_matrix[16][10] = k360;
+    t_matrix[16][11] = k378;
+    t_matrix[16][12] = k394;
+    t_matrix[16][13] = k408;
+    t_matrix[16][14] = k420;
+    t_matrix[16][15] = k430;
+    t_matrix[16][16] = l16 * l16 * k45;
+    t_matrix[16][17] = k440;
+    t_matrix[16][18] = k442;
+    t_matrix[16][19] = k444;
+    t_matrix[16][20] = k446;
+    t_matrix[17][0] = k50;
+    t_matrix[17][1] = k107;
+    t_matrix[17][2] = k146;
+    t_matrix[17][3] = k180;
+    t_matrix[17][4] = k212;
+    t_matrix[17][5] = k242;
+    t_matrix[17][6] = k270;
+    t_matrix[17][7] = k296;
+    t_matrix[17][8] = k320;
+    t_matrix[17][9] = k342;
+    t_matrix[17][10] = k362;
+    t_matrix[17][11] = k380;
+    t_matrix[17][12] = k396;
+    t_matrix[17][13] = k410;
+    t_matrix[17][14] = k422;
+    t_matrix[17][15] = k432;
+    t_matrix[17][16] = k440;
+    t_matrix[17][17] = l17 * l17 * k48;
+    t_matrix[17][18] = k448;
+    t_matrix[17][19] = k450;
+    t_matrix[17][20] = k452;
+    t_matrix[18][0] = k53;
+    t_matrix[18][1] = k110;
+    t_matrix[18][2] = k148;
+    t_matrix[18][3] = k182;
+    t_matrix[18][4] = k214;
+    t_matrix[18][5] = k244;
+    t_matrix[18][6] = k272;
+    t_matrix[18][7] = k298;
+    t_matrix[18][8] = k322;
+    t_matrix[18][9] = k344;
+    t_matrix[18][10] = k364;
+    t_matrix[18][11] = k382;
+    t_matrix[18][12] = k398;
+    t_matrix[18][13] = k412;
+    t_matrix[18][14] = k424;
+    t_matrix[18][15] = k434;
+    t_matrix[18][16] = k442;
+    t_matrix[18][17] = k448;
+    t_matrix[18][18] = l18 * l18 * k51;
+    t_matrix[18][19] = k454;
+    t_matrix[18][20] = k456;
+    t_matrix[19][0] = k56;
+    t_matrix[19][1] = k113;
+    t_matrix[19][2] = k150;
+    t_matrix[19][3] = k184;
+    t_matrix[19][4] = k216;
+    t_matrix[19][5] = k246;
+    t_matrix[19][6] = k274;
+    t_matrix[19][7] = k300;
+    t_matrix[19][8] = k324;
+    t_matrix[19][9] = k346;
+    t_matrix[19][10] = k366;
+    t_matrix[19][11] = k384;
+    t_matrix[19][12] = k400;
+    t_matrix[19][13] = k414;
+    t_matrix[19][14] = k426;
+    t_matrix[19][15] = k436;
+    t_matrix[19][16] = k444;
+    t_matrix[19][17] = k450;
+    t_matrix[19][18] = k454;
+    t_matrix[19][19] = l19 * l19 * k54;
+    t_matrix[19][20] = k458;
+    t_matrix[20][0] = k58;
+    t_matrix[20][1] = k116;
+    t_matrix[20][2] = k152;
+    t_matrix[20][3] = k186;
+    t_matrix[20][4] = k218;
+    t_matrix[20][5] = k248;
+    t_matrix[20][6] = k276;
+    t_matrix[20][7] = k302;
+    t_matrix[20][8] = k326;
+    t_matrix[20][9] = k348;
+    t_matrix[20][10] = k368;
+    t_matrix[20][11] = k386;
+    t_matrix[20][12] = k402;
+    t_matrix[20][13] = k416;
+    t_matrix[20][14] = k428;
+    t_matrix[20][15] = k438;
+    t_matrix[20][16] = k446;
+    t_matrix[20][17] = k452;
+    t_matrix[20][18] = k456;
+    t_matrix[20][19] = k458;
     t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = (F + m20 * l12 * u12 * u12 * k449 + m17 * l7 * u7 * u7 * k444
-        + m17 * l10 * u10 * u10 * k447 + m4 * l4 * u4 * u4 * k441
-        + m14 * l9 * u9 * u9 * k446 + m19 * l17 * u17 * u17 * k454
-        + m11 * l1 * u1 * u1 * k438 + m17 * l8 * u8 * u8 * k445
-        + m11 * l3 * u3 * u3 * k440 + m18 * l16 * u16 * u16 * k453
-        + m12 * l2 * u2 * u2 * k439 + m19 * l14 * u14 * u14 * k451
-        + m3 * l3 * u3 * u3 * k440 + m19 * l10 * u10 * u10 * k447
-        + m2 * l1 * u1 * u1 * k438)
-        + (m6 * l3 * u3 * u3 * k440 + m19 * l8 * u8 * u8 * k445
-            + m16 * l2 * u2 * u2 * k439 + m14 * l13 * u13 * u13 * k450
-            + m1 * l1 * u1 * u1 * k438 + m5 * l1 * u1 * u1 * k438
-            + m20 * l10 * u10 * u10 * k447 + m12 * l8 * u8 * u8 * k445
-            + m16 * l13 * u13 * u13 * k450 + m10 * l1 * u1 * u1 * k438
-            + m12 * l11 * u11 * u11 * k448 + m13 * l6 * u6 * u6 * k443
-            + m15 * l6 * u6 * u6 * k443 + m6 * l2 * u2 * u2 * k439
-            + m5 * l4 * u4 * u4 * k441 + m16 * l7 * u7 * u7 * k444)
-        + (m17 * l1 * u1 * u1 * k438 + m20 * l18 * u18 * u18 * k455
-            + m7 * l3 * u3 * u3 * k440 + m16 * l4 * u4 * u4 * k441
-            + m10 * l6 * u6 * u6 * k443 + m19 * l6 * u6 * u6 * k443
-            + m3 * l1 * u1 * u1 * k438 + m11 * l5 * u5 * u5 * k442
-            + m15 * l5 * u5 * u5 * k442 + m10 * l9 * u9 * u9 * k446
-            + m18 * l18 * u18 * u18 * k455 + m15 * l11 * u11 * u11 * k448
-            + m8 * l6 * u6 * u6 * k443 + m20 * l15 * u15 * u15 * k452
-            + m16 * l16 * u16 * u16 * k453 + m9 * l4 * u4 * u4 * k441)
-        + (m14 * l1 * u1 * u1 * k438 + m14 * l14 * u14 * u14 * k451
-            + m8 * l5 * u5 * u5 * k442 + m9 * l8 * u8 * u8 * k445
-            + m18 * l13 * u13 * u13 * k450 + m12 * l12 * u12 * u12 * k449
-            + m14 * l2 * u2 * u2 * k439 + m8 * l2 * u2 * u2 * k439
-            + m15 * l1 * u1 * u1 * k438 + m14 * l10 * u10 * u10 * k447
-            + m16 * l15 * u15 * u15 * k452 + m20 * l5 * u5 * u5 * k442
-            + m15 * l9 * u9 * u9 * k446 + m16 * l8 * u8 * u8 * k445
-            + m10 * l2 * u2 * u2 * k439 + m15 * l15 * u15 * u15 * k452)
-        + (m17 * l17 * u17 * u17 * k454 + m17 * l15 * u15 * u15 * k452
-            + m8 * l3 * u3 * u3 * k440 + m19 * l3 * u3 * u3 * k440
-            + m5 * l2 * u2 * u2 * k439 + m17 * l4 * u4 * u4 * k441
-            + m8 * l1 * u1 * u1 * k438 + m20 * l14 * u14 * u14 * k451
-            + m18 * l5 * u5 * u5 * k442 + m18 * l6 * u6 * u6 * k443
-            + m16 * l14 * u14 * u14 * k451 + m19 * l2 * u2 * u2 * k439
-            + m17 * l12 * u12 * u12 * k449 + m19 * l1 * u1 * u1 * k438
-            + m7 * l7 * u7 * u7 * k444 + m7 * l5 * u5 * u5 * k442)
-        + (m7 * l1 * u1 * u1 * k438 + m18 * l11 * u11 * u11 * k448
-            + m17 * l3 * u3 * u3 * k440 + m11 * l10 * u10 * u10 * k447
-            + m14 * l5 * u5 * u5 * k442 + m13 * l7 * u7 * u7 * k444
-            + m15 * l10 * u10 * u10 * k447 + m4 * l3 * u3 * u3 * k440
-            + m4 * l1 * u1 * u1 * k438 + m17 * l11 * u11 * u11 * k448
-            + m16 * l1 * u1 * u1 * k438 + m17 * l9 * u9 * u9 * k446
-            + m19 * l15 * u15 * u15 * k452 + m18 * l17 * u17 * u17 * k454
-            + m20 * l3 * u3 * u3 * k440 + m12 * l5 * u5 * u5 * k442)
-        + (m12 * l7 * u7 * u7 * k444 + m20 * l11 * u11 * u11 * k448
-            + m15 * l13 * u13 * u13 * k450 + m8 * l7 * u7 * u7 * k444
-            + m13 * l11 * u11 * u11 * k448 + m15 * l3 * u3 * u3 * k440
-            + m16 * l9 * u9 * u9 * k446 + m7 * l4 * u4 * u4 * k441
-            + m7 * l6 * u6 * u6 * k443 + m17 * l5 * u5 * u5 * k442
-            + m15 * l2 * u2 * u2 * k439 + m17 * l13 * u13 * u13 * k450
-            + m18 * l10 * u10 * u10 * k447 + m14 * l6 * u6 * u6 * k443
-            + m18 * l2 * u2 * u2 * k439 + m6 * l4 * u4 * u4 * k441)
-        + (m20 * l6 * u6 * u6 * k443 + m11 * l8 * u8 * u8 * k445
-            + m17 * l6 * u6 * u6 * k443 + m20 * l8 * u8 * u8 * k445
-            + m18 * l7 * u7 * u7 * k444 + m4 * l2 * u2 * u2 * k439
-            + m5 * l5 * u5 * u5 * k442 + m12 * l1 * u1 * u1 * k438
-            + m18 * l3 * u3 * u3 * k440 + m20 * l1 * u1 * u1 * k438
-            + m14 * l3 * u3 * u3 * k440 + m20 * l13 * u13 * u13 * k450
-            + m15 * l8 * u8 * u8 * k445 + m10 * l5 * u5 * u5 * k442
-            + m10 * l7 * u7 * u7 * k444 + m19 * l12 * u12 * u12 * k449)
-        + (m2 * l2 * u2 * u2 * k439 + m6 * l5 * u5 * u5 * k442
-            + m18 * l9 * u9 * u9 * k446 + m14 * l4 * u4 * u4 * k441
-            + m14 * l8 * u8 * u8 * k445 + m13 * l13 * u13 * u13 * k450
-            + m13 * l9 * u9 * u9 * k446 + m19 * l19 * u19 * u19 * k456
-            + m11 * l6 * u6 * u6 * k443 + m20 * l19 * u19 * u19 * k456
-            + m19 * l5 * u5 * u5 * k442 + m18 * l8 * u8 * u8 * k445
-            + m10 * l4 * u4 * u4 * k441 + m11 * l9 * u9 * u9 * k446
-            + m13 * l1 * u1 * u1 * k438 + m16 * l6 * u6 * u6 * k443)
-        + (m9 * l6 * u6 * u6 * k443 + m20 * l16 * u16 * u16 * k453
-            + m9 * l5 * u5 * u5 * k442 + m18 * l12 * u12 * u12 * k449
-            + m13 * l3 * u3 * u3 * k440 + m9 * l2 * u2 * u2 * k439
-            + m6 * l6 * u6 * u6 * k443 + m15 * l12 * u12 * u12 * k449
-            + m13 * l8 * u8 * u8 * k445 + m20 * l2 * u2 * u2 * k439
-            + m11 * l2 * u2 * u2 * k439 + m12 * l6 * u6 * u6 * k443
-            + m18 * l1 * u1 * u1 * k438 + m16 * l3 * u3 * u3 * k440
-            + m13 * l5 * u5 * u5 * k442 + m17 * l14 * u14 * u14 * k451)
-        + (m9 * l3 * u3 * u3 * k440 + m20 * l9 * u9 * u9 * k446
-            + m11 * l7 * u7 * u7 * k444 + m8 * l4 * u4 * u4 * k441
-            + m18 * l14 * u14 * u14 * k451 + m8 * l8 * u8 * u8 * k445
-            + m9 * l1 * u1 * u1 * k438 + m16 * l11 * u11 * u11 * k448
-            + m19 * l9 * u9 * u9 * k446 + m11 * l4 * u4 * u4 * k441
-            + m12 * l4 * u4 * u4 * k441 + m16 * l12 * u12 * u12 * k449
-            + m12 * l10 * u10 * u10 * k447 + m14 * l12 * u12 * u12 * k449
-            + m6 * l1 * u1 * u1 * k438 + m19 * l11 * u11 * u11 * k448)
-        + (m16 * l5 * u5 * u5 * k442 + m17 * l16 * u16 * u16 * k453
-            + m14 * l7 * u7 * u7 * k444 + m3 * l2 * u2 * u2 * k439
-            + m19 * l13 * u13 * u13 * k450 + m9 * l9 * u9 * u9 * k446
-            + m13 * l10 * u10 * u10 * k447 + m10 * l8 * u8 * u8 * k445
-            + m10 * l3 * u3 * u3 * k440 + m18 * l15 * u15 * u15 * k452
-            + m20 * l17 * u17 * u17 * k454 + m20 * l20 * u20 * u20 * k437
-            + m13 * l12 * u12 * u12 * k449 + m12 * l9 * u9 * u9 * k446
-            + m11 * l11 * u11 * u11 * k448 + m16 * l10 * u10 * u10 * k447)
-        + (m20 * l7 * u7 * u7 * k444 + m9 * l7 * u7 * u7 * k444
-            + m13 * l4 * u4 * u4 * k441 + m19 * l16 * u16 * u16 * k453
-            + m13 * l2 * u2 * u2 * k439 + m5 * l3 * u3 * u3 * k440
-            + m18 * l4 * u4 * u4 * k441 + m15 * l14 * u14 * u14 * k451
-            + m15 * l7 * u7 * u7 * k444 + m10 * l10 * u10 * u10 * k447
-            + m14 * l11 * u11 * u11 * k448 + m19 * l18 * u18 * u18 * k455
-            + m19 * l4 * u4 * u4 * k441 + m19 * l7 * u7 * u7 * k444
-            + m7 * l2 * u2 * u2 * k439 + m20 * l4 * u4 * u4 * k441)
-        + (m17 * l2 * u2 * u2 * k439 + m15 * l4 * u4 * u4 * k441
-            + m12 * l3 * u3 * u3 * k440);
+    rhs[0] = (F + m20 * l12 * u12 * u12 * k90 + m17 * l7 * u7 * u7 * k75
+        + m17 * l10 * u10 * u10 * k84 + m4 * l4 * u4 * u4 * k66
+        + m14 * l9 * u9 * u9 * k81 + m19 * l17 * u17 * u17 * k105
+        + m11 * l1 * u1 * u1 * k59 + m17 * l8 * u8 * u8 * k78 + m11 * l3 * u3 * u3 * k63
+        + m18 * l16 * u16 * u16 * k102 + m12 * l2 * u2 * u2 * k60
+        + m19 * l14 * u14 * u14 * k96 + m3 * l3 * u3 * u3 * k63
+        + m19 * l10 * u10 * u10 * k84 + m2 * l1 * u1 * u1 * k59)
+        + (m6 * l3 * u3 * u3 * k63 + m19 * l8 * u8 * u8 * k78 + m16 * l2 * u2 * u2 * k60
+            + m14 * l13 * u13 * u13 * k93 + m1 * l1 * u1 * u1 * k59
+            + m5 * l1 * u1 * u1 * k59 + m20 * l10 * u10 * u10 * k84
+            + m12 * l8 * u8 * u8 * k78 + m16 * l13 * u13 * u13 * k93
+            + m10 * l1 * u1 * u1 * k59 + m12 * l11 * u11 * u11 * k87
+            + m13 * l6 * u6 * u6 * k72 + m15 * l6 * u6 * u6 * k72
+            + m6 * l2 * u2 * u2 * k60 + m5 * l4 * u4 * u4 * k66
+            + m16 * l7 * u7 * u7 * k75)
+        + (m17 * l1 * u1 * u1 * k59 + m20 * l18 * u18 * u18 * k108
+            + m7 * l3 * u3 * u3 * k63 + m16 * l4 * u4 * u4 * k66
+            + m10 * l6 * u6 * u6 * k72 + m19 * l6 * u6 * u6 * k72
+            + m3 * l1 * u1 * u1 * k59 + m11 * l5 * u5 * u5 * k69
+            + m15 * l5 * u5 * u5 * k69 + m10 * l9 * u9 * u9 * k81
+            + m18 * l18 * u18 * u18 * k108 + m15 * l11 * u11 * u11 * k87
+            + m8 * l6 * u6 * u6 * k72 + m20 * l15 * u15 * u15 * k99
+            + m16 * l16 * u16 * u16 * k102 + m9 * l4 * u4 * u4 * k66)
+        + (m14 * l1 * u1 * u1 * k59 + m14 * l14 * u14 * u14 * k96
+            + m8 * l5 * u5 * u5 * k69 + m9 * l8 * u8 * u8 * k78
+            + m18 * l13 * u13 * u13 * k93 + m12 * l12 * u12 * u12 * k90
+            + m14 * l2 * u2 * u2 * k60 + m8 * l2 * u2 * u2 * k60
+            + m15 * l1 * u1 * u1 * k59 + m14 * l10 * u10 * u10 * k84
+            + m16 * l15 * u15 * u15 * k99 + m20 * l5 * u5 * u5 * k69
+            + m15 * l9 * u9 * u9 * k81 + m16 * l8 * u8 * u8 * k78
+            + m10 * l2 * u2 * u2 * k60 + m15 * l15 * u15 * u15 * k99)
+        + (m17 * l17 * u17 * u17 * k105 + m17 * l15 * u15 * u15 * k99
+            + m8 * l3 * u3 * u3 * k63 + m19 * l3 * u3 * u3 * k63
+            + m5 * l2 * u2 * u2 * k60 + m17 * l4 * u4 * u4 * k66
+            + m8 * l1 * u1 * u1 * k59 + m20 * l14 * u14 * u14 * k96
+            + m18 * l5 * u5 * u5 * k69 + m18 * l6 * u6 * u6 * k72
+            + m16 * l14 * u14 * u14 * k96 + m19 * l2 * u2 * u2 * k60
+            + m17 * l12 * u12 * u12 * k90 + m19 * l1 * u1 * u1 * k59
+            + m7 * l7 * u7 * u7 * k75 + m7 * l5 * u5 * u5 * k69)
+        + (m7 * l1 * u1 * u1 * k59 + m18 * l11 * u11 * u11 * k87
+            + m17 * l3 * u3 * u3 * k63 + m11 * l10 * u10 * u10 * k84
+            + m14 * l5 * u5 * u5 * k69 + m13 * l7 * u7 * u7 * k75
+            + m15 * l10 * u10 * u10 * k84 + m4 * l3 * u3 * u3 * k63
+            + m4 * l1 * u1 * u1 * k59 + m17 * l11 * u11 * u11 * k87
+            + m16 * l1 * u1 * u1 * k59 + m17 * l9 * u9 * u9 * k81
+            + m19 * l15 * u15 * u15 * k99 + m18 * l17 * u17 * u17 * k105
+            + m20 * l3 * u3 * u3 * k63 + m12 * l5 * u5 * u5 * k69)
+        + (m12 * l7 * u7 * u7 * k75 + m20 * l11 * u11 * u11 * k87
+            + m15 * l13 * u13 * u13 * k93 + m8 * l7 * u7 * u7 * k75
+            + m13 * l11 * u11 * u11 * k87 + m15 * l3 * u3 * u3 * k63
+            + m16 * l9 * u9 * u9 * k81 + m7 * l4 * u4 * u4 * k66
+            + m7 * l6 * u6 * u6 * k72 + m17 * l5 * u5 * u5 * k69
+            + m15 * l2 * u2 * u2 * k60 + m17 * l13 * u13 * u13 * k93
+            + m18 * l10 * u10 * u10 * k84 + m14 * l6 * u6 * u6 * k72
+            + m18 * l2 * u2 * u2 * k60 + m6 * l4 * u4 * u4 * k66)
+        + (m20 * l6 * u6 * u6 * k72 + m11 * l8 * u8 * u8 * k78 + m17 * l6 * u6 * u6 * k72
+            + m20 * l8 * u8 * u8 * k78 + m18 * l7 * u7 * u7 * k75
+            + m4 * l2 * u2 * u2 * k60 + m5 * l5 * u5 * u5 * k69
+            + m12 * l1 * u1 * u1 * k59 + m18 * l3 * u3 * u3 * k63
+            + m20 * l1 * u1 * u1 * k59 + m14 * l3 * u3 * u3 * k63
+            + m20 * l13 * u13 * u13 * k93 + m15 * l8 * u8 * u8 * k78
+            + m10 * l5 * u5 * u5 * k69 + m10 * l7 * u7 * u7 * k75
+            + m19 * l12 * u12 * u12 * k90)
+        + (m2 * l2 * u2 * u2 * k60 + m6 * l5 * u5 * u5 * k69 + m18 * l9 * u9 * u9 * k81
+            + m14 * l4 * u4 * u4 * k66 + m14 * l8 * u8 * u8 * k78
+            + m13 * l13 * u13 * u13 * k93 + m13 * l9 * u9 * u9 * k81
+            + m19 * l19 * u19 * u19 * k111 + m11 * l6 * u6 * u6 * k72
+            + m20 * l19 * u19 * u19 * k111 + m19 * l5 * u5 * u5 * k69
+            + m18 * l8 * u8 * u8 * k78 + m10 * l4 * u4 * u4 * k66
+            + m11 * l9 * u9 * u9 * k81 + m13 * l1 * u1 * u1 * k59
+            + m16 * l6 * u6 * u6 * k72)
+        + (m9 * l6 * u6 * u6 * k72 + m20 * l16 * u16 * u16 * k102
+            + m9 * l5 * u5 * u5 * k69 + m18 * l12 * u12 * u12 * k90
+            + m13 * l3 * u3 * u3 * k63 + m9 * l2 * u2 * u2 * k60
+            + m6 * l6 * u6 * u6 * k72 + m15 * l12 * u12 * u12 * k90
+            + m13 * l8 * u8 * u8 * k78 + m20 * l2 * u2 * u2 * k60
+            + m11 * l2 * u2 * u2 * k60 + m12 * l6 * u6 * u6 * k72
+            + m18 * l1 * u1 * u1 * k59 + m16 * l3 * u3 * u3 * k63
+            + m13 * l5 * u5 * u5 * k69 + m17 * l14 * u14 * u14 * k96)
+        + (m9 * l3 * u3 * u3 * k63 + m20 * l9 * u9 * u9 * k81 + m11 * l7 * u7 * u7 * k75
+            + m8 * l4 * u4 * u4 * k66 + m18 * l14 * u14 * u14 * k96
+            + m8 * l8 * u8 * u8 * k78 + m9 * l1 * u1 * u1 * k59
+            + m16 * l11 * u11 * u11 * k87 + m19 * l9 * u9 * u9 * k81
+            + m11 * l4 * u4 * u4 * k66 + m12 * l4 * u4 * u4 * k66
+            + m16 * l12 * u12 * u12 * k90 + m12 * l10 * u10 * u10 * k84
+            + m14 * l12 * u12 * u12 * k90 + m6 * l1 * u1 * u1 * k59
+            + m19 * l11 * u11 * u11 * k87)
+        + (m16 * l5 * u5 * u5 * k69 + m17 * l16 * u16 * u16 * k102
+            + m14 * l7 * u7 * u7 * k75 + m3 * l2 * u2 * u2 * k60
+            + m19 * l13 * u13 * u13 * k93 + m9 * l9 * u9 * u9 * k81
+            + m13 * l10 * u10 * u10 * k84 + m10 * l8 * u8 * u8 * k78
+            + m10 * l3 * u3 * u3 * k63 + m18 * l15 * u15 * u15 * k99
+            + m20 * l17 * u17 * u17 * k105 + m20 * l20 * u20 * u20 * k114
+            + m13 * l12 * u12 * u12 * k90 + m12 * l9 * u9 * u9 * k81
+            + m11 * l11 * u11 * u11 * k87 + m16 * l10 * u10 * u10 * k84)
+        + (m20 * l7 * u7 * u7 * k75 + m9 * l7 * u7 * u7 * k75 + m13 * l4 * u4 * u4 * k66
+            + m19 * l16 * u16 * u16 * k102 + m13 * l2 * u2 * u2 * k60
+            + m5 * l3 * u3 * u3 * k63 + m18 * l4 * u4 * u4 * k66
+            + m15 * l14 * u14 * u14 * k96 + m15 * l7 * u7 * u7 * k75
+            + m10 * l10 * u10 * u10 * k84 + m14 * l11 * u11 * u11 * k87
+            + m19 * l18 * u18 * u18 * k108 + m19 * l4 * u4 * u4 * k66
+            + m19 * l7 * u7 * u7 * k75 + m7 * l2 * u2 * u2 * k60
+            + m20 * l4 * u4 * u4 * k66)
+        + (m17 * l2 * u2 * u2 * k60 + m15 * l4 * u4 * u4 * k66
+            + m12 * l3 * u3 * u3 * k63);
     rhs[1] = l1
-        * ((-(m10 * l9 * u9 * u9 * k465) - m15 * l9 * u9 * u9 * k465
-            - m7 * l6 * u6 * u6 * k462 - m17 * l10 * u10 * u10 * k466
-            - m19 * l15 * u15 * u15 * k471 - m17 * l9 * u9 * u9 * k465
-            - m15 * l13 * u13 * u13 * k469 - m15 * l3 * u3 * u3 * k459
-            - m10 * l5 * u5 * u5 * k461 - m5 * l4 * u4 * u4 * k460
-            - m20 * l14 * u14 * u14 * k470 - m18 * l16 * u16 * u16 * k472
-            - m12 * l5 * u5 * u5 * k461 - m17 * l6 * u6 * u6 * k462
-            - m17 * l8 * u8 * u8 * k464 - m10 * l6 * u6 * u6 * k462)
-            + (-(m9 * l6 * u6 * u6 * k462) - m11 * l11 * u11 * u11 * k467
-                - m17 * l11 * u11 * u11 * k467 - m20 * l6 * u6 * u6 * k462
-                - m13 * g * k438 - m16 * l3 * u3 * u3 * k459 - m11 * l9 * u9 * u9 * k465
-                - m16 * l7 * u7 * u7 * k463 - m15 * l10 * u10 * u10 * k466
-                - m14 * l5 * u5 * u5 * k461 - m20 * l13 * u13 * u13 * k469
-                - m12 * g * k438 - m17 * l13 * u13 * u13 * k469
-                - m4 * l3 * u3 * u3 * k459 - m14 * l13 * u13 * u13 * k469
-                - m13 * l13 * u13 * u13 * k469)
-            + (-(m16 * l15 * u15 * u15 * k471) - m13 * l4 * u4 * u4 * k460
-                - m20 * l7 * u7 * u7 * k463 - m14 * l3 * u3 * u3 * k459
-                - m11 * l8 * u8 * u8 * k464 - m11 * l7 * u7 * u7 * k463 - m8 * g * k438
-                - m9 * l3 * u3 * u3 * k459 - m8 * l6 * u6 * u6 * k462
-                - m19 * l17 * u17 * u17 * k473 - m18 * l18 * u18 * u18 * k474
-                - m19 * l6 * u6 * u6 * k462 - m2 * l2 * u2 * u2 * k458
-                - m13 * l12 * u12 * u12 * k468 - m16 * l9 * u9 * u9 * k465
-                - m11 * g * k438)
-            + (-(m2 * g * k438) - m8 * l3 * u3 * u3 * k459 - m15 * l12 * u12 * u12 * k468
-                - m19 * l9 * u9 * u9 * k465 - m14 * l6 * u6 * u6 * k462
-                - m8 * l7 * u7 * u7 * k463 - m14 * l12 * u12 * u12 * k468
-                - m11 * l2 * u2 * u2 * k458 - m19 * l13 * u13 * u13 * k469
-                - m16 * l10 * u10 * u10 * k466 - m4 * g * k438
-                - m19 * l3 * u3 * u3 * k459 - m18 * l11 * u11 * u11 * k467
-                - m20 * l9 * u9 * u9 * k465 - m16 * l14 * u14 * u14 * k470
-                - m9 * l5 * u5 * u5 * k461)
-            + (-(m4 * l2 * u2 * u2 * k458) - m8 * l4 * u4 * u4 * k460
-                - m18 * l7 * u7 * u7 * k463 - m19 * l19 * u19 * u19 * k475
-                - m12 * l6 * u6 * u6 * k462 - m9 * l8 * u8 * u8 * k464 - m15 * g * k438
-                - m9 * l7 * u7 * u7 * k463 - m18 * g * k438
-                - m20 * l15 * u15 * u15 * k471 - m6 * l3 * u3 * u3 * k459
-                - m14 * l4 * u4 * u4 * k460 - m16 * l6 * u6 * u6 * k462
-                - m17 * l12 * u12 * u12 * k468 - m20 * l12 * u12 * u12 * k468
-                - m14 * l2 * u2 * u2 * k458)
-            + (-(m18 * l5 * u5 * u5 * k461) - m7 * l7 * u7 * u7 * k463
-                - m14 * l8 * u8 * u8 * k464 - m18 * l13 * u13 * u13 * k469
-                - m20 * l18 * u18 * u18 * k474 - m14 * l14 * u14 * u14 * k470
-                - m18 * l10 * u10 * u10 * k466 - m20 * l3 * u3 * u3 * k459
-                - m11 * l10 * u10 * u10 * k466 - m10 * l2 * u2 * u2 * k458
-                - m13 * l6 * u6 * u6 * k462 - m1 * g * k438 - m14 * g * k438
-                - m17 * l3 * u3 * u3 * k459 - m13 * l10 * u10 * u10 * k466
-                - m15 * l15 * u15 * u15 * k471)
-            + (-(m7 * l2 * u2 * u2 * k458) - m19 * l10 * u10 * u10 * k466
-                - m10 * l3 * u3 * u3 * k459 - m19 * l11 * u11 * u11 * k467
-                - m15 * l2 * u2 * u2 * k458 - m15 * l6 * u6 * u6 * k462
-                - m14 * l7 * u7 * u7 * k463 - m9 * g * k438 - m3 * l2 * u2 * u2 * k458
-                - m15 * l14 * u14 * u14 * k470 - m12 * l4 * u4 * u4 * k460
-                - m18 * l17 * u17 * u17 * k473 - m12 * l10 * u10 * u10 * k466
-                - m9 * l2 * u2 * u2 * k458 - m18 * l2 * u2 * u2 * k458
-                - m12 * l9 * u9 * u9 * k465)
-            + (-(m5 * l3 * u3 * u3 * k459) - m20 * l11 * u11 * u11 * k467
-                - m11 * l6 * u6 * u6 * k462 - m17 * l5 * u5 * u5 * k461
-                - m20 * l10 * u10 * u10 * k466 - m8 * l8 * u8 * u8 * k464
-                - m16 * l8 * u8 * u8 * k464 - m5 * l2 * u2 * u2 * k458
-                - m20 * l20 * u20 * u20 * k457 - m17 * l16 * u16 * u16 * k472
-                - m16 * l2 * u2 * u2 * k458 - m18 * l3 * u3 * u3 * k459
-                - m17 * l4 * u4 * u4 * k460 - m18 * l8 * u8 * u8 * k464
-                - m20 * l4 * u4 * u4 * k460 - m13 * l7 * u7 * u7 * k463)
-            + (-(m12 * l12 * u12 * u12 * k468) - m20 * l19 * u19 * u19 * k475
-                - m8 * l2 * u2 * u2 * k458 - m16 * l16 * u16 * u16 * k472
-                - m12 * l2 * u2 * u2 * k458 - m7 * l5 * u5 * u5 * k461
-                - m16 * l4 * u4 * u4 * k460 - m19 * l12 * u12 * u12 * k468
-                - m12 * l11 * u11 * u11 * k467 - m3 * l3 * u3 * u3 * k459
-                - m16 * l11 * u11 * u11 * k467 - m17 * l15 * u15 * u15 * k471
-                - m15 * l4 * u4 * u4 * k460 - m20 * l16 * u16 * u16 * k472
-                - m19 * l2 * u2 * u2 * k458 - m10 * l8 * u8 * u8 * k464)
-            + (-(m13 * l8 * u8 * u8 * k464) - m20 * l2 * u2 * u2 * k458
-                - m15 * l5 * u5 * u5 * k461 - m6 * l4 * u4 * u4 * k460
-                - m5 * l5 * u5 * u5 * k461 - m10 * l7 * u7 * u7 * k463
-                - m19 * l4 * u4 * u4 * k460 - m18 * l9 * u9 * u9 * k465
-                - m6 * l2 * u2 * u2 * k458 - m16 * l5 * u5 * u5 * k461
-                - m9 * l9 * u9 * u9 * k465 - m19 * g * k438 - m16 * g * k438
-                - m9 * l4 * u4 * u4 * k460 - m15 * l7 * u7 * u7 * k463
-                - m19 * l14 * u14 * u14 * k470)
-            + (-(m19 * l5 * u5 * u5 * k461) - m7 * l3 * u3 * u3 * k459 - m6 * g * k438
-                - m15 * l8 * u8 * u8 * k464 - m17 * l14 * u14 * u14 * k470
-                - m6 * l5 * u5 * u5 * k461 - m4 * l4 * u4 * u4 * k460
-                - m18 * l14 * u14 * u14 * k470 - m17 * l17 * u17 * u17 * k473
-                - m18 * l15 * u15 * u15 * k471 - m19 * l7 * u7 * u7 * k463
-                - m7 * l4 * u4 * u4 * k460 - m18 * l4 * u4 * u4 * k460
-                - m17 * l2 * u2 * u2 * k458 - m12 * l8 * u8 * u8 * k464 - m20 * g * k438)
-            + (-(m15 * l11 * u11 * u11 * k467) - m11 * l4 * u4 * u4 * k460
-                - m19 * l16 * u16 * u16 * k472 - m20 * l8 * u8 * u8 * k464
-                - m6 * l6 * u6 * u6 * k462 - m10 * l4 * u4 * u4 * k460
-                - m13 * l2 * u2 * u2 * k458 - m8 * l5 * u5 * u5 * k461 - m10 * g * k438
-                - m13 * l9 * u9 * u9 * k465 - m14 * l9 * u9 * u9 * k465
-                - m14 * l10 * u10 * u10 * k466 - m11 * l5 * u5 * u5 * k461
-                - m7 * g * k438 - m13 * l5 * u5 * u5 * k461
-                - m16 * l13 * u13 * u13 * k469)
-            + (-(m18 * l12 * u12 * u12 * k468) - m16 * l12 * u12 * u12 * k468
-                - m3 * g * k438 - m17 * g * k438 - m18 * l6 * u6 * u6 * k462
-                - m13 * l11 * u11 * u11 * k467 - m13 * l3 * u3 * u3 * k459
-                - m5 * g * k438 - m10 * l10 * u10 * u10 * k466
-                - m12 * l3 * u3 * u3 * k459 - m14 * l11 * u11 * u11 * k467
-                - m12 * l7 * u7 * u7 * k463 - m17 * l7 * u7 * u7 * k463
-                - m20 * l5 * u5 * u5 * k461 - m19 * l8 * u8 * u8 * k464
-                - m19 * l18 * u18 * u18 * k474)
-            + (-(m20 * l17 * u17 * u17 * k473) - m11 * l3 * u3 * u3 * k459));
+        * ((m14 * l11 * u11 * u11 * k88 + m5 * l2 * u2 * u2 * k61
+            + m8 * l8 * u8 * u8 * k79 + m18 * l2 * u2 * u2 * k61
+            + m9 * l5 * u5 * u5 * k70 + m18 * l15 * u15 * u15 * k100
+            + m7 * l2 * u2 * u2 * k61 + m11 * l3 * u3 * u3 * k64
+            + m14 * l14 * u14 * u14 * k97 + m13 * l10 * u10 * u10 * k85
+            + m15 * l4 * u4 * u4 * k67 + m13 * l3 * u3 * u3 * k64
+            + m20 * l13 * u13 * u13 * k94 + m7 * l7 * u7 * u7 * k76
+            + m10 * l6 * u6 * u6 * k73 + m15 * l6 * u6 * u6 * k73)
+            + (m14 * l9 * u9 * u9 * k82 + m4 * l2 * u2 * u2 * k61
+                + m19 * l16 * u16 * u16 * k103 + m12 * l5 * u5 * u5 * k70
+                + m14 * l2 * u2 * u2 * k61 + m16 * l2 * u2 * u2 * k61
+                + m18 * l16 * u16 * u16 * k103 - m13 * g * k59
+                + m17 * l16 * u16 * u16 * k103 + m5 * l4 * u4 * u4 * k67
+                + m8 * l6 * u6 * u6 * k73 + m10 * l10 * u10 * u10 * k85
+                + m20 * l20 * u20 * u20 * k115 - m12 * g * k59 + m19 * l9 * u9 * u9 * k82
+                + m17 * l14 * u14 * u14 * k97)
+            + (m11 * l11 * u11 * u11 * k88 + m9 * l9 * u9 * u9 * k82
+                + m20 * l16 * u16 * u16 * k103 - m8 * g * k59 + m11 * l7 * u7 * u7 * k76
+                + m19 * l10 * u10 * u10 * k85 + m19 * l18 * u18 * u18 * k109
+                + m17 * l7 * u7 * u7 * k76 + m15 * l10 * u10 * u10 * k85
+                + m20 * l10 * u10 * u10 * k85 - m11 * g * k59 + m18 * l6 * u6 * u6 * k73
+                + m5 * l5 * u5 * u5 * k70 + m12 * l2 * u2 * u2 * k61 - m2 * g * k59
+                + m19 * l5 * u5 * u5 * k70)
+            + (m16 * l14 * u14 * u14 * k97 + m14 * l12 * u12 * u12 * k91
+                + m19 * l19 * u19 * u19 * k112 + m19 * l4 * u4 * u4 * k67
+                + m15 * l11 * u11 * u11 * k88 + m14 * l5 * u5 * u5 * k70
+                + m16 * l15 * u15 * u15 * k100 + m6 * l6 * u6 * u6 * k73
+                + m20 * l9 * u9 * u9 * k82 - m4 * g * k59 + m20 * l14 * u14 * u14 * k97
+                + m9 * l2 * u2 * u2 * k61 + m17 * l4 * u4 * u4 * k67
+                + m6 * l3 * u3 * u3 * k64 + m17 * l3 * u3 * u3 * k64
+                + m11 * l8 * u8 * u8 * k79)
+            + (m6 * l4 * u4 * u4 * k67 + m15 * l2 * u2 * u2 * k61
+                + m16 * l6 * u6 * u6 * k73 - m15 * g * k59 + m12 * l7 * u7 * u7 * k76
+                + m13 * l6 * u6 * u6 * k73 + m10 * l4 * u4 * u4 * k67 - m18 * g * k59
+                + m13 * l7 * u7 * u7 * k76 + m12 * l4 * u4 * u4 * k67
+                + m15 * l8 * u8 * u8 * k79 + m8 * l4 * u4 * u4 * k67
+                + m18 * l12 * u12 * u12 * k91 + m4 * l4 * u4 * u4 * k67
+                + m14 * l7 * u7 * u7 * k76 + m20 * l5 * u5 * u5 * k70)
+            + (m7 * l3 * u3 * u3 * k64 + m20 * l15 * u15 * u15 * k100
+                + m13 * l4 * u4 * u4 * k67 + m20 * l19 * u19 * u19 * k112
+                + m15 * l3 * u3 * u3 * k64 + m18 * l14 * u14 * u14 * k97
+                + m18 * l11 * u11 * u11 * k88 + m9 * l3 * u3 * u3 * k64
+                + m13 * l8 * u8 * u8 * k79 - m1 * g * k59 + m13 * l12 * u12 * u12 * k91
+                - m14 * g * k59 + m11 * l5 * u5 * u5 * k70 + m19 * l17 * u17 * u17 * k106
+                + m19 * l12 * u12 * u12 * k91 + m7 * l5 * u5 * u5 * k70)
+            + (m18 * l4 * u4 * u4 * k67 - m9 * g * k59 + m15 * l7 * u7 * u7 * k76
+                + m18 * l7 * u7 * u7 * k76 + m16 * l5 * u5 * u5 * k70
+                + m12 * l8 * u8 * u8 * k79 + m17 * l17 * u17 * u17 * k106
+                + m20 * l3 * u3 * u3 * k64 + m9 * l8 * u8 * u8 * k79
+                + m17 * l12 * u12 * u12 * k91 + m5 * l3 * u3 * u3 * k64
+                + m10 * l8 * u8 * u8 * k79 + m18 * l9 * u9 * u9 * k82
+                + m16 * l9 * u9 * u9 * k82 + m8 * l7 * u7 * u7 * k76
+                + m20 * l2 * u2 * u2 * k61)
+            + (m12 * l6 * u6 * u6 * k73 + m11 * l9 * u9 * u9 * k82
+                + m7 * l4 * u4 * u4 * k67 + m13 * l5 * u5 * u5 * k70
+                + m11 * l4 * u4 * u4 * k67 + m20 * l6 * u6 * u6 * k73
+                + m9 * l6 * u6 * u6 * k73 + m17 * l9 * u9 * u9 * k82
+                + m16 * l12 * u12 * u12 * k91 + m8 * l5 * u5 * u5 * k70
+                + m3 * l2 * u2 * u2 * k61 + m14 * l13 * u13 * u13 * k94
+                + m15 * l15 * u15 * u15 * k100 + m10 * l9 * u9 * u9 * k82
+                + m19 * l6 * u6 * u6 * k73 + m2 * l2 * u2 * u2 * k61)
+            + (m17 * l10 * u10 * u10 * k85 + m15 * l12 * u12 * u12 * k91
+                + m16 * l3 * u3 * u3 * k64 + m11 * l2 * u2 * u2 * k61
+                + m18 * l13 * u13 * u13 * k94 + m18 * l5 * u5 * u5 * k70
+                + m13 * l13 * u13 * u13 * k94 + m20 * l4 * u4 * u4 * k67
+                + m13 * l2 * u2 * u2 * k61 + m19 * l2 * u2 * u2 * k61
+                + m16 * l13 * u13 * u13 * k94 + m7 * l6 * u6 * u6 * k73
+                + m20 * l7 * u7 * u7 * k76 + m12 * l9 * u9 * u9 * k82
+                + m12 * l12 * u12 * u12 * k91 + m17 * l15 * u15 * u15 * k100)
+            + (-(m19 * g * k59) + m20 * l11 * u11 * u11 * k88 - m16 * g * k59
+                + m15 * l13 * u13 * u13 * k94 + m18 * l17 * u17 * u17 * k106
+                + m17 * l5 * u5 * u5 * k70 + m17 * l2 * u2 * u2 * k61
+                + m16 * l4 * u4 * u4 * k67 + m16 * l8 * u8 * u8 * k79
+                + m14 * l10 * u10 * u10 * k85 + m19 * l7 * u7 * u7 * k76 - m6 * g * k59
+                + m17 * l8 * u8 * u8 * k79 + m16 * l11 * u11 * u11 * k88
+                + m20 * l18 * u18 * u18 * k109 + m10 * l2 * u2 * u2 * k61)
+            + (m18 * l8 * u8 * u8 * k79 + m20 * l17 * u17 * u17 * k106
+                + m17 * l6 * u6 * u6 * k73 + m17 * l13 * u13 * u13 * k94
+                + m16 * l10 * u10 * u10 * k85 + m9 * l4 * u4 * u4 * k67
+                + m14 * l8 * u8 * u8 * k79 + m14 * l4 * u4 * u4 * k67 - m20 * g * k59
+                + m15 * l14 * u14 * u14 * k97 + m18 * l10 * u10 * u10 * k85
+                + m14 * l6 * u6 * u6 * k73 + m8 * l2 * u2 * u2 * k61
+                + m15 * l5 * u5 * u5 * k70 + m16 * l7 * u7 * u7 * k76
+                + m12 * l10 * u10 * u10 * k85)
+            + (m3 * l3 * u3 * u3 * k64 + m13 * l9 * u9 * u9 * k82
+                + m19 * l14 * u14 * u14 * k97 + m10 * l3 * u3 * u3 * k64
+                + m11 * l6 * u6 * u6 * k73 + m6 * l2 * u2 * u2 * k61
+                + m19 * l13 * u13 * u13 * k94 + m18 * l3 * u3 * u3 * k64 - m10 * g * k59
+                + m6 * l5 * u5 * u5 * k70 + m19 * l11 * u11 * u11 * k88
+                + m19 * l3 * u3 * u3 * k64 - m7 * g * k59 + m14 * l3 * u3 * u3 * k64
+                + m4 * l3 * u3 * u3 * k64 + m10 * l7 * u7 * u7 * k76)
+            + (-(m3 * g * k59) - m17 * g * k59 + m19 * l15 * u15 * u15 * k100
+                + m8 * l3 * u3 * u3 * k64 - m5 * g * k59 + m13 * l11 * u11 * u11 * k88
+                + m11 * l10 * u10 * u10 * k85 + m17 * l11 * u11 * u11 * k88
+                + m16 * l16 * u16 * u16 * k103 + m19 * l8 * u8 * u8 * k79
+                + m12 * l11 * u11 * u11 * k88 + m10 * l5 * u5 * u5 * k70
+                + m12 * l3 * u3 * u3 * k64 + m15 * l9 * u9 * u9 * k82
+                + m9 * l7 * u7 * u7 * k76 + m20 * l12 * u12 * u12 * k91)
+            + (m18 * l18 * u18 * u18 * k109 + m20 * l8 * u8 * u8 * k79));
     rhs[2] = l2
-        * ((-(m19 * l12 * u12 * u12 * k486) + m3 * l1 * u1 * u1 * k458
-            - m17 * l9 * u9 * u9 * k483 - m3 * l3 * u3 * u3 * k477
-            + m16 * l1 * u1 * u1 * k458 - m13 * l8 * u8 * u8 * k482
-            + m10 * l1 * u1 * u1 * k458 - m12 * l6 * u6 * u6 * k480
-            - m14 * l11 * u11 * u11 * k485 - m16 * l8 * u8 * u8 * k482
-            - m11 * l8 * u8 * u8 * k482 - m19 * l8 * u8 * u8 * k482
-            - m19 * l14 * u14 * u14 * k488 + m13 * l1 * u1 * u1 * k458
-            - m15 * l4 * u4 * u4 * k478 - m10 * l8 * u8 * u8 * k482)
-            + (-(m10 * l10 * u10 * u10 * k484) - m19 * l13 * u13 * u13 * k487
-                - m20 * l5 * u5 * u5 * k479 - m16 * l14 * u14 * u14 * k488
-                - m18 * l5 * u5 * u5 * k479 - m11 * l3 * u3 * u3 * k477
-                - m7 * l4 * u4 * u4 * k478 - m20 * l8 * u8 * u8 * k482 - m2 * g * k439
-                + m12 * l1 * u1 * u1 * k458 - m8 * l6 * u6 * u6 * k480
-                - m16 * l15 * u15 * u15 * k489 - m12 * l3 * u3 * u3 * k477
-                - m7 * l3 * u3 * u3 * k477 - m11 * l6 * u6 * u6 * k480
-                - m20 * l4 * u4 * u4 * k478)
-            + (-(m6 * l4 * u4 * u4 * k478) - m15 * l9 * u9 * u9 * k483
-                - m15 * l12 * u12 * u12 * k486 - m11 * l5 * u5 * u5 * k479
-                + m4 * l1 * u1 * u1 * k458 - m9 * l4 * u4 * u4 * k478
-                - m17 * l5 * u5 * u5 * k479 - m18 * l3 * u3 * u3 * k477
-                - m11 * l9 * u9 * u9 * k483 - m10 * l4 * u4 * u4 * k478
-                - m18 * l17 * u17 * u17 * k491 - m13 * l6 * u6 * u6 * k480
-                - m19 * l5 * u5 * u5 * k479 - m5 * g * k439 - m16 * l7 * u7 * u7 * k481
-                - m15 * l8 * u8 * u8 * k482)
-            + (-(m9 * l9 * u9 * u9 * k483) - m19 * l6 * u6 * u6 * k480
-                - m15 * l6 * u6 * u6 * k480 - m12 * l5 * u5 * u5 * k479 - m16 * g * k439
-                - m4 * g * k439 - m14 * g * k439 - m7 * l7 * u7 * u7 * k481
-                - m11 * l11 * u11 * u11 * k485 - m19 * l9 * u9 * u9 * k483
-                + m7 * l1 * u1 * u1 * k458 - m6 * l6 * u6 * u6 * k480
-                - m14 * l8 * u8 * u8 * k482 - m12 * l9 * u9 * u9 * k483
-                - m20 * l7 * u7 * u7 * k481 - m18 * l18 * u18 * u18 * k492)
-            + (-(m14 * l10 * u10 * u10 * k484) - m17 * l8 * u8 * u8 * k482
-                - m13 * l9 * u9 * u9 * k483 - m16 * l5 * u5 * u5 * k479
-                - m9 * l5 * u5 * u5 * k479 - m19 * l15 * u15 * u15 * k489
-                - m19 * g * k439 - m11 * g * k439 - m14 * l4 * u4 * u4 * k478
-                - m12 * l12 * u12 * u12 * k486 + m5 * l1 * u1 * u1 * k458
-                + m9 * l1 * u1 * u1 * k458 - m17 * l10 * u10 * u10 * k484
-                - m18 * l16 * u16 * u16 * k490 - m13 * l7 * u7 * u7 * k481
-                - m13 * l13 * u13 * u13 * k487)
-            + (-(m20 * l12 * u12 * u12 * k486) - m9 * l7 * u7 * u7 * k481
-                - m7 * l6 * u6 * u6 * k480 - m18 * l10 * u10 * u10 * k484
-                - m19 * l4 * u4 * u4 * k478 - m8 * l4 * u4 * u4 * k478
-                - m18 * l6 * u6 * u6 * k480 - m18 * l7 * u7 * u7 * k481
-                - m16 * l3 * u3 * u3 * k477 - m17 * g * k439 - m20 * l6 * u6 * u6 * k480
-                - m18 * l11 * u11 * u11 * k485 - m15 * l13 * u13 * u13 * k487
-                - m13 * l12 * u12 * u12 * k486 - m20 * l3 * u3 * u3 * k477
-                - m5 * l3 * u3 * u3 * k477)
-            + (-(m20 * l17 * u17 * u17 * k491) - m17 * l13 * u13 * u13 * k487
-                - m8 * l7 * u7 * u7 * k481 - m14 * l7 * u7 * u7 * k481
-                - m16 * l16 * u16 * u16 * k490 - m5 * l5 * u5 * u5 * k479
-                - m20 * l9 * u9 * u9 * k483 + m15 * l1 * u1 * u1 * k458
-                - m17 * l17 * u17 * u17 * k491 + m17 * l1 * u1 * u1 * k458
-                - m13 * l10 * u10 * u10 * k484 - m16 * l4 * u4 * u4 * k478
-                - m20 * l16 * u16 * u16 * k490 - m17 * l12 * u12 * u12 * k486
-                - m20 * l13 * u13 * u13 * k487 - m15 * l14 * u14 * u14 * k488)
-            + (-(m15 * l11 * u11 * u11 * k485) - m12 * l11 * u11 * u11 * k485
-                - m6 * l3 * u3 * u3 * k477 - m9 * g * k439 - m12 * l10 * u10 * u10 * k484
-                - m17 * l11 * u11 * u11 * k485 - m13 * l3 * u3 * u3 * k477
-                - m18 * l12 * u12 * u12 * k486 - m8 * l5 * u5 * u5 * k479
-                - m16 * l11 * u11 * u11 * k485 - m19 * l7 * u7 * u7 * k481
-                - m17 * l14 * u14 * u14 * k488 - m8 * l8 * u8 * u8 * k482
-                + m20 * l1 * u1 * u1 * k458 - m15 * l5 * u5 * u5 * k479
-                - m18 * l13 * u13 * u13 * k487)
-            + (m6 * l1 * u1 * u1 * k458 - m17 * l4 * u4 * u4 * k478
-                - m12 * l4 * u4 * u4 * k478 - m7 * g * k439 - m18 * l4 * u4 * u4 * k478
-                - m16 * l13 * u13 * u13 * k487 - m10 * g * k439
-                - m18 * l14 * u14 * u14 * k488 - m17 * l6 * u6 * u6 * k480
-                - m15 * l15 * u15 * u15 * k489 + m19 * l1 * u1 * u1 * k458
-                - m15 * l7 * u7 * u7 * k481 - m15 * l10 * u10 * u10 * k484
-                - m19 * l18 * u18 * u18 * k492 - m9 * l8 * u8 * u8 * k482
-                - m20 * l19 * u19 * u19 * k493)
-            + (-(m10 * l5 * u5 * u5 * k479) - m9 * l3 * u3 * u3 * k477
-                - m19 * l11 * u11 * u11 * k485 - m14 * l5 * u5 * u5 * k479
-                - m4 * l3 * u3 * u3 * k477 - m19 * l17 * u17 * u17 * k491
-                - m9 * l6 * u6 * u6 * k480 - m15 * l3 * u3 * u3 * k477
-                - m14 * l9 * u9 * u9 * k483 - m20 * l10 * u10 * u10 * k484
-                - m18 * l8 * u8 * u8 * k482 - m17 * l3 * u3 * u3 * k477
-                - m11 * l4 * u4 * u4 * k478 - m17 * l15 * u15 * u15 * k489
-                + m14 * l1 * u1 * u1 * k458 - m12 * l8 * u8 * u8 * k482)
-            + (-(m13 * g * k439) - m16 * l6 * u6 * u6 * k480
-                - m19 * l19 * u19 * u19 * k493 - m16 * l10 * u10 * u10 * k484
-                - m11 * l10 * u10 * u10 * k484 - m19 * l16 * u16 * u16 * k490
-                - m8 * g * k439 - m18 * g * k439 - m18 * l15 * u15 * u15 * k489
-                - m14 * l12 * u12 * u12 * k486 - m20 * l14 * u14 * u14 * k488
-                - m20 * g * k439 - m19 * l3 * u3 * u3 * k477 - m6 * l5 * u5 * u5 * k479
-                - m8 * l3 * u3 * u3 * k477 - m20 * l18 * u18 * u18 * k492)
-            + (-(m10 * l3 * u3 * u3 * k477) - m14 * l3 * u3 * u3 * k477
-                - m16 * l12 * u12 * u12 * k486 - m20 * l11 * u11 * u11 * k485
-                + m2 * l1 * u1 * u1 * k458 - m5 * l4 * u4 * u4 * k478
-                - m4 * l4 * u4 * u4 * k478 - m12 * g * k439 - m11 * l7 * u7 * u7 * k481
-                + m8 * l1 * u1 * u1 * k458 - m7 * l5 * u5 * u5 * k479
-                - m14 * l13 * u13 * u13 * k487 - m20 * l15 * u15 * u15 * k489
-                - m17 * l7 * u7 * u7 * k481 - m17 * l16 * u16 * u16 * k490
-                - m6 * g * k439)
-            + (-(m14 * l6 * u6 * u6 * k480) - m13 * l5 * u5 * u5 * k479 - m15 * g * k439
-                + m18 * l1 * u1 * u1 * k458 - m14 * l14 * u14 * u14 * k488
-                - m18 * l9 * u9 * u9 * k483 - m10 * l6 * u6 * u6 * k480
-                - m19 * l10 * u10 * u10 * k484 - m20 * l20 * u20 * u20 * k476
-                + m11 * l1 * u1 * u1 * k458 - m16 * l9 * u9 * u9 * k483
-                - m12 * l7 * u7 * u7 * k481 - m13 * l11 * u11 * u11 * k485
-                - m10 * l7 * u7 * u7 * k481 - m13 * l4 * u4 * u4 * k478 - m3 * g * k439)
-            + (-(m10 * l9 * u9 * u9 * k483)));
+        * ((-(m3 * l1 * u1 * u1 * k61) + m18 * l16 * u16 * u16 * k143
+            + m17 * l4 * u4 * u4 * k119 - m6 * l1 * u1 * u1 * k61
+            + m11 * l10 * u10 * u10 * k131 + m18 * l5 * u5 * u5 * k121
+            + m18 * l17 * u17 * u17 * k145 + m13 * l13 * u13 * u13 * k137
+            + m20 * l12 * u12 * u12 * k135 + m20 * l19 * u19 * u19 * k149
+            + m15 * l6 * u6 * u6 * k123 + m12 * l10 * u10 * u10 * k131
+            + m9 * l7 * u7 * u7 * k125 + m10 * l5 * u5 * u5 * k121
+            - m20 * l1 * u1 * u1 * k61 + m19 * l11 * u11 * u11 * k133)
+            + (m16 * l9 * u9 * u9 * k129 + m7 * l7 * u7 * u7 * k125
+                + m20 * l9 * u9 * u9 * k129 - m13 * l1 * u1 * u1 * k61
+                + m6 * l3 * u3 * u3 * k117 + m14 * l9 * u9 * u9 * k129
+                + m16 * l14 * u14 * u14 * k139 + m20 * l3 * u3 * u3 * k117
+                + m11 * l11 * u11 * u11 * k133 + m10 * l3 * u3 * u3 * k117
+                + m5 * l3 * u3 * u3 * k117 + m18 * l13 * u13 * u13 * k137
+                - m5 * l1 * u1 * u1 * k61 + m20 * l6 * u6 * u6 * k123 - m2 * g * k60
+                + m3 * l3 * u3 * u3 * k117)
+            + (m19 * l8 * u8 * u8 * k127 + m17 * l13 * u13 * u13 * k137
+                + m20 * l10 * u10 * u10 * k131 + m17 * l10 * u10 * u10 * k131
+                + m13 * l11 * u11 * u11 * k133 - m12 * l1 * u1 * u1 * k61
+                + m7 * l6 * u6 * u6 * k123 + m17 * l14 * u14 * u14 * k139
+                + m19 * l3 * u3 * u3 * k117 - m16 * l1 * u1 * u1 * k61
+                + m6 * l6 * u6 * u6 * k123 + m8 * l8 * u8 * u8 * k127
+                + m12 * l3 * u3 * u3 * k117 + m19 * l13 * u13 * u13 * k137
+                + m19 * l5 * u5 * u5 * k121 + m17 * l16 * u16 * u16 * k143)
+            + (m11 * l4 * u4 * u4 * k119 + m11 * l6 * u6 * u6 * k123
+                + m16 * l11 * u11 * u11 * k133 - m5 * g * k60
+                + m15 * l11 * u11 * u11 * k133 + m10 * l7 * u7 * u7 * k125
+                + m16 * l7 * u7 * u7 * k125 + m11 * l8 * u8 * u8 * k127
+                + m19 * l19 * u19 * u19 * k149 - m16 * g * k60
+                + m16 * l6 * u6 * u6 * k123 - m4 * g * k60 - m14 * g * k60
+                + m13 * l5 * u5 * u5 * k121 + m17 * l11 * u11 * u11 * k133
+                + m18 * l14 * u14 * u14 * k139)
+            + (m12 * l9 * u9 * u9 * k129 + m15 * l5 * u5 * u5 * k121
+                + m9 * l5 * u5 * u5 * k121 + m15 * l10 * u10 * u10 * k131
+                + m20 * l16 * u16 * u16 * k143 - m19 * g * k60
+                + m16 * l15 * u15 * u15 * k141 - m11 * g * k60 + m8 * l3 * u3 * u3 * k117
+                + m16 * l8 * u8 * u8 * k127 + m14 * l12 * u12 * u12 * k135
+                + m12 * l7 * u7 * u7 * k125 + m20 * l11 * u11 * u11 * k133
+                + m13 * l12 * u12 * u12 * k135 + m5 * l5 * u5 * u5 * k121
+                + m8 * l6 * u6 * u6 * k123)
+            + (m7 * l5 * u5 * u5 * k121 + m13 * l3 * u3 * u3 * k117
+                + m12 * l5 * u5 * u5 * k121 - m17 * l1 * u1 * u1 * k61
+                + m17 * l17 * u17 * u17 * k145 + m15 * l13 * u13 * u13 * k137
+                + m8 * l4 * u4 * u4 * k119 + m18 * l3 * u3 * u3 * k117
+                + m13 * l8 * u8 * u8 * k127 + m19 * l15 * u15 * u15 * k141
+                - m17 * g * k60 + m12 * l6 * u6 * u6 * k123 + m5 * l4 * u4 * u4 * k119
+                + m19 * l4 * u4 * u4 * k119 + m12 * l8 * u8 * u8 * k127
+                + m15 * l12 * u12 * u12 * k135)
+            + (m14 * l7 * u7 * u7 * k125 + m16 * l16 * u16 * u16 * k143
+                + m12 * l4 * u4 * u4 * k119 + m20 * l4 * u4 * u4 * k119
+                + m12 * l11 * u11 * u11 * k133 + m4 * l3 * u3 * u3 * k117
+                + m15 * l9 * u9 * u9 * k129 + m11 * l5 * u5 * u5 * k121
+                + m11 * l7 * u7 * u7 * k125 + m16 * l10 * u10 * u10 * k131
+                - m7 * l1 * u1 * u1 * k61 + m7 * l4 * u4 * u4 * k119
+                - m4 * l1 * u1 * u1 * k61 + m19 * l10 * u10 * u10 * k131
+                + m18 * l15 * u15 * u15 * k141 + m20 * l5 * u5 * u5 * k121)
+            + (m17 * l7 * u7 * u7 * k125 + m14 * l14 * u14 * u14 * k139
+                + m19 * l12 * u12 * u12 * k135 + m20 * l7 * u7 * u7 * k125 - m9 * g * k60
+                + m18 * l9 * u9 * u9 * k129 + m14 * l3 * u3 * u3 * k117
+                + m10 * l9 * u9 * u9 * k129 + m14 * l5 * u5 * u5 * k121
+                + m20 * l17 * u17 * u17 * k145 + m10 * l10 * u10 * u10 * k131
+                + m8 * l7 * u7 * u7 * k125 + m19 * l16 * u16 * u16 * k143
+                + m15 * l3 * u3 * u3 * k117 + m19 * l18 * u18 * u18 * k147
+                - m15 * l1 * u1 * u1 * k61)
+            + (m14 * l8 * u8 * u8 * k127 + m13 * l4 * u4 * u4 * k119
+                - m19 * l1 * u1 * u1 * k61 + m20 * l14 * u14 * u14 * k139 - m7 * g * k60
+                - m9 * l1 * u1 * u1 * k61 + m18 * l8 * u8 * u8 * k127 - m10 * g * k60
+                + m9 * l8 * u8 * u8 * k127 + m13 * l6 * u6 * u6 * k123
+                + m18 * l7 * u7 * u7 * k125 + m13 * l7 * u7 * u7 * k125
+                + m18 * l6 * u6 * u6 * k123 + m11 * l3 * u3 * u3 * k117
+                - m18 * l1 * u1 * u1 * k61 + m16 * l13 * u13 * u13 * k137)
+            + (m15 * l15 * u15 * u15 * k141 - m14 * l1 * u1 * u1 * k61
+                - m8 * l1 * u1 * u1 * k61 + m15 * l7 * u7 * u7 * k125
+                + m12 * l12 * u12 * u12 * k135 + m6 * l4 * u4 * u4 * k119
+                + m14 * l11 * u11 * u11 * k133 + m14 * l4 * u4 * u4 * k119
+                + m10 * l6 * u6 * u6 * k123 + m19 * l14 * u14 * u14 * k139
+                + m14 * l13 * u13 * u13 * k137 + m15 * l8 * u8 * u8 * k127
+                + m9 * l3 * u3 * u3 * k117 + m14 * l6 * u6 * u6 * k123 - m13 * g * k60
+                + m10 * l8 * u8 * u8 * k127)
+            + (m18 * l18 * u18 * u18 * k147 + m20 * l13 * u13 * u13 * k137
+                + m13 * l10 * u10 * u10 * k131 + m19 * l9 * u9 * u9 * k129
+                + m17 * l6 * u6 * u6 * k123 + m20 * l8 * u8 * u8 * k127
+                + m9 * l6 * u6 * u6 * k123 + m19 * l17 * u17 * u17 * k145
+                + m15 * l4 * u4 * u4 * k119 + m13 * l9 * u9 * u9 * k129 - m8 * g * k60
+                - m18 * g * k60 + m9 * l4 * u4 * u4 * k119 + m15 * l14 * u14 * u14 * k139
+                + m16 * l4 * u4 * u4 * k119 + m16 * l3 * u3 * u3 * k117)
+            + (-(m20 * g * k60) + m8 * l5 * u5 * u5 * k121 + m17 * l3 * u3 * u3 * k117
+                + m18 * l11 * u11 * u11 * k133 + m19 * l7 * u7 * u7 * k125
+                - m12 * g * k60 + m9 * l9 * u9 * u9 * k129 + m16 * l5 * u5 * u5 * k121
+                + m14 * l10 * u10 * u10 * k131 - m11 * l1 * u1 * u1 * k61
+                + m17 * l5 * u5 * u5 * k121 + m17 * l9 * u9 * u9 * k129
+                + m17 * l15 * u15 * u15 * k141 - m10 * l1 * u1 * u1 * k61
+                + m18 * l10 * u10 * u10 * k131 - m6 * g * k60)
+            + (m10 * l4 * u4 * u4 * k119 - m15 * g * k60 + m7 * l3 * u3 * u3 * k117
+                + m16 * l12 * u12 * u12 * k135 + m18 * l12 * u12 * u12 * k135
+                + m17 * l8 * u8 * u8 * k127 + m17 * l12 * u12 * u12 * k135
+                + m18 * l4 * u4 * u4 * k119 + m20 * l18 * u18 * u18 * k147
+                - m2 * l1 * u1 * u1 * k61 + m11 * l9 * u9 * u9 * k129
+                + m19 * l6 * u6 * u6 * k123 + m6 * l5 * u5 * u5 * k121
+                + m20 * l20 * u20 * u20 * k151 - m3 * g * k60 + m4 * l4 * u4 * u4 * k119)
+            + (m20 * l15 * u15 * u15 * k141));
     rhs[3] = l3
-        * ((-(m19 * l9 * u9 * u9 * k500) - m12 * l12 * u12 * u12 * k503
-            - m19 * l6 * u6 * u6 * k497 + m17 * l2 * u2 * u2 * k477
-            + m5 * l2 * u2 * u2 * k477 - m4 * g * k440 - m17 * l13 * u13 * u13 * k504
-            - m19 * l18 * u18 * u18 * k509 - m12 * l5 * u5 * u5 * k496
-            - m13 * l8 * u8 * u8 * k499 + m13 * l1 * u1 * u1 * k459
-            + m7 * l1 * u1 * u1 * k459 + m15 * l2 * u2 * u2 * k477
-            - m19 * l15 * u15 * u15 * k506 - m20 * l11 * u11 * u11 * k502
-            + m18 * l1 * u1 * u1 * k459)
-            + (m12 * l1 * u1 * u1 * k459 - m17 * l5 * u5 * u5 * k496
-                + m3 * l2 * u2 * u2 * k477 - m17 * l11 * u11 * u11 * k502
-                - m15 * l10 * u10 * u10 * k501 - m14 * l4 * u4 * u4 * k495
-                - m18 * l8 * u8 * u8 * k499 + m18 * l2 * u2 * u2 * k477 - m10 * g * k440
-                - m18 * l12 * u12 * u12 * k503 - m9 * l9 * u9 * u9 * k500
-                - m16 * l9 * u9 * u9 * k500 - m8 * l5 * u5 * u5 * k496 - m20 * g * k440
-                - m13 * l9 * u9 * u9 * k500 - m20 * l14 * u14 * u14 * k505)
-            + (-(m12 * l11 * u11 * u11 * k502) - m18 * l14 * u14 * u14 * k505
-                - m15 * l7 * u7 * u7 * k498 - m10 * l4 * u4 * u4 * k495
-                - m6 * l4 * u4 * u4 * k495 - m19 * l11 * u11 * u11 * k502
-                - m16 * l11 * u11 * u11 * k502 + m8 * l2 * u2 * u2 * k477
-                - m10 * l8 * u8 * u8 * k499 - m17 * l6 * u6 * u6 * k497
-                - m8 * l4 * u4 * u4 * k495 - m4 * l4 * u4 * u4 * k495
-                - m16 * l16 * u16 * u16 * k507 - m20 * l19 * u19 * u19 * k510
-                + m20 * l2 * u2 * u2 * k477 - m14 * g * k440)
-            + (-(m11 * l10 * u10 * u10 * k501) + m10 * l2 * u2 * u2 * k477
-                - m8 * l7 * u7 * u7 * k498 - m20 * l13 * u13 * u13 * k504
-                - m15 * g * k440 + m19 * l2 * u2 * u2 * k477 + m16 * l2 * u2 * u2 * k477
-                - m8 * g * k440 - m14 * l12 * u12 * u12 * k503
-                + m12 * l2 * u2 * u2 * k477 - m18 * g * k440 - m13 * l7 * u7 * u7 * k498
-                - m8 * l6 * u6 * u6 * k497 - m10 * l5 * u5 * u5 * k496
-                + m4 * l1 * u1 * u1 * k459 - m20 * l17 * u17 * u17 * k508)
-            + (-(m11 * l8 * u8 * u8 * k499) - m5 * l5 * u5 * u5 * k496
-                - m15 * l4 * u4 * u4 * k495 - m8 * l8 * u8 * u8 * k499
-                - m18 * l10 * u10 * u10 * k501 + m5 * l1 * u1 * u1 * k459
-                - m18 * l9 * u9 * u9 * k500 - m17 * l15 * u15 * u15 * k506
-                - m19 * l13 * u13 * u13 * k504 - m19 * l10 * u10 * u10 * k501
-                + m17 * l1 * u1 * u1 * k459 - m17 * l14 * u14 * u14 * k505
-                - m13 * l6 * u6 * u6 * k497 - m18 * l13 * u13 * u13 * k504
-                - m17 * l16 * u16 * u16 * k507 - m18 * l17 * u17 * u17 * k508)
-            + (-(m13 * l5 * u5 * u5 * k496) - m12 * l8 * u8 * u8 * k499
-                - m12 * l4 * u4 * u4 * k495 - m6 * g * k440 - m19 * g * k440
-                - m16 * l4 * u4 * u4 * k495 - m19 * l8 * u8 * u8 * k499
-                - m11 * l6 * u6 * u6 * k497 + m3 * l1 * u1 * u1 * k459
-                - m15 * l15 * u15 * u15 * k506 - m16 * l12 * u12 * u12 * k503
-                - m11 * l5 * u5 * u5 * k496 - m11 * g * k440 + m8 * l1 * u1 * u1 * k459
-                - m10 * l10 * u10 * u10 * k501 - m20 * l9 * u9 * u9 * k500)
-            + (-(m14 * l8 * u8 * u8 * k499) - m17 * g * k440 + m15 * l1 * u1 * u1 * k459
-                - m18 * l16 * u16 * u16 * k507 - m19 * l4 * u4 * u4 * k495
-                - m20 * l7 * u7 * u7 * k498 - m13 * l13 * u13 * u13 * k504
-                - m19 * l17 * u17 * u17 * k508 - m14 * l6 * u6 * u6 * k497
-                + m6 * l2 * u2 * u2 * k477 - m9 * l8 * u8 * u8 * k499 - m16 * g * k440
-                - m19 * l14 * u14 * u14 * k505 - m7 * l4 * u4 * u4 * k495
-                - m19 * l7 * u7 * u7 * k498 - m9 * l6 * u6 * u6 * k497)
-            + (-(m13 * l12 * u12 * u12 * k503) - m18 * l15 * u15 * u15 * k506
-                - m20 * l18 * u18 * u18 * k509 + m13 * l2 * u2 * u2 * k477
-                + m10 * l1 * u1 * u1 * k459 - m11 * l4 * u4 * u4 * k495
-                + m14 * l2 * u2 * u2 * k477 - m16 * l7 * u7 * u7 * k498
-                - m20 * l10 * u10 * u10 * k501 - m10 * l7 * u7 * u7 * k498
-                - m12 * g * k440 - m20 * l5 * u5 * u5 * k496 - m16 * l5 * u5 * u5 * k496
-                - m18 * l6 * u6 * u6 * k497 - m14 * l14 * u14 * u14 * k505
-                - m15 * l11 * u11 * u11 * k502)
-            + (m9 * l2 * u2 * u2 * k477 - m5 * l4 * u4 * u4 * k495
-                - m16 * l15 * u15 * u15 * k506 - m10 * l6 * u6 * u6 * k497
-                - m7 * l6 * u6 * u6 * k497 - m16 * l6 * u6 * u6 * k497
-                - m15 * l5 * u5 * u5 * k496 - m17 * l9 * u9 * u9 * k500
-                - m9 * l7 * u7 * u7 * k498 + m19 * l1 * u1 * u1 * k459
-                - m17 * l8 * u8 * u8 * k499 - m19 * l19 * u19 * u19 * k510
-                - m18 * l4 * u4 * u4 * k495 - m9 * l4 * u4 * u4 * k495
-                - m18 * l11 * u11 * u11 * k502 + m6 * l1 * u1 * u1 * k459)
-            + (m4 * l2 * u2 * u2 * k477 - m13 * g * k440 - m12 * l10 * u10 * u10 * k501
-                - m13 * l11 * u11 * u11 * k502 + m11 * l1 * u1 * u1 * k459
-                - m15 * l13 * u13 * u13 * k504 - m7 * g * k440
-                - m16 * l10 * u10 * u10 * k501 - m19 * l12 * u12 * u12 * k503
-                - m20 * l6 * u6 * u6 * k497 - m17 * l10 * u10 * u10 * k501
-                - m11 * l7 * u7 * u7 * k498 - m17 * l12 * u12 * u12 * k503
-                - m13 * l10 * u10 * u10 * k501 - m15 * l6 * u6 * u6 * k497
-                - m18 * l7 * u7 * u7 * k498)
-            + (-(m14 * l7 * u7 * u7 * k498) - m14 * l5 * u5 * u5 * k496
-                - m12 * l6 * u6 * u6 * k497 - m19 * l5 * u5 * u5 * k496
-                - m18 * l5 * u5 * u5 * k496 - m12 * l7 * u7 * u7 * k498
-                + m20 * l1 * u1 * u1 * k459 - m15 * l8 * u8 * u8 * k499
-                - m16 * l8 * u8 * u8 * k499 - m6 * l5 * u5 * u5 * k496
-                + m7 * l2 * u2 * u2 * k477 - m15 * l12 * u12 * u12 * k503
-                - m9 * l5 * u5 * u5 * k496 - m3 * g * k440 - m11 * l9 * u9 * u9 * k500
-                - m10 * l9 * u9 * u9 * k500)
-            + (-(m15 * l14 * u14 * u14 * k505) - m20 * l15 * u15 * u15 * k506
-                - m18 * l18 * u18 * u18 * k509 - m20 * l16 * u16 * u16 * k507
-                - m20 * l4 * u4 * u4 * k495 - m20 * l8 * u8 * u8 * k499
-                - m16 * l14 * u14 * u14 * k505 - m19 * l16 * u16 * u16 * k507
-                - m11 * l11 * u11 * u11 * k502 - m20 * l20 * u20 * u20 * k494
-                + m9 * l1 * u1 * u1 * k459 - m17 * l7 * u7 * u7 * k498
-                - m17 * l17 * u17 * u17 * k508 - m7 * l5 * u5 * u5 * k496
-                - m7 * l7 * u7 * u7 * k498 - m14 * l13 * u13 * u13 * k504)
-            + (m14 * l1 * u1 * u1 * k459 - m13 * l4 * u4 * u4 * k495
-                + m16 * l1 * u1 * u1 * k459 - m9 * g * k440
-                - m16 * l13 * u13 * u13 * k504 - m14 * l9 * u9 * u9 * k500
-                - m14 * l10 * u10 * u10 * k501 - m5 * g * k440
-                - m12 * l9 * u9 * u9 * k500 - m17 * l4 * u4 * u4 * k495
-                - m15 * l9 * u9 * u9 * k500 - m14 * l11 * u11 * u11 * k502
-                - m6 * l6 * u6 * u6 * k497 + m11 * l2 * u2 * u2 * k477
-                - m20 * l12 * u12 * u12 * k503));
+        * ((m20 * l19 * u19 * u19 * k183 + m16 * l15 * u15 * u15 * k175
+            + m11 * l11 * u11 * u11 * k167 + m16 * l13 * u13 * u13 * k171 - m4 * g * k63
+            + m10 * l4 * u4 * u4 * k153 + m10 * l8 * u8 * u8 * k161
+            + m10 * l5 * u5 * u5 * k155 - m14 * l2 * u2 * u2 * k117
+            + m19 * l11 * u11 * u11 * k167 - m13 * l2 * u2 * u2 * k117
+            + m11 * l8 * u8 * u8 * k161 + m12 * l5 * u5 * u5 * k155
+            - m4 * l2 * u2 * u2 * k117 + m15 * l13 * u13 * u13 * k171
+            + m7 * l7 * u7 * u7 * k159)
+            + (m16 * l12 * u12 * u12 * k169 - m17 * l2 * u2 * u2 * k117
+                + m11 * l5 * u5 * u5 * k155 + m6 * l4 * u4 * u4 * k153
+                + m14 * l4 * u4 * u4 * k153 + m13 * l8 * u8 * u8 * k161
+                + m11 * l10 * u10 * u10 * k165 - m6 * l1 * u1 * u1 * k64
+                - m10 * l2 * u2 * u2 * k117 - m10 * g * k63 + m9 * l8 * u8 * u8 * k161
+                + m5 * l4 * u4 * u4 * k153 + m7 * l5 * u5 * u5 * k155
+                + m8 * l6 * u6 * u6 * k157 - m20 * g * k63
+                + m14 * l13 * u13 * u13 * k171)
+            + (m15 * l11 * u11 * u11 * k167 + m19 * l6 * u6 * u6 * k157
+                + m18 * l4 * u4 * u4 * k153 + m17 * l10 * u10 * u10 * k165
+                + m10 * l7 * u7 * u7 * k159 - m12 * l2 * u2 * u2 * k117
+                - m15 * l1 * u1 * u1 * k64 + m17 * l5 * u5 * u5 * k155
+                + m9 * l9 * u9 * u9 * k163 - m14 * g * k63 + m17 * l14 * u14 * u14 * k173
+                + m12 * l9 * u9 * u9 * k163 + m19 * l10 * u10 * u10 * k165
+                + m20 * l17 * u17 * u17 * k179 - m3 * l2 * u2 * u2 * k117
+                - m7 * l2 * u2 * u2 * k117)
+            + (m19 * l13 * u13 * u13 * k171 + m13 * l4 * u4 * u4 * k153
+                + m10 * l10 * u10 * u10 * k165 + m18 * l18 * u18 * u18 * k181
+                + m12 * l4 * u4 * u4 * k153 + m20 * l7 * u7 * u7 * k159
+                - m9 * l2 * u2 * u2 * k117 + m13 * l5 * u5 * u5 * k155
+                + m14 * l10 * u10 * u10 * k165 + m17 * l15 * u15 * u15 * k175
+                - m15 * g * k63 - m8 * g * k63 + m19 * l15 * u15 * u15 * k175
+                - m11 * l1 * u1 * u1 * k64 - m18 * g * k63 + m16 * l6 * u6 * u6 * k157)
+            + (m20 * l16 * u16 * u16 * k177 - m8 * l2 * u2 * u2 * k117
+                + m13 * l10 * u10 * u10 * k165 + m12 * l8 * u8 * u8 * k161
+                - m16 * l2 * u2 * u2 * k117 + m19 * l14 * u14 * u14 * k173
+                + m15 * l8 * u8 * u8 * k161 + m14 * l8 * u8 * u8 * k161
+                - m4 * l1 * u1 * u1 * k64 + m8 * l5 * u5 * u5 * k155
+                + m6 * l6 * u6 * u6 * k157 + m19 * l8 * u8 * u8 * k161
+                + m11 * l7 * u7 * u7 * k159 + m19 * l5 * u5 * u5 * k155
+                + m20 * l13 * u13 * u13 * k171 + m15 * l9 * u9 * u9 * k163)
+            + (-(m5 * l2 * u2 * u2 * k117) - m19 * l1 * u1 * u1 * k64
+                - m14 * l1 * u1 * u1 * k64 - m6 * g * k63 - m19 * g * k63
+                + m12 * l12 * u12 * u12 * k169 + m5 * l5 * u5 * u5 * k155
+                + m15 * l4 * u4 * u4 * k153 + m18 * l6 * u6 * u6 * k157
+                + m17 * l6 * u6 * u6 * k157 + m18 * l17 * u17 * u17 * k179
+                + m20 * l8 * u8 * u8 * k161 + m17 * l17 * u17 * u17 * k179
+                - m18 * l1 * u1 * u1 * k64 + m16 * l16 * u16 * u16 * k177
+                + m16 * l5 * u5 * u5 * k155)
+            + (m7 * l4 * u4 * u4 * k153 - m18 * l2 * u2 * u2 * k117 - m11 * g * k63
+                + m11 * l9 * u9 * u9 * k163 + m18 * l14 * u14 * u14 * k173
+                + m9 * l7 * u7 * u7 * k159 + m15 * l12 * u12 * u12 * k169
+                + m18 * l5 * u5 * u5 * k155 + m17 * l4 * u4 * u4 * k153
+                + m20 * l6 * u6 * u6 * k157 - m17 * g * k63
+                + m13 * l12 * u12 * u12 * k169 + m20 * l12 * u12 * u12 * k169
+                + m18 * l13 * u13 * u13 * k171 + m18 * l9 * u9 * u9 * k163
+                + m20 * l4 * u4 * u4 * k153)
+            + (m8 * l4 * u4 * u4 * k153 + m17 * l9 * u9 * u9 * k163
+                + m10 * l6 * u6 * u6 * k157 - m16 * g * k63
+                + m15 * l14 * u14 * u14 * k173 + m15 * l15 * u15 * u15 * k175
+                + m13 * l13 * u13 * u13 * k171 + m18 * l16 * u16 * u16 * k177
+                + m15 * l5 * u5 * u5 * k155 - m20 * l2 * u2 * u2 * k117
+                - m11 * l2 * u2 * u2 * k117 + m18 * l8 * u8 * u8 * k161
+                - m9 * l1 * u1 * u1 * k64 + m16 * l7 * u7 * u7 * k159
+                + m9 * l6 * u6 * u6 * k157 - m20 * l1 * u1 * u1 * k64)
+            + (m15 * l10 * u10 * u10 * k165 + m10 * l9 * u9 * u9 * k163
+                + m20 * l20 * u20 * u20 * k185 - m12 * g * k63
+                + m20 * l9 * u9 * u9 * k163 + m17 * l11 * u11 * u11 * k167
+                + m14 * l12 * u12 * u12 * k169 + m11 * l4 * u4 * u4 * k153
+                + m19 * l7 * u7 * u7 * k159 + m15 * l6 * u6 * u6 * k157
+                + m19 * l12 * u12 * u12 * k169 + m20 * l15 * u15 * u15 * k175
+                + m17 * l7 * u7 * u7 * k159 + m20 * l18 * u18 * u18 * k181
+                + m16 * l8 * u8 * u8 * k161 + m16 * l14 * u14 * u14 * k173)
+            + (m17 * l13 * u13 * u13 * k171 + m14 * l9 * u9 * u9 * k163
+                + m8 * l8 * u8 * u8 * k161 - m16 * l1 * u1 * u1 * k64
+                - m15 * l2 * u2 * u2 * k117 - m10 * l1 * u1 * u1 * k64
+                + m19 * l16 * u16 * u16 * k177 + m20 * l14 * u14 * u14 * k173
+                + m12 * l11 * u11 * u11 * k167 + m16 * l9 * u9 * u9 * k163
+                + m18 * l10 * u10 * u10 * k165 + m16 * l10 * u10 * u10 * k165
+                + m12 * l7 * u7 * u7 * k159 - m13 * g * k63 - m3 * l1 * u1 * u1 * k64
+                + m19 * l17 * u17 * u17 * k179)
+            + (m12 * l6 * u6 * u6 * k157 + m13 * l6 * u6 * u6 * k157 - m7 * g * k63
+                + m14 * l14 * u14 * u14 * k173 + m15 * l7 * u7 * u7 * k159
+                + m18 * l15 * u15 * u15 * k175 + m20 * l10 * u10 * u10 * k165
+                - m12 * l1 * u1 * u1 * k64 + m20 * l5 * u5 * u5 * k155
+                + m19 * l19 * u19 * u19 * k183 - m8 * l1 * u1 * u1 * k64
+                + m9 * l5 * u5 * u5 * k155 + m13 * l7 * u7 * u7 * k159
+                + m14 * l6 * u6 * u6 * k157 + m11 * l6 * u6 * u6 * k157
+                + m16 * l11 * u11 * u11 * k167)
+            + (m17 * l8 * u8 * u8 * k161 - m17 * l1 * u1 * u1 * k64 - m3 * g * k63
+                + m16 * l4 * u4 * u4 * k153 - m13 * l1 * u1 * u1 * k64
+                - m19 * l2 * u2 * u2 * k117 + m14 * l7 * u7 * u7 * k159
+                + m18 * l12 * u12 * u12 * k169 + m4 * l4 * u4 * u4 * k153
+                + m19 * l9 * u9 * u9 * k163 + m19 * l4 * u4 * u4 * k153
+                + m18 * l11 * u11 * u11 * k167 + m19 * l18 * u18 * u18 * k181
+                - m7 * l1 * u1 * u1 * k64 + m6 * l5 * u5 * u5 * k155
+                + m17 * l16 * u16 * u16 * k177)
+            + (-(m6 * l2 * u2 * u2 * k117) + m7 * l6 * u6 * u6 * k157
+                + m14 * l11 * u11 * u11 * k167 + m18 * l7 * u7 * u7 * k159
+                + m13 * l11 * u11 * u11 * k167 - m9 * g * k63 + m9 * l4 * u4 * u4 * k153
+                + m12 * l10 * u10 * u10 * k165 + m13 * l9 * u9 * u9 * k163 - m5 * g * k63
+                + m20 * l11 * u11 * u11 * k167 + m17 * l12 * u12 * u12 * k169
+                + m14 * l5 * u5 * u5 * k155 + m8 * l7 * u7 * u7 * k159
+                - m5 * l1 * u1 * u1 * k64));
     rhs[4] = l4
-        * ((-(m12 * l8 * u8 * u8 * k515) + m15 * l2 * u2 * u2 * k478
-            - m19 * l17 * u17 * u17 * k524 - m15 * g * k441 - m16 * l5 * u5 * u5 * k512
-            - m7 * g * k441 - m16 * l6 * u6 * u6 * k513 + m8 * l1 * u1 * u1 * k460
-            + m8 * l3 * u3 * u3 * k495 - m13 * l5 * u5 * u5 * k512
-            - m15 * l15 * u15 * u15 * k522 - m13 * l8 * u8 * u8 * k515
-            - m20 * l12 * u12 * u12 * k519 - m17 * l5 * u5 * u5 * k512
-            - m13 * l7 * u7 * u7 * k514 - m17 * l8 * u8 * u8 * k515)
-            + (-(m20 * l17 * u17 * u17 * k524) - m8 * g * k441
-                - m15 * l8 * u8 * u8 * k515 - m14 * l7 * u7 * u7 * k514
-                - m8 * l6 * u6 * u6 * k513 - m20 * l10 * u10 * u10 * k517
-                - m19 * l10 * u10 * u10 * k517 + m13 * l3 * u3 * u3 * k495
-                - m6 * g * k441 - m18 * g * k441 - m9 * l5 * u5 * u5 * k512
-                - m17 * l16 * u16 * u16 * k523 - m14 * l13 * u13 * u13 * k520
-                + m6 * l3 * u3 * u3 * k495 - m10 * l8 * u8 * u8 * k515
-                - m10 * l10 * u10 * u10 * k517)
-            + (-(m16 * l9 * u9 * u9 * k516) - m20 * l11 * u11 * u11 * k518
-                - m13 * l13 * u13 * u13 * k520 - m12 * l10 * u10 * u10 * k517
-                - m16 * l8 * u8 * u8 * k515 + m5 * l2 * u2 * u2 * k478
-                - m9 * l8 * u8 * u8 * k515 + m12 * l2 * u2 * u2 * k478
-                - m17 * l15 * u15 * u15 * k522 + m20 * l3 * u3 * u3 * k495
-                - m19 * g * k441 - m18 * l6 * u6 * u6 * k513 + m14 * l1 * u1 * u1 * k460
-                - m17 * l6 * u6 * u6 * k513 - m10 * l9 * u9 * u9 * k516
-                - m15 * l9 * u9 * u9 * k516)
-            + (m9 * l2 * u2 * u2 * k478 - m12 * l5 * u5 * u5 * k512 - m16 * g * k441
-                + m15 * l1 * u1 * u1 * k460 + m18 * l3 * u3 * u3 * k495
-                - m13 * l6 * u6 * u6 * k513 - m6 * l5 * u5 * u5 * k512
-                - m12 * l6 * u6 * u6 * k513 - m16 * l16 * u16 * u16 * k523
-                - m16 * l10 * u10 * u10 * k517 + m16 * l2 * u2 * u2 * k478
-                + m11 * l1 * u1 * u1 * k460 - m14 * l10 * u10 * u10 * k517
-                + m19 * l2 * u2 * u2 * k478 - m16 * l11 * u11 * u11 * k518
-                - m8 * l7 * u7 * u7 * k514)
-            + (-(m20 * l5 * u5 * u5 * k512) - m17 * l9 * u9 * u9 * k516
-                + m6 * l1 * u1 * u1 * k460 + m19 * l1 * u1 * u1 * k460
-                + m4 * l3 * u3 * u3 * k495 + m12 * l1 * u1 * u1 * k460
-                - m19 * l11 * u11 * u11 * k518 - m17 * l11 * u11 * u11 * k518
-                - m14 * l12 * u12 * u12 * k519 - m15 * l10 * u10 * u10 * k517
-                + m11 * l2 * u2 * u2 * k478 - m11 * l9 * u9 * u9 * k516
-                - m18 * l17 * u17 * u17 * k524 - m19 * l16 * u16 * u16 * k523
-                - m9 * g * k441 - m10 * l7 * u7 * u7 * k514)
-            + (-(m18 * l11 * u11 * u11 * k518) - m16 * l12 * u12 * u12 * k519
-                - m20 * l6 * u6 * u6 * k513 - m19 * l14 * u14 * u14 * k521
-                - m7 * l7 * u7 * u7 * k514 - m18 * l14 * u14 * u14 * k521
-                + m18 * l2 * u2 * u2 * k478 + m18 * l1 * u1 * u1 * k460
-                + m7 * l1 * u1 * u1 * k460 - m18 * l13 * u13 * u13 * k520
-                - m18 * l7 * u7 * u7 * k514 - m19 * l9 * u9 * u9 * k516
-                + m7 * l2 * u2 * u2 * k478 + m13 * l2 * u2 * u2 * k478
-                - m9 * l6 * u6 * u6 * k513 - m19 * l19 * u19 * u19 * k526)
-            + (-(m13 * l11 * u11 * u11 * k518) - m20 * l7 * u7 * u7 * k514
-                - m20 * l18 * u18 * u18 * k525 + m20 * l2 * u2 * u2 * k478
-                - m15 * l14 * u14 * u14 * k521 + m9 * l1 * u1 * u1 * k460
-                + m9 * l3 * u3 * u3 * k495 - m15 * l13 * u13 * u13 * k520
-                - m19 * l18 * u18 * u18 * k525 - m11 * l10 * u10 * u10 * k517
-                + m13 * l1 * u1 * u1 * k460 - m17 * l10 * u10 * u10 * k517
-                - m15 * l12 * u12 * u12 * k519 - m18 * l9 * u9 * u9 * k516
-                - m15 * l5 * u5 * u5 * k512 - m11 * l7 * u7 * u7 * k514)
-            + (-(m10 * l5 * u5 * u5 * k512) - m19 * l5 * u5 * u5 * k512
-                - m15 * l6 * u6 * u6 * k513 + m12 * l3 * u3 * u3 * k495
-                + m10 * l2 * u2 * u2 * k478 - m14 * l6 * u6 * u6 * k513
-                - m19 * l8 * u8 * u8 * k515 - m17 * g * k441 - m13 * l9 * u9 * u9 * k516
-                - m5 * l5 * u5 * u5 * k512 - m10 * g * k441
-                - m19 * l12 * u12 * u12 * k519 - m12 * l12 * u12 * u12 * k519
-                - m14 * l5 * u5 * u5 * k512 - m18 * l16 * u16 * u16 * k523
-                - m20 * l9 * u9 * u9 * k516)
-            + (-(m20 * l20 * u20 * u20 * k511) - m11 * l11 * u11 * u11 * k518
-                - m16 * l13 * u13 * u13 * k520 - m12 * l9 * u9 * u9 * k516
-                + m10 * l3 * u3 * u3 * k495 - m12 * l11 * u11 * u11 * k518
-                - m19 * l7 * u7 * u7 * k514 - m16 * l14 * u14 * u14 * k521
-                + m5 * l1 * u1 * u1 * k460 - m15 * l11 * u11 * u11 * k518
-                + m19 * l3 * u3 * u3 * k495 + m14 * l3 * u3 * u3 * k495
-                - m8 * l8 * u8 * u8 * k515 - m19 * l13 * u13 * u13 * k520
-                - m18 * l12 * u12 * u12 * k519 + m17 * l1 * u1 * u1 * k460)
-            + (-(m17 * l12 * u12 * u12 * k519) - m12 * l7 * u7 * u7 * k514
-                - m8 * l5 * u5 * u5 * k512 - m18 * l10 * u10 * u10 * k517
-                - m16 * l7 * u7 * u7 * k514 - m18 * l15 * u15 * u15 * k522
-                - m20 * l8 * u8 * u8 * k515 - m14 * l11 * u11 * u11 * k518
-                - m11 * g * k441 + m8 * l2 * u2 * u2 * k478 - m19 * l6 * u6 * u6 * k513
-                + m14 * l2 * u2 * u2 * k478 - m14 * l14 * u14 * u14 * k521
-                - m15 * l7 * u7 * u7 * k514 - m17 * l7 * u7 * u7 * k514
-                - m11 * l6 * u6 * u6 * k513)
-            + (-(m20 * g * k441) - m14 * l9 * u9 * u9 * k516 - m14 * g * k441
-                - m5 * g * k441 - m9 * l9 * u9 * u9 * k516 - m12 * g * k441
-                - m17 * l13 * u13 * u13 * k520 + m15 * l3 * u3 * u3 * k495
-                - m20 * l13 * u13 * u13 * k520 + m16 * l1 * u1 * u1 * k460
-                - m19 * l15 * u15 * u15 * k522 - m6 * l6 * u6 * u6 * k513
-                - m18 * l18 * u18 * u18 * k525 + m6 * l2 * u2 * u2 * k478
-                - m9 * l7 * u7 * u7 * k514 - m7 * l5 * u5 * u5 * k512)
-            + (-(m13 * g * k441) - m13 * l12 * u12 * u12 * k519
-                - m17 * l17 * u17 * u17 * k524 - m17 * l14 * u14 * u14 * k521
-                + m20 * l1 * u1 * u1 * k460 - m20 * l16 * u16 * u16 * k523
-                - m20 * l15 * u15 * u15 * k522 + m4 * l2 * u2 * u2 * k478
-                - m14 * l8 * u8 * u8 * k515 - m13 * l10 * u10 * u10 * k517
-                - m10 * l6 * u6 * u6 * k513 + m11 * l3 * u3 * u3 * k495
-                - m16 * l15 * u15 * u15 * k522 + m10 * l1 * u1 * u1 * k460
-                - m11 * l5 * u5 * u5 * k512 + m17 * l2 * u2 * u2 * k478)
-            + (m17 * l3 * u3 * u3 * k495 - m18 * l5 * u5 * u5 * k512
-                + m16 * l3 * u3 * u3 * k495 - m20 * l14 * u14 * u14 * k521
-                + m4 * l1 * u1 * u1 * k460 - m20 * l19 * u19 * u19 * k526
-                + m7 * l3 * u3 * u3 * k495 - m7 * l6 * u6 * u6 * k513
-                - m11 * l8 * u8 * u8 * k515 - m4 * g * k441 - m18 * l8 * u8 * u8 * k515
-                + m5 * l3 * u3 * u3 * k495));
+        * ((m17 * l8 * u8 * u8 * k193 + m17 * l11 * u11 * u11 * k199
+            + m16 * l11 * u11 * u11 * k199 + m15 * l13 * u13 * u13 * k203
+            + m16 * l6 * u6 * u6 * k189 - m4 * l2 * u2 * u2 * k119
+            + m17 * l7 * u7 * u7 * k191 - m15 * g * k66 + m17 * l10 * u10 * u10 * k197
+            + m18 * l12 * u12 * u12 * k201 + m15 * l15 * u15 * u15 * k207
+            + m12 * l8 * u8 * u8 * k193 - m7 * g * k66 + m20 * l12 * u12 * u12 * k201
+            + m16 * l9 * u9 * u9 * k195 + m19 * l13 * u13 * u13 * k203)
+            + (m12 * l7 * u7 * u7 * k191 - m8 * g * k66 + m18 * l9 * u9 * u9 * k195
+                - m20 * l2 * u2 * u2 * k119 - m11 * l1 * u1 * u1 * k67
+                - m16 * l1 * u1 * u1 * k67 + m18 * l17 * u17 * u17 * k211
+                + m14 * l13 * u13 * u13 * k203 + m7 * l5 * u5 * u5 * k187
+                - m17 * l3 * u3 * u3 * k153 + m15 * l11 * u11 * u11 * k199
+                - m7 * l2 * u2 * u2 * k119 - m6 * g * k66 - m18 * g * k66
+                + m9 * l6 * u6 * u6 * k189 - m15 * l3 * u3 * u3 * k153)
+            + (m20 * l19 * u19 * u19 * k215 + m9 * l9 * u9 * u9 * k195
+                + m16 * l14 * u14 * u14 * k205 + m13 * l12 * u12 * u12 * k201
+                - m18 * l3 * u3 * u3 * k153 - m7 * l3 * u3 * u3 * k153
+                + m12 * l11 * u11 * u11 * k199 + m15 * l6 * u6 * u6 * k189
+                + m15 * l12 * u12 * u12 * k201 + m18 * l15 * u15 * u15 * k207
+                - m12 * l2 * u2 * u2 * k119 + m15 * l10 * u10 * u10 * k197
+                + m9 * l8 * u8 * u8 * k193 - m4 * l1 * u1 * u1 * k67 - m19 * g * k66
+                - m14 * l1 * u1 * u1 * k67)
+            + (m14 * l6 * u6 * u6 * k189 + m16 * l12 * u12 * u12 * k201
+                + m16 * l5 * u5 * u5 * k187 - m16 * g * k66
+                + m20 * l14 * u14 * u14 * k205 + m13 * l6 * u6 * u6 * k189
+                + m19 * l10 * u10 * u10 * k197 + m16 * l7 * u7 * u7 * k191
+                + m16 * l13 * u13 * u13 * k203 + m18 * l11 * u11 * u11 * k199
+                - m6 * l3 * u3 * u3 * k153 + m20 * l9 * u9 * u9 * k195
+                - m17 * l1 * u1 * u1 * k67 + m18 * l18 * u18 * u18 * k213
+                - m5 * l1 * u1 * u1 * k67 + m10 * l10 * u10 * u10 * k197)
+            + (-(m5 * l2 * u2 * u2 * k119) + m13 * l5 * u5 * u5 * k187
+                - m6 * l1 * u1 * u1 * k67 - m19 * l1 * u1 * u1 * k67
+                + m18 * l14 * u14 * u14 * k205 - m9 * l3 * u3 * u3 * k153
+                + m8 * l7 * u7 * u7 * k191 + m15 * l8 * u8 * u8 * k193
+                + m12 * l5 * u5 * u5 * k187 - m14 * l2 * u2 * u2 * k119
+                + m12 * l12 * u12 * u12 * k201 + m19 * l18 * u18 * u18 * k213
+                + m13 * l9 * u9 * u9 * k195 + m16 * l8 * u8 * u8 * k193
+                + m19 * l5 * u5 * u5 * k187 - m9 * g * k66)
+            + (m19 * l9 * u9 * u9 * k195 + m15 * l5 * u5 * u5 * k187
+                + m18 * l6 * u6 * u6 * k189 + m18 * l10 * u10 * u10 * k197
+                + m19 * l14 * u14 * u14 * k205 + m11 * l9 * u9 * u9 * k195
+                + m13 * l8 * u8 * u8 * k193 + m14 * l7 * u7 * u7 * k191
+                + m12 * l6 * u6 * u6 * k189 - m17 * l2 * u2 * u2 * k119
+                + m17 * l5 * u5 * u5 * k187 + m14 * l5 * u5 * u5 * k187
+                + m12 * l10 * u10 * u10 * k197 + m19 * l16 * u16 * u16 * k209
+                + m14 * l14 * u14 * u14 * k205 - m13 * l3 * u3 * u3 * k153)
+            + (m8 * l5 * u5 * u5 * k187 - m13 * l1 * u1 * u1 * k67
+                + m11 * l5 * u5 * u5 * k187 + m18 * l7 * u7 * u7 * k191
+                + m11 * l8 * u8 * u8 * k193 + m13 * l10 * u10 * u10 * k197
+                + m16 * l15 * u15 * u15 * k207 + m19 * l12 * u12 * u12 * k201
+                + m18 * l8 * u8 * u8 * k193 + m20 * l20 * u20 * u20 * k217
+                + m20 * l17 * u17 * u17 * k211 + m13 * l11 * u11 * u11 * k199
+                + m15 * l7 * u7 * u7 * k191 + m10 * l5 * u5 * u5 * k187
+                - m11 * l3 * u3 * u3 * k153 + m19 * l8 * u8 * u8 * k193)
+            + (-(m16 * l3 * u3 * u3 * k153) - m15 * l2 * u2 * u2 * k119
+                + m7 * l6 * u6 * u6 * k189 - m20 * l3 * u3 * u3 * k153
+                + m13 * l13 * u13 * u13 * k203 + m6 * l5 * u5 * u5 * k187
+                - m20 * l1 * u1 * u1 * k67 + m18 * l13 * u13 * u13 * k203
+                - m10 * l1 * u1 * u1 * k67 + m16 * l10 * u10 * u10 * k197
+                + m10 * l8 * u8 * u8 * k193 + m17 * l13 * u13 * u13 * k203
+                + m10 * l7 * u7 * u7 * k191 - m17 * g * k66 - m14 * l3 * u3 * u3 * k153
+                + m18 * l5 * u5 * u5 * k187)
+            + (-(m10 * g * k66) + m5 * l5 * u5 * u5 * k187 + m6 * l6 * u6 * u6 * k189
+                + m11 * l6 * u6 * u6 * k189 + m20 * l8 * u8 * u8 * k193
+                - m18 * l2 * u2 * u2 * k119 + m14 * l11 * u11 * u11 * k199
+                + m15 * l9 * u9 * u9 * k195 + m17 * l14 * u14 * u14 * k205
+                - m19 * l2 * u2 * u2 * k119 + m8 * l6 * u6 * u6 * k189
+                + m19 * l19 * u19 * u19 * k215 - m9 * l1 * u1 * u1 * k67
+                - m15 * l1 * u1 * u1 * k67 + m14 * l10 * u10 * u10 * k197
+                + m12 * l9 * u9 * u9 * k195)
+            + (-(m8 * l3 * u3 * u3 * k153) + m20 * l10 * u10 * u10 * k197
+                - m6 * l2 * u2 * u2 * k119 + m17 * l12 * u12 * u12 * k201
+                - m9 * l2 * u2 * u2 * k119 + m15 * l14 * u14 * u14 * k205
+                + m8 * l8 * u8 * u8 * k193 + m11 * l7 * u7 * u7 * k191
+                + m20 * l15 * u15 * u15 * k207 - m10 * l3 * u3 * u3 * k153
+                - m11 * l2 * u2 * u2 * k119 + m20 * l11 * u11 * u11 * k199
+                - m11 * g * k66 + m20 * l18 * u18 * u18 * k213
+                + m11 * l11 * u11 * u11 * k199 + m19 * l15 * u15 * u15 * k207)
+            + (m11 * l10 * u10 * u10 * k197 + m9 * l7 * u7 * u7 * k191
+                + m17 * l16 * u16 * u16 * k209 + m17 * l9 * u9 * u9 * k195
+                - m16 * l2 * u2 * u2 * k119 - m12 * l1 * u1 * u1 * k67
+                + m10 * l6 * u6 * u6 * k189 - m8 * l1 * u1 * u1 * k67
+                + m19 * l17 * u17 * u17 * k211 - m20 * g * k66
+                + m19 * l11 * u11 * u11 * k199 - m14 * g * k66 - m5 * g * k66
+                - m12 * g * k66 - m13 * l2 * u2 * u2 * k119 + m19 * l6 * u6 * u6 * k189)
+            + (m14 * l9 * u9 * u9 * k195 + m20 * l13 * u13 * u13 * k203
+                - m7 * l1 * u1 * u1 * k67 + m20 * l7 * u7 * u7 * k191
+                + m20 * l16 * u16 * u16 * k209 + m10 * l9 * u9 * u9 * k195
+                + m16 * l16 * u16 * u16 * k209 + m19 * l7 * u7 * u7 * k191
+                - m12 * l3 * u3 * u3 * k153 + m14 * l12 * u12 * u12 * k201
+                + m14 * l8 * u8 * u8 * k193 - m5 * l3 * u3 * u3 * k153 - m13 * g * k66
+                - m19 * l3 * u3 * u3 * k153 - m10 * l2 * u2 * u2 * k119
+                - m18 * l1 * u1 * u1 * k67)
+            + (m9 * l5 * u5 * u5 * k187 + m13 * l7 * u7 * u7 * k191
+                - m8 * l2 * u2 * u2 * k119 + m20 * l5 * u5 * u5 * k187
+                - m4 * l3 * u3 * u3 * k153 + m17 * l17 * u17 * u17 * k211
+                + m17 * l15 * u15 * u15 * k207 + m20 * l6 * u6 * u6 * k189
+                + m7 * l7 * u7 * u7 * k191 + m17 * l6 * u6 * u6 * k189
+                + m18 * l16 * u16 * u16 * k209 - m4 * g * k66));
     rhs[5] = l5
-        * ((-(m16 * l13 * u13 * u13 * k535) - m19 * l14 * u14 * u14 * k536
-            + m15 * l3 * u3 * u3 * k496 + m18 * l2 * u2 * u2 * k479
-            - m19 * l10 * u10 * u10 * k532 + m12 * l2 * u2 * u2 * k479
-            + m19 * l1 * u1 * u1 * k461 - m20 * l19 * u19 * u19 * k541
-            - m20 * l14 * u14 * u14 * k536 - m16 * l15 * u15 * u15 * k537
-            - m18 * l14 * u14 * u14 * k536 - m19 * l18 * u18 * u18 * k540
-            + m11 * l3 * u3 * u3 * k496 - m12 * l10 * u10 * u10 * k532
-            - m19 * l7 * u7 * u7 * k529 - m19 * l13 * u13 * u13 * k535)
-            + (-(m16 * l14 * u14 * u14 * k536) - m14 * l8 * u8 * u8 * k530
-                - m15 * l11 * u11 * u11 * k533 - m8 * l8 * u8 * u8 * k530
-                + m14 * l3 * u3 * u3 * k496 - m7 * g * k442 + m6 * l1 * u1 * u1 * k461
-                - m12 * l7 * u7 * u7 * k529 - m9 * l8 * u8 * u8 * k530
-                - m19 * l11 * u11 * u11 * k533 + m9 * l2 * u2 * u2 * k479
-                - m15 * l6 * u6 * u6 * k528 + m12 * l1 * u1 * u1 * k461
-                - m17 * l11 * u11 * u11 * k533 - m17 * l9 * u9 * u9 * k531
-                - m11 * l10 * u10 * u10 * k532)
-            + (-(m11 * l7 * u7 * u7 * k529) - m6 * g * k442
-                - m17 * l14 * u14 * u14 * k536 - m15 * l12 * u12 * u12 * k534
-                - m16 * l8 * u8 * u8 * k530 - m17 * l17 * u17 * u17 * k539
-                - m17 * l6 * u6 * u6 * k528 - m15 * l13 * u13 * u13 * k535
-                + m16 * l3 * u3 * u3 * k496 + m20 * l2 * u2 * u2 * k479
-                + m7 * l3 * u3 * u3 * k496 + m16 * l1 * u1 * u1 * k461
-                - m13 * l6 * u6 * u6 * k528 - m18 * l7 * u7 * u7 * k529
-                - m18 * l18 * u18 * u18 * k540 + m9 * l4 * u4 * u4 * k512)
-            + (-(m15 * l7 * u7 * u7 * k529) - m14 * l12 * u12 * u12 * k534
-                + m14 * l2 * u2 * u2 * k479 - m20 * l18 * u18 * u18 * k540
-                + m14 * l4 * u4 * u4 * k512 + m10 * l1 * u1 * u1 * k461
-                + m5 * l1 * u1 * u1 * k461 - m13 * g * k442 - m12 * l9 * u9 * u9 * k531
-                - m20 * l9 * u9 * u9 * k531 - m20 * g * k442 + m17 * l3 * u3 * u3 * k496
-                + m13 * l2 * u2 * u2 * k479 - m16 * l7 * u7 * u7 * k529
-                - m7 * l6 * u6 * u6 * k528 + m18 * l3 * u3 * u3 * k496)
-            + (-(m10 * l7 * u7 * u7 * k529) - m18 * l6 * u6 * u6 * k528 - m5 * g * k442
-                - m14 * l14 * u14 * u14 * k536 + m19 * l2 * u2 * u2 * k479
-                - m11 * l11 * u11 * u11 * k533 - m16 * l6 * u6 * u6 * k528
-                - m14 * l6 * u6 * u6 * k528 - m14 * l13 * u13 * u13 * k535
-                - m19 * l16 * u16 * u16 * k538 - m18 * l12 * u12 * u12 * k534
-                - m19 * g * k442 - m14 * g * k442 - m16 * g * k442
-                - m20 * l11 * u11 * u11 * k533 + m20 * l1 * u1 * u1 * k461)
-            + (m5 * l4 * u4 * u4 * k512 - m20 * l20 * u20 * u20 * k527
-                - m13 * l13 * u13 * u13 * k535 - m20 * l16 * u16 * u16 * k538
-                - m18 * l9 * u9 * u9 * k531 + m19 * l3 * u3 * u3 * k496
-                + m12 * l4 * u4 * u4 * k512 + m6 * l2 * u2 * u2 * k479
-                + m19 * l4 * u4 * u4 * k512 - m14 * l9 * u9 * u9 * k531
-                - m17 * l7 * u7 * u7 * k529 - m13 * l10 * u10 * u10 * k532
-                - m20 * l6 * u6 * u6 * k528 - m19 * l8 * u8 * u8 * k530
-                + m8 * l3 * u3 * u3 * k496 + m18 * l4 * u4 * u4 * k512)
-            + (m18 * l1 * u1 * u1 * k461 - m6 * l6 * u6 * u6 * k528
-                - m16 * l10 * u10 * u10 * k532 - m19 * l12 * u12 * u12 * k534
-                - m9 * l7 * u7 * u7 * k529 - m14 * l7 * u7 * u7 * k529 - m15 * g * k442
-                + m14 * l1 * u1 * u1 * k461 + m8 * l1 * u1 * u1 * k461
-                - m13 * l8 * u8 * u8 * k530 - m9 * g * k442
-                - m16 * l11 * u11 * u11 * k533 + m17 * l2 * u2 * u2 * k479
-                - m12 * g * k442 - m10 * l10 * u10 * u10 * k532 - m8 * g * k442)
-            + (-(m11 * g * k442) + m16 * l2 * u2 * u2 * k479 + m17 * l4 * u4 * u4 * k512
-                + m5 * l2 * u2 * u2 * k479 - m10 * g * k442
-                - m18 * l17 * u17 * u17 * k539 - m10 * l9 * u9 * u9 * k531
-                - m20 * l10 * u10 * u10 * k532 + m10 * l3 * u3 * u3 * k496
-                - m17 * l8 * u8 * u8 * k530 - m15 * l15 * u15 * u15 * k537
-                + m13 * l1 * u1 * u1 * k461 - m13 * l12 * u12 * u12 * k534
-                - m18 * l11 * u11 * u11 * k533 + m15 * l1 * u1 * u1 * k461
-                - m17 * g * k442)
-            + (-(m20 * l12 * u12 * u12 * k534) - m7 * l7 * u7 * u7 * k529
-                + m6 * l4 * u4 * u4 * k512 + m10 * l4 * u4 * u4 * k512
-                - m10 * l8 * u8 * u8 * k530 - m15 * l9 * u9 * u9 * k531
-                + m15 * l4 * u4 * u4 * k512 + m10 * l2 * u2 * u2 * k479
-                - m16 * l12 * u12 * u12 * k534 - m19 * l9 * u9 * u9 * k531
-                - m18 * l15 * u15 * u15 * k537 + m8 * l2 * u2 * u2 * k479
-                - m15 * l8 * u8 * u8 * k530 - m15 * l10 * u10 * u10 * k532
-                - m19 * l6 * u6 * u6 * k528 + m11 * l4 * u4 * u4 * k512)
-            + (m15 * l2 * u2 * u2 * k479 - m17 * l10 * u10 * u10 * k532
-                - m17 * l16 * u16 * u16 * k538 + m13 * l3 * u3 * u3 * k496
-                - m9 * l6 * u6 * u6 * k528 + m7 * l2 * u2 * u2 * k479
-                - m17 * l13 * u13 * u13 * k535 + m20 * l4 * u4 * u4 * k512
-                - m10 * l6 * u6 * u6 * k528 - m18 * l8 * u8 * u8 * k530
-                - m20 * l7 * u7 * u7 * k529 + m11 * l1 * u1 * u1 * k461
-                - m20 * l8 * u8 * u8 * k530 + m8 * l4 * u4 * u4 * k512
-                + m7 * l1 * u1 * u1 * k461 - m13 * l11 * u11 * u11 * k533)
-            + (-(m20 * l13 * u13 * u13 * k535) - m20 * l17 * u17 * u17 * k539
-                - m19 * l19 * u19 * u19 * k541 + m17 * l1 * u1 * u1 * k461
-                + m7 * l4 * u4 * u4 * k512 - m8 * l6 * u6 * u6 * k528
-                - m16 * l9 * u9 * u9 * k531 - m12 * l12 * u12 * u12 * k534
-                - m18 * l10 * u10 * u10 * k532 + m12 * l3 * u3 * u3 * k496
-                - m17 * l15 * u15 * u15 * k537 - m14 * l11 * u11 * u11 * k533
-                - m9 * l9 * u9 * u9 * k531 - m18 * l16 * u16 * u16 * k538
-                - m12 * l6 * u6 * u6 * k528 - m13 * l9 * u9 * u9 * k531)
-            + (-(m11 * l9 * u9 * u9 * k531) - m18 * g * k442
-                - m15 * l14 * u14 * u14 * k536 - m20 * l15 * u15 * u15 * k537
-                + m20 * l3 * u3 * u3 * k496 - m18 * l13 * u13 * u13 * k535
-                - m12 * l8 * u8 * u8 * k530 + m11 * l2 * u2 * u2 * k479
-                - m14 * l10 * u10 * u10 * k532 - m19 * l17 * u17 * u17 * k539
-                + m5 * l3 * u3 * u3 * k496 - m13 * l7 * u7 * u7 * k529
-                - m17 * l12 * u12 * u12 * k534 - m11 * l8 * u8 * u8 * k530
-                + m16 * l4 * u4 * u4 * k512 - m12 * l11 * u11 * u11 * k533)
-            + (-(m19 * l15 * u15 * u15 * k537) + m9 * l3 * u3 * u3 * k496
-                - m8 * l7 * u7 * u7 * k529 + m6 * l3 * u3 * u3 * k496
-                + m13 * l4 * u4 * u4 * k512 + m9 * l1 * u1 * u1 * k461
-                - m11 * l6 * u6 * u6 * k528 - m16 * l16 * u16 * u16 * k538));
+        * ((m20 * l9 * u9 * u9 * k225 + m16 * l9 * u9 * u9 * k225
+            - m9 * l1 * u1 * u1 * k70 + m9 * l8 * u8 * u8 * k223
+            + m7 * l6 * u6 * u6 * k219 + m17 * l6 * u6 * u6 * k219
+            + m11 * l10 * u10 * u10 * k227 + m19 * l18 * u18 * u18 * k243
+            - m5 * l2 * u2 * u2 * k121 + m19 * l6 * u6 * u6 * k219
+            + m13 * l13 * u13 * u13 * k233 + m17 * l8 * u8 * u8 * k223
+            - m19 * l3 * u3 * u3 * k155 + m9 * l6 * u6 * u6 * k219
+            + m17 * l16 * u16 * u16 * k239 - m5 * l4 * u4 * u4 * k187)
+            + (m20 * l16 * u16 * u16 * k239 - m20 * l3 * u3 * u3 * k155
+                + m10 * l10 * u10 * u10 * k227 - m8 * l4 * u4 * u4 * k187
+                - m17 * l2 * u2 * u2 * k121 + m20 * l6 * u6 * u6 * k219
+                + m17 * l11 * u11 * u11 * k229 - m9 * l3 * u3 * u3 * k155
+                + m18 * l11 * u11 * u11 * k229 + m19 * l15 * u15 * u15 * k237
+                - m12 * l4 * u4 * u4 * k187 + m12 * l10 * u10 * u10 * k227 - m7 * g * k69
+                + m18 * l8 * u8 * u8 * k223 - m14 * l2 * u2 * u2 * k121
+                + m14 * l9 * u9 * u9 * k225)
+            + (m13 * l12 * u12 * u12 * k231 + m15 * l14 * u14 * u14 * k235
+                + m20 * l8 * u8 * u8 * k223 + m10 * l8 * u8 * u8 * k223
+                + m13 * l10 * u10 * u10 * k227 - m20 * l1 * u1 * u1 * k70
+                + m17 * l9 * u9 * u9 * k225 + m16 * l7 * u7 * u7 * k221 - m6 * g * k69
+                + m9 * l7 * u7 * u7 * k221 + m17 * l12 * u12 * u12 * k231
+                - m14 * l4 * u4 * u4 * k187 - m13 * l2 * u2 * u2 * k121
+                + m10 * l6 * u6 * u6 * k219 + m12 * l12 * u12 * u12 * k231
+                - m13 * g * k69)
+            + (m14 * l13 * u13 * u13 * k233 + m20 * l12 * u12 * u12 * k231
+                + m17 * l7 * u7 * u7 * k221 - m20 * g * k69 + m12 * l6 * u6 * u6 * k219
+                + m17 * l10 * u10 * u10 * k227 - m6 * l1 * u1 * u1 * k70
+                - m17 * l4 * u4 * u4 * k187 - m11 * l2 * u2 * u2 * k121
+                + m14 * l14 * u14 * u14 * k235 + m11 * l7 * u7 * u7 * k221 - m5 * g * k69
+                + m15 * l7 * u7 * u7 * k221 - m16 * l1 * u1 * u1 * k70
+                - m6 * l3 * u3 * u3 * k155 + m18 * l12 * u12 * u12 * k231)
+            + (-(m8 * l1 * u1 * u1 * k70) + m16 * l8 * u8 * u8 * k223
+                + m14 * l6 * u6 * u6 * k219 - m10 * l1 * u1 * u1 * k70
+                + m12 * l8 * u8 * u8 * k223 + m17 * l15 * u15 * u15 * k237
+                - m12 * l1 * u1 * u1 * k70 - m20 * l4 * u4 * u4 * k187
+                + m16 * l13 * u13 * u13 * k233 + m19 * l19 * u19 * u19 * k245
+                + m18 * l17 * u17 * u17 * k241 + m15 * l12 * u12 * u12 * k231
+                - m19 * g * k69 + m16 * l15 * u15 * u15 * k237 - m14 * g * k69
+                + m18 * l16 * u16 * u16 * k239)
+            + (-(m16 * g * k69) + m20 * l13 * u13 * u13 * k233
+                + m18 * l13 * u13 * u13 * k233 + m18 * l6 * u6 * u6 * k219
+                + m20 * l20 * u20 * u20 * k247 + m14 * l8 * u8 * u8 * k223
+                - m16 * l3 * u3 * u3 * k155 + m7 * l7 * u7 * u7 * k221
+                - m7 * l2 * u2 * u2 * k121 - m14 * l1 * u1 * u1 * k70
+                + m11 * l8 * u8 * u8 * k223 + m16 * l11 * u11 * u11 * k229
+                + m20 * l17 * u17 * u17 * k241 - m8 * l2 * u2 * u2 * k121
+                + m18 * l7 * u7 * u7 * k221 + m20 * l18 * u18 * u18 * k243)
+            + (m15 * l13 * u13 * u13 * k233 - m15 * l2 * u2 * u2 * k121
+                - m15 * l4 * u4 * u4 * k187 - m10 * l2 * u2 * u2 * k121
+                - m17 * l3 * u3 * u3 * k155 + m19 * l11 * u11 * u11 * k229
+                + m17 * l17 * u17 * u17 * k241 - m13 * l3 * u3 * u3 * k155
+                + m9 * l9 * u9 * u9 * k225 - m15 * g * k69 - m6 * l4 * u4 * u4 * k187
+                - m16 * l4 * u4 * u4 * k187 - m9 * g * k69 + m20 * l19 * u19 * u19 * k245
+                - m12 * g * k69 + m14 * l11 * u11 * u11 * k229)
+            + (-(m8 * g * k69) - m11 * g * k69 - m19 * l2 * u2 * u2 * k121
+                + m19 * l12 * u12 * u12 * k231 - m10 * g * k69
+                + m16 * l16 * u16 * u16 * k239 + m13 * l7 * u7 * u7 * k221
+                + m8 * l8 * u8 * u8 * k223 - m11 * l4 * u4 * u4 * k187
+                + m19 * l14 * u14 * u14 * k235 - m18 * l2 * u2 * u2 * k121
+                + m19 * l9 * u9 * u9 * k225 - m5 * l1 * u1 * u1 * k70
+                + m18 * l18 * u18 * u18 * k243 + m17 * l14 * u14 * u14 * k235
+                + m8 * l6 * u6 * u6 * k219)
+            + (m15 * l11 * u11 * u11 * k229 + m11 * l11 * u11 * u11 * k229
+                + m19 * l17 * u17 * u17 * k241 - m19 * l4 * u4 * u4 * k187
+                - m17 * g * k69 + m12 * l11 * u11 * u11 * k229
+                + m20 * l15 * u15 * u15 * k237 + m13 * l9 * u9 * u9 * k225
+                - m12 * l3 * u3 * u3 * k155 + m13 * l8 * u8 * u8 * k223
+                - m9 * l4 * u4 * u4 * k187 + m18 * l9 * u9 * u9 * k225
+                - m10 * l3 * u3 * u3 * k155 + m18 * l14 * u14 * u14 * k235
+                - m15 * l1 * u1 * u1 * k70 - m7 * l1 * u1 * u1 * k70)
+            + (-(m5 * l3 * u3 * u3 * k155) - m18 * l3 * u3 * u3 * k155
+                + m13 * l6 * u6 * u6 * k219 - m17 * l1 * u1 * u1 * k70
+                - m19 * l1 * u1 * u1 * k70 + m19 * l16 * u16 * u16 * k239
+                + m6 * l6 * u6 * u6 * k219 + m20 * l14 * u14 * u14 * k235
+                + m10 * l9 * u9 * u9 * k225 + m20 * l11 * u11 * u11 * k229
+                + m16 * l10 * u10 * u10 * k227 + m15 * l8 * u8 * u8 * k223
+                - m20 * l2 * u2 * u2 * k121 + m8 * l7 * u7 * u7 * k221
+                - m13 * l1 * u1 * u1 * k70 + m19 * l8 * u8 * u8 * k223)
+            + (m14 * l12 * u12 * u12 * k231 + m17 * l13 * u13 * u13 * k233
+                - m6 * l2 * u2 * u2 * k121 + m11 * l6 * u6 * u6 * k219
+                - m11 * l1 * u1 * u1 * k70 + m20 * l10 * u10 * u10 * k227
+                - m18 * l1 * u1 * u1 * k70 + m12 * l9 * u9 * u9 * k225
+                + m12 * l7 * u7 * u7 * k221 - m7 * l3 * u3 * u3 * k155
+                - m9 * l2 * u2 * u2 * k121 - m16 * l2 * u2 * u2 * k121
+                + m20 * l7 * u7 * u7 * k221 + m16 * l6 * u6 * u6 * k219
+                + m15 * l9 * u9 * u9 * k225 - m14 * l3 * u3 * u3 * k155)
+            + (m15 * l15 * u15 * u15 * k237 + m19 * l13 * u13 * u13 * k233
+                - m12 * l2 * u2 * u2 * k121 - m11 * l3 * u3 * u3 * k155
+                + m19 * l7 * u7 * u7 * k221 + m16 * l12 * u12 * u12 * k231
+                - m18 * g * k69 + m14 * l10 * u10 * u10 * k227
+                + m15 * l10 * u10 * u10 * k227 + m16 * l14 * u14 * u14 * k235
+                - m15 * l3 * u3 * u3 * k155 + m10 * l7 * u7 * u7 * k221
+                - m18 * l4 * u4 * u4 * k187 + m14 * l7 * u7 * u7 * k221
+                - m13 * l4 * u4 * u4 * k187 + m18 * l10 * u10 * u10 * k227)
+            + (m18 * l15 * u15 * u15 * k237 - m10 * l4 * u4 * u4 * k187
+                + m15 * l6 * u6 * u6 * k219 - m7 * l4 * u4 * u4 * k187
+                + m19 * l10 * u10 * u10 * k227 - m8 * l3 * u3 * u3 * k155
+                + m11 * l9 * u9 * u9 * k225 + m13 * l11 * u11 * u11 * k229));
     rhs[6] = l6
-        * ((-(m15 * l15 * u15 * u15 * k551) + m6 * l1 * u1 * u1 * k462
-            - m10 * l8 * u8 * u8 * k544 - m13 * l10 * u10 * u10 * k546
-            - m20 * l16 * u16 * u16 * k552 - m11 * l9 * u9 * u9 * k545
-            - m13 * l13 * u13 * u13 * k549 - m16 * l7 * u7 * u7 * k543
-            + m11 * l4 * u4 * u4 * k513 + m16 * l4 * u4 * u4 * k513 - m17 * g * k443
-            + m8 * l3 * u3 * u3 * k497 - m17 * l17 * u17 * u17 * k553
-            + m20 * l4 * u4 * u4 * k513 + m10 * l3 * u3 * u3 * k497
-            - m20 * l15 * u15 * u15 * k551)
-            + (m7 * l1 * u1 * u1 * k462 - m17 * l10 * u10 * u10 * k546
-                + m19 * l5 * u5 * u5 * k528 + m20 * l2 * u2 * u2 * k480
-                - m15 * l11 * u11 * u11 * k547 - m16 * l13 * u13 * u13 * k549
-                + m8 * l2 * u2 * u2 * k480 - m18 * l9 * u9 * u9 * k545 - m12 * g * k443
-                - m20 * l20 * u20 * u20 * k542 - m15 * l12 * u12 * u12 * k548
-                - m20 * l12 * u12 * u12 * k548 - m17 * l8 * u8 * u8 * k544
-                - m19 * l9 * u9 * u9 * k545 + m13 * l1 * u1 * u1 * k462
-                - m11 * l7 * u7 * u7 * k543)
-            + (-(m9 * l9 * u9 * u9 * k545) + m11 * l2 * u2 * u2 * k480
-                - m11 * l10 * u10 * u10 * k546 + m16 * l1 * u1 * u1 * k462
-                - m15 * l14 * u14 * u14 * k550 - m10 * l10 * u10 * u10 * k546
-                - m16 * l12 * u12 * u12 * k548 - m19 * l12 * u12 * u12 * k548
-                + m8 * l5 * u5 * u5 * k528 + m14 * l3 * u3 * u3 * k497
-                - m19 * l17 * u17 * u17 * k553 + m12 * l5 * u5 * u5 * k528
-                - m18 * l7 * u7 * u7 * k543 + m14 * l5 * u5 * u5 * k528 - m8 * g * k443
-                - m18 * l14 * u14 * u14 * k550)
-            + (m19 * l4 * u4 * u4 * k513 - m20 * l18 * u18 * u18 * k554
-                - m16 * l8 * u8 * u8 * k544 + m17 * l3 * u3 * u3 * k497
-                + m12 * l3 * u3 * u3 * k497 - m13 * g * k443 + m8 * l4 * u4 * u4 * k513
-                - m18 * l15 * u15 * u15 * k551 + m15 * l3 * u3 * u3 * k497
-                + m13 * l2 * u2 * u2 * k480 - m17 * l9 * u9 * u9 * k545
-                - m14 * l9 * u9 * u9 * k545 + m11 * l3 * u3 * u3 * k497
-                - m20 * l7 * u7 * u7 * k543 - m11 * l8 * u8 * u8 * k544
-                + m7 * l4 * u4 * u4 * k513)
-            + (m16 * l5 * u5 * u5 * k528 + m18 * l2 * u2 * u2 * k480
-                + m7 * l3 * u3 * u3 * k497 + m18 * l5 * u5 * u5 * k528
-                - m17 * l14 * u14 * u14 * k550 + m18 * l1 * u1 * u1 * k462
-                + m12 * l2 * u2 * u2 * k480 - m18 * l13 * u13 * u13 * k549
-                - m16 * g * k443 - m14 * g * k443 - m15 * l7 * u7 * u7 * k543
-                + m15 * l4 * u4 * u4 * k513 + m10 * l4 * u4 * u4 * k513
-                - m19 * l10 * u10 * u10 * k546 - m12 * l11 * u11 * u11 * k547
-                + m20 * l1 * u1 * u1 * k462)
-            + (m9 * l1 * u1 * u1 * k462 - m17 * l16 * u16 * u16 * k552
-                - m19 * l8 * u8 * u8 * k544 - m11 * l11 * u11 * u11 * k547
-                - m20 * l8 * u8 * u8 * k544 - m12 * l9 * u9 * u9 * k545
-                - m8 * l8 * u8 * u8 * k544 + m12 * l1 * u1 * u1 * k462
-                - m20 * l14 * u14 * u14 * k550 - m20 * l17 * u17 * u17 * k553
-                + m17 * l1 * u1 * u1 * k462 - m14 * l7 * u7 * u7 * k543 - m19 * g * k443
-                - m14 * l13 * u13 * u13 * k549 - m15 * g * k443
-                - m19 * l16 * u16 * u16 * k552)
-            + (-(m11 * g * k443) - m18 * l18 * u18 * u18 * k554
-                + m9 * l3 * u3 * u3 * k497 - m19 * l19 * u19 * u19 * k555
-                - m12 * l12 * u12 * u12 * k548 + m10 * l5 * u5 * u5 * k528
-                + m11 * l1 * u1 * u1 * k462 - m19 * l15 * u15 * u15 * k551
-                - m16 * l16 * u16 * u16 * k552 + m17 * l5 * u5 * u5 * k528
-                + m19 * l3 * u3 * u3 * k497 + m6 * l3 * u3 * u3 * k497
-                + m9 * l2 * u2 * u2 * k480 - m16 * l9 * u9 * u9 * k545
-                - m9 * l7 * u7 * u7 * k543 + m12 * l4 * u4 * u4 * k513)
-            + (m13 * l5 * u5 * u5 * k528 - m15 * l8 * u8 * u8 * k544
-                - m15 * l10 * u10 * u10 * k546 + m11 * l5 * u5 * u5 * k528
-                - m9 * g * k443 - m16 * l15 * u15 * u15 * k551
-                + m13 * l4 * u4 * u4 * k513 + m14 * l2 * u2 * u2 * k480 - m10 * g * k443
-                - m14 * l14 * u14 * u14 * k550 + m19 * l1 * u1 * u1 * k462
-                - m14 * l11 * u11 * u11 * k547 + m10 * l2 * u2 * u2 * k480
-                - m18 * l11 * u11 * u11 * k547 - m16 * l10 * u10 * u10 * k546
-                + m9 * l5 * u5 * u5 * k528)
-            + (m15 * l2 * u2 * u2 * k480 - m17 * l15 * u15 * u15 * k551
-                - m18 * l10 * u10 * u10 * k546 - m10 * l9 * u9 * u9 * k545
-                - m16 * l11 * u11 * u11 * k547 + m15 * l1 * u1 * u1 * k462
-                - m20 * l19 * u19 * u19 * k555 - m15 * l13 * u13 * u13 * k549
-                + m18 * l4 * u4 * u4 * k513 + m9 * l4 * u4 * u4 * k513
-                + m7 * l2 * u2 * u2 * k480 + m17 * l4 * u4 * u4 * k513
-                - m12 * l7 * u7 * u7 * k543 - m18 * l8 * u8 * u8 * k544
-                - m19 * l18 * u18 * u18 * k554 + m20 * l5 * u5 * u5 * k528)
-            + (-(m12 * l8 * u8 * u8 * k544) - m20 * g * k443 - m8 * l7 * u7 * u7 * k543
-                - m13 * l9 * u9 * u9 * k545 + m10 * l1 * u1 * u1 * k462
-                - m19 * l13 * u13 * u13 * k549 - m12 * l10 * u10 * u10 * k546
-                - m19 * l14 * u14 * u14 * k550 + m7 * l5 * u5 * u5 * k528
-                - m14 * l12 * u12 * u12 * k548 + m14 * l1 * u1 * u1 * k462
-                + m18 * l3 * u3 * u3 * k497 - m15 * l9 * u9 * u9 * k545
-                + m19 * l2 * u2 * u2 * k480 + m20 * l3 * u3 * u3 * k497
-                + m13 * l3 * u3 * u3 * k497)
-            + (-(m13 * l7 * u7 * u7 * k543) - m9 * l8 * u8 * u8 * k544
-                - m17 * l12 * u12 * u12 * k548 + m6 * l2 * u2 * u2 * k480
-                - m13 * l12 * u12 * u12 * k548 - m16 * l14 * u14 * u14 * k550
-                - m17 * l11 * u11 * u11 * k547 - m19 * l11 * u11 * u11 * k547
-                - m19 * l7 * u7 * u7 * k543 + m15 * l5 * u5 * u5 * k528 - m18 * g * k443
-                - m20 * l10 * u10 * u10 * k546 - m14 * l8 * u8 * u8 * k544
-                - m20 * l13 * u13 * u13 * k549 - m20 * l11 * u11 * u11 * k547
-                - m13 * l8 * u8 * u8 * k544)
-            + (-(m20 * l9 * u9 * u9 * k545) + m16 * l3 * u3 * u3 * k497
-                - m18 * l17 * u17 * u17 * k553 - m18 * l16 * u16 * u16 * k552
-                - m7 * g * k443 - m14 * l10 * u10 * u10 * k546 - m7 * l7 * u7 * u7 * k543
-                - m18 * l12 * u12 * u12 * k548 + m8 * l1 * u1 * u1 * k462 - m6 * g * k443
-                + m17 * l2 * u2 * u2 * k480 - m17 * l13 * u13 * u13 * k549
-                + m14 * l4 * u4 * u4 * k513 - m13 * l11 * u11 * u11 * k547
-                + m6 * l4 * u4 * u4 * k513 - m17 * l7 * u7 * u7 * k543)
-            + (m16 * l2 * u2 * u2 * k480 - m10 * l7 * u7 * u7 * k543
-                + m6 * l5 * u5 * u5 * k528));
+        * ((-(m7 * l2 * u2 * u2 * k123) - m15 * l3 * u3 * u3 * k157
+            - m14 * l1 * u1 * u1 * k73 - m9 * l4 * u4 * u4 * k189
+            - m20 * l4 * u4 * u4 * k189 + m13 * l9 * u9 * u9 * k253
+            - m8 * l3 * u3 * u3 * k157 - m16 * l5 * u5 * u5 * k219
+            - m15 * l4 * u4 * u4 * k189 + m19 * l18 * u18 * u18 * k271 - m17 * g * k72
+            + m13 * l8 * u8 * u8 * k251 + m12 * l12 * u12 * u12 * k259
+            - m13 * l3 * u3 * u3 * k157 - m12 * l4 * u4 * u4 * k189
+            - m17 * l1 * u1 * u1 * k73)
+            + (-(m8 * l4 * u4 * u4 * k189) - m19 * l1 * u1 * u1 * k73
+                + m18 * l12 * u12 * u12 * k259 - m19 * l2 * u2 * u2 * k123
+                + m15 * l11 * u11 * u11 * k257 - m10 * l5 * u5 * u5 * k219
+                - m9 * l5 * u5 * u5 * k219 - m12 * g * k72 + m20 * l11 * u11 * u11 * k257
+                + m16 * l7 * u7 * u7 * k249 - m7 * l5 * u5 * u5 * k219
+                - m8 * l5 * u5 * u5 * k219 + m15 * l9 * u9 * u9 * k253
+                + m20 * l15 * u15 * u15 * k265 + m11 * l8 * u8 * u8 * k251
+                + m10 * l8 * u8 * u8 * k251)
+            + (m17 * l7 * u7 * u7 * k249 + m15 * l14 * u14 * u14 * k263
+                + m12 * l10 * u10 * u10 * k255 + m19 * l10 * u10 * u10 * k255
+                + m12 * l8 * u8 * u8 * k251 + m11 * l7 * u7 * u7 * k249
+                + m17 * l16 * u16 * u16 * k267 + m10 * l10 * u10 * u10 * k255
+                + m20 * l17 * u17 * u17 * k269 - m8 * g * k72 + m14 * l7 * u7 * u7 * k249
+                + m16 * l14 * u14 * u14 * k263 + m20 * l20 * u20 * u20 * k275
+                + m19 * l17 * u17 * u17 * k269 - m13 * g * k72
+                - m20 * l5 * u5 * u5 * k219)
+            + (m20 * l8 * u8 * u8 * k251 - m12 * l1 * u1 * u1 * k73
+                + m18 * l15 * u15 * u15 * k265 + m20 * l9 * u9 * u9 * k253
+                - m18 * l3 * u3 * u3 * k157 + m20 * l16 * u16 * u16 * k267
+                - m12 * l5 * u5 * u5 * k219 + m17 * l9 * u9 * u9 * k253
+                - m15 * l2 * u2 * u2 * k123 - m16 * l4 * u4 * u4 * k189 - m16 * g * k72
+                - m14 * g * k72 - m9 * l1 * u1 * u1 * k73 + m18 * l7 * u7 * u7 * k249
+                + m17 * l13 * u13 * u13 * k261 - m19 * l4 * u4 * u4 * k189)
+            + (m17 * l17 * u17 * u17 * k269 - m12 * l3 * u3 * u3 * k157
+                - m6 * l2 * u2 * u2 * k123 - m9 * l3 * u3 * u3 * k157
+                + m18 * l17 * u17 * u17 * k269 + m19 * l16 * u16 * u16 * k267
+                - m18 * l5 * u5 * u5 * k219 + m19 * l8 * u8 * u8 * k251
+                - m20 * l1 * u1 * u1 * k73 - m14 * l4 * u4 * u4 * k189
+                + m16 * l13 * u13 * u13 * k261 + m8 * l8 * u8 * u8 * k251
+                - m11 * l3 * u3 * u3 * k157 + m8 * l7 * u7 * u7 * k249
+                + m15 * l7 * u7 * u7 * k249 - m6 * l3 * u3 * u3 * k157)
+            + (m14 * l12 * u12 * u12 * k259 - m18 * l4 * u4 * u4 * k189
+                + m20 * l12 * u12 * u12 * k259 + m9 * l9 * u9 * u9 * k253
+                + m13 * l7 * u7 * u7 * k249 + m20 * l14 * u14 * u14 * k263
+                + m14 * l11 * u11 * u11 * k257 + m13 * l11 * u11 * u11 * k257
+                - m17 * l5 * u5 * u5 * k219 - m13 * l2 * u2 * u2 * k123
+                - m15 * l5 * u5 * u5 * k219 + m11 * l11 * u11 * u11 * k257
+                + m20 * l19 * u19 * u19 * k273 - m10 * l3 * u3 * u3 * k157
+                - m13 * l1 * u1 * u1 * k73 - m19 * g * k72)
+            + (-(m9 * l2 * u2 * u2 * k123) - m15 * g * k72 + m19 * l7 * u7 * u7 * k249
+                + m14 * l9 * u9 * u9 * k253 - m11 * g * k72 - m7 * l4 * u4 * u4 * k189
+                - m6 * l5 * u5 * u5 * k219 - m12 * l2 * u2 * u2 * k123
+                + m15 * l15 * u15 * u15 * k265 + m12 * l11 * u11 * u11 * k257
+                + m13 * l12 * u12 * u12 * k259 + m15 * l12 * u12 * u12 * k259
+                + m16 * l16 * u16 * u16 * k267 + m12 * l9 * u9 * u9 * k253
+                + m18 * l10 * u10 * u10 * k255 + m12 * l7 * u7 * u7 * k249)
+            + (m15 * l10 * u10 * u10 * k255 - m11 * l2 * u2 * u2 * k123
+                + m19 * l11 * u11 * u11 * k257 + m20 * l10 * u10 * u10 * k255
+                - m18 * l2 * u2 * u2 * k123 + m19 * l9 * u9 * u9 * k253
+                - m10 * l1 * u1 * u1 * k73 - m11 * l5 * u5 * u5 * k219
+                + m15 * l13 * u13 * u13 * k261 - m13 * l5 * u5 * u5 * k219
+                + m16 * l15 * u15 * u15 * k265 + m19 * l19 * u19 * u19 * k273
+                - m9 * g * k72 - m19 * l5 * u5 * u5 * k219 + m19 * l14 * u14 * u14 * k263
+                - m10 * g * k72)
+            + (-(m17 * l4 * u4 * u4 * k189) + m11 * l9 * u9 * u9 * k253
+                + m14 * l10 * u10 * u10 * k255 + m20 * l13 * u13 * u13 * k261
+                + m16 * l12 * u12 * u12 * k259 + m10 * l9 * u9 * u9 * k253
+                + m17 * l12 * u12 * u12 * k259 - m19 * l3 * u3 * u3 * k157
+                + m19 * l12 * u12 * u12 * k259 + m15 * l8 * u8 * u8 * k251
+                + m20 * l18 * u18 * u18 * k271 - m20 * g * k72 - m7 * l3 * u3 * u3 * k157
+                - m7 * l1 * u1 * u1 * k73 + m19 * l13 * u13 * u13 * k261
+                + m18 * l14 * u14 * u14 * k263)
+            + (m18 * l16 * u16 * u16 * k267 - m6 * l1 * u1 * u1 * k73
+                - m17 * l3 * u3 * u3 * k157 + m19 * l15 * u15 * u15 * k265
+                + m16 * l11 * u11 * u11 * k257 + m7 * l7 * u7 * u7 * k249
+                + m18 * l9 * u9 * u9 * k253 + m18 * l11 * u11 * u11 * k257
+                - m18 * l1 * u1 * u1 * k73 + m10 * l7 * u7 * u7 * k249
+                + m17 * l14 * u14 * u14 * k263 - m15 * l1 * u1 * u1 * k73
+                + m11 * l10 * u10 * u10 * k255 + m14 * l8 * u8 * u8 * k251
+                - m17 * l2 * u2 * u2 * k123 - m16 * l3 * u3 * u3 * k157)
+            + (m17 * l10 * u10 * u10 * k255 - m18 * g * k72 - m14 * l5 * u5 * u5 * k219
+                + m14 * l14 * u14 * u14 * k263 + m16 * l9 * u9 * u9 * k253
+                + m13 * l13 * u13 * u13 * k261 + m18 * l18 * u18 * u18 * k271
+                - m16 * l2 * u2 * u2 * k123 - m14 * l2 * u2 * u2 * k123
+                - m6 * l4 * u4 * u4 * k189 - m14 * l3 * u3 * u3 * k157
+                + m16 * l8 * u8 * u8 * k251 + m17 * l8 * u8 * u8 * k251
+                - m10 * l2 * u2 * u2 * k123 + m9 * l8 * u8 * u8 * k251
+                + m14 * l13 * u13 * u13 * k261)
+            + (m9 * l7 * u7 * u7 * k249 - m7 * g * k72 - m6 * g * k72
+                - m20 * l2 * u2 * u2 * k123 - m8 * l1 * u1 * u1 * k73
+                - m10 * l4 * u4 * u4 * k189 - m11 * l4 * u4 * u4 * k189
+                - m8 * l2 * u2 * u2 * k123 + m18 * l13 * u13 * u13 * k261
+                - m16 * l1 * u1 * u1 * k73 - m20 * l3 * u3 * u3 * k157
+                - m11 * l1 * u1 * u1 * k73 + m20 * l7 * u7 * u7 * k249
+                + m17 * l11 * u11 * u11 * k257 + m13 * l10 * u10 * u10 * k255
+                + m18 * l8 * u8 * u8 * k251)
+            + (m17 * l15 * u15 * u15 * k265 + m16 * l10 * u10 * u10 * k255
+                - m13 * l4 * u4 * u4 * k189));
     rhs[7] = l7
-        * ((m9 * l3 * u3 * u3 * k498 - m17 * l13 * u13 * u13 * k562 - m13 * g * k444
-            + m9 * l6 * u6 * u6 * k543 - m14 * l9 * u9 * u9 * k558
-            - m15 * l14 * u14 * u14 * k563 + m18 * l1 * u1 * u1 * k463
-            + m17 * l4 * u4 * u4 * k514 + m20 * l6 * u6 * u6 * k543
-            - m17 * l14 * u14 * u14 * k563 + m9 * l5 * u5 * u5 * k529
-            - m13 * l10 * u10 * u10 * k559 + m16 * l3 * u3 * u3 * k498
-            + m11 * l3 * u3 * u3 * k498 - m17 * l8 * u8 * u8 * k557
-            - m20 * l13 * u13 * u13 * k562)
-            + (-(m11 * g * k444) - m16 * l14 * u14 * u14 * k563
-                + m20 * l4 * u4 * u4 * k514 - m9 * l9 * u9 * u9 * k558
-                - m18 * l14 * u14 * u14 * k563 - m17 * l11 * u11 * u11 * k560
-                - m19 * g * k444 + m7 * l2 * u2 * u2 * k481 + m9 * l4 * u4 * u4 * k514
-                + m18 * l3 * u3 * u3 * k498 - m19 * l9 * u9 * u9 * k558
-                - m15 * l10 * u10 * u10 * k559 + m11 * l2 * u2 * u2 * k481
-                + m11 * l1 * u1 * u1 * k463 + m13 * l3 * u3 * u3 * k498
-                - m18 * l17 * u17 * u17 * k566)
-            + (m17 * l6 * u6 * u6 * k543 + m10 * l3 * u3 * u3 * k498
-                - m16 * l12 * u12 * u12 * k561 - m10 * g * k444
-                - m19 * l8 * u8 * u8 * k557 - m20 * l8 * u8 * u8 * k557
-                + m17 * l1 * u1 * u1 * k463 + m13 * l5 * u5 * u5 * k529
-                - m19 * l18 * u18 * u18 * k567 - m16 * l8 * u8 * u8 * k557
-                - m20 * l18 * u18 * u18 * k567 + m18 * l4 * u4 * u4 * k514
-                + m10 * l1 * u1 * u1 * k463 + m11 * l4 * u4 * u4 * k514
-                - m12 * l8 * u8 * u8 * k557 - m13 * l11 * u11 * u11 * k560)
-            + (-(m16 * l10 * u10 * u10 * k559) + m19 * l1 * u1 * u1 * k463
-                - m20 * l11 * u11 * u11 * k560 - m20 * l16 * u16 * u16 * k565
-                - m17 * l10 * u10 * u10 * k559 - m20 * l14 * u14 * u14 * k563
-                + m14 * l2 * u2 * u2 * k481 - m18 * l18 * u18 * u18 * k567
-                - m15 * l13 * u13 * u13 * k562 - m15 * l12 * u12 * u12 * k561
-                - m14 * l11 * u11 * u11 * k560 - m11 * l10 * u10 * u10 * k559
-                - m19 * l12 * u12 * u12 * k561 + m12 * l3 * u3 * u3 * k498
-                + m20 * l2 * u2 * u2 * k481 - m18 * g * k444)
-            + (m14 * l3 * u3 * u3 * k498 - m13 * l8 * u8 * u8 * k557
-                - m13 * l9 * u9 * u9 * k558 + m14 * l6 * u6 * u6 * k543
-                - m12 * l12 * u12 * u12 * k561 - m20 * l10 * u10 * u10 * k559
-                - m12 * l11 * u11 * u11 * k560 - m19 * l14 * u14 * u14 * k563
-                - m11 * l8 * u8 * u8 * k557 + m9 * l2 * u2 * u2 * k481
-                - m17 * l16 * u16 * u16 * k565 + m12 * l6 * u6 * u6 * k543
-                + m19 * l3 * u3 * u3 * k498 + m8 * l1 * u1 * u1 * k463
-                + m10 * l2 * u2 * u2 * k481 - m19 * l15 * u15 * u15 * k564)
-            + (m14 * l1 * u1 * u1 * k463 - m10 * l10 * u10 * u10 * k559
-                - m10 * l9 * u9 * u9 * k558 - m17 * l12 * u12 * u12 * k561
-                - m16 * l15 * u15 * u15 * k564 + m15 * l1 * u1 * u1 * k463
-                - m18 * l12 * u12 * u12 * k561 - m14 * l14 * u14 * u14 * k563
-                - m15 * l8 * u8 * u8 * k557 + m13 * l6 * u6 * u6 * k543 - m9 * g * k444
-                + m17 * l5 * u5 * u5 * k529 + m16 * l1 * u1 * u1 * k463
-                + m8 * l3 * u3 * u3 * k498 + m10 * l5 * u5 * u5 * k529
-                - m11 * l9 * u9 * u9 * k558)
-            + (-(m14 * l12 * u12 * u12 * k561) + m7 * l6 * u6 * u6 * k543
-                - m18 * l15 * u15 * u15 * k564 - m14 * l8 * u8 * u8 * k557
-                - m20 * l9 * u9 * u9 * k558 + m10 * l6 * u6 * u6 * k543
-                + m8 * l6 * u6 * u6 * k543 + m19 * l5 * u5 * u5 * k529
-                - m15 * l15 * u15 * u15 * k564 + m7 * l5 * u5 * u5 * k529
-                - m12 * l10 * u10 * u10 * k559 - m15 * g * k444
-                - m17 * l17 * u17 * u17 * k566 + m11 * l5 * u5 * u5 * k529
-                + m17 * l2 * u2 * u2 * k481 - m13 * l13 * u13 * u13 * k562)
-            + (m15 * l5 * u5 * u5 * k529 - m13 * l12 * u12 * u12 * k561
-                - m12 * l9 * u9 * u9 * k558 - m18 * l11 * u11 * u11 * k560
-                + m19 * l2 * u2 * u2 * k481 + m12 * l2 * u2 * u2 * k481
-                + m8 * l5 * u5 * u5 * k529 + m13 * l2 * u2 * u2 * k481
-                - m19 * l19 * u19 * u19 * k568 - m7 * g * k444 - m16 * g * k444
-                + m7 * l4 * u4 * u4 * k514 - m10 * l8 * u8 * u8 * k557
-                - m19 * l17 * u17 * u17 * k566 + m7 * l3 * u3 * u3 * k498
-                + m18 * l5 * u5 * u5 * k529)
-            + (-(m19 * l11 * u11 * u11 * k560) - m18 * l16 * u16 * u16 * k565
-                + m15 * l4 * u4 * u4 * k514 - m19 * l13 * u13 * u13 * k562
-                - m9 * l8 * u8 * u8 * k557 + m15 * l3 * u3 * u3 * k498 - m12 * g * k444
-                - m18 * l10 * u10 * u10 * k559 + m8 * l4 * u4 * u4 * k514
-                - m20 * l17 * u17 * u17 * k566 - m14 * l10 * u10 * u10 * k559
-                - m14 * g * k444 - m17 * l15 * u15 * u15 * k564
-                - m19 * l10 * u10 * u10 * k559 + m15 * l2 * u2 * u2 * k481
-                - m18 * l8 * u8 * u8 * k557)
-            + (m17 * l3 * u3 * u3 * k498 - m15 * l11 * u11 * u11 * k560
-                + m18 * l2 * u2 * u2 * k481 + m13 * l4 * u4 * u4 * k514
-                + m18 * l6 * u6 * u6 * k543 + m16 * l6 * u6 * u6 * k543
-                + m7 * l1 * u1 * u1 * k463 + m12 * l5 * u5 * u5 * k529
-                + m20 * l3 * u3 * u3 * k498 - m20 * l19 * u19 * u19 * k568
-                + m14 * l5 * u5 * u5 * k529 + m11 * l6 * u6 * u6 * k543 - m20 * g * k444
-                - m14 * l13 * u13 * u13 * k562 + m15 * l6 * u6 * u6 * k543
-                - m18 * l9 * u9 * u9 * k558)
-            + (m16 * l2 * u2 * u2 * k481 + m9 * l1 * u1 * u1 * k463
-                - m20 * l15 * u15 * u15 * k564 + m19 * l4 * u4 * u4 * k514
-                - m16 * l11 * u11 * u11 * k560 - m11 * l11 * u11 * u11 * k560
-                + m20 * l1 * u1 * u1 * k463 + m20 * l5 * u5 * u5 * k529
-                + m12 * l1 * u1 * u1 * k463 + m16 * l5 * u5 * u5 * k529
-                - m17 * l9 * u9 * u9 * k558 - m18 * l13 * u13 * u13 * k562
-                + m10 * l4 * u4 * u4 * k514 - m15 * l9 * u9 * u9 * k558 - m8 * g * k444
-                - m16 * l13 * u13 * u13 * k562)
-            + (-(m16 * l16 * u16 * u16 * k565) - m16 * l9 * u9 * u9 * k558
-                - m17 * g * k444 - m19 * l16 * u16 * u16 * k565
-                + m8 * l2 * u2 * u2 * k481 - m8 * l8 * u8 * u8 * k557
-                + m12 * l4 * u4 * u4 * k514 + m19 * l6 * u6 * u6 * k543
-                - m20 * l20 * u20 * u20 * k556 + m14 * l4 * u4 * u4 * k514
-                + m16 * l4 * u4 * u4 * k514 + m13 * l1 * u1 * u1 * k463
-                - m20 * l12 * u12 * u12 * k561));
+        * ((m15 * l8 * u8 * u8 * k277 - m14 * l1 * u1 * u1 * k76
+            + m16 * l13 * u13 * u13 * k287 - m17 * l4 * u4 * u4 * k191
+            - m7 * l5 * u5 * u5 * k221 - m13 * g * k75 - m10 * l1 * u1 * u1 * k76
+            + m17 * l10 * u10 * u10 * k281 + m20 * l11 * u11 * u11 * k283
+            - m17 * l1 * u1 * u1 * k76 + m13 * l13 * u13 * u13 * k287
+            - m13 * l4 * u4 * u4 * k191 - m18 * l2 * u2 * u2 * k125
+            - m8 * l3 * u3 * u3 * k159 + m11 * l9 * u9 * u9 * k279
+            + m18 * l13 * u13 * u13 * k287)
+            + (m14 * l9 * u9 * u9 * k279 - m16 * l4 * u4 * u4 * k191
+                + m14 * l12 * u12 * u12 * k285 + m17 * l11 * u11 * u11 * k283
+                - m12 * l4 * u4 * u4 * k191 + m16 * l14 * u14 * u14 * k289
+                - m19 * l1 * u1 * u1 * k76 - m19 * l6 * u6 * u6 * k249
+                - m12 * l3 * u3 * u3 * k159 + m15 * l15 * u15 * u15 * k291
+                + m11 * l8 * u8 * u8 * k277 + m19 * l18 * u18 * u18 * k297
+                - m16 * l2 * u2 * u2 * k125 + m20 * l10 * u10 * u10 * k281
+                - m11 * l3 * u3 * u3 * k159 + m17 * l9 * u9 * u9 * k279)
+            + (-(m10 * l6 * u6 * u6 * k249) - m8 * l5 * u5 * u5 * k221
+                - m12 * l6 * u6 * u6 * k249 - m11 * g * k75
+                + m17 * l13 * u13 * u13 * k287 - m7 * l2 * u2 * u2 * k125
+                + m19 * l15 * u15 * u15 * k291 - m17 * l5 * u5 * u5 * k221
+                + m19 * l8 * u8 * u8 * k277 - m18 * l3 * u3 * u3 * k159
+                + m14 * l8 * u8 * u8 * k277 - m16 * l1 * u1 * u1 * k76 - m19 * g * k75
+                + m20 * l14 * u14 * u14 * k289 + m14 * l10 * u10 * u10 * k281
+                - m20 * l4 * u4 * u4 * k191)
+            + (-(m10 * g * k75) + m15 * l9 * u9 * u9 * k279 - m16 * l3 * u3 * u3 * k159
+                + m10 * l8 * u8 * u8 * k277 + m13 * l10 * u10 * u10 * k281
+                + m14 * l13 * u13 * u13 * k287 + m15 * l11 * u11 * u11 * k283
+                + m15 * l13 * u13 * u13 * k287 + m15 * l10 * u10 * u10 * k281
+                + m20 * l16 * u16 * u16 * k293 - m9 * l3 * u3 * u3 * k159
+                - m20 * l2 * u2 * u2 * k125 + m11 * l11 * u11 * u11 * k283
+                - m7 * l1 * u1 * u1 * k76 - m13 * l6 * u6 * u6 * k249
+                - m15 * l4 * u4 * u4 * k191)
+            + (m19 * l12 * u12 * u12 * k285 + m18 * l18 * u18 * u18 * k297
+                + m15 * l12 * u12 * u12 * k285 + m18 * l8 * u8 * u8 * k277
+                - m15 * l2 * u2 * u2 * k125 + m18 * l14 * u14 * u14 * k289
+                + m17 * l16 * u16 * u16 * k293 - m7 * l4 * u4 * u4 * k191
+                + m12 * l11 * u11 * u11 * k283 - m8 * l4 * u4 * u4 * k191
+                - m15 * l3 * u3 * u3 * k159 - m18 * g * k75
+                + m18 * l10 * u10 * u10 * k281 + m8 * l8 * u8 * u8 * k277
+                - m10 * l3 * u3 * u3 * k159 + m13 * l12 * u12 * u12 * k285)
+            + (-(m20 * l6 * u6 * u6 * k249) - m14 * l4 * u4 * u4 * k191
+                + m14 * l14 * u14 * u14 * k289 - m14 * l3 * u3 * u3 * k159
+                - m17 * l2 * u2 * u2 * k125 + m12 * l12 * u12 * u12 * k285
+                + m18 * l11 * u11 * u11 * k283 + m17 * l12 * u12 * u12 * k285
+                + m10 * l10 * u10 * u10 * k281 - m18 * l6 * u6 * u6 * k249
+                - m9 * l5 * u5 * u5 * k221 + m16 * l10 * u10 * u10 * k281
+                - m13 * l1 * u1 * u1 * k76 - m9 * l2 * u2 * u2 * k125
+                - m20 * l5 * u5 * u5 * k221 - m9 * g * k75)
+            + (m19 * l9 * u9 * u9 * k279 + m20 * l20 * u20 * u20 * k301
+                + m19 * l16 * u16 * u16 * k293 + m16 * l15 * u15 * u15 * k291
+                - m19 * l3 * u3 * u3 * k159 + m17 * l14 * u14 * u14 * k289
+                - m9 * l4 * u4 * u4 * k191 - m11 * l2 * u2 * u2 * k125
+                + m19 * l13 * u13 * u13 * k287 + m20 * l9 * u9 * u9 * k279
+                - m19 * l2 * u2 * u2 * k125 - m15 * g * k75 - m10 * l5 * u5 * u5 * k221
+                + m12 * l10 * u10 * u10 * k281 - m8 * l2 * u2 * u2 * k125
+                + m12 * l9 * u9 * u9 * k279)
+            + (-(m18 * l4 * u4 * u4 * k191) - m11 * l5 * u5 * u5 * k221
+                - m16 * l6 * u6 * u6 * k249 - m19 * l5 * u5 * u5 * k221
+                + m20 * l8 * u8 * u8 * k277 - m10 * l2 * u2 * u2 * k125
+                - m14 * l2 * u2 * u2 * k125 - m18 * l1 * u1 * u1 * k76 - m7 * g * k75
+                - m8 * l6 * u6 * u6 * k249 + m12 * l8 * u8 * u8 * k277 - m16 * g * k75
+                + m19 * l10 * u10 * u10 * k281 + m20 * l18 * u18 * u18 * k297
+                - m13 * l2 * u2 * u2 * k125 + m11 * l10 * u10 * u10 * k281)
+            + (m15 * l14 * u14 * u14 * k289 + m19 * l14 * u14 * u14 * k289
+                + m20 * l19 * u19 * u19 * k299 - m12 * g * k75 - m7 * l3 * u3 * u3 * k159
+                + m13 * l8 * u8 * u8 * k277 - m8 * l1 * u1 * u1 * k76 - m14 * g * k75
+                + m18 * l16 * u16 * u16 * k293 - m15 * l6 * u6 * u6 * k249
+                + m20 * l13 * u13 * u13 * k287 + m13 * l11 * u11 * u11 * k283
+                + m19 * l17 * u17 * u17 * k295 - m18 * l5 * u5 * u5 * k221
+                + m16 * l16 * u16 * u16 * k293 + m16 * l12 * u12 * u12 * k285)
+            + (-(m9 * l6 * u6 * u6 * k249) - m10 * l4 * u4 * u4 * k191
+                + m9 * l9 * u9 * u9 * k279 - m13 * l5 * u5 * u5 * k221
+                - m12 * l1 * u1 * u1 * k76 - m17 * l6 * u6 * u6 * k249
+                + m18 * l12 * u12 * u12 * k285 - m15 * l1 * u1 * u1 * k76
+                - m15 * l5 * u5 * u5 * k221 - m12 * l2 * u2 * u2 * k125
+                - m11 * l1 * u1 * u1 * k76 + m17 * l17 * u17 * u17 * k295
+                + m17 * l15 * u15 * u15 * k291 - m16 * l5 * u5 * u5 * k221
+                + m18 * l17 * u17 * u17 * k295 + m18 * l9 * u9 * u9 * k279)
+            + (m9 * l8 * u8 * u8 * k277 - m20 * g * k75 - m20 * l1 * u1 * u1 * k76
+                + m19 * l11 * u11 * u11 * k283 - m14 * l5 * u5 * u5 * k221
+                - m19 * l4 * u4 * u4 * k191 - m7 * l6 * u6 * u6 * k249
+                - m12 * l5 * u5 * u5 * k221 + m20 * l15 * u15 * u15 * k291
+                + m19 * l19 * u19 * u19 * k299 - m11 * l6 * u6 * u6 * k249
+                + m20 * l17 * u17 * u17 * k295 - m9 * l1 * u1 * u1 * k76
+                + m18 * l15 * u15 * u15 * k291 + m16 * l11 * u11 * u11 * k283
+                + m20 * l12 * u12 * u12 * k285)
+            + (-(m8 * g * k75) - m13 * l3 * u3 * u3 * k159 + m10 * l9 * u9 * u9 * k279
+                - m17 * l3 * u3 * u3 * k159 - m17 * g * k75 - m20 * l3 * u3 * u3 * k159
+                + m14 * l11 * u11 * u11 * k283 + m16 * l8 * u8 * u8 * k277
+                + m16 * l9 * u9 * u9 * k279 - m11 * l4 * u4 * u4 * k191
+                - m14 * l6 * u6 * u6 * k249 + m13 * l9 * u9 * u9 * k279
+                + m17 * l8 * u8 * u8 * k277));
     rhs[8] = l8
-        * ((-(m20 * l14 * u14 * u14 * k575) + m12 * l7 * u7 * u7 * k557
-            + m8 * l5 * u5 * u5 * k530 - m18 * g * k445 - m20 * l16 * u16 * u16 * k577
-            + m10 * l7 * u7 * u7 * k557 - m15 * g * k445 - m16 * l15 * u15 * u15 * k576
-            - m15 * l10 * u10 * u10 * k571 + m18 * l3 * u3 * u3 * k499
-            + m18 * l4 * u4 * u4 * k515 - m19 * l11 * u11 * u11 * k572
-            + m17 * l4 * u4 * u4 * k515 + m17 * l5 * u5 * u5 * k530
-            - m18 * l17 * u17 * u17 * k578 + m14 * l4 * u4 * u4 * k515)
-            + (-(m14 * l9 * u9 * u9 * k570) - m19 * l12 * u12 * u12 * k573
-                + m18 * l6 * u6 * u6 * k544 + m13 * l2 * u2 * u2 * k482
-                + m17 * l2 * u2 * u2 * k482 - m18 * l11 * u11 * u11 * k572
-                - m10 * l10 * u10 * u10 * k571 + m8 * l3 * u3 * u3 * k499
-                + m13 * l1 * u1 * u1 * k464 + m9 * l7 * u7 * u7 * k557
-                - m16 * l11 * u11 * u11 * k572 + m15 * l7 * u7 * u7 * k557
-                + m13 * l4 * u4 * u4 * k515 + m11 * l6 * u6 * u6 * k544
-                + m16 * l7 * u7 * u7 * k557 - m13 * l9 * u9 * u9 * k570)
-            + (m14 * l1 * u1 * u1 * k464 - m16 * l12 * u12 * u12 * k573
-                - m19 * l18 * u18 * u18 * k579 + m19 * l4 * u4 * u4 * k515
-                - m16 * l13 * u13 * u13 * k574 + m14 * l3 * u3 * u3 * k499
-                + m11 * l3 * u3 * u3 * k499 - m12 * g * k445
-                - m20 * l12 * u12 * u12 * k573 + m18 * l2 * u2 * u2 * k482
-                - m18 * l18 * u18 * u18 * k579 + m14 * l7 * u7 * u7 * k557
-                - m16 * l16 * u16 * u16 * k577 + m9 * l2 * u2 * u2 * k482
-                - m14 * l10 * u10 * u10 * k571 + m20 * l4 * u4 * u4 * k515)
-            + (m13 * l5 * u5 * u5 * k530 + m13 * l3 * u3 * u3 * k499
-                - m20 * l17 * u17 * u17 * k578 - m18 * l15 * u15 * u15 * k576
-                + m10 * l4 * u4 * u4 * k515 - m9 * g * k445 + m19 * l6 * u6 * u6 * k544
-                - m19 * g * k445 - m9 * l9 * u9 * u9 * k570 + m18 * l5 * u5 * u5 * k530
-                - m19 * l10 * u10 * u10 * k571 - m17 * g * k445
-                - m15 * l14 * u14 * u14 * k575 + m11 * l5 * u5 * u5 * k530
-                + m12 * l2 * u2 * u2 * k482 + m18 * l1 * u1 * u1 * k464)
-            + (m14 * l5 * u5 * u5 * k530 - m15 * l12 * u12 * u12 * k573
-                + m9 * l6 * u6 * u6 * k544 + m19 * l2 * u2 * u2 * k482
-                - m13 * l10 * u10 * u10 * k571 + m15 * l4 * u4 * u4 * k515
-                + m14 * l2 * u2 * u2 * k482 + m8 * l4 * u4 * u4 * k515
-                - m15 * l15 * u15 * u15 * k576 + m8 * l1 * u1 * u1 * k464
-                - m20 * l19 * u19 * u19 * k580 + m20 * l5 * u5 * u5 * k530
-                - m13 * l13 * u13 * u13 * k574 + m15 * l3 * u3 * u3 * k499
-                + m16 * l3 * u3 * u3 * k499 - m11 * l10 * u10 * u10 * k571)
-            + (m16 * l4 * u4 * u4 * k515 + m12 * l3 * u3 * u3 * k499
-                - m10 * l9 * u9 * u9 * k570 - m13 * g * k445 + m11 * l7 * u7 * u7 * k557
-                - m20 * l10 * u10 * u10 * k571 - m17 * l17 * u17 * u17 * k578
-                + m9 * l5 * u5 * u5 * k530 + m20 * l3 * u3 * u3 * k499 - m10 * g * k445
-                - m16 * l14 * u14 * u14 * k575 + m11 * l1 * u1 * u1 * k464
-                - m12 * l9 * u9 * u9 * k570 + m20 * l6 * u6 * u6 * k544
-                - m16 * l9 * u9 * u9 * k570 + m19 * l7 * u7 * u7 * k557)
-            + (-(m17 * l13 * u13 * u13 * k574) - m12 * l12 * u12 * u12 * k573
-                + m15 * l6 * u6 * u6 * k544 - m17 * l14 * u14 * u14 * k575
-                + m10 * l6 * u6 * u6 * k544 - m15 * l9 * u9 * u9 * k570
-                - m18 * l9 * u9 * u9 * k570 + m13 * l6 * u6 * u6 * k544
-                - m18 * l16 * u16 * u16 * k577 - m20 * l15 * u15 * u15 * k576
-                + m10 * l2 * u2 * u2 * k482 + m11 * l4 * u4 * u4 * k515
-                + m16 * l5 * u5 * u5 * k530 + m9 * l3 * u3 * u3 * k499
-                - m20 * l11 * u11 * u11 * k572 - m20 * l20 * u20 * u20 * k569)
-            + (m17 * l6 * u6 * u6 * k544 + m19 * l5 * u5 * u5 * k530
-                + m19 * l1 * u1 * u1 * k464 - m19 * l15 * u15 * u15 * k576
-                - m19 * l9 * u9 * u9 * k570 - m14 * l13 * u13 * u13 * k574
-                - m11 * l11 * u11 * u11 * k572 - m19 * l14 * u14 * u14 * k575
-                + m12 * l6 * u6 * u6 * k544 + m8 * l7 * u7 * u7 * k557
-                + m16 * l6 * u6 * u6 * k544 - m20 * l9 * u9 * u9 * k570
-                + m16 * l2 * u2 * u2 * k482 + m15 * l1 * u1 * u1 * k464
-                - m11 * l9 * u9 * u9 * k570 + m12 * l1 * u1 * u1 * k464)
-            + (m19 * l3 * u3 * u3 * k499 - m20 * l13 * u13 * u13 * k574
-                + m17 * l1 * u1 * u1 * k464 - m19 * l17 * u17 * u17 * k578
-                + m20 * l7 * u7 * u7 * k557 - m11 * g * k445
-                - m12 * l11 * u11 * u11 * k572 - m15 * l13 * u13 * u13 * k574
-                - m14 * l11 * u11 * u11 * k572 - m17 * l9 * u9 * u9 * k570
-                - m14 * l14 * u14 * u14 * k575 + m15 * l5 * u5 * u5 * k530
-                - m12 * l10 * u10 * u10 * k571 - m13 * l12 * u12 * u12 * k573
-                + m8 * l2 * u2 * u2 * k482 + m16 * l1 * u1 * u1 * k464)
-            + (-(m17 * l10 * u10 * u10 * k571) - m13 * l11 * u11 * u11 * k572
-                + m9 * l4 * u4 * u4 * k515 - m19 * l16 * u16 * u16 * k577
-                + m9 * l1 * u1 * u1 * k464 + m15 * l2 * u2 * u2 * k482
-                + m20 * l2 * u2 * u2 * k482 - m8 * g * k445
-                - m18 * l13 * u13 * u13 * k574 + m17 * l7 * u7 * u7 * k557
-                - m17 * l15 * u15 * u15 * k576 + m20 * l1 * u1 * u1 * k464
-                - m17 * l16 * u16 * u16 * k577 - m20 * l18 * u18 * u18 * k579
-                - m18 * l12 * u12 * u12 * k573 - m17 * l11 * u11 * u11 * k572)
-            + (m8 * l6 * u6 * u6 * k544 - m14 * g * k445 + m13 * l7 * u7 * u7 * k557
-                - m18 * l10 * u10 * u10 * k571 - m17 * l12 * u12 * u12 * k573
-                - m20 * g * k445 + m10 * l3 * u3 * u3 * k499
-                - m16 * l10 * u10 * u10 * k571 + m10 * l5 * u5 * u5 * k530
-                - m19 * l19 * u19 * u19 * k580 + m14 * l6 * u6 * u6 * k544
-                - m16 * g * k445 + m12 * l4 * u4 * u4 * k515
-                - m15 * l11 * u11 * u11 * k572 + m10 * l1 * u1 * u1 * k464
-                + m18 * l7 * u7 * u7 * k557)
-            + (m12 * l5 * u5 * u5 * k530 + m17 * l3 * u3 * u3 * k499
-                - m18 * l14 * u14 * u14 * k575 + m11 * l2 * u2 * u2 * k482
-                - m14 * l12 * u12 * u12 * k573 - m19 * l13 * u13 * u13 * k574));
+        * ((-(m20 * l6 * u6 * u6 * k251) - m12 * l1 * u1 * u1 * k79 - m18 * g * k78
+            - m14 * l4 * u4 * u4 * k193 - m15 * g * k78 - m14 * l6 * u6 * u6 * k251
+            + m16 * l14 * u14 * u14 * k313 - m11 * l3 * u3 * u3 * k161
+            + m18 * l14 * u14 * u14 * k313 + m19 * l10 * u10 * u10 * k305
+            + m16 * l13 * u13 * u13 * k311 + m13 * l12 * u12 * u12 * k309
+            + m12 * l11 * u11 * u11 * k307 + m20 * l11 * u11 * u11 * k307
+            + m14 * l11 * u11 * u11 * k307 + m15 * l12 * u12 * u12 * k309)
+            + (m13 * l13 * u13 * u13 * k311 + m18 * l9 * u9 * u9 * k303
+                - m12 * l4 * u4 * u4 * k193 + m19 * l17 * u17 * u17 * k319
+                - m13 * l1 * u1 * u1 * k79 + m15 * l13 * u13 * u13 * k311
+                - m10 * l7 * u7 * u7 * k277 - m20 * l3 * u3 * u3 * k161
+                + m20 * l20 * u20 * u20 * k325 - m20 * l5 * u5 * u5 * k223
+                - m20 * l4 * u4 * u4 * k193 + m19 * l14 * u14 * u14 * k313
+                - m15 * l1 * u1 * u1 * k79 - m13 * l7 * u7 * u7 * k277
+                - m13 * l5 * u5 * u5 * k223 - m9 * l5 * u5 * u5 * k223)
+            + (m20 * l15 * u15 * u15 * k315 + m16 * l16 * u16 * u16 * k317
+                - m16 * l3 * u3 * u3 * k161 + m20 * l16 * u16 * u16 * k317
+                - m20 * l1 * u1 * u1 * k79 + m14 * l12 * u12 * u12 * k309
+                + m17 * l13 * u13 * u13 * k311 + m15 * l14 * u14 * u14 * k313
+                + m19 * l9 * u9 * u9 * k303 + m20 * l12 * u12 * u12 * k309
+                - m19 * l2 * u2 * u2 * k127 + m18 * l11 * u11 * u11 * k307
+                - m19 * l7 * u7 * u7 * k277 + m19 * l19 * u19 * u19 * k323
+                - m10 * l3 * u3 * u3 * k161 - m12 * g * k78)
+            + (-(m14 * l1 * u1 * u1 * k79) - m19 * l4 * u4 * u4 * k193
+                + m16 * l15 * u15 * u15 * k315 + m17 * l14 * u14 * u14 * k313
+                - m12 * l7 * u7 * u7 * k277 - m18 * l6 * u6 * u6 * k251
+                - m9 * l2 * u2 * u2 * k127 - m17 * l5 * u5 * u5 * k223
+                - m8 * l3 * u3 * u3 * k161 - m14 * l5 * u5 * u5 * k223
+                + m14 * l9 * u9 * u9 * k303 + m12 * l12 * u12 * u12 * k309
+                + m19 * l18 * u18 * u18 * k321 - m8 * l1 * u1 * u1 * k79 - m9 * g * k78
+                - m19 * g * k78)
+            + (-(m16 * l7 * u7 * u7 * k277) - m8 * l2 * u2 * u2 * k127
+                + m19 * l16 * u16 * u16 * k317 + m18 * l13 * u13 * u13 * k311
+                + m12 * l10 * u10 * u10 * k305 - m17 * l2 * u2 * u2 * k127
+                - m17 * g * k78 + m14 * l13 * u13 * u13 * k311
+                + m19 * l15 * u15 * u15 * k315 - m13 * l6 * u6 * u6 * k251
+                - m19 * l6 * u6 * u6 * k251 - m15 * l2 * u2 * u2 * k127
+                - m8 * l4 * u4 * u4 * k193 + m15 * l15 * u15 * u15 * k315
+                + m10 * l10 * u10 * u10 * k305 + m14 * l14 * u14 * u14 * k313)
+            + (-(m14 * l2 * u2 * u2 * k127) + m11 * l11 * u11 * u11 * k307
+                - m10 * l5 * u5 * u5 * k223 - m18 * l3 * u3 * u3 * k161
+                - m17 * l4 * u4 * u4 * k193 + m18 * l12 * u12 * u12 * k309
+                - m8 * l6 * u6 * u6 * k251 - m14 * l3 * u3 * u3 * k161
+                - m16 * l6 * u6 * u6 * k251 + m16 * l12 * u12 * u12 * k309
+                + m17 * l17 * u17 * u17 * k319 - m11 * l6 * u6 * u6 * k251
+                - m13 * g * k78 - m18 * l5 * u5 * u5 * k223 - m13 * l4 * u4 * u4 * k193
+                + m20 * l17 * u17 * u17 * k319)
+            + (m17 * l15 * u15 * u15 * k315 + m9 * l9 * u9 * u9 * k303 - m10 * g * k78
+                - m12 * l6 * u6 * u6 * k251 - m15 * l4 * u4 * u4 * k193
+                + m17 * l11 * u11 * u11 * k307 - m9 * l4 * u4 * u4 * k193
+                + m13 * l9 * u9 * u9 * k303 - m10 * l6 * u6 * u6 * k251
+                - m20 * l7 * u7 * u7 * k277 + m18 * l10 * u10 * u10 * k305
+                + m15 * l11 * u11 * u11 * k307 - m16 * l2 * u2 * u2 * k127
+                - m11 * l2 * u2 * u2 * k127 - m11 * l7 * u7 * u7 * k277
+                - m9 * l7 * u7 * u7 * k277)
+            + (-(m18 * l4 * u4 * u4 * k193) + m18 * l17 * u17 * u17 * k319
+                - m9 * l3 * u3 * u3 * k161 + m17 * l16 * u16 * u16 * k317
+                - m12 * l3 * u3 * u3 * k161 + m20 * l10 * u10 * u10 * k305
+                - m18 * l7 * u7 * u7 * k277 + m15 * l10 * u10 * u10 * k305
+                + m11 * l10 * u10 * u10 * k305 - m17 * l1 * u1 * u1 * k79
+                + m19 * l13 * u13 * u13 * k311 - m8 * l5 * u5 * u5 * k223
+                + m13 * l11 * u11 * u11 * k307 + m18 * l15 * u15 * u15 * k315
+                - m15 * l5 * u5 * u5 * k223 - m19 * l3 * u3 * u3 * k161)
+            + (m11 * l9 * u9 * u9 * k303 - m15 * l3 * u3 * u3 * k161
+                - m15 * l6 * u6 * u6 * k251 - m11 * g * k78 - m19 * l5 * u5 * u5 * k223
+                - m13 * l3 * u3 * u3 * k161 + m16 * l11 * u11 * u11 * k307
+                + m12 * l9 * u9 * u9 * k303 + m20 * l18 * u18 * u18 * k321
+                - m11 * l5 * u5 * u5 * k223 - m16 * l1 * u1 * u1 * k79
+                - m16 * l5 * u5 * u5 * k223 + m16 * l9 * u9 * u9 * k303
+                - m17 * l7 * u7 * u7 * k277 - m9 * l1 * u1 * u1 * k79
+                - m14 * l7 * u7 * u7 * k277)
+            + (-(m18 * l1 * u1 * u1 * k79) - m19 * l1 * u1 * u1 * k79
+                - m9 * l6 * u6 * u6 * k251 - m11 * l4 * u4 * u4 * k193
+                - m10 * l4 * u4 * u4 * k193 - m18 * l2 * u2 * u2 * k127
+                - m17 * l3 * u3 * u3 * k161 - m16 * l4 * u4 * u4 * k193
+                + m15 * l9 * u9 * u9 * k303 + m19 * l11 * u11 * u11 * k307
+                + m14 * l10 * u10 * u10 * k305 - m15 * l7 * u7 * u7 * k277
+                - m10 * l2 * u2 * u2 * k127 + m18 * l18 * u18 * u18 * k321
+                + m13 * l10 * u10 * u10 * k305 - m8 * l7 * u7 * u7 * k277)
+            + (-(m8 * g * k78) + m19 * l12 * u12 * u12 * k309 - m12 * l2 * u2 * u2 * k127
+                - m14 * g * k78 + m20 * l19 * u19 * u19 * k323
+                + m20 * l9 * u9 * u9 * k303 + m10 * l9 * u9 * u9 * k303
+                - m13 * l2 * u2 * u2 * k127 - m20 * g * k78 - m17 * l6 * u6 * u6 * k251
+                - m12 * l5 * u5 * u5 * k223 - m16 * g * k78
+                + m20 * l13 * u13 * u13 * k311 + m16 * l10 * u10 * u10 * k305
+                + m17 * l12 * u12 * u12 * k309 - m20 * l2 * u2 * u2 * k127)
+            + (-(m10 * l1 * u1 * u1 * k79) + m18 * l16 * u16 * u16 * k317
+                + m17 * l9 * u9 * u9 * k303 + m20 * l14 * u14 * u14 * k313
+                - m11 * l1 * u1 * u1 * k79 + m17 * l10 * u10 * u10 * k305));
     rhs[9] = l9
-        * ((m10 * l1 * u1 * u1 * k465 - m14 * g * k446 - m9 * g * k446
-            - m19 * l10 * u10 * u10 * k582 - m12 * g * k446
-            - m17 * l16 * u16 * u16 * k588 + m13 * l2 * u2 * u2 * k483
-            + m12 * l1 * u1 * u1 * k465 - m20 * l17 * u17 * u17 * k589
-            - m20 * l16 * u16 * u16 * k588 + m13 * l8 * u8 * u8 * k570 - m20 * g * k446
-            + m16 * l1 * u1 * u1 * k465 - m12 * l12 * u12 * u12 * k584
-            + m16 * l6 * u6 * u6 * k545 - m20 * l18 * u18 * u18 * k590)
-            + (m15 * l5 * u5 * u5 * k531 + m20 * l8 * u8 * u8 * k570
-                + m17 * l4 * u4 * u4 * k516 - m14 * l10 * u10 * u10 * k582
-                + m20 * l5 * u5 * u5 * k531 - m12 * l11 * u11 * u11 * k583
-                - m17 * l14 * u14 * u14 * k586 + m14 * l2 * u2 * u2 * k483
-                + m12 * l2 * u2 * u2 * k483 + m16 * l5 * u5 * u5 * k531 - m13 * g * k446
-                + m14 * l8 * u8 * u8 * k570 - m14 * l14 * u14 * u14 * k586
-                + m15 * l7 * u7 * u7 * k558 + m13 * l3 * u3 * u3 * k500
-                - m19 * l13 * u13 * u13 * k585)
-            + (m9 * l3 * u3 * u3 * k500 + m18 * l6 * u6 * u6 * k545
-                - m15 * l14 * u14 * u14 * k586 - m16 * l11 * u11 * u11 * k583
-                + m12 * l7 * u7 * u7 * k558 + m20 * l6 * u6 * u6 * k545
-                + m18 * l7 * u7 * u7 * k558 + m14 * l1 * u1 * u1 * k465
-                - m13 * l10 * u10 * u10 * k582 + m20 * l4 * u4 * u4 * k516
-                - m17 * l10 * u10 * u10 * k582 + m18 * l1 * u1 * u1 * k465
-                - m16 * l14 * u14 * u14 * k586 + m13 * l6 * u6 * u6 * k545
-                - m15 * l15 * u15 * u15 * k587 + m17 * l8 * u8 * u8 * k570)
-            + (m10 * l2 * u2 * u2 * k483 - m11 * g * k446 - m19 * l14 * u14 * u14 * k586
-                + m10 * l7 * u7 * u7 * k558 + m16 * l2 * u2 * u2 * k483
-                + m11 * l8 * u8 * u8 * k570 - m17 * l11 * u11 * u11 * k583
-                + m17 * l6 * u6 * u6 * k545 + m11 * l5 * u5 * u5 * k531
-                + m9 * l5 * u5 * u5 * k531 - m19 * l18 * u18 * u18 * k590
-                + m12 * l5 * u5 * u5 * k531 - m14 * l13 * u13 * u13 * k585
-                - m19 * l15 * u15 * u15 * k587 + m20 * l2 * u2 * u2 * k483
-                - m13 * l11 * u11 * u11 * k583)
-            + (m9 * l2 * u2 * u2 * k483 - m16 * l16 * u16 * u16 * k588
-                + m10 * l6 * u6 * u6 * k545 + m11 * l7 * u7 * u7 * k558
-                + m12 * l4 * u4 * u4 * k516 - m10 * l10 * u10 * u10 * k582
-                + m15 * l1 * u1 * u1 * k465 - m20 * l11 * u11 * u11 * k583
-                - m20 * l20 * u20 * u20 * k581 - m18 * l18 * u18 * u18 * k590
-                + m9 * l1 * u1 * u1 * k465 - m19 * l17 * u17 * u17 * k589
-                + m16 * l3 * u3 * u3 * k500 + m16 * l8 * u8 * u8 * k570
-                + m9 * l4 * u4 * u4 * k516 - m20 * l13 * u13 * u13 * k585)
-            + (-(m13 * l12 * u12 * u12 * k584) - m18 * l13 * u13 * u13 * k585
-                + m19 * l1 * u1 * u1 * k465 - m18 * l12 * u12 * u12 * k584
-                + m12 * l8 * u8 * u8 * k570 + m18 * l5 * u5 * u5 * k531 - m10 * g * k446
-                - m20 * l14 * u14 * u14 * k586 + m19 * l3 * u3 * u3 * k500
-                + m12 * l6 * u6 * u6 * k545 + m17 * l1 * u1 * u1 * k465
-                + m16 * l4 * u4 * u4 * k516 + m17 * l2 * u2 * u2 * k483 - m18 * g * k446
-                + m18 * l4 * u4 * u4 * k516 - m20 * l10 * u10 * u10 * k582)
-            + (m19 * l5 * u5 * u5 * k531 + m11 * l6 * u6 * u6 * k545
-                + m19 * l7 * u7 * u7 * k558 - m18 * l10 * u10 * u10 * k582
-                + m17 * l7 * u7 * u7 * k558 - m19 * g * k446 + m20 * l7 * u7 * u7 * k558
-                - m15 * g * k446 + m13 * l4 * u4 * u4 * k516 + m19 * l8 * u8 * u8 * k570
-                - m16 * l12 * u12 * u12 * k584 + m20 * l3 * u3 * u3 * k500
-                - m17 * l13 * u13 * u13 * k585 - m17 * l15 * u15 * u15 * k587
-                - m20 * l19 * u19 * u19 * k591 - m17 * l12 * u12 * u12 * k584)
-            + (m10 * l8 * u8 * u8 * k570 + m15 * l6 * u6 * u6 * k545
-                - m16 * l15 * u15 * u15 * k587 + m9 * l8 * u8 * u8 * k570
-                + m11 * l1 * u1 * u1 * k465 + m15 * l2 * u2 * u2 * k483
-                - m19 * l12 * u12 * u12 * k584 + m18 * l2 * u2 * u2 * k483
-                - m17 * l17 * u17 * u17 * k589 - m18 * l14 * u14 * u14 * k586
-                + m14 * l6 * u6 * u6 * k545 + m12 * l3 * u3 * u3 * k500
-                - m18 * l16 * u16 * u16 * k588 + m18 * l3 * u3 * u3 * k500
-                - m14 * l12 * u12 * u12 * k584 + m17 * l5 * u5 * u5 * k531)
-            + (m13 * l7 * u7 * u7 * k558 + m10 * l5 * u5 * u5 * k531
-                + m9 * l7 * u7 * u7 * k558 - m14 * l11 * u11 * u11 * k583
-                + m11 * l2 * u2 * u2 * k483 + m15 * l3 * u3 * u3 * k500
-                + m9 * l6 * u6 * u6 * k545 - m11 * l11 * u11 * u11 * k583
-                + m16 * l7 * u7 * u7 * k558 + m11 * l4 * u4 * u4 * k516
-                - m20 * l15 * u15 * u15 * k587 - m15 * l10 * u10 * u10 * k582
-                - m12 * l10 * u10 * u10 * k582 + m19 * l6 * u6 * u6 * k545
-                + m13 * l5 * u5 * u5 * k531 + m14 * l4 * u4 * u4 * k516)
-            + (m19 * l2 * u2 * u2 * k483 - m19 * l11 * u11 * u11 * k583
-                + m15 * l8 * u8 * u8 * k570 - m15 * l11 * u11 * u11 * k583
-                - m16 * l13 * u13 * u13 * k585 - m17 * g * k446
-                + m14 * l7 * u7 * u7 * k558 - m16 * g * k446 + m19 * l4 * u4 * u4 * k516
-                - m18 * l15 * u15 * u15 * k587 + m18 * l8 * u8 * u8 * k570
-                + m17 * l3 * u3 * u3 * k500 + m11 * l3 * u3 * u3 * k500
-                - m20 * l12 * u12 * u12 * k584 - m18 * l11 * u11 * u11 * k583
-                - m13 * l13 * u13 * u13 * k585)
-            + (m15 * l4 * u4 * u4 * k516 - m15 * l12 * u12 * u12 * k584
-                + m20 * l1 * u1 * u1 * k465 - m19 * l19 * u19 * u19 * k591
-                + m10 * l4 * u4 * u4 * k516 + m14 * l5 * u5 * u5 * k531
-                - m15 * l13 * u13 * u13 * k585 - m18 * l17 * u17 * u17 * k589
-                - m16 * l10 * u10 * u10 * k582 - m11 * l10 * u10 * u10 * k582
-                + m13 * l1 * u1 * u1 * k465 - m19 * l16 * u16 * u16 * k588
-                + m14 * l3 * u3 * u3 * k500 + m10 * l3 * u3 * u3 * k500));
+        * ((-(m14 * g * k81) - m9 * g * k81 - m13 * l6 * u6 * u6 * k253
+            - m11 * l1 * u1 * u1 * k82 + m16 * l16 * u16 * u16 * k339
+            - m19 * l4 * u4 * u4 * k195 + m16 * l12 * u12 * u12 * k331 - m12 * g * k81
+            - m18 * l7 * u7 * u7 * k279 + m16 * l11 * u11 * u11 * k329
+            - m14 * l1 * u1 * u1 * k82 + m16 * l15 * u15 * u15 * k337 - m20 * g * k81
+            - m13 * l7 * u7 * u7 * k279 + m14 * l10 * u10 * u10 * k327
+            + m15 * l11 * u11 * u11 * k329)
+            + (-(m9 * l6 * u6 * u6 * k253) - m11 * l8 * u8 * u8 * k303
+                + m20 * l12 * u12 * u12 * k331 - m11 * l2 * u2 * u2 * k129
+                + m14 * l13 * u13 * u13 * k333 + m10 * l10 * u10 * u10 * k327
+                + m18 * l13 * u13 * u13 * k333 - m17 * l6 * u6 * u6 * k253
+                - m11 * l6 * u6 * u6 * k253 + m19 * l15 * u15 * u15 * k337
+                - m13 * g * k81 - m13 * l2 * u2 * u2 * k129 - m18 * l5 * u5 * u5 * k225
+                - m14 * l6 * u6 * u6 * k253 + m17 * l15 * u15 * u15 * k337
+                - m12 * l8 * u8 * u8 * k303)
+            + (m19 * l13 * u13 * u13 * k333 + m15 * l15 * u15 * u15 * k337
+                - m20 * l2 * u2 * u2 * k129 - m15 * l7 * u7 * u7 * k279
+                + m20 * l15 * u15 * u15 * k337 - m10 * l8 * u8 * u8 * k303
+                - m13 * l5 * u5 * u5 * k225 + m13 * l13 * u13 * u13 * k333
+                - m17 * l7 * u7 * u7 * k279 - m15 * l4 * u4 * u4 * k195
+                - m20 * l7 * u7 * u7 * k279 + m18 * l10 * u10 * u10 * k327
+                - m9 * l3 * u3 * u3 * k163 - m11 * g * k81 - m13 * l8 * u8 * u8 * k303
+                - m12 * l6 * u6 * u6 * k253)
+            + (-(m18 * l6 * u6 * u6 * k253) + m17 * l14 * u14 * u14 * k335
+                + m16 * l14 * u14 * u14 * k335 + m13 * l11 * u11 * u11 * k329
+                + m12 * l11 * u11 * u11 * k329 - m16 * l6 * u6 * u6 * k253
+                - m9 * l8 * u8 * u8 * k303 - m16 * l7 * u7 * u7 * k279
+                - m9 * l7 * u7 * u7 * k279 - m15 * l5 * u5 * u5 * k225
+                - m12 * l7 * u7 * u7 * k279 - m11 * l3 * u3 * u3 * k163
+                - m10 * l5 * u5 * u5 * k225 + m18 * l17 * u17 * u17 * k341
+                - m19 * l3 * u3 * u3 * k163 - m18 * l1 * u1 * u1 * k82)
+            + (-(m15 * l1 * u1 * u1 * k82) + m11 * l11 * u11 * u11 * k329
+                - m9 * l4 * u4 * u4 * k195 + m15 * l13 * u13 * u13 * k333
+                - m19 * l5 * u5 * u5 * k225 + m17 * l17 * u17 * u17 * k341
+                - m20 * l5 * u5 * u5 * k225 + m19 * l12 * u12 * u12 * k331
+                - m19 * l1 * u1 * u1 * k82 - m13 * l3 * u3 * u3 * k163
+                - m17 * l5 * u5 * u5 * k225 - m15 * l3 * u3 * u3 * k163
+                + m15 * l14 * u14 * u14 * k335 + m17 * l10 * u10 * u10 * k327
+                - m10 * g * k81 + m19 * l19 * u19 * u19 * k345)
+            + (m14 * l14 * u14 * u14 * k335 + m16 * l13 * u13 * u13 * k333
+                - m15 * l8 * u8 * u8 * k303 - m18 * g * k81
+                + m12 * l12 * u12 * u12 * k331 + m19 * l10 * u10 * u10 * k327
+                - m16 * l3 * u3 * u3 * k163 - m19 * l8 * u8 * u8 * k303
+                - m13 * l1 * u1 * u1 * k82 - m12 * l3 * u3 * u3 * k163
+                + m13 * l10 * u10 * u10 * k327 - m19 * g * k81 - m15 * g * k81
+                + m18 * l15 * u15 * u15 * k337 + m20 * l16 * u16 * u16 * k339
+                + m19 * l14 * u14 * u14 * k335)
+            + (-(m16 * l1 * u1 * u1 * k82) + m16 * l10 * u10 * u10 * k327
+                - m19 * l2 * u2 * u2 * k129 + m17 * l12 * u12 * u12 * k331
+                - m10 * l7 * u7 * u7 * k279 - m19 * l7 * u7 * u7 * k279
+                - m17 * l3 * u3 * u3 * k163 - m16 * l5 * u5 * u5 * k225
+                - m20 * l1 * u1 * u1 * k82 - m17 * l2 * u2 * u2 * k129
+                - m13 * l4 * u4 * u4 * k195 + m20 * l17 * u17 * u17 * k341
+                - m20 * l6 * u6 * u6 * k253 + m18 * l12 * u12 * u12 * k331
+                + m17 * l11 * u11 * u11 * k329 - m14 * l2 * u2 * u2 * k129)
+            + (-(m14 * l8 * u8 * u8 * k303) - m18 * l2 * u2 * u2 * k129
+                + m20 * l19 * u19 * u19 * k345 + m18 * l11 * u11 * u11 * k329
+                - m16 * l8 * u8 * u8 * k303 - m18 * l8 * u8 * u8 * k303
+                - m12 * l1 * u1 * u1 * k82 - m9 * l2 * u2 * u2 * k129
+                - m19 * l6 * u6 * u6 * k253 - m20 * l8 * u8 * u8 * k303
+                - m15 * l6 * u6 * u6 * k253 - m17 * l1 * u1 * u1 * k82
+                + m20 * l10 * u10 * u10 * k327 - m16 * l4 * u4 * u4 * k195
+                - m12 * l2 * u2 * u2 * k129 + m20 * l13 * u13 * u13 * k333)
+            + (-(m14 * l3 * u3 * u3 * k163) - m9 * l1 * u1 * u1 * k82
+                + m20 * l11 * u11 * u11 * k329 + m19 * l17 * u17 * u17 * k341
+                - m14 * l4 * u4 * u4 * k195 - m17 * l4 * u4 * u4 * k195
+                - m14 * l5 * u5 * u5 * k225 - m18 * l4 * u4 * u4 * k195
+                - m20 * l3 * u3 * u3 * k163 + m19 * l18 * u18 * u18 * k343
+                + m17 * l16 * u16 * u16 * k339 + m11 * l10 * u10 * u10 * k327
+                + m15 * l10 * u10 * u10 * k327 + m14 * l11 * u11 * u11 * k329
+                - m10 * l6 * u6 * u6 * k253 - m17 * g * k81)
+            + (-(m20 * l4 * u4 * u4 * k195) - m16 * l2 * u2 * u2 * k129
+                + m20 * l20 * u20 * u20 * k347 - m18 * l3 * u3 * u3 * k163
+                + m20 * l14 * u14 * u14 * k335 - m11 * l4 * u4 * u4 * k195
+                + m17 * l13 * u13 * u13 * k333 - m16 * g * k81
+                + m14 * l12 * u12 * u12 * k331 - m14 * l7 * u7 * u7 * k279
+                - m12 * l4 * u4 * u4 * k195 - m15 * l2 * u2 * u2 * k129
+                - m10 * l2 * u2 * u2 * k129 - m10 * l1 * u1 * u1 * k82
+                - m10 * l4 * u4 * u4 * k195 + m19 * l11 * u11 * u11 * k329)
+            + (-(m11 * l7 * u7 * u7 * k279) + m18 * l18 * u18 * u18 * k343
+                - m12 * l5 * u5 * u5 * k225 + m18 * l16 * u16 * u16 * k339
+                + m19 * l16 * u16 * u16 * k339 - m11 * l5 * u5 * u5 * k225
+                - m17 * l8 * u8 * u8 * k303 + m13 * l12 * u12 * u12 * k331
+                + m18 * l14 * u14 * u14 * k335 + m20 * l18 * u18 * u18 * k343
+                + m12 * l10 * u10 * u10 * k327 - m9 * l5 * u5 * u5 * k225
+                + m15 * l12 * u12 * u12 * k331 - m10 * l3 * u3 * u3 * k163));
     rhs[10] = l10
-        * ((-(m18 * l11 * u11 * u11 * k593) + m10 * l8 * u8 * u8 * k571
-            + m16 * l8 * u8 * u8 * k571 + m10 * l2 * u2 * u2 * k484
-            - m18 * l15 * u15 * u15 * k597 + m13 * l2 * u2 * u2 * k484 - m10 * g * k447
-            + m16 * l9 * u9 * u9 * k582 - m13 * l13 * u13 * u13 * k595
-            - m18 * l14 * u14 * u14 * k596 - m20 * l15 * u15 * u15 * k597
-            + m12 * l6 * u6 * u6 * k546 + m20 * l7 * u7 * u7 * k559
-            + m16 * l4 * u4 * u4 * k517 + m14 * l4 * u4 * u4 * k517
-            + m12 * l9 * u9 * u9 * k582)
-            + (m15 * l2 * u2 * u2 * k484 + m15 * l9 * u9 * u9 * k582
-                + m15 * l5 * u5 * u5 * k532 + m20 * l2 * u2 * u2 * k484
-                + m19 * l5 * u5 * u5 * k532 + m12 * l3 * u3 * u3 * k501
-                + m18 * l8 * u8 * u8 * k571 - m15 * l12 * u12 * u12 * k594
-                + m10 * l6 * u6 * u6 * k546 + m10 * l4 * u4 * u4 * k517
-                + m20 * l8 * u8 * u8 * k571 - m18 * g * k447 + m16 * l6 * u6 * u6 * k546
-                - m12 * l12 * u12 * u12 * k594 + m11 * l5 * u5 * u5 * k532
-                + m10 * l5 * u5 * u5 * k532)
-            + (-(m15 * g * k447) + m14 * l5 * u5 * u5 * k532 + m12 * l4 * u4 * u4 * k517
-                + m12 * l1 * u1 * u1 * k466 + m17 * l9 * u9 * u9 * k582
-                - m18 * l16 * u16 * u16 * k598 - m14 * l12 * u12 * u12 * k594
-                + m14 * l8 * u8 * u8 * k571 + m19 * l6 * u6 * u6 * k546
-                - m18 * l18 * u18 * u18 * k600 + m13 * l9 * u9 * u9 * k582
-                + m13 * l8 * u8 * u8 * k571 - m19 * l17 * u17 * u17 * k599
-                - m17 * l12 * u12 * u12 * k594 + m19 * l8 * u8 * u8 * k571
-                + m17 * l4 * u4 * u4 * k517)
-            + (-(m19 * l16 * u16 * u16 * k598) + m11 * l4 * u4 * u4 * k517
-                + m15 * l6 * u6 * u6 * k546 + m17 * l1 * u1 * u1 * k466 - m20 * g * k447
-                - m17 * l13 * u13 * u13 * k595 + m18 * l5 * u5 * u5 * k532
-                + m11 * l6 * u6 * u6 * k546 - m18 * l12 * u12 * u12 * k594
-                - m20 * l17 * u17 * u17 * k599 + m14 * l2 * u2 * u2 * k484
-                + m20 * l1 * u1 * u1 * k466 + m12 * l8 * u8 * u8 * k571
-                + m14 * l3 * u3 * u3 * k501 + m12 * l2 * u2 * u2 * k484
-                + m10 * l3 * u3 * u3 * k501)
-            + (-(m19 * l15 * u15 * u15 * k597) - m13 * l12 * u12 * u12 * k594
-                + m16 * l5 * u5 * u5 * k532 + m16 * l1 * u1 * u1 * k466
-                + m10 * l7 * u7 * u7 * k559 - m17 * l17 * u17 * u17 * k599
-                - m16 * l11 * u11 * u11 * k593 + m13 * l7 * u7 * u7 * k559
-                + m18 * l6 * u6 * u6 * k546 - m17 * g * k447
-                - m17 * l11 * u11 * u11 * k593 + m15 * l4 * u4 * u4 * k517
-                + m10 * l9 * u9 * u9 * k582 - m19 * l11 * u11 * u11 * k593
-                + m15 * l1 * u1 * u1 * k466 + m20 * l3 * u3 * u3 * k501)
-            + (m10 * l1 * u1 * u1 * k466 + m17 * l3 * u3 * u3 * k501
-                + m11 * l1 * u1 * u1 * k466 - m14 * g * k447 + m17 * l2 * u2 * u2 * k484
-                + m19 * l7 * u7 * u7 * k559 - m19 * l13 * u13 * u13 * k595
-                + m17 * l5 * u5 * u5 * k532 - m12 * l11 * u11 * u11 * k593
-                - m15 * l14 * u14 * u14 * k596 + m16 * l2 * u2 * u2 * k484
-                + m12 * l5 * u5 * u5 * k532 + m15 * l8 * u8 * u8 * k571
-                - m14 * l14 * u14 * u14 * k596 + m13 * l6 * u6 * u6 * k546
-                - m20 * l20 * u20 * u20 * k592)
-            + (-(m15 * l15 * u15 * u15 * k597) + m18 * l2 * u2 * u2 * k484
-                + m20 * l4 * u4 * u4 * k517 - m14 * l13 * u13 * u13 * k595
-                - m13 * g * k447 - m12 * g * k447 - m11 * l11 * u11 * u11 * k593
-                - m16 * l14 * u14 * u14 * k596 + m14 * l7 * u7 * u7 * k559
-                + m19 * l2 * u2 * u2 * k484 - m11 * g * k447
-                - m20 * l18 * u18 * u18 * k600 - m20 * l13 * u13 * u13 * k595
-                + m20 * l6 * u6 * u6 * k546 + m20 * l9 * u9 * u9 * k582
-                + m17 * l8 * u8 * u8 * k571)
-            + (m12 * l7 * u7 * u7 * k559 + m13 * l1 * u1 * u1 * k466
-                + m11 * l2 * u2 * u2 * k484 + m14 * l1 * u1 * u1 * k466
-                + m19 * l4 * u4 * u4 * k517 + m11 * l8 * u8 * u8 * k571
-                - m15 * l11 * u11 * u11 * k593 - m16 * l12 * u12 * u12 * k594
-                + m11 * l9 * u9 * u9 * k582 + m18 * l7 * u7 * u7 * k559
-                + m18 * l4 * u4 * u4 * k517 + m19 * l1 * u1 * u1 * k466
-                + m15 * l7 * u7 * u7 * k559 - m19 * l12 * u12 * u12 * k594
-                - m19 * l18 * u18 * u18 * k600 + m17 * l6 * u6 * u6 * k546)
-            + (m19 * l3 * u3 * u3 * k501 - m14 * l11 * u11 * u11 * k593
-                - m15 * l13 * u13 * u13 * k595 - m17 * l16 * u16 * u16 * k598
-                + m14 * l6 * u6 * u6 * k546 + m16 * l7 * u7 * u7 * k559
-                - m18 * l17 * u17 * u17 * k599 + m11 * l7 * u7 * u7 * k559
-                + m19 * l9 * u9 * u9 * k582 - m16 * l15 * u15 * u15 * k597
-                - m18 * l13 * u13 * u13 * k595 - m19 * g * k447
-                + m11 * l3 * u3 * u3 * k501 - m13 * l11 * u11 * u11 * k593
-                + m13 * l5 * u5 * u5 * k532 + m18 * l3 * u3 * u3 * k501)
-            + (-(m16 * l16 * u16 * u16 * k598) - m17 * l14 * u14 * u14 * k596
-                - m19 * l14 * u14 * u14 * k596 - m20 * l12 * u12 * u12 * k594
-                - m16 * l13 * u13 * u13 * k595 - m20 * l16 * u16 * u16 * k598
-                - m17 * l15 * u15 * u15 * k597 - m16 * g * k447
-                - m20 * l11 * u11 * u11 * k593 + m15 * l3 * u3 * u3 * k501
-                + m13 * l3 * u3 * u3 * k501 - m19 * l19 * u19 * u19 * k601
-                + m20 * l5 * u5 * u5 * k532 + m13 * l4 * u4 * u4 * k517
-                + m17 * l7 * u7 * u7 * k559 + m18 * l1 * u1 * u1 * k466)
-            + (-(m20 * l19 * u19 * u19 * k601) + m16 * l3 * u3 * u3 * k501
-                + m18 * l9 * u9 * u9 * k582 + m14 * l9 * u9 * u9 * k582
-                - m20 * l14 * u14 * u14 * k596));
+        * ((-(m18 * l7 * u7 * u7 * k281) - m19 * l4 * u4 * u4 * k197
+            - m10 * l1 * u1 * u1 * k85 - m17 * l3 * u3 * u3 * k165
+            + m19 * l13 * u13 * u13 * k353 - m19 * l6 * u6 * u6 * k255
+            - m16 * l4 * u4 * u4 * k197 - m19 * l2 * u2 * u2 * k131
+            - m14 * l1 * u1 * u1 * k85 - m15 * l5 * u5 * u5 * k227
+            + m16 * l12 * u12 * u12 * k351 - m10 * g * k84 - m16 * l7 * u7 * u7 * k281
+            + m16 * l16 * u16 * u16 * k359 + m15 * l11 * u11 * u11 * k349
+            - m18 * l5 * u5 * u5 * k227)
+            + (m17 * l12 * u12 * u12 * k351 + m20 * l18 * u18 * u18 * k363
+                + m19 * l14 * u14 * u14 * k355 + m13 * l13 * u13 * u13 * k353
+                - m20 * l3 * u3 * u3 * k165 - m10 * l4 * u4 * u4 * k197
+                - m15 * l1 * u1 * u1 * k85 - m13 * l8 * u8 * u8 * k305
+                - m13 * l3 * u3 * u3 * k165 - m15 * l7 * u7 * u7 * k281
+                + m16 * l11 * u11 * u11 * k349 - m18 * g * k84
+                + m17 * l11 * u11 * u11 * k349 + m17 * l14 * u14 * u14 * k355
+                - m12 * l1 * u1 * u1 * k85 - m19 * l5 * u5 * u5 * k227)
+            + (-(m10 * l8 * u8 * u8 * k305) + m20 * l19 * u19 * u19 * k365
+                - m16 * l9 * u9 * u9 * k327 - m17 * l4 * u4 * u4 * k197 - m15 * g * k84
+                - m12 * l6 * u6 * u6 * k255 - m20 * l8 * u8 * u8 * k305
+                - m11 * l2 * u2 * u2 * k131 + m19 * l18 * u18 * u18 * k363
+                - m11 * l9 * u9 * u9 * k327 - m12 * l4 * u4 * u4 * k197
+                - m11 * l8 * u8 * u8 * k305 - m10 * l5 * u5 * u5 * k227
+                + m19 * l17 * u17 * u17 * k361 - m18 * l8 * u8 * u8 * k305
+                + m19 * l15 * u15 * u15 * k357)
+            + (-(m17 * l9 * u9 * u9 * k327) + m18 * l11 * u11 * u11 * k349
+                - m19 * l7 * u7 * u7 * k281 - m19 * l3 * u3 * u3 * k165
+                - m15 * l9 * u9 * u9 * k327 - m16 * l1 * u1 * u1 * k85
+                - m20 * l7 * u7 * u7 * k281 - m14 * l9 * u9 * u9 * k327 - m20 * g * k84
+                - m13 * l7 * u7 * u7 * k281 - m14 * l2 * u2 * u2 * k131
+                + m19 * l16 * u16 * u16 * k359 - m20 * l1 * u1 * u1 * k85
+                - m11 * l6 * u6 * u6 * k255 - m16 * l8 * u8 * u8 * k305
+                + m13 * l11 * u11 * u11 * k349)
+            + (m17 * l17 * u17 * u17 * k361 - m14 * l7 * u7 * u7 * k281
+                - m14 * l8 * u8 * u8 * k305 - m18 * l6 * u6 * u6 * k255
+                - m17 * l2 * u2 * u2 * k131 - m12 * l9 * u9 * u9 * k327
+                - m20 * l6 * u6 * u6 * k255 - m10 * l3 * u3 * u3 * k165
+                - m10 * l7 * u7 * u7 * k281 - m16 * l5 * u5 * u5 * k227
+                - m15 * l3 * u3 * u3 * k165 - m11 * l1 * u1 * u1 * k85 - m17 * g * k84
+                - m14 * l3 * u3 * u3 * k165 - m13 * l9 * u9 * u9 * k327
+                - m17 * l7 * u7 * u7 * k281)
+            + (-(m10 * l2 * u2 * u2 * k131) - m11 * l7 * u7 * u7 * k281
+                + m19 * l19 * u19 * u19 * k365 + m20 * l11 * u11 * u11 * k349
+                + m14 * l11 * u11 * u11 * k349 + m17 * l13 * u13 * u13 * k353
+                - m15 * l6 * u6 * u6 * k255 - m18 * l3 * u3 * u3 * k165
+                + m18 * l12 * u12 * u12 * k351 - m17 * l1 * u1 * u1 * k85
+                - m20 * l4 * u4 * u4 * k197 + m20 * l16 * u16 * u16 * k359
+                + m12 * l11 * u11 * u11 * k349 - m13 * l4 * u4 * u4 * k197
+                - m14 * g * k84 + m15 * l14 * u14 * u14 * k355)
+            + (m19 * l11 * u11 * u11 * k349 + m15 * l15 * u15 * u15 * k357
+                + m18 * l14 * u14 * u14 * k355 + m14 * l14 * u14 * u14 * k355
+                + m18 * l17 * u17 * u17 * k361 - m14 * l6 * u6 * u6 * k255
+                + m20 * l15 * u15 * u15 * k357 + m11 * l11 * u11 * u11 * k349
+                - m13 * l1 * u1 * u1 * k85 + m19 * l12 * u12 * u12 * k351
+                - m12 * l5 * u5 * u5 * k227 - m20 * l2 * u2 * u2 * k131
+                + m15 * l12 * u12 * u12 * k351 + m18 * l15 * u15 * u15 * k357
+                - m13 * g * k84 - m12 * g * k84)
+            + (-(m12 * l3 * u3 * u3 * k165) - m11 * g * k84
+                + m20 * l17 * u17 * u17 * k361 + m12 * l12 * u12 * u12 * k351
+                - m16 * l2 * u2 * u2 * k131 + m18 * l18 * u18 * u18 * k363
+                + m16 * l13 * u13 * u13 * k353 + m20 * l14 * u14 * u14 * k355
+                + m18 * l13 * u13 * u13 * k353 - m15 * l2 * u2 * u2 * k131
+                - m19 * l1 * u1 * u1 * k85 + m15 * l13 * u13 * u13 * k353
+                - m13 * l2 * u2 * u2 * k131 - m10 * l9 * u9 * u9 * k327
+                - m14 * l4 * u4 * u4 * k197 + m18 * l16 * u16 * u16 * k359)
+            + (m14 * l13 * u13 * u13 * k353 + m16 * l14 * u14 * u14 * k355
+                - m13 * l6 * u6 * u6 * k255 + m20 * l20 * u20 * u20 * k367
+                - m14 * l5 * u5 * u5 * k227 + m14 * l12 * u12 * u12 * k351
+                - m11 * l4 * u4 * u4 * k197 - m15 * l4 * u4 * u4 * k197
+                - m17 * l6 * u6 * u6 * k255 - m16 * l3 * u3 * u3 * k165
+                - m18 * l4 * u4 * u4 * k197 - m20 * l9 * u9 * u9 * k327
+                - m19 * l8 * u8 * u8 * k305 + m20 * l13 * u13 * u13 * k353
+                + m13 * l12 * u12 * u12 * k351 - m15 * l8 * u8 * u8 * k305)
+            + (m16 * l15 * u15 * u15 * k357 - m10 * l6 * u6 * u6 * k255
+                + m20 * l12 * u12 * u12 * k351 - m18 * l9 * u9 * u9 * k327
+                - m19 * g * k84 + m17 * l15 * u15 * u15 * k357 - m18 * l1 * u1 * u1 * k85
+                - m12 * l7 * u7 * u7 * k281 + m17 * l16 * u16 * u16 * k359
+                - m12 * l2 * u2 * u2 * k131 - m16 * g * k84 - m19 * l9 * u9 * u9 * k327
+                - m11 * l5 * u5 * u5 * k227 - m12 * l8 * u8 * u8 * k305
+                - m18 * l2 * u2 * u2 * k131 - m11 * l3 * u3 * u3 * k165)
+            + (-(m20 * l5 * u5 * u5 * k227) - m17 * l8 * u8 * u8 * k305
+                - m16 * l6 * u6 * u6 * k255 - m17 * l5 * u5 * u5 * k227
+                - m13 * l5 * u5 * u5 * k227));
     rhs[11] = l11
-        * ((m19 * l2 * u2 * u2 * k485 + m13 * l4 * u4 * u4 * k518
-            + m12 * l4 * u4 * u4 * k518 - m15 * g * k448 + m15 * l1 * u1 * u1 * k467
-            - m15 * l12 * u12 * u12 * k603 + m12 * l1 * u1 * u1 * k467
-            + m16 * l5 * u5 * u5 * k533 + m11 * l10 * u10 * u10 * k593
-            - m19 * l15 * u15 * u15 * k606 + m11 * l7 * u7 * u7 * k560
-            + m15 * l4 * u4 * u4 * k518 + m11 * l3 * u3 * u3 * k502
-            + m11 * l1 * u1 * u1 * k467 + m13 * l6 * u6 * u6 * k547
-            + m12 * l2 * u2 * u2 * k485)
-            + (-(m13 * g * k448) - m18 * l16 * u16 * u16 * k607
-                + m19 * l10 * u10 * u10 * k593 + m11 * l6 * u6 * u6 * k547
-                - m11 * g * k448 + m12 * l5 * u5 * u5 * k533 + m20 * l3 * u3 * u3 * k502
-                - m19 * l12 * u12 * u12 * k603 + m13 * l3 * u3 * u3 * k502
-                + m19 * l4 * u4 * u4 * k518 + m16 * l4 * u4 * u4 * k518
-                + m20 * l1 * u1 * u1 * k467 + m20 * l10 * u10 * u10 * k593
-                + m18 * l3 * u3 * u3 * k502 + m13 * l8 * u8 * u8 * k572 - m18 * g * k448)
-            + (-(m19 * l19 * u19 * u19 * k610) + m16 * l7 * u7 * u7 * k560
-                - m15 * l13 * u13 * u13 * k604 - m17 * l17 * u17 * u17 * k608
-                - m20 * l18 * u18 * u18 * k609 + m19 * l3 * u3 * u3 * k502
-                + m14 * l4 * u4 * u4 * k518 + m16 * l10 * u10 * u10 * k593
-                - m14 * l14 * u14 * u14 * k605 + m13 * l5 * u5 * u5 * k533
-                + m15 * l2 * u2 * u2 * k485 + m16 * l1 * u1 * u1 * k467 - m19 * g * k448
-                - m19 * l16 * u16 * u16 * k607 + m14 * l1 * u1 * u1 * k467
-                - m20 * l15 * u15 * u15 * k606)
-            + (m12 * l8 * u8 * u8 * k572 + m20 * l7 * u7 * u7 * k560
-                - m16 * l14 * u14 * u14 * k605 - m19 * l18 * u18 * u18 * k609
-                + m15 * l8 * u8 * u8 * k572 - m19 * l14 * u14 * u14 * k605
-                - m20 * l20 * u20 * u20 * k602 - m20 * l14 * u14 * u14 * k605
-                - m18 * l18 * u18 * u18 * k609 + m17 * l4 * u4 * u4 * k518
-                + m12 * l9 * u9 * u9 * k583 + m16 * l6 * u6 * u6 * k547
-                - m16 * l15 * u15 * u15 * k606 + m18 * l2 * u2 * u2 * k485
-                + m18 * l9 * u9 * u9 * k583 + m19 * l5 * u5 * u5 * k533)
-            + (m20 * l2 * u2 * u2 * k485 - m19 * l13 * u13 * u13 * k604 - m16 * g * k448
-                - m17 * l12 * u12 * u12 * k603 + m14 * l5 * u5 * u5 * k533
-                - m15 * l14 * u14 * u14 * k605 + m20 * l9 * u9 * u9 * k583
-                + m14 * l6 * u6 * u6 * k547 - m18 * l13 * u13 * u13 * k604
-                + m17 * l10 * u10 * u10 * k593 - m12 * l12 * u12 * u12 * k603
-                - m18 * l14 * u14 * u14 * k605 + m13 * l7 * u7 * u7 * k560
-                + m15 * l6 * u6 * u6 * k547 - m19 * l17 * u17 * u17 * k608
-                + m16 * l3 * u3 * u3 * k502)
-            + (-(m14 * l12 * u12 * u12 * k603) - m20 * l16 * u16 * u16 * k607
-                + m11 * l9 * u9 * u9 * k583 + m20 * l5 * u5 * u5 * k533
-                + m19 * l9 * u9 * u9 * k583 + m13 * l10 * u10 * u10 * k593
-                + m14 * l9 * u9 * u9 * k583 + m20 * l4 * u4 * u4 * k518
-                - m17 * l13 * u13 * u13 * k604 + m16 * l8 * u8 * u8 * k572
-                - m14 * g * k448 + m15 * l9 * u9 * u9 * k583 + m11 * l5 * u5 * u5 * k533
-                + m12 * l7 * u7 * u7 * k560 + m17 * l1 * u1 * u1 * k467
-                + m19 * l8 * u8 * u8 * k572)
-            + (-(m20 * l13 * u13 * u13 * k604) + m18 * l5 * u5 * u5 * k533
-                + m13 * l2 * u2 * u2 * k485 + m18 * l1 * u1 * u1 * k467
-                + m19 * l1 * u1 * u1 * k467 + m11 * l4 * u4 * u4 * k518
-                + m17 * l3 * u3 * u3 * k502 - m13 * l12 * u12 * u12 * k603
-                + m17 * l5 * u5 * u5 * k533 - m17 * l14 * u14 * u14 * k605
-                - m18 * l15 * u15 * u15 * k606 + m18 * l10 * u10 * u10 * k593
-                + m17 * l7 * u7 * u7 * k560 - m13 * l13 * u13 * u13 * k604
-                - m18 * l12 * u12 * u12 * k603 + m19 * l7 * u7 * u7 * k560)
-            + (-(m16 * l16 * u16 * u16 * k607) - m14 * l13 * u13 * u13 * k604
-                - m20 * l12 * u12 * u12 * k603 + m13 * l9 * u9 * u9 * k583
-                - m20 * l17 * u17 * u17 * k608 + m17 * l8 * u8 * u8 * k572
-                + m14 * l2 * u2 * u2 * k485 + m18 * l4 * u4 * u4 * k518
-                + m15 * l10 * u10 * u10 * k593 + m18 * l7 * u7 * u7 * k560
-                + m14 * l3 * u3 * u3 * k502 - m17 * g * k448 + m14 * l8 * u8 * u8 * k572
-                - m20 * g * k448 + m14 * l7 * u7 * u7 * k560 + m17 * l6 * u6 * u6 * k547)
-            + (m15 * l3 * u3 * u3 * k502 + m16 * l9 * u9 * u9 * k583
-                + m13 * l1 * u1 * u1 * k467 + m17 * l9 * u9 * u9 * k583 - m12 * g * k448
-                + m14 * l10 * u10 * u10 * k593 + m11 * l8 * u8 * u8 * k572
-                + m12 * l3 * u3 * u3 * k502 - m18 * l17 * u17 * u17 * k608
-                + m18 * l6 * u6 * u6 * k547 - m16 * l12 * u12 * u12 * k603
-                - m17 * l16 * u16 * u16 * k607 + m18 * l8 * u8 * u8 * k572
-                + m20 * l8 * u8 * u8 * k572 + m19 * l6 * u6 * u6 * k547
-                + m15 * l5 * u5 * u5 * k533)
-            + (m20 * l6 * u6 * u6 * k547 - m17 * l15 * u15 * u15 * k606
-                - m15 * l15 * u15 * u15 * k606 + m16 * l2 * u2 * u2 * k485
-                - m16 * l13 * u13 * u13 * k604 + m15 * l7 * u7 * u7 * k560
-                + m12 * l6 * u6 * u6 * k547 + m17 * l2 * u2 * u2 * k485
-                + m12 * l10 * u10 * u10 * k593 - m20 * l19 * u19 * u19 * k610
-                + m11 * l2 * u2 * u2 * k485));
+        * ((m18 * l14 * u14 * u14 * k373 - m20 * l4 * u4 * u4 * k199
+            - m15 * l2 * u2 * u2 * k133 + m18 * l15 * u15 * u15 * k375
+            - m14 * l1 * u1 * u1 * k88 + m20 * l19 * u19 * u19 * k383
+            - m18 * l9 * u9 * u9 * k329 - m16 * l2 * u2 * u2 * k133
+            - m18 * l1 * u1 * u1 * k88 + m12 * l12 * u12 * u12 * k369
+            - m19 * l3 * u3 * u3 * k167 + m19 * l16 * u16 * u16 * k377 - m15 * g * k87
+            + m16 * l12 * u12 * u12 * k369 + m19 * l18 * u18 * u18 * k381
+            - m14 * l3 * u3 * u3 * k167)
+            + (m19 * l19 * u19 * u19 * k383 - m16 * l9 * u9 * u9 * k329
+                - m12 * l5 * u5 * u5 * k229 - m15 * l6 * u6 * u6 * k257
+                - m12 * l7 * u7 * u7 * k283 - m15 * l4 * u4 * u4 * k199
+                + m17 * l14 * u14 * u14 * k373 - m13 * l10 * u10 * u10 * k349
+                - m18 * l4 * u4 * u4 * k199 - m16 * l6 * u6 * u6 * k257
+                + m20 * l20 * u20 * u20 * k385 + m19 * l15 * u15 * u15 * k375
+                - m12 * l10 * u10 * u10 * k349 + m17 * l17 * u17 * u17 * k379
+                + m20 * l17 * u17 * u17 * k379 - m17 * l7 * u7 * u7 * k283)
+            + (-(m13 * g * k87) + m19 * l13 * u13 * u13 * k371
+                - m13 * l6 * u6 * u6 * k257 - m11 * g * k87
+                + m18 * l13 * u13 * u13 * k371 - m16 * l4 * u4 * u4 * k199
+                + m18 * l18 * u18 * u18 * k381 - m17 * l10 * u10 * u10 * k349
+                - m18 * g * k87 - m15 * l10 * u10 * u10 * k349
+                + m16 * l14 * u14 * u14 * k373 - m19 * l2 * u2 * u2 * k133
+                - m13 * l4 * u4 * u4 * k199 + m19 * l12 * u12 * u12 * k369
+                - m11 * l6 * u6 * u6 * k257 - m20 * l7 * u7 * u7 * k283)
+            + (-(m11 * l10 * u10 * u10 * k349) - m14 * l6 * u6 * u6 * k257
+                - m19 * l4 * u4 * u4 * k199 - m18 * l7 * u7 * u7 * k283
+                - m17 * l1 * u1 * u1 * k88 - m16 * l3 * u3 * u3 * k167
+                - m17 * l8 * u8 * u8 * k307 - m19 * g * k87 - m14 * l4 * u4 * u4 * k199
+                + m16 * l16 * u16 * u16 * k377 - m11 * l8 * u8 * u8 * k307
+                + m16 * l13 * u13 * u13 * k371 - m12 * l3 * u3 * u3 * k167
+                - m14 * l7 * u7 * u7 * k283 - m11 * l4 * u4 * u4 * k199
+                + m15 * l13 * u13 * u13 * k371)
+            + (-(m16 * l1 * u1 * u1 * k88) - m20 * l3 * u3 * u3 * k167
+                + m14 * l12 * u12 * u12 * k369 - m12 * l6 * u6 * u6 * k257
+                - m18 * l8 * u8 * u8 * k307 - m14 * l10 * u10 * u10 * k349
+                - m11 * l9 * u9 * u9 * k329 - m18 * l6 * u6 * u6 * k257
+                - m15 * l9 * u9 * u9 * k329 - m13 * l3 * u3 * u3 * k167
+                + m15 * l14 * u14 * u14 * k373 - m12 * l2 * u2 * u2 * k133
+                + m19 * l14 * u14 * u14 * k373 - m11 * l2 * u2 * u2 * k133
+                - m17 * l3 * u3 * u3 * k167 - m20 * l6 * u6 * u6 * k257)
+            + (-(m16 * g * k87) + m17 * l15 * u15 * u15 * k375
+                - m19 * l6 * u6 * u6 * k257 + m14 * l13 * u13 * u13 * k371
+                - m14 * l8 * u8 * u8 * k307 - m12 * l1 * u1 * u1 * k88
+                - m13 * l8 * u8 * u8 * k307 - m20 * l1 * u1 * u1 * k88
+                - m17 * l4 * u4 * u4 * k199 - m18 * l5 * u5 * u5 * k229
+                - m13 * l7 * u7 * u7 * k283 - m11 * l5 * u5 * u5 * k229
+                - m19 * l5 * u5 * u5 * k229 - m20 * l5 * u5 * u5 * k229
+                - m18 * l10 * u10 * u10 * k349 - m16 * l8 * u8 * u8 * k307)
+            + (m20 * l14 * u14 * u14 * k373 - m14 * g * k87
+                + m17 * l16 * u16 * u16 * k377 - m13 * l2 * u2 * u2 * k133
+                + m19 * l17 * u17 * u17 * k379 - m14 * l9 * u9 * u9 * k329
+                - m15 * l3 * u3 * u3 * k167 - m20 * l9 * u9 * u9 * k329
+                - m19 * l1 * u1 * u1 * k88 - m19 * l7 * u7 * u7 * k283
+                + m20 * l18 * u18 * u18 * k381 - m15 * l5 * u5 * u5 * k229
+                - m17 * l2 * u2 * u2 * k133 - m11 * l3 * u3 * u3 * k167
+                - m12 * l4 * u4 * u4 * k199 + m14 * l14 * u14 * u14 * k373)
+            + (m13 * l12 * u12 * u12 * k369 + m20 * l13 * u13 * u13 * k371
+                - m15 * l8 * u8 * u8 * k307 - m16 * l5 * u5 * u5 * k229
+                - m19 * l10 * u10 * u10 * k349 - m19 * l8 * u8 * u8 * k307
+                + m15 * l12 * u12 * u12 * k369 - m20 * l10 * u10 * u10 * k349
+                + m17 * l13 * u13 * u13 * k371 - m16 * l10 * u10 * u10 * k349
+                + m15 * l15 * u15 * u15 * k375 - m17 * l9 * u9 * u9 * k329
+                - m13 * l1 * u1 * u1 * k88 - m20 * l2 * u2 * u2 * k133
+                - m12 * l8 * u8 * u8 * k307 - m20 * l8 * u8 * u8 * k307)
+            + (-(m14 * l5 * u5 * u5 * k229) - m17 * l5 * u5 * u5 * k229
+                - m18 * l3 * u3 * u3 * k167 - m11 * l1 * u1 * u1 * k88 - m17 * g * k87
+                + m20 * l16 * u16 * u16 * k377 - m15 * l7 * u7 * u7 * k283
+                + m18 * l12 * u12 * u12 * k369 - m20 * g * k87
+                + m17 * l12 * u12 * u12 * k369 - m19 * l9 * u9 * u9 * k329
+                + m20 * l15 * u15 * u15 * k375 - m17 * l6 * u6 * u6 * k257
+                - m11 * l7 * u7 * u7 * k283 - m13 * l5 * u5 * u5 * k229
+                + m13 * l13 * u13 * u13 * k371)
+            + (m18 * l17 * u17 * u17 * k379 - m16 * l7 * u7 * u7 * k283 - m12 * g * k87
+                - m14 * l2 * u2 * u2 * k133 - m12 * l9 * u9 * u9 * k329
+                - m13 * l9 * u9 * u9 * k329 + m20 * l12 * u12 * u12 * k369
+                - m18 * l2 * u2 * u2 * k133 - m15 * l1 * u1 * u1 * k88
+                + m18 * l16 * u16 * u16 * k377 + m16 * l15 * u15 * u15 * k375));
     rhs[12] = l12
-        * ((-(m17 * l15 * u15 * u15 * k614) + m15 * l1 * u1 * u1 * k468
-            + m16 * l7 * u7 * u7 * k561 + m16 * l4 * u4 * u4 * k519
-            + m12 * l7 * u7 * u7 * k561 + m14 * l10 * u10 * u10 * k594
-            - m17 * l16 * u16 * u16 * k615 + m16 * l1 * u1 * u1 * k468
-            - m16 * l15 * u15 * u15 * k614 + m18 * l4 * u4 * u4 * k519
-            + m14 * l8 * u8 * u8 * k573 + m20 * l2 * u2 * u2 * k486
-            + m20 * l4 * u4 * u4 * k519 - m19 * l15 * u15 * u15 * k614 - m14 * g * k449
-            + m12 * l5 * u5 * u5 * k534)
-            + (m16 * l6 * u6 * u6 * k548 + m12 * l4 * u4 * u4 * k519
-                + m13 * l8 * u8 * u8 * k573 + m13 * l9 * u9 * u9 * k584
-                - m19 * l16 * u16 * u16 * k615 - m19 * l13 * u13 * u13 * k612
-                + m17 * l2 * u2 * u2 * k486 + m16 * l5 * u5 * u5 * k534
-                + m20 * l5 * u5 * u5 * k534 + m16 * l9 * u9 * u9 * k584
-                + m19 * l2 * u2 * u2 * k486 + m20 * l3 * u3 * u3 * k503
-                + m14 * l1 * u1 * u1 * k468 - m14 * l13 * u13 * u13 * k612
-                + m15 * l5 * u5 * u5 * k534 + m20 * l11 * u11 * u11 * k603)
-            + (-(m20 * l16 * u16 * u16 * k615) + m14 * l6 * u6 * u6 * k548
-                + m17 * l4 * u4 * u4 * k519 + m15 * l6 * u6 * u6 * k548
-                + m18 * l2 * u2 * u2 * k486 - m19 * l18 * u18 * u18 * k617
-                + m20 * l7 * u7 * u7 * k561 - m18 * l17 * u17 * u17 * k616
-                - m12 * g * k449 + m16 * l11 * u11 * u11 * k603
-                - m17 * l13 * u13 * u13 * k612 + m20 * l6 * u6 * u6 * k548
-                - m19 * l14 * u14 * u14 * k613 - m18 * l18 * u18 * u18 * k617
-                + m14 * l2 * u2 * u2 * k486 + m19 * l6 * u6 * u6 * k548)
-            + (m13 * l6 * u6 * u6 * k548 - m15 * l14 * u14 * u14 * k613
-                - m18 * l13 * u13 * u13 * k612 + m12 * l9 * u9 * u9 * k584
-                - m17 * l17 * u17 * u17 * k616 - m13 * g * k449
-                + m20 * l1 * u1 * u1 * k468 - m20 * l19 * u19 * u19 * k618
-                - m15 * g * k449 - m17 * l14 * u14 * u14 * k613
-                + m20 * l9 * u9 * u9 * k584 - m15 * l15 * u15 * u15 * k614
-                - m16 * l14 * u14 * u14 * k613 + m17 * l10 * u10 * u10 * k594
-                - m20 * l15 * u15 * u15 * k614 + m20 * l10 * u10 * u10 * k594)
-            + (-(m20 * l20 * u20 * u20 * k611) + m18 * l10 * u10 * u10 * k594
-                + m15 * l7 * u7 * u7 * k561 - m14 * l14 * u14 * u14 * k613
-                - m18 * l16 * u16 * u16 * k615 + m13 * l2 * u2 * u2 * k486
-                - m18 * l14 * u14 * u14 * k613 + m16 * l10 * u10 * u10 * k594
-                + m19 * l10 * u10 * u10 * k594 + m15 * l9 * u9 * u9 * k584
-                + m19 * l11 * u11 * u11 * k603 + m18 * l5 * u5 * u5 * k534
-                + m17 * l1 * u1 * u1 * k468 + m19 * l7 * u7 * u7 * k561
-                + m18 * l3 * u3 * u3 * k503 + m13 * l10 * u10 * u10 * k594)
-            + (-(m20 * l14 * u14 * u14 * k613) - m16 * g * k449
-                - m20 * l18 * u18 * u18 * k617 + m15 * l2 * u2 * u2 * k486
-                - m15 * l13 * u13 * u13 * k612 + m17 * l8 * u8 * u8 * k573
-                + m17 * l9 * u9 * u9 * k584 + m12 * l10 * u10 * u10 * k594
-                + m15 * l4 * u4 * u4 * k519 + m18 * l9 * u9 * u9 * k584
-                + m15 * l3 * u3 * u3 * k503 + m15 * l10 * u10 * u10 * k594
-                + m19 * l1 * u1 * u1 * k468 - m20 * g * k449
-                + m17 * l11 * u11 * u11 * k603 + m17 * l3 * u3 * u3 * k503)
-            + (-(m18 * g * k449) + m18 * l7 * u7 * u7 * k561
-                + m13 * l11 * u11 * u11 * k603 - m18 * l15 * u15 * u15 * k614
-                + m18 * l8 * u8 * u8 * k573 + m12 * l11 * u11 * u11 * k603
-                - m16 * l13 * u13 * u13 * k612 + m14 * l7 * u7 * u7 * k561
-                + m16 * l8 * u8 * u8 * k573 + m17 * l5 * u5 * u5 * k534 - m19 * g * k449
-                + m19 * l3 * u3 * u3 * k503 + m14 * l9 * u9 * u9 * k584
-                + m14 * l4 * u4 * u4 * k519 - m19 * l17 * u17 * u17 * k616
-                + m16 * l2 * u2 * u2 * k486)
-            + (m17 * l7 * u7 * u7 * k561 + m12 * l6 * u6 * u6 * k548
-                + m14 * l3 * u3 * u3 * k503 - m13 * l13 * u13 * u13 * k612
-                + m14 * l5 * u5 * u5 * k534 + m18 * l6 * u6 * u6 * k548 - m17 * g * k449
-                + m13 * l3 * u3 * u3 * k503 + m13 * l1 * u1 * u1 * k468
-                + m15 * l8 * u8 * u8 * k573 + m18 * l1 * u1 * u1 * k468
-                + m19 * l8 * u8 * u8 * k573 + m19 * l4 * u4 * u4 * k519
-                + m19 * l9 * u9 * u9 * k584 + m20 * l8 * u8 * u8 * k573
-                - m19 * l19 * u19 * u19 * k618)
-            + (m13 * l4 * u4 * u4 * k519 + m19 * l5 * u5 * u5 * k534
-                + m17 * l6 * u6 * u6 * k548 - m20 * l13 * u13 * u13 * k612
-                + m12 * l2 * u2 * u2 * k486 + m13 * l7 * u7 * u7 * k561
-                + m18 * l11 * u11 * u11 * k603 + m12 * l8 * u8 * u8 * k573
-                + m16 * l3 * u3 * u3 * k503 + m15 * l11 * u11 * u11 * k603
-                + m14 * l11 * u11 * u11 * k603 + m13 * l5 * u5 * u5 * k534
-                + m12 * l3 * u3 * u3 * k503 + m12 * l1 * u1 * u1 * k468
-                - m16 * l16 * u16 * u16 * k615 - m20 * l17 * u17 * u17 * k616));
+        * ((-(m14 * l10 * u10 * u10 * k351) + m19 * l17 * u17 * u17 * k395
+            - m19 * l8 * u8 * u8 * k309 - m13 * l8 * u8 * u8 * k309
+            - m16 * l5 * u5 * u5 * k231 + m20 * l18 * u18 * u18 * k397
+            + m19 * l13 * u13 * u13 * k387 - m19 * l5 * u5 * u5 * k231
+            - m14 * l8 * u8 * u8 * k309 - m14 * l11 * u11 * u11 * k369
+            + m17 * l17 * u17 * u17 * k395 + m18 * l13 * u13 * u13 * k387
+            - m18 * l10 * u10 * u10 * k351 - m18 * l8 * u8 * u8 * k309 - m14 * g * k90
+            - m12 * l10 * u10 * u10 * k351)
+            + (m15 * l15 * u15 * u15 * k391 - m12 * l7 * u7 * u7 * k285
+                - m12 * l8 * u8 * u8 * k309 - m14 * l2 * u2 * u2 * k135
+                - m18 * l1 * u1 * u1 * k91 - m13 * l2 * u2 * u2 * k135
+                + m16 * l15 * u15 * u15 * k391 + m13 * l13 * u13 * u13 * k387
+                - m18 * l4 * u4 * u4 * k201 - m18 * l5 * u5 * u5 * k231
+                + m20 * l15 * u15 * u15 * k391 - m15 * l2 * u2 * u2 * k135
+                - m14 * l5 * u5 * u5 * k231 + m16 * l14 * u14 * u14 * k389
+                + m15 * l13 * u13 * u13 * k387 - m15 * l6 * u6 * u6 * k259)
+            + (-(m19 * l10 * u10 * u10 * k351) - m13 * l5 * u5 * u5 * k231
+                - m16 * l7 * u7 * u7 * k285 - m12 * l4 * u4 * u4 * k201
+                - m18 * l9 * u9 * u9 * k331 - m17 * l1 * u1 * u1 * k91
+                - m20 * l1 * u1 * u1 * k91 - m20 * l11 * u11 * u11 * k369
+                + m19 * l16 * u16 * u16 * k393 - m17 * l10 * u10 * u10 * k351
+                - m18 * l7 * u7 * u7 * k285 - m13 * l9 * u9 * u9 * k331 - m12 * g * k90
+                - m12 * l5 * u5 * u5 * k231 - m17 * l8 * u8 * u8 * k309
+                - m19 * l11 * u11 * u11 * k369)
+            + (-(m16 * l9 * u9 * u9 * k331) - m15 * l4 * u4 * u4 * k201
+                - m12 * l9 * u9 * u9 * k331 - m18 * l11 * u11 * u11 * k369
+                + m20 * l14 * u14 * u14 * k389 + m19 * l18 * u18 * u18 * k397
+                + m20 * l16 * u16 * u16 * k393 - m13 * g * k90
+                + m18 * l16 * u16 * u16 * k393 - m14 * l4 * u4 * u4 * k201
+                - m17 * l11 * u11 * u11 * k369 - m19 * l2 * u2 * u2 * k135
+                - m17 * l5 * u5 * u5 * k231 + m17 * l13 * u13 * u13 * k387
+                - m15 * g * k90 - m16 * l6 * u6 * u6 * k259)
+            + (-(m16 * l4 * u4 * u4 * k201) - m12 * l2 * u2 * u2 * k135
+                - m15 * l5 * u5 * u5 * k231 - m13 * l3 * u3 * u3 * k169
+                - m17 * l6 * u6 * u6 * k259 + m15 * l14 * u14 * u14 * k389
+                - m20 * l6 * u6 * u6 * k259 - m16 * l10 * u10 * u10 * k351
+                - m15 * l3 * u3 * u3 * k169 - m20 * l3 * u3 * u3 * k169
+                - m17 * l3 * u3 * u3 * k169 - m12 * l1 * u1 * u1 * k91
+                + m18 * l18 * u18 * u18 * k397 - m20 * l9 * u9 * u9 * k331
+                + m18 * l17 * u17 * u17 * k395 - m16 * l8 * u8 * u8 * k309)
+            + (-(m16 * l3 * u3 * u3 * k169) - m15 * l10 * u10 * u10 * k351
+                - m20 * l7 * u7 * u7 * k285 + m20 * l17 * u17 * u17 * k395
+                - m20 * l8 * u8 * u8 * k309 - m16 * g * k90 - m19 * l7 * u7 * u7 * k285
+                - m13 * l6 * u6 * u6 * k259 - m19 * l9 * u9 * u9 * k331
+                - m19 * l1 * u1 * u1 * k91 - m14 * l6 * u6 * u6 * k259
+                - m14 * l1 * u1 * u1 * k91 - m17 * l2 * u2 * u2 * k135
+                - m20 * l10 * u10 * u10 * k351 - m17 * l7 * u7 * u7 * k285
+                + m18 * l15 * u15 * u15 * k391)
+            + (m14 * l13 * u13 * u13 * k387 - m16 * l11 * u11 * u11 * k369
+                - m20 * g * k90 + m19 * l19 * u19 * u19 * k399
+                - m20 * l2 * u2 * u2 * k135 - m19 * l6 * u6 * u6 * k259
+                - m15 * l1 * u1 * u1 * k91 - m13 * l1 * u1 * u1 * k91 - m18 * g * k90
+                - m12 * l3 * u3 * u3 * k169 - m13 * l4 * u4 * u4 * k201
+                + m17 * l14 * u14 * u14 * k389 - m13 * l7 * u7 * u7 * k285
+                + m19 * l15 * u15 * u15 * k391 - m14 * l7 * u7 * u7 * k285
+                - m18 * l2 * u2 * u2 * k135)
+            + (-(m15 * l8 * u8 * u8 * k309) + m17 * l16 * u16 * u16 * k393
+                + m20 * l20 * u20 * u20 * k401 - m19 * g * k90
+                - m20 * l5 * u5 * u5 * k231 - m12 * l11 * u11 * u11 * k369
+                + m14 * l14 * u14 * u14 * k389 - m15 * l9 * u9 * u9 * k331
+                - m12 * l6 * u6 * u6 * k259 - m13 * l11 * u11 * u11 * k369
+                + m16 * l16 * u16 * u16 * k393 + m17 * l15 * u15 * u15 * k391
+                - m17 * g * k90 + m20 * l19 * u19 * u19 * k399
+                + m20 * l13 * u13 * u13 * k387 + m16 * l13 * u13 * u13 * k387)
+            + (-(m18 * l3 * u3 * u3 * k169) - m16 * l1 * u1 * u1 * k91
+                - m20 * l4 * u4 * u4 * k201 - m13 * l10 * u10 * u10 * k351
+                - m17 * l9 * u9 * u9 * k331 + m18 * l14 * u14 * u14 * k389
+                - m17 * l4 * u4 * u4 * k201 - m14 * l9 * u9 * u9 * k331
+                - m19 * l3 * u3 * u3 * k169 - m16 * l2 * u2 * u2 * k135
+                - m14 * l3 * u3 * u3 * k169 - m18 * l6 * u6 * u6 * k259
+                - m15 * l11 * u11 * u11 * k369 - m15 * l7 * u7 * u7 * k285
+                + m19 * l14 * u14 * u14 * k389 - m19 * l4 * u4 * u4 * k201));
     rhs[13] = l13
-        * ((m16 * l7 * u7 * u7 * k562 + m20 * l6 * u6 * u6 * k549
-            + m19 * l10 * u10 * u10 * k595 + m19 * l2 * u2 * u2 * k487
-            + m15 * l4 * u4 * u4 * k520 + m17 * l12 * u12 * u12 * k612
-            + m20 * l3 * u3 * u3 * k504 + m14 * l3 * u3 * u3 * k504
-            + m13 * l7 * u7 * u7 * k562 - m20 * l19 * u19 * u19 * k625
-            - m16 * l16 * u16 * u16 * k622 + m13 * l3 * u3 * u3 * k504
-            + m19 * l5 * u5 * u5 * k535 + m18 * l9 * u9 * u9 * k585
-            + m16 * l6 * u6 * u6 * k549 + m20 * l12 * u12 * u12 * k612)
-            + (m16 * l9 * u9 * u9 * k585 + m15 * l3 * u3 * u3 * k504
-                + m14 * l6 * u6 * u6 * k549 + m20 * l2 * u2 * u2 * k487
-                + m16 * l12 * u12 * u12 * k612 + m15 * l9 * u9 * u9 * k585
-                + m16 * l2 * u2 * u2 * k487 + m17 * l11 * u11 * u11 * k604
-                + m15 * l2 * u2 * u2 * k487 + m17 * l10 * u10 * u10 * k595
-                + m17 * l4 * u4 * u4 * k520 + m19 * l1 * u1 * u1 * k469
-                - m20 * l20 * u20 * u20 * k619 + m19 * l4 * u4 * u4 * k520
-                + m20 * l8 * u8 * u8 * k574 - m18 * l18 * u18 * u18 * k624)
-            + (m15 * l10 * u10 * u10 * k595 - m20 * l17 * u17 * u17 * k623
-                - m16 * l15 * u15 * u15 * k621 + m15 * l8 * u8 * u8 * k574
-                + m19 * l7 * u7 * u7 * k562 + m17 * l5 * u5 * u5 * k535
-                - m17 * l16 * u16 * u16 * k622 + m17 * l9 * u9 * u9 * k585
-                + m16 * l4 * u4 * u4 * k520 + m18 * l6 * u6 * u6 * k549
-                + m19 * l6 * u6 * u6 * k549 + m18 * l3 * u3 * u3 * k504
-                + m19 * l9 * u9 * u9 * k585 - m19 * l14 * u14 * u14 * k620
-                + m13 * l9 * u9 * u9 * k585 + m14 * l5 * u5 * u5 * k535)
-            + (-(m20 * g * k450) + m17 * l8 * u8 * u8 * k574
-                + m18 * l11 * u11 * u11 * k604 + m17 * l7 * u7 * u7 * k562
-                + m16 * l1 * u1 * u1 * k469 - m15 * l15 * u15 * u15 * k621
-                + m17 * l6 * u6 * u6 * k549 - m19 * l16 * u16 * u16 * k622
-                + m19 * l8 * u8 * u8 * k574 + m17 * l1 * u1 * u1 * k469
-                + m15 * l12 * u12 * u12 * k612 + m14 * l2 * u2 * u2 * k487
-                + m18 * l7 * u7 * u7 * k562 + m14 * l4 * u4 * u4 * k520
-                + m15 * l11 * u11 * u11 * k604 + m16 * l10 * u10 * u10 * k595)
-            + (-(m16 * g * k450) + m16 * l5 * u5 * u5 * k535
-                + m16 * l11 * u11 * u11 * k604 + m14 * l8 * u8 * u8 * k574
-                - m19 * l19 * u19 * u19 * k625 + m17 * l3 * u3 * u3 * k504
-                + m20 * l1 * u1 * u1 * k469 + m20 * l4 * u4 * u4 * k520
-                + m20 * l11 * u11 * u11 * k604 + m14 * l7 * u7 * u7 * k562
-                - m15 * l14 * u14 * u14 * k620 - m18 * g * k450
-                + m20 * l10 * u10 * u10 * k595 + m20 * l9 * u9 * u9 * k585
-                + m20 * l7 * u7 * u7 * k562 - m17 * g * k450)
-            + (-(m19 * g * k450) + m14 * l1 * u1 * u1 * k469 + m14 * l9 * u9 * u9 * k585
-                + m13 * l5 * u5 * u5 * k535 - m19 * l18 * u18 * u18 * k624
-                + m15 * l5 * u5 * u5 * k535 - m13 * g * k450
-                - m19 * l17 * u17 * u17 * k623 - m19 * l15 * u15 * u15 * k621
-                + m19 * l12 * u12 * u12 * k612 - m14 * l14 * u14 * u14 * k620
-                + m18 * l2 * u2 * u2 * k487 - m17 * l15 * u15 * u15 * k621
-                + m15 * l7 * u7 * u7 * k562 - m20 * l15 * u15 * u15 * k621
-                - m20 * l18 * u18 * u18 * k624)
-            + (m18 * l4 * u4 * u4 * k520 + m19 * l11 * u11 * u11 * k604
-                - m18 * l16 * u16 * u16 * k622 - m18 * l17 * u17 * u17 * k623
-                - m20 * l16 * u16 * u16 * k622 + m13 * l4 * u4 * u4 * k520
-                + m13 * l6 * u6 * u6 * k549 + m18 * l8 * u8 * u8 * k574
-                - m17 * l14 * u14 * u14 * k620 + m13 * l11 * u11 * u11 * k604
-                + m14 * l11 * u11 * u11 * k604 - m18 * l14 * u14 * u14 * k620
-                + m13 * l10 * u10 * u10 * k595 - m18 * l15 * u15 * u15 * k621
-                + m18 * l12 * u12 * u12 * k612 + m20 * l5 * u5 * u5 * k535)
-            + (-(m20 * l14 * u14 * u14 * k620) + m17 * l2 * u2 * u2 * k487
-                - m17 * l17 * u17 * u17 * k623 + m18 * l1 * u1 * u1 * k469
-                + m15 * l1 * u1 * u1 * k469 + m14 * l12 * u12 * u12 * k612
-                + m18 * l5 * u5 * u5 * k535 + m13 * l12 * u12 * u12 * k612
-                + m13 * l2 * u2 * u2 * k487 + m13 * l1 * u1 * u1 * k469
-                + m14 * l10 * u10 * u10 * k595 + m16 * l8 * u8 * u8 * k574
-                + m18 * l10 * u10 * u10 * k595 - m16 * l14 * u14 * u14 * k620
-                + m13 * l8 * u8 * u8 * k574 + m16 * l3 * u3 * u3 * k504)
-            + (m15 * l6 * u6 * u6 * k549 + m19 * l3 * u3 * u3 * k504 - m15 * g * k450
-                - m14 * g * k450));
+        * ((-(m18 * l5 * u5 * u5 * k233) - m17 * l3 * u3 * u3 * k171
+            - m19 * l1 * u1 * u1 * k94 + m16 * l14 * u14 * u14 * k403
+            - m15 * l6 * u6 * u6 * k261 - m20 * l7 * u7 * u7 * k287
+            - m16 * l4 * u4 * u4 * k203 - m19 * l12 * u12 * u12 * k387
+            - m18 * l1 * u1 * u1 * k94 - m16 * l10 * u10 * u10 * k353
+            - m20 * l12 * u12 * u12 * k387 - m16 * l6 * u6 * u6 * k261
+            - m15 * l11 * u11 * u11 * k371 - m16 * l9 * u9 * u9 * k333
+            - m15 * l5 * u5 * u5 * k233 + m14 * l14 * u14 * u14 * k403)
+            + (-(m15 * l4 * u4 * u4 * k203) - m14 * l3 * u3 * u3 * k171
+                - m15 * l1 * u1 * u1 * k94 - m20 * l10 * u10 * u10 * k353
+                + m15 * l14 * u14 * u14 * k403 - m18 * l7 * u7 * u7 * k287
+                + m17 * l16 * u16 * u16 * k407 + m19 * l19 * u19 * u19 * k413
+                - m13 * l6 * u6 * u6 * k261 - m17 * l11 * u11 * u11 * k371
+                + m18 * l14 * u14 * u14 * k403 - m16 * l3 * u3 * u3 * k171
+                - m17 * l4 * u4 * u4 * k203 - m18 * l12 * u12 * u12 * k387
+                - m16 * l1 * u1 * u1 * k94 + m20 * l15 * u15 * u15 * k405)
+            + (-(m20 * l9 * u9 * u9 * k333) - m17 * l5 * u5 * u5 * k233
+                - m17 * l8 * u8 * u8 * k311 - m13 * l7 * u7 * u7 * k287
+                - m15 * l10 * u10 * u10 * k353 - m20 * l2 * u2 * u2 * k137
+                - m20 * l6 * u6 * u6 * k261 + m19 * l18 * u18 * u18 * k411
+                - m15 * l9 * u9 * u9 * k333 - m14 * l12 * u12 * u12 * k387
+                - m18 * l11 * u11 * u11 * k371 - m14 * l9 * u9 * u9 * k333
+                - m18 * l2 * u2 * u2 * k137 - m18 * l3 * u3 * u3 * k171
+                - m15 * l2 * u2 * u2 * k137 + m18 * l16 * u16 * u16 * k407)
+            + (-(m17 * l6 * u6 * u6 * k261) - m17 * l12 * u12 * u12 * k387
+                + m16 * l16 * u16 * u16 * k407 + m20 * l17 * u17 * u17 * k409
+                + m17 * l15 * u15 * u15 * k405 - m19 * l5 * u5 * u5 * k233
+                - m18 * l8 * u8 * u8 * k311 - m20 * g * k93
+                + m20 * l16 * u16 * u16 * k407 - m20 * l5 * u5 * u5 * k233
+                - m13 * l10 * u10 * u10 * k353 - m14 * l2 * u2 * u2 * k137
+                - m15 * l7 * u7 * u7 * k287 - m16 * l7 * u7 * u7 * k287
+                + m20 * l18 * u18 * u18 * k411 - m16 * l11 * u11 * u11 * k371)
+            + (-(m14 * l8 * u8 * u8 * k311) - m19 * l6 * u6 * u6 * k261
+                - m17 * l9 * u9 * u9 * k333 - m19 * l3 * u3 * u3 * k171
+                - m13 * l4 * u4 * u4 * k203 - m13 * l8 * u8 * u8 * k311
+                - m16 * l12 * u12 * u12 * k387 - m14 * l5 * u5 * u5 * k233
+                - m20 * l8 * u8 * u8 * k311 + m17 * l17 * u17 * u17 * k409
+                - m18 * l10 * u10 * u10 * k353 - m13 * l5 * u5 * u5 * k233
+                - m15 * l3 * u3 * u3 * k171 - m16 * g * k93 - m19 * l4 * u4 * u4 * k203
+                - m17 * l10 * u10 * u10 * k353)
+            + (m18 * l17 * u17 * u17 * k409 - m19 * l9 * u9 * u9 * k333
+                - m17 * l7 * u7 * u7 * k287 + m15 * l15 * u15 * u15 * k405
+                - m15 * l8 * u8 * u8 * k311 + m19 * l14 * u14 * u14 * k403
+                - m15 * l12 * u12 * u12 * k387 - m19 * l8 * u8 * u8 * k311
+                + m16 * l15 * u15 * u15 * k405 - m18 * l9 * u9 * u9 * k333
+                - m18 * g * k93 - m14 * l4 * u4 * u4 * k203 - m17 * g * k93
+                - m19 * g * k93 - m13 * g * k93 - m20 * l3 * u3 * u3 * k171)
+            + (m20 * l19 * u19 * u19 * k413 + m19 * l16 * u16 * u16 * k407
+                - m18 * l4 * u4 * u4 * k203 + m17 * l14 * u14 * u14 * k403
+                + m20 * l14 * u14 * u14 * k403 - m14 * l7 * u7 * u7 * k287
+                - m13 * l1 * u1 * u1 * k94 - m19 * l10 * u10 * u10 * k353
+                - m19 * l11 * u11 * u11 * k371 - m20 * l4 * u4 * u4 * k203
+                - m19 * l7 * u7 * u7 * k287 - m13 * l9 * u9 * u9 * k333
+                - m14 * l1 * u1 * u1 * k94 - m16 * l2 * u2 * u2 * k137
+                - m20 * l11 * u11 * u11 * k371 + m19 * l15 * u15 * u15 * k405)
+            + (-(m19 * l2 * u2 * u2 * k137) - m13 * l12 * u12 * u12 * k387
+                - m16 * l5 * u5 * u5 * k233 - m13 * l2 * u2 * u2 * k137
+                + m18 * l15 * u15 * u15 * k405 - m18 * l6 * u6 * u6 * k261
+                - m13 * l11 * u11 * u11 * k371 - m20 * l1 * u1 * u1 * k94
+                - m13 * l3 * u3 * u3 * k171 - m14 * l11 * u11 * u11 * k371
+                - m17 * l2 * u2 * u2 * k137 - m14 * l10 * u10 * u10 * k353
+                + m20 * l20 * u20 * u20 * k415 + m19 * l17 * u17 * u17 * k409
+                + m18 * l18 * u18 * u18 * k411 - m14 * l6 * u6 * u6 * k261)
+            + (-(m17 * l1 * u1 * u1 * k94) - m16 * l8 * u8 * u8 * k311 - m15 * g * k93
+                - m14 * g * k93));
     rhs[14] = l14
-        * ((-(m16 * l16 * u16 * u16 * k628) + m20 * l9 * u9 * u9 * k586
-            + m16 * l12 * u12 * u12 * k613 - m18 * l17 * u17 * u17 * k629
-            + m19 * l11 * u11 * u11 * k605 + m19 * l5 * u5 * u5 * k536
-            + m17 * l2 * u2 * u2 * k488 - m19 * l18 * u18 * u18 * k630
-            + m14 * l8 * u8 * u8 * k575 - m18 * l18 * u18 * u18 * k630
-            + m14 * l5 * u5 * u5 * k536 - m17 * l15 * u15 * u15 * k627
-            + m16 * l11 * u11 * u11 * k605 + m15 * l7 * u7 * u7 * k563
-            + m18 * l10 * u10 * u10 * k596 + m14 * l6 * u6 * u6 * k550)
-            + (m15 * l13 * u13 * u13 * k620 - m19 * l19 * u19 * u19 * k631
-                + m15 * l11 * u11 * u11 * k605 + m20 * l2 * u2 * u2 * k488
-                + m16 * l6 * u6 * u6 * k550 + m20 * l1 * u1 * u1 * k470
-                + m14 * l9 * u9 * u9 * k586 - m18 * l15 * u15 * u15 * k627
-                + m19 * l10 * u10 * u10 * k596 + m18 * l8 * u8 * u8 * k575
-                + m17 * l12 * u12 * u12 * k613 + m14 * l13 * u13 * u13 * k620
-                + m19 * l9 * u9 * u9 * k586 + m17 * l11 * u11 * u11 * k605
-                + m17 * l1 * u1 * u1 * k470 - m20 * l16 * u16 * u16 * k628)
-            + (m20 * l12 * u12 * u12 * k613 + m19 * l2 * u2 * u2 * k488
-                + m17 * l10 * u10 * u10 * k596 + m15 * l1 * u1 * u1 * k470
-                + m14 * l11 * u11 * u11 * k605 + m18 * l3 * u3 * u3 * k505
-                + m17 * l4 * u4 * u4 * k521 - m17 * l17 * u17 * u17 * k629
-                + m16 * l8 * u8 * u8 * k575 + m15 * l3 * u3 * u3 * k505
-                + m15 * l9 * u9 * u9 * k586 + m15 * l10 * u10 * u10 * k596
-                + m20 * l8 * u8 * u8 * k575 + m17 * l9 * u9 * u9 * k586
-                + m15 * l4 * u4 * u4 * k521 + m19 * l1 * u1 * u1 * k470)
-            + (m18 * l2 * u2 * u2 * k488 - m19 * l15 * u15 * u15 * k627
-                - m20 * l20 * u20 * u20 * k626 + m19 * l8 * u8 * u8 * k575
-                + m20 * l11 * u11 * u11 * k605 + m19 * l6 * u6 * u6 * k550
-                + m20 * l10 * u10 * u10 * k596 - m17 * g * k451
-                - m15 * l15 * u15 * u15 * k627 + m20 * l3 * u3 * u3 * k505
-                - m20 * g * k451 + m14 * l3 * u3 * u3 * k505 + m16 * l9 * u9 * u9 * k586
-                + m16 * l7 * u7 * u7 * k563 + m14 * l12 * u12 * u12 * k613
-                + m16 * l10 * u10 * u10 * k596)
-            + (-(m20 * l15 * u15 * u15 * k627) + m16 * l4 * u4 * u4 * k521
-                + m19 * l4 * u4 * u4 * k521 + m20 * l5 * u5 * u5 * k536
-                + m15 * l6 * u6 * u6 * k550 + m17 * l5 * u5 * u5 * k536
-                + m14 * l7 * u7 * u7 * k563 + m17 * l3 * u3 * u3 * k505
-                + m14 * l2 * u2 * u2 * k488 + m19 * l12 * u12 * u12 * k613
-                + m18 * l11 * u11 * u11 * k605 - m20 * l18 * u18 * u18 * k630
-                + m17 * l7 * u7 * u7 * k563 - m19 * g * k451 + m18 * l6 * u6 * u6 * k550
-                - m19 * l17 * u17 * u17 * k629)
-            + (m20 * l13 * u13 * u13 * k620 + m18 * l9 * u9 * u9 * k586
-                + m19 * l3 * u3 * u3 * k505 - m18 * l16 * u16 * u16 * k628
-                + m18 * l7 * u7 * u7 * k563 + m15 * l5 * u5 * u5 * k536
-                + m17 * l8 * u8 * u8 * k575 + m15 * l8 * u8 * u8 * k575
-                + m18 * l4 * u4 * u4 * k521 + m18 * l13 * u13 * u13 * k620
-                + m14 * l4 * u4 * u4 * k521 + m16 * l5 * u5 * u5 * k536
-                + m17 * l6 * u6 * u6 * k550 + m19 * l13 * u13 * u13 * k620
-                + m16 * l2 * u2 * u2 * k488 + m17 * l13 * u13 * u13 * k620)
-            + (m16 * l1 * u1 * u1 * k470 - m16 * g * k451 + m15 * l2 * u2 * u2 * k488
-                - m18 * g * k451 + m18 * l12 * u12 * u12 * k613
-                + m18 * l1 * u1 * u1 * k470 + m20 * l6 * u6 * u6 * k550 - m15 * g * k451
-                + m20 * l7 * u7 * u7 * k563 + m19 * l7 * u7 * u7 * k563
-                + m14 * l10 * u10 * u10 * k596 + m15 * l12 * u12 * u12 * k613
-                - m20 * l17 * u17 * u17 * k629 - m14 * g * k451
-                - m19 * l16 * u16 * u16 * k628 - m17 * l16 * u16 * u16 * k628)
-            + (m18 * l5 * u5 * u5 * k536 - m16 * l15 * u15 * u15 * k627
-                + m14 * l1 * u1 * u1 * k470 - m20 * l19 * u19 * u19 * k631
-                + m16 * l3 * u3 * u3 * k505 + m20 * l4 * u4 * u4 * k521
-                + m16 * l13 * u13 * u13 * k620));
+        * ((-(m19 * l10 * u10 * u10 * k355) - m20 * l8 * u8 * u8 * k313
+            - m14 * l5 * u5 * u5 * k235 - m20 * l12 * u12 * u12 * k389
+            - m16 * l12 * u12 * u12 * k389 - m19 * l5 * u5 * u5 * k235
+            + m20 * l15 * u15 * u15 * k417 - m15 * l10 * u10 * u10 * k355
+            - m16 * l3 * u3 * u3 * k173 + m18 * l16 * u16 * u16 * k419
+            - m16 * l6 * u6 * u6 * k263 - m16 * l7 * u7 * u7 * k289
+            + m20 * l18 * u18 * u18 * k423 - m16 * l11 * u11 * u11 * k373
+            - m18 * l11 * u11 * u11 * k373 - m20 * l3 * u3 * u3 * k173)
+            + (-(m17 * l12 * u12 * u12 * k389) - m14 * l13 * u13 * u13 * k403
+                - m17 * l3 * u3 * u3 * k173 - m19 * l8 * u8 * u8 * k313
+                - m20 * l1 * u1 * u1 * k97 - m20 * l10 * u10 * u10 * k355
+                - m19 * l13 * u13 * u13 * k403 + m16 * l16 * u16 * u16 * k419
+                + m20 * l20 * u20 * u20 * k427 + m19 * l18 * u18 * u18 * k423
+                + m20 * l16 * u16 * u16 * k419 - m15 * l8 * u8 * u8 * k313
+                - m14 * l10 * u10 * u10 * k355 - m18 * l12 * u12 * u12 * k389
+                - m19 * l9 * u9 * u9 * k335 - m18 * l6 * u6 * u6 * k263)
+            + (-(m16 * l13 * u13 * u13 * k403) + m19 * l17 * u17 * u17 * k421
+                - m19 * l12 * u12 * u12 * k389 - m18 * l8 * u8 * u8 * k313
+                - m20 * l7 * u7 * u7 * k289 - m19 * l3 * u3 * u3 * k173
+                - m16 * l9 * u9 * u9 * k335 - m16 * l2 * u2 * u2 * k139
+                - m18 * l5 * u5 * u5 * k235 - m15 * l13 * u13 * u13 * k403
+                + m16 * l15 * u15 * u15 * k417 - m17 * l7 * u7 * u7 * k289
+                + m17 * l17 * u17 * u17 * k421 - m18 * l10 * u10 * u10 * k355
+                - m15 * l1 * u1 * u1 * k97 - m17 * l11 * u11 * u11 * k373)
+            + (-(m16 * l5 * u5 * u5 * k235) - m16 * l8 * u8 * u8 * k313
+                - m15 * l11 * u11 * u11 * k373 - m19 * l11 * u11 * u11 * k373
+                - m17 * l1 * u1 * u1 * k97 + m18 * l18 * u18 * u18 * k423
+                - m15 * l6 * u6 * u6 * k263 + m19 * l16 * u16 * u16 * k419
+                - m14 * l9 * u9 * u9 * k335 - m17 * l4 * u4 * u4 * k205
+                - m20 * l9 * u9 * u9 * k335 - m14 * l11 * u11 * u11 * k373
+                - m16 * l10 * u10 * u10 * k355 - m20 * l4 * u4 * u4 * k205
+                - m17 * g * k96 - m15 * l4 * u4 * u4 * k205)
+            + (-(m18 * l1 * u1 * u1 * k97) - m20 * g * k96 + m18 * l17 * u17 * u17 * k421
+                + m15 * l15 * u15 * u15 * k417 - m18 * l7 * u7 * u7 * k289
+                - m19 * l4 * u4 * u4 * k205 - m14 * l4 * u4 * u4 * k205
+                - m18 * l4 * u4 * u4 * k205 - m15 * l3 * u3 * u3 * k173
+                - m14 * l8 * u8 * u8 * k313 + m18 * l15 * u15 * u15 * k417
+                - m19 * l6 * u6 * u6 * k263 - m15 * l7 * u7 * u7 * k289
+                - m14 * l2 * u2 * u2 * k139 - m15 * l12 * u12 * u12 * k389
+                - m17 * l13 * u13 * u13 * k403)
+            + (-(m19 * g * k96) + m19 * l19 * u19 * u19 * k425
+                - m19 * l2 * u2 * u2 * k139 - m14 * l7 * u7 * u7 * k289
+                - m14 * l3 * u3 * u3 * k173 - m20 * l13 * u13 * u13 * k403
+                - m15 * l2 * u2 * u2 * k139 - m17 * l5 * u5 * u5 * k235
+                - m20 * l2 * u2 * u2 * k139 - m15 * l5 * u5 * u5 * k235
+                + m17 * l15 * u15 * u15 * k417 - m20 * l11 * u11 * u11 * k373
+                - m20 * l6 * u6 * u6 * k263 - m17 * l9 * u9 * u9 * k335
+                - m14 * l1 * u1 * u1 * k97 + m20 * l19 * u19 * u19 * k425)
+            + (-(m18 * l9 * u9 * u9 * k335) - m16 * l1 * u1 * u1 * k97
+                + m19 * l15 * u15 * u15 * k417 - m14 * l12 * u12 * u12 * k389
+                - m17 * l6 * u6 * u6 * k263 - m18 * l2 * u2 * u2 * k139 - m16 * g * k96
+                - m18 * g * k96 + m17 * l16 * u16 * u16 * k419
+                - m20 * l5 * u5 * u5 * k235 - m16 * l4 * u4 * u4 * k205
+                - m14 * l6 * u6 * u6 * k263 - m15 * g * k96 - m15 * l9 * u9 * u9 * k335
+                - m17 * l8 * u8 * u8 * k313 - m17 * l10 * u10 * u10 * k355)
+            + (-(m18 * l13 * u13 * u13 * k403) + m20 * l17 * u17 * u17 * k421
+                - m19 * l7 * u7 * u7 * k289 - m19 * l1 * u1 * u1 * k97 - m14 * g * k96
+                - m18 * l3 * u3 * u3 * k173 - m17 * l2 * u2 * u2 * k139));
     rhs[15] = l15
-        * ((m17 * l4 * u4 * u4 * k522 - m19 * l16 * u16 * u16 * k633
-            - m20 * l17 * u17 * u17 * k634 + m18 * l2 * u2 * u2 * k489
-            + m15 * l5 * u5 * u5 * k537 + m15 * l4 * u4 * u4 * k522
-            + m17 * l8 * u8 * u8 * k576 + m16 * l10 * u10 * u10 * k597
-            + m19 * l13 * u13 * u13 * k621 + m16 * l13 * u13 * u13 * k621
-            + m20 * l14 * u14 * u14 * k627 + m17 * l14 * u14 * u14 * k627
-            + m17 * l7 * u7 * u7 * k564 - m16 * g * k452 - m18 * g * k452
-            - m15 * g * k452)
-            + (m19 * l12 * u12 * u12 * k614 + m16 * l7 * u7 * u7 * k564
-                + m19 * l4 * u4 * u4 * k522 + m20 * l3 * u3 * u3 * k506
-                + m16 * l8 * u8 * u8 * k576 + m18 * l11 * u11 * u11 * k606
-                + m17 * l2 * u2 * u2 * k489 + m18 * l1 * u1 * u1 * k471
-                + m18 * l4 * u4 * u4 * k522 + m15 * l12 * u12 * u12 * k614
-                - m19 * l19 * u19 * u19 * k636 + m15 * l9 * u9 * u9 * k587
-                + m15 * l1 * u1 * u1 * k471 + m15 * l6 * u6 * u6 * k551
-                - m20 * l20 * u20 * u20 * k632 + m16 * l2 * u2 * u2 * k489)
-            + (m16 * l3 * u3 * u3 * k506 + m19 * l14 * u14 * u14 * k627
-                + m17 * l10 * u10 * u10 * k597 + m19 * l5 * u5 * u5 * k537
-                + m18 * l13 * u13 * u13 * k621 - m20 * l16 * u16 * u16 * k633
-                + m16 * l12 * u12 * u12 * k614 + m20 * l12 * u12 * u12 * k614
-                + m18 * l5 * u5 * u5 * k537 + m18 * l8 * u8 * u8 * k576
-                + m18 * l10 * u10 * u10 * k597 + m20 * l13 * u13 * u13 * k621
-                - m20 * l18 * u18 * u18 * k635 + m16 * l5 * u5 * u5 * k537
-                + m15 * l10 * u10 * u10 * k597 + m15 * l3 * u3 * u3 * k506)
-            + (m19 * l2 * u2 * u2 * k489 - m16 * l16 * u16 * u16 * k633
-                + m16 * l4 * u4 * u4 * k522 + m20 * l2 * u2 * u2 * k489
-                - m17 * l17 * u17 * u17 * k634 + m15 * l8 * u8 * u8 * k576
-                + m15 * l2 * u2 * u2 * k489 + m19 * l11 * u11 * u11 * k606
-                + m20 * l8 * u8 * u8 * k576 - m19 * l18 * u18 * u18 * k635
-                + m20 * l1 * u1 * u1 * k471 - m20 * g * k452
-                + m17 * l13 * u13 * u13 * k621 + m15 * l7 * u7 * u7 * k564
-                + m16 * l6 * u6 * u6 * k551 + m17 * l3 * u3 * u3 * k506)
-            + (m17 * l9 * u9 * u9 * k587 + m19 * l1 * u1 * u1 * k471
-                + m19 * l7 * u7 * u7 * k564 + m20 * l5 * u5 * u5 * k537
-                + m20 * l7 * u7 * u7 * k564 - m19 * l17 * u17 * u17 * k634
-                + m17 * l1 * u1 * u1 * k471 + m18 * l7 * u7 * u7 * k564
-                - m18 * l18 * u18 * u18 * k635 + m15 * l14 * u14 * u14 * k627
-                + m18 * l3 * u3 * u3 * k506 + m20 * l9 * u9 * u9 * k587
-                + m18 * l14 * u14 * u14 * k627 + m16 * l1 * u1 * u1 * k471
-                + m16 * l11 * u11 * u11 * k606 + m18 * l12 * u12 * u12 * k614)
-            + (-(m17 * l16 * u16 * u16 * k633) + m15 * l11 * u11 * u11 * k606
-                + m17 * l11 * u11 * u11 * k606 + m18 * l6 * u6 * u6 * k551
-                - m17 * g * k452 + m20 * l11 * u11 * u11 * k606
-                + m16 * l14 * u14 * u14 * k627 + m20 * l10 * u10 * u10 * k597
-                + m20 * l6 * u6 * u6 * k551 - m18 * l16 * u16 * u16 * k633
-                - m19 * g * k452 + m19 * l3 * u3 * u3 * k506 + m19 * l8 * u8 * u8 * k576
-                + m17 * l6 * u6 * u6 * k551 + m18 * l9 * u9 * u9 * k587
-                + m16 * l9 * u9 * u9 * k587)
-            + (m20 * l4 * u4 * u4 * k522 + m19 * l9 * u9 * u9 * k587
-                + m17 * l5 * u5 * u5 * k537 + m19 * l6 * u6 * u6 * k551
-                - m18 * l17 * u17 * u17 * k634 + m15 * l13 * u13 * u13 * k621
-                - m20 * l19 * u19 * u19 * k636 + m19 * l10 * u10 * u10 * k597
-                + m17 * l12 * u12 * u12 * k614));
+        * ((-(m18 * l4 * u4 * u4 * k207) - m19 * l2 * u2 * u2 * k141
+            - m19 * l9 * u9 * u9 * k337 + m18 * l16 * u16 * u16 * k429
+            - m20 * l13 * u13 * u13 * k405 - m16 * l11 * u11 * u11 * k375
+            - m18 * l14 * u14 * u14 * k417 - m15 * l9 * u9 * u9 * k337
+            + m20 * l18 * u18 * u18 * k433 - m16 * g * k99 - m18 * g * k99
+            - m15 * g * k99 - m17 * l6 * u6 * u6 * k265 + m17 * l17 * u17 * u17 * k431
+            + m20 * l16 * u16 * u16 * k429 - m19 * l7 * u7 * u7 * k291)
+            + (-(m18 * l3 * u3 * u3 * k175) - m20 * l5 * u5 * u5 * k237
+                - m19 * l8 * u8 * u8 * k315 - m19 * l1 * u1 * u1 * k100
+                - m18 * l10 * u10 * u10 * k357 - m17 * l4 * u4 * u4 * k207
+                - m17 * l7 * u7 * u7 * k291 + m16 * l16 * u16 * u16 * k429
+                - m17 * l3 * u3 * u3 * k175 - m15 * l12 * u12 * u12 * k391
+                - m18 * l2 * u2 * u2 * k141 - m16 * l9 * u9 * u9 * k337
+                - m15 * l1 * u1 * u1 * k100 - m17 * l9 * u9 * u9 * k337
+                - m18 * l5 * u5 * u5 * k237 - m18 * l13 * u13 * u13 * k405)
+            + (-(m15 * l11 * u11 * u11 * k375) - m17 * l10 * u10 * u10 * k357
+                - m20 * l12 * u12 * u12 * k391 - m20 * l6 * u6 * u6 * k265
+                - m17 * l2 * u2 * u2 * k141 - m16 * l10 * u10 * u10 * k357
+                - m16 * l2 * u2 * u2 * k141 - m19 * l6 * u6 * u6 * k265
+                - m15 * l7 * u7 * u7 * k291 - m18 * l1 * u1 * u1 * k100
+                - m15 * l14 * u14 * u14 * k417 - m16 * l12 * u12 * u12 * k391
+                - m16 * l14 * u14 * u14 * k417 - m18 * l6 * u6 * u6 * k265
+                - m17 * l12 * u12 * u12 * k391 - m20 * l8 * u8 * u8 * k315)
+            + (-(m20 * g * k99) - m16 * l5 * u5 * u5 * k237
+                + m20 * l19 * u19 * u19 * k435 - m16 * l3 * u3 * u3 * k175
+                - m20 * l4 * u4 * u4 * k207 - m16 * l7 * u7 * u7 * k291
+                - m17 * l11 * u11 * u11 * k375 - m15 * l3 * u3 * u3 * k175
+                - m17 * l13 * u13 * u13 * k405 - m19 * l11 * u11 * u11 * k375
+                - m15 * l10 * u10 * u10 * k357 - m15 * l8 * u8 * u8 * k315
+                - m17 * l5 * u5 * u5 * k237 - m20 * l3 * u3 * u3 * k175
+                - m19 * l13 * u13 * u13 * k405 - m20 * l2 * u2 * u2 * k141)
+            + (-(m17 * l14 * u14 * u14 * k417) - m19 * l3 * u3 * u3 * k175
+                + m19 * l19 * u19 * u19 * k435 + m17 * l16 * u16 * u16 * k429
+                - m19 * l4 * u4 * u4 * k207 - m20 * l10 * u10 * u10 * k357
+                - m15 * l2 * u2 * u2 * k141 - m18 * l9 * u9 * u9 * k337
+                - m19 * l12 * u12 * u12 * k391 - m16 * l8 * u8 * u8 * k315
+                - m18 * l11 * u11 * u11 * k375 - m20 * l7 * u7 * u7 * k291
+                - m15 * l4 * u4 * u4 * k207 - m20 * l9 * u9 * u9 * k337
+                - m20 * l11 * u11 * u11 * k375 - m17 * g * k99)
+            + (m19 * l17 * u17 * u17 * k431 - m17 * l1 * u1 * u1 * k100
+                - m18 * l12 * u12 * u12 * k391 - m17 * l8 * u8 * u8 * k315
+                - m15 * l13 * u13 * u13 * k405 - m16 * l6 * u6 * u6 * k265
+                - m15 * l6 * u6 * u6 * k265 - m18 * l8 * u8 * u8 * k315
+                - m20 * l1 * u1 * u1 * k100 + m19 * l18 * u18 * u18 * k433
+                - m19 * g * k99 + m19 * l16 * u16 * u16 * k429
+                - m19 * l10 * u10 * u10 * k357 - m20 * l14 * u14 * u14 * k417
+                - m18 * l7 * u7 * u7 * k291 - m16 * l4 * u4 * u4 * k207)
+            + (-(m19 * l5 * u5 * u5 * k237) + m20 * l20 * u20 * u20 * k437
+                + m20 * l17 * u17 * u17 * k431 + m18 * l17 * u17 * u17 * k431
+                - m16 * l1 * u1 * u1 * k100 - m19 * l14 * u14 * u14 * k417
+                - m16 * l13 * u13 * u13 * k405 - m15 * l5 * u5 * u5 * k237
+                + m18 * l18 * u18 * u18 * k433));
     rhs[16] = l16
-        * ((m18 * l4 * u4 * u4 * k523 + m19 * l11 * u11 * u11 * k607
-            - m17 * l17 * u17 * u17 * k638 - m18 * l18 * u18 * u18 * k639
-            + m18 * l10 * u10 * u10 * k598 - m19 * l17 * u17 * u17 * k638
-            + m19 * l4 * u4 * u4 * k523 + m17 * l1 * u1 * u1 * k472
-            - m20 * l20 * u20 * u20 * k637 + m16 * l11 * u11 * u11 * k607
-            + m18 * l6 * u6 * u6 * k552 + m16 * l4 * u4 * u4 * k523
-            + m16 * l8 * u8 * u8 * k577 + m20 * l13 * u13 * u13 * k622
-            + m17 * l3 * u3 * u3 * k507 + m16 * l9 * u9 * u9 * k588)
-            + (m20 * l4 * u4 * u4 * k523 + m18 * l5 * u5 * u5 * k538
-                + m20 * l14 * u14 * u14 * k628 + m18 * l12 * u12 * u12 * k615
-                + m16 * l1 * u1 * u1 * k472 + m19 * l1 * u1 * u1 * k472
-                + m18 * l11 * u11 * u11 * k607 - m18 * g * k453
-                + m17 * l13 * u13 * u13 * k622 + m18 * l13 * u13 * u13 * k622
-                + m19 * l10 * u10 * u10 * k598 - m20 * l19 * u19 * u19 * k640
-                - m17 * g * k453 + m20 * l3 * u3 * u3 * k507 + m19 * l8 * u8 * u8 * k577
-                + m20 * l9 * u9 * u9 * k588)
-            + (m17 * l12 * u12 * u12 * k615 + m20 * l15 * u15 * u15 * k633
-                + m16 * l10 * u10 * u10 * k598 + m16 * l7 * u7 * u7 * k565
-                + m20 * l12 * u12 * u12 * k615 - m18 * l17 * u17 * u17 * k638
-                + m19 * l9 * u9 * u9 * k588 - m20 * l18 * u18 * u18 * k639
-                + m17 * l6 * u6 * u6 * k552 + m19 * l7 * u7 * u7 * k565
-                + m20 * l5 * u5 * u5 * k538 + m20 * l8 * u8 * u8 * k577
-                + m20 * l1 * u1 * u1 * k472 + m20 * l10 * u10 * u10 * k598
-                + m18 * l1 * u1 * u1 * k472 + m20 * l11 * u11 * u11 * k607)
-            + (m17 * l5 * u5 * u5 * k538 + m18 * l15 * u15 * u15 * k633
-                + m20 * l6 * u6 * u6 * k552 - m20 * l17 * u17 * u17 * k638
-                + m17 * l9 * u9 * u9 * k588 + m19 * l2 * u2 * u2 * k490
-                + m18 * l3 * u3 * u3 * k507 + m17 * l7 * u7 * u7 * k565
-                + m19 * l5 * u5 * u5 * k538 - m19 * g * k453
-                + m16 * l14 * u14 * u14 * k628 + m19 * l13 * u13 * u13 * k622
-                + m17 * l2 * u2 * u2 * k490 + m18 * l9 * u9 * u9 * k588
-                + m16 * l15 * u15 * u15 * k633 - m19 * l18 * u18 * u18 * k639)
-            + (m19 * l3 * u3 * u3 * k507 + m18 * l8 * u8 * u8 * k577
-                + m18 * l7 * u7 * u7 * k565 - m19 * l19 * u19 * u19 * k640
-                + m16 * l5 * u5 * u5 * k538 + m16 * l3 * u3 * u3 * k507
-                + m17 * l11 * u11 * u11 * k607 + m17 * l4 * u4 * u4 * k523
-                + m16 * l12 * u12 * u12 * k615 + m17 * l8 * u8 * u8 * k577
-                + m17 * l10 * u10 * u10 * k598 + m18 * l2 * u2 * u2 * k490
-                + m16 * l13 * u13 * u13 * k622 + m19 * l12 * u12 * u12 * k615
-                + m16 * l2 * u2 * u2 * k490 + m20 * l2 * u2 * u2 * k490)
-            + (m20 * l7 * u7 * u7 * k565 + m19 * l6 * u6 * u6 * k552
-                + m18 * l14 * u14 * u14 * k628 + m16 * l6 * u6 * u6 * k552
-                + m19 * l15 * u15 * u15 * k633 - m20 * g * k453 - m16 * g * k453
-                + m17 * l15 * u15 * u15 * k633 + m17 * l14 * u14 * u14 * k628
-                + m19 * l14 * u14 * u14 * k628));
+        * ((-(m19 * l15 * u15 * u15 * k429) - m16 * l11 * u11 * u11 * k377
+            - m16 * l6 * u6 * u6 * k267 - m17 * l5 * u5 * u5 * k239
+            - m20 * l1 * u1 * u1 * k103 - m18 * l8 * u8 * u8 * k317
+            - m16 * l3 * u3 * u3 * k177 - m18 * l15 * u15 * u15 * k429
+            - m18 * l1 * u1 * u1 * k103 - m17 * l11 * u11 * u11 * k377
+            + m19 * l19 * u19 * u19 * k443 - m16 * l10 * u10 * u10 * k359
+            - m20 * l5 * u5 * u5 * k239 - m17 * l8 * u8 * u8 * k317
+            - m17 * l3 * u3 * u3 * k177 - m16 * l14 * u14 * u14 * k419)
+            + (-(m20 * l2 * u2 * u2 * k143) - m20 * l14 * u14 * u14 * k419
+                - m19 * l12 * u12 * u12 * k393 - m18 * g * k102
+                - m16 * l15 * u15 * u15 * k429 + m20 * l20 * u20 * u20 * k445
+                - m16 * l4 * u4 * u4 * k209 - m17 * l7 * u7 * u7 * k293
+                - m19 * l4 * u4 * u4 * k209 - m19 * l14 * u14 * u14 * k419
+                - m16 * l13 * u13 * u13 * k407 - m16 * l5 * u5 * u5 * k239
+                - m17 * g * k102 - m18 * l3 * u3 * u3 * k177
+                - m20 * l15 * u15 * u15 * k429 - m18 * l2 * u2 * u2 * k143)
+            + (-(m16 * l9 * u9 * u9 * k339) - m20 * l9 * u9 * u9 * k339
+                - m18 * l7 * u7 * u7 * k293 - m19 * l2 * u2 * u2 * k143
+                - m19 * l10 * u10 * u10 * k359 - m17 * l15 * u15 * u15 * k429
+                - m16 * l7 * u7 * u7 * k293 - m19 * l7 * u7 * u7 * k293
+                + m18 * l17 * u17 * u17 * k439 - m20 * l6 * u6 * u6 * k267
+                - m18 * l12 * u12 * u12 * k393 + m20 * l18 * u18 * u18 * k441
+                - m18 * l14 * u14 * u14 * k419 + m17 * l17 * u17 * u17 * k439
+                - m17 * l6 * u6 * u6 * k267 - m19 * l5 * u5 * u5 * k239)
+            + (-(m20 * l8 * u8 * u8 * k317) + m20 * l17 * u17 * u17 * k439
+                - m20 * l4 * u4 * u4 * k209 - m16 * l2 * u2 * u2 * k143
+                - m20 * l13 * u13 * u13 * k407 - m17 * l2 * u2 * u2 * k143
+                - m16 * l1 * u1 * u1 * k103 - m18 * l13 * u13 * u13 * k407
+                - m18 * l5 * u5 * u5 * k239 - m17 * l14 * u14 * u14 * k419
+                - m19 * l6 * u6 * u6 * k267 - m20 * l11 * u11 * u11 * k377
+                - m20 * l3 * u3 * u3 * k177 + m19 * l18 * u18 * u18 * k441
+                - m16 * l8 * u8 * u8 * k317 - m20 * l12 * u12 * u12 * k393)
+            + (-(m17 * l1 * u1 * u1 * k103) - m18 * l9 * u9 * u9 * k339
+                - m19 * l3 * u3 * u3 * k177 - m19 * g * k102
+                + m18 * l18 * u18 * u18 * k441 - m20 * l7 * u7 * u7 * k293
+                - m19 * l13 * u13 * u13 * k407 - m17 * l9 * u9 * u9 * k339
+                - m19 * l1 * u1 * u1 * k103 + m19 * l17 * u17 * u17 * k439
+                - m19 * l11 * u11 * u11 * k377 - m20 * l10 * u10 * u10 * k359
+                - m18 * l11 * u11 * u11 * k377 - m16 * l12 * u12 * u12 * k393
+                - m17 * l10 * u10 * u10 * k359 + m20 * l19 * u19 * u19 * k443)
+            + (-(m18 * l4 * u4 * u4 * k209) - m19 * l9 * u9 * u9 * k339
+                - m19 * l8 * u8 * u8 * k317 - m17 * l4 * u4 * u4 * k209
+                - m17 * l13 * u13 * u13 * k407 - m18 * l6 * u6 * u6 * k267
+                - m20 * g * k102 - m16 * g * k102 - m18 * l10 * u10 * u10 * k359
+                - m17 * l12 * u12 * u12 * k393));
     rhs[17] = l17
-        * ((m18 * l4 * u4 * u4 * k524 - m19 * l19 * u19 * u19 * k643
-            + m19 * l5 * u5 * u5 * k539 + m17 * l12 * u12 * u12 * k616
-            + m17 * l3 * u3 * u3 * k508 + m17 * l6 * u6 * u6 * k553
-            + m20 * l2 * u2 * u2 * k491 + m19 * l9 * u9 * u9 * k589
-            + m20 * l11 * u11 * u11 * k608 + m19 * l6 * u6 * u6 * k553
-            + m19 * l1 * u1 * u1 * k473 + m19 * l11 * u11 * u11 * k608
-            + m20 * l14 * u14 * u14 * k629 + m17 * l14 * u14 * u14 * k629
-            + m18 * l2 * u2 * u2 * k491 + m19 * l12 * u12 * u12 * k616)
-            + (m18 * l3 * u3 * u3 * k508 + m17 * l11 * u11 * u11 * k608
-                + m17 * l5 * u5 * u5 * k539 + m19 * l4 * u4 * u4 * k524
-                + m19 * l14 * u14 * u14 * k629 + m18 * l15 * u15 * u15 * k634
-                - m20 * g * k454 + m20 * l6 * u6 * u6 * k553 + m20 * l5 * u5 * u5 * k539
-                + m20 * l10 * u10 * u10 * k599 + m18 * l7 * u7 * u7 * k566
-                - m20 * l20 * u20 * u20 * k641 + m18 * l8 * u8 * u8 * k578
-                + m20 * l15 * u15 * u15 * k634 + m18 * l16 * u16 * u16 * k638
-                + m20 * l4 * u4 * u4 * k524)
-            + (m17 * l2 * u2 * u2 * k491 + m18 * l14 * u14 * u14 * k629
-                + m20 * l9 * u9 * u9 * k589 + m19 * l2 * u2 * u2 * k491
-                + m17 * l16 * u16 * u16 * k638 + m18 * l12 * u12 * u12 * k616
-                + m19 * l15 * u15 * u15 * k634 - m19 * l18 * u18 * u18 * k642
-                + m17 * l8 * u8 * u8 * k578 + m19 * l7 * u7 * u7 * k566
-                + m17 * l1 * u1 * u1 * k473 + m17 * l4 * u4 * u4 * k524
-                + m20 * l1 * u1 * u1 * k473 - m20 * l19 * u19 * u19 * k643
-                + m20 * l3 * u3 * u3 * k508 + m19 * l16 * u16 * u16 * k638)
-            + (-(m18 * g * k454) + m17 * l15 * u15 * u15 * k634
-                + m20 * l16 * u16 * u16 * k638 + m20 * l7 * u7 * u7 * k566
-                + m18 * l11 * u11 * u11 * k608 + m18 * l1 * u1 * u1 * k473
-                - m19 * g * k454 - m17 * g * k454 - m20 * l18 * u18 * u18 * k642
-                + m17 * l7 * u7 * u7 * k566 + m17 * l13 * u13 * u13 * k623
-                + m18 * l6 * u6 * u6 * k553 + m20 * l12 * u12 * u12 * k616
-                + m18 * l10 * u10 * u10 * k599 + m19 * l13 * u13 * u13 * k623
-                - m18 * l18 * u18 * u18 * k642)
-            + (m20 * l13 * u13 * u13 * k623 + m17 * l9 * u9 * u9 * k589
-                + m18 * l9 * u9 * u9 * k589 + m17 * l10 * u10 * u10 * k599
-                + m19 * l10 * u10 * u10 * k599 + m20 * l8 * u8 * u8 * k578
-                + m18 * l5 * u5 * u5 * k539 + m18 * l13 * u13 * u13 * k623
-                + m19 * l3 * u3 * u3 * k508 + m19 * l8 * u8 * u8 * k578));
+        * ((-(m17 * l7 * u7 * u7 * k295) - m19 * l15 * u15 * u15 * k431
+            - m18 * l12 * u12 * u12 * k395 - m19 * l11 * u11 * u11 * k379
+            - m20 * l8 * u8 * u8 * k319 + m19 * l19 * u19 * u19 * k449
+            + m18 * l18 * u18 * u18 * k447 - m19 * l12 * u12 * u12 * k395
+            - m20 * l16 * u16 * u16 * k439 - m17 * l3 * u3 * u3 * k179
+            - m19 * l1 * u1 * u1 * k106 - m17 * l11 * u11 * u11 * k379
+            - m19 * l5 * u5 * u5 * k241 - m20 * l2 * u2 * u2 * k145
+            + m20 * l20 * u20 * u20 * k451 - m20 * l11 * u11 * u11 * k379)
+            + (-(m20 * l13 * u13 * u13 * k409) - m19 * l7 * u7 * u7 * k295
+                - m20 * g * k105 - m19 * l2 * u2 * u2 * k145 - m18 * l2 * u2 * u2 * k145
+                - m17 * l6 * u6 * u6 * k269 - m18 * l15 * u15 * u15 * k431
+                - m19 * l14 * u14 * u14 * k421 - m20 * l15 * u15 * u15 * k431
+                - m20 * l6 * u6 * u6 * k269 - m18 * l5 * u5 * u5 * k241
+                - m18 * l9 * u9 * u9 * k341 - m18 * l3 * u3 * u3 * k179
+                - m19 * l3 * u3 * u3 * k179 - m20 * l3 * u3 * u3 * k179
+                - m18 * l7 * u7 * u7 * k295)
+            + (-(m18 * l14 * u14 * u14 * k421) - m17 * l4 * u4 * u4 * k211
+                - m18 * l8 * u8 * u8 * k319 + m20 * l19 * u19 * u19 * k449
+                - m20 * l12 * u12 * u12 * k395 - m18 * l11 * u11 * u11 * k379
+                - m17 * l2 * u2 * u2 * k145 - m19 * l8 * u8 * u8 * k319
+                - m18 * l16 * u16 * u16 * k439 - m18 * l13 * u13 * u13 * k409
+                - m17 * l1 * u1 * u1 * k106 - m17 * l5 * u5 * u5 * k241
+                - m18 * l6 * u6 * u6 * k269 - m20 * l5 * u5 * u5 * k241 - m18 * g * k105
+                - m20 * l10 * u10 * u10 * k361)
+            + (-(m19 * l9 * u9 * u9 * k341) - m19 * l6 * u6 * u6 * k269
+                - m18 * l1 * u1 * u1 * k106 - m20 * l7 * u7 * u7 * k295
+                + m20 * l18 * u18 * u18 * k447 - m19 * g * k105
+                - m17 * l13 * u13 * u13 * k409 - m19 * l13 * u13 * u13 * k409
+                - m17 * l9 * u9 * u9 * k341 - m17 * g * k105 - m20 * l4 * u4 * u4 * k211
+                - m19 * l10 * u10 * u10 * k361 - m17 * l8 * u8 * u8 * k319
+                - m19 * l16 * u16 * u16 * k439 - m19 * l4 * u4 * u4 * k211
+                - m18 * l10 * u10 * u10 * k361)
+            + (-(m20 * l1 * u1 * u1 * k106) + m19 * l18 * u18 * u18 * k447
+                - m20 * l14 * u14 * u14 * k421 - m20 * l9 * u9 * u9 * k341
+                - m17 * l16 * u16 * u16 * k439 - m17 * l14 * u14 * u14 * k421
+                - m17 * l15 * u15 * u15 * k431 - m17 * l12 * u12 * u12 * k395
+                - m17 * l10 * u10 * u10 * k361 - m18 * l4 * u4 * u4 * k211));
     rhs[18] = l18
-        * ((m20 * l8 * u8 * u8 * k579 + m18 * l13 * u13 * u13 * k624
-            + m18 * l2 * u2 * u2 * k492 + m19 * l9 * u9 * u9 * k590
-            + m20 * l11 * u11 * u11 * k609 + m18 * l7 * u7 * u7 * k567
-            + m18 * l15 * u15 * u15 * k635 + m20 * l15 * u15 * u15 * k635
-            + m20 * l10 * u10 * u10 * k600 + m19 * l10 * u10 * u10 * k600
-            + m19 * l3 * u3 * u3 * k509 - m19 * l19 * u19 * u19 * k645
-            + m20 * l12 * u12 * u12 * k617 + m20 * l17 * u17 * u17 * k642
-            + m19 * l14 * u14 * u14 * k630 + m20 * l9 * u9 * u9 * k590)
-            + (m20 * l3 * u3 * u3 * k509 + m18 * l16 * u16 * u16 * k639
-                + m19 * l16 * u16 * u16 * k639 + m18 * l9 * u9 * u9 * k590
-                + m18 * l10 * u10 * u10 * k600 + m18 * l5 * u5 * u5 * k540
-                + m19 * l6 * u6 * u6 * k554 - m20 * l20 * u20 * u20 * k644
-                + m19 * l1 * u1 * u1 * k474 + m20 * l7 * u7 * u7 * k567
-                + m19 * l4 * u4 * u4 * k525 + m20 * l2 * u2 * u2 * k492
-                + m18 * l17 * u17 * u17 * k642 + m20 * l4 * u4 * u4 * k525
-                + m19 * l2 * u2 * u2 * k492 + m18 * l6 * u6 * u6 * k554)
-            + (m18 * l11 * u11 * u11 * k609 + m18 * l3 * u3 * u3 * k509
-                + m19 * l15 * u15 * u15 * k635 + m20 * l16 * u16 * u16 * k639
-                + m18 * l12 * u12 * u12 * k617 - m18 * g * k455
-                + m19 * l12 * u12 * u12 * k617 + m20 * l14 * u14 * u14 * k630
-                + m19 * l11 * u11 * u11 * k609 + m20 * l1 * u1 * u1 * k474
-                + m20 * l5 * u5 * u5 * k540 + m18 * l4 * u4 * u4 * k525
-                + m19 * l13 * u13 * u13 * k624 - m19 * g * k455
-                + m18 * l1 * u1 * u1 * k474 + m19 * l7 * u7 * u7 * k567)
-            + (m19 * l5 * u5 * u5 * k540 + m19 * l17 * u17 * u17 * k642
-                + m20 * l6 * u6 * u6 * k554 + m20 * l13 * u13 * u13 * k624
-                - m20 * g * k455 + m19 * l8 * u8 * u8 * k579 + m18 * l8 * u8 * u8 * k579
-                + m18 * l14 * u14 * u14 * k630 - m20 * l19 * u19 * u19 * k645));
+        * ((-(m20 * l8 * u8 * u8 * k321) - m18 * l10 * u10 * u10 * k363
+            - m19 * l3 * u3 * u3 * k181 - m20 * l9 * u9 * u9 * k343
+            - m18 * l12 * u12 * u12 * k397 - m20 * l6 * u6 * u6 * k271
+            - m20 * l2 * u2 * u2 * k147 - m19 * l6 * u6 * u6 * k271
+            - m19 * l16 * u16 * u16 * k441 - m18 * l4 * u4 * u4 * k213
+            - m20 * l7 * u7 * u7 * k297 - m18 * l14 * u14 * u14 * k423
+            - m19 * l14 * u14 * u14 * k423 - m19 * l8 * u8 * u8 * k321
+            - m18 * l3 * u3 * u3 * k181 + m20 * l20 * u20 * u20 * k455)
+            + (-(m19 * l5 * u5 * u5 * k243) - m18 * l8 * u8 * u8 * k321
+                - m18 * l1 * u1 * u1 * k109 - m18 * l11 * u11 * u11 * k381
+                + m20 * l19 * u19 * u19 * k453 - m19 * l9 * u9 * u9 * k343
+                - m19 * l15 * u15 * u15 * k433 - m20 * l10 * u10 * u10 * k363
+                - m20 * l4 * u4 * u4 * k213 - m18 * l2 * u2 * u2 * k147
+                + m19 * l19 * u19 * u19 * k453 - m19 * l10 * u10 * u10 * k363
+                - m20 * l12 * u12 * u12 * k397 - m18 * g * k108
+                - m20 * l3 * u3 * u3 * k181 - m19 * l7 * u7 * u7 * k297)
+            + (-(m18 * l6 * u6 * u6 * k271) - m18 * l15 * u15 * u15 * k433
+                - m18 * l7 * u7 * u7 * k297 - m20 * l14 * u14 * u14 * k423
+                - m18 * l17 * u17 * u17 * k447 - m19 * l17 * u17 * u17 * k447
+                - m19 * g * k108 - m18 * l9 * u9 * u9 * k343 - m20 * l5 * u5 * u5 * k243
+                - m20 * l15 * u15 * u15 * k433 - m20 * l13 * u13 * u13 * k411
+                - m20 * l17 * u17 * u17 * k447 - m18 * l13 * u13 * u13 * k411
+                - m18 * l16 * u16 * u16 * k441 - m19 * l2 * u2 * u2 * k147
+                - m19 * l13 * u13 * u13 * k411)
+            + (-(m18 * l5 * u5 * u5 * k243) - m20 * l1 * u1 * u1 * k109
+                - m20 * l16 * u16 * u16 * k441 - m19 * l12 * u12 * u12 * k397
+                - m20 * l11 * u11 * u11 * k381 - m20 * g * k108
+                - m19 * l11 * u11 * u11 * k381 - m19 * l4 * u4 * u4 * k213
+                - m19 * l1 * u1 * u1 * k109));
     rhs[19] = l19
-        * ((m19 * l17 * u17 * u17 * k643 - m20 * g * k456 + m20 * l3 * u3 * u3 * k510
-            + m20 * l2 * u2 * u2 * k493 + m20 * l9 * u9 * u9 * k591
-            + m20 * l15 * u15 * u15 * k636 + m20 * l12 * u12 * u12 * k618
-            + m20 * l18 * u18 * u18 * k645 + m20 * l8 * u8 * u8 * k580
-            + m20 * l11 * u11 * u11 * k610 + m20 * l16 * u16 * u16 * k640
-            + m20 * l6 * u6 * u6 * k555 + m20 * l14 * u14 * u14 * k631
-            + m19 * l9 * u9 * u9 * k591 - m20 * l20 * u20 * u20 * k646
-            + m19 * l12 * u12 * u12 * k618)
-            + (-(m19 * g * k456) + m19 * l5 * u5 * u5 * k541
-                + m19 * l16 * u16 * u16 * k640 + m19 * l10 * u10 * u10 * k601
-                + m19 * l1 * u1 * u1 * k475 + m19 * l4 * u4 * u4 * k526
-                + m19 * l7 * u7 * u7 * k568 + m19 * l2 * u2 * u2 * k493
-                + m19 * l14 * u14 * u14 * k631 + m19 * l3 * u3 * u3 * k510
-                + m19 * l8 * u8 * u8 * k580 + m20 * l5 * u5 * u5 * k541
-                + m19 * l18 * u18 * u18 * k645 + m20 * l10 * u10 * u10 * k601
-                + m20 * l17 * u17 * u17 * k643 + m19 * l15 * u15 * u15 * k636)
-            + (m19 * l6 * u6 * u6 * k555 + m20 * l4 * u4 * u4 * k526
-                + m19 * l11 * u11 * u11 * k610 + m20 * l1 * u1 * u1 * k475
-                + m19 * l13 * u13 * u13 * k625 + m20 * l7 * u7 * u7 * k568
-                + m20 * l13 * u13 * u13 * k625));
-    rhs[20] = k647;
+        * ((-(m19 * l11 * u11 * u11 * k383) - m19 * l16 * u16 * u16 * k443
+            - m19 * l6 * u6 * u6 * k273 - m20 * g * k111 - m20 * l17 * u17 * u17 * k449
+            - m20 * l12 * u12 * u12 * k399 - m20 * l4 * u4 * u4 * k215
+            - m19 * l13 * u13 * u13 * k413 - m19 * l4 * u4 * u4 * k215
+            - m19 * l8 * u8 * u8 * k323 - m20 * l5 * u5 * u5 * k245
+            - m20 * l10 * u10 * u10 * k365 - m19 * g * k111
+            - m20 * l18 * u18 * u18 * k453 - m19 * l1 * u1 * u1 * k112
+            - m20 * l6 * u6 * u6 * k273)
+            + (-(m20 * l16 * u16 * u16 * k443) - m19 * l12 * u12 * u12 * k399
+                - m19 * l7 * u7 * u7 * k299 - m19 * l2 * u2 * u2 * k149
+                - m20 * l15 * u15 * u15 * k435 - m19 * l10 * u10 * u10 * k365
+                - m20 * l1 * u1 * u1 * k112 + m20 * l20 * u20 * u20 * k457
+                - m20 * l9 * u9 * u9 * k345 - m20 * l7 * u7 * u7 * k299
+                - m20 * l13 * u13 * u13 * k413 - m20 * l11 * u11 * u11 * k383
+                - m20 * l8 * u8 * u8 * k323 - m19 * l3 * u3 * u3 * k183
+                - m19 * l17 * u17 * u17 * k449 - m20 * l2 * u2 * u2 * k149)
+            + (-(m19 * l5 * u5 * u5 * k245) - m20 * l14 * u14 * u14 * k425
+                - m19 * l9 * u9 * u9 * k345 - m20 * l3 * u3 * u3 * k183
+                - m19 * l15 * u15 * u15 * k435 - m19 * l14 * u14 * u14 * k425
+                - m19 * l18 * u18 * u18 * k453));
+    rhs[20] = -(m20 * l20
+        * ((l8 * u8 * u8 * k325 + l2 * u2 * u2 * k151 + l17 * u17 * u17 * k451
+            + l11 * u11 * u11 * k385 + l19 * u19 * u19 * k457 + l10 * u10 * u10 * k367
+            + l13 * u13 * u13 * k415 + l9 * u9 * u9 * k347 + l5 * u5 * u5 * k247
+            + g * k114 + l4 * u4 * u4 * k217 + l3 * u3 * u3 * k185 + l1 * u1 * u1 * k115
+            + l15 * u15 * u15 * k437 + l6 * u6 * u6 * k275 + l18 * u18 * u18 * k455)
+            + (l12 * u12 * u12 * k401 + l16 * u16 * u16 * k445 + l7 * u7 * u7 * k301
+                + l14 * u14 * u14 * k427)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -3339,1829 +3141,1829 @@ pub fn energy(
     let k17 = ::libm::sin(q18);
     let k18 = ::libm::sin(q19);
     let k19 = ::libm::sin(q20);
-    let k20 = ::libm::cos(q20);
-    let k21 = ::libm::cos(q1);
-    let k22 = ::libm::cos(q2);
-    let k23 = ::libm::cos(q3);
-    let k24 = ::libm::cos(q4);
-    let k25 = ::libm::cos(q5);
-    let k26 = ::libm::cos(q6);
-    let k27 = ::libm::cos(q7);
-    let k28 = ::libm::cos(q8);
-    let k29 = ::libm::cos(q9);
-    let k30 = ::libm::cos(q10);
-    let k31 = ::libm::cos(q11);
-    let k32 = ::libm::cos(q12);
-    let k33 = ::libm::cos(q13);
-    let k34 = ::libm::cos(q14);
-    let k35 = ::libm::cos(q15);
-    let k36 = ::libm::cos(q16);
-    let k37 = ::libm::cos(q17);
-    let k38 = ::libm::cos(q18);
-    let k39 = ::libm::cos(q19);
-    out[0] = (m18 * l2 * l5 * u2 * u5 * k22 * k25
-        + m18 * l11 * l13 * u11 * u13 * k33 * k31 + m19 * l4 * l14 * u4 * u14 * k24 * k34
+    let k20 = ::libm::cos(q1);
+    let k21 = ::libm::cos(q2);
+    let k22 = ::libm::cos(q3);
+    let k23 = ::libm::cos(q4);
+    let k24 = ::libm::cos(q5);
+    let k25 = ::libm::cos(q6);
+    let k26 = ::libm::cos(q7);
+    let k27 = ::libm::cos(q8);
+    let k28 = ::libm::cos(q9);
+    let k29 = ::libm::cos(q10);
+    let k30 = ::libm::cos(q11);
+    let k31 = ::libm::cos(q12);
+    let k32 = ::libm::cos(q13);
+    let k33 = ::libm::cos(q14);
+    let k34 = ::libm::cos(q15);
+    let k35 = ::libm::cos(q16);
+    let k36 = ::libm::cos(q17);
+    let k37 = ::libm::cos(q18);
+    let k38 = ::libm::cos(q19);
+    let k39 = ::libm::cos(q20);
+    out[0] = (m18 * l2 * l5 * u2 * u5 * k21 * k24
+        + m18 * l11 * l13 * u11 * u13 * k32 * k30 + m19 * l4 * l14 * u4 * u14 * k23 * k33
         - m17 * l2 * u0 * u2 * k1 + 0.5 * m12 * l4 * l4 * u4 * u4
         - m16 * l16 * u0 * u16 * k15 - m11 * l1 * u0 * u1 * k0
         + m18 * l1 * l16 * u1 * u16 * k15 * k0 + m10 * l2 * l6 * u2 * u6 * k5 * k1
-        + m19 * l4 * l8 * u4 * u8 * k28 * k24 + m13 * l1 * l3 * u1 * u3 * k23 * k21
+        + m19 * l4 * l8 * u4 * u8 * k27 * k23 + m13 * l1 * l3 * u1 * u3 * k22 * k20
         + m15 * l9 * l11 * u9 * u11 * k10 * k8 + m20 * l2 * l14 * u2 * u14 * k1 * k13
         + m20 * l14 * l18 * u14 * u18 * k17 * k13 + m20 * l3 * l17 * u3 * u17 * k2 * k16
         - m12 * l10 * u0 * u10 * k9)
-        + (m7 * l3 * l4 * u3 * u4 * k23 * k24 + m20 * l7 * l15 * u7 * u15 * k6 * k14
+        + (m7 * l3 * l4 * u3 * u4 * k22 * k23 + m20 * l7 * l15 * u7 * u15 * k6 * k14
             + m8 * l1 * l3 * u1 * u3 * k2 * k0 + m9 * l2 * l7 * u2 * u7 * k6 * k1
-            + m7 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l14 * l17 * u14 * u17 * k37 * k34
-            + m9 * l6 * l9 * u6 * u9 * k29 * k26 + m8 * l4 * l5 * u4 * u5 * k25 * k24
-            + m12 * l1 * l4 * u1 * u4 * k0 * k3 + m20 * l6 * l10 * u6 * u10 * k26 * k30
+            + m7 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l14 * l17 * u14 * u17 * k36 * k33
+            + m9 * l6 * l9 * u6 * u9 * k28 * k25 + m8 * l4 * l5 * u4 * u5 * k24 * k23
+            + m12 * l1 * l4 * u1 * u4 * k0 * k3 + m20 * l6 * l10 * u6 * u10 * k25 * k29
             - m14 * l14 * u0 * u14 * k13 + m16 * l10 * l16 * u10 * u16 * k15 * k9
-            + m19 * l3 * l18 * u3 * u18 * k23 * k38 + m7 * l1 * l7 * u1 * u7 * k27 * k21
+            + m19 * l3 * l18 * u3 * u18 * k22 * k37 + m7 * l1 * l7 * u1 * u7 * k26 * k20
             + m19 * l2 * l18 * u2 * u18 * k1 * k17 + m18 * l5 * l7 * u5 * u7 * k6 * k4)
-        + (m19 * l2 * l8 * u2 * u8 * k22 * k28 + m16 * l2 * l12 * u2 * u12 * k1 * k11
-            + m20 * l4 * l14 * u4 * u14 * k24 * k34
+        + (m19 * l2 * l8 * u2 * u8 * k21 * k27 + m16 * l2 * l12 * u2 * u12 * k1 * k11
+            + m20 * l4 * l14 * u4 * u14 * k23 * k33
             + m18 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l3 * l10 * u3 * u10 * k23 * k30
-            + m19 * l10 * l18 * u10 * u18 * k38 * k30
-            + m16 * l9 * l14 * u9 * u14 * k29 * k34 + m10 * l1 * l10 * u1 * u10 * k9 * k0
-            + m9 * l7 * l9 * u7 * u9 * k6 * k8 + m20 * l1 * l13 * u1 * u13 * k33 * k21
-            + m15 * l12 * l13 * u12 * u13 * k33 * k32
+            + m17 * l3 * l10 * u3 * u10 * k22 * k29
+            + m19 * l10 * l18 * u10 * u18 * k37 * k29
+            + m16 * l9 * l14 * u9 * u14 * k28 * k33 + m10 * l1 * l10 * u1 * u10 * k9 * k0
+            + m9 * l7 * l9 * u7 * u9 * k6 * k8 + m20 * l1 * l13 * u1 * u13 * k32 * k20
+            + m15 * l12 * l13 * u12 * u13 * k32 * k31
             + m17 * l1 * l10 * u1 * u10 * k9 * k0 + m13 * l1 * l10 * u1 * u10 * k9 * k0
-            + m20 * l2 * l7 * u2 * u7 * k22 * k27 + m13 * l6 * l13 * u6 * u13 * k33 * k26
-            + m20 * l10 * l15 * u10 * u15 * k35 * k30)
-        + (m11 * l1 * l3 * u1 * u3 * k23 * k21 + m6 * l3 * l6 * u3 * u6 * k23 * k26
+            + m20 * l2 * l7 * u2 * u7 * k21 * k26 + m13 * l6 * l13 * u6 * u13 * k32 * k25
+            + m20 * l10 * l15 * u10 * u15 * k34 * k29)
+        + (m11 * l1 * l3 * u1 * u3 * k22 * k20 + m6 * l3 * l6 * u3 * u6 * k22 * k25
             + m18 * l7 * l13 * u7 * u13 * k6 * k12
-            + m17 * l6 * l15 * u6 * u15 * k26 * k35 + m17 * l1 * l5 * u1 * u5 * k25 * k21
+            + m17 * l6 * l15 * u6 * u15 * k25 * k34 + m17 * l1 * l5 * u1 * u5 * k24 * k20
             + m15 * l4 * l13 * u4 * u13 * k12 * k3
-            + m20 * l1 * l14 * u1 * u14 * k34 * k21
-            + m18 * l1 * l10 * u1 * u10 * k21 * k30
-            + m20 * l10 * l18 * u10 * u18 * k38 * k30
-            + m19 * l3 * l8 * u3 * u8 * k23 * k28 + m20 * l5 * l11 * u5 * u11 * k25 * k31
-            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k37 * k30
+            + m20 * l1 * l14 * u1 * u14 * k33 * k20
+            + m18 * l1 * l10 * u1 * u10 * k20 * k29
+            + m20 * l10 * l18 * u10 * u18 * k37 * k29
+            + m19 * l3 * l8 * u3 * u8 * k22 * k27 + m20 * l5 * l11 * u5 * u11 * k24 * k30
+            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k36 * k29
             + m15 * l14 * l15 * u14 * u15 * k14 * k13 + m11 * l2 * l5 * u2 * u5 * k1 * k4
             + 0.5 * m20 * u0 * u0)
-        + (m10 * l4 * l7 * u4 * u7 * k27 * k24 + m20 * l13 * l19 * u13 * u19 * k33 * k39
+        + (m10 * l4 * l7 * u4 * u7 * k26 * k23 + m20 * l13 * l19 * u13 * u19 * k32 * k38
             + m20 * l11 * l20 * u11 * u20 * k10 * k19
             + m20 * l12 * l15 * u12 * u15 * k11 * k14 + m15 * l5 * l8 * u5 * u8 * k4 * k7
-            + m12 * l2 * l9 * u2 * u9 * k29 * k22 + m12 * l3 * l11 * u3 * u11 * k10 * k2
+            + m12 * l2 * l9 * u2 * u9 * k28 * k21 + m12 * l3 * l11 * u3 * u11 * k10 * k2
             + m18 * l13 * l14 * u13 * u14 * k12 * k13
-            + m8 * l1 * l8 * u1 * u8 * k28 * k21 + m18 * l4 * l18 * u4 * u18 * k24 * k38
-            + m18 * l12 * l13 * u12 * u13 * k33 * k32
-            + m4 * l1 * l2 * u1 * u2 * k22 * k21
+            + m8 * l1 * l8 * u1 * u8 * k27 * k20 + m18 * l4 * l18 * u4 * u18 * k23 * k37
+            + m18 * l12 * l13 * u12 * u13 * k32 * k31
+            + m4 * l1 * l2 * u1 * u2 * k21 * k20
             + m13 * l11 * l13 * u11 * u13 * k10 * k12
             + m15 * l1 * l13 * u1 * u13 * k12 * k0 - m9 * l2 * u0 * u2 * k1
-            + m15 * l12 * l15 * u12 * u15 * k32 * k35)
+            + m15 * l12 * l15 * u12 * u15 * k31 * k34)
         + (m18 * l14 * l15 * u14 * u15 * k14 * k13 + m20 * l5 * l10 * u5 * u10 * k9 * k4
             - m18 * l4 * u0 * u4 * k3 + m20 * l9 * l17 * u9 * u17 * k16 * k8
-            + m16 * l1 * l8 * u1 * u8 * k28 * k21 + m16 * l2 * l9 * u2 * u9 * k29 * k22
+            + m16 * l1 * l8 * u1 * u8 * k27 * k20 + m16 * l2 * l9 * u2 * u9 * k28 * k21
             + m18 * l4 * l13 * u4 * u13 * k12 * k3 - m17 * l14 * u0 * u14 * k13
             + m15 * l5 * l10 * u5 * u10 * k9 * k4 - m6 * l2 * u0 * u2 * k1
-            + m15 * l4 * l9 * u4 * u9 * k29 * k24 + m18 * l7 * l17 * u7 * u17 * k6 * k16
+            + m15 * l4 * l9 * u4 * u9 * k28 * k23 + m18 * l7 * l17 * u7 * u17 * k6 * k16
             + m10 * l8 * l10 * u8 * u10 * k9 * k7 + m15 * l8 * l10 * u8 * u10 * k9 * k7
-            + m13 * l5 * l8 * u5 * u8 * k28 * k25 + 0.5 * m10 * u0 * u0)
-        + (-(m2 * l1 * u0 * u1 * k0) + m7 * l2 * l5 * u2 * u5 * k22 * k25
+            + m13 * l5 * l8 * u5 * u8 * k27 * k24 + 0.5 * m10 * u0 * u0)
+        + (-(m2 * l1 * u0 * u1 * k0) + m7 * l2 * l5 * u2 * u5 * k21 * k24
             - m8 * l7 * u0 * u7 * k6 + m19 * l11 * l13 * u11 * u13 * k10 * k12
-            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k25 * k31
-            + m14 * l2 * l13 * u2 * u13 * k12 * k1 + m10 * l1 * l7 * u1 * u7 * k27 * k21
+            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k24 * k30
+            + m14 * l2 * l13 * u2 * u13 * k12 * k1 + m10 * l1 * l7 * u1 * u7 * k26 * k20
             + m18 * l5 * l17 * u5 * u17 * k16 * k4 + m17 * l9 * l11 * u9 * u11 * k10 * k8
-            + m7 * l2 * l7 * u2 * u7 * k22 * k27 + m9 * l1 * l8 * u1 * u8 * k0 * k7
-            + m17 * l3 * l17 * u3 * u17 * k23 * k37
-            + m13 * l2 * l10 * u2 * u10 * k22 * k30 - m10 * l10 * u0 * u10 * k9
+            + m7 * l2 * l7 * u2 * u7 * k21 * k26 + m9 * l1 * l8 * u1 * u8 * k0 * k7
+            + m17 * l3 * l17 * u3 * u17 * k22 * k36
+            + m13 * l2 * l10 * u2 * u10 * k21 * k29 - m10 * l10 * u0 * u10 * k9
             + m16 * l4 * l14 * u4 * u14 * k3 * k13)
         + (m18 * l6 * l16 * u6 * u16 * k5 * k15 + m20 * l13 * l17 * u13 * u17 * k12 * k16
             + m9 * l1 * l5 * u1 * u5 * k0 * k4 - m9 * l1 * u0 * u1 * k0
-            + m19 * l8 * l10 * u8 * u10 * k28 * k30
+            + m19 * l8 * l10 * u8 * u10 * k27 * k29
             + m17 * l6 * l12 * u6 * u12 * k5 * k11 + m4 * l1 * l3 * u1 * u3 * k2 * k0
-            + m15 * l3 * l7 * u3 * u7 * k23 * k27 + m15 * l6 * l14 * u6 * u14 * k5 * k13
-            + m17 * l2 * l16 * u2 * u16 * k22 * k36 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m19 * l13 * l19 * u13 * u19 * k33 * k39
+            + m15 * l3 * l7 * u3 * u7 * k22 * k26 + m15 * l6 * l14 * u6 * u14 * k5 * k13
+            + m17 * l2 * l16 * u2 * u16 * k21 * k35 + 0.5 * m5 * l4 * l4 * u4 * u4
+            + m19 * l13 * l19 * u13 * u19 * k32 * k38
             + m18 * l10 * l11 * u10 * u11 * k10 * k9
-            + m13 * l5 * l13 * u5 * u13 * k25 * k33 - m16 * l13 * u0 * u13 * k12
-            + m4 * l3 * l4 * u3 * u4 * k23 * k24)
-        + (m18 * l4 * l11 * u4 * u11 * k24 * k31 + m14 * l1 * l4 * u1 * u4 * k0 * k3
-            + m12 * l1 * l9 * u1 * u9 * k29 * k21 + m7 * l5 * l6 * u5 * u6 * k5 * k4
-            + m11 * l4 * l6 * u4 * u6 * k5 * k3 + m13 * l7 * l13 * u7 * u13 * k27 * k33
-            + m16 * l2 * l16 * u2 * u16 * k22 * k36
-            + m15 * l4 * l10 * u4 * u10 * k24 * k30 + m9 * l3 * l4 * u3 * u4 * k2 * k3
+            + m13 * l5 * l13 * u5 * u13 * k24 * k32 - m16 * l13 * u0 * u13 * k12
+            + m4 * l3 * l4 * u3 * u4 * k22 * k23)
+        + (m18 * l4 * l11 * u4 * u11 * k23 * k30 + m14 * l1 * l4 * u1 * u4 * k0 * k3
+            + m12 * l1 * l9 * u1 * u9 * k28 * k20 + m7 * l5 * l6 * u5 * u6 * k5 * k4
+            + m11 * l4 * l6 * u4 * u6 * k5 * k3 + m13 * l7 * l13 * u7 * u13 * k26 * k32
+            + m16 * l2 * l16 * u2 * u16 * k21 * k35
+            + m15 * l4 * l10 * u4 * u10 * k23 * k29 + m9 * l3 * l4 * u3 * u4 * k2 * k3
             + m16 * l6 * l12 * u6 * u12 * k5 * k11 - m16 * l11 * u0 * u11 * k10
-            + m20 * l1 * l20 * u1 * u20 * k20 * k21 - m17 * l4 * u0 * u4 * k3
-            + m14 * l2 * l12 * u2 * u12 * k1 * k11 + m5 * l2 * l5 * u2 * u5 * k22 * k25
+            + m20 * l1 * l20 * u1 * u20 * k39 * k20 - m17 * l4 * u0 * u4 * k3
+            + m14 * l2 * l12 * u2 * u12 * k1 * k11 + m5 * l2 * l5 * u2 * u5 * k21 * k24
             + m7 * l4 * l7 * u4 * u7 * k6 * k3)
-        + (m16 * l13 * l15 * u13 * u15 * k12 * k14 + m12 * l2 * l7 * u2 * u7 * k22 * k27
-            + m20 * l3 * l14 * u3 * u14 * k23 * k34 + m15 * l6 * l8 * u6 * u8 * k28 * k26
-            + m18 * l1 * l2 * u1 * u2 * k22 * k21 + m19 * l9 * l11 * u9 * u11 * k29 * k31
+        + (m16 * l13 * l15 * u13 * u15 * k12 * k14 + m12 * l2 * l7 * u2 * u7 * k21 * k26
+            + m20 * l3 * l14 * u3 * u14 * k22 * k33 + m15 * l6 * l8 * u6 * u8 * k27 * k25
+            + m18 * l1 * l2 * u1 * u2 * k21 * k20 + m19 * l9 * l11 * u9 * u11 * k28 * k30
             - m18 * l10 * u0 * u10 * k9 + m20 * l8 * l14 * u8 * u14 * k7 * k13
             + m20 * l7 * l10 * u7 * u10 * k6 * k9 + m18 * l4 * l17 * u4 * u17 * k16 * k3
-            + m15 * l5 * l10 * u5 * u10 * k25 * k30 + m9 * l1 * l2 * u1 * u2 * k22 * k21
-            + m19 * l4 * l10 * u4 * u10 * k24 * k30
+            + m15 * l5 * l10 * u5 * u10 * k24 * k29 + m9 * l1 * l2 * u1 * u2 * k21 * k20
+            + m19 * l4 * l10 * u4 * u10 * k23 * k29
             + m15 * l11 * l15 * u11 * u15 * k10 * k14
             + m14 * l5 * l11 * u5 * u11 * k10 * k4 - m20 * l1 * u0 * u1 * k0)
-        + (m20 * l3 * l10 * u3 * u10 * k2 * k9 + m20 * l1 * l16 * u1 * u16 * k36 * k21
-            + m12 * l1 * l11 * u1 * u11 * k10 * k0 + m17 * l1 * l8 * u1 * u8 * k28 * k21
-            + m15 * l4 * l5 * u4 * u5 * k3 * k4 + m18 * l2 * l14 * u2 * u14 * k22 * k34
-            - m1 * l1 * u0 * u1 * k0 + m19 * l6 * l17 * u6 * u17 * k37 * k26
-            + m19 * l8 * l15 * u8 * u15 * k28 * k35
+        + (m20 * l3 * l10 * u3 * u10 * k2 * k9 + m20 * l1 * l16 * u1 * u16 * k35 * k20
+            + m12 * l1 * l11 * u1 * u11 * k10 * k0 + m17 * l1 * l8 * u1 * u8 * k27 * k20
+            + m15 * l4 * l5 * u4 * u5 * k3 * k4 + m18 * l2 * l14 * u2 * u14 * k21 * k33
+            - m1 * l1 * u0 * u1 * k0 + m19 * l6 * l17 * u6 * u17 * k36 * k25
+            + m19 * l8 * l15 * u8 * u15 * k27 * k34
             + m15 * l13 * l14 * u13 * u14 * k12 * k13
-            + m13 * l4 * l6 * u4 * u6 * k26 * k24 + m20 * l2 * l13 * u2 * u13 * k22 * k33
+            + m13 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l2 * l13 * u2 * u13 * k21 * k32
             + m20 * l2 * l18 * u2 * u18 * k1 * k17 + m17 * l4 * l10 * u4 * u10 * k9 * k3
-            + m20 * l19 * l20 * u19 * u20 * k39 * k20
+            + m20 * l19 * l20 * u19 * u20 * k38 * k39
             + m19 * l8 * l10 * u8 * u10 * k9 * k7)
-        + (m12 * l6 * l11 * u6 * u11 * k26 * k31
-            + m17 * l11 * l16 * u11 * u16 * k36 * k31
-            + m16 * l10 * l15 * u10 * u15 * k35 * k30
-            + m17 * l15 * l17 * u15 * u17 * k37 * k35
-            + m14 * l2 * l11 * u2 * u11 * k22 * k31 + m11 * l3 * l4 * u3 * u4 * k2 * k3
+        + (m12 * l6 * l11 * u6 * u11 * k25 * k30
+            + m17 * l11 * l16 * u11 * u16 * k35 * k30
+            + m16 * l10 * l15 * u10 * u15 * k34 * k29
+            + m17 * l15 * l17 * u15 * u17 * k36 * k34
+            + m14 * l2 * l11 * u2 * u11 * k21 * k30 + m11 * l3 * l4 * u3 * u4 * k2 * k3
             + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k11 * k0
             + m19 * l10 * l12 * u10 * u12 * k11 * k9
             + m19 * l16 * l17 * u16 * u17 * k15 * k16
-            + m14 * l1 * l8 * u1 * u8 * k28 * k21
+            + m14 * l1 * l8 * u1 * u8 * k27 * k20
             + m16 * l14 * l16 * u14 * u16 * k15 * k13
-            + m19 * l2 * l16 * u2 * u16 * k22 * k36 + m12 * l2 * l9 * u2 * u9 * k1 * k8
+            + m19 * l2 * l16 * u2 * u16 * k21 * k35 + m12 * l2 * l9 * u2 * u9 * k1 * k8
             - m10 * l7 * u0 * u7 * k6 + m15 * l5 * l7 * u5 * u7 * k6 * k4)
         + (m2 * l1 * l2 * u1 * u2 * k1 * k0 + 0.5 * m17 * l8 * l8 * u8 * u8
             + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k17
-            + m20 * l1 * l7 * u1 * u7 * k27 * k21 + m19 * l3 * l16 * u3 * u16 * k2 * k15
-            + m8 * l7 * l8 * u7 * u8 * k28 * k27 + m15 * l2 * l14 * u2 * u14 * k1 * k13
-            + m18 * l5 * l18 * u5 * u18 * k25 * k38 + m7 * l1 * l5 * u1 * u5 * k0 * k4
+            + m20 * l1 * l7 * u1 * u7 * k26 * k20 + m19 * l3 * l16 * u3 * u16 * k2 * k15
+            + m8 * l7 * l8 * u7 * u8 * k27 * k26 + m15 * l2 * l14 * u2 * u14 * k1 * k13
+            + m18 * l5 * l18 * u5 * u18 * k24 * k37 + m7 * l1 * l5 * u1 * u5 * k0 * k4
             + m18 * l12 * l16 * u12 * u16 * k11 * k15
-            + m20 * l17 * l19 * u17 * u19 * k37 * k39 + m20 * l1 * l2 * u1 * u2 * k1 * k0
-            + 0.5 * m15 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k22 * k26
+            + m20 * l17 * l19 * u17 * u19 * k36 * k38 + m20 * l1 * l2 * u1 * u2 * k1 * k0
+            + 0.5 * m15 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k21 * k25
             + m14 * l10 * l12 * u10 * u12 * k11 * k9)
-        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k22 * k37
-            + m14 * l7 * l12 * u7 * u12 * k27 * k32 + 0.5 * m11 * l4 * l4 * u4 * u4
-            + m20 * l9 * l18 * u9 * u18 * k29 * k38 + m15 * l2 * l8 * u2 * u8 * k1 * k7
+        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k21 * k36
+            + m14 * l7 * l12 * u7 * u12 * k26 * k31 + 0.5 * m11 * l4 * l4 * u4 * u4
+            + m20 * l9 * l18 * u9 * u18 * k28 * k37 + m15 * l2 * l8 * u2 * u8 * k1 * k7
             - m5 * l5 * u0 * u5 * k4 + m14 * l3 * l6 * u3 * u6 * k5 * k2
             + m17 * l4 * l16 * u4 * u16 * k15 * k3 + m16 * l8 * l13 * u8 * u13 * k12 * k7
-            + m12 * l2 * l6 * u2 * u6 * k5 * k1 + m20 * l5 * l6 * u5 * u6 * k25 * k26
-            + m13 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l4 * l8 * u4 * u8 * k28 * k24
-            - m12 * l4 * u0 * u4 * k3 + m20 * l11 * l19 * u11 * u19 * k39 * k31)
-        + (m19 * l6 * l10 * u6 * u10 * k5 * k9 + m6 * l4 * l6 * u4 * u6 * k26 * k24
-            + m16 * l3 * l4 * u3 * u4 * k23 * k24 + m13 * l5 * l13 * u5 * u13 * k12 * k4
+            + m12 * l2 * l6 * u2 * u6 * k5 * k1 + m20 * l5 * l6 * u5 * u6 * k24 * k25
+            + m13 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l4 * l8 * u4 * u8 * k27 * k23
+            - m12 * l4 * u0 * u4 * k3 + m20 * l11 * l19 * u11 * u19 * k38 * k30)
+        + (m19 * l6 * l10 * u6 * u10 * k5 * k9 + m6 * l4 * l6 * u4 * u6 * k25 * k23
+            + m16 * l3 * l4 * u3 * u4 * k22 * k23 + m13 * l5 * l13 * u5 * u13 * k12 * k4
             + m19 * l11 * l15 * u11 * u15 * k10 * k14
             + m12 * l8 * l12 * u8 * u12 * k11 * k7 + m12 * l8 * l10 * u8 * u10 * k9 * k7
-            + m14 * l2 * l4 * u2 * u4 * k22 * k24 + m13 * l2 * l8 * u2 * u8 * k1 * k7
-            + m13 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l9 * l10 * u9 * u10 * k29 * k30
+            + m14 * l2 * l4 * u2 * u4 * k21 * k23 + m13 * l2 * l8 * u2 * u8 * k1 * k7
+            + m13 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l9 * l10 * u9 * u10 * k28 * k29
             + m14 * l7 * l9 * u7 * u9 * k6 * k8 - m18 * l12 * u0 * u12 * k11
-            + m20 * l3 * l20 * u3 * u20 * k23 * k20 + m19 * l6 * l7 * u6 * u7 * k5 * k6
-            + m18 * l1 * l14 * u1 * u14 * k34 * k21)
-        + (m20 * l1 * l5 * u1 * u5 * k25 * k21 + m19 * l8 * l9 * u8 * u9 * k29 * k28
-            + m19 * l8 * l19 * u8 * u19 * k18 * k7 + m8 * l2 * l3 * u2 * u3 * k23 * k22
+            + m20 * l3 * l20 * u3 * u20 * k22 * k39 + m19 * l6 * l7 * u6 * u7 * k5 * k6
+            + m18 * l1 * l14 * u1 * u14 * k33 * k20)
+        + (m20 * l1 * l5 * u1 * u5 * k24 * k20 + m19 * l8 * l9 * u8 * u9 * k28 * k27
+            + m19 * l8 * l19 * u8 * u19 * k18 * k7 + m8 * l2 * l3 * u2 * u3 * k22 * k21
             + m7 * l5 * l7 * u5 * u7 * k6 * k4 + m20 * l7 * l14 * u7 * u14 * k6 * k13
-            + m16 * l9 * l12 * u9 * u12 * k29 * k32
-            + m16 * l1 * l14 * u1 * u14 * k34 * k21 + m14 * l1 * l10 * u1 * u10 * k9 * k0
-            + m19 * l1 * l5 * u1 * u5 * k25 * k21 + m20 * l2 * l15 * u2 * u15 * k22 * k35
-            + m11 * l2 * l3 * u2 * u3 * k23 * k22 + 0.5 * m15 * l2 * l2 * u2 * u2
-            + m14 * l4 * l8 * u4 * u8 * k28 * k24 + m6 * l1 * l2 * u1 * u2 * k22 * k21
+            + m16 * l9 * l12 * u9 * u12 * k28 * k31
+            + m16 * l1 * l14 * u1 * u14 * k33 * k20 + m14 * l1 * l10 * u1 * u10 * k9 * k0
+            + m19 * l1 * l5 * u1 * u5 * k24 * k20 + m20 * l2 * l15 * u2 * u15 * k21 * k34
+            + m11 * l2 * l3 * u2 * u3 * k22 * k21 + 0.5 * m15 * l2 * l2 * u2 * u2
+            + m14 * l4 * l8 * u4 * u8 * k27 * k23 + m6 * l1 * l2 * u1 * u2 * k21 * k20
             + m20 * l8 * l20 * u8 * u20 * k19 * k7)
-        + (m18 * l1 * l8 * u1 * u8 * k28 * k21 + m20 * l5 * l20 * u5 * u20 * k19 * k4
+        + (m18 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l5 * l20 * u5 * u20 * k19 * k4
             + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l13 * l16 * u13 * u16 * k33 * k36
+            + m18 * l13 * l16 * u13 * u16 * k32 * k35
             + m19 * l8 * l13 * u8 * u13 * k12 * k7 - m12 * l6 * u0 * u6 * k5
-            + m11 * l2 * l11 * u2 * u11 * k22 * k31 - m17 * l11 * u0 * u11 * k10
+            + m11 * l2 * l11 * u2 * u11 * k21 * k30 - m17 * l11 * u0 * u11 * k10
             + m19 * l4 * l15 * u4 * u15 * k14 * k3
-            + m15 * l2 * l14 * u2 * u14 * k22 * k34
+            + m15 * l2 * l14 * u2 * u14 * k21 * k33
             + m17 * l13 * l15 * u13 * u15 * k12 * k14 + 0.5 * m7 * l3 * l3 * u3 * u3
-            + m20 * l7 * l13 * u7 * u13 * k27 * k33
+            + m20 * l7 * l13 * u7 * u13 * k26 * k32
             + m18 * l9 * l15 * u9 * u15 * k14 * k8
-            + m16 * l10 * l16 * u10 * u16 * k36 * k30)
+            + m16 * l10 * l16 * u10 * u16 * k35 * k29)
         + (m16 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m13 * l7 * l7 * u7 * u7
             + m17 * l5 * l9 * u5 * u9 * k8 * k4 + m20 * l13 * l18 * u13 * u18 * k12 * k17
-            + m5 * l1 * l3 * u1 * u3 * k2 * k0 + m17 * l3 * l16 * u3 * u16 * k23 * k36
-            + m10 * l7 * l10 * u7 * u10 * k6 * k9 + m14 * l9 * l11 * u9 * u11 * k29 * k31
+            + m5 * l1 * l3 * u1 * u3 * k2 * k0 + m17 * l3 * l16 * u3 * u16 * k22 * k35
+            + m10 * l7 * l10 * u7 * u10 * k6 * k9 + m14 * l9 * l11 * u9 * u11 * k28 * k30
             + m12 * l1 * l6 * u1 * u6 * k5 * k0 + m11 * l1 * l4 * u1 * u4 * k0 * k3
-            + m16 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l1 * l12 * u1 * u12 * k32 * k21
-            + m15 * l3 * l10 * u3 * u10 * k23 * k30
+            + m16 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l1 * l12 * u1 * u12 * k31 * k20
+            + m15 * l3 * l10 * u3 * u10 * k22 * k29
             + m20 * l1 * l19 * u1 * u19 * k18 * k0 + m4 * l3 * l4 * u3 * u4 * k2 * k3
-            + m18 * l4 * l12 * u4 * u12 * k32 * k24)
-        + (m20 * l1 * l11 * u1 * u11 * k31 * k21 + m16 * l4 * l16 * u4 * u16 * k36 * k24
-            + m12 * l6 * l8 * u6 * u8 * k28 * k26 + m18 * l9 * l18 * u9 * u18 * k29 * k38
+            + m18 * l4 * l12 * u4 * u12 * k31 * k23)
+        + (m20 * l1 * l11 * u1 * u11 * k30 * k20 + m16 * l4 * l16 * u4 * u16 * k35 * k23
+            + m12 * l6 * l8 * u6 * u8 * k27 * k25 + m18 * l9 * l18 * u9 * u18 * k28 * k37
             + m8 * l1 * l7 * u1 * u7 * k6 * k0 + m13 * l8 * l12 * u8 * u12 * k11 * k7
-            - m15 * l11 * u0 * u11 * k10 + m15 * l1 * l9 * u1 * u9 * k29 * k21
-            + m11 * l6 * l7 * u6 * u7 * k27 * k26 + 0.5 * m7 * l2 * l2 * u2 * u2
+            - m15 * l11 * u0 * u11 * k10 + m15 * l1 * l9 * u1 * u9 * k28 * k20
+            + m11 * l6 * l7 * u6 * u7 * k26 * k25 + 0.5 * m7 * l2 * l2 * u2 * u2
             + m14 * l2 * l9 * u2 * u9 * k1 * k8 - m18 * l13 * u0 * u13 * k12
             + m14 * l5 * l10 * u5 * u10 * k9 * k4
             + m18 * l11 * l17 * u11 * u17 * k10 * k16
-            + m15 * l1 * l13 * u1 * u13 * k33 * k21 + m14 * l2 * l7 * u2 * u7 * k6 * k1)
+            + m15 * l1 * l13 * u1 * u13 * k32 * k20 + m14 * l2 * l7 * u2 * u7 * k6 * k1)
         + (m13 * l3 * l6 * u3 * u6 * k5 * k2 + 0.5 * m9 * l1 * l1 * u1 * u1
             + m19 * l1 * l17 * u1 * u17 * k0 * k16
             + m20 * l17 * l19 * u17 * u19 * k18 * k16
-            + m19 * l3 * l16 * u3 * u16 * k23 * k36
+            + m19 * l3 * l16 * u3 * u16 * k22 * k35
             + m17 * l14 * l16 * u14 * u16 * k15 * k13 + m17 * l4 * l5 * u4 * u5 * k3 * k4
-            + m8 * l3 * l8 * u3 * u8 * k23 * k28 + m17 * l10 * l16 * u10 * u16 * k15 * k9
-            + m3 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l4 * l16 * u4 * u16 * k36 * k24
+            + m8 * l3 * l8 * u3 * u8 * k22 * k27 + m17 * l10 * l16 * u10 * u16 * k15 * k9
+            + m3 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l4 * l16 * u4 * u16 * k35 * k23
             + 0.5 * m14 * l6 * l6 * u6 * u6 + 0.5 * m12 * l11 * l11 * u11 * u11
             + m18 * l17 * l18 * u17 * u18 * k17 * k16 + 0.5 * m14 * l1 * l1 * u1 * u1
             + m11 * l7 * l11 * u7 * u11 * k10 * k6)
-        + (m14 * l6 * l14 * u6 * u14 * k5 * k13 + m20 * l5 * l13 * u5 * u13 * k25 * k33
+        + (m14 * l6 * l14 * u6 * u14 * k5 * k13 + m20 * l5 * l13 * u5 * u13 * k24 * k32
             + m18 * l10 * l13 * u10 * u13 * k12 * k9
-            + m13 * l2 * l9 * u2 * u9 * k29 * k22 + m8 * l2 * l7 * u2 * u7 * k22 * k27
+            + m13 * l2 * l9 * u2 * u9 * k28 * k21 + m8 * l2 * l7 * u2 * u7 * k21 * k26
             + m7 * l4 * l5 * u4 * u5 * k3 * k4 + m20 * l2 * l5 * u2 * u5 * k1 * k4
             + m5 * l1 * l5 * u1 * u5 * k0 * k4 - m8 * l3 * u0 * u3 * k2
             + 0.5 * m16 * l4 * l4 * u4 * u4 + m15 * l11 * l13 * u11 * u13 * k10 * k12
-            + m16 * l12 * l14 * u12 * u14 * k32 * k34
+            + m16 * l12 * l14 * u12 * u14 * k31 * k33
             + m15 * l2 * l15 * u2 * u15 * k1 * k14
-            + m20 * l8 * l11 * u8 * u11 * k28 * k31 + 0.5 * m13 * l1 * l1 * u1 * u1
+            + m20 * l8 * l11 * u8 * u11 * k27 * k30 + 0.5 * m13 * l1 * l1 * u1 * u1
             + m14 * l2 * l10 * u2 * u10 * k1 * k9)
-        + (m9 * l3 * l4 * u3 * u4 * k23 * k24 + m13 * l9 * l10 * u9 * u10 * k9 * k8
+        + (m9 * l3 * l4 * u3 * u4 * k22 * k23 + m13 * l9 * l10 * u9 * u10 * k9 * k8
             + m20 * l10 * l15 * u10 * u15 * k14 * k9 + m19 * l3 * l6 * u3 * u6 * k5 * k2
             - m18 * l7 * u0 * u7 * k6 + m19 * l17 * l19 * u17 * u19 * k18 * k16
-            + m19 * l3 * l6 * u3 * u6 * k23 * k26 + m15 * l8 * l11 * u8 * u11 * k28 * k31
+            + m19 * l3 * l6 * u3 * u6 * k22 * k25 + m15 * l8 * l11 * u8 * u11 * k27 * k30
             + m15 * l8 * l12 * u8 * u12 * k11 * k7 + m18 * l1 * l5 * u1 * u5 * k0 * k4
-            + m10 * l2 * l7 * u2 * u7 * k6 * k1 + m12 * l1 * l11 * u1 * u11 * k31 * k21
-            + m8 * l1 * l4 * u1 * u4 * k0 * k3 + m18 * l3 * l9 * u3 * u9 * k29 * k23
-            - m12 * l8 * u0 * u8 * k7 + m18 * l10 * l11 * u10 * u11 * k31 * k30)
+            + m10 * l2 * l7 * u2 * u7 * k6 * k1 + m12 * l1 * l11 * u1 * u11 * k30 * k20
+            + m8 * l1 * l4 * u1 * u4 * k0 * k3 + m18 * l3 * l9 * u3 * u9 * k28 * k22
+            - m12 * l8 * u0 * u8 * k7 + m18 * l10 * l11 * u10 * u11 * k30 * k29)
         + (m20 * l1 * l11 * u1 * u11 * k10 * k0 + m18 * l16 * l18 * u16 * u18 * k15 * k17
-            + m19 * l11 * l16 * u11 * u16 * k36 * k31
-            + m17 * l7 * l16 * u7 * u16 * k6 * k15 + m9 * l3 * l6 * u3 * u6 * k23 * k26
+            + m19 * l11 * l16 * u11 * u16 * k35 * k30
+            + m17 * l7 * l16 * u7 * u16 * k6 * k15 + m9 * l3 * l6 * u3 * u6 * k22 * k25
             + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k12 * k0
             - m2 * l2 * u0 * u2 * k1 + m15 * l1 * l6 * u1 * u6 * k5 * k0
             + m15 * l9 * l13 * u9 * u13 * k12 * k8
-            + m20 * l4 * l10 * u4 * u10 * k24 * k30
-            + m13 * l3 * l13 * u3 * u13 * k23 * k33 + m5 * l1 * l5 * u1 * u5 * k25 * k21
+            + m20 * l4 * l10 * u4 * u10 * k23 * k29
+            + m13 * l3 * l13 * u3 * u13 * k22 * k32 + m5 * l1 * l5 * u1 * u5 * k24 * k20
             + m17 * l1 * l12 * u1 * u12 * k11 * k0 + m20 * l1 * l9 * u1 * u9 * k0 * k8
             + m13 * l3 * l9 * u3 * u9 * k2 * k8)
-        + (m11 * l2 * l9 * u2 * u9 * k29 * k22 + m6 * l4 * l5 * u4 * u5 * k25 * k24
-            + m15 * l4 * l12 * u4 * u12 * k32 * k24
-            + m10 * l3 * l10 * u3 * u10 * k23 * k30
-            + m19 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l6 * l7 * u6 * u7 * k27 * k26
-            + m13 * l7 * l12 * u7 * u12 * k27 * k32 + m8 * l5 * l6 * u5 * u6 * k25 * k26
+        + (m11 * l2 * l9 * u2 * u9 * k28 * k21 + m6 * l4 * l5 * u4 * u5 * k24 * k23
+            + m15 * l4 * l12 * u4 * u12 * k31 * k23
+            + m10 * l3 * l10 * u3 * u10 * k22 * k29
+            + m19 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l6 * l7 * u6 * u7 * k26 * k25
+            + m13 * l7 * l12 * u7 * u12 * k26 * k31 + m8 * l5 * l6 * u5 * u6 * k24 * k25
             + m16 * l2 * l13 * u2 * u13 * k12 * k1 + m19 * l7 * l18 * u7 * u18 * k6 * k17
             + m14 * l3 * l11 * u3 * u11 * k10 * k2 + m16 * l2 * l15 * u2 * u15 * k1 * k14
-            + m17 * l8 * l10 * u8 * u10 * k9 * k7 + m17 * l8 * l15 * u8 * u15 * k28 * k35
+            + m17 * l8 * l10 * u8 * u10 * k9 * k7 + m17 * l8 * l15 * u8 * u15 * k27 * k34
             + m10 * l3 * l6 * u3 * u6 * k5 * k2 + m20 * l2 * l17 * u2 * u17 * k1 * k16)
-        + (m20 * l8 * l9 * u8 * u9 * k29 * k28 + m20 * l14 * l20 * u14 * u20 * k34 * k20
+        + (m20 * l8 * l9 * u8 * u9 * k28 * k27 + m20 * l14 * l20 * u14 * u20 * k33 * k39
             + m13 * l7 * l13 * u7 * u13 * k6 * k12 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m20 * l12 * l20 * u12 * u20 * k32 * k20
+            + m20 * l12 * l20 * u12 * u20 * k31 * k39
             + m20 * l15 * l17 * u15 * u17 * k14 * k16
-            + m15 * l2 * l3 * u2 * u3 * k23 * k22 + m19 * l1 * l2 * u1 * u2 * k1 * k0
-            + m10 * l7 * l10 * u7 * u10 * k27 * k30
+            + m15 * l2 * l3 * u2 * u3 * k22 * k21 + m19 * l1 * l2 * u1 * u2 * k1 * k0
+            + m10 * l7 * l10 * u7 * u10 * k26 * k29
             + m18 * l2 * l16 * u2 * u16 * k1 * k15
-            + m15 * l2 * l12 * u2 * u12 * k22 * k32 + m6 * l4 * l6 * u4 * u6 * k5 * k3
-            + 0.5 * m18 * l9 * l9 * u9 * u9 + m16 * l12 * l15 * u12 * u15 * k32 * k35
+            + m15 * l2 * l12 * u2 * u12 * k21 * k31 + m6 * l4 * l6 * u4 * u6 * k5 * k3
+            + 0.5 * m18 * l9 * l9 * u9 * u9 + m16 * l12 * l15 * u12 * u15 * k31 * k34
             + m18 * l14 * l17 * u14 * u17 * k16 * k13
             + m17 * l6 * l10 * u6 * u10 * k5 * k9)
-        + (m17 * l14 * l16 * u14 * u16 * k36 * k34 + m13 * l5 * l6 * u5 * u6 * k25 * k26
-            + m20 * l3 * l4 * u3 * u4 * k23 * k24 + m18 * l6 * l8 * u6 * u8 * k28 * k26
+        + (m17 * l14 * l16 * u14 * u16 * k35 * k33 + m13 * l5 * l6 * u5 * u6 * k24 * k25
+            + m20 * l3 * l4 * u3 * u4 * k22 * k23 + m18 * l6 * l8 * u6 * u8 * k27 * k25
             + m8 * l4 * l5 * u4 * u5 * k3 * k4 + m6 * l4 * l5 * u4 * u5 * k3 * k4
-            + m10 * l2 * l8 * u2 * u8 * k22 * k28 + m15 * l3 * l6 * u3 * u6 * k5 * k2
-            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k32 * k30
-            + m16 * l12 * l16 * u12 * u16 * k36 * k32
+            + m10 * l2 * l8 * u2 * u8 * k21 * k27 + m15 * l3 * l6 * u3 * u6 * k5 * k2
+            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k31 * k29
+            + m16 * l12 * l16 * u12 * u16 * k35 * k31
             + m17 * l6 * l13 * u6 * u13 * k5 * k12 + m6 * l3 * l6 * u3 * u6 * k5 * k2
             + m15 * l3 * l14 * u3 * u14 * k2 * k13 + m17 * l9 * l12 * u9 * u12 * k11 * k8
-            + m19 * l9 * l16 * u9 * u16 * k29 * k36)
-        + (m16 * l5 * l11 * u5 * u11 * k25 * k31
+            + m19 * l9 * l16 * u9 * u16 * k28 * k35)
+        + (m16 * l5 * l11 * u5 * u11 * k24 * k30
             + m19 * l11 * l17 * u11 * u17 * k10 * k16
-            + m19 * l3 * l11 * u3 * u11 * k23 * k31 - m11 * l8 * u0 * u8 * k7
-            + m20 * l14 * l15 * u14 * u15 * k34 * k35
-            + m18 * l5 * l8 * u5 * u8 * k28 * k25 + m18 * l2 * l9 * u2 * u9 * k1 * k8
+            + m19 * l3 * l11 * u3 * u11 * k22 * k30 - m11 * l8 * u0 * u8 * k7
+            + m20 * l14 * l15 * u14 * u15 * k33 * k34
+            + m18 * l5 * l8 * u5 * u8 * k27 * k24 + m18 * l2 * l9 * u2 * u9 * k1 * k8
             + m15 * l4 * l9 * u4 * u9 * k8 * k3 - m20 * l17 * u0 * u17 * k16
-            + m20 * l1 * l8 * u1 * u8 * k28 * k21 + m10 * l1 * l4 * u1 * u4 * k24 * k21
+            + m20 * l1 * l8 * u1 * u8 * k27 * k20 + m10 * l1 * l4 * u1 * u4 * k23 * k20
             + m7 * l6 * l7 * u6 * u7 * k5 * k6 + m13 * l10 * l13 * u10 * u13 * k12 * k9
-            + m20 * l6 * l13 * u6 * u13 * k33 * k26 + m16 * l1 * l7 * u1 * u7 * k27 * k21
+            + m20 * l6 * l13 * u6 * u13 * k32 * k25 + m16 * l1 * l7 * u1 * u7 * k26 * k20
             + m13 * l1 * l8 * u1 * u8 * k0 * k7)
-        + (m15 * l5 * l12 * u5 * u12 * k25 * k32 + m20 * l8 * l17 * u8 * u17 * k28 * k37
-            - m20 * l11 * u0 * u11 * k10 + m15 * l4 * l7 * u4 * u7 * k27 * k24
+        + (m15 * l5 * l12 * u5 * u12 * k24 * k31 + m20 * l8 * l17 * u8 * u17 * k27 * k36
+            - m20 * l11 * u0 * u11 * k10 + m15 * l4 * l7 * u4 * u7 * k26 * k23
             + m20 * l1 * l10 * u1 * u10 * k9 * k0 + m20 * l4 * l6 * u4 * u6 * k5 * k3
             + m20 * l6 * l19 * u6 * u19 * k18 * k5
-            + m20 * l13 * l20 * u13 * u20 * k33 * k20
-            + m8 * l1 * l4 * u1 * u4 * k24 * k21 + m15 * l5 * l14 * u5 * u14 * k4 * k13
-            + m11 * l4 * l7 * u4 * u7 * k27 * k24 + 0.5 * m6 * l2 * l2 * u2 * u2
+            + m20 * l13 * l20 * u13 * u20 * k32 * k39
+            + m8 * l1 * l4 * u1 * u4 * k23 * k20 + m15 * l5 * l14 * u5 * u14 * k4 * k13
+            + m11 * l4 * l7 * u4 * u7 * k26 * k23 + 0.5 * m6 * l2 * l2 * u2 * u2
             + m17 * l13 * l17 * u13 * u17 * k12 * k16 + m14 * l5 * l6 * u5 * u6 * k5 * k4
-            + m15 * l8 * l13 * u8 * u13 * k28 * k33
-            + m17 * l4 * l6 * u4 * u6 * k26 * k24)
+            + m15 * l8 * l13 * u8 * u13 * k27 * k32
+            + m17 * l4 * l6 * u4 * u6 * k25 * k23)
         + (m18 * l13 * l16 * u13 * u16 * k12 * k15 + m19 * l2 * l19 * u2 * u19 * k18 * k1
-            + m12 * l5 * l10 * u5 * u10 * k25 * k30
-            + m13 * l9 * l12 * u9 * u12 * k29 * k32
-            + m18 * l13 * l18 * u13 * u18 * k33 * k38 + m10 * l5 * l9 * u5 * u9 * k8 * k4
+            + m12 * l5 * l10 * u5 * u10 * k24 * k29
+            + m13 * l9 * l12 * u9 * u12 * k28 * k31
+            + m18 * l13 * l18 * u13 * u18 * k32 * k37 + m10 * l5 * l9 * u5 * u9 * k8 * k4
             + m13 * l2 * l4 * u2 * u4 * k1 * k3 + m10 * l3 * l5 * u3 * u5 * k2 * k4
-            + m10 * l3 * l8 * u3 * u8 * k2 * k7 + m16 * l8 * l9 * u8 * u9 * k29 * k28
-            + m3 * l2 * l3 * u2 * u3 * k1 * k2 + m17 * l11 * l14 * u11 * u14 * k34 * k31
-            + m20 * l5 * l18 * u5 * u18 * k25 * k38
+            + m10 * l3 * l8 * u3 * u8 * k2 * k7 + m16 * l8 * l9 * u8 * u9 * k28 * k27
+            + m3 * l2 * l3 * u2 * u3 * k1 * k2 + m17 * l11 * l14 * u11 * u14 * k33 * k30
+            + m20 * l5 * l18 * u5 * u18 * k24 * k37
             + m20 * l3 * l15 * u3 * u15 * k2 * k14
-            + m16 * l2 * l11 * u2 * u11 * k22 * k31 + m8 * l1 * l5 * u1 * u5 * k25 * k21)
-        + (m20 * l5 * l12 * u5 * u12 * k11 * k4 + m20 * l7 * l14 * u7 * u14 * k27 * k34
-            + m17 * l3 * l17 * u3 * u17 * k2 * k16 + m16 * l6 * l7 * u6 * u7 * k27 * k26
-            + m15 * l10 * l15 * u10 * u15 * k35 * k30
+            + m16 * l2 * l11 * u2 * u11 * k21 * k30 + m8 * l1 * l5 * u1 * u5 * k24 * k20)
+        + (m20 * l5 * l12 * u5 * u12 * k11 * k4 + m20 * l7 * l14 * u7 * u14 * k26 * k33
+            + m17 * l3 * l17 * u3 * u17 * k2 * k16 + m16 * l6 * l7 * u6 * u7 * k26 * k25
+            + m15 * l10 * l15 * u10 * u15 * k34 * k29
             + m20 * l16 * l18 * u16 * u18 * k15 * k17
-            + m19 * l6 * l11 * u6 * u11 * k26 * k31 + m14 * l2 * l6 * u2 * u6 * k22 * k26
-            + m12 * l4 * l9 * u4 * u9 * k29 * k24 + m14 * l2 * l11 * u2 * u11 * k10 * k1
-            - m17 * l9 * u0 * u9 * k8 + m16 * l5 * l6 * u5 * u6 * k25 * k26
-            + m19 * l8 * l14 * u8 * u14 * k28 * k34 + m10 * l8 * l9 * u8 * u9 * k8 * k7
-            + m12 * l4 * l11 * u4 * u11 * k24 * k31 + 0.5 * m16 * l5 * l5 * u5 * u5)
+            + m19 * l6 * l11 * u6 * u11 * k25 * k30 + m14 * l2 * l6 * u2 * u6 * k21 * k25
+            + m12 * l4 * l9 * u4 * u9 * k28 * k23 + m14 * l2 * l11 * u2 * u11 * k10 * k1
+            - m17 * l9 * u0 * u9 * k8 + m16 * l5 * l6 * u5 * u6 * k24 * k25
+            + m19 * l8 * l14 * u8 * u14 * k27 * k33 + m10 * l8 * l9 * u8 * u9 * k8 * k7
+            + m12 * l4 * l11 * u4 * u11 * k23 * k30 + 0.5 * m16 * l5 * l5 * u5 * u5)
         + (m18 * l15 * l16 * u15 * u16 * k14 * k15
             + m19 * l10 * l13 * u10 * u13 * k12 * k9
-            + m13 * l9 * l10 * u9 * u10 * k29 * k30 + 0.5 * m18 * l10 * l10 * u10 * u10
-            + m19 * l2 * l15 * u2 * u15 * k22 * k35
-            + m13 * l6 * l10 * u6 * u10 * k26 * k30
+            + m13 * l9 * l10 * u9 * u10 * k28 * k29 + 0.5 * m18 * l10 * l10 * u10 * u10
+            + m19 * l2 * l15 * u2 * u15 * k21 * k34
+            + m13 * l6 * l10 * u6 * u10 * k25 * k29
             + m15 * l3 * l12 * u3 * u12 * k2 * k11
-            + m18 * l7 * l10 * u7 * u10 * k27 * k30 + m13 * l7 * l9 * u7 * u9 * k29 * k27
-            + m16 * l10 * l13 * u10 * u13 * k33 * k30
-            + m5 * l1 * l3 * u1 * u3 * k23 * k21
-            + m18 * l17 * l18 * u17 * u18 * k37 * k38
-            + m16 * l3 * l10 * u3 * u10 * k23 * k30 + m16 * l7 * l10 * u7 * u10 * k6 * k9
-            + m19 * l2 * l9 * u2 * u9 * k29 * k22
-            + m18 * l9 * l14 * u9 * u14 * k29 * k34)
-        + (m13 * l3 * l13 * u3 * u13 * k12 * k2 + m15 * l6 * l9 * u6 * u9 * k29 * k26
-            + m19 * l3 * l19 * u3 * u19 * k23 * k39 + m12 * l5 * l7 * u5 * u7 * k6 * k4
+            + m18 * l7 * l10 * u7 * u10 * k26 * k29 + m13 * l7 * l9 * u7 * u9 * k28 * k26
+            + m16 * l10 * l13 * u10 * u13 * k32 * k29
+            + m5 * l1 * l3 * u1 * u3 * k22 * k20
+            + m18 * l17 * l18 * u17 * u18 * k36 * k37
+            + m16 * l3 * l10 * u3 * u10 * k22 * k29 + m16 * l7 * l10 * u7 * u10 * k6 * k9
+            + m19 * l2 * l9 * u2 * u9 * k28 * k21
+            + m18 * l9 * l14 * u9 * u14 * k28 * k33)
+        + (m13 * l3 * l13 * u3 * u13 * k12 * k2 + m15 * l6 * l9 * u6 * u9 * k28 * k25
+            + m19 * l3 * l19 * u3 * u19 * k22 * k38 + m12 * l5 * l7 * u5 * u7 * k6 * k4
             - m11 * l10 * u0 * u10 * k9 + m6 * l3 * l5 * u3 * u5 * k2 * k4
             + m20 * l6 * l10 * u6 * u10 * k5 * k9 + m17 * l2 * l11 * u2 * u11 * k10 * k1
-            + m18 * l4 * l6 * u4 * u6 * k26 * k24 + m8 * l3 * l5 * u3 * u5 * k23 * k25
+            + m18 * l4 * l6 * u4 * u6 * k25 * k23 + m8 * l3 * l5 * u3 * u5 * k22 * k24
             + m16 * l7 * l16 * u7 * u16 * k6 * k15 + m11 * l6 * l8 * u6 * u8 * k5 * k7
-            + m20 * l15 * l20 * u15 * u20 * k20 * k35
-            + m10 * l2 * l4 * u2 * u4 * k22 * k24 + m16 * l3 * l13 * u3 * u13 * k23 * k33
-            + m20 * l1 * l3 * u1 * u3 * k23 * k21)
-        + (m20 * l1 * l17 * u1 * u17 * k37 * k21
+            + m20 * l15 * l20 * u15 * u20 * k39 * k34
+            + m10 * l2 * l4 * u2 * u4 * k21 * k23 + m16 * l3 * l13 * u3 * u13 * k22 * k32
+            + m20 * l1 * l3 * u1 * u3 * k22 * k20)
+        + (m20 * l1 * l17 * u1 * u17 * k36 * k20
             + m19 * l12 * l18 * u12 * u18 * k11 * k17
-            + m15 * l3 * l4 * u3 * u4 * k23 * k24 - m16 * l1 * u0 * u1 * k0
+            + m15 * l3 * l4 * u3 * u4 * k22 * k23 - m16 * l1 * u0 * u1 * k0
             + m19 * l2 * l16 * u2 * u16 * k1 * k15 + m17 * l1 * l2 * u1 * u2 * k1 * k0
             + m18 * l1 * l8 * u1 * u8 * k0 * k7 + m18 * l7 * l8 * u7 * u8 * k6 * k7
             + m17 * l7 * l12 * u7 * u12 * k6 * k11 + m15 * l7 * l11 * u7 * u11 * k10 * k6
             - m16 * l10 * u0 * u10 * k9 + m18 * l2 * l3 * u2 * u3 * k1 * k2
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k28 * k25
+            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k27 * k24
             + m7 * l2 * l6 * u2 * u6 * k5 * k1 + 0.5 * m16 * l6 * l6 * u6 * u6)
         + (-(m19 * l6 * u0 * u6 * k5) + m20 * l1 * l18 * u1 * u18 * k0 * k17
-            + m5 * l1 * l2 * u1 * u2 * k22 * k21 - m15 * l7 * u0 * u7 * k6
+            + m5 * l1 * l2 * u1 * u2 * k21 * k20 - m15 * l7 * u0 * u7 * k6
             + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k2 * k8
-            + m18 * l7 * l11 * u7 * u11 * k27 * k31
+            + m18 * l7 * l11 * u7 * u11 * k26 * k30
             + m15 * l2 * l12 * u2 * u12 * k1 * k11 + m14 * l2 * l8 * u2 * u8 * k1 * k7
             + m20 * l6 * l14 * u6 * u14 * k5 * k13
-            + m14 * l5 * l13 * u5 * u13 * k25 * k33 + m9 * l4 * l9 * u4 * u9 * k8 * k3
+            + m14 * l5 * l13 * u5 * u13 * k24 * k32 + m9 * l4 * l9 * u4 * u9 * k8 * k3
             + m18 * l15 * l17 * u15 * u17 * k14 * k16 + m11 * l3 * l8 * u3 * u8 * k2 * k7
             + m6 * l2 * l3 * u2 * u3 * k1 * k2 + m20 * l5 * l19 * u5 * u19 * k18 * k4)
-        + (m17 * l10 * l11 * u10 * u11 * k31 * k30 + m13 * l1 * l4 * u1 * u4 * k24 * k21
+        + (m17 * l10 * l11 * u10 * u11 * k30 * k29 + m13 * l1 * l4 * u1 * u4 * k23 * k20
             + m20 * l3 * l12 * u3 * u12 * k2 * k11 - m8 * l6 * u0 * u6 * k5
-            + m16 * l2 * l8 * u2 * u8 * k1 * k7 + m18 * l5 * l6 * u5 * u6 * k25 * k26
-            + m15 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l2 * l8 * u2 * u8 * k22 * k28
+            + m16 * l2 * l8 * u2 * u8 * k1 * k7 + m18 * l5 * l6 * u5 * u6 * k24 * k25
+            + m15 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l2 * l8 * u2 * u8 * k21 * k27
             - m20 * l5 * u0 * u5 * k4 + m13 * l2 * l9 * u2 * u9 * k1 * k8
-            + m18 * l9 * l12 * u9 * u12 * k11 * k8 + m10 * l5 * l9 * u5 * u9 * k29 * k25
+            + m18 * l9 * l12 * u9 * u12 * k11 * k8 + m10 * l5 * l9 * u5 * u9 * k28 * k24
             + m19 * l4 * l11 * u4 * u11 * k10 * k3 + m7 * l2 * l4 * u2 * u4 * k1 * k3
             + m17 * l7 * l13 * u7 * u13 * k6 * k12 + m18 * l6 * l10 * u6 * u10 * k5 * k9)
         + (-(m9 * l8 * u0 * u8 * k7) + m19 * l6 * l19 * u6 * u19 * k18 * k5
             + m17 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m2 * u0 * u0
             + m18 * l1 * l11 * u1 * u11 * k10 * k0 - m17 * l17 * u0 * u17 * k16
-            + m17 * l4 * l5 * u4 * u5 * k25 * k24 + m18 * l3 * l13 * u3 * u13 * k12 * k2
-            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k23 * k24
+            + m17 * l4 * l5 * u4 * u5 * k24 * k23 + m18 * l3 * l13 * u3 * u13 * k12 * k2
+            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k22 * k23
             + m8 * l1 * l2 * u1 * u2 * k1 * k0 + m20 * l14 * l20 * u14 * u20 * k19 * k13
-            + m15 * l3 * l12 * u3 * u12 * k23 * k32
-            + m15 * l9 * l13 * u9 * u13 * k29 * k33
-            + m18 * l9 * l16 * u9 * u16 * k15 * k8 + m9 * l4 * l8 * u4 * u8 * k28 * k24)
-        + (m13 * l1 * l11 * u1 * u11 * k10 * k0 + m12 * l9 * l11 * u9 * u11 * k29 * k31
+            + m15 * l3 * l12 * u3 * u12 * k22 * k31
+            + m15 * l9 * l13 * u9 * u13 * k28 * k32
+            + m18 * l9 * l16 * u9 * u16 * k15 * k8 + m9 * l4 * l8 * u4 * u8 * k27 * k23)
+        + (m13 * l1 * l11 * u1 * u11 * k10 * k0 + m12 * l9 * l11 * u9 * u11 * k28 * k30
             + m18 * l3 * l6 * u3 * u6 * k5 * k2 + m18 * l6 * l14 * u6 * u14 * k5 * k13
-            + m15 * l2 * l5 * u2 * u5 * k22 * k25 + m19 * l8 * l11 * u8 * u11 * k28 * k31
-            + m16 * l10 * l14 * u10 * u14 * k34 * k30
+            + m15 * l2 * l5 * u2 * u5 * k21 * k24 + m19 * l8 * l11 * u8 * u11 * k27 * k30
+            + m16 * l10 * l14 * u10 * u14 * k33 * k29
             + m19 * l8 * l11 * u8 * u11 * k10 * k7
-            + m17 * l4 * l16 * u4 * u16 * k36 * k24
+            + m17 * l4 * l16 * u4 * u16 * k35 * k23
             + m14 * l10 * l14 * u10 * u14 * k9 * k13 + m17 * l6 * l9 * u6 * u9 * k5 * k8
-            + m15 * l2 * l13 * u2 * u13 * k22 * k33
+            + m15 * l2 * l13 * u2 * u13 * k21 * k32
             + m18 * l11 * l15 * u11 * u15 * k10 * k14 + 0.5 * m17 * l2 * l2 * u2 * u2
-            + m11 * l3 * l6 * u3 * u6 * k23 * k26
-            + m20 * l9 * l20 * u9 * u20 * k29 * k20)
-        + (m10 * l4 * l10 * u4 * u10 * k24 * k30
+            + m11 * l3 * l6 * u3 * u6 * k22 * k25
+            + m20 * l9 * l20 * u9 * u20 * k28 * k39)
+        + (m10 * l4 * l10 * u4 * u10 * k23 * k29
             + m13 * l12 * l13 * u12 * u13 * k12 * k11
-            + m18 * l1 * l17 * u1 * u17 * k37 * k21
+            + m18 * l1 * l17 * u1 * u17 * k36 * k20
             + m19 * l7 * l14 * u7 * u14 * k6 * k13 + m19 * l4 * l10 * u4 * u10 * k9 * k3
-            + 0.5 * m18 * l13 * l13 * u13 * u13 + m10 * l3 * l9 * u3 * u9 * k29 * k23
+            + 0.5 * m18 * l13 * l13 * u13 * u13 + m10 * l3 * l9 * u3 * u9 * k28 * k22
             + m19 * l2 * l3 * u2 * u3 * k1 * k2 + 0.5 * m20 * l19 * l19 * u19 * u19
-            + m17 * l7 * l10 * u7 * u10 * k27 * k30
+            + m17 * l7 * l10 * u7 * u10 * k26 * k29
             + m17 * l5 * l12 * u5 * u12 * k11 * k4 + m15 * l8 * l13 * u8 * u13 * k12 * k7
             + m14 * l6 * l11 * u6 * u11 * k5 * k10 + m7 * l3 * l4 * u3 * u4 * k2 * k3
-            + m16 * l8 * l15 * u8 * u15 * k28 * k35
+            + m16 * l8 * l15 * u8 * u15 * k27 * k34
             + m16 * l1 * l16 * u1 * u16 * k15 * k0)
-        + (m8 * l2 * l4 * u2 * u4 * k22 * k24 + m16 * l2 * l10 * u2 * u10 * k1 * k9
+        + (m8 * l2 * l4 * u2 * u4 * k21 * k23 + m16 * l2 * l10 * u2 * u10 * k1 * k9
             + m13 * l5 * l11 * u5 * u11 * k10 * k4 + m17 * l5 * l15 * u5 * u15 * k14 * k4
-            + m19 * l1 * l10 * u1 * u10 * k9 * k0 + m16 * l7 * l9 * u7 * u9 * k29 * k27
+            + m19 * l1 * l10 * u1 * u10 * k9 * k0 + m16 * l7 * l9 * u7 * u9 * k28 * k26
             + m19 * l4 * l5 * u4 * u5 * k3 * k4 + m12 * l8 * l9 * u8 * u9 * k8 * k7
-            + m17 * l6 * l8 * u6 * u8 * k5 * k7 + m11 * l4 * l6 * u4 * u6 * k26 * k24
+            + m17 * l6 * l8 * u6 * u8 * k5 * k7 + m11 * l4 * l6 * u4 * u6 * k25 * k23
             + m13 * l4 * l11 * u4 * u11 * k10 * k3
-            + m19 * l5 * l11 * u5 * u11 * k25 * k31 + 0.5 * m16 * l8 * l8 * u8 * u8
-            - m3 * l2 * u0 * u2 * k1 + m11 * l3 * l10 * u3 * u10 * k23 * k30
-            + m19 * l10 * l17 * u10 * u17 * k37 * k30)
-        + (m17 * l7 * l12 * u7 * u12 * k27 * k32 + m16 * l9 * l15 * u9 * u15 * k29 * k35
-            + m19 * l8 * l12 * u8 * u12 * k11 * k7 + m19 * l1 * l8 * u1 * u8 * k28 * k21
+            + m19 * l5 * l11 * u5 * u11 * k24 * k30 + 0.5 * m16 * l8 * l8 * u8 * u8
+            - m3 * l2 * u0 * u2 * k1 + m11 * l3 * l10 * u3 * u10 * k22 * k29
+            + m19 * l10 * l17 * u10 * u17 * k36 * k29)
+        + (m17 * l7 * l12 * u7 * u12 * k26 * k31 + m16 * l9 * l15 * u9 * u15 * k28 * k34
+            + m19 * l8 * l12 * u8 * u12 * k11 * k7 + m19 * l1 * l8 * u1 * u8 * k27 * k20
             + m20 * l12 * l16 * u12 * u16 * k11 * k15
-            + m16 * l1 * l11 * u1 * u11 * k31 * k21 + m10 * l6 * l8 * u6 * u8 * k5 * k7
+            + m16 * l1 * l11 * u1 * u11 * k30 * k20 + m10 * l6 * l8 * u6 * u8 * k5 * k7
             + m20 * l2 * l3 * u2 * u3 * k1 * k2 + m14 * l4 * l13 * u4 * u13 * k12 * k3
-            + m16 * l8 * l11 * u8 * u11 * k28 * k31
+            + m16 * l8 * l11 * u8 * u11 * k27 * k30
             + m18 * l16 * l17 * u16 * u17 * k15 * k16 - m20 * l13 * u0 * u13 * k12
             + m5 * l1 * l4 * u1 * u4 * k0 * k3 + m18 * l4 * l15 * u4 * u15 * k14 * k3
-            + m18 * l2 * l13 * u2 * u13 * k22 * k33
-            + m17 * l5 * l9 * u5 * u9 * k29 * k25)
-        + (m16 * l6 * l16 * u6 * u16 * k36 * k26
+            + m18 * l2 * l13 * u2 * u13 * k21 * k32
+            + m17 * l5 * l9 * u5 * u9 * k28 * k24)
+        + (m16 * l6 * l16 * u6 * u16 * k35 * k25
             + m20 * l13 * l19 * u13 * u19 * k18 * k12
             + m15 * l4 * l11 * u4 * u11 * k10 * k3 + m12 * l2 * l7 * u2 * u7 * k6 * k1
-            + m20 * l11 * l15 * u11 * u15 * k31 * k35 + m17 * l2 * l3 * u2 * u3 * k1 * k2
-            + m12 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l6 * l10 * u6 * u10 * k26 * k30
+            + m20 * l11 * l15 * u11 * u15 * k30 * k34 + m17 * l2 * l3 * u2 * u3 * k1 * k2
+            + m12 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l6 * l10 * u6 * u10 * k25 * k29
             + m13 * l1 * l12 * u1 * u12 * k11 * k0
             + m15 * l11 * l12 * u11 * u12 * k10 * k11
             + m19 * l6 * l17 * u6 * u17 * k5 * k16
-            + m18 * l10 * l12 * u10 * u12 * k32 * k30
+            + m18 * l10 * l12 * u10 * u12 * k31 * k29
             + m20 * l2 * l13 * u2 * u13 * k12 * k1 + 0.5 * m20 * l9 * l9 * u9 * u9
             + m10 * l4 * l7 * u4 * u7 * k6 * k3 + m20 * l9 * l12 * u9 * u12 * k11 * k8)
-        + (-(m16 * l7 * u0 * u7 * k6) + m15 * l5 * l6 * u5 * u6 * k25 * k26
-            + m16 * l6 * l11 * u6 * u11 * k5 * k10 + m10 * l6 * l9 * u6 * u9 * k29 * k26
+        + (-(m16 * l7 * u0 * u7 * k6) + m15 * l5 * l6 * u5 * u6 * k24 * k25
+            + m16 * l6 * l11 * u6 * u11 * k5 * k10 + m10 * l6 * l9 * u6 * u9 * k28 * k25
             + m17 * l3 * l9 * u3 * u9 * k2 * k8 + m20 * l1 * l17 * u1 * u17 * k0 * k16
             + m12 * l2 * l4 * u2 * u4 * k1 * k3 + m20 * l9 * l11 * u9 * u11 * k10 * k8
             + m18 * l1 * l6 * u1 * u6 * k5 * k0 + m17 * l1 * l16 * u1 * u16 * k15 * k0
-            + m15 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l2 * l3 * u2 * u3 * k23 * k22
-            + m19 * l11 * l13 * u11 * u13 * k33 * k31
-            + m17 * l2 * l17 * u2 * u17 * k1 * k16 + m9 * l2 * l5 * u2 * u5 * k22 * k25
+            + m15 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l2 * l3 * u2 * u3 * k22 * k21
+            + m19 * l11 * l13 * u11 * u13 * k32 * k30
+            + m17 * l2 * l17 * u2 * u17 * k1 * k16 + m9 * l2 * l5 * u2 * u5 * k21 * k24
             + 0.5 * m18 * l12 * l12 * u12 * u12)
-        + (m19 * l4 * l11 * u4 * u11 * k24 * k31 + m12 * l1 * l5 * u1 * u5 * k0 * k4
-            + m17 * l4 * l12 * u4 * u12 * k32 * k24
-            + m14 * l4 * l12 * u4 * u12 * k11 * k3 + m15 * l3 * l8 * u3 * u8 * k23 * k28
-            + m14 * l4 * l11 * u4 * u11 * k24 * k31 + m14 * l6 * l9 * u6 * u9 * k29 * k26
-            + m14 * l7 * l10 * u7 * u10 * k27 * k30 + m6 * l2 * l6 * u2 * u6 * k22 * k26
+        + (m19 * l4 * l11 * u4 * u11 * k23 * k30 + m12 * l1 * l5 * u1 * u5 * k0 * k4
+            + m17 * l4 * l12 * u4 * u12 * k31 * k23
+            + m14 * l4 * l12 * u4 * u12 * k11 * k3 + m15 * l3 * l8 * u3 * u8 * k22 * k27
+            + m14 * l4 * l11 * u4 * u11 * k23 * k30 + m14 * l6 * l9 * u6 * u9 * k28 * k25
+            + m14 * l7 * l10 * u7 * u10 * k26 * k29 + m6 * l2 * l6 * u2 * u6 * k21 * k25
             + m16 * l5 * l6 * u5 * u6 * k5 * k4 + m13 * l3 * l11 * u3 * u11 * k10 * k2
-            + m18 * l5 * l10 * u5 * u10 * k25 * k30 + m13 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l14 * l17 * u14 * u17 * k37 * k34
+            + m18 * l5 * l10 * u5 * u10 * k24 * k29 + m13 * l1 * l4 * u1 * u4 * k0 * k3
+            + m18 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l14 * l17 * u14 * u17 * k36 * k33
             + m12 * l3 * l6 * u3 * u6 * k5 * k2)
-        + (m8 * l4 * l6 * u4 * u6 * k26 * k24 + m20 * l5 * l16 * u5 * u16 * k25 * k36
-            + m18 * l5 * l12 * u5 * u12 * k25 * k32
-            + m11 * l8 * l11 * u8 * u11 * k28 * k31 + m19 * l1 * l9 * u1 * u9 * k29 * k21
+        + (m8 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l5 * l16 * u5 * u16 * k24 * k35
+            + m18 * l5 * l12 * u5 * u12 * k24 * k31
+            + m11 * l8 * l11 * u8 * u11 * k27 * k30 + m19 * l1 * l9 * u1 * u9 * k28 * k20
             + m19 * l7 * l8 * u7 * u8 * k6 * k7 + m14 * l12 * l14 * u12 * u14 * k11 * k13
             + m17 * l3 * l7 * u3 * u7 * k6 * k2 + m8 * l2 * l6 * u2 * u6 * k5 * k1
             + m17 * l1 * l17 * u1 * u17 * k0 * k16 + 0.5 * m12 * l7 * l7 * u7 * u7
-            + m12 * l5 * l9 * u5 * u9 * k29 * k25 + m18 * l6 * l18 * u6 * u18 * k5 * k17
+            + m12 * l5 * l9 * u5 * u9 * k28 * k24 + m18 * l6 * l18 * u6 * u18 * k5 * k17
             + m18 * l3 * l12 * u3 * u12 * k2 * k11
-            + m19 * l1 * l19 * u1 * u19 * k39 * k21 + 0.5 * m10 * l9 * l9 * u9 * u9)
-        + (m19 * l4 * l19 * u4 * u19 * k24 * k39
-            + m16 * l11 * l13 * u11 * u13 * k33 * k31
+            + m19 * l1 * l19 * u1 * u19 * k38 * k20 + 0.5 * m10 * l9 * l9 * u9 * u9)
+        + (m19 * l4 * l19 * u4 * u19 * k23 * k38
+            + m16 * l11 * l13 * u11 * u13 * k32 * k30
             + m20 * l8 * l18 * u8 * u18 * k17 * k7
-            + m12 * l10 * l11 * u10 * u11 * k31 * k30 + 0.5 * m17 * l17 * l17 * u17 * u17
+            + m12 * l10 * l11 * u10 * u11 * k30 * k29 + 0.5 * m17 * l17 * l17 * u17 * u17
             + m16 * l10 * l15 * u10 * u15 * k14 * k9
-            + m20 * l6 * l19 * u6 * u19 * k26 * k39 - m10 * l8 * u0 * u8 * k7
+            + m20 * l6 * l19 * u6 * u19 * k25 * k38 - m10 * l8 * u0 * u8 * k7
             + m14 * l1 * l3 * u1 * u3 * k2 * k0 + m17 * l7 * l14 * u7 * u14 * k6 * k13
-            + m19 * l6 * l8 * u6 * u8 * k28 * k26 + m10 * l2 * l5 * u2 * u5 * k22 * k25
+            + m19 * l6 * l8 * u6 * u8 * k27 * k25 + m10 * l2 * l5 * u2 * u5 * k21 * k24
             - m4 * l1 * u0 * u1 * k0 + m11 * l2 * l7 * u2 * u7 * k6 * k1
-            + m15 * l4 * l6 * u4 * u6 * k26 * k24
-            + m13 * l12 * l13 * u12 * u13 * k33 * k32)
+            + m15 * l4 * l6 * u4 * u6 * k25 * k23
+            + m13 * l12 * l13 * u12 * u13 * k32 * k31)
         + (m18 * l7 * l10 * u7 * u10 * k6 * k9 - m18 * l5 * u0 * u5 * k4
             + m13 * l2 * l10 * u2 * u10 * k1 * k9 + m20 * l2 * l19 * u2 * u19 * k18 * k1
-            + m16 * l1 * l3 * u1 * u3 * k23 * k21
-            + m18 * l14 * l16 * u14 * u16 * k36 * k34 + m19 * l2 * l8 * u2 * u8 * k1 * k7
-            + m12 * l6 * l12 * u6 * u12 * k32 * k26
+            + m16 * l1 * l3 * u1 * u3 * k22 * k20
+            + m18 * l14 * l16 * u14 * u16 * k35 * k33 + m19 * l2 * l8 * u2 * u8 * k1 * k7
+            + m12 * l6 * l12 * u6 * u12 * k31 * k25
             + m14 * l8 * l14 * u8 * u14 * k7 * k13
-            + m14 * l8 * l10 * u8 * u10 * k28 * k30 - m17 * l7 * u0 * u7 * k6
-            + m12 * l3 * l5 * u3 * u5 * k23 * k25 + m20 * l6 * l20 * u6 * u20 * k26 * k20
-            + m6 * l2 * l5 * u2 * u5 * k1 * k4 + m17 * l10 * l16 * u10 * u16 * k36 * k30
-            + m8 * l2 * l8 * u2 * u8 * k22 * k28)
-        + (m14 * l2 * l6 * u2 * u6 * k5 * k1 + m14 * l11 * l13 * u11 * u13 * k33 * k31
-            + m18 * l9 * l10 * u9 * u10 * k29 * k30 + m18 * l1 * l3 * u1 * u3 * k2 * k0
+            + m14 * l8 * l10 * u8 * u10 * k27 * k29 - m17 * l7 * u0 * u7 * k6
+            + m12 * l3 * l5 * u3 * u5 * k22 * k24 + m20 * l6 * l20 * u6 * u20 * k25 * k39
+            + m6 * l2 * l5 * u2 * u5 * k1 * k4 + m17 * l10 * l16 * u10 * u16 * k35 * k29
+            + m8 * l2 * l8 * u2 * u8 * k21 * k27)
+        + (m14 * l2 * l6 * u2 * u6 * k5 * k1 + m14 * l11 * l13 * u11 * u13 * k32 * k30
+            + m18 * l9 * l10 * u9 * u10 * k28 * k29 + m18 * l1 * l3 * u1 * u3 * k2 * k0
             + m14 * l8 * l13 * u8 * u13 * k12 * k7 + m17 * l5 * l6 * u5 * u6 * k5 * k4
-            + m9 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l5 * l20 * u5 * u20 * k25 * k20
+            + m9 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l5 * l20 * u5 * u20 * k24 * k39
             + m16 * l3 * l7 * u3 * u7 * k6 * k2 + m11 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l4 * l5 * u4 * u5 * k25 * k24 + m15 * l1 * l14 * u1 * u14 * k0 * k13
-            + m5 * l3 * l4 * u3 * u4 * k23 * k24 + m17 * l1 * l9 * u1 * u9 * k0 * k8
+            + m18 * l4 * l5 * u4 * u5 * k24 * k23 + m15 * l1 * l14 * u1 * u14 * k0 * k13
+            + m5 * l3 * l4 * u3 * u4 * k22 * k23 + m17 * l1 * l9 * u1 * u9 * k0 * k8
             + m16 * l11 * l13 * u11 * u13 * k10 * k12
             + m18 * l3 * l5 * u3 * u5 * k2 * k4)
         + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k6 * k1
             + m20 * l6 * l13 * u6 * u13 * k5 * k12
-            + m17 * l10 * l14 * u10 * u14 * k34 * k30 + m14 * l2 * l3 * u2 * u3 * k1 * k2
+            + m17 * l10 * l14 * u10 * u14 * k33 * k29 + m14 * l2 * l3 * u2 * u3 * k1 * k2
             + m20 * l1 * l14 * u1 * u14 * k0 * k13 + 0.5 * m12 * l12 * l12 * u12 * u12
             + m17 * l2 * l15 * u2 * u15 * k1 * k14
-            + m19 * l8 * l17 * u8 * u17 * k28 * k37
+            + m19 * l8 * l17 * u8 * u17 * k27 * k36
             + m19 * l13 * l18 * u13 * u18 * k12 * k17
-            + m13 * l7 * l10 * u7 * u10 * k6 * k9 + m20 * l3 * l18 * u3 * u18 * k23 * k38
-            + m17 * l4 * l17 * u4 * u17 * k37 * k24 + m15 * l5 * l8 * u5 * u8 * k28 * k25
+            + m13 * l7 * l10 * u7 * u10 * k6 * k9 + m20 * l3 * l18 * u3 * u18 * k22 * k37
+            + m17 * l4 * l17 * u4 * u17 * k36 * k23 + m15 * l5 * l8 * u5 * u8 * k27 * k24
             + m13 * l2 * l12 * u2 * u12 * k1 * k11 + m19 * l1 * l5 * u1 * u5 * k0 * k4)
-        + (m9 * l3 * l9 * u3 * u9 * k29 * k23 + m14 * l3 * l4 * u3 * u4 * k23 * k24
+        + (m9 * l3 * l9 * u3 * u9 * k28 * k22 + m14 * l3 * l4 * u3 * u4 * k22 * k23
             + m19 * l8 * l17 * u8 * u17 * k16 * k7
             + m16 * l12 * l13 * u12 * u13 * k12 * k11
-            + m17 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l2 * l6 * u2 * u6 * k22 * k26
-            + m12 * l6 * l11 * u6 * u11 * k5 * k10 + m13 * l1 * l6 * u1 * u6 * k26 * k21
+            + m17 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l2 * l6 * u2 * u6 * k21 * k25
+            + m12 * l6 * l11 * u6 * u11 * k5 * k10 + m13 * l1 * l6 * u1 * u6 * k25 * k20
             + m20 * l1 * l7 * u1 * u7 * k6 * k0 + m20 * l15 * l20 * u15 * u20 * k14 * k19
-            + 0.5 * m15 * u0 * u0 + m5 * l2 * l3 * u2 * u3 * k23 * k22
-            + m12 * l2 * l3 * u2 * u3 * k23 * k22 + m15 * l8 * l12 * u8 * u12 * k28 * k32
-            + m18 * l3 * l17 * u3 * u17 * k23 * k37 + 0.5 * m15 * l8 * l8 * u8 * u8)
-        + (m13 * l10 * l11 * u10 * u11 * k31 * k30 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + m20 * l1 * l9 * u1 * u9 * k29 * k21 + m19 * l7 * l19 * u7 * u19 * k27 * k39
+            + 0.5 * m15 * u0 * u0 + m5 * l2 * l3 * u2 * u3 * k22 * k21
+            + m12 * l2 * l3 * u2 * u3 * k22 * k21 + m15 * l8 * l12 * u8 * u12 * k27 * k31
+            + m18 * l3 * l17 * u3 * u17 * k22 * k36 + 0.5 * m15 * l8 * l8 * u8 * u8)
+        + (m13 * l10 * l11 * u10 * u11 * k30 * k29 + 0.5 * m9 * l4 * l4 * u4 * u4
+            + m20 * l1 * l9 * u1 * u9 * k28 * k20 + m19 * l7 * l19 * u7 * u19 * k26 * k38
             + m13 * l1 * l7 * u1 * u7 * k6 * k0 + 0.5 * m8 * l2 * l2 * u2 * u2
             + m15 * l1 * l7 * u1 * u7 * k6 * k0 + m11 * l1 * l2 * u1 * u2 * k1 * k0
             + m19 * l6 * l15 * u6 * u15 * k5 * k14
-            + m16 * l6 * l15 * u6 * u15 * k26 * k35
+            + m16 * l6 * l15 * u6 * u15 * k25 * k34
             + m15 * l3 * l15 * u3 * u15 * k2 * k14 - m12 * l9 * u0 * u9 * k8
             - m18 * l11 * u0 * u11 * k10 + m20 * l10 * l19 * u10 * u19 * k18 * k9
-            + m18 * l8 * l15 * u8 * u15 * k28 * k35 + m9 * l2 * l8 * u2 * u8 * k1 * k7)
+            + m18 * l8 * l15 * u8 * u15 * k27 * k34 + m9 * l2 * l8 * u2 * u8 * k1 * k7)
         + (m20 * l14 * l19 * u14 * u19 * k18 * k13 + m14 * l7 * l10 * u7 * u10 * k6 * k9
             + m15 * l8 * l11 * u8 * u11 * k10 * k7
             + m14 * l10 * l11 * u10 * u11 * k10 * k9
             + m13 * l5 * l10 * u5 * u10 * k9 * k4 + m18 * l4 * l10 * u4 * u10 * k9 * k3
             + m13 * l4 * l8 * u4 * u8 * k3 * k7 + m16 * l4 * l11 * u4 * u11 * k10 * k3
-            + m20 * l4 * l18 * u4 * u18 * k24 * k38 + m12 * l7 * l10 * u7 * u10 * k6 * k9
-            + m11 * l3 * l9 * u3 * u9 * k29 * k23
-            + m15 * l10 * l12 * u10 * u12 * k32 * k30
-            + m18 * l4 * l10 * u4 * u10 * k24 * k30 + m8 * l2 * l6 * u2 * u6 * k22 * k26
-            + m17 * l8 * l14 * u8 * u14 * k7 * k13 + m17 * l4 * l7 * u4 * u7 * k27 * k24)
-        + (m14 * l9 * l10 * u9 * u10 * k29 * k30 + m10 * l2 * l3 * u2 * u3 * k23 * k22
+            + m20 * l4 * l18 * u4 * u18 * k23 * k37 + m12 * l7 * l10 * u7 * u10 * k6 * k9
+            + m11 * l3 * l9 * u3 * u9 * k28 * k22
+            + m15 * l10 * l12 * u10 * u12 * k31 * k29
+            + m18 * l4 * l10 * u4 * u10 * k23 * k29 + m8 * l2 * l6 * u2 * u6 * k21 * k25
+            + m17 * l8 * l14 * u8 * u14 * k7 * k13 + m17 * l4 * l7 * u4 * u7 * k26 * k23)
+        + (m14 * l9 * l10 * u9 * u10 * k28 * k29 + m10 * l2 * l3 * u2 * u3 * k22 * k21
             + m19 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l6 * l17 * u6 * u17 * k37 * k26
+            + m17 * l6 * l17 * u6 * u17 * k36 * k25
             + m18 * l3 * l18 * u3 * u18 * k2 * k17 + m18 * l3 * l8 * u3 * u8 * k2 * k7
             + m14 * l7 * l8 * u7 * u8 * k6 * k7 + 0.5 * m5 * u0 * u0
             + m18 * l2 * l15 * u2 * u15 * k1 * k14 + m20 * l6 * l18 * u6 * u18 * k5 * k17
             + 0.5 * m18 * l6 * l6 * u6 * u6 + 0.5 * m2 * l1 * l1 * u1 * u1
-            + m13 * l4 * l5 * u4 * u5 * k25 * k24
-            + m20 * l12 * l16 * u12 * u16 * k36 * k32
-            + m14 * l9 * l13 * u9 * u13 * k29 * k33
-            + m10 * l1 * l8 * u1 * u8 * k28 * k21)
-        + (m12 * l6 * l7 * u6 * u7 * k5 * k6 + m13 * l3 * l9 * u3 * u9 * k29 * k23
+            + m13 * l4 * l5 * u4 * u5 * k24 * k23
+            + m20 * l12 * l16 * u12 * u16 * k35 * k31
+            + m14 * l9 * l13 * u9 * u13 * k28 * k32
+            + m10 * l1 * l8 * u1 * u8 * k27 * k20)
+        + (m12 * l6 * l7 * u6 * u7 * k5 * k6 + m13 * l3 * l9 * u3 * u9 * k28 * k22
             + m19 * l10 * l15 * u10 * u15 * k14 * k9
-            + m19 * l10 * l14 * u10 * u14 * k34 * k30
-            + m16 * l7 * l15 * u7 * u15 * k27 * k35 + m15 * l2 * l8 * u2 * u8 * k22 * k28
+            + m19 * l10 * l14 * u10 * u14 * k33 * k29
+            + m16 * l7 * l15 * u7 * u15 * k26 * k34 + m15 * l2 * l8 * u2 * u8 * k21 * k27
             + m17 * l14 * l17 * u14 * u17 * k16 * k13 + 0.5 * m17 * l9 * l9 * u9 * u9
             + m19 * l10 * l19 * u10 * u19 * k18 * k9
-            + m10 * l7 * l9 * u7 * u9 * k29 * k27 + m20 * l1 * l15 * u1 * u15 * k35 * k21
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k22 * k24
+            + m10 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l1 * l15 * u1 * u15 * k34 * k20
+            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k21 * k23
             + m19 * l6 * l16 * u6 * u16 * k5 * k15 + m3 * l1 * l3 * u1 * u3 * k2 * k0
             + m17 * l8 * l13 * u8 * u13 * k12 * k7)
-        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k27 * k36
-            + m15 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l5 * l7 * u5 * u7 * k27 * k25
+        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k26 * k35
+            + m15 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l5 * l7 * u5 * u7 * k26 * k24
             + m19 * l3 * l18 * u3 * u18 * k2 * k17 - m20 * l8 * u0 * u8 * k7
             - m15 * l6 * u0 * u6 * k5 + m16 * l4 * l5 * u4 * u5 * k3 * k4
-            + m12 * l6 * l10 * u6 * u10 * k26 * k30 + 0.5 * m15 * l7 * l7 * u7 * u7
+            + m12 * l6 * l10 * u6 * u10 * k25 * k29 + 0.5 * m15 * l7 * l7 * u7 * u7
             + m18 * l2 * l4 * u2 * u4 * k1 * k3 + m16 * l1 * l11 * u1 * u11 * k10 * k0
             + m11 * l2 * l8 * u2 * u8 * k1 * k7 + m19 * l7 * l17 * u7 * u17 * k6 * k16
-            + m16 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l5 * l8 * u5 * u8 * k28 * k25)
-        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k26 * k21
+            + m16 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l5 * l8 * u5 * u8 * k27 * k24)
+        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k25 * k20
             + m19 * l11 * l18 * u11 * u18 * k10 * k17
-            + m7 * l1 * l4 * u1 * u4 * k24 * k21 + m11 * l6 * l9 * u6 * u9 * k5 * k8
+            + m7 * l1 * l4 * u1 * u4 * k23 * k20 + m11 * l6 * l9 * u6 * u9 * k5 * k8
             + m8 * l3 * l7 * u3 * u7 * k6 * k2 + 0.5 * m14 * l3 * l3 * u3 * u3
             + m19 * l1 * l13 * u1 * u13 * k12 * k0
             + m17 * l12 * l15 * u12 * u15 * k11 * k14
-            + m19 * l15 * l16 * u15 * u16 * k36 * k35
+            + m19 * l15 * l16 * u15 * u16 * k35 * k34
             + m18 * l11 * l16 * u11 * u16 * k10 * k15
-            + m19 * l6 * l7 * u6 * u7 * k27 * k26 - m5 * l4 * u0 * u4 * k3
-            + m20 * l12 * l17 * u12 * u17 * k37 * k32 + 0.5 * m17 * l16 * l16 * u16 * u16
-            + m20 * l5 * l17 * u5 * u17 * k37 * k25)
-        + (m15 * l6 * l15 * u6 * u15 * k26 * k35 + m19 * l1 * l11 * u1 * u11 * k10 * k0
-            + m16 * l6 * l13 * u6 * u13 * k33 * k26
+            + m19 * l6 * l7 * u6 * u7 * k26 * k25 - m5 * l4 * u0 * u4 * k3
+            + m20 * l12 * l17 * u12 * u17 * k36 * k31 + 0.5 * m17 * l16 * l16 * u16 * u16
+            + m20 * l5 * l17 * u5 * u17 * k36 * k24)
+        + (m15 * l6 * l15 * u6 * u15 * k25 * k34 + m19 * l1 * l11 * u1 * u11 * k10 * k0
+            + m16 * l6 * l13 * u6 * u13 * k32 * k25
             + m15 * l12 * l14 * u12 * u14 * k11 * k13 + m15 * l3 * l9 * u3 * u9 * k2 * k8
             + m16 * l3 * l15 * u3 * u15 * k2 * k14 + m9 * l7 * l8 * u7 * u8 * k6 * k7
             + m20 * l1 * l16 * u1 * u16 * k15 * k0 + m15 * l6 * l9 * u6 * u9 * k5 * k8
             + m20 * l14 * l17 * u14 * u17 * k16 * k13
-            + m20 * l8 * l10 * u8 * u10 * k9 * k7 + m14 * l6 * l14 * u6 * u14 * k26 * k34
-            + m20 * l1 * l4 * u1 * u4 * k24 * k21
+            + m20 * l8 * l10 * u8 * u10 * k9 * k7 + m14 * l6 * l14 * u6 * u14 * k25 * k33
+            + m20 * l1 * l4 * u1 * u4 * k23 * k20
             + m17 * l12 * l13 * u12 * u13 * k12 * k11
-            + m16 * l11 * l15 * u11 * u15 * k31 * k35
-            + m14 * l3 * l9 * u3 * u9 * k29 * k23)
-        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k27 * k30
+            + m16 * l11 * l15 * u11 * u15 * k30 * k34
+            + m14 * l3 * l9 * u3 * u9 * k28 * k22)
+        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k26 * k29
             + m16 * l12 * l16 * u12 * u16 * k11 * k15
-            + m17 * l13 * l16 * u13 * u16 * k33 * k36
-            + m19 * l4 * l16 * u4 * u16 * k15 * k3 + m11 * l5 * l8 * u5 * u8 * k28 * k25
-            + m16 * l2 * l8 * u2 * u8 * k22 * k28 - m13 * l3 * u0 * u3 * k2
+            + m17 * l13 * l16 * u13 * u16 * k32 * k35
+            + m19 * l4 * l16 * u4 * u16 * k15 * k3 + m11 * l5 * l8 * u5 * u8 * k27 * k24
+            + m16 * l2 * l8 * u2 * u8 * k21 * k27 - m13 * l3 * u0 * u3 * k2
             + m20 * l4 * l16 * u4 * u16 * k15 * k3 + m9 * l3 * l8 * u3 * u8 * k2 * k7
-            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k22 * k31
-            + m17 * l8 * l14 * u8 * u14 * k28 * k34 + m16 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l4 * l7 * u4 * u7 * k27 * k24
+            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k21 * k30
+            + m17 * l8 * l14 * u8 * u14 * k27 * k33 + m16 * l2 * l5 * u2 * u5 * k1 * k4
+            + m13 * l4 * l7 * u4 * u7 * k26 * k23
             + m19 * l12 * l19 * u12 * u19 * k18 * k11)
-        + (m17 * l1 * l14 * u1 * u14 * k34 * k21 + m19 * l5 * l17 * u5 * u17 * k37 * k25
-            + m12 * l3 * l6 * u3 * u6 * k23 * k26 + m8 * l2 * l7 * u2 * u7 * k6 * k1
-            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k36 * k38
-            + m18 * l5 * l13 * u5 * u13 * k25 * k33 + m11 * l7 * l9 * u7 * u9 * k29 * k27
-            + m12 * l3 * l10 * u3 * u10 * k23 * k30 + m20 * l2 * l9 * u2 * u9 * k29 * k22
+        + (m17 * l1 * l14 * u1 * u14 * k33 * k20 + m19 * l5 * l17 * u5 * u17 * k36 * k24
+            + m12 * l3 * l6 * u3 * u6 * k22 * k25 + m8 * l2 * l7 * u2 * u7 * k6 * k1
+            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k35 * k37
+            + m18 * l5 * l13 * u5 * u13 * k24 * k32 + m11 * l7 * l9 * u7 * u9 * k28 * k26
+            + m12 * l3 * l10 * u3 * u10 * k22 * k29 + m20 * l2 * l9 * u2 * u9 * k28 * k21
             + m12 * l2 * l10 * u2 * u10 * k1 * k9
             + m17 * l10 * l15 * u10 * u15 * k14 * k9 + 0.5 * m12 * l5 * l5 * u5 * u5
             + m12 * l5 * l10 * u5 * u10 * k9 * k4 - m8 * l4 * u0 * u4 * k3
-            + m7 * l5 * l7 * u5 * u7 * k27 * k25)
+            + m7 * l5 * l7 * u5 * u7 * k26 * k24)
         + (m18 * l7 * l15 * u7 * u15 * k6 * k14 - m12 * l12 * u0 * u12 * k11
-            + m19 * l3 * l9 * u3 * u9 * k29 * k23 + m16 * l6 * l13 * u6 * u13 * k5 * k12
+            + m19 * l3 * l9 * u3 * u9 * k28 * k22 + m16 * l6 * l13 * u6 * u13 * k5 * k12
             - m20 * l12 * u0 * u12 * k11 + m17 * l6 * l11 * u6 * u11 * k5 * k10
             + m14 * l3 * l10 * u3 * u10 * k2 * k9 + m13 * l2 * l13 * u2 * u13 * k12 * k1
             + m11 * l2 * l10 * u2 * u10 * k1 * k9
-            + m14 * l11 * l12 * u11 * u12 * k32 * k31 + 0.5 * m6 * l3 * l3 * u3 * u3
-            + m16 * l2 * l7 * u2 * u7 * k22 * k27 + 0.5 * m5 * l5 * l5 * u5 * u5
+            + m14 * l11 * l12 * u11 * u12 * k31 * k30 + 0.5 * m6 * l3 * l3 * u3 * u3
+            + m16 * l2 * l7 * u2 * u7 * k21 * k26 + 0.5 * m5 * l5 * l5 * u5 * u5
             + m17 * l6 * l7 * u6 * u7 * k5 * k6 + m16 * l1 * l12 * u1 * u12 * k11 * k0
             + m16 * l12 * l15 * u12 * u15 * k11 * k14)
         + (m18 * l8 * l17 * u8 * u17 * k16 * k7 + m12 * l7 * l9 * u7 * u9 * k6 * k8
-            + m17 * l11 * l12 * u11 * u12 * k32 * k31
-            + m20 * l2 * l18 * u2 * u18 * k22 * k38
+            + m17 * l11 * l12 * u11 * u12 * k31 * k30
+            + m20 * l2 * l18 * u2 * u18 * k21 * k37
             + m18 * l5 * l16 * u5 * u16 * k15 * k4 + 0.5 * m13 * l8 * l8 * u8 * u8
             + 0.5 * m11 * l3 * l3 * u3 * u3 + m12 * l3 * l9 * u3 * u9 * k2 * k8
             + m17 * l3 * l16 * u3 * u16 * k2 * k15
-            + m17 * l9 * l15 * u9 * u15 * k29 * k35
+            + m17 * l9 * l15 * u9 * u15 * k28 * k34
             + m19 * l3 * l14 * u3 * u14 * k2 * k13
             + m13 * l10 * l11 * u10 * u11 * k10 * k9 + 0.5 * m11 * l8 * l8 * u8 * u8
             + m7 * l3 * l5 * u3 * u5 * k2 * k4 + m19 * l2 * l9 * u2 * u9 * k1 * k8
-            + m12 * l2 * l12 * u2 * u12 * k22 * k32)
+            + m12 * l2 * l12 * u2 * u12 * k21 * k31)
         + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k1 * k2
-            + m15 * l5 * l15 * u5 * u15 * k25 * k35
-            + m15 * l6 * l13 * u6 * u13 * k33 * k26 - m17 * l8 * u0 * u8 * k7
-            - m17 * l13 * u0 * u13 * k12 + m14 * l2 * l3 * u2 * u3 * k23 * k22
-            + m10 * l2 * l5 * u2 * u5 * k1 * k4 + m13 * l1 * l13 * u1 * u13 * k33 * k21
-            + m18 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l1 * l9 * u1 * u9 * k29 * k21
-            + m17 * l9 * l17 * u9 * u17 * k29 * k37 + m18 * l2 * l7 * u2 * u7 * k22 * k27
+            + m15 * l5 * l15 * u5 * u15 * k24 * k34
+            + m15 * l6 * l13 * u6 * u13 * k32 * k25 - m17 * l8 * u0 * u8 * k7
+            - m17 * l13 * u0 * u13 * k12 + m14 * l2 * l3 * u2 * u3 * k22 * k21
+            + m10 * l2 * l5 * u2 * u5 * k1 * k4 + m13 * l1 * l13 * u1 * u13 * k32 * k20
+            + m18 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l1 * l9 * u1 * u9 * k28 * k20
+            + m17 * l9 * l17 * u9 * u17 * k28 * k36 + m18 * l2 * l7 * u2 * u7 * k21 * k26
             + 0.5 * m11 * l2 * l2 * u2 * u2 + m15 * l2 * l3 * u2 * u3 * k1 * k2
-            + m14 * l5 * l10 * u5 * u10 * k25 * k30)
-        + (m14 * l8 * l9 * u8 * u9 * k29 * k28 + m13 * l6 * l12 * u6 * u12 * k5 * k11
-            + m12 * l4 * l8 * u4 * u8 * k28 * k24 + 0.5 * m20 * l7 * l7 * u7 * u7
-            + m15 * l1 * l5 * u1 * u5 * k25 * k21 + m19 * l9 * l13 * u9 * u13 * k29 * k33
+            + m14 * l5 * l10 * u5 * u10 * k24 * k29)
+        + (m14 * l8 * l9 * u8 * u9 * k28 * k27 + m13 * l6 * l12 * u6 * u12 * k5 * k11
+            + m12 * l4 * l8 * u4 * u8 * k27 * k23 + 0.5 * m20 * l7 * l7 * u7 * u7
+            + m15 * l1 * l5 * u1 * u5 * k24 * k20 + m19 * l9 * l13 * u9 * u13 * k28 * k32
             + m12 * l9 * l12 * u9 * u12 * k11 * k8
-            + m19 * l3 * l10 * u3 * u10 * k23 * k30
-            + m20 * l6 * l16 * u6 * u16 * k36 * k26
+            + m19 * l3 * l10 * u3 * u10 * k22 * k29
+            + m20 * l6 * l16 * u6 * u16 * k35 * k25
             + m18 * l1 * l15 * u1 * u15 * k14 * k0 + m18 * l5 * l6 * u5 * u6 * k5 * k4
-            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k28 * k32
-            + m7 * l4 * l7 * u4 * u7 * k27 * k24
-            + m20 * l15 * l17 * u15 * u17 * k37 * k35
-            + m13 * l1 * l10 * u1 * u10 * k21 * k30)
+            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k27 * k31
+            + m7 * l4 * l7 * u4 * u7 * k26 * k23
+            + m20 * l15 * l17 * u15 * u17 * k36 * k34
+            + m13 * l1 * l10 * u1 * u10 * k20 * k29)
         + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k4 * k7
-            + m19 * l9 * l12 * u9 * u12 * k29 * k32 - m14 * l4 * u0 * u4 * k3
-            + m13 * l4 * l12 * u4 * u12 * k32 * k24
+            + m19 * l9 * l12 * u9 * u12 * k28 * k31 - m14 * l4 * u0 * u4 * k3
+            + m13 * l4 * l12 * u4 * u12 * k31 * k23
             + m19 * l2 * l12 * u2 * u12 * k1 * k11 + m18 * l7 * l9 * u7 * u9 * k6 * k8
-            + m20 * l3 * l12 * u3 * u12 * k23 * k32
+            + m20 * l3 * l12 * u3 * u12 * k22 * k31
             + m17 * l2 * l16 * u2 * u16 * k1 * k15
-            + m20 * l9 * l19 * u9 * u19 * k29 * k39 + m16 * l4 * l9 * u4 * u9 * k8 * k3
-            + m17 * l2 * l6 * u2 * u6 * k5 * k1 + m15 * l3 * l11 * u3 * u11 * k23 * k31
-            + m19 * l10 * l11 * u10 * u11 * k31 * k30 + m8 * l1 * l8 * u1 * u8 * k0 * k7
+            + m20 * l9 * l19 * u9 * u19 * k28 * k38 + m16 * l4 * l9 * u4 * u9 * k8 * k3
+            + m17 * l2 * l6 * u2 * u6 * k5 * k1 + m15 * l3 * l11 * u3 * u11 * k22 * k30
+            + m19 * l10 * l11 * u10 * u11 * k30 * k29 + m8 * l1 * l8 * u1 * u8 * k0 * k7
             + m8 * l1 * l5 * u1 * u5 * k0 * k4)
         + (m17 * l7 * l17 * u7 * u17 * k6 * k16 - m7 * l7 * u0 * u7 * k6
             + m18 * l2 * l6 * u2 * u6 * k5 * k1 + m16 * l10 * l14 * u10 * u14 * k9 * k13
-            + m16 * l3 * l8 * u3 * u8 * k23 * k28 - m19 * l2 * u0 * u2 * k1
-            + m9 * l5 * l9 * u5 * u9 * k29 * k25 + m16 * l6 * l15 * u6 * u15 * k5 * k14
-            + m12 * l2 * l6 * u2 * u6 * k22 * k26 + m16 * l5 * l14 * u5 * u14 * k4 * k13
+            + m16 * l3 * l8 * u3 * u8 * k22 * k27 - m19 * l2 * u0 * u2 * k1
+            + m9 * l5 * l9 * u5 * u9 * k28 * k24 + m16 * l6 * l15 * u6 * u15 * k5 * k14
+            + m12 * l2 * l6 * u2 * u6 * k21 * k25 + m16 * l5 * l14 * u5 * u14 * k4 * k13
             + m19 * l4 * l14 * u4 * u14 * k3 * k13 + 0.5 * m17 * l11 * l11 * u11 * u11
-            + m16 * l11 * l12 * u11 * u12 * k32 * k31 + 0.5 * m11 * l9 * l9 * u9 * u9
-            + m17 * l3 * l12 * u3 * u12 * k2 * k11 + m18 * l2 * l3 * u2 * u3 * k23 * k22)
-        + (m18 * l12 * l17 * u12 * u17 * k37 * k32 + m19 * l9 * l10 * u9 * u10 * k9 * k8
-            + m15 * l1 * l11 * u1 * u11 * k10 * k0 + m13 * l7 * l8 * u7 * u8 * k28 * k27
+            + m16 * l11 * l12 * u11 * u12 * k31 * k30 + 0.5 * m11 * l9 * l9 * u9 * u9
+            + m17 * l3 * l12 * u3 * u12 * k2 * k11 + m18 * l2 * l3 * u2 * u3 * k22 * k21)
+        + (m18 * l12 * l17 * u12 * u17 * k36 * k31 + m19 * l9 * l10 * u9 * u10 * k9 * k8
+            + m15 * l1 * l11 * u1 * u11 * k10 * k0 + m13 * l7 * l8 * u7 * u8 * k27 * k26
             + m8 * l3 * l4 * u3 * u4 * k2 * k3 + m16 * l8 * l11 * u8 * u11 * k10 * k7
-            + m11 * l8 * l10 * u8 * u10 * k9 * k7 + m13 * l2 * l8 * u2 * u8 * k22 * k28
+            + m11 * l8 * l10 * u8 * u10 * k9 * k7 + m13 * l2 * l8 * u2 * u8 * k21 * k27
             + m16 * l2 * l7 * u2 * u7 * k6 * k1 + 0.5 * m12 * l2 * l2 * u2 * u2
-            - m19 * l4 * u0 * u4 * k3 + m19 * l18 * l19 * u18 * u19 * k39 * k38
+            - m19 * l4 * u0 * u4 * k3 + m19 * l18 * l19 * u18 * u19 * k38 * k37
             + m18 * l13 * l15 * u13 * u15 * k12 * k14
-            + m19 * l2 * l13 * u2 * u13 * k12 * k1 + m6 * l1 * l6 * u1 * u6 * k26 * k21
+            + m19 * l2 * l13 * u2 * u13 * k12 * k1 + m6 * l1 * l6 * u1 * u6 * k25 * k20
             + m18 * l9 * l14 * u9 * u14 * k8 * k13)
         + (m20 * l4 * l12 * u4 * u12 * k11 * k3 + 0.5 * m13 * l13 * l13 * u13 * u13
             + m18 * l10 * l12 * u10 * u12 * k11 * k9
             + m16 * l5 * l11 * u5 * u11 * k10 * k4
-            + m18 * l12 * l18 * u12 * u18 * k32 * k38 + m20 * l1 * l6 * u1 * u6 * k5 * k0
-            + m18 * l6 * l18 * u6 * u18 * k26 * k38
-            + m20 * l4 * l16 * u4 * u16 * k36 * k24
-            + m20 * l14 * l16 * u14 * u16 * k36 * k34
-            + m18 * l4 * l15 * u4 * u15 * k24 * k35 + m8 * l1 * l2 * u1 * u2 * k22 * k21
-            + m19 * l6 * l9 * u6 * u9 * k5 * k8 + m12 * l6 * l7 * u6 * u7 * k27 * k26
-            - m11 * l11 * u0 * u11 * k10 + m20 * l16 * l20 * u16 * u20 * k36 * k20
+            + m18 * l12 * l18 * u12 * u18 * k31 * k37 + m20 * l1 * l6 * u1 * u6 * k5 * k0
+            + m18 * l6 * l18 * u6 * u18 * k25 * k37
+            + m20 * l4 * l16 * u4 * u16 * k35 * k23
+            + m20 * l14 * l16 * u14 * u16 * k35 * k33
+            + m18 * l4 * l15 * u4 * u15 * k23 * k34 + m8 * l1 * l2 * u1 * u2 * k21 * k20
+            + m19 * l6 * l9 * u6 * u9 * k5 * k8 + m12 * l6 * l7 * u6 * u7 * k26 * k25
+            - m11 * l11 * u0 * u11 * k10 + m20 * l16 * l20 * u16 * u20 * k35 * k39
             + m18 * l5 * l11 * u5 * u11 * k10 * k4)
-        + (m7 * l6 * l7 * u6 * u7 * k27 * k26 + m10 * l1 * l6 * u1 * u6 * k26 * k21
+        + (m7 * l6 * l7 * u6 * u7 * k26 * k25 + m10 * l1 * l6 * u1 * u6 * k25 * k20
             + m11 * l1 * l10 * u1 * u10 * k9 * k0
             + m18 * l12 * l17 * u12 * u17 * k11 * k16
-            + m13 * l1 * l2 * u1 * u2 * k22 * k21 + m7 * l1 * l5 * u1 * u5 * k25 * k21
+            + m13 * l1 * l2 * u1 * u2 * k21 * k20 + m7 * l1 * l5 * u1 * u5 * k24 * k20
             + m18 * l6 * l15 * u6 * u15 * k5 * k14 + m17 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l3 * l8 * u3 * u8 * k2 * k7 + m19 * l7 * l11 * u7 * u11 * k27 * k31
+            + m17 * l3 * l8 * u3 * u8 * k2 * k7 + m19 * l7 * l11 * u7 * u11 * k26 * k30
             + m10 * l1 * l8 * u1 * u8 * k0 * k7 + m16 * l2 * l3 * u2 * u3 * k1 * k2
             - m19 * l5 * u0 * u5 * k4 - m17 * l6 * u0 * u6 * k5
-            + m3 * l2 * l3 * u2 * u3 * k23 * k22 + m19 * l4 * l17 * u4 * u17 * k37 * k24)
-        + (-(m14 * l6 * u0 * u6 * k5) + m20 * l5 * l14 * u5 * u14 * k25 * k34
-            + m10 * l3 * l4 * u3 * u4 * k23 * k24
+            + m3 * l2 * l3 * u2 * u3 * k22 * k21 + m19 * l4 * l17 * u4 * u17 * k36 * k23)
+        + (-(m14 * l6 * u0 * u6 * k5) + m20 * l5 * l14 * u5 * u14 * k24 * k33
+            + m10 * l3 * l4 * u3 * u4 * k22 * k23
             + m18 * l10 * l17 * u10 * u17 * k9 * k16
-            + m14 * l1 * l6 * u1 * u6 * k26 * k21 + m18 * l5 * l15 * u5 * u15 * k14 * k4
-            + m14 * l3 * l10 * u3 * u10 * k23 * k30 + m15 * l1 * l10 * u1 * u10 * k9 * k0
-            + m18 * l1 * l18 * u1 * u18 * k0 * k17 + m19 * l5 * l6 * u5 * u6 * k25 * k26
-            + m14 * l3 * l12 * u3 * u12 * k23 * k32 + m18 * l2 * l8 * u2 * u8 * k22 * k28
+            + m14 * l1 * l6 * u1 * u6 * k25 * k20 + m18 * l5 * l15 * u5 * u15 * k14 * k4
+            + m14 * l3 * l10 * u3 * u10 * k22 * k29 + m15 * l1 * l10 * u1 * u10 * k9 * k0
+            + m18 * l1 * l18 * u1 * u18 * k0 * k17 + m19 * l5 * l6 * u5 * u6 * k24 * k25
+            + m14 * l3 * l12 * u3 * u12 * k22 * k31 + m18 * l2 * l8 * u2 * u8 * k21 * k27
             + m17 * l8 * l15 * u8 * u15 * k14 * k7 + 0.5 * m19 * l18 * l18 * u18 * u18
-            + m11 * l1 * l11 * u1 * u11 * k31 * k21
-            + m14 * l6 * l7 * u6 * u7 * k27 * k26)
-        + (m12 * l1 * l5 * u1 * u5 * k25 * k21 + m12 * l3 * l8 * u3 * u8 * k23 * k28
-            + m17 * l4 * l13 * u4 * u13 * k33 * k24 + m10 * l7 * l9 * u7 * u9 * k6 * k8
+            + m11 * l1 * l11 * u1 * u11 * k30 * k20
+            + m14 * l6 * l7 * u6 * u7 * k26 * k25)
+        + (m12 * l1 * l5 * u1 * u5 * k24 * k20 + m12 * l3 * l8 * u3 * u8 * k22 * k27
+            + m17 * l4 * l13 * u4 * u13 * k32 * k23 + m10 * l7 * l9 * u7 * u9 * k6 * k8
             + m15 * l3 * l10 * u3 * u10 * k2 * k9
             + m18 * l10 * l15 * u10 * u15 * k14 * k9 + m20 * l7 * l9 * u7 * u9 * k6 * k8
             + m18 * l7 * l11 * u7 * u11 * k10 * k6 - m19 * l11 * u0 * u11 * k10
-            + m15 * l11 * l12 * u11 * u12 * k32 * k31 - m17 * l16 * u0 * u16 * k15
-            + m16 * l1 * l14 * u1 * u14 * k0 * k13 + m7 * l1 * l2 * u1 * u2 * k22 * k21
+            + m15 * l11 * l12 * u11 * u12 * k31 * k30 - m17 * l16 * u0 * u16 * k15
+            + m16 * l1 * l14 * u1 * u14 * k0 * k13 + m7 * l1 * l2 * u1 * u2 * k21 * k20
             + m19 * l6 * l14 * u6 * u14 * k5 * k13
-            + m19 * l11 * l14 * u11 * u14 * k34 * k31
-            + m14 * l3 * l7 * u3 * u7 * k23 * k27)
+            + m19 * l11 * l14 * u11 * u14 * k33 * k30
+            + m14 * l3 * l7 * u3 * u7 * k22 * k26)
         + (-(m8 * l2 * u0 * u2 * k1) + m12 * l7 * l8 * u7 * u8 * k6 * k7
-            + m16 * l5 * l8 * u5 * u8 * k28 * k25 + 0.5 * m19 * l11 * l11 * u11 * u11
-            + m13 * l5 * l7 * u5 * u7 * k27 * k25 + m19 * l1 * l3 * u1 * u3 * k2 * k0
+            + m16 * l5 * l8 * u5 * u8 * k27 * k24 + 0.5 * m19 * l11 * l11 * u11 * u11
+            + m13 * l5 * l7 * u5 * u7 * k26 * k24 + m19 * l1 * l3 * u1 * u3 * k2 * k0
             + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k5 * k15
             + m20 * l2 * l12 * u2 * u12 * k1 * k11 + m14 * l3 * l14 * u3 * u14 * k2 * k13
             + m10 * l6 * l10 * u6 * u10 * k5 * k9 + m16 * l4 * l13 * u4 * u13 * k12 * k3
             + m15 * l6 * l15 * u6 * u15 * k5 * k14
-            + m20 * l7 * l15 * u7 * u15 * k27 * k35 + m20 * l1 * l6 * u1 * u6 * k26 * k21
+            + m20 * l7 * l15 * u7 * u15 * k26 * k34 + m20 * l1 * l6 * u1 * u6 * k25 * k20
             + m18 * l6 * l8 * u6 * u8 * k5 * k7)
         + (m17 * l4 * l11 * u4 * u11 * k10 * k3 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m16 * l6 * l14 * u6 * u14 * k26 * k34 - m20 * l4 * u0 * u4 * k3
-            + m11 * l3 * l10 * u3 * u10 * k2 * k9 + m10 * l4 * l9 * u4 * u9 * k29 * k24
+            + m16 * l6 * l14 * u6 * u14 * k25 * k33 - m20 * l4 * u0 * u4 * k3
+            + m11 * l3 * l10 * u3 * u10 * k2 * k9 + m10 * l4 * l9 * u4 * u9 * k28 * k23
             + m17 * l9 * l16 * u9 * u16 * k15 * k8
-            + m18 * l9 * l17 * u9 * u17 * k29 * k37
-            + m15 * l9 * l10 * u9 * u10 * k29 * k30 + 0.5 * m12 * l8 * l8 * u8 * u8
-            + m16 * l5 * l16 * u5 * u16 * k25 * k36 + m14 * l4 * l9 * u4 * u9 * k29 * k24
-            + m12 * l9 * l10 * u9 * u10 * k29 * k30 + m10 * l5 * l6 * u5 * u6 * k25 * k26
-            + m17 * l1 * l13 * u1 * u13 * k33 * k21 + 0.5 * m4 * l3 * l3 * u3 * u3)
-        + (m18 * l14 * l17 * u14 * u17 * k37 * k34
-            + m18 * l11 * l12 * u11 * u12 * k32 * k31
-            + m16 * l11 * l14 * u11 * u14 * k34 * k31 - m12 * l1 * u0 * u1 * k0
-            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k28 * k27
-            + m15 * l3 * l5 * u3 * u5 * k23 * k25 + 0.5 * m14 * l2 * l2 * u2 * u2
-            + m11 * l3 * l4 * u3 * u4 * k23 * k24 + 0.5 * m16 * l9 * l9 * u9 * u9
-            - m17 * l5 * u0 * u5 * k4 + m11 * l3 * l5 * u3 * u5 * k23 * k25
-            + m11 * l3 * l7 * u3 * u7 * k23 * k27 + m19 * l6 * l19 * u6 * u19 * k26 * k39
+            + m18 * l9 * l17 * u9 * u17 * k28 * k36
+            + m15 * l9 * l10 * u9 * u10 * k28 * k29 + 0.5 * m12 * l8 * l8 * u8 * u8
+            + m16 * l5 * l16 * u5 * u16 * k24 * k35 + m14 * l4 * l9 * u4 * u9 * k28 * k23
+            + m12 * l9 * l10 * u9 * u10 * k28 * k29 + m10 * l5 * l6 * u5 * u6 * k24 * k25
+            + m17 * l1 * l13 * u1 * u13 * k32 * k20 + 0.5 * m4 * l3 * l3 * u3 * u3)
+        + (m18 * l14 * l17 * u14 * u17 * k36 * k33
+            + m18 * l11 * l12 * u11 * u12 * k31 * k30
+            + m16 * l11 * l14 * u11 * u14 * k33 * k30 - m12 * l1 * u0 * u1 * k0
+            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k27 * k26
+            + m15 * l3 * l5 * u3 * u5 * k22 * k24 + 0.5 * m14 * l2 * l2 * u2 * u2
+            + m11 * l3 * l4 * u3 * u4 * k22 * k23 + 0.5 * m16 * l9 * l9 * u9 * u9
+            - m17 * l5 * u0 * u5 * k4 + m11 * l3 * l5 * u3 * u5 * k22 * k24
+            + m11 * l3 * l7 * u3 * u7 * k22 * k26 + m19 * l6 * l19 * u6 * u19 * k25 * k38
             + m19 * l1 * l7 * u1 * u7 * k6 * k0
-            + m17 * l14 * l15 * u14 * u15 * k34 * k35)
-        + (m19 * l9 * l19 * u9 * u19 * k29 * k39
-            + m18 * l10 * l18 * u10 * u18 * k38 * k30
+            + m17 * l14 * l15 * u14 * u15 * k33 * k34)
+        + (m19 * l9 * l19 * u9 * u19 * k28 * k38
+            + m18 * l10 * l18 * u10 * u18 * k37 * k29
             + m20 * l4 * l14 * u4 * u14 * k3 * k13 + m11 * l9 * l11 * u9 * u11 * k10 * k8
             + 0.5 * m20 * l20 * l20 * u20 * u20 + 0.5 * m14 * l13 * l13 * u13 * u13
             + m15 * l4 * l8 * u4 * u8 * k3 * k7 + m19 * l3 * l11 * u3 * u11 * k10 * k2
             + m12 * l1 * l8 * u1 * u8 * k0 * k7 + m20 * l13 * l16 * u13 * u16 * k12 * k15
-            + m20 * l10 * l13 * u10 * u13 * k33 * k30
+            + m20 * l10 * l13 * u10 * u13 * k32 * k29
             + m14 * l6 * l12 * u6 * u12 * k5 * k11 + m9 * l6 * l7 * u6 * u7 * k5 * k6
-            + m12 * l2 * l5 * u2 * u5 * k22 * k25 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m20 * l3 * l6 * u3 * u6 * k23 * k26)
+            + m12 * l2 * l5 * u2 * u5 * k21 * k24 + 0.5 * m7 * l7 * l7 * u7 * u7
+            + m20 * l3 * l6 * u3 * u6 * k22 * k25)
         + (m17 * l7 * l8 * u7 * u8 * k6 * k7 + m5 * l3 * l5 * u3 * u5 * k2 * k4
-            + m20 * l3 * l17 * u3 * u17 * k23 * k37 + 0.5 * m17 * l15 * l15 * u15 * u15
-            + m6 * l2 * l3 * u2 * u3 * k23 * k22 + m12 * l2 * l3 * u2 * u3 * k1 * k2
+            + m20 * l3 * l17 * u3 * u17 * k22 * k36 + 0.5 * m17 * l15 * l15 * u15 * u15
+            + m6 * l2 * l3 * u2 * u3 * k22 * k21 + m12 * l2 * l3 * u2 * u3 * k1 * k2
             + m17 * l3 * l4 * u3 * u4 * k2 * k3 + m17 * l1 * l3 * u1 * u3 * k2 * k0
             + m17 * l1 * l4 * u1 * u4 * k0 * k3 + m15 * l3 * l8 * u3 * u8 * k2 * k7
             + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k11 * k9
-            + m18 * l8 * l10 * u8 * u10 * k28 * k30 - m20 * l19 * u0 * u19 * k18
+            + m18 * l8 * l10 * u8 * u10 * k27 * k29 - m20 * l19 * u0 * u19 * k18
             + m19 * l1 * l9 * u1 * u9 * k0 * k8 + m14 * l7 * l14 * u7 * u14 * k6 * k13)
-        + (m9 * l2 * l3 * u2 * u3 * k1 * k2 + m20 * l3 * l9 * u3 * u9 * k29 * k23
-            + m20 * l12 * l15 * u12 * u15 * k32 * k35
+        + (m9 * l2 * l3 * u2 * u3 * k1 * k2 + m20 * l3 * l9 * u3 * u9 * k28 * k22
+            + m20 * l12 * l15 * u12 * u15 * k31 * k34
             + m18 * l8 * l12 * u8 * u12 * k11 * k7 + m13 * l2 * l11 * u2 * u11 * k10 * k1
-            + m17 * l9 * l16 * u9 * u16 * k29 * k36 + m20 * l5 * l7 * u5 * u7 * k27 * k25
-            + m6 * l2 * l6 * u2 * u6 * k5 * k1 + m11 * l6 * l11 * u6 * u11 * k26 * k31
+            + m17 * l9 * l16 * u9 * u16 * k28 * k35 + m20 * l5 * l7 * u5 * u7 * k26 * k24
+            + m6 * l2 * l6 * u2 * u6 * k5 * k1 + m11 * l6 * l11 * u6 * u11 * k25 * k30
             + m10 * l2 * l3 * u2 * u3 * k1 * k2 + m13 * l4 * l13 * u4 * u13 * k12 * k3
-            + m13 * l10 * l12 * u10 * u12 * k32 * k30
-            + m15 * l1 * l12 * u1 * u12 * k32 * k21 + 0.5 * m18 * l18 * l18 * u18 * u18
-            + m19 * l17 * l19 * u17 * u19 * k37 * k39
+            + m13 * l10 * l12 * u10 * u12 * k31 * k29
+            + m15 * l1 * l12 * u1 * u12 * k31 * k20 + 0.5 * m18 * l18 * l18 * u18 * u18
+            + m19 * l17 * l19 * u17 * u19 * k36 * k38
             + m20 * l3 * l20 * u3 * u20 * k2 * k19)
         + (m19 * l15 * l17 * u15 * u17 * k14 * k16
-            + m18 * l5 * l16 * u5 * u16 * k25 * k36
-            + m20 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l1 * l4 * u1 * u4 * k24 * k21
-            + m18 * l4 * l7 * u4 * u7 * k27 * k24 + m19 * l5 * l7 * u5 * u7 * k6 * k4
-            - m9 * l7 * u0 * u7 * k6 + m20 * l8 * l10 * u8 * u10 * k28 * k30
+            + m18 * l5 * l16 * u5 * u16 * k24 * k35
+            + m20 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l1 * l4 * u1 * u4 * k23 * k20
+            + m18 * l4 * l7 * u4 * u7 * k26 * k23 + m19 * l5 * l7 * u5 * u7 * k6 * k4
+            - m9 * l7 * u0 * u7 * k6 + m20 * l8 * l10 * u8 * u10 * k27 * k29
             + m12 * l1 * l9 * u1 * u9 * k0 * k8 + m18 * l2 * l10 * u2 * u10 * k1 * k9
-            + m18 * l12 * l15 * u12 * u15 * k32 * k35 + 0.5 * m14 * l7 * l7 * u7 * u7
-            + m9 * l5 * l7 * u5 * u7 * k27 * k25 + m17 * l9 * l11 * u9 * u11 * k29 * k31
-            + m16 * l1 * l9 * u1 * u9 * k29 * k21
-            + m20 * l8 * l14 * u8 * u14 * k28 * k34)
-        + (m8 * l3 * l4 * u3 * u4 * k23 * k24 + m15 * l4 * l13 * u4 * u13 * k33 * k24
-            + m9 * l3 * l9 * u3 * u9 * k2 * k8 + m16 * l7 * l12 * u7 * u12 * k27 * k32
-            + m17 * l12 * l15 * u12 * u15 * k32 * k35
-            + m15 * l1 * l15 * u1 * u15 * k35 * k21
+            + m18 * l12 * l15 * u12 * u15 * k31 * k34 + 0.5 * m14 * l7 * l7 * u7 * u7
+            + m9 * l5 * l7 * u5 * u7 * k26 * k24 + m17 * l9 * l11 * u9 * u11 * k28 * k30
+            + m16 * l1 * l9 * u1 * u9 * k28 * k20
+            + m20 * l8 * l14 * u8 * u14 * k27 * k33)
+        + (m8 * l3 * l4 * u3 * u4 * k22 * k23 + m15 * l4 * l13 * u4 * u13 * k32 * k23
+            + m9 * l3 * l9 * u3 * u9 * k2 * k8 + m16 * l7 * l12 * u7 * u12 * k26 * k31
+            + m17 * l12 * l15 * u12 * u15 * k31 * k34
+            + m15 * l1 * l15 * u1 * u15 * k34 * k20
             + m18 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l14 * u3 * u14 * k2 * k13
             + m20 * l3 * l19 * u3 * u19 * k18 * k2 + m15 * l4 * l12 * u4 * u12 * k11 * k3
-            + m16 * l1 * l15 * u1 * u15 * k35 * k21 + m15 * l2 * l10 * u2 * u10 * k1 * k9
+            + m16 * l1 * l15 * u1 * u15 * k34 * k20 + m15 * l2 * l10 * u2 * u10 * k1 * k9
             + m17 * l7 * l9 * u7 * u9 * k6 * k8 + m18 * l14 * l18 * u14 * u18 * k17 * k13
-            + m18 * l3 * l11 * u3 * u11 * k23 * k31
+            + m18 * l3 * l11 * u3 * u11 * k22 * k30
             + m14 * l8 * l12 * u8 * u12 * k11 * k7)
-        + (m13 * l6 * l12 * u6 * u12 * k32 * k26 - m5 * l1 * u0 * u1 * k0
+        + (m13 * l6 * l12 * u6 * u12 * k31 * k25 - m5 * l1 * u0 * u1 * k0
             + m18 * l5 * l8 * u5 * u8 * k4 * k7 + m18 * l4 * l5 * u4 * u5 * k3 * k4
-            + m12 * l8 * l9 * u8 * u9 * k29 * k28 + m14 * l9 * l10 * u9 * u10 * k9 * k8
-            + m16 * l4 * l9 * u4 * u9 * k29 * k24 + m8 * l3 * l6 * u3 * u6 * k23 * k26
-            + m20 * l11 * l12 * u11 * u12 * k32 * k31 - m20 * l16 * u0 * u16 * k15
-            + m9 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l1 * l18 * u1 * u18 * k38 * k21
-            + m16 * l1 * l2 * u1 * u2 * k1 * k0 + m16 * l4 * l8 * u4 * u8 * k28 * k24
+            + m12 * l8 * l9 * u8 * u9 * k28 * k27 + m14 * l9 * l10 * u9 * u10 * k9 * k8
+            + m16 * l4 * l9 * u4 * u9 * k28 * k23 + m8 * l3 * l6 * u3 * u6 * k22 * k25
+            + m20 * l11 * l12 * u11 * u12 * k31 * k30 - m20 * l16 * u0 * u16 * k15
+            + m9 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l1 * l18 * u1 * u18 * k37 * k20
+            + m16 * l1 * l2 * u1 * u2 * k1 * k0 + m16 * l4 * l8 * u4 * u8 * k27 * k23
             + m20 * l9 * l20 * u9 * u20 * k19 * k8
-            + m15 * l4 * l14 * u4 * u14 * k24 * k34)
-        + (m14 * l2 * l7 * u2 * u7 * k22 * k27 + m19 * l13 * l19 * u13 * u19 * k18 * k12
+            + m15 * l4 * l14 * u4 * u14 * k23 * k33)
+        + (m14 * l2 * l7 * u2 * u7 * k21 * k26 + m19 * l13 * l19 * u13 * u19 * k18 * k12
             + m17 * l15 * l17 * u15 * u17 * k14 * k16
             + m18 * l11 * l13 * u11 * u13 * k10 * k12
-            + m14 * l8 * l14 * u8 * u14 * k28 * k34 + m20 * l6 * l7 * u6 * u7 * k27 * k26
-            + m16 * l1 * l6 * u1 * u6 * k26 * k21 + m16 * l5 * l9 * u5 * u9 * k29 * k25
-            + m17 * l2 * l12 * u2 * u12 * k22 * k32
-            + m10 * l9 * l10 * u9 * u10 * k29 * k30 + m16 * l3 * l4 * u3 * u4 * k2 * k3
+            + m14 * l8 * l14 * u8 * u14 * k27 * k33 + m20 * l6 * l7 * u6 * u7 * k26 * k25
+            + m16 * l1 * l6 * u1 * u6 * k25 * k20 + m16 * l5 * l9 * u5 * u9 * k28 * k24
+            + m17 * l2 * l12 * u2 * u12 * k21 * k31
+            + m10 * l9 * l10 * u9 * u10 * k28 * k29 + m16 * l3 * l4 * u3 * u4 * k2 * k3
             + m6 * l2 * l4 * u2 * u4 * k1 * k3 + m11 * l5 * l11 * u5 * u11 * k10 * k4
             + m15 * l4 * l15 * u4 * u15 * k14 * k3
-            + m20 * l10 * l11 * u10 * u11 * k31 * k30 - m9 * l5 * u0 * u5 * k4)
-        + (m20 * l11 * l16 * u11 * u16 * k36 * k31 + m7 * l1 * l6 * u1 * u6 * k5 * k0
+            + m20 * l10 * l11 * u10 * u11 * k30 * k29 - m9 * l5 * u0 * u5 * k4)
+        + (m20 * l11 * l16 * u11 * u16 * k35 * k30 + m7 * l1 * l6 * u1 * u6 * k5 * k0
             + m20 * l6 * l8 * u6 * u8 * k5 * k7 + 0.5 * m3 * l2 * l2 * u2 * u2
             + m20 * l4 * l19 * u4 * u19 * k18 * k3 + m20 * l7 * l8 * u7 * u8 * k6 * k7
-            + m14 * l6 * l8 * u6 * u8 * k28 * k26 + m9 * l6 * l8 * u6 * u8 * k28 * k26
-            + m11 * l1 * l6 * u1 * u6 * k5 * k0 + m17 * l2 * l13 * u2 * u13 * k22 * k33
-            + m15 * l5 * l9 * u5 * u9 * k29 * k25 - m15 * l10 * u0 * u10 * k9
-            + m19 * l2 * l4 * u2 * u4 * k22 * k24 - m6 * l6 * u0 * u6 * k5
+            + m14 * l6 * l8 * u6 * u8 * k27 * k25 + m9 * l6 * l8 * u6 * u8 * k27 * k25
+            + m11 * l1 * l6 * u1 * u6 * k5 * k0 + m17 * l2 * l13 * u2 * u13 * k21 * k32
+            + m15 * l5 * l9 * u5 * u9 * k28 * k24 - m15 * l10 * u0 * u10 * k9
+            + m19 * l2 * l4 * u2 * u4 * k21 * k23 - m6 * l6 * u0 * u6 * k5
             - m19 * l3 * u0 * u3 * k2 + 0.5 * m20 * l2 * l2 * u2 * u2)
         + (m16 * l3 * l6 * u3 * u6 * k5 * k2 + m15 * l5 * l15 * u5 * u15 * k14 * k4
-            + m18 * l8 * l9 * u8 * u9 * k29 * k28 + m6 * l1 * l5 * u1 * u5 * k0 * k4
+            + m18 * l8 * l9 * u8 * u9 * k28 * k27 + m6 * l1 * l5 * u1 * u5 * k0 * k4
             + m13 * l2 * l5 * u2 * u5 * k1 * k4 + m13 * l7 * l9 * u7 * u9 * k6 * k8
-            - m13 * l13 * u0 * u13 * k12 + m20 * l6 * l12 * u6 * u12 * k32 * k26
+            - m13 * l13 * u0 * u13 * k12 + m20 * l6 * l12 * u6 * u12 * k31 * k25
             + m20 * l12 * l13 * u12 * u13 * k12 * k11 + m18 * l4 * l9 * u4 * u9 * k8 * k3
             + m19 * l18 * l19 * u18 * u19 * k18 * k17
-            + m11 * l1 * l9 * u1 * u9 * k29 * k21 + m14 * l7 * l11 * u7 * u11 * k27 * k31
-            + m20 * l10 * l17 * u10 * u17 * k37 * k30
-            + m12 * l4 * l7 * u4 * u7 * k27 * k24
-            + m12 * l1 * l12 * u1 * u12 * k32 * k21)
-        + (m18 * l14 * l18 * u14 * u18 * k34 * k38
-            + m18 * l13 * l15 * u13 * u15 * k33 * k35 + m14 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l2 * l11 * u2 * u11 * k22 * k31
+            + m11 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l7 * l11 * u7 * u11 * k26 * k30
+            + m20 * l10 * l17 * u10 * u17 * k36 * k29
+            + m12 * l4 * l7 * u4 * u7 * k26 * k23
+            + m12 * l1 * l12 * u1 * u12 * k31 * k20)
+        + (m18 * l14 * l18 * u14 * u18 * k33 * k37
+            + m18 * l13 * l15 * u13 * u15 * k32 * k34 + m14 * l2 * l5 * u2 * u5 * k1 * k4
+            + m13 * l2 * l11 * u2 * u11 * k21 * k30
             + m20 * l10 * l14 * u10 * u14 * k9 * k13
-            + m19 * l7 * l15 * u7 * u15 * k27 * k35
-            + m20 * l4 * l12 * u4 * u12 * k32 * k24 + m15 * l7 * l10 * u7 * u10 * k6 * k9
+            + m19 * l7 * l15 * u7 * u15 * k26 * k34
+            + m20 * l4 * l12 * u4 * u12 * k31 * k23 + m15 * l7 * l10 * u7 * u10 * k6 * k9
             + 0.5 * m15 * l3 * l3 * u3 * u3 - m20 * l7 * u0 * u7 * k6
-            + m14 * l4 * l12 * u4 * u12 * k32 * k24
+            + m14 * l4 * l12 * u4 * u12 * k31 * k23
             + m17 * l8 * l12 * u8 * u12 * k11 * k7 + m20 * l2 * l15 * u2 * u15 * k1 * k14
-            + m18 * l15 * l18 * u15 * u18 * k38 * k35
-            + m13 * l1 * l12 * u1 * u12 * k32 * k21 + m17 * l1 * l6 * u1 * u6 * k5 * k0)
+            + m18 * l15 * l18 * u15 * u18 * k37 * k34
+            + m13 * l1 * l12 * u1 * u12 * k31 * k20 + m17 * l1 * l6 * u1 * u6 * k5 * k0)
         + (m12 * l6 * l9 * u6 * u9 * k5 * k8 + m20 * l4 * l15 * u4 * u15 * k14 * k3
-            + m9 * l4 * l7 * u4 * u7 * k27 * k24 + m18 * l8 * l13 * u8 * u13 * k12 * k7
+            + m9 * l4 * l7 * u4 * u7 * k26 * k23 + m18 * l8 * l13 * u8 * u13 * k12 * k7
             + m19 * l3 * l17 * u3 * u17 * k2 * k16 + m9 * l2 * l5 * u2 * u5 * k1 * k4
             + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k10 * k6
             + m10 * l9 * l10 * u9 * u10 * k9 * k8
             + m14 * l13 * l14 * u13 * u14 * k12 * k13 + 0.5 * m7 * u0 * u0
             + m18 * l15 * l18 * u15 * u18 * k14 * k17
             + m19 * l9 * l16 * u9 * u16 * k15 * k8 + m7 * l2 * l5 * u2 * u5 * k1 * k4
-            + m20 * l5 * l9 * u5 * u9 * k29 * k25
-            + m17 * l10 * l12 * u10 * u12 * k32 * k30)
-        + (m11 * l4 * l9 * u4 * u9 * k29 * k24 + m19 * l7 * l10 * u7 * u10 * k6 * k9
-            + m15 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l5 * l10 * u5 * u10 * k25 * k30
-            + m16 * l1 * l7 * u1 * u7 * k6 * k0 + m10 * l3 * l5 * u3 * u5 * k23 * k25
-            + m17 * l6 * l8 * u6 * u8 * k28 * k26
+            + m20 * l5 * l9 * u5 * u9 * k28 * k24
+            + m17 * l10 * l12 * u10 * u12 * k31 * k29)
+        + (m11 * l4 * l9 * u4 * u9 * k28 * k23 + m19 * l7 * l10 * u7 * u10 * k6 * k9
+            + m15 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l5 * l10 * u5 * u10 * k24 * k29
+            + m16 * l1 * l7 * u1 * u7 * k6 * k0 + m10 * l3 * l5 * u3 * u5 * k22 * k24
+            + m17 * l6 * l8 * u6 * u8 * k27 * k25
             + m18 * l13 * l17 * u13 * u17 * k12 * k16
             + m16 * l9 * l11 * u9 * u11 * k10 * k8
-            + m15 * l2 * l10 * u2 * u10 * k22 * k30 + 0.5 * m5 * l2 * l2 * u2 * u2
+            + m15 * l2 * l10 * u2 * u10 * k21 * k29 + 0.5 * m5 * l2 * l2 * u2 * u2
             - m12 * l7 * u0 * u7 * k6 + m20 * l1 * l8 * u1 * u8 * k0 * k7
             + m14 * l1 * l13 * u1 * u13 * k12 * k0
-            + m18 * l6 * l11 * u6 * u11 * k26 * k31 + m18 * l4 * l6 * u4 * u6 * k5 * k3)
-        + (m19 * l14 * l18 * u14 * u18 * k34 * k38 + m9 * l5 * l7 * u5 * u7 * k6 * k4
-            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k29 * k26
+            + m18 * l6 * l11 * u6 * u11 * k25 * k30 + m18 * l4 * l6 * u4 * u6 * k5 * k3)
+        + (m19 * l14 * l18 * u14 * u18 * k33 * k37 + m9 * l5 * l7 * u5 * u7 * k6 * k4
+            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k28 * k25
             + m20 * l15 * l19 * u15 * u19 * k18 * k14 + m19 * l5 * l8 * u5 * u8 * k4 * k7
-            + 0.5 * m16 * l10 * l10 * u10 * u10 + m17 * l9 * l10 * u9 * u10 * k29 * k30
-            - m20 * l20 * u0 * u20 * k19 + m20 * l6 * l15 * u6 * u15 * k26 * k35
-            + m19 * l1 * l2 * u1 * u2 * k22 * k21 + m16 * l3 * l9 * u3 * u9 * k29 * k23
-            + m17 * l4 * l8 * u4 * u8 * k28 * k24
-            + m15 * l11 * l13 * u11 * u13 * k33 * k31
-            + m9 * l1 * l6 * u1 * u6 * k26 * k21
-            + m20 * l16 * l17 * u16 * u17 * k37 * k36)
-        + (m19 * l5 * l17 * u5 * u17 * k16 * k4 + m15 * l10 * l14 * u10 * u14 * k34 * k30
-            + m10 * l1 * l3 * u1 * u3 * k2 * k0 + m9 * l1 * l7 * u1 * u7 * k27 * k21
-            + m19 * l3 * l8 * u3 * u8 * k2 * k7 + m20 * l8 * l20 * u8 * u20 * k28 * k20
-            + m17 * l1 * l3 * u1 * u3 * k23 * k21 - m13 * l6 * u0 * u6 * k5
+            + 0.5 * m16 * l10 * l10 * u10 * u10 + m17 * l9 * l10 * u9 * u10 * k28 * k29
+            - m20 * l20 * u0 * u20 * k19 + m20 * l6 * l15 * u6 * u15 * k25 * k34
+            + m19 * l1 * l2 * u1 * u2 * k21 * k20 + m16 * l3 * l9 * u3 * u9 * k28 * k22
+            + m17 * l4 * l8 * u4 * u8 * k27 * k23
+            + m15 * l11 * l13 * u11 * u13 * k32 * k30
+            + m9 * l1 * l6 * u1 * u6 * k25 * k20
+            + m20 * l16 * l17 * u16 * u17 * k36 * k35)
+        + (m19 * l5 * l17 * u5 * u17 * k16 * k4 + m15 * l10 * l14 * u10 * u14 * k33 * k29
+            + m10 * l1 * l3 * u1 * u3 * k2 * k0 + m9 * l1 * l7 * u1 * u7 * k26 * k20
+            + m19 * l3 * l8 * u3 * u8 * k2 * k7 + m20 * l8 * l20 * u8 * u20 * k27 * k39
+            + m17 * l1 * l3 * u1 * u3 * k22 * k20 - m13 * l6 * u0 * u6 * k5
             + m7 * l1 * l4 * u1 * u4 * k0 * k3 + m19 * l4 * l9 * u4 * u9 * k8 * k3
             + m14 * l11 * l14 * u11 * u14 * k10 * k13
             + m12 * l4 * l11 * u4 * u11 * k10 * k3 + m12 * l4 * l10 * u4 * u10 * k9 * k3
             + m20 * l1 * l3 * u1 * u3 * k2 * k0 + m11 * l5 * l8 * u5 * u8 * k4 * k7
-            + m20 * l16 * l19 * u16 * u19 * k36 * k39)
-        + (m18 * l9 * l16 * u9 * u16 * k29 * k36 - m18 * l18 * u0 * u18 * k17
-            + m14 * l10 * l14 * u10 * u14 * k34 * k30
-            + m16 * l4 * l7 * u4 * u7 * k27 * k24 + 0.5 * m15 * l6 * l6 * u6 * u6
-            + m20 * l4 * l7 * u4 * u7 * k27 * k24 + m20 * l1 * l15 * u1 * u15 * k14 * k0
-            + m14 * l1 * l14 * u1 * u14 * k34 * k21 - m20 * l3 * u0 * u3 * k2
-            + m15 * l6 * l11 * u6 * u11 * k26 * k31
-            + m12 * l11 * l12 * u11 * u12 * k32 * k31
+            + m20 * l16 * l19 * u16 * u19 * k35 * k38)
+        + (m18 * l9 * l16 * u9 * u16 * k28 * k35 - m18 * l18 * u0 * u18 * k17
+            + m14 * l10 * l14 * u10 * u14 * k33 * k29
+            + m16 * l4 * l7 * u4 * u7 * k26 * k23 + 0.5 * m15 * l6 * l6 * u6 * u6
+            + m20 * l4 * l7 * u4 * u7 * k26 * k23 + m20 * l1 * l15 * u1 * u15 * k14 * k0
+            + m14 * l1 * l14 * u1 * u14 * k33 * k20 - m20 * l3 * u0 * u3 * k2
+            + m15 * l6 * l11 * u6 * u11 * k25 * k30
+            + m12 * l11 * l12 * u11 * u12 * k31 * k30
             + m16 * l9 * l10 * u9 * u10 * k9 * k8 + m14 * l1 * l5 * u1 * u5 * k0 * k4
-            + m13 * l3 * l6 * u3 * u6 * k23 * k26 + m14 * l8 * l11 * u8 * u11 * k10 * k7
+            + m13 * l3 * l6 * u3 * u6 * k22 * k25 + m14 * l8 * l11 * u8 * u11 * k10 * k7
             + m15 * l13 * l15 * u13 * u15 * k12 * k14)
-        + (m20 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l5 * l9 * u5 * u9 * k29 * k25
-            + m15 * l6 * l12 * u6 * u12 * k32 * k26
-            + m20 * l3 * l19 * u3 * u19 * k23 * k39
-            + m13 * l5 * l12 * u5 * u12 * k25 * k32 + 0.5 * m13 * l6 * l6 * u6 * u6
+        + (m20 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l5 * l9 * u5 * u9 * k28 * k24
+            + m15 * l6 * l12 * u6 * u12 * k31 * k25
+            + m20 * l3 * l19 * u3 * u19 * k22 * k38
+            + m13 * l5 * l12 * u5 * u12 * k24 * k31 + 0.5 * m13 * l6 * l6 * u6 * u6
             + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k5 * k6
             + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k15 * k4
-            - m14 * l11 * u0 * u11 * k10 + m20 * l14 * l18 * u14 * u18 * k34 * k38
-            + m11 * l3 * l7 * u3 * u7 * k6 * k2 + m15 * l3 * l13 * u3 * u13 * k23 * k33
+            - m14 * l11 * u0 * u11 * k10 + m20 * l14 * l18 * u14 * u18 * k33 * k37
+            + m11 * l3 * l7 * u3 * u7 * k6 * k2 + m15 * l3 * l13 * u3 * u13 * k22 * k32
             + m18 * l2 * l12 * u2 * u12 * k1 * k11 + 0.5 * m9 * l7 * l7 * u7 * u7)
-        + (m8 * l5 * l8 * u5 * u8 * k28 * k25 + m16 * l13 * l14 * u13 * u14 * k33 * k34
+        + (m8 * l5 * l8 * u5 * u8 * k27 * k24 + m16 * l13 * l14 * u13 * u14 * k32 * k33
             + m20 * l10 * l17 * u10 * u17 * k9 * k16
             + m16 * l5 * l13 * u5 * u13 * k12 * k4 + m12 * l7 * l11 * u7 * u11 * k10 * k6
             + m6 * l1 * l4 * u1 * u4 * k0 * k3 - m9 * l3 * u0 * u3 * k2
             + m20 * l10 * l18 * u10 * u18 * k9 * k17
-            + m20 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l4 * l8 * u4 * u8 * k28 * k24
-            - m19 * l9 * u0 * u9 * k8 + m20 * l11 * l14 * u11 * u14 * k34 * k31
+            + m20 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l4 * l8 * u4 * u8 * k27 * k23
+            - m19 * l9 * u0 * u9 * k8 + m20 * l11 * l14 * u11 * u14 * k33 * k30
             + m10 * l3 * l7 * u3 * u7 * k6 * k2 + m20 * l7 * l19 * u7 * u19 * k18 * k6
             + m17 * l11 * l15 * u11 * u15 * k10 * k14
             + 0.5 * m20 * l11 * l11 * u11 * u11)
-        + (m20 * l4 * l20 * u4 * u20 * k24 * k20 + m4 * l1 * l2 * u1 * u2 * k1 * k0
-            + m16 * l5 * l7 * u5 * u7 * k27 * k25 + m18 * l7 * l18 * u7 * u18 * k27 * k38
+        + (m20 * l4 * l20 * u4 * u20 * k23 * k39 + m4 * l1 * l2 * u1 * u2 * k1 * k0
+            + m16 * l5 * l7 * u5 * u7 * k26 * k24 + m18 * l7 * l18 * u7 * u18 * k26 * k37
             + m15 * l10 * l11 * u10 * u11 * k10 * k9 + m10 * l1 * l9 * u1 * u9 * k0 * k8
-            + m19 * l7 * l16 * u7 * u16 * k27 * k36 + m11 * l3 * l6 * u3 * u6 * k5 * k2
-            + m15 * l1 * l2 * u1 * u2 * k22 * k21 + m11 * l5 * l11 * u5 * u11 * k25 * k31
+            + m19 * l7 * l16 * u7 * u16 * k26 * k35 + m11 * l3 * l6 * u3 * u6 * k5 * k2
+            + m15 * l1 * l2 * u1 * u2 * k21 * k20 + m11 * l5 * l11 * u5 * u11 * k24 * k30
             - m11 * l2 * u0 * u2 * k1 + m13 * l6 * l13 * u6 * u13 * k5 * k12
             + m18 * l1 * l17 * u1 * u17 * k0 * k16
-            + m14 * l1 * l11 * u1 * u11 * k31 * k21 + 0.5 * m14 * l9 * l9 * u9 * u9
+            + m14 * l1 * l11 * u1 * u11 * k30 * k20 + 0.5 * m14 * l9 * l9 * u9 * u9
             + m19 * l8 * l18 * u8 * u18 * k17 * k7)
-        + (m19 * l6 * l12 * u6 * u12 * k32 * k26 - m7 * l6 * u0 * u6 * k5
-            + m16 * l1 * l2 * u1 * u2 * k22 * k21 + m19 * l1 * l3 * u1 * u3 * k23 * k21
-            + m6 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l1 * l4 * u1 * u4 * k24 * k21
-            + m19 * l2 * l7 * u2 * u7 * k22 * k27 + m17 * l2 * l4 * u2 * u4 * k1 * k3
+        + (m19 * l6 * l12 * u6 * u12 * k31 * k25 - m7 * l6 * u0 * u6 * k5
+            + m16 * l1 * l2 * u1 * u2 * k21 * k20 + m19 * l1 * l3 * u1 * u3 * k22 * k20
+            + m6 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l1 * l4 * u1 * u4 * k23 * k20
+            + m19 * l2 * l7 * u2 * u7 * k21 * k26 + m17 * l2 * l4 * u2 * u4 * k1 * k3
             + m17 * l4 * l15 * u4 * u15 * k14 * k3
             + m19 * l13 * l17 * u13 * u17 * k12 * k16
-            + m8 * l4 * l8 * u4 * u8 * k28 * k24 + m16 * l9 * l16 * u9 * u16 * k15 * k8
-            - m10 * l4 * u0 * u4 * k3 + m19 * l5 * l15 * u5 * u15 * k25 * k35
+            + m8 * l4 * l8 * u4 * u8 * k27 * k23 + m16 * l9 * l16 * u9 * u16 * k15 * k8
+            - m10 * l4 * u0 * u4 * k3 + m19 * l5 * l15 * u5 * u15 * k24 * k34
             + m10 * l2 * l10 * u2 * u10 * k1 * k9
-            + m19 * l11 * l19 * u11 * u19 * k39 * k31)
+            + m19 * l11 * l19 * u11 * u19 * k38 * k30)
         + (m15 * l2 * l13 * u2 * u13 * k12 * k1 + m15 * l1 * l2 * u1 * u2 * k1 * k0
-            + m14 * l5 * l9 * u5 * u9 * k29 * k25 + m11 * l5 * l7 * u5 * u7 * k6 * k4
+            + m14 * l5 * l9 * u5 * u9 * k28 * k24 + m11 * l5 * l7 * u5 * u7 * k6 * k4
             + m19 * l15 * l18 * u15 * u18 * k14 * k17
             + m16 * l8 * l10 * u8 * u10 * k9 * k7
-            + m20 * l17 * l18 * u17 * u18 * k37 * k38
-            + m16 * l4 * l12 * u4 * u12 * k32 * k24
+            + m20 * l17 * l18 * u17 * u18 * k36 * k37
+            + m16 * l4 * l12 * u4 * u12 * k31 * k23
             + m16 * l2 * l11 * u2 * u11 * k10 * k1
-            + m20 * l3 * l15 * u3 * u15 * k23 * k35
-            + m17 * l5 * l14 * u5 * u14 * k25 * k34 + m16 * l3 * l6 * u3 * u6 * k23 * k26
+            + m20 * l3 * l15 * u3 * u15 * k22 * k34
+            + m17 * l5 * l14 * u5 * u14 * k24 * k33 + m16 * l3 * l6 * u3 * u6 * k22 * k25
             + m14 * l7 * l11 * u7 * u11 * k10 * k6
-            + m16 * l14 * l16 * u14 * u16 * k36 * k34
-            + m10 * l6 * l7 * u6 * u7 * k27 * k26 + m18 * l3 * l7 * u3 * u7 * k6 * k2)
-        + (m16 * l1 * l16 * u1 * u16 * k36 * k21
-            + m18 * l12 * l14 * u12 * u14 * k32 * k34 + m13 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l15 * l16 * u15 * u16 * k36 * k35
+            + m16 * l14 * l16 * u14 * u16 * k35 * k33
+            + m10 * l6 * l7 * u6 * u7 * k26 * k25 + m18 * l3 * l7 * u3 * u7 * k6 * k2)
+        + (m16 * l1 * l16 * u1 * u16 * k35 * k20
+            + m18 * l12 * l14 * u12 * u14 * k31 * k33 + m13 * l1 * l6 * u1 * u6 * k5 * k0
+            + m20 * l15 * l16 * u15 * u16 * k35 * k34
             + m19 * l4 * l12 * u4 * u12 * k11 * k3 + m15 * l2 * l11 * u2 * u11 * k10 * k1
-            + m9 * l3 * l6 * u3 * u6 * k5 * k2 + m17 * l5 * l13 * u5 * u13 * k25 * k33
-            + m11 * l2 * l6 * u2 * u6 * k22 * k26 + m14 * l5 * l8 * u5 * u8 * k28 * k25
+            + m9 * l3 * l6 * u3 * u6 * k5 * k2 + m17 * l5 * l13 * u5 * u13 * k24 * k32
+            + m11 * l2 * l6 * u2 * u6 * k21 * k25 + m14 * l5 * l8 * u5 * u8 * k27 * k24
             + m11 * l5 * l6 * u5 * u6 * k5 * k4 + m5 * l2 * l5 * u2 * u5 * k1 * k4
-            + m14 * l3 * l14 * u3 * u14 * k23 * k34 + m14 * l8 * l10 * u8 * u10 * k9 * k7
-            + m17 * l1 * l10 * u1 * u10 * k21 * k30
+            + m14 * l3 * l14 * u3 * u14 * k22 * k33 + m14 * l8 * l10 * u8 * u10 * k9 * k7
+            + m17 * l1 * l10 * u1 * u10 * k20 * k29
             + m20 * l2 * l20 * u2 * u20 * k1 * k19)
-        + (m20 * l8 * l13 * u8 * u13 * k12 * k7 + m18 * l3 * l13 * u3 * u13 * k23 * k33
-            + m14 * l2 * l4 * u2 * u4 * k1 * k3 + m10 * l5 * l7 * u5 * u7 * k27 * k25
+        + (m20 * l8 * l13 * u8 * u13 * k12 * k7 + m18 * l3 * l13 * u3 * u13 * k22 * k32
+            + m14 * l2 * l4 * u2 * u4 * k1 * k3 + m10 * l5 * l7 * u5 * u7 * k26 * k24
             + m16 * l1 * l4 * u1 * u4 * k0 * k3 + m20 * l5 * l15 * u5 * u15 * k14 * k4
-            + m17 * l7 * l14 * u7 * u14 * k27 * k34
-            + m18 * l5 * l18 * u5 * u18 * k17 * k4 + m18 * l1 * l4 * u1 * u4 * k24 * k21
-            + m19 * l2 * l14 * u2 * u14 * k22 * k34
+            + m17 * l7 * l14 * u7 * u14 * k26 * k33
+            + m18 * l5 * l18 * u5 * u18 * k17 * k4 + m18 * l1 * l4 * u1 * u4 * k23 * k20
+            + m19 * l2 * l14 * u2 * u14 * k21 * k33
             + m16 * l14 * l15 * u14 * u15 * k14 * k13
             + m20 * l4 * l17 * u4 * u17 * k16 * k3
-            + m20 * l18 * l20 * u18 * u20 * k20 * k38
-            + m14 * l6 * l13 * u6 * u13 * k33 * k26 + m4 * l1 * l3 * u1 * u3 * k23 * k21
+            + m20 * l18 * l20 * u18 * u20 * k39 * k37
+            + m14 * l6 * l13 * u6 * u13 * k32 * k25 + m4 * l1 * l3 * u1 * u3 * k22 * k20
             + 0.5 * m12 * l10 * l10 * u10 * u10)
-        + (m20 * l7 * l18 * u7 * u18 * k27 * k38 - m5 * l3 * u0 * u3 * k2
+        + (m20 * l7 * l18 * u7 * u18 * k26 * k37 - m5 * l3 * u0 * u3 * k2
             + m19 * l2 * l11 * u2 * u11 * k10 * k1
-            + m12 * l4 * l10 * u4 * u10 * k24 * k30
-            + m16 * l1 * l13 * u1 * u13 * k33 * k21 + m12 * l5 * l6 * u5 * u6 * k25 * k26
-            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k23 * k22
-            + m20 * l4 * l15 * u4 * u15 * k24 * k35 + m19 * l8 * l9 * u8 * u9 * k8 * k7
+            + m12 * l4 * l10 * u4 * u10 * k23 * k29
+            + m16 * l1 * l13 * u1 * u13 * k32 * k20 + m12 * l5 * l6 * u5 * u6 * k24 * k25
+            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k22 * k21
+            + m20 * l4 * l15 * u4 * u15 * k23 * k34 + m19 * l8 * l9 * u8 * u9 * k8 * k7
             + m16 * l2 * l4 * u2 * u4 * k1 * k3 + m16 * l8 * l16 * u8 * u16 * k15 * k7
             + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k1 * k0
-            + m17 * l12 * l13 * u12 * u13 * k33 * k32
-            + m17 * l1 * l2 * u1 * u2 * k22 * k21)
+            + m17 * l12 * l13 * u12 * u13 * k32 * k31
+            + m17 * l1 * l2 * u1 * u2 * k21 * k20)
         + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k12 * k13
             + m19 * l10 * l18 * u10 * u18 * k9 * k17 - m16 * l12 * u0 * u12 * k11
-            + m13 * l1 * l11 * u1 * u11 * k31 * k21 + m9 * l2 * l4 * u2 * u4 * k1 * k3
-            + m12 * l4 * l12 * u4 * u12 * k32 * k24 + m17 * l5 * l7 * u5 * u7 * k27 * k25
-            + m18 * l5 * l15 * u5 * u15 * k25 * k35
-            + m13 * l8 * l13 * u8 * u13 * k28 * k33 + m10 * l4 * l8 * u4 * u8 * k3 * k7
+            + m13 * l1 * l11 * u1 * u11 * k30 * k20 + m9 * l2 * l4 * u2 * u4 * k1 * k3
+            + m12 * l4 * l12 * u4 * u12 * k31 * k23 + m17 * l5 * l7 * u5 * u7 * k26 * k24
+            + m18 * l5 * l15 * u5 * u15 * k24 * k34
+            + m13 * l8 * l13 * u8 * u13 * k27 * k32 + m10 * l4 * l8 * u4 * u8 * k3 * k7
             + m20 * l10 * l11 * u10 * u11 * k10 * k9
             + m15 * l5 * l12 * u5 * u12 * k11 * k4 + m19 * l2 * l15 * u2 * u15 * k1 * k14
-            + m17 * l13 * l15 * u13 * u15 * k33 * k35
-            + m17 * l7 * l11 * u7 * u11 * k27 * k31)
-        + (m12 * l8 * l11 * u8 * u11 * k28 * k31 + m19 * l5 * l12 * u5 * u12 * k25 * k32
-            + m8 * l2 * l5 * u2 * u5 * k22 * k25 + m16 * l4 * l6 * u4 * u6 * k26 * k24
-            + m14 * l1 * l9 * u1 * u9 * k29 * k21 + m14 * l1 * l7 * u1 * u7 * k6 * k0
+            + m17 * l13 * l15 * u13 * u15 * k32 * k34
+            + m17 * l7 * l11 * u7 * u11 * k26 * k30)
+        + (m12 * l8 * l11 * u8 * u11 * k27 * k30 + m19 * l5 * l12 * u5 * u12 * k24 * k31
+            + m8 * l2 * l5 * u2 * u5 * k21 * k24 + m16 * l4 * l6 * u4 * u6 * k25 * k23
+            + m14 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l1 * l7 * u1 * u7 * k6 * k0
             + m13 * l10 * l12 * u10 * u12 * k11 * k9
             + m16 * l11 * l12 * u11 * u12 * k10 * k11
-            + m16 * l6 * l11 * u6 * u11 * k26 * k31 + m11 * l3 * l9 * u3 * u9 * k2 * k8
-            + m19 * l2 * l11 * u2 * u11 * k22 * k31
-            + m16 * l5 * l13 * u5 * u13 * k25 * k33
+            + m16 * l6 * l11 * u6 * u11 * k25 * k30 + m11 * l3 * l9 * u3 * u9 * k2 * k8
+            + m19 * l2 * l11 * u2 * u11 * k21 * k30
+            + m16 * l5 * l13 * u5 * u13 * k24 * k32
             + m17 * l7 * l15 * u7 * u15 * k6 * k14 + m14 * l1 * l9 * u1 * u9 * k0 * k8
             + m14 * l9 * l13 * u9 * u13 * k12 * k8
-            + m17 * l16 * l17 * u16 * u17 * k37 * k36)
+            + m17 * l16 * l17 * u16 * u17 * k36 * k35)
         + (m12 * l8 * l11 * u8 * u11 * k10 * k7 - m20 * l2 * u0 * u2 * k1
-            + m19 * l3 * l14 * u3 * u14 * k23 * k34
-            + m17 * l5 * l17 * u5 * u17 * k37 * k25 + m18 * l4 * l8 * u4 * u8 * k3 * k7
-            + m14 * l4 * l10 * u4 * u10 * k24 * k30 + m13 * l8 * l9 * u8 * u9 * k8 * k7
-            + m13 * l8 * l9 * u8 * u9 * k29 * k28
+            + m19 * l3 * l14 * u3 * u14 * k22 * k33
+            + m17 * l5 * l17 * u5 * u17 * k36 * k24 + m18 * l4 * l8 * u4 * u8 * k3 * k7
+            + m14 * l4 * l10 * u4 * u10 * k23 * k29 + m13 * l8 * l9 * u8 * u9 * k8 * k7
+            + m13 * l8 * l9 * u8 * u9 * k28 * k27
             + m19 * l14 * l16 * u14 * u16 * k15 * k13 - m8 * l8 * u0 * u8 * k7
-            + m18 * l11 * l14 * u11 * u14 * k34 * k31
-            + m18 * l8 * l16 * u8 * u16 * k28 * k36 + m7 * l3 * l5 * u3 * u5 * k23 * k25
-            + m14 * l8 * l12 * u8 * u12 * k28 * k32 + m10 * l2 * l6 * u2 * u6 * k22 * k26
+            + m18 * l11 * l14 * u11 * u14 * k33 * k30
+            + m18 * l8 * l16 * u8 * u16 * k27 * k35 + m7 * l3 * l5 * u3 * u5 * k22 * k24
+            + m14 * l8 * l12 * u8 * u12 * k27 * k31 + m10 * l2 * l6 * u2 * u6 * k21 * k25
             + m16 * l1 * l5 * u1 * u5 * k0 * k4)
-        + (m14 * l5 * l6 * u5 * u6 * k25 * k26 + m9 * l1 * l6 * u1 * u6 * k5 * k0
-            + m18 * l3 * l5 * u3 * u5 * k23 * k25 + m15 * l9 * l15 * u9 * u15 * k14 * k8
+        + (m14 * l5 * l6 * u5 * u6 * k24 * k25 + m9 * l1 * l6 * u1 * u6 * k5 * k0
+            + m18 * l3 * l5 * u3 * u5 * k22 * k24 + m15 * l9 * l15 * u9 * u15 * k14 * k8
             + m16 * l11 * l14 * u11 * u14 * k10 * k13
             + m20 * l12 * l14 * u12 * u14 * k11 * k13
-            + m4 * l1 * l4 * u1 * u4 * k24 * k21 + m9 * l4 * l8 * u4 * u8 * k3 * k7
-            + m19 * l12 * l19 * u12 * u19 * k32 * k39
-            + m10 * l1 * l10 * u1 * u10 * k21 * k30 + m9 * l8 * l9 * u8 * u9 * k29 * k28
-            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k25 * k35
+            + m4 * l1 * l4 * u1 * u4 * k23 * k20 + m9 * l4 * l8 * u4 * u8 * k3 * k7
+            + m19 * l12 * l19 * u12 * u19 * k31 * k38
+            + m10 * l1 * l10 * u1 * u10 * k20 * k29 + m9 * l8 * l9 * u8 * u9 * k28 * k27
+            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k24 * k34
             + m14 * l4 * l8 * u4 * u8 * k3 * k7 + m17 * l8 * l11 * u8 * u11 * k10 * k7
-            + m13 * l8 * l12 * u8 * u12 * k28 * k32)
-        + (m19 * l2 * l5 * u2 * u5 * k22 * k25 + m19 * l17 * l18 * u17 * u18 * k37 * k38
+            + m13 * l8 * l12 * u8 * u12 * k27 * k31)
+        + (m19 * l2 * l5 * u2 * u5 * k21 * k24 + m19 * l17 * l18 * u17 * u18 * k36 * k37
             + m17 * l1 * l11 * u1 * u11 * k10 * k0 + m18 * l5 * l14 * u5 * u14 * k4 * k13
-            + m15 * l7 * l9 * u7 * u9 * k29 * k27 + m18 * l8 * l18 * u8 * u18 * k28 * k38
-            + m19 * l4 * l7 * u4 * u7 * k6 * k3 + m18 * l1 * l7 * u1 * u7 * k27 * k21
-            + m10 * l2 * l7 * u2 * u7 * k22 * k27 + m14 * l5 * l8 * u5 * u8 * k4 * k7
-            + 0.5 * m6 * l6 * l6 * u6 * u6 + m19 * l3 * l15 * u3 * u15 * k23 * k35
+            + m15 * l7 * l9 * u7 * u9 * k28 * k26 + m18 * l8 * l18 * u8 * u18 * k27 * k37
+            + m19 * l4 * l7 * u4 * u7 * k6 * k3 + m18 * l1 * l7 * u1 * u7 * k26 * k20
+            + m10 * l2 * l7 * u2 * u7 * k21 * k26 + m14 * l5 * l8 * u5 * u8 * k4 * k7
+            + 0.5 * m6 * l6 * l6 * u6 * u6 + m19 * l3 * l15 * u3 * u15 * k22 * k34
             - m6 * l1 * u0 * u1 * k0 + 0.5 * m12 * l6 * l6 * u6 * u6
-            + 0.5 * m9 * l6 * l6 * u6 * u6 + m19 * l13 * l18 * u13 * u18 * k33 * k38)
-        + (m14 * l2 * l12 * u2 * u12 * k22 * k32 + m16 * l5 * l10 * u5 * u10 * k25 * k30
-            + m12 * l1 * l2 * u1 * u2 * k22 * k21 + m17 * l3 * l5 * u3 * u5 * k23 * k25
+            + 0.5 * m9 * l6 * l6 * u6 * u6 + m19 * l13 * l18 * u13 * u18 * k32 * k37)
+        + (m14 * l2 * l12 * u2 * u12 * k21 * k31 + m16 * l5 * l10 * u5 * u10 * k24 * k29
+            + m12 * l1 * l2 * u1 * u2 * k21 * k20 + m17 * l3 * l5 * u3 * u5 * k22 * k24
             + m16 * l6 * l14 * u6 * u14 * k5 * k13 + 0.5 * m14 * l10 * l10 * u10 * u10
-            + m17 * l2 * l14 * u2 * u14 * k1 * k13 + m16 * l3 * l5 * u3 * u5 * k23 * k25
+            + m17 * l2 * l14 * u2 * u14 * k1 * k13 + m16 * l3 * l5 * u3 * u5 * k22 * k24
             - m19 * l1 * u0 * u1 * k0 + m19 * l5 * l9 * u5 * u9 * k8 * k4
             + m11 * l2 * l9 * u2 * u9 * k1 * k8 + m16 * l3 * l11 * u3 * u11 * k10 * k2
-            - m19 * l19 * u0 * u19 * k18 + m19 * l4 * l7 * u4 * u7 * k27 * k24
+            - m19 * l19 * u0 * u19 * k18 + m19 * l4 * l7 * u4 * u7 * k26 * k23
             + m20 * l4 * l20 * u4 * u20 * k19 * k3 + m17 * l2 * l5 * u2 * u5 * k1 * k4)
-        + (m17 * l6 * l16 * u6 * u16 * k36 * k26 + m16 * l1 * l5 * u1 * u5 * k25 * k21
+        + (m17 * l6 * l16 * u6 * u16 * k35 * k25 + m16 * l1 * l5 * u1 * u5 * k24 * k20
             + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k6 * k2
             + m19 * l3 * l4 * u3 * u4 * k2 * k3 + m9 * l5 * l6 * u5 * u6 * k5 * k4
             + m19 * l13 * l15 * u13 * u15 * k12 * k14
-            + m16 * l9 * l10 * u9 * u10 * k29 * k30
-            + m18 * l3 * l16 * u3 * u16 * k23 * k36 + m20 * l2 * l4 * u2 * u4 * k1 * k3
+            + m16 * l9 * l10 * u9 * u10 * k28 * k29
+            + m18 * l3 * l16 * u3 * u16 * k22 * k35 + m20 * l2 * l4 * u2 * u4 * k1 * k3
             + m16 * l1 * l9 * u1 * u9 * k0 * k8 + m15 * l4 * l7 * u4 * u7 * k6 * k3
             + m12 * l4 * l7 * u4 * u7 * k6 * k3 + m19 * l11 * l14 * u11 * u14 * k10 * k13
-            + m12 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l3 * l4 * u3 * u4 * k23 * k24)
-        + (m16 * l5 * l15 * u5 * u15 * k14 * k4 + m15 * l3 * l9 * u3 * u9 * k29 * k23
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k24 * k21
-            + m17 * l6 * l9 * u6 * u9 * k29 * k26 + m18 * l6 * l11 * u6 * u11 * k5 * k10
-            + m18 * l5 * l9 * u5 * u9 * k29 * k25 + m19 * l1 * l17 * u1 * u17 * k37 * k21
-            + m18 * l4 * l9 * u4 * u9 * k29 * k24 + m15 * l6 * l14 * u6 * u14 * k26 * k34
-            + m16 * l5 * l14 * u5 * u14 * k25 * k34 + 0.5 * m20 * l4 * l4 * u4 * u4
-            + m14 * l2 * l14 * u2 * u14 * k1 * k13 + m15 * l2 * l6 * u2 * u6 * k22 * k26
-            + m5 * l2 * l4 * u2 * u4 * k1 * k3 + m17 * l4 * l15 * u4 * u15 * k24 * k35)
-        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k22 * k25
+            + m12 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l3 * l4 * u3 * u4 * k22 * k23)
+        + (m16 * l5 * l15 * u5 * u15 * k14 * k4 + m15 * l3 * l9 * u3 * u9 * k28 * k22
+            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k23 * k20
+            + m17 * l6 * l9 * u6 * u9 * k28 * k25 + m18 * l6 * l11 * u6 * u11 * k5 * k10
+            + m18 * l5 * l9 * u5 * u9 * k28 * k24 + m19 * l1 * l17 * u1 * u17 * k36 * k20
+            + m18 * l4 * l9 * u4 * u9 * k28 * k23 + m15 * l6 * l14 * u6 * u14 * k25 * k33
+            + m16 * l5 * l14 * u5 * u14 * k24 * k33 + 0.5 * m20 * l4 * l4 * u4 * u4
+            + m14 * l2 * l14 * u2 * u14 * k1 * k13 + m15 * l2 * l6 * u2 * u6 * k21 * k25
+            + m5 * l2 * l4 * u2 * u4 * k1 * k3 + m17 * l4 * l15 * u4 * u15 * k23 * k34)
+        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k21 * k24
             + m17 * l12 * l17 * u12 * u17 * k11 * k16
             + m18 * l12 * l13 * u12 * u13 * k12 * k11
-            + m7 * l5 * l6 * u5 * u6 * k25 * k26 + m16 * l7 * l10 * u7 * u10 * k27 * k30
-            + m16 * l3 * l16 * u3 * u16 * k23 * k36
+            + m7 * l5 * l6 * u5 * u6 * k24 * k25 + m16 * l7 * l10 * u7 * u10 * k26 * k29
+            + m16 * l3 * l16 * u3 * u16 * k22 * k35
             + m14 * l4 * l14 * u4 * u14 * k3 * k13
             + m19 * l11 * l19 * u11 * u19 * k18 * k10
-            + m18 * l10 * l14 * u10 * u14 * k34 * k30
-            + m10 * l3 * l8 * u3 * u8 * k23 * k28 + 0.5 * m16 * l15 * l15 * u15 * u15
+            + m18 * l10 * l14 * u10 * u14 * k33 * k29
+            + m10 * l3 * l8 * u3 * u8 * k22 * k27 + 0.5 * m16 * l15 * l15 * u15 * u15
             - m13 * l7 * u0 * u7 * k6 + m18 * l8 * l11 * u8 * u11 * k10 * k7
             + m7 * l3 * l7 * u3 * u7 * k6 * k2 + m20 * l8 * l11 * u8 * u11 * k10 * k7)
-        + (m5 * l4 * l5 * u4 * u5 * k25 * k24 + m14 * l3 * l13 * u3 * u13 * k12 * k2
+        + (m5 * l4 * l5 * u4 * u5 * k24 * k23 + m14 * l3 * l13 * u3 * u13 * k12 * k2
             + 0.5 * m3 * u0 * u0 + 0.5 * m15 * l11 * l11 * u11 * u11
-            + m12 * l2 * l8 * u2 * u8 * k22 * k28 + m13 * l6 * l11 * u6 * u11 * k26 * k31
-            + m15 * l5 * l7 * u5 * u7 * k27 * k25 + m8 * l2 * l8 * u2 * u8 * k1 * k7
-            + m13 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l4 * u3 * u4 * k23 * k24
-            + m10 * l3 * l4 * u3 * u4 * k2 * k3 + m17 * l3 * l7 * u3 * u7 * k23 * k27
-            + m15 * l13 * l14 * u13 * u14 * k33 * k34 + m13 * l1 * l5 * u1 * u5 * k0 * k4
-            + m18 * l9 * l11 * u9 * u11 * k29 * k31
-            + m18 * l4 * l14 * u4 * u14 * k24 * k34)
-        + (m17 * l11 * l17 * u11 * u17 * k37 * k31 + m18 * l3 * l16 * u3 * u16 * k2 * k15
-            + m18 * l7 * l14 * u7 * u14 * k27 * k34
-            + m18 * l5 * l14 * u5 * u14 * k25 * k34
-            + m20 * l2 * l10 * u2 * u10 * k22 * k30
-            + m14 * l5 * l14 * u5 * u14 * k25 * k34 + m15 * l7 * l8 * u7 * u8 * k28 * k27
-            + m15 * l10 * l11 * u10 * u11 * k31 * k30
+            + m12 * l2 * l8 * u2 * u8 * k21 * k27 + m13 * l6 * l11 * u6 * u11 * k25 * k30
+            + m15 * l5 * l7 * u5 * u7 * k26 * k24 + m8 * l2 * l8 * u2 * u8 * k1 * k7
+            + m13 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l4 * u3 * u4 * k22 * k23
+            + m10 * l3 * l4 * u3 * u4 * k2 * k3 + m17 * l3 * l7 * u3 * u7 * k22 * k26
+            + m15 * l13 * l14 * u13 * u14 * k32 * k33 + m13 * l1 * l5 * u1 * u5 * k0 * k4
+            + m18 * l9 * l11 * u9 * u11 * k28 * k30
+            + m18 * l4 * l14 * u4 * u14 * k23 * k33)
+        + (m17 * l11 * l17 * u11 * u17 * k36 * k30 + m18 * l3 * l16 * u3 * u16 * k2 * k15
+            + m18 * l7 * l14 * u7 * u14 * k26 * k33
+            + m18 * l5 * l14 * u5 * u14 * k24 * k33
+            + m20 * l2 * l10 * u2 * u10 * k21 * k29
+            + m14 * l5 * l14 * u5 * u14 * k24 * k33 + m15 * l7 * l8 * u7 * u8 * k27 * k26
+            + m15 * l10 * l11 * u10 * u11 * k30 * k29
             + m20 * l7 * l18 * u7 * u18 * k6 * k17 + m11 * l1 * l5 * u1 * u5 * k0 * k4
             + m20 * l17 * l18 * u17 * u18 * k17 * k16
-            + m19 * l4 * l9 * u4 * u9 * k29 * k24 + m16 * l2 * l9 * u2 * u9 * k1 * k8
+            + m19 * l4 * l9 * u4 * u9 * k28 * k23 + m16 * l2 * l9 * u2 * u9 * k1 * k8
             + m18 * l2 * l5 * u2 * u5 * k1 * k4 + m11 * l6 * l10 * u6 * u10 * k5 * k9
             + m16 * l3 * l16 * u3 * u16 * k2 * k15)
-        + (m16 * l1 * l4 * u1 * u4 * k24 * k21 + m20 * l4 * l11 * u4 * u11 * k10 * k3
+        + (m16 * l1 * l4 * u1 * u4 * k23 * k20 + m20 * l4 * l11 * u4 * u11 * k10 * k3
             + m13 * l5 * l9 * u5 * u9 * k8 * k4 + m18 * l9 * l17 * u9 * u17 * k16 * k8
-            + m13 * l6 * l9 * u6 * u9 * k29 * k26
+            + m13 * l6 * l9 * u6 * u9 * k28 * k25
             + m19 * l11 * l12 * u11 * u12 * k10 * k11
-            + m18 * l1 * l6 * u1 * u6 * k26 * k21 + m20 * l5 * l8 * u5 * u8 * k28 * k25
-            + m17 * l3 * l14 * u3 * u14 * k23 * k34 - m4 * l3 * u0 * u3 * k2
-            + m16 * l10 * l11 * u10 * u11 * k31 * k30
-            + m10 * l4 * l5 * u4 * u5 * k25 * k24 - m11 * l6 * u0 * u6 * k5
+            + m18 * l1 * l6 * u1 * u6 * k25 * k20 + m20 * l5 * l8 * u5 * u8 * k27 * k24
+            + m17 * l3 * l14 * u3 * u14 * k22 * k33 - m4 * l3 * u0 * u3 * k2
+            + m16 * l10 * l11 * u10 * u11 * k30 * k29
+            + m10 * l4 * l5 * u4 * u5 * k24 * k23 - m11 * l6 * u0 * u6 * k5
             + 0.5 * m10 * l5 * l5 * u5 * u5 + m19 * l3 * l19 * u3 * u19 * k18 * k2
             + m17 * l12 * l16 * u12 * u16 * k11 * k15)
-        + (m12 * l3 * l12 * u3 * u12 * k23 * k32 + m14 * l7 * l13 * u7 * u13 * k27 * k33
-            + m16 * l2 * l4 * u2 * u4 * k22 * k24 + m18 * l3 * l17 * u3 * u17 * k2 * k16
+        + (m12 * l3 * l12 * u3 * u12 * k22 * k31 + m14 * l7 * l13 * u7 * u13 * k26 * k32
+            + m16 * l2 * l4 * u2 * u4 * k21 * k23 + m18 * l3 * l17 * u3 * u17 * k2 * k16
             + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k5 * k1
             + m14 * l3 * l8 * u3 * u8 * k2 * k7 - m15 * l4 * u0 * u4 * k3
             + m18 * l2 * l17 * u2 * u17 * k1 * k16 + m15 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l3 * l4 * u3 * u4 * k23 * k24 + m17 * l3 * l10 * u3 * u10 * k2 * k9
-            - m11 * l3 * u0 * u3 * k2 + m13 * l1 * l9 * u1 * u9 * k29 * k21
+            + m13 * l3 * l4 * u3 * u4 * k22 * k23 + m17 * l3 * l10 * u3 * u10 * k2 * k9
+            - m11 * l3 * u0 * u3 * k2 + m13 * l1 * l9 * u1 * u9 * k28 * k20
             + m16 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l9 * l12 * u9 * u12 * k29 * k32)
-        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k27 * k34
-            + m7 * l2 * l4 * u2 * u4 * k22 * k24 + m17 * l1 * l5 * u1 * u5 * k0 * k4
+            + m18 * l9 * l12 * u9 * u12 * k28 * k31)
+        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k26 * k33
+            + m7 * l2 * l4 * u2 * u4 * k21 * k23 + m17 * l1 * l5 * u1 * u5 * k0 * k4
             + m19 * l14 * l19 * u14 * u19 * k18 * k13
             + m18 * l12 * l14 * u12 * u14 * k11 * k13 + 0.5 * m19 * l9 * l9 * u9 * u9
-            + m16 * l4 * l15 * u4 * u15 * k24 * k35
-            + m16 * l4 * l14 * u4 * u14 * k24 * k34 - m14 * l1 * u0 * u1 * k0
+            + m16 * l4 * l15 * u4 * u15 * k23 * k34
+            + m16 * l4 * l14 * u4 * u14 * k23 * k33 - m14 * l1 * u0 * u1 * k0
             + m11 * l4 * l8 * u4 * u8 * k3 * k7 + m17 * l10 * l17 * u10 * u17 * k9 * k16
             + 0.5 * m9 * u0 * u0 + m10 * l4 * l6 * u4 * u6 * k5 * k3
-            + m14 * l5 * l7 * u5 * u7 * k6 * k4 + m15 * l3 * l6 * u3 * u6 * k23 * k26)
-        + (m17 * l5 * l16 * u5 * u16 * k25 * k36 + m17 * l10 * l13 * u10 * u13 * k12 * k9
+            + m14 * l5 * l7 * u5 * u7 * k6 * k4 + m15 * l3 * l6 * u3 * u6 * k22 * k25)
+        + (m17 * l5 * l16 * u5 * u16 * k24 * k35 + m17 * l10 * l13 * u10 * u13 * k12 * k9
             + m16 * l4 * l12 * u4 * u12 * k11 * k3 + 0.5 * m18 * l2 * l2 * u2 * u2
             + m20 * l12 * l17 * u12 * u17 * k11 * k16 - m9 * l4 * u0 * u4 * k3
-            + m14 * l6 * l12 * u6 * u12 * k32 * k26 + m6 * l1 * l4 * u1 * u4 * k24 * k21
-            + m17 * l7 * l16 * u7 * u16 * k27 * k36 - m16 * l5 * u0 * u5 * k4
+            + m14 * l6 * l12 * u6 * u12 * k31 * k25 + m6 * l1 * l4 * u1 * u4 * k23 * k20
+            + m17 * l7 * l16 * u7 * u16 * k26 * k35 - m16 * l5 * u0 * u5 * k4
             + m9 * l8 * l9 * u8 * u9 * k8 * k7 + m15 * l3 * l11 * u3 * u11 * k10 * k2
-            + m19 * l1 * l14 * u1 * u14 * k34 * k21
+            + m19 * l1 * l14 * u1 * u14 * k33 * k20
             + m18 * l9 * l18 * u9 * u18 * k17 * k8 + m18 * l1 * l7 * u1 * u7 * k6 * k0
-            + m9 * l3 * l7 * u3 * u7 * k23 * k27)
+            + m9 * l3 * l7 * u3 * u7 * k22 * k26)
         + (m14 * l1 * l11 * u1 * u11 * k10 * k0 + m13 * l1 * l9 * u1 * u9 * k0 * k8
-            + m13 * l2 * l6 * u2 * u6 * k5 * k1 + m16 * l10 * l12 * u10 * u12 * k32 * k30
-            + m17 * l4 * l9 * u4 * u9 * k29 * k24
+            + m13 * l2 * l6 * u2 * u6 * k5 * k1 + m16 * l10 * l12 * u10 * u12 * k31 * k29
+            + m17 * l4 * l9 * u4 * u9 * k28 * k23
             + m17 * l11 * l12 * u11 * u12 * k10 * k11
             + m20 * l18 * l20 * u18 * u20 * k19 * k17
             + m19 * l5 * l10 * u5 * u10 * k9 * k4 + m9 * l6 * l9 * u6 * u9 * k5 * k8
-            + m14 * l8 * l11 * u8 * u11 * k28 * k31
-            + m20 * l8 * l12 * u8 * u12 * k11 * k7 + m18 * l1 * l9 * u1 * u9 * k29 * k21
-            - m14 * l10 * u0 * u10 * k9 + m20 * l5 * l19 * u5 * u19 * k25 * k39
-            + m12 * l8 * l10 * u8 * u10 * k28 * k30
+            + m14 * l8 * l11 * u8 * u11 * k27 * k30
+            + m20 * l8 * l12 * u8 * u12 * k11 * k7 + m18 * l1 * l9 * u1 * u9 * k28 * k20
+            - m14 * l10 * u0 * u10 * k9 + m20 * l5 * l19 * u5 * u19 * k24 * k38
+            + m12 * l8 * l10 * u8 * u10 * k27 * k29
             + m15 * l12 * l15 * u12 * u15 * k11 * k14)
         + (m16 * l9 * l14 * u9 * u14 * k8 * k13 + m8 * l7 * l8 * u7 * u8 * k6 * k7
             + m17 * l2 * l13 * u2 * u13 * k12 * k1
-            + m20 * l2 * l14 * u2 * u14 * k22 * k34 + 0.5 * m5 * l1 * l1 * u1 * u1
-            + m20 * l7 * l20 * u7 * u20 * k27 * k20 + m9 * l4 * l7 * u4 * u7 * k6 * k3
-            + m20 * l8 * l16 * u8 * u16 * k28 * k36 + m9 * l1 * l3 * u1 * u3 * k23 * k21
-            + m19 * l15 * l17 * u15 * u17 * k37 * k35
-            + m7 * l2 * l6 * u2 * u6 * k22 * k26 + 0.5 * m15 * l13 * l13 * u13 * u13
+            + m20 * l2 * l14 * u2 * u14 * k21 * k33 + 0.5 * m5 * l1 * l1 * u1 * u1
+            + m20 * l7 * l20 * u7 * u20 * k26 * k39 + m9 * l4 * l7 * u4 * u7 * k6 * k3
+            + m20 * l8 * l16 * u8 * u16 * k27 * k35 + m9 * l1 * l3 * u1 * u3 * k22 * k20
+            + m19 * l15 * l17 * u15 * u17 * k36 * k34
+            + m7 * l2 * l6 * u2 * u6 * k21 * k25 + 0.5 * m15 * l13 * l13 * u13 * u13
             + m19 * l9 * l13 * u9 * u13 * k12 * k8 + m6 * l3 * l4 * u3 * u4 * k2 * k3
             - m16 * l8 * u0 * u8 * k7 + m12 * l5 * l12 * u5 * u12 * k11 * k4)
-        + (m14 * l6 * l10 * u6 * u10 * k26 * k30 - m13 * l10 * u0 * u10 * k9
-            + m11 * l4 * l11 * u4 * u11 * k24 * k31
+        + (m14 * l6 * l10 * u6 * u10 * k25 * k29 - m13 * l10 * u0 * u10 * k9
+            + m11 * l4 * l11 * u4 * u11 * k23 * k30
             + m20 * l11 * l14 * u11 * u14 * k10 * k13 + m13 * l4 * l7 * u4 * u7 * k6 * k3
             - m7 * l4 * u0 * u4 * k3 + m12 * l6 * l8 * u6 * u8 * k5 * k7
             + m8 * l3 * l8 * u3 * u8 * k2 * k7 - m13 * l11 * u0 * u11 * k10
             + m19 * l1 * l19 * u1 * u19 * k18 * k0
             + m19 * l17 * l18 * u17 * u18 * k17 * k16 + 0.5 * m18 * l15 * l15 * u15 * u15
-            + m19 * l7 * l8 * u7 * u8 * k28 * k27 + m9 * l6 * l8 * u6 * u8 * k5 * k7
+            + m19 * l7 * l8 * u7 * u8 * k27 * k26 + m9 * l6 * l8 * u6 * u8 * k5 * k7
             - m10 * l3 * u0 * u3 * k2 + m19 * l3 * l13 * u3 * u13 * k12 * k2)
         + (-(m19 * l18 * u0 * u18 * k17) + 0.5 * m13 * l9 * l9 * u9 * u9
-            + m19 * l7 * l9 * u7 * u9 * k29 * k27 + m10 * l1 * l2 * u1 * u2 * k22 * k21
-            + m20 * l9 * l13 * u9 * u13 * k29 * k33 + m10 * l7 * l8 * u7 * u8 * k28 * k27
-            + m20 * l3 * l10 * u3 * u10 * k23 * k30
-            + m15 * l1 * l11 * u1 * u11 * k31 * k21
+            + m19 * l7 * l9 * u7 * u9 * k28 * k26 + m10 * l1 * l2 * u1 * u2 * k21 * k20
+            + m20 * l9 * l13 * u9 * u13 * k28 * k32 + m10 * l7 * l8 * u7 * u8 * k27 * k26
+            + m20 * l3 * l10 * u3 * u10 * k22 * k29
+            + m15 * l1 * l11 * u1 * u11 * k30 * k20
             + m17 * l5 * l13 * u5 * u13 * k12 * k4 + m10 * l2 * l4 * u2 * u4 * k1 * k3
             + m17 * l13 * l16 * u13 * u16 * k12 * k15
-            + m20 * l7 * l16 * u7 * u16 * k27 * k36 + m17 * l1 * l8 * u1 * u8 * k0 * k7
-            + m12 * l5 * l7 * u5 * u7 * k27 * k25 + m17 * l7 * l10 * u7 * u10 * k6 * k9
+            + m20 * l7 * l16 * u7 * u16 * k26 * k35 + m17 * l1 * l8 * u1 * u8 * k0 * k7
+            + m12 * l5 * l7 * u5 * u7 * k26 * k24 + m17 * l7 * l10 * u7 * u10 * k6 * k9
             + m14 * l1 * l14 * u1 * u14 * k0 * k13)
-        + (m18 * l2 * l6 * u2 * u6 * k22 * k26 + m17 * l10 * l15 * u10 * u15 * k35 * k30
+        + (m18 * l2 * l6 * u2 * u6 * k21 * k25 + m17 * l10 * l15 * u10 * u15 * k34 * k29
             + m19 * l4 * l8 * u4 * u8 * k3 * k7 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k37 * k25
-            + m13 * l1 * l8 * u1 * u8 * k28 * k21 + m11 * l7 * l9 * u7 * u9 * k6 * k8
-            + m11 * l3 * l11 * u3 * u11 * k23 * k31 - m18 * l16 * u0 * u16 * k15
+            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k36 * k24
+            + m13 * l1 * l8 * u1 * u8 * k27 * k20 + m11 * l7 * l9 * u7 * u9 * k6 * k8
+            + m11 * l3 * l11 * u3 * u11 * k22 * k30 - m18 * l16 * u0 * u16 * k15
             + m15 * l3 * l4 * u3 * u4 * k2 * k3 - m12 * l3 * u0 * u3 * k2
             + m17 * l3 * l13 * u3 * u13 * k12 * k2
             + m20 * l11 * l12 * u11 * u12 * k10 * k11
-            + m9 * l2 * l9 * u2 * u9 * k29 * k22
-            + m15 * l11 * l15 * u11 * u15 * k31 * k35)
+            + m9 * l2 * l9 * u2 * u9 * k28 * k21
+            + m15 * l11 * l15 * u11 * u15 * k30 * k34)
         + (m18 * l3 * l14 * u3 * u14 * k2 * k13 + m12 * l1 * l12 * u1 * u12 * k11 * k0
-            + m14 * l6 * l10 * u6 * u10 * k5 * k9 + m11 * l2 * l10 * u2 * u10 * k22 * k30
-            + m19 * l3 * l5 * u3 * u5 * k23 * k25 + m13 * l6 * l7 * u6 * u7 * k5 * k6
-            + m10 * l2 * l10 * u2 * u10 * k22 * k30
+            + m14 * l6 * l10 * u6 * u10 * k5 * k9 + m11 * l2 * l10 * u2 * u10 * k21 * k29
+            + m19 * l3 * l5 * u3 * u5 * k22 * k24 + m13 * l6 * l7 * u6 * u7 * k5 * k6
+            + m10 * l2 * l10 * u2 * u10 * k21 * k29
             + m15 * l6 * l13 * u6 * u13 * k5 * k12 + m19 * l5 * l18 * u5 * u18 * k17 * k4
-            + m13 * l6 * l8 * u6 * u8 * k5 * k7 + m13 * l8 * l10 * u8 * u10 * k28 * k30
-            + m18 * l1 * l10 * u1 * u10 * k9 * k0 + m11 * l4 * l5 * u4 * u5 * k25 * k24
+            + m13 * l6 * l8 * u6 * u8 * k5 * k7 + m13 * l8 * l10 * u8 * u10 * k27 * k29
+            + m18 * l1 * l10 * u1 * u10 * k9 * k0 + m11 * l4 * l5 * u4 * u5 * k24 * k23
             + m20 * l8 * l16 * u8 * u16 * k15 * k7 + m20 * l5 * l17 * u5 * u17 * k16 * k4
             + m19 * l3 * l9 * u3 * u9 * k2 * k8)
-        + (m13 * l5 * l11 * u5 * u11 * k25 * k31 + m19 * l8 * l16 * u8 * u16 * k15 * k7
+        + (m13 * l5 * l11 * u5 * u11 * k24 * k30 + m19 * l8 * l16 * u8 * u16 * k15 * k7
             + m16 * l2 * l6 * u2 * u6 * k5 * k1 + m19 * l9 * l15 * u9 * u15 * k14 * k8
-            + m14 * l3 * l13 * u3 * u13 * k23 * k33 + m11 * l2 * l4 * u2 * u4 * k22 * k24
-            + m12 * l5 * l12 * u5 * u12 * k25 * k32
-            + m17 * l8 * l10 * u8 * u10 * k28 * k30
+            + m14 * l3 * l13 * u3 * u13 * k22 * k32 + m11 * l2 * l4 * u2 * u4 * k21 * k23
+            + m12 * l5 * l12 * u5 * u12 * k24 * k31
+            + m17 * l8 * l10 * u8 * u10 * k27 * k29
             + m15 * l7 * l15 * u7 * u15 * k6 * k14
-            + m17 * l13 * l17 * u13 * u17 * k37 * k33
-            + m18 * l3 * l14 * u3 * u14 * k23 * k34 + m17 * l1 * l7 * u1 * u7 * k27 * k21
-            + m18 * l9 * l13 * u9 * u13 * k29 * k33
+            + m17 * l13 * l17 * u13 * u17 * k36 * k32
+            + m18 * l3 * l14 * u3 * u14 * k22 * k33 + m17 * l1 * l7 * u1 * u7 * k26 * k20
+            + m18 * l9 * l13 * u9 * u13 * k28 * k32
             + m19 * l4 * l17 * u4 * u17 * k16 * k3 + m11 * l9 * l10 * u9 * u10 * k9 * k8
-            + m17 * l2 * l3 * u2 * u3 * k23 * k22)
-        + (m19 * l12 * l14 * u12 * u14 * k32 * k34 + m19 * l6 * l18 * u6 * u18 * k5 * k17
-            + m20 * l3 * l5 * u3 * u5 * k23 * k25 + m15 * l9 * l11 * u9 * u11 * k29 * k31
+            + m17 * l2 * l3 * u2 * u3 * k22 * k21)
+        + (m19 * l12 * l14 * u12 * u14 * k31 * k33 + m19 * l6 * l18 * u6 * u18 * k5 * k17
+            + m20 * l3 * l5 * u3 * u5 * k22 * k24 + m15 * l9 * l11 * u9 * u11 * k28 * k30
             + 0.5 * m4 * l2 * l2 * u2 * u2 - m12 * l5 * u0 * u5 * k4
-            + m19 * l1 * l10 * u1 * u10 * k21 * k30
-            + m16 * l2 * l14 * u2 * u14 * k22 * k34
+            + m19 * l1 * l10 * u1 * u10 * k20 * k29
+            + m16 * l2 * l14 * u2 * u14 * k21 * k33
             + m16 * l13 * l16 * u13 * u16 * k12 * k15 - m16 * l14 * u0 * u14 * k13
-            + m19 * l5 * l18 * u5 * u18 * k25 * k38
-            + m18 * l8 * l17 * u8 * u17 * k28 * k37
-            + m20 * l13 * l16 * u13 * u16 * k33 * k36
+            + m19 * l5 * l18 * u5 * u18 * k24 * k37
+            + m18 * l8 * l17 * u8 * u17 * k27 * k36
+            + m20 * l13 * l16 * u13 * u16 * k32 * k35
             + m18 * l6 * l17 * u6 * u17 * k5 * k16 + 0.5 * m9 * l3 * l3 * u3 * u3
             + m13 * l4 * l10 * u4 * u10 * k9 * k3)
-        + (m18 * l2 * l17 * u2 * u17 * k22 * k37 + m17 * l4 * l8 * u4 * u8 * k3 * k7
-            + m9 * l7 * l9 * u7 * u9 * k29 * k27 + m20 * l6 * l7 * u6 * u7 * k5 * k6
-            + m16 * l1 * l10 * u1 * u10 * k21 * k30 + m20 * l3 * l7 * u3 * u7 * k23 * k27
-            + m14 * l1 * l8 * u1 * u8 * k0 * k7 + m18 * l3 * l18 * u3 * u18 * k23 * k38
+        + (m18 * l2 * l17 * u2 * u17 * k21 * k36 + m17 * l4 * l8 * u4 * u8 * k3 * k7
+            + m9 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l6 * l7 * u6 * u7 * k5 * k6
+            + m16 * l1 * l10 * u1 * u10 * k20 * k29 + m20 * l3 * l7 * u3 * u7 * k22 * k26
+            + m14 * l1 * l8 * u1 * u8 * k0 * k7 + m18 * l3 * l18 * u3 * u18 * k22 * k37
             + m12 * l11 * l12 * u11 * u12 * k10 * k11
-            + m16 * l3 * l10 * u3 * u10 * k2 * k9 + m15 * l8 * l9 * u8 * u9 * k29 * k28
-            + m19 * l5 * l14 * u5 * u14 * k25 * k34 + m17 * l3 * l6 * u3 * u6 * k5 * k2
-            + m10 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l2 * l7 * u2 * u7 * k22 * k27
-            + m12 * l7 * l9 * u7 * u9 * k29 * k27)
+            + m16 * l3 * l10 * u3 * u10 * k2 * k9 + m15 * l8 * l9 * u8 * u9 * k28 * k27
+            + m19 * l5 * l14 * u5 * u14 * k24 * k33 + m17 * l3 * l6 * u3 * u6 * k5 * k2
+            + m10 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l2 * l7 * u2 * u7 * k21 * k26
+            + m12 * l7 * l9 * u7 * u9 * k28 * k26)
         + (-(m19 * l10 * u0 * u10 * k9) + m18 * l11 * l18 * u11 * u18 * k10 * k17
             + m11 * l3 * l11 * u3 * u11 * k10 * k2 - m20 * l6 * u0 * u6 * k5
             + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k6 * k7
             + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k6
-            + m12 * l1 * l4 * u1 * u4 * k24 * k21 + m11 * l6 * l7 * u6 * u7 * k5 * k6
-            + m18 * l7 * l13 * u7 * u13 * k27 * k33
-            + m16 * l14 * l15 * u14 * u15 * k34 * k35
-            + m19 * l10 * l16 * u10 * u16 * k36 * k30 - m16 * l6 * u0 * u6 * k5
+            + m12 * l1 * l4 * u1 * u4 * k23 * k20 + m11 * l6 * l7 * u6 * u7 * k5 * k6
+            + m18 * l7 * l13 * u7 * u13 * k26 * k32
+            + m16 * l14 * l15 * u14 * u15 * k33 * k34
+            + m19 * l10 * l16 * u10 * u16 * k35 * k29 - m16 * l6 * u0 * u6 * k5
             + m18 * l11 * l12 * u11 * u12 * k10 * k11
             + m10 * l3 * l10 * u3 * u10 * k2 * k9)
         + (m18 * l13 * l18 * u13 * u18 * k12 * k17
             + m19 * l13 * l16 * u13 * u16 * k12 * k15
             + m14 * l10 * l13 * u10 * u13 * k12 * k9
             + m20 * l11 * l15 * u11 * u15 * k10 * k14
-            + m16 * l2 * l3 * u2 * u3 * k23 * k22 + m20 * l6 * l11 * u6 * u11 * k26 * k31
+            + m16 * l2 * l3 * u2 * u3 * k22 * k21 + m20 * l6 * l11 * u6 * u11 * k25 * k30
             + m18 * l7 * l18 * u7 * u18 * k6 * k17 + 0.5 * m13 * l11 * l11 * u11 * u11
-            + m17 * l8 * l9 * u8 * u9 * k29 * k28 - m13 * l12 * u0 * u12 * k11
-            + m19 * l8 * l18 * u8 * u18 * k28 * k38
+            + m17 * l8 * l9 * u8 * u9 * k28 * k27 - m13 * l12 * u0 * u12 * k11
+            + m19 * l8 * l18 * u8 * u18 * k27 * k37
             + m17 * l13 * l14 * u13 * u14 * k12 * k13 + 0.5 * m6 * l4 * l4 * u4 * u4
             + m19 * l7 * l11 * u7 * u11 * k10 * k6 + 0.5 * m19 * l6 * l6 * u6 * u6
             + m16 * l6 * l16 * u6 * u16 * k5 * k15)
         + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k6 * k11
             + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k12 * k13
-            - m14 * l9 * u0 * u9 * k8 + m11 * l1 * l2 * u1 * u2 * k22 * k21
-            + m15 * l7 * l8 * u7 * u8 * k6 * k7 + m18 * l4 * l17 * u4 * u17 * k37 * k24
+            - m14 * l9 * u0 * u9 * k8 + m11 * l1 * l2 * u1 * u2 * k21 * k20
+            + m15 * l7 * l8 * u7 * u8 * k6 * k7 + m18 * l4 * l17 * u4 * u17 * k36 * k23
             + m17 * l10 * l12 * u10 * u12 * k11 * k9
-            + m17 * l1 * l15 * u1 * u15 * k35 * k21
-            + m19 * l1 * l12 * u1 * u12 * k11 * k0 + m14 * l5 * l7 * u5 * u7 * k27 * k25
-            + m15 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l7 * l15 * u7 * u15 * k27 * k35
+            + m17 * l1 * l15 * u1 * u15 * k34 * k20
+            + m19 * l1 * l12 * u1 * u12 * k11 * k0 + m14 * l5 * l7 * u5 * u7 * k26 * k24
+            + m15 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l7 * l15 * u7 * u15 * k26 * k34
             - m18 * l8 * u0 * u8 * k7 + m17 * l2 * l9 * u2 * u9 * k1 * k8)
-        + (m11 * l5 * l6 * u5 * u6 * k25 * k26 + m17 * l15 * l16 * u15 * u16 * k14 * k15
-            + m6 * l1 * l6 * u1 * u6 * k5 * k0 + m16 * l2 * l15 * u2 * u15 * k22 * k35
-            + m20 * l1 * l19 * u1 * u19 * k39 * k21
-            + m19 * l8 * l16 * u8 * u16 * k28 * k36
+        + (m11 * l5 * l6 * u5 * u6 * k24 * k25 + m17 * l15 * l16 * u15 * u16 * k14 * k15
+            + m6 * l1 * l6 * u1 * u6 * k5 * k0 + m16 * l2 * l15 * u2 * u15 * k21 * k34
+            + m20 * l1 * l19 * u1 * u19 * k38 * k20
+            + m19 * l8 * l16 * u8 * u16 * k27 * k35
             + m16 * l10 * l13 * u10 * u13 * k12 * k9 + m12 * l3 * l4 * u3 * u4 * k2 * k3
-            + m9 * l5 * l8 * u5 * u8 * k4 * k7 + m20 * l8 * l13 * u8 * u13 * k28 * k33
-            + m6 * l3 * l4 * u3 * u4 * k23 * k24 + m20 * l3 * l11 * u3 * u11 * k10 * k2
+            + m9 * l5 * l8 * u5 * u8 * k4 * k7 + m20 * l8 * l13 * u8 * u13 * k27 * k32
+            + m6 * l3 * l4 * u3 * u4 * k22 * k23 + m20 * l3 * l11 * u3 * u11 * k10 * k2
             + m10 * l5 * l7 * u5 * u7 * k6 * k4 + m19 * l4 * l19 * u4 * u19 * k18 * k3
             + m12 * l6 * l12 * u6 * u12 * k5 * k11
-            + m19 * l7 * l18 * u7 * u18 * k27 * k38)
-        + (m19 * l3 * l7 * u3 * u7 * k23 * k27 + m17 * l2 * l14 * u2 * u14 * k22 * k34
-            + m17 * l4 * l14 * u4 * u14 * k24 * k34
+            + m19 * l7 * l18 * u7 * u18 * k26 * k37)
+        + (m19 * l3 * l7 * u3 * u7 * k22 * k26 + m17 * l2 * l14 * u2 * u14 * k21 * k33
+            + m17 * l4 * l14 * u4 * u14 * k23 * k33
             + m20 * l16 * l17 * u16 * u17 * k15 * k16
-            + m20 * l16 * l18 * u16 * u18 * k36 * k38
+            + m20 * l16 * l18 * u16 * u18 * k35 * k37
             + m19 * l1 * l15 * u1 * u15 * k14 * k0 + m16 * l1 * l13 * u1 * u13 * k12 * k0
-            + m18 * l6 * l9 * u6 * u9 * k29 * k26 + m11 * l2 * l6 * u2 * u6 * k5 * k1
+            + m18 * l6 * l9 * u6 * u9 * k28 * k25 + m11 * l2 * l6 * u2 * u6 * k5 * k1
             + m18 * l4 * l14 * u4 * u14 * k3 * k13 + m12 * l3 * l12 * u3 * u12 * k2 * k11
-            + m19 * l9 * l19 * u9 * u19 * k18 * k8 + m18 * l7 * l8 * u7 * u8 * k28 * k27
+            + m19 * l9 * l19 * u9 * u19 * k18 * k8 + m18 * l7 * l8 * u7 * u8 * k27 * k26
             + m20 * l1 * l4 * u1 * u4 * k0 * k3 - m4 * l2 * u0 * u2 * k1
             + 0.5 * m17 * l7 * l7 * u7 * u7)
-        + (m15 * l7 * l13 * u7 * u13 * k27 * k33 + m17 * l5 * l8 * u5 * u8 * k4 * k7
+        + (m15 * l7 * l13 * u7 * u13 * k26 * k32 + m17 * l5 * l8 * u5 * u8 * k4 * k7
             + m20 * l8 * l19 * u8 * u19 * k18 * k7
-            + m16 * l13 * l16 * u13 * u16 * k33 * k36
-            + m7 * l3 * l6 * u3 * u6 * k23 * k26
-            + m15 * l13 * l15 * u13 * u15 * k33 * k35
+            + m16 * l13 * l16 * u13 * u16 * k32 * k35
+            + m7 * l3 * l6 * u3 * u6 * k22 * k25
+            + m15 * l13 * l15 * u13 * u15 * k32 * k34
             + m17 * l5 * l14 * u5 * u14 * k4 * k13
-            + m18 * l16 * l17 * u16 * u17 * k37 * k36
-            + m16 * l3 * l12 * u3 * u12 * k23 * k32 - m17 * l10 * u0 * u10 * k9
+            + m18 * l16 * l17 * u16 * u17 * k36 * k35
+            + m16 * l3 * l12 * u3 * u12 * k22 * k31 - m17 * l10 * u0 * u10 * k9
             + m20 * l6 * l15 * u6 * u15 * k5 * k14
-            + m20 * l13 * l18 * u13 * u18 * k33 * k38
-            + m15 * l8 * l10 * u8 * u10 * k28 * k30 - m17 * l15 * u0 * u15 * k14
-            + m19 * l13 * l16 * u13 * u16 * k33 * k36 + 0.5 * m12 * u0 * u0)
+            + m20 * l13 * l18 * u13 * u18 * k32 * k37
+            + m15 * l8 * l10 * u8 * u10 * k27 * k29 - m17 * l15 * u0 * u15 * k14
+            + m19 * l13 * l16 * u13 * u16 * k32 * k35 + 0.5 * m12 * u0 * u0)
         + (m7 * l4 * l6 * u4 * u6 * k5 * k3 - m15 * l9 * u0 * u9 * k8
             + m20 * l4 * l7 * u4 * u7 * k6 * k3 + m20 * l3 * l7 * u3 * u7 * k6 * k2
-            + m17 * l6 * l12 * u6 * u12 * k32 * k26 - m19 * l12 * u0 * u12 * k11
-            + m19 * l6 * l9 * u6 * u9 * k29 * k26 - m13 * l1 * u0 * u1 * k0
+            + m17 * l6 * l12 * u6 * u12 * k31 * k25 - m19 * l12 * u0 * u12 * k11
+            + m19 * l6 * l9 * u6 * u9 * k28 * k25 - m13 * l1 * u0 * u1 * k0
             + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k8 * k13
-            + m14 * l9 * l14 * u9 * u14 * k29 * k34
-            + m16 * l2 * l10 * u2 * u10 * k22 * k30
+            + m14 * l9 * l14 * u9 * u14 * k28 * k33
+            + m16 * l2 * l10 * u2 * u10 * k21 * k29
             + m20 * l9 * l19 * u9 * u19 * k18 * k8
             + m20 * l16 * l19 * u16 * u19 * k18 * k15
             + m20 * l2 * l10 * u2 * u10 * k1 * k9
-            + m19 * l5 * l19 * u5 * u19 * k25 * k39)
-        + (m19 * l7 * l9 * u7 * u9 * k6 * k8 + m16 * l12 * l13 * u12 * u13 * k33 * k32
+            + m19 * l5 * l19 * u5 * u19 * k24 * k38)
+        + (m19 * l7 * l9 * u7 * u9 * k6 * k8 + m16 * l12 * l13 * u12 * u13 * k32 * k31
             + m18 * l10 * l14 * u10 * u14 * k9 * k13 + m18 * l2 * l8 * u2 * u8 * k1 * k7
             + 0.5 * m20 * l17 * l17 * u17 * u17 + m7 * l2 * l7 * u2 * u7 * k6 * k1
-            + m18 * l4 * l12 * u4 * u12 * k11 * k3 + m13 * l2 * l7 * u2 * u7 * k22 * k27
-            + m20 * l3 * l8 * u3 * u8 * k2 * k7 + m15 * l7 * l11 * u7 * u11 * k27 * k31
+            + m18 * l4 * l12 * u4 * u12 * k11 * k3 + m13 * l2 * l7 * u2 * u7 * k21 * k26
+            + m20 * l3 * l8 * u3 * u8 * k2 * k7 + m15 * l7 * l11 * u7 * u11 * k26 * k30
             + m17 * l5 * l11 * u5 * u11 * k10 * k4 + m18 * l3 * l11 * u3 * u11 * k10 * k2
             + m16 * l4 * l15 * u4 * u15 * k14 * k3
-            + m18 * l6 * l15 * u6 * u15 * k26 * k35 + 0.5 * m19 * l7 * l7 * u7 * u7
+            + m18 * l6 * l15 * u6 * u15 * k25 * k34 + 0.5 * m19 * l7 * l7 * u7 * u7
             + 0.5 * m10 * l6 * l6 * u6 * u6)
-        + (m20 * l7 * l10 * u7 * u10 * k27 * k30 + m6 * l1 * l3 * u1 * u3 * k23 * k21
-            + m19 * l9 * l11 * u9 * u11 * k10 * k8 + m19 * l4 * l6 * u4 * u6 * k26 * k24
-            + m13 * l2 * l12 * u2 * u12 * k22 * k32
+        + (m20 * l7 * l10 * u7 * u10 * k26 * k29 + m6 * l1 * l3 * u1 * u3 * k22 * k20
+            + m19 * l9 * l11 * u9 * u11 * k10 * k8 + m19 * l4 * l6 * u4 * u6 * k25 * k23
+            + m13 * l2 * l12 * u2 * u12 * k21 * k31
             + m14 * l7 * l13 * u7 * u13 * k6 * k12 - m17 * l1 * u0 * u1 * k0
-            + m19 * l8 * l19 * u8 * u19 * k28 * k39 + m7 * l3 * l7 * u3 * u7 * k23 * k27
-            + m18 * l8 * l10 * u8 * u10 * k9 * k7 + m19 * l1 * l13 * u1 * u13 * k33 * k21
-            + m16 * l3 * l14 * u3 * u14 * k23 * k34
+            + m19 * l8 * l19 * u8 * u19 * k27 * k38 + m7 * l3 * l7 * u3 * u7 * k22 * k26
+            + m18 * l8 * l10 * u8 * u10 * k9 * k7 + m19 * l1 * l13 * u1 * u13 * k32 * k20
+            + m16 * l3 * l14 * u3 * u14 * k22 * k33
             + m17 * l8 * l17 * u8 * u17 * k16 * k7
-            + m20 * l3 * l16 * u3 * u16 * k23 * k36 + m3 * l1 * l2 * u1 * u2 * k22 * k21
-            + m20 * l4 * l9 * u4 * u9 * k29 * k24)
-        + (m20 * l3 * l13 * u3 * u13 * k23 * k33 + m14 * l7 * l9 * u7 * u9 * k29 * k27
-            + m13 * l4 * l11 * u4 * u11 * k24 * k31 - m9 * l6 * u0 * u6 * k5
-            + m17 * l2 * l6 * u2 * u6 * k22 * k26 + m8 * l6 * l7 * u6 * u7 * k5 * k6
+            + m20 * l3 * l16 * u3 * u16 * k22 * k35 + m3 * l1 * l2 * u1 * u2 * k21 * k20
+            + m20 * l4 * l9 * u4 * u9 * k28 * k23)
+        + (m20 * l3 * l13 * u3 * u13 * k22 * k32 + m14 * l7 * l9 * u7 * u9 * k28 * k26
+            + m13 * l4 * l11 * u4 * u11 * k23 * k30 - m9 * l6 * u0 * u6 * k5
+            + m17 * l2 * l6 * u2 * u6 * k21 * k25 + m8 * l6 * l7 * u6 * u7 * k5 * k6
             + m16 * l4 * l8 * u4 * u8 * k3 * k7 + m5 * l2 * l3 * u2 * u3 * k1 * k2
             + m20 * l9 * l13 * u9 * u13 * k12 * k8 + m16 * l6 * l9 * u6 * u9 * k5 * k8
-            + m18 * l6 * l10 * u6 * u10 * k26 * k30 + m15 * l9 * l10 * u9 * u10 * k9 * k8
-            + m19 * l4 * l15 * u4 * u15 * k24 * k35 + 0.5 * m19 * l10 * l10 * u10 * u10
+            + m18 * l6 * l10 * u6 * u10 * k25 * k29 + m15 * l9 * l10 * u9 * u10 * k9 * k8
+            + m19 * l4 * l15 * u4 * u15 * k23 * k34 + 0.5 * m19 * l10 * l10 * u10 * u10
             + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k4)
-        + (m19 * l6 * l13 * u6 * u13 * k33 * k26 + m9 * l3 * l5 * u3 * u5 * k2 * k4
-            + m5 * l2 * l4 * u2 * u4 * k22 * k24 + m14 * l3 * l8 * u3 * u8 * k23 * k28
+        + (m19 * l6 * l13 * u6 * u13 * k32 * k25 + m9 * l3 * l5 * u3 * u5 * k2 * k4
+            + m5 * l2 * l4 * u2 * u4 * k21 * k23 + m14 * l3 * l8 * u3 * u8 * k22 * k27
             + m4 * l2 * l3 * u2 * u3 * k1 * k2 + 0.5 * m15 * l15 * l15 * u15 * u15
-            + m20 * l6 * l16 * u6 * u16 * k5 * k15 + m10 * l5 * l8 * u5 * u8 * k28 * k25
-            + m19 * l11 * l12 * u11 * u12 * k32 * k31
-            + m18 * l11 * l16 * u11 * u16 * k36 * k31
-            + m19 * l7 * l13 * u7 * u13 * k27 * k33 + m4 * l2 * l4 * u2 * u4 * k22 * k24
-            + m18 * l1 * l18 * u1 * u18 * k38 * k21 + 0.5 * m17 * l12 * l12 * u12 * u12
+            + m20 * l6 * l16 * u6 * u16 * k5 * k15 + m10 * l5 * l8 * u5 * u8 * k27 * k24
+            + m19 * l11 * l12 * u11 * u12 * k31 * k30
+            + m18 * l11 * l16 * u11 * u16 * k35 * k30
+            + m19 * l7 * l13 * u7 * u13 * k26 * k32 + m4 * l2 * l4 * u2 * u4 * k21 * k23
+            + m18 * l1 * l18 * u1 * u18 * k37 * k20 + 0.5 * m17 * l12 * l12 * u12 * u12
             + m20 * l14 * l16 * u14 * u16 * k15 * k13
-            + m20 * l8 * l18 * u8 * u18 * k28 * k38)
+            + m20 * l8 * l18 * u8 * u18 * k27 * k37)
         + (m10 * l5 * l10 * u5 * u10 * k9 * k4 + m8 * l2 * l3 * u2 * u3 * k1 * k2
-            + m14 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l6 * u3 * u6 * k23 * k26
+            + m14 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l6 * u3 * u6 * k22 * k25
             + m11 * l1 * l3 * u1 * u3 * k2 * k0 + m20 * l6 * l17 * u6 * u17 * k5 * k16
             + m19 * l9 * l12 * u9 * u12 * k11 * k8 + m20 * l3 * l5 * u3 * u5 * k2 * k4
-            + m16 * l15 * l16 * u15 * u16 * k36 * k35 + m13 * l6 * l9 * u6 * u9 * k5 * k8
-            + m20 * l9 * l16 * u9 * u16 * k29 * k36 + m7 * l1 * l3 * u1 * u3 * k2 * k0
+            + m16 * l15 * l16 * u15 * u16 * k35 * k34 + m13 * l6 * l9 * u6 * u9 * k5 * k8
+            + m20 * l9 * l16 * u9 * u16 * k28 * k35 + m7 * l1 * l3 * u1 * u3 * k2 * k0
             + m15 * l11 * l14 * u11 * u14 * k10 * k13
-            + m20 * l4 * l5 * u4 * u5 * k25 * k24 + m13 * l9 * l12 * u9 * u12 * k11 * k8
+            + m20 * l4 * l5 * u4 * u5 * k24 * k23 + m13 * l9 * l12 * u9 * u12 * k11 * k8
             + m6 * l1 * l2 * u1 * u2 * k1 * k0)
-        + (m18 * l5 * l13 * u5 * u13 * k12 * k4 + m15 * l9 * l15 * u9 * u15 * k29 * k35
-            + m13 * l3 * l7 * u3 * u7 * k23 * k27 + m18 * l1 * l11 * u1 * u11 * k31 * k21
-            + m12 * l4 * l6 * u4 * u6 * k26 * k24 + m19 * l5 * l9 * u5 * u9 * k29 * k25
+        + (m18 * l5 * l13 * u5 * u13 * k12 * k4 + m15 * l9 * l15 * u9 * u15 * k28 * k34
+            + m13 * l3 * l7 * u3 * u7 * k22 * k26 + m18 * l1 * l11 * u1 * u11 * k30 * k20
+            + m12 * l4 * l6 * u4 * u6 * k25 * k23 + m19 * l5 * l9 * u5 * u9 * k28 * k24
             + m16 * l12 * l14 * u12 * u14 * k11 * k13
-            + m8 * l5 * l7 * u5 * u7 * k27 * k25 + m13 * l9 * l11 * u9 * u11 * k10 * k8
-            + m12 * l3 * l10 * u3 * u10 * k2 * k9 + m17 * l3 * l11 * u3 * u11 * k23 * k31
+            + m8 * l5 * l7 * u5 * u7 * k26 * k24 + m13 * l9 * l11 * u9 * u11 * k10 * k8
+            + m12 * l3 * l10 * u3 * u10 * k2 * k9 + m17 * l3 * l11 * u3 * u11 * k22 * k30
             + m16 * l5 * l12 * u5 * u12 * k11 * k4 - m14 * l3 * u0 * u3 * k2
             + m14 * l6 * l13 * u6 * u13 * k5 * k12
             + m20 * l13 * l15 * u13 * u15 * k12 * k14
             + m11 * l5 * l9 * u5 * u9 * k8 * k4)
-        + (m19 * l1 * l14 * u1 * u14 * k0 * k13 + m19 * l5 * l16 * u5 * u16 * k25 * k36
+        + (m19 * l1 * l14 * u1 * u14 * k0 * k13 + m19 * l5 * l16 * u5 * u16 * k24 * k35
             - m11 * l9 * u0 * u9 * k8 + 0.5 * m20 * l8 * l8 * u8 * u8
-            - m8 * l1 * u0 * u1 * k0 + m20 * l7 * l19 * u7 * u19 * k27 * k39
+            - m8 * l1 * u0 * u1 * k0 + m20 * l7 * l19 * u7 * u19 * k26 * k38
             - m13 * l2 * u0 * u2 * k1 + 0.5 * m16 * u0 * u0
             + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k10 * k15
             - m4 * l4 * u0 * u4 * k3 + m12 * l1 * l2 * u1 * u2 * k1 * k0
-            + m16 * l8 * l13 * u8 * u13 * k28 * k33
-            + m13 * l3 * l11 * u3 * u11 * k23 * k31
-            + m13 * l8 * l11 * u8 * u11 * k28 * k31 + 0.5 * m18 * l17 * l17 * u17 * u17)
-        + (m19 * l13 * l17 * u13 * u17 * k37 * k33
-            + m19 * l6 * l16 * u6 * u16 * k36 * k26 + m11 * l7 * l8 * u7 * u8 * k28 * k27
-            + m15 * l1 * l4 * u1 * u4 * k24 * k21
-            + m20 * l14 * l19 * u14 * u19 * k34 * k39 + m8 * l4 * l6 * u4 * u6 * k5 * k3
-            + m13 * l3 * l5 * u3 * u5 * k23 * k25 + 0.5 * m15 * l10 * l10 * u10 * u10
+            + m16 * l8 * l13 * u8 * u13 * k27 * k32
+            + m13 * l3 * l11 * u3 * u11 * k22 * k30
+            + m13 * l8 * l11 * u8 * u11 * k27 * k30 + 0.5 * m18 * l17 * l17 * u17 * u17)
+        + (m19 * l13 * l17 * u13 * u17 * k36 * k32
+            + m19 * l6 * l16 * u6 * u16 * k35 * k25 + m11 * l7 * l8 * u7 * u8 * k27 * k26
+            + m15 * l1 * l4 * u1 * u4 * k23 * k20
+            + m20 * l14 * l19 * u14 * u19 * k33 * k38 + m8 * l4 * l6 * u4 * u6 * k5 * k3
+            + m13 * l3 * l5 * u3 * u5 * k22 * k24 + 0.5 * m15 * l10 * l10 * u10 * u10
             + 0.5 * m11 * l11 * l11 * u11 * u11 + 0.5 * m10 * l8 * l8 * u8 * u8
-            + m18 * l10 * l15 * u10 * u15 * k35 * k30 + m10 * l1 * l7 * u1 * u7 * k6 * k0
-            + m16 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l9 * l14 * u9 * u14 * k29 * k34
+            + m18 * l10 * l15 * u10 * u15 * k34 * k29 + m10 * l1 * l7 * u1 * u7 * k6 * k0
+            + m16 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l9 * l14 * u9 * u14 * k28 * k33
             + m18 * l14 * l16 * u14 * u16 * k15 * k13
-            + m15 * l1 * l6 * u1 * u6 * k26 * k21)
+            + m15 * l1 * l6 * u1 * u6 * k25 * k20)
         + (m17 * l11 * l17 * u11 * u17 * k10 * k16
-            + m16 * l6 * l12 * u6 * u12 * k32 * k26 + m19 * l6 * l8 * u6 * u8 * k5 * k7
-            + m18 * l8 * l14 * u8 * u14 * k28 * k34
-            + m16 * l7 * l13 * u7 * u13 * k27 * k33 + m19 * l2 * l7 * u2 * u7 * k6 * k1
-            + m12 * l1 * l6 * u1 * u6 * k26 * k21 + m19 * l6 * l18 * u6 * u18 * k26 * k38
-            + m19 * l16 * l17 * u16 * u17 * k37 * k36
+            + m16 * l6 * l12 * u6 * u12 * k31 * k25 + m19 * l6 * l8 * u6 * u8 * k5 * k7
+            + m18 * l8 * l14 * u8 * u14 * k27 * k33
+            + m16 * l7 * l13 * u7 * u13 * k26 * k32 + m19 * l2 * l7 * u2 * u7 * k6 * k1
+            + m12 * l1 * l6 * u1 * u6 * k25 * k20 + m19 * l6 * l18 * u6 * u18 * k25 * k37
+            + m19 * l16 * l17 * u16 * u17 * k36 * k35
             + m19 * l8 * l14 * u8 * u14 * k7 * k13
-            + m17 * l10 * l17 * u10 * u17 * k37 * k30
-            + m19 * l1 * l15 * u1 * u15 * k35 * k21
+            + m17 * l10 * l17 * u10 * u17 * k36 * k29
+            + m19 * l1 * l15 * u1 * u15 * k34 * k20
             + m17 * l10 * l14 * u10 * u14 * k9 * k13
             + m20 * l3 * l14 * u3 * u14 * k2 * k13
-            + m14 * l2 * l14 * u2 * u14 * k22 * k34
-            + m17 * l8 * l17 * u8 * u17 * k28 * k37)
-        + (m14 * l2 * l10 * u2 * u10 * k22 * k30 + m15 * l1 * l3 * u1 * u3 * k23 * k21
-            + m19 * l5 * l8 * u5 * u8 * k28 * k25 + m20 * l2 * l16 * u2 * u16 * k22 * k36
+            + m14 * l2 * l14 * u2 * u14 * k21 * k33
+            + m17 * l8 * l17 * u8 * u17 * k27 * k36)
+        + (m14 * l2 * l10 * u2 * u10 * k21 * k29 + m15 * l1 * l3 * u1 * u3 * k22 * k20
+            + m19 * l5 * l8 * u5 * u8 * k27 * k24 + m20 * l2 * l16 * u2 * u16 * k21 * k35
             + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k1
-            + m17 * l11 * l15 * u11 * u15 * k31 * k35
-            + m14 * l5 * l11 * u5 * u11 * k25 * k31
-            + m11 * l5 * l10 * u5 * u10 * k25 * k30 + m17 * l5 * l7 * u5 * u7 * k6 * k4
-            + m13 * l4 * l9 * u4 * u9 * k8 * k3 + m20 * l13 * l14 * u13 * u14 * k33 * k34
+            + m17 * l11 * l15 * u11 * u15 * k30 * k34
+            + m14 * l5 * l11 * u5 * u11 * k24 * k30
+            + m11 * l5 * l10 * u5 * u10 * k24 * k29 + m17 * l5 * l7 * u5 * u7 * k6 * k4
+            + m13 * l4 * l9 * u4 * u9 * k8 * k3 + m20 * l13 * l14 * u13 * u14 * k32 * k33
             + m10 * l2 * l8 * u2 * u8 * k1 * k7 + m18 * l10 * l18 * u10 * u18 * k9 * k17
             + m16 * l3 * l12 * u3 * u12 * k2 * k11 + m15 * l8 * l9 * u8 * u9 * k8 * k7)
-        + (m8 * l6 * l8 * u6 * u8 * k28 * k26 - m17 * l12 * u0 * u12 * k11
+        + (m8 * l6 * l8 * u6 * u8 * k27 * k25 - m17 * l12 * u0 * u12 * k11
             + m12 * l1 * l10 * u1 * u10 * k9 * k0 + m17 * l2 * l7 * u2 * u7 * k6 * k1
             + m14 * l1 * l12 * u1 * u12 * k11 * k0 + m11 * l1 * l7 * u1 * u7 * k6 * k0
-            + m19 * l12 * l17 * u12 * u17 * k37 * k32
-            + m20 * l4 * l19 * u4 * u19 * k24 * k39 + m11 * l4 * l5 * u4 * u5 * k3 * k4
+            + m19 * l12 * l17 * u12 * u17 * k36 * k31
+            + m20 * l4 * l19 * u4 * u19 * k23 * k38 + m11 * l4 * l5 * u4 * u5 * k3 * k4
             - m7 * l3 * u0 * u3 * k2 + m19 * l12 * l14 * u12 * u14 * k11 * k13
-            + m13 * l9 * l11 * u9 * u11 * k29 * k31
-            + m20 * l1 * l10 * u1 * u10 * k21 * k30 - m16 * l15 * u0 * u15 * k14
+            + m13 * l9 * l11 * u9 * u11 * k28 * k30
+            + m20 * l1 * l10 * u1 * u10 * k20 * k29 - m16 * l15 * u0 * u15 * k14
             + m18 * l11 * l14 * u11 * u14 * k10 * k13 + 0.5 * m13 * l5 * l5 * u5 * u5)
-        + (m19 * l10 * l16 * u10 * u16 * k15 * k9 + m16 * l9 * l13 * u9 * u13 * k29 * k33
-            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k33 * k24
-            + m19 * l4 * l12 * u4 * u12 * k32 * k24 + m18 * l6 * l7 * u6 * u7 * k5 * k6
+        + (m19 * l10 * l16 * u10 * u16 * k15 * k9 + m16 * l9 * l13 * u9 * u13 * k28 * k32
+            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k32 * k23
+            + m19 * l4 * l12 * u4 * u12 * k31 * k23 + m18 * l6 * l7 * u6 * u7 * k5 * k6
             + m15 * l6 * l12 * u6 * u12 * k5 * k11 + m15 * l2 * l7 * u2 * u7 * k6 * k1
             + m13 * l8 * l10 * u8 * u10 * k9 * k7 + m18 * l3 * l4 * u3 * u4 * k2 * k3
             + m9 * l5 * l9 * u5 * u9 * k8 * k4 + m11 * l1 * l11 * u1 * u11 * k10 * k0
             - m6 * l3 * u0 * u3 * k2 + m13 * l5 * l7 * u5 * u7 * k6 * k4
-            + m18 * l1 * l15 * u1 * u15 * k35 * k21
-            + m12 * l9 * l12 * u9 * u12 * k29 * k32)
-        + (m17 * l7 * l11 * u7 * u11 * k10 * k6 + m17 * l12 * l17 * u12 * u17 * k37 * k32
+            + m18 * l1 * l15 * u1 * u15 * k34 * k20
+            + m12 * l9 * l12 * u9 * u12 * k28 * k31)
+        + (m17 * l7 * l11 * u7 * u11 * k10 * k6 + m17 * l12 * l17 * u12 * u17 * k36 * k31
             + m12 * l9 * l10 * u9 * u10 * k9 * k8 + m18 * l1 * l13 * u1 * u13 * k12 * k0
             - m14 * l13 * u0 * u13 * k12 + m19 * l3 * l7 * u3 * u7 * k6 * k2
             + m12 * l3 * l8 * u3 * u8 * k2 * k7 + m18 * l9 * l13 * u9 * u13 * k12 * k8
-            + m20 * l5 * l8 * u5 * u8 * k4 * k7 + m8 * l4 * l7 * u4 * u7 * k27 * k24
+            + m20 * l5 * l8 * u5 * u8 * k4 * k7 + m8 * l4 * l7 * u4 * u7 * k26 * k23
             + m13 * l2 * l3 * u2 * u3 * k1 * k2 + m8 * l2 * l5 * u2 * u5 * k1 * k4
-            + m20 * l11 * l20 * u11 * u20 * k20 * k31
+            + m20 * l11 * l20 * u11 * u20 * k39 * k30
             + m18 * l7 * l12 * u7 * u12 * k6 * k11 + 0.5 * m0 * u0 * u0
-            + m19 * l9 * l10 * u9 * u10 * k29 * k30)
+            + m19 * l9 * l10 * u9 * u10 * k28 * k29)
         + (m18 * l12 * l18 * u12 * u18 * k11 * k17 - m16 * l3 * u0 * u3 * k2
-            + m18 * l3 * l7 * u3 * u7 * k23 * k27 - m11 * l5 * u0 * u5 * k4
-            + m18 * l3 * l6 * u3 * u6 * k23 * k26 + m15 * l7 * l14 * u7 * u14 * k27 * k34
-            + m18 * l6 * l17 * u6 * u17 * k37 * k26 + m14 * l3 * l6 * u3 * u6 * k23 * k26
-            + m17 * l2 * l7 * u2 * u7 * k22 * k27 + m17 * l5 * l11 * u5 * u11 * k25 * k31
-            + m19 * l7 * l17 * u7 * u17 * k37 * k27
+            + m18 * l3 * l7 * u3 * u7 * k22 * k26 - m11 * l5 * u0 * u5 * k4
+            + m18 * l3 * l6 * u3 * u6 * k22 * k25 + m15 * l7 * l14 * u7 * u14 * k26 * k33
+            + m18 * l6 * l17 * u6 * u17 * k36 * k25 + m14 * l3 * l6 * u3 * u6 * k22 * k25
+            + m17 * l2 * l7 * u2 * u7 * k21 * k26 + m17 * l5 * l11 * u5 * u11 * k24 * k30
+            + m19 * l7 * l17 * u7 * u17 * k36 * k26
             + m17 * l11 * l14 * u11 * u14 * k10 * k13
-            + m16 * l6 * l10 * u6 * u10 * k26 * k30 + m16 * l6 * l8 * u6 * u8 * k5 * k7
+            + m16 * l6 * l10 * u6 * u10 * k25 * k29 + m16 * l6 * l8 * u6 * u8 * k5 * k7
             + m19 * l5 * l13 * u5 * u13 * k12 * k4 + 0.5 * m16 * l1 * l1 * u1 * u1)
-        + (m15 * l4 * l11 * u4 * u11 * k24 * k31 + m19 * l6 * l10 * u6 * u10 * k26 * k30
-            + m19 * l13 * l15 * u13 * u15 * k33 * k35
-            + m20 * l3 * l8 * u3 * u8 * k23 * k28
-            + m20 * l10 * l16 * u10 * u16 * k36 * k30 + m8 * l5 * l7 * u5 * u7 * k6 * k4
+        + (m15 * l4 * l11 * u4 * u11 * k23 * k30 + m19 * l6 * l10 * u6 * u10 * k25 * k29
+            + m19 * l13 * l15 * u13 * u15 * k32 * k34
+            + m20 * l3 * l8 * u3 * u8 * k22 * k27
+            + m20 * l10 * l16 * u10 * u16 * k35 * k29 + m8 * l5 * l7 * u5 * u7 * k6 * k4
             + m16 * l6 * l10 * u6 * u10 * k5 * k9 + m19 * l5 * l11 * u5 * u11 * k10 * k4
-            + m20 * l10 * l20 * u10 * u20 * k20 * k30
-            + m17 * l1 * l15 * u1 * u15 * k14 * k0 + m13 * l2 * l3 * u2 * u3 * k23 * k22
+            + m20 * l10 * l20 * u10 * u20 * k39 * k29
+            + m17 * l1 * l15 * u1 * u15 * k14 * k0 + m13 * l2 * l3 * u2 * u3 * k22 * k21
             + m20 * l1 * l12 * u1 * u12 * k11 * k0
-            + m16 * l7 * l14 * u7 * u14 * k27 * k34
+            + m16 * l7 * l14 * u7 * u14 * k26 * k33
             + m19 * l5 * l15 * u5 * u15 * k14 * k4
-            + m14 * l4 * l14 * u4 * u14 * k24 * k34 - m9 * l9 * u0 * u9 * k8)
-        + (m14 * l10 * l12 * u10 * u12 * k32 * k30 - m13 * l8 * u0 * u8 * k7
-            + m18 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l1 * l6 * u1 * u6 * k26 * k21
+            + m14 * l4 * l14 * u4 * u14 * k23 * k33 - m9 * l9 * u0 * u9 * k8)
+        + (m14 * l10 * l12 * u10 * u12 * k31 * k29 - m13 * l8 * u0 * u8 * k7
+            + m18 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l1 * l6 * u1 * u6 * k25 * k20
             + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k0 * k8
             + m20 * l2 * l7 * u2 * u7 * k6 * k1 - m12 * l2 * u0 * u2 * k1
-            + m20 * l9 * l14 * u9 * u14 * k29 * k34 + m12 * l5 * l9 * u5 * u9 * k8 * k4
-            + m8 * l1 * l7 * u1 * u7 * k27 * k21 + m16 * l2 * l5 * u2 * u5 * k22 * k25
+            + m20 * l9 * l14 * u9 * u14 * k28 * k33 + m12 * l5 * l9 * u5 * u9 * k8 * k4
+            + m8 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l2 * l5 * u2 * u5 * k21 * k24
             + m19 * l14 * l15 * u14 * u15 * k14 * k13
             + m18 * l7 * l14 * u7 * u14 * k6 * k13 + m9 * l1 * l3 * u1 * u3 * k2 * k0
             + m10 * l2 * l9 * u2 * u9 * k1 * k8)
         + (-(m18 * l1 * u0 * u1 * k0) + m15 * l8 * l15 * u8 * u15 * k14 * k7
-            + m16 * l8 * l10 * u8 * u10 * k28 * k30 + m13 * l5 * l9 * u5 * u9 * k29 * k25
+            + m16 * l8 * l10 * u8 * u10 * k27 * k29 + m13 * l5 * l9 * u5 * u9 * k28 * k24
             + m17 * l8 * l9 * u8 * u9 * k8 * k7 + m10 * l3 * l9 * u3 * u9 * k2 * k8
-            + m15 * l9 * l12 * u9 * u12 * k29 * k32 + m15 * l1 * l8 * u1 * u8 * k0 * k7
-            + m9 * l4 * l5 * u4 * u5 * k25 * k24 + m16 * l4 * l10 * u4 * u10 * k9 * k3
-            + m3 * l1 * l3 * u1 * u3 * k23 * k21 + m15 * l6 * l7 * u6 * u7 * k27 * k26
-            + m18 * l3 * l4 * u3 * u4 * k23 * k24 + m14 * l4 * l11 * u4 * u11 * k10 * k3
+            + m15 * l9 * l12 * u9 * u12 * k28 * k31 + m15 * l1 * l8 * u1 * u8 * k0 * k7
+            + m9 * l4 * l5 * u4 * u5 * k24 * k23 + m16 * l4 * l10 * u4 * u10 * k9 * k3
+            + m3 * l1 * l3 * u1 * u3 * k22 * k20 + m15 * l6 * l7 * u6 * u7 * k26 * k25
+            + m18 * l3 * l4 * u3 * u4 * k22 * k23 + m14 * l4 * l11 * u4 * u11 * k10 * k3
             - m17 * l3 * u0 * u3 * k2 + m13 * l3 * l4 * u3 * u4 * k2 * k3)
-        + (m20 * l10 * l14 * u10 * u14 * k34 * k30
-            + m20 * l9 * l10 * u9 * u10 * k29 * k30 + m20 * l4 * l8 * u4 * u8 * k3 * k7
-            + m14 * l10 * l11 * u10 * u11 * k31 * k30
+        + (m20 * l10 * l14 * u10 * u14 * k33 * k29
+            + m20 * l9 * l10 * u9 * u10 * k28 * k29 + m20 * l4 * l8 * u4 * u8 * k3 * k7
+            + m14 * l10 * l11 * u10 * u11 * k30 * k29
             + m18 * l8 * l15 * u8 * u15 * k14 * k7
-            + m20 * l13 * l15 * u13 * u15 * k33 * k35
+            + m20 * l13 * l15 * u13 * u15 * k32 * k34
             + m18 * l6 * l13 * u6 * u13 * k5 * k12 + m12 * l1 * l3 * u1 * u3 * k2 * k0
             + m17 * l6 * l17 * u6 * u17 * k5 * k16
-            + m18 * l5 * l11 * u5 * u11 * k25 * k31 + m6 * l1 * l5 * u1 * u5 * k25 * k21
-            - m18 * l2 * u0 * u2 * k1 + m18 * l15 * l16 * u15 * u16 * k36 * k35
+            + m18 * l5 * l11 * u5 * u11 * k24 * k30 + m6 * l1 * l5 * u1 * u5 * k24 * k20
+            - m18 * l2 * u0 * u2 * k1 + m18 * l15 * l16 * u15 * u16 * k35 * k34
             + m13 * l3 * l5 * u3 * u5 * k2 * k4 + m10 * l4 * l10 * u4 * u10 * k9 * k3
-            + m19 * l3 * l13 * u3 * u13 * k23 * k33)
+            + m19 * l3 * l13 * u3 * u13 * k22 * k32)
         + (m5 * l4 * l5 * u4 * u5 * k3 * k4 + m11 * l2 * l3 * u2 * u3 * k1 * k2
-            + m20 * l4 * l13 * u4 * u13 * k33 * k24
-            + m19 * l8 * l12 * u8 * u12 * k28 * k32
-            + m14 * l2 * l13 * u2 * u13 * k22 * k33
+            + m20 * l4 * l13 * u4 * u13 * k32 * k23
+            + m19 * l8 * l12 * u8 * u12 * k27 * k31
+            + m14 * l2 * l13 * u2 * u13 * k21 * k32
             + m17 * l4 * l12 * u4 * u12 * k11 * k3 - m15 * l12 * u0 * u12 * k11
-            + m19 * l12 * l18 * u12 * u18 * k32 * k38
+            + m19 * l12 * l18 * u12 * u18 * k31 * k37
             + m20 * l6 * l11 * u6 * u11 * k5 * k10
             + m20 * l11 * l13 * u11 * u13 * k10 * k12
-            + m17 * l11 * l13 * u11 * u13 * k33 * k31
-            + m20 * l2 * l5 * u2 * u5 * k22 * k25
-            + m17 * l13 * l14 * u13 * u14 * k33 * k34 + m19 * l2 * l4 * u2 * u4 * k1 * k3
-            + m9 * l1 * l8 * u1 * u8 * k28 * k21 + m20 * l6 * l9 * u6 * u9 * k5 * k8)
-        + (m14 * l6 * l9 * u6 * u9 * k5 * k8 + m13 * l11 * l12 * u11 * u12 * k32 * k31
+            + m17 * l11 * l13 * u11 * u13 * k32 * k30
+            + m20 * l2 * l5 * u2 * u5 * k21 * k24
+            + m17 * l13 * l14 * u13 * u14 * k32 * k33 + m19 * l2 * l4 * u2 * u4 * k1 * k3
+            + m9 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l6 * l9 * u6 * u9 * k5 * k8)
+        + (m14 * l6 * l9 * u6 * u9 * k5 * k8 + m13 * l11 * l12 * u11 * u12 * k31 * k30
             + m7 * l3 * l6 * u3 * u6 * k5 * k2 + m16 * l1 * l3 * u1 * u3 * k2 * k0
-            + m14 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l8 * l13 * u8 * u13 * k28 * k33
+            + m14 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l8 * l13 * u8 * u13 * k27 * k32
             + m19 * l12 * l17 * u12 * u17 * k11 * k16
-            + m17 * l3 * l9 * u3 * u9 * k29 * k23 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m20 * l13 * l17 * u13 * u17 * k37 * k33
-            + m12 * l7 * l12 * u7 * u12 * k27 * k32
-            + m15 * l2 * l11 * u2 * u11 * k22 * k31
-            + m17 * l4 * l10 * u4 * u10 * k24 * k30
+            + m17 * l3 * l9 * u3 * u9 * k28 * k22 + 0.5 * m8 * l8 * l8 * u8 * u8
+            + m20 * l13 * l17 * u13 * u17 * k36 * k32
+            + m12 * l7 * l12 * u7 * u12 * k26 * k31
+            + m15 * l2 * l11 * u2 * u11 * k21 * k30
+            + m17 * l4 * l10 * u4 * u10 * k23 * k29
             + m19 * l6 * l13 * u6 * u13 * k5 * k12
-            + m14 * l10 * l13 * u10 * u13 * k33 * k30
+            + m14 * l10 * l13 * u10 * u13 * k32 * k29
             + m20 * l2 * l6 * u2 * u6 * k5 * k1)
-        + (m17 * l3 * l15 * u3 * u15 * k23 * k35 + m18 * l7 * l9 * u7 * u9 * k29 * k27
+        + (m17 * l3 * l15 * u3 * u15 * k22 * k34 + m18 * l7 * l9 * u7 * u9 * k28 * k26
             + m17 * l5 * l16 * u5 * u16 * k15 * k4 + m10 * l6 * l7 * u6 * u7 * k5 * k6
             + m16 * l9 * l13 * u9 * u13 * k12 * k8
             + m17 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l8 * l16 * u8 * u16 * k15 * k7 + m16 * l6 * l9 * u6 * u9 * k29 * k26
+            + m18 * l8 * l16 * u8 * u16 * k15 * k7 + m16 * l6 * l9 * u6 * u9 * k28 * k25
             + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k17 * k8
             - m6 * l4 * u0 * u4 * k3 + m13 * l3 * l12 * u3 * u12 * k2 * k11
             + m15 * l3 * l13 * u3 * u13 * k12 * k2
-            + m19 * l3 * l12 * u3 * u12 * k23 * k32
-            + m19 * l9 * l15 * u9 * u15 * k29 * k35
+            + m19 * l3 * l12 * u3 * u12 * k22 * k31
+            + m19 * l9 * l15 * u9 * u15 * k28 * k34
             + m20 * l1 * l13 * u1 * u13 * k12 * k0)
-        + (m18 * l9 * l10 * u9 * u10 * k9 * k8 + m19 * l11 * l18 * u11 * u18 * k31 * k38
-            + m19 * l5 * l10 * u5 * u10 * k25 * k30 - m18 * l14 * u0 * u14 * k13
-            + m20 * l11 * l17 * u11 * u17 * k37 * k31 + m20 * l3 * l4 * u3 * u4 * k2 * k3
-            + m18 * l1 * l16 * u1 * u16 * k36 * k21 + m19 * l2 * l5 * u2 * u5 * k1 * k4
+        + (m18 * l9 * l10 * u9 * u10 * k9 * k8 + m19 * l11 * l18 * u11 * u18 * k30 * k37
+            + m19 * l5 * l10 * u5 * u10 * k24 * k29 - m18 * l14 * u0 * u14 * k13
+            + m20 * l11 * l17 * u11 * u17 * k36 * k30 + m20 * l3 * l4 * u3 * u4 * k2 * k3
+            + m18 * l1 * l16 * u1 * u16 * k35 * k20 + m19 * l2 * l5 * u2 * u5 * k1 * k4
             + m19 * l3 * l12 * u3 * u12 * k2 * k11 + m8 * l3 * l6 * u3 * u6 * k5 * k2
-            + m20 * l18 * l19 * u18 * u19 * k39 * k38 - m14 * l12 * u0 * u12 * k11
-            + m12 * l7 * l11 * u7 * u11 * k27 * k31
-            + m17 * l3 * l12 * u3 * u12 * k23 * k32
+            + m20 * l18 * l19 * u18 * u19 * k38 * k37 - m14 * l12 * u0 * u12 * k11
+            + m12 * l7 * l11 * u7 * u11 * k26 * k30
+            + m17 * l3 * l12 * u3 * u12 * k22 * k31
             + m19 * l7 * l15 * u7 * u15 * k6 * k14 + m16 * l4 * l7 * u4 * u7 * k6 * k3)
-        + (m16 * l3 * l13 * u3 * u13 * k12 * k2 + m18 * l1 * l5 * u1 * u5 * k25 * k21
-            + m18 * l3 * l8 * u3 * u8 * k23 * k28 + m20 * l3 * l11 * u3 * u11 * k23 * k31
+        + (m16 * l3 * l13 * u3 * u13 * k12 * k2 + m18 * l1 * l5 * u1 * u5 * k24 * k20
+            + m18 * l3 * l8 * u3 * u8 * k22 * k27 + m20 * l3 * l11 * u3 * u11 * k22 * k30
             - m14 * l5 * u0 * u5 * k4 - m20 * l14 * u0 * u14 * k13
             + m13 * l3 * l8 * u3 * u8 * k2 * k7 + m17 * l1 * l14 * u1 * u14 * k0 * k13
-            + m16 * l4 * l11 * u4 * u11 * k24 * k31
+            + m16 * l4 * l11 * u4 * u11 * k23 * k30
             + m19 * l5 * l12 * u5 * u12 * k11 * k4
-            + m20 * l11 * l13 * u11 * u13 * k33 * k31
-            + m19 * l2 * l19 * u2 * u19 * k22 * k39
+            + m20 * l11 * l13 * u11 * u13 * k32 * k30
+            + m19 * l2 * l19 * u2 * u19 * k21 * k38
             + m20 * l10 * l16 * u10 * u16 * k15 * k9
             + m20 * l6 * l12 * u6 * u12 * k5 * k11
-            + m20 * l7 * l12 * u7 * u12 * k27 * k32 + 0.5 * m14 * l5 * l5 * u5 * u5)
+            + m20 * l7 * l12 * u7 * u12 * k26 * k31 + 0.5 * m14 * l5 * l5 * u5 * u5)
         + (m20 * l2 * l8 * u2 * u8 * k1 * k7 + m15 * l3 * l5 * u3 * u5 * k2 * k4
             + m15 * l10 * l14 * u10 * u14 * k9 * k13
-            + m14 * l2 * l5 * u2 * u5 * k22 * k25 + m13 * l4 * l10 * u4 * u10 * k24 * k30
+            + m14 * l2 * l5 * u2 * u5 * k21 * k24 + m13 * l4 * l10 * u4 * u10 * k23 * k29
             + m19 * l16 * l18 * u16 * u18 * k15 * k17 + m18 * l1 * l4 * u1 * u4 * k0 * k3
             - m19 * l16 * u0 * u16 * k15 + m18 * l5 * l10 * u5 * u10 * k9 * k4
             + m11 * l7 * l10 * u7 * u10 * k6 * k9
-            + m16 * l11 * l16 * u11 * u16 * k36 * k31
+            + m16 * l11 * l16 * u11 * u16 * k35 * k30
             + m20 * l3 * l18 * u3 * u18 * k2 * k17
-            + m17 * l1 * l16 * u1 * u16 * k36 * k21 + m11 * l3 * l5 * u3 * u5 * k2 * k4
+            + m17 * l1 * l16 * u1 * u16 * k35 * k20 + m11 * l3 * l5 * u3 * u5 * k2 * k4
             + m17 * l2 * l8 * u2 * u8 * k1 * k7 - m15 * l5 * u0 * u5 * k4)
-        + (m20 * l2 * l19 * u2 * u19 * k22 * k39 + m12 * l2 * l12 * u2 * u12 * k1 * k11
-            + m17 * l2 * l10 * u2 * u10 * k1 * k9 + m20 * l9 * l12 * u9 * u12 * k29 * k32
-            + m17 * l8 * l11 * u8 * u11 * k28 * k31
-            + m18 * l12 * l16 * u12 * u16 * k36 * k32
+        + (m20 * l2 * l19 * u2 * u19 * k21 * k38 + m12 * l2 * l12 * u2 * u12 * k1 * k11
+            + m17 * l2 * l10 * u2 * u10 * k1 * k9 + m20 * l9 * l12 * u9 * u12 * k28 * k31
+            + m17 * l8 * l11 * u8 * u11 * k27 * k30
+            + m18 * l12 * l16 * u12 * u16 * k35 * k31
             + m17 * l2 * l12 * u2 * u12 * k1 * k11
-            + m15 * l3 * l15 * u3 * u15 * k23 * k35 + m9 * l7 * l8 * u7 * u8 * k28 * k27
-            + m20 * l15 * l18 * u15 * u18 * k38 * k35
-            + m14 * l5 * l12 * u5 * u12 * k25 * k32
-            + m20 * l9 * l15 * u9 * u15 * k29 * k35
-            + m14 * l4 * l13 * u4 * u13 * k33 * k24
-            + m20 * l7 * l17 * u7 * u17 * k37 * k27
-            + m18 * l7 * l12 * u7 * u12 * k27 * k32 + m8 * l2 * l4 * u2 * u4 * k1 * k3)
-        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k23 * k21
-            + m13 * l10 * l13 * u10 * u13 * k33 * k30
-            + m18 * l3 * l10 * u3 * u10 * k23 * k30 + m20 * l4 * l10 * u4 * u10 * k9 * k3
+            + m15 * l3 * l15 * u3 * u15 * k22 * k34 + m9 * l7 * l8 * u7 * u8 * k27 * k26
+            + m20 * l15 * l18 * u15 * u18 * k37 * k34
+            + m14 * l5 * l12 * u5 * u12 * k24 * k31
+            + m20 * l9 * l15 * u9 * u15 * k28 * k34
+            + m14 * l4 * l13 * u4 * u13 * k32 * k23
+            + m20 * l7 * l17 * u7 * u17 * k36 * k26
+            + m18 * l7 * l12 * u7 * u12 * k26 * k31 + m8 * l2 * l4 * u2 * u4 * k1 * k3)
+        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k22 * k20
+            + m13 * l10 * l13 * u10 * u13 * k32 * k29
+            + m18 * l3 * l10 * u3 * u10 * k22 * k29 + m20 * l4 * l10 * u4 * u10 * k9 * k3
             + 0.5 * m20 * l3 * l3 * u3 * u3 + m18 * l2 * l13 * u2 * u13 * k12 * k1
-            + m11 * l10 * l11 * u10 * u11 * k31 * k30
-            + m19 * l4 * l18 * u4 * u18 * k24 * k38
+            + m11 * l10 * l11 * u10 * u11 * k30 * k29
+            + m19 * l4 * l18 * u4 * u18 * k23 * k37
             + m14 * l12 * l13 * u12 * u13 * k12 * k11 - m20 * l15 * u0 * u15 * k14
             + m19 * l4 * l18 * u4 * u18 * k17 * k3
-            + m18 * l3 * l15 * u3 * u15 * k23 * k35
-            + m19 * l12 * l13 * u12 * u13 * k33 * k32
+            + m18 * l3 * l15 * u3 * u15 * k22 * k34
+            + m19 * l12 * l13 * u12 * u13 * k32 * k31
             + m13 * l7 * l11 * u7 * u11 * k10 * k6
             + m20 * l8 * l17 * u8 * u17 * k16 * k7)
-        + (m11 * l7 * l11 * u7 * u11 * k27 * k31
-            + m20 * l11 * l18 * u11 * u18 * k31 * k38 + m10 * l5 * l8 * u5 * u8 * k4 * k7
-            + m11 * l8 * l10 * u8 * u10 * k28 * k30 + 0.5 * m14 * u0 * u0
-            + m20 * l1 * l5 * u1 * u5 * k0 * k4 + m20 * l5 * l15 * u5 * u15 * k25 * k35
+        + (m11 * l7 * l11 * u7 * u11 * k26 * k30
+            + m20 * l11 * l18 * u11 * u18 * k30 * k37 + m10 * l5 * l8 * u5 * u8 * k4 * k7
+            + m11 * l8 * l10 * u8 * u10 * k27 * k29 + 0.5 * m14 * u0 * u0
+            + m20 * l1 * l5 * u1 * u5 * k0 * k4 + m20 * l5 * l15 * u5 * u15 * k24 * k34
             + m15 * l5 * l13 * u5 * u13 * k12 * k4 + m11 * l2 * l11 * u2 * u11 * k10 * k1
-            + m6 * l1 * l3 * u1 * u3 * k2 * k0 + m13 * l7 * l11 * u7 * u11 * k27 * k31
+            + m6 * l1 * l3 * u1 * u3 * k2 * k0 + m13 * l7 * l11 * u7 * u11 * k26 * k30
             + m19 * l3 * l5 * u3 * u5 * k2 * k4 - m15 * l8 * u0 * u8 * k7
-            + 0.5 * m10 * l10 * l10 * u10 * u10 + m17 * l1 * l6 * u1 * u6 * k26 * k21
-            + m15 * l12 * l14 * u12 * u14 * k32 * k34)
+            + 0.5 * m10 * l10 * l10 * u10 * u10 + m17 * l1 * l6 * u1 * u6 * k25 * k20
+            + m15 * l12 * l14 * u12 * u14 * k31 * k33)
         + (m16 * l7 * l12 * u7 * u12 * k6 * k11 - m16 * l2 * u0 * u2 * k1
             + m16 * l10 * l12 * u10 * u12 * k11 * k9 - m13 * l5 * u0 * u5 * k4
-            + m18 * l7 * l17 * u7 * u17 * k37 * k27
-            + m18 * l16 * l18 * u16 * u18 * k36 * k38
-            + m17 * l2 * l8 * u2 * u8 * k22 * k28 + m14 * l1 * l7 * u1 * u7 * k27 * k21
-            + m15 * l5 * l14 * u5 * u14 * k25 * k34
-            + m17 * l12 * l16 * u12 * u16 * k36 * k32 + m8 * l1 * l6 * u1 * u6 * k5 * k0
+            + m18 * l7 * l17 * u7 * u17 * k36 * k26
+            + m18 * l16 * l18 * u16 * u18 * k35 * k37
+            + m17 * l2 * l8 * u2 * u8 * k21 * k27 + m14 * l1 * l7 * u1 * u7 * k26 * k20
+            + m15 * l5 * l14 * u5 * u14 * k24 * k33
+            + m17 * l12 * l16 * u12 * u16 * k35 * k31 + m8 * l1 * l6 * u1 * u6 * k5 * k0
             - m14 * l8 * u0 * u8 * k7 + m14 * l3 * l7 * u3 * u7 * k6 * k2
-            + m19 * l15 * l19 * u15 * u19 * k39 * k35
-            + m9 * l2 * l3 * u2 * u3 * k23 * k22 + m13 * l4 * l13 * u4 * u13 * k33 * k24)
+            + m19 * l15 * l19 * u15 * u19 * k38 * k34
+            + m9 * l2 * l3 * u2 * u3 * k22 * k21 + m13 * l4 * l13 * u4 * u13 * k32 * k23)
         + (m15 * l9 * l12 * u9 * u12 * k11 * k8 - m13 * l9 * u0 * u9 * k8
             - m15 * l14 * u0 * u14 * k13 + m8 * l4 * l8 * u4 * u8 * k3 * k7
-            + m18 * l2 * l10 * u2 * u10 * k22 * k30
-            + m19 * l12 * l15 * u12 * u15 * k32 * k35
-            + m19 * l7 * l12 * u7 * u12 * k27 * k32 + m10 * l3 * l6 * u3 * u6 * k23 * k26
-            + m16 * l6 * l8 * u6 * u8 * k28 * k26
+            + m18 * l2 * l10 * u2 * u10 * k21 * k29
+            + m19 * l12 * l15 * u12 * u15 * k31 * k34
+            + m19 * l7 * l12 * u7 * u12 * k26 * k31 + m10 * l3 * l6 * u3 * u6 * k22 * k25
+            + m16 * l6 * l8 * u6 * u8 * k27 * k25
             + m19 * l12 * l16 * u12 * u16 * k11 * k15
-            + m15 * l7 * l12 * u7 * u12 * k27 * k32
+            + m15 * l7 * l12 * u7 * u12 * k26 * k31
             + m20 * l7 * l16 * u7 * u16 * k6 * k15 + m17 * l4 * l17 * u4 * u17 * k16 * k3
             + m20 * l5 * l13 * u5 * u13 * k12 * k4
-            + m16 * l2 * l12 * u2 * u12 * k22 * k32
+            + m16 * l2 * l12 * u2 * u12 * k21 * k31
             + m19 * l14 * l17 * u14 * u17 * k16 * k13)
-        + (m15 * l14 * l15 * u14 * u15 * k34 * k35 + m12 * l4 * l8 * u4 * u8 * k3 * k7
+        + (m15 * l14 * l15 * u14 * u15 * k33 * k34 + m12 * l4 * l8 * u4 * u8 * k3 * k7
             - m19 * l14 * u0 * u14 * k13 + m16 * l5 * l7 * u5 * u7 * k6 * k4
             + m15 * l8 * l14 * u8 * u14 * k7 * k13 + m16 * l8 * l14 * u8 * u14 * k7 * k13
             + m20 * l5 * l18 * u5 * u18 * k17 * k4 + m17 * l5 * l10 * u5 * u10 * k9 * k4
-            + m11 * l1 * l10 * u1 * u10 * k21 * k30 + m15 * l2 * l6 * u2 * u6 * k5 * k1
+            + m11 * l1 * l10 * u1 * u10 * k20 * k29 + m15 * l2 * l6 * u2 * u6 * k5 * k1
             + m20 * l7 * l17 * u7 * u17 * k6 * k16 + m14 * l4 * l5 * u4 * u5 * k3 * k4
             - m15 * l15 * u0 * u15 * k14 + m19 * l15 * l19 * u15 * u19 * k18 * k14
             + m20 * l5 * l9 * u5 * u9 * k8 * k4 + m20 * l4 * l5 * u4 * u5 * k3 * k4)
         + (-(m20 * l10 * u0 * u10 * k9) + m16 * l3 * l8 * u3 * u8 * k2 * k7
-            + m8 * l5 * l6 * u5 * u6 * k5 * k4 + m5 * l1 * l4 * u1 * u4 * k24 * k21
-            + m19 * l10 * l19 * u10 * u19 * k39 * k30
-            + m17 * l3 * l13 * u3 * u13 * k23 * k33
-            + m20 * l12 * l13 * u12 * u13 * k33 * k32 + m19 * l5 * l6 * u5 * u6 * k5 * k4
-            + m20 * l6 * l9 * u6 * u9 * k29 * k26 + m18 * l1 * l2 * u1 * u2 * k1 * k0
-            + m9 * l1 * l7 * u1 * u7 * k6 * k0 + m18 * l4 * l8 * u4 * u8 * k28 * k24
+            + m8 * l5 * l6 * u5 * u6 * k5 * k4 + m5 * l1 * l4 * u1 * u4 * k23 * k20
+            + m19 * l10 * l19 * u10 * u19 * k38 * k29
+            + m17 * l3 * l13 * u3 * u13 * k22 * k32
+            + m20 * l12 * l13 * u12 * u13 * k32 * k31 + m19 * l5 * l6 * u5 * u6 * k5 * k4
+            + m20 * l6 * l9 * u6 * u9 * k28 * k25 + m18 * l1 * l2 * u1 * u2 * k1 * k0
+            + m9 * l1 * l7 * u1 * u7 * k6 * k0 + m18 * l4 * l8 * u4 * u8 * k27 * k23
             + m14 * l11 * l13 * u11 * u13 * k10 * k12
-            + m4 * l2 * l3 * u2 * u3 * k23 * k22 + m14 * l7 * l12 * u7 * u12 * k6 * k11
+            + m4 * l2 * l3 * u2 * u3 * k22 * k21 + m14 * l7 * l12 * u7 * u12 * k6 * k11
             + m10 * l1 * l4 * u1 * u4 * k0 * k3)
-        + (m20 * l5 * l14 * u5 * u14 * k4 * k13 + m14 * l3 * l5 * u3 * u5 * k23 * k25
+        + (m20 * l5 * l14 * u5 * u14 * k4 * k13 + m14 * l3 * l5 * u3 * u5 * k22 * k24
             + m17 * l6 * l15 * u6 * u15 * k5 * k14
-            + m12 * l2 * l11 * u2 * u11 * k22 * k31
-            + m18 * l8 * l13 * u8 * u13 * k28 * k33 + m15 * l1 * l5 * u1 * u5 * k0 * k4
-            - m10 * l9 * u0 * u9 * k8 + m12 * l8 * l12 * u8 * u12 * k28 * k32
-            + m9 * l3 * l8 * u3 * u8 * k23 * k28 - m20 * l9 * u0 * u9 * k8
+            + m12 * l2 * l11 * u2 * u11 * k21 * k30
+            + m18 * l8 * l13 * u8 * u13 * k27 * k32 + m15 * l1 * l5 * u1 * u5 * k0 * k4
+            - m10 * l9 * u0 * u9 * k8 + m12 * l8 * l12 * u8 * u12 * k27 * k31
+            + m9 * l3 * l8 * u3 * u8 * k22 * k27 - m20 * l9 * u0 * u9 * k8
             + m20 * l10 * l12 * u10 * u12 * k11 * k9 - m19 * l17 * u0 * u17 * k16
             + m18 * l10 * l16 * u10 * u16 * k15 * k9
-            + m17 * l4 * l14 * u4 * u14 * k3 * k13 + m11 * l3 * l8 * u3 * u8 * k23 * k28
-            + m19 * l14 * l16 * u14 * u16 * k36 * k34)
-        + (m17 * l9 * l13 * u9 * u13 * k29 * k33 + m16 * l7 * l13 * u7 * u13 * k6 * k12
+            + m17 * l4 * l14 * u4 * u14 * k3 * k13 + m11 * l3 * l8 * u3 * u8 * k22 * k27
+            + m19 * l14 * l16 * u14 * u16 * k35 * k33)
+        + (m17 * l9 * l13 * u9 * u13 * k28 * k32 + m16 * l7 * l13 * u7 * u13 * k6 * k12
             + m16 * l3 * l9 * u3 * u9 * k2 * k8 + m13 * l4 * l12 * u4 * u12 * k11 * k3
-            + m20 * l4 * l6 * u4 * u6 * k26 * k24 - m19 * l13 * u0 * u13 * k12
-            + m14 * l4 * l5 * u4 * u5 * k25 * k24 + m14 * l3 * l12 * u3 * u12 * k2 * k11
-            + m9 * l2 * l7 * u2 * u7 * k22 * k27
+            + m20 * l4 * l6 * u4 * u6 * k25 * k23 - m19 * l13 * u0 * u13 * k12
+            + m14 * l4 * l5 * u4 * u5 * k24 * k23 + m14 * l3 * l12 * u3 * u12 * k2 * k11
+            + m9 * l2 * l7 * u2 * u7 * k21 * k26
             + m20 * l15 * l16 * u15 * u16 * k14 * k15
-            + m19 * l10 * l12 * u10 * u12 * k32 * k30
+            + m19 * l10 * l12 * u10 * u12 * k31 * k29
             + m18 * l3 * l10 * u3 * u10 * k2 * k9 + m10 * l1 * l6 * u1 * u6 * k5 * k0
-            + m19 * l1 * l18 * u1 * u18 * k38 * k21
+            + m19 * l1 * l18 * u1 * u18 * k37 * k20
             + m17 * l8 * l16 * u8 * u16 * k15 * k7 - m16 * l4 * u0 * u4 * k3)
-        + (m13 * l9 * l13 * u9 * u13 * k29 * k33 + 0.5 * m13 * l12 * l12 * u12 * u12
-            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k22 * k24
-            + m10 * l1 * l5 * u1 * u5 * k25 * k21 + m17 * l5 * l8 * u5 * u8 * k28 * k25
-            + m15 * l3 * l14 * u3 * u14 * k23 * k34 + m10 * l6 * l9 * u6 * u9 * k5 * k8
-            + m19 * l2 * l10 * u2 * u10 * k22 * k30 + m15 * l4 * l10 * u4 * u10 * k9 * k3
-            + m16 * l4 * l5 * u4 * u5 * k25 * k24 + m20 * l3 * l6 * u3 * u6 * k5 * k2
-            + m12 * l2 * l4 * u2 * u4 * k22 * k24 + 0.5 * m12 * l3 * l3 * u3 * u3
-            - m10 * l5 * u0 * u5 * k4 + m11 * l1 * l5 * u1 * u5 * k25 * k21)
-        + (m11 * l4 * l10 * u4 * u10 * k24 * k30
+        + (m13 * l9 * l13 * u9 * u13 * k28 * k32 + 0.5 * m13 * l12 * l12 * u12 * u12
+            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k21 * k23
+            + m10 * l1 * l5 * u1 * u5 * k24 * k20 + m17 * l5 * l8 * u5 * u8 * k27 * k24
+            + m15 * l3 * l14 * u3 * u14 * k22 * k33 + m10 * l6 * l9 * u6 * u9 * k5 * k8
+            + m19 * l2 * l10 * u2 * u10 * k21 * k29 + m15 * l4 * l10 * u4 * u10 * k9 * k3
+            + m16 * l4 * l5 * u4 * u5 * k24 * k23 + m20 * l3 * l6 * u3 * u6 * k5 * k2
+            + m12 * l2 * l4 * u2 * u4 * k21 * k23 + 0.5 * m12 * l3 * l3 * u3 * u3
+            - m10 * l5 * u0 * u5 * k4 + m11 * l1 * l5 * u1 * u5 * k24 * k20)
+        + (m11 * l4 * l10 * u4 * u10 * k23 * k29
             + m16 * l11 * l16 * u11 * u16 * k10 * k15
-            + m20 * l2 * l12 * u2 * u12 * k22 * k32 + m10 * l4 * l6 * u4 * u6 * k26 * k24
-            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k29 * k22
-            + m15 * l4 * l8 * u4 * u8 * k28 * k24 + m17 * l6 * l14 * u6 * u14 * k26 * k34
-            + m17 * l6 * l11 * u6 * u11 * k26 * k31 + m11 * l1 * l6 * u1 * u6 * k26 * k21
-            + m16 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l7 * l13 * u7 * u13 * k27 * k33
+            + m20 * l2 * l12 * u2 * u12 * k21 * k31 + m10 * l4 * l6 * u4 * u6 * k25 * k23
+            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k28 * k21
+            + m15 * l4 * l8 * u4 * u8 * k27 * k23 + m17 * l6 * l14 * u6 * u14 * k25 * k33
+            + m17 * l6 * l11 * u6 * u11 * k25 * k30 + m11 * l1 * l6 * u1 * u6 * k25 * k20
+            + m16 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l7 * l13 * u7 * u13 * k26 * k32
             + m20 * l19 * l20 * u19 * u20 * k18 * k19 + 0.5 * m19 * l19 * l19 * u19 * u19
-            + m12 * l4 * l5 * u4 * u5 * k25 * k24 + m9 * l1 * l4 * u1 * u4 * k0 * k3)
-        + (m17 * l4 * l11 * u4 * u11 * k24 * k31 + m20 * l5 * l6 * u5 * u6 * k5 * k4
-            + m16 * l7 * l11 * u7 * u11 * k27 * k31 + m16 * l3 * l7 * u3 * u7 * k23 * k27
+            + m12 * l4 * l5 * u4 * u5 * k24 * k23 + m9 * l1 * l4 * u1 * u4 * k0 * k3)
+        + (m17 * l4 * l11 * u4 * u11 * k23 * k30 + m20 * l5 * l6 * u5 * u6 * k5 * k4
+            + m16 * l7 * l11 * u7 * u11 * k26 * k30 + m16 * l3 * l7 * u3 * u7 * k22 * k26
             + m20 * l17 * l20 * u17 * u20 * k19 * k16
-            + m17 * l8 * l12 * u8 * u12 * k28 * k32
+            + m17 * l8 * l12 * u8 * u12 * k27 * k31
             + m16 * l7 * l14 * u7 * u14 * k6 * k13 - m12 * l11 * u0 * u11 * k10
             - m11 * l7 * u0 * u7 * k6 + m14 * l5 * l9 * u5 * u9 * k8 * k4
             + m16 * l1 * l10 * u1 * u10 * k9 * k0 - m7 * l2 * u0 * u2 * k1
-            + m16 * l9 * l16 * u9 * u16 * k29 * k36 - m15 * l3 * u0 * u3 * k2
-            + m11 * l4 * l7 * u4 * u7 * k6 * k3 + m12 * l3 * l11 * u3 * u11 * k23 * k31)
-        + (m9 * l6 * l7 * u6 * u7 * k27 * k26 + m17 * l8 * l16 * u8 * u16 * k28 * k36
-            + m5 * l3 * l4 * u3 * u4 * k2 * k3 + m20 * l1 * l2 * u1 * u2 * k22 * k21
-            + m9 * l5 * l6 * u5 * u6 * k25 * k26 + m19 * l10 * l14 * u10 * u14 * k9 * k13
+            + m16 * l9 * l16 * u9 * u16 * k28 * k35 - m15 * l3 * u0 * u3 * k2
+            + m11 * l4 * l7 * u4 * u7 * k6 * k3 + m12 * l3 * l11 * u3 * u11 * k22 * k30)
+        + (m9 * l6 * l7 * u6 * u7 * k26 * k25 + m17 * l8 * l16 * u8 * u16 * k27 * k35
+            + m5 * l3 * l4 * u3 * u4 * k2 * k3 + m20 * l1 * l2 * u1 * u2 * k21 * k20
+            + m9 * l5 * l6 * u5 * u6 * k24 * k25 + m19 * l10 * l14 * u10 * u14 * k9 * k13
             + m15 * l10 * l15 * u10 * u15 * k14 * k9 - m18 * l15 * u0 * u15 * k14
-            + m11 * l1 * l8 * u1 * u8 * k0 * k7 + m20 * l6 * l17 * u6 * u17 * k37 * k26
-            + m12 * l5 * l6 * u5 * u6 * k5 * k4 + m18 * l7 * l15 * u7 * u15 * k27 * k35
-            + m12 * l1 * l10 * u1 * u10 * k21 * k30
+            + m11 * l1 * l8 * u1 * u8 * k0 * k7 + m20 * l6 * l17 * u6 * u17 * k36 * k25
+            + m12 * l5 * l6 * u5 * u6 * k5 * k4 + m18 * l7 * l15 * u7 * u15 * k26 * k34
+            + m12 * l1 * l10 * u1 * u10 * k20 * k29
             + m20 * l9 * l18 * u9 * u18 * k17 * k8 - m15 * l1 * u0 * u1 * k0
             + m12 * l7 * l12 * u7 * u12 * k6 * k11)
-        + (m15 * l1 * l14 * u1 * u14 * k34 * k21 + m8 * l3 * l7 * u3 * u7 * k23 * k27
-            + m14 * l12 * l13 * u12 * u13 * k33 * k32 + m16 * l4 * l6 * u4 * u6 * k5 * k3
-            + m10 * l4 * l8 * u4 * u8 * k28 * k24 + m19 * l7 * l16 * u7 * u16 * k6 * k15
-            + m18 * l8 * l11 * u8 * u11 * k28 * k31
-            + m16 * l3 * l11 * u3 * u11 * k23 * k31 - m10 * l1 * u0 * u1 * k0
-            + 0.5 * m18 * l8 * l8 * u8 * u8 + m17 * l2 * l10 * u2 * u10 * k22 * k30
-            + m17 * l2 * l15 * u2 * u15 * k22 * k35 + 0.5 * m20 * l1 * l1 * u1 * u1
-            + m15 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l2 * l5 * u2 * u5 * k22 * k25
+        + (m15 * l1 * l14 * u1 * u14 * k33 * k20 + m8 * l3 * l7 * u3 * u7 * k22 * k26
+            + m14 * l12 * l13 * u12 * u13 * k32 * k31 + m16 * l4 * l6 * u4 * u6 * k5 * k3
+            + m10 * l4 * l8 * u4 * u8 * k27 * k23 + m19 * l7 * l16 * u7 * u16 * k6 * k15
+            + m18 * l8 * l11 * u8 * u11 * k27 * k30
+            + m16 * l3 * l11 * u3 * u11 * k22 * k30 - m10 * l1 * u0 * u1 * k0
+            + 0.5 * m18 * l8 * l8 * u8 * u8 + m17 * l2 * l10 * u2 * u10 * k21 * k29
+            + m17 * l2 * l15 * u2 * u15 * k21 * k34 + 0.5 * m20 * l1 * l1 * u1 * u1
+            + m15 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l2 * l5 * u2 * u5 * k21 * k24
             + 0.5 * m16 * l2 * l2 * u2 * u2)
-        + (m9 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l16 * l19 * u16 * u19 * k36 * k39
+        + (m9 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l16 * l19 * u16 * u19 * k35 * k38
             + m20 * l11 * l16 * u11 * u16 * k10 * k15
             + m11 * l4 * l11 * u4 * u11 * k10 * k3
-            + m19 * l13 * l14 * u13 * u14 * k33 * k34 + 0.5 * m17 * l6 * l6 * u6 * u6
+            + m19 * l13 * l14 * u13 * u14 * k32 * k33 + 0.5 * m17 * l6 * l6 * u6 * u6
             + m20 * l11 * l17 * u11 * u17 * k10 * k16 + m8 * l4 * l7 * u4 * u7 * k6 * k3
-            + m8 * l1 * l3 * u1 * u3 * k23 * k21 + m11 * l5 * l10 * u5 * u10 * k9 * k4
-            + 0.5 * m9 * l9 * l9 * u9 * u9 + m19 * l15 * l18 * u15 * u18 * k38 * k35
-            + m20 * l8 * l19 * u8 * u19 * k28 * k39 + m18 * l2 * l4 * u2 * u4 * k22 * k24
+            + m8 * l1 * l3 * u1 * u3 * k22 * k20 + m11 * l5 * l10 * u5 * u10 * k9 * k4
+            + 0.5 * m9 * l9 * l9 * u9 * u9 + m19 * l15 * l18 * u15 * u18 * k37 * k34
+            + m20 * l8 * l19 * u8 * u19 * k27 * k38 + m18 * l2 * l4 * u2 * u4 * k21 * k23
             + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k5 * k3)
         + (m12 * l10 * l12 * u10 * u12 * k11 * k9 + m13 * l4 * l5 * u4 * u5 * k3 * k4
-            + m11 * l2 * l8 * u2 * u8 * k22 * k28 + m16 * l2 * l14 * u2 * u14 * k1 * k13
+            + m11 * l2 * l8 * u2 * u8 * k21 * k27 + m16 * l2 * l14 * u2 * u14 * k1 * k13
             + m19 * l2 * l14 * u2 * u14 * k1 * k13 + m11 * l6 * l11 * u6 * u11 * k5 * k10
             + m8 * l6 * l8 * u6 * u8 * k5 * k7 + m19 * l12 * l15 * u12 * u15 * k11 * k14
             + 0.5 * m17 * l3 * l3 * u3 * u3 + m18 * l4 * l11 * u4 * u11 * k10 * k3
-            + m13 * l2 * l4 * u2 * u4 * k22 * k24 + m19 * l1 * l16 * u1 * u16 * k15 * k0
+            + m13 * l2 * l4 * u2 * u4 * k21 * k23 + m19 * l1 * l16 * u1 * u16 * k15 * k0
             + m18 * l1 * l12 * u1 * u12 * k11 * k0
-            + m20 * l10 * l19 * u10 * u19 * k39 * k30
-            + m9 * l1 * l4 * u1 * u4 * k24 * k21 + m19 * l6 * l15 * u6 * u15 * k26 * k35)
-        + (m15 * l11 * l14 * u11 * u14 * k34 * k31
-            + m19 * l2 * l12 * u2 * u12 * k22 * k32 + m7 * l2 * l3 * u2 * u3 * k23 * k22
-            - m14 * l2 * u0 * u2 * k1 + m14 * l1 * l3 * u1 * u3 * k23 * k21
-            - m7 * l1 * u0 * u1 * k0 + m19 * l7 * l14 * u7 * u14 * k27 * k34
-            + 0.5 * m19 * l17 * l17 * u17 * u17 + m18 * l14 * l15 * u14 * u15 * k34 * k35
+            + m20 * l10 * l19 * u10 * u19 * k38 * k29
+            + m9 * l1 * l4 * u1 * u4 * k23 * k20 + m19 * l6 * l15 * u6 * u15 * k25 * k34)
+        + (m15 * l11 * l14 * u11 * u14 * k33 * k30
+            + m19 * l2 * l12 * u2 * u12 * k21 * k31 + m7 * l2 * l3 * u2 * u3 * k22 * k21
+            - m14 * l2 * u0 * u2 * k1 + m14 * l1 * l3 * u1 * u3 * k22 * k20
+            - m7 * l1 * u0 * u1 * k0 + m19 * l7 * l14 * u7 * u14 * k26 * k33
+            + 0.5 * m19 * l17 * l17 * u17 * u17 + m18 * l14 * l15 * u14 * u15 * k33 * k34
             + m11 * l2 * l4 * u2 * u4 * k1 * k3 + 0.5 * m16 * l13 * l13 * u13 * u13
-            + 0.5 * m11 * l10 * l10 * u10 * u10 + m12 * l1 * l7 * u1 * u7 * k27 * k21
-            - m8 * l5 * u0 * u5 * k4 + m17 * l2 * l5 * u2 * u5 * k22 * k25
-            + m14 * l1 * l12 * u1 * u12 * k32 * k21)
-        + (m20 * l7 * l13 * u7 * u13 * k6 * k12 + m9 * l1 * l5 * u1 * u5 * k25 * k21
-            + m20 * l6 * l18 * u6 * u18 * k26 * k38
-            + m11 * l9 * l11 * u9 * u11 * k29 * k31
+            + 0.5 * m11 * l10 * l10 * u10 * u10 + m12 * l1 * l7 * u1 * u7 * k26 * k20
+            - m8 * l5 * u0 * u5 * k4 + m17 * l2 * l5 * u2 * u5 * k21 * k24
+            + m14 * l1 * l12 * u1 * u12 * k31 * k20)
+        + (m20 * l7 * l13 * u7 * u13 * k6 * k12 + m9 * l1 * l5 * u1 * u5 * k24 * k20
+            + m20 * l6 * l18 * u6 * u18 * k25 * k37
+            + m11 * l9 * l11 * u9 * u11 * k28 * k30
             + m16 * l3 * l14 * u3 * u14 * k2 * k13 - m7 * l5 * u0 * u5 * k4
             + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k2 * k4
-            + m14 * l1 * l5 * u1 * u5 * k25 * k21 + m18 * l5 * l7 * u5 * u7 * k27 * k25
-            + m13 * l3 * l12 * u3 * u12 * k23 * k32 + m10 * l1 * l5 * u1 * u5 * k0 * k4
+            + m14 * l1 * l5 * u1 * u5 * k24 * k20 + m18 * l5 * l7 * u5 * u7 * k26 * k24
+            + m13 * l3 * l12 * u3 * u12 * k22 * k31 + m10 * l1 * l5 * u1 * u5 * k0 * k4
             + m12 * l5 * l11 * u5 * u11 * k10 * k4 + m10 * l7 * l8 * u7 * u8 * k6 * k7
             + m14 * l9 * l14 * u9 * u14 * k8 * k13
             + m20 * l7 * l20 * u7 * u20 * k6 * k19)
         + (m9 * l2 * l9 * u2 * u9 * k1 * k8 + m19 * l2 * l17 * u2 * u17 * k1 * k16
             + m17 * l9 * l17 * u9 * u17 * k16 * k8
-            + m18 * l6 * l16 * u6 * u16 * k36 * k26
-            + m14 * l12 * l14 * u12 * u14 * k32 * k34
+            + m18 * l6 * l16 * u6 * u16 * k35 * k25
+            + m14 * l12 * l14 * u12 * u14 * k31 * k33
             + m12 * l6 * l10 * u6 * u10 * k5 * k9
             + m15 * l12 * l13 * u12 * u13 * k12 * k11 + m14 * l3 * l4 * u3 * u4 * k2 * k3
             + m14 * l6 * l8 * u6 * u8 * k5 * k7 + m19 * l7 * l19 * u7 * u19 * k18 * k6
-            + m20 * l17 * l20 * u17 * u20 * k37 * k20 + 0.5 * m15 * l1 * l1 * u1 * u1
-            + m13 * l6 * l7 * u6 * u7 * k27 * k26 + m13 * l1 * l3 * u1 * u3 * k2 * k0
+            + m20 * l17 * l20 * u17 * u20 * k36 * k39 + 0.5 * m15 * l1 * l1 * u1 * u1
+            + m13 * l6 * l7 * u6 * u7 * k26 * k25 + m13 * l1 * l3 * u1 * u3 * k2 * k0
             + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k8 * k3)
         + (m17 * l1 * l7 * u1 * u7 * k6 * k0 + 0.5 * m19 * l4 * l4 * u4 * u4
             + m13 * l8 * l11 * u8 * u11 * k10 * k7
-            + m18 * l1 * l12 * u1 * u12 * k32 * k21 + m9 * l3 * l5 * u3 * u5 * k23 * k25
-            + m20 * l1 * l12 * u1 * u12 * k32 * k21 + m12 * l2 * l8 * u2 * u8 * k1 * k7
-            + m20 * l4 * l11 * u4 * u11 * k24 * k31
-            + m18 * l10 * l13 * u10 * u13 * k33 * k30
-            + m18 * l3 * l12 * u3 * u12 * k23 * k32
+            + m18 * l1 * l12 * u1 * u12 * k31 * k20 + m9 * l3 * l5 * u3 * u5 * k22 * k24
+            + m20 * l1 * l12 * u1 * u12 * k31 * k20 + m12 * l2 * l8 * u2 * u8 * k1 * k7
+            + m20 * l4 * l11 * u4 * u11 * k23 * k30
+            + m18 * l10 * l13 * u10 * u13 * k32 * k29
+            + m18 * l3 * l12 * u3 * u12 * k22 * k31
             + m20 * l13 * l14 * u13 * u14 * k12 * k13
             + m19 * l5 * l14 * u5 * u14 * k4 * k13 + m18 * l8 * l14 * u8 * u14 * k7 * k13
-            + m15 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l1 * l17 * u1 * u17 * k37 * k21
-            + m11 * l1 * l8 * u1 * u8 * k28 * k21)
-        + (m20 * l2 * l9 * u2 * u9 * k1 * k8 + m16 * l4 * l10 * u4 * u10 * k24 * k30
+            + m15 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l1 * l17 * u1 * u17 * k36 * k20
+            + m11 * l1 * l8 * u1 * u8 * k27 * k20)
+        + (m20 * l2 * l9 * u2 * u9 * k1 * k8 + m16 * l4 * l10 * u4 * u10 * k23 * k29
             + m19 * l2 * l10 * u2 * u10 * k1 * k9 - m18 * l6 * u0 * u6 * k5
-            + m20 * l9 * l11 * u9 * u11 * k29 * k31
+            + m20 * l9 * l11 * u9 * u11 * k28 * k30
             + m19 * l9 * l14 * u9 * u14 * k8 * k13
-            + m18 * l4 * l13 * u4 * u13 * k33 * k24 + m10 * l1 * l9 * u1 * u9 * k29 * k21
-            + m13 * l2 * l5 * u2 * u5 * k22 * k25 + m11 * l7 * l8 * u7 * u8 * k6 * k7
+            + m18 * l4 * l13 * u4 * u13 * k32 * k23 + m10 * l1 * l9 * u1 * u9 * k28 * k20
+            + m13 * l2 * l5 * u2 * u5 * k21 * k24 + m11 * l7 * l8 * u7 * u8 * k6 * k7
             + 0.5 * m12 * l9 * l9 * u9 * u9 + 0.5 * m18 * u0 * u0
             + m20 * l4 * l18 * u4 * u18 * k17 * k3
-            + m20 * l8 * l12 * u8 * u12 * k28 * k32
-            + m17 * l12 * l14 * u12 * u14 * k32 * k34
+            + m20 * l8 * l12 * u8 * u12 * k27 * k31
+            + m17 * l12 * l14 * u12 * u14 * k31 * k33
             + m20 * l18 * l19 * u18 * u19 * k18 * k17)
         + (m19 * l1 * l6 * u1 * u6 * k5 * k0 + m15 * l10 * l13 * u10 * u13 * k12 * k9
-            + m14 * l6 * l11 * u6 * u11 * k26 * k31 + m17 * l7 * l8 * u7 * u8 * k28 * k27
+            + m14 * l6 * l11 * u6 * u11 * k25 * k30 + m17 * l7 * l8 * u7 * u8 * k27 * k26
             + m13 * l9 * l13 * u9 * u13 * k12 * k8 + 0.5 * m1 * u0 * u0
             + m17 * l5 * l17 * u5 * u17 * k16 * k4 + m20 * l1 * l20 * u1 * u20 * k0 * k19
-            + m17 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l4 * l9 * u4 * u9 * k29 * k24
+            + m17 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l4 * l9 * u4 * u9 * k28 * k23
             + 0.5 * m16 * l11 * l11 * u11 * u11 + m13 * l1 * l13 * u1 * u13 * k12 * k0
             + m17 * l11 * l13 * u11 * u13 * k10 * k12 + m12 * l4 * l9 * u4 * u9 * k8 * k3
             + m15 * l6 * l11 * u6 * u11 * k5 * k10 - m18 * l3 * u0 * u3 * k2)
         + (m19 * l10 * l17 * u10 * u17 * k9 * k16 + m20 * l3 * l16 * u3 * u16 * k2 * k15
-            + m7 * l4 * l6 * u4 * u6 * k26 * k24 + m14 * l4 * l9 * u4 * u9 * k8 * k3
-            + m18 * l11 * l15 * u11 * u15 * k31 * k35
+            + m7 * l4 * l6 * u4 * u6 * k25 * k23 + m14 * l4 * l9 * u4 * u9 * k8 * k3
+            + m18 * l11 * l15 * u11 * u15 * k30 * k34
             + m19 * l6 * l11 * u6 * u11 * k5 * k10 + m10 * l4 * l5 * u4 * u5 * k3 * k4
             + m19 * l15 * l16 * u15 * u16 * k14 * k15
             + m15 * l7 * l13 * u7 * u13 * k6 * k12
-            + m18 * l11 * l17 * u11 * u17 * k37 * k31
-            + m13 * l2 * l13 * u2 * u13 * k22 * k33
-            + m18 * l1 * l13 * u1 * u13 * k33 * k21
-            + m10 * l5 * l10 * u5 * u10 * k25 * k30
+            + m18 * l11 * l17 * u11 * u17 * k36 * k30
+            + m13 * l2 * l13 * u2 * u13 * k21 * k32
+            + m18 * l1 * l13 * u1 * u13 * k32 * k20
+            + m10 * l5 * l10 * u5 * u10 * k24 * k29
             + m20 * l13 * l20 * u13 * u20 * k12 * k19 + 0.5 * m8 * l1 * l1 * u1 * u1
             + m13 * l7 * l12 * u7 * u12 * k6 * k11)
-        + (m6 * l5 * l6 * u5 * u6 * k25 * k26 + 0.5 * m11 * l5 * l5 * u5 * u5
-            + m12 * l10 * l12 * u10 * u12 * k32 * k30
+        + (m6 * l5 * l6 * u5 * u6 * k24 * k25 + 0.5 * m11 * l5 * l5 * u5 * u5
+            + m12 * l10 * l12 * u10 * u12 * k31 * k29
             + m20 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m17 * l10 * l10 * u10 * u10
-            + m19 * l2 * l18 * u2 * u18 * k22 * k38 + m20 * l7 * l8 * u7 * u8 * k28 * k27
-            + m20 * l6 * l14 * u6 * u14 * k26 * k34 + m9 * l1 * l2 * u1 * u2 * k1 * k0
-            + m19 * l6 * l14 * u6 * u14 * k26 * k34
+            + m19 * l2 * l18 * u2 * u18 * k21 * k37 + m20 * l7 * l8 * u7 * u8 * k27 * k26
+            + m20 * l6 * l14 * u6 * u14 * k25 * k33 + m9 * l1 * l2 * u1 * u2 * k1 * k0
+            + m19 * l6 * l14 * u6 * u14 * k25 * k33
             + m16 * l1 * l15 * u1 * u15 * k14 * k0
-            + m20 * l2 * l20 * u2 * u20 * k22 * k20 + m15 * l2 * l7 * u2 * u7 * k22 * k27
-            + m19 * l9 * l17 * u9 * u17 * k29 * k37 + 0.5 * m19 * l2 * l2 * u2 * u2
+            + m20 * l2 * l20 * u2 * u20 * k21 * k39 + m15 * l2 * l7 * u2 * u7 * k21 * k26
+            + m19 * l9 * l17 * u9 * u17 * k28 * k36 + 0.5 * m19 * l2 * l2 * u2 * u2
             + m20 * l5 * l16 * u5 * u16 * k15 * k4)
         + (m13 * l3 * l10 * u3 * u10 * k2 * k9 + m14 * l5 * l14 * u5 * u14 * k4 * k13
-            + m16 * l8 * l14 * u8 * u14 * k28 * k34 + 0.5 * m4 * u0 * u0
+            + m16 * l8 * l14 * u8 * u14 * k27 * k33 + 0.5 * m4 * u0 * u0
             + m19 * l1 * l18 * u1 * u18 * k0 * k17 + m10 * l4 * l9 * u4 * u9 * k8 * k3
-            + m15 * l8 * l15 * u8 * u15 * k28 * k35
+            + m15 * l8 * l15 * u8 * u15 * k27 * k34
             + m17 * l12 * l14 * u12 * u14 * k11 * k13
-            + m17 * l1 * l4 * u1 * u4 * k24 * k21 + m18 * l2 * l11 * u2 * u11 * k10 * k1
+            + m17 * l1 * l4 * u1 * u4 * k23 * k20 + m18 * l2 * l11 * u2 * u11 * k10 * k1
             + m20 * l12 * l20 * u12 * u20 * k11 * k19
-            + m11 * l1 * l7 * u1 * u7 * k27 * k21 + m16 * l2 * l13 * u2 * u13 * k22 * k33
-            + m6 * l2 * l4 * u2 * u4 * k22 * k24 + m15 * l1 * l8 * u1 * u8 * k28 * k21
-            + m18 * l6 * l13 * u6 * u13 * k33 * k26)
-        + (m17 * l1 * l9 * u1 * u9 * k29 * k21 + m14 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l6 * l8 * u6 * u8 * k28 * k26 + m8 * l5 * l8 * u5 * u8 * k4 * k7
-            + m15 * l1 * l7 * u1 * u7 * k27 * k21 + m12 * l1 * l7 * u1 * u7 * k6 * k0
-            + m18 * l2 * l12 * u2 * u12 * k22 * k32
+            + m11 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l2 * l13 * u2 * u13 * k21 * k32
+            + m6 * l2 * l4 * u2 * u4 * k21 * k23 + m15 * l1 * l8 * u1 * u8 * k27 * k20
+            + m18 * l6 * l13 * u6 * u13 * k32 * k25)
+        + (m17 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l1 * l6 * u1 * u6 * k5 * k0
+            + m20 * l6 * l8 * u6 * u8 * k27 * k25 + m8 * l5 * l8 * u5 * u8 * k4 * k7
+            + m15 * l1 * l7 * u1 * u7 * k26 * k20 + m12 * l1 * l7 * u1 * u7 * k6 * k0
+            + m18 * l2 * l12 * u2 * u12 * k21 * k31
             + m18 * l2 * l14 * u2 * u14 * k1 * k13 - m19 * l7 * u0 * u7 * k6
-            + m14 * l1 * l13 * u1 * u13 * k33 * k21 + m18 * l6 * l9 * u6 * u9 * k5 * k8
+            + m14 * l1 * l13 * u1 * u13 * k32 * k20 + m18 * l6 * l9 * u6 * u9 * k5 * k8
             - m5 * l2 * u0 * u2 * k1 + m20 * l10 * l13 * u10 * u13 * k12 * k9
-            + m18 * l2 * l18 * u2 * u18 * k1 * k17 + m9 * l2 * l4 * u2 * u4 * k22 * k24
+            + m18 * l2 * l18 * u2 * u18 * k1 * k17 + m9 * l2 * l4 * u2 * u4 * k21 * k23
             + m18 * l1 * l9 * u1 * u9 * k0 * k8)
-        + (-(m15 * l13 * u0 * u13 * k12) + m19 * l14 * l15 * u14 * u15 * k34 * k35
-            + m13 * l1 * l7 * u1 * u7 * k27 * k21 + m16 * l1 * l12 * u1 * u12 * k32 * k21
-            - m19 * l15 * u0 * u15 * k14 + m17 * l6 * l10 * u6 * u10 * k26 * k30
-            + m14 * l4 * l6 * u4 * u6 * k26 * k24 + m20 * l2 * l6 * u2 * u6 * k22 * k26
-            + m15 * l1 * l10 * u1 * u10 * k21 * k30 + m10 * l1 * l2 * u1 * u2 * k1 * k0
-            + m17 * l2 * l11 * u2 * u11 * k22 * k31
+        + (-(m15 * l13 * u0 * u13 * k12) + m19 * l14 * l15 * u14 * u15 * k33 * k34
+            + m13 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l1 * l12 * u1 * u12 * k31 * k20
+            - m19 * l15 * u0 * u15 * k14 + m17 * l6 * l10 * u6 * u10 * k25 * k29
+            + m14 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l2 * l6 * u2 * u6 * k21 * k25
+            + m15 * l1 * l10 * u1 * u10 * k20 * k29 + m10 * l1 * l2 * u1 * u2 * k1 * k0
+            + m17 * l2 * l11 * u2 * u11 * k21 * k30
             + m16 * l5 * l16 * u5 * u16 * k15 * k4 + m17 * l9 * l14 * u9 * u14 * k8 * k13
             + m14 * l5 * l13 * u5 * u13 * k12 * k4 + m18 * l4 * l16 * u4 * u16 * k15 * k3
             - m15 * l2 * u0 * u2 * k1)
-        + (m20 * l2 * l11 * u2 * u11 * k22 * k31 + m15 * l1 * l15 * u1 * u15 * k14 * k0
-            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k29 * k22
-            + m12 * l2 * l5 * u2 * u5 * k1 * k4 + m10 * l6 * l10 * u6 * u10 * k26 * k30
-            + m19 * l14 * l19 * u14 * u19 * k34 * k39
-            + m17 * l6 * l7 * u6 * u7 * k27 * k26 + m18 * l5 * l9 * u5 * u9 * k8 * k4
-            + m15 * l6 * l8 * u6 * u8 * k5 * k7 + m12 * l7 * l10 * u7 * u10 * k27 * k30
+        + (m20 * l2 * l11 * u2 * u11 * k21 * k30 + m15 * l1 * l15 * u1 * u15 * k14 * k0
+            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k28 * k21
+            + m12 * l2 * l5 * u2 * u5 * k1 * k4 + m10 * l6 * l10 * u6 * u10 * k25 * k29
+            + m19 * l14 * l19 * u14 * u19 * k33 * k38
+            + m17 * l6 * l7 * u6 * u7 * k26 * k25 + m18 * l5 * l9 * u5 * u9 * k8 * k4
+            + m15 * l6 * l8 * u6 * u8 * k5 * k7 + m12 * l7 * l10 * u7 * u10 * k26 * k29
             + m16 * l5 * l10 * u5 * u10 * k9 * k4 + m19 * l3 * l10 * u3 * u10 * k2 * k9
-            + m18 * l9 * l15 * u9 * u15 * k29 * k35
-            + m18 * l13 * l14 * u13 * u14 * k33 * k34 - m3 * l1 * u0 * u1 * k0)
+            + m18 * l9 * l15 * u9 * u15 * k28 * k34
+            + m18 * l13 * l14 * u13 * u14 * k32 * k33 - m3 * l1 * u0 * u1 * k0)
         + (m16 * l11 * l15 * u11 * u15 * k10 * k14 + m20 * l2 * l11 * u2 * u11 * k10 * k1
             + m20 * l11 * l18 * u11 * u18 * k10 * k17 - m18 * l17 * u0 * u17 * k16
-            + m17 * l10 * l13 * u10 * u13 * k33 * k30
+            + m17 * l10 * l13 * u10 * u13 * k32 * k29
             + m15 * l5 * l11 * u5 * u11 * k10 * k4 + 0.5 * m8 * l6 * l6 * u6 * u6
             + m20 * l14 * l15 * u14 * u15 * k14 * k13 + m19 * l4 * l6 * u4 * u6 * k5 * k3
-            + m17 * l1 * l11 * u1 * u11 * k31 * k21
-            + m15 * l9 * l14 * u9 * u14 * k29 * k34
-            + m12 * l2 * l10 * u2 * u10 * k22 * k30 + 0.5 * m14 * l11 * l11 * u11 * u11
-            + m19 * l7 * l10 * u7 * u10 * k27 * k30
-            + m20 * l12 * l18 * u12 * u18 * k32 * k38 + 0.5 * m19 * l3 * l3 * u3 * u3)
-        + (m10 * l6 * l8 * u6 * u8 * k28 * k26 + m20 * l9 * l16 * u9 * u16 * k15 * k8
+            + m17 * l1 * l11 * u1 * u11 * k30 * k20
+            + m15 * l9 * l14 * u9 * u14 * k28 * k33
+            + m12 * l2 * l10 * u2 * u10 * k21 * k29 + 0.5 * m14 * l11 * l11 * u11 * u11
+            + m19 * l7 * l10 * u7 * u10 * k26 * k29
+            + m20 * l12 * l18 * u12 * u18 * k31 * k37 + 0.5 * m19 * l3 * l3 * u3 * u3)
+        + (m10 * l6 * l8 * u6 * u8 * k27 * k25 + m20 * l9 * l16 * u9 * u16 * k15 * k8
             + m14 * l11 * l12 * u11 * u12 * k10 * k11
-            + m19 * l2 * l17 * u2 * u17 * k22 * k37 + m14 * l7 * l8 * u7 * u8 * k28 * k27
+            + m19 * l2 * l17 * u2 * u17 * k21 * k36 + m14 * l7 * l8 * u7 * u8 * k27 * k26
             + m19 * l16 * l19 * u16 * u19 * k18 * k15
-            + m18 * l13 * l17 * u13 * u17 * k37 * k33
+            + m18 * l13 * l17 * u13 * u17 * k36 * k32
             + m20 * l12 * l18 * u12 * u18 * k11 * k17
-            + m15 * l7 * l15 * u7 * u15 * k27 * k35
-            + m15 * l4 * l15 * u4 * u15 * k24 * k35 + m17 * l4 * l6 * u4 * u6 * k5 * k3
-            + m16 * l3 * l15 * u3 * u15 * k23 * k35 + 0.5 * m18 * l16 * l16 * u16 * u16
-            + m18 * l7 * l16 * u7 * u16 * k27 * k36
-            + m17 * l8 * l13 * u8 * u13 * k28 * k33
+            + m15 * l7 * l15 * u7 * u15 * k26 * k34
+            + m15 * l4 * l15 * u4 * u15 * k23 * k34 + m17 * l4 * l6 * u4 * u6 * k5 * k3
+            + m16 * l3 * l15 * u3 * u15 * k22 * k34 + 0.5 * m18 * l16 * l16 * u16 * u16
+            + m18 * l7 * l16 * u7 * u16 * k26 * k35
+            + m17 * l8 * l13 * u8 * u13 * k27 * k32
             + m19 * l9 * l17 * u9 * u17 * k16 * k8)
-        + (m15 * l7 * l14 * u7 * u14 * k6 * k13 + m13 * l5 * l10 * u5 * u10 * k25 * k30
-            + m19 * l12 * l16 * u12 * u16 * k36 * k32
+        + (m15 * l7 * l14 * u7 * u14 * k6 * k13 + m13 * l5 * l10 * u5 * u10 * k24 * k29
+            + m19 * l12 * l16 * u12 * u16 * k35 * k31
             + m15 * l6 * l10 * u6 * u10 * k5 * k9 + m14 * l4 * l7 * u4 * u7 * k6 * k3
-            + m13 * l11 * l13 * u11 * u13 * k33 * k31
+            + m13 * l11 * l13 * u11 * u13 * k32 * k30
             + m18 * l4 * l18 * u4 * u18 * k17 * k3 + m16 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l15 * l19 * u15 * u19 * k39 * k35 + m19 * l1 * l8 * u1 * u8 * k0 * k7
+            + m20 * l15 * l19 * u15 * u19 * k38 * k34 + m19 * l1 * l8 * u1 * u8 * k0 * k7
             + m13 * l11 * l12 * u11 * u12 * k10 * k11
-            + m14 * l4 * l10 * u4 * u10 * k9 * k3 + m17 * l5 * l15 * u5 * u15 * k25 * k35
-            + m20 * l9 * l17 * u9 * u17 * k29 * k37
-            + m16 * l7 * l15 * u7 * u15 * k6 * k14 + m9 * l4 * l6 * u4 * u6 * k26 * k24)
-        + (m18 * l15 * l17 * u15 * u17 * k37 * k35
-            + m18 * l2 * l18 * u2 * u18 * k22 * k38
-            + m14 * l1 * l10 * u1 * u10 * k21 * k30
-            + m14 * l13 * l14 * u13 * u14 * k33 * k34 + m9 * l2 * l6 * u2 * u6 * k5 * k1
+            + m14 * l4 * l10 * u4 * u10 * k9 * k3 + m17 * l5 * l15 * u5 * u15 * k24 * k34
+            + m20 * l9 * l17 * u9 * u17 * k28 * k36
+            + m16 * l7 * l15 * u7 * u15 * k6 * k14 + m9 * l4 * l6 * u4 * u6 * k25 * k23)
+        + (m18 * l15 * l17 * u15 * u17 * k36 * k34
+            + m18 * l2 * l18 * u2 * u18 * k21 * k37
+            + m14 * l1 * l10 * u1 * u10 * k20 * k29
+            + m14 * l13 * l14 * u13 * u14 * k32 * k33 + m9 * l2 * l6 * u2 * u6 * k5 * k1
             + m19 * l7 * l13 * u7 * u13 * k6 * k12 - m18 * l9 * u0 * u9 * k8
             + m19 * l10 * l11 * u10 * u11 * k10 * k9
-            + m19 * l11 * l17 * u11 * u17 * k37 * k31
-            + m20 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l6 * l9 * u6 * u9 * k29 * k26
-            + m20 * l2 * l17 * u2 * u17 * k22 * k37
-            + m14 * l11 * l14 * u11 * u14 * k34 * k31
-            + m18 * l2 * l16 * u2 * u16 * k22 * k36
-            + m18 * l6 * l14 * u6 * u14 * k26 * k34
-            + m13 * l1 * l5 * u1 * u5 * k25 * k21)
-        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k36 * k24
-            + m20 * l12 * l19 * u12 * u19 * k32 * k39
+            + m19 * l11 * l17 * u11 * u17 * k36 * k30
+            + m20 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l6 * l9 * u6 * u9 * k28 * k25
+            + m20 * l2 * l17 * u2 * u17 * k21 * k36
+            + m14 * l11 * l14 * u11 * u14 * k33 * k30
+            + m18 * l2 * l16 * u2 * u16 * k21 * k35
+            + m18 * l6 * l14 * u6 * u14 * k25 * k33
+            + m13 * l1 * l5 * u1 * u5 * k24 * k20)
+        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k35 * k23
+            + m20 * l12 * l19 * u12 * u19 * k31 * k38
             + m20 * l12 * l19 * u12 * u19 * k18 * k11 + m8 * l3 * l5 * u3 * u5 * k2 * k4
-            + m19 * l11 * l15 * u11 * u15 * k31 * k35 - m11 * l4 * u0 * u4 * k3
-            + m19 * l1 * l12 * u1 * u12 * k32 * k21
-            + m16 * l4 * l13 * u4 * u13 * k33 * k24 + m6 * l3 * l5 * u3 * u5 * k23 * k25
-            + m14 * l9 * l12 * u9 * u12 * k29 * k32 + 0.5 * m18 * l1 * l1 * u1 * u1
-            + m13 * l1 * l2 * u1 * u2 * k1 * k0 + m15 * l4 * l5 * u4 * u5 * k25 * k24
-            + m14 * l1 * l2 * u1 * u2 * k22 * k21 + 0.5 * m7 * l6 * l6 * u6 * u6)
-        + (m19 * l4 * l5 * u4 * u5 * k25 * k24 + m18 * l12 * l15 * u12 * u15 * k11 * k14
-            + m15 * l2 * l9 * u2 * u9 * k29 * k22 + m20 * l7 * l11 * u7 * u11 * k10 * k6
+            + m19 * l11 * l15 * u11 * u15 * k30 * k34 - m11 * l4 * u0 * u4 * k3
+            + m19 * l1 * l12 * u1 * u12 * k31 * k20
+            + m16 * l4 * l13 * u4 * u13 * k32 * k23 + m6 * l3 * l5 * u3 * u5 * k22 * k24
+            + m14 * l9 * l12 * u9 * u12 * k28 * k31 + 0.5 * m18 * l1 * l1 * u1 * u1
+            + m13 * l1 * l2 * u1 * u2 * k1 * k0 + m15 * l4 * l5 * u4 * u5 * k24 * k23
+            + m14 * l1 * l2 * u1 * u2 * k21 * k20 + 0.5 * m7 * l6 * l6 * u6 * u6)
+        + (m19 * l4 * l5 * u4 * u5 * k24 * k23 + m18 * l12 * l15 * u12 * u15 * k11 * k14
+            + m15 * l2 * l9 * u2 * u9 * k28 * k21 + m20 * l7 * l11 * u7 * u11 * k10 * k6
             + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k6 * k7
             + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k5 * k19
-            + m15 * l10 * l13 * u10 * u13 * k33 * k30
-            + m10 * l1 * l3 * u1 * u3 * k23 * k21 + m9 * l2 * l8 * u2 * u8 * k22 * k28
-            + m19 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l4 * l7 * u4 * u7 * k27 * k24
+            + m15 * l10 * l13 * u10 * u13 * k32 * k29
+            + m10 * l1 * l3 * u1 * u3 * k22 * k20 + m9 * l2 * l8 * u2 * u8 * k21 * k27
+            + m19 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l4 * l7 * u4 * u7 * k26 * k23
             + m15 * l1 * l4 * u1 * u4 * k0 * k3 - m19 * l8 * u0 * u8 * k7
             + m15 * l2 * l9 * u2 * u9 * k1 * k8)
-        + (m18 * l8 * l12 * u8 * u12 * k28 * k32 + m19 * l5 * l13 * u5 * u13 * k25 * k33
-            + m16 * l13 * l15 * u13 * u15 * k33 * k35
-            + m20 * l5 * l12 * u5 * u12 * k25 * k32
-            + m17 * l9 * l14 * u9 * u14 * k29 * k34 + 0.5 * m15 * l5 * l5 * u5 * u5
+        + (m18 * l8 * l12 * u8 * u12 * k27 * k31 + m19 * l5 * l13 * u5 * u13 * k24 * k32
+            + m16 * l13 * l15 * u13 * u15 * k32 * k34
+            + m20 * l5 * l12 * u5 * u12 * k24 * k31
+            + m17 * l9 * l14 * u9 * u14 * k28 * k33 + 0.5 * m15 * l5 * l5 * u5 * u5
             + m14 * l3 * l9 * u3 * u9 * k2 * k8 + m13 * l8 * l13 * u8 * u13 * k12 * k7
             + m11 * l4 * l9 * u4 * u9 * k8 * k3 + 0.5 * m14 * l14 * l14 * u14 * u14
             + 0.5 * m20 * l10 * l10 * u10 * u10 + m17 * l6 * l14 * u6 * u14 * k5 * k13
@@ -5169,88 +4971,88 @@ pub fn energy(
             + m14 * l9 * l12 * u9 * u12 * k11 * k8
             + m12 * l2 * l11 * u2 * u11 * k10 * k1)
         + (m19 * l12 * l13 * u12 * u13 * k12 * k11
-            + m15 * l5 * l13 * u5 * u13 * k25 * k33 + 0.5 * m7 * l4 * l4 * u4 * u4
-            + m16 * l9 * l11 * u9 * u11 * k29 * k31 + m17 * l2 * l9 * u2 * u9 * k29 * k22
+            + m15 * l5 * l13 * u5 * u13 * k24 * k32 + 0.5 * m7 * l4 * l4 * u4 * u4
+            + m16 * l9 * l11 * u9 * u11 * k28 * k30 + m17 * l2 * l9 * u2 * u9 * k28 * k21
             + m15 * l2 * l4 * u2 * u4 * k1 * k3 - m16 * l9 * u0 * u9 * k8
-            + m11 * l7 * l10 * u7 * u10 * k27 * k30
-            + m14 * l3 * l11 * u3 * u11 * k23 * k31 + m12 * l3 * l9 * u3 * u9 * k29 * k23
+            + m11 * l7 * l10 * u7 * u10 * k26 * k29
+            + m14 * l3 * l11 * u3 * u11 * k22 * k30 + m12 * l3 * l9 * u3 * u9 * k28 * k22
             + m16 * l2 * l16 * u2 * u16 * k1 * k15 + m13 * l4 * l6 * u4 * u6 * k5 * k3
             + m19 * l11 * l16 * u11 * u16 * k10 * k15
             + m20 * l11 * l19 * u11 * u19 * k18 * k10
-            + m17 * l5 * l10 * u5 * u10 * k25 * k30 + m16 * l3 * l5 * u3 * u5 * k2 * k4)
-        + (m17 * l7 * l9 * u7 * u9 * k29 * k27 + m20 * l12 * l14 * u12 * u14 * k32 * k34
-            + m10 * l3 * l7 * u3 * u7 * k23 * k27 + m4 * l2 * l4 * u2 * u4 * k1 * k3
-            - m13 * l4 * u0 * u4 * k3 + m16 * l8 * l16 * u8 * u16 * k28 * k36
+            + m17 * l5 * l10 * u5 * u10 * k24 * k29 + m16 * l3 * l5 * u3 * u5 * k2 * k4)
+        + (m17 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l12 * l14 * u12 * u14 * k31 * k33
+            + m10 * l3 * l7 * u3 * u7 * k22 * k26 + m4 * l2 * l4 * u2 * u4 * k1 * k3
+            - m13 * l4 * u0 * u4 * k3 + m16 * l8 * l16 * u8 * u16 * k27 * k35
             + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k15 * k19
             + m17 * l3 * l11 * u3 * u11 * k10 * k2
             + m17 * l16 * l17 * u16 * u17 * k15 * k16 + 0.5 * m17 * l1 * l1 * u1 * u1
-            + m15 * l8 * l14 * u8 * u14 * k28 * k34 + m13 * l3 * l8 * u3 * u8 * k23 * k28
-            + m11 * l4 * l10 * u4 * u10 * k9 * k3 + m11 * l5 * l7 * u5 * u7 * k27 * k25
-            + m19 * l10 * l15 * u10 * u15 * k35 * k30)
-        + (m19 * l2 * l13 * u2 * u13 * k22 * k33 + m20 * l7 * l11 * u7 * u11 * k27 * k31
-            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k28 * k26
-            + m20 * l4 * l8 * u4 * u8 * k28 * k24 + m19 * l9 * l18 * u9 * u18 * k29 * k38
-            + m14 * l2 * l8 * u2 * u8 * k22 * k28 - m10 * l6 * u0 * u6 * k5
+            + m15 * l8 * l14 * u8 * u14 * k27 * k33 + m13 * l3 * l8 * u3 * u8 * k22 * k27
+            + m11 * l4 * l10 * u4 * u10 * k9 * k3 + m11 * l5 * l7 * u5 * u7 * k26 * k24
+            + m19 * l10 * l15 * u10 * u15 * k34 * k29)
+        + (m19 * l2 * l13 * u2 * u13 * k21 * k32 + m20 * l7 * l11 * u7 * u11 * k26 * k30
+            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k27 * k25
+            + m20 * l4 * l8 * u4 * u8 * k27 * k23 + m19 * l9 * l18 * u9 * u18 * k28 * k37
+            + m14 * l2 * l8 * u2 * u8 * k21 * k27 - m10 * l6 * u0 * u6 * k5
             + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k0 * k13
-            + m19 * l1 * l11 * u1 * u11 * k31 * k21
-            + m19 * l3 * l17 * u3 * u17 * k23 * k37 + m12 * l4 * l6 * u4 * u6 * k5 * k3
+            + m19 * l1 * l11 * u1 * u11 * k30 * k20
+            + m19 * l3 * l17 * u3 * u17 * k22 * k36 + m12 * l4 * l6 * u4 * u6 * k5 * k3
             + m16 * l4 * l16 * u4 * u16 * k15 * k3 + m19 * l8 * l15 * u8 * u15 * k14 * k7
             + m17 * l9 * l13 * u9 * u13 * k12 * k8)
-        + (m15 * l6 * l10 * u6 * u10 * k26 * k30 + m18 * l9 * l11 * u9 * u11 * k10 * k8
+        + (m15 * l6 * l10 * u6 * u10 * k25 * k29 + m18 * l9 * l11 * u9 * u11 * k10 * k8
             + m19 * l5 * l19 * u5 * u19 * k18 * k4 + m15 * l3 * l7 * u3 * u7 * k6 * k2
-            + m19 * l10 * l13 * u10 * u13 * k33 * k30
-            + m13 * l4 * l9 * u4 * u9 * k29 * k24 + m20 * l5 * l11 * u5 * u11 * k10 * k4
+            + m19 * l10 * l13 * u10 * u13 * k32 * k29
+            + m13 * l4 * l9 * u4 * u9 * k28 * k23 + m20 * l5 * l11 * u5 * u11 * k10 * k4
             + m17 * l4 * l9 * u4 * u9 * k8 * k3 + m16 * l15 * l16 * u15 * u16 * k14 * k15
             + 0.5 * m17 * l5 * l5 * u5 * u5 + m19 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l1 * l3 * u1 * u3 * k23 * k21 + 0.5 * m8 * l3 * l3 * u3 * u3
-            + m12 * l3 * l7 * u3 * u7 * k23 * k27 + m9 * l2 * l6 * u2 * u6 * k22 * k26
-            + m15 * l5 * l11 * u5 * u11 * k25 * k31)
-        + (m13 * l6 * l11 * u6 * u11 * k5 * k10 + m17 * l9 * l12 * u9 * u12 * k29 * k32
+            + m18 * l1 * l3 * u1 * u3 * k22 * k20 + 0.5 * m8 * l3 * l3 * u3 * u3
+            + m12 * l3 * l7 * u3 * u7 * k22 * k26 + m9 * l2 * l6 * u2 * u6 * k21 * k25
+            + m15 * l5 * l11 * u5 * u11 * k24 * k30)
+        + (m13 * l6 * l11 * u6 * u11 * k5 * k10 + m17 * l9 * l12 * u9 * u12 * k28 * k31
             + m15 * l4 * l14 * u4 * u14 * k3 * k13
             + m20 * l10 * l20 * u10 * u20 * k9 * k19 + m14 * l3 * l5 * u3 * u5 * k2 * k4
-            + m16 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l5 * l12 * u5 * u12 * k25 * k32
+            + m16 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l5 * l12 * u5 * u12 * k24 * k31
             + 0.5 * m18 * l14 * l14 * u14 * u14 + m14 * l8 * l9 * u8 * u9 * k8 * k7
             + m14 * l9 * l11 * u9 * u11 * k10 * k8 + m16 * l1 * l8 * u1 * u8 * k0 * k7
-            + m10 * l8 * l9 * u8 * u9 * k29 * k28 + m13 * l3 * l10 * u3 * u10 * k23 * k30
-            + m18 * l6 * l12 * u6 * u12 * k32 * k26 + m17 * l3 * l8 * u3 * u8 * k23 * k28
+            + m10 * l8 * l9 * u8 * u9 * k28 * k27 + m13 * l3 * l10 * u3 * u10 * k22 * k29
+            + m18 * l6 * l12 * u6 * u12 * k31 * k25 + m17 * l3 * l8 * u3 * u8 * k22 * k27
             + 0.5 * m14 * l4 * l4 * u4 * u4)
-        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k23 * k21
+        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k22 * k20
             + m12 * l3 * l7 * u3 * u7 * k6 * k2 + m19 * l14 * l18 * u14 * u18 * k17 * k13
-            + m12 * l1 * l8 * u1 * u8 * k28 * k21 + m20 * l8 * l15 * u8 * u15 * k28 * k35
+            + m12 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l8 * l15 * u8 * u15 * k27 * k34
             + m17 * l4 * l13 * u4 * u13 * k12 * k3
-            + m19 * l1 * l16 * u1 * u16 * k36 * k21 + m20 * l3 * l9 * u3 * u9 * k2 * k8
-            + m7 * l1 * l6 * u1 * u6 * k26 * k21
-            + m17 * l15 * l16 * u15 * u16 * k36 * k35 + m7 * l1 * l7 * u1 * u7 * k6 * k0
-            + m16 * l5 * l12 * u5 * u12 * k25 * k32 + m7 * l4 * l5 * u4 * u5 * k25 * k24
-            + 0.5 * m19 * l8 * l8 * u8 * u8 + m2 * l1 * l2 * u1 * u2 * k22 * k21)
-        + (m12 * l7 * l8 * u7 * u8 * k28 * k27 + m18 * l6 * l7 * u6 * u7 * k27 * k26
-            + m17 * l5 * l6 * u5 * u6 * k25 * k26 + 0.5 * m8 * l4 * l4 * u4 * u4
-            + m19 * l1 * l7 * u1 * u7 * k27 * k21 + m17 * l7 * l17 * u7 * u17 * k37 * k27
+            + m19 * l1 * l16 * u1 * u16 * k35 * k20 + m20 * l3 * l9 * u3 * u9 * k2 * k8
+            + m7 * l1 * l6 * u1 * u6 * k25 * k20
+            + m17 * l15 * l16 * u15 * u16 * k35 * k34 + m7 * l1 * l7 * u1 * u7 * k6 * k0
+            + m16 * l5 * l12 * u5 * u12 * k24 * k31 + m7 * l4 * l5 * u4 * u5 * k24 * k23
+            + 0.5 * m19 * l8 * l8 * u8 * u8 + m2 * l1 * l2 * u1 * u2 * k21 * k20)
+        + (m12 * l7 * l8 * u7 * u8 * k27 * k26 + m18 * l6 * l7 * u6 * u7 * k26 * k25
+            + m17 * l5 * l6 * u5 * u6 * k24 * k25 + 0.5 * m8 * l4 * l4 * u4 * u4
+            + m19 * l1 * l7 * u1 * u7 * k26 * k20 + m17 * l7 * l17 * u7 * u17 * k36 * k26
             + m12 * l3 * l5 * u3 * u5 * k2 * k4 + m11 * l8 * l9 * u8 * u9 * k8 * k7
             + m18 * l8 * l18 * u8 * u18 * k17 * k7
-            + m20 * l4 * l17 * u4 * u17 * k37 * k24
-            + m17 * l6 * l13 * u6 * u13 * k33 * k26
+            + m20 * l4 * l17 * u4 * u17 * k36 * k23
+            + m17 * l6 * l13 * u6 * u13 * k32 * k25
             + m17 * l14 * l15 * u14 * u15 * k14 * k13
-            + m13 * l7 * l10 * u7 * u10 * k27 * k30
-            + m18 * l11 * l18 * u11 * u18 * k31 * k38 + m9 * l3 * l7 * u3 * u7 * k6 * k2
+            + m13 * l7 * l10 * u7 * u10 * k26 * k29
+            + m18 * l11 * l18 * u11 * u18 * k30 * k37 + m9 * l3 * l7 * u3 * u7 * k6 * k2
             + m15 * l9 * l14 * u9 * u14 * k8 * k13)
-        + (m5 * l3 * l5 * u3 * u5 * k23 * k25 + m11 * l8 * l11 * u8 * u11 * k10 * k7
+        + (m5 * l3 * l5 * u3 * u5 * k22 * k24 + m11 * l8 * l11 * u8 * u11 * k10 * k7
             + m13 * l6 * l10 * u6 * u10 * k5 * k9
             + m20 * l15 * l18 * u15 * u18 * k14 * k17
             + m12 * l4 * l12 * u4 * u12 * k11 * k3 - m3 * l3 * u0 * u3 * k2
-            + m20 * l2 * l16 * u2 * u16 * k1 * k15 + m11 * l6 * l8 * u6 * u8 * k28 * k26
-            + m15 * l2 * l15 * u2 * u15 * k22 * k35
-            + m18 * l10 * l16 * u10 * u16 * k36 * k30
-            + m20 * l7 * l9 * u7 * u9 * k29 * k27 + m18 * l2 * l15 * u2 * u15 * k22 * k35
-            + m14 * l8 * l13 * u8 * u13 * k28 * k33 + m16 * l2 * l6 * u2 * u6 * k22 * k26
+            + m20 * l2 * l16 * u2 * u16 * k1 * k15 + m11 * l6 * l8 * u6 * u8 * k27 * k25
+            + m15 * l2 * l15 * u2 * u15 * k21 * k34
+            + m18 * l10 * l16 * u10 * u16 * k35 * k29
+            + m20 * l7 * l9 * u7 * u9 * k28 * k26 + m18 * l2 * l15 * u2 * u15 * k21 * k34
+            + m14 * l8 * l13 * u8 * u13 * k27 * k32 + m16 * l2 * l6 * u2 * u6 * k21 * k25
             + m20 * l5 * l7 * u5 * u7 * k6 * k4 + m12 * l10 * l11 * u10 * u11 * k10 * k9)
         + (0.5 * m19 * l14 * l14 * u14 * u14 + 0.5 * m16 * l12 * l12 * u12 * u12
             + m18 * l7 * l16 * u7 * u16 * k6 * k15 + m20 * l3 * l13 * u3 * u13 * k12 * k2
-            + m18 * l2 * l9 * u2 * u9 * k29 * k22 + m16 * l8 * l12 * u8 * u12 * k11 * k7
-            + m15 * l1 * l3 * u1 * u3 * k2 * k0 + m20 * l2 * l4 * u2 * u4 * k22 * k24
-            + m11 * l8 * l9 * u8 * u9 * k29 * k28 + m20 * l8 * l9 * u8 * u9 * k8 * k7
-            + m10 * l8 * l10 * u8 * u10 * k28 * k30 + m18 * l2 * l7 * u2 * u7 * k6 * k1
-            + m20 * l14 * l17 * u14 * u17 * k37 * k34);
+            + m18 * l2 * l9 * u2 * u9 * k28 * k21 + m16 * l8 * l12 * u8 * u12 * k11 * k7
+            + m15 * l1 * l3 * u1 * u3 * k2 * k0 + m20 * l2 * l4 * u2 * u4 * k21 * k23
+            + m11 * l8 * l9 * u8 * u9 * k28 * k27 + m20 * l8 * l9 * u8 * u9 * k8 * k7
+            + m10 * l8 * l10 * u8 * u10 * k27 * k29 + m18 * l2 * l7 * u2 * u7 * k6 * k1
+            + m20 * l14 * l17 * u14 * u17 * k36 * k33);
     out[1] = (m13 * l9 * g * k8 + m19 * l17 * g * k16 + m5 * l3 * g * k2
         + m17 * l5 * g * k4 + m17 * l8 * g * k7 + m15 * l1 * g * k0 + m19 * l18 * g * k17
         + m11 * l7 * g * k6 + m17 * l12 * g * k11 + m7 * l4 * g * k3 + m18 * l2 * g * k1
@@ -5377,6 +5179,10 @@ pub const ENERGY_PARAMETERS: [usize; 42] = [
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 21362;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -5393,6 +5199,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_3`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 48 adds, 118 muls, 10 divs, 6 cos, 6 sin (188 total)
+//   u_dot (incl. LDL^T solve): 51 adds, 130 muls, 10 divs, 3 cos, 3 sin (197 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -122,49 +122,48 @@ pub fn linear_system(
     let g = p[7];
     let F = w[0];
     let k0 = m1 + m2 + m3;
-    let k1 = -(l1 * ::libm::sin(q1) * k0);
-    let k2 = m2 + m3;
-    let k3 = -(l2 * ::libm::sin(q2) * k2);
-    let k4 = -(m3 * l3 * ::libm::sin(q3));
-    let k5 = q1 - q2;
-    let k6 = l1 * l2 * ::libm::cos(k5) * k2;
-    let k7 = -q3;
-    let k8 = q1 + k7;
-    let k9 = m3 * l1 * l3 * ::libm::cos(k8);
-    let k10 = q2 + k7;
-    let k11 = m3 * l2 * l3 * ::libm::cos(k10);
-    let k12 = ::libm::cos(q1);
-    let k13 = ::libm::cos(q2);
-    let k14 = ::libm::cos(q3);
-    let k15 = ::libm::sin(k5);
-    let k16 = ::libm::sin(k8);
-    let k17 = ::libm::sin(k10);
+    let k1 = ::libm::sin(q1);
+    let k2 = -(l1 * k1 * k0);
+    let k3 = m2 + m3;
+    let k4 = ::libm::sin(q2);
+    let k5 = -(l2 * k4 * k3);
+    let k6 = ::libm::sin(q3);
+    let k7 = -(m3 * l3 * k6);
+    let k8 = ::libm::cos(q1);
+    let k9 = ::libm::cos(q2);
+    let k10 = k4 * k8 - k9 * k1;
+    let k11 = l1 * l2 * (k9 * k8 + k4 * k1) * k3;
+    let k12 = ::libm::cos(q3);
+    let k13 = -(k12 * k1) + k6 * k8;
+    let k14 = m3 * l1 * l3 * (k6 * k1 + k12 * k8);
+    let k15 = -(k12 * k4) + k9 * k6;
+    let k16 = m3 * l2 * l3 * (k12 * k9 + k4 * k6);
     t_matrix[0][0] = m0 + m1 + m2 + m3;
-    t_matrix[0][1] = k1;
-    t_matrix[0][2] = k3;
-    t_matrix[0][3] = k4;
-    t_matrix[1][0] = k1;
+    t_matrix[0][1] = k2;
+    t_matrix[0][2] = k5;
+    t_matrix[0][3] = k7;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k6;
-    t_matrix[1][3] = k9;
-    t_matrix[2][0] = k3;
-    t_matrix[2][1] = k6;
-    t_matrix[2][2] = l2 * l2 * k2;
-    t_matrix[2][3] = k11;
-    t_matrix[3][0] = k4;
-    t_matrix[3][1] = k9;
-    t_matrix[3][2] = k11;
+    t_matrix[1][2] = k11;
+    t_matrix[1][3] = k14;
+    t_matrix[2][0] = k5;
+    t_matrix[2][1] = k11;
+    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][3] = k16;
+    t_matrix[3][0] = k7;
+    t_matrix[3][1] = k14;
+    t_matrix[3][2] = k16;
     t_matrix[3][3] = m3 * l3 * l3;
-    rhs[0] = F + m3 * l3 * u3 * u3 * k14 + m2 * l1 * u1 * u1 * k12
-        + m1 * l1 * u1 * u1 * k12 + m3 * l1 * u1 * u1 * k12 + m2 * l2 * u2 * u2 * k13
-        + m3 * l2 * u2 * u2 * k13;
+    rhs[0] = F + m3 * l3 * u3 * u3 * k12 + m2 * l1 * u1 * u1 * k8
+        + m1 * l1 * u1 * u1 * k8 + m3 * l1 * u1 * u1 * k8 + m2 * l2 * u2 * u2 * k9
+        + m3 * l2 * u2 * u2 * k9;
     rhs[1] = l1
-        * (-(m2 * l2 * u2 * u2 * k15) - m2 * g * k12 - m1 * g * k12
-            - m3 * l2 * u2 * u2 * k15 - m3 * l3 * u3 * u3 * k16 - m3 * g * k12);
+        * (-(m2 * g * k8) - m1 * g * k8 + m3 * l2 * u2 * u2 * k10
+            + m2 * l2 * u2 * u2 * k10 + m3 * l3 * u3 * u3 * k13 - m3 * g * k8);
     rhs[2] = l2
-        * (m3 * l1 * u1 * u1 * k15 - m3 * l3 * u3 * u3 * k17 - m2 * g * k13
-            + m2 * l1 * u1 * u1 * k15 - m3 * g * k13);
-    rhs[3] = -(m3 * l3 * (-(l2 * u2 * u2 * k17) - l1 * u1 * u1 * k16 + g * k14));
+        * (-(m3 * l1 * u1 * u1 * k10) - m2 * g * k9 + m3 * l3 * u3 * u3 * k15
+            - m2 * l1 * u1 * u1 * k10 - m3 * g * k9);
+    rhs[3] = -(m3 * l3 * (g * k12 + l2 * u2 * u2 * k15 + l1 * u1 * u1 * k13));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -489,6 +488,10 @@ pub const ENERGY_PARAMETERS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 197;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -505,6 +508,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

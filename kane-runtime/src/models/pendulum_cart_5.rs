@@ -2,7 +2,7 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 155 adds, 381 muls, 21 divs, 15 cos, 15 sin (587 total)
+//   u_dot (incl. LDL^T solve): 165 adds, 421 muls, 21 divs, 5 cos, 5 sin (617 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -149,118 +149,110 @@ pub fn linear_system(
     let g = p[11];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5;
-    let k1 = -(l1 * k0 * ::libm::sin(q1));
-    let k2 = m2 + m3 + m4 + m5;
-    let k3 = -(l2 * k2 * ::libm::sin(q2));
-    let k4 = m3 + m4 + m5;
-    let k5 = -(l3 * ::libm::sin(q3) * k4);
-    let k6 = m4 + m5;
-    let k7 = -(l4 * k6 * ::libm::sin(q4));
-    let k8 = -(m5 * l5 * ::libm::sin(q5));
-    let k9 = q1 - q2;
-    let k10 = l1 * l2 * k2 * ::libm::cos(k9);
-    let k11 = -q3;
-    let k12 = q1 + k11;
-    let k13 = l1 * l3 * ::libm::cos(k12) * k4;
-    let k14 = -q4;
-    let k15 = q1 + k14;
-    let k16 = l1 * l4 * k6 * ::libm::cos(k15);
-    let k17 = -q5;
-    let k18 = q1 + k17;
-    let k19 = m5 * l1 * l5 * ::libm::cos(k18);
-    let k20 = q2 + k11;
-    let k21 = l2 * l3 * ::libm::cos(k20) * k4;
-    let k22 = q2 + k14;
-    let k23 = l2 * l4 * k6 * ::libm::cos(k22);
-    let k24 = q2 + k17;
-    let k25 = m5 * l2 * l5 * ::libm::cos(k24);
-    let k26 = q3 + k14;
-    let k27 = l3 * l4 * k6 * ::libm::cos(k26);
-    let k28 = q3 + k17;
-    let k29 = m5 * l3 * l5 * ::libm::cos(k28);
-    let k30 = q4 + k17;
-    let k31 = m5 * l4 * l5 * ::libm::cos(k30);
-    let k32 = ::libm::cos(q1);
-    let k33 = ::libm::cos(q2);
-    let k34 = ::libm::cos(q3);
-    let k35 = ::libm::cos(q4);
-    let k36 = ::libm::cos(q5);
-    let k37 = ::libm::sin(k9);
-    let k38 = ::libm::sin(k12);
-    let k39 = ::libm::sin(k15);
-    let k40 = ::libm::sin(k18);
-    let k41 = ::libm::sin(k20);
-    let k42 = ::libm::sin(k22);
-    let k43 = ::libm::sin(k24);
-    let k44 = ::libm::sin(k26);
-    let k45 = ::libm::sin(k28);
-    let k46 = ::libm::sin(k30);
+    let k1 = ::libm::sin(q1);
+    let k2 = -(l1 * k0 * k1);
+    let k3 = m2 + m3 + m4 + m5;
+    let k4 = ::libm::sin(q2);
+    let k5 = -(l2 * k3 * k4);
+    let k6 = m3 + m4 + m5;
+    let k7 = ::libm::sin(q3);
+    let k8 = -(l3 * k7 * k6);
+    let k9 = m4 + m5;
+    let k10 = ::libm::sin(q4);
+    let k11 = -(l4 * k9 * k10);
+    let k12 = ::libm::sin(q5);
+    let k13 = -(m5 * l5 * k12);
+    let k14 = ::libm::cos(q1);
+    let k15 = ::libm::cos(q2);
+    let k16 = k4 * k14 - k15 * k1;
+    let k17 = l1 * l2 * (k15 * k14 + k4 * k1) * k3;
+    let k18 = ::libm::cos(q3);
+    let k19 = -(k18 * k1) + k7 * k14;
+    let k20 = l1 * l3 * (k7 * k1 + k18 * k14) * k6;
+    let k21 = ::libm::cos(q4);
+    let k22 = k10 * k14 - k21 * k1;
+    let k23 = l1 * l4 * k9 * (k21 * k14 + k1 * k10);
+    let k24 = ::libm::cos(q5);
+    let k25 = -(k24 * k1) + k12 * k14;
+    let k26 = m5 * l1 * l5 * (k24 * k14 + k1 * k12);
+    let k27 = -(k18 * k4) + k15 * k7;
+    let k28 = l2 * l3 * (k18 * k15 + k4 * k7) * k6;
+    let k29 = k15 * k10 - k4 * k21;
+    let k30 = l2 * l4 * k9 * (k4 * k10 + k15 * k21);
+    let k31 = -(k4 * k24) + k15 * k12;
+    let k32 = m5 * l2 * l5 * (k15 * k24 + k4 * k12);
+    let k33 = k18 * k10 - k7 * k21;
+    let k34 = l3 * l4 * k9 * (k18 * k21 + k7 * k10);
+    let k35 = k18 * k12 - k24 * k7;
+    let k36 = m5 * l3 * l5 * (k7 * k12 + k18 * k24);
+    let k37 = -(k24 * k10) + k21 * k12;
+    let k38 = m5 * l4 * l5 * (k24 * k21 + k10 * k12);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5;
-    t_matrix[0][1] = k1;
-    t_matrix[0][2] = k3;
-    t_matrix[0][3] = k5;
-    t_matrix[0][4] = k7;
-    t_matrix[0][5] = k8;
-    t_matrix[1][0] = k1;
+    t_matrix[0][1] = k2;
+    t_matrix[0][2] = k5;
+    t_matrix[0][3] = k8;
+    t_matrix[0][4] = k11;
+    t_matrix[0][5] = k13;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k10;
-    t_matrix[1][3] = k13;
-    t_matrix[1][4] = k16;
-    t_matrix[1][5] = k19;
-    t_matrix[2][0] = k3;
-    t_matrix[2][1] = k10;
-    t_matrix[2][2] = l2 * l2 * k2;
-    t_matrix[2][3] = k21;
-    t_matrix[2][4] = k23;
-    t_matrix[2][5] = k25;
-    t_matrix[3][0] = k5;
-    t_matrix[3][1] = k13;
-    t_matrix[3][2] = k21;
-    t_matrix[3][3] = l3 * l3 * k4;
-    t_matrix[3][4] = k27;
-    t_matrix[3][5] = k29;
-    t_matrix[4][0] = k7;
-    t_matrix[4][1] = k16;
-    t_matrix[4][2] = k23;
-    t_matrix[4][3] = k27;
-    t_matrix[4][4] = l4 * l4 * k6;
-    t_matrix[4][5] = k31;
-    t_matrix[5][0] = k8;
-    t_matrix[5][1] = k19;
-    t_matrix[5][2] = k25;
-    t_matrix[5][3] = k29;
-    t_matrix[5][4] = k31;
+    t_matrix[1][2] = k17;
+    t_matrix[1][3] = k20;
+    t_matrix[1][4] = k23;
+    t_matrix[1][5] = k26;
+    t_matrix[2][0] = k5;
+    t_matrix[2][1] = k17;
+    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][3] = k28;
+    t_matrix[2][4] = k30;
+    t_matrix[2][5] = k32;
+    t_matrix[3][0] = k8;
+    t_matrix[3][1] = k20;
+    t_matrix[3][2] = k28;
+    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][4] = k34;
+    t_matrix[3][5] = k36;
+    t_matrix[4][0] = k11;
+    t_matrix[4][1] = k23;
+    t_matrix[4][2] = k30;
+    t_matrix[4][3] = k34;
+    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][5] = k38;
+    t_matrix[5][0] = k13;
+    t_matrix[5][1] = k26;
+    t_matrix[5][2] = k32;
+    t_matrix[5][3] = k36;
+    t_matrix[5][4] = k38;
     t_matrix[5][5] = m5 * l5 * l5;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k35 + m3 * l3 * u3 * u3 * k34
-        + m2 * l1 * u1 * u1 * k32 + m1 * l1 * u1 * u1 * k32 + m5 * l1 * u1 * u1 * k32
-        + m5 * l4 * u4 * u4 * k35 + m3 * l1 * u1 * u1 * k32 + m5 * l2 * u2 * u2 * k33
-        + m4 * l3 * u3 * u3 * k34 + m4 * l1 * u1 * u1 * k32 + m4 * l2 * u2 * u2 * k33
-        + m5 * l5 * u5 * u5 * k36 + m2 * l2 * u2 * u2 * k33 + m3 * l2 * u2 * u2 * k33
-        + m5 * l3 * u3 * u3 * k34;
+    rhs[0] = F + m4 * l4 * u4 * u4 * k21 + m3 * l3 * u3 * u3 * k18
+        + m2 * l1 * u1 * u1 * k14 + m1 * l1 * u1 * u1 * k14 + m5 * l1 * u1 * u1 * k14
+        + m5 * l4 * u4 * u4 * k21 + m3 * l1 * u1 * u1 * k14 + m5 * l2 * u2 * u2 * k15
+        + m4 * l3 * u3 * u3 * k18 + m4 * l1 * u1 * u1 * k14 + m4 * l2 * u2 * u2 * k15
+        + m5 * l5 * u5 * u5 * k24 + m2 * l2 * u2 * u2 * k15 + m3 * l2 * u2 * u2 * k15
+        + m5 * l3 * u3 * u3 * k18;
     rhs[1] = l1
-        * (-(m5 * l4 * u4 * u4 * k39) - m4 * l3 * u3 * u3 * k38 - m2 * l2 * u2 * u2 * k37
-            - m2 * g * k32 - m4 * g * k32 - m4 * l2 * u2 * u2 * k37 - m1 * g * k32
-            - m3 * l2 * u2 * u2 * k37 - m5 * l3 * u3 * u3 * k38 - m5 * l2 * u2 * u2 * k37
-            - m3 * l3 * u3 * u3 * k38 - m5 * l5 * u5 * u5 * k40 - m4 * l4 * u4 * u4 * k39
-            - m3 * g * k32 - m5 * g * k32);
+        * (m5 * l2 * u2 * u2 * k16 + m4 * l2 * u2 * u2 * k16 + m5 * l4 * u4 * u4 * k22
+            + m5 * l5 * u5 * u5 * k25 - m2 * g * k14 - m4 * g * k14
+            + m4 * l4 * u4 * u4 * k22 - m1 * g * k14 + m5 * l3 * u3 * u3 * k19
+            + m3 * l2 * u2 * u2 * k16 + m2 * l2 * u2 * u2 * k16 + m3 * l3 * u3 * u3 * k19
+            + m4 * l3 * u3 * u3 * k19 - m3 * g * k14 - m5 * g * k14);
     rhs[2] = l2
-        * (m3 * l1 * u1 * u1 * k37 - m3 * l3 * u3 * u3 * k41 - m2 * g * k33
-            + m4 * l1 * u1 * u1 * k37 - m5 * g * k33 - m4 * g * k33
-            + m5 * l1 * u1 * u1 * k37 - m5 * l3 * u3 * u3 * k41 - m5 * l5 * u5 * u5 * k43
-            - m4 * l3 * u3 * u3 * k41 + m2 * l1 * u1 * u1 * k37 - m5 * l4 * u4 * u4 * k42
-            - m4 * l4 * u4 * u4 * k42 - m3 * g * k33);
+        * (-(m3 * l1 * u1 * u1 * k16) + m5 * l3 * u3 * u3 * k27 - m5 * l1 * u1 * u1 * k16
+            - m2 * g * k15 + m3 * l3 * u3 * u3 * k27 - m5 * g * k15 - m4 * g * k15
+            + m5 * l5 * u5 * u5 * k31 + m5 * l4 * u4 * u4 * k29 + m4 * l3 * u3 * u3 * k27
+            - m4 * l1 * u1 * u1 * k16 - m2 * l1 * u1 * u1 * k16 - m3 * g * k15
+            + m4 * l4 * u4 * u4 * k29);
     rhs[3] = l3
-        * (m5 * l2 * u2 * u2 * k41 - m4 * g * k34 + m3 * l2 * u2 * u2 * k41
-            - m4 * l4 * u4 * u4 * k44 + m4 * l1 * u1 * u1 * k38 - m5 * l5 * u5 * u5 * k45
-            + m5 * l1 * u1 * u1 * k38 + m3 * l1 * u1 * u1 * k38 - m5 * l4 * u4 * u4 * k44
-            + m4 * l2 * u2 * u2 * k41 - m3 * g * k34 - m5 * g * k34);
+        * (-(m4 * g * k18) - m4 * l2 * u2 * u2 * k27 + m5 * l4 * u4 * u4 * k33
+            - m3 * l2 * u2 * u2 * k27 - m4 * l1 * u1 * u1 * k19 - m5 * l2 * u2 * u2 * k27
+            + m5 * l5 * u5 * u5 * k35 - m3 * l1 * u1 * u1 * k19 - m3 * g * k18
+            + m4 * l4 * u4 * u4 * k33 - m5 * g * k18 - m5 * l1 * u1 * u1 * k19);
     rhs[4] = l4
-        * (m5 * l2 * u2 * u2 * k42 + m4 * l3 * u3 * u3 * k44 - m5 * l5 * u5 * u5 * k46
-            + m5 * l1 * u1 * u1 * k39 - m5 * g * k35 + m4 * l2 * u2 * u2 * k42
-            + m4 * l1 * u1 * u1 * k39 - m4 * g * k35 + m5 * l3 * u3 * u3 * k44);
+        * (-(m4 * l2 * u2 * u2 * k29) - m4 * l1 * u1 * u1 * k22 - m5 * l1 * u1 * u1 * k22
+            - m5 * l2 * u2 * u2 * k29 + m5 * l5 * u5 * u5 * k37 - m5 * g * k21
+            - m5 * l3 * u3 * u3 * k33 - m4 * l3 * u3 * u3 * k33 - m4 * g * k21);
     rhs[5] = -(m5 * l5
-        * (g * k36 - l3 * u3 * u3 * k45 - l2 * u2 * u2 * k43 - l4 * u4 * u4 * k46
-            - l1 * u1 * u1 * k40));
+        * (l1 * u1 * u1 * k25 + g * k24 + l3 * u3 * u3 * k35 + l2 * u2 * u2 * k31
+            + l4 * u4 * u4 * k37));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -629,6 +621,10 @@ pub const ENERGY_PARAMETERS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11
 /// Indices of the inputs [`energy`] reads.
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
+/// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
+/// function calls, the numeric solve included): the work a benchmark's floor is set by.
+pub const U_DOT_OPS: usize = 617;
+
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Model;
@@ -645,6 +641,9 @@ impl crate::Model for Model {
     }
     fn n_independent(&self) -> usize {
         N_INDEPENDENT
+    }
+    fn u_dot_ops(&self) -> Option<usize> {
+        Some(U_DOT_OPS)
     }
     fn parameters(&self) -> &'static [&'static str] {
         &PARAMETERS

@@ -1,0 +1,31 @@
+"""Side-by-side table of kane (target/bench-summary/u_dot.json) and its peers
+(target/bench-summary/peers.json), with the largest relative difference of the three
+formulations' accelerations at the shared state. Prints Markdown."""
+import json, pathlib, sys
+
+root = pathlib.Path(__file__).resolve().parents[2] / "target" / "bench-summary"
+kane = json.loads((root / "u_dot.json").read_text())["models"]
+peers = json.loads((root / "peers.json").read_text())
+by = {}
+for r in peers["runs"]:
+    by.setdefault(r["n"], {})[r["peer"]] = r
+
+
+def rel(a, b):
+    scale = max(1.0, max(abs(x) for x in a))
+    return max(abs(x - y) for x, y in zip(a, b)) / scale
+
+
+print(f"Peers measured {peers['date']} on {peers['cpu']} (gcc {peers['gcc']}, SymPy {peers['sympy']}, Pinocchio {peers['pinocchio']}).\n")
+print("| n | kane u' [ns] | SymPy cse + gcc -O3 [ns] | Pinocchio ABA [ns] | SymPy / kane | ABA / kane | SymPy derive [s] | max rel. diff of u' |")
+print("|---|---|---|---|---|---|---|---|")
+for n in sorted(by):
+    k = kane.get(f"pendulum_cart_{n}")
+    s, p = by[n].get("sympy"), by[n].get("pinocchio_aba")
+    if not (k and s and p):
+        continue
+    d = max(rel(k["u_dot"], s["u_dot"]), rel(k["u_dot"], p["u_dot"]))
+    print(f"| {n} | {k['ns_per_call']:.1f} | {s['ns_per_call']:.1f} | {p['ns_per_call']:.1f} | {s['ns_per_call'] / k['ns_per_call']:.2f} | "
+          f"{p['ns_per_call'] / k['ns_per_call']:.2f} | {s['derive_seconds']:.2f} | {d:.1e} |")
+    if d > 1e-9:
+        print(f"WARNING: n = {n}: the formulations disagree by {d:.1e}", file=sys.stderr)
