@@ -68,3 +68,31 @@ fn example_2_matches_the_reference() {
 fn example_3_matches_the_reference() {
     check("paper_ex3", 0x8CB92BA72F3D8DD7);
 }
+
+/// Example 1 near the singular angles of its expressions (`tan(phi)` and `1 / phi` enter through
+/// `r phi = c`): measured against the 50-digit reference, the generated code keeps the product's
+/// 1e-12 there too (worst ~170 ulps per component, ~12 ulps norm-wise; table in BENCHMARKS.md),
+/// so each band asserts that same tolerance and a rewrite that cancels worse fails.
+#[test]
+fn example_1_near_its_singular_angles() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let mut rng = Rng(0x51_6E_A1);
+    for (label, lo, hi) in [
+        ("phi in [1e-6, 1e-5]", 1e-6, 1e-5),
+        ("phi in [1e-3, 1e-2]", 1e-3, 1e-2),
+        ("phi in pi/2 - [1e-3, 1e-2]", half_pi - 1e-2, half_pi - 1e-3),
+        ("phi in pi/2 - [1e-7, 1e-6]", half_pi - 1e-6, half_pi - 1e-7),
+    ] {
+        let mut doc = cases("paper_ex1", 40, &mut rng);
+        for c in doc["cases"].as_array_mut().unwrap() {
+            let phi = rng.range(lo, hi);
+            let r = c["q"]["r"].as_f64().unwrap();
+            c["q"]["phi"] = json!(phi);
+            c["params"]["c"] = json!(r * phi);
+            let u1 = c["u"]["u1"].as_f64().unwrap();
+            c["u"]["u3"] = json!(phi * u1);
+        }
+        eprint!("{label}: ");
+        compare_with_reference("paper_ex1", &doc, "paper_reference.py", 1e-12);
+    }
+}

@@ -119,6 +119,11 @@ pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, to
             }
         }
     }
-    eprintln!("{model_name}: worst relative error {worst:e} (norm-wise on u': {worst_norm:e}) over {} cases", parsed.len());
+    eprintln!(
+        "{model_name}: worst relative error {worst:e} = {:.1} ulps (norm-wise on u': {worst_norm:e} = {:.1} ulps) over {} cases",
+        worst / f64::EPSILON,
+        worst_norm / f64::EPSILON,
+        parsed.len()
+    );
     worst
 }

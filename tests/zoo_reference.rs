@@ -105,6 +105,29 @@ fn pendulum_on_a_cart_matches_dalembert() {
     }
 }
 
+/// Extreme but valid inputs: the double pendulum on a cart with mass ratios from 1e-6 to 1e6
+/// and lengths from 1e-4 to 1e4 (each combination of a light/heavy tip and a short/long
+/// link), against the 60-digit d'Alembert reference, norm-wise on u'. The mass matrix's
+/// condition grows with these ratios, and a backward-stable solve's forward error is
+/// ~cond(T) eps. Measured: a light tip or any length ratio keeps 2-50 ulps; a heavy tip
+/// (m2 x 1e6) loses to 5e-10 (3e-9 on a short link), consistent with cond(Q) ~ 1e6..1e7 times
+/// eps: lost to the problem's conditioning, not to a formula. The bound 1e-6 admits cond(Q) up
+/// to ~5e9; an error in a term would be O(1).
+#[test]
+fn extreme_masses_and_lengths() {
+    let mut rng = Rng(0xE7_7E3E);
+    for (m_ratio, l_ratio) in [(1e-6, 1.0), (1e6, 1.0), (1.0, 1e-4), (1.0, 1e4), (1e-6, 1e-4), (1e6, 1e4), (1e-6, 1e4), (1e6, 1e-4)] {
+        let mut doc = pendulum_cases(2, 20, &mut rng);
+        for c in doc["cases"].as_array_mut().unwrap() {
+            let p = c["params"].as_object_mut().unwrap();
+            p.insert("m2".into(), json!(p["m2"].as_f64().unwrap() * m_ratio));
+            p.insert("l2".into(), json!(p["l2"].as_f64().unwrap() * l_ratio));
+        }
+        eprint!("mass ratio {m_ratio:e}, length ratio {l_ratio:e}: ");
+        compare_with_reference_by("pendulum_cart_2", &doc, "zoo_reference.py", 1e-6, Metric::Normwise);
+    }
+}
+
 #[test]
 fn four_bar_matches_lagrange_multipliers() {
     compare_with_reference("four_bar", &four_bar_cases(100, &mut Rng(0xA5A5_1234)), "zoo_reference.py", 1e-12);
