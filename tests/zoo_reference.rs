@@ -177,3 +177,64 @@ fn ldlt_solve_matches_general_lu() {
     check!(p10);
     check!(p20);
 }
+
+/// The benchmark-only numeric variants of the constrained models (generated like every model;
+/// see `kane_sym::generate::bench_models`).
+#[path = "../examples/benches/models/paper_ex1_numeric.rs"]
+mod paper_ex1_numeric;
+#[path = "../examples/benches/models/paper_ex2_numeric.rs"]
+mod paper_ex2_numeric;
+#[path = "../examples/benches/models/paper_ex3_numeric.rs"]
+mod paper_ex3_numeric;
+#[path = "../examples/benches/models/four_bar_numeric.rs"]
+mod four_bar_numeric;
+#[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
+mod chaplygin_sleigh_numeric;
+#[path = "../examples/benches/models/rolling_disc_numeric.rs"]
+mod rolling_disc_numeric;
+
+/// The emitted reduced solve of a constrained `T u' = rhs` (u_D' from the rows `A1 = [-A I]`,
+/// u_I' from the p x p `A2 Q A2^T` by LDL^T) against a general partial-pivoting LU of the same
+/// `T` and rhs (nalgebra), at random states (on or off the constraint manifold: the reduction
+/// is exact algebra for any `T` of that structure). Both are backward stable in their
+/// factorizations, so they agree to about cond(T) eps norm-wise; the bound 1e3 cond(T) eps
+/// leaves room for the reduction's own products (a few hundred operations). States with
+/// cond(T) > 1e8 (toggle positions) are skipped, and at least 40 of 50 must be checked.
+#[test]
+fn reduced_solve_matches_general_lu() {
+    let mut rng = Rng(0x2ed0_c3d5);
+    macro_rules! check {
+        ($m:ident) => {{
+            let (mut worst, mut checked) = (0.0f64, 0);
+            for _ in 0..50 {
+                let q: [f64; $m::NQ] = std::array::from_fn(|_| rng.range(-1.4, 1.4));
+                let u: [f64; $m::NU] = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+                let p: [f64; $m::NP] = std::array::from_fn(|_| rng.range(0.5, 2.0));
+                let w: [f64; $m::NW] = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+                let (mut t, mut rhs) = ([[0.0; $m::NU]; $m::NU], [0.0; $m::NU]);
+                $m::linear_system(0.0, &q, &u, &p, &w, &mut t, &mut rhs);
+                let tm = nalgebra::DMatrix::from_fn($m::NU, $m::NU, |i, j| t[i][j]);
+                let sv = tm.clone().svd(false, false).singular_values;
+                let cond = sv.max() / sv.min();
+                if !(cond < 1e8) {
+                    continue;
+                }
+                let mut ud = [0.0; $m::NU];
+                $m::u_dot(0.0, &q, &u, &p, &w, &mut ud).unwrap();
+                let x = tm.lu().solve(&nalgebra::DVector::from_column_slice(&rhs)).unwrap();
+                let diff = (0..$m::NU).map(|i| (ud[i] - x[i]).powi(2)).sum::<f64>().sqrt() / x.norm();
+                assert!(diff <= 1e3 * cond * f64::EPSILON, "{}: {diff:e} at cond(T) {cond:e}", $m::NAME);
+                worst = worst.max(diff);
+                checked += 1;
+            }
+            println!("{}: reduced LDL^T vs LU, worst norm-wise relative difference {worst:.1e} over {checked} states", $m::NAME);
+            assert!(checked >= 40, "{}: only {checked} regular states", $m::NAME);
+        }};
+    }
+    check!(paper_ex1_numeric);
+    check!(paper_ex2_numeric);
+    check!(paper_ex3_numeric);
+    check!(four_bar_numeric);
+    check!(chaplygin_sleigh_numeric);
+    check!(rolling_disc_numeric);
+}

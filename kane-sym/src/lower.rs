@@ -127,7 +127,7 @@ impl Lowerer {
         if !(2..=3).contains(&a.get_nargs()) {
             return Ok(None);
         }
-        let mut terms = Vec::new();
+        let mut angles = Vec::new();
         for t in a.iter() {
             let (x, negated) = match t {
                 AtomView::Var(_) => (t, false),
@@ -142,7 +142,13 @@ impl Lowerer {
                 }
                 _ => return Ok(None),
             };
-            let xn = self.lower(x)?;
+            angles.push((self.lower(x)?, negated));
+        }
+        // Combine in the graph's canonical order, not Symbolica's term order (which is not
+        // fixed by the expression alone), so the program's shape is a function of the math.
+        angles.sort_by_key(|(x, negated)| (self.graph.key(*x), *negated));
+        let mut terms = Vec::new();
+        for (xn, negated) in angles {
             let (sin, cos) = (self.graph.call(Func::Sin, xn), self.graph.call(Func::Cos, xn));
             terms.push((if negated { self.graph.neg(sin) } else { sin }, cos));
         }

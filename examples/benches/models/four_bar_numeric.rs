@@ -2,7 +2,7 @@
 // Model `four_bar_numeric`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 52 adds, 175 muls, 13 divs, 3 cos, 3 sin (246 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 170 muls, 8 divs, 3 cos, 3 sin (231 total)
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
@@ -113,47 +113,47 @@ pub fn linear_system(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = k1 * k0;
-    let k3 = ::libm::sin(q3);
-    let k4 = ::libm::cos(q1);
+    let k0 = ::libm::sin(q3);
+    let k1 = ::libm::cos(q1);
+    let k2 = k0 * k1;
+    let k3 = ::libm::cos(q3);
+    let k4 = ::libm::sin(q1);
     let k5 = k3 * k4;
     let k6 = ::libm::sin(q2);
     let k7 = ::libm::cos(q2);
-    let k8 = k1 * k6 - k7 * k3;
-    let k9 = k6 * k4 - k7 * k0;
-    let k10 = k7 * k4 + k6 * k0;
-    t_matrix[0][0] = la * (-k5 + k2) / (lb * k8);
+    let k8 = k3 * k6 - k7 * k0;
+    let k9 = k6 * k1 - k7 * k4;
+    let k10 = k7 * k1 + k6 * k4;
+    t_matrix[0][0] = la * (-k2 + k5) / (lb * k8);
     t_matrix[0][1] = 1.0;
     t_matrix[0][2] = 0.0;
     t_matrix[1][0] = -(la * k9) / (lc * k8);
     t_matrix[1][1] = 0.0;
     t_matrix[1][2] = 1.0;
     t_matrix[2][0] = la * la
-        * (-(m1 * k7 * k3) + m2 * k10 * k3 * k4 - m2 * k1 * k10 * k0 - m2 * k7 * k3
-            + m2 * k1 * k6 + m1 * k1 * k6) / k8;
-    t_matrix[2][1] = la * lb * m2 * (-k2 + k1 * k10 * k6 - k7 * k10 * k3 + k5) / k8;
+        * (-(m1 * k7 * k0) + m2 * k10 * k0 * k1 - m2 * k3 * k10 * k4 - m2 * k7 * k0
+            + m2 * k3 * k6 + m1 * k3 * k6) / k8;
+    t_matrix[2][1] = la * lb * m2 * (-k5 + k3 * k10 * k6 - k7 * k10 * k0 + k2) / k8;
     t_matrix[2][2] = 0.0;
     rhs[0] = -(la * u1
-        * (-(u2 * k1 * k6 * k3 * k0) - u1 * k6 * k3 * k3 * k4 + u3 * k7 * k0
-            - u3 * k6 * k4 + u1 * k6 * k4 - u2 * k7 * k0 - u1 * k7 * k3 * k3 * k0
-            + u2 * k6 * k3 * k3 * k4 + u2 * k7 * k3 * k3 * k0 + u2 * k1 * k7 * k3 * k4
-            - u1 * k1 * k7 * k3 * k4 + u1 * k1 * k6 * k3 * k0)) / (lb * k8 * k8);
+        * (-(u2 * k3 * k6 * k0 * k4) - u1 * k6 * k0 * k0 * k1 + u3 * k7 * k4
+            - u3 * k6 * k1 + u1 * k6 * k1 - u2 * k7 * k4 - u1 * k7 * k0 * k0 * k4
+            + u2 * k6 * k0 * k0 * k1 + u2 * k7 * k0 * k0 * k4 + u2 * k3 * k7 * k0 * k1
+            - u1 * k3 * k7 * k0 * k1 + u1 * k3 * k6 * k0 * k4)) / (lb * k8 * k8);
     rhs[1] = -(la * u1
-        * (-(u3 * k1 * k6 * k6 * k0) + u2 * k3 * k4 + u3 * k1 * k0
-            + u1 * k1 * k7 * k6 * k4 - u2 * k1 * k0 - u3 * k1 * k7 * k6 * k4
-            - u3 * k6 * k6 * k3 * k4 + u1 * k6 * k6 * k3 * k4 - u1 * k3 * k4
-            - u1 * k7 * k6 * k3 * k0 + u1 * k1 * k6 * k6 * k0 + u3 * k7 * k6 * k3 * k0))
+        * (-(u3 * k3 * k6 * k6 * k4) + u2 * k0 * k1 + u3 * k3 * k4
+            + u1 * k3 * k7 * k6 * k1 - u2 * k3 * k4 - u3 * k3 * k7 * k6 * k1
+            - u3 * k6 * k6 * k0 * k1 + u1 * k6 * k6 * k0 * k1 - u1 * k0 * k1
+            - u1 * k7 * k6 * k0 * k4 + u1 * k3 * k6 * k6 * k4 + u3 * k7 * k6 * k0 * k4))
         / (lc * k8 * k8);
     rhs[2] = -(la
-        * (-(lb * m2 * u2 * u2 * k1 * k6 * k9) - la * m2 * u1 * u1 * k1 * k0 * k9
-            - m1 * g * k7 * k3 * k4 + m1 * g * k1 * k6 * k4 - m2 * g * k1 * k7 * k0
-            + m2 * g * k1 * k6 * k4 + la * m2 * u1 * u1 * k3 * k4 * k9
-            + lb * m2 * u2 * u2 * k7 * k3 * k9)) / k8;
+        * (-(lb * m2 * u2 * u2 * k3 * k6 * k9) - la * m2 * u1 * u1 * k3 * k4 * k9
+            - m1 * g * k7 * k0 * k1 + m1 * g * k3 * k6 * k1 - m2 * g * k3 * k7 * k4
+            + m2 * g * k3 * k6 * k1 + la * m2 * u1 * u1 * k0 * k1 * k9
+            + lb * m2 * u2 * u2 * k7 * k0 * k9)) / k8;
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
 ///
 /// # Arguments
 /// - `t`: time
@@ -175,8 +175,109 @@ pub fn u_dot(
 ) -> Result<(), EvalError> {
     let mut t_matrix = [[0.0; NU]; NU];
     linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve(&mut t_matrix, out)?;
+    let rhs = *out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
     check_finite(out, "u_dot")
+}
+
+/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
+/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
+/// diagonal entry means `a` is not (numerically) positive definite.
+#[allow(clippy::all)]
+fn solve_spd<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let mut scale: f64 = 0.0;
+    for i in 0..N {
+        if !(a[i][i] <= scale) {
+            scale = a[i][i];
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    let mut ld = [0.0; N];
+    for j in 0..N {
+        let mut d = a[j][j];
+        for k in 0..j {
+            ld[k] = a[j][k] * a[k][k];
+            d -= a[j][k] * ld[k];
+        }
+        if !(d > tiny) {
+            return Err(EvalError::Singular { pivot: j });
+        }
+        a[j][j] = d;
+        for i in (j + 1)..N {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * ld[k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s;
+    }
+    for i in 0..N {
+        b[i] /= a[i][i];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..N {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s;
+    }
+    Ok(())
+}
+
+/// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
+/// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
+/// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
+/// positive definite system solved by `L D L^T` ([`solve_spd`]).
+#[allow(clippy::all)]
+fn solve_reduced<const N: usize, const P: usize>(
+    t: &[[f64; N]; N],
+    rhs: &[f64; N],
+    out: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let d = N - P;
+    let mut m = [[0.0; P]; P];
+    let mut r = [0.0; P];
+    for i in 0..P {
+        let row = &t[d + i];
+        let mut s = rhs[d + i];
+        for k in 0..d {
+            s -= row[P + k] * rhs[k];
+        }
+        r[i] = s;
+        for j in 0..P {
+            let mut s = row[j];
+            for k in 0..d {
+                s -= row[P + k] * t[k][j];
+            }
+            m[i][j] = s;
+        }
+    }
+    solve_spd(&mut m, &mut r)?;
+    for k in 0..d {
+        let mut s = rhs[k];
+        for j in 0..P {
+            s -= t[k][j] * r[j];
+        }
+        out[P + k] = s;
+    }
+    out[..P].copy_from_slice(&r);
+    Ok(())
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -206,15 +307,15 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::sin(q1);
     let k2 = ::libm::sin(q3);
     let k3 = ::libm::cos(q1);
     let k4 = ::libm::sin(q2);
     let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    out[0] = -(la * k1 * k0 - la * k2 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k0) + la * k4 * k3) / (lc * k6);
+    let k6 = k0 * k4 - k5 * k2;
+    out[0] = -(la * k0 * k1 - la * k2 * k3) / (lb * k6);
+    out[1] = (-(la * k5 * k1) + la * k4 * k3) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -278,17 +379,17 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    out[0] = (-(lb * u2 * k5 * k2) + la * u1 * k1 * k0 - la * u1 * k2 * k3
-        + lb * u2 * k1 * k4) / (lb * k6);
-    out[1] = (lc * u3 * k1 * k4 - lc * u3 * k5 * k2 - la * u1 * k4 * k3
-        + la * u1 * k5 * k0) / (lc * k6);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q1);
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::sin(q2);
+    let k6 = k2 * k5 - k0 * k1;
+    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
+        + lb * u2 * k2 * k5) / (lb * k6);
+    out[1] = (lc * u3 * k2 * k5 - lc * u3 * k0 * k1 - la * u1 * k5 * k4
+        + la * u1 * k0 * k3) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -322,59 +423,6 @@ pub fn position_jacobian(
     out[4] = lb * ::libm::cos(q2);
     out[5] = -(lc * ::libm::cos(q3));
     check_finite(out, "position_jacobian")
-}
-
-/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-#[allow(clippy::all)]
-fn solve<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let abs = |x: f64| if x < 0.0 { -x } else { x };
-    let mut scale: f64 = 0.0;
-    for row in a.iter() {
-        for x in row.iter() {
-            if !(abs(*x) <= scale) {
-                scale = abs(*x);
-            }
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    for k in 0..N {
-        let mut piv = k;
-        for i in (k + 1)..N {
-            if abs(a[i][k]) > abs(a[piv][k]) {
-                piv = i;
-            }
-        }
-        if !(abs(a[piv][k]) > tiny) {
-            return Err(EvalError::Singular { pivot: k });
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in (k + 1)..N {
-            let f = a[i][k] / a[k][k];
-            for j in (k + 1)..N {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * b[j];
-        }
-        b[k] = s / a[k][k];
-    }
-    Ok(())
 }
 
 /// Indices of the parameters [`q_dot`] reads.
@@ -415,7 +463,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 246;
+pub const U_DOT_OPS: usize = 231;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `paper_ex1_numeric`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot (incl. LU solve): 18 adds, 41 muls, 9 divs, 1 cos, 1 sin (70 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 42 muls, 6 divs, 1 cos, 1 sin (68 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -113,8 +113,8 @@ pub fn linear_system(
     let F_theta = w[1];
     let F_phi = w[2];
     let k0 = ::libm::sin(phi);
-    let k1 = r * k0;
-    let k2 = ::libm::cos(phi);
+    let k1 = ::libm::cos(phi);
+    let k2 = r * k0;
     t_matrix[0][0] = -phi;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = 1.0;
@@ -126,11 +126,11 @@ pub fn linear_system(
     t_matrix[2][2] = 0.0;
     rhs[0] = -(u1 * u3) / r;
     rhs[1] = (F_phi * r * phi * k0 - m * phi * u1 * u3 * k0 + m * u2 * u2 * k0
-        - m * phi * u2 * u2 * k2 + F_r * r * k0 + m * u3 * u3 * k0) / k1;
-    rhs[2] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k2) / k1;
+        - m * phi * u2 * u2 * k1 + F_r * r * k0 + m * u3 * u3 * k0) / k2;
+    rhs[2] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k1) / k2;
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
 ///
 /// # Arguments
 /// - `t`: time
@@ -152,8 +152,109 @@ pub fn u_dot(
 ) -> Result<(), EvalError> {
     let mut t_matrix = [[0.0; NU]; NU];
     linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve(&mut t_matrix, out)?;
+    let rhs = *out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
     check_finite(out, "u_dot")
+}
+
+/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
+/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
+/// diagonal entry means `a` is not (numerically) positive definite.
+#[allow(clippy::all)]
+fn solve_spd<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let mut scale: f64 = 0.0;
+    for i in 0..N {
+        if !(a[i][i] <= scale) {
+            scale = a[i][i];
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    let mut ld = [0.0; N];
+    for j in 0..N {
+        let mut d = a[j][j];
+        for k in 0..j {
+            ld[k] = a[j][k] * a[k][k];
+            d -= a[j][k] * ld[k];
+        }
+        if !(d > tiny) {
+            return Err(EvalError::Singular { pivot: j });
+        }
+        a[j][j] = d;
+        for i in (j + 1)..N {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * ld[k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s;
+    }
+    for i in 0..N {
+        b[i] /= a[i][i];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..N {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s;
+    }
+    Ok(())
+}
+
+/// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
+/// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
+/// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
+/// positive definite system solved by `L D L^T` ([`solve_spd`]).
+#[allow(clippy::all)]
+fn solve_reduced<const N: usize, const P: usize>(
+    t: &[[f64; N]; N],
+    rhs: &[f64; N],
+    out: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let d = N - P;
+    let mut m = [[0.0; P]; P];
+    let mut r = [0.0; P];
+    for i in 0..P {
+        let row = &t[d + i];
+        let mut s = rhs[d + i];
+        for k in 0..d {
+            s -= row[P + k] * rhs[k];
+        }
+        r[i] = s;
+        for j in 0..P {
+            let mut s = row[j];
+            for k in 0..d {
+                s -= row[P + k] * t[k][j];
+            }
+            m[i][j] = s;
+        }
+    }
+    solve_spd(&mut m, &mut r)?;
+    for k in 0..d {
+        let mut s = rhs[k];
+        for j in 0..P {
+            s -= t[k][j] * r[j];
+        }
+        out[P + k] = s;
+    }
+    out[..P].copy_from_slice(&r);
+    Ok(())
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -259,59 +360,6 @@ pub fn position_jacobian(
     check_finite(out, "position_jacobian")
 }
 
-/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-#[allow(clippy::all)]
-fn solve<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let abs = |x: f64| if x < 0.0 { -x } else { x };
-    let mut scale: f64 = 0.0;
-    for row in a.iter() {
-        for x in row.iter() {
-            if !(abs(*x) <= scale) {
-                scale = abs(*x);
-            }
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    for k in 0..N {
-        let mut piv = k;
-        for i in (k + 1)..N {
-            if abs(a[i][k]) > abs(a[piv][k]) {
-                piv = i;
-            }
-        }
-        if !(abs(a[piv][k]) > tiny) {
-            return Err(EvalError::Singular { pivot: k });
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in (k + 1)..N {
-            let f = a[i][k] / a[k][k];
-            for j in (k + 1)..N {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * b[j];
-        }
-        b[k] = s / a[k][k];
-    }
-    Ok(())
-}
-
 /// Indices of the parameters [`q_dot`] reads.
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
@@ -350,7 +398,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 70;
+pub const U_DOT_OPS: usize = 68;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

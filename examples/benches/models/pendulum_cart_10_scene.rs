@@ -189,106 +189,106 @@ pub fn linear_system(
     let k17 = -(2.0 * k16);
     let k18 = ::libm::sin(q10);
     let k19 = -k18;
-    let k20 = ::libm::cos(q1);
-    let k21 = ::libm::cos(q2);
-    let k22 = k2 * k20 - k21 * k0;
-    let k23 = 9.0 * (k21 * k20 + k2 * k0);
-    let k24 = ::libm::cos(q3);
-    let k25 = -(k24 * k0) + k4 * k20;
-    let k26 = 8.0 * (k4 * k0 + k24 * k20);
-    let k27 = ::libm::cos(q4);
-    let k28 = k6 * k20 - k27 * k0;
-    let k29 = 7.0 * (k27 * k20 + k0 * k6);
-    let k30 = ::libm::cos(q5);
-    let k31 = -(k30 * k0) + k8 * k20;
-    let k32 = 6.0 * (k30 * k20 + k0 * k8);
-    let k33 = ::libm::cos(q6);
-    let k34 = -(k33 * k0) + k10 * k20;
-    let k35 = 5.0 * (k10 * k0 + k33 * k20);
-    let k36 = ::libm::cos(q7);
-    let k37 = -(k36 * k0) + k12 * k20;
-    let k38 = 4.0 * (k12 * k0 + k36 * k20);
-    let k39 = ::libm::cos(q8);
-    let k40 = -(k39 * k0) + k14 * k20;
-    let k41 = 3.0 * (k0 * k14 + k39 * k20);
-    let k42 = ::libm::cos(q9);
-    let k43 = k16 * k20 - k42 * k0;
-    let k44 = 2.0 * (k0 * k16 + k42 * k20);
-    let k45 = ::libm::cos(q10);
-    let k46 = k18 * k20 - k0 * k45;
-    let k47 = k20 * k45 + k18 * k0;
-    let k48 = -(k24 * k2) + k21 * k4;
-    let k49 = 8.0 * (k24 * k21 + k2 * k4);
-    let k50 = k21 * k6 - k2 * k27;
-    let k51 = 7.0 * (k2 * k6 + k21 * k27);
-    let k52 = -(k2 * k30) + k21 * k8;
-    let k53 = 6.0 * (k21 * k30 + k2 * k8);
-    let k54 = -(k2 * k33) + k21 * k10;
-    let k55 = 5.0 * (k21 * k33 + k10 * k2);
-    let k56 = k21 * k12 - k36 * k2;
-    let k57 = 4.0 * (k21 * k36 + k12 * k2);
-    let k58 = -(k39 * k2) + k21 * k14;
-    let k59 = 3.0 * (k2 * k14 + k21 * k39);
-    let k60 = k21 * k16 - k42 * k2;
-    let k61 = 2.0 * (k42 * k21 + k2 * k16);
-    let k62 = -(k2 * k45) + k21 * k18;
-    let k63 = k21 * k45 + k2 * k18;
-    let k64 = k24 * k6 - k4 * k27;
-    let k65 = 7.0 * (k24 * k27 + k4 * k6);
-    let k66 = k24 * k8 - k30 * k4;
-    let k67 = 6.0 * (k4 * k8 + k24 * k30);
-    let k68 = k24 * k10 - k4 * k33;
-    let k69 = 5.0 * (k10 * k4 + k24 * k33);
-    let k70 = k24 * k12 - k36 * k4;
-    let k71 = 4.0 * (k12 * k4 + k24 * k36);
-    let k72 = k24 * k14 - k39 * k4;
-    let k73 = 3.0 * (k4 * k14 + k24 * k39);
-    let k74 = k24 * k16 - k42 * k4;
-    let k75 = 2.0 * (k4 * k16 + k42 * k24);
-    let k76 = -(k4 * k45) + k24 * k18;
-    let k77 = k4 * k18 + k24 * k45;
-    let k78 = -(k30 * k6) + k27 * k8;
-    let k79 = 6.0 * (k30 * k27 + k6 * k8);
-    let k80 = k10 * k27 - k33 * k6;
-    let k81 = 5.0 * (k10 * k6 + k33 * k27);
-    let k82 = -(k36 * k6) + k12 * k27;
-    let k83 = 4.0 * (k36 * k27 + k12 * k6);
-    let k84 = k27 * k14 - k39 * k6;
-    let k85 = 3.0 * (k39 * k27 + k6 * k14);
-    let k86 = k27 * k16 - k42 * k6;
-    let k87 = 2.0 * (k16 * k6 + k42 * k27);
-    let k88 = -(k6 * k45) + k27 * k18;
-    let k89 = k18 * k6 + k27 * k45;
-    let k90 = -(k33 * k8) + k10 * k30;
-    let k91 = 5.0 * (k10 * k8 + k30 * k33);
-    let k92 = -(k36 * k8) + k12 * k30;
-    let k93 = 4.0 * (k36 * k30 + k12 * k8);
-    let k94 = -(k39 * k8) + k30 * k14;
-    let k95 = 3.0 * (k39 * k30 + k8 * k14);
-    let k96 = k30 * k16 - k42 * k8;
-    let k97 = 2.0 * (k16 * k8 + k42 * k30);
-    let k98 = k30 * k18 - k8 * k45;
-    let k99 = k30 * k45 + k18 * k8;
-    let k100 = -(k10 * k36) + k12 * k33;
-    let k101 = 4.0 * (k10 * k12 + k36 * k33);
-    let k102 = k33 * k14 - k39 * k10;
-    let k103 = 3.0 * (k39 * k33 + k10 * k14);
-    let k104 = -(k42 * k10) + k33 * k16;
-    let k105 = 2.0 * (k42 * k33 + k10 * k16);
-    let k106 = -(k10 * k45) + k33 * k18;
-    let k107 = k33 * k45 + k10 * k18;
-    let k108 = k36 * k14 - k39 * k12;
-    let k109 = 3.0 * (k39 * k36 + k12 * k14);
-    let k110 = -(k42 * k12) + k36 * k16;
-    let k111 = 2.0 * (k12 * k16 + k42 * k36);
-    let k112 = -(k12 * k45) + k36 * k18;
-    let k113 = k12 * k18 + k36 * k45;
-    let k114 = -(k42 * k14) + k39 * k16;
-    let k115 = 2.0 * (k42 * k39 + k16 * k14);
-    let k116 = k39 * k18 - k14 * k45;
-    let k117 = k39 * k45 + k18 * k14;
-    let k118 = -(k16 * k45) + k42 * k18;
-    let k119 = k18 * k16 + k42 * k45;
+    let k20 = ::libm::cos(q2);
+    let k21 = ::libm::cos(q1);
+    let k22 = 9.0 * (k20 * k21 + k2 * k0);
+    let k23 = ::libm::cos(q3);
+    let k24 = 8.0 * (k4 * k0 + k23 * k21);
+    let k25 = ::libm::cos(q4);
+    let k26 = 7.0 * (k25 * k21 + k0 * k6);
+    let k27 = ::libm::cos(q5);
+    let k28 = 6.0 * (k27 * k21 + k0 * k8);
+    let k29 = ::libm::cos(q6);
+    let k30 = 5.0 * (k10 * k0 + k29 * k21);
+    let k31 = ::libm::cos(q7);
+    let k32 = 4.0 * (k12 * k0 + k31 * k21);
+    let k33 = ::libm::cos(q8);
+    let k34 = 3.0 * (k0 * k14 + k33 * k21);
+    let k35 = ::libm::cos(q9);
+    let k36 = 2.0 * (k0 * k16 + k35 * k21);
+    let k37 = ::libm::cos(q10);
+    let k38 = k21 * k37 + k18 * k0;
+    let k39 = 8.0 * (k23 * k20 + k2 * k4);
+    let k40 = 7.0 * (k2 * k6 + k20 * k25);
+    let k41 = 6.0 * (k20 * k27 + k2 * k8);
+    let k42 = 5.0 * (k20 * k29 + k10 * k2);
+    let k43 = 4.0 * (k20 * k31 + k12 * k2);
+    let k44 = 3.0 * (k2 * k14 + k20 * k33);
+    let k45 = 2.0 * (k35 * k20 + k2 * k16);
+    let k46 = k20 * k37 + k2 * k18;
+    let k47 = 7.0 * (k23 * k25 + k4 * k6);
+    let k48 = 6.0 * (k4 * k8 + k23 * k27);
+    let k49 = 5.0 * (k10 * k4 + k23 * k29);
+    let k50 = 4.0 * (k12 * k4 + k23 * k31);
+    let k51 = 3.0 * (k4 * k14 + k23 * k33);
+    let k52 = 2.0 * (k4 * k16 + k35 * k23);
+    let k53 = k4 * k18 + k23 * k37;
+    let k54 = 6.0 * (k27 * k25 + k6 * k8);
+    let k55 = 5.0 * (k10 * k6 + k29 * k25);
+    let k56 = 4.0 * (k31 * k25 + k12 * k6);
+    let k57 = 3.0 * (k33 * k25 + k6 * k14);
+    let k58 = 2.0 * (k16 * k6 + k35 * k25);
+    let k59 = k18 * k6 + k25 * k37;
+    let k60 = 5.0 * (k10 * k8 + k27 * k29);
+    let k61 = 4.0 * (k31 * k27 + k12 * k8);
+    let k62 = 3.0 * (k33 * k27 + k8 * k14);
+    let k63 = 2.0 * (k16 * k8 + k35 * k27);
+    let k64 = k27 * k37 + k18 * k8;
+    let k65 = 4.0 * (k10 * k12 + k31 * k29);
+    let k66 = 3.0 * (k33 * k29 + k10 * k14);
+    let k67 = 2.0 * (k35 * k29 + k10 * k16);
+    let k68 = k29 * k37 + k10 * k18;
+    let k69 = 3.0 * (k33 * k31 + k12 * k14);
+    let k70 = 2.0 * (k12 * k16 + k35 * k31);
+    let k71 = k12 * k18 + k31 * k37;
+    let k72 = 2.0 * (k35 * k33 + k16 * k14);
+    let k73 = k33 * k37 + k18 * k14;
+    let k74 = k18 * k16 + k35 * k37;
+    let k75 = -(k27 * k0) + k8 * k21;
+    let k76 = k6 * k21 - k25 * k0;
+    let k77 = -(k31 * k0) + k12 * k21;
+    let k78 = k18 * k21 - k0 * k37;
+    let k79 = k16 * k21 - k35 * k0;
+    let k80 = -(k33 * k0) + k14 * k21;
+    let k81 = k2 * k21 - k20 * k0;
+    let k82 = -(k29 * k0) + k10 * k21;
+    let k83 = -(k23 * k0) + k4 * k21;
+    let k84 = -(k2 * k37) + k20 * k18;
+    let k85 = -(k33 * k2) + k20 * k14;
+    let k86 = -(k2 * k27) + k20 * k8;
+    let k87 = k20 * k6 - k2 * k25;
+    let k88 = k20 * k16 - k35 * k2;
+    let k89 = -(k23 * k2) + k20 * k4;
+    let k90 = -(k2 * k29) + k20 * k10;
+    let k91 = k20 * k12 - k31 * k2;
+    let k92 = k23 * k6 - k4 * k25;
+    let k93 = -(k4 * k37) + k23 * k18;
+    let k94 = k23 * k8 - k27 * k4;
+    let k95 = k23 * k12 - k31 * k4;
+    let k96 = k23 * k10 - k4 * k29;
+    let k97 = k23 * k14 - k33 * k4;
+    let k98 = k23 * k16 - k35 * k4;
+    let k99 = -(k6 * k37) + k25 * k18;
+    let k100 = -(k31 * k6) + k12 * k25;
+    let k101 = k10 * k25 - k29 * k6;
+    let k102 = -(k27 * k6) + k25 * k8;
+    let k103 = k25 * k14 - k33 * k6;
+    let k104 = k25 * k16 - k35 * k6;
+    let k105 = k27 * k16 - k35 * k8;
+    let k106 = -(k29 * k8) + k10 * k27;
+    let k107 = -(k31 * k8) + k12 * k27;
+    let k108 = k27 * k18 - k8 * k37;
+    let k109 = -(k33 * k8) + k27 * k14;
+    let k110 = -(k10 * k37) + k29 * k18;
+    let k111 = -(k35 * k10) + k29 * k16;
+    let k112 = k29 * k14 - k33 * k10;
+    let k113 = -(k10 * k31) + k12 * k29;
+    let k114 = -(k12 * k37) + k31 * k18;
+    let k115 = -(k35 * k12) + k31 * k16;
+    let k116 = k31 * k14 - k33 * k12;
+    let k117 = k33 * k18 - k14 * k37;
+    let k118 = -(k35 * k14) + k33 * k16;
+    let k119 = -(k16 * k37) + k35 * k18;
     t_matrix[0][0] = 11.0;
     t_matrix[0][1] = k1;
     t_matrix[0][2] = k3;
@@ -302,148 +302,149 @@ pub fn linear_system(
     t_matrix[0][10] = k19;
     t_matrix[1][0] = k1;
     t_matrix[1][1] = 10.0;
-    t_matrix[1][2] = k23;
-    t_matrix[1][3] = k26;
-    t_matrix[1][4] = k29;
-    t_matrix[1][5] = k32;
-    t_matrix[1][6] = k35;
-    t_matrix[1][7] = k38;
-    t_matrix[1][8] = k41;
-    t_matrix[1][9] = k44;
-    t_matrix[1][10] = k47;
+    t_matrix[1][2] = k22;
+    t_matrix[1][3] = k24;
+    t_matrix[1][4] = k26;
+    t_matrix[1][5] = k28;
+    t_matrix[1][6] = k30;
+    t_matrix[1][7] = k32;
+    t_matrix[1][8] = k34;
+    t_matrix[1][9] = k36;
+    t_matrix[1][10] = k38;
     t_matrix[2][0] = k3;
-    t_matrix[2][1] = k23;
+    t_matrix[2][1] = k22;
     t_matrix[2][2] = 9.0;
-    t_matrix[2][3] = k49;
-    t_matrix[2][4] = k51;
-    t_matrix[2][5] = k53;
-    t_matrix[2][6] = k55;
-    t_matrix[2][7] = k57;
-    t_matrix[2][8] = k59;
-    t_matrix[2][9] = k61;
-    t_matrix[2][10] = k63;
+    t_matrix[2][3] = k39;
+    t_matrix[2][4] = k40;
+    t_matrix[2][5] = k41;
+    t_matrix[2][6] = k42;
+    t_matrix[2][7] = k43;
+    t_matrix[2][8] = k44;
+    t_matrix[2][9] = k45;
+    t_matrix[2][10] = k46;
     t_matrix[3][0] = k5;
-    t_matrix[3][1] = k26;
-    t_matrix[3][2] = k49;
+    t_matrix[3][1] = k24;
+    t_matrix[3][2] = k39;
     t_matrix[3][3] = 8.0;
-    t_matrix[3][4] = k65;
-    t_matrix[3][5] = k67;
-    t_matrix[3][6] = k69;
-    t_matrix[3][7] = k71;
-    t_matrix[3][8] = k73;
-    t_matrix[3][9] = k75;
-    t_matrix[3][10] = k77;
+    t_matrix[3][4] = k47;
+    t_matrix[3][5] = k48;
+    t_matrix[3][6] = k49;
+    t_matrix[3][7] = k50;
+    t_matrix[3][8] = k51;
+    t_matrix[3][9] = k52;
+    t_matrix[3][10] = k53;
     t_matrix[4][0] = k7;
-    t_matrix[4][1] = k29;
-    t_matrix[4][2] = k51;
-    t_matrix[4][3] = k65;
+    t_matrix[4][1] = k26;
+    t_matrix[4][2] = k40;
+    t_matrix[4][3] = k47;
     t_matrix[4][4] = 7.0;
-    t_matrix[4][5] = k79;
-    t_matrix[4][6] = k81;
-    t_matrix[4][7] = k83;
-    t_matrix[4][8] = k85;
-    t_matrix[4][9] = k87;
-    t_matrix[4][10] = k89;
+    t_matrix[4][5] = k54;
+    t_matrix[4][6] = k55;
+    t_matrix[4][7] = k56;
+    t_matrix[4][8] = k57;
+    t_matrix[4][9] = k58;
+    t_matrix[4][10] = k59;
     t_matrix[5][0] = k9;
-    t_matrix[5][1] = k32;
-    t_matrix[5][2] = k53;
-    t_matrix[5][3] = k67;
-    t_matrix[5][4] = k79;
+    t_matrix[5][1] = k28;
+    t_matrix[5][2] = k41;
+    t_matrix[5][3] = k48;
+    t_matrix[5][4] = k54;
     t_matrix[5][5] = 6.0;
-    t_matrix[5][6] = k91;
-    t_matrix[5][7] = k93;
-    t_matrix[5][8] = k95;
-    t_matrix[5][9] = k97;
-    t_matrix[5][10] = k99;
+    t_matrix[5][6] = k60;
+    t_matrix[5][7] = k61;
+    t_matrix[5][8] = k62;
+    t_matrix[5][9] = k63;
+    t_matrix[5][10] = k64;
     t_matrix[6][0] = k11;
-    t_matrix[6][1] = k35;
-    t_matrix[6][2] = k55;
-    t_matrix[6][3] = k69;
-    t_matrix[6][4] = k81;
-    t_matrix[6][5] = k91;
+    t_matrix[6][1] = k30;
+    t_matrix[6][2] = k42;
+    t_matrix[6][3] = k49;
+    t_matrix[6][4] = k55;
+    t_matrix[6][5] = k60;
     t_matrix[6][6] = 5.0;
-    t_matrix[6][7] = k101;
-    t_matrix[6][8] = k103;
-    t_matrix[6][9] = k105;
-    t_matrix[6][10] = k107;
+    t_matrix[6][7] = k65;
+    t_matrix[6][8] = k66;
+    t_matrix[6][9] = k67;
+    t_matrix[6][10] = k68;
     t_matrix[7][0] = k13;
-    t_matrix[7][1] = k38;
-    t_matrix[7][2] = k57;
-    t_matrix[7][3] = k71;
-    t_matrix[7][4] = k83;
-    t_matrix[7][5] = k93;
-    t_matrix[7][6] = k101;
+    t_matrix[7][1] = k32;
+    t_matrix[7][2] = k43;
+    t_matrix[7][3] = k50;
+    t_matrix[7][4] = k56;
+    t_matrix[7][5] = k61;
+    t_matrix[7][6] = k65;
     t_matrix[7][7] = 4.0;
-    t_matrix[7][8] = k109;
-    t_matrix[7][9] = k111;
-    t_matrix[7][10] = k113;
+    t_matrix[7][8] = k69;
+    t_matrix[7][9] = k70;
+    t_matrix[7][10] = k71;
     t_matrix[8][0] = k15;
-    t_matrix[8][1] = k41;
-    t_matrix[8][2] = k59;
-    t_matrix[8][3] = k73;
-    t_matrix[8][4] = k85;
-    t_matrix[8][5] = k95;
-    t_matrix[8][6] = k103;
-    t_matrix[8][7] = k109;
+    t_matrix[8][1] = k34;
+    t_matrix[8][2] = k44;
+    t_matrix[8][3] = k51;
+    t_matrix[8][4] = k57;
+    t_matrix[8][5] = k62;
+    t_matrix[8][6] = k66;
+    t_matrix[8][7] = k69;
     t_matrix[8][8] = 3.0;
-    t_matrix[8][9] = k115;
-    t_matrix[8][10] = k117;
+    t_matrix[8][9] = k72;
+    t_matrix[8][10] = k73;
     t_matrix[9][0] = k17;
-    t_matrix[9][1] = k44;
-    t_matrix[9][2] = k61;
-    t_matrix[9][3] = k75;
-    t_matrix[9][4] = k87;
-    t_matrix[9][5] = k97;
-    t_matrix[9][6] = k105;
-    t_matrix[9][7] = k111;
-    t_matrix[9][8] = k115;
+    t_matrix[9][1] = k36;
+    t_matrix[9][2] = k45;
+    t_matrix[9][3] = k52;
+    t_matrix[9][4] = k58;
+    t_matrix[9][5] = k63;
+    t_matrix[9][6] = k67;
+    t_matrix[9][7] = k70;
+    t_matrix[9][8] = k72;
     t_matrix[9][9] = 2.0;
-    t_matrix[9][10] = k119;
+    t_matrix[9][10] = k74;
     t_matrix[10][0] = k19;
-    t_matrix[10][1] = k47;
-    t_matrix[10][2] = k63;
-    t_matrix[10][3] = k77;
-    t_matrix[10][4] = k89;
-    t_matrix[10][5] = k99;
-    t_matrix[10][6] = k107;
-    t_matrix[10][7] = k113;
-    t_matrix[10][8] = k117;
-    t_matrix[10][9] = k119;
+    t_matrix[10][1] = k38;
+    t_matrix[10][2] = k46;
+    t_matrix[10][3] = k53;
+    t_matrix[10][4] = k59;
+    t_matrix[10][5] = k64;
+    t_matrix[10][6] = k68;
+    t_matrix[10][7] = k71;
+    t_matrix[10][8] = k73;
+    t_matrix[10][9] = k74;
     t_matrix[10][10] = 1.0;
-    rhs[0] = 6.0 * u5 * u5 * k30 + 3.0 * u8 * u8 * k39 + u10 * u10 * k45
-        + 10.0 * u1 * u1 * k20 + 4.0 * u7 * u7 * k36 + 9.0 * u2 * u2 * k21
-        + 5.0 * u6 * u6 * k33 + 8.0 * u3 * u3 * k24 + 2.0 * u9 * u9 * k42
-        + 7.0 * u4 * u4 * k27;
-    rhs[1] = 6.0 * u5 * u5 * k31 + 7.0 * u4 * u4 * k28 + 4.0 * u7 * u7 * k37
-        + u10 * u10 * k46 + 2.0 * u9 * u9 * k43 + 3.0 * u8 * u8 * k40
-        + 9.0 * u2 * u2 * k22 + 5.0 * u6 * u6 * k34 - 98.1 * k20 + 8.0 * u3 * u3 * k25;
-    rhs[2] = -(9.0 * u1 * u1 * k22) + u10 * u10 * k62 + 3.0 * u8 * u8 * k58
-        + 6.0 * u5 * u5 * k52 + 7.0 * u4 * u4 * k50 + 2.0 * u9 * u9 * k60
-        + 8.0 * u3 * u3 * k48 + 5.0 * u6 * u6 * k54 - 88.29 * k21 + 4.0 * u7 * u7 * k56;
-    rhs[3] = -(78.48 * k24) - 8.0 * u2 * u2 * k48 + 7.0 * u4 * u4 * k64 + u10 * u10 * k76
-        + 6.0 * u5 * u5 * k66 + 4.0 * u7 * u7 * k70 + 5.0 * u6 * u6 * k68
-        + 3.0 * u8 * u8 * k72 - 8.0 * u1 * u1 * k25 + 2.0 * u9 * u9 * k74;
-    rhs[4] = u10 * u10 * k88 + 4.0 * u7 * u7 * k82 + 5.0 * u6 * u6 * k80
-        - 7.0 * u3 * u3 * k64 + 6.0 * u5 * u5 * k78 - 7.0 * u2 * u2 * k50
-        - 7.0 * u1 * u1 * k28 - 68.67 * k27 + 3.0 * u8 * u8 * k84 + 2.0 * u9 * u9 * k86;
-    rhs[5] = 2.0 * u9 * u9 * k96 + 5.0 * u6 * u6 * k90 + 4.0 * u7 * u7 * k92
-        - 6.0 * u4 * u4 * k78 - 6.0 * u2 * u2 * k52 + u10 * u10 * k98
-        - 6.0 * u3 * u3 * k66 - 58.86 * k30 - 6.0 * u1 * u1 * k31 + 3.0 * u8 * u8 * k94;
-    rhs[6] = u10 * u10 * k106 - 5.0 * u5 * u5 * k90 - 5.0 * u4 * u4 * k80
-        + 2.0 * u9 * u9 * k104 - 5.0 * u1 * u1 * k34 + 3.0 * u8 * u8 * k102
-        - 5.0 * u2 * u2 * k54 - 49.05 * k33 - 5.0 * u3 * u3 * k68 + 4.0 * u7 * u7 * k100;
-    rhs[7] = -(4.0 * u2 * u2 * k56) - 4.0 * u4 * u4 * k82 - 4.0 * u6 * u6 * k100
-        - 39.24 * k36 - 4.0 * u3 * u3 * k70 - 4.0 * u1 * u1 * k37 + u10 * u10 * k112
-        - 4.0 * u5 * u5 * k92 + 2.0 * u9 * u9 * k110 + 3.0 * u8 * u8 * k108;
-    rhs[8] = u10 * u10 * k116 - 3.0 * u1 * u1 * k40 - 29.43 * k39 - 3.0 * u4 * u4 * k84
-        - 3.0 * u3 * u3 * k72 - 3.0 * u5 * u5 * k94 - 3.0 * u7 * u7 * k108
-        - 3.0 * u2 * u2 * k58 + 2.0 * u9 * u9 * k114 - 3.0 * u6 * u6 * k102;
-    rhs[9] = -(2.0 * u4 * u4 * k86) - 2.0 * u3 * u3 * k74 - 2.0 * u5 * u5 * k96
-        - 2.0 * u1 * u1 * k43 - 2.0 * u6 * u6 * k104 - 19.62 * k42 - 2.0 * u8 * u8 * k114
-        + u10 * u10 * k118 - 2.0 * u7 * u7 * k110 - 2.0 * u2 * u2 * k60;
-    rhs[10] = -(u5 * u5 * k98) - u2 * u2 * k62 - u3 * u3 * k76 - u6 * u6 * k106
-        - u7 * u7 * k112 - u1 * u1 * k46 - u8 * u8 * k116 - u9 * u9 * k118
-        - u4 * u4 * k88 - 9.81 * k45;
+    rhs[0] = 6.0 * u5 * u5 * k27 + 3.0 * u8 * u8 * k33 + u10 * u10 * k37
+        + 10.0 * u1 * u1 * k21 + 4.0 * u7 * u7 * k31 + 9.0 * u2 * u2 * k20
+        + 5.0 * u6 * u6 * k29 + 8.0 * u3 * u3 * k23 + 2.0 * u9 * u9 * k35
+        + 7.0 * u4 * u4 * k25;
+    rhs[1] = 6.0 * u5 * u5 * k75 + 7.0 * u4 * u4 * k76 + 4.0 * u7 * u7 * k77
+        + u10 * u10 * k78 + 2.0 * u9 * u9 * k79 + 3.0 * u8 * u8 * k80
+        + 9.0 * u2 * u2 * k81 + 5.0 * u6 * u6 * k82 - 98.1 * k21 + 8.0 * u3 * u3 * k83;
+    rhs[2] = -(9.0 * u1 * u1 * k81) + u10 * u10 * k84 + 3.0 * u8 * u8 * k85
+        + 6.0 * u5 * u5 * k86 + 7.0 * u4 * u4 * k87 + 2.0 * u9 * u9 * k88
+        + 8.0 * u3 * u3 * k89 + 5.0 * u6 * u6 * k90 - 88.29 * k20 + 4.0 * u7 * u7 * k91;
+    rhs[3] = -(78.48 * k23) - 8.0 * u2 * u2 * k89 + 7.0 * u4 * u4 * k92 + u10 * u10 * k93
+        + 6.0 * u5 * u5 * k94 + 4.0 * u7 * u7 * k95 + 5.0 * u6 * u6 * k96
+        + 3.0 * u8 * u8 * k97 - 8.0 * u1 * u1 * k83 + 2.0 * u9 * u9 * k98;
+    rhs[4] = u10 * u10 * k99 + 4.0 * u7 * u7 * k100 + 5.0 * u6 * u6 * k101
+        - 7.0 * u3 * u3 * k92 + 6.0 * u5 * u5 * k102 - 7.0 * u2 * u2 * k87
+        - 7.0 * u1 * u1 * k76 - 68.67 * k25 + 3.0 * u8 * u8 * k103
+        + 2.0 * u9 * u9 * k104;
+    rhs[5] = 2.0 * u9 * u9 * k105 + 5.0 * u6 * u6 * k106 + 4.0 * u7 * u7 * k107
+        - 6.0 * u4 * u4 * k102 - 6.0 * u2 * u2 * k86 + u10 * u10 * k108
+        - 6.0 * u3 * u3 * k94 - 58.86 * k27 - 6.0 * u1 * u1 * k75 + 3.0 * u8 * u8 * k109;
+    rhs[6] = u10 * u10 * k110 - 5.0 * u5 * u5 * k106 - 5.0 * u4 * u4 * k101
+        + 2.0 * u9 * u9 * k111 - 5.0 * u1 * u1 * k82 + 3.0 * u8 * u8 * k112
+        - 5.0 * u2 * u2 * k90 - 49.05 * k29 - 5.0 * u3 * u3 * k96 + 4.0 * u7 * u7 * k113;
+    rhs[7] = -(4.0 * u2 * u2 * k91) - 4.0 * u4 * u4 * k100 - 4.0 * u6 * u6 * k113
+        - 39.24 * k31 - 4.0 * u3 * u3 * k95 - 4.0 * u1 * u1 * k77 + u10 * u10 * k114
+        - 4.0 * u5 * u5 * k107 + 2.0 * u9 * u9 * k115 + 3.0 * u8 * u8 * k116;
+    rhs[8] = u10 * u10 * k117 - 3.0 * u1 * u1 * k80 - 29.43 * k33 - 3.0 * u4 * u4 * k103
+        - 3.0 * u3 * u3 * k97 - 3.0 * u5 * u5 * k109 - 3.0 * u7 * u7 * k116
+        - 3.0 * u2 * u2 * k85 + 2.0 * u9 * u9 * k118 - 3.0 * u6 * u6 * k112;
+    rhs[9] = -(2.0 * u4 * u4 * k104) - 2.0 * u3 * u3 * k98 - 2.0 * u5 * u5 * k105
+        - 2.0 * u1 * u1 * k79 - 2.0 * u6 * u6 * k111 - 19.62 * k35 - 2.0 * u8 * u8 * k118
+        + u10 * u10 * k119 - 2.0 * u7 * u7 * k115 - 2.0 * u2 * u2 * k88;
+    rhs[10] = -(u5 * u5 * k108) - u2 * u2 * k84 - u3 * u3 * k93 - u6 * u6 * k110
+        - u7 * u7 * k114 - u1 * u1 * k78 - u8 * u8 * k117 - u9 * u9 * k119
+        - u4 * u4 * k99 - 9.81 * k37;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

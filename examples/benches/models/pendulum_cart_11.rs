@@ -229,156 +229,156 @@ pub fn linear_system(
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
     let k1 = ::libm::sin(q1);
     let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k10 * k9);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k8 = -(l3 * k6 * k7);
+    let k9 = ::libm::sin(q4);
+    let k10 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8 + m9 + m10 + m11;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11;
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9 + m10 + m11;
+    let k20 = -(l7 * k18 * k19);
     let k21 = m8 + m9 + m10 + m11;
     let k22 = ::libm::sin(q8);
     let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k28 * k27);
+    let k27 = ::libm::sin(q10);
+    let k28 = m10 + m11;
+    let k29 = -(l10 * k27 * k28);
     let k30 = ::libm::sin(q11);
     let k31 = -(m11 * l11 * k30);
-    let k32 = ::libm::cos(q1);
-    let k33 = ::libm::cos(q2);
-    let k34 = k4 * k32 - k33 * k1;
-    let k35 = l1 * l2 * (k33 * k32 + k4 * k1) * k3;
-    let k36 = ::libm::cos(q3);
-    let k37 = -(k36 * k1) + k7 * k32;
-    let k38 = l1 * l3 * (k7 * k1 + k36 * k32) * k6;
-    let k39 = ::libm::cos(q4);
-    let k40 = k10 * k32 - k39 * k1;
-    let k41 = l1 * l4 * (k39 * k32 + k1 * k10) * k9;
-    let k42 = ::libm::cos(q5);
-    let k43 = -(k42 * k1) + k13 * k32;
-    let k44 = l1 * l5 * k12 * (k42 * k32 + k1 * k13);
-    let k45 = ::libm::cos(q6);
-    let k46 = -(k45 * k1) + k16 * k32;
-    let k47 = l1 * l6 * (k16 * k1 + k45 * k32) * k15;
-    let k48 = ::libm::cos(q7);
-    let k49 = -(k48 * k1) + k19 * k32;
-    let k50 = l1 * l7 * (k19 * k1 + k48 * k32) * k18;
-    let k51 = ::libm::cos(q8);
-    let k52 = -(k51 * k1) + k22 * k32;
-    let k53 = l1 * l8 * (k1 * k22 + k51 * k32) * k21;
-    let k54 = ::libm::cos(q9);
-    let k55 = k25 * k32 - k54 * k1;
-    let k56 = l1 * l9 * k24 * (k1 * k25 + k54 * k32);
-    let k57 = ::libm::cos(q10);
-    let k58 = k28 * k32 - k1 * k57;
-    let k59 = l1 * l10 * (k32 * k57 + k28 * k1) * k27;
-    let k60 = ::libm::cos(q11);
-    let k61 = -(k1 * k60) + k30 * k32;
-    let k62 = m11 * l1 * l11 * (k30 * k1 + k60 * k32);
-    let k63 = -(k36 * k4) + k33 * k7;
-    let k64 = l2 * l3 * (k36 * k33 + k4 * k7) * k6;
-    let k65 = k33 * k10 - k4 * k39;
-    let k66 = l2 * l4 * (k4 * k10 + k33 * k39) * k9;
-    let k67 = -(k4 * k42) + k33 * k13;
-    let k68 = l2 * l5 * (k33 * k42 + k4 * k13) * k12;
-    let k69 = -(k4 * k45) + k33 * k16;
-    let k70 = l2 * l6 * (k33 * k45 + k16 * k4) * k15;
-    let k71 = k33 * k19 - k48 * k4;
-    let k72 = l2 * l7 * (k33 * k48 + k19 * k4) * k18;
-    let k73 = -(k51 * k4) + k33 * k22;
-    let k74 = l2 * l8 * k21 * (k4 * k22 + k33 * k51);
-    let k75 = k33 * k25 - k54 * k4;
-    let k76 = l2 * l9 * (k54 * k33 + k4 * k25) * k24;
-    let k77 = -(k4 * k57) + k33 * k28;
-    let k78 = l2 * l10 * (k33 * k57 + k4 * k28) * k27;
-    let k79 = -(k4 * k60) + k33 * k30;
-    let k80 = m11 * l2 * l11 * (k30 * k4 + k33 * k60);
-    let k81 = k36 * k10 - k7 * k39;
-    let k82 = l3 * l4 * (k36 * k39 + k7 * k10) * k9;
-    let k83 = k36 * k13 - k42 * k7;
-    let k84 = l3 * l5 * k12 * (k7 * k13 + k36 * k42);
-    let k85 = k36 * k16 - k7 * k45;
-    let k86 = l3 * l6 * (k16 * k7 + k36 * k45) * k15;
-    let k87 = k36 * k19 - k48 * k7;
-    let k88 = l3 * l7 * (k19 * k7 + k36 * k48) * k18;
-    let k89 = k36 * k22 - k51 * k7;
-    let k90 = l3 * l8 * k21 * (k7 * k22 + k36 * k51);
-    let k91 = k36 * k25 - k54 * k7;
-    let k92 = l3 * l9 * k24 * (k7 * k25 + k54 * k36);
-    let k93 = -(k7 * k57) + k36 * k28;
-    let k94 = l3 * l10 * (k7 * k28 + k36 * k57) * k27;
-    let k95 = k36 * k30 - k7 * k60;
-    let k96 = m11 * l3 * l11 * (k30 * k7 + k36 * k60);
-    let k97 = -(k42 * k10) + k39 * k13;
-    let k98 = l4 * l5 * (k42 * k39 + k10 * k13) * k12;
-    let k99 = k16 * k39 - k45 * k10;
-    let k100 = l4 * l6 * (k16 * k10 + k45 * k39) * k15;
-    let k101 = -(k48 * k10) + k19 * k39;
-    let k102 = l4 * l7 * (k48 * k39 + k19 * k10) * k18;
-    let k103 = k39 * k22 - k51 * k10;
-    let k104 = l4 * l8 * (k51 * k39 + k10 * k22) * k21;
-    let k105 = k39 * k25 - k54 * k10;
-    let k106 = l4 * l9 * k24 * (k25 * k10 + k54 * k39);
-    let k107 = -(k10 * k57) + k39 * k28;
-    let k108 = l4 * l10 * k27 * (k28 * k10 + k39 * k57);
-    let k109 = -(k10 * k60) + k30 * k39;
-    let k110 = m11 * l4 * l11 * (k30 * k10 + k39 * k60);
-    let k111 = -(k45 * k13) + k16 * k42;
-    let k112 = l5 * l6 * (k16 * k13 + k42 * k45) * k15;
-    let k113 = -(k48 * k13) + k19 * k42;
-    let k114 = l5 * l7 * k18 * (k48 * k42 + k19 * k13);
-    let k115 = -(k51 * k13) + k42 * k22;
-    let k116 = l5 * l8 * k21 * (k51 * k42 + k13 * k22);
-    let k117 = k42 * k25 - k54 * k13;
-    let k118 = l5 * l9 * k24 * (k25 * k13 + k54 * k42);
-    let k119 = k42 * k28 - k13 * k57;
-    let k120 = l5 * l10 * (k42 * k57 + k28 * k13) * k27;
-    let k121 = -(k60 * k13) + k30 * k42;
-    let k122 = m11 * l5 * l11 * (k30 * k13 + k42 * k60);
-    let k123 = -(k16 * k48) + k19 * k45;
-    let k124 = l6 * l7 * (k16 * k19 + k48 * k45) * k18;
-    let k125 = k45 * k22 - k51 * k16;
-    let k126 = l6 * l8 * (k51 * k45 + k16 * k22) * k21;
-    let k127 = -(k54 * k16) + k45 * k25;
-    let k128 = l6 * l9 * k24 * (k54 * k45 + k16 * k25);
-    let k129 = -(k16 * k57) + k45 * k28;
-    let k130 = l6 * l10 * k27 * (k45 * k57 + k16 * k28);
-    let k131 = -(k16 * k60) + k30 * k45;
-    let k132 = m11 * l6 * l11 * (k45 * k60 + k16 * k30);
-    let k133 = k48 * k22 - k51 * k19;
-    let k134 = l7 * l8 * k21 * (k51 * k48 + k19 * k22);
-    let k135 = -(k54 * k19) + k48 * k25;
-    let k136 = l7 * l9 * k24 * (k19 * k25 + k54 * k48);
-    let k137 = -(k19 * k57) + k48 * k28;
-    let k138 = l7 * l10 * (k19 * k28 + k48 * k57) * k27;
-    let k139 = k30 * k48 - k19 * k60;
-    let k140 = m11 * l7 * l11 * (k30 * k19 + k48 * k60);
-    let k141 = -(k54 * k22) + k51 * k25;
-    let k142 = l8 * l9 * k24 * (k54 * k51 + k25 * k22);
-    let k143 = k51 * k28 - k22 * k57;
-    let k144 = l8 * l10 * k27 * (k51 * k57 + k28 * k22);
-    let k145 = -(k60 * k22) + k51 * k30;
-    let k146 = m11 * l8 * l11 * (k30 * k22 + k51 * k60);
-    let k147 = -(k25 * k57) + k54 * k28;
-    let k148 = l9 * l10 * (k28 * k25 + k54 * k57) * k27;
-    let k149 = -(k25 * k60) + k54 * k30;
-    let k150 = m11 * l9 * l11 * (k54 * k60 + k30 * k25);
-    let k151 = -(k28 * k60) + k30 * k57;
-    let k152 = m11 * l10 * l11 * (k30 * k28 + k60 * k57);
+    let k32 = ::libm::cos(q2);
+    let k33 = ::libm::cos(q1);
+    let k34 = l1 * l2 * (k32 * k33 + k3 * k1) * k4;
+    let k35 = ::libm::cos(q3);
+    let k36 = l1 * l3 * (k6 * k1 + k35 * k33) * k7;
+    let k37 = ::libm::cos(q4);
+    let k38 = l1 * l4 * (k37 * k33 + k1 * k9) * k10;
+    let k39 = ::libm::cos(q5);
+    let k40 = l1 * l5 * k12 * (k39 * k33 + k1 * k13);
+    let k41 = ::libm::cos(q6);
+    let k42 = l1 * l6 * (k15 * k1 + k41 * k33) * k16;
+    let k43 = ::libm::cos(q7);
+    let k44 = l1 * l7 * (k18 * k1 + k43 * k33) * k19;
+    let k45 = ::libm::cos(q8);
+    let k46 = l1 * l8 * (k1 * k22 + k45 * k33) * k21;
+    let k47 = ::libm::cos(q9);
+    let k48 = l1 * l9 * k24 * (k1 * k25 + k47 * k33);
+    let k49 = ::libm::cos(q10);
+    let k50 = l1 * l10 * (k33 * k49 + k27 * k1) * k28;
+    let k51 = ::libm::cos(q11);
+    let k52 = m11 * l1 * l11 * (k30 * k1 + k51 * k33);
+    let k53 = l2 * l3 * (k35 * k32 + k3 * k6) * k7;
+    let k54 = l2 * l4 * (k3 * k9 + k32 * k37) * k10;
+    let k55 = l2 * l5 * (k32 * k39 + k3 * k13) * k12;
+    let k56 = l2 * l6 * (k32 * k41 + k15 * k3) * k16;
+    let k57 = l2 * l7 * (k32 * k43 + k18 * k3) * k19;
+    let k58 = l2 * l8 * k21 * (k3 * k22 + k32 * k45);
+    let k59 = l2 * l9 * (k47 * k32 + k3 * k25) * k24;
+    let k60 = l2 * l10 * (k32 * k49 + k3 * k27) * k28;
+    let k61 = m11 * l2 * l11 * (k30 * k3 + k32 * k51);
+    let k62 = l3 * l4 * (k35 * k37 + k6 * k9) * k10;
+    let k63 = l3 * l5 * k12 * (k6 * k13 + k35 * k39);
+    let k64 = l3 * l6 * (k15 * k6 + k35 * k41) * k16;
+    let k65 = l3 * l7 * (k18 * k6 + k35 * k43) * k19;
+    let k66 = l3 * l8 * k21 * (k6 * k22 + k35 * k45);
+    let k67 = l3 * l9 * k24 * (k6 * k25 + k47 * k35);
+    let k68 = l3 * l10 * (k6 * k27 + k35 * k49) * k28;
+    let k69 = m11 * l3 * l11 * (k30 * k6 + k35 * k51);
+    let k70 = l4 * l5 * (k39 * k37 + k9 * k13) * k12;
+    let k71 = l4 * l6 * (k15 * k9 + k41 * k37) * k16;
+    let k72 = l4 * l7 * (k43 * k37 + k18 * k9) * k19;
+    let k73 = l4 * l8 * (k45 * k37 + k9 * k22) * k21;
+    let k74 = l4 * l9 * k24 * (k25 * k9 + k47 * k37);
+    let k75 = l4 * l10 * k28 * (k27 * k9 + k37 * k49);
+    let k76 = m11 * l4 * l11 * (k30 * k9 + k37 * k51);
+    let k77 = l5 * l6 * (k15 * k13 + k39 * k41) * k16;
+    let k78 = l5 * l7 * k19 * (k43 * k39 + k18 * k13);
+    let k79 = l5 * l8 * k21 * (k45 * k39 + k13 * k22);
+    let k80 = l5 * l9 * k24 * (k25 * k13 + k47 * k39);
+    let k81 = l5 * l10 * (k39 * k49 + k27 * k13) * k28;
+    let k82 = m11 * l5 * l11 * (k30 * k13 + k39 * k51);
+    let k83 = l6 * l7 * (k15 * k18 + k43 * k41) * k19;
+    let k84 = l6 * l8 * (k45 * k41 + k15 * k22) * k21;
+    let k85 = l6 * l9 * k24 * (k47 * k41 + k15 * k25);
+    let k86 = l6 * l10 * k28 * (k41 * k49 + k15 * k27);
+    let k87 = m11 * l6 * l11 * (k41 * k51 + k15 * k30);
+    let k88 = l7 * l8 * k21 * (k45 * k43 + k18 * k22);
+    let k89 = l7 * l9 * k24 * (k18 * k25 + k47 * k43);
+    let k90 = l7 * l10 * (k18 * k27 + k43 * k49) * k28;
+    let k91 = m11 * l7 * l11 * (k30 * k18 + k43 * k51);
+    let k92 = l8 * l9 * k24 * (k47 * k45 + k25 * k22);
+    let k93 = l8 * l10 * k28 * (k45 * k49 + k27 * k22);
+    let k94 = m11 * l8 * l11 * (k30 * k22 + k45 * k51);
+    let k95 = l9 * l10 * (k27 * k25 + k47 * k49) * k28;
+    let k96 = m11 * l9 * l11 * (k47 * k51 + k30 * k25);
+    let k97 = m11 * l10 * l11 * (k30 * k27 + k51 * k49);
+    let k98 = k3 * k33 - k32 * k1;
+    let k99 = -(k45 * k1) + k22 * k33;
+    let k100 = -(k39 * k1) + k13 * k33;
+    let k101 = -(k35 * k1) + k6 * k33;
+    let k102 = -(k43 * k1) + k18 * k33;
+    let k103 = -(k41 * k1) + k15 * k33;
+    let k104 = k9 * k33 - k37 * k1;
+    let k105 = k27 * k33 - k1 * k49;
+    let k106 = -(k1 * k51) + k30 * k33;
+    let k107 = k25 * k33 - k47 * k1;
+    let k108 = -(k3 * k49) + k32 * k27;
+    let k109 = k32 * k18 - k43 * k3;
+    let k110 = -(k3 * k39) + k32 * k13;
+    let k111 = -(k35 * k3) + k32 * k6;
+    let k112 = -(k3 * k51) + k32 * k30;
+    let k113 = -(k3 * k41) + k32 * k15;
+    let k114 = -(k45 * k3) + k32 * k22;
+    let k115 = k32 * k9 - k3 * k37;
+    let k116 = k32 * k25 - k47 * k3;
+    let k117 = k35 * k30 - k6 * k51;
+    let k118 = k35 * k9 - k6 * k37;
+    let k119 = k35 * k22 - k45 * k6;
+    let k120 = k35 * k13 - k39 * k6;
+    let k121 = k35 * k18 - k43 * k6;
+    let k122 = -(k6 * k49) + k35 * k27;
+    let k123 = k35 * k15 - k6 * k41;
+    let k124 = k35 * k25 - k47 * k6;
+    let k125 = -(k39 * k9) + k37 * k13;
+    let k126 = k15 * k37 - k41 * k9;
+    let k127 = k37 * k25 - k47 * k9;
+    let k128 = k37 * k22 - k45 * k9;
+    let k129 = -(k9 * k49) + k37 * k27;
+    let k130 = -(k43 * k9) + k18 * k37;
+    let k131 = -(k9 * k51) + k30 * k37;
+    let k132 = -(k45 * k13) + k39 * k22;
+    let k133 = -(k41 * k13) + k15 * k39;
+    let k134 = k39 * k27 - k13 * k49;
+    let k135 = -(k43 * k13) + k18 * k39;
+    let k136 = k39 * k25 - k47 * k13;
+    let k137 = -(k51 * k13) + k30 * k39;
+    let k138 = k41 * k22 - k45 * k15;
+    let k139 = -(k15 * k43) + k18 * k41;
+    let k140 = -(k15 * k49) + k41 * k27;
+    let k141 = -(k47 * k15) + k41 * k25;
+    let k142 = -(k15 * k51) + k30 * k41;
+    let k143 = -(k47 * k18) + k43 * k25;
+    let k144 = k43 * k22 - k45 * k18;
+    let k145 = k30 * k43 - k18 * k51;
+    let k146 = -(k18 * k49) + k43 * k27;
+    let k147 = k45 * k27 - k22 * k49;
+    let k148 = -(k51 * k22) + k45 * k30;
+    let k149 = -(k47 * k22) + k45 * k25;
+    let k150 = -(k25 * k49) + k47 * k27;
+    let k151 = -(k25 * k51) + k47 * k30;
+    let k152 = -(k27 * k51) + k30 * k49;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
@@ -393,405 +393,406 @@ pub fn linear_system(
     t_matrix[0][11] = k31;
     t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k35;
-    t_matrix[1][3] = k38;
-    t_matrix[1][4] = k41;
-    t_matrix[1][5] = k44;
-    t_matrix[1][6] = k47;
-    t_matrix[1][7] = k50;
-    t_matrix[1][8] = k53;
-    t_matrix[1][9] = k56;
-    t_matrix[1][10] = k59;
-    t_matrix[1][11] = k62;
+    t_matrix[1][2] = k34;
+    t_matrix[1][3] = k36;
+    t_matrix[1][4] = k38;
+    t_matrix[1][5] = k40;
+    t_matrix[1][6] = k42;
+    t_matrix[1][7] = k44;
+    t_matrix[1][8] = k46;
+    t_matrix[1][9] = k48;
+    t_matrix[1][10] = k50;
+    t_matrix[1][11] = k52;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k35;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k64;
-    t_matrix[2][4] = k66;
-    t_matrix[2][5] = k68;
-    t_matrix[2][6] = k70;
-    t_matrix[2][7] = k72;
-    t_matrix[2][8] = k74;
-    t_matrix[2][9] = k76;
-    t_matrix[2][10] = k78;
-    t_matrix[2][11] = k80;
+    t_matrix[2][1] = k34;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k53;
+    t_matrix[2][4] = k54;
+    t_matrix[2][5] = k55;
+    t_matrix[2][6] = k56;
+    t_matrix[2][7] = k57;
+    t_matrix[2][8] = k58;
+    t_matrix[2][9] = k59;
+    t_matrix[2][10] = k60;
+    t_matrix[2][11] = k61;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k38;
-    t_matrix[3][2] = k64;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k82;
-    t_matrix[3][5] = k84;
-    t_matrix[3][6] = k86;
-    t_matrix[3][7] = k88;
-    t_matrix[3][8] = k90;
-    t_matrix[3][9] = k92;
-    t_matrix[3][10] = k94;
-    t_matrix[3][11] = k96;
+    t_matrix[3][1] = k36;
+    t_matrix[3][2] = k53;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k62;
+    t_matrix[3][5] = k63;
+    t_matrix[3][6] = k64;
+    t_matrix[3][7] = k65;
+    t_matrix[3][8] = k66;
+    t_matrix[3][9] = k67;
+    t_matrix[3][10] = k68;
+    t_matrix[3][11] = k69;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k41;
-    t_matrix[4][2] = k66;
-    t_matrix[4][3] = k82;
-    t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k98;
-    t_matrix[4][6] = k100;
-    t_matrix[4][7] = k102;
-    t_matrix[4][8] = k104;
-    t_matrix[4][9] = k106;
-    t_matrix[4][10] = k108;
-    t_matrix[4][11] = k110;
+    t_matrix[4][1] = k38;
+    t_matrix[4][2] = k54;
+    t_matrix[4][3] = k62;
+    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][5] = k70;
+    t_matrix[4][6] = k71;
+    t_matrix[4][7] = k72;
+    t_matrix[4][8] = k73;
+    t_matrix[4][9] = k74;
+    t_matrix[4][10] = k75;
+    t_matrix[4][11] = k76;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k44;
-    t_matrix[5][2] = k68;
-    t_matrix[5][3] = k84;
-    t_matrix[5][4] = k98;
+    t_matrix[5][1] = k40;
+    t_matrix[5][2] = k55;
+    t_matrix[5][3] = k63;
+    t_matrix[5][4] = k70;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k112;
-    t_matrix[5][7] = k114;
-    t_matrix[5][8] = k116;
-    t_matrix[5][9] = k118;
-    t_matrix[5][10] = k120;
-    t_matrix[5][11] = k122;
+    t_matrix[5][6] = k77;
+    t_matrix[5][7] = k78;
+    t_matrix[5][8] = k79;
+    t_matrix[5][9] = k80;
+    t_matrix[5][10] = k81;
+    t_matrix[5][11] = k82;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k47;
-    t_matrix[6][2] = k70;
-    t_matrix[6][3] = k86;
-    t_matrix[6][4] = k100;
-    t_matrix[6][5] = k112;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k124;
-    t_matrix[6][8] = k126;
-    t_matrix[6][9] = k128;
-    t_matrix[6][10] = k130;
-    t_matrix[6][11] = k132;
+    t_matrix[6][1] = k42;
+    t_matrix[6][2] = k56;
+    t_matrix[6][3] = k64;
+    t_matrix[6][4] = k71;
+    t_matrix[6][5] = k77;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k83;
+    t_matrix[6][8] = k84;
+    t_matrix[6][9] = k85;
+    t_matrix[6][10] = k86;
+    t_matrix[6][11] = k87;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k50;
-    t_matrix[7][2] = k72;
-    t_matrix[7][3] = k88;
-    t_matrix[7][4] = k102;
-    t_matrix[7][5] = k114;
-    t_matrix[7][6] = k124;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k134;
-    t_matrix[7][9] = k136;
-    t_matrix[7][10] = k138;
-    t_matrix[7][11] = k140;
+    t_matrix[7][1] = k44;
+    t_matrix[7][2] = k57;
+    t_matrix[7][3] = k65;
+    t_matrix[7][4] = k72;
+    t_matrix[7][5] = k78;
+    t_matrix[7][6] = k83;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k88;
+    t_matrix[7][9] = k89;
+    t_matrix[7][10] = k90;
+    t_matrix[7][11] = k91;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k53;
-    t_matrix[8][2] = k74;
-    t_matrix[8][3] = k90;
-    t_matrix[8][4] = k104;
-    t_matrix[8][5] = k116;
-    t_matrix[8][6] = k126;
-    t_matrix[8][7] = k134;
+    t_matrix[8][1] = k46;
+    t_matrix[8][2] = k58;
+    t_matrix[8][3] = k66;
+    t_matrix[8][4] = k73;
+    t_matrix[8][5] = k79;
+    t_matrix[8][6] = k84;
+    t_matrix[8][7] = k88;
     t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k142;
-    t_matrix[8][10] = k144;
-    t_matrix[8][11] = k146;
+    t_matrix[8][9] = k92;
+    t_matrix[8][10] = k93;
+    t_matrix[8][11] = k94;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k56;
-    t_matrix[9][2] = k76;
-    t_matrix[9][3] = k92;
-    t_matrix[9][4] = k106;
-    t_matrix[9][5] = k118;
-    t_matrix[9][6] = k128;
-    t_matrix[9][7] = k136;
-    t_matrix[9][8] = k142;
+    t_matrix[9][1] = k48;
+    t_matrix[9][2] = k59;
+    t_matrix[9][3] = k67;
+    t_matrix[9][4] = k74;
+    t_matrix[9][5] = k80;
+    t_matrix[9][6] = k85;
+    t_matrix[9][7] = k89;
+    t_matrix[9][8] = k92;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k148;
-    t_matrix[9][11] = k150;
+    t_matrix[9][10] = k95;
+    t_matrix[9][11] = k96;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k59;
-    t_matrix[10][2] = k78;
-    t_matrix[10][3] = k94;
-    t_matrix[10][4] = k108;
-    t_matrix[10][5] = k120;
-    t_matrix[10][6] = k130;
-    t_matrix[10][7] = k138;
-    t_matrix[10][8] = k144;
-    t_matrix[10][9] = k148;
-    t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k152;
+    t_matrix[10][1] = k50;
+    t_matrix[10][2] = k60;
+    t_matrix[10][3] = k68;
+    t_matrix[10][4] = k75;
+    t_matrix[10][5] = k81;
+    t_matrix[10][6] = k86;
+    t_matrix[10][7] = k90;
+    t_matrix[10][8] = k93;
+    t_matrix[10][9] = k95;
+    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][11] = k97;
     t_matrix[11][0] = k31;
-    t_matrix[11][1] = k62;
-    t_matrix[11][2] = k80;
-    t_matrix[11][3] = k96;
-    t_matrix[11][4] = k110;
-    t_matrix[11][5] = k122;
-    t_matrix[11][6] = k132;
-    t_matrix[11][7] = k140;
-    t_matrix[11][8] = k146;
-    t_matrix[11][9] = k150;
-    t_matrix[11][10] = k152;
+    t_matrix[11][1] = k52;
+    t_matrix[11][2] = k61;
+    t_matrix[11][3] = k69;
+    t_matrix[11][4] = k76;
+    t_matrix[11][5] = k82;
+    t_matrix[11][6] = k87;
+    t_matrix[11][7] = k91;
+    t_matrix[11][8] = k94;
+    t_matrix[11][9] = k96;
+    t_matrix[11][10] = k97;
     t_matrix[11][11] = m11 * l11 * l11;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k39 + m11 * l1 * u1 * u1 * k32
-        + m11 * l3 * u3 * u3 * k36 + m3 * l3 * u3 * u3 * k36 + m2 * l1 * u1 * u1 * k32
-        + m6 * l3 * u3 * u3 * k36 + m1 * l1 * u1 * u1 * k32 + m5 * l1 * u1 * u1 * k32
-        + m10 * l1 * u1 * u1 * k32 + m6 * l2 * u2 * u2 * k33 + m5 * l4 * u4 * u4 * k39
-        + m7 * l3 * u3 * u3 * k36 + m10 * l6 * u6 * u6 * k45 + m3 * l1 * u1 * u1 * k32
-        + m11 * l5 * u5 * u5 * k42)
-        + (m10 * l9 * u9 * u9 * k54 + m8 * l6 * u6 * u6 * k45 + m9 * l4 * u4 * u4 * k39
-            + m8 * l5 * u5 * u5 * k42 + m9 * l8 * u8 * u8 * k51 + m8 * l2 * u2 * u2 * k33
-            + m10 * l2 * u2 * u2 * k33 + m8 * l3 * u3 * u3 * k36
-            + m5 * l2 * u2 * u2 * k33 + m8 * l1 * u1 * u1 * k32 + m7 * l7 * u7 * u7 * k48
-            + m7 * l5 * u5 * u5 * k42 + m7 * l1 * u1 * u1 * k32
-            + m11 * l10 * u10 * u10 * k57 + m4 * l3 * u3 * u3 * k36
-            + m4 * l1 * u1 * u1 * k32)
-        + (m8 * l7 * u7 * u7 * k48 + m7 * l4 * u4 * u4 * k39 + m7 * l6 * u6 * u6 * k45
-            + m6 * l4 * u4 * u4 * k39 + m11 * l8 * u8 * u8 * k51
-            + m4 * l2 * u2 * u2 * k33 + m5 * l5 * u5 * u5 * k42
-            + m10 * l5 * u5 * u5 * k42 + m10 * l7 * u7 * u7 * k48
-            + m2 * l2 * u2 * u2 * k33 + m6 * l5 * u5 * u5 * k42
-            + m11 * l6 * u6 * u6 * k45 + m10 * l4 * u4 * u4 * k39
-            + m11 * l9 * u9 * u9 * k54 + m9 * l6 * u6 * u6 * k45
-            + m9 * l5 * u5 * u5 * k42)
-        + (m9 * l2 * u2 * u2 * k33 + m6 * l6 * u6 * u6 * k45 + m11 * l2 * u2 * u2 * k33
-            + m9 * l3 * u3 * u3 * k36 + m11 * l7 * u7 * u7 * k48
-            + m8 * l4 * u4 * u4 * k39 + m8 * l8 * u8 * u8 * k51 + m9 * l1 * u1 * u1 * k32
-            + m11 * l4 * u4 * u4 * k39 + m6 * l1 * u1 * u1 * k32
-            + m3 * l2 * u2 * u2 * k33 + m9 * l9 * u9 * u9 * k54
-            + m10 * l8 * u8 * u8 * k51 + m10 * l3 * u3 * u3 * k36
-            + m11 * l11 * u11 * u11 * k60 + m9 * l7 * u7 * u7 * k48)
-        + (m5 * l3 * u3 * u3 * k36 + m10 * l10 * u10 * u10 * k57
-            + m7 * l2 * u2 * u2 * k33);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k37 + m11 * l1 * u1 * u1 * k33
+        + m11 * l3 * u3 * u3 * k35 + m3 * l3 * u3 * u3 * k35 + m2 * l1 * u1 * u1 * k33
+        + m6 * l3 * u3 * u3 * k35 + m1 * l1 * u1 * u1 * k33 + m5 * l1 * u1 * u1 * k33
+        + m10 * l1 * u1 * u1 * k33 + m6 * l2 * u2 * u2 * k32 + m5 * l4 * u4 * u4 * k37
+        + m7 * l3 * u3 * u3 * k35 + m10 * l6 * u6 * u6 * k41 + m3 * l1 * u1 * u1 * k33
+        + m11 * l5 * u5 * u5 * k39)
+        + (m10 * l9 * u9 * u9 * k47 + m8 * l6 * u6 * u6 * k41 + m9 * l4 * u4 * u4 * k37
+            + m8 * l5 * u5 * u5 * k39 + m9 * l8 * u8 * u8 * k45 + m8 * l2 * u2 * u2 * k32
+            + m10 * l2 * u2 * u2 * k32 + m8 * l3 * u3 * u3 * k35
+            + m5 * l2 * u2 * u2 * k32 + m8 * l1 * u1 * u1 * k33 + m7 * l7 * u7 * u7 * k43
+            + m7 * l5 * u5 * u5 * k39 + m7 * l1 * u1 * u1 * k33
+            + m11 * l10 * u10 * u10 * k49 + m4 * l3 * u3 * u3 * k35
+            + m4 * l1 * u1 * u1 * k33)
+        + (m8 * l7 * u7 * u7 * k43 + m7 * l4 * u4 * u4 * k37 + m7 * l6 * u6 * u6 * k41
+            + m6 * l4 * u4 * u4 * k37 + m11 * l8 * u8 * u8 * k45
+            + m4 * l2 * u2 * u2 * k32 + m5 * l5 * u5 * u5 * k39
+            + m10 * l5 * u5 * u5 * k39 + m10 * l7 * u7 * u7 * k43
+            + m2 * l2 * u2 * u2 * k32 + m6 * l5 * u5 * u5 * k39
+            + m11 * l6 * u6 * u6 * k41 + m10 * l4 * u4 * u4 * k37
+            + m11 * l9 * u9 * u9 * k47 + m9 * l6 * u6 * u6 * k41
+            + m9 * l5 * u5 * u5 * k39)
+        + (m9 * l2 * u2 * u2 * k32 + m6 * l6 * u6 * u6 * k41 + m11 * l2 * u2 * u2 * k32
+            + m9 * l3 * u3 * u3 * k35 + m11 * l7 * u7 * u7 * k43
+            + m8 * l4 * u4 * u4 * k37 + m8 * l8 * u8 * u8 * k45 + m9 * l1 * u1 * u1 * k33
+            + m11 * l4 * u4 * u4 * k37 + m6 * l1 * u1 * u1 * k33
+            + m3 * l2 * u2 * u2 * k32 + m9 * l9 * u9 * u9 * k47
+            + m10 * l8 * u8 * u8 * k45 + m10 * l3 * u3 * u3 * k35
+            + m11 * l11 * u11 * u11 * k51 + m9 * l7 * u7 * u7 * k43)
+        + (m5 * l3 * u3 * u3 * k35 + m10 * l10 * u10 * u10 * k49
+            + m7 * l2 * u2 * u2 * k32);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k34 + m8 * l8 * u8 * u8 * k52 + m9 * l5 * u5 * u5 * k43
-            + m7 * l2 * u2 * u2 * k34 + m11 * l3 * u3 * u3 * k37
-            + m7 * l7 * u7 * u7 * k49 + m10 * l6 * u6 * u6 * k46
-            + m4 * l2 * u2 * u2 * k34 + m5 * l4 * u4 * u4 * k40 + m8 * l6 * u6 * u6 * k46
-            + m10 * l10 * u10 * u10 * k58 + m11 * l11 * u11 * u11 * k61
-            + m9 * l9 * u9 * u9 * k55 - m8 * g * k32 + m11 * l7 * u7 * u7 * k49
-            - m11 * g * k32)
-            + (m5 * l5 * u5 * u5 * k43 - m2 * g * k32 + m6 * l6 * u6 * u6 * k46
-                - m4 * g * k32 + m9 * l2 * u2 * u2 * k34 + m6 * l3 * u3 * u3 * k37
-                + m11 * l8 * u8 * u8 * k52 + m6 * l4 * u4 * u4 * k40
-                + m10 * l4 * u4 * u4 * k40 + m8 * l4 * u4 * u4 * k40
-                + m4 * l4 * u4 * u4 * k40 + m7 * l3 * u3 * u3 * k37
-                + m9 * l3 * u3 * u3 * k37 - m1 * g * k32 + m11 * l5 * u5 * u5 * k43
-                + m7 * l5 * u5 * u5 * k43)
-            + (-(m9 * g * k32) + m9 * l8 * u8 * u8 * k52 + m5 * l3 * u3 * u3 * k37
-                + m10 * l8 * u8 * u8 * k52 + m8 * l7 * u7 * u7 * k49
-                + m11 * l9 * u9 * u9 * k55 + m7 * l4 * u4 * u4 * k40
-                + m11 * l4 * u4 * u4 * k40 + m9 * l6 * u6 * u6 * k46
-                + m8 * l5 * u5 * u5 * k43 + m3 * l2 * u2 * u2 * k34
-                + m10 * l9 * u9 * u9 * k55 + m2 * l2 * u2 * u2 * k34
-                + m11 * l2 * u2 * u2 * k34 + m7 * l6 * u6 * u6 * k46 - m6 * g * k32)
-            + (m10 * l2 * u2 * u2 * k34 + m9 * l4 * u4 * u4 * k40
-                + m8 * l2 * u2 * u2 * k34 + m3 * l3 * u3 * u3 * k37
-                + m10 * l3 * u3 * u3 * k37 + m11 * l6 * u6 * u6 * k46
-                + m6 * l2 * u2 * u2 * k34 - m10 * g * k32 + m6 * l5 * u5 * u5 * k43
-                - m7 * g * k32 + m4 * l3 * u3 * u3 * k37 + m10 * l7 * u7 * u7 * k49
-                - m3 * g * k32 + m8 * l3 * u3 * u3 * k37 - m5 * g * k32
-                + m11 * l10 * u10 * u10 * k58)
-            + (m10 * l5 * u5 * u5 * k43 + m9 * l7 * u7 * u7 * k49));
+        * ((m5 * l2 * u2 * u2 * k98 + m8 * l8 * u8 * u8 * k99 + m9 * l5 * u5 * u5 * k100
+            + m7 * l2 * u2 * u2 * k98 + m11 * l3 * u3 * u3 * k101
+            + m7 * l7 * u7 * u7 * k102 + m10 * l6 * u6 * u6 * k103
+            + m4 * l2 * u2 * u2 * k98 + m5 * l4 * u4 * u4 * k104
+            + m8 * l6 * u6 * u6 * k103 + m10 * l10 * u10 * u10 * k105
+            + m11 * l11 * u11 * u11 * k106 + m9 * l9 * u9 * u9 * k107 - m8 * g * k33
+            + m11 * l7 * u7 * u7 * k102 - m11 * g * k33)
+            + (m5 * l5 * u5 * u5 * k100 - m2 * g * k33 + m6 * l6 * u6 * u6 * k103
+                - m4 * g * k33 + m9 * l2 * u2 * u2 * k98 + m6 * l3 * u3 * u3 * k101
+                + m11 * l8 * u8 * u8 * k99 + m6 * l4 * u4 * u4 * k104
+                + m10 * l4 * u4 * u4 * k104 + m8 * l4 * u4 * u4 * k104
+                + m4 * l4 * u4 * u4 * k104 + m7 * l3 * u3 * u3 * k101
+                + m9 * l3 * u3 * u3 * k101 - m1 * g * k33 + m11 * l5 * u5 * u5 * k100
+                + m7 * l5 * u5 * u5 * k100)
+            + (-(m9 * g * k33) + m9 * l8 * u8 * u8 * k99 + m5 * l3 * u3 * u3 * k101
+                + m10 * l8 * u8 * u8 * k99 + m8 * l7 * u7 * u7 * k102
+                + m11 * l9 * u9 * u9 * k107 + m7 * l4 * u4 * u4 * k104
+                + m11 * l4 * u4 * u4 * k104 + m9 * l6 * u6 * u6 * k103
+                + m8 * l5 * u5 * u5 * k100 + m3 * l2 * u2 * u2 * k98
+                + m10 * l9 * u9 * u9 * k107 + m2 * l2 * u2 * u2 * k98
+                + m11 * l2 * u2 * u2 * k98 + m7 * l6 * u6 * u6 * k103 - m6 * g * k33)
+            + (m10 * l2 * u2 * u2 * k98 + m9 * l4 * u4 * u4 * k104
+                + m8 * l2 * u2 * u2 * k98 + m3 * l3 * u3 * u3 * k101
+                + m10 * l3 * u3 * u3 * k101 + m11 * l6 * u6 * u6 * k103
+                + m6 * l2 * u2 * u2 * k98 - m10 * g * k33 + m6 * l5 * u5 * u5 * k100
+                - m7 * g * k33 + m4 * l3 * u3 * u3 * k101 + m10 * l7 * u7 * u7 * k102
+                - m3 * g * k33 + m8 * l3 * u3 * u3 * k101 - m5 * g * k33
+                + m11 * l10 * u10 * u10 * k105)
+            + (m10 * l5 * u5 * u5 * k100 + m9 * l7 * u7 * u7 * k102));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k34) - m6 * l1 * u1 * u1 * k34
-            + m11 * l10 * u10 * u10 * k77 + m9 * l7 * u7 * u7 * k71
-            + m10 * l5 * u5 * u5 * k67 + m7 * l7 * u7 * u7 * k71
-            + m6 * l3 * u3 * u3 * k63 + m11 * l11 * u11 * u11 * k79
-            + m10 * l3 * u3 * u3 * k63 + m5 * l3 * u3 * u3 * k63
-            - m5 * l1 * u1 * u1 * k34 - m2 * g * k33 + m3 * l3 * u3 * u3 * k63
-            + m7 * l6 * u6 * u6 * k69 + m6 * l6 * u6 * u6 * k69
-            + m8 * l8 * u8 * u8 * k73)
-            + (m11 * l4 * u4 * u4 * k65 + m11 * l6 * u6 * u6 * k69 - m5 * g * k33
-                + m10 * l7 * u7 * u7 * k71 + m11 * l8 * u8 * u8 * k73 - m4 * g * k33
-                + m9 * l5 * u5 * u5 * k67 - m11 * g * k33 + m8 * l3 * u3 * u3 * k63
-                + m5 * l5 * u5 * u5 * k67 + m8 * l6 * u6 * u6 * k69
-                + m7 * l5 * u5 * u5 * k67 + m8 * l4 * u4 * u4 * k65
-                + m5 * l4 * u4 * u4 * k65 + m4 * l3 * u3 * u3 * k63
-                + m11 * l5 * u5 * u5 * k67)
-            + (m11 * l7 * u7 * u7 * k71 - m7 * l1 * u1 * u1 * k34
-                + m7 * l4 * u4 * u4 * k65 - m4 * l1 * u1 * u1 * k34 - m9 * g * k33
-                + m10 * l9 * u9 * u9 * k75 + m10 * l10 * u10 * u10 * k77
-                + m8 * l7 * u7 * u7 * k71 - m7 * g * k33 - m9 * l1 * u1 * u1 * k34
-                - m10 * g * k33 + m9 * l8 * u8 * u8 * k73 + m11 * l3 * u3 * u3 * k63
-                - m8 * l1 * u1 * u1 * k34 + m6 * l4 * u4 * u4 * k65
-                + m10 * l6 * u6 * u6 * k69)
-            + (m9 * l3 * u3 * u3 * k63 + m10 * l8 * u8 * u8 * k73
-                + m9 * l6 * u6 * u6 * k69 - m8 * g * k33 + m9 * l4 * u4 * u4 * k65
-                + m8 * l5 * u5 * u5 * k67 + m9 * l9 * u9 * u9 * k75
-                - m11 * l1 * u1 * u1 * k34 - m10 * l1 * u1 * u1 * k34 - m6 * g * k33
-                + m10 * l4 * u4 * u4 * k65 + m7 * l3 * u3 * u3 * k63
-                - m2 * l1 * u1 * u1 * k34 + m11 * l9 * u9 * u9 * k75
-                + m6 * l5 * u5 * u5 * k67 - m3 * g * k33) + (m4 * l4 * u4 * u4 * k65));
+        * ((-(m3 * l1 * u1 * u1 * k98) - m6 * l1 * u1 * u1 * k98
+            + m11 * l10 * u10 * u10 * k108 + m9 * l7 * u7 * u7 * k109
+            + m10 * l5 * u5 * u5 * k110 + m7 * l7 * u7 * u7 * k109
+            + m6 * l3 * u3 * u3 * k111 + m11 * l11 * u11 * u11 * k112
+            + m10 * l3 * u3 * u3 * k111 + m5 * l3 * u3 * u3 * k111
+            - m5 * l1 * u1 * u1 * k98 - m2 * g * k32 + m3 * l3 * u3 * u3 * k111
+            + m7 * l6 * u6 * u6 * k113 + m6 * l6 * u6 * u6 * k113
+            + m8 * l8 * u8 * u8 * k114)
+            + (m11 * l4 * u4 * u4 * k115 + m11 * l6 * u6 * u6 * k113 - m5 * g * k32
+                + m10 * l7 * u7 * u7 * k109 + m11 * l8 * u8 * u8 * k114 - m4 * g * k32
+                + m9 * l5 * u5 * u5 * k110 - m11 * g * k32 + m8 * l3 * u3 * u3 * k111
+                + m5 * l5 * u5 * u5 * k110 + m8 * l6 * u6 * u6 * k113
+                + m7 * l5 * u5 * u5 * k110 + m8 * l4 * u4 * u4 * k115
+                + m5 * l4 * u4 * u4 * k115 + m4 * l3 * u3 * u3 * k111
+                + m11 * l5 * u5 * u5 * k110)
+            + (m11 * l7 * u7 * u7 * k109 - m7 * l1 * u1 * u1 * k98
+                + m7 * l4 * u4 * u4 * k115 - m4 * l1 * u1 * u1 * k98 - m9 * g * k32
+                + m10 * l9 * u9 * u9 * k116 + m10 * l10 * u10 * u10 * k108
+                + m8 * l7 * u7 * u7 * k109 - m7 * g * k32 - m9 * l1 * u1 * u1 * k98
+                - m10 * g * k32 + m9 * l8 * u8 * u8 * k114 + m11 * l3 * u3 * u3 * k111
+                - m8 * l1 * u1 * u1 * k98 + m6 * l4 * u4 * u4 * k115
+                + m10 * l6 * u6 * u6 * k113)
+            + (m9 * l3 * u3 * u3 * k111 + m10 * l8 * u8 * u8 * k114
+                + m9 * l6 * u6 * u6 * k113 - m8 * g * k32 + m9 * l4 * u4 * u4 * k115
+                + m8 * l5 * u5 * u5 * k110 + m9 * l9 * u9 * u9 * k116
+                - m11 * l1 * u1 * u1 * k98 - m10 * l1 * u1 * u1 * k98 - m6 * g * k32
+                + m10 * l4 * u4 * u4 * k115 + m7 * l3 * u3 * u3 * k111
+                - m2 * l1 * u1 * u1 * k98 + m11 * l9 * u9 * u9 * k116
+                + m6 * l5 * u5 * u5 * k110 - m3 * g * k32) + (m4 * l4 * u4 * u4 * k115));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k95 - m4 * g * k36 + m10 * l4 * u4 * u4 * k81
-            + m10 * l8 * u8 * u8 * k89 + m10 * l5 * u5 * u5 * k83
-            + m11 * l8 * u8 * u8 * k89 - m4 * l2 * u2 * u2 * k63
-            + m7 * l7 * u7 * u7 * k87 + m11 * l5 * u5 * u5 * k83
-            + m6 * l4 * u4 * u4 * k81 + m11 * l10 * u10 * u10 * k93
-            - m6 * l1 * u1 * u1 * k37 - m10 * l2 * u2 * u2 * k63 - m10 * g * k36
-            + m9 * l8 * u8 * u8 * k89 + m5 * l4 * u4 * u4 * k81)
-            + (m7 * l5 * u5 * u5 * k83 + m8 * l6 * u6 * u6 * k85
-                + m10 * l7 * u7 * u7 * k87 + m9 * l9 * u9 * u9 * k91
-                - m3 * l2 * u2 * u2 * k63 - m7 * l2 * u2 * u2 * k63
-                + m10 * l10 * u10 * u10 * k93 - m9 * l2 * u2 * u2 * k63 - m8 * g * k36
-                - m11 * l1 * u1 * u1 * k37 - m8 * l2 * u2 * u2 * k63
-                - m4 * l1 * u1 * u1 * k37 + m8 * l5 * u5 * u5 * k83
-                + m6 * l6 * u6 * u6 * k85 + m11 * l7 * u7 * u7 * k87
-                - m5 * l2 * u2 * u2 * k63)
-            + (-(m6 * g * k36) + m5 * l5 * u5 * u5 * k83 + m7 * l4 * u4 * u4 * k81
-                - m11 * g * k36 + m11 * l9 * u9 * u9 * k91 + m9 * l7 * u7 * u7 * k87
-                + m8 * l4 * u4 * u4 * k81 + m10 * l6 * u6 * u6 * k85
-                - m11 * l2 * u2 * u2 * k63 - m9 * l1 * u1 * u1 * k37
-                + m9 * l6 * u6 * u6 * k85 + m10 * l9 * u9 * u9 * k91
-                + m11 * l4 * u4 * u4 * k81 + m8 * l8 * u8 * u8 * k89
-                - m10 * l1 * u1 * u1 * k37 - m3 * l1 * u1 * u1 * k37)
-            + (-(m7 * g * k36) - m8 * l1 * u1 * u1 * k37 + m9 * l5 * u5 * u5 * k83
-                + m11 * l6 * u6 * u6 * k85 - m3 * g * k36 + m4 * l4 * u4 * u4 * k81
-                - m7 * l1 * u1 * u1 * k37 + m6 * l5 * u5 * u5 * k83
-                - m6 * l2 * u2 * u2 * k63 + m7 * l6 * u6 * u6 * k85 - m9 * g * k36
-                + m9 * l4 * u4 * u4 * k81 - m5 * g * k36 + m8 * l7 * u7 * u7 * k87
-                - m5 * l1 * u1 * u1 * k37));
+        * ((m11 * l11 * u11 * u11 * k117 - m4 * g * k35 + m10 * l4 * u4 * u4 * k118
+            + m10 * l8 * u8 * u8 * k119 + m10 * l5 * u5 * u5 * k120
+            + m11 * l8 * u8 * u8 * k119 - m4 * l2 * u2 * u2 * k111
+            + m7 * l7 * u7 * u7 * k121 + m11 * l5 * u5 * u5 * k120
+            + m6 * l4 * u4 * u4 * k118 + m11 * l10 * u10 * u10 * k122
+            - m6 * l1 * u1 * u1 * k101 - m10 * l2 * u2 * u2 * k111 - m10 * g * k35
+            + m9 * l8 * u8 * u8 * k119 + m5 * l4 * u4 * u4 * k118)
+            + (m7 * l5 * u5 * u5 * k120 + m8 * l6 * u6 * u6 * k123
+                + m10 * l7 * u7 * u7 * k121 + m9 * l9 * u9 * u9 * k124
+                - m3 * l2 * u2 * u2 * k111 - m7 * l2 * u2 * u2 * k111
+                + m10 * l10 * u10 * u10 * k122 - m9 * l2 * u2 * u2 * k111 - m8 * g * k35
+                - m11 * l1 * u1 * u1 * k101 - m8 * l2 * u2 * u2 * k111
+                - m4 * l1 * u1 * u1 * k101 + m8 * l5 * u5 * u5 * k120
+                + m6 * l6 * u6 * u6 * k123 + m11 * l7 * u7 * u7 * k121
+                - m5 * l2 * u2 * u2 * k111)
+            + (-(m6 * g * k35) + m5 * l5 * u5 * u5 * k120 + m7 * l4 * u4 * u4 * k118
+                - m11 * g * k35 + m11 * l9 * u9 * u9 * k124 + m9 * l7 * u7 * u7 * k121
+                + m8 * l4 * u4 * u4 * k118 + m10 * l6 * u6 * u6 * k123
+                - m11 * l2 * u2 * u2 * k111 - m9 * l1 * u1 * u1 * k101
+                + m9 * l6 * u6 * u6 * k123 + m10 * l9 * u9 * u9 * k124
+                + m11 * l4 * u4 * u4 * k118 + m8 * l8 * u8 * u8 * k119
+                - m10 * l1 * u1 * u1 * k101 - m3 * l1 * u1 * u1 * k101)
+            + (-(m7 * g * k35) - m8 * l1 * u1 * u1 * k101 + m9 * l5 * u5 * u5 * k120
+                + m11 * l6 * u6 * u6 * k123 - m3 * g * k35 + m4 * l4 * u4 * u4 * k118
+                - m7 * l1 * u1 * u1 * k101 + m6 * l5 * u5 * u5 * k120
+                - m6 * l2 * u2 * u2 * k111 + m7 * l6 * u6 * u6 * k123 - m9 * g * k35
+                + m9 * l4 * u4 * u4 * k118 - m5 * g * k35 + m8 * l7 * u7 * u7 * k121
+                - m5 * l1 * u1 * u1 * k101));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k65) - m7 * g * k39 - m8 * g * k39
-            - m11 * l1 * u1 * u1 * k40 + m7 * l5 * u5 * u5 * k97
-            - m7 * l2 * u2 * u2 * k65 - m6 * g * k39 + m9 * l6 * u6 * u6 * k99
-            + m9 * l9 * u9 * u9 * k105 - m7 * l3 * u3 * u3 * k81
-            + m9 * l8 * u8 * u8 * k103 - m4 * l1 * u1 * u1 * k40
-            - m6 * l3 * u3 * u3 * k81 - m5 * l1 * u1 * u1 * k40
-            + m10 * l10 * u10 * u10 * k107 - m5 * l2 * u2 * u2 * k65)
-            + (-(m6 * l1 * u1 * u1 * k40) - m9 * l3 * u3 * u3 * k81
-                + m8 * l7 * u7 * u7 * k101 - m9 * g * k39 + m11 * l9 * u9 * u9 * k105
-                + m8 * l5 * u5 * u5 * k97 + m11 * l5 * u5 * u5 * k97
-                + m11 * l8 * u8 * u8 * k103 + m10 * l5 * u5 * u5 * k97
-                - m11 * l3 * u3 * u3 * k81 + m7 * l6 * u6 * u6 * k99
-                + m6 * l5 * u5 * u5 * k97 - m10 * l1 * u1 * u1 * k40
-                + m10 * l8 * u8 * u8 * k103 + m10 * l7 * u7 * u7 * k101 - m10 * g * k39)
-            + (m5 * l5 * u5 * u5 * k97 + m6 * l6 * u6 * u6 * k99
-                + m11 * l6 * u6 * u6 * k99 + m8 * l6 * u6 * u6 * k99
-                - m9 * l1 * u1 * u1 * k40 - m8 * l3 * u3 * u3 * k81
-                - m6 * l2 * u2 * u2 * k65 - m9 * l2 * u2 * u2 * k65
-                + m8 * l8 * u8 * u8 * k103 + m11 * l7 * u7 * u7 * k101
-                - m10 * l3 * u3 * u3 * k81 - m11 * l2 * u2 * u2 * k65 - m11 * g * k39
-                + m11 * l11 * u11 * u11 * k109 + m11 * l10 * u10 * u10 * k107
-                + m9 * l7 * u7 * u7 * k101)
-            + (m10 * l6 * u6 * u6 * k99 - m8 * l1 * u1 * u1 * k40 - m5 * g * k39
-                - m7 * l1 * u1 * u1 * k40 + m10 * l9 * u9 * u9 * k105
-                - m5 * l3 * u3 * u3 * k81 - m10 * l2 * u2 * u2 * k65
-                + m9 * l5 * u5 * u5 * k97 - m8 * l2 * u2 * u2 * k65
-                - m4 * l3 * u3 * u3 * k81 + m7 * l7 * u7 * u7 * k101 - m4 * g * k39));
+        * ((-(m4 * l2 * u2 * u2 * k115) - m7 * g * k37 - m8 * g * k37
+            - m11 * l1 * u1 * u1 * k104 + m7 * l5 * u5 * u5 * k125
+            - m7 * l2 * u2 * u2 * k115 - m6 * g * k37 + m9 * l6 * u6 * u6 * k126
+            + m9 * l9 * u9 * u9 * k127 - m7 * l3 * u3 * u3 * k118
+            + m9 * l8 * u8 * u8 * k128 - m4 * l1 * u1 * u1 * k104
+            - m6 * l3 * u3 * u3 * k118 - m5 * l1 * u1 * u1 * k104
+            + m10 * l10 * u10 * u10 * k129 - m5 * l2 * u2 * u2 * k115)
+            + (-(m6 * l1 * u1 * u1 * k104) - m9 * l3 * u3 * u3 * k118
+                + m8 * l7 * u7 * u7 * k130 - m9 * g * k37 + m11 * l9 * u9 * u9 * k127
+                + m8 * l5 * u5 * u5 * k125 + m11 * l5 * u5 * u5 * k125
+                + m11 * l8 * u8 * u8 * k128 + m10 * l5 * u5 * u5 * k125
+                - m11 * l3 * u3 * u3 * k118 + m7 * l6 * u6 * u6 * k126
+                + m6 * l5 * u5 * u5 * k125 - m10 * l1 * u1 * u1 * k104
+                + m10 * l8 * u8 * u8 * k128 + m10 * l7 * u7 * u7 * k130 - m10 * g * k37)
+            + (m5 * l5 * u5 * u5 * k125 + m6 * l6 * u6 * u6 * k126
+                + m11 * l6 * u6 * u6 * k126 + m8 * l6 * u6 * u6 * k126
+                - m9 * l1 * u1 * u1 * k104 - m8 * l3 * u3 * u3 * k118
+                - m6 * l2 * u2 * u2 * k115 - m9 * l2 * u2 * u2 * k115
+                + m8 * l8 * u8 * u8 * k128 + m11 * l7 * u7 * u7 * k130
+                - m10 * l3 * u3 * u3 * k118 - m11 * l2 * u2 * u2 * k115 - m11 * g * k37
+                + m11 * l11 * u11 * u11 * k131 + m11 * l10 * u10 * u10 * k129
+                + m9 * l7 * u7 * u7 * k130)
+            + (m10 * l6 * u6 * u6 * k126 - m8 * l1 * u1 * u1 * k104 - m5 * g * k37
+                - m7 * l1 * u1 * u1 * k104 + m10 * l9 * u9 * u9 * k127
+                - m5 * l3 * u3 * u3 * k118 - m10 * l2 * u2 * u2 * k115
+                + m9 * l5 * u5 * u5 * k125 - m8 * l2 * u2 * u2 * k115
+                - m4 * l3 * u3 * u3 * k118 + m7 * l7 * u7 * u7 * k130 - m4 * g * k37));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k43) + m9 * l8 * u8 * u8 * k115
-            + m7 * l6 * u6 * u6 * k111 + m11 * l10 * u10 * u10 * k119
-            - m5 * l2 * u2 * u2 * k67 + m9 * l6 * u6 * u6 * k111
-            - m5 * l4 * u4 * u4 * k97 + m10 * l10 * u10 * u10 * k119
-            - m8 * l4 * u4 * u4 * k97 - m9 * l3 * u3 * u3 * k83 - m7 * g * k42
-            + m10 * l8 * u8 * u8 * k115 - m6 * g * k42 + m9 * l7 * u7 * u7 * k113
-            + m10 * l6 * u6 * u6 * k111 - m6 * l1 * u1 * u1 * k43)
-            + (-(m11 * l2 * u2 * u2 * k67) + m11 * l7 * u7 * u7 * k113 - m5 * g * k42
-                - m6 * l3 * u3 * u3 * k83 - m8 * l1 * u1 * u1 * k43
-                - m10 * l1 * u1 * u1 * k43 + m7 * l7 * u7 * u7 * k113
-                - m7 * l2 * u2 * u2 * k67 + m11 * l8 * u8 * u8 * k115
-                - m8 * l2 * u2 * u2 * k67 - m10 * l2 * u2 * u2 * k67
-                + m9 * l9 * u9 * u9 * k117 - m6 * l4 * u4 * u4 * k97 - m9 * g * k42
-                - m8 * g * k42 - m11 * g * k42)
-            + (-(m10 * g * k42) + m8 * l8 * u8 * u8 * k115 - m11 * l4 * u4 * u4 * k97
-                - m5 * l1 * u1 * u1 * k43 + m8 * l6 * u6 * u6 * k111
-                + m11 * l11 * u11 * u11 * k121 - m9 * l4 * u4 * u4 * k97
-                - m10 * l3 * u3 * u3 * k83 - m7 * l1 * u1 * u1 * k43
-                - m5 * l3 * u3 * u3 * k83 + m6 * l6 * u6 * u6 * k111
-                + m10 * l9 * u9 * u9 * k117 + m8 * l7 * u7 * u7 * k113
-                - m6 * l2 * u2 * u2 * k67 + m11 * l6 * u6 * u6 * k111
-                - m11 * l1 * u1 * u1 * k43)
-            + (-(m7 * l3 * u3 * u3 * k83) - m9 * l2 * u2 * u2 * k67
-                - m11 * l3 * u3 * u3 * k83 + m10 * l7 * u7 * u7 * k113
-                - m10 * l4 * u4 * u4 * k97 - m7 * l4 * u4 * u4 * k97
-                - m8 * l3 * u3 * u3 * k83 + m11 * l9 * u9 * u9 * k117));
+        * ((-(m9 * l1 * u1 * u1 * k100) + m9 * l8 * u8 * u8 * k132
+            + m7 * l6 * u6 * u6 * k133 + m11 * l10 * u10 * u10 * k134
+            - m5 * l2 * u2 * u2 * k110 + m9 * l6 * u6 * u6 * k133
+            - m5 * l4 * u4 * u4 * k125 + m10 * l10 * u10 * u10 * k134
+            - m8 * l4 * u4 * u4 * k125 - m9 * l3 * u3 * u3 * k120 - m7 * g * k39
+            + m10 * l8 * u8 * u8 * k132 - m6 * g * k39 + m9 * l7 * u7 * u7 * k135
+            + m10 * l6 * u6 * u6 * k133 - m6 * l1 * u1 * u1 * k100)
+            + (-(m11 * l2 * u2 * u2 * k110) + m11 * l7 * u7 * u7 * k135 - m5 * g * k39
+                - m6 * l3 * u3 * u3 * k120 - m8 * l1 * u1 * u1 * k100
+                - m10 * l1 * u1 * u1 * k100 + m7 * l7 * u7 * u7 * k135
+                - m7 * l2 * u2 * u2 * k110 + m11 * l8 * u8 * u8 * k132
+                - m8 * l2 * u2 * u2 * k110 - m10 * l2 * u2 * u2 * k110
+                + m9 * l9 * u9 * u9 * k136 - m6 * l4 * u4 * u4 * k125 - m9 * g * k39
+                - m8 * g * k39 - m11 * g * k39)
+            + (-(m10 * g * k39) + m8 * l8 * u8 * u8 * k132 - m11 * l4 * u4 * u4 * k125
+                - m5 * l1 * u1 * u1 * k100 + m8 * l6 * u6 * u6 * k133
+                + m11 * l11 * u11 * u11 * k137 - m9 * l4 * u4 * u4 * k125
+                - m10 * l3 * u3 * u3 * k120 - m7 * l1 * u1 * u1 * k100
+                - m5 * l3 * u3 * u3 * k120 + m6 * l6 * u6 * u6 * k133
+                + m10 * l9 * u9 * u9 * k136 + m8 * l7 * u7 * u7 * k135
+                - m6 * l2 * u2 * u2 * k110 + m11 * l6 * u6 * u6 * k133
+                - m11 * l1 * u1 * u1 * k100)
+            + (-(m7 * l3 * u3 * u3 * k120) - m9 * l2 * u2 * u2 * k110
+                - m11 * l3 * u3 * u3 * k120 + m10 * l7 * u7 * u7 * k135
+                - m10 * l4 * u4 * u4 * k125 - m7 * l4 * u4 * u4 * k125
+                - m8 * l3 * u3 * u3 * k120 + m11 * l9 * u9 * u9 * k136));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k69) - m9 * l4 * u4 * u4 * k99
-            - m8 * l3 * u3 * u3 * k85 - m8 * l4 * u4 * u4 * k99
-            - m10 * l5 * u5 * u5 * k111 - m9 * l5 * u5 * u5 * k111
-            - m7 * l5 * u5 * u5 * k111 - m8 * l5 * u5 * u5 * k111
-            + m11 * l8 * u8 * u8 * k125 + m10 * l8 * u8 * u8 * k125
-            + m11 * l7 * u7 * u7 * k123 + m10 * l10 * u10 * u10 * k129 - m8 * g * k45
-            - m9 * l1 * u1 * u1 * k46 - m6 * l2 * u2 * u2 * k69
-            - m9 * l3 * u3 * u3 * k85)
-            + (m8 * l8 * u8 * u8 * k125 - m11 * l3 * u3 * u3 * k85
-                + m8 * l7 * u7 * u7 * k123 - m6 * l3 * u3 * u3 * k85
-                + m9 * l9 * u9 * u9 * k127 + m11 * l11 * u11 * u11 * k131
-                - m10 * l3 * u3 * u3 * k85 - m9 * l2 * u2 * u2 * k69 - m11 * g * k45
-                - m7 * l4 * u4 * u4 * k99 - m6 * l5 * u5 * u5 * k111
-                - m11 * l2 * u2 * u2 * k69 - m10 * l1 * u1 * u1 * k46
-                - m11 * l5 * u5 * u5 * k111 - m9 * g * k45 - m10 * g * k45)
-            + (m11 * l9 * u9 * u9 * k127 + m10 * l9 * u9 * u9 * k127
-                - m7 * l3 * u3 * u3 * k85 - m7 * l1 * u1 * u1 * k46
-                - m6 * l1 * u1 * u1 * k46 + m7 * l7 * u7 * u7 * k123
-                + m10 * l7 * u7 * u7 * k123 + m11 * l10 * u10 * u10 * k129
-                - m6 * l4 * u4 * u4 * k99 - m10 * l2 * u2 * u2 * k69
-                + m9 * l8 * u8 * u8 * k125 + m9 * l7 * u7 * u7 * k123 - m7 * g * k45
-                - m6 * g * k45 - m8 * l1 * u1 * u1 * k46 - m10 * l4 * u4 * u4 * k99)
-            + (-(m11 * l4 * u4 * u4 * k99) - m8 * l2 * u2 * u2 * k69
-                - m11 * l1 * u1 * u1 * k46));
+        * ((-(m7 * l2 * u2 * u2 * k113) - m9 * l4 * u4 * u4 * k126
+            - m8 * l3 * u3 * u3 * k123 - m8 * l4 * u4 * u4 * k126
+            - m10 * l5 * u5 * u5 * k133 - m9 * l5 * u5 * u5 * k133
+            - m7 * l5 * u5 * u5 * k133 - m8 * l5 * u5 * u5 * k133
+            + m11 * l8 * u8 * u8 * k138 + m10 * l8 * u8 * u8 * k138
+            + m11 * l7 * u7 * u7 * k139 + m10 * l10 * u10 * u10 * k140 - m8 * g * k41
+            - m9 * l1 * u1 * u1 * k103 - m6 * l2 * u2 * u2 * k113
+            - m9 * l3 * u3 * u3 * k123)
+            + (m8 * l8 * u8 * u8 * k138 - m11 * l3 * u3 * u3 * k123
+                + m8 * l7 * u7 * u7 * k139 - m6 * l3 * u3 * u3 * k123
+                + m9 * l9 * u9 * u9 * k141 + m11 * l11 * u11 * u11 * k142
+                - m10 * l3 * u3 * u3 * k123 - m9 * l2 * u2 * u2 * k113 - m11 * g * k41
+                - m7 * l4 * u4 * u4 * k126 - m6 * l5 * u5 * u5 * k133
+                - m11 * l2 * u2 * u2 * k113 - m10 * l1 * u1 * u1 * k103
+                - m11 * l5 * u5 * u5 * k133 - m9 * g * k41 - m10 * g * k41)
+            + (m11 * l9 * u9 * u9 * k141 + m10 * l9 * u9 * u9 * k141
+                - m7 * l3 * u3 * u3 * k123 - m7 * l1 * u1 * u1 * k103
+                - m6 * l1 * u1 * u1 * k103 + m7 * l7 * u7 * u7 * k139
+                + m10 * l7 * u7 * u7 * k139 + m11 * l10 * u10 * u10 * k140
+                - m6 * l4 * u4 * u4 * k126 - m10 * l2 * u2 * u2 * k113
+                + m9 * l8 * u8 * u8 * k138 + m9 * l7 * u7 * u7 * k139 - m7 * g * k41
+                - m6 * g * k41 - m8 * l1 * u1 * u1 * k103 - m10 * l4 * u4 * u4 * k126)
+            + (-(m11 * l4 * u4 * u4 * k126) - m8 * l2 * u2 * u2 * k113
+                - m11 * l1 * u1 * u1 * k103));
     rhs[7] = l7
-        * ((-(m7 * l5 * u5 * u5 * k113) - m10 * l1 * u1 * u1 * k49
-            - m8 * l3 * u3 * u3 * k87 + m11 * l9 * u9 * u9 * k135
-            + m11 * l8 * u8 * u8 * k133 - m11 * l3 * u3 * u3 * k87
-            - m10 * l6 * u6 * u6 * k123 - m8 * l5 * u5 * u5 * k113 - m11 * g * k48
-            - m7 * l2 * u2 * u2 * k71 - m10 * g * k48 + m10 * l8 * u8 * u8 * k133
-            - m9 * l3 * u3 * u3 * k87 + m11 * l11 * u11 * u11 * k139
-            - m7 * l1 * u1 * u1 * k49 - m7 * l4 * u4 * u4 * k101)
-            + (-(m8 * l4 * u4 * u4 * k101) + m8 * l8 * u8 * u8 * k133
-                - m10 * l3 * u3 * u3 * k87 + m10 * l10 * u10 * u10 * k137
-                - m9 * l5 * u5 * u5 * k113 - m9 * l2 * u2 * u2 * k71 - m9 * g * k48
-                - m9 * l4 * u4 * u4 * k101 - m11 * l2 * u2 * u2 * k71
-                - m10 * l5 * u5 * u5 * k113 - m8 * l2 * u2 * u2 * k71
-                - m11 * l5 * u5 * u5 * k113 - m10 * l2 * u2 * u2 * k71 - m7 * g * k48
-                - m8 * l6 * u6 * u6 * k123 + m11 * l10 * u10 * u10 * k137)
-            + (-(m7 * l3 * u3 * u3 * k87) - m8 * l1 * u1 * u1 * k49
-                - m9 * l6 * u6 * u6 * k123 - m10 * l4 * u4 * u4 * k101
-                + m9 * l9 * u9 * u9 * k135 - m11 * l1 * u1 * u1 * k49
-                + m9 * l8 * u8 * u8 * k133 - m7 * l6 * u6 * u6 * k123
-                - m11 * l6 * u6 * u6 * k123 - m9 * l1 * u1 * u1 * k49 - m8 * g * k48
-                + m10 * l9 * u9 * u9 * k135 - m11 * l4 * u4 * u4 * k101));
+        * ((-(m7 * l5 * u5 * u5 * k135) - m10 * l1 * u1 * u1 * k102
+            - m8 * l3 * u3 * u3 * k121 + m11 * l9 * u9 * u9 * k143
+            + m11 * l8 * u8 * u8 * k144 - m11 * l3 * u3 * u3 * k121
+            - m10 * l6 * u6 * u6 * k139 - m8 * l5 * u5 * u5 * k135 - m11 * g * k43
+            - m7 * l2 * u2 * u2 * k109 - m10 * g * k43 + m10 * l8 * u8 * u8 * k144
+            - m9 * l3 * u3 * u3 * k121 + m11 * l11 * u11 * u11 * k145
+            - m7 * l1 * u1 * u1 * k102 - m7 * l4 * u4 * u4 * k130)
+            + (-(m8 * l4 * u4 * u4 * k130) + m8 * l8 * u8 * u8 * k144
+                - m10 * l3 * u3 * u3 * k121 + m10 * l10 * u10 * u10 * k146
+                - m9 * l5 * u5 * u5 * k135 - m9 * l2 * u2 * u2 * k109 - m9 * g * k43
+                - m9 * l4 * u4 * u4 * k130 - m11 * l2 * u2 * u2 * k109
+                - m10 * l5 * u5 * u5 * k135 - m8 * l2 * u2 * u2 * k109
+                - m11 * l5 * u5 * u5 * k135 - m10 * l2 * u2 * u2 * k109 - m7 * g * k43
+                - m8 * l6 * u6 * u6 * k139 + m11 * l10 * u10 * u10 * k146)
+            + (-(m7 * l3 * u3 * u3 * k121) - m8 * l1 * u1 * u1 * k102
+                - m9 * l6 * u6 * u6 * k139 - m10 * l4 * u4 * u4 * k130
+                + m9 * l9 * u9 * u9 * k143 - m11 * l1 * u1 * u1 * k102
+                + m9 * l8 * u8 * u8 * k144 - m7 * l6 * u6 * u6 * k139
+                - m11 * l6 * u6 * u6 * k139 - m9 * l1 * u1 * u1 * k102 - m8 * g * k43
+                + m10 * l9 * u9 * u9 * k143 - m11 * l4 * u4 * u4 * k130));
     rhs[8] = l8
-        * ((-(m11 * l3 * u3 * u3 * k89) - m10 * l7 * u7 * u7 * k133
-            - m9 * l5 * u5 * u5 * k115 - m10 * l3 * u3 * u3 * k89
-            - m9 * l2 * u2 * u2 * k73 - m8 * l3 * u3 * u3 * k89 - m8 * l1 * u1 * u1 * k52
-            - m9 * g * k51 - m8 * l2 * u2 * u2 * k73 - m8 * l4 * u4 * u4 * k103
-            + m10 * l10 * u10 * u10 * k143 + m11 * l11 * u11 * u11 * k145
-            - m10 * l5 * u5 * u5 * k115 - m8 * l6 * u6 * u6 * k125
-            - m11 * l6 * u6 * u6 * k125 + m9 * l9 * u9 * u9 * k141)
-            + (-(m10 * g * k51) - m9 * l4 * u4 * u4 * k103 - m10 * l6 * u6 * u6 * k125
-                - m11 * l2 * u2 * u2 * k73 - m11 * l7 * u7 * u7 * k133
-                - m9 * l7 * u7 * u7 * k133 - m9 * l3 * u3 * u3 * k89
-                + m11 * l10 * u10 * u10 * k143 - m8 * l5 * u5 * u5 * k115
-                + m11 * l9 * u9 * u9 * k141 - m11 * g * k51 - m11 * l5 * u5 * u5 * k115
-                - m9 * l1 * u1 * u1 * k52 - m9 * l6 * u6 * u6 * k125
-                - m11 * l4 * u4 * u4 * k103 - m10 * l4 * u4 * u4 * k103)
-            + (-(m10 * l2 * u2 * u2 * k73) - m8 * l7 * u7 * u7 * k133 - m8 * g * k51
-                + m10 * l9 * u9 * u9 * k141 - m10 * l1 * u1 * u1 * k52
-                - m11 * l1 * u1 * u1 * k52));
+        * ((-(m11 * l3 * u3 * u3 * k119) - m10 * l7 * u7 * u7 * k144
+            - m9 * l5 * u5 * u5 * k132 - m10 * l3 * u3 * u3 * k119
+            - m9 * l2 * u2 * u2 * k114 - m8 * l3 * u3 * u3 * k119
+            - m8 * l1 * u1 * u1 * k99 - m9 * g * k45 - m8 * l2 * u2 * u2 * k114
+            - m8 * l4 * u4 * u4 * k128 + m10 * l10 * u10 * u10 * k147
+            + m11 * l11 * u11 * u11 * k148 - m10 * l5 * u5 * u5 * k132
+            - m8 * l6 * u6 * u6 * k138 - m11 * l6 * u6 * u6 * k138
+            + m9 * l9 * u9 * u9 * k149)
+            + (-(m10 * g * k45) - m9 * l4 * u4 * u4 * k128 - m10 * l6 * u6 * u6 * k138
+                - m11 * l2 * u2 * u2 * k114 - m11 * l7 * u7 * u7 * k144
+                - m9 * l7 * u7 * u7 * k144 - m9 * l3 * u3 * u3 * k119
+                + m11 * l10 * u10 * u10 * k147 - m8 * l5 * u5 * u5 * k132
+                + m11 * l9 * u9 * u9 * k149 - m11 * g * k45 - m11 * l5 * u5 * u5 * k132
+                - m9 * l1 * u1 * u1 * k99 - m9 * l6 * u6 * u6 * k138
+                - m11 * l4 * u4 * u4 * k128 - m10 * l4 * u4 * u4 * k128)
+            + (-(m10 * l2 * u2 * u2 * k114) - m8 * l7 * u7 * u7 * k144 - m8 * g * k45
+                + m10 * l9 * u9 * u9 * k149 - m10 * l1 * u1 * u1 * k99
+                - m11 * l1 * u1 * u1 * k99));
     rhs[9] = l9
-        * ((-(m9 * g * k54) - m11 * l1 * u1 * u1 * k55 - m9 * l6 * u6 * u6 * k127
-            - m11 * l8 * u8 * u8 * k141 - m11 * l2 * u2 * u2 * k75
-            + m10 * l10 * u10 * u10 * k147 - m11 * l6 * u6 * u6 * k127
-            - m10 * l8 * u8 * u8 * k141 - m9 * l3 * u3 * u3 * k91 - m11 * g * k54
-            - m9 * l8 * u8 * u8 * k141 - m9 * l7 * u7 * u7 * k135
-            - m11 * l3 * u3 * u3 * k91 - m10 * l5 * u5 * u5 * k117
-            + m11 * l11 * u11 * u11 * k149 - m9 * l4 * u4 * u4 * k105)
-            + (-(m10 * g * k54) - m10 * l7 * u7 * u7 * k135 - m9 * l2 * u2 * u2 * k75
-                - m9 * l1 * u1 * u1 * k55 + m11 * l10 * u10 * u10 * k147
-                - m10 * l6 * u6 * u6 * k127 - m11 * l4 * u4 * u4 * k105
-                - m10 * l2 * u2 * u2 * k75 - m10 * l1 * u1 * u1 * k55
-                - m10 * l4 * u4 * u4 * k105 - m11 * l7 * u7 * u7 * k135
-                - m11 * l5 * u5 * u5 * k117 - m9 * l5 * u5 * u5 * k117
-                - m10 * l3 * u3 * u3 * k91));
+        * ((-(m9 * g * k47) - m11 * l1 * u1 * u1 * k107 - m9 * l6 * u6 * u6 * k141
+            - m11 * l8 * u8 * u8 * k149 - m11 * l2 * u2 * u2 * k116
+            + m10 * l10 * u10 * u10 * k150 - m11 * l6 * u6 * u6 * k141
+            - m10 * l8 * u8 * u8 * k149 - m9 * l3 * u3 * u3 * k124 - m11 * g * k47
+            - m9 * l8 * u8 * u8 * k149 - m9 * l7 * u7 * u7 * k143
+            - m11 * l3 * u3 * u3 * k124 - m10 * l5 * u5 * u5 * k136
+            + m11 * l11 * u11 * u11 * k151 - m9 * l4 * u4 * u4 * k127)
+            + (-(m10 * g * k47) - m10 * l7 * u7 * u7 * k143 - m9 * l2 * u2 * u2 * k116
+                - m9 * l1 * u1 * u1 * k107 + m11 * l10 * u10 * u10 * k150
+                - m10 * l6 * u6 * u6 * k141 - m11 * l4 * u4 * u4 * k127
+                - m10 * l2 * u2 * u2 * k116 - m10 * l1 * u1 * u1 * k107
+                - m10 * l4 * u4 * u4 * k127 - m11 * l7 * u7 * u7 * k143
+                - m11 * l5 * u5 * u5 * k136 - m9 * l5 * u5 * u5 * k136
+                - m10 * l3 * u3 * u3 * k124));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k58) - m10 * g * k57 - m10 * l4 * u4 * u4 * k107
-            - m10 * l8 * u8 * u8 * k143 - m11 * l2 * u2 * u2 * k77
-            - m11 * l9 * u9 * u9 * k147 - m11 * l8 * u8 * u8 * k143
-            - m10 * l5 * u5 * u5 * k119 - m11 * l6 * u6 * u6 * k129
-            - m10 * l3 * u3 * u3 * k93 - m10 * l7 * u7 * u7 * k137
-            - m11 * l1 * u1 * u1 * k58 - m10 * l2 * u2 * u2 * k77
-            - m11 * l7 * u7 * u7 * k137 + m11 * l11 * u11 * u11 * k151 - m11 * g * k57)
-            + (-(m10 * l9 * u9 * u9 * k147) - m11 * l4 * u4 * u4 * k107
-                - m10 * l6 * u6 * u6 * k129 - m11 * l5 * u5 * u5 * k119
-                - m11 * l3 * u3 * u3 * k93));
+        * ((-(m10 * l1 * u1 * u1 * k105) - m10 * g * k49 - m10 * l4 * u4 * u4 * k129
+            - m10 * l8 * u8 * u8 * k147 - m11 * l2 * u2 * u2 * k108
+            - m11 * l9 * u9 * u9 * k150 - m11 * l8 * u8 * u8 * k147
+            - m10 * l5 * u5 * u5 * k134 - m11 * l6 * u6 * u6 * k140
+            - m10 * l3 * u3 * u3 * k122 - m10 * l7 * u7 * u7 * k146
+            - m11 * l1 * u1 * u1 * k105 - m10 * l2 * u2 * u2 * k108
+            - m11 * l7 * u7 * u7 * k146 + m11 * l11 * u11 * u11 * k152 - m11 * g * k49)
+            + (-(m10 * l9 * u9 * u9 * k150) - m11 * l4 * u4 * u4 * k129
+                - m10 * l6 * u6 * u6 * k140 - m11 * l5 * u5 * u5 * k134
+                - m11 * l3 * u3 * u3 * k122));
     rhs[11] = -(m11 * l11
-        * (l6 * u6 * u6 * k131 + l3 * u3 * u3 * k95 + l8 * u8 * u8 * k145
-            + l7 * u7 * u7 * k139 + l9 * u9 * u9 * k149 + l10 * u10 * u10 * k151
-            + l4 * u4 * u4 * k109 + l2 * u2 * u2 * k79 + g * k60 + l5 * u5 * u5 * k121
-            + l1 * u1 * u1 * k61));
+        * (l6 * u6 * u6 * k142 + l3 * u3 * u3 * k117 + l8 * u8 * u8 * k148
+            + l7 * u7 * u7 * k145 + l9 * u9 * u9 * k151 + l10 * u10 * u10 * k152
+            + l4 * u4 * u4 * k131 + l2 * u2 * u2 * k112 + g * k51 + l5 * u5 * u5 * k137
+            + l1 * u1 * u1 * k106));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

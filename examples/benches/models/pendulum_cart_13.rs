@@ -251,9 +251,9 @@ pub fn linear_system(
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
     let k1 = ::libm::sin(q1);
     let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k5 = -(l2 * k3 * k4);
     let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
     let k7 = ::libm::sin(q3);
     let k8 = -(l3 * k6 * k7);
@@ -263,198 +263,198 @@ pub fn linear_system(
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k17 = -(l6 * k15 * k16);
     let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13;
     let k19 = ::libm::sin(q7);
     let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k22 * k21);
+    let k21 = ::libm::sin(q8);
+    let k22 = m8 + m9 + m10 + m11 + m12 + m13;
+    let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11 + m12 + m13;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
     let k27 = m10 + m11 + m12 + m13;
     let k28 = ::libm::sin(q10);
     let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
-    let k33 = m12 + m13;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k34 * k33);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13;
+    let k32 = -(l11 * k30 * k31);
+    let k33 = ::libm::sin(q12);
+    let k34 = m12 + m13;
+    let k35 = -(l12 * k33 * k34);
     let k36 = ::libm::sin(q13);
     let k37 = -(m13 * l13 * k36);
-    let k38 = ::libm::cos(q1);
-    let k39 = ::libm::cos(q2);
-    let k40 = k4 * k38 - k39 * k1;
-    let k41 = l1 * l2 * (k39 * k38 + k4 * k1) * k3;
-    let k42 = ::libm::cos(q3);
-    let k43 = -(k42 * k1) + k7 * k38;
-    let k44 = l1 * l3 * (k7 * k1 + k42 * k38) * k6;
-    let k45 = ::libm::cos(q4);
-    let k46 = k10 * k38 - k45 * k1;
-    let k47 = l1 * l4 * k9 * (k45 * k38 + k1 * k10);
-    let k48 = ::libm::cos(q5);
-    let k49 = -(k48 * k1) + k13 * k38;
-    let k50 = l1 * l5 * k12 * (k48 * k38 + k1 * k13);
-    let k51 = ::libm::cos(q6);
-    let k52 = -(k51 * k1) + k16 * k38;
-    let k53 = l1 * l6 * k15 * (k16 * k1 + k51 * k38);
-    let k54 = ::libm::cos(q7);
-    let k55 = -(k54 * k1) + k19 * k38;
-    let k56 = l1 * l7 * (k19 * k1 + k54 * k38) * k18;
-    let k57 = ::libm::cos(q8);
-    let k58 = -(k57 * k1) + k22 * k38;
-    let k59 = l1 * l8 * (k1 * k22 + k57 * k38) * k21;
-    let k60 = ::libm::cos(q9);
-    let k61 = k25 * k38 - k60 * k1;
-    let k62 = l1 * l9 * k24 * (k1 * k25 + k60 * k38);
-    let k63 = ::libm::cos(q10);
-    let k64 = k28 * k38 - k1 * k63;
-    let k65 = l1 * l10 * (k38 * k63 + k28 * k1) * k27;
-    let k66 = ::libm::cos(q11);
-    let k67 = -(k1 * k66) + k31 * k38;
-    let k68 = l1 * l11 * (k31 * k1 + k66 * k38) * k30;
-    let k69 = ::libm::cos(q12);
-    let k70 = k34 * k38 - k69 * k1;
-    let k71 = l1 * l12 * k33 * (k69 * k38 + k34 * k1);
-    let k72 = ::libm::cos(q13);
-    let k73 = k36 * k38 - k72 * k1;
-    let k74 = m13 * l1 * l13 * (k72 * k38 + k36 * k1);
-    let k75 = -(k42 * k4) + k39 * k7;
-    let k76 = l2 * l3 * (k42 * k39 + k4 * k7) * k6;
-    let k77 = k39 * k10 - k4 * k45;
-    let k78 = l2 * l4 * k9 * (k4 * k10 + k39 * k45);
-    let k79 = -(k4 * k48) + k39 * k13;
-    let k80 = l2 * l5 * (k39 * k48 + k4 * k13) * k12;
-    let k81 = -(k4 * k51) + k39 * k16;
-    let k82 = l2 * l6 * (k39 * k51 + k16 * k4) * k15;
-    let k83 = k39 * k19 - k54 * k4;
-    let k84 = l2 * l7 * (k39 * k54 + k19 * k4) * k18;
-    let k85 = -(k57 * k4) + k39 * k22;
-    let k86 = l2 * l8 * (k4 * k22 + k39 * k57) * k21;
-    let k87 = k39 * k25 - k60 * k4;
-    let k88 = l2 * l9 * (k60 * k39 + k4 * k25) * k24;
-    let k89 = -(k4 * k63) + k39 * k28;
-    let k90 = l2 * l10 * (k39 * k63 + k4 * k28) * k27;
-    let k91 = -(k4 * k66) + k39 * k31;
-    let k92 = l2 * l11 * (k31 * k4 + k39 * k66) * k30;
-    let k93 = -(k4 * k69) + k39 * k34;
-    let k94 = l2 * l12 * k33 * (k4 * k34 + k39 * k69);
-    let k95 = -(k4 * k72) + k39 * k36;
-    let k96 = m13 * l2 * l13 * (k36 * k4 + k39 * k72);
-    let k97 = k42 * k10 - k7 * k45;
-    let k98 = l3 * l4 * k9 * (k42 * k45 + k7 * k10);
-    let k99 = k42 * k13 - k48 * k7;
-    let k100 = l3 * l5 * k12 * (k7 * k13 + k42 * k48);
-    let k101 = k42 * k16 - k7 * k51;
-    let k102 = l3 * l6 * k15 * (k16 * k7 + k42 * k51);
-    let k103 = k42 * k19 - k54 * k7;
-    let k104 = l3 * l7 * k18 * (k19 * k7 + k42 * k54);
-    let k105 = k42 * k22 - k57 * k7;
-    let k106 = l3 * l8 * k21 * (k7 * k22 + k42 * k57);
-    let k107 = k42 * k25 - k60 * k7;
-    let k108 = l3 * l9 * k24 * (k7 * k25 + k60 * k42);
-    let k109 = -(k7 * k63) + k42 * k28;
-    let k110 = l3 * l10 * (k7 * k28 + k42 * k63) * k27;
-    let k111 = k42 * k31 - k7 * k66;
-    let k112 = l3 * l11 * (k31 * k7 + k42 * k66) * k30;
-    let k113 = -(k7 * k69) + k42 * k34;
-    let k114 = l3 * l12 * k33 * (k7 * k34 + k42 * k69);
-    let k115 = -(k72 * k7) + k42 * k36;
-    let k116 = m13 * l3 * l13 * (k36 * k7 + k42 * k72);
-    let k117 = -(k48 * k10) + k45 * k13;
-    let k118 = l4 * l5 * (k48 * k45 + k10 * k13) * k12;
-    let k119 = k16 * k45 - k51 * k10;
-    let k120 = l4 * l6 * k15 * (k16 * k10 + k51 * k45);
-    let k121 = -(k54 * k10) + k19 * k45;
-    let k122 = l4 * l7 * k18 * (k54 * k45 + k19 * k10);
-    let k123 = k45 * k22 - k57 * k10;
-    let k124 = l4 * l8 * (k57 * k45 + k10 * k22) * k21;
-    let k125 = k45 * k25 - k60 * k10;
-    let k126 = l4 * l9 * k24 * (k25 * k10 + k60 * k45);
-    let k127 = -(k10 * k63) + k45 * k28;
-    let k128 = l4 * l10 * k27 * (k28 * k10 + k45 * k63);
-    let k129 = -(k10 * k66) + k31 * k45;
-    let k130 = l4 * l11 * (k31 * k10 + k45 * k66) * k30;
-    let k131 = -(k69 * k10) + k34 * k45;
-    let k132 = l4 * l12 * k33 * (k69 * k45 + k34 * k10);
-    let k133 = k36 * k45 - k72 * k10;
-    let k134 = m13 * l4 * l13 * (k36 * k10 + k72 * k45);
-    let k135 = -(k51 * k13) + k16 * k48;
-    let k136 = l5 * l6 * k15 * (k16 * k13 + k48 * k51);
-    let k137 = -(k54 * k13) + k19 * k48;
-    let k138 = l5 * l7 * k18 * (k54 * k48 + k19 * k13);
-    let k139 = -(k57 * k13) + k48 * k22;
-    let k140 = l5 * l8 * (k57 * k48 + k13 * k22) * k21;
-    let k141 = k48 * k25 - k60 * k13;
-    let k142 = l5 * l9 * k24 * (k25 * k13 + k60 * k48);
-    let k143 = k48 * k28 - k13 * k63;
-    let k144 = l5 * l10 * k27 * (k48 * k63 + k28 * k13);
-    let k145 = -(k66 * k13) + k31 * k48;
-    let k146 = l5 * l11 * (k31 * k13 + k48 * k66) * k30;
-    let k147 = k48 * k34 - k69 * k13;
-    let k148 = l5 * l12 * k33 * (k34 * k13 + k48 * k69);
-    let k149 = -(k72 * k13) + k36 * k48;
-    let k150 = m13 * l5 * l13 * (k48 * k72 + k36 * k13);
-    let k151 = -(k16 * k54) + k19 * k51;
-    let k152 = l6 * l7 * k18 * (k16 * k19 + k54 * k51);
-    let k153 = k51 * k22 - k57 * k16;
-    let k154 = l6 * l8 * (k57 * k51 + k16 * k22) * k21;
-    let k155 = -(k60 * k16) + k51 * k25;
-    let k156 = l6 * l9 * k24 * (k60 * k51 + k16 * k25);
-    let k157 = -(k16 * k63) + k51 * k28;
-    let k158 = l6 * l10 * k27 * (k51 * k63 + k16 * k28);
-    let k159 = -(k16 * k66) + k31 * k51;
-    let k160 = l6 * l11 * (k51 * k66 + k16 * k31) * k30;
-    let k161 = k51 * k34 - k16 * k69;
-    let k162 = l6 * l12 * k33 * (k69 * k51 + k16 * k34);
-    let k163 = -(k16 * k72) + k36 * k51;
-    let k164 = m13 * l6 * l13 * (k72 * k51 + k16 * k36);
-    let k165 = k54 * k22 - k57 * k19;
-    let k166 = l7 * l8 * (k57 * k54 + k19 * k22) * k21;
-    let k167 = -(k60 * k19) + k54 * k25;
-    let k168 = l7 * l9 * k24 * (k19 * k25 + k60 * k54);
-    let k169 = -(k19 * k63) + k54 * k28;
-    let k170 = l7 * l10 * k27 * (k19 * k28 + k54 * k63);
-    let k171 = k31 * k54 - k19 * k66;
-    let k172 = l7 * l11 * (k31 * k19 + k54 * k66) * k30;
-    let k173 = -(k19 * k69) + k54 * k34;
-    let k174 = l7 * l12 * (k19 * k34 + k54 * k69) * k33;
-    let k175 = k36 * k54 - k19 * k72;
-    let k176 = m13 * l7 * l13 * (k19 * k36 + k54 * k72);
-    let k177 = -(k60 * k22) + k57 * k25;
-    let k178 = l8 * l9 * k24 * (k60 * k57 + k25 * k22);
-    let k179 = k57 * k28 - k22 * k63;
-    let k180 = l8 * l10 * k27 * (k57 * k63 + k28 * k22);
-    let k181 = -(k66 * k22) + k57 * k31;
-    let k182 = l8 * l11 * k30 * (k31 * k22 + k57 * k66);
-    let k183 = -(k69 * k22) + k57 * k34;
-    let k184 = l8 * l12 * (k34 * k22 + k57 * k69) * k33;
-    let k185 = -(k72 * k22) + k57 * k36;
-    let k186 = m13 * l8 * l13 * (k36 * k22 + k57 * k72);
-    let k187 = -(k25 * k63) + k60 * k28;
-    let k188 = l9 * l10 * (k28 * k25 + k60 * k63) * k27;
-    let k189 = -(k25 * k66) + k60 * k31;
-    let k190 = l9 * l11 * (k60 * k66 + k31 * k25) * k30;
-    let k191 = k60 * k34 - k69 * k25;
-    let k192 = l9 * l12 * k33 * (k34 * k25 + k60 * k69);
-    let k193 = -(k72 * k25) + k60 * k36;
-    let k194 = m13 * l9 * l13 * (k60 * k72 + k36 * k25);
-    let k195 = -(k28 * k66) + k31 * k63;
-    let k196 = l10 * l11 * (k31 * k28 + k66 * k63) * k30;
-    let k197 = -(k69 * k28) + k34 * k63;
-    let k198 = l10 * l12 * (k34 * k28 + k69 * k63) * k33;
-    let k199 = -(k72 * k28) + k36 * k63;
-    let k200 = m13 * l10 * l13 * (k72 * k63 + k36 * k28);
-    let k201 = k34 * k66 - k31 * k69;
-    let k202 = l11 * l12 * k33 * (k69 * k66 + k31 * k34);
-    let k203 = k36 * k66 - k31 * k72;
-    let k204 = m13 * l11 * l13 * (k31 * k36 + k72 * k66);
-    let k205 = -(k72 * k34) + k36 * k69;
-    let k206 = m13 * l12 * l13 * (k36 * k34 + k72 * k69);
+    let k38 = ::libm::cos(q2);
+    let k39 = ::libm::cos(q1);
+    let k40 = l1 * l2 * (k38 * k39 + k3 * k1) * k4;
+    let k41 = ::libm::cos(q3);
+    let k42 = l1 * l3 * (k7 * k1 + k41 * k39) * k6;
+    let k43 = ::libm::cos(q4);
+    let k44 = l1 * l4 * k9 * (k43 * k39 + k1 * k10);
+    let k45 = ::libm::cos(q5);
+    let k46 = l1 * l5 * k12 * (k45 * k39 + k1 * k13);
+    let k47 = ::libm::cos(q6);
+    let k48 = l1 * l6 * k16 * (k15 * k1 + k47 * k39);
+    let k49 = ::libm::cos(q7);
+    let k50 = l1 * l7 * (k19 * k1 + k49 * k39) * k18;
+    let k51 = ::libm::cos(q8);
+    let k52 = l1 * l8 * (k1 * k21 + k51 * k39) * k22;
+    let k53 = ::libm::cos(q9);
+    let k54 = l1 * l9 * k24 * (k1 * k25 + k53 * k39);
+    let k55 = ::libm::cos(q10);
+    let k56 = l1 * l10 * (k39 * k55 + k28 * k1) * k27;
+    let k57 = ::libm::cos(q11);
+    let k58 = l1 * l11 * (k30 * k1 + k57 * k39) * k31;
+    let k59 = ::libm::cos(q12);
+    let k60 = l1 * l12 * k34 * (k59 * k39 + k33 * k1);
+    let k61 = ::libm::cos(q13);
+    let k62 = m13 * l1 * l13 * (k61 * k39 + k36 * k1);
+    let k63 = l2 * l3 * (k41 * k38 + k3 * k7) * k6;
+    let k64 = l2 * l4 * k9 * (k3 * k10 + k38 * k43);
+    let k65 = l2 * l5 * (k38 * k45 + k3 * k13) * k12;
+    let k66 = l2 * l6 * (k38 * k47 + k15 * k3) * k16;
+    let k67 = l2 * l7 * (k38 * k49 + k19 * k3) * k18;
+    let k68 = l2 * l8 * (k3 * k21 + k38 * k51) * k22;
+    let k69 = l2 * l9 * (k53 * k38 + k3 * k25) * k24;
+    let k70 = l2 * l10 * (k38 * k55 + k3 * k28) * k27;
+    let k71 = l2 * l11 * (k30 * k3 + k38 * k57) * k31;
+    let k72 = l2 * l12 * k34 * (k3 * k33 + k38 * k59);
+    let k73 = m13 * l2 * l13 * (k36 * k3 + k38 * k61);
+    let k74 = l3 * l4 * k9 * (k41 * k43 + k7 * k10);
+    let k75 = l3 * l5 * k12 * (k7 * k13 + k41 * k45);
+    let k76 = l3 * l6 * k16 * (k15 * k7 + k41 * k47);
+    let k77 = l3 * l7 * k18 * (k19 * k7 + k41 * k49);
+    let k78 = l3 * l8 * k22 * (k7 * k21 + k41 * k51);
+    let k79 = l3 * l9 * k24 * (k7 * k25 + k53 * k41);
+    let k80 = l3 * l10 * (k7 * k28 + k41 * k55) * k27;
+    let k81 = l3 * l11 * (k30 * k7 + k41 * k57) * k31;
+    let k82 = l3 * l12 * k34 * (k7 * k33 + k41 * k59);
+    let k83 = m13 * l3 * l13 * (k36 * k7 + k41 * k61);
+    let k84 = l4 * l5 * (k45 * k43 + k10 * k13) * k12;
+    let k85 = l4 * l6 * k16 * (k15 * k10 + k47 * k43);
+    let k86 = l4 * l7 * k18 * (k49 * k43 + k19 * k10);
+    let k87 = l4 * l8 * (k51 * k43 + k10 * k21) * k22;
+    let k88 = l4 * l9 * k24 * (k25 * k10 + k53 * k43);
+    let k89 = l4 * l10 * k27 * (k28 * k10 + k43 * k55);
+    let k90 = l4 * l11 * (k30 * k10 + k43 * k57) * k31;
+    let k91 = l4 * l12 * k34 * (k59 * k43 + k33 * k10);
+    let k92 = m13 * l4 * l13 * (k36 * k10 + k61 * k43);
+    let k93 = l5 * l6 * k16 * (k15 * k13 + k45 * k47);
+    let k94 = l5 * l7 * k18 * (k49 * k45 + k19 * k13);
+    let k95 = l5 * l8 * (k51 * k45 + k13 * k21) * k22;
+    let k96 = l5 * l9 * k24 * (k25 * k13 + k53 * k45);
+    let k97 = l5 * l10 * k27 * (k45 * k55 + k28 * k13);
+    let k98 = l5 * l11 * (k30 * k13 + k45 * k57) * k31;
+    let k99 = l5 * l12 * k34 * (k33 * k13 + k45 * k59);
+    let k100 = m13 * l5 * l13 * (k45 * k61 + k36 * k13);
+    let k101 = l6 * l7 * k18 * (k15 * k19 + k49 * k47);
+    let k102 = l6 * l8 * (k51 * k47 + k15 * k21) * k22;
+    let k103 = l6 * l9 * k24 * (k53 * k47 + k15 * k25);
+    let k104 = l6 * l10 * k27 * (k47 * k55 + k15 * k28);
+    let k105 = l6 * l11 * (k47 * k57 + k15 * k30) * k31;
+    let k106 = l6 * l12 * k34 * (k59 * k47 + k15 * k33);
+    let k107 = m13 * l6 * l13 * (k61 * k47 + k15 * k36);
+    let k108 = l7 * l8 * (k51 * k49 + k19 * k21) * k22;
+    let k109 = l7 * l9 * k24 * (k19 * k25 + k53 * k49);
+    let k110 = l7 * l10 * k27 * (k19 * k28 + k49 * k55);
+    let k111 = l7 * l11 * (k30 * k19 + k49 * k57) * k31;
+    let k112 = l7 * l12 * (k19 * k33 + k49 * k59) * k34;
+    let k113 = m13 * l7 * l13 * (k19 * k36 + k49 * k61);
+    let k114 = l8 * l9 * k24 * (k53 * k51 + k25 * k21);
+    let k115 = l8 * l10 * k27 * (k51 * k55 + k28 * k21);
+    let k116 = l8 * l11 * k31 * (k30 * k21 + k51 * k57);
+    let k117 = l8 * l12 * (k33 * k21 + k51 * k59) * k34;
+    let k118 = m13 * l8 * l13 * (k36 * k21 + k51 * k61);
+    let k119 = l9 * l10 * (k28 * k25 + k53 * k55) * k27;
+    let k120 = l9 * l11 * (k53 * k57 + k30 * k25) * k31;
+    let k121 = l9 * l12 * k34 * (k33 * k25 + k53 * k59);
+    let k122 = m13 * l9 * l13 * (k53 * k61 + k36 * k25);
+    let k123 = l10 * l11 * (k30 * k28 + k57 * k55) * k31;
+    let k124 = l10 * l12 * (k33 * k28 + k59 * k55) * k34;
+    let k125 = m13 * l10 * l13 * (k61 * k55 + k36 * k28);
+    let k126 = l11 * l12 * k34 * (k59 * k57 + k30 * k33);
+    let k127 = m13 * l11 * l13 * (k30 * k36 + k61 * k57);
+    let k128 = m13 * l12 * l13 * (k36 * k33 + k61 * k59);
+    let k129 = k3 * k39 - k38 * k1;
+    let k130 = -(k51 * k1) + k21 * k39;
+    let k131 = -(k45 * k1) + k13 * k39;
+    let k132 = -(k41 * k1) + k7 * k39;
+    let k133 = k28 * k39 - k1 * k55;
+    let k134 = -(k49 * k1) + k19 * k39;
+    let k135 = -(k47 * k1) + k15 * k39;
+    let k136 = k10 * k39 - k43 * k1;
+    let k137 = -(k1 * k57) + k30 * k39;
+    let k138 = k25 * k39 - k53 * k1;
+    let k139 = k33 * k39 - k59 * k1;
+    let k140 = k36 * k39 - k61 * k1;
+    let k141 = -(k3 * k55) + k38 * k28;
+    let k142 = -(k3 * k61) + k38 * k36;
+    let k143 = k38 * k19 - k49 * k3;
+    let k144 = -(k3 * k45) + k38 * k13;
+    let k145 = -(k41 * k3) + k38 * k7;
+    let k146 = -(k3 * k57) + k38 * k30;
+    let k147 = -(k3 * k47) + k38 * k15;
+    let k148 = -(k51 * k3) + k38 * k21;
+    let k149 = k38 * k10 - k3 * k43;
+    let k150 = k38 * k25 - k53 * k3;
+    let k151 = -(k3 * k59) + k38 * k33;
+    let k152 = k41 * k30 - k7 * k57;
+    let k153 = k41 * k10 - k7 * k43;
+    let k154 = k41 * k21 - k51 * k7;
+    let k155 = k41 * k13 - k45 * k7;
+    let k156 = k41 * k19 - k49 * k7;
+    let k157 = -(k7 * k55) + k41 * k28;
+    let k158 = k41 * k15 - k7 * k47;
+    let k159 = k41 * k25 - k53 * k7;
+    let k160 = -(k7 * k59) + k41 * k33;
+    let k161 = -(k61 * k7) + k41 * k36;
+    let k162 = k43 * k21 - k51 * k10;
+    let k163 = -(k49 * k10) + k19 * k43;
+    let k164 = -(k45 * k10) + k43 * k13;
+    let k165 = k15 * k43 - k47 * k10;
+    let k166 = k43 * k25 - k53 * k10;
+    let k167 = -(k59 * k10) + k33 * k43;
+    let k168 = -(k10 * k57) + k30 * k43;
+    let k169 = -(k10 * k55) + k43 * k28;
+    let k170 = k36 * k43 - k61 * k10;
+    let k171 = -(k51 * k13) + k45 * k21;
+    let k172 = -(k47 * k13) + k15 * k45;
+    let k173 = k45 * k28 - k13 * k55;
+    let k174 = -(k61 * k13) + k36 * k45;
+    let k175 = k45 * k33 - k59 * k13;
+    let k176 = -(k49 * k13) + k19 * k45;
+    let k177 = k45 * k25 - k53 * k13;
+    let k178 = -(k57 * k13) + k30 * k45;
+    let k179 = -(k53 * k15) + k47 * k25;
+    let k180 = k47 * k21 - k51 * k15;
+    let k181 = k47 * k33 - k15 * k59;
+    let k182 = -(k15 * k55) + k47 * k28;
+    let k183 = -(k15 * k49) + k19 * k47;
+    let k184 = -(k15 * k57) + k30 * k47;
+    let k185 = -(k15 * k61) + k36 * k47;
+    let k186 = k36 * k49 - k19 * k61;
+    let k187 = -(k53 * k19) + k49 * k25;
+    let k188 = k49 * k21 - k51 * k19;
+    let k189 = -(k19 * k55) + k49 * k28;
+    let k190 = k30 * k49 - k19 * k57;
+    let k191 = -(k19 * k59) + k49 * k33;
+    let k192 = -(k59 * k21) + k51 * k33;
+    let k193 = -(k57 * k21) + k51 * k30;
+    let k194 = -(k61 * k21) + k51 * k36;
+    let k195 = k51 * k28 - k21 * k55;
+    let k196 = -(k53 * k21) + k51 * k25;
+    let k197 = -(k25 * k55) + k53 * k28;
+    let k198 = -(k61 * k25) + k53 * k36;
+    let k199 = -(k25 * k57) + k53 * k30;
+    let k200 = k53 * k33 - k59 * k25;
+    let k201 = -(k61 * k28) + k36 * k55;
+    let k202 = -(k28 * k57) + k30 * k55;
+    let k203 = -(k59 * k28) + k33 * k55;
+    let k204 = k33 * k57 - k30 * k59;
+    let k205 = k36 * k57 - k30 * k61;
+    let k206 = -(k61 * k33) + k36 * k59;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13;
     t_matrix[0][1] = k2;
@@ -472,625 +472,625 @@ pub fn linear_system(
     t_matrix[0][13] = k37;
     t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k41;
-    t_matrix[1][3] = k44;
-    t_matrix[1][4] = k47;
-    t_matrix[1][5] = k50;
-    t_matrix[1][6] = k53;
-    t_matrix[1][7] = k56;
-    t_matrix[1][8] = k59;
-    t_matrix[1][9] = k62;
-    t_matrix[1][10] = k65;
-    t_matrix[1][11] = k68;
-    t_matrix[1][12] = k71;
-    t_matrix[1][13] = k74;
+    t_matrix[1][2] = k40;
+    t_matrix[1][3] = k42;
+    t_matrix[1][4] = k44;
+    t_matrix[1][5] = k46;
+    t_matrix[1][6] = k48;
+    t_matrix[1][7] = k50;
+    t_matrix[1][8] = k52;
+    t_matrix[1][9] = k54;
+    t_matrix[1][10] = k56;
+    t_matrix[1][11] = k58;
+    t_matrix[1][12] = k60;
+    t_matrix[1][13] = k62;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k41;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k76;
-    t_matrix[2][4] = k78;
-    t_matrix[2][5] = k80;
-    t_matrix[2][6] = k82;
-    t_matrix[2][7] = k84;
-    t_matrix[2][8] = k86;
-    t_matrix[2][9] = k88;
-    t_matrix[2][10] = k90;
-    t_matrix[2][11] = k92;
-    t_matrix[2][12] = k94;
-    t_matrix[2][13] = k96;
+    t_matrix[2][1] = k40;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k63;
+    t_matrix[2][4] = k64;
+    t_matrix[2][5] = k65;
+    t_matrix[2][6] = k66;
+    t_matrix[2][7] = k67;
+    t_matrix[2][8] = k68;
+    t_matrix[2][9] = k69;
+    t_matrix[2][10] = k70;
+    t_matrix[2][11] = k71;
+    t_matrix[2][12] = k72;
+    t_matrix[2][13] = k73;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k44;
-    t_matrix[3][2] = k76;
+    t_matrix[3][1] = k42;
+    t_matrix[3][2] = k63;
     t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k98;
-    t_matrix[3][5] = k100;
-    t_matrix[3][6] = k102;
-    t_matrix[3][7] = k104;
-    t_matrix[3][8] = k106;
-    t_matrix[3][9] = k108;
-    t_matrix[3][10] = k110;
-    t_matrix[3][11] = k112;
-    t_matrix[3][12] = k114;
-    t_matrix[3][13] = k116;
+    t_matrix[3][4] = k74;
+    t_matrix[3][5] = k75;
+    t_matrix[3][6] = k76;
+    t_matrix[3][7] = k77;
+    t_matrix[3][8] = k78;
+    t_matrix[3][9] = k79;
+    t_matrix[3][10] = k80;
+    t_matrix[3][11] = k81;
+    t_matrix[3][12] = k82;
+    t_matrix[3][13] = k83;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k47;
-    t_matrix[4][2] = k78;
-    t_matrix[4][3] = k98;
+    t_matrix[4][1] = k44;
+    t_matrix[4][2] = k64;
+    t_matrix[4][3] = k74;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k118;
-    t_matrix[4][6] = k120;
-    t_matrix[4][7] = k122;
-    t_matrix[4][8] = k124;
-    t_matrix[4][9] = k126;
-    t_matrix[4][10] = k128;
-    t_matrix[4][11] = k130;
-    t_matrix[4][12] = k132;
-    t_matrix[4][13] = k134;
+    t_matrix[4][5] = k84;
+    t_matrix[4][6] = k85;
+    t_matrix[4][7] = k86;
+    t_matrix[4][8] = k87;
+    t_matrix[4][9] = k88;
+    t_matrix[4][10] = k89;
+    t_matrix[4][11] = k90;
+    t_matrix[4][12] = k91;
+    t_matrix[4][13] = k92;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k50;
-    t_matrix[5][2] = k80;
-    t_matrix[5][3] = k100;
-    t_matrix[5][4] = k118;
+    t_matrix[5][1] = k46;
+    t_matrix[5][2] = k65;
+    t_matrix[5][3] = k75;
+    t_matrix[5][4] = k84;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k136;
-    t_matrix[5][7] = k138;
-    t_matrix[5][8] = k140;
-    t_matrix[5][9] = k142;
-    t_matrix[5][10] = k144;
-    t_matrix[5][11] = k146;
-    t_matrix[5][12] = k148;
-    t_matrix[5][13] = k150;
+    t_matrix[5][6] = k93;
+    t_matrix[5][7] = k94;
+    t_matrix[5][8] = k95;
+    t_matrix[5][9] = k96;
+    t_matrix[5][10] = k97;
+    t_matrix[5][11] = k98;
+    t_matrix[5][12] = k99;
+    t_matrix[5][13] = k100;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k53;
-    t_matrix[6][2] = k82;
-    t_matrix[6][3] = k102;
-    t_matrix[6][4] = k120;
-    t_matrix[6][5] = k136;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k152;
-    t_matrix[6][8] = k154;
-    t_matrix[6][9] = k156;
-    t_matrix[6][10] = k158;
-    t_matrix[6][11] = k160;
-    t_matrix[6][12] = k162;
-    t_matrix[6][13] = k164;
+    t_matrix[6][1] = k48;
+    t_matrix[6][2] = k66;
+    t_matrix[6][3] = k76;
+    t_matrix[6][4] = k85;
+    t_matrix[6][5] = k93;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k101;
+    t_matrix[6][8] = k102;
+    t_matrix[6][9] = k103;
+    t_matrix[6][10] = k104;
+    t_matrix[6][11] = k105;
+    t_matrix[6][12] = k106;
+    t_matrix[6][13] = k107;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k56;
-    t_matrix[7][2] = k84;
-    t_matrix[7][3] = k104;
-    t_matrix[7][4] = k122;
-    t_matrix[7][5] = k138;
-    t_matrix[7][6] = k152;
+    t_matrix[7][1] = k50;
+    t_matrix[7][2] = k67;
+    t_matrix[7][3] = k77;
+    t_matrix[7][4] = k86;
+    t_matrix[7][5] = k94;
+    t_matrix[7][6] = k101;
     t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k166;
-    t_matrix[7][9] = k168;
-    t_matrix[7][10] = k170;
-    t_matrix[7][11] = k172;
-    t_matrix[7][12] = k174;
-    t_matrix[7][13] = k176;
+    t_matrix[7][8] = k108;
+    t_matrix[7][9] = k109;
+    t_matrix[7][10] = k110;
+    t_matrix[7][11] = k111;
+    t_matrix[7][12] = k112;
+    t_matrix[7][13] = k113;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k59;
-    t_matrix[8][2] = k86;
-    t_matrix[8][3] = k106;
-    t_matrix[8][4] = k124;
-    t_matrix[8][5] = k140;
-    t_matrix[8][6] = k154;
-    t_matrix[8][7] = k166;
-    t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k178;
-    t_matrix[8][10] = k180;
-    t_matrix[8][11] = k182;
-    t_matrix[8][12] = k184;
-    t_matrix[8][13] = k186;
+    t_matrix[8][1] = k52;
+    t_matrix[8][2] = k68;
+    t_matrix[8][3] = k78;
+    t_matrix[8][4] = k87;
+    t_matrix[8][5] = k95;
+    t_matrix[8][6] = k102;
+    t_matrix[8][7] = k108;
+    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][9] = k114;
+    t_matrix[8][10] = k115;
+    t_matrix[8][11] = k116;
+    t_matrix[8][12] = k117;
+    t_matrix[8][13] = k118;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k62;
-    t_matrix[9][2] = k88;
-    t_matrix[9][3] = k108;
-    t_matrix[9][4] = k126;
-    t_matrix[9][5] = k142;
-    t_matrix[9][6] = k156;
-    t_matrix[9][7] = k168;
-    t_matrix[9][8] = k178;
+    t_matrix[9][1] = k54;
+    t_matrix[9][2] = k69;
+    t_matrix[9][3] = k79;
+    t_matrix[9][4] = k88;
+    t_matrix[9][5] = k96;
+    t_matrix[9][6] = k103;
+    t_matrix[9][7] = k109;
+    t_matrix[9][8] = k114;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k188;
-    t_matrix[9][11] = k190;
-    t_matrix[9][12] = k192;
-    t_matrix[9][13] = k194;
+    t_matrix[9][10] = k119;
+    t_matrix[9][11] = k120;
+    t_matrix[9][12] = k121;
+    t_matrix[9][13] = k122;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k65;
-    t_matrix[10][2] = k90;
-    t_matrix[10][3] = k110;
-    t_matrix[10][4] = k128;
-    t_matrix[10][5] = k144;
-    t_matrix[10][6] = k158;
-    t_matrix[10][7] = k170;
-    t_matrix[10][8] = k180;
-    t_matrix[10][9] = k188;
+    t_matrix[10][1] = k56;
+    t_matrix[10][2] = k70;
+    t_matrix[10][3] = k80;
+    t_matrix[10][4] = k89;
+    t_matrix[10][5] = k97;
+    t_matrix[10][6] = k104;
+    t_matrix[10][7] = k110;
+    t_matrix[10][8] = k115;
+    t_matrix[10][9] = k119;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k196;
-    t_matrix[10][12] = k198;
-    t_matrix[10][13] = k200;
+    t_matrix[10][11] = k123;
+    t_matrix[10][12] = k124;
+    t_matrix[10][13] = k125;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k68;
-    t_matrix[11][2] = k92;
-    t_matrix[11][3] = k112;
-    t_matrix[11][4] = k130;
-    t_matrix[11][5] = k146;
-    t_matrix[11][6] = k160;
-    t_matrix[11][7] = k172;
-    t_matrix[11][8] = k182;
-    t_matrix[11][9] = k190;
-    t_matrix[11][10] = k196;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k202;
-    t_matrix[11][13] = k204;
+    t_matrix[11][1] = k58;
+    t_matrix[11][2] = k71;
+    t_matrix[11][3] = k81;
+    t_matrix[11][4] = k90;
+    t_matrix[11][5] = k98;
+    t_matrix[11][6] = k105;
+    t_matrix[11][7] = k111;
+    t_matrix[11][8] = k116;
+    t_matrix[11][9] = k120;
+    t_matrix[11][10] = k123;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k126;
+    t_matrix[11][13] = k127;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k71;
-    t_matrix[12][2] = k94;
-    t_matrix[12][3] = k114;
-    t_matrix[12][4] = k132;
-    t_matrix[12][5] = k148;
-    t_matrix[12][6] = k162;
-    t_matrix[12][7] = k174;
-    t_matrix[12][8] = k184;
-    t_matrix[12][9] = k192;
-    t_matrix[12][10] = k198;
-    t_matrix[12][11] = k202;
-    t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k206;
+    t_matrix[12][1] = k60;
+    t_matrix[12][2] = k72;
+    t_matrix[12][3] = k82;
+    t_matrix[12][4] = k91;
+    t_matrix[12][5] = k99;
+    t_matrix[12][6] = k106;
+    t_matrix[12][7] = k112;
+    t_matrix[12][8] = k117;
+    t_matrix[12][9] = k121;
+    t_matrix[12][10] = k124;
+    t_matrix[12][11] = k126;
+    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][13] = k128;
     t_matrix[13][0] = k37;
-    t_matrix[13][1] = k74;
-    t_matrix[13][2] = k96;
-    t_matrix[13][3] = k116;
-    t_matrix[13][4] = k134;
-    t_matrix[13][5] = k150;
-    t_matrix[13][6] = k164;
-    t_matrix[13][7] = k176;
-    t_matrix[13][8] = k186;
-    t_matrix[13][9] = k194;
-    t_matrix[13][10] = k200;
-    t_matrix[13][11] = k204;
-    t_matrix[13][12] = k206;
+    t_matrix[13][1] = k62;
+    t_matrix[13][2] = k73;
+    t_matrix[13][3] = k83;
+    t_matrix[13][4] = k92;
+    t_matrix[13][5] = k100;
+    t_matrix[13][6] = k107;
+    t_matrix[13][7] = k113;
+    t_matrix[13][8] = k118;
+    t_matrix[13][9] = k122;
+    t_matrix[13][10] = k125;
+    t_matrix[13][11] = k127;
+    t_matrix[13][12] = k128;
     t_matrix[13][13] = m13 * l13 * l13;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k45 + m11 * l1 * u1 * u1 * k38
-        + m11 * l3 * u3 * u3 * k42 + m12 * l2 * u2 * u2 * k39 + m3 * l3 * u3 * u3 * k42
-        + m2 * l1 * u1 * u1 * k38 + m6 * l3 * u3 * u3 * k42 + m1 * l1 * u1 * u1 * k38
-        + m5 * l1 * u1 * u1 * k38 + m12 * l8 * u8 * u8 * k57 + m10 * l1 * u1 * u1 * k38
-        + m12 * l11 * u11 * u11 * k66 + m13 * l6 * u6 * u6 * k51
-        + m6 * l2 * u2 * u2 * k39 + m5 * l4 * u4 * u4 * k45)
-        + (m7 * l3 * u3 * u3 * k42 + m10 * l6 * u6 * u6 * k51 + m3 * l1 * u1 * u1 * k38
-            + m11 * l5 * u5 * u5 * k48 + m10 * l9 * u9 * u9 * k60
-            + m8 * l6 * u6 * u6 * k51 + m9 * l4 * u4 * u4 * k45 + m8 * l5 * u5 * u5 * k48
-            + m9 * l8 * u8 * u8 * k57 + m12 * l12 * u12 * u12 * k69
-            + m8 * l2 * u2 * u2 * k39 + m10 * l2 * u2 * u2 * k39
-            + m8 * l3 * u3 * u3 * k42 + m5 * l2 * u2 * u2 * k39 + m8 * l1 * u1 * u1 * k38
-            + m7 * l7 * u7 * u7 * k54)
-        + (m7 * l5 * u5 * u5 * k48 + m7 * l1 * u1 * u1 * k38
-            + m11 * l10 * u10 * u10 * k63 + m13 * l7 * u7 * u7 * k54
-            + m4 * l3 * u3 * u3 * k42 + m4 * l1 * u1 * u1 * k38
-            + m12 * l5 * u5 * u5 * k48 + m12 * l7 * u7 * u7 * k54
-            + m8 * l7 * u7 * u7 * k54 + m13 * l11 * u11 * u11 * k66
-            + m7 * l4 * u4 * u4 * k45 + m7 * l6 * u6 * u6 * k51 + m6 * l4 * u4 * u4 * k45
-            + m11 * l8 * u8 * u8 * k57 + m4 * l2 * u2 * u2 * k39
-            + m5 * l5 * u5 * u5 * k48)
-        + (m12 * l1 * u1 * u1 * k38 + m10 * l5 * u5 * u5 * k48 + m10 * l7 * u7 * u7 * k54
-            + m2 * l2 * u2 * u2 * k39 + m6 * l5 * u5 * u5 * k48
-            + m13 * l13 * u13 * u13 * k72 + m13 * l9 * u9 * u9 * k60
-            + m11 * l6 * u6 * u6 * k51 + m10 * l4 * u4 * u4 * k45
-            + m11 * l9 * u9 * u9 * k60 + m13 * l1 * u1 * u1 * k38
-            + m9 * l6 * u6 * u6 * k51 + m9 * l5 * u5 * u5 * k48
-            + m13 * l3 * u3 * u3 * k42 + m9 * l2 * u2 * u2 * k39
-            + m6 * l6 * u6 * u6 * k51)
-        + (m13 * l8 * u8 * u8 * k57 + m11 * l2 * u2 * u2 * k39 + m12 * l6 * u6 * u6 * k51
-            + m13 * l5 * u5 * u5 * k48 + m9 * l3 * u3 * u3 * k42
-            + m11 * l7 * u7 * u7 * k54 + m8 * l4 * u4 * u4 * k45
-            + m8 * l8 * u8 * u8 * k57 + m9 * l1 * u1 * u1 * k38
-            + m11 * l4 * u4 * u4 * k45 + m12 * l4 * u4 * u4 * k45
-            + m12 * l10 * u10 * u10 * k63 + m6 * l1 * u1 * u1 * k38
-            + m3 * l2 * u2 * u2 * k39 + m9 * l9 * u9 * u9 * k60
-            + m13 * l10 * u10 * u10 * k63)
-        + (m10 * l8 * u8 * u8 * k57 + m10 * l3 * u3 * u3 * k42
-            + m13 * l12 * u12 * u12 * k69 + m12 * l9 * u9 * u9 * k60
-            + m11 * l11 * u11 * u11 * k66 + m9 * l7 * u7 * u7 * k54
-            + m13 * l4 * u4 * u4 * k45 + m13 * l2 * u2 * u2 * k39
-            + m5 * l3 * u3 * u3 * k42 + m10 * l10 * u10 * u10 * k63
-            + m7 * l2 * u2 * u2 * k39 + m12 * l3 * u3 * u3 * k42);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k43 + m11 * l1 * u1 * u1 * k39
+        + m11 * l3 * u3 * u3 * k41 + m12 * l2 * u2 * u2 * k38 + m3 * l3 * u3 * u3 * k41
+        + m2 * l1 * u1 * u1 * k39 + m6 * l3 * u3 * u3 * k41 + m1 * l1 * u1 * u1 * k39
+        + m5 * l1 * u1 * u1 * k39 + m12 * l8 * u8 * u8 * k51 + m10 * l1 * u1 * u1 * k39
+        + m12 * l11 * u11 * u11 * k57 + m13 * l6 * u6 * u6 * k47
+        + m6 * l2 * u2 * u2 * k38 + m5 * l4 * u4 * u4 * k43)
+        + (m7 * l3 * u3 * u3 * k41 + m10 * l6 * u6 * u6 * k47 + m3 * l1 * u1 * u1 * k39
+            + m11 * l5 * u5 * u5 * k45 + m10 * l9 * u9 * u9 * k53
+            + m8 * l6 * u6 * u6 * k47 + m9 * l4 * u4 * u4 * k43 + m8 * l5 * u5 * u5 * k45
+            + m9 * l8 * u8 * u8 * k51 + m12 * l12 * u12 * u12 * k59
+            + m8 * l2 * u2 * u2 * k38 + m10 * l2 * u2 * u2 * k38
+            + m8 * l3 * u3 * u3 * k41 + m5 * l2 * u2 * u2 * k38 + m8 * l1 * u1 * u1 * k39
+            + m7 * l7 * u7 * u7 * k49)
+        + (m7 * l5 * u5 * u5 * k45 + m7 * l1 * u1 * u1 * k39
+            + m11 * l10 * u10 * u10 * k55 + m13 * l7 * u7 * u7 * k49
+            + m4 * l3 * u3 * u3 * k41 + m4 * l1 * u1 * u1 * k39
+            + m12 * l5 * u5 * u5 * k45 + m12 * l7 * u7 * u7 * k49
+            + m8 * l7 * u7 * u7 * k49 + m13 * l11 * u11 * u11 * k57
+            + m7 * l4 * u4 * u4 * k43 + m7 * l6 * u6 * u6 * k47 + m6 * l4 * u4 * u4 * k43
+            + m11 * l8 * u8 * u8 * k51 + m4 * l2 * u2 * u2 * k38
+            + m5 * l5 * u5 * u5 * k45)
+        + (m12 * l1 * u1 * u1 * k39 + m10 * l5 * u5 * u5 * k45 + m10 * l7 * u7 * u7 * k49
+            + m2 * l2 * u2 * u2 * k38 + m6 * l5 * u5 * u5 * k45
+            + m13 * l13 * u13 * u13 * k61 + m13 * l9 * u9 * u9 * k53
+            + m11 * l6 * u6 * u6 * k47 + m10 * l4 * u4 * u4 * k43
+            + m11 * l9 * u9 * u9 * k53 + m13 * l1 * u1 * u1 * k39
+            + m9 * l6 * u6 * u6 * k47 + m9 * l5 * u5 * u5 * k45
+            + m13 * l3 * u3 * u3 * k41 + m9 * l2 * u2 * u2 * k38
+            + m6 * l6 * u6 * u6 * k47)
+        + (m13 * l8 * u8 * u8 * k51 + m11 * l2 * u2 * u2 * k38 + m12 * l6 * u6 * u6 * k47
+            + m13 * l5 * u5 * u5 * k45 + m9 * l3 * u3 * u3 * k41
+            + m11 * l7 * u7 * u7 * k49 + m8 * l4 * u4 * u4 * k43
+            + m8 * l8 * u8 * u8 * k51 + m9 * l1 * u1 * u1 * k39
+            + m11 * l4 * u4 * u4 * k43 + m12 * l4 * u4 * u4 * k43
+            + m12 * l10 * u10 * u10 * k55 + m6 * l1 * u1 * u1 * k39
+            + m3 * l2 * u2 * u2 * k38 + m9 * l9 * u9 * u9 * k53
+            + m13 * l10 * u10 * u10 * k55)
+        + (m10 * l8 * u8 * u8 * k51 + m10 * l3 * u3 * u3 * k41
+            + m13 * l12 * u12 * u12 * k59 + m12 * l9 * u9 * u9 * k53
+            + m11 * l11 * u11 * u11 * k57 + m9 * l7 * u7 * u7 * k49
+            + m13 * l4 * u4 * u4 * k43 + m13 * l2 * u2 * u2 * k38
+            + m5 * l3 * u3 * u3 * k41 + m10 * l10 * u10 * u10 * k55
+            + m7 * l2 * u2 * u2 * k38 + m12 * l3 * u3 * u3 * k41);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k40 + m8 * l8 * u8 * u8 * k58 + m9 * l5 * u5 * u5 * k49
-            + m7 * l2 * u2 * u2 * k40 + m11 * l3 * u3 * u3 * k43
-            + m13 * l10 * u10 * u10 * k64 + m13 * l3 * u3 * u3 * k43
-            + m7 * l7 * u7 * u7 * k55 + m10 * l6 * u6 * u6 * k52
-            + m4 * l2 * u2 * u2 * k40 + m12 * l5 * u5 * u5 * k49 - m13 * g * k38
-            + m5 * l4 * u4 * u4 * k46 + m8 * l6 * u6 * u6 * k52
-            + m10 * l10 * u10 * u10 * k64 - m12 * g * k38)
-            + (m11 * l11 * u11 * u11 * k67 + m9 * l9 * u9 * u9 * k61 - m8 * g * k38
-                + m11 * l7 * u7 * u7 * k55 - m11 * g * k38 + m5 * l5 * u5 * u5 * k49
-                + m12 * l2 * u2 * u2 * k40 - m2 * g * k38 + m6 * l6 * u6 * u6 * k52
-                - m4 * g * k38 + m9 * l2 * u2 * u2 * k40 + m6 * l3 * u3 * u3 * k43
-                + m11 * l8 * u8 * u8 * k58 + m6 * l4 * u4 * u4 * k46
-                + m12 * l7 * u7 * u7 * k55 + m13 * l6 * u6 * u6 * k52)
-            + (m10 * l4 * u4 * u4 * k46 + m13 * l7 * u7 * u7 * k55
-                + m12 * l4 * u4 * u4 * k46 + m8 * l4 * u4 * u4 * k46
-                + m4 * l4 * u4 * u4 * k46 + m7 * l3 * u3 * u3 * k43
-                + m13 * l4 * u4 * u4 * k46 + m9 * l3 * u3 * u3 * k43
-                + m13 * l8 * u8 * u8 * k58 - m1 * g * k38 + m13 * l12 * u12 * u12 * k70
-                + m11 * l5 * u5 * u5 * k49 + m7 * l5 * u5 * u5 * k49 - m9 * g * k38
-                + m12 * l8 * u8 * u8 * k58 + m9 * l8 * u8 * u8 * k58)
-            + (m5 * l3 * u3 * u3 * k43 + m10 * l8 * u8 * u8 * k58
-                + m8 * l7 * u7 * u7 * k55 + m12 * l6 * u6 * u6 * k52
-                + m11 * l9 * u9 * u9 * k61 + m7 * l4 * u4 * u4 * k46
-                + m13 * l5 * u5 * u5 * k49 + m11 * l4 * u4 * u4 * k46
-                + m9 * l6 * u6 * u6 * k52 + m8 * l5 * u5 * u5 * k49
-                + m3 * l2 * u2 * u2 * k40 + m10 * l9 * u9 * u9 * k61
-                + m2 * l2 * u2 * u2 * k40 + m11 * l2 * u2 * u2 * k40
-                + m13 * l13 * u13 * u13 * k73 + m13 * l2 * u2 * u2 * k40)
-            + (m7 * l6 * u6 * u6 * k52 + m12 * l9 * u9 * u9 * k61
-                + m12 * l12 * u12 * u12 * k70 - m6 * g * k38 + m10 * l2 * u2 * u2 * k40
-                + m9 * l4 * u4 * u4 * k46 + m8 * l2 * u2 * u2 * k40
-                + m12 * l10 * u10 * u10 * k64 + m3 * l3 * u3 * u3 * k43
-                + m13 * l9 * u9 * u9 * k61 + m10 * l3 * u3 * u3 * k43
-                + m11 * l6 * u6 * u6 * k52 + m6 * l2 * u2 * u2 * k40 - m10 * g * k38
-                + m6 * l5 * u5 * u5 * k49 - m7 * g * k38)
-            + (m4 * l3 * u3 * u3 * k43 + m10 * l7 * u7 * u7 * k55 - m3 * g * k38
-                + m8 * l3 * u3 * u3 * k43 - m5 * g * k38 + m13 * l11 * u11 * u11 * k67
-                + m11 * l10 * u10 * u10 * k64 + m12 * l11 * u11 * u11 * k67
-                + m10 * l5 * u5 * u5 * k49 + m12 * l3 * u3 * u3 * k43
-                + m9 * l7 * u7 * u7 * k55));
+        * ((m5 * l2 * u2 * u2 * k129 + m8 * l8 * u8 * u8 * k130
+            + m9 * l5 * u5 * u5 * k131 + m7 * l2 * u2 * u2 * k129
+            + m11 * l3 * u3 * u3 * k132 + m13 * l10 * u10 * u10 * k133
+            + m13 * l3 * u3 * u3 * k132 + m7 * l7 * u7 * u7 * k134
+            + m10 * l6 * u6 * u6 * k135 + m4 * l2 * u2 * u2 * k129
+            + m12 * l5 * u5 * u5 * k131 - m13 * g * k39 + m5 * l4 * u4 * u4 * k136
+            + m8 * l6 * u6 * u6 * k135 + m10 * l10 * u10 * u10 * k133 - m12 * g * k39)
+            + (m11 * l11 * u11 * u11 * k137 + m9 * l9 * u9 * u9 * k138 - m8 * g * k39
+                + m11 * l7 * u7 * u7 * k134 - m11 * g * k39 + m5 * l5 * u5 * u5 * k131
+                + m12 * l2 * u2 * u2 * k129 - m2 * g * k39 + m6 * l6 * u6 * u6 * k135
+                - m4 * g * k39 + m9 * l2 * u2 * u2 * k129 + m6 * l3 * u3 * u3 * k132
+                + m11 * l8 * u8 * u8 * k130 + m6 * l4 * u4 * u4 * k136
+                + m12 * l7 * u7 * u7 * k134 + m13 * l6 * u6 * u6 * k135)
+            + (m10 * l4 * u4 * u4 * k136 + m13 * l7 * u7 * u7 * k134
+                + m12 * l4 * u4 * u4 * k136 + m8 * l4 * u4 * u4 * k136
+                + m4 * l4 * u4 * u4 * k136 + m7 * l3 * u3 * u3 * k132
+                + m13 * l4 * u4 * u4 * k136 + m9 * l3 * u3 * u3 * k132
+                + m13 * l8 * u8 * u8 * k130 - m1 * g * k39 + m13 * l12 * u12 * u12 * k139
+                + m11 * l5 * u5 * u5 * k131 + m7 * l5 * u5 * u5 * k131 - m9 * g * k39
+                + m12 * l8 * u8 * u8 * k130 + m9 * l8 * u8 * u8 * k130)
+            + (m5 * l3 * u3 * u3 * k132 + m10 * l8 * u8 * u8 * k130
+                + m8 * l7 * u7 * u7 * k134 + m12 * l6 * u6 * u6 * k135
+                + m11 * l9 * u9 * u9 * k138 + m7 * l4 * u4 * u4 * k136
+                + m13 * l5 * u5 * u5 * k131 + m11 * l4 * u4 * u4 * k136
+                + m9 * l6 * u6 * u6 * k135 + m8 * l5 * u5 * u5 * k131
+                + m3 * l2 * u2 * u2 * k129 + m10 * l9 * u9 * u9 * k138
+                + m2 * l2 * u2 * u2 * k129 + m11 * l2 * u2 * u2 * k129
+                + m13 * l13 * u13 * u13 * k140 + m13 * l2 * u2 * u2 * k129)
+            + (m7 * l6 * u6 * u6 * k135 + m12 * l9 * u9 * u9 * k138
+                + m12 * l12 * u12 * u12 * k139 - m6 * g * k39 + m10 * l2 * u2 * u2 * k129
+                + m9 * l4 * u4 * u4 * k136 + m8 * l2 * u2 * u2 * k129
+                + m12 * l10 * u10 * u10 * k133 + m3 * l3 * u3 * u3 * k132
+                + m13 * l9 * u9 * u9 * k138 + m10 * l3 * u3 * u3 * k132
+                + m11 * l6 * u6 * u6 * k135 + m6 * l2 * u2 * u2 * k129 - m10 * g * k39
+                + m6 * l5 * u5 * u5 * k131 - m7 * g * k39)
+            + (m4 * l3 * u3 * u3 * k132 + m10 * l7 * u7 * u7 * k134 - m3 * g * k39
+                + m8 * l3 * u3 * u3 * k132 - m5 * g * k39 + m13 * l11 * u11 * u11 * k137
+                + m11 * l10 * u10 * u10 * k133 + m12 * l11 * u11 * u11 * k137
+                + m10 * l5 * u5 * u5 * k131 + m12 * l3 * u3 * u3 * k132
+                + m9 * l7 * u7 * u7 * k134));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k40) - m6 * l1 * u1 * u1 * k40
-            + m11 * l10 * u10 * u10 * k89 + m13 * l13 * u13 * u13 * k95
-            + m12 * l10 * u10 * u10 * k89 + m9 * l7 * u7 * u7 * k83
-            + m10 * l5 * u5 * u5 * k79 + m7 * l7 * u7 * u7 * k83
-            - m13 * l1 * u1 * u1 * k40 + m6 * l3 * u3 * u3 * k75
-            + m11 * l11 * u11 * u11 * k91 + m10 * l3 * u3 * u3 * k75
-            + m5 * l3 * u3 * u3 * k75 - m5 * l1 * u1 * u1 * k40 - m2 * g * k39
-            + m3 * l3 * u3 * u3 * k75)
-            + (m13 * l11 * u11 * u11 * k91 - m12 * l1 * u1 * u1 * k40
-                + m7 * l6 * u6 * u6 * k81 + m6 * l6 * u6 * u6 * k81
-                + m8 * l8 * u8 * u8 * k85 + m12 * l3 * u3 * u3 * k75
-                + m11 * l4 * u4 * u4 * k77 + m11 * l6 * u6 * u6 * k81 - m5 * g * k39
-                + m10 * l7 * u7 * u7 * k83 + m11 * l8 * u8 * u8 * k85 - m4 * g * k39
-                + m13 * l5 * u5 * u5 * k79 + m12 * l9 * u9 * u9 * k87
-                + m9 * l5 * u5 * u5 * k79 - m11 * g * k39)
-            + (m8 * l3 * u3 * u3 * k75 + m12 * l7 * u7 * u7 * k83
-                + m13 * l12 * u12 * u12 * k93 + m5 * l5 * u5 * u5 * k79
-                + m8 * l6 * u6 * u6 * k81 + m7 * l5 * u5 * u5 * k79
-                + m13 * l3 * u3 * u3 * k75 + m12 * l5 * u5 * u5 * k79
-                + m8 * l4 * u4 * u4 * k77 + m13 * l8 * u8 * u8 * k85
-                + m12 * l6 * u6 * u6 * k81 + m5 * l4 * u4 * u4 * k77
-                + m12 * l8 * u8 * u8 * k85 + m12 * l4 * u4 * u4 * k77
-                + m12 * l11 * u11 * u11 * k91 + m4 * l3 * u3 * u3 * k75)
-            + (m11 * l5 * u5 * u5 * k79 + m11 * l7 * u7 * u7 * k83
-                - m7 * l1 * u1 * u1 * k40 + m7 * l4 * u4 * u4 * k77
-                - m4 * l1 * u1 * u1 * k40 - m9 * g * k39 + m10 * l9 * u9 * u9 * k87
-                + m10 * l10 * u10 * u10 * k89 + m8 * l7 * u7 * u7 * k83
-                + m13 * l4 * u4 * u4 * k77 - m7 * g * k39 - m9 * l1 * u1 * u1 * k40
-                - m10 * g * k39 + m9 * l8 * u8 * u8 * k85 + m13 * l6 * u6 * u6 * k81
-                + m13 * l7 * u7 * u7 * k83)
-            + (m11 * l3 * u3 * u3 * k75 - m8 * l1 * u1 * u1 * k40
-                + m12 * l12 * u12 * u12 * k93 + m6 * l4 * u4 * u4 * k77
-                + m10 * l6 * u6 * u6 * k81 + m9 * l3 * u3 * u3 * k75 - m13 * g * k39
-                + m10 * l8 * u8 * u8 * k85 + m13 * l10 * u10 * u10 * k89
-                + m9 * l6 * u6 * u6 * k81 + m13 * l9 * u9 * u9 * k87 - m8 * g * k39
-                + m9 * l4 * u4 * u4 * k77 + m8 * l5 * u5 * u5 * k79 - m12 * g * k39
-                + m9 * l9 * u9 * u9 * k87)
-            + (-(m11 * l1 * u1 * u1 * k40) - m10 * l1 * u1 * u1 * k40 - m6 * g * k39
-                + m10 * l4 * u4 * u4 * k77 + m7 * l3 * u3 * u3 * k75
-                - m2 * l1 * u1 * u1 * k40 + m11 * l9 * u9 * u9 * k87
-                + m6 * l5 * u5 * u5 * k79 - m3 * g * k39 + m4 * l4 * u4 * u4 * k77));
+        * ((-(m3 * l1 * u1 * u1 * k129) - m6 * l1 * u1 * u1 * k129
+            + m11 * l10 * u10 * u10 * k141 + m13 * l13 * u13 * u13 * k142
+            + m12 * l10 * u10 * u10 * k141 + m9 * l7 * u7 * u7 * k143
+            + m10 * l5 * u5 * u5 * k144 + m7 * l7 * u7 * u7 * k143
+            - m13 * l1 * u1 * u1 * k129 + m6 * l3 * u3 * u3 * k145
+            + m11 * l11 * u11 * u11 * k146 + m10 * l3 * u3 * u3 * k145
+            + m5 * l3 * u3 * u3 * k145 - m5 * l1 * u1 * u1 * k129 - m2 * g * k38
+            + m3 * l3 * u3 * u3 * k145)
+            + (m13 * l11 * u11 * u11 * k146 - m12 * l1 * u1 * u1 * k129
+                + m7 * l6 * u6 * u6 * k147 + m6 * l6 * u6 * u6 * k147
+                + m8 * l8 * u8 * u8 * k148 + m12 * l3 * u3 * u3 * k145
+                + m11 * l4 * u4 * u4 * k149 + m11 * l6 * u6 * u6 * k147 - m5 * g * k38
+                + m10 * l7 * u7 * u7 * k143 + m11 * l8 * u8 * u8 * k148 - m4 * g * k38
+                + m13 * l5 * u5 * u5 * k144 + m12 * l9 * u9 * u9 * k150
+                + m9 * l5 * u5 * u5 * k144 - m11 * g * k38)
+            + (m8 * l3 * u3 * u3 * k145 + m12 * l7 * u7 * u7 * k143
+                + m13 * l12 * u12 * u12 * k151 + m5 * l5 * u5 * u5 * k144
+                + m8 * l6 * u6 * u6 * k147 + m7 * l5 * u5 * u5 * k144
+                + m13 * l3 * u3 * u3 * k145 + m12 * l5 * u5 * u5 * k144
+                + m8 * l4 * u4 * u4 * k149 + m13 * l8 * u8 * u8 * k148
+                + m12 * l6 * u6 * u6 * k147 + m5 * l4 * u4 * u4 * k149
+                + m12 * l8 * u8 * u8 * k148 + m12 * l4 * u4 * u4 * k149
+                + m12 * l11 * u11 * u11 * k146 + m4 * l3 * u3 * u3 * k145)
+            + (m11 * l5 * u5 * u5 * k144 + m11 * l7 * u7 * u7 * k143
+                - m7 * l1 * u1 * u1 * k129 + m7 * l4 * u4 * u4 * k149
+                - m4 * l1 * u1 * u1 * k129 - m9 * g * k38 + m10 * l9 * u9 * u9 * k150
+                + m10 * l10 * u10 * u10 * k141 + m8 * l7 * u7 * u7 * k143
+                + m13 * l4 * u4 * u4 * k149 - m7 * g * k38 - m9 * l1 * u1 * u1 * k129
+                - m10 * g * k38 + m9 * l8 * u8 * u8 * k148 + m13 * l6 * u6 * u6 * k147
+                + m13 * l7 * u7 * u7 * k143)
+            + (m11 * l3 * u3 * u3 * k145 - m8 * l1 * u1 * u1 * k129
+                + m12 * l12 * u12 * u12 * k151 + m6 * l4 * u4 * u4 * k149
+                + m10 * l6 * u6 * u6 * k147 + m9 * l3 * u3 * u3 * k145 - m13 * g * k38
+                + m10 * l8 * u8 * u8 * k148 + m13 * l10 * u10 * u10 * k141
+                + m9 * l6 * u6 * u6 * k147 + m13 * l9 * u9 * u9 * k150 - m8 * g * k38
+                + m9 * l4 * u4 * u4 * k149 + m8 * l5 * u5 * u5 * k144 - m12 * g * k38
+                + m9 * l9 * u9 * u9 * k150)
+            + (-(m11 * l1 * u1 * u1 * k129) - m10 * l1 * u1 * u1 * k129 - m6 * g * k38
+                + m10 * l4 * u4 * u4 * k149 + m7 * l3 * u3 * u3 * k145
+                - m2 * l1 * u1 * u1 * k129 + m11 * l9 * u9 * u9 * k150
+                + m6 * l5 * u5 * u5 * k144 - m3 * g * k38 + m4 * l4 * u4 * u4 * k149));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k111 - m4 * g * k42 + m10 * l4 * u4 * u4 * k97
-            + m10 * l8 * u8 * u8 * k105 + m10 * l5 * u5 * u5 * k99
-            - m13 * l2 * u2 * u2 * k75 + m11 * l8 * u8 * u8 * k105
-            + m12 * l5 * u5 * u5 * k99 - m4 * l2 * u2 * u2 * k75
-            + m7 * l7 * u7 * u7 * k103 + m11 * l5 * u5 * u5 * k99
-            + m6 * l4 * u4 * u4 * k97 + m13 * l8 * u8 * u8 * k105
-            + m11 * l10 * u10 * u10 * k109 - m6 * l1 * u1 * u1 * k43
-            - m10 * l2 * u2 * u2 * k75)
-            + (-(m10 * g * k42) + m9 * l8 * u8 * u8 * k105 + m5 * l4 * u4 * u4 * k97
-                + m7 * l5 * u5 * u5 * k99 + m8 * l6 * u6 * u6 * k101
-                + m10 * l7 * u7 * u7 * k103 - m12 * l2 * u2 * u2 * k75
-                + m9 * l9 * u9 * u9 * k107 + m12 * l9 * u9 * u9 * k107
-                - m3 * l2 * u2 * u2 * k75 - m7 * l2 * u2 * u2 * k75
-                + m13 * l4 * u4 * u4 * k97 + m10 * l10 * u10 * u10 * k109
-                + m12 * l4 * u4 * u4 * k97 - m9 * l2 * u2 * u2 * k75
-                + m13 * l5 * u5 * u5 * k99)
-            + (-(m8 * g * k42) - m11 * l1 * u1 * u1 * k43 - m8 * l2 * u2 * u2 * k75
-                + m13 * l10 * u10 * u10 * k109 + m12 * l8 * u8 * u8 * k105
-                - m4 * l1 * u1 * u1 * k43 + m8 * l5 * u5 * u5 * k99
-                + m6 * l6 * u6 * u6 * k101 + m11 * l7 * u7 * u7 * k103
-                - m5 * l2 * u2 * u2 * k75 - m6 * g * k42 + m12 * l12 * u12 * u12 * k113
-                + m5 * l5 * u5 * u5 * k99 + m7 * l4 * u4 * u4 * k97 - m11 * g * k42
-                + m11 * l9 * u9 * u9 * k107)
-            + (m9 * l7 * u7 * u7 * k103 + m13 * l12 * u12 * u12 * k113
-                + m8 * l4 * u4 * u4 * k97 + m10 * l6 * u6 * u6 * k101
-                + m13 * l13 * u13 * u13 * k115 - m11 * l2 * u2 * u2 * k75
-                - m9 * l1 * u1 * u1 * k43 + m9 * l6 * u6 * u6 * k101
-                + m10 * l9 * u9 * u9 * k107 - m12 * g * k42 + m11 * l4 * u4 * u4 * k97
-                + m8 * l8 * u8 * u8 * k105 - m10 * l1 * u1 * u1 * k43
-                + m12 * l11 * u11 * u11 * k111 + m12 * l7 * u7 * u7 * k103
-                - m13 * g * k42)
-            + (-(m3 * l1 * u1 * u1 * k43) + m12 * l6 * u6 * u6 * k101
-                + m13 * l6 * u6 * u6 * k101 - m7 * g * k42 - m12 * l1 * u1 * u1 * k43
-                - m8 * l1 * u1 * u1 * k43 + m9 * l5 * u5 * u5 * k99
-                + m13 * l7 * u7 * u7 * k103 + m11 * l6 * u6 * u6 * k101 - m3 * g * k42
-                - m13 * l1 * u1 * u1 * k43 + m4 * l4 * u4 * u4 * k97
-                - m7 * l1 * u1 * u1 * k43 + m6 * l5 * u5 * u5 * k99
-                - m6 * l2 * u2 * u2 * k75 + m7 * l6 * u6 * u6 * k101)
-            + (m13 * l11 * u11 * u11 * k111 - m9 * g * k42 + m9 * l4 * u4 * u4 * k97
-                + m12 * l10 * u10 * u10 * k109 + m13 * l9 * u9 * u9 * k107 - m5 * g * k42
-                + m8 * l7 * u7 * u7 * k103 - m5 * l1 * u1 * u1 * k43));
+        * ((m11 * l11 * u11 * u11 * k152 - m4 * g * k41 + m10 * l4 * u4 * u4 * k153
+            + m10 * l8 * u8 * u8 * k154 + m10 * l5 * u5 * u5 * k155
+            - m13 * l2 * u2 * u2 * k145 + m11 * l8 * u8 * u8 * k154
+            + m12 * l5 * u5 * u5 * k155 - m4 * l2 * u2 * u2 * k145
+            + m7 * l7 * u7 * u7 * k156 + m11 * l5 * u5 * u5 * k155
+            + m6 * l4 * u4 * u4 * k153 + m13 * l8 * u8 * u8 * k154
+            + m11 * l10 * u10 * u10 * k157 - m6 * l1 * u1 * u1 * k132
+            - m10 * l2 * u2 * u2 * k145)
+            + (-(m10 * g * k41) + m9 * l8 * u8 * u8 * k154 + m5 * l4 * u4 * u4 * k153
+                + m7 * l5 * u5 * u5 * k155 + m8 * l6 * u6 * u6 * k158
+                + m10 * l7 * u7 * u7 * k156 - m12 * l2 * u2 * u2 * k145
+                + m9 * l9 * u9 * u9 * k159 + m12 * l9 * u9 * u9 * k159
+                - m3 * l2 * u2 * u2 * k145 - m7 * l2 * u2 * u2 * k145
+                + m13 * l4 * u4 * u4 * k153 + m10 * l10 * u10 * u10 * k157
+                + m12 * l4 * u4 * u4 * k153 - m9 * l2 * u2 * u2 * k145
+                + m13 * l5 * u5 * u5 * k155)
+            + (-(m8 * g * k41) - m11 * l1 * u1 * u1 * k132 - m8 * l2 * u2 * u2 * k145
+                + m13 * l10 * u10 * u10 * k157 + m12 * l8 * u8 * u8 * k154
+                - m4 * l1 * u1 * u1 * k132 + m8 * l5 * u5 * u5 * k155
+                + m6 * l6 * u6 * u6 * k158 + m11 * l7 * u7 * u7 * k156
+                - m5 * l2 * u2 * u2 * k145 - m6 * g * k41 + m12 * l12 * u12 * u12 * k160
+                + m5 * l5 * u5 * u5 * k155 + m7 * l4 * u4 * u4 * k153 - m11 * g * k41
+                + m11 * l9 * u9 * u9 * k159)
+            + (m9 * l7 * u7 * u7 * k156 + m13 * l12 * u12 * u12 * k160
+                + m8 * l4 * u4 * u4 * k153 + m10 * l6 * u6 * u6 * k158
+                + m13 * l13 * u13 * u13 * k161 - m11 * l2 * u2 * u2 * k145
+                - m9 * l1 * u1 * u1 * k132 + m9 * l6 * u6 * u6 * k158
+                + m10 * l9 * u9 * u9 * k159 - m12 * g * k41 + m11 * l4 * u4 * u4 * k153
+                + m8 * l8 * u8 * u8 * k154 - m10 * l1 * u1 * u1 * k132
+                + m12 * l11 * u11 * u11 * k152 + m12 * l7 * u7 * u7 * k156
+                - m13 * g * k41)
+            + (-(m3 * l1 * u1 * u1 * k132) + m12 * l6 * u6 * u6 * k158
+                + m13 * l6 * u6 * u6 * k158 - m7 * g * k41 - m12 * l1 * u1 * u1 * k132
+                - m8 * l1 * u1 * u1 * k132 + m9 * l5 * u5 * u5 * k155
+                + m13 * l7 * u7 * u7 * k156 + m11 * l6 * u6 * u6 * k158 - m3 * g * k41
+                - m13 * l1 * u1 * u1 * k132 + m4 * l4 * u4 * u4 * k153
+                - m7 * l1 * u1 * u1 * k132 + m6 * l5 * u5 * u5 * k155
+                - m6 * l2 * u2 * u2 * k145 + m7 * l6 * u6 * u6 * k158)
+            + (m13 * l11 * u11 * u11 * k152 - m9 * g * k41 + m9 * l4 * u4 * u4 * k153
+                + m12 * l10 * u10 * u10 * k157 + m13 * l9 * u9 * u9 * k159 - m5 * g * k41
+                + m8 * l7 * u7 * u7 * k156 - m5 * l1 * u1 * u1 * k132));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k77) + m12 * l8 * u8 * u8 * k123 - m7 * g * k45
-            + m12 * l7 * u7 * u7 * k121 - m8 * g * k45 - m11 * l1 * u1 * u1 * k46
-            + m7 * l5 * u5 * u5 * k117 - m7 * l2 * u2 * u2 * k77 - m6 * g * k45
-            + m9 * l6 * u6 * u6 * k119 + m9 * l9 * u9 * u9 * k125
-            + m13 * l12 * u12 * u12 * k131 - m7 * l3 * u3 * u3 * k97
-            + m12 * l11 * u11 * u11 * k129 - m12 * l2 * u2 * u2 * k77
-            + m9 * l8 * u8 * u8 * k123)
-            + (-(m4 * l1 * u1 * u1 * k46) + m13 * l6 * u6 * u6 * k119
-                - m6 * l3 * u3 * u3 * k97 - m5 * l1 * u1 * u1 * k46
-                + m10 * l10 * u10 * u10 * k127 - m5 * l2 * u2 * u2 * k77
-                + m13 * l5 * u5 * u5 * k117 - m6 * l1 * u1 * u1 * k46
-                - m9 * l3 * u3 * u3 * k97 + m8 * l7 * u7 * u7 * k121
-                + m12 * l5 * u5 * u5 * k117 + m12 * l12 * u12 * u12 * k131
-                + m13 * l9 * u9 * u9 * k125 - m9 * g * k45 + m11 * l9 * u9 * u9 * k125
-                + m13 * l8 * u8 * u8 * k123)
-            + (m12 * l6 * u6 * u6 * k119 + m12 * l10 * u10 * u10 * k127
-                - m13 * l3 * u3 * u3 * k97 + m8 * l5 * u5 * u5 * k117
-                - m13 * l1 * u1 * u1 * k46 + m11 * l5 * u5 * u5 * k117
-                + m11 * l8 * u8 * u8 * k123 + m13 * l10 * u10 * u10 * k127
-                + m13 * l11 * u11 * u11 * k129 + m10 * l5 * u5 * u5 * k117
-                - m11 * l3 * u3 * u3 * k97 + m7 * l6 * u6 * u6 * k119
-                + m13 * l13 * u13 * u13 * k133 + m6 * l5 * u5 * u5 * k117
-                - m10 * l1 * u1 * u1 * k46 + m10 * l8 * u8 * u8 * k123)
-            + (m10 * l7 * u7 * u7 * k121 - m10 * g * k45 + m5 * l5 * u5 * u5 * k117
-                + m6 * l6 * u6 * u6 * k119 + m11 * l6 * u6 * u6 * k119
-                + m8 * l6 * u6 * u6 * k119 - m9 * l1 * u1 * u1 * k46
-                + m12 * l9 * u9 * u9 * k125 - m8 * l3 * u3 * u3 * k97
-                - m6 * l2 * u2 * u2 * k77 - m9 * l2 * u2 * u2 * k77
-                + m8 * l8 * u8 * u8 * k123 + m11 * l7 * u7 * u7 * k121
-                - m10 * l3 * u3 * u3 * k97 - m11 * l2 * u2 * u2 * k77 - m11 * g * k45)
-            + (m11 * l11 * u11 * u11 * k129 + m11 * l10 * u10 * u10 * k127
-                + m9 * l7 * u7 * u7 * k121 - m12 * l1 * u1 * u1 * k46
-                + m10 * l6 * u6 * u6 * k119 - m8 * l1 * u1 * u1 * k46 - m5 * g * k45
-                - m12 * g * k45 - m13 * l2 * u2 * u2 * k77 - m7 * l1 * u1 * u1 * k46
-                + m10 * l9 * u9 * u9 * k125 - m12 * l3 * u3 * u3 * k97
-                - m5 * l3 * u3 * u3 * k97 - m13 * g * k45 - m10 * l2 * u2 * u2 * k77
-                + m9 * l5 * u5 * u5 * k117)
-            + (m13 * l7 * u7 * u7 * k121 - m8 * l2 * u2 * u2 * k77
-                - m4 * l3 * u3 * u3 * k97 + m7 * l7 * u7 * u7 * k121 - m4 * g * k45));
+        * ((-(m4 * l2 * u2 * u2 * k149) + m12 * l8 * u8 * u8 * k162 - m7 * g * k43
+            + m12 * l7 * u7 * u7 * k163 - m8 * g * k43 - m11 * l1 * u1 * u1 * k136
+            + m7 * l5 * u5 * u5 * k164 - m7 * l2 * u2 * u2 * k149 - m6 * g * k43
+            + m9 * l6 * u6 * u6 * k165 + m9 * l9 * u9 * u9 * k166
+            + m13 * l12 * u12 * u12 * k167 - m7 * l3 * u3 * u3 * k153
+            + m12 * l11 * u11 * u11 * k168 - m12 * l2 * u2 * u2 * k149
+            + m9 * l8 * u8 * u8 * k162)
+            + (-(m4 * l1 * u1 * u1 * k136) + m13 * l6 * u6 * u6 * k165
+                - m6 * l3 * u3 * u3 * k153 - m5 * l1 * u1 * u1 * k136
+                + m10 * l10 * u10 * u10 * k169 - m5 * l2 * u2 * u2 * k149
+                + m13 * l5 * u5 * u5 * k164 - m6 * l1 * u1 * u1 * k136
+                - m9 * l3 * u3 * u3 * k153 + m8 * l7 * u7 * u7 * k163
+                + m12 * l5 * u5 * u5 * k164 + m12 * l12 * u12 * u12 * k167
+                + m13 * l9 * u9 * u9 * k166 - m9 * g * k43 + m11 * l9 * u9 * u9 * k166
+                + m13 * l8 * u8 * u8 * k162)
+            + (m12 * l6 * u6 * u6 * k165 + m12 * l10 * u10 * u10 * k169
+                - m13 * l3 * u3 * u3 * k153 + m8 * l5 * u5 * u5 * k164
+                - m13 * l1 * u1 * u1 * k136 + m11 * l5 * u5 * u5 * k164
+                + m11 * l8 * u8 * u8 * k162 + m13 * l10 * u10 * u10 * k169
+                + m13 * l11 * u11 * u11 * k168 + m10 * l5 * u5 * u5 * k164
+                - m11 * l3 * u3 * u3 * k153 + m7 * l6 * u6 * u6 * k165
+                + m13 * l13 * u13 * u13 * k170 + m6 * l5 * u5 * u5 * k164
+                - m10 * l1 * u1 * u1 * k136 + m10 * l8 * u8 * u8 * k162)
+            + (m10 * l7 * u7 * u7 * k163 - m10 * g * k43 + m5 * l5 * u5 * u5 * k164
+                + m6 * l6 * u6 * u6 * k165 + m11 * l6 * u6 * u6 * k165
+                + m8 * l6 * u6 * u6 * k165 - m9 * l1 * u1 * u1 * k136
+                + m12 * l9 * u9 * u9 * k166 - m8 * l3 * u3 * u3 * k153
+                - m6 * l2 * u2 * u2 * k149 - m9 * l2 * u2 * u2 * k149
+                + m8 * l8 * u8 * u8 * k162 + m11 * l7 * u7 * u7 * k163
+                - m10 * l3 * u3 * u3 * k153 - m11 * l2 * u2 * u2 * k149 - m11 * g * k43)
+            + (m11 * l11 * u11 * u11 * k168 + m11 * l10 * u10 * u10 * k169
+                + m9 * l7 * u7 * u7 * k163 - m12 * l1 * u1 * u1 * k136
+                + m10 * l6 * u6 * u6 * k165 - m8 * l1 * u1 * u1 * k136 - m5 * g * k43
+                - m12 * g * k43 - m13 * l2 * u2 * u2 * k149 - m7 * l1 * u1 * u1 * k136
+                + m10 * l9 * u9 * u9 * k166 - m12 * l3 * u3 * u3 * k153
+                - m5 * l3 * u3 * u3 * k153 - m13 * g * k43 - m10 * l2 * u2 * u2 * k149
+                + m9 * l5 * u5 * u5 * k164)
+            + (m13 * l7 * u7 * u7 * k163 - m8 * l2 * u2 * u2 * k149
+                - m4 * l3 * u3 * u3 * k153 + m7 * l7 * u7 * u7 * k163 - m4 * g * k43));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k49) + m9 * l8 * u8 * u8 * k139
-            + m7 * l6 * u6 * u6 * k135 + m11 * l10 * u10 * u10 * k143
-            - m5 * l2 * u2 * u2 * k79 + m13 * l13 * u13 * u13 * k149
-            + m9 * l6 * u6 * u6 * k135 - m5 * l4 * u4 * u4 * k117
-            + m10 * l10 * u10 * u10 * k143 - m8 * l4 * u4 * u4 * k117
-            - m9 * l3 * u3 * u3 * k99 - m12 * l4 * u4 * u4 * k117
-            + m12 * l10 * u10 * u10 * k143 - m7 * g * k48 + m13 * l12 * u12 * u12 * k147
-            + m10 * l8 * u8 * u8 * k139)
-            + (m13 * l10 * u10 * u10 * k143 - m6 * g * k48 + m9 * l7 * u7 * u7 * k137
-                - m13 * l2 * u2 * u2 * k79 + m10 * l6 * u6 * u6 * k135
-                + m12 * l12 * u12 * u12 * k147 - m13 * g * k48
-                + m12 * l6 * u6 * u6 * k135 - m6 * l1 * u1 * u1 * k49
-                - m11 * l2 * u2 * u2 * k79 + m11 * l7 * u7 * u7 * k137 - m5 * g * k48
-                - m6 * l3 * u3 * u3 * k99 - m8 * l1 * u1 * u1 * k49
-                - m10 * l1 * u1 * u1 * k49 + m12 * l8 * u8 * u8 * k139)
-            + (-(m12 * l1 * u1 * u1 * k49) + m7 * l7 * u7 * u7 * k137
-                - m7 * l2 * u2 * u2 * k79 + m11 * l8 * u8 * u8 * k139
-                - m8 * l2 * u2 * u2 * k79 - m10 * l2 * u2 * u2 * k79
-                - m13 * l3 * u3 * u3 * k99 + m9 * l9 * u9 * u9 * k141
-                - m6 * l4 * u4 * u4 * k117 - m9 * g * k48 - m12 * g * k48 - m8 * g * k48
-                - m11 * g * k48 - m10 * g * k48 + m13 * l7 * u7 * u7 * k137
-                + m8 * l8 * u8 * u8 * k139)
-            + (-(m11 * l4 * u4 * u4 * k117) - m5 * l1 * u1 * u1 * k49
-                + m8 * l6 * u6 * u6 * k135 + m11 * l11 * u11 * u11 * k145
-                + m12 * l11 * u11 * u11 * k145 + m13 * l9 * u9 * u9 * k141
-                - m12 * l3 * u3 * u3 * k99 + m13 * l8 * u8 * u8 * k139
-                - m9 * l4 * u4 * u4 * k117 - m10 * l3 * u3 * u3 * k99
-                - m7 * l1 * u1 * u1 * k49 - m5 * l3 * u3 * u3 * k99
-                + m13 * l6 * u6 * u6 * k135 + m6 * l6 * u6 * u6 * k135
-                + m10 * l9 * u9 * u9 * k141 + m8 * l7 * u7 * u7 * k137)
-            + (-(m13 * l1 * u1 * u1 * k49) - m6 * l2 * u2 * u2 * k79
-                + m11 * l6 * u6 * u6 * k135 - m11 * l1 * u1 * u1 * k49
-                + m12 * l9 * u9 * u9 * k141 + m12 * l7 * u7 * u7 * k137
-                - m7 * l3 * u3 * u3 * k99 - m9 * l2 * u2 * u2 * k79
-                - m12 * l2 * u2 * u2 * k79 - m11 * l3 * u3 * u3 * k99
-                + m10 * l7 * u7 * u7 * k137 - m13 * l4 * u4 * u4 * k117
-                - m10 * l4 * u4 * u4 * k117 - m7 * l4 * u4 * u4 * k117
-                - m8 * l3 * u3 * u3 * k99 + m11 * l9 * u9 * u9 * k141)
-            + (m13 * l11 * u11 * u11 * k145));
+        * ((-(m9 * l1 * u1 * u1 * k131) + m9 * l8 * u8 * u8 * k171
+            + m7 * l6 * u6 * u6 * k172 + m11 * l10 * u10 * u10 * k173
+            - m5 * l2 * u2 * u2 * k144 + m13 * l13 * u13 * u13 * k174
+            + m9 * l6 * u6 * u6 * k172 - m5 * l4 * u4 * u4 * k164
+            + m10 * l10 * u10 * u10 * k173 - m8 * l4 * u4 * u4 * k164
+            - m9 * l3 * u3 * u3 * k155 - m12 * l4 * u4 * u4 * k164
+            + m12 * l10 * u10 * u10 * k173 - m7 * g * k45 + m13 * l12 * u12 * u12 * k175
+            + m10 * l8 * u8 * u8 * k171)
+            + (m13 * l10 * u10 * u10 * k173 - m6 * g * k45 + m9 * l7 * u7 * u7 * k176
+                - m13 * l2 * u2 * u2 * k144 + m10 * l6 * u6 * u6 * k172
+                + m12 * l12 * u12 * u12 * k175 - m13 * g * k45
+                + m12 * l6 * u6 * u6 * k172 - m6 * l1 * u1 * u1 * k131
+                - m11 * l2 * u2 * u2 * k144 + m11 * l7 * u7 * u7 * k176 - m5 * g * k45
+                - m6 * l3 * u3 * u3 * k155 - m8 * l1 * u1 * u1 * k131
+                - m10 * l1 * u1 * u1 * k131 + m12 * l8 * u8 * u8 * k171)
+            + (-(m12 * l1 * u1 * u1 * k131) + m7 * l7 * u7 * u7 * k176
+                - m7 * l2 * u2 * u2 * k144 + m11 * l8 * u8 * u8 * k171
+                - m8 * l2 * u2 * u2 * k144 - m10 * l2 * u2 * u2 * k144
+                - m13 * l3 * u3 * u3 * k155 + m9 * l9 * u9 * u9 * k177
+                - m6 * l4 * u4 * u4 * k164 - m9 * g * k45 - m12 * g * k45 - m8 * g * k45
+                - m11 * g * k45 - m10 * g * k45 + m13 * l7 * u7 * u7 * k176
+                + m8 * l8 * u8 * u8 * k171)
+            + (-(m11 * l4 * u4 * u4 * k164) - m5 * l1 * u1 * u1 * k131
+                + m8 * l6 * u6 * u6 * k172 + m11 * l11 * u11 * u11 * k178
+                + m12 * l11 * u11 * u11 * k178 + m13 * l9 * u9 * u9 * k177
+                - m12 * l3 * u3 * u3 * k155 + m13 * l8 * u8 * u8 * k171
+                - m9 * l4 * u4 * u4 * k164 - m10 * l3 * u3 * u3 * k155
+                - m7 * l1 * u1 * u1 * k131 - m5 * l3 * u3 * u3 * k155
+                + m13 * l6 * u6 * u6 * k172 + m6 * l6 * u6 * u6 * k172
+                + m10 * l9 * u9 * u9 * k177 + m8 * l7 * u7 * u7 * k176)
+            + (-(m13 * l1 * u1 * u1 * k131) - m6 * l2 * u2 * u2 * k144
+                + m11 * l6 * u6 * u6 * k172 - m11 * l1 * u1 * u1 * k131
+                + m12 * l9 * u9 * u9 * k177 + m12 * l7 * u7 * u7 * k176
+                - m7 * l3 * u3 * u3 * k155 - m9 * l2 * u2 * u2 * k144
+                - m12 * l2 * u2 * u2 * k144 - m11 * l3 * u3 * u3 * k155
+                + m10 * l7 * u7 * u7 * k176 - m13 * l4 * u4 * u4 * k164
+                - m10 * l4 * u4 * u4 * k164 - m7 * l4 * u4 * u4 * k164
+                - m8 * l3 * u3 * u3 * k155 + m11 * l9 * u9 * u9 * k177)
+            + (m13 * l11 * u11 * u11 * k178));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k81) - m9 * l4 * u4 * u4 * k119
-            + m13 * l9 * u9 * u9 * k155 - m8 * l3 * u3 * u3 * k101
-            + m13 * l8 * u8 * u8 * k153 + m12 * l12 * u12 * u12 * k161
-            - m13 * l3 * u3 * u3 * k101 - m12 * l4 * u4 * u4 * k119
-            - m8 * l4 * u4 * u4 * k119 - m10 * l5 * u5 * u5 * k135
-            - m9 * l5 * u5 * u5 * k135 - m12 * g * k51 - m7 * l5 * u5 * u5 * k135
-            - m8 * l5 * u5 * u5 * k135 + m11 * l8 * u8 * u8 * k153
-            + m10 * l8 * u8 * u8 * k153)
-            + (m12 * l10 * u10 * u10 * k157 + m12 * l8 * u8 * u8 * k153
-                + m11 * l7 * u7 * u7 * k151 + m10 * l10 * u10 * u10 * k157 - m8 * g * k51
-                - m13 * g * k51 - m12 * l1 * u1 * u1 * k52 - m12 * l5 * u5 * u5 * k135
-                - m9 * l1 * u1 * u1 * k52 - m12 * l3 * u3 * u3 * k101
-                - m6 * l2 * u2 * u2 * k81 - m9 * l3 * u3 * u3 * k101
-                + m8 * l8 * u8 * u8 * k153 - m11 * l3 * u3 * u3 * k101
-                + m8 * l7 * u7 * u7 * k151 - m6 * l3 * u3 * u3 * k101)
-            + (m9 * l9 * u9 * u9 * k155 + m13 * l7 * u7 * u7 * k151
-                + m13 * l11 * u11 * u11 * k159 - m13 * l2 * u2 * u2 * k81
-                + m11 * l11 * u11 * u11 * k159 - m10 * l3 * u3 * u3 * k101
-                - m13 * l1 * u1 * u1 * k52 - m9 * l2 * u2 * u2 * k81 - m11 * g * k51
-                - m7 * l4 * u4 * u4 * k119 - m6 * l5 * u5 * u5 * k135
-                - m12 * l2 * u2 * u2 * k81 + m12 * l11 * u11 * u11 * k159
-                + m13 * l12 * u12 * u12 * k161 + m12 * l9 * u9 * u9 * k155
-                + m12 * l7 * u7 * u7 * k151)
-            + (-(m11 * l2 * u2 * u2 * k81) - m10 * l1 * u1 * u1 * k52
-                - m11 * l5 * u5 * u5 * k135 - m13 * l5 * u5 * u5 * k135 - m9 * g * k51
-                - m10 * g * k51 + m11 * l9 * u9 * u9 * k155 + m10 * l9 * u9 * u9 * k155
-                - m7 * l3 * u3 * u3 * k101 - m7 * l1 * u1 * u1 * k52
-                - m6 * l1 * u1 * u1 * k52 + m7 * l7 * u7 * u7 * k151
-                + m10 * l7 * u7 * u7 * k151 + m11 * l10 * u10 * u10 * k157
-                + m13 * l13 * u13 * u13 * k163 - m6 * l4 * u4 * u4 * k119)
-            + (-(m10 * l2 * u2 * u2 * k81) + m9 * l8 * u8 * u8 * k153
-                + m9 * l7 * u7 * u7 * k151 - m7 * g * k51 - m6 * g * k51
-                - m8 * l1 * u1 * u1 * k52 - m10 * l4 * u4 * u4 * k119
-                - m11 * l4 * u4 * u4 * k119 - m8 * l2 * u2 * u2 * k81
-                - m11 * l1 * u1 * u1 * k52 + m13 * l10 * u10 * u10 * k157
-                - m13 * l4 * u4 * u4 * k119));
+        * ((-(m7 * l2 * u2 * u2 * k147) - m9 * l4 * u4 * u4 * k165
+            + m13 * l9 * u9 * u9 * k179 - m8 * l3 * u3 * u3 * k158
+            + m13 * l8 * u8 * u8 * k180 + m12 * l12 * u12 * u12 * k181
+            - m13 * l3 * u3 * u3 * k158 - m12 * l4 * u4 * u4 * k165
+            - m8 * l4 * u4 * u4 * k165 - m10 * l5 * u5 * u5 * k172
+            - m9 * l5 * u5 * u5 * k172 - m12 * g * k47 - m7 * l5 * u5 * u5 * k172
+            - m8 * l5 * u5 * u5 * k172 + m11 * l8 * u8 * u8 * k180
+            + m10 * l8 * u8 * u8 * k180)
+            + (m12 * l10 * u10 * u10 * k182 + m12 * l8 * u8 * u8 * k180
+                + m11 * l7 * u7 * u7 * k183 + m10 * l10 * u10 * u10 * k182 - m8 * g * k47
+                - m13 * g * k47 - m12 * l1 * u1 * u1 * k135 - m12 * l5 * u5 * u5 * k172
+                - m9 * l1 * u1 * u1 * k135 - m12 * l3 * u3 * u3 * k158
+                - m6 * l2 * u2 * u2 * k147 - m9 * l3 * u3 * u3 * k158
+                + m8 * l8 * u8 * u8 * k180 - m11 * l3 * u3 * u3 * k158
+                + m8 * l7 * u7 * u7 * k183 - m6 * l3 * u3 * u3 * k158)
+            + (m9 * l9 * u9 * u9 * k179 + m13 * l7 * u7 * u7 * k183
+                + m13 * l11 * u11 * u11 * k184 - m13 * l2 * u2 * u2 * k147
+                + m11 * l11 * u11 * u11 * k184 - m10 * l3 * u3 * u3 * k158
+                - m13 * l1 * u1 * u1 * k135 - m9 * l2 * u2 * u2 * k147 - m11 * g * k47
+                - m7 * l4 * u4 * u4 * k165 - m6 * l5 * u5 * u5 * k172
+                - m12 * l2 * u2 * u2 * k147 + m12 * l11 * u11 * u11 * k184
+                + m13 * l12 * u12 * u12 * k181 + m12 * l9 * u9 * u9 * k179
+                + m12 * l7 * u7 * u7 * k183)
+            + (-(m11 * l2 * u2 * u2 * k147) - m10 * l1 * u1 * u1 * k135
+                - m11 * l5 * u5 * u5 * k172 - m13 * l5 * u5 * u5 * k172 - m9 * g * k47
+                - m10 * g * k47 + m11 * l9 * u9 * u9 * k179 + m10 * l9 * u9 * u9 * k179
+                - m7 * l3 * u3 * u3 * k158 - m7 * l1 * u1 * u1 * k135
+                - m6 * l1 * u1 * u1 * k135 + m7 * l7 * u7 * u7 * k183
+                + m10 * l7 * u7 * u7 * k183 + m11 * l10 * u10 * u10 * k182
+                + m13 * l13 * u13 * u13 * k185 - m6 * l4 * u4 * u4 * k165)
+            + (-(m10 * l2 * u2 * u2 * k147) + m9 * l8 * u8 * u8 * k180
+                + m9 * l7 * u7 * u7 * k183 - m7 * g * k47 - m6 * g * k47
+                - m8 * l1 * u1 * u1 * k135 - m10 * l4 * u4 * u4 * k165
+                - m11 * l4 * u4 * u4 * k165 - m8 * l2 * u2 * u2 * k147
+                - m11 * l1 * u1 * u1 * k135 + m13 * l10 * u10 * u10 * k182
+                - m13 * l4 * u4 * u4 * k165));
     rhs[7] = l7
-        * ((-(m7 * l5 * u5 * u5 * k137) - m13 * g * k54 - m10 * l1 * u1 * u1 * k55
-            + m13 * l13 * u13 * u13 * k175 - m13 * l4 * u4 * u4 * k121
-            - m8 * l3 * u3 * u3 * k103 + m11 * l9 * u9 * u9 * k167
-            - m12 * l4 * u4 * u4 * k121 - m12 * l3 * u3 * u3 * k103
-            + m11 * l8 * u8 * u8 * k165 - m11 * l3 * u3 * u3 * k103
-            - m10 * l6 * u6 * u6 * k151 - m8 * l5 * u5 * u5 * k137
-            - m12 * l6 * u6 * u6 * k151 - m11 * g * k54 - m7 * l2 * u2 * u2 * k83)
-            + (-(m10 * g * k54) + m10 * l8 * u8 * u8 * k165
-                + m13 * l10 * u10 * u10 * k169 - m9 * l3 * u3 * u3 * k103
-                + m11 * l11 * u11 * u11 * k171 - m7 * l1 * u1 * u1 * k55
-                - m13 * l6 * u6 * u6 * k151 - m7 * l4 * u4 * u4 * k121
-                + m12 * l11 * u11 * u11 * k171 - m8 * l4 * u4 * u4 * k121
-                + m8 * l8 * u8 * u8 * k165 - m10 * l3 * u3 * u3 * k103
-                + m13 * l12 * u12 * u12 * k173 + m12 * l12 * u12 * u12 * k173
-                + m10 * l10 * u10 * u10 * k169 - m9 * l5 * u5 * u5 * k137)
-            + (-(m13 * l1 * u1 * u1 * k55) - m9 * l2 * u2 * u2 * k83 - m9 * g * k54
-                - m9 * l4 * u4 * u4 * k121 - m11 * l2 * u2 * u2 * k83
-                - m10 * l5 * u5 * u5 * k137 + m12 * l10 * u10 * u10 * k169
-                - m8 * l2 * u2 * u2 * k83 + m12 * l9 * u9 * u9 * k167
-                - m11 * l5 * u5 * u5 * k137 - m10 * l2 * u2 * u2 * k83 - m7 * g * k54
-                - m8 * l6 * u6 * u6 * k151 + m12 * l8 * u8 * u8 * k165
-                - m13 * l2 * u2 * u2 * k83 + m11 * l10 * u10 * u10 * k169)
-            + (-(m12 * g * k54) - m7 * l3 * u3 * u3 * k103 + m13 * l8 * u8 * u8 * k165
-                - m8 * l1 * u1 * u1 * k55 + m13 * l11 * u11 * u11 * k171
-                - m9 * l6 * u6 * u6 * k151 - m10 * l4 * u4 * u4 * k121
-                + m9 * l9 * u9 * u9 * k167 - m13 * l5 * u5 * u5 * k137
-                - m12 * l1 * u1 * u1 * k55 - m12 * l2 * u2 * u2 * k83
-                - m11 * l1 * u1 * u1 * k55 + m9 * l8 * u8 * u8 * k165
-                - m7 * l6 * u6 * u6 * k151 - m12 * l5 * u5 * u5 * k137
-                - m11 * l6 * u6 * u6 * k151)
-            + (-(m9 * l1 * u1 * u1 * k55) - m8 * g * k54 - m13 * l3 * u3 * u3 * k103
-                + m10 * l9 * u9 * u9 * k167 - m11 * l4 * u4 * u4 * k121
-                + m13 * l9 * u9 * u9 * k167));
+        * ((-(m7 * l5 * u5 * u5 * k176) - m13 * g * k49 - m10 * l1 * u1 * u1 * k134
+            + m13 * l13 * u13 * u13 * k186 - m13 * l4 * u4 * u4 * k163
+            - m8 * l3 * u3 * u3 * k156 + m11 * l9 * u9 * u9 * k187
+            - m12 * l4 * u4 * u4 * k163 - m12 * l3 * u3 * u3 * k156
+            + m11 * l8 * u8 * u8 * k188 - m11 * l3 * u3 * u3 * k156
+            - m10 * l6 * u6 * u6 * k183 - m8 * l5 * u5 * u5 * k176
+            - m12 * l6 * u6 * u6 * k183 - m11 * g * k49 - m7 * l2 * u2 * u2 * k143)
+            + (-(m10 * g * k49) + m10 * l8 * u8 * u8 * k188
+                + m13 * l10 * u10 * u10 * k189 - m9 * l3 * u3 * u3 * k156
+                + m11 * l11 * u11 * u11 * k190 - m7 * l1 * u1 * u1 * k134
+                - m13 * l6 * u6 * u6 * k183 - m7 * l4 * u4 * u4 * k163
+                + m12 * l11 * u11 * u11 * k190 - m8 * l4 * u4 * u4 * k163
+                + m8 * l8 * u8 * u8 * k188 - m10 * l3 * u3 * u3 * k156
+                + m13 * l12 * u12 * u12 * k191 + m12 * l12 * u12 * u12 * k191
+                + m10 * l10 * u10 * u10 * k189 - m9 * l5 * u5 * u5 * k176)
+            + (-(m13 * l1 * u1 * u1 * k134) - m9 * l2 * u2 * u2 * k143 - m9 * g * k49
+                - m9 * l4 * u4 * u4 * k163 - m11 * l2 * u2 * u2 * k143
+                - m10 * l5 * u5 * u5 * k176 + m12 * l10 * u10 * u10 * k189
+                - m8 * l2 * u2 * u2 * k143 + m12 * l9 * u9 * u9 * k187
+                - m11 * l5 * u5 * u5 * k176 - m10 * l2 * u2 * u2 * k143 - m7 * g * k49
+                - m8 * l6 * u6 * u6 * k183 + m12 * l8 * u8 * u8 * k188
+                - m13 * l2 * u2 * u2 * k143 + m11 * l10 * u10 * u10 * k189)
+            + (-(m12 * g * k49) - m7 * l3 * u3 * u3 * k156 + m13 * l8 * u8 * u8 * k188
+                - m8 * l1 * u1 * u1 * k134 + m13 * l11 * u11 * u11 * k190
+                - m9 * l6 * u6 * u6 * k183 - m10 * l4 * u4 * u4 * k163
+                + m9 * l9 * u9 * u9 * k187 - m13 * l5 * u5 * u5 * k176
+                - m12 * l1 * u1 * u1 * k134 - m12 * l2 * u2 * u2 * k143
+                - m11 * l1 * u1 * u1 * k134 + m9 * l8 * u8 * u8 * k188
+                - m7 * l6 * u6 * u6 * k183 - m12 * l5 * u5 * u5 * k176
+                - m11 * l6 * u6 * u6 * k183)
+            + (-(m9 * l1 * u1 * u1 * k134) - m8 * g * k49 - m13 * l3 * u3 * u3 * k156
+                + m10 * l9 * u9 * u9 * k187 - m11 * l4 * u4 * u4 * k163
+                + m13 * l9 * u9 * u9 * k187));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k58) - m11 * l3 * u3 * u3 * k105
-            + m13 * l12 * u12 * u12 * k183 + m12 * l11 * u11 * u11 * k181
-            + m13 * l13 * u13 * u13 * k185 - m12 * l4 * u4 * u4 * k123
-            - m13 * l1 * u1 * u1 * k58 - m10 * l7 * u7 * u7 * k165
-            - m13 * l7 * u7 * u7 * k165 - m13 * l5 * u5 * u5 * k139
-            - m9 * l5 * u5 * u5 * k139 - m10 * l3 * u3 * u3 * k105 - m12 * g * k57
-            - m12 * l7 * u7 * u7 * k165 - m9 * l2 * u2 * u2 * k85
-            - m8 * l3 * u3 * u3 * k105)
-            + (m12 * l12 * u12 * u12 * k183 - m8 * l1 * u1 * u1 * k58 - m9 * g * k57
-                - m8 * l2 * u2 * u2 * k85 + m12 * l10 * u10 * u10 * k179
-                - m13 * l6 * u6 * u6 * k153 - m8 * l4 * u4 * u4 * k123
-                + m10 * l10 * u10 * u10 * k179 + m11 * l11 * u11 * u11 * k181
-                - m10 * l5 * u5 * u5 * k139 - m8 * l6 * u6 * u6 * k153
-                - m11 * l6 * u6 * u6 * k153 - m13 * g * k57 - m13 * l4 * u4 * u4 * k123
-                + m9 * l9 * u9 * u9 * k177 - m10 * g * k57)
-            + (-(m12 * l6 * u6 * u6 * k153) - m9 * l4 * u4 * u4 * k123
-                + m13 * l9 * u9 * u9 * k177 - m10 * l6 * u6 * u6 * k153
-                - m11 * l2 * u2 * u2 * k85 - m11 * l7 * u7 * u7 * k165
-                - m9 * l7 * u7 * u7 * k165 - m9 * l3 * u3 * u3 * k105
-                - m12 * l3 * u3 * u3 * k105 + m11 * l10 * u10 * u10 * k179
-                - m8 * l5 * u5 * u5 * k139 + m13 * l11 * u11 * u11 * k181
-                + m11 * l9 * u9 * u9 * k177 - m11 * g * k57 - m13 * l3 * u3 * u3 * k105
-                + m12 * l9 * u9 * u9 * k177)
-            + (-(m11 * l5 * u5 * u5 * k139) - m9 * l1 * u1 * u1 * k58
-                - m9 * l6 * u6 * u6 * k153 - m11 * l4 * u4 * u4 * k123
-                - m10 * l4 * u4 * u4 * k123 - m10 * l2 * u2 * u2 * k85
-                + m13 * l10 * u10 * u10 * k179 - m8 * l7 * u7 * u7 * k165 - m8 * g * k57
-                - m12 * l2 * u2 * u2 * k85 + m10 * l9 * u9 * u9 * k177
-                - m13 * l2 * u2 * u2 * k85 - m12 * l5 * u5 * u5 * k139
-                - m10 * l1 * u1 * u1 * k58 - m11 * l1 * u1 * u1 * k58));
+        * ((-(m12 * l1 * u1 * u1 * k130) - m11 * l3 * u3 * u3 * k154
+            + m13 * l12 * u12 * u12 * k192 + m12 * l11 * u11 * u11 * k193
+            + m13 * l13 * u13 * u13 * k194 - m12 * l4 * u4 * u4 * k162
+            - m13 * l1 * u1 * u1 * k130 - m10 * l7 * u7 * u7 * k188
+            - m13 * l7 * u7 * u7 * k188 - m13 * l5 * u5 * u5 * k171
+            - m9 * l5 * u5 * u5 * k171 - m10 * l3 * u3 * u3 * k154 - m12 * g * k51
+            - m12 * l7 * u7 * u7 * k188 - m9 * l2 * u2 * u2 * k148
+            - m8 * l3 * u3 * u3 * k154)
+            + (m12 * l12 * u12 * u12 * k192 - m8 * l1 * u1 * u1 * k130 - m9 * g * k51
+                - m8 * l2 * u2 * u2 * k148 + m12 * l10 * u10 * u10 * k195
+                - m13 * l6 * u6 * u6 * k180 - m8 * l4 * u4 * u4 * k162
+                + m10 * l10 * u10 * u10 * k195 + m11 * l11 * u11 * u11 * k193
+                - m10 * l5 * u5 * u5 * k171 - m8 * l6 * u6 * u6 * k180
+                - m11 * l6 * u6 * u6 * k180 - m13 * g * k51 - m13 * l4 * u4 * u4 * k162
+                + m9 * l9 * u9 * u9 * k196 - m10 * g * k51)
+            + (-(m12 * l6 * u6 * u6 * k180) - m9 * l4 * u4 * u4 * k162
+                + m13 * l9 * u9 * u9 * k196 - m10 * l6 * u6 * u6 * k180
+                - m11 * l2 * u2 * u2 * k148 - m11 * l7 * u7 * u7 * k188
+                - m9 * l7 * u7 * u7 * k188 - m9 * l3 * u3 * u3 * k154
+                - m12 * l3 * u3 * u3 * k154 + m11 * l10 * u10 * u10 * k195
+                - m8 * l5 * u5 * u5 * k171 + m13 * l11 * u11 * u11 * k193
+                + m11 * l9 * u9 * u9 * k196 - m11 * g * k51 - m13 * l3 * u3 * u3 * k154
+                + m12 * l9 * u9 * u9 * k196)
+            + (-(m11 * l5 * u5 * u5 * k171) - m9 * l1 * u1 * u1 * k130
+                - m9 * l6 * u6 * u6 * k180 - m11 * l4 * u4 * u4 * k162
+                - m10 * l4 * u4 * u4 * k162 - m10 * l2 * u2 * u2 * k148
+                + m13 * l10 * u10 * u10 * k195 - m8 * l7 * u7 * u7 * k188 - m8 * g * k51
+                - m12 * l2 * u2 * u2 * k148 + m10 * l9 * u9 * u9 * k196
+                - m13 * l2 * u2 * u2 * k148 - m12 * l5 * u5 * u5 * k171
+                - m10 * l1 * u1 * u1 * k130 - m11 * l1 * u1 * u1 * k130));
     rhs[9] = l9
-        * ((-(m9 * g * k60) - m13 * l6 * u6 * u6 * k155 - m11 * l1 * u1 * u1 * k61
-            - m12 * g * k60 - m13 * l7 * u7 * u7 * k167 - m9 * l6 * u6 * u6 * k155
-            - m11 * l8 * u8 * u8 * k177 - m11 * l2 * u2 * u2 * k87
-            + m10 * l10 * u10 * u10 * k187 - m11 * l6 * u6 * u6 * k155 - m13 * g * k60
-            - m13 * l2 * u2 * u2 * k87 - m12 * l8 * u8 * u8 * k177
-            - m10 * l8 * u8 * u8 * k177 - m13 * l5 * u5 * u5 * k141
-            + m13 * l13 * u13 * u13 * k193)
-            + (-(m9 * l3 * u3 * u3 * k107) - m11 * g * k60 - m13 * l8 * u8 * u8 * k177
-                - m12 * l6 * u6 * u6 * k155 + m13 * l11 * u11 * u11 * k189
-                + m12 * l11 * u11 * u11 * k189 - m9 * l8 * u8 * u8 * k177
-                - m9 * l7 * u7 * u7 * k167 - m12 * l7 * u7 * u7 * k167
-                - m11 * l3 * u3 * u3 * k107 - m10 * l5 * u5 * u5 * k141
-                + m11 * l11 * u11 * u11 * k189 - m9 * l4 * u4 * u4 * k125
-                - m13 * l3 * u3 * u3 * k107 - m10 * g * k60
-                + m12 * l12 * u12 * u12 * k191)
-            + (-(m13 * l1 * u1 * u1 * k61) - m12 * l3 * u3 * u3 * k107
-                + m13 * l10 * u10 * u10 * k187 - m10 * l7 * u7 * u7 * k167
-                - m13 * l4 * u4 * u4 * k125 - m12 * l1 * u1 * u1 * k61
-                - m9 * l2 * u2 * u2 * k87 - m12 * l2 * u2 * u2 * k87
-                - m9 * l1 * u1 * u1 * k61 + m11 * l10 * u10 * u10 * k187
-                - m10 * l6 * u6 * u6 * k155 - m11 * l4 * u4 * u4 * k125
-                - m12 * l4 * u4 * u4 * k125 - m10 * l2 * u2 * u2 * k87
-                - m10 * l1 * u1 * u1 * k61 - m10 * l4 * u4 * u4 * k125)
-            + (-(m11 * l7 * u7 * u7 * k167) - m12 * l5 * u5 * u5 * k141
-                - m11 * l5 * u5 * u5 * k141 + m13 * l12 * u12 * u12 * k191
-                + m12 * l10 * u10 * u10 * k187 - m9 * l5 * u5 * u5 * k141
-                - m10 * l3 * u3 * u3 * k107));
+        * ((-(m9 * g * k53) - m13 * l6 * u6 * u6 * k179 - m11 * l1 * u1 * u1 * k138
+            - m12 * g * k53 - m13 * l7 * u7 * u7 * k187 - m9 * l6 * u6 * u6 * k179
+            - m11 * l8 * u8 * u8 * k196 - m11 * l2 * u2 * u2 * k150
+            + m10 * l10 * u10 * u10 * k197 - m11 * l6 * u6 * u6 * k179 - m13 * g * k53
+            - m13 * l2 * u2 * u2 * k150 - m12 * l8 * u8 * u8 * k196
+            - m10 * l8 * u8 * u8 * k196 - m13 * l5 * u5 * u5 * k177
+            + m13 * l13 * u13 * u13 * k198)
+            + (-(m9 * l3 * u3 * u3 * k159) - m11 * g * k53 - m13 * l8 * u8 * u8 * k196
+                - m12 * l6 * u6 * u6 * k179 + m13 * l11 * u11 * u11 * k199
+                + m12 * l11 * u11 * u11 * k199 - m9 * l8 * u8 * u8 * k196
+                - m9 * l7 * u7 * u7 * k187 - m12 * l7 * u7 * u7 * k187
+                - m11 * l3 * u3 * u3 * k159 - m10 * l5 * u5 * u5 * k177
+                + m11 * l11 * u11 * u11 * k199 - m9 * l4 * u4 * u4 * k166
+                - m13 * l3 * u3 * u3 * k159 - m10 * g * k53
+                + m12 * l12 * u12 * u12 * k200)
+            + (-(m13 * l1 * u1 * u1 * k138) - m12 * l3 * u3 * u3 * k159
+                + m13 * l10 * u10 * u10 * k197 - m10 * l7 * u7 * u7 * k187
+                - m13 * l4 * u4 * u4 * k166 - m12 * l1 * u1 * u1 * k138
+                - m9 * l2 * u2 * u2 * k150 - m12 * l2 * u2 * u2 * k150
+                - m9 * l1 * u1 * u1 * k138 + m11 * l10 * u10 * u10 * k197
+                - m10 * l6 * u6 * u6 * k179 - m11 * l4 * u4 * u4 * k166
+                - m12 * l4 * u4 * u4 * k166 - m10 * l2 * u2 * u2 * k150
+                - m10 * l1 * u1 * u1 * k138 - m10 * l4 * u4 * u4 * k166)
+            + (-(m11 * l7 * u7 * u7 * k187) - m12 * l5 * u5 * u5 * k177
+                - m11 * l5 * u5 * u5 * k177 + m13 * l12 * u12 * u12 * k200
+                + m12 * l10 * u10 * u10 * k197 - m9 * l5 * u5 * u5 * k177
+                - m10 * l3 * u3 * u3 * k159));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k64) - m10 * g * k63 + m13 * l13 * u13 * u13 * k199
-            - m10 * l4 * u4 * u4 * k127 - m13 * l8 * u8 * u8 * k179
-            - m13 * l3 * u3 * u3 * k109 - m12 * l1 * u1 * u1 * k64
-            - m10 * l8 * u8 * u8 * k179 - m12 * l6 * u6 * u6 * k157
-            - m11 * l2 * u2 * u2 * k89 - m11 * l9 * u9 * u9 * k187
-            - m12 * l4 * u4 * u4 * k127 - m11 * l8 * u8 * u8 * k179
-            - m10 * l5 * u5 * u5 * k143 - m13 * l7 * u7 * u7 * k169
-            - m11 * l6 * u6 * u6 * k157)
-            + (m13 * l11 * u11 * u11 * k195 - m12 * l9 * u9 * u9 * k187
-                - m10 * l3 * u3 * u3 * k109 - m10 * l7 * u7 * u7 * k169
-                - m11 * l1 * u1 * u1 * k64 - m13 * l9 * u9 * u9 * k187
-                - m10 * l2 * u2 * u2 * k89 - m11 * l7 * u7 * u7 * k169
-                + m12 * l11 * u11 * u11 * k195 - m13 * l4 * u4 * u4 * k127
-                + m11 * l11 * u11 * u11 * k195 - m13 * l1 * u1 * u1 * k64
-                - m12 * l5 * u5 * u5 * k143 - m13 * g * k63 - m12 * g * k63
-                - m12 * l3 * u3 * u3 * k109)
-            + (-(m11 * g * k63) + m12 * l12 * u12 * u12 * k197 - m13 * l2 * u2 * u2 * k89
-                - m10 * l9 * u9 * u9 * k187 - m13 * l6 * u6 * u6 * k157
-                - m11 * l4 * u4 * u4 * k127 + m13 * l12 * u12 * u12 * k197
-                - m10 * l6 * u6 * u6 * k157 - m12 * l7 * u7 * u7 * k169
-                - m12 * l2 * u2 * u2 * k89 - m11 * l5 * u5 * u5 * k143
-                - m12 * l8 * u8 * u8 * k179 - m11 * l3 * u3 * u3 * k109
-                - m13 * l5 * u5 * u5 * k143));
+        * ((-(m10 * l1 * u1 * u1 * k133) - m10 * g * k55 + m13 * l13 * u13 * u13 * k201
+            - m10 * l4 * u4 * u4 * k169 - m13 * l8 * u8 * u8 * k195
+            - m13 * l3 * u3 * u3 * k157 - m12 * l1 * u1 * u1 * k133
+            - m10 * l8 * u8 * u8 * k195 - m12 * l6 * u6 * u6 * k182
+            - m11 * l2 * u2 * u2 * k141 - m11 * l9 * u9 * u9 * k197
+            - m12 * l4 * u4 * u4 * k169 - m11 * l8 * u8 * u8 * k195
+            - m10 * l5 * u5 * u5 * k173 - m13 * l7 * u7 * u7 * k189
+            - m11 * l6 * u6 * u6 * k182)
+            + (m13 * l11 * u11 * u11 * k202 - m12 * l9 * u9 * u9 * k197
+                - m10 * l3 * u3 * u3 * k157 - m10 * l7 * u7 * u7 * k189
+                - m11 * l1 * u1 * u1 * k133 - m13 * l9 * u9 * u9 * k197
+                - m10 * l2 * u2 * u2 * k141 - m11 * l7 * u7 * u7 * k189
+                + m12 * l11 * u11 * u11 * k202 - m13 * l4 * u4 * u4 * k169
+                + m11 * l11 * u11 * u11 * k202 - m13 * l1 * u1 * u1 * k133
+                - m12 * l5 * u5 * u5 * k173 - m13 * g * k55 - m12 * g * k55
+                - m12 * l3 * u3 * u3 * k157)
+            + (-(m11 * g * k55) + m12 * l12 * u12 * u12 * k203
+                - m13 * l2 * u2 * u2 * k141 - m10 * l9 * u9 * u9 * k197
+                - m13 * l6 * u6 * u6 * k182 - m11 * l4 * u4 * u4 * k169
+                + m13 * l12 * u12 * u12 * k203 - m10 * l6 * u6 * u6 * k182
+                - m12 * l7 * u7 * u7 * k189 - m12 * l2 * u2 * u2 * k141
+                - m11 * l5 * u5 * u5 * k173 - m12 * l8 * u8 * u8 * k195
+                - m11 * l3 * u3 * u3 * k157 - m13 * l5 * u5 * u5 * k173));
     rhs[11] = l11
-        * ((m12 * l12 * u12 * u12 * k201 - m12 * l5 * u5 * u5 * k145
-            - m12 * l7 * u7 * u7 * k171 - m13 * l10 * u10 * u10 * k195
-            - m12 * l10 * u10 * u10 * k195 - m13 * g * k66 - m13 * l6 * u6 * u6 * k159
-            - m11 * g * k66 - m13 * l4 * u4 * u4 * k129 - m11 * l6 * u6 * u6 * k159
-            - m11 * l10 * u10 * u10 * k195 - m11 * l8 * u8 * u8 * k181
-            - m12 * l3 * u3 * u3 * k111 - m11 * l4 * u4 * u4 * k129
-            - m12 * l6 * u6 * u6 * k159 - m11 * l9 * u9 * u9 * k189)
-            + (-(m13 * l3 * u3 * u3 * k111) - m12 * l2 * u2 * u2 * k91
-                - m11 * l2 * u2 * u2 * k91 - m12 * l1 * u1 * u1 * k67
-                - m13 * l8 * u8 * u8 * k181 - m13 * l7 * u7 * u7 * k171
-                - m11 * l5 * u5 * u5 * k145 - m13 * l2 * u2 * u2 * k91
-                - m11 * l3 * u3 * u3 * k111 - m12 * l4 * u4 * u4 * k129
-                + m13 * l12 * u12 * u12 * k201 - m13 * l1 * u1 * u1 * k67
-                - m12 * l8 * u8 * u8 * k181 - m11 * l1 * u1 * u1 * k67
-                - m11 * l7 * u7 * u7 * k171 - m13 * l5 * u5 * u5 * k145)
-            + (m13 * l13 * u13 * u13 * k203 - m12 * g * k66 - m12 * l9 * u9 * u9 * k189
-                - m13 * l9 * u9 * u9 * k189));
+        * ((m12 * l12 * u12 * u12 * k204 - m12 * l5 * u5 * u5 * k178
+            - m12 * l7 * u7 * u7 * k190 - m13 * l10 * u10 * u10 * k202
+            - m12 * l10 * u10 * u10 * k202 - m13 * g * k57 - m13 * l6 * u6 * u6 * k184
+            - m11 * g * k57 - m13 * l4 * u4 * u4 * k168 - m11 * l6 * u6 * u6 * k184
+            - m11 * l10 * u10 * u10 * k202 - m11 * l8 * u8 * u8 * k193
+            - m12 * l3 * u3 * u3 * k152 - m11 * l4 * u4 * u4 * k168
+            - m12 * l6 * u6 * u6 * k184 - m11 * l9 * u9 * u9 * k199)
+            + (-(m13 * l3 * u3 * u3 * k152) - m12 * l2 * u2 * u2 * k146
+                - m11 * l2 * u2 * u2 * k146 - m12 * l1 * u1 * u1 * k137
+                - m13 * l8 * u8 * u8 * k193 - m13 * l7 * u7 * u7 * k190
+                - m11 * l5 * u5 * u5 * k178 - m13 * l2 * u2 * u2 * k146
+                - m11 * l3 * u3 * u3 * k152 - m12 * l4 * u4 * u4 * k168
+                + m13 * l12 * u12 * u12 * k204 - m13 * l1 * u1 * u1 * k137
+                - m12 * l8 * u8 * u8 * k193 - m11 * l1 * u1 * u1 * k137
+                - m11 * l7 * u7 * u7 * k190 - m13 * l5 * u5 * u5 * k178)
+            + (m13 * l13 * u13 * u13 * k205 - m12 * g * k57 - m12 * l9 * u9 * u9 * k199
+                - m13 * l9 * u9 * u9 * k199));
     rhs[12] = l12
-        * ((-(m13 * l8 * u8 * u8 * k183) - m12 * l10 * u10 * u10 * k197
-            - m12 * l7 * u7 * u7 * k173 - m12 * l8 * u8 * u8 * k183
-            - m13 * l2 * u2 * u2 * k93 + m13 * l13 * u13 * u13 * k205
-            - m13 * l5 * u5 * u5 * k147 - m12 * l4 * u4 * u4 * k131
-            - m13 * l9 * u9 * u9 * k191 - m12 * g * k69 - m12 * l5 * u5 * u5 * k147
-            - m12 * l9 * u9 * u9 * k191 - m13 * g * k69 - m12 * l2 * u2 * u2 * k93
-            - m13 * l3 * u3 * u3 * k113 - m12 * l1 * u1 * u1 * k70)
-            + (-(m13 * l6 * u6 * u6 * k161) - m13 * l1 * u1 * u1 * k70
-                - m12 * l3 * u3 * u3 * k113 - m13 * l4 * u4 * u4 * k131
-                - m13 * l7 * u7 * u7 * k173 - m12 * l11 * u11 * u11 * k201
-                - m12 * l6 * u6 * u6 * k161 - m13 * l11 * u11 * u11 * k201
-                - m13 * l10 * u10 * u10 * k197));
+        * ((-(m13 * l8 * u8 * u8 * k192) - m12 * l10 * u10 * u10 * k203
+            - m12 * l7 * u7 * u7 * k191 - m12 * l8 * u8 * u8 * k192
+            - m13 * l2 * u2 * u2 * k151 + m13 * l13 * u13 * u13 * k206
+            - m13 * l5 * u5 * u5 * k175 - m12 * l4 * u4 * u4 * k167
+            - m13 * l9 * u9 * u9 * k200 - m12 * g * k59 - m12 * l5 * u5 * u5 * k175
+            - m12 * l9 * u9 * u9 * k200 - m13 * g * k59 - m12 * l2 * u2 * u2 * k151
+            - m13 * l3 * u3 * u3 * k160 - m12 * l1 * u1 * u1 * k139)
+            + (-(m13 * l6 * u6 * u6 * k181) - m13 * l1 * u1 * u1 * k139
+                - m12 * l3 * u3 * u3 * k160 - m13 * l4 * u4 * u4 * k167
+                - m13 * l7 * u7 * u7 * k191 - m12 * l11 * u11 * u11 * k204
+                - m12 * l6 * u6 * u6 * k181 - m13 * l11 * u11 * u11 * k204
+                - m13 * l10 * u10 * u10 * k203));
     rhs[13] = -(m13 * l13
-        * (l11 * u11 * u11 * k203 + l1 * u1 * u1 * k73 + l3 * u3 * u3 * k115
-            + l7 * u7 * u7 * k175 + l4 * u4 * u4 * k133 + l9 * u9 * u9 * k193
-            + l10 * u10 * u10 * k199 + l5 * u5 * u5 * k149 + l6 * u6 * u6 * k163
-            + g * k72 + l12 * u12 * u12 * k205 + l8 * u8 * u8 * k185
-            + l2 * u2 * u2 * k95));
+        * (l11 * u11 * u11 * k205 + l1 * u1 * u1 * k140 + l3 * u3 * u3 * k161
+            + l7 * u7 * u7 * k186 + l4 * u4 * u4 * k170 + l9 * u9 * u9 * k198
+            + l10 * u10 * u10 * k201 + l5 * u5 * u5 * k174 + l6 * u6 * u6 * k185
+            + g * k61 + l12 * u12 * u12 * k206 + l8 * u8 * u8 * k194
+            + l2 * u2 * u2 * k142));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

@@ -265,24 +265,24 @@ pub fn linear_system(
     let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
     let k4 = ::libm::sin(q2);
     let k5 = -(l2 * k3 * k4);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k22 * k21);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k20 = -(l7 * k18 * k19);
+    let k21 = ::libm::sin(q8);
+    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11 + m12 + m13 + m14;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
@@ -295,207 +295,207 @@ pub fn linear_system(
     let k33 = m12 + m13 + m14;
     let k34 = ::libm::sin(q12);
     let k35 = -(l12 * k33 * k34);
-    let k36 = m13 + m14;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14;
+    let k38 = -(l13 * k36 * k37);
     let k39 = ::libm::sin(q14);
     let k40 = -(m14 * l14 * k39);
-    let k41 = ::libm::cos(q1);
-    let k42 = ::libm::cos(q2);
-    let k43 = k4 * k41 - k42 * k1;
-    let k44 = l1 * l2 * k3 * (k42 * k41 + k4 * k1);
-    let k45 = ::libm::cos(q3);
-    let k46 = -(k45 * k1) + k7 * k41;
-    let k47 = l1 * l3 * (k7 * k1 + k45 * k41) * k6;
-    let k48 = ::libm::cos(q4);
-    let k49 = k10 * k41 - k48 * k1;
-    let k50 = l1 * l4 * k9 * (k48 * k41 + k1 * k10);
-    let k51 = ::libm::cos(q5);
-    let k52 = -(k51 * k1) + k13 * k41;
-    let k53 = l1 * l5 * k12 * (k51 * k41 + k1 * k13);
-    let k54 = ::libm::cos(q6);
-    let k55 = -(k54 * k1) + k16 * k41;
-    let k56 = l1 * l6 * k15 * (k16 * k1 + k54 * k41);
-    let k57 = ::libm::cos(q7);
-    let k58 = -(k57 * k1) + k19 * k41;
-    let k59 = l1 * l7 * (k19 * k1 + k57 * k41) * k18;
-    let k60 = ::libm::cos(q8);
-    let k61 = -(k60 * k1) + k22 * k41;
-    let k62 = l1 * l8 * (k1 * k22 + k60 * k41) * k21;
-    let k63 = ::libm::cos(q9);
-    let k64 = k25 * k41 - k63 * k1;
-    let k65 = l1 * l9 * k24 * (k1 * k25 + k63 * k41);
-    let k66 = ::libm::cos(q10);
-    let k67 = k28 * k41 - k1 * k66;
-    let k68 = l1 * l10 * (k41 * k66 + k28 * k1) * k27;
-    let k69 = ::libm::cos(q11);
-    let k70 = -(k1 * k69) + k31 * k41;
-    let k71 = l1 * l11 * k30 * (k31 * k1 + k69 * k41);
-    let k72 = ::libm::cos(q12);
-    let k73 = k34 * k41 - k72 * k1;
-    let k74 = l1 * l12 * k33 * (k72 * k41 + k34 * k1);
-    let k75 = ::libm::cos(q13);
-    let k76 = k37 * k41 - k75 * k1;
-    let k77 = l1 * l13 * k36 * (k75 * k41 + k37 * k1);
-    let k78 = ::libm::cos(q14);
-    let k79 = k41 * k39 - k78 * k1;
-    let k80 = m14 * l1 * l14 * (k78 * k41 + k1 * k39);
-    let k81 = -(k45 * k4) + k42 * k7;
-    let k82 = l2 * l3 * (k45 * k42 + k4 * k7) * k6;
-    let k83 = k42 * k10 - k4 * k48;
-    let k84 = l2 * l4 * k9 * (k4 * k10 + k42 * k48);
-    let k85 = -(k4 * k51) + k42 * k13;
-    let k86 = l2 * l5 * (k42 * k51 + k4 * k13) * k12;
-    let k87 = -(k4 * k54) + k42 * k16;
-    let k88 = l2 * l6 * (k42 * k54 + k16 * k4) * k15;
-    let k89 = k42 * k19 - k57 * k4;
-    let k90 = l2 * l7 * (k42 * k57 + k19 * k4) * k18;
-    let k91 = -(k60 * k4) + k42 * k22;
-    let k92 = l2 * l8 * (k4 * k22 + k42 * k60) * k21;
-    let k93 = k42 * k25 - k63 * k4;
-    let k94 = l2 * l9 * (k63 * k42 + k4 * k25) * k24;
-    let k95 = -(k4 * k66) + k42 * k28;
-    let k96 = l2 * l10 * (k42 * k66 + k4 * k28) * k27;
-    let k97 = -(k4 * k69) + k42 * k31;
-    let k98 = l2 * l11 * k30 * (k31 * k4 + k42 * k69);
-    let k99 = -(k4 * k72) + k42 * k34;
-    let k100 = l2 * l12 * k33 * (k4 * k34 + k42 * k72);
-    let k101 = -(k4 * k75) + k42 * k37;
-    let k102 = l2 * l13 * (k37 * k4 + k42 * k75) * k36;
-    let k103 = k42 * k39 - k4 * k78;
-    let k104 = m14 * l2 * l14 * (k4 * k39 + k42 * k78);
-    let k105 = k45 * k10 - k7 * k48;
-    let k106 = l3 * l4 * (k45 * k48 + k7 * k10) * k9;
-    let k107 = k45 * k13 - k51 * k7;
-    let k108 = l3 * l5 * k12 * (k7 * k13 + k45 * k51);
-    let k109 = k45 * k16 - k7 * k54;
-    let k110 = l3 * l6 * k15 * (k16 * k7 + k45 * k54);
-    let k111 = k45 * k19 - k57 * k7;
-    let k112 = l3 * l7 * (k19 * k7 + k45 * k57) * k18;
-    let k113 = k45 * k22 - k60 * k7;
-    let k114 = l3 * l8 * (k7 * k22 + k45 * k60) * k21;
-    let k115 = k45 * k25 - k63 * k7;
-    let k116 = l3 * l9 * k24 * (k7 * k25 + k63 * k45);
-    let k117 = -(k7 * k66) + k45 * k28;
-    let k118 = l3 * l10 * (k7 * k28 + k45 * k66) * k27;
-    let k119 = k45 * k31 - k7 * k69;
-    let k120 = l3 * l11 * k30 * (k31 * k7 + k45 * k69);
-    let k121 = -(k7 * k72) + k45 * k34;
-    let k122 = l3 * l12 * k33 * (k7 * k34 + k45 * k72);
-    let k123 = -(k75 * k7) + k45 * k37;
-    let k124 = l3 * l13 * k36 * (k37 * k7 + k45 * k75);
-    let k125 = k45 * k39 - k7 * k78;
-    let k126 = m14 * l3 * l14 * (k7 * k39 + k45 * k78);
-    let k127 = -(k51 * k10) + k48 * k13;
-    let k128 = l4 * l5 * (k51 * k48 + k10 * k13) * k12;
-    let k129 = k16 * k48 - k54 * k10;
-    let k130 = l4 * l6 * k15 * (k16 * k10 + k54 * k48);
-    let k131 = -(k57 * k10) + k19 * k48;
-    let k132 = l4 * l7 * k18 * (k57 * k48 + k19 * k10);
-    let k133 = k48 * k22 - k60 * k10;
-    let k134 = l4 * l8 * (k60 * k48 + k10 * k22) * k21;
-    let k135 = k48 * k25 - k63 * k10;
-    let k136 = l4 * l9 * k24 * (k25 * k10 + k63 * k48);
-    let k137 = -(k10 * k66) + k48 * k28;
-    let k138 = l4 * l10 * k27 * (k28 * k10 + k48 * k66);
-    let k139 = -(k10 * k69) + k31 * k48;
-    let k140 = l4 * l11 * k30 * (k31 * k10 + k48 * k69);
-    let k141 = -(k72 * k10) + k34 * k48;
-    let k142 = l4 * l12 * k33 * (k72 * k48 + k34 * k10);
-    let k143 = k37 * k48 - k75 * k10;
-    let k144 = l4 * l13 * (k37 * k10 + k75 * k48) * k36;
-    let k145 = k48 * k39 - k78 * k10;
-    let k146 = m14 * l4 * l14 * (k48 * k78 + k10 * k39);
-    let k147 = -(k54 * k13) + k16 * k51;
-    let k148 = l5 * l6 * k15 * (k16 * k13 + k51 * k54);
-    let k149 = -(k57 * k13) + k19 * k51;
-    let k150 = l5 * l7 * k18 * (k57 * k51 + k19 * k13);
-    let k151 = -(k60 * k13) + k51 * k22;
-    let k152 = l5 * l8 * (k60 * k51 + k13 * k22) * k21;
-    let k153 = k51 * k25 - k63 * k13;
-    let k154 = l5 * l9 * k24 * (k25 * k13 + k63 * k51);
-    let k155 = k51 * k28 - k13 * k66;
-    let k156 = l5 * l10 * k27 * (k51 * k66 + k28 * k13);
-    let k157 = -(k69 * k13) + k31 * k51;
-    let k158 = l5 * l11 * k30 * (k31 * k13 + k51 * k69);
-    let k159 = k51 * k34 - k72 * k13;
-    let k160 = l5 * l12 * k33 * (k34 * k13 + k51 * k72);
-    let k161 = -(k75 * k13) + k37 * k51;
-    let k162 = l5 * l13 * (k51 * k75 + k37 * k13) * k36;
-    let k163 = -(k78 * k13) + k51 * k39;
-    let k164 = m14 * l5 * l14 * (k13 * k39 + k51 * k78);
-    let k165 = -(k16 * k57) + k19 * k54;
-    let k166 = l6 * l7 * (k16 * k19 + k57 * k54) * k18;
-    let k167 = k54 * k22 - k60 * k16;
-    let k168 = l6 * l8 * (k60 * k54 + k16 * k22) * k21;
-    let k169 = -(k63 * k16) + k54 * k25;
-    let k170 = l6 * l9 * k24 * (k63 * k54 + k16 * k25);
-    let k171 = -(k16 * k66) + k54 * k28;
-    let k172 = l6 * l10 * k27 * (k54 * k66 + k16 * k28);
-    let k173 = -(k16 * k69) + k31 * k54;
-    let k174 = l6 * l11 * k30 * (k54 * k69 + k16 * k31);
-    let k175 = k54 * k34 - k16 * k72;
-    let k176 = l6 * l12 * k33 * (k72 * k54 + k16 * k34);
-    let k177 = -(k16 * k75) + k37 * k54;
-    let k178 = l6 * l13 * (k75 * k54 + k16 * k37) * k36;
-    let k179 = k54 * k39 - k16 * k78;
-    let k180 = m14 * l6 * l14 * (k54 * k78 + k16 * k39);
-    let k181 = k57 * k22 - k60 * k19;
-    let k182 = l7 * l8 * (k60 * k57 + k19 * k22) * k21;
-    let k183 = -(k63 * k19) + k57 * k25;
-    let k184 = l7 * l9 * k24 * (k19 * k25 + k63 * k57);
-    let k185 = -(k19 * k66) + k57 * k28;
-    let k186 = l7 * l10 * k27 * (k19 * k28 + k57 * k66);
-    let k187 = k31 * k57 - k19 * k69;
-    let k188 = l7 * l11 * k30 * (k31 * k19 + k57 * k69);
-    let k189 = -(k19 * k72) + k57 * k34;
-    let k190 = l7 * l12 * k33 * (k19 * k34 + k57 * k72);
-    let k191 = k37 * k57 - k19 * k75;
-    let k192 = l7 * l13 * (k19 * k37 + k57 * k75) * k36;
-    let k193 = -(k19 * k78) + k57 * k39;
-    let k194 = m14 * l7 * l14 * (k57 * k78 + k19 * k39);
-    let k195 = -(k63 * k22) + k60 * k25;
-    let k196 = l8 * l9 * k24 * (k63 * k60 + k25 * k22);
-    let k197 = k60 * k28 - k22 * k66;
-    let k198 = l8 * l10 * k27 * (k60 * k66 + k28 * k22);
-    let k199 = -(k69 * k22) + k60 * k31;
-    let k200 = l8 * l11 * k30 * (k31 * k22 + k60 * k69);
-    let k201 = -(k72 * k22) + k60 * k34;
-    let k202 = l8 * l12 * (k34 * k22 + k60 * k72) * k33;
-    let k203 = -(k75 * k22) + k60 * k37;
-    let k204 = l8 * l13 * k36 * (k37 * k22 + k60 * k75);
-    let k205 = -(k78 * k22) + k60 * k39;
-    let k206 = m14 * l8 * l14 * (k60 * k78 + k22 * k39);
-    let k207 = -(k25 * k66) + k63 * k28;
-    let k208 = l9 * l10 * (k28 * k25 + k63 * k66) * k27;
-    let k209 = -(k25 * k69) + k63 * k31;
-    let k210 = l9 * l11 * k30 * (k63 * k69 + k31 * k25);
-    let k211 = k63 * k34 - k72 * k25;
-    let k212 = l9 * l12 * k33 * (k34 * k25 + k63 * k72);
-    let k213 = -(k75 * k25) + k63 * k37;
-    let k214 = l9 * l13 * (k63 * k75 + k37 * k25) * k36;
-    let k215 = k63 * k39 - k78 * k25;
-    let k216 = m14 * l9 * l14 * (k63 * k78 + k25 * k39);
-    let k217 = -(k28 * k69) + k31 * k66;
-    let k218 = l10 * l11 * k30 * (k31 * k28 + k69 * k66);
-    let k219 = -(k72 * k28) + k34 * k66;
-    let k220 = l10 * l12 * k33 * (k34 * k28 + k72 * k66);
-    let k221 = -(k75 * k28) + k37 * k66;
-    let k222 = l10 * l13 * k36 * (k75 * k66 + k37 * k28);
-    let k223 = k39 * k66 - k78 * k28;
-    let k224 = m14 * l10 * l14 * (k28 * k39 + k78 * k66);
-    let k225 = k34 * k69 - k31 * k72;
-    let k226 = l11 * l12 * k33 * (k72 * k69 + k31 * k34);
-    let k227 = k37 * k69 - k31 * k75;
-    let k228 = l11 * l13 * k36 * (k31 * k37 + k75 * k69);
-    let k229 = k69 * k39 - k31 * k78;
-    let k230 = m14 * l11 * l14 * (k78 * k69 + k31 * k39);
-    let k231 = -(k75 * k34) + k37 * k72;
-    let k232 = l12 * l13 * k36 * (k37 * k34 + k75 * k72);
-    let k233 = k72 * k39 - k34 * k78;
-    let k234 = m14 * l12 * l14 * (k34 * k39 + k72 * k78);
-    let k235 = k75 * k39 - k37 * k78;
-    let k236 = m14 * l13 * l14 * (k37 * k39 + k75 * k78);
+    let k41 = ::libm::cos(q2);
+    let k42 = ::libm::cos(q1);
+    let k43 = l1 * l2 * k3 * (k41 * k42 + k4 * k1);
+    let k44 = ::libm::cos(q3);
+    let k45 = l1 * l3 * (k6 * k1 + k44 * k42) * k7;
+    let k46 = ::libm::cos(q4);
+    let k47 = l1 * l4 * k9 * (k46 * k42 + k1 * k10);
+    let k48 = ::libm::cos(q5);
+    let k49 = l1 * l5 * k12 * (k48 * k42 + k1 * k13);
+    let k50 = ::libm::cos(q6);
+    let k51 = l1 * l6 * k16 * (k15 * k1 + k50 * k42);
+    let k52 = ::libm::cos(q7);
+    let k53 = l1 * l7 * (k18 * k1 + k52 * k42) * k19;
+    let k54 = ::libm::cos(q8);
+    let k55 = l1 * l8 * (k1 * k21 + k54 * k42) * k22;
+    let k56 = ::libm::cos(q9);
+    let k57 = l1 * l9 * k24 * (k1 * k25 + k56 * k42);
+    let k58 = ::libm::cos(q10);
+    let k59 = l1 * l10 * (k42 * k58 + k28 * k1) * k27;
+    let k60 = ::libm::cos(q11);
+    let k61 = l1 * l11 * k30 * (k31 * k1 + k60 * k42);
+    let k62 = ::libm::cos(q12);
+    let k63 = l1 * l12 * k33 * (k62 * k42 + k34 * k1);
+    let k64 = ::libm::cos(q13);
+    let k65 = l1 * l13 * k37 * (k64 * k42 + k36 * k1);
+    let k66 = ::libm::cos(q14);
+    let k67 = m14 * l1 * l14 * (k66 * k42 + k1 * k39);
+    let k68 = l2 * l3 * (k44 * k41 + k4 * k6) * k7;
+    let k69 = l2 * l4 * k9 * (k4 * k10 + k41 * k46);
+    let k70 = l2 * l5 * (k41 * k48 + k4 * k13) * k12;
+    let k71 = l2 * l6 * (k41 * k50 + k15 * k4) * k16;
+    let k72 = l2 * l7 * (k41 * k52 + k18 * k4) * k19;
+    let k73 = l2 * l8 * (k4 * k21 + k41 * k54) * k22;
+    let k74 = l2 * l9 * (k56 * k41 + k4 * k25) * k24;
+    let k75 = l2 * l10 * (k41 * k58 + k4 * k28) * k27;
+    let k76 = l2 * l11 * k30 * (k31 * k4 + k41 * k60);
+    let k77 = l2 * l12 * k33 * (k4 * k34 + k41 * k62);
+    let k78 = l2 * l13 * (k36 * k4 + k41 * k64) * k37;
+    let k79 = m14 * l2 * l14 * (k4 * k39 + k41 * k66);
+    let k80 = l3 * l4 * (k44 * k46 + k6 * k10) * k9;
+    let k81 = l3 * l5 * k12 * (k6 * k13 + k44 * k48);
+    let k82 = l3 * l6 * k16 * (k15 * k6 + k44 * k50);
+    let k83 = l3 * l7 * (k18 * k6 + k44 * k52) * k19;
+    let k84 = l3 * l8 * (k6 * k21 + k44 * k54) * k22;
+    let k85 = l3 * l9 * k24 * (k6 * k25 + k56 * k44);
+    let k86 = l3 * l10 * (k6 * k28 + k44 * k58) * k27;
+    let k87 = l3 * l11 * k30 * (k31 * k6 + k44 * k60);
+    let k88 = l3 * l12 * k33 * (k6 * k34 + k44 * k62);
+    let k89 = l3 * l13 * k37 * (k36 * k6 + k44 * k64);
+    let k90 = m14 * l3 * l14 * (k6 * k39 + k44 * k66);
+    let k91 = l4 * l5 * (k48 * k46 + k10 * k13) * k12;
+    let k92 = l4 * l6 * k16 * (k15 * k10 + k50 * k46);
+    let k93 = l4 * l7 * k19 * (k52 * k46 + k18 * k10);
+    let k94 = l4 * l8 * (k54 * k46 + k10 * k21) * k22;
+    let k95 = l4 * l9 * k24 * (k25 * k10 + k56 * k46);
+    let k96 = l4 * l10 * k27 * (k28 * k10 + k46 * k58);
+    let k97 = l4 * l11 * k30 * (k31 * k10 + k46 * k60);
+    let k98 = l4 * l12 * k33 * (k62 * k46 + k34 * k10);
+    let k99 = l4 * l13 * (k36 * k10 + k64 * k46) * k37;
+    let k100 = m14 * l4 * l14 * (k46 * k66 + k10 * k39);
+    let k101 = l5 * l6 * k16 * (k15 * k13 + k48 * k50);
+    let k102 = l5 * l7 * k19 * (k52 * k48 + k18 * k13);
+    let k103 = l5 * l8 * (k54 * k48 + k13 * k21) * k22;
+    let k104 = l5 * l9 * k24 * (k25 * k13 + k56 * k48);
+    let k105 = l5 * l10 * k27 * (k48 * k58 + k28 * k13);
+    let k106 = l5 * l11 * k30 * (k31 * k13 + k48 * k60);
+    let k107 = l5 * l12 * k33 * (k34 * k13 + k48 * k62);
+    let k108 = l5 * l13 * (k48 * k64 + k36 * k13) * k37;
+    let k109 = m14 * l5 * l14 * (k13 * k39 + k48 * k66);
+    let k110 = l6 * l7 * (k15 * k18 + k52 * k50) * k19;
+    let k111 = l6 * l8 * (k54 * k50 + k15 * k21) * k22;
+    let k112 = l6 * l9 * k24 * (k56 * k50 + k15 * k25);
+    let k113 = l6 * l10 * k27 * (k50 * k58 + k15 * k28);
+    let k114 = l6 * l11 * k30 * (k50 * k60 + k15 * k31);
+    let k115 = l6 * l12 * k33 * (k62 * k50 + k15 * k34);
+    let k116 = l6 * l13 * (k64 * k50 + k15 * k36) * k37;
+    let k117 = m14 * l6 * l14 * (k50 * k66 + k15 * k39);
+    let k118 = l7 * l8 * (k54 * k52 + k18 * k21) * k22;
+    let k119 = l7 * l9 * k24 * (k18 * k25 + k56 * k52);
+    let k120 = l7 * l10 * k27 * (k18 * k28 + k52 * k58);
+    let k121 = l7 * l11 * k30 * (k31 * k18 + k52 * k60);
+    let k122 = l7 * l12 * k33 * (k18 * k34 + k52 * k62);
+    let k123 = l7 * l13 * (k18 * k36 + k52 * k64) * k37;
+    let k124 = m14 * l7 * l14 * (k52 * k66 + k18 * k39);
+    let k125 = l8 * l9 * k24 * (k56 * k54 + k25 * k21);
+    let k126 = l8 * l10 * k27 * (k54 * k58 + k28 * k21);
+    let k127 = l8 * l11 * k30 * (k31 * k21 + k54 * k60);
+    let k128 = l8 * l12 * (k34 * k21 + k54 * k62) * k33;
+    let k129 = l8 * l13 * k37 * (k36 * k21 + k54 * k64);
+    let k130 = m14 * l8 * l14 * (k54 * k66 + k21 * k39);
+    let k131 = l9 * l10 * (k28 * k25 + k56 * k58) * k27;
+    let k132 = l9 * l11 * k30 * (k56 * k60 + k31 * k25);
+    let k133 = l9 * l12 * k33 * (k34 * k25 + k56 * k62);
+    let k134 = l9 * l13 * (k56 * k64 + k36 * k25) * k37;
+    let k135 = m14 * l9 * l14 * (k56 * k66 + k25 * k39);
+    let k136 = l10 * l11 * k30 * (k31 * k28 + k60 * k58);
+    let k137 = l10 * l12 * k33 * (k34 * k28 + k62 * k58);
+    let k138 = l10 * l13 * k37 * (k64 * k58 + k36 * k28);
+    let k139 = m14 * l10 * l14 * (k28 * k39 + k66 * k58);
+    let k140 = l11 * l12 * k33 * (k62 * k60 + k31 * k34);
+    let k141 = l11 * l13 * k37 * (k31 * k36 + k64 * k60);
+    let k142 = m14 * l11 * l14 * (k66 * k60 + k31 * k39);
+    let k143 = l12 * l13 * k37 * (k36 * k34 + k64 * k62);
+    let k144 = m14 * l12 * l14 * (k34 * k39 + k62 * k66);
+    let k145 = m14 * l13 * l14 * (k36 * k39 + k64 * k66);
+    let k146 = -(k1 * k60) + k31 * k42;
+    let k147 = k4 * k42 - k41 * k1;
+    let k148 = -(k54 * k1) + k21 * k42;
+    let k149 = -(k48 * k1) + k13 * k42;
+    let k150 = -(k44 * k1) + k6 * k42;
+    let k151 = k42 * k39 - k66 * k1;
+    let k152 = k28 * k42 - k1 * k58;
+    let k153 = -(k52 * k1) + k18 * k42;
+    let k154 = -(k50 * k1) + k15 * k42;
+    let k155 = k25 * k42 - k56 * k1;
+    let k156 = k10 * k42 - k46 * k1;
+    let k157 = k34 * k42 - k62 * k1;
+    let k158 = k36 * k42 - k64 * k1;
+    let k159 = -(k4 * k58) + k41 * k28;
+    let k160 = -(k4 * k64) + k41 * k36;
+    let k161 = k41 * k18 - k52 * k4;
+    let k162 = -(k4 * k48) + k41 * k13;
+    let k163 = -(k44 * k4) + k41 * k6;
+    let k164 = k41 * k25 - k56 * k4;
+    let k165 = -(k4 * k60) + k41 * k31;
+    let k166 = -(k4 * k50) + k41 * k15;
+    let k167 = -(k54 * k4) + k41 * k21;
+    let k168 = k41 * k10 - k4 * k46;
+    let k169 = -(k4 * k62) + k41 * k34;
+    let k170 = k41 * k39 - k4 * k66;
+    let k171 = k44 * k31 - k6 * k60;
+    let k172 = k44 * k10 - k6 * k46;
+    let k173 = k44 * k21 - k54 * k6;
+    let k174 = k44 * k13 - k48 * k6;
+    let k175 = k44 * k18 - k52 * k6;
+    let k176 = -(k6 * k58) + k44 * k28;
+    let k177 = k44 * k15 - k6 * k50;
+    let k178 = -(k64 * k6) + k44 * k36;
+    let k179 = k44 * k25 - k56 * k6;
+    let k180 = -(k6 * k62) + k44 * k34;
+    let k181 = k44 * k39 - k6 * k66;
+    let k182 = k46 * k21 - k54 * k10;
+    let k183 = -(k52 * k10) + k18 * k46;
+    let k184 = k36 * k46 - k64 * k10;
+    let k185 = -(k48 * k10) + k46 * k13;
+    let k186 = k15 * k46 - k50 * k10;
+    let k187 = k46 * k25 - k56 * k10;
+    let k188 = -(k62 * k10) + k34 * k46;
+    let k189 = -(k10 * k60) + k31 * k46;
+    let k190 = -(k10 * k58) + k46 * k28;
+    let k191 = k46 * k39 - k66 * k10;
+    let k192 = -(k54 * k13) + k48 * k21;
+    let k193 = -(k50 * k13) + k15 * k48;
+    let k194 = k48 * k28 - k13 * k58;
+    let k195 = -(k64 * k13) + k36 * k48;
+    let k196 = k48 * k25 - k56 * k13;
+    let k197 = k48 * k34 - k62 * k13;
+    let k198 = -(k52 * k13) + k18 * k48;
+    let k199 = -(k66 * k13) + k48 * k39;
+    let k200 = -(k60 * k13) + k31 * k48;
+    let k201 = -(k56 * k15) + k50 * k25;
+    let k202 = k50 * k21 - k54 * k15;
+    let k203 = k50 * k34 - k15 * k62;
+    let k204 = -(k15 * k58) + k50 * k28;
+    let k205 = -(k15 * k52) + k18 * k50;
+    let k206 = -(k15 * k60) + k31 * k50;
+    let k207 = k50 * k39 - k15 * k66;
+    let k208 = -(k15 * k64) + k36 * k50;
+    let k209 = k36 * k52 - k18 * k64;
+    let k210 = -(k56 * k18) + k52 * k25;
+    let k211 = -(k18 * k62) + k52 * k34;
+    let k212 = k52 * k21 - k54 * k18;
+    let k213 = -(k18 * k58) + k52 * k28;
+    let k214 = k31 * k52 - k18 * k60;
+    let k215 = -(k18 * k66) + k52 * k39;
+    let k216 = -(k62 * k21) + k54 * k34;
+    let k217 = -(k60 * k21) + k54 * k31;
+    let k218 = -(k64 * k21) + k54 * k36;
+    let k219 = -(k56 * k21) + k54 * k25;
+    let k220 = k54 * k28 - k21 * k58;
+    let k221 = -(k66 * k21) + k54 * k39;
+    let k222 = -(k25 * k58) + k56 * k28;
+    let k223 = -(k64 * k25) + k56 * k36;
+    let k224 = -(k25 * k60) + k56 * k31;
+    let k225 = k56 * k39 - k66 * k25;
+    let k226 = k56 * k34 - k62 * k25;
+    let k227 = -(k64 * k28) + k36 * k58;
+    let k228 = -(k28 * k60) + k31 * k58;
+    let k229 = k39 * k58 - k66 * k28;
+    let k230 = -(k62 * k28) + k34 * k58;
+    let k231 = k34 * k60 - k31 * k62;
+    let k232 = k36 * k60 - k31 * k64;
+    let k233 = k60 * k39 - k31 * k66;
+    let k234 = -(k64 * k34) + k36 * k62;
+    let k235 = k62 * k39 - k34 * k66;
+    let k236 = k64 * k39 - k36 * k66;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14;
     t_matrix[0][1] = k2;
@@ -514,760 +514,761 @@ pub fn linear_system(
     t_matrix[0][14] = k40;
     t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k44;
-    t_matrix[1][3] = k47;
-    t_matrix[1][4] = k50;
-    t_matrix[1][5] = k53;
-    t_matrix[1][6] = k56;
-    t_matrix[1][7] = k59;
-    t_matrix[1][8] = k62;
-    t_matrix[1][9] = k65;
-    t_matrix[1][10] = k68;
-    t_matrix[1][11] = k71;
-    t_matrix[1][12] = k74;
-    t_matrix[1][13] = k77;
-    t_matrix[1][14] = k80;
+    t_matrix[1][2] = k43;
+    t_matrix[1][3] = k45;
+    t_matrix[1][4] = k47;
+    t_matrix[1][5] = k49;
+    t_matrix[1][6] = k51;
+    t_matrix[1][7] = k53;
+    t_matrix[1][8] = k55;
+    t_matrix[1][9] = k57;
+    t_matrix[1][10] = k59;
+    t_matrix[1][11] = k61;
+    t_matrix[1][12] = k63;
+    t_matrix[1][13] = k65;
+    t_matrix[1][14] = k67;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k44;
+    t_matrix[2][1] = k43;
     t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k82;
-    t_matrix[2][4] = k84;
-    t_matrix[2][5] = k86;
-    t_matrix[2][6] = k88;
-    t_matrix[2][7] = k90;
-    t_matrix[2][8] = k92;
-    t_matrix[2][9] = k94;
-    t_matrix[2][10] = k96;
-    t_matrix[2][11] = k98;
-    t_matrix[2][12] = k100;
-    t_matrix[2][13] = k102;
-    t_matrix[2][14] = k104;
+    t_matrix[2][3] = k68;
+    t_matrix[2][4] = k69;
+    t_matrix[2][5] = k70;
+    t_matrix[2][6] = k71;
+    t_matrix[2][7] = k72;
+    t_matrix[2][8] = k73;
+    t_matrix[2][9] = k74;
+    t_matrix[2][10] = k75;
+    t_matrix[2][11] = k76;
+    t_matrix[2][12] = k77;
+    t_matrix[2][13] = k78;
+    t_matrix[2][14] = k79;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k47;
-    t_matrix[3][2] = k82;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k106;
-    t_matrix[3][5] = k108;
-    t_matrix[3][6] = k110;
-    t_matrix[3][7] = k112;
-    t_matrix[3][8] = k114;
-    t_matrix[3][9] = k116;
-    t_matrix[3][10] = k118;
-    t_matrix[3][11] = k120;
-    t_matrix[3][12] = k122;
-    t_matrix[3][13] = k124;
-    t_matrix[3][14] = k126;
+    t_matrix[3][1] = k45;
+    t_matrix[3][2] = k68;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k80;
+    t_matrix[3][5] = k81;
+    t_matrix[3][6] = k82;
+    t_matrix[3][7] = k83;
+    t_matrix[3][8] = k84;
+    t_matrix[3][9] = k85;
+    t_matrix[3][10] = k86;
+    t_matrix[3][11] = k87;
+    t_matrix[3][12] = k88;
+    t_matrix[3][13] = k89;
+    t_matrix[3][14] = k90;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k50;
-    t_matrix[4][2] = k84;
-    t_matrix[4][3] = k106;
+    t_matrix[4][1] = k47;
+    t_matrix[4][2] = k69;
+    t_matrix[4][3] = k80;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k128;
-    t_matrix[4][6] = k130;
-    t_matrix[4][7] = k132;
-    t_matrix[4][8] = k134;
-    t_matrix[4][9] = k136;
-    t_matrix[4][10] = k138;
-    t_matrix[4][11] = k140;
-    t_matrix[4][12] = k142;
-    t_matrix[4][13] = k144;
-    t_matrix[4][14] = k146;
+    t_matrix[4][5] = k91;
+    t_matrix[4][6] = k92;
+    t_matrix[4][7] = k93;
+    t_matrix[4][8] = k94;
+    t_matrix[4][9] = k95;
+    t_matrix[4][10] = k96;
+    t_matrix[4][11] = k97;
+    t_matrix[4][12] = k98;
+    t_matrix[4][13] = k99;
+    t_matrix[4][14] = k100;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k53;
-    t_matrix[5][2] = k86;
-    t_matrix[5][3] = k108;
-    t_matrix[5][4] = k128;
+    t_matrix[5][1] = k49;
+    t_matrix[5][2] = k70;
+    t_matrix[5][3] = k81;
+    t_matrix[5][4] = k91;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k148;
-    t_matrix[5][7] = k150;
-    t_matrix[5][8] = k152;
-    t_matrix[5][9] = k154;
-    t_matrix[5][10] = k156;
-    t_matrix[5][11] = k158;
-    t_matrix[5][12] = k160;
-    t_matrix[5][13] = k162;
-    t_matrix[5][14] = k164;
+    t_matrix[5][6] = k101;
+    t_matrix[5][7] = k102;
+    t_matrix[5][8] = k103;
+    t_matrix[5][9] = k104;
+    t_matrix[5][10] = k105;
+    t_matrix[5][11] = k106;
+    t_matrix[5][12] = k107;
+    t_matrix[5][13] = k108;
+    t_matrix[5][14] = k109;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k56;
-    t_matrix[6][2] = k88;
-    t_matrix[6][3] = k110;
-    t_matrix[6][4] = k130;
-    t_matrix[6][5] = k148;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k166;
-    t_matrix[6][8] = k168;
-    t_matrix[6][9] = k170;
-    t_matrix[6][10] = k172;
-    t_matrix[6][11] = k174;
-    t_matrix[6][12] = k176;
-    t_matrix[6][13] = k178;
-    t_matrix[6][14] = k180;
+    t_matrix[6][1] = k51;
+    t_matrix[6][2] = k71;
+    t_matrix[6][3] = k82;
+    t_matrix[6][4] = k92;
+    t_matrix[6][5] = k101;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k110;
+    t_matrix[6][8] = k111;
+    t_matrix[6][9] = k112;
+    t_matrix[6][10] = k113;
+    t_matrix[6][11] = k114;
+    t_matrix[6][12] = k115;
+    t_matrix[6][13] = k116;
+    t_matrix[6][14] = k117;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k59;
-    t_matrix[7][2] = k90;
-    t_matrix[7][3] = k112;
-    t_matrix[7][4] = k132;
-    t_matrix[7][5] = k150;
-    t_matrix[7][6] = k166;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k182;
-    t_matrix[7][9] = k184;
-    t_matrix[7][10] = k186;
-    t_matrix[7][11] = k188;
-    t_matrix[7][12] = k190;
-    t_matrix[7][13] = k192;
-    t_matrix[7][14] = k194;
+    t_matrix[7][1] = k53;
+    t_matrix[7][2] = k72;
+    t_matrix[7][3] = k83;
+    t_matrix[7][4] = k93;
+    t_matrix[7][5] = k102;
+    t_matrix[7][6] = k110;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k118;
+    t_matrix[7][9] = k119;
+    t_matrix[7][10] = k120;
+    t_matrix[7][11] = k121;
+    t_matrix[7][12] = k122;
+    t_matrix[7][13] = k123;
+    t_matrix[7][14] = k124;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k62;
-    t_matrix[8][2] = k92;
-    t_matrix[8][3] = k114;
-    t_matrix[8][4] = k134;
-    t_matrix[8][5] = k152;
-    t_matrix[8][6] = k168;
-    t_matrix[8][7] = k182;
-    t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k196;
-    t_matrix[8][10] = k198;
-    t_matrix[8][11] = k200;
-    t_matrix[8][12] = k202;
-    t_matrix[8][13] = k204;
-    t_matrix[8][14] = k206;
+    t_matrix[8][1] = k55;
+    t_matrix[8][2] = k73;
+    t_matrix[8][3] = k84;
+    t_matrix[8][4] = k94;
+    t_matrix[8][5] = k103;
+    t_matrix[8][6] = k111;
+    t_matrix[8][7] = k118;
+    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][9] = k125;
+    t_matrix[8][10] = k126;
+    t_matrix[8][11] = k127;
+    t_matrix[8][12] = k128;
+    t_matrix[8][13] = k129;
+    t_matrix[8][14] = k130;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k65;
-    t_matrix[9][2] = k94;
-    t_matrix[9][3] = k116;
-    t_matrix[9][4] = k136;
-    t_matrix[9][5] = k154;
-    t_matrix[9][6] = k170;
-    t_matrix[9][7] = k184;
-    t_matrix[9][8] = k196;
+    t_matrix[9][1] = k57;
+    t_matrix[9][2] = k74;
+    t_matrix[9][3] = k85;
+    t_matrix[9][4] = k95;
+    t_matrix[9][5] = k104;
+    t_matrix[9][6] = k112;
+    t_matrix[9][7] = k119;
+    t_matrix[9][8] = k125;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k208;
-    t_matrix[9][11] = k210;
-    t_matrix[9][12] = k212;
-    t_matrix[9][13] = k214;
-    t_matrix[9][14] = k216;
+    t_matrix[9][10] = k131;
+    t_matrix[9][11] = k132;
+    t_matrix[9][12] = k133;
+    t_matrix[9][13] = k134;
+    t_matrix[9][14] = k135;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k68;
-    t_matrix[10][2] = k96;
-    t_matrix[10][3] = k118;
-    t_matrix[10][4] = k138;
-    t_matrix[10][5] = k156;
-    t_matrix[10][6] = k172;
-    t_matrix[10][7] = k186;
-    t_matrix[10][8] = k198;
-    t_matrix[10][9] = k208;
+    t_matrix[10][1] = k59;
+    t_matrix[10][2] = k75;
+    t_matrix[10][3] = k86;
+    t_matrix[10][4] = k96;
+    t_matrix[10][5] = k105;
+    t_matrix[10][6] = k113;
+    t_matrix[10][7] = k120;
+    t_matrix[10][8] = k126;
+    t_matrix[10][9] = k131;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k218;
-    t_matrix[10][12] = k220;
-    t_matrix[10][13] = k222;
-    t_matrix[10][14] = k224;
+    t_matrix[10][11] = k136;
+    t_matrix[10][12] = k137;
+    t_matrix[10][13] = k138;
+    t_matrix[10][14] = k139;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k71;
-    t_matrix[11][2] = k98;
-    t_matrix[11][3] = k120;
-    t_matrix[11][4] = k140;
-    t_matrix[11][5] = k158;
-    t_matrix[11][6] = k174;
-    t_matrix[11][7] = k188;
-    t_matrix[11][8] = k200;
-    t_matrix[11][9] = k210;
-    t_matrix[11][10] = k218;
+    t_matrix[11][1] = k61;
+    t_matrix[11][2] = k76;
+    t_matrix[11][3] = k87;
+    t_matrix[11][4] = k97;
+    t_matrix[11][5] = k106;
+    t_matrix[11][6] = k114;
+    t_matrix[11][7] = k121;
+    t_matrix[11][8] = k127;
+    t_matrix[11][9] = k132;
+    t_matrix[11][10] = k136;
     t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k226;
-    t_matrix[11][13] = k228;
-    t_matrix[11][14] = k230;
+    t_matrix[11][12] = k140;
+    t_matrix[11][13] = k141;
+    t_matrix[11][14] = k142;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k74;
-    t_matrix[12][2] = k100;
-    t_matrix[12][3] = k122;
-    t_matrix[12][4] = k142;
-    t_matrix[12][5] = k160;
-    t_matrix[12][6] = k176;
-    t_matrix[12][7] = k190;
-    t_matrix[12][8] = k202;
-    t_matrix[12][9] = k212;
-    t_matrix[12][10] = k220;
-    t_matrix[12][11] = k226;
+    t_matrix[12][1] = k63;
+    t_matrix[12][2] = k77;
+    t_matrix[12][3] = k88;
+    t_matrix[12][4] = k98;
+    t_matrix[12][5] = k107;
+    t_matrix[12][6] = k115;
+    t_matrix[12][7] = k122;
+    t_matrix[12][8] = k128;
+    t_matrix[12][9] = k133;
+    t_matrix[12][10] = k137;
+    t_matrix[12][11] = k140;
     t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k232;
-    t_matrix[12][14] = k234;
+    t_matrix[12][13] = k143;
+    t_matrix[12][14] = k144;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k77;
-    t_matrix[13][2] = k102;
-    t_matrix[13][3] = k124;
-    t_matrix[13][4] = k144;
-    t_matrix[13][5] = k162;
-    t_matrix[13][6] = k178;
-    t_matrix[13][7] = k192;
-    t_matrix[13][8] = k204;
-    t_matrix[13][9] = k214;
-    t_matrix[13][10] = k222;
-    t_matrix[13][11] = k228;
-    t_matrix[13][12] = k232;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k236;
+    t_matrix[13][1] = k65;
+    t_matrix[13][2] = k78;
+    t_matrix[13][3] = k89;
+    t_matrix[13][4] = k99;
+    t_matrix[13][5] = k108;
+    t_matrix[13][6] = k116;
+    t_matrix[13][7] = k123;
+    t_matrix[13][8] = k129;
+    t_matrix[13][9] = k134;
+    t_matrix[13][10] = k138;
+    t_matrix[13][11] = k141;
+    t_matrix[13][12] = k143;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k145;
     t_matrix[14][0] = k40;
-    t_matrix[14][1] = k80;
-    t_matrix[14][2] = k104;
-    t_matrix[14][3] = k126;
-    t_matrix[14][4] = k146;
-    t_matrix[14][5] = k164;
-    t_matrix[14][6] = k180;
-    t_matrix[14][7] = k194;
-    t_matrix[14][8] = k206;
-    t_matrix[14][9] = k216;
-    t_matrix[14][10] = k224;
-    t_matrix[14][11] = k230;
-    t_matrix[14][12] = k234;
-    t_matrix[14][13] = k236;
+    t_matrix[14][1] = k67;
+    t_matrix[14][2] = k79;
+    t_matrix[14][3] = k90;
+    t_matrix[14][4] = k100;
+    t_matrix[14][5] = k109;
+    t_matrix[14][6] = k117;
+    t_matrix[14][7] = k124;
+    t_matrix[14][8] = k130;
+    t_matrix[14][9] = k135;
+    t_matrix[14][10] = k139;
+    t_matrix[14][11] = k142;
+    t_matrix[14][12] = k144;
+    t_matrix[14][13] = k145;
     t_matrix[14][14] = m14 * l14 * l14;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k48 + m14 * l9 * u9 * u9 * k63
-        + m11 * l1 * u1 * u1 * k41 + m11 * l3 * u3 * u3 * k45 + m12 * l2 * u2 * u2 * k42
-        + m3 * l3 * u3 * u3 * k45 + m2 * l1 * u1 * u1 * k41 + m6 * l3 * u3 * u3 * k45
-        + m14 * l13 * u13 * u13 * k75 + m1 * l1 * u1 * u1 * k41 + m5 * l1 * u1 * u1 * k41
-        + m12 * l8 * u8 * u8 * k60 + m10 * l1 * u1 * u1 * k41
-        + m12 * l11 * u11 * u11 * k69 + m13 * l6 * u6 * u6 * k54)
-        + (m6 * l2 * u2 * u2 * k42 + m5 * l4 * u4 * u4 * k48 + m7 * l3 * u3 * u3 * k45
-            + m10 * l6 * u6 * u6 * k54 + m3 * l1 * u1 * u1 * k41
-            + m11 * l5 * u5 * u5 * k51 + m10 * l9 * u9 * u9 * k63
-            + m8 * l6 * u6 * u6 * k54 + m9 * l4 * u4 * u4 * k48
-            + m14 * l1 * u1 * u1 * k41 + m14 * l14 * u14 * u14 * k78
-            + m8 * l5 * u5 * u5 * k51 + m9 * l8 * u8 * u8 * k60
-            + m12 * l12 * u12 * u12 * k72 + m14 * l2 * u2 * u2 * k42
-            + m8 * l2 * u2 * u2 * k42)
-        + (m14 * l10 * u10 * u10 * k66 + m10 * l2 * u2 * u2 * k42
-            + m8 * l3 * u3 * u3 * k45 + m5 * l2 * u2 * u2 * k42 + m8 * l1 * u1 * u1 * k41
-            + m7 * l7 * u7 * u7 * k57 + m7 * l5 * u5 * u5 * k51 + m7 * l1 * u1 * u1 * k41
-            + m11 * l10 * u10 * u10 * k66 + m14 * l5 * u5 * u5 * k51
-            + m13 * l7 * u7 * u7 * k57 + m4 * l3 * u3 * u3 * k45
-            + m4 * l1 * u1 * u1 * k41 + m12 * l5 * u5 * u5 * k51
-            + m12 * l7 * u7 * u7 * k57 + m8 * l7 * u7 * u7 * k57)
-        + (m13 * l11 * u11 * u11 * k69 + m7 * l4 * u4 * u4 * k48
-            + m7 * l6 * u6 * u6 * k54 + m14 * l6 * u6 * u6 * k54
-            + m6 * l4 * u4 * u4 * k48 + m11 * l8 * u8 * u8 * k60
-            + m4 * l2 * u2 * u2 * k42 + m5 * l5 * u5 * u5 * k51
-            + m12 * l1 * u1 * u1 * k41 + m14 * l3 * u3 * u3 * k45
-            + m10 * l5 * u5 * u5 * k51 + m10 * l7 * u7 * u7 * k57
-            + m2 * l2 * u2 * u2 * k42 + m6 * l5 * u5 * u5 * k51
-            + m14 * l4 * u4 * u4 * k48 + m14 * l8 * u8 * u8 * k60)
-        + (m13 * l13 * u13 * u13 * k75 + m13 * l9 * u9 * u9 * k63
-            + m11 * l6 * u6 * u6 * k54 + m10 * l4 * u4 * u4 * k48
-            + m11 * l9 * u9 * u9 * k63 + m13 * l1 * u1 * u1 * k41
-            + m9 * l6 * u6 * u6 * k54 + m9 * l5 * u5 * u5 * k51
-            + m13 * l3 * u3 * u3 * k45 + m9 * l2 * u2 * u2 * k42
-            + m6 * l6 * u6 * u6 * k54 + m13 * l8 * u8 * u8 * k60
-            + m11 * l2 * u2 * u2 * k42 + m12 * l6 * u6 * u6 * k54
-            + m13 * l5 * u5 * u5 * k51 + m9 * l3 * u3 * u3 * k45)
-        + (m11 * l7 * u7 * u7 * k57 + m8 * l4 * u4 * u4 * k48 + m8 * l8 * u8 * u8 * k60
-            + m9 * l1 * u1 * u1 * k41 + m11 * l4 * u4 * u4 * k48
-            + m12 * l4 * u4 * u4 * k48 + m12 * l10 * u10 * u10 * k66
-            + m14 * l12 * u12 * u12 * k72 + m6 * l1 * u1 * u1 * k41
-            + m14 * l7 * u7 * u7 * k57 + m3 * l2 * u2 * u2 * k42
-            + m9 * l9 * u9 * u9 * k63 + m13 * l10 * u10 * u10 * k66
-            + m10 * l8 * u8 * u8 * k60 + m10 * l3 * u3 * u3 * k45
-            + m13 * l12 * u12 * u12 * k72)
-        + (m12 * l9 * u9 * u9 * k63 + m11 * l11 * u11 * u11 * k69
-            + m9 * l7 * u7 * u7 * k57 + m13 * l4 * u4 * u4 * k48
-            + m13 * l2 * u2 * u2 * k42 + m5 * l3 * u3 * u3 * k45
-            + m10 * l10 * u10 * u10 * k66 + m14 * l11 * u11 * u11 * k69
-            + m7 * l2 * u2 * u2 * k42 + m12 * l3 * u3 * u3 * k45);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k46 + m14 * l9 * u9 * u9 * k56
+        + m11 * l1 * u1 * u1 * k42 + m11 * l3 * u3 * u3 * k44 + m12 * l2 * u2 * u2 * k41
+        + m3 * l3 * u3 * u3 * k44 + m2 * l1 * u1 * u1 * k42 + m6 * l3 * u3 * u3 * k44
+        + m14 * l13 * u13 * u13 * k64 + m1 * l1 * u1 * u1 * k42 + m5 * l1 * u1 * u1 * k42
+        + m12 * l8 * u8 * u8 * k54 + m10 * l1 * u1 * u1 * k42
+        + m12 * l11 * u11 * u11 * k60 + m13 * l6 * u6 * u6 * k50)
+        + (m6 * l2 * u2 * u2 * k41 + m5 * l4 * u4 * u4 * k46 + m7 * l3 * u3 * u3 * k44
+            + m10 * l6 * u6 * u6 * k50 + m3 * l1 * u1 * u1 * k42
+            + m11 * l5 * u5 * u5 * k48 + m10 * l9 * u9 * u9 * k56
+            + m8 * l6 * u6 * u6 * k50 + m9 * l4 * u4 * u4 * k46
+            + m14 * l1 * u1 * u1 * k42 + m14 * l14 * u14 * u14 * k66
+            + m8 * l5 * u5 * u5 * k48 + m9 * l8 * u8 * u8 * k54
+            + m12 * l12 * u12 * u12 * k62 + m14 * l2 * u2 * u2 * k41
+            + m8 * l2 * u2 * u2 * k41)
+        + (m14 * l10 * u10 * u10 * k58 + m10 * l2 * u2 * u2 * k41
+            + m8 * l3 * u3 * u3 * k44 + m5 * l2 * u2 * u2 * k41 + m8 * l1 * u1 * u1 * k42
+            + m7 * l7 * u7 * u7 * k52 + m7 * l5 * u5 * u5 * k48 + m7 * l1 * u1 * u1 * k42
+            + m11 * l10 * u10 * u10 * k58 + m14 * l5 * u5 * u5 * k48
+            + m13 * l7 * u7 * u7 * k52 + m4 * l3 * u3 * u3 * k44
+            + m4 * l1 * u1 * u1 * k42 + m12 * l5 * u5 * u5 * k48
+            + m12 * l7 * u7 * u7 * k52 + m8 * l7 * u7 * u7 * k52)
+        + (m13 * l11 * u11 * u11 * k60 + m7 * l4 * u4 * u4 * k46
+            + m7 * l6 * u6 * u6 * k50 + m14 * l6 * u6 * u6 * k50
+            + m6 * l4 * u4 * u4 * k46 + m11 * l8 * u8 * u8 * k54
+            + m4 * l2 * u2 * u2 * k41 + m5 * l5 * u5 * u5 * k48
+            + m12 * l1 * u1 * u1 * k42 + m14 * l3 * u3 * u3 * k44
+            + m10 * l5 * u5 * u5 * k48 + m10 * l7 * u7 * u7 * k52
+            + m2 * l2 * u2 * u2 * k41 + m6 * l5 * u5 * u5 * k48
+            + m14 * l4 * u4 * u4 * k46 + m14 * l8 * u8 * u8 * k54)
+        + (m13 * l13 * u13 * u13 * k64 + m13 * l9 * u9 * u9 * k56
+            + m11 * l6 * u6 * u6 * k50 + m10 * l4 * u4 * u4 * k46
+            + m11 * l9 * u9 * u9 * k56 + m13 * l1 * u1 * u1 * k42
+            + m9 * l6 * u6 * u6 * k50 + m9 * l5 * u5 * u5 * k48
+            + m13 * l3 * u3 * u3 * k44 + m9 * l2 * u2 * u2 * k41
+            + m6 * l6 * u6 * u6 * k50 + m13 * l8 * u8 * u8 * k54
+            + m11 * l2 * u2 * u2 * k41 + m12 * l6 * u6 * u6 * k50
+            + m13 * l5 * u5 * u5 * k48 + m9 * l3 * u3 * u3 * k44)
+        + (m11 * l7 * u7 * u7 * k52 + m8 * l4 * u4 * u4 * k46 + m8 * l8 * u8 * u8 * k54
+            + m9 * l1 * u1 * u1 * k42 + m11 * l4 * u4 * u4 * k46
+            + m12 * l4 * u4 * u4 * k46 + m12 * l10 * u10 * u10 * k58
+            + m14 * l12 * u12 * u12 * k62 + m6 * l1 * u1 * u1 * k42
+            + m14 * l7 * u7 * u7 * k52 + m3 * l2 * u2 * u2 * k41
+            + m9 * l9 * u9 * u9 * k56 + m13 * l10 * u10 * u10 * k58
+            + m10 * l8 * u8 * u8 * k54 + m10 * l3 * u3 * u3 * k44
+            + m13 * l12 * u12 * u12 * k62)
+        + (m12 * l9 * u9 * u9 * k56 + m11 * l11 * u11 * u11 * k60
+            + m9 * l7 * u7 * u7 * k52 + m13 * l4 * u4 * u4 * k46
+            + m13 * l2 * u2 * u2 * k41 + m5 * l3 * u3 * u3 * k44
+            + m10 * l10 * u10 * u10 * k58 + m14 * l11 * u11 * u11 * k60
+            + m7 * l2 * u2 * u2 * k41 + m12 * l3 * u3 * u3 * k44);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k70 + m5 * l2 * u2 * u2 * k43
-            + m8 * l8 * u8 * u8 * k61 + m9 * l5 * u5 * u5 * k52 + m7 * l2 * u2 * u2 * k43
-            + m11 * l3 * u3 * u3 * k46 + m14 * l14 * u14 * u14 * k79
-            + m13 * l10 * u10 * u10 * k67 + m13 * l3 * u3 * u3 * k46
-            + m7 * l7 * u7 * u7 * k58 + m10 * l6 * u6 * u6 * k55
-            + m14 * l9 * u9 * u9 * k64 + m4 * l2 * u2 * u2 * k43
-            + m12 * l5 * u5 * u5 * k52 + m14 * l2 * u2 * u2 * k43 - m13 * g * k41)
-            + (m5 * l4 * u4 * u4 * k49 + m8 * l6 * u6 * u6 * k55
-                + m10 * l10 * u10 * u10 * k67 - m12 * g * k41
-                + m11 * l11 * u11 * u11 * k70 + m9 * l9 * u9 * u9 * k64 - m8 * g * k41
-                + m11 * l7 * u7 * u7 * k58 - m11 * g * k41 + m5 * l5 * u5 * u5 * k52
-                + m12 * l2 * u2 * u2 * k43 - m2 * g * k41 + m14 * l12 * u12 * u12 * k73
-                + m14 * l5 * u5 * u5 * k52 + m6 * l6 * u6 * u6 * k55 - m4 * g * k41)
-            + (m9 * l2 * u2 * u2 * k43 + m6 * l3 * u3 * u3 * k46
-                + m11 * l8 * u8 * u8 * k61 + m6 * l4 * u4 * u4 * k49
-                + m12 * l7 * u7 * u7 * k58 + m13 * l6 * u6 * u6 * k55
-                + m10 * l4 * u4 * u4 * k49 + m13 * l7 * u7 * u7 * k58
-                + m12 * l4 * u4 * u4 * k49 + m8 * l4 * u4 * u4 * k49
-                + m4 * l4 * u4 * u4 * k49 + m14 * l7 * u7 * u7 * k58
-                + m7 * l3 * u3 * u3 * k46 + m13 * l4 * u4 * u4 * k49
-                + m9 * l3 * u3 * u3 * k46 + m13 * l8 * u8 * u8 * k61)
-            + (-(m1 * g * k41) + m13 * l12 * u12 * u12 * k73 - m14 * g * k41
-                + m11 * l5 * u5 * u5 * k52 + m7 * l5 * u5 * u5 * k52 - m9 * g * k41
-                + m12 * l8 * u8 * u8 * k61 + m9 * l8 * u8 * u8 * k61
-                + m5 * l3 * u3 * u3 * k46 + m10 * l8 * u8 * u8 * k61
-                + m8 * l7 * u7 * u7 * k58 + m12 * l6 * u6 * u6 * k55
-                + m11 * l9 * u9 * u9 * k64 + m7 * l4 * u4 * u4 * k49
-                + m13 * l5 * u5 * u5 * k52 + m11 * l4 * u4 * u4 * k49)
-            + (m9 * l6 * u6 * u6 * k55 + m8 * l5 * u5 * u5 * k52
-                + m3 * l2 * u2 * u2 * k43 + m14 * l13 * u13 * u13 * k76
-                + m10 * l9 * u9 * u9 * k64 + m2 * l2 * u2 * u2 * k43
-                + m11 * l2 * u2 * u2 * k43 + m13 * l13 * u13 * u13 * k76
-                + m13 * l2 * u2 * u2 * k43 + m7 * l6 * u6 * u6 * k55
-                + m12 * l9 * u9 * u9 * k64 + m12 * l12 * u12 * u12 * k73
-                + m14 * l10 * u10 * u10 * k67 - m6 * g * k41 + m10 * l2 * u2 * u2 * k43
-                + m9 * l4 * u4 * u4 * k49)
-            + (m14 * l8 * u8 * u8 * k61 + m14 * l4 * u4 * u4 * k49
-                + m14 * l6 * u6 * u6 * k55 + m8 * l2 * u2 * u2 * k43
-                + m12 * l10 * u10 * u10 * k67 + m3 * l3 * u3 * u3 * k46
-                + m13 * l9 * u9 * u9 * k64 + m10 * l3 * u3 * u3 * k46
-                + m11 * l6 * u6 * u6 * k55 + m6 * l2 * u2 * u2 * k43 - m10 * g * k41
-                + m6 * l5 * u5 * u5 * k52 - m7 * g * k41 + m14 * l3 * u3 * u3 * k46
-                + m4 * l3 * u3 * u3 * k46 + m10 * l7 * u7 * u7 * k58)
-            + (-(m3 * g * k41) + m8 * l3 * u3 * u3 * k46 - m5 * g * k41
-                + m13 * l11 * u11 * u11 * k70 + m11 * l10 * u10 * u10 * k67
-                + m12 * l11 * u11 * u11 * k70 + m10 * l5 * u5 * u5 * k52
-                + m12 * l3 * u3 * u3 * k46 + m9 * l7 * u7 * u7 * k58));
+        * ((m14 * l11 * u11 * u11 * k146 + m5 * l2 * u2 * u2 * k147
+            + m8 * l8 * u8 * u8 * k148 + m9 * l5 * u5 * u5 * k149
+            + m7 * l2 * u2 * u2 * k147 + m11 * l3 * u3 * u3 * k150
+            + m14 * l14 * u14 * u14 * k151 + m13 * l10 * u10 * u10 * k152
+            + m13 * l3 * u3 * u3 * k150 + m7 * l7 * u7 * u7 * k153
+            + m10 * l6 * u6 * u6 * k154 + m14 * l9 * u9 * u9 * k155
+            + m4 * l2 * u2 * u2 * k147 + m12 * l5 * u5 * u5 * k149
+            + m14 * l2 * u2 * u2 * k147 - m13 * g * k42)
+            + (m5 * l4 * u4 * u4 * k156 + m8 * l6 * u6 * u6 * k154
+                + m10 * l10 * u10 * u10 * k152 - m12 * g * k42
+                + m11 * l11 * u11 * u11 * k146 + m9 * l9 * u9 * u9 * k155 - m8 * g * k42
+                + m11 * l7 * u7 * u7 * k153 - m11 * g * k42 + m5 * l5 * u5 * u5 * k149
+                + m12 * l2 * u2 * u2 * k147 - m2 * g * k42 + m14 * l12 * u12 * u12 * k157
+                + m14 * l5 * u5 * u5 * k149 + m6 * l6 * u6 * u6 * k154 - m4 * g * k42)
+            + (m9 * l2 * u2 * u2 * k147 + m6 * l3 * u3 * u3 * k150
+                + m11 * l8 * u8 * u8 * k148 + m6 * l4 * u4 * u4 * k156
+                + m12 * l7 * u7 * u7 * k153 + m13 * l6 * u6 * u6 * k154
+                + m10 * l4 * u4 * u4 * k156 + m13 * l7 * u7 * u7 * k153
+                + m12 * l4 * u4 * u4 * k156 + m8 * l4 * u4 * u4 * k156
+                + m4 * l4 * u4 * u4 * k156 + m14 * l7 * u7 * u7 * k153
+                + m7 * l3 * u3 * u3 * k150 + m13 * l4 * u4 * u4 * k156
+                + m9 * l3 * u3 * u3 * k150 + m13 * l8 * u8 * u8 * k148)
+            + (-(m1 * g * k42) + m13 * l12 * u12 * u12 * k157 - m14 * g * k42
+                + m11 * l5 * u5 * u5 * k149 + m7 * l5 * u5 * u5 * k149 - m9 * g * k42
+                + m12 * l8 * u8 * u8 * k148 + m9 * l8 * u8 * u8 * k148
+                + m5 * l3 * u3 * u3 * k150 + m10 * l8 * u8 * u8 * k148
+                + m8 * l7 * u7 * u7 * k153 + m12 * l6 * u6 * u6 * k154
+                + m11 * l9 * u9 * u9 * k155 + m7 * l4 * u4 * u4 * k156
+                + m13 * l5 * u5 * u5 * k149 + m11 * l4 * u4 * u4 * k156)
+            + (m9 * l6 * u6 * u6 * k154 + m8 * l5 * u5 * u5 * k149
+                + m3 * l2 * u2 * u2 * k147 + m14 * l13 * u13 * u13 * k158
+                + m10 * l9 * u9 * u9 * k155 + m2 * l2 * u2 * u2 * k147
+                + m11 * l2 * u2 * u2 * k147 + m13 * l13 * u13 * u13 * k158
+                + m13 * l2 * u2 * u2 * k147 + m7 * l6 * u6 * u6 * k154
+                + m12 * l9 * u9 * u9 * k155 + m12 * l12 * u12 * u12 * k157
+                + m14 * l10 * u10 * u10 * k152 - m6 * g * k42 + m10 * l2 * u2 * u2 * k147
+                + m9 * l4 * u4 * u4 * k156)
+            + (m14 * l8 * u8 * u8 * k148 + m14 * l4 * u4 * u4 * k156
+                + m14 * l6 * u6 * u6 * k154 + m8 * l2 * u2 * u2 * k147
+                + m12 * l10 * u10 * u10 * k152 + m3 * l3 * u3 * u3 * k150
+                + m13 * l9 * u9 * u9 * k155 + m10 * l3 * u3 * u3 * k150
+                + m11 * l6 * u6 * u6 * k154 + m6 * l2 * u2 * u2 * k147 - m10 * g * k42
+                + m6 * l5 * u5 * u5 * k149 - m7 * g * k42 + m14 * l3 * u3 * u3 * k150
+                + m4 * l3 * u3 * u3 * k150 + m10 * l7 * u7 * u7 * k153)
+            + (-(m3 * g * k42) + m8 * l3 * u3 * u3 * k150 - m5 * g * k42
+                + m13 * l11 * u11 * u11 * k146 + m11 * l10 * u10 * u10 * k152
+                + m12 * l11 * u11 * u11 * k146 + m10 * l5 * u5 * u5 * k149
+                + m12 * l3 * u3 * u3 * k150 + m9 * l7 * u7 * u7 * k153));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k43) - m6 * l1 * u1 * u1 * k43
-            + m11 * l10 * u10 * u10 * k95 + m13 * l13 * u13 * u13 * k101
-            + m12 * l10 * u10 * u10 * k95 + m9 * l7 * u7 * u7 * k89
-            + m10 * l5 * u5 * u5 * k85 + m7 * l7 * u7 * u7 * k89
-            - m13 * l1 * u1 * u1 * k43 + m6 * l3 * u3 * u3 * k81
-            + m14 * l9 * u9 * u9 * k93 + m11 * l11 * u11 * u11 * k97
-            + m10 * l3 * u3 * u3 * k81 + m5 * l3 * u3 * u3 * k81
-            - m5 * l1 * u1 * u1 * k43 - m2 * g * k42)
-            + (m3 * l3 * u3 * u3 * k81 + m13 * l11 * u11 * u11 * k97
-                - m12 * l1 * u1 * u1 * k43 + m7 * l6 * u6 * u6 * k87
-                + m6 * l6 * u6 * u6 * k87 + m8 * l8 * u8 * u8 * k91
-                + m12 * l3 * u3 * u3 * k81 + m11 * l4 * u4 * u4 * k83
-                + m11 * l6 * u6 * u6 * k87 - m5 * g * k42 + m10 * l7 * u7 * u7 * k89
-                + m11 * l8 * u8 * u8 * k91 - m4 * g * k42 - m14 * g * k42
-                + m13 * l5 * u5 * u5 * k85 + m12 * l9 * u9 * u9 * k93)
-            + (m9 * l5 * u5 * u5 * k85 - m11 * g * k42 + m8 * l3 * u3 * u3 * k81
-                + m14 * l12 * u12 * u12 * k99 + m12 * l7 * u7 * u7 * k89
-                + m13 * l12 * u12 * u12 * k99 + m5 * l5 * u5 * u5 * k85
-                + m8 * l6 * u6 * u6 * k87 + m7 * l5 * u5 * u5 * k85
-                + m13 * l3 * u3 * u3 * k81 + m12 * l5 * u5 * u5 * k85
-                + m8 * l4 * u4 * u4 * k83 + m13 * l8 * u8 * u8 * k91
-                + m12 * l6 * u6 * u6 * k87 + m5 * l4 * u4 * u4 * k83
-                + m12 * l8 * u8 * u8 * k91)
-            + (m14 * l7 * u7 * u7 * k89 + m12 * l4 * u4 * u4 * k83
-                + m12 * l11 * u11 * u11 * k97 + m4 * l3 * u3 * u3 * k81
-                + m11 * l5 * u5 * u5 * k85 + m11 * l7 * u7 * u7 * k89
-                - m7 * l1 * u1 * u1 * k43 + m7 * l4 * u4 * u4 * k83
-                - m4 * l1 * u1 * u1 * k43 + m14 * l14 * u14 * u14 * k103 - m9 * g * k42
-                + m14 * l3 * u3 * u3 * k81 + m10 * l9 * u9 * u9 * k93
-                + m14 * l5 * u5 * u5 * k85 + m10 * l10 * u10 * u10 * k95
-                + m8 * l7 * u7 * u7 * k89)
-            + (m14 * l8 * u8 * u8 * k91 + m13 * l4 * u4 * u4 * k83 - m7 * g * k42
-                - m9 * l1 * u1 * u1 * k43 - m10 * g * k42 + m9 * l8 * u8 * u8 * k91
-                + m13 * l6 * u6 * u6 * k87 + m13 * l7 * u7 * u7 * k89
-                + m11 * l3 * u3 * u3 * k81 - m14 * l1 * u1 * u1 * k43
-                - m8 * l1 * u1 * u1 * k43 + m12 * l12 * u12 * u12 * k99
-                + m6 * l4 * u4 * u4 * k83 + m14 * l11 * u11 * u11 * k97
-                + m14 * l4 * u4 * u4 * k83 + m10 * l6 * u6 * u6 * k87)
-            + (m14 * l13 * u13 * u13 * k101 + m9 * l3 * u3 * u3 * k81
-                + m14 * l6 * u6 * u6 * k87 - m13 * g * k42 + m10 * l8 * u8 * u8 * k91
-                + m13 * l10 * u10 * u10 * k95 + m9 * l6 * u6 * u6 * k87
-                + m13 * l9 * u9 * u9 * k93 - m8 * g * k42 + m9 * l4 * u4 * u4 * k83
-                + m8 * l5 * u5 * u5 * k85 - m12 * g * k42 + m9 * l9 * u9 * u9 * k93
-                + m14 * l10 * u10 * u10 * k95 - m11 * l1 * u1 * u1 * k43
-                - m10 * l1 * u1 * u1 * k43)
-            + (-(m6 * g * k42) + m10 * l4 * u4 * u4 * k83 + m7 * l3 * u3 * u3 * k81
-                - m2 * l1 * u1 * u1 * k43 + m11 * l9 * u9 * u9 * k93
-                + m6 * l5 * u5 * u5 * k85 - m3 * g * k42 + m4 * l4 * u4 * u4 * k83));
+        * ((-(m3 * l1 * u1 * u1 * k147) - m6 * l1 * u1 * u1 * k147
+            + m11 * l10 * u10 * u10 * k159 + m13 * l13 * u13 * u13 * k160
+            + m12 * l10 * u10 * u10 * k159 + m9 * l7 * u7 * u7 * k161
+            + m10 * l5 * u5 * u5 * k162 + m7 * l7 * u7 * u7 * k161
+            - m13 * l1 * u1 * u1 * k147 + m6 * l3 * u3 * u3 * k163
+            + m14 * l9 * u9 * u9 * k164 + m11 * l11 * u11 * u11 * k165
+            + m10 * l3 * u3 * u3 * k163 + m5 * l3 * u3 * u3 * k163
+            - m5 * l1 * u1 * u1 * k147 - m2 * g * k41)
+            + (m3 * l3 * u3 * u3 * k163 + m13 * l11 * u11 * u11 * k165
+                - m12 * l1 * u1 * u1 * k147 + m7 * l6 * u6 * u6 * k166
+                + m6 * l6 * u6 * u6 * k166 + m8 * l8 * u8 * u8 * k167
+                + m12 * l3 * u3 * u3 * k163 + m11 * l4 * u4 * u4 * k168
+                + m11 * l6 * u6 * u6 * k166 - m5 * g * k41 + m10 * l7 * u7 * u7 * k161
+                + m11 * l8 * u8 * u8 * k167 - m4 * g * k41 - m14 * g * k41
+                + m13 * l5 * u5 * u5 * k162 + m12 * l9 * u9 * u9 * k164)
+            + (m9 * l5 * u5 * u5 * k162 - m11 * g * k41 + m8 * l3 * u3 * u3 * k163
+                + m14 * l12 * u12 * u12 * k169 + m12 * l7 * u7 * u7 * k161
+                + m13 * l12 * u12 * u12 * k169 + m5 * l5 * u5 * u5 * k162
+                + m8 * l6 * u6 * u6 * k166 + m7 * l5 * u5 * u5 * k162
+                + m13 * l3 * u3 * u3 * k163 + m12 * l5 * u5 * u5 * k162
+                + m8 * l4 * u4 * u4 * k168 + m13 * l8 * u8 * u8 * k167
+                + m12 * l6 * u6 * u6 * k166 + m5 * l4 * u4 * u4 * k168
+                + m12 * l8 * u8 * u8 * k167)
+            + (m14 * l7 * u7 * u7 * k161 + m12 * l4 * u4 * u4 * k168
+                + m12 * l11 * u11 * u11 * k165 + m4 * l3 * u3 * u3 * k163
+                + m11 * l5 * u5 * u5 * k162 + m11 * l7 * u7 * u7 * k161
+                - m7 * l1 * u1 * u1 * k147 + m7 * l4 * u4 * u4 * k168
+                - m4 * l1 * u1 * u1 * k147 + m14 * l14 * u14 * u14 * k170 - m9 * g * k41
+                + m14 * l3 * u3 * u3 * k163 + m10 * l9 * u9 * u9 * k164
+                + m14 * l5 * u5 * u5 * k162 + m10 * l10 * u10 * u10 * k159
+                + m8 * l7 * u7 * u7 * k161)
+            + (m14 * l8 * u8 * u8 * k167 + m13 * l4 * u4 * u4 * k168 - m7 * g * k41
+                - m9 * l1 * u1 * u1 * k147 - m10 * g * k41 + m9 * l8 * u8 * u8 * k167
+                + m13 * l6 * u6 * u6 * k166 + m13 * l7 * u7 * u7 * k161
+                + m11 * l3 * u3 * u3 * k163 - m14 * l1 * u1 * u1 * k147
+                - m8 * l1 * u1 * u1 * k147 + m12 * l12 * u12 * u12 * k169
+                + m6 * l4 * u4 * u4 * k168 + m14 * l11 * u11 * u11 * k165
+                + m14 * l4 * u4 * u4 * k168 + m10 * l6 * u6 * u6 * k166)
+            + (m14 * l13 * u13 * u13 * k160 + m9 * l3 * u3 * u3 * k163
+                + m14 * l6 * u6 * u6 * k166 - m13 * g * k41 + m10 * l8 * u8 * u8 * k167
+                + m13 * l10 * u10 * u10 * k159 + m9 * l6 * u6 * u6 * k166
+                + m13 * l9 * u9 * u9 * k164 - m8 * g * k41 + m9 * l4 * u4 * u4 * k168
+                + m8 * l5 * u5 * u5 * k162 - m12 * g * k41 + m9 * l9 * u9 * u9 * k164
+                + m14 * l10 * u10 * u10 * k159 - m11 * l1 * u1 * u1 * k147
+                - m10 * l1 * u1 * u1 * k147)
+            + (-(m6 * g * k41) + m10 * l4 * u4 * u4 * k168 + m7 * l3 * u3 * u3 * k163
+                - m2 * l1 * u1 * u1 * k147 + m11 * l9 * u9 * u9 * k164
+                + m6 * l5 * u5 * u5 * k162 - m3 * g * k41 + m4 * l4 * u4 * u4 * k168));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k119 - m4 * g * k45 + m10 * l4 * u4 * u4 * k105
-            + m10 * l8 * u8 * u8 * k113 + m10 * l5 * u5 * u5 * k107
-            - m14 * l2 * u2 * u2 * k81 - m13 * l2 * u2 * u2 * k81
-            + m11 * l8 * u8 * u8 * k113 + m12 * l5 * u5 * u5 * k107
-            - m4 * l2 * u2 * u2 * k81 + m7 * l7 * u7 * u7 * k111
-            + m11 * l5 * u5 * u5 * k107 + m6 * l4 * u4 * u4 * k105
-            + m14 * l4 * u4 * u4 * k105 + m13 * l8 * u8 * u8 * k113
-            + m11 * l10 * u10 * u10 * k117)
-            + (-(m6 * l1 * u1 * u1 * k46) - m10 * l2 * u2 * u2 * k81 - m10 * g * k45
-                + m9 * l8 * u8 * u8 * k113 + m5 * l4 * u4 * u4 * k105
-                + m7 * l5 * u5 * u5 * k107 + m8 * l6 * u6 * u6 * k109
-                + m14 * l13 * u13 * u13 * k123 + m10 * l7 * u7 * u7 * k111
-                - m12 * l2 * u2 * u2 * k81 + m9 * l9 * u9 * u9 * k115 - m14 * g * k45
-                + m12 * l9 * u9 * u9 * k115 - m3 * l2 * u2 * u2 * k81
-                - m7 * l2 * u2 * u2 * k81 + m13 * l4 * u4 * u4 * k105)
-            + (m10 * l10 * u10 * u10 * k117 + m12 * l4 * u4 * u4 * k105
-                - m9 * l2 * u2 * u2 * k81 + m13 * l5 * u5 * u5 * k107
-                + m14 * l10 * u10 * u10 * k117 - m8 * g * k45 - m11 * l1 * u1 * u1 * k46
-                - m8 * l2 * u2 * u2 * k81 + m13 * l10 * u10 * u10 * k117
-                + m12 * l8 * u8 * u8 * k113 + m14 * l8 * u8 * u8 * k113
-                - m4 * l1 * u1 * u1 * k46 + m8 * l5 * u5 * u5 * k107
-                + m6 * l6 * u6 * u6 * k109 + m11 * l7 * u7 * u7 * k111
-                - m5 * l2 * u2 * u2 * k81)
-            + (-(m14 * l1 * u1 * u1 * k46) - m6 * g * k45 + m12 * l12 * u12 * u12 * k121
-                + m5 * l5 * u5 * u5 * k107 + m7 * l4 * u4 * u4 * k105 - m11 * g * k45
-                + m11 * l9 * u9 * u9 * k115 + m9 * l7 * u7 * u7 * k111
-                + m13 * l12 * u12 * u12 * k121 + m8 * l4 * u4 * u4 * k105
-                + m10 * l6 * u6 * u6 * k109 + m13 * l13 * u13 * u13 * k123
-                - m11 * l2 * u2 * u2 * k81 - m9 * l1 * u1 * u1 * k46
-                + m9 * l6 * u6 * u6 * k109 + m10 * l9 * u9 * u9 * k115)
-            + (-(m12 * g * k45) + m14 * l12 * u12 * u12 * k121
-                + m11 * l4 * u4 * u4 * k105 + m14 * l9 * u9 * u9 * k115
-                + m8 * l8 * u8 * u8 * k113 - m10 * l1 * u1 * u1 * k46
-                + m12 * l11 * u11 * u11 * k119 + m12 * l7 * u7 * u7 * k111
-                - m13 * g * k45 - m3 * l1 * u1 * u1 * k46 + m12 * l6 * u6 * u6 * k109
-                + m13 * l6 * u6 * u6 * k109 - m7 * g * k45 + m14 * l14 * u14 * u14 * k125
-                - m12 * l1 * u1 * u1 * k46 - m8 * l1 * u1 * u1 * k46)
-            + (m9 * l5 * u5 * u5 * k107 + m13 * l7 * u7 * u7 * k111
-                + m14 * l6 * u6 * u6 * k109 + m11 * l6 * u6 * u6 * k109 - m3 * g * k45
-                - m13 * l1 * u1 * u1 * k46 + m14 * l7 * u7 * u7 * k111
-                + m4 * l4 * u4 * u4 * k105 - m7 * l1 * u1 * u1 * k46
-                + m6 * l5 * u5 * u5 * k107 - m6 * l2 * u2 * u2 * k81
-                + m7 * l6 * u6 * u6 * k109 + m14 * l11 * u11 * u11 * k119
-                + m13 * l11 * u11 * u11 * k119 - m9 * g * k45 + m9 * l4 * u4 * u4 * k105)
-            + (m12 * l10 * u10 * u10 * k117 + m13 * l9 * u9 * u9 * k115 - m5 * g * k45
-                + m14 * l5 * u5 * u5 * k107 + m8 * l7 * u7 * u7 * k111
-                - m5 * l1 * u1 * u1 * k46));
+        * ((m11 * l11 * u11 * u11 * k171 - m4 * g * k44 + m10 * l4 * u4 * u4 * k172
+            + m10 * l8 * u8 * u8 * k173 + m10 * l5 * u5 * u5 * k174
+            - m14 * l2 * u2 * u2 * k163 - m13 * l2 * u2 * u2 * k163
+            + m11 * l8 * u8 * u8 * k173 + m12 * l5 * u5 * u5 * k174
+            - m4 * l2 * u2 * u2 * k163 + m7 * l7 * u7 * u7 * k175
+            + m11 * l5 * u5 * u5 * k174 + m6 * l4 * u4 * u4 * k172
+            + m14 * l4 * u4 * u4 * k172 + m13 * l8 * u8 * u8 * k173
+            + m11 * l10 * u10 * u10 * k176)
+            + (-(m6 * l1 * u1 * u1 * k150) - m10 * l2 * u2 * u2 * k163 - m10 * g * k44
+                + m9 * l8 * u8 * u8 * k173 + m5 * l4 * u4 * u4 * k172
+                + m7 * l5 * u5 * u5 * k174 + m8 * l6 * u6 * u6 * k177
+                + m14 * l13 * u13 * u13 * k178 + m10 * l7 * u7 * u7 * k175
+                - m12 * l2 * u2 * u2 * k163 + m9 * l9 * u9 * u9 * k179 - m14 * g * k44
+                + m12 * l9 * u9 * u9 * k179 - m3 * l2 * u2 * u2 * k163
+                - m7 * l2 * u2 * u2 * k163 + m13 * l4 * u4 * u4 * k172)
+            + (m10 * l10 * u10 * u10 * k176 + m12 * l4 * u4 * u4 * k172
+                - m9 * l2 * u2 * u2 * k163 + m13 * l5 * u5 * u5 * k174
+                + m14 * l10 * u10 * u10 * k176 - m8 * g * k44 - m11 * l1 * u1 * u1 * k150
+                - m8 * l2 * u2 * u2 * k163 + m13 * l10 * u10 * u10 * k176
+                + m12 * l8 * u8 * u8 * k173 + m14 * l8 * u8 * u8 * k173
+                - m4 * l1 * u1 * u1 * k150 + m8 * l5 * u5 * u5 * k174
+                + m6 * l6 * u6 * u6 * k177 + m11 * l7 * u7 * u7 * k175
+                - m5 * l2 * u2 * u2 * k163)
+            + (-(m14 * l1 * u1 * u1 * k150) - m6 * g * k44 + m12 * l12 * u12 * u12 * k180
+                + m5 * l5 * u5 * u5 * k174 + m7 * l4 * u4 * u4 * k172 - m11 * g * k44
+                + m11 * l9 * u9 * u9 * k179 + m9 * l7 * u7 * u7 * k175
+                + m13 * l12 * u12 * u12 * k180 + m8 * l4 * u4 * u4 * k172
+                + m10 * l6 * u6 * u6 * k177 + m13 * l13 * u13 * u13 * k178
+                - m11 * l2 * u2 * u2 * k163 - m9 * l1 * u1 * u1 * k150
+                + m9 * l6 * u6 * u6 * k177 + m10 * l9 * u9 * u9 * k179)
+            + (-(m12 * g * k44) + m14 * l12 * u12 * u12 * k180
+                + m11 * l4 * u4 * u4 * k172 + m14 * l9 * u9 * u9 * k179
+                + m8 * l8 * u8 * u8 * k173 - m10 * l1 * u1 * u1 * k150
+                + m12 * l11 * u11 * u11 * k171 + m12 * l7 * u7 * u7 * k175
+                - m13 * g * k44 - m3 * l1 * u1 * u1 * k150 + m12 * l6 * u6 * u6 * k177
+                + m13 * l6 * u6 * u6 * k177 - m7 * g * k44 + m14 * l14 * u14 * u14 * k181
+                - m12 * l1 * u1 * u1 * k150 - m8 * l1 * u1 * u1 * k150)
+            + (m9 * l5 * u5 * u5 * k174 + m13 * l7 * u7 * u7 * k175
+                + m14 * l6 * u6 * u6 * k177 + m11 * l6 * u6 * u6 * k177 - m3 * g * k44
+                - m13 * l1 * u1 * u1 * k150 + m14 * l7 * u7 * u7 * k175
+                + m4 * l4 * u4 * u4 * k172 - m7 * l1 * u1 * u1 * k150
+                + m6 * l5 * u5 * u5 * k174 - m6 * l2 * u2 * u2 * k163
+                + m7 * l6 * u6 * u6 * k177 + m14 * l11 * u11 * u11 * k171
+                + m13 * l11 * u11 * u11 * k171 - m9 * g * k44 + m9 * l4 * u4 * u4 * k172)
+            + (m12 * l10 * u10 * u10 * k176 + m13 * l9 * u9 * u9 * k179 - m5 * g * k44
+                + m14 * l5 * u5 * u5 * k174 + m8 * l7 * u7 * u7 * k175
+                - m5 * l1 * u1 * u1 * k150));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k83) + m12 * l8 * u8 * u8 * k133 - m7 * g * k48
-            + m12 * l7 * u7 * u7 * k131 - m8 * g * k48 - m11 * l1 * u1 * u1 * k49
-            + m14 * l13 * u13 * u13 * k143 + m7 * l5 * u5 * u5 * k127
-            - m7 * l2 * u2 * u2 * k83 - m6 * g * k48 + m9 * l6 * u6 * u6 * k129
-            + m9 * l9 * u9 * u9 * k135 + m13 * l12 * u12 * u12 * k141
-            - m7 * l3 * u3 * u3 * k105 + m12 * l11 * u11 * u11 * k139
-            - m12 * l2 * u2 * u2 * k83)
-            + (m9 * l8 * u8 * u8 * k133 - m4 * l1 * u1 * u1 * k49
-                - m14 * l1 * u1 * u1 * k49 + m14 * l6 * u6 * u6 * k129
-                + m13 * l6 * u6 * u6 * k129 - m6 * l3 * u3 * u3 * k105
-                - m5 * l1 * u1 * u1 * k49 + m10 * l10 * u10 * u10 * k137
-                - m5 * l2 * u2 * u2 * k83 + m13 * l5 * u5 * u5 * k127
-                - m6 * l1 * u1 * u1 * k49 - m9 * l3 * u3 * u3 * k105
-                + m8 * l7 * u7 * u7 * k131 + m12 * l5 * u5 * u5 * k127
-                - m14 * l2 * u2 * u2 * k83 + m12 * l12 * u12 * u12 * k141)
-            + (m13 * l9 * u9 * u9 * k135 - m9 * g * k48 + m11 * l9 * u9 * u9 * k135
-                + m13 * l8 * u8 * u8 * k133 + m14 * l7 * u7 * u7 * k131
-                + m12 * l6 * u6 * u6 * k129 + m14 * l5 * u5 * u5 * k127
-                + m12 * l10 * u10 * u10 * k137 + m14 * l14 * u14 * u14 * k145
-                - m13 * l3 * u3 * u3 * k105 + m8 * l5 * u5 * u5 * k127
-                - m13 * l1 * u1 * u1 * k49 + m11 * l5 * u5 * u5 * k127
-                + m11 * l8 * u8 * u8 * k133 + m13 * l10 * u10 * u10 * k137
-                + m13 * l11 * u11 * u11 * k139)
-            + (m10 * l5 * u5 * u5 * k127 - m11 * l3 * u3 * u3 * k105
-                + m7 * l6 * u6 * u6 * k129 + m13 * l13 * u13 * u13 * k143
-                + m6 * l5 * u5 * u5 * k127 - m10 * l1 * u1 * u1 * k49
-                + m10 * l8 * u8 * u8 * k133 + m10 * l7 * u7 * u7 * k131
-                - m14 * l3 * u3 * u3 * k105 - m10 * g * k48 + m5 * l5 * u5 * u5 * k127
-                + m6 * l6 * u6 * u6 * k129 + m11 * l6 * u6 * u6 * k129
-                + m14 * l11 * u11 * u11 * k139 + m8 * l6 * u6 * u6 * k129
-                - m9 * l1 * u1 * u1 * k49)
-            + (m14 * l10 * u10 * u10 * k137 + m12 * l9 * u9 * u9 * k135
-                - m8 * l3 * u3 * u3 * k105 - m6 * l2 * u2 * u2 * k83
-                - m9 * l2 * u2 * u2 * k83 + m8 * l8 * u8 * u8 * k133
-                + m11 * l7 * u7 * u7 * k131 - m10 * l3 * u3 * u3 * k105
-                - m11 * l2 * u2 * u2 * k83 - m11 * g * k48 + m11 * l11 * u11 * u11 * k139
-                + m11 * l10 * u10 * u10 * k137 + m9 * l7 * u7 * u7 * k131
-                - m12 * l1 * u1 * u1 * k49 + m10 * l6 * u6 * u6 * k129
-                - m8 * l1 * u1 * u1 * k49)
-            + (-(m14 * g * k48) - m5 * g * k48 - m12 * g * k48 - m13 * l2 * u2 * u2 * k83
-                + m14 * l9 * u9 * u9 * k135 - m7 * l1 * u1 * u1 * k49
-                + m10 * l9 * u9 * u9 * k135 - m12 * l3 * u3 * u3 * k105
-                + m14 * l12 * u12 * u12 * k141 + m14 * l8 * u8 * u8 * k133
-                - m5 * l3 * u3 * u3 * k105 - m13 * g * k48 - m10 * l2 * u2 * u2 * k83
-                + m9 * l5 * u5 * u5 * k127 + m13 * l7 * u7 * u7 * k131
-                - m8 * l2 * u2 * u2 * k83)
-            + (-(m4 * l3 * u3 * u3 * k105) + m7 * l7 * u7 * u7 * k131 - m4 * g * k48));
+        * ((-(m4 * l2 * u2 * u2 * k168) + m12 * l8 * u8 * u8 * k182 - m7 * g * k46
+            + m12 * l7 * u7 * u7 * k183 - m8 * g * k46 - m11 * l1 * u1 * u1 * k156
+            + m14 * l13 * u13 * u13 * k184 + m7 * l5 * u5 * u5 * k185
+            - m7 * l2 * u2 * u2 * k168 - m6 * g * k46 + m9 * l6 * u6 * u6 * k186
+            + m9 * l9 * u9 * u9 * k187 + m13 * l12 * u12 * u12 * k188
+            - m7 * l3 * u3 * u3 * k172 + m12 * l11 * u11 * u11 * k189
+            - m12 * l2 * u2 * u2 * k168)
+            + (m9 * l8 * u8 * u8 * k182 - m4 * l1 * u1 * u1 * k156
+                - m14 * l1 * u1 * u1 * k156 + m14 * l6 * u6 * u6 * k186
+                + m13 * l6 * u6 * u6 * k186 - m6 * l3 * u3 * u3 * k172
+                - m5 * l1 * u1 * u1 * k156 + m10 * l10 * u10 * u10 * k190
+                - m5 * l2 * u2 * u2 * k168 + m13 * l5 * u5 * u5 * k185
+                - m6 * l1 * u1 * u1 * k156 - m9 * l3 * u3 * u3 * k172
+                + m8 * l7 * u7 * u7 * k183 + m12 * l5 * u5 * u5 * k185
+                - m14 * l2 * u2 * u2 * k168 + m12 * l12 * u12 * u12 * k188)
+            + (m13 * l9 * u9 * u9 * k187 - m9 * g * k46 + m11 * l9 * u9 * u9 * k187
+                + m13 * l8 * u8 * u8 * k182 + m14 * l7 * u7 * u7 * k183
+                + m12 * l6 * u6 * u6 * k186 + m14 * l5 * u5 * u5 * k185
+                + m12 * l10 * u10 * u10 * k190 + m14 * l14 * u14 * u14 * k191
+                - m13 * l3 * u3 * u3 * k172 + m8 * l5 * u5 * u5 * k185
+                - m13 * l1 * u1 * u1 * k156 + m11 * l5 * u5 * u5 * k185
+                + m11 * l8 * u8 * u8 * k182 + m13 * l10 * u10 * u10 * k190
+                + m13 * l11 * u11 * u11 * k189)
+            + (m10 * l5 * u5 * u5 * k185 - m11 * l3 * u3 * u3 * k172
+                + m7 * l6 * u6 * u6 * k186 + m13 * l13 * u13 * u13 * k184
+                + m6 * l5 * u5 * u5 * k185 - m10 * l1 * u1 * u1 * k156
+                + m10 * l8 * u8 * u8 * k182 + m10 * l7 * u7 * u7 * k183
+                - m14 * l3 * u3 * u3 * k172 - m10 * g * k46 + m5 * l5 * u5 * u5 * k185
+                + m6 * l6 * u6 * u6 * k186 + m11 * l6 * u6 * u6 * k186
+                + m14 * l11 * u11 * u11 * k189 + m8 * l6 * u6 * u6 * k186
+                - m9 * l1 * u1 * u1 * k156)
+            + (m14 * l10 * u10 * u10 * k190 + m12 * l9 * u9 * u9 * k187
+                - m8 * l3 * u3 * u3 * k172 - m6 * l2 * u2 * u2 * k168
+                - m9 * l2 * u2 * u2 * k168 + m8 * l8 * u8 * u8 * k182
+                + m11 * l7 * u7 * u7 * k183 - m10 * l3 * u3 * u3 * k172
+                - m11 * l2 * u2 * u2 * k168 - m11 * g * k46
+                + m11 * l11 * u11 * u11 * k189 + m11 * l10 * u10 * u10 * k190
+                + m9 * l7 * u7 * u7 * k183 - m12 * l1 * u1 * u1 * k156
+                + m10 * l6 * u6 * u6 * k186 - m8 * l1 * u1 * u1 * k156)
+            + (-(m14 * g * k46) - m5 * g * k46 - m12 * g * k46
+                - m13 * l2 * u2 * u2 * k168 + m14 * l9 * u9 * u9 * k187
+                - m7 * l1 * u1 * u1 * k156 + m10 * l9 * u9 * u9 * k187
+                - m12 * l3 * u3 * u3 * k172 + m14 * l12 * u12 * u12 * k188
+                + m14 * l8 * u8 * u8 * k182 - m5 * l3 * u3 * u3 * k172 - m13 * g * k46
+                - m10 * l2 * u2 * u2 * k168 + m9 * l5 * u5 * u5 * k185
+                + m13 * l7 * u7 * u7 * k183 - m8 * l2 * u2 * u2 * k168)
+            + (-(m4 * l3 * u3 * u3 * k172) + m7 * l7 * u7 * u7 * k183 - m4 * g * k46));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k52) + m9 * l8 * u8 * u8 * k151
-            + m7 * l6 * u6 * u6 * k147 + m11 * l10 * u10 * u10 * k155
-            - m5 * l2 * u2 * u2 * k85 + m13 * l13 * u13 * u13 * k161
-            + m9 * l6 * u6 * u6 * k147 - m5 * l4 * u4 * u4 * k127
-            + m10 * l10 * u10 * u10 * k155 - m8 * l4 * u4 * u4 * k127
-            - m9 * l3 * u3 * u3 * k107 - m12 * l4 * u4 * u4 * k127
-            + m12 * l10 * u10 * u10 * k155 - m7 * g * k51 - m14 * l2 * u2 * u2 * k85
-            + m14 * l9 * u9 * u9 * k153)
-            + (m13 * l12 * u12 * u12 * k159 + m10 * l8 * u8 * u8 * k151
-                + m13 * l10 * u10 * u10 * k155 - m6 * g * k51 + m9 * l7 * u7 * u7 * k149
-                - m14 * l4 * u4 * u4 * k127 - m13 * l2 * u2 * u2 * k85
-                + m10 * l6 * u6 * u6 * k147 + m12 * l12 * u12 * u12 * k159
-                - m13 * g * k51 + m14 * l13 * u13 * u13 * k161
-                + m12 * l6 * u6 * u6 * k147 - m6 * l1 * u1 * u1 * k52
-                - m11 * l2 * u2 * u2 * k85 + m14 * l14 * u14 * u14 * k163
-                + m11 * l7 * u7 * u7 * k149)
-            + (-(m5 * g * k51) - m6 * l3 * u3 * u3 * k107 - m8 * l1 * u1 * u1 * k52
-                + m14 * l6 * u6 * u6 * k147 - m10 * l1 * u1 * u1 * k52
-                + m12 * l8 * u8 * u8 * k151 - m12 * l1 * u1 * u1 * k52 - m14 * g * k51
-                + m14 * l8 * u8 * u8 * k151 + m7 * l7 * u7 * u7 * k149
-                - m7 * l2 * u2 * u2 * k85 - m14 * l1 * u1 * u1 * k52
-                + m11 * l8 * u8 * u8 * k151 - m8 * l2 * u2 * u2 * k85
-                - m10 * l2 * u2 * u2 * k85 - m13 * l3 * u3 * u3 * k107)
-            + (m9 * l9 * u9 * u9 * k153 - m6 * l4 * u4 * u4 * k127 - m9 * g * k51
-                - m12 * g * k51 + m14 * l11 * u11 * u11 * k157 - m8 * g * k51
-                - m11 * g * k51 - m10 * g * k51 + m13 * l7 * u7 * u7 * k149
-                + m8 * l8 * u8 * u8 * k151 - m11 * l4 * u4 * u4 * k127
-                - m5 * l1 * u1 * u1 * k52 + m8 * l6 * u6 * u6 * k147
-                + m11 * l11 * u11 * u11 * k157 + m12 * l11 * u11 * u11 * k157
-                + m13 * l9 * u9 * u9 * k153)
-            + (-(m12 * l3 * u3 * u3 * k107) + m13 * l8 * u8 * u8 * k151
-                - m9 * l4 * u4 * u4 * k127 - m10 * l3 * u3 * u3 * k107
-                - m7 * l1 * u1 * u1 * k52 - m5 * l3 * u3 * u3 * k107
-                + m13 * l6 * u6 * u6 * k147 + m6 * l6 * u6 * u6 * k147
-                + m10 * l9 * u9 * u9 * k153 + m8 * l7 * u7 * u7 * k149
-                - m13 * l1 * u1 * u1 * k52 + m14 * l12 * u12 * u12 * k159
-                - m6 * l2 * u2 * u2 * k85 + m11 * l6 * u6 * u6 * k147
-                - m11 * l1 * u1 * u1 * k52 + m12 * l9 * u9 * u9 * k153)
-            + (m12 * l7 * u7 * u7 * k149 - m7 * l3 * u3 * u3 * k107
-                - m9 * l2 * u2 * u2 * k85 - m14 * l3 * u3 * u3 * k107
-                - m12 * l2 * u2 * u2 * k85 - m11 * l3 * u3 * u3 * k107
-                + m14 * l10 * u10 * u10 * k155 + m10 * l7 * u7 * u7 * k149
-                + m14 * l7 * u7 * u7 * k149 - m13 * l4 * u4 * u4 * k127
-                - m10 * l4 * u4 * u4 * k127 - m7 * l4 * u4 * u4 * k127
-                - m8 * l3 * u3 * u3 * k107 + m11 * l9 * u9 * u9 * k153
-                + m13 * l11 * u11 * u11 * k157));
+        * ((-(m9 * l1 * u1 * u1 * k149) + m9 * l8 * u8 * u8 * k192
+            + m7 * l6 * u6 * u6 * k193 + m11 * l10 * u10 * u10 * k194
+            - m5 * l2 * u2 * u2 * k162 + m13 * l13 * u13 * u13 * k195
+            + m9 * l6 * u6 * u6 * k193 - m5 * l4 * u4 * u4 * k185
+            + m10 * l10 * u10 * u10 * k194 - m8 * l4 * u4 * u4 * k185
+            - m9 * l3 * u3 * u3 * k174 - m12 * l4 * u4 * u4 * k185
+            + m12 * l10 * u10 * u10 * k194 - m7 * g * k48 - m14 * l2 * u2 * u2 * k162
+            + m14 * l9 * u9 * u9 * k196)
+            + (m13 * l12 * u12 * u12 * k197 + m10 * l8 * u8 * u8 * k192
+                + m13 * l10 * u10 * u10 * k194 - m6 * g * k48 + m9 * l7 * u7 * u7 * k198
+                - m14 * l4 * u4 * u4 * k185 - m13 * l2 * u2 * u2 * k162
+                + m10 * l6 * u6 * u6 * k193 + m12 * l12 * u12 * u12 * k197
+                - m13 * g * k48 + m14 * l13 * u13 * u13 * k195
+                + m12 * l6 * u6 * u6 * k193 - m6 * l1 * u1 * u1 * k149
+                - m11 * l2 * u2 * u2 * k162 + m14 * l14 * u14 * u14 * k199
+                + m11 * l7 * u7 * u7 * k198)
+            + (-(m5 * g * k48) - m6 * l3 * u3 * u3 * k174 - m8 * l1 * u1 * u1 * k149
+                + m14 * l6 * u6 * u6 * k193 - m10 * l1 * u1 * u1 * k149
+                + m12 * l8 * u8 * u8 * k192 - m12 * l1 * u1 * u1 * k149 - m14 * g * k48
+                + m14 * l8 * u8 * u8 * k192 + m7 * l7 * u7 * u7 * k198
+                - m7 * l2 * u2 * u2 * k162 - m14 * l1 * u1 * u1 * k149
+                + m11 * l8 * u8 * u8 * k192 - m8 * l2 * u2 * u2 * k162
+                - m10 * l2 * u2 * u2 * k162 - m13 * l3 * u3 * u3 * k174)
+            + (m9 * l9 * u9 * u9 * k196 - m6 * l4 * u4 * u4 * k185 - m9 * g * k48
+                - m12 * g * k48 + m14 * l11 * u11 * u11 * k200 - m8 * g * k48
+                - m11 * g * k48 - m10 * g * k48 + m13 * l7 * u7 * u7 * k198
+                + m8 * l8 * u8 * u8 * k192 - m11 * l4 * u4 * u4 * k185
+                - m5 * l1 * u1 * u1 * k149 + m8 * l6 * u6 * u6 * k193
+                + m11 * l11 * u11 * u11 * k200 + m12 * l11 * u11 * u11 * k200
+                + m13 * l9 * u9 * u9 * k196)
+            + (-(m12 * l3 * u3 * u3 * k174) + m13 * l8 * u8 * u8 * k192
+                - m9 * l4 * u4 * u4 * k185 - m10 * l3 * u3 * u3 * k174
+                - m7 * l1 * u1 * u1 * k149 - m5 * l3 * u3 * u3 * k174
+                + m13 * l6 * u6 * u6 * k193 + m6 * l6 * u6 * u6 * k193
+                + m10 * l9 * u9 * u9 * k196 + m8 * l7 * u7 * u7 * k198
+                - m13 * l1 * u1 * u1 * k149 + m14 * l12 * u12 * u12 * k197
+                - m6 * l2 * u2 * u2 * k162 + m11 * l6 * u6 * u6 * k193
+                - m11 * l1 * u1 * u1 * k149 + m12 * l9 * u9 * u9 * k196)
+            + (m12 * l7 * u7 * u7 * k198 - m7 * l3 * u3 * u3 * k174
+                - m9 * l2 * u2 * u2 * k162 - m14 * l3 * u3 * u3 * k174
+                - m12 * l2 * u2 * u2 * k162 - m11 * l3 * u3 * u3 * k174
+                + m14 * l10 * u10 * u10 * k194 + m10 * l7 * u7 * u7 * k198
+                + m14 * l7 * u7 * u7 * k198 - m13 * l4 * u4 * u4 * k185
+                - m10 * l4 * u4 * u4 * k185 - m7 * l4 * u4 * u4 * k185
+                - m8 * l3 * u3 * u3 * k174 + m11 * l9 * u9 * u9 * k196
+                + m13 * l11 * u11 * u11 * k200));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k87) - m14 * l1 * u1 * u1 * k55
-            - m9 * l4 * u4 * u4 * k129 + m13 * l9 * u9 * u9 * k169
-            - m8 * l3 * u3 * u3 * k109 + m13 * l8 * u8 * u8 * k167
-            + m12 * l12 * u12 * u12 * k175 - m13 * l3 * u3 * u3 * k109
-            - m12 * l4 * u4 * u4 * k129 - m8 * l4 * u4 * u4 * k129
-            - m10 * l5 * u5 * u5 * k147 - m9 * l5 * u5 * u5 * k147 - m12 * g * k54
-            - m7 * l5 * u5 * u5 * k147 - m8 * l5 * u5 * u5 * k147
-            + m11 * l8 * u8 * u8 * k167)
-            + (m10 * l8 * u8 * u8 * k167 + m12 * l10 * u10 * u10 * k171
-                + m12 * l8 * u8 * u8 * k167 + m11 * l7 * u7 * u7 * k165
-                + m10 * l10 * u10 * u10 * k171 - m8 * g * k54 + m14 * l7 * u7 * u7 * k165
-                - m13 * g * k54 - m12 * l1 * u1 * u1 * k55 - m12 * l5 * u5 * u5 * k147
-                - m14 * g * k54 - m9 * l1 * u1 * u1 * k55 - m12 * l3 * u3 * u3 * k109
-                - m6 * l2 * u2 * u2 * k87 - m9 * l3 * u3 * u3 * k109
-                - m14 * l4 * u4 * u4 * k129)
-            + (m8 * l8 * u8 * u8 * k167 - m11 * l3 * u3 * u3 * k109
-                + m8 * l7 * u7 * u7 * k165 - m6 * l3 * u3 * u3 * k109
-                + m14 * l12 * u12 * u12 * k175 + m9 * l9 * u9 * u9 * k169
-                + m13 * l7 * u7 * u7 * k165 + m14 * l11 * u11 * u11 * k173
-                + m13 * l11 * u11 * u11 * k173 - m13 * l2 * u2 * u2 * k87
-                + m11 * l11 * u11 * u11 * k173 - m10 * l3 * u3 * u3 * k109
-                - m13 * l1 * u1 * u1 * k55 - m9 * l2 * u2 * u2 * k87
-                + m14 * l9 * u9 * u9 * k169 - m11 * g * k54)
-            + (-(m7 * l4 * u4 * u4 * k129) - m6 * l5 * u5 * u5 * k147
-                - m12 * l2 * u2 * u2 * k87 + m12 * l11 * u11 * u11 * k173
-                + m13 * l12 * u12 * u12 * k175 + m12 * l9 * u9 * u9 * k169
-                + m12 * l7 * u7 * u7 * k165 - m11 * l2 * u2 * u2 * k87
-                - m10 * l1 * u1 * u1 * k55 - m11 * l5 * u5 * u5 * k147
-                - m13 * l5 * u5 * u5 * k147 - m9 * g * k54 - m10 * g * k54
-                + m11 * l9 * u9 * u9 * k169 + m14 * l10 * u10 * u10 * k171
-                + m10 * l9 * u9 * u9 * k169)
-            + (-(m7 * l3 * u3 * u3 * k109) - m7 * l1 * u1 * u1 * k55
-                - m6 * l1 * u1 * u1 * k55 + m7 * l7 * u7 * u7 * k165
-                + m10 * l7 * u7 * u7 * k165 + m11 * l10 * u10 * u10 * k171
-                + m14 * l8 * u8 * u8 * k167 - m14 * l5 * u5 * u5 * k147
-                + m14 * l14 * u14 * u14 * k179 + m13 * l13 * u13 * u13 * k177
-                - m14 * l2 * u2 * u2 * k87 - m6 * l4 * u4 * u4 * k129
-                - m14 * l3 * u3 * u3 * k109 - m10 * l2 * u2 * u2 * k87
-                + m9 * l8 * u8 * u8 * k167 + m14 * l13 * u13 * u13 * k177)
-            + (m9 * l7 * u7 * u7 * k165 - m7 * g * k54 - m6 * g * k54
-                - m8 * l1 * u1 * u1 * k55 - m10 * l4 * u4 * u4 * k129
-                - m11 * l4 * u4 * u4 * k129 - m8 * l2 * u2 * u2 * k87
-                - m11 * l1 * u1 * u1 * k55 + m13 * l10 * u10 * u10 * k171
-                - m13 * l4 * u4 * u4 * k129));
+        * ((-(m7 * l2 * u2 * u2 * k166) - m14 * l1 * u1 * u1 * k154
+            - m9 * l4 * u4 * u4 * k186 + m13 * l9 * u9 * u9 * k201
+            - m8 * l3 * u3 * u3 * k177 + m13 * l8 * u8 * u8 * k202
+            + m12 * l12 * u12 * u12 * k203 - m13 * l3 * u3 * u3 * k177
+            - m12 * l4 * u4 * u4 * k186 - m8 * l4 * u4 * u4 * k186
+            - m10 * l5 * u5 * u5 * k193 - m9 * l5 * u5 * u5 * k193 - m12 * g * k50
+            - m7 * l5 * u5 * u5 * k193 - m8 * l5 * u5 * u5 * k193
+            + m11 * l8 * u8 * u8 * k202)
+            + (m10 * l8 * u8 * u8 * k202 + m12 * l10 * u10 * u10 * k204
+                + m12 * l8 * u8 * u8 * k202 + m11 * l7 * u7 * u7 * k205
+                + m10 * l10 * u10 * u10 * k204 - m8 * g * k50 + m14 * l7 * u7 * u7 * k205
+                - m13 * g * k50 - m12 * l1 * u1 * u1 * k154 - m12 * l5 * u5 * u5 * k193
+                - m14 * g * k50 - m9 * l1 * u1 * u1 * k154 - m12 * l3 * u3 * u3 * k177
+                - m6 * l2 * u2 * u2 * k166 - m9 * l3 * u3 * u3 * k177
+                - m14 * l4 * u4 * u4 * k186)
+            + (m8 * l8 * u8 * u8 * k202 - m11 * l3 * u3 * u3 * k177
+                + m8 * l7 * u7 * u7 * k205 - m6 * l3 * u3 * u3 * k177
+                + m14 * l12 * u12 * u12 * k203 + m9 * l9 * u9 * u9 * k201
+                + m13 * l7 * u7 * u7 * k205 + m14 * l11 * u11 * u11 * k206
+                + m13 * l11 * u11 * u11 * k206 - m13 * l2 * u2 * u2 * k166
+                + m11 * l11 * u11 * u11 * k206 - m10 * l3 * u3 * u3 * k177
+                - m13 * l1 * u1 * u1 * k154 - m9 * l2 * u2 * u2 * k166
+                + m14 * l9 * u9 * u9 * k201 - m11 * g * k50)
+            + (-(m7 * l4 * u4 * u4 * k186) - m6 * l5 * u5 * u5 * k193
+                - m12 * l2 * u2 * u2 * k166 + m12 * l11 * u11 * u11 * k206
+                + m13 * l12 * u12 * u12 * k203 + m12 * l9 * u9 * u9 * k201
+                + m12 * l7 * u7 * u7 * k205 - m11 * l2 * u2 * u2 * k166
+                - m10 * l1 * u1 * u1 * k154 - m11 * l5 * u5 * u5 * k193
+                - m13 * l5 * u5 * u5 * k193 - m9 * g * k50 - m10 * g * k50
+                + m11 * l9 * u9 * u9 * k201 + m14 * l10 * u10 * u10 * k204
+                + m10 * l9 * u9 * u9 * k201)
+            + (-(m7 * l3 * u3 * u3 * k177) - m7 * l1 * u1 * u1 * k154
+                - m6 * l1 * u1 * u1 * k154 + m7 * l7 * u7 * u7 * k205
+                + m10 * l7 * u7 * u7 * k205 + m11 * l10 * u10 * u10 * k204
+                + m14 * l8 * u8 * u8 * k202 - m14 * l5 * u5 * u5 * k193
+                + m14 * l14 * u14 * u14 * k207 + m13 * l13 * u13 * u13 * k208
+                - m14 * l2 * u2 * u2 * k166 - m6 * l4 * u4 * u4 * k186
+                - m14 * l3 * u3 * u3 * k177 - m10 * l2 * u2 * u2 * k166
+                + m9 * l8 * u8 * u8 * k202 + m14 * l13 * u13 * u13 * k208)
+            + (m9 * l7 * u7 * u7 * k205 - m7 * g * k50 - m6 * g * k50
+                - m8 * l1 * u1 * u1 * k154 - m10 * l4 * u4 * u4 * k186
+                - m11 * l4 * u4 * u4 * k186 - m8 * l2 * u2 * u2 * k166
+                - m11 * l1 * u1 * u1 * k154 + m13 * l10 * u10 * u10 * k204
+                - m13 * l4 * u4 * u4 * k186));
     rhs[7] = l7
-        * ((-(m14 * l1 * u1 * u1 * k58) - m7 * l5 * u5 * u5 * k149 - m13 * g * k57
-            - m10 * l1 * u1 * u1 * k58 + m13 * l13 * u13 * u13 * k191
-            - m13 * l4 * u4 * u4 * k131 - m8 * l3 * u3 * u3 * k111
-            + m11 * l9 * u9 * u9 * k183 + m14 * l9 * u9 * u9 * k183
-            + m14 * l12 * u12 * u12 * k189 - m12 * l4 * u4 * u4 * k131
-            - m12 * l3 * u3 * u3 * k111 + m11 * l8 * u8 * u8 * k181
-            - m11 * l3 * u3 * u3 * k111 - m10 * l6 * u6 * u6 * k165
-            - m8 * l5 * u5 * u5 * k149)
-            + (-(m12 * l6 * u6 * u6 * k165) - m11 * g * k57 - m7 * l2 * u2 * u2 * k89
-                + m14 * l8 * u8 * u8 * k181 + m14 * l10 * u10 * u10 * k185
-                - m10 * g * k57 + m10 * l8 * u8 * u8 * k181
-                + m13 * l10 * u10 * u10 * k185 + m14 * l13 * u13 * u13 * k191
-                - m9 * l3 * u3 * u3 * k111 + m11 * l11 * u11 * u11 * k187
-                - m7 * l1 * u1 * u1 * k58 - m13 * l6 * u6 * u6 * k165
-                - m7 * l4 * u4 * u4 * k131 + m12 * l11 * u11 * u11 * k187
-                - m8 * l4 * u4 * u4 * k131)
-            + (m8 * l8 * u8 * u8 * k181 - m10 * l3 * u3 * u3 * k111
-                + m13 * l12 * u12 * u12 * k189 - m14 * l4 * u4 * u4 * k131
-                + m14 * l14 * u14 * u14 * k193 - m14 * l3 * u3 * u3 * k111
-                + m12 * l12 * u12 * u12 * k189 + m10 * l10 * u10 * u10 * k185
-                - m9 * l5 * u5 * u5 * k149 - m13 * l1 * u1 * u1 * k58
-                - m9 * l2 * u2 * u2 * k89 - m9 * g * k57 - m9 * l4 * u4 * u4 * k131
-                - m11 * l2 * u2 * u2 * k89 - m10 * l5 * u5 * u5 * k149
-                + m12 * l10 * u10 * u10 * k185)
-            + (-(m8 * l2 * u2 * u2 * k89) + m12 * l9 * u9 * u9 * k183
-                - m11 * l5 * u5 * u5 * k149 - m10 * l2 * u2 * u2 * k89
-                - m14 * l2 * u2 * u2 * k89 - m7 * g * k57 - m8 * l6 * u6 * u6 * k165
-                + m12 * l8 * u8 * u8 * k181 - m13 * l2 * u2 * u2 * k89
-                + m11 * l10 * u10 * u10 * k185 - m12 * g * k57 - m7 * l3 * u3 * u3 * k111
-                + m13 * l8 * u8 * u8 * k181 - m8 * l1 * u1 * u1 * k58 - m14 * g * k57
-                + m13 * l11 * u11 * u11 * k187)
-            + (-(m9 * l6 * u6 * u6 * k165) - m10 * l4 * u4 * u4 * k131
-                + m9 * l9 * u9 * u9 * k183 - m13 * l5 * u5 * u5 * k149
-                - m12 * l1 * u1 * u1 * k58 - m12 * l2 * u2 * u2 * k89
-                - m11 * l1 * u1 * u1 * k58 + m9 * l8 * u8 * u8 * k181
-                - m14 * l5 * u5 * u5 * k149 - m7 * l6 * u6 * u6 * k165
-                - m12 * l5 * u5 * u5 * k149 - m11 * l6 * u6 * u6 * k165
-                - m9 * l1 * u1 * u1 * k58 - m8 * g * k57 - m13 * l3 * u3 * u3 * k111
-                + m10 * l9 * u9 * u9 * k183)
-            + (m14 * l11 * u11 * u11 * k187 - m11 * l4 * u4 * u4 * k131
-                - m14 * l6 * u6 * u6 * k165 + m13 * l9 * u9 * u9 * k183));
+        * ((-(m14 * l1 * u1 * u1 * k153) - m7 * l5 * u5 * u5 * k198 - m13 * g * k52
+            - m10 * l1 * u1 * u1 * k153 + m13 * l13 * u13 * u13 * k209
+            - m13 * l4 * u4 * u4 * k183 - m8 * l3 * u3 * u3 * k175
+            + m11 * l9 * u9 * u9 * k210 + m14 * l9 * u9 * u9 * k210
+            + m14 * l12 * u12 * u12 * k211 - m12 * l4 * u4 * u4 * k183
+            - m12 * l3 * u3 * u3 * k175 + m11 * l8 * u8 * u8 * k212
+            - m11 * l3 * u3 * u3 * k175 - m10 * l6 * u6 * u6 * k205
+            - m8 * l5 * u5 * u5 * k198)
+            + (-(m12 * l6 * u6 * u6 * k205) - m11 * g * k52 - m7 * l2 * u2 * u2 * k161
+                + m14 * l8 * u8 * u8 * k212 + m14 * l10 * u10 * u10 * k213
+                - m10 * g * k52 + m10 * l8 * u8 * u8 * k212
+                + m13 * l10 * u10 * u10 * k213 + m14 * l13 * u13 * u13 * k209
+                - m9 * l3 * u3 * u3 * k175 + m11 * l11 * u11 * u11 * k214
+                - m7 * l1 * u1 * u1 * k153 - m13 * l6 * u6 * u6 * k205
+                - m7 * l4 * u4 * u4 * k183 + m12 * l11 * u11 * u11 * k214
+                - m8 * l4 * u4 * u4 * k183)
+            + (m8 * l8 * u8 * u8 * k212 - m10 * l3 * u3 * u3 * k175
+                + m13 * l12 * u12 * u12 * k211 - m14 * l4 * u4 * u4 * k183
+                + m14 * l14 * u14 * u14 * k215 - m14 * l3 * u3 * u3 * k175
+                + m12 * l12 * u12 * u12 * k211 + m10 * l10 * u10 * u10 * k213
+                - m9 * l5 * u5 * u5 * k198 - m13 * l1 * u1 * u1 * k153
+                - m9 * l2 * u2 * u2 * k161 - m9 * g * k52 - m9 * l4 * u4 * u4 * k183
+                - m11 * l2 * u2 * u2 * k161 - m10 * l5 * u5 * u5 * k198
+                + m12 * l10 * u10 * u10 * k213)
+            + (-(m8 * l2 * u2 * u2 * k161) + m12 * l9 * u9 * u9 * k210
+                - m11 * l5 * u5 * u5 * k198 - m10 * l2 * u2 * u2 * k161
+                - m14 * l2 * u2 * u2 * k161 - m7 * g * k52 - m8 * l6 * u6 * u6 * k205
+                + m12 * l8 * u8 * u8 * k212 - m13 * l2 * u2 * u2 * k161
+                + m11 * l10 * u10 * u10 * k213 - m12 * g * k52 - m7 * l3 * u3 * u3 * k175
+                + m13 * l8 * u8 * u8 * k212 - m8 * l1 * u1 * u1 * k153 - m14 * g * k52
+                + m13 * l11 * u11 * u11 * k214)
+            + (-(m9 * l6 * u6 * u6 * k205) - m10 * l4 * u4 * u4 * k183
+                + m9 * l9 * u9 * u9 * k210 - m13 * l5 * u5 * u5 * k198
+                - m12 * l1 * u1 * u1 * k153 - m12 * l2 * u2 * u2 * k161
+                - m11 * l1 * u1 * u1 * k153 + m9 * l8 * u8 * u8 * k212
+                - m14 * l5 * u5 * u5 * k198 - m7 * l6 * u6 * u6 * k205
+                - m12 * l5 * u5 * u5 * k198 - m11 * l6 * u6 * u6 * k205
+                - m9 * l1 * u1 * u1 * k153 - m8 * g * k52 - m13 * l3 * u3 * u3 * k175
+                + m10 * l9 * u9 * u9 * k210)
+            + (m14 * l11 * u11 * u11 * k214 - m11 * l4 * u4 * u4 * k183
+                - m14 * l6 * u6 * u6 * k205 + m13 * l9 * u9 * u9 * k210));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k61) - m14 * l4 * u4 * u4 * k133
-            - m14 * l6 * u6 * u6 * k167 - m11 * l3 * u3 * u3 * k113
-            + m13 * l12 * u12 * u12 * k201 + m12 * l11 * u11 * u11 * k199
-            + m14 * l11 * u11 * u11 * k199 + m13 * l13 * u13 * u13 * k203
-            - m12 * l4 * u4 * u4 * k133 - m13 * l1 * u1 * u1 * k61
-            - m10 * l7 * u7 * u7 * k181 - m13 * l7 * u7 * u7 * k181
-            - m13 * l5 * u5 * u5 * k151 - m9 * l5 * u5 * u5 * k151
-            + m14 * l12 * u12 * u12 * k201 - m10 * l3 * u3 * u3 * k113)
-            + (-(m12 * g * k60) - m14 * l1 * u1 * u1 * k61 - m12 * l7 * u7 * u7 * k181
-                - m9 * l2 * u2 * u2 * k91 - m8 * l3 * u3 * u3 * k113
-                - m14 * l5 * u5 * u5 * k151 + m14 * l9 * u9 * u9 * k195
-                + m12 * l12 * u12 * u12 * k201 - m8 * l1 * u1 * u1 * k61 - m9 * g * k60
-                - m8 * l2 * u2 * u2 * k91 + m12 * l10 * u10 * u10 * k197
-                + m14 * l13 * u13 * u13 * k203 - m13 * l6 * u6 * u6 * k167
-                - m8 * l4 * u4 * u4 * k133 + m10 * l10 * u10 * u10 * k197)
-            + (m14 * l14 * u14 * u14 * k205 - m14 * l2 * u2 * u2 * k91
-                + m11 * l11 * u11 * u11 * k199 - m10 * l5 * u5 * u5 * k151
-                - m8 * l6 * u6 * u6 * k167 - m14 * l3 * u3 * u3 * k113
-                - m11 * l6 * u6 * u6 * k167 - m13 * g * k60 - m13 * l4 * u4 * u4 * k133
-                + m9 * l9 * u9 * u9 * k195 - m10 * g * k60 - m12 * l6 * u6 * u6 * k167
-                - m9 * l4 * u4 * u4 * k133 + m13 * l9 * u9 * u9 * k195
-                - m10 * l6 * u6 * u6 * k167 - m11 * l2 * u2 * u2 * k91)
-            + (-(m11 * l7 * u7 * u7 * k181) - m9 * l7 * u7 * u7 * k181
-                - m9 * l3 * u3 * u3 * k113 - m12 * l3 * u3 * u3 * k113
-                + m11 * l10 * u10 * u10 * k197 - m8 * l5 * u5 * u5 * k151
-                + m13 * l11 * u11 * u11 * k199 + m11 * l9 * u9 * u9 * k195
-                - m11 * g * k60 - m13 * l3 * u3 * u3 * k113 + m12 * l9 * u9 * u9 * k195
-                - m11 * l5 * u5 * u5 * k151 - m9 * l1 * u1 * u1 * k61
-                - m14 * l7 * u7 * u7 * k181 - m9 * l6 * u6 * u6 * k167
-                - m11 * l4 * u4 * u4 * k133)
-            + (-(m10 * l4 * u4 * u4 * k133) + m14 * l10 * u10 * u10 * k197
-                - m10 * l2 * u2 * u2 * k91 + m13 * l10 * u10 * u10 * k197
-                - m8 * l7 * u7 * u7 * k181 - m8 * g * k60 - m12 * l2 * u2 * u2 * k91
-                - m14 * g * k60 + m10 * l9 * u9 * u9 * k195 - m13 * l2 * u2 * u2 * k91
-                - m12 * l5 * u5 * u5 * k151 - m10 * l1 * u1 * u1 * k61
-                - m11 * l1 * u1 * u1 * k61));
+        * ((-(m12 * l1 * u1 * u1 * k148) - m14 * l4 * u4 * u4 * k182
+            - m14 * l6 * u6 * u6 * k202 - m11 * l3 * u3 * u3 * k173
+            + m13 * l12 * u12 * u12 * k216 + m12 * l11 * u11 * u11 * k217
+            + m14 * l11 * u11 * u11 * k217 + m13 * l13 * u13 * u13 * k218
+            - m12 * l4 * u4 * u4 * k182 - m13 * l1 * u1 * u1 * k148
+            - m10 * l7 * u7 * u7 * k212 - m13 * l7 * u7 * u7 * k212
+            - m13 * l5 * u5 * u5 * k192 - m9 * l5 * u5 * u5 * k192
+            + m14 * l12 * u12 * u12 * k216 - m10 * l3 * u3 * u3 * k173)
+            + (-(m12 * g * k54) - m14 * l1 * u1 * u1 * k148 - m12 * l7 * u7 * u7 * k212
+                - m9 * l2 * u2 * u2 * k167 - m8 * l3 * u3 * u3 * k173
+                - m14 * l5 * u5 * u5 * k192 + m14 * l9 * u9 * u9 * k219
+                + m12 * l12 * u12 * u12 * k216 - m8 * l1 * u1 * u1 * k148 - m9 * g * k54
+                - m8 * l2 * u2 * u2 * k167 + m12 * l10 * u10 * u10 * k220
+                + m14 * l13 * u13 * u13 * k218 - m13 * l6 * u6 * u6 * k202
+                - m8 * l4 * u4 * u4 * k182 + m10 * l10 * u10 * u10 * k220)
+            + (m14 * l14 * u14 * u14 * k221 - m14 * l2 * u2 * u2 * k167
+                + m11 * l11 * u11 * u11 * k217 - m10 * l5 * u5 * u5 * k192
+                - m8 * l6 * u6 * u6 * k202 - m14 * l3 * u3 * u3 * k173
+                - m11 * l6 * u6 * u6 * k202 - m13 * g * k54 - m13 * l4 * u4 * u4 * k182
+                + m9 * l9 * u9 * u9 * k219 - m10 * g * k54 - m12 * l6 * u6 * u6 * k202
+                - m9 * l4 * u4 * u4 * k182 + m13 * l9 * u9 * u9 * k219
+                - m10 * l6 * u6 * u6 * k202 - m11 * l2 * u2 * u2 * k167)
+            + (-(m11 * l7 * u7 * u7 * k212) - m9 * l7 * u7 * u7 * k212
+                - m9 * l3 * u3 * u3 * k173 - m12 * l3 * u3 * u3 * k173
+                + m11 * l10 * u10 * u10 * k220 - m8 * l5 * u5 * u5 * k192
+                + m13 * l11 * u11 * u11 * k217 + m11 * l9 * u9 * u9 * k219
+                - m11 * g * k54 - m13 * l3 * u3 * u3 * k173 + m12 * l9 * u9 * u9 * k219
+                - m11 * l5 * u5 * u5 * k192 - m9 * l1 * u1 * u1 * k148
+                - m14 * l7 * u7 * u7 * k212 - m9 * l6 * u6 * u6 * k202
+                - m11 * l4 * u4 * u4 * k182)
+            + (-(m10 * l4 * u4 * u4 * k182) + m14 * l10 * u10 * u10 * k220
+                - m10 * l2 * u2 * u2 * k167 + m13 * l10 * u10 * u10 * k220
+                - m8 * l7 * u7 * u7 * k212 - m8 * g * k54 - m12 * l2 * u2 * u2 * k167
+                - m14 * g * k54 + m10 * l9 * u9 * u9 * k219 - m13 * l2 * u2 * u2 * k167
+                - m12 * l5 * u5 * u5 * k192 - m10 * l1 * u1 * u1 * k148
+                - m11 * l1 * u1 * u1 * k148));
     rhs[9] = l9
-        * ((-(m14 * g * k63) - m9 * g * k63 - m13 * l6 * u6 * u6 * k169
-            - m11 * l1 * u1 * u1 * k64 - m12 * g * k63 - m14 * l1 * u1 * u1 * k64
-            - m13 * l7 * u7 * u7 * k183 + m14 * l10 * u10 * u10 * k207
-            - m9 * l6 * u6 * u6 * k169 - m11 * l8 * u8 * u8 * k195
-            - m11 * l2 * u2 * u2 * k93 + m14 * l13 * u13 * u13 * k213
-            + m10 * l10 * u10 * u10 * k207 - m11 * l6 * u6 * u6 * k169 - m13 * g * k63
-            - m13 * l2 * u2 * u2 * k93)
-            + (-(m14 * l6 * u6 * u6 * k169) - m12 * l8 * u8 * u8 * k195
-                - m10 * l8 * u8 * u8 * k195 - m13 * l5 * u5 * u5 * k153
-                + m13 * l13 * u13 * u13 * k213 - m9 * l3 * u3 * u3 * k115 - m11 * g * k63
-                - m13 * l8 * u8 * u8 * k195 - m12 * l6 * u6 * u6 * k169
-                + m13 * l11 * u11 * u11 * k209 + m12 * l11 * u11 * u11 * k209
-                - m9 * l8 * u8 * u8 * k195 - m9 * l7 * u7 * u7 * k183
-                - m12 * l7 * u7 * u7 * k183 - m11 * l3 * u3 * u3 * k115
-                - m10 * l5 * u5 * u5 * k153)
-            + (m11 * l11 * u11 * u11 * k209 - m9 * l4 * u4 * u4 * k135
-                - m13 * l3 * u3 * u3 * k115 - m10 * g * k63
-                + m14 * l14 * u14 * u14 * k215 + m12 * l12 * u12 * u12 * k211
-                - m13 * l1 * u1 * u1 * k64 - m12 * l3 * u3 * u3 * k115
-                + m13 * l10 * u10 * u10 * k207 - m10 * l7 * u7 * u7 * k183
-                - m13 * l4 * u4 * u4 * k135 - m14 * l2 * u2 * u2 * k93
-                - m14 * l8 * u8 * u8 * k195 - m12 * l1 * u1 * u1 * k64
-                - m9 * l2 * u2 * u2 * k93 - m12 * l2 * u2 * u2 * k93)
-            + (-(m14 * l3 * u3 * u3 * k115) - m9 * l1 * u1 * u1 * k64
-                - m14 * l4 * u4 * u4 * k135 - m14 * l5 * u5 * u5 * k153
-                + m11 * l10 * u10 * u10 * k207 + m14 * l11 * u11 * u11 * k209
-                - m10 * l6 * u6 * u6 * k169 - m11 * l4 * u4 * u4 * k135
-                + m14 * l12 * u12 * u12 * k211 - m14 * l7 * u7 * u7 * k183
-                - m12 * l4 * u4 * u4 * k135 - m10 * l2 * u2 * u2 * k93
-                - m10 * l1 * u1 * u1 * k64 - m10 * l4 * u4 * u4 * k135
-                - m11 * l7 * u7 * u7 * k183 - m12 * l5 * u5 * u5 * k153)
-            + (-(m11 * l5 * u5 * u5 * k153) + m13 * l12 * u12 * u12 * k211
-                + m12 * l10 * u10 * u10 * k207 - m9 * l5 * u5 * u5 * k153
-                - m10 * l3 * u3 * u3 * k115));
+        * ((-(m14 * g * k56) - m9 * g * k56 - m13 * l6 * u6 * u6 * k201
+            - m11 * l1 * u1 * u1 * k155 - m12 * g * k56 - m14 * l1 * u1 * u1 * k155
+            - m13 * l7 * u7 * u7 * k210 + m14 * l10 * u10 * u10 * k222
+            - m9 * l6 * u6 * u6 * k201 - m11 * l8 * u8 * u8 * k219
+            - m11 * l2 * u2 * u2 * k164 + m14 * l13 * u13 * u13 * k223
+            + m10 * l10 * u10 * u10 * k222 - m11 * l6 * u6 * u6 * k201 - m13 * g * k56
+            - m13 * l2 * u2 * u2 * k164)
+            + (-(m14 * l6 * u6 * u6 * k201) - m12 * l8 * u8 * u8 * k219
+                - m10 * l8 * u8 * u8 * k219 - m13 * l5 * u5 * u5 * k196
+                + m13 * l13 * u13 * u13 * k223 - m9 * l3 * u3 * u3 * k179 - m11 * g * k56
+                - m13 * l8 * u8 * u8 * k219 - m12 * l6 * u6 * u6 * k201
+                + m13 * l11 * u11 * u11 * k224 + m12 * l11 * u11 * u11 * k224
+                - m9 * l8 * u8 * u8 * k219 - m9 * l7 * u7 * u7 * k210
+                - m12 * l7 * u7 * u7 * k210 - m11 * l3 * u3 * u3 * k179
+                - m10 * l5 * u5 * u5 * k196)
+            + (m11 * l11 * u11 * u11 * k224 - m9 * l4 * u4 * u4 * k187
+                - m13 * l3 * u3 * u3 * k179 - m10 * g * k56
+                + m14 * l14 * u14 * u14 * k225 + m12 * l12 * u12 * u12 * k226
+                - m13 * l1 * u1 * u1 * k155 - m12 * l3 * u3 * u3 * k179
+                + m13 * l10 * u10 * u10 * k222 - m10 * l7 * u7 * u7 * k210
+                - m13 * l4 * u4 * u4 * k187 - m14 * l2 * u2 * u2 * k164
+                - m14 * l8 * u8 * u8 * k219 - m12 * l1 * u1 * u1 * k155
+                - m9 * l2 * u2 * u2 * k164 - m12 * l2 * u2 * u2 * k164)
+            + (-(m14 * l3 * u3 * u3 * k179) - m9 * l1 * u1 * u1 * k155
+                - m14 * l4 * u4 * u4 * k187 - m14 * l5 * u5 * u5 * k196
+                + m11 * l10 * u10 * u10 * k222 + m14 * l11 * u11 * u11 * k224
+                - m10 * l6 * u6 * u6 * k201 - m11 * l4 * u4 * u4 * k187
+                + m14 * l12 * u12 * u12 * k226 - m14 * l7 * u7 * u7 * k210
+                - m12 * l4 * u4 * u4 * k187 - m10 * l2 * u2 * u2 * k164
+                - m10 * l1 * u1 * u1 * k155 - m10 * l4 * u4 * u4 * k187
+                - m11 * l7 * u7 * u7 * k210 - m12 * l5 * u5 * u5 * k196)
+            + (-(m11 * l5 * u5 * u5 * k196) + m13 * l12 * u12 * u12 * k226
+                + m12 * l10 * u10 * u10 * k222 - m9 * l5 * u5 * u5 * k196
+                - m10 * l3 * u3 * u3 * k179));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k67) - m14 * l1 * u1 * u1 * k67 - m10 * g * k66
-            + m13 * l13 * u13 * u13 * k221 - m10 * l4 * u4 * u4 * k137
-            - m13 * l8 * u8 * u8 * k197 - m13 * l3 * u3 * u3 * k117
-            - m12 * l1 * u1 * u1 * k67 - m10 * l8 * u8 * u8 * k197
-            - m12 * l6 * u6 * u6 * k171 - m11 * l2 * u2 * u2 * k95
-            - m11 * l9 * u9 * u9 * k207 - m12 * l4 * u4 * u4 * k137
-            - m11 * l8 * u8 * u8 * k197 - m10 * l5 * u5 * u5 * k155
-            - m14 * l9 * u9 * u9 * k207)
-            + (-(m13 * l7 * u7 * u7 * k185) - m14 * l2 * u2 * u2 * k95
-                - m11 * l6 * u6 * u6 * k171 + m13 * l11 * u11 * u11 * k217
-                - m14 * l7 * u7 * u7 * k185 - m14 * l8 * u8 * u8 * k197
-                - m12 * l9 * u9 * u9 * k207 - m10 * l3 * u3 * u3 * k117
-                - m10 * l7 * u7 * u7 * k185 - m11 * l1 * u1 * u1 * k67
-                - m14 * l3 * u3 * u3 * k117 - m13 * l9 * u9 * u9 * k207
-                - m10 * l2 * u2 * u2 * k95 - m11 * l7 * u7 * u7 * k185
-                + m14 * l11 * u11 * u11 * k217 + m12 * l11 * u11 * u11 * k217)
-            + (-(m13 * l4 * u4 * u4 * k137) - m14 * g * k66
-                + m14 * l14 * u14 * u14 * k223 - m14 * l6 * u6 * u6 * k171
-                + m11 * l11 * u11 * u11 * k217 - m13 * l1 * u1 * u1 * k67
-                - m12 * l5 * u5 * u5 * k155 - m13 * g * k66 - m12 * g * k66
-                - m12 * l3 * u3 * u3 * k117 - m11 * g * k66
-                + m12 * l12 * u12 * u12 * k219 - m13 * l2 * u2 * u2 * k95
-                - m10 * l9 * u9 * u9 * k207 - m14 * l4 * u4 * u4 * k137
-                + m14 * l13 * u13 * u13 * k221)
-            + (-(m13 * l6 * u6 * u6 * k171) - m14 * l5 * u5 * u5 * k155
-                + m14 * l12 * u12 * u12 * k219 - m11 * l4 * u4 * u4 * k137
-                + m13 * l12 * u12 * u12 * k219 - m10 * l6 * u6 * u6 * k171
-                - m12 * l7 * u7 * u7 * k185 - m12 * l2 * u2 * u2 * k95
-                - m11 * l5 * u5 * u5 * k155 - m12 * l8 * u8 * u8 * k197
-                - m11 * l3 * u3 * u3 * k117 - m13 * l5 * u5 * u5 * k155));
+        * ((-(m10 * l1 * u1 * u1 * k152) - m14 * l1 * u1 * u1 * k152 - m10 * g * k58
+            + m13 * l13 * u13 * u13 * k227 - m10 * l4 * u4 * u4 * k190
+            - m13 * l8 * u8 * u8 * k220 - m13 * l3 * u3 * u3 * k176
+            - m12 * l1 * u1 * u1 * k152 - m10 * l8 * u8 * u8 * k220
+            - m12 * l6 * u6 * u6 * k204 - m11 * l2 * u2 * u2 * k159
+            - m11 * l9 * u9 * u9 * k222 - m12 * l4 * u4 * u4 * k190
+            - m11 * l8 * u8 * u8 * k220 - m10 * l5 * u5 * u5 * k194
+            - m14 * l9 * u9 * u9 * k222)
+            + (-(m13 * l7 * u7 * u7 * k213) - m14 * l2 * u2 * u2 * k159
+                - m11 * l6 * u6 * u6 * k204 + m13 * l11 * u11 * u11 * k228
+                - m14 * l7 * u7 * u7 * k213 - m14 * l8 * u8 * u8 * k220
+                - m12 * l9 * u9 * u9 * k222 - m10 * l3 * u3 * u3 * k176
+                - m10 * l7 * u7 * u7 * k213 - m11 * l1 * u1 * u1 * k152
+                - m14 * l3 * u3 * u3 * k176 - m13 * l9 * u9 * u9 * k222
+                - m10 * l2 * u2 * u2 * k159 - m11 * l7 * u7 * u7 * k213
+                + m14 * l11 * u11 * u11 * k228 + m12 * l11 * u11 * u11 * k228)
+            + (-(m13 * l4 * u4 * u4 * k190) - m14 * g * k58
+                + m14 * l14 * u14 * u14 * k229 - m14 * l6 * u6 * u6 * k204
+                + m11 * l11 * u11 * u11 * k228 - m13 * l1 * u1 * u1 * k152
+                - m12 * l5 * u5 * u5 * k194 - m13 * g * k58 - m12 * g * k58
+                - m12 * l3 * u3 * u3 * k176 - m11 * g * k58
+                + m12 * l12 * u12 * u12 * k230 - m13 * l2 * u2 * u2 * k159
+                - m10 * l9 * u9 * u9 * k222 - m14 * l4 * u4 * u4 * k190
+                + m14 * l13 * u13 * u13 * k227)
+            + (-(m13 * l6 * u6 * u6 * k204) - m14 * l5 * u5 * u5 * k194
+                + m14 * l12 * u12 * u12 * k230 - m11 * l4 * u4 * u4 * k190
+                + m13 * l12 * u12 * u12 * k230 - m10 * l6 * u6 * u6 * k204
+                - m12 * l7 * u7 * u7 * k213 - m12 * l2 * u2 * u2 * k159
+                - m11 * l5 * u5 * u5 * k194 - m12 * l8 * u8 * u8 * k220
+                - m11 * l3 * u3 * u3 * k176 - m13 * l5 * u5 * u5 * k194));
     rhs[11] = l11
-        * ((-(m14 * l1 * u1 * u1 * k70) + m12 * l12 * u12 * u12 * k225
-            - m14 * l3 * u3 * u3 * k119 - m12 * l5 * u5 * u5 * k157
-            - m12 * l7 * u7 * u7 * k187 - m13 * l10 * u10 * u10 * k217
-            - m12 * l10 * u10 * u10 * k217 - m13 * g * k69 - m13 * l6 * u6 * u6 * k173
-            - m11 * g * k69 - m13 * l4 * u4 * u4 * k139 - m11 * l6 * u6 * u6 * k173
-            - m11 * l10 * u10 * u10 * k217 - m14 * l6 * u6 * u6 * k173
-            - m14 * l4 * u4 * u4 * k139 - m11 * l8 * u8 * u8 * k199)
-            + (-(m12 * l3 * u3 * u3 * k119) - m14 * l7 * u7 * u7 * k187
-                - m11 * l4 * u4 * u4 * k139 + m14 * l12 * u12 * u12 * k225
-                - m12 * l6 * u6 * u6 * k173 - m14 * l10 * u10 * u10 * k217
-                - m11 * l9 * u9 * u9 * k209 - m13 * l3 * u3 * u3 * k119
-                - m12 * l2 * u2 * u2 * k97 - m11 * l2 * u2 * u2 * k97
-                + m14 * l13 * u13 * u13 * k227 - m14 * l8 * u8 * u8 * k199
-                - m12 * l1 * u1 * u1 * k70 - m13 * l8 * u8 * u8 * k199
-                - m13 * l7 * u7 * u7 * k187 - m11 * l5 * u5 * u5 * k157)
-            + (-(m14 * g * k69) - m13 * l2 * u2 * u2 * k97 - m14 * l9 * u9 * u9 * k209
-                - m11 * l3 * u3 * u3 * k119 - m12 * l4 * u4 * u4 * k139
-                + m14 * l14 * u14 * u14 * k229 + m13 * l12 * u12 * u12 * k225
-                - m13 * l1 * u1 * u1 * k70 - m12 * l8 * u8 * u8 * k199
-                - m14 * l5 * u5 * u5 * k157 - m11 * l1 * u1 * u1 * k70
-                - m11 * l7 * u7 * u7 * k187 - m13 * l5 * u5 * u5 * k157
-                + m13 * l13 * u13 * u13 * k227 - m12 * g * k69
-                - m14 * l2 * u2 * u2 * k97)
-            + (-(m12 * l9 * u9 * u9 * k209) - m13 * l9 * u9 * u9 * k209));
+        * ((-(m14 * l1 * u1 * u1 * k146) + m12 * l12 * u12 * u12 * k231
+            - m14 * l3 * u3 * u3 * k171 - m12 * l5 * u5 * u5 * k200
+            - m12 * l7 * u7 * u7 * k214 - m13 * l10 * u10 * u10 * k228
+            - m12 * l10 * u10 * u10 * k228 - m13 * g * k60 - m13 * l6 * u6 * u6 * k206
+            - m11 * g * k60 - m13 * l4 * u4 * u4 * k189 - m11 * l6 * u6 * u6 * k206
+            - m11 * l10 * u10 * u10 * k228 - m14 * l6 * u6 * u6 * k206
+            - m14 * l4 * u4 * u4 * k189 - m11 * l8 * u8 * u8 * k217)
+            + (-(m12 * l3 * u3 * u3 * k171) - m14 * l7 * u7 * u7 * k214
+                - m11 * l4 * u4 * u4 * k189 + m14 * l12 * u12 * u12 * k231
+                - m12 * l6 * u6 * u6 * k206 - m14 * l10 * u10 * u10 * k228
+                - m11 * l9 * u9 * u9 * k224 - m13 * l3 * u3 * u3 * k171
+                - m12 * l2 * u2 * u2 * k165 - m11 * l2 * u2 * u2 * k165
+                + m14 * l13 * u13 * u13 * k232 - m14 * l8 * u8 * u8 * k217
+                - m12 * l1 * u1 * u1 * k146 - m13 * l8 * u8 * u8 * k217
+                - m13 * l7 * u7 * u7 * k214 - m11 * l5 * u5 * u5 * k200)
+            + (-(m14 * g * k60) - m13 * l2 * u2 * u2 * k165 - m14 * l9 * u9 * u9 * k224
+                - m11 * l3 * u3 * u3 * k171 - m12 * l4 * u4 * u4 * k189
+                + m14 * l14 * u14 * u14 * k233 + m13 * l12 * u12 * u12 * k231
+                - m13 * l1 * u1 * u1 * k146 - m12 * l8 * u8 * u8 * k217
+                - m14 * l5 * u5 * u5 * k200 - m11 * l1 * u1 * u1 * k146
+                - m11 * l7 * u7 * u7 * k214 - m13 * l5 * u5 * u5 * k200
+                + m13 * l13 * u13 * u13 * k232 - m12 * g * k60
+                - m14 * l2 * u2 * u2 * k165)
+            + (-(m12 * l9 * u9 * u9 * k224) - m13 * l9 * u9 * u9 * k224));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k219) - m13 * l8 * u8 * u8 * k201
-            - m14 * l8 * u8 * u8 * k201 - m14 * l11 * u11 * u11 * k225 - m14 * g * k72
-            - m12 * l10 * u10 * u10 * k219 - m12 * l7 * u7 * u7 * k189
-            - m12 * l8 * u8 * u8 * k201 - m14 * l2 * u2 * u2 * k99
-            - m13 * l2 * u2 * u2 * k99 + m13 * l13 * u13 * u13 * k231
-            - m14 * l5 * u5 * u5 * k159 - m13 * l5 * u5 * u5 * k159
-            - m12 * l4 * u4 * u4 * k141 - m13 * l9 * u9 * u9 * k211 - m12 * g * k72)
-            + (-(m12 * l5 * u5 * u5 * k159) - m12 * l9 * u9 * u9 * k211 - m13 * g * k72
-                - m14 * l4 * u4 * u4 * k141 - m12 * l2 * u2 * u2 * k99
-                - m13 * l3 * u3 * u3 * k121 - m12 * l1 * u1 * u1 * k73
-                - m13 * l6 * u6 * u6 * k175 - m14 * l6 * u6 * u6 * k175
-                - m14 * l1 * u1 * u1 * k73 + m14 * l13 * u13 * u13 * k231
-                - m13 * l1 * u1 * u1 * k73 - m12 * l3 * u3 * u3 * k121
-                - m13 * l4 * u4 * u4 * k141 - m13 * l7 * u7 * u7 * k189
-                - m14 * l7 * u7 * u7 * k189)
-            + (-(m12 * l11 * u11 * u11 * k225) + m14 * l14 * u14 * u14 * k233
-                - m12 * l6 * u6 * u6 * k175 - m13 * l11 * u11 * u11 * k225
-                - m13 * l10 * u10 * u10 * k219 - m14 * l9 * u9 * u9 * k211
-                - m14 * l3 * u3 * u3 * k121));
+        * ((-(m14 * l10 * u10 * u10 * k230) - m13 * l8 * u8 * u8 * k216
+            - m14 * l8 * u8 * u8 * k216 - m14 * l11 * u11 * u11 * k231 - m14 * g * k62
+            - m12 * l10 * u10 * u10 * k230 - m12 * l7 * u7 * u7 * k211
+            - m12 * l8 * u8 * u8 * k216 - m14 * l2 * u2 * u2 * k169
+            - m13 * l2 * u2 * u2 * k169 + m13 * l13 * u13 * u13 * k234
+            - m14 * l5 * u5 * u5 * k197 - m13 * l5 * u5 * u5 * k197
+            - m12 * l4 * u4 * u4 * k188 - m13 * l9 * u9 * u9 * k226 - m12 * g * k62)
+            + (-(m12 * l5 * u5 * u5 * k197) - m12 * l9 * u9 * u9 * k226 - m13 * g * k62
+                - m14 * l4 * u4 * u4 * k188 - m12 * l2 * u2 * u2 * k169
+                - m13 * l3 * u3 * u3 * k180 - m12 * l1 * u1 * u1 * k157
+                - m13 * l6 * u6 * u6 * k203 - m14 * l6 * u6 * u6 * k203
+                - m14 * l1 * u1 * u1 * k157 + m14 * l13 * u13 * u13 * k234
+                - m13 * l1 * u1 * u1 * k157 - m12 * l3 * u3 * u3 * k180
+                - m13 * l4 * u4 * u4 * k188 - m13 * l7 * u7 * u7 * k211
+                - m14 * l7 * u7 * u7 * k211)
+            + (-(m12 * l11 * u11 * u11 * k231) + m14 * l14 * u14 * u14 * k235
+                - m12 * l6 * u6 * u6 * k203 - m13 * l11 * u11 * u11 * k231
+                - m13 * l10 * u10 * u10 * k230 - m14 * l9 * u9 * u9 * k226
+                - m14 * l3 * u3 * u3 * k180));
     rhs[13] = l13
-        * ((m14 * l14 * u14 * u14 * k235 - m14 * l3 * u3 * u3 * k123
-            - m13 * l6 * u6 * u6 * k177 - m13 * l7 * u7 * u7 * k191
-            - m14 * l12 * u12 * u12 * k231 - m14 * l9 * u9 * u9 * k213
-            - m13 * l10 * u10 * u10 * k221 - m14 * l2 * u2 * u2 * k101
-            - m14 * l8 * u8 * u8 * k203 - m13 * l4 * u4 * u4 * k143
-            - m13 * l8 * u8 * u8 * k203 - m14 * l5 * u5 * u5 * k161
-            - m13 * l5 * u5 * u5 * k161 - m14 * l4 * u4 * u4 * k143 - m13 * g * k75
-            - m14 * l7 * u7 * u7 * k191)
-            + (-(m13 * l1 * u1 * u1 * k76) - m13 * l9 * u9 * u9 * k213
-                - m14 * l1 * u1 * u1 * k76 - m13 * l12 * u12 * u12 * k231
-                - m13 * l2 * u2 * u2 * k101 - m13 * l11 * u11 * u11 * k227
-                - m13 * l3 * u3 * u3 * k123 - m14 * l11 * u11 * u11 * k227
-                - m14 * l10 * u10 * u10 * k221 - m14 * l6 * u6 * u6 * k177
-                - m14 * g * k75));
+        * ((m14 * l14 * u14 * u14 * k236 - m14 * l3 * u3 * u3 * k178
+            - m13 * l6 * u6 * u6 * k208 - m13 * l7 * u7 * u7 * k209
+            - m14 * l12 * u12 * u12 * k234 - m14 * l9 * u9 * u9 * k223
+            - m13 * l10 * u10 * u10 * k227 - m14 * l2 * u2 * u2 * k160
+            - m14 * l8 * u8 * u8 * k218 - m13 * l4 * u4 * u4 * k184
+            - m13 * l8 * u8 * u8 * k218 - m14 * l5 * u5 * u5 * k195
+            - m13 * l5 * u5 * u5 * k195 - m14 * l4 * u4 * u4 * k184 - m13 * g * k64
+            - m14 * l7 * u7 * u7 * k209)
+            + (-(m13 * l1 * u1 * u1 * k158) - m13 * l9 * u9 * u9 * k223
+                - m14 * l1 * u1 * u1 * k158 - m13 * l12 * u12 * u12 * k234
+                - m13 * l2 * u2 * u2 * k160 - m13 * l11 * u11 * u11 * k232
+                - m13 * l3 * u3 * u3 * k178 - m14 * l11 * u11 * u11 * k232
+                - m14 * l10 * u10 * u10 * k227 - m14 * l6 * u6 * u6 * k208
+                - m14 * g * k64));
     rhs[14] = -(m14 * l14
-        * (l11 * u11 * u11 * k229 + l10 * u10 * u10 * k223 + l4 * u4 * u4 * k145
-            + l9 * u9 * u9 * k215 + l5 * u5 * u5 * k163 + g * k78 + l8 * u8 * u8 * k205
-            + l3 * u3 * u3 * k125 + l1 * u1 * u1 * k79 + l6 * u6 * u6 * k179
-            + l2 * u2 * u2 * k103 + l7 * u7 * u7 * k193 + l12 * u12 * u12 * k233
-            + l13 * u13 * u13 * k235));
+        * (l11 * u11 * u11 * k233 + l10 * u10 * u10 * k229 + l4 * u4 * u4 * k191
+            + l9 * u9 * u9 * k225 + l5 * u5 * u5 * k199 + g * k66 + l8 * u8 * u8 * k221
+            + l3 * u3 * u3 * k181 + l1 * u1 * u1 * k151 + l6 * u6 * u6 * k207
+            + l2 * u2 * u2 * k170 + l7 * u7 * u7 * k215 + l12 * u12 * u12 * k235
+            + l13 * u13 * u13 * k236));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

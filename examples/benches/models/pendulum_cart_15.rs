@@ -270,276 +270,276 @@ pub fn linear_system(
     let l15 = p[30];
     let g = p[31];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k17 = -(l6 * k15 * k16);
     let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
     let k19 = ::libm::sin(q7);
     let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k22 * k21);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k25 * k24);
+    let k21 = ::libm::sin(q8);
+    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k23 = -(l8 * k21 * k22);
+    let k24 = ::libm::sin(q9);
+    let k25 = m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k26 = -(l9 * k24 * k25);
     let k27 = m10 + m11 + m12 + m13 + m14 + m15;
     let k28 = ::libm::sin(q10);
     let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13 + m14 + m15;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13 + m14 + m15;
+    let k32 = -(l11 * k30 * k31);
     let k33 = m12 + m13 + m14 + m15;
     let k34 = ::libm::sin(q12);
     let k35 = -(l12 * k33 * k34);
-    let k36 = m13 + m14 + m15;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14 + m15;
+    let k38 = -(l13 * k36 * k37);
     let k39 = m14 + m15;
     let k40 = ::libm::sin(q14);
     let k41 = -(l14 * k39 * k40);
     let k42 = ::libm::sin(q15);
     let k43 = -(m15 * l15 * k42);
-    let k44 = ::libm::cos(q1);
-    let k45 = ::libm::cos(q2);
-    let k46 = k4 * k44 - k45 * k1;
-    let k47 = l1 * l2 * (k45 * k44 + k4 * k1) * k3;
-    let k48 = ::libm::cos(q3);
-    let k49 = -(k48 * k1) + k7 * k44;
-    let k50 = l1 * l3 * (k7 * k1 + k48 * k44) * k6;
-    let k51 = ::libm::cos(q4);
-    let k52 = k10 * k44 - k51 * k1;
-    let k53 = l1 * l4 * k9 * (k51 * k44 + k1 * k10);
-    let k54 = ::libm::cos(q5);
-    let k55 = -(k54 * k1) + k13 * k44;
-    let k56 = l1 * l5 * k12 * (k54 * k44 + k1 * k13);
-    let k57 = ::libm::cos(q6);
-    let k58 = -(k57 * k1) + k16 * k44;
-    let k59 = l1 * l6 * (k16 * k1 + k57 * k44) * k15;
-    let k60 = ::libm::cos(q7);
-    let k61 = -(k60 * k1) + k19 * k44;
-    let k62 = l1 * l7 * k18 * (k19 * k1 + k60 * k44);
-    let k63 = ::libm::cos(q8);
-    let k64 = -(k63 * k1) + k22 * k44;
-    let k65 = l1 * l8 * (k1 * k22 + k63 * k44) * k21;
-    let k66 = ::libm::cos(q9);
-    let k67 = k25 * k44 - k66 * k1;
-    let k68 = l1 * l9 * (k1 * k25 + k66 * k44) * k24;
-    let k69 = ::libm::cos(q10);
-    let k70 = k28 * k44 - k1 * k69;
-    let k71 = l1 * l10 * (k44 * k69 + k28 * k1) * k27;
-    let k72 = ::libm::cos(q11);
-    let k73 = -(k1 * k72) + k31 * k44;
-    let k74 = l1 * l11 * (k31 * k1 + k72 * k44) * k30;
-    let k75 = ::libm::cos(q12);
-    let k76 = k34 * k44 - k75 * k1;
-    let k77 = l1 * l12 * k33 * (k75 * k44 + k34 * k1);
-    let k78 = ::libm::cos(q13);
-    let k79 = k37 * k44 - k78 * k1;
-    let k80 = l1 * l13 * k36 * (k78 * k44 + k37 * k1);
-    let k81 = ::libm::cos(q14);
-    let k82 = k44 * k40 - k81 * k1;
-    let k83 = l1 * l14 * k39 * (k81 * k44 + k1 * k40);
-    let k84 = ::libm::cos(q15);
-    let k85 = -(k1 * k84) + k42 * k44;
-    let k86 = m15 * l1 * l15 * (k42 * k1 + k84 * k44);
-    let k87 = -(k48 * k4) + k45 * k7;
-    let k88 = l2 * l3 * (k48 * k45 + k4 * k7) * k6;
-    let k89 = k45 * k10 - k4 * k51;
-    let k90 = l2 * l4 * k9 * (k4 * k10 + k45 * k51);
-    let k91 = -(k4 * k54) + k45 * k13;
-    let k92 = l2 * l5 * (k45 * k54 + k4 * k13) * k12;
-    let k93 = -(k4 * k57) + k45 * k16;
-    let k94 = l2 * l6 * (k45 * k57 + k16 * k4) * k15;
-    let k95 = k45 * k19 - k60 * k4;
-    let k96 = l2 * l7 * k18 * (k45 * k60 + k19 * k4);
-    let k97 = -(k63 * k4) + k45 * k22;
-    let k98 = l2 * l8 * (k4 * k22 + k45 * k63) * k21;
-    let k99 = k45 * k25 - k66 * k4;
-    let k100 = l2 * l9 * (k66 * k45 + k4 * k25) * k24;
-    let k101 = -(k4 * k69) + k45 * k28;
-    let k102 = l2 * l10 * (k45 * k69 + k4 * k28) * k27;
-    let k103 = -(k4 * k72) + k45 * k31;
-    let k104 = l2 * l11 * (k31 * k4 + k45 * k72) * k30;
-    let k105 = -(k4 * k75) + k45 * k34;
-    let k106 = l2 * l12 * k33 * (k4 * k34 + k45 * k75);
-    let k107 = -(k4 * k78) + k45 * k37;
-    let k108 = l2 * l13 * (k37 * k4 + k45 * k78) * k36;
-    let k109 = k45 * k40 - k4 * k81;
-    let k110 = l2 * l14 * (k4 * k40 + k45 * k81) * k39;
-    let k111 = k45 * k42 - k4 * k84;
-    let k112 = m15 * l2 * l15 * (k45 * k84 + k4 * k42);
-    let k113 = k48 * k10 - k7 * k51;
-    let k114 = l3 * l4 * k9 * (k48 * k51 + k7 * k10);
-    let k115 = k48 * k13 - k54 * k7;
-    let k116 = l3 * l5 * k12 * (k7 * k13 + k48 * k54);
-    let k117 = k48 * k16 - k7 * k57;
-    let k118 = l3 * l6 * k15 * (k16 * k7 + k48 * k57);
-    let k119 = k48 * k19 - k60 * k7;
-    let k120 = l3 * l7 * k18 * (k19 * k7 + k48 * k60);
-    let k121 = k48 * k22 - k63 * k7;
-    let k122 = l3 * l8 * (k7 * k22 + k48 * k63) * k21;
-    let k123 = k48 * k25 - k66 * k7;
-    let k124 = l3 * l9 * k24 * (k7 * k25 + k66 * k48);
-    let k125 = -(k7 * k69) + k48 * k28;
-    let k126 = l3 * l10 * (k7 * k28 + k48 * k69) * k27;
-    let k127 = k48 * k31 - k7 * k72;
-    let k128 = l3 * l11 * (k31 * k7 + k48 * k72) * k30;
-    let k129 = -(k7 * k75) + k48 * k34;
-    let k130 = l3 * l12 * k33 * (k7 * k34 + k48 * k75);
-    let k131 = -(k78 * k7) + k48 * k37;
-    let k132 = l3 * l13 * (k37 * k7 + k48 * k78) * k36;
-    let k133 = k48 * k40 - k7 * k81;
-    let k134 = l3 * l14 * k39 * (k7 * k40 + k48 * k81);
-    let k135 = -(k7 * k84) + k48 * k42;
-    let k136 = m15 * l3 * l15 * (k48 * k84 + k7 * k42);
-    let k137 = -(k54 * k10) + k51 * k13;
-    let k138 = l4 * l5 * (k54 * k51 + k10 * k13) * k12;
-    let k139 = k16 * k51 - k57 * k10;
-    let k140 = l4 * l6 * k15 * (k16 * k10 + k57 * k51);
-    let k141 = -(k60 * k10) + k19 * k51;
-    let k142 = l4 * l7 * k18 * (k60 * k51 + k19 * k10);
-    let k143 = k51 * k22 - k63 * k10;
-    let k144 = l4 * l8 * (k63 * k51 + k10 * k22) * k21;
-    let k145 = k51 * k25 - k66 * k10;
-    let k146 = l4 * l9 * (k25 * k10 + k66 * k51) * k24;
-    let k147 = -(k10 * k69) + k51 * k28;
-    let k148 = l4 * l10 * k27 * (k28 * k10 + k51 * k69);
-    let k149 = -(k10 * k72) + k31 * k51;
-    let k150 = l4 * l11 * (k31 * k10 + k51 * k72) * k30;
-    let k151 = -(k75 * k10) + k34 * k51;
-    let k152 = l4 * l12 * k33 * (k75 * k51 + k34 * k10);
-    let k153 = k37 * k51 - k78 * k10;
-    let k154 = l4 * l13 * (k37 * k10 + k78 * k51) * k36;
-    let k155 = k51 * k40 - k81 * k10;
-    let k156 = l4 * l14 * (k51 * k81 + k10 * k40) * k39;
-    let k157 = k42 * k51 - k10 * k84;
-    let k158 = m15 * l4 * l15 * (k42 * k10 + k51 * k84);
-    let k159 = -(k57 * k13) + k16 * k54;
-    let k160 = l5 * l6 * k15 * (k16 * k13 + k54 * k57);
-    let k161 = -(k60 * k13) + k19 * k54;
-    let k162 = l5 * l7 * k18 * (k60 * k54 + k19 * k13);
-    let k163 = -(k63 * k13) + k54 * k22;
-    let k164 = l5 * l8 * (k63 * k54 + k13 * k22) * k21;
-    let k165 = k54 * k25 - k66 * k13;
-    let k166 = l5 * l9 * (k25 * k13 + k66 * k54) * k24;
-    let k167 = k54 * k28 - k13 * k69;
-    let k168 = l5 * l10 * k27 * (k54 * k69 + k28 * k13);
-    let k169 = -(k72 * k13) + k31 * k54;
-    let k170 = l5 * l11 * (k31 * k13 + k54 * k72) * k30;
-    let k171 = k54 * k34 - k75 * k13;
-    let k172 = l5 * l12 * k33 * (k34 * k13 + k54 * k75);
-    let k173 = -(k78 * k13) + k37 * k54;
-    let k174 = l5 * l13 * (k54 * k78 + k37 * k13) * k36;
-    let k175 = -(k81 * k13) + k54 * k40;
-    let k176 = l5 * l14 * (k13 * k40 + k54 * k81) * k39;
-    let k177 = k54 * k42 - k84 * k13;
-    let k178 = m15 * l5 * l15 * (k42 * k13 + k54 * k84);
-    let k179 = -(k16 * k60) + k19 * k57;
-    let k180 = l6 * l7 * k18 * (k16 * k19 + k60 * k57);
-    let k181 = k57 * k22 - k63 * k16;
-    let k182 = l6 * l8 * (k63 * k57 + k16 * k22) * k21;
-    let k183 = -(k66 * k16) + k57 * k25;
-    let k184 = l6 * l9 * k24 * (k66 * k57 + k16 * k25);
-    let k185 = -(k16 * k69) + k57 * k28;
-    let k186 = l6 * l10 * k27 * (k57 * k69 + k16 * k28);
-    let k187 = -(k16 * k72) + k31 * k57;
-    let k188 = l6 * l11 * (k57 * k72 + k16 * k31) * k30;
-    let k189 = k57 * k34 - k16 * k75;
-    let k190 = l6 * l12 * k33 * (k75 * k57 + k16 * k34);
-    let k191 = -(k16 * k78) + k37 * k57;
-    let k192 = l6 * l13 * (k78 * k57 + k16 * k37) * k36;
-    let k193 = k57 * k40 - k16 * k81;
-    let k194 = l6 * l14 * (k57 * k81 + k16 * k40) * k39;
-    let k195 = -(k16 * k84) + k57 * k42;
-    let k196 = m15 * l6 * l15 * (k16 * k42 + k57 * k84);
-    let k197 = k60 * k22 - k63 * k19;
-    let k198 = l7 * l8 * (k63 * k60 + k19 * k22) * k21;
-    let k199 = -(k66 * k19) + k60 * k25;
-    let k200 = l7 * l9 * k24 * (k19 * k25 + k66 * k60);
-    let k201 = -(k19 * k69) + k60 * k28;
-    let k202 = l7 * l10 * k27 * (k19 * k28 + k60 * k69);
-    let k203 = k31 * k60 - k19 * k72;
-    let k204 = l7 * l11 * (k31 * k19 + k60 * k72) * k30;
-    let k205 = -(k19 * k75) + k60 * k34;
-    let k206 = l7 * l12 * k33 * (k19 * k34 + k60 * k75);
-    let k207 = k37 * k60 - k19 * k78;
-    let k208 = l7 * l13 * (k19 * k37 + k60 * k78) * k36;
-    let k209 = -(k19 * k81) + k60 * k40;
-    let k210 = l7 * l14 * (k60 * k81 + k19 * k40) * k39;
-    let k211 = k60 * k42 - k19 * k84;
-    let k212 = m15 * l7 * l15 * (k60 * k84 + k19 * k42);
-    let k213 = -(k66 * k22) + k63 * k25;
-    let k214 = l8 * l9 * (k66 * k63 + k25 * k22) * k24;
-    let k215 = k63 * k28 - k22 * k69;
-    let k216 = l8 * l10 * k27 * (k63 * k69 + k28 * k22);
-    let k217 = -(k72 * k22) + k63 * k31;
-    let k218 = l8 * l11 * (k31 * k22 + k63 * k72) * k30;
-    let k219 = -(k75 * k22) + k63 * k34;
-    let k220 = l8 * l12 * k33 * (k34 * k22 + k63 * k75);
-    let k221 = -(k78 * k22) + k63 * k37;
-    let k222 = l8 * l13 * (k37 * k22 + k63 * k78) * k36;
-    let k223 = -(k81 * k22) + k63 * k40;
-    let k224 = l8 * l14 * k39 * (k63 * k81 + k22 * k40);
-    let k225 = k63 * k42 - k84 * k22;
-    let k226 = m15 * l8 * l15 * (k63 * k84 + k42 * k22);
-    let k227 = -(k25 * k69) + k66 * k28;
-    let k228 = l9 * l10 * (k28 * k25 + k66 * k69) * k27;
-    let k229 = -(k25 * k72) + k66 * k31;
-    let k230 = l9 * l11 * (k66 * k72 + k31 * k25) * k30;
-    let k231 = k66 * k34 - k75 * k25;
-    let k232 = l9 * l12 * k33 * (k34 * k25 + k66 * k75);
-    let k233 = -(k78 * k25) + k66 * k37;
-    let k234 = l9 * l13 * (k66 * k78 + k37 * k25) * k36;
-    let k235 = k66 * k40 - k81 * k25;
-    let k236 = l9 * l14 * (k66 * k81 + k25 * k40) * k39;
-    let k237 = -(k25 * k84) + k66 * k42;
-    let k238 = m15 * l9 * l15 * (k66 * k84 + k42 * k25);
-    let k239 = -(k28 * k72) + k31 * k69;
-    let k240 = l10 * l11 * (k31 * k28 + k72 * k69) * k30;
-    let k241 = -(k75 * k28) + k34 * k69;
-    let k242 = l10 * l12 * k33 * (k34 * k28 + k75 * k69);
-    let k243 = -(k78 * k28) + k37 * k69;
-    let k244 = l10 * l13 * k36 * (k78 * k69 + k37 * k28);
-    let k245 = k40 * k69 - k81 * k28;
-    let k246 = l10 * l14 * (k28 * k40 + k81 * k69) * k39;
-    let k247 = -(k28 * k84) + k42 * k69;
-    let k248 = m15 * l10 * l15 * (k84 * k69 + k42 * k28);
-    let k249 = k34 * k72 - k31 * k75;
-    let k250 = l11 * l12 * k33 * (k75 * k72 + k31 * k34);
-    let k251 = k37 * k72 - k31 * k78;
-    let k252 = l11 * l13 * k36 * (k31 * k37 + k78 * k72);
-    let k253 = k72 * k40 - k31 * k81;
-    let k254 = l11 * l14 * (k81 * k72 + k31 * k40) * k39;
-    let k255 = k42 * k72 - k31 * k84;
-    let k256 = m15 * l11 * l15 * (k72 * k84 + k31 * k42);
-    let k257 = -(k78 * k34) + k37 * k75;
-    let k258 = l12 * l13 * (k37 * k34 + k78 * k75) * k36;
-    let k259 = k75 * k40 - k34 * k81;
-    let k260 = l12 * l14 * k39 * (k34 * k40 + k75 * k81);
-    let k261 = k75 * k42 - k34 * k84;
-    let k262 = m15 * l12 * l15 * (k75 * k84 + k34 * k42);
-    let k263 = k78 * k40 - k37 * k81;
-    let k264 = l13 * l14 * (k37 * k40 + k78 * k81) * k39;
-    let k265 = k78 * k42 - k37 * k84;
-    let k266 = m15 * l13 * l15 * (k37 * k42 + k78 * k84);
-    let k267 = -(k84 * k40) + k42 * k81;
-    let k268 = m15 * l14 * l15 * (k42 * k40 + k81 * k84);
+    let k44 = ::libm::cos(q2);
+    let k45 = ::libm::cos(q1);
+    let k46 = l1 * l2 * (k44 * k45 + k3 * k0) * k4;
+    let k47 = ::libm::cos(q3);
+    let k48 = l1 * l3 * (k6 * k0 + k47 * k45) * k7;
+    let k49 = ::libm::cos(q4);
+    let k50 = l1 * l4 * k9 * (k49 * k45 + k0 * k10);
+    let k51 = ::libm::cos(q5);
+    let k52 = l1 * l5 * k12 * (k51 * k45 + k0 * k13);
+    let k53 = ::libm::cos(q6);
+    let k54 = l1 * l6 * (k15 * k0 + k53 * k45) * k16;
+    let k55 = ::libm::cos(q7);
+    let k56 = l1 * l7 * k18 * (k19 * k0 + k55 * k45);
+    let k57 = ::libm::cos(q8);
+    let k58 = l1 * l8 * (k0 * k21 + k57 * k45) * k22;
+    let k59 = ::libm::cos(q9);
+    let k60 = l1 * l9 * (k0 * k24 + k59 * k45) * k25;
+    let k61 = ::libm::cos(q10);
+    let k62 = l1 * l10 * (k45 * k61 + k28 * k0) * k27;
+    let k63 = ::libm::cos(q11);
+    let k64 = l1 * l11 * (k30 * k0 + k63 * k45) * k31;
+    let k65 = ::libm::cos(q12);
+    let k66 = l1 * l12 * k33 * (k65 * k45 + k34 * k0);
+    let k67 = ::libm::cos(q13);
+    let k68 = l1 * l13 * k37 * (k67 * k45 + k36 * k0);
+    let k69 = ::libm::cos(q14);
+    let k70 = l1 * l14 * k39 * (k69 * k45 + k0 * k40);
+    let k71 = ::libm::cos(q15);
+    let k72 = m15 * l1 * l15 * (k42 * k0 + k71 * k45);
+    let k73 = l2 * l3 * (k47 * k44 + k3 * k6) * k7;
+    let k74 = l2 * l4 * k9 * (k3 * k10 + k44 * k49);
+    let k75 = l2 * l5 * (k44 * k51 + k3 * k13) * k12;
+    let k76 = l2 * l6 * (k44 * k53 + k15 * k3) * k16;
+    let k77 = l2 * l7 * k18 * (k44 * k55 + k19 * k3);
+    let k78 = l2 * l8 * (k3 * k21 + k44 * k57) * k22;
+    let k79 = l2 * l9 * (k59 * k44 + k3 * k24) * k25;
+    let k80 = l2 * l10 * (k44 * k61 + k3 * k28) * k27;
+    let k81 = l2 * l11 * (k30 * k3 + k44 * k63) * k31;
+    let k82 = l2 * l12 * k33 * (k3 * k34 + k44 * k65);
+    let k83 = l2 * l13 * (k36 * k3 + k44 * k67) * k37;
+    let k84 = l2 * l14 * (k3 * k40 + k44 * k69) * k39;
+    let k85 = m15 * l2 * l15 * (k44 * k71 + k3 * k42);
+    let k86 = l3 * l4 * k9 * (k47 * k49 + k6 * k10);
+    let k87 = l3 * l5 * k12 * (k6 * k13 + k47 * k51);
+    let k88 = l3 * l6 * k16 * (k15 * k6 + k47 * k53);
+    let k89 = l3 * l7 * k18 * (k19 * k6 + k47 * k55);
+    let k90 = l3 * l8 * (k6 * k21 + k47 * k57) * k22;
+    let k91 = l3 * l9 * k25 * (k6 * k24 + k59 * k47);
+    let k92 = l3 * l10 * (k6 * k28 + k47 * k61) * k27;
+    let k93 = l3 * l11 * (k30 * k6 + k47 * k63) * k31;
+    let k94 = l3 * l12 * k33 * (k6 * k34 + k47 * k65);
+    let k95 = l3 * l13 * (k36 * k6 + k47 * k67) * k37;
+    let k96 = l3 * l14 * k39 * (k6 * k40 + k47 * k69);
+    let k97 = m15 * l3 * l15 * (k47 * k71 + k6 * k42);
+    let k98 = l4 * l5 * (k51 * k49 + k10 * k13) * k12;
+    let k99 = l4 * l6 * k16 * (k15 * k10 + k53 * k49);
+    let k100 = l4 * l7 * k18 * (k55 * k49 + k19 * k10);
+    let k101 = l4 * l8 * (k57 * k49 + k10 * k21) * k22;
+    let k102 = l4 * l9 * (k24 * k10 + k59 * k49) * k25;
+    let k103 = l4 * l10 * k27 * (k28 * k10 + k49 * k61);
+    let k104 = l4 * l11 * (k30 * k10 + k49 * k63) * k31;
+    let k105 = l4 * l12 * k33 * (k65 * k49 + k34 * k10);
+    let k106 = l4 * l13 * (k36 * k10 + k67 * k49) * k37;
+    let k107 = l4 * l14 * (k49 * k69 + k10 * k40) * k39;
+    let k108 = m15 * l4 * l15 * (k42 * k10 + k49 * k71);
+    let k109 = l5 * l6 * k16 * (k15 * k13 + k51 * k53);
+    let k110 = l5 * l7 * k18 * (k55 * k51 + k19 * k13);
+    let k111 = l5 * l8 * (k57 * k51 + k13 * k21) * k22;
+    let k112 = l5 * l9 * (k24 * k13 + k59 * k51) * k25;
+    let k113 = l5 * l10 * k27 * (k51 * k61 + k28 * k13);
+    let k114 = l5 * l11 * (k30 * k13 + k51 * k63) * k31;
+    let k115 = l5 * l12 * k33 * (k34 * k13 + k51 * k65);
+    let k116 = l5 * l13 * (k51 * k67 + k36 * k13) * k37;
+    let k117 = l5 * l14 * (k13 * k40 + k51 * k69) * k39;
+    let k118 = m15 * l5 * l15 * (k42 * k13 + k51 * k71);
+    let k119 = l6 * l7 * k18 * (k15 * k19 + k55 * k53);
+    let k120 = l6 * l8 * (k57 * k53 + k15 * k21) * k22;
+    let k121 = l6 * l9 * k25 * (k59 * k53 + k15 * k24);
+    let k122 = l6 * l10 * k27 * (k53 * k61 + k15 * k28);
+    let k123 = l6 * l11 * (k53 * k63 + k15 * k30) * k31;
+    let k124 = l6 * l12 * k33 * (k65 * k53 + k15 * k34);
+    let k125 = l6 * l13 * (k67 * k53 + k15 * k36) * k37;
+    let k126 = l6 * l14 * (k53 * k69 + k15 * k40) * k39;
+    let k127 = m15 * l6 * l15 * (k15 * k42 + k53 * k71);
+    let k128 = l7 * l8 * (k57 * k55 + k19 * k21) * k22;
+    let k129 = l7 * l9 * k25 * (k19 * k24 + k59 * k55);
+    let k130 = l7 * l10 * k27 * (k19 * k28 + k55 * k61);
+    let k131 = l7 * l11 * (k30 * k19 + k55 * k63) * k31;
+    let k132 = l7 * l12 * k33 * (k19 * k34 + k55 * k65);
+    let k133 = l7 * l13 * (k19 * k36 + k55 * k67) * k37;
+    let k134 = l7 * l14 * (k55 * k69 + k19 * k40) * k39;
+    let k135 = m15 * l7 * l15 * (k55 * k71 + k19 * k42);
+    let k136 = l8 * l9 * (k59 * k57 + k24 * k21) * k25;
+    let k137 = l8 * l10 * k27 * (k57 * k61 + k28 * k21);
+    let k138 = l8 * l11 * (k30 * k21 + k57 * k63) * k31;
+    let k139 = l8 * l12 * k33 * (k34 * k21 + k57 * k65);
+    let k140 = l8 * l13 * (k36 * k21 + k57 * k67) * k37;
+    let k141 = l8 * l14 * k39 * (k57 * k69 + k21 * k40);
+    let k142 = m15 * l8 * l15 * (k57 * k71 + k42 * k21);
+    let k143 = l9 * l10 * (k28 * k24 + k59 * k61) * k27;
+    let k144 = l9 * l11 * (k59 * k63 + k30 * k24) * k31;
+    let k145 = l9 * l12 * k33 * (k34 * k24 + k59 * k65);
+    let k146 = l9 * l13 * (k59 * k67 + k36 * k24) * k37;
+    let k147 = l9 * l14 * (k59 * k69 + k24 * k40) * k39;
+    let k148 = m15 * l9 * l15 * (k59 * k71 + k42 * k24);
+    let k149 = l10 * l11 * (k30 * k28 + k63 * k61) * k31;
+    let k150 = l10 * l12 * k33 * (k34 * k28 + k65 * k61);
+    let k151 = l10 * l13 * k37 * (k67 * k61 + k36 * k28);
+    let k152 = l10 * l14 * (k28 * k40 + k69 * k61) * k39;
+    let k153 = m15 * l10 * l15 * (k71 * k61 + k42 * k28);
+    let k154 = l11 * l12 * k33 * (k65 * k63 + k30 * k34);
+    let k155 = l11 * l13 * k37 * (k30 * k36 + k67 * k63);
+    let k156 = l11 * l14 * (k69 * k63 + k30 * k40) * k39;
+    let k157 = m15 * l11 * l15 * (k63 * k71 + k30 * k42);
+    let k158 = l12 * l13 * (k36 * k34 + k67 * k65) * k37;
+    let k159 = l12 * l14 * k39 * (k34 * k40 + k65 * k69);
+    let k160 = m15 * l12 * l15 * (k65 * k71 + k34 * k42);
+    let k161 = l13 * l14 * (k36 * k40 + k67 * k69) * k39;
+    let k162 = m15 * l13 * l15 * (k36 * k42 + k67 * k71);
+    let k163 = m15 * l14 * l15 * (k42 * k40 + k69 * k71);
+    let k164 = -(k0 * k63) + k30 * k45;
+    let k165 = k3 * k45 - k44 * k0;
+    let k166 = -(k57 * k0) + k21 * k45;
+    let k167 = -(k51 * k0) + k13 * k45;
+    let k168 = -(k47 * k0) + k6 * k45;
+    let k169 = k45 * k40 - k69 * k0;
+    let k170 = k28 * k45 - k0 * k61;
+    let k171 = k10 * k45 - k49 * k0;
+    let k172 = -(k55 * k0) + k19 * k45;
+    let k173 = -(k53 * k0) + k15 * k45;
+    let k174 = k24 * k45 - k59 * k0;
+    let k175 = k34 * k45 - k65 * k0;
+    let k176 = k36 * k45 - k67 * k0;
+    let k177 = -(k0 * k71) + k42 * k45;
+    let k178 = -(k3 * k61) + k44 * k28;
+    let k179 = -(k3 * k67) + k44 * k36;
+    let k180 = -(k3 * k53) + k44 * k15;
+    let k181 = k44 * k19 - k55 * k3;
+    let k182 = -(k3 * k51) + k44 * k13;
+    let k183 = -(k47 * k3) + k44 * k6;
+    let k184 = k44 * k24 - k59 * k3;
+    let k185 = -(k3 * k63) + k44 * k30;
+    let k186 = -(k57 * k3) + k44 * k21;
+    let k187 = k44 * k10 - k3 * k49;
+    let k188 = -(k3 * k65) + k44 * k34;
+    let k189 = k44 * k40 - k3 * k69;
+    let k190 = k44 * k42 - k3 * k71;
+    let k191 = k47 * k30 - k6 * k63;
+    let k192 = k47 * k10 - k6 * k49;
+    let k193 = k47 * k21 - k57 * k6;
+    let k194 = k47 * k13 - k51 * k6;
+    let k195 = -(k67 * k6) + k47 * k36;
+    let k196 = k47 * k19 - k55 * k6;
+    let k197 = -(k6 * k61) + k47 * k28;
+    let k198 = k47 * k15 - k6 * k53;
+    let k199 = k47 * k24 - k59 * k6;
+    let k200 = -(k6 * k65) + k47 * k34;
+    let k201 = k47 * k40 - k6 * k69;
+    let k202 = -(k6 * k71) + k47 * k42;
+    let k203 = k36 * k49 - k67 * k10;
+    let k204 = k42 * k49 - k10 * k71;
+    let k205 = k49 * k21 - k57 * k10;
+    let k206 = -(k55 * k10) + k19 * k49;
+    let k207 = -(k51 * k10) + k49 * k13;
+    let k208 = -(k10 * k63) + k30 * k49;
+    let k209 = k15 * k49 - k53 * k10;
+    let k210 = k49 * k24 - k59 * k10;
+    let k211 = -(k65 * k10) + k34 * k49;
+    let k212 = -(k10 * k61) + k49 * k28;
+    let k213 = k49 * k40 - k69 * k10;
+    let k214 = -(k57 * k13) + k51 * k21;
+    let k215 = -(k53 * k13) + k15 * k51;
+    let k216 = k51 * k28 - k13 * k61;
+    let k217 = -(k67 * k13) + k36 * k51;
+    let k218 = k51 * k24 - k59 * k13;
+    let k219 = k51 * k34 - k65 * k13;
+    let k220 = -(k69 * k13) + k51 * k40;
+    let k221 = -(k55 * k13) + k19 * k51;
+    let k222 = -(k63 * k13) + k30 * k51;
+    let k223 = k51 * k42 - k71 * k13;
+    let k224 = -(k59 * k15) + k53 * k24;
+    let k225 = k53 * k21 - k57 * k15;
+    let k226 = k53 * k34 - k15 * k65;
+    let k227 = -(k15 * k63) + k30 * k53;
+    let k228 = k53 * k40 - k15 * k69;
+    let k229 = -(k15 * k61) + k53 * k28;
+    let k230 = -(k15 * k55) + k19 * k53;
+    let k231 = -(k15 * k71) + k53 * k42;
+    let k232 = -(k15 * k67) + k36 * k53;
+    let k233 = k55 * k21 - k57 * k19;
+    let k234 = k36 * k55 - k19 * k67;
+    let k235 = -(k59 * k19) + k55 * k24;
+    let k236 = -(k19 * k65) + k55 * k34;
+    let k237 = k55 * k42 - k19 * k71;
+    let k238 = -(k19 * k61) + k55 * k28;
+    let k239 = k30 * k55 - k19 * k63;
+    let k240 = -(k19 * k69) + k55 * k40;
+    let k241 = -(k65 * k21) + k57 * k34;
+    let k242 = -(k63 * k21) + k57 * k30;
+    let k243 = -(k67 * k21) + k57 * k36;
+    let k244 = -(k69 * k21) + k57 * k40;
+    let k245 = -(k59 * k21) + k57 * k24;
+    let k246 = k57 * k28 - k21 * k61;
+    let k247 = k57 * k42 - k71 * k21;
+    let k248 = -(k24 * k61) + k59 * k28;
+    let k249 = -(k24 * k63) + k59 * k30;
+    let k250 = -(k67 * k24) + k59 * k36;
+    let k251 = -(k24 * k71) + k59 * k42;
+    let k252 = k59 * k40 - k69 * k24;
+    let k253 = k59 * k34 - k65 * k24;
+    let k254 = -(k28 * k63) + k30 * k61;
+    let k255 = -(k67 * k28) + k36 * k61;
+    let k256 = k40 * k61 - k69 * k28;
+    let k257 = -(k28 * k71) + k42 * k61;
+    let k258 = -(k65 * k28) + k34 * k61;
+    let k259 = k34 * k63 - k30 * k65;
+    let k260 = k36 * k63 - k30 * k67;
+    let k261 = k63 * k40 - k30 * k69;
+    let k262 = k42 * k63 - k30 * k71;
+    let k263 = k65 * k42 - k34 * k71;
+    let k264 = -(k67 * k34) + k36 * k65;
+    let k265 = k65 * k40 - k34 * k69;
+    let k266 = k67 * k40 - k36 * k69;
+    let k267 = k67 * k42 - k36 * k71;
+    let k268 = -(k71 * k40) + k42 * k69;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15;
     t_matrix[0][1] = k2;
@@ -558,906 +558,906 @@ pub fn linear_system(
     t_matrix[0][14] = k41;
     t_matrix[0][15] = k43;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k47;
-    t_matrix[1][3] = k50;
-    t_matrix[1][4] = k53;
-    t_matrix[1][5] = k56;
-    t_matrix[1][6] = k59;
-    t_matrix[1][7] = k62;
-    t_matrix[1][8] = k65;
-    t_matrix[1][9] = k68;
-    t_matrix[1][10] = k71;
-    t_matrix[1][11] = k74;
-    t_matrix[1][12] = k77;
-    t_matrix[1][13] = k80;
-    t_matrix[1][14] = k83;
-    t_matrix[1][15] = k86;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k46;
+    t_matrix[1][3] = k48;
+    t_matrix[1][4] = k50;
+    t_matrix[1][5] = k52;
+    t_matrix[1][6] = k54;
+    t_matrix[1][7] = k56;
+    t_matrix[1][8] = k58;
+    t_matrix[1][9] = k60;
+    t_matrix[1][10] = k62;
+    t_matrix[1][11] = k64;
+    t_matrix[1][12] = k66;
+    t_matrix[1][13] = k68;
+    t_matrix[1][14] = k70;
+    t_matrix[1][15] = k72;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k47;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k88;
-    t_matrix[2][4] = k90;
-    t_matrix[2][5] = k92;
-    t_matrix[2][6] = k94;
-    t_matrix[2][7] = k96;
-    t_matrix[2][8] = k98;
-    t_matrix[2][9] = k100;
-    t_matrix[2][10] = k102;
-    t_matrix[2][11] = k104;
-    t_matrix[2][12] = k106;
-    t_matrix[2][13] = k108;
-    t_matrix[2][14] = k110;
-    t_matrix[2][15] = k112;
+    t_matrix[2][1] = k46;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k73;
+    t_matrix[2][4] = k74;
+    t_matrix[2][5] = k75;
+    t_matrix[2][6] = k76;
+    t_matrix[2][7] = k77;
+    t_matrix[2][8] = k78;
+    t_matrix[2][9] = k79;
+    t_matrix[2][10] = k80;
+    t_matrix[2][11] = k81;
+    t_matrix[2][12] = k82;
+    t_matrix[2][13] = k83;
+    t_matrix[2][14] = k84;
+    t_matrix[2][15] = k85;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k50;
-    t_matrix[3][2] = k88;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k114;
-    t_matrix[3][5] = k116;
-    t_matrix[3][6] = k118;
-    t_matrix[3][7] = k120;
-    t_matrix[3][8] = k122;
-    t_matrix[3][9] = k124;
-    t_matrix[3][10] = k126;
-    t_matrix[3][11] = k128;
-    t_matrix[3][12] = k130;
-    t_matrix[3][13] = k132;
-    t_matrix[3][14] = k134;
-    t_matrix[3][15] = k136;
+    t_matrix[3][1] = k48;
+    t_matrix[3][2] = k73;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k86;
+    t_matrix[3][5] = k87;
+    t_matrix[3][6] = k88;
+    t_matrix[3][7] = k89;
+    t_matrix[3][8] = k90;
+    t_matrix[3][9] = k91;
+    t_matrix[3][10] = k92;
+    t_matrix[3][11] = k93;
+    t_matrix[3][12] = k94;
+    t_matrix[3][13] = k95;
+    t_matrix[3][14] = k96;
+    t_matrix[3][15] = k97;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k53;
-    t_matrix[4][2] = k90;
-    t_matrix[4][3] = k114;
+    t_matrix[4][1] = k50;
+    t_matrix[4][2] = k74;
+    t_matrix[4][3] = k86;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k138;
-    t_matrix[4][6] = k140;
-    t_matrix[4][7] = k142;
-    t_matrix[4][8] = k144;
-    t_matrix[4][9] = k146;
-    t_matrix[4][10] = k148;
-    t_matrix[4][11] = k150;
-    t_matrix[4][12] = k152;
-    t_matrix[4][13] = k154;
-    t_matrix[4][14] = k156;
-    t_matrix[4][15] = k158;
+    t_matrix[4][5] = k98;
+    t_matrix[4][6] = k99;
+    t_matrix[4][7] = k100;
+    t_matrix[4][8] = k101;
+    t_matrix[4][9] = k102;
+    t_matrix[4][10] = k103;
+    t_matrix[4][11] = k104;
+    t_matrix[4][12] = k105;
+    t_matrix[4][13] = k106;
+    t_matrix[4][14] = k107;
+    t_matrix[4][15] = k108;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k56;
-    t_matrix[5][2] = k92;
-    t_matrix[5][3] = k116;
-    t_matrix[5][4] = k138;
+    t_matrix[5][1] = k52;
+    t_matrix[5][2] = k75;
+    t_matrix[5][3] = k87;
+    t_matrix[5][4] = k98;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k160;
-    t_matrix[5][7] = k162;
-    t_matrix[5][8] = k164;
-    t_matrix[5][9] = k166;
-    t_matrix[5][10] = k168;
-    t_matrix[5][11] = k170;
-    t_matrix[5][12] = k172;
-    t_matrix[5][13] = k174;
-    t_matrix[5][14] = k176;
-    t_matrix[5][15] = k178;
+    t_matrix[5][6] = k109;
+    t_matrix[5][7] = k110;
+    t_matrix[5][8] = k111;
+    t_matrix[5][9] = k112;
+    t_matrix[5][10] = k113;
+    t_matrix[5][11] = k114;
+    t_matrix[5][12] = k115;
+    t_matrix[5][13] = k116;
+    t_matrix[5][14] = k117;
+    t_matrix[5][15] = k118;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k59;
-    t_matrix[6][2] = k94;
-    t_matrix[6][3] = k118;
-    t_matrix[6][4] = k140;
-    t_matrix[6][5] = k160;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k180;
-    t_matrix[6][8] = k182;
-    t_matrix[6][9] = k184;
-    t_matrix[6][10] = k186;
-    t_matrix[6][11] = k188;
-    t_matrix[6][12] = k190;
-    t_matrix[6][13] = k192;
-    t_matrix[6][14] = k194;
-    t_matrix[6][15] = k196;
+    t_matrix[6][1] = k54;
+    t_matrix[6][2] = k76;
+    t_matrix[6][3] = k88;
+    t_matrix[6][4] = k99;
+    t_matrix[6][5] = k109;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k119;
+    t_matrix[6][8] = k120;
+    t_matrix[6][9] = k121;
+    t_matrix[6][10] = k122;
+    t_matrix[6][11] = k123;
+    t_matrix[6][12] = k124;
+    t_matrix[6][13] = k125;
+    t_matrix[6][14] = k126;
+    t_matrix[6][15] = k127;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k62;
-    t_matrix[7][2] = k96;
-    t_matrix[7][3] = k120;
-    t_matrix[7][4] = k142;
-    t_matrix[7][5] = k162;
-    t_matrix[7][6] = k180;
+    t_matrix[7][1] = k56;
+    t_matrix[7][2] = k77;
+    t_matrix[7][3] = k89;
+    t_matrix[7][4] = k100;
+    t_matrix[7][5] = k110;
+    t_matrix[7][6] = k119;
     t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k198;
-    t_matrix[7][9] = k200;
-    t_matrix[7][10] = k202;
-    t_matrix[7][11] = k204;
-    t_matrix[7][12] = k206;
-    t_matrix[7][13] = k208;
-    t_matrix[7][14] = k210;
-    t_matrix[7][15] = k212;
+    t_matrix[7][8] = k128;
+    t_matrix[7][9] = k129;
+    t_matrix[7][10] = k130;
+    t_matrix[7][11] = k131;
+    t_matrix[7][12] = k132;
+    t_matrix[7][13] = k133;
+    t_matrix[7][14] = k134;
+    t_matrix[7][15] = k135;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k65;
-    t_matrix[8][2] = k98;
-    t_matrix[8][3] = k122;
-    t_matrix[8][4] = k144;
-    t_matrix[8][5] = k164;
-    t_matrix[8][6] = k182;
-    t_matrix[8][7] = k198;
-    t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k214;
-    t_matrix[8][10] = k216;
-    t_matrix[8][11] = k218;
-    t_matrix[8][12] = k220;
-    t_matrix[8][13] = k222;
-    t_matrix[8][14] = k224;
-    t_matrix[8][15] = k226;
+    t_matrix[8][1] = k58;
+    t_matrix[8][2] = k78;
+    t_matrix[8][3] = k90;
+    t_matrix[8][4] = k101;
+    t_matrix[8][5] = k111;
+    t_matrix[8][6] = k120;
+    t_matrix[8][7] = k128;
+    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][9] = k136;
+    t_matrix[8][10] = k137;
+    t_matrix[8][11] = k138;
+    t_matrix[8][12] = k139;
+    t_matrix[8][13] = k140;
+    t_matrix[8][14] = k141;
+    t_matrix[8][15] = k142;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k68;
-    t_matrix[9][2] = k100;
-    t_matrix[9][3] = k124;
-    t_matrix[9][4] = k146;
-    t_matrix[9][5] = k166;
-    t_matrix[9][6] = k184;
-    t_matrix[9][7] = k200;
-    t_matrix[9][8] = k214;
-    t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k228;
-    t_matrix[9][11] = k230;
-    t_matrix[9][12] = k232;
-    t_matrix[9][13] = k234;
-    t_matrix[9][14] = k236;
-    t_matrix[9][15] = k238;
+    t_matrix[9][1] = k60;
+    t_matrix[9][2] = k79;
+    t_matrix[9][3] = k91;
+    t_matrix[9][4] = k102;
+    t_matrix[9][5] = k112;
+    t_matrix[9][6] = k121;
+    t_matrix[9][7] = k129;
+    t_matrix[9][8] = k136;
+    t_matrix[9][9] = l9 * l9 * k25;
+    t_matrix[9][10] = k143;
+    t_matrix[9][11] = k144;
+    t_matrix[9][12] = k145;
+    t_matrix[9][13] = k146;
+    t_matrix[9][14] = k147;
+    t_matrix[9][15] = k148;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k71;
-    t_matrix[10][2] = k102;
-    t_matrix[10][3] = k126;
-    t_matrix[10][4] = k148;
-    t_matrix[10][5] = k168;
-    t_matrix[10][6] = k186;
-    t_matrix[10][7] = k202;
-    t_matrix[10][8] = k216;
-    t_matrix[10][9] = k228;
+    t_matrix[10][1] = k62;
+    t_matrix[10][2] = k80;
+    t_matrix[10][3] = k92;
+    t_matrix[10][4] = k103;
+    t_matrix[10][5] = k113;
+    t_matrix[10][6] = k122;
+    t_matrix[10][7] = k130;
+    t_matrix[10][8] = k137;
+    t_matrix[10][9] = k143;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k240;
-    t_matrix[10][12] = k242;
-    t_matrix[10][13] = k244;
-    t_matrix[10][14] = k246;
-    t_matrix[10][15] = k248;
+    t_matrix[10][11] = k149;
+    t_matrix[10][12] = k150;
+    t_matrix[10][13] = k151;
+    t_matrix[10][14] = k152;
+    t_matrix[10][15] = k153;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k74;
-    t_matrix[11][2] = k104;
-    t_matrix[11][3] = k128;
-    t_matrix[11][4] = k150;
-    t_matrix[11][5] = k170;
-    t_matrix[11][6] = k188;
-    t_matrix[11][7] = k204;
-    t_matrix[11][8] = k218;
-    t_matrix[11][9] = k230;
-    t_matrix[11][10] = k240;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k250;
-    t_matrix[11][13] = k252;
-    t_matrix[11][14] = k254;
-    t_matrix[11][15] = k256;
+    t_matrix[11][1] = k64;
+    t_matrix[11][2] = k81;
+    t_matrix[11][3] = k93;
+    t_matrix[11][4] = k104;
+    t_matrix[11][5] = k114;
+    t_matrix[11][6] = k123;
+    t_matrix[11][7] = k131;
+    t_matrix[11][8] = k138;
+    t_matrix[11][9] = k144;
+    t_matrix[11][10] = k149;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k154;
+    t_matrix[11][13] = k155;
+    t_matrix[11][14] = k156;
+    t_matrix[11][15] = k157;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k77;
-    t_matrix[12][2] = k106;
-    t_matrix[12][3] = k130;
-    t_matrix[12][4] = k152;
-    t_matrix[12][5] = k172;
-    t_matrix[12][6] = k190;
-    t_matrix[12][7] = k206;
-    t_matrix[12][8] = k220;
-    t_matrix[12][9] = k232;
-    t_matrix[12][10] = k242;
-    t_matrix[12][11] = k250;
+    t_matrix[12][1] = k66;
+    t_matrix[12][2] = k82;
+    t_matrix[12][3] = k94;
+    t_matrix[12][4] = k105;
+    t_matrix[12][5] = k115;
+    t_matrix[12][6] = k124;
+    t_matrix[12][7] = k132;
+    t_matrix[12][8] = k139;
+    t_matrix[12][9] = k145;
+    t_matrix[12][10] = k150;
+    t_matrix[12][11] = k154;
     t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k258;
-    t_matrix[12][14] = k260;
-    t_matrix[12][15] = k262;
+    t_matrix[12][13] = k158;
+    t_matrix[12][14] = k159;
+    t_matrix[12][15] = k160;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k80;
-    t_matrix[13][2] = k108;
-    t_matrix[13][3] = k132;
-    t_matrix[13][4] = k154;
-    t_matrix[13][5] = k174;
-    t_matrix[13][6] = k192;
-    t_matrix[13][7] = k208;
-    t_matrix[13][8] = k222;
-    t_matrix[13][9] = k234;
-    t_matrix[13][10] = k244;
-    t_matrix[13][11] = k252;
-    t_matrix[13][12] = k258;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k264;
-    t_matrix[13][15] = k266;
+    t_matrix[13][1] = k68;
+    t_matrix[13][2] = k83;
+    t_matrix[13][3] = k95;
+    t_matrix[13][4] = k106;
+    t_matrix[13][5] = k116;
+    t_matrix[13][6] = k125;
+    t_matrix[13][7] = k133;
+    t_matrix[13][8] = k140;
+    t_matrix[13][9] = k146;
+    t_matrix[13][10] = k151;
+    t_matrix[13][11] = k155;
+    t_matrix[13][12] = k158;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k161;
+    t_matrix[13][15] = k162;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k83;
-    t_matrix[14][2] = k110;
-    t_matrix[14][3] = k134;
-    t_matrix[14][4] = k156;
-    t_matrix[14][5] = k176;
-    t_matrix[14][6] = k194;
-    t_matrix[14][7] = k210;
-    t_matrix[14][8] = k224;
-    t_matrix[14][9] = k236;
-    t_matrix[14][10] = k246;
-    t_matrix[14][11] = k254;
-    t_matrix[14][12] = k260;
-    t_matrix[14][13] = k264;
+    t_matrix[14][1] = k70;
+    t_matrix[14][2] = k84;
+    t_matrix[14][3] = k96;
+    t_matrix[14][4] = k107;
+    t_matrix[14][5] = k117;
+    t_matrix[14][6] = k126;
+    t_matrix[14][7] = k134;
+    t_matrix[14][8] = k141;
+    t_matrix[14][9] = k147;
+    t_matrix[14][10] = k152;
+    t_matrix[14][11] = k156;
+    t_matrix[14][12] = k159;
+    t_matrix[14][13] = k161;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k268;
+    t_matrix[14][15] = k163;
     t_matrix[15][0] = k43;
-    t_matrix[15][1] = k86;
-    t_matrix[15][2] = k112;
-    t_matrix[15][3] = k136;
-    t_matrix[15][4] = k158;
-    t_matrix[15][5] = k178;
-    t_matrix[15][6] = k196;
-    t_matrix[15][7] = k212;
-    t_matrix[15][8] = k226;
-    t_matrix[15][9] = k238;
-    t_matrix[15][10] = k248;
-    t_matrix[15][11] = k256;
-    t_matrix[15][12] = k262;
-    t_matrix[15][13] = k266;
-    t_matrix[15][14] = k268;
+    t_matrix[15][1] = k72;
+    t_matrix[15][2] = k85;
+    t_matrix[15][3] = k97;
+    t_matrix[15][4] = k108;
+    t_matrix[15][5] = k118;
+    t_matrix[15][6] = k127;
+    t_matrix[15][7] = k135;
+    t_matrix[15][8] = k142;
+    t_matrix[15][9] = k148;
+    t_matrix[15][10] = k153;
+    t_matrix[15][11] = k157;
+    t_matrix[15][12] = k160;
+    t_matrix[15][13] = k162;
+    t_matrix[15][14] = k163;
     t_matrix[15][15] = m15 * l15 * l15;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k51 + m14 * l9 * u9 * u9 * k66
-        + m11 * l1 * u1 * u1 * k44 + m11 * l3 * u3 * u3 * k48 + m12 * l2 * u2 * u2 * k45
-        + m3 * l3 * u3 * u3 * k48 + m2 * l1 * u1 * u1 * k44 + m6 * l3 * u3 * u3 * k48
-        + m14 * l13 * u13 * u13 * k78 + m1 * l1 * u1 * u1 * k44 + m5 * l1 * u1 * u1 * k44
-        + m12 * l8 * u8 * u8 * k63 + m10 * l1 * u1 * u1 * k44
-        + m12 * l11 * u11 * u11 * k72 + m13 * l6 * u6 * u6 * k57)
-        + (m15 * l6 * u6 * u6 * k57 + m6 * l2 * u2 * u2 * k45 + m5 * l4 * u4 * u4 * k51
-            + m7 * l3 * u3 * u3 * k48 + m10 * l6 * u6 * u6 * k57
-            + m3 * l1 * u1 * u1 * k44 + m11 * l5 * u5 * u5 * k54
-            + m15 * l5 * u5 * u5 * k54 + m10 * l9 * u9 * u9 * k66
-            + m15 * l11 * u11 * u11 * k72 + m8 * l6 * u6 * u6 * k57
-            + m9 * l4 * u4 * u4 * k51 + m14 * l1 * u1 * u1 * k44
-            + m14 * l14 * u14 * u14 * k81 + m8 * l5 * u5 * u5 * k54
-            + m9 * l8 * u8 * u8 * k63)
-        + (m12 * l12 * u12 * u12 * k75 + m14 * l2 * u2 * u2 * k45
-            + m8 * l2 * u2 * u2 * k45 + m15 * l1 * u1 * u1 * k44
-            + m14 * l10 * u10 * u10 * k69 + m15 * l9 * u9 * u9 * k66
-            + m10 * l2 * u2 * u2 * k45 + m15 * l15 * u15 * u15 * k84
-            + m8 * l3 * u3 * u3 * k48 + m5 * l2 * u2 * u2 * k45 + m8 * l1 * u1 * u1 * k44
-            + m7 * l7 * u7 * u7 * k60 + m7 * l5 * u5 * u5 * k54 + m7 * l1 * u1 * u1 * k44
-            + m11 * l10 * u10 * u10 * k69 + m14 * l5 * u5 * u5 * k54)
-        + (m13 * l7 * u7 * u7 * k60 + m15 * l10 * u10 * u10 * k69
-            + m4 * l3 * u3 * u3 * k48 + m4 * l1 * u1 * u1 * k44
-            + m12 * l5 * u5 * u5 * k54 + m12 * l7 * u7 * u7 * k60
-            + m15 * l13 * u13 * u13 * k78 + m8 * l7 * u7 * u7 * k60
-            + m13 * l11 * u11 * u11 * k72 + m15 * l3 * u3 * u3 * k48
-            + m7 * l4 * u4 * u4 * k51 + m7 * l6 * u6 * u6 * k57
-            + m15 * l2 * u2 * u2 * k45 + m14 * l6 * u6 * u6 * k57
-            + m6 * l4 * u4 * u4 * k51 + m11 * l8 * u8 * u8 * k63)
-        + (m4 * l2 * u2 * u2 * k45 + m5 * l5 * u5 * u5 * k54 + m12 * l1 * u1 * u1 * k44
-            + m14 * l3 * u3 * u3 * k48 + m15 * l8 * u8 * u8 * k63
-            + m10 * l5 * u5 * u5 * k54 + m10 * l7 * u7 * u7 * k60
-            + m2 * l2 * u2 * u2 * k45 + m6 * l5 * u5 * u5 * k54
-            + m14 * l4 * u4 * u4 * k51 + m14 * l8 * u8 * u8 * k63
-            + m13 * l13 * u13 * u13 * k78 + m13 * l9 * u9 * u9 * k66
-            + m11 * l6 * u6 * u6 * k57 + m10 * l4 * u4 * u4 * k51
-            + m11 * l9 * u9 * u9 * k66)
-        + (m13 * l1 * u1 * u1 * k44 + m9 * l6 * u6 * u6 * k57 + m9 * l5 * u5 * u5 * k54
-            + m13 * l3 * u3 * u3 * k48 + m9 * l2 * u2 * u2 * k45
-            + m6 * l6 * u6 * u6 * k57 + m15 * l12 * u12 * u12 * k75
-            + m13 * l8 * u8 * u8 * k63 + m11 * l2 * u2 * u2 * k45
-            + m12 * l6 * u6 * u6 * k57 + m13 * l5 * u5 * u5 * k54
-            + m9 * l3 * u3 * u3 * k48 + m11 * l7 * u7 * u7 * k60
-            + m8 * l4 * u4 * u4 * k51 + m8 * l8 * u8 * u8 * k63
-            + m9 * l1 * u1 * u1 * k44)
-        + (m11 * l4 * u4 * u4 * k51 + m12 * l4 * u4 * u4 * k51
-            + m12 * l10 * u10 * u10 * k69 + m14 * l12 * u12 * u12 * k75
-            + m6 * l1 * u1 * u1 * k44 + m14 * l7 * u7 * u7 * k60
-            + m3 * l2 * u2 * u2 * k45 + m9 * l9 * u9 * u9 * k66
-            + m13 * l10 * u10 * u10 * k69 + m10 * l8 * u8 * u8 * k63
-            + m10 * l3 * u3 * u3 * k48 + m13 * l12 * u12 * u12 * k75
-            + m12 * l9 * u9 * u9 * k66 + m11 * l11 * u11 * u11 * k72
-            + m9 * l7 * u7 * u7 * k60 + m13 * l4 * u4 * u4 * k51)
-        + (m13 * l2 * u2 * u2 * k45 + m5 * l3 * u3 * u3 * k48
-            + m15 * l14 * u14 * u14 * k81 + m15 * l7 * u7 * u7 * k60
-            + m10 * l10 * u10 * u10 * k69 + m14 * l11 * u11 * u11 * k72
-            + m7 * l2 * u2 * u2 * k45 + m15 * l4 * u4 * u4 * k51
-            + m12 * l3 * u3 * u3 * k48);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k49 + m14 * l9 * u9 * u9 * k59
+        + m11 * l1 * u1 * u1 * k45 + m11 * l3 * u3 * u3 * k47 + m12 * l2 * u2 * u2 * k44
+        + m3 * l3 * u3 * u3 * k47 + m2 * l1 * u1 * u1 * k45 + m6 * l3 * u3 * u3 * k47
+        + m14 * l13 * u13 * u13 * k67 + m1 * l1 * u1 * u1 * k45 + m5 * l1 * u1 * u1 * k45
+        + m12 * l8 * u8 * u8 * k57 + m10 * l1 * u1 * u1 * k45
+        + m12 * l11 * u11 * u11 * k63 + m13 * l6 * u6 * u6 * k53)
+        + (m15 * l6 * u6 * u6 * k53 + m6 * l2 * u2 * u2 * k44 + m5 * l4 * u4 * u4 * k49
+            + m7 * l3 * u3 * u3 * k47 + m10 * l6 * u6 * u6 * k53
+            + m3 * l1 * u1 * u1 * k45 + m11 * l5 * u5 * u5 * k51
+            + m15 * l5 * u5 * u5 * k51 + m10 * l9 * u9 * u9 * k59
+            + m15 * l11 * u11 * u11 * k63 + m8 * l6 * u6 * u6 * k53
+            + m9 * l4 * u4 * u4 * k49 + m14 * l1 * u1 * u1 * k45
+            + m14 * l14 * u14 * u14 * k69 + m8 * l5 * u5 * u5 * k51
+            + m9 * l8 * u8 * u8 * k57)
+        + (m12 * l12 * u12 * u12 * k65 + m14 * l2 * u2 * u2 * k44
+            + m8 * l2 * u2 * u2 * k44 + m15 * l1 * u1 * u1 * k45
+            + m14 * l10 * u10 * u10 * k61 + m15 * l9 * u9 * u9 * k59
+            + m10 * l2 * u2 * u2 * k44 + m15 * l15 * u15 * u15 * k71
+            + m8 * l3 * u3 * u3 * k47 + m5 * l2 * u2 * u2 * k44 + m8 * l1 * u1 * u1 * k45
+            + m7 * l7 * u7 * u7 * k55 + m7 * l5 * u5 * u5 * k51 + m7 * l1 * u1 * u1 * k45
+            + m11 * l10 * u10 * u10 * k61 + m14 * l5 * u5 * u5 * k51)
+        + (m13 * l7 * u7 * u7 * k55 + m15 * l10 * u10 * u10 * k61
+            + m4 * l3 * u3 * u3 * k47 + m4 * l1 * u1 * u1 * k45
+            + m12 * l5 * u5 * u5 * k51 + m12 * l7 * u7 * u7 * k55
+            + m15 * l13 * u13 * u13 * k67 + m8 * l7 * u7 * u7 * k55
+            + m13 * l11 * u11 * u11 * k63 + m15 * l3 * u3 * u3 * k47
+            + m7 * l4 * u4 * u4 * k49 + m7 * l6 * u6 * u6 * k53
+            + m15 * l2 * u2 * u2 * k44 + m14 * l6 * u6 * u6 * k53
+            + m6 * l4 * u4 * u4 * k49 + m11 * l8 * u8 * u8 * k57)
+        + (m4 * l2 * u2 * u2 * k44 + m5 * l5 * u5 * u5 * k51 + m12 * l1 * u1 * u1 * k45
+            + m14 * l3 * u3 * u3 * k47 + m15 * l8 * u8 * u8 * k57
+            + m10 * l5 * u5 * u5 * k51 + m10 * l7 * u7 * u7 * k55
+            + m2 * l2 * u2 * u2 * k44 + m6 * l5 * u5 * u5 * k51
+            + m14 * l4 * u4 * u4 * k49 + m14 * l8 * u8 * u8 * k57
+            + m13 * l13 * u13 * u13 * k67 + m13 * l9 * u9 * u9 * k59
+            + m11 * l6 * u6 * u6 * k53 + m10 * l4 * u4 * u4 * k49
+            + m11 * l9 * u9 * u9 * k59)
+        + (m13 * l1 * u1 * u1 * k45 + m9 * l6 * u6 * u6 * k53 + m9 * l5 * u5 * u5 * k51
+            + m13 * l3 * u3 * u3 * k47 + m9 * l2 * u2 * u2 * k44
+            + m6 * l6 * u6 * u6 * k53 + m15 * l12 * u12 * u12 * k65
+            + m13 * l8 * u8 * u8 * k57 + m11 * l2 * u2 * u2 * k44
+            + m12 * l6 * u6 * u6 * k53 + m13 * l5 * u5 * u5 * k51
+            + m9 * l3 * u3 * u3 * k47 + m11 * l7 * u7 * u7 * k55
+            + m8 * l4 * u4 * u4 * k49 + m8 * l8 * u8 * u8 * k57
+            + m9 * l1 * u1 * u1 * k45)
+        + (m11 * l4 * u4 * u4 * k49 + m12 * l4 * u4 * u4 * k49
+            + m12 * l10 * u10 * u10 * k61 + m14 * l12 * u12 * u12 * k65
+            + m6 * l1 * u1 * u1 * k45 + m14 * l7 * u7 * u7 * k55
+            + m3 * l2 * u2 * u2 * k44 + m9 * l9 * u9 * u9 * k59
+            + m13 * l10 * u10 * u10 * k61 + m10 * l8 * u8 * u8 * k57
+            + m10 * l3 * u3 * u3 * k47 + m13 * l12 * u12 * u12 * k65
+            + m12 * l9 * u9 * u9 * k59 + m11 * l11 * u11 * u11 * k63
+            + m9 * l7 * u7 * u7 * k55 + m13 * l4 * u4 * u4 * k49)
+        + (m13 * l2 * u2 * u2 * k44 + m5 * l3 * u3 * u3 * k47
+            + m15 * l14 * u14 * u14 * k69 + m15 * l7 * u7 * u7 * k55
+            + m10 * l10 * u10 * u10 * k61 + m14 * l11 * u11 * u11 * k63
+            + m7 * l2 * u2 * u2 * k44 + m15 * l4 * u4 * u4 * k49
+            + m12 * l3 * u3 * u3 * k47);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k73 + m5 * l2 * u2 * u2 * k46
-            + m8 * l8 * u8 * u8 * k64 + m9 * l5 * u5 * u5 * k55 + m7 * l2 * u2 * u2 * k46
-            + m11 * l3 * u3 * u3 * k49 + m14 * l14 * u14 * u14 * k82
-            + m13 * l10 * u10 * u10 * k70 + m15 * l4 * u4 * u4 * k52
-            + m13 * l3 * u3 * u3 * k49 + m7 * l7 * u7 * u7 * k61
-            + m10 * l6 * u6 * u6 * k58 + m15 * l6 * u6 * u6 * k58
-            + m14 * l9 * u9 * u9 * k67 + m4 * l2 * u2 * u2 * k46
-            + m12 * l5 * u5 * u5 * k55)
-            + (m14 * l2 * u2 * u2 * k46 - m13 * g * k44 + m5 * l4 * u4 * u4 * k52
-                + m8 * l6 * u6 * u6 * k58 + m10 * l10 * u10 * u10 * k70 - m12 * g * k44
-                + m11 * l11 * u11 * u11 * k73 + m9 * l9 * u9 * u9 * k67 - m8 * g * k44
-                + m11 * l7 * u7 * u7 * k61 + m15 * l10 * u10 * u10 * k70 - m11 * g * k44
-                + m5 * l5 * u5 * u5 * k55 + m12 * l2 * u2 * u2 * k46 - m2 * g * k44
-                + m14 * l12 * u12 * u12 * k76)
-            + (m15 * l11 * u11 * u11 * k73 + m14 * l5 * u5 * u5 * k55
-                + m6 * l6 * u6 * u6 * k58 - m4 * g * k44 + m9 * l2 * u2 * u2 * k46
-                + m6 * l3 * u3 * u3 * k49 + m11 * l8 * u8 * u8 * k64
-                + m6 * l4 * u4 * u4 * k52 + m15 * l2 * u2 * u2 * k46 - m15 * g * k44
-                + m12 * l7 * u7 * u7 * k61 + m13 * l6 * u6 * u6 * k58
-                + m10 * l4 * u4 * u4 * k52 + m13 * l7 * u7 * u7 * k61
-                + m12 * l4 * u4 * u4 * k52 + m15 * l8 * u8 * u8 * k64)
-            + (m8 * l4 * u4 * u4 * k52 + m4 * l4 * u4 * u4 * k52
-                + m14 * l7 * u7 * u7 * k61 + m7 * l3 * u3 * u3 * k49
-                + m13 * l4 * u4 * u4 * k52 + m15 * l3 * u3 * u3 * k49
-                + m9 * l3 * u3 * u3 * k49 + m13 * l8 * u8 * u8 * k64 - m1 * g * k44
-                + m13 * l12 * u12 * u12 * k76 - m14 * g * k44 + m11 * l5 * u5 * u5 * k55
-                + m7 * l5 * u5 * u5 * k55 - m9 * g * k44 + m15 * l7 * u7 * u7 * k61
-                + m12 * l8 * u8 * u8 * k64)
-            + (m9 * l8 * u8 * u8 * k64 + m5 * l3 * u3 * u3 * k49
-                + m10 * l8 * u8 * u8 * k64 + m8 * l7 * u7 * u7 * k61
-                + m12 * l6 * u6 * u6 * k58 + m11 * l9 * u9 * u9 * k67
-                + m7 * l4 * u4 * u4 * k52 + m13 * l5 * u5 * u5 * k55
-                + m11 * l4 * u4 * u4 * k52 + m9 * l6 * u6 * u6 * k58
-                + m8 * l5 * u5 * u5 * k55 + m3 * l2 * u2 * u2 * k46
-                + m14 * l13 * u13 * u13 * k79 + m15 * l15 * u15 * u15 * k85
-                + m10 * l9 * u9 * u9 * k67 + m2 * l2 * u2 * u2 * k46)
-            + (m15 * l12 * u12 * u12 * k76 + m11 * l2 * u2 * u2 * k46
-                + m13 * l13 * u13 * u13 * k79 + m13 * l2 * u2 * u2 * k46
-                + m7 * l6 * u6 * u6 * k58 + m12 * l9 * u9 * u9 * k67
-                + m12 * l12 * u12 * u12 * k76 + m15 * l13 * u13 * u13 * k79
-                + m14 * l10 * u10 * u10 * k70 - m6 * g * k44 + m10 * l2 * u2 * u2 * k46
-                + m9 * l4 * u4 * u4 * k52 + m14 * l8 * u8 * u8 * k64
-                + m14 * l4 * u4 * u4 * k52 + m15 * l14 * u14 * u14 * k82
-                + m14 * l6 * u6 * u6 * k58)
-            + (m8 * l2 * u2 * u2 * k46 + m15 * l5 * u5 * u5 * k55
-                + m12 * l10 * u10 * u10 * k70 + m3 * l3 * u3 * u3 * k49
-                + m13 * l9 * u9 * u9 * k67 + m10 * l3 * u3 * u3 * k49
-                + m11 * l6 * u6 * u6 * k58 + m6 * l2 * u2 * u2 * k46 - m10 * g * k44
-                + m6 * l5 * u5 * u5 * k55 - m7 * g * k44 + m14 * l3 * u3 * u3 * k49
-                + m4 * l3 * u3 * u3 * k49 + m10 * l7 * u7 * u7 * k61 - m3 * g * k44
-                + m8 * l3 * u3 * u3 * k49)
-            + (-(m5 * g * k44) + m13 * l11 * u11 * u11 * k73
-                + m11 * l10 * u10 * u10 * k70 + m12 * l11 * u11 * u11 * k73
-                + m10 * l5 * u5 * u5 * k55 + m12 * l3 * u3 * u3 * k49
-                + m15 * l9 * u9 * u9 * k67 + m9 * l7 * u7 * u7 * k61));
+        * ((m14 * l11 * u11 * u11 * k164 + m5 * l2 * u2 * u2 * k165
+            + m8 * l8 * u8 * u8 * k166 + m9 * l5 * u5 * u5 * k167
+            + m7 * l2 * u2 * u2 * k165 + m11 * l3 * u3 * u3 * k168
+            + m14 * l14 * u14 * u14 * k169 + m13 * l10 * u10 * u10 * k170
+            + m15 * l4 * u4 * u4 * k171 + m13 * l3 * u3 * u3 * k168
+            + m7 * l7 * u7 * u7 * k172 + m10 * l6 * u6 * u6 * k173
+            + m15 * l6 * u6 * u6 * k173 + m14 * l9 * u9 * u9 * k174
+            + m4 * l2 * u2 * u2 * k165 + m12 * l5 * u5 * u5 * k167)
+            + (m14 * l2 * u2 * u2 * k165 - m13 * g * k45 + m5 * l4 * u4 * u4 * k171
+                + m8 * l6 * u6 * u6 * k173 + m10 * l10 * u10 * u10 * k170 - m12 * g * k45
+                + m11 * l11 * u11 * u11 * k164 + m9 * l9 * u9 * u9 * k174 - m8 * g * k45
+                + m11 * l7 * u7 * u7 * k172 + m15 * l10 * u10 * u10 * k170
+                - m11 * g * k45 + m5 * l5 * u5 * u5 * k167 + m12 * l2 * u2 * u2 * k165
+                - m2 * g * k45 + m14 * l12 * u12 * u12 * k175)
+            + (m15 * l11 * u11 * u11 * k164 + m14 * l5 * u5 * u5 * k167
+                + m6 * l6 * u6 * u6 * k173 - m4 * g * k45 + m9 * l2 * u2 * u2 * k165
+                + m6 * l3 * u3 * u3 * k168 + m11 * l8 * u8 * u8 * k166
+                + m6 * l4 * u4 * u4 * k171 + m15 * l2 * u2 * u2 * k165 - m15 * g * k45
+                + m12 * l7 * u7 * u7 * k172 + m13 * l6 * u6 * u6 * k173
+                + m10 * l4 * u4 * u4 * k171 + m13 * l7 * u7 * u7 * k172
+                + m12 * l4 * u4 * u4 * k171 + m15 * l8 * u8 * u8 * k166)
+            + (m8 * l4 * u4 * u4 * k171 + m4 * l4 * u4 * u4 * k171
+                + m14 * l7 * u7 * u7 * k172 + m7 * l3 * u3 * u3 * k168
+                + m13 * l4 * u4 * u4 * k171 + m15 * l3 * u3 * u3 * k168
+                + m9 * l3 * u3 * u3 * k168 + m13 * l8 * u8 * u8 * k166 - m1 * g * k45
+                + m13 * l12 * u12 * u12 * k175 - m14 * g * k45
+                + m11 * l5 * u5 * u5 * k167 + m7 * l5 * u5 * u5 * k167 - m9 * g * k45
+                + m15 * l7 * u7 * u7 * k172 + m12 * l8 * u8 * u8 * k166)
+            + (m9 * l8 * u8 * u8 * k166 + m5 * l3 * u3 * u3 * k168
+                + m10 * l8 * u8 * u8 * k166 + m8 * l7 * u7 * u7 * k172
+                + m12 * l6 * u6 * u6 * k173 + m11 * l9 * u9 * u9 * k174
+                + m7 * l4 * u4 * u4 * k171 + m13 * l5 * u5 * u5 * k167
+                + m11 * l4 * u4 * u4 * k171 + m9 * l6 * u6 * u6 * k173
+                + m8 * l5 * u5 * u5 * k167 + m3 * l2 * u2 * u2 * k165
+                + m14 * l13 * u13 * u13 * k176 + m15 * l15 * u15 * u15 * k177
+                + m10 * l9 * u9 * u9 * k174 + m2 * l2 * u2 * u2 * k165)
+            + (m15 * l12 * u12 * u12 * k175 + m11 * l2 * u2 * u2 * k165
+                + m13 * l13 * u13 * u13 * k176 + m13 * l2 * u2 * u2 * k165
+                + m7 * l6 * u6 * u6 * k173 + m12 * l9 * u9 * u9 * k174
+                + m12 * l12 * u12 * u12 * k175 + m15 * l13 * u13 * u13 * k176
+                + m14 * l10 * u10 * u10 * k170 - m6 * g * k45 + m10 * l2 * u2 * u2 * k165
+                + m9 * l4 * u4 * u4 * k171 + m14 * l8 * u8 * u8 * k166
+                + m14 * l4 * u4 * u4 * k171 + m15 * l14 * u14 * u14 * k169
+                + m14 * l6 * u6 * u6 * k173)
+            + (m8 * l2 * u2 * u2 * k165 + m15 * l5 * u5 * u5 * k167
+                + m12 * l10 * u10 * u10 * k170 + m3 * l3 * u3 * u3 * k168
+                + m13 * l9 * u9 * u9 * k174 + m10 * l3 * u3 * u3 * k168
+                + m11 * l6 * u6 * u6 * k173 + m6 * l2 * u2 * u2 * k165 - m10 * g * k45
+                + m6 * l5 * u5 * u5 * k167 - m7 * g * k45 + m14 * l3 * u3 * u3 * k168
+                + m4 * l3 * u3 * u3 * k168 + m10 * l7 * u7 * u7 * k172 - m3 * g * k45
+                + m8 * l3 * u3 * u3 * k168)
+            + (-(m5 * g * k45) + m13 * l11 * u11 * u11 * k164
+                + m11 * l10 * u10 * u10 * k170 + m12 * l11 * u11 * u11 * k164
+                + m10 * l5 * u5 * u5 * k167 + m12 * l3 * u3 * u3 * k168
+                + m15 * l9 * u9 * u9 * k174 + m9 * l7 * u7 * u7 * k172));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k46) - m6 * l1 * u1 * u1 * k46
-            + m11 * l10 * u10 * u10 * k101 + m13 * l13 * u13 * u13 * k107
-            + m15 * l6 * u6 * u6 * k93 + m12 * l10 * u10 * u10 * k101
-            + m9 * l7 * u7 * u7 * k95 + m10 * l5 * u5 * u5 * k91
-            + m7 * l7 * u7 * u7 * k95 - m13 * l1 * u1 * u1 * k46
-            + m6 * l3 * u3 * u3 * k87 + m14 * l9 * u9 * u9 * k99
-            + m11 * l11 * u11 * u11 * k103 + m10 * l3 * u3 * u3 * k87
-            + m5 * l3 * u3 * u3 * k87 - m5 * l1 * u1 * u1 * k46)
-            + (-(m2 * g * k45) + m3 * l3 * u3 * u3 * k87 + m13 * l11 * u11 * u11 * k103
-                - m12 * l1 * u1 * u1 * k46 + m7 * l6 * u6 * u6 * k93
-                + m6 * l6 * u6 * u6 * k93 + m8 * l8 * u8 * u8 * k97
-                + m12 * l3 * u3 * u3 * k87 + m11 * l4 * u4 * u4 * k89
-                + m11 * l6 * u6 * u6 * k93 - m5 * g * k45 + m15 * l11 * u11 * u11 * k103
-                + m10 * l7 * u7 * u7 * k95 + m11 * l8 * u8 * u8 * k97 - m4 * g * k45
-                - m14 * g * k45)
-            + (m13 * l5 * u5 * u5 * k91 + m12 * l9 * u9 * u9 * k99
-                + m15 * l5 * u5 * u5 * k91 + m9 * l5 * u5 * u5 * k91
-                + m15 * l10 * u10 * u10 * k101 - m11 * g * k45 + m8 * l3 * u3 * u3 * k87
-                + m14 * l12 * u12 * u12 * k105 + m12 * l7 * u7 * u7 * k95
-                + m13 * l12 * u12 * u12 * k105 + m5 * l5 * u5 * u5 * k91
-                + m8 * l6 * u6 * u6 * k93 + m7 * l5 * u5 * u5 * k91
-                + m13 * l3 * u3 * u3 * k87 + m12 * l5 * u5 * u5 * k91
-                + m15 * l13 * u13 * u13 * k107)
-            + (m8 * l4 * u4 * u4 * k89 + m13 * l8 * u8 * u8 * k97
-                + m12 * l6 * u6 * u6 * k93 + m5 * l4 * u4 * u4 * k89
-                + m12 * l8 * u8 * u8 * k97 + m15 * l12 * u12 * u12 * k105
-                + m14 * l7 * u7 * u7 * k95 + m12 * l4 * u4 * u4 * k89
-                + m12 * l11 * u11 * u11 * k103 + m4 * l3 * u3 * u3 * k87
-                + m15 * l9 * u9 * u9 * k99 + m11 * l5 * u5 * u5 * k91
-                + m11 * l7 * u7 * u7 * k95 - m7 * l1 * u1 * u1 * k46
-                + m7 * l4 * u4 * u4 * k89 - m4 * l1 * u1 * u1 * k46)
-            + (m14 * l14 * u14 * u14 * k109 - m9 * g * k45 + m14 * l3 * u3 * u3 * k87
-                + m10 * l9 * u9 * u9 * k99 + m14 * l5 * u5 * u5 * k91
-                + m10 * l10 * u10 * u10 * k101 + m8 * l7 * u7 * u7 * k95
-                + m15 * l3 * u3 * u3 * k87 - m15 * l1 * u1 * u1 * k46
-                + m14 * l8 * u8 * u8 * k97 + m13 * l4 * u4 * u4 * k89 - m7 * g * k45
-                - m9 * l1 * u1 * u1 * k46 - m10 * g * k45 + m9 * l8 * u8 * u8 * k97
-                + m13 * l6 * u6 * u6 * k93)
-            + (m13 * l7 * u7 * u7 * k95 + m11 * l3 * u3 * u3 * k87
-                + m15 * l15 * u15 * u15 * k111 - m14 * l1 * u1 * u1 * k46
-                - m8 * l1 * u1 * u1 * k46 + m15 * l7 * u7 * u7 * k95
-                + m12 * l12 * u12 * u12 * k105 + m6 * l4 * u4 * u4 * k89
-                + m14 * l11 * u11 * u11 * k103 + m14 * l4 * u4 * u4 * k89
-                + m10 * l6 * u6 * u6 * k93 + m14 * l13 * u13 * u13 * k107
-                + m15 * l8 * u8 * u8 * k97 + m9 * l3 * u3 * u3 * k87
-                + m14 * l6 * u6 * u6 * k93 - m13 * g * k45)
-            + (m10 * l8 * u8 * u8 * k97 + m13 * l10 * u10 * u10 * k101
-                + m9 * l6 * u6 * u6 * k93 + m15 * l4 * u4 * u4 * k89
-                + m13 * l9 * u9 * u9 * k99 - m8 * g * k45 + m9 * l4 * u4 * u4 * k89
-                + m15 * l14 * u14 * u14 * k109 + m8 * l5 * u5 * u5 * k91 - m12 * g * k45
-                + m9 * l9 * u9 * u9 * k99 + m14 * l10 * u10 * u10 * k101
-                - m11 * l1 * u1 * u1 * k46 - m10 * l1 * u1 * u1 * k46 - m6 * g * k45
-                + m10 * l4 * u4 * u4 * k89)
-            + (-(m15 * g * k45) + m7 * l3 * u3 * u3 * k87 - m2 * l1 * u1 * u1 * k46
-                + m11 * l9 * u9 * u9 * k99 + m6 * l5 * u5 * u5 * k91 - m3 * g * k45
-                + m4 * l4 * u4 * u4 * k89));
+        * ((-(m3 * l1 * u1 * u1 * k165) - m6 * l1 * u1 * u1 * k165
+            + m11 * l10 * u10 * u10 * k178 + m13 * l13 * u13 * u13 * k179
+            + m15 * l6 * u6 * u6 * k180 + m12 * l10 * u10 * u10 * k178
+            + m9 * l7 * u7 * u7 * k181 + m10 * l5 * u5 * u5 * k182
+            + m7 * l7 * u7 * u7 * k181 - m13 * l1 * u1 * u1 * k165
+            + m6 * l3 * u3 * u3 * k183 + m14 * l9 * u9 * u9 * k184
+            + m11 * l11 * u11 * u11 * k185 + m10 * l3 * u3 * u3 * k183
+            + m5 * l3 * u3 * u3 * k183 - m5 * l1 * u1 * u1 * k165)
+            + (-(m2 * g * k44) + m3 * l3 * u3 * u3 * k183 + m13 * l11 * u11 * u11 * k185
+                - m12 * l1 * u1 * u1 * k165 + m7 * l6 * u6 * u6 * k180
+                + m6 * l6 * u6 * u6 * k180 + m8 * l8 * u8 * u8 * k186
+                + m12 * l3 * u3 * u3 * k183 + m11 * l4 * u4 * u4 * k187
+                + m11 * l6 * u6 * u6 * k180 - m5 * g * k44 + m15 * l11 * u11 * u11 * k185
+                + m10 * l7 * u7 * u7 * k181 + m11 * l8 * u8 * u8 * k186 - m4 * g * k44
+                - m14 * g * k44)
+            + (m13 * l5 * u5 * u5 * k182 + m12 * l9 * u9 * u9 * k184
+                + m15 * l5 * u5 * u5 * k182 + m9 * l5 * u5 * u5 * k182
+                + m15 * l10 * u10 * u10 * k178 - m11 * g * k44 + m8 * l3 * u3 * u3 * k183
+                + m14 * l12 * u12 * u12 * k188 + m12 * l7 * u7 * u7 * k181
+                + m13 * l12 * u12 * u12 * k188 + m5 * l5 * u5 * u5 * k182
+                + m8 * l6 * u6 * u6 * k180 + m7 * l5 * u5 * u5 * k182
+                + m13 * l3 * u3 * u3 * k183 + m12 * l5 * u5 * u5 * k182
+                + m15 * l13 * u13 * u13 * k179)
+            + (m8 * l4 * u4 * u4 * k187 + m13 * l8 * u8 * u8 * k186
+                + m12 * l6 * u6 * u6 * k180 + m5 * l4 * u4 * u4 * k187
+                + m12 * l8 * u8 * u8 * k186 + m15 * l12 * u12 * u12 * k188
+                + m14 * l7 * u7 * u7 * k181 + m12 * l4 * u4 * u4 * k187
+                + m12 * l11 * u11 * u11 * k185 + m4 * l3 * u3 * u3 * k183
+                + m15 * l9 * u9 * u9 * k184 + m11 * l5 * u5 * u5 * k182
+                + m11 * l7 * u7 * u7 * k181 - m7 * l1 * u1 * u1 * k165
+                + m7 * l4 * u4 * u4 * k187 - m4 * l1 * u1 * u1 * k165)
+            + (m14 * l14 * u14 * u14 * k189 - m9 * g * k44 + m14 * l3 * u3 * u3 * k183
+                + m10 * l9 * u9 * u9 * k184 + m14 * l5 * u5 * u5 * k182
+                + m10 * l10 * u10 * u10 * k178 + m8 * l7 * u7 * u7 * k181
+                + m15 * l3 * u3 * u3 * k183 - m15 * l1 * u1 * u1 * k165
+                + m14 * l8 * u8 * u8 * k186 + m13 * l4 * u4 * u4 * k187 - m7 * g * k44
+                - m9 * l1 * u1 * u1 * k165 - m10 * g * k44 + m9 * l8 * u8 * u8 * k186
+                + m13 * l6 * u6 * u6 * k180)
+            + (m13 * l7 * u7 * u7 * k181 + m11 * l3 * u3 * u3 * k183
+                + m15 * l15 * u15 * u15 * k190 - m14 * l1 * u1 * u1 * k165
+                - m8 * l1 * u1 * u1 * k165 + m15 * l7 * u7 * u7 * k181
+                + m12 * l12 * u12 * u12 * k188 + m6 * l4 * u4 * u4 * k187
+                + m14 * l11 * u11 * u11 * k185 + m14 * l4 * u4 * u4 * k187
+                + m10 * l6 * u6 * u6 * k180 + m14 * l13 * u13 * u13 * k179
+                + m15 * l8 * u8 * u8 * k186 + m9 * l3 * u3 * u3 * k183
+                + m14 * l6 * u6 * u6 * k180 - m13 * g * k44)
+            + (m10 * l8 * u8 * u8 * k186 + m13 * l10 * u10 * u10 * k178
+                + m9 * l6 * u6 * u6 * k180 + m15 * l4 * u4 * u4 * k187
+                + m13 * l9 * u9 * u9 * k184 - m8 * g * k44 + m9 * l4 * u4 * u4 * k187
+                + m15 * l14 * u14 * u14 * k189 + m8 * l5 * u5 * u5 * k182 - m12 * g * k44
+                + m9 * l9 * u9 * u9 * k184 + m14 * l10 * u10 * u10 * k178
+                - m11 * l1 * u1 * u1 * k165 - m10 * l1 * u1 * u1 * k165 - m6 * g * k44
+                + m10 * l4 * u4 * u4 * k187)
+            + (-(m15 * g * k44) + m7 * l3 * u3 * u3 * k183 - m2 * l1 * u1 * u1 * k165
+                + m11 * l9 * u9 * u9 * k184 + m6 * l5 * u5 * u5 * k182 - m3 * g * k44
+                + m4 * l4 * u4 * u4 * k187));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k127 - m4 * g * k48 + m10 * l4 * u4 * u4 * k113
-            + m10 * l8 * u8 * u8 * k121 + m10 * l5 * u5 * u5 * k115
-            - m14 * l2 * u2 * u2 * k87 - m13 * l2 * u2 * u2 * k87
-            + m11 * l8 * u8 * u8 * k121 + m12 * l5 * u5 * u5 * k115
-            - m4 * l2 * u2 * u2 * k87 + m15 * l13 * u13 * u13 * k131
-            + m7 * l7 * u7 * u7 * k119 + m11 * l5 * u5 * u5 * k115
-            + m6 * l4 * u4 * u4 * k113 + m14 * l4 * u4 * u4 * k113
-            + m13 * l8 * u8 * u8 * k121)
-            + (m11 * l10 * u10 * u10 * k125 - m6 * l1 * u1 * u1 * k49
-                - m10 * l2 * u2 * u2 * k87 - m10 * g * k48 + m9 * l8 * u8 * u8 * k121
-                + m5 * l4 * u4 * u4 * k113 + m7 * l5 * u5 * u5 * k115
-                + m8 * l6 * u6 * u6 * k117 + m14 * l13 * u13 * u13 * k131
-                + m15 * l11 * u11 * u11 * k127 + m10 * l7 * u7 * u7 * k119
-                - m12 * l2 * u2 * u2 * k87 - m15 * l1 * u1 * u1 * k49
-                + m9 * l9 * u9 * u9 * k123 - m14 * g * k48 + m12 * l9 * u9 * u9 * k123)
-            + (-(m3 * l2 * u2 * u2 * k87) - m7 * l2 * u2 * u2 * k87
-                + m13 * l4 * u4 * u4 * k113 + m10 * l10 * u10 * u10 * k125
-                + m12 * l4 * u4 * u4 * k113 - m9 * l2 * u2 * u2 * k87
-                + m13 * l5 * u5 * u5 * k115 + m14 * l10 * u10 * u10 * k125
-                - m15 * g * k48 - m8 * g * k48 - m11 * l1 * u1 * u1 * k49
-                - m8 * l2 * u2 * u2 * k87 + m13 * l10 * u10 * u10 * k125
-                + m12 * l8 * u8 * u8 * k121 + m15 * l8 * u8 * u8 * k121
-                + m14 * l8 * u8 * u8 * k121)
-            + (-(m4 * l1 * u1 * u1 * k49) + m8 * l5 * u5 * u5 * k115
-                + m6 * l6 * u6 * u6 * k117 + m11 * l7 * u7 * u7 * k119
-                + m15 * l9 * u9 * u9 * k123 - m5 * l2 * u2 * u2 * k87
-                - m14 * l1 * u1 * u1 * k49 - m6 * g * k48 + m12 * l12 * u12 * u12 * k129
-                + m5 * l5 * u5 * u5 * k115 + m15 * l4 * u4 * u4 * k113
-                + m7 * l4 * u4 * u4 * k113 - m11 * g * k48 + m11 * l9 * u9 * u9 * k123
-                + m9 * l7 * u7 * u7 * k119 + m15 * l12 * u12 * u12 * k129)
-            + (m13 * l12 * u12 * u12 * k129 + m8 * l4 * u4 * u4 * k113
-                + m10 * l6 * u6 * u6 * k117 + m15 * l14 * u14 * u14 * k133
-                + m15 * l15 * u15 * u15 * k135 + m13 * l13 * u13 * u13 * k131
-                + m15 * l5 * u5 * u5 * k115 - m11 * l2 * u2 * u2 * k87
-                - m9 * l1 * u1 * u1 * k49 + m9 * l6 * u6 * u6 * k117
-                + m15 * l10 * u10 * u10 * k125 + m10 * l9 * u9 * u9 * k123
-                - m12 * g * k48 + m14 * l12 * u12 * u12 * k129
-                + m11 * l4 * u4 * u4 * k113 + m15 * l6 * u6 * u6 * k117)
-            + (m14 * l9 * u9 * u9 * k123 + m8 * l8 * u8 * u8 * k121
-                - m15 * l2 * u2 * u2 * k87 - m10 * l1 * u1 * u1 * k49
-                + m12 * l11 * u11 * u11 * k127 + m12 * l7 * u7 * u7 * k119
-                - m13 * g * k48 - m3 * l1 * u1 * u1 * k49 + m12 * l6 * u6 * u6 * k117
-                + m13 * l6 * u6 * u6 * k117 - m7 * g * k48 + m14 * l14 * u14 * u14 * k133
-                + m15 * l7 * u7 * u7 * k119 - m12 * l1 * u1 * u1 * k49
-                - m8 * l1 * u1 * u1 * k49 + m9 * l5 * u5 * u5 * k115)
-            + (m13 * l7 * u7 * u7 * k119 + m14 * l6 * u6 * u6 * k117
-                + m11 * l6 * u6 * u6 * k117 - m3 * g * k48 - m13 * l1 * u1 * u1 * k49
-                + m14 * l7 * u7 * u7 * k119 + m4 * l4 * u4 * u4 * k113
-                - m7 * l1 * u1 * u1 * k49 + m6 * l5 * u5 * u5 * k115
-                - m6 * l2 * u2 * u2 * k87 + m7 * l6 * u6 * u6 * k117
-                + m14 * l11 * u11 * u11 * k127 + m13 * l11 * u11 * u11 * k127
-                - m9 * g * k48 + m9 * l4 * u4 * u4 * k113 + m12 * l10 * u10 * u10 * k125)
-            + (m13 * l9 * u9 * u9 * k123 - m5 * g * k48 + m14 * l5 * u5 * u5 * k115
-                + m8 * l7 * u7 * u7 * k119 - m5 * l1 * u1 * u1 * k49));
+        * ((m11 * l11 * u11 * u11 * k191 - m4 * g * k47 + m10 * l4 * u4 * u4 * k192
+            + m10 * l8 * u8 * u8 * k193 + m10 * l5 * u5 * u5 * k194
+            - m14 * l2 * u2 * u2 * k183 - m13 * l2 * u2 * u2 * k183
+            + m11 * l8 * u8 * u8 * k193 + m12 * l5 * u5 * u5 * k194
+            - m4 * l2 * u2 * u2 * k183 + m15 * l13 * u13 * u13 * k195
+            + m7 * l7 * u7 * u7 * k196 + m11 * l5 * u5 * u5 * k194
+            + m6 * l4 * u4 * u4 * k192 + m14 * l4 * u4 * u4 * k192
+            + m13 * l8 * u8 * u8 * k193)
+            + (m11 * l10 * u10 * u10 * k197 - m6 * l1 * u1 * u1 * k168
+                - m10 * l2 * u2 * u2 * k183 - m10 * g * k47 + m9 * l8 * u8 * u8 * k193
+                + m5 * l4 * u4 * u4 * k192 + m7 * l5 * u5 * u5 * k194
+                + m8 * l6 * u6 * u6 * k198 + m14 * l13 * u13 * u13 * k195
+                + m15 * l11 * u11 * u11 * k191 + m10 * l7 * u7 * u7 * k196
+                - m12 * l2 * u2 * u2 * k183 - m15 * l1 * u1 * u1 * k168
+                + m9 * l9 * u9 * u9 * k199 - m14 * g * k47 + m12 * l9 * u9 * u9 * k199)
+            + (-(m3 * l2 * u2 * u2 * k183) - m7 * l2 * u2 * u2 * k183
+                + m13 * l4 * u4 * u4 * k192 + m10 * l10 * u10 * u10 * k197
+                + m12 * l4 * u4 * u4 * k192 - m9 * l2 * u2 * u2 * k183
+                + m13 * l5 * u5 * u5 * k194 + m14 * l10 * u10 * u10 * k197
+                - m15 * g * k47 - m8 * g * k47 - m11 * l1 * u1 * u1 * k168
+                - m8 * l2 * u2 * u2 * k183 + m13 * l10 * u10 * u10 * k197
+                + m12 * l8 * u8 * u8 * k193 + m15 * l8 * u8 * u8 * k193
+                + m14 * l8 * u8 * u8 * k193)
+            + (-(m4 * l1 * u1 * u1 * k168) + m8 * l5 * u5 * u5 * k194
+                + m6 * l6 * u6 * u6 * k198 + m11 * l7 * u7 * u7 * k196
+                + m15 * l9 * u9 * u9 * k199 - m5 * l2 * u2 * u2 * k183
+                - m14 * l1 * u1 * u1 * k168 - m6 * g * k47 + m12 * l12 * u12 * u12 * k200
+                + m5 * l5 * u5 * u5 * k194 + m15 * l4 * u4 * u4 * k192
+                + m7 * l4 * u4 * u4 * k192 - m11 * g * k47 + m11 * l9 * u9 * u9 * k199
+                + m9 * l7 * u7 * u7 * k196 + m15 * l12 * u12 * u12 * k200)
+            + (m13 * l12 * u12 * u12 * k200 + m8 * l4 * u4 * u4 * k192
+                + m10 * l6 * u6 * u6 * k198 + m15 * l14 * u14 * u14 * k201
+                + m15 * l15 * u15 * u15 * k202 + m13 * l13 * u13 * u13 * k195
+                + m15 * l5 * u5 * u5 * k194 - m11 * l2 * u2 * u2 * k183
+                - m9 * l1 * u1 * u1 * k168 + m9 * l6 * u6 * u6 * k198
+                + m15 * l10 * u10 * u10 * k197 + m10 * l9 * u9 * u9 * k199
+                - m12 * g * k47 + m14 * l12 * u12 * u12 * k200
+                + m11 * l4 * u4 * u4 * k192 + m15 * l6 * u6 * u6 * k198)
+            + (m14 * l9 * u9 * u9 * k199 + m8 * l8 * u8 * u8 * k193
+                - m15 * l2 * u2 * u2 * k183 - m10 * l1 * u1 * u1 * k168
+                + m12 * l11 * u11 * u11 * k191 + m12 * l7 * u7 * u7 * k196
+                - m13 * g * k47 - m3 * l1 * u1 * u1 * k168 + m12 * l6 * u6 * u6 * k198
+                + m13 * l6 * u6 * u6 * k198 - m7 * g * k47 + m14 * l14 * u14 * u14 * k201
+                + m15 * l7 * u7 * u7 * k196 - m12 * l1 * u1 * u1 * k168
+                - m8 * l1 * u1 * u1 * k168 + m9 * l5 * u5 * u5 * k194)
+            + (m13 * l7 * u7 * u7 * k196 + m14 * l6 * u6 * u6 * k198
+                + m11 * l6 * u6 * u6 * k198 - m3 * g * k47 - m13 * l1 * u1 * u1 * k168
+                + m14 * l7 * u7 * u7 * k196 + m4 * l4 * u4 * u4 * k192
+                - m7 * l1 * u1 * u1 * k168 + m6 * l5 * u5 * u5 * k194
+                - m6 * l2 * u2 * u2 * k183 + m7 * l6 * u6 * u6 * k198
+                + m14 * l11 * u11 * u11 * k191 + m13 * l11 * u11 * u11 * k191
+                - m9 * g * k47 + m9 * l4 * u4 * u4 * k192 + m12 * l10 * u10 * u10 * k197)
+            + (m13 * l9 * u9 * u9 * k199 - m5 * g * k47 + m14 * l5 * u5 * u5 * k194
+                + m8 * l7 * u7 * u7 * k196 - m5 * l1 * u1 * u1 * k168));
     rhs[4] = l4
-        * ((m15 * l13 * u13 * u13 * k153 - m4 * l2 * u2 * u2 * k89 - m15 * g * k51
-            + m15 * l15 * u15 * u15 * k157 + m12 * l8 * u8 * u8 * k143 - m7 * g * k51
-            + m12 * l7 * u7 * u7 * k141 - m8 * g * k51 - m11 * l1 * u1 * u1 * k52
-            + m14 * l13 * u13 * u13 * k153 + m7 * l5 * u5 * u5 * k137
-            + m15 * l11 * u11 * u11 * k149 - m7 * l2 * u2 * u2 * k89 - m6 * g * k51
-            + m9 * l6 * u6 * u6 * k139 - m15 * l3 * u3 * u3 * k113)
-            + (m9 * l9 * u9 * u9 * k145 + m13 * l12 * u12 * u12 * k151
-                - m7 * l3 * u3 * u3 * k113 + m12 * l11 * u11 * u11 * k149
-                + m15 * l6 * u6 * u6 * k139 + m15 * l12 * u12 * u12 * k151
-                - m12 * l2 * u2 * u2 * k89 + m15 * l10 * u10 * u10 * k147
-                + m9 * l8 * u8 * u8 * k143 - m4 * l1 * u1 * u1 * k52
-                - m14 * l1 * u1 * u1 * k52 + m14 * l6 * u6 * u6 * k139
-                + m13 * l6 * u6 * u6 * k139 - m6 * l3 * u3 * u3 * k113
-                - m5 * l1 * u1 * u1 * k52 + m10 * l10 * u10 * u10 * k147)
-            + (-(m5 * l2 * u2 * u2 * k89) + m13 * l5 * u5 * u5 * k137
-                - m6 * l1 * u1 * u1 * k52 - m9 * l3 * u3 * u3 * k113
-                + m8 * l7 * u7 * u7 * k141 + m15 * l8 * u8 * u8 * k143
-                + m12 * l5 * u5 * u5 * k137 - m14 * l2 * u2 * u2 * k89
-                + m12 * l12 * u12 * u12 * k151 + m13 * l9 * u9 * u9 * k145 - m9 * g * k51
-                + m15 * l5 * u5 * u5 * k137 + m11 * l9 * u9 * u9 * k145
-                + m13 * l8 * u8 * u8 * k143 + m14 * l7 * u7 * u7 * k141
-                + m12 * l6 * u6 * u6 * k139)
-            + (m14 * l5 * u5 * u5 * k137 + m12 * l10 * u10 * u10 * k147
-                + m14 * l14 * u14 * u14 * k155 - m13 * l3 * u3 * u3 * k113
-                + m8 * l5 * u5 * u5 * k137 - m13 * l1 * u1 * u1 * k52
-                + m11 * l5 * u5 * u5 * k137 + m11 * l8 * u8 * u8 * k143
-                + m13 * l10 * u10 * u10 * k147 + m13 * l11 * u11 * u11 * k149
-                + m15 * l7 * u7 * u7 * k141 + m10 * l5 * u5 * u5 * k137
-                - m11 * l3 * u3 * u3 * k113 - m15 * l2 * u2 * u2 * k89
-                + m7 * l6 * u6 * u6 * k139 + m13 * l13 * u13 * u13 * k153)
-            + (m6 * l5 * u5 * u5 * k137 - m10 * l1 * u1 * u1 * k52
-                + m10 * l8 * u8 * u8 * k143 + m10 * l7 * u7 * u7 * k141
-                - m14 * l3 * u3 * u3 * k113 - m10 * g * k51 + m5 * l5 * u5 * u5 * k137
-                + m6 * l6 * u6 * u6 * k139 + m11 * l6 * u6 * u6 * k139
-                + m14 * l11 * u11 * u11 * k149 + m15 * l9 * u9 * u9 * k145
-                + m8 * l6 * u6 * u6 * k139 - m9 * l1 * u1 * u1 * k52
-                - m15 * l1 * u1 * u1 * k52 + m14 * l10 * u10 * u10 * k147
-                + m12 * l9 * u9 * u9 * k145)
-            + (-(m8 * l3 * u3 * u3 * k113) - m6 * l2 * u2 * u2 * k89
-                - m9 * l2 * u2 * u2 * k89 + m15 * l14 * u14 * u14 * k155
-                + m8 * l8 * u8 * u8 * k143 + m11 * l7 * u7 * u7 * k141
-                - m10 * l3 * u3 * u3 * k113 - m11 * l2 * u2 * u2 * k89 - m11 * g * k51
-                + m11 * l11 * u11 * u11 * k149 + m11 * l10 * u10 * u10 * k147
-                + m9 * l7 * u7 * u7 * k141 - m12 * l1 * u1 * u1 * k52
-                + m10 * l6 * u6 * u6 * k139 - m8 * l1 * u1 * u1 * k52 - m14 * g * k51)
-            + (-(m5 * g * k51) - m12 * g * k51 - m13 * l2 * u2 * u2 * k89
-                + m14 * l9 * u9 * u9 * k145 - m7 * l1 * u1 * u1 * k52
-                + m10 * l9 * u9 * u9 * k145 - m12 * l3 * u3 * u3 * k113
-                + m14 * l12 * u12 * u12 * k151 + m14 * l8 * u8 * u8 * k143
-                - m5 * l3 * u3 * u3 * k113 - m13 * g * k51 - m10 * l2 * u2 * u2 * k89
-                + m9 * l5 * u5 * u5 * k137 + m13 * l7 * u7 * u7 * k141
-                - m8 * l2 * u2 * u2 * k89 - m4 * l3 * u3 * u3 * k113)
-            + (m7 * l7 * u7 * u7 * k141 - m4 * g * k51));
+        * ((m15 * l13 * u13 * u13 * k203 - m4 * l2 * u2 * u2 * k187 - m15 * g * k49
+            + m15 * l15 * u15 * u15 * k204 + m12 * l8 * u8 * u8 * k205 - m7 * g * k49
+            + m12 * l7 * u7 * u7 * k206 - m8 * g * k49 - m11 * l1 * u1 * u1 * k171
+            + m14 * l13 * u13 * u13 * k203 + m7 * l5 * u5 * u5 * k207
+            + m15 * l11 * u11 * u11 * k208 - m7 * l2 * u2 * u2 * k187 - m6 * g * k49
+            + m9 * l6 * u6 * u6 * k209 - m15 * l3 * u3 * u3 * k192)
+            + (m9 * l9 * u9 * u9 * k210 + m13 * l12 * u12 * u12 * k211
+                - m7 * l3 * u3 * u3 * k192 + m12 * l11 * u11 * u11 * k208
+                + m15 * l6 * u6 * u6 * k209 + m15 * l12 * u12 * u12 * k211
+                - m12 * l2 * u2 * u2 * k187 + m15 * l10 * u10 * u10 * k212
+                + m9 * l8 * u8 * u8 * k205 - m4 * l1 * u1 * u1 * k171
+                - m14 * l1 * u1 * u1 * k171 + m14 * l6 * u6 * u6 * k209
+                + m13 * l6 * u6 * u6 * k209 - m6 * l3 * u3 * u3 * k192
+                - m5 * l1 * u1 * u1 * k171 + m10 * l10 * u10 * u10 * k212)
+            + (-(m5 * l2 * u2 * u2 * k187) + m13 * l5 * u5 * u5 * k207
+                - m6 * l1 * u1 * u1 * k171 - m9 * l3 * u3 * u3 * k192
+                + m8 * l7 * u7 * u7 * k206 + m15 * l8 * u8 * u8 * k205
+                + m12 * l5 * u5 * u5 * k207 - m14 * l2 * u2 * u2 * k187
+                + m12 * l12 * u12 * u12 * k211 + m13 * l9 * u9 * u9 * k210 - m9 * g * k49
+                + m15 * l5 * u5 * u5 * k207 + m11 * l9 * u9 * u9 * k210
+                + m13 * l8 * u8 * u8 * k205 + m14 * l7 * u7 * u7 * k206
+                + m12 * l6 * u6 * u6 * k209)
+            + (m14 * l5 * u5 * u5 * k207 + m12 * l10 * u10 * u10 * k212
+                + m14 * l14 * u14 * u14 * k213 - m13 * l3 * u3 * u3 * k192
+                + m8 * l5 * u5 * u5 * k207 - m13 * l1 * u1 * u1 * k171
+                + m11 * l5 * u5 * u5 * k207 + m11 * l8 * u8 * u8 * k205
+                + m13 * l10 * u10 * u10 * k212 + m13 * l11 * u11 * u11 * k208
+                + m15 * l7 * u7 * u7 * k206 + m10 * l5 * u5 * u5 * k207
+                - m11 * l3 * u3 * u3 * k192 - m15 * l2 * u2 * u2 * k187
+                + m7 * l6 * u6 * u6 * k209 + m13 * l13 * u13 * u13 * k203)
+            + (m6 * l5 * u5 * u5 * k207 - m10 * l1 * u1 * u1 * k171
+                + m10 * l8 * u8 * u8 * k205 + m10 * l7 * u7 * u7 * k206
+                - m14 * l3 * u3 * u3 * k192 - m10 * g * k49 + m5 * l5 * u5 * u5 * k207
+                + m6 * l6 * u6 * u6 * k209 + m11 * l6 * u6 * u6 * k209
+                + m14 * l11 * u11 * u11 * k208 + m15 * l9 * u9 * u9 * k210
+                + m8 * l6 * u6 * u6 * k209 - m9 * l1 * u1 * u1 * k171
+                - m15 * l1 * u1 * u1 * k171 + m14 * l10 * u10 * u10 * k212
+                + m12 * l9 * u9 * u9 * k210)
+            + (-(m8 * l3 * u3 * u3 * k192) - m6 * l2 * u2 * u2 * k187
+                - m9 * l2 * u2 * u2 * k187 + m15 * l14 * u14 * u14 * k213
+                + m8 * l8 * u8 * u8 * k205 + m11 * l7 * u7 * u7 * k206
+                - m10 * l3 * u3 * u3 * k192 - m11 * l2 * u2 * u2 * k187 - m11 * g * k49
+                + m11 * l11 * u11 * u11 * k208 + m11 * l10 * u10 * u10 * k212
+                + m9 * l7 * u7 * u7 * k206 - m12 * l1 * u1 * u1 * k171
+                + m10 * l6 * u6 * u6 * k209 - m8 * l1 * u1 * u1 * k171 - m14 * g * k49)
+            + (-(m5 * g * k49) - m12 * g * k49 - m13 * l2 * u2 * u2 * k187
+                + m14 * l9 * u9 * u9 * k210 - m7 * l1 * u1 * u1 * k171
+                + m10 * l9 * u9 * u9 * k210 - m12 * l3 * u3 * u3 * k192
+                + m14 * l12 * u12 * u12 * k211 + m14 * l8 * u8 * u8 * k205
+                - m5 * l3 * u3 * u3 * k192 - m13 * g * k49 - m10 * l2 * u2 * u2 * k187
+                + m9 * l5 * u5 * u5 * k207 + m13 * l7 * u7 * u7 * k206
+                - m8 * l2 * u2 * u2 * k187 - m4 * l3 * u3 * u3 * k192)
+            + (m7 * l7 * u7 * u7 * k206 - m4 * g * k49));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k55) + m9 * l8 * u8 * u8 * k163
-            + m7 * l6 * u6 * u6 * k159 + m11 * l10 * u10 * u10 * k167
-            - m5 * l2 * u2 * u2 * k91 + m13 * l13 * u13 * u13 * k173
-            + m9 * l6 * u6 * u6 * k159 - m5 * l4 * u4 * u4 * k137
-            + m10 * l10 * u10 * u10 * k167 - m8 * l4 * u4 * u4 * k137
-            - m9 * l3 * u3 * u3 * k115 - m12 * l4 * u4 * u4 * k137
-            + m12 * l10 * u10 * u10 * k167 - m7 * g * k54 - m14 * l2 * u2 * u2 * k91
-            + m14 * l9 * u9 * u9 * k165)
-            + (m13 * l12 * u12 * u12 * k171 + m15 * l14 * u14 * u14 * k175
-                + m10 * l8 * u8 * u8 * k163 + m13 * l10 * u10 * u10 * k167 - m6 * g * k54
-                + m9 * l7 * u7 * u7 * k161 - m14 * l4 * u4 * u4 * k137
-                - m13 * l2 * u2 * u2 * k91 + m10 * l6 * u6 * u6 * k159
-                + m12 * l12 * u12 * u12 * k171 - m13 * g * k54
-                + m14 * l13 * u13 * u13 * k173 + m12 * l6 * u6 * u6 * k159
-                - m6 * l1 * u1 * u1 * k55 - m11 * l2 * u2 * u2 * k91
-                + m14 * l14 * u14 * u14 * k175)
-            + (m11 * l7 * u7 * u7 * k161 - m5 * g * k54 + m15 * l7 * u7 * u7 * k161
-                - m6 * l3 * u3 * u3 * k115 - m8 * l1 * u1 * u1 * k55
-                + m14 * l6 * u6 * u6 * k159 - m10 * l1 * u1 * u1 * k55
-                + m12 * l8 * u8 * u8 * k163 - m12 * l1 * u1 * u1 * k55
-                + m15 * l12 * u12 * u12 * k171 - m14 * g * k54
-                + m14 * l8 * u8 * u8 * k163 + m7 * l7 * u7 * u7 * k161
-                - m7 * l2 * u2 * u2 * k91 - m14 * l1 * u1 * u1 * k55
-                + m11 * l8 * u8 * u8 * k163)
-            + (-(m8 * l2 * u2 * u2 * k91) + m15 * l13 * u13 * u13 * k173
-                - m15 * l2 * u2 * u2 * k91 - m15 * l4 * u4 * u4 * k137
-                - m10 * l2 * u2 * u2 * k91 - m13 * l3 * u3 * u3 * k115
-                + m9 * l9 * u9 * u9 * k165 - m15 * g * k54 - m6 * l4 * u4 * u4 * k137
-                - m9 * g * k54 - m12 * g * k54 + m14 * l11 * u11 * u11 * k169
-                - m8 * g * k54 - m11 * g * k54 - m10 * g * k54
-                + m13 * l7 * u7 * u7 * k161)
-            + (m8 * l8 * u8 * u8 * k163 - m11 * l4 * u4 * u4 * k137
-                - m5 * l1 * u1 * u1 * k55 + m8 * l6 * u6 * u6 * k159
-                + m15 * l11 * u11 * u11 * k169 + m11 * l11 * u11 * u11 * k169
-                + m12 * l11 * u11 * u11 * k169 + m13 * l9 * u9 * u9 * k165
-                - m12 * l3 * u3 * u3 * k115 + m13 * l8 * u8 * u8 * k163
-                - m9 * l4 * u4 * u4 * k137 - m10 * l3 * u3 * u3 * k115
-                - m15 * l1 * u1 * u1 * k55 - m7 * l1 * u1 * u1 * k55
-                - m5 * l3 * u3 * u3 * k115 + m13 * l6 * u6 * u6 * k159)
-            + (m6 * l6 * u6 * u6 * k159 + m10 * l9 * u9 * u9 * k165
-                + m15 * l8 * u8 * u8 * k163 + m8 * l7 * u7 * u7 * k161
-                - m13 * l1 * u1 * u1 * k55 + m14 * l12 * u12 * u12 * k171
-                - m6 * l2 * u2 * u2 * k91 + m11 * l6 * u6 * u6 * k159
-                - m11 * l1 * u1 * u1 * k55 + m12 * l9 * u9 * u9 * k165
-                + m12 * l7 * u7 * u7 * k161 - m7 * l3 * u3 * u3 * k115
-                - m9 * l2 * u2 * u2 * k91 + m15 * l9 * u9 * u9 * k165
-                - m14 * l3 * u3 * u3 * k115 + m15 * l15 * u15 * u15 * k177)
-            + (-(m12 * l2 * u2 * u2 * k91) - m11 * l3 * u3 * u3 * k115
-                + m14 * l10 * u10 * u10 * k167 + m15 * l10 * u10 * u10 * k167
-                - m15 * l3 * u3 * u3 * k115 + m10 * l7 * u7 * u7 * k161
-                + m14 * l7 * u7 * u7 * k161 - m13 * l4 * u4 * u4 * k137
-                - m10 * l4 * u4 * u4 * k137 + m15 * l6 * u6 * u6 * k159
-                - m7 * l4 * u4 * u4 * k137 - m8 * l3 * u3 * u3 * k115
-                + m11 * l9 * u9 * u9 * k165 + m13 * l11 * u11 * u11 * k169));
+        * ((-(m9 * l1 * u1 * u1 * k167) + m9 * l8 * u8 * u8 * k214
+            + m7 * l6 * u6 * u6 * k215 + m11 * l10 * u10 * u10 * k216
+            - m5 * l2 * u2 * u2 * k182 + m13 * l13 * u13 * u13 * k217
+            + m9 * l6 * u6 * u6 * k215 - m5 * l4 * u4 * u4 * k207
+            + m10 * l10 * u10 * u10 * k216 - m8 * l4 * u4 * u4 * k207
+            - m9 * l3 * u3 * u3 * k194 - m12 * l4 * u4 * u4 * k207
+            + m12 * l10 * u10 * u10 * k216 - m7 * g * k51 - m14 * l2 * u2 * u2 * k182
+            + m14 * l9 * u9 * u9 * k218)
+            + (m13 * l12 * u12 * u12 * k219 + m15 * l14 * u14 * u14 * k220
+                + m10 * l8 * u8 * u8 * k214 + m13 * l10 * u10 * u10 * k216 - m6 * g * k51
+                + m9 * l7 * u7 * u7 * k221 - m14 * l4 * u4 * u4 * k207
+                - m13 * l2 * u2 * u2 * k182 + m10 * l6 * u6 * u6 * k215
+                + m12 * l12 * u12 * u12 * k219 - m13 * g * k51
+                + m14 * l13 * u13 * u13 * k217 + m12 * l6 * u6 * u6 * k215
+                - m6 * l1 * u1 * u1 * k167 - m11 * l2 * u2 * u2 * k182
+                + m14 * l14 * u14 * u14 * k220)
+            + (m11 * l7 * u7 * u7 * k221 - m5 * g * k51 + m15 * l7 * u7 * u7 * k221
+                - m6 * l3 * u3 * u3 * k194 - m8 * l1 * u1 * u1 * k167
+                + m14 * l6 * u6 * u6 * k215 - m10 * l1 * u1 * u1 * k167
+                + m12 * l8 * u8 * u8 * k214 - m12 * l1 * u1 * u1 * k167
+                + m15 * l12 * u12 * u12 * k219 - m14 * g * k51
+                + m14 * l8 * u8 * u8 * k214 + m7 * l7 * u7 * u7 * k221
+                - m7 * l2 * u2 * u2 * k182 - m14 * l1 * u1 * u1 * k167
+                + m11 * l8 * u8 * u8 * k214)
+            + (-(m8 * l2 * u2 * u2 * k182) + m15 * l13 * u13 * u13 * k217
+                - m15 * l2 * u2 * u2 * k182 - m15 * l4 * u4 * u4 * k207
+                - m10 * l2 * u2 * u2 * k182 - m13 * l3 * u3 * u3 * k194
+                + m9 * l9 * u9 * u9 * k218 - m15 * g * k51 - m6 * l4 * u4 * u4 * k207
+                - m9 * g * k51 - m12 * g * k51 + m14 * l11 * u11 * u11 * k222
+                - m8 * g * k51 - m11 * g * k51 - m10 * g * k51
+                + m13 * l7 * u7 * u7 * k221)
+            + (m8 * l8 * u8 * u8 * k214 - m11 * l4 * u4 * u4 * k207
+                - m5 * l1 * u1 * u1 * k167 + m8 * l6 * u6 * u6 * k215
+                + m15 * l11 * u11 * u11 * k222 + m11 * l11 * u11 * u11 * k222
+                + m12 * l11 * u11 * u11 * k222 + m13 * l9 * u9 * u9 * k218
+                - m12 * l3 * u3 * u3 * k194 + m13 * l8 * u8 * u8 * k214
+                - m9 * l4 * u4 * u4 * k207 - m10 * l3 * u3 * u3 * k194
+                - m15 * l1 * u1 * u1 * k167 - m7 * l1 * u1 * u1 * k167
+                - m5 * l3 * u3 * u3 * k194 + m13 * l6 * u6 * u6 * k215)
+            + (m6 * l6 * u6 * u6 * k215 + m10 * l9 * u9 * u9 * k218
+                + m15 * l8 * u8 * u8 * k214 + m8 * l7 * u7 * u7 * k221
+                - m13 * l1 * u1 * u1 * k167 + m14 * l12 * u12 * u12 * k219
+                - m6 * l2 * u2 * u2 * k182 + m11 * l6 * u6 * u6 * k215
+                - m11 * l1 * u1 * u1 * k167 + m12 * l9 * u9 * u9 * k218
+                + m12 * l7 * u7 * u7 * k221 - m7 * l3 * u3 * u3 * k194
+                - m9 * l2 * u2 * u2 * k182 + m15 * l9 * u9 * u9 * k218
+                - m14 * l3 * u3 * u3 * k194 + m15 * l15 * u15 * u15 * k223)
+            + (-(m12 * l2 * u2 * u2 * k182) - m11 * l3 * u3 * u3 * k194
+                + m14 * l10 * u10 * u10 * k216 + m15 * l10 * u10 * u10 * k216
+                - m15 * l3 * u3 * u3 * k194 + m10 * l7 * u7 * u7 * k221
+                + m14 * l7 * u7 * u7 * k221 - m13 * l4 * u4 * u4 * k207
+                - m10 * l4 * u4 * u4 * k207 + m15 * l6 * u6 * u6 * k215
+                - m7 * l4 * u4 * u4 * k207 - m8 * l3 * u3 * u3 * k194
+                + m11 * l9 * u9 * u9 * k218 + m13 * l11 * u11 * u11 * k222));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k93) - m15 * l3 * u3 * u3 * k117
-            - m14 * l1 * u1 * u1 * k58 - m9 * l4 * u4 * u4 * k139
-            + m13 * l9 * u9 * u9 * k183 - m8 * l3 * u3 * u3 * k117
-            - m15 * l4 * u4 * u4 * k139 + m13 * l8 * u8 * u8 * k181
-            + m12 * l12 * u12 * u12 * k189 - m13 * l3 * u3 * u3 * k117
-            - m12 * l4 * u4 * u4 * k139 - m8 * l4 * u4 * u4 * k139
-            + m15 * l11 * u11 * u11 * k187 - m10 * l5 * u5 * u5 * k159
-            - m9 * l5 * u5 * u5 * k159 - m12 * g * k57)
-            + (-(m7 * l5 * u5 * u5 * k159) - m8 * l5 * u5 * u5 * k159
-                + m15 * l9 * u9 * u9 * k183 + m11 * l8 * u8 * u8 * k181
-                + m10 * l8 * u8 * u8 * k181 + m15 * l14 * u14 * u14 * k193
-                + m12 * l10 * u10 * u10 * k185 + m12 * l8 * u8 * u8 * k181
-                + m11 * l7 * u7 * u7 * k179 + m10 * l10 * u10 * u10 * k185 - m8 * g * k57
-                + m14 * l7 * u7 * u7 * k179 - m13 * g * k57 - m12 * l1 * u1 * u1 * k58
-                - m12 * l5 * u5 * u5 * k159 - m15 * l2 * u2 * u2 * k93)
-            + (-(m14 * g * k57) - m9 * l1 * u1 * u1 * k58 - m12 * l3 * u3 * u3 * k117
-                - m6 * l2 * u2 * u2 * k93 - m9 * l3 * u3 * u3 * k117
-                - m14 * l4 * u4 * u4 * k139 + m8 * l8 * u8 * u8 * k181
-                - m11 * l3 * u3 * u3 * k117 + m8 * l7 * u7 * u7 * k179
-                + m15 * l7 * u7 * u7 * k179 - m6 * l3 * u3 * u3 * k117
-                + m14 * l12 * u12 * u12 * k189 + m9 * l9 * u9 * u9 * k183
-                + m13 * l7 * u7 * u7 * k179 + m14 * l11 * u11 * u11 * k187
-                + m13 * l11 * u11 * u11 * k187)
-            + (-(m13 * l2 * u2 * u2 * k93) - m15 * l5 * u5 * u5 * k159
-                + m11 * l11 * u11 * u11 * k187 - m10 * l3 * u3 * u3 * k117
-                - m13 * l1 * u1 * u1 * k58 - m9 * l2 * u2 * u2 * k93 - m15 * g * k57
-                + m14 * l9 * u9 * u9 * k183 - m11 * g * k57 - m7 * l4 * u4 * u4 * k139
-                - m6 * l5 * u5 * u5 * k159 - m12 * l2 * u2 * u2 * k93
-                + m15 * l15 * u15 * u15 * k195 + m12 * l11 * u11 * u11 * k187
-                + m13 * l12 * u12 * u12 * k189 + m15 * l12 * u12 * u12 * k189)
-            + (m12 * l9 * u9 * u9 * k183 + m12 * l7 * u7 * u7 * k179
-                + m15 * l10 * u10 * u10 * k185 - m11 * l2 * u2 * u2 * k93
-                - m10 * l1 * u1 * u1 * k58 - m11 * l5 * u5 * u5 * k159
-                + m15 * l13 * u13 * u13 * k191 - m13 * l5 * u5 * u5 * k159 - m9 * g * k57
-                - m10 * g * k57 + m11 * l9 * u9 * u9 * k183
-                + m14 * l10 * u10 * u10 * k185 + m10 * l9 * u9 * u9 * k183
-                + m15 * l8 * u8 * u8 * k181 - m7 * l3 * u3 * u3 * k117
-                - m7 * l1 * u1 * u1 * k58)
-            + (-(m6 * l1 * u1 * u1 * k58) + m7 * l7 * u7 * u7 * k179
-                + m10 * l7 * u7 * u7 * k179 - m15 * l1 * u1 * u1 * k58
-                + m11 * l10 * u10 * u10 * k185 + m14 * l8 * u8 * u8 * k181
-                - m14 * l5 * u5 * u5 * k159 + m14 * l14 * u14 * u14 * k193
-                + m13 * l13 * u13 * u13 * k191 - m14 * l2 * u2 * u2 * k93
-                - m6 * l4 * u4 * u4 * k139 - m14 * l3 * u3 * u3 * k117
-                - m10 * l2 * u2 * u2 * k93 + m9 * l8 * u8 * u8 * k181
-                + m14 * l13 * u13 * u13 * k191 + m9 * l7 * u7 * u7 * k179)
-            + (-(m7 * g * k57) - m6 * g * k57 - m8 * l1 * u1 * u1 * k58
-                - m10 * l4 * u4 * u4 * k139 - m11 * l4 * u4 * u4 * k139
-                - m8 * l2 * u2 * u2 * k93 - m11 * l1 * u1 * u1 * k58
-                + m13 * l10 * u10 * u10 * k185 - m13 * l4 * u4 * u4 * k139));
+        * ((-(m7 * l2 * u2 * u2 * k180) - m15 * l3 * u3 * u3 * k198
+            - m14 * l1 * u1 * u1 * k173 - m9 * l4 * u4 * u4 * k209
+            + m13 * l9 * u9 * u9 * k224 - m8 * l3 * u3 * u3 * k198
+            - m15 * l4 * u4 * u4 * k209 + m13 * l8 * u8 * u8 * k225
+            + m12 * l12 * u12 * u12 * k226 - m13 * l3 * u3 * u3 * k198
+            - m12 * l4 * u4 * u4 * k209 - m8 * l4 * u4 * u4 * k209
+            + m15 * l11 * u11 * u11 * k227 - m10 * l5 * u5 * u5 * k215
+            - m9 * l5 * u5 * u5 * k215 - m12 * g * k53)
+            + (-(m7 * l5 * u5 * u5 * k215) - m8 * l5 * u5 * u5 * k215
+                + m15 * l9 * u9 * u9 * k224 + m11 * l8 * u8 * u8 * k225
+                + m10 * l8 * u8 * u8 * k225 + m15 * l14 * u14 * u14 * k228
+                + m12 * l10 * u10 * u10 * k229 + m12 * l8 * u8 * u8 * k225
+                + m11 * l7 * u7 * u7 * k230 + m10 * l10 * u10 * u10 * k229 - m8 * g * k53
+                + m14 * l7 * u7 * u7 * k230 - m13 * g * k53 - m12 * l1 * u1 * u1 * k173
+                - m12 * l5 * u5 * u5 * k215 - m15 * l2 * u2 * u2 * k180)
+            + (-(m14 * g * k53) - m9 * l1 * u1 * u1 * k173 - m12 * l3 * u3 * u3 * k198
+                - m6 * l2 * u2 * u2 * k180 - m9 * l3 * u3 * u3 * k198
+                - m14 * l4 * u4 * u4 * k209 + m8 * l8 * u8 * u8 * k225
+                - m11 * l3 * u3 * u3 * k198 + m8 * l7 * u7 * u7 * k230
+                + m15 * l7 * u7 * u7 * k230 - m6 * l3 * u3 * u3 * k198
+                + m14 * l12 * u12 * u12 * k226 + m9 * l9 * u9 * u9 * k224
+                + m13 * l7 * u7 * u7 * k230 + m14 * l11 * u11 * u11 * k227
+                + m13 * l11 * u11 * u11 * k227)
+            + (-(m13 * l2 * u2 * u2 * k180) - m15 * l5 * u5 * u5 * k215
+                + m11 * l11 * u11 * u11 * k227 - m10 * l3 * u3 * u3 * k198
+                - m13 * l1 * u1 * u1 * k173 - m9 * l2 * u2 * u2 * k180 - m15 * g * k53
+                + m14 * l9 * u9 * u9 * k224 - m11 * g * k53 - m7 * l4 * u4 * u4 * k209
+                - m6 * l5 * u5 * u5 * k215 - m12 * l2 * u2 * u2 * k180
+                + m15 * l15 * u15 * u15 * k231 + m12 * l11 * u11 * u11 * k227
+                + m13 * l12 * u12 * u12 * k226 + m15 * l12 * u12 * u12 * k226)
+            + (m12 * l9 * u9 * u9 * k224 + m12 * l7 * u7 * u7 * k230
+                + m15 * l10 * u10 * u10 * k229 - m11 * l2 * u2 * u2 * k180
+                - m10 * l1 * u1 * u1 * k173 - m11 * l5 * u5 * u5 * k215
+                + m15 * l13 * u13 * u13 * k232 - m13 * l5 * u5 * u5 * k215 - m9 * g * k53
+                - m10 * g * k53 + m11 * l9 * u9 * u9 * k224
+                + m14 * l10 * u10 * u10 * k229 + m10 * l9 * u9 * u9 * k224
+                + m15 * l8 * u8 * u8 * k225 - m7 * l3 * u3 * u3 * k198
+                - m7 * l1 * u1 * u1 * k173)
+            + (-(m6 * l1 * u1 * u1 * k173) + m7 * l7 * u7 * u7 * k230
+                + m10 * l7 * u7 * u7 * k230 - m15 * l1 * u1 * u1 * k173
+                + m11 * l10 * u10 * u10 * k229 + m14 * l8 * u8 * u8 * k225
+                - m14 * l5 * u5 * u5 * k215 + m14 * l14 * u14 * u14 * k228
+                + m13 * l13 * u13 * u13 * k232 - m14 * l2 * u2 * u2 * k180
+                - m6 * l4 * u4 * u4 * k209 - m14 * l3 * u3 * u3 * k198
+                - m10 * l2 * u2 * u2 * k180 + m9 * l8 * u8 * u8 * k225
+                + m14 * l13 * u13 * u13 * k232 + m9 * l7 * u7 * u7 * k230)
+            + (-(m7 * g * k53) - m6 * g * k53 - m8 * l1 * u1 * u1 * k173
+                - m10 * l4 * u4 * u4 * k209 - m11 * l4 * u4 * u4 * k209
+                - m8 * l2 * u2 * u2 * k180 - m11 * l1 * u1 * u1 * k173
+                + m13 * l10 * u10 * u10 * k229 - m13 * l4 * u4 * u4 * k209));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k197 - m14 * l1 * u1 * u1 * k61
-            - m7 * l5 * u5 * u5 * k161 - m13 * g * k60 - m10 * l1 * u1 * u1 * k61
-            + m13 * l13 * u13 * u13 * k207 - m13 * l4 * u4 * u4 * k141
-            - m8 * l3 * u3 * u3 * k119 + m11 * l9 * u9 * u9 * k199
-            + m14 * l9 * u9 * u9 * k199 + m14 * l12 * u12 * u12 * k205
-            - m12 * l4 * u4 * u4 * k141 - m12 * l3 * u3 * u3 * k119
-            + m15 * l15 * u15 * u15 * k211 + m11 * l8 * u8 * u8 * k197
-            - m11 * l3 * u3 * u3 * k119)
-            + (-(m10 * l6 * u6 * u6 * k179) - m8 * l5 * u5 * u5 * k161
-                - m12 * l6 * u6 * u6 * k179 - m11 * g * k60 - m7 * l2 * u2 * u2 * k95
-                + m14 * l8 * u8 * u8 * k197 + m14 * l10 * u10 * u10 * k201
-                - m10 * g * k60 + m15 * l9 * u9 * u9 * k199 + m10 * l8 * u8 * u8 * k197
-                + m13 * l10 * u10 * u10 * k201 + m14 * l13 * u13 * u13 * k207
-                + m15 * l11 * u11 * u11 * k203 + m15 * l13 * u13 * u13 * k207
-                + m15 * l10 * u10 * u10 * k201 - m9 * l3 * u3 * u3 * k119)
-            + (m11 * l11 * u11 * u11 * k203 - m7 * l1 * u1 * u1 * k61
-                - m13 * l6 * u6 * u6 * k179 - m15 * l4 * u4 * u4 * k141
-                + m15 * l12 * u12 * u12 * k205 - m15 * l2 * u2 * u2 * k95
-                - m7 * l4 * u4 * u4 * k141 + m12 * l11 * u11 * u11 * k203
-                - m8 * l4 * u4 * u4 * k141 - m15 * l3 * u3 * u3 * k119
-                + m8 * l8 * u8 * u8 * k197 - m10 * l3 * u3 * u3 * k119
-                + m13 * l12 * u12 * u12 * k205 - m14 * l4 * u4 * u4 * k141
-                + m14 * l14 * u14 * u14 * k209 - m14 * l3 * u3 * u3 * k119)
-            + (m12 * l12 * u12 * u12 * k205 + m10 * l10 * u10 * u10 * k201
-                - m9 * l5 * u5 * u5 * k161 - m13 * l1 * u1 * u1 * k61
-                - m9 * l2 * u2 * u2 * k95 - m9 * g * k60 - m9 * l4 * u4 * u4 * k141
-                - m11 * l2 * u2 * u2 * k95 - m15 * g * k60 - m10 * l5 * u5 * u5 * k161
-                + m12 * l10 * u10 * u10 * k201 - m8 * l2 * u2 * u2 * k95
-                + m12 * l9 * u9 * u9 * k199 - m11 * l5 * u5 * u5 * k161
-                - m10 * l2 * u2 * u2 * k95 - m14 * l2 * u2 * u2 * k95)
-            + (-(m7 * g * k60) - m8 * l6 * u6 * u6 * k179 + m12 * l8 * u8 * u8 * k197
-                - m13 * l2 * u2 * u2 * k95 + m11 * l10 * u10 * u10 * k201
-                + m15 * l14 * u14 * u14 * k209 - m12 * g * k60 - m7 * l3 * u3 * u3 * k119
-                + m13 * l8 * u8 * u8 * k197 - m8 * l1 * u1 * u1 * k61 - m14 * g * k60
-                - m15 * l6 * u6 * u6 * k179 + m13 * l11 * u11 * u11 * k203
-                - m9 * l6 * u6 * u6 * k179 - m10 * l4 * u4 * u4 * k141
-                + m9 * l9 * u9 * u9 * k199)
-            + (-(m13 * l5 * u5 * u5 * k161) - m12 * l1 * u1 * u1 * k61
-                - m15 * l1 * u1 * u1 * k61 - m15 * l5 * u5 * u5 * k161
-                - m12 * l2 * u2 * u2 * k95 - m11 * l1 * u1 * u1 * k61
-                + m9 * l8 * u8 * u8 * k197 - m14 * l5 * u5 * u5 * k161
-                - m7 * l6 * u6 * u6 * k179 - m12 * l5 * u5 * u5 * k161
-                - m11 * l6 * u6 * u6 * k179 - m9 * l1 * u1 * u1 * k61 - m8 * g * k60
-                - m13 * l3 * u3 * u3 * k119 + m10 * l9 * u9 * u9 * k199
-                + m14 * l11 * u11 * u11 * k203)
-            + (-(m11 * l4 * u4 * u4 * k141) - m14 * l6 * u6 * u6 * k179
-                + m13 * l9 * u9 * u9 * k199));
+        * ((m15 * l8 * u8 * u8 * k233 - m14 * l1 * u1 * u1 * k172
+            - m7 * l5 * u5 * u5 * k221 - m13 * g * k55 - m10 * l1 * u1 * u1 * k172
+            + m13 * l13 * u13 * u13 * k234 - m13 * l4 * u4 * u4 * k206
+            - m8 * l3 * u3 * u3 * k196 + m11 * l9 * u9 * u9 * k235
+            + m14 * l9 * u9 * u9 * k235 + m14 * l12 * u12 * u12 * k236
+            - m12 * l4 * u4 * u4 * k206 - m12 * l3 * u3 * u3 * k196
+            + m15 * l15 * u15 * u15 * k237 + m11 * l8 * u8 * u8 * k233
+            - m11 * l3 * u3 * u3 * k196)
+            + (-(m10 * l6 * u6 * u6 * k230) - m8 * l5 * u5 * u5 * k221
+                - m12 * l6 * u6 * u6 * k230 - m11 * g * k55 - m7 * l2 * u2 * u2 * k181
+                + m14 * l8 * u8 * u8 * k233 + m14 * l10 * u10 * u10 * k238
+                - m10 * g * k55 + m15 * l9 * u9 * u9 * k235 + m10 * l8 * u8 * u8 * k233
+                + m13 * l10 * u10 * u10 * k238 + m14 * l13 * u13 * u13 * k234
+                + m15 * l11 * u11 * u11 * k239 + m15 * l13 * u13 * u13 * k234
+                + m15 * l10 * u10 * u10 * k238 - m9 * l3 * u3 * u3 * k196)
+            + (m11 * l11 * u11 * u11 * k239 - m7 * l1 * u1 * u1 * k172
+                - m13 * l6 * u6 * u6 * k230 - m15 * l4 * u4 * u4 * k206
+                + m15 * l12 * u12 * u12 * k236 - m15 * l2 * u2 * u2 * k181
+                - m7 * l4 * u4 * u4 * k206 + m12 * l11 * u11 * u11 * k239
+                - m8 * l4 * u4 * u4 * k206 - m15 * l3 * u3 * u3 * k196
+                + m8 * l8 * u8 * u8 * k233 - m10 * l3 * u3 * u3 * k196
+                + m13 * l12 * u12 * u12 * k236 - m14 * l4 * u4 * u4 * k206
+                + m14 * l14 * u14 * u14 * k240 - m14 * l3 * u3 * u3 * k196)
+            + (m12 * l12 * u12 * u12 * k236 + m10 * l10 * u10 * u10 * k238
+                - m9 * l5 * u5 * u5 * k221 - m13 * l1 * u1 * u1 * k172
+                - m9 * l2 * u2 * u2 * k181 - m9 * g * k55 - m9 * l4 * u4 * u4 * k206
+                - m11 * l2 * u2 * u2 * k181 - m15 * g * k55 - m10 * l5 * u5 * u5 * k221
+                + m12 * l10 * u10 * u10 * k238 - m8 * l2 * u2 * u2 * k181
+                + m12 * l9 * u9 * u9 * k235 - m11 * l5 * u5 * u5 * k221
+                - m10 * l2 * u2 * u2 * k181 - m14 * l2 * u2 * u2 * k181)
+            + (-(m7 * g * k55) - m8 * l6 * u6 * u6 * k230 + m12 * l8 * u8 * u8 * k233
+                - m13 * l2 * u2 * u2 * k181 + m11 * l10 * u10 * u10 * k238
+                + m15 * l14 * u14 * u14 * k240 - m12 * g * k55 - m7 * l3 * u3 * u3 * k196
+                + m13 * l8 * u8 * u8 * k233 - m8 * l1 * u1 * u1 * k172 - m14 * g * k55
+                - m15 * l6 * u6 * u6 * k230 + m13 * l11 * u11 * u11 * k239
+                - m9 * l6 * u6 * u6 * k230 - m10 * l4 * u4 * u4 * k206
+                + m9 * l9 * u9 * u9 * k235)
+            + (-(m13 * l5 * u5 * u5 * k221) - m12 * l1 * u1 * u1 * k172
+                - m15 * l1 * u1 * u1 * k172 - m15 * l5 * u5 * u5 * k221
+                - m12 * l2 * u2 * u2 * k181 - m11 * l1 * u1 * u1 * k172
+                + m9 * l8 * u8 * u8 * k233 - m14 * l5 * u5 * u5 * k221
+                - m7 * l6 * u6 * u6 * k230 - m12 * l5 * u5 * u5 * k221
+                - m11 * l6 * u6 * u6 * k230 - m9 * l1 * u1 * u1 * k172 - m8 * g * k55
+                - m13 * l3 * u3 * u3 * k196 + m10 * l9 * u9 * u9 * k235
+                + m14 * l11 * u11 * u11 * k239)
+            + (-(m11 * l4 * u4 * u4 * k206) - m14 * l6 * u6 * u6 * k230
+                + m13 * l9 * u9 * u9 * k235));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k64) - m14 * l4 * u4 * u4 * k143 - m15 * g * k63
-            - m14 * l6 * u6 * u6 * k181 - m11 * l3 * u3 * u3 * k121
-            + m13 * l12 * u12 * u12 * k219 + m12 * l11 * u11 * u11 * k217
-            + m14 * l11 * u11 * u11 * k217 + m15 * l12 * u12 * u12 * k219
-            + m13 * l13 * u13 * u13 * k221 - m12 * l4 * u4 * u4 * k143
-            - m13 * l1 * u1 * u1 * k64 + m15 * l13 * u13 * u13 * k221
-            - m10 * l7 * u7 * u7 * k197 - m15 * l1 * u1 * u1 * k64
-            - m13 * l7 * u7 * u7 * k197)
-            + (-(m13 * l5 * u5 * u5 * k163) - m9 * l5 * u5 * u5 * k163
-                + m14 * l12 * u12 * u12 * k219 + m15 * l14 * u14 * u14 * k223
-                - m10 * l3 * u3 * u3 * k121 - m12 * g * k63 - m14 * l1 * u1 * u1 * k64
-                - m12 * l7 * u7 * u7 * k197 - m9 * l2 * u2 * u2 * k97
-                - m8 * l3 * u3 * u3 * k121 - m14 * l5 * u5 * u5 * k163
-                + m14 * l9 * u9 * u9 * k213 + m12 * l12 * u12 * u12 * k219
-                - m8 * l1 * u1 * u1 * k64 - m9 * g * k63 - m8 * l2 * u2 * u2 * k97)
-            + (m12 * l10 * u10 * u10 * k215 + m14 * l13 * u13 * u13 * k221
-                - m13 * l6 * u6 * u6 * k181 - m15 * l2 * u2 * u2 * k97
-                - m8 * l4 * u4 * u4 * k143 + m15 * l15 * u15 * u15 * k225
-                + m10 * l10 * u10 * u10 * k215 + m14 * l14 * u14 * u14 * k223
-                - m14 * l2 * u2 * u2 * k97 + m11 * l11 * u11 * u11 * k217
-                - m10 * l5 * u5 * u5 * k163 - m8 * l6 * u6 * u6 * k181
-                - m14 * l3 * u3 * u3 * k121 - m11 * l6 * u6 * u6 * k181 - m13 * g * k63
-                - m13 * l4 * u4 * u4 * k143)
-            + (m9 * l9 * u9 * u9 * k213 - m10 * g * k63 - m12 * l6 * u6 * u6 * k181
-                - m15 * l4 * u4 * u4 * k143 - m9 * l4 * u4 * u4 * k143
-                + m13 * l9 * u9 * u9 * k213 - m10 * l6 * u6 * u6 * k181
-                + m15 * l11 * u11 * u11 * k217 - m11 * l2 * u2 * u2 * k97
-                - m11 * l7 * u7 * u7 * k197 - m9 * l7 * u7 * u7 * k197
-                - m9 * l3 * u3 * u3 * k121 - m12 * l3 * u3 * u3 * k121
-                + m15 * l10 * u10 * u10 * k215 + m11 * l10 * u10 * u10 * k215
-                - m8 * l5 * u5 * u5 * k163)
-            + (m13 * l11 * u11 * u11 * k217 - m15 * l5 * u5 * u5 * k163
-                + m11 * l9 * u9 * u9 * k213 - m15 * l3 * u3 * u3 * k121
-                - m15 * l6 * u6 * u6 * k181 - m11 * g * k63 - m13 * l3 * u3 * u3 * k121
-                + m12 * l9 * u9 * u9 * k213 - m11 * l5 * u5 * u5 * k163
-                - m9 * l1 * u1 * u1 * k64 - m14 * l7 * u7 * u7 * k197
-                - m9 * l6 * u6 * u6 * k181 - m11 * l4 * u4 * u4 * k143
-                - m10 * l4 * u4 * u4 * k143 + m15 * l9 * u9 * u9 * k213
-                + m14 * l10 * u10 * u10 * k215)
-            + (-(m15 * l7 * u7 * u7 * k197) - m10 * l2 * u2 * u2 * k97
-                + m13 * l10 * u10 * u10 * k215 - m8 * l7 * u7 * u7 * k197 - m8 * g * k63
-                - m12 * l2 * u2 * u2 * k97 - m14 * g * k63 + m10 * l9 * u9 * u9 * k213
-                - m13 * l2 * u2 * u2 * k97 - m12 * l5 * u5 * u5 * k163
-                - m10 * l1 * u1 * u1 * k64 - m11 * l1 * u1 * u1 * k64));
+        * ((-(m12 * l1 * u1 * u1 * k166) - m14 * l4 * u4 * u4 * k205 - m15 * g * k57
+            - m14 * l6 * u6 * u6 * k225 - m11 * l3 * u3 * u3 * k193
+            + m13 * l12 * u12 * u12 * k241 + m12 * l11 * u11 * u11 * k242
+            + m14 * l11 * u11 * u11 * k242 + m15 * l12 * u12 * u12 * k241
+            + m13 * l13 * u13 * u13 * k243 - m12 * l4 * u4 * u4 * k205
+            - m13 * l1 * u1 * u1 * k166 + m15 * l13 * u13 * u13 * k243
+            - m10 * l7 * u7 * u7 * k233 - m15 * l1 * u1 * u1 * k166
+            - m13 * l7 * u7 * u7 * k233)
+            + (-(m13 * l5 * u5 * u5 * k214) - m9 * l5 * u5 * u5 * k214
+                + m14 * l12 * u12 * u12 * k241 + m15 * l14 * u14 * u14 * k244
+                - m10 * l3 * u3 * u3 * k193 - m12 * g * k57 - m14 * l1 * u1 * u1 * k166
+                - m12 * l7 * u7 * u7 * k233 - m9 * l2 * u2 * u2 * k186
+                - m8 * l3 * u3 * u3 * k193 - m14 * l5 * u5 * u5 * k214
+                + m14 * l9 * u9 * u9 * k245 + m12 * l12 * u12 * u12 * k241
+                - m8 * l1 * u1 * u1 * k166 - m9 * g * k57 - m8 * l2 * u2 * u2 * k186)
+            + (m12 * l10 * u10 * u10 * k246 + m14 * l13 * u13 * u13 * k243
+                - m13 * l6 * u6 * u6 * k225 - m15 * l2 * u2 * u2 * k186
+                - m8 * l4 * u4 * u4 * k205 + m15 * l15 * u15 * u15 * k247
+                + m10 * l10 * u10 * u10 * k246 + m14 * l14 * u14 * u14 * k244
+                - m14 * l2 * u2 * u2 * k186 + m11 * l11 * u11 * u11 * k242
+                - m10 * l5 * u5 * u5 * k214 - m8 * l6 * u6 * u6 * k225
+                - m14 * l3 * u3 * u3 * k193 - m11 * l6 * u6 * u6 * k225 - m13 * g * k57
+                - m13 * l4 * u4 * u4 * k205)
+            + (m9 * l9 * u9 * u9 * k245 - m10 * g * k57 - m12 * l6 * u6 * u6 * k225
+                - m15 * l4 * u4 * u4 * k205 - m9 * l4 * u4 * u4 * k205
+                + m13 * l9 * u9 * u9 * k245 - m10 * l6 * u6 * u6 * k225
+                + m15 * l11 * u11 * u11 * k242 - m11 * l2 * u2 * u2 * k186
+                - m11 * l7 * u7 * u7 * k233 - m9 * l7 * u7 * u7 * k233
+                - m9 * l3 * u3 * u3 * k193 - m12 * l3 * u3 * u3 * k193
+                + m15 * l10 * u10 * u10 * k246 + m11 * l10 * u10 * u10 * k246
+                - m8 * l5 * u5 * u5 * k214)
+            + (m13 * l11 * u11 * u11 * k242 - m15 * l5 * u5 * u5 * k214
+                + m11 * l9 * u9 * u9 * k245 - m15 * l3 * u3 * u3 * k193
+                - m15 * l6 * u6 * u6 * k225 - m11 * g * k57 - m13 * l3 * u3 * u3 * k193
+                + m12 * l9 * u9 * u9 * k245 - m11 * l5 * u5 * u5 * k214
+                - m9 * l1 * u1 * u1 * k166 - m14 * l7 * u7 * u7 * k233
+                - m9 * l6 * u6 * u6 * k225 - m11 * l4 * u4 * u4 * k205
+                - m10 * l4 * u4 * u4 * k205 + m15 * l9 * u9 * u9 * k245
+                + m14 * l10 * u10 * u10 * k246)
+            + (-(m15 * l7 * u7 * u7 * k233) - m10 * l2 * u2 * u2 * k186
+                + m13 * l10 * u10 * u10 * k246 - m8 * l7 * u7 * u7 * k233 - m8 * g * k57
+                - m12 * l2 * u2 * u2 * k186 - m14 * g * k57 + m10 * l9 * u9 * u9 * k245
+                - m13 * l2 * u2 * u2 * k186 - m12 * l5 * u5 * u5 * k214
+                - m10 * l1 * u1 * u1 * k166 - m11 * l1 * u1 * u1 * k166));
     rhs[9] = l9
-        * ((-(m14 * g * k66) - m9 * g * k66 - m13 * l6 * u6 * u6 * k183
-            - m11 * l1 * u1 * u1 * k67 - m12 * g * k66 - m14 * l1 * u1 * u1 * k67
-            - m13 * l7 * u7 * u7 * k199 + m14 * l10 * u10 * u10 * k227
-            + m15 * l11 * u11 * u11 * k229 - m9 * l6 * u6 * u6 * k183
-            - m11 * l8 * u8 * u8 * k213 - m11 * l2 * u2 * u2 * k99
-            + m14 * l13 * u13 * u13 * k233 + m10 * l10 * u10 * u10 * k227
-            - m11 * l6 * u6 * u6 * k183 - m13 * g * k66)
-            + (-(m13 * l2 * u2 * u2 * k99) - m14 * l6 * u6 * u6 * k183
-                - m12 * l8 * u8 * u8 * k213 + m15 * l15 * u15 * u15 * k237
-                - m15 * l7 * u7 * u7 * k199 - m10 * l8 * u8 * u8 * k213
-                - m13 * l5 * u5 * u5 * k165 + m13 * l13 * u13 * u13 * k233
-                - m15 * l4 * u4 * u4 * k145 - m9 * l3 * u3 * u3 * k123 - m11 * g * k66
-                - m13 * l8 * u8 * u8 * k213 - m12 * l6 * u6 * u6 * k183
-                + m13 * l11 * u11 * u11 * k229 + m12 * l11 * u11 * u11 * k229
-                - m9 * l8 * u8 * u8 * k213)
-            + (-(m9 * l7 * u7 * u7 * k199) - m15 * l5 * u5 * u5 * k165
-                - m12 * l7 * u7 * u7 * k199 - m11 * l3 * u3 * u3 * k123
-                - m10 * l5 * u5 * u5 * k165 - m15 * l1 * u1 * u1 * k67
-                + m11 * l11 * u11 * u11 * k229 - m9 * l4 * u4 * u4 * k145
-                + m15 * l13 * u13 * u13 * k233 - m13 * l3 * u3 * u3 * k123
-                - m15 * l3 * u3 * u3 * k123 + m15 * l14 * u14 * u14 * k235
-                - m10 * g * k66 + m14 * l14 * u14 * u14 * k235
-                - m15 * l8 * u8 * u8 * k213 + m12 * l12 * u12 * u12 * k231)
-            + (-(m13 * l1 * u1 * u1 * k67) - m12 * l3 * u3 * u3 * k123
-                + m13 * l10 * u10 * u10 * k227 - m15 * g * k66
-                - m10 * l7 * u7 * u7 * k199 - m13 * l4 * u4 * u4 * k145
-                - m14 * l2 * u2 * u2 * k99 - m14 * l8 * u8 * u8 * k213
-                - m12 * l1 * u1 * u1 * k67 - m9 * l2 * u2 * u2 * k99
-                - m15 * l6 * u6 * u6 * k183 - m12 * l2 * u2 * u2 * k99
-                - m14 * l3 * u3 * u3 * k123 - m9 * l1 * u1 * u1 * k67
-                - m14 * l4 * u4 * u4 * k145 - m14 * l5 * u5 * u5 * k165)
-            + (m11 * l10 * u10 * u10 * k227 + m15 * l10 * u10 * u10 * k227
-                + m14 * l11 * u11 * u11 * k229 - m10 * l6 * u6 * u6 * k183
-                - m11 * l4 * u4 * u4 * k145 + m14 * l12 * u12 * u12 * k231
-                - m14 * l7 * u7 * u7 * k199 - m12 * l4 * u4 * u4 * k145
-                - m15 * l2 * u2 * u2 * k99 - m10 * l2 * u2 * u2 * k99
-                - m10 * l1 * u1 * u1 * k67 - m10 * l4 * u4 * u4 * k145
-                - m11 * l7 * u7 * u7 * k199 - m12 * l5 * u5 * u5 * k165
-                - m11 * l5 * u5 * u5 * k165 + m13 * l12 * u12 * u12 * k231)
-            + (m12 * l10 * u10 * u10 * k227 - m9 * l5 * u5 * u5 * k165
-                + m15 * l12 * u12 * u12 * k231 - m10 * l3 * u3 * u3 * k123));
+        * ((-(m14 * g * k59) - m9 * g * k59 - m13 * l6 * u6 * u6 * k224
+            - m11 * l1 * u1 * u1 * k174 - m12 * g * k59 - m14 * l1 * u1 * u1 * k174
+            - m13 * l7 * u7 * u7 * k235 + m14 * l10 * u10 * u10 * k248
+            + m15 * l11 * u11 * u11 * k249 - m9 * l6 * u6 * u6 * k224
+            - m11 * l8 * u8 * u8 * k245 - m11 * l2 * u2 * u2 * k184
+            + m14 * l13 * u13 * u13 * k250 + m10 * l10 * u10 * u10 * k248
+            - m11 * l6 * u6 * u6 * k224 - m13 * g * k59)
+            + (-(m13 * l2 * u2 * u2 * k184) - m14 * l6 * u6 * u6 * k224
+                - m12 * l8 * u8 * u8 * k245 + m15 * l15 * u15 * u15 * k251
+                - m15 * l7 * u7 * u7 * k235 - m10 * l8 * u8 * u8 * k245
+                - m13 * l5 * u5 * u5 * k218 + m13 * l13 * u13 * u13 * k250
+                - m15 * l4 * u4 * u4 * k210 - m9 * l3 * u3 * u3 * k199 - m11 * g * k59
+                - m13 * l8 * u8 * u8 * k245 - m12 * l6 * u6 * u6 * k224
+                + m13 * l11 * u11 * u11 * k249 + m12 * l11 * u11 * u11 * k249
+                - m9 * l8 * u8 * u8 * k245)
+            + (-(m9 * l7 * u7 * u7 * k235) - m15 * l5 * u5 * u5 * k218
+                - m12 * l7 * u7 * u7 * k235 - m11 * l3 * u3 * u3 * k199
+                - m10 * l5 * u5 * u5 * k218 - m15 * l1 * u1 * u1 * k174
+                + m11 * l11 * u11 * u11 * k249 - m9 * l4 * u4 * u4 * k210
+                + m15 * l13 * u13 * u13 * k250 - m13 * l3 * u3 * u3 * k199
+                - m15 * l3 * u3 * u3 * k199 + m15 * l14 * u14 * u14 * k252
+                - m10 * g * k59 + m14 * l14 * u14 * u14 * k252
+                - m15 * l8 * u8 * u8 * k245 + m12 * l12 * u12 * u12 * k253)
+            + (-(m13 * l1 * u1 * u1 * k174) - m12 * l3 * u3 * u3 * k199
+                + m13 * l10 * u10 * u10 * k248 - m15 * g * k59
+                - m10 * l7 * u7 * u7 * k235 - m13 * l4 * u4 * u4 * k210
+                - m14 * l2 * u2 * u2 * k184 - m14 * l8 * u8 * u8 * k245
+                - m12 * l1 * u1 * u1 * k174 - m9 * l2 * u2 * u2 * k184
+                - m15 * l6 * u6 * u6 * k224 - m12 * l2 * u2 * u2 * k184
+                - m14 * l3 * u3 * u3 * k199 - m9 * l1 * u1 * u1 * k174
+                - m14 * l4 * u4 * u4 * k210 - m14 * l5 * u5 * u5 * k218)
+            + (m11 * l10 * u10 * u10 * k248 + m15 * l10 * u10 * u10 * k248
+                + m14 * l11 * u11 * u11 * k249 - m10 * l6 * u6 * u6 * k224
+                - m11 * l4 * u4 * u4 * k210 + m14 * l12 * u12 * u12 * k253
+                - m14 * l7 * u7 * u7 * k235 - m12 * l4 * u4 * u4 * k210
+                - m15 * l2 * u2 * u2 * k184 - m10 * l2 * u2 * u2 * k184
+                - m10 * l1 * u1 * u1 * k174 - m10 * l4 * u4 * u4 * k210
+                - m11 * l7 * u7 * u7 * k235 - m12 * l5 * u5 * u5 * k218
+                - m11 * l5 * u5 * u5 * k218 + m13 * l12 * u12 * u12 * k253)
+            + (m12 * l10 * u10 * u10 * k248 - m9 * l5 * u5 * u5 * k218
+                + m15 * l12 * u12 * u12 * k253 - m10 * l3 * u3 * u3 * k199));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k70) - m14 * l1 * u1 * u1 * k70
-            - m15 * l5 * u5 * u5 * k167 - m10 * g * k69 + m15 * l11 * u11 * u11 * k239
-            + m13 * l13 * u13 * u13 * k243 - m10 * l4 * u4 * u4 * k147
-            - m15 * l1 * u1 * u1 * k70 - m13 * l8 * u8 * u8 * k215
-            - m13 * l3 * u3 * u3 * k125 - m15 * l7 * u7 * u7 * k201
-            - m12 * l1 * u1 * u1 * k70 - m10 * l8 * u8 * u8 * k215 - m15 * g * k69
-            - m12 * l6 * u6 * u6 * k185 - m11 * l2 * u2 * u2 * k101)
-            + (-(m11 * l9 * u9 * u9 * k227) - m12 * l4 * u4 * u4 * k147
-                - m11 * l8 * u8 * u8 * k215 - m10 * l5 * u5 * u5 * k167
-                - m15 * l9 * u9 * u9 * k227 - m14 * l9 * u9 * u9 * k227
-                - m13 * l7 * u7 * u7 * k201 - m14 * l2 * u2 * u2 * k101
-                - m11 * l6 * u6 * u6 * k185 + m13 * l11 * u11 * u11 * k239
-                - m14 * l7 * u7 * u7 * k201 - m14 * l8 * u8 * u8 * k215
-                - m12 * l9 * u9 * u9 * k227 - m10 * l3 * u3 * u3 * k125
-                - m10 * l7 * u7 * u7 * k201 - m15 * l3 * u3 * u3 * k125)
-            + (-(m11 * l1 * u1 * u1 * k70) - m14 * l3 * u3 * u3 * k125
-                - m13 * l9 * u9 * u9 * k227 - m10 * l2 * u2 * u2 * k101
-                - m11 * l7 * u7 * u7 * k201 + m14 * l11 * u11 * u11 * k239
-                - m15 * l6 * u6 * u6 * k185 + m12 * l11 * u11 * u11 * k239
-                - m13 * l4 * u4 * u4 * k147 - m14 * g * k69
-                + m15 * l14 * u14 * u14 * k245 + m15 * l15 * u15 * u15 * k247
-                + m14 * l14 * u14 * u14 * k245 - m14 * l6 * u6 * u6 * k185
-                + m11 * l11 * u11 * u11 * k239 - m13 * l1 * u1 * u1 * k70)
-            + (-(m12 * l5 * u5 * u5 * k167) + m15 * l12 * u12 * u12 * k241
-                - m13 * g * k69 - m12 * g * k69 - m12 * l3 * u3 * u3 * k125
-                - m11 * g * k69 + m12 * l12 * u12 * u12 * k241
-                - m15 * l2 * u2 * u2 * k101 + m15 * l13 * u13 * u13 * k243
-                - m13 * l2 * u2 * u2 * k101 - m10 * l9 * u9 * u9 * k227
-                - m14 * l4 * u4 * u4 * k147 + m14 * l13 * u13 * u13 * k243
-                - m13 * l6 * u6 * u6 * k185 - m14 * l5 * u5 * u5 * k167
-                + m14 * l12 * u12 * u12 * k241)
-            + (-(m11 * l4 * u4 * u4 * k147) - m15 * l4 * u4 * u4 * k147
-                + m13 * l12 * u12 * u12 * k241 - m15 * l8 * u8 * u8 * k215
-                - m10 * l6 * u6 * u6 * k185 - m12 * l7 * u7 * u7 * k201
-                - m12 * l2 * u2 * u2 * k101 - m11 * l5 * u5 * u5 * k167
-                - m12 * l8 * u8 * u8 * k215 - m11 * l3 * u3 * u3 * k125
-                - m13 * l5 * u5 * u5 * k167));
+        * ((-(m10 * l1 * u1 * u1 * k170) - m14 * l1 * u1 * u1 * k170
+            - m15 * l5 * u5 * u5 * k216 - m10 * g * k61 + m15 * l11 * u11 * u11 * k254
+            + m13 * l13 * u13 * u13 * k255 - m10 * l4 * u4 * u4 * k212
+            - m15 * l1 * u1 * u1 * k170 - m13 * l8 * u8 * u8 * k246
+            - m13 * l3 * u3 * u3 * k197 - m15 * l7 * u7 * u7 * k238
+            - m12 * l1 * u1 * u1 * k170 - m10 * l8 * u8 * u8 * k246 - m15 * g * k61
+            - m12 * l6 * u6 * u6 * k229 - m11 * l2 * u2 * u2 * k178)
+            + (-(m11 * l9 * u9 * u9 * k248) - m12 * l4 * u4 * u4 * k212
+                - m11 * l8 * u8 * u8 * k246 - m10 * l5 * u5 * u5 * k216
+                - m15 * l9 * u9 * u9 * k248 - m14 * l9 * u9 * u9 * k248
+                - m13 * l7 * u7 * u7 * k238 - m14 * l2 * u2 * u2 * k178
+                - m11 * l6 * u6 * u6 * k229 + m13 * l11 * u11 * u11 * k254
+                - m14 * l7 * u7 * u7 * k238 - m14 * l8 * u8 * u8 * k246
+                - m12 * l9 * u9 * u9 * k248 - m10 * l3 * u3 * u3 * k197
+                - m10 * l7 * u7 * u7 * k238 - m15 * l3 * u3 * u3 * k197)
+            + (-(m11 * l1 * u1 * u1 * k170) - m14 * l3 * u3 * u3 * k197
+                - m13 * l9 * u9 * u9 * k248 - m10 * l2 * u2 * u2 * k178
+                - m11 * l7 * u7 * u7 * k238 + m14 * l11 * u11 * u11 * k254
+                - m15 * l6 * u6 * u6 * k229 + m12 * l11 * u11 * u11 * k254
+                - m13 * l4 * u4 * u4 * k212 - m14 * g * k61
+                + m15 * l14 * u14 * u14 * k256 + m15 * l15 * u15 * u15 * k257
+                + m14 * l14 * u14 * u14 * k256 - m14 * l6 * u6 * u6 * k229
+                + m11 * l11 * u11 * u11 * k254 - m13 * l1 * u1 * u1 * k170)
+            + (-(m12 * l5 * u5 * u5 * k216) + m15 * l12 * u12 * u12 * k258
+                - m13 * g * k61 - m12 * g * k61 - m12 * l3 * u3 * u3 * k197
+                - m11 * g * k61 + m12 * l12 * u12 * u12 * k258
+                - m15 * l2 * u2 * u2 * k178 + m15 * l13 * u13 * u13 * k255
+                - m13 * l2 * u2 * u2 * k178 - m10 * l9 * u9 * u9 * k248
+                - m14 * l4 * u4 * u4 * k212 + m14 * l13 * u13 * u13 * k255
+                - m13 * l6 * u6 * u6 * k229 - m14 * l5 * u5 * u5 * k216
+                + m14 * l12 * u12 * u12 * k258)
+            + (-(m11 * l4 * u4 * u4 * k212) - m15 * l4 * u4 * u4 * k212
+                + m13 * l12 * u12 * u12 * k258 - m15 * l8 * u8 * u8 * k246
+                - m10 * l6 * u6 * u6 * k229 - m12 * l7 * u7 * u7 * k238
+                - m12 * l2 * u2 * u2 * k178 - m11 * l5 * u5 * u5 * k216
+                - m12 * l8 * u8 * u8 * k246 - m11 * l3 * u3 * u3 * k197
+                - m13 * l5 * u5 * u5 * k216));
     rhs[11] = l11
-        * ((-(m15 * l2 * u2 * u2 * k103) - m14 * l1 * u1 * u1 * k73
-            + m12 * l12 * u12 * u12 * k249 - m15 * g * k72 - m14 * l3 * u3 * u3 * k127
-            - m12 * l5 * u5 * u5 * k169 - m15 * l6 * u6 * u6 * k187
-            - m12 * l7 * u7 * u7 * k203 - m15 * l4 * u4 * u4 * k149
-            - m13 * l10 * u10 * u10 * k239 - m12 * l10 * u10 * u10 * k239 - m13 * g * k72
-            - m13 * l6 * u6 * u6 * k187 - m11 * g * k72 - m15 * l10 * u10 * u10 * k239
-            - m13 * l4 * u4 * u4 * k149)
-            + (-(m11 * l6 * u6 * u6 * k187) - m11 * l10 * u10 * u10 * k239
-                - m14 * l6 * u6 * u6 * k187 - m14 * l4 * u4 * u4 * k149
-                - m11 * l8 * u8 * u8 * k217 - m12 * l3 * u3 * u3 * k127
-                - m14 * l7 * u7 * u7 * k203 - m11 * l4 * u4 * u4 * k149
-                + m15 * l13 * u13 * u13 * k251 + m14 * l12 * u12 * u12 * k249
-                - m12 * l6 * u6 * u6 * k187 - m14 * l10 * u10 * u10 * k239
-                - m11 * l9 * u9 * u9 * k229 - m15 * l9 * u9 * u9 * k229
-                - m13 * l3 * u3 * u3 * k127 + m15 * l14 * u14 * u14 * k253)
-            + (-(m12 * l2 * u2 * u2 * k103) - m11 * l2 * u2 * u2 * k103
-                + m14 * l13 * u13 * u13 * k251 - m14 * l8 * u8 * u8 * k217
-                - m12 * l1 * u1 * u1 * k73 - m13 * l8 * u8 * u8 * k217
-                - m13 * l7 * u7 * u7 * k203 - m11 * l5 * u5 * u5 * k169 - m14 * g * k72
-                - m13 * l2 * u2 * u2 * k103 - m14 * l9 * u9 * u9 * k229
-                - m15 * l3 * u3 * u3 * k127 - m15 * l5 * u5 * u5 * k169
-                - m11 * l3 * u3 * u3 * k127 - m12 * l4 * u4 * u4 * k149
-                + m14 * l14 * u14 * u14 * k253)
-            + (m13 * l12 * u12 * u12 * k249 - m15 * l8 * u8 * u8 * k217
-                + m15 * l12 * u12 * u12 * k249 + m15 * l15 * u15 * u15 * k255
-                - m13 * l1 * u1 * u1 * k73 - m12 * l8 * u8 * u8 * k217
-                - m14 * l5 * u5 * u5 * k169 - m11 * l1 * u1 * u1 * k73
-                - m15 * l7 * u7 * u7 * k203 - m11 * l7 * u7 * u7 * k203
-                - m13 * l5 * u5 * u5 * k169 + m13 * l13 * u13 * u13 * k251
-                - m12 * g * k72 - m14 * l2 * u2 * u2 * k103 - m12 * l9 * u9 * u9 * k229
-                - m13 * l9 * u9 * u9 * k229) + (-(m15 * l1 * u1 * u1 * k73)));
+        * ((-(m15 * l2 * u2 * u2 * k185) - m14 * l1 * u1 * u1 * k164
+            + m12 * l12 * u12 * u12 * k259 - m15 * g * k63 - m14 * l3 * u3 * u3 * k191
+            - m12 * l5 * u5 * u5 * k222 - m15 * l6 * u6 * u6 * k227
+            - m12 * l7 * u7 * u7 * k239 - m15 * l4 * u4 * u4 * k208
+            - m13 * l10 * u10 * u10 * k254 - m12 * l10 * u10 * u10 * k254 - m13 * g * k63
+            - m13 * l6 * u6 * u6 * k227 - m11 * g * k63 - m15 * l10 * u10 * u10 * k254
+            - m13 * l4 * u4 * u4 * k208)
+            + (-(m11 * l6 * u6 * u6 * k227) - m11 * l10 * u10 * u10 * k254
+                - m14 * l6 * u6 * u6 * k227 - m14 * l4 * u4 * u4 * k208
+                - m11 * l8 * u8 * u8 * k242 - m12 * l3 * u3 * u3 * k191
+                - m14 * l7 * u7 * u7 * k239 - m11 * l4 * u4 * u4 * k208
+                + m15 * l13 * u13 * u13 * k260 + m14 * l12 * u12 * u12 * k259
+                - m12 * l6 * u6 * u6 * k227 - m14 * l10 * u10 * u10 * k254
+                - m11 * l9 * u9 * u9 * k249 - m15 * l9 * u9 * u9 * k249
+                - m13 * l3 * u3 * u3 * k191 + m15 * l14 * u14 * u14 * k261)
+            + (-(m12 * l2 * u2 * u2 * k185) - m11 * l2 * u2 * u2 * k185
+                + m14 * l13 * u13 * u13 * k260 - m14 * l8 * u8 * u8 * k242
+                - m12 * l1 * u1 * u1 * k164 - m13 * l8 * u8 * u8 * k242
+                - m13 * l7 * u7 * u7 * k239 - m11 * l5 * u5 * u5 * k222 - m14 * g * k63
+                - m13 * l2 * u2 * u2 * k185 - m14 * l9 * u9 * u9 * k249
+                - m15 * l3 * u3 * u3 * k191 - m15 * l5 * u5 * u5 * k222
+                - m11 * l3 * u3 * u3 * k191 - m12 * l4 * u4 * u4 * k208
+                + m14 * l14 * u14 * u14 * k261)
+            + (m13 * l12 * u12 * u12 * k259 - m15 * l8 * u8 * u8 * k242
+                + m15 * l12 * u12 * u12 * k259 + m15 * l15 * u15 * u15 * k262
+                - m13 * l1 * u1 * u1 * k164 - m12 * l8 * u8 * u8 * k242
+                - m14 * l5 * u5 * u5 * k222 - m11 * l1 * u1 * u1 * k164
+                - m15 * l7 * u7 * u7 * k239 - m11 * l7 * u7 * u7 * k239
+                - m13 * l5 * u5 * u5 * k222 + m13 * l13 * u13 * u13 * k260
+                - m12 * g * k63 - m14 * l2 * u2 * u2 * k185 - m12 * l9 * u9 * u9 * k249
+                - m13 * l9 * u9 * u9 * k249) + (-(m15 * l1 * u1 * u1 * k164)));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k241) - m13 * l8 * u8 * u8 * k219
-            - m14 * l8 * u8 * u8 * k219 - m14 * l11 * u11 * u11 * k249 - m14 * g * k75
-            - m12 * l10 * u10 * u10 * k241 + m15 * l15 * u15 * u15 * k261
-            - m12 * l7 * u7 * u7 * k205 - m12 * l8 * u8 * u8 * k219
-            - m14 * l2 * u2 * u2 * k105 - m13 * l2 * u2 * u2 * k105
-            + m13 * l13 * u13 * u13 * k257 - m15 * l2 * u2 * u2 * k105
-            - m14 * l5 * u5 * u5 * k171 + m15 * l13 * u13 * u13 * k257
-            - m15 * l6 * u6 * u6 * k189)
-            + (-(m13 * l5 * u5 * u5 * k171) - m12 * l4 * u4 * u4 * k151
-                - m13 * l9 * u9 * u9 * k231 - m12 * g * k75 - m12 * l5 * u5 * u5 * k171
-                - m15 * l4 * u4 * u4 * k151 - m12 * l9 * u9 * u9 * k231 - m13 * g * k75
-                - m14 * l4 * u4 * u4 * k151 - m15 * g * k75 - m12 * l2 * u2 * u2 * k105
-                - m15 * l5 * u5 * u5 * k171 - m13 * l3 * u3 * u3 * k129
-                + m15 * l14 * u14 * u14 * k259 - m15 * l3 * u3 * u3 * k129
-                - m12 * l1 * u1 * u1 * k76)
-            + (-(m15 * l10 * u10 * u10 * k241) - m13 * l6 * u6 * u6 * k189
-                - m14 * l6 * u6 * u6 * k189 - m14 * l1 * u1 * u1 * k76
-                + m14 * l13 * u13 * u13 * k257 - m15 * l1 * u1 * u1 * k76
-                - m13 * l1 * u1 * u1 * k76 - m12 * l3 * u3 * u3 * k129
-                - m13 * l4 * u4 * u4 * k151 - m13 * l7 * u7 * u7 * k205
-                - m14 * l7 * u7 * u7 * k205 - m15 * l8 * u8 * u8 * k219
-                - m12 * l11 * u11 * u11 * k249 + m14 * l14 * u14 * u14 * k259
-                - m15 * l9 * u9 * u9 * k231 - m12 * l6 * u6 * u6 * k189)
-            + (-(m13 * l11 * u11 * u11 * k249) - m13 * l10 * u10 * u10 * k241
-                - m14 * l9 * u9 * u9 * k231 - m14 * l3 * u3 * u3 * k129
-                - m15 * l11 * u11 * u11 * k249 - m15 * l7 * u7 * u7 * k205));
+        * ((-(m14 * l10 * u10 * u10 * k258) - m13 * l8 * u8 * u8 * k241
+            - m14 * l8 * u8 * u8 * k241 - m14 * l11 * u11 * u11 * k259 - m14 * g * k65
+            - m12 * l10 * u10 * u10 * k258 + m15 * l15 * u15 * u15 * k263
+            - m12 * l7 * u7 * u7 * k236 - m12 * l8 * u8 * u8 * k241
+            - m14 * l2 * u2 * u2 * k188 - m13 * l2 * u2 * u2 * k188
+            + m13 * l13 * u13 * u13 * k264 - m15 * l2 * u2 * u2 * k188
+            - m14 * l5 * u5 * u5 * k219 + m15 * l13 * u13 * u13 * k264
+            - m15 * l6 * u6 * u6 * k226)
+            + (-(m13 * l5 * u5 * u5 * k219) - m12 * l4 * u4 * u4 * k211
+                - m13 * l9 * u9 * u9 * k253 - m12 * g * k65 - m12 * l5 * u5 * u5 * k219
+                - m15 * l4 * u4 * u4 * k211 - m12 * l9 * u9 * u9 * k253 - m13 * g * k65
+                - m14 * l4 * u4 * u4 * k211 - m15 * g * k65 - m12 * l2 * u2 * u2 * k188
+                - m15 * l5 * u5 * u5 * k219 - m13 * l3 * u3 * u3 * k200
+                + m15 * l14 * u14 * u14 * k265 - m15 * l3 * u3 * u3 * k200
+                - m12 * l1 * u1 * u1 * k175)
+            + (-(m15 * l10 * u10 * u10 * k258) - m13 * l6 * u6 * u6 * k226
+                - m14 * l6 * u6 * u6 * k226 - m14 * l1 * u1 * u1 * k175
+                + m14 * l13 * u13 * u13 * k264 - m15 * l1 * u1 * u1 * k175
+                - m13 * l1 * u1 * u1 * k175 - m12 * l3 * u3 * u3 * k200
+                - m13 * l4 * u4 * u4 * k211 - m13 * l7 * u7 * u7 * k236
+                - m14 * l7 * u7 * u7 * k236 - m15 * l8 * u8 * u8 * k241
+                - m12 * l11 * u11 * u11 * k259 + m14 * l14 * u14 * u14 * k265
+                - m15 * l9 * u9 * u9 * k253 - m12 * l6 * u6 * u6 * k226)
+            + (-(m13 * l11 * u11 * u11 * k259) - m13 * l10 * u10 * u10 * k258
+                - m14 * l9 * u9 * u9 * k253 - m14 * l3 * u3 * u3 * k200
+                - m15 * l11 * u11 * u11 * k259 - m15 * l7 * u7 * u7 * k236));
     rhs[13] = l13
-        * ((-(m15 * l6 * u6 * u6 * k191) - m15 * l11 * u11 * u11 * k251
-            - m15 * l5 * u5 * u5 * k173 + m14 * l14 * u14 * u14 * k263
-            - m15 * l4 * u4 * u4 * k153 - m14 * l3 * u3 * u3 * k131
-            - m15 * l1 * u1 * u1 * k79 + m15 * l14 * u14 * u14 * k263
-            - m13 * l6 * u6 * u6 * k191 - m13 * l7 * u7 * u7 * k207
-            - m15 * l10 * u10 * u10 * k243 - m15 * l9 * u9 * u9 * k233
-            - m14 * l12 * u12 * u12 * k257 - m14 * l9 * u9 * u9 * k233
-            - m15 * l2 * u2 * u2 * k107 - m13 * l10 * u10 * u10 * k243)
-            + (-(m14 * l2 * u2 * u2 * k107) - m15 * l7 * u7 * u7 * k207
-                - m14 * l8 * u8 * u8 * k221 - m13 * l4 * u4 * u4 * k153
-                - m13 * l8 * u8 * u8 * k221 - m14 * l5 * u5 * u5 * k173
-                - m13 * l5 * u5 * u5 * k173 - m15 * l3 * u3 * u3 * k131
-                + m15 * l15 * u15 * u15 * k265 - m15 * l8 * u8 * u8 * k221
-                - m15 * l12 * u12 * u12 * k257 - m14 * l4 * u4 * u4 * k153
-                - m13 * g * k78 - m14 * l7 * u7 * u7 * k207 - m13 * l1 * u1 * u1 * k79
-                - m13 * l9 * u9 * u9 * k233)
-            + (-(m14 * l1 * u1 * u1 * k79) - m13 * l12 * u12 * u12 * k257
-                - m13 * l2 * u2 * u2 * k107 - m13 * l11 * u11 * u11 * k251
-                - m13 * l3 * u3 * u3 * k131 - m14 * l11 * u11 * u11 * k251
-                - m14 * l10 * u10 * u10 * k243 - m14 * l6 * u6 * u6 * k191
-                - m15 * g * k78 - m14 * g * k78));
+        * ((-(m15 * l6 * u6 * u6 * k232) - m15 * l11 * u11 * u11 * k260
+            - m15 * l5 * u5 * u5 * k217 + m14 * l14 * u14 * u14 * k266
+            - m15 * l4 * u4 * u4 * k203 - m14 * l3 * u3 * u3 * k195
+            - m15 * l1 * u1 * u1 * k176 + m15 * l14 * u14 * u14 * k266
+            - m13 * l6 * u6 * u6 * k232 - m13 * l7 * u7 * u7 * k234
+            - m15 * l10 * u10 * u10 * k255 - m15 * l9 * u9 * u9 * k250
+            - m14 * l12 * u12 * u12 * k264 - m14 * l9 * u9 * u9 * k250
+            - m15 * l2 * u2 * u2 * k179 - m13 * l10 * u10 * u10 * k255)
+            + (-(m14 * l2 * u2 * u2 * k179) - m15 * l7 * u7 * u7 * k234
+                - m14 * l8 * u8 * u8 * k243 - m13 * l4 * u4 * u4 * k203
+                - m13 * l8 * u8 * u8 * k243 - m14 * l5 * u5 * u5 * k217
+                - m13 * l5 * u5 * u5 * k217 - m15 * l3 * u3 * u3 * k195
+                + m15 * l15 * u15 * u15 * k267 - m15 * l8 * u8 * u8 * k243
+                - m15 * l12 * u12 * u12 * k264 - m14 * l4 * u4 * u4 * k203
+                - m13 * g * k67 - m14 * l7 * u7 * u7 * k234 - m13 * l1 * u1 * u1 * k176
+                - m13 * l9 * u9 * u9 * k250)
+            + (-(m14 * l1 * u1 * u1 * k176) - m13 * l12 * u12 * u12 * k264
+                - m13 * l2 * u2 * u2 * k179 - m13 * l11 * u11 * u11 * k260
+                - m13 * l3 * u3 * u3 * k195 - m14 * l11 * u11 * u11 * k260
+                - m14 * l10 * u10 * u10 * k255 - m14 * l6 * u6 * u6 * k232
+                - m15 * g * k67 - m14 * g * k67));
     rhs[14] = l14
-        * ((-(m14 * l5 * u5 * u5 * k175) - m15 * l10 * u10 * u10 * k245
-            - m14 * l13 * u13 * u13 * k263 - m15 * l8 * u8 * u8 * k223
-            - m14 * l10 * u10 * u10 * k245 - m15 * l13 * u13 * u13 * k263
-            - m15 * l1 * u1 * u1 * k82 - m15 * l11 * u11 * u11 * k253
-            - m15 * l6 * u6 * u6 * k193 - m14 * l9 * u9 * u9 * k235
-            - m14 * l11 * u11 * u11 * k253 - m15 * l4 * u4 * u4 * k155
-            + m15 * l15 * u15 * u15 * k267 - m14 * l4 * u4 * u4 * k155
-            - m15 * l3 * u3 * u3 * k133 - m14 * l8 * u8 * u8 * k223)
-            + (-(m15 * l7 * u7 * u7 * k209) - m14 * l2 * u2 * u2 * k109
-                - m15 * l12 * u12 * u12 * k259 - m14 * l7 * u7 * u7 * k209
-                - m14 * l3 * u3 * u3 * k133 - m15 * l2 * u2 * u2 * k109
-                - m15 * l5 * u5 * u5 * k175 - m14 * l1 * u1 * u1 * k82
-                - m14 * l12 * u12 * u12 * k259 - m14 * l6 * u6 * u6 * k193
-                - m15 * g * k81 - m15 * l9 * u9 * u9 * k235 - m14 * g * k81));
+        * ((-(m14 * l5 * u5 * u5 * k220) - m15 * l10 * u10 * u10 * k256
+            - m14 * l13 * u13 * u13 * k266 - m15 * l8 * u8 * u8 * k244
+            - m14 * l10 * u10 * u10 * k256 - m15 * l13 * u13 * u13 * k266
+            - m15 * l1 * u1 * u1 * k169 - m15 * l11 * u11 * u11 * k261
+            - m15 * l6 * u6 * u6 * k228 - m14 * l9 * u9 * u9 * k252
+            - m14 * l11 * u11 * u11 * k261 - m15 * l4 * u4 * u4 * k213
+            + m15 * l15 * u15 * u15 * k268 - m14 * l4 * u4 * u4 * k213
+            - m15 * l3 * u3 * u3 * k201 - m14 * l8 * u8 * u8 * k244)
+            + (-(m15 * l7 * u7 * u7 * k240) - m14 * l2 * u2 * u2 * k189
+                - m15 * l12 * u12 * u12 * k265 - m14 * l7 * u7 * u7 * k240
+                - m14 * l3 * u3 * u3 * k201 - m15 * l2 * u2 * u2 * k189
+                - m15 * l5 * u5 * u5 * k220 - m14 * l1 * u1 * u1 * k169
+                - m14 * l12 * u12 * u12 * k265 - m14 * l6 * u6 * u6 * k228
+                - m15 * g * k69 - m15 * l9 * u9 * u9 * k252 - m14 * g * k69));
     rhs[15] = -(m15 * l15
-        * (l2 * u2 * u2 * k111 + l9 * u9 * u9 * k237 + l6 * u6 * u6 * k195 + g * k84
-            + l14 * u14 * u14 * k267 + l13 * u13 * u13 * k265 + l1 * u1 * u1 * k85
-            + l5 * u5 * u5 * k177 + l12 * u12 * u12 * k261 + l10 * u10 * u10 * k247
-            + l11 * u11 * u11 * k255 + l4 * u4 * u4 * k157 + l3 * u3 * u3 * k135
-            + l7 * u7 * u7 * k211 + l8 * u8 * u8 * k225));
+        * (l2 * u2 * u2 * k190 + l9 * u9 * u9 * k251 + l6 * u6 * u6 * k231 + g * k71
+            + l14 * u14 * u14 * k268 + l13 * u13 * u13 * k267 + l1 * u1 * u1 * k177
+            + l5 * u5 * u5 * k223 + l12 * u12 * u12 * k263 + l10 * u10 * u10 * k257
+            + l11 * u11 * u11 * k262 + l4 * u4 * u4 * k204 + l3 * u3 * u3 * k202
+            + l7 * u7 * u7 * k237 + l8 * u8 * u8 * k247));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

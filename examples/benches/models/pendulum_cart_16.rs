@@ -281,311 +281,311 @@ pub fn linear_system(
     let l16 = p[32];
     let g = p[33];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k20 = -(l7 * k18 * k19);
     let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
     let k22 = ::libm::sin(q8);
     let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k28 * k27);
-    let k30 = m11 + m12 + m13 + m14 + m15 + m16;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
-    let k33 = m12 + m13 + m14 + m15 + m16;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k34 * k33);
-    let k36 = m13 + m14 + m15 + m16;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k27 = ::libm::sin(q10);
+    let k28 = m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k29 = -(l10 * k27 * k28);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13 + m14 + m15 + m16;
+    let k32 = -(l11 * k30 * k31);
+    let k33 = ::libm::sin(q12);
+    let k34 = m12 + m13 + m14 + m15 + m16;
+    let k35 = -(l12 * k33 * k34);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14 + m15 + m16;
+    let k38 = -(l13 * k36 * k37);
     let k39 = m14 + m15 + m16;
     let k40 = ::libm::sin(q14);
     let k41 = -(l14 * k39 * k40);
-    let k42 = m15 + m16;
-    let k43 = ::libm::sin(q15);
-    let k44 = -(l15 * k43 * k42);
+    let k42 = ::libm::sin(q15);
+    let k43 = m15 + m16;
+    let k44 = -(l15 * k42 * k43);
     let k45 = ::libm::sin(q16);
     let k46 = -(m16 * l16 * k45);
-    let k47 = ::libm::cos(q1);
-    let k48 = ::libm::cos(q2);
-    let k49 = k4 * k47 - k48 * k1;
-    let k50 = l1 * l2 * (k48 * k47 + k4 * k1) * k3;
-    let k51 = ::libm::cos(q3);
-    let k52 = -(k51 * k1) + k7 * k47;
-    let k53 = l1 * l3 * (k7 * k1 + k51 * k47) * k6;
-    let k54 = ::libm::cos(q4);
-    let k55 = k10 * k47 - k54 * k1;
-    let k56 = l1 * l4 * k9 * (k54 * k47 + k1 * k10);
-    let k57 = ::libm::cos(q5);
-    let k58 = -(k57 * k1) + k13 * k47;
-    let k59 = l1 * l5 * k12 * (k57 * k47 + k1 * k13);
-    let k60 = ::libm::cos(q6);
-    let k61 = -(k60 * k1) + k16 * k47;
-    let k62 = l1 * l6 * (k16 * k1 + k60 * k47) * k15;
-    let k63 = ::libm::cos(q7);
-    let k64 = -(k63 * k1) + k19 * k47;
-    let k65 = l1 * l7 * (k19 * k1 + k63 * k47) * k18;
-    let k66 = ::libm::cos(q8);
-    let k67 = -(k66 * k1) + k22 * k47;
-    let k68 = l1 * l8 * k21 * (k1 * k22 + k66 * k47);
-    let k69 = ::libm::cos(q9);
-    let k70 = k25 * k47 - k69 * k1;
-    let k71 = l1 * l9 * k24 * (k1 * k25 + k69 * k47);
-    let k72 = ::libm::cos(q10);
-    let k73 = k28 * k47 - k1 * k72;
-    let k74 = l1 * l10 * (k47 * k72 + k28 * k1) * k27;
-    let k75 = ::libm::cos(q11);
-    let k76 = -(k1 * k75) + k31 * k47;
-    let k77 = l1 * l11 * (k31 * k1 + k75 * k47) * k30;
-    let k78 = ::libm::cos(q12);
-    let k79 = k34 * k47 - k78 * k1;
-    let k80 = l1 * l12 * (k78 * k47 + k34 * k1) * k33;
-    let k81 = ::libm::cos(q13);
-    let k82 = k37 * k47 - k81 * k1;
-    let k83 = l1 * l13 * k36 * (k81 * k47 + k37 * k1);
-    let k84 = ::libm::cos(q14);
-    let k85 = k47 * k40 - k84 * k1;
-    let k86 = l1 * l14 * k39 * (k84 * k47 + k1 * k40);
-    let k87 = ::libm::cos(q15);
-    let k88 = -(k1 * k87) + k43 * k47;
-    let k89 = l1 * l15 * (k43 * k1 + k87 * k47) * k42;
-    let k90 = ::libm::cos(q16);
-    let k91 = -(k90 * k1) + k45 * k47;
-    let k92 = m16 * l1 * l16 * (k45 * k1 + k90 * k47);
-    let k93 = -(k51 * k4) + k48 * k7;
-    let k94 = l2 * l3 * (k51 * k48 + k4 * k7) * k6;
-    let k95 = k48 * k10 - k4 * k54;
-    let k96 = l2 * l4 * k9 * (k4 * k10 + k48 * k54);
-    let k97 = -(k4 * k57) + k48 * k13;
-    let k98 = l2 * l5 * (k48 * k57 + k4 * k13) * k12;
-    let k99 = -(k4 * k60) + k48 * k16;
-    let k100 = l2 * l6 * (k48 * k60 + k16 * k4) * k15;
-    let k101 = k48 * k19 - k63 * k4;
-    let k102 = l2 * l7 * (k48 * k63 + k19 * k4) * k18;
-    let k103 = -(k66 * k4) + k48 * k22;
-    let k104 = l2 * l8 * k21 * (k4 * k22 + k48 * k66);
-    let k105 = k48 * k25 - k69 * k4;
-    let k106 = l2 * l9 * (k69 * k48 + k4 * k25) * k24;
-    let k107 = -(k4 * k72) + k48 * k28;
-    let k108 = l2 * l10 * (k48 * k72 + k4 * k28) * k27;
-    let k109 = -(k4 * k75) + k48 * k31;
-    let k110 = l2 * l11 * (k31 * k4 + k48 * k75) * k30;
-    let k111 = -(k4 * k78) + k48 * k34;
-    let k112 = l2 * l12 * (k4 * k34 + k48 * k78) * k33;
-    let k113 = -(k4 * k81) + k48 * k37;
-    let k114 = l2 * l13 * (k37 * k4 + k48 * k81) * k36;
-    let k115 = k48 * k40 - k4 * k84;
-    let k116 = l2 * l14 * (k4 * k40 + k48 * k84) * k39;
-    let k117 = k48 * k43 - k4 * k87;
-    let k118 = l2 * l15 * k42 * (k48 * k87 + k4 * k43);
-    let k119 = k48 * k45 - k4 * k90;
-    let k120 = m16 * l2 * l16 * (k48 * k90 + k4 * k45);
-    let k121 = k51 * k10 - k7 * k54;
-    let k122 = l3 * l4 * (k51 * k54 + k7 * k10) * k9;
-    let k123 = k51 * k13 - k57 * k7;
-    let k124 = l3 * l5 * k12 * (k7 * k13 + k51 * k57);
-    let k125 = k51 * k16 - k7 * k60;
-    let k126 = l3 * l6 * k15 * (k16 * k7 + k51 * k60);
-    let k127 = k51 * k19 - k63 * k7;
-    let k128 = l3 * l7 * (k19 * k7 + k51 * k63) * k18;
-    let k129 = k51 * k22 - k66 * k7;
-    let k130 = l3 * l8 * k21 * (k7 * k22 + k51 * k66);
-    let k131 = k51 * k25 - k69 * k7;
-    let k132 = l3 * l9 * k24 * (k7 * k25 + k69 * k51);
-    let k133 = -(k7 * k72) + k51 * k28;
-    let k134 = l3 * l10 * (k7 * k28 + k51 * k72) * k27;
-    let k135 = k51 * k31 - k7 * k75;
-    let k136 = l3 * l11 * k30 * (k31 * k7 + k51 * k75);
-    let k137 = -(k7 * k78) + k51 * k34;
-    let k138 = l3 * l12 * (k7 * k34 + k51 * k78) * k33;
-    let k139 = -(k81 * k7) + k51 * k37;
-    let k140 = l3 * l13 * k36 * (k37 * k7 + k51 * k81);
-    let k141 = k51 * k40 - k7 * k84;
-    let k142 = l3 * l14 * k39 * (k7 * k40 + k51 * k84);
-    let k143 = -(k7 * k87) + k51 * k43;
-    let k144 = l3 * l15 * (k51 * k87 + k7 * k43) * k42;
-    let k145 = -(k90 * k7) + k51 * k45;
-    let k146 = m16 * l3 * l16 * (k51 * k90 + k7 * k45);
-    let k147 = -(k57 * k10) + k54 * k13;
-    let k148 = l4 * l5 * (k57 * k54 + k10 * k13) * k12;
-    let k149 = k16 * k54 - k60 * k10;
-    let k150 = l4 * l6 * k15 * (k16 * k10 + k60 * k54);
-    let k151 = -(k63 * k10) + k19 * k54;
-    let k152 = l4 * l7 * (k63 * k54 + k19 * k10) * k18;
-    let k153 = k54 * k22 - k66 * k10;
-    let k154 = l4 * l8 * (k66 * k54 + k10 * k22) * k21;
-    let k155 = k54 * k25 - k69 * k10;
-    let k156 = l4 * l9 * k24 * (k25 * k10 + k69 * k54);
-    let k157 = -(k10 * k72) + k54 * k28;
-    let k158 = l4 * l10 * (k28 * k10 + k54 * k72) * k27;
-    let k159 = -(k10 * k75) + k31 * k54;
-    let k160 = l4 * l11 * (k31 * k10 + k54 * k75) * k30;
-    let k161 = -(k78 * k10) + k34 * k54;
-    let k162 = l4 * l12 * (k78 * k54 + k34 * k10) * k33;
-    let k163 = k37 * k54 - k81 * k10;
-    let k164 = l4 * l13 * (k37 * k10 + k81 * k54) * k36;
-    let k165 = k54 * k40 - k84 * k10;
-    let k166 = l4 * l14 * k39 * (k54 * k84 + k10 * k40);
-    let k167 = k43 * k54 - k10 * k87;
-    let k168 = l4 * l15 * (k43 * k10 + k54 * k87) * k42;
-    let k169 = k45 * k54 - k90 * k10;
-    let k170 = m16 * l4 * l16 * (k90 * k54 + k45 * k10);
-    let k171 = -(k60 * k13) + k16 * k57;
-    let k172 = l5 * l6 * k15 * (k16 * k13 + k57 * k60);
-    let k173 = -(k63 * k13) + k19 * k57;
-    let k174 = l5 * l7 * k18 * (k63 * k57 + k19 * k13);
-    let k175 = -(k66 * k13) + k57 * k22;
-    let k176 = l5 * l8 * k21 * (k66 * k57 + k13 * k22);
-    let k177 = k57 * k25 - k69 * k13;
-    let k178 = l5 * l9 * k24 * (k25 * k13 + k69 * k57);
-    let k179 = k57 * k28 - k13 * k72;
-    let k180 = l5 * l10 * (k57 * k72 + k28 * k13) * k27;
-    let k181 = -(k75 * k13) + k31 * k57;
-    let k182 = l5 * l11 * k30 * (k31 * k13 + k57 * k75);
-    let k183 = k57 * k34 - k78 * k13;
-    let k184 = l5 * l12 * (k34 * k13 + k57 * k78) * k33;
-    let k185 = -(k81 * k13) + k37 * k57;
-    let k186 = l5 * l13 * (k57 * k81 + k37 * k13) * k36;
-    let k187 = -(k84 * k13) + k57 * k40;
-    let k188 = l5 * l14 * k39 * (k13 * k40 + k57 * k84);
-    let k189 = k57 * k43 - k87 * k13;
-    let k190 = l5 * l15 * k42 * (k43 * k13 + k57 * k87);
-    let k191 = k57 * k45 - k90 * k13;
-    let k192 = m16 * l5 * l16 * (k45 * k13 + k57 * k90);
-    let k193 = -(k16 * k63) + k19 * k60;
-    let k194 = l6 * l7 * (k16 * k19 + k63 * k60) * k18;
-    let k195 = k60 * k22 - k66 * k16;
-    let k196 = l6 * l8 * (k66 * k60 + k16 * k22) * k21;
-    let k197 = -(k69 * k16) + k60 * k25;
-    let k198 = l6 * l9 * k24 * (k69 * k60 + k16 * k25);
-    let k199 = -(k16 * k72) + k60 * k28;
-    let k200 = l6 * l10 * (k60 * k72 + k16 * k28) * k27;
-    let k201 = -(k16 * k75) + k31 * k60;
-    let k202 = l6 * l11 * (k60 * k75 + k16 * k31) * k30;
-    let k203 = k60 * k34 - k16 * k78;
-    let k204 = l6 * l12 * k33 * (k78 * k60 + k16 * k34);
-    let k205 = -(k16 * k81) + k37 * k60;
-    let k206 = l6 * l13 * (k81 * k60 + k16 * k37) * k36;
-    let k207 = k60 * k40 - k16 * k84;
-    let k208 = l6 * l14 * (k60 * k84 + k16 * k40) * k39;
-    let k209 = -(k16 * k87) + k60 * k43;
-    let k210 = l6 * l15 * k42 * (k16 * k43 + k60 * k87);
-    let k211 = k60 * k45 - k16 * k90;
-    let k212 = m16 * l6 * l16 * (k16 * k45 + k90 * k60);
-    let k213 = k63 * k22 - k66 * k19;
-    let k214 = l7 * l8 * k21 * (k66 * k63 + k19 * k22);
-    let k215 = -(k69 * k19) + k63 * k25;
-    let k216 = l7 * l9 * k24 * (k19 * k25 + k69 * k63);
-    let k217 = -(k19 * k72) + k63 * k28;
-    let k218 = l7 * l10 * (k19 * k28 + k63 * k72) * k27;
-    let k219 = k31 * k63 - k19 * k75;
-    let k220 = l7 * l11 * (k31 * k19 + k63 * k75) * k30;
-    let k221 = -(k19 * k78) + k63 * k34;
-    let k222 = l7 * l12 * (k19 * k34 + k63 * k78) * k33;
-    let k223 = k37 * k63 - k19 * k81;
-    let k224 = l7 * l13 * (k19 * k37 + k63 * k81) * k36;
-    let k225 = -(k19 * k84) + k63 * k40;
-    let k226 = l7 * l14 * (k63 * k84 + k19 * k40) * k39;
-    let k227 = k63 * k43 - k19 * k87;
-    let k228 = l7 * l15 * (k63 * k87 + k19 * k43) * k42;
-    let k229 = -(k19 * k90) + k63 * k45;
-    let k230 = m16 * l7 * l16 * (k63 * k90 + k19 * k45);
-    let k231 = -(k69 * k22) + k66 * k25;
-    let k232 = l8 * l9 * k24 * (k69 * k66 + k25 * k22);
-    let k233 = k66 * k28 - k22 * k72;
-    let k234 = l8 * l10 * (k66 * k72 + k28 * k22) * k27;
-    let k235 = -(k75 * k22) + k66 * k31;
-    let k236 = l8 * l11 * k30 * (k31 * k22 + k66 * k75);
-    let k237 = -(k78 * k22) + k66 * k34;
-    let k238 = l8 * l12 * (k34 * k22 + k66 * k78) * k33;
-    let k239 = -(k81 * k22) + k66 * k37;
-    let k240 = l8 * l13 * k36 * (k37 * k22 + k66 * k81);
-    let k241 = -(k84 * k22) + k66 * k40;
-    let k242 = l8 * l14 * k39 * (k66 * k84 + k22 * k40);
-    let k243 = k66 * k43 - k87 * k22;
-    let k244 = l8 * l15 * k42 * (k66 * k87 + k43 * k22);
-    let k245 = k66 * k45 - k90 * k22;
-    let k246 = m16 * l8 * l16 * (k66 * k90 + k45 * k22);
-    let k247 = -(k25 * k72) + k69 * k28;
-    let k248 = l9 * l10 * (k28 * k25 + k69 * k72) * k27;
-    let k249 = -(k25 * k75) + k69 * k31;
-    let k250 = l9 * l11 * (k69 * k75 + k31 * k25) * k30;
-    let k251 = k69 * k34 - k78 * k25;
-    let k252 = l9 * l12 * (k34 * k25 + k69 * k78) * k33;
-    let k253 = -(k81 * k25) + k69 * k37;
-    let k254 = l9 * l13 * (k69 * k81 + k37 * k25) * k36;
-    let k255 = k69 * k40 - k84 * k25;
-    let k256 = l9 * l14 * (k69 * k84 + k25 * k40) * k39;
-    let k257 = -(k25 * k87) + k69 * k43;
-    let k258 = l9 * l15 * (k69 * k87 + k43 * k25) * k42;
-    let k259 = -(k90 * k25) + k69 * k45;
-    let k260 = m16 * l9 * l16 * (k69 * k90 + k45 * k25);
-    let k261 = -(k28 * k75) + k31 * k72;
-    let k262 = l10 * l11 * (k31 * k28 + k75 * k72) * k30;
-    let k263 = -(k78 * k28) + k34 * k72;
-    let k264 = l10 * l12 * (k34 * k28 + k78 * k72) * k33;
-    let k265 = -(k81 * k28) + k37 * k72;
-    let k266 = l10 * l13 * k36 * (k81 * k72 + k37 * k28);
-    let k267 = k40 * k72 - k84 * k28;
-    let k268 = l10 * l14 * k39 * (k28 * k40 + k84 * k72);
-    let k269 = -(k28 * k87) + k43 * k72;
-    let k270 = l10 * l15 * k42 * (k87 * k72 + k43 * k28);
-    let k271 = k45 * k72 - k90 * k28;
-    let k272 = m16 * l10 * l16 * (k45 * k28 + k90 * k72);
-    let k273 = k34 * k75 - k31 * k78;
-    let k274 = l11 * l12 * (k78 * k75 + k31 * k34) * k33;
-    let k275 = k37 * k75 - k31 * k81;
-    let k276 = l11 * l13 * k36 * (k31 * k37 + k81 * k75);
-    let k277 = k75 * k40 - k31 * k84;
-    let k278 = l11 * l14 * (k84 * k75 + k31 * k40) * k39;
-    let k279 = k43 * k75 - k31 * k87;
-    let k280 = l11 * l15 * k42 * (k75 * k87 + k31 * k43);
-    let k281 = -(k31 * k90) + k45 * k75;
-    let k282 = m16 * l11 * l16 * (k31 * k45 + k90 * k75);
-    let k283 = -(k81 * k34) + k37 * k78;
-    let k284 = l12 * l13 * k36 * (k37 * k34 + k81 * k78);
-    let k285 = k78 * k40 - k34 * k84;
-    let k286 = l12 * l14 * k39 * (k34 * k40 + k78 * k84);
-    let k287 = k78 * k43 - k34 * k87;
-    let k288 = l12 * l15 * (k78 * k87 + k34 * k43) * k42;
-    let k289 = k78 * k45 - k90 * k34;
-    let k290 = m16 * l12 * l16 * (k90 * k78 + k34 * k45);
-    let k291 = k81 * k40 - k37 * k84;
-    let k292 = l13 * l14 * k39 * (k37 * k40 + k81 * k84);
-    let k293 = k81 * k43 - k37 * k87;
-    let k294 = l13 * l15 * k42 * (k37 * k43 + k81 * k87);
-    let k295 = k81 * k45 - k37 * k90;
-    let k296 = m16 * l13 * l16 * (k81 * k90 + k37 * k45);
-    let k297 = -(k87 * k40) + k43 * k84;
-    let k298 = l14 * l15 * (k43 * k40 + k84 * k87) * k42;
-    let k299 = -(k90 * k40) + k45 * k84;
-    let k300 = m16 * l14 * l16 * (k45 * k40 + k90 * k84);
-    let k301 = -(k90 * k43) + k45 * k87;
-    let k302 = m16 * l15 * l16 * (k90 * k87 + k43 * k45);
+    let k47 = ::libm::cos(q2);
+    let k48 = ::libm::cos(q1);
+    let k49 = l1 * l2 * (k47 * k48 + k3 * k0) * k4;
+    let k50 = ::libm::cos(q3);
+    let k51 = l1 * l3 * (k6 * k0 + k50 * k48) * k7;
+    let k52 = ::libm::cos(q4);
+    let k53 = l1 * l4 * k9 * (k52 * k48 + k0 * k10);
+    let k54 = ::libm::cos(q5);
+    let k55 = l1 * l5 * k12 * (k54 * k48 + k0 * k13);
+    let k56 = ::libm::cos(q6);
+    let k57 = l1 * l6 * (k15 * k0 + k56 * k48) * k16;
+    let k58 = ::libm::cos(q7);
+    let k59 = l1 * l7 * (k18 * k0 + k58 * k48) * k19;
+    let k60 = ::libm::cos(q8);
+    let k61 = l1 * l8 * k21 * (k0 * k22 + k60 * k48);
+    let k62 = ::libm::cos(q9);
+    let k63 = l1 * l9 * k24 * (k0 * k25 + k62 * k48);
+    let k64 = ::libm::cos(q10);
+    let k65 = l1 * l10 * (k48 * k64 + k27 * k0) * k28;
+    let k66 = ::libm::cos(q11);
+    let k67 = l1 * l11 * (k30 * k0 + k66 * k48) * k31;
+    let k68 = ::libm::cos(q12);
+    let k69 = l1 * l12 * (k68 * k48 + k33 * k0) * k34;
+    let k70 = ::libm::cos(q13);
+    let k71 = l1 * l13 * k37 * (k70 * k48 + k36 * k0);
+    let k72 = ::libm::cos(q14);
+    let k73 = l1 * l14 * k39 * (k72 * k48 + k0 * k40);
+    let k74 = ::libm::cos(q15);
+    let k75 = l1 * l15 * (k42 * k0 + k74 * k48) * k43;
+    let k76 = ::libm::cos(q16);
+    let k77 = m16 * l1 * l16 * (k45 * k0 + k76 * k48);
+    let k78 = l2 * l3 * (k50 * k47 + k3 * k6) * k7;
+    let k79 = l2 * l4 * k9 * (k3 * k10 + k47 * k52);
+    let k80 = l2 * l5 * (k47 * k54 + k3 * k13) * k12;
+    let k81 = l2 * l6 * (k47 * k56 + k15 * k3) * k16;
+    let k82 = l2 * l7 * (k47 * k58 + k18 * k3) * k19;
+    let k83 = l2 * l8 * k21 * (k3 * k22 + k47 * k60);
+    let k84 = l2 * l9 * (k62 * k47 + k3 * k25) * k24;
+    let k85 = l2 * l10 * (k47 * k64 + k3 * k27) * k28;
+    let k86 = l2 * l11 * (k30 * k3 + k47 * k66) * k31;
+    let k87 = l2 * l12 * (k3 * k33 + k47 * k68) * k34;
+    let k88 = l2 * l13 * (k36 * k3 + k47 * k70) * k37;
+    let k89 = l2 * l14 * (k3 * k40 + k47 * k72) * k39;
+    let k90 = l2 * l15 * k43 * (k47 * k74 + k3 * k42);
+    let k91 = m16 * l2 * l16 * (k47 * k76 + k3 * k45);
+    let k92 = l3 * l4 * (k50 * k52 + k6 * k10) * k9;
+    let k93 = l3 * l5 * k12 * (k6 * k13 + k50 * k54);
+    let k94 = l3 * l6 * k16 * (k15 * k6 + k50 * k56);
+    let k95 = l3 * l7 * (k18 * k6 + k50 * k58) * k19;
+    let k96 = l3 * l8 * k21 * (k6 * k22 + k50 * k60);
+    let k97 = l3 * l9 * k24 * (k6 * k25 + k62 * k50);
+    let k98 = l3 * l10 * (k6 * k27 + k50 * k64) * k28;
+    let k99 = l3 * l11 * k31 * (k30 * k6 + k50 * k66);
+    let k100 = l3 * l12 * (k6 * k33 + k50 * k68) * k34;
+    let k101 = l3 * l13 * k37 * (k36 * k6 + k50 * k70);
+    let k102 = l3 * l14 * k39 * (k6 * k40 + k50 * k72);
+    let k103 = l3 * l15 * (k50 * k74 + k6 * k42) * k43;
+    let k104 = m16 * l3 * l16 * (k50 * k76 + k6 * k45);
+    let k105 = l4 * l5 * (k54 * k52 + k10 * k13) * k12;
+    let k106 = l4 * l6 * k16 * (k15 * k10 + k56 * k52);
+    let k107 = l4 * l7 * (k58 * k52 + k18 * k10) * k19;
+    let k108 = l4 * l8 * (k60 * k52 + k10 * k22) * k21;
+    let k109 = l4 * l9 * k24 * (k25 * k10 + k62 * k52);
+    let k110 = l4 * l10 * (k27 * k10 + k52 * k64) * k28;
+    let k111 = l4 * l11 * (k30 * k10 + k52 * k66) * k31;
+    let k112 = l4 * l12 * (k68 * k52 + k33 * k10) * k34;
+    let k113 = l4 * l13 * (k36 * k10 + k70 * k52) * k37;
+    let k114 = l4 * l14 * k39 * (k52 * k72 + k10 * k40);
+    let k115 = l4 * l15 * (k42 * k10 + k52 * k74) * k43;
+    let k116 = m16 * l4 * l16 * (k76 * k52 + k45 * k10);
+    let k117 = l5 * l6 * k16 * (k15 * k13 + k54 * k56);
+    let k118 = l5 * l7 * k19 * (k58 * k54 + k18 * k13);
+    let k119 = l5 * l8 * k21 * (k60 * k54 + k13 * k22);
+    let k120 = l5 * l9 * k24 * (k25 * k13 + k62 * k54);
+    let k121 = l5 * l10 * (k54 * k64 + k27 * k13) * k28;
+    let k122 = l5 * l11 * k31 * (k30 * k13 + k54 * k66);
+    let k123 = l5 * l12 * (k33 * k13 + k54 * k68) * k34;
+    let k124 = l5 * l13 * (k54 * k70 + k36 * k13) * k37;
+    let k125 = l5 * l14 * k39 * (k13 * k40 + k54 * k72);
+    let k126 = l5 * l15 * k43 * (k42 * k13 + k54 * k74);
+    let k127 = m16 * l5 * l16 * (k45 * k13 + k54 * k76);
+    let k128 = l6 * l7 * (k15 * k18 + k58 * k56) * k19;
+    let k129 = l6 * l8 * (k60 * k56 + k15 * k22) * k21;
+    let k130 = l6 * l9 * k24 * (k62 * k56 + k15 * k25);
+    let k131 = l6 * l10 * (k56 * k64 + k15 * k27) * k28;
+    let k132 = l6 * l11 * (k56 * k66 + k15 * k30) * k31;
+    let k133 = l6 * l12 * k34 * (k68 * k56 + k15 * k33);
+    let k134 = l6 * l13 * (k70 * k56 + k15 * k36) * k37;
+    let k135 = l6 * l14 * (k56 * k72 + k15 * k40) * k39;
+    let k136 = l6 * l15 * k43 * (k15 * k42 + k56 * k74);
+    let k137 = m16 * l6 * l16 * (k15 * k45 + k76 * k56);
+    let k138 = l7 * l8 * k21 * (k60 * k58 + k18 * k22);
+    let k139 = l7 * l9 * k24 * (k18 * k25 + k62 * k58);
+    let k140 = l7 * l10 * (k18 * k27 + k58 * k64) * k28;
+    let k141 = l7 * l11 * (k30 * k18 + k58 * k66) * k31;
+    let k142 = l7 * l12 * (k18 * k33 + k58 * k68) * k34;
+    let k143 = l7 * l13 * (k18 * k36 + k58 * k70) * k37;
+    let k144 = l7 * l14 * (k58 * k72 + k18 * k40) * k39;
+    let k145 = l7 * l15 * (k58 * k74 + k18 * k42) * k43;
+    let k146 = m16 * l7 * l16 * (k58 * k76 + k18 * k45);
+    let k147 = l8 * l9 * k24 * (k62 * k60 + k25 * k22);
+    let k148 = l8 * l10 * (k60 * k64 + k27 * k22) * k28;
+    let k149 = l8 * l11 * k31 * (k30 * k22 + k60 * k66);
+    let k150 = l8 * l12 * (k33 * k22 + k60 * k68) * k34;
+    let k151 = l8 * l13 * k37 * (k36 * k22 + k60 * k70);
+    let k152 = l8 * l14 * k39 * (k60 * k72 + k22 * k40);
+    let k153 = l8 * l15 * k43 * (k60 * k74 + k42 * k22);
+    let k154 = m16 * l8 * l16 * (k60 * k76 + k45 * k22);
+    let k155 = l9 * l10 * (k27 * k25 + k62 * k64) * k28;
+    let k156 = l9 * l11 * (k62 * k66 + k30 * k25) * k31;
+    let k157 = l9 * l12 * (k33 * k25 + k62 * k68) * k34;
+    let k158 = l9 * l13 * (k62 * k70 + k36 * k25) * k37;
+    let k159 = l9 * l14 * (k62 * k72 + k25 * k40) * k39;
+    let k160 = l9 * l15 * (k62 * k74 + k42 * k25) * k43;
+    let k161 = m16 * l9 * l16 * (k62 * k76 + k45 * k25);
+    let k162 = l10 * l11 * (k30 * k27 + k66 * k64) * k31;
+    let k163 = l10 * l12 * (k33 * k27 + k68 * k64) * k34;
+    let k164 = l10 * l13 * k37 * (k70 * k64 + k36 * k27);
+    let k165 = l10 * l14 * k39 * (k27 * k40 + k72 * k64);
+    let k166 = l10 * l15 * k43 * (k74 * k64 + k42 * k27);
+    let k167 = m16 * l10 * l16 * (k45 * k27 + k76 * k64);
+    let k168 = l11 * l12 * (k68 * k66 + k30 * k33) * k34;
+    let k169 = l11 * l13 * k37 * (k30 * k36 + k70 * k66);
+    let k170 = l11 * l14 * (k72 * k66 + k30 * k40) * k39;
+    let k171 = l11 * l15 * k43 * (k66 * k74 + k30 * k42);
+    let k172 = m16 * l11 * l16 * (k30 * k45 + k76 * k66);
+    let k173 = l12 * l13 * k37 * (k36 * k33 + k70 * k68);
+    let k174 = l12 * l14 * k39 * (k33 * k40 + k68 * k72);
+    let k175 = l12 * l15 * (k68 * k74 + k33 * k42) * k43;
+    let k176 = m16 * l12 * l16 * (k76 * k68 + k33 * k45);
+    let k177 = l13 * l14 * k39 * (k36 * k40 + k70 * k72);
+    let k178 = l13 * l15 * k43 * (k36 * k42 + k70 * k74);
+    let k179 = m16 * l13 * l16 * (k70 * k76 + k36 * k45);
+    let k180 = l14 * l15 * (k42 * k40 + k72 * k74) * k43;
+    let k181 = m16 * l14 * l16 * (k45 * k40 + k76 * k72);
+    let k182 = m16 * l15 * l16 * (k76 * k74 + k42 * k45);
+    let k183 = -(k0 * k66) + k30 * k48;
+    let k184 = k3 * k48 - k47 * k0;
+    let k185 = -(k60 * k0) + k22 * k48;
+    let k186 = -(k54 * k0) + k13 * k48;
+    let k187 = -(k50 * k0) + k6 * k48;
+    let k188 = k48 * k40 - k72 * k0;
+    let k189 = k27 * k48 - k0 * k64;
+    let k190 = k10 * k48 - k52 * k0;
+    let k191 = -(k58 * k0) + k18 * k48;
+    let k192 = -(k56 * k0) + k15 * k48;
+    let k193 = k25 * k48 - k62 * k0;
+    let k194 = k33 * k48 - k68 * k0;
+    let k195 = -(k0 * k74) + k42 * k48;
+    let k196 = k36 * k48 - k70 * k0;
+    let k197 = -(k76 * k0) + k45 * k48;
+    let k198 = -(k3 * k64) + k47 * k27;
+    let k199 = -(k3 * k70) + k47 * k36;
+    let k200 = -(k3 * k56) + k47 * k15;
+    let k201 = k47 * k18 - k58 * k3;
+    let k202 = -(k3 * k54) + k47 * k13;
+    let k203 = k47 * k25 - k62 * k3;
+    let k204 = -(k50 * k3) + k47 * k6;
+    let k205 = k47 * k40 - k3 * k72;
+    let k206 = -(k3 * k66) + k47 * k30;
+    let k207 = -(k60 * k3) + k47 * k22;
+    let k208 = k47 * k10 - k3 * k52;
+    let k209 = k47 * k42 - k3 * k74;
+    let k210 = -(k3 * k68) + k47 * k33;
+    let k211 = k47 * k45 - k3 * k76;
+    let k212 = -(k6 * k74) + k50 * k42;
+    let k213 = k50 * k30 - k6 * k66;
+    let k214 = -(k70 * k6) + k50 * k36;
+    let k215 = k50 * k10 - k6 * k52;
+    let k216 = k50 * k22 - k60 * k6;
+    let k217 = k50 * k13 - k54 * k6;
+    let k218 = k50 * k18 - k58 * k6;
+    let k219 = -(k6 * k68) + k50 * k33;
+    let k220 = -(k6 * k64) + k50 * k27;
+    let k221 = k50 * k15 - k6 * k56;
+    let k222 = k50 * k25 - k62 * k6;
+    let k223 = -(k76 * k6) + k50 * k45;
+    let k224 = k50 * k40 - k6 * k72;
+    let k225 = -(k10 * k66) + k30 * k52;
+    let k226 = k36 * k52 - k70 * k10;
+    let k227 = k15 * k52 - k56 * k10;
+    let k228 = k42 * k52 - k10 * k74;
+    let k229 = k52 * k22 - k60 * k10;
+    let k230 = k52 * k25 - k62 * k10;
+    let k231 = -(k58 * k10) + k18 * k52;
+    let k232 = -(k54 * k10) + k52 * k13;
+    let k233 = k52 * k40 - k72 * k10;
+    let k234 = -(k68 * k10) + k33 * k52;
+    let k235 = -(k10 * k64) + k52 * k27;
+    let k236 = k45 * k52 - k76 * k10;
+    let k237 = k54 * k25 - k62 * k13;
+    let k238 = -(k60 * k13) + k54 * k22;
+    let k239 = -(k56 * k13) + k15 * k54;
+    let k240 = k54 * k27 - k13 * k64;
+    let k241 = -(k70 * k13) + k36 * k54;
+    let k242 = k54 * k33 - k68 * k13;
+    let k243 = -(k72 * k13) + k54 * k40;
+    let k244 = -(k58 * k13) + k18 * k54;
+    let k245 = k54 * k42 - k74 * k13;
+    let k246 = -(k66 * k13) + k30 * k54;
+    let k247 = k54 * k45 - k76 * k13;
+    let k248 = -(k62 * k15) + k56 * k25;
+    let k249 = k56 * k22 - k60 * k15;
+    let k250 = k56 * k33 - k15 * k68;
+    let k251 = -(k15 * k66) + k30 * k56;
+    let k252 = -(k15 * k58) + k18 * k56;
+    let k253 = k56 * k40 - k15 * k72;
+    let k254 = -(k15 * k64) + k56 * k27;
+    let k255 = -(k15 * k70) + k36 * k56;
+    let k256 = -(k15 * k74) + k56 * k42;
+    let k257 = k56 * k45 - k15 * k76;
+    let k258 = k58 * k22 - k60 * k18;
+    let k259 = k36 * k58 - k18 * k70;
+    let k260 = -(k62 * k18) + k58 * k25;
+    let k261 = -(k18 * k68) + k58 * k33;
+    let k262 = -(k18 * k72) + k58 * k40;
+    let k263 = k58 * k42 - k18 * k74;
+    let k264 = -(k18 * k64) + k58 * k27;
+    let k265 = k30 * k58 - k18 * k66;
+    let k266 = -(k18 * k76) + k58 * k45;
+    let k267 = -(k72 * k22) + k60 * k40;
+    let k268 = -(k70 * k22) + k60 * k36;
+    let k269 = -(k68 * k22) + k60 * k33;
+    let k270 = -(k66 * k22) + k60 * k30;
+    let k271 = k60 * k45 - k76 * k22;
+    let k272 = k60 * k42 - k74 * k22;
+    let k273 = -(k62 * k22) + k60 * k25;
+    let k274 = k60 * k27 - k22 * k64;
+    let k275 = -(k76 * k25) + k62 * k45;
+    let k276 = k62 * k33 - k68 * k25;
+    let k277 = -(k25 * k66) + k62 * k30;
+    let k278 = -(k25 * k74) + k62 * k42;
+    let k279 = -(k25 * k64) + k62 * k27;
+    let k280 = -(k70 * k25) + k62 * k36;
+    let k281 = k62 * k40 - k72 * k25;
+    let k282 = -(k68 * k27) + k33 * k64;
+    let k283 = k45 * k64 - k76 * k27;
+    let k284 = -(k27 * k66) + k30 * k64;
+    let k285 = -(k70 * k27) + k36 * k64;
+    let k286 = k40 * k64 - k72 * k27;
+    let k287 = -(k27 * k74) + k42 * k64;
+    let k288 = k33 * k66 - k30 * k68;
+    let k289 = k66 * k40 - k30 * k72;
+    let k290 = -(k30 * k76) + k45 * k66;
+    let k291 = k36 * k66 - k30 * k70;
+    let k292 = k42 * k66 - k30 * k74;
+    let k293 = k68 * k42 - k33 * k74;
+    let k294 = -(k70 * k33) + k36 * k68;
+    let k295 = k68 * k40 - k33 * k72;
+    let k296 = k68 * k45 - k76 * k33;
+    let k297 = k70 * k40 - k36 * k72;
+    let k298 = k70 * k45 - k36 * k76;
+    let k299 = k70 * k42 - k36 * k74;
+    let k300 = -(k76 * k40) + k45 * k72;
+    let k301 = -(k74 * k40) + k42 * k72;
+    let k302 = -(k76 * k42) + k45 * k74;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16);
     t_matrix[0][1] = k2;
@@ -605,1075 +605,1078 @@ pub fn linear_system(
     t_matrix[0][15] = k44;
     t_matrix[0][16] = k46;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k50;
-    t_matrix[1][3] = k53;
-    t_matrix[1][4] = k56;
-    t_matrix[1][5] = k59;
-    t_matrix[1][6] = k62;
-    t_matrix[1][7] = k65;
-    t_matrix[1][8] = k68;
-    t_matrix[1][9] = k71;
-    t_matrix[1][10] = k74;
-    t_matrix[1][11] = k77;
-    t_matrix[1][12] = k80;
-    t_matrix[1][13] = k83;
-    t_matrix[1][14] = k86;
-    t_matrix[1][15] = k89;
-    t_matrix[1][16] = k92;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k49;
+    t_matrix[1][3] = k51;
+    t_matrix[1][4] = k53;
+    t_matrix[1][5] = k55;
+    t_matrix[1][6] = k57;
+    t_matrix[1][7] = k59;
+    t_matrix[1][8] = k61;
+    t_matrix[1][9] = k63;
+    t_matrix[1][10] = k65;
+    t_matrix[1][11] = k67;
+    t_matrix[1][12] = k69;
+    t_matrix[1][13] = k71;
+    t_matrix[1][14] = k73;
+    t_matrix[1][15] = k75;
+    t_matrix[1][16] = k77;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k50;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k94;
-    t_matrix[2][4] = k96;
-    t_matrix[2][5] = k98;
-    t_matrix[2][6] = k100;
-    t_matrix[2][7] = k102;
-    t_matrix[2][8] = k104;
-    t_matrix[2][9] = k106;
-    t_matrix[2][10] = k108;
-    t_matrix[2][11] = k110;
-    t_matrix[2][12] = k112;
-    t_matrix[2][13] = k114;
-    t_matrix[2][14] = k116;
-    t_matrix[2][15] = k118;
-    t_matrix[2][16] = k120;
+    t_matrix[2][1] = k49;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k78;
+    t_matrix[2][4] = k79;
+    t_matrix[2][5] = k80;
+    t_matrix[2][6] = k81;
+    t_matrix[2][7] = k82;
+    t_matrix[2][8] = k83;
+    t_matrix[2][9] = k84;
+    t_matrix[2][10] = k85;
+    t_matrix[2][11] = k86;
+    t_matrix[2][12] = k87;
+    t_matrix[2][13] = k88;
+    t_matrix[2][14] = k89;
+    t_matrix[2][15] = k90;
+    t_matrix[2][16] = k91;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k53;
-    t_matrix[3][2] = k94;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k122;
-    t_matrix[3][5] = k124;
-    t_matrix[3][6] = k126;
-    t_matrix[3][7] = k128;
-    t_matrix[3][8] = k130;
-    t_matrix[3][9] = k132;
-    t_matrix[3][10] = k134;
-    t_matrix[3][11] = k136;
-    t_matrix[3][12] = k138;
-    t_matrix[3][13] = k140;
-    t_matrix[3][14] = k142;
-    t_matrix[3][15] = k144;
-    t_matrix[3][16] = k146;
+    t_matrix[3][1] = k51;
+    t_matrix[3][2] = k78;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k92;
+    t_matrix[3][5] = k93;
+    t_matrix[3][6] = k94;
+    t_matrix[3][7] = k95;
+    t_matrix[3][8] = k96;
+    t_matrix[3][9] = k97;
+    t_matrix[3][10] = k98;
+    t_matrix[3][11] = k99;
+    t_matrix[3][12] = k100;
+    t_matrix[3][13] = k101;
+    t_matrix[3][14] = k102;
+    t_matrix[3][15] = k103;
+    t_matrix[3][16] = k104;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k56;
-    t_matrix[4][2] = k96;
-    t_matrix[4][3] = k122;
+    t_matrix[4][1] = k53;
+    t_matrix[4][2] = k79;
+    t_matrix[4][3] = k92;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k148;
-    t_matrix[4][6] = k150;
-    t_matrix[4][7] = k152;
-    t_matrix[4][8] = k154;
-    t_matrix[4][9] = k156;
-    t_matrix[4][10] = k158;
-    t_matrix[4][11] = k160;
-    t_matrix[4][12] = k162;
-    t_matrix[4][13] = k164;
-    t_matrix[4][14] = k166;
-    t_matrix[4][15] = k168;
-    t_matrix[4][16] = k170;
+    t_matrix[4][5] = k105;
+    t_matrix[4][6] = k106;
+    t_matrix[4][7] = k107;
+    t_matrix[4][8] = k108;
+    t_matrix[4][9] = k109;
+    t_matrix[4][10] = k110;
+    t_matrix[4][11] = k111;
+    t_matrix[4][12] = k112;
+    t_matrix[4][13] = k113;
+    t_matrix[4][14] = k114;
+    t_matrix[4][15] = k115;
+    t_matrix[4][16] = k116;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k59;
-    t_matrix[5][2] = k98;
-    t_matrix[5][3] = k124;
-    t_matrix[5][4] = k148;
+    t_matrix[5][1] = k55;
+    t_matrix[5][2] = k80;
+    t_matrix[5][3] = k93;
+    t_matrix[5][4] = k105;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k172;
-    t_matrix[5][7] = k174;
-    t_matrix[5][8] = k176;
-    t_matrix[5][9] = k178;
-    t_matrix[5][10] = k180;
-    t_matrix[5][11] = k182;
-    t_matrix[5][12] = k184;
-    t_matrix[5][13] = k186;
-    t_matrix[5][14] = k188;
-    t_matrix[5][15] = k190;
-    t_matrix[5][16] = k192;
+    t_matrix[5][6] = k117;
+    t_matrix[5][7] = k118;
+    t_matrix[5][8] = k119;
+    t_matrix[5][9] = k120;
+    t_matrix[5][10] = k121;
+    t_matrix[5][11] = k122;
+    t_matrix[5][12] = k123;
+    t_matrix[5][13] = k124;
+    t_matrix[5][14] = k125;
+    t_matrix[5][15] = k126;
+    t_matrix[5][16] = k127;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k62;
-    t_matrix[6][2] = k100;
-    t_matrix[6][3] = k126;
-    t_matrix[6][4] = k150;
-    t_matrix[6][5] = k172;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k194;
-    t_matrix[6][8] = k196;
-    t_matrix[6][9] = k198;
-    t_matrix[6][10] = k200;
-    t_matrix[6][11] = k202;
-    t_matrix[6][12] = k204;
-    t_matrix[6][13] = k206;
-    t_matrix[6][14] = k208;
-    t_matrix[6][15] = k210;
-    t_matrix[6][16] = k212;
+    t_matrix[6][1] = k57;
+    t_matrix[6][2] = k81;
+    t_matrix[6][3] = k94;
+    t_matrix[6][4] = k106;
+    t_matrix[6][5] = k117;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k128;
+    t_matrix[6][8] = k129;
+    t_matrix[6][9] = k130;
+    t_matrix[6][10] = k131;
+    t_matrix[6][11] = k132;
+    t_matrix[6][12] = k133;
+    t_matrix[6][13] = k134;
+    t_matrix[6][14] = k135;
+    t_matrix[6][15] = k136;
+    t_matrix[6][16] = k137;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k65;
-    t_matrix[7][2] = k102;
-    t_matrix[7][3] = k128;
-    t_matrix[7][4] = k152;
-    t_matrix[7][5] = k174;
-    t_matrix[7][6] = k194;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k214;
-    t_matrix[7][9] = k216;
-    t_matrix[7][10] = k218;
-    t_matrix[7][11] = k220;
-    t_matrix[7][12] = k222;
-    t_matrix[7][13] = k224;
-    t_matrix[7][14] = k226;
-    t_matrix[7][15] = k228;
-    t_matrix[7][16] = k230;
+    t_matrix[7][1] = k59;
+    t_matrix[7][2] = k82;
+    t_matrix[7][3] = k95;
+    t_matrix[7][4] = k107;
+    t_matrix[7][5] = k118;
+    t_matrix[7][6] = k128;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k138;
+    t_matrix[7][9] = k139;
+    t_matrix[7][10] = k140;
+    t_matrix[7][11] = k141;
+    t_matrix[7][12] = k142;
+    t_matrix[7][13] = k143;
+    t_matrix[7][14] = k144;
+    t_matrix[7][15] = k145;
+    t_matrix[7][16] = k146;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k68;
-    t_matrix[8][2] = k104;
-    t_matrix[8][3] = k130;
-    t_matrix[8][4] = k154;
-    t_matrix[8][5] = k176;
-    t_matrix[8][6] = k196;
-    t_matrix[8][7] = k214;
+    t_matrix[8][1] = k61;
+    t_matrix[8][2] = k83;
+    t_matrix[8][3] = k96;
+    t_matrix[8][4] = k108;
+    t_matrix[8][5] = k119;
+    t_matrix[8][6] = k129;
+    t_matrix[8][7] = k138;
     t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k232;
-    t_matrix[8][10] = k234;
-    t_matrix[8][11] = k236;
-    t_matrix[8][12] = k238;
-    t_matrix[8][13] = k240;
-    t_matrix[8][14] = k242;
-    t_matrix[8][15] = k244;
-    t_matrix[8][16] = k246;
+    t_matrix[8][9] = k147;
+    t_matrix[8][10] = k148;
+    t_matrix[8][11] = k149;
+    t_matrix[8][12] = k150;
+    t_matrix[8][13] = k151;
+    t_matrix[8][14] = k152;
+    t_matrix[8][15] = k153;
+    t_matrix[8][16] = k154;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k71;
-    t_matrix[9][2] = k106;
-    t_matrix[9][3] = k132;
-    t_matrix[9][4] = k156;
-    t_matrix[9][5] = k178;
-    t_matrix[9][6] = k198;
-    t_matrix[9][7] = k216;
-    t_matrix[9][8] = k232;
+    t_matrix[9][1] = k63;
+    t_matrix[9][2] = k84;
+    t_matrix[9][3] = k97;
+    t_matrix[9][4] = k109;
+    t_matrix[9][5] = k120;
+    t_matrix[9][6] = k130;
+    t_matrix[9][7] = k139;
+    t_matrix[9][8] = k147;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k248;
-    t_matrix[9][11] = k250;
-    t_matrix[9][12] = k252;
-    t_matrix[9][13] = k254;
-    t_matrix[9][14] = k256;
-    t_matrix[9][15] = k258;
-    t_matrix[9][16] = k260;
+    t_matrix[9][10] = k155;
+    t_matrix[9][11] = k156;
+    t_matrix[9][12] = k157;
+    t_matrix[9][13] = k158;
+    t_matrix[9][14] = k159;
+    t_matrix[9][15] = k160;
+    t_matrix[9][16] = k161;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k74;
-    t_matrix[10][2] = k108;
-    t_matrix[10][3] = k134;
-    t_matrix[10][4] = k158;
-    t_matrix[10][5] = k180;
-    t_matrix[10][6] = k200;
-    t_matrix[10][7] = k218;
-    t_matrix[10][8] = k234;
-    t_matrix[10][9] = k248;
-    t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k262;
-    t_matrix[10][12] = k264;
-    t_matrix[10][13] = k266;
-    t_matrix[10][14] = k268;
-    t_matrix[10][15] = k270;
-    t_matrix[10][16] = k272;
+    t_matrix[10][1] = k65;
+    t_matrix[10][2] = k85;
+    t_matrix[10][3] = k98;
+    t_matrix[10][4] = k110;
+    t_matrix[10][5] = k121;
+    t_matrix[10][6] = k131;
+    t_matrix[10][7] = k140;
+    t_matrix[10][8] = k148;
+    t_matrix[10][9] = k155;
+    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][11] = k162;
+    t_matrix[10][12] = k163;
+    t_matrix[10][13] = k164;
+    t_matrix[10][14] = k165;
+    t_matrix[10][15] = k166;
+    t_matrix[10][16] = k167;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k77;
-    t_matrix[11][2] = k110;
-    t_matrix[11][3] = k136;
-    t_matrix[11][4] = k160;
-    t_matrix[11][5] = k182;
-    t_matrix[11][6] = k202;
-    t_matrix[11][7] = k220;
-    t_matrix[11][8] = k236;
-    t_matrix[11][9] = k250;
-    t_matrix[11][10] = k262;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k274;
-    t_matrix[11][13] = k276;
-    t_matrix[11][14] = k278;
-    t_matrix[11][15] = k280;
-    t_matrix[11][16] = k282;
+    t_matrix[11][1] = k67;
+    t_matrix[11][2] = k86;
+    t_matrix[11][3] = k99;
+    t_matrix[11][4] = k111;
+    t_matrix[11][5] = k122;
+    t_matrix[11][6] = k132;
+    t_matrix[11][7] = k141;
+    t_matrix[11][8] = k149;
+    t_matrix[11][9] = k156;
+    t_matrix[11][10] = k162;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k168;
+    t_matrix[11][13] = k169;
+    t_matrix[11][14] = k170;
+    t_matrix[11][15] = k171;
+    t_matrix[11][16] = k172;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k80;
-    t_matrix[12][2] = k112;
-    t_matrix[12][3] = k138;
-    t_matrix[12][4] = k162;
-    t_matrix[12][5] = k184;
-    t_matrix[12][6] = k204;
-    t_matrix[12][7] = k222;
-    t_matrix[12][8] = k238;
-    t_matrix[12][9] = k252;
-    t_matrix[12][10] = k264;
-    t_matrix[12][11] = k274;
-    t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k284;
-    t_matrix[12][14] = k286;
-    t_matrix[12][15] = k288;
-    t_matrix[12][16] = k290;
+    t_matrix[12][1] = k69;
+    t_matrix[12][2] = k87;
+    t_matrix[12][3] = k100;
+    t_matrix[12][4] = k112;
+    t_matrix[12][5] = k123;
+    t_matrix[12][6] = k133;
+    t_matrix[12][7] = k142;
+    t_matrix[12][8] = k150;
+    t_matrix[12][9] = k157;
+    t_matrix[12][10] = k163;
+    t_matrix[12][11] = k168;
+    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][13] = k173;
+    t_matrix[12][14] = k174;
+    t_matrix[12][15] = k175;
+    t_matrix[12][16] = k176;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k83;
-    t_matrix[13][2] = k114;
-    t_matrix[13][3] = k140;
-    t_matrix[13][4] = k164;
-    t_matrix[13][5] = k186;
-    t_matrix[13][6] = k206;
-    t_matrix[13][7] = k224;
-    t_matrix[13][8] = k240;
-    t_matrix[13][9] = k254;
-    t_matrix[13][10] = k266;
-    t_matrix[13][11] = k276;
-    t_matrix[13][12] = k284;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k292;
-    t_matrix[13][15] = k294;
-    t_matrix[13][16] = k296;
+    t_matrix[13][1] = k71;
+    t_matrix[13][2] = k88;
+    t_matrix[13][3] = k101;
+    t_matrix[13][4] = k113;
+    t_matrix[13][5] = k124;
+    t_matrix[13][6] = k134;
+    t_matrix[13][7] = k143;
+    t_matrix[13][8] = k151;
+    t_matrix[13][9] = k158;
+    t_matrix[13][10] = k164;
+    t_matrix[13][11] = k169;
+    t_matrix[13][12] = k173;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k177;
+    t_matrix[13][15] = k178;
+    t_matrix[13][16] = k179;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k86;
-    t_matrix[14][2] = k116;
-    t_matrix[14][3] = k142;
-    t_matrix[14][4] = k166;
-    t_matrix[14][5] = k188;
-    t_matrix[14][6] = k208;
-    t_matrix[14][7] = k226;
-    t_matrix[14][8] = k242;
-    t_matrix[14][9] = k256;
-    t_matrix[14][10] = k268;
-    t_matrix[14][11] = k278;
-    t_matrix[14][12] = k286;
-    t_matrix[14][13] = k292;
+    t_matrix[14][1] = k73;
+    t_matrix[14][2] = k89;
+    t_matrix[14][3] = k102;
+    t_matrix[14][4] = k114;
+    t_matrix[14][5] = k125;
+    t_matrix[14][6] = k135;
+    t_matrix[14][7] = k144;
+    t_matrix[14][8] = k152;
+    t_matrix[14][9] = k159;
+    t_matrix[14][10] = k165;
+    t_matrix[14][11] = k170;
+    t_matrix[14][12] = k174;
+    t_matrix[14][13] = k177;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k298;
-    t_matrix[14][16] = k300;
+    t_matrix[14][15] = k180;
+    t_matrix[14][16] = k181;
     t_matrix[15][0] = k44;
-    t_matrix[15][1] = k89;
-    t_matrix[15][2] = k118;
-    t_matrix[15][3] = k144;
-    t_matrix[15][4] = k168;
-    t_matrix[15][5] = k190;
-    t_matrix[15][6] = k210;
-    t_matrix[15][7] = k228;
-    t_matrix[15][8] = k244;
-    t_matrix[15][9] = k258;
-    t_matrix[15][10] = k270;
-    t_matrix[15][11] = k280;
-    t_matrix[15][12] = k288;
-    t_matrix[15][13] = k294;
-    t_matrix[15][14] = k298;
-    t_matrix[15][15] = l15 * l15 * k42;
-    t_matrix[15][16] = k302;
+    t_matrix[15][1] = k75;
+    t_matrix[15][2] = k90;
+    t_matrix[15][3] = k103;
+    t_matrix[15][4] = k115;
+    t_matrix[15][5] = k126;
+    t_matrix[15][6] = k136;
+    t_matrix[15][7] = k145;
+    t_matrix[15][8] = k153;
+    t_matrix[15][9] = k160;
+    t_matrix[15][10] = k166;
+    t_matrix[15][11] = k171;
+    t_matrix[15][12] = k175;
+    t_matrix[15][13] = k178;
+    t_matrix[15][14] = k180;
+    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][16] = k182;
     t_matrix[16][0] = k46;
-    t_matrix[16][1] = k92;
-    t_matrix[16][2] = k120;
-    t_matrix[16][3] = k146;
-    t_matrix[16][4] = k170;
-    t_matrix[16][5] = k192;
-    t_matrix[16][6] = k212;
-    t_matrix[16][7] = k230;
-    t_matrix[16][8] = k246;
-    t_matrix[16][9] = k260;
-    t_matrix[16][10] = k272;
-    t_matrix[16][11] = k282;
-    t_matrix[16][12] = k290;
-    t_matrix[16][13] = k296;
-    t_matrix[16][14] = k300;
-    t_matrix[16][15] = k302;
+    t_matrix[16][1] = k77;
+    t_matrix[16][2] = k91;
+    t_matrix[16][3] = k104;
+    t_matrix[16][4] = k116;
+    t_matrix[16][5] = k127;
+    t_matrix[16][6] = k137;
+    t_matrix[16][7] = k146;
+    t_matrix[16][8] = k154;
+    t_matrix[16][9] = k161;
+    t_matrix[16][10] = k167;
+    t_matrix[16][11] = k172;
+    t_matrix[16][12] = k176;
+    t_matrix[16][13] = k179;
+    t_matrix[16][14] = k181;
+    t_matrix[16][15] = k182;
     t_matrix[16][16] = m16 * l16 * l16;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k54 + m14 * l9 * u9 * u9 * k69
-        + m11 * l1 * u1 * u1 * k47 + m11 * l3 * u3 * u3 * k51 + m12 * l2 * u2 * u2 * k48
-        + m3 * l3 * u3 * u3 * k51 + m2 * l1 * u1 * u1 * k47 + m6 * l3 * u3 * u3 * k51
-        + m16 * l2 * u2 * u2 * k48 + m14 * l13 * u13 * u13 * k81
-        + m1 * l1 * u1 * u1 * k47 + m5 * l1 * u1 * u1 * k47 + m12 * l8 * u8 * u8 * k66
-        + m16 * l13 * u13 * u13 * k81 + m10 * l1 * u1 * u1 * k47)
-        + (m12 * l11 * u11 * u11 * k75 + m13 * l6 * u6 * u6 * k60
-            + m15 * l6 * u6 * u6 * k60 + m6 * l2 * u2 * u2 * k48
-            + m5 * l4 * u4 * u4 * k54 + m16 * l7 * u7 * u7 * k63
-            + m7 * l3 * u3 * u3 * k51 + m16 * l4 * u4 * u4 * k54
-            + m10 * l6 * u6 * u6 * k60 + m3 * l1 * u1 * u1 * k47
-            + m11 * l5 * u5 * u5 * k57 + m15 * l5 * u5 * u5 * k57
-            + m10 * l9 * u9 * u9 * k69 + m15 * l11 * u11 * u11 * k75
-            + m8 * l6 * u6 * u6 * k60 + m16 * l16 * u16 * u16 * k90)
-        + (m9 * l4 * u4 * u4 * k54 + m14 * l1 * u1 * u1 * k47
-            + m14 * l14 * u14 * u14 * k84 + m8 * l5 * u5 * u5 * k57
-            + m9 * l8 * u8 * u8 * k66 + m12 * l12 * u12 * u12 * k78
-            + m14 * l2 * u2 * u2 * k48 + m8 * l2 * u2 * u2 * k48
-            + m15 * l1 * u1 * u1 * k47 + m14 * l10 * u10 * u10 * k72
-            + m16 * l15 * u15 * u15 * k87 + m15 * l9 * u9 * u9 * k69
-            + m16 * l8 * u8 * u8 * k66 + m10 * l2 * u2 * u2 * k48
-            + m15 * l15 * u15 * u15 * k87 + m8 * l3 * u3 * u3 * k51)
-        + (m5 * l2 * u2 * u2 * k48 + m8 * l1 * u1 * u1 * k47
-            + m16 * l14 * u14 * u14 * k84 + m7 * l7 * u7 * u7 * k63
-            + m7 * l5 * u5 * u5 * k57 + m7 * l1 * u1 * u1 * k47
-            + m11 * l10 * u10 * u10 * k72 + m14 * l5 * u5 * u5 * k57
-            + m13 * l7 * u7 * u7 * k63 + m15 * l10 * u10 * u10 * k72
-            + m4 * l3 * u3 * u3 * k51 + m4 * l1 * u1 * u1 * k47
-            + m16 * l1 * u1 * u1 * k47 + m12 * l5 * u5 * u5 * k57
-            + m12 * l7 * u7 * u7 * k63 + m15 * l13 * u13 * u13 * k81)
-        + (m8 * l7 * u7 * u7 * k63 + m13 * l11 * u11 * u11 * k75
-            + m15 * l3 * u3 * u3 * k51 + m16 * l9 * u9 * u9 * k69
-            + m7 * l4 * u4 * u4 * k54 + m7 * l6 * u6 * u6 * k60
-            + m15 * l2 * u2 * u2 * k48 + m14 * l6 * u6 * u6 * k60
-            + m6 * l4 * u4 * u4 * k54 + m11 * l8 * u8 * u8 * k66
-            + m4 * l2 * u2 * u2 * k48 + m5 * l5 * u5 * u5 * k57
-            + m12 * l1 * u1 * u1 * k47 + m14 * l3 * u3 * u3 * k51
-            + m15 * l8 * u8 * u8 * k66 + m10 * l5 * u5 * u5 * k57)
-        + (m10 * l7 * u7 * u7 * k63 + m2 * l2 * u2 * u2 * k48 + m6 * l5 * u5 * u5 * k57
-            + m14 * l4 * u4 * u4 * k54 + m14 * l8 * u8 * u8 * k66
-            + m13 * l13 * u13 * u13 * k81 + m13 * l9 * u9 * u9 * k69
-            + m11 * l6 * u6 * u6 * k60 + m10 * l4 * u4 * u4 * k54
-            + m11 * l9 * u9 * u9 * k69 + m13 * l1 * u1 * u1 * k47
-            + m16 * l6 * u6 * u6 * k60 + m9 * l6 * u6 * u6 * k60
-            + m9 * l5 * u5 * u5 * k57 + m13 * l3 * u3 * u3 * k51
-            + m9 * l2 * u2 * u2 * k48)
-        + (m6 * l6 * u6 * u6 * k60 + m15 * l12 * u12 * u12 * k78
-            + m13 * l8 * u8 * u8 * k66 + m11 * l2 * u2 * u2 * k48
-            + m12 * l6 * u6 * u6 * k60 + m16 * l3 * u3 * u3 * k51
-            + m13 * l5 * u5 * u5 * k57 + m9 * l3 * u3 * u3 * k51
-            + m11 * l7 * u7 * u7 * k63 + m8 * l4 * u4 * u4 * k54
-            + m8 * l8 * u8 * u8 * k66 + m9 * l1 * u1 * u1 * k47
-            + m16 * l11 * u11 * u11 * k75 + m11 * l4 * u4 * u4 * k54
-            + m12 * l4 * u4 * u4 * k54 + m16 * l12 * u12 * u12 * k78)
-        + (m12 * l10 * u10 * u10 * k72 + m14 * l12 * u12 * u12 * k78
-            + m6 * l1 * u1 * u1 * k47 + m16 * l5 * u5 * u5 * k57
-            + m14 * l7 * u7 * u7 * k63 + m3 * l2 * u2 * u2 * k48
-            + m9 * l9 * u9 * u9 * k69 + m13 * l10 * u10 * u10 * k72
-            + m10 * l8 * u8 * u8 * k66 + m10 * l3 * u3 * u3 * k51
-            + m13 * l12 * u12 * u12 * k78 + m12 * l9 * u9 * u9 * k69
-            + m11 * l11 * u11 * u11 * k75 + m16 * l10 * u10 * u10 * k72
-            + m9 * l7 * u7 * u7 * k63 + m13 * l4 * u4 * u4 * k54)
-        + (m13 * l2 * u2 * u2 * k48 + m5 * l3 * u3 * u3 * k51
-            + m15 * l14 * u14 * u14 * k84 + m15 * l7 * u7 * u7 * k63
-            + m10 * l10 * u10 * u10 * k72 + m14 * l11 * u11 * u11 * k75
-            + m7 * l2 * u2 * u2 * k48 + m15 * l4 * u4 * u4 * k54
-            + m12 * l3 * u3 * u3 * k51);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k52 + m14 * l9 * u9 * u9 * k62
+        + m11 * l1 * u1 * u1 * k48 + m11 * l3 * u3 * u3 * k50 + m12 * l2 * u2 * u2 * k47
+        + m3 * l3 * u3 * u3 * k50 + m2 * l1 * u1 * u1 * k48 + m6 * l3 * u3 * u3 * k50
+        + m16 * l2 * u2 * u2 * k47 + m14 * l13 * u13 * u13 * k70
+        + m1 * l1 * u1 * u1 * k48 + m5 * l1 * u1 * u1 * k48 + m12 * l8 * u8 * u8 * k60
+        + m16 * l13 * u13 * u13 * k70 + m10 * l1 * u1 * u1 * k48)
+        + (m12 * l11 * u11 * u11 * k66 + m13 * l6 * u6 * u6 * k56
+            + m15 * l6 * u6 * u6 * k56 + m6 * l2 * u2 * u2 * k47
+            + m5 * l4 * u4 * u4 * k52 + m16 * l7 * u7 * u7 * k58
+            + m7 * l3 * u3 * u3 * k50 + m16 * l4 * u4 * u4 * k52
+            + m10 * l6 * u6 * u6 * k56 + m3 * l1 * u1 * u1 * k48
+            + m11 * l5 * u5 * u5 * k54 + m15 * l5 * u5 * u5 * k54
+            + m10 * l9 * u9 * u9 * k62 + m15 * l11 * u11 * u11 * k66
+            + m8 * l6 * u6 * u6 * k56 + m16 * l16 * u16 * u16 * k76)
+        + (m9 * l4 * u4 * u4 * k52 + m14 * l1 * u1 * u1 * k48
+            + m14 * l14 * u14 * u14 * k72 + m8 * l5 * u5 * u5 * k54
+            + m9 * l8 * u8 * u8 * k60 + m12 * l12 * u12 * u12 * k68
+            + m14 * l2 * u2 * u2 * k47 + m8 * l2 * u2 * u2 * k47
+            + m15 * l1 * u1 * u1 * k48 + m14 * l10 * u10 * u10 * k64
+            + m16 * l15 * u15 * u15 * k74 + m15 * l9 * u9 * u9 * k62
+            + m16 * l8 * u8 * u8 * k60 + m10 * l2 * u2 * u2 * k47
+            + m15 * l15 * u15 * u15 * k74 + m8 * l3 * u3 * u3 * k50)
+        + (m5 * l2 * u2 * u2 * k47 + m8 * l1 * u1 * u1 * k48
+            + m16 * l14 * u14 * u14 * k72 + m7 * l7 * u7 * u7 * k58
+            + m7 * l5 * u5 * u5 * k54 + m7 * l1 * u1 * u1 * k48
+            + m11 * l10 * u10 * u10 * k64 + m14 * l5 * u5 * u5 * k54
+            + m13 * l7 * u7 * u7 * k58 + m15 * l10 * u10 * u10 * k64
+            + m4 * l3 * u3 * u3 * k50 + m4 * l1 * u1 * u1 * k48
+            + m16 * l1 * u1 * u1 * k48 + m12 * l5 * u5 * u5 * k54
+            + m12 * l7 * u7 * u7 * k58 + m15 * l13 * u13 * u13 * k70)
+        + (m8 * l7 * u7 * u7 * k58 + m13 * l11 * u11 * u11 * k66
+            + m15 * l3 * u3 * u3 * k50 + m16 * l9 * u9 * u9 * k62
+            + m7 * l4 * u4 * u4 * k52 + m7 * l6 * u6 * u6 * k56
+            + m15 * l2 * u2 * u2 * k47 + m14 * l6 * u6 * u6 * k56
+            + m6 * l4 * u4 * u4 * k52 + m11 * l8 * u8 * u8 * k60
+            + m4 * l2 * u2 * u2 * k47 + m5 * l5 * u5 * u5 * k54
+            + m12 * l1 * u1 * u1 * k48 + m14 * l3 * u3 * u3 * k50
+            + m15 * l8 * u8 * u8 * k60 + m10 * l5 * u5 * u5 * k54)
+        + (m10 * l7 * u7 * u7 * k58 + m2 * l2 * u2 * u2 * k47 + m6 * l5 * u5 * u5 * k54
+            + m14 * l4 * u4 * u4 * k52 + m14 * l8 * u8 * u8 * k60
+            + m13 * l13 * u13 * u13 * k70 + m13 * l9 * u9 * u9 * k62
+            + m11 * l6 * u6 * u6 * k56 + m10 * l4 * u4 * u4 * k52
+            + m11 * l9 * u9 * u9 * k62 + m13 * l1 * u1 * u1 * k48
+            + m16 * l6 * u6 * u6 * k56 + m9 * l6 * u6 * u6 * k56
+            + m9 * l5 * u5 * u5 * k54 + m13 * l3 * u3 * u3 * k50
+            + m9 * l2 * u2 * u2 * k47)
+        + (m6 * l6 * u6 * u6 * k56 + m15 * l12 * u12 * u12 * k68
+            + m13 * l8 * u8 * u8 * k60 + m11 * l2 * u2 * u2 * k47
+            + m12 * l6 * u6 * u6 * k56 + m16 * l3 * u3 * u3 * k50
+            + m13 * l5 * u5 * u5 * k54 + m9 * l3 * u3 * u3 * k50
+            + m11 * l7 * u7 * u7 * k58 + m8 * l4 * u4 * u4 * k52
+            + m8 * l8 * u8 * u8 * k60 + m9 * l1 * u1 * u1 * k48
+            + m16 * l11 * u11 * u11 * k66 + m11 * l4 * u4 * u4 * k52
+            + m12 * l4 * u4 * u4 * k52 + m16 * l12 * u12 * u12 * k68)
+        + (m12 * l10 * u10 * u10 * k64 + m14 * l12 * u12 * u12 * k68
+            + m6 * l1 * u1 * u1 * k48 + m16 * l5 * u5 * u5 * k54
+            + m14 * l7 * u7 * u7 * k58 + m3 * l2 * u2 * u2 * k47
+            + m9 * l9 * u9 * u9 * k62 + m13 * l10 * u10 * u10 * k64
+            + m10 * l8 * u8 * u8 * k60 + m10 * l3 * u3 * u3 * k50
+            + m13 * l12 * u12 * u12 * k68 + m12 * l9 * u9 * u9 * k62
+            + m11 * l11 * u11 * u11 * k66 + m16 * l10 * u10 * u10 * k64
+            + m9 * l7 * u7 * u7 * k58 + m13 * l4 * u4 * u4 * k52)
+        + (m13 * l2 * u2 * u2 * k47 + m5 * l3 * u3 * u3 * k50
+            + m15 * l14 * u14 * u14 * k72 + m15 * l7 * u7 * u7 * k58
+            + m10 * l10 * u10 * u10 * k64 + m14 * l11 * u11 * u11 * k66
+            + m7 * l2 * u2 * u2 * k47 + m15 * l4 * u4 * u4 * k52
+            + m12 * l3 * u3 * u3 * k50);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k76 + m5 * l2 * u2 * u2 * k49
-            + m8 * l8 * u8 * u8 * k67 + m9 * l5 * u5 * u5 * k58 + m7 * l2 * u2 * u2 * k49
-            + m11 * l3 * u3 * u3 * k52 + m14 * l14 * u14 * u14 * k85
-            + m13 * l10 * u10 * u10 * k73 + m15 * l4 * u4 * u4 * k55
-            + m13 * l3 * u3 * u3 * k52 + m7 * l7 * u7 * u7 * k64
-            + m10 * l6 * u6 * u6 * k61 + m15 * l6 * u6 * u6 * k61
-            + m14 * l9 * u9 * u9 * k70 + m4 * l2 * u2 * u2 * k49
-            + m12 * l5 * u5 * u5 * k58)
-            + (m14 * l2 * u2 * u2 * k49 + m16 * l2 * u2 * u2 * k49 - m13 * g * k47
-                + m5 * l4 * u4 * u4 * k55 + m8 * l6 * u6 * u6 * k61
-                + m10 * l10 * u10 * u10 * k73 - m12 * g * k47
-                + m11 * l11 * u11 * u11 * k76 + m9 * l9 * u9 * u9 * k70 - m8 * g * k47
-                + m11 * l7 * u7 * u7 * k64 + m15 * l10 * u10 * u10 * k73 - m11 * g * k47
-                + m5 * l5 * u5 * u5 * k58 + m12 * l2 * u2 * u2 * k49 - m2 * g * k47)
-            + (m16 * l14 * u14 * u14 * k85 + m14 * l12 * u12 * u12 * k79
-                + m15 * l11 * u11 * u11 * k76 + m14 * l5 * u5 * u5 * k58
-                + m16 * l15 * u15 * u15 * k88 + m6 * l6 * u6 * u6 * k61 - m4 * g * k47
-                + m9 * l2 * u2 * u2 * k49 + m6 * l3 * u3 * u3 * k52
-                + m11 * l8 * u8 * u8 * k67 + m6 * l4 * u4 * u4 * k55
-                + m15 * l2 * u2 * u2 * k49 + m16 * l6 * u6 * u6 * k61 - m15 * g * k47
-                + m12 * l7 * u7 * u7 * k64 + m13 * l6 * u6 * u6 * k61)
-            + (m10 * l4 * u4 * u4 * k55 + m13 * l7 * u7 * u7 * k64
-                + m12 * l4 * u4 * u4 * k55 + m15 * l8 * u8 * u8 * k67
-                + m8 * l4 * u4 * u4 * k55 + m4 * l4 * u4 * u4 * k55
-                + m14 * l7 * u7 * u7 * k64 + m7 * l3 * u3 * u3 * k52
-                + m13 * l4 * u4 * u4 * k55 + m15 * l3 * u3 * u3 * k52
-                + m9 * l3 * u3 * u3 * k52 + m13 * l8 * u8 * u8 * k67 - m1 * g * k47
-                + m13 * l12 * u12 * u12 * k79 - m14 * g * k47 + m11 * l5 * u5 * u5 * k58)
-            + (m7 * l5 * u5 * u5 * k58 - m9 * g * k47 + m15 * l7 * u7 * u7 * k64
-                + m16 * l5 * u5 * u5 * k58 + m12 * l8 * u8 * u8 * k67
-                + m9 * l8 * u8 * u8 * k67 + m5 * l3 * u3 * u3 * k52
-                + m10 * l8 * u8 * u8 * k67 + m16 * l9 * u9 * u9 * k70
-                + m8 * l7 * u7 * u7 * k64 + m12 * l6 * u6 * u6 * k61
-                + m11 * l9 * u9 * u9 * k70 + m7 * l4 * u4 * u4 * k55
-                + m13 * l5 * u5 * u5 * k58 + m11 * l4 * u4 * u4 * k55
-                + m9 * l6 * u6 * u6 * k61)
-            + (m16 * l12 * u12 * u12 * k79 + m8 * l5 * u5 * u5 * k58
-                + m3 * l2 * u2 * u2 * k49 + m14 * l13 * u13 * u13 * k82
-                + m15 * l15 * u15 * u15 * k88 + m10 * l9 * u9 * u9 * k70
-                + m2 * l2 * u2 * u2 * k49 + m15 * l12 * u12 * u12 * k79
-                + m16 * l3 * u3 * u3 * k52 + m11 * l2 * u2 * u2 * k49
-                + m13 * l13 * u13 * u13 * k82 + m13 * l2 * u2 * u2 * k49
-                + m16 * l13 * u13 * u13 * k82 + m7 * l6 * u6 * u6 * k61
-                + m12 * l9 * u9 * u9 * k70 + m12 * l12 * u12 * u12 * k79)
-            + (-(m16 * g * k47) + m15 * l13 * u13 * u13 * k82 + m16 * l4 * u4 * u4 * k55
-                + m16 * l8 * u8 * u8 * k67 + m14 * l10 * u10 * u10 * k73 - m6 * g * k47
-                + m16 * l11 * u11 * u11 * k76 + m10 * l2 * u2 * u2 * k49
-                + m16 * l10 * u10 * u10 * k73 + m9 * l4 * u4 * u4 * k55
-                + m14 * l8 * u8 * u8 * k67 + m14 * l4 * u4 * u4 * k55
-                + m15 * l14 * u14 * u14 * k85 + m14 * l6 * u6 * u6 * k61
-                + m8 * l2 * u2 * u2 * k49 + m15 * l5 * u5 * u5 * k58)
-            + (m16 * l7 * u7 * u7 * k64 + m12 * l10 * u10 * u10 * k73
-                + m3 * l3 * u3 * u3 * k52 + m13 * l9 * u9 * u9 * k70
-                + m10 * l3 * u3 * u3 * k52 + m11 * l6 * u6 * u6 * k61
-                + m6 * l2 * u2 * u2 * k49 - m10 * g * k47 + m6 * l5 * u5 * u5 * k58
-                - m7 * g * k47 + m14 * l3 * u3 * u3 * k52 + m4 * l3 * u3 * u3 * k52
-                + m10 * l7 * u7 * u7 * k64 - m3 * g * k47 + m8 * l3 * u3 * u3 * k52
-                - m5 * g * k47)
-            + (m13 * l11 * u11 * u11 * k76 + m11 * l10 * u10 * u10 * k73
-                + m16 * l16 * u16 * u16 * k91 + m12 * l11 * u11 * u11 * k76
-                + m10 * l5 * u5 * u5 * k58 + m12 * l3 * u3 * u3 * k52
-                + m15 * l9 * u9 * u9 * k70 + m9 * l7 * u7 * u7 * k64));
+        * ((m14 * l11 * u11 * u11 * k183 + m5 * l2 * u2 * u2 * k184
+            + m8 * l8 * u8 * u8 * k185 + m9 * l5 * u5 * u5 * k186
+            + m7 * l2 * u2 * u2 * k184 + m11 * l3 * u3 * u3 * k187
+            + m14 * l14 * u14 * u14 * k188 + m13 * l10 * u10 * u10 * k189
+            + m15 * l4 * u4 * u4 * k190 + m13 * l3 * u3 * u3 * k187
+            + m7 * l7 * u7 * u7 * k191 + m10 * l6 * u6 * u6 * k192
+            + m15 * l6 * u6 * u6 * k192 + m14 * l9 * u9 * u9 * k193
+            + m4 * l2 * u2 * u2 * k184 + m12 * l5 * u5 * u5 * k186)
+            + (m14 * l2 * u2 * u2 * k184 + m16 * l2 * u2 * u2 * k184 - m13 * g * k48
+                + m5 * l4 * u4 * u4 * k190 + m8 * l6 * u6 * u6 * k192
+                + m10 * l10 * u10 * u10 * k189 - m12 * g * k48
+                + m11 * l11 * u11 * u11 * k183 + m9 * l9 * u9 * u9 * k193 - m8 * g * k48
+                + m11 * l7 * u7 * u7 * k191 + m15 * l10 * u10 * u10 * k189
+                - m11 * g * k48 + m5 * l5 * u5 * u5 * k186 + m12 * l2 * u2 * u2 * k184
+                - m2 * g * k48)
+            + (m16 * l14 * u14 * u14 * k188 + m14 * l12 * u12 * u12 * k194
+                + m15 * l11 * u11 * u11 * k183 + m14 * l5 * u5 * u5 * k186
+                + m16 * l15 * u15 * u15 * k195 + m6 * l6 * u6 * u6 * k192 - m4 * g * k48
+                + m9 * l2 * u2 * u2 * k184 + m6 * l3 * u3 * u3 * k187
+                + m11 * l8 * u8 * u8 * k185 + m6 * l4 * u4 * u4 * k190
+                + m15 * l2 * u2 * u2 * k184 + m16 * l6 * u6 * u6 * k192 - m15 * g * k48
+                + m12 * l7 * u7 * u7 * k191 + m13 * l6 * u6 * u6 * k192)
+            + (m10 * l4 * u4 * u4 * k190 + m13 * l7 * u7 * u7 * k191
+                + m12 * l4 * u4 * u4 * k190 + m15 * l8 * u8 * u8 * k185
+                + m8 * l4 * u4 * u4 * k190 + m4 * l4 * u4 * u4 * k190
+                + m14 * l7 * u7 * u7 * k191 + m7 * l3 * u3 * u3 * k187
+                + m13 * l4 * u4 * u4 * k190 + m15 * l3 * u3 * u3 * k187
+                + m9 * l3 * u3 * u3 * k187 + m13 * l8 * u8 * u8 * k185 - m1 * g * k48
+                + m13 * l12 * u12 * u12 * k194 - m14 * g * k48
+                + m11 * l5 * u5 * u5 * k186)
+            + (m7 * l5 * u5 * u5 * k186 - m9 * g * k48 + m15 * l7 * u7 * u7 * k191
+                + m16 * l5 * u5 * u5 * k186 + m12 * l8 * u8 * u8 * k185
+                + m9 * l8 * u8 * u8 * k185 + m5 * l3 * u3 * u3 * k187
+                + m10 * l8 * u8 * u8 * k185 + m16 * l9 * u9 * u9 * k193
+                + m8 * l7 * u7 * u7 * k191 + m12 * l6 * u6 * u6 * k192
+                + m11 * l9 * u9 * u9 * k193 + m7 * l4 * u4 * u4 * k190
+                + m13 * l5 * u5 * u5 * k186 + m11 * l4 * u4 * u4 * k190
+                + m9 * l6 * u6 * u6 * k192)
+            + (m16 * l12 * u12 * u12 * k194 + m8 * l5 * u5 * u5 * k186
+                + m3 * l2 * u2 * u2 * k184 + m14 * l13 * u13 * u13 * k196
+                + m15 * l15 * u15 * u15 * k195 + m10 * l9 * u9 * u9 * k193
+                + m2 * l2 * u2 * u2 * k184 + m15 * l12 * u12 * u12 * k194
+                + m16 * l3 * u3 * u3 * k187 + m11 * l2 * u2 * u2 * k184
+                + m13 * l13 * u13 * u13 * k196 + m13 * l2 * u2 * u2 * k184
+                + m16 * l13 * u13 * u13 * k196 + m7 * l6 * u6 * u6 * k192
+                + m12 * l9 * u9 * u9 * k193 + m12 * l12 * u12 * u12 * k194)
+            + (-(m16 * g * k48) + m15 * l13 * u13 * u13 * k196
+                + m16 * l4 * u4 * u4 * k190 + m16 * l8 * u8 * u8 * k185
+                + m14 * l10 * u10 * u10 * k189 - m6 * g * k48
+                + m16 * l11 * u11 * u11 * k183 + m10 * l2 * u2 * u2 * k184
+                + m16 * l10 * u10 * u10 * k189 + m9 * l4 * u4 * u4 * k190
+                + m14 * l8 * u8 * u8 * k185 + m14 * l4 * u4 * u4 * k190
+                + m15 * l14 * u14 * u14 * k188 + m14 * l6 * u6 * u6 * k192
+                + m8 * l2 * u2 * u2 * k184 + m15 * l5 * u5 * u5 * k186)
+            + (m16 * l7 * u7 * u7 * k191 + m12 * l10 * u10 * u10 * k189
+                + m3 * l3 * u3 * u3 * k187 + m13 * l9 * u9 * u9 * k193
+                + m10 * l3 * u3 * u3 * k187 + m11 * l6 * u6 * u6 * k192
+                + m6 * l2 * u2 * u2 * k184 - m10 * g * k48 + m6 * l5 * u5 * u5 * k186
+                - m7 * g * k48 + m14 * l3 * u3 * u3 * k187 + m4 * l3 * u3 * u3 * k187
+                + m10 * l7 * u7 * u7 * k191 - m3 * g * k48 + m8 * l3 * u3 * u3 * k187
+                - m5 * g * k48)
+            + (m13 * l11 * u11 * u11 * k183 + m11 * l10 * u10 * u10 * k189
+                + m16 * l16 * u16 * u16 * k197 + m12 * l11 * u11 * u11 * k183
+                + m10 * l5 * u5 * u5 * k186 + m12 * l3 * u3 * u3 * k187
+                + m15 * l9 * u9 * u9 * k193 + m9 * l7 * u7 * u7 * k191));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k49) - m6 * l1 * u1 * u1 * k49
-            + m11 * l10 * u10 * u10 * k107 + m13 * l13 * u13 * u13 * k113
-            + m15 * l6 * u6 * u6 * k99 + m12 * l10 * u10 * u10 * k107
-            + m9 * l7 * u7 * u7 * k101 + m10 * l5 * u5 * u5 * k97
-            + m16 * l9 * u9 * u9 * k105 + m7 * l7 * u7 * u7 * k101
-            - m13 * l1 * u1 * u1 * k49 + m6 * l3 * u3 * u3 * k93
-            + m14 * l9 * u9 * u9 * k105 + m16 * l14 * u14 * u14 * k115
-            + m11 * l11 * u11 * u11 * k109 + m10 * l3 * u3 * u3 * k93)
-            + (m5 * l3 * u3 * u3 * k93 - m5 * l1 * u1 * u1 * k49 - m2 * g * k48
-                + m3 * l3 * u3 * u3 * k93 + m13 * l11 * u11 * u11 * k109
-                - m12 * l1 * u1 * u1 * k49 + m7 * l6 * u6 * u6 * k99
-                - m16 * l1 * u1 * u1 * k49 + m6 * l6 * u6 * u6 * k99
-                + m8 * l8 * u8 * u8 * k103 + m12 * l3 * u3 * u3 * k93
-                + m11 * l4 * u4 * u4 * k95 + m11 * l6 * u6 * u6 * k99
-                + m16 * l11 * u11 * u11 * k109 - m5 * g * k48
-                + m15 * l11 * u11 * u11 * k109)
-            + (m10 * l7 * u7 * u7 * k101 + m16 * l7 * u7 * u7 * k101
-                + m11 * l8 * u8 * u8 * k103 - m16 * g * k48 + m16 * l6 * u6 * u6 * k99
-                - m4 * g * k48 - m14 * g * k48 + m13 * l5 * u5 * u5 * k97
-                + m12 * l9 * u9 * u9 * k105 + m15 * l5 * u5 * u5 * k97
-                + m9 * l5 * u5 * u5 * k97 + m15 * l10 * u10 * u10 * k107
-                + m16 * l15 * u15 * u15 * k117 - m11 * g * k48 + m8 * l3 * u3 * u3 * k93
-                + m16 * l8 * u8 * u8 * k103)
-            + (m14 * l12 * u12 * u12 * k111 + m12 * l7 * u7 * u7 * k101
-                + m13 * l12 * u12 * u12 * k111 + m5 * l5 * u5 * u5 * k97
-                + m8 * l6 * u6 * u6 * k99 + m7 * l5 * u5 * u5 * k97
-                + m13 * l3 * u3 * u3 * k93 + m12 * l5 * u5 * u5 * k97
-                + m15 * l13 * u13 * u13 * k113 + m8 * l4 * u4 * u4 * k95
-                + m13 * l8 * u8 * u8 * k103 + m12 * l6 * u6 * u6 * k99
-                + m5 * l4 * u4 * u4 * k95 + m12 * l8 * u8 * u8 * k103
-                + m15 * l12 * u12 * u12 * k111 + m14 * l7 * u7 * u7 * k101)
-            + (m16 * l16 * u16 * u16 * k119 + m12 * l4 * u4 * u4 * k95
-                + m12 * l11 * u11 * u11 * k109 + m4 * l3 * u3 * u3 * k93
-                + m15 * l9 * u9 * u9 * k105 + m11 * l5 * u5 * u5 * k97
-                + m11 * l7 * u7 * u7 * k101 + m16 * l10 * u10 * u10 * k107
-                - m7 * l1 * u1 * u1 * k49 + m7 * l4 * u4 * u4 * k95
-                - m4 * l1 * u1 * u1 * k49 + m14 * l14 * u14 * u14 * k115 - m9 * g * k48
-                + m14 * l3 * u3 * u3 * k93 + m10 * l9 * u9 * u9 * k105
-                + m14 * l5 * u5 * u5 * k97)
-            + (m10 * l10 * u10 * u10 * k107 + m8 * l7 * u7 * u7 * k101
-                + m15 * l3 * u3 * u3 * k93 - m15 * l1 * u1 * u1 * k49
-                + m14 * l8 * u8 * u8 * k103 + m13 * l4 * u4 * u4 * k95 - m7 * g * k48
-                - m9 * l1 * u1 * u1 * k49 - m10 * g * k48 + m9 * l8 * u8 * u8 * k103
-                + m13 * l6 * u6 * u6 * k99 + m13 * l7 * u7 * u7 * k101
-                + m11 * l3 * u3 * u3 * k93 + m16 * l13 * u13 * u13 * k113
-                + m15 * l15 * u15 * u15 * k117 - m14 * l1 * u1 * u1 * k49)
-            + (-(m8 * l1 * u1 * u1 * k49) + m15 * l7 * u7 * u7 * k101
-                + m12 * l12 * u12 * u12 * k111 + m6 * l4 * u4 * u4 * k95
-                + m14 * l11 * u11 * u11 * k109 + m14 * l4 * u4 * u4 * k95
-                + m10 * l6 * u6 * u6 * k99 + m14 * l13 * u13 * u13 * k113
-                + m15 * l8 * u8 * u8 * k103 + m9 * l3 * u3 * u3 * k93
-                + m14 * l6 * u6 * u6 * k99 - m13 * g * k48 + m10 * l8 * u8 * u8 * k103
-                + m13 * l10 * u10 * u10 * k107 + m9 * l6 * u6 * u6 * k99
-                + m15 * l4 * u4 * u4 * k95)
-            + (m13 * l9 * u9 * u9 * k105 - m8 * g * k48 + m9 * l4 * u4 * u4 * k95
-                + m15 * l14 * u14 * u14 * k115 + m16 * l4 * u4 * u4 * k95
-                + m16 * l3 * u3 * u3 * k93 + m8 * l5 * u5 * u5 * k97 - m12 * g * k48
-                + m9 * l9 * u9 * u9 * k105 + m16 * l5 * u5 * u5 * k97
-                + m14 * l10 * u10 * u10 * k107 - m11 * l1 * u1 * u1 * k49
-                - m10 * l1 * u1 * u1 * k49 - m6 * g * k48 + m10 * l4 * u4 * u4 * k95
-                - m15 * g * k48)
-            + (m7 * l3 * u3 * u3 * k93 + m16 * l12 * u12 * u12 * k111
-                - m2 * l1 * u1 * u1 * k49 + m11 * l9 * u9 * u9 * k105
-                + m6 * l5 * u5 * u5 * k97 - m3 * g * k48 + m4 * l4 * u4 * u4 * k95));
+        * ((-(m3 * l1 * u1 * u1 * k184) - m6 * l1 * u1 * u1 * k184
+            + m11 * l10 * u10 * u10 * k198 + m13 * l13 * u13 * u13 * k199
+            + m15 * l6 * u6 * u6 * k200 + m12 * l10 * u10 * u10 * k198
+            + m9 * l7 * u7 * u7 * k201 + m10 * l5 * u5 * u5 * k202
+            + m16 * l9 * u9 * u9 * k203 + m7 * l7 * u7 * u7 * k201
+            - m13 * l1 * u1 * u1 * k184 + m6 * l3 * u3 * u3 * k204
+            + m14 * l9 * u9 * u9 * k203 + m16 * l14 * u14 * u14 * k205
+            + m11 * l11 * u11 * u11 * k206 + m10 * l3 * u3 * u3 * k204)
+            + (m5 * l3 * u3 * u3 * k204 - m5 * l1 * u1 * u1 * k184 - m2 * g * k47
+                + m3 * l3 * u3 * u3 * k204 + m13 * l11 * u11 * u11 * k206
+                - m12 * l1 * u1 * u1 * k184 + m7 * l6 * u6 * u6 * k200
+                - m16 * l1 * u1 * u1 * k184 + m6 * l6 * u6 * u6 * k200
+                + m8 * l8 * u8 * u8 * k207 + m12 * l3 * u3 * u3 * k204
+                + m11 * l4 * u4 * u4 * k208 + m11 * l6 * u6 * u6 * k200
+                + m16 * l11 * u11 * u11 * k206 - m5 * g * k47
+                + m15 * l11 * u11 * u11 * k206)
+            + (m10 * l7 * u7 * u7 * k201 + m16 * l7 * u7 * u7 * k201
+                + m11 * l8 * u8 * u8 * k207 - m16 * g * k47 + m16 * l6 * u6 * u6 * k200
+                - m4 * g * k47 - m14 * g * k47 + m13 * l5 * u5 * u5 * k202
+                + m12 * l9 * u9 * u9 * k203 + m15 * l5 * u5 * u5 * k202
+                + m9 * l5 * u5 * u5 * k202 + m15 * l10 * u10 * u10 * k198
+                + m16 * l15 * u15 * u15 * k209 - m11 * g * k47 + m8 * l3 * u3 * u3 * k204
+                + m16 * l8 * u8 * u8 * k207)
+            + (m14 * l12 * u12 * u12 * k210 + m12 * l7 * u7 * u7 * k201
+                + m13 * l12 * u12 * u12 * k210 + m5 * l5 * u5 * u5 * k202
+                + m8 * l6 * u6 * u6 * k200 + m7 * l5 * u5 * u5 * k202
+                + m13 * l3 * u3 * u3 * k204 + m12 * l5 * u5 * u5 * k202
+                + m15 * l13 * u13 * u13 * k199 + m8 * l4 * u4 * u4 * k208
+                + m13 * l8 * u8 * u8 * k207 + m12 * l6 * u6 * u6 * k200
+                + m5 * l4 * u4 * u4 * k208 + m12 * l8 * u8 * u8 * k207
+                + m15 * l12 * u12 * u12 * k210 + m14 * l7 * u7 * u7 * k201)
+            + (m16 * l16 * u16 * u16 * k211 + m12 * l4 * u4 * u4 * k208
+                + m12 * l11 * u11 * u11 * k206 + m4 * l3 * u3 * u3 * k204
+                + m15 * l9 * u9 * u9 * k203 + m11 * l5 * u5 * u5 * k202
+                + m11 * l7 * u7 * u7 * k201 + m16 * l10 * u10 * u10 * k198
+                - m7 * l1 * u1 * u1 * k184 + m7 * l4 * u4 * u4 * k208
+                - m4 * l1 * u1 * u1 * k184 + m14 * l14 * u14 * u14 * k205 - m9 * g * k47
+                + m14 * l3 * u3 * u3 * k204 + m10 * l9 * u9 * u9 * k203
+                + m14 * l5 * u5 * u5 * k202)
+            + (m10 * l10 * u10 * u10 * k198 + m8 * l7 * u7 * u7 * k201
+                + m15 * l3 * u3 * u3 * k204 - m15 * l1 * u1 * u1 * k184
+                + m14 * l8 * u8 * u8 * k207 + m13 * l4 * u4 * u4 * k208 - m7 * g * k47
+                - m9 * l1 * u1 * u1 * k184 - m10 * g * k47 + m9 * l8 * u8 * u8 * k207
+                + m13 * l6 * u6 * u6 * k200 + m13 * l7 * u7 * u7 * k201
+                + m11 * l3 * u3 * u3 * k204 + m16 * l13 * u13 * u13 * k199
+                + m15 * l15 * u15 * u15 * k209 - m14 * l1 * u1 * u1 * k184)
+            + (-(m8 * l1 * u1 * u1 * k184) + m15 * l7 * u7 * u7 * k201
+                + m12 * l12 * u12 * u12 * k210 + m6 * l4 * u4 * u4 * k208
+                + m14 * l11 * u11 * u11 * k206 + m14 * l4 * u4 * u4 * k208
+                + m10 * l6 * u6 * u6 * k200 + m14 * l13 * u13 * u13 * k199
+                + m15 * l8 * u8 * u8 * k207 + m9 * l3 * u3 * u3 * k204
+                + m14 * l6 * u6 * u6 * k200 - m13 * g * k47 + m10 * l8 * u8 * u8 * k207
+                + m13 * l10 * u10 * u10 * k198 + m9 * l6 * u6 * u6 * k200
+                + m15 * l4 * u4 * u4 * k208)
+            + (m13 * l9 * u9 * u9 * k203 - m8 * g * k47 + m9 * l4 * u4 * u4 * k208
+                + m15 * l14 * u14 * u14 * k205 + m16 * l4 * u4 * u4 * k208
+                + m16 * l3 * u3 * u3 * k204 + m8 * l5 * u5 * u5 * k202 - m12 * g * k47
+                + m9 * l9 * u9 * u9 * k203 + m16 * l5 * u5 * u5 * k202
+                + m14 * l10 * u10 * u10 * k198 - m11 * l1 * u1 * u1 * k184
+                - m10 * l1 * u1 * u1 * k184 - m6 * g * k47 + m10 * l4 * u4 * u4 * k208
+                - m15 * g * k47)
+            + (m7 * l3 * u3 * u3 * k204 + m16 * l12 * u12 * u12 * k210
+                - m2 * l1 * u1 * u1 * k184 + m11 * l9 * u9 * u9 * k203
+                + m6 * l5 * u5 * u5 * k202 - m3 * g * k47 + m4 * l4 * u4 * u4 * k208));
     rhs[3] = l3
-        * ((m16 * l15 * u15 * u15 * k143 + m11 * l11 * u11 * u11 * k135
-            + m16 * l13 * u13 * u13 * k139 - m4 * g * k51 + m10 * l4 * u4 * u4 * k121
-            + m10 * l8 * u8 * u8 * k129 + m10 * l5 * u5 * u5 * k123
-            - m14 * l2 * u2 * u2 * k93 - m13 * l2 * u2 * u2 * k93
-            + m11 * l8 * u8 * u8 * k129 + m12 * l5 * u5 * u5 * k123
-            - m4 * l2 * u2 * u2 * k93 + m15 * l13 * u13 * u13 * k139
-            + m7 * l7 * u7 * u7 * k127 + m16 * l12 * u12 * u12 * k137
-            + m11 * l5 * u5 * u5 * k123)
-            + (m6 * l4 * u4 * u4 * k121 + m14 * l4 * u4 * u4 * k121
-                + m13 * l8 * u8 * u8 * k129 + m11 * l10 * u10 * u10 * k133
-                - m6 * l1 * u1 * u1 * k52 - m10 * l2 * u2 * u2 * k93 - m10 * g * k51
-                + m9 * l8 * u8 * u8 * k129 + m5 * l4 * u4 * u4 * k121
-                + m7 * l5 * u5 * u5 * k123 + m8 * l6 * u6 * u6 * k125
-                + m14 * l13 * u13 * u13 * k139 + m15 * l11 * u11 * u11 * k135
-                + m10 * l7 * u7 * u7 * k127 - m12 * l2 * u2 * u2 * k93
-                - m15 * l1 * u1 * u1 * k52)
-            + (m9 * l9 * u9 * u9 * k131 - m14 * g * k51 + m12 * l9 * u9 * u9 * k131
-                - m3 * l2 * u2 * u2 * k93 - m7 * l2 * u2 * u2 * k93
-                + m13 * l4 * u4 * u4 * k121 + m10 * l10 * u10 * u10 * k133
-                + m12 * l4 * u4 * u4 * k121 - m9 * l2 * u2 * u2 * k93
-                + m13 * l5 * u5 * u5 * k123 + m14 * l10 * u10 * u10 * k133
-                - m15 * g * k51 - m8 * g * k51 - m11 * l1 * u1 * u1 * k52
-                + m16 * l6 * u6 * u6 * k125 - m8 * l2 * u2 * u2 * k93)
-            + (m13 * l10 * u10 * u10 * k133 + m12 * l8 * u8 * u8 * k129
-                - m16 * l2 * u2 * u2 * k93 + m15 * l8 * u8 * u8 * k129
-                + m14 * l8 * u8 * u8 * k129 - m4 * l1 * u1 * u1 * k52
-                + m8 * l5 * u5 * u5 * k123 + m6 * l6 * u6 * u6 * k125
-                + m11 * l7 * u7 * u7 * k127 + m15 * l9 * u9 * u9 * k131
-                - m5 * l2 * u2 * u2 * k93 - m14 * l1 * u1 * u1 * k52 - m6 * g * k51
-                + m12 * l12 * u12 * u12 * k137 + m5 * l5 * u5 * u5 * k123
-                + m15 * l4 * u4 * u4 * k121)
-            + (m16 * l16 * u16 * u16 * k145 + m16 * l5 * u5 * u5 * k123
-                + m7 * l4 * u4 * u4 * k121 - m11 * g * k51 + m11 * l9 * u9 * u9 * k131
-                + m9 * l7 * u7 * u7 * k127 + m15 * l12 * u12 * u12 * k137
-                + m13 * l12 * u12 * u12 * k137 + m8 * l4 * u4 * u4 * k121
-                + m10 * l6 * u6 * u6 * k125 - m16 * g * k51
-                + m15 * l14 * u14 * u14 * k141 + m15 * l15 * u15 * u15 * k143
-                + m13 * l13 * u13 * u13 * k139 + m15 * l5 * u5 * u5 * k123
-                - m11 * l2 * u2 * u2 * k93)
-            + (-(m9 * l1 * u1 * u1 * k52) + m16 * l7 * u7 * u7 * k127
-                + m9 * l6 * u6 * u6 * k125 + m15 * l10 * u10 * u10 * k133
-                + m10 * l9 * u9 * u9 * k131 - m12 * g * k51
-                + m14 * l12 * u12 * u12 * k137 + m11 * l4 * u4 * u4 * k121
-                + m15 * l6 * u6 * u6 * k125 + m16 * l8 * u8 * u8 * k129
-                + m16 * l14 * u14 * u14 * k141 + m14 * l9 * u9 * u9 * k131
-                + m8 * l8 * u8 * u8 * k129 - m16 * l1 * u1 * u1 * k52
-                - m15 * l2 * u2 * u2 * k93 - m10 * l1 * u1 * u1 * k52)
-            + (m12 * l11 * u11 * u11 * k135 + m16 * l9 * u9 * u9 * k131
-                + m16 * l10 * u10 * u10 * k133 + m12 * l7 * u7 * u7 * k127
-                - m13 * g * k51 - m3 * l1 * u1 * u1 * k52 + m12 * l6 * u6 * u6 * k125
-                + m13 * l6 * u6 * u6 * k125 - m7 * g * k51 + m14 * l14 * u14 * u14 * k141
-                + m15 * l7 * u7 * u7 * k127 - m12 * l1 * u1 * u1 * k52
-                - m8 * l1 * u1 * u1 * k52 + m9 * l5 * u5 * u5 * k123
-                + m13 * l7 * u7 * u7 * k127 + m14 * l6 * u6 * u6 * k125)
-            + (m11 * l6 * u6 * u6 * k125 + m16 * l11 * u11 * u11 * k135 - m3 * g * k51
-                + m16 * l4 * u4 * u4 * k121 - m13 * l1 * u1 * u1 * k52
-                + m14 * l7 * u7 * u7 * k127 + m4 * l4 * u4 * u4 * k121
-                - m7 * l1 * u1 * u1 * k52 + m6 * l5 * u5 * u5 * k123
-                - m6 * l2 * u2 * u2 * k93 + m7 * l6 * u6 * u6 * k125
-                + m14 * l11 * u11 * u11 * k135 + m13 * l11 * u11 * u11 * k135
-                - m9 * g * k51 + m9 * l4 * u4 * u4 * k121 + m12 * l10 * u10 * u10 * k133)
-            + (m13 * l9 * u9 * u9 * k131 - m5 * g * k51 + m14 * l5 * u5 * u5 * k123
-                + m8 * l7 * u7 * u7 * k127 - m5 * l1 * u1 * u1 * k52));
+        * ((m16 * l15 * u15 * u15 * k212 + m11 * l11 * u11 * u11 * k213
+            + m16 * l13 * u13 * u13 * k214 - m4 * g * k50 + m10 * l4 * u4 * u4 * k215
+            + m10 * l8 * u8 * u8 * k216 + m10 * l5 * u5 * u5 * k217
+            - m14 * l2 * u2 * u2 * k204 - m13 * l2 * u2 * u2 * k204
+            + m11 * l8 * u8 * u8 * k216 + m12 * l5 * u5 * u5 * k217
+            - m4 * l2 * u2 * u2 * k204 + m15 * l13 * u13 * u13 * k214
+            + m7 * l7 * u7 * u7 * k218 + m16 * l12 * u12 * u12 * k219
+            + m11 * l5 * u5 * u5 * k217)
+            + (m6 * l4 * u4 * u4 * k215 + m14 * l4 * u4 * u4 * k215
+                + m13 * l8 * u8 * u8 * k216 + m11 * l10 * u10 * u10 * k220
+                - m6 * l1 * u1 * u1 * k187 - m10 * l2 * u2 * u2 * k204 - m10 * g * k50
+                + m9 * l8 * u8 * u8 * k216 + m5 * l4 * u4 * u4 * k215
+                + m7 * l5 * u5 * u5 * k217 + m8 * l6 * u6 * u6 * k221
+                + m14 * l13 * u13 * u13 * k214 + m15 * l11 * u11 * u11 * k213
+                + m10 * l7 * u7 * u7 * k218 - m12 * l2 * u2 * u2 * k204
+                - m15 * l1 * u1 * u1 * k187)
+            + (m9 * l9 * u9 * u9 * k222 - m14 * g * k50 + m12 * l9 * u9 * u9 * k222
+                - m3 * l2 * u2 * u2 * k204 - m7 * l2 * u2 * u2 * k204
+                + m13 * l4 * u4 * u4 * k215 + m10 * l10 * u10 * u10 * k220
+                + m12 * l4 * u4 * u4 * k215 - m9 * l2 * u2 * u2 * k204
+                + m13 * l5 * u5 * u5 * k217 + m14 * l10 * u10 * u10 * k220
+                - m15 * g * k50 - m8 * g * k50 - m11 * l1 * u1 * u1 * k187
+                + m16 * l6 * u6 * u6 * k221 - m8 * l2 * u2 * u2 * k204)
+            + (m13 * l10 * u10 * u10 * k220 + m12 * l8 * u8 * u8 * k216
+                - m16 * l2 * u2 * u2 * k204 + m15 * l8 * u8 * u8 * k216
+                + m14 * l8 * u8 * u8 * k216 - m4 * l1 * u1 * u1 * k187
+                + m8 * l5 * u5 * u5 * k217 + m6 * l6 * u6 * u6 * k221
+                + m11 * l7 * u7 * u7 * k218 + m15 * l9 * u9 * u9 * k222
+                - m5 * l2 * u2 * u2 * k204 - m14 * l1 * u1 * u1 * k187 - m6 * g * k50
+                + m12 * l12 * u12 * u12 * k219 + m5 * l5 * u5 * u5 * k217
+                + m15 * l4 * u4 * u4 * k215)
+            + (m16 * l16 * u16 * u16 * k223 + m16 * l5 * u5 * u5 * k217
+                + m7 * l4 * u4 * u4 * k215 - m11 * g * k50 + m11 * l9 * u9 * u9 * k222
+                + m9 * l7 * u7 * u7 * k218 + m15 * l12 * u12 * u12 * k219
+                + m13 * l12 * u12 * u12 * k219 + m8 * l4 * u4 * u4 * k215
+                + m10 * l6 * u6 * u6 * k221 - m16 * g * k50
+                + m15 * l14 * u14 * u14 * k224 + m15 * l15 * u15 * u15 * k212
+                + m13 * l13 * u13 * u13 * k214 + m15 * l5 * u5 * u5 * k217
+                - m11 * l2 * u2 * u2 * k204)
+            + (-(m9 * l1 * u1 * u1 * k187) + m16 * l7 * u7 * u7 * k218
+                + m9 * l6 * u6 * u6 * k221 + m15 * l10 * u10 * u10 * k220
+                + m10 * l9 * u9 * u9 * k222 - m12 * g * k50
+                + m14 * l12 * u12 * u12 * k219 + m11 * l4 * u4 * u4 * k215
+                + m15 * l6 * u6 * u6 * k221 + m16 * l8 * u8 * u8 * k216
+                + m16 * l14 * u14 * u14 * k224 + m14 * l9 * u9 * u9 * k222
+                + m8 * l8 * u8 * u8 * k216 - m16 * l1 * u1 * u1 * k187
+                - m15 * l2 * u2 * u2 * k204 - m10 * l1 * u1 * u1 * k187)
+            + (m12 * l11 * u11 * u11 * k213 + m16 * l9 * u9 * u9 * k222
+                + m16 * l10 * u10 * u10 * k220 + m12 * l7 * u7 * u7 * k218
+                - m13 * g * k50 - m3 * l1 * u1 * u1 * k187 + m12 * l6 * u6 * u6 * k221
+                + m13 * l6 * u6 * u6 * k221 - m7 * g * k50 + m14 * l14 * u14 * u14 * k224
+                + m15 * l7 * u7 * u7 * k218 - m12 * l1 * u1 * u1 * k187
+                - m8 * l1 * u1 * u1 * k187 + m9 * l5 * u5 * u5 * k217
+                + m13 * l7 * u7 * u7 * k218 + m14 * l6 * u6 * u6 * k221)
+            + (m11 * l6 * u6 * u6 * k221 + m16 * l11 * u11 * u11 * k213 - m3 * g * k50
+                + m16 * l4 * u4 * u4 * k215 - m13 * l1 * u1 * u1 * k187
+                + m14 * l7 * u7 * u7 * k218 + m4 * l4 * u4 * u4 * k215
+                - m7 * l1 * u1 * u1 * k187 + m6 * l5 * u5 * u5 * k217
+                - m6 * l2 * u2 * u2 * k204 + m7 * l6 * u6 * u6 * k221
+                + m14 * l11 * u11 * u11 * k213 + m13 * l11 * u11 * u11 * k213
+                - m9 * g * k50 + m9 * l4 * u4 * u4 * k215 + m12 * l10 * u10 * u10 * k220)
+            + (m13 * l9 * u9 * u9 * k222 - m5 * g * k50 + m14 * l5 * u5 * u5 * k217
+                + m8 * l7 * u7 * u7 * k218 - m5 * l1 * u1 * u1 * k187));
     rhs[4] = l4
-        * ((m16 * l11 * u11 * u11 * k159 + m15 * l13 * u13 * u13 * k163
-            + m16 * l6 * u6 * u6 * k149 - m4 * l2 * u2 * u2 * k95 - m15 * g * k54
-            + m15 * l15 * u15 * u15 * k167 + m12 * l8 * u8 * u8 * k153 - m7 * g * k54
-            + m16 * l9 * u9 * u9 * k155 + m12 * l7 * u7 * u7 * k151 - m8 * g * k54
-            - m11 * l1 * u1 * u1 * k55 - m16 * l1 * u1 * u1 * k55
-            + m14 * l13 * u13 * u13 * k163 + m7 * l5 * u5 * u5 * k147
-            + m15 * l11 * u11 * u11 * k159)
-            + (-(m7 * l2 * u2 * u2 * k95) - m6 * g * k54 + m9 * l6 * u6 * u6 * k149
-                - m15 * l3 * u3 * u3 * k121 + m9 * l9 * u9 * u9 * k155
-                + m16 * l14 * u14 * u14 * k165 + m13 * l12 * u12 * u12 * k161
-                - m7 * l3 * u3 * u3 * k121 + m12 * l11 * u11 * u11 * k159
-                + m15 * l6 * u6 * u6 * k149 + m15 * l12 * u12 * u12 * k161
-                - m12 * l2 * u2 * u2 * k95 + m15 * l10 * u10 * u10 * k157
-                + m9 * l8 * u8 * u8 * k153 - m4 * l1 * u1 * u1 * k55
-                - m14 * l1 * u1 * u1 * k55)
-            + (m14 * l6 * u6 * u6 * k149 + m16 * l12 * u12 * u12 * k161
-                + m16 * l5 * u5 * u5 * k147 - m16 * g * k54 + m13 * l6 * u6 * u6 * k149
-                + m16 * l7 * u7 * u7 * k151 + m16 * l13 * u13 * u13 * k163
-                - m6 * l3 * u3 * u3 * k121 - m5 * l1 * u1 * u1 * k55
-                + m10 * l10 * u10 * u10 * k157 - m5 * l2 * u2 * u2 * k95
-                + m13 * l5 * u5 * u5 * k147 - m6 * l1 * u1 * u1 * k55
-                - m9 * l3 * u3 * u3 * k121 + m8 * l7 * u7 * u7 * k151
-                + m15 * l8 * u8 * u8 * k153)
-            + (m12 * l5 * u5 * u5 * k147 - m14 * l2 * u2 * u2 * k95
-                + m12 * l12 * u12 * u12 * k161 + m13 * l9 * u9 * u9 * k155
-                + m16 * l8 * u8 * u8 * k153 - m9 * g * k54 + m15 * l5 * u5 * u5 * k147
-                + m11 * l9 * u9 * u9 * k155 + m13 * l8 * u8 * u8 * k153
-                + m14 * l7 * u7 * u7 * k151 + m12 * l6 * u6 * u6 * k149
-                + m14 * l5 * u5 * u5 * k147 + m12 * l10 * u10 * u10 * k157
-                + m14 * l14 * u14 * u14 * k165 - m13 * l3 * u3 * u3 * k121
-                + m8 * l5 * u5 * u5 * k147)
-            + (-(m13 * l1 * u1 * u1 * k55) + m11 * l5 * u5 * u5 * k147
-                + m11 * l8 * u8 * u8 * k153 + m13 * l10 * u10 * u10 * k157
-                + m16 * l15 * u15 * u15 * k167 + m13 * l11 * u11 * u11 * k159
-                + m15 * l7 * u7 * u7 * k151 + m10 * l5 * u5 * u5 * k147
-                - m11 * l3 * u3 * u3 * k121 - m16 * l3 * u3 * u3 * k121
-                - m15 * l2 * u2 * u2 * k95 + m7 * l6 * u6 * u6 * k149
-                + m13 * l13 * u13 * u13 * k163 + m6 * l5 * u5 * u5 * k147
-                - m10 * l1 * u1 * u1 * k55 + m16 * l10 * u10 * u10 * k157)
-            + (m10 * l8 * u8 * u8 * k153 + m10 * l7 * u7 * u7 * k151
-                - m14 * l3 * u3 * u3 * k121 - m10 * g * k54 + m5 * l5 * u5 * u5 * k147
-                + m6 * l6 * u6 * u6 * k149 + m11 * l6 * u6 * u6 * k149
-                + m14 * l11 * u11 * u11 * k159 + m15 * l9 * u9 * u9 * k155
-                + m8 * l6 * u6 * u6 * k149 - m9 * l1 * u1 * u1 * k55
-                - m15 * l1 * u1 * u1 * k55 + m14 * l10 * u10 * u10 * k157
-                + m12 * l9 * u9 * u9 * k155 - m8 * l3 * u3 * u3 * k121
-                - m6 * l2 * u2 * u2 * k95)
-            + (-(m9 * l2 * u2 * u2 * k95) + m15 * l14 * u14 * u14 * k165
-                + m8 * l8 * u8 * u8 * k153 + m11 * l7 * u7 * u7 * k151
-                - m10 * l3 * u3 * u3 * k121 - m11 * l2 * u2 * u2 * k95 - m11 * g * k54
-                + m11 * l11 * u11 * u11 * k159 + m11 * l10 * u10 * u10 * k157
-                + m9 * l7 * u7 * u7 * k151 - m16 * l2 * u2 * u2 * k95
-                - m12 * l1 * u1 * u1 * k55 + m10 * l6 * u6 * u6 * k149
-                - m8 * l1 * u1 * u1 * k55 - m14 * g * k54 - m5 * g * k54)
-            + (-(m12 * g * k54) - m13 * l2 * u2 * u2 * k95 + m14 * l9 * u9 * u9 * k155
-                - m7 * l1 * u1 * u1 * k55 + m10 * l9 * u9 * u9 * k155
-                + m16 * l16 * u16 * u16 * k169 - m12 * l3 * u3 * u3 * k121
-                + m14 * l12 * u12 * u12 * k161 + m14 * l8 * u8 * u8 * k153
-                - m5 * l3 * u3 * u3 * k121 - m13 * g * k54 - m10 * l2 * u2 * u2 * k95
-                + m9 * l5 * u5 * u5 * k147 + m13 * l7 * u7 * u7 * k151
-                - m8 * l2 * u2 * u2 * k95 - m4 * l3 * u3 * u3 * k121)
-            + (m7 * l7 * u7 * u7 * k151 - m4 * g * k54));
+        * ((m16 * l11 * u11 * u11 * k225 + m15 * l13 * u13 * u13 * k226
+            + m16 * l6 * u6 * u6 * k227 - m4 * l2 * u2 * u2 * k208 - m15 * g * k52
+            + m15 * l15 * u15 * u15 * k228 + m12 * l8 * u8 * u8 * k229 - m7 * g * k52
+            + m16 * l9 * u9 * u9 * k230 + m12 * l7 * u7 * u7 * k231 - m8 * g * k52
+            - m11 * l1 * u1 * u1 * k190 - m16 * l1 * u1 * u1 * k190
+            + m14 * l13 * u13 * u13 * k226 + m7 * l5 * u5 * u5 * k232
+            + m15 * l11 * u11 * u11 * k225)
+            + (-(m7 * l2 * u2 * u2 * k208) - m6 * g * k52 + m9 * l6 * u6 * u6 * k227
+                - m15 * l3 * u3 * u3 * k215 + m9 * l9 * u9 * u9 * k230
+                + m16 * l14 * u14 * u14 * k233 + m13 * l12 * u12 * u12 * k234
+                - m7 * l3 * u3 * u3 * k215 + m12 * l11 * u11 * u11 * k225
+                + m15 * l6 * u6 * u6 * k227 + m15 * l12 * u12 * u12 * k234
+                - m12 * l2 * u2 * u2 * k208 + m15 * l10 * u10 * u10 * k235
+                + m9 * l8 * u8 * u8 * k229 - m4 * l1 * u1 * u1 * k190
+                - m14 * l1 * u1 * u1 * k190)
+            + (m14 * l6 * u6 * u6 * k227 + m16 * l12 * u12 * u12 * k234
+                + m16 * l5 * u5 * u5 * k232 - m16 * g * k52 + m13 * l6 * u6 * u6 * k227
+                + m16 * l7 * u7 * u7 * k231 + m16 * l13 * u13 * u13 * k226
+                - m6 * l3 * u3 * u3 * k215 - m5 * l1 * u1 * u1 * k190
+                + m10 * l10 * u10 * u10 * k235 - m5 * l2 * u2 * u2 * k208
+                + m13 * l5 * u5 * u5 * k232 - m6 * l1 * u1 * u1 * k190
+                - m9 * l3 * u3 * u3 * k215 + m8 * l7 * u7 * u7 * k231
+                + m15 * l8 * u8 * u8 * k229)
+            + (m12 * l5 * u5 * u5 * k232 - m14 * l2 * u2 * u2 * k208
+                + m12 * l12 * u12 * u12 * k234 + m13 * l9 * u9 * u9 * k230
+                + m16 * l8 * u8 * u8 * k229 - m9 * g * k52 + m15 * l5 * u5 * u5 * k232
+                + m11 * l9 * u9 * u9 * k230 + m13 * l8 * u8 * u8 * k229
+                + m14 * l7 * u7 * u7 * k231 + m12 * l6 * u6 * u6 * k227
+                + m14 * l5 * u5 * u5 * k232 + m12 * l10 * u10 * u10 * k235
+                + m14 * l14 * u14 * u14 * k233 - m13 * l3 * u3 * u3 * k215
+                + m8 * l5 * u5 * u5 * k232)
+            + (-(m13 * l1 * u1 * u1 * k190) + m11 * l5 * u5 * u5 * k232
+                + m11 * l8 * u8 * u8 * k229 + m13 * l10 * u10 * u10 * k235
+                + m16 * l15 * u15 * u15 * k228 + m13 * l11 * u11 * u11 * k225
+                + m15 * l7 * u7 * u7 * k231 + m10 * l5 * u5 * u5 * k232
+                - m11 * l3 * u3 * u3 * k215 - m16 * l3 * u3 * u3 * k215
+                - m15 * l2 * u2 * u2 * k208 + m7 * l6 * u6 * u6 * k227
+                + m13 * l13 * u13 * u13 * k226 + m6 * l5 * u5 * u5 * k232
+                - m10 * l1 * u1 * u1 * k190 + m16 * l10 * u10 * u10 * k235)
+            + (m10 * l8 * u8 * u8 * k229 + m10 * l7 * u7 * u7 * k231
+                - m14 * l3 * u3 * u3 * k215 - m10 * g * k52 + m5 * l5 * u5 * u5 * k232
+                + m6 * l6 * u6 * u6 * k227 + m11 * l6 * u6 * u6 * k227
+                + m14 * l11 * u11 * u11 * k225 + m15 * l9 * u9 * u9 * k230
+                + m8 * l6 * u6 * u6 * k227 - m9 * l1 * u1 * u1 * k190
+                - m15 * l1 * u1 * u1 * k190 + m14 * l10 * u10 * u10 * k235
+                + m12 * l9 * u9 * u9 * k230 - m8 * l3 * u3 * u3 * k215
+                - m6 * l2 * u2 * u2 * k208)
+            + (-(m9 * l2 * u2 * u2 * k208) + m15 * l14 * u14 * u14 * k233
+                + m8 * l8 * u8 * u8 * k229 + m11 * l7 * u7 * u7 * k231
+                - m10 * l3 * u3 * u3 * k215 - m11 * l2 * u2 * u2 * k208 - m11 * g * k52
+                + m11 * l11 * u11 * u11 * k225 + m11 * l10 * u10 * u10 * k235
+                + m9 * l7 * u7 * u7 * k231 - m16 * l2 * u2 * u2 * k208
+                - m12 * l1 * u1 * u1 * k190 + m10 * l6 * u6 * u6 * k227
+                - m8 * l1 * u1 * u1 * k190 - m14 * g * k52 - m5 * g * k52)
+            + (-(m12 * g * k52) - m13 * l2 * u2 * u2 * k208 + m14 * l9 * u9 * u9 * k230
+                - m7 * l1 * u1 * u1 * k190 + m10 * l9 * u9 * u9 * k230
+                + m16 * l16 * u16 * u16 * k236 - m12 * l3 * u3 * u3 * k215
+                + m14 * l12 * u12 * u12 * k234 + m14 * l8 * u8 * u8 * k229
+                - m5 * l3 * u3 * u3 * k215 - m13 * g * k52 - m10 * l2 * u2 * u2 * k208
+                + m9 * l5 * u5 * u5 * k232 + m13 * l7 * u7 * u7 * k231
+                - m8 * l2 * u2 * u2 * k208 - m4 * l3 * u3 * u3 * k215)
+            + (m7 * l7 * u7 * u7 * k231 - m4 * g * k52));
     rhs[5] = l5
-        * ((m16 * l9 * u9 * u9 * k177 - m9 * l1 * u1 * u1 * k58
-            + m9 * l8 * u8 * u8 * k175 + m7 * l6 * u6 * u6 * k171
-            + m11 * l10 * u10 * u10 * k179 - m5 * l2 * u2 * u2 * k97
-            + m13 * l13 * u13 * u13 * k185 + m9 * l6 * u6 * u6 * k171
-            - m5 * l4 * u4 * u4 * k147 + m10 * l10 * u10 * u10 * k179
-            - m8 * l4 * u4 * u4 * k147 - m9 * l3 * u3 * u3 * k123
-            - m12 * l4 * u4 * u4 * k147 + m12 * l10 * u10 * u10 * k179 - m7 * g * k57
-            - m14 * l2 * u2 * u2 * k97)
-            + (m14 * l9 * u9 * u9 * k177 + m13 * l12 * u12 * u12 * k183
-                + m15 * l14 * u14 * u14 * k187 + m10 * l8 * u8 * u8 * k175
-                + m13 * l10 * u10 * u10 * k179 + m16 * l7 * u7 * u7 * k173 - m6 * g * k57
-                + m9 * l7 * u7 * u7 * k173 - m14 * l4 * u4 * u4 * k147
-                - m13 * l2 * u2 * u2 * k97 + m10 * l6 * u6 * u6 * k171
-                + m12 * l12 * u12 * u12 * k183 - m13 * g * k57
-                + m14 * l13 * u13 * u13 * k185 + m12 * l6 * u6 * u6 * k171
-                - m6 * l1 * u1 * u1 * k58)
-            + (-(m11 * l2 * u2 * u2 * k97) + m14 * l14 * u14 * u14 * k187
-                + m11 * l7 * u7 * u7 * k173 - m5 * g * k57 + m15 * l7 * u7 * u7 * k173
-                - m16 * l1 * u1 * u1 * k58 - m6 * l3 * u3 * u3 * k123
-                - m8 * l1 * u1 * u1 * k58 + m16 * l8 * u8 * u8 * k175
-                + m14 * l6 * u6 * u6 * k171 - m10 * l1 * u1 * u1 * k58
-                + m12 * l8 * u8 * u8 * k175 - m12 * l1 * u1 * u1 * k58
-                + m16 * l13 * u13 * u13 * k185 + m15 * l12 * u12 * u12 * k183
-                + m16 * l15 * u15 * u15 * k189)
-            + (-(m14 * g * k57) - m16 * g * k57 + m14 * l8 * u8 * u8 * k175
-                - m16 * l3 * u3 * u3 * k123 + m7 * l7 * u7 * u7 * k173
-                - m7 * l2 * u2 * u2 * k97 - m14 * l1 * u1 * u1 * k58
-                + m11 * l8 * u8 * u8 * k175 + m16 * l11 * u11 * u11 * k181
-                - m8 * l2 * u2 * u2 * k97 + m15 * l13 * u13 * u13 * k185
-                - m15 * l2 * u2 * u2 * k97 - m15 * l4 * u4 * u4 * k147
-                - m10 * l2 * u2 * u2 * k97 - m13 * l3 * u3 * u3 * k123
-                + m9 * l9 * u9 * u9 * k177)
-            + (-(m15 * g * k57) - m6 * l4 * u4 * u4 * k147 - m16 * l4 * u4 * u4 * k147
-                - m9 * g * k57 - m12 * g * k57 + m14 * l11 * u11 * u11 * k181
-                - m8 * g * k57 - m11 * g * k57 - m10 * g * k57
-                + m16 * l16 * u16 * u16 * k191 + m13 * l7 * u7 * u7 * k173
-                + m8 * l8 * u8 * u8 * k175 - m11 * l4 * u4 * u4 * k147
-                - m5 * l1 * u1 * u1 * k58 + m8 * l6 * u6 * u6 * k171
-                + m15 * l11 * u11 * u11 * k181)
-            + (m11 * l11 * u11 * u11 * k181 + m12 * l11 * u11 * u11 * k181
-                + m13 * l9 * u9 * u9 * k177 - m12 * l3 * u3 * u3 * k123
-                + m13 * l8 * u8 * u8 * k175 - m9 * l4 * u4 * u4 * k147
-                - m10 * l3 * u3 * u3 * k123 - m15 * l1 * u1 * u1 * k58
-                - m7 * l1 * u1 * u1 * k58 - m5 * l3 * u3 * u3 * k123
-                + m13 * l6 * u6 * u6 * k171 + m6 * l6 * u6 * u6 * k171
-                + m10 * l9 * u9 * u9 * k177 + m16 * l10 * u10 * u10 * k179
-                + m15 * l8 * u8 * u8 * k175 + m8 * l7 * u7 * u7 * k173)
-            + (-(m13 * l1 * u1 * u1 * k58) + m14 * l12 * u12 * u12 * k183
-                - m6 * l2 * u2 * u2 * k97 + m11 * l6 * u6 * u6 * k171
-                - m11 * l1 * u1 * u1 * k58 + m12 * l9 * u9 * u9 * k177
-                + m12 * l7 * u7 * u7 * k173 - m7 * l3 * u3 * u3 * k123
-                - m9 * l2 * u2 * u2 * k97 - m16 * l2 * u2 * u2 * k97
-                + m16 * l6 * u6 * u6 * k171 + m15 * l9 * u9 * u9 * k177
-                - m14 * l3 * u3 * u3 * k123 + m15 * l15 * u15 * u15 * k189
-                - m12 * l2 * u2 * u2 * k97 - m11 * l3 * u3 * u3 * k123)
-            + (m16 * l12 * u12 * u12 * k183 + m14 * l10 * u10 * u10 * k179
-                + m15 * l10 * u10 * u10 * k179 + m16 * l14 * u14 * u14 * k187
-                - m15 * l3 * u3 * u3 * k123 + m10 * l7 * u7 * u7 * k173
-                + m14 * l7 * u7 * u7 * k173 - m13 * l4 * u4 * u4 * k147
-                - m10 * l4 * u4 * u4 * k147 + m15 * l6 * u6 * u6 * k171
-                - m7 * l4 * u4 * u4 * k147 - m8 * l3 * u3 * u3 * k123
-                + m11 * l9 * u9 * u9 * k177 + m13 * l11 * u11 * u11 * k181));
+        * ((m16 * l9 * u9 * u9 * k237 - m9 * l1 * u1 * u1 * k186
+            + m9 * l8 * u8 * u8 * k238 + m7 * l6 * u6 * u6 * k239
+            + m11 * l10 * u10 * u10 * k240 - m5 * l2 * u2 * u2 * k202
+            + m13 * l13 * u13 * u13 * k241 + m9 * l6 * u6 * u6 * k239
+            - m5 * l4 * u4 * u4 * k232 + m10 * l10 * u10 * u10 * k240
+            - m8 * l4 * u4 * u4 * k232 - m9 * l3 * u3 * u3 * k217
+            - m12 * l4 * u4 * u4 * k232 + m12 * l10 * u10 * u10 * k240 - m7 * g * k54
+            - m14 * l2 * u2 * u2 * k202)
+            + (m14 * l9 * u9 * u9 * k237 + m13 * l12 * u12 * u12 * k242
+                + m15 * l14 * u14 * u14 * k243 + m10 * l8 * u8 * u8 * k238
+                + m13 * l10 * u10 * u10 * k240 + m16 * l7 * u7 * u7 * k244 - m6 * g * k54
+                + m9 * l7 * u7 * u7 * k244 - m14 * l4 * u4 * u4 * k232
+                - m13 * l2 * u2 * u2 * k202 + m10 * l6 * u6 * u6 * k239
+                + m12 * l12 * u12 * u12 * k242 - m13 * g * k54
+                + m14 * l13 * u13 * u13 * k241 + m12 * l6 * u6 * u6 * k239
+                - m6 * l1 * u1 * u1 * k186)
+            + (-(m11 * l2 * u2 * u2 * k202) + m14 * l14 * u14 * u14 * k243
+                + m11 * l7 * u7 * u7 * k244 - m5 * g * k54 + m15 * l7 * u7 * u7 * k244
+                - m16 * l1 * u1 * u1 * k186 - m6 * l3 * u3 * u3 * k217
+                - m8 * l1 * u1 * u1 * k186 + m16 * l8 * u8 * u8 * k238
+                + m14 * l6 * u6 * u6 * k239 - m10 * l1 * u1 * u1 * k186
+                + m12 * l8 * u8 * u8 * k238 - m12 * l1 * u1 * u1 * k186
+                + m16 * l13 * u13 * u13 * k241 + m15 * l12 * u12 * u12 * k242
+                + m16 * l15 * u15 * u15 * k245)
+            + (-(m14 * g * k54) - m16 * g * k54 + m14 * l8 * u8 * u8 * k238
+                - m16 * l3 * u3 * u3 * k217 + m7 * l7 * u7 * u7 * k244
+                - m7 * l2 * u2 * u2 * k202 - m14 * l1 * u1 * u1 * k186
+                + m11 * l8 * u8 * u8 * k238 + m16 * l11 * u11 * u11 * k246
+                - m8 * l2 * u2 * u2 * k202 + m15 * l13 * u13 * u13 * k241
+                - m15 * l2 * u2 * u2 * k202 - m15 * l4 * u4 * u4 * k232
+                - m10 * l2 * u2 * u2 * k202 - m13 * l3 * u3 * u3 * k217
+                + m9 * l9 * u9 * u9 * k237)
+            + (-(m15 * g * k54) - m6 * l4 * u4 * u4 * k232 - m16 * l4 * u4 * u4 * k232
+                - m9 * g * k54 - m12 * g * k54 + m14 * l11 * u11 * u11 * k246
+                - m8 * g * k54 - m11 * g * k54 - m10 * g * k54
+                + m16 * l16 * u16 * u16 * k247 + m13 * l7 * u7 * u7 * k244
+                + m8 * l8 * u8 * u8 * k238 - m11 * l4 * u4 * u4 * k232
+                - m5 * l1 * u1 * u1 * k186 + m8 * l6 * u6 * u6 * k239
+                + m15 * l11 * u11 * u11 * k246)
+            + (m11 * l11 * u11 * u11 * k246 + m12 * l11 * u11 * u11 * k246
+                + m13 * l9 * u9 * u9 * k237 - m12 * l3 * u3 * u3 * k217
+                + m13 * l8 * u8 * u8 * k238 - m9 * l4 * u4 * u4 * k232
+                - m10 * l3 * u3 * u3 * k217 - m15 * l1 * u1 * u1 * k186
+                - m7 * l1 * u1 * u1 * k186 - m5 * l3 * u3 * u3 * k217
+                + m13 * l6 * u6 * u6 * k239 + m6 * l6 * u6 * u6 * k239
+                + m10 * l9 * u9 * u9 * k237 + m16 * l10 * u10 * u10 * k240
+                + m15 * l8 * u8 * u8 * k238 + m8 * l7 * u7 * u7 * k244)
+            + (-(m13 * l1 * u1 * u1 * k186) + m14 * l12 * u12 * u12 * k242
+                - m6 * l2 * u2 * u2 * k202 + m11 * l6 * u6 * u6 * k239
+                - m11 * l1 * u1 * u1 * k186 + m12 * l9 * u9 * u9 * k237
+                + m12 * l7 * u7 * u7 * k244 - m7 * l3 * u3 * u3 * k217
+                - m9 * l2 * u2 * u2 * k202 - m16 * l2 * u2 * u2 * k202
+                + m16 * l6 * u6 * u6 * k239 + m15 * l9 * u9 * u9 * k237
+                - m14 * l3 * u3 * u3 * k217 + m15 * l15 * u15 * u15 * k245
+                - m12 * l2 * u2 * u2 * k202 - m11 * l3 * u3 * u3 * k217)
+            + (m16 * l12 * u12 * u12 * k242 + m14 * l10 * u10 * u10 * k240
+                + m15 * l10 * u10 * u10 * k240 + m16 * l14 * u14 * u14 * k243
+                - m15 * l3 * u3 * u3 * k217 + m10 * l7 * u7 * u7 * k244
+                + m14 * l7 * u7 * u7 * k244 - m13 * l4 * u4 * u4 * k232
+                - m10 * l4 * u4 * u4 * k232 + m15 * l6 * u6 * u6 * k239
+                - m7 * l4 * u4 * u4 * k232 - m8 * l3 * u3 * u3 * k217
+                + m11 * l9 * u9 * u9 * k237 + m13 * l11 * u11 * u11 * k246));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k99) - m15 * l3 * u3 * u3 * k125
-            - m14 * l1 * u1 * u1 * k61 - m9 * l4 * u4 * u4 * k149
-            + m13 * l9 * u9 * u9 * k197 - m8 * l3 * u3 * u3 * k125
-            - m16 * l5 * u5 * u5 * k171 - m15 * l4 * u4 * u4 * k149
-            + m13 * l8 * u8 * u8 * k195 + m12 * l12 * u12 * u12 * k203
-            - m13 * l3 * u3 * u3 * k125 - m12 * l4 * u4 * u4 * k149
-            - m8 * l4 * u4 * u4 * k149 + m15 * l11 * u11 * u11 * k201
-            - m10 * l5 * u5 * u5 * k171 - m9 * l5 * u5 * u5 * k171)
-            + (-(m12 * g * k60) + m16 * l7 * u7 * u7 * k193 - m7 * l5 * u5 * u5 * k171
-                - m8 * l5 * u5 * u5 * k171 + m15 * l9 * u9 * u9 * k197
-                + m11 * l8 * u8 * u8 * k195 + m10 * l8 * u8 * u8 * k195
-                + m15 * l14 * u14 * u14 * k207 + m12 * l10 * u10 * u10 * k199
-                + m12 * l8 * u8 * u8 * k195 + m11 * l7 * u7 * u7 * k193
-                + m10 * l10 * u10 * u10 * k199 - m8 * g * k60 + m14 * l7 * u7 * u7 * k193
-                + m16 * l14 * u14 * u14 * k207 - m13 * g * k60)
-            + (-(m12 * l1 * u1 * u1 * k61) - m12 * l5 * u5 * u5 * k171
-                - m15 * l2 * u2 * u2 * k99 - m16 * l4 * u4 * u4 * k149 - m16 * g * k60
-                - m14 * g * k60 - m9 * l1 * u1 * u1 * k61 - m12 * l3 * u3 * u3 * k125
-                - m6 * l2 * u2 * u2 * k99 - m9 * l3 * u3 * u3 * k125
-                - m14 * l4 * u4 * u4 * k149 + m16 * l13 * u13 * u13 * k205
-                + m8 * l8 * u8 * u8 * k195 - m11 * l3 * u3 * u3 * k125
-                + m8 * l7 * u7 * u7 * k193 + m15 * l7 * u7 * u7 * k193)
-            + (-(m6 * l3 * u3 * u3 * k125) + m14 * l12 * u12 * u12 * k203
-                + m9 * l9 * u9 * u9 * k197 + m13 * l7 * u7 * u7 * k193
-                + m14 * l11 * u11 * u11 * k201 + m13 * l11 * u11 * u11 * k201
-                - m13 * l2 * u2 * u2 * k99 - m15 * l5 * u5 * u5 * k171
-                + m11 * l11 * u11 * u11 * k201 - m10 * l3 * u3 * u3 * k125
-                - m13 * l1 * u1 * u1 * k61 - m9 * l2 * u2 * u2 * k99 - m15 * g * k60
-                + m14 * l9 * u9 * u9 * k197 - m11 * g * k60 - m7 * l4 * u4 * u4 * k149)
-            + (-(m6 * l5 * u5 * u5 * k171) - m12 * l2 * u2 * u2 * k99
-                + m15 * l15 * u15 * u15 * k209 + m12 * l11 * u11 * u11 * k201
-                + m13 * l12 * u12 * u12 * k203 + m15 * l12 * u12 * u12 * k203
-                + m16 * l16 * u16 * u16 * k211 + m12 * l9 * u9 * u9 * k197
-                + m12 * l7 * u7 * u7 * k193 + m15 * l10 * u10 * u10 * k199
-                - m11 * l2 * u2 * u2 * k99 - m10 * l1 * u1 * u1 * k61
-                - m11 * l5 * u5 * u5 * k171 + m15 * l13 * u13 * u13 * k205
-                - m13 * l5 * u5 * u5 * k171 + m16 * l15 * u15 * u15 * k209)
-            + (-(m9 * g * k60) - m10 * g * k60 + m11 * l9 * u9 * u9 * k197
-                + m14 * l10 * u10 * u10 * k199 + m16 * l12 * u12 * u12 * k203
-                + m10 * l9 * u9 * u9 * k197 + m15 * l8 * u8 * u8 * k195
-                - m7 * l3 * u3 * u3 * k125 - m7 * l1 * u1 * u1 * k61
-                - m6 * l1 * u1 * u1 * k61 + m16 * l11 * u11 * u11 * k201
-                + m7 * l7 * u7 * u7 * k193 + m10 * l7 * u7 * u7 * k193
-                - m15 * l1 * u1 * u1 * k61 + m11 * l10 * u10 * u10 * k199
-                + m14 * l8 * u8 * u8 * k195)
-            + (-(m16 * l3 * u3 * u3 * k125) - m14 * l5 * u5 * u5 * k171
-                + m14 * l14 * u14 * u14 * k207 + m16 * l9 * u9 * u9 * k197
-                + m13 * l13 * u13 * u13 * k205 - m16 * l2 * u2 * u2 * k99
-                - m14 * l2 * u2 * u2 * k99 - m6 * l4 * u4 * u4 * k149
-                - m14 * l3 * u3 * u3 * k125 + m16 * l8 * u8 * u8 * k195
-                - m10 * l2 * u2 * u2 * k99 + m9 * l8 * u8 * u8 * k195
-                + m14 * l13 * u13 * u13 * k205 + m9 * l7 * u7 * u7 * k193 - m7 * g * k60
-                - m6 * g * k60)
-            + (-(m8 * l1 * u1 * u1 * k61) - m10 * l4 * u4 * u4 * k149
-                - m11 * l4 * u4 * u4 * k149 - m8 * l2 * u2 * u2 * k99
-                - m16 * l1 * u1 * u1 * k61 - m11 * l1 * u1 * u1 * k61
-                + m13 * l10 * u10 * u10 * k199 + m16 * l10 * u10 * u10 * k199
-                - m13 * l4 * u4 * u4 * k149));
+        * ((-(m7 * l2 * u2 * u2 * k200) - m15 * l3 * u3 * u3 * k221
+            - m14 * l1 * u1 * u1 * k192 - m9 * l4 * u4 * u4 * k227
+            + m13 * l9 * u9 * u9 * k248 - m8 * l3 * u3 * u3 * k221
+            - m16 * l5 * u5 * u5 * k239 - m15 * l4 * u4 * u4 * k227
+            + m13 * l8 * u8 * u8 * k249 + m12 * l12 * u12 * u12 * k250
+            - m13 * l3 * u3 * u3 * k221 - m12 * l4 * u4 * u4 * k227
+            - m8 * l4 * u4 * u4 * k227 + m15 * l11 * u11 * u11 * k251
+            - m10 * l5 * u5 * u5 * k239 - m9 * l5 * u5 * u5 * k239)
+            + (-(m12 * g * k56) + m16 * l7 * u7 * u7 * k252 - m7 * l5 * u5 * u5 * k239
+                - m8 * l5 * u5 * u5 * k239 + m15 * l9 * u9 * u9 * k248
+                + m11 * l8 * u8 * u8 * k249 + m10 * l8 * u8 * u8 * k249
+                + m15 * l14 * u14 * u14 * k253 + m12 * l10 * u10 * u10 * k254
+                + m12 * l8 * u8 * u8 * k249 + m11 * l7 * u7 * u7 * k252
+                + m10 * l10 * u10 * u10 * k254 - m8 * g * k56 + m14 * l7 * u7 * u7 * k252
+                + m16 * l14 * u14 * u14 * k253 - m13 * g * k56)
+            + (-(m12 * l1 * u1 * u1 * k192) - m12 * l5 * u5 * u5 * k239
+                - m15 * l2 * u2 * u2 * k200 - m16 * l4 * u4 * u4 * k227 - m16 * g * k56
+                - m14 * g * k56 - m9 * l1 * u1 * u1 * k192 - m12 * l3 * u3 * u3 * k221
+                - m6 * l2 * u2 * u2 * k200 - m9 * l3 * u3 * u3 * k221
+                - m14 * l4 * u4 * u4 * k227 + m16 * l13 * u13 * u13 * k255
+                + m8 * l8 * u8 * u8 * k249 - m11 * l3 * u3 * u3 * k221
+                + m8 * l7 * u7 * u7 * k252 + m15 * l7 * u7 * u7 * k252)
+            + (-(m6 * l3 * u3 * u3 * k221) + m14 * l12 * u12 * u12 * k250
+                + m9 * l9 * u9 * u9 * k248 + m13 * l7 * u7 * u7 * k252
+                + m14 * l11 * u11 * u11 * k251 + m13 * l11 * u11 * u11 * k251
+                - m13 * l2 * u2 * u2 * k200 - m15 * l5 * u5 * u5 * k239
+                + m11 * l11 * u11 * u11 * k251 - m10 * l3 * u3 * u3 * k221
+                - m13 * l1 * u1 * u1 * k192 - m9 * l2 * u2 * u2 * k200 - m15 * g * k56
+                + m14 * l9 * u9 * u9 * k248 - m11 * g * k56 - m7 * l4 * u4 * u4 * k227)
+            + (-(m6 * l5 * u5 * u5 * k239) - m12 * l2 * u2 * u2 * k200
+                + m15 * l15 * u15 * u15 * k256 + m12 * l11 * u11 * u11 * k251
+                + m13 * l12 * u12 * u12 * k250 + m15 * l12 * u12 * u12 * k250
+                + m16 * l16 * u16 * u16 * k257 + m12 * l9 * u9 * u9 * k248
+                + m12 * l7 * u7 * u7 * k252 + m15 * l10 * u10 * u10 * k254
+                - m11 * l2 * u2 * u2 * k200 - m10 * l1 * u1 * u1 * k192
+                - m11 * l5 * u5 * u5 * k239 + m15 * l13 * u13 * u13 * k255
+                - m13 * l5 * u5 * u5 * k239 + m16 * l15 * u15 * u15 * k256)
+            + (-(m9 * g * k56) - m10 * g * k56 + m11 * l9 * u9 * u9 * k248
+                + m14 * l10 * u10 * u10 * k254 + m16 * l12 * u12 * u12 * k250
+                + m10 * l9 * u9 * u9 * k248 + m15 * l8 * u8 * u8 * k249
+                - m7 * l3 * u3 * u3 * k221 - m7 * l1 * u1 * u1 * k192
+                - m6 * l1 * u1 * u1 * k192 + m16 * l11 * u11 * u11 * k251
+                + m7 * l7 * u7 * u7 * k252 + m10 * l7 * u7 * u7 * k252
+                - m15 * l1 * u1 * u1 * k192 + m11 * l10 * u10 * u10 * k254
+                + m14 * l8 * u8 * u8 * k249)
+            + (-(m16 * l3 * u3 * u3 * k221) - m14 * l5 * u5 * u5 * k239
+                + m14 * l14 * u14 * u14 * k253 + m16 * l9 * u9 * u9 * k248
+                + m13 * l13 * u13 * u13 * k255 - m16 * l2 * u2 * u2 * k200
+                - m14 * l2 * u2 * u2 * k200 - m6 * l4 * u4 * u4 * k227
+                - m14 * l3 * u3 * u3 * k221 + m16 * l8 * u8 * u8 * k249
+                - m10 * l2 * u2 * u2 * k200 + m9 * l8 * u8 * u8 * k249
+                + m14 * l13 * u13 * u13 * k255 + m9 * l7 * u7 * u7 * k252 - m7 * g * k56
+                - m6 * g * k56)
+            + (-(m8 * l1 * u1 * u1 * k192) - m10 * l4 * u4 * u4 * k227
+                - m11 * l4 * u4 * u4 * k227 - m8 * l2 * u2 * u2 * k200
+                - m16 * l1 * u1 * u1 * k192 - m11 * l1 * u1 * u1 * k192
+                + m13 * l10 * u10 * u10 * k254 + m16 * l10 * u10 * u10 * k254
+                - m13 * l4 * u4 * u4 * k227));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k213 - m14 * l1 * u1 * u1 * k64
-            + m16 * l13 * u13 * u13 * k223 - m7 * l5 * u5 * u5 * k173 - m13 * g * k63
-            - m10 * l1 * u1 * u1 * k64 + m13 * l13 * u13 * u13 * k223
-            - m13 * l4 * u4 * u4 * k151 - m8 * l3 * u3 * u3 * k127
-            + m11 * l9 * u9 * u9 * k215 + m14 * l9 * u9 * u9 * k215
-            - m16 * l4 * u4 * u4 * k151 + m14 * l12 * u12 * u12 * k221
-            - m12 * l4 * u4 * u4 * k151 + m16 * l14 * u14 * u14 * k225
-            - m12 * l3 * u3 * u3 * k127)
-            + (m15 * l15 * u15 * u15 * k227 + m11 * l8 * u8 * u8 * k213
-                - m16 * l2 * u2 * u2 * k101 - m11 * l3 * u3 * u3 * k127
-                - m10 * l6 * u6 * u6 * k193 - m8 * l5 * u5 * u5 * k173
-                - m12 * l6 * u6 * u6 * k193 - m11 * g * k63 - m7 * l2 * u2 * u2 * k101
-                + m14 * l8 * u8 * u8 * k213 - m16 * l1 * u1 * u1 * k64
-                + m14 * l10 * u10 * u10 * k217 - m10 * g * k63
-                + m15 * l9 * u9 * u9 * k215 - m16 * l3 * u3 * u3 * k127
-                + m10 * l8 * u8 * u8 * k213)
-            + (m13 * l10 * u10 * u10 * k217 + m14 * l13 * u13 * u13 * k223
-                + m15 * l11 * u11 * u11 * k219 + m15 * l13 * u13 * u13 * k223
-                + m15 * l10 * u10 * u10 * k217 - m9 * l3 * u3 * u3 * k127
-                + m11 * l11 * u11 * u11 * k219 - m7 * l1 * u1 * u1 * k64
-                - m13 * l6 * u6 * u6 * k193 - m15 * l4 * u4 * u4 * k151
-                + m15 * l12 * u12 * u12 * k221 - m15 * l2 * u2 * u2 * k101
-                - m7 * l4 * u4 * u4 * k151 + m12 * l11 * u11 * u11 * k219
-                - m8 * l4 * u4 * u4 * k151 - m15 * l3 * u3 * u3 * k127)
-            + (m8 * l8 * u8 * u8 * k213 - m10 * l3 * u3 * u3 * k127
-                + m13 * l12 * u12 * u12 * k221 - m14 * l4 * u4 * u4 * k151
-                + m14 * l14 * u14 * u14 * k225 - m14 * l3 * u3 * u3 * k127
-                + m12 * l12 * u12 * u12 * k221 + m10 * l10 * u10 * u10 * k217
-                - m9 * l5 * u5 * u5 * k173 + m16 * l10 * u10 * u10 * k217
-                - m13 * l1 * u1 * u1 * k64 - m9 * l2 * u2 * u2 * k101 - m9 * g * k63
-                + m16 * l15 * u15 * u15 * k227 - m9 * l4 * u4 * u4 * k151
-                - m11 * l2 * u2 * u2 * k101)
-            + (-(m15 * g * k63) - m10 * l5 * u5 * u5 * k173
-                + m12 * l10 * u10 * u10 * k217 - m8 * l2 * u2 * u2 * k101
-                + m12 * l9 * u9 * u9 * k215 - m11 * l5 * u5 * u5 * k173
-                - m16 * l6 * u6 * u6 * k193 - m10 * l2 * u2 * u2 * k101
-                - m14 * l2 * u2 * u2 * k101 - m7 * g * k63 - m8 * l6 * u6 * u6 * k193
-                + m12 * l8 * u8 * u8 * k213 - m16 * g * k63 - m13 * l2 * u2 * u2 * k101
-                + m11 * l10 * u10 * u10 * k217 + m15 * l14 * u14 * u14 * k225)
-            + (-(m12 * g * k63) - m7 * l3 * u3 * u3 * k127 + m13 * l8 * u8 * u8 * k213
-                - m8 * l1 * u1 * u1 * k64 - m14 * g * k63 - m15 * l6 * u6 * u6 * k193
-                + m13 * l11 * u11 * u11 * k219 + m16 * l16 * u16 * u16 * k229
-                + m16 * l12 * u12 * u12 * k221 - m9 * l6 * u6 * u6 * k193
-                - m10 * l4 * u4 * u4 * k151 + m9 * l9 * u9 * u9 * k215
-                - m13 * l5 * u5 * u5 * k173 - m12 * l1 * u1 * u1 * k64
-                - m15 * l1 * u1 * u1 * k64 - m15 * l5 * u5 * u5 * k173)
-            + (-(m12 * l2 * u2 * u2 * k101) - m11 * l1 * u1 * u1 * k64
-                - m16 * l5 * u5 * u5 * k173 + m9 * l8 * u8 * u8 * k213
-                - m14 * l5 * u5 * u5 * k173 - m7 * l6 * u6 * u6 * k193
-                - m12 * l5 * u5 * u5 * k173 - m11 * l6 * u6 * u6 * k193
-                - m9 * l1 * u1 * u1 * k64 + m16 * l11 * u11 * u11 * k219 - m8 * g * k63
-                - m13 * l3 * u3 * u3 * k127 + m10 * l9 * u9 * u9 * k215
-                + m14 * l11 * u11 * u11 * k219 + m16 * l8 * u8 * u8 * k213
-                + m16 * l9 * u9 * u9 * k215)
-            + (-(m11 * l4 * u4 * u4 * k151) - m14 * l6 * u6 * u6 * k193
-                + m13 * l9 * u9 * u9 * k215));
+        * ((m15 * l8 * u8 * u8 * k258 - m14 * l1 * u1 * u1 * k191
+            + m16 * l13 * u13 * u13 * k259 - m7 * l5 * u5 * u5 * k244 - m13 * g * k58
+            - m10 * l1 * u1 * u1 * k191 + m13 * l13 * u13 * u13 * k259
+            - m13 * l4 * u4 * u4 * k231 - m8 * l3 * u3 * u3 * k218
+            + m11 * l9 * u9 * u9 * k260 + m14 * l9 * u9 * u9 * k260
+            - m16 * l4 * u4 * u4 * k231 + m14 * l12 * u12 * u12 * k261
+            - m12 * l4 * u4 * u4 * k231 + m16 * l14 * u14 * u14 * k262
+            - m12 * l3 * u3 * u3 * k218)
+            + (m15 * l15 * u15 * u15 * k263 + m11 * l8 * u8 * u8 * k258
+                - m16 * l2 * u2 * u2 * k201 - m11 * l3 * u3 * u3 * k218
+                - m10 * l6 * u6 * u6 * k252 - m8 * l5 * u5 * u5 * k244
+                - m12 * l6 * u6 * u6 * k252 - m11 * g * k58 - m7 * l2 * u2 * u2 * k201
+                + m14 * l8 * u8 * u8 * k258 - m16 * l1 * u1 * u1 * k191
+                + m14 * l10 * u10 * u10 * k264 - m10 * g * k58
+                + m15 * l9 * u9 * u9 * k260 - m16 * l3 * u3 * u3 * k218
+                + m10 * l8 * u8 * u8 * k258)
+            + (m13 * l10 * u10 * u10 * k264 + m14 * l13 * u13 * u13 * k259
+                + m15 * l11 * u11 * u11 * k265 + m15 * l13 * u13 * u13 * k259
+                + m15 * l10 * u10 * u10 * k264 - m9 * l3 * u3 * u3 * k218
+                + m11 * l11 * u11 * u11 * k265 - m7 * l1 * u1 * u1 * k191
+                - m13 * l6 * u6 * u6 * k252 - m15 * l4 * u4 * u4 * k231
+                + m15 * l12 * u12 * u12 * k261 - m15 * l2 * u2 * u2 * k201
+                - m7 * l4 * u4 * u4 * k231 + m12 * l11 * u11 * u11 * k265
+                - m8 * l4 * u4 * u4 * k231 - m15 * l3 * u3 * u3 * k218)
+            + (m8 * l8 * u8 * u8 * k258 - m10 * l3 * u3 * u3 * k218
+                + m13 * l12 * u12 * u12 * k261 - m14 * l4 * u4 * u4 * k231
+                + m14 * l14 * u14 * u14 * k262 - m14 * l3 * u3 * u3 * k218
+                + m12 * l12 * u12 * u12 * k261 + m10 * l10 * u10 * u10 * k264
+                - m9 * l5 * u5 * u5 * k244 + m16 * l10 * u10 * u10 * k264
+                - m13 * l1 * u1 * u1 * k191 - m9 * l2 * u2 * u2 * k201 - m9 * g * k58
+                + m16 * l15 * u15 * u15 * k263 - m9 * l4 * u4 * u4 * k231
+                - m11 * l2 * u2 * u2 * k201)
+            + (-(m15 * g * k58) - m10 * l5 * u5 * u5 * k244
+                + m12 * l10 * u10 * u10 * k264 - m8 * l2 * u2 * u2 * k201
+                + m12 * l9 * u9 * u9 * k260 - m11 * l5 * u5 * u5 * k244
+                - m16 * l6 * u6 * u6 * k252 - m10 * l2 * u2 * u2 * k201
+                - m14 * l2 * u2 * u2 * k201 - m7 * g * k58 - m8 * l6 * u6 * u6 * k252
+                + m12 * l8 * u8 * u8 * k258 - m16 * g * k58 - m13 * l2 * u2 * u2 * k201
+                + m11 * l10 * u10 * u10 * k264 + m15 * l14 * u14 * u14 * k262)
+            + (-(m12 * g * k58) - m7 * l3 * u3 * u3 * k218 + m13 * l8 * u8 * u8 * k258
+                - m8 * l1 * u1 * u1 * k191 - m14 * g * k58 - m15 * l6 * u6 * u6 * k252
+                + m13 * l11 * u11 * u11 * k265 + m16 * l16 * u16 * u16 * k266
+                + m16 * l12 * u12 * u12 * k261 - m9 * l6 * u6 * u6 * k252
+                - m10 * l4 * u4 * u4 * k231 + m9 * l9 * u9 * u9 * k260
+                - m13 * l5 * u5 * u5 * k244 - m12 * l1 * u1 * u1 * k191
+                - m15 * l1 * u1 * u1 * k191 - m15 * l5 * u5 * u5 * k244)
+            + (-(m12 * l2 * u2 * u2 * k201) - m11 * l1 * u1 * u1 * k191
+                - m16 * l5 * u5 * u5 * k244 + m9 * l8 * u8 * u8 * k258
+                - m14 * l5 * u5 * u5 * k244 - m7 * l6 * u6 * u6 * k252
+                - m12 * l5 * u5 * u5 * k244 - m11 * l6 * u6 * u6 * k252
+                - m9 * l1 * u1 * u1 * k191 + m16 * l11 * u11 * u11 * k265 - m8 * g * k58
+                - m13 * l3 * u3 * u3 * k218 + m10 * l9 * u9 * u9 * k260
+                + m14 * l11 * u11 * u11 * k265 + m16 * l8 * u8 * u8 * k258
+                + m16 * l9 * u9 * u9 * k260)
+            + (-(m11 * l4 * u4 * u4 * k231) - m14 * l6 * u6 * u6 * k252
+                + m13 * l9 * u9 * u9 * k260));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k67) - m14 * l4 * u4 * u4 * k153 - m15 * g * k66
-            - m14 * l6 * u6 * u6 * k195 + m16 * l14 * u14 * u14 * k241
-            - m11 * l3 * u3 * u3 * k129 + m16 * l13 * u13 * u13 * k239
-            + m13 * l12 * u12 * u12 * k237 + m12 * l11 * u11 * u11 * k235
-            + m14 * l11 * u11 * u11 * k235 + m15 * l12 * u12 * u12 * k237
-            + m13 * l13 * u13 * u13 * k239 - m12 * l4 * u4 * u4 * k153
-            - m13 * l1 * u1 * u1 * k67 + m15 * l13 * u13 * u13 * k239
-            - m10 * l7 * u7 * u7 * k213)
-            + (-(m15 * l1 * u1 * u1 * k67) - m13 * l7 * u7 * u7 * k213
-                - m13 * l5 * u5 * u5 * k175 - m9 * l5 * u5 * u5 * k175
-                + m16 * l16 * u16 * u16 * k245 - m16 * l3 * u3 * u3 * k129
-                + m14 * l12 * u12 * u12 * k237 + m15 * l14 * u14 * u14 * k241
-                - m10 * l3 * u3 * u3 * k129 - m12 * g * k66 - m14 * l1 * u1 * u1 * k67
-                + m16 * l15 * u15 * u15 * k243 - m12 * l7 * u7 * u7 * k213
-                - m9 * l2 * u2 * u2 * k103 - m8 * l3 * u3 * u3 * k129
-                - m14 * l5 * u5 * u5 * k175)
-            + (m14 * l9 * u9 * u9 * k231 + m12 * l12 * u12 * u12 * k237
-                - m8 * l1 * u1 * u1 * k67 - m9 * g * k66 - m16 * l7 * u7 * u7 * k213
-                - m8 * l2 * u2 * u2 * k103 + m12 * l10 * u10 * u10 * k233
-                + m14 * l13 * u13 * u13 * k239 - m13 * l6 * u6 * u6 * k195
-                - m15 * l2 * u2 * u2 * k103 - m8 * l4 * u4 * u4 * k153
-                + m15 * l15 * u15 * u15 * k243 + m10 * l10 * u10 * u10 * k233
-                + m14 * l14 * u14 * u14 * k241 - m14 * l2 * u2 * u2 * k103
-                + m11 * l11 * u11 * u11 * k235)
-            + (-(m10 * l5 * u5 * u5 * k175) - m8 * l6 * u6 * u6 * k195
-                - m14 * l3 * u3 * u3 * k129 - m16 * l6 * u6 * u6 * k195
-                + m16 * l12 * u12 * u12 * k237 - m11 * l6 * u6 * u6 * k195
-                - m13 * g * k66 - m13 * l4 * u4 * u4 * k153 + m9 * l9 * u9 * u9 * k231
-                - m10 * g * k66 - m12 * l6 * u6 * u6 * k195 - m15 * l4 * u4 * u4 * k153
-                - m9 * l4 * u4 * u4 * k153 + m13 * l9 * u9 * u9 * k231
-                - m10 * l6 * u6 * u6 * k195 + m15 * l11 * u11 * u11 * k235)
-            + (-(m16 * l2 * u2 * u2 * k103) - m11 * l2 * u2 * u2 * k103
-                - m11 * l7 * u7 * u7 * k213 - m9 * l7 * u7 * u7 * k213
-                - m9 * l3 * u3 * u3 * k129 - m12 * l3 * u3 * u3 * k129
-                + m15 * l10 * u10 * u10 * k233 + m11 * l10 * u10 * u10 * k233
-                - m8 * l5 * u5 * u5 * k175 + m13 * l11 * u11 * u11 * k235
-                - m15 * l5 * u5 * u5 * k175 + m11 * l9 * u9 * u9 * k231
-                - m15 * l3 * u3 * u3 * k129 - m15 * l6 * u6 * u6 * k195 - m11 * g * k66
-                - m13 * l3 * u3 * u3 * k129)
-            + (m16 * l11 * u11 * u11 * k235 + m12 * l9 * u9 * u9 * k231
-                - m11 * l5 * u5 * u5 * k175 - m16 * l1 * u1 * u1 * k67
-                - m16 * l5 * u5 * u5 * k175 + m16 * l9 * u9 * u9 * k231
-                - m9 * l1 * u1 * u1 * k67 - m14 * l7 * u7 * u7 * k213
-                - m9 * l6 * u6 * u6 * k195 - m11 * l4 * u4 * u4 * k153
-                - m10 * l4 * u4 * u4 * k153 - m16 * l4 * u4 * u4 * k153
-                + m15 * l9 * u9 * u9 * k231 + m14 * l10 * u10 * u10 * k233
-                - m15 * l7 * u7 * u7 * k213 - m10 * l2 * u2 * u2 * k103)
-            + (m13 * l10 * u10 * u10 * k233 - m8 * l7 * u7 * u7 * k213 - m8 * g * k66
-                - m12 * l2 * u2 * u2 * k103 - m14 * g * k66 + m10 * l9 * u9 * u9 * k231
-                - m13 * l2 * u2 * u2 * k103 - m12 * l5 * u5 * u5 * k175 - m16 * g * k66
-                + m16 * l10 * u10 * u10 * k233 - m10 * l1 * u1 * u1 * k67
-                - m11 * l1 * u1 * u1 * k67));
+        * ((-(m12 * l1 * u1 * u1 * k185) - m14 * l4 * u4 * u4 * k229 - m15 * g * k60
+            - m14 * l6 * u6 * u6 * k249 + m16 * l14 * u14 * u14 * k267
+            - m11 * l3 * u3 * u3 * k216 + m16 * l13 * u13 * u13 * k268
+            + m13 * l12 * u12 * u12 * k269 + m12 * l11 * u11 * u11 * k270
+            + m14 * l11 * u11 * u11 * k270 + m15 * l12 * u12 * u12 * k269
+            + m13 * l13 * u13 * u13 * k268 - m12 * l4 * u4 * u4 * k229
+            - m13 * l1 * u1 * u1 * k185 + m15 * l13 * u13 * u13 * k268
+            - m10 * l7 * u7 * u7 * k258)
+            + (-(m15 * l1 * u1 * u1 * k185) - m13 * l7 * u7 * u7 * k258
+                - m13 * l5 * u5 * u5 * k238 - m9 * l5 * u5 * u5 * k238
+                + m16 * l16 * u16 * u16 * k271 - m16 * l3 * u3 * u3 * k216
+                + m14 * l12 * u12 * u12 * k269 + m15 * l14 * u14 * u14 * k267
+                - m10 * l3 * u3 * u3 * k216 - m12 * g * k60 - m14 * l1 * u1 * u1 * k185
+                + m16 * l15 * u15 * u15 * k272 - m12 * l7 * u7 * u7 * k258
+                - m9 * l2 * u2 * u2 * k207 - m8 * l3 * u3 * u3 * k216
+                - m14 * l5 * u5 * u5 * k238)
+            + (m14 * l9 * u9 * u9 * k273 + m12 * l12 * u12 * u12 * k269
+                - m8 * l1 * u1 * u1 * k185 - m9 * g * k60 - m16 * l7 * u7 * u7 * k258
+                - m8 * l2 * u2 * u2 * k207 + m12 * l10 * u10 * u10 * k274
+                + m14 * l13 * u13 * u13 * k268 - m13 * l6 * u6 * u6 * k249
+                - m15 * l2 * u2 * u2 * k207 - m8 * l4 * u4 * u4 * k229
+                + m15 * l15 * u15 * u15 * k272 + m10 * l10 * u10 * u10 * k274
+                + m14 * l14 * u14 * u14 * k267 - m14 * l2 * u2 * u2 * k207
+                + m11 * l11 * u11 * u11 * k270)
+            + (-(m10 * l5 * u5 * u5 * k238) - m8 * l6 * u6 * u6 * k249
+                - m14 * l3 * u3 * u3 * k216 - m16 * l6 * u6 * u6 * k249
+                + m16 * l12 * u12 * u12 * k269 - m11 * l6 * u6 * u6 * k249
+                - m13 * g * k60 - m13 * l4 * u4 * u4 * k229 + m9 * l9 * u9 * u9 * k273
+                - m10 * g * k60 - m12 * l6 * u6 * u6 * k249 - m15 * l4 * u4 * u4 * k229
+                - m9 * l4 * u4 * u4 * k229 + m13 * l9 * u9 * u9 * k273
+                - m10 * l6 * u6 * u6 * k249 + m15 * l11 * u11 * u11 * k270)
+            + (-(m16 * l2 * u2 * u2 * k207) - m11 * l2 * u2 * u2 * k207
+                - m11 * l7 * u7 * u7 * k258 - m9 * l7 * u7 * u7 * k258
+                - m9 * l3 * u3 * u3 * k216 - m12 * l3 * u3 * u3 * k216
+                + m15 * l10 * u10 * u10 * k274 + m11 * l10 * u10 * u10 * k274
+                - m8 * l5 * u5 * u5 * k238 + m13 * l11 * u11 * u11 * k270
+                - m15 * l5 * u5 * u5 * k238 + m11 * l9 * u9 * u9 * k273
+                - m15 * l3 * u3 * u3 * k216 - m15 * l6 * u6 * u6 * k249 - m11 * g * k60
+                - m13 * l3 * u3 * u3 * k216)
+            + (m16 * l11 * u11 * u11 * k270 + m12 * l9 * u9 * u9 * k273
+                - m11 * l5 * u5 * u5 * k238 - m16 * l1 * u1 * u1 * k185
+                - m16 * l5 * u5 * u5 * k238 + m16 * l9 * u9 * u9 * k273
+                - m9 * l1 * u1 * u1 * k185 - m14 * l7 * u7 * u7 * k258
+                - m9 * l6 * u6 * u6 * k249 - m11 * l4 * u4 * u4 * k229
+                - m10 * l4 * u4 * u4 * k229 - m16 * l4 * u4 * u4 * k229
+                + m15 * l9 * u9 * u9 * k273 + m14 * l10 * u10 * u10 * k274
+                - m15 * l7 * u7 * u7 * k258 - m10 * l2 * u2 * u2 * k207)
+            + (m13 * l10 * u10 * u10 * k274 - m8 * l7 * u7 * u7 * k258 - m8 * g * k60
+                - m12 * l2 * u2 * u2 * k207 - m14 * g * k60 + m10 * l9 * u9 * u9 * k273
+                - m13 * l2 * u2 * u2 * k207 - m12 * l5 * u5 * u5 * k238 - m16 * g * k60
+                + m16 * l10 * u10 * u10 * k274 - m10 * l1 * u1 * u1 * k185
+                - m11 * l1 * u1 * u1 * k185));
     rhs[9] = l9
-        * ((-(m14 * g * k69) - m9 * g * k69 - m13 * l6 * u6 * u6 * k197
-            - m11 * l1 * u1 * u1 * k70 + m16 * l16 * u16 * u16 * k259
-            + m16 * l12 * u12 * u12 * k251 - m12 * g * k69 + m16 * l11 * u11 * u11 * k249
-            - m14 * l1 * u1 * u1 * k70 + m16 * l15 * u15 * u15 * k257
-            - m13 * l7 * u7 * u7 * k215 + m14 * l10 * u10 * u10 * k247
-            + m15 * l11 * u11 * u11 * k249 - m9 * l6 * u6 * u6 * k197
-            - m11 * l8 * u8 * u8 * k231 - m11 * l2 * u2 * u2 * k105)
-            + (m14 * l13 * u13 * u13 * k253 + m10 * l10 * u10 * u10 * k247
-                - m11 * l6 * u6 * u6 * k197 - m13 * g * k69 - m13 * l2 * u2 * u2 * k105
-                - m14 * l6 * u6 * u6 * k197 - m12 * l8 * u8 * u8 * k231
-                + m15 * l15 * u15 * u15 * k257 - m15 * l7 * u7 * u7 * k215
-                - m10 * l8 * u8 * u8 * k231 - m13 * l5 * u5 * u5 * k177
-                + m13 * l13 * u13 * u13 * k253 - m15 * l4 * u4 * u4 * k155
-                - m9 * l3 * u3 * u3 * k131 - m11 * g * k69 - m13 * l8 * u8 * u8 * k231)
-            + (-(m12 * l6 * u6 * u6 * k197) + m16 * l14 * u14 * u14 * k255
-                + m13 * l11 * u11 * u11 * k249 + m12 * l11 * u11 * u11 * k249
-                - m16 * l6 * u6 * u6 * k197 - m9 * l8 * u8 * u8 * k231
-                - m16 * l7 * u7 * u7 * k215 - m9 * l7 * u7 * u7 * k215
-                - m15 * l5 * u5 * u5 * k177 - m12 * l7 * u7 * u7 * k215
-                - m11 * l3 * u3 * u3 * k131 - m10 * l5 * u5 * u5 * k177
-                - m15 * l1 * u1 * u1 * k70 + m11 * l11 * u11 * u11 * k249
-                - m9 * l4 * u4 * u4 * k155 + m15 * l13 * u13 * u13 * k253)
-            + (-(m13 * l3 * u3 * u3 * k131) - m15 * l3 * u3 * u3 * k131
-                + m15 * l14 * u14 * u14 * k255 - m10 * g * k69
-                + m14 * l14 * u14 * u14 * k255 + m16 * l13 * u13 * u13 * k253
-                - m15 * l8 * u8 * u8 * k231 + m12 * l12 * u12 * u12 * k251
-                - m16 * l3 * u3 * u3 * k131 - m13 * l1 * u1 * u1 * k70
-                - m12 * l3 * u3 * u3 * k131 + m13 * l10 * u10 * u10 * k247
-                - m15 * g * k69 - m16 * l1 * u1 * u1 * k70 + m16 * l10 * u10 * u10 * k247
-                - m10 * l7 * u7 * u7 * k215)
-            + (-(m16 * l5 * u5 * u5 * k177) - m13 * l4 * u4 * u4 * k155
-                - m14 * l2 * u2 * u2 * k105 - m14 * l8 * u8 * u8 * k231
-                - m16 * l8 * u8 * u8 * k231 - m12 * l1 * u1 * u1 * k70
-                - m9 * l2 * u2 * u2 * k105 - m15 * l6 * u6 * u6 * k197
-                - m16 * l4 * u4 * u4 * k155 - m12 * l2 * u2 * u2 * k105
-                - m14 * l3 * u3 * u3 * k131 - m9 * l1 * u1 * u1 * k70
-                - m14 * l4 * u4 * u4 * k155 - m14 * l5 * u5 * u5 * k177
-                + m11 * l10 * u10 * u10 * k247 + m15 * l10 * u10 * u10 * k247)
-            + (m14 * l11 * u11 * u11 * k249 - m10 * l6 * u6 * u6 * k197
-                - m16 * l2 * u2 * u2 * k105 - m11 * l4 * u4 * u4 * k155 - m16 * g * k69
-                + m14 * l12 * u12 * u12 * k251 - m14 * l7 * u7 * u7 * k215
-                - m12 * l4 * u4 * u4 * k155 - m15 * l2 * u2 * u2 * k105
-                - m10 * l2 * u2 * u2 * k105 - m10 * l1 * u1 * u1 * k70
-                - m10 * l4 * u4 * u4 * k155 - m11 * l7 * u7 * u7 * k215
-                - m12 * l5 * u5 * u5 * k177 - m11 * l5 * u5 * u5 * k177
-                + m13 * l12 * u12 * u12 * k251)
-            + (m12 * l10 * u10 * u10 * k247 - m9 * l5 * u5 * u5 * k177
-                + m15 * l12 * u12 * u12 * k251 - m10 * l3 * u3 * u3 * k131));
+        * ((-(m14 * g * k62) - m9 * g * k62 - m13 * l6 * u6 * u6 * k248
+            - m11 * l1 * u1 * u1 * k193 + m16 * l16 * u16 * u16 * k275
+            + m16 * l12 * u12 * u12 * k276 - m12 * g * k62 + m16 * l11 * u11 * u11 * k277
+            - m14 * l1 * u1 * u1 * k193 + m16 * l15 * u15 * u15 * k278
+            - m13 * l7 * u7 * u7 * k260 + m14 * l10 * u10 * u10 * k279
+            + m15 * l11 * u11 * u11 * k277 - m9 * l6 * u6 * u6 * k248
+            - m11 * l8 * u8 * u8 * k273 - m11 * l2 * u2 * u2 * k203)
+            + (m14 * l13 * u13 * u13 * k280 + m10 * l10 * u10 * u10 * k279
+                - m11 * l6 * u6 * u6 * k248 - m13 * g * k62 - m13 * l2 * u2 * u2 * k203
+                - m14 * l6 * u6 * u6 * k248 - m12 * l8 * u8 * u8 * k273
+                + m15 * l15 * u15 * u15 * k278 - m15 * l7 * u7 * u7 * k260
+                - m10 * l8 * u8 * u8 * k273 - m13 * l5 * u5 * u5 * k237
+                + m13 * l13 * u13 * u13 * k280 - m15 * l4 * u4 * u4 * k230
+                - m9 * l3 * u3 * u3 * k222 - m11 * g * k62 - m13 * l8 * u8 * u8 * k273)
+            + (-(m12 * l6 * u6 * u6 * k248) + m16 * l14 * u14 * u14 * k281
+                + m13 * l11 * u11 * u11 * k277 + m12 * l11 * u11 * u11 * k277
+                - m16 * l6 * u6 * u6 * k248 - m9 * l8 * u8 * u8 * k273
+                - m16 * l7 * u7 * u7 * k260 - m9 * l7 * u7 * u7 * k260
+                - m15 * l5 * u5 * u5 * k237 - m12 * l7 * u7 * u7 * k260
+                - m11 * l3 * u3 * u3 * k222 - m10 * l5 * u5 * u5 * k237
+                - m15 * l1 * u1 * u1 * k193 + m11 * l11 * u11 * u11 * k277
+                - m9 * l4 * u4 * u4 * k230 + m15 * l13 * u13 * u13 * k280)
+            + (-(m13 * l3 * u3 * u3 * k222) - m15 * l3 * u3 * u3 * k222
+                + m15 * l14 * u14 * u14 * k281 - m10 * g * k62
+                + m14 * l14 * u14 * u14 * k281 + m16 * l13 * u13 * u13 * k280
+                - m15 * l8 * u8 * u8 * k273 + m12 * l12 * u12 * u12 * k276
+                - m16 * l3 * u3 * u3 * k222 - m13 * l1 * u1 * u1 * k193
+                - m12 * l3 * u3 * u3 * k222 + m13 * l10 * u10 * u10 * k279
+                - m15 * g * k62 - m16 * l1 * u1 * u1 * k193
+                + m16 * l10 * u10 * u10 * k279 - m10 * l7 * u7 * u7 * k260)
+            + (-(m16 * l5 * u5 * u5 * k237) - m13 * l4 * u4 * u4 * k230
+                - m14 * l2 * u2 * u2 * k203 - m14 * l8 * u8 * u8 * k273
+                - m16 * l8 * u8 * u8 * k273 - m12 * l1 * u1 * u1 * k193
+                - m9 * l2 * u2 * u2 * k203 - m15 * l6 * u6 * u6 * k248
+                - m16 * l4 * u4 * u4 * k230 - m12 * l2 * u2 * u2 * k203
+                - m14 * l3 * u3 * u3 * k222 - m9 * l1 * u1 * u1 * k193
+                - m14 * l4 * u4 * u4 * k230 - m14 * l5 * u5 * u5 * k237
+                + m11 * l10 * u10 * u10 * k279 + m15 * l10 * u10 * u10 * k279)
+            + (m14 * l11 * u11 * u11 * k277 - m10 * l6 * u6 * u6 * k248
+                - m16 * l2 * u2 * u2 * k203 - m11 * l4 * u4 * u4 * k230 - m16 * g * k62
+                + m14 * l12 * u12 * u12 * k276 - m14 * l7 * u7 * u7 * k260
+                - m12 * l4 * u4 * u4 * k230 - m15 * l2 * u2 * u2 * k203
+                - m10 * l2 * u2 * u2 * k203 - m10 * l1 * u1 * u1 * k193
+                - m10 * l4 * u4 * u4 * k230 - m11 * l7 * u7 * u7 * k260
+                - m12 * l5 * u5 * u5 * k237 - m11 * l5 * u5 * u5 * k237
+                + m13 * l12 * u12 * u12 * k276)
+            + (m12 * l10 * u10 * u10 * k279 - m9 * l5 * u5 * u5 * k237
+                + m15 * l12 * u12 * u12 * k276 - m10 * l3 * u3 * u3 * k222));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k73) - m16 * l4 * u4 * u4 * k157
-            - m14 * l1 * u1 * u1 * k73 - m15 * l5 * u5 * u5 * k179
-            + m16 * l12 * u12 * u12 * k263 - m10 * g * k72 - m16 * l7 * u7 * u7 * k217
-            + m16 * l16 * u16 * u16 * k271 + m15 * l11 * u11 * u11 * k261
-            + m13 * l13 * u13 * u13 * k265 - m10 * l4 * u4 * u4 * k157
-            - m15 * l1 * u1 * u1 * k73 - m13 * l8 * u8 * u8 * k233
-            - m13 * l3 * u3 * u3 * k133 - m15 * l7 * u7 * u7 * k217
-            + m16 * l11 * u11 * u11 * k261)
-            + (-(m12 * l1 * u1 * u1 * k73) - m10 * l8 * u8 * u8 * k233
-                - m16 * l9 * u9 * u9 * k247 - m15 * g * k72 - m12 * l6 * u6 * u6 * k199
-                - m11 * l2 * u2 * u2 * k107 - m11 * l9 * u9 * u9 * k247
-                - m12 * l4 * u4 * u4 * k157 - m11 * l8 * u8 * u8 * k233
-                - m10 * l5 * u5 * u5 * k179 - m15 * l9 * u9 * u9 * k247
-                - m16 * l1 * u1 * u1 * k73 - m14 * l9 * u9 * u9 * k247
-                - m13 * l7 * u7 * u7 * k217 - m14 * l2 * u2 * u2 * k107
-                - m11 * l6 * u6 * u6 * k199)
-            + (-(m16 * l8 * u8 * u8 * k233) + m13 * l11 * u11 * u11 * k261
-                - m14 * l7 * u7 * u7 * k217 - m14 * l8 * u8 * u8 * k233
-                - m12 * l9 * u9 * u9 * k247 - m10 * l3 * u3 * u3 * k133
-                - m10 * l7 * u7 * u7 * k217 - m16 * l5 * u5 * u5 * k179
-                - m15 * l3 * u3 * u3 * k133 - m11 * l1 * u1 * u1 * k73
-                - m14 * l3 * u3 * u3 * k133 - m13 * l9 * u9 * u9 * k247
-                - m10 * l2 * u2 * u2 * k107 - m11 * l7 * u7 * u7 * k217
-                + m14 * l11 * u11 * u11 * k261 - m15 * l6 * u6 * u6 * k199)
-            + (m12 * l11 * u11 * u11 * k261 - m13 * l4 * u4 * u4 * k157 - m14 * g * k72
-                + m15 * l14 * u14 * u14 * k267 + m15 * l15 * u15 * u15 * k269
-                + m14 * l14 * u14 * u14 * k267 - m14 * l6 * u6 * u6 * k199
-                + m11 * l11 * u11 * u11 * k261 - m13 * l1 * u1 * u1 * k73
-                - m12 * l5 * u5 * u5 * k179 + m15 * l12 * u12 * u12 * k263
-                - m13 * g * k72 - m12 * g * k72 - m12 * l3 * u3 * u3 * k133
-                - m11 * g * k72 + m12 * l12 * u12 * u12 * k263)
-            + (-(m16 * l2 * u2 * u2 * k107) + m16 * l13 * u13 * u13 * k265
-                - m15 * l2 * u2 * u2 * k107 + m15 * l13 * u13 * u13 * k265
-                - m13 * l2 * u2 * u2 * k107 - m10 * l9 * u9 * u9 * k247
-                - m14 * l4 * u4 * u4 * k157 + m14 * l13 * u13 * u13 * k265
-                + m16 * l14 * u14 * u14 * k267 - m13 * l6 * u6 * u6 * k199
-                - m14 * l5 * u5 * u5 * k179 + m14 * l12 * u12 * u12 * k263
-                - m11 * l4 * u4 * u4 * k157 - m15 * l4 * u4 * u4 * k157
-                - m16 * l3 * u3 * u3 * k133 + m13 * l12 * u12 * u12 * k263)
-            + (-(m15 * l8 * u8 * u8 * k233) + m16 * l15 * u15 * u15 * k269
-                - m10 * l6 * u6 * u6 * k199 - m12 * l7 * u7 * u7 * k217
-                - m12 * l2 * u2 * u2 * k107 - m16 * g * k72 - m11 * l5 * u5 * u5 * k179
-                - m12 * l8 * u8 * u8 * k233 - m11 * l3 * u3 * u3 * k133
-                - m16 * l6 * u6 * u6 * k199 - m13 * l5 * u5 * u5 * k179));
+        * ((-(m10 * l1 * u1 * u1 * k189) - m16 * l4 * u4 * u4 * k235
+            - m14 * l1 * u1 * u1 * k189 - m15 * l5 * u5 * u5 * k240
+            + m16 * l12 * u12 * u12 * k282 - m10 * g * k64 - m16 * l7 * u7 * u7 * k264
+            + m16 * l16 * u16 * u16 * k283 + m15 * l11 * u11 * u11 * k284
+            + m13 * l13 * u13 * u13 * k285 - m10 * l4 * u4 * u4 * k235
+            - m15 * l1 * u1 * u1 * k189 - m13 * l8 * u8 * u8 * k274
+            - m13 * l3 * u3 * u3 * k220 - m15 * l7 * u7 * u7 * k264
+            + m16 * l11 * u11 * u11 * k284)
+            + (-(m12 * l1 * u1 * u1 * k189) - m10 * l8 * u8 * u8 * k274
+                - m16 * l9 * u9 * u9 * k279 - m15 * g * k64 - m12 * l6 * u6 * u6 * k254
+                - m11 * l2 * u2 * u2 * k198 - m11 * l9 * u9 * u9 * k279
+                - m12 * l4 * u4 * u4 * k235 - m11 * l8 * u8 * u8 * k274
+                - m10 * l5 * u5 * u5 * k240 - m15 * l9 * u9 * u9 * k279
+                - m16 * l1 * u1 * u1 * k189 - m14 * l9 * u9 * u9 * k279
+                - m13 * l7 * u7 * u7 * k264 - m14 * l2 * u2 * u2 * k198
+                - m11 * l6 * u6 * u6 * k254)
+            + (-(m16 * l8 * u8 * u8 * k274) + m13 * l11 * u11 * u11 * k284
+                - m14 * l7 * u7 * u7 * k264 - m14 * l8 * u8 * u8 * k274
+                - m12 * l9 * u9 * u9 * k279 - m10 * l3 * u3 * u3 * k220
+                - m10 * l7 * u7 * u7 * k264 - m16 * l5 * u5 * u5 * k240
+                - m15 * l3 * u3 * u3 * k220 - m11 * l1 * u1 * u1 * k189
+                - m14 * l3 * u3 * u3 * k220 - m13 * l9 * u9 * u9 * k279
+                - m10 * l2 * u2 * u2 * k198 - m11 * l7 * u7 * u7 * k264
+                + m14 * l11 * u11 * u11 * k284 - m15 * l6 * u6 * u6 * k254)
+            + (m12 * l11 * u11 * u11 * k284 - m13 * l4 * u4 * u4 * k235 - m14 * g * k64
+                + m15 * l14 * u14 * u14 * k286 + m15 * l15 * u15 * u15 * k287
+                + m14 * l14 * u14 * u14 * k286 - m14 * l6 * u6 * u6 * k254
+                + m11 * l11 * u11 * u11 * k284 - m13 * l1 * u1 * u1 * k189
+                - m12 * l5 * u5 * u5 * k240 + m15 * l12 * u12 * u12 * k282
+                - m13 * g * k64 - m12 * g * k64 - m12 * l3 * u3 * u3 * k220
+                - m11 * g * k64 + m12 * l12 * u12 * u12 * k282)
+            + (-(m16 * l2 * u2 * u2 * k198) + m16 * l13 * u13 * u13 * k285
+                - m15 * l2 * u2 * u2 * k198 + m15 * l13 * u13 * u13 * k285
+                - m13 * l2 * u2 * u2 * k198 - m10 * l9 * u9 * u9 * k279
+                - m14 * l4 * u4 * u4 * k235 + m14 * l13 * u13 * u13 * k285
+                + m16 * l14 * u14 * u14 * k286 - m13 * l6 * u6 * u6 * k254
+                - m14 * l5 * u5 * u5 * k240 + m14 * l12 * u12 * u12 * k282
+                - m11 * l4 * u4 * u4 * k235 - m15 * l4 * u4 * u4 * k235
+                - m16 * l3 * u3 * u3 * k220 + m13 * l12 * u12 * u12 * k282)
+            + (-(m15 * l8 * u8 * u8 * k274) + m16 * l15 * u15 * u15 * k287
+                - m10 * l6 * u6 * u6 * k254 - m12 * l7 * u7 * u7 * k264
+                - m12 * l2 * u2 * u2 * k198 - m16 * g * k64 - m11 * l5 * u5 * u5 * k240
+                - m12 * l8 * u8 * u8 * k274 - m11 * l3 * u3 * u3 * k220
+                - m16 * l6 * u6 * u6 * k254 - m13 * l5 * u5 * u5 * k240));
     rhs[11] = l11
-        * ((-(m15 * l2 * u2 * u2 * k109) - m14 * l1 * u1 * u1 * k76
-            - m16 * l2 * u2 * u2 * k109 + m12 * l12 * u12 * u12 * k273 - m15 * g * k75
-            + m16 * l12 * u12 * u12 * k273 - m14 * l3 * u3 * u3 * k135
-            - m16 * l9 * u9 * u9 * k249 - m12 * l5 * u5 * u5 * k181
-            - m15 * l6 * u6 * u6 * k201 - m12 * l7 * u7 * u7 * k219
-            - m15 * l4 * u4 * u4 * k159 - m13 * l10 * u10 * u10 * k261
-            - m16 * l6 * u6 * u6 * k201 - m12 * l10 * u10 * u10 * k261 - m13 * g * k75)
-            + (-(m13 * l6 * u6 * u6 * k201) - m11 * g * k75 - m16 * l4 * u4 * u4 * k159
-                - m15 * l10 * u10 * u10 * k261 + m16 * l14 * u14 * u14 * k277
-                - m13 * l4 * u4 * u4 * k159 - m11 * l6 * u6 * u6 * k201
-                - m11 * l10 * u10 * u10 * k261 - m14 * l6 * u6 * u6 * k201
-                - m16 * l3 * u3 * u3 * k135 - m14 * l4 * u4 * u4 * k159
-                + m16 * l16 * u16 * u16 * k281 - m11 * l8 * u8 * u8 * k235
-                + m16 * l13 * u13 * u13 * k275 - m12 * l3 * u3 * u3 * k135
-                - m14 * l7 * u7 * u7 * k219)
-            + (-(m11 * l4 * u4 * u4 * k159) + m15 * l13 * u13 * u13 * k275
-                - m16 * l1 * u1 * u1 * k76 + m14 * l12 * u12 * u12 * k273
-                - m12 * l6 * u6 * u6 * k201 - m14 * l10 * u10 * u10 * k261
-                - m11 * l9 * u9 * u9 * k249 - m15 * l9 * u9 * u9 * k249
-                - m13 * l3 * u3 * u3 * k135 + m15 * l14 * u14 * u14 * k277
-                - m12 * l2 * u2 * u2 * k109 - m11 * l2 * u2 * u2 * k109 - m16 * g * k75
-                + m14 * l13 * u13 * u13 * k275 - m14 * l8 * u8 * u8 * k235
-                - m12 * l1 * u1 * u1 * k76)
-            + (-(m13 * l8 * u8 * u8 * k235) - m13 * l7 * u7 * u7 * k219
-                - m11 * l5 * u5 * u5 * k181 - m16 * l8 * u8 * u8 * k235 - m14 * g * k75
-                - m13 * l2 * u2 * u2 * k109 - m14 * l9 * u9 * u9 * k249
-                - m15 * l3 * u3 * u3 * k135 - m15 * l5 * u5 * u5 * k181
-                - m11 * l3 * u3 * u3 * k135 - m12 * l4 * u4 * u4 * k159
-                + m14 * l14 * u14 * u14 * k277 + m13 * l12 * u12 * u12 * k273
-                - m15 * l8 * u8 * u8 * k235 - m16 * l5 * u5 * u5 * k181
-                + m15 * l12 * u12 * u12 * k273)
-            + (-(m16 * l10 * u10 * u10 * k261) + m15 * l15 * u15 * u15 * k279
-                - m13 * l1 * u1 * u1 * k76 - m12 * l8 * u8 * u8 * k235
-                - m14 * l5 * u5 * u5 * k181 - m11 * l1 * u1 * u1 * k76
-                - m15 * l7 * u7 * u7 * k219 - m11 * l7 * u7 * u7 * k219
-                - m13 * l5 * u5 * u5 * k181 + m13 * l13 * u13 * u13 * k275
-                - m16 * l7 * u7 * u7 * k219 - m12 * g * k75 - m14 * l2 * u2 * u2 * k109
-                - m12 * l9 * u9 * u9 * k249 - m13 * l9 * u9 * u9 * k249
-                - m15 * l1 * u1 * u1 * k76) + (m16 * l15 * u15 * u15 * k279));
+        * ((-(m15 * l2 * u2 * u2 * k206) - m14 * l1 * u1 * u1 * k183
+            - m16 * l2 * u2 * u2 * k206 + m12 * l12 * u12 * u12 * k288 - m15 * g * k66
+            + m16 * l12 * u12 * u12 * k288 - m14 * l3 * u3 * u3 * k213
+            - m16 * l9 * u9 * u9 * k277 - m12 * l5 * u5 * u5 * k246
+            - m15 * l6 * u6 * u6 * k251 - m12 * l7 * u7 * u7 * k265
+            - m15 * l4 * u4 * u4 * k225 - m13 * l10 * u10 * u10 * k284
+            - m16 * l6 * u6 * u6 * k251 - m12 * l10 * u10 * u10 * k284 - m13 * g * k66)
+            + (-(m13 * l6 * u6 * u6 * k251) - m11 * g * k66 - m16 * l4 * u4 * u4 * k225
+                - m15 * l10 * u10 * u10 * k284 + m16 * l14 * u14 * u14 * k289
+                - m13 * l4 * u4 * u4 * k225 - m11 * l6 * u6 * u6 * k251
+                - m11 * l10 * u10 * u10 * k284 - m14 * l6 * u6 * u6 * k251
+                - m16 * l3 * u3 * u3 * k213 - m14 * l4 * u4 * u4 * k225
+                + m16 * l16 * u16 * u16 * k290 - m11 * l8 * u8 * u8 * k270
+                + m16 * l13 * u13 * u13 * k291 - m12 * l3 * u3 * u3 * k213
+                - m14 * l7 * u7 * u7 * k265)
+            + (-(m11 * l4 * u4 * u4 * k225) + m15 * l13 * u13 * u13 * k291
+                - m16 * l1 * u1 * u1 * k183 + m14 * l12 * u12 * u12 * k288
+                - m12 * l6 * u6 * u6 * k251 - m14 * l10 * u10 * u10 * k284
+                - m11 * l9 * u9 * u9 * k277 - m15 * l9 * u9 * u9 * k277
+                - m13 * l3 * u3 * u3 * k213 + m15 * l14 * u14 * u14 * k289
+                - m12 * l2 * u2 * u2 * k206 - m11 * l2 * u2 * u2 * k206 - m16 * g * k66
+                + m14 * l13 * u13 * u13 * k291 - m14 * l8 * u8 * u8 * k270
+                - m12 * l1 * u1 * u1 * k183)
+            + (-(m13 * l8 * u8 * u8 * k270) - m13 * l7 * u7 * u7 * k265
+                - m11 * l5 * u5 * u5 * k246 - m16 * l8 * u8 * u8 * k270 - m14 * g * k66
+                - m13 * l2 * u2 * u2 * k206 - m14 * l9 * u9 * u9 * k277
+                - m15 * l3 * u3 * u3 * k213 - m15 * l5 * u5 * u5 * k246
+                - m11 * l3 * u3 * u3 * k213 - m12 * l4 * u4 * u4 * k225
+                + m14 * l14 * u14 * u14 * k289 + m13 * l12 * u12 * u12 * k288
+                - m15 * l8 * u8 * u8 * k270 - m16 * l5 * u5 * u5 * k246
+                + m15 * l12 * u12 * u12 * k288)
+            + (-(m16 * l10 * u10 * u10 * k284) + m15 * l15 * u15 * u15 * k292
+                - m13 * l1 * u1 * u1 * k183 - m12 * l8 * u8 * u8 * k270
+                - m14 * l5 * u5 * u5 * k246 - m11 * l1 * u1 * u1 * k183
+                - m15 * l7 * u7 * u7 * k265 - m11 * l7 * u7 * u7 * k265
+                - m13 * l5 * u5 * u5 * k246 + m13 * l13 * u13 * u13 * k291
+                - m16 * l7 * u7 * u7 * k265 - m12 * g * k66 - m14 * l2 * u2 * u2 * k206
+                - m12 * l9 * u9 * u9 * k277 - m13 * l9 * u9 * u9 * k277
+                - m15 * l1 * u1 * u1 * k183) + (m16 * l15 * u15 * u15 * k292));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k263) - m13 * l8 * u8 * u8 * k237
-            - m16 * l5 * u5 * u5 * k183 - m14 * l8 * u8 * u8 * k237
-            - m14 * l11 * u11 * u11 * k273 - m14 * g * k78 - m12 * l10 * u10 * u10 * k263
-            + m15 * l15 * u15 * u15 * k287 - m12 * l7 * u7 * u7 * k221
-            - m12 * l8 * u8 * u8 * k237 - m14 * l2 * u2 * u2 * k111
-            - m13 * l2 * u2 * u2 * k111 + m16 * l15 * u15 * u15 * k287
-            + m13 * l13 * u13 * u13 * k283 - m15 * l2 * u2 * u2 * k111
-            - m14 * l5 * u5 * u5 * k183)
-            + (m16 * l14 * u14 * u14 * k285 + m15 * l13 * u13 * u13 * k283
-                - m15 * l6 * u6 * u6 * k203 - m13 * l5 * u5 * u5 * k183
-                - m16 * l7 * u7 * u7 * k221 - m12 * l4 * u4 * u4 * k161
-                - m13 * l9 * u9 * u9 * k251 - m12 * g * k78 - m12 * l5 * u5 * u5 * k183
-                - m16 * l9 * u9 * u9 * k251 - m15 * l4 * u4 * u4 * k161
-                - m12 * l9 * u9 * u9 * k251 - m13 * g * k78 - m14 * l4 * u4 * u4 * k161
-                - m15 * g * k78 - m16 * l6 * u6 * u6 * k203)
-            + (-(m16 * l4 * u4 * u4 * k161) - m12 * l2 * u2 * u2 * k111
-                - m15 * l5 * u5 * u5 * k183 - m13 * l3 * u3 * u3 * k137
-                + m15 * l14 * u14 * u14 * k285 - m16 * l10 * u10 * u10 * k263
-                - m15 * l3 * u3 * u3 * k137 - m12 * l1 * u1 * u1 * k79
-                - m16 * l8 * u8 * u8 * k237 - m16 * l3 * u3 * u3 * k137
-                - m15 * l10 * u10 * u10 * k263 - m16 * g * k78
-                - m13 * l6 * u6 * u6 * k203 - m14 * l6 * u6 * u6 * k203
-                - m14 * l1 * u1 * u1 * k79 + m14 * l13 * u13 * u13 * k283)
-            + (-(m16 * l11 * u11 * u11 * k273) - m15 * l1 * u1 * u1 * k79
-                - m13 * l1 * u1 * u1 * k79 - m12 * l3 * u3 * u3 * k137
-                - m13 * l4 * u4 * u4 * k161 - m13 * l7 * u7 * u7 * k221
-                - m14 * l7 * u7 * u7 * k221 - m15 * l8 * u8 * u8 * k237
-                - m12 * l11 * u11 * u11 * k273 + m14 * l14 * u14 * u14 * k285
-                - m15 * l9 * u9 * u9 * k251 - m12 * l6 * u6 * u6 * k203
-                - m13 * l11 * u11 * u11 * k273 + m16 * l16 * u16 * u16 * k289
-                + m16 * l13 * u13 * u13 * k283 - m16 * l1 * u1 * u1 * k79)
-            + (-(m13 * l10 * u10 * u10 * k263) - m14 * l9 * u9 * u9 * k251
-                - m16 * l2 * u2 * u2 * k111 - m14 * l3 * u3 * u3 * k137
-                - m15 * l11 * u11 * u11 * k273 - m15 * l7 * u7 * u7 * k221));
+        * ((-(m14 * l10 * u10 * u10 * k282) - m13 * l8 * u8 * u8 * k269
+            - m16 * l5 * u5 * u5 * k242 - m14 * l8 * u8 * u8 * k269
+            - m14 * l11 * u11 * u11 * k288 - m14 * g * k68 - m12 * l10 * u10 * u10 * k282
+            + m15 * l15 * u15 * u15 * k293 - m12 * l7 * u7 * u7 * k261
+            - m12 * l8 * u8 * u8 * k269 - m14 * l2 * u2 * u2 * k210
+            - m13 * l2 * u2 * u2 * k210 + m16 * l15 * u15 * u15 * k293
+            + m13 * l13 * u13 * u13 * k294 - m15 * l2 * u2 * u2 * k210
+            - m14 * l5 * u5 * u5 * k242)
+            + (m16 * l14 * u14 * u14 * k295 + m15 * l13 * u13 * u13 * k294
+                - m15 * l6 * u6 * u6 * k250 - m13 * l5 * u5 * u5 * k242
+                - m16 * l7 * u7 * u7 * k261 - m12 * l4 * u4 * u4 * k234
+                - m13 * l9 * u9 * u9 * k276 - m12 * g * k68 - m12 * l5 * u5 * u5 * k242
+                - m16 * l9 * u9 * u9 * k276 - m15 * l4 * u4 * u4 * k234
+                - m12 * l9 * u9 * u9 * k276 - m13 * g * k68 - m14 * l4 * u4 * u4 * k234
+                - m15 * g * k68 - m16 * l6 * u6 * u6 * k250)
+            + (-(m16 * l4 * u4 * u4 * k234) - m12 * l2 * u2 * u2 * k210
+                - m15 * l5 * u5 * u5 * k242 - m13 * l3 * u3 * u3 * k219
+                + m15 * l14 * u14 * u14 * k295 - m16 * l10 * u10 * u10 * k282
+                - m15 * l3 * u3 * u3 * k219 - m12 * l1 * u1 * u1 * k194
+                - m16 * l8 * u8 * u8 * k269 - m16 * l3 * u3 * u3 * k219
+                - m15 * l10 * u10 * u10 * k282 - m16 * g * k68
+                - m13 * l6 * u6 * u6 * k250 - m14 * l6 * u6 * u6 * k250
+                - m14 * l1 * u1 * u1 * k194 + m14 * l13 * u13 * u13 * k294)
+            + (-(m16 * l11 * u11 * u11 * k288) - m15 * l1 * u1 * u1 * k194
+                - m13 * l1 * u1 * u1 * k194 - m12 * l3 * u3 * u3 * k219
+                - m13 * l4 * u4 * u4 * k234 - m13 * l7 * u7 * u7 * k261
+                - m14 * l7 * u7 * u7 * k261 - m15 * l8 * u8 * u8 * k269
+                - m12 * l11 * u11 * u11 * k288 + m14 * l14 * u14 * u14 * k295
+                - m15 * l9 * u9 * u9 * k276 - m12 * l6 * u6 * u6 * k250
+                - m13 * l11 * u11 * u11 * k288 + m16 * l16 * u16 * u16 * k296
+                + m16 * l13 * u13 * u13 * k294 - m16 * l1 * u1 * u1 * k194)
+            + (-(m13 * l10 * u10 * u10 * k282) - m14 * l9 * u9 * u9 * k276
+                - m16 * l2 * u2 * u2 * k210 - m14 * l3 * u3 * u3 * k219
+                - m15 * l11 * u11 * u11 * k288 - m15 * l7 * u7 * u7 * k261));
     rhs[13] = l13
-        * ((m16 * l14 * u14 * u14 * k291 - m15 * l6 * u6 * u6 * k205
-            - m16 * l4 * u4 * u4 * k163 - m16 * l10 * u10 * u10 * k265
-            - m16 * l6 * u6 * u6 * k205 - m15 * l11 * u11 * u11 * k275
-            - m16 * l9 * u9 * u9 * k253 - m15 * l5 * u5 * u5 * k185
-            + m14 * l14 * u14 * u14 * k291 - m15 * l4 * u4 * u4 * k163
-            - m14 * l3 * u3 * u3 * k139 - m15 * l1 * u1 * u1 * k82
-            + m15 * l14 * u14 * u14 * k291 - m13 * l6 * u6 * u6 * k205
-            - m16 * l3 * u3 * u3 * k139 - m16 * l1 * u1 * u1 * k82)
-            + (-(m13 * l7 * u7 * u7 * k223) - m15 * l10 * u10 * u10 * k265
-                - m15 * l9 * u9 * u9 * k253 - m14 * l12 * u12 * u12 * k283
-                - m14 * l9 * u9 * u9 * k253 - m15 * l2 * u2 * u2 * k113
-                + m16 * l16 * u16 * u16 * k295 - m13 * l10 * u10 * u10 * k265
-                - m14 * l2 * u2 * u2 * k113 - m15 * l7 * u7 * u7 * k223
-                - m16 * l7 * u7 * u7 * k223 - m16 * l11 * u11 * u11 * k275
-                - m14 * l8 * u8 * u8 * k239 - m13 * l4 * u4 * u4 * k163
-                - m13 * l8 * u8 * u8 * k239 - m16 * l12 * u12 * u12 * k283)
-            + (-(m14 * l5 * u5 * u5 * k185) - m13 * l5 * u5 * u5 * k185
-                - m15 * l3 * u3 * u3 * k139 - m16 * g * k81
-                + m15 * l15 * u15 * u15 * k293 - m15 * l8 * u8 * u8 * k239
-                - m15 * l12 * u12 * u12 * k283 + m16 * l15 * u15 * u15 * k293
-                - m14 * l4 * u4 * u4 * k163 - m13 * g * k81 - m14 * l7 * u7 * u7 * k223
-                - m13 * l1 * u1 * u1 * k82 - m13 * l9 * u9 * u9 * k253
-                - m14 * l1 * u1 * u1 * k82 - m16 * l2 * u2 * u2 * k113
-                - m13 * l12 * u12 * u12 * k283)
-            + (-(m16 * l5 * u5 * u5 * k185) - m13 * l2 * u2 * u2 * k113
-                - m13 * l11 * u11 * u11 * k275 - m13 * l3 * u3 * u3 * k139
-                - m14 * l11 * u11 * u11 * k275 - m14 * l10 * u10 * u10 * k265
-                - m14 * l6 * u6 * u6 * k205 - m16 * l8 * u8 * u8 * k239 - m15 * g * k81
-                - m14 * g * k81));
+        * ((m16 * l14 * u14 * u14 * k297 - m15 * l6 * u6 * u6 * k255
+            - m16 * l4 * u4 * u4 * k226 - m16 * l10 * u10 * u10 * k285
+            - m16 * l6 * u6 * u6 * k255 - m15 * l11 * u11 * u11 * k291
+            - m16 * l9 * u9 * u9 * k280 - m15 * l5 * u5 * u5 * k241
+            + m14 * l14 * u14 * u14 * k297 - m15 * l4 * u4 * u4 * k226
+            - m14 * l3 * u3 * u3 * k214 - m15 * l1 * u1 * u1 * k196
+            + m15 * l14 * u14 * u14 * k297 - m13 * l6 * u6 * u6 * k255
+            - m16 * l3 * u3 * u3 * k214 - m16 * l1 * u1 * u1 * k196)
+            + (-(m13 * l7 * u7 * u7 * k259) - m15 * l10 * u10 * u10 * k285
+                - m15 * l9 * u9 * u9 * k280 - m14 * l12 * u12 * u12 * k294
+                - m14 * l9 * u9 * u9 * k280 - m15 * l2 * u2 * u2 * k199
+                + m16 * l16 * u16 * u16 * k298 - m13 * l10 * u10 * u10 * k285
+                - m14 * l2 * u2 * u2 * k199 - m15 * l7 * u7 * u7 * k259
+                - m16 * l7 * u7 * u7 * k259 - m16 * l11 * u11 * u11 * k291
+                - m14 * l8 * u8 * u8 * k268 - m13 * l4 * u4 * u4 * k226
+                - m13 * l8 * u8 * u8 * k268 - m16 * l12 * u12 * u12 * k294)
+            + (-(m14 * l5 * u5 * u5 * k241) - m13 * l5 * u5 * u5 * k241
+                - m15 * l3 * u3 * u3 * k214 - m16 * g * k70
+                + m15 * l15 * u15 * u15 * k299 - m15 * l8 * u8 * u8 * k268
+                - m15 * l12 * u12 * u12 * k294 + m16 * l15 * u15 * u15 * k299
+                - m14 * l4 * u4 * u4 * k226 - m13 * g * k70 - m14 * l7 * u7 * u7 * k259
+                - m13 * l1 * u1 * u1 * k196 - m13 * l9 * u9 * u9 * k280
+                - m14 * l1 * u1 * u1 * k196 - m16 * l2 * u2 * u2 * k199
+                - m13 * l12 * u12 * u12 * k294)
+            + (-(m16 * l5 * u5 * u5 * k241) - m13 * l2 * u2 * u2 * k199
+                - m13 * l11 * u11 * u11 * k291 - m13 * l3 * u3 * u3 * k214
+                - m14 * l11 * u11 * u11 * k291 - m14 * l10 * u10 * u10 * k285
+                - m14 * l6 * u6 * u6 * k255 - m16 * l8 * u8 * u8 * k268 - m15 * g * k70
+                - m14 * g * k70));
     rhs[14] = l14
-        * ((-(m14 * l5 * u5 * u5 * k187) - m16 * l12 * u12 * u12 * k285
-            - m15 * l10 * u10 * u10 * k267 - m16 * l3 * u3 * u3 * k141
-            - m16 * l6 * u6 * u6 * k207 - m16 * l7 * u7 * u7 * k225
-            - m16 * l11 * u11 * u11 * k277 - m14 * l13 * u13 * u13 * k291
-            + m16 * l16 * u16 * u16 * k299 - m15 * l8 * u8 * u8 * k241
-            - m14 * l10 * u10 * u10 * k267 - m16 * l13 * u13 * u13 * k291
-            - m16 * l9 * u9 * u9 * k255 - m16 * l2 * u2 * u2 * k115
-            - m15 * l13 * u13 * u13 * k291 + m16 * l15 * u15 * u15 * k297)
-            + (-(m15 * l1 * u1 * u1 * k85) - m16 * l5 * u5 * u5 * k187
-                - m16 * l8 * u8 * u8 * k241 - m15 * l11 * u11 * u11 * k277
-                - m15 * l6 * u6 * u6 * k207 - m14 * l9 * u9 * u9 * k255
-                - m14 * l11 * u11 * u11 * k277 - m16 * l10 * u10 * u10 * k267
-                - m15 * l4 * u4 * u4 * k165 + m15 * l15 * u15 * u15 * k297
-                - m14 * l4 * u4 * u4 * k165 - m15 * l3 * u3 * u3 * k141
-                - m14 * l8 * u8 * u8 * k241 - m15 * l7 * u7 * u7 * k225
-                - m14 * l2 * u2 * u2 * k115 - m15 * l12 * u12 * u12 * k285)
-            + (-(m14 * l7 * u7 * u7 * k225) - m14 * l3 * u3 * u3 * k141
-                - m15 * l2 * u2 * u2 * k115 - m15 * l5 * u5 * u5 * k187
-                - m14 * l1 * u1 * u1 * k85 - m16 * l1 * u1 * u1 * k85
-                - m14 * l12 * u12 * u12 * k285 - m16 * g * k84
-                - m16 * l4 * u4 * u4 * k165 - m14 * l6 * u6 * u6 * k207 - m15 * g * k84
-                - m15 * l9 * u9 * u9 * k255 - m14 * g * k84));
+        * ((-(m14 * l5 * u5 * u5 * k243) - m16 * l12 * u12 * u12 * k295
+            - m15 * l10 * u10 * u10 * k286 - m16 * l3 * u3 * u3 * k224
+            - m16 * l6 * u6 * u6 * k253 - m16 * l7 * u7 * u7 * k262
+            - m16 * l11 * u11 * u11 * k289 - m14 * l13 * u13 * u13 * k297
+            + m16 * l16 * u16 * u16 * k300 - m15 * l8 * u8 * u8 * k267
+            - m14 * l10 * u10 * u10 * k286 - m16 * l13 * u13 * u13 * k297
+            - m16 * l9 * u9 * u9 * k281 - m16 * l2 * u2 * u2 * k205
+            - m15 * l13 * u13 * u13 * k297 + m16 * l15 * u15 * u15 * k301)
+            + (-(m15 * l1 * u1 * u1 * k188) - m16 * l5 * u5 * u5 * k243
+                - m16 * l8 * u8 * u8 * k267 - m15 * l11 * u11 * u11 * k289
+                - m15 * l6 * u6 * u6 * k253 - m14 * l9 * u9 * u9 * k281
+                - m14 * l11 * u11 * u11 * k289 - m16 * l10 * u10 * u10 * k286
+                - m15 * l4 * u4 * u4 * k233 + m15 * l15 * u15 * u15 * k301
+                - m14 * l4 * u4 * u4 * k233 - m15 * l3 * u3 * u3 * k224
+                - m14 * l8 * u8 * u8 * k267 - m15 * l7 * u7 * u7 * k262
+                - m14 * l2 * u2 * u2 * k205 - m15 * l12 * u12 * u12 * k295)
+            + (-(m14 * l7 * u7 * u7 * k262) - m14 * l3 * u3 * u3 * k224
+                - m15 * l2 * u2 * u2 * k205 - m15 * l5 * u5 * u5 * k243
+                - m14 * l1 * u1 * u1 * k188 - m16 * l1 * u1 * u1 * k188
+                - m14 * l12 * u12 * u12 * k295 - m16 * g * k72
+                - m16 * l4 * u4 * u4 * k233 - m14 * l6 * u6 * u6 * k253 - m15 * g * k72
+                - m15 * l9 * u9 * u9 * k281 - m14 * g * k72));
     rhs[15] = l15
-        * ((-(m16 * l11 * u11 * u11 * k279) - m15 * l9 * u9 * u9 * k257 - m16 * g * k87
-            - m15 * g * k87 + m16 * l16 * u16 * u16 * k301 - m15 * l12 * u12 * u12 * k287
-            - m16 * l9 * u9 * u9 * k257 - m15 * l1 * u1 * u1 * k88
-            - m15 * l11 * u11 * u11 * k279 - m16 * l10 * u10 * u10 * k269
-            - m16 * l2 * u2 * u2 * k117 - m15 * l7 * u7 * u7 * k227
-            - m15 * l14 * u14 * u14 * k297 - m16 * l12 * u12 * u12 * k287
-            - m16 * l14 * u14 * u14 * k297 - m16 * l5 * u5 * u5 * k189)
-            + (-(m16 * l3 * u3 * u3 * k143) - m16 * l7 * u7 * u7 * k227
-                - m15 * l3 * u3 * u3 * k143 - m15 * l10 * u10 * u10 * k269
-                - m15 * l8 * u8 * u8 * k243 - m15 * l2 * u2 * u2 * k117
-                - m16 * l8 * u8 * u8 * k243 - m15 * l4 * u4 * u4 * k167
-                - m15 * l13 * u13 * u13 * k293 - m16 * l6 * u6 * u6 * k209
-                - m15 * l6 * u6 * u6 * k209 - m16 * l4 * u4 * u4 * k167
-                - m16 * l1 * u1 * u1 * k88 - m16 * l13 * u13 * u13 * k293
-                - m15 * l5 * u5 * u5 * k189));
+        * ((-(m16 * l11 * u11 * u11 * k292) - m15 * l9 * u9 * u9 * k278 - m16 * g * k74
+            - m15 * g * k74 + m16 * l16 * u16 * u16 * k302 - m15 * l12 * u12 * u12 * k293
+            - m16 * l9 * u9 * u9 * k278 - m15 * l1 * u1 * u1 * k195
+            - m15 * l11 * u11 * u11 * k292 - m16 * l10 * u10 * u10 * k287
+            - m16 * l2 * u2 * u2 * k209 - m15 * l7 * u7 * u7 * k263
+            - m15 * l14 * u14 * u14 * k301 - m16 * l12 * u12 * u12 * k293
+            - m16 * l14 * u14 * u14 * k301 - m16 * l5 * u5 * u5 * k245)
+            + (-(m16 * l3 * u3 * u3 * k212) - m16 * l7 * u7 * u7 * k263
+                - m15 * l3 * u3 * u3 * k212 - m15 * l10 * u10 * u10 * k287
+                - m15 * l8 * u8 * u8 * k272 - m15 * l2 * u2 * u2 * k209
+                - m16 * l8 * u8 * u8 * k272 - m15 * l4 * u4 * u4 * k228
+                - m15 * l13 * u13 * u13 * k299 - m16 * l6 * u6 * u6 * k256
+                - m15 * l6 * u6 * u6 * k256 - m16 * l4 * u4 * u4 * k228
+                - m16 * l1 * u1 * u1 * k195 - m16 * l13 * u13 * u13 * k299
+                - m15 * l5 * u5 * u5 * k245));
     rhs[16] = -(m16 * l16
-        * (l7 * u7 * u7 * k229 + l2 * u2 * u2 * k119 + l14 * u14 * u14 * k299
-            + l13 * u13 * u13 * k295 + l10 * u10 * u10 * k271 + l3 * u3 * u3 * k145
-            + l9 * u9 * u9 * k259 + l5 * u5 * u5 * k191 + l4 * u4 * u4 * k169 + g * k90
-            + l12 * u12 * u12 * k289 + l11 * u11 * u11 * k281 + l8 * u8 * u8 * k245
-            + l6 * u6 * u6 * k211 + l15 * u15 * u15 * k301 + l1 * u1 * u1 * k91));
+        * (l7 * u7 * u7 * k266 + l2 * u2 * u2 * k211 + l14 * u14 * u14 * k300
+            + l13 * u13 * u13 * k298 + l10 * u10 * u10 * k283 + l3 * u3 * u3 * k223
+            + l9 * u9 * u9 * k275 + l5 * u5 * u5 * k247 + l4 * u4 * u4 * k236 + g * k76
+            + l12 * u12 * u12 * k296 + l11 * u11 * u11 * k290 + l8 * u8 * u8 * k271
+            + l6 * u6 * u6 * k257 + l15 * u15 * u15 * k302 + l1 * u1 * u1 * k197));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

@@ -292,348 +292,348 @@ pub fn linear_system(
     let l17 = p[34];
     let g = p[35];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let k0 = ::libm::sin(q1);
+    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17);
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k17 = -(l6 * k15 * k16);
     let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
     let k19 = ::libm::sin(q7);
     let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k22 * k21);
+    let k21 = ::libm::sin(q8);
+    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
     let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
     let k28 = ::libm::sin(q10);
     let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k32 = -(l11 * k30 * k31);
     let k33 = m12 + m13 + m14 + m15 + m16 + m17;
     let k34 = ::libm::sin(q12);
     let k35 = -(l12 * k33 * k34);
-    let k36 = m13 + m14 + m15 + m16 + m17;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14 + m15 + m16 + m17;
+    let k38 = -(l13 * k36 * k37);
     let k39 = m14 + m15 + m16 + m17;
     let k40 = ::libm::sin(q14);
     let k41 = -(l14 * k39 * k40);
-    let k42 = m15 + m16 + m17;
-    let k43 = ::libm::sin(q15);
-    let k44 = -(l15 * k43 * k42);
+    let k42 = ::libm::sin(q15);
+    let k43 = m15 + m16 + m17;
+    let k44 = -(l15 * k42 * k43);
     let k45 = m16 + m17;
     let k46 = ::libm::sin(q16);
     let k47 = -(l16 * k45 * k46);
     let k48 = ::libm::sin(q17);
     let k49 = -(m17 * l17 * k48);
-    let k50 = ::libm::cos(q1);
-    let k51 = ::libm::cos(q2);
-    let k52 = k4 * k50 - k51 * k1;
-    let k53 = l1 * l2 * (k51 * k50 + k4 * k1) * k3;
-    let k54 = ::libm::cos(q3);
-    let k55 = -(k54 * k1) + k7 * k50;
-    let k56 = l1 * l3 * (k7 * k1 + k54 * k50) * k6;
-    let k57 = ::libm::cos(q4);
-    let k58 = k10 * k50 - k57 * k1;
-    let k59 = l1 * l4 * k9 * (k57 * k50 + k1 * k10);
-    let k60 = ::libm::cos(q5);
-    let k61 = -(k60 * k1) + k13 * k50;
-    let k62 = l1 * l5 * k12 * (k60 * k50 + k1 * k13);
-    let k63 = ::libm::cos(q6);
-    let k64 = -(k63 * k1) + k16 * k50;
-    let k65 = l1 * l6 * k15 * (k16 * k1 + k63 * k50);
-    let k66 = ::libm::cos(q7);
-    let k67 = -(k66 * k1) + k19 * k50;
-    let k68 = l1 * l7 * (k19 * k1 + k66 * k50) * k18;
-    let k69 = ::libm::cos(q8);
-    let k70 = -(k69 * k1) + k22 * k50;
-    let k71 = l1 * l8 * (k1 * k22 + k69 * k50) * k21;
-    let k72 = ::libm::cos(q9);
-    let k73 = k25 * k50 - k72 * k1;
-    let k74 = l1 * l9 * k24 * (k1 * k25 + k72 * k50);
-    let k75 = ::libm::cos(q10);
-    let k76 = k28 * k50 - k1 * k75;
-    let k77 = l1 * l10 * k27 * (k50 * k75 + k28 * k1);
-    let k78 = ::libm::cos(q11);
-    let k79 = -(k1 * k78) + k31 * k50;
-    let k80 = l1 * l11 * (k31 * k1 + k78 * k50) * k30;
-    let k81 = ::libm::cos(q12);
-    let k82 = k34 * k50 - k81 * k1;
-    let k83 = l1 * l12 * k33 * (k81 * k50 + k34 * k1);
-    let k84 = ::libm::cos(q13);
-    let k85 = k37 * k50 - k84 * k1;
-    let k86 = l1 * l13 * k36 * (k84 * k50 + k37 * k1);
-    let k87 = ::libm::cos(q14);
-    let k88 = k50 * k40 - k87 * k1;
-    let k89 = l1 * l14 * k39 * (k87 * k50 + k1 * k40);
-    let k90 = ::libm::cos(q15);
-    let k91 = -(k1 * k90) + k43 * k50;
-    let k92 = l1 * l15 * (k43 * k1 + k90 * k50) * k42;
-    let k93 = ::libm::cos(q16);
-    let k94 = -(k93 * k1) + k46 * k50;
-    let k95 = l1 * l16 * k45 * (k46 * k1 + k93 * k50);
-    let k96 = ::libm::cos(q17);
-    let k97 = k48 * k50 - k96 * k1;
-    let k98 = m17 * l1 * l17 * (k1 * k48 + k96 * k50);
-    let k99 = -(k54 * k4) + k51 * k7;
-    let k100 = l2 * l3 * (k54 * k51 + k4 * k7) * k6;
-    let k101 = k51 * k10 - k4 * k57;
-    let k102 = l2 * l4 * k9 * (k4 * k10 + k51 * k57);
-    let k103 = -(k4 * k60) + k51 * k13;
-    let k104 = l2 * l5 * (k51 * k60 + k4 * k13) * k12;
-    let k105 = -(k4 * k63) + k51 * k16;
-    let k106 = l2 * l6 * (k51 * k63 + k16 * k4) * k15;
-    let k107 = k51 * k19 - k66 * k4;
-    let k108 = l2 * l7 * (k51 * k66 + k19 * k4) * k18;
-    let k109 = -(k69 * k4) + k51 * k22;
-    let k110 = l2 * l8 * (k4 * k22 + k51 * k69) * k21;
-    let k111 = k51 * k25 - k72 * k4;
-    let k112 = l2 * l9 * (k72 * k51 + k4 * k25) * k24;
-    let k113 = -(k4 * k75) + k51 * k28;
-    let k114 = l2 * l10 * k27 * (k51 * k75 + k4 * k28);
-    let k115 = -(k4 * k78) + k51 * k31;
-    let k116 = l2 * l11 * (k31 * k4 + k51 * k78) * k30;
-    let k117 = -(k4 * k81) + k51 * k34;
-    let k118 = l2 * l12 * k33 * (k4 * k34 + k51 * k81);
-    let k119 = -(k4 * k84) + k51 * k37;
-    let k120 = l2 * l13 * (k37 * k4 + k51 * k84) * k36;
-    let k121 = k51 * k40 - k4 * k87;
-    let k122 = l2 * l14 * (k4 * k40 + k51 * k87) * k39;
-    let k123 = k51 * k43 - k4 * k90;
-    let k124 = l2 * l15 * k42 * (k51 * k90 + k4 * k43);
-    let k125 = k51 * k46 - k4 * k93;
-    let k126 = l2 * l16 * (k51 * k93 + k4 * k46) * k45;
-    let k127 = -(k96 * k4) + k51 * k48;
-    let k128 = m17 * l2 * l17 * (k4 * k48 + k51 * k96);
-    let k129 = k54 * k10 - k7 * k57;
-    let k130 = l3 * l4 * (k54 * k57 + k7 * k10) * k9;
-    let k131 = k54 * k13 - k60 * k7;
-    let k132 = l3 * l5 * k12 * (k7 * k13 + k54 * k60);
-    let k133 = k54 * k16 - k7 * k63;
-    let k134 = l3 * l6 * k15 * (k16 * k7 + k54 * k63);
-    let k135 = k54 * k19 - k66 * k7;
-    let k136 = l3 * l7 * k18 * (k19 * k7 + k54 * k66);
-    let k137 = k54 * k22 - k69 * k7;
-    let k138 = l3 * l8 * k21 * (k7 * k22 + k54 * k69);
-    let k139 = k54 * k25 - k72 * k7;
-    let k140 = l3 * l9 * k24 * (k7 * k25 + k72 * k54);
-    let k141 = -(k7 * k75) + k54 * k28;
-    let k142 = l3 * l10 * k27 * (k7 * k28 + k54 * k75);
-    let k143 = k54 * k31 - k7 * k78;
-    let k144 = l3 * l11 * k30 * (k31 * k7 + k54 * k78);
-    let k145 = -(k7 * k81) + k54 * k34;
-    let k146 = l3 * l12 * k33 * (k7 * k34 + k54 * k81);
-    let k147 = -(k84 * k7) + k54 * k37;
-    let k148 = l3 * l13 * k36 * (k37 * k7 + k54 * k84);
-    let k149 = k54 * k40 - k7 * k87;
-    let k150 = l3 * l14 * k39 * (k7 * k40 + k54 * k87);
-    let k151 = -(k7 * k90) + k54 * k43;
-    let k152 = l3 * l15 * (k54 * k90 + k7 * k43) * k42;
-    let k153 = -(k93 * k7) + k54 * k46;
-    let k154 = l3 * l16 * k45 * (k54 * k93 + k7 * k46);
-    let k155 = k54 * k48 - k96 * k7;
-    let k156 = m17 * l3 * l17 * (k7 * k48 + k54 * k96);
-    let k157 = -(k60 * k10) + k57 * k13;
-    let k158 = l4 * l5 * (k60 * k57 + k10 * k13) * k12;
-    let k159 = k16 * k57 - k63 * k10;
-    let k160 = l4 * l6 * k15 * (k16 * k10 + k63 * k57);
-    let k161 = -(k66 * k10) + k19 * k57;
-    let k162 = l4 * l7 * k18 * (k66 * k57 + k19 * k10);
-    let k163 = k57 * k22 - k69 * k10;
-    let k164 = l4 * l8 * (k69 * k57 + k10 * k22) * k21;
-    let k165 = k57 * k25 - k72 * k10;
-    let k166 = l4 * l9 * k24 * (k25 * k10 + k72 * k57);
-    let k167 = -(k10 * k75) + k57 * k28;
-    let k168 = l4 * l10 * k27 * (k28 * k10 + k57 * k75);
-    let k169 = -(k10 * k78) + k31 * k57;
-    let k170 = l4 * l11 * (k31 * k10 + k57 * k78) * k30;
-    let k171 = -(k81 * k10) + k34 * k57;
-    let k172 = l4 * l12 * k33 * (k81 * k57 + k34 * k10);
-    let k173 = k37 * k57 - k84 * k10;
-    let k174 = l4 * l13 * (k37 * k10 + k84 * k57) * k36;
-    let k175 = k57 * k40 - k87 * k10;
-    let k176 = l4 * l14 * k39 * (k57 * k87 + k10 * k40);
-    let k177 = k43 * k57 - k10 * k90;
-    let k178 = l4 * l15 * (k43 * k10 + k57 * k90) * k42;
-    let k179 = k46 * k57 - k93 * k10;
-    let k180 = l4 * l16 * k45 * (k93 * k57 + k46 * k10);
-    let k181 = -(k96 * k10) + k57 * k48;
-    let k182 = m17 * l4 * l17 * (k48 * k10 + k96 * k57);
-    let k183 = -(k63 * k13) + k16 * k60;
-    let k184 = l5 * l6 * k15 * (k16 * k13 + k60 * k63);
-    let k185 = -(k66 * k13) + k19 * k60;
-    let k186 = l5 * l7 * k18 * (k66 * k60 + k19 * k13);
-    let k187 = -(k69 * k13) + k60 * k22;
-    let k188 = l5 * l8 * (k69 * k60 + k13 * k22) * k21;
-    let k189 = k60 * k25 - k72 * k13;
-    let k190 = l5 * l9 * k24 * (k25 * k13 + k72 * k60);
-    let k191 = k60 * k28 - k13 * k75;
-    let k192 = l5 * l10 * k27 * (k60 * k75 + k28 * k13);
-    let k193 = -(k78 * k13) + k31 * k60;
-    let k194 = l5 * l11 * k30 * (k31 * k13 + k60 * k78);
-    let k195 = k60 * k34 - k81 * k13;
-    let k196 = l5 * l12 * k33 * (k34 * k13 + k60 * k81);
-    let k197 = -(k84 * k13) + k37 * k60;
-    let k198 = l5 * l13 * (k60 * k84 + k37 * k13) * k36;
-    let k199 = -(k87 * k13) + k60 * k40;
-    let k200 = l5 * l14 * k39 * (k13 * k40 + k60 * k87);
-    let k201 = k60 * k43 - k90 * k13;
-    let k202 = l5 * l15 * k42 * (k43 * k13 + k60 * k90);
-    let k203 = k60 * k46 - k93 * k13;
-    let k204 = l5 * l16 * (k46 * k13 + k60 * k93) * k45;
-    let k205 = k60 * k48 - k96 * k13;
-    let k206 = m17 * l5 * l17 * (k96 * k60 + k48 * k13);
-    let k207 = -(k16 * k66) + k19 * k63;
-    let k208 = l6 * l7 * k18 * (k16 * k19 + k66 * k63);
-    let k209 = k63 * k22 - k69 * k16;
-    let k210 = l6 * l8 * (k69 * k63 + k16 * k22) * k21;
-    let k211 = -(k72 * k16) + k63 * k25;
-    let k212 = l6 * l9 * k24 * (k72 * k63 + k16 * k25);
-    let k213 = -(k16 * k75) + k63 * k28;
-    let k214 = l6 * l10 * k27 * (k63 * k75 + k16 * k28);
-    let k215 = -(k16 * k78) + k31 * k63;
-    let k216 = l6 * l11 * k30 * (k63 * k78 + k16 * k31);
-    let k217 = k63 * k34 - k16 * k81;
-    let k218 = l6 * l12 * k33 * (k81 * k63 + k16 * k34);
-    let k219 = -(k16 * k84) + k37 * k63;
-    let k220 = l6 * l13 * (k84 * k63 + k16 * k37) * k36;
-    let k221 = k63 * k40 - k16 * k87;
-    let k222 = l6 * l14 * (k63 * k87 + k16 * k40) * k39;
-    let k223 = -(k16 * k90) + k63 * k43;
-    let k224 = l6 * l15 * (k16 * k43 + k63 * k90) * k42;
-    let k225 = k63 * k46 - k16 * k93;
-    let k226 = l6 * l16 * (k16 * k46 + k93 * k63) * k45;
-    let k227 = k63 * k48 - k16 * k96;
-    let k228 = m17 * l6 * l17 * (k96 * k63 + k16 * k48);
-    let k229 = k66 * k22 - k69 * k19;
-    let k230 = l7 * l8 * (k69 * k66 + k19 * k22) * k21;
-    let k231 = -(k72 * k19) + k66 * k25;
-    let k232 = l7 * l9 * k24 * (k19 * k25 + k72 * k66);
-    let k233 = -(k19 * k75) + k66 * k28;
-    let k234 = l7 * l10 * k27 * (k19 * k28 + k66 * k75);
-    let k235 = k31 * k66 - k19 * k78;
-    let k236 = l7 * l11 * k30 * (k31 * k19 + k66 * k78);
-    let k237 = -(k19 * k81) + k66 * k34;
-    let k238 = l7 * l12 * k33 * (k19 * k34 + k66 * k81);
-    let k239 = k37 * k66 - k19 * k84;
-    let k240 = l7 * l13 * (k19 * k37 + k66 * k84) * k36;
-    let k241 = -(k19 * k87) + k66 * k40;
-    let k242 = l7 * l14 * (k66 * k87 + k19 * k40) * k39;
-    let k243 = k66 * k43 - k19 * k90;
-    let k244 = l7 * l15 * (k66 * k90 + k19 * k43) * k42;
-    let k245 = -(k19 * k93) + k66 * k46;
-    let k246 = l7 * l16 * k45 * (k66 * k93 + k19 * k46);
-    let k247 = k66 * k48 - k19 * k96;
-    let k248 = m17 * l7 * l17 * (k96 * k66 + k19 * k48);
-    let k249 = -(k72 * k22) + k69 * k25;
-    let k250 = l8 * l9 * k24 * (k72 * k69 + k25 * k22);
-    let k251 = k69 * k28 - k22 * k75;
-    let k252 = l8 * l10 * k27 * (k69 * k75 + k28 * k22);
-    let k253 = -(k78 * k22) + k69 * k31;
-    let k254 = l8 * l11 * k30 * (k31 * k22 + k69 * k78);
-    let k255 = -(k81 * k22) + k69 * k34;
-    let k256 = l8 * l12 * k33 * (k34 * k22 + k69 * k81);
-    let k257 = -(k84 * k22) + k69 * k37;
-    let k258 = l8 * l13 * k36 * (k37 * k22 + k69 * k84);
-    let k259 = -(k87 * k22) + k69 * k40;
-    let k260 = l8 * l14 * k39 * (k69 * k87 + k22 * k40);
-    let k261 = k69 * k43 - k90 * k22;
-    let k262 = l8 * l15 * (k69 * k90 + k43 * k22) * k42;
-    let k263 = k69 * k46 - k93 * k22;
-    let k264 = l8 * l16 * (k69 * k93 + k46 * k22) * k45;
-    let k265 = -(k96 * k22) + k69 * k48;
-    let k266 = m17 * l8 * l17 * (k69 * k96 + k48 * k22);
-    let k267 = -(k25 * k75) + k72 * k28;
-    let k268 = l9 * l10 * (k28 * k25 + k72 * k75) * k27;
-    let k269 = -(k25 * k78) + k72 * k31;
-    let k270 = l9 * l11 * k30 * (k72 * k78 + k31 * k25);
-    let k271 = k72 * k34 - k81 * k25;
-    let k272 = l9 * l12 * k33 * (k34 * k25 + k72 * k81);
-    let k273 = -(k84 * k25) + k72 * k37;
-    let k274 = l9 * l13 * k36 * (k72 * k84 + k37 * k25);
-    let k275 = k72 * k40 - k87 * k25;
-    let k276 = l9 * l14 * (k72 * k87 + k25 * k40) * k39;
-    let k277 = -(k25 * k90) + k72 * k43;
-    let k278 = l9 * l15 * (k72 * k90 + k43 * k25) * k42;
-    let k279 = -(k93 * k25) + k72 * k46;
-    let k280 = l9 * l16 * k45 * (k72 * k93 + k46 * k25);
-    let k281 = k72 * k48 - k96 * k25;
-    let k282 = m17 * l9 * l17 * (k72 * k96 + k48 * k25);
-    let k283 = -(k28 * k78) + k31 * k75;
-    let k284 = l10 * l11 * (k31 * k28 + k78 * k75) * k30;
-    let k285 = -(k81 * k28) + k34 * k75;
-    let k286 = l10 * l12 * k33 * (k34 * k28 + k81 * k75);
-    let k287 = -(k84 * k28) + k37 * k75;
-    let k288 = l10 * l13 * k36 * (k84 * k75 + k37 * k28);
-    let k289 = k40 * k75 - k87 * k28;
-    let k290 = l10 * l14 * k39 * (k28 * k40 + k87 * k75);
-    let k291 = -(k28 * k90) + k43 * k75;
-    let k292 = l10 * l15 * k42 * (k90 * k75 + k43 * k28);
-    let k293 = k46 * k75 - k93 * k28;
-    let k294 = l10 * l16 * k45 * (k46 * k28 + k93 * k75);
-    let k295 = -(k96 * k28) + k48 * k75;
-    let k296 = m17 * l10 * l17 * (k28 * k48 + k96 * k75);
-    let k297 = k34 * k78 - k31 * k81;
-    let k298 = l11 * l12 * k33 * (k81 * k78 + k31 * k34);
-    let k299 = k37 * k78 - k31 * k84;
-    let k300 = l11 * l13 * k36 * (k31 * k37 + k84 * k78);
-    let k301 = k78 * k40 - k31 * k87;
-    let k302 = l11 * l14 * (k87 * k78 + k31 * k40) * k39;
-    let k303 = k43 * k78 - k31 * k90;
-    let k304 = l11 * l15 * (k78 * k90 + k31 * k43) * k42;
-    let k305 = -(k31 * k93) + k46 * k78;
-    let k306 = l11 * l16 * k45 * (k31 * k46 + k93 * k78);
-    let k307 = k48 * k78 - k31 * k96;
-    let k308 = m17 * l11 * l17 * (k96 * k78 + k31 * k48);
-    let k309 = -(k84 * k34) + k37 * k81;
-    let k310 = l12 * l13 * k36 * (k37 * k34 + k84 * k81);
-    let k311 = k81 * k40 - k34 * k87;
-    let k312 = l12 * l14 * k39 * (k34 * k40 + k81 * k87);
-    let k313 = k81 * k43 - k34 * k90;
-    let k314 = l12 * l15 * (k81 * k90 + k34 * k43) * k42;
-    let k315 = k81 * k46 - k93 * k34;
-    let k316 = l12 * l16 * k45 * (k93 * k81 + k34 * k46);
-    let k317 = -(k96 * k34) + k81 * k48;
-    let k318 = m17 * l12 * l17 * (k34 * k48 + k96 * k81);
-    let k319 = k84 * k40 - k37 * k87;
-    let k320 = l13 * l14 * k39 * (k37 * k40 + k84 * k87);
-    let k321 = k84 * k43 - k37 * k90;
-    let k322 = l13 * l15 * k42 * (k37 * k43 + k84 * k90);
-    let k323 = k84 * k46 - k37 * k93;
-    let k324 = l13 * l16 * k45 * (k84 * k93 + k37 * k46);
-    let k325 = -(k37 * k96) + k84 * k48;
-    let k326 = m17 * l13 * l17 * (k37 * k48 + k96 * k84);
-    let k327 = -(k90 * k40) + k43 * k87;
-    let k328 = l14 * l15 * (k43 * k40 + k87 * k90) * k42;
-    let k329 = -(k93 * k40) + k46 * k87;
-    let k330 = l14 * l16 * k45 * (k46 * k40 + k93 * k87);
-    let k331 = k87 * k48 - k96 * k40;
-    let k332 = m17 * l14 * l17 * (k96 * k87 + k48 * k40);
-    let k333 = -(k93 * k43) + k46 * k90;
-    let k334 = l15 * l16 * (k93 * k90 + k43 * k46) * k45;
-    let k335 = k48 * k90 - k96 * k43;
-    let k336 = m17 * l15 * l17 * (k96 * k90 + k43 * k48);
-    let k337 = -(k96 * k46) + k93 * k48;
-    let k338 = m17 * l16 * l17 * (k96 * k93 + k46 * k48);
+    let k50 = ::libm::cos(q2);
+    let k51 = ::libm::cos(q1);
+    let k52 = l1 * l2 * (k50 * k51 + k3 * k0) * k4;
+    let k53 = ::libm::cos(q3);
+    let k54 = l1 * l3 * (k6 * k0 + k53 * k51) * k7;
+    let k55 = ::libm::cos(q4);
+    let k56 = l1 * l4 * k9 * (k55 * k51 + k0 * k10);
+    let k57 = ::libm::cos(q5);
+    let k58 = l1 * l5 * k12 * (k57 * k51 + k0 * k13);
+    let k59 = ::libm::cos(q6);
+    let k60 = l1 * l6 * k16 * (k15 * k0 + k59 * k51);
+    let k61 = ::libm::cos(q7);
+    let k62 = l1 * l7 * (k19 * k0 + k61 * k51) * k18;
+    let k63 = ::libm::cos(q8);
+    let k64 = l1 * l8 * (k0 * k21 + k63 * k51) * k22;
+    let k65 = ::libm::cos(q9);
+    let k66 = l1 * l9 * k24 * (k0 * k25 + k65 * k51);
+    let k67 = ::libm::cos(q10);
+    let k68 = l1 * l10 * k27 * (k51 * k67 + k28 * k0);
+    let k69 = ::libm::cos(q11);
+    let k70 = l1 * l11 * (k30 * k0 + k69 * k51) * k31;
+    let k71 = ::libm::cos(q12);
+    let k72 = l1 * l12 * k33 * (k71 * k51 + k34 * k0);
+    let k73 = ::libm::cos(q13);
+    let k74 = l1 * l13 * k37 * (k73 * k51 + k36 * k0);
+    let k75 = ::libm::cos(q14);
+    let k76 = l1 * l14 * k39 * (k75 * k51 + k0 * k40);
+    let k77 = ::libm::cos(q15);
+    let k78 = l1 * l15 * (k42 * k0 + k77 * k51) * k43;
+    let k79 = ::libm::cos(q16);
+    let k80 = l1 * l16 * k45 * (k46 * k0 + k79 * k51);
+    let k81 = ::libm::cos(q17);
+    let k82 = m17 * l1 * l17 * (k0 * k48 + k81 * k51);
+    let k83 = l2 * l3 * (k53 * k50 + k3 * k6) * k7;
+    let k84 = l2 * l4 * k9 * (k3 * k10 + k50 * k55);
+    let k85 = l2 * l5 * (k50 * k57 + k3 * k13) * k12;
+    let k86 = l2 * l6 * (k50 * k59 + k15 * k3) * k16;
+    let k87 = l2 * l7 * (k50 * k61 + k19 * k3) * k18;
+    let k88 = l2 * l8 * (k3 * k21 + k50 * k63) * k22;
+    let k89 = l2 * l9 * (k65 * k50 + k3 * k25) * k24;
+    let k90 = l2 * l10 * k27 * (k50 * k67 + k3 * k28);
+    let k91 = l2 * l11 * (k30 * k3 + k50 * k69) * k31;
+    let k92 = l2 * l12 * k33 * (k3 * k34 + k50 * k71);
+    let k93 = l2 * l13 * (k36 * k3 + k50 * k73) * k37;
+    let k94 = l2 * l14 * (k3 * k40 + k50 * k75) * k39;
+    let k95 = l2 * l15 * k43 * (k50 * k77 + k3 * k42);
+    let k96 = l2 * l16 * (k50 * k79 + k3 * k46) * k45;
+    let k97 = m17 * l2 * l17 * (k3 * k48 + k50 * k81);
+    let k98 = l3 * l4 * (k53 * k55 + k6 * k10) * k9;
+    let k99 = l3 * l5 * k12 * (k6 * k13 + k53 * k57);
+    let k100 = l3 * l6 * k16 * (k15 * k6 + k53 * k59);
+    let k101 = l3 * l7 * k18 * (k19 * k6 + k53 * k61);
+    let k102 = l3 * l8 * k22 * (k6 * k21 + k53 * k63);
+    let k103 = l3 * l9 * k24 * (k6 * k25 + k65 * k53);
+    let k104 = l3 * l10 * k27 * (k6 * k28 + k53 * k67);
+    let k105 = l3 * l11 * k31 * (k30 * k6 + k53 * k69);
+    let k106 = l3 * l12 * k33 * (k6 * k34 + k53 * k71);
+    let k107 = l3 * l13 * k37 * (k36 * k6 + k53 * k73);
+    let k108 = l3 * l14 * k39 * (k6 * k40 + k53 * k75);
+    let k109 = l3 * l15 * (k53 * k77 + k6 * k42) * k43;
+    let k110 = l3 * l16 * k45 * (k53 * k79 + k6 * k46);
+    let k111 = m17 * l3 * l17 * (k6 * k48 + k53 * k81);
+    let k112 = l4 * l5 * (k57 * k55 + k10 * k13) * k12;
+    let k113 = l4 * l6 * k16 * (k15 * k10 + k59 * k55);
+    let k114 = l4 * l7 * k18 * (k61 * k55 + k19 * k10);
+    let k115 = l4 * l8 * (k63 * k55 + k10 * k21) * k22;
+    let k116 = l4 * l9 * k24 * (k25 * k10 + k65 * k55);
+    let k117 = l4 * l10 * k27 * (k28 * k10 + k55 * k67);
+    let k118 = l4 * l11 * (k30 * k10 + k55 * k69) * k31;
+    let k119 = l4 * l12 * k33 * (k71 * k55 + k34 * k10);
+    let k120 = l4 * l13 * (k36 * k10 + k73 * k55) * k37;
+    let k121 = l4 * l14 * k39 * (k55 * k75 + k10 * k40);
+    let k122 = l4 * l15 * (k42 * k10 + k55 * k77) * k43;
+    let k123 = l4 * l16 * k45 * (k79 * k55 + k46 * k10);
+    let k124 = m17 * l4 * l17 * (k48 * k10 + k81 * k55);
+    let k125 = l5 * l6 * k16 * (k15 * k13 + k57 * k59);
+    let k126 = l5 * l7 * k18 * (k61 * k57 + k19 * k13);
+    let k127 = l5 * l8 * (k63 * k57 + k13 * k21) * k22;
+    let k128 = l5 * l9 * k24 * (k25 * k13 + k65 * k57);
+    let k129 = l5 * l10 * k27 * (k57 * k67 + k28 * k13);
+    let k130 = l5 * l11 * k31 * (k30 * k13 + k57 * k69);
+    let k131 = l5 * l12 * k33 * (k34 * k13 + k57 * k71);
+    let k132 = l5 * l13 * (k57 * k73 + k36 * k13) * k37;
+    let k133 = l5 * l14 * k39 * (k13 * k40 + k57 * k75);
+    let k134 = l5 * l15 * k43 * (k42 * k13 + k57 * k77);
+    let k135 = l5 * l16 * (k46 * k13 + k57 * k79) * k45;
+    let k136 = m17 * l5 * l17 * (k81 * k57 + k48 * k13);
+    let k137 = l6 * l7 * k18 * (k15 * k19 + k61 * k59);
+    let k138 = l6 * l8 * (k63 * k59 + k15 * k21) * k22;
+    let k139 = l6 * l9 * k24 * (k65 * k59 + k15 * k25);
+    let k140 = l6 * l10 * k27 * (k59 * k67 + k15 * k28);
+    let k141 = l6 * l11 * k31 * (k59 * k69 + k15 * k30);
+    let k142 = l6 * l12 * k33 * (k71 * k59 + k15 * k34);
+    let k143 = l6 * l13 * (k73 * k59 + k15 * k36) * k37;
+    let k144 = l6 * l14 * (k59 * k75 + k15 * k40) * k39;
+    let k145 = l6 * l15 * (k15 * k42 + k59 * k77) * k43;
+    let k146 = l6 * l16 * (k15 * k46 + k79 * k59) * k45;
+    let k147 = m17 * l6 * l17 * (k81 * k59 + k15 * k48);
+    let k148 = l7 * l8 * (k63 * k61 + k19 * k21) * k22;
+    let k149 = l7 * l9 * k24 * (k19 * k25 + k65 * k61);
+    let k150 = l7 * l10 * k27 * (k19 * k28 + k61 * k67);
+    let k151 = l7 * l11 * k31 * (k30 * k19 + k61 * k69);
+    let k152 = l7 * l12 * k33 * (k19 * k34 + k61 * k71);
+    let k153 = l7 * l13 * (k19 * k36 + k61 * k73) * k37;
+    let k154 = l7 * l14 * (k61 * k75 + k19 * k40) * k39;
+    let k155 = l7 * l15 * (k61 * k77 + k19 * k42) * k43;
+    let k156 = l7 * l16 * k45 * (k61 * k79 + k19 * k46);
+    let k157 = m17 * l7 * l17 * (k81 * k61 + k19 * k48);
+    let k158 = l8 * l9 * k24 * (k65 * k63 + k25 * k21);
+    let k159 = l8 * l10 * k27 * (k63 * k67 + k28 * k21);
+    let k160 = l8 * l11 * k31 * (k30 * k21 + k63 * k69);
+    let k161 = l8 * l12 * k33 * (k34 * k21 + k63 * k71);
+    let k162 = l8 * l13 * k37 * (k36 * k21 + k63 * k73);
+    let k163 = l8 * l14 * k39 * (k63 * k75 + k21 * k40);
+    let k164 = l8 * l15 * (k63 * k77 + k42 * k21) * k43;
+    let k165 = l8 * l16 * (k63 * k79 + k46 * k21) * k45;
+    let k166 = m17 * l8 * l17 * (k63 * k81 + k48 * k21);
+    let k167 = l9 * l10 * (k28 * k25 + k65 * k67) * k27;
+    let k168 = l9 * l11 * k31 * (k65 * k69 + k30 * k25);
+    let k169 = l9 * l12 * k33 * (k34 * k25 + k65 * k71);
+    let k170 = l9 * l13 * k37 * (k65 * k73 + k36 * k25);
+    let k171 = l9 * l14 * (k65 * k75 + k25 * k40) * k39;
+    let k172 = l9 * l15 * (k65 * k77 + k42 * k25) * k43;
+    let k173 = l9 * l16 * k45 * (k65 * k79 + k46 * k25);
+    let k174 = m17 * l9 * l17 * (k65 * k81 + k48 * k25);
+    let k175 = l10 * l11 * (k30 * k28 + k69 * k67) * k31;
+    let k176 = l10 * l12 * k33 * (k34 * k28 + k71 * k67);
+    let k177 = l10 * l13 * k37 * (k73 * k67 + k36 * k28);
+    let k178 = l10 * l14 * k39 * (k28 * k40 + k75 * k67);
+    let k179 = l10 * l15 * k43 * (k77 * k67 + k42 * k28);
+    let k180 = l10 * l16 * k45 * (k46 * k28 + k79 * k67);
+    let k181 = m17 * l10 * l17 * (k28 * k48 + k81 * k67);
+    let k182 = l11 * l12 * k33 * (k71 * k69 + k30 * k34);
+    let k183 = l11 * l13 * k37 * (k30 * k36 + k73 * k69);
+    let k184 = l11 * l14 * (k75 * k69 + k30 * k40) * k39;
+    let k185 = l11 * l15 * (k69 * k77 + k30 * k42) * k43;
+    let k186 = l11 * l16 * k45 * (k30 * k46 + k79 * k69);
+    let k187 = m17 * l11 * l17 * (k81 * k69 + k30 * k48);
+    let k188 = l12 * l13 * k37 * (k36 * k34 + k73 * k71);
+    let k189 = l12 * l14 * k39 * (k34 * k40 + k71 * k75);
+    let k190 = l12 * l15 * (k71 * k77 + k34 * k42) * k43;
+    let k191 = l12 * l16 * k45 * (k79 * k71 + k34 * k46);
+    let k192 = m17 * l12 * l17 * (k34 * k48 + k81 * k71);
+    let k193 = l13 * l14 * k39 * (k36 * k40 + k73 * k75);
+    let k194 = l13 * l15 * k43 * (k36 * k42 + k73 * k77);
+    let k195 = l13 * l16 * k45 * (k73 * k79 + k36 * k46);
+    let k196 = m17 * l13 * l17 * (k36 * k48 + k81 * k73);
+    let k197 = l14 * l15 * (k42 * k40 + k75 * k77) * k43;
+    let k198 = l14 * l16 * k45 * (k46 * k40 + k79 * k75);
+    let k199 = m17 * l14 * l17 * (k81 * k75 + k48 * k40);
+    let k200 = l15 * l16 * (k79 * k77 + k42 * k46) * k45;
+    let k201 = m17 * l15 * l17 * (k81 * k77 + k42 * k48);
+    let k202 = m17 * l16 * l17 * (k81 * k79 + k46 * k48);
+    let k203 = -(k0 * k69) + k30 * k51;
+    let k204 = k3 * k51 - k50 * k0;
+    let k205 = -(k63 * k0) + k21 * k51;
+    let k206 = -(k57 * k0) + k13 * k51;
+    let k207 = -(k53 * k0) + k6 * k51;
+    let k208 = k51 * k40 - k75 * k0;
+    let k209 = k28 * k51 - k0 * k67;
+    let k210 = k10 * k51 - k55 * k0;
+    let k211 = -(k61 * k0) + k19 * k51;
+    let k212 = -(k59 * k0) + k15 * k51;
+    let k213 = k25 * k51 - k65 * k0;
+    let k214 = -(k79 * k0) + k46 * k51;
+    let k215 = k34 * k51 - k71 * k0;
+    let k216 = -(k0 * k77) + k42 * k51;
+    let k217 = k48 * k51 - k81 * k0;
+    let k218 = k36 * k51 - k73 * k0;
+    let k219 = k50 * k10 - k3 * k55;
+    let k220 = -(k3 * k67) + k50 * k28;
+    let k221 = -(k3 * k73) + k50 * k36;
+    let k222 = -(k3 * k59) + k50 * k15;
+    let k223 = k50 * k19 - k61 * k3;
+    let k224 = -(k3 * k57) + k50 * k13;
+    let k225 = k50 * k25 - k65 * k3;
+    let k226 = -(k53 * k3) + k50 * k6;
+    let k227 = k50 * k40 - k3 * k75;
+    let k228 = -(k3 * k69) + k50 * k30;
+    let k229 = -(k63 * k3) + k50 * k21;
+    let k230 = k50 * k46 - k3 * k79;
+    let k231 = k50 * k42 - k3 * k77;
+    let k232 = -(k3 * k71) + k50 * k34;
+    let k233 = -(k81 * k3) + k50 * k48;
+    let k234 = -(k6 * k77) + k53 * k42;
+    let k235 = k53 * k30 - k6 * k69;
+    let k236 = -(k73 * k6) + k53 * k36;
+    let k237 = k53 * k10 - k6 * k55;
+    let k238 = k53 * k21 - k63 * k6;
+    let k239 = k53 * k13 - k57 * k6;
+    let k240 = k53 * k19 - k61 * k6;
+    let k241 = -(k6 * k71) + k53 * k34;
+    let k242 = -(k6 * k67) + k53 * k28;
+    let k243 = k53 * k15 - k6 * k59;
+    let k244 = k53 * k25 - k65 * k6;
+    let k245 = k53 * k40 - k6 * k75;
+    let k246 = k53 * k48 - k81 * k6;
+    let k247 = -(k79 * k6) + k53 * k46;
+    let k248 = k55 * k21 - k63 * k10;
+    let k249 = -(k10 * k69) + k30 * k55;
+    let k250 = k36 * k55 - k73 * k10;
+    let k251 = k15 * k55 - k59 * k10;
+    let k252 = -(k61 * k10) + k19 * k55;
+    let k253 = -(k10 * k67) + k55 * k28;
+    let k254 = k42 * k55 - k10 * k77;
+    let k255 = k55 * k25 - k65 * k10;
+    let k256 = -(k57 * k10) + k55 * k13;
+    let k257 = k55 * k40 - k75 * k10;
+    let k258 = -(k71 * k10) + k34 * k55;
+    let k259 = k46 * k55 - k79 * k10;
+    let k260 = -(k81 * k10) + k55 * k48;
+    let k261 = k57 * k25 - k65 * k13;
+    let k262 = -(k63 * k13) + k57 * k21;
+    let k263 = -(k59 * k13) + k15 * k57;
+    let k264 = k57 * k28 - k13 * k67;
+    let k265 = -(k73 * k13) + k36 * k57;
+    let k266 = k57 * k46 - k79 * k13;
+    let k267 = -(k69 * k13) + k30 * k57;
+    let k268 = k57 * k34 - k71 * k13;
+    let k269 = -(k75 * k13) + k57 * k40;
+    let k270 = -(k61 * k13) + k19 * k57;
+    let k271 = k57 * k42 - k77 * k13;
+    let k272 = k57 * k48 - k81 * k13;
+    let k273 = -(k65 * k15) + k59 * k25;
+    let k274 = k59 * k21 - k63 * k15;
+    let k275 = k59 * k34 - k15 * k71;
+    let k276 = -(k15 * k69) + k30 * k59;
+    let k277 = -(k15 * k61) + k19 * k59;
+    let k278 = k59 * k40 - k15 * k75;
+    let k279 = -(k15 * k67) + k59 * k28;
+    let k280 = k59 * k46 - k15 * k79;
+    let k281 = -(k15 * k73) + k36 * k59;
+    let k282 = k59 * k48 - k15 * k81;
+    let k283 = -(k15 * k77) + k59 * k42;
+    let k284 = k61 * k21 - k63 * k19;
+    let k285 = k36 * k61 - k19 * k73;
+    let k286 = -(k19 * k67) + k61 * k28;
+    let k287 = -(k65 * k19) + k61 * k25;
+    let k288 = -(k19 * k71) + k61 * k34;
+    let k289 = k30 * k61 - k19 * k69;
+    let k290 = -(k19 * k75) + k61 * k40;
+    let k291 = k61 * k42 - k19 * k77;
+    let k292 = -(k19 * k79) + k61 * k46;
+    let k293 = k61 * k48 - k19 * k81;
+    let k294 = -(k75 * k21) + k63 * k40;
+    let k295 = -(k73 * k21) + k63 * k36;
+    let k296 = -(k71 * k21) + k63 * k34;
+    let k297 = -(k69 * k21) + k63 * k30;
+    let k298 = k63 * k46 - k79 * k21;
+    let k299 = k63 * k42 - k77 * k21;
+    let k300 = -(k65 * k21) + k63 * k25;
+    let k301 = k63 * k28 - k21 * k67;
+    let k302 = -(k81 * k21) + k63 * k48;
+    let k303 = -(k79 * k25) + k65 * k46;
+    let k304 = k65 * k34 - k71 * k25;
+    let k305 = -(k25 * k69) + k65 * k30;
+    let k306 = -(k25 * k77) + k65 * k42;
+    let k307 = -(k25 * k67) + k65 * k28;
+    let k308 = -(k73 * k25) + k65 * k36;
+    let k309 = k65 * k40 - k75 * k25;
+    let k310 = k65 * k48 - k81 * k25;
+    let k311 = -(k71 * k28) + k34 * k67;
+    let k312 = k46 * k67 - k79 * k28;
+    let k313 = -(k28 * k69) + k30 * k67;
+    let k314 = -(k73 * k28) + k36 * k67;
+    let k315 = k40 * k67 - k75 * k28;
+    let k316 = -(k81 * k28) + k48 * k67;
+    let k317 = -(k28 * k77) + k42 * k67;
+    let k318 = k34 * k69 - k30 * k71;
+    let k319 = k69 * k40 - k30 * k75;
+    let k320 = k48 * k69 - k30 * k81;
+    let k321 = -(k30 * k79) + k46 * k69;
+    let k322 = k36 * k69 - k30 * k73;
+    let k323 = k42 * k69 - k30 * k77;
+    let k324 = -(k81 * k34) + k71 * k48;
+    let k325 = k71 * k42 - k34 * k77;
+    let k326 = -(k73 * k34) + k36 * k71;
+    let k327 = k71 * k40 - k34 * k75;
+    let k328 = k71 * k46 - k79 * k34;
+    let k329 = k73 * k40 - k36 * k75;
+    let k330 = k73 * k46 - k36 * k79;
+    let k331 = k73 * k42 - k36 * k77;
+    let k332 = -(k36 * k81) + k73 * k48;
+    let k333 = -(k79 * k40) + k46 * k75;
+    let k334 = -(k77 * k40) + k42 * k75;
+    let k335 = k75 * k48 - k81 * k40;
+    let k336 = k48 * k77 - k81 * k42;
+    let k337 = -(k79 * k42) + k46 * k77;
+    let k338 = -(k81 * k46) + k79 * k48;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17);
     t_matrix[0][1] = k2;
@@ -654,1267 +654,1268 @@ pub fn linear_system(
     t_matrix[0][16] = k47;
     t_matrix[0][17] = k49;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k53;
-    t_matrix[1][3] = k56;
-    t_matrix[1][4] = k59;
-    t_matrix[1][5] = k62;
-    t_matrix[1][6] = k65;
-    t_matrix[1][7] = k68;
-    t_matrix[1][8] = k71;
-    t_matrix[1][9] = k74;
-    t_matrix[1][10] = k77;
-    t_matrix[1][11] = k80;
-    t_matrix[1][12] = k83;
-    t_matrix[1][13] = k86;
-    t_matrix[1][14] = k89;
-    t_matrix[1][15] = k92;
-    t_matrix[1][16] = k95;
-    t_matrix[1][17] = k98;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k52;
+    t_matrix[1][3] = k54;
+    t_matrix[1][4] = k56;
+    t_matrix[1][5] = k58;
+    t_matrix[1][6] = k60;
+    t_matrix[1][7] = k62;
+    t_matrix[1][8] = k64;
+    t_matrix[1][9] = k66;
+    t_matrix[1][10] = k68;
+    t_matrix[1][11] = k70;
+    t_matrix[1][12] = k72;
+    t_matrix[1][13] = k74;
+    t_matrix[1][14] = k76;
+    t_matrix[1][15] = k78;
+    t_matrix[1][16] = k80;
+    t_matrix[1][17] = k82;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k53;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k100;
-    t_matrix[2][4] = k102;
-    t_matrix[2][5] = k104;
-    t_matrix[2][6] = k106;
-    t_matrix[2][7] = k108;
-    t_matrix[2][8] = k110;
-    t_matrix[2][9] = k112;
-    t_matrix[2][10] = k114;
-    t_matrix[2][11] = k116;
-    t_matrix[2][12] = k118;
-    t_matrix[2][13] = k120;
-    t_matrix[2][14] = k122;
-    t_matrix[2][15] = k124;
-    t_matrix[2][16] = k126;
-    t_matrix[2][17] = k128;
+    t_matrix[2][1] = k52;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k83;
+    t_matrix[2][4] = k84;
+    t_matrix[2][5] = k85;
+    t_matrix[2][6] = k86;
+    t_matrix[2][7] = k87;
+    t_matrix[2][8] = k88;
+    t_matrix[2][9] = k89;
+    t_matrix[2][10] = k90;
+    t_matrix[2][11] = k91;
+    t_matrix[2][12] = k92;
+    t_matrix[2][13] = k93;
+    t_matrix[2][14] = k94;
+    t_matrix[2][15] = k95;
+    t_matrix[2][16] = k96;
+    t_matrix[2][17] = k97;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k56;
-    t_matrix[3][2] = k100;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k130;
-    t_matrix[3][5] = k132;
-    t_matrix[3][6] = k134;
-    t_matrix[3][7] = k136;
-    t_matrix[3][8] = k138;
-    t_matrix[3][9] = k140;
-    t_matrix[3][10] = k142;
-    t_matrix[3][11] = k144;
-    t_matrix[3][12] = k146;
-    t_matrix[3][13] = k148;
-    t_matrix[3][14] = k150;
-    t_matrix[3][15] = k152;
-    t_matrix[3][16] = k154;
-    t_matrix[3][17] = k156;
+    t_matrix[3][1] = k54;
+    t_matrix[3][2] = k83;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k98;
+    t_matrix[3][5] = k99;
+    t_matrix[3][6] = k100;
+    t_matrix[3][7] = k101;
+    t_matrix[3][8] = k102;
+    t_matrix[3][9] = k103;
+    t_matrix[3][10] = k104;
+    t_matrix[3][11] = k105;
+    t_matrix[3][12] = k106;
+    t_matrix[3][13] = k107;
+    t_matrix[3][14] = k108;
+    t_matrix[3][15] = k109;
+    t_matrix[3][16] = k110;
+    t_matrix[3][17] = k111;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k59;
-    t_matrix[4][2] = k102;
-    t_matrix[4][3] = k130;
+    t_matrix[4][1] = k56;
+    t_matrix[4][2] = k84;
+    t_matrix[4][3] = k98;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k158;
-    t_matrix[4][6] = k160;
-    t_matrix[4][7] = k162;
-    t_matrix[4][8] = k164;
-    t_matrix[4][9] = k166;
-    t_matrix[4][10] = k168;
-    t_matrix[4][11] = k170;
-    t_matrix[4][12] = k172;
-    t_matrix[4][13] = k174;
-    t_matrix[4][14] = k176;
-    t_matrix[4][15] = k178;
-    t_matrix[4][16] = k180;
-    t_matrix[4][17] = k182;
+    t_matrix[4][5] = k112;
+    t_matrix[4][6] = k113;
+    t_matrix[4][7] = k114;
+    t_matrix[4][8] = k115;
+    t_matrix[4][9] = k116;
+    t_matrix[4][10] = k117;
+    t_matrix[4][11] = k118;
+    t_matrix[4][12] = k119;
+    t_matrix[4][13] = k120;
+    t_matrix[4][14] = k121;
+    t_matrix[4][15] = k122;
+    t_matrix[4][16] = k123;
+    t_matrix[4][17] = k124;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k62;
-    t_matrix[5][2] = k104;
-    t_matrix[5][3] = k132;
-    t_matrix[5][4] = k158;
+    t_matrix[5][1] = k58;
+    t_matrix[5][2] = k85;
+    t_matrix[5][3] = k99;
+    t_matrix[5][4] = k112;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k184;
-    t_matrix[5][7] = k186;
-    t_matrix[5][8] = k188;
-    t_matrix[5][9] = k190;
-    t_matrix[5][10] = k192;
-    t_matrix[5][11] = k194;
-    t_matrix[5][12] = k196;
-    t_matrix[5][13] = k198;
-    t_matrix[5][14] = k200;
-    t_matrix[5][15] = k202;
-    t_matrix[5][16] = k204;
-    t_matrix[5][17] = k206;
+    t_matrix[5][6] = k125;
+    t_matrix[5][7] = k126;
+    t_matrix[5][8] = k127;
+    t_matrix[5][9] = k128;
+    t_matrix[5][10] = k129;
+    t_matrix[5][11] = k130;
+    t_matrix[5][12] = k131;
+    t_matrix[5][13] = k132;
+    t_matrix[5][14] = k133;
+    t_matrix[5][15] = k134;
+    t_matrix[5][16] = k135;
+    t_matrix[5][17] = k136;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k65;
-    t_matrix[6][2] = k106;
-    t_matrix[6][3] = k134;
-    t_matrix[6][4] = k160;
-    t_matrix[6][5] = k184;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k208;
-    t_matrix[6][8] = k210;
-    t_matrix[6][9] = k212;
-    t_matrix[6][10] = k214;
-    t_matrix[6][11] = k216;
-    t_matrix[6][12] = k218;
-    t_matrix[6][13] = k220;
-    t_matrix[6][14] = k222;
-    t_matrix[6][15] = k224;
-    t_matrix[6][16] = k226;
-    t_matrix[6][17] = k228;
+    t_matrix[6][1] = k60;
+    t_matrix[6][2] = k86;
+    t_matrix[6][3] = k100;
+    t_matrix[6][4] = k113;
+    t_matrix[6][5] = k125;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k137;
+    t_matrix[6][8] = k138;
+    t_matrix[6][9] = k139;
+    t_matrix[6][10] = k140;
+    t_matrix[6][11] = k141;
+    t_matrix[6][12] = k142;
+    t_matrix[6][13] = k143;
+    t_matrix[6][14] = k144;
+    t_matrix[6][15] = k145;
+    t_matrix[6][16] = k146;
+    t_matrix[6][17] = k147;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k68;
-    t_matrix[7][2] = k108;
-    t_matrix[7][3] = k136;
-    t_matrix[7][4] = k162;
-    t_matrix[7][5] = k186;
-    t_matrix[7][6] = k208;
+    t_matrix[7][1] = k62;
+    t_matrix[7][2] = k87;
+    t_matrix[7][3] = k101;
+    t_matrix[7][4] = k114;
+    t_matrix[7][5] = k126;
+    t_matrix[7][6] = k137;
     t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k230;
-    t_matrix[7][9] = k232;
-    t_matrix[7][10] = k234;
-    t_matrix[7][11] = k236;
-    t_matrix[7][12] = k238;
-    t_matrix[7][13] = k240;
-    t_matrix[7][14] = k242;
-    t_matrix[7][15] = k244;
-    t_matrix[7][16] = k246;
-    t_matrix[7][17] = k248;
+    t_matrix[7][8] = k148;
+    t_matrix[7][9] = k149;
+    t_matrix[7][10] = k150;
+    t_matrix[7][11] = k151;
+    t_matrix[7][12] = k152;
+    t_matrix[7][13] = k153;
+    t_matrix[7][14] = k154;
+    t_matrix[7][15] = k155;
+    t_matrix[7][16] = k156;
+    t_matrix[7][17] = k157;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k71;
-    t_matrix[8][2] = k110;
-    t_matrix[8][3] = k138;
-    t_matrix[8][4] = k164;
-    t_matrix[8][5] = k188;
-    t_matrix[8][6] = k210;
-    t_matrix[8][7] = k230;
-    t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k250;
-    t_matrix[8][10] = k252;
-    t_matrix[8][11] = k254;
-    t_matrix[8][12] = k256;
-    t_matrix[8][13] = k258;
-    t_matrix[8][14] = k260;
-    t_matrix[8][15] = k262;
-    t_matrix[8][16] = k264;
-    t_matrix[8][17] = k266;
+    t_matrix[8][1] = k64;
+    t_matrix[8][2] = k88;
+    t_matrix[8][3] = k102;
+    t_matrix[8][4] = k115;
+    t_matrix[8][5] = k127;
+    t_matrix[8][6] = k138;
+    t_matrix[8][7] = k148;
+    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][9] = k158;
+    t_matrix[8][10] = k159;
+    t_matrix[8][11] = k160;
+    t_matrix[8][12] = k161;
+    t_matrix[8][13] = k162;
+    t_matrix[8][14] = k163;
+    t_matrix[8][15] = k164;
+    t_matrix[8][16] = k165;
+    t_matrix[8][17] = k166;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k74;
-    t_matrix[9][2] = k112;
-    t_matrix[9][3] = k140;
-    t_matrix[9][4] = k166;
-    t_matrix[9][5] = k190;
-    t_matrix[9][6] = k212;
-    t_matrix[9][7] = k232;
-    t_matrix[9][8] = k250;
+    t_matrix[9][1] = k66;
+    t_matrix[9][2] = k89;
+    t_matrix[9][3] = k103;
+    t_matrix[9][4] = k116;
+    t_matrix[9][5] = k128;
+    t_matrix[9][6] = k139;
+    t_matrix[9][7] = k149;
+    t_matrix[9][8] = k158;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k268;
-    t_matrix[9][11] = k270;
-    t_matrix[9][12] = k272;
-    t_matrix[9][13] = k274;
-    t_matrix[9][14] = k276;
-    t_matrix[9][15] = k278;
-    t_matrix[9][16] = k280;
-    t_matrix[9][17] = k282;
+    t_matrix[9][10] = k167;
+    t_matrix[9][11] = k168;
+    t_matrix[9][12] = k169;
+    t_matrix[9][13] = k170;
+    t_matrix[9][14] = k171;
+    t_matrix[9][15] = k172;
+    t_matrix[9][16] = k173;
+    t_matrix[9][17] = k174;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k77;
-    t_matrix[10][2] = k114;
-    t_matrix[10][3] = k142;
-    t_matrix[10][4] = k168;
-    t_matrix[10][5] = k192;
-    t_matrix[10][6] = k214;
-    t_matrix[10][7] = k234;
-    t_matrix[10][8] = k252;
-    t_matrix[10][9] = k268;
+    t_matrix[10][1] = k68;
+    t_matrix[10][2] = k90;
+    t_matrix[10][3] = k104;
+    t_matrix[10][4] = k117;
+    t_matrix[10][5] = k129;
+    t_matrix[10][6] = k140;
+    t_matrix[10][7] = k150;
+    t_matrix[10][8] = k159;
+    t_matrix[10][9] = k167;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k284;
-    t_matrix[10][12] = k286;
-    t_matrix[10][13] = k288;
-    t_matrix[10][14] = k290;
-    t_matrix[10][15] = k292;
-    t_matrix[10][16] = k294;
-    t_matrix[10][17] = k296;
+    t_matrix[10][11] = k175;
+    t_matrix[10][12] = k176;
+    t_matrix[10][13] = k177;
+    t_matrix[10][14] = k178;
+    t_matrix[10][15] = k179;
+    t_matrix[10][16] = k180;
+    t_matrix[10][17] = k181;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k80;
-    t_matrix[11][2] = k116;
-    t_matrix[11][3] = k144;
-    t_matrix[11][4] = k170;
-    t_matrix[11][5] = k194;
-    t_matrix[11][6] = k216;
-    t_matrix[11][7] = k236;
-    t_matrix[11][8] = k254;
-    t_matrix[11][9] = k270;
-    t_matrix[11][10] = k284;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k298;
-    t_matrix[11][13] = k300;
-    t_matrix[11][14] = k302;
-    t_matrix[11][15] = k304;
-    t_matrix[11][16] = k306;
-    t_matrix[11][17] = k308;
+    t_matrix[11][1] = k70;
+    t_matrix[11][2] = k91;
+    t_matrix[11][3] = k105;
+    t_matrix[11][4] = k118;
+    t_matrix[11][5] = k130;
+    t_matrix[11][6] = k141;
+    t_matrix[11][7] = k151;
+    t_matrix[11][8] = k160;
+    t_matrix[11][9] = k168;
+    t_matrix[11][10] = k175;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k182;
+    t_matrix[11][13] = k183;
+    t_matrix[11][14] = k184;
+    t_matrix[11][15] = k185;
+    t_matrix[11][16] = k186;
+    t_matrix[11][17] = k187;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k83;
-    t_matrix[12][2] = k118;
-    t_matrix[12][3] = k146;
-    t_matrix[12][4] = k172;
-    t_matrix[12][5] = k196;
-    t_matrix[12][6] = k218;
-    t_matrix[12][7] = k238;
-    t_matrix[12][8] = k256;
-    t_matrix[12][9] = k272;
-    t_matrix[12][10] = k286;
-    t_matrix[12][11] = k298;
+    t_matrix[12][1] = k72;
+    t_matrix[12][2] = k92;
+    t_matrix[12][3] = k106;
+    t_matrix[12][4] = k119;
+    t_matrix[12][5] = k131;
+    t_matrix[12][6] = k142;
+    t_matrix[12][7] = k152;
+    t_matrix[12][8] = k161;
+    t_matrix[12][9] = k169;
+    t_matrix[12][10] = k176;
+    t_matrix[12][11] = k182;
     t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k310;
-    t_matrix[12][14] = k312;
-    t_matrix[12][15] = k314;
-    t_matrix[12][16] = k316;
-    t_matrix[12][17] = k318;
+    t_matrix[12][13] = k188;
+    t_matrix[12][14] = k189;
+    t_matrix[12][15] = k190;
+    t_matrix[12][16] = k191;
+    t_matrix[12][17] = k192;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k86;
-    t_matrix[13][2] = k120;
-    t_matrix[13][3] = k148;
-    t_matrix[13][4] = k174;
-    t_matrix[13][5] = k198;
-    t_matrix[13][6] = k220;
-    t_matrix[13][7] = k240;
-    t_matrix[13][8] = k258;
-    t_matrix[13][9] = k274;
-    t_matrix[13][10] = k288;
-    t_matrix[13][11] = k300;
-    t_matrix[13][12] = k310;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k320;
-    t_matrix[13][15] = k322;
-    t_matrix[13][16] = k324;
-    t_matrix[13][17] = k326;
+    t_matrix[13][1] = k74;
+    t_matrix[13][2] = k93;
+    t_matrix[13][3] = k107;
+    t_matrix[13][4] = k120;
+    t_matrix[13][5] = k132;
+    t_matrix[13][6] = k143;
+    t_matrix[13][7] = k153;
+    t_matrix[13][8] = k162;
+    t_matrix[13][9] = k170;
+    t_matrix[13][10] = k177;
+    t_matrix[13][11] = k183;
+    t_matrix[13][12] = k188;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k193;
+    t_matrix[13][15] = k194;
+    t_matrix[13][16] = k195;
+    t_matrix[13][17] = k196;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k89;
-    t_matrix[14][2] = k122;
-    t_matrix[14][3] = k150;
-    t_matrix[14][4] = k176;
-    t_matrix[14][5] = k200;
-    t_matrix[14][6] = k222;
-    t_matrix[14][7] = k242;
-    t_matrix[14][8] = k260;
-    t_matrix[14][9] = k276;
-    t_matrix[14][10] = k290;
-    t_matrix[14][11] = k302;
-    t_matrix[14][12] = k312;
-    t_matrix[14][13] = k320;
+    t_matrix[14][1] = k76;
+    t_matrix[14][2] = k94;
+    t_matrix[14][3] = k108;
+    t_matrix[14][4] = k121;
+    t_matrix[14][5] = k133;
+    t_matrix[14][6] = k144;
+    t_matrix[14][7] = k154;
+    t_matrix[14][8] = k163;
+    t_matrix[14][9] = k171;
+    t_matrix[14][10] = k178;
+    t_matrix[14][11] = k184;
+    t_matrix[14][12] = k189;
+    t_matrix[14][13] = k193;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k328;
-    t_matrix[14][16] = k330;
-    t_matrix[14][17] = k332;
+    t_matrix[14][15] = k197;
+    t_matrix[14][16] = k198;
+    t_matrix[14][17] = k199;
     t_matrix[15][0] = k44;
-    t_matrix[15][1] = k92;
-    t_matrix[15][2] = k124;
-    t_matrix[15][3] = k152;
-    t_matrix[15][4] = k178;
-    t_matrix[15][5] = k202;
-    t_matrix[15][6] = k224;
-    t_matrix[15][7] = k244;
-    t_matrix[15][8] = k262;
-    t_matrix[15][9] = k278;
-    t_matrix[15][10] = k292;
-    t_matrix[15][11] = k304;
-    t_matrix[15][12] = k314;
-    t_matrix[15][13] = k322;
-    t_matrix[15][14] = k328;
-    t_matrix[15][15] = l15 * l15 * k42;
-    t_matrix[15][16] = k334;
-    t_matrix[15][17] = k336;
+    t_matrix[15][1] = k78;
+    t_matrix[15][2] = k95;
+    t_matrix[15][3] = k109;
+    t_matrix[15][4] = k122;
+    t_matrix[15][5] = k134;
+    t_matrix[15][6] = k145;
+    t_matrix[15][7] = k155;
+    t_matrix[15][8] = k164;
+    t_matrix[15][9] = k172;
+    t_matrix[15][10] = k179;
+    t_matrix[15][11] = k185;
+    t_matrix[15][12] = k190;
+    t_matrix[15][13] = k194;
+    t_matrix[15][14] = k197;
+    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][16] = k200;
+    t_matrix[15][17] = k201;
     t_matrix[16][0] = k47;
-    t_matrix[16][1] = k95;
-    t_matrix[16][2] = k126;
-    t_matrix[16][3] = k154;
-    t_matrix[16][4] = k180;
-    t_matrix[16][5] = k204;
-    t_matrix[16][6] = k226;
-    t_matrix[16][7] = k246;
-    t_matrix[16][8] = k264;
-    t_matrix[16][9] = k280;
-    t_matrix[16][10] = k294;
-    t_matrix[16][11] = k306;
-    t_matrix[16][12] = k316;
-    t_matrix[16][13] = k324;
-    t_matrix[16][14] = k330;
-    t_matrix[16][15] = k334;
+    t_matrix[16][1] = k80;
+    t_matrix[16][2] = k96;
+    t_matrix[16][3] = k110;
+    t_matrix[16][4] = k123;
+    t_matrix[16][5] = k135;
+    t_matrix[16][6] = k146;
+    t_matrix[16][7] = k156;
+    t_matrix[16][8] = k165;
+    t_matrix[16][9] = k173;
+    t_matrix[16][10] = k180;
+    t_matrix[16][11] = k186;
+    t_matrix[16][12] = k191;
+    t_matrix[16][13] = k195;
+    t_matrix[16][14] = k198;
+    t_matrix[16][15] = k200;
     t_matrix[16][16] = l16 * l16 * k45;
-    t_matrix[16][17] = k338;
+    t_matrix[16][17] = k202;
     t_matrix[17][0] = k49;
-    t_matrix[17][1] = k98;
-    t_matrix[17][2] = k128;
-    t_matrix[17][3] = k156;
-    t_matrix[17][4] = k182;
-    t_matrix[17][5] = k206;
-    t_matrix[17][6] = k228;
-    t_matrix[17][7] = k248;
-    t_matrix[17][8] = k266;
-    t_matrix[17][9] = k282;
-    t_matrix[17][10] = k296;
-    t_matrix[17][11] = k308;
-    t_matrix[17][12] = k318;
-    t_matrix[17][13] = k326;
-    t_matrix[17][14] = k332;
-    t_matrix[17][15] = k336;
-    t_matrix[17][16] = k338;
+    t_matrix[17][1] = k82;
+    t_matrix[17][2] = k97;
+    t_matrix[17][3] = k111;
+    t_matrix[17][4] = k124;
+    t_matrix[17][5] = k136;
+    t_matrix[17][6] = k147;
+    t_matrix[17][7] = k157;
+    t_matrix[17][8] = k166;
+    t_matrix[17][9] = k174;
+    t_matrix[17][10] = k181;
+    t_matrix[17][11] = k187;
+    t_matrix[17][12] = k192;
+    t_matrix[17][13] = k196;
+    t_matrix[17][14] = k199;
+    t_matrix[17][15] = k201;
+    t_matrix[17][16] = k202;
     t_matrix[17][17] = m17 * l17 * l17;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k66 + m17 * l10 * u10 * u10 * k75
-        + m4 * l4 * u4 * u4 * k57 + m14 * l9 * u9 * u9 * k72 + m11 * l1 * u1 * u1 * k50
-        + m17 * l8 * u8 * u8 * k69 + m11 * l3 * u3 * u3 * k54 + m12 * l2 * u2 * u2 * k51
-        + m3 * l3 * u3 * u3 * k54 + m2 * l1 * u1 * u1 * k50 + m6 * l3 * u3 * u3 * k54
-        + m16 * l2 * u2 * u2 * k51 + m14 * l13 * u13 * u13 * k84
-        + m1 * l1 * u1 * u1 * k50 + m5 * l1 * u1 * u1 * k50)
-        + (m12 * l8 * u8 * u8 * k69 + m16 * l13 * u13 * u13 * k84
-            + m10 * l1 * u1 * u1 * k50 + m12 * l11 * u11 * u11 * k78
-            + m13 * l6 * u6 * u6 * k63 + m15 * l6 * u6 * u6 * k63
-            + m6 * l2 * u2 * u2 * k51 + m5 * l4 * u4 * u4 * k57
-            + m16 * l7 * u7 * u7 * k66 + m17 * l1 * u1 * u1 * k50
-            + m7 * l3 * u3 * u3 * k54 + m16 * l4 * u4 * u4 * k57
-            + m10 * l6 * u6 * u6 * k63 + m3 * l1 * u1 * u1 * k50
-            + m11 * l5 * u5 * u5 * k60 + m15 * l5 * u5 * u5 * k60)
-        + (m10 * l9 * u9 * u9 * k72 + m15 * l11 * u11 * u11 * k78
-            + m8 * l6 * u6 * u6 * k63 + m16 * l16 * u16 * u16 * k93
-            + m9 * l4 * u4 * u4 * k57 + m14 * l1 * u1 * u1 * k50
-            + m14 * l14 * u14 * u14 * k87 + m8 * l5 * u5 * u5 * k60
-            + m9 * l8 * u8 * u8 * k69 + m12 * l12 * u12 * u12 * k81
-            + m14 * l2 * u2 * u2 * k51 + m8 * l2 * u2 * u2 * k51
-            + m15 * l1 * u1 * u1 * k50 + m14 * l10 * u10 * u10 * k75
-            + m16 * l15 * u15 * u15 * k90 + m15 * l9 * u9 * u9 * k72)
-        + (m16 * l8 * u8 * u8 * k69 + m10 * l2 * u2 * u2 * k51
-            + m15 * l15 * u15 * u15 * k90 + m17 * l17 * u17 * u17 * k96
-            + m17 * l15 * u15 * u15 * k90 + m8 * l3 * u3 * u3 * k54
-            + m5 * l2 * u2 * u2 * k51 + m17 * l4 * u4 * u4 * k57
-            + m8 * l1 * u1 * u1 * k50 + m16 * l14 * u14 * u14 * k87
-            + m17 * l12 * u12 * u12 * k81 + m7 * l7 * u7 * u7 * k66
-            + m7 * l5 * u5 * u5 * k60 + m7 * l1 * u1 * u1 * k50
-            + m17 * l3 * u3 * u3 * k54 + m11 * l10 * u10 * u10 * k75)
-        + (m14 * l5 * u5 * u5 * k60 + m13 * l7 * u7 * u7 * k66
-            + m15 * l10 * u10 * u10 * k75 + m4 * l3 * u3 * u3 * k54
-            + m4 * l1 * u1 * u1 * k50 + m17 * l11 * u11 * u11 * k78
-            + m16 * l1 * u1 * u1 * k50 + m17 * l9 * u9 * u9 * k72
-            + m12 * l5 * u5 * u5 * k60 + m12 * l7 * u7 * u7 * k66
-            + m15 * l13 * u13 * u13 * k84 + m8 * l7 * u7 * u7 * k66
-            + m13 * l11 * u11 * u11 * k78 + m15 * l3 * u3 * u3 * k54
-            + m16 * l9 * u9 * u9 * k72 + m7 * l4 * u4 * u4 * k57)
-        + (m7 * l6 * u6 * u6 * k63 + m17 * l5 * u5 * u5 * k60 + m15 * l2 * u2 * u2 * k51
-            + m17 * l13 * u13 * u13 * k84 + m14 * l6 * u6 * u6 * k63
-            + m6 * l4 * u4 * u4 * k57 + m11 * l8 * u8 * u8 * k69
-            + m17 * l6 * u6 * u6 * k63 + m4 * l2 * u2 * u2 * k51
-            + m5 * l5 * u5 * u5 * k60 + m12 * l1 * u1 * u1 * k50
-            + m14 * l3 * u3 * u3 * k54 + m15 * l8 * u8 * u8 * k69
-            + m10 * l5 * u5 * u5 * k60 + m10 * l7 * u7 * u7 * k66
-            + m2 * l2 * u2 * u2 * k51)
-        + (m6 * l5 * u5 * u5 * k60 + m14 * l4 * u4 * u4 * k57 + m14 * l8 * u8 * u8 * k69
-            + m13 * l13 * u13 * u13 * k84 + m13 * l9 * u9 * u9 * k72
-            + m11 * l6 * u6 * u6 * k63 + m10 * l4 * u4 * u4 * k57
-            + m11 * l9 * u9 * u9 * k72 + m13 * l1 * u1 * u1 * k50
-            + m16 * l6 * u6 * u6 * k63 + m9 * l6 * u6 * u6 * k63
-            + m9 * l5 * u5 * u5 * k60 + m13 * l3 * u3 * u3 * k54
-            + m9 * l2 * u2 * u2 * k51 + m6 * l6 * u6 * u6 * k63
-            + m15 * l12 * u12 * u12 * k81)
-        + (m13 * l8 * u8 * u8 * k69 + m11 * l2 * u2 * u2 * k51 + m12 * l6 * u6 * u6 * k63
-            + m16 * l3 * u3 * u3 * k54 + m13 * l5 * u5 * u5 * k60
-            + m17 * l14 * u14 * u14 * k87 + m9 * l3 * u3 * u3 * k54
-            + m11 * l7 * u7 * u7 * k66 + m8 * l4 * u4 * u4 * k57
-            + m8 * l8 * u8 * u8 * k69 + m9 * l1 * u1 * u1 * k50
-            + m16 * l11 * u11 * u11 * k78 + m11 * l4 * u4 * u4 * k57
-            + m12 * l4 * u4 * u4 * k57 + m16 * l12 * u12 * u12 * k81
-            + m12 * l10 * u10 * u10 * k75)
-        + (m14 * l12 * u12 * u12 * k81 + m6 * l1 * u1 * u1 * k50
-            + m16 * l5 * u5 * u5 * k60 + m17 * l16 * u16 * u16 * k93
-            + m14 * l7 * u7 * u7 * k66 + m3 * l2 * u2 * u2 * k51
-            + m9 * l9 * u9 * u9 * k72 + m13 * l10 * u10 * u10 * k75
-            + m10 * l8 * u8 * u8 * k69 + m10 * l3 * u3 * u3 * k54
-            + m13 * l12 * u12 * u12 * k81 + m12 * l9 * u9 * u9 * k72
-            + m11 * l11 * u11 * u11 * k78 + m16 * l10 * u10 * u10 * k75
-            + m9 * l7 * u7 * u7 * k66 + m13 * l4 * u4 * u4 * k57)
-        + (m13 * l2 * u2 * u2 * k51 + m5 * l3 * u3 * u3 * k54
-            + m15 * l14 * u14 * u14 * k87 + m15 * l7 * u7 * u7 * k66
-            + m10 * l10 * u10 * u10 * k75 + m14 * l11 * u11 * u11 * k78
-            + m7 * l2 * u2 * u2 * k51 + m17 * l2 * u2 * u2 * k51
-            + m15 * l4 * u4 * u4 * k57 + m12 * l3 * u3 * u3 * k54);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k61 + m17 * l10 * u10 * u10 * k67
+        + m4 * l4 * u4 * u4 * k55 + m14 * l9 * u9 * u9 * k65 + m11 * l1 * u1 * u1 * k51
+        + m17 * l8 * u8 * u8 * k63 + m11 * l3 * u3 * u3 * k53 + m12 * l2 * u2 * u2 * k50
+        + m3 * l3 * u3 * u3 * k53 + m2 * l1 * u1 * u1 * k51 + m6 * l3 * u3 * u3 * k53
+        + m16 * l2 * u2 * u2 * k50 + m14 * l13 * u13 * u13 * k73
+        + m1 * l1 * u1 * u1 * k51 + m5 * l1 * u1 * u1 * k51)
+        + (m12 * l8 * u8 * u8 * k63 + m16 * l13 * u13 * u13 * k73
+            + m10 * l1 * u1 * u1 * k51 + m12 * l11 * u11 * u11 * k69
+            + m13 * l6 * u6 * u6 * k59 + m15 * l6 * u6 * u6 * k59
+            + m6 * l2 * u2 * u2 * k50 + m5 * l4 * u4 * u4 * k55
+            + m16 * l7 * u7 * u7 * k61 + m17 * l1 * u1 * u1 * k51
+            + m7 * l3 * u3 * u3 * k53 + m16 * l4 * u4 * u4 * k55
+            + m10 * l6 * u6 * u6 * k59 + m3 * l1 * u1 * u1 * k51
+            + m11 * l5 * u5 * u5 * k57 + m15 * l5 * u5 * u5 * k57)
+        + (m10 * l9 * u9 * u9 * k65 + m15 * l11 * u11 * u11 * k69
+            + m8 * l6 * u6 * u6 * k59 + m16 * l16 * u16 * u16 * k79
+            + m9 * l4 * u4 * u4 * k55 + m14 * l1 * u1 * u1 * k51
+            + m14 * l14 * u14 * u14 * k75 + m8 * l5 * u5 * u5 * k57
+            + m9 * l8 * u8 * u8 * k63 + m12 * l12 * u12 * u12 * k71
+            + m14 * l2 * u2 * u2 * k50 + m8 * l2 * u2 * u2 * k50
+            + m15 * l1 * u1 * u1 * k51 + m14 * l10 * u10 * u10 * k67
+            + m16 * l15 * u15 * u15 * k77 + m15 * l9 * u9 * u9 * k65)
+        + (m16 * l8 * u8 * u8 * k63 + m10 * l2 * u2 * u2 * k50
+            + m15 * l15 * u15 * u15 * k77 + m17 * l17 * u17 * u17 * k81
+            + m17 * l15 * u15 * u15 * k77 + m8 * l3 * u3 * u3 * k53
+            + m5 * l2 * u2 * u2 * k50 + m17 * l4 * u4 * u4 * k55
+            + m8 * l1 * u1 * u1 * k51 + m16 * l14 * u14 * u14 * k75
+            + m17 * l12 * u12 * u12 * k71 + m7 * l7 * u7 * u7 * k61
+            + m7 * l5 * u5 * u5 * k57 + m7 * l1 * u1 * u1 * k51
+            + m17 * l3 * u3 * u3 * k53 + m11 * l10 * u10 * u10 * k67)
+        + (m14 * l5 * u5 * u5 * k57 + m13 * l7 * u7 * u7 * k61
+            + m15 * l10 * u10 * u10 * k67 + m4 * l3 * u3 * u3 * k53
+            + m4 * l1 * u1 * u1 * k51 + m17 * l11 * u11 * u11 * k69
+            + m16 * l1 * u1 * u1 * k51 + m17 * l9 * u9 * u9 * k65
+            + m12 * l5 * u5 * u5 * k57 + m12 * l7 * u7 * u7 * k61
+            + m15 * l13 * u13 * u13 * k73 + m8 * l7 * u7 * u7 * k61
+            + m13 * l11 * u11 * u11 * k69 + m15 * l3 * u3 * u3 * k53
+            + m16 * l9 * u9 * u9 * k65 + m7 * l4 * u4 * u4 * k55)
+        + (m7 * l6 * u6 * u6 * k59 + m17 * l5 * u5 * u5 * k57 + m15 * l2 * u2 * u2 * k50
+            + m17 * l13 * u13 * u13 * k73 + m14 * l6 * u6 * u6 * k59
+            + m6 * l4 * u4 * u4 * k55 + m11 * l8 * u8 * u8 * k63
+            + m17 * l6 * u6 * u6 * k59 + m4 * l2 * u2 * u2 * k50
+            + m5 * l5 * u5 * u5 * k57 + m12 * l1 * u1 * u1 * k51
+            + m14 * l3 * u3 * u3 * k53 + m15 * l8 * u8 * u8 * k63
+            + m10 * l5 * u5 * u5 * k57 + m10 * l7 * u7 * u7 * k61
+            + m2 * l2 * u2 * u2 * k50)
+        + (m6 * l5 * u5 * u5 * k57 + m14 * l4 * u4 * u4 * k55 + m14 * l8 * u8 * u8 * k63
+            + m13 * l13 * u13 * u13 * k73 + m13 * l9 * u9 * u9 * k65
+            + m11 * l6 * u6 * u6 * k59 + m10 * l4 * u4 * u4 * k55
+            + m11 * l9 * u9 * u9 * k65 + m13 * l1 * u1 * u1 * k51
+            + m16 * l6 * u6 * u6 * k59 + m9 * l6 * u6 * u6 * k59
+            + m9 * l5 * u5 * u5 * k57 + m13 * l3 * u3 * u3 * k53
+            + m9 * l2 * u2 * u2 * k50 + m6 * l6 * u6 * u6 * k59
+            + m15 * l12 * u12 * u12 * k71)
+        + (m13 * l8 * u8 * u8 * k63 + m11 * l2 * u2 * u2 * k50 + m12 * l6 * u6 * u6 * k59
+            + m16 * l3 * u3 * u3 * k53 + m13 * l5 * u5 * u5 * k57
+            + m17 * l14 * u14 * u14 * k75 + m9 * l3 * u3 * u3 * k53
+            + m11 * l7 * u7 * u7 * k61 + m8 * l4 * u4 * u4 * k55
+            + m8 * l8 * u8 * u8 * k63 + m9 * l1 * u1 * u1 * k51
+            + m16 * l11 * u11 * u11 * k69 + m11 * l4 * u4 * u4 * k55
+            + m12 * l4 * u4 * u4 * k55 + m16 * l12 * u12 * u12 * k71
+            + m12 * l10 * u10 * u10 * k67)
+        + (m14 * l12 * u12 * u12 * k71 + m6 * l1 * u1 * u1 * k51
+            + m16 * l5 * u5 * u5 * k57 + m17 * l16 * u16 * u16 * k79
+            + m14 * l7 * u7 * u7 * k61 + m3 * l2 * u2 * u2 * k50
+            + m9 * l9 * u9 * u9 * k65 + m13 * l10 * u10 * u10 * k67
+            + m10 * l8 * u8 * u8 * k63 + m10 * l3 * u3 * u3 * k53
+            + m13 * l12 * u12 * u12 * k71 + m12 * l9 * u9 * u9 * k65
+            + m11 * l11 * u11 * u11 * k69 + m16 * l10 * u10 * u10 * k67
+            + m9 * l7 * u7 * u7 * k61 + m13 * l4 * u4 * u4 * k55)
+        + (m13 * l2 * u2 * u2 * k50 + m5 * l3 * u3 * u3 * k53
+            + m15 * l14 * u14 * u14 * k75 + m15 * l7 * u7 * u7 * k61
+            + m10 * l10 * u10 * u10 * k67 + m14 * l11 * u11 * u11 * k69
+            + m7 * l2 * u2 * u2 * k50 + m17 * l2 * u2 * u2 * k50
+            + m15 * l4 * u4 * u4 * k55 + m12 * l3 * u3 * u3 * k53);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k79 + m5 * l2 * u2 * u2 * k52
-            + m8 * l8 * u8 * u8 * k70 + m9 * l5 * u5 * u5 * k61 + m7 * l2 * u2 * u2 * k52
-            + m11 * l3 * u3 * u3 * k55 + m14 * l14 * u14 * u14 * k88
-            + m13 * l10 * u10 * u10 * k76 + m15 * l4 * u4 * u4 * k58
-            + m13 * l3 * u3 * u3 * k55 + m7 * l7 * u7 * u7 * k67
-            + m10 * l6 * u6 * u6 * k64 + m15 * l6 * u6 * u6 * k64
-            + m14 * l9 * u9 * u9 * k73 + m4 * l2 * u2 * u2 * k52
-            + m12 * l5 * u5 * u5 * k61)
-            + (m14 * l2 * u2 * u2 * k52 + m16 * l2 * u2 * u2 * k52 - m13 * g * k50
-                + m17 * l16 * u16 * u16 * k94 + m5 * l4 * u4 * u4 * k58
-                + m8 * l6 * u6 * u6 * k64 + m10 * l10 * u10 * u10 * k76 - m12 * g * k50
-                + m17 * l14 * u14 * u14 * k88 + m11 * l11 * u11 * u11 * k79
-                + m9 * l9 * u9 * u9 * k73 - m8 * g * k50 + m11 * l7 * u7 * u7 * k67
-                + m17 * l7 * u7 * u7 * k67 + m15 * l10 * u10 * u10 * k76 - m11 * g * k50)
-            + (m5 * l5 * u5 * u5 * k61 + m12 * l2 * u2 * u2 * k52 - m2 * g * k50
-                + m16 * l14 * u14 * u14 * k88 + m14 * l12 * u12 * u12 * k82
-                + m15 * l11 * u11 * u11 * k79 + m14 * l5 * u5 * u5 * k61
-                + m16 * l15 * u15 * u15 * k91 + m6 * l6 * u6 * u6 * k64 - m4 * g * k50
-                + m9 * l2 * u2 * u2 * k52 + m17 * l4 * u4 * u4 * k58
-                + m6 * l3 * u3 * u3 * k55 + m17 * l3 * u3 * u3 * k55
-                + m11 * l8 * u8 * u8 * k70 + m6 * l4 * u4 * u4 * k58)
-            + (m15 * l2 * u2 * u2 * k52 + m16 * l6 * u6 * u6 * k64 - m15 * g * k50
-                + m12 * l7 * u7 * u7 * k67 + m13 * l6 * u6 * u6 * k64
-                + m10 * l4 * u4 * u4 * k58 + m13 * l7 * u7 * u7 * k67
-                + m12 * l4 * u4 * u4 * k58 + m15 * l8 * u8 * u8 * k70
-                + m8 * l4 * u4 * u4 * k58 + m4 * l4 * u4 * u4 * k58
-                + m14 * l7 * u7 * u7 * k67 + m7 * l3 * u3 * u3 * k55
-                + m13 * l4 * u4 * u4 * k58 + m15 * l3 * u3 * u3 * k55
-                + m9 * l3 * u3 * u3 * k55)
-            + (m13 * l8 * u8 * u8 * k70 - m1 * g * k50 + m13 * l12 * u12 * u12 * k82
-                - m14 * g * k50 + m11 * l5 * u5 * u5 * k61 + m7 * l5 * u5 * u5 * k61
-                - m9 * g * k50 + m15 * l7 * u7 * u7 * k67 + m16 * l5 * u5 * u5 * k61
-                + m12 * l8 * u8 * u8 * k70 + m17 * l17 * u17 * u17 * k97
-                + m9 * l8 * u8 * u8 * k70 + m17 * l12 * u12 * u12 * k82
-                + m5 * l3 * u3 * u3 * k55 + m10 * l8 * u8 * u8 * k70
-                + m16 * l9 * u9 * u9 * k73)
-            + (m8 * l7 * u7 * u7 * k67 + m12 * l6 * u6 * u6 * k64
-                + m11 * l9 * u9 * u9 * k73 + m7 * l4 * u4 * u4 * k58
-                + m13 * l5 * u5 * u5 * k61 + m11 * l4 * u4 * u4 * k58
-                + m9 * l6 * u6 * u6 * k64 + m17 * l9 * u9 * u9 * k73
-                + m16 * l12 * u12 * u12 * k82 + m8 * l5 * u5 * u5 * k61
-                + m3 * l2 * u2 * u2 * k52 + m14 * l13 * u13 * u13 * k85
-                + m15 * l15 * u15 * u15 * k91 + m10 * l9 * u9 * u9 * k73
-                + m2 * l2 * u2 * u2 * k52 + m17 * l10 * u10 * u10 * k76)
-            + (m15 * l12 * u12 * u12 * k82 + m16 * l3 * u3 * u3 * k55
-                + m11 * l2 * u2 * u2 * k52 + m13 * l13 * u13 * u13 * k85
-                + m13 * l2 * u2 * u2 * k52 + m16 * l13 * u13 * u13 * k85
-                + m7 * l6 * u6 * u6 * k64 + m12 * l9 * u9 * u9 * k73
-                + m12 * l12 * u12 * u12 * k82 + m17 * l15 * u15 * u15 * k91
-                - m16 * g * k50 + m15 * l13 * u13 * u13 * k85 + m17 * l5 * u5 * u5 * k61
-                + m17 * l2 * u2 * u2 * k52 + m16 * l4 * u4 * u4 * k58
-                + m16 * l8 * u8 * u8 * k70)
-            + (m14 * l10 * u10 * u10 * k76 - m6 * g * k50 + m17 * l8 * u8 * u8 * k70
-                + m16 * l11 * u11 * u11 * k79 + m10 * l2 * u2 * u2 * k52
-                + m17 * l6 * u6 * u6 * k64 + m17 * l13 * u13 * u13 * k85
-                + m16 * l10 * u10 * u10 * k76 + m9 * l4 * u4 * u4 * k58
-                + m14 * l8 * u8 * u8 * k70 + m14 * l4 * u4 * u4 * k58
-                + m15 * l14 * u14 * u14 * k88 + m14 * l6 * u6 * u6 * k64
-                + m8 * l2 * u2 * u2 * k52 + m15 * l5 * u5 * u5 * k61
-                + m16 * l7 * u7 * u7 * k67)
-            + (m12 * l10 * u10 * u10 * k76 + m3 * l3 * u3 * u3 * k55
-                + m13 * l9 * u9 * u9 * k73 + m10 * l3 * u3 * u3 * k55
-                + m11 * l6 * u6 * u6 * k64 + m6 * l2 * u2 * u2 * k52 - m10 * g * k50
-                + m6 * l5 * u5 * u5 * k61 - m7 * g * k50 + m14 * l3 * u3 * u3 * k55
-                + m4 * l3 * u3 * u3 * k55 + m10 * l7 * u7 * u7 * k67 - m3 * g * k50
-                - m17 * g * k50 + m8 * l3 * u3 * u3 * k55 - m5 * g * k50)
-            + (m13 * l11 * u11 * u11 * k79 + m11 * l10 * u10 * u10 * k76
-                + m17 * l11 * u11 * u11 * k79 + m16 * l16 * u16 * u16 * k94
-                + m12 * l11 * u11 * u11 * k79 + m10 * l5 * u5 * u5 * k61
-                + m12 * l3 * u3 * u3 * k55 + m15 * l9 * u9 * u9 * k73
-                + m9 * l7 * u7 * u7 * k67));
+        * ((m14 * l11 * u11 * u11 * k203 + m5 * l2 * u2 * u2 * k204
+            + m8 * l8 * u8 * u8 * k205 + m9 * l5 * u5 * u5 * k206
+            + m7 * l2 * u2 * u2 * k204 + m11 * l3 * u3 * u3 * k207
+            + m14 * l14 * u14 * u14 * k208 + m13 * l10 * u10 * u10 * k209
+            + m15 * l4 * u4 * u4 * k210 + m13 * l3 * u3 * u3 * k207
+            + m7 * l7 * u7 * u7 * k211 + m10 * l6 * u6 * u6 * k212
+            + m15 * l6 * u6 * u6 * k212 + m14 * l9 * u9 * u9 * k213
+            + m4 * l2 * u2 * u2 * k204 + m12 * l5 * u5 * u5 * k206)
+            + (m14 * l2 * u2 * u2 * k204 + m16 * l2 * u2 * u2 * k204 - m13 * g * k51
+                + m17 * l16 * u16 * u16 * k214 + m5 * l4 * u4 * u4 * k210
+                + m8 * l6 * u6 * u6 * k212 + m10 * l10 * u10 * u10 * k209 - m12 * g * k51
+                + m17 * l14 * u14 * u14 * k208 + m11 * l11 * u11 * u11 * k203
+                + m9 * l9 * u9 * u9 * k213 - m8 * g * k51 + m11 * l7 * u7 * u7 * k211
+                + m17 * l7 * u7 * u7 * k211 + m15 * l10 * u10 * u10 * k209
+                - m11 * g * k51)
+            + (m5 * l5 * u5 * u5 * k206 + m12 * l2 * u2 * u2 * k204 - m2 * g * k51
+                + m16 * l14 * u14 * u14 * k208 + m14 * l12 * u12 * u12 * k215
+                + m15 * l11 * u11 * u11 * k203 + m14 * l5 * u5 * u5 * k206
+                + m16 * l15 * u15 * u15 * k216 + m6 * l6 * u6 * u6 * k212 - m4 * g * k51
+                + m9 * l2 * u2 * u2 * k204 + m17 * l4 * u4 * u4 * k210
+                + m6 * l3 * u3 * u3 * k207 + m17 * l3 * u3 * u3 * k207
+                + m11 * l8 * u8 * u8 * k205 + m6 * l4 * u4 * u4 * k210)
+            + (m15 * l2 * u2 * u2 * k204 + m16 * l6 * u6 * u6 * k212 - m15 * g * k51
+                + m12 * l7 * u7 * u7 * k211 + m13 * l6 * u6 * u6 * k212
+                + m10 * l4 * u4 * u4 * k210 + m13 * l7 * u7 * u7 * k211
+                + m12 * l4 * u4 * u4 * k210 + m15 * l8 * u8 * u8 * k205
+                + m8 * l4 * u4 * u4 * k210 + m4 * l4 * u4 * u4 * k210
+                + m14 * l7 * u7 * u7 * k211 + m7 * l3 * u3 * u3 * k207
+                + m13 * l4 * u4 * u4 * k210 + m15 * l3 * u3 * u3 * k207
+                + m9 * l3 * u3 * u3 * k207)
+            + (m13 * l8 * u8 * u8 * k205 - m1 * g * k51 + m13 * l12 * u12 * u12 * k215
+                - m14 * g * k51 + m11 * l5 * u5 * u5 * k206 + m7 * l5 * u5 * u5 * k206
+                - m9 * g * k51 + m15 * l7 * u7 * u7 * k211 + m16 * l5 * u5 * u5 * k206
+                + m12 * l8 * u8 * u8 * k205 + m17 * l17 * u17 * u17 * k217
+                + m9 * l8 * u8 * u8 * k205 + m17 * l12 * u12 * u12 * k215
+                + m5 * l3 * u3 * u3 * k207 + m10 * l8 * u8 * u8 * k205
+                + m16 * l9 * u9 * u9 * k213)
+            + (m8 * l7 * u7 * u7 * k211 + m12 * l6 * u6 * u6 * k212
+                + m11 * l9 * u9 * u9 * k213 + m7 * l4 * u4 * u4 * k210
+                + m13 * l5 * u5 * u5 * k206 + m11 * l4 * u4 * u4 * k210
+                + m9 * l6 * u6 * u6 * k212 + m17 * l9 * u9 * u9 * k213
+                + m16 * l12 * u12 * u12 * k215 + m8 * l5 * u5 * u5 * k206
+                + m3 * l2 * u2 * u2 * k204 + m14 * l13 * u13 * u13 * k218
+                + m15 * l15 * u15 * u15 * k216 + m10 * l9 * u9 * u9 * k213
+                + m2 * l2 * u2 * u2 * k204 + m17 * l10 * u10 * u10 * k209)
+            + (m15 * l12 * u12 * u12 * k215 + m16 * l3 * u3 * u3 * k207
+                + m11 * l2 * u2 * u2 * k204 + m13 * l13 * u13 * u13 * k218
+                + m13 * l2 * u2 * u2 * k204 + m16 * l13 * u13 * u13 * k218
+                + m7 * l6 * u6 * u6 * k212 + m12 * l9 * u9 * u9 * k213
+                + m12 * l12 * u12 * u12 * k215 + m17 * l15 * u15 * u15 * k216
+                - m16 * g * k51 + m15 * l13 * u13 * u13 * k218
+                + m17 * l5 * u5 * u5 * k206 + m17 * l2 * u2 * u2 * k204
+                + m16 * l4 * u4 * u4 * k210 + m16 * l8 * u8 * u8 * k205)
+            + (m14 * l10 * u10 * u10 * k209 - m6 * g * k51 + m17 * l8 * u8 * u8 * k205
+                + m16 * l11 * u11 * u11 * k203 + m10 * l2 * u2 * u2 * k204
+                + m17 * l6 * u6 * u6 * k212 + m17 * l13 * u13 * u13 * k218
+                + m16 * l10 * u10 * u10 * k209 + m9 * l4 * u4 * u4 * k210
+                + m14 * l8 * u8 * u8 * k205 + m14 * l4 * u4 * u4 * k210
+                + m15 * l14 * u14 * u14 * k208 + m14 * l6 * u6 * u6 * k212
+                + m8 * l2 * u2 * u2 * k204 + m15 * l5 * u5 * u5 * k206
+                + m16 * l7 * u7 * u7 * k211)
+            + (m12 * l10 * u10 * u10 * k209 + m3 * l3 * u3 * u3 * k207
+                + m13 * l9 * u9 * u9 * k213 + m10 * l3 * u3 * u3 * k207
+                + m11 * l6 * u6 * u6 * k212 + m6 * l2 * u2 * u2 * k204 - m10 * g * k51
+                + m6 * l5 * u5 * u5 * k206 - m7 * g * k51 + m14 * l3 * u3 * u3 * k207
+                + m4 * l3 * u3 * u3 * k207 + m10 * l7 * u7 * u7 * k211 - m3 * g * k51
+                - m17 * g * k51 + m8 * l3 * u3 * u3 * k207 - m5 * g * k51)
+            + (m13 * l11 * u11 * u11 * k203 + m11 * l10 * u10 * u10 * k209
+                + m17 * l11 * u11 * u11 * k203 + m16 * l16 * u16 * u16 * k214
+                + m12 * l11 * u11 * u11 * k203 + m10 * l5 * u5 * u5 * k206
+                + m12 * l3 * u3 * u3 * k207 + m15 * l9 * u9 * u9 * k213
+                + m9 * l7 * u7 * u7 * k211));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k52) + m17 * l4 * u4 * u4 * k101
-            - m6 * l1 * u1 * u1 * k52 + m11 * l10 * u10 * u10 * k113
-            + m13 * l13 * u13 * u13 * k119 + m15 * l6 * u6 * u6 * k105
-            + m12 * l10 * u10 * u10 * k113 + m9 * l7 * u7 * u7 * k107
-            + m10 * l5 * u5 * u5 * k103 + m16 * l9 * u9 * u9 * k111
-            + m7 * l7 * u7 * u7 * k107 - m13 * l1 * u1 * u1 * k52
-            + m6 * l3 * u3 * u3 * k99 + m14 * l9 * u9 * u9 * k111
-            + m16 * l14 * u14 * u14 * k121 + m11 * l11 * u11 * u11 * k115)
-            + (m10 * l3 * u3 * u3 * k99 + m5 * l3 * u3 * u3 * k99
-                - m5 * l1 * u1 * u1 * k52 - m2 * g * k51 + m3 * l3 * u3 * u3 * k99
-                + m17 * l13 * u13 * u13 * k119 + m17 * l10 * u10 * u10 * k113
-                + m13 * l11 * u11 * u11 * k115 - m12 * l1 * u1 * u1 * k52
-                + m7 * l6 * u6 * u6 * k105 + m17 * l14 * u14 * u14 * k121
-                - m16 * l1 * u1 * u1 * k52 + m6 * l6 * u6 * u6 * k105
-                + m8 * l8 * u8 * u8 * k109 + m12 * l3 * u3 * u3 * k99
-                + m17 * l16 * u16 * u16 * k125)
-            + (m11 * l4 * u4 * u4 * k101 + m11 * l6 * u6 * u6 * k105
-                + m16 * l11 * u11 * u11 * k115 - m5 * g * k51
-                + m15 * l11 * u11 * u11 * k115 + m10 * l7 * u7 * u7 * k107
-                + m16 * l7 * u7 * u7 * k107 + m11 * l8 * u8 * u8 * k109 - m16 * g * k51
-                + m16 * l6 * u6 * u6 * k105 - m4 * g * k51 - m14 * g * k51
-                + m13 * l5 * u5 * u5 * k103 + m17 * l11 * u11 * u11 * k115
-                + m12 * l9 * u9 * u9 * k111 + m15 * l5 * u5 * u5 * k103)
-            + (m9 * l5 * u5 * u5 * k103 + m15 * l10 * u10 * u10 * k113
-                + m16 * l15 * u15 * u15 * k123 - m11 * g * k51 + m8 * l3 * u3 * u3 * k99
-                + m16 * l8 * u8 * u8 * k109 + m14 * l12 * u12 * u12 * k117
-                + m12 * l7 * u7 * u7 * k107 + m13 * l12 * u12 * u12 * k117
-                + m5 * l5 * u5 * u5 * k103 + m8 * l6 * u6 * u6 * k105
-                + m7 * l5 * u5 * u5 * k103 + m13 * l3 * u3 * u3 * k99
-                + m12 * l5 * u5 * u5 * k103 - m17 * l1 * u1 * u1 * k52
-                + m17 * l17 * u17 * u17 * k127)
-            + (m15 * l13 * u13 * u13 * k119 + m8 * l4 * u4 * u4 * k101
-                + m13 * l8 * u8 * u8 * k109 - m17 * g * k51 + m12 * l6 * u6 * u6 * k105
-                + m5 * l4 * u4 * u4 * k101 + m12 * l8 * u8 * u8 * k109
-                + m15 * l12 * u12 * u12 * k117 + m14 * l7 * u7 * u7 * k107
-                + m16 * l16 * u16 * u16 * k125 + m12 * l4 * u4 * u4 * k101
-                + m12 * l11 * u11 * u11 * k115 + m4 * l3 * u3 * u3 * k99
-                + m15 * l9 * u9 * u9 * k111 + m11 * l5 * u5 * u5 * k103
-                + m11 * l7 * u7 * u7 * k107)
-            + (m16 * l10 * u10 * u10 * k113 - m7 * l1 * u1 * u1 * k52
-                + m7 * l4 * u4 * u4 * k101 - m4 * l1 * u1 * u1 * k52
-                + m17 * l7 * u7 * u7 * k107 + m14 * l14 * u14 * u14 * k121 - m9 * g * k51
-                + m14 * l3 * u3 * u3 * k99 + m10 * l9 * u9 * u9 * k111
-                + m14 * l5 * u5 * u5 * k103 + m10 * l10 * u10 * u10 * k113
-                + m8 * l7 * u7 * u7 * k107 + m15 * l3 * u3 * u3 * k99
-                - m15 * l1 * u1 * u1 * k52 + m14 * l8 * u8 * u8 * k109
-                + m13 * l4 * u4 * u4 * k101)
-            + (-(m7 * g * k51) - m9 * l1 * u1 * u1 * k52 - m10 * g * k51
-                + m9 * l8 * u8 * u8 * k109 + m13 * l6 * u6 * u6 * k105
-                + m13 * l7 * u7 * u7 * k107 + m11 * l3 * u3 * u3 * k99
-                + m16 * l13 * u13 * u13 * k119 + m15 * l15 * u15 * u15 * k123
-                - m14 * l1 * u1 * u1 * k52 - m8 * l1 * u1 * u1 * k52
-                + m15 * l7 * u7 * u7 * k107 + m12 * l12 * u12 * u12 * k117
-                + m6 * l4 * u4 * u4 * k101 + m14 * l11 * u11 * u11 * k115
-                + m14 * l4 * u4 * u4 * k101)
-            + (m10 * l6 * u6 * u6 * k105 + m14 * l13 * u13 * u13 * k119
-                + m15 * l8 * u8 * u8 * k109 + m9 * l3 * u3 * u3 * k99
-                + m14 * l6 * u6 * u6 * k105 - m13 * g * k51 + m10 * l8 * u8 * u8 * k109
-                + m13 * l10 * u10 * u10 * k113 + m17 * l6 * u6 * u6 * k105
-                + m9 * l6 * u6 * u6 * k105 + m15 * l4 * u4 * u4 * k101
-                + m13 * l9 * u9 * u9 * k111 - m8 * g * k51 + m9 * l4 * u4 * u4 * k101
-                + m15 * l14 * u14 * u14 * k121 + m16 * l4 * u4 * u4 * k101)
-            + (m16 * l3 * u3 * u3 * k99 + m8 * l5 * u5 * u5 * k103
-                + m17 * l3 * u3 * u3 * k99 - m12 * g * k51 + m9 * l9 * u9 * u9 * k111
-                + m16 * l5 * u5 * u5 * k103 + m14 * l10 * u10 * u10 * k113
-                - m11 * l1 * u1 * u1 * k52 + m17 * l5 * u5 * u5 * k103
-                + m17 * l9 * u9 * u9 * k111 + m17 * l15 * u15 * u15 * k123
-                - m10 * l1 * u1 * u1 * k52 - m6 * g * k51 + m10 * l4 * u4 * u4 * k101
-                - m15 * g * k51 + m7 * l3 * u3 * u3 * k99)
-            + (m16 * l12 * u12 * u12 * k117 + m17 * l8 * u8 * u8 * k109
-                + m17 * l12 * u12 * u12 * k117 - m2 * l1 * u1 * u1 * k52
-                + m11 * l9 * u9 * u9 * k111 + m6 * l5 * u5 * u5 * k103 - m3 * g * k51
-                + m4 * l4 * u4 * u4 * k101));
+        * ((-(m3 * l1 * u1 * u1 * k204) + m17 * l4 * u4 * u4 * k219
+            - m6 * l1 * u1 * u1 * k204 + m11 * l10 * u10 * u10 * k220
+            + m13 * l13 * u13 * u13 * k221 + m15 * l6 * u6 * u6 * k222
+            + m12 * l10 * u10 * u10 * k220 + m9 * l7 * u7 * u7 * k223
+            + m10 * l5 * u5 * u5 * k224 + m16 * l9 * u9 * u9 * k225
+            + m7 * l7 * u7 * u7 * k223 - m13 * l1 * u1 * u1 * k204
+            + m6 * l3 * u3 * u3 * k226 + m14 * l9 * u9 * u9 * k225
+            + m16 * l14 * u14 * u14 * k227 + m11 * l11 * u11 * u11 * k228)
+            + (m10 * l3 * u3 * u3 * k226 + m5 * l3 * u3 * u3 * k226
+                - m5 * l1 * u1 * u1 * k204 - m2 * g * k50 + m3 * l3 * u3 * u3 * k226
+                + m17 * l13 * u13 * u13 * k221 + m17 * l10 * u10 * u10 * k220
+                + m13 * l11 * u11 * u11 * k228 - m12 * l1 * u1 * u1 * k204
+                + m7 * l6 * u6 * u6 * k222 + m17 * l14 * u14 * u14 * k227
+                - m16 * l1 * u1 * u1 * k204 + m6 * l6 * u6 * u6 * k222
+                + m8 * l8 * u8 * u8 * k229 + m12 * l3 * u3 * u3 * k226
+                + m17 * l16 * u16 * u16 * k230)
+            + (m11 * l4 * u4 * u4 * k219 + m11 * l6 * u6 * u6 * k222
+                + m16 * l11 * u11 * u11 * k228 - m5 * g * k50
+                + m15 * l11 * u11 * u11 * k228 + m10 * l7 * u7 * u7 * k223
+                + m16 * l7 * u7 * u7 * k223 + m11 * l8 * u8 * u8 * k229 - m16 * g * k50
+                + m16 * l6 * u6 * u6 * k222 - m4 * g * k50 - m14 * g * k50
+                + m13 * l5 * u5 * u5 * k224 + m17 * l11 * u11 * u11 * k228
+                + m12 * l9 * u9 * u9 * k225 + m15 * l5 * u5 * u5 * k224)
+            + (m9 * l5 * u5 * u5 * k224 + m15 * l10 * u10 * u10 * k220
+                + m16 * l15 * u15 * u15 * k231 - m11 * g * k50 + m8 * l3 * u3 * u3 * k226
+                + m16 * l8 * u8 * u8 * k229 + m14 * l12 * u12 * u12 * k232
+                + m12 * l7 * u7 * u7 * k223 + m13 * l12 * u12 * u12 * k232
+                + m5 * l5 * u5 * u5 * k224 + m8 * l6 * u6 * u6 * k222
+                + m7 * l5 * u5 * u5 * k224 + m13 * l3 * u3 * u3 * k226
+                + m12 * l5 * u5 * u5 * k224 - m17 * l1 * u1 * u1 * k204
+                + m17 * l17 * u17 * u17 * k233)
+            + (m15 * l13 * u13 * u13 * k221 + m8 * l4 * u4 * u4 * k219
+                + m13 * l8 * u8 * u8 * k229 - m17 * g * k50 + m12 * l6 * u6 * u6 * k222
+                + m5 * l4 * u4 * u4 * k219 + m12 * l8 * u8 * u8 * k229
+                + m15 * l12 * u12 * u12 * k232 + m14 * l7 * u7 * u7 * k223
+                + m16 * l16 * u16 * u16 * k230 + m12 * l4 * u4 * u4 * k219
+                + m12 * l11 * u11 * u11 * k228 + m4 * l3 * u3 * u3 * k226
+                + m15 * l9 * u9 * u9 * k225 + m11 * l5 * u5 * u5 * k224
+                + m11 * l7 * u7 * u7 * k223)
+            + (m16 * l10 * u10 * u10 * k220 - m7 * l1 * u1 * u1 * k204
+                + m7 * l4 * u4 * u4 * k219 - m4 * l1 * u1 * u1 * k204
+                + m17 * l7 * u7 * u7 * k223 + m14 * l14 * u14 * u14 * k227 - m9 * g * k50
+                + m14 * l3 * u3 * u3 * k226 + m10 * l9 * u9 * u9 * k225
+                + m14 * l5 * u5 * u5 * k224 + m10 * l10 * u10 * u10 * k220
+                + m8 * l7 * u7 * u7 * k223 + m15 * l3 * u3 * u3 * k226
+                - m15 * l1 * u1 * u1 * k204 + m14 * l8 * u8 * u8 * k229
+                + m13 * l4 * u4 * u4 * k219)
+            + (-(m7 * g * k50) - m9 * l1 * u1 * u1 * k204 - m10 * g * k50
+                + m9 * l8 * u8 * u8 * k229 + m13 * l6 * u6 * u6 * k222
+                + m13 * l7 * u7 * u7 * k223 + m11 * l3 * u3 * u3 * k226
+                + m16 * l13 * u13 * u13 * k221 + m15 * l15 * u15 * u15 * k231
+                - m14 * l1 * u1 * u1 * k204 - m8 * l1 * u1 * u1 * k204
+                + m15 * l7 * u7 * u7 * k223 + m12 * l12 * u12 * u12 * k232
+                + m6 * l4 * u4 * u4 * k219 + m14 * l11 * u11 * u11 * k228
+                + m14 * l4 * u4 * u4 * k219)
+            + (m10 * l6 * u6 * u6 * k222 + m14 * l13 * u13 * u13 * k221
+                + m15 * l8 * u8 * u8 * k229 + m9 * l3 * u3 * u3 * k226
+                + m14 * l6 * u6 * u6 * k222 - m13 * g * k50 + m10 * l8 * u8 * u8 * k229
+                + m13 * l10 * u10 * u10 * k220 + m17 * l6 * u6 * u6 * k222
+                + m9 * l6 * u6 * u6 * k222 + m15 * l4 * u4 * u4 * k219
+                + m13 * l9 * u9 * u9 * k225 - m8 * g * k50 + m9 * l4 * u4 * u4 * k219
+                + m15 * l14 * u14 * u14 * k227 + m16 * l4 * u4 * u4 * k219)
+            + (m16 * l3 * u3 * u3 * k226 + m8 * l5 * u5 * u5 * k224
+                + m17 * l3 * u3 * u3 * k226 - m12 * g * k50 + m9 * l9 * u9 * u9 * k225
+                + m16 * l5 * u5 * u5 * k224 + m14 * l10 * u10 * u10 * k220
+                - m11 * l1 * u1 * u1 * k204 + m17 * l5 * u5 * u5 * k224
+                + m17 * l9 * u9 * u9 * k225 + m17 * l15 * u15 * u15 * k231
+                - m10 * l1 * u1 * u1 * k204 - m6 * g * k50 + m10 * l4 * u4 * u4 * k219
+                - m15 * g * k50 + m7 * l3 * u3 * u3 * k226)
+            + (m16 * l12 * u12 * u12 * k232 + m17 * l8 * u8 * u8 * k229
+                + m17 * l12 * u12 * u12 * k232 - m2 * l1 * u1 * u1 * k204
+                + m11 * l9 * u9 * u9 * k225 + m6 * l5 * u5 * u5 * k224 - m3 * g * k50
+                + m4 * l4 * u4 * u4 * k219));
     rhs[3] = l3
-        * ((m16 * l15 * u15 * u15 * k151 + m11 * l11 * u11 * u11 * k143
-            + m16 * l13 * u13 * u13 * k147 - m4 * g * k54 + m10 * l4 * u4 * u4 * k129
-            + m10 * l8 * u8 * u8 * k137 + m10 * l5 * u5 * u5 * k131
-            - m14 * l2 * u2 * u2 * k99 - m13 * l2 * u2 * u2 * k99
-            + m11 * l8 * u8 * u8 * k137 + m12 * l5 * u5 * u5 * k131
-            - m4 * l2 * u2 * u2 * k99 + m15 * l13 * u13 * u13 * k147
-            + m7 * l7 * u7 * u7 * k135 + m16 * l12 * u12 * u12 * k145
-            - m17 * l2 * u2 * u2 * k99)
-            + (m11 * l5 * u5 * u5 * k131 + m6 * l4 * u4 * u4 * k129
-                + m14 * l4 * u4 * u4 * k129 + m13 * l8 * u8 * u8 * k137
-                + m11 * l10 * u10 * u10 * k141 - m6 * l1 * u1 * u1 * k55
-                - m10 * l2 * u2 * u2 * k99 - m10 * g * k54 + m9 * l8 * u8 * u8 * k137
-                + m5 * l4 * u4 * u4 * k129 + m7 * l5 * u5 * u5 * k131
-                + m8 * l6 * u6 * u6 * k133 + m14 * l13 * u13 * u13 * k147
-                + m15 * l11 * u11 * u11 * k143 + m17 * l10 * u10 * u10 * k141
-                + m10 * l7 * u7 * u7 * k135)
-            + (-(m12 * l2 * u2 * u2 * k99) - m15 * l1 * u1 * u1 * k55
-                + m17 * l5 * u5 * u5 * k131 + m9 * l9 * u9 * u9 * k139 - m14 * g * k54
-                + m17 * l14 * u14 * u14 * k149 + m12 * l9 * u9 * u9 * k139
-                - m3 * l2 * u2 * u2 * k99 - m7 * l2 * u2 * u2 * k99
-                + m13 * l4 * u4 * u4 * k129 + m10 * l10 * u10 * u10 * k141
-                + m12 * l4 * u4 * u4 * k129 - m9 * l2 * u2 * u2 * k99
-                + m13 * l5 * u5 * u5 * k131 + m14 * l10 * u10 * u10 * k141
-                + m17 * l15 * u15 * u15 * k151)
-            + (-(m15 * g * k54) - m8 * g * k54 - m11 * l1 * u1 * u1 * k55
-                + m16 * l6 * u6 * u6 * k133 - m8 * l2 * u2 * u2 * k99
-                + m13 * l10 * u10 * u10 * k141 + m12 * l8 * u8 * u8 * k137
-                - m16 * l2 * u2 * u2 * k99 + m15 * l8 * u8 * u8 * k137
-                + m14 * l8 * u8 * u8 * k137 - m4 * l1 * u1 * u1 * k55
-                + m8 * l5 * u5 * u5 * k131 + m6 * l6 * u6 * u6 * k133
-                + m11 * l7 * u7 * u7 * k135 + m15 * l9 * u9 * u9 * k139
-                - m5 * l2 * u2 * u2 * k99)
-            + (-(m14 * l1 * u1 * u1 * k55) - m6 * g * k54 + m12 * l12 * u12 * u12 * k145
-                + m5 * l5 * u5 * u5 * k131 + m15 * l4 * u4 * u4 * k129
-                + m17 * l6 * u6 * u6 * k133 + m17 * l17 * u17 * u17 * k155
-                + m16 * l16 * u16 * u16 * k153 + m16 * l5 * u5 * u5 * k131
-                + m7 * l4 * u4 * u4 * k129 - m11 * g * k54 + m11 * l9 * u9 * u9 * k139
-                + m9 * l7 * u7 * u7 * k135 + m15 * l12 * u12 * u12 * k145
-                + m17 * l4 * u4 * u4 * k129 - m17 * g * k54)
-            + (m13 * l12 * u12 * u12 * k145 + m8 * l4 * u4 * u4 * k129
-                + m17 * l9 * u9 * u9 * k139 + m10 * l6 * u6 * u6 * k133 - m16 * g * k54
-                + m15 * l14 * u14 * u14 * k149 + m15 * l15 * u15 * u15 * k151
-                + m13 * l13 * u13 * u13 * k147 + m15 * l5 * u5 * u5 * k131
-                - m11 * l2 * u2 * u2 * k99 - m9 * l1 * u1 * u1 * k55
-                + m16 * l7 * u7 * u7 * k135 + m9 * l6 * u6 * u6 * k133
-                + m15 * l10 * u10 * u10 * k141 + m10 * l9 * u9 * u9 * k139
-                - m12 * g * k54)
-            + (m17 * l11 * u11 * u11 * k143 + m14 * l12 * u12 * u12 * k145
-                + m11 * l4 * u4 * u4 * k129 + m15 * l6 * u6 * u6 * k133
-                + m17 * l7 * u7 * u7 * k135 + m16 * l8 * u8 * u8 * k137
-                + m16 * l14 * u14 * u14 * k149 + m17 * l13 * u13 * u13 * k147
-                + m14 * l9 * u9 * u9 * k139 + m8 * l8 * u8 * u8 * k137
-                - m16 * l1 * u1 * u1 * k55 - m15 * l2 * u2 * u2 * k99
-                - m10 * l1 * u1 * u1 * k55 + m12 * l11 * u11 * u11 * k143
-                + m16 * l9 * u9 * u9 * k139 + m16 * l10 * u10 * u10 * k141)
-            + (m12 * l7 * u7 * u7 * k135 - m13 * g * k54 - m3 * l1 * u1 * u1 * k55
-                + m12 * l6 * u6 * u6 * k133 + m13 * l6 * u6 * u6 * k133 - m7 * g * k54
-                + m14 * l14 * u14 * u14 * k149 + m15 * l7 * u7 * u7 * k135
-                - m12 * l1 * u1 * u1 * k55 - m8 * l1 * u1 * u1 * k55
-                + m9 * l5 * u5 * u5 * k131 + m13 * l7 * u7 * u7 * k135
-                + m14 * l6 * u6 * u6 * k133 + m11 * l6 * u6 * u6 * k133
-                + m16 * l11 * u11 * u11 * k143 + m17 * l8 * u8 * u8 * k137)
-            + (-(m17 * l1 * u1 * u1 * k55) - m3 * g * k54 + m16 * l4 * u4 * u4 * k129
-                - m13 * l1 * u1 * u1 * k55 + m14 * l7 * u7 * u7 * k135
-                + m4 * l4 * u4 * u4 * k129 - m7 * l1 * u1 * u1 * k55
-                + m6 * l5 * u5 * u5 * k131 + m17 * l16 * u16 * u16 * k153
-                - m6 * l2 * u2 * u2 * k99 + m7 * l6 * u6 * u6 * k133
-                + m14 * l11 * u11 * u11 * k143 + m13 * l11 * u11 * u11 * k143
-                - m9 * g * k54 + m9 * l4 * u4 * u4 * k129 + m12 * l10 * u10 * u10 * k141)
-            + (m13 * l9 * u9 * u9 * k139 - m5 * g * k54 + m17 * l12 * u12 * u12 * k145
-                + m14 * l5 * u5 * u5 * k131 + m8 * l7 * u7 * u7 * k135
-                - m5 * l1 * u1 * u1 * k55));
+        * ((m16 * l15 * u15 * u15 * k234 + m11 * l11 * u11 * u11 * k235
+            + m16 * l13 * u13 * u13 * k236 - m4 * g * k53 + m10 * l4 * u4 * u4 * k237
+            + m10 * l8 * u8 * u8 * k238 + m10 * l5 * u5 * u5 * k239
+            - m14 * l2 * u2 * u2 * k226 - m13 * l2 * u2 * u2 * k226
+            + m11 * l8 * u8 * u8 * k238 + m12 * l5 * u5 * u5 * k239
+            - m4 * l2 * u2 * u2 * k226 + m15 * l13 * u13 * u13 * k236
+            + m7 * l7 * u7 * u7 * k240 + m16 * l12 * u12 * u12 * k241
+            - m17 * l2 * u2 * u2 * k226)
+            + (m11 * l5 * u5 * u5 * k239 + m6 * l4 * u4 * u4 * k237
+                + m14 * l4 * u4 * u4 * k237 + m13 * l8 * u8 * u8 * k238
+                + m11 * l10 * u10 * u10 * k242 - m6 * l1 * u1 * u1 * k207
+                - m10 * l2 * u2 * u2 * k226 - m10 * g * k53 + m9 * l8 * u8 * u8 * k238
+                + m5 * l4 * u4 * u4 * k237 + m7 * l5 * u5 * u5 * k239
+                + m8 * l6 * u6 * u6 * k243 + m14 * l13 * u13 * u13 * k236
+                + m15 * l11 * u11 * u11 * k235 + m17 * l10 * u10 * u10 * k242
+                + m10 * l7 * u7 * u7 * k240)
+            + (-(m12 * l2 * u2 * u2 * k226) - m15 * l1 * u1 * u1 * k207
+                + m17 * l5 * u5 * u5 * k239 + m9 * l9 * u9 * u9 * k244 - m14 * g * k53
+                + m17 * l14 * u14 * u14 * k245 + m12 * l9 * u9 * u9 * k244
+                - m3 * l2 * u2 * u2 * k226 - m7 * l2 * u2 * u2 * k226
+                + m13 * l4 * u4 * u4 * k237 + m10 * l10 * u10 * u10 * k242
+                + m12 * l4 * u4 * u4 * k237 - m9 * l2 * u2 * u2 * k226
+                + m13 * l5 * u5 * u5 * k239 + m14 * l10 * u10 * u10 * k242
+                + m17 * l15 * u15 * u15 * k234)
+            + (-(m15 * g * k53) - m8 * g * k53 - m11 * l1 * u1 * u1 * k207
+                + m16 * l6 * u6 * u6 * k243 - m8 * l2 * u2 * u2 * k226
+                + m13 * l10 * u10 * u10 * k242 + m12 * l8 * u8 * u8 * k238
+                - m16 * l2 * u2 * u2 * k226 + m15 * l8 * u8 * u8 * k238
+                + m14 * l8 * u8 * u8 * k238 - m4 * l1 * u1 * u1 * k207
+                + m8 * l5 * u5 * u5 * k239 + m6 * l6 * u6 * u6 * k243
+                + m11 * l7 * u7 * u7 * k240 + m15 * l9 * u9 * u9 * k244
+                - m5 * l2 * u2 * u2 * k226)
+            + (-(m14 * l1 * u1 * u1 * k207) - m6 * g * k53 + m12 * l12 * u12 * u12 * k241
+                + m5 * l5 * u5 * u5 * k239 + m15 * l4 * u4 * u4 * k237
+                + m17 * l6 * u6 * u6 * k243 + m17 * l17 * u17 * u17 * k246
+                + m16 * l16 * u16 * u16 * k247 + m16 * l5 * u5 * u5 * k239
+                + m7 * l4 * u4 * u4 * k237 - m11 * g * k53 + m11 * l9 * u9 * u9 * k244
+                + m9 * l7 * u7 * u7 * k240 + m15 * l12 * u12 * u12 * k241
+                + m17 * l4 * u4 * u4 * k237 - m17 * g * k53)
+            + (m13 * l12 * u12 * u12 * k241 + m8 * l4 * u4 * u4 * k237
+                + m17 * l9 * u9 * u9 * k244 + m10 * l6 * u6 * u6 * k243 - m16 * g * k53
+                + m15 * l14 * u14 * u14 * k245 + m15 * l15 * u15 * u15 * k234
+                + m13 * l13 * u13 * u13 * k236 + m15 * l5 * u5 * u5 * k239
+                - m11 * l2 * u2 * u2 * k226 - m9 * l1 * u1 * u1 * k207
+                + m16 * l7 * u7 * u7 * k240 + m9 * l6 * u6 * u6 * k243
+                + m15 * l10 * u10 * u10 * k242 + m10 * l9 * u9 * u9 * k244
+                - m12 * g * k53)
+            + (m17 * l11 * u11 * u11 * k235 + m14 * l12 * u12 * u12 * k241
+                + m11 * l4 * u4 * u4 * k237 + m15 * l6 * u6 * u6 * k243
+                + m17 * l7 * u7 * u7 * k240 + m16 * l8 * u8 * u8 * k238
+                + m16 * l14 * u14 * u14 * k245 + m17 * l13 * u13 * u13 * k236
+                + m14 * l9 * u9 * u9 * k244 + m8 * l8 * u8 * u8 * k238
+                - m16 * l1 * u1 * u1 * k207 - m15 * l2 * u2 * u2 * k226
+                - m10 * l1 * u1 * u1 * k207 + m12 * l11 * u11 * u11 * k235
+                + m16 * l9 * u9 * u9 * k244 + m16 * l10 * u10 * u10 * k242)
+            + (m12 * l7 * u7 * u7 * k240 - m13 * g * k53 - m3 * l1 * u1 * u1 * k207
+                + m12 * l6 * u6 * u6 * k243 + m13 * l6 * u6 * u6 * k243 - m7 * g * k53
+                + m14 * l14 * u14 * u14 * k245 + m15 * l7 * u7 * u7 * k240
+                - m12 * l1 * u1 * u1 * k207 - m8 * l1 * u1 * u1 * k207
+                + m9 * l5 * u5 * u5 * k239 + m13 * l7 * u7 * u7 * k240
+                + m14 * l6 * u6 * u6 * k243 + m11 * l6 * u6 * u6 * k243
+                + m16 * l11 * u11 * u11 * k235 + m17 * l8 * u8 * u8 * k238)
+            + (-(m17 * l1 * u1 * u1 * k207) - m3 * g * k53 + m16 * l4 * u4 * u4 * k237
+                - m13 * l1 * u1 * u1 * k207 + m14 * l7 * u7 * u7 * k240
+                + m4 * l4 * u4 * u4 * k237 - m7 * l1 * u1 * u1 * k207
+                + m6 * l5 * u5 * u5 * k239 + m17 * l16 * u16 * u16 * k247
+                - m6 * l2 * u2 * u2 * k226 + m7 * l6 * u6 * u6 * k243
+                + m14 * l11 * u11 * u11 * k235 + m13 * l11 * u11 * u11 * k235
+                - m9 * g * k53 + m9 * l4 * u4 * u4 * k237 + m12 * l10 * u10 * u10 * k242)
+            + (m13 * l9 * u9 * u9 * k244 - m5 * g * k53 + m17 * l12 * u12 * u12 * k241
+                + m14 * l5 * u5 * u5 * k239 + m8 * l7 * u7 * u7 * k240
+                - m5 * l1 * u1 * u1 * k207));
     rhs[4] = l4
-        * ((m17 * l8 * u8 * u8 * k163 + m17 * l11 * u11 * u11 * k169
-            + m16 * l11 * u11 * u11 * k169 + m15 * l13 * u13 * u13 * k173
-            + m16 * l6 * u6 * u6 * k159 - m4 * l2 * u2 * u2 * k101
-            + m17 * l7 * u7 * u7 * k161 - m15 * g * k57 + m17 * l10 * u10 * u10 * k167
-            + m15 * l15 * u15 * u15 * k177 + m12 * l8 * u8 * u8 * k163 - m7 * g * k57
-            + m16 * l9 * u9 * u9 * k165 + m12 * l7 * u7 * u7 * k161 - m8 * g * k57
-            - m11 * l1 * u1 * u1 * k58)
-            + (-(m16 * l1 * u1 * u1 * k58) + m14 * l13 * u13 * u13 * k173
-                + m7 * l5 * u5 * u5 * k157 - m17 * l3 * u3 * u3 * k129
-                + m15 * l11 * u11 * u11 * k169 - m7 * l2 * u2 * u2 * k101 - m6 * g * k57
-                + m9 * l6 * u6 * u6 * k159 - m15 * l3 * u3 * u3 * k129
-                + m9 * l9 * u9 * u9 * k165 + m16 * l14 * u14 * u14 * k175
-                + m13 * l12 * u12 * u12 * k171 - m7 * l3 * u3 * u3 * k129
-                + m12 * l11 * u11 * u11 * k169 + m15 * l6 * u6 * u6 * k159
-                + m15 * l12 * u12 * u12 * k171)
-            + (-(m12 * l2 * u2 * u2 * k101) + m15 * l10 * u10 * u10 * k167
-                + m9 * l8 * u8 * u8 * k163 - m4 * l1 * u1 * u1 * k58
-                - m14 * l1 * u1 * u1 * k58 + m14 * l6 * u6 * u6 * k159
-                + m16 * l12 * u12 * u12 * k171 + m16 * l5 * u5 * u5 * k157
-                - m16 * g * k57 + m13 * l6 * u6 * u6 * k159 + m16 * l7 * u7 * u7 * k161
-                + m16 * l13 * u13 * u13 * k173 - m6 * l3 * u3 * u3 * k129
-                - m17 * l1 * u1 * u1 * k58 - m5 * l1 * u1 * u1 * k58
-                + m10 * l10 * u10 * u10 * k167)
-            + (-(m5 * l2 * u2 * u2 * k101) + m13 * l5 * u5 * u5 * k157
-                - m6 * l1 * u1 * u1 * k58 - m9 * l3 * u3 * u3 * k129
-                + m8 * l7 * u7 * u7 * k161 + m15 * l8 * u8 * u8 * k163
-                + m12 * l5 * u5 * u5 * k157 - m14 * l2 * u2 * u2 * k101
-                + m12 * l12 * u12 * u12 * k171 + m13 * l9 * u9 * u9 * k165
-                + m16 * l8 * u8 * u8 * k163 - m9 * g * k57 + m15 * l5 * u5 * u5 * k157
-                + m11 * l9 * u9 * u9 * k165 + m13 * l8 * u8 * u8 * k163
-                + m14 * l7 * u7 * u7 * k161)
-            + (m12 * l6 * u6 * u6 * k159 - m17 * l2 * u2 * u2 * k101
-                + m17 * l5 * u5 * u5 * k157 + m14 * l5 * u5 * u5 * k157
-                + m12 * l10 * u10 * u10 * k167 + m14 * l14 * u14 * u14 * k175
-                - m13 * l3 * u3 * u3 * k129 + m8 * l5 * u5 * u5 * k157
-                - m13 * l1 * u1 * u1 * k58 + m11 * l5 * u5 * u5 * k157
-                + m11 * l8 * u8 * u8 * k163 + m13 * l10 * u10 * u10 * k167
-                + m16 * l15 * u15 * u15 * k177 + m13 * l11 * u11 * u11 * k169
-                + m15 * l7 * u7 * u7 * k161 + m10 * l5 * u5 * u5 * k157)
-            + (-(m11 * l3 * u3 * u3 * k129) - m16 * l3 * u3 * u3 * k129
-                - m15 * l2 * u2 * u2 * k101 + m7 * l6 * u6 * u6 * k159
-                + m13 * l13 * u13 * u13 * k173 + m6 * l5 * u5 * u5 * k157
-                - m10 * l1 * u1 * u1 * k58 + m16 * l10 * u10 * u10 * k167
-                + m10 * l8 * u8 * u8 * k163 + m17 * l13 * u13 * u13 * k173
-                + m10 * l7 * u7 * u7 * k161 - m17 * g * k57 - m14 * l3 * u3 * u3 * k129
-                - m10 * g * k57 + m5 * l5 * u5 * u5 * k157 + m6 * l6 * u6 * u6 * k159)
-            + (m11 * l6 * u6 * u6 * k159 + m14 * l11 * u11 * u11 * k169
-                + m15 * l9 * u9 * u9 * k165 + m17 * l14 * u14 * u14 * k175
-                + m8 * l6 * u6 * u6 * k159 - m9 * l1 * u1 * u1 * k58
-                - m15 * l1 * u1 * u1 * k58 + m14 * l10 * u10 * u10 * k167
-                + m12 * l9 * u9 * u9 * k165 - m8 * l3 * u3 * u3 * k129
-                - m6 * l2 * u2 * u2 * k101 + m17 * l12 * u12 * u12 * k171
-                - m9 * l2 * u2 * u2 * k101 + m15 * l14 * u14 * u14 * k175
-                + m8 * l8 * u8 * u8 * k163 + m11 * l7 * u7 * u7 * k161)
-            + (-(m10 * l3 * u3 * u3 * k129) - m11 * l2 * u2 * u2 * k101 - m11 * g * k57
-                + m11 * l11 * u11 * u11 * k169 + m11 * l10 * u10 * u10 * k167
-                + m9 * l7 * u7 * u7 * k161 + m17 * l16 * u16 * u16 * k179
-                + m17 * l9 * u9 * u9 * k165 - m16 * l2 * u2 * u2 * k101
-                - m12 * l1 * u1 * u1 * k58 + m10 * l6 * u6 * u6 * k159
-                - m8 * l1 * u1 * u1 * k58 - m14 * g * k57 - m5 * g * k57 - m12 * g * k57
-                - m13 * l2 * u2 * u2 * k101)
-            + (m14 * l9 * u9 * u9 * k165 - m7 * l1 * u1 * u1 * k58
-                + m10 * l9 * u9 * u9 * k165 + m16 * l16 * u16 * u16 * k179
-                - m12 * l3 * u3 * u3 * k129 + m14 * l12 * u12 * u12 * k171
-                + m14 * l8 * u8 * u8 * k163 - m5 * l3 * u3 * u3 * k129 - m13 * g * k57
-                - m10 * l2 * u2 * u2 * k101 + m9 * l5 * u5 * u5 * k157
-                + m13 * l7 * u7 * u7 * k161 - m8 * l2 * u2 * u2 * k101
-                - m4 * l3 * u3 * u3 * k129 + m17 * l17 * u17 * u17 * k181
-                + m17 * l15 * u15 * u15 * k177)
-            + (m7 * l7 * u7 * u7 * k161 + m17 * l6 * u6 * u6 * k159 - m4 * g * k57));
+        * ((m17 * l8 * u8 * u8 * k248 + m17 * l11 * u11 * u11 * k249
+            + m16 * l11 * u11 * u11 * k249 + m15 * l13 * u13 * u13 * k250
+            + m16 * l6 * u6 * u6 * k251 - m4 * l2 * u2 * u2 * k219
+            + m17 * l7 * u7 * u7 * k252 - m15 * g * k55 + m17 * l10 * u10 * u10 * k253
+            + m15 * l15 * u15 * u15 * k254 + m12 * l8 * u8 * u8 * k248 - m7 * g * k55
+            + m16 * l9 * u9 * u9 * k255 + m12 * l7 * u7 * u7 * k252 - m8 * g * k55
+            - m11 * l1 * u1 * u1 * k210)
+            + (-(m16 * l1 * u1 * u1 * k210) + m14 * l13 * u13 * u13 * k250
+                + m7 * l5 * u5 * u5 * k256 - m17 * l3 * u3 * u3 * k237
+                + m15 * l11 * u11 * u11 * k249 - m7 * l2 * u2 * u2 * k219 - m6 * g * k55
+                + m9 * l6 * u6 * u6 * k251 - m15 * l3 * u3 * u3 * k237
+                + m9 * l9 * u9 * u9 * k255 + m16 * l14 * u14 * u14 * k257
+                + m13 * l12 * u12 * u12 * k258 - m7 * l3 * u3 * u3 * k237
+                + m12 * l11 * u11 * u11 * k249 + m15 * l6 * u6 * u6 * k251
+                + m15 * l12 * u12 * u12 * k258)
+            + (-(m12 * l2 * u2 * u2 * k219) + m15 * l10 * u10 * u10 * k253
+                + m9 * l8 * u8 * u8 * k248 - m4 * l1 * u1 * u1 * k210
+                - m14 * l1 * u1 * u1 * k210 + m14 * l6 * u6 * u6 * k251
+                + m16 * l12 * u12 * u12 * k258 + m16 * l5 * u5 * u5 * k256
+                - m16 * g * k55 + m13 * l6 * u6 * u6 * k251 + m16 * l7 * u7 * u7 * k252
+                + m16 * l13 * u13 * u13 * k250 - m6 * l3 * u3 * u3 * k237
+                - m17 * l1 * u1 * u1 * k210 - m5 * l1 * u1 * u1 * k210
+                + m10 * l10 * u10 * u10 * k253)
+            + (-(m5 * l2 * u2 * u2 * k219) + m13 * l5 * u5 * u5 * k256
+                - m6 * l1 * u1 * u1 * k210 - m9 * l3 * u3 * u3 * k237
+                + m8 * l7 * u7 * u7 * k252 + m15 * l8 * u8 * u8 * k248
+                + m12 * l5 * u5 * u5 * k256 - m14 * l2 * u2 * u2 * k219
+                + m12 * l12 * u12 * u12 * k258 + m13 * l9 * u9 * u9 * k255
+                + m16 * l8 * u8 * u8 * k248 - m9 * g * k55 + m15 * l5 * u5 * u5 * k256
+                + m11 * l9 * u9 * u9 * k255 + m13 * l8 * u8 * u8 * k248
+                + m14 * l7 * u7 * u7 * k252)
+            + (m12 * l6 * u6 * u6 * k251 - m17 * l2 * u2 * u2 * k219
+                + m17 * l5 * u5 * u5 * k256 + m14 * l5 * u5 * u5 * k256
+                + m12 * l10 * u10 * u10 * k253 + m14 * l14 * u14 * u14 * k257
+                - m13 * l3 * u3 * u3 * k237 + m8 * l5 * u5 * u5 * k256
+                - m13 * l1 * u1 * u1 * k210 + m11 * l5 * u5 * u5 * k256
+                + m11 * l8 * u8 * u8 * k248 + m13 * l10 * u10 * u10 * k253
+                + m16 * l15 * u15 * u15 * k254 + m13 * l11 * u11 * u11 * k249
+                + m15 * l7 * u7 * u7 * k252 + m10 * l5 * u5 * u5 * k256)
+            + (-(m11 * l3 * u3 * u3 * k237) - m16 * l3 * u3 * u3 * k237
+                - m15 * l2 * u2 * u2 * k219 + m7 * l6 * u6 * u6 * k251
+                + m13 * l13 * u13 * u13 * k250 + m6 * l5 * u5 * u5 * k256
+                - m10 * l1 * u1 * u1 * k210 + m16 * l10 * u10 * u10 * k253
+                + m10 * l8 * u8 * u8 * k248 + m17 * l13 * u13 * u13 * k250
+                + m10 * l7 * u7 * u7 * k252 - m17 * g * k55 - m14 * l3 * u3 * u3 * k237
+                - m10 * g * k55 + m5 * l5 * u5 * u5 * k256 + m6 * l6 * u6 * u6 * k251)
+            + (m11 * l6 * u6 * u6 * k251 + m14 * l11 * u11 * u11 * k249
+                + m15 * l9 * u9 * u9 * k255 + m17 * l14 * u14 * u14 * k257
+                + m8 * l6 * u6 * u6 * k251 - m9 * l1 * u1 * u1 * k210
+                - m15 * l1 * u1 * u1 * k210 + m14 * l10 * u10 * u10 * k253
+                + m12 * l9 * u9 * u9 * k255 - m8 * l3 * u3 * u3 * k237
+                - m6 * l2 * u2 * u2 * k219 + m17 * l12 * u12 * u12 * k258
+                - m9 * l2 * u2 * u2 * k219 + m15 * l14 * u14 * u14 * k257
+                + m8 * l8 * u8 * u8 * k248 + m11 * l7 * u7 * u7 * k252)
+            + (-(m10 * l3 * u3 * u3 * k237) - m11 * l2 * u2 * u2 * k219 - m11 * g * k55
+                + m11 * l11 * u11 * u11 * k249 + m11 * l10 * u10 * u10 * k253
+                + m9 * l7 * u7 * u7 * k252 + m17 * l16 * u16 * u16 * k259
+                + m17 * l9 * u9 * u9 * k255 - m16 * l2 * u2 * u2 * k219
+                - m12 * l1 * u1 * u1 * k210 + m10 * l6 * u6 * u6 * k251
+                - m8 * l1 * u1 * u1 * k210 - m14 * g * k55 - m5 * g * k55 - m12 * g * k55
+                - m13 * l2 * u2 * u2 * k219)
+            + (m14 * l9 * u9 * u9 * k255 - m7 * l1 * u1 * u1 * k210
+                + m10 * l9 * u9 * u9 * k255 + m16 * l16 * u16 * u16 * k259
+                - m12 * l3 * u3 * u3 * k237 + m14 * l12 * u12 * u12 * k258
+                + m14 * l8 * u8 * u8 * k248 - m5 * l3 * u3 * u3 * k237 - m13 * g * k55
+                - m10 * l2 * u2 * u2 * k219 + m9 * l5 * u5 * u5 * k256
+                + m13 * l7 * u7 * u7 * k252 - m8 * l2 * u2 * u2 * k219
+                - m4 * l3 * u3 * u3 * k237 + m17 * l17 * u17 * u17 * k260
+                + m17 * l15 * u15 * u15 * k254)
+            + (m7 * l7 * u7 * u7 * k252 + m17 * l6 * u6 * u6 * k251 - m4 * g * k55));
     rhs[5] = l5
-        * ((m16 * l9 * u9 * u9 * k189 - m9 * l1 * u1 * u1 * k61
-            + m9 * l8 * u8 * u8 * k187 + m7 * l6 * u6 * u6 * k183
-            + m17 * l6 * u6 * u6 * k183 + m11 * l10 * u10 * u10 * k191
-            - m5 * l2 * u2 * u2 * k103 + m13 * l13 * u13 * u13 * k197
-            + m17 * l8 * u8 * u8 * k187 + m9 * l6 * u6 * u6 * k183
-            + m17 * l16 * u16 * u16 * k203 - m5 * l4 * u4 * u4 * k157
-            + m10 * l10 * u10 * u10 * k191 - m8 * l4 * u4 * u4 * k157
-            - m17 * l2 * u2 * u2 * k103 + m17 * l11 * u11 * u11 * k193)
-            + (-(m9 * l3 * u3 * u3 * k131) - m12 * l4 * u4 * u4 * k157
-                + m12 * l10 * u10 * u10 * k191 - m7 * g * k60 - m14 * l2 * u2 * u2 * k103
-                + m14 * l9 * u9 * u9 * k189 + m13 * l12 * u12 * u12 * k195
-                + m15 * l14 * u14 * u14 * k199 + m10 * l8 * u8 * u8 * k187
-                + m13 * l10 * u10 * u10 * k191 + m17 * l9 * u9 * u9 * k189
-                + m16 * l7 * u7 * u7 * k185 - m6 * g * k60 + m9 * l7 * u7 * u7 * k185
-                + m17 * l12 * u12 * u12 * k195 - m14 * l4 * u4 * u4 * k157)
-            + (-(m13 * l2 * u2 * u2 * k103) + m10 * l6 * u6 * u6 * k183
-                + m12 * l12 * u12 * u12 * k195 - m13 * g * k60
-                + m14 * l13 * u13 * u13 * k197 + m17 * l7 * u7 * u7 * k185
-                + m12 * l6 * u6 * u6 * k183 + m17 * l10 * u10 * u10 * k191
-                - m6 * l1 * u1 * u1 * k61 - m17 * l4 * u4 * u4 * k157
-                - m11 * l2 * u2 * u2 * k103 + m14 * l14 * u14 * u14 * k199
-                + m11 * l7 * u7 * u7 * k185 - m5 * g * k60 + m15 * l7 * u7 * u7 * k185
-                - m16 * l1 * u1 * u1 * k61)
-            + (-(m6 * l3 * u3 * u3 * k131) - m8 * l1 * u1 * u1 * k61
-                + m16 * l8 * u8 * u8 * k187 + m14 * l6 * u6 * u6 * k183
-                - m10 * l1 * u1 * u1 * k61 + m12 * l8 * u8 * u8 * k187
-                + m17 * l15 * u15 * u15 * k201 - m12 * l1 * u1 * u1 * k61
-                + m16 * l13 * u13 * u13 * k197 + m15 * l12 * u12 * u12 * k195
-                + m16 * l15 * u15 * u15 * k201 - m14 * g * k60 - m16 * g * k60
-                + m14 * l8 * u8 * u8 * k187 - m16 * l3 * u3 * u3 * k131
-                + m7 * l7 * u7 * u7 * k185)
-            + (-(m7 * l2 * u2 * u2 * k103) - m14 * l1 * u1 * u1 * k61
-                + m11 * l8 * u8 * u8 * k187 + m16 * l11 * u11 * u11 * k193
-                - m8 * l2 * u2 * u2 * k103 + m15 * l13 * u13 * u13 * k197
-                - m15 * l2 * u2 * u2 * k103 - m15 * l4 * u4 * u4 * k157
-                - m10 * l2 * u2 * u2 * k103 - m17 * l3 * u3 * u3 * k131
-                + m17 * l17 * u17 * u17 * k205 - m13 * l3 * u3 * u3 * k131
-                + m9 * l9 * u9 * u9 * k189 - m15 * g * k60 - m6 * l4 * u4 * u4 * k157
-                - m16 * l4 * u4 * u4 * k157)
-            + (-(m9 * g * k60) - m12 * g * k60 + m14 * l11 * u11 * u11 * k193
-                - m8 * g * k60 - m11 * g * k60 - m10 * g * k60
-                + m16 * l16 * u16 * u16 * k203 + m13 * l7 * u7 * u7 * k185
-                + m8 * l8 * u8 * u8 * k187 - m11 * l4 * u4 * u4 * k157
-                - m5 * l1 * u1 * u1 * k61 + m17 * l14 * u14 * u14 * k199
-                + m8 * l6 * u6 * u6 * k183 + m15 * l11 * u11 * u11 * k193
-                + m11 * l11 * u11 * u11 * k193 - m17 * g * k60)
-            + (m12 * l11 * u11 * u11 * k193 + m13 * l9 * u9 * u9 * k189
-                - m12 * l3 * u3 * u3 * k131 + m13 * l8 * u8 * u8 * k187
-                - m9 * l4 * u4 * u4 * k157 - m10 * l3 * u3 * u3 * k131
-                - m15 * l1 * u1 * u1 * k61 - m7 * l1 * u1 * u1 * k61
-                - m5 * l3 * u3 * u3 * k131 + m13 * l6 * u6 * u6 * k183
-                - m17 * l1 * u1 * u1 * k61 + m6 * l6 * u6 * u6 * k183
-                + m10 * l9 * u9 * u9 * k189 + m16 * l10 * u10 * u10 * k191
-                + m15 * l8 * u8 * u8 * k187 + m8 * l7 * u7 * u7 * k185)
-            + (-(m13 * l1 * u1 * u1 * k61) + m14 * l12 * u12 * u12 * k195
-                + m17 * l13 * u13 * u13 * k197 - m6 * l2 * u2 * u2 * k103
-                + m11 * l6 * u6 * u6 * k183 - m11 * l1 * u1 * u1 * k61
-                + m12 * l9 * u9 * u9 * k189 + m12 * l7 * u7 * u7 * k185
-                - m7 * l3 * u3 * u3 * k131 - m9 * l2 * u2 * u2 * k103
-                - m16 * l2 * u2 * u2 * k103 + m16 * l6 * u6 * u6 * k183
-                + m15 * l9 * u9 * u9 * k189 - m14 * l3 * u3 * u3 * k131
-                + m15 * l15 * u15 * u15 * k201 - m12 * l2 * u2 * u2 * k103)
-            + (-(m11 * l3 * u3 * u3 * k131) + m16 * l12 * u12 * u12 * k195
-                + m14 * l10 * u10 * u10 * k191 + m15 * l10 * u10 * u10 * k191
-                + m16 * l14 * u14 * u14 * k199 - m15 * l3 * u3 * u3 * k131
-                + m10 * l7 * u7 * u7 * k185 + m14 * l7 * u7 * u7 * k185
-                - m13 * l4 * u4 * u4 * k157 - m10 * l4 * u4 * u4 * k157
-                + m15 * l6 * u6 * u6 * k183 - m7 * l4 * u4 * u4 * k157
-                - m8 * l3 * u3 * u3 * k131 + m11 * l9 * u9 * u9 * k189
-                + m13 * l11 * u11 * u11 * k193));
+        * ((m16 * l9 * u9 * u9 * k261 - m9 * l1 * u1 * u1 * k206
+            + m9 * l8 * u8 * u8 * k262 + m7 * l6 * u6 * u6 * k263
+            + m17 * l6 * u6 * u6 * k263 + m11 * l10 * u10 * u10 * k264
+            - m5 * l2 * u2 * u2 * k224 + m13 * l13 * u13 * u13 * k265
+            + m17 * l8 * u8 * u8 * k262 + m9 * l6 * u6 * u6 * k263
+            + m17 * l16 * u16 * u16 * k266 - m5 * l4 * u4 * u4 * k256
+            + m10 * l10 * u10 * u10 * k264 - m8 * l4 * u4 * u4 * k256
+            - m17 * l2 * u2 * u2 * k224 + m17 * l11 * u11 * u11 * k267)
+            + (-(m9 * l3 * u3 * u3 * k239) - m12 * l4 * u4 * u4 * k256
+                + m12 * l10 * u10 * u10 * k264 - m7 * g * k57 - m14 * l2 * u2 * u2 * k224
+                + m14 * l9 * u9 * u9 * k261 + m13 * l12 * u12 * u12 * k268
+                + m15 * l14 * u14 * u14 * k269 + m10 * l8 * u8 * u8 * k262
+                + m13 * l10 * u10 * u10 * k264 + m17 * l9 * u9 * u9 * k261
+                + m16 * l7 * u7 * u7 * k270 - m6 * g * k57 + m9 * l7 * u7 * u7 * k270
+                + m17 * l12 * u12 * u12 * k268 - m14 * l4 * u4 * u4 * k256)
+            + (-(m13 * l2 * u2 * u2 * k224) + m10 * l6 * u6 * u6 * k263
+                + m12 * l12 * u12 * u12 * k268 - m13 * g * k57
+                + m14 * l13 * u13 * u13 * k265 + m17 * l7 * u7 * u7 * k270
+                + m12 * l6 * u6 * u6 * k263 + m17 * l10 * u10 * u10 * k264
+                - m6 * l1 * u1 * u1 * k206 - m17 * l4 * u4 * u4 * k256
+                - m11 * l2 * u2 * u2 * k224 + m14 * l14 * u14 * u14 * k269
+                + m11 * l7 * u7 * u7 * k270 - m5 * g * k57 + m15 * l7 * u7 * u7 * k270
+                - m16 * l1 * u1 * u1 * k206)
+            + (-(m6 * l3 * u3 * u3 * k239) - m8 * l1 * u1 * u1 * k206
+                + m16 * l8 * u8 * u8 * k262 + m14 * l6 * u6 * u6 * k263
+                - m10 * l1 * u1 * u1 * k206 + m12 * l8 * u8 * u8 * k262
+                + m17 * l15 * u15 * u15 * k271 - m12 * l1 * u1 * u1 * k206
+                + m16 * l13 * u13 * u13 * k265 + m15 * l12 * u12 * u12 * k268
+                + m16 * l15 * u15 * u15 * k271 - m14 * g * k57 - m16 * g * k57
+                + m14 * l8 * u8 * u8 * k262 - m16 * l3 * u3 * u3 * k239
+                + m7 * l7 * u7 * u7 * k270)
+            + (-(m7 * l2 * u2 * u2 * k224) - m14 * l1 * u1 * u1 * k206
+                + m11 * l8 * u8 * u8 * k262 + m16 * l11 * u11 * u11 * k267
+                - m8 * l2 * u2 * u2 * k224 + m15 * l13 * u13 * u13 * k265
+                - m15 * l2 * u2 * u2 * k224 - m15 * l4 * u4 * u4 * k256
+                - m10 * l2 * u2 * u2 * k224 - m17 * l3 * u3 * u3 * k239
+                + m17 * l17 * u17 * u17 * k272 - m13 * l3 * u3 * u3 * k239
+                + m9 * l9 * u9 * u9 * k261 - m15 * g * k57 - m6 * l4 * u4 * u4 * k256
+                - m16 * l4 * u4 * u4 * k256)
+            + (-(m9 * g * k57) - m12 * g * k57 + m14 * l11 * u11 * u11 * k267
+                - m8 * g * k57 - m11 * g * k57 - m10 * g * k57
+                + m16 * l16 * u16 * u16 * k266 + m13 * l7 * u7 * u7 * k270
+                + m8 * l8 * u8 * u8 * k262 - m11 * l4 * u4 * u4 * k256
+                - m5 * l1 * u1 * u1 * k206 + m17 * l14 * u14 * u14 * k269
+                + m8 * l6 * u6 * u6 * k263 + m15 * l11 * u11 * u11 * k267
+                + m11 * l11 * u11 * u11 * k267 - m17 * g * k57)
+            + (m12 * l11 * u11 * u11 * k267 + m13 * l9 * u9 * u9 * k261
+                - m12 * l3 * u3 * u3 * k239 + m13 * l8 * u8 * u8 * k262
+                - m9 * l4 * u4 * u4 * k256 - m10 * l3 * u3 * u3 * k239
+                - m15 * l1 * u1 * u1 * k206 - m7 * l1 * u1 * u1 * k206
+                - m5 * l3 * u3 * u3 * k239 + m13 * l6 * u6 * u6 * k263
+                - m17 * l1 * u1 * u1 * k206 + m6 * l6 * u6 * u6 * k263
+                + m10 * l9 * u9 * u9 * k261 + m16 * l10 * u10 * u10 * k264
+                + m15 * l8 * u8 * u8 * k262 + m8 * l7 * u7 * u7 * k270)
+            + (-(m13 * l1 * u1 * u1 * k206) + m14 * l12 * u12 * u12 * k268
+                + m17 * l13 * u13 * u13 * k265 - m6 * l2 * u2 * u2 * k224
+                + m11 * l6 * u6 * u6 * k263 - m11 * l1 * u1 * u1 * k206
+                + m12 * l9 * u9 * u9 * k261 + m12 * l7 * u7 * u7 * k270
+                - m7 * l3 * u3 * u3 * k239 - m9 * l2 * u2 * u2 * k224
+                - m16 * l2 * u2 * u2 * k224 + m16 * l6 * u6 * u6 * k263
+                + m15 * l9 * u9 * u9 * k261 - m14 * l3 * u3 * u3 * k239
+                + m15 * l15 * u15 * u15 * k271 - m12 * l2 * u2 * u2 * k224)
+            + (-(m11 * l3 * u3 * u3 * k239) + m16 * l12 * u12 * u12 * k268
+                + m14 * l10 * u10 * u10 * k264 + m15 * l10 * u10 * u10 * k264
+                + m16 * l14 * u14 * u14 * k269 - m15 * l3 * u3 * u3 * k239
+                + m10 * l7 * u7 * u7 * k270 + m14 * l7 * u7 * u7 * k270
+                - m13 * l4 * u4 * u4 * k256 - m10 * l4 * u4 * u4 * k256
+                + m15 * l6 * u6 * u6 * k263 - m7 * l4 * u4 * u4 * k256
+                - m8 * l3 * u3 * u3 * k239 + m11 * l9 * u9 * u9 * k261
+                + m13 * l11 * u11 * u11 * k267));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k105) - m15 * l3 * u3 * u3 * k133
-            - m14 * l1 * u1 * u1 * k64 - m9 * l4 * u4 * u4 * k159
-            + m13 * l9 * u9 * u9 * k211 - m8 * l3 * u3 * u3 * k133
-            - m16 * l5 * u5 * u5 * k183 - m15 * l4 * u4 * u4 * k159 - m17 * g * k63
-            + m13 * l8 * u8 * u8 * k209 + m12 * l12 * u12 * u12 * k217
-            - m13 * l3 * u3 * u3 * k133 - m12 * l4 * u4 * u4 * k159
-            - m17 * l1 * u1 * u1 * k64 - m8 * l4 * u4 * u4 * k159
-            + m15 * l11 * u11 * u11 * k215)
-            + (-(m10 * l5 * u5 * u5 * k183) - m9 * l5 * u5 * u5 * k183 - m12 * g * k63
-                + m16 * l7 * u7 * u7 * k207 - m7 * l5 * u5 * u5 * k183
-                - m8 * l5 * u5 * u5 * k183 + m15 * l9 * u9 * u9 * k211
-                + m11 * l8 * u8 * u8 * k209 + m10 * l8 * u8 * u8 * k209
-                + m17 * l7 * u7 * u7 * k207 + m15 * l14 * u14 * u14 * k221
-                + m12 * l10 * u10 * u10 * k213 + m12 * l8 * u8 * u8 * k209
-                + m11 * l7 * u7 * u7 * k207 + m17 * l16 * u16 * u16 * k225
-                + m10 * l10 * u10 * u10 * k213)
-            + (-(m8 * g * k63) + m14 * l7 * u7 * u7 * k207 + m16 * l14 * u14 * u14 * k221
-                - m13 * g * k63 - m12 * l1 * u1 * u1 * k64 - m12 * l5 * u5 * u5 * k183
-                + m17 * l9 * u9 * u9 * k211 - m15 * l2 * u2 * u2 * k105
-                - m16 * l4 * u4 * u4 * k159 - m16 * g * k63 - m14 * g * k63
-                - m9 * l1 * u1 * u1 * k64 + m17 * l13 * u13 * u13 * k219
-                + m17 * l17 * u17 * u17 * k227 - m12 * l3 * u3 * u3 * k133
-                - m6 * l2 * u2 * u2 * k105)
-            + (-(m9 * l3 * u3 * u3 * k133) - m14 * l4 * u4 * u4 * k159
-                + m16 * l13 * u13 * u13 * k219 + m8 * l8 * u8 * u8 * k209
-                - m11 * l3 * u3 * u3 * k133 + m8 * l7 * u7 * u7 * k207
-                + m15 * l7 * u7 * u7 * k207 - m6 * l3 * u3 * u3 * k133
-                + m14 * l12 * u12 * u12 * k217 + m9 * l9 * u9 * u9 * k211
-                + m13 * l7 * u7 * u7 * k207 + m14 * l11 * u11 * u11 * k215
-                + m13 * l11 * u11 * u11 * k215 - m17 * l5 * u5 * u5 * k183
-                - m13 * l2 * u2 * u2 * k105 - m15 * l5 * u5 * u5 * k183)
-            + (m11 * l11 * u11 * u11 * k215 - m10 * l3 * u3 * u3 * k133
-                - m13 * l1 * u1 * u1 * k64 - m9 * l2 * u2 * u2 * k105 - m15 * g * k63
-                + m14 * l9 * u9 * u9 * k211 - m11 * g * k63 - m7 * l4 * u4 * u4 * k159
-                - m6 * l5 * u5 * u5 * k183 - m12 * l2 * u2 * u2 * k105
-                + m15 * l15 * u15 * u15 * k223 + m12 * l11 * u11 * u11 * k215
-                + m13 * l12 * u12 * u12 * k217 + m15 * l12 * u12 * u12 * k217
-                + m16 * l16 * u16 * u16 * k225 + m12 * l9 * u9 * u9 * k211)
-            + (m12 * l7 * u7 * u7 * k207 + m15 * l10 * u10 * u10 * k213
-                - m11 * l2 * u2 * u2 * k105 - m10 * l1 * u1 * u1 * k64
-                - m11 * l5 * u5 * u5 * k183 + m15 * l13 * u13 * u13 * k219
-                - m13 * l5 * u5 * u5 * k183 + m16 * l15 * u15 * u15 * k223 - m9 * g * k63
-                - m10 * g * k63 - m17 * l4 * u4 * u4 * k159 + m11 * l9 * u9 * u9 * k211
-                + m14 * l10 * u10 * u10 * k213 + m16 * l12 * u12 * u12 * k217
-                + m10 * l9 * u9 * u9 * k211 + m17 * l12 * u12 * u12 * k217)
-            + (m15 * l8 * u8 * u8 * k209 - m7 * l3 * u3 * u3 * k133
-                - m7 * l1 * u1 * u1 * k64 - m6 * l1 * u1 * u1 * k64
-                - m17 * l3 * u3 * u3 * k133 + m16 * l11 * u11 * u11 * k215
-                + m7 * l7 * u7 * u7 * k207 + m10 * l7 * u7 * u7 * k207
-                + m17 * l14 * u14 * u14 * k221 - m15 * l1 * u1 * u1 * k64
-                + m11 * l10 * u10 * u10 * k213 + m14 * l8 * u8 * u8 * k209
-                - m17 * l2 * u2 * u2 * k105 - m16 * l3 * u3 * u3 * k133
-                + m17 * l10 * u10 * u10 * k213 - m14 * l5 * u5 * u5 * k183)
-            + (m14 * l14 * u14 * u14 * k221 + m16 * l9 * u9 * u9 * k211
-                + m13 * l13 * u13 * u13 * k219 - m16 * l2 * u2 * u2 * k105
-                - m14 * l2 * u2 * u2 * k105 - m6 * l4 * u4 * u4 * k159
-                - m14 * l3 * u3 * u3 * k133 + m16 * l8 * u8 * u8 * k209
-                + m17 * l8 * u8 * u8 * k209 - m10 * l2 * u2 * u2 * k105
-                + m9 * l8 * u8 * u8 * k209 + m14 * l13 * u13 * u13 * k219
-                + m9 * l7 * u7 * u7 * k207 - m7 * g * k63 - m6 * g * k63
-                - m8 * l1 * u1 * u1 * k64)
-            + (-(m10 * l4 * u4 * u4 * k159) - m11 * l4 * u4 * u4 * k159
-                - m8 * l2 * u2 * u2 * k105 - m16 * l1 * u1 * u1 * k64
-                - m11 * l1 * u1 * u1 * k64 + m17 * l11 * u11 * u11 * k215
-                + m13 * l10 * u10 * u10 * k213 + m17 * l15 * u15 * u15 * k223
-                + m16 * l10 * u10 * u10 * k213 - m13 * l4 * u4 * u4 * k159));
+        * ((-(m7 * l2 * u2 * u2 * k222) - m15 * l3 * u3 * u3 * k243
+            - m14 * l1 * u1 * u1 * k212 - m9 * l4 * u4 * u4 * k251
+            + m13 * l9 * u9 * u9 * k273 - m8 * l3 * u3 * u3 * k243
+            - m16 * l5 * u5 * u5 * k263 - m15 * l4 * u4 * u4 * k251 - m17 * g * k59
+            + m13 * l8 * u8 * u8 * k274 + m12 * l12 * u12 * u12 * k275
+            - m13 * l3 * u3 * u3 * k243 - m12 * l4 * u4 * u4 * k251
+            - m17 * l1 * u1 * u1 * k212 - m8 * l4 * u4 * u4 * k251
+            + m15 * l11 * u11 * u11 * k276)
+            + (-(m10 * l5 * u5 * u5 * k263) - m9 * l5 * u5 * u5 * k263 - m12 * g * k59
+                + m16 * l7 * u7 * u7 * k277 - m7 * l5 * u5 * u5 * k263
+                - m8 * l5 * u5 * u5 * k263 + m15 * l9 * u9 * u9 * k273
+                + m11 * l8 * u8 * u8 * k274 + m10 * l8 * u8 * u8 * k274
+                + m17 * l7 * u7 * u7 * k277 + m15 * l14 * u14 * u14 * k278
+                + m12 * l10 * u10 * u10 * k279 + m12 * l8 * u8 * u8 * k274
+                + m11 * l7 * u7 * u7 * k277 + m17 * l16 * u16 * u16 * k280
+                + m10 * l10 * u10 * u10 * k279)
+            + (-(m8 * g * k59) + m14 * l7 * u7 * u7 * k277 + m16 * l14 * u14 * u14 * k278
+                - m13 * g * k59 - m12 * l1 * u1 * u1 * k212 - m12 * l5 * u5 * u5 * k263
+                + m17 * l9 * u9 * u9 * k273 - m15 * l2 * u2 * u2 * k222
+                - m16 * l4 * u4 * u4 * k251 - m16 * g * k59 - m14 * g * k59
+                - m9 * l1 * u1 * u1 * k212 + m17 * l13 * u13 * u13 * k281
+                + m17 * l17 * u17 * u17 * k282 - m12 * l3 * u3 * u3 * k243
+                - m6 * l2 * u2 * u2 * k222)
+            + (-(m9 * l3 * u3 * u3 * k243) - m14 * l4 * u4 * u4 * k251
+                + m16 * l13 * u13 * u13 * k281 + m8 * l8 * u8 * u8 * k274
+                - m11 * l3 * u3 * u3 * k243 + m8 * l7 * u7 * u7 * k277
+                + m15 * l7 * u7 * u7 * k277 - m6 * l3 * u3 * u3 * k243
+                + m14 * l12 * u12 * u12 * k275 + m9 * l9 * u9 * u9 * k273
+                + m13 * l7 * u7 * u7 * k277 + m14 * l11 * u11 * u11 * k276
+                + m13 * l11 * u11 * u11 * k276 - m17 * l5 * u5 * u5 * k263
+                - m13 * l2 * u2 * u2 * k222 - m15 * l5 * u5 * u5 * k263)
+            + (m11 * l11 * u11 * u11 * k276 - m10 * l3 * u3 * u3 * k243
+                - m13 * l1 * u1 * u1 * k212 - m9 * l2 * u2 * u2 * k222 - m15 * g * k59
+                + m14 * l9 * u9 * u9 * k273 - m11 * g * k59 - m7 * l4 * u4 * u4 * k251
+                - m6 * l5 * u5 * u5 * k263 - m12 * l2 * u2 * u2 * k222
+                + m15 * l15 * u15 * u15 * k283 + m12 * l11 * u11 * u11 * k276
+                + m13 * l12 * u12 * u12 * k275 + m15 * l12 * u12 * u12 * k275
+                + m16 * l16 * u16 * u16 * k280 + m12 * l9 * u9 * u9 * k273)
+            + (m12 * l7 * u7 * u7 * k277 + m15 * l10 * u10 * u10 * k279
+                - m11 * l2 * u2 * u2 * k222 - m10 * l1 * u1 * u1 * k212
+                - m11 * l5 * u5 * u5 * k263 + m15 * l13 * u13 * u13 * k281
+                - m13 * l5 * u5 * u5 * k263 + m16 * l15 * u15 * u15 * k283 - m9 * g * k59
+                - m10 * g * k59 - m17 * l4 * u4 * u4 * k251 + m11 * l9 * u9 * u9 * k273
+                + m14 * l10 * u10 * u10 * k279 + m16 * l12 * u12 * u12 * k275
+                + m10 * l9 * u9 * u9 * k273 + m17 * l12 * u12 * u12 * k275)
+            + (m15 * l8 * u8 * u8 * k274 - m7 * l3 * u3 * u3 * k243
+                - m7 * l1 * u1 * u1 * k212 - m6 * l1 * u1 * u1 * k212
+                - m17 * l3 * u3 * u3 * k243 + m16 * l11 * u11 * u11 * k276
+                + m7 * l7 * u7 * u7 * k277 + m10 * l7 * u7 * u7 * k277
+                + m17 * l14 * u14 * u14 * k278 - m15 * l1 * u1 * u1 * k212
+                + m11 * l10 * u10 * u10 * k279 + m14 * l8 * u8 * u8 * k274
+                - m17 * l2 * u2 * u2 * k222 - m16 * l3 * u3 * u3 * k243
+                + m17 * l10 * u10 * u10 * k279 - m14 * l5 * u5 * u5 * k263)
+            + (m14 * l14 * u14 * u14 * k278 + m16 * l9 * u9 * u9 * k273
+                + m13 * l13 * u13 * u13 * k281 - m16 * l2 * u2 * u2 * k222
+                - m14 * l2 * u2 * u2 * k222 - m6 * l4 * u4 * u4 * k251
+                - m14 * l3 * u3 * u3 * k243 + m16 * l8 * u8 * u8 * k274
+                + m17 * l8 * u8 * u8 * k274 - m10 * l2 * u2 * u2 * k222
+                + m9 * l8 * u8 * u8 * k274 + m14 * l13 * u13 * u13 * k281
+                + m9 * l7 * u7 * u7 * k277 - m7 * g * k59 - m6 * g * k59
+                - m8 * l1 * u1 * u1 * k212)
+            + (-(m10 * l4 * u4 * u4 * k251) - m11 * l4 * u4 * u4 * k251
+                - m8 * l2 * u2 * u2 * k222 - m16 * l1 * u1 * u1 * k212
+                - m11 * l1 * u1 * u1 * k212 + m17 * l11 * u11 * u11 * k276
+                + m13 * l10 * u10 * u10 * k279 + m17 * l15 * u15 * u15 * k283
+                + m16 * l10 * u10 * u10 * k279 - m13 * l4 * u4 * u4 * k251));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k229 - m14 * l1 * u1 * u1 * k67
-            + m16 * l13 * u13 * u13 * k239 - m17 * l4 * u4 * u4 * k161
-            - m7 * l5 * u5 * u5 * k185 - m13 * g * k66 - m10 * l1 * u1 * u1 * k67
-            + m17 * l10 * u10 * u10 * k233 - m17 * l1 * u1 * u1 * k67
-            + m13 * l13 * u13 * u13 * k239 - m13 * l4 * u4 * u4 * k161
-            - m8 * l3 * u3 * u3 * k135 + m11 * l9 * u9 * u9 * k231
-            + m14 * l9 * u9 * u9 * k231 - m16 * l4 * u4 * u4 * k161
-            + m14 * l12 * u12 * u12 * k237)
-            + (m17 * l11 * u11 * u11 * k235 - m12 * l4 * u4 * u4 * k161
-                + m16 * l14 * u14 * u14 * k241 - m12 * l3 * u3 * u3 * k135
-                + m15 * l15 * u15 * u15 * k243 + m11 * l8 * u8 * u8 * k229
-                - m16 * l2 * u2 * u2 * k107 - m11 * l3 * u3 * u3 * k135
-                + m17 * l9 * u9 * u9 * k231 - m10 * l6 * u6 * u6 * k207
-                - m8 * l5 * u5 * u5 * k185 - m12 * l6 * u6 * u6 * k207 - m11 * g * k66
-                + m17 * l13 * u13 * u13 * k239 - m7 * l2 * u2 * u2 * k107
-                - m17 * l5 * u5 * u5 * k185)
-            + (m14 * l8 * u8 * u8 * k229 - m16 * l1 * u1 * u1 * k67
-                + m14 * l10 * u10 * u10 * k233 - m10 * g * k66
-                + m15 * l9 * u9 * u9 * k231 - m16 * l3 * u3 * u3 * k135
-                + m10 * l8 * u8 * u8 * k229 + m13 * l10 * u10 * u10 * k233
-                + m14 * l13 * u13 * u13 * k239 + m15 * l11 * u11 * u11 * k235
-                + m15 * l13 * u13 * u13 * k239 + m15 * l10 * u10 * u10 * k233
-                - m9 * l3 * u3 * u3 * k135 + m11 * l11 * u11 * u11 * k235
-                - m7 * l1 * u1 * u1 * k67 - m13 * l6 * u6 * u6 * k207)
-            + (-(m15 * l4 * u4 * u4 * k161) + m15 * l12 * u12 * u12 * k237
-                - m15 * l2 * u2 * u2 * k107 + m17 * l16 * u16 * u16 * k245
-                - m7 * l4 * u4 * u4 * k161 + m12 * l11 * u11 * u11 * k235
-                - m8 * l4 * u4 * u4 * k161 - m15 * l3 * u3 * u3 * k135
-                + m8 * l8 * u8 * u8 * k229 - m10 * l3 * u3 * u3 * k135
-                + m13 * l12 * u12 * u12 * k237 - m14 * l4 * u4 * u4 * k161
-                + m14 * l14 * u14 * u14 * k241 - m14 * l3 * u3 * u3 * k135
-                - m17 * l2 * u2 * u2 * k107 + m12 * l12 * u12 * u12 * k237)
-            + (m17 * l12 * u12 * u12 * k237 + m10 * l10 * u10 * u10 * k233
-                - m9 * l5 * u5 * u5 * k185 + m16 * l10 * u10 * u10 * k233
-                - m13 * l1 * u1 * u1 * k67 - m9 * l2 * u2 * u2 * k107 - m9 * g * k66
-                + m16 * l15 * u15 * u15 * k243 + m17 * l14 * u14 * u14 * k241
-                - m9 * l4 * u4 * u4 * k161 - m11 * l2 * u2 * u2 * k107 - m15 * g * k66
-                - m10 * l5 * u5 * u5 * k185 + m12 * l10 * u10 * u10 * k233
-                - m8 * l2 * u2 * u2 * k107 + m12 * l9 * u9 * u9 * k231)
-            + (-(m11 * l5 * u5 * u5 * k185) - m16 * l6 * u6 * u6 * k207
-                - m10 * l2 * u2 * u2 * k107 - m14 * l2 * u2 * u2 * k107 - m7 * g * k66
-                - m8 * l6 * u6 * u6 * k207 + m12 * l8 * u8 * u8 * k229 - m16 * g * k66
-                - m13 * l2 * u2 * u2 * k107 + m11 * l10 * u10 * u10 * k233
-                + m15 * l14 * u14 * u14 * k241 - m12 * g * k66 - m7 * l3 * u3 * u3 * k135
-                + m13 * l8 * u8 * u8 * k229 - m8 * l1 * u1 * u1 * k67 - m14 * g * k66)
-            + (-(m15 * l6 * u6 * u6 * k207) + m13 * l11 * u11 * u11 * k235
-                + m16 * l16 * u16 * u16 * k245 + m16 * l12 * u12 * u12 * k237
-                - m9 * l6 * u6 * u6 * k207 - m10 * l4 * u4 * u4 * k161
-                + m9 * l9 * u9 * u9 * k231 - m13 * l5 * u5 * u5 * k185
-                - m12 * l1 * u1 * u1 * k67 - m17 * l6 * u6 * u6 * k207
-                - m15 * l1 * u1 * u1 * k67 - m15 * l5 * u5 * u5 * k185
-                - m12 * l2 * u2 * u2 * k107 - m11 * l1 * u1 * u1 * k67
-                + m17 * l17 * u17 * u17 * k247 + m17 * l15 * u15 * u15 * k243)
-            + (-(m16 * l5 * u5 * u5 * k185) + m9 * l8 * u8 * u8 * k229
-                - m14 * l5 * u5 * u5 * k185 - m7 * l6 * u6 * u6 * k207
-                - m12 * l5 * u5 * u5 * k185 - m11 * l6 * u6 * u6 * k207
-                - m9 * l1 * u1 * u1 * k67 + m16 * l11 * u11 * u11 * k235 - m8 * g * k66
-                - m13 * l3 * u3 * u3 * k135 + m10 * l9 * u9 * u9 * k231
-                - m17 * l3 * u3 * u3 * k135 - m17 * g * k66
-                + m14 * l11 * u11 * u11 * k235 + m16 * l8 * u8 * u8 * k229
-                + m16 * l9 * u9 * u9 * k231)
-            + (-(m11 * l4 * u4 * u4 * k161) - m14 * l6 * u6 * u6 * k207
-                + m13 * l9 * u9 * u9 * k231 + m17 * l8 * u8 * u8 * k229));
+        * ((m15 * l8 * u8 * u8 * k284 - m14 * l1 * u1 * u1 * k211
+            + m16 * l13 * u13 * u13 * k285 - m17 * l4 * u4 * u4 * k252
+            - m7 * l5 * u5 * u5 * k270 - m13 * g * k61 - m10 * l1 * u1 * u1 * k211
+            + m17 * l10 * u10 * u10 * k286 - m17 * l1 * u1 * u1 * k211
+            + m13 * l13 * u13 * u13 * k285 - m13 * l4 * u4 * u4 * k252
+            - m8 * l3 * u3 * u3 * k240 + m11 * l9 * u9 * u9 * k287
+            + m14 * l9 * u9 * u9 * k287 - m16 * l4 * u4 * u4 * k252
+            + m14 * l12 * u12 * u12 * k288)
+            + (m17 * l11 * u11 * u11 * k289 - m12 * l4 * u4 * u4 * k252
+                + m16 * l14 * u14 * u14 * k290 - m12 * l3 * u3 * u3 * k240
+                + m15 * l15 * u15 * u15 * k291 + m11 * l8 * u8 * u8 * k284
+                - m16 * l2 * u2 * u2 * k223 - m11 * l3 * u3 * u3 * k240
+                + m17 * l9 * u9 * u9 * k287 - m10 * l6 * u6 * u6 * k277
+                - m8 * l5 * u5 * u5 * k270 - m12 * l6 * u6 * u6 * k277 - m11 * g * k61
+                + m17 * l13 * u13 * u13 * k285 - m7 * l2 * u2 * u2 * k223
+                - m17 * l5 * u5 * u5 * k270)
+            + (m14 * l8 * u8 * u8 * k284 - m16 * l1 * u1 * u1 * k211
+                + m14 * l10 * u10 * u10 * k286 - m10 * g * k61
+                + m15 * l9 * u9 * u9 * k287 - m16 * l3 * u3 * u3 * k240
+                + m10 * l8 * u8 * u8 * k284 + m13 * l10 * u10 * u10 * k286
+                + m14 * l13 * u13 * u13 * k285 + m15 * l11 * u11 * u11 * k289
+                + m15 * l13 * u13 * u13 * k285 + m15 * l10 * u10 * u10 * k286
+                - m9 * l3 * u3 * u3 * k240 + m11 * l11 * u11 * u11 * k289
+                - m7 * l1 * u1 * u1 * k211 - m13 * l6 * u6 * u6 * k277)
+            + (-(m15 * l4 * u4 * u4 * k252) + m15 * l12 * u12 * u12 * k288
+                - m15 * l2 * u2 * u2 * k223 + m17 * l16 * u16 * u16 * k292
+                - m7 * l4 * u4 * u4 * k252 + m12 * l11 * u11 * u11 * k289
+                - m8 * l4 * u4 * u4 * k252 - m15 * l3 * u3 * u3 * k240
+                + m8 * l8 * u8 * u8 * k284 - m10 * l3 * u3 * u3 * k240
+                + m13 * l12 * u12 * u12 * k288 - m14 * l4 * u4 * u4 * k252
+                + m14 * l14 * u14 * u14 * k290 - m14 * l3 * u3 * u3 * k240
+                - m17 * l2 * u2 * u2 * k223 + m12 * l12 * u12 * u12 * k288)
+            + (m17 * l12 * u12 * u12 * k288 + m10 * l10 * u10 * u10 * k286
+                - m9 * l5 * u5 * u5 * k270 + m16 * l10 * u10 * u10 * k286
+                - m13 * l1 * u1 * u1 * k211 - m9 * l2 * u2 * u2 * k223 - m9 * g * k61
+                + m16 * l15 * u15 * u15 * k291 + m17 * l14 * u14 * u14 * k290
+                - m9 * l4 * u4 * u4 * k252 - m11 * l2 * u2 * u2 * k223 - m15 * g * k61
+                - m10 * l5 * u5 * u5 * k270 + m12 * l10 * u10 * u10 * k286
+                - m8 * l2 * u2 * u2 * k223 + m12 * l9 * u9 * u9 * k287)
+            + (-(m11 * l5 * u5 * u5 * k270) - m16 * l6 * u6 * u6 * k277
+                - m10 * l2 * u2 * u2 * k223 - m14 * l2 * u2 * u2 * k223 - m7 * g * k61
+                - m8 * l6 * u6 * u6 * k277 + m12 * l8 * u8 * u8 * k284 - m16 * g * k61
+                - m13 * l2 * u2 * u2 * k223 + m11 * l10 * u10 * u10 * k286
+                + m15 * l14 * u14 * u14 * k290 - m12 * g * k61 - m7 * l3 * u3 * u3 * k240
+                + m13 * l8 * u8 * u8 * k284 - m8 * l1 * u1 * u1 * k211 - m14 * g * k61)
+            + (-(m15 * l6 * u6 * u6 * k277) + m13 * l11 * u11 * u11 * k289
+                + m16 * l16 * u16 * u16 * k292 + m16 * l12 * u12 * u12 * k288
+                - m9 * l6 * u6 * u6 * k277 - m10 * l4 * u4 * u4 * k252
+                + m9 * l9 * u9 * u9 * k287 - m13 * l5 * u5 * u5 * k270
+                - m12 * l1 * u1 * u1 * k211 - m17 * l6 * u6 * u6 * k277
+                - m15 * l1 * u1 * u1 * k211 - m15 * l5 * u5 * u5 * k270
+                - m12 * l2 * u2 * u2 * k223 - m11 * l1 * u1 * u1 * k211
+                + m17 * l17 * u17 * u17 * k293 + m17 * l15 * u15 * u15 * k291)
+            + (-(m16 * l5 * u5 * u5 * k270) + m9 * l8 * u8 * u8 * k284
+                - m14 * l5 * u5 * u5 * k270 - m7 * l6 * u6 * u6 * k277
+                - m12 * l5 * u5 * u5 * k270 - m11 * l6 * u6 * u6 * k277
+                - m9 * l1 * u1 * u1 * k211 + m16 * l11 * u11 * u11 * k289 - m8 * g * k61
+                - m13 * l3 * u3 * u3 * k240 + m10 * l9 * u9 * u9 * k287
+                - m17 * l3 * u3 * u3 * k240 - m17 * g * k61
+                + m14 * l11 * u11 * u11 * k289 + m16 * l8 * u8 * u8 * k284
+                + m16 * l9 * u9 * u9 * k287)
+            + (-(m11 * l4 * u4 * u4 * k252) - m14 * l6 * u6 * u6 * k277
+                + m13 * l9 * u9 * u9 * k287 + m17 * l8 * u8 * u8 * k284));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k70) - m14 * l4 * u4 * u4 * k163 - m15 * g * k69
-            - m14 * l6 * u6 * u6 * k209 + m16 * l14 * u14 * u14 * k259
-            - m11 * l3 * u3 * u3 * k137 + m16 * l13 * u13 * u13 * k257
-            + m13 * l12 * u12 * u12 * k255 + m12 * l11 * u11 * u11 * k253
-            + m14 * l11 * u11 * u11 * k253 + m15 * l12 * u12 * u12 * k255
-            + m13 * l13 * u13 * u13 * k257 - m12 * l4 * u4 * u4 * k163
-            - m13 * l1 * u1 * u1 * k70 + m15 * l13 * u13 * u13 * k257
-            - m10 * l7 * u7 * u7 * k229)
-            + (-(m15 * l1 * u1 * u1 * k70) - m13 * l7 * u7 * u7 * k229
-                - m13 * l5 * u5 * u5 * k187 - m9 * l5 * u5 * u5 * k187
-                + m16 * l16 * u16 * u16 * k263 - m16 * l3 * u3 * u3 * k137
-                + m14 * l12 * u12 * u12 * k255 + m17 * l13 * u13 * u13 * k257
-                + m15 * l14 * u14 * u14 * k259 - m10 * l3 * u3 * u3 * k137
-                - m12 * g * k69 - m14 * l1 * u1 * u1 * k70 + m16 * l15 * u15 * u15 * k261
-                + m17 * l14 * u14 * u14 * k259 - m12 * l7 * u7 * u7 * k229
-                - m9 * l2 * u2 * u2 * k109)
-            + (-(m17 * l5 * u5 * u5 * k187) - m8 * l3 * u3 * u3 * k137
-                - m14 * l5 * u5 * u5 * k187 + m14 * l9 * u9 * u9 * k249
-                + m12 * l12 * u12 * u12 * k255 - m8 * l1 * u1 * u1 * k70 - m9 * g * k69
-                - m16 * l7 * u7 * u7 * k229 - m8 * l2 * u2 * u2 * k109
-                + m12 * l10 * u10 * u10 * k251 - m17 * l2 * u2 * u2 * k109
-                - m17 * g * k69 + m14 * l13 * u13 * u13 * k257
-                - m13 * l6 * u6 * u6 * k209 - m15 * l2 * u2 * u2 * k109
-                - m8 * l4 * u4 * u4 * k163)
-            + (m15 * l15 * u15 * u15 * k261 + m10 * l10 * u10 * u10 * k251
-                + m14 * l14 * u14 * u14 * k259 - m14 * l2 * u2 * u2 * k109
-                + m11 * l11 * u11 * u11 * k253 - m10 * l5 * u5 * u5 * k187
-                - m17 * l4 * u4 * u4 * k163 - m8 * l6 * u6 * u6 * k209
-                - m14 * l3 * u3 * u3 * k137 - m16 * l6 * u6 * u6 * k209
-                + m16 * l12 * u12 * u12 * k255 + m17 * l17 * u17 * u17 * k265
-                - m11 * l6 * u6 * u6 * k209 - m13 * g * k69 - m13 * l4 * u4 * u4 * k163
-                + m17 * l15 * u15 * u15 * k261)
-            + (m9 * l9 * u9 * u9 * k249 - m10 * g * k69 - m12 * l6 * u6 * u6 * k209
-                - m15 * l4 * u4 * u4 * k163 + m17 * l11 * u11 * u11 * k253
-                - m9 * l4 * u4 * u4 * k163 + m13 * l9 * u9 * u9 * k249
-                - m10 * l6 * u6 * u6 * k209 + m15 * l11 * u11 * u11 * k253
-                - m16 * l2 * u2 * u2 * k109 - m11 * l2 * u2 * u2 * k109
-                - m11 * l7 * u7 * u7 * k229 - m9 * l7 * u7 * u7 * k229
-                - m9 * l3 * u3 * u3 * k137 + m17 * l16 * u16 * u16 * k263
-                - m12 * l3 * u3 * u3 * k137)
-            + (m15 * l10 * u10 * u10 * k251 + m11 * l10 * u10 * u10 * k251
-                - m17 * l1 * u1 * u1 * k70 - m8 * l5 * u5 * u5 * k187
-                + m13 * l11 * u11 * u11 * k253 - m15 * l5 * u5 * u5 * k187
-                + m11 * l9 * u9 * u9 * k249 - m15 * l3 * u3 * u3 * k137
-                - m15 * l6 * u6 * u6 * k209 - m11 * g * k69 - m13 * l3 * u3 * u3 * k137
-                + m16 * l11 * u11 * u11 * k253 + m12 * l9 * u9 * u9 * k249
-                - m11 * l5 * u5 * u5 * k187 - m16 * l1 * u1 * u1 * k70
-                - m16 * l5 * u5 * u5 * k187)
-            + (m16 * l9 * u9 * u9 * k249 - m17 * l7 * u7 * u7 * k229
-                - m9 * l1 * u1 * u1 * k70 - m14 * l7 * u7 * u7 * k229
-                - m9 * l6 * u6 * u6 * k209 - m11 * l4 * u4 * u4 * k163
-                - m10 * l4 * u4 * u4 * k163 - m17 * l3 * u3 * u3 * k137
-                - m16 * l4 * u4 * u4 * k163 + m15 * l9 * u9 * u9 * k249
-                + m14 * l10 * u10 * u10 * k251 - m15 * l7 * u7 * u7 * k229
-                - m10 * l2 * u2 * u2 * k109 + m13 * l10 * u10 * u10 * k251
-                - m8 * l7 * u7 * u7 * k229 - m8 * g * k69)
-            + (-(m12 * l2 * u2 * u2 * k109) - m14 * g * k69 + m10 * l9 * u9 * u9 * k249
-                - m13 * l2 * u2 * u2 * k109 - m17 * l6 * u6 * u6 * k209
-                - m12 * l5 * u5 * u5 * k187 - m16 * g * k69
-                + m16 * l10 * u10 * u10 * k251 + m17 * l12 * u12 * u12 * k255
-                - m10 * l1 * u1 * u1 * k70 + m17 * l9 * u9 * u9 * k249
-                - m11 * l1 * u1 * u1 * k70 + m17 * l10 * u10 * u10 * k251));
+        * ((-(m12 * l1 * u1 * u1 * k205) - m14 * l4 * u4 * u4 * k248 - m15 * g * k63
+            - m14 * l6 * u6 * u6 * k274 + m16 * l14 * u14 * u14 * k294
+            - m11 * l3 * u3 * u3 * k238 + m16 * l13 * u13 * u13 * k295
+            + m13 * l12 * u12 * u12 * k296 + m12 * l11 * u11 * u11 * k297
+            + m14 * l11 * u11 * u11 * k297 + m15 * l12 * u12 * u12 * k296
+            + m13 * l13 * u13 * u13 * k295 - m12 * l4 * u4 * u4 * k248
+            - m13 * l1 * u1 * u1 * k205 + m15 * l13 * u13 * u13 * k295
+            - m10 * l7 * u7 * u7 * k284)
+            + (-(m15 * l1 * u1 * u1 * k205) - m13 * l7 * u7 * u7 * k284
+                - m13 * l5 * u5 * u5 * k262 - m9 * l5 * u5 * u5 * k262
+                + m16 * l16 * u16 * u16 * k298 - m16 * l3 * u3 * u3 * k238
+                + m14 * l12 * u12 * u12 * k296 + m17 * l13 * u13 * u13 * k295
+                + m15 * l14 * u14 * u14 * k294 - m10 * l3 * u3 * u3 * k238
+                - m12 * g * k63 - m14 * l1 * u1 * u1 * k205
+                + m16 * l15 * u15 * u15 * k299 + m17 * l14 * u14 * u14 * k294
+                - m12 * l7 * u7 * u7 * k284 - m9 * l2 * u2 * u2 * k229)
+            + (-(m17 * l5 * u5 * u5 * k262) - m8 * l3 * u3 * u3 * k238
+                - m14 * l5 * u5 * u5 * k262 + m14 * l9 * u9 * u9 * k300
+                + m12 * l12 * u12 * u12 * k296 - m8 * l1 * u1 * u1 * k205 - m9 * g * k63
+                - m16 * l7 * u7 * u7 * k284 - m8 * l2 * u2 * u2 * k229
+                + m12 * l10 * u10 * u10 * k301 - m17 * l2 * u2 * u2 * k229
+                - m17 * g * k63 + m14 * l13 * u13 * u13 * k295
+                - m13 * l6 * u6 * u6 * k274 - m15 * l2 * u2 * u2 * k229
+                - m8 * l4 * u4 * u4 * k248)
+            + (m15 * l15 * u15 * u15 * k299 + m10 * l10 * u10 * u10 * k301
+                + m14 * l14 * u14 * u14 * k294 - m14 * l2 * u2 * u2 * k229
+                + m11 * l11 * u11 * u11 * k297 - m10 * l5 * u5 * u5 * k262
+                - m17 * l4 * u4 * u4 * k248 - m8 * l6 * u6 * u6 * k274
+                - m14 * l3 * u3 * u3 * k238 - m16 * l6 * u6 * u6 * k274
+                + m16 * l12 * u12 * u12 * k296 + m17 * l17 * u17 * u17 * k302
+                - m11 * l6 * u6 * u6 * k274 - m13 * g * k63 - m13 * l4 * u4 * u4 * k248
+                + m17 * l15 * u15 * u15 * k299)
+            + (m9 * l9 * u9 * u9 * k300 - m10 * g * k63 - m12 * l6 * u6 * u6 * k274
+                - m15 * l4 * u4 * u4 * k248 + m17 * l11 * u11 * u11 * k297
+                - m9 * l4 * u4 * u4 * k248 + m13 * l9 * u9 * u9 * k300
+                - m10 * l6 * u6 * u6 * k274 + m15 * l11 * u11 * u11 * k297
+                - m16 * l2 * u2 * u2 * k229 - m11 * l2 * u2 * u2 * k229
+                - m11 * l7 * u7 * u7 * k284 - m9 * l7 * u7 * u7 * k284
+                - m9 * l3 * u3 * u3 * k238 + m17 * l16 * u16 * u16 * k298
+                - m12 * l3 * u3 * u3 * k238)
+            + (m15 * l10 * u10 * u10 * k301 + m11 * l10 * u10 * u10 * k301
+                - m17 * l1 * u1 * u1 * k205 - m8 * l5 * u5 * u5 * k262
+                + m13 * l11 * u11 * u11 * k297 - m15 * l5 * u5 * u5 * k262
+                + m11 * l9 * u9 * u9 * k300 - m15 * l3 * u3 * u3 * k238
+                - m15 * l6 * u6 * u6 * k274 - m11 * g * k63 - m13 * l3 * u3 * u3 * k238
+                + m16 * l11 * u11 * u11 * k297 + m12 * l9 * u9 * u9 * k300
+                - m11 * l5 * u5 * u5 * k262 - m16 * l1 * u1 * u1 * k205
+                - m16 * l5 * u5 * u5 * k262)
+            + (m16 * l9 * u9 * u9 * k300 - m17 * l7 * u7 * u7 * k284
+                - m9 * l1 * u1 * u1 * k205 - m14 * l7 * u7 * u7 * k284
+                - m9 * l6 * u6 * u6 * k274 - m11 * l4 * u4 * u4 * k248
+                - m10 * l4 * u4 * u4 * k248 - m17 * l3 * u3 * u3 * k238
+                - m16 * l4 * u4 * u4 * k248 + m15 * l9 * u9 * u9 * k300
+                + m14 * l10 * u10 * u10 * k301 - m15 * l7 * u7 * u7 * k284
+                - m10 * l2 * u2 * u2 * k229 + m13 * l10 * u10 * u10 * k301
+                - m8 * l7 * u7 * u7 * k284 - m8 * g * k63)
+            + (-(m12 * l2 * u2 * u2 * k229) - m14 * g * k63 + m10 * l9 * u9 * u9 * k300
+                - m13 * l2 * u2 * u2 * k229 - m17 * l6 * u6 * u6 * k274
+                - m12 * l5 * u5 * u5 * k262 - m16 * g * k63
+                + m16 * l10 * u10 * u10 * k301 + m17 * l12 * u12 * u12 * k296
+                - m10 * l1 * u1 * u1 * k205 + m17 * l9 * u9 * u9 * k300
+                - m11 * l1 * u1 * u1 * k205 + m17 * l10 * u10 * u10 * k301));
     rhs[9] = l9
-        * ((-(m14 * g * k72) - m9 * g * k72 - m13 * l6 * u6 * u6 * k211
-            - m11 * l1 * u1 * u1 * k73 + m16 * l16 * u16 * u16 * k279
-            + m16 * l12 * u12 * u12 * k271 - m12 * g * k72 + m16 * l11 * u11 * u11 * k269
-            - m14 * l1 * u1 * u1 * k73 + m16 * l15 * u15 * u15 * k277
-            - m13 * l7 * u7 * u7 * k231 + m14 * l10 * u10 * u10 * k267
-            + m15 * l11 * u11 * u11 * k269 - m9 * l6 * u6 * u6 * k211
-            - m11 * l8 * u8 * u8 * k249 - m11 * l2 * u2 * u2 * k111)
-            + (m14 * l13 * u13 * u13 * k273 + m10 * l10 * u10 * u10 * k267
-                - m17 * l6 * u6 * u6 * k211 - m11 * l6 * u6 * u6 * k211 - m13 * g * k72
-                - m13 * l2 * u2 * u2 * k111 - m14 * l6 * u6 * u6 * k211
-                + m17 * l15 * u15 * u15 * k277 - m12 * l8 * u8 * u8 * k249
-                + m15 * l15 * u15 * u15 * k277 - m15 * l7 * u7 * u7 * k231
-                - m10 * l8 * u8 * u8 * k249 - m13 * l5 * u5 * u5 * k189
-                + m13 * l13 * u13 * u13 * k273 - m17 * l7 * u7 * u7 * k231
-                - m15 * l4 * u4 * u4 * k165)
-            + (-(m9 * l3 * u3 * u3 * k139) - m11 * g * k72 - m13 * l8 * u8 * u8 * k249
-                - m12 * l6 * u6 * u6 * k211 + m17 * l14 * u14 * u14 * k275
-                + m16 * l14 * u14 * u14 * k275 + m13 * l11 * u11 * u11 * k269
-                + m12 * l11 * u11 * u11 * k269 - m16 * l6 * u6 * u6 * k211
-                - m9 * l8 * u8 * u8 * k249 - m16 * l7 * u7 * u7 * k231
-                - m9 * l7 * u7 * u7 * k231 - m15 * l5 * u5 * u5 * k189
-                - m12 * l7 * u7 * u7 * k231 - m11 * l3 * u3 * u3 * k139
-                - m10 * l5 * u5 * u5 * k189)
-            + (-(m15 * l1 * u1 * u1 * k73) + m11 * l11 * u11 * u11 * k269
-                - m9 * l4 * u4 * u4 * k165 + m15 * l13 * u13 * u13 * k273
-                + m17 * l17 * u17 * u17 * k281 - m13 * l3 * u3 * u3 * k139
-                - m17 * l5 * u5 * u5 * k189 - m15 * l3 * u3 * u3 * k139
-                + m15 * l14 * u14 * u14 * k275 + m17 * l10 * u10 * u10 * k267
-                - m10 * g * k72 + m14 * l14 * u14 * u14 * k275
-                + m16 * l13 * u13 * u13 * k273 - m15 * l8 * u8 * u8 * k249
-                + m12 * l12 * u12 * u12 * k271 - m16 * l3 * u3 * u3 * k139)
-            + (-(m13 * l1 * u1 * u1 * k73) - m12 * l3 * u3 * u3 * k139
-                + m13 * l10 * u10 * u10 * k267 - m15 * g * k72 - m16 * l1 * u1 * u1 * k73
-                + m16 * l10 * u10 * u10 * k267 + m17 * l12 * u12 * u12 * k271
-                - m10 * l7 * u7 * u7 * k231 - m17 * l3 * u3 * u3 * k139
-                - m16 * l5 * u5 * u5 * k189 - m17 * l2 * u2 * u2 * k111
-                - m13 * l4 * u4 * u4 * k165 + m17 * l11 * u11 * u11 * k269
-                - m14 * l2 * u2 * u2 * k111 - m14 * l8 * u8 * u8 * k249
-                - m16 * l8 * u8 * u8 * k249)
-            + (-(m12 * l1 * u1 * u1 * k73) - m9 * l2 * u2 * u2 * k111
-                - m15 * l6 * u6 * u6 * k211 - m17 * l1 * u1 * u1 * k73
-                - m16 * l4 * u4 * u4 * k165 - m12 * l2 * u2 * u2 * k111
-                - m14 * l3 * u3 * u3 * k139 - m9 * l1 * u1 * u1 * k73
-                - m14 * l4 * u4 * u4 * k165 - m17 * l4 * u4 * u4 * k165
-                - m14 * l5 * u5 * u5 * k189 + m17 * l16 * u16 * u16 * k279
-                + m11 * l10 * u10 * u10 * k267 + m15 * l10 * u10 * u10 * k267
-                + m14 * l11 * u11 * u11 * k269 - m10 * l6 * u6 * u6 * k211)
-            + (-(m17 * g * k72) - m16 * l2 * u2 * u2 * k111 - m11 * l4 * u4 * u4 * k165
-                + m17 * l13 * u13 * u13 * k273 - m16 * g * k72
-                + m14 * l12 * u12 * u12 * k271 - m14 * l7 * u7 * u7 * k231
-                - m12 * l4 * u4 * u4 * k165 - m15 * l2 * u2 * u2 * k111
-                - m10 * l2 * u2 * u2 * k111 - m10 * l1 * u1 * u1 * k73
-                - m10 * l4 * u4 * u4 * k165 - m11 * l7 * u7 * u7 * k231
-                - m12 * l5 * u5 * u5 * k189 - m11 * l5 * u5 * u5 * k189
-                - m17 * l8 * u8 * u8 * k249)
-            + (m13 * l12 * u12 * u12 * k271 + m12 * l10 * u10 * u10 * k267
-                - m9 * l5 * u5 * u5 * k189 + m15 * l12 * u12 * u12 * k271
-                - m10 * l3 * u3 * u3 * k139));
+        * ((-(m14 * g * k65) - m9 * g * k65 - m13 * l6 * u6 * u6 * k273
+            - m11 * l1 * u1 * u1 * k213 + m16 * l16 * u16 * u16 * k303
+            + m16 * l12 * u12 * u12 * k304 - m12 * g * k65 + m16 * l11 * u11 * u11 * k305
+            - m14 * l1 * u1 * u1 * k213 + m16 * l15 * u15 * u15 * k306
+            - m13 * l7 * u7 * u7 * k287 + m14 * l10 * u10 * u10 * k307
+            + m15 * l11 * u11 * u11 * k305 - m9 * l6 * u6 * u6 * k273
+            - m11 * l8 * u8 * u8 * k300 - m11 * l2 * u2 * u2 * k225)
+            + (m14 * l13 * u13 * u13 * k308 + m10 * l10 * u10 * u10 * k307
+                - m17 * l6 * u6 * u6 * k273 - m11 * l6 * u6 * u6 * k273 - m13 * g * k65
+                - m13 * l2 * u2 * u2 * k225 - m14 * l6 * u6 * u6 * k273
+                + m17 * l15 * u15 * u15 * k306 - m12 * l8 * u8 * u8 * k300
+                + m15 * l15 * u15 * u15 * k306 - m15 * l7 * u7 * u7 * k287
+                - m10 * l8 * u8 * u8 * k300 - m13 * l5 * u5 * u5 * k261
+                + m13 * l13 * u13 * u13 * k308 - m17 * l7 * u7 * u7 * k287
+                - m15 * l4 * u4 * u4 * k255)
+            + (-(m9 * l3 * u3 * u3 * k244) - m11 * g * k65 - m13 * l8 * u8 * u8 * k300
+                - m12 * l6 * u6 * u6 * k273 + m17 * l14 * u14 * u14 * k309
+                + m16 * l14 * u14 * u14 * k309 + m13 * l11 * u11 * u11 * k305
+                + m12 * l11 * u11 * u11 * k305 - m16 * l6 * u6 * u6 * k273
+                - m9 * l8 * u8 * u8 * k300 - m16 * l7 * u7 * u7 * k287
+                - m9 * l7 * u7 * u7 * k287 - m15 * l5 * u5 * u5 * k261
+                - m12 * l7 * u7 * u7 * k287 - m11 * l3 * u3 * u3 * k244
+                - m10 * l5 * u5 * u5 * k261)
+            + (-(m15 * l1 * u1 * u1 * k213) + m11 * l11 * u11 * u11 * k305
+                - m9 * l4 * u4 * u4 * k255 + m15 * l13 * u13 * u13 * k308
+                + m17 * l17 * u17 * u17 * k310 - m13 * l3 * u3 * u3 * k244
+                - m17 * l5 * u5 * u5 * k261 - m15 * l3 * u3 * u3 * k244
+                + m15 * l14 * u14 * u14 * k309 + m17 * l10 * u10 * u10 * k307
+                - m10 * g * k65 + m14 * l14 * u14 * u14 * k309
+                + m16 * l13 * u13 * u13 * k308 - m15 * l8 * u8 * u8 * k300
+                + m12 * l12 * u12 * u12 * k304 - m16 * l3 * u3 * u3 * k244)
+            + (-(m13 * l1 * u1 * u1 * k213) - m12 * l3 * u3 * u3 * k244
+                + m13 * l10 * u10 * u10 * k307 - m15 * g * k65
+                - m16 * l1 * u1 * u1 * k213 + m16 * l10 * u10 * u10 * k307
+                + m17 * l12 * u12 * u12 * k304 - m10 * l7 * u7 * u7 * k287
+                - m17 * l3 * u3 * u3 * k244 - m16 * l5 * u5 * u5 * k261
+                - m17 * l2 * u2 * u2 * k225 - m13 * l4 * u4 * u4 * k255
+                + m17 * l11 * u11 * u11 * k305 - m14 * l2 * u2 * u2 * k225
+                - m14 * l8 * u8 * u8 * k300 - m16 * l8 * u8 * u8 * k300)
+            + (-(m12 * l1 * u1 * u1 * k213) - m9 * l2 * u2 * u2 * k225
+                - m15 * l6 * u6 * u6 * k273 - m17 * l1 * u1 * u1 * k213
+                - m16 * l4 * u4 * u4 * k255 - m12 * l2 * u2 * u2 * k225
+                - m14 * l3 * u3 * u3 * k244 - m9 * l1 * u1 * u1 * k213
+                - m14 * l4 * u4 * u4 * k255 - m17 * l4 * u4 * u4 * k255
+                - m14 * l5 * u5 * u5 * k261 + m17 * l16 * u16 * u16 * k303
+                + m11 * l10 * u10 * u10 * k307 + m15 * l10 * u10 * u10 * k307
+                + m14 * l11 * u11 * u11 * k305 - m10 * l6 * u6 * u6 * k273)
+            + (-(m17 * g * k65) - m16 * l2 * u2 * u2 * k225 - m11 * l4 * u4 * u4 * k255
+                + m17 * l13 * u13 * u13 * k308 - m16 * g * k65
+                + m14 * l12 * u12 * u12 * k304 - m14 * l7 * u7 * u7 * k287
+                - m12 * l4 * u4 * u4 * k255 - m15 * l2 * u2 * u2 * k225
+                - m10 * l2 * u2 * u2 * k225 - m10 * l1 * u1 * u1 * k213
+                - m10 * l4 * u4 * u4 * k255 - m11 * l7 * u7 * u7 * k287
+                - m12 * l5 * u5 * u5 * k261 - m11 * l5 * u5 * u5 * k261
+                - m17 * l8 * u8 * u8 * k300)
+            + (m13 * l12 * u12 * u12 * k304 + m12 * l10 * u10 * u10 * k307
+                - m9 * l5 * u5 * u5 * k261 + m15 * l12 * u12 * u12 * k304
+                - m10 * l3 * u3 * u3 * k244));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k76) - m17 * l3 * u3 * u3 * k141
-            - m16 * l4 * u4 * u4 * k167 - m14 * l1 * u1 * u1 * k76
-            - m15 * l5 * u5 * u5 * k191 + m16 * l12 * u12 * u12 * k285 - m10 * g * k75
-            - m16 * l7 * u7 * u7 * k233 + m16 * l16 * u16 * u16 * k293
-            + m15 * l11 * u11 * u11 * k283 + m17 * l12 * u12 * u12 * k285
-            + m13 * l13 * u13 * u13 * k287 - m10 * l4 * u4 * u4 * k167
-            - m15 * l1 * u1 * u1 * k76 - m13 * l8 * u8 * u8 * k251
-            - m13 * l3 * u3 * u3 * k141)
-            + (-(m15 * l7 * u7 * u7 * k233) + m16 * l11 * u11 * u11 * k283
-                + m17 * l11 * u11 * u11 * k283 + m17 * l14 * u14 * u14 * k289
-                - m12 * l1 * u1 * u1 * k76 - m10 * l8 * u8 * u8 * k251
-                - m16 * l9 * u9 * u9 * k267 - m17 * l4 * u4 * u4 * k167 - m15 * g * k75
-                - m12 * l6 * u6 * u6 * k213 - m11 * l2 * u2 * u2 * k113
-                - m11 * l9 * u9 * u9 * k267 - m12 * l4 * u4 * u4 * k167
-                - m11 * l8 * u8 * u8 * k251 - m10 * l5 * u5 * u5 * k191
-                - m17 * l9 * u9 * u9 * k267)
-            + (-(m15 * l9 * u9 * u9 * k267) - m16 * l1 * u1 * u1 * k76
-                - m14 * l9 * u9 * u9 * k267 - m13 * l7 * u7 * u7 * k233
-                - m14 * l2 * u2 * u2 * k113 - m11 * l6 * u6 * u6 * k213
-                - m16 * l8 * u8 * u8 * k251 + m13 * l11 * u11 * u11 * k283
-                + m17 * l17 * u17 * u17 * k295 - m14 * l7 * u7 * u7 * k233
-                - m14 * l8 * u8 * u8 * k251 - m17 * l2 * u2 * u2 * k113
-                - m12 * l9 * u9 * u9 * k267 - m10 * l3 * u3 * u3 * k141
-                - m10 * l7 * u7 * u7 * k233 - m16 * l5 * u5 * u5 * k191)
-            + (-(m15 * l3 * u3 * u3 * k141) - m11 * l1 * u1 * u1 * k76 - m17 * g * k75
-                - m14 * l3 * u3 * u3 * k141 - m13 * l9 * u9 * u9 * k267
-                - m17 * l7 * u7 * u7 * k233 - m10 * l2 * u2 * u2 * k113
-                - m11 * l7 * u7 * u7 * k233 + m14 * l11 * u11 * u11 * k283
-                + m17 * l13 * u13 * u13 * k287 - m15 * l6 * u6 * u6 * k213
-                - m17 * l1 * u1 * u1 * k76 + m12 * l11 * u11 * u11 * k283
-                - m13 * l4 * u4 * u4 * k167 - m14 * g * k75
-                + m15 * l14 * u14 * u14 * k289)
-            + (m15 * l15 * u15 * u15 * k291 + m14 * l14 * u14 * u14 * k289
-                - m14 * l6 * u6 * u6 * k213 + m11 * l11 * u11 * u11 * k283
-                - m13 * l1 * u1 * u1 * k76 - m12 * l5 * u5 * u5 * k191
-                + m15 * l12 * u12 * u12 * k285 - m13 * g * k75 - m12 * g * k75
-                - m12 * l3 * u3 * u3 * k141 - m11 * g * k75
-                + m12 * l12 * u12 * u12 * k285 - m16 * l2 * u2 * u2 * k113
-                + m16 * l13 * u13 * u13 * k287 - m15 * l2 * u2 * u2 * k113
-                + m15 * l13 * u13 * u13 * k287)
-            + (-(m13 * l2 * u2 * u2 * k113) - m10 * l9 * u9 * u9 * k267
-                - m14 * l4 * u4 * u4 * k167 + m14 * l13 * u13 * u13 * k287
-                + m16 * l14 * u14 * u14 * k289 - m13 * l6 * u6 * u6 * k213
-                - m14 * l5 * u5 * u5 * k191 + m14 * l12 * u12 * u12 * k285
-                - m11 * l4 * u4 * u4 * k167 - m15 * l4 * u4 * u4 * k167
-                - m17 * l6 * u6 * u6 * k213 - m16 * l3 * u3 * u3 * k141
-                + m13 * l12 * u12 * u12 * k285 - m15 * l8 * u8 * u8 * k251
-                + m16 * l15 * u15 * u15 * k291 - m10 * l6 * u6 * u6 * k213)
-            + (m17 * l15 * u15 * u15 * k291 - m12 * l7 * u7 * u7 * k233
-                + m17 * l16 * u16 * u16 * k293 - m12 * l2 * u2 * u2 * k113
-                - m16 * g * k75 - m11 * l5 * u5 * u5 * k191 - m12 * l8 * u8 * u8 * k251
-                - m11 * l3 * u3 * u3 * k141 - m17 * l8 * u8 * u8 * k251
-                - m16 * l6 * u6 * u6 * k213 - m17 * l5 * u5 * u5 * k191
-                - m13 * l5 * u5 * u5 * k191));
+        * ((-(m10 * l1 * u1 * u1 * k209) - m17 * l3 * u3 * u3 * k242
+            - m16 * l4 * u4 * u4 * k253 - m14 * l1 * u1 * u1 * k209
+            - m15 * l5 * u5 * u5 * k264 + m16 * l12 * u12 * u12 * k311 - m10 * g * k67
+            - m16 * l7 * u7 * u7 * k286 + m16 * l16 * u16 * u16 * k312
+            + m15 * l11 * u11 * u11 * k313 + m17 * l12 * u12 * u12 * k311
+            + m13 * l13 * u13 * u13 * k314 - m10 * l4 * u4 * u4 * k253
+            - m15 * l1 * u1 * u1 * k209 - m13 * l8 * u8 * u8 * k301
+            - m13 * l3 * u3 * u3 * k242)
+            + (-(m15 * l7 * u7 * u7 * k286) + m16 * l11 * u11 * u11 * k313
+                + m17 * l11 * u11 * u11 * k313 + m17 * l14 * u14 * u14 * k315
+                - m12 * l1 * u1 * u1 * k209 - m10 * l8 * u8 * u8 * k301
+                - m16 * l9 * u9 * u9 * k307 - m17 * l4 * u4 * u4 * k253 - m15 * g * k67
+                - m12 * l6 * u6 * u6 * k279 - m11 * l2 * u2 * u2 * k220
+                - m11 * l9 * u9 * u9 * k307 - m12 * l4 * u4 * u4 * k253
+                - m11 * l8 * u8 * u8 * k301 - m10 * l5 * u5 * u5 * k264
+                - m17 * l9 * u9 * u9 * k307)
+            + (-(m15 * l9 * u9 * u9 * k307) - m16 * l1 * u1 * u1 * k209
+                - m14 * l9 * u9 * u9 * k307 - m13 * l7 * u7 * u7 * k286
+                - m14 * l2 * u2 * u2 * k220 - m11 * l6 * u6 * u6 * k279
+                - m16 * l8 * u8 * u8 * k301 + m13 * l11 * u11 * u11 * k313
+                + m17 * l17 * u17 * u17 * k316 - m14 * l7 * u7 * u7 * k286
+                - m14 * l8 * u8 * u8 * k301 - m17 * l2 * u2 * u2 * k220
+                - m12 * l9 * u9 * u9 * k307 - m10 * l3 * u3 * u3 * k242
+                - m10 * l7 * u7 * u7 * k286 - m16 * l5 * u5 * u5 * k264)
+            + (-(m15 * l3 * u3 * u3 * k242) - m11 * l1 * u1 * u1 * k209 - m17 * g * k67
+                - m14 * l3 * u3 * u3 * k242 - m13 * l9 * u9 * u9 * k307
+                - m17 * l7 * u7 * u7 * k286 - m10 * l2 * u2 * u2 * k220
+                - m11 * l7 * u7 * u7 * k286 + m14 * l11 * u11 * u11 * k313
+                + m17 * l13 * u13 * u13 * k314 - m15 * l6 * u6 * u6 * k279
+                - m17 * l1 * u1 * u1 * k209 + m12 * l11 * u11 * u11 * k313
+                - m13 * l4 * u4 * u4 * k253 - m14 * g * k67
+                + m15 * l14 * u14 * u14 * k315)
+            + (m15 * l15 * u15 * u15 * k317 + m14 * l14 * u14 * u14 * k315
+                - m14 * l6 * u6 * u6 * k279 + m11 * l11 * u11 * u11 * k313
+                - m13 * l1 * u1 * u1 * k209 - m12 * l5 * u5 * u5 * k264
+                + m15 * l12 * u12 * u12 * k311 - m13 * g * k67 - m12 * g * k67
+                - m12 * l3 * u3 * u3 * k242 - m11 * g * k67
+                + m12 * l12 * u12 * u12 * k311 - m16 * l2 * u2 * u2 * k220
+                + m16 * l13 * u13 * u13 * k314 - m15 * l2 * u2 * u2 * k220
+                + m15 * l13 * u13 * u13 * k314)
+            + (-(m13 * l2 * u2 * u2 * k220) - m10 * l9 * u9 * u9 * k307
+                - m14 * l4 * u4 * u4 * k253 + m14 * l13 * u13 * u13 * k314
+                + m16 * l14 * u14 * u14 * k315 - m13 * l6 * u6 * u6 * k279
+                - m14 * l5 * u5 * u5 * k264 + m14 * l12 * u12 * u12 * k311
+                - m11 * l4 * u4 * u4 * k253 - m15 * l4 * u4 * u4 * k253
+                - m17 * l6 * u6 * u6 * k279 - m16 * l3 * u3 * u3 * k242
+                + m13 * l12 * u12 * u12 * k311 - m15 * l8 * u8 * u8 * k301
+                + m16 * l15 * u15 * u15 * k317 - m10 * l6 * u6 * u6 * k279)
+            + (m17 * l15 * u15 * u15 * k317 - m12 * l7 * u7 * u7 * k286
+                + m17 * l16 * u16 * u16 * k312 - m12 * l2 * u2 * u2 * k220
+                - m16 * g * k67 - m11 * l5 * u5 * u5 * k264 - m12 * l8 * u8 * u8 * k301
+                - m11 * l3 * u3 * u3 * k242 - m17 * l8 * u8 * u8 * k301
+                - m16 * l6 * u6 * u6 * k279 - m17 * l5 * u5 * u5 * k264
+                - m13 * l5 * u5 * u5 * k264));
     rhs[11] = l11
-        * ((-(m15 * l2 * u2 * u2 * k115) - m14 * l1 * u1 * u1 * k79
-            - m16 * l2 * u2 * u2 * k115 + m12 * l12 * u12 * u12 * k297 - m15 * g * k78
-            + m16 * l12 * u12 * u12 * k297 - m14 * l3 * u3 * u3 * k143
-            - m16 * l9 * u9 * u9 * k269 - m12 * l5 * u5 * u5 * k193
-            - m15 * l6 * u6 * u6 * k215 - m12 * l7 * u7 * u7 * k235
-            - m15 * l4 * u4 * u4 * k169 + m17 * l14 * u14 * u14 * k301
-            - m13 * l10 * u10 * u10 * k283 - m16 * l6 * u6 * u6 * k215
-            - m12 * l10 * u10 * u10 * k283)
-            + (m17 * l17 * u17 * u17 * k307 - m17 * l7 * u7 * u7 * k235 - m13 * g * k78
-                - m13 * l6 * u6 * u6 * k215 - m11 * g * k78 - m16 * l4 * u4 * u4 * k169
-                - m17 * l10 * u10 * u10 * k283 - m15 * l10 * u10 * u10 * k283
-                + m16 * l14 * u14 * u14 * k301 - m13 * l4 * u4 * u4 * k169
-                - m11 * l6 * u6 * u6 * k215 - m11 * l10 * u10 * u10 * k283
-                - m14 * l6 * u6 * u6 * k215 - m17 * l1 * u1 * u1 * k79
-                - m16 * l3 * u3 * u3 * k143 - m17 * l8 * u8 * u8 * k253)
-            + (-(m14 * l4 * u4 * u4 * k169) + m16 * l16 * u16 * u16 * k305
-                - m11 * l8 * u8 * u8 * k253 + m16 * l13 * u13 * u13 * k299
-                - m12 * l3 * u3 * u3 * k143 - m14 * l7 * u7 * u7 * k235
-                - m11 * l4 * u4 * u4 * k169 + m15 * l13 * u13 * u13 * k299
-                - m16 * l1 * u1 * u1 * k79 + m14 * l12 * u12 * u12 * k297
-                - m12 * l6 * u6 * u6 * k215 - m14 * l10 * u10 * u10 * k283
-                - m11 * l9 * u9 * u9 * k269 - m15 * l9 * u9 * u9 * k269
-                - m13 * l3 * u3 * u3 * k143 + m15 * l14 * u14 * u14 * k301)
-            + (-(m12 * l2 * u2 * u2 * k115) - m11 * l2 * u2 * u2 * k115
-                - m17 * l3 * u3 * u3 * k143 - m16 * g * k78
-                + m17 * l15 * u15 * u15 * k303 + m14 * l13 * u13 * u13 * k299
-                - m14 * l8 * u8 * u8 * k253 - m12 * l1 * u1 * u1 * k79
-                - m13 * l8 * u8 * u8 * k253 - m17 * l4 * u4 * u4 * k169
-                - m13 * l7 * u7 * u7 * k235 - m11 * l5 * u5 * u5 * k193
-                - m16 * l8 * u8 * u8 * k253 - m14 * g * k78
-                + m17 * l16 * u16 * u16 * k305 - m13 * l2 * u2 * u2 * k115)
-            + (-(m14 * l9 * u9 * u9 * k269) - m15 * l3 * u3 * u3 * k143
-                - m15 * l5 * u5 * u5 * k193 - m17 * l2 * u2 * u2 * k115
-                - m11 * l3 * u3 * u3 * k143 - m12 * l4 * u4 * u4 * k169
-                + m14 * l14 * u14 * u14 * k301 + m13 * l12 * u12 * u12 * k297
-                - m15 * l8 * u8 * u8 * k253 - m16 * l5 * u5 * u5 * k193
-                + m15 * l12 * u12 * u12 * k297 + m17 * l13 * u13 * u13 * k299
-                - m16 * l10 * u10 * u10 * k283 + m15 * l15 * u15 * u15 * k303
-                - m17 * l9 * u9 * u9 * k269 - m13 * l1 * u1 * u1 * k79)
-            + (-(m12 * l8 * u8 * u8 * k253) - m14 * l5 * u5 * u5 * k193
-                - m17 * l5 * u5 * u5 * k193 - m11 * l1 * u1 * u1 * k79 - m17 * g * k78
-                - m15 * l7 * u7 * u7 * k235 + m17 * l12 * u12 * u12 * k297
-                - m17 * l6 * u6 * u6 * k215 - m11 * l7 * u7 * u7 * k235
-                - m13 * l5 * u5 * u5 * k193 + m13 * l13 * u13 * u13 * k299
-                - m16 * l7 * u7 * u7 * k235 - m12 * g * k78 - m14 * l2 * u2 * u2 * k115
-                - m12 * l9 * u9 * u9 * k269 - m13 * l9 * u9 * u9 * k269)
-            + (-(m15 * l1 * u1 * u1 * k79) + m16 * l15 * u15 * u15 * k303));
+        * ((-(m15 * l2 * u2 * u2 * k228) - m14 * l1 * u1 * u1 * k203
+            - m16 * l2 * u2 * u2 * k228 + m12 * l12 * u12 * u12 * k318 - m15 * g * k69
+            + m16 * l12 * u12 * u12 * k318 - m14 * l3 * u3 * u3 * k235
+            - m16 * l9 * u9 * u9 * k305 - m12 * l5 * u5 * u5 * k267
+            - m15 * l6 * u6 * u6 * k276 - m12 * l7 * u7 * u7 * k289
+            - m15 * l4 * u4 * u4 * k249 + m17 * l14 * u14 * u14 * k319
+            - m13 * l10 * u10 * u10 * k313 - m16 * l6 * u6 * u6 * k276
+            - m12 * l10 * u10 * u10 * k313)
+            + (m17 * l17 * u17 * u17 * k320 - m17 * l7 * u7 * u7 * k289 - m13 * g * k69
+                - m13 * l6 * u6 * u6 * k276 - m11 * g * k69 - m16 * l4 * u4 * u4 * k249
+                - m17 * l10 * u10 * u10 * k313 - m15 * l10 * u10 * u10 * k313
+                + m16 * l14 * u14 * u14 * k319 - m13 * l4 * u4 * u4 * k249
+                - m11 * l6 * u6 * u6 * k276 - m11 * l10 * u10 * u10 * k313
+                - m14 * l6 * u6 * u6 * k276 - m17 * l1 * u1 * u1 * k203
+                - m16 * l3 * u3 * u3 * k235 - m17 * l8 * u8 * u8 * k297)
+            + (-(m14 * l4 * u4 * u4 * k249) + m16 * l16 * u16 * u16 * k321
+                - m11 * l8 * u8 * u8 * k297 + m16 * l13 * u13 * u13 * k322
+                - m12 * l3 * u3 * u3 * k235 - m14 * l7 * u7 * u7 * k289
+                - m11 * l4 * u4 * u4 * k249 + m15 * l13 * u13 * u13 * k322
+                - m16 * l1 * u1 * u1 * k203 + m14 * l12 * u12 * u12 * k318
+                - m12 * l6 * u6 * u6 * k276 - m14 * l10 * u10 * u10 * k313
+                - m11 * l9 * u9 * u9 * k305 - m15 * l9 * u9 * u9 * k305
+                - m13 * l3 * u3 * u3 * k235 + m15 * l14 * u14 * u14 * k319)
+            + (-(m12 * l2 * u2 * u2 * k228) - m11 * l2 * u2 * u2 * k228
+                - m17 * l3 * u3 * u3 * k235 - m16 * g * k69
+                + m17 * l15 * u15 * u15 * k323 + m14 * l13 * u13 * u13 * k322
+                - m14 * l8 * u8 * u8 * k297 - m12 * l1 * u1 * u1 * k203
+                - m13 * l8 * u8 * u8 * k297 - m17 * l4 * u4 * u4 * k249
+                - m13 * l7 * u7 * u7 * k289 - m11 * l5 * u5 * u5 * k267
+                - m16 * l8 * u8 * u8 * k297 - m14 * g * k69
+                + m17 * l16 * u16 * u16 * k321 - m13 * l2 * u2 * u2 * k228)
+            + (-(m14 * l9 * u9 * u9 * k305) - m15 * l3 * u3 * u3 * k235
+                - m15 * l5 * u5 * u5 * k267 - m17 * l2 * u2 * u2 * k228
+                - m11 * l3 * u3 * u3 * k235 - m12 * l4 * u4 * u4 * k249
+                + m14 * l14 * u14 * u14 * k319 + m13 * l12 * u12 * u12 * k318
+                - m15 * l8 * u8 * u8 * k297 - m16 * l5 * u5 * u5 * k267
+                + m15 * l12 * u12 * u12 * k318 + m17 * l13 * u13 * u13 * k322
+                - m16 * l10 * u10 * u10 * k313 + m15 * l15 * u15 * u15 * k323
+                - m17 * l9 * u9 * u9 * k305 - m13 * l1 * u1 * u1 * k203)
+            + (-(m12 * l8 * u8 * u8 * k297) - m14 * l5 * u5 * u5 * k267
+                - m17 * l5 * u5 * u5 * k267 - m11 * l1 * u1 * u1 * k203 - m17 * g * k69
+                - m15 * l7 * u7 * u7 * k289 + m17 * l12 * u12 * u12 * k318
+                - m17 * l6 * u6 * u6 * k276 - m11 * l7 * u7 * u7 * k289
+                - m13 * l5 * u5 * u5 * k267 + m13 * l13 * u13 * u13 * k322
+                - m16 * l7 * u7 * u7 * k289 - m12 * g * k69 - m14 * l2 * u2 * u2 * k228
+                - m12 * l9 * u9 * u9 * k305 - m13 * l9 * u9 * u9 * k305)
+            + (-(m15 * l1 * u1 * u1 * k203) + m16 * l15 * u15 * u15 * k323));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k285) - m13 * l8 * u8 * u8 * k255
-            - m16 * l5 * u5 * u5 * k195 - m14 * l8 * u8 * u8 * k255
-            - m14 * l11 * u11 * u11 * k297 + m17 * l17 * u17 * u17 * k317 - m14 * g * k81
-            - m12 * l10 * u10 * u10 * k285 + m15 * l15 * u15 * u15 * k313
-            - m12 * l7 * u7 * u7 * k237 - m12 * l8 * u8 * u8 * k255
-            - m14 * l2 * u2 * u2 * k117 - m13 * l2 * u2 * u2 * k117
-            + m16 * l15 * u15 * u15 * k313 + m13 * l13 * u13 * u13 * k309
-            - m15 * l2 * u2 * u2 * k117)
-            + (-(m14 * l5 * u5 * u5 * k195) + m16 * l14 * u14 * u14 * k311
-                + m15 * l13 * u13 * u13 * k309 - m15 * l6 * u6 * u6 * k217
-                - m13 * l5 * u5 * u5 * k195 - m16 * l7 * u7 * u7 * k237
-                - m12 * l4 * u4 * u4 * k171 - m17 * l1 * u1 * u1 * k82
-                - m17 * l10 * u10 * u10 * k285 - m13 * l9 * u9 * u9 * k271
-                - m12 * g * k81 - m12 * l5 * u5 * u5 * k195 - m17 * l8 * u8 * u8 * k255
-                - m16 * l9 * u9 * u9 * k271 - m15 * l4 * u4 * u4 * k171
-                - m12 * l9 * u9 * u9 * k271)
-            + (-(m13 * g * k81) - m14 * l4 * u4 * u4 * k171
-                - m17 * l11 * u11 * u11 * k297 - m17 * l5 * u5 * u5 * k195
-                + m17 * l13 * u13 * u13 * k309 - m15 * g * k81
-                - m16 * l6 * u6 * u6 * k217 - m16 * l4 * u4 * u4 * k171
-                - m12 * l2 * u2 * u2 * k117 - m15 * l5 * u5 * u5 * k195
-                - m13 * l3 * u3 * u3 * k145 - m17 * l6 * u6 * u6 * k217
-                + m15 * l14 * u14 * u14 * k311 - m16 * l10 * u10 * u10 * k285
-                - m15 * l3 * u3 * u3 * k145 - m17 * l3 * u3 * u3 * k145)
-            + (-(m12 * l1 * u1 * u1 * k82) - m16 * l8 * u8 * u8 * k255
-                - m16 * l3 * u3 * u3 * k145 - m15 * l10 * u10 * u10 * k285
-                - m16 * g * k81 - m13 * l6 * u6 * u6 * k217 - m14 * l6 * u6 * u6 * k217
-                - m14 * l1 * u1 * u1 * k82 - m17 * l2 * u2 * u2 * k117
-                - m17 * l7 * u7 * u7 * k237 + m14 * l13 * u13 * u13 * k309
-                - m16 * l11 * u11 * u11 * k297 - m15 * l1 * u1 * u1 * k82
-                - m13 * l1 * u1 * u1 * k82 - m12 * l3 * u3 * u3 * k145
-                - m13 * l4 * u4 * u4 * k171)
-            + (m17 * l14 * u14 * u14 * k311 - m13 * l7 * u7 * u7 * k237
-                - m14 * l7 * u7 * u7 * k237 - m15 * l8 * u8 * u8 * k255
-                + m17 * l16 * u16 * u16 * k315 - m12 * l11 * u11 * u11 * k297
-                + m14 * l14 * u14 * u14 * k311 - m15 * l9 * u9 * u9 * k271
-                - m12 * l6 * u6 * u6 * k217 - m13 * l11 * u11 * u11 * k297
-                + m16 * l16 * u16 * u16 * k315 + m17 * l15 * u15 * u15 * k313
-                - m17 * g * k81 + m16 * l13 * u13 * u13 * k309 - m16 * l1 * u1 * u1 * k82
-                - m13 * l10 * u10 * u10 * k285)
-            + (-(m17 * l9 * u9 * u9 * k271) - m17 * l4 * u4 * u4 * k171
-                - m14 * l9 * u9 * u9 * k271 - m16 * l2 * u2 * u2 * k117
-                - m14 * l3 * u3 * u3 * k145 - m15 * l11 * u11 * u11 * k297
-                - m15 * l7 * u7 * u7 * k237));
+        * ((-(m14 * l10 * u10 * u10 * k311) - m13 * l8 * u8 * u8 * k296
+            - m16 * l5 * u5 * u5 * k268 - m14 * l8 * u8 * u8 * k296
+            - m14 * l11 * u11 * u11 * k318 + m17 * l17 * u17 * u17 * k324 - m14 * g * k71
+            - m12 * l10 * u10 * u10 * k311 + m15 * l15 * u15 * u15 * k325
+            - m12 * l7 * u7 * u7 * k288 - m12 * l8 * u8 * u8 * k296
+            - m14 * l2 * u2 * u2 * k232 - m13 * l2 * u2 * u2 * k232
+            + m16 * l15 * u15 * u15 * k325 + m13 * l13 * u13 * u13 * k326
+            - m15 * l2 * u2 * u2 * k232)
+            + (-(m14 * l5 * u5 * u5 * k268) + m16 * l14 * u14 * u14 * k327
+                + m15 * l13 * u13 * u13 * k326 - m15 * l6 * u6 * u6 * k275
+                - m13 * l5 * u5 * u5 * k268 - m16 * l7 * u7 * u7 * k288
+                - m12 * l4 * u4 * u4 * k258 - m17 * l1 * u1 * u1 * k215
+                - m17 * l10 * u10 * u10 * k311 - m13 * l9 * u9 * u9 * k304
+                - m12 * g * k71 - m12 * l5 * u5 * u5 * k268 - m17 * l8 * u8 * u8 * k296
+                - m16 * l9 * u9 * u9 * k304 - m15 * l4 * u4 * u4 * k258
+                - m12 * l9 * u9 * u9 * k304)
+            + (-(m13 * g * k71) - m14 * l4 * u4 * u4 * k258
+                - m17 * l11 * u11 * u11 * k318 - m17 * l5 * u5 * u5 * k268
+                + m17 * l13 * u13 * u13 * k326 - m15 * g * k71
+                - m16 * l6 * u6 * u6 * k275 - m16 * l4 * u4 * u4 * k258
+                - m12 * l2 * u2 * u2 * k232 - m15 * l5 * u5 * u5 * k268
+                - m13 * l3 * u3 * u3 * k241 - m17 * l6 * u6 * u6 * k275
+                + m15 * l14 * u14 * u14 * k327 - m16 * l10 * u10 * u10 * k311
+                - m15 * l3 * u3 * u3 * k241 - m17 * l3 * u3 * u3 * k241)
+            + (-(m12 * l1 * u1 * u1 * k215) - m16 * l8 * u8 * u8 * k296
+                - m16 * l3 * u3 * u3 * k241 - m15 * l10 * u10 * u10 * k311
+                - m16 * g * k71 - m13 * l6 * u6 * u6 * k275 - m14 * l6 * u6 * u6 * k275
+                - m14 * l1 * u1 * u1 * k215 - m17 * l2 * u2 * u2 * k232
+                - m17 * l7 * u7 * u7 * k288 + m14 * l13 * u13 * u13 * k326
+                - m16 * l11 * u11 * u11 * k318 - m15 * l1 * u1 * u1 * k215
+                - m13 * l1 * u1 * u1 * k215 - m12 * l3 * u3 * u3 * k241
+                - m13 * l4 * u4 * u4 * k258)
+            + (m17 * l14 * u14 * u14 * k327 - m13 * l7 * u7 * u7 * k288
+                - m14 * l7 * u7 * u7 * k288 - m15 * l8 * u8 * u8 * k296
+                + m17 * l16 * u16 * u16 * k328 - m12 * l11 * u11 * u11 * k318
+                + m14 * l14 * u14 * u14 * k327 - m15 * l9 * u9 * u9 * k304
+                - m12 * l6 * u6 * u6 * k275 - m13 * l11 * u11 * u11 * k318
+                + m16 * l16 * u16 * u16 * k328 + m17 * l15 * u15 * u15 * k325
+                - m17 * g * k71 + m16 * l13 * u13 * u13 * k326
+                - m16 * l1 * u1 * u1 * k215 - m13 * l10 * u10 * u10 * k311)
+            + (-(m17 * l9 * u9 * u9 * k304) - m17 * l4 * u4 * u4 * k258
+                - m14 * l9 * u9 * u9 * k304 - m16 * l2 * u2 * u2 * k232
+                - m14 * l3 * u3 * u3 * k241 - m15 * l11 * u11 * u11 * k318
+                - m15 * l7 * u7 * u7 * k288));
     rhs[13] = l13
-        * ((-(m17 * l3 * u3 * u3 * k147) + m16 * l14 * u14 * u14 * k319
-            - m15 * l6 * u6 * u6 * k219 - m16 * l4 * u4 * u4 * k173
-            - m16 * l10 * u10 * u10 * k287 - m16 * l6 * u6 * u6 * k219
-            - m15 * l11 * u11 * u11 * k299 - m16 * l9 * u9 * u9 * k273
-            - m15 * l5 * u5 * u5 * k197 + m14 * l14 * u14 * u14 * k319
-            - m15 * l4 * u4 * u4 * k173 - m14 * l3 * u3 * u3 * k147
-            - m15 * l1 * u1 * u1 * k85 + m15 * l14 * u14 * u14 * k319
-            + m17 * l16 * u16 * u16 * k323 - m13 * l6 * u6 * u6 * k219)
-            + (-(m17 * l11 * u11 * u11 * k299) - m16 * l3 * u3 * u3 * k147
-                - m17 * l4 * u4 * u4 * k173 - m16 * l1 * u1 * u1 * k85
-                - m17 * l5 * u5 * u5 * k197 - m17 * l8 * u8 * u8 * k257
-                - m13 * l7 * u7 * u7 * k239 - m15 * l10 * u10 * u10 * k287
-                - m15 * l9 * u9 * u9 * k273 - m14 * l12 * u12 * u12 * k309
-                - m14 * l9 * u9 * u9 * k273 - m15 * l2 * u2 * u2 * k119
-                - m17 * l6 * u6 * u6 * k219 - m17 * l12 * u12 * u12 * k309
-                + m16 * l16 * u16 * u16 * k323 + m17 * l15 * u15 * u15 * k321)
-            + (-(m13 * l10 * u10 * u10 * k287) - m14 * l2 * u2 * u2 * k119
-                - m15 * l7 * u7 * u7 * k239 - m16 * l7 * u7 * u7 * k239
-                - m16 * l11 * u11 * u11 * k299 - m14 * l8 * u8 * u8 * k257
-                - m17 * l9 * u9 * u9 * k273 - m13 * l4 * u4 * u4 * k173
-                - m13 * l8 * u8 * u8 * k257 - m16 * l12 * u12 * u12 * k309
-                - m14 * l5 * u5 * u5 * k197 + m17 * l17 * u17 * u17 * k325
-                - m13 * l5 * u5 * u5 * k197 - m15 * l3 * u3 * u3 * k147 - m16 * g * k84
-                - m17 * l10 * u10 * u10 * k287)
-            + (-(m17 * l7 * u7 * u7 * k239) + m15 * l15 * u15 * u15 * k321
-                - m15 * l8 * u8 * u8 * k257 - m15 * l12 * u12 * u12 * k309
-                + m16 * l15 * u15 * u15 * k321 - m14 * l4 * u4 * u4 * k173
-                - m17 * g * k84 - m13 * g * k84 + m17 * l14 * u14 * u14 * k319
-                - m14 * l7 * u7 * u7 * k239 - m13 * l1 * u1 * u1 * k85
-                - m13 * l9 * u9 * u9 * k273 - m14 * l1 * u1 * u1 * k85
-                - m16 * l2 * u2 * u2 * k119 - m13 * l12 * u12 * u12 * k309
-                - m16 * l5 * u5 * u5 * k197)
-            + (-(m13 * l2 * u2 * u2 * k119) - m13 * l11 * u11 * u11 * k299
-                - m13 * l3 * u3 * u3 * k147 - m14 * l11 * u11 * u11 * k299
-                - m17 * l2 * u2 * u2 * k119 - m14 * l10 * u10 * u10 * k287
-                - m14 * l6 * u6 * u6 * k219 - m17 * l1 * u1 * u1 * k85
-                - m16 * l8 * u8 * u8 * k257 - m15 * g * k84 - m14 * g * k84));
+        * ((-(m17 * l3 * u3 * u3 * k236) + m16 * l14 * u14 * u14 * k329
+            - m15 * l6 * u6 * u6 * k281 - m16 * l4 * u4 * u4 * k250
+            - m16 * l10 * u10 * u10 * k314 - m16 * l6 * u6 * u6 * k281
+            - m15 * l11 * u11 * u11 * k322 - m16 * l9 * u9 * u9 * k308
+            - m15 * l5 * u5 * u5 * k265 + m14 * l14 * u14 * u14 * k329
+            - m15 * l4 * u4 * u4 * k250 - m14 * l3 * u3 * u3 * k236
+            - m15 * l1 * u1 * u1 * k218 + m15 * l14 * u14 * u14 * k329
+            + m17 * l16 * u16 * u16 * k330 - m13 * l6 * u6 * u6 * k281)
+            + (-(m17 * l11 * u11 * u11 * k322) - m16 * l3 * u3 * u3 * k236
+                - m17 * l4 * u4 * u4 * k250 - m16 * l1 * u1 * u1 * k218
+                - m17 * l5 * u5 * u5 * k265 - m17 * l8 * u8 * u8 * k295
+                - m13 * l7 * u7 * u7 * k285 - m15 * l10 * u10 * u10 * k314
+                - m15 * l9 * u9 * u9 * k308 - m14 * l12 * u12 * u12 * k326
+                - m14 * l9 * u9 * u9 * k308 - m15 * l2 * u2 * u2 * k221
+                - m17 * l6 * u6 * u6 * k281 - m17 * l12 * u12 * u12 * k326
+                + m16 * l16 * u16 * u16 * k330 + m17 * l15 * u15 * u15 * k331)
+            + (-(m13 * l10 * u10 * u10 * k314) - m14 * l2 * u2 * u2 * k221
+                - m15 * l7 * u7 * u7 * k285 - m16 * l7 * u7 * u7 * k285
+                - m16 * l11 * u11 * u11 * k322 - m14 * l8 * u8 * u8 * k295
+                - m17 * l9 * u9 * u9 * k308 - m13 * l4 * u4 * u4 * k250
+                - m13 * l8 * u8 * u8 * k295 - m16 * l12 * u12 * u12 * k326
+                - m14 * l5 * u5 * u5 * k265 + m17 * l17 * u17 * u17 * k332
+                - m13 * l5 * u5 * u5 * k265 - m15 * l3 * u3 * u3 * k236 - m16 * g * k73
+                - m17 * l10 * u10 * u10 * k314)
+            + (-(m17 * l7 * u7 * u7 * k285) + m15 * l15 * u15 * u15 * k331
+                - m15 * l8 * u8 * u8 * k295 - m15 * l12 * u12 * u12 * k326
+                + m16 * l15 * u15 * u15 * k331 - m14 * l4 * u4 * u4 * k250
+                - m17 * g * k73 - m13 * g * k73 + m17 * l14 * u14 * u14 * k329
+                - m14 * l7 * u7 * u7 * k285 - m13 * l1 * u1 * u1 * k218
+                - m13 * l9 * u9 * u9 * k308 - m14 * l1 * u1 * u1 * k218
+                - m16 * l2 * u2 * u2 * k221 - m13 * l12 * u12 * u12 * k326
+                - m16 * l5 * u5 * u5 * k265)
+            + (-(m13 * l2 * u2 * u2 * k221) - m13 * l11 * u11 * u11 * k322
+                - m13 * l3 * u3 * u3 * k236 - m14 * l11 * u11 * u11 * k322
+                - m17 * l2 * u2 * u2 * k221 - m14 * l10 * u10 * u10 * k314
+                - m14 * l6 * u6 * u6 * k281 - m17 * l1 * u1 * u1 * k218
+                - m16 * l8 * u8 * u8 * k295 - m15 * g * k73 - m14 * g * k73));
     rhs[14] = l14
-        * ((-(m14 * l5 * u5 * u5 * k199) - m16 * l12 * u12 * u12 * k311
-            - m15 * l10 * u10 * u10 * k289 - m16 * l3 * u3 * u3 * k149
-            - m16 * l6 * u6 * u6 * k221 - m16 * l7 * u7 * u7 * k241
-            - m16 * l11 * u11 * u11 * k301 - m17 * l12 * u12 * u12 * k311
-            - m14 * l13 * u13 * u13 * k319 - m17 * l3 * u3 * u3 * k149
-            + m16 * l16 * u16 * u16 * k329 - m15 * l8 * u8 * u8 * k259
-            - m14 * l10 * u10 * u10 * k289 - m16 * l13 * u13 * u13 * k319
-            - m16 * l9 * u9 * u9 * k275 - m16 * l2 * u2 * u2 * k121)
-            + (-(m15 * l13 * u13 * u13 * k319) + m16 * l15 * u15 * u15 * k327
-                - m17 * l7 * u7 * u7 * k241 + m17 * l17 * u17 * u17 * k331
-                - m15 * l1 * u1 * u1 * k88 - m17 * l11 * u11 * u11 * k301
-                - m16 * l5 * u5 * u5 * k199 - m16 * l8 * u8 * u8 * k259
-                - m15 * l11 * u11 * u11 * k301 - m17 * l1 * u1 * u1 * k88
-                - m15 * l6 * u6 * u6 * k221 - m14 * l9 * u9 * u9 * k275
-                - m17 * l4 * u4 * u4 * k175 - m14 * l11 * u11 * u11 * k301
-                - m16 * l10 * u10 * u10 * k289 - m17 * g * k87)
-            + (-(m15 * l4 * u4 * u4 * k175) + m15 * l15 * u15 * u15 * k327
-                - m14 * l4 * u4 * u4 * k175 - m15 * l3 * u3 * u3 * k149
-                - m14 * l8 * u8 * u8 * k259 - m15 * l7 * u7 * u7 * k241
-                - m14 * l2 * u2 * u2 * k121 - m15 * l12 * u12 * u12 * k311
-                - m17 * l13 * u13 * u13 * k319 - m14 * l7 * u7 * u7 * k241
-                - m14 * l3 * u3 * u3 * k149 - m15 * l2 * u2 * u2 * k121
-                - m17 * l5 * u5 * u5 * k199 - m15 * l5 * u5 * u5 * k199
-                + m17 * l15 * u15 * u15 * k327 - m17 * l9 * u9 * u9 * k275)
-            + (-(m14 * l1 * u1 * u1 * k88) - m16 * l1 * u1 * u1 * k88
-                - m14 * l12 * u12 * u12 * k311 - m17 * l6 * u6 * u6 * k221
-                - m16 * g * k87 + m17 * l16 * u16 * u16 * k329
-                - m16 * l4 * u4 * u4 * k175 - m14 * l6 * u6 * u6 * k221 - m15 * g * k87
-                - m15 * l9 * u9 * u9 * k275 - m17 * l8 * u8 * u8 * k259
-                - m17 * l10 * u10 * u10 * k289 - m14 * g * k87
-                - m17 * l2 * u2 * u2 * k121));
+        * ((-(m14 * l5 * u5 * u5 * k269) - m16 * l12 * u12 * u12 * k327
+            - m15 * l10 * u10 * u10 * k315 - m16 * l3 * u3 * u3 * k245
+            - m16 * l6 * u6 * u6 * k278 - m16 * l7 * u7 * u7 * k290
+            - m16 * l11 * u11 * u11 * k319 - m17 * l12 * u12 * u12 * k327
+            - m14 * l13 * u13 * u13 * k329 - m17 * l3 * u3 * u3 * k245
+            + m16 * l16 * u16 * u16 * k333 - m15 * l8 * u8 * u8 * k294
+            - m14 * l10 * u10 * u10 * k315 - m16 * l13 * u13 * u13 * k329
+            - m16 * l9 * u9 * u9 * k309 - m16 * l2 * u2 * u2 * k227)
+            + (-(m15 * l13 * u13 * u13 * k329) + m16 * l15 * u15 * u15 * k334
+                - m17 * l7 * u7 * u7 * k290 + m17 * l17 * u17 * u17 * k335
+                - m15 * l1 * u1 * u1 * k208 - m17 * l11 * u11 * u11 * k319
+                - m16 * l5 * u5 * u5 * k269 - m16 * l8 * u8 * u8 * k294
+                - m15 * l11 * u11 * u11 * k319 - m17 * l1 * u1 * u1 * k208
+                - m15 * l6 * u6 * u6 * k278 - m14 * l9 * u9 * u9 * k309
+                - m17 * l4 * u4 * u4 * k257 - m14 * l11 * u11 * u11 * k319
+                - m16 * l10 * u10 * u10 * k315 - m17 * g * k75)
+            + (-(m15 * l4 * u4 * u4 * k257) + m15 * l15 * u15 * u15 * k334
+                - m14 * l4 * u4 * u4 * k257 - m15 * l3 * u3 * u3 * k245
+                - m14 * l8 * u8 * u8 * k294 - m15 * l7 * u7 * u7 * k290
+                - m14 * l2 * u2 * u2 * k227 - m15 * l12 * u12 * u12 * k327
+                - m17 * l13 * u13 * u13 * k329 - m14 * l7 * u7 * u7 * k290
+                - m14 * l3 * u3 * u3 * k245 - m15 * l2 * u2 * u2 * k227
+                - m17 * l5 * u5 * u5 * k269 - m15 * l5 * u5 * u5 * k269
+                + m17 * l15 * u15 * u15 * k334 - m17 * l9 * u9 * u9 * k309)
+            + (-(m14 * l1 * u1 * u1 * k208) - m16 * l1 * u1 * u1 * k208
+                - m14 * l12 * u12 * u12 * k327 - m17 * l6 * u6 * u6 * k278
+                - m16 * g * k75 + m17 * l16 * u16 * u16 * k333
+                - m16 * l4 * u4 * u4 * k257 - m14 * l6 * u6 * u6 * k278 - m15 * g * k75
+                - m15 * l9 * u9 * u9 * k309 - m17 * l8 * u8 * u8 * k294
+                - m17 * l10 * u10 * u10 * k315 - m14 * g * k75
+                - m17 * l2 * u2 * u2 * k227));
     rhs[15] = l15
-        * ((-(m16 * l11 * u11 * u11 * k303) - m15 * l9 * u9 * u9 * k277 - m16 * g * k90
-            - m15 * g * k90 - m17 * l6 * u6 * u6 * k223 + m17 * l17 * u17 * u17 * k335
-            - m17 * l4 * u4 * u4 * k177 - m17 * l7 * u7 * u7 * k243
-            + m16 * l16 * u16 * u16 * k333 - m17 * l3 * u3 * u3 * k151
-            - m15 * l12 * u12 * u12 * k313 - m16 * l9 * u9 * u9 * k277
-            - m15 * l1 * u1 * u1 * k91 - m17 * l9 * u9 * u9 * k277
-            - m15 * l11 * u11 * u11 * k303 - m17 * l10 * u10 * u10 * k291)
-            + (-(m17 * l2 * u2 * u2 * k123) - m16 * l10 * u10 * u10 * k291
-                - m16 * l2 * u2 * u2 * k123 - m15 * l7 * u7 * u7 * k243
-                - m15 * l14 * u14 * u14 * k327 - m16 * l12 * u12 * u12 * k313
-                - m16 * l14 * u14 * u14 * k327 - m17 * l12 * u12 * u12 * k313
-                - m16 * l5 * u5 * u5 * k201 - m16 * l3 * u3 * u3 * k151
-                - m16 * l7 * u7 * u7 * k243 - m17 * l11 * u11 * u11 * k303
-                - m15 * l3 * u3 * u3 * k151 - m17 * l13 * u13 * u13 * k321
-                - m15 * l10 * u10 * u10 * k291 - m15 * l8 * u8 * u8 * k261)
-            + (-(m17 * l5 * u5 * u5 * k201) - m17 * l14 * u14 * u14 * k327
-                + m17 * l16 * u16 * u16 * k333 - m15 * l2 * u2 * u2 * k123
-                - m16 * l8 * u8 * u8 * k261 - m15 * l4 * u4 * u4 * k177 - m17 * g * k90
-                - m17 * l1 * u1 * u1 * k91 - m17 * l8 * u8 * u8 * k261
-                - m15 * l13 * u13 * u13 * k321 - m16 * l6 * u6 * u6 * k223
-                - m15 * l6 * u6 * u6 * k223 - m16 * l4 * u4 * u4 * k177
-                - m16 * l1 * u1 * u1 * k91 - m16 * l13 * u13 * u13 * k321
-                - m15 * l5 * u5 * u5 * k201));
+        * ((-(m16 * l11 * u11 * u11 * k323) - m15 * l9 * u9 * u9 * k306 - m16 * g * k77
+            - m15 * g * k77 - m17 * l6 * u6 * u6 * k283 + m17 * l17 * u17 * u17 * k336
+            - m17 * l4 * u4 * u4 * k254 - m17 * l7 * u7 * u7 * k291
+            + m16 * l16 * u16 * u16 * k337 - m17 * l3 * u3 * u3 * k234
+            - m15 * l12 * u12 * u12 * k325 - m16 * l9 * u9 * u9 * k306
+            - m15 * l1 * u1 * u1 * k216 - m17 * l9 * u9 * u9 * k306
+            - m15 * l11 * u11 * u11 * k323 - m17 * l10 * u10 * u10 * k317)
+            + (-(m17 * l2 * u2 * u2 * k231) - m16 * l10 * u10 * u10 * k317
+                - m16 * l2 * u2 * u2 * k231 - m15 * l7 * u7 * u7 * k291
+                - m15 * l14 * u14 * u14 * k334 - m16 * l12 * u12 * u12 * k325
+                - m16 * l14 * u14 * u14 * k334 - m17 * l12 * u12 * u12 * k325
+                - m16 * l5 * u5 * u5 * k271 - m16 * l3 * u3 * u3 * k234
+                - m16 * l7 * u7 * u7 * k291 - m17 * l11 * u11 * u11 * k323
+                - m15 * l3 * u3 * u3 * k234 - m17 * l13 * u13 * u13 * k331
+                - m15 * l10 * u10 * u10 * k317 - m15 * l8 * u8 * u8 * k299)
+            + (-(m17 * l5 * u5 * u5 * k271) - m17 * l14 * u14 * u14 * k334
+                + m17 * l16 * u16 * u16 * k337 - m15 * l2 * u2 * u2 * k231
+                - m16 * l8 * u8 * u8 * k299 - m15 * l4 * u4 * u4 * k254 - m17 * g * k77
+                - m17 * l1 * u1 * u1 * k216 - m17 * l8 * u8 * u8 * k299
+                - m15 * l13 * u13 * u13 * k331 - m16 * l6 * u6 * u6 * k283
+                - m15 * l6 * u6 * u6 * k283 - m16 * l4 * u4 * u4 * k254
+                - m16 * l1 * u1 * u1 * k216 - m16 * l13 * u13 * u13 * k331
+                - m15 * l5 * u5 * u5 * k271));
     rhs[16] = l16
-        * ((-(m16 * l11 * u11 * u11 * k305) - m16 * l6 * u6 * u6 * k225
-            - m17 * l5 * u5 * u5 * k203 - m16 * l3 * u3 * u3 * k153
-            - m17 * l11 * u11 * u11 * k305 - m16 * l10 * u10 * u10 * k293
-            - m17 * l8 * u8 * u8 * k263 - m17 * l3 * u3 * u3 * k153
-            - m16 * l14 * u14 * u14 * k329 - m16 * l15 * u15 * u15 * k333
-            - m16 * l4 * u4 * u4 * k179 - m17 * l7 * u7 * u7 * k245
-            - m16 * l13 * u13 * u13 * k323 - m16 * l5 * u5 * u5 * k203 - m17 * g * k93
-            - m16 * l9 * u9 * u9 * k279)
-            + (-(m17 * l15 * u15 * u15 * k333) - m16 * l7 * u7 * u7 * k245
-                + m17 * l17 * u17 * u17 * k337 - m17 * l6 * u6 * u6 * k225
-                - m16 * l2 * u2 * u2 * k125 - m17 * l2 * u2 * u2 * k125
-                - m16 * l1 * u1 * u1 * k94 - m17 * l14 * u14 * u14 * k329
-                - m16 * l8 * u8 * u8 * k263 - m17 * l1 * u1 * u1 * k94
-                - m17 * l9 * u9 * u9 * k279 - m16 * l12 * u12 * u12 * k315
-                - m17 * l10 * u10 * u10 * k293 - m17 * l4 * u4 * u4 * k179
-                - m17 * l13 * u13 * u13 * k323 - m16 * g * k93)
-            + (-(m17 * l12 * u12 * u12 * k315)));
+        * ((-(m16 * l11 * u11 * u11 * k321) - m16 * l6 * u6 * u6 * k280
+            - m17 * l5 * u5 * u5 * k266 - m16 * l3 * u3 * u3 * k247
+            - m17 * l11 * u11 * u11 * k321 - m16 * l10 * u10 * u10 * k312
+            - m17 * l8 * u8 * u8 * k298 - m17 * l3 * u3 * u3 * k247
+            - m16 * l14 * u14 * u14 * k333 - m16 * l15 * u15 * u15 * k337
+            - m16 * l4 * u4 * u4 * k259 - m17 * l7 * u7 * u7 * k292
+            - m16 * l13 * u13 * u13 * k330 - m16 * l5 * u5 * u5 * k266 - m17 * g * k79
+            - m16 * l9 * u9 * u9 * k303)
+            + (-(m17 * l15 * u15 * u15 * k337) - m16 * l7 * u7 * u7 * k292
+                + m17 * l17 * u17 * u17 * k338 - m17 * l6 * u6 * u6 * k280
+                - m16 * l2 * u2 * u2 * k230 - m17 * l2 * u2 * u2 * k230
+                - m16 * l1 * u1 * u1 * k214 - m17 * l14 * u14 * u14 * k333
+                - m16 * l8 * u8 * u8 * k298 - m17 * l1 * u1 * u1 * k214
+                - m17 * l9 * u9 * u9 * k303 - m16 * l12 * u12 * u12 * k328
+                - m17 * l10 * u10 * u10 * k312 - m17 * l4 * u4 * u4 * k259
+                - m17 * l13 * u13 * u13 * k330 - m16 * g * k79)
+            + (-(m17 * l12 * u12 * u12 * k328)));
     rhs[17] = -(m17 * l17
-        * ((l6 * u6 * u6 * k227 + l13 * u13 * u13 * k325 + l7 * u7 * u7 * k247
-            + l9 * u9 * u9 * k281 + l4 * u4 * u4 * k181 + l12 * u12 * u12 * k317
-            + l11 * u11 * u11 * k307 + l3 * u3 * u3 * k155 + l15 * u15 * u15 * k335
-            + l14 * u14 * u14 * k331 + l8 * u8 * u8 * k265 + l16 * u16 * u16 * k337
-            + l10 * u10 * u10 * k295 + g * k96 + l2 * u2 * u2 * k127
-            + l1 * u1 * u1 * k97) + (l5 * u5 * u5 * k205)));
+        * ((l6 * u6 * u6 * k282 + l13 * u13 * u13 * k332 + l7 * u7 * u7 * k293
+            + l9 * u9 * u9 * k310 + l4 * u4 * u4 * k260 + l12 * u12 * u12 * k324
+            + l11 * u11 * u11 * k320 + l3 * u3 * u3 * k246 + l15 * u15 * u15 * k336
+            + l14 * u14 * u14 * k335 + l8 * u8 * u8 * k302 + l16 * u16 * u16 * k338
+            + l10 * u10 * u10 * k316 + g * k81 + l2 * u2 * u2 * k233
+            + l1 * u1 * u1 * k217) + (l5 * u5 * u5 * k272)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

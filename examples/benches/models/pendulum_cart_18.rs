@@ -307,52 +307,52 @@ pub fn linear_system(
         + m15 + m16) + (m17 + m18);
     let k1 = ::libm::sin(q1);
     let k2 = -(l1 * k0 * k1);
-    let k3 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k3 = ::libm::sin(q2);
+    let k4 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18);
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k12 = ::libm::sin(q5);
+    let k13 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k13 * k12);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
+    let k14 = -(l5 * k12 * k13);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k17 = -(l6 * k15 * k16);
     let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
     let k19 = ::libm::sin(q7);
     let k20 = -(l7 * k18 * k19);
     let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
     let k22 = ::libm::sin(q8);
     let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k25 * k24);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k28 * k27);
-    let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
+    let k24 = ::libm::sin(q9);
+    let k25 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k26 = -(l9 * k24 * k25);
+    let k27 = ::libm::sin(q10);
+    let k28 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k29 = -(l10 * k27 * k28);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k32 = -(l11 * k30 * k31);
     let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18;
     let k34 = ::libm::sin(q12);
     let k35 = -(l12 * k33 * k34);
-    let k36 = m13 + m14 + m15 + m16 + m17 + m18;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14 + m15 + m16 + m17 + m18;
+    let k38 = -(l13 * k36 * k37);
     let k39 = m14 + m15 + m16 + m17 + m18;
     let k40 = ::libm::sin(q14);
     let k41 = -(l14 * k39 * k40);
-    let k42 = m15 + m16 + m17 + m18;
-    let k43 = ::libm::sin(q15);
-    let k44 = -(l15 * k43 * k42);
+    let k42 = ::libm::sin(q15);
+    let k43 = m15 + m16 + m17 + m18;
+    let k44 = -(l15 * k42 * k43);
     let k45 = m16 + m17 + m18;
     let k46 = ::libm::sin(q16);
     let k47 = -(l16 * k45 * k46);
@@ -361,330 +361,330 @@ pub fn linear_system(
     let k50 = -(l17 * k48 * k49);
     let k51 = ::libm::sin(q18);
     let k52 = -(m18 * l18 * k51);
-    let k53 = ::libm::cos(q1);
-    let k54 = ::libm::cos(q2);
-    let k55 = k4 * k53 - k54 * k1;
-    let k56 = l1 * l2 * (k54 * k53 + k4 * k1) * k3;
-    let k57 = ::libm::cos(q3);
-    let k58 = -(k57 * k1) + k7 * k53;
-    let k59 = l1 * l3 * (k7 * k1 + k57 * k53) * k6;
-    let k60 = ::libm::cos(q4);
-    let k61 = k10 * k53 - k60 * k1;
-    let k62 = l1 * l4 * k9 * (k60 * k53 + k1 * k10);
-    let k63 = ::libm::cos(q5);
-    let k64 = -(k63 * k1) + k13 * k53;
-    let k65 = l1 * l5 * k12 * (k63 * k53 + k1 * k13);
-    let k66 = ::libm::cos(q6);
-    let k67 = -(k66 * k1) + k16 * k53;
-    let k68 = l1 * l6 * k15 * (k16 * k1 + k66 * k53);
-    let k69 = ::libm::cos(q7);
-    let k70 = -(k69 * k1) + k19 * k53;
-    let k71 = l1 * l7 * (k19 * k1 + k69 * k53) * k18;
-    let k72 = ::libm::cos(q8);
-    let k73 = -(k72 * k1) + k22 * k53;
-    let k74 = l1 * l8 * (k1 * k22 + k72 * k53) * k21;
-    let k75 = ::libm::cos(q9);
-    let k76 = k25 * k53 - k75 * k1;
-    let k77 = l1 * l9 * (k1 * k25 + k75 * k53) * k24;
-    let k78 = ::libm::cos(q10);
-    let k79 = k28 * k53 - k1 * k78;
-    let k80 = l1 * l10 * (k53 * k78 + k28 * k1) * k27;
-    let k81 = ::libm::cos(q11);
-    let k82 = -(k1 * k81) + k31 * k53;
-    let k83 = l1 * l11 * (k31 * k1 + k81 * k53) * k30;
-    let k84 = ::libm::cos(q12);
-    let k85 = k34 * k53 - k84 * k1;
-    let k86 = l1 * l12 * k33 * (k84 * k53 + k34 * k1);
-    let k87 = ::libm::cos(q13);
-    let k88 = k37 * k53 - k87 * k1;
-    let k89 = l1 * l13 * k36 * (k87 * k53 + k37 * k1);
-    let k90 = ::libm::cos(q14);
-    let k91 = k53 * k40 - k90 * k1;
-    let k92 = l1 * l14 * k39 * (k90 * k53 + k1 * k40);
-    let k93 = ::libm::cos(q15);
-    let k94 = -(k1 * k93) + k43 * k53;
-    let k95 = l1 * l15 * (k43 * k1 + k93 * k53) * k42;
-    let k96 = ::libm::cos(q16);
-    let k97 = -(k96 * k1) + k46 * k53;
-    let k98 = l1 * l16 * k45 * (k46 * k1 + k96 * k53);
-    let k99 = ::libm::cos(q17);
-    let k100 = k49 * k53 - k99 * k1;
-    let k101 = l1 * l17 * (k1 * k49 + k99 * k53) * k48;
-    let k102 = ::libm::cos(q18);
-    let k103 = -(k1 * k102) + k51 * k53;
-    let k104 = m18 * l1 * l18 * (k1 * k51 + k102 * k53);
-    let k105 = -(k57 * k4) + k54 * k7;
-    let k106 = l2 * l3 * (k57 * k54 + k4 * k7) * k6;
-    let k107 = k54 * k10 - k4 * k60;
-    let k108 = l2 * l4 * k9 * (k4 * k10 + k54 * k60);
-    let k109 = -(k4 * k63) + k54 * k13;
-    let k110 = l2 * l5 * (k54 * k63 + k4 * k13) * k12;
-    let k111 = -(k4 * k66) + k54 * k16;
-    let k112 = l2 * l6 * (k54 * k66 + k16 * k4) * k15;
-    let k113 = k54 * k19 - k69 * k4;
-    let k114 = l2 * l7 * (k54 * k69 + k19 * k4) * k18;
-    let k115 = -(k72 * k4) + k54 * k22;
-    let k116 = l2 * l8 * (k4 * k22 + k54 * k72) * k21;
-    let k117 = k54 * k25 - k75 * k4;
-    let k118 = l2 * l9 * (k75 * k54 + k4 * k25) * k24;
-    let k119 = -(k4 * k78) + k54 * k28;
-    let k120 = l2 * l10 * (k54 * k78 + k4 * k28) * k27;
-    let k121 = -(k4 * k81) + k54 * k31;
-    let k122 = l2 * l11 * (k31 * k4 + k54 * k81) * k30;
-    let k123 = -(k4 * k84) + k54 * k34;
-    let k124 = l2 * l12 * k33 * (k4 * k34 + k54 * k84);
-    let k125 = -(k4 * k87) + k54 * k37;
-    let k126 = l2 * l13 * (k37 * k4 + k54 * k87) * k36;
-    let k127 = k54 * k40 - k4 * k90;
-    let k128 = l2 * l14 * k39 * (k4 * k40 + k54 * k90);
-    let k129 = k54 * k43 - k4 * k93;
-    let k130 = l2 * l15 * (k54 * k93 + k4 * k43) * k42;
-    let k131 = k54 * k46 - k4 * k96;
-    let k132 = l2 * l16 * (k54 * k96 + k4 * k46) * k45;
-    let k133 = -(k99 * k4) + k54 * k49;
-    let k134 = l2 * l17 * k48 * (k4 * k49 + k54 * k99);
-    let k135 = k54 * k51 - k4 * k102;
-    let k136 = m18 * l2 * l18 * (k54 * k102 + k4 * k51);
-    let k137 = k57 * k10 - k7 * k60;
-    let k138 = l3 * l4 * (k57 * k60 + k7 * k10) * k9;
-    let k139 = k57 * k13 - k63 * k7;
-    let k140 = l3 * l5 * (k7 * k13 + k57 * k63) * k12;
-    let k141 = k57 * k16 - k7 * k66;
-    let k142 = l3 * l6 * k15 * (k16 * k7 + k57 * k66);
-    let k143 = k57 * k19 - k69 * k7;
-    let k144 = l3 * l7 * k18 * (k19 * k7 + k57 * k69);
-    let k145 = k57 * k22 - k72 * k7;
-    let k146 = l3 * l8 * k21 * (k7 * k22 + k57 * k72);
-    let k147 = k57 * k25 - k75 * k7;
-    let k148 = l3 * l9 * k24 * (k7 * k25 + k75 * k57);
-    let k149 = -(k7 * k78) + k57 * k28;
-    let k150 = l3 * l10 * (k7 * k28 + k57 * k78) * k27;
-    let k151 = k57 * k31 - k7 * k81;
-    let k152 = l3 * l11 * (k31 * k7 + k57 * k81) * k30;
-    let k153 = -(k7 * k84) + k57 * k34;
-    let k154 = l3 * l12 * k33 * (k7 * k34 + k57 * k84);
-    let k155 = -(k87 * k7) + k57 * k37;
-    let k156 = l3 * l13 * k36 * (k37 * k7 + k57 * k87);
-    let k157 = k57 * k40 - k7 * k90;
-    let k158 = l3 * l14 * k39 * (k7 * k40 + k57 * k90);
-    let k159 = -(k7 * k93) + k57 * k43;
-    let k160 = l3 * l15 * (k57 * k93 + k7 * k43) * k42;
-    let k161 = -(k96 * k7) + k57 * k46;
-    let k162 = l3 * l16 * k45 * (k57 * k96 + k7 * k46);
-    let k163 = k57 * k49 - k99 * k7;
-    let k164 = l3 * l17 * k48 * (k7 * k49 + k57 * k99);
-    let k165 = k57 * k51 - k7 * k102;
-    let k166 = m18 * l3 * l18 * (k7 * k51 + k57 * k102);
-    let k167 = -(k63 * k10) + k60 * k13;
-    let k168 = l4 * l5 * (k63 * k60 + k10 * k13) * k12;
-    let k169 = k16 * k60 - k66 * k10;
-    let k170 = l4 * l6 * k15 * (k16 * k10 + k66 * k60);
-    let k171 = -(k69 * k10) + k19 * k60;
-    let k172 = l4 * l7 * k18 * (k69 * k60 + k19 * k10);
-    let k173 = k60 * k22 - k72 * k10;
-    let k174 = l4 * l8 * (k72 * k60 + k10 * k22) * k21;
-    let k175 = k60 * k25 - k75 * k10;
-    let k176 = l4 * l9 * (k25 * k10 + k75 * k60) * k24;
-    let k177 = -(k10 * k78) + k60 * k28;
-    let k178 = l4 * l10 * k27 * (k28 * k10 + k60 * k78);
-    let k179 = -(k10 * k81) + k31 * k60;
-    let k180 = l4 * l11 * (k31 * k10 + k60 * k81) * k30;
-    let k181 = -(k84 * k10) + k34 * k60;
-    let k182 = l4 * l12 * k33 * (k84 * k60 + k34 * k10);
-    let k183 = k37 * k60 - k87 * k10;
-    let k184 = l4 * l13 * (k37 * k10 + k87 * k60) * k36;
-    let k185 = k60 * k40 - k90 * k10;
-    let k186 = l4 * l14 * k39 * (k60 * k90 + k10 * k40);
-    let k187 = k43 * k60 - k10 * k93;
-    let k188 = l4 * l15 * (k43 * k10 + k60 * k93) * k42;
-    let k189 = k46 * k60 - k96 * k10;
-    let k190 = l4 * l16 * k45 * (k96 * k60 + k46 * k10);
-    let k191 = -(k99 * k10) + k60 * k49;
-    let k192 = l4 * l17 * (k49 * k10 + k99 * k60) * k48;
-    let k193 = -(k10 * k102) + k60 * k51;
-    let k194 = m18 * l4 * l18 * (k51 * k10 + k60 * k102);
-    let k195 = -(k66 * k13) + k16 * k63;
-    let k196 = l5 * l6 * k15 * (k16 * k13 + k63 * k66);
-    let k197 = -(k69 * k13) + k19 * k63;
-    let k198 = l5 * l7 * k18 * (k69 * k63 + k19 * k13);
-    let k199 = -(k72 * k13) + k63 * k22;
-    let k200 = l5 * l8 * (k72 * k63 + k13 * k22) * k21;
-    let k201 = k63 * k25 - k75 * k13;
-    let k202 = l5 * l9 * (k25 * k13 + k75 * k63) * k24;
-    let k203 = k63 * k28 - k13 * k78;
-    let k204 = l5 * l10 * (k63 * k78 + k28 * k13) * k27;
-    let k205 = -(k81 * k13) + k31 * k63;
-    let k206 = l5 * l11 * (k31 * k13 + k63 * k81) * k30;
-    let k207 = k63 * k34 - k84 * k13;
-    let k208 = l5 * l12 * k33 * (k34 * k13 + k63 * k84);
-    let k209 = -(k87 * k13) + k37 * k63;
-    let k210 = l5 * l13 * (k63 * k87 + k37 * k13) * k36;
-    let k211 = -(k90 * k13) + k63 * k40;
-    let k212 = l5 * l14 * k39 * (k13 * k40 + k63 * k90);
-    let k213 = k63 * k43 - k93 * k13;
-    let k214 = l5 * l15 * k42 * (k43 * k13 + k63 * k93);
-    let k215 = k63 * k46 - k96 * k13;
-    let k216 = l5 * l16 * (k46 * k13 + k63 * k96) * k45;
-    let k217 = k63 * k49 - k99 * k13;
-    let k218 = l5 * l17 * (k99 * k63 + k49 * k13) * k48;
-    let k219 = k63 * k51 - k102 * k13;
-    let k220 = m18 * l5 * l18 * (k51 * k13 + k63 * k102);
-    let k221 = -(k16 * k69) + k19 * k66;
-    let k222 = l6 * l7 * k18 * (k16 * k19 + k69 * k66);
-    let k223 = k66 * k22 - k72 * k16;
-    let k224 = l6 * l8 * (k72 * k66 + k16 * k22) * k21;
-    let k225 = -(k75 * k16) + k66 * k25;
-    let k226 = l6 * l9 * k24 * (k75 * k66 + k16 * k25);
-    let k227 = -(k16 * k78) + k66 * k28;
-    let k228 = l6 * l10 * k27 * (k66 * k78 + k16 * k28);
-    let k229 = -(k16 * k81) + k31 * k66;
-    let k230 = l6 * l11 * (k66 * k81 + k16 * k31) * k30;
-    let k231 = k66 * k34 - k16 * k84;
-    let k232 = l6 * l12 * k33 * (k84 * k66 + k16 * k34);
-    let k233 = -(k16 * k87) + k37 * k66;
-    let k234 = l6 * l13 * (k87 * k66 + k16 * k37) * k36;
-    let k235 = k66 * k40 - k16 * k90;
-    let k236 = l6 * l14 * k39 * (k66 * k90 + k16 * k40);
-    let k237 = -(k16 * k93) + k66 * k43;
-    let k238 = l6 * l15 * (k16 * k43 + k66 * k93) * k42;
-    let k239 = k66 * k46 - k16 * k96;
-    let k240 = l6 * l16 * (k16 * k46 + k96 * k66) * k45;
-    let k241 = k66 * k49 - k16 * k99;
-    let k242 = l6 * l17 * (k99 * k66 + k16 * k49) * k48;
-    let k243 = k66 * k51 - k16 * k102;
-    let k244 = m18 * l6 * l18 * (k16 * k51 + k66 * k102);
-    let k245 = k69 * k22 - k72 * k19;
-    let k246 = l7 * l8 * (k72 * k69 + k19 * k22) * k21;
-    let k247 = -(k75 * k19) + k69 * k25;
-    let k248 = l7 * l9 * (k19 * k25 + k75 * k69) * k24;
-    let k249 = -(k19 * k78) + k69 * k28;
-    let k250 = l7 * l10 * (k19 * k28 + k69 * k78) * k27;
-    let k251 = k31 * k69 - k19 * k81;
-    let k252 = l7 * l11 * (k31 * k19 + k69 * k81) * k30;
-    let k253 = -(k19 * k84) + k69 * k34;
-    let k254 = l7 * l12 * k33 * (k19 * k34 + k69 * k84);
-    let k255 = k37 * k69 - k19 * k87;
-    let k256 = l7 * l13 * (k19 * k37 + k69 * k87) * k36;
-    let k257 = -(k19 * k90) + k69 * k40;
-    let k258 = l7 * l14 * k39 * (k69 * k90 + k19 * k40);
-    let k259 = k69 * k43 - k19 * k93;
-    let k260 = l7 * l15 * (k69 * k93 + k19 * k43) * k42;
-    let k261 = -(k19 * k96) + k69 * k46;
-    let k262 = l7 * l16 * k45 * (k69 * k96 + k19 * k46);
-    let k263 = k69 * k49 - k19 * k99;
-    let k264 = l7 * l17 * (k99 * k69 + k19 * k49) * k48;
-    let k265 = -(k19 * k102) + k69 * k51;
-    let k266 = m18 * l7 * l18 * (k19 * k51 + k69 * k102);
-    let k267 = -(k75 * k22) + k72 * k25;
-    let k268 = l8 * l9 * (k75 * k72 + k25 * k22) * k24;
-    let k269 = k72 * k28 - k22 * k78;
-    let k270 = l8 * l10 * k27 * (k72 * k78 + k28 * k22);
-    let k271 = -(k81 * k22) + k72 * k31;
-    let k272 = l8 * l11 * k30 * (k31 * k22 + k72 * k81);
-    let k273 = -(k84 * k22) + k72 * k34;
-    let k274 = l8 * l12 * k33 * (k34 * k22 + k72 * k84);
-    let k275 = -(k87 * k22) + k72 * k37;
-    let k276 = l8 * l13 * k36 * (k37 * k22 + k72 * k87);
-    let k277 = -(k90 * k22) + k72 * k40;
-    let k278 = l8 * l14 * k39 * (k72 * k90 + k22 * k40);
-    let k279 = k72 * k43 - k93 * k22;
-    let k280 = l8 * l15 * (k72 * k93 + k43 * k22) * k42;
-    let k281 = k72 * k46 - k96 * k22;
-    let k282 = l8 * l16 * (k72 * k96 + k46 * k22) * k45;
-    let k283 = -(k99 * k22) + k72 * k49;
-    let k284 = l8 * l17 * (k72 * k99 + k49 * k22) * k48;
-    let k285 = k72 * k51 - k102 * k22;
-    let k286 = m18 * l8 * l18 * (k51 * k22 + k72 * k102);
-    let k287 = -(k25 * k78) + k75 * k28;
-    let k288 = l9 * l10 * (k28 * k25 + k75 * k78) * k27;
-    let k289 = -(k25 * k81) + k75 * k31;
-    let k290 = l9 * l11 * (k75 * k81 + k31 * k25) * k30;
-    let k291 = k75 * k34 - k84 * k25;
-    let k292 = l9 * l12 * k33 * (k34 * k25 + k75 * k84);
-    let k293 = -(k87 * k25) + k75 * k37;
-    let k294 = l9 * l13 * (k75 * k87 + k37 * k25) * k36;
-    let k295 = k75 * k40 - k90 * k25;
-    let k296 = l9 * l14 * k39 * (k75 * k90 + k25 * k40);
-    let k297 = -(k25 * k93) + k75 * k43;
-    let k298 = l9 * l15 * (k75 * k93 + k43 * k25) * k42;
-    let k299 = -(k96 * k25) + k75 * k46;
-    let k300 = l9 * l16 * k45 * (k75 * k96 + k46 * k25);
-    let k301 = k75 * k49 - k99 * k25;
-    let k302 = l9 * l17 * k48 * (k75 * k99 + k49 * k25);
-    let k303 = -(k25 * k102) + k75 * k51;
-    let k304 = m18 * l9 * l18 * (k75 * k102 + k51 * k25);
-    let k305 = -(k28 * k81) + k31 * k78;
-    let k306 = l10 * l11 * (k31 * k28 + k81 * k78) * k30;
-    let k307 = -(k84 * k28) + k34 * k78;
-    let k308 = l10 * l12 * k33 * (k34 * k28 + k84 * k78);
-    let k309 = -(k87 * k28) + k37 * k78;
-    let k310 = l10 * l13 * k36 * (k87 * k78 + k37 * k28);
-    let k311 = k40 * k78 - k90 * k28;
-    let k312 = l10 * l14 * k39 * (k28 * k40 + k90 * k78);
-    let k313 = -(k28 * k93) + k43 * k78;
-    let k314 = l10 * l15 * (k93 * k78 + k43 * k28) * k42;
-    let k315 = k46 * k78 - k96 * k28;
-    let k316 = l10 * l16 * k45 * (k46 * k28 + k96 * k78);
-    let k317 = -(k99 * k28) + k49 * k78;
-    let k318 = l10 * l17 * k48 * (k28 * k49 + k99 * k78);
-    let k319 = k51 * k78 - k28 * k102;
-    let k320 = m18 * l10 * l18 * (k102 * k78 + k28 * k51);
-    let k321 = k34 * k81 - k31 * k84;
-    let k322 = l11 * l12 * k33 * (k84 * k81 + k31 * k34);
-    let k323 = k37 * k81 - k31 * k87;
-    let k324 = l11 * l13 * k36 * (k31 * k37 + k87 * k81);
-    let k325 = k81 * k40 - k31 * k90;
-    let k326 = l11 * l14 * k39 * (k90 * k81 + k31 * k40);
-    let k327 = k43 * k81 - k31 * k93;
-    let k328 = l11 * l15 * (k81 * k93 + k31 * k43) * k42;
-    let k329 = -(k31 * k96) + k46 * k81;
-    let k330 = l11 * l16 * k45 * (k31 * k46 + k96 * k81);
-    let k331 = k49 * k81 - k31 * k99;
-    let k332 = l11 * l17 * k48 * (k99 * k81 + k31 * k49);
-    let k333 = -(k31 * k102) + k51 * k81;
-    let k334 = m18 * l11 * l18 * (k31 * k51 + k81 * k102);
-    let k335 = -(k87 * k34) + k37 * k84;
-    let k336 = l12 * l13 * k36 * (k37 * k34 + k87 * k84);
-    let k337 = k84 * k40 - k34 * k90;
-    let k338 = l12 * l14 * k39 * (k34 * k40 + k84 * k90);
-    let k339 = k84 * k43 - k34 * k93;
-    let k340 = l12 * l15 * (k84 * k93 + k34 * k43) * k42;
-    let k341 = k84 * k46 - k96 * k34;
-    let k342 = l12 * l16 * k45 * (k96 * k84 + k34 * k46);
-    let k343 = -(k99 * k34) + k84 * k49;
-    let k344 = l12 * l17 * k48 * (k34 * k49 + k99 * k84);
-    let k345 = -(k34 * k102) + k84 * k51;
-    let k346 = m18 * l12 * l18 * (k84 * k102 + k34 * k51);
-    let k347 = k87 * k40 - k37 * k90;
-    let k348 = l13 * l14 * k39 * (k37 * k40 + k87 * k90);
-    let k349 = k87 * k43 - k37 * k93;
-    let k350 = l13 * l15 * (k37 * k43 + k87 * k93) * k42;
-    let k351 = k87 * k46 - k37 * k96;
-    let k352 = l13 * l16 * k45 * (k87 * k96 + k37 * k46);
-    let k353 = -(k37 * k99) + k87 * k49;
-    let k354 = l13 * l17 * k48 * (k37 * k49 + k99 * k87);
-    let k355 = k87 * k51 - k37 * k102;
-    let k356 = m18 * l13 * l18 * (k87 * k102 + k37 * k51);
-    let k357 = -(k93 * k40) + k43 * k90;
-    let k358 = l14 * l15 * (k43 * k40 + k90 * k93) * k42;
-    let k359 = -(k96 * k40) + k46 * k90;
-    let k360 = l14 * l16 * k45 * (k46 * k40 + k96 * k90);
-    let k361 = k90 * k49 - k99 * k40;
-    let k362 = l14 * l17 * k48 * (k99 * k90 + k49 * k40);
-    let k363 = -(k102 * k40) + k90 * k51;
-    let k364 = m18 * l14 * l18 * (k90 * k102 + k51 * k40);
-    let k365 = -(k96 * k43) + k46 * k93;
-    let k366 = l15 * l16 * (k96 * k93 + k43 * k46) * k45;
-    let k367 = k49 * k93 - k99 * k43;
-    let k368 = l15 * l17 * (k99 * k93 + k43 * k49) * k48;
-    let k369 = -(k43 * k102) + k51 * k93;
-    let k370 = m18 * l15 * l18 * (k102 * k93 + k43 * k51);
-    let k371 = -(k99 * k46) + k96 * k49;
-    let k372 = l16 * l17 * k48 * (k99 * k96 + k46 * k49);
-    let k373 = k96 * k51 - k46 * k102;
-    let k374 = m18 * l16 * l18 * (k96 * k102 + k46 * k51);
-    let k375 = k99 * k51 - k49 * k102;
-    let k376 = m18 * l17 * l18 * (k99 * k102 + k51 * k49);
+    let k53 = ::libm::cos(q2);
+    let k54 = ::libm::cos(q1);
+    let k55 = l1 * l2 * (k53 * k54 + k3 * k1) * k4;
+    let k56 = ::libm::cos(q3);
+    let k57 = l1 * l3 * (k6 * k1 + k56 * k54) * k7;
+    let k58 = ::libm::cos(q4);
+    let k59 = l1 * l4 * k9 * (k58 * k54 + k1 * k10);
+    let k60 = ::libm::cos(q5);
+    let k61 = l1 * l5 * k13 * (k60 * k54 + k1 * k12);
+    let k62 = ::libm::cos(q6);
+    let k63 = l1 * l6 * k16 * (k15 * k1 + k62 * k54);
+    let k64 = ::libm::cos(q7);
+    let k65 = l1 * l7 * (k19 * k1 + k64 * k54) * k18;
+    let k66 = ::libm::cos(q8);
+    let k67 = l1 * l8 * (k1 * k22 + k66 * k54) * k21;
+    let k68 = ::libm::cos(q9);
+    let k69 = l1 * l9 * (k1 * k24 + k68 * k54) * k25;
+    let k70 = ::libm::cos(q10);
+    let k71 = l1 * l10 * (k54 * k70 + k27 * k1) * k28;
+    let k72 = ::libm::cos(q11);
+    let k73 = l1 * l11 * (k30 * k1 + k72 * k54) * k31;
+    let k74 = ::libm::cos(q12);
+    let k75 = l1 * l12 * k33 * (k74 * k54 + k34 * k1);
+    let k76 = ::libm::cos(q13);
+    let k77 = l1 * l13 * k37 * (k76 * k54 + k36 * k1);
+    let k78 = ::libm::cos(q14);
+    let k79 = l1 * l14 * k39 * (k78 * k54 + k1 * k40);
+    let k80 = ::libm::cos(q15);
+    let k81 = l1 * l15 * (k42 * k1 + k80 * k54) * k43;
+    let k82 = ::libm::cos(q16);
+    let k83 = l1 * l16 * k45 * (k46 * k1 + k82 * k54);
+    let k84 = ::libm::cos(q17);
+    let k85 = l1 * l17 * (k1 * k49 + k84 * k54) * k48;
+    let k86 = ::libm::cos(q18);
+    let k87 = m18 * l1 * l18 * (k1 * k51 + k86 * k54);
+    let k88 = l2 * l3 * (k56 * k53 + k3 * k6) * k7;
+    let k89 = l2 * l4 * k9 * (k3 * k10 + k53 * k58);
+    let k90 = l2 * l5 * (k53 * k60 + k3 * k12) * k13;
+    let k91 = l2 * l6 * (k53 * k62 + k15 * k3) * k16;
+    let k92 = l2 * l7 * (k53 * k64 + k19 * k3) * k18;
+    let k93 = l2 * l8 * (k3 * k22 + k53 * k66) * k21;
+    let k94 = l2 * l9 * (k68 * k53 + k3 * k24) * k25;
+    let k95 = l2 * l10 * (k53 * k70 + k3 * k27) * k28;
+    let k96 = l2 * l11 * (k30 * k3 + k53 * k72) * k31;
+    let k97 = l2 * l12 * k33 * (k3 * k34 + k53 * k74);
+    let k98 = l2 * l13 * (k36 * k3 + k53 * k76) * k37;
+    let k99 = l2 * l14 * k39 * (k3 * k40 + k53 * k78);
+    let k100 = l2 * l15 * (k53 * k80 + k3 * k42) * k43;
+    let k101 = l2 * l16 * (k53 * k82 + k3 * k46) * k45;
+    let k102 = l2 * l17 * k48 * (k3 * k49 + k53 * k84);
+    let k103 = m18 * l2 * l18 * (k53 * k86 + k3 * k51);
+    let k104 = l3 * l4 * (k56 * k58 + k6 * k10) * k9;
+    let k105 = l3 * l5 * (k6 * k12 + k56 * k60) * k13;
+    let k106 = l3 * l6 * k16 * (k15 * k6 + k56 * k62);
+    let k107 = l3 * l7 * k18 * (k19 * k6 + k56 * k64);
+    let k108 = l3 * l8 * k21 * (k6 * k22 + k56 * k66);
+    let k109 = l3 * l9 * k25 * (k6 * k24 + k68 * k56);
+    let k110 = l3 * l10 * (k6 * k27 + k56 * k70) * k28;
+    let k111 = l3 * l11 * (k30 * k6 + k56 * k72) * k31;
+    let k112 = l3 * l12 * k33 * (k6 * k34 + k56 * k74);
+    let k113 = l3 * l13 * k37 * (k36 * k6 + k56 * k76);
+    let k114 = l3 * l14 * k39 * (k6 * k40 + k56 * k78);
+    let k115 = l3 * l15 * (k56 * k80 + k6 * k42) * k43;
+    let k116 = l3 * l16 * k45 * (k56 * k82 + k6 * k46);
+    let k117 = l3 * l17 * k48 * (k6 * k49 + k56 * k84);
+    let k118 = m18 * l3 * l18 * (k6 * k51 + k56 * k86);
+    let k119 = l4 * l5 * (k60 * k58 + k10 * k12) * k13;
+    let k120 = l4 * l6 * k16 * (k15 * k10 + k62 * k58);
+    let k121 = l4 * l7 * k18 * (k64 * k58 + k19 * k10);
+    let k122 = l4 * l8 * (k66 * k58 + k10 * k22) * k21;
+    let k123 = l4 * l9 * (k24 * k10 + k68 * k58) * k25;
+    let k124 = l4 * l10 * k28 * (k27 * k10 + k58 * k70);
+    let k125 = l4 * l11 * (k30 * k10 + k58 * k72) * k31;
+    let k126 = l4 * l12 * k33 * (k74 * k58 + k34 * k10);
+    let k127 = l4 * l13 * (k36 * k10 + k76 * k58) * k37;
+    let k128 = l4 * l14 * k39 * (k58 * k78 + k10 * k40);
+    let k129 = l4 * l15 * (k42 * k10 + k58 * k80) * k43;
+    let k130 = l4 * l16 * k45 * (k82 * k58 + k46 * k10);
+    let k131 = l4 * l17 * (k49 * k10 + k84 * k58) * k48;
+    let k132 = m18 * l4 * l18 * (k51 * k10 + k58 * k86);
+    let k133 = l5 * l6 * k16 * (k15 * k12 + k60 * k62);
+    let k134 = l5 * l7 * k18 * (k64 * k60 + k19 * k12);
+    let k135 = l5 * l8 * (k66 * k60 + k12 * k22) * k21;
+    let k136 = l5 * l9 * (k24 * k12 + k68 * k60) * k25;
+    let k137 = l5 * l10 * (k60 * k70 + k27 * k12) * k28;
+    let k138 = l5 * l11 * (k30 * k12 + k60 * k72) * k31;
+    let k139 = l5 * l12 * k33 * (k34 * k12 + k60 * k74);
+    let k140 = l5 * l13 * (k60 * k76 + k36 * k12) * k37;
+    let k141 = l5 * l14 * k39 * (k12 * k40 + k60 * k78);
+    let k142 = l5 * l15 * k43 * (k42 * k12 + k60 * k80);
+    let k143 = l5 * l16 * (k46 * k12 + k60 * k82) * k45;
+    let k144 = l5 * l17 * (k84 * k60 + k49 * k12) * k48;
+    let k145 = m18 * l5 * l18 * (k51 * k12 + k60 * k86);
+    let k146 = l6 * l7 * k18 * (k15 * k19 + k64 * k62);
+    let k147 = l6 * l8 * (k66 * k62 + k15 * k22) * k21;
+    let k148 = l6 * l9 * k25 * (k68 * k62 + k15 * k24);
+    let k149 = l6 * l10 * k28 * (k62 * k70 + k15 * k27);
+    let k150 = l6 * l11 * (k62 * k72 + k15 * k30) * k31;
+    let k151 = l6 * l12 * k33 * (k74 * k62 + k15 * k34);
+    let k152 = l6 * l13 * (k76 * k62 + k15 * k36) * k37;
+    let k153 = l6 * l14 * k39 * (k62 * k78 + k15 * k40);
+    let k154 = l6 * l15 * (k15 * k42 + k62 * k80) * k43;
+    let k155 = l6 * l16 * (k15 * k46 + k82 * k62) * k45;
+    let k156 = l6 * l17 * (k84 * k62 + k15 * k49) * k48;
+    let k157 = m18 * l6 * l18 * (k15 * k51 + k62 * k86);
+    let k158 = l7 * l8 * (k66 * k64 + k19 * k22) * k21;
+    let k159 = l7 * l9 * (k19 * k24 + k68 * k64) * k25;
+    let k160 = l7 * l10 * (k19 * k27 + k64 * k70) * k28;
+    let k161 = l7 * l11 * (k30 * k19 + k64 * k72) * k31;
+    let k162 = l7 * l12 * k33 * (k19 * k34 + k64 * k74);
+    let k163 = l7 * l13 * (k19 * k36 + k64 * k76) * k37;
+    let k164 = l7 * l14 * k39 * (k64 * k78 + k19 * k40);
+    let k165 = l7 * l15 * (k64 * k80 + k19 * k42) * k43;
+    let k166 = l7 * l16 * k45 * (k64 * k82 + k19 * k46);
+    let k167 = l7 * l17 * (k84 * k64 + k19 * k49) * k48;
+    let k168 = m18 * l7 * l18 * (k19 * k51 + k64 * k86);
+    let k169 = l8 * l9 * (k68 * k66 + k24 * k22) * k25;
+    let k170 = l8 * l10 * k28 * (k66 * k70 + k27 * k22);
+    let k171 = l8 * l11 * k31 * (k30 * k22 + k66 * k72);
+    let k172 = l8 * l12 * k33 * (k34 * k22 + k66 * k74);
+    let k173 = l8 * l13 * k37 * (k36 * k22 + k66 * k76);
+    let k174 = l8 * l14 * k39 * (k66 * k78 + k22 * k40);
+    let k175 = l8 * l15 * (k66 * k80 + k42 * k22) * k43;
+    let k176 = l8 * l16 * (k66 * k82 + k46 * k22) * k45;
+    let k177 = l8 * l17 * (k66 * k84 + k49 * k22) * k48;
+    let k178 = m18 * l8 * l18 * (k51 * k22 + k66 * k86);
+    let k179 = l9 * l10 * (k27 * k24 + k68 * k70) * k28;
+    let k180 = l9 * l11 * (k68 * k72 + k30 * k24) * k31;
+    let k181 = l9 * l12 * k33 * (k34 * k24 + k68 * k74);
+    let k182 = l9 * l13 * (k68 * k76 + k36 * k24) * k37;
+    let k183 = l9 * l14 * k39 * (k68 * k78 + k24 * k40);
+    let k184 = l9 * l15 * (k68 * k80 + k42 * k24) * k43;
+    let k185 = l9 * l16 * k45 * (k68 * k82 + k46 * k24);
+    let k186 = l9 * l17 * k48 * (k68 * k84 + k49 * k24);
+    let k187 = m18 * l9 * l18 * (k68 * k86 + k51 * k24);
+    let k188 = l10 * l11 * (k30 * k27 + k72 * k70) * k31;
+    let k189 = l10 * l12 * k33 * (k34 * k27 + k74 * k70);
+    let k190 = l10 * l13 * k37 * (k76 * k70 + k36 * k27);
+    let k191 = l10 * l14 * k39 * (k27 * k40 + k78 * k70);
+    let k192 = l10 * l15 * (k80 * k70 + k42 * k27) * k43;
+    let k193 = l10 * l16 * k45 * (k46 * k27 + k82 * k70);
+    let k194 = l10 * l17 * k48 * (k27 * k49 + k84 * k70);
+    let k195 = m18 * l10 * l18 * (k86 * k70 + k27 * k51);
+    let k196 = l11 * l12 * k33 * (k74 * k72 + k30 * k34);
+    let k197 = l11 * l13 * k37 * (k30 * k36 + k76 * k72);
+    let k198 = l11 * l14 * k39 * (k78 * k72 + k30 * k40);
+    let k199 = l11 * l15 * (k72 * k80 + k30 * k42) * k43;
+    let k200 = l11 * l16 * k45 * (k30 * k46 + k82 * k72);
+    let k201 = l11 * l17 * k48 * (k84 * k72 + k30 * k49);
+    let k202 = m18 * l11 * l18 * (k30 * k51 + k72 * k86);
+    let k203 = l12 * l13 * k37 * (k36 * k34 + k76 * k74);
+    let k204 = l12 * l14 * k39 * (k34 * k40 + k74 * k78);
+    let k205 = l12 * l15 * (k74 * k80 + k34 * k42) * k43;
+    let k206 = l12 * l16 * k45 * (k82 * k74 + k34 * k46);
+    let k207 = l12 * l17 * k48 * (k34 * k49 + k84 * k74);
+    let k208 = m18 * l12 * l18 * (k74 * k86 + k34 * k51);
+    let k209 = l13 * l14 * k39 * (k36 * k40 + k76 * k78);
+    let k210 = l13 * l15 * (k36 * k42 + k76 * k80) * k43;
+    let k211 = l13 * l16 * k45 * (k76 * k82 + k36 * k46);
+    let k212 = l13 * l17 * k48 * (k36 * k49 + k84 * k76);
+    let k213 = m18 * l13 * l18 * (k76 * k86 + k36 * k51);
+    let k214 = l14 * l15 * (k42 * k40 + k78 * k80) * k43;
+    let k215 = l14 * l16 * k45 * (k46 * k40 + k82 * k78);
+    let k216 = l14 * l17 * k48 * (k84 * k78 + k49 * k40);
+    let k217 = m18 * l14 * l18 * (k78 * k86 + k51 * k40);
+    let k218 = l15 * l16 * (k82 * k80 + k42 * k46) * k45;
+    let k219 = l15 * l17 * (k84 * k80 + k42 * k49) * k48;
+    let k220 = m18 * l15 * l18 * (k86 * k80 + k42 * k51);
+    let k221 = l16 * l17 * k48 * (k84 * k82 + k46 * k49);
+    let k222 = m18 * l16 * l18 * (k82 * k86 + k46 * k51);
+    let k223 = m18 * l17 * l18 * (k84 * k86 + k51 * k49);
+    let k224 = -(k1 * k72) + k30 * k54;
+    let k225 = k3 * k54 - k53 * k1;
+    let k226 = -(k66 * k1) + k22 * k54;
+    let k227 = -(k60 * k1) + k12 * k54;
+    let k228 = -(k1 * k80) + k42 * k54;
+    let k229 = -(k56 * k1) + k6 * k54;
+    let k230 = k54 * k40 - k78 * k1;
+    let k231 = k27 * k54 - k1 * k70;
+    let k232 = k10 * k54 - k58 * k1;
+    let k233 = -(k64 * k1) + k19 * k54;
+    let k234 = -(k62 * k1) + k15 * k54;
+    let k235 = k24 * k54 - k68 * k1;
+    let k236 = -(k82 * k1) + k46 * k54;
+    let k237 = k34 * k54 - k74 * k1;
+    let k238 = k49 * k54 - k84 * k1;
+    let k239 = k36 * k54 - k76 * k1;
+    let k240 = -(k1 * k86) + k51 * k54;
+    let k241 = k53 * k46 - k3 * k82;
+    let k242 = k53 * k10 - k3 * k58;
+    let k243 = -(k3 * k70) + k53 * k27;
+    let k244 = -(k3 * k60) + k53 * k12;
+    let k245 = -(k84 * k3) + k53 * k49;
+    let k246 = -(k3 * k76) + k53 * k36;
+    let k247 = -(k3 * k62) + k53 * k15;
+    let k248 = k53 * k19 - k64 * k3;
+    let k249 = k53 * k24 - k68 * k3;
+    let k250 = -(k56 * k3) + k53 * k6;
+    let k251 = k53 * k40 - k3 * k78;
+    let k252 = -(k3 * k72) + k53 * k30;
+    let k253 = -(k66 * k3) + k53 * k22;
+    let k254 = k53 * k42 - k3 * k80;
+    let k255 = -(k3 * k74) + k53 * k34;
+    let k256 = k53 * k51 - k3 * k86;
+    let k257 = -(k6 * k80) + k56 * k42;
+    let k258 = k56 * k30 - k6 * k72;
+    let k259 = -(k76 * k6) + k56 * k36;
+    let k260 = k56 * k10 - k6 * k58;
+    let k261 = k56 * k22 - k66 * k6;
+    let k262 = k56 * k12 - k60 * k6;
+    let k263 = k56 * k19 - k64 * k6;
+    let k264 = -(k6 * k74) + k56 * k34;
+    let k265 = -(k6 * k70) + k56 * k27;
+    let k266 = k56 * k15 - k6 * k62;
+    let k267 = k56 * k24 - k68 * k6;
+    let k268 = k56 * k40 - k6 * k78;
+    let k269 = k56 * k51 - k6 * k86;
+    let k270 = k56 * k49 - k84 * k6;
+    let k271 = -(k82 * k6) + k56 * k46;
+    let k272 = k58 * k22 - k66 * k10;
+    let k273 = -(k10 * k72) + k30 * k58;
+    let k274 = k36 * k58 - k76 * k10;
+    let k275 = k15 * k58 - k62 * k10;
+    let k276 = -(k64 * k10) + k19 * k58;
+    let k277 = -(k10 * k70) + k58 * k27;
+    let k278 = -(k74 * k10) + k34 * k58;
+    let k279 = k42 * k58 - k10 * k80;
+    let k280 = k58 * k24 - k68 * k10;
+    let k281 = -(k84 * k10) + k58 * k49;
+    let k282 = -(k60 * k10) + k58 * k12;
+    let k283 = k58 * k40 - k78 * k10;
+    let k284 = -(k10 * k86) + k58 * k51;
+    let k285 = k46 * k58 - k82 * k10;
+    let k286 = k60 * k24 - k68 * k12;
+    let k287 = -(k66 * k12) + k60 * k22;
+    let k288 = -(k62 * k12) + k15 * k60;
+    let k289 = k60 * k27 - k12 * k70;
+    let k290 = -(k76 * k12) + k36 * k60;
+    let k291 = k60 * k46 - k82 * k12;
+    let k292 = -(k72 * k12) + k30 * k60;
+    let k293 = k60 * k34 - k74 * k12;
+    let k294 = -(k78 * k12) + k60 * k40;
+    let k295 = -(k64 * k12) + k19 * k60;
+    let k296 = k60 * k42 - k80 * k12;
+    let k297 = k60 * k49 - k84 * k12;
+    let k298 = k60 * k51 - k86 * k12;
+    let k299 = -(k68 * k15) + k62 * k24;
+    let k300 = k62 * k22 - k66 * k15;
+    let k301 = k62 * k34 - k15 * k74;
+    let k302 = -(k15 * k72) + k30 * k62;
+    let k303 = -(k15 * k64) + k19 * k62;
+    let k304 = k62 * k40 - k15 * k78;
+    let k305 = -(k15 * k70) + k62 * k27;
+    let k306 = k62 * k46 - k15 * k82;
+    let k307 = -(k15 * k80) + k62 * k42;
+    let k308 = -(k15 * k76) + k36 * k62;
+    let k309 = k62 * k49 - k15 * k84;
+    let k310 = k62 * k51 - k15 * k86;
+    let k311 = k64 * k22 - k66 * k19;
+    let k312 = k36 * k64 - k19 * k76;
+    let k313 = -(k19 * k70) + k64 * k27;
+    let k314 = -(k68 * k19) + k64 * k24;
+    let k315 = -(k19 * k74) + k64 * k34;
+    let k316 = k30 * k64 - k19 * k72;
+    let k317 = -(k19 * k78) + k64 * k40;
+    let k318 = k64 * k42 - k19 * k80;
+    let k319 = -(k19 * k86) + k64 * k51;
+    let k320 = -(k19 * k82) + k64 * k46;
+    let k321 = k64 * k49 - k19 * k84;
+    let k322 = -(k78 * k22) + k66 * k40;
+    let k323 = -(k76 * k22) + k66 * k36;
+    let k324 = -(k74 * k22) + k66 * k34;
+    let k325 = -(k72 * k22) + k66 * k30;
+    let k326 = -(k68 * k22) + k66 * k24;
+    let k327 = k66 * k46 - k82 * k22;
+    let k328 = k66 * k42 - k80 * k22;
+    let k329 = k66 * k27 - k22 * k70;
+    let k330 = -(k84 * k22) + k66 * k49;
+    let k331 = k66 * k51 - k86 * k22;
+    let k332 = -(k82 * k24) + k68 * k46;
+    let k333 = k68 * k34 - k74 * k24;
+    let k334 = -(k24 * k72) + k68 * k30;
+    let k335 = -(k24 * k80) + k68 * k42;
+    let k336 = -(k24 * k70) + k68 * k27;
+    let k337 = -(k76 * k24) + k68 * k36;
+    let k338 = k68 * k40 - k78 * k24;
+    let k339 = k68 * k49 - k84 * k24;
+    let k340 = -(k24 * k86) + k68 * k51;
+    let k341 = -(k74 * k27) + k34 * k70;
+    let k342 = k46 * k70 - k82 * k27;
+    let k343 = -(k27 * k72) + k30 * k70;
+    let k344 = -(k76 * k27) + k36 * k70;
+    let k345 = k40 * k70 - k78 * k27;
+    let k346 = -(k84 * k27) + k49 * k70;
+    let k347 = -(k27 * k80) + k42 * k70;
+    let k348 = k51 * k70 - k27 * k86;
+    let k349 = k72 * k40 - k30 * k78;
+    let k350 = k42 * k72 - k30 * k80;
+    let k351 = k34 * k72 - k30 * k74;
+    let k352 = k49 * k72 - k30 * k84;
+    let k353 = k36 * k72 - k30 * k76;
+    let k354 = -(k30 * k86) + k51 * k72;
+    let k355 = -(k30 * k82) + k46 * k72;
+    let k356 = -(k84 * k34) + k74 * k49;
+    let k357 = -(k76 * k34) + k36 * k74;
+    let k358 = k74 * k42 - k34 * k80;
+    let k359 = k74 * k40 - k34 * k78;
+    let k360 = k74 * k46 - k82 * k34;
+    let k361 = -(k34 * k86) + k74 * k51;
+    let k362 = k76 * k40 - k36 * k78;
+    let k363 = k76 * k46 - k36 * k82;
+    let k364 = k76 * k42 - k36 * k80;
+    let k365 = -(k36 * k84) + k76 * k49;
+    let k366 = k76 * k51 - k36 * k86;
+    let k367 = -(k82 * k40) + k46 * k78;
+    let k368 = -(k80 * k40) + k42 * k78;
+    let k369 = k78 * k49 - k84 * k40;
+    let k370 = -(k86 * k40) + k78 * k51;
+    let k371 = -(k82 * k42) + k46 * k80;
+    let k372 = k49 * k80 - k84 * k42;
+    let k373 = -(k42 * k86) + k51 * k80;
+    let k374 = -(k84 * k46) + k82 * k49;
+    let k375 = k82 * k51 - k46 * k86;
+    let k376 = k84 * k51 - k49 * k86;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18);
     t_matrix[0][1] = k2;
@@ -707,1474 +707,1475 @@ pub fn linear_system(
     t_matrix[0][18] = k52;
     t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k56;
-    t_matrix[1][3] = k59;
-    t_matrix[1][4] = k62;
-    t_matrix[1][5] = k65;
-    t_matrix[1][6] = k68;
-    t_matrix[1][7] = k71;
-    t_matrix[1][8] = k74;
-    t_matrix[1][9] = k77;
-    t_matrix[1][10] = k80;
-    t_matrix[1][11] = k83;
-    t_matrix[1][12] = k86;
-    t_matrix[1][13] = k89;
-    t_matrix[1][14] = k92;
-    t_matrix[1][15] = k95;
-    t_matrix[1][16] = k98;
-    t_matrix[1][17] = k101;
-    t_matrix[1][18] = k104;
+    t_matrix[1][2] = k55;
+    t_matrix[1][3] = k57;
+    t_matrix[1][4] = k59;
+    t_matrix[1][5] = k61;
+    t_matrix[1][6] = k63;
+    t_matrix[1][7] = k65;
+    t_matrix[1][8] = k67;
+    t_matrix[1][9] = k69;
+    t_matrix[1][10] = k71;
+    t_matrix[1][11] = k73;
+    t_matrix[1][12] = k75;
+    t_matrix[1][13] = k77;
+    t_matrix[1][14] = k79;
+    t_matrix[1][15] = k81;
+    t_matrix[1][16] = k83;
+    t_matrix[1][17] = k85;
+    t_matrix[1][18] = k87;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k56;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k106;
-    t_matrix[2][4] = k108;
-    t_matrix[2][5] = k110;
-    t_matrix[2][6] = k112;
-    t_matrix[2][7] = k114;
-    t_matrix[2][8] = k116;
-    t_matrix[2][9] = k118;
-    t_matrix[2][10] = k120;
-    t_matrix[2][11] = k122;
-    t_matrix[2][12] = k124;
-    t_matrix[2][13] = k126;
-    t_matrix[2][14] = k128;
-    t_matrix[2][15] = k130;
-    t_matrix[2][16] = k132;
-    t_matrix[2][17] = k134;
-    t_matrix[2][18] = k136;
+    t_matrix[2][1] = k55;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k88;
+    t_matrix[2][4] = k89;
+    t_matrix[2][5] = k90;
+    t_matrix[2][6] = k91;
+    t_matrix[2][7] = k92;
+    t_matrix[2][8] = k93;
+    t_matrix[2][9] = k94;
+    t_matrix[2][10] = k95;
+    t_matrix[2][11] = k96;
+    t_matrix[2][12] = k97;
+    t_matrix[2][13] = k98;
+    t_matrix[2][14] = k99;
+    t_matrix[2][15] = k100;
+    t_matrix[2][16] = k101;
+    t_matrix[2][17] = k102;
+    t_matrix[2][18] = k103;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k59;
-    t_matrix[3][2] = k106;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k138;
-    t_matrix[3][5] = k140;
-    t_matrix[3][6] = k142;
-    t_matrix[3][7] = k144;
-    t_matrix[3][8] = k146;
-    t_matrix[3][9] = k148;
-    t_matrix[3][10] = k150;
-    t_matrix[3][11] = k152;
-    t_matrix[3][12] = k154;
-    t_matrix[3][13] = k156;
-    t_matrix[3][14] = k158;
-    t_matrix[3][15] = k160;
-    t_matrix[3][16] = k162;
-    t_matrix[3][17] = k164;
-    t_matrix[3][18] = k166;
+    t_matrix[3][1] = k57;
+    t_matrix[3][2] = k88;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k104;
+    t_matrix[3][5] = k105;
+    t_matrix[3][6] = k106;
+    t_matrix[3][7] = k107;
+    t_matrix[3][8] = k108;
+    t_matrix[3][9] = k109;
+    t_matrix[3][10] = k110;
+    t_matrix[3][11] = k111;
+    t_matrix[3][12] = k112;
+    t_matrix[3][13] = k113;
+    t_matrix[3][14] = k114;
+    t_matrix[3][15] = k115;
+    t_matrix[3][16] = k116;
+    t_matrix[3][17] = k117;
+    t_matrix[3][18] = k118;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k62;
-    t_matrix[4][2] = k108;
-    t_matrix[4][3] = k138;
+    t_matrix[4][1] = k59;
+    t_matrix[4][2] = k89;
+    t_matrix[4][3] = k104;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k168;
-    t_matrix[4][6] = k170;
-    t_matrix[4][7] = k172;
-    t_matrix[4][8] = k174;
-    t_matrix[4][9] = k176;
-    t_matrix[4][10] = k178;
-    t_matrix[4][11] = k180;
-    t_matrix[4][12] = k182;
-    t_matrix[4][13] = k184;
-    t_matrix[4][14] = k186;
-    t_matrix[4][15] = k188;
-    t_matrix[4][16] = k190;
-    t_matrix[4][17] = k192;
-    t_matrix[4][18] = k194;
+    t_matrix[4][5] = k119;
+    t_matrix[4][6] = k120;
+    t_matrix[4][7] = k121;
+    t_matrix[4][8] = k122;
+    t_matrix[4][9] = k123;
+    t_matrix[4][10] = k124;
+    t_matrix[4][11] = k125;
+    t_matrix[4][12] = k126;
+    t_matrix[4][13] = k127;
+    t_matrix[4][14] = k128;
+    t_matrix[4][15] = k129;
+    t_matrix[4][16] = k130;
+    t_matrix[4][17] = k131;
+    t_matrix[4][18] = k132;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k65;
-    t_matrix[5][2] = k110;
-    t_matrix[5][3] = k140;
-    t_matrix[5][4] = k168;
-    t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k196;
-    t_matrix[5][7] = k198;
-    t_matrix[5][8] = k200;
-    t_matrix[5][9] = k202;
-    t_matrix[5][10] = k204;
-    t_matrix[5][11] = k206;
-    t_matrix[5][12] = k208;
-    t_matrix[5][13] = k210;
-    t_matrix[5][14] = k212;
-    t_matrix[5][15] = k214;
-    t_matrix[5][16] = k216;
-    t_matrix[5][17] = k218;
-    t_matrix[5][18] = k220;
+    t_matrix[5][1] = k61;
+    t_matrix[5][2] = k90;
+    t_matrix[5][3] = k105;
+    t_matrix[5][4] = k119;
+    t_matrix[5][5] = l5 * l5 * k13;
+    t_matrix[5][6] = k133;
+    t_matrix[5][7] = k134;
+    t_matrix[5][8] = k135;
+    t_matrix[5][9] = k136;
+    t_matrix[5][10] = k137;
+    t_matrix[5][11] = k138;
+    t_matrix[5][12] = k139;
+    t_matrix[5][13] = k140;
+    t_matrix[5][14] = k141;
+    t_matrix[5][15] = k142;
+    t_matrix[5][16] = k143;
+    t_matrix[5][17] = k144;
+    t_matrix[5][18] = k145;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k68;
-    t_matrix[6][2] = k112;
-    t_matrix[6][3] = k142;
-    t_matrix[6][4] = k170;
-    t_matrix[6][5] = k196;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k222;
-    t_matrix[6][8] = k224;
-    t_matrix[6][9] = k226;
-    t_matrix[6][10] = k228;
-    t_matrix[6][11] = k230;
-    t_matrix[6][12] = k232;
-    t_matrix[6][13] = k234;
-    t_matrix[6][14] = k236;
-    t_matrix[6][15] = k238;
-    t_matrix[6][16] = k240;
-    t_matrix[6][17] = k242;
-    t_matrix[6][18] = k244;
+    t_matrix[6][1] = k63;
+    t_matrix[6][2] = k91;
+    t_matrix[6][3] = k106;
+    t_matrix[6][4] = k120;
+    t_matrix[6][5] = k133;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k146;
+    t_matrix[6][8] = k147;
+    t_matrix[6][9] = k148;
+    t_matrix[6][10] = k149;
+    t_matrix[6][11] = k150;
+    t_matrix[6][12] = k151;
+    t_matrix[6][13] = k152;
+    t_matrix[6][14] = k153;
+    t_matrix[6][15] = k154;
+    t_matrix[6][16] = k155;
+    t_matrix[6][17] = k156;
+    t_matrix[6][18] = k157;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k71;
-    t_matrix[7][2] = k114;
-    t_matrix[7][3] = k144;
-    t_matrix[7][4] = k172;
-    t_matrix[7][5] = k198;
-    t_matrix[7][6] = k222;
+    t_matrix[7][1] = k65;
+    t_matrix[7][2] = k92;
+    t_matrix[7][3] = k107;
+    t_matrix[7][4] = k121;
+    t_matrix[7][5] = k134;
+    t_matrix[7][6] = k146;
     t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k246;
-    t_matrix[7][9] = k248;
-    t_matrix[7][10] = k250;
-    t_matrix[7][11] = k252;
-    t_matrix[7][12] = k254;
-    t_matrix[7][13] = k256;
-    t_matrix[7][14] = k258;
-    t_matrix[7][15] = k260;
-    t_matrix[7][16] = k262;
-    t_matrix[7][17] = k264;
-    t_matrix[7][18] = k266;
+    t_matrix[7][8] = k158;
+    t_matrix[7][9] = k159;
+    t_matrix[7][10] = k160;
+    t_matrix[7][11] = k161;
+    t_matrix[7][12] = k162;
+    t_matrix[7][13] = k163;
+    t_matrix[7][14] = k164;
+    t_matrix[7][15] = k165;
+    t_matrix[7][16] = k166;
+    t_matrix[7][17] = k167;
+    t_matrix[7][18] = k168;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k74;
-    t_matrix[8][2] = k116;
-    t_matrix[8][3] = k146;
-    t_matrix[8][4] = k174;
-    t_matrix[8][5] = k200;
-    t_matrix[8][6] = k224;
-    t_matrix[8][7] = k246;
+    t_matrix[8][1] = k67;
+    t_matrix[8][2] = k93;
+    t_matrix[8][3] = k108;
+    t_matrix[8][4] = k122;
+    t_matrix[8][5] = k135;
+    t_matrix[8][6] = k147;
+    t_matrix[8][7] = k158;
     t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k268;
-    t_matrix[8][10] = k270;
-    t_matrix[8][11] = k272;
-    t_matrix[8][12] = k274;
-    t_matrix[8][13] = k276;
-    t_matrix[8][14] = k278;
-    t_matrix[8][15] = k280;
-    t_matrix[8][16] = k282;
-    t_matrix[8][17] = k284;
-    t_matrix[8][18] = k286;
+    t_matrix[8][9] = k169;
+    t_matrix[8][10] = k170;
+    t_matrix[8][11] = k171;
+    t_matrix[8][12] = k172;
+    t_matrix[8][13] = k173;
+    t_matrix[8][14] = k174;
+    t_matrix[8][15] = k175;
+    t_matrix[8][16] = k176;
+    t_matrix[8][17] = k177;
+    t_matrix[8][18] = k178;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k77;
-    t_matrix[9][2] = k118;
-    t_matrix[9][3] = k148;
-    t_matrix[9][4] = k176;
-    t_matrix[9][5] = k202;
-    t_matrix[9][6] = k226;
-    t_matrix[9][7] = k248;
-    t_matrix[9][8] = k268;
-    t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k288;
-    t_matrix[9][11] = k290;
-    t_matrix[9][12] = k292;
-    t_matrix[9][13] = k294;
-    t_matrix[9][14] = k296;
-    t_matrix[9][15] = k298;
-    t_matrix[9][16] = k300;
-    t_matrix[9][17] = k302;
-    t_matrix[9][18] = k304;
+    t_matrix[9][1] = k69;
+    t_matrix[9][2] = k94;
+    t_matrix[9][3] = k109;
+    t_matrix[9][4] = k123;
+    t_matrix[9][5] = k136;
+    t_matrix[9][6] = k148;
+    t_matrix[9][7] = k159;
+    t_matrix[9][8] = k169;
+    t_matrix[9][9] = l9 * l9 * k25;
+    t_matrix[9][10] = k179;
+    t_matrix[9][11] = k180;
+    t_matrix[9][12] = k181;
+    t_matrix[9][13] = k182;
+    t_matrix[9][14] = k183;
+    t_matrix[9][15] = k184;
+    t_matrix[9][16] = k185;
+    t_matrix[9][17] = k186;
+    t_matrix[9][18] = k187;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k80;
-    t_matrix[10][2] = k120;
-    t_matrix[10][3] = k150;
-    t_matrix[10][4] = k178;
-    t_matrix[10][5] = k204;
-    t_matrix[10][6] = k228;
-    t_matrix[10][7] = k250;
-    t_matrix[10][8] = k270;
-    t_matrix[10][9] = k288;
-    t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k306;
-    t_matrix[10][12] = k308;
-    t_matrix[10][13] = k310;
-    t_matrix[10][14] = k312;
-    t_matrix[10][15] = k314;
-    t_matrix[10][16] = k316;
-    t_matrix[10][17] = k318;
-    t_matrix[10][18] = k320;
+    t_matrix[10][1] = k71;
+    t_matrix[10][2] = k95;
+    t_matrix[10][3] = k110;
+    t_matrix[10][4] = k124;
+    t_matrix[10][5] = k137;
+    t_matrix[10][6] = k149;
+    t_matrix[10][7] = k160;
+    t_matrix[10][8] = k170;
+    t_matrix[10][9] = k179;
+    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][11] = k188;
+    t_matrix[10][12] = k189;
+    t_matrix[10][13] = k190;
+    t_matrix[10][14] = k191;
+    t_matrix[10][15] = k192;
+    t_matrix[10][16] = k193;
+    t_matrix[10][17] = k194;
+    t_matrix[10][18] = k195;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k83;
-    t_matrix[11][2] = k122;
-    t_matrix[11][3] = k152;
-    t_matrix[11][4] = k180;
-    t_matrix[11][5] = k206;
-    t_matrix[11][6] = k230;
-    t_matrix[11][7] = k252;
-    t_matrix[11][8] = k272;
-    t_matrix[11][9] = k290;
-    t_matrix[11][10] = k306;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k322;
-    t_matrix[11][13] = k324;
-    t_matrix[11][14] = k326;
-    t_matrix[11][15] = k328;
-    t_matrix[11][16] = k330;
-    t_matrix[11][17] = k332;
-    t_matrix[11][18] = k334;
+    t_matrix[11][1] = k73;
+    t_matrix[11][2] = k96;
+    t_matrix[11][3] = k111;
+    t_matrix[11][4] = k125;
+    t_matrix[11][5] = k138;
+    t_matrix[11][6] = k150;
+    t_matrix[11][7] = k161;
+    t_matrix[11][8] = k171;
+    t_matrix[11][9] = k180;
+    t_matrix[11][10] = k188;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k196;
+    t_matrix[11][13] = k197;
+    t_matrix[11][14] = k198;
+    t_matrix[11][15] = k199;
+    t_matrix[11][16] = k200;
+    t_matrix[11][17] = k201;
+    t_matrix[11][18] = k202;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k86;
-    t_matrix[12][2] = k124;
-    t_matrix[12][3] = k154;
-    t_matrix[12][4] = k182;
-    t_matrix[12][5] = k208;
-    t_matrix[12][6] = k232;
-    t_matrix[12][7] = k254;
-    t_matrix[12][8] = k274;
-    t_matrix[12][9] = k292;
-    t_matrix[12][10] = k308;
-    t_matrix[12][11] = k322;
+    t_matrix[12][1] = k75;
+    t_matrix[12][2] = k97;
+    t_matrix[12][3] = k112;
+    t_matrix[12][4] = k126;
+    t_matrix[12][5] = k139;
+    t_matrix[12][6] = k151;
+    t_matrix[12][7] = k162;
+    t_matrix[12][8] = k172;
+    t_matrix[12][9] = k181;
+    t_matrix[12][10] = k189;
+    t_matrix[12][11] = k196;
     t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k336;
-    t_matrix[12][14] = k338;
-    t_matrix[12][15] = k340;
-    t_matrix[12][16] = k342;
-    t_matrix[12][17] = k344;
-    t_matrix[12][18] = k346;
+    t_matrix[12][13] = k203;
+    t_matrix[12][14] = k204;
+    t_matrix[12][15] = k205;
+    t_matrix[12][16] = k206;
+    t_matrix[12][17] = k207;
+    t_matrix[12][18] = k208;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k89;
-    t_matrix[13][2] = k126;
-    t_matrix[13][3] = k156;
-    t_matrix[13][4] = k184;
-    t_matrix[13][5] = k210;
-    t_matrix[13][6] = k234;
-    t_matrix[13][7] = k256;
-    t_matrix[13][8] = k276;
-    t_matrix[13][9] = k294;
-    t_matrix[13][10] = k310;
-    t_matrix[13][11] = k324;
-    t_matrix[13][12] = k336;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k348;
-    t_matrix[13][15] = k350;
-    t_matrix[13][16] = k352;
-    t_matrix[13][17] = k354;
-    t_matrix[13][18] = k356;
+    t_matrix[13][1] = k77;
+    t_matrix[13][2] = k98;
+    t_matrix[13][3] = k113;
+    t_matrix[13][4] = k127;
+    t_matrix[13][5] = k140;
+    t_matrix[13][6] = k152;
+    t_matrix[13][7] = k163;
+    t_matrix[13][8] = k173;
+    t_matrix[13][9] = k182;
+    t_matrix[13][10] = k190;
+    t_matrix[13][11] = k197;
+    t_matrix[13][12] = k203;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k209;
+    t_matrix[13][15] = k210;
+    t_matrix[13][16] = k211;
+    t_matrix[13][17] = k212;
+    t_matrix[13][18] = k213;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k92;
-    t_matrix[14][2] = k128;
-    t_matrix[14][3] = k158;
-    t_matrix[14][4] = k186;
-    t_matrix[14][5] = k212;
-    t_matrix[14][6] = k236;
-    t_matrix[14][7] = k258;
-    t_matrix[14][8] = k278;
-    t_matrix[14][9] = k296;
-    t_matrix[14][10] = k312;
-    t_matrix[14][11] = k326;
-    t_matrix[14][12] = k338;
-    t_matrix[14][13] = k348;
+    t_matrix[14][1] = k79;
+    t_matrix[14][2] = k99;
+    t_matrix[14][3] = k114;
+    t_matrix[14][4] = k128;
+    t_matrix[14][5] = k141;
+    t_matrix[14][6] = k153;
+    t_matrix[14][7] = k164;
+    t_matrix[14][8] = k174;
+    t_matrix[14][9] = k183;
+    t_matrix[14][10] = k191;
+    t_matrix[14][11] = k198;
+    t_matrix[14][12] = k204;
+    t_matrix[14][13] = k209;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k358;
-    t_matrix[14][16] = k360;
-    t_matrix[14][17] = k362;
-    t_matrix[14][18] = k364;
+    t_matrix[14][15] = k214;
+    t_matrix[14][16] = k215;
+    t_matrix[14][17] = k216;
+    t_matrix[14][18] = k217;
     t_matrix[15][0] = k44;
-    t_matrix[15][1] = k95;
-    t_matrix[15][2] = k130;
-    t_matrix[15][3] = k160;
-    t_matrix[15][4] = k188;
-    t_matrix[15][5] = k214;
-    t_matrix[15][6] = k238;
-    t_matrix[15][7] = k260;
-    t_matrix[15][8] = k280;
-    t_matrix[15][9] = k298;
-    t_matrix[15][10] = k314;
-    t_matrix[15][11] = k328;
-    t_matrix[15][12] = k340;
-    t_matrix[15][13] = k350;
-    t_matrix[15][14] = k358;
-    t_matrix[15][15] = l15 * l15 * k42;
-    t_matrix[15][16] = k366;
-    t_matrix[15][17] = k368;
-    t_matrix[15][18] = k370;
+    t_matrix[15][1] = k81;
+    t_matrix[15][2] = k100;
+    t_matrix[15][3] = k115;
+    t_matrix[15][4] = k129;
+    t_matrix[15][5] = k142;
+    t_matrix[15][6] = k154;
+    t_matrix[15][7] = k165;
+    t_matrix[15][8] = k175;
+    t_matrix[15][9] = k184;
+    t_matrix[15][10] = k192;
+    t_matrix[15][11] = k199;
+    t_matrix[15][12] = k205;
+    t_matrix[15][13] = k210;
+    t_matrix[15][14] = k214;
+    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][16] = k218;
+    t_matrix[15][17] = k219;
+    t_matrix[15][18] = k220;
     t_matrix[16][0] = k47;
-    t_matrix[16][1] = k98;
-    t_matrix[16][2] = k132;
-    t_matrix[16][3] = k162;
-    t_matrix[16][4] = k190;
-    t_matrix[16][5] = k216;
-    t_matrix[16][6] = k240;
-    t_matrix[16][7] = k262;
-    t_matrix[16][8] = k282;
-    t_matrix[16][9] = k300;
-    t_matrix[16][10] = k316;
-    t_matrix[16][11] = k330;
-    t_matrix[16][12] = k342;
-    t_matrix[16][13] = k352;
-    t_matrix[16][14] = k360;
-    t_matrix[16][15] = k366;
+    t_matrix[16][1] = k83;
+    t_matrix[16][2] = k101;
+    t_matrix[16][3] = k116;
+    t_matrix[16][4] = k130;
+    t_matrix[16][5] = k143;
+    t_matrix[16][6] = k155;
+    t_matrix[16][7] = k166;
+    t_matrix[16][8] = k176;
+    t_matrix[16][9] = k185;
+    t_matrix[16][10] = k193;
+    t_matrix[16][11] = k200;
+    t_matrix[16][12] = k206;
+    t_matrix[16][13] = k211;
+    t_matrix[16][14] = k215;
+    t_matrix[16][15] = k218;
     t_matrix[16][16] = l16 * l16 * k45;
-    t_matrix[16][17] = k372;
-    t_matrix[16][18] = k374;
+    t_matrix[16][17] = k221;
+    t_matrix[16][18] = k222;
     t_matrix[17][0] = k50;
-    t_matrix[17][1] = k101;
-    t_matrix[17][2] = k134;
-    t_matrix[17][3] = k164;
-    t_matrix[17][4] = k192;
-    t_matrix[17][5] = k218;
-    t_matrix[17][6] = k242;
-    t_matrix[17][7] = k264;
-    t_matrix[17][8] = k284;
-    t_matrix[17][9] = k302;
-    t_matrix[17][10] = k318;
-    t_matrix[17][11] = k332;
-    t_matrix[17][12] = k344;
-    t_matrix[17][13] = k354;
-    t_matrix[17][14] = k362;
-    t_matrix[17][15] = k368;
-    t_matrix[17][16] = k372;
+    t_matrix[17][1] = k85;
+    t_matrix[17][2] = k102;
+    t_matrix[17][3] = k117;
+    t_matrix[17][4] = k131;
+    t_matrix[17][5] = k144;
+    t_matrix[17][6] = k156;
+    t_matrix[17][7] = k167;
+    t_matrix[17][8] = k177;
+    t_matrix[17][9] = k186;
+    t_matrix[17][10] = k194;
+    t_matrix[17][11] = k201;
+    t_matrix[17][12] = k207;
+    t_matrix[17][13] = k212;
+    t_matrix[17][14] = k216;
+    t_matrix[17][15] = k219;
+    t_matrix[17][16] = k221;
     t_matrix[17][17] = l17 * l17 * k48;
-    t_matrix[17][18] = k376;
+    t_matrix[17][18] = k223;
     t_matrix[18][0] = k52;
-    t_matrix[18][1] = k104;
-    t_matrix[18][2] = k136;
-    t_matrix[18][3] = k166;
-    t_matrix[18][4] = k194;
-    t_matrix[18][5] = k220;
-    t_matrix[18][6] = k244;
-    t_matrix[18][7] = k266;
-    t_matrix[18][8] = k286;
-    t_matrix[18][9] = k304;
-    t_matrix[18][10] = k320;
-    t_matrix[18][11] = k334;
-    t_matrix[18][12] = k346;
-    t_matrix[18][13] = k356;
-    t_matrix[18][14] = k364;
-    t_matrix[18][15] = k370;
-    t_matrix[18][16] = k374;
-    t_matrix[18][17] = k376;
+    t_matrix[18][1] = k87;
+    t_matrix[18][2] = k103;
+    t_matrix[18][3] = k118;
+    t_matrix[18][4] = k132;
+    t_matrix[18][5] = k145;
+    t_matrix[18][6] = k157;
+    t_matrix[18][7] = k168;
+    t_matrix[18][8] = k178;
+    t_matrix[18][9] = k187;
+    t_matrix[18][10] = k195;
+    t_matrix[18][11] = k202;
+    t_matrix[18][12] = k208;
+    t_matrix[18][13] = k213;
+    t_matrix[18][14] = k217;
+    t_matrix[18][15] = k220;
+    t_matrix[18][16] = k222;
+    t_matrix[18][17] = k223;
     t_matrix[18][18] = m18 * l18 * l18;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k69 + m17 * l10 * u10 * u10 * k78
-        + m4 * l4 * u4 * u4 * k60 + m14 * l9 * u9 * u9 * k75 + m11 * l1 * u1 * u1 * k53
-        + m17 * l8 * u8 * u8 * k72 + m11 * l3 * u3 * u3 * k57
-        + m18 * l16 * u16 * u16 * k96 + m12 * l2 * u2 * u2 * k54
-        + m3 * l3 * u3 * u3 * k57 + m2 * l1 * u1 * u1 * k53 + m6 * l3 * u3 * u3 * k57
-        + m16 * l2 * u2 * u2 * k54 + m14 * l13 * u13 * u13 * k87
-        + m1 * l1 * u1 * u1 * k53)
-        + (m5 * l1 * u1 * u1 * k53 + m12 * l8 * u8 * u8 * k72
-            + m16 * l13 * u13 * u13 * k87 + m10 * l1 * u1 * u1 * k53
-            + m12 * l11 * u11 * u11 * k81 + m13 * l6 * u6 * u6 * k66
-            + m15 * l6 * u6 * u6 * k66 + m6 * l2 * u2 * u2 * k54
-            + m5 * l4 * u4 * u4 * k60 + m16 * l7 * u7 * u7 * k69
-            + m17 * l1 * u1 * u1 * k53 + m7 * l3 * u3 * u3 * k57
-            + m16 * l4 * u4 * u4 * k60 + m10 * l6 * u6 * u6 * k66
-            + m3 * l1 * u1 * u1 * k53 + m11 * l5 * u5 * u5 * k63)
-        + (m15 * l5 * u5 * u5 * k63 + m10 * l9 * u9 * u9 * k75
-            + m18 * l18 * u18 * u18 * k102 + m15 * l11 * u11 * u11 * k81
-            + m8 * l6 * u6 * u6 * k66 + m16 * l16 * u16 * u16 * k96
-            + m9 * l4 * u4 * u4 * k60 + m14 * l1 * u1 * u1 * k53
-            + m14 * l14 * u14 * u14 * k90 + m8 * l5 * u5 * u5 * k63
-            + m9 * l8 * u8 * u8 * k72 + m18 * l13 * u13 * u13 * k87
-            + m12 * l12 * u12 * u12 * k84 + m14 * l2 * u2 * u2 * k54
-            + m8 * l2 * u2 * u2 * k54 + m15 * l1 * u1 * u1 * k53)
-        + (m14 * l10 * u10 * u10 * k78 + m16 * l15 * u15 * u15 * k93
-            + m15 * l9 * u9 * u9 * k75 + m16 * l8 * u8 * u8 * k72
-            + m10 * l2 * u2 * u2 * k54 + m15 * l15 * u15 * u15 * k93
-            + m17 * l17 * u17 * u17 * k99 + m17 * l15 * u15 * u15 * k93
-            + m8 * l3 * u3 * u3 * k57 + m5 * l2 * u2 * u2 * k54
-            + m17 * l4 * u4 * u4 * k60 + m8 * l1 * u1 * u1 * k53
-            + m18 * l5 * u5 * u5 * k63 + m18 * l6 * u6 * u6 * k66
-            + m16 * l14 * u14 * u14 * k90 + m17 * l12 * u12 * u12 * k84)
-        + (m7 * l7 * u7 * u7 * k69 + m7 * l5 * u5 * u5 * k63 + m7 * l1 * u1 * u1 * k53
-            + m18 * l11 * u11 * u11 * k81 + m17 * l3 * u3 * u3 * k57
-            + m11 * l10 * u10 * u10 * k78 + m14 * l5 * u5 * u5 * k63
-            + m13 * l7 * u7 * u7 * k69 + m15 * l10 * u10 * u10 * k78
-            + m4 * l3 * u3 * u3 * k57 + m4 * l1 * u1 * u1 * k53
-            + m17 * l11 * u11 * u11 * k81 + m16 * l1 * u1 * u1 * k53
-            + m17 * l9 * u9 * u9 * k75 + m18 * l17 * u17 * u17 * k99
-            + m12 * l5 * u5 * u5 * k63)
-        + (m12 * l7 * u7 * u7 * k69 + m15 * l13 * u13 * u13 * k87
-            + m8 * l7 * u7 * u7 * k69 + m13 * l11 * u11 * u11 * k81
-            + m15 * l3 * u3 * u3 * k57 + m16 * l9 * u9 * u9 * k75
-            + m7 * l4 * u4 * u4 * k60 + m7 * l6 * u6 * u6 * k66
-            + m17 * l5 * u5 * u5 * k63 + m15 * l2 * u2 * u2 * k54
-            + m17 * l13 * u13 * u13 * k87 + m18 * l10 * u10 * u10 * k78
-            + m14 * l6 * u6 * u6 * k66 + m18 * l2 * u2 * u2 * k54
-            + m6 * l4 * u4 * u4 * k60 + m11 * l8 * u8 * u8 * k72)
-        + (m17 * l6 * u6 * u6 * k66 + m18 * l7 * u7 * u7 * k69 + m4 * l2 * u2 * u2 * k54
-            + m5 * l5 * u5 * u5 * k63 + m12 * l1 * u1 * u1 * k53
-            + m18 * l3 * u3 * u3 * k57 + m14 * l3 * u3 * u3 * k57
-            + m15 * l8 * u8 * u8 * k72 + m10 * l5 * u5 * u5 * k63
-            + m10 * l7 * u7 * u7 * k69 + m2 * l2 * u2 * u2 * k54
-            + m6 * l5 * u5 * u5 * k63 + m18 * l9 * u9 * u9 * k75
-            + m14 * l4 * u4 * u4 * k60 + m14 * l8 * u8 * u8 * k72
-            + m13 * l13 * u13 * u13 * k87)
-        + (m13 * l9 * u9 * u9 * k75 + m11 * l6 * u6 * u6 * k66 + m18 * l8 * u8 * u8 * k72
-            + m10 * l4 * u4 * u4 * k60 + m11 * l9 * u9 * u9 * k75
-            + m13 * l1 * u1 * u1 * k53 + m16 * l6 * u6 * u6 * k66
-            + m9 * l6 * u6 * u6 * k66 + m9 * l5 * u5 * u5 * k63
-            + m18 * l12 * u12 * u12 * k84 + m13 * l3 * u3 * u3 * k57
-            + m9 * l2 * u2 * u2 * k54 + m6 * l6 * u6 * u6 * k66
-            + m15 * l12 * u12 * u12 * k84 + m13 * l8 * u8 * u8 * k72
-            + m11 * l2 * u2 * u2 * k54)
-        + (m12 * l6 * u6 * u6 * k66 + m18 * l1 * u1 * u1 * k53 + m16 * l3 * u3 * u3 * k57
-            + m13 * l5 * u5 * u5 * k63 + m17 * l14 * u14 * u14 * k90
-            + m9 * l3 * u3 * u3 * k57 + m11 * l7 * u7 * u7 * k69
-            + m8 * l4 * u4 * u4 * k60 + m18 * l14 * u14 * u14 * k90
-            + m8 * l8 * u8 * u8 * k72 + m9 * l1 * u1 * u1 * k53
-            + m16 * l11 * u11 * u11 * k81 + m11 * l4 * u4 * u4 * k60
-            + m12 * l4 * u4 * u4 * k60 + m16 * l12 * u12 * u12 * k84
-            + m12 * l10 * u10 * u10 * k78)
-        + (m14 * l12 * u12 * u12 * k84 + m6 * l1 * u1 * u1 * k53
-            + m16 * l5 * u5 * u5 * k63 + m17 * l16 * u16 * u16 * k96
-            + m14 * l7 * u7 * u7 * k69 + m3 * l2 * u2 * u2 * k54
-            + m9 * l9 * u9 * u9 * k75 + m13 * l10 * u10 * u10 * k78
-            + m10 * l8 * u8 * u8 * k72 + m10 * l3 * u3 * u3 * k57
-            + m18 * l15 * u15 * u15 * k93 + m13 * l12 * u12 * u12 * k84
-            + m12 * l9 * u9 * u9 * k75 + m11 * l11 * u11 * u11 * k81
-            + m16 * l10 * u10 * u10 * k78 + m9 * l7 * u7 * u7 * k69)
-        + (m13 * l4 * u4 * u4 * k60 + m13 * l2 * u2 * u2 * k54 + m5 * l3 * u3 * u3 * k57
-            + m18 * l4 * u4 * u4 * k60 + m15 * l14 * u14 * u14 * k90
-            + m15 * l7 * u7 * u7 * k69 + m10 * l10 * u10 * u10 * k78
-            + m14 * l11 * u11 * u11 * k81 + m7 * l2 * u2 * u2 * k54
-            + m17 * l2 * u2 * u2 * k54 + m15 * l4 * u4 * u4 * k60
-            + m12 * l3 * u3 * u3 * k57);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k64 + m17 * l10 * u10 * u10 * k70
+        + m4 * l4 * u4 * u4 * k58 + m14 * l9 * u9 * u9 * k68 + m11 * l1 * u1 * u1 * k54
+        + m17 * l8 * u8 * u8 * k66 + m11 * l3 * u3 * u3 * k56
+        + m18 * l16 * u16 * u16 * k82 + m12 * l2 * u2 * u2 * k53
+        + m3 * l3 * u3 * u3 * k56 + m2 * l1 * u1 * u1 * k54 + m6 * l3 * u3 * u3 * k56
+        + m16 * l2 * u2 * u2 * k53 + m14 * l13 * u13 * u13 * k76
+        + m1 * l1 * u1 * u1 * k54)
+        + (m5 * l1 * u1 * u1 * k54 + m12 * l8 * u8 * u8 * k66
+            + m16 * l13 * u13 * u13 * k76 + m10 * l1 * u1 * u1 * k54
+            + m12 * l11 * u11 * u11 * k72 + m13 * l6 * u6 * u6 * k62
+            + m15 * l6 * u6 * u6 * k62 + m6 * l2 * u2 * u2 * k53
+            + m5 * l4 * u4 * u4 * k58 + m16 * l7 * u7 * u7 * k64
+            + m17 * l1 * u1 * u1 * k54 + m7 * l3 * u3 * u3 * k56
+            + m16 * l4 * u4 * u4 * k58 + m10 * l6 * u6 * u6 * k62
+            + m3 * l1 * u1 * u1 * k54 + m11 * l5 * u5 * u5 * k60)
+        + (m15 * l5 * u5 * u5 * k60 + m10 * l9 * u9 * u9 * k68
+            + m18 * l18 * u18 * u18 * k86 + m15 * l11 * u11 * u11 * k72
+            + m8 * l6 * u6 * u6 * k62 + m16 * l16 * u16 * u16 * k82
+            + m9 * l4 * u4 * u4 * k58 + m14 * l1 * u1 * u1 * k54
+            + m14 * l14 * u14 * u14 * k78 + m8 * l5 * u5 * u5 * k60
+            + m9 * l8 * u8 * u8 * k66 + m18 * l13 * u13 * u13 * k76
+            + m12 * l12 * u12 * u12 * k74 + m14 * l2 * u2 * u2 * k53
+            + m8 * l2 * u2 * u2 * k53 + m15 * l1 * u1 * u1 * k54)
+        + (m14 * l10 * u10 * u10 * k70 + m16 * l15 * u15 * u15 * k80
+            + m15 * l9 * u9 * u9 * k68 + m16 * l8 * u8 * u8 * k66
+            + m10 * l2 * u2 * u2 * k53 + m15 * l15 * u15 * u15 * k80
+            + m17 * l17 * u17 * u17 * k84 + m17 * l15 * u15 * u15 * k80
+            + m8 * l3 * u3 * u3 * k56 + m5 * l2 * u2 * u2 * k53
+            + m17 * l4 * u4 * u4 * k58 + m8 * l1 * u1 * u1 * k54
+            + m18 * l5 * u5 * u5 * k60 + m18 * l6 * u6 * u6 * k62
+            + m16 * l14 * u14 * u14 * k78 + m17 * l12 * u12 * u12 * k74)
+        + (m7 * l7 * u7 * u7 * k64 + m7 * l5 * u5 * u5 * k60 + m7 * l1 * u1 * u1 * k54
+            + m18 * l11 * u11 * u11 * k72 + m17 * l3 * u3 * u3 * k56
+            + m11 * l10 * u10 * u10 * k70 + m14 * l5 * u5 * u5 * k60
+            + m13 * l7 * u7 * u7 * k64 + m15 * l10 * u10 * u10 * k70
+            + m4 * l3 * u3 * u3 * k56 + m4 * l1 * u1 * u1 * k54
+            + m17 * l11 * u11 * u11 * k72 + m16 * l1 * u1 * u1 * k54
+            + m17 * l9 * u9 * u9 * k68 + m18 * l17 * u17 * u17 * k84
+            + m12 * l5 * u5 * u5 * k60)
+        + (m12 * l7 * u7 * u7 * k64 + m15 * l13 * u13 * u13 * k76
+            + m8 * l7 * u7 * u7 * k64 + m13 * l11 * u11 * u11 * k72
+            + m15 * l3 * u3 * u3 * k56 + m16 * l9 * u9 * u9 * k68
+            + m7 * l4 * u4 * u4 * k58 + m7 * l6 * u6 * u6 * k62
+            + m17 * l5 * u5 * u5 * k60 + m15 * l2 * u2 * u2 * k53
+            + m17 * l13 * u13 * u13 * k76 + m18 * l10 * u10 * u10 * k70
+            + m14 * l6 * u6 * u6 * k62 + m18 * l2 * u2 * u2 * k53
+            + m6 * l4 * u4 * u4 * k58 + m11 * l8 * u8 * u8 * k66)
+        + (m17 * l6 * u6 * u6 * k62 + m18 * l7 * u7 * u7 * k64 + m4 * l2 * u2 * u2 * k53
+            + m5 * l5 * u5 * u5 * k60 + m12 * l1 * u1 * u1 * k54
+            + m18 * l3 * u3 * u3 * k56 + m14 * l3 * u3 * u3 * k56
+            + m15 * l8 * u8 * u8 * k66 + m10 * l5 * u5 * u5 * k60
+            + m10 * l7 * u7 * u7 * k64 + m2 * l2 * u2 * u2 * k53
+            + m6 * l5 * u5 * u5 * k60 + m18 * l9 * u9 * u9 * k68
+            + m14 * l4 * u4 * u4 * k58 + m14 * l8 * u8 * u8 * k66
+            + m13 * l13 * u13 * u13 * k76)
+        + (m13 * l9 * u9 * u9 * k68 + m11 * l6 * u6 * u6 * k62 + m18 * l8 * u8 * u8 * k66
+            + m10 * l4 * u4 * u4 * k58 + m11 * l9 * u9 * u9 * k68
+            + m13 * l1 * u1 * u1 * k54 + m16 * l6 * u6 * u6 * k62
+            + m9 * l6 * u6 * u6 * k62 + m9 * l5 * u5 * u5 * k60
+            + m18 * l12 * u12 * u12 * k74 + m13 * l3 * u3 * u3 * k56
+            + m9 * l2 * u2 * u2 * k53 + m6 * l6 * u6 * u6 * k62
+            + m15 * l12 * u12 * u12 * k74 + m13 * l8 * u8 * u8 * k66
+            + m11 * l2 * u2 * u2 * k53)
+        + (m12 * l6 * u6 * u6 * k62 + m18 * l1 * u1 * u1 * k54 + m16 * l3 * u3 * u3 * k56
+            + m13 * l5 * u5 * u5 * k60 + m17 * l14 * u14 * u14 * k78
+            + m9 * l3 * u3 * u3 * k56 + m11 * l7 * u7 * u7 * k64
+            + m8 * l4 * u4 * u4 * k58 + m18 * l14 * u14 * u14 * k78
+            + m8 * l8 * u8 * u8 * k66 + m9 * l1 * u1 * u1 * k54
+            + m16 * l11 * u11 * u11 * k72 + m11 * l4 * u4 * u4 * k58
+            + m12 * l4 * u4 * u4 * k58 + m16 * l12 * u12 * u12 * k74
+            + m12 * l10 * u10 * u10 * k70)
+        + (m14 * l12 * u12 * u12 * k74 + m6 * l1 * u1 * u1 * k54
+            + m16 * l5 * u5 * u5 * k60 + m17 * l16 * u16 * u16 * k82
+            + m14 * l7 * u7 * u7 * k64 + m3 * l2 * u2 * u2 * k53
+            + m9 * l9 * u9 * u9 * k68 + m13 * l10 * u10 * u10 * k70
+            + m10 * l8 * u8 * u8 * k66 + m10 * l3 * u3 * u3 * k56
+            + m18 * l15 * u15 * u15 * k80 + m13 * l12 * u12 * u12 * k74
+            + m12 * l9 * u9 * u9 * k68 + m11 * l11 * u11 * u11 * k72
+            + m16 * l10 * u10 * u10 * k70 + m9 * l7 * u7 * u7 * k64)
+        + (m13 * l4 * u4 * u4 * k58 + m13 * l2 * u2 * u2 * k53 + m5 * l3 * u3 * u3 * k56
+            + m18 * l4 * u4 * u4 * k58 + m15 * l14 * u14 * u14 * k78
+            + m15 * l7 * u7 * u7 * k64 + m10 * l10 * u10 * u10 * k70
+            + m14 * l11 * u11 * u11 * k72 + m7 * l2 * u2 * u2 * k53
+            + m17 * l2 * u2 * u2 * k53 + m15 * l4 * u4 * u4 * k58
+            + m12 * l3 * u3 * u3 * k56);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k82 + m5 * l2 * u2 * u2 * k55
-            + m8 * l8 * u8 * u8 * k73 + m18 * l2 * u2 * u2 * k55
-            + m9 * l5 * u5 * u5 * k64 + m18 * l15 * u15 * u15 * k94
-            + m7 * l2 * u2 * u2 * k55 + m11 * l3 * u3 * u3 * k58
-            + m14 * l14 * u14 * u14 * k91 + m13 * l10 * u10 * u10 * k79
-            + m15 * l4 * u4 * u4 * k61 + m13 * l3 * u3 * u3 * k58
-            + m7 * l7 * u7 * u7 * k70 + m10 * l6 * u6 * u6 * k67
-            + m15 * l6 * u6 * u6 * k67 + m14 * l9 * u9 * u9 * k76)
-            + (m4 * l2 * u2 * u2 * k55 + m12 * l5 * u5 * u5 * k64
-                + m14 * l2 * u2 * u2 * k55 + m16 * l2 * u2 * u2 * k55
-                + m18 * l16 * u16 * u16 * k97 - m13 * g * k53
-                + m17 * l16 * u16 * u16 * k97 + m5 * l4 * u4 * u4 * k61
-                + m8 * l6 * u6 * u6 * k67 + m10 * l10 * u10 * u10 * k79 - m12 * g * k53
-                + m17 * l14 * u14 * u14 * k91 + m11 * l11 * u11 * u11 * k82
-                + m9 * l9 * u9 * u9 * k76 - m8 * g * k53 + m11 * l7 * u7 * u7 * k70)
-            + (m17 * l7 * u7 * u7 * k70 + m15 * l10 * u10 * u10 * k79 - m11 * g * k53
-                + m18 * l6 * u6 * u6 * k67 + m5 * l5 * u5 * u5 * k64
-                + m12 * l2 * u2 * u2 * k55 - m2 * g * k53 + m16 * l14 * u14 * u14 * k91
-                + m14 * l12 * u12 * u12 * k85 + m15 * l11 * u11 * u11 * k82
-                + m14 * l5 * u5 * u5 * k64 + m16 * l15 * u15 * u15 * k94
-                + m6 * l6 * u6 * u6 * k67 - m4 * g * k53 + m9 * l2 * u2 * u2 * k55
-                + m17 * l4 * u4 * u4 * k61)
-            + (m6 * l3 * u3 * u3 * k58 + m17 * l3 * u3 * u3 * k58
-                + m11 * l8 * u8 * u8 * k73 + m6 * l4 * u4 * u4 * k61
-                + m15 * l2 * u2 * u2 * k55 + m16 * l6 * u6 * u6 * k67 - m15 * g * k53
-                + m12 * l7 * u7 * u7 * k70 + m13 * l6 * u6 * u6 * k67
-                + m10 * l4 * u4 * u4 * k61 - m18 * g * k53 + m13 * l7 * u7 * u7 * k70
-                + m12 * l4 * u4 * u4 * k61 + m15 * l8 * u8 * u8 * k73
-                + m8 * l4 * u4 * u4 * k61 + m18 * l12 * u12 * u12 * k85)
-            + (m4 * l4 * u4 * u4 * k61 + m14 * l7 * u7 * u7 * k70
-                + m7 * l3 * u3 * u3 * k58 + m13 * l4 * u4 * u4 * k61
-                + m15 * l3 * u3 * u3 * k58 + m18 * l14 * u14 * u14 * k91
-                + m18 * l11 * u11 * u11 * k82 + m9 * l3 * u3 * u3 * k58
-                + m13 * l8 * u8 * u8 * k73 - m1 * g * k53 + m13 * l12 * u12 * u12 * k85
-                - m14 * g * k53 + m11 * l5 * u5 * u5 * k64 + m7 * l5 * u5 * u5 * k64
-                + m18 * l4 * u4 * u4 * k61 - m9 * g * k53)
-            + (m15 * l7 * u7 * u7 * k70 + m18 * l7 * u7 * u7 * k70
-                + m16 * l5 * u5 * u5 * k64 + m12 * l8 * u8 * u8 * k73
-                + m17 * l17 * u17 * u17 * k100 + m9 * l8 * u8 * u8 * k73
-                + m17 * l12 * u12 * u12 * k85 + m5 * l3 * u3 * u3 * k58
-                + m10 * l8 * u8 * u8 * k73 + m18 * l9 * u9 * u9 * k76
-                + m16 * l9 * u9 * u9 * k76 + m8 * l7 * u7 * u7 * k70
-                + m12 * l6 * u6 * u6 * k67 + m11 * l9 * u9 * u9 * k76
-                + m7 * l4 * u4 * u4 * k61 + m13 * l5 * u5 * u5 * k64)
-            + (m11 * l4 * u4 * u4 * k61 + m9 * l6 * u6 * u6 * k67
-                + m17 * l9 * u9 * u9 * k76 + m16 * l12 * u12 * u12 * k85
-                + m8 * l5 * u5 * u5 * k64 + m3 * l2 * u2 * u2 * k55
-                + m14 * l13 * u13 * u13 * k88 + m15 * l15 * u15 * u15 * k94
-                + m10 * l9 * u9 * u9 * k76 + m2 * l2 * u2 * u2 * k55
-                + m17 * l10 * u10 * u10 * k79 + m15 * l12 * u12 * u12 * k85
-                + m16 * l3 * u3 * u3 * k58 + m11 * l2 * u2 * u2 * k55
-                + m18 * l13 * u13 * u13 * k88 + m18 * l5 * u5 * u5 * k64)
-            + (m13 * l13 * u13 * u13 * k88 + m13 * l2 * u2 * u2 * k55
-                + m16 * l13 * u13 * u13 * k88 + m7 * l6 * u6 * u6 * k67
-                + m12 * l9 * u9 * u9 * k76 + m12 * l12 * u12 * u12 * k85
-                + m17 * l15 * u15 * u15 * k94 - m16 * g * k53
-                + m15 * l13 * u13 * u13 * k88 + m18 * l17 * u17 * u17 * k100
-                + m17 * l5 * u5 * u5 * k64 + m17 * l2 * u2 * u2 * k55
-                + m16 * l4 * u4 * u4 * k61 + m16 * l8 * u8 * u8 * k73
-                + m14 * l10 * u10 * u10 * k79 - m6 * g * k53)
-            + (m17 * l8 * u8 * u8 * k73 + m16 * l11 * u11 * u11 * k82
-                + m10 * l2 * u2 * u2 * k55 + m18 * l8 * u8 * u8 * k73
-                + m17 * l6 * u6 * u6 * k67 + m17 * l13 * u13 * u13 * k88
-                + m16 * l10 * u10 * u10 * k79 + m9 * l4 * u4 * u4 * k61
-                + m14 * l8 * u8 * u8 * k73 + m14 * l4 * u4 * u4 * k61
-                + m15 * l14 * u14 * u14 * k91 + m18 * l10 * u10 * u10 * k79
-                + m14 * l6 * u6 * u6 * k67 + m8 * l2 * u2 * u2 * k55
-                + m15 * l5 * u5 * u5 * k64 + m16 * l7 * u7 * u7 * k70)
-            + (m12 * l10 * u10 * u10 * k79 + m3 * l3 * u3 * u3 * k58
-                + m13 * l9 * u9 * u9 * k76 + m10 * l3 * u3 * u3 * k58
-                + m11 * l6 * u6 * u6 * k67 + m6 * l2 * u2 * u2 * k55
-                + m18 * l3 * u3 * u3 * k58 - m10 * g * k53 + m6 * l5 * u5 * u5 * k64
-                - m7 * g * k53 + m14 * l3 * u3 * u3 * k58 + m4 * l3 * u3 * u3 * k58
-                + m10 * l7 * u7 * u7 * k70 - m3 * g * k53 - m17 * g * k53
-                + m8 * l3 * u3 * u3 * k58)
-            + (-(m5 * g * k53) + m13 * l11 * u11 * u11 * k82
-                + m11 * l10 * u10 * u10 * k79 + m17 * l11 * u11 * u11 * k82
-                + m16 * l16 * u16 * u16 * k97 + m12 * l11 * u11 * u11 * k82
-                + m10 * l5 * u5 * u5 * k64 + m12 * l3 * u3 * u3 * k58
-                + m15 * l9 * u9 * u9 * k76 + m9 * l7 * u7 * u7 * k70
-                + m18 * l18 * u18 * u18 * k103));
+        * ((m14 * l11 * u11 * u11 * k224 + m5 * l2 * u2 * u2 * k225
+            + m8 * l8 * u8 * u8 * k226 + m18 * l2 * u2 * u2 * k225
+            + m9 * l5 * u5 * u5 * k227 + m18 * l15 * u15 * u15 * k228
+            + m7 * l2 * u2 * u2 * k225 + m11 * l3 * u3 * u3 * k229
+            + m14 * l14 * u14 * u14 * k230 + m13 * l10 * u10 * u10 * k231
+            + m15 * l4 * u4 * u4 * k232 + m13 * l3 * u3 * u3 * k229
+            + m7 * l7 * u7 * u7 * k233 + m10 * l6 * u6 * u6 * k234
+            + m15 * l6 * u6 * u6 * k234 + m14 * l9 * u9 * u9 * k235)
+            + (m4 * l2 * u2 * u2 * k225 + m12 * l5 * u5 * u5 * k227
+                + m14 * l2 * u2 * u2 * k225 + m16 * l2 * u2 * u2 * k225
+                + m18 * l16 * u16 * u16 * k236 - m13 * g * k54
+                + m17 * l16 * u16 * u16 * k236 + m5 * l4 * u4 * u4 * k232
+                + m8 * l6 * u6 * u6 * k234 + m10 * l10 * u10 * u10 * k231 - m12 * g * k54
+                + m17 * l14 * u14 * u14 * k230 + m11 * l11 * u11 * u11 * k224
+                + m9 * l9 * u9 * u9 * k235 - m8 * g * k54 + m11 * l7 * u7 * u7 * k233)
+            + (m17 * l7 * u7 * u7 * k233 + m15 * l10 * u10 * u10 * k231 - m11 * g * k54
+                + m18 * l6 * u6 * u6 * k234 + m5 * l5 * u5 * u5 * k227
+                + m12 * l2 * u2 * u2 * k225 - m2 * g * k54 + m16 * l14 * u14 * u14 * k230
+                + m14 * l12 * u12 * u12 * k237 + m15 * l11 * u11 * u11 * k224
+                + m14 * l5 * u5 * u5 * k227 + m16 * l15 * u15 * u15 * k228
+                + m6 * l6 * u6 * u6 * k234 - m4 * g * k54 + m9 * l2 * u2 * u2 * k225
+                + m17 * l4 * u4 * u4 * k232)
+            + (m6 * l3 * u3 * u3 * k229 + m17 * l3 * u3 * u3 * k229
+                + m11 * l8 * u8 * u8 * k226 + m6 * l4 * u4 * u4 * k232
+                + m15 * l2 * u2 * u2 * k225 + m16 * l6 * u6 * u6 * k234 - m15 * g * k54
+                + m12 * l7 * u7 * u7 * k233 + m13 * l6 * u6 * u6 * k234
+                + m10 * l4 * u4 * u4 * k232 - m18 * g * k54 + m13 * l7 * u7 * u7 * k233
+                + m12 * l4 * u4 * u4 * k232 + m15 * l8 * u8 * u8 * k226
+                + m8 * l4 * u4 * u4 * k232 + m18 * l12 * u12 * u12 * k237)
+            + (m4 * l4 * u4 * u4 * k232 + m14 * l7 * u7 * u7 * k233
+                + m7 * l3 * u3 * u3 * k229 + m13 * l4 * u4 * u4 * k232
+                + m15 * l3 * u3 * u3 * k229 + m18 * l14 * u14 * u14 * k230
+                + m18 * l11 * u11 * u11 * k224 + m9 * l3 * u3 * u3 * k229
+                + m13 * l8 * u8 * u8 * k226 - m1 * g * k54 + m13 * l12 * u12 * u12 * k237
+                - m14 * g * k54 + m11 * l5 * u5 * u5 * k227 + m7 * l5 * u5 * u5 * k227
+                + m18 * l4 * u4 * u4 * k232 - m9 * g * k54)
+            + (m15 * l7 * u7 * u7 * k233 + m18 * l7 * u7 * u7 * k233
+                + m16 * l5 * u5 * u5 * k227 + m12 * l8 * u8 * u8 * k226
+                + m17 * l17 * u17 * u17 * k238 + m9 * l8 * u8 * u8 * k226
+                + m17 * l12 * u12 * u12 * k237 + m5 * l3 * u3 * u3 * k229
+                + m10 * l8 * u8 * u8 * k226 + m18 * l9 * u9 * u9 * k235
+                + m16 * l9 * u9 * u9 * k235 + m8 * l7 * u7 * u7 * k233
+                + m12 * l6 * u6 * u6 * k234 + m11 * l9 * u9 * u9 * k235
+                + m7 * l4 * u4 * u4 * k232 + m13 * l5 * u5 * u5 * k227)
+            + (m11 * l4 * u4 * u4 * k232 + m9 * l6 * u6 * u6 * k234
+                + m17 * l9 * u9 * u9 * k235 + m16 * l12 * u12 * u12 * k237
+                + m8 * l5 * u5 * u5 * k227 + m3 * l2 * u2 * u2 * k225
+                + m14 * l13 * u13 * u13 * k239 + m15 * l15 * u15 * u15 * k228
+                + m10 * l9 * u9 * u9 * k235 + m2 * l2 * u2 * u2 * k225
+                + m17 * l10 * u10 * u10 * k231 + m15 * l12 * u12 * u12 * k237
+                + m16 * l3 * u3 * u3 * k229 + m11 * l2 * u2 * u2 * k225
+                + m18 * l13 * u13 * u13 * k239 + m18 * l5 * u5 * u5 * k227)
+            + (m13 * l13 * u13 * u13 * k239 + m13 * l2 * u2 * u2 * k225
+                + m16 * l13 * u13 * u13 * k239 + m7 * l6 * u6 * u6 * k234
+                + m12 * l9 * u9 * u9 * k235 + m12 * l12 * u12 * u12 * k237
+                + m17 * l15 * u15 * u15 * k228 - m16 * g * k54
+                + m15 * l13 * u13 * u13 * k239 + m18 * l17 * u17 * u17 * k238
+                + m17 * l5 * u5 * u5 * k227 + m17 * l2 * u2 * u2 * k225
+                + m16 * l4 * u4 * u4 * k232 + m16 * l8 * u8 * u8 * k226
+                + m14 * l10 * u10 * u10 * k231 - m6 * g * k54)
+            + (m17 * l8 * u8 * u8 * k226 + m16 * l11 * u11 * u11 * k224
+                + m10 * l2 * u2 * u2 * k225 + m18 * l8 * u8 * u8 * k226
+                + m17 * l6 * u6 * u6 * k234 + m17 * l13 * u13 * u13 * k239
+                + m16 * l10 * u10 * u10 * k231 + m9 * l4 * u4 * u4 * k232
+                + m14 * l8 * u8 * u8 * k226 + m14 * l4 * u4 * u4 * k232
+                + m15 * l14 * u14 * u14 * k230 + m18 * l10 * u10 * u10 * k231
+                + m14 * l6 * u6 * u6 * k234 + m8 * l2 * u2 * u2 * k225
+                + m15 * l5 * u5 * u5 * k227 + m16 * l7 * u7 * u7 * k233)
+            + (m12 * l10 * u10 * u10 * k231 + m3 * l3 * u3 * u3 * k229
+                + m13 * l9 * u9 * u9 * k235 + m10 * l3 * u3 * u3 * k229
+                + m11 * l6 * u6 * u6 * k234 + m6 * l2 * u2 * u2 * k225
+                + m18 * l3 * u3 * u3 * k229 - m10 * g * k54 + m6 * l5 * u5 * u5 * k227
+                - m7 * g * k54 + m14 * l3 * u3 * u3 * k229 + m4 * l3 * u3 * u3 * k229
+                + m10 * l7 * u7 * u7 * k233 - m3 * g * k54 - m17 * g * k54
+                + m8 * l3 * u3 * u3 * k229)
+            + (-(m5 * g * k54) + m13 * l11 * u11 * u11 * k224
+                + m11 * l10 * u10 * u10 * k231 + m17 * l11 * u11 * u11 * k224
+                + m16 * l16 * u16 * u16 * k236 + m12 * l11 * u11 * u11 * k224
+                + m10 * l5 * u5 * u5 * k227 + m12 * l3 * u3 * u3 * k229
+                + m15 * l9 * u9 * u9 * k235 + m9 * l7 * u7 * u7 * k233
+                + m18 * l18 * u18 * u18 * k240));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k55) + m18 * l16 * u16 * u16 * k131
-            + m17 * l4 * u4 * u4 * k107 - m6 * l1 * u1 * u1 * k55
-            + m11 * l10 * u10 * u10 * k119 + m18 * l5 * u5 * u5 * k109
-            + m18 * l17 * u17 * u17 * k133 + m13 * l13 * u13 * u13 * k125
-            + m15 * l6 * u6 * u6 * k111 + m12 * l10 * u10 * u10 * k119
-            + m9 * l7 * u7 * u7 * k113 + m10 * l5 * u5 * u5 * k109
-            + m16 * l9 * u9 * u9 * k117 + m7 * l7 * u7 * u7 * k113
-            - m13 * l1 * u1 * u1 * k55 + m6 * l3 * u3 * u3 * k105)
-            + (m14 * l9 * u9 * u9 * k117 + m16 * l14 * u14 * u14 * k127
-                + m11 * l11 * u11 * u11 * k121 + m10 * l3 * u3 * u3 * k105
-                + m5 * l3 * u3 * u3 * k105 + m18 * l13 * u13 * u13 * k125
-                - m5 * l1 * u1 * u1 * k55 - m2 * g * k54 + m3 * l3 * u3 * u3 * k105
-                + m17 * l13 * u13 * u13 * k125 + m17 * l10 * u10 * u10 * k119
-                + m13 * l11 * u11 * u11 * k121 - m12 * l1 * u1 * u1 * k55
-                + m7 * l6 * u6 * u6 * k111 + m17 * l14 * u14 * u14 * k127
-                - m16 * l1 * u1 * u1 * k55)
-            + (m6 * l6 * u6 * u6 * k111 + m8 * l8 * u8 * u8 * k115
-                + m12 * l3 * u3 * u3 * k105 + m17 * l16 * u16 * u16 * k131
-                + m11 * l4 * u4 * u4 * k107 + m11 * l6 * u6 * u6 * k111
-                + m16 * l11 * u11 * u11 * k121 - m5 * g * k54
-                + m15 * l11 * u11 * u11 * k121 + m10 * l7 * u7 * u7 * k113
-                + m16 * l7 * u7 * u7 * k113 + m11 * l8 * u8 * u8 * k115 - m16 * g * k54
-                + m16 * l6 * u6 * u6 * k111 - m4 * g * k54 - m14 * g * k54)
-            + (m13 * l5 * u5 * u5 * k109 + m17 * l11 * u11 * u11 * k121
-                + m18 * l14 * u14 * u14 * k127 + m12 * l9 * u9 * u9 * k117
-                + m15 * l5 * u5 * u5 * k109 + m9 * l5 * u5 * u5 * k109
-                + m15 * l10 * u10 * u10 * k119 + m16 * l15 * u15 * u15 * k129
-                - m11 * g * k54 + m8 * l3 * u3 * u3 * k105 + m16 * l8 * u8 * u8 * k115
-                + m14 * l12 * u12 * u12 * k123 + m12 * l7 * u7 * u7 * k113
-                + m13 * l12 * u12 * u12 * k123 + m5 * l5 * u5 * u5 * k109
-                + m8 * l6 * u6 * u6 * k111)
-            + (m7 * l5 * u5 * u5 * k109 + m13 * l3 * u3 * u3 * k105
-                + m12 * l5 * u5 * u5 * k109 - m17 * l1 * u1 * u1 * k55
-                + m17 * l17 * u17 * u17 * k133 + m15 * l13 * u13 * u13 * k125
-                + m8 * l4 * u4 * u4 * k107 + m18 * l3 * u3 * u3 * k105
-                + m13 * l8 * u8 * u8 * k115 - m17 * g * k54 + m12 * l6 * u6 * u6 * k111
-                + m5 * l4 * u4 * u4 * k107 + m12 * l8 * u8 * u8 * k115
-                + m15 * l12 * u12 * u12 * k123 + m14 * l7 * u7 * u7 * k113
-                + m16 * l16 * u16 * u16 * k131)
-            + (m12 * l4 * u4 * u4 * k107 + m12 * l11 * u11 * u11 * k121
-                + m4 * l3 * u3 * u3 * k105 + m15 * l9 * u9 * u9 * k117
-                + m11 * l5 * u5 * u5 * k109 + m11 * l7 * u7 * u7 * k113
-                + m16 * l10 * u10 * u10 * k119 - m7 * l1 * u1 * u1 * k55
-                + m7 * l4 * u4 * u4 * k107 - m4 * l1 * u1 * u1 * k55
-                + m18 * l15 * u15 * u15 * k129 + m17 * l7 * u7 * u7 * k113
-                + m14 * l14 * u14 * u14 * k127 - m9 * g * k54 + m18 * l9 * u9 * u9 * k117
-                + m14 * l3 * u3 * u3 * k105)
-            + (m10 * l9 * u9 * u9 * k117 + m14 * l5 * u5 * u5 * k109
-                + m10 * l10 * u10 * u10 * k119 + m8 * l7 * u7 * u7 * k113
-                + m15 * l3 * u3 * u3 * k105 - m15 * l1 * u1 * u1 * k55
-                + m14 * l8 * u8 * u8 * k115 + m13 * l4 * u4 * u4 * k107 - m7 * g * k54
-                - m9 * l1 * u1 * u1 * k55 + m18 * l8 * u8 * u8 * k115 - m10 * g * k54
-                + m9 * l8 * u8 * u8 * k115 + m13 * l6 * u6 * u6 * k111
-                + m18 * l7 * u7 * u7 * k113 + m13 * l7 * u7 * u7 * k113)
-            + (m18 * l6 * u6 * u6 * k111 + m11 * l3 * u3 * u3 * k105
-                - m18 * l1 * u1 * u1 * k55 + m16 * l13 * u13 * u13 * k125
-                + m15 * l15 * u15 * u15 * k129 - m14 * l1 * u1 * u1 * k55
-                - m8 * l1 * u1 * u1 * k55 + m15 * l7 * u7 * u7 * k113
-                + m12 * l12 * u12 * u12 * k123 + m6 * l4 * u4 * u4 * k107
-                + m14 * l11 * u11 * u11 * k121 + m14 * l4 * u4 * u4 * k107
-                + m10 * l6 * u6 * u6 * k111 + m14 * l13 * u13 * u13 * k125
-                + m15 * l8 * u8 * u8 * k115 + m9 * l3 * u3 * u3 * k105)
-            + (m14 * l6 * u6 * u6 * k111 - m13 * g * k54 + m10 * l8 * u8 * u8 * k115
-                + m18 * l18 * u18 * u18 * k135 + m13 * l10 * u10 * u10 * k119
-                + m17 * l6 * u6 * u6 * k111 + m9 * l6 * u6 * u6 * k111
-                + m15 * l4 * u4 * u4 * k107 + m13 * l9 * u9 * u9 * k117 - m8 * g * k54
-                - m18 * g * k54 + m9 * l4 * u4 * u4 * k107 + m15 * l14 * u14 * u14 * k127
-                + m16 * l4 * u4 * u4 * k107 + m16 * l3 * u3 * u3 * k105
-                + m8 * l5 * u5 * u5 * k109)
-            + (m17 * l3 * u3 * u3 * k105 + m18 * l11 * u11 * u11 * k121 - m12 * g * k54
-                + m9 * l9 * u9 * u9 * k117 + m16 * l5 * u5 * u5 * k109
-                + m14 * l10 * u10 * u10 * k119 - m11 * l1 * u1 * u1 * k55
-                + m17 * l5 * u5 * u5 * k109 + m17 * l9 * u9 * u9 * k117
-                + m17 * l15 * u15 * u15 * k129 - m10 * l1 * u1 * u1 * k55
-                + m18 * l10 * u10 * u10 * k119 - m6 * g * k54 + m10 * l4 * u4 * u4 * k107
-                - m15 * g * k54 + m7 * l3 * u3 * u3 * k105)
-            + (m16 * l12 * u12 * u12 * k123 + m18 * l12 * u12 * u12 * k123
-                + m17 * l8 * u8 * u8 * k115 + m17 * l12 * u12 * u12 * k123
-                + m18 * l4 * u4 * u4 * k107 - m2 * l1 * u1 * u1 * k55
-                + m11 * l9 * u9 * u9 * k117 + m6 * l5 * u5 * u5 * k109 - m3 * g * k54
-                + m4 * l4 * u4 * u4 * k107));
+        * ((-(m3 * l1 * u1 * u1 * k225) + m18 * l16 * u16 * u16 * k241
+            + m17 * l4 * u4 * u4 * k242 - m6 * l1 * u1 * u1 * k225
+            + m11 * l10 * u10 * u10 * k243 + m18 * l5 * u5 * u5 * k244
+            + m18 * l17 * u17 * u17 * k245 + m13 * l13 * u13 * u13 * k246
+            + m15 * l6 * u6 * u6 * k247 + m12 * l10 * u10 * u10 * k243
+            + m9 * l7 * u7 * u7 * k248 + m10 * l5 * u5 * u5 * k244
+            + m16 * l9 * u9 * u9 * k249 + m7 * l7 * u7 * u7 * k248
+            - m13 * l1 * u1 * u1 * k225 + m6 * l3 * u3 * u3 * k250)
+            + (m14 * l9 * u9 * u9 * k249 + m16 * l14 * u14 * u14 * k251
+                + m11 * l11 * u11 * u11 * k252 + m10 * l3 * u3 * u3 * k250
+                + m5 * l3 * u3 * u3 * k250 + m18 * l13 * u13 * u13 * k246
+                - m5 * l1 * u1 * u1 * k225 - m2 * g * k53 + m3 * l3 * u3 * u3 * k250
+                + m17 * l13 * u13 * u13 * k246 + m17 * l10 * u10 * u10 * k243
+                + m13 * l11 * u11 * u11 * k252 - m12 * l1 * u1 * u1 * k225
+                + m7 * l6 * u6 * u6 * k247 + m17 * l14 * u14 * u14 * k251
+                - m16 * l1 * u1 * u1 * k225)
+            + (m6 * l6 * u6 * u6 * k247 + m8 * l8 * u8 * u8 * k253
+                + m12 * l3 * u3 * u3 * k250 + m17 * l16 * u16 * u16 * k241
+                + m11 * l4 * u4 * u4 * k242 + m11 * l6 * u6 * u6 * k247
+                + m16 * l11 * u11 * u11 * k252 - m5 * g * k53
+                + m15 * l11 * u11 * u11 * k252 + m10 * l7 * u7 * u7 * k248
+                + m16 * l7 * u7 * u7 * k248 + m11 * l8 * u8 * u8 * k253 - m16 * g * k53
+                + m16 * l6 * u6 * u6 * k247 - m4 * g * k53 - m14 * g * k53)
+            + (m13 * l5 * u5 * u5 * k244 + m17 * l11 * u11 * u11 * k252
+                + m18 * l14 * u14 * u14 * k251 + m12 * l9 * u9 * u9 * k249
+                + m15 * l5 * u5 * u5 * k244 + m9 * l5 * u5 * u5 * k244
+                + m15 * l10 * u10 * u10 * k243 + m16 * l15 * u15 * u15 * k254
+                - m11 * g * k53 + m8 * l3 * u3 * u3 * k250 + m16 * l8 * u8 * u8 * k253
+                + m14 * l12 * u12 * u12 * k255 + m12 * l7 * u7 * u7 * k248
+                + m13 * l12 * u12 * u12 * k255 + m5 * l5 * u5 * u5 * k244
+                + m8 * l6 * u6 * u6 * k247)
+            + (m7 * l5 * u5 * u5 * k244 + m13 * l3 * u3 * u3 * k250
+                + m12 * l5 * u5 * u5 * k244 - m17 * l1 * u1 * u1 * k225
+                + m17 * l17 * u17 * u17 * k245 + m15 * l13 * u13 * u13 * k246
+                + m8 * l4 * u4 * u4 * k242 + m18 * l3 * u3 * u3 * k250
+                + m13 * l8 * u8 * u8 * k253 - m17 * g * k53 + m12 * l6 * u6 * u6 * k247
+                + m5 * l4 * u4 * u4 * k242 + m12 * l8 * u8 * u8 * k253
+                + m15 * l12 * u12 * u12 * k255 + m14 * l7 * u7 * u7 * k248
+                + m16 * l16 * u16 * u16 * k241)
+            + (m12 * l4 * u4 * u4 * k242 + m12 * l11 * u11 * u11 * k252
+                + m4 * l3 * u3 * u3 * k250 + m15 * l9 * u9 * u9 * k249
+                + m11 * l5 * u5 * u5 * k244 + m11 * l7 * u7 * u7 * k248
+                + m16 * l10 * u10 * u10 * k243 - m7 * l1 * u1 * u1 * k225
+                + m7 * l4 * u4 * u4 * k242 - m4 * l1 * u1 * u1 * k225
+                + m18 * l15 * u15 * u15 * k254 + m17 * l7 * u7 * u7 * k248
+                + m14 * l14 * u14 * u14 * k251 - m9 * g * k53 + m18 * l9 * u9 * u9 * k249
+                + m14 * l3 * u3 * u3 * k250)
+            + (m10 * l9 * u9 * u9 * k249 + m14 * l5 * u5 * u5 * k244
+                + m10 * l10 * u10 * u10 * k243 + m8 * l7 * u7 * u7 * k248
+                + m15 * l3 * u3 * u3 * k250 - m15 * l1 * u1 * u1 * k225
+                + m14 * l8 * u8 * u8 * k253 + m13 * l4 * u4 * u4 * k242 - m7 * g * k53
+                - m9 * l1 * u1 * u1 * k225 + m18 * l8 * u8 * u8 * k253 - m10 * g * k53
+                + m9 * l8 * u8 * u8 * k253 + m13 * l6 * u6 * u6 * k247
+                + m18 * l7 * u7 * u7 * k248 + m13 * l7 * u7 * u7 * k248)
+            + (m18 * l6 * u6 * u6 * k247 + m11 * l3 * u3 * u3 * k250
+                - m18 * l1 * u1 * u1 * k225 + m16 * l13 * u13 * u13 * k246
+                + m15 * l15 * u15 * u15 * k254 - m14 * l1 * u1 * u1 * k225
+                - m8 * l1 * u1 * u1 * k225 + m15 * l7 * u7 * u7 * k248
+                + m12 * l12 * u12 * u12 * k255 + m6 * l4 * u4 * u4 * k242
+                + m14 * l11 * u11 * u11 * k252 + m14 * l4 * u4 * u4 * k242
+                + m10 * l6 * u6 * u6 * k247 + m14 * l13 * u13 * u13 * k246
+                + m15 * l8 * u8 * u8 * k253 + m9 * l3 * u3 * u3 * k250)
+            + (m14 * l6 * u6 * u6 * k247 - m13 * g * k53 + m10 * l8 * u8 * u8 * k253
+                + m18 * l18 * u18 * u18 * k256 + m13 * l10 * u10 * u10 * k243
+                + m17 * l6 * u6 * u6 * k247 + m9 * l6 * u6 * u6 * k247
+                + m15 * l4 * u4 * u4 * k242 + m13 * l9 * u9 * u9 * k249 - m8 * g * k53
+                - m18 * g * k53 + m9 * l4 * u4 * u4 * k242 + m15 * l14 * u14 * u14 * k251
+                + m16 * l4 * u4 * u4 * k242 + m16 * l3 * u3 * u3 * k250
+                + m8 * l5 * u5 * u5 * k244)
+            + (m17 * l3 * u3 * u3 * k250 + m18 * l11 * u11 * u11 * k252 - m12 * g * k53
+                + m9 * l9 * u9 * u9 * k249 + m16 * l5 * u5 * u5 * k244
+                + m14 * l10 * u10 * u10 * k243 - m11 * l1 * u1 * u1 * k225
+                + m17 * l5 * u5 * u5 * k244 + m17 * l9 * u9 * u9 * k249
+                + m17 * l15 * u15 * u15 * k254 - m10 * l1 * u1 * u1 * k225
+                + m18 * l10 * u10 * u10 * k243 - m6 * g * k53 + m10 * l4 * u4 * u4 * k242
+                - m15 * g * k53 + m7 * l3 * u3 * u3 * k250)
+            + (m16 * l12 * u12 * u12 * k255 + m18 * l12 * u12 * u12 * k255
+                + m17 * l8 * u8 * u8 * k253 + m17 * l12 * u12 * u12 * k255
+                + m18 * l4 * u4 * u4 * k242 - m2 * l1 * u1 * u1 * k225
+                + m11 * l9 * u9 * u9 * k249 + m6 * l5 * u5 * u5 * k244 - m3 * g * k53
+                + m4 * l4 * u4 * u4 * k242));
     rhs[3] = l3
-        * ((m16 * l15 * u15 * u15 * k159 + m11 * l11 * u11 * u11 * k151
-            + m16 * l13 * u13 * u13 * k155 - m4 * g * k57 + m10 * l4 * u4 * u4 * k137
-            + m10 * l8 * u8 * u8 * k145 + m10 * l5 * u5 * u5 * k139
-            - m14 * l2 * u2 * u2 * k105 - m13 * l2 * u2 * u2 * k105
-            + m11 * l8 * u8 * u8 * k145 + m12 * l5 * u5 * u5 * k139
-            - m4 * l2 * u2 * u2 * k105 + m15 * l13 * u13 * u13 * k155
-            + m7 * l7 * u7 * u7 * k143 + m16 * l12 * u12 * u12 * k153
-            - m17 * l2 * u2 * u2 * k105)
-            + (m11 * l5 * u5 * u5 * k139 + m6 * l4 * u4 * u4 * k137
-                + m14 * l4 * u4 * u4 * k137 + m13 * l8 * u8 * u8 * k145
-                + m11 * l10 * u10 * u10 * k149 - m6 * l1 * u1 * u1 * k58
-                - m10 * l2 * u2 * u2 * k105 - m10 * g * k57 + m9 * l8 * u8 * u8 * k145
-                + m5 * l4 * u4 * u4 * k137 + m7 * l5 * u5 * u5 * k139
-                + m8 * l6 * u6 * u6 * k141 + m14 * l13 * u13 * u13 * k155
-                + m15 * l11 * u11 * u11 * k151 + m18 * l4 * u4 * u4 * k137
-                + m17 * l10 * u10 * u10 * k149)
-            + (m10 * l7 * u7 * u7 * k143 - m12 * l2 * u2 * u2 * k105
-                - m15 * l1 * u1 * u1 * k58 + m17 * l5 * u5 * u5 * k139
-                + m9 * l9 * u9 * u9 * k147 - m14 * g * k57 + m17 * l14 * u14 * u14 * k157
-                + m12 * l9 * u9 * u9 * k147 - m3 * l2 * u2 * u2 * k105
-                - m7 * l2 * u2 * u2 * k105 + m13 * l4 * u4 * u4 * k137
-                + m10 * l10 * u10 * u10 * k149 + m18 * l18 * u18 * u18 * k165
-                + m12 * l4 * u4 * u4 * k137 - m9 * l2 * u2 * u2 * k105
-                + m13 * l5 * u5 * u5 * k139)
-            + (m14 * l10 * u10 * u10 * k149 + m17 * l15 * u15 * u15 * k159
-                - m15 * g * k57 - m8 * g * k57 - m11 * l1 * u1 * u1 * k58 - m18 * g * k57
-                + m16 * l6 * u6 * u6 * k141 - m8 * l2 * u2 * u2 * k105
-                + m13 * l10 * u10 * u10 * k149 + m12 * l8 * u8 * u8 * k145
-                - m16 * l2 * u2 * u2 * k105 + m15 * l8 * u8 * u8 * k145
-                + m14 * l8 * u8 * u8 * k145 - m4 * l1 * u1 * u1 * k58
-                + m8 * l5 * u5 * u5 * k139 + m6 * l6 * u6 * u6 * k141)
-            + (m11 * l7 * u7 * u7 * k143 + m15 * l9 * u9 * u9 * k147
-                - m5 * l2 * u2 * u2 * k105 - m14 * l1 * u1 * u1 * k58 - m6 * g * k57
-                + m12 * l12 * u12 * u12 * k153 + m5 * l5 * u5 * u5 * k139
-                + m15 * l4 * u4 * u4 * k137 + m18 * l6 * u6 * u6 * k141
-                + m17 * l6 * u6 * u6 * k141 + m18 * l17 * u17 * u17 * k163
-                + m17 * l17 * u17 * u17 * k163 - m18 * l1 * u1 * u1 * k58
-                + m16 * l16 * u16 * u16 * k161 + m16 * l5 * u5 * u5 * k139
-                + m7 * l4 * u4 * u4 * k137)
-            + (-(m18 * l2 * u2 * u2 * k105) - m11 * g * k57 + m11 * l9 * u9 * u9 * k147
-                + m18 * l14 * u14 * u14 * k157 + m9 * l7 * u7 * u7 * k143
-                + m15 * l12 * u12 * u12 * k153 + m18 * l5 * u5 * u5 * k139
-                + m17 * l4 * u4 * u4 * k137 - m17 * g * k57
-                + m13 * l12 * u12 * u12 * k153 + m18 * l13 * u13 * u13 * k155
-                + m18 * l9 * u9 * u9 * k147 + m8 * l4 * u4 * u4 * k137
-                + m17 * l9 * u9 * u9 * k147 + m10 * l6 * u6 * u6 * k141 - m16 * g * k57)
-            + (m15 * l14 * u14 * u14 * k157 + m15 * l15 * u15 * u15 * k159
-                + m13 * l13 * u13 * u13 * k155 + m18 * l16 * u16 * u16 * k161
-                + m15 * l5 * u5 * u5 * k139 - m11 * l2 * u2 * u2 * k105
-                + m18 * l8 * u8 * u8 * k145 - m9 * l1 * u1 * u1 * k58
-                + m16 * l7 * u7 * u7 * k143 + m9 * l6 * u6 * u6 * k141
-                + m15 * l10 * u10 * u10 * k149 + m10 * l9 * u9 * u9 * k147
-                - m12 * g * k57 + m17 * l11 * u11 * u11 * k151
-                + m14 * l12 * u12 * u12 * k153 + m11 * l4 * u4 * u4 * k137)
-            + (m15 * l6 * u6 * u6 * k141 + m17 * l7 * u7 * u7 * k143
-                + m16 * l8 * u8 * u8 * k145 + m16 * l14 * u14 * u14 * k157
-                + m17 * l13 * u13 * u13 * k155 + m14 * l9 * u9 * u9 * k147
-                + m8 * l8 * u8 * u8 * k145 - m16 * l1 * u1 * u1 * k58
-                - m15 * l2 * u2 * u2 * k105 - m10 * l1 * u1 * u1 * k58
-                + m12 * l11 * u11 * u11 * k151 + m16 * l9 * u9 * u9 * k147
-                + m18 * l10 * u10 * u10 * k149 + m16 * l10 * u10 * u10 * k149
-                + m12 * l7 * u7 * u7 * k143 - m13 * g * k57)
-            + (-(m3 * l1 * u1 * u1 * k58) + m12 * l6 * u6 * u6 * k141
-                + m13 * l6 * u6 * u6 * k141 - m7 * g * k57 + m14 * l14 * u14 * u14 * k157
-                + m15 * l7 * u7 * u7 * k143 + m18 * l15 * u15 * u15 * k159
-                - m12 * l1 * u1 * u1 * k58 - m8 * l1 * u1 * u1 * k58
-                + m9 * l5 * u5 * u5 * k139 + m13 * l7 * u7 * u7 * k143
-                + m14 * l6 * u6 * u6 * k141 + m11 * l6 * u6 * u6 * k141
-                + m16 * l11 * u11 * u11 * k151 + m17 * l8 * u8 * u8 * k145
-                - m17 * l1 * u1 * u1 * k58)
-            + (-(m3 * g * k57) + m16 * l4 * u4 * u4 * k137 - m13 * l1 * u1 * u1 * k58
-                + m14 * l7 * u7 * u7 * k143 + m18 * l12 * u12 * u12 * k153
-                + m4 * l4 * u4 * u4 * k137 + m18 * l11 * u11 * u11 * k151
-                - m7 * l1 * u1 * u1 * k58 + m6 * l5 * u5 * u5 * k139
-                + m17 * l16 * u16 * u16 * k161 - m6 * l2 * u2 * u2 * k105
-                + m7 * l6 * u6 * u6 * k141 + m14 * l11 * u11 * u11 * k151
-                + m18 * l7 * u7 * u7 * k143 + m13 * l11 * u11 * u11 * k151
-                - m9 * g * k57)
-            + (m9 * l4 * u4 * u4 * k137 + m12 * l10 * u10 * u10 * k149
-                + m13 * l9 * u9 * u9 * k147 - m5 * g * k57 + m17 * l12 * u12 * u12 * k153
-                + m14 * l5 * u5 * u5 * k139 + m8 * l7 * u7 * u7 * k143
-                - m5 * l1 * u1 * u1 * k58));
+        * ((m16 * l15 * u15 * u15 * k257 + m11 * l11 * u11 * u11 * k258
+            + m16 * l13 * u13 * u13 * k259 - m4 * g * k56 + m10 * l4 * u4 * u4 * k260
+            + m10 * l8 * u8 * u8 * k261 + m10 * l5 * u5 * u5 * k262
+            - m14 * l2 * u2 * u2 * k250 - m13 * l2 * u2 * u2 * k250
+            + m11 * l8 * u8 * u8 * k261 + m12 * l5 * u5 * u5 * k262
+            - m4 * l2 * u2 * u2 * k250 + m15 * l13 * u13 * u13 * k259
+            + m7 * l7 * u7 * u7 * k263 + m16 * l12 * u12 * u12 * k264
+            - m17 * l2 * u2 * u2 * k250)
+            + (m11 * l5 * u5 * u5 * k262 + m6 * l4 * u4 * u4 * k260
+                + m14 * l4 * u4 * u4 * k260 + m13 * l8 * u8 * u8 * k261
+                + m11 * l10 * u10 * u10 * k265 - m6 * l1 * u1 * u1 * k229
+                - m10 * l2 * u2 * u2 * k250 - m10 * g * k56 + m9 * l8 * u8 * u8 * k261
+                + m5 * l4 * u4 * u4 * k260 + m7 * l5 * u5 * u5 * k262
+                + m8 * l6 * u6 * u6 * k266 + m14 * l13 * u13 * u13 * k259
+                + m15 * l11 * u11 * u11 * k258 + m18 * l4 * u4 * u4 * k260
+                + m17 * l10 * u10 * u10 * k265)
+            + (m10 * l7 * u7 * u7 * k263 - m12 * l2 * u2 * u2 * k250
+                - m15 * l1 * u1 * u1 * k229 + m17 * l5 * u5 * u5 * k262
+                + m9 * l9 * u9 * u9 * k267 - m14 * g * k56 + m17 * l14 * u14 * u14 * k268
+                + m12 * l9 * u9 * u9 * k267 - m3 * l2 * u2 * u2 * k250
+                - m7 * l2 * u2 * u2 * k250 + m13 * l4 * u4 * u4 * k260
+                + m10 * l10 * u10 * u10 * k265 + m18 * l18 * u18 * u18 * k269
+                + m12 * l4 * u4 * u4 * k260 - m9 * l2 * u2 * u2 * k250
+                + m13 * l5 * u5 * u5 * k262)
+            + (m14 * l10 * u10 * u10 * k265 + m17 * l15 * u15 * u15 * k257
+                - m15 * g * k56 - m8 * g * k56 - m11 * l1 * u1 * u1 * k229
+                - m18 * g * k56 + m16 * l6 * u6 * u6 * k266 - m8 * l2 * u2 * u2 * k250
+                + m13 * l10 * u10 * u10 * k265 + m12 * l8 * u8 * u8 * k261
+                - m16 * l2 * u2 * u2 * k250 + m15 * l8 * u8 * u8 * k261
+                + m14 * l8 * u8 * u8 * k261 - m4 * l1 * u1 * u1 * k229
+                + m8 * l5 * u5 * u5 * k262 + m6 * l6 * u6 * u6 * k266)
+            + (m11 * l7 * u7 * u7 * k263 + m15 * l9 * u9 * u9 * k267
+                - m5 * l2 * u2 * u2 * k250 - m14 * l1 * u1 * u1 * k229 - m6 * g * k56
+                + m12 * l12 * u12 * u12 * k264 + m5 * l5 * u5 * u5 * k262
+                + m15 * l4 * u4 * u4 * k260 + m18 * l6 * u6 * u6 * k266
+                + m17 * l6 * u6 * u6 * k266 + m18 * l17 * u17 * u17 * k270
+                + m17 * l17 * u17 * u17 * k270 - m18 * l1 * u1 * u1 * k229
+                + m16 * l16 * u16 * u16 * k271 + m16 * l5 * u5 * u5 * k262
+                + m7 * l4 * u4 * u4 * k260)
+            + (-(m18 * l2 * u2 * u2 * k250) - m11 * g * k56 + m11 * l9 * u9 * u9 * k267
+                + m18 * l14 * u14 * u14 * k268 + m9 * l7 * u7 * u7 * k263
+                + m15 * l12 * u12 * u12 * k264 + m18 * l5 * u5 * u5 * k262
+                + m17 * l4 * u4 * u4 * k260 - m17 * g * k56
+                + m13 * l12 * u12 * u12 * k264 + m18 * l13 * u13 * u13 * k259
+                + m18 * l9 * u9 * u9 * k267 + m8 * l4 * u4 * u4 * k260
+                + m17 * l9 * u9 * u9 * k267 + m10 * l6 * u6 * u6 * k266 - m16 * g * k56)
+            + (m15 * l14 * u14 * u14 * k268 + m15 * l15 * u15 * u15 * k257
+                + m13 * l13 * u13 * u13 * k259 + m18 * l16 * u16 * u16 * k271
+                + m15 * l5 * u5 * u5 * k262 - m11 * l2 * u2 * u2 * k250
+                + m18 * l8 * u8 * u8 * k261 - m9 * l1 * u1 * u1 * k229
+                + m16 * l7 * u7 * u7 * k263 + m9 * l6 * u6 * u6 * k266
+                + m15 * l10 * u10 * u10 * k265 + m10 * l9 * u9 * u9 * k267
+                - m12 * g * k56 + m17 * l11 * u11 * u11 * k258
+                + m14 * l12 * u12 * u12 * k264 + m11 * l4 * u4 * u4 * k260)
+            + (m15 * l6 * u6 * u6 * k266 + m17 * l7 * u7 * u7 * k263
+                + m16 * l8 * u8 * u8 * k261 + m16 * l14 * u14 * u14 * k268
+                + m17 * l13 * u13 * u13 * k259 + m14 * l9 * u9 * u9 * k267
+                + m8 * l8 * u8 * u8 * k261 - m16 * l1 * u1 * u1 * k229
+                - m15 * l2 * u2 * u2 * k250 - m10 * l1 * u1 * u1 * k229
+                + m12 * l11 * u11 * u11 * k258 + m16 * l9 * u9 * u9 * k267
+                + m18 * l10 * u10 * u10 * k265 + m16 * l10 * u10 * u10 * k265
+                + m12 * l7 * u7 * u7 * k263 - m13 * g * k56)
+            + (-(m3 * l1 * u1 * u1 * k229) + m12 * l6 * u6 * u6 * k266
+                + m13 * l6 * u6 * u6 * k266 - m7 * g * k56 + m14 * l14 * u14 * u14 * k268
+                + m15 * l7 * u7 * u7 * k263 + m18 * l15 * u15 * u15 * k257
+                - m12 * l1 * u1 * u1 * k229 - m8 * l1 * u1 * u1 * k229
+                + m9 * l5 * u5 * u5 * k262 + m13 * l7 * u7 * u7 * k263
+                + m14 * l6 * u6 * u6 * k266 + m11 * l6 * u6 * u6 * k266
+                + m16 * l11 * u11 * u11 * k258 + m17 * l8 * u8 * u8 * k261
+                - m17 * l1 * u1 * u1 * k229)
+            + (-(m3 * g * k56) + m16 * l4 * u4 * u4 * k260 - m13 * l1 * u1 * u1 * k229
+                + m14 * l7 * u7 * u7 * k263 + m18 * l12 * u12 * u12 * k264
+                + m4 * l4 * u4 * u4 * k260 + m18 * l11 * u11 * u11 * k258
+                - m7 * l1 * u1 * u1 * k229 + m6 * l5 * u5 * u5 * k262
+                + m17 * l16 * u16 * u16 * k271 - m6 * l2 * u2 * u2 * k250
+                + m7 * l6 * u6 * u6 * k266 + m14 * l11 * u11 * u11 * k258
+                + m18 * l7 * u7 * u7 * k263 + m13 * l11 * u11 * u11 * k258
+                - m9 * g * k56)
+            + (m9 * l4 * u4 * u4 * k260 + m12 * l10 * u10 * u10 * k265
+                + m13 * l9 * u9 * u9 * k267 - m5 * g * k56 + m17 * l12 * u12 * u12 * k264
+                + m14 * l5 * u5 * u5 * k262 + m8 * l7 * u7 * u7 * k263
+                - m5 * l1 * u1 * u1 * k229));
     rhs[4] = l4
-        * ((m17 * l8 * u8 * u8 * k173 + m17 * l11 * u11 * u11 * k179
-            + m16 * l11 * u11 * u11 * k179 + m15 * l13 * u13 * u13 * k183
-            + m16 * l6 * u6 * u6 * k169 - m4 * l2 * u2 * u2 * k107
-            + m17 * l7 * u7 * u7 * k171 - m15 * g * k60 + m17 * l10 * u10 * u10 * k177
-            + m18 * l12 * u12 * u12 * k181 + m15 * l15 * u15 * u15 * k187
-            + m12 * l8 * u8 * u8 * k173 - m7 * g * k60 + m16 * l9 * u9 * u9 * k175
-            + m12 * l7 * u7 * u7 * k171 - m8 * g * k60)
-            + (m18 * l9 * u9 * u9 * k175 - m11 * l1 * u1 * u1 * k61
-                - m16 * l1 * u1 * u1 * k61 + m18 * l17 * u17 * u17 * k191
-                + m14 * l13 * u13 * u13 * k183 + m7 * l5 * u5 * u5 * k167
-                - m17 * l3 * u3 * u3 * k137 + m15 * l11 * u11 * u11 * k179
-                - m7 * l2 * u2 * u2 * k107 - m6 * g * k60 - m18 * g * k60
-                + m9 * l6 * u6 * u6 * k169 - m15 * l3 * u3 * u3 * k137
-                + m9 * l9 * u9 * u9 * k175 + m16 * l14 * u14 * u14 * k185
-                + m13 * l12 * u12 * u12 * k181)
-            + (-(m18 * l3 * u3 * u3 * k137) - m7 * l3 * u3 * u3 * k137
-                + m12 * l11 * u11 * u11 * k179 + m15 * l6 * u6 * u6 * k169
-                + m15 * l12 * u12 * u12 * k181 + m18 * l15 * u15 * u15 * k187
-                - m12 * l2 * u2 * u2 * k107 + m15 * l10 * u10 * u10 * k177
-                + m9 * l8 * u8 * u8 * k173 - m4 * l1 * u1 * u1 * k61
-                - m14 * l1 * u1 * u1 * k61 + m14 * l6 * u6 * u6 * k169
-                + m16 * l12 * u12 * u12 * k181 + m16 * l5 * u5 * u5 * k167
-                - m16 * g * k60 + m13 * l6 * u6 * u6 * k169)
-            + (m16 * l7 * u7 * u7 * k171 + m16 * l13 * u13 * u13 * k183
-                + m18 * l11 * u11 * u11 * k179 - m6 * l3 * u3 * u3 * k137
-                - m17 * l1 * u1 * u1 * k61 + m18 * l18 * u18 * u18 * k193
-                - m5 * l1 * u1 * u1 * k61 + m10 * l10 * u10 * u10 * k177
-                - m5 * l2 * u2 * u2 * k107 + m13 * l5 * u5 * u5 * k167
-                - m6 * l1 * u1 * u1 * k61 + m18 * l14 * u14 * u14 * k185
-                - m9 * l3 * u3 * u3 * k137 + m8 * l7 * u7 * u7 * k171
-                + m15 * l8 * u8 * u8 * k173 + m12 * l5 * u5 * u5 * k167)
-            + (-(m14 * l2 * u2 * u2 * k107) + m12 * l12 * u12 * u12 * k181
-                + m13 * l9 * u9 * u9 * k175 + m16 * l8 * u8 * u8 * k173 - m9 * g * k60
-                + m15 * l5 * u5 * u5 * k167 + m18 * l6 * u6 * u6 * k169
-                + m18 * l10 * u10 * u10 * k177 + m11 * l9 * u9 * u9 * k175
-                + m13 * l8 * u8 * u8 * k173 + m14 * l7 * u7 * u7 * k171
-                + m12 * l6 * u6 * u6 * k169 - m17 * l2 * u2 * u2 * k107
-                + m17 * l5 * u5 * u5 * k167 + m14 * l5 * u5 * u5 * k167
-                + m12 * l10 * u10 * u10 * k177)
-            + (m14 * l14 * u14 * u14 * k185 - m13 * l3 * u3 * u3 * k137
-                + m8 * l5 * u5 * u5 * k167 - m13 * l1 * u1 * u1 * k61
-                + m11 * l5 * u5 * u5 * k167 + m18 * l7 * u7 * u7 * k171
-                + m11 * l8 * u8 * u8 * k173 + m13 * l10 * u10 * u10 * k177
-                + m16 * l15 * u15 * u15 * k187 + m18 * l8 * u8 * u8 * k173
-                + m13 * l11 * u11 * u11 * k179 + m15 * l7 * u7 * u7 * k171
-                + m10 * l5 * u5 * u5 * k167 - m11 * l3 * u3 * u3 * k137
-                - m16 * l3 * u3 * u3 * k137 - m15 * l2 * u2 * u2 * k107)
-            + (m7 * l6 * u6 * u6 * k169 + m13 * l13 * u13 * u13 * k183
-                + m6 * l5 * u5 * u5 * k167 + m18 * l13 * u13 * u13 * k183
-                - m10 * l1 * u1 * u1 * k61 + m16 * l10 * u10 * u10 * k177
-                + m10 * l8 * u8 * u8 * k173 + m17 * l13 * u13 * u13 * k183
-                + m10 * l7 * u7 * u7 * k171 - m17 * g * k60 - m14 * l3 * u3 * u3 * k137
-                + m18 * l5 * u5 * u5 * k167 - m10 * g * k60 + m5 * l5 * u5 * u5 * k167
-                + m6 * l6 * u6 * u6 * k169 + m11 * l6 * u6 * u6 * k169)
-            + (-(m18 * l2 * u2 * u2 * k107) + m14 * l11 * u11 * u11 * k179
-                + m15 * l9 * u9 * u9 * k175 + m17 * l14 * u14 * u14 * k185
-                + m8 * l6 * u6 * u6 * k169 - m9 * l1 * u1 * u1 * k61
-                - m15 * l1 * u1 * u1 * k61 + m14 * l10 * u10 * u10 * k177
-                + m12 * l9 * u9 * u9 * k175 - m8 * l3 * u3 * u3 * k137
-                - m6 * l2 * u2 * u2 * k107 + m17 * l12 * u12 * u12 * k181
-                - m9 * l2 * u2 * u2 * k107 + m15 * l14 * u14 * u14 * k185
-                + m8 * l8 * u8 * u8 * k173 + m11 * l7 * u7 * u7 * k171)
-            + (-(m10 * l3 * u3 * u3 * k137) - m11 * l2 * u2 * u2 * k107 - m11 * g * k60
-                + m11 * l11 * u11 * u11 * k179 + m11 * l10 * u10 * u10 * k177
-                + m9 * l7 * u7 * u7 * k171 + m17 * l16 * u16 * u16 * k189
-                + m17 * l9 * u9 * u9 * k175 - m16 * l2 * u2 * u2 * k107
-                - m12 * l1 * u1 * u1 * k61 + m10 * l6 * u6 * u6 * k169
-                - m8 * l1 * u1 * u1 * k61 - m14 * g * k60 - m5 * g * k60 - m12 * g * k60
-                - m13 * l2 * u2 * u2 * k107)
-            + (m14 * l9 * u9 * u9 * k175 - m7 * l1 * u1 * u1 * k61
-                + m10 * l9 * u9 * u9 * k175 + m16 * l16 * u16 * u16 * k189
-                - m12 * l3 * u3 * u3 * k137 + m14 * l12 * u12 * u12 * k181
-                + m14 * l8 * u8 * u8 * k173 - m5 * l3 * u3 * u3 * k137 - m13 * g * k60
-                - m10 * l2 * u2 * u2 * k107 - m18 * l1 * u1 * u1 * k61
-                + m9 * l5 * u5 * u5 * k167 + m13 * l7 * u7 * u7 * k171
-                - m8 * l2 * u2 * u2 * k107 - m4 * l3 * u3 * u3 * k137
-                + m17 * l17 * u17 * u17 * k191)
-            + (m17 * l15 * u15 * u15 * k187 + m7 * l7 * u7 * u7 * k171
-                + m17 * l6 * u6 * u6 * k169 + m18 * l16 * u16 * u16 * k189
-                - m4 * g * k60));
+        * ((m17 * l8 * u8 * u8 * k272 + m17 * l11 * u11 * u11 * k273
+            + m16 * l11 * u11 * u11 * k273 + m15 * l13 * u13 * u13 * k274
+            + m16 * l6 * u6 * u6 * k275 - m4 * l2 * u2 * u2 * k242
+            + m17 * l7 * u7 * u7 * k276 - m15 * g * k58 + m17 * l10 * u10 * u10 * k277
+            + m18 * l12 * u12 * u12 * k278 + m15 * l15 * u15 * u15 * k279
+            + m12 * l8 * u8 * u8 * k272 - m7 * g * k58 + m16 * l9 * u9 * u9 * k280
+            + m12 * l7 * u7 * u7 * k276 - m8 * g * k58)
+            + (m18 * l9 * u9 * u9 * k280 - m11 * l1 * u1 * u1 * k232
+                - m16 * l1 * u1 * u1 * k232 + m18 * l17 * u17 * u17 * k281
+                + m14 * l13 * u13 * u13 * k274 + m7 * l5 * u5 * u5 * k282
+                - m17 * l3 * u3 * u3 * k260 + m15 * l11 * u11 * u11 * k273
+                - m7 * l2 * u2 * u2 * k242 - m6 * g * k58 - m18 * g * k58
+                + m9 * l6 * u6 * u6 * k275 - m15 * l3 * u3 * u3 * k260
+                + m9 * l9 * u9 * u9 * k280 + m16 * l14 * u14 * u14 * k283
+                + m13 * l12 * u12 * u12 * k278)
+            + (-(m18 * l3 * u3 * u3 * k260) - m7 * l3 * u3 * u3 * k260
+                + m12 * l11 * u11 * u11 * k273 + m15 * l6 * u6 * u6 * k275
+                + m15 * l12 * u12 * u12 * k278 + m18 * l15 * u15 * u15 * k279
+                - m12 * l2 * u2 * u2 * k242 + m15 * l10 * u10 * u10 * k277
+                + m9 * l8 * u8 * u8 * k272 - m4 * l1 * u1 * u1 * k232
+                - m14 * l1 * u1 * u1 * k232 + m14 * l6 * u6 * u6 * k275
+                + m16 * l12 * u12 * u12 * k278 + m16 * l5 * u5 * u5 * k282
+                - m16 * g * k58 + m13 * l6 * u6 * u6 * k275)
+            + (m16 * l7 * u7 * u7 * k276 + m16 * l13 * u13 * u13 * k274
+                + m18 * l11 * u11 * u11 * k273 - m6 * l3 * u3 * u3 * k260
+                - m17 * l1 * u1 * u1 * k232 + m18 * l18 * u18 * u18 * k284
+                - m5 * l1 * u1 * u1 * k232 + m10 * l10 * u10 * u10 * k277
+                - m5 * l2 * u2 * u2 * k242 + m13 * l5 * u5 * u5 * k282
+                - m6 * l1 * u1 * u1 * k232 + m18 * l14 * u14 * u14 * k283
+                - m9 * l3 * u3 * u3 * k260 + m8 * l7 * u7 * u7 * k276
+                + m15 * l8 * u8 * u8 * k272 + m12 * l5 * u5 * u5 * k282)
+            + (-(m14 * l2 * u2 * u2 * k242) + m12 * l12 * u12 * u12 * k278
+                + m13 * l9 * u9 * u9 * k280 + m16 * l8 * u8 * u8 * k272 - m9 * g * k58
+                + m15 * l5 * u5 * u5 * k282 + m18 * l6 * u6 * u6 * k275
+                + m18 * l10 * u10 * u10 * k277 + m11 * l9 * u9 * u9 * k280
+                + m13 * l8 * u8 * u8 * k272 + m14 * l7 * u7 * u7 * k276
+                + m12 * l6 * u6 * u6 * k275 - m17 * l2 * u2 * u2 * k242
+                + m17 * l5 * u5 * u5 * k282 + m14 * l5 * u5 * u5 * k282
+                + m12 * l10 * u10 * u10 * k277)
+            + (m14 * l14 * u14 * u14 * k283 - m13 * l3 * u3 * u3 * k260
+                + m8 * l5 * u5 * u5 * k282 - m13 * l1 * u1 * u1 * k232
+                + m11 * l5 * u5 * u5 * k282 + m18 * l7 * u7 * u7 * k276
+                + m11 * l8 * u8 * u8 * k272 + m13 * l10 * u10 * u10 * k277
+                + m16 * l15 * u15 * u15 * k279 + m18 * l8 * u8 * u8 * k272
+                + m13 * l11 * u11 * u11 * k273 + m15 * l7 * u7 * u7 * k276
+                + m10 * l5 * u5 * u5 * k282 - m11 * l3 * u3 * u3 * k260
+                - m16 * l3 * u3 * u3 * k260 - m15 * l2 * u2 * u2 * k242)
+            + (m7 * l6 * u6 * u6 * k275 + m13 * l13 * u13 * u13 * k274
+                + m6 * l5 * u5 * u5 * k282 + m18 * l13 * u13 * u13 * k274
+                - m10 * l1 * u1 * u1 * k232 + m16 * l10 * u10 * u10 * k277
+                + m10 * l8 * u8 * u8 * k272 + m17 * l13 * u13 * u13 * k274
+                + m10 * l7 * u7 * u7 * k276 - m17 * g * k58 - m14 * l3 * u3 * u3 * k260
+                + m18 * l5 * u5 * u5 * k282 - m10 * g * k58 + m5 * l5 * u5 * u5 * k282
+                + m6 * l6 * u6 * u6 * k275 + m11 * l6 * u6 * u6 * k275)
+            + (-(m18 * l2 * u2 * u2 * k242) + m14 * l11 * u11 * u11 * k273
+                + m15 * l9 * u9 * u9 * k280 + m17 * l14 * u14 * u14 * k283
+                + m8 * l6 * u6 * u6 * k275 - m9 * l1 * u1 * u1 * k232
+                - m15 * l1 * u1 * u1 * k232 + m14 * l10 * u10 * u10 * k277
+                + m12 * l9 * u9 * u9 * k280 - m8 * l3 * u3 * u3 * k260
+                - m6 * l2 * u2 * u2 * k242 + m17 * l12 * u12 * u12 * k278
+                - m9 * l2 * u2 * u2 * k242 + m15 * l14 * u14 * u14 * k283
+                + m8 * l8 * u8 * u8 * k272 + m11 * l7 * u7 * u7 * k276)
+            + (-(m10 * l3 * u3 * u3 * k260) - m11 * l2 * u2 * u2 * k242 - m11 * g * k58
+                + m11 * l11 * u11 * u11 * k273 + m11 * l10 * u10 * u10 * k277
+                + m9 * l7 * u7 * u7 * k276 + m17 * l16 * u16 * u16 * k285
+                + m17 * l9 * u9 * u9 * k280 - m16 * l2 * u2 * u2 * k242
+                - m12 * l1 * u1 * u1 * k232 + m10 * l6 * u6 * u6 * k275
+                - m8 * l1 * u1 * u1 * k232 - m14 * g * k58 - m5 * g * k58 - m12 * g * k58
+                - m13 * l2 * u2 * u2 * k242)
+            + (m14 * l9 * u9 * u9 * k280 - m7 * l1 * u1 * u1 * k232
+                + m10 * l9 * u9 * u9 * k280 + m16 * l16 * u16 * u16 * k285
+                - m12 * l3 * u3 * u3 * k260 + m14 * l12 * u12 * u12 * k278
+                + m14 * l8 * u8 * u8 * k272 - m5 * l3 * u3 * u3 * k260 - m13 * g * k58
+                - m10 * l2 * u2 * u2 * k242 - m18 * l1 * u1 * u1 * k232
+                + m9 * l5 * u5 * u5 * k282 + m13 * l7 * u7 * u7 * k276
+                - m8 * l2 * u2 * u2 * k242 - m4 * l3 * u3 * u3 * k260
+                + m17 * l17 * u17 * u17 * k281)
+            + (m17 * l15 * u15 * u15 * k279 + m7 * l7 * u7 * u7 * k276
+                + m17 * l6 * u6 * u6 * k275 + m18 * l16 * u16 * u16 * k285
+                - m4 * g * k58));
     rhs[5] = l5
-        * ((m16 * l9 * u9 * u9 * k201 - m9 * l1 * u1 * u1 * k64
-            + m9 * l8 * u8 * u8 * k199 + m7 * l6 * u6 * u6 * k195
-            + m17 * l6 * u6 * u6 * k195 + m11 * l10 * u10 * u10 * k203
-            - m5 * l2 * u2 * u2 * k109 + m13 * l13 * u13 * u13 * k209
-            + m17 * l8 * u8 * u8 * k199 + m9 * l6 * u6 * u6 * k195
-            + m17 * l16 * u16 * u16 * k215 - m5 * l4 * u4 * u4 * k167
-            + m10 * l10 * u10 * u10 * k203 - m8 * l4 * u4 * u4 * k167
-            - m17 * l2 * u2 * u2 * k109 + m17 * l11 * u11 * u11 * k205)
-            + (-(m9 * l3 * u3 * u3 * k139) + m18 * l11 * u11 * u11 * k205
-                - m12 * l4 * u4 * u4 * k167 + m12 * l10 * u10 * u10 * k203 - m7 * g * k63
-                + m18 * l8 * u8 * u8 * k199 - m14 * l2 * u2 * u2 * k109
-                + m14 * l9 * u9 * u9 * k201 + m13 * l12 * u12 * u12 * k207
-                + m15 * l14 * u14 * u14 * k211 + m10 * l8 * u8 * u8 * k199
-                + m13 * l10 * u10 * u10 * k203 + m17 * l9 * u9 * u9 * k201
-                + m16 * l7 * u7 * u7 * k197 - m6 * g * k63 + m9 * l7 * u7 * u7 * k197)
-            + (m17 * l12 * u12 * u12 * k207 - m14 * l4 * u4 * u4 * k167
-                - m13 * l2 * u2 * u2 * k109 + m10 * l6 * u6 * u6 * k195
-                + m12 * l12 * u12 * u12 * k207 - m13 * g * k63
-                + m14 * l13 * u13 * u13 * k209 + m17 * l7 * u7 * u7 * k197
-                + m12 * l6 * u6 * u6 * k195 + m17 * l10 * u10 * u10 * k203
-                - m6 * l1 * u1 * u1 * k64 - m17 * l4 * u4 * u4 * k167
-                - m11 * l2 * u2 * u2 * k109 + m14 * l14 * u14 * u14 * k211
-                + m11 * l7 * u7 * u7 * k197 - m5 * g * k63)
-            + (m15 * l7 * u7 * u7 * k197 - m16 * l1 * u1 * u1 * k64
-                - m6 * l3 * u3 * u3 * k139 + m18 * l12 * u12 * u12 * k207
-                - m8 * l1 * u1 * u1 * k64 + m16 * l8 * u8 * u8 * k199
-                + m14 * l6 * u6 * u6 * k195 - m10 * l1 * u1 * u1 * k64
-                + m12 * l8 * u8 * u8 * k199 + m17 * l15 * u15 * u15 * k213
-                - m12 * l1 * u1 * u1 * k64 + m16 * l13 * u13 * u13 * k209
-                + m18 * l17 * u17 * u17 * k217 + m15 * l12 * u12 * u12 * k207
-                + m16 * l15 * u15 * u15 * k213 - m14 * g * k63)
-            + (m18 * l16 * u16 * u16 * k215 - m16 * g * k63
-                + m18 * l13 * u13 * u13 * k209 + m18 * l6 * u6 * u6 * k195
-                + m14 * l8 * u8 * u8 * k199 - m16 * l3 * u3 * u3 * k139
-                + m7 * l7 * u7 * u7 * k197 - m7 * l2 * u2 * u2 * k109
-                - m14 * l1 * u1 * u1 * k64 + m11 * l8 * u8 * u8 * k199
-                + m16 * l11 * u11 * u11 * k205 - m8 * l2 * u2 * u2 * k109
-                + m18 * l7 * u7 * u7 * k197 + m15 * l13 * u13 * u13 * k209
-                - m15 * l2 * u2 * u2 * k109 - m15 * l4 * u4 * u4 * k167)
-            + (-(m10 * l2 * u2 * u2 * k109) - m17 * l3 * u3 * u3 * k139
-                + m17 * l17 * u17 * u17 * k217 - m13 * l3 * u3 * u3 * k139
-                + m9 * l9 * u9 * u9 * k201 - m15 * g * k63 - m6 * l4 * u4 * u4 * k167
-                - m16 * l4 * u4 * u4 * k167 - m9 * g * k63 - m12 * g * k63
-                + m14 * l11 * u11 * u11 * k205 - m8 * g * k63 - m11 * g * k63
-                - m10 * g * k63 + m16 * l16 * u16 * u16 * k215
-                + m13 * l7 * u7 * u7 * k197)
-            + (m8 * l8 * u8 * u8 * k199 - m11 * l4 * u4 * u4 * k167
-                - m18 * l2 * u2 * u2 * k109 - m5 * l1 * u1 * u1 * k64
-                + m18 * l18 * u18 * u18 * k219 + m17 * l14 * u14 * u14 * k211
-                + m8 * l6 * u6 * u6 * k195 + m15 * l11 * u11 * u11 * k205
-                + m11 * l11 * u11 * u11 * k205 - m17 * g * k63
-                + m12 * l11 * u11 * u11 * k205 + m13 * l9 * u9 * u9 * k201
-                - m12 * l3 * u3 * u3 * k139 + m13 * l8 * u8 * u8 * k199
-                - m9 * l4 * u4 * u4 * k167 + m18 * l9 * u9 * u9 * k201)
-            + (-(m10 * l3 * u3 * u3 * k139) + m18 * l14 * u14 * u14 * k211
-                - m15 * l1 * u1 * u1 * k64 - m7 * l1 * u1 * u1 * k64
-                - m5 * l3 * u3 * u3 * k139 - m18 * l3 * u3 * u3 * k139
-                + m13 * l6 * u6 * u6 * k195 - m17 * l1 * u1 * u1 * k64
-                + m6 * l6 * u6 * u6 * k195 + m10 * l9 * u9 * u9 * k201
-                + m16 * l10 * u10 * u10 * k203 + m15 * l8 * u8 * u8 * k199
-                + m8 * l7 * u7 * u7 * k197 - m13 * l1 * u1 * u1 * k64
-                + m14 * l12 * u12 * u12 * k207 + m17 * l13 * u13 * u13 * k209)
-            + (-(m6 * l2 * u2 * u2 * k109) + m11 * l6 * u6 * u6 * k195
-                - m11 * l1 * u1 * u1 * k64 - m18 * l1 * u1 * u1 * k64
-                + m12 * l9 * u9 * u9 * k201 + m12 * l7 * u7 * u7 * k197
-                - m7 * l3 * u3 * u3 * k139 - m9 * l2 * u2 * u2 * k109
-                - m16 * l2 * u2 * u2 * k109 + m16 * l6 * u6 * u6 * k195
-                + m15 * l9 * u9 * u9 * k201 - m14 * l3 * u3 * u3 * k139
-                + m15 * l15 * u15 * u15 * k213 - m12 * l2 * u2 * u2 * k109
-                - m11 * l3 * u3 * u3 * k139 + m16 * l12 * u12 * u12 * k207)
-            + (-(m18 * g * k63) + m14 * l10 * u10 * u10 * k203
-                + m15 * l10 * u10 * u10 * k203 + m16 * l14 * u14 * u14 * k211
-                - m15 * l3 * u3 * u3 * k139 + m10 * l7 * u7 * u7 * k197
-                - m18 * l4 * u4 * u4 * k167 + m14 * l7 * u7 * u7 * k197
-                - m13 * l4 * u4 * u4 * k167 + m18 * l10 * u10 * u10 * k203
-                + m18 * l15 * u15 * u15 * k213 - m10 * l4 * u4 * u4 * k167
-                + m15 * l6 * u6 * u6 * k195 - m7 * l4 * u4 * u4 * k167
-                - m8 * l3 * u3 * u3 * k139 + m11 * l9 * u9 * u9 * k201)
-            + (m13 * l11 * u11 * u11 * k205));
+        * ((m16 * l9 * u9 * u9 * k286 - m9 * l1 * u1 * u1 * k227
+            + m9 * l8 * u8 * u8 * k287 + m7 * l6 * u6 * u6 * k288
+            + m17 * l6 * u6 * u6 * k288 + m11 * l10 * u10 * u10 * k289
+            - m5 * l2 * u2 * u2 * k244 + m13 * l13 * u13 * u13 * k290
+            + m17 * l8 * u8 * u8 * k287 + m9 * l6 * u6 * u6 * k288
+            + m17 * l16 * u16 * u16 * k291 - m5 * l4 * u4 * u4 * k282
+            + m10 * l10 * u10 * u10 * k289 - m8 * l4 * u4 * u4 * k282
+            - m17 * l2 * u2 * u2 * k244 + m17 * l11 * u11 * u11 * k292)
+            + (-(m9 * l3 * u3 * u3 * k262) + m18 * l11 * u11 * u11 * k292
+                - m12 * l4 * u4 * u4 * k282 + m12 * l10 * u10 * u10 * k289 - m7 * g * k60
+                + m18 * l8 * u8 * u8 * k287 - m14 * l2 * u2 * u2 * k244
+                + m14 * l9 * u9 * u9 * k286 + m13 * l12 * u12 * u12 * k293
+                + m15 * l14 * u14 * u14 * k294 + m10 * l8 * u8 * u8 * k287
+                + m13 * l10 * u10 * u10 * k289 + m17 * l9 * u9 * u9 * k286
+                + m16 * l7 * u7 * u7 * k295 - m6 * g * k60 + m9 * l7 * u7 * u7 * k295)
+            + (m17 * l12 * u12 * u12 * k293 - m14 * l4 * u4 * u4 * k282
+                - m13 * l2 * u2 * u2 * k244 + m10 * l6 * u6 * u6 * k288
+                + m12 * l12 * u12 * u12 * k293 - m13 * g * k60
+                + m14 * l13 * u13 * u13 * k290 + m17 * l7 * u7 * u7 * k295
+                + m12 * l6 * u6 * u6 * k288 + m17 * l10 * u10 * u10 * k289
+                - m6 * l1 * u1 * u1 * k227 - m17 * l4 * u4 * u4 * k282
+                - m11 * l2 * u2 * u2 * k244 + m14 * l14 * u14 * u14 * k294
+                + m11 * l7 * u7 * u7 * k295 - m5 * g * k60)
+            + (m15 * l7 * u7 * u7 * k295 - m16 * l1 * u1 * u1 * k227
+                - m6 * l3 * u3 * u3 * k262 + m18 * l12 * u12 * u12 * k293
+                - m8 * l1 * u1 * u1 * k227 + m16 * l8 * u8 * u8 * k287
+                + m14 * l6 * u6 * u6 * k288 - m10 * l1 * u1 * u1 * k227
+                + m12 * l8 * u8 * u8 * k287 + m17 * l15 * u15 * u15 * k296
+                - m12 * l1 * u1 * u1 * k227 + m16 * l13 * u13 * u13 * k290
+                + m18 * l17 * u17 * u17 * k297 + m15 * l12 * u12 * u12 * k293
+                + m16 * l15 * u15 * u15 * k296 - m14 * g * k60)
+            + (m18 * l16 * u16 * u16 * k291 - m16 * g * k60
+                + m18 * l13 * u13 * u13 * k290 + m18 * l6 * u6 * u6 * k288
+                + m14 * l8 * u8 * u8 * k287 - m16 * l3 * u3 * u3 * k262
+                + m7 * l7 * u7 * u7 * k295 - m7 * l2 * u2 * u2 * k244
+                - m14 * l1 * u1 * u1 * k227 + m11 * l8 * u8 * u8 * k287
+                + m16 * l11 * u11 * u11 * k292 - m8 * l2 * u2 * u2 * k244
+                + m18 * l7 * u7 * u7 * k295 + m15 * l13 * u13 * u13 * k290
+                - m15 * l2 * u2 * u2 * k244 - m15 * l4 * u4 * u4 * k282)
+            + (-(m10 * l2 * u2 * u2 * k244) - m17 * l3 * u3 * u3 * k262
+                + m17 * l17 * u17 * u17 * k297 - m13 * l3 * u3 * u3 * k262
+                + m9 * l9 * u9 * u9 * k286 - m15 * g * k60 - m6 * l4 * u4 * u4 * k282
+                - m16 * l4 * u4 * u4 * k282 - m9 * g * k60 - m12 * g * k60
+                + m14 * l11 * u11 * u11 * k292 - m8 * g * k60 - m11 * g * k60
+                - m10 * g * k60 + m16 * l16 * u16 * u16 * k291
+                + m13 * l7 * u7 * u7 * k295)
+            + (m8 * l8 * u8 * u8 * k287 - m11 * l4 * u4 * u4 * k282
+                - m18 * l2 * u2 * u2 * k244 - m5 * l1 * u1 * u1 * k227
+                + m18 * l18 * u18 * u18 * k298 + m17 * l14 * u14 * u14 * k294
+                + m8 * l6 * u6 * u6 * k288 + m15 * l11 * u11 * u11 * k292
+                + m11 * l11 * u11 * u11 * k292 - m17 * g * k60
+                + m12 * l11 * u11 * u11 * k292 + m13 * l9 * u9 * u9 * k286
+                - m12 * l3 * u3 * u3 * k262 + m13 * l8 * u8 * u8 * k287
+                - m9 * l4 * u4 * u4 * k282 + m18 * l9 * u9 * u9 * k286)
+            + (-(m10 * l3 * u3 * u3 * k262) + m18 * l14 * u14 * u14 * k294
+                - m15 * l1 * u1 * u1 * k227 - m7 * l1 * u1 * u1 * k227
+                - m5 * l3 * u3 * u3 * k262 - m18 * l3 * u3 * u3 * k262
+                + m13 * l6 * u6 * u6 * k288 - m17 * l1 * u1 * u1 * k227
+                + m6 * l6 * u6 * u6 * k288 + m10 * l9 * u9 * u9 * k286
+                + m16 * l10 * u10 * u10 * k289 + m15 * l8 * u8 * u8 * k287
+                + m8 * l7 * u7 * u7 * k295 - m13 * l1 * u1 * u1 * k227
+                + m14 * l12 * u12 * u12 * k293 + m17 * l13 * u13 * u13 * k290)
+            + (-(m6 * l2 * u2 * u2 * k244) + m11 * l6 * u6 * u6 * k288
+                - m11 * l1 * u1 * u1 * k227 - m18 * l1 * u1 * u1 * k227
+                + m12 * l9 * u9 * u9 * k286 + m12 * l7 * u7 * u7 * k295
+                - m7 * l3 * u3 * u3 * k262 - m9 * l2 * u2 * u2 * k244
+                - m16 * l2 * u2 * u2 * k244 + m16 * l6 * u6 * u6 * k288
+                + m15 * l9 * u9 * u9 * k286 - m14 * l3 * u3 * u3 * k262
+                + m15 * l15 * u15 * u15 * k296 - m12 * l2 * u2 * u2 * k244
+                - m11 * l3 * u3 * u3 * k262 + m16 * l12 * u12 * u12 * k293)
+            + (-(m18 * g * k60) + m14 * l10 * u10 * u10 * k289
+                + m15 * l10 * u10 * u10 * k289 + m16 * l14 * u14 * u14 * k294
+                - m15 * l3 * u3 * u3 * k262 + m10 * l7 * u7 * u7 * k295
+                - m18 * l4 * u4 * u4 * k282 + m14 * l7 * u7 * u7 * k295
+                - m13 * l4 * u4 * u4 * k282 + m18 * l10 * u10 * u10 * k289
+                + m18 * l15 * u15 * u15 * k296 - m10 * l4 * u4 * u4 * k282
+                + m15 * l6 * u6 * u6 * k288 - m7 * l4 * u4 * u4 * k282
+                - m8 * l3 * u3 * u3 * k262 + m11 * l9 * u9 * u9 * k286)
+            + (m13 * l11 * u11 * u11 * k292));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k111) - m15 * l3 * u3 * u3 * k141
-            - m14 * l1 * u1 * u1 * k67 - m9 * l4 * u4 * u4 * k169
-            + m13 * l9 * u9 * u9 * k225 - m8 * l3 * u3 * u3 * k141
-            - m16 * l5 * u5 * u5 * k195 - m15 * l4 * u4 * u4 * k169 - m17 * g * k66
-            + m13 * l8 * u8 * u8 * k223 + m12 * l12 * u12 * u12 * k231
-            - m13 * l3 * u3 * u3 * k141 - m12 * l4 * u4 * u4 * k169
-            - m17 * l1 * u1 * u1 * k67 - m8 * l4 * u4 * u4 * k169
-            + m18 * l12 * u12 * u12 * k231)
-            + (m15 * l11 * u11 * u11 * k229 - m10 * l5 * u5 * u5 * k195
-                - m9 * l5 * u5 * u5 * k195 - m12 * g * k66 + m16 * l7 * u7 * u7 * k221
-                - m7 * l5 * u5 * u5 * k195 - m8 * l5 * u5 * u5 * k195
-                + m15 * l9 * u9 * u9 * k225 + m11 * l8 * u8 * u8 * k223
-                + m10 * l8 * u8 * u8 * k223 + m17 * l7 * u7 * u7 * k221
-                + m15 * l14 * u14 * u14 * k235 + m12 * l10 * u10 * u10 * k227
-                + m12 * l8 * u8 * u8 * k223 + m11 * l7 * u7 * u7 * k221
-                + m17 * l16 * u16 * u16 * k239)
-            + (m10 * l10 * u10 * u10 * k227 - m8 * g * k66 + m14 * l7 * u7 * u7 * k221
-                + m16 * l14 * u14 * u14 * k235 - m13 * g * k66 - m12 * l1 * u1 * u1 * k67
-                + m18 * l15 * u15 * u15 * k237 - m18 * l3 * u3 * u3 * k141
-                - m12 * l5 * u5 * u5 * k195 + m17 * l9 * u9 * u9 * k225
-                - m15 * l2 * u2 * u2 * k111 - m16 * l4 * u4 * u4 * k169 - m16 * g * k66
-                - m14 * g * k66 - m9 * l1 * u1 * u1 * k67 + m18 * l7 * u7 * u7 * k221)
-            + (m17 * l13 * u13 * u13 * k233 + m17 * l17 * u17 * u17 * k241
-                - m12 * l3 * u3 * u3 * k141 - m6 * l2 * u2 * u2 * k111
-                - m9 * l3 * u3 * u3 * k141 + m18 * l17 * u17 * u17 * k241
-                - m18 * l5 * u5 * u5 * k195 - m14 * l4 * u4 * u4 * k169
-                + m16 * l13 * u13 * u13 * k233 + m8 * l8 * u8 * u8 * k223
-                - m11 * l3 * u3 * u3 * k141 + m8 * l7 * u7 * u7 * k221
-                + m15 * l7 * u7 * u7 * k221 - m6 * l3 * u3 * u3 * k141
-                + m14 * l12 * u12 * u12 * k231 - m18 * l4 * u4 * u4 * k169)
-            + (m9 * l9 * u9 * u9 * k225 + m13 * l7 * u7 * u7 * k221
-                + m14 * l11 * u11 * u11 * k229 + m13 * l11 * u11 * u11 * k229
-                - m17 * l5 * u5 * u5 * k195 - m13 * l2 * u2 * u2 * k111
-                - m15 * l5 * u5 * u5 * k195 + m11 * l11 * u11 * u11 * k229
-                - m10 * l3 * u3 * u3 * k141 - m13 * l1 * u1 * u1 * k67
-                - m9 * l2 * u2 * u2 * k111 - m15 * g * k66 + m14 * l9 * u9 * u9 * k225
-                - m11 * g * k66 - m7 * l4 * u4 * u4 * k169 - m6 * l5 * u5 * u5 * k195)
-            + (-(m12 * l2 * u2 * u2 * k111) + m15 * l15 * u15 * u15 * k237
-                + m12 * l11 * u11 * u11 * k229 + m13 * l12 * u12 * u12 * k231
-                + m15 * l12 * u12 * u12 * k231 + m16 * l16 * u16 * u16 * k239
-                + m12 * l9 * u9 * u9 * k225 + m18 * l10 * u10 * u10 * k227
-                + m12 * l7 * u7 * u7 * k221 + m15 * l10 * u10 * u10 * k227
-                - m11 * l2 * u2 * u2 * k111 - m18 * l2 * u2 * u2 * k111
-                - m10 * l1 * u1 * u1 * k67 - m11 * l5 * u5 * u5 * k195
-                + m15 * l13 * u13 * u13 * k233 - m13 * l5 * u5 * u5 * k195)
-            + (m16 * l15 * u15 * u15 * k237 - m9 * g * k66 - m10 * g * k66
-                - m17 * l4 * u4 * u4 * k169 + m11 * l9 * u9 * u9 * k225
-                + m14 * l10 * u10 * u10 * k227 + m16 * l12 * u12 * u12 * k231
-                + m10 * l9 * u9 * u9 * k225 + m17 * l12 * u12 * u12 * k231
-                + m15 * l8 * u8 * u8 * k223 - m7 * l3 * u3 * u3 * k141
-                - m7 * l1 * u1 * u1 * k67 + m18 * l14 * u14 * u14 * k235
-                + m18 * l16 * u16 * u16 * k239 - m6 * l1 * u1 * u1 * k67
-                - m17 * l3 * u3 * u3 * k141)
-            + (m16 * l11 * u11 * u11 * k229 + m7 * l7 * u7 * u7 * k221
-                + m18 * l9 * u9 * u9 * k225 + m18 * l11 * u11 * u11 * k229
-                - m18 * l1 * u1 * u1 * k67 + m10 * l7 * u7 * u7 * k221
-                + m17 * l14 * u14 * u14 * k235 - m15 * l1 * u1 * u1 * k67
-                + m11 * l10 * u10 * u10 * k227 + m14 * l8 * u8 * u8 * k223
-                - m17 * l2 * u2 * u2 * k111 - m16 * l3 * u3 * u3 * k141
-                + m17 * l10 * u10 * u10 * k227 - m18 * g * k66
-                - m14 * l5 * u5 * u5 * k195 + m14 * l14 * u14 * u14 * k235)
-            + (m16 * l9 * u9 * u9 * k225 + m13 * l13 * u13 * u13 * k233
-                + m18 * l18 * u18 * u18 * k243 - m16 * l2 * u2 * u2 * k111
-                - m14 * l2 * u2 * u2 * k111 - m6 * l4 * u4 * u4 * k169
-                - m14 * l3 * u3 * u3 * k141 + m16 * l8 * u8 * u8 * k223
-                + m17 * l8 * u8 * u8 * k223 - m10 * l2 * u2 * u2 * k111
-                + m9 * l8 * u8 * u8 * k223 + m14 * l13 * u13 * u13 * k233
-                + m9 * l7 * u7 * u7 * k221 - m7 * g * k66 - m6 * g * k66
-                - m8 * l1 * u1 * u1 * k67)
-            + (-(m10 * l4 * u4 * u4 * k169) - m11 * l4 * u4 * u4 * k169
-                - m8 * l2 * u2 * u2 * k111 + m18 * l13 * u13 * u13 * k233
-                - m16 * l1 * u1 * u1 * k67 - m11 * l1 * u1 * u1 * k67
-                + m17 * l11 * u11 * u11 * k229 + m13 * l10 * u10 * u10 * k227
-                + m18 * l8 * u8 * u8 * k223 + m17 * l15 * u15 * u15 * k237
-                + m16 * l10 * u10 * u10 * k227 - m13 * l4 * u4 * u4 * k169));
+        * ((-(m7 * l2 * u2 * u2 * k247) - m15 * l3 * u3 * u3 * k266
+            - m14 * l1 * u1 * u1 * k234 - m9 * l4 * u4 * u4 * k275
+            + m13 * l9 * u9 * u9 * k299 - m8 * l3 * u3 * u3 * k266
+            - m16 * l5 * u5 * u5 * k288 - m15 * l4 * u4 * u4 * k275 - m17 * g * k62
+            + m13 * l8 * u8 * u8 * k300 + m12 * l12 * u12 * u12 * k301
+            - m13 * l3 * u3 * u3 * k266 - m12 * l4 * u4 * u4 * k275
+            - m17 * l1 * u1 * u1 * k234 - m8 * l4 * u4 * u4 * k275
+            + m18 * l12 * u12 * u12 * k301)
+            + (m15 * l11 * u11 * u11 * k302 - m10 * l5 * u5 * u5 * k288
+                - m9 * l5 * u5 * u5 * k288 - m12 * g * k62 + m16 * l7 * u7 * u7 * k303
+                - m7 * l5 * u5 * u5 * k288 - m8 * l5 * u5 * u5 * k288
+                + m15 * l9 * u9 * u9 * k299 + m11 * l8 * u8 * u8 * k300
+                + m10 * l8 * u8 * u8 * k300 + m17 * l7 * u7 * u7 * k303
+                + m15 * l14 * u14 * u14 * k304 + m12 * l10 * u10 * u10 * k305
+                + m12 * l8 * u8 * u8 * k300 + m11 * l7 * u7 * u7 * k303
+                + m17 * l16 * u16 * u16 * k306)
+            + (m10 * l10 * u10 * u10 * k305 - m8 * g * k62 + m14 * l7 * u7 * u7 * k303
+                + m16 * l14 * u14 * u14 * k304 - m13 * g * k62
+                - m12 * l1 * u1 * u1 * k234 + m18 * l15 * u15 * u15 * k307
+                - m18 * l3 * u3 * u3 * k266 - m12 * l5 * u5 * u5 * k288
+                + m17 * l9 * u9 * u9 * k299 - m15 * l2 * u2 * u2 * k247
+                - m16 * l4 * u4 * u4 * k275 - m16 * g * k62 - m14 * g * k62
+                - m9 * l1 * u1 * u1 * k234 + m18 * l7 * u7 * u7 * k303)
+            + (m17 * l13 * u13 * u13 * k308 + m17 * l17 * u17 * u17 * k309
+                - m12 * l3 * u3 * u3 * k266 - m6 * l2 * u2 * u2 * k247
+                - m9 * l3 * u3 * u3 * k266 + m18 * l17 * u17 * u17 * k309
+                - m18 * l5 * u5 * u5 * k288 - m14 * l4 * u4 * u4 * k275
+                + m16 * l13 * u13 * u13 * k308 + m8 * l8 * u8 * u8 * k300
+                - m11 * l3 * u3 * u3 * k266 + m8 * l7 * u7 * u7 * k303
+                + m15 * l7 * u7 * u7 * k303 - m6 * l3 * u3 * u3 * k266
+                + m14 * l12 * u12 * u12 * k301 - m18 * l4 * u4 * u4 * k275)
+            + (m9 * l9 * u9 * u9 * k299 + m13 * l7 * u7 * u7 * k303
+                + m14 * l11 * u11 * u11 * k302 + m13 * l11 * u11 * u11 * k302
+                - m17 * l5 * u5 * u5 * k288 - m13 * l2 * u2 * u2 * k247
+                - m15 * l5 * u5 * u5 * k288 + m11 * l11 * u11 * u11 * k302
+                - m10 * l3 * u3 * u3 * k266 - m13 * l1 * u1 * u1 * k234
+                - m9 * l2 * u2 * u2 * k247 - m15 * g * k62 + m14 * l9 * u9 * u9 * k299
+                - m11 * g * k62 - m7 * l4 * u4 * u4 * k275 - m6 * l5 * u5 * u5 * k288)
+            + (-(m12 * l2 * u2 * u2 * k247) + m15 * l15 * u15 * u15 * k307
+                + m12 * l11 * u11 * u11 * k302 + m13 * l12 * u12 * u12 * k301
+                + m15 * l12 * u12 * u12 * k301 + m16 * l16 * u16 * u16 * k306
+                + m12 * l9 * u9 * u9 * k299 + m18 * l10 * u10 * u10 * k305
+                + m12 * l7 * u7 * u7 * k303 + m15 * l10 * u10 * u10 * k305
+                - m11 * l2 * u2 * u2 * k247 - m18 * l2 * u2 * u2 * k247
+                - m10 * l1 * u1 * u1 * k234 - m11 * l5 * u5 * u5 * k288
+                + m15 * l13 * u13 * u13 * k308 - m13 * l5 * u5 * u5 * k288)
+            + (m16 * l15 * u15 * u15 * k307 - m9 * g * k62 - m10 * g * k62
+                - m17 * l4 * u4 * u4 * k275 + m11 * l9 * u9 * u9 * k299
+                + m14 * l10 * u10 * u10 * k305 + m16 * l12 * u12 * u12 * k301
+                + m10 * l9 * u9 * u9 * k299 + m17 * l12 * u12 * u12 * k301
+                + m15 * l8 * u8 * u8 * k300 - m7 * l3 * u3 * u3 * k266
+                - m7 * l1 * u1 * u1 * k234 + m18 * l14 * u14 * u14 * k304
+                + m18 * l16 * u16 * u16 * k306 - m6 * l1 * u1 * u1 * k234
+                - m17 * l3 * u3 * u3 * k266)
+            + (m16 * l11 * u11 * u11 * k302 + m7 * l7 * u7 * u7 * k303
+                + m18 * l9 * u9 * u9 * k299 + m18 * l11 * u11 * u11 * k302
+                - m18 * l1 * u1 * u1 * k234 + m10 * l7 * u7 * u7 * k303
+                + m17 * l14 * u14 * u14 * k304 - m15 * l1 * u1 * u1 * k234
+                + m11 * l10 * u10 * u10 * k305 + m14 * l8 * u8 * u8 * k300
+                - m17 * l2 * u2 * u2 * k247 - m16 * l3 * u3 * u3 * k266
+                + m17 * l10 * u10 * u10 * k305 - m18 * g * k62
+                - m14 * l5 * u5 * u5 * k288 + m14 * l14 * u14 * u14 * k304)
+            + (m16 * l9 * u9 * u9 * k299 + m13 * l13 * u13 * u13 * k308
+                + m18 * l18 * u18 * u18 * k310 - m16 * l2 * u2 * u2 * k247
+                - m14 * l2 * u2 * u2 * k247 - m6 * l4 * u4 * u4 * k275
+                - m14 * l3 * u3 * u3 * k266 + m16 * l8 * u8 * u8 * k300
+                + m17 * l8 * u8 * u8 * k300 - m10 * l2 * u2 * u2 * k247
+                + m9 * l8 * u8 * u8 * k300 + m14 * l13 * u13 * u13 * k308
+                + m9 * l7 * u7 * u7 * k303 - m7 * g * k62 - m6 * g * k62
+                - m8 * l1 * u1 * u1 * k234)
+            + (-(m10 * l4 * u4 * u4 * k275) - m11 * l4 * u4 * u4 * k275
+                - m8 * l2 * u2 * u2 * k247 + m18 * l13 * u13 * u13 * k308
+                - m16 * l1 * u1 * u1 * k234 - m11 * l1 * u1 * u1 * k234
+                + m17 * l11 * u11 * u11 * k302 + m13 * l10 * u10 * u10 * k305
+                + m18 * l8 * u8 * u8 * k300 + m17 * l15 * u15 * u15 * k307
+                + m16 * l10 * u10 * u10 * k305 - m13 * l4 * u4 * u4 * k275));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k245 - m14 * l1 * u1 * u1 * k70
-            + m16 * l13 * u13 * u13 * k255 - m17 * l4 * u4 * u4 * k171
-            - m7 * l5 * u5 * u5 * k197 - m13 * g * k69 - m10 * l1 * u1 * u1 * k70
-            + m17 * l10 * u10 * u10 * k249 - m17 * l1 * u1 * u1 * k70
-            + m13 * l13 * u13 * u13 * k255 - m13 * l4 * u4 * u4 * k171
-            - m18 * l2 * u2 * u2 * k113 - m8 * l3 * u3 * u3 * k143
-            + m11 * l9 * u9 * u9 * k247 + m18 * l13 * u13 * u13 * k255
-            + m14 * l9 * u9 * u9 * k247)
-            + (-(m16 * l4 * u4 * u4 * k171) + m14 * l12 * u12 * u12 * k253
-                + m17 * l11 * u11 * u11 * k251 - m12 * l4 * u4 * u4 * k171
-                + m16 * l14 * u14 * u14 * k257 - m12 * l3 * u3 * u3 * k143
-                + m15 * l15 * u15 * u15 * k259 + m11 * l8 * u8 * u8 * k245
-                - m16 * l2 * u2 * u2 * k113 - m11 * l3 * u3 * u3 * k143
-                + m17 * l9 * u9 * u9 * k247 - m10 * l6 * u6 * u6 * k221
-                - m8 * l5 * u5 * u5 * k197 - m12 * l6 * u6 * u6 * k221 - m11 * g * k69
-                + m17 * l13 * u13 * u13 * k255)
-            + (-(m7 * l2 * u2 * u2 * k113) - m17 * l5 * u5 * u5 * k197
-                - m18 * l3 * u3 * u3 * k143 + m14 * l8 * u8 * u8 * k245
-                - m16 * l1 * u1 * u1 * k70 + m14 * l10 * u10 * u10 * k249 - m10 * g * k69
-                + m15 * l9 * u9 * u9 * k247 - m16 * l3 * u3 * u3 * k143
-                + m10 * l8 * u8 * u8 * k245 + m13 * l10 * u10 * u10 * k249
-                + m14 * l13 * u13 * u13 * k255 + m15 * l11 * u11 * u11 * k251
-                + m15 * l13 * u13 * u13 * k255 + m15 * l10 * u10 * u10 * k249
-                - m9 * l3 * u3 * u3 * k143)
-            + (m11 * l11 * u11 * u11 * k251 - m7 * l1 * u1 * u1 * k70
-                - m13 * l6 * u6 * u6 * k221 - m15 * l4 * u4 * u4 * k171
-                + m18 * l18 * u18 * u18 * k265 + m15 * l12 * u12 * u12 * k253
-                + m18 * l8 * u8 * u8 * k245 - m15 * l2 * u2 * u2 * k113
-                + m18 * l14 * u14 * u14 * k257 + m17 * l16 * u16 * u16 * k261
-                - m7 * l4 * u4 * u4 * k171 + m12 * l11 * u11 * u11 * k251
-                - m8 * l4 * u4 * u4 * k171 - m15 * l3 * u3 * u3 * k143 - m18 * g * k69
-                + m18 * l10 * u10 * u10 * k249)
-            + (m8 * l8 * u8 * u8 * k245 - m10 * l3 * u3 * u3 * k143
-                + m13 * l12 * u12 * u12 * k253 - m14 * l4 * u4 * u4 * k171
-                + m14 * l14 * u14 * u14 * k257 - m14 * l3 * u3 * u3 * k143
-                - m17 * l2 * u2 * u2 * k113 + m12 * l12 * u12 * u12 * k253
-                + m18 * l11 * u11 * u11 * k251 + m17 * l12 * u12 * u12 * k253
-                + m10 * l10 * u10 * u10 * k249 - m18 * l6 * u6 * u6 * k221
-                - m9 * l5 * u5 * u5 * k197 + m16 * l10 * u10 * u10 * k249
-                - m13 * l1 * u1 * u1 * k70 - m9 * l2 * u2 * u2 * k113)
-            + (-(m9 * g * k69) + m16 * l15 * u15 * u15 * k259
-                + m17 * l14 * u14 * u14 * k257 - m9 * l4 * u4 * u4 * k171
-                - m11 * l2 * u2 * u2 * k113 - m15 * g * k69 - m10 * l5 * u5 * u5 * k197
-                + m12 * l10 * u10 * u10 * k249 - m8 * l2 * u2 * u2 * k113
-                + m12 * l9 * u9 * u9 * k247 - m18 * l4 * u4 * u4 * k171
-                - m11 * l5 * u5 * u5 * k197 - m16 * l6 * u6 * u6 * k221
-                - m10 * l2 * u2 * u2 * k113 - m14 * l2 * u2 * u2 * k113
-                - m18 * l1 * u1 * u1 * k70)
-            + (-(m7 * g * k69) - m8 * l6 * u6 * u6 * k221 + m12 * l8 * u8 * u8 * k245
-                - m16 * g * k69 - m13 * l2 * u2 * u2 * k113
-                + m11 * l10 * u10 * u10 * k249 + m15 * l14 * u14 * u14 * k257
-                - m12 * g * k69 - m7 * l3 * u3 * u3 * k143 + m13 * l8 * u8 * u8 * k245
-                - m8 * l1 * u1 * u1 * k70 - m14 * g * k69 + m18 * l16 * u16 * u16 * k261
-                - m15 * l6 * u6 * u6 * k221 + m13 * l11 * u11 * u11 * k251
-                - m18 * l5 * u5 * u5 * k197)
-            + (m16 * l16 * u16 * u16 * k261 + m16 * l12 * u12 * u12 * k253
-                - m9 * l6 * u6 * u6 * k221 - m10 * l4 * u4 * u4 * k171
-                + m9 * l9 * u9 * u9 * k247 - m13 * l5 * u5 * u5 * k197
-                - m12 * l1 * u1 * u1 * k70 - m17 * l6 * u6 * u6 * k221
-                + m18 * l12 * u12 * u12 * k253 - m15 * l1 * u1 * u1 * k70
-                - m15 * l5 * u5 * u5 * k197 - m12 * l2 * u2 * u2 * k113
-                - m11 * l1 * u1 * u1 * k70 + m17 * l17 * u17 * u17 * k263
-                + m17 * l15 * u15 * u15 * k259 - m16 * l5 * u5 * u5 * k197)
-            + (m18 * l17 * u17 * u17 * k263 + m18 * l9 * u9 * u9 * k247
-                + m9 * l8 * u8 * u8 * k245 - m14 * l5 * u5 * u5 * k197
-                - m7 * l6 * u6 * u6 * k221 - m12 * l5 * u5 * u5 * k197
-                - m11 * l6 * u6 * u6 * k221 - m9 * l1 * u1 * u1 * k70
-                + m18 * l15 * u15 * u15 * k259 + m16 * l11 * u11 * u11 * k251
-                - m8 * g * k69 - m13 * l3 * u3 * u3 * k143 + m10 * l9 * u9 * u9 * k247
-                - m17 * l3 * u3 * u3 * k143 - m17 * g * k69
-                + m14 * l11 * u11 * u11 * k251)
-            + (m16 * l8 * u8 * u8 * k245 + m16 * l9 * u9 * u9 * k247
-                - m11 * l4 * u4 * u4 * k171 - m14 * l6 * u6 * u6 * k221
-                + m13 * l9 * u9 * u9 * k247 + m17 * l8 * u8 * u8 * k245));
+        * ((m15 * l8 * u8 * u8 * k311 - m14 * l1 * u1 * u1 * k233
+            + m16 * l13 * u13 * u13 * k312 - m17 * l4 * u4 * u4 * k276
+            - m7 * l5 * u5 * u5 * k295 - m13 * g * k64 - m10 * l1 * u1 * u1 * k233
+            + m17 * l10 * u10 * u10 * k313 - m17 * l1 * u1 * u1 * k233
+            + m13 * l13 * u13 * u13 * k312 - m13 * l4 * u4 * u4 * k276
+            - m18 * l2 * u2 * u2 * k248 - m8 * l3 * u3 * u3 * k263
+            + m11 * l9 * u9 * u9 * k314 + m18 * l13 * u13 * u13 * k312
+            + m14 * l9 * u9 * u9 * k314)
+            + (-(m16 * l4 * u4 * u4 * k276) + m14 * l12 * u12 * u12 * k315
+                + m17 * l11 * u11 * u11 * k316 - m12 * l4 * u4 * u4 * k276
+                + m16 * l14 * u14 * u14 * k317 - m12 * l3 * u3 * u3 * k263
+                + m15 * l15 * u15 * u15 * k318 + m11 * l8 * u8 * u8 * k311
+                - m16 * l2 * u2 * u2 * k248 - m11 * l3 * u3 * u3 * k263
+                + m17 * l9 * u9 * u9 * k314 - m10 * l6 * u6 * u6 * k303
+                - m8 * l5 * u5 * u5 * k295 - m12 * l6 * u6 * u6 * k303 - m11 * g * k64
+                + m17 * l13 * u13 * u13 * k312)
+            + (-(m7 * l2 * u2 * u2 * k248) - m17 * l5 * u5 * u5 * k295
+                - m18 * l3 * u3 * u3 * k263 + m14 * l8 * u8 * u8 * k311
+                - m16 * l1 * u1 * u1 * k233 + m14 * l10 * u10 * u10 * k313
+                - m10 * g * k64 + m15 * l9 * u9 * u9 * k314 - m16 * l3 * u3 * u3 * k263
+                + m10 * l8 * u8 * u8 * k311 + m13 * l10 * u10 * u10 * k313
+                + m14 * l13 * u13 * u13 * k312 + m15 * l11 * u11 * u11 * k316
+                + m15 * l13 * u13 * u13 * k312 + m15 * l10 * u10 * u10 * k313
+                - m9 * l3 * u3 * u3 * k263)
+            + (m11 * l11 * u11 * u11 * k316 - m7 * l1 * u1 * u1 * k233
+                - m13 * l6 * u6 * u6 * k303 - m15 * l4 * u4 * u4 * k276
+                + m18 * l18 * u18 * u18 * k319 + m15 * l12 * u12 * u12 * k315
+                + m18 * l8 * u8 * u8 * k311 - m15 * l2 * u2 * u2 * k248
+                + m18 * l14 * u14 * u14 * k317 + m17 * l16 * u16 * u16 * k320
+                - m7 * l4 * u4 * u4 * k276 + m12 * l11 * u11 * u11 * k316
+                - m8 * l4 * u4 * u4 * k276 - m15 * l3 * u3 * u3 * k263 - m18 * g * k64
+                + m18 * l10 * u10 * u10 * k313)
+            + (m8 * l8 * u8 * u8 * k311 - m10 * l3 * u3 * u3 * k263
+                + m13 * l12 * u12 * u12 * k315 - m14 * l4 * u4 * u4 * k276
+                + m14 * l14 * u14 * u14 * k317 - m14 * l3 * u3 * u3 * k263
+                - m17 * l2 * u2 * u2 * k248 + m12 * l12 * u12 * u12 * k315
+                + m18 * l11 * u11 * u11 * k316 + m17 * l12 * u12 * u12 * k315
+                + m10 * l10 * u10 * u10 * k313 - m18 * l6 * u6 * u6 * k303
+                - m9 * l5 * u5 * u5 * k295 + m16 * l10 * u10 * u10 * k313
+                - m13 * l1 * u1 * u1 * k233 - m9 * l2 * u2 * u2 * k248)
+            + (-(m9 * g * k64) + m16 * l15 * u15 * u15 * k318
+                + m17 * l14 * u14 * u14 * k317 - m9 * l4 * u4 * u4 * k276
+                - m11 * l2 * u2 * u2 * k248 - m15 * g * k64 - m10 * l5 * u5 * u5 * k295
+                + m12 * l10 * u10 * u10 * k313 - m8 * l2 * u2 * u2 * k248
+                + m12 * l9 * u9 * u9 * k314 - m18 * l4 * u4 * u4 * k276
+                - m11 * l5 * u5 * u5 * k295 - m16 * l6 * u6 * u6 * k303
+                - m10 * l2 * u2 * u2 * k248 - m14 * l2 * u2 * u2 * k248
+                - m18 * l1 * u1 * u1 * k233)
+            + (-(m7 * g * k64) - m8 * l6 * u6 * u6 * k303 + m12 * l8 * u8 * u8 * k311
+                - m16 * g * k64 - m13 * l2 * u2 * u2 * k248
+                + m11 * l10 * u10 * u10 * k313 + m15 * l14 * u14 * u14 * k317
+                - m12 * g * k64 - m7 * l3 * u3 * u3 * k263 + m13 * l8 * u8 * u8 * k311
+                - m8 * l1 * u1 * u1 * k233 - m14 * g * k64 + m18 * l16 * u16 * u16 * k320
+                - m15 * l6 * u6 * u6 * k303 + m13 * l11 * u11 * u11 * k316
+                - m18 * l5 * u5 * u5 * k295)
+            + (m16 * l16 * u16 * u16 * k320 + m16 * l12 * u12 * u12 * k315
+                - m9 * l6 * u6 * u6 * k303 - m10 * l4 * u4 * u4 * k276
+                + m9 * l9 * u9 * u9 * k314 - m13 * l5 * u5 * u5 * k295
+                - m12 * l1 * u1 * u1 * k233 - m17 * l6 * u6 * u6 * k303
+                + m18 * l12 * u12 * u12 * k315 - m15 * l1 * u1 * u1 * k233
+                - m15 * l5 * u5 * u5 * k295 - m12 * l2 * u2 * u2 * k248
+                - m11 * l1 * u1 * u1 * k233 + m17 * l17 * u17 * u17 * k321
+                + m17 * l15 * u15 * u15 * k318 - m16 * l5 * u5 * u5 * k295)
+            + (m18 * l17 * u17 * u17 * k321 + m18 * l9 * u9 * u9 * k314
+                + m9 * l8 * u8 * u8 * k311 - m14 * l5 * u5 * u5 * k295
+                - m7 * l6 * u6 * u6 * k303 - m12 * l5 * u5 * u5 * k295
+                - m11 * l6 * u6 * u6 * k303 - m9 * l1 * u1 * u1 * k233
+                + m18 * l15 * u15 * u15 * k318 + m16 * l11 * u11 * u11 * k316
+                - m8 * g * k64 - m13 * l3 * u3 * u3 * k263 + m10 * l9 * u9 * u9 * k314
+                - m17 * l3 * u3 * u3 * k263 - m17 * g * k64
+                + m14 * l11 * u11 * u11 * k316)
+            + (m16 * l8 * u8 * u8 * k311 + m16 * l9 * u9 * u9 * k314
+                - m11 * l4 * u4 * u4 * k276 - m14 * l6 * u6 * u6 * k303
+                + m13 * l9 * u9 * u9 * k314 + m17 * l8 * u8 * u8 * k311));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k73) - m18 * g * k72 - m14 * l4 * u4 * u4 * k173
-            - m15 * g * k72 - m14 * l6 * u6 * u6 * k223 + m16 * l14 * u14 * u14 * k277
-            - m11 * l3 * u3 * u3 * k145 + m18 * l14 * u14 * u14 * k277
-            + m16 * l13 * u13 * u13 * k275 + m13 * l12 * u12 * u12 * k273
-            + m12 * l11 * u11 * u11 * k271 + m14 * l11 * u11 * u11 * k271
-            + m15 * l12 * u12 * u12 * k273 + m13 * l13 * u13 * u13 * k275
-            + m18 * l9 * u9 * u9 * k267 - m12 * l4 * u4 * u4 * k173)
-            + (-(m13 * l1 * u1 * u1 * k73) + m15 * l13 * u13 * u13 * k275
-                - m10 * l7 * u7 * u7 * k245 - m15 * l1 * u1 * u1 * k73
-                - m13 * l7 * u7 * u7 * k245 - m13 * l5 * u5 * u5 * k199
-                - m9 * l5 * u5 * u5 * k199 + m16 * l16 * u16 * u16 * k281
-                - m16 * l3 * u3 * u3 * k145 + m14 * l12 * u12 * u12 * k273
-                + m17 * l13 * u13 * u13 * k275 + m15 * l14 * u14 * u14 * k277
-                + m18 * l11 * u11 * u11 * k271 - m10 * l3 * u3 * u3 * k145
-                - m12 * g * k72 - m14 * l1 * u1 * u1 * k73)
-            + (m16 * l15 * u15 * u15 * k279 + m17 * l14 * u14 * u14 * k277
-                - m12 * l7 * u7 * u7 * k245 - m18 * l6 * u6 * u6 * k223
-                - m9 * l2 * u2 * u2 * k115 - m17 * l5 * u5 * u5 * k199
-                - m8 * l3 * u3 * u3 * k145 - m14 * l5 * u5 * u5 * k199
-                + m14 * l9 * u9 * u9 * k267 + m12 * l12 * u12 * u12 * k273
-                - m8 * l1 * u1 * u1 * k73 - m9 * g * k72 - m16 * l7 * u7 * u7 * k245
-                - m8 * l2 * u2 * u2 * k115 + m18 * l13 * u13 * u13 * k275
-                + m12 * l10 * u10 * u10 * k269)
-            + (-(m17 * l2 * u2 * u2 * k115) - m17 * g * k72
-                + m14 * l13 * u13 * u13 * k275 - m13 * l6 * u6 * u6 * k223
-                - m15 * l2 * u2 * u2 * k115 - m8 * l4 * u4 * u4 * k173
-                + m15 * l15 * u15 * u15 * k279 + m10 * l10 * u10 * u10 * k269
-                + m14 * l14 * u14 * u14 * k277 - m14 * l2 * u2 * u2 * k115
-                + m11 * l11 * u11 * u11 * k271 - m10 * l5 * u5 * u5 * k199
-                - m18 * l3 * u3 * u3 * k145 - m17 * l4 * u4 * u4 * k173
-                + m18 * l12 * u12 * u12 * k273 - m8 * l6 * u6 * u6 * k223)
-            + (-(m14 * l3 * u3 * u3 * k145) - m16 * l6 * u6 * u6 * k223
-                + m16 * l12 * u12 * u12 * k273 + m17 * l17 * u17 * u17 * k283
-                - m11 * l6 * u6 * u6 * k223 - m13 * g * k72 - m18 * l5 * u5 * u5 * k199
-                - m13 * l4 * u4 * u4 * k173 + m17 * l15 * u15 * u15 * k279
-                + m9 * l9 * u9 * u9 * k267 - m10 * g * k72 - m12 * l6 * u6 * u6 * k223
-                - m15 * l4 * u4 * u4 * k173 + m17 * l11 * u11 * u11 * k271
-                - m9 * l4 * u4 * u4 * k173 + m13 * l9 * u9 * u9 * k267)
-            + (-(m10 * l6 * u6 * u6 * k223) + m18 * l10 * u10 * u10 * k269
-                + m15 * l11 * u11 * u11 * k271 - m16 * l2 * u2 * u2 * k115
-                - m11 * l2 * u2 * u2 * k115 - m11 * l7 * u7 * u7 * k245
-                - m9 * l7 * u7 * u7 * k245 - m18 * l4 * u4 * u4 * k173
-                + m18 * l17 * u17 * u17 * k283 - m9 * l3 * u3 * u3 * k145
-                + m17 * l16 * u16 * u16 * k281 - m12 * l3 * u3 * u3 * k145
-                - m18 * l7 * u7 * u7 * k245 + m15 * l10 * u10 * u10 * k269
-                + m11 * l10 * u10 * u10 * k269 - m17 * l1 * u1 * u1 * k73)
-            + (-(m8 * l5 * u5 * u5 * k199) + m13 * l11 * u11 * u11 * k271
-                + m18 * l15 * u15 * u15 * k279 - m15 * l5 * u5 * u5 * k199
-                + m11 * l9 * u9 * u9 * k267 - m15 * l3 * u3 * u3 * k145
-                - m15 * l6 * u6 * u6 * k223 - m11 * g * k72 - m13 * l3 * u3 * u3 * k145
-                + m16 * l11 * u11 * u11 * k271 + m12 * l9 * u9 * u9 * k267
-                - m11 * l5 * u5 * u5 * k199 - m16 * l1 * u1 * u1 * k73
-                - m16 * l5 * u5 * u5 * k199 + m16 * l9 * u9 * u9 * k267
-                - m17 * l7 * u7 * u7 * k245)
-            + (-(m9 * l1 * u1 * u1 * k73) - m14 * l7 * u7 * u7 * k245
-                - m18 * l1 * u1 * u1 * k73 - m9 * l6 * u6 * u6 * k223
-                - m11 * l4 * u4 * u4 * k173 - m10 * l4 * u4 * u4 * k173
-                - m18 * l2 * u2 * u2 * k115 - m17 * l3 * u3 * u3 * k145
-                - m16 * l4 * u4 * u4 * k173 + m15 * l9 * u9 * u9 * k267
-                + m14 * l10 * u10 * u10 * k269 - m15 * l7 * u7 * u7 * k245
-                - m10 * l2 * u2 * u2 * k115 + m18 * l18 * u18 * u18 * k285
-                + m13 * l10 * u10 * u10 * k269 - m8 * l7 * u7 * u7 * k245)
-            + (-(m8 * g * k72) - m12 * l2 * u2 * u2 * k115 - m14 * g * k72
-                + m10 * l9 * u9 * u9 * k267 - m13 * l2 * u2 * u2 * k115
-                - m17 * l6 * u6 * u6 * k223 - m12 * l5 * u5 * u5 * k199 - m16 * g * k72
-                + m16 * l10 * u10 * u10 * k269 + m17 * l12 * u12 * u12 * k273
-                - m10 * l1 * u1 * u1 * k73 + m18 * l16 * u16 * u16 * k281
-                + m17 * l9 * u9 * u9 * k267 - m11 * l1 * u1 * u1 * k73
-                + m17 * l10 * u10 * u10 * k269));
+        * ((-(m12 * l1 * u1 * u1 * k226) - m18 * g * k66 - m14 * l4 * u4 * u4 * k272
+            - m15 * g * k66 - m14 * l6 * u6 * u6 * k300 + m16 * l14 * u14 * u14 * k322
+            - m11 * l3 * u3 * u3 * k261 + m18 * l14 * u14 * u14 * k322
+            + m16 * l13 * u13 * u13 * k323 + m13 * l12 * u12 * u12 * k324
+            + m12 * l11 * u11 * u11 * k325 + m14 * l11 * u11 * u11 * k325
+            + m15 * l12 * u12 * u12 * k324 + m13 * l13 * u13 * u13 * k323
+            + m18 * l9 * u9 * u9 * k326 - m12 * l4 * u4 * u4 * k272)
+            + (-(m13 * l1 * u1 * u1 * k226) + m15 * l13 * u13 * u13 * k323
+                - m10 * l7 * u7 * u7 * k311 - m15 * l1 * u1 * u1 * k226
+                - m13 * l7 * u7 * u7 * k311 - m13 * l5 * u5 * u5 * k287
+                - m9 * l5 * u5 * u5 * k287 + m16 * l16 * u16 * u16 * k327
+                - m16 * l3 * u3 * u3 * k261 + m14 * l12 * u12 * u12 * k324
+                + m17 * l13 * u13 * u13 * k323 + m15 * l14 * u14 * u14 * k322
+                + m18 * l11 * u11 * u11 * k325 - m10 * l3 * u3 * u3 * k261
+                - m12 * g * k66 - m14 * l1 * u1 * u1 * k226)
+            + (m16 * l15 * u15 * u15 * k328 + m17 * l14 * u14 * u14 * k322
+                - m12 * l7 * u7 * u7 * k311 - m18 * l6 * u6 * u6 * k300
+                - m9 * l2 * u2 * u2 * k253 - m17 * l5 * u5 * u5 * k287
+                - m8 * l3 * u3 * u3 * k261 - m14 * l5 * u5 * u5 * k287
+                + m14 * l9 * u9 * u9 * k326 + m12 * l12 * u12 * u12 * k324
+                - m8 * l1 * u1 * u1 * k226 - m9 * g * k66 - m16 * l7 * u7 * u7 * k311
+                - m8 * l2 * u2 * u2 * k253 + m18 * l13 * u13 * u13 * k323
+                + m12 * l10 * u10 * u10 * k329)
+            + (-(m17 * l2 * u2 * u2 * k253) - m17 * g * k66
+                + m14 * l13 * u13 * u13 * k323 - m13 * l6 * u6 * u6 * k300
+                - m15 * l2 * u2 * u2 * k253 - m8 * l4 * u4 * u4 * k272
+                + m15 * l15 * u15 * u15 * k328 + m10 * l10 * u10 * u10 * k329
+                + m14 * l14 * u14 * u14 * k322 - m14 * l2 * u2 * u2 * k253
+                + m11 * l11 * u11 * u11 * k325 - m10 * l5 * u5 * u5 * k287
+                - m18 * l3 * u3 * u3 * k261 - m17 * l4 * u4 * u4 * k272
+                + m18 * l12 * u12 * u12 * k324 - m8 * l6 * u6 * u6 * k300)
+            + (-(m14 * l3 * u3 * u3 * k261) - m16 * l6 * u6 * u6 * k300
+                + m16 * l12 * u12 * u12 * k324 + m17 * l17 * u17 * u17 * k330
+                - m11 * l6 * u6 * u6 * k300 - m13 * g * k66 - m18 * l5 * u5 * u5 * k287
+                - m13 * l4 * u4 * u4 * k272 + m17 * l15 * u15 * u15 * k328
+                + m9 * l9 * u9 * u9 * k326 - m10 * g * k66 - m12 * l6 * u6 * u6 * k300
+                - m15 * l4 * u4 * u4 * k272 + m17 * l11 * u11 * u11 * k325
+                - m9 * l4 * u4 * u4 * k272 + m13 * l9 * u9 * u9 * k326)
+            + (-(m10 * l6 * u6 * u6 * k300) + m18 * l10 * u10 * u10 * k329
+                + m15 * l11 * u11 * u11 * k325 - m16 * l2 * u2 * u2 * k253
+                - m11 * l2 * u2 * u2 * k253 - m11 * l7 * u7 * u7 * k311
+                - m9 * l7 * u7 * u7 * k311 - m18 * l4 * u4 * u4 * k272
+                + m18 * l17 * u17 * u17 * k330 - m9 * l3 * u3 * u3 * k261
+                + m17 * l16 * u16 * u16 * k327 - m12 * l3 * u3 * u3 * k261
+                - m18 * l7 * u7 * u7 * k311 + m15 * l10 * u10 * u10 * k329
+                + m11 * l10 * u10 * u10 * k329 - m17 * l1 * u1 * u1 * k226)
+            + (-(m8 * l5 * u5 * u5 * k287) + m13 * l11 * u11 * u11 * k325
+                + m18 * l15 * u15 * u15 * k328 - m15 * l5 * u5 * u5 * k287
+                + m11 * l9 * u9 * u9 * k326 - m15 * l3 * u3 * u3 * k261
+                - m15 * l6 * u6 * u6 * k300 - m11 * g * k66 - m13 * l3 * u3 * u3 * k261
+                + m16 * l11 * u11 * u11 * k325 + m12 * l9 * u9 * u9 * k326
+                - m11 * l5 * u5 * u5 * k287 - m16 * l1 * u1 * u1 * k226
+                - m16 * l5 * u5 * u5 * k287 + m16 * l9 * u9 * u9 * k326
+                - m17 * l7 * u7 * u7 * k311)
+            + (-(m9 * l1 * u1 * u1 * k226) - m14 * l7 * u7 * u7 * k311
+                - m18 * l1 * u1 * u1 * k226 - m9 * l6 * u6 * u6 * k300
+                - m11 * l4 * u4 * u4 * k272 - m10 * l4 * u4 * u4 * k272
+                - m18 * l2 * u2 * u2 * k253 - m17 * l3 * u3 * u3 * k261
+                - m16 * l4 * u4 * u4 * k272 + m15 * l9 * u9 * u9 * k326
+                + m14 * l10 * u10 * u10 * k329 - m15 * l7 * u7 * u7 * k311
+                - m10 * l2 * u2 * u2 * k253 + m18 * l18 * u18 * u18 * k331
+                + m13 * l10 * u10 * u10 * k329 - m8 * l7 * u7 * u7 * k311)
+            + (-(m8 * g * k66) - m12 * l2 * u2 * u2 * k253 - m14 * g * k66
+                + m10 * l9 * u9 * u9 * k326 - m13 * l2 * u2 * u2 * k253
+                - m17 * l6 * u6 * u6 * k300 - m12 * l5 * u5 * u5 * k287 - m16 * g * k66
+                + m16 * l10 * u10 * u10 * k329 + m17 * l12 * u12 * u12 * k324
+                - m10 * l1 * u1 * u1 * k226 + m18 * l16 * u16 * u16 * k327
+                + m17 * l9 * u9 * u9 * k326 - m11 * l1 * u1 * u1 * k226
+                + m17 * l10 * u10 * u10 * k329));
     rhs[9] = l9
-        * ((-(m14 * g * k75) - m9 * g * k75 - m13 * l6 * u6 * u6 * k225
-            - m11 * l1 * u1 * u1 * k76 + m16 * l16 * u16 * u16 * k299
-            + m16 * l12 * u12 * u12 * k291 - m12 * g * k75 - m18 * l7 * u7 * u7 * k247
-            + m16 * l11 * u11 * u11 * k289 - m14 * l1 * u1 * u1 * k76
-            + m16 * l15 * u15 * u15 * k297 - m13 * l7 * u7 * u7 * k247
-            + m14 * l10 * u10 * u10 * k287 + m15 * l11 * u11 * u11 * k289
-            - m9 * l6 * u6 * u6 * k225 - m11 * l8 * u8 * u8 * k267)
-            + (-(m11 * l2 * u2 * u2 * k117) + m14 * l13 * u13 * u13 * k293
-                + m10 * l10 * u10 * u10 * k287 + m18 * l13 * u13 * u13 * k293
-                - m17 * l6 * u6 * u6 * k225 - m11 * l6 * u6 * u6 * k225 - m13 * g * k75
-                - m13 * l2 * u2 * u2 * k117 - m18 * l5 * u5 * u5 * k201
-                - m14 * l6 * u6 * u6 * k225 + m17 * l15 * u15 * u15 * k297
-                - m12 * l8 * u8 * u8 * k267 + m15 * l15 * u15 * u15 * k297
-                - m15 * l7 * u7 * u7 * k247 - m10 * l8 * u8 * u8 * k267
-                - m13 * l5 * u5 * u5 * k201)
-            + (m13 * l13 * u13 * u13 * k293 - m17 * l7 * u7 * u7 * k247
-                - m15 * l4 * u4 * u4 * k175 + m18 * l10 * u10 * u10 * k287
-                - m9 * l3 * u3 * u3 * k147 - m11 * g * k75 - m13 * l8 * u8 * u8 * k267
-                - m12 * l6 * u6 * u6 * k225 - m18 * l6 * u6 * u6 * k225
-                + m17 * l14 * u14 * u14 * k295 + m16 * l14 * u14 * u14 * k295
-                + m13 * l11 * u11 * u11 * k289 + m12 * l11 * u11 * u11 * k289
-                - m16 * l6 * u6 * u6 * k225 - m9 * l8 * u8 * u8 * k267
-                - m16 * l7 * u7 * u7 * k247)
-            + (-(m9 * l7 * u7 * u7 * k247) - m15 * l5 * u5 * u5 * k201
-                - m12 * l7 * u7 * u7 * k247 - m11 * l3 * u3 * u3 * k147
-                - m10 * l5 * u5 * u5 * k201 + m18 * l17 * u17 * u17 * k301
-                - m18 * l1 * u1 * u1 * k76 - m15 * l1 * u1 * u1 * k76
-                + m11 * l11 * u11 * u11 * k289 - m9 * l4 * u4 * u4 * k175
-                + m15 * l13 * u13 * u13 * k293 + m17 * l17 * u17 * u17 * k301
-                - m13 * l3 * u3 * u3 * k147 - m17 * l5 * u5 * u5 * k201
-                - m15 * l3 * u3 * u3 * k147 + m15 * l14 * u14 * u14 * k295)
-            + (m17 * l10 * u10 * u10 * k287 - m10 * g * k75
-                + m14 * l14 * u14 * u14 * k295 + m16 * l13 * u13 * u13 * k293
-                - m15 * l8 * u8 * u8 * k267 - m18 * g * k75
-                + m12 * l12 * u12 * u12 * k291 - m16 * l3 * u3 * u3 * k147
-                - m13 * l1 * u1 * u1 * k76 - m12 * l3 * u3 * u3 * k147
-                + m13 * l10 * u10 * u10 * k287 - m15 * g * k75
-                + m18 * l15 * u15 * u15 * k297 - m16 * l1 * u1 * u1 * k76
-                + m16 * l10 * u10 * u10 * k287 + m17 * l12 * u12 * u12 * k291)
-            + (-(m10 * l7 * u7 * u7 * k247) - m17 * l3 * u3 * u3 * k147
-                - m16 * l5 * u5 * u5 * k201 - m17 * l2 * u2 * u2 * k117
-                - m13 * l4 * u4 * u4 * k175 + m18 * l12 * u12 * u12 * k291
-                + m17 * l11 * u11 * u11 * k289 - m14 * l2 * u2 * u2 * k117
-                - m14 * l8 * u8 * u8 * k267 - m18 * l2 * u2 * u2 * k117
-                + m18 * l11 * u11 * u11 * k289 - m16 * l8 * u8 * u8 * k267
-                - m18 * l8 * u8 * u8 * k267 - m12 * l1 * u1 * u1 * k76
-                - m9 * l2 * u2 * u2 * k117 - m15 * l6 * u6 * u6 * k225)
-            + (-(m17 * l1 * u1 * u1 * k76) - m16 * l4 * u4 * u4 * k175
-                - m12 * l2 * u2 * u2 * k117 - m14 * l3 * u3 * u3 * k147
-                - m9 * l1 * u1 * u1 * k76 - m14 * l4 * u4 * u4 * k175
-                - m17 * l4 * u4 * u4 * k175 - m14 * l5 * u5 * u5 * k201
-                - m18 * l4 * u4 * u4 * k175 + m17 * l16 * u16 * u16 * k299
-                + m11 * l10 * u10 * u10 * k287 + m15 * l10 * u10 * u10 * k287
-                + m14 * l11 * u11 * u11 * k289 - m10 * l6 * u6 * u6 * k225
-                - m17 * g * k75 - m16 * l2 * u2 * u2 * k117)
-            + (-(m18 * l3 * u3 * u3 * k147) - m11 * l4 * u4 * u4 * k175
-                + m17 * l13 * u13 * u13 * k293 - m16 * g * k75
-                + m14 * l12 * u12 * u12 * k291 - m14 * l7 * u7 * u7 * k247
-                - m12 * l4 * u4 * u4 * k175 - m15 * l2 * u2 * u2 * k117
-                - m10 * l2 * u2 * u2 * k117 - m10 * l1 * u1 * u1 * k76
-                - m10 * l4 * u4 * u4 * k175 - m11 * l7 * u7 * u7 * k247
-                + m18 * l18 * u18 * u18 * k303 - m12 * l5 * u5 * u5 * k201
-                + m18 * l16 * u16 * u16 * k299 - m11 * l5 * u5 * u5 * k201)
-            + (-(m17 * l8 * u8 * u8 * k267) + m13 * l12 * u12 * u12 * k291
-                + m18 * l14 * u14 * u14 * k295 + m12 * l10 * u10 * u10 * k287
-                - m9 * l5 * u5 * u5 * k201 + m15 * l12 * u12 * u12 * k291
-                - m10 * l3 * u3 * u3 * k147));
+        * ((-(m14 * g * k68) - m9 * g * k68 - m13 * l6 * u6 * u6 * k299
+            - m11 * l1 * u1 * u1 * k235 + m16 * l16 * u16 * u16 * k332
+            + m16 * l12 * u12 * u12 * k333 - m12 * g * k68 - m18 * l7 * u7 * u7 * k314
+            + m16 * l11 * u11 * u11 * k334 - m14 * l1 * u1 * u1 * k235
+            + m16 * l15 * u15 * u15 * k335 - m13 * l7 * u7 * u7 * k314
+            + m14 * l10 * u10 * u10 * k336 + m15 * l11 * u11 * u11 * k334
+            - m9 * l6 * u6 * u6 * k299 - m11 * l8 * u8 * u8 * k326)
+            + (-(m11 * l2 * u2 * u2 * k249) + m14 * l13 * u13 * u13 * k337
+                + m10 * l10 * u10 * u10 * k336 + m18 * l13 * u13 * u13 * k337
+                - m17 * l6 * u6 * u6 * k299 - m11 * l6 * u6 * u6 * k299 - m13 * g * k68
+                - m13 * l2 * u2 * u2 * k249 - m18 * l5 * u5 * u5 * k286
+                - m14 * l6 * u6 * u6 * k299 + m17 * l15 * u15 * u15 * k335
+                - m12 * l8 * u8 * u8 * k326 + m15 * l15 * u15 * u15 * k335
+                - m15 * l7 * u7 * u7 * k314 - m10 * l8 * u8 * u8 * k326
+                - m13 * l5 * u5 * u5 * k286)
+            + (m13 * l13 * u13 * u13 * k337 - m17 * l7 * u7 * u7 * k314
+                - m15 * l4 * u4 * u4 * k280 + m18 * l10 * u10 * u10 * k336
+                - m9 * l3 * u3 * u3 * k267 - m11 * g * k68 - m13 * l8 * u8 * u8 * k326
+                - m12 * l6 * u6 * u6 * k299 - m18 * l6 * u6 * u6 * k299
+                + m17 * l14 * u14 * u14 * k338 + m16 * l14 * u14 * u14 * k338
+                + m13 * l11 * u11 * u11 * k334 + m12 * l11 * u11 * u11 * k334
+                - m16 * l6 * u6 * u6 * k299 - m9 * l8 * u8 * u8 * k326
+                - m16 * l7 * u7 * u7 * k314)
+            + (-(m9 * l7 * u7 * u7 * k314) - m15 * l5 * u5 * u5 * k286
+                - m12 * l7 * u7 * u7 * k314 - m11 * l3 * u3 * u3 * k267
+                - m10 * l5 * u5 * u5 * k286 + m18 * l17 * u17 * u17 * k339
+                - m18 * l1 * u1 * u1 * k235 - m15 * l1 * u1 * u1 * k235
+                + m11 * l11 * u11 * u11 * k334 - m9 * l4 * u4 * u4 * k280
+                + m15 * l13 * u13 * u13 * k337 + m17 * l17 * u17 * u17 * k339
+                - m13 * l3 * u3 * u3 * k267 - m17 * l5 * u5 * u5 * k286
+                - m15 * l3 * u3 * u3 * k267 + m15 * l14 * u14 * u14 * k338)
+            + (m17 * l10 * u10 * u10 * k336 - m10 * g * k68
+                + m14 * l14 * u14 * u14 * k338 + m16 * l13 * u13 * u13 * k337
+                - m15 * l8 * u8 * u8 * k326 - m18 * g * k68
+                + m12 * l12 * u12 * u12 * k333 - m16 * l3 * u3 * u3 * k267
+                - m13 * l1 * u1 * u1 * k235 - m12 * l3 * u3 * u3 * k267
+                + m13 * l10 * u10 * u10 * k336 - m15 * g * k68
+                + m18 * l15 * u15 * u15 * k335 - m16 * l1 * u1 * u1 * k235
+                + m16 * l10 * u10 * u10 * k336 + m17 * l12 * u12 * u12 * k333)
+            + (-(m10 * l7 * u7 * u7 * k314) - m17 * l3 * u3 * u3 * k267
+                - m16 * l5 * u5 * u5 * k286 - m17 * l2 * u2 * u2 * k249
+                - m13 * l4 * u4 * u4 * k280 + m18 * l12 * u12 * u12 * k333
+                + m17 * l11 * u11 * u11 * k334 - m14 * l2 * u2 * u2 * k249
+                - m14 * l8 * u8 * u8 * k326 - m18 * l2 * u2 * u2 * k249
+                + m18 * l11 * u11 * u11 * k334 - m16 * l8 * u8 * u8 * k326
+                - m18 * l8 * u8 * u8 * k326 - m12 * l1 * u1 * u1 * k235
+                - m9 * l2 * u2 * u2 * k249 - m15 * l6 * u6 * u6 * k299)
+            + (-(m17 * l1 * u1 * u1 * k235) - m16 * l4 * u4 * u4 * k280
+                - m12 * l2 * u2 * u2 * k249 - m14 * l3 * u3 * u3 * k267
+                - m9 * l1 * u1 * u1 * k235 - m14 * l4 * u4 * u4 * k280
+                - m17 * l4 * u4 * u4 * k280 - m14 * l5 * u5 * u5 * k286
+                - m18 * l4 * u4 * u4 * k280 + m17 * l16 * u16 * u16 * k332
+                + m11 * l10 * u10 * u10 * k336 + m15 * l10 * u10 * u10 * k336
+                + m14 * l11 * u11 * u11 * k334 - m10 * l6 * u6 * u6 * k299
+                - m17 * g * k68 - m16 * l2 * u2 * u2 * k249)
+            + (-(m18 * l3 * u3 * u3 * k267) - m11 * l4 * u4 * u4 * k280
+                + m17 * l13 * u13 * u13 * k337 - m16 * g * k68
+                + m14 * l12 * u12 * u12 * k333 - m14 * l7 * u7 * u7 * k314
+                - m12 * l4 * u4 * u4 * k280 - m15 * l2 * u2 * u2 * k249
+                - m10 * l2 * u2 * u2 * k249 - m10 * l1 * u1 * u1 * k235
+                - m10 * l4 * u4 * u4 * k280 - m11 * l7 * u7 * u7 * k314
+                + m18 * l18 * u18 * u18 * k340 - m12 * l5 * u5 * u5 * k286
+                + m18 * l16 * u16 * u16 * k332 - m11 * l5 * u5 * u5 * k286)
+            + (-(m17 * l8 * u8 * u8 * k326) + m13 * l12 * u12 * u12 * k333
+                + m18 * l14 * u14 * u14 * k338 + m12 * l10 * u10 * u10 * k336
+                - m9 * l5 * u5 * u5 * k286 + m15 * l12 * u12 * u12 * k333
+                - m10 * l3 * u3 * u3 * k267));
     rhs[10] = l10
-        * ((-(m18 * l7 * u7 * u7 * k249) - m10 * l1 * u1 * u1 * k79
-            - m17 * l3 * u3 * u3 * k149 - m16 * l4 * u4 * u4 * k177
-            - m14 * l1 * u1 * u1 * k79 - m15 * l5 * u5 * u5 * k203
-            + m16 * l12 * u12 * u12 * k307 - m10 * g * k78 - m16 * l7 * u7 * u7 * k249
-            + m16 * l16 * u16 * u16 * k315 + m15 * l11 * u11 * u11 * k305
-            - m18 * l5 * u5 * u5 * k203 + m17 * l12 * u12 * u12 * k307
-            + m13 * l13 * u13 * u13 * k309 - m10 * l4 * u4 * u4 * k177
-            - m15 * l1 * u1 * u1 * k79)
-            + (-(m13 * l8 * u8 * u8 * k269) - m13 * l3 * u3 * u3 * k149
-                - m15 * l7 * u7 * u7 * k249 + m16 * l11 * u11 * u11 * k305
-                - m18 * g * k78 + m17 * l11 * u11 * u11 * k305
-                + m17 * l14 * u14 * u14 * k311 - m12 * l1 * u1 * u1 * k79
-                - m10 * l8 * u8 * u8 * k269 - m16 * l9 * u9 * u9 * k287
-                - m17 * l4 * u4 * u4 * k177 - m15 * g * k78 - m12 * l6 * u6 * u6 * k227
-                - m11 * l2 * u2 * u2 * k119 - m11 * l9 * u9 * u9 * k287
-                - m12 * l4 * u4 * u4 * k177)
-            + (-(m11 * l8 * u8 * u8 * k269) - m10 * l5 * u5 * u5 * k203
-                - m18 * l8 * u8 * u8 * k269 - m17 * l9 * u9 * u9 * k287
-                + m18 * l11 * u11 * u11 * k305 - m15 * l9 * u9 * u9 * k287
-                - m16 * l1 * u1 * u1 * k79 - m14 * l9 * u9 * u9 * k287
-                - m13 * l7 * u7 * u7 * k249 - m14 * l2 * u2 * u2 * k119
-                - m11 * l6 * u6 * u6 * k227 - m16 * l8 * u8 * u8 * k269
-                + m13 * l11 * u11 * u11 * k305 + m17 * l17 * u17 * u17 * k317
-                - m14 * l7 * u7 * u7 * k249 - m14 * l8 * u8 * u8 * k269)
-            + (-(m18 * l6 * u6 * u6 * k227) - m17 * l2 * u2 * u2 * k119
-                - m12 * l9 * u9 * u9 * k287 - m10 * l3 * u3 * u3 * k149
-                - m10 * l7 * u7 * u7 * k249 - m16 * l5 * u5 * u5 * k203
-                - m15 * l3 * u3 * u3 * k149 - m11 * l1 * u1 * u1 * k79 - m17 * g * k78
-                - m14 * l3 * u3 * u3 * k149 - m13 * l9 * u9 * u9 * k287
-                - m17 * l7 * u7 * u7 * k249 - m10 * l2 * u2 * u2 * k119
-                - m11 * l7 * u7 * u7 * k249 + m14 * l11 * u11 * u11 * k305
-                + m17 * l13 * u13 * u13 * k309)
-            + (-(m15 * l6 * u6 * u6 * k227) - m18 * l3 * u3 * u3 * k149
-                + m18 * l12 * u12 * u12 * k307 - m17 * l1 * u1 * u1 * k79
-                + m12 * l11 * u11 * u11 * k305 - m13 * l4 * u4 * u4 * k177
-                - m14 * g * k78 + m15 * l14 * u14 * u14 * k311
-                + m15 * l15 * u15 * u15 * k313 + m18 * l14 * u14 * u14 * k311
-                + m14 * l14 * u14 * u14 * k311 + m18 * l17 * u17 * u17 * k317
-                - m14 * l6 * u6 * u6 * k227 + m11 * l11 * u11 * u11 * k305
-                - m13 * l1 * u1 * u1 * k79 - m12 * l5 * u5 * u5 * k203)
-            + (m15 * l12 * u12 * u12 * k307 + m18 * l15 * u15 * u15 * k313
-                - m13 * g * k78 - m12 * g * k78 - m12 * l3 * u3 * u3 * k149
-                - m11 * g * k78 + m12 * l12 * u12 * u12 * k307
-                - m16 * l2 * u2 * u2 * k119 + m18 * l18 * u18 * u18 * k319
-                + m16 * l13 * u13 * u13 * k309 + m18 * l13 * u13 * u13 * k309
-                - m15 * l2 * u2 * u2 * k119 + m15 * l13 * u13 * u13 * k309
-                - m13 * l2 * u2 * u2 * k119 - m10 * l9 * u9 * u9 * k287
-                - m14 * l4 * u4 * u4 * k177)
-            + (m18 * l16 * u16 * u16 * k315 + m14 * l13 * u13 * u13 * k309
-                + m16 * l14 * u14 * u14 * k311 - m13 * l6 * u6 * u6 * k227
-                - m14 * l5 * u5 * u5 * k203 + m14 * l12 * u12 * u12 * k307
-                - m11 * l4 * u4 * u4 * k177 - m15 * l4 * u4 * u4 * k177
-                - m17 * l6 * u6 * u6 * k227 - m16 * l3 * u3 * u3 * k149
-                - m18 * l4 * u4 * u4 * k177 + m13 * l12 * u12 * u12 * k307
-                - m15 * l8 * u8 * u8 * k269 + m16 * l15 * u15 * u15 * k313
-                - m10 * l6 * u6 * u6 * k227 - m18 * l9 * u9 * u9 * k287)
-            + (m17 * l15 * u15 * u15 * k313 - m18 * l1 * u1 * u1 * k79
-                - m12 * l7 * u7 * u7 * k249 + m17 * l16 * u16 * u16 * k315
-                - m12 * l2 * u2 * u2 * k119 - m16 * g * k78 - m11 * l5 * u5 * u5 * k203
-                - m12 * l8 * u8 * u8 * k269 - m18 * l2 * u2 * u2 * k119
-                - m11 * l3 * u3 * u3 * k149 - m17 * l8 * u8 * u8 * k269
-                - m16 * l6 * u6 * u6 * k227 - m17 * l5 * u5 * u5 * k203
-                - m13 * l5 * u5 * u5 * k203));
+        * ((-(m18 * l7 * u7 * u7 * k313) - m10 * l1 * u1 * u1 * k231
+            - m17 * l3 * u3 * u3 * k265 - m16 * l4 * u4 * u4 * k277
+            - m14 * l1 * u1 * u1 * k231 - m15 * l5 * u5 * u5 * k289
+            + m16 * l12 * u12 * u12 * k341 - m10 * g * k70 - m16 * l7 * u7 * u7 * k313
+            + m16 * l16 * u16 * u16 * k342 + m15 * l11 * u11 * u11 * k343
+            - m18 * l5 * u5 * u5 * k289 + m17 * l12 * u12 * u12 * k341
+            + m13 * l13 * u13 * u13 * k344 - m10 * l4 * u4 * u4 * k277
+            - m15 * l1 * u1 * u1 * k231)
+            + (-(m13 * l8 * u8 * u8 * k329) - m13 * l3 * u3 * u3 * k265
+                - m15 * l7 * u7 * u7 * k313 + m16 * l11 * u11 * u11 * k343
+                - m18 * g * k70 + m17 * l11 * u11 * u11 * k343
+                + m17 * l14 * u14 * u14 * k345 - m12 * l1 * u1 * u1 * k231
+                - m10 * l8 * u8 * u8 * k329 - m16 * l9 * u9 * u9 * k336
+                - m17 * l4 * u4 * u4 * k277 - m15 * g * k70 - m12 * l6 * u6 * u6 * k305
+                - m11 * l2 * u2 * u2 * k243 - m11 * l9 * u9 * u9 * k336
+                - m12 * l4 * u4 * u4 * k277)
+            + (-(m11 * l8 * u8 * u8 * k329) - m10 * l5 * u5 * u5 * k289
+                - m18 * l8 * u8 * u8 * k329 - m17 * l9 * u9 * u9 * k336
+                + m18 * l11 * u11 * u11 * k343 - m15 * l9 * u9 * u9 * k336
+                - m16 * l1 * u1 * u1 * k231 - m14 * l9 * u9 * u9 * k336
+                - m13 * l7 * u7 * u7 * k313 - m14 * l2 * u2 * u2 * k243
+                - m11 * l6 * u6 * u6 * k305 - m16 * l8 * u8 * u8 * k329
+                + m13 * l11 * u11 * u11 * k343 + m17 * l17 * u17 * u17 * k346
+                - m14 * l7 * u7 * u7 * k313 - m14 * l8 * u8 * u8 * k329)
+            + (-(m18 * l6 * u6 * u6 * k305) - m17 * l2 * u2 * u2 * k243
+                - m12 * l9 * u9 * u9 * k336 - m10 * l3 * u3 * u3 * k265
+                - m10 * l7 * u7 * u7 * k313 - m16 * l5 * u5 * u5 * k289
+                - m15 * l3 * u3 * u3 * k265 - m11 * l1 * u1 * u1 * k231 - m17 * g * k70
+                - m14 * l3 * u3 * u3 * k265 - m13 * l9 * u9 * u9 * k336
+                - m17 * l7 * u7 * u7 * k313 - m10 * l2 * u2 * u2 * k243
+                - m11 * l7 * u7 * u7 * k313 + m14 * l11 * u11 * u11 * k343
+                + m17 * l13 * u13 * u13 * k344)
+            + (-(m15 * l6 * u6 * u6 * k305) - m18 * l3 * u3 * u3 * k265
+                + m18 * l12 * u12 * u12 * k341 - m17 * l1 * u1 * u1 * k231
+                + m12 * l11 * u11 * u11 * k343 - m13 * l4 * u4 * u4 * k277
+                - m14 * g * k70 + m15 * l14 * u14 * u14 * k345
+                + m15 * l15 * u15 * u15 * k347 + m18 * l14 * u14 * u14 * k345
+                + m14 * l14 * u14 * u14 * k345 + m18 * l17 * u17 * u17 * k346
+                - m14 * l6 * u6 * u6 * k305 + m11 * l11 * u11 * u11 * k343
+                - m13 * l1 * u1 * u1 * k231 - m12 * l5 * u5 * u5 * k289)
+            + (m15 * l12 * u12 * u12 * k341 + m18 * l15 * u15 * u15 * k347
+                - m13 * g * k70 - m12 * g * k70 - m12 * l3 * u3 * u3 * k265
+                - m11 * g * k70 + m12 * l12 * u12 * u12 * k341
+                - m16 * l2 * u2 * u2 * k243 + m18 * l18 * u18 * u18 * k348
+                + m16 * l13 * u13 * u13 * k344 + m18 * l13 * u13 * u13 * k344
+                - m15 * l2 * u2 * u2 * k243 + m15 * l13 * u13 * u13 * k344
+                - m13 * l2 * u2 * u2 * k243 - m10 * l9 * u9 * u9 * k336
+                - m14 * l4 * u4 * u4 * k277)
+            + (m18 * l16 * u16 * u16 * k342 + m14 * l13 * u13 * u13 * k344
+                + m16 * l14 * u14 * u14 * k345 - m13 * l6 * u6 * u6 * k305
+                - m14 * l5 * u5 * u5 * k289 + m14 * l12 * u12 * u12 * k341
+                - m11 * l4 * u4 * u4 * k277 - m15 * l4 * u4 * u4 * k277
+                - m17 * l6 * u6 * u6 * k305 - m16 * l3 * u3 * u3 * k265
+                - m18 * l4 * u4 * u4 * k277 + m13 * l12 * u12 * u12 * k341
+                - m15 * l8 * u8 * u8 * k329 + m16 * l15 * u15 * u15 * k347
+                - m10 * l6 * u6 * u6 * k305 - m18 * l9 * u9 * u9 * k336)
+            + (m17 * l15 * u15 * u15 * k347 - m18 * l1 * u1 * u1 * k231
+                - m12 * l7 * u7 * u7 * k313 + m17 * l16 * u16 * u16 * k342
+                - m12 * l2 * u2 * u2 * k243 - m16 * g * k70 - m11 * l5 * u5 * u5 * k289
+                - m12 * l8 * u8 * u8 * k329 - m18 * l2 * u2 * u2 * k243
+                - m11 * l3 * u3 * u3 * k265 - m17 * l8 * u8 * u8 * k329
+                - m16 * l6 * u6 * u6 * k305 - m17 * l5 * u5 * u5 * k289
+                - m13 * l5 * u5 * u5 * k289));
     rhs[11] = l11
-        * ((m18 * l14 * u14 * u14 * k325 - m15 * l2 * u2 * u2 * k121
-            + m18 * l15 * u15 * u15 * k327 - m14 * l1 * u1 * u1 * k82
-            - m18 * l9 * u9 * u9 * k289 - m16 * l2 * u2 * u2 * k121
-            - m18 * l1 * u1 * u1 * k82 + m12 * l12 * u12 * u12 * k321 - m15 * g * k81
-            + m16 * l12 * u12 * u12 * k321 - m14 * l3 * u3 * u3 * k151
-            - m16 * l9 * u9 * u9 * k289 - m12 * l5 * u5 * u5 * k205
-            - m15 * l6 * u6 * u6 * k229 - m12 * l7 * u7 * u7 * k251
-            - m15 * l4 * u4 * u4 * k179)
-            + (m17 * l14 * u14 * u14 * k325 - m13 * l10 * u10 * u10 * k305
-                - m18 * l4 * u4 * u4 * k179 - m16 * l6 * u6 * u6 * k229
-                - m12 * l10 * u10 * u10 * k305 + m17 * l17 * u17 * u17 * k331
-                - m17 * l7 * u7 * u7 * k251 - m13 * g * k81 - m13 * l6 * u6 * u6 * k229
-                - m11 * g * k81 + m18 * l13 * u13 * u13 * k323
-                - m16 * l4 * u4 * u4 * k179 + m18 * l18 * u18 * u18 * k333
-                - m17 * l10 * u10 * u10 * k305 - m18 * g * k81
-                - m15 * l10 * u10 * u10 * k305)
-            + (m16 * l14 * u14 * u14 * k325 - m13 * l4 * u4 * u4 * k179
-                - m11 * l6 * u6 * u6 * k229 - m11 * l10 * u10 * u10 * k305
-                - m14 * l6 * u6 * u6 * k229 - m18 * l7 * u7 * u7 * k251
-                - m17 * l1 * u1 * u1 * k82 - m16 * l3 * u3 * u3 * k151
-                - m17 * l8 * u8 * u8 * k271 - m14 * l4 * u4 * u4 * k179
-                + m16 * l16 * u16 * u16 * k329 - m11 * l8 * u8 * u8 * k271
-                + m16 * l13 * u13 * u13 * k323 - m12 * l3 * u3 * u3 * k151
-                - m14 * l7 * u7 * u7 * k251 - m11 * l4 * u4 * u4 * k179)
-            + (m15 * l13 * u13 * u13 * k323 - m16 * l1 * u1 * u1 * k82
-                + m14 * l12 * u12 * u12 * k321 - m12 * l6 * u6 * u6 * k229
-                - m18 * l8 * u8 * u8 * k271 - m14 * l10 * u10 * u10 * k305
-                - m11 * l9 * u9 * u9 * k289 - m18 * l6 * u6 * u6 * k229
-                - m15 * l9 * u9 * u9 * k289 - m13 * l3 * u3 * u3 * k151
-                + m15 * l14 * u14 * u14 * k325 - m12 * l2 * u2 * u2 * k121
-                - m11 * l2 * u2 * u2 * k121 - m17 * l3 * u3 * u3 * k151 - m16 * g * k81
-                + m17 * l15 * u15 * u15 * k327)
-            + (m14 * l13 * u13 * u13 * k323 - m14 * l8 * u8 * u8 * k271
-                - m12 * l1 * u1 * u1 * k82 - m13 * l8 * u8 * u8 * k271
-                - m17 * l4 * u4 * u4 * k179 - m18 * l5 * u5 * u5 * k205
-                - m13 * l7 * u7 * u7 * k251 - m11 * l5 * u5 * u5 * k205
-                - m18 * l10 * u10 * u10 * k305 - m16 * l8 * u8 * u8 * k271
-                - m14 * g * k81 + m17 * l16 * u16 * u16 * k329
-                - m13 * l2 * u2 * u2 * k121 - m14 * l9 * u9 * u9 * k289
-                - m15 * l3 * u3 * u3 * k151 - m15 * l5 * u5 * u5 * k205)
-            + (-(m17 * l2 * u2 * u2 * k121) - m11 * l3 * u3 * u3 * k151
-                - m12 * l4 * u4 * u4 * k179 + m14 * l14 * u14 * u14 * k325
-                + m13 * l12 * u12 * u12 * k321 - m15 * l8 * u8 * u8 * k271
-                - m16 * l5 * u5 * u5 * k205 + m15 * l12 * u12 * u12 * k321
-                + m17 * l13 * u13 * u13 * k323 - m16 * l10 * u10 * u10 * k305
-                + m15 * l15 * u15 * u15 * k327 - m17 * l9 * u9 * u9 * k289
-                - m13 * l1 * u1 * u1 * k82 - m12 * l8 * u8 * u8 * k271
-                - m14 * l5 * u5 * u5 * k205 - m17 * l5 * u5 * u5 * k205)
-            + (-(m18 * l3 * u3 * u3 * k151) - m11 * l1 * u1 * u1 * k82 - m17 * g * k81
-                - m15 * l7 * u7 * u7 * k251 + m18 * l12 * u12 * u12 * k321
-                + m17 * l12 * u12 * u12 * k321 - m17 * l6 * u6 * u6 * k229
-                - m11 * l7 * u7 * u7 * k251 - m13 * l5 * u5 * u5 * k205
-                + m13 * l13 * u13 * u13 * k323 + m18 * l17 * u17 * u17 * k331
-                - m16 * l7 * u7 * u7 * k251 - m12 * g * k81 - m14 * l2 * u2 * u2 * k121
-                - m12 * l9 * u9 * u9 * k289 - m13 * l9 * u9 * u9 * k289)
-            + (-(m18 * l2 * u2 * u2 * k121) - m15 * l1 * u1 * u1 * k82
-                + m18 * l16 * u16 * u16 * k329 + m16 * l15 * u15 * u15 * k327));
+        * ((m18 * l14 * u14 * u14 * k349 - m15 * l2 * u2 * u2 * k252
+            + m18 * l15 * u15 * u15 * k350 - m14 * l1 * u1 * u1 * k224
+            - m18 * l9 * u9 * u9 * k334 - m16 * l2 * u2 * u2 * k252
+            - m18 * l1 * u1 * u1 * k224 + m12 * l12 * u12 * u12 * k351 - m15 * g * k72
+            + m16 * l12 * u12 * u12 * k351 - m14 * l3 * u3 * u3 * k258
+            - m16 * l9 * u9 * u9 * k334 - m12 * l5 * u5 * u5 * k292
+            - m15 * l6 * u6 * u6 * k302 - m12 * l7 * u7 * u7 * k316
+            - m15 * l4 * u4 * u4 * k273)
+            + (m17 * l14 * u14 * u14 * k349 - m13 * l10 * u10 * u10 * k343
+                - m18 * l4 * u4 * u4 * k273 - m16 * l6 * u6 * u6 * k302
+                - m12 * l10 * u10 * u10 * k343 + m17 * l17 * u17 * u17 * k352
+                - m17 * l7 * u7 * u7 * k316 - m13 * g * k72 - m13 * l6 * u6 * u6 * k302
+                - m11 * g * k72 + m18 * l13 * u13 * u13 * k353
+                - m16 * l4 * u4 * u4 * k273 + m18 * l18 * u18 * u18 * k354
+                - m17 * l10 * u10 * u10 * k343 - m18 * g * k72
+                - m15 * l10 * u10 * u10 * k343)
+            + (m16 * l14 * u14 * u14 * k349 - m13 * l4 * u4 * u4 * k273
+                - m11 * l6 * u6 * u6 * k302 - m11 * l10 * u10 * u10 * k343
+                - m14 * l6 * u6 * u6 * k302 - m18 * l7 * u7 * u7 * k316
+                - m17 * l1 * u1 * u1 * k224 - m16 * l3 * u3 * u3 * k258
+                - m17 * l8 * u8 * u8 * k325 - m14 * l4 * u4 * u4 * k273
+                + m16 * l16 * u16 * u16 * k355 - m11 * l8 * u8 * u8 * k325
+                + m16 * l13 * u13 * u13 * k353 - m12 * l3 * u3 * u3 * k258
+                - m14 * l7 * u7 * u7 * k316 - m11 * l4 * u4 * u4 * k273)
+            + (m15 * l13 * u13 * u13 * k353 - m16 * l1 * u1 * u1 * k224
+                + m14 * l12 * u12 * u12 * k351 - m12 * l6 * u6 * u6 * k302
+                - m18 * l8 * u8 * u8 * k325 - m14 * l10 * u10 * u10 * k343
+                - m11 * l9 * u9 * u9 * k334 - m18 * l6 * u6 * u6 * k302
+                - m15 * l9 * u9 * u9 * k334 - m13 * l3 * u3 * u3 * k258
+                + m15 * l14 * u14 * u14 * k349 - m12 * l2 * u2 * u2 * k252
+                - m11 * l2 * u2 * u2 * k252 - m17 * l3 * u3 * u3 * k258 - m16 * g * k72
+                + m17 * l15 * u15 * u15 * k350)
+            + (m14 * l13 * u13 * u13 * k353 - m14 * l8 * u8 * u8 * k325
+                - m12 * l1 * u1 * u1 * k224 - m13 * l8 * u8 * u8 * k325
+                - m17 * l4 * u4 * u4 * k273 - m18 * l5 * u5 * u5 * k292
+                - m13 * l7 * u7 * u7 * k316 - m11 * l5 * u5 * u5 * k292
+                - m18 * l10 * u10 * u10 * k343 - m16 * l8 * u8 * u8 * k325
+                - m14 * g * k72 + m17 * l16 * u16 * u16 * k355
+                - m13 * l2 * u2 * u2 * k252 - m14 * l9 * u9 * u9 * k334
+                - m15 * l3 * u3 * u3 * k258 - m15 * l5 * u5 * u5 * k292)
+            + (-(m17 * l2 * u2 * u2 * k252) - m11 * l3 * u3 * u3 * k258
+                - m12 * l4 * u4 * u4 * k273 + m14 * l14 * u14 * u14 * k349
+                + m13 * l12 * u12 * u12 * k351 - m15 * l8 * u8 * u8 * k325
+                - m16 * l5 * u5 * u5 * k292 + m15 * l12 * u12 * u12 * k351
+                + m17 * l13 * u13 * u13 * k353 - m16 * l10 * u10 * u10 * k343
+                + m15 * l15 * u15 * u15 * k350 - m17 * l9 * u9 * u9 * k334
+                - m13 * l1 * u1 * u1 * k224 - m12 * l8 * u8 * u8 * k325
+                - m14 * l5 * u5 * u5 * k292 - m17 * l5 * u5 * u5 * k292)
+            + (-(m18 * l3 * u3 * u3 * k258) - m11 * l1 * u1 * u1 * k224 - m17 * g * k72
+                - m15 * l7 * u7 * u7 * k316 + m18 * l12 * u12 * u12 * k351
+                + m17 * l12 * u12 * u12 * k351 - m17 * l6 * u6 * u6 * k302
+                - m11 * l7 * u7 * u7 * k316 - m13 * l5 * u5 * u5 * k292
+                + m13 * l13 * u13 * u13 * k353 + m18 * l17 * u17 * u17 * k352
+                - m16 * l7 * u7 * u7 * k316 - m12 * g * k72 - m14 * l2 * u2 * u2 * k252
+                - m12 * l9 * u9 * u9 * k334 - m13 * l9 * u9 * u9 * k334)
+            + (-(m18 * l2 * u2 * u2 * k252) - m15 * l1 * u1 * u1 * k224
+                + m18 * l16 * u16 * u16 * k355 + m16 * l15 * u15 * u15 * k350));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k307) - m13 * l8 * u8 * u8 * k273
-            - m16 * l5 * u5 * u5 * k207 - m14 * l8 * u8 * u8 * k273
-            - m14 * l11 * u11 * u11 * k321 + m17 * l17 * u17 * u17 * k343
-            + m18 * l13 * u13 * u13 * k335 - m18 * l10 * u10 * u10 * k307
-            - m18 * l8 * u8 * u8 * k273 - m14 * g * k84 - m12 * l10 * u10 * u10 * k307
-            + m15 * l15 * u15 * u15 * k339 - m12 * l7 * u7 * u7 * k253
-            - m12 * l8 * u8 * u8 * k273 - m14 * l2 * u2 * u2 * k123
-            - m18 * l1 * u1 * u1 * k85)
-            + (-(m13 * l2 * u2 * u2 * k123) + m16 * l15 * u15 * u15 * k339
-                + m13 * l13 * u13 * u13 * k335 - m18 * l4 * u4 * u4 * k181
-                - m18 * l5 * u5 * u5 * k207 - m15 * l2 * u2 * u2 * k123
-                - m14 * l5 * u5 * u5 * k207 + m16 * l14 * u14 * u14 * k337
-                + m15 * l13 * u13 * u13 * k335 - m15 * l6 * u6 * u6 * k231
-                - m13 * l5 * u5 * u5 * k207 - m16 * l7 * u7 * u7 * k253
-                - m12 * l4 * u4 * u4 * k181 - m18 * l9 * u9 * u9 * k291
-                - m17 * l1 * u1 * u1 * k85 - m17 * l10 * u10 * u10 * k307)
-            + (-(m18 * l7 * u7 * u7 * k253) - m13 * l9 * u9 * u9 * k291 - m12 * g * k84
-                - m12 * l5 * u5 * u5 * k207 - m17 * l8 * u8 * u8 * k273
-                - m16 * l9 * u9 * u9 * k291 - m15 * l4 * u4 * u4 * k181
-                - m12 * l9 * u9 * u9 * k291 - m18 * l11 * u11 * u11 * k321
-                - m13 * g * k84 + m18 * l16 * u16 * u16 * k341
-                - m14 * l4 * u4 * u4 * k181 - m17 * l11 * u11 * u11 * k321
-                - m17 * l5 * u5 * u5 * k207 + m17 * l13 * u13 * u13 * k335
-                - m15 * g * k84)
-            + (-(m16 * l6 * u6 * u6 * k231) - m16 * l4 * u4 * u4 * k181
-                - m12 * l2 * u2 * u2 * k123 - m15 * l5 * u5 * u5 * k207
-                - m13 * l3 * u3 * u3 * k153 - m17 * l6 * u6 * u6 * k231
-                + m15 * l14 * u14 * u14 * k337 - m16 * l10 * u10 * u10 * k307
-                - m15 * l3 * u3 * u3 * k153 - m17 * l3 * u3 * u3 * k153
-                - m12 * l1 * u1 * u1 * k85 + m18 * l18 * u18 * u18 * k345
-                + m18 * l17 * u17 * u17 * k343 - m16 * l8 * u8 * u8 * k273
-                - m16 * l3 * u3 * u3 * k153 - m15 * l10 * u10 * u10 * k307)
-            + (-(m16 * g * k84) - m13 * l6 * u6 * u6 * k231 - m14 * l6 * u6 * u6 * k231
-                - m14 * l1 * u1 * u1 * k85 - m17 * l2 * u2 * u2 * k123
-                - m17 * l7 * u7 * u7 * k253 + m18 * l15 * u15 * u15 * k339
-                + m14 * l13 * u13 * u13 * k335 - m16 * l11 * u11 * u11 * k321
-                - m15 * l1 * u1 * u1 * k85 - m13 * l1 * u1 * u1 * k85 - m18 * g * k84
-                - m12 * l3 * u3 * u3 * k153 - m13 * l4 * u4 * u4 * k181
-                + m17 * l14 * u14 * u14 * k337 - m13 * l7 * u7 * u7 * k253)
-            + (-(m14 * l7 * u7 * u7 * k253) - m18 * l2 * u2 * u2 * k123
-                - m15 * l8 * u8 * u8 * k273 + m17 * l16 * u16 * u16 * k341
-                - m12 * l11 * u11 * u11 * k321 + m14 * l14 * u14 * u14 * k337
-                - m15 * l9 * u9 * u9 * k291 - m12 * l6 * u6 * u6 * k231
-                - m13 * l11 * u11 * u11 * k321 + m16 * l16 * u16 * u16 * k341
-                + m17 * l15 * u15 * u15 * k339 - m17 * g * k84
-                + m16 * l13 * u13 * u13 * k335 - m18 * l3 * u3 * u3 * k153
-                - m16 * l1 * u1 * u1 * k85 - m13 * l10 * u10 * u10 * k307)
-            + (-(m17 * l9 * u9 * u9 * k291) + m18 * l14 * u14 * u14 * k337
-                - m17 * l4 * u4 * u4 * k181 - m14 * l9 * u9 * u9 * k291
-                - m16 * l2 * u2 * u2 * k123 - m14 * l3 * u3 * u3 * k153
-                - m18 * l6 * u6 * u6 * k231 - m15 * l11 * u11 * u11 * k321
-                - m15 * l7 * u7 * u7 * k253));
+        * ((-(m14 * l10 * u10 * u10 * k341) - m13 * l8 * u8 * u8 * k324
+            - m16 * l5 * u5 * u5 * k293 - m14 * l8 * u8 * u8 * k324
+            - m14 * l11 * u11 * u11 * k351 + m17 * l17 * u17 * u17 * k356
+            + m18 * l13 * u13 * u13 * k357 - m18 * l10 * u10 * u10 * k341
+            - m18 * l8 * u8 * u8 * k324 - m14 * g * k74 - m12 * l10 * u10 * u10 * k341
+            + m15 * l15 * u15 * u15 * k358 - m12 * l7 * u7 * u7 * k315
+            - m12 * l8 * u8 * u8 * k324 - m14 * l2 * u2 * u2 * k255
+            - m18 * l1 * u1 * u1 * k237)
+            + (-(m13 * l2 * u2 * u2 * k255) + m16 * l15 * u15 * u15 * k358
+                + m13 * l13 * u13 * u13 * k357 - m18 * l4 * u4 * u4 * k278
+                - m18 * l5 * u5 * u5 * k293 - m15 * l2 * u2 * u2 * k255
+                - m14 * l5 * u5 * u5 * k293 + m16 * l14 * u14 * u14 * k359
+                + m15 * l13 * u13 * u13 * k357 - m15 * l6 * u6 * u6 * k301
+                - m13 * l5 * u5 * u5 * k293 - m16 * l7 * u7 * u7 * k315
+                - m12 * l4 * u4 * u4 * k278 - m18 * l9 * u9 * u9 * k333
+                - m17 * l1 * u1 * u1 * k237 - m17 * l10 * u10 * u10 * k341)
+            + (-(m18 * l7 * u7 * u7 * k315) - m13 * l9 * u9 * u9 * k333 - m12 * g * k74
+                - m12 * l5 * u5 * u5 * k293 - m17 * l8 * u8 * u8 * k324
+                - m16 * l9 * u9 * u9 * k333 - m15 * l4 * u4 * u4 * k278
+                - m12 * l9 * u9 * u9 * k333 - m18 * l11 * u11 * u11 * k351
+                - m13 * g * k74 + m18 * l16 * u16 * u16 * k360
+                - m14 * l4 * u4 * u4 * k278 - m17 * l11 * u11 * u11 * k351
+                - m17 * l5 * u5 * u5 * k293 + m17 * l13 * u13 * u13 * k357
+                - m15 * g * k74)
+            + (-(m16 * l6 * u6 * u6 * k301) - m16 * l4 * u4 * u4 * k278
+                - m12 * l2 * u2 * u2 * k255 - m15 * l5 * u5 * u5 * k293
+                - m13 * l3 * u3 * u3 * k264 - m17 * l6 * u6 * u6 * k301
+                + m15 * l14 * u14 * u14 * k359 - m16 * l10 * u10 * u10 * k341
+                - m15 * l3 * u3 * u3 * k264 - m17 * l3 * u3 * u3 * k264
+                - m12 * l1 * u1 * u1 * k237 + m18 * l18 * u18 * u18 * k361
+                + m18 * l17 * u17 * u17 * k356 - m16 * l8 * u8 * u8 * k324
+                - m16 * l3 * u3 * u3 * k264 - m15 * l10 * u10 * u10 * k341)
+            + (-(m16 * g * k74) - m13 * l6 * u6 * u6 * k301 - m14 * l6 * u6 * u6 * k301
+                - m14 * l1 * u1 * u1 * k237 - m17 * l2 * u2 * u2 * k255
+                - m17 * l7 * u7 * u7 * k315 + m18 * l15 * u15 * u15 * k358
+                + m14 * l13 * u13 * u13 * k357 - m16 * l11 * u11 * u11 * k351
+                - m15 * l1 * u1 * u1 * k237 - m13 * l1 * u1 * u1 * k237 - m18 * g * k74
+                - m12 * l3 * u3 * u3 * k264 - m13 * l4 * u4 * u4 * k278
+                + m17 * l14 * u14 * u14 * k359 - m13 * l7 * u7 * u7 * k315)
+            + (-(m14 * l7 * u7 * u7 * k315) - m18 * l2 * u2 * u2 * k255
+                - m15 * l8 * u8 * u8 * k324 + m17 * l16 * u16 * u16 * k360
+                - m12 * l11 * u11 * u11 * k351 + m14 * l14 * u14 * u14 * k359
+                - m15 * l9 * u9 * u9 * k333 - m12 * l6 * u6 * u6 * k301
+                - m13 * l11 * u11 * u11 * k351 + m16 * l16 * u16 * u16 * k360
+                + m17 * l15 * u15 * u15 * k358 - m17 * g * k74
+                + m16 * l13 * u13 * u13 * k357 - m18 * l3 * u3 * u3 * k264
+                - m16 * l1 * u1 * u1 * k237 - m13 * l10 * u10 * u10 * k341)
+            + (-(m17 * l9 * u9 * u9 * k333) + m18 * l14 * u14 * u14 * k359
+                - m17 * l4 * u4 * u4 * k278 - m14 * l9 * u9 * u9 * k333
+                - m16 * l2 * u2 * u2 * k255 - m14 * l3 * u3 * u3 * k264
+                - m18 * l6 * u6 * u6 * k301 - m15 * l11 * u11 * u11 * k351
+                - m15 * l7 * u7 * u7 * k315));
     rhs[13] = l13
-        * ((-(m18 * l5 * u5 * u5 * k209) - m17 * l3 * u3 * u3 * k155
-            + m16 * l14 * u14 * u14 * k347 - m15 * l6 * u6 * u6 * k233
-            - m16 * l4 * u4 * u4 * k183 - m18 * l1 * u1 * u1 * k88
-            - m16 * l10 * u10 * u10 * k309 - m16 * l6 * u6 * u6 * k233
-            - m15 * l11 * u11 * u11 * k323 - m16 * l9 * u9 * u9 * k293
-            - m15 * l5 * u5 * u5 * k209 + m14 * l14 * u14 * u14 * k347
-            - m15 * l4 * u4 * u4 * k183 - m14 * l3 * u3 * u3 * k155
-            - m15 * l1 * u1 * u1 * k88 + m15 * l14 * u14 * u14 * k347)
-            + (-(m18 * l7 * u7 * u7 * k255) + m17 * l16 * u16 * u16 * k351
-                - m13 * l6 * u6 * u6 * k233 - m17 * l11 * u11 * u11 * k323
-                + m18 * l14 * u14 * u14 * k347 - m16 * l3 * u3 * u3 * k155
-                - m17 * l4 * u4 * u4 * k183 - m18 * l12 * u12 * u12 * k335
-                - m16 * l1 * u1 * u1 * k88 - m17 * l5 * u5 * u5 * k209
-                - m17 * l8 * u8 * u8 * k275 - m13 * l7 * u7 * u7 * k255
-                - m15 * l10 * u10 * u10 * k309 - m15 * l9 * u9 * u9 * k293
-                - m14 * l12 * u12 * u12 * k335 - m18 * l11 * u11 * u11 * k323)
-            + (-(m14 * l9 * u9 * u9 * k293) - m18 * l2 * u2 * u2 * k125
-                - m18 * l3 * u3 * u3 * k155 - m15 * l2 * u2 * u2 * k125
-                + m18 * l16 * u16 * u16 * k351 - m17 * l6 * u6 * u6 * k233
-                - m17 * l12 * u12 * u12 * k335 + m16 * l16 * u16 * u16 * k351
-                + m17 * l15 * u15 * u15 * k349 - m18 * l8 * u8 * u8 * k275
-                - m13 * l10 * u10 * u10 * k309 - m14 * l2 * u2 * u2 * k125
-                - m15 * l7 * u7 * u7 * k255 - m16 * l7 * u7 * u7 * k255
-                - m16 * l11 * u11 * u11 * k323 - m14 * l8 * u8 * u8 * k275)
-            + (-(m17 * l9 * u9 * u9 * k293) - m13 * l4 * u4 * u4 * k183
-                - m13 * l8 * u8 * u8 * k275 - m16 * l12 * u12 * u12 * k335
-                - m14 * l5 * u5 * u5 * k209 + m17 * l17 * u17 * u17 * k353
-                - m18 * l10 * u10 * u10 * k309 - m13 * l5 * u5 * u5 * k209
-                - m15 * l3 * u3 * u3 * k155 - m16 * g * k87
-                - m17 * l10 * u10 * u10 * k309 + m18 * l17 * u17 * u17 * k353
-                - m17 * l7 * u7 * u7 * k255 + m15 * l15 * u15 * u15 * k349
-                - m15 * l8 * u8 * u8 * k275 - m15 * l12 * u12 * u12 * k335)
-            + (m16 * l15 * u15 * u15 * k349 - m18 * l9 * u9 * u9 * k293 - m18 * g * k87
-                - m14 * l4 * u4 * u4 * k183 - m17 * g * k87 - m13 * g * k87
-                - m18 * l4 * u4 * u4 * k183 + m17 * l14 * u14 * u14 * k347
-                - m14 * l7 * u7 * u7 * k255 - m13 * l1 * u1 * u1 * k88
-                - m13 * l9 * u9 * u9 * k293 - m14 * l1 * u1 * u1 * k88
-                - m16 * l2 * u2 * u2 * k125 - m13 * l12 * u12 * u12 * k335
-                - m16 * l5 * u5 * u5 * k209 - m13 * l2 * u2 * u2 * k125)
-            + (m18 * l15 * u15 * u15 * k349 - m18 * l6 * u6 * u6 * k233
-                - m13 * l11 * u11 * u11 * k323 - m13 * l3 * u3 * u3 * k155
-                - m14 * l11 * u11 * u11 * k323 - m17 * l2 * u2 * u2 * k125
-                - m14 * l10 * u10 * u10 * k309 + m18 * l18 * u18 * u18 * k355
-                - m14 * l6 * u6 * u6 * k233 - m17 * l1 * u1 * u1 * k88
-                - m16 * l8 * u8 * u8 * k275 - m15 * g * k87 - m14 * g * k87));
+        * ((-(m18 * l5 * u5 * u5 * k290) - m17 * l3 * u3 * u3 * k259
+            + m16 * l14 * u14 * u14 * k362 - m15 * l6 * u6 * u6 * k308
+            - m16 * l4 * u4 * u4 * k274 - m18 * l1 * u1 * u1 * k239
+            - m16 * l10 * u10 * u10 * k344 - m16 * l6 * u6 * u6 * k308
+            - m15 * l11 * u11 * u11 * k353 - m16 * l9 * u9 * u9 * k337
+            - m15 * l5 * u5 * u5 * k290 + m14 * l14 * u14 * u14 * k362
+            - m15 * l4 * u4 * u4 * k274 - m14 * l3 * u3 * u3 * k259
+            - m15 * l1 * u1 * u1 * k239 + m15 * l14 * u14 * u14 * k362)
+            + (-(m18 * l7 * u7 * u7 * k312) + m17 * l16 * u16 * u16 * k363
+                - m13 * l6 * u6 * u6 * k308 - m17 * l11 * u11 * u11 * k353
+                + m18 * l14 * u14 * u14 * k362 - m16 * l3 * u3 * u3 * k259
+                - m17 * l4 * u4 * u4 * k274 - m18 * l12 * u12 * u12 * k357
+                - m16 * l1 * u1 * u1 * k239 - m17 * l5 * u5 * u5 * k290
+                - m17 * l8 * u8 * u8 * k323 - m13 * l7 * u7 * u7 * k312
+                - m15 * l10 * u10 * u10 * k344 - m15 * l9 * u9 * u9 * k337
+                - m14 * l12 * u12 * u12 * k357 - m18 * l11 * u11 * u11 * k353)
+            + (-(m14 * l9 * u9 * u9 * k337) - m18 * l2 * u2 * u2 * k246
+                - m18 * l3 * u3 * u3 * k259 - m15 * l2 * u2 * u2 * k246
+                + m18 * l16 * u16 * u16 * k363 - m17 * l6 * u6 * u6 * k308
+                - m17 * l12 * u12 * u12 * k357 + m16 * l16 * u16 * u16 * k363
+                + m17 * l15 * u15 * u15 * k364 - m18 * l8 * u8 * u8 * k323
+                - m13 * l10 * u10 * u10 * k344 - m14 * l2 * u2 * u2 * k246
+                - m15 * l7 * u7 * u7 * k312 - m16 * l7 * u7 * u7 * k312
+                - m16 * l11 * u11 * u11 * k353 - m14 * l8 * u8 * u8 * k323)
+            + (-(m17 * l9 * u9 * u9 * k337) - m13 * l4 * u4 * u4 * k274
+                - m13 * l8 * u8 * u8 * k323 - m16 * l12 * u12 * u12 * k357
+                - m14 * l5 * u5 * u5 * k290 + m17 * l17 * u17 * u17 * k365
+                - m18 * l10 * u10 * u10 * k344 - m13 * l5 * u5 * u5 * k290
+                - m15 * l3 * u3 * u3 * k259 - m16 * g * k76
+                - m17 * l10 * u10 * u10 * k344 + m18 * l17 * u17 * u17 * k365
+                - m17 * l7 * u7 * u7 * k312 + m15 * l15 * u15 * u15 * k364
+                - m15 * l8 * u8 * u8 * k323 - m15 * l12 * u12 * u12 * k357)
+            + (m16 * l15 * u15 * u15 * k364 - m18 * l9 * u9 * u9 * k337 - m18 * g * k76
+                - m14 * l4 * u4 * u4 * k274 - m17 * g * k76 - m13 * g * k76
+                - m18 * l4 * u4 * u4 * k274 + m17 * l14 * u14 * u14 * k362
+                - m14 * l7 * u7 * u7 * k312 - m13 * l1 * u1 * u1 * k239
+                - m13 * l9 * u9 * u9 * k337 - m14 * l1 * u1 * u1 * k239
+                - m16 * l2 * u2 * u2 * k246 - m13 * l12 * u12 * u12 * k357
+                - m16 * l5 * u5 * u5 * k290 - m13 * l2 * u2 * u2 * k246)
+            + (m18 * l15 * u15 * u15 * k364 - m18 * l6 * u6 * u6 * k308
+                - m13 * l11 * u11 * u11 * k353 - m13 * l3 * u3 * u3 * k259
+                - m14 * l11 * u11 * u11 * k353 - m17 * l2 * u2 * u2 * k246
+                - m14 * l10 * u10 * u10 * k344 + m18 * l18 * u18 * u18 * k366
+                - m14 * l6 * u6 * u6 * k308 - m17 * l1 * u1 * u1 * k239
+                - m16 * l8 * u8 * u8 * k323 - m15 * g * k76 - m14 * g * k76));
     rhs[14] = l14
-        * ((-(m14 * l5 * u5 * u5 * k211) - m16 * l12 * u12 * u12 * k337
-            - m15 * l10 * u10 * u10 * k311 - m16 * l3 * u3 * u3 * k157
-            + m18 * l16 * u16 * u16 * k359 - m16 * l6 * u6 * u6 * k235
-            - m16 * l7 * u7 * u7 * k257 - m16 * l11 * u11 * u11 * k325
-            - m18 * l11 * u11 * u11 * k325 - m17 * l12 * u12 * u12 * k337
-            - m14 * l13 * u13 * u13 * k347 - m17 * l3 * u3 * u3 * k157
-            + m16 * l16 * u16 * u16 * k359 - m15 * l8 * u8 * u8 * k277
-            - m14 * l10 * u10 * u10 * k311 - m18 * l12 * u12 * u12 * k337)
-            + (-(m18 * l6 * u6 * u6 * k235) - m16 * l13 * u13 * u13 * k347
-                - m18 * l8 * u8 * u8 * k277 - m16 * l9 * u9 * u9 * k295
-                - m16 * l2 * u2 * u2 * k127 - m18 * l5 * u5 * u5 * k211
-                - m15 * l13 * u13 * u13 * k347 + m16 * l15 * u15 * u15 * k357
-                - m17 * l7 * u7 * u7 * k257 + m17 * l17 * u17 * u17 * k361
-                - m18 * l10 * u10 * u10 * k311 - m15 * l1 * u1 * u1 * k91
-                - m17 * l11 * u11 * u11 * k325 - m16 * l5 * u5 * u5 * k211
-                - m16 * l8 * u8 * u8 * k277 - m15 * l11 * u11 * u11 * k325)
-            + (-(m17 * l1 * u1 * u1 * k91) + m18 * l18 * u18 * u18 * k363
-                - m15 * l6 * u6 * u6 * k235 - m14 * l9 * u9 * u9 * k295
-                - m17 * l4 * u4 * u4 * k185 - m14 * l11 * u11 * u11 * k325
-                - m16 * l10 * u10 * u10 * k311 - m17 * g * k90
-                - m15 * l4 * u4 * u4 * k185 - m18 * l1 * u1 * u1 * k91
-                + m18 * l17 * u17 * u17 * k361 + m15 * l15 * u15 * u15 * k357
-                - m18 * l7 * u7 * u7 * k257 - m14 * l4 * u4 * u4 * k185
-                - m18 * l4 * u4 * u4 * k185 - m15 * l3 * u3 * u3 * k157)
-            + (-(m14 * l8 * u8 * u8 * k277) + m18 * l15 * u15 * u15 * k357
-                - m15 * l7 * u7 * u7 * k257 - m14 * l2 * u2 * u2 * k127
-                - m15 * l12 * u12 * u12 * k337 - m17 * l13 * u13 * u13 * k347
-                - m14 * l7 * u7 * u7 * k257 - m14 * l3 * u3 * u3 * k157
-                - m15 * l2 * u2 * u2 * k127 - m17 * l5 * u5 * u5 * k211
-                - m15 * l5 * u5 * u5 * k211 + m17 * l15 * u15 * u15 * k357
-                - m17 * l9 * u9 * u9 * k295 - m14 * l1 * u1 * u1 * k91
-                - m18 * l9 * u9 * u9 * k295 - m16 * l1 * u1 * u1 * k91)
-            + (-(m14 * l12 * u12 * u12 * k337) - m17 * l6 * u6 * u6 * k235
-                - m18 * l2 * u2 * u2 * k127 - m16 * g * k90 - m18 * g * k90
-                + m17 * l16 * u16 * u16 * k359 - m16 * l4 * u4 * u4 * k185
-                - m14 * l6 * u6 * u6 * k235 - m15 * g * k90 - m15 * l9 * u9 * u9 * k295
-                - m17 * l8 * u8 * u8 * k277 - m17 * l10 * u10 * u10 * k311
-                - m18 * l13 * u13 * u13 * k347 - m14 * g * k90
-                - m18 * l3 * u3 * u3 * k157 - m17 * l2 * u2 * u2 * k127));
+        * ((-(m14 * l5 * u5 * u5 * k294) - m16 * l12 * u12 * u12 * k359
+            - m15 * l10 * u10 * u10 * k345 - m16 * l3 * u3 * u3 * k268
+            + m18 * l16 * u16 * u16 * k367 - m16 * l6 * u6 * u6 * k304
+            - m16 * l7 * u7 * u7 * k317 - m16 * l11 * u11 * u11 * k349
+            - m18 * l11 * u11 * u11 * k349 - m17 * l12 * u12 * u12 * k359
+            - m14 * l13 * u13 * u13 * k362 - m17 * l3 * u3 * u3 * k268
+            + m16 * l16 * u16 * u16 * k367 - m15 * l8 * u8 * u8 * k322
+            - m14 * l10 * u10 * u10 * k345 - m18 * l12 * u12 * u12 * k359)
+            + (-(m18 * l6 * u6 * u6 * k304) - m16 * l13 * u13 * u13 * k362
+                - m18 * l8 * u8 * u8 * k322 - m16 * l9 * u9 * u9 * k338
+                - m16 * l2 * u2 * u2 * k251 - m18 * l5 * u5 * u5 * k294
+                - m15 * l13 * u13 * u13 * k362 + m16 * l15 * u15 * u15 * k368
+                - m17 * l7 * u7 * u7 * k317 + m17 * l17 * u17 * u17 * k369
+                - m18 * l10 * u10 * u10 * k345 - m15 * l1 * u1 * u1 * k230
+                - m17 * l11 * u11 * u11 * k349 - m16 * l5 * u5 * u5 * k294
+                - m16 * l8 * u8 * u8 * k322 - m15 * l11 * u11 * u11 * k349)
+            + (-(m17 * l1 * u1 * u1 * k230) + m18 * l18 * u18 * u18 * k370
+                - m15 * l6 * u6 * u6 * k304 - m14 * l9 * u9 * u9 * k338
+                - m17 * l4 * u4 * u4 * k283 - m14 * l11 * u11 * u11 * k349
+                - m16 * l10 * u10 * u10 * k345 - m17 * g * k78
+                - m15 * l4 * u4 * u4 * k283 - m18 * l1 * u1 * u1 * k230
+                + m18 * l17 * u17 * u17 * k369 + m15 * l15 * u15 * u15 * k368
+                - m18 * l7 * u7 * u7 * k317 - m14 * l4 * u4 * u4 * k283
+                - m18 * l4 * u4 * u4 * k283 - m15 * l3 * u3 * u3 * k268)
+            + (-(m14 * l8 * u8 * u8 * k322) + m18 * l15 * u15 * u15 * k368
+                - m15 * l7 * u7 * u7 * k317 - m14 * l2 * u2 * u2 * k251
+                - m15 * l12 * u12 * u12 * k359 - m17 * l13 * u13 * u13 * k362
+                - m14 * l7 * u7 * u7 * k317 - m14 * l3 * u3 * u3 * k268
+                - m15 * l2 * u2 * u2 * k251 - m17 * l5 * u5 * u5 * k294
+                - m15 * l5 * u5 * u5 * k294 + m17 * l15 * u15 * u15 * k368
+                - m17 * l9 * u9 * u9 * k338 - m14 * l1 * u1 * u1 * k230
+                - m18 * l9 * u9 * u9 * k338 - m16 * l1 * u1 * u1 * k230)
+            + (-(m14 * l12 * u12 * u12 * k359) - m17 * l6 * u6 * u6 * k304
+                - m18 * l2 * u2 * u2 * k251 - m16 * g * k78 - m18 * g * k78
+                + m17 * l16 * u16 * u16 * k367 - m16 * l4 * u4 * u4 * k283
+                - m14 * l6 * u6 * u6 * k304 - m15 * g * k78 - m15 * l9 * u9 * u9 * k338
+                - m17 * l8 * u8 * u8 * k322 - m17 * l10 * u10 * u10 * k345
+                - m18 * l13 * u13 * u13 * k362 - m14 * g * k78
+                - m18 * l3 * u3 * u3 * k268 - m17 * l2 * u2 * u2 * k251));
     rhs[15] = l15
-        * ((-(m18 * l4 * u4 * u4 * k187) + m18 * l16 * u16 * u16 * k365
-            - m16 * l11 * u11 * u11 * k327 - m18 * l14 * u14 * u14 * k357
-            - m15 * l9 * u9 * u9 * k297 - m16 * g * k93 - m18 * g * k93 - m15 * g * k93
-            - m17 * l6 * u6 * u6 * k237 + m17 * l17 * u17 * u17 * k367
-            - m18 * l3 * u3 * u3 * k159 - m18 * l10 * u10 * u10 * k313
-            - m17 * l4 * u4 * u4 * k187 - m17 * l7 * u7 * u7 * k259
-            + m16 * l16 * u16 * u16 * k365 - m17 * l3 * u3 * u3 * k159)
-            + (-(m15 * l12 * u12 * u12 * k339) - m18 * l2 * u2 * u2 * k129
-                - m16 * l9 * u9 * u9 * k297 - m15 * l1 * u1 * u1 * k94
-                - m17 * l9 * u9 * u9 * k297 - m18 * l5 * u5 * u5 * k213
-                - m18 * l13 * u13 * u13 * k349 - m15 * l11 * u11 * u11 * k327
-                - m17 * l10 * u10 * u10 * k313 - m17 * l2 * u2 * u2 * k129
-                - m16 * l10 * u10 * u10 * k313 - m16 * l2 * u2 * u2 * k129
-                - m15 * l7 * u7 * u7 * k259 - m18 * l1 * u1 * u1 * k94
-                - m15 * l14 * u14 * u14 * k357 - m16 * l12 * u12 * u12 * k339)
-            + (-(m16 * l14 * u14 * u14 * k357) - m18 * l6 * u6 * u6 * k237
-                - m17 * l12 * u12 * u12 * k339 - m16 * l5 * u5 * u5 * k213
-                - m16 * l3 * u3 * u3 * k159 - m16 * l7 * u7 * u7 * k259
-                - m17 * l11 * u11 * u11 * k327 - m15 * l3 * u3 * u3 * k159
-                - m17 * l13 * u13 * u13 * k349 - m15 * l10 * u10 * u10 * k313
-                - m15 * l8 * u8 * u8 * k279 - m17 * l5 * u5 * u5 * k213
-                - m17 * l14 * u14 * u14 * k357 + m17 * l16 * u16 * u16 * k365
-                - m15 * l2 * u2 * u2 * k129 - m18 * l9 * u9 * u9 * k297)
-            + (-(m16 * l8 * u8 * u8 * k279) - m18 * l11 * u11 * u11 * k327
-                - m15 * l4 * u4 * u4 * k187 - m17 * g * k93 - m17 * l1 * u1 * u1 * k94
-                - m18 * l12 * u12 * u12 * k339 - m17 * l8 * u8 * u8 * k279
-                - m15 * l13 * u13 * u13 * k349 - m16 * l6 * u6 * u6 * k237
-                - m15 * l6 * u6 * u6 * k237 - m18 * l8 * u8 * u8 * k279
-                - m18 * l7 * u7 * u7 * k259 - m16 * l4 * u4 * u4 * k187
-                + m18 * l17 * u17 * u17 * k367 - m16 * l1 * u1 * u1 * k94
-                - m16 * l13 * u13 * u13 * k349)
-            + (-(m15 * l5 * u5 * u5 * k213) + m18 * l18 * u18 * u18 * k369));
+        * ((-(m18 * l4 * u4 * u4 * k279) + m18 * l16 * u16 * u16 * k371
+            - m16 * l11 * u11 * u11 * k350 - m18 * l14 * u14 * u14 * k368
+            - m15 * l9 * u9 * u9 * k335 - m16 * g * k80 - m18 * g * k80 - m15 * g * k80
+            - m17 * l6 * u6 * u6 * k307 + m17 * l17 * u17 * u17 * k372
+            - m18 * l3 * u3 * u3 * k257 - m18 * l10 * u10 * u10 * k347
+            - m17 * l4 * u4 * u4 * k279 - m17 * l7 * u7 * u7 * k318
+            + m16 * l16 * u16 * u16 * k371 - m17 * l3 * u3 * u3 * k257)
+            + (-(m15 * l12 * u12 * u12 * k358) - m18 * l2 * u2 * u2 * k254
+                - m16 * l9 * u9 * u9 * k335 - m15 * l1 * u1 * u1 * k228
+                - m17 * l9 * u9 * u9 * k335 - m18 * l5 * u5 * u5 * k296
+                - m18 * l13 * u13 * u13 * k364 - m15 * l11 * u11 * u11 * k350
+                - m17 * l10 * u10 * u10 * k347 - m17 * l2 * u2 * u2 * k254
+                - m16 * l10 * u10 * u10 * k347 - m16 * l2 * u2 * u2 * k254
+                - m15 * l7 * u7 * u7 * k318 - m18 * l1 * u1 * u1 * k228
+                - m15 * l14 * u14 * u14 * k368 - m16 * l12 * u12 * u12 * k358)
+            + (-(m16 * l14 * u14 * u14 * k368) - m18 * l6 * u6 * u6 * k307
+                - m17 * l12 * u12 * u12 * k358 - m16 * l5 * u5 * u5 * k296
+                - m16 * l3 * u3 * u3 * k257 - m16 * l7 * u7 * u7 * k318
+                - m17 * l11 * u11 * u11 * k350 - m15 * l3 * u3 * u3 * k257
+                - m17 * l13 * u13 * u13 * k364 - m15 * l10 * u10 * u10 * k347
+                - m15 * l8 * u8 * u8 * k328 - m17 * l5 * u5 * u5 * k296
+                - m17 * l14 * u14 * u14 * k368 + m17 * l16 * u16 * u16 * k371
+                - m15 * l2 * u2 * u2 * k254 - m18 * l9 * u9 * u9 * k335)
+            + (-(m16 * l8 * u8 * u8 * k328) - m18 * l11 * u11 * u11 * k350
+                - m15 * l4 * u4 * u4 * k279 - m17 * g * k80 - m17 * l1 * u1 * u1 * k228
+                - m18 * l12 * u12 * u12 * k358 - m17 * l8 * u8 * u8 * k328
+                - m15 * l13 * u13 * u13 * k364 - m16 * l6 * u6 * u6 * k307
+                - m15 * l6 * u6 * u6 * k307 - m18 * l8 * u8 * u8 * k328
+                - m18 * l7 * u7 * u7 * k318 - m16 * l4 * u4 * u4 * k279
+                + m18 * l17 * u17 * u17 * k372 - m16 * l1 * u1 * u1 * k228
+                - m16 * l13 * u13 * u13 * k364)
+            + (-(m15 * l5 * u5 * u5 * k296) + m18 * l18 * u18 * u18 * k373));
     rhs[16] = l16
-        * ((-(m16 * l11 * u11 * u11 * k329) - m16 * l6 * u6 * u6 * k239
-            - m17 * l5 * u5 * u5 * k215 - m18 * l8 * u8 * u8 * k281
-            - m16 * l3 * u3 * u3 * k161 - m18 * l15 * u15 * u15 * k365
-            - m18 * l1 * u1 * u1 * k97 - m17 * l11 * u11 * u11 * k329
-            - m16 * l10 * u10 * u10 * k315 - m17 * l8 * u8 * u8 * k281
-            - m17 * l3 * u3 * u3 * k161 - m16 * l14 * u14 * u14 * k359 - m18 * g * k96
-            - m16 * l15 * u15 * u15 * k365 - m16 * l4 * u4 * u4 * k189
-            - m17 * l7 * u7 * u7 * k261)
-            + (-(m16 * l13 * u13 * u13 * k351) - m16 * l5 * u5 * u5 * k215
-                - m17 * g * k96 - m18 * l3 * u3 * u3 * k161 - m18 * l2 * u2 * u2 * k131
-                - m16 * l9 * u9 * u9 * k299 - m18 * l7 * u7 * u7 * k261
-                - m17 * l15 * u15 * u15 * k365 - m16 * l7 * u7 * u7 * k261
-                + m18 * l17 * u17 * u17 * k371 - m18 * l12 * u12 * u12 * k341
-                - m18 * l14 * u14 * u14 * k359 + m17 * l17 * u17 * u17 * k371
-                - m17 * l6 * u6 * u6 * k239 - m16 * l2 * u2 * u2 * k131
-                - m17 * l2 * u2 * u2 * k131)
-            + (-(m16 * l1 * u1 * u1 * k97) - m18 * l13 * u13 * u13 * k351
-                - m18 * l5 * u5 * u5 * k215 - m17 * l14 * u14 * u14 * k359
-                - m16 * l8 * u8 * u8 * k281 - m17 * l1 * u1 * u1 * k97
-                - m18 * l9 * u9 * u9 * k299 + m18 * l18 * u18 * u18 * k373
-                - m17 * l9 * u9 * u9 * k299 - m18 * l11 * u11 * u11 * k329
-                - m16 * l12 * u12 * u12 * k341 - m17 * l10 * u10 * u10 * k315
-                - m18 * l4 * u4 * u4 * k189 - m17 * l4 * u4 * u4 * k189
-                - m17 * l13 * u13 * u13 * k351 - m18 * l6 * u6 * u6 * k239)
-            + (-(m16 * g * k96) - m18 * l10 * u10 * u10 * k315
-                - m17 * l12 * u12 * u12 * k341));
+        * ((-(m16 * l11 * u11 * u11 * k355) - m16 * l6 * u6 * u6 * k306
+            - m17 * l5 * u5 * u5 * k291 - m18 * l8 * u8 * u8 * k327
+            - m16 * l3 * u3 * u3 * k271 - m18 * l15 * u15 * u15 * k371
+            - m18 * l1 * u1 * u1 * k236 - m17 * l11 * u11 * u11 * k355
+            - m16 * l10 * u10 * u10 * k342 - m17 * l8 * u8 * u8 * k327
+            - m17 * l3 * u3 * u3 * k271 - m16 * l14 * u14 * u14 * k367 - m18 * g * k82
+            - m16 * l15 * u15 * u15 * k371 - m16 * l4 * u4 * u4 * k285
+            - m17 * l7 * u7 * u7 * k320)
+            + (-(m16 * l13 * u13 * u13 * k363) - m16 * l5 * u5 * u5 * k291
+                - m17 * g * k82 - m18 * l3 * u3 * u3 * k271 - m18 * l2 * u2 * u2 * k241
+                - m16 * l9 * u9 * u9 * k332 - m18 * l7 * u7 * u7 * k320
+                - m17 * l15 * u15 * u15 * k371 - m16 * l7 * u7 * u7 * k320
+                + m18 * l17 * u17 * u17 * k374 - m18 * l12 * u12 * u12 * k360
+                - m18 * l14 * u14 * u14 * k367 + m17 * l17 * u17 * u17 * k374
+                - m17 * l6 * u6 * u6 * k306 - m16 * l2 * u2 * u2 * k241
+                - m17 * l2 * u2 * u2 * k241)
+            + (-(m16 * l1 * u1 * u1 * k236) - m18 * l13 * u13 * u13 * k363
+                - m18 * l5 * u5 * u5 * k291 - m17 * l14 * u14 * u14 * k367
+                - m16 * l8 * u8 * u8 * k327 - m17 * l1 * u1 * u1 * k236
+                - m18 * l9 * u9 * u9 * k332 + m18 * l18 * u18 * u18 * k375
+                - m17 * l9 * u9 * u9 * k332 - m18 * l11 * u11 * u11 * k355
+                - m16 * l12 * u12 * u12 * k360 - m17 * l10 * u10 * u10 * k342
+                - m18 * l4 * u4 * u4 * k285 - m17 * l4 * u4 * u4 * k285
+                - m17 * l13 * u13 * u13 * k363 - m18 * l6 * u6 * u6 * k306)
+            + (-(m16 * g * k82) - m18 * l10 * u10 * u10 * k342
+                - m17 * l12 * u12 * u12 * k360));
     rhs[17] = l17
-        * ((-(m17 * l7 * u7 * u7 * k263) - m18 * l12 * u12 * u12 * k343
-            + m18 * l18 * u18 * u18 * k375 - m17 * l3 * u3 * u3 * k163
-            - m17 * l11 * u11 * u11 * k331 - m18 * l2 * u2 * u2 * k133
-            - m17 * l6 * u6 * u6 * k241 - m18 * l15 * u15 * u15 * k367
-            - m18 * l5 * u5 * u5 * k217 - m18 * l9 * u9 * u9 * k301
-            - m18 * l3 * u3 * u3 * k163 - m18 * l7 * u7 * u7 * k263
-            - m18 * l14 * u14 * u14 * k361 - m17 * l4 * u4 * u4 * k191
-            - m18 * l8 * u8 * u8 * k283 - m18 * l11 * u11 * u11 * k331)
-            + (-(m17 * l2 * u2 * u2 * k133) - m18 * l16 * u16 * u16 * k371
-                - m18 * l13 * u13 * u13 * k353 - m17 * l1 * u1 * u1 * k100
-                - m17 * l5 * u5 * u5 * k217 - m18 * l6 * u6 * u6 * k241 - m18 * g * k99
-                - m18 * l1 * u1 * u1 * k100 - m17 * l13 * u13 * u13 * k353
-                - m17 * l9 * u9 * u9 * k301 - m17 * g * k99 - m17 * l8 * u8 * u8 * k283
-                - m18 * l10 * u10 * u10 * k317 - m17 * l16 * u16 * u16 * k371
-                - m17 * l14 * u14 * u14 * k361 - m17 * l15 * u15 * u15 * k367)
-            + (-(m17 * l12 * u12 * u12 * k343) - m17 * l10 * u10 * u10 * k317
-                - m18 * l4 * u4 * u4 * k191));
+        * ((-(m17 * l7 * u7 * u7 * k321) - m18 * l12 * u12 * u12 * k356
+            + m18 * l18 * u18 * u18 * k376 - m17 * l3 * u3 * u3 * k270
+            - m17 * l11 * u11 * u11 * k352 - m18 * l2 * u2 * u2 * k245
+            - m17 * l6 * u6 * u6 * k309 - m18 * l15 * u15 * u15 * k372
+            - m18 * l5 * u5 * u5 * k297 - m18 * l9 * u9 * u9 * k339
+            - m18 * l3 * u3 * u3 * k270 - m18 * l7 * u7 * u7 * k321
+            - m18 * l14 * u14 * u14 * k369 - m17 * l4 * u4 * u4 * k281
+            - m18 * l8 * u8 * u8 * k330 - m18 * l11 * u11 * u11 * k352)
+            + (-(m17 * l2 * u2 * u2 * k245) - m18 * l16 * u16 * u16 * k374
+                - m18 * l13 * u13 * u13 * k365 - m17 * l1 * u1 * u1 * k238
+                - m17 * l5 * u5 * u5 * k297 - m18 * l6 * u6 * u6 * k309 - m18 * g * k84
+                - m18 * l1 * u1 * u1 * k238 - m17 * l13 * u13 * u13 * k365
+                - m17 * l9 * u9 * u9 * k339 - m17 * g * k84 - m17 * l8 * u8 * u8 * k330
+                - m18 * l10 * u10 * u10 * k346 - m17 * l16 * u16 * u16 * k374
+                - m17 * l14 * u14 * u14 * k369 - m17 * l15 * u15 * u15 * k372)
+            + (-(m17 * l12 * u12 * u12 * k356) - m17 * l10 * u10 * u10 * k346
+                - m18 * l4 * u4 * u4 * k281));
     rhs[18] = -(m18 * l18
-        * ((l15 * u15 * u15 * k369 + l6 * u6 * u6 * k243 + l2 * u2 * u2 * k135
-            + l9 * u9 * u9 * k303 + l4 * u4 * u4 * k193 + l3 * u3 * u3 * k165
-            + l16 * u16 * u16 * k373 + l7 * u7 * u7 * k265 + g * k102
-            + l1 * u1 * u1 * k103 + l5 * u5 * u5 * k219 + l10 * u10 * u10 * k319
-            + l13 * u13 * u13 * k355 + l12 * u12 * u12 * k345 + l11 * u11 * u11 * k333
-            + l8 * u8 * u8 * k285) + (l17 * u17 * u17 * k375 + l14 * u14 * u14 * k363)));
+        * ((l15 * u15 * u15 * k373 + l6 * u6 * u6 * k310 + l2 * u2 * u2 * k256
+            + l9 * u9 * u9 * k340 + l4 * u4 * u4 * k284 + l3 * u3 * u3 * k269
+            + l16 * u16 * u16 * k375 + l7 * u7 * u7 * k319 + g * k86
+            + l1 * u1 * u1 * k240 + l5 * u5 * u5 * k298 + l10 * u10 * u10 * k348
+            + l13 * u13 * u13 * k366 + l12 * u12 * u12 * k361 + l11 * u11 * u11 * k354
+            + l8 * u8 * u8 * k331) + (l17 * u17 * u17 * k376 + l14 * u14 * u14 * k370)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

@@ -314,36 +314,36 @@ pub fn linear_system(
     let l19 = p[38];
     let g = p[39];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let k0 = ::libm::sin(q1);
+    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19);
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
+    let k2 = -(l1 * k0 * k1);
     let k3 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19);
     let k4 = ::libm::sin(q2);
     let k5 = -(l2 * k3 * k4);
-    let k6 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k6 = ::libm::sin(q3);
+    let k7 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18) + (m19);
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k8 = -(l3 * k6 * k7);
+    let k9 = ::libm::sin(q4);
+    let k10 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k10 * k9);
+    let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k22 * k21);
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k20 = -(l7 * k18 * k19);
+    let k21 = ::libm::sin(q8);
+    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k23 = -(l8 * k21 * k22);
     let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
     let k25 = ::libm::sin(q9);
     let k26 = -(l9 * k24 * k25);
@@ -353,21 +353,21 @@ pub fn linear_system(
     let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
     let k31 = ::libm::sin(q11);
     let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k34 * k33);
-    let k36 = m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k37 * k36);
+    let k33 = ::libm::sin(q12);
+    let k34 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k35 = -(l12 * k33 * k34);
+    let k36 = ::libm::sin(q13);
+    let k37 = m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k38 = -(l13 * k36 * k37);
     let k39 = m14 + m15 + m16 + m17 + m18 + m19;
     let k40 = ::libm::sin(q14);
     let k41 = -(l14 * k39 * k40);
-    let k42 = m15 + m16 + m17 + m18 + m19;
-    let k43 = ::libm::sin(q15);
-    let k44 = -(l15 * k43 * k42);
-    let k45 = m16 + m17 + m18 + m19;
-    let k46 = ::libm::sin(q16);
-    let k47 = -(l16 * k46 * k45);
+    let k42 = ::libm::sin(q15);
+    let k43 = m15 + m16 + m17 + m18 + m19;
+    let k44 = -(l15 * k42 * k43);
+    let k45 = ::libm::sin(q16);
+    let k46 = m16 + m17 + m18 + m19;
+    let k47 = -(l16 * k45 * k46);
     let k48 = m17 + m18 + m19;
     let k49 = ::libm::sin(q17);
     let k50 = -(l17 * k48 * k49);
@@ -376,367 +376,367 @@ pub fn linear_system(
     let k53 = -(l18 * k51 * k52);
     let k54 = ::libm::sin(q19);
     let k55 = -(m19 * l19 * k54);
-    let k56 = ::libm::cos(q1);
-    let k57 = ::libm::cos(q2);
-    let k58 = k4 * k56 - k57 * k1;
-    let k59 = l1 * l2 * (k57 * k56 + k4 * k1) * k3;
-    let k60 = ::libm::cos(q3);
-    let k61 = -(k60 * k1) + k7 * k56;
-    let k62 = l1 * l3 * (k7 * k1 + k60 * k56) * k6;
-    let k63 = ::libm::cos(q4);
-    let k64 = k10 * k56 - k63 * k1;
-    let k65 = l1 * l4 * (k63 * k56 + k1 * k10) * k9;
-    let k66 = ::libm::cos(q5);
-    let k67 = -(k66 * k1) + k13 * k56;
-    let k68 = l1 * l5 * k12 * (k66 * k56 + k1 * k13);
-    let k69 = ::libm::cos(q6);
-    let k70 = -(k69 * k1) + k16 * k56;
-    let k71 = l1 * l6 * (k16 * k1 + k69 * k56) * k15;
-    let k72 = ::libm::cos(q7);
-    let k73 = -(k72 * k1) + k19 * k56;
-    let k74 = l1 * l7 * (k19 * k1 + k72 * k56) * k18;
-    let k75 = ::libm::cos(q8);
-    let k76 = -(k75 * k1) + k22 * k56;
-    let k77 = l1 * l8 * (k1 * k22 + k75 * k56) * k21;
-    let k78 = ::libm::cos(q9);
-    let k79 = k25 * k56 - k78 * k1;
-    let k80 = l1 * l9 * k24 * (k1 * k25 + k78 * k56);
-    let k81 = ::libm::cos(q10);
-    let k82 = k28 * k56 - k1 * k81;
-    let k83 = l1 * l10 * (k56 * k81 + k28 * k1) * k27;
-    let k84 = ::libm::cos(q11);
-    let k85 = -(k1 * k84) + k31 * k56;
-    let k86 = l1 * l11 * k30 * (k31 * k1 + k84 * k56);
-    let k87 = ::libm::cos(q12);
-    let k88 = k34 * k56 - k87 * k1;
-    let k89 = l1 * l12 * (k87 * k56 + k34 * k1) * k33;
-    let k90 = ::libm::cos(q13);
-    let k91 = k37 * k56 - k90 * k1;
-    let k92 = l1 * l13 * k36 * (k90 * k56 + k37 * k1);
-    let k93 = ::libm::cos(q14);
-    let k94 = k56 * k40 - k93 * k1;
-    let k95 = l1 * l14 * k39 * (k93 * k56 + k1 * k40);
-    let k96 = ::libm::cos(q15);
-    let k97 = -(k1 * k96) + k43 * k56;
-    let k98 = l1 * l15 * (k43 * k1 + k96 * k56) * k42;
-    let k99 = ::libm::cos(q16);
-    let k100 = -(k99 * k1) + k46 * k56;
-    let k101 = l1 * l16 * (k46 * k1 + k99 * k56) * k45;
-    let k102 = ::libm::cos(q17);
-    let k103 = k49 * k56 - k102 * k1;
-    let k104 = l1 * l17 * k48 * (k1 * k49 + k102 * k56);
-    let k105 = ::libm::cos(q18);
-    let k106 = -(k1 * k105) + k52 * k56;
-    let k107 = l1 * l18 * k51 * (k1 * k52 + k105 * k56);
-    let k108 = ::libm::cos(q19);
-    let k109 = -(k108 * k1) + k54 * k56;
-    let k110 = m19 * l1 * l19 * (k54 * k1 + k108 * k56);
-    let k111 = -(k60 * k4) + k57 * k7;
-    let k112 = l2 * l3 * (k60 * k57 + k4 * k7) * k6;
-    let k113 = k57 * k10 - k4 * k63;
-    let k114 = l2 * l4 * (k4 * k10 + k57 * k63) * k9;
-    let k115 = -(k4 * k66) + k57 * k13;
-    let k116 = l2 * l5 * (k57 * k66 + k4 * k13) * k12;
-    let k117 = -(k4 * k69) + k57 * k16;
-    let k118 = l2 * l6 * (k57 * k69 + k16 * k4) * k15;
-    let k119 = k57 * k19 - k72 * k4;
-    let k120 = l2 * l7 * (k57 * k72 + k19 * k4) * k18;
-    let k121 = -(k75 * k4) + k57 * k22;
-    let k122 = l2 * l8 * (k4 * k22 + k57 * k75) * k21;
-    let k123 = k57 * k25 - k78 * k4;
-    let k124 = l2 * l9 * (k78 * k57 + k4 * k25) * k24;
-    let k125 = -(k4 * k81) + k57 * k28;
-    let k126 = l2 * l10 * k27 * (k57 * k81 + k4 * k28);
-    let k127 = -(k4 * k84) + k57 * k31;
-    let k128 = l2 * l11 * (k31 * k4 + k57 * k84) * k30;
-    let k129 = -(k4 * k87) + k57 * k34;
-    let k130 = l2 * l12 * (k4 * k34 + k57 * k87) * k33;
-    let k131 = -(k4 * k90) + k57 * k37;
-    let k132 = l2 * l13 * (k37 * k4 + k57 * k90) * k36;
-    let k133 = k57 * k40 - k4 * k93;
-    let k134 = l2 * l14 * (k4 * k40 + k57 * k93) * k39;
-    let k135 = k57 * k43 - k4 * k96;
-    let k136 = l2 * l15 * (k57 * k96 + k4 * k43) * k42;
-    let k137 = k57 * k46 - k4 * k99;
-    let k138 = l2 * l16 * (k57 * k99 + k4 * k46) * k45;
-    let k139 = -(k102 * k4) + k57 * k49;
-    let k140 = l2 * l17 * k48 * (k4 * k49 + k57 * k102);
-    let k141 = k57 * k52 - k4 * k105;
-    let k142 = l2 * l18 * (k57 * k105 + k4 * k52) * k51;
-    let k143 = k57 * k54 - k4 * k108;
-    let k144 = m19 * l2 * l19 * (k57 * k108 + k54 * k4);
-    let k145 = k60 * k10 - k7 * k63;
-    let k146 = l3 * l4 * (k60 * k63 + k7 * k10) * k9;
-    let k147 = k60 * k13 - k66 * k7;
-    let k148 = l3 * l5 * k12 * (k7 * k13 + k60 * k66);
-    let k149 = k60 * k16 - k7 * k69;
-    let k150 = l3 * l6 * k15 * (k16 * k7 + k60 * k69);
-    let k151 = k60 * k19 - k72 * k7;
-    let k152 = l3 * l7 * (k19 * k7 + k60 * k72) * k18;
-    let k153 = k60 * k22 - k75 * k7;
-    let k154 = l3 * l8 * (k7 * k22 + k60 * k75) * k21;
-    let k155 = k60 * k25 - k78 * k7;
-    let k156 = l3 * l9 * k24 * (k7 * k25 + k78 * k60);
-    let k157 = -(k7 * k81) + k60 * k28;
-    let k158 = l3 * l10 * k27 * (k7 * k28 + k60 * k81);
-    let k159 = k60 * k31 - k7 * k84;
-    let k160 = l3 * l11 * k30 * (k31 * k7 + k60 * k84);
-    let k161 = -(k7 * k87) + k60 * k34;
-    let k162 = l3 * l12 * (k7 * k34 + k60 * k87) * k33;
-    let k163 = -(k90 * k7) + k60 * k37;
-    let k164 = l3 * l13 * k36 * (k37 * k7 + k60 * k90);
-    let k165 = k60 * k40 - k7 * k93;
-    let k166 = l3 * l14 * k39 * (k7 * k40 + k60 * k93);
-    let k167 = -(k7 * k96) + k60 * k43;
-    let k168 = l3 * l15 * (k60 * k96 + k7 * k43) * k42;
-    let k169 = -(k99 * k7) + k60 * k46;
-    let k170 = l3 * l16 * (k60 * k99 + k7 * k46) * k45;
-    let k171 = k60 * k49 - k102 * k7;
-    let k172 = l3 * l17 * k48 * (k7 * k49 + k60 * k102);
-    let k173 = k60 * k52 - k7 * k105;
-    let k174 = l3 * l18 * k51 * (k7 * k52 + k60 * k105);
-    let k175 = k60 * k54 - k7 * k108;
-    let k176 = m19 * l3 * l19 * (k60 * k108 + k54 * k7);
-    let k177 = -(k66 * k10) + k63 * k13;
-    let k178 = l4 * l5 * (k66 * k63 + k10 * k13) * k12;
-    let k179 = k16 * k63 - k69 * k10;
-    let k180 = l4 * l6 * k15 * (k16 * k10 + k69 * k63);
-    let k181 = -(k72 * k10) + k19 * k63;
-    let k182 = l4 * l7 * (k72 * k63 + k19 * k10) * k18;
-    let k183 = k63 * k22 - k75 * k10;
-    let k184 = l4 * l8 * (k75 * k63 + k10 * k22) * k21;
-    let k185 = k63 * k25 - k78 * k10;
-    let k186 = l4 * l9 * k24 * (k25 * k10 + k78 * k63);
-    let k187 = -(k10 * k81) + k63 * k28;
-    let k188 = l4 * l10 * k27 * (k28 * k10 + k63 * k81);
-    let k189 = -(k10 * k84) + k31 * k63;
-    let k190 = l4 * l11 * k30 * (k31 * k10 + k63 * k84);
-    let k191 = -(k87 * k10) + k34 * k63;
-    let k192 = l4 * l12 * (k87 * k63 + k34 * k10) * k33;
-    let k193 = k37 * k63 - k90 * k10;
-    let k194 = l4 * l13 * (k37 * k10 + k90 * k63) * k36;
-    let k195 = k63 * k40 - k93 * k10;
-    let k196 = l4 * l14 * k39 * (k63 * k93 + k10 * k40);
-    let k197 = k43 * k63 - k10 * k96;
-    let k198 = l4 * l15 * (k43 * k10 + k63 * k96) * k42;
-    let k199 = k46 * k63 - k99 * k10;
-    let k200 = l4 * l16 * k45 * (k99 * k63 + k46 * k10);
-    let k201 = -(k102 * k10) + k63 * k49;
-    let k202 = l4 * l17 * k48 * (k49 * k10 + k102 * k63);
-    let k203 = -(k10 * k105) + k63 * k52;
-    let k204 = l4 * l18 * k51 * (k52 * k10 + k63 * k105);
-    let k205 = k54 * k63 - k108 * k10;
-    let k206 = m19 * l4 * l19 * (k63 * k108 + k54 * k10);
-    let k207 = -(k69 * k13) + k16 * k66;
-    let k208 = l5 * l6 * k15 * (k16 * k13 + k66 * k69);
-    let k209 = -(k72 * k13) + k19 * k66;
-    let k210 = l5 * l7 * k18 * (k72 * k66 + k19 * k13);
-    let k211 = -(k75 * k13) + k66 * k22;
-    let k212 = l5 * l8 * (k75 * k66 + k13 * k22) * k21;
-    let k213 = k66 * k25 - k78 * k13;
-    let k214 = l5 * l9 * k24 * (k25 * k13 + k78 * k66);
-    let k215 = k66 * k28 - k13 * k81;
-    let k216 = l5 * l10 * k27 * (k66 * k81 + k28 * k13);
-    let k217 = -(k84 * k13) + k31 * k66;
-    let k218 = l5 * l11 * k30 * (k31 * k13 + k66 * k84);
-    let k219 = k66 * k34 - k87 * k13;
-    let k220 = l5 * l12 * (k34 * k13 + k66 * k87) * k33;
-    let k221 = -(k90 * k13) + k37 * k66;
-    let k222 = l5 * l13 * (k66 * k90 + k37 * k13) * k36;
-    let k223 = -(k93 * k13) + k66 * k40;
-    let k224 = l5 * l14 * k39 * (k13 * k40 + k66 * k93);
-    let k225 = k66 * k43 - k96 * k13;
-    let k226 = l5 * l15 * k42 * (k43 * k13 + k66 * k96);
-    let k227 = k66 * k46 - k99 * k13;
-    let k228 = l5 * l16 * (k46 * k13 + k66 * k99) * k45;
-    let k229 = k66 * k49 - k102 * k13;
-    let k230 = l5 * l17 * (k102 * k66 + k49 * k13) * k48;
-    let k231 = k66 * k52 - k105 * k13;
-    let k232 = l5 * l18 * k51 * (k52 * k13 + k66 * k105);
-    let k233 = k54 * k66 - k108 * k13;
-    let k234 = m19 * l5 * l19 * (k66 * k108 + k54 * k13);
-    let k235 = -(k16 * k72) + k19 * k69;
-    let k236 = l6 * l7 * (k16 * k19 + k72 * k69) * k18;
-    let k237 = k69 * k22 - k75 * k16;
-    let k238 = l6 * l8 * (k75 * k69 + k16 * k22) * k21;
-    let k239 = -(k78 * k16) + k69 * k25;
-    let k240 = l6 * l9 * k24 * (k78 * k69 + k16 * k25);
-    let k241 = -(k16 * k81) + k69 * k28;
-    let k242 = l6 * l10 * k27 * (k69 * k81 + k16 * k28);
-    let k243 = -(k16 * k84) + k31 * k69;
-    let k244 = l6 * l11 * k30 * (k69 * k84 + k16 * k31);
-    let k245 = k69 * k34 - k16 * k87;
-    let k246 = l6 * l12 * k33 * (k87 * k69 + k16 * k34);
-    let k247 = -(k16 * k90) + k37 * k69;
-    let k248 = l6 * l13 * (k90 * k69 + k16 * k37) * k36;
-    let k249 = k69 * k40 - k16 * k93;
-    let k250 = l6 * l14 * (k69 * k93 + k16 * k40) * k39;
-    let k251 = -(k16 * k96) + k69 * k43;
-    let k252 = l6 * l15 * (k16 * k43 + k69 * k96) * k42;
-    let k253 = k69 * k46 - k16 * k99;
-    let k254 = l6 * l16 * (k16 * k46 + k99 * k69) * k45;
-    let k255 = k69 * k49 - k16 * k102;
-    let k256 = l6 * l17 * (k102 * k69 + k16 * k49) * k48;
-    let k257 = k69 * k52 - k16 * k105;
-    let k258 = l6 * l18 * (k16 * k52 + k69 * k105) * k51;
-    let k259 = -(k16 * k108) + k54 * k69;
-    let k260 = m19 * l6 * l19 * (k54 * k16 + k69 * k108);
-    let k261 = k72 * k22 - k75 * k19;
-    let k262 = l7 * l8 * (k75 * k72 + k19 * k22) * k21;
-    let k263 = -(k78 * k19) + k72 * k25;
-    let k264 = l7 * l9 * k24 * (k19 * k25 + k78 * k72);
-    let k265 = -(k19 * k81) + k72 * k28;
-    let k266 = l7 * l10 * k27 * (k19 * k28 + k72 * k81);
-    let k267 = k31 * k72 - k19 * k84;
-    let k268 = l7 * l11 * k30 * (k31 * k19 + k72 * k84);
-    let k269 = -(k19 * k87) + k72 * k34;
-    let k270 = l7 * l12 * (k19 * k34 + k72 * k87) * k33;
-    let k271 = k37 * k72 - k19 * k90;
-    let k272 = l7 * l13 * (k19 * k37 + k72 * k90) * k36;
-    let k273 = -(k19 * k93) + k72 * k40;
-    let k274 = l7 * l14 * (k72 * k93 + k19 * k40) * k39;
-    let k275 = k72 * k43 - k19 * k96;
-    let k276 = l7 * l15 * (k72 * k96 + k19 * k43) * k42;
-    let k277 = -(k19 * k99) + k72 * k46;
-    let k278 = l7 * l16 * (k72 * k99 + k19 * k46) * k45;
-    let k279 = k72 * k49 - k19 * k102;
-    let k280 = l7 * l17 * k48 * (k102 * k72 + k19 * k49);
-    let k281 = -(k19 * k105) + k72 * k52;
-    let k282 = l7 * l18 * (k19 * k52 + k72 * k105) * k51;
-    let k283 = k54 * k72 - k19 * k108;
-    let k284 = m19 * l7 * l19 * (k54 * k19 + k72 * k108);
-    let k285 = -(k78 * k22) + k75 * k25;
-    let k286 = l8 * l9 * k24 * (k78 * k75 + k25 * k22);
-    let k287 = k75 * k28 - k22 * k81;
-    let k288 = l8 * l10 * k27 * (k75 * k81 + k28 * k22);
-    let k289 = -(k84 * k22) + k75 * k31;
-    let k290 = l8 * l11 * k30 * (k31 * k22 + k75 * k84);
-    let k291 = -(k87 * k22) + k75 * k34;
-    let k292 = l8 * l12 * (k34 * k22 + k75 * k87) * k33;
-    let k293 = -(k90 * k22) + k75 * k37;
-    let k294 = l8 * l13 * k36 * (k37 * k22 + k75 * k90);
-    let k295 = -(k93 * k22) + k75 * k40;
-    let k296 = l8 * l14 * k39 * (k75 * k93 + k22 * k40);
-    let k297 = k75 * k43 - k96 * k22;
-    let k298 = l8 * l15 * (k75 * k96 + k43 * k22) * k42;
-    let k299 = k75 * k46 - k99 * k22;
-    let k300 = l8 * l16 * (k75 * k99 + k46 * k22) * k45;
-    let k301 = -(k102 * k22) + k75 * k49;
-    let k302 = l8 * l17 * k48 * (k75 * k102 + k49 * k22);
-    let k303 = k75 * k52 - k105 * k22;
-    let k304 = l8 * l18 * k51 * (k52 * k22 + k75 * k105);
-    let k305 = k75 * k54 - k108 * k22;
-    let k306 = m19 * l8 * l19 * (k75 * k108 + k54 * k22);
-    let k307 = -(k25 * k81) + k78 * k28;
-    let k308 = l9 * l10 * (k28 * k25 + k78 * k81) * k27;
-    let k309 = -(k25 * k84) + k78 * k31;
-    let k310 = l9 * l11 * k30 * (k78 * k84 + k31 * k25);
-    let k311 = k78 * k34 - k87 * k25;
-    let k312 = l9 * l12 * k33 * (k34 * k25 + k78 * k87);
-    let k313 = -(k90 * k25) + k78 * k37;
-    let k314 = l9 * l13 * (k78 * k90 + k37 * k25) * k36;
-    let k315 = k78 * k40 - k93 * k25;
-    let k316 = l9 * l14 * (k78 * k93 + k25 * k40) * k39;
-    let k317 = -(k25 * k96) + k78 * k43;
-    let k318 = l9 * l15 * (k78 * k96 + k43 * k25) * k42;
-    let k319 = -(k99 * k25) + k78 * k46;
-    let k320 = l9 * l16 * (k78 * k99 + k46 * k25) * k45;
-    let k321 = k78 * k49 - k102 * k25;
-    let k322 = l9 * l17 * k48 * (k78 * k102 + k49 * k25);
-    let k323 = -(k25 * k105) + k78 * k52;
-    let k324 = l9 * l18 * k51 * (k78 * k105 + k52 * k25);
-    let k325 = -(k108 * k25) + k78 * k54;
-    let k326 = m19 * l9 * l19 * (k54 * k25 + k78 * k108);
-    let k327 = -(k28 * k84) + k31 * k81;
-    let k328 = l10 * l11 * (k31 * k28 + k84 * k81) * k30;
-    let k329 = -(k87 * k28) + k34 * k81;
-    let k330 = l10 * l12 * (k34 * k28 + k87 * k81) * k33;
-    let k331 = -(k90 * k28) + k37 * k81;
-    let k332 = l10 * l13 * k36 * (k90 * k81 + k37 * k28);
-    let k333 = k40 * k81 - k93 * k28;
-    let k334 = l10 * l14 * k39 * (k28 * k40 + k93 * k81);
-    let k335 = -(k28 * k96) + k43 * k81;
-    let k336 = l10 * l15 * (k96 * k81 + k43 * k28) * k42;
-    let k337 = k46 * k81 - k99 * k28;
-    let k338 = l10 * l16 * k45 * (k46 * k28 + k99 * k81);
-    let k339 = -(k102 * k28) + k49 * k81;
-    let k340 = l10 * l17 * k48 * (k28 * k49 + k102 * k81);
-    let k341 = k52 * k81 - k28 * k105;
-    let k342 = l10 * l18 * (k105 * k81 + k28 * k52) * k51;
-    let k343 = k54 * k81 - k28 * k108;
-    let k344 = m19 * l10 * l19 * (k108 * k81 + k54 * k28);
-    let k345 = k34 * k84 - k31 * k87;
-    let k346 = l11 * l12 * k33 * (k87 * k84 + k31 * k34);
-    let k347 = k37 * k84 - k31 * k90;
-    let k348 = l11 * l13 * k36 * (k31 * k37 + k90 * k84);
-    let k349 = k84 * k40 - k31 * k93;
-    let k350 = l11 * l14 * (k93 * k84 + k31 * k40) * k39;
-    let k351 = k43 * k84 - k31 * k96;
-    let k352 = l11 * l15 * (k84 * k96 + k31 * k43) * k42;
-    let k353 = -(k31 * k99) + k46 * k84;
-    let k354 = l11 * l16 * (k31 * k46 + k99 * k84) * k45;
-    let k355 = k49 * k84 - k31 * k102;
-    let k356 = l11 * l17 * k48 * (k102 * k84 + k31 * k49);
-    let k357 = -(k31 * k105) + k52 * k84;
-    let k358 = l11 * l18 * k51 * (k31 * k52 + k84 * k105);
-    let k359 = -(k31 * k108) + k54 * k84;
-    let k360 = m19 * l11 * l19 * (k54 * k31 + k108 * k84);
-    let k361 = -(k90 * k34) + k37 * k87;
-    let k362 = l12 * l13 * (k37 * k34 + k90 * k87) * k36;
-    let k363 = k87 * k40 - k34 * k93;
-    let k364 = l12 * l14 * k39 * (k34 * k40 + k87 * k93);
-    let k365 = k87 * k43 - k34 * k96;
-    let k366 = l12 * l15 * (k87 * k96 + k34 * k43) * k42;
-    let k367 = k87 * k46 - k99 * k34;
-    let k368 = l12 * l16 * (k99 * k87 + k34 * k46) * k45;
-    let k369 = -(k102 * k34) + k87 * k49;
-    let k370 = l12 * l17 * k48 * (k34 * k49 + k102 * k87);
-    let k371 = -(k34 * k105) + k87 * k52;
-    let k372 = l12 * l18 * k51 * (k87 * k105 + k34 * k52);
-    let k373 = -(k34 * k108) + k54 * k87;
-    let k374 = m19 * l12 * l19 * (k54 * k34 + k87 * k108);
-    let k375 = k90 * k40 - k37 * k93;
-    let k376 = l13 * l14 * k39 * (k37 * k40 + k90 * k93);
-    let k377 = k90 * k43 - k37 * k96;
-    let k378 = l13 * l15 * (k37 * k43 + k90 * k96) * k42;
-    let k379 = k90 * k46 - k37 * k99;
-    let k380 = l13 * l16 * k45 * (k90 * k99 + k37 * k46);
-    let k381 = -(k37 * k102) + k90 * k49;
-    let k382 = l13 * l17 * k48 * (k37 * k49 + k102 * k90);
-    let k383 = k90 * k52 - k37 * k105;
-    let k384 = l13 * l18 * k51 * (k90 * k105 + k37 * k52);
-    let k385 = k54 * k90 - k37 * k108;
-    let k386 = m19 * l13 * l19 * (k90 * k108 + k54 * k37);
-    let k387 = -(k96 * k40) + k43 * k93;
-    let k388 = l14 * l15 * (k43 * k40 + k93 * k96) * k42;
-    let k389 = -(k99 * k40) + k46 * k93;
-    let k390 = l14 * l16 * (k46 * k40 + k99 * k93) * k45;
-    let k391 = k93 * k49 - k102 * k40;
-    let k392 = l14 * l17 * k48 * (k102 * k93 + k49 * k40);
-    let k393 = -(k105 * k40) + k93 * k52;
-    let k394 = l14 * l18 * k51 * (k93 * k105 + k52 * k40);
-    let k395 = -(k108 * k40) + k54 * k93;
-    let k396 = m19 * l14 * l19 * (k54 * k40 + k93 * k108);
-    let k397 = -(k99 * k43) + k46 * k96;
-    let k398 = l15 * l16 * (k99 * k96 + k43 * k46) * k45;
-    let k399 = k49 * k96 - k102 * k43;
-    let k400 = l15 * l17 * (k102 * k96 + k43 * k49) * k48;
-    let k401 = -(k43 * k105) + k52 * k96;
-    let k402 = l15 * l18 * k51 * (k105 * k96 + k43 * k52);
-    let k403 = -(k43 * k108) + k54 * k96;
-    let k404 = m19 * l15 * l19 * (k54 * k43 + k108 * k96);
-    let k405 = -(k102 * k46) + k99 * k49;
-    let k406 = l16 * l17 * k48 * (k102 * k99 + k46 * k49);
-    let k407 = k99 * k52 - k46 * k105;
-    let k408 = l16 * l18 * (k99 * k105 + k46 * k52) * k51;
-    let k409 = k54 * k99 - k46 * k108;
-    let k410 = m19 * l16 * l19 * (k99 * k108 + k54 * k46);
-    let k411 = k102 * k52 - k49 * k105;
-    let k412 = l17 * l18 * (k102 * k105 + k52 * k49) * k51;
-    let k413 = -(k108 * k49) + k54 * k102;
-    let k414 = m19 * l17 * l19 * (k102 * k108 + k54 * k49);
-    let k415 = k54 * k105 - k108 * k52;
-    let k416 = m19 * l18 * l19 * (k108 * k105 + k54 * k52);
+    let k56 = ::libm::cos(q2);
+    let k57 = ::libm::cos(q1);
+    let k58 = l1 * l2 * (k56 * k57 + k4 * k0) * k3;
+    let k59 = ::libm::cos(q3);
+    let k60 = l1 * l3 * (k6 * k0 + k59 * k57) * k7;
+    let k61 = ::libm::cos(q4);
+    let k62 = l1 * l4 * (k61 * k57 + k0 * k9) * k10;
+    let k63 = ::libm::cos(q5);
+    let k64 = l1 * l5 * k12 * (k63 * k57 + k0 * k13);
+    let k65 = ::libm::cos(q6);
+    let k66 = l1 * l6 * (k15 * k0 + k65 * k57) * k16;
+    let k67 = ::libm::cos(q7);
+    let k68 = l1 * l7 * (k18 * k0 + k67 * k57) * k19;
+    let k69 = ::libm::cos(q8);
+    let k70 = l1 * l8 * (k0 * k21 + k69 * k57) * k22;
+    let k71 = ::libm::cos(q9);
+    let k72 = l1 * l9 * k24 * (k0 * k25 + k71 * k57);
+    let k73 = ::libm::cos(q10);
+    let k74 = l1 * l10 * (k57 * k73 + k28 * k0) * k27;
+    let k75 = ::libm::cos(q11);
+    let k76 = l1 * l11 * k30 * (k31 * k0 + k75 * k57);
+    let k77 = ::libm::cos(q12);
+    let k78 = l1 * l12 * (k77 * k57 + k33 * k0) * k34;
+    let k79 = ::libm::cos(q13);
+    let k80 = l1 * l13 * k37 * (k79 * k57 + k36 * k0);
+    let k81 = ::libm::cos(q14);
+    let k82 = l1 * l14 * k39 * (k81 * k57 + k0 * k40);
+    let k83 = ::libm::cos(q15);
+    let k84 = l1 * l15 * (k42 * k0 + k83 * k57) * k43;
+    let k85 = ::libm::cos(q16);
+    let k86 = l1 * l16 * (k45 * k0 + k85 * k57) * k46;
+    let k87 = ::libm::cos(q17);
+    let k88 = l1 * l17 * k48 * (k0 * k49 + k87 * k57);
+    let k89 = ::libm::cos(q18);
+    let k90 = l1 * l18 * k51 * (k0 * k52 + k89 * k57);
+    let k91 = ::libm::cos(q19);
+    let k92 = m19 * l1 * l19 * (k54 * k0 + k91 * k57);
+    let k93 = l2 * l3 * (k59 * k56 + k4 * k6) * k7;
+    let k94 = l2 * l4 * (k4 * k9 + k56 * k61) * k10;
+    let k95 = l2 * l5 * (k56 * k63 + k4 * k13) * k12;
+    let k96 = l2 * l6 * (k56 * k65 + k15 * k4) * k16;
+    let k97 = l2 * l7 * (k56 * k67 + k18 * k4) * k19;
+    let k98 = l2 * l8 * (k4 * k21 + k56 * k69) * k22;
+    let k99 = l2 * l9 * (k71 * k56 + k4 * k25) * k24;
+    let k100 = l2 * l10 * k27 * (k56 * k73 + k4 * k28);
+    let k101 = l2 * l11 * (k31 * k4 + k56 * k75) * k30;
+    let k102 = l2 * l12 * (k4 * k33 + k56 * k77) * k34;
+    let k103 = l2 * l13 * (k36 * k4 + k56 * k79) * k37;
+    let k104 = l2 * l14 * (k4 * k40 + k56 * k81) * k39;
+    let k105 = l2 * l15 * (k56 * k83 + k4 * k42) * k43;
+    let k106 = l2 * l16 * (k56 * k85 + k4 * k45) * k46;
+    let k107 = l2 * l17 * k48 * (k4 * k49 + k56 * k87);
+    let k108 = l2 * l18 * (k56 * k89 + k4 * k52) * k51;
+    let k109 = m19 * l2 * l19 * (k56 * k91 + k54 * k4);
+    let k110 = l3 * l4 * (k59 * k61 + k6 * k9) * k10;
+    let k111 = l3 * l5 * k12 * (k6 * k13 + k59 * k63);
+    let k112 = l3 * l6 * k16 * (k15 * k6 + k59 * k65);
+    let k113 = l3 * l7 * (k18 * k6 + k59 * k67) * k19;
+    let k114 = l3 * l8 * (k6 * k21 + k59 * k69) * k22;
+    let k115 = l3 * l9 * k24 * (k6 * k25 + k71 * k59);
+    let k116 = l3 * l10 * k27 * (k6 * k28 + k59 * k73);
+    let k117 = l3 * l11 * k30 * (k31 * k6 + k59 * k75);
+    let k118 = l3 * l12 * (k6 * k33 + k59 * k77) * k34;
+    let k119 = l3 * l13 * k37 * (k36 * k6 + k59 * k79);
+    let k120 = l3 * l14 * k39 * (k6 * k40 + k59 * k81);
+    let k121 = l3 * l15 * (k59 * k83 + k6 * k42) * k43;
+    let k122 = l3 * l16 * (k59 * k85 + k6 * k45) * k46;
+    let k123 = l3 * l17 * k48 * (k6 * k49 + k59 * k87);
+    let k124 = l3 * l18 * k51 * (k6 * k52 + k59 * k89);
+    let k125 = m19 * l3 * l19 * (k59 * k91 + k54 * k6);
+    let k126 = l4 * l5 * (k63 * k61 + k9 * k13) * k12;
+    let k127 = l4 * l6 * k16 * (k15 * k9 + k65 * k61);
+    let k128 = l4 * l7 * (k67 * k61 + k18 * k9) * k19;
+    let k129 = l4 * l8 * (k69 * k61 + k9 * k21) * k22;
+    let k130 = l4 * l9 * k24 * (k25 * k9 + k71 * k61);
+    let k131 = l4 * l10 * k27 * (k28 * k9 + k61 * k73);
+    let k132 = l4 * l11 * k30 * (k31 * k9 + k61 * k75);
+    let k133 = l4 * l12 * (k77 * k61 + k33 * k9) * k34;
+    let k134 = l4 * l13 * (k36 * k9 + k79 * k61) * k37;
+    let k135 = l4 * l14 * k39 * (k61 * k81 + k9 * k40);
+    let k136 = l4 * l15 * (k42 * k9 + k61 * k83) * k43;
+    let k137 = l4 * l16 * k46 * (k85 * k61 + k45 * k9);
+    let k138 = l4 * l17 * k48 * (k49 * k9 + k87 * k61);
+    let k139 = l4 * l18 * k51 * (k52 * k9 + k61 * k89);
+    let k140 = m19 * l4 * l19 * (k61 * k91 + k54 * k9);
+    let k141 = l5 * l6 * k16 * (k15 * k13 + k63 * k65);
+    let k142 = l5 * l7 * k19 * (k67 * k63 + k18 * k13);
+    let k143 = l5 * l8 * (k69 * k63 + k13 * k21) * k22;
+    let k144 = l5 * l9 * k24 * (k25 * k13 + k71 * k63);
+    let k145 = l5 * l10 * k27 * (k63 * k73 + k28 * k13);
+    let k146 = l5 * l11 * k30 * (k31 * k13 + k63 * k75);
+    let k147 = l5 * l12 * (k33 * k13 + k63 * k77) * k34;
+    let k148 = l5 * l13 * (k63 * k79 + k36 * k13) * k37;
+    let k149 = l5 * l14 * k39 * (k13 * k40 + k63 * k81);
+    let k150 = l5 * l15 * k43 * (k42 * k13 + k63 * k83);
+    let k151 = l5 * l16 * (k45 * k13 + k63 * k85) * k46;
+    let k152 = l5 * l17 * (k87 * k63 + k49 * k13) * k48;
+    let k153 = l5 * l18 * k51 * (k52 * k13 + k63 * k89);
+    let k154 = m19 * l5 * l19 * (k63 * k91 + k54 * k13);
+    let k155 = l6 * l7 * (k15 * k18 + k67 * k65) * k19;
+    let k156 = l6 * l8 * (k69 * k65 + k15 * k21) * k22;
+    let k157 = l6 * l9 * k24 * (k71 * k65 + k15 * k25);
+    let k158 = l6 * l10 * k27 * (k65 * k73 + k15 * k28);
+    let k159 = l6 * l11 * k30 * (k65 * k75 + k15 * k31);
+    let k160 = l6 * l12 * k34 * (k77 * k65 + k15 * k33);
+    let k161 = l6 * l13 * (k79 * k65 + k15 * k36) * k37;
+    let k162 = l6 * l14 * (k65 * k81 + k15 * k40) * k39;
+    let k163 = l6 * l15 * (k15 * k42 + k65 * k83) * k43;
+    let k164 = l6 * l16 * (k15 * k45 + k85 * k65) * k46;
+    let k165 = l6 * l17 * (k87 * k65 + k15 * k49) * k48;
+    let k166 = l6 * l18 * (k15 * k52 + k65 * k89) * k51;
+    let k167 = m19 * l6 * l19 * (k54 * k15 + k65 * k91);
+    let k168 = l7 * l8 * (k69 * k67 + k18 * k21) * k22;
+    let k169 = l7 * l9 * k24 * (k18 * k25 + k71 * k67);
+    let k170 = l7 * l10 * k27 * (k18 * k28 + k67 * k73);
+    let k171 = l7 * l11 * k30 * (k31 * k18 + k67 * k75);
+    let k172 = l7 * l12 * (k18 * k33 + k67 * k77) * k34;
+    let k173 = l7 * l13 * (k18 * k36 + k67 * k79) * k37;
+    let k174 = l7 * l14 * (k67 * k81 + k18 * k40) * k39;
+    let k175 = l7 * l15 * (k67 * k83 + k18 * k42) * k43;
+    let k176 = l7 * l16 * (k67 * k85 + k18 * k45) * k46;
+    let k177 = l7 * l17 * k48 * (k87 * k67 + k18 * k49);
+    let k178 = l7 * l18 * (k18 * k52 + k67 * k89) * k51;
+    let k179 = m19 * l7 * l19 * (k54 * k18 + k67 * k91);
+    let k180 = l8 * l9 * k24 * (k71 * k69 + k25 * k21);
+    let k181 = l8 * l10 * k27 * (k69 * k73 + k28 * k21);
+    let k182 = l8 * l11 * k30 * (k31 * k21 + k69 * k75);
+    let k183 = l8 * l12 * (k33 * k21 + k69 * k77) * k34;
+    let k184 = l8 * l13 * k37 * (k36 * k21 + k69 * k79);
+    let k185 = l8 * l14 * k39 * (k69 * k81 + k21 * k40);
+    let k186 = l8 * l15 * (k69 * k83 + k42 * k21) * k43;
+    let k187 = l8 * l16 * (k69 * k85 + k45 * k21) * k46;
+    let k188 = l8 * l17 * k48 * (k69 * k87 + k49 * k21);
+    let k189 = l8 * l18 * k51 * (k52 * k21 + k69 * k89);
+    let k190 = m19 * l8 * l19 * (k69 * k91 + k54 * k21);
+    let k191 = l9 * l10 * (k28 * k25 + k71 * k73) * k27;
+    let k192 = l9 * l11 * k30 * (k71 * k75 + k31 * k25);
+    let k193 = l9 * l12 * k34 * (k33 * k25 + k71 * k77);
+    let k194 = l9 * l13 * (k71 * k79 + k36 * k25) * k37;
+    let k195 = l9 * l14 * (k71 * k81 + k25 * k40) * k39;
+    let k196 = l9 * l15 * (k71 * k83 + k42 * k25) * k43;
+    let k197 = l9 * l16 * (k71 * k85 + k45 * k25) * k46;
+    let k198 = l9 * l17 * k48 * (k71 * k87 + k49 * k25);
+    let k199 = l9 * l18 * k51 * (k71 * k89 + k52 * k25);
+    let k200 = m19 * l9 * l19 * (k54 * k25 + k71 * k91);
+    let k201 = l10 * l11 * (k31 * k28 + k75 * k73) * k30;
+    let k202 = l10 * l12 * (k33 * k28 + k77 * k73) * k34;
+    let k203 = l10 * l13 * k37 * (k79 * k73 + k36 * k28);
+    let k204 = l10 * l14 * k39 * (k28 * k40 + k81 * k73);
+    let k205 = l10 * l15 * (k83 * k73 + k42 * k28) * k43;
+    let k206 = l10 * l16 * k46 * (k45 * k28 + k85 * k73);
+    let k207 = l10 * l17 * k48 * (k28 * k49 + k87 * k73);
+    let k208 = l10 * l18 * (k89 * k73 + k28 * k52) * k51;
+    let k209 = m19 * l10 * l19 * (k91 * k73 + k54 * k28);
+    let k210 = l11 * l12 * k34 * (k77 * k75 + k31 * k33);
+    let k211 = l11 * l13 * k37 * (k31 * k36 + k79 * k75);
+    let k212 = l11 * l14 * (k81 * k75 + k31 * k40) * k39;
+    let k213 = l11 * l15 * (k75 * k83 + k31 * k42) * k43;
+    let k214 = l11 * l16 * (k31 * k45 + k85 * k75) * k46;
+    let k215 = l11 * l17 * k48 * (k87 * k75 + k31 * k49);
+    let k216 = l11 * l18 * k51 * (k31 * k52 + k75 * k89);
+    let k217 = m19 * l11 * l19 * (k54 * k31 + k91 * k75);
+    let k218 = l12 * l13 * (k36 * k33 + k79 * k77) * k37;
+    let k219 = l12 * l14 * k39 * (k33 * k40 + k77 * k81);
+    let k220 = l12 * l15 * (k77 * k83 + k33 * k42) * k43;
+    let k221 = l12 * l16 * (k85 * k77 + k33 * k45) * k46;
+    let k222 = l12 * l17 * k48 * (k33 * k49 + k87 * k77);
+    let k223 = l12 * l18 * k51 * (k77 * k89 + k33 * k52);
+    let k224 = m19 * l12 * l19 * (k54 * k33 + k77 * k91);
+    let k225 = l13 * l14 * k39 * (k36 * k40 + k79 * k81);
+    let k226 = l13 * l15 * (k36 * k42 + k79 * k83) * k43;
+    let k227 = l13 * l16 * k46 * (k79 * k85 + k36 * k45);
+    let k228 = l13 * l17 * k48 * (k36 * k49 + k87 * k79);
+    let k229 = l13 * l18 * k51 * (k79 * k89 + k36 * k52);
+    let k230 = m19 * l13 * l19 * (k79 * k91 + k54 * k36);
+    let k231 = l14 * l15 * (k42 * k40 + k81 * k83) * k43;
+    let k232 = l14 * l16 * (k45 * k40 + k85 * k81) * k46;
+    let k233 = l14 * l17 * k48 * (k87 * k81 + k49 * k40);
+    let k234 = l14 * l18 * k51 * (k81 * k89 + k52 * k40);
+    let k235 = m19 * l14 * l19 * (k54 * k40 + k81 * k91);
+    let k236 = l15 * l16 * (k85 * k83 + k42 * k45) * k46;
+    let k237 = l15 * l17 * (k87 * k83 + k42 * k49) * k48;
+    let k238 = l15 * l18 * k51 * (k89 * k83 + k42 * k52);
+    let k239 = m19 * l15 * l19 * (k54 * k42 + k91 * k83);
+    let k240 = l16 * l17 * k48 * (k87 * k85 + k45 * k49);
+    let k241 = l16 * l18 * (k85 * k89 + k45 * k52) * k51;
+    let k242 = m19 * l16 * l19 * (k85 * k91 + k54 * k45);
+    let k243 = l17 * l18 * (k87 * k89 + k52 * k49) * k51;
+    let k244 = m19 * l17 * l19 * (k87 * k91 + k54 * k49);
+    let k245 = m19 * l18 * l19 * (k91 * k89 + k54 * k52);
+    let k246 = -(k0 * k75) + k31 * k57;
+    let k247 = k4 * k57 - k56 * k0;
+    let k248 = -(k69 * k0) + k21 * k57;
+    let k249 = -(k63 * k0) + k13 * k57;
+    let k250 = -(k0 * k83) + k42 * k57;
+    let k251 = -(k59 * k0) + k6 * k57;
+    let k252 = k57 * k40 - k81 * k0;
+    let k253 = k28 * k57 - k0 * k73;
+    let k254 = k9 * k57 - k61 * k0;
+    let k255 = -(k67 * k0) + k18 * k57;
+    let k256 = -(k65 * k0) + k15 * k57;
+    let k257 = k25 * k57 - k71 * k0;
+    let k258 = -(k85 * k0) + k45 * k57;
+    let k259 = -(k0 * k89) + k52 * k57;
+    let k260 = k33 * k57 - k77 * k0;
+    let k261 = -(k91 * k0) + k54 * k57;
+    let k262 = k49 * k57 - k87 * k0;
+    let k263 = k36 * k57 - k79 * k0;
+    let k264 = k56 * k45 - k4 * k85;
+    let k265 = k56 * k9 - k4 * k61;
+    let k266 = -(k4 * k73) + k56 * k28;
+    let k267 = -(k4 * k63) + k56 * k13;
+    let k268 = -(k87 * k4) + k56 * k49;
+    let k269 = -(k4 * k79) + k56 * k36;
+    let k270 = -(k4 * k65) + k56 * k15;
+    let k271 = k56 * k18 - k67 * k4;
+    let k272 = -(k4 * k75) + k56 * k31;
+    let k273 = k56 * k25 - k71 * k4;
+    let k274 = -(k59 * k4) + k56 * k6;
+    let k275 = k56 * k40 - k4 * k81;
+    let k276 = -(k69 * k4) + k56 * k21;
+    let k277 = k56 * k54 - k4 * k91;
+    let k278 = k56 * k42 - k4 * k83;
+    let k279 = -(k4 * k77) + k56 * k33;
+    let k280 = k56 * k52 - k4 * k89;
+    let k281 = -(k6 * k83) + k59 * k42;
+    let k282 = k59 * k31 - k6 * k75;
+    let k283 = -(k79 * k6) + k59 * k36;
+    let k284 = k59 * k9 - k6 * k61;
+    let k285 = k59 * k21 - k69 * k6;
+    let k286 = k59 * k13 - k63 * k6;
+    let k287 = k59 * k18 - k67 * k6;
+    let k288 = -(k6 * k77) + k59 * k33;
+    let k289 = -(k6 * k73) + k59 * k28;
+    let k290 = k59 * k15 - k6 * k65;
+    let k291 = k59 * k25 - k71 * k6;
+    let k292 = k59 * k40 - k6 * k81;
+    let k293 = k59 * k52 - k6 * k89;
+    let k294 = k59 * k49 - k87 * k6;
+    let k295 = -(k85 * k6) + k59 * k45;
+    let k296 = k59 * k54 - k6 * k91;
+    let k297 = k61 * k21 - k69 * k9;
+    let k298 = -(k9 * k75) + k31 * k61;
+    let k299 = k36 * k61 - k79 * k9;
+    let k300 = k15 * k61 - k65 * k9;
+    let k301 = -(k67 * k9) + k18 * k61;
+    let k302 = -(k9 * k73) + k61 * k28;
+    let k303 = -(k77 * k9) + k33 * k61;
+    let k304 = k42 * k61 - k9 * k83;
+    let k305 = k61 * k25 - k71 * k9;
+    let k306 = -(k87 * k9) + k61 * k49;
+    let k307 = -(k63 * k9) + k61 * k13;
+    let k308 = k61 * k40 - k81 * k9;
+    let k309 = -(k9 * k89) + k61 * k52;
+    let k310 = k45 * k61 - k85 * k9;
+    let k311 = k54 * k61 - k91 * k9;
+    let k312 = k63 * k25 - k71 * k13;
+    let k313 = -(k69 * k13) + k63 * k21;
+    let k314 = -(k65 * k13) + k15 * k63;
+    let k315 = k63 * k28 - k13 * k73;
+    let k316 = k63 * k52 - k89 * k13;
+    let k317 = -(k79 * k13) + k36 * k63;
+    let k318 = k63 * k45 - k85 * k13;
+    let k319 = -(k75 * k13) + k31 * k63;
+    let k320 = k63 * k42 - k83 * k13;
+    let k321 = k63 * k33 - k77 * k13;
+    let k322 = -(k81 * k13) + k63 * k40;
+    let k323 = -(k67 * k13) + k18 * k63;
+    let k324 = k54 * k63 - k91 * k13;
+    let k325 = k63 * k49 - k87 * k13;
+    let k326 = -(k71 * k15) + k65 * k25;
+    let k327 = k65 * k52 - k15 * k89;
+    let k328 = k65 * k21 - k69 * k15;
+    let k329 = k65 * k33 - k15 * k77;
+    let k330 = -(k15 * k75) + k31 * k65;
+    let k331 = -(k15 * k67) + k18 * k65;
+    let k332 = k65 * k40 - k15 * k81;
+    let k333 = -(k15 * k73) + k65 * k28;
+    let k334 = k65 * k45 - k15 * k85;
+    let k335 = k65 * k49 - k15 * k87;
+    let k336 = -(k15 * k83) + k65 * k42;
+    let k337 = -(k15 * k79) + k36 * k65;
+    let k338 = -(k15 * k91) + k54 * k65;
+    let k339 = k67 * k21 - k69 * k18;
+    let k340 = k36 * k67 - k18 * k79;
+    let k341 = -(k18 * k73) + k67 * k28;
+    let k342 = -(k71 * k18) + k67 * k25;
+    let k343 = -(k18 * k77) + k67 * k33;
+    let k344 = k31 * k67 - k18 * k75;
+    let k345 = -(k18 * k81) + k67 * k40;
+    let k346 = k67 * k42 - k18 * k83;
+    let k347 = -(k18 * k89) + k67 * k52;
+    let k348 = -(k18 * k85) + k67 * k45;
+    let k349 = k67 * k49 - k18 * k87;
+    let k350 = k54 * k67 - k18 * k91;
+    let k351 = -(k81 * k21) + k69 * k40;
+    let k352 = k69 * k28 - k21 * k73;
+    let k353 = -(k79 * k21) + k69 * k36;
+    let k354 = -(k77 * k21) + k69 * k33;
+    let k355 = -(k75 * k21) + k69 * k31;
+    let k356 = -(k71 * k21) + k69 * k25;
+    let k357 = -(k87 * k21) + k69 * k49;
+    let k358 = k69 * k45 - k85 * k21;
+    let k359 = k69 * k54 - k91 * k21;
+    let k360 = k69 * k42 - k83 * k21;
+    let k361 = k69 * k52 - k89 * k21;
+    let k362 = -(k85 * k25) + k71 * k45;
+    let k363 = k71 * k33 - k77 * k25;
+    let k364 = -(k25 * k75) + k71 * k31;
+    let k365 = -(k25 * k83) + k71 * k42;
+    let k366 = -(k25 * k73) + k71 * k28;
+    let k367 = -(k79 * k25) + k71 * k36;
+    let k368 = k71 * k40 - k81 * k25;
+    let k369 = k71 * k49 - k87 * k25;
+    let k370 = -(k91 * k25) + k71 * k54;
+    let k371 = -(k25 * k89) + k71 * k52;
+    let k372 = -(k79 * k28) + k36 * k73;
+    let k373 = -(k77 * k28) + k33 * k73;
+    let k374 = k45 * k73 - k85 * k28;
+    let k375 = -(k28 * k75) + k31 * k73;
+    let k376 = k40 * k73 - k81 * k28;
+    let k377 = k52 * k73 - k28 * k89;
+    let k378 = -(k87 * k28) + k49 * k73;
+    let k379 = -(k28 * k83) + k42 * k73;
+    let k380 = k54 * k73 - k28 * k91;
+    let k381 = k75 * k40 - k31 * k81;
+    let k382 = k42 * k75 - k31 * k83;
+    let k383 = k33 * k75 - k31 * k77;
+    let k384 = -(k31 * k85) + k45 * k75;
+    let k385 = -(k31 * k89) + k52 * k75;
+    let k386 = -(k31 * k91) + k54 * k75;
+    let k387 = k49 * k75 - k31 * k87;
+    let k388 = k36 * k75 - k31 * k79;
+    let k389 = -(k87 * k33) + k77 * k49;
+    let k390 = -(k79 * k33) + k36 * k77;
+    let k391 = k77 * k42 - k33 * k83;
+    let k392 = k77 * k40 - k33 * k81;
+    let k393 = k77 * k45 - k85 * k33;
+    let k394 = -(k33 * k89) + k77 * k52;
+    let k395 = -(k33 * k91) + k54 * k77;
+    let k396 = k79 * k40 - k36 * k81;
+    let k397 = k79 * k45 - k36 * k85;
+    let k398 = k54 * k79 - k36 * k91;
+    let k399 = k79 * k52 - k36 * k89;
+    let k400 = k79 * k42 - k36 * k83;
+    let k401 = -(k36 * k87) + k79 * k49;
+    let k402 = -(k85 * k40) + k45 * k81;
+    let k403 = -(k89 * k40) + k81 * k52;
+    let k404 = k81 * k49 - k87 * k40;
+    let k405 = -(k83 * k40) + k42 * k81;
+    let k406 = -(k91 * k40) + k54 * k81;
+    let k407 = -(k85 * k42) + k45 * k83;
+    let k408 = k49 * k83 - k87 * k42;
+    let k409 = -(k42 * k91) + k54 * k83;
+    let k410 = -(k42 * k89) + k52 * k83;
+    let k411 = k54 * k85 - k45 * k91;
+    let k412 = -(k87 * k45) + k85 * k49;
+    let k413 = k85 * k52 - k45 * k89;
+    let k414 = -(k91 * k49) + k54 * k87;
+    let k415 = k87 * k52 - k49 * k89;
+    let k416 = k54 * k89 - k91 * k52;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19);
     t_matrix[0][1] = k2;
@@ -759,1705 +759,1706 @@ pub fn linear_system(
     t_matrix[0][18] = k53;
     t_matrix[0][19] = k55;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k59;
-    t_matrix[1][3] = k62;
-    t_matrix[1][4] = k65;
-    t_matrix[1][5] = k68;
-    t_matrix[1][6] = k71;
-    t_matrix[1][7] = k74;
-    t_matrix[1][8] = k77;
-    t_matrix[1][9] = k80;
-    t_matrix[1][10] = k83;
-    t_matrix[1][11] = k86;
-    t_matrix[1][12] = k89;
-    t_matrix[1][13] = k92;
-    t_matrix[1][14] = k95;
-    t_matrix[1][15] = k98;
-    t_matrix[1][16] = k101;
-    t_matrix[1][17] = k104;
-    t_matrix[1][18] = k107;
-    t_matrix[1][19] = k110;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k58;
+    t_matrix[1][3] = k60;
+    t_matrix[1][4] = k62;
+    t_matrix[1][5] = k64;
+    t_matrix[1][6] = k66;
+    t_matrix[1][7] = k68;
+    t_matrix[1][8] = k70;
+    t_matrix[1][9] = k72;
+    t_matrix[1][10] = k74;
+    t_matrix[1][11] = k76;
+    t_matrix[1][12] = k78;
+    t_matrix[1][13] = k80;
+    t_matrix[1][14] = k82;
+    t_matrix[1][15] = k84;
+    t_matrix[1][16] = k86;
+    t_matrix[1][17] = k88;
+    t_matrix[1][18] = k90;
+    t_matrix[1][19] = k92;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k59;
+    t_matrix[2][1] = k58;
     t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k112;
-    t_matrix[2][4] = k114;
-    t_matrix[2][5] = k116;
-    t_matrix[2][6] = k118;
-    t_matrix[2][7] = k120;
-    t_matrix[2][8] = k122;
-    t_matrix[2][9] = k124;
-    t_matrix[2][10] = k126;
-    t_matrix[2][11] = k128;
-    t_matrix[2][12] = k130;
-    t_matrix[2][13] = k132;
-    t_matrix[2][14] = k134;
-    t_matrix[2][15] = k136;
-    t_matrix[2][16] = k138;
-    t_matrix[2][17] = k140;
-    t_matrix[2][18] = k142;
-    t_matrix[2][19] = k144;
+    t_matrix[2][3] = k93;
+    t_matrix[2][4] = k94;
+    t_matrix[2][5] = k95;
+    t_matrix[2][6] = k96;
+    t_matrix[2][7] = k97;
+    t_matrix[2][8] = k98;
+    t_matrix[2][9] = k99;
+    t_matrix[2][10] = k100;
+    t_matrix[2][11] = k101;
+    t_matrix[2][12] = k102;
+    t_matrix[2][13] = k103;
+    t_matrix[2][14] = k104;
+    t_matrix[2][15] = k105;
+    t_matrix[2][16] = k106;
+    t_matrix[2][17] = k107;
+    t_matrix[2][18] = k108;
+    t_matrix[2][19] = k109;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k62;
-    t_matrix[3][2] = k112;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k146;
-    t_matrix[3][5] = k148;
-    t_matrix[3][6] = k150;
-    t_matrix[3][7] = k152;
-    t_matrix[3][8] = k154;
-    t_matrix[3][9] = k156;
-    t_matrix[3][10] = k158;
-    t_matrix[3][11] = k160;
-    t_matrix[3][12] = k162;
-    t_matrix[3][13] = k164;
-    t_matrix[3][14] = k166;
-    t_matrix[3][15] = k168;
-    t_matrix[3][16] = k170;
-    t_matrix[3][17] = k172;
-    t_matrix[3][18] = k174;
-    t_matrix[3][19] = k176;
+    t_matrix[3][1] = k60;
+    t_matrix[3][2] = k93;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k110;
+    t_matrix[3][5] = k111;
+    t_matrix[3][6] = k112;
+    t_matrix[3][7] = k113;
+    t_matrix[3][8] = k114;
+    t_matrix[3][9] = k115;
+    t_matrix[3][10] = k116;
+    t_matrix[3][11] = k117;
+    t_matrix[3][12] = k118;
+    t_matrix[3][13] = k119;
+    t_matrix[3][14] = k120;
+    t_matrix[3][15] = k121;
+    t_matrix[3][16] = k122;
+    t_matrix[3][17] = k123;
+    t_matrix[3][18] = k124;
+    t_matrix[3][19] = k125;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k65;
-    t_matrix[4][2] = k114;
-    t_matrix[4][3] = k146;
-    t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k178;
-    t_matrix[4][6] = k180;
-    t_matrix[4][7] = k182;
-    t_matrix[4][8] = k184;
-    t_matrix[4][9] = k186;
-    t_matrix[4][10] = k188;
-    t_matrix[4][11] = k190;
-    t_matrix[4][12] = k192;
-    t_matrix[4][13] = k194;
-    t_matrix[4][14] = k196;
-    t_matrix[4][15] = k198;
-    t_matrix[4][16] = k200;
-    t_matrix[4][17] = k202;
-    t_matrix[4][18] = k204;
-    t_matrix[4][19] = k206;
+    t_matrix[4][1] = k62;
+    t_matrix[4][2] = k94;
+    t_matrix[4][3] = k110;
+    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][5] = k126;
+    t_matrix[4][6] = k127;
+    t_matrix[4][7] = k128;
+    t_matrix[4][8] = k129;
+    t_matrix[4][9] = k130;
+    t_matrix[4][10] = k131;
+    t_matrix[4][11] = k132;
+    t_matrix[4][12] = k133;
+    t_matrix[4][13] = k134;
+    t_matrix[4][14] = k135;
+    t_matrix[4][15] = k136;
+    t_matrix[4][16] = k137;
+    t_matrix[4][17] = k138;
+    t_matrix[4][18] = k139;
+    t_matrix[4][19] = k140;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k68;
-    t_matrix[5][2] = k116;
-    t_matrix[5][3] = k148;
-    t_matrix[5][4] = k178;
+    t_matrix[5][1] = k64;
+    t_matrix[5][2] = k95;
+    t_matrix[5][3] = k111;
+    t_matrix[5][4] = k126;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k208;
-    t_matrix[5][7] = k210;
-    t_matrix[5][8] = k212;
-    t_matrix[5][9] = k214;
-    t_matrix[5][10] = k216;
-    t_matrix[5][11] = k218;
-    t_matrix[5][12] = k220;
-    t_matrix[5][13] = k222;
-    t_matrix[5][14] = k224;
-    t_matrix[5][15] = k226;
-    t_matrix[5][16] = k228;
-    t_matrix[5][17] = k230;
-    t_matrix[5][18] = k232;
-    t_matrix[5][19] = k234;
+    t_matrix[5][6] = k141;
+    t_matrix[5][7] = k142;
+    t_matrix[5][8] = k143;
+    t_matrix[5][9] = k144;
+    t_matrix[5][10] = k145;
+    t_matrix[5][11] = k146;
+    t_matrix[5][12] = k147;
+    t_matrix[5][13] = k148;
+    t_matrix[5][14] = k149;
+    t_matrix[5][15] = k150;
+    t_matrix[5][16] = k151;
+    t_matrix[5][17] = k152;
+    t_matrix[5][18] = k153;
+    t_matrix[5][19] = k154;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k71;
-    t_matrix[6][2] = k118;
-    t_matrix[6][3] = k150;
-    t_matrix[6][4] = k180;
-    t_matrix[6][5] = k208;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k236;
-    t_matrix[6][8] = k238;
-    t_matrix[6][9] = k240;
-    t_matrix[6][10] = k242;
-    t_matrix[6][11] = k244;
-    t_matrix[6][12] = k246;
-    t_matrix[6][13] = k248;
-    t_matrix[6][14] = k250;
-    t_matrix[6][15] = k252;
-    t_matrix[6][16] = k254;
-    t_matrix[6][17] = k256;
-    t_matrix[6][18] = k258;
-    t_matrix[6][19] = k260;
+    t_matrix[6][1] = k66;
+    t_matrix[6][2] = k96;
+    t_matrix[6][3] = k112;
+    t_matrix[6][4] = k127;
+    t_matrix[6][5] = k141;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k155;
+    t_matrix[6][8] = k156;
+    t_matrix[6][9] = k157;
+    t_matrix[6][10] = k158;
+    t_matrix[6][11] = k159;
+    t_matrix[6][12] = k160;
+    t_matrix[6][13] = k161;
+    t_matrix[6][14] = k162;
+    t_matrix[6][15] = k163;
+    t_matrix[6][16] = k164;
+    t_matrix[6][17] = k165;
+    t_matrix[6][18] = k166;
+    t_matrix[6][19] = k167;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k74;
-    t_matrix[7][2] = k120;
-    t_matrix[7][3] = k152;
-    t_matrix[7][4] = k182;
-    t_matrix[7][5] = k210;
-    t_matrix[7][6] = k236;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k262;
-    t_matrix[7][9] = k264;
-    t_matrix[7][10] = k266;
-    t_matrix[7][11] = k268;
-    t_matrix[7][12] = k270;
-    t_matrix[7][13] = k272;
-    t_matrix[7][14] = k274;
-    t_matrix[7][15] = k276;
-    t_matrix[7][16] = k278;
-    t_matrix[7][17] = k280;
-    t_matrix[7][18] = k282;
-    t_matrix[7][19] = k284;
+    t_matrix[7][1] = k68;
+    t_matrix[7][2] = k97;
+    t_matrix[7][3] = k113;
+    t_matrix[7][4] = k128;
+    t_matrix[7][5] = k142;
+    t_matrix[7][6] = k155;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k168;
+    t_matrix[7][9] = k169;
+    t_matrix[7][10] = k170;
+    t_matrix[7][11] = k171;
+    t_matrix[7][12] = k172;
+    t_matrix[7][13] = k173;
+    t_matrix[7][14] = k174;
+    t_matrix[7][15] = k175;
+    t_matrix[7][16] = k176;
+    t_matrix[7][17] = k177;
+    t_matrix[7][18] = k178;
+    t_matrix[7][19] = k179;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k77;
-    t_matrix[8][2] = k122;
-    t_matrix[8][3] = k154;
-    t_matrix[8][4] = k184;
-    t_matrix[8][5] = k212;
-    t_matrix[8][6] = k238;
-    t_matrix[8][7] = k262;
-    t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k286;
-    t_matrix[8][10] = k288;
-    t_matrix[8][11] = k290;
-    t_matrix[8][12] = k292;
-    t_matrix[8][13] = k294;
-    t_matrix[8][14] = k296;
-    t_matrix[8][15] = k298;
-    t_matrix[8][16] = k300;
-    t_matrix[8][17] = k302;
-    t_matrix[8][18] = k304;
-    t_matrix[8][19] = k306;
+    t_matrix[8][1] = k70;
+    t_matrix[8][2] = k98;
+    t_matrix[8][3] = k114;
+    t_matrix[8][4] = k129;
+    t_matrix[8][5] = k143;
+    t_matrix[8][6] = k156;
+    t_matrix[8][7] = k168;
+    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][9] = k180;
+    t_matrix[8][10] = k181;
+    t_matrix[8][11] = k182;
+    t_matrix[8][12] = k183;
+    t_matrix[8][13] = k184;
+    t_matrix[8][14] = k185;
+    t_matrix[8][15] = k186;
+    t_matrix[8][16] = k187;
+    t_matrix[8][17] = k188;
+    t_matrix[8][18] = k189;
+    t_matrix[8][19] = k190;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k80;
-    t_matrix[9][2] = k124;
-    t_matrix[9][3] = k156;
-    t_matrix[9][4] = k186;
-    t_matrix[9][5] = k214;
-    t_matrix[9][6] = k240;
-    t_matrix[9][7] = k264;
-    t_matrix[9][8] = k286;
+    t_matrix[9][1] = k72;
+    t_matrix[9][2] = k99;
+    t_matrix[9][3] = k115;
+    t_matrix[9][4] = k130;
+    t_matrix[9][5] = k144;
+    t_matrix[9][6] = k157;
+    t_matrix[9][7] = k169;
+    t_matrix[9][8] = k180;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k308;
-    t_matrix[9][11] = k310;
-    t_matrix[9][12] = k312;
-    t_matrix[9][13] = k314;
-    t_matrix[9][14] = k316;
-    t_matrix[9][15] = k318;
-    t_matrix[9][16] = k320;
-    t_matrix[9][17] = k322;
-    t_matrix[9][18] = k324;
-    t_matrix[9][19] = k326;
+    t_matrix[9][10] = k191;
+    t_matrix[9][11] = k192;
+    t_matrix[9][12] = k193;
+    t_matrix[9][13] = k194;
+    t_matrix[9][14] = k195;
+    t_matrix[9][15] = k196;
+    t_matrix[9][16] = k197;
+    t_matrix[9][17] = k198;
+    t_matrix[9][18] = k199;
+    t_matrix[9][19] = k200;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k83;
-    t_matrix[10][2] = k126;
-    t_matrix[10][3] = k158;
-    t_matrix[10][4] = k188;
-    t_matrix[10][5] = k216;
-    t_matrix[10][6] = k242;
-    t_matrix[10][7] = k266;
-    t_matrix[10][8] = k288;
-    t_matrix[10][9] = k308;
+    t_matrix[10][1] = k74;
+    t_matrix[10][2] = k100;
+    t_matrix[10][3] = k116;
+    t_matrix[10][4] = k131;
+    t_matrix[10][5] = k145;
+    t_matrix[10][6] = k158;
+    t_matrix[10][7] = k170;
+    t_matrix[10][8] = k181;
+    t_matrix[10][9] = k191;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k328;
-    t_matrix[10][12] = k330;
-    t_matrix[10][13] = k332;
-    t_matrix[10][14] = k334;
-    t_matrix[10][15] = k336;
-    t_matrix[10][16] = k338;
-    t_matrix[10][17] = k340;
-    t_matrix[10][18] = k342;
-    t_matrix[10][19] = k344;
+    t_matrix[10][11] = k201;
+    t_matrix[10][12] = k202;
+    t_matrix[10][13] = k203;
+    t_matrix[10][14] = k204;
+    t_matrix[10][15] = k205;
+    t_matrix[10][16] = k206;
+    t_matrix[10][17] = k207;
+    t_matrix[10][18] = k208;
+    t_matrix[10][19] = k209;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k86;
-    t_matrix[11][2] = k128;
-    t_matrix[11][3] = k160;
-    t_matrix[11][4] = k190;
-    t_matrix[11][5] = k218;
-    t_matrix[11][6] = k244;
-    t_matrix[11][7] = k268;
-    t_matrix[11][8] = k290;
-    t_matrix[11][9] = k310;
-    t_matrix[11][10] = k328;
+    t_matrix[11][1] = k76;
+    t_matrix[11][2] = k101;
+    t_matrix[11][3] = k117;
+    t_matrix[11][4] = k132;
+    t_matrix[11][5] = k146;
+    t_matrix[11][6] = k159;
+    t_matrix[11][7] = k171;
+    t_matrix[11][8] = k182;
+    t_matrix[11][9] = k192;
+    t_matrix[11][10] = k201;
     t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k346;
-    t_matrix[11][13] = k348;
-    t_matrix[11][14] = k350;
-    t_matrix[11][15] = k352;
-    t_matrix[11][16] = k354;
-    t_matrix[11][17] = k356;
-    t_matrix[11][18] = k358;
-    t_matrix[11][19] = k360;
+    t_matrix[11][12] = k210;
+    t_matrix[11][13] = k211;
+    t_matrix[11][14] = k212;
+    t_matrix[11][15] = k213;
+    t_matrix[11][16] = k214;
+    t_matrix[11][17] = k215;
+    t_matrix[11][18] = k216;
+    t_matrix[11][19] = k217;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k89;
-    t_matrix[12][2] = k130;
-    t_matrix[12][3] = k162;
-    t_matrix[12][4] = k192;
-    t_matrix[12][5] = k220;
-    t_matrix[12][6] = k246;
-    t_matrix[12][7] = k270;
-    t_matrix[12][8] = k292;
-    t_matrix[12][9] = k312;
-    t_matrix[12][10] = k330;
-    t_matrix[12][11] = k346;
-    t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k362;
-    t_matrix[12][14] = k364;
-    t_matrix[12][15] = k366;
-    t_matrix[12][16] = k368;
-    t_matrix[12][17] = k370;
-    t_matrix[12][18] = k372;
-    t_matrix[12][19] = k374;
+    t_matrix[12][1] = k78;
+    t_matrix[12][2] = k102;
+    t_matrix[12][3] = k118;
+    t_matrix[12][4] = k133;
+    t_matrix[12][5] = k147;
+    t_matrix[12][6] = k160;
+    t_matrix[12][7] = k172;
+    t_matrix[12][8] = k183;
+    t_matrix[12][9] = k193;
+    t_matrix[12][10] = k202;
+    t_matrix[12][11] = k210;
+    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][13] = k218;
+    t_matrix[12][14] = k219;
+    t_matrix[12][15] = k220;
+    t_matrix[12][16] = k221;
+    t_matrix[12][17] = k222;
+    t_matrix[12][18] = k223;
+    t_matrix[12][19] = k224;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k92;
-    t_matrix[13][2] = k132;
-    t_matrix[13][3] = k164;
-    t_matrix[13][4] = k194;
-    t_matrix[13][5] = k222;
-    t_matrix[13][6] = k248;
-    t_matrix[13][7] = k272;
-    t_matrix[13][8] = k294;
-    t_matrix[13][9] = k314;
-    t_matrix[13][10] = k332;
-    t_matrix[13][11] = k348;
-    t_matrix[13][12] = k362;
-    t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k376;
-    t_matrix[13][15] = k378;
-    t_matrix[13][16] = k380;
-    t_matrix[13][17] = k382;
-    t_matrix[13][18] = k384;
-    t_matrix[13][19] = k386;
+    t_matrix[13][1] = k80;
+    t_matrix[13][2] = k103;
+    t_matrix[13][3] = k119;
+    t_matrix[13][4] = k134;
+    t_matrix[13][5] = k148;
+    t_matrix[13][6] = k161;
+    t_matrix[13][7] = k173;
+    t_matrix[13][8] = k184;
+    t_matrix[13][9] = k194;
+    t_matrix[13][10] = k203;
+    t_matrix[13][11] = k211;
+    t_matrix[13][12] = k218;
+    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][14] = k225;
+    t_matrix[13][15] = k226;
+    t_matrix[13][16] = k227;
+    t_matrix[13][17] = k228;
+    t_matrix[13][18] = k229;
+    t_matrix[13][19] = k230;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k95;
-    t_matrix[14][2] = k134;
-    t_matrix[14][3] = k166;
-    t_matrix[14][4] = k196;
-    t_matrix[14][5] = k224;
-    t_matrix[14][6] = k250;
-    t_matrix[14][7] = k274;
-    t_matrix[14][8] = k296;
-    t_matrix[14][9] = k316;
-    t_matrix[14][10] = k334;
-    t_matrix[14][11] = k350;
-    t_matrix[14][12] = k364;
-    t_matrix[14][13] = k376;
+    t_matrix[14][1] = k82;
+    t_matrix[14][2] = k104;
+    t_matrix[14][3] = k120;
+    t_matrix[14][4] = k135;
+    t_matrix[14][5] = k149;
+    t_matrix[14][6] = k162;
+    t_matrix[14][7] = k174;
+    t_matrix[14][8] = k185;
+    t_matrix[14][9] = k195;
+    t_matrix[14][10] = k204;
+    t_matrix[14][11] = k212;
+    t_matrix[14][12] = k219;
+    t_matrix[14][13] = k225;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k388;
-    t_matrix[14][16] = k390;
-    t_matrix[14][17] = k392;
-    t_matrix[14][18] = k394;
-    t_matrix[14][19] = k396;
+    t_matrix[14][15] = k231;
+    t_matrix[14][16] = k232;
+    t_matrix[14][17] = k233;
+    t_matrix[14][18] = k234;
+    t_matrix[14][19] = k235;
     t_matrix[15][0] = k44;
-    t_matrix[15][1] = k98;
-    t_matrix[15][2] = k136;
-    t_matrix[15][3] = k168;
-    t_matrix[15][4] = k198;
-    t_matrix[15][5] = k226;
-    t_matrix[15][6] = k252;
-    t_matrix[15][7] = k276;
-    t_matrix[15][8] = k298;
-    t_matrix[15][9] = k318;
-    t_matrix[15][10] = k336;
-    t_matrix[15][11] = k352;
-    t_matrix[15][12] = k366;
-    t_matrix[15][13] = k378;
-    t_matrix[15][14] = k388;
-    t_matrix[15][15] = l15 * l15 * k42;
-    t_matrix[15][16] = k398;
-    t_matrix[15][17] = k400;
-    t_matrix[15][18] = k402;
-    t_matrix[15][19] = k404;
+    t_matrix[15][1] = k84;
+    t_matrix[15][2] = k105;
+    t_matrix[15][3] = k121;
+    t_matrix[15][4] = k136;
+    t_matrix[15][5] = k150;
+    t_matrix[15][6] = k163;
+    t_matrix[15][7] = k175;
+    t_matrix[15][8] = k186;
+    t_matrix[15][9] = k196;
+    t_matrix[15][10] = k205;
+    t_matrix[15][11] = k213;
+    t_matrix[15][12] = k220;
+    t_matrix[15][13] = k226;
+    t_matrix[15][14] = k231;
+    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][16] = k236;
+    t_matrix[15][17] = k237;
+    t_matrix[15][18] = k238;
+    t_matrix[15][19] = k239;
     t_matrix[16][0] = k47;
-    t_matrix[16][1] = k101;
-    t_matrix[16][2] = k138;
-    t_matrix[16][3] = k170;
-    t_matrix[16][4] = k200;
-    t_matrix[16][5] = k228;
-    t_matrix[16][6] = k254;
-    t_matrix[16][7] = k278;
-    t_matrix[16][8] = k300;
-    t_matrix[16][9] = k320;
-    t_matrix[16][10] = k338;
-    t_matrix[16][11] = k354;
-    t_matrix[16][12] = k368;
-    t_matrix[16][13] = k380;
-    t_matrix[16][14] = k390;
-    t_matrix[16][15] = k398;
-    t_matrix[16][16] = l16 * l16 * k45;
-    t_matrix[16][17] = k406;
-    t_matrix[16][18] = k408;
-    t_matrix[16][19] = k410;
+    t_matrix[16][1] = k86;
+    t_matrix[16][2] = k106;
+    t_matrix[16][3] = k122;
+    t_matrix[16][4] = k137;
+    t_matrix[16][5] = k151;
+    t_matrix[16][6] = k164;
+    t_matrix[16][7] = k176;
+    t_matrix[16][8] = k187;
+    t_matrix[16][9] = k197;
+    t_matrix[16][10] = k206;
+    t_matrix[16][11] = k214;
+    t_matrix[16][12] = k221;
+    t_matrix[16][13] = k227;
+    t_matrix[16][14] = k232;
+    t_matrix[16][15] = k236;
+    t_matrix[16][16] = l16 * l16 * k46;
+    t_matrix[16][17] = k240;
+    t_matrix[16][18] = k241;
+    t_matrix[16][19] = k242;
     t_matrix[17][0] = k50;
-    t_matrix[17][1] = k104;
-    t_matrix[17][2] = k140;
-    t_matrix[17][3] = k172;
-    t_matrix[17][4] = k202;
-    t_matrix[17][5] = k230;
-    t_matrix[17][6] = k256;
-    t_matrix[17][7] = k280;
-    t_matrix[17][8] = k302;
-    t_matrix[17][9] = k322;
-    t_matrix[17][10] = k340;
-    t_matrix[17][11] = k356;
-    t_matrix[17][12] = k370;
-    t_matrix[17][13] = k382;
-    t_matrix[17][14] = k392;
-    t_matrix[17][15] = k400;
-    t_matrix[17][16] = k406;
+    t_matrix[17][1] = k88;
+    t_matrix[17][2] = k107;
+    t_matrix[17][3] = k123;
+    t_matrix[17][4] = k138;
+    t_matrix[17][5] = k152;
+    t_matrix[17][6] = k165;
+    t_matrix[17][7] = k177;
+    t_matrix[17][8] = k188;
+    t_matrix[17][9] = k198;
+    t_matrix[17][10] = k207;
+    t_matrix[17][11] = k215;
+    t_matrix[17][12] = k222;
+    t_matrix[17][13] = k228;
+    t_matrix[17][14] = k233;
+    t_matrix[17][15] = k237;
+    t_matrix[17][16] = k240;
     t_matrix[17][17] = l17 * l17 * k48;
-    t_matrix[17][18] = k412;
-    t_matrix[17][19] = k414;
+    t_matrix[17][18] = k243;
+    t_matrix[17][19] = k244;
     t_matrix[18][0] = k53;
-    t_matrix[18][1] = k107;
-    t_matrix[18][2] = k142;
-    t_matrix[18][3] = k174;
-    t_matrix[18][4] = k204;
-    t_matrix[18][5] = k232;
-    t_matrix[18][6] = k258;
-    t_matrix[18][7] = k282;
-    t_matrix[18][8] = k304;
-    t_matrix[18][9] = k324;
-    t_matrix[18][10] = k342;
-    t_matrix[18][11] = k358;
-    t_matrix[18][12] = k372;
-    t_matrix[18][13] = k384;
-    t_matrix[18][14] = k394;
-    t_matrix[18][15] = k402;
-    t_matrix[18][16] = k408;
-    t_matrix[18][17] = k412;
+    t_matrix[18][1] = k90;
+    t_matrix[18][2] = k108;
+    t_matrix[18][3] = k124;
+    t_matrix[18][4] = k139;
+    t_matrix[18][5] = k153;
+    t_matrix[18][6] = k166;
+    t_matrix[18][7] = k178;
+    t_matrix[18][8] = k189;
+    t_matrix[18][9] = k199;
+    t_matrix[18][10] = k208;
+    t_matrix[18][11] = k216;
+    t_matrix[18][12] = k223;
+    t_matrix[18][13] = k229;
+    t_matrix[18][14] = k234;
+    t_matrix[18][15] = k238;
+    t_matrix[18][16] = k241;
+    t_matrix[18][17] = k243;
     t_matrix[18][18] = l18 * l18 * k51;
-    t_matrix[18][19] = k416;
+    t_matrix[18][19] = k245;
     t_matrix[19][0] = k55;
-    t_matrix[19][1] = k110;
-    t_matrix[19][2] = k144;
-    t_matrix[19][3] = k176;
-    t_matrix[19][4] = k206;
-    t_matrix[19][5] = k234;
-    t_matrix[19][6] = k260;
-    t_matrix[19][7] = k284;
-    t_matrix[19][8] = k306;
-    t_matrix[19][9] = k326;
-    t_matrix[19][10] = k344;
-    t_matrix[19][11] = k360;
-    t_matrix[19][12] = k374;
-    t_matrix[19][13] = k386;
-    t_matrix[19][14] = k396;
-    t_matrix[19][15] = k404;
-    t_matrix[19][16] = k410;
-    t_matrix[19][17] = k414;
-    t_matrix[19][18] = k416;
+    t_matrix[19][1] = k92;
+    t_matrix[19][2] = k109;
+    t_matrix[19][3] = k125;
+    t_matrix[19][4] = k140;
+    t_matrix[19][5] = k154;
+    t_matrix[19][6] = k167;
+    t_matrix[19][7] = k179;
+    t_matrix[19][8] = k190;
+    t_matrix[19][9] = k200;
+    t_matrix[19][10] = k209;
+    t_matrix[19][11] = k217;
+    t_matrix[19][12] = k224;
+    t_matrix[19][13] = k230;
+    t_matrix[19][14] = k235;
+    t_matrix[19][15] = k239;
+    t_matrix[19][16] = k242;
+    t_matrix[19][17] = k244;
+    t_matrix[19][18] = k245;
     t_matrix[19][19] = m19 * l19 * l19;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k72 + m17 * l10 * u10 * u10 * k81
-        + m4 * l4 * u4 * u4 * k63 + m14 * l9 * u9 * u9 * k78
-        + m19 * l17 * u17 * u17 * k102 + m11 * l1 * u1 * u1 * k56
-        + m17 * l8 * u8 * u8 * k75 + m11 * l3 * u3 * u3 * k60
-        + m18 * l16 * u16 * u16 * k99 + m12 * l2 * u2 * u2 * k57
-        + m19 * l14 * u14 * u14 * k93 + m3 * l3 * u3 * u3 * k60
-        + m19 * l10 * u10 * u10 * k81 + m2 * l1 * u1 * u1 * k56
-        + m6 * l3 * u3 * u3 * k60)
-        + (m19 * l8 * u8 * u8 * k75 + m16 * l2 * u2 * u2 * k57
-            + m14 * l13 * u13 * u13 * k90 + m1 * l1 * u1 * u1 * k56
-            + m5 * l1 * u1 * u1 * k56 + m12 * l8 * u8 * u8 * k75
-            + m16 * l13 * u13 * u13 * k90 + m10 * l1 * u1 * u1 * k56
-            + m12 * l11 * u11 * u11 * k84 + m13 * l6 * u6 * u6 * k69
-            + m15 * l6 * u6 * u6 * k69 + m6 * l2 * u2 * u2 * k57
-            + m5 * l4 * u4 * u4 * k63 + m16 * l7 * u7 * u7 * k72
-            + m17 * l1 * u1 * u1 * k56 + m7 * l3 * u3 * u3 * k60)
-        + (m16 * l4 * u4 * u4 * k63 + m10 * l6 * u6 * u6 * k69 + m19 * l6 * u6 * u6 * k69
-            + m3 * l1 * u1 * u1 * k56 + m11 * l5 * u5 * u5 * k66
-            + m15 * l5 * u5 * u5 * k66 + m10 * l9 * u9 * u9 * k78
-            + m18 * l18 * u18 * u18 * k105 + m15 * l11 * u11 * u11 * k84
-            + m8 * l6 * u6 * u6 * k69 + m16 * l16 * u16 * u16 * k99
-            + m9 * l4 * u4 * u4 * k63 + m14 * l1 * u1 * u1 * k56
-            + m14 * l14 * u14 * u14 * k93 + m8 * l5 * u5 * u5 * k66
-            + m9 * l8 * u8 * u8 * k75)
-        + (m18 * l13 * u13 * u13 * k90 + m12 * l12 * u12 * u12 * k87
-            + m14 * l2 * u2 * u2 * k57 + m8 * l2 * u2 * u2 * k57
-            + m15 * l1 * u1 * u1 * k56 + m14 * l10 * u10 * u10 * k81
-            + m16 * l15 * u15 * u15 * k96 + m15 * l9 * u9 * u9 * k78
-            + m16 * l8 * u8 * u8 * k75 + m10 * l2 * u2 * u2 * k57
-            + m15 * l15 * u15 * u15 * k96 + m17 * l17 * u17 * u17 * k102
-            + m17 * l15 * u15 * u15 * k96 + m8 * l3 * u3 * u3 * k60
-            + m19 * l3 * u3 * u3 * k60 + m5 * l2 * u2 * u2 * k57)
-        + (m17 * l4 * u4 * u4 * k63 + m8 * l1 * u1 * u1 * k56 + m18 * l5 * u5 * u5 * k66
-            + m18 * l6 * u6 * u6 * k69 + m16 * l14 * u14 * u14 * k93
-            + m19 * l2 * u2 * u2 * k57 + m17 * l12 * u12 * u12 * k87
-            + m19 * l1 * u1 * u1 * k56 + m7 * l7 * u7 * u7 * k72
-            + m7 * l5 * u5 * u5 * k66 + m7 * l1 * u1 * u1 * k56
-            + m18 * l11 * u11 * u11 * k84 + m17 * l3 * u3 * u3 * k60
-            + m11 * l10 * u10 * u10 * k81 + m14 * l5 * u5 * u5 * k66
-            + m13 * l7 * u7 * u7 * k72)
-        + (m15 * l10 * u10 * u10 * k81 + m4 * l3 * u3 * u3 * k60
-            + m4 * l1 * u1 * u1 * k56 + m17 * l11 * u11 * u11 * k84
-            + m16 * l1 * u1 * u1 * k56 + m17 * l9 * u9 * u9 * k78
-            + m19 * l15 * u15 * u15 * k96 + m18 * l17 * u17 * u17 * k102
-            + m12 * l5 * u5 * u5 * k66 + m12 * l7 * u7 * u7 * k72
-            + m15 * l13 * u13 * u13 * k90 + m8 * l7 * u7 * u7 * k72
-            + m13 * l11 * u11 * u11 * k84 + m15 * l3 * u3 * u3 * k60
-            + m16 * l9 * u9 * u9 * k78 + m7 * l4 * u4 * u4 * k63)
-        + (m7 * l6 * u6 * u6 * k69 + m17 * l5 * u5 * u5 * k66 + m15 * l2 * u2 * u2 * k57
-            + m17 * l13 * u13 * u13 * k90 + m18 * l10 * u10 * u10 * k81
-            + m14 * l6 * u6 * u6 * k69 + m18 * l2 * u2 * u2 * k57
-            + m6 * l4 * u4 * u4 * k63 + m11 * l8 * u8 * u8 * k75
-            + m17 * l6 * u6 * u6 * k69 + m18 * l7 * u7 * u7 * k72
-            + m4 * l2 * u2 * u2 * k57 + m5 * l5 * u5 * u5 * k66
-            + m12 * l1 * u1 * u1 * k56 + m18 * l3 * u3 * u3 * k60
-            + m14 * l3 * u3 * u3 * k60)
-        + (m15 * l8 * u8 * u8 * k75 + m10 * l5 * u5 * u5 * k66 + m10 * l7 * u7 * u7 * k72
-            + m19 * l12 * u12 * u12 * k87 + m2 * l2 * u2 * u2 * k57
-            + m6 * l5 * u5 * u5 * k66 + m18 * l9 * u9 * u9 * k78
-            + m14 * l4 * u4 * u4 * k63 + m14 * l8 * u8 * u8 * k75
-            + m13 * l13 * u13 * u13 * k90 + m13 * l9 * u9 * u9 * k78
-            + m19 * l19 * u19 * u19 * k108 + m11 * l6 * u6 * u6 * k69
-            + m19 * l5 * u5 * u5 * k66 + m18 * l8 * u8 * u8 * k75
-            + m10 * l4 * u4 * u4 * k63)
-        + (m11 * l9 * u9 * u9 * k78 + m13 * l1 * u1 * u1 * k56 + m16 * l6 * u6 * u6 * k69
-            + m9 * l6 * u6 * u6 * k69 + m9 * l5 * u5 * u5 * k66
-            + m18 * l12 * u12 * u12 * k87 + m13 * l3 * u3 * u3 * k60
-            + m9 * l2 * u2 * u2 * k57 + m6 * l6 * u6 * u6 * k69
-            + m15 * l12 * u12 * u12 * k87 + m13 * l8 * u8 * u8 * k75
-            + m11 * l2 * u2 * u2 * k57 + m12 * l6 * u6 * u6 * k69
-            + m18 * l1 * u1 * u1 * k56 + m16 * l3 * u3 * u3 * k60
-            + m13 * l5 * u5 * u5 * k66)
-        + (m17 * l14 * u14 * u14 * k93 + m9 * l3 * u3 * u3 * k60
-            + m11 * l7 * u7 * u7 * k72 + m8 * l4 * u4 * u4 * k63
-            + m18 * l14 * u14 * u14 * k93 + m8 * l8 * u8 * u8 * k75
-            + m9 * l1 * u1 * u1 * k56 + m16 * l11 * u11 * u11 * k84
-            + m19 * l9 * u9 * u9 * k78 + m11 * l4 * u4 * u4 * k63
-            + m12 * l4 * u4 * u4 * k63 + m16 * l12 * u12 * u12 * k87
-            + m12 * l10 * u10 * u10 * k81 + m14 * l12 * u12 * u12 * k87
-            + m6 * l1 * u1 * u1 * k56 + m19 * l11 * u11 * u11 * k84)
-        + (m16 * l5 * u5 * u5 * k66 + m17 * l16 * u16 * u16 * k99
-            + m14 * l7 * u7 * u7 * k72 + m3 * l2 * u2 * u2 * k57
-            + m19 * l13 * u13 * u13 * k90 + m9 * l9 * u9 * u9 * k78
-            + m13 * l10 * u10 * u10 * k81 + m10 * l8 * u8 * u8 * k75
-            + m10 * l3 * u3 * u3 * k60 + m18 * l15 * u15 * u15 * k96
-            + m13 * l12 * u12 * u12 * k87 + m12 * l9 * u9 * u9 * k78
-            + m11 * l11 * u11 * u11 * k84 + m16 * l10 * u10 * u10 * k81
-            + m9 * l7 * u7 * u7 * k72 + m13 * l4 * u4 * u4 * k63)
-        + (m19 * l16 * u16 * u16 * k99 + m13 * l2 * u2 * u2 * k57
-            + m5 * l3 * u3 * u3 * k60 + m18 * l4 * u4 * u4 * k63
-            + m15 * l14 * u14 * u14 * k93 + m15 * l7 * u7 * u7 * k72
-            + m10 * l10 * u10 * u10 * k81 + m14 * l11 * u11 * u11 * k84
-            + m19 * l18 * u18 * u18 * k105 + m19 * l4 * u4 * u4 * k63
-            + m19 * l7 * u7 * u7 * k72 + m7 * l2 * u2 * u2 * k57
-            + m17 * l2 * u2 * u2 * k57 + m15 * l4 * u4 * u4 * k63
-            + m12 * l3 * u3 * u3 * k60);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k67 + m17 * l10 * u10 * u10 * k73
+        + m4 * l4 * u4 * u4 * k61 + m14 * l9 * u9 * u9 * k71
+        + m19 * l17 * u17 * u17 * k87 + m11 * l1 * u1 * u1 * k57
+        + m17 * l8 * u8 * u8 * k69 + m11 * l3 * u3 * u3 * k59
+        + m18 * l16 * u16 * u16 * k85 + m12 * l2 * u2 * u2 * k56
+        + m19 * l14 * u14 * u14 * k81 + m3 * l3 * u3 * u3 * k59
+        + m19 * l10 * u10 * u10 * k73 + m2 * l1 * u1 * u1 * k57
+        + m6 * l3 * u3 * u3 * k59)
+        + (m19 * l8 * u8 * u8 * k69 + m16 * l2 * u2 * u2 * k56
+            + m14 * l13 * u13 * u13 * k79 + m1 * l1 * u1 * u1 * k57
+            + m5 * l1 * u1 * u1 * k57 + m12 * l8 * u8 * u8 * k69
+            + m16 * l13 * u13 * u13 * k79 + m10 * l1 * u1 * u1 * k57
+            + m12 * l11 * u11 * u11 * k75 + m13 * l6 * u6 * u6 * k65
+            + m15 * l6 * u6 * u6 * k65 + m6 * l2 * u2 * u2 * k56
+            + m5 * l4 * u4 * u4 * k61 + m16 * l7 * u7 * u7 * k67
+            + m17 * l1 * u1 * u1 * k57 + m7 * l3 * u3 * u3 * k59)
+        + (m16 * l4 * u4 * u4 * k61 + m10 * l6 * u6 * u6 * k65 + m19 * l6 * u6 * u6 * k65
+            + m3 * l1 * u1 * u1 * k57 + m11 * l5 * u5 * u5 * k63
+            + m15 * l5 * u5 * u5 * k63 + m10 * l9 * u9 * u9 * k71
+            + m18 * l18 * u18 * u18 * k89 + m15 * l11 * u11 * u11 * k75
+            + m8 * l6 * u6 * u6 * k65 + m16 * l16 * u16 * u16 * k85
+            + m9 * l4 * u4 * u4 * k61 + m14 * l1 * u1 * u1 * k57
+            + m14 * l14 * u14 * u14 * k81 + m8 * l5 * u5 * u5 * k63
+            + m9 * l8 * u8 * u8 * k69)
+        + (m18 * l13 * u13 * u13 * k79 + m12 * l12 * u12 * u12 * k77
+            + m14 * l2 * u2 * u2 * k56 + m8 * l2 * u2 * u2 * k56
+            + m15 * l1 * u1 * u1 * k57 + m14 * l10 * u10 * u10 * k73
+            + m16 * l15 * u15 * u15 * k83 + m15 * l9 * u9 * u9 * k71
+            + m16 * l8 * u8 * u8 * k69 + m10 * l2 * u2 * u2 * k56
+            + m15 * l15 * u15 * u15 * k83 + m17 * l17 * u17 * u17 * k87
+            + m17 * l15 * u15 * u15 * k83 + m8 * l3 * u3 * u3 * k59
+            + m19 * l3 * u3 * u3 * k59 + m5 * l2 * u2 * u2 * k56)
+        + (m17 * l4 * u4 * u4 * k61 + m8 * l1 * u1 * u1 * k57 + m18 * l5 * u5 * u5 * k63
+            + m18 * l6 * u6 * u6 * k65 + m16 * l14 * u14 * u14 * k81
+            + m19 * l2 * u2 * u2 * k56 + m17 * l12 * u12 * u12 * k77
+            + m19 * l1 * u1 * u1 * k57 + m7 * l7 * u7 * u7 * k67
+            + m7 * l5 * u5 * u5 * k63 + m7 * l1 * u1 * u1 * k57
+            + m18 * l11 * u11 * u11 * k75 + m17 * l3 * u3 * u3 * k59
+            + m11 * l10 * u10 * u10 * k73 + m14 * l5 * u5 * u5 * k63
+            + m13 * l7 * u7 * u7 * k67)
+        + (m15 * l10 * u10 * u10 * k73 + m4 * l3 * u3 * u3 * k59
+            + m4 * l1 * u1 * u1 * k57 + m17 * l11 * u11 * u11 * k75
+            + m16 * l1 * u1 * u1 * k57 + m17 * l9 * u9 * u9 * k71
+            + m19 * l15 * u15 * u15 * k83 + m18 * l17 * u17 * u17 * k87
+            + m12 * l5 * u5 * u5 * k63 + m12 * l7 * u7 * u7 * k67
+            + m15 * l13 * u13 * u13 * k79 + m8 * l7 * u7 * u7 * k67
+            + m13 * l11 * u11 * u11 * k75 + m15 * l3 * u3 * u3 * k59
+            + m16 * l9 * u9 * u9 * k71 + m7 * l4 * u4 * u4 * k61)
+        + (m7 * l6 * u6 * u6 * k65 + m17 * l5 * u5 * u5 * k63 + m15 * l2 * u2 * u2 * k56
+            + m17 * l13 * u13 * u13 * k79 + m18 * l10 * u10 * u10 * k73
+            + m14 * l6 * u6 * u6 * k65 + m18 * l2 * u2 * u2 * k56
+            + m6 * l4 * u4 * u4 * k61 + m11 * l8 * u8 * u8 * k69
+            + m17 * l6 * u6 * u6 * k65 + m18 * l7 * u7 * u7 * k67
+            + m4 * l2 * u2 * u2 * k56 + m5 * l5 * u5 * u5 * k63
+            + m12 * l1 * u1 * u1 * k57 + m18 * l3 * u3 * u3 * k59
+            + m14 * l3 * u3 * u3 * k59)
+        + (m15 * l8 * u8 * u8 * k69 + m10 * l5 * u5 * u5 * k63 + m10 * l7 * u7 * u7 * k67
+            + m19 * l12 * u12 * u12 * k77 + m2 * l2 * u2 * u2 * k56
+            + m6 * l5 * u5 * u5 * k63 + m18 * l9 * u9 * u9 * k71
+            + m14 * l4 * u4 * u4 * k61 + m14 * l8 * u8 * u8 * k69
+            + m13 * l13 * u13 * u13 * k79 + m13 * l9 * u9 * u9 * k71
+            + m19 * l19 * u19 * u19 * k91 + m11 * l6 * u6 * u6 * k65
+            + m19 * l5 * u5 * u5 * k63 + m18 * l8 * u8 * u8 * k69
+            + m10 * l4 * u4 * u4 * k61)
+        + (m11 * l9 * u9 * u9 * k71 + m13 * l1 * u1 * u1 * k57 + m16 * l6 * u6 * u6 * k65
+            + m9 * l6 * u6 * u6 * k65 + m9 * l5 * u5 * u5 * k63
+            + m18 * l12 * u12 * u12 * k77 + m13 * l3 * u3 * u3 * k59
+            + m9 * l2 * u2 * u2 * k56 + m6 * l6 * u6 * u6 * k65
+            + m15 * l12 * u12 * u12 * k77 + m13 * l8 * u8 * u8 * k69
+            + m11 * l2 * u2 * u2 * k56 + m12 * l6 * u6 * u6 * k65
+            + m18 * l1 * u1 * u1 * k57 + m16 * l3 * u3 * u3 * k59
+            + m13 * l5 * u5 * u5 * k63)
+        + (m17 * l14 * u14 * u14 * k81 + m9 * l3 * u3 * u3 * k59
+            + m11 * l7 * u7 * u7 * k67 + m8 * l4 * u4 * u4 * k61
+            + m18 * l14 * u14 * u14 * k81 + m8 * l8 * u8 * u8 * k69
+            + m9 * l1 * u1 * u1 * k57 + m16 * l11 * u11 * u11 * k75
+            + m19 * l9 * u9 * u9 * k71 + m11 * l4 * u4 * u4 * k61
+            + m12 * l4 * u4 * u4 * k61 + m16 * l12 * u12 * u12 * k77
+            + m12 * l10 * u10 * u10 * k73 + m14 * l12 * u12 * u12 * k77
+            + m6 * l1 * u1 * u1 * k57 + m19 * l11 * u11 * u11 * k75)
+        + (m16 * l5 * u5 * u5 * k63 + m17 * l16 * u16 * u16 * k85
+            + m14 * l7 * u7 * u7 * k67 + m3 * l2 * u2 * u2 * k56
+            + m19 * l13 * u13 * u13 * k79 + m9 * l9 * u9 * u9 * k71
+            + m13 * l10 * u10 * u10 * k73 + m10 * l8 * u8 * u8 * k69
+            + m10 * l3 * u3 * u3 * k59 + m18 * l15 * u15 * u15 * k83
+            + m13 * l12 * u12 * u12 * k77 + m12 * l9 * u9 * u9 * k71
+            + m11 * l11 * u11 * u11 * k75 + m16 * l10 * u10 * u10 * k73
+            + m9 * l7 * u7 * u7 * k67 + m13 * l4 * u4 * u4 * k61)
+        + (m19 * l16 * u16 * u16 * k85 + m13 * l2 * u2 * u2 * k56
+            + m5 * l3 * u3 * u3 * k59 + m18 * l4 * u4 * u4 * k61
+            + m15 * l14 * u14 * u14 * k81 + m15 * l7 * u7 * u7 * k67
+            + m10 * l10 * u10 * u10 * k73 + m14 * l11 * u11 * u11 * k75
+            + m19 * l18 * u18 * u18 * k89 + m19 * l4 * u4 * u4 * k61
+            + m19 * l7 * u7 * u7 * k67 + m7 * l2 * u2 * u2 * k56
+            + m17 * l2 * u2 * u2 * k56 + m15 * l4 * u4 * u4 * k61
+            + m12 * l3 * u3 * u3 * k59);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k85 + m5 * l2 * u2 * u2 * k58
-            + m8 * l8 * u8 * u8 * k76 + m18 * l2 * u2 * u2 * k58
-            + m9 * l5 * u5 * u5 * k67 + m18 * l15 * u15 * u15 * k97
-            + m7 * l2 * u2 * u2 * k58 + m11 * l3 * u3 * u3 * k61
-            + m14 * l14 * u14 * u14 * k94 + m13 * l10 * u10 * u10 * k82
-            + m15 * l4 * u4 * u4 * k64 + m13 * l3 * u3 * u3 * k61
-            + m7 * l7 * u7 * u7 * k73 + m10 * l6 * u6 * u6 * k70
-            + m15 * l6 * u6 * u6 * k70 + m14 * l9 * u9 * u9 * k79)
-            + (m4 * l2 * u2 * u2 * k58 + m19 * l16 * u16 * u16 * k100
-                + m12 * l5 * u5 * u5 * k67 + m14 * l2 * u2 * u2 * k58
-                + m16 * l2 * u2 * u2 * k58 + m18 * l16 * u16 * u16 * k100 - m13 * g * k56
-                + m17 * l16 * u16 * u16 * k100 + m5 * l4 * u4 * u4 * k64
-                + m8 * l6 * u6 * u6 * k70 + m10 * l10 * u10 * u10 * k82 - m12 * g * k56
-                + m19 * l9 * u9 * u9 * k79 + m17 * l14 * u14 * u14 * k94
-                + m11 * l11 * u11 * u11 * k85 + m9 * l9 * u9 * u9 * k79)
-            + (-(m8 * g * k56) + m11 * l7 * u7 * u7 * k73 + m19 * l10 * u10 * u10 * k82
-                + m19 * l18 * u18 * u18 * k106 + m17 * l7 * u7 * u7 * k73
-                + m15 * l10 * u10 * u10 * k82 - m11 * g * k56 + m18 * l6 * u6 * u6 * k70
-                + m5 * l5 * u5 * u5 * k67 + m12 * l2 * u2 * u2 * k58 - m2 * g * k56
-                + m19 * l5 * u5 * u5 * k67 + m16 * l14 * u14 * u14 * k94
-                + m14 * l12 * u12 * u12 * k88 + m19 * l19 * u19 * u19 * k109
-                + m19 * l4 * u4 * u4 * k64)
-            + (m15 * l11 * u11 * u11 * k85 + m14 * l5 * u5 * u5 * k67
-                + m16 * l15 * u15 * u15 * k97 + m6 * l6 * u6 * u6 * k70 - m4 * g * k56
-                + m9 * l2 * u2 * u2 * k58 + m17 * l4 * u4 * u4 * k64
-                + m6 * l3 * u3 * u3 * k61 + m17 * l3 * u3 * u3 * k61
-                + m11 * l8 * u8 * u8 * k76 + m6 * l4 * u4 * u4 * k64
-                + m15 * l2 * u2 * u2 * k58 + m16 * l6 * u6 * u6 * k70 - m15 * g * k56
-                + m12 * l7 * u7 * u7 * k73 + m13 * l6 * u6 * u6 * k70)
-            + (m10 * l4 * u4 * u4 * k64 - m18 * g * k56 + m13 * l7 * u7 * u7 * k73
-                + m12 * l4 * u4 * u4 * k64 + m15 * l8 * u8 * u8 * k76
-                + m8 * l4 * u4 * u4 * k64 + m18 * l12 * u12 * u12 * k88
-                + m4 * l4 * u4 * u4 * k64 + m14 * l7 * u7 * u7 * k73
-                + m7 * l3 * u3 * u3 * k61 + m13 * l4 * u4 * u4 * k64
-                + m15 * l3 * u3 * u3 * k61 + m18 * l14 * u14 * u14 * k94
-                + m18 * l11 * u11 * u11 * k85 + m9 * l3 * u3 * u3 * k61
-                + m13 * l8 * u8 * u8 * k76)
-            + (-(m1 * g * k56) + m13 * l12 * u12 * u12 * k88 - m14 * g * k56
-                + m11 * l5 * u5 * u5 * k67 + m19 * l17 * u17 * u17 * k103
-                + m19 * l12 * u12 * u12 * k88 + m7 * l5 * u5 * u5 * k67
-                + m18 * l4 * u4 * u4 * k64 - m9 * g * k56 + m15 * l7 * u7 * u7 * k73
-                + m18 * l7 * u7 * u7 * k73 + m16 * l5 * u5 * u5 * k67
-                + m12 * l8 * u8 * u8 * k76 + m17 * l17 * u17 * u17 * k103
-                + m9 * l8 * u8 * u8 * k76 + m17 * l12 * u12 * u12 * k88)
-            + (m5 * l3 * u3 * u3 * k61 + m10 * l8 * u8 * u8 * k76
-                + m18 * l9 * u9 * u9 * k79 + m16 * l9 * u9 * u9 * k79
-                + m8 * l7 * u7 * u7 * k73 + m12 * l6 * u6 * u6 * k70
-                + m11 * l9 * u9 * u9 * k79 + m7 * l4 * u4 * u4 * k64
-                + m13 * l5 * u5 * u5 * k67 + m11 * l4 * u4 * u4 * k64
-                + m9 * l6 * u6 * u6 * k70 + m17 * l9 * u9 * u9 * k79
-                + m16 * l12 * u12 * u12 * k88 + m8 * l5 * u5 * u5 * k67
-                + m3 * l2 * u2 * u2 * k58 + m14 * l13 * u13 * u13 * k91)
-            + (m15 * l15 * u15 * u15 * k97 + m10 * l9 * u9 * u9 * k79
-                + m19 * l6 * u6 * u6 * k70 + m2 * l2 * u2 * u2 * k58
-                + m17 * l10 * u10 * u10 * k82 + m15 * l12 * u12 * u12 * k88
-                + m16 * l3 * u3 * u3 * k61 + m11 * l2 * u2 * u2 * k58
-                + m18 * l13 * u13 * u13 * k91 + m18 * l5 * u5 * u5 * k67
-                + m13 * l13 * u13 * u13 * k91 + m13 * l2 * u2 * u2 * k58
-                + m19 * l2 * u2 * u2 * k58 + m16 * l13 * u13 * u13 * k91
-                + m7 * l6 * u6 * u6 * k70 + m12 * l9 * u9 * u9 * k79)
-            + (m12 * l12 * u12 * u12 * k88 + m17 * l15 * u15 * u15 * k97 - m19 * g * k56
-                - m16 * g * k56 + m15 * l13 * u13 * u13 * k91
-                + m18 * l17 * u17 * u17 * k103 + m17 * l5 * u5 * u5 * k67
-                + m17 * l2 * u2 * u2 * k58 + m16 * l4 * u4 * u4 * k64
-                + m16 * l8 * u8 * u8 * k76 + m14 * l10 * u10 * u10 * k82
-                + m19 * l7 * u7 * u7 * k73 - m6 * g * k56 + m17 * l8 * u8 * u8 * k76
-                + m16 * l11 * u11 * u11 * k85 + m10 * l2 * u2 * u2 * k58)
-            + (m18 * l8 * u8 * u8 * k76 + m17 * l6 * u6 * u6 * k70
-                + m17 * l13 * u13 * u13 * k91 + m16 * l10 * u10 * u10 * k82
-                + m9 * l4 * u4 * u4 * k64 + m14 * l8 * u8 * u8 * k76
-                + m14 * l4 * u4 * u4 * k64 + m15 * l14 * u14 * u14 * k94
-                + m18 * l10 * u10 * u10 * k82 + m14 * l6 * u6 * u6 * k70
-                + m8 * l2 * u2 * u2 * k58 + m15 * l5 * u5 * u5 * k67
-                + m16 * l7 * u7 * u7 * k73 + m12 * l10 * u10 * u10 * k82
-                + m3 * l3 * u3 * u3 * k61 + m13 * l9 * u9 * u9 * k79)
-            + (m19 * l14 * u14 * u14 * k94 + m10 * l3 * u3 * u3 * k61
-                + m11 * l6 * u6 * u6 * k70 + m6 * l2 * u2 * u2 * k58
-                + m19 * l13 * u13 * u13 * k91 + m18 * l3 * u3 * u3 * k61 - m10 * g * k56
-                + m6 * l5 * u5 * u5 * k67 + m19 * l11 * u11 * u11 * k85
-                + m19 * l3 * u3 * u3 * k61 - m7 * g * k56 + m14 * l3 * u3 * u3 * k61
-                + m4 * l3 * u3 * u3 * k61 + m10 * l7 * u7 * u7 * k73 - m3 * g * k56
-                - m17 * g * k56)
-            + (m19 * l15 * u15 * u15 * k97 + m8 * l3 * u3 * u3 * k61 - m5 * g * k56
-                + m13 * l11 * u11 * u11 * k85 + m11 * l10 * u10 * u10 * k82
-                + m17 * l11 * u11 * u11 * k85 + m16 * l16 * u16 * u16 * k100
-                + m19 * l8 * u8 * u8 * k76 + m12 * l11 * u11 * u11 * k85
-                + m10 * l5 * u5 * u5 * k67 + m12 * l3 * u3 * u3 * k61
-                + m15 * l9 * u9 * u9 * k79 + m9 * l7 * u7 * u7 * k73
-                + m18 * l18 * u18 * u18 * k106));
+        * ((m14 * l11 * u11 * u11 * k246 + m5 * l2 * u2 * u2 * k247
+            + m8 * l8 * u8 * u8 * k248 + m18 * l2 * u2 * u2 * k247
+            + m9 * l5 * u5 * u5 * k249 + m18 * l15 * u15 * u15 * k250
+            + m7 * l2 * u2 * u2 * k247 + m11 * l3 * u3 * u3 * k251
+            + m14 * l14 * u14 * u14 * k252 + m13 * l10 * u10 * u10 * k253
+            + m15 * l4 * u4 * u4 * k254 + m13 * l3 * u3 * u3 * k251
+            + m7 * l7 * u7 * u7 * k255 + m10 * l6 * u6 * u6 * k256
+            + m15 * l6 * u6 * u6 * k256 + m14 * l9 * u9 * u9 * k257)
+            + (m4 * l2 * u2 * u2 * k247 + m19 * l16 * u16 * u16 * k258
+                + m12 * l5 * u5 * u5 * k249 + m14 * l2 * u2 * u2 * k247
+                + m16 * l2 * u2 * u2 * k247 + m18 * l16 * u16 * u16 * k258
+                - m13 * g * k57 + m17 * l16 * u16 * u16 * k258 + m5 * l4 * u4 * u4 * k254
+                + m8 * l6 * u6 * u6 * k256 + m10 * l10 * u10 * u10 * k253 - m12 * g * k57
+                + m19 * l9 * u9 * u9 * k257 + m17 * l14 * u14 * u14 * k252
+                + m11 * l11 * u11 * u11 * k246 + m9 * l9 * u9 * u9 * k257)
+            + (-(m8 * g * k57) + m11 * l7 * u7 * u7 * k255 + m19 * l10 * u10 * u10 * k253
+                + m19 * l18 * u18 * u18 * k259 + m17 * l7 * u7 * u7 * k255
+                + m15 * l10 * u10 * u10 * k253 - m11 * g * k57
+                + m18 * l6 * u6 * u6 * k256 + m5 * l5 * u5 * u5 * k249
+                + m12 * l2 * u2 * u2 * k247 - m2 * g * k57 + m19 * l5 * u5 * u5 * k249
+                + m16 * l14 * u14 * u14 * k252 + m14 * l12 * u12 * u12 * k260
+                + m19 * l19 * u19 * u19 * k261 + m19 * l4 * u4 * u4 * k254)
+            + (m15 * l11 * u11 * u11 * k246 + m14 * l5 * u5 * u5 * k249
+                + m16 * l15 * u15 * u15 * k250 + m6 * l6 * u6 * u6 * k256 - m4 * g * k57
+                + m9 * l2 * u2 * u2 * k247 + m17 * l4 * u4 * u4 * k254
+                + m6 * l3 * u3 * u3 * k251 + m17 * l3 * u3 * u3 * k251
+                + m11 * l8 * u8 * u8 * k248 + m6 * l4 * u4 * u4 * k254
+                + m15 * l2 * u2 * u2 * k247 + m16 * l6 * u6 * u6 * k256 - m15 * g * k57
+                + m12 * l7 * u7 * u7 * k255 + m13 * l6 * u6 * u6 * k256)
+            + (m10 * l4 * u4 * u4 * k254 - m18 * g * k57 + m13 * l7 * u7 * u7 * k255
+                + m12 * l4 * u4 * u4 * k254 + m15 * l8 * u8 * u8 * k248
+                + m8 * l4 * u4 * u4 * k254 + m18 * l12 * u12 * u12 * k260
+                + m4 * l4 * u4 * u4 * k254 + m14 * l7 * u7 * u7 * k255
+                + m7 * l3 * u3 * u3 * k251 + m13 * l4 * u4 * u4 * k254
+                + m15 * l3 * u3 * u3 * k251 + m18 * l14 * u14 * u14 * k252
+                + m18 * l11 * u11 * u11 * k246 + m9 * l3 * u3 * u3 * k251
+                + m13 * l8 * u8 * u8 * k248)
+            + (-(m1 * g * k57) + m13 * l12 * u12 * u12 * k260 - m14 * g * k57
+                + m11 * l5 * u5 * u5 * k249 + m19 * l17 * u17 * u17 * k262
+                + m19 * l12 * u12 * u12 * k260 + m7 * l5 * u5 * u5 * k249
+                + m18 * l4 * u4 * u4 * k254 - m9 * g * k57 + m15 * l7 * u7 * u7 * k255
+                + m18 * l7 * u7 * u7 * k255 + m16 * l5 * u5 * u5 * k249
+                + m12 * l8 * u8 * u8 * k248 + m17 * l17 * u17 * u17 * k262
+                + m9 * l8 * u8 * u8 * k248 + m17 * l12 * u12 * u12 * k260)
+            + (m5 * l3 * u3 * u3 * k251 + m10 * l8 * u8 * u8 * k248
+                + m18 * l9 * u9 * u9 * k257 + m16 * l9 * u9 * u9 * k257
+                + m8 * l7 * u7 * u7 * k255 + m12 * l6 * u6 * u6 * k256
+                + m11 * l9 * u9 * u9 * k257 + m7 * l4 * u4 * u4 * k254
+                + m13 * l5 * u5 * u5 * k249 + m11 * l4 * u4 * u4 * k254
+                + m9 * l6 * u6 * u6 * k256 + m17 * l9 * u9 * u9 * k257
+                + m16 * l12 * u12 * u12 * k260 + m8 * l5 * u5 * u5 * k249
+                + m3 * l2 * u2 * u2 * k247 + m14 * l13 * u13 * u13 * k263)
+            + (m15 * l15 * u15 * u15 * k250 + m10 * l9 * u9 * u9 * k257
+                + m19 * l6 * u6 * u6 * k256 + m2 * l2 * u2 * u2 * k247
+                + m17 * l10 * u10 * u10 * k253 + m15 * l12 * u12 * u12 * k260
+                + m16 * l3 * u3 * u3 * k251 + m11 * l2 * u2 * u2 * k247
+                + m18 * l13 * u13 * u13 * k263 + m18 * l5 * u5 * u5 * k249
+                + m13 * l13 * u13 * u13 * k263 + m13 * l2 * u2 * u2 * k247
+                + m19 * l2 * u2 * u2 * k247 + m16 * l13 * u13 * u13 * k263
+                + m7 * l6 * u6 * u6 * k256 + m12 * l9 * u9 * u9 * k257)
+            + (m12 * l12 * u12 * u12 * k260 + m17 * l15 * u15 * u15 * k250
+                - m19 * g * k57 - m16 * g * k57 + m15 * l13 * u13 * u13 * k263
+                + m18 * l17 * u17 * u17 * k262 + m17 * l5 * u5 * u5 * k249
+                + m17 * l2 * u2 * u2 * k247 + m16 * l4 * u4 * u4 * k254
+                + m16 * l8 * u8 * u8 * k248 + m14 * l10 * u10 * u10 * k253
+                + m19 * l7 * u7 * u7 * k255 - m6 * g * k57 + m17 * l8 * u8 * u8 * k248
+                + m16 * l11 * u11 * u11 * k246 + m10 * l2 * u2 * u2 * k247)
+            + (m18 * l8 * u8 * u8 * k248 + m17 * l6 * u6 * u6 * k256
+                + m17 * l13 * u13 * u13 * k263 + m16 * l10 * u10 * u10 * k253
+                + m9 * l4 * u4 * u4 * k254 + m14 * l8 * u8 * u8 * k248
+                + m14 * l4 * u4 * u4 * k254 + m15 * l14 * u14 * u14 * k252
+                + m18 * l10 * u10 * u10 * k253 + m14 * l6 * u6 * u6 * k256
+                + m8 * l2 * u2 * u2 * k247 + m15 * l5 * u5 * u5 * k249
+                + m16 * l7 * u7 * u7 * k255 + m12 * l10 * u10 * u10 * k253
+                + m3 * l3 * u3 * u3 * k251 + m13 * l9 * u9 * u9 * k257)
+            + (m19 * l14 * u14 * u14 * k252 + m10 * l3 * u3 * u3 * k251
+                + m11 * l6 * u6 * u6 * k256 + m6 * l2 * u2 * u2 * k247
+                + m19 * l13 * u13 * u13 * k263 + m18 * l3 * u3 * u3 * k251
+                - m10 * g * k57 + m6 * l5 * u5 * u5 * k249 + m19 * l11 * u11 * u11 * k246
+                + m19 * l3 * u3 * u3 * k251 - m7 * g * k57 + m14 * l3 * u3 * u3 * k251
+                + m4 * l3 * u3 * u3 * k251 + m10 * l7 * u7 * u7 * k255 - m3 * g * k57
+                - m17 * g * k57)
+            + (m19 * l15 * u15 * u15 * k250 + m8 * l3 * u3 * u3 * k251 - m5 * g * k57
+                + m13 * l11 * u11 * u11 * k246 + m11 * l10 * u10 * u10 * k253
+                + m17 * l11 * u11 * u11 * k246 + m16 * l16 * u16 * u16 * k258
+                + m19 * l8 * u8 * u8 * k248 + m12 * l11 * u11 * u11 * k246
+                + m10 * l5 * u5 * u5 * k249 + m12 * l3 * u3 * u3 * k251
+                + m15 * l9 * u9 * u9 * k257 + m9 * l7 * u7 * u7 * k255
+                + m18 * l18 * u18 * u18 * k259));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k58) + m18 * l16 * u16 * u16 * k137
-            + m17 * l4 * u4 * u4 * k113 - m6 * l1 * u1 * u1 * k58
-            + m11 * l10 * u10 * u10 * k125 + m18 * l5 * u5 * u5 * k115
-            + m18 * l17 * u17 * u17 * k139 + m13 * l13 * u13 * u13 * k131
-            + m15 * l6 * u6 * u6 * k117 + m12 * l10 * u10 * u10 * k125
-            + m9 * l7 * u7 * u7 * k119 + m10 * l5 * u5 * u5 * k115
-            + m19 * l11 * u11 * u11 * k127 + m16 * l9 * u9 * u9 * k123
-            + m7 * l7 * u7 * u7 * k119 - m13 * l1 * u1 * u1 * k58)
-            + (m6 * l3 * u3 * u3 * k111 + m14 * l9 * u9 * u9 * k123
-                + m16 * l14 * u14 * u14 * k133 + m11 * l11 * u11 * u11 * k127
-                + m10 * l3 * u3 * u3 * k111 + m5 * l3 * u3 * u3 * k111
-                + m18 * l13 * u13 * u13 * k131 - m5 * l1 * u1 * u1 * k58 - m2 * g * k57
-                + m3 * l3 * u3 * u3 * k111 + m19 * l8 * u8 * u8 * k121
-                + m17 * l13 * u13 * u13 * k131 + m17 * l10 * u10 * u10 * k125
-                + m13 * l11 * u11 * u11 * k127 - m12 * l1 * u1 * u1 * k58
-                + m7 * l6 * u6 * u6 * k117)
-            + (m17 * l14 * u14 * u14 * k133 + m19 * l3 * u3 * u3 * k111
-                - m16 * l1 * u1 * u1 * k58 + m6 * l6 * u6 * u6 * k117
-                + m8 * l8 * u8 * u8 * k121 + m12 * l3 * u3 * u3 * k111
-                + m19 * l13 * u13 * u13 * k131 + m19 * l5 * u5 * u5 * k115
-                + m17 * l16 * u16 * u16 * k137 + m11 * l4 * u4 * u4 * k113
-                + m11 * l6 * u6 * u6 * k117 + m16 * l11 * u11 * u11 * k127 - m5 * g * k57
-                + m15 * l11 * u11 * u11 * k127 + m10 * l7 * u7 * u7 * k119
-                + m16 * l7 * u7 * u7 * k119)
-            + (m11 * l8 * u8 * u8 * k121 + m19 * l19 * u19 * u19 * k143 - m16 * g * k57
-                + m16 * l6 * u6 * u6 * k117 - m4 * g * k57 - m14 * g * k57
-                + m13 * l5 * u5 * u5 * k115 + m17 * l11 * u11 * u11 * k127
-                + m18 * l14 * u14 * u14 * k133 + m12 * l9 * u9 * u9 * k123
-                + m15 * l5 * u5 * u5 * k115 + m9 * l5 * u5 * u5 * k115
-                + m15 * l10 * u10 * u10 * k125 - m19 * g * k57
-                + m16 * l15 * u15 * u15 * k135 - m11 * g * k57)
-            + (m8 * l3 * u3 * u3 * k111 + m16 * l8 * u8 * u8 * k121
-                + m14 * l12 * u12 * u12 * k129 + m12 * l7 * u7 * u7 * k119
-                + m13 * l12 * u12 * u12 * k129 + m5 * l5 * u5 * u5 * k115
-                + m8 * l6 * u6 * u6 * k117 + m7 * l5 * u5 * u5 * k115
-                + m13 * l3 * u3 * u3 * k111 + m12 * l5 * u5 * u5 * k115
-                - m17 * l1 * u1 * u1 * k58 + m17 * l17 * u17 * u17 * k139
-                + m15 * l13 * u13 * u13 * k131 + m8 * l4 * u4 * u4 * k113
-                + m18 * l3 * u3 * u3 * k111 + m13 * l8 * u8 * u8 * k121)
-            + (m19 * l15 * u15 * u15 * k135 - m17 * g * k57 + m12 * l6 * u6 * u6 * k117
-                + m5 * l4 * u4 * u4 * k113 + m19 * l4 * u4 * u4 * k113
-                + m12 * l8 * u8 * u8 * k121 + m15 * l12 * u12 * u12 * k129
-                + m14 * l7 * u7 * u7 * k119 + m16 * l16 * u16 * u16 * k137
-                + m12 * l4 * u4 * u4 * k113 + m12 * l11 * u11 * u11 * k127
-                + m4 * l3 * u3 * u3 * k111 + m15 * l9 * u9 * u9 * k123
-                + m11 * l5 * u5 * u5 * k115 + m11 * l7 * u7 * u7 * k119
-                + m16 * l10 * u10 * u10 * k125)
-            + (-(m7 * l1 * u1 * u1 * k58) + m7 * l4 * u4 * u4 * k113
-                - m4 * l1 * u1 * u1 * k58 + m19 * l10 * u10 * u10 * k125
-                + m18 * l15 * u15 * u15 * k135 + m17 * l7 * u7 * u7 * k119
-                + m14 * l14 * u14 * u14 * k133 + m19 * l12 * u12 * u12 * k129
-                - m9 * g * k57 + m18 * l9 * u9 * u9 * k123 + m14 * l3 * u3 * u3 * k111
-                + m10 * l9 * u9 * u9 * k123 + m14 * l5 * u5 * u5 * k115
-                + m10 * l10 * u10 * u10 * k125 + m8 * l7 * u7 * u7 * k119
-                + m19 * l16 * u16 * u16 * k137)
-            + (m15 * l3 * u3 * u3 * k111 + m19 * l18 * u18 * u18 * k141
-                - m15 * l1 * u1 * u1 * k58 + m14 * l8 * u8 * u8 * k121
-                + m13 * l4 * u4 * u4 * k113 - m19 * l1 * u1 * u1 * k58 - m7 * g * k57
-                - m9 * l1 * u1 * u1 * k58 + m18 * l8 * u8 * u8 * k121 - m10 * g * k57
-                + m9 * l8 * u8 * u8 * k121 + m13 * l6 * u6 * u6 * k117
-                + m18 * l7 * u7 * u7 * k119 + m13 * l7 * u7 * u7 * k119
-                + m18 * l6 * u6 * u6 * k117 + m11 * l3 * u3 * u3 * k111)
-            + (-(m18 * l1 * u1 * u1 * k58) + m16 * l13 * u13 * u13 * k131
-                + m15 * l15 * u15 * u15 * k135 - m14 * l1 * u1 * u1 * k58
-                - m8 * l1 * u1 * u1 * k58 + m15 * l7 * u7 * u7 * k119
-                + m12 * l12 * u12 * u12 * k129 + m6 * l4 * u4 * u4 * k113
-                + m14 * l11 * u11 * u11 * k127 + m14 * l4 * u4 * u4 * k113
-                + m10 * l6 * u6 * u6 * k117 + m19 * l14 * u14 * u14 * k133
-                + m14 * l13 * u13 * u13 * k131 + m15 * l8 * u8 * u8 * k121
-                + m9 * l3 * u3 * u3 * k111 + m14 * l6 * u6 * u6 * k117)
-            + (-(m13 * g * k57) + m10 * l8 * u8 * u8 * k121
-                + m18 * l18 * u18 * u18 * k141 + m13 * l10 * u10 * u10 * k125
-                + m19 * l9 * u9 * u9 * k123 + m17 * l6 * u6 * u6 * k117
-                + m9 * l6 * u6 * u6 * k117 + m19 * l17 * u17 * u17 * k139
-                + m15 * l4 * u4 * u4 * k113 + m13 * l9 * u9 * u9 * k123 - m8 * g * k57
-                - m18 * g * k57 + m9 * l4 * u4 * u4 * k113 + m15 * l14 * u14 * u14 * k133
-                + m16 * l4 * u4 * u4 * k113 + m16 * l3 * u3 * u3 * k111)
-            + (m8 * l5 * u5 * u5 * k115 + m17 * l3 * u3 * u3 * k111
-                + m18 * l11 * u11 * u11 * k127 + m19 * l7 * u7 * u7 * k119
-                - m12 * g * k57 + m9 * l9 * u9 * u9 * k123 + m16 * l5 * u5 * u5 * k115
-                + m14 * l10 * u10 * u10 * k125 - m11 * l1 * u1 * u1 * k58
-                + m17 * l5 * u5 * u5 * k115 + m17 * l9 * u9 * u9 * k123
-                + m17 * l15 * u15 * u15 * k135 - m10 * l1 * u1 * u1 * k58
-                + m18 * l10 * u10 * u10 * k125 - m6 * g * k57
-                + m10 * l4 * u4 * u4 * k113)
-            + (-(m15 * g * k57) + m7 * l3 * u3 * u3 * k111 + m16 * l12 * u12 * u12 * k129
-                + m18 * l12 * u12 * u12 * k129 + m17 * l8 * u8 * u8 * k121
-                + m17 * l12 * u12 * u12 * k129 + m18 * l4 * u4 * u4 * k113
-                - m2 * l1 * u1 * u1 * k58 + m11 * l9 * u9 * u9 * k123
-                + m19 * l6 * u6 * u6 * k117 + m6 * l5 * u5 * u5 * k115 - m3 * g * k57
-                + m4 * l4 * u4 * u4 * k113));
+        * ((-(m3 * l1 * u1 * u1 * k247) + m18 * l16 * u16 * u16 * k264
+            + m17 * l4 * u4 * u4 * k265 - m6 * l1 * u1 * u1 * k247
+            + m11 * l10 * u10 * u10 * k266 + m18 * l5 * u5 * u5 * k267
+            + m18 * l17 * u17 * u17 * k268 + m13 * l13 * u13 * u13 * k269
+            + m15 * l6 * u6 * u6 * k270 + m12 * l10 * u10 * u10 * k266
+            + m9 * l7 * u7 * u7 * k271 + m10 * l5 * u5 * u5 * k267
+            + m19 * l11 * u11 * u11 * k272 + m16 * l9 * u9 * u9 * k273
+            + m7 * l7 * u7 * u7 * k271 - m13 * l1 * u1 * u1 * k247)
+            + (m6 * l3 * u3 * u3 * k274 + m14 * l9 * u9 * u9 * k273
+                + m16 * l14 * u14 * u14 * k275 + m11 * l11 * u11 * u11 * k272
+                + m10 * l3 * u3 * u3 * k274 + m5 * l3 * u3 * u3 * k274
+                + m18 * l13 * u13 * u13 * k269 - m5 * l1 * u1 * u1 * k247 - m2 * g * k56
+                + m3 * l3 * u3 * u3 * k274 + m19 * l8 * u8 * u8 * k276
+                + m17 * l13 * u13 * u13 * k269 + m17 * l10 * u10 * u10 * k266
+                + m13 * l11 * u11 * u11 * k272 - m12 * l1 * u1 * u1 * k247
+                + m7 * l6 * u6 * u6 * k270)
+            + (m17 * l14 * u14 * u14 * k275 + m19 * l3 * u3 * u3 * k274
+                - m16 * l1 * u1 * u1 * k247 + m6 * l6 * u6 * u6 * k270
+                + m8 * l8 * u8 * u8 * k276 + m12 * l3 * u3 * u3 * k274
+                + m19 * l13 * u13 * u13 * k269 + m19 * l5 * u5 * u5 * k267
+                + m17 * l16 * u16 * u16 * k264 + m11 * l4 * u4 * u4 * k265
+                + m11 * l6 * u6 * u6 * k270 + m16 * l11 * u11 * u11 * k272 - m5 * g * k56
+                + m15 * l11 * u11 * u11 * k272 + m10 * l7 * u7 * u7 * k271
+                + m16 * l7 * u7 * u7 * k271)
+            + (m11 * l8 * u8 * u8 * k276 + m19 * l19 * u19 * u19 * k277 - m16 * g * k56
+                + m16 * l6 * u6 * u6 * k270 - m4 * g * k56 - m14 * g * k56
+                + m13 * l5 * u5 * u5 * k267 + m17 * l11 * u11 * u11 * k272
+                + m18 * l14 * u14 * u14 * k275 + m12 * l9 * u9 * u9 * k273
+                + m15 * l5 * u5 * u5 * k267 + m9 * l5 * u5 * u5 * k267
+                + m15 * l10 * u10 * u10 * k266 - m19 * g * k56
+                + m16 * l15 * u15 * u15 * k278 - m11 * g * k56)
+            + (m8 * l3 * u3 * u3 * k274 + m16 * l8 * u8 * u8 * k276
+                + m14 * l12 * u12 * u12 * k279 + m12 * l7 * u7 * u7 * k271
+                + m13 * l12 * u12 * u12 * k279 + m5 * l5 * u5 * u5 * k267
+                + m8 * l6 * u6 * u6 * k270 + m7 * l5 * u5 * u5 * k267
+                + m13 * l3 * u3 * u3 * k274 + m12 * l5 * u5 * u5 * k267
+                - m17 * l1 * u1 * u1 * k247 + m17 * l17 * u17 * u17 * k268
+                + m15 * l13 * u13 * u13 * k269 + m8 * l4 * u4 * u4 * k265
+                + m18 * l3 * u3 * u3 * k274 + m13 * l8 * u8 * u8 * k276)
+            + (m19 * l15 * u15 * u15 * k278 - m17 * g * k56 + m12 * l6 * u6 * u6 * k270
+                + m5 * l4 * u4 * u4 * k265 + m19 * l4 * u4 * u4 * k265
+                + m12 * l8 * u8 * u8 * k276 + m15 * l12 * u12 * u12 * k279
+                + m14 * l7 * u7 * u7 * k271 + m16 * l16 * u16 * u16 * k264
+                + m12 * l4 * u4 * u4 * k265 + m12 * l11 * u11 * u11 * k272
+                + m4 * l3 * u3 * u3 * k274 + m15 * l9 * u9 * u9 * k273
+                + m11 * l5 * u5 * u5 * k267 + m11 * l7 * u7 * u7 * k271
+                + m16 * l10 * u10 * u10 * k266)
+            + (-(m7 * l1 * u1 * u1 * k247) + m7 * l4 * u4 * u4 * k265
+                - m4 * l1 * u1 * u1 * k247 + m19 * l10 * u10 * u10 * k266
+                + m18 * l15 * u15 * u15 * k278 + m17 * l7 * u7 * u7 * k271
+                + m14 * l14 * u14 * u14 * k275 + m19 * l12 * u12 * u12 * k279
+                - m9 * g * k56 + m18 * l9 * u9 * u9 * k273 + m14 * l3 * u3 * u3 * k274
+                + m10 * l9 * u9 * u9 * k273 + m14 * l5 * u5 * u5 * k267
+                + m10 * l10 * u10 * u10 * k266 + m8 * l7 * u7 * u7 * k271
+                + m19 * l16 * u16 * u16 * k264)
+            + (m15 * l3 * u3 * u3 * k274 + m19 * l18 * u18 * u18 * k280
+                - m15 * l1 * u1 * u1 * k247 + m14 * l8 * u8 * u8 * k276
+                + m13 * l4 * u4 * u4 * k265 - m19 * l1 * u1 * u1 * k247 - m7 * g * k56
+                - m9 * l1 * u1 * u1 * k247 + m18 * l8 * u8 * u8 * k276 - m10 * g * k56
+                + m9 * l8 * u8 * u8 * k276 + m13 * l6 * u6 * u6 * k270
+                + m18 * l7 * u7 * u7 * k271 + m13 * l7 * u7 * u7 * k271
+                + m18 * l6 * u6 * u6 * k270 + m11 * l3 * u3 * u3 * k274)
+            + (-(m18 * l1 * u1 * u1 * k247) + m16 * l13 * u13 * u13 * k269
+                + m15 * l15 * u15 * u15 * k278 - m14 * l1 * u1 * u1 * k247
+                - m8 * l1 * u1 * u1 * k247 + m15 * l7 * u7 * u7 * k271
+                + m12 * l12 * u12 * u12 * k279 + m6 * l4 * u4 * u4 * k265
+                + m14 * l11 * u11 * u11 * k272 + m14 * l4 * u4 * u4 * k265
+                + m10 * l6 * u6 * u6 * k270 + m19 * l14 * u14 * u14 * k275
+                + m14 * l13 * u13 * u13 * k269 + m15 * l8 * u8 * u8 * k276
+                + m9 * l3 * u3 * u3 * k274 + m14 * l6 * u6 * u6 * k270)
+            + (-(m13 * g * k56) + m10 * l8 * u8 * u8 * k276
+                + m18 * l18 * u18 * u18 * k280 + m13 * l10 * u10 * u10 * k266
+                + m19 * l9 * u9 * u9 * k273 + m17 * l6 * u6 * u6 * k270
+                + m9 * l6 * u6 * u6 * k270 + m19 * l17 * u17 * u17 * k268
+                + m15 * l4 * u4 * u4 * k265 + m13 * l9 * u9 * u9 * k273 - m8 * g * k56
+                - m18 * g * k56 + m9 * l4 * u4 * u4 * k265 + m15 * l14 * u14 * u14 * k275
+                + m16 * l4 * u4 * u4 * k265 + m16 * l3 * u3 * u3 * k274)
+            + (m8 * l5 * u5 * u5 * k267 + m17 * l3 * u3 * u3 * k274
+                + m18 * l11 * u11 * u11 * k272 + m19 * l7 * u7 * u7 * k271
+                - m12 * g * k56 + m9 * l9 * u9 * u9 * k273 + m16 * l5 * u5 * u5 * k267
+                + m14 * l10 * u10 * u10 * k266 - m11 * l1 * u1 * u1 * k247
+                + m17 * l5 * u5 * u5 * k267 + m17 * l9 * u9 * u9 * k273
+                + m17 * l15 * u15 * u15 * k278 - m10 * l1 * u1 * u1 * k247
+                + m18 * l10 * u10 * u10 * k266 - m6 * g * k56
+                + m10 * l4 * u4 * u4 * k265)
+            + (-(m15 * g * k56) + m7 * l3 * u3 * u3 * k274 + m16 * l12 * u12 * u12 * k279
+                + m18 * l12 * u12 * u12 * k279 + m17 * l8 * u8 * u8 * k276
+                + m17 * l12 * u12 * u12 * k279 + m18 * l4 * u4 * u4 * k265
+                - m2 * l1 * u1 * u1 * k247 + m11 * l9 * u9 * u9 * k273
+                + m19 * l6 * u6 * u6 * k270 + m6 * l5 * u5 * u5 * k267 - m3 * g * k56
+                + m4 * l4 * u4 * u4 * k265));
     rhs[3] = l3
-        * ((m16 * l15 * u15 * u15 * k167 + m11 * l11 * u11 * u11 * k159
-            + m16 * l13 * u13 * u13 * k163 - m4 * g * k60 + m10 * l4 * u4 * u4 * k145
-            + m10 * l8 * u8 * u8 * k153 + m10 * l5 * u5 * u5 * k147
-            - m14 * l2 * u2 * u2 * k111 + m19 * l11 * u11 * u11 * k159
-            - m13 * l2 * u2 * u2 * k111 + m11 * l8 * u8 * u8 * k153
-            + m12 * l5 * u5 * u5 * k147 - m4 * l2 * u2 * u2 * k111
-            + m15 * l13 * u13 * u13 * k163 + m7 * l7 * u7 * u7 * k151
-            + m16 * l12 * u12 * u12 * k161)
-            + (-(m17 * l2 * u2 * u2 * k111) + m11 * l5 * u5 * u5 * k147
-                + m6 * l4 * u4 * u4 * k145 + m14 * l4 * u4 * u4 * k145
-                + m13 * l8 * u8 * u8 * k153 + m11 * l10 * u10 * u10 * k157
-                - m6 * l1 * u1 * u1 * k61 - m10 * l2 * u2 * u2 * k111 - m10 * g * k60
-                + m9 * l8 * u8 * u8 * k153 + m5 * l4 * u4 * u4 * k145
-                + m7 * l5 * u5 * u5 * k147 + m8 * l6 * u6 * u6 * k149
-                + m14 * l13 * u13 * u13 * k163 + m15 * l11 * u11 * u11 * k159
-                + m19 * l6 * u6 * u6 * k149)
-            + (m18 * l4 * u4 * u4 * k145 + m17 * l10 * u10 * u10 * k157
-                + m10 * l7 * u7 * u7 * k151 - m12 * l2 * u2 * u2 * k111
-                - m15 * l1 * u1 * u1 * k61 + m17 * l5 * u5 * u5 * k147
-                + m9 * l9 * u9 * u9 * k155 - m14 * g * k60 + m17 * l14 * u14 * u14 * k165
-                + m12 * l9 * u9 * u9 * k155 + m19 * l10 * u10 * u10 * k157
-                - m3 * l2 * u2 * u2 * k111 - m7 * l2 * u2 * u2 * k111
-                + m19 * l13 * u13 * u13 * k163 + m13 * l4 * u4 * u4 * k145
-                + m10 * l10 * u10 * u10 * k157)
-            + (m18 * l18 * u18 * u18 * k173 + m12 * l4 * u4 * u4 * k145
-                - m9 * l2 * u2 * u2 * k111 + m13 * l5 * u5 * u5 * k147
-                + m14 * l10 * u10 * u10 * k157 + m17 * l15 * u15 * u15 * k167
-                - m15 * g * k60 - m8 * g * k60 + m19 * l15 * u15 * u15 * k167
-                - m11 * l1 * u1 * u1 * k61 - m18 * g * k60 + m16 * l6 * u6 * u6 * k149
-                - m8 * l2 * u2 * u2 * k111 + m13 * l10 * u10 * u10 * k157
-                + m12 * l8 * u8 * u8 * k153 - m16 * l2 * u2 * u2 * k111)
-            + (m19 * l14 * u14 * u14 * k165 + m15 * l8 * u8 * u8 * k153
-                + m14 * l8 * u8 * u8 * k153 - m4 * l1 * u1 * u1 * k61
-                + m8 * l5 * u5 * u5 * k147 + m6 * l6 * u6 * u6 * k149
-                + m19 * l8 * u8 * u8 * k153 + m11 * l7 * u7 * u7 * k151
-                + m19 * l5 * u5 * u5 * k147 + m15 * l9 * u9 * u9 * k155
-                - m5 * l2 * u2 * u2 * k111 - m19 * l1 * u1 * u1 * k61
-                - m14 * l1 * u1 * u1 * k61 - m6 * g * k60 - m19 * g * k60
-                + m12 * l12 * u12 * u12 * k161)
-            + (m5 * l5 * u5 * u5 * k147 + m15 * l4 * u4 * u4 * k145
-                + m18 * l6 * u6 * u6 * k149 + m17 * l6 * u6 * u6 * k149
-                + m18 * l17 * u17 * u17 * k171 + m17 * l17 * u17 * u17 * k171
-                - m18 * l1 * u1 * u1 * k61 + m16 * l16 * u16 * u16 * k169
-                + m16 * l5 * u5 * u5 * k147 + m7 * l4 * u4 * u4 * k145
-                - m18 * l2 * u2 * u2 * k111 - m11 * g * k60 + m11 * l9 * u9 * u9 * k155
-                + m18 * l14 * u14 * u14 * k165 + m9 * l7 * u7 * u7 * k151
-                + m15 * l12 * u12 * u12 * k161)
-            + (m18 * l5 * u5 * u5 * k147 + m17 * l4 * u4 * u4 * k145 - m17 * g * k60
-                + m13 * l12 * u12 * u12 * k161 + m18 * l13 * u13 * u13 * k163
-                + m18 * l9 * u9 * u9 * k155 + m8 * l4 * u4 * u4 * k145
-                + m17 * l9 * u9 * u9 * k155 + m10 * l6 * u6 * u6 * k149 - m16 * g * k60
-                + m15 * l14 * u14 * u14 * k165 + m15 * l15 * u15 * u15 * k167
-                + m13 * l13 * u13 * u13 * k163 + m18 * l16 * u16 * u16 * k169
-                + m15 * l5 * u5 * u5 * k147 - m11 * l2 * u2 * u2 * k111)
-            + (m18 * l8 * u8 * u8 * k153 - m9 * l1 * u1 * u1 * k61
-                + m16 * l7 * u7 * u7 * k151 + m9 * l6 * u6 * u6 * k149
-                + m15 * l10 * u10 * u10 * k157 + m10 * l9 * u9 * u9 * k155
-                - m12 * g * k60 + m17 * l11 * u11 * u11 * k159
-                + m14 * l12 * u12 * u12 * k161 + m11 * l4 * u4 * u4 * k145
-                + m19 * l7 * u7 * u7 * k151 + m15 * l6 * u6 * u6 * k149
-                + m19 * l12 * u12 * u12 * k161 + m17 * l7 * u7 * u7 * k151
-                + m16 * l8 * u8 * u8 * k153 + m16 * l14 * u14 * u14 * k165)
-            + (m17 * l13 * u13 * u13 * k163 + m14 * l9 * u9 * u9 * k155
-                + m8 * l8 * u8 * u8 * k153 - m16 * l1 * u1 * u1 * k61
-                - m15 * l2 * u2 * u2 * k111 - m10 * l1 * u1 * u1 * k61
-                + m19 * l16 * u16 * u16 * k169 + m12 * l11 * u11 * u11 * k159
-                + m16 * l9 * u9 * u9 * k155 + m18 * l10 * u10 * u10 * k157
-                + m16 * l10 * u10 * u10 * k157 + m12 * l7 * u7 * u7 * k151
-                - m13 * g * k60 - m3 * l1 * u1 * u1 * k61 + m19 * l17 * u17 * u17 * k171
-                + m12 * l6 * u6 * u6 * k149)
-            + (m13 * l6 * u6 * u6 * k149 - m7 * g * k60 + m14 * l14 * u14 * u14 * k165
-                + m15 * l7 * u7 * u7 * k151 + m18 * l15 * u15 * u15 * k167
-                - m12 * l1 * u1 * u1 * k61 + m19 * l19 * u19 * u19 * k175
-                - m8 * l1 * u1 * u1 * k61 + m9 * l5 * u5 * u5 * k147
-                + m13 * l7 * u7 * u7 * k151 + m14 * l6 * u6 * u6 * k149
-                + m11 * l6 * u6 * u6 * k149 + m16 * l11 * u11 * u11 * k159
-                + m17 * l8 * u8 * u8 * k153 - m17 * l1 * u1 * u1 * k61 - m3 * g * k60)
-            + (m16 * l4 * u4 * u4 * k145 - m13 * l1 * u1 * u1 * k61
-                - m19 * l2 * u2 * u2 * k111 + m14 * l7 * u7 * u7 * k151
-                + m18 * l12 * u12 * u12 * k161 + m4 * l4 * u4 * u4 * k145
-                + m19 * l9 * u9 * u9 * k155 + m19 * l4 * u4 * u4 * k145
-                + m18 * l11 * u11 * u11 * k159 + m19 * l18 * u18 * u18 * k173
-                - m7 * l1 * u1 * u1 * k61 + m6 * l5 * u5 * u5 * k147
-                + m17 * l16 * u16 * u16 * k169 - m6 * l2 * u2 * u2 * k111
-                + m7 * l6 * u6 * u6 * k149 + m14 * l11 * u11 * u11 * k159)
-            + (m18 * l7 * u7 * u7 * k151 + m13 * l11 * u11 * u11 * k159 - m9 * g * k60
-                + m9 * l4 * u4 * u4 * k145 + m12 * l10 * u10 * u10 * k157
-                + m13 * l9 * u9 * u9 * k155 - m5 * g * k60 + m17 * l12 * u12 * u12 * k161
-                + m14 * l5 * u5 * u5 * k147 + m8 * l7 * u7 * u7 * k151
-                - m5 * l1 * u1 * u1 * k61));
+        * ((m16 * l15 * u15 * u15 * k281 + m11 * l11 * u11 * u11 * k282
+            + m16 * l13 * u13 * u13 * k283 - m4 * g * k59 + m10 * l4 * u4 * u4 * k284
+            + m10 * l8 * u8 * u8 * k285 + m10 * l5 * u5 * u5 * k286
+            - m14 * l2 * u2 * u2 * k274 + m19 * l11 * u11 * u11 * k282
+            - m13 * l2 * u2 * u2 * k274 + m11 * l8 * u8 * u8 * k285
+            + m12 * l5 * u5 * u5 * k286 - m4 * l2 * u2 * u2 * k274
+            + m15 * l13 * u13 * u13 * k283 + m7 * l7 * u7 * u7 * k287
+            + m16 * l12 * u12 * u12 * k288)
+            + (-(m17 * l2 * u2 * u2 * k274) + m11 * l5 * u5 * u5 * k286
+                + m6 * l4 * u4 * u4 * k284 + m14 * l4 * u4 * u4 * k284
+                + m13 * l8 * u8 * u8 * k285 + m11 * l10 * u10 * u10 * k289
+                - m6 * l1 * u1 * u1 * k251 - m10 * l2 * u2 * u2 * k274 - m10 * g * k59
+                + m9 * l8 * u8 * u8 * k285 + m5 * l4 * u4 * u4 * k284
+                + m7 * l5 * u5 * u5 * k286 + m8 * l6 * u6 * u6 * k290
+                + m14 * l13 * u13 * u13 * k283 + m15 * l11 * u11 * u11 * k282
+                + m19 * l6 * u6 * u6 * k290)
+            + (m18 * l4 * u4 * u4 * k284 + m17 * l10 * u10 * u10 * k289
+                + m10 * l7 * u7 * u7 * k287 - m12 * l2 * u2 * u2 * k274
+                - m15 * l1 * u1 * u1 * k251 + m17 * l5 * u5 * u5 * k286
+                + m9 * l9 * u9 * u9 * k291 - m14 * g * k59 + m17 * l14 * u14 * u14 * k292
+                + m12 * l9 * u9 * u9 * k291 + m19 * l10 * u10 * u10 * k289
+                - m3 * l2 * u2 * u2 * k274 - m7 * l2 * u2 * u2 * k274
+                + m19 * l13 * u13 * u13 * k283 + m13 * l4 * u4 * u4 * k284
+                + m10 * l10 * u10 * u10 * k289)
+            + (m18 * l18 * u18 * u18 * k293 + m12 * l4 * u4 * u4 * k284
+                - m9 * l2 * u2 * u2 * k274 + m13 * l5 * u5 * u5 * k286
+                + m14 * l10 * u10 * u10 * k289 + m17 * l15 * u15 * u15 * k281
+                - m15 * g * k59 - m8 * g * k59 + m19 * l15 * u15 * u15 * k281
+                - m11 * l1 * u1 * u1 * k251 - m18 * g * k59 + m16 * l6 * u6 * u6 * k290
+                - m8 * l2 * u2 * u2 * k274 + m13 * l10 * u10 * u10 * k289
+                + m12 * l8 * u8 * u8 * k285 - m16 * l2 * u2 * u2 * k274)
+            + (m19 * l14 * u14 * u14 * k292 + m15 * l8 * u8 * u8 * k285
+                + m14 * l8 * u8 * u8 * k285 - m4 * l1 * u1 * u1 * k251
+                + m8 * l5 * u5 * u5 * k286 + m6 * l6 * u6 * u6 * k290
+                + m19 * l8 * u8 * u8 * k285 + m11 * l7 * u7 * u7 * k287
+                + m19 * l5 * u5 * u5 * k286 + m15 * l9 * u9 * u9 * k291
+                - m5 * l2 * u2 * u2 * k274 - m19 * l1 * u1 * u1 * k251
+                - m14 * l1 * u1 * u1 * k251 - m6 * g * k59 - m19 * g * k59
+                + m12 * l12 * u12 * u12 * k288)
+            + (m5 * l5 * u5 * u5 * k286 + m15 * l4 * u4 * u4 * k284
+                + m18 * l6 * u6 * u6 * k290 + m17 * l6 * u6 * u6 * k290
+                + m18 * l17 * u17 * u17 * k294 + m17 * l17 * u17 * u17 * k294
+                - m18 * l1 * u1 * u1 * k251 + m16 * l16 * u16 * u16 * k295
+                + m16 * l5 * u5 * u5 * k286 + m7 * l4 * u4 * u4 * k284
+                - m18 * l2 * u2 * u2 * k274 - m11 * g * k59 + m11 * l9 * u9 * u9 * k291
+                + m18 * l14 * u14 * u14 * k292 + m9 * l7 * u7 * u7 * k287
+                + m15 * l12 * u12 * u12 * k288)
+            + (m18 * l5 * u5 * u5 * k286 + m17 * l4 * u4 * u4 * k284 - m17 * g * k59
+                + m13 * l12 * u12 * u12 * k288 + m18 * l13 * u13 * u13 * k283
+                + m18 * l9 * u9 * u9 * k291 + m8 * l4 * u4 * u4 * k284
+                + m17 * l9 * u9 * u9 * k291 + m10 * l6 * u6 * u6 * k290 - m16 * g * k59
+                + m15 * l14 * u14 * u14 * k292 + m15 * l15 * u15 * u15 * k281
+                + m13 * l13 * u13 * u13 * k283 + m18 * l16 * u16 * u16 * k295
+                + m15 * l5 * u5 * u5 * k286 - m11 * l2 * u2 * u2 * k274)
+            + (m18 * l8 * u8 * u8 * k285 - m9 * l1 * u1 * u1 * k251
+                + m16 * l7 * u7 * u7 * k287 + m9 * l6 * u6 * u6 * k290
+                + m15 * l10 * u10 * u10 * k289 + m10 * l9 * u9 * u9 * k291
+                - m12 * g * k59 + m17 * l11 * u11 * u11 * k282
+                + m14 * l12 * u12 * u12 * k288 + m11 * l4 * u4 * u4 * k284
+                + m19 * l7 * u7 * u7 * k287 + m15 * l6 * u6 * u6 * k290
+                + m19 * l12 * u12 * u12 * k288 + m17 * l7 * u7 * u7 * k287
+                + m16 * l8 * u8 * u8 * k285 + m16 * l14 * u14 * u14 * k292)
+            + (m17 * l13 * u13 * u13 * k283 + m14 * l9 * u9 * u9 * k291
+                + m8 * l8 * u8 * u8 * k285 - m16 * l1 * u1 * u1 * k251
+                - m15 * l2 * u2 * u2 * k274 - m10 * l1 * u1 * u1 * k251
+                + m19 * l16 * u16 * u16 * k295 + m12 * l11 * u11 * u11 * k282
+                + m16 * l9 * u9 * u9 * k291 + m18 * l10 * u10 * u10 * k289
+                + m16 * l10 * u10 * u10 * k289 + m12 * l7 * u7 * u7 * k287
+                - m13 * g * k59 - m3 * l1 * u1 * u1 * k251 + m19 * l17 * u17 * u17 * k294
+                + m12 * l6 * u6 * u6 * k290)
+            + (m13 * l6 * u6 * u6 * k290 - m7 * g * k59 + m14 * l14 * u14 * u14 * k292
+                + m15 * l7 * u7 * u7 * k287 + m18 * l15 * u15 * u15 * k281
+                - m12 * l1 * u1 * u1 * k251 + m19 * l19 * u19 * u19 * k296
+                - m8 * l1 * u1 * u1 * k251 + m9 * l5 * u5 * u5 * k286
+                + m13 * l7 * u7 * u7 * k287 + m14 * l6 * u6 * u6 * k290
+                + m11 * l6 * u6 * u6 * k290 + m16 * l11 * u11 * u11 * k282
+                + m17 * l8 * u8 * u8 * k285 - m17 * l1 * u1 * u1 * k251 - m3 * g * k59)
+            + (m16 * l4 * u4 * u4 * k284 - m13 * l1 * u1 * u1 * k251
+                - m19 * l2 * u2 * u2 * k274 + m14 * l7 * u7 * u7 * k287
+                + m18 * l12 * u12 * u12 * k288 + m4 * l4 * u4 * u4 * k284
+                + m19 * l9 * u9 * u9 * k291 + m19 * l4 * u4 * u4 * k284
+                + m18 * l11 * u11 * u11 * k282 + m19 * l18 * u18 * u18 * k293
+                - m7 * l1 * u1 * u1 * k251 + m6 * l5 * u5 * u5 * k286
+                + m17 * l16 * u16 * u16 * k295 - m6 * l2 * u2 * u2 * k274
+                + m7 * l6 * u6 * u6 * k290 + m14 * l11 * u11 * u11 * k282)
+            + (m18 * l7 * u7 * u7 * k287 + m13 * l11 * u11 * u11 * k282 - m9 * g * k59
+                + m9 * l4 * u4 * u4 * k284 + m12 * l10 * u10 * u10 * k289
+                + m13 * l9 * u9 * u9 * k291 - m5 * g * k59 + m17 * l12 * u12 * u12 * k288
+                + m14 * l5 * u5 * u5 * k286 + m8 * l7 * u7 * u7 * k287
+                - m5 * l1 * u1 * u1 * k251));
     rhs[4] = l4
-        * ((m17 * l8 * u8 * u8 * k183 + m17 * l11 * u11 * u11 * k189
-            + m16 * l11 * u11 * u11 * k189 + m15 * l13 * u13 * u13 * k193
-            + m16 * l6 * u6 * u6 * k179 - m4 * l2 * u2 * u2 * k113
-            + m17 * l7 * u7 * u7 * k181 - m15 * g * k63 + m17 * l10 * u10 * u10 * k187
-            + m18 * l12 * u12 * u12 * k191 + m15 * l15 * u15 * u15 * k197
-            + m12 * l8 * u8 * u8 * k183 - m7 * g * k63 + m16 * l9 * u9 * u9 * k185
-            + m19 * l13 * u13 * u13 * k193 + m12 * l7 * u7 * u7 * k181)
-            + (-(m8 * g * k63) + m18 * l9 * u9 * u9 * k185 - m11 * l1 * u1 * u1 * k64
-                - m16 * l1 * u1 * u1 * k64 + m18 * l17 * u17 * u17 * k201
-                + m14 * l13 * u13 * u13 * k193 + m7 * l5 * u5 * u5 * k177
-                - m17 * l3 * u3 * u3 * k145 + m15 * l11 * u11 * u11 * k189
-                - m7 * l2 * u2 * u2 * k113 - m6 * g * k63 - m18 * g * k63
-                + m9 * l6 * u6 * u6 * k179 - m15 * l3 * u3 * u3 * k145
-                + m9 * l9 * u9 * u9 * k185 + m16 * l14 * u14 * u14 * k195)
-            + (m13 * l12 * u12 * u12 * k191 - m18 * l3 * u3 * u3 * k145
-                - m7 * l3 * u3 * u3 * k145 + m12 * l11 * u11 * u11 * k189
-                + m15 * l6 * u6 * u6 * k179 + m15 * l12 * u12 * u12 * k191
-                + m18 * l15 * u15 * u15 * k197 - m12 * l2 * u2 * u2 * k113
-                + m15 * l10 * u10 * u10 * k187 + m9 * l8 * u8 * u8 * k183
-                - m4 * l1 * u1 * u1 * k64 - m19 * g * k63 - m14 * l1 * u1 * u1 * k64
-                + m14 * l6 * u6 * u6 * k179 + m16 * l12 * u12 * u12 * k191
-                + m16 * l5 * u5 * u5 * k177)
-            + (-(m16 * g * k63) + m13 * l6 * u6 * u6 * k179
-                + m19 * l10 * u10 * u10 * k187 + m16 * l7 * u7 * u7 * k181
-                + m16 * l13 * u13 * u13 * k193 + m18 * l11 * u11 * u11 * k189
-                - m6 * l3 * u3 * u3 * k145 - m17 * l1 * u1 * u1 * k64
-                + m18 * l18 * u18 * u18 * k203 - m5 * l1 * u1 * u1 * k64
-                + m10 * l10 * u10 * u10 * k187 - m5 * l2 * u2 * u2 * k113
-                + m13 * l5 * u5 * u5 * k177 - m6 * l1 * u1 * u1 * k64
-                - m19 * l1 * u1 * u1 * k64 + m18 * l14 * u14 * u14 * k195)
-            + (-(m9 * l3 * u3 * u3 * k145) + m8 * l7 * u7 * u7 * k181
-                + m15 * l8 * u8 * u8 * k183 + m12 * l5 * u5 * u5 * k177
-                - m14 * l2 * u2 * u2 * k113 + m12 * l12 * u12 * u12 * k191
-                + m19 * l18 * u18 * u18 * k203 + m13 * l9 * u9 * u9 * k185
-                + m16 * l8 * u8 * u8 * k183 + m19 * l5 * u5 * u5 * k177 - m9 * g * k63
-                + m19 * l9 * u9 * u9 * k185 + m15 * l5 * u5 * u5 * k177
-                + m18 * l6 * u6 * u6 * k179 + m18 * l10 * u10 * u10 * k187
-                + m19 * l14 * u14 * u14 * k195)
-            + (m11 * l9 * u9 * u9 * k185 + m13 * l8 * u8 * u8 * k183
-                + m14 * l7 * u7 * u7 * k181 + m12 * l6 * u6 * u6 * k179
-                - m17 * l2 * u2 * u2 * k113 + m17 * l5 * u5 * u5 * k177
-                + m14 * l5 * u5 * u5 * k177 + m12 * l10 * u10 * u10 * k187
-                + m19 * l16 * u16 * u16 * k199 + m14 * l14 * u14 * u14 * k195
-                - m13 * l3 * u3 * u3 * k145 + m8 * l5 * u5 * u5 * k177
-                - m13 * l1 * u1 * u1 * k64 + m11 * l5 * u5 * u5 * k177
-                + m18 * l7 * u7 * u7 * k181 + m11 * l8 * u8 * u8 * k183)
-            + (m13 * l10 * u10 * u10 * k187 + m16 * l15 * u15 * u15 * k197
-                + m19 * l12 * u12 * u12 * k191 + m18 * l8 * u8 * u8 * k183
-                + m13 * l11 * u11 * u11 * k189 + m15 * l7 * u7 * u7 * k181
-                + m10 * l5 * u5 * u5 * k177 - m11 * l3 * u3 * u3 * k145
-                + m19 * l8 * u8 * u8 * k183 - m16 * l3 * u3 * u3 * k145
-                - m15 * l2 * u2 * u2 * k113 + m7 * l6 * u6 * u6 * k179
-                + m13 * l13 * u13 * u13 * k193 + m6 * l5 * u5 * u5 * k177
-                + m18 * l13 * u13 * u13 * k193 - m10 * l1 * u1 * u1 * k64)
-            + (m16 * l10 * u10 * u10 * k187 + m10 * l8 * u8 * u8 * k183
-                + m17 * l13 * u13 * u13 * k193 + m10 * l7 * u7 * u7 * k181
-                - m17 * g * k63 - m14 * l3 * u3 * u3 * k145 + m18 * l5 * u5 * u5 * k177
-                - m10 * g * k63 + m5 * l5 * u5 * u5 * k177 + m6 * l6 * u6 * u6 * k179
-                + m11 * l6 * u6 * u6 * k179 - m18 * l2 * u2 * u2 * k113
-                + m14 * l11 * u11 * u11 * k189 + m15 * l9 * u9 * u9 * k185
-                + m17 * l14 * u14 * u14 * k195 - m19 * l2 * u2 * u2 * k113)
-            + (m8 * l6 * u6 * u6 * k179 + m19 * l19 * u19 * u19 * k205
-                - m9 * l1 * u1 * u1 * k64 - m15 * l1 * u1 * u1 * k64
-                + m14 * l10 * u10 * u10 * k187 + m12 * l9 * u9 * u9 * k185
-                - m8 * l3 * u3 * u3 * k145 - m6 * l2 * u2 * u2 * k113
-                + m17 * l12 * u12 * u12 * k191 - m9 * l2 * u2 * u2 * k113
-                + m15 * l14 * u14 * u14 * k195 + m8 * l8 * u8 * u8 * k183
-                + m11 * l7 * u7 * u7 * k181 - m10 * l3 * u3 * u3 * k145
-                - m11 * l2 * u2 * u2 * k113 - m11 * g * k63)
-            + (m11 * l11 * u11 * u11 * k189 + m19 * l15 * u15 * u15 * k197
-                + m11 * l10 * u10 * u10 * k187 + m9 * l7 * u7 * u7 * k181
-                + m17 * l16 * u16 * u16 * k199 + m17 * l9 * u9 * u9 * k185
-                - m16 * l2 * u2 * u2 * k113 - m12 * l1 * u1 * u1 * k64
-                + m10 * l6 * u6 * u6 * k179 - m8 * l1 * u1 * u1 * k64
-                + m19 * l17 * u17 * u17 * k201 + m19 * l11 * u11 * u11 * k189
-                - m14 * g * k63 - m5 * g * k63 - m12 * g * k63
-                - m13 * l2 * u2 * u2 * k113)
-            + (m19 * l6 * u6 * u6 * k179 + m14 * l9 * u9 * u9 * k185
-                - m7 * l1 * u1 * u1 * k64 + m10 * l9 * u9 * u9 * k185
-                + m16 * l16 * u16 * u16 * k199 + m19 * l7 * u7 * u7 * k181
-                - m12 * l3 * u3 * u3 * k145 + m14 * l12 * u12 * u12 * k191
-                + m14 * l8 * u8 * u8 * k183 - m5 * l3 * u3 * u3 * k145 - m13 * g * k63
-                - m19 * l3 * u3 * u3 * k145 - m10 * l2 * u2 * u2 * k113
-                - m18 * l1 * u1 * u1 * k64 + m9 * l5 * u5 * u5 * k177
-                + m13 * l7 * u7 * u7 * k181)
-            + (-(m8 * l2 * u2 * u2 * k113) - m4 * l3 * u3 * u3 * k145
-                + m17 * l17 * u17 * u17 * k201 + m17 * l15 * u15 * u15 * k197
-                + m7 * l7 * u7 * u7 * k181 + m17 * l6 * u6 * u6 * k179
-                + m18 * l16 * u16 * u16 * k199 - m4 * g * k63));
+        * ((m17 * l8 * u8 * u8 * k297 + m17 * l11 * u11 * u11 * k298
+            + m16 * l11 * u11 * u11 * k298 + m15 * l13 * u13 * u13 * k299
+            + m16 * l6 * u6 * u6 * k300 - m4 * l2 * u2 * u2 * k265
+            + m17 * l7 * u7 * u7 * k301 - m15 * g * k61 + m17 * l10 * u10 * u10 * k302
+            + m18 * l12 * u12 * u12 * k303 + m15 * l15 * u15 * u15 * k304
+            + m12 * l8 * u8 * u8 * k297 - m7 * g * k61 + m16 * l9 * u9 * u9 * k305
+            + m19 * l13 * u13 * u13 * k299 + m12 * l7 * u7 * u7 * k301)
+            + (-(m8 * g * k61) + m18 * l9 * u9 * u9 * k305 - m11 * l1 * u1 * u1 * k254
+                - m16 * l1 * u1 * u1 * k254 + m18 * l17 * u17 * u17 * k306
+                + m14 * l13 * u13 * u13 * k299 + m7 * l5 * u5 * u5 * k307
+                - m17 * l3 * u3 * u3 * k284 + m15 * l11 * u11 * u11 * k298
+                - m7 * l2 * u2 * u2 * k265 - m6 * g * k61 - m18 * g * k61
+                + m9 * l6 * u6 * u6 * k300 - m15 * l3 * u3 * u3 * k284
+                + m9 * l9 * u9 * u9 * k305 + m16 * l14 * u14 * u14 * k308)
+            + (m13 * l12 * u12 * u12 * k303 - m18 * l3 * u3 * u3 * k284
+                - m7 * l3 * u3 * u3 * k284 + m12 * l11 * u11 * u11 * k298
+                + m15 * l6 * u6 * u6 * k300 + m15 * l12 * u12 * u12 * k303
+                + m18 * l15 * u15 * u15 * k304 - m12 * l2 * u2 * u2 * k265
+                + m15 * l10 * u10 * u10 * k302 + m9 * l8 * u8 * u8 * k297
+                - m4 * l1 * u1 * u1 * k254 - m19 * g * k61 - m14 * l1 * u1 * u1 * k254
+                + m14 * l6 * u6 * u6 * k300 + m16 * l12 * u12 * u12 * k303
+                + m16 * l5 * u5 * u5 * k307)
+            + (-(m16 * g * k61) + m13 * l6 * u6 * u6 * k300
+                + m19 * l10 * u10 * u10 * k302 + m16 * l7 * u7 * u7 * k301
+                + m16 * l13 * u13 * u13 * k299 + m18 * l11 * u11 * u11 * k298
+                - m6 * l3 * u3 * u3 * k284 - m17 * l1 * u1 * u1 * k254
+                + m18 * l18 * u18 * u18 * k309 - m5 * l1 * u1 * u1 * k254
+                + m10 * l10 * u10 * u10 * k302 - m5 * l2 * u2 * u2 * k265
+                + m13 * l5 * u5 * u5 * k307 - m6 * l1 * u1 * u1 * k254
+                - m19 * l1 * u1 * u1 * k254 + m18 * l14 * u14 * u14 * k308)
+            + (-(m9 * l3 * u3 * u3 * k284) + m8 * l7 * u7 * u7 * k301
+                + m15 * l8 * u8 * u8 * k297 + m12 * l5 * u5 * u5 * k307
+                - m14 * l2 * u2 * u2 * k265 + m12 * l12 * u12 * u12 * k303
+                + m19 * l18 * u18 * u18 * k309 + m13 * l9 * u9 * u9 * k305
+                + m16 * l8 * u8 * u8 * k297 + m19 * l5 * u5 * u5 * k307 - m9 * g * k61
+                + m19 * l9 * u9 * u9 * k305 + m15 * l5 * u5 * u5 * k307
+                + m18 * l6 * u6 * u6 * k300 + m18 * l10 * u10 * u10 * k302
+                + m19 * l14 * u14 * u14 * k308)
+            + (m11 * l9 * u9 * u9 * k305 + m13 * l8 * u8 * u8 * k297
+                + m14 * l7 * u7 * u7 * k301 + m12 * l6 * u6 * u6 * k300
+                - m17 * l2 * u2 * u2 * k265 + m17 * l5 * u5 * u5 * k307
+                + m14 * l5 * u5 * u5 * k307 + m12 * l10 * u10 * u10 * k302
+                + m19 * l16 * u16 * u16 * k310 + m14 * l14 * u14 * u14 * k308
+                - m13 * l3 * u3 * u3 * k284 + m8 * l5 * u5 * u5 * k307
+                - m13 * l1 * u1 * u1 * k254 + m11 * l5 * u5 * u5 * k307
+                + m18 * l7 * u7 * u7 * k301 + m11 * l8 * u8 * u8 * k297)
+            + (m13 * l10 * u10 * u10 * k302 + m16 * l15 * u15 * u15 * k304
+                + m19 * l12 * u12 * u12 * k303 + m18 * l8 * u8 * u8 * k297
+                + m13 * l11 * u11 * u11 * k298 + m15 * l7 * u7 * u7 * k301
+                + m10 * l5 * u5 * u5 * k307 - m11 * l3 * u3 * u3 * k284
+                + m19 * l8 * u8 * u8 * k297 - m16 * l3 * u3 * u3 * k284
+                - m15 * l2 * u2 * u2 * k265 + m7 * l6 * u6 * u6 * k300
+                + m13 * l13 * u13 * u13 * k299 + m6 * l5 * u5 * u5 * k307
+                + m18 * l13 * u13 * u13 * k299 - m10 * l1 * u1 * u1 * k254)
+            + (m16 * l10 * u10 * u10 * k302 + m10 * l8 * u8 * u8 * k297
+                + m17 * l13 * u13 * u13 * k299 + m10 * l7 * u7 * u7 * k301
+                - m17 * g * k61 - m14 * l3 * u3 * u3 * k284 + m18 * l5 * u5 * u5 * k307
+                - m10 * g * k61 + m5 * l5 * u5 * u5 * k307 + m6 * l6 * u6 * u6 * k300
+                + m11 * l6 * u6 * u6 * k300 - m18 * l2 * u2 * u2 * k265
+                + m14 * l11 * u11 * u11 * k298 + m15 * l9 * u9 * u9 * k305
+                + m17 * l14 * u14 * u14 * k308 - m19 * l2 * u2 * u2 * k265)
+            + (m8 * l6 * u6 * u6 * k300 + m19 * l19 * u19 * u19 * k311
+                - m9 * l1 * u1 * u1 * k254 - m15 * l1 * u1 * u1 * k254
+                + m14 * l10 * u10 * u10 * k302 + m12 * l9 * u9 * u9 * k305
+                - m8 * l3 * u3 * u3 * k284 - m6 * l2 * u2 * u2 * k265
+                + m17 * l12 * u12 * u12 * k303 - m9 * l2 * u2 * u2 * k265
+                + m15 * l14 * u14 * u14 * k308 + m8 * l8 * u8 * u8 * k297
+                + m11 * l7 * u7 * u7 * k301 - m10 * l3 * u3 * u3 * k284
+                - m11 * l2 * u2 * u2 * k265 - m11 * g * k61)
+            + (m11 * l11 * u11 * u11 * k298 + m19 * l15 * u15 * u15 * k304
+                + m11 * l10 * u10 * u10 * k302 + m9 * l7 * u7 * u7 * k301
+                + m17 * l16 * u16 * u16 * k310 + m17 * l9 * u9 * u9 * k305
+                - m16 * l2 * u2 * u2 * k265 - m12 * l1 * u1 * u1 * k254
+                + m10 * l6 * u6 * u6 * k300 - m8 * l1 * u1 * u1 * k254
+                + m19 * l17 * u17 * u17 * k306 + m19 * l11 * u11 * u11 * k298
+                - m14 * g * k61 - m5 * g * k61 - m12 * g * k61
+                - m13 * l2 * u2 * u2 * k265)
+            + (m19 * l6 * u6 * u6 * k300 + m14 * l9 * u9 * u9 * k305
+                - m7 * l1 * u1 * u1 * k254 + m10 * l9 * u9 * u9 * k305
+                + m16 * l16 * u16 * u16 * k310 + m19 * l7 * u7 * u7 * k301
+                - m12 * l3 * u3 * u3 * k284 + m14 * l12 * u12 * u12 * k303
+                + m14 * l8 * u8 * u8 * k297 - m5 * l3 * u3 * u3 * k284 - m13 * g * k61
+                - m19 * l3 * u3 * u3 * k284 - m10 * l2 * u2 * u2 * k265
+                - m18 * l1 * u1 * u1 * k254 + m9 * l5 * u5 * u5 * k307
+                + m13 * l7 * u7 * u7 * k301)
+            + (-(m8 * l2 * u2 * u2 * k265) - m4 * l3 * u3 * u3 * k284
+                + m17 * l17 * u17 * u17 * k306 + m17 * l15 * u15 * u15 * k304
+                + m7 * l7 * u7 * u7 * k301 + m17 * l6 * u6 * u6 * k300
+                + m18 * l16 * u16 * u16 * k310 - m4 * g * k61));
     rhs[5] = l5
-        * ((m16 * l9 * u9 * u9 * k213 - m9 * l1 * u1 * u1 * k67
-            + m9 * l8 * u8 * u8 * k211 + m7 * l6 * u6 * u6 * k207
-            + m17 * l6 * u6 * u6 * k207 + m11 * l10 * u10 * u10 * k215
-            + m19 * l18 * u18 * u18 * k231 - m5 * l2 * u2 * u2 * k115
-            + m19 * l6 * u6 * u6 * k207 + m13 * l13 * u13 * u13 * k221
-            + m17 * l8 * u8 * u8 * k211 - m19 * l3 * u3 * u3 * k147
-            + m9 * l6 * u6 * u6 * k207 + m17 * l16 * u16 * u16 * k227
-            - m5 * l4 * u4 * u4 * k177 + m10 * l10 * u10 * u10 * k215)
-            + (-(m8 * l4 * u4 * u4 * k177) - m17 * l2 * u2 * u2 * k115
-                + m17 * l11 * u11 * u11 * k217 - m9 * l3 * u3 * u3 * k147
-                + m18 * l11 * u11 * u11 * k217 + m19 * l15 * u15 * u15 * k225
-                - m12 * l4 * u4 * u4 * k177 + m12 * l10 * u10 * u10 * k215 - m7 * g * k66
-                + m18 * l8 * u8 * u8 * k211 - m14 * l2 * u2 * u2 * k115
-                + m14 * l9 * u9 * u9 * k213 + m13 * l12 * u12 * u12 * k219
-                + m15 * l14 * u14 * u14 * k223 + m10 * l8 * u8 * u8 * k211
-                + m13 * l10 * u10 * u10 * k215)
-            + (m17 * l9 * u9 * u9 * k213 + m16 * l7 * u7 * u7 * k209 - m6 * g * k66
-                + m9 * l7 * u7 * u7 * k209 + m17 * l12 * u12 * u12 * k219
-                - m14 * l4 * u4 * u4 * k177 - m13 * l2 * u2 * u2 * k115
-                + m10 * l6 * u6 * u6 * k207 + m12 * l12 * u12 * u12 * k219
-                - m13 * g * k66 + m14 * l13 * u13 * u13 * k221
-                + m17 * l7 * u7 * u7 * k209 + m12 * l6 * u6 * u6 * k207
-                + m17 * l10 * u10 * u10 * k215 - m6 * l1 * u1 * u1 * k67
-                - m17 * l4 * u4 * u4 * k177)
-            + (-(m11 * l2 * u2 * u2 * k115) + m14 * l14 * u14 * u14 * k223
-                + m11 * l7 * u7 * u7 * k209 - m5 * g * k66 + m15 * l7 * u7 * u7 * k209
-                - m16 * l1 * u1 * u1 * k67 - m6 * l3 * u3 * u3 * k147
-                + m18 * l12 * u12 * u12 * k219 - m8 * l1 * u1 * u1 * k67
-                + m16 * l8 * u8 * u8 * k211 + m14 * l6 * u6 * u6 * k207
-                - m10 * l1 * u1 * u1 * k67 + m12 * l8 * u8 * u8 * k211
-                + m17 * l15 * u15 * u15 * k225 - m12 * l1 * u1 * u1 * k67
-                + m16 * l13 * u13 * u13 * k221)
-            + (m19 * l19 * u19 * u19 * k233 + m18 * l17 * u17 * u17 * k229
-                + m15 * l12 * u12 * u12 * k219 - m19 * g * k66
-                + m16 * l15 * u15 * u15 * k225 - m14 * g * k66
-                + m18 * l16 * u16 * u16 * k227 - m16 * g * k66
-                + m18 * l13 * u13 * u13 * k221 + m18 * l6 * u6 * u6 * k207
-                + m14 * l8 * u8 * u8 * k211 - m16 * l3 * u3 * u3 * k147
-                + m7 * l7 * u7 * u7 * k209 - m7 * l2 * u2 * u2 * k115
-                - m14 * l1 * u1 * u1 * k67 + m11 * l8 * u8 * u8 * k211)
-            + (m16 * l11 * u11 * u11 * k217 - m8 * l2 * u2 * u2 * k115
-                + m18 * l7 * u7 * u7 * k209 + m15 * l13 * u13 * u13 * k221
-                - m15 * l2 * u2 * u2 * k115 - m15 * l4 * u4 * u4 * k177
-                - m10 * l2 * u2 * u2 * k115 - m17 * l3 * u3 * u3 * k147
-                + m19 * l11 * u11 * u11 * k217 + m17 * l17 * u17 * u17 * k229
-                - m13 * l3 * u3 * u3 * k147 + m9 * l9 * u9 * u9 * k213 - m15 * g * k66
-                - m6 * l4 * u4 * u4 * k177 - m16 * l4 * u4 * u4 * k177 - m9 * g * k66)
-            + (-(m12 * g * k66) + m14 * l11 * u11 * u11 * k217 - m8 * g * k66
-                - m11 * g * k66 - m19 * l2 * u2 * u2 * k115
-                + m19 * l12 * u12 * u12 * k219 - m10 * g * k66
-                + m16 * l16 * u16 * u16 * k227 + m13 * l7 * u7 * u7 * k209
-                + m8 * l8 * u8 * u8 * k211 - m11 * l4 * u4 * u4 * k177
-                + m19 * l14 * u14 * u14 * k223 - m18 * l2 * u2 * u2 * k115
-                + m19 * l9 * u9 * u9 * k213 - m5 * l1 * u1 * u1 * k67
-                + m18 * l18 * u18 * u18 * k231)
-            + (m17 * l14 * u14 * u14 * k223 + m8 * l6 * u6 * u6 * k207
-                + m15 * l11 * u11 * u11 * k217 + m11 * l11 * u11 * u11 * k217
-                + m19 * l17 * u17 * u17 * k229 - m19 * l4 * u4 * u4 * k177
-                - m17 * g * k66 + m12 * l11 * u11 * u11 * k217
-                + m13 * l9 * u9 * u9 * k213 - m12 * l3 * u3 * u3 * k147
-                + m13 * l8 * u8 * u8 * k211 - m9 * l4 * u4 * u4 * k177
-                + m18 * l9 * u9 * u9 * k213 - m10 * l3 * u3 * u3 * k147
-                + m18 * l14 * u14 * u14 * k223 - m15 * l1 * u1 * u1 * k67)
-            + (-(m7 * l1 * u1 * u1 * k67) - m5 * l3 * u3 * u3 * k147
-                - m18 * l3 * u3 * u3 * k147 + m13 * l6 * u6 * u6 * k207
-                - m17 * l1 * u1 * u1 * k67 - m19 * l1 * u1 * u1 * k67
-                + m19 * l16 * u16 * u16 * k227 + m6 * l6 * u6 * u6 * k207
-                + m10 * l9 * u9 * u9 * k213 + m16 * l10 * u10 * u10 * k215
-                + m15 * l8 * u8 * u8 * k211 + m8 * l7 * u7 * u7 * k209
-                - m13 * l1 * u1 * u1 * k67 + m19 * l8 * u8 * u8 * k211
-                + m14 * l12 * u12 * u12 * k219 + m17 * l13 * u13 * u13 * k221)
-            + (-(m6 * l2 * u2 * u2 * k115) + m11 * l6 * u6 * u6 * k207
-                - m11 * l1 * u1 * u1 * k67 - m18 * l1 * u1 * u1 * k67
-                + m12 * l9 * u9 * u9 * k213 + m12 * l7 * u7 * u7 * k209
-                - m7 * l3 * u3 * u3 * k147 - m9 * l2 * u2 * u2 * k115
-                - m16 * l2 * u2 * u2 * k115 + m16 * l6 * u6 * u6 * k207
-                + m15 * l9 * u9 * u9 * k213 - m14 * l3 * u3 * u3 * k147
-                + m15 * l15 * u15 * u15 * k225 + m19 * l13 * u13 * u13 * k221
-                - m12 * l2 * u2 * u2 * k115 - m11 * l3 * u3 * u3 * k147)
-            + (m19 * l7 * u7 * u7 * k209 + m16 * l12 * u12 * u12 * k219 - m18 * g * k66
-                + m14 * l10 * u10 * u10 * k215 + m15 * l10 * u10 * u10 * k215
-                + m16 * l14 * u14 * u14 * k223 - m15 * l3 * u3 * u3 * k147
-                + m10 * l7 * u7 * u7 * k209 - m18 * l4 * u4 * u4 * k177
-                + m14 * l7 * u7 * u7 * k209 - m13 * l4 * u4 * u4 * k177
-                + m18 * l10 * u10 * u10 * k215 + m18 * l15 * u15 * u15 * k225
-                - m10 * l4 * u4 * u4 * k177 + m15 * l6 * u6 * u6 * k207
-                - m7 * l4 * u4 * u4 * k177)
-            + (m19 * l10 * u10 * u10 * k215 - m8 * l3 * u3 * u3 * k147
-                + m11 * l9 * u9 * u9 * k213 + m13 * l11 * u11 * u11 * k217));
+        * ((m16 * l9 * u9 * u9 * k312 - m9 * l1 * u1 * u1 * k249
+            + m9 * l8 * u8 * u8 * k313 + m7 * l6 * u6 * u6 * k314
+            + m17 * l6 * u6 * u6 * k314 + m11 * l10 * u10 * u10 * k315
+            + m19 * l18 * u18 * u18 * k316 - m5 * l2 * u2 * u2 * k267
+            + m19 * l6 * u6 * u6 * k314 + m13 * l13 * u13 * u13 * k317
+            + m17 * l8 * u8 * u8 * k313 - m19 * l3 * u3 * u3 * k286
+            + m9 * l6 * u6 * u6 * k314 + m17 * l16 * u16 * u16 * k318
+            - m5 * l4 * u4 * u4 * k307 + m10 * l10 * u10 * u10 * k315)
+            + (-(m8 * l4 * u4 * u4 * k307) - m17 * l2 * u2 * u2 * k267
+                + m17 * l11 * u11 * u11 * k319 - m9 * l3 * u3 * u3 * k286
+                + m18 * l11 * u11 * u11 * k319 + m19 * l15 * u15 * u15 * k320
+                - m12 * l4 * u4 * u4 * k307 + m12 * l10 * u10 * u10 * k315 - m7 * g * k63
+                + m18 * l8 * u8 * u8 * k313 - m14 * l2 * u2 * u2 * k267
+                + m14 * l9 * u9 * u9 * k312 + m13 * l12 * u12 * u12 * k321
+                + m15 * l14 * u14 * u14 * k322 + m10 * l8 * u8 * u8 * k313
+                + m13 * l10 * u10 * u10 * k315)
+            + (m17 * l9 * u9 * u9 * k312 + m16 * l7 * u7 * u7 * k323 - m6 * g * k63
+                + m9 * l7 * u7 * u7 * k323 + m17 * l12 * u12 * u12 * k321
+                - m14 * l4 * u4 * u4 * k307 - m13 * l2 * u2 * u2 * k267
+                + m10 * l6 * u6 * u6 * k314 + m12 * l12 * u12 * u12 * k321
+                - m13 * g * k63 + m14 * l13 * u13 * u13 * k317
+                + m17 * l7 * u7 * u7 * k323 + m12 * l6 * u6 * u6 * k314
+                + m17 * l10 * u10 * u10 * k315 - m6 * l1 * u1 * u1 * k249
+                - m17 * l4 * u4 * u4 * k307)
+            + (-(m11 * l2 * u2 * u2 * k267) + m14 * l14 * u14 * u14 * k322
+                + m11 * l7 * u7 * u7 * k323 - m5 * g * k63 + m15 * l7 * u7 * u7 * k323
+                - m16 * l1 * u1 * u1 * k249 - m6 * l3 * u3 * u3 * k286
+                + m18 * l12 * u12 * u12 * k321 - m8 * l1 * u1 * u1 * k249
+                + m16 * l8 * u8 * u8 * k313 + m14 * l6 * u6 * u6 * k314
+                - m10 * l1 * u1 * u1 * k249 + m12 * l8 * u8 * u8 * k313
+                + m17 * l15 * u15 * u15 * k320 - m12 * l1 * u1 * u1 * k249
+                + m16 * l13 * u13 * u13 * k317)
+            + (m19 * l19 * u19 * u19 * k324 + m18 * l17 * u17 * u17 * k325
+                + m15 * l12 * u12 * u12 * k321 - m19 * g * k63
+                + m16 * l15 * u15 * u15 * k320 - m14 * g * k63
+                + m18 * l16 * u16 * u16 * k318 - m16 * g * k63
+                + m18 * l13 * u13 * u13 * k317 + m18 * l6 * u6 * u6 * k314
+                + m14 * l8 * u8 * u8 * k313 - m16 * l3 * u3 * u3 * k286
+                + m7 * l7 * u7 * u7 * k323 - m7 * l2 * u2 * u2 * k267
+                - m14 * l1 * u1 * u1 * k249 + m11 * l8 * u8 * u8 * k313)
+            + (m16 * l11 * u11 * u11 * k319 - m8 * l2 * u2 * u2 * k267
+                + m18 * l7 * u7 * u7 * k323 + m15 * l13 * u13 * u13 * k317
+                - m15 * l2 * u2 * u2 * k267 - m15 * l4 * u4 * u4 * k307
+                - m10 * l2 * u2 * u2 * k267 - m17 * l3 * u3 * u3 * k286
+                + m19 * l11 * u11 * u11 * k319 + m17 * l17 * u17 * u17 * k325
+                - m13 * l3 * u3 * u3 * k286 + m9 * l9 * u9 * u9 * k312 - m15 * g * k63
+                - m6 * l4 * u4 * u4 * k307 - m16 * l4 * u4 * u4 * k307 - m9 * g * k63)
+            + (-(m12 * g * k63) + m14 * l11 * u11 * u11 * k319 - m8 * g * k63
+                - m11 * g * k63 - m19 * l2 * u2 * u2 * k267
+                + m19 * l12 * u12 * u12 * k321 - m10 * g * k63
+                + m16 * l16 * u16 * u16 * k318 + m13 * l7 * u7 * u7 * k323
+                + m8 * l8 * u8 * u8 * k313 - m11 * l4 * u4 * u4 * k307
+                + m19 * l14 * u14 * u14 * k322 - m18 * l2 * u2 * u2 * k267
+                + m19 * l9 * u9 * u9 * k312 - m5 * l1 * u1 * u1 * k249
+                + m18 * l18 * u18 * u18 * k316)
+            + (m17 * l14 * u14 * u14 * k322 + m8 * l6 * u6 * u6 * k314
+                + m15 * l11 * u11 * u11 * k319 + m11 * l11 * u11 * u11 * k319
+                + m19 * l17 * u17 * u17 * k325 - m19 * l4 * u4 * u4 * k307
+                - m17 * g * k63 + m12 * l11 * u11 * u11 * k319
+                + m13 * l9 * u9 * u9 * k312 - m12 * l3 * u3 * u3 * k286
+                + m13 * l8 * u8 * u8 * k313 - m9 * l4 * u4 * u4 * k307
+                + m18 * l9 * u9 * u9 * k312 - m10 * l3 * u3 * u3 * k286
+                + m18 * l14 * u14 * u14 * k322 - m15 * l1 * u1 * u1 * k249)
+            + (-(m7 * l1 * u1 * u1 * k249) - m5 * l3 * u3 * u3 * k286
+                - m18 * l3 * u3 * u3 * k286 + m13 * l6 * u6 * u6 * k314
+                - m17 * l1 * u1 * u1 * k249 - m19 * l1 * u1 * u1 * k249
+                + m19 * l16 * u16 * u16 * k318 + m6 * l6 * u6 * u6 * k314
+                + m10 * l9 * u9 * u9 * k312 + m16 * l10 * u10 * u10 * k315
+                + m15 * l8 * u8 * u8 * k313 + m8 * l7 * u7 * u7 * k323
+                - m13 * l1 * u1 * u1 * k249 + m19 * l8 * u8 * u8 * k313
+                + m14 * l12 * u12 * u12 * k321 + m17 * l13 * u13 * u13 * k317)
+            + (-(m6 * l2 * u2 * u2 * k267) + m11 * l6 * u6 * u6 * k314
+                - m11 * l1 * u1 * u1 * k249 - m18 * l1 * u1 * u1 * k249
+                + m12 * l9 * u9 * u9 * k312 + m12 * l7 * u7 * u7 * k323
+                - m7 * l3 * u3 * u3 * k286 - m9 * l2 * u2 * u2 * k267
+                - m16 * l2 * u2 * u2 * k267 + m16 * l6 * u6 * u6 * k314
+                + m15 * l9 * u9 * u9 * k312 - m14 * l3 * u3 * u3 * k286
+                + m15 * l15 * u15 * u15 * k320 + m19 * l13 * u13 * u13 * k317
+                - m12 * l2 * u2 * u2 * k267 - m11 * l3 * u3 * u3 * k286)
+            + (m19 * l7 * u7 * u7 * k323 + m16 * l12 * u12 * u12 * k321 - m18 * g * k63
+                + m14 * l10 * u10 * u10 * k315 + m15 * l10 * u10 * u10 * k315
+                + m16 * l14 * u14 * u14 * k322 - m15 * l3 * u3 * u3 * k286
+                + m10 * l7 * u7 * u7 * k323 - m18 * l4 * u4 * u4 * k307
+                + m14 * l7 * u7 * u7 * k323 - m13 * l4 * u4 * u4 * k307
+                + m18 * l10 * u10 * u10 * k315 + m18 * l15 * u15 * u15 * k320
+                - m10 * l4 * u4 * u4 * k307 + m15 * l6 * u6 * u6 * k314
+                - m7 * l4 * u4 * u4 * k307)
+            + (m19 * l10 * u10 * u10 * k315 - m8 * l3 * u3 * u3 * k286
+                + m11 * l9 * u9 * u9 * k312 + m13 * l11 * u11 * u11 * k319));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k117) - m15 * l3 * u3 * u3 * k149
-            - m14 * l1 * u1 * u1 * k70 - m9 * l4 * u4 * u4 * k179
-            + m13 * l9 * u9 * u9 * k239 - m8 * l3 * u3 * u3 * k149
-            - m16 * l5 * u5 * u5 * k207 - m15 * l4 * u4 * u4 * k179
-            + m19 * l18 * u18 * u18 * k257 - m17 * g * k69 + m13 * l8 * u8 * u8 * k237
-            + m12 * l12 * u12 * u12 * k245 - m13 * l3 * u3 * u3 * k149
-            - m12 * l4 * u4 * u4 * k179 - m17 * l1 * u1 * u1 * k70
-            - m8 * l4 * u4 * u4 * k179)
-            + (-(m19 * l1 * u1 * u1 * k70) + m18 * l12 * u12 * u12 * k245
-                - m19 * l2 * u2 * u2 * k117 + m15 * l11 * u11 * u11 * k243
-                - m10 * l5 * u5 * u5 * k207 - m9 * l5 * u5 * u5 * k207 - m12 * g * k69
-                + m16 * l7 * u7 * u7 * k235 - m7 * l5 * u5 * u5 * k207
-                - m8 * l5 * u5 * u5 * k207 + m15 * l9 * u9 * u9 * k239
-                + m11 * l8 * u8 * u8 * k237 + m10 * l8 * u8 * u8 * k237
-                + m17 * l7 * u7 * u7 * k235 + m15 * l14 * u14 * u14 * k249
-                + m12 * l10 * u10 * u10 * k241)
-            + (m19 * l10 * u10 * u10 * k241 + m12 * l8 * u8 * u8 * k237
-                + m11 * l7 * u7 * u7 * k235 + m17 * l16 * u16 * u16 * k253
-                + m10 * l10 * u10 * u10 * k241 - m8 * g * k69 + m14 * l7 * u7 * u7 * k235
-                + m16 * l14 * u14 * u14 * k249 + m19 * l17 * u17 * u17 * k255
-                - m13 * g * k69 - m12 * l1 * u1 * u1 * k70 + m18 * l15 * u15 * u15 * k251
-                - m18 * l3 * u3 * u3 * k149 - m12 * l5 * u5 * u5 * k207
-                + m17 * l9 * u9 * u9 * k239 - m15 * l2 * u2 * u2 * k117)
-            + (-(m16 * l4 * u4 * u4 * k179) - m16 * g * k69 - m14 * g * k69
-                - m9 * l1 * u1 * u1 * k70 + m18 * l7 * u7 * u7 * k235
-                + m17 * l13 * u13 * u13 * k247 - m19 * l4 * u4 * u4 * k179
-                + m17 * l17 * u17 * u17 * k255 - m12 * l3 * u3 * u3 * k149
-                - m6 * l2 * u2 * u2 * k117 - m9 * l3 * u3 * u3 * k149
-                + m18 * l17 * u17 * u17 * k255 + m19 * l16 * u16 * u16 * k253
-                - m18 * l5 * u5 * u5 * k207 + m19 * l8 * u8 * u8 * k237
-                - m14 * l4 * u4 * u4 * k179)
-            + (m16 * l13 * u13 * u13 * k247 + m8 * l8 * u8 * u8 * k237
-                - m11 * l3 * u3 * u3 * k149 + m8 * l7 * u7 * u7 * k235
-                + m15 * l7 * u7 * u7 * k235 - m6 * l3 * u3 * u3 * k149
-                + m14 * l12 * u12 * u12 * k245 - m18 * l4 * u4 * u4 * k179
-                + m9 * l9 * u9 * u9 * k239 + m13 * l7 * u7 * u7 * k235
-                + m14 * l11 * u11 * u11 * k243 + m13 * l11 * u11 * u11 * k243
-                - m17 * l5 * u5 * u5 * k207 - m13 * l2 * u2 * u2 * k117
-                - m15 * l5 * u5 * u5 * k207 + m11 * l11 * u11 * u11 * k243)
-            + (-(m10 * l3 * u3 * u3 * k149) - m13 * l1 * u1 * u1 * k70 - m19 * g * k69
-                - m9 * l2 * u2 * u2 * k117 - m15 * g * k69 + m19 * l7 * u7 * u7 * k235
-                + m14 * l9 * u9 * u9 * k239 - m11 * g * k69 - m7 * l4 * u4 * u4 * k179
-                - m6 * l5 * u5 * u5 * k207 - m12 * l2 * u2 * u2 * k117
-                + m15 * l15 * u15 * u15 * k251 + m12 * l11 * u11 * u11 * k243
-                + m13 * l12 * u12 * u12 * k245 + m15 * l12 * u12 * u12 * k245
-                + m16 * l16 * u16 * u16 * k253)
-            + (m12 * l9 * u9 * u9 * k239 + m18 * l10 * u10 * u10 * k241
-                + m12 * l7 * u7 * u7 * k235 + m15 * l10 * u10 * u10 * k241
-                - m11 * l2 * u2 * u2 * k117 + m19 * l11 * u11 * u11 * k243
-                - m18 * l2 * u2 * u2 * k117 + m19 * l9 * u9 * u9 * k239
-                - m10 * l1 * u1 * u1 * k70 - m11 * l5 * u5 * u5 * k207
-                + m15 * l13 * u13 * u13 * k247 - m13 * l5 * u5 * u5 * k207
-                + m16 * l15 * u15 * u15 * k251 + m19 * l19 * u19 * u19 * k259
-                - m9 * g * k69 - m19 * l5 * u5 * u5 * k207)
-            + (m19 * l14 * u14 * u14 * k249 - m10 * g * k69 - m17 * l4 * u4 * u4 * k179
-                + m11 * l9 * u9 * u9 * k239 + m14 * l10 * u10 * u10 * k241
-                + m16 * l12 * u12 * u12 * k245 + m10 * l9 * u9 * u9 * k239
-                + m17 * l12 * u12 * u12 * k245 - m19 * l3 * u3 * u3 * k149
-                + m19 * l12 * u12 * u12 * k245 + m15 * l8 * u8 * u8 * k237
-                - m7 * l3 * u3 * u3 * k149 - m7 * l1 * u1 * u1 * k70
-                + m19 * l13 * u13 * u13 * k247 + m18 * l14 * u14 * u14 * k249
-                + m18 * l16 * u16 * u16 * k253)
-            + (-(m6 * l1 * u1 * u1 * k70) - m17 * l3 * u3 * u3 * k149
-                + m19 * l15 * u15 * u15 * k251 + m16 * l11 * u11 * u11 * k243
-                + m7 * l7 * u7 * u7 * k235 + m18 * l9 * u9 * u9 * k239
-                + m18 * l11 * u11 * u11 * k243 - m18 * l1 * u1 * u1 * k70
-                + m10 * l7 * u7 * u7 * k235 + m17 * l14 * u14 * u14 * k249
-                - m15 * l1 * u1 * u1 * k70 + m11 * l10 * u10 * u10 * k241
-                + m14 * l8 * u8 * u8 * k237 - m17 * l2 * u2 * u2 * k117
-                - m16 * l3 * u3 * u3 * k149 + m17 * l10 * u10 * u10 * k241)
-            + (-(m18 * g * k69) - m14 * l5 * u5 * u5 * k207
-                + m14 * l14 * u14 * u14 * k249 + m16 * l9 * u9 * u9 * k239
-                + m13 * l13 * u13 * u13 * k247 + m18 * l18 * u18 * u18 * k257
-                - m16 * l2 * u2 * u2 * k117 - m14 * l2 * u2 * u2 * k117
-                - m6 * l4 * u4 * u4 * k179 - m14 * l3 * u3 * u3 * k149
-                + m16 * l8 * u8 * u8 * k237 + m17 * l8 * u8 * u8 * k237
-                - m10 * l2 * u2 * u2 * k117 + m9 * l8 * u8 * u8 * k237
-                + m14 * l13 * u13 * u13 * k247 + m9 * l7 * u7 * u7 * k235)
-            + (-(m7 * g * k69) - m6 * g * k69 - m8 * l1 * u1 * u1 * k70
-                - m10 * l4 * u4 * u4 * k179 - m11 * l4 * u4 * u4 * k179
-                - m8 * l2 * u2 * u2 * k117 + m18 * l13 * u13 * u13 * k247
-                - m16 * l1 * u1 * u1 * k70 - m11 * l1 * u1 * u1 * k70
-                + m17 * l11 * u11 * u11 * k243 + m13 * l10 * u10 * u10 * k241
-                + m18 * l8 * u8 * u8 * k237 + m17 * l15 * u15 * u15 * k251
-                + m16 * l10 * u10 * u10 * k241 - m13 * l4 * u4 * u4 * k179));
+        * ((-(m7 * l2 * u2 * u2 * k270) - m15 * l3 * u3 * u3 * k290
+            - m14 * l1 * u1 * u1 * k256 - m9 * l4 * u4 * u4 * k300
+            + m13 * l9 * u9 * u9 * k326 - m8 * l3 * u3 * u3 * k290
+            - m16 * l5 * u5 * u5 * k314 - m15 * l4 * u4 * u4 * k300
+            + m19 * l18 * u18 * u18 * k327 - m17 * g * k65 + m13 * l8 * u8 * u8 * k328
+            + m12 * l12 * u12 * u12 * k329 - m13 * l3 * u3 * u3 * k290
+            - m12 * l4 * u4 * u4 * k300 - m17 * l1 * u1 * u1 * k256
+            - m8 * l4 * u4 * u4 * k300)
+            + (-(m19 * l1 * u1 * u1 * k256) + m18 * l12 * u12 * u12 * k329
+                - m19 * l2 * u2 * u2 * k270 + m15 * l11 * u11 * u11 * k330
+                - m10 * l5 * u5 * u5 * k314 - m9 * l5 * u5 * u5 * k314 - m12 * g * k65
+                + m16 * l7 * u7 * u7 * k331 - m7 * l5 * u5 * u5 * k314
+                - m8 * l5 * u5 * u5 * k314 + m15 * l9 * u9 * u9 * k326
+                + m11 * l8 * u8 * u8 * k328 + m10 * l8 * u8 * u8 * k328
+                + m17 * l7 * u7 * u7 * k331 + m15 * l14 * u14 * u14 * k332
+                + m12 * l10 * u10 * u10 * k333)
+            + (m19 * l10 * u10 * u10 * k333 + m12 * l8 * u8 * u8 * k328
+                + m11 * l7 * u7 * u7 * k331 + m17 * l16 * u16 * u16 * k334
+                + m10 * l10 * u10 * u10 * k333 - m8 * g * k65 + m14 * l7 * u7 * u7 * k331
+                + m16 * l14 * u14 * u14 * k332 + m19 * l17 * u17 * u17 * k335
+                - m13 * g * k65 - m12 * l1 * u1 * u1 * k256
+                + m18 * l15 * u15 * u15 * k336 - m18 * l3 * u3 * u3 * k290
+                - m12 * l5 * u5 * u5 * k314 + m17 * l9 * u9 * u9 * k326
+                - m15 * l2 * u2 * u2 * k270)
+            + (-(m16 * l4 * u4 * u4 * k300) - m16 * g * k65 - m14 * g * k65
+                - m9 * l1 * u1 * u1 * k256 + m18 * l7 * u7 * u7 * k331
+                + m17 * l13 * u13 * u13 * k337 - m19 * l4 * u4 * u4 * k300
+                + m17 * l17 * u17 * u17 * k335 - m12 * l3 * u3 * u3 * k290
+                - m6 * l2 * u2 * u2 * k270 - m9 * l3 * u3 * u3 * k290
+                + m18 * l17 * u17 * u17 * k335 + m19 * l16 * u16 * u16 * k334
+                - m18 * l5 * u5 * u5 * k314 + m19 * l8 * u8 * u8 * k328
+                - m14 * l4 * u4 * u4 * k300)
+            + (m16 * l13 * u13 * u13 * k337 + m8 * l8 * u8 * u8 * k328
+                - m11 * l3 * u3 * u3 * k290 + m8 * l7 * u7 * u7 * k331
+                + m15 * l7 * u7 * u7 * k331 - m6 * l3 * u3 * u3 * k290
+                + m14 * l12 * u12 * u12 * k329 - m18 * l4 * u4 * u4 * k300
+                + m9 * l9 * u9 * u9 * k326 + m13 * l7 * u7 * u7 * k331
+                + m14 * l11 * u11 * u11 * k330 + m13 * l11 * u11 * u11 * k330
+                - m17 * l5 * u5 * u5 * k314 - m13 * l2 * u2 * u2 * k270
+                - m15 * l5 * u5 * u5 * k314 + m11 * l11 * u11 * u11 * k330)
+            + (-(m10 * l3 * u3 * u3 * k290) - m13 * l1 * u1 * u1 * k256 - m19 * g * k65
+                - m9 * l2 * u2 * u2 * k270 - m15 * g * k65 + m19 * l7 * u7 * u7 * k331
+                + m14 * l9 * u9 * u9 * k326 - m11 * g * k65 - m7 * l4 * u4 * u4 * k300
+                - m6 * l5 * u5 * u5 * k314 - m12 * l2 * u2 * u2 * k270
+                + m15 * l15 * u15 * u15 * k336 + m12 * l11 * u11 * u11 * k330
+                + m13 * l12 * u12 * u12 * k329 + m15 * l12 * u12 * u12 * k329
+                + m16 * l16 * u16 * u16 * k334)
+            + (m12 * l9 * u9 * u9 * k326 + m18 * l10 * u10 * u10 * k333
+                + m12 * l7 * u7 * u7 * k331 + m15 * l10 * u10 * u10 * k333
+                - m11 * l2 * u2 * u2 * k270 + m19 * l11 * u11 * u11 * k330
+                - m18 * l2 * u2 * u2 * k270 + m19 * l9 * u9 * u9 * k326
+                - m10 * l1 * u1 * u1 * k256 - m11 * l5 * u5 * u5 * k314
+                + m15 * l13 * u13 * u13 * k337 - m13 * l5 * u5 * u5 * k314
+                + m16 * l15 * u15 * u15 * k336 + m19 * l19 * u19 * u19 * k338
+                - m9 * g * k65 - m19 * l5 * u5 * u5 * k314)
+            + (m19 * l14 * u14 * u14 * k332 - m10 * g * k65 - m17 * l4 * u4 * u4 * k300
+                + m11 * l9 * u9 * u9 * k326 + m14 * l10 * u10 * u10 * k333
+                + m16 * l12 * u12 * u12 * k329 + m10 * l9 * u9 * u9 * k326
+                + m17 * l12 * u12 * u12 * k329 - m19 * l3 * u3 * u3 * k290
+                + m19 * l12 * u12 * u12 * k329 + m15 * l8 * u8 * u8 * k328
+                - m7 * l3 * u3 * u3 * k290 - m7 * l1 * u1 * u1 * k256
+                + m19 * l13 * u13 * u13 * k337 + m18 * l14 * u14 * u14 * k332
+                + m18 * l16 * u16 * u16 * k334)
+            + (-(m6 * l1 * u1 * u1 * k256) - m17 * l3 * u3 * u3 * k290
+                + m19 * l15 * u15 * u15 * k336 + m16 * l11 * u11 * u11 * k330
+                + m7 * l7 * u7 * u7 * k331 + m18 * l9 * u9 * u9 * k326
+                + m18 * l11 * u11 * u11 * k330 - m18 * l1 * u1 * u1 * k256
+                + m10 * l7 * u7 * u7 * k331 + m17 * l14 * u14 * u14 * k332
+                - m15 * l1 * u1 * u1 * k256 + m11 * l10 * u10 * u10 * k333
+                + m14 * l8 * u8 * u8 * k328 - m17 * l2 * u2 * u2 * k270
+                - m16 * l3 * u3 * u3 * k290 + m17 * l10 * u10 * u10 * k333)
+            + (-(m18 * g * k65) - m14 * l5 * u5 * u5 * k314
+                + m14 * l14 * u14 * u14 * k332 + m16 * l9 * u9 * u9 * k326
+                + m13 * l13 * u13 * u13 * k337 + m18 * l18 * u18 * u18 * k327
+                - m16 * l2 * u2 * u2 * k270 - m14 * l2 * u2 * u2 * k270
+                - m6 * l4 * u4 * u4 * k300 - m14 * l3 * u3 * u3 * k290
+                + m16 * l8 * u8 * u8 * k328 + m17 * l8 * u8 * u8 * k328
+                - m10 * l2 * u2 * u2 * k270 + m9 * l8 * u8 * u8 * k328
+                + m14 * l13 * u13 * u13 * k337 + m9 * l7 * u7 * u7 * k331)
+            + (-(m7 * g * k65) - m6 * g * k65 - m8 * l1 * u1 * u1 * k256
+                - m10 * l4 * u4 * u4 * k300 - m11 * l4 * u4 * u4 * k300
+                - m8 * l2 * u2 * u2 * k270 + m18 * l13 * u13 * u13 * k337
+                - m16 * l1 * u1 * u1 * k256 - m11 * l1 * u1 * u1 * k256
+                + m17 * l11 * u11 * u11 * k330 + m13 * l10 * u10 * u10 * k333
+                + m18 * l8 * u8 * u8 * k328 + m17 * l15 * u15 * u15 * k336
+                + m16 * l10 * u10 * u10 * k333 - m13 * l4 * u4 * u4 * k300));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k261 - m14 * l1 * u1 * u1 * k73
-            + m16 * l13 * u13 * u13 * k271 - m17 * l4 * u4 * u4 * k181
-            - m7 * l5 * u5 * u5 * k209 - m13 * g * k72 - m10 * l1 * u1 * u1 * k73
-            + m17 * l10 * u10 * u10 * k265 - m17 * l1 * u1 * u1 * k73
-            + m13 * l13 * u13 * u13 * k271 - m13 * l4 * u4 * u4 * k181
-            - m18 * l2 * u2 * u2 * k119 - m8 * l3 * u3 * u3 * k151
-            + m11 * l9 * u9 * u9 * k263 + m18 * l13 * u13 * u13 * k271
-            + m14 * l9 * u9 * u9 * k263)
-            + (-(m16 * l4 * u4 * u4 * k181) + m14 * l12 * u12 * u12 * k269
-                + m17 * l11 * u11 * u11 * k267 - m12 * l4 * u4 * u4 * k181
-                + m16 * l14 * u14 * u14 * k273 - m19 * l1 * u1 * u1 * k73
-                - m19 * l6 * u6 * u6 * k235 - m12 * l3 * u3 * u3 * k151
-                + m15 * l15 * u15 * u15 * k275 + m11 * l8 * u8 * u8 * k261
-                + m19 * l18 * u18 * u18 * k281 - m16 * l2 * u2 * u2 * k119
-                - m11 * l3 * u3 * u3 * k151 + m17 * l9 * u9 * u9 * k263
-                - m10 * l6 * u6 * u6 * k235 - m8 * l5 * u5 * u5 * k209)
-            + (-(m12 * l6 * u6 * u6 * k235) - m11 * g * k72
-                + m17 * l13 * u13 * u13 * k271 - m7 * l2 * u2 * u2 * k119
-                + m19 * l15 * u15 * u15 * k275 - m17 * l5 * u5 * u5 * k209
-                + m19 * l8 * u8 * u8 * k261 - m18 * l3 * u3 * u3 * k151
-                + m14 * l8 * u8 * u8 * k261 - m16 * l1 * u1 * u1 * k73 - m19 * g * k72
-                + m14 * l10 * u10 * u10 * k265 - m10 * g * k72
-                + m15 * l9 * u9 * u9 * k263 - m16 * l3 * u3 * u3 * k151
-                + m10 * l8 * u8 * u8 * k261)
-            + (m13 * l10 * u10 * u10 * k265 + m14 * l13 * u13 * u13 * k271
-                + m15 * l11 * u11 * u11 * k267 + m15 * l13 * u13 * u13 * k271
-                + m15 * l10 * u10 * u10 * k265 - m9 * l3 * u3 * u3 * k151
-                + m11 * l11 * u11 * u11 * k267 - m7 * l1 * u1 * u1 * k73
-                - m13 * l6 * u6 * u6 * k235 - m15 * l4 * u4 * u4 * k181
-                + m19 * l12 * u12 * u12 * k269 + m18 * l18 * u18 * u18 * k281
-                + m15 * l12 * u12 * u12 * k269 + m18 * l8 * u8 * u8 * k261
-                - m15 * l2 * u2 * u2 * k119 + m18 * l14 * u14 * u14 * k273)
-            + (m17 * l16 * u16 * u16 * k277 - m7 * l4 * u4 * u4 * k181
-                + m12 * l11 * u11 * u11 * k267 - m8 * l4 * u4 * u4 * k181
-                - m15 * l3 * u3 * u3 * k151 - m18 * g * k72
-                + m18 * l10 * u10 * u10 * k265 + m8 * l8 * u8 * u8 * k261
-                - m10 * l3 * u3 * u3 * k151 + m13 * l12 * u12 * u12 * k269
-                - m14 * l4 * u4 * u4 * k181 + m14 * l14 * u14 * u14 * k273
-                - m14 * l3 * u3 * u3 * k151 - m17 * l2 * u2 * u2 * k119
-                + m12 * l12 * u12 * u12 * k269 + m18 * l11 * u11 * u11 * k267)
-            + (m17 * l12 * u12 * u12 * k269 + m10 * l10 * u10 * u10 * k265
-                - m18 * l6 * u6 * u6 * k235 - m9 * l5 * u5 * u5 * k209
-                + m16 * l10 * u10 * u10 * k265 - m13 * l1 * u1 * u1 * k73
-                - m9 * l2 * u2 * u2 * k119 - m9 * g * k72 + m19 * l9 * u9 * u9 * k263
-                + m19 * l16 * u16 * u16 * k277 + m16 * l15 * u15 * u15 * k275
-                - m19 * l3 * u3 * u3 * k151 + m17 * l14 * u14 * u14 * k273
-                - m9 * l4 * u4 * u4 * k181 - m11 * l2 * u2 * u2 * k119
-                + m19 * l13 * u13 * u13 * k271)
-            + (-(m19 * l2 * u2 * u2 * k119) - m15 * g * k72 - m10 * l5 * u5 * u5 * k209
-                + m12 * l10 * u10 * u10 * k265 - m8 * l2 * u2 * u2 * k119
-                + m12 * l9 * u9 * u9 * k263 - m18 * l4 * u4 * u4 * k181
-                - m11 * l5 * u5 * u5 * k209 - m16 * l6 * u6 * u6 * k235
-                - m19 * l5 * u5 * u5 * k209 - m10 * l2 * u2 * u2 * k119
-                - m14 * l2 * u2 * u2 * k119 - m18 * l1 * u1 * u1 * k73 - m7 * g * k72
-                - m8 * l6 * u6 * u6 * k235 + m12 * l8 * u8 * u8 * k261)
-            + (-(m16 * g * k72) + m19 * l10 * u10 * u10 * k265
-                - m13 * l2 * u2 * u2 * k119 + m11 * l10 * u10 * u10 * k265
-                + m15 * l14 * u14 * u14 * k273 + m19 * l14 * u14 * u14 * k273
-                - m12 * g * k72 - m7 * l3 * u3 * u3 * k151 + m13 * l8 * u8 * u8 * k261
-                - m8 * l1 * u1 * u1 * k73 - m14 * g * k72 + m18 * l16 * u16 * u16 * k277
-                - m15 * l6 * u6 * u6 * k235 + m13 * l11 * u11 * u11 * k267
-                + m19 * l17 * u17 * u17 * k279 - m18 * l5 * u5 * u5 * k209)
-            + (m16 * l16 * u16 * u16 * k277 + m16 * l12 * u12 * u12 * k269
-                - m9 * l6 * u6 * u6 * k235 - m10 * l4 * u4 * u4 * k181
-                + m9 * l9 * u9 * u9 * k263 - m13 * l5 * u5 * u5 * k209
-                - m12 * l1 * u1 * u1 * k73 - m17 * l6 * u6 * u6 * k235
-                + m18 * l12 * u12 * u12 * k269 - m15 * l1 * u1 * u1 * k73
-                - m15 * l5 * u5 * u5 * k209 - m12 * l2 * u2 * u2 * k119
-                - m11 * l1 * u1 * u1 * k73 + m17 * l17 * u17 * u17 * k279
-                + m17 * l15 * u15 * u15 * k275 - m16 * l5 * u5 * u5 * k209)
-            + (m18 * l17 * u17 * u17 * k279 + m18 * l9 * u9 * u9 * k263
-                + m9 * l8 * u8 * u8 * k261 + m19 * l11 * u11 * u11 * k267
-                - m14 * l5 * u5 * u5 * k209 - m19 * l4 * u4 * u4 * k181
-                - m7 * l6 * u6 * u6 * k235 - m12 * l5 * u5 * u5 * k209
-                + m19 * l19 * u19 * u19 * k283 - m11 * l6 * u6 * u6 * k235
-                - m9 * l1 * u1 * u1 * k73 + m18 * l15 * u15 * u15 * k275
-                + m16 * l11 * u11 * u11 * k267 - m8 * g * k72 - m13 * l3 * u3 * u3 * k151
-                + m10 * l9 * u9 * u9 * k263)
-            + (-(m17 * l3 * u3 * u3 * k151) - m17 * g * k72
-                + m14 * l11 * u11 * u11 * k267 + m16 * l8 * u8 * u8 * k261
-                + m16 * l9 * u9 * u9 * k263 - m11 * l4 * u4 * u4 * k181
-                - m14 * l6 * u6 * u6 * k235 + m13 * l9 * u9 * u9 * k263
-                + m17 * l8 * u8 * u8 * k261));
+        * ((m15 * l8 * u8 * u8 * k339 - m14 * l1 * u1 * u1 * k255
+            + m16 * l13 * u13 * u13 * k340 - m17 * l4 * u4 * u4 * k301
+            - m7 * l5 * u5 * u5 * k323 - m13 * g * k67 - m10 * l1 * u1 * u1 * k255
+            + m17 * l10 * u10 * u10 * k341 - m17 * l1 * u1 * u1 * k255
+            + m13 * l13 * u13 * u13 * k340 - m13 * l4 * u4 * u4 * k301
+            - m18 * l2 * u2 * u2 * k271 - m8 * l3 * u3 * u3 * k287
+            + m11 * l9 * u9 * u9 * k342 + m18 * l13 * u13 * u13 * k340
+            + m14 * l9 * u9 * u9 * k342)
+            + (-(m16 * l4 * u4 * u4 * k301) + m14 * l12 * u12 * u12 * k343
+                + m17 * l11 * u11 * u11 * k344 - m12 * l4 * u4 * u4 * k301
+                + m16 * l14 * u14 * u14 * k345 - m19 * l1 * u1 * u1 * k255
+                - m19 * l6 * u6 * u6 * k331 - m12 * l3 * u3 * u3 * k287
+                + m15 * l15 * u15 * u15 * k346 + m11 * l8 * u8 * u8 * k339
+                + m19 * l18 * u18 * u18 * k347 - m16 * l2 * u2 * u2 * k271
+                - m11 * l3 * u3 * u3 * k287 + m17 * l9 * u9 * u9 * k342
+                - m10 * l6 * u6 * u6 * k331 - m8 * l5 * u5 * u5 * k323)
+            + (-(m12 * l6 * u6 * u6 * k331) - m11 * g * k67
+                + m17 * l13 * u13 * u13 * k340 - m7 * l2 * u2 * u2 * k271
+                + m19 * l15 * u15 * u15 * k346 - m17 * l5 * u5 * u5 * k323
+                + m19 * l8 * u8 * u8 * k339 - m18 * l3 * u3 * u3 * k287
+                + m14 * l8 * u8 * u8 * k339 - m16 * l1 * u1 * u1 * k255 - m19 * g * k67
+                + m14 * l10 * u10 * u10 * k341 - m10 * g * k67
+                + m15 * l9 * u9 * u9 * k342 - m16 * l3 * u3 * u3 * k287
+                + m10 * l8 * u8 * u8 * k339)
+            + (m13 * l10 * u10 * u10 * k341 + m14 * l13 * u13 * u13 * k340
+                + m15 * l11 * u11 * u11 * k344 + m15 * l13 * u13 * u13 * k340
+                + m15 * l10 * u10 * u10 * k341 - m9 * l3 * u3 * u3 * k287
+                + m11 * l11 * u11 * u11 * k344 - m7 * l1 * u1 * u1 * k255
+                - m13 * l6 * u6 * u6 * k331 - m15 * l4 * u4 * u4 * k301
+                + m19 * l12 * u12 * u12 * k343 + m18 * l18 * u18 * u18 * k347
+                + m15 * l12 * u12 * u12 * k343 + m18 * l8 * u8 * u8 * k339
+                - m15 * l2 * u2 * u2 * k271 + m18 * l14 * u14 * u14 * k345)
+            + (m17 * l16 * u16 * u16 * k348 - m7 * l4 * u4 * u4 * k301
+                + m12 * l11 * u11 * u11 * k344 - m8 * l4 * u4 * u4 * k301
+                - m15 * l3 * u3 * u3 * k287 - m18 * g * k67
+                + m18 * l10 * u10 * u10 * k341 + m8 * l8 * u8 * u8 * k339
+                - m10 * l3 * u3 * u3 * k287 + m13 * l12 * u12 * u12 * k343
+                - m14 * l4 * u4 * u4 * k301 + m14 * l14 * u14 * u14 * k345
+                - m14 * l3 * u3 * u3 * k287 - m17 * l2 * u2 * u2 * k271
+                + m12 * l12 * u12 * u12 * k343 + m18 * l11 * u11 * u11 * k344)
+            + (m17 * l12 * u12 * u12 * k343 + m10 * l10 * u10 * u10 * k341
+                - m18 * l6 * u6 * u6 * k331 - m9 * l5 * u5 * u5 * k323
+                + m16 * l10 * u10 * u10 * k341 - m13 * l1 * u1 * u1 * k255
+                - m9 * l2 * u2 * u2 * k271 - m9 * g * k67 + m19 * l9 * u9 * u9 * k342
+                + m19 * l16 * u16 * u16 * k348 + m16 * l15 * u15 * u15 * k346
+                - m19 * l3 * u3 * u3 * k287 + m17 * l14 * u14 * u14 * k345
+                - m9 * l4 * u4 * u4 * k301 - m11 * l2 * u2 * u2 * k271
+                + m19 * l13 * u13 * u13 * k340)
+            + (-(m19 * l2 * u2 * u2 * k271) - m15 * g * k67 - m10 * l5 * u5 * u5 * k323
+                + m12 * l10 * u10 * u10 * k341 - m8 * l2 * u2 * u2 * k271
+                + m12 * l9 * u9 * u9 * k342 - m18 * l4 * u4 * u4 * k301
+                - m11 * l5 * u5 * u5 * k323 - m16 * l6 * u6 * u6 * k331
+                - m19 * l5 * u5 * u5 * k323 - m10 * l2 * u2 * u2 * k271
+                - m14 * l2 * u2 * u2 * k271 - m18 * l1 * u1 * u1 * k255 - m7 * g * k67
+                - m8 * l6 * u6 * u6 * k331 + m12 * l8 * u8 * u8 * k339)
+            + (-(m16 * g * k67) + m19 * l10 * u10 * u10 * k341
+                - m13 * l2 * u2 * u2 * k271 + m11 * l10 * u10 * u10 * k341
+                + m15 * l14 * u14 * u14 * k345 + m19 * l14 * u14 * u14 * k345
+                - m12 * g * k67 - m7 * l3 * u3 * u3 * k287 + m13 * l8 * u8 * u8 * k339
+                - m8 * l1 * u1 * u1 * k255 - m14 * g * k67 + m18 * l16 * u16 * u16 * k348
+                - m15 * l6 * u6 * u6 * k331 + m13 * l11 * u11 * u11 * k344
+                + m19 * l17 * u17 * u17 * k349 - m18 * l5 * u5 * u5 * k323)
+            + (m16 * l16 * u16 * u16 * k348 + m16 * l12 * u12 * u12 * k343
+                - m9 * l6 * u6 * u6 * k331 - m10 * l4 * u4 * u4 * k301
+                + m9 * l9 * u9 * u9 * k342 - m13 * l5 * u5 * u5 * k323
+                - m12 * l1 * u1 * u1 * k255 - m17 * l6 * u6 * u6 * k331
+                + m18 * l12 * u12 * u12 * k343 - m15 * l1 * u1 * u1 * k255
+                - m15 * l5 * u5 * u5 * k323 - m12 * l2 * u2 * u2 * k271
+                - m11 * l1 * u1 * u1 * k255 + m17 * l17 * u17 * u17 * k349
+                + m17 * l15 * u15 * u15 * k346 - m16 * l5 * u5 * u5 * k323)
+            + (m18 * l17 * u17 * u17 * k349 + m18 * l9 * u9 * u9 * k342
+                + m9 * l8 * u8 * u8 * k339 + m19 * l11 * u11 * u11 * k344
+                - m14 * l5 * u5 * u5 * k323 - m19 * l4 * u4 * u4 * k301
+                - m7 * l6 * u6 * u6 * k331 - m12 * l5 * u5 * u5 * k323
+                + m19 * l19 * u19 * u19 * k350 - m11 * l6 * u6 * u6 * k331
+                - m9 * l1 * u1 * u1 * k255 + m18 * l15 * u15 * u15 * k346
+                + m16 * l11 * u11 * u11 * k344 - m8 * g * k67 - m13 * l3 * u3 * u3 * k287
+                + m10 * l9 * u9 * u9 * k342)
+            + (-(m17 * l3 * u3 * u3 * k287) - m17 * g * k67
+                + m14 * l11 * u11 * u11 * k344 + m16 * l8 * u8 * u8 * k339
+                + m16 * l9 * u9 * u9 * k342 - m11 * l4 * u4 * u4 * k301
+                - m14 * l6 * u6 * u6 * k331 + m13 * l9 * u9 * u9 * k342
+                + m17 * l8 * u8 * u8 * k339));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k76) - m18 * g * k75 - m14 * l4 * u4 * u4 * k183
-            - m15 * g * k75 - m14 * l6 * u6 * u6 * k237 + m16 * l14 * u14 * u14 * k295
-            - m11 * l3 * u3 * u3 * k153 + m18 * l14 * u14 * u14 * k295
-            + m19 * l10 * u10 * u10 * k287 + m16 * l13 * u13 * u13 * k293
-            + m13 * l12 * u12 * u12 * k291 + m12 * l11 * u11 * u11 * k289
-            + m14 * l11 * u11 * u11 * k289 + m15 * l12 * u12 * u12 * k291
-            + m13 * l13 * u13 * u13 * k293 + m18 * l9 * u9 * u9 * k285)
-            + (-(m12 * l4 * u4 * u4 * k183) + m19 * l17 * u17 * u17 * k301
-                - m13 * l1 * u1 * u1 * k76 + m15 * l13 * u13 * u13 * k293
-                - m10 * l7 * u7 * u7 * k261 + m19 * l14 * u14 * u14 * k295
-                - m15 * l1 * u1 * u1 * k76 - m13 * l7 * u7 * u7 * k261
-                - m13 * l5 * u5 * u5 * k211 - m9 * l5 * u5 * u5 * k211
-                + m16 * l16 * u16 * u16 * k299 - m16 * l3 * u3 * u3 * k153
-                + m14 * l12 * u12 * u12 * k291 + m17 * l13 * u13 * u13 * k293
-                + m15 * l14 * u14 * u14 * k295 + m19 * l9 * u9 * u9 * k285)
-            + (-(m19 * l2 * u2 * u2 * k121) + m18 * l11 * u11 * u11 * k289
-                - m19 * l7 * u7 * u7 * k261 + m19 * l19 * u19 * u19 * k305
-                - m10 * l3 * u3 * u3 * k153 - m12 * g * k75 - m14 * l1 * u1 * u1 * k76
-                - m19 * l4 * u4 * u4 * k183 + m16 * l15 * u15 * u15 * k297
-                + m17 * l14 * u14 * u14 * k295 - m12 * l7 * u7 * u7 * k261
-                - m18 * l6 * u6 * u6 * k237 - m9 * l2 * u2 * u2 * k121
-                - m17 * l5 * u5 * u5 * k211 - m8 * l3 * u3 * u3 * k153
-                - m14 * l5 * u5 * u5 * k211)
-            + (m14 * l9 * u9 * u9 * k285 + m12 * l12 * u12 * u12 * k291
-                + m19 * l18 * u18 * u18 * k303 - m8 * l1 * u1 * u1 * k76 - m9 * g * k75
-                - m19 * g * k75 - m16 * l7 * u7 * u7 * k261 - m8 * l2 * u2 * u2 * k121
-                + m19 * l16 * u16 * u16 * k299 + m18 * l13 * u13 * u13 * k293
-                + m12 * l10 * u10 * u10 * k287 - m17 * l2 * u2 * u2 * k121
-                - m17 * g * k75 + m14 * l13 * u13 * u13 * k293
-                + m19 * l15 * u15 * u15 * k297 - m13 * l6 * u6 * u6 * k237)
-            + (-(m19 * l6 * u6 * u6 * k237) - m15 * l2 * u2 * u2 * k121
-                - m8 * l4 * u4 * u4 * k183 + m15 * l15 * u15 * u15 * k297
-                + m10 * l10 * u10 * u10 * k287 + m14 * l14 * u14 * u14 * k295
-                - m14 * l2 * u2 * u2 * k121 + m11 * l11 * u11 * u11 * k289
-                - m10 * l5 * u5 * u5 * k211 - m18 * l3 * u3 * u3 * k153
-                - m17 * l4 * u4 * u4 * k183 + m18 * l12 * u12 * u12 * k291
-                - m8 * l6 * u6 * u6 * k237 - m14 * l3 * u3 * u3 * k153
-                - m16 * l6 * u6 * u6 * k237 + m16 * l12 * u12 * u12 * k291)
-            + (m17 * l17 * u17 * u17 * k301 - m11 * l6 * u6 * u6 * k237 - m13 * g * k75
-                - m18 * l5 * u5 * u5 * k211 - m13 * l4 * u4 * u4 * k183
-                + m17 * l15 * u15 * u15 * k297 + m9 * l9 * u9 * u9 * k285 - m10 * g * k75
-                - m12 * l6 * u6 * u6 * k237 - m15 * l4 * u4 * u4 * k183
-                + m17 * l11 * u11 * u11 * k289 - m9 * l4 * u4 * u4 * k183
-                + m13 * l9 * u9 * u9 * k285 - m10 * l6 * u6 * u6 * k237
-                + m18 * l10 * u10 * u10 * k287 + m15 * l11 * u11 * u11 * k289)
-            + (-(m16 * l2 * u2 * u2 * k121) - m11 * l2 * u2 * u2 * k121
-                - m11 * l7 * u7 * u7 * k261 - m9 * l7 * u7 * u7 * k261
-                - m18 * l4 * u4 * u4 * k183 + m18 * l17 * u17 * u17 * k301
-                - m9 * l3 * u3 * u3 * k153 + m17 * l16 * u16 * u16 * k299
-                - m12 * l3 * u3 * u3 * k153 - m18 * l7 * u7 * u7 * k261
-                + m15 * l10 * u10 * u10 * k287 + m11 * l10 * u10 * u10 * k287
-                - m17 * l1 * u1 * u1 * k76 + m19 * l13 * u13 * u13 * k293
-                - m8 * l5 * u5 * u5 * k211 + m13 * l11 * u11 * u11 * k289)
-            + (m18 * l15 * u15 * u15 * k297 - m15 * l5 * u5 * u5 * k211
-                - m19 * l3 * u3 * u3 * k153 + m11 * l9 * u9 * u9 * k285
-                - m15 * l3 * u3 * u3 * k153 - m15 * l6 * u6 * u6 * k237 - m11 * g * k75
-                - m19 * l5 * u5 * u5 * k211 - m13 * l3 * u3 * u3 * k153
-                + m16 * l11 * u11 * u11 * k289 + m12 * l9 * u9 * u9 * k285
-                - m11 * l5 * u5 * u5 * k211 - m16 * l1 * u1 * u1 * k76
-                - m16 * l5 * u5 * u5 * k211 + m16 * l9 * u9 * u9 * k285
-                - m17 * l7 * u7 * u7 * k261)
-            + (-(m9 * l1 * u1 * u1 * k76) - m14 * l7 * u7 * u7 * k261
-                - m18 * l1 * u1 * u1 * k76 - m19 * l1 * u1 * u1 * k76
-                - m9 * l6 * u6 * u6 * k237 - m11 * l4 * u4 * u4 * k183
-                - m10 * l4 * u4 * u4 * k183 - m18 * l2 * u2 * u2 * k121
-                - m17 * l3 * u3 * u3 * k153 - m16 * l4 * u4 * u4 * k183
-                + m15 * l9 * u9 * u9 * k285 + m19 * l11 * u11 * u11 * k289
-                + m14 * l10 * u10 * u10 * k287 - m15 * l7 * u7 * u7 * k261
-                - m10 * l2 * u2 * u2 * k121 + m18 * l18 * u18 * u18 * k303)
-            + (m13 * l10 * u10 * u10 * k287 - m8 * l7 * u7 * u7 * k261 - m8 * g * k75
-                + m19 * l12 * u12 * u12 * k291 - m12 * l2 * u2 * u2 * k121
-                - m14 * g * k75 + m10 * l9 * u9 * u9 * k285 - m13 * l2 * u2 * u2 * k121
-                - m17 * l6 * u6 * u6 * k237 - m12 * l5 * u5 * u5 * k211 - m16 * g * k75
-                + m16 * l10 * u10 * u10 * k287 + m17 * l12 * u12 * u12 * k291
-                - m10 * l1 * u1 * u1 * k76 + m18 * l16 * u16 * u16 * k299
-                + m17 * l9 * u9 * u9 * k285)
-            + (-(m11 * l1 * u1 * u1 * k76) + m17 * l10 * u10 * u10 * k287));
+        * ((-(m12 * l1 * u1 * u1 * k248) - m18 * g * k69 - m14 * l4 * u4 * u4 * k297
+            - m15 * g * k69 - m14 * l6 * u6 * u6 * k328 + m16 * l14 * u14 * u14 * k351
+            - m11 * l3 * u3 * u3 * k285 + m18 * l14 * u14 * u14 * k351
+            + m19 * l10 * u10 * u10 * k352 + m16 * l13 * u13 * u13 * k353
+            + m13 * l12 * u12 * u12 * k354 + m12 * l11 * u11 * u11 * k355
+            + m14 * l11 * u11 * u11 * k355 + m15 * l12 * u12 * u12 * k354
+            + m13 * l13 * u13 * u13 * k353 + m18 * l9 * u9 * u9 * k356)
+            + (-(m12 * l4 * u4 * u4 * k297) + m19 * l17 * u17 * u17 * k357
+                - m13 * l1 * u1 * u1 * k248 + m15 * l13 * u13 * u13 * k353
+                - m10 * l7 * u7 * u7 * k339 + m19 * l14 * u14 * u14 * k351
+                - m15 * l1 * u1 * u1 * k248 - m13 * l7 * u7 * u7 * k339
+                - m13 * l5 * u5 * u5 * k313 - m9 * l5 * u5 * u5 * k313
+                + m16 * l16 * u16 * u16 * k358 - m16 * l3 * u3 * u3 * k285
+                + m14 * l12 * u12 * u12 * k354 + m17 * l13 * u13 * u13 * k353
+                + m15 * l14 * u14 * u14 * k351 + m19 * l9 * u9 * u9 * k356)
+            + (-(m19 * l2 * u2 * u2 * k276) + m18 * l11 * u11 * u11 * k355
+                - m19 * l7 * u7 * u7 * k339 + m19 * l19 * u19 * u19 * k359
+                - m10 * l3 * u3 * u3 * k285 - m12 * g * k69 - m14 * l1 * u1 * u1 * k248
+                - m19 * l4 * u4 * u4 * k297 + m16 * l15 * u15 * u15 * k360
+                + m17 * l14 * u14 * u14 * k351 - m12 * l7 * u7 * u7 * k339
+                - m18 * l6 * u6 * u6 * k328 - m9 * l2 * u2 * u2 * k276
+                - m17 * l5 * u5 * u5 * k313 - m8 * l3 * u3 * u3 * k285
+                - m14 * l5 * u5 * u5 * k313)
+            + (m14 * l9 * u9 * u9 * k356 + m12 * l12 * u12 * u12 * k354
+                + m19 * l18 * u18 * u18 * k361 - m8 * l1 * u1 * u1 * k248 - m9 * g * k69
+                - m19 * g * k69 - m16 * l7 * u7 * u7 * k339 - m8 * l2 * u2 * u2 * k276
+                + m19 * l16 * u16 * u16 * k358 + m18 * l13 * u13 * u13 * k353
+                + m12 * l10 * u10 * u10 * k352 - m17 * l2 * u2 * u2 * k276
+                - m17 * g * k69 + m14 * l13 * u13 * u13 * k353
+                + m19 * l15 * u15 * u15 * k360 - m13 * l6 * u6 * u6 * k328)
+            + (-(m19 * l6 * u6 * u6 * k328) - m15 * l2 * u2 * u2 * k276
+                - m8 * l4 * u4 * u4 * k297 + m15 * l15 * u15 * u15 * k360
+                + m10 * l10 * u10 * u10 * k352 + m14 * l14 * u14 * u14 * k351
+                - m14 * l2 * u2 * u2 * k276 + m11 * l11 * u11 * u11 * k355
+                - m10 * l5 * u5 * u5 * k313 - m18 * l3 * u3 * u3 * k285
+                - m17 * l4 * u4 * u4 * k297 + m18 * l12 * u12 * u12 * k354
+                - m8 * l6 * u6 * u6 * k328 - m14 * l3 * u3 * u3 * k285
+                - m16 * l6 * u6 * u6 * k328 + m16 * l12 * u12 * u12 * k354)
+            + (m17 * l17 * u17 * u17 * k357 - m11 * l6 * u6 * u6 * k328 - m13 * g * k69
+                - m18 * l5 * u5 * u5 * k313 - m13 * l4 * u4 * u4 * k297
+                + m17 * l15 * u15 * u15 * k360 + m9 * l9 * u9 * u9 * k356 - m10 * g * k69
+                - m12 * l6 * u6 * u6 * k328 - m15 * l4 * u4 * u4 * k297
+                + m17 * l11 * u11 * u11 * k355 - m9 * l4 * u4 * u4 * k297
+                + m13 * l9 * u9 * u9 * k356 - m10 * l6 * u6 * u6 * k328
+                + m18 * l10 * u10 * u10 * k352 + m15 * l11 * u11 * u11 * k355)
+            + (-(m16 * l2 * u2 * u2 * k276) - m11 * l2 * u2 * u2 * k276
+                - m11 * l7 * u7 * u7 * k339 - m9 * l7 * u7 * u7 * k339
+                - m18 * l4 * u4 * u4 * k297 + m18 * l17 * u17 * u17 * k357
+                - m9 * l3 * u3 * u3 * k285 + m17 * l16 * u16 * u16 * k358
+                - m12 * l3 * u3 * u3 * k285 - m18 * l7 * u7 * u7 * k339
+                + m15 * l10 * u10 * u10 * k352 + m11 * l10 * u10 * u10 * k352
+                - m17 * l1 * u1 * u1 * k248 + m19 * l13 * u13 * u13 * k353
+                - m8 * l5 * u5 * u5 * k313 + m13 * l11 * u11 * u11 * k355)
+            + (m18 * l15 * u15 * u15 * k360 - m15 * l5 * u5 * u5 * k313
+                - m19 * l3 * u3 * u3 * k285 + m11 * l9 * u9 * u9 * k356
+                - m15 * l3 * u3 * u3 * k285 - m15 * l6 * u6 * u6 * k328 - m11 * g * k69
+                - m19 * l5 * u5 * u5 * k313 - m13 * l3 * u3 * u3 * k285
+                + m16 * l11 * u11 * u11 * k355 + m12 * l9 * u9 * u9 * k356
+                - m11 * l5 * u5 * u5 * k313 - m16 * l1 * u1 * u1 * k248
+                - m16 * l5 * u5 * u5 * k313 + m16 * l9 * u9 * u9 * k356
+                - m17 * l7 * u7 * u7 * k339)
+            + (-(m9 * l1 * u1 * u1 * k248) - m14 * l7 * u7 * u7 * k339
+                - m18 * l1 * u1 * u1 * k248 - m19 * l1 * u1 * u1 * k248
+                - m9 * l6 * u6 * u6 * k328 - m11 * l4 * u4 * u4 * k297
+                - m10 * l4 * u4 * u4 * k297 - m18 * l2 * u2 * u2 * k276
+                - m17 * l3 * u3 * u3 * k285 - m16 * l4 * u4 * u4 * k297
+                + m15 * l9 * u9 * u9 * k356 + m19 * l11 * u11 * u11 * k355
+                + m14 * l10 * u10 * u10 * k352 - m15 * l7 * u7 * u7 * k339
+                - m10 * l2 * u2 * u2 * k276 + m18 * l18 * u18 * u18 * k361)
+            + (m13 * l10 * u10 * u10 * k352 - m8 * l7 * u7 * u7 * k339 - m8 * g * k69
+                + m19 * l12 * u12 * u12 * k354 - m12 * l2 * u2 * u2 * k276
+                - m14 * g * k69 + m10 * l9 * u9 * u9 * k356 - m13 * l2 * u2 * u2 * k276
+                - m17 * l6 * u6 * u6 * k328 - m12 * l5 * u5 * u5 * k313 - m16 * g * k69
+                + m16 * l10 * u10 * u10 * k352 + m17 * l12 * u12 * u12 * k354
+                - m10 * l1 * u1 * u1 * k248 + m18 * l16 * u16 * u16 * k358
+                + m17 * l9 * u9 * u9 * k356)
+            + (-(m11 * l1 * u1 * u1 * k248) + m17 * l10 * u10 * u10 * k352));
     rhs[9] = l9
-        * ((-(m14 * g * k78) - m9 * g * k78 - m13 * l6 * u6 * u6 * k239
-            - m11 * l1 * u1 * u1 * k79 + m16 * l16 * u16 * u16 * k319
-            - m19 * l4 * u4 * u4 * k185 + m16 * l12 * u12 * u12 * k311 - m12 * g * k78
-            - m18 * l7 * u7 * u7 * k263 + m16 * l11 * u11 * u11 * k309
-            - m14 * l1 * u1 * u1 * k79 + m16 * l15 * u15 * u15 * k317
-            - m13 * l7 * u7 * u7 * k263 + m14 * l10 * u10 * u10 * k307
-            + m15 * l11 * u11 * u11 * k309 - m9 * l6 * u6 * u6 * k239)
-            + (-(m11 * l8 * u8 * u8 * k285) - m11 * l2 * u2 * u2 * k123
-                + m14 * l13 * u13 * u13 * k313 + m10 * l10 * u10 * u10 * k307
-                + m18 * l13 * u13 * u13 * k313 - m17 * l6 * u6 * u6 * k239
-                - m11 * l6 * u6 * u6 * k239 + m19 * l15 * u15 * u15 * k317
-                - m13 * g * k78 - m13 * l2 * u2 * u2 * k123 - m18 * l5 * u5 * u5 * k213
-                - m14 * l6 * u6 * u6 * k239 + m17 * l15 * u15 * u15 * k317
-                - m12 * l8 * u8 * u8 * k285 + m19 * l13 * u13 * u13 * k313
-                + m15 * l15 * u15 * u15 * k317)
-            + (-(m15 * l7 * u7 * u7 * k263) - m10 * l8 * u8 * u8 * k285
-                - m13 * l5 * u5 * u5 * k213 + m13 * l13 * u13 * u13 * k313
-                - m17 * l7 * u7 * u7 * k263 - m15 * l4 * u4 * u4 * k185
-                + m18 * l10 * u10 * u10 * k307 - m9 * l3 * u3 * u3 * k155 - m11 * g * k78
-                - m13 * l8 * u8 * u8 * k285 - m12 * l6 * u6 * u6 * k239
-                - m18 * l6 * u6 * u6 * k239 + m17 * l14 * u14 * u14 * k315
-                + m16 * l14 * u14 * u14 * k315 + m13 * l11 * u11 * u11 * k309
-                + m12 * l11 * u11 * u11 * k309)
-            + (-(m16 * l6 * u6 * u6 * k239) - m9 * l8 * u8 * u8 * k285
-                - m16 * l7 * u7 * u7 * k263 - m9 * l7 * u7 * u7 * k263
-                - m15 * l5 * u5 * u5 * k213 - m12 * l7 * u7 * u7 * k263
-                - m11 * l3 * u3 * u3 * k155 - m10 * l5 * u5 * u5 * k213
-                + m18 * l17 * u17 * u17 * k321 - m19 * l3 * u3 * u3 * k155
-                - m18 * l1 * u1 * u1 * k79 - m15 * l1 * u1 * u1 * k79
-                + m11 * l11 * u11 * u11 * k309 - m9 * l4 * u4 * u4 * k185
-                + m15 * l13 * u13 * u13 * k313 - m19 * l5 * u5 * u5 * k213)
-            + (m17 * l17 * u17 * u17 * k321 + m19 * l12 * u12 * u12 * k311
-                - m19 * l1 * u1 * u1 * k79 - m13 * l3 * u3 * u3 * k155
-                - m17 * l5 * u5 * u5 * k213 - m15 * l3 * u3 * u3 * k155
-                + m15 * l14 * u14 * u14 * k315 + m17 * l10 * u10 * u10 * k307
-                - m10 * g * k78 + m19 * l19 * u19 * u19 * k325
-                + m14 * l14 * u14 * u14 * k315 + m16 * l13 * u13 * u13 * k313
-                - m15 * l8 * u8 * u8 * k285 - m18 * g * k78
-                + m12 * l12 * u12 * u12 * k311 + m19 * l10 * u10 * u10 * k307)
-            + (-(m16 * l3 * u3 * u3 * k155) - m19 * l8 * u8 * u8 * k285
-                - m13 * l1 * u1 * u1 * k79 - m12 * l3 * u3 * u3 * k155
-                + m13 * l10 * u10 * u10 * k307 - m19 * g * k78 - m15 * g * k78
-                + m18 * l15 * u15 * u15 * k317 + m19 * l14 * u14 * u14 * k315
-                - m16 * l1 * u1 * u1 * k79 + m16 * l10 * u10 * u10 * k307
-                - m19 * l2 * u2 * u2 * k123 + m17 * l12 * u12 * u12 * k311
-                - m10 * l7 * u7 * u7 * k263 - m19 * l7 * u7 * u7 * k263
-                - m17 * l3 * u3 * u3 * k155)
-            + (-(m16 * l5 * u5 * u5 * k213) - m17 * l2 * u2 * u2 * k123
-                - m13 * l4 * u4 * u4 * k185 + m18 * l12 * u12 * u12 * k311
-                + m17 * l11 * u11 * u11 * k309 - m14 * l2 * u2 * u2 * k123
-                - m14 * l8 * u8 * u8 * k285 - m18 * l2 * u2 * u2 * k123
-                + m18 * l11 * u11 * u11 * k309 - m16 * l8 * u8 * u8 * k285
-                - m18 * l8 * u8 * u8 * k285 - m12 * l1 * u1 * u1 * k79
-                - m9 * l2 * u2 * u2 * k123 - m19 * l6 * u6 * u6 * k239
-                - m15 * l6 * u6 * u6 * k239 - m17 * l1 * u1 * u1 * k79)
-            + (-(m16 * l4 * u4 * u4 * k185) - m12 * l2 * u2 * u2 * k123
-                - m14 * l3 * u3 * u3 * k155 - m9 * l1 * u1 * u1 * k79
-                + m19 * l17 * u17 * u17 * k321 - m14 * l4 * u4 * u4 * k185
-                - m17 * l4 * u4 * u4 * k185 - m14 * l5 * u5 * u5 * k213
-                - m18 * l4 * u4 * u4 * k185 + m19 * l18 * u18 * u18 * k323
-                + m17 * l16 * u16 * u16 * k319 + m11 * l10 * u10 * u10 * k307
-                + m15 * l10 * u10 * u10 * k307 + m14 * l11 * u11 * u11 * k309
-                - m10 * l6 * u6 * u6 * k239 - m17 * g * k78)
-            + (-(m16 * l2 * u2 * u2 * k123) - m18 * l3 * u3 * u3 * k155
-                - m11 * l4 * u4 * u4 * k185 + m17 * l13 * u13 * u13 * k313
-                - m16 * g * k78 + m14 * l12 * u12 * u12 * k311
-                - m14 * l7 * u7 * u7 * k263 - m12 * l4 * u4 * u4 * k185
-                - m15 * l2 * u2 * u2 * k123 - m10 * l2 * u2 * u2 * k123
-                - m10 * l1 * u1 * u1 * k79 - m10 * l4 * u4 * u4 * k185
-                + m19 * l11 * u11 * u11 * k309 - m11 * l7 * u7 * u7 * k263
-                + m18 * l18 * u18 * u18 * k323 - m12 * l5 * u5 * u5 * k213)
-            + (m18 * l16 * u16 * u16 * k319 + m19 * l16 * u16 * u16 * k319
-                - m11 * l5 * u5 * u5 * k213 - m17 * l8 * u8 * u8 * k285
-                + m13 * l12 * u12 * u12 * k311 + m18 * l14 * u14 * u14 * k315
-                + m12 * l10 * u10 * u10 * k307 - m9 * l5 * u5 * u5 * k213
-                + m15 * l12 * u12 * u12 * k311 - m10 * l3 * u3 * u3 * k155));
+        * ((-(m14 * g * k71) - m9 * g * k71 - m13 * l6 * u6 * u6 * k326
+            - m11 * l1 * u1 * u1 * k257 + m16 * l16 * u16 * u16 * k362
+            - m19 * l4 * u4 * u4 * k305 + m16 * l12 * u12 * u12 * k363 - m12 * g * k71
+            - m18 * l7 * u7 * u7 * k342 + m16 * l11 * u11 * u11 * k364
+            - m14 * l1 * u1 * u1 * k257 + m16 * l15 * u15 * u15 * k365
+            - m13 * l7 * u7 * u7 * k342 + m14 * l10 * u10 * u10 * k366
+            + m15 * l11 * u11 * u11 * k364 - m9 * l6 * u6 * u6 * k326)
+            + (-(m11 * l8 * u8 * u8 * k356) - m11 * l2 * u2 * u2 * k273
+                + m14 * l13 * u13 * u13 * k367 + m10 * l10 * u10 * u10 * k366
+                + m18 * l13 * u13 * u13 * k367 - m17 * l6 * u6 * u6 * k326
+                - m11 * l6 * u6 * u6 * k326 + m19 * l15 * u15 * u15 * k365
+                - m13 * g * k71 - m13 * l2 * u2 * u2 * k273 - m18 * l5 * u5 * u5 * k312
+                - m14 * l6 * u6 * u6 * k326 + m17 * l15 * u15 * u15 * k365
+                - m12 * l8 * u8 * u8 * k356 + m19 * l13 * u13 * u13 * k367
+                + m15 * l15 * u15 * u15 * k365)
+            + (-(m15 * l7 * u7 * u7 * k342) - m10 * l8 * u8 * u8 * k356
+                - m13 * l5 * u5 * u5 * k312 + m13 * l13 * u13 * u13 * k367
+                - m17 * l7 * u7 * u7 * k342 - m15 * l4 * u4 * u4 * k305
+                + m18 * l10 * u10 * u10 * k366 - m9 * l3 * u3 * u3 * k291 - m11 * g * k71
+                - m13 * l8 * u8 * u8 * k356 - m12 * l6 * u6 * u6 * k326
+                - m18 * l6 * u6 * u6 * k326 + m17 * l14 * u14 * u14 * k368
+                + m16 * l14 * u14 * u14 * k368 + m13 * l11 * u11 * u11 * k364
+                + m12 * l11 * u11 * u11 * k364)
+            + (-(m16 * l6 * u6 * u6 * k326) - m9 * l8 * u8 * u8 * k356
+                - m16 * l7 * u7 * u7 * k342 - m9 * l7 * u7 * u7 * k342
+                - m15 * l5 * u5 * u5 * k312 - m12 * l7 * u7 * u7 * k342
+                - m11 * l3 * u3 * u3 * k291 - m10 * l5 * u5 * u5 * k312
+                + m18 * l17 * u17 * u17 * k369 - m19 * l3 * u3 * u3 * k291
+                - m18 * l1 * u1 * u1 * k257 - m15 * l1 * u1 * u1 * k257
+                + m11 * l11 * u11 * u11 * k364 - m9 * l4 * u4 * u4 * k305
+                + m15 * l13 * u13 * u13 * k367 - m19 * l5 * u5 * u5 * k312)
+            + (m17 * l17 * u17 * u17 * k369 + m19 * l12 * u12 * u12 * k363
+                - m19 * l1 * u1 * u1 * k257 - m13 * l3 * u3 * u3 * k291
+                - m17 * l5 * u5 * u5 * k312 - m15 * l3 * u3 * u3 * k291
+                + m15 * l14 * u14 * u14 * k368 + m17 * l10 * u10 * u10 * k366
+                - m10 * g * k71 + m19 * l19 * u19 * u19 * k370
+                + m14 * l14 * u14 * u14 * k368 + m16 * l13 * u13 * u13 * k367
+                - m15 * l8 * u8 * u8 * k356 - m18 * g * k71
+                + m12 * l12 * u12 * u12 * k363 + m19 * l10 * u10 * u10 * k366)
+            + (-(m16 * l3 * u3 * u3 * k291) - m19 * l8 * u8 * u8 * k356
+                - m13 * l1 * u1 * u1 * k257 - m12 * l3 * u3 * u3 * k291
+                + m13 * l10 * u10 * u10 * k366 - m19 * g * k71 - m15 * g * k71
+                + m18 * l15 * u15 * u15 * k365 + m19 * l14 * u14 * u14 * k368
+                - m16 * l1 * u1 * u1 * k257 + m16 * l10 * u10 * u10 * k366
+                - m19 * l2 * u2 * u2 * k273 + m17 * l12 * u12 * u12 * k363
+                - m10 * l7 * u7 * u7 * k342 - m19 * l7 * u7 * u7 * k342
+                - m17 * l3 * u3 * u3 * k291)
+            + (-(m16 * l5 * u5 * u5 * k312) - m17 * l2 * u2 * u2 * k273
+                - m13 * l4 * u4 * u4 * k305 + m18 * l12 * u12 * u12 * k363
+                + m17 * l11 * u11 * u11 * k364 - m14 * l2 * u2 * u2 * k273
+                - m14 * l8 * u8 * u8 * k356 - m18 * l2 * u2 * u2 * k273
+                + m18 * l11 * u11 * u11 * k364 - m16 * l8 * u8 * u8 * k356
+                - m18 * l8 * u8 * u8 * k356 - m12 * l1 * u1 * u1 * k257
+                - m9 * l2 * u2 * u2 * k273 - m19 * l6 * u6 * u6 * k326
+                - m15 * l6 * u6 * u6 * k326 - m17 * l1 * u1 * u1 * k257)
+            + (-(m16 * l4 * u4 * u4 * k305) - m12 * l2 * u2 * u2 * k273
+                - m14 * l3 * u3 * u3 * k291 - m9 * l1 * u1 * u1 * k257
+                + m19 * l17 * u17 * u17 * k369 - m14 * l4 * u4 * u4 * k305
+                - m17 * l4 * u4 * u4 * k305 - m14 * l5 * u5 * u5 * k312
+                - m18 * l4 * u4 * u4 * k305 + m19 * l18 * u18 * u18 * k371
+                + m17 * l16 * u16 * u16 * k362 + m11 * l10 * u10 * u10 * k366
+                + m15 * l10 * u10 * u10 * k366 + m14 * l11 * u11 * u11 * k364
+                - m10 * l6 * u6 * u6 * k326 - m17 * g * k71)
+            + (-(m16 * l2 * u2 * u2 * k273) - m18 * l3 * u3 * u3 * k291
+                - m11 * l4 * u4 * u4 * k305 + m17 * l13 * u13 * u13 * k367
+                - m16 * g * k71 + m14 * l12 * u12 * u12 * k363
+                - m14 * l7 * u7 * u7 * k342 - m12 * l4 * u4 * u4 * k305
+                - m15 * l2 * u2 * u2 * k273 - m10 * l2 * u2 * u2 * k273
+                - m10 * l1 * u1 * u1 * k257 - m10 * l4 * u4 * u4 * k305
+                + m19 * l11 * u11 * u11 * k364 - m11 * l7 * u7 * u7 * k342
+                + m18 * l18 * u18 * u18 * k371 - m12 * l5 * u5 * u5 * k312)
+            + (m18 * l16 * u16 * u16 * k362 + m19 * l16 * u16 * u16 * k362
+                - m11 * l5 * u5 * u5 * k312 - m17 * l8 * u8 * u8 * k356
+                + m13 * l12 * u12 * u12 * k363 + m18 * l14 * u14 * u14 * k368
+                + m12 * l10 * u10 * u10 * k366 - m9 * l5 * u5 * u5 * k312
+                + m15 * l12 * u12 * u12 * k363 - m10 * l3 * u3 * u3 * k291));
     rhs[10] = l10
-        * ((-(m18 * l7 * u7 * u7 * k265) - m19 * l4 * u4 * u4 * k187
-            - m10 * l1 * u1 * u1 * k82 - m17 * l3 * u3 * u3 * k157
-            + m19 * l13 * u13 * u13 * k331 - m19 * l6 * u6 * u6 * k241
-            - m16 * l4 * u4 * u4 * k187 - m19 * l2 * u2 * u2 * k125
-            - m14 * l1 * u1 * u1 * k82 - m15 * l5 * u5 * u5 * k215
-            + m16 * l12 * u12 * u12 * k329 - m10 * g * k81 - m16 * l7 * u7 * u7 * k265
-            + m16 * l16 * u16 * u16 * k337 + m15 * l11 * u11 * u11 * k327
-            - m18 * l5 * u5 * u5 * k215)
-            + (m17 * l12 * u12 * u12 * k329 + m19 * l14 * u14 * u14 * k333
-                + m13 * l13 * u13 * u13 * k331 - m10 * l4 * u4 * u4 * k187
-                - m15 * l1 * u1 * u1 * k82 - m13 * l8 * u8 * u8 * k287
-                - m13 * l3 * u3 * u3 * k157 - m15 * l7 * u7 * u7 * k265
-                + m16 * l11 * u11 * u11 * k327 - m18 * g * k81
-                + m17 * l11 * u11 * u11 * k327 + m17 * l14 * u14 * u14 * k333
-                - m12 * l1 * u1 * u1 * k82 - m19 * l5 * u5 * u5 * k215
-                - m10 * l8 * u8 * u8 * k287 - m16 * l9 * u9 * u9 * k307)
-            + (-(m17 * l4 * u4 * u4 * k187) - m15 * g * k81 - m12 * l6 * u6 * u6 * k241
-                - m11 * l2 * u2 * u2 * k125 + m19 * l18 * u18 * u18 * k341
-                - m11 * l9 * u9 * u9 * k307 - m12 * l4 * u4 * u4 * k187
-                - m11 * l8 * u8 * u8 * k287 - m10 * l5 * u5 * u5 * k215
-                + m19 * l17 * u17 * u17 * k339 - m18 * l8 * u8 * u8 * k287
-                + m19 * l15 * u15 * u15 * k335 - m17 * l9 * u9 * u9 * k307
-                + m18 * l11 * u11 * u11 * k327 - m19 * l7 * u7 * u7 * k265
-                - m19 * l3 * u3 * u3 * k157)
-            + (-(m15 * l9 * u9 * u9 * k307) - m16 * l1 * u1 * u1 * k82
-                - m14 * l9 * u9 * u9 * k307 - m13 * l7 * u7 * u7 * k265
-                - m14 * l2 * u2 * u2 * k125 + m19 * l16 * u16 * u16 * k337
-                - m11 * l6 * u6 * u6 * k241 - m16 * l8 * u8 * u8 * k287
-                + m13 * l11 * u11 * u11 * k327 + m17 * l17 * u17 * u17 * k339
-                - m14 * l7 * u7 * u7 * k265 - m14 * l8 * u8 * u8 * k287
-                - m18 * l6 * u6 * u6 * k241 - m17 * l2 * u2 * u2 * k125
-                - m12 * l9 * u9 * u9 * k307 - m10 * l3 * u3 * u3 * k157)
-            + (-(m10 * l7 * u7 * u7 * k265) - m16 * l5 * u5 * u5 * k215
-                - m15 * l3 * u3 * u3 * k157 - m11 * l1 * u1 * u1 * k82 - m17 * g * k81
-                - m14 * l3 * u3 * u3 * k157 - m13 * l9 * u9 * u9 * k307
-                - m17 * l7 * u7 * u7 * k265 - m10 * l2 * u2 * u2 * k125
-                - m11 * l7 * u7 * u7 * k265 + m19 * l19 * u19 * u19 * k343
-                + m14 * l11 * u11 * u11 * k327 + m17 * l13 * u13 * u13 * k331
-                - m15 * l6 * u6 * u6 * k241 - m18 * l3 * u3 * u3 * k157
-                + m18 * l12 * u12 * u12 * k329)
-            + (-(m17 * l1 * u1 * u1 * k82) + m12 * l11 * u11 * u11 * k327
-                - m13 * l4 * u4 * u4 * k187 - m14 * g * k81
-                + m15 * l14 * u14 * u14 * k333 + m19 * l11 * u11 * u11 * k327
-                + m15 * l15 * u15 * u15 * k335 + m18 * l14 * u14 * u14 * k333
-                + m14 * l14 * u14 * u14 * k333 + m18 * l17 * u17 * u17 * k339
-                - m14 * l6 * u6 * u6 * k241 + m11 * l11 * u11 * u11 * k327
-                - m13 * l1 * u1 * u1 * k82 + m19 * l12 * u12 * u12 * k329
-                - m12 * l5 * u5 * u5 * k215 + m15 * l12 * u12 * u12 * k329)
-            + (m18 * l15 * u15 * u15 * k335 - m13 * g * k81 - m12 * g * k81
-                - m12 * l3 * u3 * u3 * k157 - m11 * g * k81
-                + m12 * l12 * u12 * u12 * k329 - m16 * l2 * u2 * u2 * k125
-                + m18 * l18 * u18 * u18 * k341 + m16 * l13 * u13 * u13 * k331
-                + m18 * l13 * u13 * u13 * k331 - m15 * l2 * u2 * u2 * k125
-                - m19 * l1 * u1 * u1 * k82 + m15 * l13 * u13 * u13 * k331
-                - m13 * l2 * u2 * u2 * k125 - m10 * l9 * u9 * u9 * k307
-                - m14 * l4 * u4 * u4 * k187)
-            + (m18 * l16 * u16 * u16 * k337 + m14 * l13 * u13 * u13 * k331
-                + m16 * l14 * u14 * u14 * k333 - m13 * l6 * u6 * u6 * k241
-                - m14 * l5 * u5 * u5 * k215 + m14 * l12 * u12 * u12 * k329
-                - m11 * l4 * u4 * u4 * k187 - m15 * l4 * u4 * u4 * k187
-                - m17 * l6 * u6 * u6 * k241 - m16 * l3 * u3 * u3 * k157
-                - m18 * l4 * u4 * u4 * k187 - m19 * l8 * u8 * u8 * k287
-                + m13 * l12 * u12 * u12 * k329 - m15 * l8 * u8 * u8 * k287
-                + m16 * l15 * u15 * u15 * k335 - m10 * l6 * u6 * u6 * k241)
-            + (-(m18 * l9 * u9 * u9 * k307) - m19 * g * k81
-                + m17 * l15 * u15 * u15 * k335 - m18 * l1 * u1 * u1 * k82
-                - m12 * l7 * u7 * u7 * k265 + m17 * l16 * u16 * u16 * k337
-                - m12 * l2 * u2 * u2 * k125 - m16 * g * k81 - m19 * l9 * u9 * u9 * k307
-                - m11 * l5 * u5 * u5 * k215 - m12 * l8 * u8 * u8 * k287
-                - m18 * l2 * u2 * u2 * k125 - m11 * l3 * u3 * u3 * k157
-                - m17 * l8 * u8 * u8 * k287 - m16 * l6 * u6 * u6 * k241
-                - m17 * l5 * u5 * u5 * k215) + (-(m13 * l5 * u5 * u5 * k215)));
+        * ((-(m18 * l7 * u7 * u7 * k341) - m19 * l4 * u4 * u4 * k302
+            - m10 * l1 * u1 * u1 * k253 - m17 * l3 * u3 * u3 * k289
+            + m19 * l13 * u13 * u13 * k372 - m19 * l6 * u6 * u6 * k333
+            - m16 * l4 * u4 * u4 * k302 - m19 * l2 * u2 * u2 * k266
+            - m14 * l1 * u1 * u1 * k253 - m15 * l5 * u5 * u5 * k315
+            + m16 * l12 * u12 * u12 * k373 - m10 * g * k73 - m16 * l7 * u7 * u7 * k341
+            + m16 * l16 * u16 * u16 * k374 + m15 * l11 * u11 * u11 * k375
+            - m18 * l5 * u5 * u5 * k315)
+            + (m17 * l12 * u12 * u12 * k373 + m19 * l14 * u14 * u14 * k376
+                + m13 * l13 * u13 * u13 * k372 - m10 * l4 * u4 * u4 * k302
+                - m15 * l1 * u1 * u1 * k253 - m13 * l8 * u8 * u8 * k352
+                - m13 * l3 * u3 * u3 * k289 - m15 * l7 * u7 * u7 * k341
+                + m16 * l11 * u11 * u11 * k375 - m18 * g * k73
+                + m17 * l11 * u11 * u11 * k375 + m17 * l14 * u14 * u14 * k376
+                - m12 * l1 * u1 * u1 * k253 - m19 * l5 * u5 * u5 * k315
+                - m10 * l8 * u8 * u8 * k352 - m16 * l9 * u9 * u9 * k366)
+            + (-(m17 * l4 * u4 * u4 * k302) - m15 * g * k73 - m12 * l6 * u6 * u6 * k333
+                - m11 * l2 * u2 * u2 * k266 + m19 * l18 * u18 * u18 * k377
+                - m11 * l9 * u9 * u9 * k366 - m12 * l4 * u4 * u4 * k302
+                - m11 * l8 * u8 * u8 * k352 - m10 * l5 * u5 * u5 * k315
+                + m19 * l17 * u17 * u17 * k378 - m18 * l8 * u8 * u8 * k352
+                + m19 * l15 * u15 * u15 * k379 - m17 * l9 * u9 * u9 * k366
+                + m18 * l11 * u11 * u11 * k375 - m19 * l7 * u7 * u7 * k341
+                - m19 * l3 * u3 * u3 * k289)
+            + (-(m15 * l9 * u9 * u9 * k366) - m16 * l1 * u1 * u1 * k253
+                - m14 * l9 * u9 * u9 * k366 - m13 * l7 * u7 * u7 * k341
+                - m14 * l2 * u2 * u2 * k266 + m19 * l16 * u16 * u16 * k374
+                - m11 * l6 * u6 * u6 * k333 - m16 * l8 * u8 * u8 * k352
+                + m13 * l11 * u11 * u11 * k375 + m17 * l17 * u17 * u17 * k378
+                - m14 * l7 * u7 * u7 * k341 - m14 * l8 * u8 * u8 * k352
+                - m18 * l6 * u6 * u6 * k333 - m17 * l2 * u2 * u2 * k266
+                - m12 * l9 * u9 * u9 * k366 - m10 * l3 * u3 * u3 * k289)
+            + (-(m10 * l7 * u7 * u7 * k341) - m16 * l5 * u5 * u5 * k315
+                - m15 * l3 * u3 * u3 * k289 - m11 * l1 * u1 * u1 * k253 - m17 * g * k73
+                - m14 * l3 * u3 * u3 * k289 - m13 * l9 * u9 * u9 * k366
+                - m17 * l7 * u7 * u7 * k341 - m10 * l2 * u2 * u2 * k266
+                - m11 * l7 * u7 * u7 * k341 + m19 * l19 * u19 * u19 * k380
+                + m14 * l11 * u11 * u11 * k375 + m17 * l13 * u13 * u13 * k372
+                - m15 * l6 * u6 * u6 * k333 - m18 * l3 * u3 * u3 * k289
+                + m18 * l12 * u12 * u12 * k373)
+            + (-(m17 * l1 * u1 * u1 * k253) + m12 * l11 * u11 * u11 * k375
+                - m13 * l4 * u4 * u4 * k302 - m14 * g * k73
+                + m15 * l14 * u14 * u14 * k376 + m19 * l11 * u11 * u11 * k375
+                + m15 * l15 * u15 * u15 * k379 + m18 * l14 * u14 * u14 * k376
+                + m14 * l14 * u14 * u14 * k376 + m18 * l17 * u17 * u17 * k378
+                - m14 * l6 * u6 * u6 * k333 + m11 * l11 * u11 * u11 * k375
+                - m13 * l1 * u1 * u1 * k253 + m19 * l12 * u12 * u12 * k373
+                - m12 * l5 * u5 * u5 * k315 + m15 * l12 * u12 * u12 * k373)
+            + (m18 * l15 * u15 * u15 * k379 - m13 * g * k73 - m12 * g * k73
+                - m12 * l3 * u3 * u3 * k289 - m11 * g * k73
+                + m12 * l12 * u12 * u12 * k373 - m16 * l2 * u2 * u2 * k266
+                + m18 * l18 * u18 * u18 * k377 + m16 * l13 * u13 * u13 * k372
+                + m18 * l13 * u13 * u13 * k372 - m15 * l2 * u2 * u2 * k266
+                - m19 * l1 * u1 * u1 * k253 + m15 * l13 * u13 * u13 * k372
+                - m13 * l2 * u2 * u2 * k266 - m10 * l9 * u9 * u9 * k366
+                - m14 * l4 * u4 * u4 * k302)
+            + (m18 * l16 * u16 * u16 * k374 + m14 * l13 * u13 * u13 * k372
+                + m16 * l14 * u14 * u14 * k376 - m13 * l6 * u6 * u6 * k333
+                - m14 * l5 * u5 * u5 * k315 + m14 * l12 * u12 * u12 * k373
+                - m11 * l4 * u4 * u4 * k302 - m15 * l4 * u4 * u4 * k302
+                - m17 * l6 * u6 * u6 * k333 - m16 * l3 * u3 * u3 * k289
+                - m18 * l4 * u4 * u4 * k302 - m19 * l8 * u8 * u8 * k352
+                + m13 * l12 * u12 * u12 * k373 - m15 * l8 * u8 * u8 * k352
+                + m16 * l15 * u15 * u15 * k379 - m10 * l6 * u6 * u6 * k333)
+            + (-(m18 * l9 * u9 * u9 * k366) - m19 * g * k73
+                + m17 * l15 * u15 * u15 * k379 - m18 * l1 * u1 * u1 * k253
+                - m12 * l7 * u7 * u7 * k341 + m17 * l16 * u16 * u16 * k374
+                - m12 * l2 * u2 * u2 * k266 - m16 * g * k73 - m19 * l9 * u9 * u9 * k366
+                - m11 * l5 * u5 * u5 * k315 - m12 * l8 * u8 * u8 * k352
+                - m18 * l2 * u2 * u2 * k266 - m11 * l3 * u3 * u3 * k289
+                - m17 * l8 * u8 * u8 * k352 - m16 * l6 * u6 * u6 * k333
+                - m17 * l5 * u5 * u5 * k315) + (-(m13 * l5 * u5 * u5 * k315)));
     rhs[11] = l11
-        * ((m18 * l14 * u14 * u14 * k349 - m15 * l2 * u2 * u2 * k127
-            + m18 * l15 * u15 * u15 * k351 - m14 * l1 * u1 * u1 * k85
-            - m18 * l9 * u9 * u9 * k309 - m16 * l2 * u2 * u2 * k127
-            - m18 * l1 * u1 * u1 * k85 + m12 * l12 * u12 * u12 * k345
-            - m19 * l3 * u3 * u3 * k159 + m19 * l16 * u16 * u16 * k353 - m15 * g * k84
-            + m16 * l12 * u12 * u12 * k345 + m19 * l18 * u18 * u18 * k357
-            - m14 * l3 * u3 * u3 * k159 + m19 * l19 * u19 * u19 * k359
-            - m16 * l9 * u9 * u9 * k309)
-            + (-(m12 * l5 * u5 * u5 * k217) - m15 * l6 * u6 * u6 * k243
-                - m12 * l7 * u7 * u7 * k267 - m15 * l4 * u4 * u4 * k189
-                + m17 * l14 * u14 * u14 * k349 - m13 * l10 * u10 * u10 * k327
-                - m18 * l4 * u4 * u4 * k189 - m16 * l6 * u6 * u6 * k243
-                + m19 * l15 * u15 * u15 * k351 - m12 * l10 * u10 * u10 * k327
-                + m17 * l17 * u17 * u17 * k355 - m17 * l7 * u7 * u7 * k267
-                - m13 * g * k84 + m19 * l13 * u13 * u13 * k347
-                - m13 * l6 * u6 * u6 * k243 - m11 * g * k84)
-            + (m18 * l13 * u13 * u13 * k347 - m16 * l4 * u4 * u4 * k189
-                + m18 * l18 * u18 * u18 * k357 - m17 * l10 * u10 * u10 * k327
-                - m18 * g * k84 - m15 * l10 * u10 * u10 * k327
-                + m16 * l14 * u14 * u14 * k349 - m19 * l2 * u2 * u2 * k127
-                - m13 * l4 * u4 * u4 * k189 + m19 * l12 * u12 * u12 * k345
-                - m11 * l6 * u6 * u6 * k243 - m11 * l10 * u10 * u10 * k327
-                - m14 * l6 * u6 * u6 * k243 - m19 * l4 * u4 * u4 * k189
-                - m18 * l7 * u7 * u7 * k267 - m17 * l1 * u1 * u1 * k85)
-            + (-(m16 * l3 * u3 * u3 * k159) - m17 * l8 * u8 * u8 * k289 - m19 * g * k84
-                - m14 * l4 * u4 * u4 * k189 + m16 * l16 * u16 * u16 * k353
-                - m11 * l8 * u8 * u8 * k289 + m16 * l13 * u13 * u13 * k347
-                - m12 * l3 * u3 * u3 * k159 - m14 * l7 * u7 * u7 * k267
-                - m11 * l4 * u4 * u4 * k189 + m15 * l13 * u13 * u13 * k347
-                - m16 * l1 * u1 * u1 * k85 + m14 * l12 * u12 * u12 * k345
-                - m12 * l6 * u6 * u6 * k243 - m18 * l8 * u8 * u8 * k289
-                - m14 * l10 * u10 * u10 * k327)
-            + (-(m11 * l9 * u9 * u9 * k309) - m18 * l6 * u6 * u6 * k243
-                - m15 * l9 * u9 * u9 * k309 - m13 * l3 * u3 * u3 * k159
-                + m15 * l14 * u14 * u14 * k349 - m12 * l2 * u2 * u2 * k127
-                + m19 * l14 * u14 * u14 * k349 - m11 * l2 * u2 * u2 * k127
-                - m17 * l3 * u3 * u3 * k159 - m16 * g * k84
-                + m17 * l15 * u15 * u15 * k351 - m19 * l6 * u6 * u6 * k243
-                + m14 * l13 * u13 * u13 * k347 - m14 * l8 * u8 * u8 * k289
-                - m12 * l1 * u1 * u1 * k85 - m13 * l8 * u8 * u8 * k289)
-            + (-(m17 * l4 * u4 * u4 * k189) - m18 * l5 * u5 * u5 * k217
-                - m13 * l7 * u7 * u7 * k267 - m11 * l5 * u5 * u5 * k217
-                - m19 * l5 * u5 * u5 * k217 - m18 * l10 * u10 * u10 * k327
-                - m16 * l8 * u8 * u8 * k289 - m14 * g * k84
-                + m17 * l16 * u16 * u16 * k353 - m13 * l2 * u2 * u2 * k127
-                + m19 * l17 * u17 * u17 * k355 - m14 * l9 * u9 * u9 * k309
-                - m15 * l3 * u3 * u3 * k159 - m19 * l1 * u1 * u1 * k85
-                - m19 * l7 * u7 * u7 * k267 - m15 * l5 * u5 * u5 * k217)
-            + (-(m17 * l2 * u2 * u2 * k127) - m11 * l3 * u3 * u3 * k159
-                - m12 * l4 * u4 * u4 * k189 + m14 * l14 * u14 * u14 * k349
-                + m13 * l12 * u12 * u12 * k345 - m15 * l8 * u8 * u8 * k289
-                - m16 * l5 * u5 * u5 * k217 - m19 * l10 * u10 * u10 * k327
-                - m19 * l8 * u8 * u8 * k289 + m15 * l12 * u12 * u12 * k345
-                + m17 * l13 * u13 * u13 * k347 - m16 * l10 * u10 * u10 * k327
-                + m15 * l15 * u15 * u15 * k351 - m17 * l9 * u9 * u9 * k309
-                - m13 * l1 * u1 * u1 * k85 - m12 * l8 * u8 * u8 * k289)
-            + (-(m14 * l5 * u5 * u5 * k217) - m17 * l5 * u5 * u5 * k217
-                - m18 * l3 * u3 * u3 * k159 - m11 * l1 * u1 * u1 * k85 - m17 * g * k84
-                - m15 * l7 * u7 * u7 * k267 + m18 * l12 * u12 * u12 * k345
-                + m17 * l12 * u12 * u12 * k345 - m19 * l9 * u9 * u9 * k309
-                - m17 * l6 * u6 * u6 * k243 - m11 * l7 * u7 * u7 * k267
-                - m13 * l5 * u5 * u5 * k217 + m13 * l13 * u13 * u13 * k347
-                + m18 * l17 * u17 * u17 * k355 - m16 * l7 * u7 * u7 * k267
-                - m12 * g * k84)
-            + (-(m14 * l2 * u2 * u2 * k127) - m12 * l9 * u9 * u9 * k309
-                - m13 * l9 * u9 * u9 * k309 - m18 * l2 * u2 * u2 * k127
-                - m15 * l1 * u1 * u1 * k85 + m18 * l16 * u16 * u16 * k353
-                + m16 * l15 * u15 * u15 * k351));
+        * ((m18 * l14 * u14 * u14 * k381 - m15 * l2 * u2 * u2 * k272
+            + m18 * l15 * u15 * u15 * k382 - m14 * l1 * u1 * u1 * k246
+            - m18 * l9 * u9 * u9 * k364 - m16 * l2 * u2 * u2 * k272
+            - m18 * l1 * u1 * u1 * k246 + m12 * l12 * u12 * u12 * k383
+            - m19 * l3 * u3 * u3 * k282 + m19 * l16 * u16 * u16 * k384 - m15 * g * k75
+            + m16 * l12 * u12 * u12 * k383 + m19 * l18 * u18 * u18 * k385
+            - m14 * l3 * u3 * u3 * k282 + m19 * l19 * u19 * u19 * k386
+            - m16 * l9 * u9 * u9 * k364)
+            + (-(m12 * l5 * u5 * u5 * k319) - m15 * l6 * u6 * u6 * k330
+                - m12 * l7 * u7 * u7 * k344 - m15 * l4 * u4 * u4 * k298
+                + m17 * l14 * u14 * u14 * k381 - m13 * l10 * u10 * u10 * k375
+                - m18 * l4 * u4 * u4 * k298 - m16 * l6 * u6 * u6 * k330
+                + m19 * l15 * u15 * u15 * k382 - m12 * l10 * u10 * u10 * k375
+                + m17 * l17 * u17 * u17 * k387 - m17 * l7 * u7 * u7 * k344
+                - m13 * g * k75 + m19 * l13 * u13 * u13 * k388
+                - m13 * l6 * u6 * u6 * k330 - m11 * g * k75)
+            + (m18 * l13 * u13 * u13 * k388 - m16 * l4 * u4 * u4 * k298
+                + m18 * l18 * u18 * u18 * k385 - m17 * l10 * u10 * u10 * k375
+                - m18 * g * k75 - m15 * l10 * u10 * u10 * k375
+                + m16 * l14 * u14 * u14 * k381 - m19 * l2 * u2 * u2 * k272
+                - m13 * l4 * u4 * u4 * k298 + m19 * l12 * u12 * u12 * k383
+                - m11 * l6 * u6 * u6 * k330 - m11 * l10 * u10 * u10 * k375
+                - m14 * l6 * u6 * u6 * k330 - m19 * l4 * u4 * u4 * k298
+                - m18 * l7 * u7 * u7 * k344 - m17 * l1 * u1 * u1 * k246)
+            + (-(m16 * l3 * u3 * u3 * k282) - m17 * l8 * u8 * u8 * k355 - m19 * g * k75
+                - m14 * l4 * u4 * u4 * k298 + m16 * l16 * u16 * u16 * k384
+                - m11 * l8 * u8 * u8 * k355 + m16 * l13 * u13 * u13 * k388
+                - m12 * l3 * u3 * u3 * k282 - m14 * l7 * u7 * u7 * k344
+                - m11 * l4 * u4 * u4 * k298 + m15 * l13 * u13 * u13 * k388
+                - m16 * l1 * u1 * u1 * k246 + m14 * l12 * u12 * u12 * k383
+                - m12 * l6 * u6 * u6 * k330 - m18 * l8 * u8 * u8 * k355
+                - m14 * l10 * u10 * u10 * k375)
+            + (-(m11 * l9 * u9 * u9 * k364) - m18 * l6 * u6 * u6 * k330
+                - m15 * l9 * u9 * u9 * k364 - m13 * l3 * u3 * u3 * k282
+                + m15 * l14 * u14 * u14 * k381 - m12 * l2 * u2 * u2 * k272
+                + m19 * l14 * u14 * u14 * k381 - m11 * l2 * u2 * u2 * k272
+                - m17 * l3 * u3 * u3 * k282 - m16 * g * k75
+                + m17 * l15 * u15 * u15 * k382 - m19 * l6 * u6 * u6 * k330
+                + m14 * l13 * u13 * u13 * k388 - m14 * l8 * u8 * u8 * k355
+                - m12 * l1 * u1 * u1 * k246 - m13 * l8 * u8 * u8 * k355)
+            + (-(m17 * l4 * u4 * u4 * k298) - m18 * l5 * u5 * u5 * k319
+                - m13 * l7 * u7 * u7 * k344 - m11 * l5 * u5 * u5 * k319
+                - m19 * l5 * u5 * u5 * k319 - m18 * l10 * u10 * u10 * k375
+                - m16 * l8 * u8 * u8 * k355 - m14 * g * k75
+                + m17 * l16 * u16 * u16 * k384 - m13 * l2 * u2 * u2 * k272
+                + m19 * l17 * u17 * u17 * k387 - m14 * l9 * u9 * u9 * k364
+                - m15 * l3 * u3 * u3 * k282 - m19 * l1 * u1 * u1 * k246
+                - m19 * l7 * u7 * u7 * k344 - m15 * l5 * u5 * u5 * k319)
+            + (-(m17 * l2 * u2 * u2 * k272) - m11 * l3 * u3 * u3 * k282
+                - m12 * l4 * u4 * u4 * k298 + m14 * l14 * u14 * u14 * k381
+                + m13 * l12 * u12 * u12 * k383 - m15 * l8 * u8 * u8 * k355
+                - m16 * l5 * u5 * u5 * k319 - m19 * l10 * u10 * u10 * k375
+                - m19 * l8 * u8 * u8 * k355 + m15 * l12 * u12 * u12 * k383
+                + m17 * l13 * u13 * u13 * k388 - m16 * l10 * u10 * u10 * k375
+                + m15 * l15 * u15 * u15 * k382 - m17 * l9 * u9 * u9 * k364
+                - m13 * l1 * u1 * u1 * k246 - m12 * l8 * u8 * u8 * k355)
+            + (-(m14 * l5 * u5 * u5 * k319) - m17 * l5 * u5 * u5 * k319
+                - m18 * l3 * u3 * u3 * k282 - m11 * l1 * u1 * u1 * k246 - m17 * g * k75
+                - m15 * l7 * u7 * u7 * k344 + m18 * l12 * u12 * u12 * k383
+                + m17 * l12 * u12 * u12 * k383 - m19 * l9 * u9 * u9 * k364
+                - m17 * l6 * u6 * u6 * k330 - m11 * l7 * u7 * u7 * k344
+                - m13 * l5 * u5 * u5 * k319 + m13 * l13 * u13 * u13 * k388
+                + m18 * l17 * u17 * u17 * k387 - m16 * l7 * u7 * u7 * k344
+                - m12 * g * k75)
+            + (-(m14 * l2 * u2 * u2 * k272) - m12 * l9 * u9 * u9 * k364
+                - m13 * l9 * u9 * u9 * k364 - m18 * l2 * u2 * u2 * k272
+                - m15 * l1 * u1 * u1 * k246 + m18 * l16 * u16 * u16 * k384
+                + m16 * l15 * u15 * u15 * k382));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k329) + m19 * l17 * u17 * u17 * k369
-            - m19 * l8 * u8 * u8 * k291 - m13 * l8 * u8 * u8 * k291
-            - m16 * l5 * u5 * u5 * k219 + m19 * l13 * u13 * u13 * k361
-            - m19 * l5 * u5 * u5 * k219 - m14 * l8 * u8 * u8 * k291
-            - m14 * l11 * u11 * u11 * k345 + m17 * l17 * u17 * u17 * k369
-            + m18 * l13 * u13 * u13 * k361 - m18 * l10 * u10 * u10 * k329
-            - m18 * l8 * u8 * u8 * k291 - m14 * g * k87 - m12 * l10 * u10 * u10 * k329
-            + m15 * l15 * u15 * u15 * k365)
-            + (-(m12 * l7 * u7 * u7 * k269) - m12 * l8 * u8 * u8 * k291
-                - m14 * l2 * u2 * u2 * k129 - m18 * l1 * u1 * u1 * k88
-                - m13 * l2 * u2 * u2 * k129 + m16 * l15 * u15 * u15 * k365
-                + m13 * l13 * u13 * u13 * k361 - m18 * l4 * u4 * u4 * k191
-                - m18 * l5 * u5 * u5 * k219 - m15 * l2 * u2 * u2 * k129
-                - m14 * l5 * u5 * u5 * k219 + m16 * l14 * u14 * u14 * k363
-                + m15 * l13 * u13 * u13 * k361 - m15 * l6 * u6 * u6 * k245
-                - m19 * l10 * u10 * u10 * k329 - m13 * l5 * u5 * u5 * k219)
-            + (-(m16 * l7 * u7 * u7 * k269) - m12 * l4 * u4 * u4 * k191
-                - m18 * l9 * u9 * u9 * k311 - m17 * l1 * u1 * u1 * k88
-                + m19 * l16 * u16 * u16 * k367 - m17 * l10 * u10 * u10 * k329
-                - m18 * l7 * u7 * u7 * k269 - m13 * l9 * u9 * u9 * k311 - m12 * g * k87
-                - m12 * l5 * u5 * u5 * k219 - m17 * l8 * u8 * u8 * k291
-                - m19 * l11 * u11 * u11 * k345 - m16 * l9 * u9 * u9 * k311
-                - m15 * l4 * u4 * u4 * k191 - m12 * l9 * u9 * u9 * k311
-                - m18 * l11 * u11 * u11 * k345)
-            + (m19 * l18 * u18 * u18 * k371 - m13 * g * k87
-                + m18 * l16 * u16 * u16 * k367 - m14 * l4 * u4 * u4 * k191
-                - m17 * l11 * u11 * u11 * k345 - m19 * l2 * u2 * u2 * k129
-                - m17 * l5 * u5 * u5 * k219 + m17 * l13 * u13 * u13 * k361
-                - m15 * g * k87 - m16 * l6 * u6 * u6 * k245 - m16 * l4 * u4 * u4 * k191
-                - m12 * l2 * u2 * u2 * k129 - m15 * l5 * u5 * u5 * k219
-                - m13 * l3 * u3 * u3 * k161 - m17 * l6 * u6 * u6 * k245
-                + m15 * l14 * u14 * u14 * k363)
-            + (-(m16 * l10 * u10 * u10 * k329) - m15 * l3 * u3 * u3 * k161
-                - m17 * l3 * u3 * u3 * k161 - m12 * l1 * u1 * u1 * k88
-                + m18 * l18 * u18 * u18 * k371 + m18 * l17 * u17 * u17 * k369
-                - m16 * l8 * u8 * u8 * k291 - m16 * l3 * u3 * u3 * k161
-                - m15 * l10 * u10 * u10 * k329 - m16 * g * k87
-                - m19 * l7 * u7 * u7 * k269 - m13 * l6 * u6 * u6 * k245
-                - m19 * l9 * u9 * u9 * k311 - m19 * l1 * u1 * u1 * k88
-                - m14 * l6 * u6 * u6 * k245 - m14 * l1 * u1 * u1 * k88)
-            + (-(m17 * l2 * u2 * u2 * k129) - m17 * l7 * u7 * u7 * k269
-                + m18 * l15 * u15 * u15 * k365 + m14 * l13 * u13 * u13 * k361
-                - m16 * l11 * u11 * u11 * k345 + m19 * l19 * u19 * u19 * k373
-                - m19 * l6 * u6 * u6 * k245 - m15 * l1 * u1 * u1 * k88
-                - m13 * l1 * u1 * u1 * k88 - m18 * g * k87 - m12 * l3 * u3 * u3 * k161
-                - m13 * l4 * u4 * u4 * k191 + m17 * l14 * u14 * u14 * k363
-                - m13 * l7 * u7 * u7 * k269 + m19 * l15 * u15 * u15 * k365
-                - m14 * l7 * u7 * u7 * k269)
-            + (-(m18 * l2 * u2 * u2 * k129) - m15 * l8 * u8 * u8 * k291
-                + m17 * l16 * u16 * u16 * k367 - m19 * g * k87
-                - m12 * l11 * u11 * u11 * k345 + m14 * l14 * u14 * u14 * k363
-                - m15 * l9 * u9 * u9 * k311 - m12 * l6 * u6 * u6 * k245
-                - m13 * l11 * u11 * u11 * k345 + m16 * l16 * u16 * u16 * k367
-                + m17 * l15 * u15 * u15 * k365 - m17 * g * k87
-                + m16 * l13 * u13 * u13 * k361 - m18 * l3 * u3 * u3 * k161
-                - m16 * l1 * u1 * u1 * k88 - m13 * l10 * u10 * u10 * k329)
-            + (-(m17 * l9 * u9 * u9 * k311) + m18 * l14 * u14 * u14 * k363
-                - m17 * l4 * u4 * u4 * k191 - m14 * l9 * u9 * u9 * k311
-                - m19 * l3 * u3 * u3 * k161 - m16 * l2 * u2 * u2 * k129
-                - m14 * l3 * u3 * u3 * k161 - m18 * l6 * u6 * u6 * k245
-                - m15 * l11 * u11 * u11 * k345 - m15 * l7 * u7 * u7 * k269
-                + m19 * l14 * u14 * u14 * k363 - m19 * l4 * u4 * u4 * k191));
+        * ((-(m14 * l10 * u10 * u10 * k373) + m19 * l17 * u17 * u17 * k389
+            - m19 * l8 * u8 * u8 * k354 - m13 * l8 * u8 * u8 * k354
+            - m16 * l5 * u5 * u5 * k321 + m19 * l13 * u13 * u13 * k390
+            - m19 * l5 * u5 * u5 * k321 - m14 * l8 * u8 * u8 * k354
+            - m14 * l11 * u11 * u11 * k383 + m17 * l17 * u17 * u17 * k389
+            + m18 * l13 * u13 * u13 * k390 - m18 * l10 * u10 * u10 * k373
+            - m18 * l8 * u8 * u8 * k354 - m14 * g * k77 - m12 * l10 * u10 * u10 * k373
+            + m15 * l15 * u15 * u15 * k391)
+            + (-(m12 * l7 * u7 * u7 * k343) - m12 * l8 * u8 * u8 * k354
+                - m14 * l2 * u2 * u2 * k279 - m18 * l1 * u1 * u1 * k260
+                - m13 * l2 * u2 * u2 * k279 + m16 * l15 * u15 * u15 * k391
+                + m13 * l13 * u13 * u13 * k390 - m18 * l4 * u4 * u4 * k303
+                - m18 * l5 * u5 * u5 * k321 - m15 * l2 * u2 * u2 * k279
+                - m14 * l5 * u5 * u5 * k321 + m16 * l14 * u14 * u14 * k392
+                + m15 * l13 * u13 * u13 * k390 - m15 * l6 * u6 * u6 * k329
+                - m19 * l10 * u10 * u10 * k373 - m13 * l5 * u5 * u5 * k321)
+            + (-(m16 * l7 * u7 * u7 * k343) - m12 * l4 * u4 * u4 * k303
+                - m18 * l9 * u9 * u9 * k363 - m17 * l1 * u1 * u1 * k260
+                + m19 * l16 * u16 * u16 * k393 - m17 * l10 * u10 * u10 * k373
+                - m18 * l7 * u7 * u7 * k343 - m13 * l9 * u9 * u9 * k363 - m12 * g * k77
+                - m12 * l5 * u5 * u5 * k321 - m17 * l8 * u8 * u8 * k354
+                - m19 * l11 * u11 * u11 * k383 - m16 * l9 * u9 * u9 * k363
+                - m15 * l4 * u4 * u4 * k303 - m12 * l9 * u9 * u9 * k363
+                - m18 * l11 * u11 * u11 * k383)
+            + (m19 * l18 * u18 * u18 * k394 - m13 * g * k77
+                + m18 * l16 * u16 * u16 * k393 - m14 * l4 * u4 * u4 * k303
+                - m17 * l11 * u11 * u11 * k383 - m19 * l2 * u2 * u2 * k279
+                - m17 * l5 * u5 * u5 * k321 + m17 * l13 * u13 * u13 * k390
+                - m15 * g * k77 - m16 * l6 * u6 * u6 * k329 - m16 * l4 * u4 * u4 * k303
+                - m12 * l2 * u2 * u2 * k279 - m15 * l5 * u5 * u5 * k321
+                - m13 * l3 * u3 * u3 * k288 - m17 * l6 * u6 * u6 * k329
+                + m15 * l14 * u14 * u14 * k392)
+            + (-(m16 * l10 * u10 * u10 * k373) - m15 * l3 * u3 * u3 * k288
+                - m17 * l3 * u3 * u3 * k288 - m12 * l1 * u1 * u1 * k260
+                + m18 * l18 * u18 * u18 * k394 + m18 * l17 * u17 * u17 * k389
+                - m16 * l8 * u8 * u8 * k354 - m16 * l3 * u3 * u3 * k288
+                - m15 * l10 * u10 * u10 * k373 - m16 * g * k77
+                - m19 * l7 * u7 * u7 * k343 - m13 * l6 * u6 * u6 * k329
+                - m19 * l9 * u9 * u9 * k363 - m19 * l1 * u1 * u1 * k260
+                - m14 * l6 * u6 * u6 * k329 - m14 * l1 * u1 * u1 * k260)
+            + (-(m17 * l2 * u2 * u2 * k279) - m17 * l7 * u7 * u7 * k343
+                + m18 * l15 * u15 * u15 * k391 + m14 * l13 * u13 * u13 * k390
+                - m16 * l11 * u11 * u11 * k383 + m19 * l19 * u19 * u19 * k395
+                - m19 * l6 * u6 * u6 * k329 - m15 * l1 * u1 * u1 * k260
+                - m13 * l1 * u1 * u1 * k260 - m18 * g * k77 - m12 * l3 * u3 * u3 * k288
+                - m13 * l4 * u4 * u4 * k303 + m17 * l14 * u14 * u14 * k392
+                - m13 * l7 * u7 * u7 * k343 + m19 * l15 * u15 * u15 * k391
+                - m14 * l7 * u7 * u7 * k343)
+            + (-(m18 * l2 * u2 * u2 * k279) - m15 * l8 * u8 * u8 * k354
+                + m17 * l16 * u16 * u16 * k393 - m19 * g * k77
+                - m12 * l11 * u11 * u11 * k383 + m14 * l14 * u14 * u14 * k392
+                - m15 * l9 * u9 * u9 * k363 - m12 * l6 * u6 * u6 * k329
+                - m13 * l11 * u11 * u11 * k383 + m16 * l16 * u16 * u16 * k393
+                + m17 * l15 * u15 * u15 * k391 - m17 * g * k77
+                + m16 * l13 * u13 * u13 * k390 - m18 * l3 * u3 * u3 * k288
+                - m16 * l1 * u1 * u1 * k260 - m13 * l10 * u10 * u10 * k373)
+            + (-(m17 * l9 * u9 * u9 * k363) + m18 * l14 * u14 * u14 * k392
+                - m17 * l4 * u4 * u4 * k303 - m14 * l9 * u9 * u9 * k363
+                - m19 * l3 * u3 * u3 * k288 - m16 * l2 * u2 * u2 * k279
+                - m14 * l3 * u3 * u3 * k288 - m18 * l6 * u6 * u6 * k329
+                - m15 * l11 * u11 * u11 * k383 - m15 * l7 * u7 * u7 * k343
+                + m19 * l14 * u14 * u14 * k392 - m19 * l4 * u4 * u4 * k303));
     rhs[13] = l13
-        * ((-(m18 * l5 * u5 * u5 * k221) - m17 * l3 * u3 * u3 * k163
-            - m19 * l1 * u1 * u1 * k91 + m16 * l14 * u14 * u14 * k375
-            - m15 * l6 * u6 * u6 * k247 - m16 * l4 * u4 * u4 * k193
-            - m19 * l12 * u12 * u12 * k361 - m18 * l1 * u1 * u1 * k91
-            - m16 * l10 * u10 * u10 * k331 - m16 * l6 * u6 * u6 * k247
-            - m15 * l11 * u11 * u11 * k347 - m16 * l9 * u9 * u9 * k313
-            - m15 * l5 * u5 * u5 * k221 + m14 * l14 * u14 * u14 * k375
-            - m15 * l4 * u4 * u4 * k193 - m14 * l3 * u3 * u3 * k163)
-            + (-(m15 * l1 * u1 * u1 * k91) + m15 * l14 * u14 * u14 * k375
-                - m18 * l7 * u7 * u7 * k271 + m17 * l16 * u16 * u16 * k379
-                + m19 * l19 * u19 * u19 * k385 - m13 * l6 * u6 * u6 * k247
-                - m17 * l11 * u11 * u11 * k347 + m18 * l14 * u14 * u14 * k375
-                - m16 * l3 * u3 * u3 * k163 - m17 * l4 * u4 * u4 * k193
-                - m18 * l12 * u12 * u12 * k361 - m16 * l1 * u1 * u1 * k91
-                - m17 * l5 * u5 * u5 * k221 - m17 * l8 * u8 * u8 * k293
-                - m13 * l7 * u7 * u7 * k271 - m15 * l10 * u10 * u10 * k331)
-            + (m19 * l18 * u18 * u18 * k383 - m15 * l9 * u9 * u9 * k313
-                - m14 * l12 * u12 * u12 * k361 - m18 * l11 * u11 * u11 * k347
-                - m14 * l9 * u9 * u9 * k313 - m18 * l2 * u2 * u2 * k131
-                - m18 * l3 * u3 * u3 * k163 - m15 * l2 * u2 * u2 * k131
-                + m18 * l16 * u16 * u16 * k379 - m17 * l6 * u6 * u6 * k247
-                - m17 * l12 * u12 * u12 * k361 + m16 * l16 * u16 * u16 * k379
-                + m17 * l15 * u15 * u15 * k377 - m19 * l5 * u5 * u5 * k221
-                - m18 * l8 * u8 * u8 * k293 - m13 * l10 * u10 * u10 * k331)
-            + (-(m14 * l2 * u2 * u2 * k131) - m15 * l7 * u7 * u7 * k271
-                - m16 * l7 * u7 * u7 * k271 - m16 * l11 * u11 * u11 * k347
-                - m14 * l8 * u8 * u8 * k293 - m19 * l6 * u6 * u6 * k247
-                - m17 * l9 * u9 * u9 * k313 - m19 * l3 * u3 * u3 * k163
-                - m13 * l4 * u4 * u4 * k193 - m13 * l8 * u8 * u8 * k293
-                - m16 * l12 * u12 * u12 * k361 - m14 * l5 * u5 * u5 * k221
-                + m17 * l17 * u17 * u17 * k381 - m18 * l10 * u10 * u10 * k331
-                - m13 * l5 * u5 * u5 * k221 - m15 * l3 * u3 * u3 * k163)
-            + (-(m16 * g * k90) - m19 * l4 * u4 * u4 * k193
-                - m17 * l10 * u10 * u10 * k331 + m18 * l17 * u17 * u17 * k381
-                - m19 * l9 * u9 * u9 * k313 - m17 * l7 * u7 * u7 * k271
-                + m15 * l15 * u15 * u15 * k377 - m15 * l8 * u8 * u8 * k293
-                + m19 * l14 * u14 * u14 * k375 - m15 * l12 * u12 * u12 * k361
-                - m19 * l8 * u8 * u8 * k293 + m16 * l15 * u15 * u15 * k377
-                - m18 * l9 * u9 * u9 * k313 - m18 * g * k90 - m14 * l4 * u4 * u4 * k193
-                - m17 * g * k90)
-            + (-(m19 * g * k90) - m13 * g * k90 + m19 * l16 * u16 * u16 * k379
-                - m18 * l4 * u4 * u4 * k193 + m17 * l14 * u14 * u14 * k375
-                - m14 * l7 * u7 * u7 * k271 - m13 * l1 * u1 * u1 * k91
-                - m19 * l10 * u10 * u10 * k331 - m19 * l11 * u11 * u11 * k347
-                - m19 * l7 * u7 * u7 * k271 - m13 * l9 * u9 * u9 * k313
-                - m14 * l1 * u1 * u1 * k91 - m16 * l2 * u2 * u2 * k131
-                + m19 * l15 * u15 * u15 * k377 - m19 * l2 * u2 * u2 * k131
-                - m13 * l12 * u12 * u12 * k361)
-            + (-(m16 * l5 * u5 * u5 * k221) - m13 * l2 * u2 * u2 * k131
-                + m18 * l15 * u15 * u15 * k377 - m18 * l6 * u6 * u6 * k247
-                - m13 * l11 * u11 * u11 * k347 - m13 * l3 * u3 * u3 * k163
-                - m14 * l11 * u11 * u11 * k347 - m17 * l2 * u2 * u2 * k131
-                - m14 * l10 * u10 * u10 * k331 + m19 * l17 * u17 * u17 * k381
-                + m18 * l18 * u18 * u18 * k383 - m14 * l6 * u6 * u6 * k247
-                - m17 * l1 * u1 * u1 * k91 - m16 * l8 * u8 * u8 * k293 - m15 * g * k90
-                - m14 * g * k90));
+        * ((-(m18 * l5 * u5 * u5 * k317) - m17 * l3 * u3 * u3 * k283
+            - m19 * l1 * u1 * u1 * k263 + m16 * l14 * u14 * u14 * k396
+            - m15 * l6 * u6 * u6 * k337 - m16 * l4 * u4 * u4 * k299
+            - m19 * l12 * u12 * u12 * k390 - m18 * l1 * u1 * u1 * k263
+            - m16 * l10 * u10 * u10 * k372 - m16 * l6 * u6 * u6 * k337
+            - m15 * l11 * u11 * u11 * k388 - m16 * l9 * u9 * u9 * k367
+            - m15 * l5 * u5 * u5 * k317 + m14 * l14 * u14 * u14 * k396
+            - m15 * l4 * u4 * u4 * k299 - m14 * l3 * u3 * u3 * k283)
+            + (-(m15 * l1 * u1 * u1 * k263) + m15 * l14 * u14 * u14 * k396
+                - m18 * l7 * u7 * u7 * k340 + m17 * l16 * u16 * u16 * k397
+                + m19 * l19 * u19 * u19 * k398 - m13 * l6 * u6 * u6 * k337
+                - m17 * l11 * u11 * u11 * k388 + m18 * l14 * u14 * u14 * k396
+                - m16 * l3 * u3 * u3 * k283 - m17 * l4 * u4 * u4 * k299
+                - m18 * l12 * u12 * u12 * k390 - m16 * l1 * u1 * u1 * k263
+                - m17 * l5 * u5 * u5 * k317 - m17 * l8 * u8 * u8 * k353
+                - m13 * l7 * u7 * u7 * k340 - m15 * l10 * u10 * u10 * k372)
+            + (m19 * l18 * u18 * u18 * k399 - m15 * l9 * u9 * u9 * k367
+                - m14 * l12 * u12 * u12 * k390 - m18 * l11 * u11 * u11 * k388
+                - m14 * l9 * u9 * u9 * k367 - m18 * l2 * u2 * u2 * k269
+                - m18 * l3 * u3 * u3 * k283 - m15 * l2 * u2 * u2 * k269
+                + m18 * l16 * u16 * u16 * k397 - m17 * l6 * u6 * u6 * k337
+                - m17 * l12 * u12 * u12 * k390 + m16 * l16 * u16 * u16 * k397
+                + m17 * l15 * u15 * u15 * k400 - m19 * l5 * u5 * u5 * k317
+                - m18 * l8 * u8 * u8 * k353 - m13 * l10 * u10 * u10 * k372)
+            + (-(m14 * l2 * u2 * u2 * k269) - m15 * l7 * u7 * u7 * k340
+                - m16 * l7 * u7 * u7 * k340 - m16 * l11 * u11 * u11 * k388
+                - m14 * l8 * u8 * u8 * k353 - m19 * l6 * u6 * u6 * k337
+                - m17 * l9 * u9 * u9 * k367 - m19 * l3 * u3 * u3 * k283
+                - m13 * l4 * u4 * u4 * k299 - m13 * l8 * u8 * u8 * k353
+                - m16 * l12 * u12 * u12 * k390 - m14 * l5 * u5 * u5 * k317
+                + m17 * l17 * u17 * u17 * k401 - m18 * l10 * u10 * u10 * k372
+                - m13 * l5 * u5 * u5 * k317 - m15 * l3 * u3 * u3 * k283)
+            + (-(m16 * g * k79) - m19 * l4 * u4 * u4 * k299
+                - m17 * l10 * u10 * u10 * k372 + m18 * l17 * u17 * u17 * k401
+                - m19 * l9 * u9 * u9 * k367 - m17 * l7 * u7 * u7 * k340
+                + m15 * l15 * u15 * u15 * k400 - m15 * l8 * u8 * u8 * k353
+                + m19 * l14 * u14 * u14 * k396 - m15 * l12 * u12 * u12 * k390
+                - m19 * l8 * u8 * u8 * k353 + m16 * l15 * u15 * u15 * k400
+                - m18 * l9 * u9 * u9 * k367 - m18 * g * k79 - m14 * l4 * u4 * u4 * k299
+                - m17 * g * k79)
+            + (-(m19 * g * k79) - m13 * g * k79 + m19 * l16 * u16 * u16 * k397
+                - m18 * l4 * u4 * u4 * k299 + m17 * l14 * u14 * u14 * k396
+                - m14 * l7 * u7 * u7 * k340 - m13 * l1 * u1 * u1 * k263
+                - m19 * l10 * u10 * u10 * k372 - m19 * l11 * u11 * u11 * k388
+                - m19 * l7 * u7 * u7 * k340 - m13 * l9 * u9 * u9 * k367
+                - m14 * l1 * u1 * u1 * k263 - m16 * l2 * u2 * u2 * k269
+                + m19 * l15 * u15 * u15 * k400 - m19 * l2 * u2 * u2 * k269
+                - m13 * l12 * u12 * u12 * k390)
+            + (-(m16 * l5 * u5 * u5 * k317) - m13 * l2 * u2 * u2 * k269
+                + m18 * l15 * u15 * u15 * k400 - m18 * l6 * u6 * u6 * k337
+                - m13 * l11 * u11 * u11 * k388 - m13 * l3 * u3 * u3 * k283
+                - m14 * l11 * u11 * u11 * k388 - m17 * l2 * u2 * u2 * k269
+                - m14 * l10 * u10 * u10 * k372 + m19 * l17 * u17 * u17 * k401
+                + m18 * l18 * u18 * u18 * k399 - m14 * l6 * u6 * u6 * k337
+                - m17 * l1 * u1 * u1 * k263 - m16 * l8 * u8 * u8 * k353 - m15 * g * k79
+                - m14 * g * k79));
     rhs[14] = l14
-        * ((-(m19 * l10 * u10 * u10 * k333) - m14 * l5 * u5 * u5 * k223
-            - m16 * l12 * u12 * u12 * k363 - m19 * l5 * u5 * u5 * k223
-            - m15 * l10 * u10 * u10 * k333 - m16 * l3 * u3 * u3 * k165
-            + m18 * l16 * u16 * u16 * k389 - m16 * l6 * u6 * u6 * k249
-            - m16 * l7 * u7 * u7 * k273 - m16 * l11 * u11 * u11 * k349
-            - m18 * l11 * u11 * u11 * k349 - m17 * l12 * u12 * u12 * k363
-            - m14 * l13 * u13 * u13 * k375 - m17 * l3 * u3 * u3 * k165
-            - m19 * l8 * u8 * u8 * k295 - m19 * l13 * u13 * u13 * k375)
-            + (m16 * l16 * u16 * u16 * k389 + m19 * l18 * u18 * u18 * k393
-                - m15 * l8 * u8 * u8 * k295 - m14 * l10 * u10 * u10 * k333
-                - m18 * l12 * u12 * u12 * k363 - m19 * l9 * u9 * u9 * k315
-                - m18 * l6 * u6 * u6 * k249 - m16 * l13 * u13 * u13 * k375
-                + m19 * l17 * u17 * u17 * k391 - m19 * l12 * u12 * u12 * k363
-                - m18 * l8 * u8 * u8 * k295 - m19 * l3 * u3 * u3 * k165
-                - m16 * l9 * u9 * u9 * k315 - m16 * l2 * u2 * u2 * k133
-                - m18 * l5 * u5 * u5 * k223 - m15 * l13 * u13 * u13 * k375)
-            + (m16 * l15 * u15 * u15 * k387 - m17 * l7 * u7 * u7 * k273
-                + m17 * l17 * u17 * u17 * k391 - m18 * l10 * u10 * u10 * k333
-                - m15 * l1 * u1 * u1 * k94 - m17 * l11 * u11 * u11 * k349
-                - m16 * l5 * u5 * u5 * k223 - m16 * l8 * u8 * u8 * k295
-                - m15 * l11 * u11 * u11 * k349 - m19 * l11 * u11 * u11 * k349
-                - m17 * l1 * u1 * u1 * k94 + m18 * l18 * u18 * u18 * k393
-                - m15 * l6 * u6 * u6 * k249 + m19 * l16 * u16 * u16 * k389
-                - m14 * l9 * u9 * u9 * k315 - m17 * l4 * u4 * u4 * k195)
-            + (-(m14 * l11 * u11 * u11 * k349) - m16 * l10 * u10 * u10 * k333
-                - m17 * g * k93 - m15 * l4 * u4 * u4 * k195 - m18 * l1 * u1 * u1 * k94
-                + m18 * l17 * u17 * u17 * k391 + m15 * l15 * u15 * u15 * k387
-                - m18 * l7 * u7 * u7 * k273 - m19 * l4 * u4 * u4 * k195
-                - m14 * l4 * u4 * u4 * k195 - m18 * l4 * u4 * u4 * k195
-                - m15 * l3 * u3 * u3 * k165 - m14 * l8 * u8 * u8 * k295
-                + m18 * l15 * u15 * u15 * k387 - m19 * l6 * u6 * u6 * k249
-                - m15 * l7 * u7 * u7 * k273)
-            + (-(m14 * l2 * u2 * u2 * k133) - m15 * l12 * u12 * u12 * k363
-                - m17 * l13 * u13 * u13 * k375 - m19 * g * k93
-                + m19 * l19 * u19 * u19 * k395 - m19 * l2 * u2 * u2 * k133
-                - m14 * l7 * u7 * u7 * k273 - m14 * l3 * u3 * u3 * k165
-                - m15 * l2 * u2 * u2 * k133 - m17 * l5 * u5 * u5 * k223
-                - m15 * l5 * u5 * u5 * k223 + m17 * l15 * u15 * u15 * k387
-                - m17 * l9 * u9 * u9 * k315 - m14 * l1 * u1 * u1 * k94
-                - m18 * l9 * u9 * u9 * k315 - m16 * l1 * u1 * u1 * k94)
-            + (m19 * l15 * u15 * u15 * k387 - m14 * l12 * u12 * u12 * k363
-                - m17 * l6 * u6 * u6 * k249 - m18 * l2 * u2 * u2 * k133 - m16 * g * k93
-                - m18 * g * k93 + m17 * l16 * u16 * u16 * k389
-                - m16 * l4 * u4 * u4 * k195 - m14 * l6 * u6 * u6 * k249 - m15 * g * k93
-                - m15 * l9 * u9 * u9 * k315 - m17 * l8 * u8 * u8 * k295
-                - m17 * l10 * u10 * u10 * k333 - m18 * l13 * u13 * u13 * k375
-                - m19 * l7 * u7 * u7 * k273 - m19 * l1 * u1 * u1 * k94)
-            + (-(m14 * g * k93) - m18 * l3 * u3 * u3 * k165
-                - m17 * l2 * u2 * u2 * k133));
+        * ((-(m19 * l10 * u10 * u10 * k376) - m14 * l5 * u5 * u5 * k322
+            - m16 * l12 * u12 * u12 * k392 - m19 * l5 * u5 * u5 * k322
+            - m15 * l10 * u10 * u10 * k376 - m16 * l3 * u3 * u3 * k292
+            + m18 * l16 * u16 * u16 * k402 - m16 * l6 * u6 * u6 * k332
+            - m16 * l7 * u7 * u7 * k345 - m16 * l11 * u11 * u11 * k381
+            - m18 * l11 * u11 * u11 * k381 - m17 * l12 * u12 * u12 * k392
+            - m14 * l13 * u13 * u13 * k396 - m17 * l3 * u3 * u3 * k292
+            - m19 * l8 * u8 * u8 * k351 - m19 * l13 * u13 * u13 * k396)
+            + (m16 * l16 * u16 * u16 * k402 + m19 * l18 * u18 * u18 * k403
+                - m15 * l8 * u8 * u8 * k351 - m14 * l10 * u10 * u10 * k376
+                - m18 * l12 * u12 * u12 * k392 - m19 * l9 * u9 * u9 * k368
+                - m18 * l6 * u6 * u6 * k332 - m16 * l13 * u13 * u13 * k396
+                + m19 * l17 * u17 * u17 * k404 - m19 * l12 * u12 * u12 * k392
+                - m18 * l8 * u8 * u8 * k351 - m19 * l3 * u3 * u3 * k292
+                - m16 * l9 * u9 * u9 * k368 - m16 * l2 * u2 * u2 * k275
+                - m18 * l5 * u5 * u5 * k322 - m15 * l13 * u13 * u13 * k396)
+            + (m16 * l15 * u15 * u15 * k405 - m17 * l7 * u7 * u7 * k345
+                + m17 * l17 * u17 * u17 * k404 - m18 * l10 * u10 * u10 * k376
+                - m15 * l1 * u1 * u1 * k252 - m17 * l11 * u11 * u11 * k381
+                - m16 * l5 * u5 * u5 * k322 - m16 * l8 * u8 * u8 * k351
+                - m15 * l11 * u11 * u11 * k381 - m19 * l11 * u11 * u11 * k381
+                - m17 * l1 * u1 * u1 * k252 + m18 * l18 * u18 * u18 * k403
+                - m15 * l6 * u6 * u6 * k332 + m19 * l16 * u16 * u16 * k402
+                - m14 * l9 * u9 * u9 * k368 - m17 * l4 * u4 * u4 * k308)
+            + (-(m14 * l11 * u11 * u11 * k381) - m16 * l10 * u10 * u10 * k376
+                - m17 * g * k81 - m15 * l4 * u4 * u4 * k308 - m18 * l1 * u1 * u1 * k252
+                + m18 * l17 * u17 * u17 * k404 + m15 * l15 * u15 * u15 * k405
+                - m18 * l7 * u7 * u7 * k345 - m19 * l4 * u4 * u4 * k308
+                - m14 * l4 * u4 * u4 * k308 - m18 * l4 * u4 * u4 * k308
+                - m15 * l3 * u3 * u3 * k292 - m14 * l8 * u8 * u8 * k351
+                + m18 * l15 * u15 * u15 * k405 - m19 * l6 * u6 * u6 * k332
+                - m15 * l7 * u7 * u7 * k345)
+            + (-(m14 * l2 * u2 * u2 * k275) - m15 * l12 * u12 * u12 * k392
+                - m17 * l13 * u13 * u13 * k396 - m19 * g * k81
+                + m19 * l19 * u19 * u19 * k406 - m19 * l2 * u2 * u2 * k275
+                - m14 * l7 * u7 * u7 * k345 - m14 * l3 * u3 * u3 * k292
+                - m15 * l2 * u2 * u2 * k275 - m17 * l5 * u5 * u5 * k322
+                - m15 * l5 * u5 * u5 * k322 + m17 * l15 * u15 * u15 * k405
+                - m17 * l9 * u9 * u9 * k368 - m14 * l1 * u1 * u1 * k252
+                - m18 * l9 * u9 * u9 * k368 - m16 * l1 * u1 * u1 * k252)
+            + (m19 * l15 * u15 * u15 * k405 - m14 * l12 * u12 * u12 * k392
+                - m17 * l6 * u6 * u6 * k332 - m18 * l2 * u2 * u2 * k275 - m16 * g * k81
+                - m18 * g * k81 + m17 * l16 * u16 * u16 * k402
+                - m16 * l4 * u4 * u4 * k308 - m14 * l6 * u6 * u6 * k332 - m15 * g * k81
+                - m15 * l9 * u9 * u9 * k368 - m17 * l8 * u8 * u8 * k351
+                - m17 * l10 * u10 * u10 * k376 - m18 * l13 * u13 * u13 * k396
+                - m19 * l7 * u7 * u7 * k345 - m19 * l1 * u1 * u1 * k252)
+            + (-(m14 * g * k81) - m18 * l3 * u3 * u3 * k292
+                - m17 * l2 * u2 * u2 * k275));
     rhs[15] = l15
-        * ((-(m18 * l4 * u4 * u4 * k197) - m19 * l2 * u2 * u2 * k135
-            - m19 * l9 * u9 * u9 * k317 + m18 * l16 * u16 * u16 * k397
-            - m16 * l11 * u11 * u11 * k351 - m18 * l14 * u14 * u14 * k387
-            - m15 * l9 * u9 * u9 * k317 - m16 * g * k96 - m18 * g * k96 - m15 * g * k96
-            - m17 * l6 * u6 * u6 * k251 + m17 * l17 * u17 * u17 * k399
-            - m19 * l7 * u7 * u7 * k275 - m18 * l3 * u3 * u3 * k167
-            - m19 * l8 * u8 * u8 * k297 - m19 * l1 * u1 * u1 * k97)
-            + (-(m18 * l10 * u10 * u10 * k335) - m17 * l4 * u4 * u4 * k197
-                - m17 * l7 * u7 * u7 * k275 + m16 * l16 * u16 * u16 * k397
-                - m17 * l3 * u3 * u3 * k167 - m15 * l12 * u12 * u12 * k365
-                - m18 * l2 * u2 * u2 * k135 - m16 * l9 * u9 * u9 * k317
-                - m15 * l1 * u1 * u1 * k97 - m17 * l9 * u9 * u9 * k317
-                - m18 * l5 * u5 * u5 * k225 - m18 * l13 * u13 * u13 * k377
-                - m15 * l11 * u11 * u11 * k351 - m17 * l10 * u10 * u10 * k335
-                - m17 * l2 * u2 * u2 * k135 - m16 * l10 * u10 * u10 * k335)
-            + (-(m16 * l2 * u2 * u2 * k135) - m19 * l6 * u6 * u6 * k251
-                - m15 * l7 * u7 * u7 * k275 - m18 * l1 * u1 * u1 * k97
-                - m15 * l14 * u14 * u14 * k387 - m16 * l12 * u12 * u12 * k365
-                - m16 * l14 * u14 * u14 * k387 - m18 * l6 * u6 * u6 * k251
-                - m17 * l12 * u12 * u12 * k365 - m16 * l5 * u5 * u5 * k225
-                - m16 * l3 * u3 * u3 * k167 - m16 * l7 * u7 * u7 * k275
-                - m17 * l11 * u11 * u11 * k351 - m15 * l3 * u3 * u3 * k167
-                - m17 * l13 * u13 * u13 * k377 - m19 * l11 * u11 * u11 * k351)
-            + (-(m15 * l10 * u10 * u10 * k335) - m15 * l8 * u8 * u8 * k297
-                - m17 * l5 * u5 * u5 * k225 - m19 * l13 * u13 * u13 * k377
-                - m17 * l14 * u14 * u14 * k387 - m19 * l3 * u3 * u3 * k167
-                + m19 * l19 * u19 * u19 * k403 + m17 * l16 * u16 * u16 * k397
-                - m19 * l4 * u4 * u4 * k197 - m15 * l2 * u2 * u2 * k135
-                - m18 * l9 * u9 * u9 * k317 - m19 * l12 * u12 * u12 * k365
-                - m16 * l8 * u8 * u8 * k297 - m18 * l11 * u11 * u11 * k351
-                - m15 * l4 * u4 * u4 * k197 - m17 * g * k96)
-            + (m19 * l17 * u17 * u17 * k399 - m17 * l1 * u1 * u1 * k97
-                - m18 * l12 * u12 * u12 * k365 - m17 * l8 * u8 * u8 * k297
-                - m15 * l13 * u13 * u13 * k377 - m16 * l6 * u6 * u6 * k251
-                - m15 * l6 * u6 * u6 * k251 - m18 * l8 * u8 * u8 * k297
-                + m19 * l18 * u18 * u18 * k401 - m19 * g * k96
-                + m19 * l16 * u16 * u16 * k397 - m19 * l10 * u10 * u10 * k335
-                - m18 * l7 * u7 * u7 * k275 - m16 * l4 * u4 * u4 * k197
-                - m19 * l5 * u5 * u5 * k225 + m18 * l17 * u17 * u17 * k399)
-            + (-(m16 * l1 * u1 * u1 * k97) - m19 * l14 * u14 * u14 * k387
-                - m16 * l13 * u13 * u13 * k377 - m15 * l5 * u5 * u5 * k225
-                + m18 * l18 * u18 * u18 * k401));
+        * ((-(m18 * l4 * u4 * u4 * k304) - m19 * l2 * u2 * u2 * k278
+            - m19 * l9 * u9 * u9 * k365 + m18 * l16 * u16 * u16 * k407
+            - m16 * l11 * u11 * u11 * k382 - m18 * l14 * u14 * u14 * k405
+            - m15 * l9 * u9 * u9 * k365 - m16 * g * k83 - m18 * g * k83 - m15 * g * k83
+            - m17 * l6 * u6 * u6 * k336 + m17 * l17 * u17 * u17 * k408
+            - m19 * l7 * u7 * u7 * k346 - m18 * l3 * u3 * u3 * k281
+            - m19 * l8 * u8 * u8 * k360 - m19 * l1 * u1 * u1 * k250)
+            + (-(m18 * l10 * u10 * u10 * k379) - m17 * l4 * u4 * u4 * k304
+                - m17 * l7 * u7 * u7 * k346 + m16 * l16 * u16 * u16 * k407
+                - m17 * l3 * u3 * u3 * k281 - m15 * l12 * u12 * u12 * k391
+                - m18 * l2 * u2 * u2 * k278 - m16 * l9 * u9 * u9 * k365
+                - m15 * l1 * u1 * u1 * k250 - m17 * l9 * u9 * u9 * k365
+                - m18 * l5 * u5 * u5 * k320 - m18 * l13 * u13 * u13 * k400
+                - m15 * l11 * u11 * u11 * k382 - m17 * l10 * u10 * u10 * k379
+                - m17 * l2 * u2 * u2 * k278 - m16 * l10 * u10 * u10 * k379)
+            + (-(m16 * l2 * u2 * u2 * k278) - m19 * l6 * u6 * u6 * k336
+                - m15 * l7 * u7 * u7 * k346 - m18 * l1 * u1 * u1 * k250
+                - m15 * l14 * u14 * u14 * k405 - m16 * l12 * u12 * u12 * k391
+                - m16 * l14 * u14 * u14 * k405 - m18 * l6 * u6 * u6 * k336
+                - m17 * l12 * u12 * u12 * k391 - m16 * l5 * u5 * u5 * k320
+                - m16 * l3 * u3 * u3 * k281 - m16 * l7 * u7 * u7 * k346
+                - m17 * l11 * u11 * u11 * k382 - m15 * l3 * u3 * u3 * k281
+                - m17 * l13 * u13 * u13 * k400 - m19 * l11 * u11 * u11 * k382)
+            + (-(m15 * l10 * u10 * u10 * k379) - m15 * l8 * u8 * u8 * k360
+                - m17 * l5 * u5 * u5 * k320 - m19 * l13 * u13 * u13 * k400
+                - m17 * l14 * u14 * u14 * k405 - m19 * l3 * u3 * u3 * k281
+                + m19 * l19 * u19 * u19 * k409 + m17 * l16 * u16 * u16 * k407
+                - m19 * l4 * u4 * u4 * k304 - m15 * l2 * u2 * u2 * k278
+                - m18 * l9 * u9 * u9 * k365 - m19 * l12 * u12 * u12 * k391
+                - m16 * l8 * u8 * u8 * k360 - m18 * l11 * u11 * u11 * k382
+                - m15 * l4 * u4 * u4 * k304 - m17 * g * k83)
+            + (m19 * l17 * u17 * u17 * k408 - m17 * l1 * u1 * u1 * k250
+                - m18 * l12 * u12 * u12 * k391 - m17 * l8 * u8 * u8 * k360
+                - m15 * l13 * u13 * u13 * k400 - m16 * l6 * u6 * u6 * k336
+                - m15 * l6 * u6 * u6 * k336 - m18 * l8 * u8 * u8 * k360
+                + m19 * l18 * u18 * u18 * k410 - m19 * g * k83
+                + m19 * l16 * u16 * u16 * k407 - m19 * l10 * u10 * u10 * k379
+                - m18 * l7 * u7 * u7 * k346 - m16 * l4 * u4 * u4 * k304
+                - m19 * l5 * u5 * u5 * k320 + m18 * l17 * u17 * u17 * k408)
+            + (-(m16 * l1 * u1 * u1 * k250) - m19 * l14 * u14 * u14 * k405
+                - m16 * l13 * u13 * u13 * k400 - m15 * l5 * u5 * u5 * k320
+                + m18 * l18 * u18 * u18 * k410));
     rhs[16] = l16
-        * ((-(m19 * l15 * u15 * u15 * k397) - m16 * l11 * u11 * u11 * k353
-            - m16 * l6 * u6 * u6 * k253 - m17 * l5 * u5 * u5 * k227
-            - m18 * l8 * u8 * u8 * k299 - m16 * l3 * u3 * u3 * k169
-            - m18 * l15 * u15 * u15 * k397 - m18 * l1 * u1 * u1 * k100
-            - m17 * l11 * u11 * u11 * k353 + m19 * l19 * u19 * u19 * k409
-            - m16 * l10 * u10 * u10 * k337 - m17 * l8 * u8 * u8 * k299
-            - m17 * l3 * u3 * u3 * k169 - m16 * l14 * u14 * u14 * k389
-            - m19 * l12 * u12 * u12 * k367 - m18 * g * k99)
-            + (-(m16 * l15 * u15 * u15 * k397) - m16 * l4 * u4 * u4 * k199
-                - m17 * l7 * u7 * u7 * k277 - m19 * l4 * u4 * u4 * k199
-                - m19 * l14 * u14 * u14 * k389 - m16 * l13 * u13 * u13 * k379
-                - m16 * l5 * u5 * u5 * k227 - m17 * g * k99 - m18 * l3 * u3 * u3 * k169
-                - m18 * l2 * u2 * u2 * k137 - m16 * l9 * u9 * u9 * k319
-                - m18 * l7 * u7 * u7 * k277 - m19 * l2 * u2 * u2 * k137
-                - m19 * l10 * u10 * u10 * k337 - m17 * l15 * u15 * u15 * k397
-                - m16 * l7 * u7 * u7 * k277)
-            + (-(m19 * l7 * u7 * u7 * k277) + m18 * l17 * u17 * u17 * k405
-                - m18 * l12 * u12 * u12 * k367 - m18 * l14 * u14 * u14 * k389
-                + m17 * l17 * u17 * u17 * k405 - m17 * l6 * u6 * u6 * k253
-                - m19 * l5 * u5 * u5 * k227 - m16 * l2 * u2 * u2 * k137
-                - m17 * l2 * u2 * u2 * k137 - m16 * l1 * u1 * u1 * k100
-                - m18 * l13 * u13 * u13 * k379 - m18 * l5 * u5 * u5 * k227
-                - m17 * l14 * u14 * u14 * k389 - m19 * l6 * u6 * u6 * k253
-                + m19 * l18 * u18 * u18 * k407 - m16 * l8 * u8 * u8 * k299)
-            + (-(m17 * l1 * u1 * u1 * k100) - m18 * l9 * u9 * u9 * k319
-                - m19 * l3 * u3 * u3 * k169 - m19 * g * k99
-                + m18 * l18 * u18 * u18 * k407 - m19 * l13 * u13 * u13 * k379
-                - m17 * l9 * u9 * u9 * k319 - m19 * l1 * u1 * u1 * k100
-                + m19 * l17 * u17 * u17 * k405 - m19 * l11 * u11 * u11 * k353
-                - m18 * l11 * u11 * u11 * k353 - m16 * l12 * u12 * u12 * k367
-                - m17 * l10 * u10 * u10 * k337 - m18 * l4 * u4 * u4 * k199
-                - m19 * l9 * u9 * u9 * k319 - m19 * l8 * u8 * u8 * k299)
-            + (-(m17 * l4 * u4 * u4 * k199) - m17 * l13 * u13 * u13 * k379
-                - m18 * l6 * u6 * u6 * k253 - m16 * g * k99
-                - m18 * l10 * u10 * u10 * k337 - m17 * l12 * u12 * u12 * k367));
+        * ((-(m19 * l15 * u15 * u15 * k407) - m16 * l11 * u11 * u11 * k384
+            - m16 * l6 * u6 * u6 * k334 - m17 * l5 * u5 * u5 * k318
+            - m18 * l8 * u8 * u8 * k358 - m16 * l3 * u3 * u3 * k295
+            - m18 * l15 * u15 * u15 * k407 - m18 * l1 * u1 * u1 * k258
+            - m17 * l11 * u11 * u11 * k384 + m19 * l19 * u19 * u19 * k411
+            - m16 * l10 * u10 * u10 * k374 - m17 * l8 * u8 * u8 * k358
+            - m17 * l3 * u3 * u3 * k295 - m16 * l14 * u14 * u14 * k402
+            - m19 * l12 * u12 * u12 * k393 - m18 * g * k85)
+            + (-(m16 * l15 * u15 * u15 * k407) - m16 * l4 * u4 * u4 * k310
+                - m17 * l7 * u7 * u7 * k348 - m19 * l4 * u4 * u4 * k310
+                - m19 * l14 * u14 * u14 * k402 - m16 * l13 * u13 * u13 * k397
+                - m16 * l5 * u5 * u5 * k318 - m17 * g * k85 - m18 * l3 * u3 * u3 * k295
+                - m18 * l2 * u2 * u2 * k264 - m16 * l9 * u9 * u9 * k362
+                - m18 * l7 * u7 * u7 * k348 - m19 * l2 * u2 * u2 * k264
+                - m19 * l10 * u10 * u10 * k374 - m17 * l15 * u15 * u15 * k407
+                - m16 * l7 * u7 * u7 * k348)
+            + (-(m19 * l7 * u7 * u7 * k348) + m18 * l17 * u17 * u17 * k412
+                - m18 * l12 * u12 * u12 * k393 - m18 * l14 * u14 * u14 * k402
+                + m17 * l17 * u17 * u17 * k412 - m17 * l6 * u6 * u6 * k334
+                - m19 * l5 * u5 * u5 * k318 - m16 * l2 * u2 * u2 * k264
+                - m17 * l2 * u2 * u2 * k264 - m16 * l1 * u1 * u1 * k258
+                - m18 * l13 * u13 * u13 * k397 - m18 * l5 * u5 * u5 * k318
+                - m17 * l14 * u14 * u14 * k402 - m19 * l6 * u6 * u6 * k334
+                + m19 * l18 * u18 * u18 * k413 - m16 * l8 * u8 * u8 * k358)
+            + (-(m17 * l1 * u1 * u1 * k258) - m18 * l9 * u9 * u9 * k362
+                - m19 * l3 * u3 * u3 * k295 - m19 * g * k85
+                + m18 * l18 * u18 * u18 * k413 - m19 * l13 * u13 * u13 * k397
+                - m17 * l9 * u9 * u9 * k362 - m19 * l1 * u1 * u1 * k258
+                + m19 * l17 * u17 * u17 * k412 - m19 * l11 * u11 * u11 * k384
+                - m18 * l11 * u11 * u11 * k384 - m16 * l12 * u12 * u12 * k393
+                - m17 * l10 * u10 * u10 * k374 - m18 * l4 * u4 * u4 * k310
+                - m19 * l9 * u9 * u9 * k362 - m19 * l8 * u8 * u8 * k358)
+            + (-(m17 * l4 * u4 * u4 * k310) - m17 * l13 * u13 * u13 * k397
+                - m18 * l6 * u6 * u6 * k334 - m16 * g * k85
+                - m18 * l10 * u10 * u10 * k374 - m17 * l12 * u12 * u12 * k393));
     rhs[17] = l17
-        * ((-(m17 * l7 * u7 * u7 * k279) - m19 * l15 * u15 * u15 * k399
-            - m18 * l12 * u12 * u12 * k369 - m19 * l11 * u11 * u11 * k355
-            + m19 * l19 * u19 * u19 * k413 + m18 * l18 * u18 * u18 * k411
-            - m19 * l12 * u12 * u12 * k369 - m17 * l3 * u3 * u3 * k171
-            - m19 * l1 * u1 * u1 * k103 - m17 * l11 * u11 * u11 * k355
-            - m19 * l5 * u5 * u5 * k229 - m19 * l7 * u7 * u7 * k279
-            - m19 * l2 * u2 * u2 * k139 - m18 * l2 * u2 * u2 * k139
-            - m17 * l6 * u6 * u6 * k255 - m18 * l15 * u15 * u15 * k399)
-            + (-(m19 * l14 * u14 * u14 * k391) - m18 * l5 * u5 * u5 * k229
-                - m18 * l9 * u9 * u9 * k321 - m18 * l3 * u3 * u3 * k171
-                - m19 * l3 * u3 * u3 * k171 - m18 * l7 * u7 * u7 * k279
-                - m18 * l14 * u14 * u14 * k391 - m17 * l4 * u4 * u4 * k201
-                - m18 * l8 * u8 * u8 * k301 - m18 * l11 * u11 * u11 * k355
-                - m17 * l2 * u2 * u2 * k139 - m19 * l8 * u8 * u8 * k301
-                - m18 * l16 * u16 * u16 * k405 - m18 * l13 * u13 * u13 * k381
-                - m17 * l1 * u1 * u1 * k103 - m17 * l5 * u5 * u5 * k229)
-            + (-(m18 * l6 * u6 * u6 * k255) - m18 * g * k102 - m19 * l9 * u9 * u9 * k321
-                - m19 * l6 * u6 * u6 * k255 - m18 * l1 * u1 * u1 * k103 - m19 * g * k102
-                - m17 * l13 * u13 * u13 * k381 - m19 * l13 * u13 * u13 * k381
-                - m17 * l9 * u9 * u9 * k321 - m17 * g * k102
-                - m19 * l10 * u10 * u10 * k339 - m17 * l8 * u8 * u8 * k301
-                - m19 * l16 * u16 * u16 * k405 - m19 * l4 * u4 * u4 * k201
-                - m18 * l10 * u10 * u10 * k339 + m19 * l18 * u18 * u18 * k411)
-            + (-(m17 * l16 * u16 * u16 * k405) - m17 * l14 * u14 * u14 * k391
-                - m17 * l15 * u15 * u15 * k399 - m17 * l12 * u12 * u12 * k369
-                - m17 * l10 * u10 * u10 * k339 - m18 * l4 * u4 * u4 * k201));
+        * ((-(m17 * l7 * u7 * u7 * k349) - m19 * l15 * u15 * u15 * k408
+            - m18 * l12 * u12 * u12 * k389 - m19 * l11 * u11 * u11 * k387
+            + m19 * l19 * u19 * u19 * k414 + m18 * l18 * u18 * u18 * k415
+            - m19 * l12 * u12 * u12 * k389 - m17 * l3 * u3 * u3 * k294
+            - m19 * l1 * u1 * u1 * k262 - m17 * l11 * u11 * u11 * k387
+            - m19 * l5 * u5 * u5 * k325 - m19 * l7 * u7 * u7 * k349
+            - m19 * l2 * u2 * u2 * k268 - m18 * l2 * u2 * u2 * k268
+            - m17 * l6 * u6 * u6 * k335 - m18 * l15 * u15 * u15 * k408)
+            + (-(m19 * l14 * u14 * u14 * k404) - m18 * l5 * u5 * u5 * k325
+                - m18 * l9 * u9 * u9 * k369 - m18 * l3 * u3 * u3 * k294
+                - m19 * l3 * u3 * u3 * k294 - m18 * l7 * u7 * u7 * k349
+                - m18 * l14 * u14 * u14 * k404 - m17 * l4 * u4 * u4 * k306
+                - m18 * l8 * u8 * u8 * k357 - m18 * l11 * u11 * u11 * k387
+                - m17 * l2 * u2 * u2 * k268 - m19 * l8 * u8 * u8 * k357
+                - m18 * l16 * u16 * u16 * k412 - m18 * l13 * u13 * u13 * k401
+                - m17 * l1 * u1 * u1 * k262 - m17 * l5 * u5 * u5 * k325)
+            + (-(m18 * l6 * u6 * u6 * k335) - m18 * g * k87 - m19 * l9 * u9 * u9 * k369
+                - m19 * l6 * u6 * u6 * k335 - m18 * l1 * u1 * u1 * k262 - m19 * g * k87
+                - m17 * l13 * u13 * u13 * k401 - m19 * l13 * u13 * u13 * k401
+                - m17 * l9 * u9 * u9 * k369 - m17 * g * k87
+                - m19 * l10 * u10 * u10 * k378 - m17 * l8 * u8 * u8 * k357
+                - m19 * l16 * u16 * u16 * k412 - m19 * l4 * u4 * u4 * k306
+                - m18 * l10 * u10 * u10 * k378 + m19 * l18 * u18 * u18 * k415)
+            + (-(m17 * l16 * u16 * u16 * k412) - m17 * l14 * u14 * u14 * k404
+                - m17 * l15 * u15 * u15 * k408 - m17 * l12 * u12 * u12 * k389
+                - m17 * l10 * u10 * u10 * k378 - m18 * l4 * u4 * u4 * k306));
     rhs[18] = l18
-        * ((-(m18 * l10 * u10 * u10 * k341) - m19 * l3 * u3 * u3 * k173
-            - m18 * l12 * u12 * u12 * k371 - m19 * l6 * u6 * u6 * k257
-            - m19 * l16 * u16 * u16 * k407 - m18 * l4 * u4 * u4 * k203
-            - m18 * l14 * u14 * u14 * k393 - m19 * l14 * u14 * u14 * k393
-            - m19 * l8 * u8 * u8 * k303 - m18 * l3 * u3 * u3 * k173
-            - m19 * l5 * u5 * u5 * k231 - m18 * l8 * u8 * u8 * k303
-            - m18 * l1 * u1 * u1 * k106 - m18 * l11 * u11 * u11 * k357
-            - m19 * l9 * u9 * u9 * k323 - m19 * l15 * u15 * u15 * k401)
-            + (-(m18 * l2 * u2 * u2 * k141) + m19 * l19 * u19 * u19 * k415
-                - m19 * l10 * u10 * u10 * k341 - m18 * g * k105
-                - m19 * l7 * u7 * u7 * k281 - m18 * l6 * u6 * u6 * k257
-                - m18 * l15 * u15 * u15 * k401 - m18 * l7 * u7 * u7 * k281
-                - m18 * l17 * u17 * u17 * k411 - m19 * l17 * u17 * u17 * k411
-                - m19 * g * k105 - m18 * l9 * u9 * u9 * k323
-                - m18 * l13 * u13 * u13 * k383 - m18 * l16 * u16 * u16 * k407
-                - m19 * l2 * u2 * u2 * k141 - m19 * l13 * u13 * u13 * k383)
-            + (-(m18 * l5 * u5 * u5 * k231) - m19 * l12 * u12 * u12 * k371
-                - m19 * l11 * u11 * u11 * k357 - m19 * l4 * u4 * u4 * k203
-                - m19 * l1 * u1 * u1 * k106));
+        * ((-(m18 * l10 * u10 * u10 * k377) - m19 * l3 * u3 * u3 * k293
+            - m18 * l12 * u12 * u12 * k394 - m19 * l6 * u6 * u6 * k327
+            - m19 * l16 * u16 * u16 * k413 - m18 * l4 * u4 * u4 * k309
+            - m18 * l14 * u14 * u14 * k403 - m19 * l14 * u14 * u14 * k403
+            - m19 * l8 * u8 * u8 * k361 - m18 * l3 * u3 * u3 * k293
+            - m19 * l5 * u5 * u5 * k316 - m18 * l8 * u8 * u8 * k361
+            - m18 * l1 * u1 * u1 * k259 - m18 * l11 * u11 * u11 * k385
+            - m19 * l9 * u9 * u9 * k371 - m19 * l15 * u15 * u15 * k410)
+            + (-(m18 * l2 * u2 * u2 * k280) + m19 * l19 * u19 * u19 * k416
+                - m19 * l10 * u10 * u10 * k377 - m18 * g * k89
+                - m19 * l7 * u7 * u7 * k347 - m18 * l6 * u6 * u6 * k327
+                - m18 * l15 * u15 * u15 * k410 - m18 * l7 * u7 * u7 * k347
+                - m18 * l17 * u17 * u17 * k415 - m19 * l17 * u17 * u17 * k415
+                - m19 * g * k89 - m18 * l9 * u9 * u9 * k371
+                - m18 * l13 * u13 * u13 * k399 - m18 * l16 * u16 * u16 * k413
+                - m19 * l2 * u2 * u2 * k280 - m19 * l13 * u13 * u13 * k399)
+            + (-(m18 * l5 * u5 * u5 * k316) - m19 * l12 * u12 * u12 * k394
+                - m19 * l11 * u11 * u11 * k385 - m19 * l4 * u4 * u4 * k309
+                - m19 * l1 * u1 * u1 * k259));
     rhs[19] = -(m19 * l19
-        * ((l12 * u12 * u12 * k373 + l10 * u10 * u10 * k343 + l17 * u17 * u17 * k413
-            + l15 * u15 * u15 * k403 + l9 * u9 * u9 * k325 + g * k108
-            + l8 * u8 * u8 * k305 + l7 * u7 * u7 * k283 + l2 * u2 * u2 * k143
-            + l14 * u14 * u14 * k395 + l18 * u18 * u18 * k415 + l4 * u4 * u4 * k205
-            + l1 * u1 * u1 * k109 + l6 * u6 * u6 * k259 + l13 * u13 * u13 * k385
-            + l3 * u3 * u3 * k175)
-            + (l16 * u16 * u16 * k409 + l11 * u11 * u11 * k359 + l5 * u5 * u5 * k233)));
+        * ((l12 * u12 * u12 * k395 + l10 * u10 * u10 * k380 + l17 * u17 * u17 * k414
+            + l15 * u15 * u15 * k409 + l9 * u9 * u9 * k370 + g * k91
+            + l8 * u8 * u8 * k359 + l7 * u7 * u7 * k350 + l2 * u2 * u2 * k277
+            + l14 * u14 * u14 * k406 + l18 * u18 * u18 * k416 + l4 * u4 * u4 * k311
+            + l1 * u1 * u1 * k261 + l6 * u6 * u6 * k338 + l13 * u13 * u13 * k398
+            + l3 * u3 * u3 * k296)
+            + (l16 * u16 * u16 * k411 + l11 * u11 * u11 * k386 + l5 * u5 * u5 * k324)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

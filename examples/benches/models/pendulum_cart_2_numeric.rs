@@ -112,28 +112,28 @@ pub fn linear_system(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = m1 + m2;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2;
+    let k2 = -(l1 * k0 * k1);
     let k3 = ::libm::sin(q2);
     let k4 = -(m2 * l2 * k3);
-    let k5 = ::libm::cos(q1);
-    let k6 = ::libm::cos(q2);
-    let k7 = k3 * k5 - k6 * k1;
-    let k8 = m2 * l1 * l2 * (k6 * k5 + k3 * k1);
+    let k5 = ::libm::cos(q2);
+    let k6 = ::libm::cos(q1);
+    let k7 = m2 * l1 * l2 * (k5 * k6 + k3 * k0);
+    let k8 = k3 * k6 - k5 * k0;
     t_matrix[0][0] = m0 + m1 + m2;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k4;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k8;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k7;
     t_matrix[2][0] = k4;
-    t_matrix[2][1] = k8;
+    t_matrix[2][1] = k7;
     t_matrix[2][2] = m2 * l2 * l2;
-    rhs[0] = F + m2 * l1 * u1 * u1 * k5 + m1 * l1 * u1 * u1 * k5
-        + m2 * l2 * u2 * u2 * k6;
-    rhs[1] = l1 * (-(m2 * g * k5) - m1 * g * k5 + m2 * l2 * u2 * u2 * k7);
-    rhs[2] = -(m2 * l2 * (l1 * u1 * u1 * k7 + g * k6));
+    rhs[0] = F + m2 * l1 * u1 * u1 * k6 + m1 * l1 * u1 * u1 * k6
+        + m2 * l2 * u2 * u2 * k5;
+    rhs[1] = l1 * (-(m2 * g * k6) - m1 * g * k6 + m2 * l2 * u2 * u2 * k8);
+    rhs[2] = -(m2 * l2 * (l1 * u1 * u1 * k8 + g * k5));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

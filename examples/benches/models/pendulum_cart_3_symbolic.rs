@@ -128,56 +128,55 @@ pub fn u_dot(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = m0 + m1 + m2 + m3;
-    let k1 = m1 + m2 + m3;
-    let k2 = ::libm::sin(q1);
-    let k3 = m2 + m3;
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::cos(q1);
+    let k2 = ::libm::cos(q2);
+    let k3 = F + m3 * l3 * u3 * u3 * k0 + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
+        + m3 * l1 * u1 * u1 * k1 + m2 * l2 * u2 * u2 * k2 + m3 * l2 * u2 * u2 * k2;
     let k4 = ::libm::sin(q2);
-    let k5 = ::libm::sin(q3);
-    let k6 = ::libm::cos(q1);
-    let k7 = ::libm::cos(q2);
-    let k8 = k4 * k6 - k7 * k2;
-    let k9 = ::libm::cos(q3);
-    let k10 = -(k9 * k2) + k5 * k6;
-    let k11 = -(k9 * k4) + k7 * k5;
-    let k12 = F + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k6
-        + m1 * l1 * u1 * u1 * k6 + m3 * l1 * u1 * u1 * k6 + m2 * l2 * u2 * u2 * k7
-        + m3 * l2 * u2 * u2 * k7;
-    let k13 = -(l1 * k2 * k1) / k0;
-    let k14 = -(l1 * k2 * k1 * k13) - l1 * l1 * k1;
-    let k15 = -k14;
-    let k16 = -(l1 * l2 * (k7 * k6 + k4 * k2) * k3);
-    let k17 = k16 - l2 * k4 * k3 * k13;
-    let k18 = -(m3 * l1 * l3 * (k5 * k2 + k9 * k6));
-    let k19 = -(m3 * l3 * k5 * k13) + k18;
-    let k20 = l1
-        * (-(m3 * l2 * u2 * u2 * k8) + m1 * g * k6 + m2 * g * k6
-            - m3 * l3 * u3 * u3 * k10 - m2 * l2 * u2 * u2 * k8 + m3 * g * k6)
-        + k12 * k13;
-    let k21 = -(l2 * k4 * k3) / k0;
-    let k22 = -(m3 * l2 * l3 * (k9 * k7 + k4 * k5));
-    let k23 = -(m3 * l3 * k5) / k0;
-    let k24 = -(-(l1 * k2 * k1 * k21) + k16) / k15;
-    let k25 = -(l2 * k4 * k3 * k21) - l2 * l2 * k3 - k17 * k24;
-    let k26 = k22 - k19 * k24 - m3 * l3 * k5 * k21;
-    let k27 = -(k20 * k24)
+    let k5 = m2 + m3;
+    let k6 = m0 + m1 + m2 + m3;
+    let k7 = -(l2 * k4 * k5) / k6;
+    let k8 = ::libm::sin(q1);
+    let k9 = -(l1 * l2 * (k2 * k1 + k4 * k8) * k5);
+    let k10 = m1 + m2 + m3;
+    let k11 = -(l1 * k8 * k10) / k6;
+    let k12 = k9 - l2 * k4 * k5 * k11;
+    let k13 = -(l1 * k8 * k10 * k11) - l1 * l1 * k10;
+    let k14 = -k13;
+    let k15 = -(-(l1 * k8 * k10 * k7) + k9) / k14;
+    let k16 = -(l2 * k4 * k5 * k7) - l2 * l2 * k5 - k12 * k15;
+    let k17 = ::libm::sin(q3);
+    let k18 = -(m3 * l2 * l3 * (k0 * k2 + k4 * k17));
+    let k19 = -(m3 * l3 * k17) / k6;
+    let k20 = -(m3 * l1 * l3 * (k17 * k8 + k0 * k1));
+    let k21 = -(k20 - l1 * k19 * k8 * k10) / k14;
+    let k22 = -(k18 - l2 * k19 * k4 * k5 - k21 * k12) / -k16;
+    let k23 = -(m3 * l3 * k17 * k11) + k20;
+    let k24 = k18 - k23 * k15 - m3 * l3 * k17 * k7;
+    let k25 = -(k22 * k24) - m3 * l3 * l3 - m3 * l3 * k19 * k17 - k21 * k23;
+    let k26 = k4 * k1 - k2 * k8;
+    let k27 = -(k0 * k8) + k17 * k1;
+    let k28 = l1
+        * (-(m3 * l2 * u2 * u2 * k26) + m1 * g * k1 + m2 * g * k1
+            - m3 * l3 * u3 * u3 * k27 - m2 * l2 * u2 * u2 * k26 + m3 * g * k1)
+        + k3 * k11;
+    let k29 = -(k0 * k4) + k2 * k17;
+    let k30 = -(k28 * k15)
         + l2
-            * (-(m3 * l3 * u3 * u3 * k11) + m2 * l1 * u1 * u1 * k8
-                + m3 * l1 * u1 * u1 * k8 + m3 * g * k7 + m2 * g * k7) + k12 * k21;
-    let k28 = -(k18 - l1 * k23 * k2 * k1) / k15;
-    let k29 = -(k22 - l2 * k23 * k4 * k3 - k28 * k17) / -k25;
-    let k30 = -(k29 * k26) - m3 * l3 * l3 - m3 * l3 * k23 * k5 - k28 * k19;
-    let k31 = -(k27 * k29) + m3 * l3 * (g * k9 + l2 * u2 * u2 * k11 + l1 * u1 * u1 * k10)
-        - k20 * k28 + k12 * k23;
-    out[0] = (-(k12 * k25 * k14 * k30) + l1 * k27 * k17 * k2 * k1 * k30
-        - l2 * k27 * k4 * k14 * k3 * k30 - l1 * k17 * k2 * k31 * k1 * k26
-        + l1 * k25 * k2 * k31 * k1 * k19 - m3 * l3 * k25 * k5 * k14 * k31
-        + l2 * k4 * k14 * k31 * k3 * k26 - l1 * k25 * k20 * k2 * k1 * k30)
-        / -(k25 * k0 * k14 * k30);
-    out[1] = (k25 * k31 * k19 - k25 * k20 * k30 - k17 * k31 * k26 + k27 * k17 * k30)
-        / -(k25 * k14 * k30);
-    out[2] = (k27 * k30 - k31 * k26) / (k25 * k30);
-    out[3] = -k31 / -k30;
+            * (-(m3 * l3 * u3 * u3 * k29) + m2 * l1 * u1 * u1 * k26
+                + m3 * l1 * u1 * u1 * k26 + m3 * g * k2 + m2 * g * k2) + k3 * k7;
+    let k31 = -(k30 * k22) + m3 * l3 * (g * k0 + l2 * u2 * u2 * k29 + l1 * u1 * u1 * k27)
+        - k28 * k21 + k3 * k19;
+    out[0] = (-(k3 * k16 * k13 * k25) + l1 * k30 * k12 * k8 * k10 * k25
+        - l2 * k30 * k4 * k13 * k5 * k25 - l1 * k12 * k8 * k31 * k10 * k24
+        + l1 * k16 * k8 * k31 * k10 * k23 - m3 * l3 * k16 * k17 * k13 * k31
+        + l2 * k4 * k13 * k31 * k5 * k24 - l1 * k16 * k28 * k8 * k10 * k25)
+        / -(k16 * k6 * k13 * k25);
+    out[1] = (k16 * k31 * k23 - k16 * k28 * k25 - k12 * k31 * k24 + k30 * k12 * k25)
+        / -(k16 * k13 * k25);
+    out[2] = (k30 * k25 - k31 * k24) / (k16 * k25);
+    out[3] = -k31 / -k25;
     check_finite(out, "u_dot")
 }
 

@@ -137,77 +137,77 @@ pub fn linear_system(
     let l4 = p[8];
     let g = p[9];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3 + m4;
+    let k2 = -(l1 * k0 * k1);
     let k3 = m2 + m3 + m4;
     let k4 = ::libm::sin(q2);
     let k5 = -(l2 * k3 * k4);
-    let k6 = m3 + m4;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4;
+    let k8 = -(l3 * k6 * k7);
     let k9 = ::libm::sin(q4);
     let k10 = -(m4 * l4 * k9);
-    let k11 = ::libm::cos(q1);
-    let k12 = ::libm::cos(q2);
-    let k13 = k4 * k11 - k12 * k1;
-    let k14 = l1 * l2 * k3 * (k12 * k11 + k4 * k1);
-    let k15 = ::libm::cos(q3);
-    let k16 = -(k15 * k1) + k7 * k11;
-    let k17 = l1 * l3 * (k7 * k1 + k15 * k11) * k6;
-    let k18 = ::libm::cos(q4);
-    let k19 = k9 * k11 - k18 * k1;
-    let k20 = m4 * l1 * l4 * (k18 * k11 + k1 * k9);
-    let k21 = -(k15 * k4) + k12 * k7;
-    let k22 = l2 * l3 * (k15 * k12 + k4 * k7) * k6;
-    let k23 = k12 * k9 - k4 * k18;
-    let k24 = m4 * l2 * l4 * (k4 * k9 + k12 * k18);
-    let k25 = k15 * k9 - k7 * k18;
-    let k26 = m4 * l3 * l4 * (k15 * k18 + k7 * k9);
+    let k11 = ::libm::cos(q2);
+    let k12 = ::libm::cos(q1);
+    let k13 = l1 * l2 * k3 * (k11 * k12 + k4 * k0);
+    let k14 = ::libm::cos(q3);
+    let k15 = l1 * l3 * (k6 * k0 + k14 * k12) * k7;
+    let k16 = ::libm::cos(q4);
+    let k17 = m4 * l1 * l4 * (k16 * k12 + k0 * k9);
+    let k18 = l2 * l3 * (k14 * k11 + k4 * k6) * k7;
+    let k19 = m4 * l2 * l4 * (k4 * k9 + k11 * k16);
+    let k20 = m4 * l3 * l4 * (k14 * k16 + k6 * k9);
+    let k21 = k4 * k12 - k11 * k0;
+    let k22 = k9 * k12 - k16 * k0;
+    let k23 = -(k14 * k0) + k6 * k12;
+    let k24 = -(k14 * k4) + k11 * k6;
+    let k25 = k11 * k9 - k4 * k16;
+    let k26 = k14 * k9 - k6 * k16;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
     t_matrix[0][3] = k8;
     t_matrix[0][4] = k10;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k14;
-    t_matrix[1][3] = k17;
-    t_matrix[1][4] = k20;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k13;
+    t_matrix[1][3] = k15;
+    t_matrix[1][4] = k17;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k14;
+    t_matrix[2][1] = k13;
     t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k22;
-    t_matrix[2][4] = k24;
+    t_matrix[2][3] = k18;
+    t_matrix[2][4] = k19;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k17;
-    t_matrix[3][2] = k22;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k26;
+    t_matrix[3][1] = k15;
+    t_matrix[3][2] = k18;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k20;
     t_matrix[4][0] = k10;
-    t_matrix[4][1] = k20;
-    t_matrix[4][2] = k24;
-    t_matrix[4][3] = k26;
+    t_matrix[4][1] = k17;
+    t_matrix[4][2] = k19;
+    t_matrix[4][3] = k20;
     t_matrix[4][4] = m4 * l4 * l4;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k18 + m3 * l3 * u3 * u3 * k15
-        + m2 * l1 * u1 * u1 * k11 + m1 * l1 * u1 * u1 * k11 + m3 * l1 * u1 * u1 * k11
-        + m4 * l3 * u3 * u3 * k15 + m4 * l1 * u1 * u1 * k11 + m4 * l2 * u2 * u2 * k12
-        + m2 * l2 * u2 * u2 * k12 + m3 * l2 * u2 * u2 * k12;
+    rhs[0] = F + m4 * l4 * u4 * u4 * k16 + m3 * l3 * u3 * u3 * k14
+        + m2 * l1 * u1 * u1 * k12 + m1 * l1 * u1 * u1 * k12 + m3 * l1 * u1 * u1 * k12
+        + m4 * l3 * u3 * u3 * k14 + m4 * l1 * u1 * u1 * k12 + m4 * l2 * u2 * u2 * k11
+        + m2 * l2 * u2 * u2 * k11 + m3 * l2 * u2 * u2 * k11;
     rhs[1] = l1
-        * (m4 * l2 * u2 * u2 * k13 - m2 * g * k11 - m4 * g * k11
-            + m4 * l4 * u4 * u4 * k19 - m1 * g * k11 + m3 * l2 * u2 * u2 * k13
-            + m2 * l2 * u2 * u2 * k13 + m3 * l3 * u3 * u3 * k16 + m4 * l3 * u3 * u3 * k16
-            - m3 * g * k11);
+        * (m4 * l2 * u2 * u2 * k21 - m2 * g * k12 - m4 * g * k12
+            + m4 * l4 * u4 * u4 * k22 - m1 * g * k12 + m3 * l2 * u2 * u2 * k21
+            + m2 * l2 * u2 * u2 * k21 + m3 * l3 * u3 * u3 * k23 + m4 * l3 * u3 * u3 * k23
+            - m3 * g * k12);
     rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k13) - m2 * g * k12 + m3 * l3 * u3 * u3 * k21
-            - m4 * g * k12 + m4 * l3 * u3 * u3 * k21 - m4 * l1 * u1 * u1 * k13
-            - m2 * l1 * u1 * u1 * k13 - m3 * g * k12 + m4 * l4 * u4 * u4 * k23);
+        * (-(m3 * l1 * u1 * u1 * k21) - m2 * g * k11 + m3 * l3 * u3 * u3 * k24
+            - m4 * g * k11 + m4 * l3 * u3 * u3 * k24 - m4 * l1 * u1 * u1 * k21
+            - m2 * l1 * u1 * u1 * k21 - m3 * g * k11 + m4 * l4 * u4 * u4 * k25);
     rhs[3] = l3
-        * (-(m4 * g * k15) - m4 * l2 * u2 * u2 * k21 - m3 * l2 * u2 * u2 * k21
-            - m4 * l1 * u1 * u1 * k16 - m3 * l1 * u1 * u1 * k16 - m3 * g * k15
-            + m4 * l4 * u4 * u4 * k25);
+        * (-(m4 * g * k14) - m4 * l2 * u2 * u2 * k24 - m3 * l2 * u2 * u2 * k24
+            - m4 * l1 * u1 * u1 * k23 - m3 * l1 * u1 * u1 * k23 - m3 * g * k14
+            + m4 * l4 * u4 * u4 * k26);
     rhs[4] = -(m4 * l4
-        * (l1 * u1 * u1 * k19 + l2 * u2 * u2 * k23 + l3 * u3 * u3 * k25 + g * k18));
+        * (l1 * u1 * u1 * k22 + l2 * u2 * u2 * k25 + l3 * u3 * u3 * k26 + g * k16));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

@@ -167,72 +167,72 @@ pub fn linear_system(
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7;
     let k1 = ::libm::sin(q1);
     let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7;
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7;
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7;
+    let k17 = -(l6 * k15 * k16);
     let k18 = ::libm::sin(q7);
     let k19 = -(m7 * l7 * k18);
-    let k20 = ::libm::cos(q1);
-    let k21 = ::libm::cos(q2);
-    let k22 = k4 * k20 - k21 * k1;
-    let k23 = l1 * l2 * (k21 * k20 + k4 * k1) * k3;
-    let k24 = ::libm::cos(q3);
-    let k25 = -(k24 * k1) + k7 * k20;
-    let k26 = l1 * l3 * (k7 * k1 + k24 * k20) * k6;
-    let k27 = ::libm::cos(q4);
-    let k28 = k10 * k20 - k27 * k1;
-    let k29 = l1 * l4 * k9 * (k27 * k20 + k1 * k10);
-    let k30 = ::libm::cos(q5);
-    let k31 = -(k30 * k1) + k13 * k20;
-    let k32 = l1 * l5 * k12 * (k30 * k20 + k1 * k13);
-    let k33 = ::libm::cos(q6);
-    let k34 = -(k33 * k1) + k16 * k20;
-    let k35 = l1 * l6 * (k16 * k1 + k33 * k20) * k15;
-    let k36 = ::libm::cos(q7);
-    let k37 = -(k36 * k1) + k18 * k20;
-    let k38 = m7 * l1 * l7 * (k18 * k1 + k36 * k20);
-    let k39 = -(k24 * k4) + k21 * k7;
-    let k40 = l2 * l3 * (k24 * k21 + k4 * k7) * k6;
-    let k41 = k21 * k10 - k4 * k27;
-    let k42 = l2 * l4 * k9 * (k4 * k10 + k21 * k27);
-    let k43 = -(k4 * k30) + k21 * k13;
-    let k44 = l2 * l5 * (k21 * k30 + k4 * k13) * k12;
-    let k45 = -(k4 * k33) + k21 * k16;
-    let k46 = l2 * l6 * (k21 * k33 + k16 * k4) * k15;
-    let k47 = k21 * k18 - k36 * k4;
-    let k48 = m7 * l2 * l7 * (k21 * k36 + k18 * k4);
-    let k49 = k24 * k10 - k7 * k27;
-    let k50 = l3 * l4 * k9 * (k24 * k27 + k7 * k10);
-    let k51 = k24 * k13 - k30 * k7;
-    let k52 = l3 * l5 * k12 * (k7 * k13 + k24 * k30);
-    let k53 = k24 * k16 - k7 * k33;
-    let k54 = l3 * l6 * k15 * (k16 * k7 + k24 * k33);
-    let k55 = k24 * k18 - k36 * k7;
-    let k56 = m7 * l3 * l7 * (k18 * k7 + k24 * k36);
-    let k57 = -(k30 * k10) + k27 * k13;
-    let k58 = l4 * l5 * (k30 * k27 + k10 * k13) * k12;
-    let k59 = k16 * k27 - k33 * k10;
-    let k60 = l4 * l6 * k15 * (k16 * k10 + k33 * k27);
-    let k61 = -(k36 * k10) + k18 * k27;
-    let k62 = m7 * l4 * l7 * (k36 * k27 + k18 * k10);
-    let k63 = -(k33 * k13) + k16 * k30;
-    let k64 = l5 * l6 * k15 * (k16 * k13 + k30 * k33);
-    let k65 = -(k36 * k13) + k18 * k30;
-    let k66 = m7 * l5 * l7 * (k36 * k30 + k18 * k13);
-    let k67 = -(k16 * k36) + k18 * k33;
-    let k68 = m7 * l6 * l7 * (k16 * k18 + k36 * k33);
+    let k20 = ::libm::cos(q2);
+    let k21 = ::libm::cos(q1);
+    let k22 = l1 * l2 * (k20 * k21 + k3 * k1) * k4;
+    let k23 = ::libm::cos(q3);
+    let k24 = l1 * l3 * (k6 * k1 + k23 * k21) * k7;
+    let k25 = ::libm::cos(q4);
+    let k26 = l1 * l4 * k9 * (k25 * k21 + k1 * k10);
+    let k27 = ::libm::cos(q5);
+    let k28 = l1 * l5 * k12 * (k27 * k21 + k1 * k13);
+    let k29 = ::libm::cos(q6);
+    let k30 = l1 * l6 * (k15 * k1 + k29 * k21) * k16;
+    let k31 = ::libm::cos(q7);
+    let k32 = m7 * l1 * l7 * (k18 * k1 + k31 * k21);
+    let k33 = l2 * l3 * (k23 * k20 + k3 * k6) * k7;
+    let k34 = l2 * l4 * k9 * (k3 * k10 + k20 * k25);
+    let k35 = l2 * l5 * (k20 * k27 + k3 * k13) * k12;
+    let k36 = l2 * l6 * (k20 * k29 + k15 * k3) * k16;
+    let k37 = m7 * l2 * l7 * (k20 * k31 + k18 * k3);
+    let k38 = l3 * l4 * k9 * (k23 * k25 + k6 * k10);
+    let k39 = l3 * l5 * k12 * (k6 * k13 + k23 * k27);
+    let k40 = l3 * l6 * k16 * (k15 * k6 + k23 * k29);
+    let k41 = m7 * l3 * l7 * (k18 * k6 + k23 * k31);
+    let k42 = l4 * l5 * (k27 * k25 + k10 * k13) * k12;
+    let k43 = l4 * l6 * k16 * (k15 * k10 + k29 * k25);
+    let k44 = m7 * l4 * l7 * (k31 * k25 + k18 * k10);
+    let k45 = l5 * l6 * k16 * (k15 * k13 + k27 * k29);
+    let k46 = m7 * l5 * l7 * (k31 * k27 + k18 * k13);
+    let k47 = m7 * l6 * l7 * (k15 * k18 + k31 * k29);
+    let k48 = k3 * k21 - k20 * k1;
+    let k49 = -(k31 * k1) + k18 * k21;
+    let k50 = k10 * k21 - k25 * k1;
+    let k51 = -(k27 * k1) + k13 * k21;
+    let k52 = -(k29 * k1) + k15 * k21;
+    let k53 = -(k23 * k1) + k6 * k21;
+    let k54 = k20 * k18 - k31 * k3;
+    let k55 = -(k23 * k3) + k20 * k6;
+    let k56 = -(k3 * k29) + k20 * k15;
+    let k57 = -(k3 * k27) + k20 * k13;
+    let k58 = k20 * k10 - k3 * k25;
+    let k59 = k23 * k18 - k31 * k6;
+    let k60 = k23 * k10 - k6 * k25;
+    let k61 = k23 * k13 - k27 * k6;
+    let k62 = k23 * k15 - k6 * k29;
+    let k63 = -(k27 * k10) + k25 * k13;
+    let k64 = k15 * k25 - k29 * k10;
+    let k65 = -(k31 * k10) + k18 * k25;
+    let k66 = -(k29 * k13) + k15 * k27;
+    let k67 = -(k31 * k13) + k18 * k27;
+    let k68 = -(k15 * k31) + k18 * k29;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
@@ -243,131 +243,131 @@ pub fn linear_system(
     t_matrix[0][7] = k19;
     t_matrix[1][0] = k2;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k23;
-    t_matrix[1][3] = k26;
-    t_matrix[1][4] = k29;
-    t_matrix[1][5] = k32;
-    t_matrix[1][6] = k35;
-    t_matrix[1][7] = k38;
+    t_matrix[1][2] = k22;
+    t_matrix[1][3] = k24;
+    t_matrix[1][4] = k26;
+    t_matrix[1][5] = k28;
+    t_matrix[1][6] = k30;
+    t_matrix[1][7] = k32;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k23;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k40;
-    t_matrix[2][4] = k42;
-    t_matrix[2][5] = k44;
-    t_matrix[2][6] = k46;
-    t_matrix[2][7] = k48;
+    t_matrix[2][1] = k22;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k33;
+    t_matrix[2][4] = k34;
+    t_matrix[2][5] = k35;
+    t_matrix[2][6] = k36;
+    t_matrix[2][7] = k37;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k26;
-    t_matrix[3][2] = k40;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k50;
-    t_matrix[3][5] = k52;
-    t_matrix[3][6] = k54;
-    t_matrix[3][7] = k56;
+    t_matrix[3][1] = k24;
+    t_matrix[3][2] = k33;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k38;
+    t_matrix[3][5] = k39;
+    t_matrix[3][6] = k40;
+    t_matrix[3][7] = k41;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k29;
-    t_matrix[4][2] = k42;
-    t_matrix[4][3] = k50;
+    t_matrix[4][1] = k26;
+    t_matrix[4][2] = k34;
+    t_matrix[4][3] = k38;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k58;
-    t_matrix[4][6] = k60;
-    t_matrix[4][7] = k62;
+    t_matrix[4][5] = k42;
+    t_matrix[4][6] = k43;
+    t_matrix[4][7] = k44;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k32;
-    t_matrix[5][2] = k44;
-    t_matrix[5][3] = k52;
-    t_matrix[5][4] = k58;
+    t_matrix[5][1] = k28;
+    t_matrix[5][2] = k35;
+    t_matrix[5][3] = k39;
+    t_matrix[5][4] = k42;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k64;
-    t_matrix[5][7] = k66;
+    t_matrix[5][6] = k45;
+    t_matrix[5][7] = k46;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k35;
-    t_matrix[6][2] = k46;
-    t_matrix[6][3] = k54;
-    t_matrix[6][4] = k60;
-    t_matrix[6][5] = k64;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k68;
+    t_matrix[6][1] = k30;
+    t_matrix[6][2] = k36;
+    t_matrix[6][3] = k40;
+    t_matrix[6][4] = k43;
+    t_matrix[6][5] = k45;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k47;
     t_matrix[7][0] = k19;
-    t_matrix[7][1] = k38;
-    t_matrix[7][2] = k48;
-    t_matrix[7][3] = k56;
-    t_matrix[7][4] = k62;
-    t_matrix[7][5] = k66;
-    t_matrix[7][6] = k68;
+    t_matrix[7][1] = k32;
+    t_matrix[7][2] = k37;
+    t_matrix[7][3] = k41;
+    t_matrix[7][4] = k44;
+    t_matrix[7][5] = k46;
+    t_matrix[7][6] = k47;
     t_matrix[7][7] = m7 * l7 * l7;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k27 + m3 * l3 * u3 * u3 * k24
-        + m2 * l1 * u1 * u1 * k20 + m6 * l3 * u3 * u3 * k24 + m1 * l1 * u1 * u1 * k20
-        + m5 * l1 * u1 * u1 * k20 + m6 * l2 * u2 * u2 * k21 + m5 * l4 * u4 * u4 * k27
-        + m7 * l3 * u3 * u3 * k24 + m3 * l1 * u1 * u1 * k20 + m5 * l2 * u2 * u2 * k21
-        + m7 * l7 * u7 * u7 * k36 + m7 * l5 * u5 * u5 * k30 + m7 * l1 * u1 * u1 * k20
-        + m4 * l3 * u3 * u3 * k24)
-        + (m4 * l1 * u1 * u1 * k20 + m7 * l4 * u4 * u4 * k27 + m7 * l6 * u6 * u6 * k33
-            + m6 * l4 * u4 * u4 * k27 + m4 * l2 * u2 * u2 * k21 + m5 * l5 * u5 * u5 * k30
-            + m2 * l2 * u2 * u2 * k21 + m6 * l5 * u5 * u5 * k30 + m6 * l6 * u6 * u6 * k33
-            + m6 * l1 * u1 * u1 * k20 + m3 * l2 * u2 * u2 * k21 + m5 * l3 * u3 * u3 * k24
-            + m7 * l2 * u2 * u2 * k21);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k25 + m3 * l3 * u3 * u3 * k23
+        + m2 * l1 * u1 * u1 * k21 + m6 * l3 * u3 * u3 * k23 + m1 * l1 * u1 * u1 * k21
+        + m5 * l1 * u1 * u1 * k21 + m6 * l2 * u2 * u2 * k20 + m5 * l4 * u4 * u4 * k25
+        + m7 * l3 * u3 * u3 * k23 + m3 * l1 * u1 * u1 * k21 + m5 * l2 * u2 * u2 * k20
+        + m7 * l7 * u7 * u7 * k31 + m7 * l5 * u5 * u5 * k27 + m7 * l1 * u1 * u1 * k21
+        + m4 * l3 * u3 * u3 * k23)
+        + (m4 * l1 * u1 * u1 * k21 + m7 * l4 * u4 * u4 * k25 + m7 * l6 * u6 * u6 * k29
+            + m6 * l4 * u4 * u4 * k25 + m4 * l2 * u2 * u2 * k20 + m5 * l5 * u5 * u5 * k27
+            + m2 * l2 * u2 * u2 * k20 + m6 * l5 * u5 * u5 * k27 + m6 * l6 * u6 * u6 * k29
+            + m6 * l1 * u1 * u1 * k21 + m3 * l2 * u2 * u2 * k20 + m5 * l3 * u3 * u3 * k23
+            + m7 * l2 * u2 * u2 * k20);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k22 + m7 * l2 * u2 * u2 * k22 + m7 * l7 * u7 * u7 * k37
-            + m4 * l2 * u2 * u2 * k22 + m5 * l4 * u4 * u4 * k28 + m5 * l5 * u5 * u5 * k31
-            - m2 * g * k20 + m6 * l6 * u6 * u6 * k34 - m4 * g * k20
-            + m6 * l3 * u3 * u3 * k25 + m6 * l4 * u4 * u4 * k28 + m4 * l4 * u4 * u4 * k28
-            + m7 * l3 * u3 * u3 * k25 - m1 * g * k20 + m7 * l5 * u5 * u5 * k31
-            + m5 * l3 * u3 * u3 * k25)
-            + (m7 * l4 * u4 * u4 * k28 + m3 * l2 * u2 * u2 * k22
-                + m2 * l2 * u2 * u2 * k22 + m7 * l6 * u6 * u6 * k34 - m6 * g * k20
-                + m3 * l3 * u3 * u3 * k25 + m6 * l2 * u2 * u2 * k22
-                + m6 * l5 * u5 * u5 * k31 - m7 * g * k20 + m4 * l3 * u3 * u3 * k25
-                - m3 * g * k20 - m5 * g * k20));
+        * ((m5 * l2 * u2 * u2 * k48 + m7 * l2 * u2 * u2 * k48 + m7 * l7 * u7 * u7 * k49
+            + m4 * l2 * u2 * u2 * k48 + m5 * l4 * u4 * u4 * k50 + m5 * l5 * u5 * u5 * k51
+            - m2 * g * k21 + m6 * l6 * u6 * u6 * k52 - m4 * g * k21
+            + m6 * l3 * u3 * u3 * k53 + m6 * l4 * u4 * u4 * k50 + m4 * l4 * u4 * u4 * k50
+            + m7 * l3 * u3 * u3 * k53 - m1 * g * k21 + m7 * l5 * u5 * u5 * k51
+            + m5 * l3 * u3 * u3 * k53)
+            + (m7 * l4 * u4 * u4 * k50 + m3 * l2 * u2 * u2 * k48
+                + m2 * l2 * u2 * u2 * k48 + m7 * l6 * u6 * u6 * k52 - m6 * g * k21
+                + m3 * l3 * u3 * u3 * k53 + m6 * l2 * u2 * u2 * k48
+                + m6 * l5 * u5 * u5 * k51 - m7 * g * k21 + m4 * l3 * u3 * u3 * k53
+                - m3 * g * k21 - m5 * g * k21));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k22) - m6 * l1 * u1 * u1 * k22
-            + m7 * l7 * u7 * u7 * k47 + m6 * l3 * u3 * u3 * k39 + m5 * l3 * u3 * u3 * k39
-            - m5 * l1 * u1 * u1 * k22 - m2 * g * k21 + m3 * l3 * u3 * u3 * k39
-            + m7 * l6 * u6 * u6 * k45 + m6 * l6 * u6 * u6 * k45 - m5 * g * k21
-            - m4 * g * k21 + m5 * l5 * u5 * u5 * k43 + m7 * l5 * u5 * u5 * k43
-            + m5 * l4 * u4 * u4 * k41 + m4 * l3 * u3 * u3 * k39)
-            + (-(m7 * l1 * u1 * u1 * k22) + m7 * l4 * u4 * u4 * k41
-                - m4 * l1 * u1 * u1 * k22 - m7 * g * k21 + m6 * l4 * u4 * u4 * k41
-                - m6 * g * k21 + m7 * l3 * u3 * u3 * k39 - m2 * l1 * u1 * u1 * k22
-                + m6 * l5 * u5 * u5 * k43 - m3 * g * k21 + m4 * l4 * u4 * u4 * k41));
+        * ((-(m3 * l1 * u1 * u1 * k48) - m6 * l1 * u1 * u1 * k48
+            + m7 * l7 * u7 * u7 * k54 + m6 * l3 * u3 * u3 * k55 + m5 * l3 * u3 * u3 * k55
+            - m5 * l1 * u1 * u1 * k48 - m2 * g * k20 + m3 * l3 * u3 * u3 * k55
+            + m7 * l6 * u6 * u6 * k56 + m6 * l6 * u6 * u6 * k56 - m5 * g * k20
+            - m4 * g * k20 + m5 * l5 * u5 * u5 * k57 + m7 * l5 * u5 * u5 * k57
+            + m5 * l4 * u4 * u4 * k58 + m4 * l3 * u3 * u3 * k55)
+            + (-(m7 * l1 * u1 * u1 * k48) + m7 * l4 * u4 * u4 * k58
+                - m4 * l1 * u1 * u1 * k48 - m7 * g * k20 + m6 * l4 * u4 * u4 * k58
+                - m6 * g * k20 + m7 * l3 * u3 * u3 * k55 - m2 * l1 * u1 * u1 * k48
+                + m6 * l5 * u5 * u5 * k57 - m3 * g * k20 + m4 * l4 * u4 * u4 * k58));
     rhs[3] = l3
-        * ((-(m4 * g * k24) - m4 * l2 * u2 * u2 * k39 + m7 * l7 * u7 * u7 * k55
-            + m6 * l4 * u4 * u4 * k49 - m6 * l1 * u1 * u1 * k25 + m5 * l4 * u4 * u4 * k49
-            + m7 * l5 * u5 * u5 * k51 - m3 * l2 * u2 * u2 * k39 - m7 * l2 * u2 * u2 * k39
-            - m4 * l1 * u1 * u1 * k25 + m6 * l6 * u6 * u6 * k53 - m5 * l2 * u2 * u2 * k39
-            - m6 * g * k24 + m5 * l5 * u5 * u5 * k51 + m7 * l4 * u4 * u4 * k49
-            - m3 * l1 * u1 * u1 * k25)
-            + (-(m7 * g * k24) - m3 * g * k24 + m4 * l4 * u4 * u4 * k49
-                - m7 * l1 * u1 * u1 * k25 + m6 * l5 * u5 * u5 * k51
-                - m6 * l2 * u2 * u2 * k39 + m7 * l6 * u6 * u6 * k53 - m5 * g * k24
-                - m5 * l1 * u1 * u1 * k25));
+        * ((-(m4 * g * k23) - m4 * l2 * u2 * u2 * k55 + m7 * l7 * u7 * u7 * k59
+            + m6 * l4 * u4 * u4 * k60 - m6 * l1 * u1 * u1 * k53 + m5 * l4 * u4 * u4 * k60
+            + m7 * l5 * u5 * u5 * k61 - m3 * l2 * u2 * u2 * k55 - m7 * l2 * u2 * u2 * k55
+            - m4 * l1 * u1 * u1 * k53 + m6 * l6 * u6 * u6 * k62 - m5 * l2 * u2 * u2 * k55
+            - m6 * g * k23 + m5 * l5 * u5 * u5 * k61 + m7 * l4 * u4 * u4 * k60
+            - m3 * l1 * u1 * u1 * k53)
+            + (-(m7 * g * k23) - m3 * g * k23 + m4 * l4 * u4 * u4 * k60
+                - m7 * l1 * u1 * u1 * k53 + m6 * l5 * u5 * u5 * k61
+                - m6 * l2 * u2 * u2 * k55 + m7 * l6 * u6 * u6 * k62 - m5 * g * k23
+                - m5 * l1 * u1 * u1 * k53));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k41) - m7 * g * k27 + m7 * l5 * u5 * u5 * k57
-            - m7 * l2 * u2 * u2 * k41 - m6 * g * k27 - m7 * l3 * u3 * u3 * k49
-            - m4 * l1 * u1 * u1 * k28 - m6 * l3 * u3 * u3 * k49 - m5 * l1 * u1 * u1 * k28
-            - m5 * l2 * u2 * u2 * k41 - m6 * l1 * u1 * u1 * k28 + m7 * l6 * u6 * u6 * k59
-            + m6 * l5 * u5 * u5 * k57 + m5 * l5 * u5 * u5 * k57 + m6 * l6 * u6 * u6 * k59
-            - m6 * l2 * u2 * u2 * k41)
-            + (-(m5 * g * k27) - m7 * l1 * u1 * u1 * k28 - m5 * l3 * u3 * u3 * k49
-                - m4 * l3 * u3 * u3 * k49 + m7 * l7 * u7 * u7 * k61 - m4 * g * k27));
+        * ((-(m4 * l2 * u2 * u2 * k58) - m7 * g * k25 + m7 * l5 * u5 * u5 * k63
+            - m7 * l2 * u2 * u2 * k58 - m6 * g * k25 - m7 * l3 * u3 * u3 * k60
+            - m4 * l1 * u1 * u1 * k50 - m6 * l3 * u3 * u3 * k60 - m5 * l1 * u1 * u1 * k50
+            - m5 * l2 * u2 * u2 * k58 - m6 * l1 * u1 * u1 * k50 + m7 * l6 * u6 * u6 * k64
+            + m6 * l5 * u5 * u5 * k63 + m5 * l5 * u5 * u5 * k63 + m6 * l6 * u6 * u6 * k64
+            - m6 * l2 * u2 * u2 * k58)
+            + (-(m5 * g * k25) - m7 * l1 * u1 * u1 * k50 - m5 * l3 * u3 * u3 * k60
+                - m4 * l3 * u3 * u3 * k60 + m7 * l7 * u7 * u7 * k65 - m4 * g * k25));
     rhs[5] = l5
-        * ((m7 * l6 * u6 * u6 * k63 - m5 * l2 * u2 * u2 * k43 - m5 * l4 * u4 * u4 * k57
-            - m7 * g * k30 - m6 * g * k30 - m6 * l1 * u1 * u1 * k31 - m5 * g * k30
-            - m6 * l3 * u3 * u3 * k51 + m7 * l7 * u7 * u7 * k65 - m7 * l2 * u2 * u2 * k43
-            - m6 * l4 * u4 * u4 * k57 - m5 * l1 * u1 * u1 * k31 - m7 * l1 * u1 * u1 * k31
-            - m5 * l3 * u3 * u3 * k51 + m6 * l6 * u6 * u6 * k63
-            - m6 * l2 * u2 * u2 * k43)
-            + (-(m7 * l3 * u3 * u3 * k51) - m7 * l4 * u4 * u4 * k57));
+        * ((m7 * l6 * u6 * u6 * k66 - m5 * l2 * u2 * u2 * k57 - m5 * l4 * u4 * u4 * k63
+            - m7 * g * k27 - m6 * g * k27 - m6 * l1 * u1 * u1 * k51 - m5 * g * k27
+            - m6 * l3 * u3 * u3 * k61 + m7 * l7 * u7 * u7 * k67 - m7 * l2 * u2 * u2 * k57
+            - m6 * l4 * u4 * u4 * k63 - m5 * l1 * u1 * u1 * k51 - m7 * l1 * u1 * u1 * k51
+            - m5 * l3 * u3 * u3 * k61 + m6 * l6 * u6 * u6 * k66
+            - m6 * l2 * u2 * u2 * k57)
+            + (-(m7 * l3 * u3 * u3 * k61) - m7 * l4 * u4 * u4 * k63));
     rhs[6] = l6
-        * (-(m7 * l2 * u2 * u2 * k45) - m7 * l5 * u5 * u5 * k63 - m6 * l2 * u2 * u2 * k45
-            - m6 * l3 * u3 * u3 * k53 - m7 * l4 * u4 * u4 * k59 - m6 * l5 * u5 * u5 * k63
-            - m7 * l3 * u3 * u3 * k53 - m7 * l1 * u1 * u1 * k34 - m6 * l1 * u1 * u1 * k34
-            + m7 * l7 * u7 * u7 * k67 - m6 * l4 * u4 * u4 * k59 - m7 * g * k33
-            - m6 * g * k33);
+        * (-(m7 * l2 * u2 * u2 * k56) - m7 * l5 * u5 * u5 * k66 - m6 * l2 * u2 * u2 * k56
+            - m6 * l3 * u3 * u3 * k62 - m7 * l4 * u4 * u4 * k64 - m6 * l5 * u5 * u5 * k66
+            - m7 * l3 * u3 * u3 * k62 - m7 * l1 * u1 * u1 * k52 - m6 * l1 * u1 * u1 * k52
+            + m7 * l7 * u7 * u7 * k68 - m6 * l4 * u4 * u4 * k64 - m7 * g * k29
+            - m6 * g * k29);
     rhs[7] = -(m7 * l7
-        * (l5 * u5 * u5 * k65 + g * k36 + l4 * u4 * u4 * k61 + l6 * u6 * u6 * k67
-            + l3 * u3 * u3 * k55 + l1 * u1 * u1 * k37 + l2 * u2 * u2 * k47));
+        * (l5 * u5 * u5 * k67 + g * k31 + l4 * u4 * u4 * k65 + l6 * u6 * u6 * k68
+            + l3 * u3 * u3 * k59 + l1 * u1 * u1 * k49 + l2 * u2 * u2 * k54));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

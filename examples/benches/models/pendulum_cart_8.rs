@@ -183,12 +183,12 @@ pub fn linear_system(
     let l8 = p[16];
     let g = p[17];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k5 = -(l2 * k3 * k4);
     let k6 = m3 + m4 + m5 + m6 + m7 + m8;
     let k7 = ::libm::sin(q3);
     let k8 = -(l3 * k6 * k7);
@@ -198,78 +198,78 @@ pub fn linear_system(
     let k12 = m5 + m6 + m7 + m8;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8;
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8;
+    let k20 = -(l7 * k18 * k19);
     let k21 = ::libm::sin(q8);
     let k22 = -(m8 * l8 * k21);
-    let k23 = ::libm::cos(q1);
-    let k24 = ::libm::cos(q2);
-    let k25 = k4 * k23 - k24 * k1;
-    let k26 = l1 * l2 * (k24 * k23 + k4 * k1) * k3;
-    let k27 = ::libm::cos(q3);
-    let k28 = -(k27 * k1) + k7 * k23;
-    let k29 = l1 * l3 * k6 * (k7 * k1 + k27 * k23);
-    let k30 = ::libm::cos(q4);
-    let k31 = k10 * k23 - k30 * k1;
-    let k32 = l1 * l4 * k9 * (k30 * k23 + k1 * k10);
-    let k33 = ::libm::cos(q5);
-    let k34 = -(k33 * k1) + k13 * k23;
-    let k35 = l1 * l5 * k12 * (k33 * k23 + k1 * k13);
-    let k36 = ::libm::cos(q6);
-    let k37 = -(k36 * k1) + k16 * k23;
-    let k38 = l1 * l6 * (k16 * k1 + k36 * k23) * k15;
-    let k39 = ::libm::cos(q7);
-    let k40 = -(k39 * k1) + k19 * k23;
-    let k41 = l1 * l7 * (k19 * k1 + k39 * k23) * k18;
-    let k42 = ::libm::cos(q8);
-    let k43 = -(k42 * k1) + k21 * k23;
-    let k44 = m8 * l1 * l8 * (k1 * k21 + k42 * k23);
-    let k45 = -(k27 * k4) + k24 * k7;
-    let k46 = l2 * l3 * k6 * (k27 * k24 + k4 * k7);
-    let k47 = k24 * k10 - k4 * k30;
-    let k48 = l2 * l4 * k9 * (k4 * k10 + k24 * k30);
-    let k49 = -(k4 * k33) + k24 * k13;
-    let k50 = l2 * l5 * (k24 * k33 + k4 * k13) * k12;
-    let k51 = -(k4 * k36) + k24 * k16;
-    let k52 = l2 * l6 * (k24 * k36 + k16 * k4) * k15;
-    let k53 = k24 * k19 - k39 * k4;
-    let k54 = l2 * l7 * (k24 * k39 + k19 * k4) * k18;
-    let k55 = -(k42 * k4) + k24 * k21;
-    let k56 = m8 * l2 * l8 * (k4 * k21 + k24 * k42);
-    let k57 = k27 * k10 - k7 * k30;
-    let k58 = l3 * l4 * k9 * (k27 * k30 + k7 * k10);
-    let k59 = k27 * k13 - k33 * k7;
-    let k60 = l3 * l5 * k12 * (k7 * k13 + k27 * k33);
-    let k61 = k27 * k16 - k7 * k36;
-    let k62 = l3 * l6 * k15 * (k16 * k7 + k27 * k36);
-    let k63 = k27 * k19 - k39 * k7;
-    let k64 = l3 * l7 * (k19 * k7 + k27 * k39) * k18;
-    let k65 = k27 * k21 - k42 * k7;
-    let k66 = m8 * l3 * l8 * (k7 * k21 + k27 * k42);
-    let k67 = -(k33 * k10) + k30 * k13;
-    let k68 = l4 * l5 * (k33 * k30 + k10 * k13) * k12;
-    let k69 = k16 * k30 - k36 * k10;
-    let k70 = l4 * l6 * k15 * (k16 * k10 + k36 * k30);
-    let k71 = -(k39 * k10) + k19 * k30;
-    let k72 = l4 * l7 * (k39 * k30 + k19 * k10) * k18;
-    let k73 = k30 * k21 - k42 * k10;
-    let k74 = m8 * l4 * l8 * (k42 * k30 + k10 * k21);
-    let k75 = -(k36 * k13) + k16 * k33;
-    let k76 = l5 * l6 * k15 * (k16 * k13 + k33 * k36);
-    let k77 = -(k39 * k13) + k19 * k33;
-    let k78 = l5 * l7 * k18 * (k39 * k33 + k19 * k13);
-    let k79 = -(k42 * k13) + k33 * k21;
-    let k80 = m8 * l5 * l8 * (k42 * k33 + k13 * k21);
-    let k81 = -(k16 * k39) + k19 * k36;
-    let k82 = l6 * l7 * (k16 * k19 + k39 * k36) * k18;
-    let k83 = k36 * k21 - k42 * k16;
-    let k84 = m8 * l6 * l8 * (k42 * k36 + k16 * k21);
-    let k85 = k39 * k21 - k42 * k19;
-    let k86 = m8 * l7 * l8 * (k42 * k39 + k19 * k21);
+    let k23 = ::libm::cos(q2);
+    let k24 = ::libm::cos(q1);
+    let k25 = l1 * l2 * (k23 * k24 + k3 * k0) * k4;
+    let k26 = ::libm::cos(q3);
+    let k27 = l1 * l3 * k6 * (k7 * k0 + k26 * k24);
+    let k28 = ::libm::cos(q4);
+    let k29 = l1 * l4 * k9 * (k28 * k24 + k0 * k10);
+    let k30 = ::libm::cos(q5);
+    let k31 = l1 * l5 * k12 * (k30 * k24 + k0 * k13);
+    let k32 = ::libm::cos(q6);
+    let k33 = l1 * l6 * (k15 * k0 + k32 * k24) * k16;
+    let k34 = ::libm::cos(q7);
+    let k35 = l1 * l7 * (k18 * k0 + k34 * k24) * k19;
+    let k36 = ::libm::cos(q8);
+    let k37 = m8 * l1 * l8 * (k0 * k21 + k36 * k24);
+    let k38 = l2 * l3 * k6 * (k26 * k23 + k3 * k7);
+    let k39 = l2 * l4 * k9 * (k3 * k10 + k23 * k28);
+    let k40 = l2 * l5 * (k23 * k30 + k3 * k13) * k12;
+    let k41 = l2 * l6 * (k23 * k32 + k15 * k3) * k16;
+    let k42 = l2 * l7 * (k23 * k34 + k18 * k3) * k19;
+    let k43 = m8 * l2 * l8 * (k3 * k21 + k23 * k36);
+    let k44 = l3 * l4 * k9 * (k26 * k28 + k7 * k10);
+    let k45 = l3 * l5 * k12 * (k7 * k13 + k26 * k30);
+    let k46 = l3 * l6 * k16 * (k15 * k7 + k26 * k32);
+    let k47 = l3 * l7 * (k18 * k7 + k26 * k34) * k19;
+    let k48 = m8 * l3 * l8 * (k7 * k21 + k26 * k36);
+    let k49 = l4 * l5 * (k30 * k28 + k10 * k13) * k12;
+    let k50 = l4 * l6 * k16 * (k15 * k10 + k32 * k28);
+    let k51 = l4 * l7 * (k34 * k28 + k18 * k10) * k19;
+    let k52 = m8 * l4 * l8 * (k36 * k28 + k10 * k21);
+    let k53 = l5 * l6 * k16 * (k15 * k13 + k30 * k32);
+    let k54 = l5 * l7 * k19 * (k34 * k30 + k18 * k13);
+    let k55 = m8 * l5 * l8 * (k36 * k30 + k13 * k21);
+    let k56 = l6 * l7 * (k15 * k18 + k34 * k32) * k19;
+    let k57 = m8 * l6 * l8 * (k36 * k32 + k15 * k21);
+    let k58 = m8 * l7 * l8 * (k36 * k34 + k18 * k21);
+    let k59 = k3 * k24 - k23 * k0;
+    let k60 = -(k36 * k0) + k21 * k24;
+    let k61 = -(k34 * k0) + k18 * k24;
+    let k62 = k10 * k24 - k28 * k0;
+    let k63 = -(k32 * k0) + k15 * k24;
+    let k64 = -(k30 * k0) + k13 * k24;
+    let k65 = -(k26 * k0) + k7 * k24;
+    let k66 = k23 * k18 - k34 * k3;
+    let k67 = -(k26 * k3) + k23 * k7;
+    let k68 = -(k3 * k32) + k23 * k15;
+    let k69 = -(k36 * k3) + k23 * k21;
+    let k70 = -(k3 * k30) + k23 * k13;
+    let k71 = k23 * k10 - k3 * k28;
+    let k72 = k26 * k18 - k34 * k7;
+    let k73 = k26 * k10 - k7 * k28;
+    let k74 = k26 * k13 - k30 * k7;
+    let k75 = k26 * k15 - k7 * k32;
+    let k76 = k26 * k21 - k36 * k7;
+    let k77 = -(k30 * k10) + k28 * k13;
+    let k78 = -(k34 * k10) + k18 * k28;
+    let k79 = k15 * k28 - k32 * k10;
+    let k80 = k28 * k21 - k36 * k10;
+    let k81 = -(k32 * k13) + k15 * k30;
+    let k82 = -(k34 * k13) + k18 * k30;
+    let k83 = -(k36 * k13) + k30 * k21;
+    let k84 = k32 * k21 - k36 * k15;
+    let k85 = -(k15 * k34) + k18 * k32;
+    let k86 = k34 * k21 - k36 * k18;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
@@ -280,180 +280,180 @@ pub fn linear_system(
     t_matrix[0][7] = k20;
     t_matrix[0][8] = k22;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k26;
-    t_matrix[1][3] = k29;
-    t_matrix[1][4] = k32;
-    t_matrix[1][5] = k35;
-    t_matrix[1][6] = k38;
-    t_matrix[1][7] = k41;
-    t_matrix[1][8] = k44;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k25;
+    t_matrix[1][3] = k27;
+    t_matrix[1][4] = k29;
+    t_matrix[1][5] = k31;
+    t_matrix[1][6] = k33;
+    t_matrix[1][7] = k35;
+    t_matrix[1][8] = k37;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k26;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k46;
-    t_matrix[2][4] = k48;
-    t_matrix[2][5] = k50;
-    t_matrix[2][6] = k52;
-    t_matrix[2][7] = k54;
-    t_matrix[2][8] = k56;
+    t_matrix[2][1] = k25;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k38;
+    t_matrix[2][4] = k39;
+    t_matrix[2][5] = k40;
+    t_matrix[2][6] = k41;
+    t_matrix[2][7] = k42;
+    t_matrix[2][8] = k43;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k29;
-    t_matrix[3][2] = k46;
+    t_matrix[3][1] = k27;
+    t_matrix[3][2] = k38;
     t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k58;
-    t_matrix[3][5] = k60;
-    t_matrix[3][6] = k62;
-    t_matrix[3][7] = k64;
-    t_matrix[3][8] = k66;
+    t_matrix[3][4] = k44;
+    t_matrix[3][5] = k45;
+    t_matrix[3][6] = k46;
+    t_matrix[3][7] = k47;
+    t_matrix[3][8] = k48;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k32;
-    t_matrix[4][2] = k48;
-    t_matrix[4][3] = k58;
+    t_matrix[4][1] = k29;
+    t_matrix[4][2] = k39;
+    t_matrix[4][3] = k44;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k68;
-    t_matrix[4][6] = k70;
-    t_matrix[4][7] = k72;
-    t_matrix[4][8] = k74;
+    t_matrix[4][5] = k49;
+    t_matrix[4][6] = k50;
+    t_matrix[4][7] = k51;
+    t_matrix[4][8] = k52;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k35;
-    t_matrix[5][2] = k50;
-    t_matrix[5][3] = k60;
-    t_matrix[5][4] = k68;
+    t_matrix[5][1] = k31;
+    t_matrix[5][2] = k40;
+    t_matrix[5][3] = k45;
+    t_matrix[5][4] = k49;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k76;
-    t_matrix[5][7] = k78;
-    t_matrix[5][8] = k80;
+    t_matrix[5][6] = k53;
+    t_matrix[5][7] = k54;
+    t_matrix[5][8] = k55;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k38;
-    t_matrix[6][2] = k52;
-    t_matrix[6][3] = k62;
-    t_matrix[6][4] = k70;
-    t_matrix[6][5] = k76;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k82;
-    t_matrix[6][8] = k84;
+    t_matrix[6][1] = k33;
+    t_matrix[6][2] = k41;
+    t_matrix[6][3] = k46;
+    t_matrix[6][4] = k50;
+    t_matrix[6][5] = k53;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k56;
+    t_matrix[6][8] = k57;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k41;
-    t_matrix[7][2] = k54;
-    t_matrix[7][3] = k64;
-    t_matrix[7][4] = k72;
-    t_matrix[7][5] = k78;
-    t_matrix[7][6] = k82;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k86;
+    t_matrix[7][1] = k35;
+    t_matrix[7][2] = k42;
+    t_matrix[7][3] = k47;
+    t_matrix[7][4] = k51;
+    t_matrix[7][5] = k54;
+    t_matrix[7][6] = k56;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k58;
     t_matrix[8][0] = k22;
-    t_matrix[8][1] = k44;
-    t_matrix[8][2] = k56;
-    t_matrix[8][3] = k66;
-    t_matrix[8][4] = k74;
-    t_matrix[8][5] = k80;
-    t_matrix[8][6] = k84;
-    t_matrix[8][7] = k86;
+    t_matrix[8][1] = k37;
+    t_matrix[8][2] = k43;
+    t_matrix[8][3] = k48;
+    t_matrix[8][4] = k52;
+    t_matrix[8][5] = k55;
+    t_matrix[8][6] = k57;
+    t_matrix[8][7] = k58;
     t_matrix[8][8] = m8 * l8 * l8;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k30 + m3 * l3 * u3 * u3 * k27
-        + m2 * l1 * u1 * u1 * k23 + m6 * l3 * u3 * u3 * k27 + m1 * l1 * u1 * u1 * k23
-        + m5 * l1 * u1 * u1 * k23 + m6 * l2 * u2 * u2 * k24 + m5 * l4 * u4 * u4 * k30
-        + m7 * l3 * u3 * u3 * k27 + m3 * l1 * u1 * u1 * k23 + m8 * l6 * u6 * u6 * k36
-        + m8 * l5 * u5 * u5 * k33 + m8 * l2 * u2 * u2 * k24 + m8 * l3 * u3 * u3 * k27
-        + m5 * l2 * u2 * u2 * k24)
-        + (m8 * l1 * u1 * u1 * k23 + m7 * l7 * u7 * u7 * k39 + m7 * l5 * u5 * u5 * k33
-            + m7 * l1 * u1 * u1 * k23 + m4 * l3 * u3 * u3 * k27 + m4 * l1 * u1 * u1 * k23
-            + m8 * l7 * u7 * u7 * k39 + m7 * l4 * u4 * u4 * k30 + m7 * l6 * u6 * u6 * k36
-            + m6 * l4 * u4 * u4 * k30 + m4 * l2 * u2 * u2 * k24 + m5 * l5 * u5 * u5 * k33
-            + m2 * l2 * u2 * u2 * k24 + m6 * l5 * u5 * u5 * k33 + m6 * l6 * u6 * u6 * k36
-            + m8 * l4 * u4 * u4 * k30)
-        + (m8 * l8 * u8 * u8 * k42 + m6 * l1 * u1 * u1 * k23 + m3 * l2 * u2 * u2 * k24
-            + m5 * l3 * u3 * u3 * k27 + m7 * l2 * u2 * u2 * k24);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k28 + m3 * l3 * u3 * u3 * k26
+        + m2 * l1 * u1 * u1 * k24 + m6 * l3 * u3 * u3 * k26 + m1 * l1 * u1 * u1 * k24
+        + m5 * l1 * u1 * u1 * k24 + m6 * l2 * u2 * u2 * k23 + m5 * l4 * u4 * u4 * k28
+        + m7 * l3 * u3 * u3 * k26 + m3 * l1 * u1 * u1 * k24 + m8 * l6 * u6 * u6 * k32
+        + m8 * l5 * u5 * u5 * k30 + m8 * l2 * u2 * u2 * k23 + m8 * l3 * u3 * u3 * k26
+        + m5 * l2 * u2 * u2 * k23)
+        + (m8 * l1 * u1 * u1 * k24 + m7 * l7 * u7 * u7 * k34 + m7 * l5 * u5 * u5 * k30
+            + m7 * l1 * u1 * u1 * k24 + m4 * l3 * u3 * u3 * k26 + m4 * l1 * u1 * u1 * k24
+            + m8 * l7 * u7 * u7 * k34 + m7 * l4 * u4 * u4 * k28 + m7 * l6 * u6 * u6 * k32
+            + m6 * l4 * u4 * u4 * k28 + m4 * l2 * u2 * u2 * k23 + m5 * l5 * u5 * u5 * k30
+            + m2 * l2 * u2 * u2 * k23 + m6 * l5 * u5 * u5 * k30 + m6 * l6 * u6 * u6 * k32
+            + m8 * l4 * u4 * u4 * k28)
+        + (m8 * l8 * u8 * u8 * k36 + m6 * l1 * u1 * u1 * k24 + m3 * l2 * u2 * u2 * k23
+            + m5 * l3 * u3 * u3 * k26 + m7 * l2 * u2 * u2 * k23);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k25 + m8 * l8 * u8 * u8 * k43 + m7 * l2 * u2 * u2 * k25
-            + m7 * l7 * u7 * u7 * k40 + m4 * l2 * u2 * u2 * k25 + m5 * l4 * u4 * u4 * k31
-            + m8 * l6 * u6 * u6 * k37 - m8 * g * k23 + m5 * l5 * u5 * u5 * k34
-            - m2 * g * k23 + m6 * l6 * u6 * u6 * k37 - m4 * g * k23
-            + m6 * l3 * u3 * u3 * k28 + m6 * l4 * u4 * u4 * k31 + m8 * l4 * u4 * u4 * k31
-            + m4 * l4 * u4 * u4 * k31)
-            + (m7 * l3 * u3 * u3 * k28 - m1 * g * k23 + m7 * l5 * u5 * u5 * k34
-                + m5 * l3 * u3 * u3 * k28 + m8 * l7 * u7 * u7 * k40
-                + m7 * l4 * u4 * u4 * k31 + m8 * l5 * u5 * u5 * k34
-                + m3 * l2 * u2 * u2 * k25 + m2 * l2 * u2 * u2 * k25
-                + m7 * l6 * u6 * u6 * k37 - m6 * g * k23 + m8 * l2 * u2 * u2 * k25
-                + m3 * l3 * u3 * u3 * k28 + m6 * l2 * u2 * u2 * k25
-                + m6 * l5 * u5 * u5 * k34 - m7 * g * k23)
-            + (m4 * l3 * u3 * u3 * k28 - m3 * g * k23 + m8 * l3 * u3 * u3 * k28
-                - m5 * g * k23));
+        * ((m5 * l2 * u2 * u2 * k59 + m8 * l8 * u8 * u8 * k60 + m7 * l2 * u2 * u2 * k59
+            + m7 * l7 * u7 * u7 * k61 + m4 * l2 * u2 * u2 * k59 + m5 * l4 * u4 * u4 * k62
+            + m8 * l6 * u6 * u6 * k63 - m8 * g * k24 + m5 * l5 * u5 * u5 * k64
+            - m2 * g * k24 + m6 * l6 * u6 * u6 * k63 - m4 * g * k24
+            + m6 * l3 * u3 * u3 * k65 + m6 * l4 * u4 * u4 * k62 + m8 * l4 * u4 * u4 * k62
+            + m4 * l4 * u4 * u4 * k62)
+            + (m7 * l3 * u3 * u3 * k65 - m1 * g * k24 + m7 * l5 * u5 * u5 * k64
+                + m5 * l3 * u3 * u3 * k65 + m8 * l7 * u7 * u7 * k61
+                + m7 * l4 * u4 * u4 * k62 + m8 * l5 * u5 * u5 * k64
+                + m3 * l2 * u2 * u2 * k59 + m2 * l2 * u2 * u2 * k59
+                + m7 * l6 * u6 * u6 * k63 - m6 * g * k24 + m8 * l2 * u2 * u2 * k59
+                + m3 * l3 * u3 * u3 * k65 + m6 * l2 * u2 * u2 * k59
+                + m6 * l5 * u5 * u5 * k64 - m7 * g * k24)
+            + (m4 * l3 * u3 * u3 * k65 - m3 * g * k24 + m8 * l3 * u3 * u3 * k65
+                - m5 * g * k24));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k25) - m6 * l1 * u1 * u1 * k25
-            + m7 * l7 * u7 * u7 * k53 + m6 * l3 * u3 * u3 * k45 + m5 * l3 * u3 * u3 * k45
-            - m5 * l1 * u1 * u1 * k25 - m2 * g * k24 + m3 * l3 * u3 * u3 * k45
-            + m7 * l6 * u6 * u6 * k51 + m6 * l6 * u6 * u6 * k51 + m8 * l8 * u8 * u8 * k55
-            - m5 * g * k24 - m4 * g * k24 + m8 * l3 * u3 * u3 * k45
-            + m5 * l5 * u5 * u5 * k49 + m8 * l6 * u6 * u6 * k51)
-            + (m7 * l5 * u5 * u5 * k49 + m8 * l4 * u4 * u4 * k47
-                + m5 * l4 * u4 * u4 * k47 + m4 * l3 * u3 * u3 * k45
-                - m7 * l1 * u1 * u1 * k25 + m7 * l4 * u4 * u4 * k47
-                - m4 * l1 * u1 * u1 * k25 + m8 * l7 * u7 * u7 * k53 - m7 * g * k24
-                - m8 * l1 * u1 * u1 * k25 + m6 * l4 * u4 * u4 * k47 - m8 * g * k24
-                + m8 * l5 * u5 * u5 * k49 - m6 * g * k24 + m7 * l3 * u3 * u3 * k45
-                - m2 * l1 * u1 * u1 * k25)
-            + (m6 * l5 * u5 * u5 * k49 - m3 * g * k24 + m4 * l4 * u4 * u4 * k47));
+        * ((-(m3 * l1 * u1 * u1 * k59) - m6 * l1 * u1 * u1 * k59
+            + m7 * l7 * u7 * u7 * k66 + m6 * l3 * u3 * u3 * k67 + m5 * l3 * u3 * u3 * k67
+            - m5 * l1 * u1 * u1 * k59 - m2 * g * k23 + m3 * l3 * u3 * u3 * k67
+            + m7 * l6 * u6 * u6 * k68 + m6 * l6 * u6 * u6 * k68 + m8 * l8 * u8 * u8 * k69
+            - m5 * g * k23 - m4 * g * k23 + m8 * l3 * u3 * u3 * k67
+            + m5 * l5 * u5 * u5 * k70 + m8 * l6 * u6 * u6 * k68)
+            + (m7 * l5 * u5 * u5 * k70 + m8 * l4 * u4 * u4 * k71
+                + m5 * l4 * u4 * u4 * k71 + m4 * l3 * u3 * u3 * k67
+                - m7 * l1 * u1 * u1 * k59 + m7 * l4 * u4 * u4 * k71
+                - m4 * l1 * u1 * u1 * k59 + m8 * l7 * u7 * u7 * k66 - m7 * g * k23
+                - m8 * l1 * u1 * u1 * k59 + m6 * l4 * u4 * u4 * k71 - m8 * g * k23
+                + m8 * l5 * u5 * u5 * k70 - m6 * g * k23 + m7 * l3 * u3 * u3 * k67
+                - m2 * l1 * u1 * u1 * k59)
+            + (m6 * l5 * u5 * u5 * k70 - m3 * g * k23 + m4 * l4 * u4 * u4 * k71));
     rhs[3] = l3
-        * ((-(m4 * g * k27) - m4 * l2 * u2 * u2 * k45 + m7 * l7 * u7 * u7 * k63
-            + m6 * l4 * u4 * u4 * k57 - m6 * l1 * u1 * u1 * k28 + m5 * l4 * u4 * u4 * k57
-            + m7 * l5 * u5 * u5 * k59 + m8 * l6 * u6 * u6 * k61 - m3 * l2 * u2 * u2 * k45
-            - m7 * l2 * u2 * u2 * k45 - m8 * g * k27 - m8 * l2 * u2 * u2 * k45
-            - m4 * l1 * u1 * u1 * k28 + m8 * l5 * u5 * u5 * k59 + m6 * l6 * u6 * u6 * k61
-            - m5 * l2 * u2 * u2 * k45)
-            + (-(m6 * g * k27) + m5 * l5 * u5 * u5 * k59 + m7 * l4 * u4 * u4 * k57
-                + m8 * l4 * u4 * u4 * k57 + m8 * l8 * u8 * u8 * k65
-                - m3 * l1 * u1 * u1 * k28 - m7 * g * k27 - m8 * l1 * u1 * u1 * k28
-                - m3 * g * k27 + m4 * l4 * u4 * u4 * k57 - m7 * l1 * u1 * u1 * k28
-                + m6 * l5 * u5 * u5 * k59 - m6 * l2 * u2 * u2 * k45
-                + m7 * l6 * u6 * u6 * k61 - m5 * g * k27 + m8 * l7 * u7 * u7 * k63)
-            + (-(m5 * l1 * u1 * u1 * k28)));
+        * ((-(m4 * g * k26) - m4 * l2 * u2 * u2 * k67 + m7 * l7 * u7 * u7 * k72
+            + m6 * l4 * u4 * u4 * k73 - m6 * l1 * u1 * u1 * k65 + m5 * l4 * u4 * u4 * k73
+            + m7 * l5 * u5 * u5 * k74 + m8 * l6 * u6 * u6 * k75 - m3 * l2 * u2 * u2 * k67
+            - m7 * l2 * u2 * u2 * k67 - m8 * g * k26 - m8 * l2 * u2 * u2 * k67
+            - m4 * l1 * u1 * u1 * k65 + m8 * l5 * u5 * u5 * k74 + m6 * l6 * u6 * u6 * k75
+            - m5 * l2 * u2 * u2 * k67)
+            + (-(m6 * g * k26) + m5 * l5 * u5 * u5 * k74 + m7 * l4 * u4 * u4 * k73
+                + m8 * l4 * u4 * u4 * k73 + m8 * l8 * u8 * u8 * k76
+                - m3 * l1 * u1 * u1 * k65 - m7 * g * k26 - m8 * l1 * u1 * u1 * k65
+                - m3 * g * k26 + m4 * l4 * u4 * u4 * k73 - m7 * l1 * u1 * u1 * k65
+                + m6 * l5 * u5 * u5 * k74 - m6 * l2 * u2 * u2 * k67
+                + m7 * l6 * u6 * u6 * k75 - m5 * g * k26 + m8 * l7 * u7 * u7 * k72)
+            + (-(m5 * l1 * u1 * u1 * k65)));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k47) - m7 * g * k30 - m8 * g * k30
-            + m7 * l5 * u5 * u5 * k67 - m7 * l2 * u2 * u2 * k47 - m6 * g * k30
-            - m7 * l3 * u3 * u3 * k57 - m4 * l1 * u1 * u1 * k31 - m6 * l3 * u3 * u3 * k57
-            - m5 * l1 * u1 * u1 * k31 - m5 * l2 * u2 * u2 * k47 - m6 * l1 * u1 * u1 * k31
-            + m8 * l7 * u7 * u7 * k71 + m8 * l5 * u5 * u5 * k67 + m7 * l6 * u6 * u6 * k69
-            + m6 * l5 * u5 * u5 * k67)
-            + (m5 * l5 * u5 * u5 * k67 + m6 * l6 * u6 * u6 * k69
-                + m8 * l6 * u6 * u6 * k69 - m8 * l3 * u3 * u3 * k57
-                - m6 * l2 * u2 * u2 * k47 + m8 * l8 * u8 * u8 * k73
-                - m8 * l1 * u1 * u1 * k31 - m5 * g * k30 - m7 * l1 * u1 * u1 * k31
-                - m5 * l3 * u3 * u3 * k57 - m8 * l2 * u2 * u2 * k47
-                - m4 * l3 * u3 * u3 * k57 + m7 * l7 * u7 * u7 * k71 - m4 * g * k30));
+        * ((-(m4 * l2 * u2 * u2 * k71) - m7 * g * k28 - m8 * g * k28
+            + m7 * l5 * u5 * u5 * k77 - m7 * l2 * u2 * u2 * k71 - m6 * g * k28
+            - m7 * l3 * u3 * u3 * k73 - m4 * l1 * u1 * u1 * k62 - m6 * l3 * u3 * u3 * k73
+            - m5 * l1 * u1 * u1 * k62 - m5 * l2 * u2 * u2 * k71 - m6 * l1 * u1 * u1 * k62
+            + m8 * l7 * u7 * u7 * k78 + m8 * l5 * u5 * u5 * k77 + m7 * l6 * u6 * u6 * k79
+            + m6 * l5 * u5 * u5 * k77)
+            + (m5 * l5 * u5 * u5 * k77 + m6 * l6 * u6 * u6 * k79
+                + m8 * l6 * u6 * u6 * k79 - m8 * l3 * u3 * u3 * k73
+                - m6 * l2 * u2 * u2 * k71 + m8 * l8 * u8 * u8 * k80
+                - m8 * l1 * u1 * u1 * k62 - m5 * g * k28 - m7 * l1 * u1 * u1 * k62
+                - m5 * l3 * u3 * u3 * k73 - m8 * l2 * u2 * u2 * k71
+                - m4 * l3 * u3 * u3 * k73 + m7 * l7 * u7 * u7 * k78 - m4 * g * k28));
     rhs[5] = l5
-        * ((m7 * l6 * u6 * u6 * k75 - m5 * l2 * u2 * u2 * k49 - m5 * l4 * u4 * u4 * k67
-            - m8 * l4 * u4 * u4 * k67 - m7 * g * k33 - m6 * g * k33
-            - m6 * l1 * u1 * u1 * k34 - m5 * g * k33 - m6 * l3 * u3 * u3 * k59
-            - m8 * l1 * u1 * u1 * k34 + m7 * l7 * u7 * u7 * k77 - m7 * l2 * u2 * u2 * k49
-            - m8 * l2 * u2 * u2 * k49 - m6 * l4 * u4 * u4 * k67 - m8 * g * k33
-            + m8 * l8 * u8 * u8 * k79)
-            + (-(m5 * l1 * u1 * u1 * k34) + m8 * l6 * u6 * u6 * k75
-                - m7 * l1 * u1 * u1 * k34 - m5 * l3 * u3 * u3 * k59
-                + m6 * l6 * u6 * u6 * k75 + m8 * l7 * u7 * u7 * k77
-                - m6 * l2 * u2 * u2 * k49 - m7 * l3 * u3 * u3 * k59
-                - m7 * l4 * u4 * u4 * k67 - m8 * l3 * u3 * u3 * k59));
+        * ((m7 * l6 * u6 * u6 * k81 - m5 * l2 * u2 * u2 * k70 - m5 * l4 * u4 * u4 * k77
+            - m8 * l4 * u4 * u4 * k77 - m7 * g * k30 - m6 * g * k30
+            - m6 * l1 * u1 * u1 * k64 - m5 * g * k30 - m6 * l3 * u3 * u3 * k74
+            - m8 * l1 * u1 * u1 * k64 + m7 * l7 * u7 * u7 * k82 - m7 * l2 * u2 * u2 * k70
+            - m8 * l2 * u2 * u2 * k70 - m6 * l4 * u4 * u4 * k77 - m8 * g * k30
+            + m8 * l8 * u8 * u8 * k83)
+            + (-(m5 * l1 * u1 * u1 * k64) + m8 * l6 * u6 * u6 * k81
+                - m7 * l1 * u1 * u1 * k64 - m5 * l3 * u3 * u3 * k74
+                + m6 * l6 * u6 * u6 * k81 + m8 * l7 * u7 * u7 * k82
+                - m6 * l2 * u2 * u2 * k70 - m7 * l3 * u3 * u3 * k74
+                - m7 * l4 * u4 * u4 * k77 - m8 * l3 * u3 * u3 * k74));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k51) - m8 * l3 * u3 * u3 * k61
-            - m8 * l4 * u4 * u4 * k69 - m7 * l5 * u5 * u5 * k75 - m8 * l5 * u5 * u5 * k75
-            - m8 * g * k36 - m6 * l2 * u2 * u2 * k51 + m8 * l8 * u8 * u8 * k83
-            + m8 * l7 * u7 * u7 * k81 - m6 * l3 * u3 * u3 * k61 - m7 * l4 * u4 * u4 * k69
-            - m6 * l5 * u5 * u5 * k75 - m7 * l3 * u3 * u3 * k61 - m7 * l1 * u1 * u1 * k37
-            - m6 * l1 * u1 * u1 * k37 + m7 * l7 * u7 * u7 * k81)
-            + (-(m6 * l4 * u4 * u4 * k69) - m7 * g * k36 - m6 * g * k36
-                - m8 * l1 * u1 * u1 * k37 - m8 * l2 * u2 * u2 * k51));
+        * ((-(m7 * l2 * u2 * u2 * k68) - m8 * l3 * u3 * u3 * k75
+            - m8 * l4 * u4 * u4 * k79 - m7 * l5 * u5 * u5 * k81 - m8 * l5 * u5 * u5 * k81
+            - m8 * g * k32 - m6 * l2 * u2 * u2 * k68 + m8 * l8 * u8 * u8 * k84
+            + m8 * l7 * u7 * u7 * k85 - m6 * l3 * u3 * u3 * k75 - m7 * l4 * u4 * u4 * k79
+            - m6 * l5 * u5 * u5 * k81 - m7 * l3 * u3 * u3 * k75 - m7 * l1 * u1 * u1 * k63
+            - m6 * l1 * u1 * u1 * k63 + m7 * l7 * u7 * u7 * k85)
+            + (-(m6 * l4 * u4 * u4 * k79) - m7 * g * k32 - m6 * g * k32
+                - m8 * l1 * u1 * u1 * k63 - m8 * l2 * u2 * u2 * k68));
     rhs[7] = l7
-        * (-(m7 * l5 * u5 * u5 * k77) - m8 * l3 * u3 * u3 * k63 - m8 * l5 * u5 * u5 * k77
-            - m7 * l2 * u2 * u2 * k53 - m7 * l1 * u1 * u1 * k40 - m7 * l4 * u4 * u4 * k71
-            - m8 * l4 * u4 * u4 * k71 + m8 * l8 * u8 * u8 * k85 - m8 * l2 * u2 * u2 * k53
-            - m7 * g * k39 - m8 * l6 * u6 * u6 * k81 - m7 * l3 * u3 * u3 * k63
-            - m8 * l1 * u1 * u1 * k40 - m7 * l6 * u6 * u6 * k81 - m8 * g * k39);
+        * (-(m7 * l5 * u5 * u5 * k82) - m8 * l3 * u3 * u3 * k72 - m8 * l5 * u5 * u5 * k82
+            - m7 * l2 * u2 * u2 * k66 - m7 * l1 * u1 * u1 * k61 - m7 * l4 * u4 * u4 * k78
+            - m8 * l4 * u4 * u4 * k78 + m8 * l8 * u8 * u8 * k86 - m8 * l2 * u2 * u2 * k66
+            - m7 * g * k34 - m8 * l6 * u6 * u6 * k85 - m7 * l3 * u3 * u3 * k72
+            - m8 * l1 * u1 * u1 * k61 - m7 * l6 * u6 * u6 * k85 - m8 * g * k34);
     rhs[8] = -(m8 * l8
-        * (g * k42 + l5 * u5 * u5 * k79 + l4 * u4 * u4 * k73 + l6 * u6 * u6 * k83
-            + l1 * u1 * u1 * k43 + l7 * u7 * u7 * k85 + l3 * u3 * u3 * k65
-            + l2 * u2 * u2 * k55));
+        * (g * k36 + l5 * u5 * u5 * k83 + l4 * u4 * u4 * k80 + l6 * u6 * u6 * k84
+            + l1 * u1 * u1 * k60 + l7 * u7 * u7 * k86 + l3 * u3 * u3 * k76
+            + l2 * u2 * u2 * k69));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

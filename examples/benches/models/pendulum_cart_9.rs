@@ -204,113 +204,113 @@ pub fn linear_system(
     let l9 = p[18];
     let g = p[19];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k7 * k6);
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k5 = -(l2 * k3 * k4);
+    let k6 = ::libm::sin(q3);
+    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k8 = -(l3 * k6 * k7);
     let k9 = m4 + m5 + m6 + m7 + m8 + m9;
     let k10 = ::libm::sin(q4);
     let k11 = -(l4 * k9 * k10);
     let k12 = m5 + m6 + m7 + m8 + m9;
     let k13 = ::libm::sin(q5);
     let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k16 * k15);
-    let k18 = m7 + m8 + m9;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
+    let k15 = ::libm::sin(q6);
+    let k16 = m6 + m7 + m8 + m9;
+    let k17 = -(l6 * k15 * k16);
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9;
+    let k20 = -(l7 * k18 * k19);
     let k21 = m8 + m9;
     let k22 = ::libm::sin(q8);
     let k23 = -(l8 * k21 * k22);
     let k24 = ::libm::sin(q9);
     let k25 = -(m9 * l9 * k24);
-    let k26 = ::libm::cos(q1);
-    let k27 = ::libm::cos(q2);
-    let k28 = k4 * k26 - k27 * k1;
-    let k29 = l1 * l2 * (k27 * k26 + k4 * k1) * k3;
-    let k30 = ::libm::cos(q3);
-    let k31 = -(k30 * k1) + k7 * k26;
-    let k32 = l1 * l3 * (k7 * k1 + k30 * k26) * k6;
-    let k33 = ::libm::cos(q4);
-    let k34 = k10 * k26 - k33 * k1;
-    let k35 = l1 * l4 * k9 * (k33 * k26 + k1 * k10);
-    let k36 = ::libm::cos(q5);
-    let k37 = -(k36 * k1) + k13 * k26;
-    let k38 = l1 * l5 * k12 * (k36 * k26 + k1 * k13);
-    let k39 = ::libm::cos(q6);
-    let k40 = -(k39 * k1) + k16 * k26;
-    let k41 = l1 * l6 * (k16 * k1 + k39 * k26) * k15;
-    let k42 = ::libm::cos(q7);
-    let k43 = -(k42 * k1) + k19 * k26;
-    let k44 = l1 * l7 * (k19 * k1 + k42 * k26) * k18;
-    let k45 = ::libm::cos(q8);
-    let k46 = -(k45 * k1) + k22 * k26;
-    let k47 = l1 * l8 * k21 * (k1 * k22 + k45 * k26);
-    let k48 = ::libm::cos(q9);
-    let k49 = k24 * k26 - k48 * k1;
-    let k50 = m9 * l1 * l9 * (k1 * k24 + k48 * k26);
-    let k51 = -(k30 * k4) + k27 * k7;
-    let k52 = l2 * l3 * (k30 * k27 + k4 * k7) * k6;
-    let k53 = k27 * k10 - k4 * k33;
-    let k54 = l2 * l4 * k9 * (k4 * k10 + k27 * k33);
-    let k55 = -(k4 * k36) + k27 * k13;
-    let k56 = l2 * l5 * (k27 * k36 + k4 * k13) * k12;
-    let k57 = -(k4 * k39) + k27 * k16;
-    let k58 = l2 * l6 * (k27 * k39 + k16 * k4) * k15;
-    let k59 = k27 * k19 - k42 * k4;
-    let k60 = l2 * l7 * (k27 * k42 + k19 * k4) * k18;
-    let k61 = -(k45 * k4) + k27 * k22;
-    let k62 = l2 * l8 * k21 * (k4 * k22 + k27 * k45);
-    let k63 = k27 * k24 - k48 * k4;
-    let k64 = m9 * l2 * l9 * (k48 * k27 + k4 * k24);
-    let k65 = k30 * k10 - k7 * k33;
-    let k66 = l3 * l4 * k9 * (k30 * k33 + k7 * k10);
-    let k67 = k30 * k13 - k36 * k7;
-    let k68 = l3 * l5 * k12 * (k7 * k13 + k30 * k36);
-    let k69 = k30 * k16 - k7 * k39;
-    let k70 = l3 * l6 * k15 * (k16 * k7 + k30 * k39);
-    let k71 = k30 * k19 - k42 * k7;
-    let k72 = l3 * l7 * (k19 * k7 + k30 * k42) * k18;
-    let k73 = k30 * k22 - k45 * k7;
-    let k74 = l3 * l8 * k21 * (k7 * k22 + k30 * k45);
-    let k75 = k30 * k24 - k48 * k7;
-    let k76 = m9 * l3 * l9 * (k7 * k24 + k48 * k30);
-    let k77 = -(k36 * k10) + k33 * k13;
-    let k78 = l4 * l5 * (k36 * k33 + k10 * k13) * k12;
-    let k79 = k16 * k33 - k39 * k10;
-    let k80 = l4 * l6 * k15 * (k16 * k10 + k39 * k33);
-    let k81 = -(k42 * k10) + k19 * k33;
-    let k82 = l4 * l7 * k18 * (k42 * k33 + k19 * k10);
-    let k83 = k33 * k22 - k45 * k10;
-    let k84 = l4 * l8 * (k45 * k33 + k10 * k22) * k21;
-    let k85 = k33 * k24 - k48 * k10;
-    let k86 = m9 * l4 * l9 * (k24 * k10 + k48 * k33);
-    let k87 = -(k39 * k13) + k16 * k36;
-    let k88 = l5 * l6 * (k16 * k13 + k36 * k39) * k15;
-    let k89 = -(k42 * k13) + k19 * k36;
-    let k90 = l5 * l7 * k18 * (k42 * k36 + k19 * k13);
-    let k91 = -(k45 * k13) + k36 * k22;
-    let k92 = l5 * l8 * k21 * (k45 * k36 + k13 * k22);
-    let k93 = k36 * k24 - k48 * k13;
-    let k94 = m9 * l5 * l9 * (k24 * k13 + k48 * k36);
-    let k95 = -(k16 * k42) + k19 * k39;
-    let k96 = l6 * l7 * (k16 * k19 + k42 * k39) * k18;
-    let k97 = k39 * k22 - k45 * k16;
-    let k98 = l6 * l8 * (k45 * k39 + k16 * k22) * k21;
-    let k99 = -(k48 * k16) + k39 * k24;
-    let k100 = m9 * l6 * l9 * (k48 * k39 + k16 * k24);
-    let k101 = k42 * k22 - k45 * k19;
-    let k102 = l7 * l8 * k21 * (k45 * k42 + k19 * k22);
-    let k103 = -(k48 * k19) + k42 * k24;
-    let k104 = m9 * l7 * l9 * (k19 * k24 + k48 * k42);
-    let k105 = -(k48 * k22) + k45 * k24;
-    let k106 = m9 * l8 * l9 * (k48 * k45 + k24 * k22);
+    let k26 = ::libm::cos(q2);
+    let k27 = ::libm::cos(q1);
+    let k28 = l1 * l2 * (k26 * k27 + k3 * k0) * k4;
+    let k29 = ::libm::cos(q3);
+    let k30 = l1 * l3 * (k6 * k0 + k29 * k27) * k7;
+    let k31 = ::libm::cos(q4);
+    let k32 = l1 * l4 * k9 * (k31 * k27 + k0 * k10);
+    let k33 = ::libm::cos(q5);
+    let k34 = l1 * l5 * k12 * (k33 * k27 + k0 * k13);
+    let k35 = ::libm::cos(q6);
+    let k36 = l1 * l6 * (k15 * k0 + k35 * k27) * k16;
+    let k37 = ::libm::cos(q7);
+    let k38 = l1 * l7 * (k18 * k0 + k37 * k27) * k19;
+    let k39 = ::libm::cos(q8);
+    let k40 = l1 * l8 * k21 * (k0 * k22 + k39 * k27);
+    let k41 = ::libm::cos(q9);
+    let k42 = m9 * l1 * l9 * (k0 * k24 + k41 * k27);
+    let k43 = l2 * l3 * (k29 * k26 + k3 * k6) * k7;
+    let k44 = l2 * l4 * k9 * (k3 * k10 + k26 * k31);
+    let k45 = l2 * l5 * (k26 * k33 + k3 * k13) * k12;
+    let k46 = l2 * l6 * (k26 * k35 + k15 * k3) * k16;
+    let k47 = l2 * l7 * (k26 * k37 + k18 * k3) * k19;
+    let k48 = l2 * l8 * k21 * (k3 * k22 + k26 * k39);
+    let k49 = m9 * l2 * l9 * (k41 * k26 + k3 * k24);
+    let k50 = l3 * l4 * k9 * (k29 * k31 + k6 * k10);
+    let k51 = l3 * l5 * k12 * (k6 * k13 + k29 * k33);
+    let k52 = l3 * l6 * k16 * (k15 * k6 + k29 * k35);
+    let k53 = l3 * l7 * (k18 * k6 + k29 * k37) * k19;
+    let k54 = l3 * l8 * k21 * (k6 * k22 + k29 * k39);
+    let k55 = m9 * l3 * l9 * (k6 * k24 + k41 * k29);
+    let k56 = l4 * l5 * (k33 * k31 + k10 * k13) * k12;
+    let k57 = l4 * l6 * k16 * (k15 * k10 + k35 * k31);
+    let k58 = l4 * l7 * k19 * (k37 * k31 + k18 * k10);
+    let k59 = l4 * l8 * (k39 * k31 + k10 * k22) * k21;
+    let k60 = m9 * l4 * l9 * (k24 * k10 + k41 * k31);
+    let k61 = l5 * l6 * (k15 * k13 + k33 * k35) * k16;
+    let k62 = l5 * l7 * k19 * (k37 * k33 + k18 * k13);
+    let k63 = l5 * l8 * k21 * (k39 * k33 + k13 * k22);
+    let k64 = m9 * l5 * l9 * (k24 * k13 + k41 * k33);
+    let k65 = l6 * l7 * (k15 * k18 + k37 * k35) * k19;
+    let k66 = l6 * l8 * (k39 * k35 + k15 * k22) * k21;
+    let k67 = m9 * l6 * l9 * (k41 * k35 + k15 * k24);
+    let k68 = l7 * l8 * k21 * (k39 * k37 + k18 * k22);
+    let k69 = m9 * l7 * l9 * (k18 * k24 + k41 * k37);
+    let k70 = m9 * l8 * l9 * (k41 * k39 + k24 * k22);
+    let k71 = k3 * k27 - k26 * k0;
+    let k72 = -(k39 * k0) + k22 * k27;
+    let k73 = -(k33 * k0) + k13 * k27;
+    let k74 = -(k37 * k0) + k18 * k27;
+    let k75 = k10 * k27 - k31 * k0;
+    let k76 = -(k35 * k0) + k15 * k27;
+    let k77 = k24 * k27 - k41 * k0;
+    let k78 = -(k29 * k0) + k6 * k27;
+    let k79 = k26 * k18 - k37 * k3;
+    let k80 = -(k29 * k3) + k26 * k6;
+    let k81 = -(k3 * k35) + k26 * k15;
+    let k82 = -(k39 * k3) + k26 * k22;
+    let k83 = -(k3 * k33) + k26 * k13;
+    let k84 = k26 * k10 - k3 * k31;
+    let k85 = k26 * k24 - k41 * k3;
+    let k86 = k29 * k18 - k37 * k6;
+    let k87 = k29 * k10 - k6 * k31;
+    let k88 = k29 * k22 - k39 * k6;
+    let k89 = k29 * k13 - k33 * k6;
+    let k90 = k29 * k15 - k6 * k35;
+    let k91 = k29 * k24 - k41 * k6;
+    let k92 = -(k33 * k10) + k31 * k13;
+    let k93 = k15 * k31 - k35 * k10;
+    let k94 = k31 * k24 - k41 * k10;
+    let k95 = k31 * k22 - k39 * k10;
+    let k96 = -(k37 * k10) + k18 * k31;
+    let k97 = -(k39 * k13) + k33 * k22;
+    let k98 = -(k35 * k13) + k15 * k33;
+    let k99 = -(k37 * k13) + k18 * k33;
+    let k100 = k33 * k24 - k41 * k13;
+    let k101 = k35 * k22 - k39 * k15;
+    let k102 = -(k15 * k37) + k18 * k35;
+    let k103 = -(k41 * k15) + k35 * k24;
+    let k104 = k37 * k22 - k39 * k18;
+    let k105 = -(k41 * k18) + k37 * k24;
+    let k106 = -(k41 * k22) + k39 * k24;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
@@ -322,237 +322,238 @@ pub fn linear_system(
     t_matrix[0][8] = k23;
     t_matrix[0][9] = k25;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k29;
-    t_matrix[1][3] = k32;
-    t_matrix[1][4] = k35;
-    t_matrix[1][5] = k38;
-    t_matrix[1][6] = k41;
-    t_matrix[1][7] = k44;
-    t_matrix[1][8] = k47;
-    t_matrix[1][9] = k50;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k28;
+    t_matrix[1][3] = k30;
+    t_matrix[1][4] = k32;
+    t_matrix[1][5] = k34;
+    t_matrix[1][6] = k36;
+    t_matrix[1][7] = k38;
+    t_matrix[1][8] = k40;
+    t_matrix[1][9] = k42;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k29;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k52;
-    t_matrix[2][4] = k54;
-    t_matrix[2][5] = k56;
-    t_matrix[2][6] = k58;
-    t_matrix[2][7] = k60;
-    t_matrix[2][8] = k62;
-    t_matrix[2][9] = k64;
+    t_matrix[2][1] = k28;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k43;
+    t_matrix[2][4] = k44;
+    t_matrix[2][5] = k45;
+    t_matrix[2][6] = k46;
+    t_matrix[2][7] = k47;
+    t_matrix[2][8] = k48;
+    t_matrix[2][9] = k49;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k32;
-    t_matrix[3][2] = k52;
-    t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k66;
-    t_matrix[3][5] = k68;
-    t_matrix[3][6] = k70;
-    t_matrix[3][7] = k72;
-    t_matrix[3][8] = k74;
-    t_matrix[3][9] = k76;
+    t_matrix[3][1] = k30;
+    t_matrix[3][2] = k43;
+    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][4] = k50;
+    t_matrix[3][5] = k51;
+    t_matrix[3][6] = k52;
+    t_matrix[3][7] = k53;
+    t_matrix[3][8] = k54;
+    t_matrix[3][9] = k55;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k35;
-    t_matrix[4][2] = k54;
-    t_matrix[4][3] = k66;
+    t_matrix[4][1] = k32;
+    t_matrix[4][2] = k44;
+    t_matrix[4][3] = k50;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k78;
-    t_matrix[4][6] = k80;
-    t_matrix[4][7] = k82;
-    t_matrix[4][8] = k84;
-    t_matrix[4][9] = k86;
+    t_matrix[4][5] = k56;
+    t_matrix[4][6] = k57;
+    t_matrix[4][7] = k58;
+    t_matrix[4][8] = k59;
+    t_matrix[4][9] = k60;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k38;
-    t_matrix[5][2] = k56;
-    t_matrix[5][3] = k68;
-    t_matrix[5][4] = k78;
+    t_matrix[5][1] = k34;
+    t_matrix[5][2] = k45;
+    t_matrix[5][3] = k51;
+    t_matrix[5][4] = k56;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k88;
-    t_matrix[5][7] = k90;
-    t_matrix[5][8] = k92;
-    t_matrix[5][9] = k94;
+    t_matrix[5][6] = k61;
+    t_matrix[5][7] = k62;
+    t_matrix[5][8] = k63;
+    t_matrix[5][9] = k64;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k41;
-    t_matrix[6][2] = k58;
-    t_matrix[6][3] = k70;
-    t_matrix[6][4] = k80;
-    t_matrix[6][5] = k88;
-    t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k96;
-    t_matrix[6][8] = k98;
-    t_matrix[6][9] = k100;
+    t_matrix[6][1] = k36;
+    t_matrix[6][2] = k46;
+    t_matrix[6][3] = k52;
+    t_matrix[6][4] = k57;
+    t_matrix[6][5] = k61;
+    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][7] = k65;
+    t_matrix[6][8] = k66;
+    t_matrix[6][9] = k67;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k44;
-    t_matrix[7][2] = k60;
-    t_matrix[7][3] = k72;
-    t_matrix[7][4] = k82;
-    t_matrix[7][5] = k90;
-    t_matrix[7][6] = k96;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k102;
-    t_matrix[7][9] = k104;
+    t_matrix[7][1] = k38;
+    t_matrix[7][2] = k47;
+    t_matrix[7][3] = k53;
+    t_matrix[7][4] = k58;
+    t_matrix[7][5] = k62;
+    t_matrix[7][6] = k65;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k68;
+    t_matrix[7][9] = k69;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k47;
-    t_matrix[8][2] = k62;
-    t_matrix[8][3] = k74;
-    t_matrix[8][4] = k84;
-    t_matrix[8][5] = k92;
-    t_matrix[8][6] = k98;
-    t_matrix[8][7] = k102;
+    t_matrix[8][1] = k40;
+    t_matrix[8][2] = k48;
+    t_matrix[8][3] = k54;
+    t_matrix[8][4] = k59;
+    t_matrix[8][5] = k63;
+    t_matrix[8][6] = k66;
+    t_matrix[8][7] = k68;
     t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k106;
+    t_matrix[8][9] = k70;
     t_matrix[9][0] = k25;
-    t_matrix[9][1] = k50;
-    t_matrix[9][2] = k64;
-    t_matrix[9][3] = k76;
-    t_matrix[9][4] = k86;
-    t_matrix[9][5] = k94;
-    t_matrix[9][6] = k100;
-    t_matrix[9][7] = k104;
-    t_matrix[9][8] = k106;
+    t_matrix[9][1] = k42;
+    t_matrix[9][2] = k49;
+    t_matrix[9][3] = k55;
+    t_matrix[9][4] = k60;
+    t_matrix[9][5] = k64;
+    t_matrix[9][6] = k67;
+    t_matrix[9][7] = k69;
+    t_matrix[9][8] = k70;
     t_matrix[9][9] = m9 * l9 * l9;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k33 + m3 * l3 * u3 * u3 * k30
-        + m2 * l1 * u1 * u1 * k26 + m6 * l3 * u3 * u3 * k30 + m1 * l1 * u1 * u1 * k26
-        + m5 * l1 * u1 * u1 * k26 + m6 * l2 * u2 * u2 * k27 + m5 * l4 * u4 * u4 * k33
-        + m7 * l3 * u3 * u3 * k30 + m3 * l1 * u1 * u1 * k26 + m8 * l6 * u6 * u6 * k39
-        + m9 * l4 * u4 * u4 * k33 + m8 * l5 * u5 * u5 * k36 + m9 * l8 * u8 * u8 * k45
-        + m8 * l2 * u2 * u2 * k27)
-        + (m8 * l3 * u3 * u3 * k30 + m5 * l2 * u2 * u2 * k27 + m8 * l1 * u1 * u1 * k26
-            + m7 * l7 * u7 * u7 * k42 + m7 * l5 * u5 * u5 * k36 + m7 * l1 * u1 * u1 * k26
-            + m4 * l3 * u3 * u3 * k30 + m4 * l1 * u1 * u1 * k26 + m8 * l7 * u7 * u7 * k42
-            + m7 * l4 * u4 * u4 * k33 + m7 * l6 * u6 * u6 * k39 + m6 * l4 * u4 * u4 * k33
-            + m4 * l2 * u2 * u2 * k27 + m5 * l5 * u5 * u5 * k36 + m2 * l2 * u2 * u2 * k27
-            + m6 * l5 * u5 * u5 * k36)
-        + (m9 * l6 * u6 * u6 * k39 + m9 * l5 * u5 * u5 * k36 + m9 * l2 * u2 * u2 * k27
-            + m6 * l6 * u6 * u6 * k39 + m9 * l3 * u3 * u3 * k30 + m8 * l4 * u4 * u4 * k33
-            + m8 * l8 * u8 * u8 * k45 + m9 * l1 * u1 * u1 * k26 + m6 * l1 * u1 * u1 * k26
-            + m3 * l2 * u2 * u2 * k27 + m9 * l9 * u9 * u9 * k48 + m9 * l7 * u7 * u7 * k42
-            + m5 * l3 * u3 * u3 * k30 + m7 * l2 * u2 * u2 * k27);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k31 + m3 * l3 * u3 * u3 * k29
+        + m2 * l1 * u1 * u1 * k27 + m6 * l3 * u3 * u3 * k29 + m1 * l1 * u1 * u1 * k27
+        + m5 * l1 * u1 * u1 * k27 + m6 * l2 * u2 * u2 * k26 + m5 * l4 * u4 * u4 * k31
+        + m7 * l3 * u3 * u3 * k29 + m3 * l1 * u1 * u1 * k27 + m8 * l6 * u6 * u6 * k35
+        + m9 * l4 * u4 * u4 * k31 + m8 * l5 * u5 * u5 * k33 + m9 * l8 * u8 * u8 * k39
+        + m8 * l2 * u2 * u2 * k26)
+        + (m8 * l3 * u3 * u3 * k29 + m5 * l2 * u2 * u2 * k26 + m8 * l1 * u1 * u1 * k27
+            + m7 * l7 * u7 * u7 * k37 + m7 * l5 * u5 * u5 * k33 + m7 * l1 * u1 * u1 * k27
+            + m4 * l3 * u3 * u3 * k29 + m4 * l1 * u1 * u1 * k27 + m8 * l7 * u7 * u7 * k37
+            + m7 * l4 * u4 * u4 * k31 + m7 * l6 * u6 * u6 * k35 + m6 * l4 * u4 * u4 * k31
+            + m4 * l2 * u2 * u2 * k26 + m5 * l5 * u5 * u5 * k33 + m2 * l2 * u2 * u2 * k26
+            + m6 * l5 * u5 * u5 * k33)
+        + (m9 * l6 * u6 * u6 * k35 + m9 * l5 * u5 * u5 * k33 + m9 * l2 * u2 * u2 * k26
+            + m6 * l6 * u6 * u6 * k35 + m9 * l3 * u3 * u3 * k29 + m8 * l4 * u4 * u4 * k31
+            + m8 * l8 * u8 * u8 * k39 + m9 * l1 * u1 * u1 * k27 + m6 * l1 * u1 * u1 * k27
+            + m3 * l2 * u2 * u2 * k26 + m9 * l9 * u9 * u9 * k41 + m9 * l7 * u7 * u7 * k37
+            + m5 * l3 * u3 * u3 * k29 + m7 * l2 * u2 * u2 * k26);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k28 + m8 * l8 * u8 * u8 * k46 + m9 * l5 * u5 * u5 * k37
-            + m7 * l2 * u2 * u2 * k28 + m7 * l7 * u7 * u7 * k43 + m4 * l2 * u2 * u2 * k28
-            + m5 * l4 * u4 * u4 * k34 + m8 * l6 * u6 * u6 * k40 + m9 * l9 * u9 * u9 * k49
-            - m8 * g * k26 + m5 * l5 * u5 * u5 * k37 - m2 * g * k26
-            + m6 * l6 * u6 * u6 * k40 - m4 * g * k26 + m9 * l2 * u2 * u2 * k28
-            + m6 * l3 * u3 * u3 * k31)
-            + (m6 * l4 * u4 * u4 * k34 + m8 * l4 * u4 * u4 * k34
-                + m4 * l4 * u4 * u4 * k34 + m7 * l3 * u3 * u3 * k31
-                + m9 * l3 * u3 * u3 * k31 - m1 * g * k26 + m7 * l5 * u5 * u5 * k37
-                - m9 * g * k26 + m9 * l8 * u8 * u8 * k46 + m5 * l3 * u3 * u3 * k31
-                + m8 * l7 * u7 * u7 * k43 + m7 * l4 * u4 * u4 * k34
-                + m9 * l6 * u6 * u6 * k40 + m8 * l5 * u5 * u5 * k37
-                + m3 * l2 * u2 * u2 * k28 + m2 * l2 * u2 * u2 * k28)
-            + (m7 * l6 * u6 * u6 * k40 - m6 * g * k26 + m9 * l4 * u4 * u4 * k34
-                + m8 * l2 * u2 * u2 * k28 + m3 * l3 * u3 * u3 * k31
-                + m6 * l2 * u2 * u2 * k28 + m6 * l5 * u5 * u5 * k37 - m7 * g * k26
-                + m4 * l3 * u3 * u3 * k31 - m3 * g * k26 + m8 * l3 * u3 * u3 * k31
-                - m5 * g * k26 + m9 * l7 * u7 * u7 * k43));
+        * ((m5 * l2 * u2 * u2 * k71 + m8 * l8 * u8 * u8 * k72 + m9 * l5 * u5 * u5 * k73
+            + m7 * l2 * u2 * u2 * k71 + m7 * l7 * u7 * u7 * k74 + m4 * l2 * u2 * u2 * k71
+            + m5 * l4 * u4 * u4 * k75 + m8 * l6 * u6 * u6 * k76 + m9 * l9 * u9 * u9 * k77
+            - m8 * g * k27 + m5 * l5 * u5 * u5 * k73 - m2 * g * k27
+            + m6 * l6 * u6 * u6 * k76 - m4 * g * k27 + m9 * l2 * u2 * u2 * k71
+            + m6 * l3 * u3 * u3 * k78)
+            + (m6 * l4 * u4 * u4 * k75 + m8 * l4 * u4 * u4 * k75
+                + m4 * l4 * u4 * u4 * k75 + m7 * l3 * u3 * u3 * k78
+                + m9 * l3 * u3 * u3 * k78 - m1 * g * k27 + m7 * l5 * u5 * u5 * k73
+                - m9 * g * k27 + m9 * l8 * u8 * u8 * k72 + m5 * l3 * u3 * u3 * k78
+                + m8 * l7 * u7 * u7 * k74 + m7 * l4 * u4 * u4 * k75
+                + m9 * l6 * u6 * u6 * k76 + m8 * l5 * u5 * u5 * k73
+                + m3 * l2 * u2 * u2 * k71 + m2 * l2 * u2 * u2 * k71)
+            + (m7 * l6 * u6 * u6 * k76 - m6 * g * k27 + m9 * l4 * u4 * u4 * k75
+                + m8 * l2 * u2 * u2 * k71 + m3 * l3 * u3 * u3 * k78
+                + m6 * l2 * u2 * u2 * k71 + m6 * l5 * u5 * u5 * k73 - m7 * g * k27
+                + m4 * l3 * u3 * u3 * k78 - m3 * g * k27 + m8 * l3 * u3 * u3 * k78
+                - m5 * g * k27 + m9 * l7 * u7 * u7 * k74));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k28) - m6 * l1 * u1 * u1 * k28
-            + m9 * l7 * u7 * u7 * k59 + m7 * l7 * u7 * u7 * k59 + m6 * l3 * u3 * u3 * k51
-            + m5 * l3 * u3 * u3 * k51 - m5 * l1 * u1 * u1 * k28 - m2 * g * k27
-            + m3 * l3 * u3 * u3 * k51 + m7 * l6 * u6 * u6 * k57 + m6 * l6 * u6 * u6 * k57
-            + m8 * l8 * u8 * u8 * k61 - m5 * g * k27 - m4 * g * k27
-            + m9 * l5 * u5 * u5 * k55 + m8 * l3 * u3 * u3 * k51)
-            + (m5 * l5 * u5 * u5 * k55 + m8 * l6 * u6 * u6 * k57
-                + m7 * l5 * u5 * u5 * k55 + m8 * l4 * u4 * u4 * k53
-                + m5 * l4 * u4 * u4 * k53 + m4 * l3 * u3 * u3 * k51
-                - m7 * l1 * u1 * u1 * k28 + m7 * l4 * u4 * u4 * k53
-                - m4 * l1 * u1 * u1 * k28 - m9 * g * k27 + m8 * l7 * u7 * u7 * k59
-                - m7 * g * k27 - m9 * l1 * u1 * u1 * k28 + m9 * l8 * u8 * u8 * k61
-                - m8 * l1 * u1 * u1 * k28 + m6 * l4 * u4 * u4 * k53)
-            + (m9 * l3 * u3 * u3 * k51 + m9 * l6 * u6 * u6 * k57 - m8 * g * k27
-                + m9 * l4 * u4 * u4 * k53 + m8 * l5 * u5 * u5 * k55
-                + m9 * l9 * u9 * u9 * k63 - m6 * g * k27 + m7 * l3 * u3 * u3 * k51
-                - m2 * l1 * u1 * u1 * k28 + m6 * l5 * u5 * u5 * k55 - m3 * g * k27
-                + m4 * l4 * u4 * u4 * k53));
+        * ((-(m3 * l1 * u1 * u1 * k71) - m6 * l1 * u1 * u1 * k71
+            + m9 * l7 * u7 * u7 * k79 + m7 * l7 * u7 * u7 * k79 + m6 * l3 * u3 * u3 * k80
+            + m5 * l3 * u3 * u3 * k80 - m5 * l1 * u1 * u1 * k71 - m2 * g * k26
+            + m3 * l3 * u3 * u3 * k80 + m7 * l6 * u6 * u6 * k81 + m6 * l6 * u6 * u6 * k81
+            + m8 * l8 * u8 * u8 * k82 - m5 * g * k26 - m4 * g * k26
+            + m9 * l5 * u5 * u5 * k83 + m8 * l3 * u3 * u3 * k80)
+            + (m5 * l5 * u5 * u5 * k83 + m8 * l6 * u6 * u6 * k81
+                + m7 * l5 * u5 * u5 * k83 + m8 * l4 * u4 * u4 * k84
+                + m5 * l4 * u4 * u4 * k84 + m4 * l3 * u3 * u3 * k80
+                - m7 * l1 * u1 * u1 * k71 + m7 * l4 * u4 * u4 * k84
+                - m4 * l1 * u1 * u1 * k71 - m9 * g * k26 + m8 * l7 * u7 * u7 * k79
+                - m7 * g * k26 - m9 * l1 * u1 * u1 * k71 + m9 * l8 * u8 * u8 * k82
+                - m8 * l1 * u1 * u1 * k71 + m6 * l4 * u4 * u4 * k84)
+            + (m9 * l3 * u3 * u3 * k80 + m9 * l6 * u6 * u6 * k81 - m8 * g * k26
+                + m9 * l4 * u4 * u4 * k84 + m8 * l5 * u5 * u5 * k83
+                + m9 * l9 * u9 * u9 * k85 - m6 * g * k26 + m7 * l3 * u3 * u3 * k80
+                - m2 * l1 * u1 * u1 * k71 + m6 * l5 * u5 * u5 * k83 - m3 * g * k26
+                + m4 * l4 * u4 * u4 * k84));
     rhs[3] = l3
-        * ((-(m4 * g * k30) - m4 * l2 * u2 * u2 * k51 + m7 * l7 * u7 * u7 * k71
-            + m6 * l4 * u4 * u4 * k65 - m6 * l1 * u1 * u1 * k31 + m9 * l8 * u8 * u8 * k73
-            + m5 * l4 * u4 * u4 * k65 + m7 * l5 * u5 * u5 * k67 + m8 * l6 * u6 * u6 * k69
-            + m9 * l9 * u9 * u9 * k75 - m3 * l2 * u2 * u2 * k51 - m7 * l2 * u2 * u2 * k51
-            - m9 * l2 * u2 * u2 * k51 - m8 * g * k30 - m8 * l2 * u2 * u2 * k51
-            - m4 * l1 * u1 * u1 * k31)
-            + (m8 * l5 * u5 * u5 * k67 + m6 * l6 * u6 * u6 * k69
-                - m5 * l2 * u2 * u2 * k51 - m6 * g * k30 + m5 * l5 * u5 * u5 * k67
-                + m7 * l4 * u4 * u4 * k65 + m9 * l7 * u7 * u7 * k71
-                + m8 * l4 * u4 * u4 * k65 - m9 * l1 * u1 * u1 * k31
-                + m9 * l6 * u6 * u6 * k69 + m8 * l8 * u8 * u8 * k73
-                - m3 * l1 * u1 * u1 * k31 - m7 * g * k30 - m8 * l1 * u1 * u1 * k31
-                + m9 * l5 * u5 * u5 * k67 - m3 * g * k30)
-            + (m4 * l4 * u4 * u4 * k65 - m7 * l1 * u1 * u1 * k31
-                + m6 * l5 * u5 * u5 * k67 - m6 * l2 * u2 * u2 * k51
-                + m7 * l6 * u6 * u6 * k69 - m9 * g * k30 + m9 * l4 * u4 * u4 * k65
-                - m5 * g * k30 + m8 * l7 * u7 * u7 * k71 - m5 * l1 * u1 * u1 * k31));
+        * ((-(m4 * g * k29) - m4 * l2 * u2 * u2 * k80 + m7 * l7 * u7 * u7 * k86
+            + m6 * l4 * u4 * u4 * k87 - m6 * l1 * u1 * u1 * k78 + m9 * l8 * u8 * u8 * k88
+            + m5 * l4 * u4 * u4 * k87 + m7 * l5 * u5 * u5 * k89 + m8 * l6 * u6 * u6 * k90
+            + m9 * l9 * u9 * u9 * k91 - m3 * l2 * u2 * u2 * k80 - m7 * l2 * u2 * u2 * k80
+            - m9 * l2 * u2 * u2 * k80 - m8 * g * k29 - m8 * l2 * u2 * u2 * k80
+            - m4 * l1 * u1 * u1 * k78)
+            + (m8 * l5 * u5 * u5 * k89 + m6 * l6 * u6 * u6 * k90
+                - m5 * l2 * u2 * u2 * k80 - m6 * g * k29 + m5 * l5 * u5 * u5 * k89
+                + m7 * l4 * u4 * u4 * k87 + m9 * l7 * u7 * u7 * k86
+                + m8 * l4 * u4 * u4 * k87 - m9 * l1 * u1 * u1 * k78
+                + m9 * l6 * u6 * u6 * k90 + m8 * l8 * u8 * u8 * k88
+                - m3 * l1 * u1 * u1 * k78 - m7 * g * k29 - m8 * l1 * u1 * u1 * k78
+                + m9 * l5 * u5 * u5 * k89 - m3 * g * k29)
+            + (m4 * l4 * u4 * u4 * k87 - m7 * l1 * u1 * u1 * k78
+                + m6 * l5 * u5 * u5 * k89 - m6 * l2 * u2 * u2 * k80
+                + m7 * l6 * u6 * u6 * k90 - m9 * g * k29 + m9 * l4 * u4 * u4 * k87
+                - m5 * g * k29 + m8 * l7 * u7 * u7 * k86 - m5 * l1 * u1 * u1 * k78));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k53) - m7 * g * k33 - m8 * g * k33
-            + m7 * l5 * u5 * u5 * k77 - m7 * l2 * u2 * u2 * k53 - m6 * g * k33
-            + m9 * l6 * u6 * u6 * k79 + m9 * l9 * u9 * u9 * k85 - m7 * l3 * u3 * u3 * k65
-            + m9 * l8 * u8 * u8 * k83 - m4 * l1 * u1 * u1 * k34 - m6 * l3 * u3 * u3 * k65
-            - m5 * l1 * u1 * u1 * k34 - m5 * l2 * u2 * u2 * k53 - m6 * l1 * u1 * u1 * k34
-            - m9 * l3 * u3 * u3 * k65)
-            + (m8 * l7 * u7 * u7 * k81 - m9 * g * k33 + m8 * l5 * u5 * u5 * k77
-                + m7 * l6 * u6 * u6 * k79 + m6 * l5 * u5 * u5 * k77
-                + m5 * l5 * u5 * u5 * k77 + m6 * l6 * u6 * u6 * k79
-                + m8 * l6 * u6 * u6 * k79 - m9 * l1 * u1 * u1 * k34
-                - m8 * l3 * u3 * u3 * k65 - m6 * l2 * u2 * u2 * k53
-                - m9 * l2 * u2 * u2 * k53 + m8 * l8 * u8 * u8 * k83
-                + m9 * l7 * u7 * u7 * k81 - m8 * l1 * u1 * u1 * k34 - m5 * g * k33)
-            + (-(m7 * l1 * u1 * u1 * k34) - m5 * l3 * u3 * u3 * k65
-                + m9 * l5 * u5 * u5 * k77 - m8 * l2 * u2 * u2 * k53
-                - m4 * l3 * u3 * u3 * k65 + m7 * l7 * u7 * u7 * k81 - m4 * g * k33));
+        * ((-(m4 * l2 * u2 * u2 * k84) - m7 * g * k31 - m8 * g * k31
+            + m7 * l5 * u5 * u5 * k92 - m7 * l2 * u2 * u2 * k84 - m6 * g * k31
+            + m9 * l6 * u6 * u6 * k93 + m9 * l9 * u9 * u9 * k94 - m7 * l3 * u3 * u3 * k87
+            + m9 * l8 * u8 * u8 * k95 - m4 * l1 * u1 * u1 * k75 - m6 * l3 * u3 * u3 * k87
+            - m5 * l1 * u1 * u1 * k75 - m5 * l2 * u2 * u2 * k84 - m6 * l1 * u1 * u1 * k75
+            - m9 * l3 * u3 * u3 * k87)
+            + (m8 * l7 * u7 * u7 * k96 - m9 * g * k31 + m8 * l5 * u5 * u5 * k92
+                + m7 * l6 * u6 * u6 * k93 + m6 * l5 * u5 * u5 * k92
+                + m5 * l5 * u5 * u5 * k92 + m6 * l6 * u6 * u6 * k93
+                + m8 * l6 * u6 * u6 * k93 - m9 * l1 * u1 * u1 * k75
+                - m8 * l3 * u3 * u3 * k87 - m6 * l2 * u2 * u2 * k84
+                - m9 * l2 * u2 * u2 * k84 + m8 * l8 * u8 * u8 * k95
+                + m9 * l7 * u7 * u7 * k96 - m8 * l1 * u1 * u1 * k75 - m5 * g * k31)
+            + (-(m7 * l1 * u1 * u1 * k75) - m5 * l3 * u3 * u3 * k87
+                + m9 * l5 * u5 * u5 * k92 - m8 * l2 * u2 * u2 * k84
+                - m4 * l3 * u3 * u3 * k87 + m7 * l7 * u7 * u7 * k96 - m4 * g * k31));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k37) + m9 * l8 * u8 * u8 * k91
-            + m7 * l6 * u6 * u6 * k87 - m5 * l2 * u2 * u2 * k55 + m9 * l6 * u6 * u6 * k87
-            - m5 * l4 * u4 * u4 * k77 - m8 * l4 * u4 * u4 * k77 - m9 * l3 * u3 * u3 * k67
-            - m7 * g * k36 - m6 * g * k36 + m9 * l7 * u7 * u7 * k89
-            - m6 * l1 * u1 * u1 * k37 - m5 * g * k36 - m6 * l3 * u3 * u3 * k67
-            - m8 * l1 * u1 * u1 * k37 + m7 * l7 * u7 * u7 * k89)
-            + (-(m7 * l2 * u2 * u2 * k55) - m8 * l2 * u2 * u2 * k55
-                + m9 * l9 * u9 * u9 * k93 - m6 * l4 * u4 * u4 * k77 - m9 * g * k36
-                - m8 * g * k36 + m8 * l8 * u8 * u8 * k91 - m5 * l1 * u1 * u1 * k37
-                + m8 * l6 * u6 * u6 * k87 - m9 * l4 * u4 * u4 * k77
-                - m7 * l1 * u1 * u1 * k37 - m5 * l3 * u3 * u3 * k67
-                + m6 * l6 * u6 * u6 * k87 + m8 * l7 * u7 * u7 * k89
-                - m6 * l2 * u2 * u2 * k55 - m7 * l3 * u3 * u3 * k67)
-            + (-(m9 * l2 * u2 * u2 * k55) - m7 * l4 * u4 * u4 * k77
-                - m8 * l3 * u3 * u3 * k67));
+        * ((-(m9 * l1 * u1 * u1 * k73) + m9 * l8 * u8 * u8 * k97
+            + m7 * l6 * u6 * u6 * k98 - m5 * l2 * u2 * u2 * k83 + m9 * l6 * u6 * u6 * k98
+            - m5 * l4 * u4 * u4 * k92 - m8 * l4 * u4 * u4 * k92 - m9 * l3 * u3 * u3 * k89
+            - m7 * g * k33 - m6 * g * k33 + m9 * l7 * u7 * u7 * k99
+            - m6 * l1 * u1 * u1 * k73 - m5 * g * k33 - m6 * l3 * u3 * u3 * k89
+            - m8 * l1 * u1 * u1 * k73 + m7 * l7 * u7 * u7 * k99)
+            + (-(m7 * l2 * u2 * u2 * k83) - m8 * l2 * u2 * u2 * k83
+                + m9 * l9 * u9 * u9 * k100 - m6 * l4 * u4 * u4 * k92 - m9 * g * k33
+                - m8 * g * k33 + m8 * l8 * u8 * u8 * k97 - m5 * l1 * u1 * u1 * k73
+                + m8 * l6 * u6 * u6 * k98 - m9 * l4 * u4 * u4 * k92
+                - m7 * l1 * u1 * u1 * k73 - m5 * l3 * u3 * u3 * k89
+                + m6 * l6 * u6 * u6 * k98 + m8 * l7 * u7 * u7 * k99
+                - m6 * l2 * u2 * u2 * k83 - m7 * l3 * u3 * u3 * k89)
+            + (-(m9 * l2 * u2 * u2 * k83) - m7 * l4 * u4 * u4 * k92
+                - m8 * l3 * u3 * u3 * k89));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k57) - m9 * l4 * u4 * u4 * k79
-            - m8 * l3 * u3 * u3 * k69 - m8 * l4 * u4 * u4 * k79 - m9 * l5 * u5 * u5 * k87
-            - m7 * l5 * u5 * u5 * k87 - m8 * l5 * u5 * u5 * k87 - m8 * g * k39
-            - m9 * l1 * u1 * u1 * k40 - m6 * l2 * u2 * u2 * k57 - m9 * l3 * u3 * u3 * k69
-            + m8 * l8 * u8 * u8 * k97 + m8 * l7 * u7 * u7 * k95 - m6 * l3 * u3 * u3 * k69
-            + m9 * l9 * u9 * u9 * k99 - m9 * l2 * u2 * u2 * k57)
-            + (-(m7 * l4 * u4 * u4 * k79) - m6 * l5 * u5 * u5 * k87 - m9 * g * k39
-                - m7 * l3 * u3 * u3 * k69 - m7 * l1 * u1 * u1 * k40
-                - m6 * l1 * u1 * u1 * k40 + m7 * l7 * u7 * u7 * k95
-                - m6 * l4 * u4 * u4 * k79 + m9 * l8 * u8 * u8 * k97
-                + m9 * l7 * u7 * u7 * k95 - m7 * g * k39 - m6 * g * k39
-                - m8 * l1 * u1 * u1 * k40 - m8 * l2 * u2 * u2 * k57));
+        * ((-(m7 * l2 * u2 * u2 * k81) - m9 * l4 * u4 * u4 * k93
+            - m8 * l3 * u3 * u3 * k90 - m8 * l4 * u4 * u4 * k93 - m9 * l5 * u5 * u5 * k98
+            - m7 * l5 * u5 * u5 * k98 - m8 * l5 * u5 * u5 * k98 - m8 * g * k35
+            - m9 * l1 * u1 * u1 * k76 - m6 * l2 * u2 * u2 * k81 - m9 * l3 * u3 * u3 * k90
+            + m8 * l8 * u8 * u8 * k101 + m8 * l7 * u7 * u7 * k102
+            - m6 * l3 * u3 * u3 * k90 + m9 * l9 * u9 * u9 * k103
+            - m9 * l2 * u2 * u2 * k81)
+            + (-(m7 * l4 * u4 * u4 * k93) - m6 * l5 * u5 * u5 * k98 - m9 * g * k35
+                - m7 * l3 * u3 * u3 * k90 - m7 * l1 * u1 * u1 * k76
+                - m6 * l1 * u1 * u1 * k76 + m7 * l7 * u7 * u7 * k102
+                - m6 * l4 * u4 * u4 * k93 + m9 * l8 * u8 * u8 * k101
+                + m9 * l7 * u7 * u7 * k102 - m7 * g * k35 - m6 * g * k35
+                - m8 * l1 * u1 * u1 * k76 - m8 * l2 * u2 * u2 * k81));
     rhs[7] = l7
-        * ((-(m7 * l5 * u5 * u5 * k89) - m8 * l3 * u3 * u3 * k71
-            - m8 * l5 * u5 * u5 * k89 - m7 * l2 * u2 * u2 * k59 - m9 * l3 * u3 * u3 * k71
-            - m7 * l1 * u1 * u1 * k43 - m7 * l4 * u4 * u4 * k81 - m8 * l4 * u4 * u4 * k81
-            + m8 * l8 * u8 * u8 * k101 - m9 * l5 * u5 * u5 * k89
-            - m9 * l2 * u2 * u2 * k59 - m9 * g * k42 - m9 * l4 * u4 * u4 * k81
-            - m8 * l2 * u2 * u2 * k59 - m7 * g * k42 - m8 * l6 * u6 * u6 * k95)
-            + (-(m7 * l3 * u3 * u3 * k71) - m8 * l1 * u1 * u1 * k43
-                - m9 * l6 * u6 * u6 * k95 + m9 * l9 * u9 * u9 * k103
-                + m9 * l8 * u8 * u8 * k101 - m7 * l6 * u6 * u6 * k95
-                - m9 * l1 * u1 * u1 * k43 - m8 * g * k42));
+        * ((-(m7 * l5 * u5 * u5 * k99) - m8 * l3 * u3 * u3 * k86
+            - m8 * l5 * u5 * u5 * k99 - m7 * l2 * u2 * u2 * k79 - m9 * l3 * u3 * u3 * k86
+            - m7 * l1 * u1 * u1 * k74 - m7 * l4 * u4 * u4 * k96 - m8 * l4 * u4 * u4 * k96
+            + m8 * l8 * u8 * u8 * k104 - m9 * l5 * u5 * u5 * k99
+            - m9 * l2 * u2 * u2 * k79 - m9 * g * k37 - m9 * l4 * u4 * u4 * k96
+            - m8 * l2 * u2 * u2 * k79 - m7 * g * k37 - m8 * l6 * u6 * u6 * k102)
+            + (-(m7 * l3 * u3 * u3 * k86) - m8 * l1 * u1 * u1 * k74
+                - m9 * l6 * u6 * u6 * k102 + m9 * l9 * u9 * u9 * k105
+                + m9 * l8 * u8 * u8 * k104 - m7 * l6 * u6 * u6 * k102
+                - m9 * l1 * u1 * u1 * k74 - m8 * g * k37));
     rhs[8] = l8
-        * ((-(m9 * l5 * u5 * u5 * k91) - m9 * l2 * u2 * u2 * k61
-            - m8 * l3 * u3 * u3 * k73 - m8 * l1 * u1 * u1 * k46 - m9 * g * k45
-            - m8 * l2 * u2 * u2 * k61 - m8 * l4 * u4 * u4 * k83 - m8 * l6 * u6 * u6 * k97
-            + m9 * l9 * u9 * u9 * k105 - m9 * l4 * u4 * u4 * k83
-            - m9 * l7 * u7 * u7 * k101 - m9 * l3 * u3 * u3 * k73
-            - m8 * l5 * u5 * u5 * k91 - m9 * l1 * u1 * u1 * k46 - m9 * l6 * u6 * u6 * k97
-            - m8 * l7 * u7 * u7 * k101) + (-(m8 * g * k45)));
+        * ((-(m9 * l5 * u5 * u5 * k97) - m9 * l2 * u2 * u2 * k82
+            - m8 * l3 * u3 * u3 * k88 - m8 * l1 * u1 * u1 * k72 - m9 * g * k39
+            - m8 * l2 * u2 * u2 * k82 - m8 * l4 * u4 * u4 * k95
+            - m8 * l6 * u6 * u6 * k101 + m9 * l9 * u9 * u9 * k106
+            - m9 * l4 * u4 * u4 * k95 - m9 * l7 * u7 * u7 * k104
+            - m9 * l3 * u3 * u3 * k88 - m8 * l5 * u5 * u5 * k97 - m9 * l1 * u1 * u1 * k72
+            - m9 * l6 * u6 * u6 * k101 - m8 * l7 * u7 * u7 * k104) + (-(m8 * g * k39)));
     rhs[9] = -(m9 * l9
-        * (l4 * u4 * u4 * k85 + l5 * u5 * u5 * k93 + g * k48 + l3 * u3 * u3 * k75
-            + l1 * u1 * u1 * k49 + l2 * u2 * u2 * k63 + l7 * u7 * u7 * k103
-            + l8 * u8 * u8 * k105 + l6 * u6 * u6 * k99));
+        * (l4 * u4 * u4 * k94 + l5 * u5 * u5 * k100 + g * k41 + l3 * u3 * u3 * k91
+            + l1 * u1 * u1 * k77 + l2 * u2 * u2 * k85 + l7 * u7 * u7 * k105
+            + l8 * u8 * u8 * k106 + l6 * u6 * u6 * k103));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).

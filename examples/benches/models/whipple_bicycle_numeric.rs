@@ -2,7 +2,7 @@
 // Model `whipple_bicycle_numeric`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LU solve): 2451 adds, 7167 muls, 744 divs, 7 cos, 2 pow, 7 sin, 1 sqrt (10379 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7059 muls, 714 divs, 7 cos, 2 pow, 7 sin, 1 sqrt (10130 total)
 //   constraint_matrix: 241 adds, 523 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (845 total)
 //   residual_position: 25 adds, 58 muls, 2 divs, 4 cos, 4 sin, 1 sqrt (94 total)
 //   residual_velocity: 255 adds, 537 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (873 total)
@@ -202,1732 +202,1736 @@ pub fn linear_system(
     let T_phi = w[0];
     let T_delta = w[1];
     let T_thetaR = w[2];
-    let k0 = ::libm::sin(thetaF);
-    let k1 = ::libm::cos(lambda);
-    let k2 = ::libm::sin(lambda);
-    let k3 = ::libm::cos(delta);
-    let k4 = ::libm::cos(thetaF);
-    let k5 = k0 * k1 + k2 * k3 * k4;
-    let k6 = ::libm::sin(theta);
-    let k7 = -(k2 * k0) + k3 * k1 * k4;
-    let k8 = ::libm::cos(theta);
-    let k9 = k8 * k7 - k5 * k6;
-    let k10 = ::libm::sin(psi);
-    let k11 = ::libm::sin(delta);
-    let k12 = ::libm::cos(phi);
-    let k13 = k5 * k8 + k7 * k6;
-    let k14 = ::libm::sin(phi);
-    let k15 = k12 * k4 * k11 + k13 * k14;
-    let k16 = ::libm::cos(psi);
-    let k17 = k9 * k10 + k16 * k15;
-    let k18 = k14 * k0 * k11;
-    let k19 = k3 * k0 * k1 + k2 * k4;
-    let k20 = k19 * k6;
-    let k21 = k2 * k3 * k0;
-    let k22 = k1 * k4;
-    let k23 = -k21 + k22;
-    let k24 = -k20 + k23 * k8;
-    let k25 = k12 * k24;
-    let k26 = k18 + k25;
-    let k27 = k8 * k19;
-    let k28 = k27 + k23 * k6;
-    let k29 = k12 * k0 * k11;
-    let k30 = k29 - k14 * k24;
-    let k31 = k16 * k30 + k28 * k10;
-    let k32 = -(k13 * k12) + k14 * k4 * k11;
-    let k33 = k17 * k26 - k31 * k32;
-    let k34 = -(k15 * k10) + k16 * k9;
-    let k35 = k16 * k28 - k30 * k10;
-    let k36 = -(k35 * k32) + k34 * k26;
-    let k37 = k16 * k33 - k36 * k10;
-    let k38 = ::libm::cos(thetaR);
-    let k39 = ::libm::sin(thetaR);
-    let k40 = k8 * k39 + k38 * k6;
-    let k41 = k16 * k40;
-    let k42 = k39 * k6;
-    let k43 = k38 * k8;
-    let k44 = k43 - k42;
-    let k45 = k44 * k14 * k10;
-    let k46 = k41 + k45;
-    let k47 = -(k14 * k40 * k10) + k44 * k16;
-    let k48 = k44 * k40;
-    let k49 = k48 - k48;
-    let k50 = k12 * k12;
-    let k51 = k44 * k14 * k47 - k14 * k16 + k12 * k12 * k49 * k10 + k14 * k46 * k40;
-    let k52 = k14 * k10;
-    let k53 = k44 * k10 + k14 * k16 * k40;
-    let k54 = k44 * k14 * k53;
-    let k55 = k40 * k10;
-    let k56 = k44 * k14 * k16;
-    let k57 = -k56;
-    let k58 = k55 + k57;
-    let k59 = k12 * k12 * k49 * k16;
-    let k60 = k54 - k52 + k14 * k40 * k58 - k59;
-    let k61 = rR * k14 * k10;
-    let k62 = -k61;
-    let k63 = k3 * k14;
-    let k64 = k63 + k12 * k1 * k6 * k11 + k2 * k12 * k8 * k11;
-    let k65 = k64 * k64;
-    let k66 = -k65;
-    let k67 = 1.0 + k66;
-    let k68 = ::libm::sqrt(k67);
-    let k69 = k1 * k6 + k2 * k8;
-    let k70 = k69 * k12 * k11;
-    let k71 = -k64;
-    let k72 = k63 + k70 + k71;
-    let k73 = -k72 + k63 + k70;
-    let k74 = rF * k73 * k17 * k26;
-    let k75 = k63 + k70;
-    let k76 = k63 - k75 + k70 + k71;
-    let k77 = rF * k31 * k76 * k32;
-    let k78 = k6 * k10;
-    let k79 = k14 * k16 * k8;
-    let k80 = k78 - k79;
-    let k81 = c * k2 + rF * k1;
-    let k82 = -(k2 * k81);
-    let k83 = wheelbase + c + k82;
-    let k84 = -(k14 * k83 * k80);
-    let k85 = k1 * k81;
-    let k86 = -k85;
-    let k87 = rR + k86;
-    let k88 = k14 * k16 * k6 + k8 * k10;
-    let k89 = k14 * k87 * k88;
-    let k90 = k69 * k10;
-    let k91 = k2 * k6;
-    let k92 = k1 * k8;
-    let k93 = k92 - k91;
-    let k94 = k93 * k14 * k16;
-    let k95 = -k94 + k90;
-    let k96 = rF + k86;
-    let k97 = k2 * k96;
-    let k98 = -k83;
-    let k99 = wheelbase + k98;
-    let k100 = k1 * k99;
-    let k101 = k97 + k100;
-    let k102 = -(k75 * k101 * k95);
-    let k103 = -(k2 * k99) + k1 * k96;
-    let k104 = k12 * k11;
-    let k105 = k69 * k3 * k14 + k104;
-    let k106 = k16 * k105;
-    let k107 = k93 * k3 * k10 + k106;
-    let k108 = k75 * k103 * k107;
-    let k109 = -k108;
-    let k110 = rR * k6;
-    let k111 = wheelbase + c;
-    let k112 = k8 * k111;
-    let k113 = k112 + k110 - k2 * k8 * k81 - k1 * k81 * k6;
-    let k114 = k12 * k12 * k16 * k113;
-    let k115 = k14 * k11;
-    let k116 = k69 * k3 * k12;
-    let k117 = k115 - k116;
-    let k118 = k103 * k117;
-    let k119 = k101 * k93 * k12;
-    let k120 = k118 + k119;
-    let k121 = k91 - k92;
-    let k122 = k3 * k12;
-    let k123 = k122 - k69 * k14 * k11;
-    let k124 = k121 * k11 * k10 + k16 * k123;
-    let k125 = k124 * k120;
-    let k126 = k84 + k74 / k68 + k102 + k114 + k77 / k68 + k125 + k89 + k109 + k62;
-    let k127 = -(rR * k14 * k16);
-    let k128 = k16 * k6 + k14 * k8 * k10;
-    let k129 = -(k14 * k83 * k128);
-    let k130 = k16 * k8 - k14 * k6 * k10;
-    let k131 = k14 * k130 * k87;
-    let k132 = k69 * k16;
-    let k133 = k132 + k93 * k14 * k10;
-    let k134 = -(k75 * k101 * k133);
-    let k135 = k105 * k10;
-    let k136 = -k135 + k93 * k3 * k16;
-    let k137 = -(k75 * k103 * k136);
-    let k138 = -(k12 * k12 * k113 * k10);
-    let k139 = -(k123 * k10) + k121 * k16 * k11;
-    let k140 = k120 * k139;
-    let k141 = k140 + k129 + k138 + rF * k35 * k76 * k32 / k68 + k137 + k134
-        + rF * k73 * k34 * k26 / k68 + k131 + k127;
-    let k142 = -(rR * k60 * k10) - rR * k16 * k51 + k126 * k10 + k16 * k141;
-    let k143 = rR * k51 * k10 - rR * k16 * k60 - k141 * k10 + k16 * k126;
-    let k144 = k16 * k36 * k143 - k37 * k142 + k143 * k33 * k10;
-    let k145 = 1.0 - (k40 * k40 + k44 * k44);
-    let k146 = rF * k93 * k64 * k11;
-    let k147 = ::libm::pow(k67, 1.5);
-    let k148 = k2 * k2 * k3 * k6;
-    let k149 = k1 * k1 * k6;
-    let k150 = k2 * k1 * k8;
-    let k151 = -k150;
-    let k152 = k2 * k3 * k1 * k8;
-    let k153 = k2 * k3 * k1 * k6;
-    let k154 = k2 * k1 * k6;
-    let k155 = k3 * k1 * k1 * k8;
-    let k156 = k2 * k2 * k8;
-    let k157 = -(2.0 * k146) / k68 - k110 + k146 / k147
-        + (-k156 + k153 - k155 - k154) * k99 + -(rF * k93 * k64 * k65 * k11) / k147
-        - (k152 - k149 - k148 + k151) * k96 - k112 + k69 * k81;
-    let k158 = rR * k12 * k16;
-    let k159 = k28 * k32 - k26 * k9;
-    let k160 = rF * k124 * k159 / k68;
-    let k161 = k28 * k72;
-    let k162 = -k161 + k121 * k26 * k11;
-    let k163 = rF * k17 * k162 / k68;
-    let k164 = k121 * k32 * k11;
-    let k165 = k72 * k9;
-    let k166 = -k164 + k165;
-    let k167 = rF * k31 * k166 / k68;
-    let k168 = -(k121 * k101 * k95 * k11);
-    let k169 = -(k121 * k103 * k107 * k11);
-    let k170 = rR * k8;
-    let k171 = -k170;
-    let k172 = k6 * k111;
-    let k173 = k2 * k81 * k6;
-    let k174 = -k173;
-    let k175 = k1 * k8 * k81;
-    let k176 = k175 + k171 + k172 + k174;
-    let k177 = k12 * k16 * k176;
-    let k178 = k69 * k101;
-    let k179 = k93 * k103 * k3 + k178;
-    let k180 = k124 * k179;
-    let k181 = k169 + k180 + k168 + k158 + k160 + k167 + k177 + k163;
-    let k182 = -(rR * k12 * k10);
-    let k183 = rF * k35 * k166 / k68 + k139 * k179 - k121 * k101 * k133 * k11
-        - k121 * k103 * k136 * k11 - k12 * k176 * k10 + rF * k162 * k34 / k68
-        + rF * k159 * k139 / k68 + k182;
-    let k184 = -(k183 * k10) + k181 * k16;
-    let k185 = rR * k12 * k145 * k10 * k10 + rR * k12 * k16 * k16 * k145 - k184;
-    let k186 = k46 * k40;
-    let k187 = k44 * k47;
-    let k188 = k187 + k186;
-    let k189 = k44 * k53;
-    let k190 = k40 * k58;
-    let k191 = k189 + k190;
-    let k192 = -(k4 * k26) + k0 * k32;
-    let k193 = rF * k192 * k124 * k11 / k68;
-    let k194 = k0 * k72 * k11;
-    let k195 = k3 * k26 - k194;
-    let k196 = rF * k195 * k17 / k68;
-    let k197 = k3 * k32;
-    let k198 = k4 * k72 * k11;
-    let k199 = -k197 + k198;
-    let k200 = rF * k199 * k31 / k68;
-    let k201 = -(k83 * k80);
-    let k202 = k87 * k88;
-    let k203 = -(k101 * k95 * k3);
-    let k204 = -(k103 * k3 * k107);
-    let k205 = k103 * k124 * k11;
-    let k206 = k201 + k193 + k203 + k205 + k196 + k200 + k202 + k204;
-    let k207 = -(k83 * k128);
-    let k208 = k130 * k87;
-    let k209 = -(k101 * k3 * k133);
-    let k210 = -(k103 * k3 * k136);
-    let k211 = k103 * k139 * k11;
-    let k212 = rF * k192 * k139 * k11 / k68 + rF * k199 * k35 / k68 + k209 + k207 + k210
-        + rF * k195 * k34 / k68 + k211 + k208;
-    let k213 = -(rR * k16 * k191) + k16 * k206 + rR * k188 * k10 - k212 * k10;
-    let k214 = -(k213 * k142) + k16 * k143 * k212 - rR * k191 * k143 * k10
-        - rR * k16 * k143 * k188 + k143 * k206 * k10;
-    let k215 = rR * k14;
-    let k216 = k122 - k14 * k1 * k6 * k11 - k2 * k14 * k8 * k11;
-    let k217 = rF * k64 * k216;
-    let k218 = -(rF * k64 * k216 * k65) / k147
-        - (-(k2 * k3 * k14 * k1 * k6) - k2 * k12 * k11 - k2 * k2 * k3 * k14 * k8
-            + k2 * k14 * k1 * k6 - k14 * k1 * k1 * k8) * k96
-        + (k2 * k2 * k14 * k6 + k12 * k1 * k11 + k2 * k3 * k14 * k1 * k8
-            - k2 * k14 * k1 * k8 + k3 * k14 * k1 * k1 * k6) * k99 + -(2.0 * k217) / k68
-        - rR * k14 * k8 - k121 * k14 * k81 + k217 / k147 + k14 * k6 * k111 + k215;
-    let k219 = -((k183 * k16 + k181 * k10) * k12 * k143 * k157)
-        - k12 * k157 * k185 * k142 + k214 * k218;
-    let k220 = k46 * k40 * k143 + k44 * k47 * k143 - k213 * k51;
-    let k221 = k219 * k51 * k37 + k220 * k218 * k144 - k12 * k51 * k157 * k144 * k185
-        + k12 * k12 * k143 * k157 * k145 * k144 * k10;
-    let k222 = k12 * k143 * k157 * k144;
-    let k223 = -k115;
-    let k224 = k223 + k2 * k3 * k12 * k8 + k3 * k12 * k1 * k6;
-    let k225 = rF * k224;
-    let k226 = -(rF * k224 * k64 * k64) / k147 + k97 + k225 / k147 + -(2.0 * k225) / k68
-        + k100;
-    let k227 = k4 * k32 + k0 * k26;
-    let k228 = rF * k124 * k227 / k68 + k101 * k124 + -(rF * k31 * k0 * k72) / k68
-        + -(rF * k4 * k17 * k72) / k68;
-    let k229 = k101 * k139 + -(rF * k35 * k0 * k72) / k68 + rF * k227 * k139 / k68
-        + -(rF * k4 * k34 * k72) / k68;
-    let k230 = -(k229 * k10) + k16 * k228;
-    let k231 = k12 * k230 * k157 * k142 - (k228 * k10 + k16 * k229) * k12 * k143 * k157
-        + k64 * k226 * k214;
-    let k232 = k51 * k37 * k231 + k12 * k230 * k51 * k157 * k144
-        + k64 * k220 * k226 * k144;
-    let k233 = k16 * k191 - k188 * k10;
-    let k234 = -(k233 * k142) + k16 * k143 * k188 + k191 * k143 * k10;
-    let k235 = -(rR * k233 * k51 * k144) + rR * k51 * k37 * k234 - k143 * k188 * k144;
-    let k236 = k143 * k144;
-    let k237 = -(k213 * k60) + k44 * k143 * k53 + k40 * k143 * k58;
-    let k238 = k218 * k144 * k237 - k12 * k157 * k60 * k144 * k185
-        - k12 * k12 * k16 * k143 * k157 * k145 * k144 + k219 * k37 * k60;
-    let k239 = k64 * k226 * k144 * k237 + k12 * k230 * k157 * k60 * k144
-        + k37 * k60 * k231;
-    let k240 = rR * k37 * k60 * k234 - k191 * k143 * k144 - rR * k233 * k60 * k144;
-    let k241 = rR * k12 * k12 * k16 * k16 * k157 * k145 * k144 + k213 * k218 * k144
-        - k219 * k37 - k12 * k157 * k144 * k184
-        + rR * k12 * k12 * k157 * k145 * k144 * k10 * k10;
-    let k242 = -(k12 * k230 * k157 * k144) - k37 * k231 + k64 * k213 * k226 * k144;
-    let k243 = -(k188 * k144 * k10) + k16 * k191 * k144 - k37 * k234;
-    let k244 = k12 * k157;
-    let k245 = rF * k12 * k157 * k144;
-    let k246 = xB * k6;
-    let k247 = rR + zB;
-    let k248 = k8 * k247;
-    let k249 = rR - k248 + k246;
-    let k250 = zH + k85;
-    let k251 = xH + k98;
-    let k252 = k1 * k251 - k2 * k250;
-    let k253 = k1 * k250;
-    let k254 = k2 * k251;
-    let k255 = k254 + k253;
-    let k256 = k69 * k252 - k93 * k3 * k255;
-    let k257 = -(k121 * k93 * k252) + k69 * k256 - k69 * k121 * k3 * k255;
-    let k258 = k121 * k255 * k11 * k11;
-    let k259 = rR + k256 * k3 + k258 + k175 + k171 + k172 + k174;
-    let k260 = -(k121 * k101 * k93) + k69 * k179 + k69 * k121 * k103 * k3;
-    let k261 = k121 * k103 * k11 * k11;
-    let k262 = rR - k261 + k175 + k171 + k172 + k174 + k3 * k179;
-    let k263 = -(rR * mR * k12 * k10) - mB * k12 * k10 * k249 - mH * k12 * k259 * k10
-        - mF * k12 * k262 * k10 + mF * k260 * k14 * k11 * k10
-        + mH * k14 * k11 * k10 * k257;
-    let k264 = mF * k12 * k16 * k262 - mH * k14 * k16 * k11 * k257
-        - mF * k260 * k14 * k16 * k11 + mB * k12 * k16 * k249 + mH * k12 * k16 * k259
-        + rR * mR * k12 * k16;
-    let k265 = IBxz * k6;
-    let k266 = IBxz * k8;
-    let k267 = k2 * k1;
-    let k268 = k2 * k3 * k1;
-    let k269 = k267 - k268;
-    let k270 = k2 * k2 * k3 + k1 * k1;
-    let k271 = k269 * k8 + k270 * k6;
-    let k272 = k268 - k267;
-    let k273 = k3 * k1 * k1 + k2 * k2;
-    let k274 = k273 * k8 - k6 * k272;
-    let k275 = k87 * k6;
-    let k276 = k8 * k83;
-    let k277 = k93 * k3 * k252 + k276 + k69 * k255 * k11 * k11 + k69 * k3 * k3 * k255
-        + k275;
-    let k278 = k276 - k69 * k103 * k3 * k3 + k101 * k93 * k3 - k69 * k103 * k11 * k11
-        + k275;
-    let k279 = IHxz * k2;
-    let k280 = IHxx * k1 - k279;
-    let k281 = IHxz * k1;
-    let k282 = -(IHzz * k2) + k281;
-    let k283 = IFyy * k121 * k3 + k280 * k274 + k271 * k282 - mH * k277 * k257
-        + IFxx * k93 * k3 - mF * k278 * k260 + IHyy * k121 * k3;
-    let k284 = k247 * k6 + xB * k8;
-    let k285 = k93 * k12 * k252;
-    let k286 = -(k255 * k117);
-    let k287 = k286 + k285;
-    let k288 = -(k14 * k87 * k6);
-    let k289 = -(k14 * k8 * k83);
-    let k290 = k289 + k69 * k287 * k11 - k69 * k75 * k3 * k255 - k75 * k93 * k252 + k288;
-    let k291 = rR * k12 * k6;
-    let k292 = k12 * k8 * k111;
-    let k293 = -(k12 * k1 * k81 * k6);
-    let k294 = -(k2 * k12 * k8 * k81);
-    let k295 = k75 * k255 * k11;
-    let k296 = k3 * k287;
-    let k297 = k291 + k294 + k292 + k293 + k296 + k295;
-    let k298 = k69 * k120 * k11 + k289 + k69 * k75 * k103 * k3 - k75 * k101 * k93 + k288;
-    let k299 = -(k75 * k103 * k11);
-    let k300 = k3 * k120;
-    let k301 = k291 + k294 + k292 + k293 + k300 + k299;
-    let k302 = IBzz * k8 - k265;
-    let k303 = k266 - IBxx * k6;
-    let k304 = k14 * k1 * k11;
-    let k305 = k273 * k6 + k8 * k272;
-    let k306 = -(k305 * k12) + k304;
-    let k307 = k2 * k14 * k11;
-    let k308 = k8 * k270 - k269 * k6;
-    let k309 = -k307 + k12 * k308;
-    let k310 = IHxx * k306 + IHxz * k309;
-    let k311 = IHzz * k309 + IHxz * k306;
-    let k312 = k12 * k302 * k6 + mF * k260 * k298 * k11 + mF * k262 * k301
-        + mH * k259 * k297 + k311 * k271 + IHyy * k75 * k121 * k11 + k310 * k274
-        + IFxx * k93 * k3 * k117 + mH * k290 * k11 * k257 + IFxx * k69 * k93 * k12
-        + k12 * k8 * k303 + mB * k12 * k284 * k249 + IFyy * k75 * k121 * k11;
-    let k313 = (rR * rF * k221 * k263 / k68
-        + rF * (k266 + IBzz * k6) * k12 * k143 * k157 * k144 * k6 / k68
-        + IRxx * rF * k12 * k143 * k157 * k144 * k6 * k6 / k68
-        + rF * IFxx * k69 * k69 * k12 * k143 * k157 * k144 / k68
-        + IFyy * k121 * k219 * k143 * k11 + rR * rF * k264 * k238 / k68
-        + rF * k12 * k271 * (IHzz * k271 + IHxz * k274) * k143 * k157 * k144 / k68
-        + rF * (IBxx * k8 + k265) * k12 * k8 * k143 * k157 * k144 / k68
-        + rF * IFxx * k93 * k93 * k3 * k3 * k12 * k143 * k157 * k144 / k68
-        + -(rF * k143 * k218 * k283 * k144 * k11) / k68
-        + rF * mF * k260 * k260 * k12 * k143 * k157 * k144 * k11 * k11 / k68
-        + rR * rR * mR * rF * k12 * k143 * k157 * k144 / k68
-        + rF * k12 * (IHxx * k274 + IHxz * k271) * k274 * k143 * k157 * k144 / k68
-        + mB * rF * k12 * k143 * k157 * k144 * k249 * k249 / k68
-        + IHyy * rF * k121 * k121 * k12 * k143 * k157 * k144 * k11 * k11 / k68
-        + IRxx * rF * k12 * k8 * k8 * k143 * k157 * k144 / k68)
-        + (rF * IFyy * k121 * k121 * k12 * k143 * k157 * k144 * k11 * k11 / k68
-            + mH * rF * k12 * k143 * k157 * k259 * k259 * k144 / k68
-            + rF * k241 * k312 / k68
-            + rF * mF * k12 * k262 * k262 * k143 * k157 * k144 / k68
-            + mH * rF * k12 * k143 * k157 * k144 * k11 * k11 * k257 * k257 / k68);
-    let k314 = rF * k12 * k143 * k157 * k144;
-    let k315 = mF * k101 + mH * k252;
-    let k316 = k279 + IHzz * k1;
-    let k317 = k281 + IHxx * k2;
-    let k318 = k1 * k87;
-    let k319 = k2 * k83;
-    let k320 = k318 + k254 + k319 + k253;
-    let k321 = k318 - k103 + k319;
-    let k322 = -(mF * k101 * k321) + k1 * k282 + k2 * k280 - mH * k320 * k252;
-    let k323 = -(rR * k121 * k14 * k11);
-    let k324 = -(k14 * k1 * k87 * k11);
-    let k325 = -(k2 * k14 * k83 * k11);
-    let k326 = k3 * k12 * k113;
-    let k327 = k325 + k286 + k324 + k285 + k323 + k326;
-    let k328 = k325 + k324 + k118 + k119 + k323 + k326;
-    let k329 = k311 * k1 + mH * k252 * k327 + k310 * k2 + mF * k328 * k101
-        + IFxx * k93 * k12;
+    let k0 = ::libm::cos(psi);
+    let k1 = ::libm::cos(theta);
+    let k2 = ::libm::cos(delta);
+    let k3 = ::libm::sin(thetaF);
+    let k4 = ::libm::cos(lambda);
+    let k5 = ::libm::sin(lambda);
+    let k6 = ::libm::cos(thetaF);
+    let k7 = k2 * k3 * k4 + k5 * k6;
+    let k8 = k1 * k7;
+    let k9 = k5 * k2 * k3;
+    let k10 = k4 * k6;
+    let k11 = -k9 + k10;
+    let k12 = ::libm::sin(theta);
+    let k13 = k8 + k11 * k12;
+    let k14 = ::libm::cos(phi);
+    let k15 = ::libm::sin(delta);
+    let k16 = k14 * k3 * k15;
+    let k17 = ::libm::sin(phi);
+    let k18 = k7 * k12;
+    let k19 = -k18 + k11 * k1;
+    let k20 = k16 - k17 * k19;
+    let k21 = ::libm::sin(psi);
+    let k22 = k0 * k13 - k20 * k21;
+    let k23 = k5 * k12;
+    let k24 = k4 * k1;
+    let k25 = k23 - k24;
+    let k26 = k3 * k4 + k5 * k2 * k6;
+    let k27 = -(k5 * k3) + k2 * k4 * k6;
+    let k28 = k26 * k1 + k27 * k12;
+    let k29 = -(k28 * k14) + k17 * k6 * k15;
+    let k30 = k25 * k29 * k15;
+    let k31 = k2 * k17;
+    let k32 = k4 * k12 + k5 * k1;
+    let k33 = k32 * k14 * k15;
+    let k34 = k31 + k14 * k4 * k12 * k15 + k5 * k14 * k1 * k15;
+    let k35 = -k34;
+    let k36 = k31 + k33 + k35;
+    let k37 = k1 * k27 - k26 * k12;
+    let k38 = k36 * k37;
+    let k39 = -k30 + k38;
+    let k40 = k34 * k34;
+    let k41 = -k40;
+    let k42 = 1.0 + k41;
+    let k43 = ::libm::sqrt(k42);
+    let k44 = k2 * k14;
+    let k45 = k44 - k32 * k17 * k15;
+    let k46 = -(k45 * k21) + k25 * k0 * k15;
+    let k47 = k24 - k23;
+    let k48 = c * k5 + rF * k4;
+    let k49 = -(k5 * k48);
+    let k50 = wheelbase + c + k49;
+    let k51 = -k50;
+    let k52 = wheelbase + k51;
+    let k53 = k4 * k48;
+    let k54 = -k53;
+    let k55 = rF + k54;
+    let k56 = -(k5 * k52) + k4 * k55;
+    let k57 = k5 * k55;
+    let k58 = k4 * k52;
+    let k59 = k57 + k58;
+    let k60 = k32 * k59;
+    let k61 = k47 * k56 * k2 + k60;
+    let k62 = k32 * k0;
+    let k63 = k62 + k47 * k17 * k21;
+    let k64 = k14 * k15;
+    let k65 = k32 * k2 * k17 + k64;
+    let k66 = k65 * k21;
+    let k67 = -k66 + k47 * k2 * k0;
+    let k68 = k4 * k1 * k48;
+    let k69 = rR * k1;
+    let k70 = -k69;
+    let k71 = wheelbase + c;
+    let k72 = k12 * k71;
+    let k73 = k5 * k48 * k12;
+    let k74 = -k73;
+    let k75 = k68 + k70 + k72 + k74;
+    let k76 = k13 * k36;
+    let k77 = k17 * k3 * k15;
+    let k78 = k14 * k19;
+    let k79 = k77 + k78;
+    let k80 = -k76 + k25 * k79 * k15;
+    let k81 = k14 * k6 * k15 + k28 * k17;
+    let k82 = -(k81 * k21) + k0 * k37;
+    let k83 = k13 * k29 - k79 * k37;
+    let k84 = -(rR * k14 * k21);
+    let k85 = rF * k22 * k39 / k43 + k46 * k61 - k25 * k59 * k63 * k15
+        - k25 * k56 * k67 * k15 - k14 * k75 * k21 + rF * k80 * k82 / k43
+        + rF * k83 * k46 / k43 + k84;
+    let k86 = k0 * k65;
+    let k87 = k47 * k2 * k21 + k86;
+    let k88 = -(k25 * k56 * k87 * k15);
+    let k89 = k25 * k15 * k21 + k0 * k45;
+    let k90 = k89 * k61;
+    let k91 = k47 * k17 * k0;
+    let k92 = k32 * k21;
+    let k93 = -k91 + k92;
+    let k94 = -(k25 * k59 * k93 * k15);
+    let k95 = rR * k14 * k0;
+    let k96 = rF * k89 * k83 / k43;
+    let k97 = k0 * k20 + k13 * k21;
+    let k98 = rF * k97 * k39 / k43;
+    let k99 = k14 * k0 * k75;
+    let k100 = k37 * k21 + k0 * k81;
+    let k101 = rF * k100 * k80 / k43;
+    let k102 = k88 + k90 + k94 + k95 + k96 + k98 + k99 + k101;
+    let k103 = ::libm::cos(thetaR);
+    let k104 = k103 * k1;
+    let k105 = ::libm::sin(thetaR);
+    let k106 = k105 * k12;
+    let k107 = k104 - k106;
+    let k108 = k1 * k105 + k103 * k12;
+    let k109 = -(k17 * k108 * k21) + k107 * k0;
+    let k110 = k107 * k108;
+    let k111 = k110 - k110;
+    let k112 = k0 * k108;
+    let k113 = k107 * k17 * k21;
+    let k114 = k112 + k113;
+    let k115 = k107 * k17 * k109 - k17 * k0 + k14 * k14 * k111 * k21 + k17 * k114 * k108;
+    let k116 = k107 * k21 + k17 * k0 * k108;
+    let k117 = k107 * k17 * k116;
+    let k118 = k17 * k21;
+    let k119 = k108 * k21;
+    let k120 = k107 * k17 * k0;
+    let k121 = -k120;
+    let k122 = k119 + k121;
+    let k123 = k14 * k14 * k111 * k0;
+    let k124 = k117 - k118 + k17 * k108 * k122 - k123;
+    let k125 = k17 * k15;
+    let k126 = k32 * k2 * k14;
+    let k127 = k125 - k126;
+    let k128 = k56 * k127;
+    let k129 = k59 * k47 * k14;
+    let k130 = k128 + k129;
+    let k131 = k130 * k46;
+    let k132 = k0 * k12 + k17 * k1 * k21;
+    let k133 = -(k17 * k50 * k132);
+    let k134 = k1 * k71;
+    let k135 = rR * k12;
+    let k136 = k134 + k135 - k5 * k1 * k48 - k4 * k48 * k12;
+    let k137 = -(k14 * k14 * k136 * k21);
+    let k138 = k31 + k33;
+    let k139 = k31 - k138 + k33 + k35;
+    let k140 = -(k138 * k56 * k67);
+    let k141 = -(k138 * k59 * k63);
+    let k142 = -k36 + k31 + k33;
+    let k143 = k0 * k1 - k17 * k12 * k21;
+    let k144 = rR + k54;
+    let k145 = k17 * k143 * k144;
+    let k146 = -(rR * k17 * k0);
+    let k147 = k131 + k133 + k137 + rF * k22 * k139 * k29 / k43 + k140 + k141
+        + rF * k142 * k82 * k79 / k43 + k145 + k146;
+    let k148 = k12 * k21;
+    let k149 = k17 * k0 * k1;
+    let k150 = k148 - k149;
+    let k151 = -(k17 * k50 * k150);
+    let k152 = rF * k142 * k100 * k79;
+    let k153 = -(k138 * k59 * k93);
+    let k154 = k14 * k14 * k0 * k136;
+    let k155 = rF * k97 * k139 * k29;
+    let k156 = k89 * k130;
+    let k157 = k17 * k0 * k12 + k1 * k21;
+    let k158 = k17 * k144 * k157;
+    let k159 = k138 * k56 * k87;
+    let k160 = -k159;
+    let k161 = rR * k17 * k21;
+    let k162 = -k161;
+    let k163 = k151 + k152 / k43 + k153 + k154 + k155 / k43 + k156 + k158 + k160 + k162;
+    let k164 = rR * k115 * k21 - rR * k0 * k124 - k147 * k21 + k0 * k163;
+    let k165 = rF * k47 * k34 * k15;
+    let k166 = ::libm::pow(k42, 1.5);
+    let k167 = k5 * k5 * k1;
+    let k168 = k5 * k2 * k4 * k12;
+    let k169 = k2 * k4 * k4 * k1;
+    let k170 = k5 * k4 * k12;
+    let k171 = k5 * k2 * k4 * k1;
+    let k172 = k4 * k4 * k12;
+    let k173 = k5 * k5 * k2 * k12;
+    let k174 = k5 * k4 * k1;
+    let k175 = -k174;
+    let k176 = -(2.0 * k165) / k43 - k135 + k165 / k166
+        + (-k167 + k168 - k169 - k170) * k52 + -(rF * k47 * k34 * k40 * k15) / k166
+        - (k171 - k172 - k173 + k175) * k55 - k134 + k32 * k48;
+    let k177 = 1.0 - (k108 * k108 + k107 * k107);
+    let k178 = -(k85 * k21) + k102 * k0;
+    let k179 = rR * k14 * k177 * k21 * k21 + rR * k14 * k0 * k0 * k177 - k178;
+    let k180 = -(rR * k124 * k21) - rR * k0 * k115 + k163 * k21 + k0 * k147;
+    let k181 = k107 * k116;
+    let k182 = k108 * k122;
+    let k183 = k181 + k182;
+    let k184 = -(k50 * k150);
+    let k185 = -(k6 * k79) + k3 * k29;
+    let k186 = rF * k185 * k89 * k15 / k43;
+    let k187 = -(k59 * k93 * k2);
+    let k188 = k56 * k89 * k15;
+    let k189 = k3 * k36 * k15;
+    let k190 = k2 * k79 - k189;
+    let k191 = rF * k190 * k100 / k43;
+    let k192 = k2 * k29;
+    let k193 = k6 * k36 * k15;
+    let k194 = -k192 + k193;
+    let k195 = rF * k194 * k97 / k43;
+    let k196 = k144 * k157;
+    let k197 = -(k56 * k2 * k87);
+    let k198 = k184 + k186 + k187 + k188 + k191 + k195 + k196 + k197;
+    let k199 = k107 * k109;
+    let k200 = k114 * k108;
+    let k201 = k199 + k200;
+    let k202 = -(k59 * k2 * k63);
+    let k203 = -(k50 * k132);
+    let k204 = -(k56 * k2 * k67);
+    let k205 = k56 * k46 * k15;
+    let k206 = k143 * k144;
+    let k207 = rF * k185 * k46 * k15 / k43 + rF * k194 * k22 / k43 + k202 + k203 + k204
+        + rF * k190 * k82 / k43 + k205 + k206;
+    let k208 = -(rR * k0 * k183) + k0 * k198 + rR * k201 * k21 - k207 * k21;
+    let k209 = -(k208 * k180) + k0 * k164 * k207 - rR * k183 * k164 * k21
+        - rR * k0 * k164 * k201 + k164 * k198 * k21;
+    let k210 = k44 - k17 * k4 * k12 * k15 - k5 * k17 * k1 * k15;
+    let k211 = rF * k34 * k210;
+    let k212 = rR * k17;
+    let k213 = -(rF * k34 * k210 * k40) / k166
+        - (-(k5 * k2 * k17 * k4 * k12) - k5 * k14 * k15 - k5 * k5 * k2 * k17 * k1
+            + k5 * k17 * k4 * k12 - k17 * k4 * k4 * k1) * k55
+        + (k5 * k5 * k17 * k12 + k14 * k4 * k15 + k5 * k2 * k17 * k4 * k1
+            - k5 * k17 * k4 * k1 + k2 * k17 * k4 * k4 * k12) * k52 + -(2.0 * k211) / k43
+        - rR * k17 * k1 - k25 * k17 * k48 + k211 / k166 + k17 * k12 * k71 + k212;
+    let k214 = -((k85 * k0 + k102 * k21) * k14 * k164 * k176) - k14 * k176 * k179 * k180
+        + k209 * k213;
+    let k215 = k100 * k79 - k97 * k29;
+    let k216 = -(k22 * k29) + k82 * k79;
+    let k217 = k0 * k215 - k216 * k21;
+    let k218 = k114 * k108 * k164 + k107 * k109 * k164 - k208 * k115;
+    let k219 = k0 * k216 * k164 - k217 * k180 + k164 * k215 * k21;
+    let k220 = k214 * k115 * k217 + k218 * k213 * k219 - k14 * k115 * k176 * k219 * k179
+        + k14 * k14 * k164 * k176 * k177 * k219 * k21;
+    let k221 = k14 * k164 * k176 * k219;
+    let k222 = k6 * k29 + k3 * k79;
+    let k223 = k59 * k46 + -(rF * k22 * k3 * k36) / k43 + rF * k222 * k46 / k43
+        + -(rF * k6 * k82 * k36) / k43;
+    let k224 = rF * k89 * k222 / k43 + k59 * k89 + -(rF * k97 * k3 * k36) / k43
+        + -(rF * k6 * k100 * k36) / k43;
+    let k225 = -(k223 * k21) + k0 * k224;
+    let k226 = -k125;
+    let k227 = k226 + k5 * k2 * k14 * k1 + k2 * k14 * k4 * k12;
+    let k228 = rF * k227;
+    let k229 = -(rF * k227 * k34 * k34) / k166 + k57 + k228 / k166 + -(2.0 * k228) / k43
+        + k58;
+    let k230 = k14 * k225 * k176 * k180 - (k224 * k21 + k0 * k223) * k14 * k164 * k176
+        + k34 * k229 * k209;
+    let k231 = k115 * k217 * k230 + k14 * k225 * k115 * k176 * k219
+        + k34 * k218 * k229 * k219;
+    let k232 = k0 * k183 - k201 * k21;
+    let k233 = -(k232 * k180) + k0 * k164 * k201 + k183 * k164 * k21;
+    let k234 = -(rR * k232 * k115 * k219) + rR * k115 * k217 * k233 - k164 * k201 * k219;
+    let k235 = k164 * k219;
+    let k236 = -(k208 * k124) + k107 * k164 * k116 + k108 * k164 * k122;
+    let k237 = k213 * k219 * k236 - k14 * k176 * k124 * k219 * k179
+        - k14 * k14 * k0 * k164 * k176 * k177 * k219 + k214 * k217 * k124;
+    let k238 = k34 * k229 * k219 * k236 + k14 * k225 * k176 * k124 * k219
+        + k217 * k124 * k230;
+    let k239 = rR * k217 * k124 * k233 - k183 * k164 * k219 - rR * k232 * k124 * k219;
+    let k240 = rR * k14 * k14 * k0 * k0 * k176 * k177 * k219 + k208 * k213 * k219
+        - k214 * k217 - k14 * k176 * k219 * k178
+        + rR * k14 * k14 * k176 * k177 * k219 * k21 * k21;
+    let k241 = -(k14 * k225 * k176 * k219) - k217 * k230 + k34 * k208 * k229 * k219;
+    let k242 = -(k201 * k219 * k21) + k0 * k183 * k219 - k217 * k233;
+    let k243 = k14 * k176;
+    let k244 = rF * k14 * k176 * k219;
+    let k245 = rR + zB;
+    let k246 = k1 * k245;
+    let k247 = xB * k12;
+    let k248 = rR - k246 + k247;
+    let k249 = xH + k51;
+    let k250 = zH + k53;
+    let k251 = k4 * k249 - k5 * k250;
+    let k252 = k5 * k249;
+    let k253 = k4 * k250;
+    let k254 = k252 + k253;
+    let k255 = k32 * k251 - k47 * k2 * k254;
+    let k256 = k25 * k254 * k15 * k15;
+    let k257 = rR + k255 * k2 + k256 + k68 + k70 + k72 + k74;
+    let k258 = k25 * k56 * k15 * k15;
+    let k259 = rR - k258 + k68 + k70 + k72 + k74 + k2 * k61;
+    let k260 = -(k25 * k59 * k47) + k32 * k61 + k32 * k25 * k56 * k2;
+    let k261 = -(k25 * k47 * k251) + k32 * k255 - k32 * k25 * k2 * k254;
+    let k262 = -(rR * mR * k14 * k21) - mB * k14 * k21 * k248 - mH * k14 * k257 * k21
+        - mF * k14 * k259 * k21 + mF * k260 * k17 * k15 * k21
+        + mH * k17 * k15 * k21 * k261;
+    let k263 = IBxz * k1;
+    let k264 = mF * k14 * k0 * k259 - mH * k17 * k0 * k15 * k261
+        - mF * k260 * k17 * k0 * k15 + mB * k14 * k0 * k248 + mH * k14 * k0 * k257
+        + rR * mR * k14 * k0;
+    let k265 = k5 * k4;
+    let k266 = k5 * k2 * k4;
+    let k267 = k265 - k266;
+    let k268 = k5 * k5 * k2 + k4 * k4;
+    let k269 = k267 * k1 + k268 * k12;
+    let k270 = k2 * k4 * k4 + k5 * k5;
+    let k271 = k266 - k265;
+    let k272 = k270 * k1 - k12 * k271;
+    let k273 = IBxz * k12;
+    let k274 = IHxz * k5;
+    let k275 = IHxx * k4 - k274;
+    let k276 = IHxz * k4;
+    let k277 = -(IHzz * k5) + k276;
+    let k278 = k1 * k50;
+    let k279 = k144 * k12;
+    let k280 = k47 * k2 * k251 + k278 + k32 * k254 * k15 * k15 + k32 * k2 * k2 * k254
+        + k279;
+    let k281 = k278 - k32 * k56 * k2 * k2 + k59 * k47 * k2 - k32 * k56 * k15 * k15
+        + k279;
+    let k282 = IFyy * k25 * k2 + k275 * k272 + k269 * k277 - mH * k280 * k261
+        + IFxx * k47 * k2 - mF * k281 * k260 + IHyy * k25 * k2;
+    let k283 = IBzz * k1 - k273;
+    let k284 = -(k17 * k1 * k50);
+    let k285 = -(k17 * k144 * k12);
+    let k286 = k32 * k130 * k15 + k284 + k32 * k138 * k56 * k2 - k138 * k59 * k47 + k285;
+    let k287 = rR * k14 * k12;
+    let k288 = -(k5 * k14 * k1 * k48);
+    let k289 = k14 * k1 * k71;
+    let k290 = -(k14 * k4 * k48 * k12);
+    let k291 = k2 * k130;
+    let k292 = -(k138 * k56 * k15);
+    let k293 = k287 + k288 + k289 + k290 + k291 + k292;
+    let k294 = -(k254 * k127);
+    let k295 = k47 * k14 * k251;
+    let k296 = k294 + k295;
+    let k297 = k2 * k296;
+    let k298 = k138 * k254 * k15;
+    let k299 = k287 + k288 + k289 + k290 + k297 + k298;
+    let k300 = k5 * k17 * k15;
+    let k301 = k1 * k268 - k267 * k12;
+    let k302 = -k300 + k14 * k301;
+    let k303 = k270 * k12 + k1 * k271;
+    let k304 = k17 * k4 * k15;
+    let k305 = -(k303 * k14) + k304;
+    let k306 = IHzz * k302 + IHxz * k305;
+    let k307 = IHxx * k305 + IHxz * k302;
+    let k308 = k284 + k32 * k296 * k15 - k32 * k138 * k2 * k254 - k138 * k47 * k251
+        + k285;
+    let k309 = k263 - IBxx * k12;
+    let k310 = k245 * k12 + xB * k1;
+    let k311 = k14 * k283 * k12 + mF * k260 * k286 * k15 + mF * k259 * k293
+        + mH * k257 * k299 + k306 * k269 + IHyy * k138 * k25 * k15 + k307 * k272
+        + IFxx * k47 * k2 * k127 + mH * k308 * k15 * k261 + IFxx * k32 * k47 * k14
+        + k14 * k1 * k309 + mB * k14 * k310 * k248 + IFyy * k138 * k25 * k15;
+    let k312 = (rR * rF * k220 * k262 / k43
+        + rF * (k263 + IBzz * k12) * k14 * k164 * k176 * k219 * k12 / k43
+        + IRxx * rF * k14 * k164 * k176 * k219 * k12 * k12 / k43
+        + rF * IFxx * k32 * k32 * k14 * k164 * k176 * k219 / k43
+        + IFyy * k25 * k214 * k164 * k15 + rR * rF * k264 * k237 / k43
+        + rF * k14 * k269 * (IHzz * k269 + IHxz * k272) * k164 * k176 * k219 / k43
+        + rF * (IBxx * k1 + k273) * k14 * k1 * k164 * k176 * k219 / k43
+        + rF * IFxx * k47 * k47 * k2 * k2 * k14 * k164 * k176 * k219 / k43
+        + -(rF * k164 * k213 * k282 * k219 * k15) / k43
+        + rF * mF * k260 * k260 * k14 * k164 * k176 * k219 * k15 * k15 / k43
+        + rR * rR * mR * rF * k14 * k164 * k176 * k219 / k43
+        + rF * k14 * (IHxx * k272 + IHxz * k269) * k272 * k164 * k176 * k219 / k43
+        + mB * rF * k14 * k164 * k176 * k219 * k248 * k248 / k43
+        + IHyy * rF * k25 * k25 * k14 * k164 * k176 * k219 * k15 * k15 / k43
+        + IRxx * rF * k14 * k1 * k1 * k164 * k176 * k219 / k43)
+        + (rF * IFyy * k25 * k25 * k14 * k164 * k176 * k219 * k15 * k15 / k43
+            + mH * rF * k14 * k164 * k176 * k257 * k257 * k219 / k43
+            + rF * k240 * k311 / k43
+            + rF * mF * k14 * k259 * k259 * k164 * k176 * k219 / k43
+            + mH * rF * k14 * k164 * k176 * k219 * k15 * k15 * k261 * k261 / k43);
+    let k313 = rF * k14 * k164 * k176 * k219;
+    let k314 = mF * k59 + mH * k251;
+    let k315 = k4 * k144;
+    let k316 = k5 * k50;
+    let k317 = k315 - k56 + k316;
+    let k318 = k315 + k252 + k316 + k253;
+    let k319 = -(mF * k59 * k317) + k4 * k277 + k5 * k275 - mH * k318 * k251;
+    let k320 = k276 + IHxx * k5;
+    let k321 = -(k5 * k17 * k50 * k15);
+    let k322 = -(k17 * k4 * k144 * k15);
+    let k323 = -(rR * k25 * k17 * k15);
+    let k324 = k2 * k14 * k136;
+    let k325 = k321 + k294 + k322 + k295 + k323 + k324;
+    let k326 = k321 + k322 + k128 + k129 + k323 + k324;
+    let k327 = k306 * k4 + mH * k251 * k325 + k307 * k5 + mF * k326 * k59
+        + IFxx * k47 * k14;
+    let k328 = k274 + IHzz * k4;
+    let k329 = mB * (k143 * k245 - xB * k132)
+        + mH * (k2 * k67 * k254 + k203 - k2 * k251 * k63 - k46 * k254 * k15 + k206)
+        + mF * (k202 + k203 + k204 + k205 + k206);
     let k330 = mR + mB + mH + mF;
-    let k331 = mB * (k130 * k247 - xB * k128)
-        + mH * (k3 * k136 * k255 + k207 - k3 * k252 * k133 - k139 * k255 * k11 + k208)
-        + mF * (k209 + k207 + k210 + k211 + k208);
-    let k332 = mF * (k140 + k129 + k138 + k137 + k134 + k131 + k127)
-        - rR * mR * k14 * k16
-        + mB * (-(k12 * k12 * k284 * k10) + k14 * k130 * k247 - xB * k14 * k128 + k127)
+    let k331 = mF * (k131 + k133 + k137 + k140 + k141 + k145 + k146) - rR * mR * k17 * k0
+        + mB * (-(k14 * k14 * k310 * k21) + k17 * k143 * k245 - xB * k17 * k132 + k146)
         + mH
-            * (k129 + k138 + k75 * k136 * k255 - k75 * k252 * k133 + k131 + k127
-                + k287 * k139);
-    let k333 = mH
-        * (-(k95 * k3 * k252) + k201 - k124 * k255 * k11 + k202 + k3 * k107 * k255)
-        + mF * (k201 + k203 + k205 + k202 + k204) + mB * (k247 * k88 - xB * k80);
-    let k334 = mF * (k84 + k102 + k114 + k125 + k89 + k109 + k62)
-        + mB * (k14 * k247 * k88 - xB * k14 * k80 + k62 + k12 * k12 * k284 * k16)
+            * (k133 + k137 + k138 * k67 * k254 - k138 * k251 * k63 + k145 + k146
+                + k296 * k46);
+    let k332 = mH
+        * (-(k93 * k2 * k251) + k184 - k89 * k254 * k15 + k196 + k2 * k87 * k254)
+        + mF * (k184 + k187 + k188 + k196 + k197) + mB * (k245 * k157 - xB * k150);
+    let k333 = mF * (k151 + k153 + k154 + k156 + k158 + k160 + k162)
+        + mB * (k17 * k245 * k157 - xB * k17 * k150 + k162 + k14 * k14 * k310 * k0)
         + mH
-            * (k84 - k75 * k95 * k252 + k75 * k107 * k255 + k287 * k124 + k114 + k89
-                + k62) - rR * mR * k14 * k10;
-    let k335 = -k246;
-    let k336 = k248 - rR + k335;
-    let k337 = k8 * k87;
-    let k338 = -(k83 * k6);
-    let k339 = -k215;
-    let k340 = k14 * k8 * k87;
-    let k341 = -(k14 * k83 * k6);
-    let k342 = k341 + k340 + k75 * k93 * k3 * k255 + k339 - k69 * k75 * k252
-        + k121 * k287 * k11;
-    let k343 = -(k69 * k75 * k101) + k341 + k340 + k121 * k120 * k11
-        - k75 * k93 * k103 * k3 + k339;
-    let k344 = -(mF * k278 * k298)
-        + mH * k342 * (k337 + k338 - k258 + k93 * k3 * k3 * k255 - k69 * k3 * k252)
-        + mB * k14 * k336 * (k248 + k335) - mH * k277 * k290 + mB * k14 * k284 * k284
-        + k280 * k306 * k11 + IFyy * k75 * k3 + IHyy * k75 * k3 + IByy * k14
-        + IFxx * k117 * k11
-        + mF * k343 * (k261 + k337 - k93 * k103 * k3 * k3 + k338 - k69 * k101 * k3)
-        + IRyy * k14 + k309 * k282 * k11;
-    let k345 = k12 * k113;
-    let k346 = k345 + k296 + k295;
-    let k347 = k300 + k299 + k345;
-    let k348 = (mF * k343 * k343 + IFxx * k93 * k93 * k12 * k12
-        + mB * k14 * k14 * k336 * k336 + mF * k301 * k347 + IFxx * k117 * k117
-        + IByy * k14 * k14 - k12 * k12 * k6 * k303 + mF * k298 * k298 + mH * k346 * k297
-        + IRxx * k12 * k12 * k8 * k8 + k310 * k306 + k311 * k309 + IFyy * k75 * k75
-        + IRyy * k14 * k14 + IRxx * k12 * k12 * k6 * k6 + k12 * k12 * k8 * k302)
-        + (mH * k342 * k342 + mB * k14 * k14 * k284 * k284 + mH * k290 * k290
-            + IHyy * k75 * k75 + mB * k12 * k12 * k284 * k284
-            + rR * rR * mR * k14 * k14);
-    let k349 = (rF * mF * k12 * k262 * k301 * k143 * k157 * k144 / k68
-        + IFyy * k75 * k219 * k143
-        + rF * IFyy * k75 * k121 * k12 * k143 * k157 * k144 * k11 / k68
-        + rF * k12 * k12 * k302 * k143 * k157 * k144 * k6 / k68
-        + rF * IFxx * k69 * k93 * k12 * k12 * k143 * k157 * k144 / k68
-        + rR * rF * k238 * k334 / k68
-        + rF * IFxx * k93 * k3 * k12 * k143 * k157 * k144 * k117 / k68
-        + rF * k310 * k12 * k274 * k143 * k157 * k144 / k68
-        + -(rF * k143 * k218 * k144 * k344) / k68
-        + mH * rF * k12 * k143 * k157 * k259 * k144 * k297 / k68
-        + rF * mF * k260 * k298 * k12 * k143 * k157 * k144 * k11 / k68
-        + rF * k311 * k12 * k271 * k143 * k157 * k144 / k68 + rR * rF * k221 * k332 / k68
-        + rF * k12 * k12 * k8 * k143 * k157 * k144 * k303 / k68
-        + mB * rF * k12 * k12 * k284 * k143 * k157 * k144 * k249 / k68
-        + rF * k241 * k348 / k68)
-        + (IHyy * rF * k75 * k121 * k12 * k143 * k157 * k144 * k11 / k68
-            + mH * rF * k12 * k290 * k143 * k157 * k144 * k11 * k257 / k68);
-    let k350 = rR - k2 * k3 * k252 + k86 + k1 * k255 * k11 * k11 + k3 * k3 * k1 * k255;
-    let k351 = wheelbase + c + k2 * k3 * k3 * k255 + k82 + k2 * k255 * k11 * k11
-        + k3 * k1 * k252;
-    let k352 = rR - k2 * k101 * k3 - k103 * k3 * k3 * k1 - k103 * k1 * k11 * k11 + k86;
-    let k353 = wheelbase + c - k2 * k103 * k11 * k11 + k82 + k101 * k3 * k1
-        - k2 * k103 * k3 * k3;
-    let k354 = IRyy + IByy + mB * k247 * k247 + mF * k352 * k352 + k280 * k1 * k11 * k11
-        + mF * k353 * k353 + IFyy * k3 * k3 + IFxx * k11 * k11 + IHyy * k3 * k3
-        + mH * k350 * k350 - k2 * k282 * k11 * k11 + xB * xB * mB + mH * k351 * k351;
-    let k355 = k68
-        * (rR * rF * k238 * k333 / k68
-            + rF * IFyy * k121 * k3 * k12 * k143 * k157 * k144 * k11 / k68
-            + IHyy * rF * k121 * k3 * k12 * k143 * k157 * k144 * k11 / k68
-            + IFyy * k3 * k219 * k143
-            + rF * k12 * k271 * k143 * k157 * k144 * k282 * k11 / k68
-            + rR * rF * k221 * k331 / k68
-            + -(rF * mF * k278 * k260 * k12 * k143 * k157 * k144 * k11) / k68
-            + rF * IFxx * k93 * k3 * k12 * k143 * k157 * k144 * k11 / k68
-            + rF * k241 * k344 / k68
-            + -(mH * rF * k12 * k277 * k143 * k157 * k144 * k11 * k257) / k68
-            + rF * k280 * k12 * k274 * k143 * k157 * k144 * k11 / k68
-            + -(rF * k354 * k143 * k218 * k144) / k68);
-    let k356 = rR * rF * k232 * k263 / k68 + rF * k242 * k312 / k68
-        + mH * rF * k69 * k12 * k252 * k143 * k157 * k144 * k11 * k11 * k257 / k68
-        + rF * k12 * k271 * k143 * k157 * k144 * k316 / k68
-        + rF * mF * k101 * k3 * k12 * k262 * k143 * k157 * k144 / k68
-        + mH * rF * k3 * k12 * k252 * k143 * k157 * k259 * k144 / k68
-        + rR * rF * k264 * k239 / k68
-        + -(rF * k64 * k226 * k143 * k283 * k144 * k11) / k68
-        + rF * IFxx * k69 * k12 * k143 * k157 * k144 / k68
-        + rF * mF * k69 * k260 * k101 * k12 * k143 * k157 * k144 * k11 * k11 / k68
-        + rF * k12 * k274 * k143 * k157 * k144 * k317 / k68
-        + IFyy * k121 * k143 * k231 * k11;
-    let k357 = k68
-        * (-(rF * k64 * k354 * k226 * k143 * k144) / k68
-            + rF * k12 * k1 * k143 * k157 * k144 * k282 * k11 / k68
-            + rF * k2 * k280 * k12 * k143 * k157 * k144 * k11 / k68
-            + -(mH * rF * k12 * k320 * k252 * k143 * k157 * k144 * k11) / k68
-            + -(rF * mF * k101 * k12 * k143 * k157 * k144 * k321 * k11) / k68
-            + rF * k242 * k344 / k68 + rR * rF * k333 * k239 / k68
-            + rR * rF * k331 * k232 / k68 + IFyy * k3 * k143 * k231) / k314;
-    let k358 = rF * k143 * k144;
-    let k359 = -(k31 * k64 * k216 * k32) / k147 + k17 * k30 / k68 + -(k31 * k15) / k68
-        + k64 * k17 * k216 * k26 / k147;
-    let k360 = -(k35 * k64 * k216 * k32) / k147 + -(k35 * k15) / k68
-        + k64 * k216 * k34 * k26 / k147 + k34 * k30 / k68;
-    let k361 = -(k360 * k10) + k16 * k359;
-    let k362 = k44 * k14 * k16 * k40;
-    let k363 = k362 - k10 + k189 + 2.0 * k14 * k49 * k16 - k362 + k190;
-    let k364 = k44 * k14 * k40 * k10;
-    let k365 = k187 + k186 - 2.0 * k14 * k49 * k10 - k16 + k364 - k364;
-    let k366 = -k216 / k68 + k123 / k68 + -(k64 * k64 * k216) / k147
-        + k75 * k64 * k216 / k147;
-    let k367 = k123 * k26 / k68 - k366 * k26 + k75 * k64 * k216 * k26 / k147
-        + -(k30 * k72) / k68 + k75 * k30 / k68;
-    let k368 = -(k75 * k64 * k216 * k32) / k147 + -(k123 * k32) / k68 + k15 * k72 / k68
-        + k366 * k32 + -(k75 * k15) / k68;
-    let k369 = k101 * k93 * k14 - k103 * k105;
-    let k370 = k14 * k12 * k16 * k87 * k6 + -(rF * k16 * k76 * k26 * k32) / k68
-        - k103 * k123 * k107 + k12 * k87 * k88 - 2.0 * k14 * k12 * k16 * k113
-        - k124 * k369 + k75 * k103 * k16 * k117 + k75 * k101 * k93 * k12 * k16
-        + k14 * k12 * k16 * k8 * k83 - k12 * k83 * k80
-        + -(rF * k73 * k16 * k26 * k32) / k68 - k75 * k16 * k120 - k101 * k95 * k123
-        + k182 + rF * k31 * k368 + rF * k17 * k367;
-    let k371 = -(k75 * k103 * k117 * k10) - k14 * k12 * k87 * k6 * k10
-        + rF * k73 * k26 * k32 * k10 / k68 - k158 + rF * k35 * k368 + k75 * k120 * k10
-        + k12 * k130 * k87 - k101 * k123 * k133 - k103 * k123 * k136 - k369 * k139
-        - k75 * k101 * k93 * k12 * k10 + 2.0 * k14 * k12 * k113 * k10 - k12 * k83 * k128
-        + rF * k367 * k34 + rF * k76 * k26 * k32 * k10 / k68
-        - k14 * k12 * k8 * k83 * k10;
-    let k372 = -(rR * k12 * k363 * k10) - rR * k365 * k12 * k16 + k370 * k10
-        + k16 * k371;
-    let k373 = -(rR * k12 * k16 * k363) + rR * k365 * k12 * k10 + k16 * k370
-        - k371 * k10;
-    let k374 = -(k361 * k143 * k142) + -(k37 * k143 * k372) / k68
-        + k37 * k373 * k142 / k68 + k16 * k143 * k143 * k360 + k143 * k143 * k359 * k10;
-    let k375 = k28 * k15 / k68 + -(k64 * k216 * k26 * k9) / k147
-        + k64 * k28 * k216 * k32 / k147 + -(k30 * k9) / k68;
-    let k376 = k121 * k30 * k11 / k68 - k366 * k28
-        + k121 * k64 * k216 * k26 * k11 / k147;
-    let k377 = -(k121 * k15 * k11) / k68 + k366 * k9
-        + -(k121 * k64 * k216 * k32 * k11) / k147;
-    let k378 = k61 + rF * k375 * k139 + rF * k162 * k32 * k10 / k68
-        - k121 * k101 * k93 * k12 * k11 * k10 - k121 * k103 * k117 * k11 * k10
-        + k14 * k176 * k10 + k75 * k179 * k10 + rF * k35 * k377
-        + rF * k26 * k166 * k10 / k68 + rF * k75 * k159 * k10 / k68 + rF * k376 * k34;
-    let k379 = k121 * k103 * k16 * k117 * k11 + rF * k31 * k377
-        + k121 * k101 * k93 * k12 * k16 * k11 + -(rF * k75 * k16 * k159) / k68
-        - k14 * k16 * k176 + rF * k376 * k17 + rF * k124 * k375
-        + -(rF * k16 * k162 * k32) / k68 + k127 + -(rF * k16 * k26 * k166) / k68
-        - k75 * k16 * k179;
-    let k380 = -(k378 * k10);
-    let k381 = k379 * k16;
-    let k382 = k380 + rR * k14 * k145 * k10 * k10 + k381 + rR * k14 * k16 * k16 * k145;
-    let k383 = rF * k64 * k64;
-    let k384 = 2.0 * k383 / k68;
-    let k385 = rF * k216 * k216;
-    let k386 = -k383 / k147;
-    let k387 = rF * k64 * k64 * k216 * k216;
-    let k388 = rF * k65 * k65 / k147;
-    let k389 = ::libm::pow(k67, 2.5);
-    let k390 = k386 + rR * k12 + -(2.0 * k385) / k68
-        + -(3.0 * rF * k216 * k216 * k65 * k65) / k389 + k384 + k385 / k147 + k388
-        + -(5.0 * k387) / k147 - k121 * k12 * k81 + 3.0 * k387 / k389 + k12 * k6 * k111
-        + (k3 * k12 * k1 * k1 * k6 + k2 * k3 * k12 * k1 * k8 + k2 * k2 * k12 * k6
-            - k2 * k12 * k1 * k8 - k304) * k99
-        - k96
-            * (-(k2 * k2 * k3 * k12 * k8) + k307 + k2 * k12 * k1 * k6
-                - k2 * k3 * k12 * k1 * k6 - k12 * k1 * k1 * k8) - rR * k12 * k8;
-    let k391 = rF * k121 * k14 * k64 * k11;
-    let k392 = rF * k93 * k12 * k216 * k11;
-    let k393 = rF * k93 * k12 * k64 * k64 * k216 * k11;
-    let k394 = -k153;
-    let k395 = k392 / k147 + k14 * k8 * k111
-        + -(rF * k121 * k14 * k64 * k65 * k11) / k147
-        + -(3.0 * rF * k93 * k12 * k216 * k65 * k65 * k11) / k389 - k69 * k14 * k81
-        + 3.0 * k393 / k389 + (k155 + k394 + k154 + k156) * k14 * k99
-        - k14 * k96 * (k150 + k149 - k152 + k148) + -(5.0 * k393) / k147
-        + -(2.0 * k391) / k68 + -(2.0 * k392) / k68 + rR * k14 * k6 + k391 / k147;
-    let k396 = k0 * k15 / k68 + -(k64 * k4 * k216 * k26) / k147 + -(k4 * k30) / k68
-        + k0 * k64 * k216 * k32 / k147;
-    let k397 = k3 * k30 / k68 - k366 * k0 * k11 + k3 * k64 * k216 * k26 / k147;
-    let k398 = -(k3 * k15) / k68 + -(k3 * k64 * k216 * k32) / k147 + k366 * k4 * k11;
-    let k399 = rF * k124 * k396 * k11 + k12 * k16 * k8 * k83 + rF * k31 * k398
-        + k103 * k3 * k16 * k117 - k75 * k103 * k16 * k11
-        + -(rF * k195 * k16 * k32) / k68 + -(rF * k199 * k16 * k26) / k68
-        + k101 * k93 * k3 * k12 * k16 + k12 * k16 * k87 * k6
-        + -(rF * k75 * k192 * k16 * k11) / k68 + rF * k397 * k17;
-    let k400 = rF * k396 * k139 * k11 + rF * k195 * k32 * k10 / k68
-        + rF * k199 * k26 * k10 / k68 + rF * k35 * k398
-        + rF * k75 * k192 * k11 * k10 / k68 + rF * k397 * k34 - k12 * k87 * k6 * k10
-        - k12 * k8 * k83 * k10 + k75 * k103 * k11 * k10 - k101 * k93 * k3 * k12 * k10
-        - k103 * k3 * k117 * k10;
-    let k401 = rR * k12 * k49 * k10 * k10 - k400 * k10 + k399 * k16
-        + rR * k12 * k49 * k16 * k16;
-    let k402 = k399 * k143 * k143 * k10 + k213 * k373 * k142 + k16 * k143 * k143 * k400
-        - k213 * k143 * k372 - k401 * k143 * k142;
-    let k403 = k390 * k12 * k143 * k214 * k157 - k395 * k143 * k214 * k218
-        - k12 * k12 * (k379 * k10 + k16 * k378) * k143 * k143 * k157 * k157
-        + k12 * k402 * k157 * k218 + k12 * k12 * k373 * k157 * k157 * k185 * k142
-        + k12 * k12 * k143 * k157 * k157 * k142 * k382
-        - k12 * k12 * k143 * k157 * k157 * k372 * k185;
-    let k404 = k44 * k12 * k40 * k143 * k143 * k10;
-    let k405 = -k404 - k365 * k12 * k213 * k143 + k404 - k51 * k401 * k143
-        + k213 * k51 * k373;
-    let k406 = -(k12 * k219 * k51 * k37 * k373 * k157 * k144) / k68
-        + -(k14 * k12 * k12 * k143 * k143 * k157 * k157 * k145 * k144 * k144 * k10) / k68
-        + -(k395 * k220 * k143 * k218 * k144 * k144) / k68
-        + k365 * k12 * k12 * k219 * k37 * k143 * k157 * k144 / k68
-        + k405 * k12 * k157 * k218 * k144 * k144 / k68
-        + k12 * k12 * k51 * k373 * k157 * k157 * k144 * k144 * k185 / k68
-        - k12 * k219 * k51 * k37 * k374 * k157
-        + -(k365 * k50 * k12 * k143 * k157 * k157 * k144 * k144 * k185) / k68
-        + k390 * k12 * k220 * k143 * k157 * k144 * k144 / k68
-        + k51 * k37 * k403 * k144 / k68
-        + k12 * k12 * k51 * k143 * k157 * k157 * k144 * k144 * k382 / k68
-        + k12 * k219 * k361 * k51 * k143 * k157 * k144;
-    let k407 = -(k224 * k31 * k64 * k32) / k147 + k224 * k64 * k17 * k26 / k147
-        + k124 * k4 * k26 / k68 + -(k0 * k124 * k32) / k68 + k75 * k0 * k17 / k68
-        + -(k75 * k31 * k4) / k68;
-    let k408 = -(k0 * k32 * k139) / k68 + k224 * k64 * k34 * k26 / k147
-        + k4 * k26 * k139 / k68 + k75 * k0 * k34 / k68 + -(k35 * k224 * k64 * k32) / k147
-        + -(k35 * k75 * k4) / k68;
-    let k409 = -(k408 * k10) + k16 * k407;
-    let k410 = k223 + k116;
-    let k411 = -(k224 * k64 * k64) / k147 + -k224 / k68 + k224 * k75 * k64 / k147
-        + k410 / k68;
-    let k412 = k75 * k75 * k0 / k68 - k411 * k26 + k410 * k26 / k68
-        + k224 * k75 * k64 * k26 / k147 + -(k75 * k0 * k72) / k68;
-    let k413 = k75 * k4 * k72 / k68 + k411 * k32 + -(k410 * k32) / k68
-        + -(k224 * k75 * k64 * k32) / k147 + -(k75 * k75 * k4) / k68;
-    let k414 = k121 * k3 * k10 - k106;
-    let k415 = rF * k31 * k413 + rF * k0 * k124 * k76 * k32 / k68 + rF * k412 * k17
-        - k101 * k95 * k410 + k120 * k414 - k103 * k410 * k107
-        + rF * k73 * k124 * k4 * k26 / k68;
-    let k416 = k135 + k121 * k3 * k16;
-    let k417 = k416 * k120 + rF * k412 * k34 - k103 * k410 * k136
-        + rF * k0 * k76 * k32 * k139 / k68 + rF * k35 * k413 - k101 * k410 * k133
-        + rF * k73 * k4 * k26 * k139 / k68;
-    let k418 = k16 * k417 + k415 * k10;
-    let k419 = -(k417 * k10) + k16 * k415;
-    let k420 = k407 * k143 * k143 * k10 + -(k418 * k37 * k143) / k68
-        + k37 * k419 * k142 / k68 + k408 * k16 * k143 * k143 - k143 * k409 * k142;
-    let k421 = rF * k3 * k64;
-    let k422 = rF * k224 * k11;
-    let k423 = rF * k224 * k64 * k64 * k11;
-    let k424 = -(5.0 * k423) / k147 + -(3.0 * rF * k224 * k65 * k65 * k11) / k389
-        + 3.0 * k423 / k389 + -(rF * k3 * k64 * k65) / k147 + -(2.0 * k422) / k68
-        + k422 / k147 + -(2.0 * k421) / k68 + k421 / k147 + k1 * k11 * k99
-        + k2 * k96 * k11;
-    let k425 = -(k75 * k0 * k9) / k68 + k75 * k28 * k4 / k68
-        + -(k121 * k4 * k26 * k11) / k68 + k121 * k0 * k32 * k11 / k68
-        + -(k224 * k64 * k26 * k9) / k147 + k224 * k64 * k28 * k32 / k147;
-    let k426 = -(k411 * k28) + -(k121 * k0 * k72 * k11) / k68
-        + k75 * k121 * k0 * k11 / k68 + k224 * k121 * k64 * k26 * k11 / k147
-        + k121 * k3 * k26 / k68;
-    let k427 = k121 * k4 * k72 * k11 / k68 + -(k224 * k121 * k64 * k32 * k11) / k147
-        + k411 * k9 + -(k121 * k3 * k32) / k68 + -(k75 * k121 * k4 * k11) / k68;
-    let k428 = rF * k159 * k414 / k68 + rF * k0 * k124 * k166 / k68 + rF * k425 * k124
-        - k121 * k101 * k95 * k3 + rF * k426 * k17 + rF * k124 * k4 * k162 / k68
-        + k414 * k179 - k121 * k103 * k3 * k107 + rF * k427 * k31;
-    let k429 = rF * k159 * k416 / k68 + rF * k0 * k139 * k166 / k68 + rF * k35 * k427
-        - k121 * k101 * k3 * k133 + rF * k4 * k162 * k139 / k68 + k416 * k179
-        - k121 * k103 * k3 * k136 + rF * k426 * k34 + rF * k425 * k139;
-    let k430 = k16 * k428 - k429 * k10;
-    let k431 = k3 * k14 * k1 * k6 + k2 * k3 * k14 * k8 + k104;
-    let k432 = rF * k431 * k64;
-    let k433 = rF * k224 * k216;
-    let k434 = rF * k224 * k64 * k64 * k216;
-    let k435 = -k432 / k147 + -(2.0 * k433) / k68
-        + -(3.0 * rF * k224 * k216 * k65 * k65) / k389 + 3.0 * k434 / k389 + k433 / k147
-        + 2.0 * k432 / k68 + k1 * k216 * k99 + rF * k431 * k64 * k65 / k147
-        + k2 * k96 * k216 + -(5.0 * k434) / k147;
-    let k436 = -(k224 * k64 * k4 * k26 * k11) / k147 + k3 * k0 * k32 / k68
-        + k224 * k0 * k64 * k32 * k11 / k147 + -(k3 * k4 * k26) / k68;
-    let k437 = -(k26 * k11) / k68 - k411 * k0 * k11 + -(k3 * k0 * k72) / k68
-        + k224 * k3 * k64 * k26 / k147 + k75 * k3 * k0 / k68;
-    let k438 = k411 * k4 * k11 + k32 * k11 / k68 + k3 * k4 * k72 / k68
-        + -(k224 * k3 * k64 * k32) / k147 + -(k75 * k3 * k4) / k68;
-    let k439 = k101 * k95 * k11;
-    let k440 = k103 * k107 * k11 + rF * k195 * k124 * k4 / k68 + rF * k124 * k436
-        + rF * k199 * k0 * k124 / k68 + k103 * k414 * k11 + rF * k192 * k414 * k11 / k68
-        + k439 + rF * k31 * k438 + rF * k437 * k17;
-    let k441 = k101 * k133 * k11;
-    let k442 = rF * k199 * k0 * k139 / k68 + k441 + rF * k436 * k139 + k103 * k136 * k11
-        + rF * k192 * k416 * k11 / k68 + rF * k195 * k4 * k139 / k68 + rF * k437 * k34
-        + k103 * k416 * k11 + rF * k35 * k438;
-    let k443 = -(k442 * k10) + k16 * k440;
-    let k444 = -(k418 * k213 * k143) + k440 * k143 * k143 * k10 - k443 * k143 * k142
-        + k213 * k419 * k142 + k16 * k442 * k143 * k143;
-    let k445 = k435 * k143 * k214 * k157 + k12 * k143 * k430 * k157 * k157 * k142
-        - k12 * (k429 * k16 + k428 * k10) * k143 * k143 * k157 * k157
-        + k444 * k157 * k218 - k93 * k143 * k214 * k218 * k424
-        + k12 * k419 * k157 * k157 * k185 * k142
-        - k418 * k12 * k143 * k157 * k157 * k185;
-    let k446 = -(k443 * k143) + k213 * k419;
-    let k447 = -k43 + k42;
-    let k448 = k14 * k447 * k10;
-    let k449 = k448 - k41;
-    let k450 = k14 * k46 + k14 * k449;
-    let k451 = k14 * k16 * k447 + k55;
-    let k452 = k14 * k58 - k14 * k451;
-    let k453 = k450 * k10 - k16 * k452;
-    let k454 = k450 * k16 + k452 * k10;
-    let k455 = k142 * k453 + k143 * k454;
-    let k456 = k448 + k45;
-    let k457 = k456 * k16 * k143 * k143;
-    let k458 = k456 * k10;
-    let k459 = -k451 + k55 + k57;
-    let k460 = k16 * k459;
-    let k461 = -k460 + k458;
-    let k462 = k143 * k143 * k459 * k10;
-    let k463 = -k462 - k457 + k213 * k143 * k454 + k213 * k142 * k453
-        - k143 * k461 * k142;
-    let k464 = k12 * k143 * k157 * k454 * k185 + k218 * k463
-        + k12 * k157 * k185 * k142 * k453;
-    let k465 = k46 * k143 * k143 + rR * k213 * k51 * k453 - k450 * k213 * k143
-        - rR * k51 * k143 * k461 + k449 * k143 * k143;
-    let k466 = -k55 + k56;
-    let k467 = k59 - k54 + k14 * k40 * k466 + k52;
-    let k468 = rR * k467;
-    let k469 = rR * k60;
-    let k470 = -k78 + k79;
-    let k471 = -(k14 * k83 * k470);
-    let k472 = k94 - k90;
-    let k473 = -(k75 * k101 * k472);
-    let k474 = k468 - k126
-        - (k61 + -k74 / k68 + k473 - k114 + k108 - k89 + k471 - k125 + -k77 / k68)
-        + k469;
-    let k475 = k84 + k102 - k469 + k473 + k471 - k468;
-    let k476 = -(k16 * k37 * k143 * k475) + k474 * k37 * k142 * k10;
-    let k477 = k169 + k180 + k168 + k158 + k160 + k167
-        - (k169 + k180 + k121 * k101 * k472 * k11 + k158 + k160 + k167 + k177 + k163)
-        + k177 + k163;
-    let k478 = k40 * k466;
-    let k479 = k478 - k189;
-    let k480 = k83 * k470;
-    let k481 = k101 * k3 * k472;
-    let k482 = rR * k191 + k193 + k205 + k196 + k200 + k202 - k206 + k480 + rR * k479
-        + k204 + k481;
-    let k483 = k213 * k474 * k142 * k10 - k16 * k213 * k143 * k475
-        - rR * k16 * k191 * k143 * k143 - k482 * k143 * k142 * k10
-        - k16 * (k193 + k205 + k196 + k200 + k202 + k480 + k204 + k481) * k143 * k143
-        + k16 * k143 * k143 * k206 - rR * k16 * k143 * k143 * k479;
-    let k484 = -(k477 * k12 * k143 * k157 * k142 * k10)
-        - k12 * k16 * k143 * k157 * k475 * k185 + k218 * k483
-        + k12 * k474 * k157 * k185 * k142 * k10 - k477 * k12 * k16 * k143 * k143 * k157;
-    let k485 = -(k482 * k51 * k143 * k10) + k40 * k466 * k143 * k143
-        - k44 * k143 * k143 * k53 - k213 * k143 * k467 + k213 * k474 * k51 * k10;
-    let k486 = k24 * k10 + k14 * k16 * k28;
-    let k487 = -(k14 * k16 * k9) + k13 * k10;
-    let k488 = -(k12 * k28 * k17) / k68 + -(k486 * k32) / k68
-        + -(k93 * k31 * k12 * k64 * k32 * k11) / k147 + -(k487 * k26) / k68
-        + k93 * k12 * k64 * k17 * k26 * k11 / k147 + k31 * k12 * k9 / k68;
-    let k489 = -(k14 * k28 * k10) + k16 * k24;
-    let k490 = k14 * k9 * k10 + k13 * k16;
-    let k491 = k35 * k12 * k9 / k68 + -(k12 * k28 * k34) / k68
-        + k93 * k12 * k64 * k34 * k26 * k11 / k147 + -(k490 * k26) / k68
-        + -(k489 * k32) / k68 + -(k35 * k93 * k12 * k64 * k32 * k11) / k147;
-    let k492 = -(k491 * k10) + k16 * k488;
-    let k493 = k66 / k147 + k75 * k64 / k147;
-    let k494 = k93 * k26 * k11 / k68 - k93 * k26 * k493 * k11
-        + k75 * k93 * k64 * k26 * k11 / k147 + -(k75 * k28) / k68 + k161 / k68;
-    let k495 = -k165;
-    let k496 = k93 * k493 * k32 * k11 + -(k93 * k32 * k11) / k68 + k495 / k68
-        + k75 * k9 / k68 + -(k75 * k93 * k64 * k32 * k11) / k147;
-    let k497 = k93 * k10 + k69 * k14 * k16;
-    let k498 = k121 * k14 * k16 + k90;
-    let k499 = k170 - k172 - k175 + k173;
-    let k500 = k178 - k121 * k103 * k3;
-    let k501 = -(rF * k73 * k487 * k26) / k68 + rF * k486 * k76 * k32 / k68
-        + k75 * k103 * k3 * k498 + k14 * k470 * k87 - k93 * k103 * k12 * k107 * k11
-        - k101 * k93 * k95 * k12 * k11 + rF * k12 * k494 * k17 + k12 * k12 * k16 * k499
-        + k95 * k120 * k11 - k14 * k83 * k88 - k75 * k101 * k497 + rF * k31 * k12 * k496
-        - k12 * k500 * k124;
-    let k502 = -(k69 * k14 * k10) + k93 * k16;
-    let k503 = -k132 + k121 * k14 * k10;
-    let k504 = -(k75 * k101 * k502) - k12 * k500 * k139 + rF * k35 * k12 * k496
-        + rF * k489 * k76 * k32 / k68 - k101 * k93 * k12 * k133 * k11
-        + rF * k12 * k494 * k34 - k75 * k103 * k3 * k503 - k14 * k83 * k130
-        - k12 * k12 * k499 * k10 + k120 * k133 * k11 - k14 * k128 * k87
-        + -(rF * k73 * k490 * k26) / k68 - k93 * k103 * k12 * k136 * k11;
-    let k505 = -(rR * k450 * k44 * k16) + k504 * k16 - rR * k44 * k452 * k10
-        + k501 * k10;
-    let k506 = rR * k450 * k44 * k10 - rR * k44 * k16 * k452 + k16 * k501 - k504 * k10;
-    let k507 = k16 * k143 * k143 * k491 + -(k505 * k37 * k143) / k68 - k143 * k492 * k142
-        + k506 * k37 * k142 / k68 + k488 * k143 * k143 * k10;
-    let k508 = k93 * k12 * k64 * k28 * k32 * k11 / k147
-        + -(k93 * k12 * k64 * k26 * k9 * k11) / k147 + k24 * k32 / k68 + k13 * k26 / k68;
-    let k509 = -(k93 * k12 * k28 * k493 * k11) + -(k121 * k12 * k28 * k11) / k68
-        + -(k24 * k72) / k68 + k69 * k26 * k11 / k68
-        + k121 * k93 * k12 * k64 * k26 * k11 * k11 / k147;
-    let k510 = -(k121 * k93 * k12 * k64 * k32 * k11 * k11) / k147 + -(k13 * k72) / k68
-        + -(k69 * k32 * k11) / k68 + k121 * k12 * k9 * k11 / k68
-        + k93 * k12 * k493 * k9 * k11;
-    let k511 = k101 * k93 - k69 * k103 * k3;
-    let k512 = -(rF * k490 * k162) / k68 - k121 * k103 * k3 * k503 * k11
-        + rF * k35 * k510 - k12 * k113 * k10 + k133 * k179 * k11
-        - k69 * k101 * k133 * k11 + k511 * k139 + rF * k159 * k133 * k11 / k68
-        + rF * k489 * k166 / k68 - k121 * k101 * k502 * k11 - k69 * k103 * k136 * k11
-        + rF * k509 * k34 + rF * k508 * k139;
-    let k513 = k12 * k16 * k113 + k121 * k103 * k3 * k498 * k11 - k69 * k101 * k95 * k11
-        + -(rF * k162 * k487) / k68 + k511 * k124 + k95 * k179 * k11 + rF * k31 * k510
-        + rF * k95 * k159 * k11 / k68 - k121 * k101 * k11 * k497 + rF * k509 * k17
-        + rF * k486 * k166 / k68 + rF * k124 * k508 - k69 * k103 * k107 * k11;
-    let k514 = -(k512 * k10) + k16 * k513;
-    let k515 = rF * k69 * k64 * k11;
-    let k516 = rF * k93 * k93 * k12 * k11 * k11;
-    let k517 = rF * k93 * k93 * k12 * k64 * k64 * k11 * k11;
-    let k518 = 2.0 * k515 / k68
-        - k96 * (-(k2 * k2 * k3 * k8) + k394 + k154 - k1 * k1 * k8) + -(2.0 * k516) / k68
-        + 3.0 * k517 / k389 + -(5.0 * k517) / k147
-        + -(3.0 * rF * k93 * k93 * k12 * k65 * k65 * k11 * k11) / k389 + -k515 / k147
-        + k171 + k172 - k121 * k81 + rF * k69 * k64 * k65 * k11 / k147 + k516 / k147
-        + (k2 * k2 * k6 + k3 * k1 * k1 * k6 + k152 + k151) * k99;
-    let k519 = -(k0 * k9) / k68 + k93 * k0 * k64 * k32 * k11 / k147
-        + -(k93 * k64 * k4 * k26 * k11) / k147 + k28 * k4 / k68;
-    let k520 = -(k93 * k0 * k493 * k11 * k11) + -(k3 * k28) / k68
-        + k93 * k3 * k64 * k26 * k11 / k147;
-    let k521 = -(k93 * k3 * k64 * k32 * k11) / k147 + k93 * k4 * k493 * k11 * k11
-        + k3 * k9 / k68;
-    let k522 = k103 * k3 * k3 * k498 + rF * k199 * k486 / k68 - k83 * k88
-        - k101 * k3 * k497 + k470 * k87 + rF * k519 * k12 * k124 * k11
-        + k103 * k95 * k11 * k11 + -(rF * k195 * k487) / k68 + rF * k31 * k12 * k521
-        + rF * k12 * k17 * k520 + rF * k95 * k192 * k11 * k11 / k68;
-    let k523 = -(rF * k195 * k490) / k68 - k128 * k87 + rF * k199 * k489 / k68
-        + rF * k12 * k520 * k34 + rF * k519 * k12 * k139 * k11 + rF * k35 * k12 * k521
-        - k101 * k3 * k502 + k103 * k133 * k11 * k11 - k83 * k130 - k103 * k3 * k3 * k503
-        + rF * k192 * k133 * k11 * k11 / k68;
-    let k524 = k16 * k522 - rR * k44 * k16 * k459 - k523 * k10 + rR * k456 * k44 * k10;
-    let k525 = -(rR * k44 * k143 * k143 * k459 * k10) - k143 * k524 * k142
-        + k522 * k143 * k143 * k10 + k523 * k16 * k143 * k143 - k505 * k213 * k143
-        - rR * k456 * k44 * k16 * k143 * k143 + k213 * k506 * k142;
-    let k526 = k525 * k157 * k218 - k12 * k505 * k143 * k157 * k157 * k185
-        - k143 * k214 * k218 * k518
-        - k12 * (k16 * k512 + k513 * k10) * k143 * k143 * k157 * k157
-        + k12 * k506 * k157 * k157 * k185 * k142 + k395 * k143 * k214 * k157
-        + k12 * k514 * k143 * k157 * k157 * k142;
-    let k527 = k213 * k506 * k51 - k450 * k44 * k213 * k143 - k51 * k143 * k524
-        + k44 * k449 * k143 * k143 + k44 * k46 * k143 * k143;
-    let k528 = u_theta * k12
-        * (-(k219 * k506 * k51 * k37 * k157 * k144) / k68
-            + -(k220 * k143 * k218 * k144 * k144 * k518) / k68
-            + k12 * k506 * k51 * k157 * k157 * k144 * k144 * k185 / k68
-            - k507 * k219 * k51 * k37 * k157
-            + k450 * k44 * k219 * k37 * k143 * k157 * k144 / k68
-            + k12 * k514 * k51 * k143 * k157 * k157 * k144 * k144 / k68
-            + k527 * k157 * k218 * k144 * k144 / k68
-            + -(k450 * k44 * k12 * k143 * k157 * k157 * k144 * k144 * k185) / k68
-            + k219 * k51 * k143 * k492 * k157 * k144
-            + k395 * k220 * k143 * k157 * k144 * k144 / k68
-            + k526 * k51 * k37 * k144 / k68);
-    let k529 = k21 - k22;
-    let k530 = k8 * k529 + k20;
-    let k531 = k12 * k530;
-    let k532 = k25 + k531;
-    let k533 = k197 - k198;
-    let k534 = k531 - k18;
-    let k535 = k3 * k534 + k194;
-    let k536 = k6 * k529 - k27;
-    let k537 = k14 * k530 + k29;
-    let k538 = -(k537 * k16) + k536 * k10;
-    let k539 = -(k31 * k535) + k195 * k538 + k199 * k17 + k17 * k533
-        + k0 * k124 * k532 * k11;
-    let k540 = k16 * k536 + k537 * k10;
-    let k541 = -(k35 * k535) + k199 * k34 + k195 * k540 + k533 * k34
-        + k0 * k532 * k139 * k11;
-    let k542 = -(k541 * k10) + k539 * k16;
-    let k543 = k31 * k76 * k534 + k76 * k17 * k32 + k73 * k538 * k26 + k73 * k17 * k32;
-    let k544 = k73 * k540 * k26 + k73 * k34 * k32 + k76 * k34 * k32 + k35 * k76 * k534;
-    let k545 = k16 * k543 - k544 * k10;
-    let k546 = k545 * k213 - k143 * k542;
-    let k547 = k16 * k544 + k543 * k10;
-    let k548 = -(k26 * k536) + k28 * k534;
-    let k549 = k495 + k164;
-    let k550 = k72 * k536 - k121 * k534 * k11;
-    let k551 = k124 * k548 + k31 * k550 + k17 * k549 + k162 * k538 + k17 * k166;
-    let k552 = k35 * k550 + k540 * k162 + k548 * k139 + k34 * k166 + k34 * k549;
-    let k553 = k16 * k551 - k552 * k10;
-    let k554 = k541 * k16 * k143 * k143 - k213 * k143 * k547 + k545 * k213 * k142
-        + k539 * k143 * k143 * k10 - k143 * k542 * k142;
-    let k555 = -(k12 * k143 * k143 * k157 * (k16 * k552 + k551 * k10)) + k554 * k218
-        + k553 * k12 * k143 * k157 * k142 + k545 * k12 * k157 * k185 * k142
-        - k12 * k143 * k157 * k547 * k185;
-    let k556 = rF * k37 * k144 * k555;
-    let k557 = rF * k553 * k12 * k143 * k157 * k144 * k144;
-    let k558 = -(k35 * k534) + k540 * k26;
-    let k559 = -(k31 * k534) + k538 * k26;
-    let k560 = k16 * k559 - k558 * k10;
-    let k561 = -(rF * k37 * k143 * k547) / k68 + k16 * k143 * k143 * k558
-        - k560 * k143 * k142 + k143 * k143 * k559 * k10 + rF * k545 * k37 * k142 / k68;
-    let k562 = k561 * k219 * k37;
-    let k563 = k219 * k560 * k143 * k144;
-    let k564 = -(rF * k545 * k219 * k37 * k144) / k68
-        + rF * k545 * k12 * k157 * k144 * k144 * k185 / k68 - k562 + k556 / k68
-        + rF * k218 * k144 * k144 * k546 / k68 + k557 / k68 + k563;
-    let k565 = u_phi * k406
-        + u_delta * k12
-            * (k446 * k51 * k157 * k218 * k144 * k144 / k68
-                - k420 * k219 * k51 * k37 * k157
-                + -(k219 * k51 * k37 * k419 * k157 * k144) / k68
-                + k12 * k51 * k143 * k430 * k157 * k157 * k144 * k144 / k68
-                + k12 * k51 * k419 * k157 * k157 * k144 * k144 * k185 / k68
-                + k445 * k51 * k37 * k144 / k68 + k219 * k51 * k143 * k409 * k157 * k144
-                + -(k93 * k220 * k143 * k218 * k424 * k144 * k144) / k68
-                + k435 * k220 * k143 * k157 * k144 * k144 / k68)
-        + u_psi
-            * (k12 * k474 * k51 * k157 * k144 * k144 * k185 * k10
-                - k219 * k474 * k51 * k37 * k144 * k10 + k485 * k218 * k144 * k144
-                - k476 * k219 * k51 * k37 + k51 * k37 * k144 * k484
-                + k219 * k37 * k143 * k144 * k467
-                - k12 * k143 * k157 * k144 * k144 * k185 * k467
-                - k477 * k12 * k51 * k143 * k157 * k144 * k144 * k10
-                + k12 * k12 * k16 * k143 * k143 * k157 * k145 * k144 * k144) * k12 * k157
-            / k68 + k528 + u_thetaF * k12 * k564 * k51 * k157 / k68
-        + u_thetaR * k44 * k12 * k157
-            * (rR * k12 * k51 * k157 * k144 * k144 * k185 * k453
-                - rR * k455 * k219 * k51 * k37 * k37
-                - k450 * k12 * k143 * k157 * k144 * k144 * k185
-                - rR * k219 * k51 * k37 * k144 * k453 + k218 * k465 * k144 * k144
-                + k450 * k219 * k37 * k143 * k144 + rR * k51 * k37 * k144 * k464) / k68;
-    let k566 = k0 * k64 * k216 * k26 / k147 + k64 * k4 * k216 * k32 / k147
-        + k0 * k30 / k68 + k4 * k15 / k68;
-    let k567 = rF * k16 * k4 * k32 * k72 / k68 + -(rF * k75 * k16 * k227) / k68
-        + rF * k566 * k124 - k75 * k101 * k16 - rF * k366 * k4 * k17
-        + rF * k0 * k16 * k26 * k72 / k68 - rF * k366 * k31 * k0;
-    let k568 = -(rF * k366 * k4 * k34) + k75 * k101 * k10 + rF * k566 * k139
-        + -(rF * k0 * k26 * k72 * k10) / k68 + -(rF * k4 * k32 * k72 * k10) / k68
-        + rF * k75 * k227 * k10 / k68 - rF * k35 * k366 * k0;
-    let k569 = k567 * k16 - k568 * k10;
-    let k570 = -(k12 * k12 * k143 * k143 * k157 * k157 * (k16 * k568 + k567 * k10))
-        + k12 * k435 * k143 * k214 * k157 - k395 * k64 * k226 * k143 * k214
-        + k569 * k12 * k12 * k143 * k157 * k157 * k142
-        + k12 * k12 * k230 * k143 * k157 * k157 * k372 + k12 * k402 * k64 * k226 * k157
-        - k12 * k12 * k230 * k373 * k157 * k157 * k142;
-    let k571 = u_phi
-        * (k365 * k12 * k12 * k37 * k143 * k157 * k144 * k231 / k68
-            + k405 * k12 * k64 * k226 * k157 * k144 * k144 / k68
-            + -(k12 * k51 * k37 * k373 * k157 * k144 * k231) / k68
-            + k51 * k37 * k144 * k570 / k68
-            + k12 * k361 * k51 * k143 * k157 * k144 * k231
-            + k12 * k435 * k220 * k143 * k157 * k144 * k144 / k68
-            + -(k12 * k12 * k230 * k51 * k373 * k157 * k157 * k144 * k144) / k68
-            - k12 * k51 * k37 * k374 * k157 * k231
-            + -(k395 * k64 * k220 * k226 * k143 * k144 * k144) / k68
-            + k569 * k12 * k12 * k51 * k143 * k157 * k157 * k144 * k144 / k68
-            + k365 * k50 * k12 * k230 * k143 * k157 * k157 * k144 * k144 / k68);
-    let k572 = k75 * k0 * k0 / k68 + k224 * k0 * k64 * k26 / k147
-        + k224 * k64 * k4 * k32 / k147 + k75 * k4 * k4 / k68;
-    let k573 = k101 * k416 - rF * k411 * k4 * k34 - rF * k411 * k35 * k0
-        + -(rF * k0 * k0 * k139 * k72) / k68 + rF * k227 * k416 / k68 + rF * k572 * k139
-        + -(rF * k4 * k4 * k139 * k72) / k68;
-    let k574 = rF * k124 * k572 + -(rF * k0 * k0 * k124 * k72) / k68
-        + -(rF * k124 * k4 * k4 * k72) / k68 - rF * k411 * k31 * k0
-        + rF * k227 * k414 / k68 + k101 * k414 - rF * k411 * k4 * k17;
-    let k575 = k574 * k16 - k573 * k10;
-    let k576 = rF * k224 * k224;
-    let k577 = rF * k224 * k224 * k64 * k64;
-    let k578 = k224 * k1 * k99 + k576 / k147 + k386 + -(2.0 * k576) / k68 + k384 + k388
-        + 3.0 * k577 / k389 + -(3.0 * rF * k224 * k224 * k65 * k65) / k389
-        + -(5.0 * k577) / k147 + k224 * k2 * k96;
-    let k579 = k444 * k64 * k226 * k157 + k418 * k12 * k230 * k143 * k157 * k157
-        + k12 * k143 * k157 * k157 * k575 * k142 + k578 * k143 * k214 * k157
-        - k93 * k64 * k226 * k143 * k214 * k424
-        - k12 * k143 * k143 * k157 * k157 * (k16 * k573 + k574 * k10)
-        - k12 * k230 * k419 * k157 * k157 * k142;
-    let k580 = -(k12 * k230 * k157 * k142 * k453) + k64 * k226 * k463
-        - k12 * k230 * k143 * k157 * k454;
-    let k581 = k64 * k226 * k483 - k12 * k474 * k230 * k157 * k142 * k10
-        + k12 * k16 * k230 * k143 * k157 * k475;
-    let k582 = -(k4 * k9) / k68 + k93 * k0 * k64 * k26 * k11 / k147 + -(k0 * k28) / k68
-        + k93 * k64 * k4 * k32 * k11 / k147;
-    let k583 = -(rF * k93 * k31 * k12 * k0 * k493 * k11)
-        - rF * k93 * k12 * k4 * k17 * k493 * k11 + rF * k4 * k487 * k72 / k68
-        + rF * k12 * k124 * k582 + k439 + rF * k95 * k227 * k11 / k68
-        + -(rF * k0 * k486 * k72) / k68;
-    let k584 = -(rF * k0 * k489 * k72) / k68 + rF * k12 * k582 * k139 + k441
-        + rF * k490 * k4 * k72 / k68 - rF * k93 * k12 * k4 * k34 * k493 * k11
-        + rF * k227 * k133 * k11 / k68 - rF * k35 * k93 * k12 * k0 * k493 * k11;
-    let k585 = k583 * k16 - k584 * k10;
-    let k586 = k93 * k12 * k143 * k214 * k157 * k424
-        + k12 * k143 * k585 * k157 * k157 * k142 - k64 * k226 * k143 * k214 * k518
-        + k525 * k64 * k226 * k157 + k12 * k505 * k230 * k143 * k157 * k157
-        - k12 * k143 * k143 * k157 * k157 * (k583 * k10 + k16 * k584)
-        - k12 * k506 * k230 * k157 * k157 * k142;
-    let k587 = u_theta * k12
-        * (k450 * k44 * k12 * k230 * k143 * k157 * k157 * k144 * k144 / k68
-            + k93 * k12 * k220 * k143 * k157 * k424 * k144 * k144 / k68
-            - k507 * k51 * k37 * k157 * k231
-            + -(k506 * k51 * k37 * k157 * k144 * k231) / k68
-            + k12 * k51 * k143 * k585 * k157 * k157 * k144 * k144 / k68
-            + -(k12 * k506 * k230 * k51 * k157 * k157 * k144 * k144) / k68
-            + k51 * k37 * k586 * k144 / k68
-            + k450 * k44 * k37 * k143 * k157 * k144 * k231 / k68
-            + k527 * k64 * k226 * k157 * k144 * k144 / k68
-            + k51 * k143 * k492 * k157 * k144 * k231
-            + -(k64 * k220 * k226 * k143 * k144 * k144 * k518) / k68);
-    let k588 = -(k538 * k72) + k124 * k532 - k31 * k72;
-    let k589 = k532 * k139 - k35 * k72 - k540 * k72;
-    let k590 = k588 * k16 - k589 * k10;
-    let k591 = -(k12 * k4 * k143 * k143 * k157 * (k588 * k10 + k16 * k589))
-        - k545 * k12 * k230 * k157 * k142 + k554 * k64 * k226
-        + k590 * k12 * k4 * k143 * k157 * k142 + k12 * k230 * k143 * k157 * k547;
-    let k592 = rF * k37 * k591 * k144;
-    let k593 = rF * k590 * k12 * k4 * k143 * k157 * k144 * k144;
-    let k594 = k561 * k37 * k231;
-    let k595 = k560 * k143 * k144 * k231;
-    let k596 = k593 / k68 + -(rF * k545 * k37 * k144 * k231) / k68 + k592 / k68
-        + rF * k64 * k226 * k144 * k144 * k546 / k68
-        + -(rF * k545 * k12 * k230 * k157 * k144 * k144) / k68 - k594 + k595;
-    let k597 = u_thetaF * k596 * k12 * k51 * k157 / k68 + k571
-        + u_delta * k12
-            * (k446 * k64 * k51 * k226 * k157 * k144 * k144 / k68
-                + k12 * k51 * k143 * k157 * k157 * k144 * k144 * k575 / k68
-                + k579 * k51 * k37 * k144 / k68
-                + -(k93 * k64 * k220 * k226 * k143 * k424 * k144 * k144) / k68
-                - k420 * k51 * k37 * k157 * k231
-                + -(k12 * k230 * k51 * k419 * k157 * k157 * k144 * k144) / k68
-                + -(k51 * k37 * k419 * k157 * k144 * k231) / k68
-                + k578 * k220 * k143 * k157 * k144 * k144 / k68
-                + k51 * k143 * k409 * k157 * k144 * k231)
-        + u_thetaR * k44 * k12
-            * (-(rR * k455 * k51 * k37 * k37 * k231) + k64 * k226 * k465 * k144 * k144
-                + k450 * k12 * k230 * k143 * k157 * k144 * k144
-                + rR * k51 * k37 * k144 * k580
-                - rR * k12 * k230 * k51 * k157 * k144 * k144 * k453
-                - rR * k51 * k37 * k144 * k231 * k453 + k450 * k37 * k143 * k144 * k231)
-            * k157 / k68
-        + u_psi * k12
-            * (k51 * k37 * k144 * k581 + k12 * k230 * k143 * k157 * k144 * k144 * k467
-                + k64 * k226 * k485 * k144 * k144 - k476 * k51 * k37 * k231
-                - k12 * k474 * k230 * k51 * k157 * k144 * k144 * k10
-                + k37 * k143 * k144 * k231 * k467 - k474 * k51 * k37 * k144 * k231 * k10)
-            * k157 / k68 + k587;
-    let k598 = k16 * k16 + k10 * k10;
-    let k599 = -(k233 * k143 * k372) + k233 * k373 * k142
-        + k12 * k598 * k49 * k143 * k142;
-    let k600 = k420 * k37 * k234;
-    let k601 = k143 * k409 * k144 * k234;
-    let k602 = -(k418 * k143) + k419 * k142;
-    let k603 = k233 * k37 * k144 * k602;
-    let k604 = -k600 + k603 / k68 + -(k37 * k419 * k144 * k234) / k68 + k601
-        + k233 * k419 * k144 * k144 / k68;
-    let k605 = k460 - k458;
-    let k606 = rR * k233 * k143 * k454 + k457 + k462 - k143 * k605 * k142
-        + rR * k233 * k142 * k453;
-    let k607 = k478 + k190;
-    let k608 = k16 * k143 * k143 * k479 + k607 * k143 * k142 * k10
-        + k233 * k474 * k142 * k10 + k16 * k191 * k143 * k143 - k233 * k16 * k143 * k475;
-    let k609 = k456 * k44 * k16 * k143 * k143 + k233 * k506 * k142
-        + k44 * k143 * k143 * k459 * k10 - k233 * k505 * k143 - k44 * k143 * k605 * k142;
-    let k610 = -(k143 * k547) + k545 * k142;
-    let k611 = rF * k610 * k233 * k37 * k144;
-    let k612 = k561 * k37 * k234;
-    let k613 = k560 * k143 * k144 * k234;
-    let k614 = -k612 + rF * k545 * k233 * k144 * k144 / k68 + k613 + k611 / k68
-        + -(rF * k545 * k37 * k144 * k234) / k68;
-    let k615 = u_psi
-        * (-(rR * k474 * k51 * k37 * k144 * k234 * k10)
-            - rR * k233 * k143 * k144 * k144 * k467
-            + rR * k37 * k143 * k144 * k467 * k234 - k143 * k143 * k479 * k144 * k144
-            - rR * k476 * k51 * k37 * k234 + rR * k51 * k37 * k608 * k144
-            + rR * k51 * k607 * k143 * k144 * k144 * k10
-            + rR * k233 * k474 * k51 * k144 * k144 * k10) / k68
+            * (k151 - k138 * k93 * k251 + k138 * k87 * k254 + k296 * k89 + k154 + k158
+                + k162) - rR * mR * k17 * k21;
+    let k334 = -(k17 * k50 * k12);
+    let k335 = k17 * k1 * k144;
+    let k336 = -k212;
+    let k337 = k334 + k335 + k138 * k47 * k2 * k254 + k336 - k32 * k138 * k251
+        + k25 * k296 * k15;
+    let k338 = k1 * k144;
+    let k339 = -(k50 * k12);
+    let k340 = -k247;
+    let k341 = k246 - rR + k340;
+    let k342 = -(k32 * k138 * k59) + k334 + k335 + k25 * k130 * k15
+        - k138 * k47 * k56 * k2 + k336;
+    let k343 = -(mF * k281 * k286)
+        + mH * k337 * (k338 + k339 - k256 + k47 * k2 * k2 * k254 - k32 * k2 * k251)
+        + mB * k17 * k341 * (k246 + k340) - mH * k280 * k308 + mB * k17 * k310 * k310
+        + k275 * k305 * k15 + IFyy * k138 * k2 + IHyy * k138 * k2 + IByy * k17
+        + IFxx * k127 * k15
+        + mF * k342 * (k258 + k338 - k47 * k56 * k2 * k2 + k339 - k32 * k59 * k2)
+        + IRyy * k17 + k302 * k277 * k15;
+    let k344 = k14 * k136;
+    let k345 = k291 + k292 + k344;
+    let k346 = k344 + k297 + k298;
+    let k347 = (mF * k342 * k342 + IFxx * k47 * k47 * k14 * k14
+        + mB * k17 * k17 * k341 * k341 + mF * k293 * k345 + IFxx * k127 * k127
+        + IByy * k17 * k17 - k14 * k14 * k12 * k309 + mF * k286 * k286 + mH * k346 * k299
+        + IRxx * k14 * k14 * k1 * k1 + k307 * k305 + k306 * k302 + IFyy * k138 * k138
+        + IRyy * k17 * k17 + IRxx * k14 * k14 * k12 * k12 + k14 * k14 * k1 * k283)
+        + (mH * k337 * k337 + mB * k17 * k17 * k310 * k310 + mH * k308 * k308
+            + IHyy * k138 * k138 + mB * k14 * k14 * k310 * k310
+            + rR * rR * mR * k17 * k17);
+    let k348 = (rF * mF * k14 * k259 * k293 * k164 * k176 * k219 / k43
+        + IFyy * k138 * k214 * k164
+        + rF * IFyy * k138 * k25 * k14 * k164 * k176 * k219 * k15 / k43
+        + rF * k14 * k14 * k283 * k164 * k176 * k219 * k12 / k43
+        + rF * IFxx * k32 * k47 * k14 * k14 * k164 * k176 * k219 / k43
+        + rR * rF * k237 * k333 / k43
+        + rF * IFxx * k47 * k2 * k14 * k164 * k176 * k219 * k127 / k43
+        + rF * k307 * k14 * k272 * k164 * k176 * k219 / k43
+        + -(rF * k164 * k213 * k219 * k343) / k43
+        + mH * rF * k14 * k164 * k176 * k257 * k219 * k299 / k43
+        + rF * mF * k260 * k286 * k14 * k164 * k176 * k219 * k15 / k43
+        + rF * k306 * k14 * k269 * k164 * k176 * k219 / k43 + rR * rF * k220 * k331 / k43
+        + rF * k14 * k14 * k1 * k164 * k176 * k219 * k309 / k43
+        + mB * rF * k14 * k14 * k310 * k164 * k176 * k219 * k248 / k43
+        + rF * k240 * k347 / k43)
+        + (IHyy * rF * k138 * k25 * k14 * k164 * k176 * k219 * k15 / k43
+            + mH * rF * k14 * k308 * k164 * k176 * k219 * k15 * k261 / k43);
+    let k349 = rR - k5 * k59 * k2 - k56 * k2 * k2 * k4 - k56 * k4 * k15 * k15 + k54;
+    let k350 = wheelbase + c - k5 * k56 * k15 * k15 + k49 + k59 * k2 * k4
+        - k5 * k56 * k2 * k2;
+    let k351 = rR - k5 * k2 * k251 + k54 + k4 * k254 * k15 * k15 + k2 * k2 * k4 * k254;
+    let k352 = wheelbase + c + k5 * k2 * k2 * k254 + k49 + k5 * k254 * k15 * k15
+        + k2 * k4 * k251;
+    let k353 = IRyy + IByy + mB * k245 * k245 + mF * k349 * k349 + k275 * k4 * k15 * k15
+        + mF * k350 * k350 + IFyy * k2 * k2 + IFxx * k15 * k15 + IHyy * k2 * k2
+        + mH * k351 * k351 - k5 * k277 * k15 * k15 + xB * xB * mB + mH * k352 * k352;
+    let k354 = k43
+        * (rR * rF * k237 * k332 / k43
+            + rF * IFyy * k25 * k2 * k14 * k164 * k176 * k219 * k15 / k43
+            + IHyy * rF * k25 * k2 * k14 * k164 * k176 * k219 * k15 / k43
+            + IFyy * k2 * k214 * k164
+            + rF * k14 * k269 * k164 * k176 * k219 * k277 * k15 / k43
+            + rR * rF * k220 * k329 / k43
+            + -(rF * mF * k281 * k260 * k14 * k164 * k176 * k219 * k15) / k43
+            + rF * IFxx * k47 * k2 * k14 * k164 * k176 * k219 * k15 / k43
+            + rF * k240 * k343 / k43
+            + -(mH * rF * k14 * k280 * k164 * k176 * k219 * k15 * k261) / k43
+            + rF * k275 * k14 * k272 * k164 * k176 * k219 * k15 / k43
+            + -(rF * k353 * k164 * k213 * k219) / k43);
+    let k355 = rR * rF * k231 * k262 / k43 + rF * k241 * k311 / k43
+        + mH * rF * k32 * k14 * k251 * k164 * k176 * k219 * k15 * k15 * k261 / k43
+        + rF * k14 * k269 * k164 * k176 * k219 * k328 / k43
+        + rF * mF * k59 * k2 * k14 * k259 * k164 * k176 * k219 / k43
+        + mH * rF * k2 * k14 * k251 * k164 * k176 * k257 * k219 / k43
+        + rR * rF * k264 * k238 / k43
+        + -(rF * k34 * k229 * k164 * k282 * k219 * k15) / k43
+        + rF * IFxx * k32 * k14 * k164 * k176 * k219 / k43
+        + rF * mF * k32 * k260 * k59 * k14 * k164 * k176 * k219 * k15 * k15 / k43
+        + rF * k14 * k272 * k164 * k176 * k219 * k320 / k43
+        + IFyy * k25 * k164 * k230 * k15;
+    let k356 = k43
+        * (-(rF * k34 * k353 * k229 * k164 * k219) / k43
+            + rF * k14 * k4 * k164 * k176 * k219 * k277 * k15 / k43
+            + rF * k5 * k275 * k14 * k164 * k176 * k219 * k15 / k43
+            + -(mH * rF * k14 * k318 * k251 * k164 * k176 * k219 * k15) / k43
+            + -(rF * mF * k59 * k14 * k164 * k176 * k219 * k317 * k15) / k43
+            + rF * k241 * k343 / k43 + rR * rF * k332 * k238 / k43
+            + rR * rF * k329 * k231 / k43 + IFyy * k2 * k164 * k230) / k313;
+    let k357 = rF * k164 * k219;
+    let k358 = -k119 + k120;
+    let k359 = k123 - k117 + k17 * k108 * k358 + k118;
+    let k360 = rR * k359;
+    let k361 = k91 - k92;
+    let k362 = -(k138 * k59 * k361);
+    let k363 = -k148 + k149;
+    let k364 = -(k17 * k50 * k363);
+    let k365 = rR * k124;
+    let k366 = k360 - k163
+        - (k161 + -k152 / k43 + k362 - k154 + k159 - k158 + k364 - k156 + -k155 / k43)
+        + k365;
+    let k367 = k108 * k358;
+    let k368 = k367 - k181;
+    let k369 = k151 + k153 - k365 + k362 + k364 - k360;
+    let k370 = -(k0 * k217 * k164 * k369) + k366 * k217 * k180 * k21;
+    let k371 = k367 + k182;
+    let k372 = k0 * k164 * k164 * k368 + k371 * k164 * k180 * k21
+        + k232 * k366 * k180 * k21 + k0 * k183 * k164 * k164 - k232 * k0 * k164 * k369;
+    let k373 = k107 * k17 * k0 * k108;
+    let k374 = k373 - k21 + k181 + 2.0 * k17 * k111 * k0 - k373 + k182;
+    let k375 = k107 * k17 * k108 * k21;
+    let k376 = k199 + k200 - 2.0 * k17 * k111 * k21 - k0 + k375 - k375;
+    let k377 = k59 * k47 * k17 - k56 * k65;
+    let k378 = -k210 / k43 + k45 / k43 + -(k34 * k34 * k210) / k166
+        + k138 * k34 * k210 / k166;
+    let k379 = -(k138 * k34 * k210 * k29) / k166 + -(k45 * k29) / k43 + k81 * k36 / k43
+        + k378 * k29 + -(k138 * k81) / k43;
+    let k380 = k45 * k79 / k43 - k378 * k79 + k138 * k34 * k210 * k79 / k166
+        + -(k20 * k36) / k43 + k138 * k20 / k43;
+    let k381 = k17 * k14 * k0 * k144 * k12 + -(rF * k0 * k139 * k79 * k29) / k43
+        - k56 * k45 * k87 + k14 * k144 * k157 - 2.0 * k17 * k14 * k0 * k136 - k89 * k377
+        + k138 * k56 * k0 * k127 + k138 * k59 * k47 * k14 * k0
+        + k17 * k14 * k0 * k1 * k50 - k14 * k50 * k150
+        + -(rF * k142 * k0 * k79 * k29) / k43 - k138 * k0 * k130 - k59 * k93 * k45 + k84
+        + rF * k97 * k379 + rF * k100 * k380;
+    let k382 = -(k138 * k56 * k127 * k21) - k17 * k14 * k144 * k12 * k21
+        + rF * k142 * k79 * k29 * k21 / k43 - k95 + rF * k22 * k379 + k138 * k130 * k21
+        + k14 * k143 * k144 - k59 * k45 * k63 - k56 * k45 * k67 - k377 * k46
+        - k138 * k59 * k47 * k14 * k21 + 2.0 * k17 * k14 * k136 * k21 - k14 * k50 * k132
+        + rF * k380 * k82 + rF * k139 * k79 * k29 * k21 / k43
+        - k17 * k14 * k1 * k50 * k21;
+    let k383 = -(rR * k14 * k0 * k374) + rR * k376 * k14 * k21 + k0 * k381 - k382 * k21;
+    let k384 = -(rR * k14 * k374 * k21) - rR * k376 * k14 * k0 + k381 * k21 + k0 * k382;
+    let k385 = k0 * k0 + k21 * k21;
+    let k386 = -(k232 * k164 * k384) + k232 * k383 * k180
+        + k14 * k385 * k111 * k164 * k180;
+    let k387 = -(k22 * k34 * k210 * k29) / k166 + -(k22 * k81) / k43
+        + k34 * k210 * k82 * k79 / k166 + k82 * k20 / k43;
+    let k388 = -(k97 * k34 * k210 * k29) / k166 + k100 * k20 / k43 + -(k97 * k81) / k43
+        + k34 * k100 * k210 * k79 / k166;
+    let k389 = -(k387 * k21) + k0 * k388;
+    let k390 = -(k389 * k164 * k180) + -(k217 * k164 * k384) / k43
+        + k217 * k383 * k180 / k43 + k0 * k164 * k164 * k387 + k164 * k164 * k388 * k21;
+    let k391 = -(k227 * k97 * k34 * k29) / k166 + k227 * k34 * k100 * k79 / k166
+        + k89 * k6 * k79 / k43 + -(k3 * k89 * k29) / k43 + k138 * k3 * k100 / k43
+        + -(k138 * k97 * k6) / k43;
+    let k392 = k66 + k25 * k2 * k0;
+    let k393 = k226 + k126;
+    let k394 = -(k227 * k34 * k34) / k166 + -k227 / k43 + k227 * k138 * k34 / k166
+        + k393 / k43;
+    let k395 = k138 * k138 * k3 / k43 - k394 * k79 + k393 * k79 / k43
+        + k227 * k138 * k34 * k79 / k166 + -(k138 * k3 * k36) / k43;
+    let k396 = k138 * k6 * k36 / k43 + k394 * k29 + -(k393 * k29) / k43
+        + -(k227 * k138 * k34 * k29) / k166 + -(k138 * k138 * k6) / k43;
+    let k397 = k392 * k130 + rF * k395 * k82 - k56 * k393 * k67
+        + rF * k3 * k139 * k29 * k46 / k43 + rF * k22 * k396 - k59 * k393 * k63
+        + rF * k142 * k6 * k79 * k46 / k43;
+    let k398 = k25 * k2 * k21 - k86;
+    let k399 = rF * k97 * k396 + rF * k3 * k89 * k139 * k29 / k43 + rF * k395 * k100
+        - k59 * k93 * k393 + k130 * k398 - k56 * k393 * k87
+        + rF * k142 * k89 * k6 * k79 / k43;
+    let k400 = k0 * k397 + k399 * k21;
+    let k401 = -(k397 * k21) + k0 * k399;
+    let k402 = -(k3 * k29 * k46) / k43 + k227 * k34 * k82 * k79 / k166
+        + k6 * k79 * k46 / k43 + k138 * k3 * k82 / k43 + -(k22 * k227 * k34 * k29) / k166
+        + -(k22 * k138 * k6) / k43;
+    let k403 = -(k402 * k21) + k0 * k391;
+    let k404 = k391 * k164 * k164 * k21 + -(k400 * k217 * k164) / k43
+        + k217 * k401 * k180 / k43 + k402 * k0 * k164 * k164 - k164 * k403 * k180;
+    let k405 = k404 * k217 * k233;
+    let k406 = -(k400 * k164) + k401 * k180;
+    let k407 = k232 * k217 * k219 * k406;
+    let k408 = k164 * k403 * k219 * k233;
+    let k409 = -k405 + k407 / k43 + -(k217 * k401 * k219 * k233) / k43 + k408
+        + k232 * k401 * k219 * k219 / k43;
+    let k410 = -k104 + k106;
+    let k411 = k17 * k410 * k21;
+    let k412 = k411 - k112;
+    let k413 = k17 * k114 + k17 * k412;
+    let k414 = k17 * k0 * k410 + k119;
+    let k415 = k17 * k122 - k17 * k414;
+    let k416 = k413 * k21 - k0 * k415;
+    let k417 = -k414 + k119 + k121;
+    let k418 = k0 * k417;
+    let k419 = k411 + k113;
+    let k420 = k419 * k21;
+    let k421 = k418 - k420;
+    let k422 = k413 * k0 + k415 * k21;
+    let k423 = k180 * k416 + k164 * k422;
+    let k424 = k419 * k0 * k164 * k164;
+    let k425 = k164 * k164 * k417 * k21;
+    let k426 = rR * k232 * k164 * k422 + k424 + k425 - k164 * k421 * k180
+        + rR * k232 * k180 * k416;
+    let k427 = k9 - k10;
+    let k428 = k12 * k427 - k8;
+    let k429 = k1 * k427 + k18;
+    let k430 = k17 * k429 + k16;
+    let k431 = k0 * k428 + k430 * k21;
+    let k432 = k14 * k429;
+    let k433 = k432 - k77;
+    let k434 = k142 * k431 * k79 + k142 * k82 * k29 + k139 * k82 * k29
+        + k22 * k139 * k433;
+    let k435 = -(k430 * k0) + k428 * k21;
+    let k436 = k97 * k139 * k433 + k139 * k100 * k29 + k142 * k435 * k79
+        + k142 * k100 * k29;
+    let k437 = k0 * k434 + k436 * k21;
+    let k438 = -(k22 * k433) + k431 * k79;
+    let k439 = -(k97 * k433) + k435 * k79;
+    let k440 = k0 * k439 - k438 * k21;
+    let k441 = k0 * k436 - k434 * k21;
+    let k442 = -(rF * k217 * k164 * k437) / k43 + k0 * k164 * k164 * k438
+        - k440 * k164 * k180 + k164 * k164 * k439 * k21 + rF * k441 * k217 * k180 / k43;
+    let k443 = k442 * k217 * k233;
+    let k444 = k440 * k164 * k219 * k233;
+    let k445 = -(k164 * k437) + k441 * k180;
+    let k446 = rF * k445 * k232 * k217 * k219;
+    let k447 = -k443 + rF * k441 * k232 * k219 * k219 / k43 + k444 + k446 / k43
+        + -(rF * k441 * k217 * k219 * k233) / k43;
+    let k448 = -(k17 * k0 * k37) + k28 * k21;
+    let k449 = k19 * k21 + k17 * k0 * k13;
+    let k450 = k25 * k17 * k0 + k92;
+    let k451 = k41 / k166 + k138 * k34 / k166;
+    let k452 = k47 * k79 * k15 / k43 - k47 * k79 * k451 * k15
+        + k138 * k47 * k34 * k79 * k15 / k166 + -(k138 * k13) / k43 + k76 / k43;
+    let k453 = k69 - k72 - k68 + k73;
+    let k454 = k47 * k21 + k32 * k17 * k0;
+    let k455 = -k38;
+    let k456 = k47 * k451 * k29 * k15 + -(k47 * k29 * k15) / k43 + k455 / k43
+        + k138 * k37 / k43 + -(k138 * k47 * k34 * k29 * k15) / k166;
+    let k457 = k60 - k25 * k56 * k2;
+    let k458 = -(rF * k142 * k448 * k79) / k43 + rF * k449 * k139 * k29 / k43
+        + k138 * k56 * k2 * k450 + k17 * k363 * k144 - k47 * k56 * k14 * k87 * k15
+        - k59 * k47 * k93 * k14 * k15 + rF * k14 * k452 * k100 + k14 * k14 * k0 * k453
+        + k93 * k130 * k15 - k17 * k50 * k157 - k138 * k59 * k454 + rF * k97 * k14 * k456
+        - k14 * k457 * k89;
+    let k459 = -(k32 * k17 * k21) + k47 * k0;
+    let k460 = -(k17 * k13 * k21) + k0 * k19;
+    let k461 = -k62 + k25 * k17 * k21;
+    let k462 = k17 * k37 * k21 + k28 * k0;
+    let k463 = -(k138 * k59 * k459) - k14 * k457 * k46 + rF * k22 * k14 * k456
+        + rF * k460 * k139 * k29 / k43 - k59 * k47 * k14 * k63 * k15
+        + rF * k14 * k452 * k82 - k138 * k56 * k2 * k461 - k17 * k50 * k143
+        - k14 * k14 * k453 * k21 + k130 * k63 * k15 - k17 * k132 * k144
+        + -(rF * k142 * k462 * k79) / k43 - k47 * k56 * k14 * k67 * k15;
+    let k464 = rR * k413 * k107 * k21 - rR * k107 * k0 * k415 + k0 * k458 - k463 * k21;
+    let k465 = k22 * k14 * k37 / k43 + -(k14 * k13 * k82) / k43
+        + k47 * k14 * k34 * k82 * k79 * k15 / k166 + -(k462 * k79) / k43
+        + -(k460 * k29) / k43 + -(k22 * k47 * k14 * k34 * k29 * k15) / k166;
+    let k466 = -(rR * k413 * k107 * k0) + k463 * k0 - rR * k107 * k415 * k21
+        + k458 * k21;
+    let k467 = -(k14 * k13 * k100) / k43 + -(k449 * k29) / k43
+        + -(k47 * k97 * k14 * k34 * k29 * k15) / k166 + -(k448 * k79) / k43
+        + k47 * k14 * k34 * k100 * k79 * k15 / k166 + k97 * k14 * k37 / k43;
+    let k468 = -(k465 * k21) + k0 * k467;
+    let k469 = k0 * k164 * k164 * k465 + -(k466 * k217 * k164) / k43 - k164 * k468 * k180
+        + k464 * k217 * k180 / k43 + k467 * k164 * k164 * k21;
+    let k470 = k419 * k107 * k0 * k164 * k164 + k232 * k464 * k180
+        + k107 * k164 * k164 * k417 * k21 - k232 * k466 * k164
+        - k107 * k164 * k421 * k180;
+    let k471 = u_psi
+        * (-(rR * k366 * k115 * k217 * k219 * k233 * k21)
+            - rR * k232 * k164 * k219 * k219 * k359
+            + rR * k217 * k164 * k219 * k359 * k233 - k164 * k164 * k368 * k219 * k219
+            - rR * k370 * k115 * k217 * k233 + rR * k115 * k217 * k372 * k219
+            + rR * k115 * k371 * k164 * k219 * k219 * k21
+            + rR * k232 * k366 * k115 * k219 * k219 * k21) / k43
         + u_phi
-            * (rR * k233 * k51 * k373 * k144 * k144 / k68
-                + rR * k51 * k37 * k599 * k144 / k68 - rR * k51 * k37 * k374 * k234
-                + rR * k12 * k598 * k49 * k51 * k143 * k144 * k144 / k68
-                + -(k12 * k49 * k143 * k143 * k144 * k144 * k10) / k68
-                + rR * k365 * k12 * k37 * k143 * k144 * k234 / k68
-                + -(rR * k365 * k12 * k233 * k143 * k144 * k144) / k68
-                + rR * k361 * k51 * k143 * k144 * k234
-                + -(rR * k51 * k37 * k373 * k144 * k234) / k68)
-        + rR * u_delta * k51 * k604
-        + u_thetaR * k44
-            * (-(rR * k450 * k233 * k143 * k144 * k144)
-                + rR * rR * k233 * k51 * k144 * k144 * k453
-                - rR * k51 * k143 * k605 * k144 * k144
-                - rR * rR * k455 * k51 * k37 * k37 * k234
-                - rR * rR * k51 * k37 * k144 * k453 * k234
-                - k456 * k143 * k143 * k144 * k144 + rR * k450 * k37 * k143 * k144 * k234
-                + rR * k51 * k37 * k144 * k606) / k68 + rR * u_thetaF * k614 * k51 / k68
+            * (rR * k232 * k115 * k383 * k219 * k219 / k43
+                + rR * k115 * k217 * k386 * k219 / k43 - rR * k115 * k217 * k390 * k233
+                + rR * k14 * k385 * k111 * k115 * k164 * k219 * k219 / k43
+                + -(k14 * k111 * k164 * k164 * k219 * k219 * k21) / k43
+                + rR * k376 * k14 * k217 * k164 * k219 * k233 / k43
+                + -(rR * k376 * k14 * k232 * k164 * k219 * k219) / k43
+                + rR * k389 * k115 * k164 * k219 * k233
+                + -(rR * k115 * k217 * k383 * k219 * k233) / k43)
+        + rR * u_delta * k115 * k409
+        + u_thetaR * k107
+            * (-(rR * k413 * k232 * k164 * k219 * k219)
+                + rR * rR * k232 * k115 * k219 * k219 * k416
+                - rR * k115 * k164 * k421 * k219 * k219
+                - rR * rR * k423 * k115 * k217 * k217 * k233
+                - rR * rR * k115 * k217 * k219 * k416 * k233
+                - k419 * k164 * k164 * k219 * k219
+                + rR * k413 * k217 * k164 * k219 * k233 + rR * k115 * k217 * k219 * k426)
+            / k43 + rR * u_thetaF * k447 * k115 / k43
         + u_theta
-            * (-(rR * k506 * k51 * k37 * k144 * k234) / k68
-                + -(k456 * k44 * k143 * k143 * k144 * k144) / k68
-                - rR * k507 * k51 * k37 * k234
-                + -(rR * k450 * k44 * k233 * k143 * k144 * k144) / k68
-                + rR * k450 * k44 * k37 * k143 * k144 * k234 / k68
-                + rR * k233 * k506 * k51 * k144 * k144 / k68
-                + rR * k51 * k37 * k609 * k144 / k68
-                + -(rR * k44 * k51 * k143 * k605 * k144 * k144) / k68
-                + rR * k51 * k143 * k492 * k144 * k234);
-    let k616 = k12 * k12 * k143 * k143 * k157 * k157 * k144 * k144;
-    let k617 = k44 * k12 * k16 * k40 * k143 * k143;
-    let k618 = k617 - k12 * k213 * k143 * k363 + k213 * k373 * k60 - k617
-        - k401 * k143 * k60;
-    let k619 = k12 * k618 * k157 * k218 * k144 * k144 / k68
-        + k37 * k403 * k60 * k144 / k68
-        + k12 * k12 * k373 * k157 * k157 * k60 * k144 * k144 * k185 / k68
-        + k14 * k12 * k12 * k16 * k143 * k143 * k157 * k157 * k145 * k144 * k144 / k68
-        - k12 * k219 * k37 * k374 * k157 * k60
-        + k12 * k12 * k219 * k37 * k143 * k157 * k363 * k144 / k68
-        + k12 * k12 * k143 * k157 * k157 * k60 * k144 * k144 * k382 / k68
-        + -(k12 * k219 * k37 * k373 * k157 * k60 * k144) / k68
-        + -(k50 * k12 * k143 * k157 * k157 * k363 * k144 * k144 * k185) / k68
-        + -(k395 * k143 * k218 * k144 * k144 * k237) / k68
-        + k390 * k12 * k143 * k157 * k144 * k144 * k237 / k68
-        + k12 * k219 * k361 * k143 * k157 * k60 * k144;
-    let k620 = -(k143 * k143 * k451) - rR * k143 * k461 * k60 - k213 * k143 * k452
-        + rR * k213 * k60 * k453 + k143 * k143 * k58;
-    let k621 = k44 * k47 * k143 * k143 - k213 * k51 * k143 - k482 * k143 * k60 * k10
-        + k213 * k474 * k60 * k10 + k46 * k40 * k143 * k143;
-    let k622 = -(k44 * k143 * k143 * k451) + k213 * k506 * k60 + k44 * k143 * k143 * k58
-        - k44 * k213 * k143 * k452 - k143 * k60 * k524;
-    let k623 = u_theta * k12
-        * (k12 * k506 * k157 * k157 * k60 * k144 * k144 * k185 / k68
-            + k157 * k218 * k622 * k144 * k144 / k68
-            + k44 * k219 * k37 * k143 * k157 * k144 * k452 / k68
-            + -(k44 * k12 * k143 * k157 * k157 * k144 * k144 * k185 * k452) / k68
-            + k395 * k143 * k157 * k144 * k144 * k237 / k68
-            + -(k219 * k506 * k37 * k157 * k60 * k144) / k68
-            + -(k143 * k218 * k144 * k144 * k237 * k518) / k68
-            - k507 * k219 * k37 * k157 * k60 + k526 * k37 * k60 * k144 / k68
-            + k12 * k514 * k143 * k157 * k157 * k60 * k144 * k144 / k68
-            + k219 * k143 * k492 * k157 * k60 * k144);
-    let k624 = u_thetaR * k44 * k12 * k157
-        * (k219 * k37 * k143 * k144 * k452 + rR * k37 * k60 * k144 * k464
-            + k218 * k144 * k144 * k620 - k12 * k143 * k157 * k144 * k144 * k185 * k452
-            - rR * k219 * k37 * k60 * k144 * k453
-            + rR * k12 * k157 * k60 * k144 * k144 * k185 * k453
-            - rR * k455 * k219 * k37 * k37 * k60) / k68
-        + u_psi * k12
-            * (k37 * k60 * k144 * k484 - k219 * k474 * k37 * k60 * k144 * k10
-                + k219 * k51 * k37 * k143 * k144 - k476 * k219 * k37 * k60
-                + k12 * k12 * k143 * k143 * k157 * k145 * k144 * k144 * k10
-                - k477 * k12 * k143 * k157 * k60 * k144 * k144 * k10
-                + k621 * k218 * k144 * k144
-                + k12 * k474 * k157 * k60 * k144 * k144 * k185 * k10
-                - k12 * k51 * k143 * k157 * k144 * k144 * k185) * k157 / k68
-        + u_phi * k619 + u_thetaF * k12 * k564 * k157 * k60 / k68
-        + u_delta * k12
-            * (k12 * k143 * k430 * k157 * k157 * k60 * k144 * k144 / k68
-                + -(k93 * k143 * k218 * k424 * k144 * k144 * k237) / k68
-                + k435 * k143 * k157 * k144 * k144 * k237 / k68
-                + k446 * k157 * k218 * k60 * k144 * k144 / k68
-                + k219 * k143 * k409 * k157 * k60 * k144 - k420 * k219 * k37 * k157 * k60
-                + k12 * k419 * k157 * k157 * k60 * k144 * k144 * k185 / k68
-                + -(k219 * k37 * k419 * k157 * k60 * k144) / k68
-                + k445 * k37 * k60 * k144 / k68) + k623;
-    let k625 = u_phi
-        * (-(k12 * k12 * k230 * k373 * k157 * k157 * k60 * k144 * k144) / k68
-            + k12 * k64 * k618 * k226 * k157 * k144 * k144 / k68
-            + k12 * k12 * k37 * k143 * k157 * k363 * k144 * k231 / k68
-            + k37 * k60 * k144 * k570 / k68
-            + -(k395 * k64 * k226 * k143 * k144 * k144 * k237) / k68
-            + -(k12 * k37 * k373 * k157 * k60 * k144 * k231) / k68
-            + k569 * k12 * k12 * k143 * k157 * k157 * k60 * k144 * k144 / k68
-            + k12 * k435 * k143 * k157 * k144 * k144 * k237 / k68
-            + k12 * k361 * k143 * k157 * k60 * k144 * k231
-            + k50 * k12 * k230 * k143 * k157 * k157 * k363 * k144 * k144 / k68
-            - k12 * k37 * k374 * k157 * k60 * k231);
-    let k626 = u_theta * k12
-        * (k37 * k586 * k60 * k144 / k68
-            + -(k12 * k506 * k230 * k157 * k157 * k60 * k144 * k144) / k68
-            + k93 * k12 * k143 * k157 * k424 * k144 * k144 * k237 / k68
-            - k507 * k37 * k157 * k60 * k231
-            + k64 * k226 * k157 * k622 * k144 * k144 / k68
-            + k143 * k492 * k157 * k60 * k144 * k231
-            + -(k64 * k226 * k143 * k144 * k144 * k237 * k518) / k68
-            + -(k506 * k37 * k157 * k60 * k144 * k231) / k68
-            + k44 * k37 * k143 * k157 * k144 * k231 * k452 / k68
-            + k12 * k143 * k585 * k157 * k157 * k60 * k144 * k144 / k68
-            + k44 * k12 * k230 * k143 * k157 * k157 * k144 * k144 * k452 / k68);
-    let k627 = k626
-        + u_delta * k12
-            * (k12 * k143 * k157 * k157 * k60 * k144 * k144 * k575 / k68
-                - k420 * k37 * k157 * k60 * k231
-                + -(k93 * k64 * k226 * k143 * k424 * k144 * k144 * k237) / k68
-                + k578 * k143 * k157 * k144 * k144 * k237 / k68
-                + k446 * k64 * k226 * k157 * k60 * k144 * k144 / k68
-                + -(k12 * k230 * k419 * k157 * k157 * k60 * k144 * k144) / k68
-                + k143 * k409 * k157 * k60 * k144 * k231
-                + -(k37 * k419 * k157 * k60 * k144 * k231) / k68
-                + k579 * k37 * k60 * k144 / k68)
-        + u_thetaF * k596 * k12 * k157 * k60 / k68 + k625
-        + u_psi * k12
-            * (k621 * k64 * k226 * k144 * k144 - k474 * k37 * k60 * k144 * k231 * k10
-                + k12 * k230 * k51 * k143 * k157 * k144 * k144 + k37 * k60 * k144 * k581
-                + k51 * k37 * k143 * k144 * k231 - k476 * k37 * k60 * k231
-                - k12 * k474 * k230 * k157 * k60 * k144 * k144 * k10) * k157 / k68
-        + u_thetaR * k44 * k12 * k157
-            * (k37 * k143 * k144 * k231 * k452 - rR * k37 * k60 * k144 * k231 * k453
-                + k12 * k230 * k143 * k157 * k144 * k144 * k452
-                - rR * k12 * k230 * k157 * k60 * k144 * k144 * k453
-                + rR * k37 * k60 * k144 * k580 - rR * k455 * k37 * k37 * k60 * k231
-                + k64 * k226 * k144 * k144 * k620) / k68;
-    let k628 = u_theta
-        * (rR * k143 * k492 * k60 * k144 * k234
-            + -(rR * k44 * k143 * k60 * k605 * k144 * k144) / k68
-            + -(rR * k506 * k37 * k60 * k144 * k234) / k68
-            + -(k44 * k143 * k143 * k459 * k144 * k144) / k68
-            + rR * k44 * k37 * k143 * k144 * k452 * k234 / k68
-            + -(rR * k44 * k233 * k143 * k144 * k144 * k452) / k68
-            + rR * k37 * k609 * k60 * k144 / k68 - rR * k507 * k37 * k60 * k234
-            + rR * k233 * k506 * k60 * k144 * k144 / k68)
-        + u_phi
-            * (-(rR * k37 * k373 * k60 * k144 * k234) / k68
-                + rR * k12 * k598 * k49 * k143 * k60 * k144 * k144 / k68
-                + k12 * k49 * k16 * k143 * k143 * k144 * k144 / k68
-                - rR * k37 * k374 * k60 * k234 + rR * k361 * k143 * k60 * k144 * k234
-                + rR * k233 * k373 * k60 * k144 * k144 / k68
-                + rR * k12 * k37 * k143 * k363 * k144 * k234 / k68
-                + rR * k37 * k599 * k60 * k144 / k68
-                + -(rR * k12 * k233 * k143 * k363 * k144 * k144) / k68)
-        + u_thetaR * k44
-            * (-(rR * rR * k37 * k60 * k144 * k453 * k234)
-                + rR * rR * k233 * k60 * k144 * k144 * k453
-                - rR * rR * k455 * k37 * k37 * k60 * k234
-                - rR * k143 * k60 * k605 * k144 * k144
-                + rR * k37 * k143 * k144 * k452 * k234
-                - rR * k233 * k143 * k144 * k144 * k452
-                - k143 * k143 * k459 * k144 * k144 + rR * k37 * k60 * k144 * k606) / k68
+            * (-(rR * k464 * k115 * k217 * k219 * k233) / k43
+                + -(k419 * k107 * k164 * k164 * k219 * k219) / k43
+                - rR * k469 * k115 * k217 * k233
+                + -(rR * k413 * k107 * k232 * k164 * k219 * k219) / k43
+                + rR * k413 * k107 * k217 * k164 * k219 * k233 / k43
+                + rR * k232 * k464 * k115 * k219 * k219 / k43
+                + rR * k115 * k217 * k470 * k219 / k43
+                + -(rR * k107 * k115 * k164 * k421 * k219 * k219) / k43
+                + rR * k115 * k164 * k468 * k219 * k233);
+    let k472 = k78 + k432;
+    let k473 = -(k435 * k36) + k89 * k472 - k97 * k36;
+    let k474 = k472 * k46 - k22 * k36 - k431 * k36;
+    let k475 = k473 * k0 - k474 * k21;
+    let k476 = rF * k475 * k14 * k6 * k164 * k176 * k219 * k219;
+    let k477 = k2 * k433 + k189;
+    let k478 = k192 - k193;
+    let k479 = -(k22 * k477) + k194 * k82 + k190 * k431 + k478 * k82
+        + k3 * k472 * k46 * k15;
+    let k480 = -(k97 * k477) + k190 * k435 + k194 * k100 + k100 * k478
+        + k3 * k89 * k472 * k15;
+    let k481 = -(k479 * k21) + k480 * k0;
+    let k482 = k479 * k0 * k164 * k164 - k208 * k164 * k437 + k441 * k208 * k180
+        + k480 * k164 * k164 * k21 - k164 * k481 * k180;
+    let k483 = -(k14 * k6 * k164 * k164 * k176 * (k473 * k21 + k0 * k474))
+        - k441 * k14 * k225 * k176 * k180 + k482 * k34 * k229
+        + k475 * k14 * k6 * k164 * k176 * k180 + k14 * k225 * k164 * k176 * k437;
+    let k484 = rF * k217 * k483 * k219;
+    let k485 = k441 * k208 - k164 * k481;
+    let k486 = k442 * k217 * k230;
+    let k487 = k440 * k164 * k219 * k230;
+    let k488 = k476 / k43 + -(rF * k441 * k217 * k219 * k230) / k43 + k484 / k43
+        + rF * k34 * k229 * k219 * k219 * k485 / k43
+        + -(rF * k441 * k14 * k225 * k176 * k219 * k219) / k43 - k486 + k487;
+    let k489 = k107 * k14 * k108 * k164 * k164 * k21;
+    let k490 = k3 * k81 / k43 + -(k34 * k6 * k210 * k79) / k166 + -(k6 * k20) / k43
+        + k3 * k34 * k210 * k29 / k166;
+    let k491 = -(k2 * k81) / k43 + -(k2 * k34 * k210 * k29) / k166 + k378 * k6 * k15;
+    let k492 = k2 * k20 / k43 - k378 * k3 * k15 + k2 * k34 * k210 * k79 / k166;
+    let k493 = rF * k490 * k46 * k15 + rF * k190 * k29 * k21 / k43
+        + rF * k194 * k79 * k21 / k43 + rF * k22 * k491
+        + rF * k138 * k185 * k15 * k21 / k43 + rF * k492 * k82 - k14 * k144 * k12 * k21
+        - k14 * k1 * k50 * k21 + k138 * k56 * k15 * k21 - k59 * k47 * k2 * k14 * k21
+        - k56 * k2 * k127 * k21;
+    let k494 = rF * k89 * k490 * k15 + k14 * k0 * k1 * k50 + rF * k97 * k491
+        + k56 * k2 * k0 * k127 - k138 * k56 * k0 * k15 + -(rF * k190 * k0 * k29) / k43
+        + -(rF * k194 * k0 * k79) / k43 + k59 * k47 * k2 * k14 * k0
+        + k14 * k0 * k144 * k12 + -(rF * k138 * k185 * k0 * k15) / k43
+        + rF * k492 * k100;
+    let k495 = rR * k14 * k111 * k21 * k21 - k493 * k21 + k494 * k0
+        + rR * k14 * k111 * k0 * k0;
+    let k496 = -k489 - k376 * k14 * k208 * k164 + k489 - k115 * k495 * k164
+        + k208 * k115 * k383;
+    let k497 = k3 * k34 * k210 * k79 / k166 + k34 * k6 * k210 * k29 / k166
+        + k3 * k20 / k43 + k6 * k81 / k43;
+    let k498 = -(rF * k378 * k6 * k82) + k138 * k59 * k21 + rF * k497 * k46
+        + -(rF * k3 * k79 * k36 * k21) / k43 + -(rF * k6 * k29 * k36 * k21) / k43
+        + rF * k138 * k222 * k21 / k43 - rF * k22 * k378 * k3;
+    let k499 = rF * k0 * k6 * k29 * k36 / k43 + -(rF * k138 * k0 * k222) / k43
+        + rF * k497 * k89 - k138 * k59 * k0 - rF * k378 * k6 * k100
+        + rF * k3 * k0 * k79 * k36 / k43 - rF * k378 * k97 * k3;
+    let k500 = k2 * k17 * k4 * k12 + k5 * k2 * k17 * k1 + k64;
+    let k501 = rF * k500 * k34;
+    let k502 = rF * k227 * k210;
+    let k503 = ::libm::pow(k42, 2.5);
+    let k504 = rF * k227 * k34 * k34 * k210;
+    let k505 = -k501 / k166 + -(2.0 * k502) / k43
+        + -(3.0 * rF * k227 * k210 * k40 * k40) / k503 + 3.0 * k504 / k503 + k502 / k166
+        + 2.0 * k501 / k43 + k4 * k210 * k52 + rF * k500 * k34 * k40 / k166
+        + k5 * k55 * k210 + -(5.0 * k504) / k166;
+    let k506 = rF * k47 * k14 * k210 * k15;
+    let k507 = rF * k47 * k14 * k34 * k34 * k210 * k15;
+    let k508 = -k168;
+    let k509 = rF * k25 * k17 * k34 * k15;
+    let k510 = k506 / k166 + k17 * k1 * k71 + -(rF * k25 * k17 * k34 * k40 * k15) / k166
+        + -(3.0 * rF * k47 * k14 * k210 * k40 * k40 * k15) / k503 - k32 * k17 * k48
+        + 3.0 * k507 / k503 + (k169 + k508 + k170 + k167) * k17 * k52
+        - k17 * k55 * (k174 + k172 - k171 + k173) + -(5.0 * k507) / k166
+        + -(2.0 * k509) / k43 + -(2.0 * k506) / k43 + rR * k17 * k12 + k509 / k166;
+    let k511 = k499 * k0 - k498 * k21;
+    let k512 = k494 * k164 * k164 * k21 + k208 * k383 * k180 + k0 * k164 * k164 * k493
+        - k208 * k164 * k384 - k495 * k164 * k180;
+    let k513 = -(k14 * k14 * k164 * k164 * k176 * k176 * (k0 * k498 + k499 * k21))
+        + k14 * k505 * k164 * k209 * k176 - k510 * k34 * k229 * k164 * k209
+        + k511 * k14 * k14 * k164 * k176 * k176 * k180
+        + k14 * k14 * k225 * k164 * k176 * k176 * k384 + k14 * k512 * k34 * k229 * k176
+        - k14 * k14 * k225 * k383 * k176 * k176 * k180;
+    let k514 = k14 * k14;
+    let k515 = u_phi
+        * (k376 * k14 * k14 * k217 * k164 * k176 * k219 * k230 / k43
+            + k496 * k14 * k34 * k229 * k176 * k219 * k219 / k43
+            + -(k14 * k115 * k217 * k383 * k176 * k219 * k230) / k43
+            + k115 * k217 * k219 * k513 / k43
+            + k14 * k389 * k115 * k164 * k176 * k219 * k230
+            + k14 * k505 * k218 * k164 * k176 * k219 * k219 / k43
+            + -(k14 * k14 * k225 * k115 * k383 * k176 * k176 * k219 * k219) / k43
+            - k14 * k115 * k217 * k390 * k176 * k230
+            + -(k510 * k34 * k218 * k229 * k164 * k219 * k219) / k43
+            + k511 * k14 * k14 * k115 * k164 * k176 * k176 * k219 * k219 / k43
+            + k376 * k514 * k14 * k225 * k164 * k176 * k176 * k219 * k219 / k43);
+    let k516 = k59 * k63 * k15;
+    let k517 = -(k227 * k34 * k6 * k79 * k15) / k166 + k2 * k3 * k29 / k43
+        + k227 * k3 * k34 * k29 * k15 / k166 + -(k2 * k6 * k79) / k43;
+    let k518 = -(k79 * k15) / k43 - k394 * k3 * k15 + -(k2 * k3 * k36) / k43
+        + k227 * k2 * k34 * k79 / k166 + k138 * k2 * k3 / k43;
+    let k519 = k394 * k6 * k15 + k29 * k15 / k43 + k2 * k6 * k36 / k43
+        + -(k227 * k2 * k34 * k29) / k166 + -(k138 * k2 * k6) / k43;
+    let k520 = rF * k194 * k3 * k46 / k43 + k516 + rF * k517 * k46 + k56 * k67 * k15
+        + rF * k185 * k392 * k15 / k43 + rF * k190 * k6 * k46 / k43 + rF * k518 * k82
+        + k56 * k392 * k15 + rF * k22 * k519;
+    let k521 = k59 * k93 * k15;
+    let k522 = k56 * k87 * k15 + rF * k190 * k89 * k6 / k43 + rF * k89 * k517
+        + rF * k194 * k3 * k89 / k43 + k56 * k398 * k15 + rF * k185 * k398 * k15 / k43
+        + k521 + rF * k97 * k519 + rF * k518 * k100;
+    let k523 = -(k520 * k21) + k0 * k522;
+    let k524 = -(k523 * k164) + k208 * k401;
+    let k525 = k138 * k3 * k3 / k43 + k227 * k3 * k34 * k79 / k166
+        + k227 * k34 * k6 * k29 / k166 + k138 * k6 * k6 / k43;
+    let k526 = rF * k89 * k525 + -(rF * k3 * k3 * k89 * k36) / k43
+        + -(rF * k89 * k6 * k6 * k36) / k43 - rF * k394 * k97 * k3
+        + rF * k222 * k398 / k43 + k59 * k398 - rF * k394 * k6 * k100;
+    let k527 = k59 * k392 - rF * k394 * k6 * k82 - rF * k394 * k22 * k3
+        + -(rF * k3 * k3 * k46 * k36) / k43 + rF * k222 * k392 / k43 + rF * k525 * k46
+        + -(rF * k6 * k6 * k46 * k36) / k43;
+    let k528 = k526 * k0 - k527 * k21;
+    let k529 = -(k400 * k208 * k164) + k522 * k164 * k164 * k21 - k523 * k164 * k180
+        + k208 * k401 * k180 + k0 * k520 * k164 * k164;
+    let k530 = rF * k227 * k227;
+    let k531 = rF * k34 * k34;
+    let k532 = -k531 / k166;
+    let k533 = 2.0 * k531 / k43;
+    let k534 = rF * k40 * k40 / k166;
+    let k535 = rF * k227 * k227 * k34 * k34;
+    let k536 = k227 * k4 * k52 + k530 / k166 + k532 + -(2.0 * k530) / k43 + k533 + k534
+        + 3.0 * k535 / k503 + -(3.0 * rF * k227 * k227 * k40 * k40) / k503
+        + -(5.0 * k535) / k166 + k227 * k5 * k55;
+    let k537 = rF * k227 * k34 * k34 * k15;
+    let k538 = rF * k227 * k15;
+    let k539 = rF * k2 * k34;
+    let k540 = -(5.0 * k537) / k166 + -(3.0 * rF * k227 * k40 * k40 * k15) / k503
+        + 3.0 * k537 / k503 + -(rF * k2 * k34 * k40) / k166 + -(2.0 * k538) / k43
+        + k538 / k166 + -(2.0 * k539) / k43 + k539 / k166 + k4 * k15 * k52
+        + k5 * k55 * k15;
+    let k541 = k529 * k34 * k229 * k176 + k400 * k14 * k225 * k164 * k176 * k176
+        + k14 * k164 * k176 * k176 * k528 * k180 + k536 * k164 * k209 * k176
+        - k47 * k34 * k229 * k164 * k209 * k540
+        - k14 * k164 * k164 * k176 * k176 * (k0 * k527 + k526 * k21)
+        - k14 * k225 * k401 * k176 * k176 * k180;
+    let k542 = -k418 + k420;
+    let k543 = k114 * k164 * k164 + rR * k208 * k115 * k416 - k413 * k208 * k164
+        - rR * k115 * k164 * k542 + k412 * k164 * k164;
+    let k544 = -k425 - k424 + k208 * k164 * k422 + k208 * k180 * k416
+        - k164 * k542 * k180;
+    let k545 = -(k14 * k225 * k176 * k180 * k416) + k34 * k229 * k544
+        - k14 * k225 * k164 * k176 * k422;
+    let k546 = k50 * k363;
+    let k547 = k59 * k2 * k361;
+    let k548 = rR * k183 + k186 + k188 + k191 + k195 + k196 - k198 + k546 + rR * k368
+        + k197 + k547;
+    let k549 = k208 * k366 * k180 * k21 - k0 * k208 * k164 * k369
+        - rR * k0 * k183 * k164 * k164 - k548 * k164 * k180 * k21
+        - k0 * (k186 + k188 + k191 + k195 + k196 + k546 + k197 + k547) * k164 * k164
+        + k0 * k164 * k164 * k198 - rR * k0 * k164 * k164 * k368;
+    let k550 = k34 * k229 * k549 - k14 * k366 * k225 * k176 * k180 * k21
+        + k14 * k0 * k225 * k164 * k176 * k369;
+    let k551 = -(k548 * k115 * k164 * k21) + k108 * k358 * k164 * k164
+        - k107 * k164 * k164 * k116 - k208 * k164 * k359 + k208 * k366 * k115 * k21;
+    let k552 = -(k6 * k37) / k43 + k47 * k3 * k34 * k79 * k15 / k166 + -(k3 * k13) / k43
+        + k47 * k34 * k6 * k29 * k15 / k166;
+    let k553 = -(rF * k47 * k97 * k14 * k3 * k451 * k15)
+        - rF * k47 * k14 * k6 * k100 * k451 * k15 + rF * k6 * k448 * k36 / k43
+        + rF * k14 * k89 * k552 + k521 + rF * k93 * k222 * k15 / k43
+        + -(rF * k3 * k449 * k36) / k43;
+    let k554 = -(rF * k3 * k460 * k36) / k43 + rF * k14 * k552 * k46 + k516
+        + rF * k462 * k6 * k36 / k43 - rF * k47 * k14 * k6 * k82 * k451 * k15
+        + rF * k222 * k63 * k15 / k43 - rF * k22 * k47 * k14 * k3 * k451 * k15;
+    let k555 = k553 * k0 - k554 * k21;
+    let k556 = rF * k32 * k34 * k15;
+    let k557 = rF * k47 * k47 * k14 * k15 * k15;
+    let k558 = rF * k47 * k47 * k14 * k34 * k34 * k15 * k15;
+    let k559 = 2.0 * k556 / k43
+        - k55 * (-(k5 * k5 * k2 * k1) + k508 + k170 - k4 * k4 * k1) + -(2.0 * k557) / k43
+        + 3.0 * k558 / k503 + -(5.0 * k558) / k166
+        + -(3.0 * rF * k47 * k47 * k14 * k40 * k40 * k15 * k15) / k503 + -k556 / k166
+        + k70 + k72 - k25 * k48 + rF * k32 * k34 * k40 * k15 / k166 + k557 / k166
+        + (k5 * k5 * k12 + k2 * k4 * k4 * k12 + k171 + k175) * k52;
+    let k560 = -(k3 * k37) / k43 + k47 * k3 * k34 * k29 * k15 / k166
+        + -(k47 * k34 * k6 * k79 * k15) / k166 + k13 * k6 / k43;
+    let k561 = -(k47 * k2 * k34 * k29 * k15) / k166 + k47 * k6 * k451 * k15 * k15
+        + k2 * k37 / k43;
+    let k562 = -(k47 * k3 * k451 * k15 * k15) + -(k2 * k13) / k43
+        + k47 * k2 * k34 * k79 * k15 / k166;
+    let k563 = k56 * k2 * k2 * k450 + rF * k194 * k449 / k43 - k50 * k157
+        - k59 * k2 * k454 + k363 * k144 + rF * k560 * k14 * k89 * k15
+        + k56 * k93 * k15 * k15 + -(rF * k190 * k448) / k43 + rF * k97 * k14 * k561
+        + rF * k14 * k100 * k562 + rF * k93 * k185 * k15 * k15 / k43;
+    let k564 = -(rF * k190 * k462) / k43 - k132 * k144 + rF * k194 * k460 / k43
+        + rF * k14 * k562 * k82 + rF * k560 * k14 * k46 * k15 + rF * k22 * k14 * k561
+        - k59 * k2 * k459 + k56 * k63 * k15 * k15 - k50 * k143 - k56 * k2 * k2 * k461
+        + rF * k185 * k63 * k15 * k15 / k43;
+    let k565 = k0 * k563 - rR * k107 * k0 * k417 - k564 * k21 + rR * k419 * k107 * k21;
+    let k566 = -(rR * k107 * k164 * k164 * k417 * k21) - k164 * k565 * k180
+        + k563 * k164 * k164 * k21 + k564 * k0 * k164 * k164 - k466 * k208 * k164
+        - rR * k419 * k107 * k0 * k164 * k164 + k208 * k464 * k180;
+    let k567 = k47 * k14 * k164 * k209 * k176 * k540
+        + k14 * k164 * k555 * k176 * k176 * k180 - k34 * k229 * k164 * k209 * k559
+        + k566 * k34 * k229 * k176 + k14 * k466 * k225 * k164 * k176 * k176
+        - k14 * k164 * k164 * k176 * k176 * (k553 * k21 + k0 * k554)
+        - k14 * k464 * k225 * k176 * k176 * k180;
+    let k568 = k208 * k464 * k115 - k413 * k107 * k208 * k164 - k115 * k164 * k565
+        + k107 * k412 * k164 * k164 + k107 * k114 * k164 * k164;
+    let k569 = u_theta * k14
+        * (k413 * k107 * k14 * k225 * k164 * k176 * k176 * k219 * k219 / k43
+            + k47 * k14 * k218 * k164 * k176 * k540 * k219 * k219 / k43
+            - k469 * k115 * k217 * k176 * k230
+            + -(k464 * k115 * k217 * k176 * k219 * k230) / k43
+            + k14 * k115 * k164 * k555 * k176 * k176 * k219 * k219 / k43
+            + -(k14 * k464 * k225 * k115 * k176 * k176 * k219 * k219) / k43
+            + k115 * k217 * k567 * k219 / k43
+            + k413 * k107 * k217 * k164 * k176 * k219 * k230 / k43
+            + k568 * k34 * k229 * k176 * k219 * k219 / k43
+            + k115 * k164 * k468 * k176 * k219 * k230
+            + -(k34 * k218 * k229 * k164 * k219 * k219 * k559) / k43);
+    let k570 = u_thetaF * k488 * k14 * k115 * k176 / k43 + k515
+        + u_delta * k14
+            * (k524 * k34 * k115 * k229 * k176 * k219 * k219 / k43
+                + k14 * k115 * k164 * k176 * k176 * k219 * k219 * k528 / k43
+                + k541 * k115 * k217 * k219 / k43
+                + -(k47 * k34 * k218 * k229 * k164 * k540 * k219 * k219) / k43
+                - k404 * k115 * k217 * k176 * k230
+                + -(k14 * k225 * k115 * k401 * k176 * k176 * k219 * k219) / k43
+                + -(k115 * k217 * k401 * k176 * k219 * k230) / k43
+                + k536 * k218 * k164 * k176 * k219 * k219 / k43
+                + k115 * k164 * k403 * k176 * k219 * k230)
+        + u_thetaR * k107 * k14
+            * (-(rR * k423 * k115 * k217 * k217 * k230) + k34 * k229 * k543 * k219 * k219
+                + k413 * k14 * k225 * k164 * k176 * k219 * k219
+                + rR * k115 * k217 * k219 * k545
+                - rR * k14 * k225 * k115 * k176 * k219 * k219 * k416
+                - rR * k115 * k217 * k219 * k230 * k416
+                + k413 * k217 * k164 * k219 * k230) * k176 / k43
+        + u_psi * k14
+            * (k115 * k217 * k219 * k550 + k14 * k225 * k164 * k176 * k219 * k219 * k359
+                + k34 * k229 * k551 * k219 * k219 - k370 * k115 * k217 * k230
+                - k14 * k366 * k225 * k115 * k176 * k219 * k219 * k21
+                + k217 * k164 * k219 * k230 * k359
+                - k366 * k115 * k217 * k219 * k230 * k21) * k176 / k43 + k569;
+    let k571 = rF * k210 * k210;
+    let k572 = rF * k34 * k34 * k210 * k210;
+    let k573 = k532 + rR * k14 + -(2.0 * k571) / k43
+        + -(3.0 * rF * k210 * k210 * k40 * k40) / k503 + k533 + k571 / k166 + k534
+        + -(5.0 * k572) / k166 - k25 * k14 * k48 + 3.0 * k572 / k503 + k14 * k12 * k71
+        + (k2 * k14 * k4 * k4 * k12 + k5 * k2 * k14 * k4 * k1 + k5 * k5 * k14 * k12
+            - k5 * k14 * k4 * k1 - k304) * k52
+        - k55
+            * (-(k5 * k5 * k2 * k14 * k1) + k300 + k5 * k14 * k4 * k12
+                - k5 * k2 * k14 * k4 * k12 - k14 * k4 * k4 * k1) - rR * k14 * k1;
+    let k574 = -(k25 * k81 * k15) / k43 + k378 * k37
+        + -(k25 * k34 * k210 * k29 * k15) / k166;
+    let k575 = k25 * k20 * k15 / k43 - k378 * k13 + k25 * k34 * k210 * k79 * k15 / k166;
+    let k576 = k13 * k81 / k43 + -(k34 * k210 * k79 * k37) / k166
+        + k34 * k13 * k210 * k29 / k166 + -(k20 * k37) / k43;
+    let k577 = k25 * k56 * k0 * k127 * k15 + rF * k97 * k574
+        + k25 * k59 * k47 * k14 * k0 * k15 + -(rF * k138 * k0 * k83) / k43
+        - k17 * k0 * k75 + rF * k575 * k100 + rF * k89 * k576
+        + -(rF * k0 * k80 * k29) / k43 + k146 + -(rF * k0 * k79 * k39) / k43
+        - k138 * k0 * k61;
+    let k578 = k161 + rF * k576 * k46 + rF * k80 * k29 * k21 / k43
+        - k25 * k59 * k47 * k14 * k15 * k21 - k25 * k56 * k127 * k15 * k21
+        + k17 * k75 * k21 + k138 * k61 * k21 + rF * k22 * k574
+        + rF * k79 * k39 * k21 / k43 + rF * k138 * k83 * k21 / k43 + rF * k575 * k82;
+    let k579 = -(k578 * k21);
+    let k580 = k577 * k0;
+    let k581 = k579 + rR * k17 * k177 * k21 * k21 + k580 + rR * k17 * k0 * k0 * k177;
+    let k582 = k573 * k14 * k164 * k209 * k176 - k510 * k164 * k209 * k213
+        - k14 * k14 * (k577 * k21 + k0 * k578) * k164 * k164 * k176 * k176
+        + k14 * k512 * k176 * k213 + k14 * k14 * k383 * k176 * k176 * k179 * k180
+        + k14 * k14 * k164 * k176 * k176 * k180 * k581
+        - k14 * k14 * k164 * k176 * k176 * k384 * k179;
+    let k583 = -(k14 * k214 * k115 * k217 * k383 * k176 * k219) / k43
+        + -(k17 * k14 * k14 * k164 * k164 * k176 * k176 * k177 * k219 * k219 * k21) / k43
+        + -(k510 * k218 * k164 * k213 * k219 * k219) / k43
+        + k376 * k14 * k14 * k214 * k217 * k164 * k176 * k219 / k43
+        + k496 * k14 * k176 * k213 * k219 * k219 / k43
+        + k14 * k14 * k115 * k383 * k176 * k176 * k219 * k219 * k179 / k43
+        - k14 * k214 * k115 * k217 * k390 * k176
+        + -(k376 * k514 * k14 * k164 * k176 * k176 * k219 * k219 * k179) / k43
+        + k573 * k14 * k218 * k164 * k176 * k219 * k219 / k43
+        + k115 * k217 * k582 * k219 / k43
+        + k14 * k14 * k115 * k164 * k176 * k176 * k219 * k219 * k581 / k43
+        + k14 * k214 * k389 * k115 * k164 * k176 * k219;
+    let k584 = -(k138 * k3 * k37) / k43 + k138 * k13 * k6 / k43
+        + -(k25 * k6 * k79 * k15) / k43 + k25 * k3 * k29 * k15 / k43
+        + -(k227 * k34 * k79 * k37) / k166 + k227 * k34 * k13 * k29 / k166;
+    let k585 = -(k394 * k13) + -(k25 * k3 * k36 * k15) / k43
+        + k138 * k25 * k3 * k15 / k43 + k227 * k25 * k34 * k79 * k15 / k166
+        + k25 * k2 * k79 / k43;
+    let k586 = k25 * k6 * k36 * k15 / k43 + -(k227 * k25 * k34 * k29 * k15) / k166
+        + k394 * k37 + -(k25 * k2 * k29) / k43 + -(k138 * k25 * k6 * k15) / k43;
+    let k587 = rF * k83 * k398 / k43 + rF * k3 * k89 * k39 / k43 + rF * k584 * k89
+        - k25 * k59 * k93 * k2 + rF * k585 * k100 + rF * k89 * k6 * k80 / k43
+        + k398 * k61 - k25 * k56 * k2 * k87 + rF * k586 * k97;
+    let k588 = rF * k83 * k392 / k43 + rF * k3 * k46 * k39 / k43 + rF * k22 * k586
+        - k25 * k59 * k2 * k63 + rF * k6 * k80 * k46 / k43 + k392 * k61
+        - k25 * k56 * k2 * k67 + rF * k585 * k82 + rF * k584 * k46;
+    let k589 = k0 * k587 - k588 * k21;
+    let k590 = k505 * k164 * k209 * k176 + k14 * k164 * k589 * k176 * k176 * k180
+        - k14 * (k588 * k0 + k587 * k21) * k164 * k164 * k176 * k176 + k529 * k176 * k213
+        - k47 * k164 * k209 * k213 * k540 + k14 * k401 * k176 * k176 * k179 * k180
+        - k400 * k14 * k164 * k176 * k176 * k179;
+    let k591 = k88 + k90 + k94 + k95 + k96 + k98
+        - (k88 + k90 + k25 * k59 * k361 * k15 + k95 + k96 + k98 + k99 + k101) + k99
+        + k101;
+    let k592 = -(k591 * k14 * k164 * k176 * k180 * k21)
+        - k14 * k0 * k164 * k176 * k369 * k179 + k213 * k549
+        + k14 * k366 * k176 * k179 * k180 * k21 - k591 * k14 * k0 * k164 * k164 * k176;
+    let k593 = -(k25 * k47 * k14 * k34 * k29 * k15 * k15) / k166 + -(k28 * k36) / k43
+        + -(k32 * k29 * k15) / k43 + k25 * k14 * k37 * k15 / k43
+        + k47 * k14 * k451 * k37 * k15;
+    let k594 = k59 * k47 - k32 * k56 * k2;
+    let k595 = -(k47 * k14 * k13 * k451 * k15) + -(k25 * k14 * k13 * k15) / k43
+        + -(k19 * k36) / k43 + k32 * k79 * k15 / k43
+        + k25 * k47 * k14 * k34 * k79 * k15 * k15 / k166;
+    let k596 = k47 * k14 * k34 * k13 * k29 * k15 / k166
+        + -(k47 * k14 * k34 * k79 * k37 * k15) / k166 + k19 * k29 / k43
+        + k28 * k79 / k43;
+    let k597 = -(rF * k462 * k80) / k43 - k25 * k56 * k2 * k461 * k15 + rF * k22 * k593
+        - k14 * k136 * k21 + k63 * k61 * k15 - k32 * k59 * k63 * k15 + k594 * k46
+        + rF * k83 * k63 * k15 / k43 + rF * k460 * k39 / k43 - k25 * k59 * k459 * k15
+        - k32 * k56 * k67 * k15 + rF * k595 * k82 + rF * k596 * k46;
+    let k598 = k14 * k0 * k136 + k25 * k56 * k2 * k450 * k15 - k32 * k59 * k93 * k15
+        + -(rF * k80 * k448) / k43 + k594 * k89 + k93 * k61 * k15 + rF * k97 * k593
+        + rF * k93 * k83 * k15 / k43 - k25 * k59 * k15 * k454 + rF * k595 * k100
+        + rF * k449 * k39 / k43 + rF * k89 * k596 - k32 * k56 * k87 * k15;
+    let k599 = -(k597 * k21) + k0 * k598;
+    let k600 = k566 * k176 * k213 - k14 * k466 * k164 * k176 * k176 * k179
+        - k164 * k209 * k213 * k559
+        - k14 * (k0 * k597 + k598 * k21) * k164 * k164 * k176 * k176
+        + k14 * k464 * k176 * k176 * k179 * k180 + k510 * k164 * k209 * k176
+        + k14 * k599 * k164 * k176 * k176 * k180;
+    let k601 = u_theta * k14
+        * (-(k214 * k464 * k115 * k217 * k176 * k219) / k43
+            + -(k218 * k164 * k213 * k219 * k219 * k559) / k43
+            + k14 * k464 * k115 * k176 * k176 * k219 * k219 * k179 / k43
+            - k469 * k214 * k115 * k217 * k176
+            + k413 * k107 * k214 * k217 * k164 * k176 * k219 / k43
+            + k14 * k599 * k115 * k164 * k176 * k176 * k219 * k219 / k43
+            + k568 * k176 * k213 * k219 * k219 / k43
+            + -(k413 * k107 * k14 * k164 * k176 * k176 * k219 * k219 * k179) / k43
+            + k214 * k115 * k164 * k468 * k176 * k219
+            + k510 * k218 * k164 * k176 * k219 * k219 / k43
+            + k600 * k115 * k217 * k219 / k43);
+    let k602 = k442 * k214 * k217;
+    let k603 = k36 * k428 - k25 * k433 * k15;
+    let k604 = -(k79 * k428) + k13 * k433;
+    let k605 = k455 + k30;
+    let k606 = k22 * k603 + k431 * k80 + k604 * k46 + k82 * k39 + k82 * k605;
+    let k607 = k89 * k604 + k97 * k603 + k100 * k605 + k80 * k435 + k100 * k39;
+    let k608 = k0 * k607 - k606 * k21;
+    let k609 = -(k14 * k164 * k164 * k176 * (k0 * k606 + k607 * k21)) + k482 * k213
+        + k608 * k14 * k164 * k176 * k180 + k441 * k14 * k176 * k179 * k180
+        - k14 * k164 * k176 * k437 * k179;
+    let k610 = rF * k217 * k219 * k609;
+    let k611 = rF * k608 * k14 * k164 * k176 * k219 * k219;
+    let k612 = k214 * k440 * k164 * k219;
+    let k613 = -(rF * k441 * k214 * k217 * k219) / k43
+        + rF * k441 * k14 * k176 * k219 * k219 * k179 / k43 - k602 + k610 / k43
+        + rF * k213 * k219 * k219 * k485 / k43 + k611 / k43 + k612;
+    let k614 = k14 * k164 * k176 * k422 * k179 + k213 * k544
+        + k14 * k176 * k179 * k180 * k416;
+    let k615 = u_phi * k583
+        + u_delta * k14
+            * (k524 * k115 * k176 * k213 * k219 * k219 / k43
+                - k404 * k214 * k115 * k217 * k176
+                + -(k214 * k115 * k217 * k401 * k176 * k219) / k43
+                + k14 * k115 * k164 * k589 * k176 * k176 * k219 * k219 / k43
+                + k14 * k115 * k401 * k176 * k176 * k219 * k219 * k179 / k43
+                + k590 * k115 * k217 * k219 / k43
+                + k214 * k115 * k164 * k403 * k176 * k219
+                + -(k47 * k218 * k164 * k213 * k540 * k219 * k219) / k43
+                + k505 * k218 * k164 * k176 * k219 * k219 / k43)
         + u_psi
-            * (-(k143 * k143 * k188 * k144 * k144)
-                - rR * k474 * k37 * k60 * k144 * k234 * k10
-                + rR * k233 * k474 * k60 * k144 * k144 * k10
-                - rR * k476 * k37 * k60 * k234 + rR * k37 * k608 * k60 * k144
-                + rR * k607 * k143 * k60 * k144 * k144 * k10
-                + rR * k51 * k37 * k143 * k144 * k234
-                - rR * k233 * k51 * k143 * k144 * k144) / k68
-        + rR * u_thetaF * k614 * k60 / k68 + rR * u_delta * k604 * k60;
-    let k629 = k12 * k219 * k37 * k374 * k157
-        + -(rR * k14 * k12 * k12 * k143 * k157 * k157 * k145 * k144 * k144 * k10 * k10)
-            / k68 + k12 * k401 * k143 * k157 * k218 * k144 * k144 / k68
-        - k12 * k219 * k361 * k143 * k157 * k144
-        + -(k12 * k12 * k143 * k157 * k157 * (k380 + k381) * k144 * k144) / k68
-        + -(k37 * k403 * k144) / k68
-        + -(rR * k14 * k12 * k12 * k16 * k16 * k143 * k157 * k157 * k145 * k144 * k144)
-            / k68 + -(k395 * k213 * k143 * k218 * k144 * k144) / k68
-        + k390 * k12 * k213 * k143 * k157 * k144 * k144 / k68
-        + -(k241 * k12 * k373 * k157 * k144) / k68;
-    let k630 = u_thetaF
-        * (-k557 / k68 + k562 + -(rF * k241 * k545 * k144) / k68 - k563 + -k556 / k68
-            + rF * k143 * k218 * k542 * k144 * k144 / k68) * k12 * k157 / k68
-        + rR * u_thetaR * k44 * k12
-            * (k143 * k461 * k218 * k144 * k144 + k455 * k219 * k37 * k37
-                - k37 * k144 * k464 - k241 * k144 * k453) * k157 / k68
-        + u_delta * k12
-            * (-(k93 * k213 * k143 * k218 * k424 * k144 * k144) / k68
-                - k219 * k143 * k409 * k157 * k144
-                + k443 * k143 * k157 * k218 * k144 * k144 / k68
-                + k435 * k213 * k143 * k157 * k144 * k144 / k68
-                + -(k12 * k143 * k430 * k157 * k157 * k144 * k144) / k68
-                + k420 * k219 * k37 * k157 + -(k241 * k419 * k157 * k144) / k68
-                + -(k445 * k37 * k144) / k68)
-        + u_theta * k12
-            * (-(k213 * k143 * k218 * k144 * k144 * k518) / k68
-                + -(k241 * k506 * k157 * k144) / k68
-                + k395 * k213 * k143 * k157 * k144 * k144 / k68
-                + k507 * k219 * k37 * k157
-                + k143 * k157 * k218 * k524 * k144 * k144 / k68
-                + -(k12 * k514 * k143 * k157 * k157 * k144 * k144) / k68
-                - k219 * k143 * k492 * k157 * k144 + -(k526 * k37 * k144) / k68)
-        + u_phi * k629
-        + u_psi
-            * (k482 * k143 * k218 * k144 * k144 * k10 + k476 * k219 * k37
-                - k37 * k144 * k484 - k241 * k474 * k144 * k10
-                + k477 * k12 * k143 * k157 * k144 * k144 * k10) * k12 * k157 / k68;
-    let k631 = u_thetaF * k12
-        * (-k593 / k68 + k594 + rF * k64 * k226 * k143 * k542 * k144 * k144 / k68
-            + -k592 / k68 - k595 + -(rF * k242 * k545 * k144) / k68) * k157 / k68
-        + u_delta * k12
-            * (k64 * k443 * k226 * k143 * k157 * k144 * k144 / k68
-                + k578 * k213 * k143 * k157 * k144 * k144 / k68
-                - k143 * k409 * k157 * k144 * k231
-                + -(k12 * k143 * k157 * k157 * k144 * k144 * k575) / k68
-                + -(k93 * k64 * k213 * k226 * k143 * k424 * k144 * k144) / k68
-                + -(k242 * k419 * k157 * k144) / k68 + k420 * k37 * k157 * k231
-                + -(k579 * k37 * k144) / k68)
+            * (k14 * k366 * k115 * k176 * k219 * k219 * k179 * k21
+                - k214 * k366 * k115 * k217 * k219 * k21 + k551 * k213 * k219 * k219
+                - k370 * k214 * k115 * k217 + k115 * k217 * k219 * k592
+                + k214 * k217 * k164 * k219 * k359
+                - k14 * k164 * k176 * k219 * k219 * k179 * k359
+                - k591 * k14 * k115 * k164 * k176 * k219 * k219 * k21
+                + k14 * k14 * k0 * k164 * k164 * k176 * k177 * k219 * k219) * k14 * k176
+            / k43 + k601 + u_thetaF * k14 * k613 * k115 * k176 / k43
+        + u_thetaR * k107 * k14 * k176
+            * (rR * k14 * k115 * k176 * k219 * k219 * k179 * k416
+                - rR * k423 * k214 * k115 * k217 * k217
+                - k413 * k14 * k164 * k176 * k219 * k219 * k179
+                - rR * k214 * k115 * k217 * k219 * k416 + k213 * k543 * k219 * k219
+                + k413 * k214 * k217 * k164 * k219 + rR * k115 * k217 * k219 * k614)
+            / k43;
+    let k616 = k14 * k14 * k164 * k164 * k176 * k176 * k219 * k219;
+    let k617 = u_theta
+        * (rR * k164 * k468 * k124 * k219 * k233
+            + -(rR * k107 * k164 * k124 * k421 * k219 * k219) / k43
+            + -(rR * k464 * k217 * k124 * k219 * k233) / k43
+            + -(k107 * k164 * k164 * k417 * k219 * k219) / k43
+            + rR * k107 * k217 * k164 * k219 * k415 * k233 / k43
+            + -(rR * k107 * k232 * k164 * k219 * k219 * k415) / k43
+            + rR * k217 * k470 * k124 * k219 / k43 - rR * k469 * k217 * k124 * k233
+            + rR * k232 * k464 * k124 * k219 * k219 / k43)
         + u_phi
-            * (k12 * k64 * k401 * k226 * k143 * k157 * k144 * k144 / k68
-                - k12 * k361 * k143 * k157 * k144 * k231
-                + -(k242 * k12 * k373 * k157 * k144) / k68
-                + -(k395 * k64 * k213 * k226 * k143 * k144 * k144) / k68
-                + k12 * k435 * k213 * k143 * k157 * k144 * k144 / k68
-                + -(k569 * k12 * k12 * k143 * k157 * k157 * k144 * k144) / k68
-                + -(k37 * k144 * k570) / k68 + k12 * k37 * k374 * k157 * k231)
-        + u_psi * k12 * k157
-            * (-(k37 * k144 * k581) - k242 * k474 * k144 * k10
-                + k482 * k64 * k226 * k143 * k144 * k144 * k10 + k476 * k37 * k231) / k68
-        + u_theta * k12
-            * (-(k143 * k492 * k157 * k144 * k231) + -(k37 * k586 * k144) / k68
-                + k507 * k37 * k157 * k231
-                + -(k64 * k213 * k226 * k143 * k144 * k144 * k518) / k68
-                + -(k242 * k506 * k157 * k144) / k68
-                + k93 * k12 * k213 * k143 * k157 * k424 * k144 * k144 / k68
-                + k64 * k226 * k143 * k157 * k524 * k144 * k144 / k68
-                + -(k12 * k143 * k585 * k157 * k157 * k144 * k144) / k68)
-        + rR * u_thetaR * k44 * k12 * k157
-            * (k455 * k37 * k37 * k231 - k37 * k144 * k580 - k242 * k144 * k453
-                + k64 * k226 * k143 * k461 * k144 * k144) / k68;
-    let k632 = rR * u_thetaR * k12 * k12
-        * (u_thetaF * (-k613 + -k611 / k68 + -(rF * k545 * k243 * k144) / k68 + k612)
-            / k68
+            * (-(rR * k217 * k383 * k124 * k219 * k233) / k43
+                + rR * k14 * k385 * k111 * k164 * k124 * k219 * k219 / k43
+                + k14 * k111 * k0 * k164 * k164 * k219 * k219 / k43
+                - rR * k217 * k390 * k124 * k233 + rR * k389 * k164 * k124 * k219 * k233
+                + rR * k232 * k383 * k124 * k219 * k219 / k43
+                + rR * k14 * k217 * k164 * k374 * k219 * k233 / k43
+                + rR * k217 * k386 * k124 * k219 / k43
+                + -(rR * k14 * k232 * k164 * k374 * k219 * k219) / k43)
+        + u_thetaR * k107
+            * (-(rR * rR * k217 * k124 * k219 * k416 * k233)
+                + rR * rR * k232 * k124 * k219 * k219 * k416
+                - rR * rR * k423 * k217 * k217 * k124 * k233
+                - rR * k164 * k124 * k421 * k219 * k219
+                + rR * k217 * k164 * k219 * k415 * k233
+                - rR * k232 * k164 * k219 * k219 * k415
+                - k164 * k164 * k417 * k219 * k219 + rR * k217 * k124 * k219 * k426)
+            / k43
+        + u_psi
+            * (-(k164 * k164 * k201 * k219 * k219)
+                - rR * k366 * k217 * k124 * k219 * k233 * k21
+                + rR * k232 * k366 * k124 * k219 * k219 * k21
+                - rR * k370 * k217 * k124 * k233 + rR * k217 * k372 * k124 * k219
+                + rR * k371 * k164 * k124 * k219 * k219 * k21
+                + rR * k115 * k217 * k164 * k219 * k233
+                - rR * k232 * k115 * k164 * k219 * k219) / k43
+        + rR * u_thetaF * k447 * k124 / k43 + rR * u_delta * k409 * k124;
+    let k618 = -(k164 * k164 * k414) - rR * k164 * k542 * k124 - k208 * k164 * k415
+        + rR * k208 * k124 * k416 + k164 * k164 * k122;
+    let k619 = k107 * k109 * k164 * k164 - k208 * k115 * k164 - k548 * k164 * k124 * k21
+        + k208 * k366 * k124 * k21 + k114 * k108 * k164 * k164;
+    let k620 = k107 * k14 * k0 * k108 * k164 * k164;
+    let k621 = k620 - k14 * k208 * k164 * k374 + k208 * k383 * k124 - k620
+        - k495 * k164 * k124;
+    let k622 = k14 * k621 * k176 * k213 * k219 * k219 / k43
+        + k217 * k582 * k124 * k219 / k43
+        + k14 * k14 * k383 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+        + k17 * k14 * k14 * k0 * k164 * k164 * k176 * k176 * k177 * k219 * k219 / k43
+        - k14 * k214 * k217 * k390 * k176 * k124
+        + k14 * k14 * k214 * k217 * k164 * k176 * k374 * k219 / k43
+        + k14 * k14 * k164 * k176 * k176 * k124 * k219 * k219 * k581 / k43
+        + -(k14 * k214 * k217 * k383 * k176 * k124 * k219) / k43
+        + -(k514 * k14 * k164 * k176 * k176 * k374 * k219 * k219 * k179) / k43
+        + -(k510 * k164 * k213 * k219 * k219 * k236) / k43
+        + k573 * k14 * k164 * k176 * k219 * k219 * k236 / k43
+        + k14 * k214 * k389 * k164 * k176 * k124 * k219;
+    let k623 = -(k107 * k164 * k164 * k414) + k208 * k464 * k124
+        + k107 * k164 * k164 * k122 - k107 * k208 * k164 * k415 - k164 * k124 * k565;
+    let k624 = u_theta * k14
+        * (k14 * k464 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+            + k176 * k213 * k623 * k219 * k219 / k43
+            + k107 * k214 * k217 * k164 * k176 * k219 * k415 / k43
+            + -(k107 * k14 * k164 * k176 * k176 * k219 * k219 * k179 * k415) / k43
+            + k510 * k164 * k176 * k219 * k219 * k236 / k43
+            + -(k214 * k464 * k217 * k176 * k124 * k219) / k43
+            + -(k164 * k213 * k219 * k219 * k236 * k559) / k43
+            - k469 * k214 * k217 * k176 * k124 + k600 * k217 * k124 * k219 / k43
+            + k14 * k599 * k164 * k176 * k176 * k124 * k219 * k219 / k43
+            + k214 * k164 * k468 * k176 * k124 * k219);
+    let k625 = u_thetaR * k107 * k14 * k176
+        * (k214 * k217 * k164 * k219 * k415 + rR * k217 * k124 * k219 * k614
+            + k213 * k219 * k219 * k618 - k14 * k164 * k176 * k219 * k219 * k179 * k415
+            - rR * k214 * k217 * k124 * k219 * k416
+            + rR * k14 * k176 * k124 * k219 * k219 * k179 * k416
+            - rR * k423 * k214 * k217 * k217 * k124) / k43
+        + u_psi * k14
+            * (k217 * k124 * k219 * k592 - k214 * k366 * k217 * k124 * k219 * k21
+                + k214 * k115 * k217 * k164 * k219 - k370 * k214 * k217 * k124
+                + k14 * k14 * k164 * k164 * k176 * k177 * k219 * k219 * k21
+                - k591 * k14 * k164 * k176 * k124 * k219 * k219 * k21
+                + k619 * k213 * k219 * k219
+                + k14 * k366 * k176 * k124 * k219 * k219 * k179 * k21
+                - k14 * k115 * k164 * k176 * k219 * k219 * k179) * k176 / k43
+        + u_phi * k622 + u_thetaF * k14 * k613 * k176 * k124 / k43
+        + u_delta * k14
+            * (k14 * k164 * k589 * k176 * k176 * k124 * k219 * k219 / k43
+                + -(k47 * k164 * k213 * k540 * k219 * k219 * k236) / k43
+                + k505 * k164 * k176 * k219 * k219 * k236 / k43
+                + k524 * k176 * k213 * k124 * k219 * k219 / k43
+                + k214 * k164 * k403 * k176 * k124 * k219
+                - k404 * k214 * k217 * k176 * k124
+                + k14 * k401 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+                + -(k214 * k217 * k401 * k176 * k124 * k219) / k43
+                + k590 * k217 * k124 * k219 / k43) + k624;
+    let k626 = u_theta * k14
+        * (k217 * k567 * k124 * k219 / k43
+            + -(k14 * k464 * k225 * k176 * k176 * k124 * k219 * k219) / k43
+            + k47 * k14 * k164 * k176 * k540 * k219 * k219 * k236 / k43
+            - k469 * k217 * k176 * k124 * k230
+            + k34 * k229 * k176 * k623 * k219 * k219 / k43
+            + k164 * k468 * k176 * k124 * k219 * k230
+            + -(k34 * k229 * k164 * k219 * k219 * k236 * k559) / k43
+            + -(k464 * k217 * k176 * k124 * k219 * k230) / k43
+            + k107 * k217 * k164 * k176 * k219 * k230 * k415 / k43
+            + k14 * k164 * k555 * k176 * k176 * k124 * k219 * k219 / k43
+            + k107 * k14 * k225 * k164 * k176 * k176 * k219 * k219 * k415 / k43);
+    let k627 = u_phi
+        * (-(k14 * k14 * k225 * k383 * k176 * k176 * k124 * k219 * k219) / k43
+            + k14 * k34 * k621 * k229 * k176 * k219 * k219 / k43
+            + k14 * k14 * k217 * k164 * k176 * k374 * k219 * k230 / k43
+            + k217 * k124 * k219 * k513 / k43
+            + -(k510 * k34 * k229 * k164 * k219 * k219 * k236) / k43
+            + -(k14 * k217 * k383 * k176 * k124 * k219 * k230) / k43
+            + k511 * k14 * k14 * k164 * k176 * k176 * k124 * k219 * k219 / k43
+            + k14 * k505 * k164 * k176 * k219 * k219 * k236 / k43
+            + k14 * k389 * k164 * k176 * k124 * k219 * k230
+            + k514 * k14 * k225 * k164 * k176 * k176 * k374 * k219 * k219 / k43
+            - k14 * k217 * k390 * k176 * k124 * k230);
+    let k628 = k626
+        + u_delta * k14
+            * (k14 * k164 * k176 * k176 * k124 * k219 * k219 * k528 / k43
+                - k404 * k217 * k176 * k124 * k230
+                + -(k47 * k34 * k229 * k164 * k540 * k219 * k219 * k236) / k43
+                + k536 * k164 * k176 * k219 * k219 * k236 / k43
+                + k524 * k34 * k229 * k176 * k124 * k219 * k219 / k43
+                + -(k14 * k225 * k401 * k176 * k176 * k124 * k219 * k219) / k43
+                + k164 * k403 * k176 * k124 * k219 * k230
+                + -(k217 * k401 * k176 * k124 * k219 * k230) / k43
+                + k541 * k217 * k124 * k219 / k43)
+        + u_thetaF * k488 * k14 * k176 * k124 / k43 + k627
+        + u_psi * k14
+            * (k619 * k34 * k229 * k219 * k219 - k366 * k217 * k124 * k219 * k230 * k21
+                + k14 * k225 * k115 * k164 * k176 * k219 * k219
+                + k217 * k124 * k219 * k550 + k115 * k217 * k164 * k219 * k230
+                - k370 * k217 * k124 * k230
+                - k14 * k366 * k225 * k176 * k124 * k219 * k219 * k21) * k176 / k43
+        + u_thetaR * k107 * k14 * k176
+            * (k217 * k164 * k219 * k230 * k415 - rR * k217 * k124 * k219 * k230 * k416
+                + k14 * k225 * k164 * k176 * k219 * k219 * k415
+                - rR * k14 * k225 * k176 * k124 * k219 * k219 * k416
+                + rR * k217 * k124 * k219 * k545 - rR * k423 * k217 * k217 * k124 * k230
+                + k34 * k229 * k219 * k219 * k618) / k43;
+    let k629 = u_thetaF * k14
+        * (-k476 / k43 + k486 + rF * k34 * k229 * k164 * k481 * k219 * k219 / k43
+            + -k484 / k43 - k487 + -(rF * k241 * k441 * k219) / k43) * k176 / k43
+        + u_delta * k14
+            * (k34 * k523 * k229 * k164 * k176 * k219 * k219 / k43
+                + k536 * k208 * k164 * k176 * k219 * k219 / k43
+                - k164 * k403 * k176 * k219 * k230
+                + -(k14 * k164 * k176 * k176 * k219 * k219 * k528) / k43
+                + -(k47 * k34 * k208 * k229 * k164 * k540 * k219 * k219) / k43
+                + -(k241 * k401 * k176 * k219) / k43 + k404 * k217 * k176 * k230
+                + -(k541 * k217 * k219) / k43)
+        + u_phi
+            * (k14 * k34 * k495 * k229 * k164 * k176 * k219 * k219 / k43
+                - k14 * k389 * k164 * k176 * k219 * k230
+                + -(k241 * k14 * k383 * k176 * k219) / k43
+                + -(k510 * k34 * k208 * k229 * k164 * k219 * k219) / k43
+                + k14 * k505 * k208 * k164 * k176 * k219 * k219 / k43
+                + -(k511 * k14 * k14 * k164 * k176 * k176 * k219 * k219) / k43
+                + -(k217 * k219 * k513) / k43 + k14 * k217 * k390 * k176 * k230)
+        + u_psi * k14 * k176
+            * (-(k217 * k219 * k550) - k241 * k366 * k219 * k21
+                + k548 * k34 * k229 * k164 * k219 * k219 * k21 + k370 * k217 * k230)
+            / k43
+        + u_theta * k14
+            * (-(k164 * k468 * k176 * k219 * k230) + -(k217 * k567 * k219) / k43
+                + k469 * k217 * k176 * k230
+                + -(k34 * k208 * k229 * k164 * k219 * k219 * k559) / k43
+                + -(k241 * k464 * k176 * k219) / k43
+                + k47 * k14 * k208 * k164 * k176 * k540 * k219 * k219 / k43
+                + k34 * k229 * k164 * k176 * k565 * k219 * k219 / k43
+                + -(k14 * k164 * k555 * k176 * k176 * k219 * k219) / k43)
+        + rR * u_thetaR * k107 * k14 * k176
+            * (k423 * k217 * k217 * k230 - k217 * k219 * k545 - k241 * k219 * k416
+                + k34 * k229 * k164 * k542 * k219 * k219) / k43;
+    let k630 = k14 * k214 * k217 * k390 * k176
+        + -(rR * k17 * k14 * k14 * k164 * k176 * k176 * k177 * k219 * k219 * k21 * k21)
+            / k43 + k14 * k495 * k164 * k176 * k213 * k219 * k219 / k43
+        - k14 * k214 * k389 * k164 * k176 * k219
+        + -(k14 * k14 * k164 * k176 * k176 * (k579 + k580) * k219 * k219) / k43
+        + -(k217 * k582 * k219) / k43
+        + -(rR * k17 * k14 * k14 * k0 * k0 * k164 * k176 * k176 * k177 * k219 * k219)
+            / k43 + -(k510 * k208 * k164 * k213 * k219 * k219) / k43
+        + k573 * k14 * k208 * k164 * k176 * k219 * k219 / k43
+        + -(k240 * k14 * k383 * k176 * k219) / k43;
+    let k631 = u_thetaF
+        * (-k611 / k43 + k602 + -(rF * k240 * k441 * k219) / k43 - k612 + -k610 / k43
+            + rF * k164 * k213 * k481 * k219 * k219 / k43) * k14 * k176 / k43
+        + rR * u_thetaR * k107 * k14
+            * (k164 * k542 * k213 * k219 * k219 + k423 * k214 * k217 * k217
+                - k217 * k219 * k614 - k240 * k219 * k416) * k176 / k43
+        + u_delta * k14
+            * (-(k47 * k208 * k164 * k213 * k540 * k219 * k219) / k43
+                - k214 * k164 * k403 * k176 * k219
+                + k523 * k164 * k176 * k213 * k219 * k219 / k43
+                + k505 * k208 * k164 * k176 * k219 * k219 / k43
+                + -(k14 * k164 * k589 * k176 * k176 * k219 * k219) / k43
+                + k404 * k214 * k217 * k176 + -(k240 * k401 * k176 * k219) / k43
+                + -(k590 * k217 * k219) / k43)
+        + u_theta * k14
+            * (-(k208 * k164 * k213 * k219 * k219 * k559) / k43
+                + -(k240 * k464 * k176 * k219) / k43
+                + k510 * k208 * k164 * k176 * k219 * k219 / k43
+                + k469 * k214 * k217 * k176
+                + k164 * k176 * k213 * k565 * k219 * k219 / k43
+                + -(k14 * k599 * k164 * k176 * k176 * k219 * k219) / k43
+                - k214 * k164 * k468 * k176 * k219 + -(k600 * k217 * k219) / k43)
+        + u_phi * k630
+        + u_psi
+            * (k548 * k164 * k213 * k219 * k219 * k21 + k370 * k214 * k217
+                - k217 * k219 * k592 - k240 * k366 * k219 * k21
+                + k591 * k14 * k164 * k176 * k219 * k219 * k21) * k14 * k176 / k43;
+    let k632 = rR * u_thetaR * k14 * k14
+        * (u_thetaF * (-k444 + -k446 / k43 + -(rF * k441 * k242 * k219) / k43 + k443)
+            / k43
             + u_psi
-                * (-(k191 * k143 * k144 * k144 * k10) - k143 * k479 * k144 * k144 * k10
-                    - k37 * k608 * k144 - k474 * k243 * k144 * k10 + k476 * k37 * k234)
-                / k68
-            + u_delta * (k600 + -k603 / k68 - k601 + -(k419 * k243 * k144) / k68)
+                * (-(k183 * k164 * k219 * k219 * k21) - k164 * k368 * k219 * k219 * k21
+                    - k217 * k372 * k219 - k366 * k242 * k219 * k21 + k370 * k217 * k233)
+                / k43
+            + u_delta * (k405 + -k407 / k43 - k408 + -(k401 * k242 * k219) / k43)
             + u_theta
-                * (-(k456 * k44 * k143 * k144 * k144 * k10) / k68 + k507 * k37 * k234
-                    + -(k506 * k243 * k144) / k68 - k143 * k492 * k144 * k234
-                    + k44 * k16 * k143 * k459 * k144 * k144 / k68
-                    + -(k37 * k609 * k144) / k68)
-            + u_thetaR * k44
-                * (rR * k455 * k37 * k37 * k234 - k37 * k144 * k606
-                    - k456 * k143 * k144 * k144 * k10 + k16 * k143 * k459 * k144 * k144
-                    - rR * k243 * k144 * k453) / k68
+                * (-(k419 * k107 * k164 * k219 * k219 * k21) / k43 + k469 * k217 * k233
+                    + -(k464 * k242 * k219) / k43 - k164 * k468 * k219 * k233
+                    + k107 * k0 * k164 * k417 * k219 * k219 / k43
+                    + -(k217 * k470 * k219) / k43)
+            + u_thetaR * k107
+                * (rR * k423 * k217 * k217 * k233 - k217 * k219 * k426
+                    - k419 * k164 * k219 * k219 * k21 + k0 * k164 * k417 * k219 * k219
+                    - rR * k242 * k219 * k416) / k43
             + u_phi
-                * (-(k361 * k143 * k144 * k234) + k37 * k374 * k234
-                    + -(k12 * k49 * k16 * k16 * k143 * k144 * k144) / k68
-                    + -(k37 * k599 * k144) / k68
-                    + -(k12 * k49 * k143 * k144 * k144 * k10 * k10) / k68
-                    + -(k373 * k243 * k144) / k68)) * k157 * k157;
-    let k633 = rR * u_thetaR * k12 * k12
-        * (u_phi * (-(k374 * k234) + k599 * k144 / k68)
-            + u_thetaR * k44 * (k144 * k606 - rR * k455 * k37 * k234) / k68
-            + u_thetaF * (rF * k610 * k233 * k144 / k68 - k561 * k234) / k68
-            + u_psi * (k608 * k144 - k476 * k234) / k68
-            + u_theta * (-(k507 * k234) + k609 * k144 / k68)
-            + u_delta * (-(k420 * k234) + k233 * k144 * k602 / k68)) * k157 * k157;
+                * (-(k389 * k164 * k219 * k233) + k217 * k390 * k233
+                    + -(k14 * k111 * k0 * k0 * k164 * k219 * k219) / k43
+                    + -(k217 * k386 * k219) / k43
+                    + -(k14 * k111 * k164 * k219 * k219 * k21 * k21) / k43
+                    + -(k383 * k242 * k219) / k43)) * k176 * k176;
+    let k633 = rR * u_thetaR * k14 * k14
+        * (u_phi * (-(k390 * k233) + k386 * k219 / k43)
+            + u_thetaR * k107 * (k219 * k426 - rR * k423 * k217 * k233) / k43
+            + u_thetaF * (rF * k445 * k232 * k219 / k43 - k442 * k233) / k43
+            + u_psi * (k372 * k219 - k370 * k233) / k43
+            + u_theta * (-(k469 * k233) + k470 * k219 / k43)
+            + u_delta * (-(k404 * k233) + k232 * k219 * k406 / k43)) * k176 * k176;
     let k634 = u_phi
-        * (rR * u_thetaR * k44 * k12 * (-(k455 * k219 * k37) + k144 * k464) * k157 / k68
-            + u_delta * k12 * (k445 * k144 / k68 - k420 * k219 * k157)
-            + u_phi * (k403 * k144 / k68 - k12 * k219 * k374 * k157)
-            + u_theta * k12 * (k526 * k144 / k68 - k507 * k219 * k157)
-            + u_psi * k12 * k157 * (k144 * k484 - k476 * k219) / k68
-            + u_thetaF * k12 * (rF * k144 * k555 / k68 - k561 * k219) * k157 / k68)
+        * (rR * u_thetaR * k107 * k14 * (-(k423 * k214 * k217) + k219 * k614) * k176
+            / k43 + u_delta * k14 * (k590 * k219 / k43 - k404 * k214 * k176)
+            + u_phi * (k582 * k219 / k43 - k14 * k214 * k390 * k176)
+            + u_theta * k14 * (k600 * k219 / k43 - k469 * k214 * k176)
+            + u_psi * k14 * k176 * (k219 * k592 - k370 * k214) / k43
+            + u_thetaF * k14 * (rF * k219 * k609 / k43 - k442 * k214) * k176 / k43)
         + k633
         + u_delta
-            * (u_psi * k12 * (k144 * k581 - k476 * k231) * k157 / k68
-                + rR * u_thetaR * k44 * k12 * (k144 * k580 - k455 * k37 * k231) * k157
-                    / k68 + u_phi * (k144 * k570 / k68 - k12 * k374 * k157 * k231)
-                + u_thetaF * (rF * k591 * k144 / k68 - k561 * k231) * k12 * k157 / k68
-                + u_delta * (k579 * k144 / k68 - k420 * k157 * k231) * k12
-                + u_theta * k12 * (k586 * k144 / k68 - k507 * k157 * k231));
-    let k635 = u_phi * u_phi + u_psi * u_psi * k14 * k14;
-    let k636 = -(2.0 * rR * u_phi * u_psi * k12 * k16);
-    let k637 = rR * k14 * k635 * k10;
-    let k638 = -(xB * u_phi * u_psi * k12);
-    let k639 = u_psi * k14;
-    let k640 = u_theta + k639;
-    let k641 = -(k640 * k640 * k247);
-    let k642 = u_phi * k8 - u_psi * k12 * k6;
-    let k643 = u_phi * k6 + u_psi * k12 * k8;
-    let k644 = -(k247 * k642) + xB * k643;
-    let k645 = k644 * k642;
-    let k646 = k641 + k645 + k638;
-    let k647 = u_phi * u_psi * k12 * k247;
-    let k648 = -(xB * k640 * k640);
-    let k649 = -(k643 * k644);
-    let k650 = k649 + k648 + k647;
-    let k651 = -(u_phi * u_psi * k14 * k284);
-    let k652 = u_theta * (xB * k642 + k247 * k643);
-    let k653 = xB * k640 * k642;
-    let k654 = k640 * k247 * k643;
-    let k655 = k654 + k651 + k653 + k652;
-    let k656 = rR * u_psi * u_psi * k14 * k12 * k12 * k10;
-    let k657 = -(u_phi * u_psi * k12 * k83);
-    let k658 = -(k2 * k81 * k643) + k1 * k81 * k642 - rR * k642 + k643 * k111;
-    let k659 = k658 * k642;
-    let k660 = -(k640 * k640 * k87);
-    let k661 = k660 + k659 + k657;
-    let k662 = k128 * k661;
-    let k663 = u_phi * u_psi * k12 * k87;
-    let k664 = -(k658 * k643);
-    let k665 = -(k83 * k640 * k640);
-    let k666 = k664 + k665 + k663;
-    let k667 = k130 * k666;
-    let k668 = u_theta * k11;
-    let k669 = -k668 + u_psi * k410 + u_phi * k121 * k3;
-    let k670 = u_phi * k69;
-    let k671 = u_psi * k93 * k12;
-    let k672 = k670 + k671;
-    let k673 = u_phi * k121 * k11;
-    let k674 = u_psi * k75;
-    let k675 = u_theta * k3;
-    let k676 = k675 + k674 + k673;
-    let k677 = u_delta + k670 + k671;
-    let k678 = u_phi * k93 * k3 + u_psi * k117 + k668;
-    let k679 = -(k678 * k255) + k252 * k677;
-    let k680 = -(u_phi * u_psi * k123 * k252) - k676 * k676 * k255
-        - u_theta * k252 * k672 * k11 + k678 * k679 - u_delta * k252 * k669;
-    let k681 = u_delta * k669 * k255 - k252 * k676 * k676 - k679 * k677
-        + u_phi * u_psi * k123 * k255 + u_theta * k255 * k672 * k11;
-    let k682 = -(u_phi * u_psi * (k105 * k255 + k93 * k14 * k252));
-    let k683 = -(u_delta * k676 * k255);
-    let k684 = u_phi * k93 - u_psi * k69 * k12;
-    let k685 = -k670 + u_psi * k121 * k12;
-    let k686 = u_theta * (k252 * k684 - k685 * k3 * k255);
-    let k687 = k678 * k252 * k676;
-    let k688 = k676 * k255 * k677;
-    let k689 = k682 + k688 + k683 + k686 + k687;
-    let k690 = -(u_phi * u_psi * k14 * k113);
-    let k691 = u_theta
-        * (-(k1 * k81 * k643) - k2 * k81 * k642 + rR * k643 + k642 * k111);
-    let k692 = k83 * k640 * k642;
-    let k693 = k640 * k643 * k87;
-    let k694 = k690 + k693 + k692 + k691;
-    let k695 = -(k694 * k12 * k10);
-    let k696 = k103 * k678 + k101 * k677;
-    let k697 = -(u_delta * k101 * k669) - u_phi * u_psi * k101 * k123
-        + k103 * k676 * k676 + k678 * k696 - u_theta * k101 * k672 * k11;
-    let k698 = k101 * k676 * k676 + u_delta * k103 * k669 + k696 * k677
-        + u_phi * u_psi * k103 * k123 + u_theta * k103 * k672 * k11;
-    let k699 = -(u_phi * u_psi * k369);
-    let k700 = u_delta * k103 * k676;
-    let k701 = u_theta * (k101 * k684 + k685 * k103 * k3);
-    let k702 = -(k103 * k676 * k677);
-    let k703 = k101 * k678 * k676;
-    let k704 = k700 + k702 + k699 + k703 + k701;
-    let k705 = mB * (k637 + k636 + k656 + k650 * k130 - k12 * k655 * k10 + k646 * k128)
-        + mF
-            * (k704 * k139 + k637 + k662 + k636 + k656 + k667 - k136 * k698 + k133 * k697
-                + k695)
-        + rR * mR
-            * (k14 * k635 * k10 - 2.0 * u_phi * u_psi * k12 * k16
-                + u_psi * u_psi * k14 * k12 * k12 * k10)
-        + mH
-            * (k637 + k662 + k636 + k681 * k136 + k656 + k689 * k139 + k667 + k680 * k133
-                + k695);
-    let k706 = -(2.0 * rR * u_phi * u_psi * k12 * k10);
-    let k707 = -(rR * k14 * k16 * k635);
-    let k708 = -(rR * u_psi * u_psi * k14 * k12 * k12 * k16);
-    let k709 = k666 * k88;
-    let k710 = k80 * k661;
-    let k711 = k694 * k12 * k16;
-    let k712 = mH
-        * (k707 + k708 + k706 + k689 * k124 + k709 + k711 + k710 + k681 * k107
-            + k95 * k680)
-        + mB * (k707 + k708 + k646 * k80 + k706 + k650 * k88 + k12 * k16 * k655)
-        + mF
-            * (k707 + k704 * k124 + k708 + k706 - k698 * k107 + k709 + k711 + k710
-                + k95 * k697)
-        + rR * mR
-            * (-(2.0 * u_phi * u_psi * k12 * k10) - u_psi * u_psi * k14 * k12 * k12 * k16
-                - k14 * k16 * k635);
-    let k713 = u_phi * u_psi * k14 * k6;
-    let k714 = u_psi * k44 * k12 + u_phi * k40;
-    let k715 = u_phi * k44 - u_psi * k12 * k40;
-    let k716 = -(u_theta * k643);
-    let k717 = u_thetaR * k715 * k39 + k713 - u_thetaR * k38 * k714 + k716;
-    let k718 = -(u_phi * u_psi * k14 * k8);
-    let k719 = u_theta * k642;
-    let k720 = k718 + k719 + u_thetaR * k38 * k715 + u_thetaR * k714 * k39;
-    let k721 = -(rR * u_psi * u_psi * k14 * k12);
-    let k722 = k654 + k721 + k651 + k653 + k652;
-    let k723 = -(k666 * k6);
-    let k724 = k8 * k661;
-    let k725 = rR * u_phi * u_phi;
-    let k726 = rR * u_psi * u_psi * k14 * k14;
-    let k727 = -(k69 * k681 * k3) + k93 * k680 + k723 + k69 * k689 * k11 + k725 + k726
-        + k724;
-    let k728 = k681 * k11 + k689 * k3 + k690 + k721 + k693 + k692 + k691;
-    let k729 = -(u_delta * k678) + u_theta * k1 * k643 * k11
-        - u_phi * u_psi * k69 * k14 * k11 + u_phi * u_psi * k3 * k12
-        + u_theta * k2 * k642 * k11;
-    let k730 = k723 + k725 + k69 * k704 * k11 + k69 * k3 * k698 + k726 + k724
-        + k93 * k697;
-    let k731 = -(k698 * k11) + k690 + k721 + k693 + k692 + k691 + k704 * k3;
-    let k732 = u_psi * k26 + u_delta * k4 + u_phi * k28 + u_theta * k0 * k11;
-    let k733 = u_theta * k4 * k11 + u_phi * k9 - u_delta * k0 + u_psi * k32;
-    let k734 = u_thetaF * k732 * k0 + u_theta * k1 * k642 - u_theta * k2 * k643
-        - u_phi * u_psi * k93 * k14 + u_thetaF * k733 * k4;
-    let k735 = k0 * k678 + k4 * k677;
-    let k736 = -(k0 * k677) + k4 * k678;
-    let k737 = k732 * k736 - k733 * k735;
-    let k738 = u_thetaF * k733 * k0 + u_delta * k676 - u_theta * k3 * k1 * k643
-        + u_phi * u_psi * k12 * k11 - u_theta * k2 * k3 * k642 - u_thetaF * k732 * k4
-        + u_phi * u_psi * k69 * k3 * k14;
-    let k739 = u_delta * k1 - u_theta * k2 * k11 + u_psi * k309 + u_phi * k271;
-    let k740 = u_theta * k1 * k11 + u_delta * k2 + u_psi * k306 + u_phi * k274;
-    let k741 = IHzz * k739 + IHxz * k740;
-    let k742 = k1 * k741;
-    let k743 = IHxx * k740 + IHxz * k739;
-    let k744 = k2 * k743;
-    let k745 = k744 - IHyy * k677 + k742;
-    let k746 = -(IFxx * k736) + IFyy * k733;
-    let k747 = u_thetaF + k675 + k674 + k673;
-    let k748 = -(k2 * k741) + k1 * k743;
-    let k749 = k748 * k677 - k678 * (k744 + k742);
-    let k750 = u_delta * k1 * k676 + u_phi * u_psi * k12 * k1 * k11
-        - u_theta * k272 * k642 - u_theta * k273 * k643 + u_phi * u_psi * k305 * k14;
-    let k751 = u_theta * k270 * k642 - u_theta * k269 * k643 - u_phi * u_psi * k14 * k308
-        - u_phi * u_psi * k2 * k12 * k11 - u_delta * k2 * k676;
-    let k752 = IHxx * k750 + IHxz * k751;
-    let k753 = IHxz * k750 + IHzz * k751;
-    let k754 = k38 * k643 + k39 * k642;
-    let k755 = -(IRyy * k714) + IRxx * k754;
-    let k756 = u_thetaR + u_theta + k639;
-    let k757 = -(k643 * k39) + k38 * k642;
-    let k758 = IRyy * k715 - IRxx * k757;
-    let k759 = IHyy * k678 - k748;
-    let k760 = -(IFyy * k732) + IFxx * k735;
-    let k761 = k713 + k716;
-    let k762 = k718 + k719;
-    let k763 = IBzz * k643 + IBxz * k642;
-    let k764 = -(IByy * k640 * k643) + IBxz * k762 + IBxx * k761 + k640 * k763;
-    let k765 = IBxx * k642 + IBxz * k643;
-    let k766 = IBzz * k762 + IByy * k640 * k642 + IBxz * k761 - k765 * k640;
-    let k767 = rF
-        * ((k766 * k6 + mB * k722 * k249 + k274 * k752 + IFxx * k737 * k121 * k11
-            + IFxx * k93 * k3 * k738 + k760 * k747 * k9 + k753 * k271 + k764 * k8
-            - rR * rR * mR * u_psi * u_psi * k14 * k12 + k28 * k747 * k746
-            + k121 * k749 * k11 + k69 * k676 * k759 + IFyy * k121 * k729 * k11
-            + mH * k727 * k11 * k257 + k93 * k3 * k745 * k676 + mF * k260 * k730 * k11)
-            + (mF * k262 * k731 + k40 * k756 * k758 + IRxx * k8 * k717
-                + IFxx * k69 * k734 + IHyy * k121 * k729 * k11 + k44 * k756 * k755
-                + mH * k259 * k728 + IRxx * k6 * k720)) * k12 * k143 * k157 * k144;
-    let k768 = IRyy * u_phi * u_psi * k12;
-    let k769 = IByy * u_phi * u_psi * k12;
-    let k770 = IRxx * k757 * k714;
-    let k771 = -(IRxx * k754 * k715);
-    let k772 = -(2.0 * rR * u_phi * u_psi * k12 * k6);
-    let k773 = rR * k8 * k635;
-    let k774 = -(2.0 * rR * u_phi * u_psi * k12 * k8);
-    let k775 = -(rR * k635 * k6);
-    let k776 = k765 * k643;
-    let k777 = -(k763 * k642);
-    let k778 = (k768 - k2 * k753 * k11 + k4 * k760 * k747 * k11 + k777
-        + k745 * k676 * k11 - xB * mB * (k641 + k645 + k772 + k773 + k638) + k769
-        + k0 * k747 * k746 * k11
+            * (u_psi * k14 * (k219 * k550 - k370 * k230) * k176 / k43
+                + rR * u_thetaR * k107 * k14 * (k219 * k545 - k423 * k217 * k230) * k176
+                    / k43 + u_phi * (k219 * k513 / k43 - k14 * k390 * k176 * k230)
+                + u_thetaF * (rF * k483 * k219 / k43 - k442 * k230) * k14 * k176 / k43
+                + u_delta * (k541 * k219 / k43 - k404 * k176 * k230) * k14
+                + u_theta * k14 * (k567 * k219 / k43 - k469 * k176 * k230));
+    let k635 = IRyy * u_phi * u_psi * k14;
+    let k636 = u_theta * k2;
+    let k637 = u_psi * k138;
+    let k638 = u_phi * k25 * k15;
+    let k639 = k636 + k637 + k638;
+    let k640 = u_phi * k1 - u_psi * k14 * k12;
+    let k641 = u_phi * k12 + u_psi * k14 * k1;
+    let k642 = u_delta * k4 * k639 + u_phi * u_psi * k14 * k4 * k15
+        - u_theta * k271 * k640 - u_theta * k270 * k641 + u_phi * u_psi * k303 * k17;
+    let k643 = u_theta * k268 * k640 - u_theta * k267 * k641 - u_phi * u_psi * k17 * k301
+        - u_phi * u_psi * k5 * k14 * k15 - u_delta * k5 * k639;
+    let k644 = IHxz * k642 + IHzz * k643;
+    let k645 = u_psi * k79 + u_delta * k6 + u_phi * k13 + u_theta * k3 * k15;
+    let k646 = u_theta * k15;
+    let k647 = u_phi * k47 * k2 + u_psi * k127 + k646;
+    let k648 = u_phi * k32;
+    let k649 = u_psi * k47 * k14;
+    let k650 = u_delta + k648 + k649;
+    let k651 = k3 * k647 + k6 * k650;
+    let k652 = -(IFyy * k645) + IFxx * k651;
+    let k653 = u_thetaF + k636 + k637 + k638;
+    let k654 = IBzz * k641 + IBxz * k640;
+    let k655 = -(k654 * k640);
+    let k656 = u_theta * k4 * k15 + u_delta * k5 + u_psi * k305 + u_phi * k272;
+    let k657 = u_delta * k4 - u_theta * k5 * k15 + u_psi * k302 + u_phi * k269;
+    let k658 = IHxx * k656 + IHxz * k657;
+    let k659 = k5 * k658;
+    let k660 = IHzz * k657 + IHxz * k656;
+    let k661 = k4 * k660;
+    let k662 = k659 - IHyy * k650 + k661;
+    let k663 = u_psi * k17;
+    let k664 = u_theta + k663;
+    let k665 = -(k664 * k664 * k245);
+    let k666 = -(k245 * k640) + xB * k641;
+    let k667 = k666 * k640;
+    let k668 = -(2.0 * rR * u_phi * u_psi * k14 * k12);
+    let k669 = u_phi * u_phi + u_psi * u_psi * k17 * k17;
+    let k670 = rR * k1 * k669;
+    let k671 = -(xB * u_phi * u_psi * k14);
+    let k672 = IByy * u_phi * u_psi * k14;
+    let k673 = -(k3 * k650) + k6 * k647;
+    let k674 = u_theta * k6 * k15 + u_phi * k37 - u_delta * k3 + u_psi * k29;
+    let k675 = -(IFxx * k673) + IFyy * k674;
+    let k676 = -(k664 * k664 * k144);
+    let k677 = -(k5 * k48 * k641) + k4 * k48 * k640 - rR * k640 + k641 * k71;
+    let k678 = k677 * k640;
+    let k679 = -(u_phi * u_psi * k14 * k50);
+    let k680 = -k646 + u_psi * k393 + u_phi * k25 * k2;
+    let k681 = -(k647 * k254) + k251 * k650;
+    let k682 = k648 + k649;
+    let k683 = u_delta * k680 * k254 - k251 * k639 * k639 - k681 * k650
+        + u_phi * u_psi * k45 * k254 + u_theta * k254 * k682 * k15;
+    let k684 = -(u_phi * u_psi * k45 * k251) - k639 * k639 * k254
+        - u_theta * k251 * k682 * k15 + k647 * k681 - u_delta * k251 * k680;
+    let k685 = -(u_phi * u_psi * (k65 * k254 + k47 * k17 * k251));
+    let k686 = k639 * k254 * k650;
+    let k687 = -(u_delta * k639 * k254);
+    let k688 = u_phi * k47 - u_psi * k32 * k14;
+    let k689 = -k648 + u_psi * k25 * k14;
+    let k690 = u_theta * (k251 * k688 - k689 * k2 * k254);
+    let k691 = k647 * k251 * k639;
+    let k692 = k685 + k686 + k687 + k690 + k691;
+    let k693 = IHxx * k642 + IHxz * k643;
+    let k694 = k645 * k673 - k674 * k651;
+    let k695 = IBxx * k640 + IBxz * k641;
+    let k696 = k695 * k641;
+    let k697 = k56 * k647 + k59 * k650;
+    let k698 = k59 * k639 * k639 + u_delta * k56 * k680 + k697 * k650
+        + u_phi * u_psi * k56 * k45 + u_theta * k56 * k682 * k15;
+    let k699 = -(u_delta * k59 * k680) - u_phi * u_psi * k59 * k45 + k56 * k639 * k639
+        + k647 * k697 - u_theta * k59 * k682 * k15;
+    let k700 = u_delta * k56 * k639;
+    let k701 = -(k56 * k639 * k650);
+    let k702 = -(u_phi * u_psi * k377);
+    let k703 = k59 * k647 * k639;
+    let k704 = u_theta * (k59 * k688 + k689 * k56 * k2);
+    let k705 = k700 + k701 + k702 + k703 + k704;
+    let k706 = -(k5 * k660) + k4 * k658;
+    let k707 = k706 * k650 - k647 * (k659 + k661);
+    let k708 = k103 * k641 + k105 * k640;
+    let k709 = u_phi * k107 - u_psi * k14 * k108;
+    let k710 = -(IRxx * k708 * k709);
+    let k711 = -(k641 * k666);
+    let k712 = -(rR * k669 * k12);
+    let k713 = -(xB * k664 * k664);
+    let k714 = u_phi * u_psi * k14 * k245;
+    let k715 = -(2.0 * rR * u_phi * u_psi * k14 * k1);
+    let k716 = -(k677 * k641);
+    let k717 = -(k50 * k664 * k664);
+    let k718 = u_phi * u_psi * k14 * k144;
+    let k719 = u_thetaF * k674 * k3 + u_delta * k639 - u_theta * k2 * k4 * k641
+        + u_phi * u_psi * k14 * k15 - u_theta * k5 * k2 * k640 - u_thetaF * k645 * k6
+        + u_phi * u_psi * k32 * k2 * k17;
+    let k720 = -(k641 * k105) + k103 * k640;
+    let k721 = u_psi * k107 * k14 + u_phi * k108;
+    let k722 = IRxx * k720 * k721;
+    let k723 = -(u_delta * k647) + u_theta * k4 * k641 * k15
+        - u_phi * u_psi * k32 * k17 * k15 + u_phi * u_psi * k2 * k14
+        + u_theta * k5 * k640 * k15;
+    let k724 = (k635 - k5 * k644 * k15 + k6 * k652 * k653 * k15 + k655
+        + k662 * k639 * k15 - xB * mB * (k665 + k667 + k668 + k670 + k671) + k672
+        + k3 * k653 * k675 * k15
         - mH
-            * (k660 + k659 + k657 + k772 - k2 * k681 * k3 + k773 + k1 * k680
-                + k2 * k689 * k11) * k351 + g * xB * mB * k12 * k8 + k1 * k752 * k11
-        + g * mB * k12 * k247 * k6 + IFxx * k737 * k3 + k776
-        - mF * k353
-            * (k2 * k3 * k698 + k1 * k697 + k660 + k659 + k657 + k704 * k2 * k11 + k772
-                + k773) + k749 * k3)
-        + (k771 + mB * (k649 + k775 + k648 + k647 + k774) * k247
-            + g * mF * k12 * k352 * k6
-            + mH * k350
-                * (-(k689 * k1 * k11) + k681 * k3 * k1 + k664 + k2 * k680 + k665 + k775
-                    + k663 + k774)
+            * (k676 + k678 + k679 + k668 - k5 * k683 * k2 + k670 + k4 * k684
+                + k5 * k692 * k15) * k352 + g * xB * mB * k14 * k1 + k4 * k693 * k15
+        + g * mB * k14 * k245 * k12 + IFxx * k694 * k2 + k696
+        - mF * k350
+            * (k5 * k2 * k698 + k4 * k699 + k676 + k678 + k679 + k705 * k5 * k15 + k668
+                + k670) + k707 * k2)
+        + (k710 + mB * (k711 + k712 + k713 + k714 + k715) * k245
+            + g * mF * k14 * k349 * k12
+            + mH * k351
+                * (-(k692 * k4 * k15) + k683 * k2 * k4 + k716 + k5 * k684 + k717 + k712
+                    + k718 + k715)
             + mF
-                * (-(k3 * k1 * k698) + k664 + k2 * k697 + k665 - k704 * k1 * k11 + k775
-                    + k663 + k774) * k352 + IFxx * k738 * k11 + g * mH * k12 * k8 * k351
-            + k770 + g * mF * k12 * k353 * k8 + IHyy * k3 * k729
-            + g * mH * k12 * k350 * k6 + IFyy * k3 * k729);
-    let k779 = -(2.0 * rR * u_phi * u_psi * k12);
-    let k780 = k8 * k666;
-    let k781 = k6 * k661;
-    let k782 = (k306 * k752 + IRxx * k12 * k8 * k720
-        + IRxx * (-(k754 * k715) + k757 * k714) * k14 + IFxx * k738 * k117
-        + k44 * k12 * k756 * k758 + k14 * (k777 + k769 + k776) + mF * k731 * k347
-        + IRyy * u_phi * u_psi * k14 * k12 + k745 * k676 * k117 + IFxx * k75 * k737
-        + mH * k290 * k727 + k93 * k12 * k676 * k759 + IFyy * k75 * k729
-        - mB * k14 * k284 * (k725 - k650 * k6 + k726 + k646 * k8) + mH * k346 * k728
-        + k760 * k747 * k32)
-        + (mF * k343
-            * (k779 + k704 * k121 * k11 - k93 * k3 * k698 + k69 * k697 + k780 + k781)
-            - k12 * k40 * k756 * k755 + IFxx * k93 * k12 * k734
-            + mB * k14 * (k779 + k646 * k6 + k650 * k8) * k336 + k75 * k749
-            + mF * k730 * k298 + k26 * k747 * k746 + IHyy * k75 * k729 - k764 * k12 * k6
-            + k12 * k8 * k766 + k753 * k309 - IRxx * k12 * k717 * k6
-            + mH * k342
-                * (k779 + k69 * k680 + k681 * k93 * k3 + k780 + k121 * k689 * k11 + k781)
-            + 2.0 * rR * rR * mR * u_phi * u_psi * k14 * k12 + mB * k12 * k284 * k722);
-    let k783 = g * mH * k14 * k297 + g * mH * k12 * k290 + g * mF * k14 * k301
-        + g * mF * k298 * k12 - k782;
-    let k784 = IFxx * k732 * k736 - IFxx * k733 * k735 + IFyy * k729;
-    let k785 = g * rR * mR * rF * k14 * k12 * k143 * k157 * k144 / k68
-        + g * rF * mF * k14 * k12 * k262 * k143 * k157 * k144 / k68
-        + rF * k778 * k143 * k218 * k144 / k68
-        + g * rF * mF * k260 * k12 * k12 * k143 * k157 * k144 * k11 / k68
-        + rF * T_phi * k12 * k143 * k157 * k144 / k68
-        + g * mH * rF * k14 * k12 * k143 * k157 * k259 * k144 / k68
-        + rF * k783 * k241 / k68
-        + g * mB * rF * k14 * k12 * k143 * k157 * k144 * k249 / k68 + -k767 / k68
-        + -(rR * rF * k712 * k238) / k68
-        + g * mH * rF * k12 * k12 * k143 * k157 * k144 * k11 * k257 / k68
-        - k219 * k143 * k784 + -(rR * rF * k221 * k705) / k68;
-    let k786 = -(2.0 * rR * u_phi * u_psi * k121 * k12 * k11);
-    let k787 = rR * k69 * k635 * k11;
-    let k788 = -(k1 * k666 * k11);
-    let k789 = k2 * k661 * k11;
-    let k790 = k694 * k3;
-    let k791 = -(rR * u_psi * u_psi * k3 * k14 * k12);
-    let k792 = rF * k12 * k143 * k157 * k144
-        * (k2 * k752 - k748 * k676 + IHyy * k678 * k676 + IFxx * k734
-            + mF * k101
-                * (k788 + k700 + k790 + k702 + k789 + k786 + k787 + k699 + k703 + k701
+                * (-(k2 * k4 * k698) + k716 + k5 * k699 + k717 - k705 * k4 * k15 + k712
+                    + k718 + k715) * k349 + IFxx * k719 * k15 + g * mH * k14 * k1 * k352
+            + k722 + g * mF * k14 * k350 * k1 + IHyy * k2 * k723
+            + g * mH * k14 * k351 * k12 + IFyy * k2 * k723);
+    let k725 = -(u_phi * u_psi * k17 * k1);
+    let k726 = u_theta * k640;
+    let k727 = k725 + k726 + u_thetaR * k103 * k709 + u_thetaR * k721 * k105;
+    let k728 = u_thetaR + u_theta + k663;
+    let k729 = IRyy * k709 - IRxx * k720;
+    let k730 = -(u_phi * u_psi * k17 * k136);
+    let k731 = -(rR * u_psi * u_psi * k17 * k14);
+    let k732 = k664 * k641 * k144;
+    let k733 = k50 * k664 * k640;
+    let k734 = u_theta * (-(k4 * k48 * k641) - k5 * k48 * k640 + rR * k641 + k640 * k71);
+    let k735 = -(k698 * k15) + k730 + k731 + k732 + k733 + k734 + k705 * k2;
+    let k736 = k716 + k717 + k718;
+    let k737 = -(k736 * k12);
+    let k738 = rR * u_phi * u_phi;
+    let k739 = rR * u_psi * u_psi * k17 * k17;
+    let k740 = k676 + k678 + k679;
+    let k741 = k1 * k740;
+    let k742 = -(k32 * k683 * k2) + k47 * k684 + k737 + k32 * k692 * k15 + k738 + k739
+        + k741;
+    let k743 = IHyy * k647 - k706;
+    let k744 = k711 + k713 + k714;
+    let k745 = k665 + k667 + k671;
+    let k746 = k683 * k15 + k692 * k2 + k730 + k731 + k732 + k733 + k734;
+    let k747 = -(2.0 * rR * u_phi * u_psi * k14);
+    let k748 = k1 * k736;
+    let k749 = k12 * k740;
+    let k750 = -(IRyy * k721) + IRxx * k708;
+    let k751 = u_thetaF * k645 * k3 + u_theta * k4 * k640 - u_theta * k5 * k641
+        - u_phi * u_psi * k47 * k17 + u_thetaF * k674 * k6;
+    let k752 = k737 + k738 + k32 * k705 * k15 + k32 * k2 * k698 + k739 + k741
+        + k47 * k699;
+    let k753 = k725 + k726;
+    let k754 = u_phi * u_psi * k17 * k12;
+    let k755 = -(u_theta * k641);
+    let k756 = k754 + k755;
+    let k757 = -(IByy * k664 * k641) + IBxz * k753 + IBxx * k756 + k664 * k654;
+    let k758 = IBzz * k753 + IByy * k664 * k640 + IBxz * k756 - k695 * k664;
+    let k759 = u_thetaR * k709 * k105 + k754 - u_thetaR * k103 * k721 + k755;
+    let k760 = k664 * k245 * k641;
+    let k761 = -(u_phi * u_psi * k17 * k310);
+    let k762 = xB * k664 * k640;
+    let k763 = u_theta * (xB * k640 + k245 * k641);
+    let k764 = k760 + k731 + k761 + k762 + k763;
+    let k765 = (k305 * k693 + IRxx * k14 * k1 * k727
+        + IRxx * (-(k708 * k709) + k720 * k721) * k17 + IFxx * k719 * k127
+        + k107 * k14 * k728 * k729 + k17 * (k655 + k672 + k696) + mF * k735 * k345
+        + IRyy * u_phi * u_psi * k17 * k14 + k662 * k639 * k127 + IFxx * k138 * k694
+        + mH * k308 * k742 + k47 * k14 * k639 * k743 + IFyy * k138 * k723
+        - mB * k17 * k310 * (k738 - k744 * k12 + k739 + k745 * k1) + mH * k346 * k746
+        + k652 * k653 * k29)
+        + (mF * k342
+            * (k747 + k705 * k25 * k15 - k47 * k2 * k698 + k32 * k699 + k748 + k749)
+            - k14 * k108 * k728 * k750 + IFxx * k47 * k14 * k751
+            + mB * k17 * (k747 + k745 * k12 + k744 * k1) * k341 + k138 * k707
+            + mF * k752 * k286 + k79 * k653 * k675 + IHyy * k138 * k723
+            - k757 * k14 * k12 + k14 * k1 * k758 + k644 * k302 - IRxx * k14 * k759 * k12
+            + mH * k337
+                * (k747 + k32 * k684 + k683 * k47 * k2 + k748 + k25 * k692 * k15 + k749)
+            + 2.0 * rR * rR * mR * u_phi * u_psi * k17 * k14 + mB * k14 * k310 * k764);
+    let k766 = g * mH * k17 * k299 + g * mH * k14 * k308 + g * mF * k17 * k293
+        + g * mF * k286 * k14 - k765;
+    let k767 = rF
+        * ((k758 * k12 + mB * k764 * k248 + k272 * k693 + IFxx * k694 * k25 * k15
+            + IFxx * k47 * k2 * k719 + k652 * k653 * k37 + k644 * k269 + k757 * k1
+            - rR * rR * mR * u_psi * u_psi * k17 * k14 + k13 * k653 * k675
+            + k25 * k707 * k15 + k32 * k639 * k743 + IFyy * k25 * k723 * k15
+            + mH * k742 * k15 * k261 + k47 * k2 * k662 * k639 + mF * k260 * k752 * k15)
+            + (mF * k259 * k735 + k108 * k728 * k729 + IRxx * k1 * k759
+                + IFxx * k32 * k751 + IHyy * k25 * k723 * k15 + k107 * k728 * k750
+                + mH * k257 * k746 + IRxx * k12 * k727)) * k14 * k164 * k176 * k219;
+    let k768 = -(rR * k17 * k0 * k669);
+    let k769 = -(rR * u_psi * u_psi * k17 * k14 * k14 * k0);
+    let k770 = -(2.0 * rR * u_phi * u_psi * k14 * k21);
+    let k771 = k736 * k157;
+    let k772 = k730 + k732 + k733 + k734;
+    let k773 = k772 * k14 * k0;
+    let k774 = k150 * k740;
+    let k775 = k760 + k761 + k762 + k763;
+    let k776 = mH
+        * (k768 + k769 + k770 + k692 * k89 + k771 + k773 + k774 + k683 * k87
+            + k93 * k684)
+        + mB * (k768 + k769 + k745 * k150 + k770 + k744 * k157 + k14 * k0 * k775)
+        + mF
+            * (k768 + k705 * k89 + k769 + k770 - k698 * k87 + k771 + k773 + k774
+                + k93 * k699)
+        + rR * mR
+            * (-(2.0 * u_phi * u_psi * k14 * k21) - u_psi * u_psi * k17 * k14 * k14 * k0
+                - k17 * k0 * k669);
+    let k777 = IFxx * k645 * k673 - IFxx * k674 * k651 + IFyy * k723;
+    let k778 = rR * k17 * k669 * k21;
+    let k779 = -(2.0 * rR * u_phi * u_psi * k14 * k0);
+    let k780 = rR * u_psi * u_psi * k17 * k14 * k14 * k21;
+    let k781 = k132 * k740;
+    let k782 = k143 * k736;
+    let k783 = -(k772 * k14 * k21);
+    let k784 = mB * (k778 + k779 + k780 + k744 * k143 - k14 * k775 * k21 + k745 * k132)
+        + mF
+            * (k705 * k46 + k778 + k781 + k779 + k780 + k782 - k67 * k698 + k63 * k699
+                + k783)
+        + rR * mR
+            * (k17 * k669 * k21 - 2.0 * u_phi * u_psi * k14 * k0
+                + u_psi * u_psi * k17 * k14 * k14 * k21)
+        + mH
+            * (k778 + k781 + k779 + k683 * k67 + k780 + k692 * k46 + k782 + k684 * k63
+                + k783);
+    let k785 = g * rR * mR * rF * k17 * k14 * k164 * k176 * k219 / k43
+        + g * rF * mF * k17 * k14 * k259 * k164 * k176 * k219 / k43
+        + rF * k724 * k164 * k213 * k219 / k43
+        + g * rF * mF * k260 * k14 * k14 * k164 * k176 * k219 * k15 / k43
+        + rF * T_phi * k14 * k164 * k176 * k219 / k43
+        + g * mH * rF * k17 * k14 * k164 * k176 * k257 * k219 / k43
+        + rF * k766 * k240 / k43
+        + g * mB * rF * k17 * k14 * k164 * k176 * k219 * k248 / k43 + -k767 / k43
+        + -(rR * rF * k776 * k237) / k43
+        + g * mH * rF * k14 * k14 * k164 * k176 * k219 * k15 * k261 / k43
+        - k214 * k164 * k777 + -(rR * rF * k220 * k784) / k43;
+    let k786 = -(k4 * k736 * k15);
+    let k787 = k772 * k2;
+    let k788 = k5 * k740 * k15;
+    let k789 = -(2.0 * rR * u_phi * u_psi * k25 * k14 * k15);
+    let k790 = rR * k32 * k669 * k15;
+    let k791 = -(rR * u_psi * u_psi * k2 * k17 * k14);
+    let k792 = rF * k14 * k164 * k176 * k219
+        * (k5 * k693 - k706 * k639 + IHyy * k647 * k639 + IFxx * k751
+            + mF * k59
+                * (k786 + k700 + k787 + k701 + k788 + k789 + k790 + k702 + k703 + k704
                     + k791)
             + mH
-                * (k788 + k682 + k688 + k683 + k686 + k790 + k789 + k786 + k787 + k687
-                    + k791) * k252 - k0 * k760 * k747 + k753 * k1 + k4 * k747 * k746);
-    t_matrix[0][0] = -(rR * k221) / k222;
-    t_matrix[0][1] = -(rR * k232) / k222;
-    t_matrix[0][2] = -(rR * k235) / k236;
+                * (k786 + k685 + k686 + k687 + k690 + k787 + k788 + k789 + k790 + k691
+                    + k791) * k251 - k3 * k652 * k653 + k644 * k4 + k6 * k653 * k675);
+    t_matrix[0][0] = -(rR * k220) / k221;
+    t_matrix[0][1] = -(rR * k231) / k221;
+    t_matrix[0][2] = -(rR * k234) / k235;
     t_matrix[0][3] = 1.0;
     t_matrix[0][4] = 0.0;
     t_matrix[0][5] = 0.0;
     t_matrix[0][6] = 0.0;
     t_matrix[0][7] = 0.0;
-    t_matrix[1][0] = -(rR * k238) / k222;
-    t_matrix[1][1] = -(rR * k239) / k222;
-    t_matrix[1][2] = -(rR * k240) / k236;
+    t_matrix[1][0] = -(rR * k237) / k221;
+    t_matrix[1][1] = -(rR * k238) / k221;
+    t_matrix[1][2] = -(rR * k239) / k235;
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
     t_matrix[1][5] = 0.0;
     t_matrix[1][6] = 0.0;
     t_matrix[1][7] = 0.0;
-    t_matrix[2][0] = -k241 / k222;
-    t_matrix[2][1] = -k242 / k222;
-    t_matrix[2][2] = -(rR * k243) / k236;
+    t_matrix[2][0] = -k240 / k221;
+    t_matrix[2][1] = -k241 / k221;
+    t_matrix[2][2] = -(rR * k242) / k235;
     t_matrix[2][3] = 0.0;
     t_matrix[2][4] = 0.0;
     t_matrix[2][5] = 1.0;
     t_matrix[2][6] = 0.0;
     t_matrix[2][7] = 0.0;
-    t_matrix[3][0] = k218 / k244;
-    t_matrix[3][1] = k64 * k226 / k244;
+    t_matrix[3][0] = k213 / k243;
+    t_matrix[3][1] = k34 * k229 / k243;
     t_matrix[3][2] = 0.0;
     t_matrix[3][3] = 0.0;
     t_matrix[3][4] = 0.0;
     t_matrix[3][5] = 0.0;
     t_matrix[3][6] = 1.0;
     t_matrix[3][7] = 0.0;
-    t_matrix[4][0] = -(k219 * k68) / k245;
-    t_matrix[4][1] = -(k68 * k231) / k245;
-    t_matrix[4][2] = -(rR * k68 * k234) / (rF * k144);
+    t_matrix[4][0] = -(k214 * k43) / k244;
+    t_matrix[4][1] = -(k43 * k230) / k244;
+    t_matrix[4][2] = -(rR * k43 * k233) / (rF * k219);
     t_matrix[4][3] = 0.0;
     t_matrix[4][4] = 0.0;
     t_matrix[4][5] = 0.0;
     t_matrix[4][6] = 0.0;
     t_matrix[4][7] = 1.0;
-    t_matrix[5][0] = k313 * k68 / k314;
-    t_matrix[5][1] = (rR * k124 * k238 * k315 - k143 * k218 * k322 * k144 * k11
-        + k12 * k274 * k143 * k157 * k144 * k317
-        + mH * k69 * k12 * k252 * k143 * k157 * k144 * k11 * k11 * k257 + k241 * k329
-        + k12 * k271 * k143 * k157 * k144 * k316 + rR * k221 * k315 * k139
-        + IFxx * k69 * k12 * k143 * k157 * k144
-        + mF * k101 * k3 * k12 * k262 * k143 * k157 * k144
-        + mF * k69 * k260 * k101 * k12 * k143 * k157 * k144 * k11 * k11
-        + mH * k3 * k12 * k252 * k143 * k157 * k259 * k144) / k222;
-    t_matrix[5][2] = IRyy * (k241 * k14 - k143 * k218 * k144) / k222;
-    t_matrix[5][3] = (mH * k14 * k12 * k143 * k157 * k144 * k11 * k10 * k257
-        + mF * k260 * k14 * k12 * k143 * k157 * k144 * k11 * k10
-        - mF * k12 * k12 * k262 * k143 * k157 * k144 * k10 - k143 * k218 * k331 * k144
-        - mB * k12 * k12 * k143 * k157 * k144 * k10 * k249 + rR * k221 * k330
-        - mH * k12 * k12 * k143 * k157 * k259 * k144 * k10 + k241 * k332
-        - rR * mR * k12 * k12 * k143 * k157 * k144 * k10) / k222;
-    t_matrix[5][4] = (mB * k12 * k12 * k16 * k143 * k157 * k144 * k249
-        - mF * k260 * k14 * k12 * k16 * k143 * k157 * k144 * k11
-        - k143 * k218 * k144 * k333 + mF * k12 * k12 * k16 * k262 * k143 * k157 * k144
-        + rR * k238 * k330 + k241 * k334
-        + mH * k12 * k12 * k16 * k143 * k157 * k259 * k144
-        + rR * mR * k12 * k12 * k16 * k143 * k157 * k144
-        - mH * k14 * k12 * k16 * k143 * k157 * k144 * k11 * k257) / k222;
-    t_matrix[5][5] = k68 * k349 / k314;
-    t_matrix[5][6] = k355 / k314;
-    t_matrix[5][7] = IFyy * k68
-        * (rF * k121 * k12 * k143 * k157 * k144 * k11 / k68
-            + -(rF * k3 * k143 * k218 * k144) / k68 + k219 * k143
-            + rF * k241 * k75 / k68) / k314;
-    t_matrix[6][0] = k356 * k68 / k314;
-    t_matrix[6][1] = (mF * k101 * k101 * k12 * k143 * k157 * k144
-        + k2 * k12 * k143 * k157 * k144 * k317 + rR * k315 * k139 * k232
-        + IFxx * k12 * k143 * k157 * k144 + k242 * k329
-        + mH * k12 * k252 * k252 * k143 * k157 * k144 + rR * k124 * k315 * k239
-        + k12 * k1 * k143 * k157 * k144 * k316 - k64 * k226 * k143 * k322 * k144 * k11)
-        / k222;
-    t_matrix[6][2] = IRyy * (-(k64 * k226 * k143 * k144) + k242 * k14) / k222;
-    t_matrix[6][3] = (k242 * k332 + mH * k12 * k252 * k143 * k157 * k144 * k139
-        - k64 * k226 * k143 * k331 * k144 + mF * k101 * k12 * k143 * k157 * k144 * k139
-        + rR * k232 * k330) / k222;
-    t_matrix[6][4] = (mH * k12 * k124 * k252 * k143 * k157 * k144
-        - k64 * k226 * k143 * k144 * k333 + k242 * k334
-        + mF * k101 * k12 * k124 * k143 * k157 * k144 + rR * k239 * k330) / k222;
-    t_matrix[6][5] = k68
-        * (rR * rF * k332 * k232 / k68 + rF * k311 * k12 * k1 * k143 * k157 * k144 / k68
-            + IFyy * k75 * k143 * k231
-            + rF * mF * k328 * k101 * k12 * k143 * k157 * k144 / k68
-            + rF * IFxx * k93 * k12 * k12 * k143 * k157 * k144 / k68
-            + mH * rF * k12 * k252 * k143 * k157 * k144 * k327 / k68
-            + rR * rF * k239 * k334 / k68
-            + rF * k310 * k2 * k12 * k143 * k157 * k144 / k68 + rF * k242 * k348 / k68
-            + -(rF * k64 * k226 * k143 * k144 * k344) / k68) / k314;
-    t_matrix[6][6] = k357;
-    t_matrix[6][7] = IFyy * k68
-        * (-(rF * k3 * k64 * k226 * k143 * k144) / k68 + rF * k242 * k75 / k68
-            + k143 * k231) / k314;
+    t_matrix[5][0] = k312 * k43 / k313;
+    t_matrix[5][1] = (rR * k89 * k237 * k314 - k164 * k213 * k319 * k219 * k15
+        + k14 * k272 * k164 * k176 * k219 * k320
+        + mH * k32 * k14 * k251 * k164 * k176 * k219 * k15 * k15 * k261 + k240 * k327
+        + k14 * k269 * k164 * k176 * k219 * k328 + rR * k220 * k314 * k46
+        + IFxx * k32 * k14 * k164 * k176 * k219
+        + mF * k59 * k2 * k14 * k259 * k164 * k176 * k219
+        + mF * k32 * k260 * k59 * k14 * k164 * k176 * k219 * k15 * k15
+        + mH * k2 * k14 * k251 * k164 * k176 * k257 * k219) / k221;
+    t_matrix[5][2] = IRyy * (k240 * k17 - k164 * k213 * k219) / k221;
+    t_matrix[5][3] = (mH * k17 * k14 * k164 * k176 * k219 * k15 * k21 * k261
+        + mF * k260 * k17 * k14 * k164 * k176 * k219 * k15 * k21
+        - mF * k14 * k14 * k259 * k164 * k176 * k219 * k21 - k164 * k213 * k329 * k219
+        - mB * k14 * k14 * k164 * k176 * k219 * k21 * k248 + rR * k220 * k330
+        - mH * k14 * k14 * k164 * k176 * k257 * k219 * k21 + k240 * k331
+        - rR * mR * k14 * k14 * k164 * k176 * k219 * k21) / k221;
+    t_matrix[5][4] = (mB * k14 * k14 * k0 * k164 * k176 * k219 * k248
+        - mF * k260 * k17 * k14 * k0 * k164 * k176 * k219 * k15
+        - k164 * k213 * k219 * k332 + mF * k14 * k14 * k0 * k259 * k164 * k176 * k219
+        + rR * k237 * k330 + k240 * k333
+        + mH * k14 * k14 * k0 * k164 * k176 * k257 * k219
+        + rR * mR * k14 * k14 * k0 * k164 * k176 * k219
+        - mH * k17 * k14 * k0 * k164 * k176 * k219 * k15 * k261) / k221;
+    t_matrix[5][5] = k43 * k348 / k313;
+    t_matrix[5][6] = k354 / k313;
+    t_matrix[5][7] = IFyy * k43
+        * (rF * k25 * k14 * k164 * k176 * k219 * k15 / k43
+            + -(rF * k2 * k164 * k213 * k219) / k43 + k214 * k164
+            + rF * k240 * k138 / k43) / k313;
+    t_matrix[6][0] = k355 * k43 / k313;
+    t_matrix[6][1] = (mF * k59 * k59 * k14 * k164 * k176 * k219
+        + k5 * k14 * k164 * k176 * k219 * k320 + rR * k314 * k46 * k231
+        + IFxx * k14 * k164 * k176 * k219 + k241 * k327
+        + mH * k14 * k251 * k251 * k164 * k176 * k219 + rR * k89 * k314 * k238
+        + k14 * k4 * k164 * k176 * k219 * k328 - k34 * k229 * k164 * k319 * k219 * k15)
+        / k221;
+    t_matrix[6][2] = IRyy * (-(k34 * k229 * k164 * k219) + k241 * k17) / k221;
+    t_matrix[6][3] = (k241 * k331 + mH * k14 * k251 * k164 * k176 * k219 * k46
+        - k34 * k229 * k164 * k329 * k219 + mF * k59 * k14 * k164 * k176 * k219 * k46
+        + rR * k231 * k330) / k221;
+    t_matrix[6][4] = (mH * k14 * k89 * k251 * k164 * k176 * k219
+        - k34 * k229 * k164 * k219 * k332 + k241 * k333
+        + mF * k59 * k14 * k89 * k164 * k176 * k219 + rR * k238 * k330) / k221;
+    t_matrix[6][5] = k43
+        * (rR * rF * k331 * k231 / k43 + rF * k306 * k14 * k4 * k164 * k176 * k219 / k43
+            + IFyy * k138 * k164 * k230
+            + rF * mF * k326 * k59 * k14 * k164 * k176 * k219 / k43
+            + rF * IFxx * k47 * k14 * k14 * k164 * k176 * k219 / k43
+            + mH * rF * k14 * k251 * k164 * k176 * k219 * k325 / k43
+            + rR * rF * k238 * k333 / k43
+            + rF * k307 * k5 * k14 * k164 * k176 * k219 / k43 + rF * k241 * k347 / k43
+            + -(rF * k34 * k229 * k164 * k219 * k343) / k43) / k313;
+    t_matrix[6][6] = k356;
+    t_matrix[6][7] = IFyy * k43
+        * (-(rF * k2 * k34 * k229 * k164 * k219) / k43 + rF * k241 * k138 / k43
+            + k164 * k230) / k313;
     t_matrix[7][0] = rR
-        * (rF * k264 * k240 / k68 + rF * k312 * k243 / k68 + rF * k235 * k263 / k68
-            + IFyy * k121 * k143 * k234 * k11) * k68 / k358;
-    t_matrix[7][1] = rR * (k315 * k235 * k139 + k124 * k315 * k240 + k243 * k329) / k236;
-    t_matrix[7][2] = IRyy * (rR * k14 * k243 + k236) / k236;
-    t_matrix[7][3] = rR * (k243 * k332 + k235 * k330) / k236;
-    t_matrix[7][4] = rR * (k240 * k330 + k243 * k334) / k236;
-    t_matrix[7][5] = k68
-        * (rR * rF * k348 * k243 / k68 + rR * IFyy * k75 * k143 * k234
-            + IRyy * rF * k14 * k143 * k144 / k68 + rR * rF * k240 * k334 / k68
-            + rR * rF * k235 * k332 / k68) / k358;
-    t_matrix[7][6] = k68
-        * (IRyy * rF * k143 * k144 / k68 + rR * IFyy * k3 * k143 * k234
-            + rR * rF * k243 * k344 / k68 + rR * rF * k235 * k331 / k68
-            + rR * rF * k240 * k333 / k68) / k358;
-    t_matrix[7][7] = rR * IFyy * k68 * (rF * k75 * k243 / k68 + k143 * k234) / k358;
-    rhs[0] = rR * k68
-        * (u_thetaR * k12 * k12 * k615 * k157 * k157 + u_delta * k597 + u_phi * k565)
+        * (rF * k264 * k239 / k43 + rF * k311 * k242 / k43 + rF * k234 * k262 / k43
+            + IFyy * k25 * k164 * k233 * k15) * k43 / k357;
+    t_matrix[7][1] = rR * (k314 * k234 * k46 + k89 * k314 * k239 + k242 * k327) / k235;
+    t_matrix[7][2] = IRyy * (rR * k17 * k242 + k235) / k235;
+    t_matrix[7][3] = rR * (k242 * k331 + k234 * k330) / k235;
+    t_matrix[7][4] = rR * (k239 * k330 + k242 * k333) / k235;
+    t_matrix[7][5] = k43
+        * (rR * rF * k347 * k242 / k43 + rR * IFyy * k138 * k164 * k233
+            + IRyy * rF * k17 * k164 * k219 / k43 + rR * rF * k239 * k333 / k43
+            + rR * rF * k234 * k331 / k43) / k357;
+    t_matrix[7][6] = k43
+        * (IRyy * rF * k164 * k219 / k43 + rR * IFyy * k2 * k164 * k233
+            + rR * rF * k242 * k343 / k43 + rR * rF * k234 * k329 / k43
+            + rR * rF * k239 * k332 / k43) / k357;
+    t_matrix[7][7] = rR * IFyy * k43 * (rF * k138 * k242 / k43 + k164 * k233) / k357;
+    rhs[0] = rR * k43
+        * (u_thetaR * k14 * k14 * k471 * k176 * k176 + u_delta * k570 + u_phi * k615)
         / k616;
     rhs[1] = rR
-        * (u_thetaR * k628 * k12 * k12 * k157 * k157 + u_phi * k624 + u_delta * k627)
-        * k68 / k616;
-    rhs[2] = k68 * (u_delta * k631 + u_phi * k630 + k632) / k616;
+        * (u_thetaR * k617 * k14 * k14 * k176 * k176 + u_phi * k625 + u_delta * k628)
+        * k43 / k616;
+    rhs[2] = k43 * (u_delta * k629 + u_phi * k631 + k632) / k616;
     rhs[3] = (u_delta
-        * (u_delta * k12 * (k93 * k64 * k226 * k424 - k578 * k157)
-            + u_phi * (-(k12 * k435 * k157) + k395 * k64 * k226)
-            + u_theta * k12 * (k64 * k226 * k518 - k93 * k12 * k157 * k424))
+        * (u_delta * k14 * (k47 * k34 * k229 * k540 - k536 * k176)
+            + u_phi * (-(k14 * k505 * k176) + k510 * k34 * k229)
+            + u_theta * k14 * (k34 * k229 * k559 - k47 * k14 * k176 * k540))
         + u_phi
-            * (u_phi * (k395 * k218 - k390 * k12 * k157)
-                + u_theta * k12 * (k218 * k518 - k395 * k157)
-                + u_delta * k12 * (k93 * k218 * k424 - k435 * k157)))
-        / (k12 * k12 * k157 * k157);
-    rhs[4] = k67 * k634 / (rF * k12 * k12 * k143 * k157 * k157 * k144 * k144);
-    rhs[5] = k68 * k785 / k314;
-    rhs[6] = (-(rR * rF * k232 * k705) / k68
-        + g * mH * rF * k75 * k12 * k252 * k143 * k157 * k144 / k68 + -k792 / k68
-        - k143 * k231 * k784 + rF * T_delta * k12 * k143 * k157 * k144 / k68
-        + g * rF * mF * k75 * k101 * k12 * k143 * k157 * k144 / k68
-        + rF * k64 * k778 * k226 * k143 * k144 / k68 + -(rR * rF * k712 * k239) / k68
-        + rF * k783 * k242 / k68) * k68 / k314;
-    rhs[7] = (-(rR * rF * k235 * k705) / k68 - rR * k143 * k784 * k234
-        + rF * T_thetaR * k143 * k144 / k68
-        + -(rF * k143 * k144 * (k768 + k771 + k770)) / k68 + rR * rF * k783 * k243 / k68
-        + -(rR * rF * k712 * k240) / k68) * k68 / k358;
+            * (u_phi * (k510 * k213 - k573 * k14 * k176)
+                + u_theta * k14 * (k213 * k559 - k510 * k176)
+                + u_delta * k14 * (k47 * k213 * k540 - k505 * k176)))
+        / (k14 * k14 * k176 * k176);
+    rhs[4] = k42 * k634 / (rF * k14 * k14 * k164 * k176 * k176 * k219 * k219);
+    rhs[5] = k43 * k785 / k313;
+    rhs[6] = (-(rR * rF * k231 * k784) / k43
+        + g * mH * rF * k138 * k14 * k251 * k164 * k176 * k219 / k43 + -k792 / k43
+        - k164 * k230 * k777 + rF * T_delta * k14 * k164 * k176 * k219 / k43
+        + g * rF * mF * k138 * k59 * k14 * k164 * k176 * k219 / k43
+        + rF * k34 * k724 * k229 * k164 * k219 / k43 + -(rR * rF * k776 * k238) / k43
+        + rF * k766 * k241 / k43) * k43 / k313;
+    rhs[7] = (-(rR * rF * k234 * k784) / k43 - rR * k164 * k777 * k233
+        + rF * T_thetaR * k164 * k219 / k43
+        + -(rF * k164 * k219 * (k635 + k710 + k722)) / k43 + rR * rF * k766 * k242 / k43
+        + -(rR * rF * k776 * k239) / k43) * k43 / k357;
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LU, partial pivoting).
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
 ///
 /// # Arguments
 /// - `t`: time
@@ -1949,8 +1953,109 @@ pub fn u_dot(
 ) -> Result<(), EvalError> {
     let mut t_matrix = [[0.0; NU]; NU];
     linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve(&mut t_matrix, out)?;
+    let rhs = *out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
     check_finite(out, "u_dot")
+}
+
+/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
+/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
+/// diagonal entry means `a` is not (numerically) positive definite.
+#[allow(clippy::all)]
+fn solve_spd<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let mut scale: f64 = 0.0;
+    for i in 0..N {
+        if !(a[i][i] <= scale) {
+            scale = a[i][i];
+        }
+    }
+    if !scale.is_finite() {
+        return Err(EvalError::NonFinite {
+            output: "T",
+            index: 0,
+        });
+    }
+    let tiny = scale * (N as f64) * f64::EPSILON;
+    let mut ld = [0.0; N];
+    for j in 0..N {
+        let mut d = a[j][j];
+        for k in 0..j {
+            ld[k] = a[j][k] * a[k][k];
+            d -= a[j][k] * ld[k];
+        }
+        if !(d > tiny) {
+            return Err(EvalError::Singular { pivot: j });
+        }
+        a[j][j] = d;
+        for i in (j + 1)..N {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * ld[k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s;
+    }
+    for i in 0..N {
+        b[i] /= a[i][i];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..N {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s;
+    }
+    Ok(())
+}
+
+/// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
+/// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
+/// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
+/// positive definite system solved by `L D L^T` ([`solve_spd`]).
+#[allow(clippy::all)]
+fn solve_reduced<const N: usize, const P: usize>(
+    t: &[[f64; N]; N],
+    rhs: &[f64; N],
+    out: &mut [f64; N],
+) -> Result<(), EvalError> {
+    let d = N - P;
+    let mut m = [[0.0; P]; P];
+    let mut r = [0.0; P];
+    for i in 0..P {
+        let row = &t[d + i];
+        let mut s = rhs[d + i];
+        for k in 0..d {
+            s -= row[P + k] * rhs[k];
+        }
+        r[i] = s;
+        for j in 0..P {
+            let mut s = row[j];
+            for k in 0..d {
+                s -= row[P + k] * t[k][j];
+            }
+            m[i][j] = s;
+        }
+    }
+    solve_spd(&mut m, &mut r)?;
+    for k in 0..d {
+        let mut s = rhs[k];
+        for j in 0..P {
+            s -= t[k][j] * r[j];
+        }
+        out[P + k] = s;
+    }
+    out[..P].copy_from_slice(&r);
+    Ok(())
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -1998,195 +2103,195 @@ pub fn constraint_matrix(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::sin(thetaF);
-    let k1 = ::libm::cos(lambda);
-    let k2 = ::libm::sin(lambda);
-    let k3 = ::libm::cos(delta);
-    let k4 = ::libm::cos(thetaF);
-    let k5 = ::libm::sin(theta);
-    let k6 = -(k2 * k0) + k3 * k1 * k4;
-    let k7 = ::libm::cos(theta);
-    let k8 = ::libm::sin(psi);
-    let k9 = ::libm::sin(delta);
+    let k0 = ::libm::cos(psi);
+    let k1 = ::libm::sin(lambda);
+    let k2 = ::libm::sin(theta);
+    let k3 = ::libm::sin(delta);
+    let k4 = ::libm::cos(lambda);
+    let k5 = ::libm::cos(theta);
+    let k6 = k1 * k2 * k3 - k4 * k5 * k3;
+    let k7 = ::libm::sin(phi);
+    let k8 = k1 * k5 * k3 + k4 * k2 * k3;
+    let k9 = ::libm::cos(delta);
     let k10 = ::libm::cos(phi);
-    let k11 = ::libm::sin(phi);
-    let k12 = ::libm::cos(psi);
-    let k13 = k3 * k0 * k1 + k2 * k4;
-    let k14 = -(k2 * k3 * k0) + k1 * k4;
-    let k15 = -(k13 * k5) + k14 * k7;
-    let k16 = k11 * k0 * k9 + k10 * k15;
-    let k17 = k7 * k13 + k14 * k5;
-    let k18 = k10 * k0 * k9 - k11 * k15;
-    let k19 = k12 * k18 + k17 * k8;
-    let k20 = k12 * k17 - k18 * k8;
-    let k21 = ::libm::cos(thetaR);
-    let k22 = k21 * k5;
-    let k23 = ::libm::sin(thetaR);
-    let k24 = k7 * k23;
-    let k25 = k24 + k22;
-    let k26 = k21 * k7 - k23 * k5;
-    let k27 = k12 * k25 + k26 * k11 * k8;
-    let k28 = k25 * k8 - k26 * k11 * k12;
-    let k29 = -(rR * k11 * k8);
-    let k30 = k3 * k11;
-    let k31 = k30 + k10 * k1 * k5 * k9 + k2 * k10 * k7 * k9;
-    let k32 = k31 * k31;
-    let k33 = 1.0 - k32;
-    let k34 = ::libm::sqrt(k33);
-    let k35 = k1 * k5 + k2 * k7;
-    let k36 = k5 * k8 - k11 * k12 * k7;
-    let k37 = k11 * k12 * k5 + k7 * k8;
-    let k38 = k1 * k7 - k2 * k5;
-    let k39 = -(k38 * k11 * k12) + k35 * k8;
-    let k40 = wheelbase + c;
-    let k41 = k11 * k9;
-    let k42 = k3 * k10;
-    let k43 = -(rR * k11 * k12);
-    let k44 = k12 * k5 + k11 * k7 * k8;
-    let k45 = k12 * k7 - k11 * k5 * k8;
-    let k46 = k35 * k12 + k38 * k11 * k8;
-    let k47 = ::libm::pow(k33, 1.5);
-    let k48 = rR * k10 * k12;
-    let k49 = -(rR * k10 * k8);
-    let k50 = rR * k11;
-    let k51 = k42 - k11 * k1 * k5 * k9 - k2 * k11 * k7 * k9;
-    let k52 = rF * k31 * k51;
-    let k53 = -k41 + k2 * k3 * k10 * k7 + k3 * k10 * k1 * k5;
-    let k54 = rR * k10 * k5;
-    let k55 = k10 * k7 * k40;
-    let k56 = -(rR * k25 * k25) - rR * k26 * k26;
-    let k57 = -(k10 * k56 * k8) + k49;
-    let k58 = -(k0 * k1) - k2 * k3 * k4;
-    let k59 = k58 * k7 - k6 * k5;
-    let k60 = k10 * k59 + k11 * k4 * k9;
-    let k61 = k7 * k6 + k58 * k5;
-    let k62 = -(k11 * k59) + k10 * k4 * k9;
-    let k63 = k12 * k62 + k61 * k8;
-    let k64 = -(rF * k19 * k60) / k34 + rF * k63 * k16 / k34;
-    let k65 = -(k62 * k8) + k12 * k61;
-    let k66 = rF * k65 * k16 / k34 + -(rF * k20 * k60) / k34;
-    let k67 = k12 * k64 - k66 * k8;
-    let k68 = -k24 - k22;
-    let k69 = k26 * k12 + k11 * k68 * k8;
-    let k70 = -(rR * k26 * k10 * k25) - rR * k26 * k10 * k68;
-    let k71 = -(k70 * k10 * k8) + rR * k26 * k11 * k69 + rR * k11 * k27 * k25 + k43;
-    let k72 = k26 * k8 - k11 * k12 * k68;
-    let k73 = rR * k11 * k25 * k28 + k70 * k10 * k12 + rR * k26 * k11 * k72 + k29;
-    let k74 = -(rF * k1) - c * k2;
-    let k75 = k11 * k1 * k74 + k50;
-    let k76 = -(k2 * k11 * k74) - k11 * k40;
-    let k77 = k2 * k5 * k9 - k1 * k7 * k9;
-    let k78 = k2 * k7 * k9 + k1 * k5 * k9;
-    let k79 = -(k11 * k78) + k42;
-    let k80 = k12 * k77 - k79 * k8;
-    let k81 = k1 * k74;
-    let k82 = -rF - k81;
-    let k83 = k2 * k74;
-    let k84 = wheelbase - (wheelbase + c + k83);
-    let k85 = -(k2 * k82) + k84 * k1;
-    let k86 = k84 * k2 + k1 * k82;
-    let k87 = -(k3 * k1 * k5) - k2 * k3 * k7;
-    let k88 = k38 * k10 * k85 - k86 * (k87 * k10 + k41);
-    let k89 = k30 + k10 * k78;
-    let k90 = -(k2 * k3 * k5) + k3 * k1 * k7;
-    let k91 = -(k87 * k11) + k10 * k9;
-    let k92 = -(k91 * k8) + k12 * k90;
-    let k93 = k54 + k55 + k10 * k1 * k74 * k5 + k2 * k10 * k7 * k74;
-    let k94 = -(rF * k31) / k34 + rF * k89 / k34;
-    let k95 = -(rF * k89 * k60) / k34 + k94 * k60;
-    let k96 = rF * k89 * k16 / k34 - k94 * k16;
-    let k97 = -(k10 * k93 * k8) - k89 * k85 * k46 + k45 * k75 + k44 * k76
-        + k89 * k92 * k86 + k65 * k96 + k20 * k95 + k80 * k88 + k43;
-    let k98 = k79 * k12 + k77 * k8;
-    let k99 = k90 * k8 + k12 * k91;
-    let k100 = k98 * k88 + k99 * k89 * k86 + k63 * k96 + k36 * k76 - k89 * k39 * k85
-        + k75 * k37 + k10 * k12 * k93 + k19 * k95 + k29;
-    let k101 = -(k12 * k73) + k12 * k100 - k8 * k97 + k71 * k8;
-    let k102 = k12 * k97 + k100 * k8 - k71 * k12 - k73 * k8;
-    let k103 = -(k102 * k67) / k101 + k64 * k8 + k12 * k66;
-    let k104 = k48 + k10 * k12 * k56;
-    let k105 = -(rF * k61 * k16) / k34 + rF * k17 * k60 / k34;
-    let k106 = -(k1 * k7 * k74) + k2 * k74 * k5 - rR * k7 + k5 * k40;
-    let k107 = -(k86 * k90) + k35 * k85;
-    let k108 = -(rF * k77 * k60) / k34 + k94 * k61;
-    let k109 = rF * k16 * k77 / k34 - k94 * k17;
-    let k110 = k10 * k106 * k12 + k99 * k86 * k77 + k63 * k109 + k48 - k39 * k85 * k77
-        + k108 * k19 + k98 * k105 + k98 * k107;
-    let k111 = k80 * k105 - k10 * k106 * k8 + k80 * k107 + k92 * k86 * k77 + k20 * k108
-        - k85 * k77 * k46 + k65 * k109 + k49;
-    let k112 = k12 * k104;
-    let k113 = -(k57 * k8);
-    let k114 = -(-(k111 * k8) + k12 * k110);
-    let k115 = k114 + k113 + k112;
-    let k116 = rR * k27 * k25;
-    let k117 = rR * k26 * k69;
-    let k118 = k116 + k117;
-    let k119 = k12 * k118;
-    let k120 = rR * k25 * k28;
-    let k121 = rR * k26 * k72;
-    let k122 = k120 + k121;
-    let k123 = k122 * k8;
-    let k124 = k8 * k118;
-    let k125 = k12 * k122;
-    let k126 = rR + k81;
-    let k127 = -k40 - k83;
-    let k128 = rF * k0 * k60 * k9 / k34 + -(rF * k4 * k16 * k9) / k34;
-    let k129 = k94 * k4 * k9 + -(rF * k3 * k60) / k34;
-    let k130 = rF * k3 * k16 / k34 - k0 * k94 * k9;
-    let k131 = k99 * k3 * k86 + k19 * k129 + k63 * k130 + k98 * k128 + k126 * k37
-        - k39 * k3 * k85 + k127 * k36 - k98 * k86 * k9;
-    let k132 = k20 * k129 + k80 * k128 + k65 * k130 + k3 * k92 * k86 + k126 * k45
-        - k3 * k85 * k46 - k80 * k86 * k9 + k127 * k44;
-    let k133 = k124 + k12 * k131 - k132 * k8 - k125;
-    let k134 = -(k102 * k133) / k101 + k12 * k132 - k119 + k131 * k8 - k123;
-    let k135 = k10 * k1 * k7 * k9 - k2 * k10 * k5 * k9;
-    let k136 = rF * k31 * k135;
-    let k137 = k84
-        * (k2 * k3 * k10 * k1 * k5 - k2 * k2 * k10 * k7 - k3 * k10 * k1 * k1 * k7
-            - k2 * k10 * k1 * k5) + -(rF * k31 * k32 * k135) / k47 + -(2.0 * k136) / k34
-        + (-(k2 * k10 * k7) - k10 * k1 * k5) * k74 + k136 / k47
-        + (-(k10 * k1 * k1 * k5) + k2 * k3 * k10 * k1 * k7 - k2 * k10 * k1 * k7
-            - k2 * k2 * k3 * k10 * k5) * k82 - k54 - k55;
-    let k138 = -(rF * k31 * k51 * k32) / k47 + -(2.0 * k52) / k34
-        + (-(k2 * k3 * k11 * k1 * k5) - k2 * k10 * k9 - k2 * k2 * k3 * k11 * k7
-            + k2 * k11 * k1 * k5 - k11 * k1 * k1 * k7) * k82 - rR * k11 * k7
-        + k74 * (-(k11 * k1 * k7) + k2 * k11 * k5)
-        + k84
-            * (k2 * k2 * k11 * k5 + k10 * k1 * k9 + k2 * k3 * k11 * k1 * k7
-                - k2 * k11 * k1 * k7 + k3 * k11 * k1 * k1 * k5) + k52 / k47
-        + k11 * k5 * k40 + k50;
-    let k139 = k12 * k57 + -(k115 * k102) / k101 - (k110 * k8 + k111 * k12) + k104 * k8
-        + k134 * k138 / k137;
-    let k140 = k101 * k103;
-    let k141 = k116 + k117 + -(k71 * k133) / k101;
-    let k142 = rF * k0 * k16 / k34 + rF * k4 * k60 / k34;
-    let k143 = k98 * k142 - k94 * k4 * k63 + k98 * k85 - k19 * k0 * k94;
-    let k144 = k80 * k142 + k80 * k85 - k20 * k0 * k94 - k65 * k94 * k4;
-    let k145 = k12 * k143 - k144 * k8;
-    let k146 = rF * k53 * k31;
-    let k147 = (-(k2 * k3 * k11) - k2 * k10 * k1 * k5 * k9 - k2 * k2 * k10 * k7 * k9)
-        * k82 + k146 / k47 + -(rF * k53 * k31 * k32) / k47 + -(2.0 * k146) / k34
-        + k84 * (k10 * k1 * k1 * k5 * k9 + k3 * k11 * k1 + k2 * k10 * k1 * k7 * k9);
-    let k148 = k147 * k134 / k137 - (k143 * k8 + k12 * k144) + k102 * k145 / k101;
-    let k149 = -k124;
-    let k150 = k149 + k125;
-    let k151 = -(k102 * k150) / k101 + k119 + k123;
-    let k152 = k120 + k121 + -(k73 * k133) / k101;
-    out[0] = -(k115 * k71) / k101 + k71 * k139 * k67 / k140 - k57 + k141 * k138 / k137;
-    out[1] = k71 * k145 / k101 + k147 * k141 / k137 + k71 * k148 * k67 / k140;
-    out[2] = -k118 + -(k71 * k150) / k101 + k71 * k151 * k67 / k140;
-    out[3] = -(k115 * k73) / k101 - k104 + k73 * k139 * k67 / k140 + k152 * k138 / k137;
-    out[4] = k73 * k145 / k101 + k152 * k147 / k137 + k73 * k148 * k67 / k140;
-    out[5] = -(k150 * k73) / k101 + k151 * k73 * k67 / k140 - k122;
-    out[6] = (k114 + -(k139 * k67) / k103 + k113 + k112 + k133 * k138 / k137) / k101;
-    out[7] = (-k145 + k147 * k133 / k137 + -(k148 * k67) / k103) / k101;
-    out[8] = (k149 + -(k151 * k67) / k103 + k125) / k101;
-    out[9] = -k138 / k137;
-    out[10] = -k147 / k137;
+    let k11 = k9 * k10;
+    let k12 = -(k7 * k8) + k11;
+    let k13 = ::libm::sin(psi);
+    let k14 = k0 * k6 - k12 * k13;
+    let k15 = ::libm::sin(thetaF);
+    let k16 = ::libm::cos(thetaF);
+    let k17 = -(k1 * k15) + k9 * k4 * k16;
+    let k18 = -(k15 * k4) - k1 * k9 * k16;
+    let k19 = k5 * k17 + k18 * k2;
+    let k20 = k9 * k15 * k4 + k1 * k16;
+    let k21 = -(k1 * k9 * k15) + k4 * k16;
+    let k22 = -(k20 * k2) + k21 * k5;
+    let k23 = k7 * k15 * k3 + k10 * k22;
+    let k24 = k9 * k7;
+    let k25 = k24 + k10 * k4 * k2 * k3 + k1 * k10 * k5 * k3;
+    let k26 = k25 * k25;
+    let k27 = 1.0 - k26;
+    let k28 = ::libm::sqrt(k27);
+    let k29 = k5 * k20 + k21 * k2;
+    let k30 = k18 * k5 - k17 * k2;
+    let k31 = k10 * k30 + k7 * k16 * k3;
+    let k32 = -(rF * k19 * k23) / k28 + rF * k29 * k31 / k28;
+    let k33 = -(rF * k4) - c * k1;
+    let k34 = wheelbase + c;
+    let k35 = -(k4 * k5 * k33) + k1 * k33 * k2 - rR * k5 + k2 * k34;
+    let k36 = k1 * k33;
+    let k37 = wheelbase - (wheelbase + c + k36);
+    let k38 = k4 * k33;
+    let k39 = -rF - k38;
+    let k40 = k37 * k1 + k4 * k39;
+    let k41 = -(k1 * k9 * k2) + k9 * k4 * k5;
+    let k42 = k4 * k2 + k1 * k5;
+    let k43 = -(k1 * k39) + k37 * k4;
+    let k44 = -(k40 * k41) + k42 * k43;
+    let k45 = -(k9 * k4 * k2) - k1 * k9 * k5;
+    let k46 = -(k45 * k7) + k10 * k3;
+    let k47 = -(k46 * k13) + k0 * k41;
+    let k48 = k10 * k15 * k3 - k7 * k22;
+    let k49 = k0 * k29 - k48 * k13;
+    let k50 = k24 + k10 * k8;
+    let k51 = -(rF * k25) / k28 + rF * k50 / k28;
+    let k52 = -(rF * k6 * k31) / k28 + k51 * k19;
+    let k53 = k4 * k5 - k1 * k2;
+    let k54 = k42 * k0 + k53 * k7 * k13;
+    let k55 = -(k7 * k30) + k10 * k16 * k3;
+    let k56 = -(k55 * k13) + k0 * k19;
+    let k57 = rF * k23 * k6 / k28 - k51 * k29;
+    let k58 = -(rR * k10 * k13);
+    let k59 = k14 * k32 - k10 * k35 * k13 + k14 * k44 + k47 * k40 * k6 + k49 * k52
+        - k43 * k6 * k54 + k56 * k57 + k58;
+    let k60 = k41 * k13 + k0 * k46;
+    let k61 = k0 * k55 + k19 * k13;
+    let k62 = rR * k10 * k0;
+    let k63 = -(k53 * k7 * k0) + k42 * k13;
+    let k64 = k0 * k48 + k29 * k13;
+    let k65 = k12 * k0 + k6 * k13;
+    let k66 = k10 * k35 * k0 + k60 * k40 * k6 + k61 * k57 + k62 - k63 * k43 * k6
+        + k52 * k64 + k65 * k32 + k65 * k44;
+    let k67 = -(-(k59 * k13) + k0 * k66);
+    let k68 = ::libm::sin(thetaR);
+    let k69 = k5 * k68;
+    let k70 = ::libm::cos(thetaR);
+    let k71 = k70 * k2;
+    let k72 = k69 + k71;
+    let k73 = k70 * k5 - k68 * k2;
+    let k74 = -(rR * k72 * k72) - rR * k73 * k73;
+    let k75 = -(k10 * k74 * k13) + k58;
+    let k76 = -(k75 * k13);
+    let k77 = k62 + k10 * k0 * k74;
+    let k78 = k0 * k77;
+    let k79 = k67 + k76 + k78;
+    let k80 = -k69 - k71;
+    let k81 = -(rR * k73 * k10 * k72) - rR * k73 * k10 * k80;
+    let k82 = k73 * k0 + k7 * k80 * k13;
+    let k83 = k0 * k72 + k73 * k7 * k13;
+    let k84 = -(rR * k7 * k0);
+    let k85 = -(k81 * k10 * k13) + rR * k73 * k7 * k82 + rR * k7 * k83 * k72 + k84;
+    let k86 = k72 * k13 - k73 * k7 * k0;
+    let k87 = k73 * k13 - k7 * k0 * k80;
+    let k88 = -(rR * k7 * k13);
+    let k89 = rR * k7 * k72 * k86 + k81 * k10 * k0 + rR * k73 * k7 * k87 + k88;
+    let k90 = k7 * k3;
+    let k91 = k53 * k10 * k43 - k40 * (k45 * k10 + k90);
+    let k92 = rF * k50 * k23 / k28 - k51 * k23;
+    let k93 = k2 * k13 - k7 * k0 * k5;
+    let k94 = -(k1 * k7 * k33) - k7 * k34;
+    let k95 = rR * k7;
+    let k96 = k7 * k4 * k33 + k95;
+    let k97 = k7 * k0 * k2 + k5 * k13;
+    let k98 = rR * k10 * k2;
+    let k99 = k10 * k5 * k34;
+    let k100 = k98 + k99 + k10 * k4 * k33 * k2 + k1 * k10 * k5 * k33;
+    let k101 = -(rF * k50 * k31) / k28 + k51 * k31;
+    let k102 = k65 * k91 + k60 * k50 * k40 + k61 * k92 + k93 * k94 - k50 * k63 * k43
+        + k96 * k97 + k10 * k0 * k100 + k64 * k101 + k88;
+    let k103 = k0 * k5 - k7 * k2 * k13;
+    let k104 = k0 * k2 + k7 * k5 * k13;
+    let k105 = -(k10 * k100 * k13) - k50 * k43 * k54 + k103 * k96 + k104 * k94
+        + k50 * k47 * k40 + k56 * k92 + k49 * k101 + k14 * k91 + k84;
+    let k106 = -(k0 * k89) + k0 * k102 - k13 * k105 + k85 * k13;
+    let k107 = k0 * k105 + k102 * k13 - k85 * k0 - k89 * k13;
+    let k108 = rR * k83 * k72;
+    let k109 = rR * k73 * k82;
+    let k110 = k108 + k109;
+    let k111 = k13 * k110;
+    let k112 = k51 * k16 * k3 + -(rF * k9 * k31) / k28;
+    let k113 = rF * k9 * k23 / k28 - k15 * k51 * k3;
+    let k114 = rF * k15 * k31 * k3 / k28 + -(rF * k16 * k23 * k3) / k28;
+    let k115 = rR + k38;
+    let k116 = -k34 - k36;
+    let k117 = k60 * k9 * k40 + k64 * k112 + k61 * k113 + k65 * k114 + k115 * k97
+        - k63 * k9 * k43 + k116 * k93 - k65 * k40 * k3;
+    let k118 = k49 * k112 + k14 * k114 + k56 * k113 + k9 * k47 * k40 + k115 * k103
+        - k9 * k43 * k54 - k14 * k40 * k3 + k116 * k104;
+    let k119 = rR * k72 * k86;
+    let k120 = rR * k73 * k87;
+    let k121 = k119 + k120;
+    let k122 = k0 * k121;
+    let k123 = k111 + k0 * k117 - k118 * k13 - k122;
+    let k124 = k0 * k110;
+    let k125 = k121 * k13;
+    let k126 = -(k107 * k123) / k106 + k0 * k118 - k124 + k117 * k13 - k125;
+    let k127 = k11 - k7 * k4 * k2 * k3 - k1 * k7 * k5 * k3;
+    let k128 = ::libm::pow(k27, 1.5);
+    let k129 = rF * k25 * k127;
+    let k130 = -(rF * k25 * k127 * k26) / k128 + -(2.0 * k129) / k28
+        + (-(k1 * k9 * k7 * k4 * k2) - k1 * k10 * k3 - k1 * k1 * k9 * k7 * k5
+            + k1 * k7 * k4 * k2 - k7 * k4 * k4 * k5) * k39 - rR * k7 * k5
+        + k33 * (-(k7 * k4 * k5) + k1 * k7 * k2)
+        + k37
+            * (k1 * k1 * k7 * k2 + k10 * k4 * k3 + k1 * k9 * k7 * k4 * k5
+                - k1 * k7 * k4 * k5 + k9 * k7 * k4 * k4 * k2) + k129 / k128
+        + k7 * k2 * k34 + k95;
+    let k131 = k10 * k4 * k5 * k3 - k1 * k10 * k2 * k3;
+    let k132 = rF * k25 * k131;
+    let k133 = k37
+        * (k1 * k9 * k10 * k4 * k2 - k1 * k1 * k10 * k5 - k9 * k10 * k4 * k4 * k5
+            - k1 * k10 * k4 * k2) + -(rF * k25 * k26 * k131) / k128 + -(2.0 * k132) / k28
+        + (-(k1 * k10 * k5) - k10 * k4 * k2) * k33 + k132 / k128
+        + (-(k10 * k4 * k4 * k2) + k1 * k9 * k10 * k4 * k5 - k1 * k10 * k4 * k5
+            - k1 * k1 * k9 * k10 * k2) * k39 - k98 - k99;
+    let k134 = k0 * k75 + -(k79 * k107) / k106 - (k66 * k13 + k59 * k0) + k77 * k13
+        + k126 * k130 / k133;
+    let k135 = -(rF * k64 * k31) / k28 + rF * k61 * k23 / k28;
+    let k136 = rF * k56 * k23 / k28 + -(rF * k49 * k31) / k28;
+    let k137 = k0 * k135 - k136 * k13;
+    let k138 = -(k107 * k137) / k106 + k135 * k13 + k0 * k136;
+    let k139 = k106 * k138;
+    let k140 = k108 + k109 + -(k85 * k123) / k106;
+    let k141 = rF * k15 * k23 / k28 + rF * k16 * k31 / k28;
+    let k142 = k65 * k141 - k51 * k16 * k61 + k65 * k43 - k64 * k15 * k51;
+    let k143 = k14 * k141 + k14 * k43 - k49 * k15 * k51 - k56 * k51 * k16;
+    let k144 = k0 * k142 - k143 * k13;
+    let k145 = -k90 + k1 * k9 * k10 * k5 + k9 * k10 * k4 * k2;
+    let k146 = rF * k145 * k25;
+    let k147 = (-(k1 * k9 * k7) - k1 * k10 * k4 * k2 * k3 - k1 * k1 * k10 * k5 * k3)
+        * k39 + k146 / k128 + -(rF * k145 * k25 * k26) / k128 + -(2.0 * k146) / k28
+        + k37 * (k10 * k4 * k4 * k2 * k3 + k9 * k7 * k4 + k1 * k10 * k4 * k5 * k3);
+    let k148 = k147 * k126 / k133 - (k142 * k13 + k0 * k143) + k107 * k144 / k106;
+    let k149 = -k111;
+    let k150 = k149 + k122;
+    let k151 = -(k107 * k150) / k106 + k124 + k125;
+    let k152 = k119 + k120 + -(k89 * k123) / k106;
+    out[0] = -(k79 * k85) / k106 + k85 * k134 * k137 / k139 - k75 + k140 * k130 / k133;
+    out[1] = k85 * k144 / k106 + k147 * k140 / k133 + k85 * k148 * k137 / k139;
+    out[2] = -k110 + -(k85 * k150) / k106 + k85 * k151 * k137 / k139;
+    out[3] = -(k79 * k89) / k106 - k77 + k89 * k134 * k137 / k139 + k152 * k130 / k133;
+    out[4] = k89 * k144 / k106 + k152 * k147 / k133 + k89 * k148 * k137 / k139;
+    out[5] = -(k150 * k89) / k106 + k151 * k89 * k137 / k139 - k121;
+    out[6] = (k67 + -(k134 * k137) / k138 + k76 + k78 + k123 * k130 / k133) / k106;
+    out[7] = (-k144 + k147 * k123 / k133 + -(k148 * k137) / k138) / k106;
+    out[8] = (k149 + -(k151 * k137) / k138 + k122) / k106;
+    out[9] = -k130 / k133;
+    out[10] = -k147 / k133;
     out[11] = 0.0;
-    out[12] = k139 / k103;
-    out[13] = k148 / k103;
-    out[14] = k151 / k103;
+    out[12] = k134 / k138;
+    out[13] = k148 / k138;
+    out[14] = k151 / k138;
     check_finite(out, "constraint_matrix")
 }
 
@@ -2216,24 +2321,24 @@ pub fn residual_position(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(lambda);
-    let k1 = ::libm::sin(lambda);
-    let k2 = ::libm::cos(delta);
-    let k3 = ::libm::sin(theta);
-    let k4 = ::libm::cos(theta);
+    let k0 = ::libm::cos(delta);
+    let k1 = ::libm::sin(phi);
+    let k2 = ::libm::cos(phi);
+    let k3 = ::libm::cos(lambda);
+    let k4 = ::libm::sin(theta);
     let k5 = ::libm::sin(delta);
-    let k6 = ::libm::cos(phi);
-    let k7 = ::libm::sin(phi);
-    let k8 = k2 * k7 + k6 * k0 * k3 * k5 + k1 * k6 * k4 * k5;
+    let k6 = ::libm::sin(lambda);
+    let k7 = ::libm::cos(theta);
+    let k8 = k0 * k1 + k2 * k3 * k4 * k5 + k6 * k2 * k7 * k5;
     let k9 = ::libm::sqrt(1.0 - k8 * k8);
-    let k10 = -(rF * k0) - c * k1;
-    out[0] = -(rF * k8 * k8) / k9 + rR * k6 * k4 - rR * k6
-        + k10 * (-(k1 * k6 * k3) + k6 * k0 * k4)
-        + (k6 * k0 * k0 * k4 - k1 * k7 * k5 + k1 * k2 * k6 * k0 * k3 - k1 * k6 * k0 * k3
-            + k1 * k1 * k2 * k6 * k4) * (-rF - k0 * k10) + rF / k9
-        + (wheelbase - (wheelbase + c + k1 * k10))
-            * (-(k2 * k6 * k0 * k0 * k3) + k1 * k6 * k0 * k4 - k1 * k2 * k6 * k0 * k4
-                - k1 * k1 * k6 * k3 + k7 * k0 * k5) - k6 * k3 * (wheelbase + c);
+    let k10 = -(rF * k3) - c * k6;
+    out[0] = -(rF * k8 * k8) / k9 + rR * k2 * k7 - rR * k2
+        + k10 * (-(k6 * k2 * k4) + k2 * k3 * k7)
+        + (k2 * k3 * k3 * k7 - k6 * k1 * k5 + k6 * k0 * k2 * k3 * k4 - k6 * k2 * k3 * k4
+            + k6 * k6 * k0 * k2 * k7) * (-rF - k3 * k10) + rF / k9
+        + (wheelbase - (wheelbase + c + k6 * k10))
+            * (-(k0 * k2 * k3 * k3 * k4) + k6 * k2 * k3 * k7 - k6 * k0 * k2 * k3 * k7
+                - k6 * k6 * k2 * k4 + k1 * k3 * k5) - k2 * k4 * (wheelbase + c);
     check_finite(out, "residual_position")
 }
 
@@ -2279,199 +2384,201 @@ pub fn residual_velocity(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::sin(thetaF);
-    let k1 = ::libm::cos(lambda);
-    let k2 = ::libm::sin(lambda);
-    let k3 = ::libm::cos(delta);
-    let k4 = ::libm::cos(thetaF);
-    let k5 = ::libm::sin(theta);
-    let k6 = -(k2 * k0) + k3 * k1 * k4;
-    let k7 = ::libm::cos(theta);
-    let k8 = ::libm::sin(psi);
-    let k9 = ::libm::sin(delta);
-    let k10 = ::libm::cos(phi);
-    let k11 = ::libm::sin(phi);
-    let k12 = ::libm::cos(psi);
-    let k13 = k3 * k0 * k1 + k2 * k4;
-    let k14 = -(k2 * k3 * k0) + k1 * k4;
-    let k15 = -(k13 * k5) + k14 * k7;
-    let k16 = k11 * k0 * k9 + k10 * k15;
-    let k17 = k7 * k13 + k14 * k5;
-    let k18 = k10 * k0 * k9 - k11 * k15;
-    let k19 = k12 * k18 + k17 * k8;
-    let k20 = k12 * k17 - k18 * k8;
-    let k21 = ::libm::cos(thetaR);
-    let k22 = k21 * k5;
-    let k23 = ::libm::sin(thetaR);
-    let k24 = k7 * k23;
-    let k25 = k24 + k22;
-    let k26 = k21 * k7 - k23 * k5;
-    let k27 = k12 * k25 + k26 * k11 * k8;
-    let k28 = k25 * k8 - k26 * k11 * k12;
-    let k29 = -(rR * k11 * k8);
-    let k30 = k3 * k11;
-    let k31 = k30 + k10 * k1 * k5 * k9 + k2 * k10 * k7 * k9;
-    let k32 = k31 * k31;
-    let k33 = 1.0 - k32;
-    let k34 = ::libm::sqrt(k33);
-    let k35 = k1 * k5 + k2 * k7;
-    let k36 = k5 * k8 - k11 * k12 * k7;
-    let k37 = k11 * k12 * k5 + k7 * k8;
-    let k38 = k1 * k7 - k2 * k5;
-    let k39 = -(k38 * k11 * k12) + k35 * k8;
-    let k40 = wheelbase + c;
-    let k41 = k11 * k9;
-    let k42 = k3 * k10;
-    let k43 = -(rR * k11 * k12);
-    let k44 = k12 * k5 + k11 * k7 * k8;
-    let k45 = k12 * k7 - k11 * k5 * k8;
-    let k46 = k35 * k12 + k38 * k11 * k8;
-    let k47 = ::libm::pow(k33, 1.5);
-    let k48 = rR * k10 * k12;
-    let k49 = -(rR * k10 * k8);
-    let k50 = rR * k11;
-    let k51 = k42 - k11 * k1 * k5 * k9 - k2 * k11 * k7 * k9;
-    let k52 = rF * k31 * k51;
-    let k53 = -k41 + k2 * k3 * k10 * k7 + k3 * k10 * k1 * k5;
-    let k54 = rR * k10 * k5;
-    let k55 = k10 * k7 * k40;
-    let k56 = -(rR * k25 * k25) - rR * k26 * k26;
-    let k57 = -(k10 * k56 * k8) + k49;
-    let k58 = -(k0 * k1) - k2 * k3 * k4;
-    let k59 = k58 * k7 - k6 * k5;
-    let k60 = k10 * k59 + k11 * k4 * k9;
-    let k61 = k7 * k6 + k58 * k5;
-    let k62 = -(k11 * k59) + k10 * k4 * k9;
-    let k63 = k12 * k62 + k61 * k8;
-    let k64 = -(rF * k19 * k60) / k34 + rF * k63 * k16 / k34;
-    let k65 = -(k62 * k8) + k12 * k61;
-    let k66 = rF * k65 * k16 / k34 + -(rF * k20 * k60) / k34;
-    let k67 = k12 * k64 - k66 * k8;
-    let k68 = -k24 - k22;
-    let k69 = k26 * k12 + k11 * k68 * k8;
-    let k70 = -(rR * k26 * k10 * k25) - rR * k26 * k10 * k68;
-    let k71 = -(k70 * k10 * k8) + rR * k26 * k11 * k69 + rR * k11 * k27 * k25 + k43;
-    let k72 = k26 * k8 - k11 * k12 * k68;
-    let k73 = rR * k11 * k25 * k28 + k70 * k10 * k12 + rR * k26 * k11 * k72 + k29;
-    let k74 = -(rF * k1) - c * k2;
-    let k75 = k11 * k1 * k74 + k50;
-    let k76 = -(k2 * k11 * k74) - k11 * k40;
-    let k77 = k2 * k5 * k9 - k1 * k7 * k9;
-    let k78 = k2 * k7 * k9 + k1 * k5 * k9;
-    let k79 = -(k11 * k78) + k42;
-    let k80 = k12 * k77 - k79 * k8;
-    let k81 = k1 * k74;
-    let k82 = -rF - k81;
-    let k83 = k2 * k74;
-    let k84 = wheelbase - (wheelbase + c + k83);
-    let k85 = -(k2 * k82) + k84 * k1;
-    let k86 = k84 * k2 + k1 * k82;
-    let k87 = -(k3 * k1 * k5) - k2 * k3 * k7;
-    let k88 = k38 * k10 * k85 - k86 * (k87 * k10 + k41);
-    let k89 = k30 + k10 * k78;
-    let k90 = -(k2 * k3 * k5) + k3 * k1 * k7;
-    let k91 = -(k87 * k11) + k10 * k9;
-    let k92 = -(k91 * k8) + k12 * k90;
-    let k93 = k54 + k55 + k10 * k1 * k74 * k5 + k2 * k10 * k7 * k74;
-    let k94 = -(rF * k31) / k34 + rF * k89 / k34;
-    let k95 = -(rF * k89 * k60) / k34 + k94 * k60;
-    let k96 = rF * k89 * k16 / k34 - k94 * k16;
-    let k97 = -(k10 * k93 * k8) - k89 * k85 * k46 + k45 * k75 + k44 * k76
-        + k89 * k92 * k86 + k65 * k96 + k20 * k95 + k80 * k88 + k43;
-    let k98 = k79 * k12 + k77 * k8;
-    let k99 = k90 * k8 + k12 * k91;
-    let k100 = k98 * k88 + k99 * k89 * k86 + k63 * k96 + k36 * k76 - k89 * k39 * k85
-        + k75 * k37 + k10 * k12 * k93 + k19 * k95 + k29;
-    let k101 = -(k12 * k73) + k12 * k100 - k8 * k97 + k71 * k8;
-    let k102 = k12 * k97 + k100 * k8 - k71 * k12 - k73 * k8;
-    let k103 = -(k102 * k67) / k101 + k64 * k8 + k12 * k66;
-    let k104 = k48 + k10 * k12 * k56;
-    let k105 = -(rF * k61 * k16) / k34 + rF * k17 * k60 / k34;
-    let k106 = -(k1 * k7 * k74) + k2 * k74 * k5 - rR * k7 + k5 * k40;
-    let k107 = -(k86 * k90) + k35 * k85;
-    let k108 = -(rF * k77 * k60) / k34 + k94 * k61;
-    let k109 = rF * k16 * k77 / k34 - k94 * k17;
-    let k110 = k10 * k106 * k12 + k99 * k86 * k77 + k63 * k109 + k48 - k39 * k85 * k77
-        + k108 * k19 + k98 * k105 + k98 * k107;
-    let k111 = k80 * k105 - k10 * k106 * k8 + k80 * k107 + k92 * k86 * k77 + k20 * k108
-        - k85 * k77 * k46 + k65 * k109 + k49;
-    let k112 = k12 * k104;
-    let k113 = -(k57 * k8);
-    let k114 = -(-(k111 * k8) + k12 * k110);
-    let k115 = k114 + k113 + k112;
-    let k116 = rR * k27 * k25;
-    let k117 = rR * k26 * k69;
-    let k118 = k116 + k117;
-    let k119 = k12 * k118;
-    let k120 = rR * k25 * k28;
-    let k121 = rR * k26 * k72;
-    let k122 = k120 + k121;
-    let k123 = k122 * k8;
-    let k124 = k8 * k118;
-    let k125 = k12 * k122;
-    let k126 = rR + k81;
-    let k127 = -k40 - k83;
-    let k128 = rF * k0 * k60 * k9 / k34 + -(rF * k4 * k16 * k9) / k34;
-    let k129 = k94 * k4 * k9 + -(rF * k3 * k60) / k34;
-    let k130 = rF * k3 * k16 / k34 - k0 * k94 * k9;
-    let k131 = k99 * k3 * k86 + k19 * k129 + k63 * k130 + k98 * k128 + k126 * k37
-        - k39 * k3 * k85 + k127 * k36 - k98 * k86 * k9;
-    let k132 = k20 * k129 + k80 * k128 + k65 * k130 + k3 * k92 * k86 + k126 * k45
-        - k3 * k85 * k46 - k80 * k86 * k9 + k127 * k44;
-    let k133 = k124 + k12 * k131 - k132 * k8 - k125;
-    let k134 = -(k102 * k133) / k101 + k12 * k132 - k119 + k131 * k8 - k123;
-    let k135 = k10 * k1 * k7 * k9 - k2 * k10 * k5 * k9;
-    let k136 = rF * k31 * k135;
-    let k137 = k84
-        * (k2 * k3 * k10 * k1 * k5 - k2 * k2 * k10 * k7 - k3 * k10 * k1 * k1 * k7
-            - k2 * k10 * k1 * k5) + -(rF * k31 * k32 * k135) / k47 + -(2.0 * k136) / k34
-        + (-(k2 * k10 * k7) - k10 * k1 * k5) * k74 + k136 / k47
-        + (-(k10 * k1 * k1 * k5) + k2 * k3 * k10 * k1 * k7 - k2 * k10 * k1 * k7
-            - k2 * k2 * k3 * k10 * k5) * k82 - k54 - k55;
-    let k138 = -(rF * k31 * k51 * k32) / k47 + -(2.0 * k52) / k34
-        + (-(k2 * k3 * k11 * k1 * k5) - k2 * k10 * k9 - k2 * k2 * k3 * k11 * k7
-            + k2 * k11 * k1 * k5 - k11 * k1 * k1 * k7) * k82 - rR * k11 * k7
-        + k74 * (-(k11 * k1 * k7) + k2 * k11 * k5)
-        + k84
-            * (k2 * k2 * k11 * k5 + k10 * k1 * k9 + k2 * k3 * k11 * k1 * k7
-                - k2 * k11 * k1 * k7 + k3 * k11 * k1 * k1 * k5) + k52 / k47
-        + k11 * k5 * k40 + k50;
-    let k139 = k12 * k57 + -(k115 * k102) / k101 - (k110 * k8 + k111 * k12) + k104 * k8
-        + k134 * k138 / k137;
-    let k140 = k101 * k103;
-    let k141 = k116 + k117 + -(k71 * k133) / k101;
-    let k142 = rF * k0 * k16 / k34 + rF * k4 * k60 / k34;
-    let k143 = k98 * k142 - k94 * k4 * k63 + k98 * k85 - k19 * k0 * k94;
-    let k144 = k80 * k142 + k80 * k85 - k20 * k0 * k94 - k65 * k94 * k4;
-    let k145 = k12 * k143 - k144 * k8;
-    let k146 = rF * k53 * k31;
-    let k147 = (-(k2 * k3 * k11) - k2 * k10 * k1 * k5 * k9 - k2 * k2 * k10 * k7 * k9)
-        * k82 + k146 / k47 + -(rF * k53 * k31 * k32) / k47 + -(2.0 * k146) / k34
-        + k84 * (k10 * k1 * k1 * k5 * k9 + k3 * k11 * k1 + k2 * k10 * k1 * k7 * k9);
-    let k148 = k147 * k134 / k137 - (k143 * k8 + k12 * k144) + k102 * k145 / k101;
-    let k149 = -k124;
-    let k150 = k149 + k125;
-    let k151 = -(k102 * k150) / k101 + k119 + k123;
-    let k152 = k120 + k121 + -(k73 * k133) / k101;
+    let k0 = ::libm::cos(thetaR);
+    let k1 = ::libm::cos(theta);
+    let k2 = ::libm::sin(thetaR);
+    let k3 = ::libm::sin(theta);
+    let k4 = k0 * k1 - k2 * k3;
+    let k5 = ::libm::cos(phi);
+    let k6 = k1 * k2;
+    let k7 = k0 * k3;
+    let k8 = k6 + k7;
+    let k9 = -k6 - k7;
+    let k10 = -(rR * k4 * k5 * k8) - rR * k4 * k5 * k9;
+    let k11 = ::libm::sin(psi);
+    let k12 = ::libm::sin(phi);
+    let k13 = ::libm::cos(psi);
+    let k14 = k4 * k13 + k12 * k9 * k11;
+    let k15 = k13 * k8 + k4 * k12 * k11;
+    let k16 = -(rR * k12 * k13);
+    let k17 = -(k10 * k5 * k11) + rR * k4 * k12 * k14 + rR * k12 * k15 * k8 + k16;
+    let k18 = ::libm::sin(lambda);
+    let k19 = ::libm::sin(delta);
+    let k20 = ::libm::cos(lambda);
+    let k21 = k18 * k1 * k19 + k20 * k3 * k19;
+    let k22 = ::libm::cos(delta);
+    let k23 = k22 * k5;
+    let k24 = -(k12 * k21) + k23;
+    let k25 = k18 * k3 * k19 - k20 * k1 * k19;
+    let k26 = k24 * k13 + k25 * k11;
+    let k27 = ::libm::sin(thetaF);
+    let k28 = ::libm::cos(thetaF);
+    let k29 = k22 * k27 * k20 + k18 * k28;
+    let k30 = -(k18 * k22 * k27) + k20 * k28;
+    let k31 = -(k29 * k3) + k30 * k1;
+    let k32 = k12 * k27 * k19 + k5 * k31;
+    let k33 = k22 * k12;
+    let k34 = k33 + k5 * k20 * k3 * k19 + k18 * k5 * k1 * k19;
+    let k35 = k34 * k34;
+    let k36 = 1.0 - k35;
+    let k37 = ::libm::sqrt(k36);
+    let k38 = -(k27 * k20) - k18 * k22 * k28;
+    let k39 = -(k18 * k27) + k22 * k20 * k28;
+    let k40 = k38 * k1 - k39 * k3;
+    let k41 = k5 * k40 + k12 * k28 * k19;
+    let k42 = rF * k27 * k32 / k37 + rF * k28 * k41 / k37;
+    let k43 = k33 + k5 * k21;
+    let k44 = -(rF * k34) / k37 + rF * k43 / k37;
+    let k45 = -(k12 * k40) + k5 * k28 * k19;
+    let k46 = k1 * k39 + k38 * k3;
+    let k47 = k13 * k45 + k46 * k11;
+    let k48 = -(rF * k20) - c * k18;
+    let k49 = k20 * k48;
+    let k50 = -rF - k49;
+    let k51 = k18 * k48;
+    let k52 = wheelbase - (wheelbase + c + k51);
+    let k53 = -(k18 * k50) + k52 * k20;
+    let k54 = k5 * k27 * k19 - k12 * k31;
+    let k55 = k1 * k29 + k30 * k3;
+    let k56 = k13 * k54 + k55 * k11;
+    let k57 = k26 * k42 - k44 * k28 * k47 + k26 * k53 - k56 * k27 * k44;
+    let k58 = k13 * k25 - k24 * k11;
+    let k59 = k13 * k55 - k54 * k11;
+    let k60 = -(k45 * k11) + k13 * k46;
+    let k61 = k58 * k42 + k58 * k53 - k59 * k27 * k44 - k60 * k44 * k28;
+    let k62 = k13 * k57 - k61 * k11;
+    let k63 = k8 * k11 - k4 * k12 * k13;
+    let k64 = k4 * k11 - k12 * k13 * k9;
+    let k65 = -(rR * k12 * k11);
+    let k66 = rR * k12 * k8 * k63 + k10 * k5 * k13 + rR * k4 * k12 * k64 + k65;
+    let k67 = k20 * k1 - k18 * k3;
+    let k68 = k52 * k18 + k20 * k50;
+    let k69 = -(k22 * k20 * k3) - k18 * k22 * k1;
+    let k70 = k12 * k19;
+    let k71 = k67 * k5 * k53 - k68 * (k69 * k5 + k70);
+    let k72 = -(k18 * k22 * k3) + k22 * k20 * k1;
+    let k73 = -(k69 * k12) + k5 * k19;
+    let k74 = k72 * k11 + k13 * k73;
+    let k75 = rF * k43 * k32 / k37 - k44 * k32;
+    let k76 = k3 * k11 - k12 * k13 * k1;
+    let k77 = wheelbase + c;
+    let k78 = -(k18 * k12 * k48) - k12 * k77;
+    let k79 = k20 * k3 + k18 * k1;
+    let k80 = -(k67 * k12 * k13) + k79 * k11;
+    let k81 = rR * k12;
+    let k82 = k12 * k20 * k48 + k81;
+    let k83 = k12 * k13 * k3 + k1 * k11;
+    let k84 = rR * k5 * k3;
+    let k85 = k5 * k1 * k77;
+    let k86 = k84 + k85 + k5 * k20 * k48 * k3 + k18 * k5 * k1 * k48;
+    let k87 = -(rF * k43 * k41) / k37 + k44 * k41;
+    let k88 = k26 * k71 + k74 * k43 * k68 + k47 * k75 + k76 * k78 - k43 * k80 * k53
+        + k82 * k83 + k5 * k13 * k86 + k56 * k87 + k65;
+    let k89 = k79 * k13 + k67 * k12 * k11;
+    let k90 = k13 * k1 - k12 * k3 * k11;
+    let k91 = k13 * k3 + k12 * k1 * k11;
+    let k92 = -(k73 * k11) + k13 * k72;
+    let k93 = -(k5 * k86 * k11) - k43 * k53 * k89 + k90 * k82 + k91 * k78
+        + k43 * k92 * k68 + k60 * k75 + k59 * k87 + k58 * k71 + k16;
+    let k94 = -(k13 * k66) + k13 * k88 - k11 * k93 + k17 * k11;
+    let k95 = -k70 + k18 * k22 * k5 * k1 + k22 * k5 * k20 * k3;
+    let k96 = rF * k95 * k34;
+    let k97 = ::libm::pow(k36, 1.5);
+    let k98 = (-(k18 * k22 * k12) - k18 * k5 * k20 * k3 * k19
+        - k18 * k18 * k5 * k1 * k19) * k50 + k96 / k97 + -(rF * k95 * k34 * k35) / k97
+        + -(2.0 * k96) / k37
+        + k52
+            * (k5 * k20 * k20 * k3 * k19 + k22 * k12 * k20 + k18 * k5 * k20 * k1 * k19);
+    let k99 = rR * k15 * k8;
+    let k100 = rR * k4 * k14;
+    let k101 = k99 + k100;
+    let k102 = k11 * k101;
+    let k103 = k44 * k28 * k19 + -(rF * k22 * k41) / k37;
+    let k104 = rF * k22 * k32 / k37 - k27 * k44 * k19;
+    let k105 = rF * k27 * k41 * k19 / k37 + -(rF * k28 * k32 * k19) / k37;
+    let k106 = rR + k49;
+    let k107 = -k77 - k51;
+    let k108 = k74 * k22 * k68 + k56 * k103 + k47 * k104 + k26 * k105 + k106 * k83
+        - k80 * k22 * k53 + k107 * k76 - k26 * k68 * k19;
+    let k109 = k59 * k103 + k58 * k105 + k60 * k104 + k22 * k92 * k68 + k106 * k90
+        - k22 * k53 * k89 - k58 * k68 * k19 + k107 * k91;
+    let k110 = rR * k8 * k63;
+    let k111 = rR * k4 * k64;
+    let k112 = k110 + k111;
+    let k113 = k13 * k112;
+    let k114 = k102 + k13 * k108 - k109 * k11 - k113;
+    let k115 = k99 + k100 + -(k17 * k114) / k94;
+    let k116 = k5 * k20 * k1 * k19 - k18 * k5 * k3 * k19;
+    let k117 = rF * k34 * k116;
+    let k118 = k52
+        * (k18 * k22 * k5 * k20 * k3 - k18 * k18 * k5 * k1 - k22 * k5 * k20 * k20 * k1
+            - k18 * k5 * k20 * k3) + -(rF * k34 * k35 * k116) / k97 + -(2.0 * k117) / k37
+        + (-(k18 * k5 * k1) - k5 * k20 * k3) * k48 + k117 / k97
+        + (-(k5 * k20 * k20 * k3) + k18 * k22 * k5 * k20 * k1 - k18 * k5 * k20 * k1
+            - k18 * k18 * k22 * k5 * k3) * k50 - k84 - k85;
+    let k119 = k13 * k93 + k88 * k11 - k17 * k13 - k66 * k11;
+    let k120 = k13 * k101;
+    let k121 = k112 * k11;
+    let k122 = -(k119 * k114) / k94 + k13 * k109 - k120 + k108 * k11 - k121;
+    let k123 = k98 * k122 / k118 - (k57 * k11 + k13 * k61) + k119 * k62 / k94;
+    let k124 = -(rF * k56 * k41) / k37 + rF * k47 * k32 / k37;
+    let k125 = rF * k60 * k32 / k37 + -(rF * k59 * k41) / k37;
+    let k126 = k13 * k124 - k125 * k11;
+    let k127 = -(k119 * k126) / k94 + k124 * k11 + k13 * k125;
+    let k128 = k94 * k127;
+    let k129 = -k102;
+    let k130 = k129 + k113;
+    let k131 = -(k119 * k130) / k94 + k120 + k121;
+    let k132 = -(rF * k46 * k32) / k37 + rF * k55 * k41 / k37;
+    let k133 = -(k20 * k1 * k48) + k18 * k48 * k3 - rR * k1 + k3 * k77;
+    let k134 = -(k68 * k72) + k79 * k53;
+    let k135 = -(rF * k25 * k41) / k37 + k44 * k46;
+    let k136 = rF * k32 * k25 / k37 - k44 * k55;
+    let k137 = -(rR * k5 * k11);
+    let k138 = k58 * k132 - k5 * k133 * k11 + k58 * k134 + k92 * k68 * k25 + k59 * k135
+        - k53 * k25 * k89 + k60 * k136 + k137;
+    let k139 = rR * k5 * k13;
+    let k140 = k5 * k133 * k13 + k74 * k68 * k25 + k47 * k136 + k139 - k80 * k53 * k25
+        + k135 * k56 + k26 * k132 + k26 * k134;
+    let k141 = -(-(k138 * k11) + k13 * k140);
+    let k142 = -(rR * k8 * k8) - rR * k4 * k4;
+    let k143 = -(k5 * k142 * k11) + k137;
+    let k144 = -(k143 * k11);
+    let k145 = k139 + k5 * k13 * k142;
+    let k146 = k13 * k145;
+    let k147 = k141 + k144 + k146;
+    let k148 = k23 - k12 * k20 * k3 * k19 - k18 * k12 * k1 * k19;
+    let k149 = rF * k34 * k148;
+    let k150 = -(rF * k34 * k148 * k35) / k97 + -(2.0 * k149) / k37
+        + (-(k18 * k22 * k12 * k20 * k3) - k18 * k5 * k19 - k18 * k18 * k22 * k12 * k1
+            + k18 * k12 * k20 * k3 - k12 * k20 * k20 * k1) * k50 - rR * k12 * k1
+        + k48 * (-(k12 * k20 * k1) + k18 * k12 * k3)
+        + k52
+            * (k18 * k18 * k12 * k3 + k5 * k20 * k19 + k18 * k22 * k12 * k20 * k1
+                - k18 * k12 * k20 * k1 + k22 * k12 * k20 * k20 * k3) + k149 / k97
+        + k12 * k3 * k77 + k81;
+    let k151 = k13 * k143 + -(k147 * k119) / k94 - (k140 * k11 + k138 * k13) + k145 * k11
+        + k122 * k150 / k118;
+    let k152 = k110 + k111 + -(k66 * k114) / k94;
     out[0] = u_x
-        - u_delta * (k71 * k145 / k101 + k147 * k141 / k137 + k71 * k148 * k67 / k140)
-        - u_thetaR * (-k118 + -(k71 * k150) / k101 + k71 * k151 * k67 / k140)
+        - u_delta * (k17 * k62 / k94 + k98 * k115 / k118 + k17 * k123 * k126 / k128)
+        - u_thetaR * (-k101 + -(k17 * k130) / k94 + k17 * k131 * k126 / k128)
         - u_phi
-            * (-(k115 * k71) / k101 + k71 * k139 * k67 / k140 - k57
-                + k141 * k138 / k137);
+            * (-(k147 * k17) / k94 + k17 * k151 * k126 / k128 - k143
+                + k115 * k150 / k118);
     out[1] = u_y
-        - u_delta * (k73 * k145 / k101 + k152 * k147 / k137 + k73 * k148 * k67 / k140)
+        - u_delta * (k66 * k62 / k94 + k152 * k98 / k118 + k66 * k123 * k126 / k128)
         - u_phi
-            * (-(k115 * k73) / k101 - k104 + k73 * k139 * k67 / k140
-                + k152 * k138 / k137)
-        - u_thetaR * (-(k150 * k73) / k101 + k151 * k73 * k67 / k140 - k122);
-    out[2] = u_psi + -(u_thetaR * (k149 + -(k151 * k67) / k103 + k125)) / k101
-        + -(u_phi * (k114 + -(k139 * k67) / k103 + k113 + k112 + k133 * k138 / k137))
-            / k101
-        + -(u_delta * (-k145 + k147 * k133 / k137 + -(k148 * k67) / k103)) / k101;
-    out[3] = u_theta + u_delta * k147 / k137 + u_phi * k138 / k137;
-    out[4] = u_thetaF + -(u_thetaR * k151) / k103 + -(u_phi * k139) / k103
-        + -(u_delta * k148) / k103;
+            * (-(k147 * k66) / k94 - k145 + k66 * k151 * k126 / k128
+                + k152 * k150 / k118)
+        - u_thetaR * (-(k130 * k66) / k94 + k131 * k66 * k126 / k128 - k112);
+    out[2] = u_psi + -(u_thetaR * (k129 + -(k131 * k126) / k127 + k113)) / k94
+        + -(u_phi * (k141 + -(k151 * k126) / k127 + k144 + k146 + k114 * k150 / k118))
+            / k94
+        + -(u_delta * (-k62 + k98 * k114 / k118 + -(k123 * k126) / k127)) / k94;
+    out[3] = u_theta + u_delta * k98 / k118 + u_phi * k150 / k118;
+    out[4] = u_thetaF + -(u_thetaR * k131) / k127 + -(u_phi * k151) / k127
+        + -(u_delta * k123) / k127;
     check_finite(out, "residual_velocity")
 }
 
@@ -2500,111 +2607,58 @@ pub fn position_jacobian(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(lambda);
-    let k1 = ::libm::sin(lambda);
-    let k2 = ::libm::cos(delta);
-    let k3 = ::libm::sin(theta);
-    let k4 = ::libm::cos(theta);
+    let k0 = ::libm::cos(delta);
+    let k1 = ::libm::sin(phi);
+    let k2 = ::libm::cos(phi);
+    let k3 = ::libm::cos(lambda);
+    let k4 = ::libm::sin(theta);
     let k5 = ::libm::sin(delta);
-    let k6 = ::libm::cos(phi);
-    let k7 = ::libm::sin(phi);
-    let k8 = k2 * k7 + k6 * k0 * k3 * k5 + k1 * k6 * k4 * k5;
+    let k6 = ::libm::sin(lambda);
+    let k7 = ::libm::cos(theta);
+    let k8 = k0 * k1 + k2 * k3 * k4 * k5 + k6 * k2 * k7 * k5;
     let k9 = ::libm::sqrt(1.0 - k8 * k8);
-    let k10 = wheelbase + c;
-    let k11 = k2 * k6 - k7 * k0 * k3 * k5 - k1 * k7 * k4 * k5;
-    let k12 = rF * k8 * k11;
-    let k13 = -(k7 * k5) + k1 * k2 * k6 * k4 + k2 * k6 * k0 * k3;
-    let k14 = -(rF * k0) - c * k1;
-    let k15 = -rF - k0 * k14;
-    let k16 = wheelbase - (wheelbase + c + k1 * k14);
-    let k17 = k6 * k0 * k4 * k5 - k1 * k6 * k3 * k5;
-    let k18 = rF * k8 * k17;
-    let k19 = rF * k13 * k8;
-    let k20 = rF / k9;
-    let k21 = -(rF * k8 * k8) / k9;
-    let k22 = k8 * k11;
-    let k23 = k22 + k22;
-    let k24 = 1.0 / (2.0 * k9);
-    let k25 = k8 * k17;
-    let k26 = k25 + k25;
-    let k27 = k13 * k8;
-    let k28 = k27 + k27;
+    let k10 = 1.0 / (2.0 * k9);
+    let k11 = k0 * k2 - k1 * k3 * k4 * k5 - k6 * k1 * k7 * k5;
+    let k12 = k8 * k11;
+    let k13 = k12 + k12;
+    let k14 = rF / k9;
+    let k15 = rF * k8 * k11;
+    let k16 = -(rF * k8 * k8) / k9;
+    let k17 = -(rF * k3) - c * k6;
+    let k18 = -rF - k3 * k17;
+    let k19 = wheelbase - (wheelbase + c + k6 * k17);
+    let k20 = wheelbase + c;
+    let k21 = k2 * k3 * k7 * k5 - k6 * k2 * k4 * k5;
+    let k22 = rF * k8 * k21;
+    let k23 = k8 * k21;
+    let k24 = k23 + k23;
+    let k25 = -(k1 * k5) + k6 * k0 * k2 * k7 + k0 * k2 * k3 * k4;
+    let k26 = k25 * k8;
+    let k27 = k26 + k26;
+    let k28 = rF * k25 * k8;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
-    out[3] = k24 * k23 * k20 / k9 + (-(k12 + k12) + k24 * k21 * k23) / k9
-        + (-(k1 * k2 * k7 * k0 * k3) - k1 * k6 * k5 - k1 * k1 * k2 * k7 * k4
-            + k1 * k7 * k0 * k3 - k7 * k0 * k0 * k4) * k15 - rR * k7 * k4
-        + k14 * (-(k7 * k0 * k4) + k1 * k7 * k3)
-        + k16
-            * (k1 * k1 * k7 * k3 + k6 * k0 * k5 + k1 * k2 * k7 * k0 * k4
-                - k1 * k7 * k0 * k4 + k2 * k7 * k0 * k0 * k3) + k7 * k3 * k10 + rR * k7;
-    out[4] = (-(k18 + k18) + k24 * k21 * k26) / k9 + k24 * k26 * k20 / k9
-        + k16
-            * (k1 * k2 * k6 * k0 * k3 - k1 * k1 * k6 * k4 - k2 * k6 * k0 * k0 * k4
-                - k1 * k6 * k0 * k3) + (-(k1 * k6 * k4) - k6 * k0 * k3) * k14
-        + (-(k6 * k0 * k0 * k3) + k1 * k2 * k6 * k0 * k4 - k1 * k6 * k0 * k4
-            - k1 * k1 * k2 * k6 * k3) * k15 - rR * k6 * k3 - k6 * k4 * k10;
-    out[5] = (-(k1 * k2 * k7) - k1 * k6 * k0 * k3 * k5 - k1 * k1 * k6 * k4 * k5) * k15
-        + k24 * k20 * k28 / k9
-        + k16 * (k6 * k0 * k0 * k3 * k5 + k2 * k7 * k0 + k1 * k6 * k0 * k4 * k5)
-        + (k24 * k21 * k28 - (k19 + k19)) / k9;
+    out[3] = k10 * k13 * k14 / k9 + (-(k15 + k15) + k10 * k16 * k13) / k9
+        + (-(k6 * k0 * k1 * k3 * k4) - k6 * k2 * k5 - k6 * k6 * k0 * k1 * k7
+            + k6 * k1 * k3 * k4 - k1 * k3 * k3 * k7) * k18 - rR * k1 * k7
+        + k17 * (-(k1 * k3 * k7) + k6 * k1 * k4)
+        + k19
+            * (k6 * k6 * k1 * k4 + k2 * k3 * k5 + k6 * k0 * k1 * k3 * k7
+                - k6 * k1 * k3 * k7 + k0 * k1 * k3 * k3 * k4) + k1 * k4 * k20 + rR * k1;
+    out[4] = (-(k22 + k22) + k10 * k16 * k24) / k9 + k10 * k24 * k14 / k9
+        + k19
+            * (k6 * k0 * k2 * k3 * k4 - k6 * k6 * k2 * k7 - k0 * k2 * k3 * k3 * k7
+                - k6 * k2 * k3 * k4) + (-(k6 * k2 * k7) - k2 * k3 * k4) * k17
+        + (-(k2 * k3 * k3 * k4) + k6 * k0 * k2 * k3 * k7 - k6 * k2 * k3 * k7
+            - k6 * k6 * k0 * k2 * k4) * k18 - rR * k2 * k4 - k2 * k7 * k20;
+    out[5] = (-(k6 * k0 * k1) - k6 * k2 * k3 * k4 * k5 - k6 * k6 * k2 * k7 * k5) * k18
+        + k10 * k14 * k27 / k9
+        + k19 * (k2 * k3 * k3 * k4 * k5 + k0 * k1 * k3 + k6 * k2 * k3 * k7 * k5)
+        + (k10 * k16 * k27 - (k28 + k28)) / k9;
     out[6] = 0.0;
     out[7] = 0.0;
     check_finite(out, "position_jacobian")
-}
-
-/// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
-/// A pivot below `n * eps` times the largest entry of `a` counts as singular.
-#[allow(clippy::all)]
-fn solve<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let abs = |x: f64| if x < 0.0 { -x } else { x };
-    let mut scale: f64 = 0.0;
-    for row in a.iter() {
-        for x in row.iter() {
-            if !(abs(*x) <= scale) {
-                scale = abs(*x);
-            }
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    for k in 0..N {
-        let mut piv = k;
-        for i in (k + 1)..N {
-            if abs(a[i][k]) > abs(a[piv][k]) {
-                piv = i;
-            }
-        }
-        if !(abs(a[piv][k]) > tiny) {
-            return Err(EvalError::Singular { pivot: k });
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in (k + 1)..N {
-            let f = a[i][k] / a[k][k];
-            for j in (k + 1)..N {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * b[j];
-        }
-        b[k] = s / a[k][k];
-    }
-    Ok(())
 }
 
 /// Indices of the parameters [`q_dot`] reads.
@@ -2648,7 +2702,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 10379;
+pub const U_DOT_OPS: usize = 10130;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -73,12 +73,36 @@ pub(crate) fn body(
     }
     let mut p = Printer { graph, cfg, idents, temps: HashMap::new(), counts: OpCounts::default() };
     let mut lets = Vec::new();
-    // Node ids are topological (children are created before parents). A node is bound to a
-    // temporary when it is used twice, or when printing it inline would nest deeper than
-    // MAX_INLINE_DEPTH (compilers recurse on nesting; unexpanded forms can be deep).
+    // Temporaries are scheduled in a post-order walk from the roots over the canonically
+    // ordered children: an order fixed by the expressions alone (node ids follow creation
+    // order, which follows Symbolica's term order, which can depend on what the process
+    // derived before). A node is bound to a temporary when it is used twice, or when printing
+    // it inline would nest deeper than MAX_INLINE_DEPTH (compilers recurse on nesting;
+    // unexpanded forms can be deep).
+    let mut order = Vec::new();
+    let mut seen = vec![false; graph.nodes().len()];
+    for r in roots {
+        let mut stack = vec![(*r, false)];
+        while let Some((id, finished)) = stack.pop() {
+            if finished {
+                order.push(id);
+                continue;
+            }
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            stack.push((id, true));
+            for c in graph.children(id).iter().rev() {
+                if !seen[c.index()] {
+                    stack.push((*c, false));
+                }
+            }
+        }
+    }
     let mut depth = vec![0usize; graph.nodes().len()];
     let mut bound = Vec::new();
-    for (i, node) in graph.nodes().iter().enumerate() {
+    for id in order {
+        let (i, node) = (id.index(), graph.node(id));
         if !reached[i] || matches!(node, Node::Num(_) | Node::Var(_)) {
             continue;
         }

@@ -380,13 +380,21 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             });
             // Without constraints T = Q, a Gram matrix of partial velocities: symmetric positive
             // definite, so an LDL^T factorization (no pivoting, no square roots, half the work
-            // of LU) solves it; with constraints T = [A1; A2 Q] is not symmetric and LU with
-            // partial pivoting is used.
+            // of LU) solves it. With constraints T = [A1; A2 Q] is not symmetric, but its
+            // structure reduces it: A1 = [-A I] gives u_D' = A u_I' + b1 from the first rows,
+            // and the rest becomes the p x p symmetric positive definite A2 Q A2^T, solved by
+            // LDL^T (`solve_reduced`), instead of an n x n LU.
             let spd = eqs.n_independent == nu;
             let (how, solver) = if spd {
                 ("LDL^T factorization of the symmetric positive definite `T = Q`", quote!(solve_spd(&mut t_matrix, out)?;))
             } else {
-                ("LU, partial pivoting", quote!(solve(&mut t_matrix, out)?;))
+                (
+                    "the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`",
+                    quote! {
+                        let rhs = *out;
+                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
+                    },
+                )
             };
             let d = docs(&format!(
                 "Generalized accelerations `u'`: [`linear_system`] solved numerically ({how}).\n{args_doc}\n# Errors\n[`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a\nspeed that moves no mass); [`EvalError::NonFinite`] as for the other functions.\n"
@@ -401,34 +409,36 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 }
             });
             let mut c = f.body.counts.clone();
-            if spd {
-                items.extend(spd_solve_fn(&ty));
-                // LDL^T as emitted: per column j, j products l*d, j multiply-adds for the pivot,
-                // (n-1-j) * j multiply-adds and one division per subdiagonal entry; solves:
-                // n(n-1)/2 multiply-adds forward and back, n divisions by the pivots.
-                let n = nu;
+            // LDL^T of size n as emitted: per column j, j products l*d, j multiply-adds for the
+            // pivot, (n-1-j) * j multiply-adds and one division per subdiagonal entry; solves:
+            // n(n-1)/2 multiply-adds forward and back, n divisions by the pivots.
+            let ldlt = |n: usize| {
                 let (mut muls, mut adds, mut divs) = (0, 0, 0);
                 for j in 0..n {
                     muls += j + j + (n - 1 - j) * j;
                     adds += j + (n - 1 - j) * j;
                     divs += n - 1 - j;
                 }
-                muls += n * (n - 1);
-                adds += n * (n - 1);
-                divs += n;
+                (muls + n * (n - 1), adds + n * (n - 1), divs + n)
+            };
+            items.extend(spd_solve_fn(&ty));
+            if spd {
+                let (muls, adds, divs) = ldlt(nu);
                 c.muls += muls;
                 c.adds += adds;
                 c.divs += divs;
                 counts.push(("u_dot (incl. LDL^T solve)", c));
             } else {
-                // The LU solve as emitted: n(n-1)/2 elimination factors and n back-substitution
-                // divisions; (n-1)n(n+1)/3 multiply-subtracts in elimination, n(n-1)/2 in back
-                // substitution (pivot search and the singularity check are comparisons, not counted).
-                let fma = (nu - 1) * nu * (nu + 1) / 3 + nu * (nu - 1) / 2;
-                c.divs += nu * (nu + 1) / 2;
-                c.muls += fma;
-                c.adds += fma;
-                counts.push(("u_dot (incl. LU solve)", c));
+                items.extend(reduced_solve_fn(&ty));
+                // The reduction as emitted (d = n - p): p*d multiply-adds for r, p*p*d for
+                // A2 Q A2^T, the p x p LDL^T, d*p multiply-adds for u_D'.
+                let (p, d) = (eqs.n_independent, nu - eqs.n_independent);
+                let (muls, adds, divs) = ldlt(p);
+                let fma = p * d + p * p * d + d * p;
+                c.muls += muls + fma;
+                c.adds += adds + fma;
+                c.divs += divs;
+                counts.push(("u_dot (incl. reduced p x p LDL^T solve)", c));
             }
             uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
         }
@@ -558,10 +568,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
-    // The general LU: for constrained numeric u' (T is not symmetric) and for the
-    // linearization's eliminations.
-    let lu_for_u_dot = matches!(eqs.u_dot, Accelerations::Linear { .. }) && eqs.n_independent != nu;
-    if lu_for_u_dot || eqs.linearization.is_some() {
+    // The general LU, for the linearization's eliminations.
+    if eqs.linearization.is_some() {
         items.extend(solve_fn(&ty));
     }
     if let Some(dep_q) = &eqs.linearization {
@@ -665,6 +673,47 @@ fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
 }
 
 /// The LU solve generated code shares (the numeric `u'` solve and the linearization).
+fn reduced_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
+    quote! {
+        /// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
+        /// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
+        /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
+        /// positive definite system solved by `L D L^T` ([`solve_spd`]).
+        #[allow(clippy::all)]
+        fn solve_reduced<const N: usize, const P: usize>(t: &[[#ty; N]; N], rhs: &[#ty; N], out: &mut [#ty; N]) -> Result<(), EvalError> {
+            let d = N - P;
+            let mut m = [[0.0; P]; P];
+            let mut r = [0.0; P];
+            for i in 0..P {
+                let row = &t[d + i];
+                let mut s = rhs[d + i];
+                for k in 0..d {
+                    s -= row[P + k] * rhs[k];
+                }
+                r[i] = s;
+                for j in 0..P {
+                    // (A2 Q)_I + (A2 Q)_D A, with A = -T[k][j] for the constraint rows.
+                    let mut s = row[j];
+                    for k in 0..d {
+                        s -= row[P + k] * t[k][j];
+                    }
+                    m[i][j] = s;
+                }
+            }
+            solve_spd(&mut m, &mut r)?;
+            for k in 0..d {
+                let mut s = rhs[k];
+                for j in 0..P {
+                    s -= t[k][j] * r[j];
+                }
+                out[P + k] = s;
+            }
+            out[..P].copy_from_slice(&r);
+            Ok(())
+        }
+    }
+}
+
 fn solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
     quote! {
                 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.

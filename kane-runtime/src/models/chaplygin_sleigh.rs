@@ -121,18 +121,18 @@ pub fn u_dot(
     let k0 = ::libm::sin(theta);
     let k1 = ::libm::cos(theta);
     let k2 = k0 / k1;
-    let k3 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    let k4 = 1.0 + k2 * k2;
-    let k5 = (m * a * k1 * k2 - m * a * k0) / (m * k4);
-    let k6 = m * a * k1 * k5 * k2 - m * a * k5 * k0 - (I + m * a * a);
-    let k7 = -(m * a * u3 * u3 * k5 * k2 * k0) - m * a * u3 * u3 * k1 * k5
-        - m * a * k1 * k3 + m * k5 * k2 * k3;
-    let k8 = -(m * k6 * k4);
-    out[0] = -(-(m * a * k0 * k7) + m * a * u3 * u3 * k6 * k2 * k0 + m * a * k1 * k2 * k7
-        + m * a * u3 * u3 * k6 * k1 - m * k6 * k2 * k3) / k8;
-    out[1] = k7 / -k6;
-    out[2] = (-(m * k6 * k3) - m * a * u3 * u3 * k6 * k2 * k2 * k0 + m * a * k2 * k0 * k7
-        - m * a * u3 * u3 * k6 * k1 * k2 - m * a * k1 * k2 * k2 * k7) / k8;
+    let k3 = 1.0 + k2 * k2;
+    let k4 = (m * a * k1 * k2 - m * a * k0) / (m * k3);
+    let k5 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
+    let k6 = -(m * a * u3 * u3 * k4 * k2 * k0) - m * a * u3 * u3 * k1 * k4
+        - m * a * k1 * k5 + m * k4 * k2 * k5;
+    let k7 = m * a * k1 * k4 * k2 - m * a * k4 * k0 - (I + m * a * a);
+    let k8 = -(m * k7 * k3);
+    out[0] = -(-(m * a * k0 * k6) + m * a * u3 * u3 * k7 * k2 * k0 + m * a * k1 * k2 * k6
+        + m * a * u3 * u3 * k7 * k1 - m * k7 * k2 * k5) / k8;
+    out[1] = k6 / -k7;
+    out[2] = (-(m * k7 * k5) - m * a * u3 * u3 * k7 * k2 * k2 * k0 + m * a * k2 * k0 * k6
+        - m * a * u3 * u3 * k7 * k1 * k2 - m * a * k1 * k2 * k2 * k6) / k8;
     check_finite(out, "u_dot")
 }
 
@@ -172,22 +172,22 @@ pub fn constraint_forces(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
-    let k2 = k0 / k1;
-    let k3 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    let k4 = 1.0 + k2 * k2;
-    let k5 = (m * a * k1 * k2 - m * a * k0) / (m * k4);
-    let k6 = m * a * k1 * k5 * k2 - m * a * k5 * k0 - (I + m * a * a);
-    let k7 = -(m * a * u3 * u3 * k5 * k2 * k0) - m * a * u3 * u3 * k1 * k5
-        - m * a * k1 * k3 + m * k5 * k2 * k3;
-    let k8 = -(k6 * k4);
-    out[0] = -(m * a * u3 * u3 * k6 * k2 * k0 + m * a * k2 * k2 * k0 * k7
-        + m * a * k1 * k2 * k7 - m * a * u3 * u3 * k6 * k1 * k2 * k2 - m * k6 * k2 * k3)
+    let k0 = ::libm::cos(theta);
+    let k1 = ::libm::sin(theta);
+    let k2 = k1 / k0;
+    let k3 = 1.0 + k2 * k2;
+    let k4 = (m * a * k0 * k2 - m * a * k1) / (m * k3);
+    let k5 = m * a * k0 * k4 * k2 - m * a * k4 * k1 - (I + m * a * a);
+    let k6 = -(u1 * u3) / ((1.0 + k1) * (-1.0 + k1));
+    let k7 = -(m * a * u3 * u3 * k4 * k2 * k1) - m * a * u3 * u3 * k0 * k4
+        - m * a * k0 * k6 + m * k4 * k2 * k6;
+    let k8 = -(k5 * k3);
+    out[0] = -(m * a * u3 * u3 * k5 * k2 * k1 + m * a * k2 * k2 * k1 * k7
+        + m * a * k0 * k2 * k7 - m * a * u3 * u3 * k5 * k0 * k2 * k2 - m * k5 * k2 * k6)
         / k8;
     out[1] = 0.0;
-    out[2] = (-(m * k6 * k3) + m * a * u3 * u3 * k6 * k0 + m * a * k2 * k0 * k7
-        - m * a * u3 * u3 * k6 * k1 * k2 + m * a * k1 * k7) / k8;
+    out[2] = (-(m * k5 * k6) + m * a * u3 * u3 * k5 * k1 + m * a * k2 * k1 * k7
+        - m * a * u3 * u3 * k5 * k0 * k2 + m * a * k0 * k7) / k8;
     check_finite(out, "constraint_forces")
 }
 
@@ -417,62 +417,62 @@ fn linearize_jacobians(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
-    let k2 = k0 / k1;
-    let k3 = -1.0 + k0;
-    let k4 = 1.0 + k0;
-    let k5 = k4 * k3;
-    let k6 = -(u1 * u3) / k5;
-    let k7 = 1.0 + k2 * k2;
-    let k8 = m * k7;
-    let k9 = (m * a * k1 * k2 - m * a * k0) / k8;
-    let k10 = m * a * k1 * k9 * k2 - m * a * k9 * k0 - (I + m * a * a);
-    let k11 = -k10;
-    let k12 = -(m * a * u3 * u3 * k9 * k2 * k0) - m * a * u3 * u3 * k1 * k9
-        - m * a * k1 * k6 + m * k9 * k2 * k6;
-    let k13 = m * a * k1 * k2 * k12;
-    let k14 = m * a * u3 * u3 * k10 * k2 * k0;
-    let k15 = m * a * k2 * k0 * k12;
-    let k16 = m * a * u3 * u3 * k10 * k1 * k2;
-    let k17 = -(m * k10 * k7);
-    let k18 = (k1 + k2 * k0) / k1;
-    let k19 = -((k1 * k4 + k1 * k3) * k6) / k5;
-    let k20 = k18 * k2;
-    let k21 = k20 + k20;
-    let k22 = (-(m * a * k2 * k0) - m * a * k1 - m * k9 * k21 + m * a * k18 * k1) / k8;
-    let k23 = m * a * k18 * k1 * k9 - m * a * k9 * k2 * k0 + m * a * k22 * k1 * k2
-        - (m * a * k22 * k0 + m * a * k1 * k9);
-    let k24 = m * k22 * k2 * k6;
-    let k25 = m * k18 * k9 * k6;
-    let k26 = m * k9 * k19 * k2;
-    let k27 = -(m * a * u3 * u3 * k22 * k2 * k0 + m * a * u3 * u3 * k18 * k9 * k0
-        + m * a * u3 * u3 * k1 * k9 * k2);
-    let k28 = -(m * a * k1 * k19 - m * a * k6 * k0);
-    let k29 = -(m * a * u3 * u3 * k22 * k1 - m * a * u3 * u3 * k9 * k0);
-    let k30 = k27 + k29 + k25 + k24 + k26 + k28;
-    let k31 = m * k10 * k21 + m * k23 * k7;
-    let k32 = m * a * k18 * k1 * k2 * k12;
-    let k33 = m * a * u3 * u3 * k10 * k18 * k2 * k0;
-    let k34 = -(k33 + k33 + m * a * u3 * u3 * k10 * k1 * k2 * k2
-        + m * a * u3 * u3 * k23 * k2 * k2 * k0)
-        - (k32 + k32 - m * a * k2 * k2 * k0 * k12 + m * a * k30 * k1 * k2 * k2)
-        - (m * k10 * k19 + m * k23 * k6) + m * a * k18 * k0 * k12 + k13
-        + k31
-            * ((-(m * k10 * k6) - m * a * u3 * u3 * k10 * k2 * k2 * k0 + k15 - k16
-                - m * a * k1 * k2 * k2 * k12) / k17)
-        - (m * a * u3 * u3 * k23 * k1 * k2 + m * a * u3 * u3 * k10 * k18 * k1 - k14)
-        + m * a * k30 * k2 * k0;
-    let k35 = -u3 / k5;
-    let k36 = -(m * a * k1 * k35) + m * k35 * k9 * k2;
-    let k37 = -u1 / k5;
-    let k38 = m * a * u3 * k9 * k2 * k0;
-    let k39 = m * a * u3 * k1 * k9;
-    let k40 = -(k39 + k39) + m * k37 * k9 * k2 - (k38 + k38) - m * a * k37 * k1;
-    let k41 = m * a * u3 * k10 * k2 * k0;
-    let k42 = m * a * u3 * k10 * k1 * k2;
-    let k43 = m * a * u3 * k10 * k1;
-    let k44 = m * a * u3 * k10 * k2 * k2 * k0;
+    let k0 = ::libm::cos(theta);
+    let k1 = ::libm::sin(theta);
+    let k2 = k1 / k0;
+    let k3 = (k0 + k2 * k1) / k0;
+    let k4 = 1.0 + k2 * k2;
+    let k5 = m * k4;
+    let k6 = (m * a * k0 * k2 - m * a * k1) / k5;
+    let k7 = k3 * k2;
+    let k8 = k7 + k7;
+    let k9 = (-(m * a * k2 * k1) - m * a * k0 - m * k6 * k8 + m * a * k3 * k0) / k5;
+    let k10 = m * a * k3 * k0 * k6 - m * a * k6 * k2 * k1 + m * a * k9 * k0 * k2
+        - (m * a * k9 * k1 + m * a * k0 * k6);
+    let k11 = 1.0 + k1;
+    let k12 = -1.0 + k1;
+    let k13 = k11 * k12;
+    let k14 = -(u1 * u3) / k13;
+    let k15 = -(m * a * u3 * u3 * k6 * k2 * k1) - m * a * u3 * u3 * k0 * k6
+        - m * a * k0 * k14 + m * k6 * k2 * k14;
+    let k16 = m * a * k2 * k1 * k15;
+    let k17 = m * a * k0 * k6 * k2 - m * a * k6 * k1 - (I + m * a * a);
+    let k18 = m * a * u3 * u3 * k17 * k0 * k2;
+    let k19 = -((k0 * k11 + k0 * k12) * k14) / k13;
+    let k20 = -(m * a * u3 * u3 * k9 * k2 * k1 + m * a * u3 * u3 * k3 * k6 * k1
+        + m * a * u3 * u3 * k0 * k6 * k2);
+    let k21 = -(m * a * u3 * u3 * k9 * k0 - m * a * u3 * u3 * k6 * k1);
+    let k22 = m * k3 * k6 * k14;
+    let k23 = m * k9 * k2 * k14;
+    let k24 = m * k6 * k19 * k2;
+    let k25 = -(m * a * k0 * k19 - m * a * k14 * k1);
+    let k26 = k20 + k21 + k22 + k23 + k24 + k25;
+    let k27 = m * k17 * k8 + m * k10 * k4;
+    let k28 = m * a * u3 * u3 * k17 * k2 * k1;
+    let k29 = m * a * k0 * k2 * k15;
+    let k30 = -(m * k17 * k4);
+    let k31 = -u3 / k13;
+    let k32 = -(m * a * k0 * k31) + m * k31 * k6 * k2;
+    let k33 = m * a * u3 * k17 * k2 * k1;
+    let k34 = m * a * u3 * k0 * k6;
+    let k35 = -u1 / k13;
+    let k36 = m * a * u3 * k6 * k2 * k1;
+    let k37 = -(k34 + k34) + m * k35 * k6 * k2 - (k36 + k36) - m * a * k35 * k0;
+    let k38 = m * a * u3 * k17 * k0;
+    let k39 = -k17;
+    let k40 = m * a * u3 * u3 * k17 * k3 * k2 * k1;
+    let k41 = m * a * k3 * k0 * k2 * k15;
+    let k42 = -(k40 + k40 + m * a * u3 * u3 * k17 * k0 * k2 * k2
+        + m * a * u3 * u3 * k10 * k2 * k2 * k1)
+        - (k41 + k41 - m * a * k2 * k2 * k1 * k15 + m * a * k26 * k0 * k2 * k2)
+        - (m * k17 * k19 + m * k10 * k14) + m * a * k3 * k1 * k15 + k29
+        + k27
+            * ((-(m * k17 * k14) - m * a * u3 * u3 * k17 * k2 * k2 * k1 + k16 - k18
+                - m * a * k0 * k2 * k2 * k15) / k30)
+        - (m * a * u3 * u3 * k10 * k0 * k2 + m * a * u3 * u3 * k17 * k3 * k0 - k28)
+        + m * a * k26 * k2 * k1;
+    let k43 = m * a * u3 * k17 * k0 * k2;
+    let k44 = m * a * u3 * k17 * k2 * k2 * k1;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -493,38 +493,38 @@ fn linearize_jacobians(
     out[17] = 0.0;
     out[18] = 0.0;
     out[19] = 0.0;
-    out[20] = (-(m * a * u3 * u3 * k23 * k2 * k0 - k15 + k16
-        - (m * k23 * k2 * k6 + m * k10 * k18 * k6 + m * k10 * k19 * k2)
-        + m * a * k18 * k1 * k12 - m * a * u3 * u3 * k10 * k0
-        - (m * a * k30 * k0 + m * a * k1 * k12) + m * a * k30 * k1 * k2
-        + m * a * u3 * u3 * k23 * k1 + m * a * u3 * u3 * k10 * k18 * k0)
-        + k31
-            * (-(-(m * a * k0 * k12) + k14 + k13 + m * a * u3 * u3 * k10 * k1
-                - m * k10 * k2 * k6) / k17)) / k17;
-    out[21] = -(-(m * k10 * k35 * k2) + m * a * k1 * k36 * k2 - m * a * k36 * k0) / k17;
-    out[22] = -(k41 + k41 + m * a * k40 * k1 * k2 - m * a * k40 * k0 - m * k37 * k10 * k2
-        + k43 + k43) / k17;
+    out[20] = (-(m * a * u3 * u3 * k10 * k2 * k1 - k16 + k18
+        - (m * k10 * k2 * k14 + m * k17 * k3 * k14 + m * k17 * k19 * k2)
+        + m * a * k3 * k0 * k15 - m * a * u3 * u3 * k17 * k1
+        - (m * a * k26 * k1 + m * a * k0 * k15) + m * a * k26 * k0 * k2
+        + m * a * u3 * u3 * k10 * k0 + m * a * u3 * u3 * k17 * k3 * k1)
+        + k27
+            * (-(-(m * a * k1 * k15) + k28 + k29 + m * a * u3 * u3 * k17 * k0
+                - m * k17 * k2 * k14) / k30)) / k30;
+    out[21] = -(-(m * k17 * k31 * k2) + m * a * k0 * k32 * k2 - m * a * k32 * k1) / k30;
+    out[22] = -(k33 + k33 + m * a * k37 * k0 * k2 - m * a * k37 * k1 - m * k35 * k17 * k2
+        + k38 + k38) / k30;
     out[23] = 0.0;
     out[24] = 0.0;
     out[25] = 0.0;
-    out[26] = (k27 + k29 + k25 + k24 + k26 + k23 * (k12 / k11) + k28) / k11;
-    out[27] = k36 / k11;
-    out[28] = k40 / k11;
+    out[26] = (k20 + k21 + k22 + k23 + k24 + k10 * (k15 / k39) + k25) / k39;
+    out[27] = k32 / k39;
+    out[28] = k37 / k39;
     out[29] = 0.0;
     out[30] = 0.0;
     out[31] = 0.0;
-    out[32] = k34 / k17;
-    out[33] = (-(m * a * k1 * k36 * k2 * k2) + m * a * k36 * k2 * k0 - m * k10 * k35)
-        / k17;
-    out[34] = (-(m * k37 * k10) - m * a * k40 * k1 * k2 * k2 + m * a * k40 * k2 * k0
-        - (k42 + k42) - (k44 + k44)) / k17;
+    out[32] = k42 / k30;
+    out[33] = (-(m * a * k0 * k32 * k2 * k2) + m * a * k32 * k2 * k1 - m * k17 * k31)
+        / k30;
+    out[34] = (-(m * k35 * k17) - m * a * k37 * k0 * k2 * k2 + m * a * k37 * k2 * k1
+        - (k43 + k43) - (k44 + k44)) / k30;
     out[35] = 0.0;
     out[36] = 0.0;
     out[37] = 0.0;
-    out[38] = (-(u1 * k0 - u2 * k1) / k1 * k0 - (u1 * k1 + u2 * k0)) / k1;
-    out[39] = -k0 / k1;
+    out[38] = (-(u1 * k1 - u2 * k0) / k0 * k1 - (u1 * k0 + u2 * k1)) / k0;
+    out[39] = -k1 / k0;
     out[40] = 0.0;
-    out[41] = k1 / k1;
+    out[41] = k0 / k0;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in

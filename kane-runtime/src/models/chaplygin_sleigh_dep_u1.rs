@@ -117,19 +117,19 @@ pub fn u_dot(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
-    let k2 = k1 / k0;
-    let k3 = -(u3 * u2) / (k0 * k0);
-    let k4 = I + m * a * a;
-    let k5 = (m * a * k1 - m * a * k2 * k0) / k4;
-    let k6 = m + m * k2 * k2 - m * a * k5 * k1 + m * a * k5 * k2 * k0;
-    let k7 = m * a * k5 * k3 * k0 - m * a * u3 * u3 * k0 + m * k2 * k3
-        - m * a * u3 * u3 * k2 * k1;
-    out[0] = -(-(m * a * k6 * k3 * k0) - m * a * k1 * k7 + m * a * k2 * k0 * k7)
-        / (k6 * k4);
-    out[1] = -k7 / k6;
-    out[2] = (k6 * k3 - k2 * k7) / k6;
+    let k0 = ::libm::cos(theta);
+    let k1 = ::libm::sin(theta);
+    let k2 = k0 / k1;
+    let k3 = I + m * a * a;
+    let k4 = (m * a * k0 - m * a * k2 * k1) / k3;
+    let k5 = m + m * k2 * k2 - m * a * k4 * k0 + m * a * k4 * k2 * k1;
+    let k6 = -(u3 * u2) / (k1 * k1);
+    let k7 = m * a * k4 * k6 * k1 - m * a * u3 * u3 * k1 + m * k2 * k6
+        - m * a * u3 * u3 * k2 * k0;
+    out[0] = -(-(m * a * k5 * k6 * k1) - m * a * k0 * k7 + m * a * k2 * k1 * k7)
+        / (k5 * k3);
+    out[1] = -k7 / k5;
+    out[2] = (k5 * k6 - k2 * k7) / k5;
     check_finite(out, "u_dot")
 }
 
@@ -169,23 +169,23 @@ pub fn constraint_forces(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
-    let k2 = k1 / k0;
-    let k3 = -(u3 * u2) / (k0 * k0);
-    let k4 = I + m * a * a;
-    let k5 = (m * a * k1 - m * a * k2 * k0) / k4;
-    let k6 = m + m * k2 * k2 - m * a * k5 * k1 + m * a * k5 * k2 * k0;
-    let k7 = m * a * k5 * k3 * k0 - m * a * u3 * u3 * k0 + m * k2 * k3
-        - m * a * u3 * u3 * k2 * k1;
-    let k8 = k6 * k4;
+    let k0 = ::libm::cos(theta);
+    let k1 = ::libm::sin(theta);
+    let k2 = k0 / k1;
+    let k3 = I + m * a * a;
+    let k4 = (m * a * k0 - m * a * k2 * k1) / k3;
+    let k5 = m + m * k2 * k2 - m * a * k4 * k0 + m * a * k4 * k2 * k1;
+    let k6 = -(u3 * u2) / (k1 * k1);
+    let k7 = m * a * k4 * k6 * k1 - m * a * u3 * u3 * k1 + m * k2 * k6
+        - m * a * u3 * u3 * k2 * k0;
+    let k8 = k5 * k3;
     out[0] = 0.0;
-    out[1] = -(-(m * m * a * a * k1 * k6 * k3 * k0) - m * m * a * a * k1 * k1 * k7
-        + m * k4 * k7 + m * a * u3 * u3 * k6 * k4 * k0
-        + m * m * a * a * k2 * k1 * k0 * k7) / k8;
-    out[2] = (-(m * m * a * a * k1 * k0 * k7) + m * k6 * k3 * k4
-        - m * a * u3 * u3 * k1 * k6 * k4 - m * k2 * k4 * k7
-        + m * m * a * a * k2 * k0 * k0 * k7 - m * m * a * a * k6 * k3 * k0 * k0) / k8;
+    out[1] = -(-(m * m * a * a * k0 * k5 * k6 * k1) - m * m * a * a * k0 * k0 * k7
+        + m * k3 * k7 + m * a * u3 * u3 * k5 * k3 * k1
+        + m * m * a * a * k2 * k0 * k1 * k7) / k8;
+    out[2] = (-(m * m * a * a * k0 * k1 * k7) + m * k5 * k6 * k3
+        - m * a * u3 * u3 * k0 * k5 * k3 - m * k2 * k3 * k7
+        + m * m * a * a * k2 * k1 * k1 * k7 - m * m * a * a * k5 * k6 * k1 * k1) / k8;
     check_finite(out, "constraint_forces")
 }
 

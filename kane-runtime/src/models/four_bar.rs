@@ -124,41 +124,41 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
+    let k0 = ::libm::sin(q3);
+    let k1 = ::libm::cos(q1);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q1);
     let k4 = ::libm::sin(q2);
     let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    let k7 = -(la * (-(k2 * k3) + k1 * k0)) / (lb * k6);
-    let k8 = k4 * k3 - k5 * k0;
-    let k9 = la * k8 / (lc * k6);
-    let k10 = -(la * u1
-        * (-(u2 * k1 * k4 * k2 * k0) - u1 * k4 * k2 * k2 * k3 + u3 * k5 * k0
-            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k0 - u1 * k5 * k2 * k2 * k0
-            + u2 * k4 * k2 * k2 * k3 + u2 * k5 * k2 * k2 * k0 + u2 * k1 * k5 * k2 * k3
-            - u1 * k1 * k5 * k2 * k3 + u1 * k1 * k4 * k2 * k0)) / (lb * k6 * k6);
-    let k11 = -(la * u1
-        * (-(u3 * k1 * k4 * k4 * k0) + u2 * k2 * k3 + u3 * k1 * k0
-            + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k0 - u3 * k1 * k5 * k4 * k3
-            - u3 * k4 * k4 * k2 * k3 + u1 * k4 * k4 * k2 * k3 - u1 * k2 * k3
-            - u1 * k5 * k4 * k2 * k0 + u1 * k1 * k4 * k4 * k0 + u3 * k5 * k4 * k2 * k0))
+    let k6 = k2 * k4 - k5 * k0;
+    let k7 = -(la * (-(k0 * k1) + k2 * k3)) / (lb * k6);
+    let k8 = k4 * k1 - k5 * k3;
+    let k9 = g * k5 + la * u1 * u1 * k8;
+    let k10 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k8;
+    let k11 = k5 * k1 + k4 * k3;
+    let k12 = -(la * u1
+        * (-(u2 * k2 * k4 * k0 * k3) - u1 * k4 * k0 * k0 * k1 + u3 * k5 * k3
+            - u3 * k4 * k1 + u1 * k4 * k1 - u2 * k5 * k3 - u1 * k5 * k0 * k0 * k3
+            + u2 * k4 * k0 * k0 * k1 + u2 * k5 * k0 * k0 * k3 + u2 * k2 * k5 * k0 * k1
+            - u1 * k2 * k5 * k0 * k1 + u1 * k2 * k4 * k0 * k3)) / (lb * k6 * k6);
+    let k13 = m1 + m2;
+    let k14 = la * lb * m2 * k11 * k7;
+    let k15 = lb * lb * m2 * k7 * k7 + la * la * k13 + k14 + k14;
+    let k16 = la * k8 / (lc * k6);
+    let k17 = -(la * u1
+        * (-(u3 * k2 * k4 * k4 * k3) + u2 * k0 * k1 + u3 * k2 * k3
+            + u1 * k2 * k5 * k4 * k1 - u2 * k2 * k3 - u3 * k2 * k5 * k4 * k1
+            - u3 * k4 * k4 * k0 * k1 + u1 * k4 * k4 * k0 * k1 - u1 * k0 * k1
+            - u1 * k5 * k4 * k0 * k3 + u1 * k2 * k4 * k4 * k3 + u3 * k5 * k4 * k0 * k3))
         / (lc * k6 * k6);
-    let k12 = m1 + m2;
-    let k13 = k5 * k3 + k4 * k0;
-    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
-    let k15 = g * k5 + la * u1 * u1 * k8;
-    let k16 = la * lb * m2 * k13 * k7;
-    let k17 = lb * lb * m2 * k7 * k7 + la * la * k12 + k16 + k16;
-    let k18 = la * lb * m2 * k13 * k7 * k11;
-    out[0] = -(lb * m2 * k7 * k15 + la * k14 + la * lb * m2 * k13 * k10
-        + lb * lb * m2 * k7 * k10) / k17;
-    out[1] = (la * la * k12 * k10 - la * k7 * k14 - lb * m2 * k7 * k7 * k15
-        + la * lb * m2 * k13 * k7 * k10) / k17;
-    out[2] = (-(lb * lb * m2 * k9 * k7 * k10) + lb * lb * m2 * k7 * k7 * k11
-        - la * lb * m2 * k13 * k9 * k10 + la * la * k12 * k11 - lb * m2 * k9 * k7 * k15
-        - la * k9 * k14 + k18 + k18) / k17;
+    let k18 = la * lb * m2 * k11 * k7 * k17;
+    out[0] = -(lb * m2 * k7 * k9 + la * k10 + la * lb * m2 * k11 * k12
+        + lb * lb * m2 * k7 * k12) / k15;
+    out[1] = (la * la * k13 * k12 - la * k7 * k10 - lb * m2 * k7 * k7 * k9
+        + la * lb * m2 * k11 * k7 * k12) / k15;
+    out[2] = (-(lb * lb * m2 * k16 * k7 * k12) + lb * lb * m2 * k7 * k7 * k17
+        - la * lb * m2 * k11 * k16 * k12 + la * la * k13 * k17 - lb * m2 * k16 * k7 * k9
+        - la * k16 * k10 + k18 + k18) / k15;
     check_finite(out, "u_dot")
 }
 
@@ -203,34 +203,34 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
+    let k0 = ::libm::sin(q3);
+    let k1 = ::libm::cos(q1);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q1);
     let k4 = ::libm::sin(q2);
     let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    let k7 = -(la * (-(k2 * k3) + k1 * k0)) / (lb * k6);
-    let k8 = k4 * k3 - k5 * k0;
-    let k9 = -(la * u1
-        * (-(u2 * k1 * k4 * k2 * k0) - u1 * k4 * k2 * k2 * k3 + u3 * k5 * k0
-            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k0 - u1 * k5 * k2 * k2 * k0
-            + u2 * k4 * k2 * k2 * k3 + u2 * k5 * k2 * k2 * k0 + u2 * k1 * k5 * k2 * k3
-            - u1 * k1 * k5 * k2 * k3 + u1 * k1 * k4 * k2 * k0)) / (lb * k6 * k6);
-    let k10 = m1 + m2;
-    let k11 = k5 * k3 + k4 * k0;
-    let k12 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
-    let k13 = g * k5 + la * u1 * u1 * k8;
-    let k14 = la * lb * m2 * k11 * k7;
-    let k15 = lb * lb * m2 * k7 * k7 + la * la * k10 + k14 + k14;
-    out[0] = (-(la * la * lb * m2 * k7 * k10 * k13)
-        - la * la * lb * lb * m2 * k7 * k10 * k9 + la * lb * lb * m2 * k7 * k7 * k12
-        + la * la * lb * lb * m2 * m2 * k11 * k11 * k7 * k9
-        + la * la * lb * m2 * k11 * k7 * k12
-        - la * lb * lb * m2 * m2 * k11 * k7 * k7 * k13) / k15;
-    out[1] = -(la * la * lb * lb * m2 * m2 * k11 * k11 * k9
-        + la * la * lb * m2 * k11 * k12 - la * la * lb * lb * m2 * k10 * k9
-        - la * la * lb * m2 * k10 * k13 - la * lb * lb * m2 * m2 * k11 * k7 * k13
+    let k6 = k2 * k4 - k5 * k0;
+    let k7 = -(la * (-(k0 * k1) + k2 * k3)) / (lb * k6);
+    let k8 = m1 + m2;
+    let k9 = k4 * k1 - k5 * k3;
+    let k10 = g * k5 + la * u1 * u1 * k9;
+    let k11 = -(la * u1
+        * (-(u2 * k2 * k4 * k0 * k3) - u1 * k4 * k0 * k0 * k1 + u3 * k5 * k3
+            - u3 * k4 * k1 + u1 * k4 * k1 - u2 * k5 * k3 - u1 * k5 * k0 * k0 * k3
+            + u2 * k4 * k0 * k0 * k1 + u2 * k5 * k0 * k0 * k3 + u2 * k2 * k5 * k0 * k1
+            - u1 * k2 * k5 * k0 * k1 + u1 * k2 * k4 * k0 * k3)) / (lb * k6 * k6);
+    let k12 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k9;
+    let k13 = k5 * k1 + k4 * k3;
+    let k14 = la * lb * m2 * k13 * k7;
+    let k15 = lb * lb * m2 * k7 * k7 + la * la * k8 + k14 + k14;
+    out[0] = (-(la * la * lb * m2 * k7 * k8 * k10)
+        - la * la * lb * lb * m2 * k7 * k8 * k11 + la * lb * lb * m2 * k7 * k7 * k12
+        + la * la * lb * lb * m2 * m2 * k13 * k13 * k7 * k11
+        + la * la * lb * m2 * k13 * k7 * k12
+        - la * lb * lb * m2 * m2 * k13 * k7 * k7 * k10) / k15;
+    out[1] = -(la * la * lb * lb * m2 * m2 * k13 * k13 * k11
+        + la * la * lb * m2 * k13 * k12 - la * la * lb * lb * m2 * k8 * k11
+        - la * la * lb * m2 * k8 * k10 - la * lb * lb * m2 * m2 * k13 * k7 * k10
         + la * lb * lb * m2 * k7 * k12) / k15;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
@@ -263,15 +263,15 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::sin(q1);
     let k2 = ::libm::sin(q3);
     let k3 = ::libm::cos(q1);
     let k4 = ::libm::sin(q2);
     let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    out[0] = -(la * k1 * k0 - la * k2 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k0) + la * k4 * k3) / (lc * k6);
+    let k6 = k0 * k4 - k5 * k2;
+    out[0] = -(la * k0 * k1 - la * k2 * k3) / (lb * k6);
+    out[1] = (-(la * k5 * k1) + la * k4 * k3) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -335,17 +335,17 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k1 * k4 - k5 * k2;
-    out[0] = (-(lb * u2 * k5 * k2) + la * u1 * k1 * k0 - la * u1 * k2 * k3
-        + lb * u2 * k1 * k4) / (lb * k6);
-    out[1] = (lc * u3 * k1 * k4 - lc * u3 * k5 * k2 - la * u1 * k4 * k3
-        + la * u1 * k5 * k0) / (lc * k6);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q1);
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::sin(q2);
+    let k6 = k2 * k5 - k0 * k1;
+    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
+        + lb * u2 * k2 * k5) / (lb * k6);
+    out[1] = (lc * u3 * k2 * k5 - lc * u3 * k0 * k1 - la * u1 * k5 * k4
+        + la * u1 * k0 * k3) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -416,12 +416,12 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::sin(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
         + 0.5 * la * la * m2 * u1 * u1
-        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0);
-    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
+        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1);
+    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
     check_finite(out, "energy")
 }
 
@@ -521,200 +521,200 @@ fn linearize_jacobians(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = k1 * k0;
-    let k3 = ::libm::sin(q3);
-    let k4 = ::libm::cos(q1);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::cos(q1);
+    let k2 = k0 * k1;
+    let k3 = ::libm::sin(q2);
+    let k4 = ::libm::sin(q1);
     let k5 = k3 * k4;
-    let k6 = -k5;
-    let k7 = ::libm::sin(q2);
-    let k8 = ::libm::cos(q2);
-    let k9 = k1 * k7 - k8 * k3;
-    let k10 = lb * k9;
-    let k11 = -(la * (k6 + k2)) / k10;
-    let k12 = k8 * k0;
-    let k13 = -k12;
-    let k14 = k7 * k4;
-    let k15 = k14 + k13;
-    let k16 = lc * k9;
-    let k17 = la * k15 / k16;
-    let k18 = -(u2 * k1 * k7 * k3 * k0) - u1 * k7 * k3 * k3 * k4 + u3 * k8 * k0
-        - u3 * k7 * k4 + u1 * k7 * k4 - u2 * k8 * k0 - u1 * k8 * k3 * k3 * k0
-        + u2 * k7 * k3 * k3 * k4 + u2 * k8 * k3 * k3 * k0 + u2 * k1 * k8 * k3 * k4
-        - u1 * k1 * k8 * k3 * k4 + u1 * k1 * k7 * k3 * k0;
-    let k19 = lb * k9 * k9;
-    let k20 = -(la * u1 * k18) / k19;
-    let k21 = -(u3 * k1 * k7 * k7 * k0) + u2 * k3 * k4 + u3 * k1 * k0
-        + u1 * k1 * k8 * k7 * k4 - u2 * k1 * k0 - u3 * k1 * k8 * k7 * k4
-        - u3 * k7 * k7 * k3 * k4 + u1 * k7 * k7 * k3 * k4 - u1 * k3 * k4
-        - u1 * k8 * k7 * k3 * k0 + u1 * k1 * k7 * k7 * k0 + u3 * k8 * k7 * k3 * k0;
-    let k22 = lc * k9 * k9;
-    let k23 = -(la * u1 * k21) / k22;
-    let k24 = m1 + m2;
-    let k25 = k8 * k4;
-    let k26 = k7 * k0;
-    let k27 = k25 + k26;
-    let k28 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k15;
-    let k29 = g * k8 + la * u1 * u1 * k15;
-    let k30 = la * lb * m2 * k27 * k11;
-    let k31 = lb * lb * m2 * k11 * k11 + la * la * k24 + k30 + k30;
-    let k32 = -(lb * m2 * k11 * k29 + la * k28 + la * lb * m2 * k27 * k20
-        + lb * lb * m2 * k11 * k20) / k31;
-    let k33 = (la * la * k24 * k20 - la * k11 * k28 - lb * m2 * k11 * k11 * k29
-        + la * lb * m2 * k27 * k11 * k20) / k31;
-    let k34 = la * lb * m2 * k27 * k11 * k23;
-    let k35 = (-(lb * lb * m2 * k17 * k11 * k20) + lb * lb * m2 * k11 * k11 * k23
-        - la * lb * m2 * k27 * k17 * k20 + la * la * k24 * k23
-        - lb * m2 * k17 * k11 * k29 - la * k17 * k28 + k34 + k34) / k31;
-    let k36 = (-(lb * u2 * k8 * k3) + la * u1 * k1 * k0 - la * u1 * k3 * k4
-        + lb * u2 * k1 * k7) / k10;
-    let k37 = (lc * u3 * k1 * k7 - lc * u3 * k8 * k3 - la * u1 * k7 * k4
-        + la * u1 * k8 * k0) / k16;
-    let k38 = k1 * k4;
-    let k39 = k3 * k0;
-    let k40 = -(la * (k39 + k38)) / k10;
-    let k41 = -k26 - k25;
-    let k42 = la * k41 / k16;
-    let k43 = u1 * k1 * k7 * k3 * k4;
-    let k44 = -(u1 * k8 * k3 * k3 * k4);
-    let k45 = u1 * k7 * k3 * k3 * k0;
-    let k46 = u1 * k1 * k8 * k3 * k0;
-    let k47 = u2 * k1 * k7 * k3 * k4;
-    let k48 = -k47;
-    let k49 = u2 * k8 * k3 * k3 * k4;
-    let k50 = -(u2 * k7 * k3 * k3 * k0);
-    let k51 = u2 * k1 * k8 * k3 * k0;
-    let k52 = -k51;
-    let k53 = u3 * k8 * k4;
-    let k54 = u3 * k7 * k0;
-    let k55 = -(la * u1
-        * (k52 + k45 + k46 + k53 - u1 * k7 * k0 + k44 + k54 + k43 + k49 + k50
-            - u2 * k8 * k4 + k48)) / k19;
-    let k56 = u1 * k8 * k7 * k3 * k4;
-    let k57 = -k56;
-    let k58 = u1 * k1 * k7 * k7 * k4;
-    let k59 = u1 * k1 * k8 * k7 * k0;
-    let k60 = -k59;
-    let k61 = -(u1 * k7 * k7 * k3 * k0);
-    let k62 = u2 * k1 * k4;
-    let k63 = u2 * k3 * k0;
-    let k64 = u3 * k8 * k7 * k3 * k4;
-    let k65 = -(u3 * k1 * k7 * k7 * k4);
-    let k66 = u3 * k1 * k8 * k7 * k0;
-    let k67 = u3 * k7 * k7 * k3 * k0;
+    let k6 = k2 + k5;
+    let k7 = ::libm::sin(q3);
+    let k8 = k7 * k4;
+    let k9 = ::libm::cos(q3);
+    let k10 = k9 * k1;
+    let k11 = k9 * k3 - k0 * k7;
+    let k12 = lb * k11;
+    let k13 = -(la * (k8 + k10)) / k12;
+    let k14 = la * lb * m2 * k6 * k13;
+    let k15 = k7 * k1;
+    let k16 = -k15;
+    let k17 = k9 * k4;
+    let k18 = -(la * (k16 + k17)) / k12;
+    let k19 = lb * lb * m2 * k13 * k18;
+    let k20 = k3 * k1;
+    let k21 = k0 * k4;
+    let k22 = -k21;
+    let k23 = k20 + k22;
+    let k24 = la * lb * m2 * k18 * k23;
+    let k25 = k14 + k14 + k19 + k19 + k24 + k24;
+    let k26 = g * k0 + la * u1 * u1 * k23;
+    let k27 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k23;
+    let k28 = -(u2 * k9 * k3 * k7 * k4) - u1 * k3 * k7 * k7 * k1 + u3 * k0 * k4
+        - u3 * k3 * k1 + u1 * k3 * k1 - u2 * k0 * k4 - u1 * k0 * k7 * k7 * k4
+        + u2 * k3 * k7 * k7 * k1 + u2 * k0 * k7 * k7 * k4 + u2 * k9 * k0 * k7 * k1
+        - u1 * k9 * k0 * k7 * k1 + u1 * k9 * k3 * k7 * k4;
+    let k29 = lb * k11 * k11;
+    let k30 = -(la * u1 * k28) / k29;
+    let k31 = m1 + m2;
+    let k32 = la * lb * m2 * k6 * k18;
+    let k33 = lb * lb * m2 * k18 * k18 + la * la * k31 + k32 + k32;
+    let k34 = -(lb * m2 * k18 * k26 + la * k27 + la * lb * m2 * k6 * k30
+        + lb * lb * m2 * k18 * k30) / k33;
+    let k35 = u2 * k9 * k0 * k7 * k4;
+    let k36 = -k35;
+    let k37 = u1 * k3 * k7 * k7 * k4;
+    let k38 = u1 * k9 * k0 * k7 * k4;
+    let k39 = u3 * k0 * k1;
+    let k40 = -(u1 * k0 * k7 * k7 * k1);
+    let k41 = u3 * k3 * k4;
+    let k42 = u1 * k9 * k3 * k7 * k1;
+    let k43 = u2 * k0 * k7 * k7 * k1;
+    let k44 = -(u2 * k3 * k7 * k7 * k4);
+    let k45 = u2 * k9 * k3 * k7 * k1;
+    let k46 = -k45;
+    let k47 = -(la * u1
+        * (k36 + k37 + k38 + k39 - u1 * k3 * k4 + k40 + k41 + k42 + k43 + k44
+            - u2 * k0 * k1 + k46)) / k29;
+    let k48 = -k5 - k2;
+    let k49 = -(lb * m2 * u2 * u2 * k48) - m2 * g * k4 - m1 * g * k4;
+    let k50 = k9 * k0;
+    let k51 = k3 * k7;
+    let k52 = k50 + k51;
+    let k53 = lb * k11 * k52;
+    let k54 = (-(la * u1
+        * (k36 + k37 + k38 - k39 - k41 + u2 * k3 * k4 + u1 * k0 * k1 + k40 + k42 + k43
+            + k44 + k46)) - (k53 + k53) * k30) / k29;
+    let k55 = la * u1 * u1 * k6 - g * k3;
+    let k56 = -(lb * k52 * k18) / k12;
+    let k57 = k21 - k20;
+    let k58 = la * lb * m2 * k6 * k56;
+    let k59 = la * lb * m2 * k18 * k57;
+    let k60 = lb * lb * m2 * k18 * k56;
+    let k61 = k58 + k58 + k59 + k59 + k60 + k60;
+    let k62 = -k51 - k50;
+    let k63 = (-(la * (-k10 - k8)) - lb * k18 * k62) / k12;
+    let k64 = la * lb * m2 * k6 * k63;
+    let k65 = lb * lb * m2 * k18 * k63;
+    let k66 = k64 + k64 + k65 + k65;
+    let k67 = lb * k11 * k62;
     let k68 = -(la * u1
-        * (k61 + k66 - k63 + k60 + k65 + k67 + k64 + k58 - k62 + k57 + u1 * k3 * k0
-            + u3 * k1 * k4)) / k22;
-    let k69 = -(lb * m2 * u2 * u2 * k41) - m2 * g * k0 - m1 * g * k0;
-    let k70 = la * lb * m2 * k11 * k15;
-    let k71 = la * lb * m2 * k27 * k40;
-    let k72 = lb * lb * m2 * k40 * k11;
-    let k73 = k71 + k71 + k72 + k72 + k70 + k70;
-    let k74 = lb * m2 * k40 * k11 * k29;
-    let k75 = la * lb * m2 * k11 * k23 * k15;
-    let k76 = la * lb * m2 * k27 * k40 * k23;
-    let k77 = la * lb * m2 * k68 * k27 * k11;
-    let k78 = lb * lb * m2 * k40 * k11 * k23;
-    let k79 = k76 + k76
-        - (la * lb * m2 * k27 * k42 * k20 + la * lb * m2 * k27 * k17 * k55
-            + la * lb * m2 * k17 * k20 * k15) + k78 + k78 - k73 * k35 + k77 + k77 + k75
-        + k75
-        - (lb * m2 * k17 * k40 * k29 + la * lb * m2 * u1 * u1 * k41 * k17 * k11
-            + lb * m2 * k42 * k11 * k29)
-        - (lb * lb * m2 * k42 * k11 * k20 + lb * lb * m2 * k17 * k40 * k20
-            + lb * lb * m2 * k17 * k11 * k55) - (la * k42 * k28 + la * k17 * k69)
-        + lb * lb * m2 * k68 * k11 * k11 + la * la * k68 * k24;
-    let k80 = la * u1 * k1 * k4;
-    let k81 = la * u1 * k3 * k0;
-    let k82 = la * u1 * k8 * k4;
-    let k83 = la * u1 * k7 * k0;
-    let k84 = k1 * k8;
-    let k85 = k7 * k3;
-    let k86 = k84 + k85;
-    let k87 = -(lb * k86 * k11) / k10;
-    let k88 = (la * k27 - lc * k86 * k17) / k16;
-    let k89 = lb * k9 * k86;
-    let k90 = (-(la * u1
-        * (k52 + k45 + k46 - k53 - k54 + u2 * k7 * k0 + u1 * k8 * k4 + k44 + k43 + k49
-            + k50 + k48)) - (k89 + k89) * k20) / k19;
-    let k91 = lc * k9 * k86;
-    let k92 = -(la * u1
-        * (u1 * k1 * k8 * k8 * k4 - k58 + k56 + k56 - (k61 + u1 * k8 * k8 * k3 * k0)
-            - (u3 * k1 * k8 * k8 * k4 + k65) + k59 + k59 - k67 - (k64 + k64)
-            - (k66 + k66) + u3 * k8 * k8 * k3 * k0)) - k23 * (k91 + k91);
-    let k93 = k92 / k22;
-    let k94 = k12 - k14;
-    let k95 = la * u1 * u1 * k27 - g * k7;
-    let k96 = la * lb * m2 * k11 * k94;
-    let k97 = la * lb * m2 * k27 * k87;
-    let k98 = lb * lb * m2 * k11 * k87;
-    let k99 = k97 + k97 + k96 + k96 + k98 + k98;
-    let k100 = lb * m2 * k11 * k29 * k87;
-    let k101 = la * lb * m2 * k11 * k23 * k94;
-    let k102 = la * lb * m2 * k27 * k23 * k87;
-    let k103 = la * lb * m2 * k27 * k93 * k11;
-    let k104 = lb * lb * m2 * k11 * k23 * k87;
-    let k105 = -(lb * lb * m2 * k17 * k20 * k87 + lb * lb * m2 * k17 * k11 * k90
-        + lb * lb * m2 * k11 * k88 * k20) + k104 + k104
-        - (lb * m2 * k11 * k88 * k29 + lb * m2 * k17 * k29 * k87
-            + lb * m2 * k17 * k95 * k11) + lb * lb * m2 * k93 * k11 * k11 + k101 + k101
-        + k103 + k103 + la * la * k93 * k24 - k35 * k99
-        - (la * lb * m2 * k17 * k20 * k94 + la * lb * m2 * k27 * k17 * k90
-            + la * lb * m2 * k27 * k88 * k20) + k102 + k102
-        - (la * k88 * k28 - la * lb * m2 * u2 * u2 * k27 * k17);
-    let k106 = lb * u2 * k1 * k8;
-    let k107 = lb * u2 * k7 * k3;
-    let k108 = lc * u3 * k1 * k8;
-    let k109 = lc * u3 * k7 * k3;
-    let k110 = -k85 - k84;
-    let k111 = (-(la * (-k38 - k39)) - lb * k11 * k110) / k10;
-    let k112 = -(lc * k17 * k110) / k16;
-    let k113 = lb * k9 * k110;
+        * (-(k40 + u1 * k9 * k9 * k0 * k1) + u2 * k9 * k9 * k0 * k1 + k45 + k45
+            - (u2 * k9 * k9 * k3 * k4 + k44) + u1 * k9 * k9 * k3 * k4 - k37 - (k38 + k38)
+            + k35 + k35 - (k42 + k42) - k43)) - k30 * (k67 + k67);
+    let k69 = k68 / k29;
+    let k70 = la * u1 * k23;
+    let k71 = k70 + k70;
+    let k72 = k9 * k3 * k7 * k4;
+    let k73 = k3 * k7 * k7 * k1;
+    let k74 = k9 * k0 * k7 * k1;
+    let k75 = k0 * k7 * k7 * k4;
+    let k76 = -(la * u1 * (k72 + k20 - k73 - k74 - k75) + la * k28) / k29;
+    let k77 = -(la * u1 * (k75 + k22 - k72 + k73 + k74)) / k29;
+    let k78 = lb * m2 * u2 * k23;
+    let k79 = k78 + k78;
+    let k80 = -(la * u1 * k57) / k29;
+    let k81 = lb * m2 * k13 * k18 * k26;
+    let k82 = (la * la * k31 * k30 - la * k18 * k27 - lb * m2 * k18 * k18 * k26
+        + la * lb * m2 * k6 * k18 * k30) / k33;
+    let k83 = lb * m2 * k18 * k26 * k56;
+    let k84 = lb * m2 * k18 * k63 * k26;
+    let k85 = -(u3 * k9 * k3 * k3 * k4) + u2 * k7 * k1 + u3 * k9 * k4
+        + u1 * k9 * k0 * k3 * k1 - u2 * k9 * k4 - u3 * k9 * k0 * k3 * k1
+        - u3 * k3 * k3 * k7 * k1 + u1 * k3 * k3 * k7 * k1 - u1 * k7 * k1
+        - u1 * k0 * k3 * k7 * k4 + u1 * k9 * k3 * k3 * k4 + u3 * k0 * k3 * k7 * k4;
+    let k86 = lc * k11 * k11;
+    let k87 = -(la * u1 * k85) / k86;
+    let k88 = la * lb * m2 * k6 * k13 * k87;
+    let k89 = lc * k11;
+    let k90 = la * k48 / k89;
+    let k91 = la * k23 / k89;
+    let k92 = lb * lb * m2 * k13 * k18 * k87;
+    let k93 = la * lb * m2 * k6 * k18 * k87;
+    let k94 = (-(lb * lb * m2 * k91 * k18 * k30) + lb * lb * m2 * k18 * k18 * k87
+        - la * lb * m2 * k6 * k91 * k30 + la * la * k31 * k87 - lb * m2 * k91 * k18 * k26
+        - la * k91 * k27 + k93 + k93) / k33;
+    let k95 = -(u1 * k3 * k3 * k7 * k4);
+    let k96 = u3 * k9 * k0 * k3 * k4;
+    let k97 = u2 * k7 * k4;
+    let k98 = u1 * k9 * k0 * k3 * k4;
+    let k99 = -k98;
+    let k100 = -(u3 * k9 * k3 * k3 * k1);
+    let k101 = u3 * k3 * k3 * k7 * k4;
+    let k102 = u3 * k0 * k3 * k7 * k1;
+    let k103 = u1 * k9 * k3 * k3 * k1;
+    let k104 = u2 * k9 * k1;
+    let k105 = u1 * k0 * k3 * k7 * k1;
+    let k106 = -k105;
+    let k107 = -(la * u1
+        * (k95 + k96 - k97 + k99 + k100 + k101 + k102 + k103 - k104 + k106 + u1 * k7 * k4
+            + u3 * k9 * k1)) / k86;
+    let k108 = la * lb * m2 * k107 * k6 * k18;
+    let k109 = la * lb * m2 * k18 * k87 * k23;
+    let k110 = k88 + k88
+        - (la * lb * m2 * k6 * k90 * k30 + la * lb * m2 * k6 * k91 * k47
+            + la * lb * m2 * k91 * k30 * k23) + k92 + k92 - k25 * k94 + k108 + k108
+        + k109 + k109
+        - (lb * m2 * k91 * k13 * k26 + la * lb * m2 * u1 * u1 * k48 * k91 * k18
+            + lb * m2 * k90 * k18 * k26)
+        - (lb * lb * m2 * k90 * k18 * k30 + lb * lb * m2 * k91 * k13 * k30
+            + lb * lb * m2 * k91 * k18 * k47) - (la * k90 * k27 + la * k91 * k49)
+        + lb * lb * m2 * k107 * k18 * k18 + la * la * k107 * k31;
+    let k111 = (la * k6 - lc * k52 * k91) / k89;
+    let k112 = lb * lb * m2 * k18 * k87 * k56;
+    let k113 = lc * k11 * k52;
     let k114 = -(la * u1
-        * (-(k44 + u1 * k1 * k1 * k8 * k4) + u2 * k1 * k1 * k8 * k4 + k47 + k47
-            - (u2 * k1 * k1 * k7 * k0 + k50) + u1 * k1 * k1 * k7 * k0 - k45 - (k46 + k46)
-            + k51 + k51 - (k43 + k43) - k49)) - k20 * (k113 + k113);
-    let k115 = k114 / k19;
-    let k116 = lc * k9 * k110;
-    let k117 = (-((k116 + k116) * k23)
+        * (u1 * k9 * k0 * k0 * k1 - k103 + k105 + k105 - (k95 + u1 * k0 * k0 * k7 * k4)
+            - (u3 * k9 * k0 * k0 * k1 + k100) + k98 + k98 - k101 - (k102 + k102)
+            - (k96 + k96) + u3 * k0 * k0 * k7 * k4)) - k87 * (k113 + k113);
+    let k115 = k114 / k86;
+    let k116 = la * lb * m2 * k18 * k87 * k57;
+    let k117 = la * lb * m2 * k6 * k115 * k18;
+    let k118 = la * lb * m2 * k6 * k87 * k56;
+    let k119 = -(lb * lb * m2 * k91 * k30 * k56 + lb * lb * m2 * k91 * k18 * k54
+        + lb * lb * m2 * k18 * k111 * k30) + k112 + k112
+        - (lb * m2 * k18 * k111 * k26 + lb * m2 * k91 * k26 * k56
+            + lb * m2 * k91 * k55 * k18) + lb * lb * m2 * k115 * k18 * k18 + k116 + k116
+        + k117 + k117 + la * la * k115 * k31 - k94 * k61
+        - (la * lb * m2 * k91 * k30 * k57 + la * lb * m2 * k6 * k91 * k54
+            + la * lb * m2 * k6 * k111 * k30) + k118 + k118
+        - (la * k111 * k27 - la * lb * m2 * u2 * u2 * k6 * k91);
+    let k120 = lc * k11 * k62;
+    let k121 = (-((k120 + k120) * k87)
         - la * u1
-            * (k62 + k61 - u1 * k1 * k4 + k66 + k60 + k65 + k67 + k64 - u3 * k3 * k0
-                + k58 + k57 + k63)) / k22;
-    let k118 = la * lb * m2 * k27 * k111;
-    let k119 = lb * lb * m2 * k11 * k111;
-    let k120 = k118 + k118 + k119 + k119;
-    let k121 = lb * m2 * k11 * k111 * k29;
-    let k122 = la * lb * m2 * k27 * k111 * k23;
-    let k123 = la * lb * m2 * k27 * k117 * k11;
-    let k124 = lb * lb * m2 * k11 * k111 * k23;
-    let k125 = (lb * lb * m2 * k117 * k11 * k11 + k123 + k123 - la * k112 * k28
-        - (lb * m2 * k17 * k111 * k29 + lb * m2 * k112 * k11 * k29)
-        - (lb * lb * m2 * k17 * k20 * k111 + lb * lb * m2 * k17 * k115 * k11
-            + lb * lb * m2 * k112 * k11 * k20) + la * la * k117 * k24 - k120 * k35
-        - (la * lb * m2 * k27 * k112 * k20 + la * lb * m2 * k27 * k17 * k115) + k122
-        + k122 + k124 + k124) / k31;
-    let k126 = k1 * k7 * k3 * k0;
-    let k127 = k8 * k3 * k3 * k0;
-    let k128 = k7 * k3 * k3 * k4;
-    let k129 = k1 * k8 * k3 * k4;
-    let k130 = -(la * u1 * (k126 + k14 - k128 - k129 - k127) + la * k18) / k19;
-    let k131 = k8 * k7 * k3 * k0;
-    let k132 = k1 * k7 * k7 * k0;
-    let k133 = k1 * k8 * k7 * k4;
-    let k134 = k7 * k7 * k3 * k4;
-    let k135 = -(la * u1 * (k6 + k133 + k132 - k131 + k134) + la * k21) / k22;
-    let k136 = la * u1 * k15;
-    let k137 = k136 + k136;
-    let k138 = la * lb * m2 * k27 * k11 * k135;
-    let k139 = -(la * u1 * (k127 + k13 - k126 + k128 + k129)) / k19;
-    let k140 = -(la * u1 * (-k2 + k5)) / k22;
-    let k141 = lb * m2 * u2 * k15;
-    let k142 = k141 + k141;
-    let k143 = la * lb * m2 * k140 * k27 * k11;
-    let k144 = -(la * u1 * k94) / k19;
-    let k145 = -(la * u1 * (k131 + k2 - k132 - k133 - k134)) / k22;
-    let k146 = la * lb * m2 * k145 * k27 * k11;
+            * (k104 + k95 - u1 * k9 * k1 + k96 + k99 + k100 + k101 + k102 - u3 * k7 * k4
+                + k103 + k106 + k97)) / k86;
+    let k122 = la * lb * m2 * k6 * k121 * k18;
+    let k123 = -(lc * k91 * k62) / k89;
+    let k124 = la * lb * m2 * k6 * k63 * k87;
+    let k125 = lb * lb * m2 * k18 * k63 * k87;
+    let k126 = (lb * lb * m2 * k121 * k18 * k18 + k122 + k122 - la * k123 * k27
+        - (lb * m2 * k91 * k63 * k26 + lb * m2 * k123 * k18 * k26)
+        - (lb * lb * m2 * k91 * k30 * k63 + lb * lb * m2 * k91 * k69 * k18
+            + lb * lb * m2 * k123 * k18 * k30) + la * la * k121 * k31 - k66 * k94
+        - (la * lb * m2 * k6 * k123 * k30 + la * lb * m2 * k6 * k91 * k69) + k124 + k124
+        + k125 + k125) / k33;
+    let k127 = k9 * k0 * k3 * k1;
+    let k128 = k9 * k3 * k3 * k4;
+    let k129 = k0 * k3 * k7 * k4;
+    let k130 = k3 * k3 * k7 * k1;
+    let k131 = -(la * u1 * (k16 + k127 + k128 - k129 + k130) + la * k85) / k86;
+    let k132 = la * lb * m2 * k6 * k18 * k131;
+    let k133 = -(la * u1 * (-k17 + k15)) / k86;
+    let k134 = la * lb * m2 * k133 * k6 * k18;
+    let k135 = -(la * u1 * (k129 + k17 - k128 - k127 - k130)) / k86;
+    let k136 = la * lb * m2 * k135 * k6 * k18;
+    let k137 = la * u1 * k9 * k1;
+    let k138 = la * u1 * k7 * k4;
+    let k139 = lb * u2 * k9 * k0;
+    let k140 = (-(lb * u2 * k0 * k7) + la * u1 * k9 * k4 - la * u1 * k7 * k1
+        + lb * u2 * k9 * k3) / k12;
+    let k141 = lb * u2 * k3 * k7;
+    let k142 = la * u1 * k0 * k1;
+    let k143 = la * u1 * k3 * k4;
+    let k144 = (lc * u3 * k9 * k3 - lc * u3 * k0 * k7 - la * u1 * k3 * k1
+        + la * u1 * k0 * k4) / k89;
+    let k145 = lc * u3 * k3 * k7;
+    let k146 = lc * u3 * k9 * k0;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -733,64 +733,64 @@ fn linearize_jacobians(
     out[15] = 0.0;
     out[16] = 0.0;
     out[17] = 1.0;
-    out[18] = (-(k73 * k32)
-        - (la * lb * m2 * k27 * k55 + lb * lb * m2 * k40 * k20 + la * k69
-            + la * lb * m2 * u1 * u1 * k41 * k11 + la * lb * m2 * k20 * k15
-            + lb * m2 * k40 * k29 + lb * lb * m2 * k11 * k55)) / k31;
-    out[19] = (-(lb * lb * m2 * k11 * k90 - la * lb * m2 * u2 * u2 * k27
-        + lb * m2 * k95 * k11 + lb * m2 * k29 * k87 + la * lb * m2 * k27 * k90
-        + lb * lb * m2 * k20 * k87 + la * lb * m2 * k20 * k94) - k32 * k99) / k31;
-    out[20] = (-(k120 * k32)
-        - (la * lb * m2 * k27 * k115 + lb * lb * m2 * k115 * k11 + lb * m2 * k111 * k29
-            + lb * lb * m2 * k20 * k111)) / k31;
-    out[21] = -(lb * m2 * k11 * k137 + la * lb * m2 * k130 * k27
-        + lb * lb * m2 * k130 * k11) / k31;
-    out[22] = -(lb * lb * m2 * k139 * k11 + la * lb * m2 * k139 * k27 - la * k142) / k31;
-    out[23] = -(lb * lb * m2 * k144 * k11 + la * lb * m2 * k144 * k27) / k31;
-    out[24] = (la * lb * m2 * k27 * k40 * k20
-        - (la * lb * m2 * u1 * u1 * k41 * k11 * k11 + k74 + k74) - k73 * k33
-        + la * la * k24 * k55 + la * lb * m2 * k11 * k20 * k15
-        + la * lb * m2 * k27 * k11 * k55 - (la * k40 * k28 + la * k11 * k69)) / k31;
-    out[25] = (la * lb * m2 * k11 * k20 * k94 + la * lb * m2 * k27 * k11 * k90
-        - (la * k28 * k87 - la * lb * m2 * u2 * u2 * k27 * k11)
-        - (k100 + k100 + lb * m2 * k95 * k11 * k11) + la * la * k24 * k90 - k99 * k33
-        + la * lb * m2 * k27 * k20 * k87) / k31;
-    out[26] = (la * lb * m2 * k27 * k115 * k11 + la * la * k115 * k24 - la * k28 * k111
-        - (k121 + k121) + la * lb * m2 * k27 * k20 * k111 - k120 * k33) / k31;
-    out[27] = (-(lb * m2 * k11 * k11 * k137) + la * lb * m2 * k130 * k27 * k11
-        + la * la * k130 * k24) / k31;
-    out[28] = (la * la * k139 * k24 + la * lb * m2 * k139 * k27 * k11 + la * k11 * k142)
-        / k31;
-    out[29] = (la * la * k144 * k24 + la * lb * m2 * k144 * k27 * k11) / k31;
-    out[30] = k79 / k31;
-    out[31] = k105 / k31;
-    out[32] = k125;
-    out[33] = (-(la * lb * m2 * k130 * k27 * k17) - lb * lb * m2 * k130 * k17 * k11
-        + k138 + k138 + la * la * k24 * k135 + lb * lb * m2 * k11 * k11 * k135
-        - lb * m2 * k17 * k11 * k137) / k31;
-    out[34] = (-(lb * lb * m2 * k139 * k17 * k11) - la * lb * m2 * k139 * k27 * k17
-        + lb * lb * m2 * k140 * k11 * k11 + k143 + k143 + la * la * k140 * k24
-        + la * k17 * k142) / k31;
-    out[35] = (lb * lb * m2 * k145 * k11 * k11 - la * lb * m2 * k144 * k27 * k17
-        + la * la * k145 * k24 + k146 + k146 - lb * lb * m2 * k144 * k17 * k11) / k31;
-    out[36] = -(la * k0);
-    out[37] = -(lb * k7);
-    out[38] = lc * k3;
-    out[39] = la * k4;
-    out[40] = lb * k8;
-    out[41] = -(lc * k1);
-    out[42] = (k80 + k81) / k10;
-    out[43] = (k106 - lb * k36 * k86 + k107) / k10;
-    out[44] = (-(lb * k36 * k110) - k81 - k107 - k106 - k80) / k10;
-    out[45] = (la * k1 * k0 - la * k3 * k4) / k10;
-    out[46] = (-(lb * k8 * k3) + lb * k1 * k7) / k10;
+    out[18] = (-(k25 * k34)
+        - (la * lb * m2 * k6 * k47 + lb * lb * m2 * k13 * k30 + la * k49
+            + la * lb * m2 * u1 * u1 * k48 * k18 + la * lb * m2 * k30 * k23
+            + lb * m2 * k13 * k26 + lb * lb * m2 * k18 * k47)) / k33;
+    out[19] = (-(lb * lb * m2 * k18 * k54 - la * lb * m2 * u2 * u2 * k6
+        + lb * m2 * k55 * k18 + lb * m2 * k26 * k56 + la * lb * m2 * k6 * k54
+        + lb * lb * m2 * k30 * k56 + la * lb * m2 * k30 * k57) - k34 * k61) / k33;
+    out[20] = (-(k66 * k34)
+        - (la * lb * m2 * k6 * k69 + lb * lb * m2 * k69 * k18 + lb * m2 * k63 * k26
+            + lb * lb * m2 * k30 * k63)) / k33;
+    out[21] = -(lb * m2 * k18 * k71 + la * lb * m2 * k76 * k6 + lb * lb * m2 * k76 * k18)
+        / k33;
+    out[22] = -(lb * lb * m2 * k77 * k18 + la * lb * m2 * k77 * k6 - la * k79) / k33;
+    out[23] = -(lb * lb * m2 * k80 * k18 + la * lb * m2 * k80 * k6) / k33;
+    out[24] = (la * lb * m2 * k6 * k13 * k30
+        - (la * lb * m2 * u1 * u1 * k48 * k18 * k18 + k81 + k81) - k25 * k82
+        + la * la * k31 * k47 + la * lb * m2 * k18 * k30 * k23
+        + la * lb * m2 * k6 * k18 * k47 - (la * k13 * k27 + la * k18 * k49)) / k33;
+    out[25] = (la * lb * m2 * k18 * k30 * k57 + la * lb * m2 * k6 * k18 * k54
+        - (la * k27 * k56 - la * lb * m2 * u2 * u2 * k6 * k18)
+        - (k83 + k83 + lb * m2 * k55 * k18 * k18) + la * la * k31 * k54 - k61 * k82
+        + la * lb * m2 * k6 * k30 * k56) / k33;
+    out[26] = (la * lb * m2 * k6 * k69 * k18 + la * la * k69 * k31 - la * k27 * k63
+        - (k84 + k84) + la * lb * m2 * k6 * k30 * k63 - k66 * k82) / k33;
+    out[27] = (-(lb * m2 * k18 * k18 * k71) + la * lb * m2 * k76 * k6 * k18
+        + la * la * k76 * k31) / k33;
+    out[28] = (la * la * k77 * k31 + la * lb * m2 * k77 * k6 * k18 + la * k18 * k79)
+        / k33;
+    out[29] = (la * la * k80 * k31 + la * lb * m2 * k80 * k6 * k18) / k33;
+    out[30] = k110 / k33;
+    out[31] = k119 / k33;
+    out[32] = k126;
+    out[33] = (-(la * lb * m2 * k76 * k6 * k91) - lb * lb * m2 * k76 * k91 * k18 + k132
+        + k132 + la * la * k31 * k131 + lb * lb * m2 * k18 * k18 * k131
+        - lb * m2 * k91 * k18 * k71) / k33;
+    out[34] = (-(lb * lb * m2 * k77 * k91 * k18) - la * lb * m2 * k77 * k6 * k91
+        + lb * lb * m2 * k133 * k18 * k18 + k134 + k134 + la * la * k133 * k31
+        + la * k91 * k79) / k33;
+    out[35] = (lb * lb * m2 * k135 * k18 * k18 - la * lb * m2 * k80 * k6 * k91
+        + la * la * k135 * k31 + k136 + k136 - lb * lb * m2 * k80 * k91 * k18) / k33;
+    out[36] = -(la * k4);
+    out[37] = -(lb * k3);
+    out[38] = lc * k7;
+    out[39] = la * k1;
+    out[40] = lb * k0;
+    out[41] = -(lc * k9);
+    out[42] = (k137 + k138) / k12;
+    out[43] = (k139 - lb * k140 * k52 + k141) / k12;
+    out[44] = (-(lb * k140 * k62) - k138 - k141 - k139 - k137) / k12;
+    out[45] = (la * k9 * k4 - la * k7 * k1) / k12;
+    out[46] = (-(lb * k0 * k7) + lb * k9 * k3) / k12;
     out[47] = 0.0;
-    out[48] = (k82 + k83) / k16;
-    out[49] = (-k82 - lc * k37 * k86 + k109 - k83 + k108) / k16;
-    out[50] = (-k108 - lc * k37 * k110 - k109) / k16;
-    out[51] = (-(la * k7 * k4) + la * k8 * k0) / k16;
+    out[48] = (k142 + k143) / k89;
+    out[49] = (-k142 - lc * k144 * k52 + k145 - k143 + k146) / k89;
+    out[50] = (-k146 - lc * k144 * k62 - k145) / k89;
+    out[51] = (-(la * k3 * k1) + la * k0 * k4) / k89;
     out[52] = 0.0;
-    out[53] = (lc * k1 * k7 - lc * k8 * k3) / k16;
+    out[53] = (lc * k9 * k3 - lc * k0 * k7) / k89;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in

@@ -123,45 +123,45 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q2);
-    let k2 = k1 * k0;
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::cos(q1);
-    let k5 = k3 * k4;
-    let k6 = k2 - k5;
-    let k7 = ::libm::cos(q3);
-    let k8 = ::libm::sin(q3);
-    let k9 = lc * (-(k7 * k3) + k1 * k8) / (la * k6);
-    let k10 = lc * (-(k8 * k4) + k7 * k0) / (lb * k6);
-    let k11 = -(lc * u3
-        * (-(u3 * k1 * k3 * k8 * k0) + u2 * k7 * k0 + u1 * k8 * k4
-            - u1 * k7 * k1 * k3 * k4 - u1 * k7 * k3 * k3 * k0 + u3 * k3 * k3 * k8 * k4
-            - u1 * k3 * k3 * k8 * k4 + u3 * k7 * k3 * k3 * k0 - u2 * k8 * k4
-            - u3 * k7 * k0 + u1 * k1 * k3 * k8 * k0 + u3 * k7 * k1 * k3 * k4))
-        / (la * k6 * k6);
-    let k12 = -(lc * u3
-        * (-(u3 * k3 * k8 * k0 * k4) + u1 * k7 * k3 + u3 * k7 * k3 * k0 * k0
-            - u3 * k7 * k3 + u3 * k7 * k1 * k0 * k4 + u2 * k3 * k8 * k0 * k4
-            + u3 * k1 * k8 * k0 * k0 + u2 * k1 * k8 - u2 * k1 * k8 * k0 * k0
-            - u2 * k7 * k1 * k0 * k4 - u2 * k7 * k3 * k0 * k0 - u1 * k1 * k8))
-        / (lb * k6 * k6);
-    let k13 = m1 + m2;
-    let k14 = k5 - k2;
-    let k15 = k1 * k4 + k3 * k0;
-    let k16 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k14;
-    let k17 = g * k1 + la * u1 * u1 * k14;
-    let k18 = la * lb * m2 * k10 * k15 * k9;
-    let k19 = lb * lb * m2 * k10 * k10 + la * la * k9 * k9 * k13 + k18 + k18;
-    out[0] = -(la * lb * m2 * k12 * k15 * k9 + la * k9 * k16 + la * la * k9 * k13 * k11
-        + lb * m2 * k10 * k17 + lb * lb * m2 * k12 * k10
-        + la * lb * m2 * k10 * k15 * k11) / k19;
-    out[1] = -(-(la * lb * m2 * k10 * k15 * k9 * k11) + lb * lb * m2 * k12 * k10 * k9
-        + lb * m2 * k10 * k9 * k17 + la * k9 * k9 * k16 - lb * lb * m2 * k10 * k10 * k11
-        + la * lb * m2 * k12 * k15 * k9 * k9) / k19;
-    out[2] = (la * la * k12 * k9 * k9 * k13 - la * lb * m2 * k10 * k10 * k15 * k11
-        - la * la * k10 * k9 * k13 * k11 + la * lb * m2 * k12 * k10 * k15 * k9
-        - la * k10 * k9 * k16 - lb * m2 * k10 * k10 * k17) / k19;
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::sin(q1);
+    let k3 = ::libm::cos(q1);
+    let k4 = ::libm::cos(q3);
+    let k5 = ::libm::cos(q2);
+    let k6 = k5 * k2;
+    let k7 = k0 * k3;
+    let k8 = k6 - k7;
+    let k9 = -(lc * u3
+        * (-(u3 * k0 * k1 * k2 * k3) + u1 * k4 * k0 + u3 * k4 * k0 * k2 * k2
+            - u3 * k4 * k0 + u3 * k4 * k5 * k2 * k3 + u2 * k0 * k1 * k2 * k3
+            + u3 * k5 * k1 * k2 * k2 + u2 * k5 * k1 - u2 * k5 * k1 * k2 * k2
+            - u2 * k4 * k5 * k2 * k3 - u2 * k4 * k0 * k2 * k2 - u1 * k5 * k1))
+        / (lb * k8 * k8);
+    let k10 = k5 * k3 + k0 * k2;
+    let k11 = lc * (-(k4 * k0) + k5 * k1) / (la * k8);
+    let k12 = k7 - k6;
+    let k13 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k12;
+    let k14 = m1 + m2;
+    let k15 = -(lc * u3
+        * (-(u3 * k5 * k0 * k1 * k2) + u2 * k4 * k2 + u1 * k1 * k3
+            - u1 * k4 * k5 * k0 * k3 - u1 * k4 * k0 * k0 * k2 + u3 * k0 * k0 * k1 * k3
+            - u1 * k0 * k0 * k1 * k3 + u3 * k4 * k0 * k0 * k2 - u2 * k1 * k3
+            - u3 * k4 * k2 + u1 * k5 * k0 * k1 * k2 + u3 * k4 * k5 * k0 * k3))
+        / (la * k8 * k8);
+    let k16 = lc * (-(k1 * k3) + k4 * k2) / (lb * k8);
+    let k17 = g * k5 + la * u1 * u1 * k12;
+    let k18 = la * lb * m2 * k16 * k10 * k11;
+    let k19 = lb * lb * m2 * k16 * k16 + la * la * k11 * k11 * k14 + k18 + k18;
+    out[0] = -(la * lb * m2 * k9 * k10 * k11 + la * k11 * k13 + la * la * k11 * k14 * k15
+        + lb * m2 * k16 * k17 + lb * lb * m2 * k9 * k16 + la * lb * m2 * k16 * k10 * k15)
+        / k19;
+    out[1] = -(-(la * lb * m2 * k16 * k10 * k11 * k15) + lb * lb * m2 * k9 * k16 * k11
+        + lb * m2 * k16 * k11 * k17 + la * k11 * k11 * k13
+        - lb * lb * m2 * k16 * k16 * k15 + la * lb * m2 * k9 * k10 * k11 * k11) / k19;
+    out[2] = (la * la * k9 * k11 * k11 * k14 - la * lb * m2 * k16 * k16 * k10 * k15
+        - la * la * k16 * k11 * k14 * k15 + la * lb * m2 * k9 * k16 * k10 * k11
+        - la * k16 * k11 * k13 - lb * m2 * k16 * k16 * k17) / k19;
     check_finite(out, "u_dot")
 }
 
@@ -207,52 +207,52 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q2);
-    let k2 = k1 * k0;
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::cos(q1);
-    let k5 = k3 * k4;
-    let k6 = k2 - k5;
-    let k7 = ::libm::cos(q3);
-    let k8 = ::libm::sin(q3);
-    let k9 = lc * (-(k7 * k3) + k1 * k8) / (la * k6);
-    let k10 = lc * (-(k8 * k4) + k7 * k0) / (lb * k6);
-    let k11 = -(lc * u3
-        * (-(u3 * k1 * k3 * k8 * k0) + u2 * k7 * k0 + u1 * k8 * k4
-            - u1 * k7 * k1 * k3 * k4 - u1 * k7 * k3 * k3 * k0 + u3 * k3 * k3 * k8 * k4
-            - u1 * k3 * k3 * k8 * k4 + u3 * k7 * k3 * k3 * k0 - u2 * k8 * k4
-            - u3 * k7 * k0 + u1 * k1 * k3 * k8 * k0 + u3 * k7 * k1 * k3 * k4))
-        / (la * k6 * k6);
-    let k12 = -(lc * u3
-        * (-(u3 * k3 * k8 * k0 * k4) + u1 * k7 * k3 + u3 * k7 * k3 * k0 * k0
-            - u3 * k7 * k3 + u3 * k7 * k1 * k0 * k4 + u2 * k3 * k8 * k0 * k4
-            + u3 * k1 * k8 * k0 * k0 + u2 * k1 * k8 - u2 * k1 * k8 * k0 * k0
-            - u2 * k7 * k1 * k0 * k4 - u2 * k7 * k3 * k0 * k0 - u1 * k1 * k8))
-        / (lb * k6 * k6);
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::sin(q1);
+    let k3 = ::libm::cos(q1);
+    let k4 = ::libm::cos(q3);
+    let k5 = ::libm::cos(q2);
+    let k6 = k5 * k2;
+    let k7 = k0 * k3;
+    let k8 = k6 - k7;
+    let k9 = -(lc * u3
+        * (-(u3 * k0 * k1 * k2 * k3) + u1 * k4 * k0 + u3 * k4 * k0 * k2 * k2
+            - u3 * k4 * k0 + u3 * k4 * k5 * k2 * k3 + u2 * k0 * k1 * k2 * k3
+            + u3 * k5 * k1 * k2 * k2 + u2 * k5 * k1 - u2 * k5 * k1 * k2 * k2
+            - u2 * k4 * k5 * k2 * k3 - u2 * k4 * k0 * k2 * k2 - u1 * k5 * k1))
+        / (lb * k8 * k8);
+    let k10 = lc * (-(k1 * k3) + k4 * k2) / (lb * k8);
+    let k11 = k5 * k3 + k0 * k2;
+    let k12 = lc * (-(k4 * k0) + k5 * k1) / (la * k8);
     let k13 = m1 + m2;
-    let k14 = k5 - k2;
-    let k15 = k1 * k4 + k3 * k0;
-    let k16 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k14;
-    let k17 = g * k1 + la * u1 * u1 * k14;
-    let k18 = la * lb * m2 * k10 * k15 * k9;
-    let k19 = lb * lb * m2 * k10 * k10 + la * la * k9 * k9 * k13 + k18 + k18;
+    let k14 = k7 - k6;
+    let k15 = g * k5 + la * u1 * u1 * k14;
+    let k16 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k14;
+    let k17 = -(lc * u3
+        * (-(u3 * k5 * k0 * k1 * k2) + u2 * k4 * k2 + u1 * k1 * k3
+            - u1 * k4 * k5 * k0 * k3 - u1 * k4 * k0 * k0 * k2 + u3 * k0 * k0 * k1 * k3
+            - u1 * k0 * k0 * k1 * k3 + u3 * k4 * k0 * k0 * k2 - u2 * k1 * k3
+            - u3 * k4 * k2 + u1 * k5 * k0 * k1 * k2 + u3 * k4 * k5 * k0 * k3))
+        / (la * k8 * k8);
+    let k18 = la * lb * m2 * k10 * k11 * k12;
+    let k19 = lb * lb * m2 * k10 * k10 + la * la * k12 * k12 * k13 + k18 + k18;
     out[0] = 0.0;
-    out[1] = (la * la * lb * lb * m2 * m2 * k12 * k10 * k15 * k15 * k9
-        - la * la * lb * m2 * k10 * k9 * k13 * k17
-        + la * la * lb * m2 * k10 * k15 * k9 * k16
-        - la * la * lb * lb * m2 * m2 * k10 * k10 * k15 * k15 * k11
-        - la * lb * lb * m2 * m2 * k10 * k10 * k15 * k17
+    out[1] = (la * la * lb * lb * m2 * m2 * k9 * k10 * k11 * k11 * k12
+        - la * la * lb * m2 * k10 * k12 * k13 * k15
+        + la * la * lb * m2 * k10 * k11 * k12 * k16
+        - la * la * lb * lb * m2 * m2 * k10 * k10 * k11 * k11 * k17
+        - la * lb * lb * m2 * m2 * k10 * k10 * k11 * k15
         + la * lb * lb * m2 * k10 * k10 * k16
-        + la * la * lb * lb * m2 * k10 * k10 * k13 * k11
-        - la * la * lb * lb * m2 * k12 * k10 * k9 * k13) / k19;
-    out[2] = -(-(la * lb * lb * m2 * m2 * k10 * k15 * k9 * k17)
-        - la * la * lb * lb * m2 * m2 * k10 * k15 * k15 * k9 * k11
-        + la * la * lb * lb * m2 * m2 * k12 * k15 * k15 * k9 * k9
-        + la * lb * lb * m2 * k10 * k9 * k16 + la * la * lb * m2 * k15 * k9 * k9 * k16
-        - la * la * lb * lb * m2 * k12 * k9 * k9 * k13
-        + la * la * lb * lb * m2 * k10 * k9 * k13 * k11
-        - la * la * lb * m2 * k9 * k9 * k13 * k17) / k19;
+        + la * la * lb * lb * m2 * k10 * k10 * k13 * k17
+        - la * la * lb * lb * m2 * k9 * k10 * k12 * k13) / k19;
+    out[2] = -(-(la * lb * lb * m2 * m2 * k10 * k11 * k12 * k15)
+        - la * la * lb * lb * m2 * m2 * k10 * k11 * k11 * k12 * k17
+        + la * la * lb * lb * m2 * m2 * k9 * k11 * k11 * k12 * k12
+        + la * lb * lb * m2 * k10 * k12 * k16 + la * la * lb * m2 * k11 * k12 * k12 * k16
+        - la * la * lb * lb * m2 * k9 * k12 * k12 * k13
+        + la * la * lb * lb * m2 * k10 * k12 * k13 * k17
+        - la * la * lb * m2 * k12 * k12 * k13 * k15) / k19;
     check_finite(out, "constraint_forces")
 }
 
@@ -283,15 +283,15 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q2);
-    let k2 = ::libm::sin(q2);
-    let k3 = ::libm::cos(q1);
-    let k4 = k1 * k0 - k2 * k3;
-    let k5 = ::libm::cos(q3);
-    let k6 = ::libm::sin(q3);
-    out[0] = (-(lc * k5 * k2) + lc * k1 * k6) / (la * k4);
-    out[1] = (-(lc * k6 * k3) + lc * k5 * k0) / (lb * k4);
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::cos(q2);
+    let k3 = ::libm::sin(q3);
+    let k4 = ::libm::sin(q1);
+    let k5 = ::libm::cos(q1);
+    let k6 = k2 * k4 - k1 * k5;
+    out[0] = (-(lc * k0 * k1) + lc * k2 * k3) / (la * k6);
+    out[1] = (-(lc * k3 * k5) + lc * k0 * k4) / (lb * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -355,17 +355,17 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q2);
-    let k2 = ::libm::sin(q2);
-    let k3 = ::libm::cos(q1);
-    let k4 = k1 * k0 - k2 * k3;
-    let k5 = ::libm::cos(q3);
-    let k6 = ::libm::sin(q3);
-    out[0] = (lc * u3 * k5 * k2 - lc * u3 * k1 * k6 - la * u1 * k2 * k3
-        + la * u1 * k1 * k0) / (la * k4);
-    out[1] = (lc * u3 * k6 * k3 + lb * u2 * k1 * k0 - lc * u3 * k5 * k0
-        - lb * u2 * k2 * k3) / (lb * k4);
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::cos(q2);
+    let k3 = ::libm::sin(q3);
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::sin(q1);
+    let k6 = k2 * k5 - k1 * k4;
+    out[0] = (lc * u3 * k0 * k1 - lc * u3 * k2 * k3 - la * u1 * k1 * k4
+        + la * u1 * k2 * k5) / (la * k6);
+    out[1] = (lc * u3 * k3 * k4 + lb * u2 * k2 * k5 - lc * u3 * k0 * k5
+        - lb * u2 * k1 * k4) / (lb * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -436,12 +436,12 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::sin(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
         + 0.5 * la * la * m2 * u1 * u1
-        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0);
-    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
+        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1);
+    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
     check_finite(out, "energy")
 }
 

@@ -123,42 +123,42 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = -(k2 * k3) + k1 * k0;
-    let k5 = ::libm::sin(q2);
-    let k6 = ::libm::cos(q2);
-    let k7 = -(lb * (k1 * k5 - k6 * k2)) / (la * k4);
-    let k8 = k6 * k0;
-    let k9 = k5 * k3;
-    let k10 = lb * (k8 - k9) / (lc * k4);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q2);
+    let k2 = ::libm::cos(q1);
+    let k3 = k1 * k2;
+    let k4 = ::libm::sin(q1);
+    let k5 = k0 * k4;
+    let k6 = k3 - k5;
+    let k7 = g * k0 + la * u1 * u1 * k6;
+    let k8 = ::libm::cos(q3);
+    let k9 = ::libm::sin(q3);
+    let k10 = -(k9 * k2) + k8 * k4;
     let k11 = lb * u2
-        * (-(u2 * k1 * k5 * k2 * k0) - u1 * k5 * k2 * k2 * k3 + u3 * k6 * k0
-            - u3 * k5 * k3 + u1 * k5 * k3 - u2 * k6 * k0 - u1 * k6 * k2 * k2 * k0
-            + u2 * k5 * k2 * k2 * k3 + u2 * k6 * k2 * k2 * k0 + u2 * k1 * k6 * k2 * k3
-            - u1 * k1 * k6 * k2 * k3 + u1 * k1 * k5 * k2 * k0) / (la * k4 * k4);
-    let k12 = -(lb * u2
-        * (u2 * k1 * k5 * k0 * k0 - u1 * k1 * k5 - u3 * k1 * k5 * k0 * k0 + u3 * k1 * k5
-            - u3 * k1 * k6 * k0 * k3 - u2 * k6 * k2 + u2 * k6 * k2 * k0 * k0
-            - u2 * k5 * k2 * k0 * k3 + u2 * k1 * k6 * k0 * k3 + u1 * k6 * k2
-            - u3 * k6 * k2 * k0 * k0 + u3 * k5 * k2 * k0 * k3)) / (lc * k4 * k4);
-    let k13 = k9 - k8;
-    let k14 = k6 * k3 + k5 * k0;
-    let k15 = m1 + m2;
-    let k16 = g * k6 + la * u1 * u1 * k13;
-    let k17 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k13;
-    let k18 = la * lb * m2 * k14 * k7;
-    let k19 = lb * lb * m2 + la * la * k15 * k7 * k7 + k18 + k18;
-    let k20 = la * lb * m2 * k14 * k7 * k12;
-    out[0] = -(lb * m2 * k16 + la * la * k11 * k15 * k7 + la * k17 * k7
-        + la * lb * m2 * k11 * k14) / k19;
-    out[1] = (-(lb * m2 * k16 * k7) + la * lb * m2 * k11 * k14 * k7 + lb * lb * m2 * k11
-        - la * k17 * k7 * k7) / k19;
-    out[2] = (-(lb * m2 * k10 * k16) + lb * lb * m2 * k12 - la * k10 * k17 * k7
-        - la * la * k11 * k10 * k15 * k7 + la * la * k15 * k7 * k7 * k12 + k20 + k20
-        - la * lb * m2 * k11 * k14 * k10) / k19;
+        * (-(u2 * k8 * k1 * k9 * k4) - u1 * k1 * k9 * k9 * k2 + u3 * k0 * k4
+            - u3 * k1 * k2 + u1 * k1 * k2 - u2 * k0 * k4 - u1 * k0 * k9 * k9 * k4
+            + u2 * k1 * k9 * k9 * k2 + u2 * k0 * k9 * k9 * k4 + u2 * k8 * k0 * k9 * k2
+            - u1 * k8 * k0 * k9 * k2 + u1 * k8 * k1 * k9 * k4) / (la * k10 * k10);
+    let k12 = m1 + m2;
+    let k13 = -(lb * (k8 * k1 - k0 * k9)) / (la * k10);
+    let k14 = m1 * g * k2 + m2 * g * k2 - lb * m2 * u2 * u2 * k6;
+    let k15 = k0 * k2 + k1 * k4;
+    let k16 = la * lb * m2 * k15 * k13;
+    let k17 = lb * lb * m2 + la * la * k12 * k13 * k13 + k16 + k16;
+    let k18 = lb * (k5 - k3) / (lc * k10);
+    let k19 = -(lb * u2
+        * (u2 * k8 * k1 * k4 * k4 - u1 * k8 * k1 - u3 * k8 * k1 * k4 * k4 + u3 * k8 * k1
+            - u3 * k8 * k0 * k4 * k2 - u2 * k0 * k9 + u2 * k0 * k9 * k4 * k4
+            - u2 * k1 * k9 * k4 * k2 + u2 * k8 * k0 * k4 * k2 + u1 * k0 * k9
+            - u3 * k0 * k9 * k4 * k4 + u3 * k1 * k9 * k4 * k2)) / (lc * k10 * k10);
+    let k20 = la * lb * m2 * k15 * k13 * k19;
+    out[0] = -(lb * m2 * k7 + la * la * k11 * k12 * k13 + la * k14 * k13
+        + la * lb * m2 * k11 * k15) / k17;
+    out[1] = (-(lb * m2 * k7 * k13) + la * lb * m2 * k11 * k15 * k13 + lb * lb * m2 * k11
+        - la * k14 * k13 * k13) / k17;
+    out[2] = (-(lb * m2 * k18 * k7) + lb * lb * m2 * k19 - la * k18 * k14 * k13
+        - la * la * k11 * k18 * k12 * k13 + la * la * k12 * k13 * k13 * k19 + k20 + k20
+        - la * lb * m2 * k11 * k15 * k18) / k17;
     check_finite(out, "u_dot")
 }
 
@@ -203,35 +203,35 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
+    let k0 = ::libm::cos(q3);
+    let k1 = ::libm::sin(q2);
     let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = -(k2 * k3) + k1 * k0;
-    let k5 = ::libm::sin(q2);
-    let k6 = ::libm::cos(q2);
-    let k7 = -(lb * (k1 * k5 - k6 * k2)) / (la * k4);
-    let k8 = lb * u2
-        * (-(u2 * k1 * k5 * k2 * k0) - u1 * k5 * k2 * k2 * k3 + u3 * k6 * k0
-            - u3 * k5 * k3 + u1 * k5 * k3 - u2 * k6 * k0 - u1 * k6 * k2 * k2 * k0
-            + u2 * k5 * k2 * k2 * k3 + u2 * k6 * k2 * k2 * k0 + u2 * k1 * k6 * k2 * k3
-            - u1 * k1 * k6 * k2 * k3 + u1 * k1 * k5 * k2 * k0) / (la * k4 * k4);
-    let k9 = k5 * k3 - k6 * k0;
-    let k10 = k6 * k3 + k5 * k0;
-    let k11 = m1 + m2;
-    let k12 = g * k6 + la * u1 * u1 * k9;
-    let k13 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k9;
-    let k14 = la * lb * m2 * k10 * k7;
-    let k15 = lb * lb * m2 + la * la * k11 * k7 * k7 + k14 + k14;
-    out[0] = (la * la * lb * lb * m2 * m2 * k8 * k10 * k10 * k7
-        - la * la * lb * lb * m2 * k8 * k11 * k7 - la * lb * lb * m2 * k13 * k7
-        + la * la * lb * m2 * k11 * k12 * k7 * k7
-        + la * lb * lb * m2 * m2 * k10 * k12 * k7
-        - la * la * lb * m2 * k10 * k13 * k7 * k7) / k15;
-    out[1] = -(la * lb * lb * m2 * m2 * k10 * k12 - la * la * lb * m2 * k10 * k13 * k7
-        - la * lb * lb * m2 * k13 + la * la * lb * m2 * k11 * k12 * k7
-        - la * la * lb * lb * m2 * k8 * k11
-        + la * la * lb * lb * m2 * m2 * k8 * k10 * k10) / k15;
+    let k3 = ::libm::sin(q1);
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::cos(q2);
+    let k6 = -(k2 * k4) + k0 * k3;
+    let k7 = lb * u2
+        * (-(u2 * k0 * k1 * k2 * k3) - u1 * k1 * k2 * k2 * k4 + u3 * k5 * k3
+            - u3 * k1 * k4 + u1 * k1 * k4 - u2 * k5 * k3 - u1 * k5 * k2 * k2 * k3
+            + u2 * k1 * k2 * k2 * k4 + u2 * k5 * k2 * k2 * k3 + u2 * k0 * k5 * k2 * k4
+            - u1 * k0 * k5 * k2 * k4 + u1 * k0 * k1 * k2 * k3) / (la * k6 * k6);
+    let k8 = k5 * k4 + k1 * k3;
+    let k9 = -(lb * (k0 * k1 - k5 * k2)) / (la * k6);
+    let k10 = m1 + m2;
+    let k11 = k1 * k4 - k5 * k3;
+    let k12 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k11;
+    let k13 = g * k5 + la * u1 * u1 * k11;
+    let k14 = la * lb * m2 * k8 * k9;
+    let k15 = lb * lb * m2 + la * la * k10 * k9 * k9 + k14 + k14;
+    out[0] = (la * la * lb * lb * m2 * m2 * k7 * k8 * k8 * k9
+        - la * la * lb * lb * m2 * k7 * k10 * k9 - la * lb * lb * m2 * k12 * k9
+        + la * la * lb * m2 * k10 * k13 * k9 * k9
+        + la * lb * lb * m2 * m2 * k8 * k13 * k9
+        - la * la * lb * m2 * k8 * k12 * k9 * k9) / k15;
+    out[1] = -(la * lb * lb * m2 * m2 * k8 * k13 - la * la * lb * m2 * k8 * k12 * k9
+        - la * lb * lb * m2 * k12 + la * la * lb * m2 * k10 * k13 * k9
+        - la * la * lb * lb * m2 * k7 * k10 + la * la * lb * lb * m2 * m2 * k7 * k8 * k8)
+        / k15;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -263,15 +263,15 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = -(k2 * k3) + k1 * k0;
-    let k5 = ::libm::sin(q2);
-    let k6 = ::libm::cos(q2);
-    out[0] = -(-(lb * k6 * k2) + lb * k1 * k5) / (la * k4);
-    out[1] = (-(lb * k5 * k3) + lb * k6 * k0) / (lc * k4);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q2);
+    let k4 = ::libm::cos(q1);
+    let k5 = ::libm::sin(q1);
+    let k6 = -(k1 * k4) + k2 * k5;
+    out[0] = -(-(lb * k0 * k1) + lb * k2 * k3) / (la * k6);
+    out[1] = (-(lb * k3 * k4) + lb * k0 * k5) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -335,17 +335,17 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::cos(q3);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = -(k2 * k3) + k1 * k0;
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q3);
+    let k2 = ::libm::cos(q3);
+    let k3 = ::libm::sin(q1);
+    let k4 = ::libm::cos(q1);
     let k5 = ::libm::sin(q2);
-    let k6 = ::libm::cos(q2);
-    out[0] = (-(lb * u2 * k6 * k2) + la * u1 * k1 * k0 - la * u1 * k2 * k3
-        + lb * u2 * k1 * k5) / (la * k4);
-    out[1] = (lb * u2 * k5 * k3 - lc * u3 * k2 * k3 - lb * u2 * k6 * k0
-        + lc * u3 * k1 * k0) / (lc * k4);
+    let k6 = -(k1 * k4) + k2 * k3;
+    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
+        + lb * u2 * k2 * k5) / (la * k6);
+    out[1] = (lb * u2 * k5 * k4 - lc * u3 * k1 * k4 - lb * u2 * k0 * k3
+        + lc * u3 * k2 * k3) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -416,12 +416,12 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::sin(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + la * lb * m2 * u2 * u1 * (::libm::cos(q2) * ::libm::cos(q1) + k1 * k0)
+        + la * lb * m2 * u2 * u1 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1)
         + 0.5 * la * la * m2 * u1 * u1;
-    out[1] = la * m2 * g * k0 + lb * m2 * g * k1 + la * m1 * g * k0;
+    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
     check_finite(out, "energy")
 }
 

@@ -122,16 +122,16 @@ pub fn u_dot(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let k0 = ::libm::sin(phi);
-    let k1 = r * k0;
-    let k2 = -(u1 * u3) / r;
-    let k3 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let k4 = ::libm::cos(phi);
-    let k5 = (-(m * u2 * u2 * k4) - m * u1 * u3 * k0 + F_phi * r * k0) / k1;
+    let k0 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
+    let k1 = -(u1 * u3) / r;
+    let k2 = ::libm::cos(phi);
+    let k3 = ::libm::sin(phi);
+    let k4 = r * k3;
+    let k5 = (-(m * u2 * u2 * k2) - m * u1 * u3 * k3 + F_phi * r * k3) / k4;
     let k6 = m * (1.0 + phi * phi);
-    out[0] = -(-k3 + m * phi * k2 - phi * k5) / k6;
-    out[1] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k4) / k1 / m;
-    out[2] = (m * k2 + phi * phi * k5 + phi * k3) / k6;
+    out[0] = -(-k0 + m * phi * k1 - phi * k5) / k6;
+    out[1] = (-(m * u1 * u2 * k3) + F_theta * r * k3 + m * u2 * u3 * k2) / k4 / m;
+    out[2] = (m * k1 + phi * phi * k5 + phi * k0) / k6;
     check_finite(out, "u_dot")
 }
 
@@ -173,15 +173,15 @@ pub fn constraint_forces(
     let m = p[0];
     let F_r = w[0];
     let F_phi = w[2];
-    let k0 = ::libm::sin(phi);
-    let k1 = -(u1 * u3) / r;
-    let k2 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let k3 = (-(m * u2 * u2 * ::libm::cos(phi)) - m * u1 * u3 * k0 + F_phi * r * k0)
-        / (r * k0);
+    let k0 = -(u1 * u3) / r;
+    let k1 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
+    let k2 = ::libm::sin(phi);
+    let k3 = (-(m * u2 * u2 * ::libm::cos(phi)) - m * u1 * u3 * k2 + F_phi * r * k2)
+        / (r * k2);
     let k4 = 1.0 + phi * phi;
-    out[0] = -(m * phi * k1 + phi * phi * k2 - phi * k3) / k4;
+    out[0] = -(m * phi * k0 + phi * phi * k1 - phi * k3) / k4;
     out[1] = 0.0;
-    out[2] = (m * k1 - k3 + phi * k2) / k4;
+    out[2] = (m * k0 - k3 + phi * k1) / k4;
     check_finite(out, "constraint_forces")
 }
 

@@ -115,14 +115,14 @@ pub fn u_dot(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = m0 + m1;
-    let k1 = ::libm::sin(q1);
-    let k2 = ::libm::cos(q1);
-    let k3 = F + m1 * l1 * u1 * u1 * k2;
-    let k4 = -(m1 * l1 * k1) / k0;
-    let k5 = -(m1 * l1 * k4 * k1) - m1 * l1 * l1;
-    let k6 = m1 * l1 * g * k2 + k4 * k3;
-    out[0] = (-(k3 * k5) - m1 * l1 * k1 * k6) / -(k0 * k5);
+    let k0 = ::libm::cos(q1);
+    let k1 = F + m1 * l1 * u1 * u1 * k0;
+    let k2 = ::libm::sin(q1);
+    let k3 = m0 + m1;
+    let k4 = -(m1 * l1 * k2) / k3;
+    let k5 = -(m1 * l1 * k4 * k2) - m1 * l1 * l1;
+    let k6 = m1 * l1 * g * k0 + k4 * k1;
+    out[0] = (-(k1 * k5) - m1 * l1 * k2 * k6) / -(k3 * k5);
     out[1] = -k6 / -k5;
     check_finite(out, "u_dot")
 }
@@ -378,21 +378,21 @@ fn linearize_jacobians(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = m0 + m1;
+    let k0 = ::libm::cos(q1);
     let k1 = ::libm::sin(q1);
-    let k2 = ::libm::cos(q1);
-    let k3 = F + m1 * l1 * u1 * u1 * k2;
-    let k4 = -(m1 * l1 * k1) / k0;
-    let k5 = -(m1 * l1 * k4 * k1);
-    let k6 = k5 - m1 * l1 * l1;
-    let k7 = -k6;
-    let k8 = m1 * l1 * g * k2 + k4 * k3;
-    let k9 = -(k0 * k6);
-    let k10 = -(m1 * l1 * k2) / k0;
-    let k11 = m1 * l1 * k1 * k10 + m1 * l1 * k4 * k2;
-    let k12 = -(m1 * l1 * u1 * u1 * k4 * k1) - m1 * l1 * g * k1 + k3 * k10;
-    let k13 = m1 * l1 * u1 * k2;
-    let k14 = k13 + k13;
+    let k2 = m0 + m1;
+    let k3 = -(m1 * l1 * k1) / k2;
+    let k4 = F + m1 * l1 * u1 * u1 * k0;
+    let k5 = m1 * l1 * g * k0 + k3 * k4;
+    let k6 = -(m1 * l1 * k0) / k2;
+    let k7 = -(m1 * l1 * u1 * u1 * k3 * k1) - m1 * l1 * g * k1 + k4 * k6;
+    let k8 = -(m1 * l1 * k3 * k1);
+    let k9 = k8 - m1 * l1 * l1;
+    let k10 = m1 * l1 * k1 * k6 + m1 * l1 * k3 * k0;
+    let k11 = -(k2 * k9);
+    let k12 = m1 * l1 * u1 * k0;
+    let k13 = k12 + k12;
+    let k14 = -k9;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -404,17 +404,17 @@ fn linearize_jacobians(
     out[8] = 1.0;
     out[9] = 0.0;
     out[10] = 0.0;
-    out[11] = (-(m1 * l1 * k8 * k2 + m1 * l1 * k12 * k1)
-        - (-(m1 * l1 * u1 * u1 * k1 * k6) - k11 * k3)
-        - (-(k3 * k6) - m1 * l1 * k1 * k8) / k9 * k0 * k11) / k9;
+    out[11] = (-(m1 * l1 * k5 * k0 + m1 * l1 * k7 * k1)
+        - (-(m1 * l1 * u1 * u1 * k1 * k9) - k10 * k4)
+        - (-(k4 * k9) - m1 * l1 * k1 * k5) / k11 * k2 * k10) / k11;
     out[12] = 0.0;
-    out[13] = (-(k14 * k6) - m1 * l1 * k4 * k1 * k14) / k9;
-    out[14] = (k5 + k7) / k9;
+    out[13] = (-(k13 * k9) - m1 * l1 * k3 * k1 * k13) / k11;
+    out[14] = (k8 + k14) / k11;
     out[15] = 0.0;
-    out[16] = (-k12 - k11 * (-k8 / k7)) / k7;
+    out[16] = (-k7 - k10 * (-k5 / k14)) / k14;
     out[17] = 0.0;
-    out[18] = -(k4 * k14) / k7;
-    out[19] = -k4 / k7;
+    out[18] = -(k3 * k13) / k14;
+    out[19] = -k3 / k14;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in

@@ -123,28 +123,28 @@ pub fn u_dot(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = m0 + m1 + m2;
+    let k0 = ::libm::sin(q1);
     let k1 = m1 + m2;
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::cos(q1);
+    let k2 = m0 + m1 + m2;
+    let k3 = -(l1 * k0 * k1) / k2;
+    let k4 = ::libm::sin(q2);
     let k5 = ::libm::cos(q2);
-    let k6 = k3 * k4 - k5 * k2;
-    let k7 = F + m2 * l1 * u1 * u1 * k4 + m1 * l1 * u1 * u1 * k4
+    let k6 = ::libm::cos(q1);
+    let k7 = -(m2 * l1 * l2 * (k5 * k6 + k4 * k0));
+    let k8 = -(m2 * l2 * k3 * k4) + k7;
+    let k9 = -(m2 * l2 * k4) / k2;
+    let k10 = -(l1 * l1 * k1) - l1 * k3 * k0 * k1;
+    let k11 = -(k7 - l1 * k9 * k0 * k1) / -k10;
+    let k12 = -(k8 * k11) - m2 * l2 * l2 - m2 * l2 * k4 * k9;
+    let k13 = F + m2 * l1 * u1 * u1 * k6 + m1 * l1 * u1 * u1 * k6
         + m2 * l2 * u2 * u2 * k5;
-    let k8 = -(l1 * k2 * k1) / k0;
-    let k9 = -(l1 * l1 * k1) - l1 * k8 * k2 * k1;
-    let k10 = -(m2 * l1 * l2 * (k5 * k4 + k3 * k2));
-    let k11 = -(m2 * l2 * k8 * k3) + k10;
-    let k12 = k8 * k7 + l1 * (m1 * g * k4 + m2 * g * k4 - m2 * l2 * u2 * u2 * k6);
-    let k13 = -(m2 * l2 * k3) / k0;
-    let k14 = -(k10 - l1 * k13 * k2 * k1) / -k9;
-    let k15 = -(k11 * k14) - m2 * l2 * l2 - m2 * l2 * k3 * k13;
-    let k16 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k5) - k14 * k12 + k13 * k7;
-    out[0] = (l1 * k15 * k2 * k1 * k12 + k15 * k9 * k7 - l1 * k11 * k2 * k1 * k16
-        + m2 * l2 * k3 * k16 * k9) / (k15 * k0 * k9);
-    out[1] = (k15 * k12 - k11 * k16) / (k15 * k9);
-    out[2] = -k16 / -k15;
+    let k14 = k4 * k6 - k5 * k0;
+    let k15 = k3 * k13 + l1 * (m1 * g * k6 + m2 * g * k6 - m2 * l2 * u2 * u2 * k14);
+    let k16 = m2 * l2 * (l1 * u1 * u1 * k14 + g * k5) - k11 * k15 + k9 * k13;
+    out[0] = (l1 * k12 * k0 * k1 * k15 + k12 * k10 * k13 - l1 * k8 * k0 * k1 * k16
+        + m2 * l2 * k4 * k16 * k10) / (k12 * k2 * k10);
+    out[1] = (k12 * k15 - k8 * k16) / (k12 * k10);
+    out[2] = -k16 / -k12;
     check_finite(out, "u_dot")
 }
 
@@ -413,67 +413,67 @@ fn linearize_jacobians(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = m0 + m1 + m2;
-    let k1 = m1 + m2;
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::cos(q2);
-    let k6 = k5 * k2;
-    let k7 = k3 * k4;
-    let k8 = k5 * k4;
-    let k9 = k3 * k2;
-    let k10 = k7 - k6;
-    let k11 = k8 + k9;
-    let k12 = F + m2 * l1 * u1 * u1 * k4 + m1 * l1 * u1 * u1 * k4
-        + m2 * l2 * u2 * u2 * k5;
-    let k13 = -(l1 * k2 * k1) / k0;
-    let k14 = -(l1 * l1 * k1) - l1 * k13 * k2 * k1;
-    let k15 = -k14;
-    let k16 = -(m2 * l1 * l2 * k11);
-    let k17 = -(m2 * l2 * k13 * k3) + k16;
-    let k18 = k13 * k12 + l1 * (m1 * g * k4 + m2 * g * k4 - m2 * l2 * u2 * u2 * k10);
-    let k19 = -(m2 * l2 * k3) / k0;
-    let k20 = -(k16 - l1 * k19 * k2 * k1) / k15;
-    let k21 = -(k17 * k20) - m2 * l2 * l2 - m2 * l2 * k3 * k19;
-    let k22 = -k21;
-    let k23 = m2 * l2 * (l1 * u1 * u1 * k10 + g * k5) - k20 * k18 + k19 * k12;
-    let k24 = k21 * k0 * k14;
-    let k25 = (l1 * k21 * k2 * k1 * k18 + k21 * k14 * k12 - l1 * k17 * k2 * k1 * k23
-        + m2 * l2 * k3 * k23 * k14) / k24;
-    let k26 = k21 * k14;
-    let k27 = (k21 * k18 - k17 * k23) / k26;
-    let k28 = -k23 / k22;
-    let k29 = -k9 - k8;
-    let k30 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
-    let k31 = -(l1 * k1 * k4) / k0;
-    let k32 = l1 * k13 * k1 * k4 + l1 * k31 * k2 * k1;
-    let k33 = -(m2 * l1 * l2 * k10);
-    let k34 = k33 - m2 * l2 * k31 * k3;
-    let k35 = l1 * (-(m2 * g * k2) - m1 * g * k2 - m2 * l2 * u2 * u2 * k29) + k13 * k30
-        + k31 * k12;
-    let k36 = (-(k33 - l1 * k19 * k1 * k4) - k20 * k32) / k15;
-    let k37 = k34 * k20 + k17 * k36;
-    let k38 = m2 * l1 * l2 * u1 * u1 * k29 - (k36 * k18 + k35 * k20) + k19 * k30;
-    let k39 = -(m2 * l1 * l2 * (k6 - k7));
-    let k40 = -(m2 * l2 * k5 * k13) + k39;
-    let k41 = -(m2 * l1 * l2 * u2 * u2 * k11) - m2 * l2 * u2 * u2 * k13 * k3;
-    let k42 = -(m2 * l2 * k5) / k0;
-    let k43 = -(-(l1 * k2 * k42 * k1) + k39) / k15;
-    let k44 = -(k43 * k17 + k20 * k40) - (m2 * l2 * k3 * k42 + m2 * l2 * k5 * k19);
-    let k45 = k42 * k12 + m2 * l2 * (l1 * u1 * u1 * k11 - g * k3)
-        - (k43 * k18 + k41 * k20) - m2 * l2 * u2 * u2 * k3 * k19;
-    let k46 = m1 * l1 * u1 * k4;
-    let k47 = m2 * l1 * u1 * k4;
-    let k48 = k47 + k47 + k46 + k46;
-    let k49 = l1 * u1 * k10;
-    let k50 = m2 * l2 * (k49 + k49) - k13 * k20 * k48 + k19 * k48;
-    let k51 = m2 * l2 * u2 * k5;
-    let k52 = k51 + k51;
-    let k53 = m2 * l2 * u2 * k10;
-    let k54 = k13 * k52 - l1 * (k53 + k53);
-    let k55 = -(k54 * k20) + k19 * k52;
-    let k56 = k19 - k13 * k20;
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::cos(q1);
+    let k2 = k0 * k1;
+    let k3 = ::libm::cos(q2);
+    let k4 = ::libm::sin(q1);
+    let k5 = k3 * k4;
+    let k6 = k2 - k5;
+    let k7 = -(m2 * l1 * l2 * k6);
+    let k8 = m1 + m2;
+    let k9 = m0 + m1 + m2;
+    let k10 = -(l1 * k8 * k1) / k9;
+    let k11 = k7 - m2 * l2 * k10 * k0;
+    let k12 = k3 * k1;
+    let k13 = k0 * k4;
+    let k14 = k12 + k13;
+    let k15 = -(m2 * l1 * l2 * k14);
+    let k16 = -(m2 * l2 * k0) / k9;
+    let k17 = -(l1 * k4 * k8) / k9;
+    let k18 = -(l1 * l1 * k8) - l1 * k17 * k4 * k8;
+    let k19 = -k18;
+    let k20 = -(k15 - l1 * k16 * k4 * k8) / k19;
+    let k21 = -(m2 * l2 * k17 * k0) + k15;
+    let k22 = l1 * k17 * k8 * k1 + l1 * k10 * k4 * k8;
+    let k23 = (-(k7 - l1 * k16 * k8 * k1) - k20 * k22) / k19;
+    let k24 = k11 * k20 + k21 * k23;
+    let k25 = F + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
+        + m2 * l2 * u2 * u2 * k3;
+    let k26 = k17 * k25 + l1 * (m1 * g * k1 + m2 * g * k1 - m2 * l2 * u2 * u2 * k6);
+    let k27 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k3) - k20 * k26 + k16 * k25;
+    let k28 = -k13 - k12;
+    let k29 = -(m1 * l1 * u1 * u1 * k4) - m2 * l1 * u1 * u1 * k4;
+    let k30 = l1 * (-(m2 * g * k4) - m1 * g * k4 - m2 * l2 * u2 * u2 * k28) + k17 * k29
+        + k10 * k25;
+    let k31 = m2 * l1 * l2 * u1 * u1 * k28 - (k23 * k26 + k30 * k20) + k16 * k29;
+    let k32 = -(k21 * k20) - m2 * l2 * l2 - m2 * l2 * k0 * k16;
+    let k33 = k32 * k9 * k18;
+    let k34 = (l1 * k32 * k4 * k8 * k26 + k32 * k18 * k25 - l1 * k21 * k4 * k8 * k27
+        + m2 * l2 * k0 * k27 * k18) / k33;
+    let k35 = -(m2 * l2 * k3) / k9;
+    let k36 = -(m2 * l1 * l2 * (k5 - k2));
+    let k37 = -(-(l1 * k4 * k35 * k8) + k36) / k19;
+    let k38 = -(m2 * l1 * l2 * u2 * u2 * k14) - m2 * l2 * u2 * u2 * k17 * k0;
+    let k39 = k35 * k25 + m2 * l2 * (l1 * u1 * u1 * k14 - g * k0)
+        - (k37 * k26 + k38 * k20) - m2 * l2 * u2 * u2 * k0 * k16;
+    let k40 = -(m2 * l2 * k3 * k17) + k36;
+    let k41 = -(k37 * k21 + k20 * k40) - (m2 * l2 * k0 * k35 + m2 * l2 * k3 * k16);
+    let k42 = l1 * u1 * k6;
+    let k43 = m2 * l1 * u1 * k1;
+    let k44 = m1 * l1 * u1 * k1;
+    let k45 = k43 + k43 + k44 + k44;
+    let k46 = m2 * l2 * (k42 + k42) - k17 * k20 * k45 + k16 * k45;
+    let k47 = m2 * l2 * u2 * k3;
+    let k48 = k47 + k47;
+    let k49 = m2 * l2 * u2 * k6;
+    let k50 = k17 * k48 - l1 * (k49 + k49);
+    let k51 = -(k50 * k20) + k16 * k48;
+    let k52 = k32 * k18;
+    let k53 = k16 - k17 * k20;
+    let k54 = (k32 * k26 - k21 * k27) / k52;
+    let k55 = -k32;
+    let k56 = -k27 / k55;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -496,38 +496,38 @@ fn linearize_jacobians(
     out[19] = 1.0;
     out[20] = 0.0;
     out[21] = 0.0;
-    out[22] = (-(k37 * k14 * k12) - m2 * l2 * k3 * k23 * k32 - l1 * k2 * k37 * k1 * k18
-        + m2 * l2 * k3 * k38 * k14 - k21 * k12 * k32
-        - k25 * (-(k0 * k37 * k14) - k21 * k0 * k32) + l1 * k21 * k1 * k18 * k4
-        - (l1 * k17 * k2 * k1 * k38 + l1 * k17 * k1 * k23 * k4
-            + l1 * k2 * k34 * k1 * k23) + k21 * k14 * k30 + l1 * k35 * k21 * k2 * k1)
-        / k24;
-    out[23] = (m2 * l2 * k3 * k14 * k45 - m2 * l2 * u2 * u2 * k3 * k21 * k14
-        + k44 * k14 * k12 - k25 * k44 * k0 * k14 + m2 * l2 * k5 * k23 * k14
-        - (l1 * k2 * k1 * k23 * k40 + l1 * k17 * k2 * k1 * k45)
-        + l1 * k44 * k2 * k1 * k18 + l1 * k21 * k41 * k2 * k1) / k24;
+    out[22] = (-(k24 * k18 * k25) - m2 * l2 * k0 * k27 * k22 - l1 * k4 * k24 * k8 * k26
+        + m2 * l2 * k0 * k31 * k18 - k32 * k25 * k22
+        - k34 * (-(k9 * k24 * k18) - k32 * k9 * k22) + l1 * k32 * k8 * k26 * k1
+        - (l1 * k21 * k4 * k8 * k31 + l1 * k21 * k8 * k27 * k1
+            + l1 * k4 * k11 * k8 * k27) + k32 * k18 * k29 + l1 * k30 * k32 * k4 * k8)
+        / k33;
+    out[23] = (m2 * l2 * k0 * k18 * k39 - m2 * l2 * u2 * u2 * k0 * k32 * k18
+        + k41 * k18 * k25 - k34 * k41 * k9 * k18 + m2 * l2 * k3 * k27 * k18
+        - (l1 * k4 * k8 * k27 * k40 + l1 * k21 * k4 * k8 * k39)
+        + l1 * k41 * k4 * k8 * k26 + l1 * k32 * k38 * k4 * k8) / k33;
     out[24] = 0.0;
-    out[25] = (m2 * l2 * k3 * k50 * k14 - l1 * k17 * k2 * k50 * k1
-        + l1 * k13 * k21 * k2 * k1 * k48 + k21 * k14 * k48) / k24;
-    out[26] = (l1 * k54 * k21 * k2 * k1 + m2 * l2 * k3 * k55 * k14
-        - l1 * k55 * k17 * k2 * k1 + k21 * k14 * k52) / k24;
-    out[27] = (l1 * k13 * k21 * k2 * k1 + k26 + m2 * l2 * k56 * k3 * k14
-        - l1 * k56 * k17 * k2 * k1) / k24;
+    out[25] = (m2 * l2 * k0 * k46 * k18 - l1 * k21 * k4 * k46 * k8
+        + l1 * k17 * k32 * k4 * k8 * k45 + k32 * k18 * k45) / k33;
+    out[26] = (l1 * k50 * k32 * k4 * k8 + m2 * l2 * k0 * k51 * k18
+        - l1 * k51 * k21 * k4 * k8 + k32 * k18 * k48) / k33;
+    out[27] = (l1 * k17 * k32 * k4 * k8 + k52 + m2 * l2 * k53 * k0 * k18
+        - l1 * k53 * k21 * k4 * k8) / k33;
     out[28] = 0.0;
-    out[29] = (k35 * k21 - (-(k21 * k32) - k37 * k14) * k27 - (k34 * k23 + k17 * k38)
-        - k37 * k18) / k26;
-    out[30] = (k44 * k18 - (k17 * k45 + k23 * k40) - k44 * k14 * k27 + k21 * k41) / k26;
+    out[29] = (k30 * k32 - (-(k32 * k22) - k24 * k18) * k54 - (k11 * k27 + k21 * k31)
+        - k24 * k26) / k52;
+    out[30] = (k41 * k26 - (k21 * k39 + k27 * k40) - k41 * k18 * k54 + k32 * k38) / k52;
     out[31] = 0.0;
-    out[32] = (k13 * k21 * k48 - k17 * k50) / k26;
-    out[33] = (-(k55 * k17) + k54 * k21) / k26;
-    out[34] = (k13 * k21 - k56 * k17) / k26;
+    out[32] = (k17 * k32 * k45 - k21 * k46) / k52;
+    out[33] = (-(k51 * k21) + k50 * k32) / k52;
+    out[34] = (k17 * k32 - k53 * k21) / k52;
     out[35] = 0.0;
-    out[36] = (-k38 - k28 * k37) / k22;
-    out[37] = (-k45 + k28 * k44) / k22;
+    out[36] = (-k31 - k56 * k24) / k55;
+    out[37] = (-k39 + k56 * k41) / k55;
     out[38] = 0.0;
-    out[39] = -k50 / k22;
-    out[40] = -k55 / k22;
-    out[41] = -k56 / k22;
+    out[39] = -k46 / k55;
+    out[40] = -k51 / k55;
+    out[41] = -k53 / k55;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in

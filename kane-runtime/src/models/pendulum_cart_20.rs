@@ -327,14 +327,14 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let k0 = ::libm::sin(q1);
+    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19 + m20);
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19 + m20);
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
+    let k5 = -(l2 * k3 * k4);
     let k6 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18) + (m19 + m20);
     let k7 = ::libm::sin(q3);
@@ -351,10 +351,10 @@ pub fn linear_system(
         + m19 + m20;
     let k16 = ::libm::sin(q6);
     let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
+    let k18 = ::libm::sin(q7);
+    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
         + m20;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k19 * k18);
+    let k20 = -(l7 * k18 * k19);
     let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
     let k22 = ::libm::sin(q8);
     let k23 = -(l8 * k21 * k22);
@@ -364,9 +364,9 @@ pub fn linear_system(
     let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
     let k28 = ::libm::sin(q10);
     let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k31 * k30);
+    let k30 = ::libm::sin(q11);
+    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k32 = -(l11 * k30 * k31);
     let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
     let k34 = ::libm::sin(q12);
     let k35 = -(l12 * k33 * k34);
@@ -382,417 +382,417 @@ pub fn linear_system(
     let k45 = m16 + m17 + m18 + m19 + m20;
     let k46 = ::libm::sin(q16);
     let k47 = -(l16 * k45 * k46);
-    let k48 = m17 + m18 + m19 + m20;
-    let k49 = ::libm::sin(q17);
-    let k50 = -(l17 * k49 * k48);
+    let k48 = ::libm::sin(q17);
+    let k49 = m17 + m18 + m19 + m20;
+    let k50 = -(l17 * k48 * k49);
     let k51 = m18 + m19 + m20;
     let k52 = ::libm::sin(q18);
     let k53 = -(l18 * k51 * k52);
-    let k54 = m19 + m20;
-    let k55 = ::libm::sin(q19);
-    let k56 = -(l19 * k55 * k54);
+    let k54 = ::libm::sin(q19);
+    let k55 = m19 + m20;
+    let k56 = -(l19 * k54 * k55);
     let k57 = ::libm::sin(q20);
     let k58 = -(m20 * l20 * k57);
-    let k59 = ::libm::cos(q1);
-    let k60 = ::libm::cos(q2);
-    let k61 = k4 * k59 - k60 * k1;
-    let k62 = l1 * l2 * (k60 * k59 + k4 * k1) * k3;
-    let k63 = ::libm::cos(q3);
-    let k64 = -(k63 * k1) + k7 * k59;
-    let k65 = l1 * l3 * (k7 * k1 + k63 * k59) * k6;
-    let k66 = ::libm::cos(q4);
-    let k67 = k10 * k59 - k66 * k1;
-    let k68 = l1 * l4 * k9 * (k66 * k59 + k1 * k10);
-    let k69 = ::libm::cos(q5);
-    let k70 = -(k69 * k1) + k13 * k59;
-    let k71 = l1 * l5 * k12 * (k69 * k59 + k1 * k13);
-    let k72 = ::libm::cos(q6);
-    let k73 = -(k72 * k1) + k16 * k59;
-    let k74 = l1 * l6 * k15 * (k16 * k1 + k72 * k59);
-    let k75 = ::libm::cos(q7);
-    let k76 = -(k75 * k1) + k19 * k59;
-    let k77 = l1 * l7 * (k19 * k1 + k75 * k59) * k18;
-    let k78 = ::libm::cos(q8);
-    let k79 = -(k78 * k1) + k22 * k59;
-    let k80 = l1 * l8 * k21 * (k1 * k22 + k78 * k59);
-    let k81 = ::libm::cos(q9);
-    let k82 = k25 * k59 - k81 * k1;
-    let k83 = l1 * l9 * k24 * (k1 * k25 + k81 * k59);
-    let k84 = ::libm::cos(q10);
-    let k85 = k28 * k59 - k1 * k84;
-    let k86 = l1 * l10 * (k59 * k84 + k28 * k1) * k27;
-    let k87 = ::libm::cos(q11);
-    let k88 = -(k1 * k87) + k31 * k59;
-    let k89 = l1 * l11 * (k31 * k1 + k87 * k59) * k30;
-    let k90 = ::libm::cos(q12);
-    let k91 = k34 * k59 - k90 * k1;
-    let k92 = l1 * l12 * k33 * (k90 * k59 + k34 * k1);
-    let k93 = ::libm::cos(q13);
-    let k94 = k37 * k59 - k93 * k1;
-    let k95 = l1 * l13 * k36 * (k93 * k59 + k37 * k1);
-    let k96 = ::libm::cos(q14);
-    let k97 = k59 * k40 - k96 * k1;
-    let k98 = l1 * l14 * k39 * (k96 * k59 + k1 * k40);
-    let k99 = ::libm::cos(q15);
-    let k100 = -(k1 * k99) + k43 * k59;
-    let k101 = l1 * l15 * (k43 * k1 + k99 * k59) * k42;
-    let k102 = ::libm::cos(q16);
-    let k103 = -(k102 * k1) + k46 * k59;
-    let k104 = l1 * l16 * k45 * (k46 * k1 + k102 * k59);
-    let k105 = ::libm::cos(q17);
-    let k106 = k49 * k59 - k105 * k1;
-    let k107 = l1 * l17 * (k1 * k49 + k105 * k59) * k48;
-    let k108 = ::libm::cos(q18);
-    let k109 = -(k1 * k108) + k52 * k59;
-    let k110 = l1 * l18 * k51 * (k1 * k52 + k108 * k59);
-    let k111 = ::libm::cos(q19);
-    let k112 = -(k111 * k1) + k55 * k59;
-    let k113 = l1 * l19 * (k55 * k1 + k111 * k59) * k54;
-    let k114 = ::libm::cos(q20);
-    let k115 = -(k1 * k114) + k57 * k59;
-    let k116 = m20 * l1 * l20 * (k1 * k57 + k114 * k59);
-    let k117 = -(k63 * k4) + k60 * k7;
-    let k118 = l2 * l3 * (k63 * k60 + k4 * k7) * k6;
-    let k119 = k60 * k10 - k4 * k66;
-    let k120 = l2 * l4 * k9 * (k4 * k10 + k60 * k66);
-    let k121 = -(k4 * k69) + k60 * k13;
-    let k122 = l2 * l5 * (k60 * k69 + k4 * k13) * k12;
-    let k123 = -(k4 * k72) + k60 * k16;
-    let k124 = l2 * l6 * k15 * (k60 * k72 + k16 * k4);
-    let k125 = k60 * k19 - k75 * k4;
-    let k126 = l2 * l7 * (k60 * k75 + k19 * k4) * k18;
-    let k127 = -(k78 * k4) + k60 * k22;
-    let k128 = l2 * l8 * k21 * (k4 * k22 + k60 * k78);
-    let k129 = k60 * k25 - k81 * k4;
-    let k130 = l2 * l9 * (k81 * k60 + k4 * k25) * k24;
-    let k131 = -(k4 * k84) + k60 * k28;
-    let k132 = l2 * l10 * k27 * (k60 * k84 + k4 * k28);
-    let k133 = -(k4 * k87) + k60 * k31;
-    let k134 = l2 * l11 * (k31 * k4 + k60 * k87) * k30;
-    let k135 = -(k4 * k90) + k60 * k34;
-    let k136 = l2 * l12 * k33 * (k4 * k34 + k60 * k90);
-    let k137 = -(k4 * k93) + k60 * k37;
-    let k138 = l2 * l13 * (k37 * k4 + k60 * k93) * k36;
-    let k139 = k60 * k40 - k4 * k96;
-    let k140 = l2 * l14 * (k4 * k40 + k60 * k96) * k39;
-    let k141 = k60 * k43 - k4 * k99;
-    let k142 = l2 * l15 * k42 * (k60 * k99 + k4 * k43);
-    let k143 = k60 * k46 - k4 * k102;
-    let k144 = l2 * l16 * k45 * (k60 * k102 + k4 * k46);
-    let k145 = -(k105 * k4) + k60 * k49;
-    let k146 = l2 * l17 * (k4 * k49 + k60 * k105) * k48;
-    let k147 = k60 * k52 - k4 * k108;
-    let k148 = l2 * l18 * (k60 * k108 + k4 * k52) * k51;
-    let k149 = k60 * k55 - k4 * k111;
-    let k150 = l2 * l19 * (k60 * k111 + k55 * k4) * k54;
-    let k151 = k60 * k57 - k4 * k114;
-    let k152 = m20 * l2 * l20 * (k4 * k57 + k60 * k114);
-    let k153 = k63 * k10 - k7 * k66;
-    let k154 = l3 * l4 * (k63 * k66 + k7 * k10) * k9;
-    let k155 = k63 * k13 - k69 * k7;
-    let k156 = l3 * l5 * k12 * (k7 * k13 + k63 * k69);
-    let k157 = k63 * k16 - k7 * k72;
-    let k158 = l3 * l6 * k15 * (k16 * k7 + k63 * k72);
-    let k159 = k63 * k19 - k75 * k7;
-    let k160 = l3 * l7 * (k19 * k7 + k63 * k75) * k18;
-    let k161 = k63 * k22 - k78 * k7;
-    let k162 = l3 * l8 * k21 * (k7 * k22 + k63 * k78);
-    let k163 = k63 * k25 - k81 * k7;
-    let k164 = l3 * l9 * k24 * (k7 * k25 + k81 * k63);
-    let k165 = -(k7 * k84) + k63 * k28;
-    let k166 = l3 * l10 * k27 * (k7 * k28 + k63 * k84);
-    let k167 = k63 * k31 - k7 * k87;
-    let k168 = l3 * l11 * k30 * (k31 * k7 + k63 * k87);
-    let k169 = -(k7 * k90) + k63 * k34;
-    let k170 = l3 * l12 * k33 * (k7 * k34 + k63 * k90);
-    let k171 = -(k93 * k7) + k63 * k37;
-    let k172 = l3 * l13 * k36 * (k37 * k7 + k63 * k93);
-    let k173 = k63 * k40 - k7 * k96;
-    let k174 = l3 * l14 * k39 * (k7 * k40 + k63 * k96);
-    let k175 = -(k7 * k99) + k63 * k43;
-    let k176 = l3 * l15 * (k63 * k99 + k7 * k43) * k42;
-    let k177 = -(k102 * k7) + k63 * k46;
-    let k178 = l3 * l16 * k45 * (k63 * k102 + k7 * k46);
-    let k179 = k63 * k49 - k105 * k7;
-    let k180 = l3 * l17 * (k7 * k49 + k63 * k105) * k48;
-    let k181 = k63 * k52 - k7 * k108;
-    let k182 = l3 * l18 * k51 * (k7 * k52 + k63 * k108);
-    let k183 = k63 * k55 - k7 * k111;
-    let k184 = l3 * l19 * (k63 * k111 + k55 * k7) * k54;
-    let k185 = k63 * k57 - k7 * k114;
-    let k186 = m20 * l3 * l20 * (k63 * k114 + k7 * k57);
-    let k187 = -(k69 * k10) + k66 * k13;
-    let k188 = l4 * l5 * (k69 * k66 + k10 * k13) * k12;
-    let k189 = k16 * k66 - k72 * k10;
-    let k190 = l4 * l6 * k15 * (k16 * k10 + k72 * k66);
-    let k191 = -(k75 * k10) + k19 * k66;
-    let k192 = l4 * l7 * (k75 * k66 + k19 * k10) * k18;
-    let k193 = k66 * k22 - k78 * k10;
-    let k194 = l4 * l8 * (k78 * k66 + k10 * k22) * k21;
-    let k195 = k66 * k25 - k81 * k10;
-    let k196 = l4 * l9 * k24 * (k25 * k10 + k81 * k66);
-    let k197 = -(k10 * k84) + k66 * k28;
-    let k198 = l4 * l10 * k27 * (k28 * k10 + k66 * k84);
-    let k199 = -(k10 * k87) + k31 * k66;
-    let k200 = l4 * l11 * (k31 * k10 + k66 * k87) * k30;
-    let k201 = -(k90 * k10) + k34 * k66;
-    let k202 = l4 * l12 * k33 * (k90 * k66 + k34 * k10);
-    let k203 = k37 * k66 - k93 * k10;
-    let k204 = l4 * l13 * (k37 * k10 + k93 * k66) * k36;
-    let k205 = k66 * k40 - k96 * k10;
-    let k206 = l4 * l14 * k39 * (k66 * k96 + k10 * k40);
-    let k207 = k43 * k66 - k10 * k99;
-    let k208 = l4 * l15 * (k43 * k10 + k66 * k99) * k42;
-    let k209 = k46 * k66 - k102 * k10;
-    let k210 = l4 * l16 * k45 * (k102 * k66 + k46 * k10);
-    let k211 = -(k105 * k10) + k66 * k49;
-    let k212 = l4 * l17 * (k49 * k10 + k105 * k66) * k48;
-    let k213 = -(k10 * k108) + k66 * k52;
-    let k214 = l4 * l18 * k51 * (k52 * k10 + k66 * k108);
-    let k215 = k55 * k66 - k111 * k10;
-    let k216 = l4 * l19 * (k66 * k111 + k55 * k10) * k54;
-    let k217 = k66 * k57 - k114 * k10;
-    let k218 = m20 * l4 * l20 * (k57 * k10 + k66 * k114);
-    let k219 = -(k72 * k13) + k16 * k69;
-    let k220 = l5 * l6 * k15 * (k16 * k13 + k69 * k72);
-    let k221 = -(k75 * k13) + k19 * k69;
-    let k222 = l5 * l7 * k18 * (k75 * k69 + k19 * k13);
-    let k223 = -(k78 * k13) + k69 * k22;
-    let k224 = l5 * l8 * k21 * (k78 * k69 + k13 * k22);
-    let k225 = k69 * k25 - k81 * k13;
-    let k226 = l5 * l9 * k24 * (k25 * k13 + k81 * k69);
-    let k227 = k69 * k28 - k13 * k84;
-    let k228 = l5 * l10 * k27 * (k69 * k84 + k28 * k13);
-    let k229 = -(k87 * k13) + k31 * k69;
-    let k230 = l5 * l11 * k30 * (k31 * k13 + k69 * k87);
-    let k231 = k69 * k34 - k90 * k13;
-    let k232 = l5 * l12 * k33 * (k34 * k13 + k69 * k90);
-    let k233 = -(k93 * k13) + k37 * k69;
-    let k234 = l5 * l13 * k36 * (k69 * k93 + k37 * k13);
-    let k235 = -(k96 * k13) + k69 * k40;
-    let k236 = l5 * l14 * (k13 * k40 + k69 * k96) * k39;
-    let k237 = k69 * k43 - k99 * k13;
-    let k238 = l5 * l15 * k42 * (k43 * k13 + k69 * k99);
-    let k239 = k69 * k46 - k102 * k13;
-    let k240 = l5 * l16 * k45 * (k46 * k13 + k69 * k102);
-    let k241 = k69 * k49 - k105 * k13;
-    let k242 = l5 * l17 * (k105 * k69 + k49 * k13) * k48;
-    let k243 = k69 * k52 - k108 * k13;
-    let k244 = l5 * l18 * k51 * (k52 * k13 + k69 * k108);
-    let k245 = k55 * k69 - k111 * k13;
-    let k246 = l5 * l19 * k54 * (k69 * k111 + k55 * k13);
-    let k247 = k69 * k57 - k114 * k13;
-    let k248 = m20 * l5 * l20 * (k69 * k114 + k57 * k13);
-    let k249 = -(k16 * k75) + k19 * k72;
-    let k250 = l6 * l7 * (k16 * k19 + k75 * k72) * k18;
-    let k251 = k72 * k22 - k78 * k16;
-    let k252 = l6 * l8 * (k78 * k72 + k16 * k22) * k21;
-    let k253 = -(k81 * k16) + k72 * k25;
-    let k254 = l6 * l9 * k24 * (k81 * k72 + k16 * k25);
-    let k255 = -(k16 * k84) + k72 * k28;
-    let k256 = l6 * l10 * k27 * (k72 * k84 + k16 * k28);
-    let k257 = -(k16 * k87) + k31 * k72;
-    let k258 = l6 * l11 * k30 * (k72 * k87 + k16 * k31);
-    let k259 = k72 * k34 - k16 * k90;
-    let k260 = l6 * l12 * k33 * (k90 * k72 + k16 * k34);
-    let k261 = -(k16 * k93) + k37 * k72;
-    let k262 = l6 * l13 * (k93 * k72 + k16 * k37) * k36;
-    let k263 = k72 * k40 - k16 * k96;
-    let k264 = l6 * l14 * (k72 * k96 + k16 * k40) * k39;
-    let k265 = -(k16 * k99) + k72 * k43;
-    let k266 = l6 * l15 * k42 * (k16 * k43 + k72 * k99);
-    let k267 = k72 * k46 - k16 * k102;
-    let k268 = l6 * l16 * k45 * (k16 * k46 + k102 * k72);
-    let k269 = k72 * k49 - k16 * k105;
-    let k270 = l6 * l17 * (k105 * k72 + k16 * k49) * k48;
-    let k271 = k72 * k52 - k16 * k108;
-    let k272 = l6 * l18 * (k16 * k52 + k72 * k108) * k51;
-    let k273 = -(k16 * k111) + k55 * k72;
-    let k274 = l6 * l19 * (k55 * k16 + k72 * k111) * k54;
-    let k275 = k72 * k57 - k16 * k114;
-    let k276 = m20 * l6 * l20 * (k72 * k114 + k16 * k57);
-    let k277 = k75 * k22 - k78 * k19;
-    let k278 = l7 * l8 * k21 * (k78 * k75 + k19 * k22);
-    let k279 = -(k81 * k19) + k75 * k25;
-    let k280 = l7 * l9 * k24 * (k19 * k25 + k81 * k75);
-    let k281 = -(k19 * k84) + k75 * k28;
-    let k282 = l7 * l10 * k27 * (k19 * k28 + k75 * k84);
-    let k283 = k31 * k75 - k19 * k87;
-    let k284 = l7 * l11 * (k31 * k19 + k75 * k87) * k30;
-    let k285 = -(k19 * k90) + k75 * k34;
-    let k286 = l7 * l12 * k33 * (k19 * k34 + k75 * k90);
-    let k287 = k37 * k75 - k19 * k93;
-    let k288 = l7 * l13 * k36 * (k19 * k37 + k75 * k93);
-    let k289 = -(k19 * k96) + k75 * k40;
-    let k290 = l7 * l14 * (k75 * k96 + k19 * k40) * k39;
-    let k291 = k75 * k43 - k19 * k99;
-    let k292 = l7 * l15 * k42 * (k75 * k99 + k19 * k43);
-    let k293 = -(k19 * k102) + k75 * k46;
-    let k294 = l7 * l16 * k45 * (k75 * k102 + k19 * k46);
-    let k295 = k75 * k49 - k19 * k105;
-    let k296 = l7 * l17 * (k105 * k75 + k19 * k49) * k48;
-    let k297 = -(k19 * k108) + k75 * k52;
-    let k298 = l7 * l18 * (k19 * k52 + k75 * k108) * k51;
-    let k299 = k55 * k75 - k19 * k111;
-    let k300 = l7 * l19 * (k55 * k19 + k75 * k111) * k54;
-    let k301 = k75 * k57 - k19 * k114;
-    let k302 = m20 * l7 * l20 * (k75 * k114 + k19 * k57);
-    let k303 = -(k81 * k22) + k78 * k25;
-    let k304 = l8 * l9 * k24 * (k81 * k78 + k25 * k22);
-    let k305 = k78 * k28 - k22 * k84;
-    let k306 = l8 * l10 * k27 * (k78 * k84 + k28 * k22);
-    let k307 = -(k87 * k22) + k78 * k31;
-    let k308 = l8 * l11 * k30 * (k31 * k22 + k78 * k87);
-    let k309 = -(k90 * k22) + k78 * k34;
-    let k310 = l8 * l12 * k33 * (k34 * k22 + k78 * k90);
-    let k311 = -(k93 * k22) + k78 * k37;
-    let k312 = l8 * l13 * k36 * (k37 * k22 + k78 * k93);
-    let k313 = -(k96 * k22) + k78 * k40;
-    let k314 = l8 * l14 * k39 * (k78 * k96 + k22 * k40);
-    let k315 = k78 * k43 - k99 * k22;
-    let k316 = l8 * l15 * k42 * (k78 * k99 + k43 * k22);
-    let k317 = k78 * k46 - k102 * k22;
-    let k318 = l8 * l16 * k45 * (k78 * k102 + k46 * k22);
-    let k319 = -(k105 * k22) + k78 * k49;
-    let k320 = l8 * l17 * (k78 * k105 + k49 * k22) * k48;
-    let k321 = k78 * k52 - k108 * k22;
-    let k322 = l8 * l18 * k51 * (k52 * k22 + k78 * k108);
-    let k323 = k78 * k55 - k111 * k22;
-    let k324 = l8 * l19 * (k78 * k111 + k55 * k22) * k54;
-    let k325 = k78 * k57 - k114 * k22;
-    let k326 = m20 * l8 * l20 * (k78 * k114 + k57 * k22);
-    let k327 = -(k25 * k84) + k81 * k28;
-    let k328 = l9 * l10 * (k28 * k25 + k81 * k84) * k27;
-    let k329 = -(k25 * k87) + k81 * k31;
-    let k330 = l9 * l11 * (k81 * k87 + k31 * k25) * k30;
-    let k331 = k81 * k34 - k90 * k25;
-    let k332 = l9 * l12 * k33 * (k34 * k25 + k81 * k90);
-    let k333 = -(k93 * k25) + k81 * k37;
-    let k334 = l9 * l13 * k36 * (k81 * k93 + k37 * k25);
-    let k335 = k81 * k40 - k96 * k25;
-    let k336 = l9 * l14 * (k81 * k96 + k25 * k40) * k39;
-    let k337 = -(k25 * k99) + k81 * k43;
-    let k338 = l9 * l15 * (k81 * k99 + k43 * k25) * k42;
-    let k339 = -(k102 * k25) + k81 * k46;
-    let k340 = l9 * l16 * k45 * (k81 * k102 + k46 * k25);
-    let k341 = k81 * k49 - k105 * k25;
-    let k342 = l9 * l17 * (k81 * k105 + k49 * k25) * k48;
-    let k343 = -(k25 * k108) + k81 * k52;
-    let k344 = l9 * l18 * k51 * (k81 * k108 + k52 * k25);
-    let k345 = -(k111 * k25) + k81 * k55;
-    let k346 = l9 * l19 * (k55 * k25 + k81 * k111) * k54;
-    let k347 = -(k114 * k25) + k81 * k57;
-    let k348 = m20 * l9 * l20 * (k57 * k25 + k81 * k114);
-    let k349 = -(k28 * k87) + k31 * k84;
-    let k350 = l10 * l11 * (k31 * k28 + k87 * k84) * k30;
-    let k351 = -(k90 * k28) + k34 * k84;
-    let k352 = l10 * l12 * k33 * (k34 * k28 + k90 * k84);
-    let k353 = -(k93 * k28) + k37 * k84;
-    let k354 = l10 * l13 * k36 * (k93 * k84 + k37 * k28);
-    let k355 = k40 * k84 - k96 * k28;
-    let k356 = l10 * l14 * k39 * (k28 * k40 + k96 * k84);
-    let k357 = -(k28 * k99) + k43 * k84;
-    let k358 = l10 * l15 * k42 * (k99 * k84 + k43 * k28);
-    let k359 = k46 * k84 - k102 * k28;
-    let k360 = l10 * l16 * k45 * (k46 * k28 + k102 * k84);
-    let k361 = -(k105 * k28) + k49 * k84;
-    let k362 = l10 * l17 * (k28 * k49 + k105 * k84) * k48;
-    let k363 = k52 * k84 - k28 * k108;
-    let k364 = l10 * l18 * (k108 * k84 + k28 * k52) * k51;
-    let k365 = k55 * k84 - k28 * k111;
-    let k366 = l10 * l19 * k54 * (k111 * k84 + k55 * k28);
-    let k367 = k57 * k84 - k28 * k114;
-    let k368 = m20 * l10 * l20 * (k28 * k57 + k114 * k84);
-    let k369 = k34 * k87 - k31 * k90;
-    let k370 = l11 * l12 * k33 * (k90 * k87 + k31 * k34);
-    let k371 = k37 * k87 - k31 * k93;
-    let k372 = l11 * l13 * k36 * (k31 * k37 + k93 * k87);
-    let k373 = k87 * k40 - k31 * k96;
-    let k374 = l11 * l14 * (k96 * k87 + k31 * k40) * k39;
-    let k375 = k43 * k87 - k31 * k99;
-    let k376 = l11 * l15 * k42 * (k87 * k99 + k31 * k43);
-    let k377 = -(k31 * k102) + k46 * k87;
-    let k378 = l11 * l16 * k45 * (k31 * k46 + k102 * k87);
-    let k379 = k49 * k87 - k31 * k105;
-    let k380 = l11 * l17 * (k105 * k87 + k31 * k49) * k48;
-    let k381 = -(k31 * k108) + k52 * k87;
-    let k382 = l11 * l18 * (k31 * k52 + k87 * k108) * k51;
-    let k383 = -(k31 * k111) + k55 * k87;
-    let k384 = l11 * l19 * (k55 * k31 + k111 * k87) * k54;
-    let k385 = k57 * k87 - k31 * k114;
-    let k386 = m20 * l11 * l20 * (k114 * k87 + k31 * k57);
-    let k387 = -(k93 * k34) + k37 * k90;
-    let k388 = l12 * l13 * k36 * (k37 * k34 + k93 * k90);
-    let k389 = k90 * k40 - k34 * k96;
-    let k390 = l12 * l14 * k39 * (k34 * k40 + k90 * k96);
-    let k391 = k90 * k43 - k34 * k99;
-    let k392 = l12 * l15 * k42 * (k90 * k99 + k34 * k43);
-    let k393 = k90 * k46 - k102 * k34;
-    let k394 = l12 * l16 * k45 * (k102 * k90 + k34 * k46);
-    let k395 = -(k105 * k34) + k90 * k49;
-    let k396 = l12 * l17 * (k34 * k49 + k105 * k90) * k48;
-    let k397 = -(k34 * k108) + k90 * k52;
-    let k398 = l12 * l18 * k51 * (k90 * k108 + k34 * k52);
-    let k399 = -(k34 * k111) + k55 * k90;
-    let k400 = l12 * l19 * (k55 * k34 + k90 * k111) * k54;
-    let k401 = -(k34 * k114) + k90 * k57;
-    let k402 = m20 * l12 * l20 * (k90 * k114 + k34 * k57);
-    let k403 = k93 * k40 - k37 * k96;
-    let k404 = l13 * l14 * (k37 * k40 + k93 * k96) * k39;
-    let k405 = k93 * k43 - k37 * k99;
-    let k406 = l13 * l15 * k42 * (k37 * k43 + k93 * k99);
-    let k407 = k93 * k46 - k37 * k102;
-    let k408 = l13 * l16 * k45 * (k93 * k102 + k37 * k46);
-    let k409 = -(k37 * k105) + k93 * k49;
-    let k410 = l13 * l17 * (k37 * k49 + k105 * k93) * k48;
-    let k411 = k93 * k52 - k37 * k108;
-    let k412 = l13 * l18 * k51 * (k93 * k108 + k37 * k52);
-    let k413 = k55 * k93 - k37 * k111;
-    let k414 = l13 * l19 * (k93 * k111 + k55 * k37) * k54;
-    let k415 = k93 * k57 - k37 * k114;
-    let k416 = m20 * l13 * l20 * (k37 * k57 + k93 * k114);
-    let k417 = -(k99 * k40) + k43 * k96;
-    let k418 = l14 * l15 * k42 * (k43 * k40 + k96 * k99);
-    let k419 = -(k102 * k40) + k46 * k96;
-    let k420 = l14 * l16 * k45 * (k46 * k40 + k102 * k96);
-    let k421 = k96 * k49 - k105 * k40;
-    let k422 = l14 * l17 * (k105 * k96 + k49 * k40) * k48;
-    let k423 = -(k108 * k40) + k96 * k52;
-    let k424 = l14 * l18 * k51 * (k96 * k108 + k52 * k40);
-    let k425 = -(k111 * k40) + k55 * k96;
-    let k426 = l14 * l19 * (k55 * k40 + k96 * k111) * k54;
-    let k427 = -(k114 * k40) + k96 * k57;
-    let k428 = m20 * l14 * l20 * (k96 * k114 + k57 * k40);
-    let k429 = -(k102 * k43) + k46 * k99;
-    let k430 = l15 * l16 * k45 * (k102 * k99 + k43 * k46);
-    let k431 = k49 * k99 - k105 * k43;
-    let k432 = l15 * l17 * (k105 * k99 + k43 * k49) * k48;
-    let k433 = -(k43 * k108) + k52 * k99;
-    let k434 = l15 * l18 * k51 * (k108 * k99 + k43 * k52);
-    let k435 = -(k43 * k111) + k55 * k99;
-    let k436 = l15 * l19 * (k55 * k43 + k111 * k99) * k54;
-    let k437 = -(k43 * k114) + k57 * k99;
-    let k438 = m20 * l15 * l20 * (k114 * k99 + k43 * k57);
-    let k439 = -(k105 * k46) + k102 * k49;
-    let k440 = l16 * l17 * (k105 * k102 + k46 * k49) * k48;
-    let k441 = k102 * k52 - k46 * k108;
-    let k442 = l16 * l18 * (k102 * k108 + k46 * k52) * k51;
-    let k443 = k55 * k102 - k46 * k111;
-    let k444 = l16 * l19 * (k102 * k111 + k55 * k46) * k54;
-    let k445 = k102 * k57 - k46 * k114;
-    let k446 = m20 * l16 * l20 * (k102 * k114 + k46 * k57);
-    let k447 = k105 * k52 - k49 * k108;
-    let k448 = l17 * l18 * (k105 * k108 + k52 * k49) * k51;
-    let k449 = -(k111 * k49) + k55 * k105;
-    let k450 = l17 * l19 * (k105 * k111 + k55 * k49) * k54;
-    let k451 = k105 * k57 - k114 * k49;
-    let k452 = m20 * l17 * l20 * (k105 * k114 + k57 * k49);
-    let k453 = k55 * k108 - k111 * k52;
-    let k454 = l18 * l19 * (k111 * k108 + k55 * k52) * k54;
-    let k455 = k57 * k108 - k52 * k114;
-    let k456 = m20 * l18 * l20 * (k114 * k108 + k57 * k52);
-    let k457 = -(k55 * k114) + k111 * k57;
-    let k458 = m20 * l19 * l20 * (k55 * k57 + k111 * k114);
+    let k59 = ::libm::cos(q2);
+    let k60 = ::libm::cos(q1);
+    let k61 = l1 * l2 * (k59 * k60 + k3 * k0) * k4;
+    let k62 = ::libm::cos(q3);
+    let k63 = l1 * l3 * (k7 * k0 + k62 * k60) * k6;
+    let k64 = ::libm::cos(q4);
+    let k65 = l1 * l4 * k9 * (k64 * k60 + k0 * k10);
+    let k66 = ::libm::cos(q5);
+    let k67 = l1 * l5 * k12 * (k66 * k60 + k0 * k13);
+    let k68 = ::libm::cos(q6);
+    let k69 = l1 * l6 * k15 * (k16 * k0 + k68 * k60);
+    let k70 = ::libm::cos(q7);
+    let k71 = l1 * l7 * (k18 * k0 + k70 * k60) * k19;
+    let k72 = ::libm::cos(q8);
+    let k73 = l1 * l8 * k21 * (k0 * k22 + k72 * k60);
+    let k74 = ::libm::cos(q9);
+    let k75 = l1 * l9 * k24 * (k0 * k25 + k74 * k60);
+    let k76 = ::libm::cos(q10);
+    let k77 = l1 * l10 * (k60 * k76 + k28 * k0) * k27;
+    let k78 = ::libm::cos(q11);
+    let k79 = l1 * l11 * (k30 * k0 + k78 * k60) * k31;
+    let k80 = ::libm::cos(q12);
+    let k81 = l1 * l12 * k33 * (k80 * k60 + k34 * k0);
+    let k82 = ::libm::cos(q13);
+    let k83 = l1 * l13 * k36 * (k82 * k60 + k37 * k0);
+    let k84 = ::libm::cos(q14);
+    let k85 = l1 * l14 * k39 * (k84 * k60 + k0 * k40);
+    let k86 = ::libm::cos(q15);
+    let k87 = l1 * l15 * (k43 * k0 + k86 * k60) * k42;
+    let k88 = ::libm::cos(q16);
+    let k89 = l1 * l16 * k45 * (k46 * k0 + k88 * k60);
+    let k90 = ::libm::cos(q17);
+    let k91 = l1 * l17 * (k0 * k48 + k90 * k60) * k49;
+    let k92 = ::libm::cos(q18);
+    let k93 = l1 * l18 * k51 * (k0 * k52 + k92 * k60);
+    let k94 = ::libm::cos(q19);
+    let k95 = l1 * l19 * (k54 * k0 + k94 * k60) * k55;
+    let k96 = ::libm::cos(q20);
+    let k97 = m20 * l1 * l20 * (k0 * k57 + k96 * k60);
+    let k98 = l2 * l3 * (k62 * k59 + k3 * k7) * k6;
+    let k99 = l2 * l4 * k9 * (k3 * k10 + k59 * k64);
+    let k100 = l2 * l5 * (k59 * k66 + k3 * k13) * k12;
+    let k101 = l2 * l6 * k15 * (k59 * k68 + k16 * k3);
+    let k102 = l2 * l7 * (k59 * k70 + k18 * k3) * k19;
+    let k103 = l2 * l8 * k21 * (k3 * k22 + k59 * k72);
+    let k104 = l2 * l9 * (k74 * k59 + k3 * k25) * k24;
+    let k105 = l2 * l10 * k27 * (k59 * k76 + k3 * k28);
+    let k106 = l2 * l11 * (k30 * k3 + k59 * k78) * k31;
+    let k107 = l2 * l12 * k33 * (k3 * k34 + k59 * k80);
+    let k108 = l2 * l13 * (k37 * k3 + k59 * k82) * k36;
+    let k109 = l2 * l14 * (k3 * k40 + k59 * k84) * k39;
+    let k110 = l2 * l15 * k42 * (k59 * k86 + k3 * k43);
+    let k111 = l2 * l16 * k45 * (k59 * k88 + k3 * k46);
+    let k112 = l2 * l17 * (k3 * k48 + k59 * k90) * k49;
+    let k113 = l2 * l18 * (k59 * k92 + k3 * k52) * k51;
+    let k114 = l2 * l19 * (k59 * k94 + k54 * k3) * k55;
+    let k115 = m20 * l2 * l20 * (k3 * k57 + k59 * k96);
+    let k116 = l3 * l4 * (k62 * k64 + k7 * k10) * k9;
+    let k117 = l3 * l5 * k12 * (k7 * k13 + k62 * k66);
+    let k118 = l3 * l6 * k15 * (k16 * k7 + k62 * k68);
+    let k119 = l3 * l7 * (k18 * k7 + k62 * k70) * k19;
+    let k120 = l3 * l8 * k21 * (k7 * k22 + k62 * k72);
+    let k121 = l3 * l9 * k24 * (k7 * k25 + k74 * k62);
+    let k122 = l3 * l10 * k27 * (k7 * k28 + k62 * k76);
+    let k123 = l3 * l11 * k31 * (k30 * k7 + k62 * k78);
+    let k124 = l3 * l12 * k33 * (k7 * k34 + k62 * k80);
+    let k125 = l3 * l13 * k36 * (k37 * k7 + k62 * k82);
+    let k126 = l3 * l14 * k39 * (k7 * k40 + k62 * k84);
+    let k127 = l3 * l15 * (k62 * k86 + k7 * k43) * k42;
+    let k128 = l3 * l16 * k45 * (k62 * k88 + k7 * k46);
+    let k129 = l3 * l17 * (k7 * k48 + k62 * k90) * k49;
+    let k130 = l3 * l18 * k51 * (k7 * k52 + k62 * k92);
+    let k131 = l3 * l19 * (k62 * k94 + k54 * k7) * k55;
+    let k132 = m20 * l3 * l20 * (k62 * k96 + k7 * k57);
+    let k133 = l4 * l5 * (k66 * k64 + k10 * k13) * k12;
+    let k134 = l4 * l6 * k15 * (k16 * k10 + k68 * k64);
+    let k135 = l4 * l7 * (k70 * k64 + k18 * k10) * k19;
+    let k136 = l4 * l8 * (k72 * k64 + k10 * k22) * k21;
+    let k137 = l4 * l9 * k24 * (k25 * k10 + k74 * k64);
+    let k138 = l4 * l10 * k27 * (k28 * k10 + k64 * k76);
+    let k139 = l4 * l11 * (k30 * k10 + k64 * k78) * k31;
+    let k140 = l4 * l12 * k33 * (k80 * k64 + k34 * k10);
+    let k141 = l4 * l13 * (k37 * k10 + k82 * k64) * k36;
+    let k142 = l4 * l14 * k39 * (k64 * k84 + k10 * k40);
+    let k143 = l4 * l15 * (k43 * k10 + k64 * k86) * k42;
+    let k144 = l4 * l16 * k45 * (k88 * k64 + k46 * k10);
+    let k145 = l4 * l17 * (k48 * k10 + k90 * k64) * k49;
+    let k146 = l4 * l18 * k51 * (k52 * k10 + k64 * k92);
+    let k147 = l4 * l19 * (k64 * k94 + k54 * k10) * k55;
+    let k148 = m20 * l4 * l20 * (k57 * k10 + k64 * k96);
+    let k149 = l5 * l6 * k15 * (k16 * k13 + k66 * k68);
+    let k150 = l5 * l7 * k19 * (k70 * k66 + k18 * k13);
+    let k151 = l5 * l8 * k21 * (k72 * k66 + k13 * k22);
+    let k152 = l5 * l9 * k24 * (k25 * k13 + k74 * k66);
+    let k153 = l5 * l10 * k27 * (k66 * k76 + k28 * k13);
+    let k154 = l5 * l11 * k31 * (k30 * k13 + k66 * k78);
+    let k155 = l5 * l12 * k33 * (k34 * k13 + k66 * k80);
+    let k156 = l5 * l13 * k36 * (k66 * k82 + k37 * k13);
+    let k157 = l5 * l14 * (k13 * k40 + k66 * k84) * k39;
+    let k158 = l5 * l15 * k42 * (k43 * k13 + k66 * k86);
+    let k159 = l5 * l16 * k45 * (k46 * k13 + k66 * k88);
+    let k160 = l5 * l17 * (k90 * k66 + k48 * k13) * k49;
+    let k161 = l5 * l18 * k51 * (k52 * k13 + k66 * k92);
+    let k162 = l5 * l19 * k55 * (k66 * k94 + k54 * k13);
+    let k163 = m20 * l5 * l20 * (k66 * k96 + k57 * k13);
+    let k164 = l6 * l7 * (k16 * k18 + k70 * k68) * k19;
+    let k165 = l6 * l8 * (k72 * k68 + k16 * k22) * k21;
+    let k166 = l6 * l9 * k24 * (k74 * k68 + k16 * k25);
+    let k167 = l6 * l10 * k27 * (k68 * k76 + k16 * k28);
+    let k168 = l6 * l11 * k31 * (k68 * k78 + k16 * k30);
+    let k169 = l6 * l12 * k33 * (k80 * k68 + k16 * k34);
+    let k170 = l6 * l13 * (k82 * k68 + k16 * k37) * k36;
+    let k171 = l6 * l14 * (k68 * k84 + k16 * k40) * k39;
+    let k172 = l6 * l15 * k42 * (k16 * k43 + k68 * k86);
+    let k173 = l6 * l16 * k45 * (k16 * k46 + k88 * k68);
+    let k174 = l6 * l17 * (k90 * k68 + k16 * k48) * k49;
+    let k175 = l6 * l18 * (k16 * k52 + k68 * k92) * k51;
+    let k176 = l6 * l19 * (k54 * k16 + k68 * k94) * k55;
+    let k177 = m20 * l6 * l20 * (k68 * k96 + k16 * k57);
+    let k178 = l7 * l8 * k21 * (k72 * k70 + k18 * k22);
+    let k179 = l7 * l9 * k24 * (k18 * k25 + k74 * k70);
+    let k180 = l7 * l10 * k27 * (k18 * k28 + k70 * k76);
+    let k181 = l7 * l11 * (k30 * k18 + k70 * k78) * k31;
+    let k182 = l7 * l12 * k33 * (k18 * k34 + k70 * k80);
+    let k183 = l7 * l13 * k36 * (k18 * k37 + k70 * k82);
+    let k184 = l7 * l14 * (k70 * k84 + k18 * k40) * k39;
+    let k185 = l7 * l15 * k42 * (k70 * k86 + k18 * k43);
+    let k186 = l7 * l16 * k45 * (k70 * k88 + k18 * k46);
+    let k187 = l7 * l17 * (k90 * k70 + k18 * k48) * k49;
+    let k188 = l7 * l18 * (k18 * k52 + k70 * k92) * k51;
+    let k189 = l7 * l19 * (k54 * k18 + k70 * k94) * k55;
+    let k190 = m20 * l7 * l20 * (k70 * k96 + k18 * k57);
+    let k191 = l8 * l9 * k24 * (k74 * k72 + k25 * k22);
+    let k192 = l8 * l10 * k27 * (k72 * k76 + k28 * k22);
+    let k193 = l8 * l11 * k31 * (k30 * k22 + k72 * k78);
+    let k194 = l8 * l12 * k33 * (k34 * k22 + k72 * k80);
+    let k195 = l8 * l13 * k36 * (k37 * k22 + k72 * k82);
+    let k196 = l8 * l14 * k39 * (k72 * k84 + k22 * k40);
+    let k197 = l8 * l15 * k42 * (k72 * k86 + k43 * k22);
+    let k198 = l8 * l16 * k45 * (k72 * k88 + k46 * k22);
+    let k199 = l8 * l17 * (k72 * k90 + k48 * k22) * k49;
+    let k200 = l8 * l18 * k51 * (k52 * k22 + k72 * k92);
+    let k201 = l8 * l19 * (k72 * k94 + k54 * k22) * k55;
+    let k202 = m20 * l8 * l20 * (k72 * k96 + k57 * k22);
+    let k203 = l9 * l10 * (k28 * k25 + k74 * k76) * k27;
+    let k204 = l9 * l11 * (k74 * k78 + k30 * k25) * k31;
+    let k205 = l9 * l12 * k33 * (k34 * k25 + k74 * k80);
+    let k206 = l9 * l13 * k36 * (k74 * k82 + k37 * k25);
+    let k207 = l9 * l14 * (k74 * k84 + k25 * k40) * k39;
+    let k208 = l9 * l15 * (k74 * k86 + k43 * k25) * k42;
+    let k209 = l9 * l16 * k45 * (k74 * k88 + k46 * k25);
+    let k210 = l9 * l17 * (k74 * k90 + k48 * k25) * k49;
+    let k211 = l9 * l18 * k51 * (k74 * k92 + k52 * k25);
+    let k212 = l9 * l19 * (k54 * k25 + k74 * k94) * k55;
+    let k213 = m20 * l9 * l20 * (k57 * k25 + k74 * k96);
+    let k214 = l10 * l11 * (k30 * k28 + k78 * k76) * k31;
+    let k215 = l10 * l12 * k33 * (k34 * k28 + k80 * k76);
+    let k216 = l10 * l13 * k36 * (k82 * k76 + k37 * k28);
+    let k217 = l10 * l14 * k39 * (k28 * k40 + k84 * k76);
+    let k218 = l10 * l15 * k42 * (k86 * k76 + k43 * k28);
+    let k219 = l10 * l16 * k45 * (k46 * k28 + k88 * k76);
+    let k220 = l10 * l17 * (k28 * k48 + k90 * k76) * k49;
+    let k221 = l10 * l18 * (k92 * k76 + k28 * k52) * k51;
+    let k222 = l10 * l19 * k55 * (k94 * k76 + k54 * k28);
+    let k223 = m20 * l10 * l20 * (k28 * k57 + k96 * k76);
+    let k224 = l11 * l12 * k33 * (k80 * k78 + k30 * k34);
+    let k225 = l11 * l13 * k36 * (k30 * k37 + k82 * k78);
+    let k226 = l11 * l14 * (k84 * k78 + k30 * k40) * k39;
+    let k227 = l11 * l15 * k42 * (k78 * k86 + k30 * k43);
+    let k228 = l11 * l16 * k45 * (k30 * k46 + k88 * k78);
+    let k229 = l11 * l17 * (k90 * k78 + k30 * k48) * k49;
+    let k230 = l11 * l18 * (k30 * k52 + k78 * k92) * k51;
+    let k231 = l11 * l19 * (k54 * k30 + k94 * k78) * k55;
+    let k232 = m20 * l11 * l20 * (k96 * k78 + k30 * k57);
+    let k233 = l12 * l13 * k36 * (k37 * k34 + k82 * k80);
+    let k234 = l12 * l14 * k39 * (k34 * k40 + k80 * k84);
+    let k235 = l12 * l15 * k42 * (k80 * k86 + k34 * k43);
+    let k236 = l12 * l16 * k45 * (k88 * k80 + k34 * k46);
+    let k237 = l12 * l17 * (k34 * k48 + k90 * k80) * k49;
+    let k238 = l12 * l18 * k51 * (k80 * k92 + k34 * k52);
+    let k239 = l12 * l19 * (k54 * k34 + k80 * k94) * k55;
+    let k240 = m20 * l12 * l20 * (k80 * k96 + k34 * k57);
+    let k241 = l13 * l14 * (k37 * k40 + k82 * k84) * k39;
+    let k242 = l13 * l15 * k42 * (k37 * k43 + k82 * k86);
+    let k243 = l13 * l16 * k45 * (k82 * k88 + k37 * k46);
+    let k244 = l13 * l17 * (k37 * k48 + k90 * k82) * k49;
+    let k245 = l13 * l18 * k51 * (k82 * k92 + k37 * k52);
+    let k246 = l13 * l19 * (k82 * k94 + k54 * k37) * k55;
+    let k247 = m20 * l13 * l20 * (k37 * k57 + k82 * k96);
+    let k248 = l14 * l15 * k42 * (k43 * k40 + k84 * k86);
+    let k249 = l14 * l16 * k45 * (k46 * k40 + k88 * k84);
+    let k250 = l14 * l17 * (k90 * k84 + k48 * k40) * k49;
+    let k251 = l14 * l18 * k51 * (k84 * k92 + k52 * k40);
+    let k252 = l14 * l19 * (k54 * k40 + k84 * k94) * k55;
+    let k253 = m20 * l14 * l20 * (k84 * k96 + k57 * k40);
+    let k254 = l15 * l16 * k45 * (k88 * k86 + k43 * k46);
+    let k255 = l15 * l17 * (k90 * k86 + k43 * k48) * k49;
+    let k256 = l15 * l18 * k51 * (k92 * k86 + k43 * k52);
+    let k257 = l15 * l19 * (k54 * k43 + k94 * k86) * k55;
+    let k258 = m20 * l15 * l20 * (k96 * k86 + k43 * k57);
+    let k259 = l16 * l17 * (k90 * k88 + k46 * k48) * k49;
+    let k260 = l16 * l18 * (k88 * k92 + k46 * k52) * k51;
+    let k261 = l16 * l19 * (k88 * k94 + k54 * k46) * k55;
+    let k262 = m20 * l16 * l20 * (k88 * k96 + k46 * k57);
+    let k263 = l17 * l18 * (k90 * k92 + k52 * k48) * k51;
+    let k264 = l17 * l19 * (k90 * k94 + k54 * k48) * k55;
+    let k265 = m20 * l17 * l20 * (k90 * k96 + k57 * k48);
+    let k266 = l18 * l19 * (k94 * k92 + k54 * k52) * k55;
+    let k267 = m20 * l18 * l20 * (k96 * k92 + k57 * k52);
+    let k268 = m20 * l19 * l20 * (k54 * k57 + k94 * k96);
+    let k269 = -(k0 * k78) + k30 * k60;
+    let k270 = k3 * k60 - k59 * k0;
+    let k271 = -(k72 * k0) + k22 * k60;
+    let k272 = -(k66 * k0) + k13 * k60;
+    let k273 = -(k0 * k86) + k43 * k60;
+    let k274 = -(k62 * k0) + k7 * k60;
+    let k275 = k60 * k40 - k84 * k0;
+    let k276 = k28 * k60 - k0 * k76;
+    let k277 = k10 * k60 - k64 * k0;
+    let k278 = k37 * k60 - k82 * k0;
+    let k279 = -(k70 * k0) + k18 * k60;
+    let k280 = -(k68 * k0) + k16 * k60;
+    let k281 = k25 * k60 - k74 * k0;
+    let k282 = -(k88 * k0) + k46 * k60;
+    let k283 = -(k0 * k96) + k57 * k60;
+    let k284 = -(k0 * k92) + k52 * k60;
+    let k285 = k34 * k60 - k80 * k0;
+    let k286 = -(k94 * k0) + k54 * k60;
+    let k287 = k48 * k60 - k90 * k0;
+    let k288 = k59 * k46 - k3 * k88;
+    let k289 = k59 * k10 - k3 * k64;
+    let k290 = -(k3 * k76) + k59 * k28;
+    let k291 = -(k3 * k66) + k59 * k13;
+    let k292 = -(k90 * k3) + k59 * k48;
+    let k293 = -(k3 * k82) + k59 * k37;
+    let k294 = -(k3 * k80) + k59 * k34;
+    let k295 = k59 * k54 - k3 * k94;
+    let k296 = -(k3 * k68) + k59 * k16;
+    let k297 = k59 * k18 - k70 * k3;
+    let k298 = -(k3 * k78) + k59 * k30;
+    let k299 = k59 * k25 - k74 * k3;
+    let k300 = -(k62 * k3) + k59 * k7;
+    let k301 = k59 * k40 - k3 * k84;
+    let k302 = -(k72 * k3) + k59 * k22;
+    let k303 = k59 * k43 - k3 * k86;
+    let k304 = k59 * k52 - k3 * k92;
+    let k305 = k59 * k57 - k3 * k96;
+    let k306 = k62 * k54 - k7 * k94;
+    let k307 = -(k7 * k86) + k62 * k43;
+    let k308 = k62 * k30 - k7 * k78;
+    let k309 = -(k82 * k7) + k62 * k37;
+    let k310 = k62 * k10 - k7 * k64;
+    let k311 = k62 * k22 - k72 * k7;
+    let k312 = k62 * k13 - k66 * k7;
+    let k313 = k62 * k18 - k70 * k7;
+    let k314 = -(k7 * k80) + k62 * k34;
+    let k315 = -(k7 * k76) + k62 * k28;
+    let k316 = k62 * k16 - k7 * k68;
+    let k317 = k62 * k25 - k74 * k7;
+    let k318 = k62 * k40 - k7 * k84;
+    let k319 = k62 * k48 - k90 * k7;
+    let k320 = k62 * k52 - k7 * k92;
+    let k321 = -(k88 * k7) + k62 * k46;
+    let k322 = k62 * k57 - k7 * k96;
+    let k323 = k64 * k22 - k72 * k10;
+    let k324 = -(k10 * k78) + k30 * k64;
+    let k325 = k37 * k64 - k82 * k10;
+    let k326 = k16 * k64 - k68 * k10;
+    let k327 = -(k70 * k10) + k18 * k64;
+    let k328 = -(k10 * k76) + k64 * k28;
+    let k329 = -(k80 * k10) + k34 * k64;
+    let k330 = k43 * k64 - k10 * k86;
+    let k331 = k64 * k25 - k74 * k10;
+    let k332 = -(k90 * k10) + k64 * k48;
+    let k333 = -(k66 * k10) + k64 * k13;
+    let k334 = k54 * k64 - k94 * k10;
+    let k335 = k64 * k40 - k84 * k10;
+    let k336 = -(k10 * k92) + k64 * k52;
+    let k337 = k46 * k64 - k88 * k10;
+    let k338 = k64 * k57 - k96 * k10;
+    let k339 = k66 * k25 - k74 * k13;
+    let k340 = -(k72 * k13) + k66 * k22;
+    let k341 = -(k68 * k13) + k16 * k66;
+    let k342 = k66 * k28 - k13 * k76;
+    let k343 = k66 * k52 - k92 * k13;
+    let k344 = -(k82 * k13) + k37 * k66;
+    let k345 = k66 * k46 - k88 * k13;
+    let k346 = -(k78 * k13) + k30 * k66;
+    let k347 = k66 * k43 - k86 * k13;
+    let k348 = k66 * k34 - k80 * k13;
+    let k349 = -(k84 * k13) + k66 * k40;
+    let k350 = -(k70 * k13) + k18 * k66;
+    let k351 = k54 * k66 - k94 * k13;
+    let k352 = k66 * k48 - k90 * k13;
+    let k353 = k66 * k57 - k96 * k13;
+    let k354 = -(k74 * k16) + k68 * k25;
+    let k355 = k68 * k52 - k16 * k92;
+    let k356 = k68 * k22 - k72 * k16;
+    let k357 = k68 * k34 - k16 * k80;
+    let k358 = -(k16 * k78) + k30 * k68;
+    let k359 = -(k16 * k70) + k18 * k68;
+    let k360 = -(k16 * k86) + k68 * k43;
+    let k361 = k68 * k40 - k16 * k84;
+    let k362 = -(k16 * k76) + k68 * k28;
+    let k363 = k68 * k46 - k16 * k88;
+    let k364 = k68 * k48 - k16 * k90;
+    let k365 = k68 * k57 - k16 * k96;
+    let k366 = -(k16 * k82) + k37 * k68;
+    let k367 = -(k16 * k94) + k54 * k68;
+    let k368 = k70 * k22 - k72 * k18;
+    let k369 = k37 * k70 - k18 * k82;
+    let k370 = -(k18 * k76) + k70 * k28;
+    let k371 = k30 * k70 - k18 * k78;
+    let k372 = -(k74 * k18) + k70 * k25;
+    let k373 = -(k18 * k80) + k70 * k34;
+    let k374 = -(k18 * k84) + k70 * k40;
+    let k375 = k70 * k43 - k18 * k86;
+    let k376 = -(k18 * k92) + k70 * k52;
+    let k377 = -(k18 * k88) + k70 * k46;
+    let k378 = k70 * k57 - k18 * k96;
+    let k379 = k54 * k70 - k18 * k94;
+    let k380 = k70 * k48 - k18 * k90;
+    let k381 = -(k84 * k22) + k72 * k40;
+    let k382 = k72 * k28 - k22 * k76;
+    let k383 = -(k82 * k22) + k72 * k37;
+    let k384 = -(k80 * k22) + k72 * k34;
+    let k385 = -(k78 * k22) + k72 * k30;
+    let k386 = -(k74 * k22) + k72 * k25;
+    let k387 = -(k90 * k22) + k72 * k48;
+    let k388 = k72 * k57 - k96 * k22;
+    let k389 = k72 * k43 - k86 * k22;
+    let k390 = k72 * k46 - k88 * k22;
+    let k391 = k72 * k54 - k94 * k22;
+    let k392 = k72 * k52 - k92 * k22;
+    let k393 = -(k88 * k25) + k74 * k46;
+    let k394 = k74 * k34 - k80 * k25;
+    let k395 = -(k25 * k78) + k74 * k30;
+    let k396 = -(k25 * k86) + k74 * k43;
+    let k397 = -(k25 * k76) + k74 * k28;
+    let k398 = -(k82 * k25) + k74 * k37;
+    let k399 = k74 * k40 - k84 * k25;
+    let k400 = k74 * k48 - k90 * k25;
+    let k401 = -(k94 * k25) + k74 * k54;
+    let k402 = -(k25 * k92) + k74 * k52;
+    let k403 = -(k96 * k25) + k74 * k57;
+    let k404 = -(k82 * k28) + k37 * k76;
+    let k405 = -(k80 * k28) + k34 * k76;
+    let k406 = k46 * k76 - k88 * k28;
+    let k407 = -(k28 * k78) + k30 * k76;
+    let k408 = k52 * k76 - k28 * k92;
+    let k409 = k40 * k76 - k84 * k28;
+    let k410 = k54 * k76 - k28 * k94;
+    let k411 = -(k90 * k28) + k48 * k76;
+    let k412 = -(k28 * k86) + k43 * k76;
+    let k413 = k57 * k76 - k28 * k96;
+    let k414 = k78 * k40 - k30 * k84;
+    let k415 = k43 * k78 - k30 * k86;
+    let k416 = -(k30 * k94) + k54 * k78;
+    let k417 = k34 * k78 - k30 * k80;
+    let k418 = -(k30 * k88) + k46 * k78;
+    let k419 = -(k30 * k92) + k52 * k78;
+    let k420 = k57 * k78 - k30 * k96;
+    let k421 = k48 * k78 - k30 * k90;
+    let k422 = k37 * k78 - k30 * k82;
+    let k423 = -(k90 * k34) + k80 * k48;
+    let k424 = -(k34 * k92) + k80 * k52;
+    let k425 = -(k82 * k34) + k37 * k80;
+    let k426 = k80 * k43 - k34 * k86;
+    let k427 = k80 * k40 - k34 * k84;
+    let k428 = k80 * k46 - k88 * k34;
+    let k429 = -(k34 * k94) + k54 * k80;
+    let k430 = -(k34 * k96) + k80 * k57;
+    let k431 = k82 * k40 - k37 * k84;
+    let k432 = k82 * k46 - k37 * k88;
+    let k433 = k54 * k82 - k37 * k94;
+    let k434 = k82 * k43 - k37 * k86;
+    let k435 = k82 * k52 - k37 * k92;
+    let k436 = -(k37 * k90) + k82 * k48;
+    let k437 = k82 * k57 - k37 * k96;
+    let k438 = -(k86 * k40) + k43 * k84;
+    let k439 = -(k88 * k40) + k46 * k84;
+    let k440 = -(k92 * k40) + k84 * k52;
+    let k441 = -(k96 * k40) + k84 * k57;
+    let k442 = k84 * k48 - k90 * k40;
+    let k443 = -(k94 * k40) + k54 * k84;
+    let k444 = -(k88 * k43) + k46 * k86;
+    let k445 = -(k43 * k92) + k52 * k86;
+    let k446 = k48 * k86 - k90 * k43;
+    let k447 = -(k43 * k94) + k54 * k86;
+    let k448 = -(k43 * k96) + k57 * k86;
+    let k449 = k54 * k88 - k46 * k94;
+    let k450 = k88 * k57 - k46 * k96;
+    let k451 = -(k90 * k46) + k88 * k48;
+    let k452 = k88 * k52 - k46 * k92;
+    let k453 = -(k94 * k48) + k54 * k90;
+    let k454 = k90 * k52 - k48 * k92;
+    let k455 = k90 * k57 - k96 * k48;
+    let k456 = k57 * k92 - k52 * k96;
+    let k457 = k54 * k92 - k94 * k52;
+    let k458 = -(k54 * k96) + k94 * k57;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
     t_matrix[0][1] = k2;
@@ -816,1956 +816,1957 @@ pub fn linear_system(
     t_matrix[0][19] = k56;
     t_matrix[0][20] = k58;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k62;
-    t_matrix[1][3] = k65;
-    t_matrix[1][4] = k68;
-    t_matrix[1][5] = k71;
-    t_matrix[1][6] = k74;
-    t_matrix[1][7] = k77;
-    t_matrix[1][8] = k80;
-    t_matrix[1][9] = k83;
-    t_matrix[1][10] = k86;
-    t_matrix[1][11] = k89;
-    t_matrix[1][12] = k92;
-    t_matrix[1][13] = k95;
-    t_matrix[1][14] = k98;
-    t_matrix[1][15] = k101;
-    t_matrix[1][16] = k104;
-    t_matrix[1][17] = k107;
-    t_matrix[1][18] = k110;
-    t_matrix[1][19] = k113;
-    t_matrix[1][20] = k116;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k61;
+    t_matrix[1][3] = k63;
+    t_matrix[1][4] = k65;
+    t_matrix[1][5] = k67;
+    t_matrix[1][6] = k69;
+    t_matrix[1][7] = k71;
+    t_matrix[1][8] = k73;
+    t_matrix[1][9] = k75;
+    t_matrix[1][10] = k77;
+    t_matrix[1][11] = k79;
+    t_matrix[1][12] = k81;
+    t_matrix[1][13] = k83;
+    t_matrix[1][14] = k85;
+    t_matrix[1][15] = k87;
+    t_matrix[1][16] = k89;
+    t_matrix[1][17] = k91;
+    t_matrix[1][18] = k93;
+    t_matrix[1][19] = k95;
+    t_matrix[1][20] = k97;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k62;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k118;
-    t_matrix[2][4] = k120;
-    t_matrix[2][5] = k122;
-    t_matrix[2][6] = k124;
-    t_matrix[2][7] = k126;
-    t_matrix[2][8] = k128;
-    t_matrix[2][9] = k130;
-    t_matrix[2][10] = k132;
-    t_matrix[2][11] = k134;
-    t_matrix[2][12] = k136;
-    t_matrix[2][13] = k138;
-    t_matrix[2][14] = k140;
-    t_matrix[2][15] = k142;
-    t_matrix[2][16] = k144;
-    t_matrix[2][17] = k146;
-    t_matrix[2][18] = k148;
-    t_matrix[2][19] = k150;
-    t_matrix[2][20] = k152;
+    t_matrix[2][1] = k61;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k98;
+    t_matrix[2][4] = k99;
+    t_matrix[2][5] = k100;
+    t_matrix[2][6] = k101;
+    t_matrix[2][7] = k102;
+    t_matrix[2][8] = k103;
+    t_matrix[2][9] = k104;
+    t_matrix[2][10] = k105;
+    t_matrix[2][11] = k106;
+    t_matrix[2][12] = k107;
+    t_matrix[2][13] = k108;
+    t_matrix[2][14] = k109;
+    t_matrix[2][15] = k110;
+    t_matrix[2][16] = k111;
+    t_matrix[2][17] = k112;
+    t_matrix[2][18] = k113;
+    t_matrix[2][19] = k114;
+    t_matrix[2][20] = k115;
     t_matrix[3][0] = k8;
-    t_matrix[3][1] = k65;
-    t_matrix[3][2] = k118;
+    t_matrix[3][1] = k63;
+    t_matrix[3][2] = k98;
     t_matrix[3][3] = l3 * l3 * k6;
-    t_matrix[3][4] = k154;
-    t_matrix[3][5] = k156;
-    t_matrix[3][6] = k158;
-    t_matrix[3][7] = k160;
-    t_matrix[3][8] = k162;
-    t_matrix[3][9] = k164;
-    t_matrix[3][10] = k166;
-    t_matrix[3][11] = k168;
-    t_matrix[3][12] = k170;
-    t_matrix[3][13] = k172;
-    t_matrix[3][14] = k174;
-    t_matrix[3][15] = k176;
-    t_matrix[3][16] = k178;
-    t_matrix[3][17] = k180;
-    t_matrix[3][18] = k182;
-    t_matrix[3][19] = k184;
-    t_matrix[3][20] = k186;
+    t_matrix[3][4] = k116;
+    t_matrix[3][5] = k117;
+    t_matrix[3][6] = k118;
+    t_matrix[3][7] = k119;
+    t_matrix[3][8] = k120;
+    t_matrix[3][9] = k121;
+    t_matrix[3][10] = k122;
+    t_matrix[3][11] = k123;
+    t_matrix[3][12] = k124;
+    t_matrix[3][13] = k125;
+    t_matrix[3][14] = k126;
+    t_matrix[3][15] = k127;
+    t_matrix[3][16] = k128;
+    t_matrix[3][17] = k129;
+    t_matrix[3][18] = k130;
+    t_matrix[3][19] = k131;
+    t_matrix[3][20] = k132;
     t_matrix[4][0] = k11;
-    t_matrix[4][1] = k68;
-    t_matrix[4][2] = k120;
-    t_matrix[4][3] = k154;
+    t_matrix[4][1] = k65;
+    t_matrix[4][2] = k99;
+    t_matrix[4][3] = k116;
     t_matrix[4][4] = l4 * l4 * k9;
-    t_matrix[4][5] = k188;
-    t_matrix[4][6] = k190;
-    t_matrix[4][7] = k192;
-    t_matrix[4][8] = k194;
-    t_matrix[4][9] = k196;
-    t_matrix[4][10] = k198;
-    t_matrix[4][11] = k200;
-    t_matrix[4][12] = k202;
-    t_matrix[4][13] = k204;
-    t_matrix[4][14] = k206;
-    t_matrix[4][15] = k208;
-    t_matrix[4][16] = k210;
-    t_matrix[4][17] = k212;
-    t_matrix[4][18] = k214;
-    t_matrix[4][19] = k216;
-    t_matrix[4][20] = k218;
+    t_matrix[4][5] = k133;
+    t_matrix[4][6] = k134;
+    t_matrix[4][7] = k135;
+    t_matrix[4][8] = k136;
+    t_matrix[4][9] = k137;
+    t_matrix[4][10] = k138;
+    t_matrix[4][11] = k139;
+    t_matrix[4][12] = k140;
+    t_matrix[4][13] = k141;
+    t_matrix[4][14] = k142;
+    t_matrix[4][15] = k143;
+    t_matrix[4][16] = k144;
+    t_matrix[4][17] = k145;
+    t_matrix[4][18] = k146;
+    t_matrix[4][19] = k147;
+    t_matrix[4][20] = k148;
     t_matrix[5][0] = k14;
-    t_matrix[5][1] = k71;
-    t_matrix[5][2] = k122;
-    t_matrix[5][3] = k156;
-    t_matrix[5][4] = k188;
+    t_matrix[5][1] = k67;
+    t_matrix[5][2] = k100;
+    t_matrix[5][3] = k117;
+    t_matrix[5][4] = k133;
     t_matrix[5][5] = l5 * l5 * k12;
-    t_matrix[5][6] = k220;
-    t_matrix[5][7] = k222;
-    t_matrix[5][8] = k224;
-    t_matrix[5][9] = k226;
-    t_matrix[5][10] = k228;
-    t_matrix[5][11] = k230;
-    t_matrix[5][12] = k232;
-    t_matrix[5][13] = k234;
-    t_matrix[5][14] = k236;
-    t_matrix[5][15] = k238;
-    t_matrix[5][16] = k240;
-    t_matrix[5][17] = k242;
-    t_matrix[5][18] = k244;
-    t_matrix[5][19] = k246;
-    t_matrix[5][20] = k248;
+    t_matrix[5][6] = k149;
+    t_matrix[5][7] = k150;
+    t_matrix[5][8] = k151;
+    t_matrix[5][9] = k152;
+    t_matrix[5][10] = k153;
+    t_matrix[5][11] = k154;
+    t_matrix[5][12] = k155;
+    t_matrix[5][13] = k156;
+    t_matrix[5][14] = k157;
+    t_matrix[5][15] = k158;
+    t_matrix[5][16] = k159;
+    t_matrix[5][17] = k160;
+    t_matrix[5][18] = k161;
+    t_matrix[5][19] = k162;
+    t_matrix[5][20] = k163;
     t_matrix[6][0] = k17;
-    t_matrix[6][1] = k74;
-    t_matrix[6][2] = k124;
-    t_matrix[6][3] = k158;
-    t_matrix[6][4] = k190;
-    t_matrix[6][5] = k220;
+    t_matrix[6][1] = k69;
+    t_matrix[6][2] = k101;
+    t_matrix[6][3] = k118;
+    t_matrix[6][4] = k134;
+    t_matrix[6][5] = k149;
     t_matrix[6][6] = l6 * l6 * k15;
-    t_matrix[6][7] = k250;
-    t_matrix[6][8] = k252;
-    t_matrix[6][9] = k254;
-    t_matrix[6][10] = k256;
-    t_matrix[6][11] = k258;
-    t_matrix[6][12] = k260;
-    t_matrix[6][13] = k262;
-    t_matrix[6][14] = k264;
-    t_matrix[6][15] = k266;
-    t_matrix[6][16] = k268;
-    t_matrix[6][17] = k270;
-    t_matrix[6][18] = k272;
-    t_matrix[6][19] = k274;
-    t_matrix[6][20] = k276;
+    t_matrix[6][7] = k164;
+    t_matrix[6][8] = k165;
+    t_matrix[6][9] = k166;
+    t_matrix[6][10] = k167;
+    t_matrix[6][11] = k168;
+    t_matrix[6][12] = k169;
+    t_matrix[6][13] = k170;
+    t_matrix[6][14] = k171;
+    t_matrix[6][15] = k172;
+    t_matrix[6][16] = k173;
+    t_matrix[6][17] = k174;
+    t_matrix[6][18] = k175;
+    t_matrix[6][19] = k176;
+    t_matrix[6][20] = k177;
     t_matrix[7][0] = k20;
-    t_matrix[7][1] = k77;
-    t_matrix[7][2] = k126;
-    t_matrix[7][3] = k160;
-    t_matrix[7][4] = k192;
-    t_matrix[7][5] = k222;
-    t_matrix[7][6] = k250;
-    t_matrix[7][7] = l7 * l7 * k18;
-    t_matrix[7][8] = k278;
-    t_matrix[7][9] = k280;
-    t_matrix[7][10] = k282;
-    t_matrix[7][11] = k284;
-    t_matrix[7][12] = k286;
-    t_matrix[7][13] = k288;
-    t_matrix[7][14] = k290;
-    t_matrix[7][15] = k292;
-    t_matrix[7][16] = k294;
-    t_matrix[7][17] = k296;
-    t_matrix[7][18] = k298;
-    t_matrix[7][19] = k300;
-    t_matrix[7][20] = k302;
+    t_matrix[7][1] = k71;
+    t_matrix[7][2] = k102;
+    t_matrix[7][3] = k119;
+    t_matrix[7][4] = k135;
+    t_matrix[7][5] = k150;
+    t_matrix[7][6] = k164;
+    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][8] = k178;
+    t_matrix[7][9] = k179;
+    t_matrix[7][10] = k180;
+    t_matrix[7][11] = k181;
+    t_matrix[7][12] = k182;
+    t_matrix[7][13] = k183;
+    t_matrix[7][14] = k184;
+    t_matrix[7][15] = k185;
+    t_matrix[7][16] = k186;
+    t_matrix[7][17] = k187;
+    t_matrix[7][18] = k188;
+    t_matrix[7][19] = k189;
+    t_matrix[7][20] = k190;
     t_matrix[8][0] = k23;
-    t_matrix[8][1] = k80;
-    t_matrix[8][2] = k128;
-    t_matrix[8][3] = k162;
-    t_matrix[8][4] = k194;
-    t_matrix[8][5] = k224;
-    t_matrix[8][6] = k252;
-    t_matrix[8][7] = k278;
+    t_matrix[8][1] = k73;
+    t_matrix[8][2] = k103;
+    t_matrix[8][3] = k120;
+    t_matrix[8][4] = k136;
+    t_matrix[8][5] = k151;
+    t_matrix[8][6] = k165;
+    t_matrix[8][7] = k178;
     t_matrix[8][8] = l8 * l8 * k21;
-    t_matrix[8][9] = k304;
-    t_matrix[8][10] = k306;
-    t_matrix[8][11] = k308;
-    t_matrix[8][12] = k310;
-    t_matrix[8][13] = k312;
-    t_matrix[8][14] = k314;
-    t_matrix[8][15] = k316;
-    t_matrix[8][16] = k318;
-    t_matrix[8][17] = k320;
-    t_matrix[8][18] = k322;
-    t_matrix[8][19] = k324;
-    t_matrix[8][20] = k326;
+    t_matrix[8][9] = k191;
+    t_matrix[8][10] = k192;
+    t_matrix[8][11] = k193;
+    t_matrix[8][12] = k194;
+    t_matrix[8][13] = k195;
+    t_matrix[8][14] = k196;
+    t_matrix[8][15] = k197;
+    t_matrix[8][16] = k198;
+    t_matrix[8][17] = k199;
+    t_matrix[8][18] = k200;
+    t_matrix[8][19] = k201;
+    t_matrix[8][20] = k202;
     t_matrix[9][0] = k26;
-    t_matrix[9][1] = k83;
-    t_matrix[9][2] = k130;
-    t_matrix[9][3] = k164;
-    t_matrix[9][4] = k196;
-    t_matrix[9][5] = k226;
-    t_matrix[9][6] = k254;
-    t_matrix[9][7] = k280;
-    t_matrix[9][8] = k304;
+    t_matrix[9][1] = k75;
+    t_matrix[9][2] = k104;
+    t_matrix[9][3] = k121;
+    t_matrix[9][4] = k137;
+    t_matrix[9][5] = k152;
+    t_matrix[9][6] = k166;
+    t_matrix[9][7] = k179;
+    t_matrix[9][8] = k191;
     t_matrix[9][9] = l9 * l9 * k24;
-    t_matrix[9][10] = k328;
-    t_matrix[9][11] = k330;
-    t_matrix[9][12] = k332;
-    t_matrix[9][13] = k334;
-    t_matrix[9][14] = k336;
-    t_matrix[9][15] = k338;
-    t_matrix[9][16] = k340;
-    t_matrix[9][17] = k342;
-    t_matrix[9][18] = k344;
-    t_matrix[9][19] = k346;
-    t_matrix[9][20] = k348;
+    t_matrix[9][10] = k203;
+    t_matrix[9][11] = k204;
+    t_matrix[9][12] = k205;
+    t_matrix[9][13] = k206;
+    t_matrix[9][14] = k207;
+    t_matrix[9][15] = k208;
+    t_matrix[9][16] = k209;
+    t_matrix[9][17] = k210;
+    t_matrix[9][18] = k211;
+    t_matrix[9][19] = k212;
+    t_matrix[9][20] = k213;
     t_matrix[10][0] = k29;
-    t_matrix[10][1] = k86;
-    t_matrix[10][2] = k132;
-    t_matrix[10][3] = k166;
-    t_matrix[10][4] = k198;
-    t_matrix[10][5] = k228;
-    t_matrix[10][6] = k256;
-    t_matrix[10][7] = k282;
-    t_matrix[10][8] = k306;
-    t_matrix[10][9] = k328;
+    t_matrix[10][1] = k77;
+    t_matrix[10][2] = k105;
+    t_matrix[10][3] = k122;
+    t_matrix[10][4] = k138;
+    t_matrix[10][5] = k153;
+    t_matrix[10][6] = k167;
+    t_matrix[10][7] = k180;
+    t_matrix[10][8] = k192;
+    t_matrix[10][9] = k203;
     t_matrix[10][10] = l10 * l10 * k27;
-    t_matrix[10][11] = k350;
-    t_matrix[10][12] = k352;
-    t_matrix[10][13] = k354;
-    t_matrix[10][14] = k356;
-    t_matrix[10][15] = k358;
-    t_matrix[10][16] = k360;
-    t_matrix[10][17] = k362;
-    t_matrix[10][18] = k364;
-    t_matrix[10][19] = k366;
-    t_matrix[10][20] = k368;
+    t_matrix[10][11] = k214;
+    t_matrix[10][12] = k215;
+    t_matrix[10][13] = k216;
+    t_matrix[10][14] = k217;
+    t_matrix[10][15] = k218;
+    t_matrix[10][16] = k219;
+    t_matrix[10][17] = k220;
+    t_matrix[10][18] = k221;
+    t_matrix[10][19] = k222;
+    t_matrix[10][20] = k223;
     t_matrix[11][0] = k32;
-    t_matrix[11][1] = k89;
-    t_matrix[11][2] = k134;
-    t_matrix[11][3] = k168;
-    t_matrix[11][4] = k200;
-    t_matrix[11][5] = k230;
-    t_matrix[11][6] = k258;
-    t_matrix[11][7] = k284;
-    t_matrix[11][8] = k308;
-    t_matrix[11][9] = k330;
-    t_matrix[11][10] = k350;
-    t_matrix[11][11] = l11 * l11 * k30;
-    t_matrix[11][12] = k370;
-    t_matrix[11][13] = k372;
-    t_matrix[11][14] = k374;
-    t_matrix[11][15] = k376;
-    t_matrix[11][16] = k378;
-    t_matrix[11][17] = k380;
-    t_matrix[11][18] = k382;
-    t_matrix[11][19] = k384;
-    t_matrix[11][20] = k386;
+    t_matrix[11][1] = k79;
+    t_matrix[11][2] = k106;
+    t_matrix[11][3] = k123;
+    t_matrix[11][4] = k139;
+    t_matrix[11][5] = k154;
+    t_matrix[11][6] = k168;
+    t_matrix[11][7] = k181;
+    t_matrix[11][8] = k193;
+    t_matrix[11][9] = k204;
+    t_matrix[11][10] = k214;
+    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][12] = k224;
+    t_matrix[11][13] = k225;
+    t_matrix[11][14] = k226;
+    t_matrix[11][15] = k227;
+    t_matrix[11][16] = k228;
+    t_matrix[11][17] = k229;
+    t_matrix[11][18] = k230;
+    t_matrix[11][19] = k231;
+    t_matrix[11][20] = k232;
     t_matrix[12][0] = k35;
-    t_matrix[12][1] = k92;
-    t_matrix[12][2] = k136;
-    t_matrix[12][3] = k170;
-    t_matrix[12][4] = k202;
-    t_matrix[12][5] = k232;
-    t_matrix[12][6] = k260;
-    t_matrix[12][7] = k286;
-    t_matrix[12][8] = k310;
-    t_matrix[12][9] = k332;
-    t_matrix[12][10] = k352;
-    t_matrix[12][11] = k370;
+    t_matrix[12][1] = k81;
+    t_matrix[12][2] = k107;
+    t_matrix[12][3] = k124;
+    t_matrix[12][4] = k140;
+    t_matrix[12][5] = k155;
+    t_matrix[12][6] = k169;
+    t_matrix[12][7] = k182;
+    t_matrix[12][8] = k194;
+    t_matrix[12][9] = k205;
+    t_matrix[12][10] = k215;
+    t_matrix[12][11] = k224;
     t_matrix[12][12] = l12 * l12 * k33;
-    t_matrix[12][13] = k388;
-    t_matrix[12][14] = k390;
-    t_matrix[12][15] = k392;
-    t_matrix[12][16] = k394;
-    t_matrix[12][17] = k396;
-    t_matrix[12][18] = k398;
-    t_matrix[12][19] = k400;
-    t_matrix[12][20] = k402;
+    t_matrix[12][13] = k233;
+    t_matrix[12][14] = k234;
+    t_matrix[12][15] = k235;
+    t_matrix[12][16] = k236;
+    t_matrix[12][17] = k237;
+    t_matrix[12][18] = k238;
+    t_matrix[12][19] = k239;
+    t_matrix[12][20] = k240;
     t_matrix[13][0] = k38;
-    t_matrix[13][1] = k95;
-    t_matrix[13][2] = k138;
-    t_matrix[13][3] = k172;
-    t_matrix[13][4] = k204;
-    t_matrix[13][5] = k234;
-    t_matrix[13][6] = k262;
-    t_matrix[13][7] = k288;
-    t_matrix[13][8] = k312;
-    t_matrix[13][9] = k334;
-    t_matrix[13][10] = k354;
-    t_matrix[13][11] = k372;
-    t_matrix[13][12] = k388;
+    t_matrix[13][1] = k83;
+    t_matrix[13][2] = k108;
+    t_matrix[13][3] = k125;
+    t_matrix[13][4] = k141;
+    t_matrix[13][5] = k156;
+    t_matrix[13][6] = k170;
+    t_matrix[13][7] = k183;
+    t_matrix[13][8] = k195;
+    t_matrix[13][9] = k206;
+    t_matrix[13][10] = k216;
+    t_matrix[13][11] = k225;
+    t_matrix[13][12] = k233;
     t_matrix[13][13] = l13 * l13 * k36;
-    t_matrix[13][14] = k404;
-    t_matrix[13][15] = k406;
-    t_matrix[13][16] = k408;
-    t_matrix[13][17] = k410;
-    t_matrix[13][18] = k412;
-    t_matrix[13][19] = k414;
-    t_matrix[13][20] = k416;
+    t_matrix[13][14] = k241;
+    t_matrix[13][15] = k242;
+    t_matrix[13][16] = k243;
+    t_matrix[13][17] = k244;
+    t_matrix[13][18] = k245;
+    t_matrix[13][19] = k246;
+    t_matrix[13][20] = k247;
     t_matrix[14][0] = k41;
-    t_matrix[14][1] = k98;
-    t_matrix[14][2] = k140;
-    t_matrix[14][3] = k174;
-    t_matrix[14][4] = k206;
-    t_matrix[14][5] = k236;
-    t_matrix[14][6] = k264;
-    t_matrix[14][7] = k290;
-    t_matrix[14][8] = k314;
-    t_matrix[14][9] = k336;
-    t_matrix[14][10] = k356;
-    t_matrix[14][11] = k374;
-    t_matrix[14][12] = k390;
-    t_matrix[14][13] = k404;
+    t_matrix[14][1] = k85;
+    t_matrix[14][2] = k109;
+    t_matrix[14][3] = k126;
+    t_matrix[14][4] = k142;
+    t_matrix[14][5] = k157;
+    t_matrix[14][6] = k171;
+    t_matrix[14][7] = k184;
+    t_matrix[14][8] = k196;
+    t_matrix[14][9] = k207;
+    t_matrix[14][10] = k217;
+    t_matrix[14][11] = k226;
+    t_matrix[14][12] = k234;
+    t_matrix[14][13] = k241;
     t_matrix[14][14] = l14 * l14 * k39;
-    t_matrix[14][15] = k418;
-    t_matrix[14][16] = k420;
-    t_matrix[14][17] = k422;
-    t_matrix[14][18] = k424;
-    t_matrix[14][19] = k426;
-    t_matrix[14][20] = k428;
+    t_matrix[14][15] = k248;
+    t_matrix[14][16] = k249;
+    t_matrix[14][17] = k250;
+    t_matrix[14][18] = k251;
+    t_matrix[14][19] = k252;
+    t_matrix[14][20] = k253;
     t_matrix[15][0] = k44;
-    t_matrix[15][1] = k101;
-    t_matrix[15][2] = k142;
-    t_matrix[15][3] = k176;
-    t_matrix[15][4] = k208;
-    t_matrix[15][5] = k238;
-    t_matrix[15][6] = k266;
-    t_matrix[15][7] = k292;
-    t_matrix[15][8] = k316;
-    t_matrix[15][9] = k338;
-    t_matrix[15][10] = k358;
-    t_matrix[15][11] = k376;
-    t_matrix[15][12] = k392;
-    t_matrix[15][13] = k406;
-    t_matrix[15][14] = k418;
+    t_matrix[15][1] = k87;
+    t_matrix[15][2] = k110;
+    t_matrix[15][3] = k127;
+    t_matrix[15][4] = k143;
+    t_matrix[15][5] = k158;
+    t_matrix[15][6] = k172;
+    t_matrix[15][7] = k185;
+    t_matrix[15][8] = k197;
+    t_matrix[15][9] = k208;
+    t_matrix[15][10] = k218;
+    t_matrix[15][11] = k227;
+    t_matrix[15][12] = k235;
+    t_matrix[15][13] = k242;
+    t_matrix[15][14] = k248;
     t_matrix[15][15] = l15 * l15 * k42;
-    t_matrix[15][16] = k430;
-    t_matrix[15][17] = k432;
-    t_matrix[15][18] = k434;
-    t_matrix[15][19] = k436;
-    t_matrix[15][20] = k438;
+    t_matrix[15][16] = k254;
+    t_matrix[15][17] = k255;
+    t_matrix[15][18] = k256;
+    t_matrix[15][19] = k257;
+    t_matrix[15][20] = k258;
     t_matrix[16][0] = k47;
-    t_matrix[16][1] = k104;
-    t_matrix[16][2] = k144;
-    t_matrix[16][3] = k178;
-    t_matrix[16][4] = k210;
-    t_matrix[16][5] = k240;
-    t_matrix[16][6] = k268;
-    t_matrix[16][7] = k294;
-    t_matrix[16][8] = k318;
-    t_matrix[16][9] = k340;
-    t_matrix[16][10] = k360;
-    t_matrix[16][11] = k378;
-    t_matrix[16][12] = k394;
-    t_matrix[16][13] = k408;
-    t_matrix[16][14] = k420;
-    t_matrix[16][15] = k430;
+    t_matrix[16][1] = k89;
+    t_matrix[16][2] = k111;
+    t_matrix[16][3] = k128;
+    t_matrix[16][4] = k144;
+    t_matrix[16][5] = k159;
+    t_matrix[16][6] = k173;
+    t_matrix[16][7] = k186;
+    t_matrix[16][8] = k198;
+    t_matrix[16][9] = k209;
+    t_matrix[16][10] = k219;
+    t_matrix[16][11] = k228;
+    t_matrix[16][12] = k236;
+    t_matrix[16][13] = k243;
+    t_matrix[16][14] = k249;
+    t_matrix[16][15] = k254;
     t_matrix[16][16] = l16 * l16 * k45;
-    t_matrix[16][17] = k440;
-    t_matrix[16][18] = k442;
-    t_matrix[16][19] = k444;
-    t_matrix[16][20] = k446;
+    t_matrix[16][17] = k259;
+    t_matrix[16][18] = k260;
+    t_matrix[16][19] = k261;
+    t_matrix[16][20] = k262;
     t_matrix[17][0] = k50;
-    t_matrix[17][1] = k107;
-    t_matrix[17][2] = k146;
-    t_matrix[17][3] = k180;
-    t_matrix[17][4] = k212;
-    t_matrix[17][5] = k242;
-    t_matrix[17][6] = k270;
-    t_matrix[17][7] = k296;
-    t_matrix[17][8] = k320;
-    t_matrix[17][9] = k342;
-    t_matrix[17][10] = k362;
-    t_matrix[17][11] = k380;
-    t_matrix[17][12] = k396;
-    t_matrix[17][13] = k410;
-    t_matrix[17][14] = k422;
-    t_matrix[17][15] = k432;
-    t_matrix[17][16] = k440;
-    t_matrix[17][17] = l17 * l17 * k48;
-    t_matrix[17][18] = k448;
-    t_matrix[17][19] = k450;
-    t_matrix[17][20] = k452;
+    t_matrix[17][1] = k91;
+    t_matrix[17][2] = k112;
+    t_matrix[17][3] = k129;
+    t_matrix[17][4] = k145;
+    t_matrix[17][5] = k160;
+    t_matrix[17][6] = k174;
+    t_matrix[17][7] = k187;
+    t_matrix[17][8] = k199;
+    t_matrix[17][9] = k210;
+    t_matrix[17][10] = k220;
+    t_matrix[17][11] = k229;
+    t_matrix[17][12] = k237;
+    t_matrix[17][13] = k244;
+    t_matrix[17][14] = k250;
+    t_matrix[17][15] = k255;
+    t_matrix[17][16] = k259;
+    t_matrix[17][17] = l17 * l17 * k49;
+    t_matrix[17][18] = k263;
+    t_matrix[17][19] = k264;
+    t_matrix[17][20] = k265;
     t_matrix[18][0] = k53;
-    t_matrix[18][1] = k110;
-    t_matrix[18][2] = k148;
-    t_matrix[18][3] = k182;
-    t_matrix[18][4] = k214;
-    t_matrix[18][5] = k244;
-    t_matrix[18][6] = k272;
-    t_matrix[18][7] = k298;
-    t_matrix[18][8] = k322;
-    t_matrix[18][9] = k344;
-    t_matrix[18][10] = k364;
-    t_matrix[18][11] = k382;
-    t_matrix[18][12] = k398;
-    t_matrix[18][13] = k412;
-    t_matrix[18][14] = k424;
-    t_matrix[18][15] = k434;
-    t_matrix[18][16] = k442;
-    t_matrix[18][17] = k448;
+    t_matrix[18][1] = k93;
+    t_matrix[18][2] = k113;
+    t_matrix[18][3] = k130;
+    t_matrix[18][4] = k146;
+    t_matrix[18][5] = k161;
+    t_matrix[18][6] = k175;
+    t_matrix[18][7] = k188;
+    t_matrix[18][8] = k200;
+    t_matrix[18][9] = k211;
+    t_matrix[18][10] = k221;
+    t_matrix[18][11] = k230;
+    t_matrix[18][12] = k238;
+    t_matrix[18][13] = k245;
+    t_matrix[18][14] = k251;
+    t_matrix[18][15] = k256;
+    t_matrix[18][16] = k260;
+    t_matrix[18][17] = k263;
     t_matrix[18][18] = l18 * l18 * k51;
-    t_matrix[18][19] = k454;
-    t_matrix[18][20] = k456;
+    t_matrix[18][19] = k266;
+    t_matrix[18][20] = k267;
     t_matrix[19][0] = k56;
-    t_matrix[19][1] = k113;
-    t_matrix[19][2] = k150;
-    t_matrix[19][3] = k184;
-    t_matrix[19][4] = k216;
-    t_matrix[19][5] = k246;
-    t_matrix[19][6] = k274;
-    t_matrix[19][7] = k300;
-    t_matrix[19][8] = k324;
-    t_matrix[19][9] = k346;
-    t_matrix[19][10] = k366;
-    t_matrix[19][11] = k384;
-    t_matrix[19][12] = k400;
-    t_matrix[19][13] = k414;
-    t_matrix[19][14] = k426;
-    t_matrix[19][15] = k436;
-    t_matrix[19][16] = k444;
-    t_matrix[19][17] = k450;
-    t_matrix[19][18] = k454;
-    t_matrix[19][19] = l19 * l19 * k54;
-    t_matrix[19][20] = k458;
+    t_matrix[19][1] = k95;
+    t_matrix[19][2] = k114;
+    t_matrix[19][3] = k131;
+    t_matrix[19][4] = k147;
+    t_matrix[19][5] = k162;
+    t_matrix[19][6] = k176;
+    t_matrix[19][7] = k189;
+    t_matrix[19][8] = k201;
+    t_matrix[19][9] = k212;
+    t_matrix[19][10] = k222;
+    t_matrix[19][11] = k231;
+    t_matrix[19][12] = k239;
+    t_matrix[19][13] = k246;
+    t_matrix[19][14] = k252;
+    t_matrix[19][15] = k257;
+    t_matrix[19][16] = k261;
+    t_matrix[19][17] = k264;
+    t_matrix[19][18] = k266;
+    t_matrix[19][19] = l19 * l19 * k55;
+    t_matrix[19][20] = k268;
     t_matrix[20][0] = k58;
-    t_matrix[20][1] = k116;
-    t_matrix[20][2] = k152;
-    t_matrix[20][3] = k186;
-    t_matrix[20][4] = k218;
-    t_matrix[20][5] = k248;
-    t_matrix[20][6] = k276;
-    t_matrix[20][7] = k302;
-    t_matrix[20][8] = k326;
-    t_matrix[20][9] = k348;
-    t_matrix[20][10] = k368;
-    t_matrix[20][11] = k386;
-    t_matrix[20][12] = k402;
-    t_matrix[20][13] = k416;
-    t_matrix[20][14] = k428;
-    t_matrix[20][15] = k438;
-    t_matrix[20][16] = k446;
-    t_matrix[20][17] = k452;
-    t_matrix[20][18] = k456;
-    t_matrix[20][19] = k458;
+    t_matrix[20][1] = k97;
+    t_matrix[20][2] = k115;
+    t_matrix[20][3] = k132;
+    t_matrix[20][4] = k148;
+    t_matrix[20][5] = k163;
+    t_matrix[20][6] = k177;
+    t_matrix[20][7] = k190;
+    t_matrix[20][8] = k202;
+    t_matrix[20][9] = k213;
+    t_matrix[20][10] = k223;
+    t_matrix[20][11] = k232;
+    t_matrix[20][12] = k240;
+    t_matrix[20][13] = k247;
+    t_matrix[20][14] = k253;
+    t_matrix[20][15] = k258;
+    t_matrix[20][16] = k262;
+    t_matrix[20][17] = k265;
+    t_matrix[20][18] = k267;
+    t_matrix[20][19] = k268;
     t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = (F + m20 * l12 * u12 * u12 * k90 + m17 * l7 * u7 * u7 * k75
-        + m17 * l10 * u10 * u10 * k84 + m4 * l4 * u4 * u4 * k66
-        + m14 * l9 * u9 * u9 * k81 + m19 * l17 * u17 * u17 * k105
-        + m11 * l1 * u1 * u1 * k59 + m17 * l8 * u8 * u8 * k78 + m11 * l3 * u3 * u3 * k63
-        + m18 * l16 * u16 * u16 * k102 + m12 * l2 * u2 * u2 * k60
-        + m19 * l14 * u14 * u14 * k96 + m3 * l3 * u3 * u3 * k63
-        + m19 * l10 * u10 * u10 * k84 + m2 * l1 * u1 * u1 * k59)
-        + (m6 * l3 * u3 * u3 * k63 + m19 * l8 * u8 * u8 * k78 + m16 * l2 * u2 * u2 * k60
-            + m14 * l13 * u13 * u13 * k93 + m1 * l1 * u1 * u1 * k59
-            + m5 * l1 * u1 * u1 * k59 + m20 * l10 * u10 * u10 * k84
-            + m12 * l8 * u8 * u8 * k78 + m16 * l13 * u13 * u13 * k93
-            + m10 * l1 * u1 * u1 * k59 + m12 * l11 * u11 * u11 * k87
-            + m13 * l6 * u6 * u6 * k72 + m15 * l6 * u6 * u6 * k72
-            + m6 * l2 * u2 * u2 * k60 + m5 * l4 * u4 * u4 * k66
-            + m16 * l7 * u7 * u7 * k75)
-        + (m17 * l1 * u1 * u1 * k59 + m20 * l18 * u18 * u18 * k108
-            + m7 * l3 * u3 * u3 * k63 + m16 * l4 * u4 * u4 * k66
-            + m10 * l6 * u6 * u6 * k72 + m19 * l6 * u6 * u6 * k72
-            + m3 * l1 * u1 * u1 * k59 + m11 * l5 * u5 * u5 * k69
-            + m15 * l5 * u5 * u5 * k69 + m10 * l9 * u9 * u9 * k81
-            + m18 * l18 * u18 * u18 * k108 + m15 * l11 * u11 * u11 * k87
-            + m8 * l6 * u6 * u6 * k72 + m20 * l15 * u15 * u15 * k99
-            + m16 * l16 * u16 * u16 * k102 + m9 * l4 * u4 * u4 * k66)
-        + (m14 * l1 * u1 * u1 * k59 + m14 * l14 * u14 * u14 * k96
-            + m8 * l5 * u5 * u5 * k69 + m9 * l8 * u8 * u8 * k78
-            + m18 * l13 * u13 * u13 * k93 + m12 * l12 * u12 * u12 * k90
-            + m14 * l2 * u2 * u2 * k60 + m8 * l2 * u2 * u2 * k60
-            + m15 * l1 * u1 * u1 * k59 + m14 * l10 * u10 * u10 * k84
-            + m16 * l15 * u15 * u15 * k99 + m20 * l5 * u5 * u5 * k69
-            + m15 * l9 * u9 * u9 * k81 + m16 * l8 * u8 * u8 * k78
-            + m10 * l2 * u2 * u2 * k60 + m15 * l15 * u15 * u15 * k99)
-        + (m17 * l17 * u17 * u17 * k105 + m17 * l15 * u15 * u15 * k99
-            + m8 * l3 * u3 * u3 * k63 + m19 * l3 * u3 * u3 * k63
-            + m5 * l2 * u2 * u2 * k60 + m17 * l4 * u4 * u4 * k66
-            + m8 * l1 * u1 * u1 * k59 + m20 * l14 * u14 * u14 * k96
-            + m18 * l5 * u5 * u5 * k69 + m18 * l6 * u6 * u6 * k72
-            + m16 * l14 * u14 * u14 * k96 + m19 * l2 * u2 * u2 * k60
-            + m17 * l12 * u12 * u12 * k90 + m19 * l1 * u1 * u1 * k59
-            + m7 * l7 * u7 * u7 * k75 + m7 * l5 * u5 * u5 * k69)
-        + (m7 * l1 * u1 * u1 * k59 + m18 * l11 * u11 * u11 * k87
-            + m17 * l3 * u3 * u3 * k63 + m11 * l10 * u10 * u10 * k84
-            + m14 * l5 * u5 * u5 * k69 + m13 * l7 * u7 * u7 * k75
-            + m15 * l10 * u10 * u10 * k84 + m4 * l3 * u3 * u3 * k63
-            + m4 * l1 * u1 * u1 * k59 + m17 * l11 * u11 * u11 * k87
-            + m16 * l1 * u1 * u1 * k59 + m17 * l9 * u9 * u9 * k81
-            + m19 * l15 * u15 * u15 * k99 + m18 * l17 * u17 * u17 * k105
-            + m20 * l3 * u3 * u3 * k63 + m12 * l5 * u5 * u5 * k69)
-        + (m12 * l7 * u7 * u7 * k75 + m20 * l11 * u11 * u11 * k87
-            + m15 * l13 * u13 * u13 * k93 + m8 * l7 * u7 * u7 * k75
-            + m13 * l11 * u11 * u11 * k87 + m15 * l3 * u3 * u3 * k63
-            + m16 * l9 * u9 * u9 * k81 + m7 * l4 * u4 * u4 * k66
-            + m7 * l6 * u6 * u6 * k72 + m17 * l5 * u5 * u5 * k69
-            + m15 * l2 * u2 * u2 * k60 + m17 * l13 * u13 * u13 * k93
-            + m18 * l10 * u10 * u10 * k84 + m14 * l6 * u6 * u6 * k72
-            + m18 * l2 * u2 * u2 * k60 + m6 * l4 * u4 * u4 * k66)
-        + (m20 * l6 * u6 * u6 * k72 + m11 * l8 * u8 * u8 * k78 + m17 * l6 * u6 * u6 * k72
-            + m20 * l8 * u8 * u8 * k78 + m18 * l7 * u7 * u7 * k75
-            + m4 * l2 * u2 * u2 * k60 + m5 * l5 * u5 * u5 * k69
-            + m12 * l1 * u1 * u1 * k59 + m18 * l3 * u3 * u3 * k63
-            + m20 * l1 * u1 * u1 * k59 + m14 * l3 * u3 * u3 * k63
-            + m20 * l13 * u13 * u13 * k93 + m15 * l8 * u8 * u8 * k78
-            + m10 * l5 * u5 * u5 * k69 + m10 * l7 * u7 * u7 * k75
-            + m19 * l12 * u12 * u12 * k90)
-        + (m2 * l2 * u2 * u2 * k60 + m6 * l5 * u5 * u5 * k69 + m18 * l9 * u9 * u9 * k81
-            + m14 * l4 * u4 * u4 * k66 + m14 * l8 * u8 * u8 * k78
-            + m13 * l13 * u13 * u13 * k93 + m13 * l9 * u9 * u9 * k81
-            + m19 * l19 * u19 * u19 * k111 + m11 * l6 * u6 * u6 * k72
-            + m20 * l19 * u19 * u19 * k111 + m19 * l5 * u5 * u5 * k69
-            + m18 * l8 * u8 * u8 * k78 + m10 * l4 * u4 * u4 * k66
-            + m11 * l9 * u9 * u9 * k81 + m13 * l1 * u1 * u1 * k59
-            + m16 * l6 * u6 * u6 * k72)
-        + (m9 * l6 * u6 * u6 * k72 + m20 * l16 * u16 * u16 * k102
-            + m9 * l5 * u5 * u5 * k69 + m18 * l12 * u12 * u12 * k90
-            + m13 * l3 * u3 * u3 * k63 + m9 * l2 * u2 * u2 * k60
-            + m6 * l6 * u6 * u6 * k72 + m15 * l12 * u12 * u12 * k90
-            + m13 * l8 * u8 * u8 * k78 + m20 * l2 * u2 * u2 * k60
-            + m11 * l2 * u2 * u2 * k60 + m12 * l6 * u6 * u6 * k72
-            + m18 * l1 * u1 * u1 * k59 + m16 * l3 * u3 * u3 * k63
-            + m13 * l5 * u5 * u5 * k69 + m17 * l14 * u14 * u14 * k96)
-        + (m9 * l3 * u3 * u3 * k63 + m20 * l9 * u9 * u9 * k81 + m11 * l7 * u7 * u7 * k75
-            + m8 * l4 * u4 * u4 * k66 + m18 * l14 * u14 * u14 * k96
-            + m8 * l8 * u8 * u8 * k78 + m9 * l1 * u1 * u1 * k59
-            + m16 * l11 * u11 * u11 * k87 + m19 * l9 * u9 * u9 * k81
-            + m11 * l4 * u4 * u4 * k66 + m12 * l4 * u4 * u4 * k66
-            + m16 * l12 * u12 * u12 * k90 + m12 * l10 * u10 * u10 * k84
-            + m14 * l12 * u12 * u12 * k90 + m6 * l1 * u1 * u1 * k59
-            + m19 * l11 * u11 * u11 * k87)
-        + (m16 * l5 * u5 * u5 * k69 + m17 * l16 * u16 * u16 * k102
-            + m14 * l7 * u7 * u7 * k75 + m3 * l2 * u2 * u2 * k60
-            + m19 * l13 * u13 * u13 * k93 + m9 * l9 * u9 * u9 * k81
-            + m13 * l10 * u10 * u10 * k84 + m10 * l8 * u8 * u8 * k78
-            + m10 * l3 * u3 * u3 * k63 + m18 * l15 * u15 * u15 * k99
-            + m20 * l17 * u17 * u17 * k105 + m20 * l20 * u20 * u20 * k114
-            + m13 * l12 * u12 * u12 * k90 + m12 * l9 * u9 * u9 * k81
-            + m11 * l11 * u11 * u11 * k87 + m16 * l10 * u10 * u10 * k84)
-        + (m20 * l7 * u7 * u7 * k75 + m9 * l7 * u7 * u7 * k75 + m13 * l4 * u4 * u4 * k66
-            + m19 * l16 * u16 * u16 * k102 + m13 * l2 * u2 * u2 * k60
-            + m5 * l3 * u3 * u3 * k63 + m18 * l4 * u4 * u4 * k66
-            + m15 * l14 * u14 * u14 * k96 + m15 * l7 * u7 * u7 * k75
-            + m10 * l10 * u10 * u10 * k84 + m14 * l11 * u11 * u11 * k87
-            + m19 * l18 * u18 * u18 * k108 + m19 * l4 * u4 * u4 * k66
-            + m19 * l7 * u7 * u7 * k75 + m7 * l2 * u2 * u2 * k60
-            + m20 * l4 * u4 * u4 * k66)
-        + (m17 * l2 * u2 * u2 * k60 + m15 * l4 * u4 * u4 * k66
-            + m12 * l3 * u3 * u3 * k63);
+    rhs[0] = (F + m20 * l12 * u12 * u12 * k80 + m17 * l7 * u7 * u7 * k70
+        + m17 * l10 * u10 * u10 * k76 + m4 * l4 * u4 * u4 * k64
+        + m14 * l9 * u9 * u9 * k74 + m19 * l17 * u17 * u17 * k90
+        + m11 * l1 * u1 * u1 * k60 + m17 * l8 * u8 * u8 * k72 + m11 * l3 * u3 * u3 * k62
+        + m18 * l16 * u16 * u16 * k88 + m12 * l2 * u2 * u2 * k59
+        + m19 * l14 * u14 * u14 * k84 + m3 * l3 * u3 * u3 * k62
+        + m19 * l10 * u10 * u10 * k76 + m2 * l1 * u1 * u1 * k60)
+        + (m6 * l3 * u3 * u3 * k62 + m19 * l8 * u8 * u8 * k72 + m16 * l2 * u2 * u2 * k59
+            + m14 * l13 * u13 * u13 * k82 + m1 * l1 * u1 * u1 * k60
+            + m5 * l1 * u1 * u1 * k60 + m20 * l10 * u10 * u10 * k76
+            + m12 * l8 * u8 * u8 * k72 + m16 * l13 * u13 * u13 * k82
+            + m10 * l1 * u1 * u1 * k60 + m12 * l11 * u11 * u11 * k78
+            + m13 * l6 * u6 * u6 * k68 + m15 * l6 * u6 * u6 * k68
+            + m6 * l2 * u2 * u2 * k59 + m5 * l4 * u4 * u4 * k64
+            + m16 * l7 * u7 * u7 * k70)
+        + (m17 * l1 * u1 * u1 * k60 + m20 * l18 * u18 * u18 * k92
+            + m7 * l3 * u3 * u3 * k62 + m16 * l4 * u4 * u4 * k64
+            + m10 * l6 * u6 * u6 * k68 + m19 * l6 * u6 * u6 * k68
+            + m3 * l1 * u1 * u1 * k60 + m11 * l5 * u5 * u5 * k66
+            + m15 * l5 * u5 * u5 * k66 + m10 * l9 * u9 * u9 * k74
+            + m18 * l18 * u18 * u18 * k92 + m15 * l11 * u11 * u11 * k78
+            + m8 * l6 * u6 * u6 * k68 + m20 * l15 * u15 * u15 * k86
+            + m16 * l16 * u16 * u16 * k88 + m9 * l4 * u4 * u4 * k64)
+        + (m14 * l1 * u1 * u1 * k60 + m14 * l14 * u14 * u14 * k84
+            + m8 * l5 * u5 * u5 * k66 + m9 * l8 * u8 * u8 * k72
+            + m18 * l13 * u13 * u13 * k82 + m12 * l12 * u12 * u12 * k80
+            + m14 * l2 * u2 * u2 * k59 + m8 * l2 * u2 * u2 * k59
+            + m15 * l1 * u1 * u1 * k60 + m14 * l10 * u10 * u10 * k76
+            + m16 * l15 * u15 * u15 * k86 + m20 * l5 * u5 * u5 * k66
+            + m15 * l9 * u9 * u9 * k74 + m16 * l8 * u8 * u8 * k72
+            + m10 * l2 * u2 * u2 * k59 + m15 * l15 * u15 * u15 * k86)
+        + (m17 * l17 * u17 * u17 * k90 + m17 * l15 * u15 * u15 * k86
+            + m8 * l3 * u3 * u3 * k62 + m19 * l3 * u3 * u3 * k62
+            + m5 * l2 * u2 * u2 * k59 + m17 * l4 * u4 * u4 * k64
+            + m8 * l1 * u1 * u1 * k60 + m20 * l14 * u14 * u14 * k84
+            + m18 * l5 * u5 * u5 * k66 + m18 * l6 * u6 * u6 * k68
+            + m16 * l14 * u14 * u14 * k84 + m19 * l2 * u2 * u2 * k59
+            + m17 * l12 * u12 * u12 * k80 + m19 * l1 * u1 * u1 * k60
+            + m7 * l7 * u7 * u7 * k70 + m7 * l5 * u5 * u5 * k66)
+        + (m7 * l1 * u1 * u1 * k60 + m18 * l11 * u11 * u11 * k78
+            + m17 * l3 * u3 * u3 * k62 + m11 * l10 * u10 * u10 * k76
+            + m14 * l5 * u5 * u5 * k66 + m13 * l7 * u7 * u7 * k70
+            + m15 * l10 * u10 * u10 * k76 + m4 * l3 * u3 * u3 * k62
+            + m4 * l1 * u1 * u1 * k60 + m17 * l11 * u11 * u11 * k78
+            + m16 * l1 * u1 * u1 * k60 + m17 * l9 * u9 * u9 * k74
+            + m19 * l15 * u15 * u15 * k86 + m18 * l17 * u17 * u17 * k90
+            + m20 * l3 * u3 * u3 * k62 + m12 * l5 * u5 * u5 * k66)
+        + (m12 * l7 * u7 * u7 * k70 + m20 * l11 * u11 * u11 * k78
+            + m15 * l13 * u13 * u13 * k82 + m8 * l7 * u7 * u7 * k70
+            + m13 * l11 * u11 * u11 * k78 + m15 * l3 * u3 * u3 * k62
+            + m16 * l9 * u9 * u9 * k74 + m7 * l4 * u4 * u4 * k64
+            + m7 * l6 * u6 * u6 * k68 + m17 * l5 * u5 * u5 * k66
+            + m15 * l2 * u2 * u2 * k59 + m17 * l13 * u13 * u13 * k82
+            + m18 * l10 * u10 * u10 * k76 + m14 * l6 * u6 * u6 * k68
+            + m18 * l2 * u2 * u2 * k59 + m6 * l4 * u4 * u4 * k64)
+        + (m20 * l6 * u6 * u6 * k68 + m11 * l8 * u8 * u8 * k72 + m17 * l6 * u6 * u6 * k68
+            + m20 * l8 * u8 * u8 * k72 + m18 * l7 * u7 * u7 * k70
+            + m4 * l2 * u2 * u2 * k59 + m5 * l5 * u5 * u5 * k66
+            + m12 * l1 * u1 * u1 * k60 + m18 * l3 * u3 * u3 * k62
+            + m20 * l1 * u1 * u1 * k60 + m14 * l3 * u3 * u3 * k62
+            + m20 * l13 * u13 * u13 * k82 + m15 * l8 * u8 * u8 * k72
+            + m10 * l5 * u5 * u5 * k66 + m10 * l7 * u7 * u7 * k70
+            + m19 * l12 * u12 * u12 * k80)
+        + (m2 * l2 * u2 * u2 * k59 + m6 * l5 * u5 * u5 * k66 + m18 * l9 * u9 * u9 * k74
+            + m14 * l4 * u4 * u4 * k64 + m14 * l8 * u8 * u8 * k72
+            + m13 * l13 * u13 * u13 * k82 + m13 * l9 * u9 * u9 * k74
+            + m19 * l19 * u19 * u19 * k94 + m11 * l6 * u6 * u6 * k68
+            + m20 * l19 * u19 * u19 * k94 + m19 * l5 * u5 * u5 * k66
+            + m18 * l8 * u8 * u8 * k72 + m10 * l4 * u4 * u4 * k64
+            + m11 * l9 * u9 * u9 * k74 + m13 * l1 * u1 * u1 * k60
+            + m16 * l6 * u6 * u6 * k68)
+        + (m9 * l6 * u6 * u6 * k68 + m20 * l16 * u16 * u16 * k88
+            + m9 * l5 * u5 * u5 * k66 + m18 * l12 * u12 * u12 * k80
+            + m13 * l3 * u3 * u3 * k62 + m9 * l2 * u2 * u2 * k59
+            + m6 * l6 * u6 * u6 * k68 + m15 * l12 * u12 * u12 * k80
+            + m13 * l8 * u8 * u8 * k72 + m20 * l2 * u2 * u2 * k59
+            + m11 * l2 * u2 * u2 * k59 + m12 * l6 * u6 * u6 * k68
+            + m18 * l1 * u1 * u1 * k60 + m16 * l3 * u3 * u3 * k62
+            + m13 * l5 * u5 * u5 * k66 + m17 * l14 * u14 * u14 * k84)
+        + (m9 * l3 * u3 * u3 * k62 + m20 * l9 * u9 * u9 * k74 + m11 * l7 * u7 * u7 * k70
+            + m8 * l4 * u4 * u4 * k64 + m18 * l14 * u14 * u14 * k84
+            + m8 * l8 * u8 * u8 * k72 + m9 * l1 * u1 * u1 * k60
+            + m16 * l11 * u11 * u11 * k78 + m19 * l9 * u9 * u9 * k74
+            + m11 * l4 * u4 * u4 * k64 + m12 * l4 * u4 * u4 * k64
+            + m16 * l12 * u12 * u12 * k80 + m12 * l10 * u10 * u10 * k76
+            + m14 * l12 * u12 * u12 * k80 + m6 * l1 * u1 * u1 * k60
+            + m19 * l11 * u11 * u11 * k78)
+        + (m16 * l5 * u5 * u5 * k66 + m17 * l16 * u16 * u16 * k88
+            + m14 * l7 * u7 * u7 * k70 + m3 * l2 * u2 * u2 * k59
+            + m19 * l13 * u13 * u13 * k82 + m9 * l9 * u9 * u9 * k74
+            + m13 * l10 * u10 * u10 * k76 + m10 * l8 * u8 * u8 * k72
+            + m10 * l3 * u3 * u3 * k62 + m18 * l15 * u15 * u15 * k86
+            + m20 * l17 * u17 * u17 * k90 + m20 * l20 * u20 * u20 * k96
+            + m13 * l12 * u12 * u12 * k80 + m12 * l9 * u9 * u9 * k74
+            + m11 * l11 * u11 * u11 * k78 + m16 * l10 * u10 * u10 * k76)
+        + (m20 * l7 * u7 * u7 * k70 + m9 * l7 * u7 * u7 * k70 + m13 * l4 * u4 * u4 * k64
+            + m19 * l16 * u16 * u16 * k88 + m13 * l2 * u2 * u2 * k59
+            + m5 * l3 * u3 * u3 * k62 + m18 * l4 * u4 * u4 * k64
+            + m15 * l14 * u14 * u14 * k84 + m15 * l7 * u7 * u7 * k70
+            + m10 * l10 * u10 * u10 * k76 + m14 * l11 * u11 * u11 * k78
+            + m19 * l18 * u18 * u18 * k92 + m19 * l4 * u4 * u4 * k64
+            + m19 * l7 * u7 * u7 * k70 + m7 * l2 * u2 * u2 * k59
+            + m20 * l4 * u4 * u4 * k64)
+        + (m17 * l2 * u2 * u2 * k59 + m15 * l4 * u4 * u4 * k64
+            + m12 * l3 * u3 * u3 * k62);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k88 + m5 * l2 * u2 * u2 * k61
-            + m8 * l8 * u8 * u8 * k79 + m18 * l2 * u2 * u2 * k61
-            + m9 * l5 * u5 * u5 * k70 + m18 * l15 * u15 * u15 * k100
-            + m7 * l2 * u2 * u2 * k61 + m11 * l3 * u3 * u3 * k64
-            + m14 * l14 * u14 * u14 * k97 + m13 * l10 * u10 * u10 * k85
-            + m15 * l4 * u4 * u4 * k67 + m13 * l3 * u3 * u3 * k64
-            + m20 * l13 * u13 * u13 * k94 + m7 * l7 * u7 * u7 * k76
-            + m10 * l6 * u6 * u6 * k73 + m15 * l6 * u6 * u6 * k73)
-            + (m14 * l9 * u9 * u9 * k82 + m4 * l2 * u2 * u2 * k61
-                + m19 * l16 * u16 * u16 * k103 + m12 * l5 * u5 * u5 * k70
-                + m14 * l2 * u2 * u2 * k61 + m16 * l2 * u2 * u2 * k61
-                + m18 * l16 * u16 * u16 * k103 - m13 * g * k59
-                + m17 * l16 * u16 * u16 * k103 + m5 * l4 * u4 * u4 * k67
-                + m8 * l6 * u6 * u6 * k73 + m10 * l10 * u10 * u10 * k85
-                + m20 * l20 * u20 * u20 * k115 - m12 * g * k59 + m19 * l9 * u9 * u9 * k82
-                + m17 * l14 * u14 * u14 * k97)
-            + (m11 * l11 * u11 * u11 * k88 + m9 * l9 * u9 * u9 * k82
-                + m20 * l16 * u16 * u16 * k103 - m8 * g * k59 + m11 * l7 * u7 * u7 * k76
-                + m19 * l10 * u10 * u10 * k85 + m19 * l18 * u18 * u18 * k109
-                + m17 * l7 * u7 * u7 * k76 + m15 * l10 * u10 * u10 * k85
-                + m20 * l10 * u10 * u10 * k85 - m11 * g * k59 + m18 * l6 * u6 * u6 * k73
-                + m5 * l5 * u5 * u5 * k70 + m12 * l2 * u2 * u2 * k61 - m2 * g * k59
-                + m19 * l5 * u5 * u5 * k70)
-            + (m16 * l14 * u14 * u14 * k97 + m14 * l12 * u12 * u12 * k91
-                + m19 * l19 * u19 * u19 * k112 + m19 * l4 * u4 * u4 * k67
-                + m15 * l11 * u11 * u11 * k88 + m14 * l5 * u5 * u5 * k70
-                + m16 * l15 * u15 * u15 * k100 + m6 * l6 * u6 * u6 * k73
-                + m20 * l9 * u9 * u9 * k82 - m4 * g * k59 + m20 * l14 * u14 * u14 * k97
-                + m9 * l2 * u2 * u2 * k61 + m17 * l4 * u4 * u4 * k67
-                + m6 * l3 * u3 * u3 * k64 + m17 * l3 * u3 * u3 * k64
-                + m11 * l8 * u8 * u8 * k79)
-            + (m6 * l4 * u4 * u4 * k67 + m15 * l2 * u2 * u2 * k61
-                + m16 * l6 * u6 * u6 * k73 - m15 * g * k59 + m12 * l7 * u7 * u7 * k76
-                + m13 * l6 * u6 * u6 * k73 + m10 * l4 * u4 * u4 * k67 - m18 * g * k59
-                + m13 * l7 * u7 * u7 * k76 + m12 * l4 * u4 * u4 * k67
-                + m15 * l8 * u8 * u8 * k79 + m8 * l4 * u4 * u4 * k67
-                + m18 * l12 * u12 * u12 * k91 + m4 * l4 * u4 * u4 * k67
-                + m14 * l7 * u7 * u7 * k76 + m20 * l5 * u5 * u5 * k70)
-            + (m7 * l3 * u3 * u3 * k64 + m20 * l15 * u15 * u15 * k100
-                + m13 * l4 * u4 * u4 * k67 + m20 * l19 * u19 * u19 * k112
-                + m15 * l3 * u3 * u3 * k64 + m18 * l14 * u14 * u14 * k97
-                + m18 * l11 * u11 * u11 * k88 + m9 * l3 * u3 * u3 * k64
-                + m13 * l8 * u8 * u8 * k79 - m1 * g * k59 + m13 * l12 * u12 * u12 * k91
-                - m14 * g * k59 + m11 * l5 * u5 * u5 * k70 + m19 * l17 * u17 * u17 * k106
-                + m19 * l12 * u12 * u12 * k91 + m7 * l5 * u5 * u5 * k70)
-            + (m18 * l4 * u4 * u4 * k67 - m9 * g * k59 + m15 * l7 * u7 * u7 * k76
-                + m18 * l7 * u7 * u7 * k76 + m16 * l5 * u5 * u5 * k70
-                + m12 * l8 * u8 * u8 * k79 + m17 * l17 * u17 * u17 * k106
-                + m20 * l3 * u3 * u3 * k64 + m9 * l8 * u8 * u8 * k79
-                + m17 * l12 * u12 * u12 * k91 + m5 * l3 * u3 * u3 * k64
-                + m10 * l8 * u8 * u8 * k79 + m18 * l9 * u9 * u9 * k82
-                + m16 * l9 * u9 * u9 * k82 + m8 * l7 * u7 * u7 * k76
-                + m20 * l2 * u2 * u2 * k61)
-            + (m12 * l6 * u6 * u6 * k73 + m11 * l9 * u9 * u9 * k82
-                + m7 * l4 * u4 * u4 * k67 + m13 * l5 * u5 * u5 * k70
-                + m11 * l4 * u4 * u4 * k67 + m20 * l6 * u6 * u6 * k73
-                + m9 * l6 * u6 * u6 * k73 + m17 * l9 * u9 * u9 * k82
-                + m16 * l12 * u12 * u12 * k91 + m8 * l5 * u5 * u5 * k70
-                + m3 * l2 * u2 * u2 * k61 + m14 * l13 * u13 * u13 * k94
-                + m15 * l15 * u15 * u15 * k100 + m10 * l9 * u9 * u9 * k82
-                + m19 * l6 * u6 * u6 * k73 + m2 * l2 * u2 * u2 * k61)
-            + (m17 * l10 * u10 * u10 * k85 + m15 * l12 * u12 * u12 * k91
-                + m16 * l3 * u3 * u3 * k64 + m11 * l2 * u2 * u2 * k61
-                + m18 * l13 * u13 * u13 * k94 + m18 * l5 * u5 * u5 * k70
-                + m13 * l13 * u13 * u13 * k94 + m20 * l4 * u4 * u4 * k67
-                + m13 * l2 * u2 * u2 * k61 + m19 * l2 * u2 * u2 * k61
-                + m16 * l13 * u13 * u13 * k94 + m7 * l6 * u6 * u6 * k73
-                + m20 * l7 * u7 * u7 * k76 + m12 * l9 * u9 * u9 * k82
-                + m12 * l12 * u12 * u12 * k91 + m17 * l15 * u15 * u15 * k100)
-            + (-(m19 * g * k59) + m20 * l11 * u11 * u11 * k88 - m16 * g * k59
-                + m15 * l13 * u13 * u13 * k94 + m18 * l17 * u17 * u17 * k106
-                + m17 * l5 * u5 * u5 * k70 + m17 * l2 * u2 * u2 * k61
-                + m16 * l4 * u4 * u4 * k67 + m16 * l8 * u8 * u8 * k79
-                + m14 * l10 * u10 * u10 * k85 + m19 * l7 * u7 * u7 * k76 - m6 * g * k59
-                + m17 * l8 * u8 * u8 * k79 + m16 * l11 * u11 * u11 * k88
-                + m20 * l18 * u18 * u18 * k109 + m10 * l2 * u2 * u2 * k61)
-            + (m18 * l8 * u8 * u8 * k79 + m20 * l17 * u17 * u17 * k106
-                + m17 * l6 * u6 * u6 * k73 + m17 * l13 * u13 * u13 * k94
-                + m16 * l10 * u10 * u10 * k85 + m9 * l4 * u4 * u4 * k67
-                + m14 * l8 * u8 * u8 * k79 + m14 * l4 * u4 * u4 * k67 - m20 * g * k59
-                + m15 * l14 * u14 * u14 * k97 + m18 * l10 * u10 * u10 * k85
-                + m14 * l6 * u6 * u6 * k73 + m8 * l2 * u2 * u2 * k61
-                + m15 * l5 * u5 * u5 * k70 + m16 * l7 * u7 * u7 * k76
-                + m12 * l10 * u10 * u10 * k85)
-            + (m3 * l3 * u3 * u3 * k64 + m13 * l9 * u9 * u9 * k82
-                + m19 * l14 * u14 * u14 * k97 + m10 * l3 * u3 * u3 * k64
-                + m11 * l6 * u6 * u6 * k73 + m6 * l2 * u2 * u2 * k61
-                + m19 * l13 * u13 * u13 * k94 + m18 * l3 * u3 * u3 * k64 - m10 * g * k59
-                + m6 * l5 * u5 * u5 * k70 + m19 * l11 * u11 * u11 * k88
-                + m19 * l3 * u3 * u3 * k64 - m7 * g * k59 + m14 * l3 * u3 * u3 * k64
-                + m4 * l3 * u3 * u3 * k64 + m10 * l7 * u7 * u7 * k76)
-            + (-(m3 * g * k59) - m17 * g * k59 + m19 * l15 * u15 * u15 * k100
-                + m8 * l3 * u3 * u3 * k64 - m5 * g * k59 + m13 * l11 * u11 * u11 * k88
-                + m11 * l10 * u10 * u10 * k85 + m17 * l11 * u11 * u11 * k88
-                + m16 * l16 * u16 * u16 * k103 + m19 * l8 * u8 * u8 * k79
-                + m12 * l11 * u11 * u11 * k88 + m10 * l5 * u5 * u5 * k70
-                + m12 * l3 * u3 * u3 * k64 + m15 * l9 * u9 * u9 * k82
-                + m9 * l7 * u7 * u7 * k76 + m20 * l12 * u12 * u12 * k91)
-            + (m18 * l18 * u18 * u18 * k109 + m20 * l8 * u8 * u8 * k79));
+        * ((m14 * l11 * u11 * u11 * k269 + m5 * l2 * u2 * u2 * k270
+            + m8 * l8 * u8 * u8 * k271 + m18 * l2 * u2 * u2 * k270
+            + m9 * l5 * u5 * u5 * k272 + m18 * l15 * u15 * u15 * k273
+            + m7 * l2 * u2 * u2 * k270 + m11 * l3 * u3 * u3 * k274
+            + m14 * l14 * u14 * u14 * k275 + m13 * l10 * u10 * u10 * k276
+            + m15 * l4 * u4 * u4 * k277 + m13 * l3 * u3 * u3 * k274
+            + m20 * l13 * u13 * u13 * k278 + m7 * l7 * u7 * u7 * k279
+            + m10 * l6 * u6 * u6 * k280 + m15 * l6 * u6 * u6 * k280)
+            + (m14 * l9 * u9 * u9 * k281 + m4 * l2 * u2 * u2 * k270
+                + m19 * l16 * u16 * u16 * k282 + m12 * l5 * u5 * u5 * k272
+                + m14 * l2 * u2 * u2 * k270 + m16 * l2 * u2 * u2 * k270
+                + m18 * l16 * u16 * u16 * k282 - m13 * g * k60
+                + m17 * l16 * u16 * u16 * k282 + m5 * l4 * u4 * u4 * k277
+                + m8 * l6 * u6 * u6 * k280 + m10 * l10 * u10 * u10 * k276
+                + m20 * l20 * u20 * u20 * k283 - m12 * g * k60
+                + m19 * l9 * u9 * u9 * k281 + m17 * l14 * u14 * u14 * k275)
+            + (m11 * l11 * u11 * u11 * k269 + m9 * l9 * u9 * u9 * k281
+                + m20 * l16 * u16 * u16 * k282 - m8 * g * k60 + m11 * l7 * u7 * u7 * k279
+                + m19 * l10 * u10 * u10 * k276 + m19 * l18 * u18 * u18 * k284
+                + m17 * l7 * u7 * u7 * k279 + m15 * l10 * u10 * u10 * k276
+                + m20 * l10 * u10 * u10 * k276 - m11 * g * k60
+                + m18 * l6 * u6 * u6 * k280 + m5 * l5 * u5 * u5 * k272
+                + m12 * l2 * u2 * u2 * k270 - m2 * g * k60 + m19 * l5 * u5 * u5 * k272)
+            + (m16 * l14 * u14 * u14 * k275 + m14 * l12 * u12 * u12 * k285
+                + m19 * l19 * u19 * u19 * k286 + m19 * l4 * u4 * u4 * k277
+                + m15 * l11 * u11 * u11 * k269 + m14 * l5 * u5 * u5 * k272
+                + m16 * l15 * u15 * u15 * k273 + m6 * l6 * u6 * u6 * k280
+                + m20 * l9 * u9 * u9 * k281 - m4 * g * k60 + m20 * l14 * u14 * u14 * k275
+                + m9 * l2 * u2 * u2 * k270 + m17 * l4 * u4 * u4 * k277
+                + m6 * l3 * u3 * u3 * k274 + m17 * l3 * u3 * u3 * k274
+                + m11 * l8 * u8 * u8 * k271)
+            + (m6 * l4 * u4 * u4 * k277 + m15 * l2 * u2 * u2 * k270
+                + m16 * l6 * u6 * u6 * k280 - m15 * g * k60 + m12 * l7 * u7 * u7 * k279
+                + m13 * l6 * u6 * u6 * k280 + m10 * l4 * u4 * u4 * k277 - m18 * g * k60
+                + m13 * l7 * u7 * u7 * k279 + m12 * l4 * u4 * u4 * k277
+                + m15 * l8 * u8 * u8 * k271 + m8 * l4 * u4 * u4 * k277
+                + m18 * l12 * u12 * u12 * k285 + m4 * l4 * u4 * u4 * k277
+                + m14 * l7 * u7 * u7 * k279 + m20 * l5 * u5 * u5 * k272)
+            + (m7 * l3 * u3 * u3 * k274 + m20 * l15 * u15 * u15 * k273
+                + m13 * l4 * u4 * u4 * k277 + m20 * l19 * u19 * u19 * k286
+                + m15 * l3 * u3 * u3 * k274 + m18 * l14 * u14 * u14 * k275
+                + m18 * l11 * u11 * u11 * k269 + m9 * l3 * u3 * u3 * k274
+                + m13 * l8 * u8 * u8 * k271 - m1 * g * k60 + m13 * l12 * u12 * u12 * k285
+                - m14 * g * k60 + m11 * l5 * u5 * u5 * k272
+                + m19 * l17 * u17 * u17 * k287 + m19 * l12 * u12 * u12 * k285
+                + m7 * l5 * u5 * u5 * k272)
+            + (m18 * l4 * u4 * u4 * k277 - m9 * g * k60 + m15 * l7 * u7 * u7 * k279
+                + m18 * l7 * u7 * u7 * k279 + m16 * l5 * u5 * u5 * k272
+                + m12 * l8 * u8 * u8 * k271 + m17 * l17 * u17 * u17 * k287
+                + m20 * l3 * u3 * u3 * k274 + m9 * l8 * u8 * u8 * k271
+                + m17 * l12 * u12 * u12 * k285 + m5 * l3 * u3 * u3 * k274
+                + m10 * l8 * u8 * u8 * k271 + m18 * l9 * u9 * u9 * k281
+                + m16 * l9 * u9 * u9 * k281 + m8 * l7 * u7 * u7 * k279
+                + m20 * l2 * u2 * u2 * k270)
+            + (m12 * l6 * u6 * u6 * k280 + m11 * l9 * u9 * u9 * k281
+                + m7 * l4 * u4 * u4 * k277 + m13 * l5 * u5 * u5 * k272
+                + m11 * l4 * u4 * u4 * k277 + m20 * l6 * u6 * u6 * k280
+                + m9 * l6 * u6 * u6 * k280 + m17 * l9 * u9 * u9 * k281
+                + m16 * l12 * u12 * u12 * k285 + m8 * l5 * u5 * u5 * k272
+                + m3 * l2 * u2 * u2 * k270 + m14 * l13 * u13 * u13 * k278
+                + m15 * l15 * u15 * u15 * k273 + m10 * l9 * u9 * u9 * k281
+                + m19 * l6 * u6 * u6 * k280 + m2 * l2 * u2 * u2 * k270)
+            + (m17 * l10 * u10 * u10 * k276 + m15 * l12 * u12 * u12 * k285
+                + m16 * l3 * u3 * u3 * k274 + m11 * l2 * u2 * u2 * k270
+                + m18 * l13 * u13 * u13 * k278 + m18 * l5 * u5 * u5 * k272
+                + m13 * l13 * u13 * u13 * k278 + m20 * l4 * u4 * u4 * k277
+                + m13 * l2 * u2 * u2 * k270 + m19 * l2 * u2 * u2 * k270
+                + m16 * l13 * u13 * u13 * k278 + m7 * l6 * u6 * u6 * k280
+                + m20 * l7 * u7 * u7 * k279 + m12 * l9 * u9 * u9 * k281
+                + m12 * l12 * u12 * u12 * k285 + m17 * l15 * u15 * u15 * k273)
+            + (-(m19 * g * k60) + m20 * l11 * u11 * u11 * k269 - m16 * g * k60
+                + m15 * l13 * u13 * u13 * k278 + m18 * l17 * u17 * u17 * k287
+                + m17 * l5 * u5 * u5 * k272 + m17 * l2 * u2 * u2 * k270
+                + m16 * l4 * u4 * u4 * k277 + m16 * l8 * u8 * u8 * k271
+                + m14 * l10 * u10 * u10 * k276 + m19 * l7 * u7 * u7 * k279 - m6 * g * k60
+                + m17 * l8 * u8 * u8 * k271 + m16 * l11 * u11 * u11 * k269
+                + m20 * l18 * u18 * u18 * k284 + m10 * l2 * u2 * u2 * k270)
+            + (m18 * l8 * u8 * u8 * k271 + m20 * l17 * u17 * u17 * k287
+                + m17 * l6 * u6 * u6 * k280 + m17 * l13 * u13 * u13 * k278
+                + m16 * l10 * u10 * u10 * k276 + m9 * l4 * u4 * u4 * k277
+                + m14 * l8 * u8 * u8 * k271 + m14 * l4 * u4 * u4 * k277 - m20 * g * k60
+                + m15 * l14 * u14 * u14 * k275 + m18 * l10 * u10 * u10 * k276
+                + m14 * l6 * u6 * u6 * k280 + m8 * l2 * u2 * u2 * k270
+                + m15 * l5 * u5 * u5 * k272 + m16 * l7 * u7 * u7 * k279
+                + m12 * l10 * u10 * u10 * k276)
+            + (m3 * l3 * u3 * u3 * k274 + m13 * l9 * u9 * u9 * k281
+                + m19 * l14 * u14 * u14 * k275 + m10 * l3 * u3 * u3 * k274
+                + m11 * l6 * u6 * u6 * k280 + m6 * l2 * u2 * u2 * k270
+                + m19 * l13 * u13 * u13 * k278 + m18 * l3 * u3 * u3 * k274
+                - m10 * g * k60 + m6 * l5 * u5 * u5 * k272 + m19 * l11 * u11 * u11 * k269
+                + m19 * l3 * u3 * u3 * k274 - m7 * g * k60 + m14 * l3 * u3 * u3 * k274
+                + m4 * l3 * u3 * u3 * k274 + m10 * l7 * u7 * u7 * k279)
+            + (-(m3 * g * k60) - m17 * g * k60 + m19 * l15 * u15 * u15 * k273
+                + m8 * l3 * u3 * u3 * k274 - m5 * g * k60 + m13 * l11 * u11 * u11 * k269
+                + m11 * l10 * u10 * u10 * k276 + m17 * l11 * u11 * u11 * k269
+                + m16 * l16 * u16 * u16 * k282 + m19 * l8 * u8 * u8 * k271
+                + m12 * l11 * u11 * u11 * k269 + m10 * l5 * u5 * u5 * k272
+                + m12 * l3 * u3 * u3 * k274 + m15 * l9 * u9 * u9 * k281
+                + m9 * l7 * u7 * u7 * k279 + m20 * l12 * u12 * u12 * k285)
+            + (m18 * l18 * u18 * u18 * k284 + m20 * l8 * u8 * u8 * k271));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k61) + m18 * l16 * u16 * u16 * k143
-            + m17 * l4 * u4 * u4 * k119 - m6 * l1 * u1 * u1 * k61
-            + m11 * l10 * u10 * u10 * k131 + m18 * l5 * u5 * u5 * k121
-            + m18 * l17 * u17 * u17 * k145 + m13 * l13 * u13 * u13 * k137
-            + m20 * l12 * u12 * u12 * k135 + m20 * l19 * u19 * u19 * k149
-            + m15 * l6 * u6 * u6 * k123 + m12 * l10 * u10 * u10 * k131
-            + m9 * l7 * u7 * u7 * k125 + m10 * l5 * u5 * u5 * k121
-            - m20 * l1 * u1 * u1 * k61 + m19 * l11 * u11 * u11 * k133)
-            + (m16 * l9 * u9 * u9 * k129 + m7 * l7 * u7 * u7 * k125
-                + m20 * l9 * u9 * u9 * k129 - m13 * l1 * u1 * u1 * k61
-                + m6 * l3 * u3 * u3 * k117 + m14 * l9 * u9 * u9 * k129
-                + m16 * l14 * u14 * u14 * k139 + m20 * l3 * u3 * u3 * k117
-                + m11 * l11 * u11 * u11 * k133 + m10 * l3 * u3 * u3 * k117
-                + m5 * l3 * u3 * u3 * k117 + m18 * l13 * u13 * u13 * k137
-                - m5 * l1 * u1 * u1 * k61 + m20 * l6 * u6 * u6 * k123 - m2 * g * k60
-                + m3 * l3 * u3 * u3 * k117)
-            + (m19 * l8 * u8 * u8 * k127 + m17 * l13 * u13 * u13 * k137
-                + m20 * l10 * u10 * u10 * k131 + m17 * l10 * u10 * u10 * k131
-                + m13 * l11 * u11 * u11 * k133 - m12 * l1 * u1 * u1 * k61
-                + m7 * l6 * u6 * u6 * k123 + m17 * l14 * u14 * u14 * k139
-                + m19 * l3 * u3 * u3 * k117 - m16 * l1 * u1 * u1 * k61
-                + m6 * l6 * u6 * u6 * k123 + m8 * l8 * u8 * u8 * k127
-                + m12 * l3 * u3 * u3 * k117 + m19 * l13 * u13 * u13 * k137
-                + m19 * l5 * u5 * u5 * k121 + m17 * l16 * u16 * u16 * k143)
-            + (m11 * l4 * u4 * u4 * k119 + m11 * l6 * u6 * u6 * k123
-                + m16 * l11 * u11 * u11 * k133 - m5 * g * k60
-                + m15 * l11 * u11 * u11 * k133 + m10 * l7 * u7 * u7 * k125
-                + m16 * l7 * u7 * u7 * k125 + m11 * l8 * u8 * u8 * k127
-                + m19 * l19 * u19 * u19 * k149 - m16 * g * k60
-                + m16 * l6 * u6 * u6 * k123 - m4 * g * k60 - m14 * g * k60
-                + m13 * l5 * u5 * u5 * k121 + m17 * l11 * u11 * u11 * k133
-                + m18 * l14 * u14 * u14 * k139)
-            + (m12 * l9 * u9 * u9 * k129 + m15 * l5 * u5 * u5 * k121
-                + m9 * l5 * u5 * u5 * k121 + m15 * l10 * u10 * u10 * k131
-                + m20 * l16 * u16 * u16 * k143 - m19 * g * k60
-                + m16 * l15 * u15 * u15 * k141 - m11 * g * k60 + m8 * l3 * u3 * u3 * k117
-                + m16 * l8 * u8 * u8 * k127 + m14 * l12 * u12 * u12 * k135
-                + m12 * l7 * u7 * u7 * k125 + m20 * l11 * u11 * u11 * k133
-                + m13 * l12 * u12 * u12 * k135 + m5 * l5 * u5 * u5 * k121
-                + m8 * l6 * u6 * u6 * k123)
-            + (m7 * l5 * u5 * u5 * k121 + m13 * l3 * u3 * u3 * k117
-                + m12 * l5 * u5 * u5 * k121 - m17 * l1 * u1 * u1 * k61
-                + m17 * l17 * u17 * u17 * k145 + m15 * l13 * u13 * u13 * k137
-                + m8 * l4 * u4 * u4 * k119 + m18 * l3 * u3 * u3 * k117
-                + m13 * l8 * u8 * u8 * k127 + m19 * l15 * u15 * u15 * k141
-                - m17 * g * k60 + m12 * l6 * u6 * u6 * k123 + m5 * l4 * u4 * u4 * k119
-                + m19 * l4 * u4 * u4 * k119 + m12 * l8 * u8 * u8 * k127
-                + m15 * l12 * u12 * u12 * k135)
-            + (m14 * l7 * u7 * u7 * k125 + m16 * l16 * u16 * u16 * k143
-                + m12 * l4 * u4 * u4 * k119 + m20 * l4 * u4 * u4 * k119
-                + m12 * l11 * u11 * u11 * k133 + m4 * l3 * u3 * u3 * k117
-                + m15 * l9 * u9 * u9 * k129 + m11 * l5 * u5 * u5 * k121
-                + m11 * l7 * u7 * u7 * k125 + m16 * l10 * u10 * u10 * k131
-                - m7 * l1 * u1 * u1 * k61 + m7 * l4 * u4 * u4 * k119
-                - m4 * l1 * u1 * u1 * k61 + m19 * l10 * u10 * u10 * k131
-                + m18 * l15 * u15 * u15 * k141 + m20 * l5 * u5 * u5 * k121)
-            + (m17 * l7 * u7 * u7 * k125 + m14 * l14 * u14 * u14 * k139
-                + m19 * l12 * u12 * u12 * k135 + m20 * l7 * u7 * u7 * k125 - m9 * g * k60
-                + m18 * l9 * u9 * u9 * k129 + m14 * l3 * u3 * u3 * k117
-                + m10 * l9 * u9 * u9 * k129 + m14 * l5 * u5 * u5 * k121
-                + m20 * l17 * u17 * u17 * k145 + m10 * l10 * u10 * u10 * k131
-                + m8 * l7 * u7 * u7 * k125 + m19 * l16 * u16 * u16 * k143
-                + m15 * l3 * u3 * u3 * k117 + m19 * l18 * u18 * u18 * k147
-                - m15 * l1 * u1 * u1 * k61)
-            + (m14 * l8 * u8 * u8 * k127 + m13 * l4 * u4 * u4 * k119
-                - m19 * l1 * u1 * u1 * k61 + m20 * l14 * u14 * u14 * k139 - m7 * g * k60
-                - m9 * l1 * u1 * u1 * k61 + m18 * l8 * u8 * u8 * k127 - m10 * g * k60
-                + m9 * l8 * u8 * u8 * k127 + m13 * l6 * u6 * u6 * k123
-                + m18 * l7 * u7 * u7 * k125 + m13 * l7 * u7 * u7 * k125
-                + m18 * l6 * u6 * u6 * k123 + m11 * l3 * u3 * u3 * k117
-                - m18 * l1 * u1 * u1 * k61 + m16 * l13 * u13 * u13 * k137)
-            + (m15 * l15 * u15 * u15 * k141 - m14 * l1 * u1 * u1 * k61
-                - m8 * l1 * u1 * u1 * k61 + m15 * l7 * u7 * u7 * k125
-                + m12 * l12 * u12 * u12 * k135 + m6 * l4 * u4 * u4 * k119
-                + m14 * l11 * u11 * u11 * k133 + m14 * l4 * u4 * u4 * k119
-                + m10 * l6 * u6 * u6 * k123 + m19 * l14 * u14 * u14 * k139
-                + m14 * l13 * u13 * u13 * k137 + m15 * l8 * u8 * u8 * k127
-                + m9 * l3 * u3 * u3 * k117 + m14 * l6 * u6 * u6 * k123 - m13 * g * k60
-                + m10 * l8 * u8 * u8 * k127)
-            + (m18 * l18 * u18 * u18 * k147 + m20 * l13 * u13 * u13 * k137
-                + m13 * l10 * u10 * u10 * k131 + m19 * l9 * u9 * u9 * k129
-                + m17 * l6 * u6 * u6 * k123 + m20 * l8 * u8 * u8 * k127
-                + m9 * l6 * u6 * u6 * k123 + m19 * l17 * u17 * u17 * k145
-                + m15 * l4 * u4 * u4 * k119 + m13 * l9 * u9 * u9 * k129 - m8 * g * k60
-                - m18 * g * k60 + m9 * l4 * u4 * u4 * k119 + m15 * l14 * u14 * u14 * k139
-                + m16 * l4 * u4 * u4 * k119 + m16 * l3 * u3 * u3 * k117)
-            + (-(m20 * g * k60) + m8 * l5 * u5 * u5 * k121 + m17 * l3 * u3 * u3 * k117
-                + m18 * l11 * u11 * u11 * k133 + m19 * l7 * u7 * u7 * k125
-                - m12 * g * k60 + m9 * l9 * u9 * u9 * k129 + m16 * l5 * u5 * u5 * k121
-                + m14 * l10 * u10 * u10 * k131 - m11 * l1 * u1 * u1 * k61
-                + m17 * l5 * u5 * u5 * k121 + m17 * l9 * u9 * u9 * k129
-                + m17 * l15 * u15 * u15 * k141 - m10 * l1 * u1 * u1 * k61
-                + m18 * l10 * u10 * u10 * k131 - m6 * g * k60)
-            + (m10 * l4 * u4 * u4 * k119 - m15 * g * k60 + m7 * l3 * u3 * u3 * k117
-                + m16 * l12 * u12 * u12 * k135 + m18 * l12 * u12 * u12 * k135
-                + m17 * l8 * u8 * u8 * k127 + m17 * l12 * u12 * u12 * k135
-                + m18 * l4 * u4 * u4 * k119 + m20 * l18 * u18 * u18 * k147
-                - m2 * l1 * u1 * u1 * k61 + m11 * l9 * u9 * u9 * k129
-                + m19 * l6 * u6 * u6 * k123 + m6 * l5 * u5 * u5 * k121
-                + m20 * l20 * u20 * u20 * k151 - m3 * g * k60 + m4 * l4 * u4 * u4 * k119)
-            + (m20 * l15 * u15 * u15 * k141));
+        * ((-(m3 * l1 * u1 * u1 * k270) + m18 * l16 * u16 * u16 * k288
+            + m17 * l4 * u4 * u4 * k289 - m6 * l1 * u1 * u1 * k270
+            + m11 * l10 * u10 * u10 * k290 + m18 * l5 * u5 * u5 * k291
+            + m18 * l17 * u17 * u17 * k292 + m13 * l13 * u13 * u13 * k293
+            + m20 * l12 * u12 * u12 * k294 + m20 * l19 * u19 * u19 * k295
+            + m15 * l6 * u6 * u6 * k296 + m12 * l10 * u10 * u10 * k290
+            + m9 * l7 * u7 * u7 * k297 + m10 * l5 * u5 * u5 * k291
+            - m20 * l1 * u1 * u1 * k270 + m19 * l11 * u11 * u11 * k298)
+            + (m16 * l9 * u9 * u9 * k299 + m7 * l7 * u7 * u7 * k297
+                + m20 * l9 * u9 * u9 * k299 - m13 * l1 * u1 * u1 * k270
+                + m6 * l3 * u3 * u3 * k300 + m14 * l9 * u9 * u9 * k299
+                + m16 * l14 * u14 * u14 * k301 + m20 * l3 * u3 * u3 * k300
+                + m11 * l11 * u11 * u11 * k298 + m10 * l3 * u3 * u3 * k300
+                + m5 * l3 * u3 * u3 * k300 + m18 * l13 * u13 * u13 * k293
+                - m5 * l1 * u1 * u1 * k270 + m20 * l6 * u6 * u6 * k296 - m2 * g * k59
+                + m3 * l3 * u3 * u3 * k300)
+            + (m19 * l8 * u8 * u8 * k302 + m17 * l13 * u13 * u13 * k293
+                + m20 * l10 * u10 * u10 * k290 + m17 * l10 * u10 * u10 * k290
+                + m13 * l11 * u11 * u11 * k298 - m12 * l1 * u1 * u1 * k270
+                + m7 * l6 * u6 * u6 * k296 + m17 * l14 * u14 * u14 * k301
+                + m19 * l3 * u3 * u3 * k300 - m16 * l1 * u1 * u1 * k270
+                + m6 * l6 * u6 * u6 * k296 + m8 * l8 * u8 * u8 * k302
+                + m12 * l3 * u3 * u3 * k300 + m19 * l13 * u13 * u13 * k293
+                + m19 * l5 * u5 * u5 * k291 + m17 * l16 * u16 * u16 * k288)
+            + (m11 * l4 * u4 * u4 * k289 + m11 * l6 * u6 * u6 * k296
+                + m16 * l11 * u11 * u11 * k298 - m5 * g * k59
+                + m15 * l11 * u11 * u11 * k298 + m10 * l7 * u7 * u7 * k297
+                + m16 * l7 * u7 * u7 * k297 + m11 * l8 * u8 * u8 * k302
+                + m19 * l19 * u19 * u19 * k295 - m16 * g * k59
+                + m16 * l6 * u6 * u6 * k296 - m4 * g * k59 - m14 * g * k59
+                + m13 * l5 * u5 * u5 * k291 + m17 * l11 * u11 * u11 * k298
+                + m18 * l14 * u14 * u14 * k301)
+            + (m12 * l9 * u9 * u9 * k299 + m15 * l5 * u5 * u5 * k291
+                + m9 * l5 * u5 * u5 * k291 + m15 * l10 * u10 * u10 * k290
+                + m20 * l16 * u16 * u16 * k288 - m19 * g * k59
+                + m16 * l15 * u15 * u15 * k303 - m11 * g * k59 + m8 * l3 * u3 * u3 * k300
+                + m16 * l8 * u8 * u8 * k302 + m14 * l12 * u12 * u12 * k294
+                + m12 * l7 * u7 * u7 * k297 + m20 * l11 * u11 * u11 * k298
+                + m13 * l12 * u12 * u12 * k294 + m5 * l5 * u5 * u5 * k291
+                + m8 * l6 * u6 * u6 * k296)
+            + (m7 * l5 * u5 * u5 * k291 + m13 * l3 * u3 * u3 * k300
+                + m12 * l5 * u5 * u5 * k291 - m17 * l1 * u1 * u1 * k270
+                + m17 * l17 * u17 * u17 * k292 + m15 * l13 * u13 * u13 * k293
+                + m8 * l4 * u4 * u4 * k289 + m18 * l3 * u3 * u3 * k300
+                + m13 * l8 * u8 * u8 * k302 + m19 * l15 * u15 * u15 * k303
+                - m17 * g * k59 + m12 * l6 * u6 * u6 * k296 + m5 * l4 * u4 * u4 * k289
+                + m19 * l4 * u4 * u4 * k289 + m12 * l8 * u8 * u8 * k302
+                + m15 * l12 * u12 * u12 * k294)
+            + (m14 * l7 * u7 * u7 * k297 + m16 * l16 * u16 * u16 * k288
+                + m12 * l4 * u4 * u4 * k289 + m20 * l4 * u4 * u4 * k289
+                + m12 * l11 * u11 * u11 * k298 + m4 * l3 * u3 * u3 * k300
+                + m15 * l9 * u9 * u9 * k299 + m11 * l5 * u5 * u5 * k291
+                + m11 * l7 * u7 * u7 * k297 + m16 * l10 * u10 * u10 * k290
+                - m7 * l1 * u1 * u1 * k270 + m7 * l4 * u4 * u4 * k289
+                - m4 * l1 * u1 * u1 * k270 + m19 * l10 * u10 * u10 * k290
+                + m18 * l15 * u15 * u15 * k303 + m20 * l5 * u5 * u5 * k291)
+            + (m17 * l7 * u7 * u7 * k297 + m14 * l14 * u14 * u14 * k301
+                + m19 * l12 * u12 * u12 * k294 + m20 * l7 * u7 * u7 * k297 - m9 * g * k59
+                + m18 * l9 * u9 * u9 * k299 + m14 * l3 * u3 * u3 * k300
+                + m10 * l9 * u9 * u9 * k299 + m14 * l5 * u5 * u5 * k291
+                + m20 * l17 * u17 * u17 * k292 + m10 * l10 * u10 * u10 * k290
+                + m8 * l7 * u7 * u7 * k297 + m19 * l16 * u16 * u16 * k288
+                + m15 * l3 * u3 * u3 * k300 + m19 * l18 * u18 * u18 * k304
+                - m15 * l1 * u1 * u1 * k270)
+            + (m14 * l8 * u8 * u8 * k302 + m13 * l4 * u4 * u4 * k289
+                - m19 * l1 * u1 * u1 * k270 + m20 * l14 * u14 * u14 * k301 - m7 * g * k59
+                - m9 * l1 * u1 * u1 * k270 + m18 * l8 * u8 * u8 * k302 - m10 * g * k59
+                + m9 * l8 * u8 * u8 * k302 + m13 * l6 * u6 * u6 * k296
+                + m18 * l7 * u7 * u7 * k297 + m13 * l7 * u7 * u7 * k297
+                + m18 * l6 * u6 * u6 * k296 + m11 * l3 * u3 * u3 * k300
+                - m18 * l1 * u1 * u1 * k270 + m16 * l13 * u13 * u13 * k293)
+            + (m15 * l15 * u15 * u15 * k303 - m14 * l1 * u1 * u1 * k270
+                - m8 * l1 * u1 * u1 * k270 + m15 * l7 * u7 * u7 * k297
+                + m12 * l12 * u12 * u12 * k294 + m6 * l4 * u4 * u4 * k289
+                + m14 * l11 * u11 * u11 * k298 + m14 * l4 * u4 * u4 * k289
+                + m10 * l6 * u6 * u6 * k296 + m19 * l14 * u14 * u14 * k301
+                + m14 * l13 * u13 * u13 * k293 + m15 * l8 * u8 * u8 * k302
+                + m9 * l3 * u3 * u3 * k300 + m14 * l6 * u6 * u6 * k296 - m13 * g * k59
+                + m10 * l8 * u8 * u8 * k302)
+            + (m18 * l18 * u18 * u18 * k304 + m20 * l13 * u13 * u13 * k293
+                + m13 * l10 * u10 * u10 * k290 + m19 * l9 * u9 * u9 * k299
+                + m17 * l6 * u6 * u6 * k296 + m20 * l8 * u8 * u8 * k302
+                + m9 * l6 * u6 * u6 * k296 + m19 * l17 * u17 * u17 * k292
+                + m15 * l4 * u4 * u4 * k289 + m13 * l9 * u9 * u9 * k299 - m8 * g * k59
+                - m18 * g * k59 + m9 * l4 * u4 * u4 * k289 + m15 * l14 * u14 * u14 * k301
+                + m16 * l4 * u4 * u4 * k289 + m16 * l3 * u3 * u3 * k300)
+            + (-(m20 * g * k59) + m8 * l5 * u5 * u5 * k291 + m17 * l3 * u3 * u3 * k300
+                + m18 * l11 * u11 * u11 * k298 + m19 * l7 * u7 * u7 * k297
+                - m12 * g * k59 + m9 * l9 * u9 * u9 * k299 + m16 * l5 * u5 * u5 * k291
+                + m14 * l10 * u10 * u10 * k290 - m11 * l1 * u1 * u1 * k270
+                + m17 * l5 * u5 * u5 * k291 + m17 * l9 * u9 * u9 * k299
+                + m17 * l15 * u15 * u15 * k303 - m10 * l1 * u1 * u1 * k270
+                + m18 * l10 * u10 * u10 * k290 - m6 * g * k59)
+            + (m10 * l4 * u4 * u4 * k289 - m15 * g * k59 + m7 * l3 * u3 * u3 * k300
+                + m16 * l12 * u12 * u12 * k294 + m18 * l12 * u12 * u12 * k294
+                + m17 * l8 * u8 * u8 * k302 + m17 * l12 * u12 * u12 * k294
+                + m18 * l4 * u4 * u4 * k289 + m20 * l18 * u18 * u18 * k304
+                - m2 * l1 * u1 * u1 * k270 + m11 * l9 * u9 * u9 * k299
+                + m19 * l6 * u6 * u6 * k296 + m6 * l5 * u5 * u5 * k291
+                + m20 * l20 * u20 * u20 * k305 - m3 * g * k59 + m4 * l4 * u4 * u4 * k289)
+            + (m20 * l15 * u15 * u15 * k303));
     rhs[3] = l3
-        * ((m20 * l19 * u19 * u19 * k183 + m16 * l15 * u15 * u15 * k175
-            + m11 * l11 * u11 * u11 * k167 + m16 * l13 * u13 * u13 * k171 - m4 * g * k63
-            + m10 * l4 * u4 * u4 * k153 + m10 * l8 * u8 * u8 * k161
-            + m10 * l5 * u5 * u5 * k155 - m14 * l2 * u2 * u2 * k117
-            + m19 * l11 * u11 * u11 * k167 - m13 * l2 * u2 * u2 * k117
-            + m11 * l8 * u8 * u8 * k161 + m12 * l5 * u5 * u5 * k155
-            - m4 * l2 * u2 * u2 * k117 + m15 * l13 * u13 * u13 * k171
-            + m7 * l7 * u7 * u7 * k159)
-            + (m16 * l12 * u12 * u12 * k169 - m17 * l2 * u2 * u2 * k117
-                + m11 * l5 * u5 * u5 * k155 + m6 * l4 * u4 * u4 * k153
-                + m14 * l4 * u4 * u4 * k153 + m13 * l8 * u8 * u8 * k161
-                + m11 * l10 * u10 * u10 * k165 - m6 * l1 * u1 * u1 * k64
-                - m10 * l2 * u2 * u2 * k117 - m10 * g * k63 + m9 * l8 * u8 * u8 * k161
-                + m5 * l4 * u4 * u4 * k153 + m7 * l5 * u5 * u5 * k155
-                + m8 * l6 * u6 * u6 * k157 - m20 * g * k63
-                + m14 * l13 * u13 * u13 * k171)
-            + (m15 * l11 * u11 * u11 * k167 + m19 * l6 * u6 * u6 * k157
-                + m18 * l4 * u4 * u4 * k153 + m17 * l10 * u10 * u10 * k165
-                + m10 * l7 * u7 * u7 * k159 - m12 * l2 * u2 * u2 * k117
-                - m15 * l1 * u1 * u1 * k64 + m17 * l5 * u5 * u5 * k155
-                + m9 * l9 * u9 * u9 * k163 - m14 * g * k63 + m17 * l14 * u14 * u14 * k173
-                + m12 * l9 * u9 * u9 * k163 + m19 * l10 * u10 * u10 * k165
-                + m20 * l17 * u17 * u17 * k179 - m3 * l2 * u2 * u2 * k117
-                - m7 * l2 * u2 * u2 * k117)
-            + (m19 * l13 * u13 * u13 * k171 + m13 * l4 * u4 * u4 * k153
-                + m10 * l10 * u10 * u10 * k165 + m18 * l18 * u18 * u18 * k181
-                + m12 * l4 * u4 * u4 * k153 + m20 * l7 * u7 * u7 * k159
-                - m9 * l2 * u2 * u2 * k117 + m13 * l5 * u5 * u5 * k155
-                + m14 * l10 * u10 * u10 * k165 + m17 * l15 * u15 * u15 * k175
-                - m15 * g * k63 - m8 * g * k63 + m19 * l15 * u15 * u15 * k175
-                - m11 * l1 * u1 * u1 * k64 - m18 * g * k63 + m16 * l6 * u6 * u6 * k157)
-            + (m20 * l16 * u16 * u16 * k177 - m8 * l2 * u2 * u2 * k117
-                + m13 * l10 * u10 * u10 * k165 + m12 * l8 * u8 * u8 * k161
-                - m16 * l2 * u2 * u2 * k117 + m19 * l14 * u14 * u14 * k173
-                + m15 * l8 * u8 * u8 * k161 + m14 * l8 * u8 * u8 * k161
-                - m4 * l1 * u1 * u1 * k64 + m8 * l5 * u5 * u5 * k155
-                + m6 * l6 * u6 * u6 * k157 + m19 * l8 * u8 * u8 * k161
-                + m11 * l7 * u7 * u7 * k159 + m19 * l5 * u5 * u5 * k155
-                + m20 * l13 * u13 * u13 * k171 + m15 * l9 * u9 * u9 * k163)
-            + (-(m5 * l2 * u2 * u2 * k117) - m19 * l1 * u1 * u1 * k64
-                - m14 * l1 * u1 * u1 * k64 - m6 * g * k63 - m19 * g * k63
-                + m12 * l12 * u12 * u12 * k169 + m5 * l5 * u5 * u5 * k155
-                + m15 * l4 * u4 * u4 * k153 + m18 * l6 * u6 * u6 * k157
-                + m17 * l6 * u6 * u6 * k157 + m18 * l17 * u17 * u17 * k179
-                + m20 * l8 * u8 * u8 * k161 + m17 * l17 * u17 * u17 * k179
-                - m18 * l1 * u1 * u1 * k64 + m16 * l16 * u16 * u16 * k177
-                + m16 * l5 * u5 * u5 * k155)
-            + (m7 * l4 * u4 * u4 * k153 - m18 * l2 * u2 * u2 * k117 - m11 * g * k63
-                + m11 * l9 * u9 * u9 * k163 + m18 * l14 * u14 * u14 * k173
-                + m9 * l7 * u7 * u7 * k159 + m15 * l12 * u12 * u12 * k169
-                + m18 * l5 * u5 * u5 * k155 + m17 * l4 * u4 * u4 * k153
-                + m20 * l6 * u6 * u6 * k157 - m17 * g * k63
-                + m13 * l12 * u12 * u12 * k169 + m20 * l12 * u12 * u12 * k169
-                + m18 * l13 * u13 * u13 * k171 + m18 * l9 * u9 * u9 * k163
-                + m20 * l4 * u4 * u4 * k153)
-            + (m8 * l4 * u4 * u4 * k153 + m17 * l9 * u9 * u9 * k163
-                + m10 * l6 * u6 * u6 * k157 - m16 * g * k63
-                + m15 * l14 * u14 * u14 * k173 + m15 * l15 * u15 * u15 * k175
-                + m13 * l13 * u13 * u13 * k171 + m18 * l16 * u16 * u16 * k177
-                + m15 * l5 * u5 * u5 * k155 - m20 * l2 * u2 * u2 * k117
-                - m11 * l2 * u2 * u2 * k117 + m18 * l8 * u8 * u8 * k161
-                - m9 * l1 * u1 * u1 * k64 + m16 * l7 * u7 * u7 * k159
-                + m9 * l6 * u6 * u6 * k157 - m20 * l1 * u1 * u1 * k64)
-            + (m15 * l10 * u10 * u10 * k165 + m10 * l9 * u9 * u9 * k163
-                + m20 * l20 * u20 * u20 * k185 - m12 * g * k63
-                + m20 * l9 * u9 * u9 * k163 + m17 * l11 * u11 * u11 * k167
-                + m14 * l12 * u12 * u12 * k169 + m11 * l4 * u4 * u4 * k153
-                + m19 * l7 * u7 * u7 * k159 + m15 * l6 * u6 * u6 * k157
-                + m19 * l12 * u12 * u12 * k169 + m20 * l15 * u15 * u15 * k175
-                + m17 * l7 * u7 * u7 * k159 + m20 * l18 * u18 * u18 * k181
-                + m16 * l8 * u8 * u8 * k161 + m16 * l14 * u14 * u14 * k173)
-            + (m17 * l13 * u13 * u13 * k171 + m14 * l9 * u9 * u9 * k163
-                + m8 * l8 * u8 * u8 * k161 - m16 * l1 * u1 * u1 * k64
-                - m15 * l2 * u2 * u2 * k117 - m10 * l1 * u1 * u1 * k64
-                + m19 * l16 * u16 * u16 * k177 + m20 * l14 * u14 * u14 * k173
-                + m12 * l11 * u11 * u11 * k167 + m16 * l9 * u9 * u9 * k163
-                + m18 * l10 * u10 * u10 * k165 + m16 * l10 * u10 * u10 * k165
-                + m12 * l7 * u7 * u7 * k159 - m13 * g * k63 - m3 * l1 * u1 * u1 * k64
-                + m19 * l17 * u17 * u17 * k179)
-            + (m12 * l6 * u6 * u6 * k157 + m13 * l6 * u6 * u6 * k157 - m7 * g * k63
-                + m14 * l14 * u14 * u14 * k173 + m15 * l7 * u7 * u7 * k159
-                + m18 * l15 * u15 * u15 * k175 + m20 * l10 * u10 * u10 * k165
-                - m12 * l1 * u1 * u1 * k64 + m20 * l5 * u5 * u5 * k155
-                + m19 * l19 * u19 * u19 * k183 - m8 * l1 * u1 * u1 * k64
-                + m9 * l5 * u5 * u5 * k155 + m13 * l7 * u7 * u7 * k159
-                + m14 * l6 * u6 * u6 * k157 + m11 * l6 * u6 * u6 * k157
-                + m16 * l11 * u11 * u11 * k167)
-            + (m17 * l8 * u8 * u8 * k161 - m17 * l1 * u1 * u1 * k64 - m3 * g * k63
-                + m16 * l4 * u4 * u4 * k153 - m13 * l1 * u1 * u1 * k64
-                - m19 * l2 * u2 * u2 * k117 + m14 * l7 * u7 * u7 * k159
-                + m18 * l12 * u12 * u12 * k169 + m4 * l4 * u4 * u4 * k153
-                + m19 * l9 * u9 * u9 * k163 + m19 * l4 * u4 * u4 * k153
-                + m18 * l11 * u11 * u11 * k167 + m19 * l18 * u18 * u18 * k181
-                - m7 * l1 * u1 * u1 * k64 + m6 * l5 * u5 * u5 * k155
-                + m17 * l16 * u16 * u16 * k177)
-            + (-(m6 * l2 * u2 * u2 * k117) + m7 * l6 * u6 * u6 * k157
-                + m14 * l11 * u11 * u11 * k167 + m18 * l7 * u7 * u7 * k159
-                + m13 * l11 * u11 * u11 * k167 - m9 * g * k63 + m9 * l4 * u4 * u4 * k153
-                + m12 * l10 * u10 * u10 * k165 + m13 * l9 * u9 * u9 * k163 - m5 * g * k63
-                + m20 * l11 * u11 * u11 * k167 + m17 * l12 * u12 * u12 * k169
-                + m14 * l5 * u5 * u5 * k155 + m8 * l7 * u7 * u7 * k159
-                - m5 * l1 * u1 * u1 * k64));
+        * ((m20 * l19 * u19 * u19 * k306 + m16 * l15 * u15 * u15 * k307
+            + m11 * l11 * u11 * u11 * k308 + m16 * l13 * u13 * u13 * k309 - m4 * g * k62
+            + m10 * l4 * u4 * u4 * k310 + m10 * l8 * u8 * u8 * k311
+            + m10 * l5 * u5 * u5 * k312 - m14 * l2 * u2 * u2 * k300
+            + m19 * l11 * u11 * u11 * k308 - m13 * l2 * u2 * u2 * k300
+            + m11 * l8 * u8 * u8 * k311 + m12 * l5 * u5 * u5 * k312
+            - m4 * l2 * u2 * u2 * k300 + m15 * l13 * u13 * u13 * k309
+            + m7 * l7 * u7 * u7 * k313)
+            + (m16 * l12 * u12 * u12 * k314 - m17 * l2 * u2 * u2 * k300
+                + m11 * l5 * u5 * u5 * k312 + m6 * l4 * u4 * u4 * k310
+                + m14 * l4 * u4 * u4 * k310 + m13 * l8 * u8 * u8 * k311
+                + m11 * l10 * u10 * u10 * k315 - m6 * l1 * u1 * u1 * k274
+                - m10 * l2 * u2 * u2 * k300 - m10 * g * k62 + m9 * l8 * u8 * u8 * k311
+                + m5 * l4 * u4 * u4 * k310 + m7 * l5 * u5 * u5 * k312
+                + m8 * l6 * u6 * u6 * k316 - m20 * g * k62
+                + m14 * l13 * u13 * u13 * k309)
+            + (m15 * l11 * u11 * u11 * k308 + m19 * l6 * u6 * u6 * k316
+                + m18 * l4 * u4 * u4 * k310 + m17 * l10 * u10 * u10 * k315
+                + m10 * l7 * u7 * u7 * k313 - m12 * l2 * u2 * u2 * k300
+                - m15 * l1 * u1 * u1 * k274 + m17 * l5 * u5 * u5 * k312
+                + m9 * l9 * u9 * u9 * k317 - m14 * g * k62 + m17 * l14 * u14 * u14 * k318
+                + m12 * l9 * u9 * u9 * k317 + m19 * l10 * u10 * u10 * k315
+                + m20 * l17 * u17 * u17 * k319 - m3 * l2 * u2 * u2 * k300
+                - m7 * l2 * u2 * u2 * k300)
+            + (m19 * l13 * u13 * u13 * k309 + m13 * l4 * u4 * u4 * k310
+                + m10 * l10 * u10 * u10 * k315 + m18 * l18 * u18 * u18 * k320
+                + m12 * l4 * u4 * u4 * k310 + m20 * l7 * u7 * u7 * k313
+                - m9 * l2 * u2 * u2 * k300 + m13 * l5 * u5 * u5 * k312
+                + m14 * l10 * u10 * u10 * k315 + m17 * l15 * u15 * u15 * k307
+                - m15 * g * k62 - m8 * g * k62 + m19 * l15 * u15 * u15 * k307
+                - m11 * l1 * u1 * u1 * k274 - m18 * g * k62 + m16 * l6 * u6 * u6 * k316)
+            + (m20 * l16 * u16 * u16 * k321 - m8 * l2 * u2 * u2 * k300
+                + m13 * l10 * u10 * u10 * k315 + m12 * l8 * u8 * u8 * k311
+                - m16 * l2 * u2 * u2 * k300 + m19 * l14 * u14 * u14 * k318
+                + m15 * l8 * u8 * u8 * k311 + m14 * l8 * u8 * u8 * k311
+                - m4 * l1 * u1 * u1 * k274 + m8 * l5 * u5 * u5 * k312
+                + m6 * l6 * u6 * u6 * k316 + m19 * l8 * u8 * u8 * k311
+                + m11 * l7 * u7 * u7 * k313 + m19 * l5 * u5 * u5 * k312
+                + m20 * l13 * u13 * u13 * k309 + m15 * l9 * u9 * u9 * k317)
+            + (-(m5 * l2 * u2 * u2 * k300) - m19 * l1 * u1 * u1 * k274
+                - m14 * l1 * u1 * u1 * k274 - m6 * g * k62 - m19 * g * k62
+                + m12 * l12 * u12 * u12 * k314 + m5 * l5 * u5 * u5 * k312
+                + m15 * l4 * u4 * u4 * k310 + m18 * l6 * u6 * u6 * k316
+                + m17 * l6 * u6 * u6 * k316 + m18 * l17 * u17 * u17 * k319
+                + m20 * l8 * u8 * u8 * k311 + m17 * l17 * u17 * u17 * k319
+                - m18 * l1 * u1 * u1 * k274 + m16 * l16 * u16 * u16 * k321
+                + m16 * l5 * u5 * u5 * k312)
+            + (m7 * l4 * u4 * u4 * k310 - m18 * l2 * u2 * u2 * k300 - m11 * g * k62
+                + m11 * l9 * u9 * u9 * k317 + m18 * l14 * u14 * u14 * k318
+                + m9 * l7 * u7 * u7 * k313 + m15 * l12 * u12 * u12 * k314
+                + m18 * l5 * u5 * u5 * k312 + m17 * l4 * u4 * u4 * k310
+                + m20 * l6 * u6 * u6 * k316 - m17 * g * k62
+                + m13 * l12 * u12 * u12 * k314 + m20 * l12 * u12 * u12 * k314
+                + m18 * l13 * u13 * u13 * k309 + m18 * l9 * u9 * u9 * k317
+                + m20 * l4 * u4 * u4 * k310)
+            + (m8 * l4 * u4 * u4 * k310 + m17 * l9 * u9 * u9 * k317
+                + m10 * l6 * u6 * u6 * k316 - m16 * g * k62
+                + m15 * l14 * u14 * u14 * k318 + m15 * l15 * u15 * u15 * k307
+                + m13 * l13 * u13 * u13 * k309 + m18 * l16 * u16 * u16 * k321
+                + m15 * l5 * u5 * u5 * k312 - m20 * l2 * u2 * u2 * k300
+                - m11 * l2 * u2 * u2 * k300 + m18 * l8 * u8 * u8 * k311
+                - m9 * l1 * u1 * u1 * k274 + m16 * l7 * u7 * u7 * k313
+                + m9 * l6 * u6 * u6 * k316 - m20 * l1 * u1 * u1 * k274)
+            + (m15 * l10 * u10 * u10 * k315 + m10 * l9 * u9 * u9 * k317
+                + m20 * l20 * u20 * u20 * k322 - m12 * g * k62
+                + m20 * l9 * u9 * u9 * k317 + m17 * l11 * u11 * u11 * k308
+                + m14 * l12 * u12 * u12 * k314 + m11 * l4 * u4 * u4 * k310
+                + m19 * l7 * u7 * u7 * k313 + m15 * l6 * u6 * u6 * k316
+                + m19 * l12 * u12 * u12 * k314 + m20 * l15 * u15 * u15 * k307
+                + m17 * l7 * u7 * u7 * k313 + m20 * l18 * u18 * u18 * k320
+                + m16 * l8 * u8 * u8 * k311 + m16 * l14 * u14 * u14 * k318)
+            + (m17 * l13 * u13 * u13 * k309 + m14 * l9 * u9 * u9 * k317
+                + m8 * l8 * u8 * u8 * k311 - m16 * l1 * u1 * u1 * k274
+                - m15 * l2 * u2 * u2 * k300 - m10 * l1 * u1 * u1 * k274
+                + m19 * l16 * u16 * u16 * k321 + m20 * l14 * u14 * u14 * k318
+                + m12 * l11 * u11 * u11 * k308 + m16 * l9 * u9 * u9 * k317
+                + m18 * l10 * u10 * u10 * k315 + m16 * l10 * u10 * u10 * k315
+                + m12 * l7 * u7 * u7 * k313 - m13 * g * k62 - m3 * l1 * u1 * u1 * k274
+                + m19 * l17 * u17 * u17 * k319)
+            + (m12 * l6 * u6 * u6 * k316 + m13 * l6 * u6 * u6 * k316 - m7 * g * k62
+                + m14 * l14 * u14 * u14 * k318 + m15 * l7 * u7 * u7 * k313
+                + m18 * l15 * u15 * u15 * k307 + m20 * l10 * u10 * u10 * k315
+                - m12 * l1 * u1 * u1 * k274 + m20 * l5 * u5 * u5 * k312
+                + m19 * l19 * u19 * u19 * k306 - m8 * l1 * u1 * u1 * k274
+                + m9 * l5 * u5 * u5 * k312 + m13 * l7 * u7 * u7 * k313
+                + m14 * l6 * u6 * u6 * k316 + m11 * l6 * u6 * u6 * k316
+                + m16 * l11 * u11 * u11 * k308)
+            + (m17 * l8 * u8 * u8 * k311 - m17 * l1 * u1 * u1 * k274 - m3 * g * k62
+                + m16 * l4 * u4 * u4 * k310 - m13 * l1 * u1 * u1 * k274
+                - m19 * l2 * u2 * u2 * k300 + m14 * l7 * u7 * u7 * k313
+                + m18 * l12 * u12 * u12 * k314 + m4 * l4 * u4 * u4 * k310
+                + m19 * l9 * u9 * u9 * k317 + m19 * l4 * u4 * u4 * k310
+                + m18 * l11 * u11 * u11 * k308 + m19 * l18 * u18 * u18 * k320
+                - m7 * l1 * u1 * u1 * k274 + m6 * l5 * u5 * u5 * k312
+                + m17 * l16 * u16 * u16 * k321)
+            + (-(m6 * l2 * u2 * u2 * k300) + m7 * l6 * u6 * u6 * k316
+                + m14 * l11 * u11 * u11 * k308 + m18 * l7 * u7 * u7 * k313
+                + m13 * l11 * u11 * u11 * k308 - m9 * g * k62 + m9 * l4 * u4 * u4 * k310
+                + m12 * l10 * u10 * u10 * k315 + m13 * l9 * u9 * u9 * k317 - m5 * g * k62
+                + m20 * l11 * u11 * u11 * k308 + m17 * l12 * u12 * u12 * k314
+                + m14 * l5 * u5 * u5 * k312 + m8 * l7 * u7 * u7 * k313
+                - m5 * l1 * u1 * u1 * k274));
     rhs[4] = l4
-        * ((m17 * l8 * u8 * u8 * k193 + m17 * l11 * u11 * u11 * k199
-            + m16 * l11 * u11 * u11 * k199 + m15 * l13 * u13 * u13 * k203
-            + m16 * l6 * u6 * u6 * k189 - m4 * l2 * u2 * u2 * k119
-            + m17 * l7 * u7 * u7 * k191 - m15 * g * k66 + m17 * l10 * u10 * u10 * k197
-            + m18 * l12 * u12 * u12 * k201 + m15 * l15 * u15 * u15 * k207
-            + m12 * l8 * u8 * u8 * k193 - m7 * g * k66 + m20 * l12 * u12 * u12 * k201
-            + m16 * l9 * u9 * u9 * k195 + m19 * l13 * u13 * u13 * k203)
-            + (m12 * l7 * u7 * u7 * k191 - m8 * g * k66 + m18 * l9 * u9 * u9 * k195
-                - m20 * l2 * u2 * u2 * k119 - m11 * l1 * u1 * u1 * k67
-                - m16 * l1 * u1 * u1 * k67 + m18 * l17 * u17 * u17 * k211
-                + m14 * l13 * u13 * u13 * k203 + m7 * l5 * u5 * u5 * k187
-                - m17 * l3 * u3 * u3 * k153 + m15 * l11 * u11 * u11 * k199
-                - m7 * l2 * u2 * u2 * k119 - m6 * g * k66 - m18 * g * k66
-                + m9 * l6 * u6 * u6 * k189 - m15 * l3 * u3 * u3 * k153)
-            + (m20 * l19 * u19 * u19 * k215 + m9 * l9 * u9 * u9 * k195
-                + m16 * l14 * u14 * u14 * k205 + m13 * l12 * u12 * u12 * k201
-                - m18 * l3 * u3 * u3 * k153 - m7 * l3 * u3 * u3 * k153
-                + m12 * l11 * u11 * u11 * k199 + m15 * l6 * u6 * u6 * k189
-                + m15 * l12 * u12 * u12 * k201 + m18 * l15 * u15 * u15 * k207
-                - m12 * l2 * u2 * u2 * k119 + m15 * l10 * u10 * u10 * k197
-                + m9 * l8 * u8 * u8 * k193 - m4 * l1 * u1 * u1 * k67 - m19 * g * k66
-                - m14 * l1 * u1 * u1 * k67)
-            + (m14 * l6 * u6 * u6 * k189 + m16 * l12 * u12 * u12 * k201
-                + m16 * l5 * u5 * u5 * k187 - m16 * g * k66
-                + m20 * l14 * u14 * u14 * k205 + m13 * l6 * u6 * u6 * k189
-                + m19 * l10 * u10 * u10 * k197 + m16 * l7 * u7 * u7 * k191
-                + m16 * l13 * u13 * u13 * k203 + m18 * l11 * u11 * u11 * k199
-                - m6 * l3 * u3 * u3 * k153 + m20 * l9 * u9 * u9 * k195
-                - m17 * l1 * u1 * u1 * k67 + m18 * l18 * u18 * u18 * k213
-                - m5 * l1 * u1 * u1 * k67 + m10 * l10 * u10 * u10 * k197)
-            + (-(m5 * l2 * u2 * u2 * k119) + m13 * l5 * u5 * u5 * k187
-                - m6 * l1 * u1 * u1 * k67 - m19 * l1 * u1 * u1 * k67
-                + m18 * l14 * u14 * u14 * k205 - m9 * l3 * u3 * u3 * k153
-                + m8 * l7 * u7 * u7 * k191 + m15 * l8 * u8 * u8 * k193
-                + m12 * l5 * u5 * u5 * k187 - m14 * l2 * u2 * u2 * k119
-                + m12 * l12 * u12 * u12 * k201 + m19 * l18 * u18 * u18 * k213
-                + m13 * l9 * u9 * u9 * k195 + m16 * l8 * u8 * u8 * k193
-                + m19 * l5 * u5 * u5 * k187 - m9 * g * k66)
-            + (m19 * l9 * u9 * u9 * k195 + m15 * l5 * u5 * u5 * k187
-                + m18 * l6 * u6 * u6 * k189 + m18 * l10 * u10 * u10 * k197
-                + m19 * l14 * u14 * u14 * k205 + m11 * l9 * u9 * u9 * k195
-                + m13 * l8 * u8 * u8 * k193 + m14 * l7 * u7 * u7 * k191
-                + m12 * l6 * u6 * u6 * k189 - m17 * l2 * u2 * u2 * k119
-                + m17 * l5 * u5 * u5 * k187 + m14 * l5 * u5 * u5 * k187
-                + m12 * l10 * u10 * u10 * k197 + m19 * l16 * u16 * u16 * k209
-                + m14 * l14 * u14 * u14 * k205 - m13 * l3 * u3 * u3 * k153)
-            + (m8 * l5 * u5 * u5 * k187 - m13 * l1 * u1 * u1 * k67
-                + m11 * l5 * u5 * u5 * k187 + m18 * l7 * u7 * u7 * k191
-                + m11 * l8 * u8 * u8 * k193 + m13 * l10 * u10 * u10 * k197
-                + m16 * l15 * u15 * u15 * k207 + m19 * l12 * u12 * u12 * k201
-                + m18 * l8 * u8 * u8 * k193 + m20 * l20 * u20 * u20 * k217
-                + m20 * l17 * u17 * u17 * k211 + m13 * l11 * u11 * u11 * k199
-                + m15 * l7 * u7 * u7 * k191 + m10 * l5 * u5 * u5 * k187
-                - m11 * l3 * u3 * u3 * k153 + m19 * l8 * u8 * u8 * k193)
-            + (-(m16 * l3 * u3 * u3 * k153) - m15 * l2 * u2 * u2 * k119
-                + m7 * l6 * u6 * u6 * k189 - m20 * l3 * u3 * u3 * k153
-                + m13 * l13 * u13 * u13 * k203 + m6 * l5 * u5 * u5 * k187
-                - m20 * l1 * u1 * u1 * k67 + m18 * l13 * u13 * u13 * k203
-                - m10 * l1 * u1 * u1 * k67 + m16 * l10 * u10 * u10 * k197
-                + m10 * l8 * u8 * u8 * k193 + m17 * l13 * u13 * u13 * k203
-                + m10 * l7 * u7 * u7 * k191 - m17 * g * k66 - m14 * l3 * u3 * u3 * k153
-                + m18 * l5 * u5 * u5 * k187)
-            + (-(m10 * g * k66) + m5 * l5 * u5 * u5 * k187 + m6 * l6 * u6 * u6 * k189
-                + m11 * l6 * u6 * u6 * k189 + m20 * l8 * u8 * u8 * k193
-                - m18 * l2 * u2 * u2 * k119 + m14 * l11 * u11 * u11 * k199
-                + m15 * l9 * u9 * u9 * k195 + m17 * l14 * u14 * u14 * k205
-                - m19 * l2 * u2 * u2 * k119 + m8 * l6 * u6 * u6 * k189
-                + m19 * l19 * u19 * u19 * k215 - m9 * l1 * u1 * u1 * k67
-                - m15 * l1 * u1 * u1 * k67 + m14 * l10 * u10 * u10 * k197
-                + m12 * l9 * u9 * u9 * k195)
-            + (-(m8 * l3 * u3 * u3 * k153) + m20 * l10 * u10 * u10 * k197
-                - m6 * l2 * u2 * u2 * k119 + m17 * l12 * u12 * u12 * k201
-                - m9 * l2 * u2 * u2 * k119 + m15 * l14 * u14 * u14 * k205
-                + m8 * l8 * u8 * u8 * k193 + m11 * l7 * u7 * u7 * k191
-                + m20 * l15 * u15 * u15 * k207 - m10 * l3 * u3 * u3 * k153
-                - m11 * l2 * u2 * u2 * k119 + m20 * l11 * u11 * u11 * k199
-                - m11 * g * k66 + m20 * l18 * u18 * u18 * k213
-                + m11 * l11 * u11 * u11 * k199 + m19 * l15 * u15 * u15 * k207)
-            + (m11 * l10 * u10 * u10 * k197 + m9 * l7 * u7 * u7 * k191
-                + m17 * l16 * u16 * u16 * k209 + m17 * l9 * u9 * u9 * k195
-                - m16 * l2 * u2 * u2 * k119 - m12 * l1 * u1 * u1 * k67
-                + m10 * l6 * u6 * u6 * k189 - m8 * l1 * u1 * u1 * k67
-                + m19 * l17 * u17 * u17 * k211 - m20 * g * k66
-                + m19 * l11 * u11 * u11 * k199 - m14 * g * k66 - m5 * g * k66
-                - m12 * g * k66 - m13 * l2 * u2 * u2 * k119 + m19 * l6 * u6 * u6 * k189)
-            + (m14 * l9 * u9 * u9 * k195 + m20 * l13 * u13 * u13 * k203
-                - m7 * l1 * u1 * u1 * k67 + m20 * l7 * u7 * u7 * k191
-                + m20 * l16 * u16 * u16 * k209 + m10 * l9 * u9 * u9 * k195
-                + m16 * l16 * u16 * u16 * k209 + m19 * l7 * u7 * u7 * k191
-                - m12 * l3 * u3 * u3 * k153 + m14 * l12 * u12 * u12 * k201
-                + m14 * l8 * u8 * u8 * k193 - m5 * l3 * u3 * u3 * k153 - m13 * g * k66
-                - m19 * l3 * u3 * u3 * k153 - m10 * l2 * u2 * u2 * k119
-                - m18 * l1 * u1 * u1 * k67)
-            + (m9 * l5 * u5 * u5 * k187 + m13 * l7 * u7 * u7 * k191
-                - m8 * l2 * u2 * u2 * k119 + m20 * l5 * u5 * u5 * k187
-                - m4 * l3 * u3 * u3 * k153 + m17 * l17 * u17 * u17 * k211
-                + m17 * l15 * u15 * u15 * k207 + m20 * l6 * u6 * u6 * k189
-                + m7 * l7 * u7 * u7 * k191 + m17 * l6 * u6 * u6 * k189
-                + m18 * l16 * u16 * u16 * k209 - m4 * g * k66));
+        * ((m17 * l8 * u8 * u8 * k323 + m17 * l11 * u11 * u11 * k324
+            + m16 * l11 * u11 * u11 * k324 + m15 * l13 * u13 * u13 * k325
+            + m16 * l6 * u6 * u6 * k326 - m4 * l2 * u2 * u2 * k289
+            + m17 * l7 * u7 * u7 * k327 - m15 * g * k64 + m17 * l10 * u10 * u10 * k328
+            + m18 * l12 * u12 * u12 * k329 + m15 * l15 * u15 * u15 * k330
+            + m12 * l8 * u8 * u8 * k323 - m7 * g * k64 + m20 * l12 * u12 * u12 * k329
+            + m16 * l9 * u9 * u9 * k331 + m19 * l13 * u13 * u13 * k325)
+            + (m12 * l7 * u7 * u7 * k327 - m8 * g * k64 + m18 * l9 * u9 * u9 * k331
+                - m20 * l2 * u2 * u2 * k289 - m11 * l1 * u1 * u1 * k277
+                - m16 * l1 * u1 * u1 * k277 + m18 * l17 * u17 * u17 * k332
+                + m14 * l13 * u13 * u13 * k325 + m7 * l5 * u5 * u5 * k333
+                - m17 * l3 * u3 * u3 * k310 + m15 * l11 * u11 * u11 * k324
+                - m7 * l2 * u2 * u2 * k289 - m6 * g * k64 - m18 * g * k64
+                + m9 * l6 * u6 * u6 * k326 - m15 * l3 * u3 * u3 * k310)
+            + (m20 * l19 * u19 * u19 * k334 + m9 * l9 * u9 * u9 * k331
+                + m16 * l14 * u14 * u14 * k335 + m13 * l12 * u12 * u12 * k329
+                - m18 * l3 * u3 * u3 * k310 - m7 * l3 * u3 * u3 * k310
+                + m12 * l11 * u11 * u11 * k324 + m15 * l6 * u6 * u6 * k326
+                + m15 * l12 * u12 * u12 * k329 + m18 * l15 * u15 * u15 * k330
+                - m12 * l2 * u2 * u2 * k289 + m15 * l10 * u10 * u10 * k328
+                + m9 * l8 * u8 * u8 * k323 - m4 * l1 * u1 * u1 * k277 - m19 * g * k64
+                - m14 * l1 * u1 * u1 * k277)
+            + (m14 * l6 * u6 * u6 * k326 + m16 * l12 * u12 * u12 * k329
+                + m16 * l5 * u5 * u5 * k333 - m16 * g * k64
+                + m20 * l14 * u14 * u14 * k335 + m13 * l6 * u6 * u6 * k326
+                + m19 * l10 * u10 * u10 * k328 + m16 * l7 * u7 * u7 * k327
+                + m16 * l13 * u13 * u13 * k325 + m18 * l11 * u11 * u11 * k324
+                - m6 * l3 * u3 * u3 * k310 + m20 * l9 * u9 * u9 * k331
+                - m17 * l1 * u1 * u1 * k277 + m18 * l18 * u18 * u18 * k336
+                - m5 * l1 * u1 * u1 * k277 + m10 * l10 * u10 * u10 * k328)
+            + (-(m5 * l2 * u2 * u2 * k289) + m13 * l5 * u5 * u5 * k333
+                - m6 * l1 * u1 * u1 * k277 - m19 * l1 * u1 * u1 * k277
+                + m18 * l14 * u14 * u14 * k335 - m9 * l3 * u3 * u3 * k310
+                + m8 * l7 * u7 * u7 * k327 + m15 * l8 * u8 * u8 * k323
+                + m12 * l5 * u5 * u5 * k333 - m14 * l2 * u2 * u2 * k289
+                + m12 * l12 * u12 * u12 * k329 + m19 * l18 * u18 * u18 * k336
+                + m13 * l9 * u9 * u9 * k331 + m16 * l8 * u8 * u8 * k323
+                + m19 * l5 * u5 * u5 * k333 - m9 * g * k64)
+            + (m19 * l9 * u9 * u9 * k331 + m15 * l5 * u5 * u5 * k333
+                + m18 * l6 * u6 * u6 * k326 + m18 * l10 * u10 * u10 * k328
+                + m19 * l14 * u14 * u14 * k335 + m11 * l9 * u9 * u9 * k331
+                + m13 * l8 * u8 * u8 * k323 + m14 * l7 * u7 * u7 * k327
+                + m12 * l6 * u6 * u6 * k326 - m17 * l2 * u2 * u2 * k289
+                + m17 * l5 * u5 * u5 * k333 + m14 * l5 * u5 * u5 * k333
+                + m12 * l10 * u10 * u10 * k328 + m19 * l16 * u16 * u16 * k337
+                + m14 * l14 * u14 * u14 * k335 - m13 * l3 * u3 * u3 * k310)
+            + (m8 * l5 * u5 * u5 * k333 - m13 * l1 * u1 * u1 * k277
+                + m11 * l5 * u5 * u5 * k333 + m18 * l7 * u7 * u7 * k327
+                + m11 * l8 * u8 * u8 * k323 + m13 * l10 * u10 * u10 * k328
+                + m16 * l15 * u15 * u15 * k330 + m19 * l12 * u12 * u12 * k329
+                + m18 * l8 * u8 * u8 * k323 + m20 * l20 * u20 * u20 * k338
+                + m20 * l17 * u17 * u17 * k332 + m13 * l11 * u11 * u11 * k324
+                + m15 * l7 * u7 * u7 * k327 + m10 * l5 * u5 * u5 * k333
+                - m11 * l3 * u3 * u3 * k310 + m19 * l8 * u8 * u8 * k323)
+            + (-(m16 * l3 * u3 * u3 * k310) - m15 * l2 * u2 * u2 * k289
+                + m7 * l6 * u6 * u6 * k326 - m20 * l3 * u3 * u3 * k310
+                + m13 * l13 * u13 * u13 * k325 + m6 * l5 * u5 * u5 * k333
+                - m20 * l1 * u1 * u1 * k277 + m18 * l13 * u13 * u13 * k325
+                - m10 * l1 * u1 * u1 * k277 + m16 * l10 * u10 * u10 * k328
+                + m10 * l8 * u8 * u8 * k323 + m17 * l13 * u13 * u13 * k325
+                + m10 * l7 * u7 * u7 * k327 - m17 * g * k64 - m14 * l3 * u3 * u3 * k310
+                + m18 * l5 * u5 * u5 * k333)
+            + (-(m10 * g * k64) + m5 * l5 * u5 * u5 * k333 + m6 * l6 * u6 * u6 * k326
+                + m11 * l6 * u6 * u6 * k326 + m20 * l8 * u8 * u8 * k323
+                - m18 * l2 * u2 * u2 * k289 + m14 * l11 * u11 * u11 * k324
+                + m15 * l9 * u9 * u9 * k331 + m17 * l14 * u14 * u14 * k335
+                - m19 * l2 * u2 * u2 * k289 + m8 * l6 * u6 * u6 * k326
+                + m19 * l19 * u19 * u19 * k334 - m9 * l1 * u1 * u1 * k277
+                - m15 * l1 * u1 * u1 * k277 + m14 * l10 * u10 * u10 * k328
+                + m12 * l9 * u9 * u9 * k331)
+            + (-(m8 * l3 * u3 * u3 * k310) + m20 * l10 * u10 * u10 * k328
+                - m6 * l2 * u2 * u2 * k289 + m17 * l12 * u12 * u12 * k329
+                - m9 * l2 * u2 * u2 * k289 + m15 * l14 * u14 * u14 * k335
+                + m8 * l8 * u8 * u8 * k323 + m11 * l7 * u7 * u7 * k327
+                + m20 * l15 * u15 * u15 * k330 - m10 * l3 * u3 * u3 * k310
+                - m11 * l2 * u2 * u2 * k289 + m20 * l11 * u11 * u11 * k324
+                - m11 * g * k64 + m20 * l18 * u18 * u18 * k336
+                + m11 * l11 * u11 * u11 * k324 + m19 * l15 * u15 * u15 * k330)
+            + (m11 * l10 * u10 * u10 * k328 + m9 * l7 * u7 * u7 * k327
+                + m17 * l16 * u16 * u16 * k337 + m17 * l9 * u9 * u9 * k331
+                - m16 * l2 * u2 * u2 * k289 - m12 * l1 * u1 * u1 * k277
+                + m10 * l6 * u6 * u6 * k326 - m8 * l1 * u1 * u1 * k277
+                + m19 * l17 * u17 * u17 * k332 - m20 * g * k64
+                + m19 * l11 * u11 * u11 * k324 - m14 * g * k64 - m5 * g * k64
+                - m12 * g * k64 - m13 * l2 * u2 * u2 * k289 + m19 * l6 * u6 * u6 * k326)
+            + (m14 * l9 * u9 * u9 * k331 + m20 * l13 * u13 * u13 * k325
+                - m7 * l1 * u1 * u1 * k277 + m20 * l7 * u7 * u7 * k327
+                + m20 * l16 * u16 * u16 * k337 + m10 * l9 * u9 * u9 * k331
+                + m16 * l16 * u16 * u16 * k337 + m19 * l7 * u7 * u7 * k327
+                - m12 * l3 * u3 * u3 * k310 + m14 * l12 * u12 * u12 * k329
+                + m14 * l8 * u8 * u8 * k323 - m5 * l3 * u3 * u3 * k310 - m13 * g * k64
+                - m19 * l3 * u3 * u3 * k310 - m10 * l2 * u2 * u2 * k289
+                - m18 * l1 * u1 * u1 * k277)
+            + (m9 * l5 * u5 * u5 * k333 + m13 * l7 * u7 * u7 * k327
+                - m8 * l2 * u2 * u2 * k289 + m20 * l5 * u5 * u5 * k333
+                - m4 * l3 * u3 * u3 * k310 + m17 * l17 * u17 * u17 * k332
+                + m17 * l15 * u15 * u15 * k330 + m20 * l6 * u6 * u6 * k326
+                + m7 * l7 * u7 * u7 * k327 + m17 * l6 * u6 * u6 * k326
+                + m18 * l16 * u16 * u16 * k337 - m4 * g * k64));
     rhs[5] = l5
-        * ((m20 * l9 * u9 * u9 * k225 + m16 * l9 * u9 * u9 * k225
-            - m9 * l1 * u1 * u1 * k70 + m9 * l8 * u8 * u8 * k223
-            + m7 * l6 * u6 * u6 * k219 + m17 * l6 * u6 * u6 * k219
-            + m11 * l10 * u10 * u10 * k227 + m19 * l18 * u18 * u18 * k243
-            - m5 * l2 * u2 * u2 * k121 + m19 * l6 * u6 * u6 * k219
-            + m13 * l13 * u13 * u13 * k233 + m17 * l8 * u8 * u8 * k223
-            - m19 * l3 * u3 * u3 * k155 + m9 * l6 * u6 * u6 * k219
-            + m17 * l16 * u16 * u16 * k239 - m5 * l4 * u4 * u4 * k187)
-            + (m20 * l16 * u16 * u16 * k239 - m20 * l3 * u3 * u3 * k155
-                + m10 * l10 * u10 * u10 * k227 - m8 * l4 * u4 * u4 * k187
-                - m17 * l2 * u2 * u2 * k121 + m20 * l6 * u6 * u6 * k219
-                + m17 * l11 * u11 * u11 * k229 - m9 * l3 * u3 * u3 * k155
-                + m18 * l11 * u11 * u11 * k229 + m19 * l15 * u15 * u15 * k237
-                - m12 * l4 * u4 * u4 * k187 + m12 * l10 * u10 * u10 * k227 - m7 * g * k69
-                + m18 * l8 * u8 * u8 * k223 - m14 * l2 * u2 * u2 * k121
-                + m14 * l9 * u9 * u9 * k225)
-            + (m13 * l12 * u12 * u12 * k231 + m15 * l14 * u14 * u14 * k235
-                + m20 * l8 * u8 * u8 * k223 + m10 * l8 * u8 * u8 * k223
-                + m13 * l10 * u10 * u10 * k227 - m20 * l1 * u1 * u1 * k70
-                + m17 * l9 * u9 * u9 * k225 + m16 * l7 * u7 * u7 * k221 - m6 * g * k69
-                + m9 * l7 * u7 * u7 * k221 + m17 * l12 * u12 * u12 * k231
-                - m14 * l4 * u4 * u4 * k187 - m13 * l2 * u2 * u2 * k121
-                + m10 * l6 * u6 * u6 * k219 + m12 * l12 * u12 * u12 * k231
-                - m13 * g * k69)
-            + (m14 * l13 * u13 * u13 * k233 + m20 * l12 * u12 * u12 * k231
-                + m17 * l7 * u7 * u7 * k221 - m20 * g * k69 + m12 * l6 * u6 * u6 * k219
-                + m17 * l10 * u10 * u10 * k227 - m6 * l1 * u1 * u1 * k70
-                - m17 * l4 * u4 * u4 * k187 - m11 * l2 * u2 * u2 * k121
-                + m14 * l14 * u14 * u14 * k235 + m11 * l7 * u7 * u7 * k221 - m5 * g * k69
-                + m15 * l7 * u7 * u7 * k221 - m16 * l1 * u1 * u1 * k70
-                - m6 * l3 * u3 * u3 * k155 + m18 * l12 * u12 * u12 * k231)
-            + (-(m8 * l1 * u1 * u1 * k70) + m16 * l8 * u8 * u8 * k223
-                + m14 * l6 * u6 * u6 * k219 - m10 * l1 * u1 * u1 * k70
-                + m12 * l8 * u8 * u8 * k223 + m17 * l15 * u15 * u15 * k237
-                - m12 * l1 * u1 * u1 * k70 - m20 * l4 * u4 * u4 * k187
-                + m16 * l13 * u13 * u13 * k233 + m19 * l19 * u19 * u19 * k245
-                + m18 * l17 * u17 * u17 * k241 + m15 * l12 * u12 * u12 * k231
-                - m19 * g * k69 + m16 * l15 * u15 * u15 * k237 - m14 * g * k69
-                + m18 * l16 * u16 * u16 * k239)
-            + (-(m16 * g * k69) + m20 * l13 * u13 * u13 * k233
-                + m18 * l13 * u13 * u13 * k233 + m18 * l6 * u6 * u6 * k219
-                + m20 * l20 * u20 * u20 * k247 + m14 * l8 * u8 * u8 * k223
-                - m16 * l3 * u3 * u3 * k155 + m7 * l7 * u7 * u7 * k221
-                - m7 * l2 * u2 * u2 * k121 - m14 * l1 * u1 * u1 * k70
-                + m11 * l8 * u8 * u8 * k223 + m16 * l11 * u11 * u11 * k229
-                + m20 * l17 * u17 * u17 * k241 - m8 * l2 * u2 * u2 * k121
-                + m18 * l7 * u7 * u7 * k221 + m20 * l18 * u18 * u18 * k243)
-            + (m15 * l13 * u13 * u13 * k233 - m15 * l2 * u2 * u2 * k121
-                - m15 * l4 * u4 * u4 * k187 - m10 * l2 * u2 * u2 * k121
-                - m17 * l3 * u3 * u3 * k155 + m19 * l11 * u11 * u11 * k229
-                + m17 * l17 * u17 * u17 * k241 - m13 * l3 * u3 * u3 * k155
-                + m9 * l9 * u9 * u9 * k225 - m15 * g * k69 - m6 * l4 * u4 * u4 * k187
-                - m16 * l4 * u4 * u4 * k187 - m9 * g * k69 + m20 * l19 * u19 * u19 * k245
-                - m12 * g * k69 + m14 * l11 * u11 * u11 * k229)
-            + (-(m8 * g * k69) - m11 * g * k69 - m19 * l2 * u2 * u2 * k121
-                + m19 * l12 * u12 * u12 * k231 - m10 * g * k69
-                + m16 * l16 * u16 * u16 * k239 + m13 * l7 * u7 * u7 * k221
-                + m8 * l8 * u8 * u8 * k223 - m11 * l4 * u4 * u4 * k187
-                + m19 * l14 * u14 * u14 * k235 - m18 * l2 * u2 * u2 * k121
-                + m19 * l9 * u9 * u9 * k225 - m5 * l1 * u1 * u1 * k70
-                + m18 * l18 * u18 * u18 * k243 + m17 * l14 * u14 * u14 * k235
-                + m8 * l6 * u6 * u6 * k219)
-            + (m15 * l11 * u11 * u11 * k229 + m11 * l11 * u11 * u11 * k229
-                + m19 * l17 * u17 * u17 * k241 - m19 * l4 * u4 * u4 * k187
-                - m17 * g * k69 + m12 * l11 * u11 * u11 * k229
-                + m20 * l15 * u15 * u15 * k237 + m13 * l9 * u9 * u9 * k225
-                - m12 * l3 * u3 * u3 * k155 + m13 * l8 * u8 * u8 * k223
-                - m9 * l4 * u4 * u4 * k187 + m18 * l9 * u9 * u9 * k225
-                - m10 * l3 * u3 * u3 * k155 + m18 * l14 * u14 * u14 * k235
-                - m15 * l1 * u1 * u1 * k70 - m7 * l1 * u1 * u1 * k70)
-            + (-(m5 * l3 * u3 * u3 * k155) - m18 * l3 * u3 * u3 * k155
-                + m13 * l6 * u6 * u6 * k219 - m17 * l1 * u1 * u1 * k70
-                - m19 * l1 * u1 * u1 * k70 + m19 * l16 * u16 * u16 * k239
-                + m6 * l6 * u6 * u6 * k219 + m20 * l14 * u14 * u14 * k235
-                + m10 * l9 * u9 * u9 * k225 + m20 * l11 * u11 * u11 * k229
-                + m16 * l10 * u10 * u10 * k227 + m15 * l8 * u8 * u8 * k223
-                - m20 * l2 * u2 * u2 * k121 + m8 * l7 * u7 * u7 * k221
-                - m13 * l1 * u1 * u1 * k70 + m19 * l8 * u8 * u8 * k223)
-            + (m14 * l12 * u12 * u12 * k231 + m17 * l13 * u13 * u13 * k233
-                - m6 * l2 * u2 * u2 * k121 + m11 * l6 * u6 * u6 * k219
-                - m11 * l1 * u1 * u1 * k70 + m20 * l10 * u10 * u10 * k227
-                - m18 * l1 * u1 * u1 * k70 + m12 * l9 * u9 * u9 * k225
-                + m12 * l7 * u7 * u7 * k221 - m7 * l3 * u3 * u3 * k155
-                - m9 * l2 * u2 * u2 * k121 - m16 * l2 * u2 * u2 * k121
-                + m20 * l7 * u7 * u7 * k221 + m16 * l6 * u6 * u6 * k219
-                + m15 * l9 * u9 * u9 * k225 - m14 * l3 * u3 * u3 * k155)
-            + (m15 * l15 * u15 * u15 * k237 + m19 * l13 * u13 * u13 * k233
-                - m12 * l2 * u2 * u2 * k121 - m11 * l3 * u3 * u3 * k155
-                + m19 * l7 * u7 * u7 * k221 + m16 * l12 * u12 * u12 * k231
-                - m18 * g * k69 + m14 * l10 * u10 * u10 * k227
-                + m15 * l10 * u10 * u10 * k227 + m16 * l14 * u14 * u14 * k235
-                - m15 * l3 * u3 * u3 * k155 + m10 * l7 * u7 * u7 * k221
-                - m18 * l4 * u4 * u4 * k187 + m14 * l7 * u7 * u7 * k221
-                - m13 * l4 * u4 * u4 * k187 + m18 * l10 * u10 * u10 * k227)
-            + (m18 * l15 * u15 * u15 * k237 - m10 * l4 * u4 * u4 * k187
-                + m15 * l6 * u6 * u6 * k219 - m7 * l4 * u4 * u4 * k187
-                + m19 * l10 * u10 * u10 * k227 - m8 * l3 * u3 * u3 * k155
-                + m11 * l9 * u9 * u9 * k225 + m13 * l11 * u11 * u11 * k229));
+        * ((m20 * l9 * u9 * u9 * k339 + m16 * l9 * u9 * u9 * k339
+            - m9 * l1 * u1 * u1 * k272 + m9 * l8 * u8 * u8 * k340
+            + m7 * l6 * u6 * u6 * k341 + m17 * l6 * u6 * u6 * k341
+            + m11 * l10 * u10 * u10 * k342 + m19 * l18 * u18 * u18 * k343
+            - m5 * l2 * u2 * u2 * k291 + m19 * l6 * u6 * u6 * k341
+            + m13 * l13 * u13 * u13 * k344 + m17 * l8 * u8 * u8 * k340
+            - m19 * l3 * u3 * u3 * k312 + m9 * l6 * u6 * u6 * k341
+            + m17 * l16 * u16 * u16 * k345 - m5 * l4 * u4 * u4 * k333)
+            + (m20 * l16 * u16 * u16 * k345 - m20 * l3 * u3 * u3 * k312
+                + m10 * l10 * u10 * u10 * k342 - m8 * l4 * u4 * u4 * k333
+                - m17 * l2 * u2 * u2 * k291 + m20 * l6 * u6 * u6 * k341
+                + m17 * l11 * u11 * u11 * k346 - m9 * l3 * u3 * u3 * k312
+                + m18 * l11 * u11 * u11 * k346 + m19 * l15 * u15 * u15 * k347
+                - m12 * l4 * u4 * u4 * k333 + m12 * l10 * u10 * u10 * k342 - m7 * g * k66
+                + m18 * l8 * u8 * u8 * k340 - m14 * l2 * u2 * u2 * k291
+                + m14 * l9 * u9 * u9 * k339)
+            + (m13 * l12 * u12 * u12 * k348 + m15 * l14 * u14 * u14 * k349
+                + m20 * l8 * u8 * u8 * k340 + m10 * l8 * u8 * u8 * k340
+                + m13 * l10 * u10 * u10 * k342 - m20 * l1 * u1 * u1 * k272
+                + m17 * l9 * u9 * u9 * k339 + m16 * l7 * u7 * u7 * k350 - m6 * g * k66
+                + m9 * l7 * u7 * u7 * k350 + m17 * l12 * u12 * u12 * k348
+                - m14 * l4 * u4 * u4 * k333 - m13 * l2 * u2 * u2 * k291
+                + m10 * l6 * u6 * u6 * k341 + m12 * l12 * u12 * u12 * k348
+                - m13 * g * k66)
+            + (m14 * l13 * u13 * u13 * k344 + m20 * l12 * u12 * u12 * k348
+                + m17 * l7 * u7 * u7 * k350 - m20 * g * k66 + m12 * l6 * u6 * u6 * k341
+                + m17 * l10 * u10 * u10 * k342 - m6 * l1 * u1 * u1 * k272
+                - m17 * l4 * u4 * u4 * k333 - m11 * l2 * u2 * u2 * k291
+                + m14 * l14 * u14 * u14 * k349 + m11 * l7 * u7 * u7 * k350 - m5 * g * k66
+                + m15 * l7 * u7 * u7 * k350 - m16 * l1 * u1 * u1 * k272
+                - m6 * l3 * u3 * u3 * k312 + m18 * l12 * u12 * u12 * k348)
+            + (-(m8 * l1 * u1 * u1 * k272) + m16 * l8 * u8 * u8 * k340
+                + m14 * l6 * u6 * u6 * k341 - m10 * l1 * u1 * u1 * k272
+                + m12 * l8 * u8 * u8 * k340 + m17 * l15 * u15 * u15 * k347
+                - m12 * l1 * u1 * u1 * k272 - m20 * l4 * u4 * u4 * k333
+                + m16 * l13 * u13 * u13 * k344 + m19 * l19 * u19 * u19 * k351
+                + m18 * l17 * u17 * u17 * k352 + m15 * l12 * u12 * u12 * k348
+                - m19 * g * k66 + m16 * l15 * u15 * u15 * k347 - m14 * g * k66
+                + m18 * l16 * u16 * u16 * k345)
+            + (-(m16 * g * k66) + m20 * l13 * u13 * u13 * k344
+                + m18 * l13 * u13 * u13 * k344 + m18 * l6 * u6 * u6 * k341
+                + m20 * l20 * u20 * u20 * k353 + m14 * l8 * u8 * u8 * k340
+                - m16 * l3 * u3 * u3 * k312 + m7 * l7 * u7 * u7 * k350
+                - m7 * l2 * u2 * u2 * k291 - m14 * l1 * u1 * u1 * k272
+                + m11 * l8 * u8 * u8 * k340 + m16 * l11 * u11 * u11 * k346
+                + m20 * l17 * u17 * u17 * k352 - m8 * l2 * u2 * u2 * k291
+                + m18 * l7 * u7 * u7 * k350 + m20 * l18 * u18 * u18 * k343)
+            + (m15 * l13 * u13 * u13 * k344 - m15 * l2 * u2 * u2 * k291
+                - m15 * l4 * u4 * u4 * k333 - m10 * l2 * u2 * u2 * k291
+                - m17 * l3 * u3 * u3 * k312 + m19 * l11 * u11 * u11 * k346
+                + m17 * l17 * u17 * u17 * k352 - m13 * l3 * u3 * u3 * k312
+                + m9 * l9 * u9 * u9 * k339 - m15 * g * k66 - m6 * l4 * u4 * u4 * k333
+                - m16 * l4 * u4 * u4 * k333 - m9 * g * k66 + m20 * l19 * u19 * u19 * k351
+                - m12 * g * k66 + m14 * l11 * u11 * u11 * k346)
+            + (-(m8 * g * k66) - m11 * g * k66 - m19 * l2 * u2 * u2 * k291
+                + m19 * l12 * u12 * u12 * k348 - m10 * g * k66
+                + m16 * l16 * u16 * u16 * k345 + m13 * l7 * u7 * u7 * k350
+                + m8 * l8 * u8 * u8 * k340 - m11 * l4 * u4 * u4 * k333
+                + m19 * l14 * u14 * u14 * k349 - m18 * l2 * u2 * u2 * k291
+                + m19 * l9 * u9 * u9 * k339 - m5 * l1 * u1 * u1 * k272
+                + m18 * l18 * u18 * u18 * k343 + m17 * l14 * u14 * u14 * k349
+                + m8 * l6 * u6 * u6 * k341)
+            + (m15 * l11 * u11 * u11 * k346 + m11 * l11 * u11 * u11 * k346
+                + m19 * l17 * u17 * u17 * k352 - m19 * l4 * u4 * u4 * k333
+                - m17 * g * k66 + m12 * l11 * u11 * u11 * k346
+                + m20 * l15 * u15 * u15 * k347 + m13 * l9 * u9 * u9 * k339
+                - m12 * l3 * u3 * u3 * k312 + m13 * l8 * u8 * u8 * k340
+                - m9 * l4 * u4 * u4 * k333 + m18 * l9 * u9 * u9 * k339
+                - m10 * l3 * u3 * u3 * k312 + m18 * l14 * u14 * u14 * k349
+                - m15 * l1 * u1 * u1 * k272 - m7 * l1 * u1 * u1 * k272)
+            + (-(m5 * l3 * u3 * u3 * k312) - m18 * l3 * u3 * u3 * k312
+                + m13 * l6 * u6 * u6 * k341 - m17 * l1 * u1 * u1 * k272
+                - m19 * l1 * u1 * u1 * k272 + m19 * l16 * u16 * u16 * k345
+                + m6 * l6 * u6 * u6 * k341 + m20 * l14 * u14 * u14 * k349
+                + m10 * l9 * u9 * u9 * k339 + m20 * l11 * u11 * u11 * k346
+                + m16 * l10 * u10 * u10 * k342 + m15 * l8 * u8 * u8 * k340
+                - m20 * l2 * u2 * u2 * k291 + m8 * l7 * u7 * u7 * k350
+                - m13 * l1 * u1 * u1 * k272 + m19 * l8 * u8 * u8 * k340)
+            + (m14 * l12 * u12 * u12 * k348 + m17 * l13 * u13 * u13 * k344
+                - m6 * l2 * u2 * u2 * k291 + m11 * l6 * u6 * u6 * k341
+                - m11 * l1 * u1 * u1 * k272 + m20 * l10 * u10 * u10 * k342
+                - m18 * l1 * u1 * u1 * k272 + m12 * l9 * u9 * u9 * k339
+                + m12 * l7 * u7 * u7 * k350 - m7 * l3 * u3 * u3 * k312
+                - m9 * l2 * u2 * u2 * k291 - m16 * l2 * u2 * u2 * k291
+                + m20 * l7 * u7 * u7 * k350 + m16 * l6 * u6 * u6 * k341
+                + m15 * l9 * u9 * u9 * k339 - m14 * l3 * u3 * u3 * k312)
+            + (m15 * l15 * u15 * u15 * k347 + m19 * l13 * u13 * u13 * k344
+                - m12 * l2 * u2 * u2 * k291 - m11 * l3 * u3 * u3 * k312
+                + m19 * l7 * u7 * u7 * k350 + m16 * l12 * u12 * u12 * k348
+                - m18 * g * k66 + m14 * l10 * u10 * u10 * k342
+                + m15 * l10 * u10 * u10 * k342 + m16 * l14 * u14 * u14 * k349
+                - m15 * l3 * u3 * u3 * k312 + m10 * l7 * u7 * u7 * k350
+                - m18 * l4 * u4 * u4 * k333 + m14 * l7 * u7 * u7 * k350
+                - m13 * l4 * u4 * u4 * k333 + m18 * l10 * u10 * u10 * k342)
+            + (m18 * l15 * u15 * u15 * k347 - m10 * l4 * u4 * u4 * k333
+                + m15 * l6 * u6 * u6 * k341 - m7 * l4 * u4 * u4 * k333
+                + m19 * l10 * u10 * u10 * k342 - m8 * l3 * u3 * u3 * k312
+                + m11 * l9 * u9 * u9 * k339 + m13 * l11 * u11 * u11 * k346));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k123) - m15 * l3 * u3 * u3 * k157
-            - m14 * l1 * u1 * u1 * k73 - m9 * l4 * u4 * u4 * k189
-            - m20 * l4 * u4 * u4 * k189 + m13 * l9 * u9 * u9 * k253
-            - m8 * l3 * u3 * u3 * k157 - m16 * l5 * u5 * u5 * k219
-            - m15 * l4 * u4 * u4 * k189 + m19 * l18 * u18 * u18 * k271 - m17 * g * k72
-            + m13 * l8 * u8 * u8 * k251 + m12 * l12 * u12 * u12 * k259
-            - m13 * l3 * u3 * u3 * k157 - m12 * l4 * u4 * u4 * k189
-            - m17 * l1 * u1 * u1 * k73)
-            + (-(m8 * l4 * u4 * u4 * k189) - m19 * l1 * u1 * u1 * k73
-                + m18 * l12 * u12 * u12 * k259 - m19 * l2 * u2 * u2 * k123
-                + m15 * l11 * u11 * u11 * k257 - m10 * l5 * u5 * u5 * k219
-                - m9 * l5 * u5 * u5 * k219 - m12 * g * k72 + m20 * l11 * u11 * u11 * k257
-                + m16 * l7 * u7 * u7 * k249 - m7 * l5 * u5 * u5 * k219
-                - m8 * l5 * u5 * u5 * k219 + m15 * l9 * u9 * u9 * k253
-                + m20 * l15 * u15 * u15 * k265 + m11 * l8 * u8 * u8 * k251
-                + m10 * l8 * u8 * u8 * k251)
-            + (m17 * l7 * u7 * u7 * k249 + m15 * l14 * u14 * u14 * k263
-                + m12 * l10 * u10 * u10 * k255 + m19 * l10 * u10 * u10 * k255
-                + m12 * l8 * u8 * u8 * k251 + m11 * l7 * u7 * u7 * k249
-                + m17 * l16 * u16 * u16 * k267 + m10 * l10 * u10 * u10 * k255
-                + m20 * l17 * u17 * u17 * k269 - m8 * g * k72 + m14 * l7 * u7 * u7 * k249
-                + m16 * l14 * u14 * u14 * k263 + m20 * l20 * u20 * u20 * k275
-                + m19 * l17 * u17 * u17 * k269 - m13 * g * k72
-                - m20 * l5 * u5 * u5 * k219)
-            + (m20 * l8 * u8 * u8 * k251 - m12 * l1 * u1 * u1 * k73
-                + m18 * l15 * u15 * u15 * k265 + m20 * l9 * u9 * u9 * k253
-                - m18 * l3 * u3 * u3 * k157 + m20 * l16 * u16 * u16 * k267
-                - m12 * l5 * u5 * u5 * k219 + m17 * l9 * u9 * u9 * k253
-                - m15 * l2 * u2 * u2 * k123 - m16 * l4 * u4 * u4 * k189 - m16 * g * k72
-                - m14 * g * k72 - m9 * l1 * u1 * u1 * k73 + m18 * l7 * u7 * u7 * k249
-                + m17 * l13 * u13 * u13 * k261 - m19 * l4 * u4 * u4 * k189)
-            + (m17 * l17 * u17 * u17 * k269 - m12 * l3 * u3 * u3 * k157
-                - m6 * l2 * u2 * u2 * k123 - m9 * l3 * u3 * u3 * k157
-                + m18 * l17 * u17 * u17 * k269 + m19 * l16 * u16 * u16 * k267
-                - m18 * l5 * u5 * u5 * k219 + m19 * l8 * u8 * u8 * k251
-                - m20 * l1 * u1 * u1 * k73 - m14 * l4 * u4 * u4 * k189
-                + m16 * l13 * u13 * u13 * k261 + m8 * l8 * u8 * u8 * k251
-                - m11 * l3 * u3 * u3 * k157 + m8 * l7 * u7 * u7 * k249
-                + m15 * l7 * u7 * u7 * k249 - m6 * l3 * u3 * u3 * k157)
-            + (m14 * l12 * u12 * u12 * k259 - m18 * l4 * u4 * u4 * k189
-                + m20 * l12 * u12 * u12 * k259 + m9 * l9 * u9 * u9 * k253
-                + m13 * l7 * u7 * u7 * k249 + m20 * l14 * u14 * u14 * k263
-                + m14 * l11 * u11 * u11 * k257 + m13 * l11 * u11 * u11 * k257
-                - m17 * l5 * u5 * u5 * k219 - m13 * l2 * u2 * u2 * k123
-                - m15 * l5 * u5 * u5 * k219 + m11 * l11 * u11 * u11 * k257
-                + m20 * l19 * u19 * u19 * k273 - m10 * l3 * u3 * u3 * k157
-                - m13 * l1 * u1 * u1 * k73 - m19 * g * k72)
-            + (-(m9 * l2 * u2 * u2 * k123) - m15 * g * k72 + m19 * l7 * u7 * u7 * k249
-                + m14 * l9 * u9 * u9 * k253 - m11 * g * k72 - m7 * l4 * u4 * u4 * k189
-                - m6 * l5 * u5 * u5 * k219 - m12 * l2 * u2 * u2 * k123
-                + m15 * l15 * u15 * u15 * k265 + m12 * l11 * u11 * u11 * k257
-                + m13 * l12 * u12 * u12 * k259 + m15 * l12 * u12 * u12 * k259
-                + m16 * l16 * u16 * u16 * k267 + m12 * l9 * u9 * u9 * k253
-                + m18 * l10 * u10 * u10 * k255 + m12 * l7 * u7 * u7 * k249)
-            + (m15 * l10 * u10 * u10 * k255 - m11 * l2 * u2 * u2 * k123
-                + m19 * l11 * u11 * u11 * k257 + m20 * l10 * u10 * u10 * k255
-                - m18 * l2 * u2 * u2 * k123 + m19 * l9 * u9 * u9 * k253
-                - m10 * l1 * u1 * u1 * k73 - m11 * l5 * u5 * u5 * k219
-                + m15 * l13 * u13 * u13 * k261 - m13 * l5 * u5 * u5 * k219
-                + m16 * l15 * u15 * u15 * k265 + m19 * l19 * u19 * u19 * k273
-                - m9 * g * k72 - m19 * l5 * u5 * u5 * k219 + m19 * l14 * u14 * u14 * k263
-                - m10 * g * k72)
-            + (-(m17 * l4 * u4 * u4 * k189) + m11 * l9 * u9 * u9 * k253
-                + m14 * l10 * u10 * u10 * k255 + m20 * l13 * u13 * u13 * k261
-                + m16 * l12 * u12 * u12 * k259 + m10 * l9 * u9 * u9 * k253
-                + m17 * l12 * u12 * u12 * k259 - m19 * l3 * u3 * u3 * k157
-                + m19 * l12 * u12 * u12 * k259 + m15 * l8 * u8 * u8 * k251
-                + m20 * l18 * u18 * u18 * k271 - m20 * g * k72 - m7 * l3 * u3 * u3 * k157
-                - m7 * l1 * u1 * u1 * k73 + m19 * l13 * u13 * u13 * k261
-                + m18 * l14 * u14 * u14 * k263)
-            + (m18 * l16 * u16 * u16 * k267 - m6 * l1 * u1 * u1 * k73
-                - m17 * l3 * u3 * u3 * k157 + m19 * l15 * u15 * u15 * k265
-                + m16 * l11 * u11 * u11 * k257 + m7 * l7 * u7 * u7 * k249
-                + m18 * l9 * u9 * u9 * k253 + m18 * l11 * u11 * u11 * k257
-                - m18 * l1 * u1 * u1 * k73 + m10 * l7 * u7 * u7 * k249
-                + m17 * l14 * u14 * u14 * k263 - m15 * l1 * u1 * u1 * k73
-                + m11 * l10 * u10 * u10 * k255 + m14 * l8 * u8 * u8 * k251
-                - m17 * l2 * u2 * u2 * k123 - m16 * l3 * u3 * u3 * k157)
-            + (m17 * l10 * u10 * u10 * k255 - m18 * g * k72 - m14 * l5 * u5 * u5 * k219
-                + m14 * l14 * u14 * u14 * k263 + m16 * l9 * u9 * u9 * k253
-                + m13 * l13 * u13 * u13 * k261 + m18 * l18 * u18 * u18 * k271
-                - m16 * l2 * u2 * u2 * k123 - m14 * l2 * u2 * u2 * k123
-                - m6 * l4 * u4 * u4 * k189 - m14 * l3 * u3 * u3 * k157
-                + m16 * l8 * u8 * u8 * k251 + m17 * l8 * u8 * u8 * k251
-                - m10 * l2 * u2 * u2 * k123 + m9 * l8 * u8 * u8 * k251
-                + m14 * l13 * u13 * u13 * k261)
-            + (m9 * l7 * u7 * u7 * k249 - m7 * g * k72 - m6 * g * k72
-                - m20 * l2 * u2 * u2 * k123 - m8 * l1 * u1 * u1 * k73
-                - m10 * l4 * u4 * u4 * k189 - m11 * l4 * u4 * u4 * k189
-                - m8 * l2 * u2 * u2 * k123 + m18 * l13 * u13 * u13 * k261
-                - m16 * l1 * u1 * u1 * k73 - m20 * l3 * u3 * u3 * k157
-                - m11 * l1 * u1 * u1 * k73 + m20 * l7 * u7 * u7 * k249
-                + m17 * l11 * u11 * u11 * k257 + m13 * l10 * u10 * u10 * k255
-                + m18 * l8 * u8 * u8 * k251)
-            + (m17 * l15 * u15 * u15 * k265 + m16 * l10 * u10 * u10 * k255
-                - m13 * l4 * u4 * u4 * k189));
+        * ((-(m7 * l2 * u2 * u2 * k296) - m15 * l3 * u3 * u3 * k316
+            - m14 * l1 * u1 * u1 * k280 - m9 * l4 * u4 * u4 * k326
+            - m20 * l4 * u4 * u4 * k326 + m13 * l9 * u9 * u9 * k354
+            - m8 * l3 * u3 * u3 * k316 - m16 * l5 * u5 * u5 * k341
+            - m15 * l4 * u4 * u4 * k326 + m19 * l18 * u18 * u18 * k355 - m17 * g * k68
+            + m13 * l8 * u8 * u8 * k356 + m12 * l12 * u12 * u12 * k357
+            - m13 * l3 * u3 * u3 * k316 - m12 * l4 * u4 * u4 * k326
+            - m17 * l1 * u1 * u1 * k280)
+            + (-(m8 * l4 * u4 * u4 * k326) - m19 * l1 * u1 * u1 * k280
+                + m18 * l12 * u12 * u12 * k357 - m19 * l2 * u2 * u2 * k296
+                + m15 * l11 * u11 * u11 * k358 - m10 * l5 * u5 * u5 * k341
+                - m9 * l5 * u5 * u5 * k341 - m12 * g * k68 + m20 * l11 * u11 * u11 * k358
+                + m16 * l7 * u7 * u7 * k359 - m7 * l5 * u5 * u5 * k341
+                - m8 * l5 * u5 * u5 * k341 + m15 * l9 * u9 * u9 * k354
+                + m20 * l15 * u15 * u15 * k360 + m11 * l8 * u8 * u8 * k356
+                + m10 * l8 * u8 * u8 * k356)
+            + (m17 * l7 * u7 * u7 * k359 + m15 * l14 * u14 * u14 * k361
+                + m12 * l10 * u10 * u10 * k362 + m19 * l10 * u10 * u10 * k362
+                + m12 * l8 * u8 * u8 * k356 + m11 * l7 * u7 * u7 * k359
+                + m17 * l16 * u16 * u16 * k363 + m10 * l10 * u10 * u10 * k362
+                + m20 * l17 * u17 * u17 * k364 - m8 * g * k68 + m14 * l7 * u7 * u7 * k359
+                + m16 * l14 * u14 * u14 * k361 + m20 * l20 * u20 * u20 * k365
+                + m19 * l17 * u17 * u17 * k364 - m13 * g * k68
+                - m20 * l5 * u5 * u5 * k341)
+            + (m20 * l8 * u8 * u8 * k356 - m12 * l1 * u1 * u1 * k280
+                + m18 * l15 * u15 * u15 * k360 + m20 * l9 * u9 * u9 * k354
+                - m18 * l3 * u3 * u3 * k316 + m20 * l16 * u16 * u16 * k363
+                - m12 * l5 * u5 * u5 * k341 + m17 * l9 * u9 * u9 * k354
+                - m15 * l2 * u2 * u2 * k296 - m16 * l4 * u4 * u4 * k326 - m16 * g * k68
+                - m14 * g * k68 - m9 * l1 * u1 * u1 * k280 + m18 * l7 * u7 * u7 * k359
+                + m17 * l13 * u13 * u13 * k366 - m19 * l4 * u4 * u4 * k326)
+            + (m17 * l17 * u17 * u17 * k364 - m12 * l3 * u3 * u3 * k316
+                - m6 * l2 * u2 * u2 * k296 - m9 * l3 * u3 * u3 * k316
+                + m18 * l17 * u17 * u17 * k364 + m19 * l16 * u16 * u16 * k363
+                - m18 * l5 * u5 * u5 * k341 + m19 * l8 * u8 * u8 * k356
+                - m20 * l1 * u1 * u1 * k280 - m14 * l4 * u4 * u4 * k326
+                + m16 * l13 * u13 * u13 * k366 + m8 * l8 * u8 * u8 * k356
+                - m11 * l3 * u3 * u3 * k316 + m8 * l7 * u7 * u7 * k359
+                + m15 * l7 * u7 * u7 * k359 - m6 * l3 * u3 * u3 * k316)
+            + (m14 * l12 * u12 * u12 * k357 - m18 * l4 * u4 * u4 * k326
+                + m20 * l12 * u12 * u12 * k357 + m9 * l9 * u9 * u9 * k354
+                + m13 * l7 * u7 * u7 * k359 + m20 * l14 * u14 * u14 * k361
+                + m14 * l11 * u11 * u11 * k358 + m13 * l11 * u11 * u11 * k358
+                - m17 * l5 * u5 * u5 * k341 - m13 * l2 * u2 * u2 * k296
+                - m15 * l5 * u5 * u5 * k341 + m11 * l11 * u11 * u11 * k358
+                + m20 * l19 * u19 * u19 * k367 - m10 * l3 * u3 * u3 * k316
+                - m13 * l1 * u1 * u1 * k280 - m19 * g * k68)
+            + (-(m9 * l2 * u2 * u2 * k296) - m15 * g * k68 + m19 * l7 * u7 * u7 * k359
+                + m14 * l9 * u9 * u9 * k354 - m11 * g * k68 - m7 * l4 * u4 * u4 * k326
+                - m6 * l5 * u5 * u5 * k341 - m12 * l2 * u2 * u2 * k296
+                + m15 * l15 * u15 * u15 * k360 + m12 * l11 * u11 * u11 * k358
+                + m13 * l12 * u12 * u12 * k357 + m15 * l12 * u12 * u12 * k357
+                + m16 * l16 * u16 * u16 * k363 + m12 * l9 * u9 * u9 * k354
+                + m18 * l10 * u10 * u10 * k362 + m12 * l7 * u7 * u7 * k359)
+            + (m15 * l10 * u10 * u10 * k362 - m11 * l2 * u2 * u2 * k296
+                + m19 * l11 * u11 * u11 * k358 + m20 * l10 * u10 * u10 * k362
+                - m18 * l2 * u2 * u2 * k296 + m19 * l9 * u9 * u9 * k354
+                - m10 * l1 * u1 * u1 * k280 - m11 * l5 * u5 * u5 * k341
+                + m15 * l13 * u13 * u13 * k366 - m13 * l5 * u5 * u5 * k341
+                + m16 * l15 * u15 * u15 * k360 + m19 * l19 * u19 * u19 * k367
+                - m9 * g * k68 - m19 * l5 * u5 * u5 * k341 + m19 * l14 * u14 * u14 * k361
+                - m10 * g * k68)
+            + (-(m17 * l4 * u4 * u4 * k326) + m11 * l9 * u9 * u9 * k354
+                + m14 * l10 * u10 * u10 * k362 + m20 * l13 * u13 * u13 * k366
+                + m16 * l12 * u12 * u12 * k357 + m10 * l9 * u9 * u9 * k354
+                + m17 * l12 * u12 * u12 * k357 - m19 * l3 * u3 * u3 * k316
+                + m19 * l12 * u12 * u12 * k357 + m15 * l8 * u8 * u8 * k356
+                + m20 * l18 * u18 * u18 * k355 - m20 * g * k68 - m7 * l3 * u3 * u3 * k316
+                - m7 * l1 * u1 * u1 * k280 + m19 * l13 * u13 * u13 * k366
+                + m18 * l14 * u14 * u14 * k361)
+            + (m18 * l16 * u16 * u16 * k363 - m6 * l1 * u1 * u1 * k280
+                - m17 * l3 * u3 * u3 * k316 + m19 * l15 * u15 * u15 * k360
+                + m16 * l11 * u11 * u11 * k358 + m7 * l7 * u7 * u7 * k359
+                + m18 * l9 * u9 * u9 * k354 + m18 * l11 * u11 * u11 * k358
+                - m18 * l1 * u1 * u1 * k280 + m10 * l7 * u7 * u7 * k359
+                + m17 * l14 * u14 * u14 * k361 - m15 * l1 * u1 * u1 * k280
+                + m11 * l10 * u10 * u10 * k362 + m14 * l8 * u8 * u8 * k356
+                - m17 * l2 * u2 * u2 * k296 - m16 * l3 * u3 * u3 * k316)
+            + (m17 * l10 * u10 * u10 * k362 - m18 * g * k68 - m14 * l5 * u5 * u5 * k341
+                + m14 * l14 * u14 * u14 * k361 + m16 * l9 * u9 * u9 * k354
+                + m13 * l13 * u13 * u13 * k366 + m18 * l18 * u18 * u18 * k355
+                - m16 * l2 * u2 * u2 * k296 - m14 * l2 * u2 * u2 * k296
+                - m6 * l4 * u4 * u4 * k326 - m14 * l3 * u3 * u3 * k316
+                + m16 * l8 * u8 * u8 * k356 + m17 * l8 * u8 * u8 * k356
+                - m10 * l2 * u2 * u2 * k296 + m9 * l8 * u8 * u8 * k356
+                + m14 * l13 * u13 * u13 * k366)
+            + (m9 * l7 * u7 * u7 * k359 - m7 * g * k68 - m6 * g * k68
+                - m20 * l2 * u2 * u2 * k296 - m8 * l1 * u1 * u1 * k280
+                - m10 * l4 * u4 * u4 * k326 - m11 * l4 * u4 * u4 * k326
+                - m8 * l2 * u2 * u2 * k296 + m18 * l13 * u13 * u13 * k366
+                - m16 * l1 * u1 * u1 * k280 - m20 * l3 * u3 * u3 * k316
+                - m11 * l1 * u1 * u1 * k280 + m20 * l7 * u7 * u7 * k359
+                + m17 * l11 * u11 * u11 * k358 + m13 * l10 * u10 * u10 * k362
+                + m18 * l8 * u8 * u8 * k356)
+            + (m17 * l15 * u15 * u15 * k360 + m16 * l10 * u10 * u10 * k362
+                - m13 * l4 * u4 * u4 * k326));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k277 - m14 * l1 * u1 * u1 * k76
-            + m16 * l13 * u13 * u13 * k287 - m17 * l4 * u4 * u4 * k191
-            - m7 * l5 * u5 * u5 * k221 - m13 * g * k75 - m10 * l1 * u1 * u1 * k76
-            + m17 * l10 * u10 * u10 * k281 + m20 * l11 * u11 * u11 * k283
-            - m17 * l1 * u1 * u1 * k76 + m13 * l13 * u13 * u13 * k287
-            - m13 * l4 * u4 * u4 * k191 - m18 * l2 * u2 * u2 * k125
-            - m8 * l3 * u3 * u3 * k159 + m11 * l9 * u9 * u9 * k279
-            + m18 * l13 * u13 * u13 * k287)
-            + (m14 * l9 * u9 * u9 * k279 - m16 * l4 * u4 * u4 * k191
-                + m14 * l12 * u12 * u12 * k285 + m17 * l11 * u11 * u11 * k283
-                - m12 * l4 * u4 * u4 * k191 + m16 * l14 * u14 * u14 * k289
-                - m19 * l1 * u1 * u1 * k76 - m19 * l6 * u6 * u6 * k249
-                - m12 * l3 * u3 * u3 * k159 + m15 * l15 * u15 * u15 * k291
-                + m11 * l8 * u8 * u8 * k277 + m19 * l18 * u18 * u18 * k297
-                - m16 * l2 * u2 * u2 * k125 + m20 * l10 * u10 * u10 * k281
-                - m11 * l3 * u3 * u3 * k159 + m17 * l9 * u9 * u9 * k279)
-            + (-(m10 * l6 * u6 * u6 * k249) - m8 * l5 * u5 * u5 * k221
-                - m12 * l6 * u6 * u6 * k249 - m11 * g * k75
-                + m17 * l13 * u13 * u13 * k287 - m7 * l2 * u2 * u2 * k125
-                + m19 * l15 * u15 * u15 * k291 - m17 * l5 * u5 * u5 * k221
-                + m19 * l8 * u8 * u8 * k277 - m18 * l3 * u3 * u3 * k159
-                + m14 * l8 * u8 * u8 * k277 - m16 * l1 * u1 * u1 * k76 - m19 * g * k75
-                + m20 * l14 * u14 * u14 * k289 + m14 * l10 * u10 * u10 * k281
-                - m20 * l4 * u4 * u4 * k191)
-            + (-(m10 * g * k75) + m15 * l9 * u9 * u9 * k279 - m16 * l3 * u3 * u3 * k159
-                + m10 * l8 * u8 * u8 * k277 + m13 * l10 * u10 * u10 * k281
-                + m14 * l13 * u13 * u13 * k287 + m15 * l11 * u11 * u11 * k283
-                + m15 * l13 * u13 * u13 * k287 + m15 * l10 * u10 * u10 * k281
-                + m20 * l16 * u16 * u16 * k293 - m9 * l3 * u3 * u3 * k159
-                - m20 * l2 * u2 * u2 * k125 + m11 * l11 * u11 * u11 * k283
-                - m7 * l1 * u1 * u1 * k76 - m13 * l6 * u6 * u6 * k249
-                - m15 * l4 * u4 * u4 * k191)
-            + (m19 * l12 * u12 * u12 * k285 + m18 * l18 * u18 * u18 * k297
-                + m15 * l12 * u12 * u12 * k285 + m18 * l8 * u8 * u8 * k277
-                - m15 * l2 * u2 * u2 * k125 + m18 * l14 * u14 * u14 * k289
-                + m17 * l16 * u16 * u16 * k293 - m7 * l4 * u4 * u4 * k191
-                + m12 * l11 * u11 * u11 * k283 - m8 * l4 * u4 * u4 * k191
-                - m15 * l3 * u3 * u3 * k159 - m18 * g * k75
-                + m18 * l10 * u10 * u10 * k281 + m8 * l8 * u8 * u8 * k277
-                - m10 * l3 * u3 * u3 * k159 + m13 * l12 * u12 * u12 * k285)
-            + (-(m20 * l6 * u6 * u6 * k249) - m14 * l4 * u4 * u4 * k191
-                + m14 * l14 * u14 * u14 * k289 - m14 * l3 * u3 * u3 * k159
-                - m17 * l2 * u2 * u2 * k125 + m12 * l12 * u12 * u12 * k285
-                + m18 * l11 * u11 * u11 * k283 + m17 * l12 * u12 * u12 * k285
-                + m10 * l10 * u10 * u10 * k281 - m18 * l6 * u6 * u6 * k249
-                - m9 * l5 * u5 * u5 * k221 + m16 * l10 * u10 * u10 * k281
-                - m13 * l1 * u1 * u1 * k76 - m9 * l2 * u2 * u2 * k125
-                - m20 * l5 * u5 * u5 * k221 - m9 * g * k75)
-            + (m19 * l9 * u9 * u9 * k279 + m20 * l20 * u20 * u20 * k301
-                + m19 * l16 * u16 * u16 * k293 + m16 * l15 * u15 * u15 * k291
-                - m19 * l3 * u3 * u3 * k159 + m17 * l14 * u14 * u14 * k289
-                - m9 * l4 * u4 * u4 * k191 - m11 * l2 * u2 * u2 * k125
-                + m19 * l13 * u13 * u13 * k287 + m20 * l9 * u9 * u9 * k279
-                - m19 * l2 * u2 * u2 * k125 - m15 * g * k75 - m10 * l5 * u5 * u5 * k221
-                + m12 * l10 * u10 * u10 * k281 - m8 * l2 * u2 * u2 * k125
-                + m12 * l9 * u9 * u9 * k279)
-            + (-(m18 * l4 * u4 * u4 * k191) - m11 * l5 * u5 * u5 * k221
-                - m16 * l6 * u6 * u6 * k249 - m19 * l5 * u5 * u5 * k221
-                + m20 * l8 * u8 * u8 * k277 - m10 * l2 * u2 * u2 * k125
-                - m14 * l2 * u2 * u2 * k125 - m18 * l1 * u1 * u1 * k76 - m7 * g * k75
-                - m8 * l6 * u6 * u6 * k249 + m12 * l8 * u8 * u8 * k277 - m16 * g * k75
-                + m19 * l10 * u10 * u10 * k281 + m20 * l18 * u18 * u18 * k297
-                - m13 * l2 * u2 * u2 * k125 + m11 * l10 * u10 * u10 * k281)
-            + (m15 * l14 * u14 * u14 * k289 + m19 * l14 * u14 * u14 * k289
-                + m20 * l19 * u19 * u19 * k299 - m12 * g * k75 - m7 * l3 * u3 * u3 * k159
-                + m13 * l8 * u8 * u8 * k277 - m8 * l1 * u1 * u1 * k76 - m14 * g * k75
-                + m18 * l16 * u16 * u16 * k293 - m15 * l6 * u6 * u6 * k249
-                + m20 * l13 * u13 * u13 * k287 + m13 * l11 * u11 * u11 * k283
-                + m19 * l17 * u17 * u17 * k295 - m18 * l5 * u5 * u5 * k221
-                + m16 * l16 * u16 * u16 * k293 + m16 * l12 * u12 * u12 * k285)
-            + (-(m9 * l6 * u6 * u6 * k249) - m10 * l4 * u4 * u4 * k191
-                + m9 * l9 * u9 * u9 * k279 - m13 * l5 * u5 * u5 * k221
-                - m12 * l1 * u1 * u1 * k76 - m17 * l6 * u6 * u6 * k249
-                + m18 * l12 * u12 * u12 * k285 - m15 * l1 * u1 * u1 * k76
-                - m15 * l5 * u5 * u5 * k221 - m12 * l2 * u2 * u2 * k125
-                - m11 * l1 * u1 * u1 * k76 + m17 * l17 * u17 * u17 * k295
-                + m17 * l15 * u15 * u15 * k291 - m16 * l5 * u5 * u5 * k221
-                + m18 * l17 * u17 * u17 * k295 + m18 * l9 * u9 * u9 * k279)
-            + (m9 * l8 * u8 * u8 * k277 - m20 * g * k75 - m20 * l1 * u1 * u1 * k76
-                + m19 * l11 * u11 * u11 * k283 - m14 * l5 * u5 * u5 * k221
-                - m19 * l4 * u4 * u4 * k191 - m7 * l6 * u6 * u6 * k249
-                - m12 * l5 * u5 * u5 * k221 + m20 * l15 * u15 * u15 * k291
-                + m19 * l19 * u19 * u19 * k299 - m11 * l6 * u6 * u6 * k249
-                + m20 * l17 * u17 * u17 * k295 - m9 * l1 * u1 * u1 * k76
-                + m18 * l15 * u15 * u15 * k291 + m16 * l11 * u11 * u11 * k283
-                + m20 * l12 * u12 * u12 * k285)
-            + (-(m8 * g * k75) - m13 * l3 * u3 * u3 * k159 + m10 * l9 * u9 * u9 * k279
-                - m17 * l3 * u3 * u3 * k159 - m17 * g * k75 - m20 * l3 * u3 * u3 * k159
-                + m14 * l11 * u11 * u11 * k283 + m16 * l8 * u8 * u8 * k277
-                + m16 * l9 * u9 * u9 * k279 - m11 * l4 * u4 * u4 * k191
-                - m14 * l6 * u6 * u6 * k249 + m13 * l9 * u9 * u9 * k279
-                + m17 * l8 * u8 * u8 * k277));
+        * ((m15 * l8 * u8 * u8 * k368 - m14 * l1 * u1 * u1 * k279
+            + m16 * l13 * u13 * u13 * k369 - m17 * l4 * u4 * u4 * k327
+            - m7 * l5 * u5 * u5 * k350 - m13 * g * k70 - m10 * l1 * u1 * u1 * k279
+            + m17 * l10 * u10 * u10 * k370 + m20 * l11 * u11 * u11 * k371
+            - m17 * l1 * u1 * u1 * k279 + m13 * l13 * u13 * u13 * k369
+            - m13 * l4 * u4 * u4 * k327 - m18 * l2 * u2 * u2 * k297
+            - m8 * l3 * u3 * u3 * k313 + m11 * l9 * u9 * u9 * k372
+            + m18 * l13 * u13 * u13 * k369)
+            + (m14 * l9 * u9 * u9 * k372 - m16 * l4 * u4 * u4 * k327
+                + m14 * l12 * u12 * u12 * k373 + m17 * l11 * u11 * u11 * k371
+                - m12 * l4 * u4 * u4 * k327 + m16 * l14 * u14 * u14 * k374
+                - m19 * l1 * u1 * u1 * k279 - m19 * l6 * u6 * u6 * k359
+                - m12 * l3 * u3 * u3 * k313 + m15 * l15 * u15 * u15 * k375
+                + m11 * l8 * u8 * u8 * k368 + m19 * l18 * u18 * u18 * k376
+                - m16 * l2 * u2 * u2 * k297 + m20 * l10 * u10 * u10 * k370
+                - m11 * l3 * u3 * u3 * k313 + m17 * l9 * u9 * u9 * k372)
+            + (-(m10 * l6 * u6 * u6 * k359) - m8 * l5 * u5 * u5 * k350
+                - m12 * l6 * u6 * u6 * k359 - m11 * g * k70
+                + m17 * l13 * u13 * u13 * k369 - m7 * l2 * u2 * u2 * k297
+                + m19 * l15 * u15 * u15 * k375 - m17 * l5 * u5 * u5 * k350
+                + m19 * l8 * u8 * u8 * k368 - m18 * l3 * u3 * u3 * k313
+                + m14 * l8 * u8 * u8 * k368 - m16 * l1 * u1 * u1 * k279 - m19 * g * k70
+                + m20 * l14 * u14 * u14 * k374 + m14 * l10 * u10 * u10 * k370
+                - m20 * l4 * u4 * u4 * k327)
+            + (-(m10 * g * k70) + m15 * l9 * u9 * u9 * k372 - m16 * l3 * u3 * u3 * k313
+                + m10 * l8 * u8 * u8 * k368 + m13 * l10 * u10 * u10 * k370
+                + m14 * l13 * u13 * u13 * k369 + m15 * l11 * u11 * u11 * k371
+                + m15 * l13 * u13 * u13 * k369 + m15 * l10 * u10 * u10 * k370
+                + m20 * l16 * u16 * u16 * k377 - m9 * l3 * u3 * u3 * k313
+                - m20 * l2 * u2 * u2 * k297 + m11 * l11 * u11 * u11 * k371
+                - m7 * l1 * u1 * u1 * k279 - m13 * l6 * u6 * u6 * k359
+                - m15 * l4 * u4 * u4 * k327)
+            + (m19 * l12 * u12 * u12 * k373 + m18 * l18 * u18 * u18 * k376
+                + m15 * l12 * u12 * u12 * k373 + m18 * l8 * u8 * u8 * k368
+                - m15 * l2 * u2 * u2 * k297 + m18 * l14 * u14 * u14 * k374
+                + m17 * l16 * u16 * u16 * k377 - m7 * l4 * u4 * u4 * k327
+                + m12 * l11 * u11 * u11 * k371 - m8 * l4 * u4 * u4 * k327
+                - m15 * l3 * u3 * u3 * k313 - m18 * g * k70
+                + m18 * l10 * u10 * u10 * k370 + m8 * l8 * u8 * u8 * k368
+                - m10 * l3 * u3 * u3 * k313 + m13 * l12 * u12 * u12 * k373)
+            + (-(m20 * l6 * u6 * u6 * k359) - m14 * l4 * u4 * u4 * k327
+                + m14 * l14 * u14 * u14 * k374 - m14 * l3 * u3 * u3 * k313
+                - m17 * l2 * u2 * u2 * k297 + m12 * l12 * u12 * u12 * k373
+                + m18 * l11 * u11 * u11 * k371 + m17 * l12 * u12 * u12 * k373
+                + m10 * l10 * u10 * u10 * k370 - m18 * l6 * u6 * u6 * k359
+                - m9 * l5 * u5 * u5 * k350 + m16 * l10 * u10 * u10 * k370
+                - m13 * l1 * u1 * u1 * k279 - m9 * l2 * u2 * u2 * k297
+                - m20 * l5 * u5 * u5 * k350 - m9 * g * k70)
+            + (m19 * l9 * u9 * u9 * k372 + m20 * l20 * u20 * u20 * k378
+                + m19 * l16 * u16 * u16 * k377 + m16 * l15 * u15 * u15 * k375
+                - m19 * l3 * u3 * u3 * k313 + m17 * l14 * u14 * u14 * k374
+                - m9 * l4 * u4 * u4 * k327 - m11 * l2 * u2 * u2 * k297
+                + m19 * l13 * u13 * u13 * k369 + m20 * l9 * u9 * u9 * k372
+                - m19 * l2 * u2 * u2 * k297 - m15 * g * k70 - m10 * l5 * u5 * u5 * k350
+                + m12 * l10 * u10 * u10 * k370 - m8 * l2 * u2 * u2 * k297
+                + m12 * l9 * u9 * u9 * k372)
+            + (-(m18 * l4 * u4 * u4 * k327) - m11 * l5 * u5 * u5 * k350
+                - m16 * l6 * u6 * u6 * k359 - m19 * l5 * u5 * u5 * k350
+                + m20 * l8 * u8 * u8 * k368 - m10 * l2 * u2 * u2 * k297
+                - m14 * l2 * u2 * u2 * k297 - m18 * l1 * u1 * u1 * k279 - m7 * g * k70
+                - m8 * l6 * u6 * u6 * k359 + m12 * l8 * u8 * u8 * k368 - m16 * g * k70
+                + m19 * l10 * u10 * u10 * k370 + m20 * l18 * u18 * u18 * k376
+                - m13 * l2 * u2 * u2 * k297 + m11 * l10 * u10 * u10 * k370)
+            + (m15 * l14 * u14 * u14 * k374 + m19 * l14 * u14 * u14 * k374
+                + m20 * l19 * u19 * u19 * k379 - m12 * g * k70 - m7 * l3 * u3 * u3 * k313
+                + m13 * l8 * u8 * u8 * k368 - m8 * l1 * u1 * u1 * k279 - m14 * g * k70
+                + m18 * l16 * u16 * u16 * k377 - m15 * l6 * u6 * u6 * k359
+                + m20 * l13 * u13 * u13 * k369 + m13 * l11 * u11 * u11 * k371
+                + m19 * l17 * u17 * u17 * k380 - m18 * l5 * u5 * u5 * k350
+                + m16 * l16 * u16 * u16 * k377 + m16 * l12 * u12 * u12 * k373)
+            + (-(m9 * l6 * u6 * u6 * k359) - m10 * l4 * u4 * u4 * k327
+                + m9 * l9 * u9 * u9 * k372 - m13 * l5 * u5 * u5 * k350
+                - m12 * l1 * u1 * u1 * k279 - m17 * l6 * u6 * u6 * k359
+                + m18 * l12 * u12 * u12 * k373 - m15 * l1 * u1 * u1 * k279
+                - m15 * l5 * u5 * u5 * k350 - m12 * l2 * u2 * u2 * k297
+                - m11 * l1 * u1 * u1 * k279 + m17 * l17 * u17 * u17 * k380
+                + m17 * l15 * u15 * u15 * k375 - m16 * l5 * u5 * u5 * k350
+                + m18 * l17 * u17 * u17 * k380 + m18 * l9 * u9 * u9 * k372)
+            + (m9 * l8 * u8 * u8 * k368 - m20 * g * k70 - m20 * l1 * u1 * u1 * k279
+                + m19 * l11 * u11 * u11 * k371 - m14 * l5 * u5 * u5 * k350
+                - m19 * l4 * u4 * u4 * k327 - m7 * l6 * u6 * u6 * k359
+                - m12 * l5 * u5 * u5 * k350 + m20 * l15 * u15 * u15 * k375
+                + m19 * l19 * u19 * u19 * k379 - m11 * l6 * u6 * u6 * k359
+                + m20 * l17 * u17 * u17 * k380 - m9 * l1 * u1 * u1 * k279
+                + m18 * l15 * u15 * u15 * k375 + m16 * l11 * u11 * u11 * k371
+                + m20 * l12 * u12 * u12 * k373)
+            + (-(m8 * g * k70) - m13 * l3 * u3 * u3 * k313 + m10 * l9 * u9 * u9 * k372
+                - m17 * l3 * u3 * u3 * k313 - m17 * g * k70 - m20 * l3 * u3 * u3 * k313
+                + m14 * l11 * u11 * u11 * k371 + m16 * l8 * u8 * u8 * k368
+                + m16 * l9 * u9 * u9 * k372 - m11 * l4 * u4 * u4 * k327
+                - m14 * l6 * u6 * u6 * k359 + m13 * l9 * u9 * u9 * k372
+                + m17 * l8 * u8 * u8 * k368));
     rhs[8] = l8
-        * ((-(m20 * l6 * u6 * u6 * k251) - m12 * l1 * u1 * u1 * k79 - m18 * g * k78
-            - m14 * l4 * u4 * u4 * k193 - m15 * g * k78 - m14 * l6 * u6 * u6 * k251
-            + m16 * l14 * u14 * u14 * k313 - m11 * l3 * u3 * u3 * k161
-            + m18 * l14 * u14 * u14 * k313 + m19 * l10 * u10 * u10 * k305
-            + m16 * l13 * u13 * u13 * k311 + m13 * l12 * u12 * u12 * k309
-            + m12 * l11 * u11 * u11 * k307 + m20 * l11 * u11 * u11 * k307
-            + m14 * l11 * u11 * u11 * k307 + m15 * l12 * u12 * u12 * k309)
-            + (m13 * l13 * u13 * u13 * k311 + m18 * l9 * u9 * u9 * k303
-                - m12 * l4 * u4 * u4 * k193 + m19 * l17 * u17 * u17 * k319
-                - m13 * l1 * u1 * u1 * k79 + m15 * l13 * u13 * u13 * k311
-                - m10 * l7 * u7 * u7 * k277 - m20 * l3 * u3 * u3 * k161
-                + m20 * l20 * u20 * u20 * k325 - m20 * l5 * u5 * u5 * k223
-                - m20 * l4 * u4 * u4 * k193 + m19 * l14 * u14 * u14 * k313
-                - m15 * l1 * u1 * u1 * k79 - m13 * l7 * u7 * u7 * k277
-                - m13 * l5 * u5 * u5 * k223 - m9 * l5 * u5 * u5 * k223)
-            + (m20 * l15 * u15 * u15 * k315 + m16 * l16 * u16 * u16 * k317
-                - m16 * l3 * u3 * u3 * k161 + m20 * l16 * u16 * u16 * k317
-                - m20 * l1 * u1 * u1 * k79 + m14 * l12 * u12 * u12 * k309
-                + m17 * l13 * u13 * u13 * k311 + m15 * l14 * u14 * u14 * k313
-                + m19 * l9 * u9 * u9 * k303 + m20 * l12 * u12 * u12 * k309
-                - m19 * l2 * u2 * u2 * k127 + m18 * l11 * u11 * u11 * k307
-                - m19 * l7 * u7 * u7 * k277 + m19 * l19 * u19 * u19 * k323
-                - m10 * l3 * u3 * u3 * k161 - m12 * g * k78)
-            + (-(m14 * l1 * u1 * u1 * k79) - m19 * l4 * u4 * u4 * k193
-                + m16 * l15 * u15 * u15 * k315 + m17 * l14 * u14 * u14 * k313
-                - m12 * l7 * u7 * u7 * k277 - m18 * l6 * u6 * u6 * k251
-                - m9 * l2 * u2 * u2 * k127 - m17 * l5 * u5 * u5 * k223
-                - m8 * l3 * u3 * u3 * k161 - m14 * l5 * u5 * u5 * k223
-                + m14 * l9 * u9 * u9 * k303 + m12 * l12 * u12 * u12 * k309
-                + m19 * l18 * u18 * u18 * k321 - m8 * l1 * u1 * u1 * k79 - m9 * g * k78
-                - m19 * g * k78)
-            + (-(m16 * l7 * u7 * u7 * k277) - m8 * l2 * u2 * u2 * k127
-                + m19 * l16 * u16 * u16 * k317 + m18 * l13 * u13 * u13 * k311
-                + m12 * l10 * u10 * u10 * k305 - m17 * l2 * u2 * u2 * k127
-                - m17 * g * k78 + m14 * l13 * u13 * u13 * k311
-                + m19 * l15 * u15 * u15 * k315 - m13 * l6 * u6 * u6 * k251
-                - m19 * l6 * u6 * u6 * k251 - m15 * l2 * u2 * u2 * k127
-                - m8 * l4 * u4 * u4 * k193 + m15 * l15 * u15 * u15 * k315
-                + m10 * l10 * u10 * u10 * k305 + m14 * l14 * u14 * u14 * k313)
-            + (-(m14 * l2 * u2 * u2 * k127) + m11 * l11 * u11 * u11 * k307
-                - m10 * l5 * u5 * u5 * k223 - m18 * l3 * u3 * u3 * k161
-                - m17 * l4 * u4 * u4 * k193 + m18 * l12 * u12 * u12 * k309
-                - m8 * l6 * u6 * u6 * k251 - m14 * l3 * u3 * u3 * k161
-                - m16 * l6 * u6 * u6 * k251 + m16 * l12 * u12 * u12 * k309
-                + m17 * l17 * u17 * u17 * k319 - m11 * l6 * u6 * u6 * k251
-                - m13 * g * k78 - m18 * l5 * u5 * u5 * k223 - m13 * l4 * u4 * u4 * k193
-                + m20 * l17 * u17 * u17 * k319)
-            + (m17 * l15 * u15 * u15 * k315 + m9 * l9 * u9 * u9 * k303 - m10 * g * k78
-                - m12 * l6 * u6 * u6 * k251 - m15 * l4 * u4 * u4 * k193
-                + m17 * l11 * u11 * u11 * k307 - m9 * l4 * u4 * u4 * k193
-                + m13 * l9 * u9 * u9 * k303 - m10 * l6 * u6 * u6 * k251
-                - m20 * l7 * u7 * u7 * k277 + m18 * l10 * u10 * u10 * k305
-                + m15 * l11 * u11 * u11 * k307 - m16 * l2 * u2 * u2 * k127
-                - m11 * l2 * u2 * u2 * k127 - m11 * l7 * u7 * u7 * k277
-                - m9 * l7 * u7 * u7 * k277)
-            + (-(m18 * l4 * u4 * u4 * k193) + m18 * l17 * u17 * u17 * k319
-                - m9 * l3 * u3 * u3 * k161 + m17 * l16 * u16 * u16 * k317
-                - m12 * l3 * u3 * u3 * k161 + m20 * l10 * u10 * u10 * k305
-                - m18 * l7 * u7 * u7 * k277 + m15 * l10 * u10 * u10 * k305
-                + m11 * l10 * u10 * u10 * k305 - m17 * l1 * u1 * u1 * k79
-                + m19 * l13 * u13 * u13 * k311 - m8 * l5 * u5 * u5 * k223
-                + m13 * l11 * u11 * u11 * k307 + m18 * l15 * u15 * u15 * k315
-                - m15 * l5 * u5 * u5 * k223 - m19 * l3 * u3 * u3 * k161)
-            + (m11 * l9 * u9 * u9 * k303 - m15 * l3 * u3 * u3 * k161
-                - m15 * l6 * u6 * u6 * k251 - m11 * g * k78 - m19 * l5 * u5 * u5 * k223
-                - m13 * l3 * u3 * u3 * k161 + m16 * l11 * u11 * u11 * k307
-                + m12 * l9 * u9 * u9 * k303 + m20 * l18 * u18 * u18 * k321
-                - m11 * l5 * u5 * u5 * k223 - m16 * l1 * u1 * u1 * k79
-                - m16 * l5 * u5 * u5 * k223 + m16 * l9 * u9 * u9 * k303
-                - m17 * l7 * u7 * u7 * k277 - m9 * l1 * u1 * u1 * k79
-                - m14 * l7 * u7 * u7 * k277)
-            + (-(m18 * l1 * u1 * u1 * k79) - m19 * l1 * u1 * u1 * k79
-                - m9 * l6 * u6 * u6 * k251 - m11 * l4 * u4 * u4 * k193
-                - m10 * l4 * u4 * u4 * k193 - m18 * l2 * u2 * u2 * k127
-                - m17 * l3 * u3 * u3 * k161 - m16 * l4 * u4 * u4 * k193
-                + m15 * l9 * u9 * u9 * k303 + m19 * l11 * u11 * u11 * k307
-                + m14 * l10 * u10 * u10 * k305 - m15 * l7 * u7 * u7 * k277
-                - m10 * l2 * u2 * u2 * k127 + m18 * l18 * u18 * u18 * k321
-                + m13 * l10 * u10 * u10 * k305 - m8 * l7 * u7 * u7 * k277)
-            + (-(m8 * g * k78) + m19 * l12 * u12 * u12 * k309 - m12 * l2 * u2 * u2 * k127
-                - m14 * g * k78 + m20 * l19 * u19 * u19 * k323
-                + m20 * l9 * u9 * u9 * k303 + m10 * l9 * u9 * u9 * k303
-                - m13 * l2 * u2 * u2 * k127 - m20 * g * k78 - m17 * l6 * u6 * u6 * k251
-                - m12 * l5 * u5 * u5 * k223 - m16 * g * k78
-                + m20 * l13 * u13 * u13 * k311 + m16 * l10 * u10 * u10 * k305
-                + m17 * l12 * u12 * u12 * k309 - m20 * l2 * u2 * u2 * k127)
-            + (-(m10 * l1 * u1 * u1 * k79) + m18 * l16 * u16 * u16 * k317
-                + m17 * l9 * u9 * u9 * k303 + m20 * l14 * u14 * u14 * k313
-                - m11 * l1 * u1 * u1 * k79 + m17 * l10 * u10 * u10 * k305));
+        * ((-(m20 * l6 * u6 * u6 * k356) - m12 * l1 * u1 * u1 * k271 - m18 * g * k72
+            - m14 * l4 * u4 * u4 * k323 - m15 * g * k72 - m14 * l6 * u6 * u6 * k356
+            + m16 * l14 * u14 * u14 * k381 - m11 * l3 * u3 * u3 * k311
+            + m18 * l14 * u14 * u14 * k381 + m19 * l10 * u10 * u10 * k382
+            + m16 * l13 * u13 * u13 * k383 + m13 * l12 * u12 * u12 * k384
+            + m12 * l11 * u11 * u11 * k385 + m20 * l11 * u11 * u11 * k385
+            + m14 * l11 * u11 * u11 * k385 + m15 * l12 * u12 * u12 * k384)
+            + (m13 * l13 * u13 * u13 * k383 + m18 * l9 * u9 * u9 * k386
+                - m12 * l4 * u4 * u4 * k323 + m19 * l17 * u17 * u17 * k387
+                - m13 * l1 * u1 * u1 * k271 + m15 * l13 * u13 * u13 * k383
+                - m10 * l7 * u7 * u7 * k368 - m20 * l3 * u3 * u3 * k311
+                + m20 * l20 * u20 * u20 * k388 - m20 * l5 * u5 * u5 * k340
+                - m20 * l4 * u4 * u4 * k323 + m19 * l14 * u14 * u14 * k381
+                - m15 * l1 * u1 * u1 * k271 - m13 * l7 * u7 * u7 * k368
+                - m13 * l5 * u5 * u5 * k340 - m9 * l5 * u5 * u5 * k340)
+            + (m20 * l15 * u15 * u15 * k389 + m16 * l16 * u16 * u16 * k390
+                - m16 * l3 * u3 * u3 * k311 + m20 * l16 * u16 * u16 * k390
+                - m20 * l1 * u1 * u1 * k271 + m14 * l12 * u12 * u12 * k384
+                + m17 * l13 * u13 * u13 * k383 + m15 * l14 * u14 * u14 * k381
+                + m19 * l9 * u9 * u9 * k386 + m20 * l12 * u12 * u12 * k384
+                - m19 * l2 * u2 * u2 * k302 + m18 * l11 * u11 * u11 * k385
+                - m19 * l7 * u7 * u7 * k368 + m19 * l19 * u19 * u19 * k391
+                - m10 * l3 * u3 * u3 * k311 - m12 * g * k72)
+            + (-(m14 * l1 * u1 * u1 * k271) - m19 * l4 * u4 * u4 * k323
+                + m16 * l15 * u15 * u15 * k389 + m17 * l14 * u14 * u14 * k381
+                - m12 * l7 * u7 * u7 * k368 - m18 * l6 * u6 * u6 * k356
+                - m9 * l2 * u2 * u2 * k302 - m17 * l5 * u5 * u5 * k340
+                - m8 * l3 * u3 * u3 * k311 - m14 * l5 * u5 * u5 * k340
+                + m14 * l9 * u9 * u9 * k386 + m12 * l12 * u12 * u12 * k384
+                + m19 * l18 * u18 * u18 * k392 - m8 * l1 * u1 * u1 * k271 - m9 * g * k72
+                - m19 * g * k72)
+            + (-(m16 * l7 * u7 * u7 * k368) - m8 * l2 * u2 * u2 * k302
+                + m19 * l16 * u16 * u16 * k390 + m18 * l13 * u13 * u13 * k383
+                + m12 * l10 * u10 * u10 * k382 - m17 * l2 * u2 * u2 * k302
+                - m17 * g * k72 + m14 * l13 * u13 * u13 * k383
+                + m19 * l15 * u15 * u15 * k389 - m13 * l6 * u6 * u6 * k356
+                - m19 * l6 * u6 * u6 * k356 - m15 * l2 * u2 * u2 * k302
+                - m8 * l4 * u4 * u4 * k323 + m15 * l15 * u15 * u15 * k389
+                + m10 * l10 * u10 * u10 * k382 + m14 * l14 * u14 * u14 * k381)
+            + (-(m14 * l2 * u2 * u2 * k302) + m11 * l11 * u11 * u11 * k385
+                - m10 * l5 * u5 * u5 * k340 - m18 * l3 * u3 * u3 * k311
+                - m17 * l4 * u4 * u4 * k323 + m18 * l12 * u12 * u12 * k384
+                - m8 * l6 * u6 * u6 * k356 - m14 * l3 * u3 * u3 * k311
+                - m16 * l6 * u6 * u6 * k356 + m16 * l12 * u12 * u12 * k384
+                + m17 * l17 * u17 * u17 * k387 - m11 * l6 * u6 * u6 * k356
+                - m13 * g * k72 - m18 * l5 * u5 * u5 * k340 - m13 * l4 * u4 * u4 * k323
+                + m20 * l17 * u17 * u17 * k387)
+            + (m17 * l15 * u15 * u15 * k389 + m9 * l9 * u9 * u9 * k386 - m10 * g * k72
+                - m12 * l6 * u6 * u6 * k356 - m15 * l4 * u4 * u4 * k323
+                + m17 * l11 * u11 * u11 * k385 - m9 * l4 * u4 * u4 * k323
+                + m13 * l9 * u9 * u9 * k386 - m10 * l6 * u6 * u6 * k356
+                - m20 * l7 * u7 * u7 * k368 + m18 * l10 * u10 * u10 * k382
+                + m15 * l11 * u11 * u11 * k385 - m16 * l2 * u2 * u2 * k302
+                - m11 * l2 * u2 * u2 * k302 - m11 * l7 * u7 * u7 * k368
+                - m9 * l7 * u7 * u7 * k368)
+            + (-(m18 * l4 * u4 * u4 * k323) + m18 * l17 * u17 * u17 * k387
+                - m9 * l3 * u3 * u3 * k311 + m17 * l16 * u16 * u16 * k390
+                - m12 * l3 * u3 * u3 * k311 + m20 * l10 * u10 * u10 * k382
+                - m18 * l7 * u7 * u7 * k368 + m15 * l10 * u10 * u10 * k382
+                + m11 * l10 * u10 * u10 * k382 - m17 * l1 * u1 * u1 * k271
+                + m19 * l13 * u13 * u13 * k383 - m8 * l5 * u5 * u5 * k340
+                + m13 * l11 * u11 * u11 * k385 + m18 * l15 * u15 * u15 * k389
+                - m15 * l5 * u5 * u5 * k340 - m19 * l3 * u3 * u3 * k311)
+            + (m11 * l9 * u9 * u9 * k386 - m15 * l3 * u3 * u3 * k311
+                - m15 * l6 * u6 * u6 * k356 - m11 * g * k72 - m19 * l5 * u5 * u5 * k340
+                - m13 * l3 * u3 * u3 * k311 + m16 * l11 * u11 * u11 * k385
+                + m12 * l9 * u9 * u9 * k386 + m20 * l18 * u18 * u18 * k392
+                - m11 * l5 * u5 * u5 * k340 - m16 * l1 * u1 * u1 * k271
+                - m16 * l5 * u5 * u5 * k340 + m16 * l9 * u9 * u9 * k386
+                - m17 * l7 * u7 * u7 * k368 - m9 * l1 * u1 * u1 * k271
+                - m14 * l7 * u7 * u7 * k368)
+            + (-(m18 * l1 * u1 * u1 * k271) - m19 * l1 * u1 * u1 * k271
+                - m9 * l6 * u6 * u6 * k356 - m11 * l4 * u4 * u4 * k323
+                - m10 * l4 * u4 * u4 * k323 - m18 * l2 * u2 * u2 * k302
+                - m17 * l3 * u3 * u3 * k311 - m16 * l4 * u4 * u4 * k323
+                + m15 * l9 * u9 * u9 * k386 + m19 * l11 * u11 * u11 * k385
+                + m14 * l10 * u10 * u10 * k382 - m15 * l7 * u7 * u7 * k368
+                - m10 * l2 * u2 * u2 * k302 + m18 * l18 * u18 * u18 * k392
+                + m13 * l10 * u10 * u10 * k382 - m8 * l7 * u7 * u7 * k368)
+            + (-(m8 * g * k72) + m19 * l12 * u12 * u12 * k384 - m12 * l2 * u2 * u2 * k302
+                - m14 * g * k72 + m20 * l19 * u19 * u19 * k391
+                + m20 * l9 * u9 * u9 * k386 + m10 * l9 * u9 * u9 * k386
+                - m13 * l2 * u2 * u2 * k302 - m20 * g * k72 - m17 * l6 * u6 * u6 * k356
+                - m12 * l5 * u5 * u5 * k340 - m16 * g * k72
+                + m20 * l13 * u13 * u13 * k383 + m16 * l10 * u10 * u10 * k382
+                + m17 * l12 * u12 * u12 * k384 - m20 * l2 * u2 * u2 * k302)
+            + (-(m10 * l1 * u1 * u1 * k271) + m18 * l16 * u16 * u16 * k390
+                + m17 * l9 * u9 * u9 * k386 + m20 * l14 * u14 * u14 * k381
+                - m11 * l1 * u1 * u1 * k271 + m17 * l10 * u10 * u10 * k382));
     rhs[9] = l9
-        * ((-(m14 * g * k81) - m9 * g * k81 - m13 * l6 * u6 * u6 * k253
-            - m11 * l1 * u1 * u1 * k82 + m16 * l16 * u16 * u16 * k339
-            - m19 * l4 * u4 * u4 * k195 + m16 * l12 * u12 * u12 * k331 - m12 * g * k81
-            - m18 * l7 * u7 * u7 * k279 + m16 * l11 * u11 * u11 * k329
-            - m14 * l1 * u1 * u1 * k82 + m16 * l15 * u15 * u15 * k337 - m20 * g * k81
-            - m13 * l7 * u7 * u7 * k279 + m14 * l10 * u10 * u10 * k327
-            + m15 * l11 * u11 * u11 * k329)
-            + (-(m9 * l6 * u6 * u6 * k253) - m11 * l8 * u8 * u8 * k303
-                + m20 * l12 * u12 * u12 * k331 - m11 * l2 * u2 * u2 * k129
-                + m14 * l13 * u13 * u13 * k333 + m10 * l10 * u10 * u10 * k327
-                + m18 * l13 * u13 * u13 * k333 - m17 * l6 * u6 * u6 * k253
-                - m11 * l6 * u6 * u6 * k253 + m19 * l15 * u15 * u15 * k337
-                - m13 * g * k81 - m13 * l2 * u2 * u2 * k129 - m18 * l5 * u5 * u5 * k225
-                - m14 * l6 * u6 * u6 * k253 + m17 * l15 * u15 * u15 * k337
-                - m12 * l8 * u8 * u8 * k303)
-            + (m19 * l13 * u13 * u13 * k333 + m15 * l15 * u15 * u15 * k337
-                - m20 * l2 * u2 * u2 * k129 - m15 * l7 * u7 * u7 * k279
-                + m20 * l15 * u15 * u15 * k337 - m10 * l8 * u8 * u8 * k303
-                - m13 * l5 * u5 * u5 * k225 + m13 * l13 * u13 * u13 * k333
-                - m17 * l7 * u7 * u7 * k279 - m15 * l4 * u4 * u4 * k195
-                - m20 * l7 * u7 * u7 * k279 + m18 * l10 * u10 * u10 * k327
-                - m9 * l3 * u3 * u3 * k163 - m11 * g * k81 - m13 * l8 * u8 * u8 * k303
-                - m12 * l6 * u6 * u6 * k253)
-            + (-(m18 * l6 * u6 * u6 * k253) + m17 * l14 * u14 * u14 * k335
-                + m16 * l14 * u14 * u14 * k335 + m13 * l11 * u11 * u11 * k329
-                + m12 * l11 * u11 * u11 * k329 - m16 * l6 * u6 * u6 * k253
-                - m9 * l8 * u8 * u8 * k303 - m16 * l7 * u7 * u7 * k279
-                - m9 * l7 * u7 * u7 * k279 - m15 * l5 * u5 * u5 * k225
-                - m12 * l7 * u7 * u7 * k279 - m11 * l3 * u3 * u3 * k163
-                - m10 * l5 * u5 * u5 * k225 + m18 * l17 * u17 * u17 * k341
-                - m19 * l3 * u3 * u3 * k163 - m18 * l1 * u1 * u1 * k82)
-            + (-(m15 * l1 * u1 * u1 * k82) + m11 * l11 * u11 * u11 * k329
-                - m9 * l4 * u4 * u4 * k195 + m15 * l13 * u13 * u13 * k333
-                - m19 * l5 * u5 * u5 * k225 + m17 * l17 * u17 * u17 * k341
-                - m20 * l5 * u5 * u5 * k225 + m19 * l12 * u12 * u12 * k331
-                - m19 * l1 * u1 * u1 * k82 - m13 * l3 * u3 * u3 * k163
-                - m17 * l5 * u5 * u5 * k225 - m15 * l3 * u3 * u3 * k163
-                + m15 * l14 * u14 * u14 * k335 + m17 * l10 * u10 * u10 * k327
-                - m10 * g * k81 + m19 * l19 * u19 * u19 * k345)
-            + (m14 * l14 * u14 * u14 * k335 + m16 * l13 * u13 * u13 * k333
-                - m15 * l8 * u8 * u8 * k303 - m18 * g * k81
-                + m12 * l12 * u12 * u12 * k331 + m19 * l10 * u10 * u10 * k327
-                - m16 * l3 * u3 * u3 * k163 - m19 * l8 * u8 * u8 * k303
-                - m13 * l1 * u1 * u1 * k82 - m12 * l3 * u3 * u3 * k163
-                + m13 * l10 * u10 * u10 * k327 - m19 * g * k81 - m15 * g * k81
-                + m18 * l15 * u15 * u15 * k337 + m20 * l16 * u16 * u16 * k339
-                + m19 * l14 * u14 * u14 * k335)
-            + (-(m16 * l1 * u1 * u1 * k82) + m16 * l10 * u10 * u10 * k327
-                - m19 * l2 * u2 * u2 * k129 + m17 * l12 * u12 * u12 * k331
-                - m10 * l7 * u7 * u7 * k279 - m19 * l7 * u7 * u7 * k279
-                - m17 * l3 * u3 * u3 * k163 - m16 * l5 * u5 * u5 * k225
-                - m20 * l1 * u1 * u1 * k82 - m17 * l2 * u2 * u2 * k129
-                - m13 * l4 * u4 * u4 * k195 + m20 * l17 * u17 * u17 * k341
-                - m20 * l6 * u6 * u6 * k253 + m18 * l12 * u12 * u12 * k331
-                + m17 * l11 * u11 * u11 * k329 - m14 * l2 * u2 * u2 * k129)
-            + (-(m14 * l8 * u8 * u8 * k303) - m18 * l2 * u2 * u2 * k129
-                + m20 * l19 * u19 * u19 * k345 + m18 * l11 * u11 * u11 * k329
-                - m16 * l8 * u8 * u8 * k303 - m18 * l8 * u8 * u8 * k303
-                - m12 * l1 * u1 * u1 * k82 - m9 * l2 * u2 * u2 * k129
-                - m19 * l6 * u6 * u6 * k253 - m20 * l8 * u8 * u8 * k303
-                - m15 * l6 * u6 * u6 * k253 - m17 * l1 * u1 * u1 * k82
-                + m20 * l10 * u10 * u10 * k327 - m16 * l4 * u4 * u4 * k195
-                - m12 * l2 * u2 * u2 * k129 + m20 * l13 * u13 * u13 * k333)
-            + (-(m14 * l3 * u3 * u3 * k163) - m9 * l1 * u1 * u1 * k82
-                + m20 * l11 * u11 * u11 * k329 + m19 * l17 * u17 * u17 * k341
-                - m14 * l4 * u4 * u4 * k195 - m17 * l4 * u4 * u4 * k195
-                - m14 * l5 * u5 * u5 * k225 - m18 * l4 * u4 * u4 * k195
-                - m20 * l3 * u3 * u3 * k163 + m19 * l18 * u18 * u18 * k343
-                + m17 * l16 * u16 * u16 * k339 + m11 * l10 * u10 * u10 * k327
-                + m15 * l10 * u10 * u10 * k327 + m14 * l11 * u11 * u11 * k329
-                - m10 * l6 * u6 * u6 * k253 - m17 * g * k81)
-            + (-(m20 * l4 * u4 * u4 * k195) - m16 * l2 * u2 * u2 * k129
-                + m20 * l20 * u20 * u20 * k347 - m18 * l3 * u3 * u3 * k163
-                + m20 * l14 * u14 * u14 * k335 - m11 * l4 * u4 * u4 * k195
-                + m17 * l13 * u13 * u13 * k333 - m16 * g * k81
-                + m14 * l12 * u12 * u12 * k331 - m14 * l7 * u7 * u7 * k279
-                - m12 * l4 * u4 * u4 * k195 - m15 * l2 * u2 * u2 * k129
-                - m10 * l2 * u2 * u2 * k129 - m10 * l1 * u1 * u1 * k82
-                - m10 * l4 * u4 * u4 * k195 + m19 * l11 * u11 * u11 * k329)
-            + (-(m11 * l7 * u7 * u7 * k279) + m18 * l18 * u18 * u18 * k343
-                - m12 * l5 * u5 * u5 * k225 + m18 * l16 * u16 * u16 * k339
-                + m19 * l16 * u16 * u16 * k339 - m11 * l5 * u5 * u5 * k225
-                - m17 * l8 * u8 * u8 * k303 + m13 * l12 * u12 * u12 * k331
-                + m18 * l14 * u14 * u14 * k335 + m20 * l18 * u18 * u18 * k343
-                + m12 * l10 * u10 * u10 * k327 - m9 * l5 * u5 * u5 * k225
-                + m15 * l12 * u12 * u12 * k331 - m10 * l3 * u3 * u3 * k163));
+        * ((-(m14 * g * k74) - m9 * g * k74 - m13 * l6 * u6 * u6 * k354
+            - m11 * l1 * u1 * u1 * k281 + m16 * l16 * u16 * u16 * k393
+            - m19 * l4 * u4 * u4 * k331 + m16 * l12 * u12 * u12 * k394 - m12 * g * k74
+            - m18 * l7 * u7 * u7 * k372 + m16 * l11 * u11 * u11 * k395
+            - m14 * l1 * u1 * u1 * k281 + m16 * l15 * u15 * u15 * k396 - m20 * g * k74
+            - m13 * l7 * u7 * u7 * k372 + m14 * l10 * u10 * u10 * k397
+            + m15 * l11 * u11 * u11 * k395)
+            + (-(m9 * l6 * u6 * u6 * k354) - m11 * l8 * u8 * u8 * k386
+                + m20 * l12 * u12 * u12 * k394 - m11 * l2 * u2 * u2 * k299
+                + m14 * l13 * u13 * u13 * k398 + m10 * l10 * u10 * u10 * k397
+                + m18 * l13 * u13 * u13 * k398 - m17 * l6 * u6 * u6 * k354
+                - m11 * l6 * u6 * u6 * k354 + m19 * l15 * u15 * u15 * k396
+                - m13 * g * k74 - m13 * l2 * u2 * u2 * k299 - m18 * l5 * u5 * u5 * k339
+                - m14 * l6 * u6 * u6 * k354 + m17 * l15 * u15 * u15 * k396
+                - m12 * l8 * u8 * u8 * k386)
+            + (m19 * l13 * u13 * u13 * k398 + m15 * l15 * u15 * u15 * k396
+                - m20 * l2 * u2 * u2 * k299 - m15 * l7 * u7 * u7 * k372
+                + m20 * l15 * u15 * u15 * k396 - m10 * l8 * u8 * u8 * k386
+                - m13 * l5 * u5 * u5 * k339 + m13 * l13 * u13 * u13 * k398
+                - m17 * l7 * u7 * u7 * k372 - m15 * l4 * u4 * u4 * k331
+                - m20 * l7 * u7 * u7 * k372 + m18 * l10 * u10 * u10 * k397
+                - m9 * l3 * u3 * u3 * k317 - m11 * g * k74 - m13 * l8 * u8 * u8 * k386
+                - m12 * l6 * u6 * u6 * k354)
+            + (-(m18 * l6 * u6 * u6 * k354) + m17 * l14 * u14 * u14 * k399
+                + m16 * l14 * u14 * u14 * k399 + m13 * l11 * u11 * u11 * k395
+                + m12 * l11 * u11 * u11 * k395 - m16 * l6 * u6 * u6 * k354
+                - m9 * l8 * u8 * u8 * k386 - m16 * l7 * u7 * u7 * k372
+                - m9 * l7 * u7 * u7 * k372 - m15 * l5 * u5 * u5 * k339
+                - m12 * l7 * u7 * u7 * k372 - m11 * l3 * u3 * u3 * k317
+                - m10 * l5 * u5 * u5 * k339 + m18 * l17 * u17 * u17 * k400
+                - m19 * l3 * u3 * u3 * k317 - m18 * l1 * u1 * u1 * k281)
+            + (-(m15 * l1 * u1 * u1 * k281) + m11 * l11 * u11 * u11 * k395
+                - m9 * l4 * u4 * u4 * k331 + m15 * l13 * u13 * u13 * k398
+                - m19 * l5 * u5 * u5 * k339 + m17 * l17 * u17 * u17 * k400
+                - m20 * l5 * u5 * u5 * k339 + m19 * l12 * u12 * u12 * k394
+                - m19 * l1 * u1 * u1 * k281 - m13 * l3 * u3 * u3 * k317
+                - m17 * l5 * u5 * u5 * k339 - m15 * l3 * u3 * u3 * k317
+                + m15 * l14 * u14 * u14 * k399 + m17 * l10 * u10 * u10 * k397
+                - m10 * g * k74 + m19 * l19 * u19 * u19 * k401)
+            + (m14 * l14 * u14 * u14 * k399 + m16 * l13 * u13 * u13 * k398
+                - m15 * l8 * u8 * u8 * k386 - m18 * g * k74
+                + m12 * l12 * u12 * u12 * k394 + m19 * l10 * u10 * u10 * k397
+                - m16 * l3 * u3 * u3 * k317 - m19 * l8 * u8 * u8 * k386
+                - m13 * l1 * u1 * u1 * k281 - m12 * l3 * u3 * u3 * k317
+                + m13 * l10 * u10 * u10 * k397 - m19 * g * k74 - m15 * g * k74
+                + m18 * l15 * u15 * u15 * k396 + m20 * l16 * u16 * u16 * k393
+                + m19 * l14 * u14 * u14 * k399)
+            + (-(m16 * l1 * u1 * u1 * k281) + m16 * l10 * u10 * u10 * k397
+                - m19 * l2 * u2 * u2 * k299 + m17 * l12 * u12 * u12 * k394
+                - m10 * l7 * u7 * u7 * k372 - m19 * l7 * u7 * u7 * k372
+                - m17 * l3 * u3 * u3 * k317 - m16 * l5 * u5 * u5 * k339
+                - m20 * l1 * u1 * u1 * k281 - m17 * l2 * u2 * u2 * k299
+                - m13 * l4 * u4 * u4 * k331 + m20 * l17 * u17 * u17 * k400
+                - m20 * l6 * u6 * u6 * k354 + m18 * l12 * u12 * u12 * k394
+                + m17 * l11 * u11 * u11 * k395 - m14 * l2 * u2 * u2 * k299)
+            + (-(m14 * l8 * u8 * u8 * k386) - m18 * l2 * u2 * u2 * k299
+                + m20 * l19 * u19 * u19 * k401 + m18 * l11 * u11 * u11 * k395
+                - m16 * l8 * u8 * u8 * k386 - m18 * l8 * u8 * u8 * k386
+                - m12 * l1 * u1 * u1 * k281 - m9 * l2 * u2 * u2 * k299
+                - m19 * l6 * u6 * u6 * k354 - m20 * l8 * u8 * u8 * k386
+                - m15 * l6 * u6 * u6 * k354 - m17 * l1 * u1 * u1 * k281
+                + m20 * l10 * u10 * u10 * k397 - m16 * l4 * u4 * u4 * k331
+                - m12 * l2 * u2 * u2 * k299 + m20 * l13 * u13 * u13 * k398)
+            + (-(m14 * l3 * u3 * u3 * k317) - m9 * l1 * u1 * u1 * k281
+                + m20 * l11 * u11 * u11 * k395 + m19 * l17 * u17 * u17 * k400
+                - m14 * l4 * u4 * u4 * k331 - m17 * l4 * u4 * u4 * k331
+                - m14 * l5 * u5 * u5 * k339 - m18 * l4 * u4 * u4 * k331
+                - m20 * l3 * u3 * u3 * k317 + m19 * l18 * u18 * u18 * k402
+                + m17 * l16 * u16 * u16 * k393 + m11 * l10 * u10 * u10 * k397
+                + m15 * l10 * u10 * u10 * k397 + m14 * l11 * u11 * u11 * k395
+                - m10 * l6 * u6 * u6 * k354 - m17 * g * k74)
+            + (-(m20 * l4 * u4 * u4 * k331) - m16 * l2 * u2 * u2 * k299
+                + m20 * l20 * u20 * u20 * k403 - m18 * l3 * u3 * u3 * k317
+                + m20 * l14 * u14 * u14 * k399 - m11 * l4 * u4 * u4 * k331
+                + m17 * l13 * u13 * u13 * k398 - m16 * g * k74
+                + m14 * l12 * u12 * u12 * k394 - m14 * l7 * u7 * u7 * k372
+                - m12 * l4 * u4 * u4 * k331 - m15 * l2 * u2 * u2 * k299
+                - m10 * l2 * u2 * u2 * k299 - m10 * l1 * u1 * u1 * k281
+                - m10 * l4 * u4 * u4 * k331 + m19 * l11 * u11 * u11 * k395)
+            + (-(m11 * l7 * u7 * u7 * k372) + m18 * l18 * u18 * u18 * k402
+                - m12 * l5 * u5 * u5 * k339 + m18 * l16 * u16 * u16 * k393
+                + m19 * l16 * u16 * u16 * k393 - m11 * l5 * u5 * u5 * k339
+                - m17 * l8 * u8 * u8 * k386 + m13 * l12 * u12 * u12 * k394
+                + m18 * l14 * u14 * u14 * k399 + m20 * l18 * u18 * u18 * k402
+                + m12 * l10 * u10 * u10 * k397 - m9 * l5 * u5 * u5 * k339
+                + m15 * l12 * u12 * u12 * k394 - m10 * l3 * u3 * u3 * k317));
     rhs[10] = l10
-        * ((-(m18 * l7 * u7 * u7 * k281) - m19 * l4 * u4 * u4 * k197
-            - m10 * l1 * u1 * u1 * k85 - m17 * l3 * u3 * u3 * k165
-            + m19 * l13 * u13 * u13 * k353 - m19 * l6 * u6 * u6 * k255
-            - m16 * l4 * u4 * u4 * k197 - m19 * l2 * u2 * u2 * k131
-            - m14 * l1 * u1 * u1 * k85 - m15 * l5 * u5 * u5 * k227
-            + m16 * l12 * u12 * u12 * k351 - m10 * g * k84 - m16 * l7 * u7 * u7 * k281
-            + m16 * l16 * u16 * u16 * k359 + m15 * l11 * u11 * u11 * k349
-            - m18 * l5 * u5 * u5 * k227)
-            + (m17 * l12 * u12 * u12 * k351 + m20 * l18 * u18 * u18 * k363
-                + m19 * l14 * u14 * u14 * k355 + m13 * l13 * u13 * u13 * k353
-                - m20 * l3 * u3 * u3 * k165 - m10 * l4 * u4 * u4 * k197
-                - m15 * l1 * u1 * u1 * k85 - m13 * l8 * u8 * u8 * k305
-                - m13 * l3 * u3 * u3 * k165 - m15 * l7 * u7 * u7 * k281
-                + m16 * l11 * u11 * u11 * k349 - m18 * g * k84
-                + m17 * l11 * u11 * u11 * k349 + m17 * l14 * u14 * u14 * k355
-                - m12 * l1 * u1 * u1 * k85 - m19 * l5 * u5 * u5 * k227)
-            + (-(m10 * l8 * u8 * u8 * k305) + m20 * l19 * u19 * u19 * k365
-                - m16 * l9 * u9 * u9 * k327 - m17 * l4 * u4 * u4 * k197 - m15 * g * k84
-                - m12 * l6 * u6 * u6 * k255 - m20 * l8 * u8 * u8 * k305
-                - m11 * l2 * u2 * u2 * k131 + m19 * l18 * u18 * u18 * k363
-                - m11 * l9 * u9 * u9 * k327 - m12 * l4 * u4 * u4 * k197
-                - m11 * l8 * u8 * u8 * k305 - m10 * l5 * u5 * u5 * k227
-                + m19 * l17 * u17 * u17 * k361 - m18 * l8 * u8 * u8 * k305
-                + m19 * l15 * u15 * u15 * k357)
-            + (-(m17 * l9 * u9 * u9 * k327) + m18 * l11 * u11 * u11 * k349
-                - m19 * l7 * u7 * u7 * k281 - m19 * l3 * u3 * u3 * k165
-                - m15 * l9 * u9 * u9 * k327 - m16 * l1 * u1 * u1 * k85
-                - m20 * l7 * u7 * u7 * k281 - m14 * l9 * u9 * u9 * k327 - m20 * g * k84
-                - m13 * l7 * u7 * u7 * k281 - m14 * l2 * u2 * u2 * k131
-                + m19 * l16 * u16 * u16 * k359 - m20 * l1 * u1 * u1 * k85
-                - m11 * l6 * u6 * u6 * k255 - m16 * l8 * u8 * u8 * k305
-                + m13 * l11 * u11 * u11 * k349)
-            + (m17 * l17 * u17 * u17 * k361 - m14 * l7 * u7 * u7 * k281
-                - m14 * l8 * u8 * u8 * k305 - m18 * l6 * u6 * u6 * k255
-                - m17 * l2 * u2 * u2 * k131 - m12 * l9 * u9 * u9 * k327
-                - m20 * l6 * u6 * u6 * k255 - m10 * l3 * u3 * u3 * k165
-                - m10 * l7 * u7 * u7 * k281 - m16 * l5 * u5 * u5 * k227
-                - m15 * l3 * u3 * u3 * k165 - m11 * l1 * u1 * u1 * k85 - m17 * g * k84
-                - m14 * l3 * u3 * u3 * k165 - m13 * l9 * u9 * u9 * k327
-                - m17 * l7 * u7 * u7 * k281)
-            + (-(m10 * l2 * u2 * u2 * k131) - m11 * l7 * u7 * u7 * k281
-                + m19 * l19 * u19 * u19 * k365 + m20 * l11 * u11 * u11 * k349
-                + m14 * l11 * u11 * u11 * k349 + m17 * l13 * u13 * u13 * k353
-                - m15 * l6 * u6 * u6 * k255 - m18 * l3 * u3 * u3 * k165
-                + m18 * l12 * u12 * u12 * k351 - m17 * l1 * u1 * u1 * k85
-                - m20 * l4 * u4 * u4 * k197 + m20 * l16 * u16 * u16 * k359
-                + m12 * l11 * u11 * u11 * k349 - m13 * l4 * u4 * u4 * k197
-                - m14 * g * k84 + m15 * l14 * u14 * u14 * k355)
-            + (m19 * l11 * u11 * u11 * k349 + m15 * l15 * u15 * u15 * k357
-                + m18 * l14 * u14 * u14 * k355 + m14 * l14 * u14 * u14 * k355
-                + m18 * l17 * u17 * u17 * k361 - m14 * l6 * u6 * u6 * k255
-                + m20 * l15 * u15 * u15 * k357 + m11 * l11 * u11 * u11 * k349
-                - m13 * l1 * u1 * u1 * k85 + m19 * l12 * u12 * u12 * k351
-                - m12 * l5 * u5 * u5 * k227 - m20 * l2 * u2 * u2 * k131
-                + m15 * l12 * u12 * u12 * k351 + m18 * l15 * u15 * u15 * k357
-                - m13 * g * k84 - m12 * g * k84)
-            + (-(m12 * l3 * u3 * u3 * k165) - m11 * g * k84
-                + m20 * l17 * u17 * u17 * k361 + m12 * l12 * u12 * u12 * k351
-                - m16 * l2 * u2 * u2 * k131 + m18 * l18 * u18 * u18 * k363
-                + m16 * l13 * u13 * u13 * k353 + m20 * l14 * u14 * u14 * k355
-                + m18 * l13 * u13 * u13 * k353 - m15 * l2 * u2 * u2 * k131
-                - m19 * l1 * u1 * u1 * k85 + m15 * l13 * u13 * u13 * k353
-                - m13 * l2 * u2 * u2 * k131 - m10 * l9 * u9 * u9 * k327
-                - m14 * l4 * u4 * u4 * k197 + m18 * l16 * u16 * u16 * k359)
-            + (m14 * l13 * u13 * u13 * k353 + m16 * l14 * u14 * u14 * k355
-                - m13 * l6 * u6 * u6 * k255 + m20 * l20 * u20 * u20 * k367
-                - m14 * l5 * u5 * u5 * k227 + m14 * l12 * u12 * u12 * k351
-                - m11 * l4 * u4 * u4 * k197 - m15 * l4 * u4 * u4 * k197
-                - m17 * l6 * u6 * u6 * k255 - m16 * l3 * u3 * u3 * k165
-                - m18 * l4 * u4 * u4 * k197 - m20 * l9 * u9 * u9 * k327
-                - m19 * l8 * u8 * u8 * k305 + m20 * l13 * u13 * u13 * k353
-                + m13 * l12 * u12 * u12 * k351 - m15 * l8 * u8 * u8 * k305)
-            + (m16 * l15 * u15 * u15 * k357 - m10 * l6 * u6 * u6 * k255
-                + m20 * l12 * u12 * u12 * k351 - m18 * l9 * u9 * u9 * k327
-                - m19 * g * k84 + m17 * l15 * u15 * u15 * k357 - m18 * l1 * u1 * u1 * k85
-                - m12 * l7 * u7 * u7 * k281 + m17 * l16 * u16 * u16 * k359
-                - m12 * l2 * u2 * u2 * k131 - m16 * g * k84 - m19 * l9 * u9 * u9 * k327
-                - m11 * l5 * u5 * u5 * k227 - m12 * l8 * u8 * u8 * k305
-                - m18 * l2 * u2 * u2 * k131 - m11 * l3 * u3 * u3 * k165)
-            + (-(m20 * l5 * u5 * u5 * k227) - m17 * l8 * u8 * u8 * k305
-                - m16 * l6 * u6 * u6 * k255 - m17 * l5 * u5 * u5 * k227
-                - m13 * l5 * u5 * u5 * k227));
+        * ((-(m18 * l7 * u7 * u7 * k370) - m19 * l4 * u4 * u4 * k328
+            - m10 * l1 * u1 * u1 * k276 - m17 * l3 * u3 * u3 * k315
+            + m19 * l13 * u13 * u13 * k404 - m19 * l6 * u6 * u6 * k362
+            - m16 * l4 * u4 * u4 * k328 - m19 * l2 * u2 * u2 * k290
+            - m14 * l1 * u1 * u1 * k276 - m15 * l5 * u5 * u5 * k342
+            + m16 * l12 * u12 * u12 * k405 - m10 * g * k76 - m16 * l7 * u7 * u7 * k370
+            + m16 * l16 * u16 * u16 * k406 + m15 * l11 * u11 * u11 * k407
+            - m18 * l5 * u5 * u5 * k342)
+            + (m17 * l12 * u12 * u12 * k405 + m20 * l18 * u18 * u18 * k408
+                + m19 * l14 * u14 * u14 * k409 + m13 * l13 * u13 * u13 * k404
+                - m20 * l3 * u3 * u3 * k315 - m10 * l4 * u4 * u4 * k328
+                - m15 * l1 * u1 * u1 * k276 - m13 * l8 * u8 * u8 * k382
+                - m13 * l3 * u3 * u3 * k315 - m15 * l7 * u7 * u7 * k370
+                + m16 * l11 * u11 * u11 * k407 - m18 * g * k76
+                + m17 * l11 * u11 * u11 * k407 + m17 * l14 * u14 * u14 * k409
+                - m12 * l1 * u1 * u1 * k276 - m19 * l5 * u5 * u5 * k342)
+            + (-(m10 * l8 * u8 * u8 * k382) + m20 * l19 * u19 * u19 * k410
+                - m16 * l9 * u9 * u9 * k397 - m17 * l4 * u4 * u4 * k328 - m15 * g * k76
+                - m12 * l6 * u6 * u6 * k362 - m20 * l8 * u8 * u8 * k382
+                - m11 * l2 * u2 * u2 * k290 + m19 * l18 * u18 * u18 * k408
+                - m11 * l9 * u9 * u9 * k397 - m12 * l4 * u4 * u4 * k328
+                - m11 * l8 * u8 * u8 * k382 - m10 * l5 * u5 * u5 * k342
+                + m19 * l17 * u17 * u17 * k411 - m18 * l8 * u8 * u8 * k382
+                + m19 * l15 * u15 * u15 * k412)
+            + (-(m17 * l9 * u9 * u9 * k397) + m18 * l11 * u11 * u11 * k407
+                - m19 * l7 * u7 * u7 * k370 - m19 * l3 * u3 * u3 * k315
+                - m15 * l9 * u9 * u9 * k397 - m16 * l1 * u1 * u1 * k276
+                - m20 * l7 * u7 * u7 * k370 - m14 * l9 * u9 * u9 * k397 - m20 * g * k76
+                - m13 * l7 * u7 * u7 * k370 - m14 * l2 * u2 * u2 * k290
+                + m19 * l16 * u16 * u16 * k406 - m20 * l1 * u1 * u1 * k276
+                - m11 * l6 * u6 * u6 * k362 - m16 * l8 * u8 * u8 * k382
+                + m13 * l11 * u11 * u11 * k407)
+            + (m17 * l17 * u17 * u17 * k411 - m14 * l7 * u7 * u7 * k370
+                - m14 * l8 * u8 * u8 * k382 - m18 * l6 * u6 * u6 * k362
+                - m17 * l2 * u2 * u2 * k290 - m12 * l9 * u9 * u9 * k397
+                - m20 * l6 * u6 * u6 * k362 - m10 * l3 * u3 * u3 * k315
+                - m10 * l7 * u7 * u7 * k370 - m16 * l5 * u5 * u5 * k342
+                - m15 * l3 * u3 * u3 * k315 - m11 * l1 * u1 * u1 * k276 - m17 * g * k76
+                - m14 * l3 * u3 * u3 * k315 - m13 * l9 * u9 * u9 * k397
+                - m17 * l7 * u7 * u7 * k370)
+            + (-(m10 * l2 * u2 * u2 * k290) - m11 * l7 * u7 * u7 * k370
+                + m19 * l19 * u19 * u19 * k410 + m20 * l11 * u11 * u11 * k407
+                + m14 * l11 * u11 * u11 * k407 + m17 * l13 * u13 * u13 * k404
+                - m15 * l6 * u6 * u6 * k362 - m18 * l3 * u3 * u3 * k315
+                + m18 * l12 * u12 * u12 * k405 - m17 * l1 * u1 * u1 * k276
+                - m20 * l4 * u4 * u4 * k328 + m20 * l16 * u16 * u16 * k406
+                + m12 * l11 * u11 * u11 * k407 - m13 * l4 * u4 * u4 * k328
+                - m14 * g * k76 + m15 * l14 * u14 * u14 * k409)
+            + (m19 * l11 * u11 * u11 * k407 + m15 * l15 * u15 * u15 * k412
+                + m18 * l14 * u14 * u14 * k409 + m14 * l14 * u14 * u14 * k409
+                + m18 * l17 * u17 * u17 * k411 - m14 * l6 * u6 * u6 * k362
+                + m20 * l15 * u15 * u15 * k412 + m11 * l11 * u11 * u11 * k407
+                - m13 * l1 * u1 * u1 * k276 + m19 * l12 * u12 * u12 * k405
+                - m12 * l5 * u5 * u5 * k342 - m20 * l2 * u2 * u2 * k290
+                + m15 * l12 * u12 * u12 * k405 + m18 * l15 * u15 * u15 * k412
+                - m13 * g * k76 - m12 * g * k76)
+            + (-(m12 * l3 * u3 * u3 * k315) - m11 * g * k76
+                + m20 * l17 * u17 * u17 * k411 + m12 * l12 * u12 * u12 * k405
+                - m16 * l2 * u2 * u2 * k290 + m18 * l18 * u18 * u18 * k408
+                + m16 * l13 * u13 * u13 * k404 + m20 * l14 * u14 * u14 * k409
+                + m18 * l13 * u13 * u13 * k404 - m15 * l2 * u2 * u2 * k290
+                - m19 * l1 * u1 * u1 * k276 + m15 * l13 * u13 * u13 * k404
+                - m13 * l2 * u2 * u2 * k290 - m10 * l9 * u9 * u9 * k397
+                - m14 * l4 * u4 * u4 * k328 + m18 * l16 * u16 * u16 * k406)
+            + (m14 * l13 * u13 * u13 * k404 + m16 * l14 * u14 * u14 * k409
+                - m13 * l6 * u6 * u6 * k362 + m20 * l20 * u20 * u20 * k413
+                - m14 * l5 * u5 * u5 * k342 + m14 * l12 * u12 * u12 * k405
+                - m11 * l4 * u4 * u4 * k328 - m15 * l4 * u4 * u4 * k328
+                - m17 * l6 * u6 * u6 * k362 - m16 * l3 * u3 * u3 * k315
+                - m18 * l4 * u4 * u4 * k328 - m20 * l9 * u9 * u9 * k397
+                - m19 * l8 * u8 * u8 * k382 + m20 * l13 * u13 * u13 * k404
+                + m13 * l12 * u12 * u12 * k405 - m15 * l8 * u8 * u8 * k382)
+            + (m16 * l15 * u15 * u15 * k412 - m10 * l6 * u6 * u6 * k362
+                + m20 * l12 * u12 * u12 * k405 - m18 * l9 * u9 * u9 * k397
+                - m19 * g * k76 + m17 * l15 * u15 * u15 * k412
+                - m18 * l1 * u1 * u1 * k276 - m12 * l7 * u7 * u7 * k370
+                + m17 * l16 * u16 * u16 * k406 - m12 * l2 * u2 * u2 * k290
+                - m16 * g * k76 - m19 * l9 * u9 * u9 * k397 - m11 * l5 * u5 * u5 * k342
+                - m12 * l8 * u8 * u8 * k382 - m18 * l2 * u2 * u2 * k290
+                - m11 * l3 * u3 * u3 * k315)
+            + (-(m20 * l5 * u5 * u5 * k342) - m17 * l8 * u8 * u8 * k382
+                - m16 * l6 * u6 * u6 * k362 - m17 * l5 * u5 * u5 * k342
+                - m13 * l5 * u5 * u5 * k342));
     rhs[11] = l11
-        * ((m18 * l14 * u14 * u14 * k373 - m20 * l4 * u4 * u4 * k199
-            - m15 * l2 * u2 * u2 * k133 + m18 * l15 * u15 * u15 * k375
-            - m14 * l1 * u1 * u1 * k88 + m20 * l19 * u19 * u19 * k383
-            - m18 * l9 * u9 * u9 * k329 - m16 * l2 * u2 * u2 * k133
-            - m18 * l1 * u1 * u1 * k88 + m12 * l12 * u12 * u12 * k369
-            - m19 * l3 * u3 * u3 * k167 + m19 * l16 * u16 * u16 * k377 - m15 * g * k87
-            + m16 * l12 * u12 * u12 * k369 + m19 * l18 * u18 * u18 * k381
-            - m14 * l3 * u3 * u3 * k167)
-            + (m19 * l19 * u19 * u19 * k383 - m16 * l9 * u9 * u9 * k329
-                - m12 * l5 * u5 * u5 * k229 - m15 * l6 * u6 * u6 * k257
-                - m12 * l7 * u7 * u7 * k283 - m15 * l4 * u4 * u4 * k199
-                + m17 * l14 * u14 * u14 * k373 - m13 * l10 * u10 * u10 * k349
-                - m18 * l4 * u4 * u4 * k199 - m16 * l6 * u6 * u6 * k257
-                + m20 * l20 * u20 * u20 * k385 + m19 * l15 * u15 * u15 * k375
-                - m12 * l10 * u10 * u10 * k349 + m17 * l17 * u17 * u17 * k379
-                + m20 * l17 * u17 * u17 * k379 - m17 * l7 * u7 * u7 * k283)
-            + (-(m13 * g * k87) + m19 * l13 * u13 * u13 * k371
-                - m13 * l6 * u6 * u6 * k257 - m11 * g * k87
-                + m18 * l13 * u13 * u13 * k371 - m16 * l4 * u4 * u4 * k199
-                + m18 * l18 * u18 * u18 * k381 - m17 * l10 * u10 * u10 * k349
-                - m18 * g * k87 - m15 * l10 * u10 * u10 * k349
-                + m16 * l14 * u14 * u14 * k373 - m19 * l2 * u2 * u2 * k133
-                - m13 * l4 * u4 * u4 * k199 + m19 * l12 * u12 * u12 * k369
-                - m11 * l6 * u6 * u6 * k257 - m20 * l7 * u7 * u7 * k283)
-            + (-(m11 * l10 * u10 * u10 * k349) - m14 * l6 * u6 * u6 * k257
-                - m19 * l4 * u4 * u4 * k199 - m18 * l7 * u7 * u7 * k283
-                - m17 * l1 * u1 * u1 * k88 - m16 * l3 * u3 * u3 * k167
-                - m17 * l8 * u8 * u8 * k307 - m19 * g * k87 - m14 * l4 * u4 * u4 * k199
-                + m16 * l16 * u16 * u16 * k377 - m11 * l8 * u8 * u8 * k307
-                + m16 * l13 * u13 * u13 * k371 - m12 * l3 * u3 * u3 * k167
-                - m14 * l7 * u7 * u7 * k283 - m11 * l4 * u4 * u4 * k199
-                + m15 * l13 * u13 * u13 * k371)
-            + (-(m16 * l1 * u1 * u1 * k88) - m20 * l3 * u3 * u3 * k167
-                + m14 * l12 * u12 * u12 * k369 - m12 * l6 * u6 * u6 * k257
-                - m18 * l8 * u8 * u8 * k307 - m14 * l10 * u10 * u10 * k349
-                - m11 * l9 * u9 * u9 * k329 - m18 * l6 * u6 * u6 * k257
-                - m15 * l9 * u9 * u9 * k329 - m13 * l3 * u3 * u3 * k167
-                + m15 * l14 * u14 * u14 * k373 - m12 * l2 * u2 * u2 * k133
-                + m19 * l14 * u14 * u14 * k373 - m11 * l2 * u2 * u2 * k133
-                - m17 * l3 * u3 * u3 * k167 - m20 * l6 * u6 * u6 * k257)
-            + (-(m16 * g * k87) + m17 * l15 * u15 * u15 * k375
-                - m19 * l6 * u6 * u6 * k257 + m14 * l13 * u13 * u13 * k371
-                - m14 * l8 * u8 * u8 * k307 - m12 * l1 * u1 * u1 * k88
-                - m13 * l8 * u8 * u8 * k307 - m20 * l1 * u1 * u1 * k88
-                - m17 * l4 * u4 * u4 * k199 - m18 * l5 * u5 * u5 * k229
-                - m13 * l7 * u7 * u7 * k283 - m11 * l5 * u5 * u5 * k229
-                - m19 * l5 * u5 * u5 * k229 - m20 * l5 * u5 * u5 * k229
-                - m18 * l10 * u10 * u10 * k349 - m16 * l8 * u8 * u8 * k307)
-            + (m20 * l14 * u14 * u14 * k373 - m14 * g * k87
-                + m17 * l16 * u16 * u16 * k377 - m13 * l2 * u2 * u2 * k133
-                + m19 * l17 * u17 * u17 * k379 - m14 * l9 * u9 * u9 * k329
-                - m15 * l3 * u3 * u3 * k167 - m20 * l9 * u9 * u9 * k329
-                - m19 * l1 * u1 * u1 * k88 - m19 * l7 * u7 * u7 * k283
-                + m20 * l18 * u18 * u18 * k381 - m15 * l5 * u5 * u5 * k229
-                - m17 * l2 * u2 * u2 * k133 - m11 * l3 * u3 * u3 * k167
-                - m12 * l4 * u4 * u4 * k199 + m14 * l14 * u14 * u14 * k373)
-            + (m13 * l12 * u12 * u12 * k369 + m20 * l13 * u13 * u13 * k371
-                - m15 * l8 * u8 * u8 * k307 - m16 * l5 * u5 * u5 * k229
-                - m19 * l10 * u10 * u10 * k349 - m19 * l8 * u8 * u8 * k307
-                + m15 * l12 * u12 * u12 * k369 - m20 * l10 * u10 * u10 * k349
-                + m17 * l13 * u13 * u13 * k371 - m16 * l10 * u10 * u10 * k349
-                + m15 * l15 * u15 * u15 * k375 - m17 * l9 * u9 * u9 * k329
-                - m13 * l1 * u1 * u1 * k88 - m20 * l2 * u2 * u2 * k133
-                - m12 * l8 * u8 * u8 * k307 - m20 * l8 * u8 * u8 * k307)
-            + (-(m14 * l5 * u5 * u5 * k229) - m17 * l5 * u5 * u5 * k229
-                - m18 * l3 * u3 * u3 * k167 - m11 * l1 * u1 * u1 * k88 - m17 * g * k87
-                + m20 * l16 * u16 * u16 * k377 - m15 * l7 * u7 * u7 * k283
-                + m18 * l12 * u12 * u12 * k369 - m20 * g * k87
-                + m17 * l12 * u12 * u12 * k369 - m19 * l9 * u9 * u9 * k329
-                + m20 * l15 * u15 * u15 * k375 - m17 * l6 * u6 * u6 * k257
-                - m11 * l7 * u7 * u7 * k283 - m13 * l5 * u5 * u5 * k229
-                + m13 * l13 * u13 * u13 * k371)
-            + (m18 * l17 * u17 * u17 * k379 - m16 * l7 * u7 * u7 * k283 - m12 * g * k87
-                - m14 * l2 * u2 * u2 * k133 - m12 * l9 * u9 * u9 * k329
-                - m13 * l9 * u9 * u9 * k329 + m20 * l12 * u12 * u12 * k369
-                - m18 * l2 * u2 * u2 * k133 - m15 * l1 * u1 * u1 * k88
-                + m18 * l16 * u16 * u16 * k377 + m16 * l15 * u15 * u15 * k375));
+        * ((m18 * l14 * u14 * u14 * k414 - m20 * l4 * u4 * u4 * k324
+            - m15 * l2 * u2 * u2 * k298 + m18 * l15 * u15 * u15 * k415
+            - m14 * l1 * u1 * u1 * k269 + m20 * l19 * u19 * u19 * k416
+            - m18 * l9 * u9 * u9 * k395 - m16 * l2 * u2 * u2 * k298
+            - m18 * l1 * u1 * u1 * k269 + m12 * l12 * u12 * u12 * k417
+            - m19 * l3 * u3 * u3 * k308 + m19 * l16 * u16 * u16 * k418 - m15 * g * k78
+            + m16 * l12 * u12 * u12 * k417 + m19 * l18 * u18 * u18 * k419
+            - m14 * l3 * u3 * u3 * k308)
+            + (m19 * l19 * u19 * u19 * k416 - m16 * l9 * u9 * u9 * k395
+                - m12 * l5 * u5 * u5 * k346 - m15 * l6 * u6 * u6 * k358
+                - m12 * l7 * u7 * u7 * k371 - m15 * l4 * u4 * u4 * k324
+                + m17 * l14 * u14 * u14 * k414 - m13 * l10 * u10 * u10 * k407
+                - m18 * l4 * u4 * u4 * k324 - m16 * l6 * u6 * u6 * k358
+                + m20 * l20 * u20 * u20 * k420 + m19 * l15 * u15 * u15 * k415
+                - m12 * l10 * u10 * u10 * k407 + m17 * l17 * u17 * u17 * k421
+                + m20 * l17 * u17 * u17 * k421 - m17 * l7 * u7 * u7 * k371)
+            + (-(m13 * g * k78) + m19 * l13 * u13 * u13 * k422
+                - m13 * l6 * u6 * u6 * k358 - m11 * g * k78
+                + m18 * l13 * u13 * u13 * k422 - m16 * l4 * u4 * u4 * k324
+                + m18 * l18 * u18 * u18 * k419 - m17 * l10 * u10 * u10 * k407
+                - m18 * g * k78 - m15 * l10 * u10 * u10 * k407
+                + m16 * l14 * u14 * u14 * k414 - m19 * l2 * u2 * u2 * k298
+                - m13 * l4 * u4 * u4 * k324 + m19 * l12 * u12 * u12 * k417
+                - m11 * l6 * u6 * u6 * k358 - m20 * l7 * u7 * u7 * k371)
+            + (-(m11 * l10 * u10 * u10 * k407) - m14 * l6 * u6 * u6 * k358
+                - m19 * l4 * u4 * u4 * k324 - m18 * l7 * u7 * u7 * k371
+                - m17 * l1 * u1 * u1 * k269 - m16 * l3 * u3 * u3 * k308
+                - m17 * l8 * u8 * u8 * k385 - m19 * g * k78 - m14 * l4 * u4 * u4 * k324
+                + m16 * l16 * u16 * u16 * k418 - m11 * l8 * u8 * u8 * k385
+                + m16 * l13 * u13 * u13 * k422 - m12 * l3 * u3 * u3 * k308
+                - m14 * l7 * u7 * u7 * k371 - m11 * l4 * u4 * u4 * k324
+                + m15 * l13 * u13 * u13 * k422)
+            + (-(m16 * l1 * u1 * u1 * k269) - m20 * l3 * u3 * u3 * k308
+                + m14 * l12 * u12 * u12 * k417 - m12 * l6 * u6 * u6 * k358
+                - m18 * l8 * u8 * u8 * k385 - m14 * l10 * u10 * u10 * k407
+                - m11 * l9 * u9 * u9 * k395 - m18 * l6 * u6 * u6 * k358
+                - m15 * l9 * u9 * u9 * k395 - m13 * l3 * u3 * u3 * k308
+                + m15 * l14 * u14 * u14 * k414 - m12 * l2 * u2 * u2 * k298
+                + m19 * l14 * u14 * u14 * k414 - m11 * l2 * u2 * u2 * k298
+                - m17 * l3 * u3 * u3 * k308 - m20 * l6 * u6 * u6 * k358)
+            + (-(m16 * g * k78) + m17 * l15 * u15 * u15 * k415
+                - m19 * l6 * u6 * u6 * k358 + m14 * l13 * u13 * u13 * k422
+                - m14 * l8 * u8 * u8 * k385 - m12 * l1 * u1 * u1 * k269
+                - m13 * l8 * u8 * u8 * k385 - m20 * l1 * u1 * u1 * k269
+                - m17 * l4 * u4 * u4 * k324 - m18 * l5 * u5 * u5 * k346
+                - m13 * l7 * u7 * u7 * k371 - m11 * l5 * u5 * u5 * k346
+                - m19 * l5 * u5 * u5 * k346 - m20 * l5 * u5 * u5 * k346
+                - m18 * l10 * u10 * u10 * k407 - m16 * l8 * u8 * u8 * k385)
+            + (m20 * l14 * u14 * u14 * k414 - m14 * g * k78
+                + m17 * l16 * u16 * u16 * k418 - m13 * l2 * u2 * u2 * k298
+                + m19 * l17 * u17 * u17 * k421 - m14 * l9 * u9 * u9 * k395
+                - m15 * l3 * u3 * u3 * k308 - m20 * l9 * u9 * u9 * k395
+                - m19 * l1 * u1 * u1 * k269 - m19 * l7 * u7 * u7 * k371
+                + m20 * l18 * u18 * u18 * k419 - m15 * l5 * u5 * u5 * k346
+                - m17 * l2 * u2 * u2 * k298 - m11 * l3 * u3 * u3 * k308
+                - m12 * l4 * u4 * u4 * k324 + m14 * l14 * u14 * u14 * k414)
+            + (m13 * l12 * u12 * u12 * k417 + m20 * l13 * u13 * u13 * k422
+                - m15 * l8 * u8 * u8 * k385 - m16 * l5 * u5 * u5 * k346
+                - m19 * l10 * u10 * u10 * k407 - m19 * l8 * u8 * u8 * k385
+                + m15 * l12 * u12 * u12 * k417 - m20 * l10 * u10 * u10 * k407
+                + m17 * l13 * u13 * u13 * k422 - m16 * l10 * u10 * u10 * k407
+                + m15 * l15 * u15 * u15 * k415 - m17 * l9 * u9 * u9 * k395
+                - m13 * l1 * u1 * u1 * k269 - m20 * l2 * u2 * u2 * k298
+                - m12 * l8 * u8 * u8 * k385 - m20 * l8 * u8 * u8 * k385)
+            + (-(m14 * l5 * u5 * u5 * k346) - m17 * l5 * u5 * u5 * k346
+                - m18 * l3 * u3 * u3 * k308 - m11 * l1 * u1 * u1 * k269 - m17 * g * k78
+                + m20 * l16 * u16 * u16 * k418 - m15 * l7 * u7 * u7 * k371
+                + m18 * l12 * u12 * u12 * k417 - m20 * g * k78
+                + m17 * l12 * u12 * u12 * k417 - m19 * l9 * u9 * u9 * k395
+                + m20 * l15 * u15 * u15 * k415 - m17 * l6 * u6 * u6 * k358
+                - m11 * l7 * u7 * u7 * k371 - m13 * l5 * u5 * u5 * k346
+                + m13 * l13 * u13 * u13 * k422)
+            + (m18 * l17 * u17 * u17 * k421 - m16 * l7 * u7 * u7 * k371 - m12 * g * k78
+                - m14 * l2 * u2 * u2 * k298 - m12 * l9 * u9 * u9 * k395
+                - m13 * l9 * u9 * u9 * k395 + m20 * l12 * u12 * u12 * k417
+                - m18 * l2 * u2 * u2 * k298 - m15 * l1 * u1 * u1 * k269
+                + m18 * l16 * u16 * u16 * k418 + m16 * l15 * u15 * u15 * k415));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k351) + m19 * l17 * u17 * u17 * k395
-            - m19 * l8 * u8 * u8 * k309 - m13 * l8 * u8 * u8 * k309
-            - m16 * l5 * u5 * u5 * k231 + m20 * l18 * u18 * u18 * k397
-            + m19 * l13 * u13 * u13 * k387 - m19 * l5 * u5 * u5 * k231
-            - m14 * l8 * u8 * u8 * k309 - m14 * l11 * u11 * u11 * k369
-            + m17 * l17 * u17 * u17 * k395 + m18 * l13 * u13 * u13 * k387
-            - m18 * l10 * u10 * u10 * k351 - m18 * l8 * u8 * u8 * k309 - m14 * g * k90
-            - m12 * l10 * u10 * u10 * k351)
-            + (m15 * l15 * u15 * u15 * k391 - m12 * l7 * u7 * u7 * k285
-                - m12 * l8 * u8 * u8 * k309 - m14 * l2 * u2 * u2 * k135
-                - m18 * l1 * u1 * u1 * k91 - m13 * l2 * u2 * u2 * k135
-                + m16 * l15 * u15 * u15 * k391 + m13 * l13 * u13 * u13 * k387
-                - m18 * l4 * u4 * u4 * k201 - m18 * l5 * u5 * u5 * k231
-                + m20 * l15 * u15 * u15 * k391 - m15 * l2 * u2 * u2 * k135
-                - m14 * l5 * u5 * u5 * k231 + m16 * l14 * u14 * u14 * k389
-                + m15 * l13 * u13 * u13 * k387 - m15 * l6 * u6 * u6 * k259)
-            + (-(m19 * l10 * u10 * u10 * k351) - m13 * l5 * u5 * u5 * k231
-                - m16 * l7 * u7 * u7 * k285 - m12 * l4 * u4 * u4 * k201
-                - m18 * l9 * u9 * u9 * k331 - m17 * l1 * u1 * u1 * k91
-                - m20 * l1 * u1 * u1 * k91 - m20 * l11 * u11 * u11 * k369
-                + m19 * l16 * u16 * u16 * k393 - m17 * l10 * u10 * u10 * k351
-                - m18 * l7 * u7 * u7 * k285 - m13 * l9 * u9 * u9 * k331 - m12 * g * k90
-                - m12 * l5 * u5 * u5 * k231 - m17 * l8 * u8 * u8 * k309
-                - m19 * l11 * u11 * u11 * k369)
-            + (-(m16 * l9 * u9 * u9 * k331) - m15 * l4 * u4 * u4 * k201
-                - m12 * l9 * u9 * u9 * k331 - m18 * l11 * u11 * u11 * k369
-                + m20 * l14 * u14 * u14 * k389 + m19 * l18 * u18 * u18 * k397
-                + m20 * l16 * u16 * u16 * k393 - m13 * g * k90
-                + m18 * l16 * u16 * u16 * k393 - m14 * l4 * u4 * u4 * k201
-                - m17 * l11 * u11 * u11 * k369 - m19 * l2 * u2 * u2 * k135
-                - m17 * l5 * u5 * u5 * k231 + m17 * l13 * u13 * u13 * k387
-                - m15 * g * k90 - m16 * l6 * u6 * u6 * k259)
-            + (-(m16 * l4 * u4 * u4 * k201) - m12 * l2 * u2 * u2 * k135
-                - m15 * l5 * u5 * u5 * k231 - m13 * l3 * u3 * u3 * k169
-                - m17 * l6 * u6 * u6 * k259 + m15 * l14 * u14 * u14 * k389
-                - m20 * l6 * u6 * u6 * k259 - m16 * l10 * u10 * u10 * k351
-                - m15 * l3 * u3 * u3 * k169 - m20 * l3 * u3 * u3 * k169
-                - m17 * l3 * u3 * u3 * k169 - m12 * l1 * u1 * u1 * k91
-                + m18 * l18 * u18 * u18 * k397 - m20 * l9 * u9 * u9 * k331
-                + m18 * l17 * u17 * u17 * k395 - m16 * l8 * u8 * u8 * k309)
-            + (-(m16 * l3 * u3 * u3 * k169) - m15 * l10 * u10 * u10 * k351
-                - m20 * l7 * u7 * u7 * k285 + m20 * l17 * u17 * u17 * k395
-                - m20 * l8 * u8 * u8 * k309 - m16 * g * k90 - m19 * l7 * u7 * u7 * k285
-                - m13 * l6 * u6 * u6 * k259 - m19 * l9 * u9 * u9 * k331
-                - m19 * l1 * u1 * u1 * k91 - m14 * l6 * u6 * u6 * k259
-                - m14 * l1 * u1 * u1 * k91 - m17 * l2 * u2 * u2 * k135
-                - m20 * l10 * u10 * u10 * k351 - m17 * l7 * u7 * u7 * k285
-                + m18 * l15 * u15 * u15 * k391)
-            + (m14 * l13 * u13 * u13 * k387 - m16 * l11 * u11 * u11 * k369
-                - m20 * g * k90 + m19 * l19 * u19 * u19 * k399
-                - m20 * l2 * u2 * u2 * k135 - m19 * l6 * u6 * u6 * k259
-                - m15 * l1 * u1 * u1 * k91 - m13 * l1 * u1 * u1 * k91 - m18 * g * k90
-                - m12 * l3 * u3 * u3 * k169 - m13 * l4 * u4 * u4 * k201
-                + m17 * l14 * u14 * u14 * k389 - m13 * l7 * u7 * u7 * k285
-                + m19 * l15 * u15 * u15 * k391 - m14 * l7 * u7 * u7 * k285
-                - m18 * l2 * u2 * u2 * k135)
-            + (-(m15 * l8 * u8 * u8 * k309) + m17 * l16 * u16 * u16 * k393
-                + m20 * l20 * u20 * u20 * k401 - m19 * g * k90
-                - m20 * l5 * u5 * u5 * k231 - m12 * l11 * u11 * u11 * k369
-                + m14 * l14 * u14 * u14 * k389 - m15 * l9 * u9 * u9 * k331
-                - m12 * l6 * u6 * u6 * k259 - m13 * l11 * u11 * u11 * k369
-                + m16 * l16 * u16 * u16 * k393 + m17 * l15 * u15 * u15 * k391
-                - m17 * g * k90 + m20 * l19 * u19 * u19 * k399
-                + m20 * l13 * u13 * u13 * k387 + m16 * l13 * u13 * u13 * k387)
-            + (-(m18 * l3 * u3 * u3 * k169) - m16 * l1 * u1 * u1 * k91
-                - m20 * l4 * u4 * u4 * k201 - m13 * l10 * u10 * u10 * k351
-                - m17 * l9 * u9 * u9 * k331 + m18 * l14 * u14 * u14 * k389
-                - m17 * l4 * u4 * u4 * k201 - m14 * l9 * u9 * u9 * k331
-                - m19 * l3 * u3 * u3 * k169 - m16 * l2 * u2 * u2 * k135
-                - m14 * l3 * u3 * u3 * k169 - m18 * l6 * u6 * u6 * k259
-                - m15 * l11 * u11 * u11 * k369 - m15 * l7 * u7 * u7 * k285
-                + m19 * l14 * u14 * u14 * k389 - m19 * l4 * u4 * u4 * k201));
+        * ((-(m14 * l10 * u10 * u10 * k405) + m19 * l17 * u17 * u17 * k423
+            - m19 * l8 * u8 * u8 * k384 - m13 * l8 * u8 * u8 * k384
+            - m16 * l5 * u5 * u5 * k348 + m20 * l18 * u18 * u18 * k424
+            + m19 * l13 * u13 * u13 * k425 - m19 * l5 * u5 * u5 * k348
+            - m14 * l8 * u8 * u8 * k384 - m14 * l11 * u11 * u11 * k417
+            + m17 * l17 * u17 * u17 * k423 + m18 * l13 * u13 * u13 * k425
+            - m18 * l10 * u10 * u10 * k405 - m18 * l8 * u8 * u8 * k384 - m14 * g * k80
+            - m12 * l10 * u10 * u10 * k405)
+            + (m15 * l15 * u15 * u15 * k426 - m12 * l7 * u7 * u7 * k373
+                - m12 * l8 * u8 * u8 * k384 - m14 * l2 * u2 * u2 * k294
+                - m18 * l1 * u1 * u1 * k285 - m13 * l2 * u2 * u2 * k294
+                + m16 * l15 * u15 * u15 * k426 + m13 * l13 * u13 * u13 * k425
+                - m18 * l4 * u4 * u4 * k329 - m18 * l5 * u5 * u5 * k348
+                + m20 * l15 * u15 * u15 * k426 - m15 * l2 * u2 * u2 * k294
+                - m14 * l5 * u5 * u5 * k348 + m16 * l14 * u14 * u14 * k427
+                + m15 * l13 * u13 * u13 * k425 - m15 * l6 * u6 * u6 * k357)
+            + (-(m19 * l10 * u10 * u10 * k405) - m13 * l5 * u5 * u5 * k348
+                - m16 * l7 * u7 * u7 * k373 - m12 * l4 * u4 * u4 * k329
+                - m18 * l9 * u9 * u9 * k394 - m17 * l1 * u1 * u1 * k285
+                - m20 * l1 * u1 * u1 * k285 - m20 * l11 * u11 * u11 * k417
+                + m19 * l16 * u16 * u16 * k428 - m17 * l10 * u10 * u10 * k405
+                - m18 * l7 * u7 * u7 * k373 - m13 * l9 * u9 * u9 * k394 - m12 * g * k80
+                - m12 * l5 * u5 * u5 * k348 - m17 * l8 * u8 * u8 * k384
+                - m19 * l11 * u11 * u11 * k417)
+            + (-(m16 * l9 * u9 * u9 * k394) - m15 * l4 * u4 * u4 * k329
+                - m12 * l9 * u9 * u9 * k394 - m18 * l11 * u11 * u11 * k417
+                + m20 * l14 * u14 * u14 * k427 + m19 * l18 * u18 * u18 * k424
+                + m20 * l16 * u16 * u16 * k428 - m13 * g * k80
+                + m18 * l16 * u16 * u16 * k428 - m14 * l4 * u4 * u4 * k329
+                - m17 * l11 * u11 * u11 * k417 - m19 * l2 * u2 * u2 * k294
+                - m17 * l5 * u5 * u5 * k348 + m17 * l13 * u13 * u13 * k425
+                - m15 * g * k80 - m16 * l6 * u6 * u6 * k357)
+            + (-(m16 * l4 * u4 * u4 * k329) - m12 * l2 * u2 * u2 * k294
+                - m15 * l5 * u5 * u5 * k348 - m13 * l3 * u3 * u3 * k314
+                - m17 * l6 * u6 * u6 * k357 + m15 * l14 * u14 * u14 * k427
+                - m20 * l6 * u6 * u6 * k357 - m16 * l10 * u10 * u10 * k405
+                - m15 * l3 * u3 * u3 * k314 - m20 * l3 * u3 * u3 * k314
+                - m17 * l3 * u3 * u3 * k314 - m12 * l1 * u1 * u1 * k285
+                + m18 * l18 * u18 * u18 * k424 - m20 * l9 * u9 * u9 * k394
+                + m18 * l17 * u17 * u17 * k423 - m16 * l8 * u8 * u8 * k384)
+            + (-(m16 * l3 * u3 * u3 * k314) - m15 * l10 * u10 * u10 * k405
+                - m20 * l7 * u7 * u7 * k373 + m20 * l17 * u17 * u17 * k423
+                - m20 * l8 * u8 * u8 * k384 - m16 * g * k80 - m19 * l7 * u7 * u7 * k373
+                - m13 * l6 * u6 * u6 * k357 - m19 * l9 * u9 * u9 * k394
+                - m19 * l1 * u1 * u1 * k285 - m14 * l6 * u6 * u6 * k357
+                - m14 * l1 * u1 * u1 * k285 - m17 * l2 * u2 * u2 * k294
+                - m20 * l10 * u10 * u10 * k405 - m17 * l7 * u7 * u7 * k373
+                + m18 * l15 * u15 * u15 * k426)
+            + (m14 * l13 * u13 * u13 * k425 - m16 * l11 * u11 * u11 * k417
+                - m20 * g * k80 + m19 * l19 * u19 * u19 * k429
+                - m20 * l2 * u2 * u2 * k294 - m19 * l6 * u6 * u6 * k357
+                - m15 * l1 * u1 * u1 * k285 - m13 * l1 * u1 * u1 * k285 - m18 * g * k80
+                - m12 * l3 * u3 * u3 * k314 - m13 * l4 * u4 * u4 * k329
+                + m17 * l14 * u14 * u14 * k427 - m13 * l7 * u7 * u7 * k373
+                + m19 * l15 * u15 * u15 * k426 - m14 * l7 * u7 * u7 * k373
+                - m18 * l2 * u2 * u2 * k294)
+            + (-(m15 * l8 * u8 * u8 * k384) + m17 * l16 * u16 * u16 * k428
+                + m20 * l20 * u20 * u20 * k430 - m19 * g * k80
+                - m20 * l5 * u5 * u5 * k348 - m12 * l11 * u11 * u11 * k417
+                + m14 * l14 * u14 * u14 * k427 - m15 * l9 * u9 * u9 * k394
+                - m12 * l6 * u6 * u6 * k357 - m13 * l11 * u11 * u11 * k417
+                + m16 * l16 * u16 * u16 * k428 + m17 * l15 * u15 * u15 * k426
+                - m17 * g * k80 + m20 * l19 * u19 * u19 * k429
+                + m20 * l13 * u13 * u13 * k425 + m16 * l13 * u13 * u13 * k425)
+            + (-(m18 * l3 * u3 * u3 * k314) - m16 * l1 * u1 * u1 * k285
+                - m20 * l4 * u4 * u4 * k329 - m13 * l10 * u10 * u10 * k405
+                - m17 * l9 * u9 * u9 * k394 + m18 * l14 * u14 * u14 * k427
+                - m17 * l4 * u4 * u4 * k329 - m14 * l9 * u9 * u9 * k394
+                - m19 * l3 * u3 * u3 * k314 - m16 * l2 * u2 * u2 * k294
+                - m14 * l3 * u3 * u3 * k314 - m18 * l6 * u6 * u6 * k357
+                - m15 * l11 * u11 * u11 * k417 - m15 * l7 * u7 * u7 * k373
+                + m19 * l14 * u14 * u14 * k427 - m19 * l4 * u4 * u4 * k329));
     rhs[13] = l13
-        * ((-(m18 * l5 * u5 * u5 * k233) - m17 * l3 * u3 * u3 * k171
-            - m19 * l1 * u1 * u1 * k94 + m16 * l14 * u14 * u14 * k403
-            - m15 * l6 * u6 * u6 * k261 - m20 * l7 * u7 * u7 * k287
-            - m16 * l4 * u4 * u4 * k203 - m19 * l12 * u12 * u12 * k387
-            - m18 * l1 * u1 * u1 * k94 - m16 * l10 * u10 * u10 * k353
-            - m20 * l12 * u12 * u12 * k387 - m16 * l6 * u6 * u6 * k261
-            - m15 * l11 * u11 * u11 * k371 - m16 * l9 * u9 * u9 * k333
-            - m15 * l5 * u5 * u5 * k233 + m14 * l14 * u14 * u14 * k403)
-            + (-(m15 * l4 * u4 * u4 * k203) - m14 * l3 * u3 * u3 * k171
-                - m15 * l1 * u1 * u1 * k94 - m20 * l10 * u10 * u10 * k353
-                + m15 * l14 * u14 * u14 * k403 - m18 * l7 * u7 * u7 * k287
-                + m17 * l16 * u16 * u16 * k407 + m19 * l19 * u19 * u19 * k413
-                - m13 * l6 * u6 * u6 * k261 - m17 * l11 * u11 * u11 * k371
-                + m18 * l14 * u14 * u14 * k403 - m16 * l3 * u3 * u3 * k171
-                - m17 * l4 * u4 * u4 * k203 - m18 * l12 * u12 * u12 * k387
-                - m16 * l1 * u1 * u1 * k94 + m20 * l15 * u15 * u15 * k405)
-            + (-(m20 * l9 * u9 * u9 * k333) - m17 * l5 * u5 * u5 * k233
-                - m17 * l8 * u8 * u8 * k311 - m13 * l7 * u7 * u7 * k287
-                - m15 * l10 * u10 * u10 * k353 - m20 * l2 * u2 * u2 * k137
-                - m20 * l6 * u6 * u6 * k261 + m19 * l18 * u18 * u18 * k411
-                - m15 * l9 * u9 * u9 * k333 - m14 * l12 * u12 * u12 * k387
-                - m18 * l11 * u11 * u11 * k371 - m14 * l9 * u9 * u9 * k333
-                - m18 * l2 * u2 * u2 * k137 - m18 * l3 * u3 * u3 * k171
-                - m15 * l2 * u2 * u2 * k137 + m18 * l16 * u16 * u16 * k407)
-            + (-(m17 * l6 * u6 * u6 * k261) - m17 * l12 * u12 * u12 * k387
-                + m16 * l16 * u16 * u16 * k407 + m20 * l17 * u17 * u17 * k409
-                + m17 * l15 * u15 * u15 * k405 - m19 * l5 * u5 * u5 * k233
-                - m18 * l8 * u8 * u8 * k311 - m20 * g * k93
-                + m20 * l16 * u16 * u16 * k407 - m20 * l5 * u5 * u5 * k233
-                - m13 * l10 * u10 * u10 * k353 - m14 * l2 * u2 * u2 * k137
-                - m15 * l7 * u7 * u7 * k287 - m16 * l7 * u7 * u7 * k287
-                + m20 * l18 * u18 * u18 * k411 - m16 * l11 * u11 * u11 * k371)
-            + (-(m14 * l8 * u8 * u8 * k311) - m19 * l6 * u6 * u6 * k261
-                - m17 * l9 * u9 * u9 * k333 - m19 * l3 * u3 * u3 * k171
-                - m13 * l4 * u4 * u4 * k203 - m13 * l8 * u8 * u8 * k311
-                - m16 * l12 * u12 * u12 * k387 - m14 * l5 * u5 * u5 * k233
-                - m20 * l8 * u8 * u8 * k311 + m17 * l17 * u17 * u17 * k409
-                - m18 * l10 * u10 * u10 * k353 - m13 * l5 * u5 * u5 * k233
-                - m15 * l3 * u3 * u3 * k171 - m16 * g * k93 - m19 * l4 * u4 * u4 * k203
-                - m17 * l10 * u10 * u10 * k353)
-            + (m18 * l17 * u17 * u17 * k409 - m19 * l9 * u9 * u9 * k333
-                - m17 * l7 * u7 * u7 * k287 + m15 * l15 * u15 * u15 * k405
-                - m15 * l8 * u8 * u8 * k311 + m19 * l14 * u14 * u14 * k403
-                - m15 * l12 * u12 * u12 * k387 - m19 * l8 * u8 * u8 * k311
-                + m16 * l15 * u15 * u15 * k405 - m18 * l9 * u9 * u9 * k333
-                - m18 * g * k93 - m14 * l4 * u4 * u4 * k203 - m17 * g * k93
-                - m19 * g * k93 - m13 * g * k93 - m20 * l3 * u3 * u3 * k171)
-            + (m20 * l19 * u19 * u19 * k413 + m19 * l16 * u16 * u16 * k407
-                - m18 * l4 * u4 * u4 * k203 + m17 * l14 * u14 * u14 * k403
-                + m20 * l14 * u14 * u14 * k403 - m14 * l7 * u7 * u7 * k287
-                - m13 * l1 * u1 * u1 * k94 - m19 * l10 * u10 * u10 * k353
-                - m19 * l11 * u11 * u11 * k371 - m20 * l4 * u4 * u4 * k203
-                - m19 * l7 * u7 * u7 * k287 - m13 * l9 * u9 * u9 * k333
-                - m14 * l1 * u1 * u1 * k94 - m16 * l2 * u2 * u2 * k137
-                - m20 * l11 * u11 * u11 * k371 + m19 * l15 * u15 * u15 * k405)
-            + (-(m19 * l2 * u2 * u2 * k137) - m13 * l12 * u12 * u12 * k387
-                - m16 * l5 * u5 * u5 * k233 - m13 * l2 * u2 * u2 * k137
-                + m18 * l15 * u15 * u15 * k405 - m18 * l6 * u6 * u6 * k261
-                - m13 * l11 * u11 * u11 * k371 - m20 * l1 * u1 * u1 * k94
-                - m13 * l3 * u3 * u3 * k171 - m14 * l11 * u11 * u11 * k371
-                - m17 * l2 * u2 * u2 * k137 - m14 * l10 * u10 * u10 * k353
-                + m20 * l20 * u20 * u20 * k415 + m19 * l17 * u17 * u17 * k409
-                + m18 * l18 * u18 * u18 * k411 - m14 * l6 * u6 * u6 * k261)
-            + (-(m17 * l1 * u1 * u1 * k94) - m16 * l8 * u8 * u8 * k311 - m15 * g * k93
-                - m14 * g * k93));
+        * ((-(m18 * l5 * u5 * u5 * k344) - m17 * l3 * u3 * u3 * k309
+            - m19 * l1 * u1 * u1 * k278 + m16 * l14 * u14 * u14 * k431
+            - m15 * l6 * u6 * u6 * k366 - m20 * l7 * u7 * u7 * k369
+            - m16 * l4 * u4 * u4 * k325 - m19 * l12 * u12 * u12 * k425
+            - m18 * l1 * u1 * u1 * k278 - m16 * l10 * u10 * u10 * k404
+            - m20 * l12 * u12 * u12 * k425 - m16 * l6 * u6 * u6 * k366
+            - m15 * l11 * u11 * u11 * k422 - m16 * l9 * u9 * u9 * k398
+            - m15 * l5 * u5 * u5 * k344 + m14 * l14 * u14 * u14 * k431)
+            + (-(m15 * l4 * u4 * u4 * k325) - m14 * l3 * u3 * u3 * k309
+                - m15 * l1 * u1 * u1 * k278 - m20 * l10 * u10 * u10 * k404
+                + m15 * l14 * u14 * u14 * k431 - m18 * l7 * u7 * u7 * k369
+                + m17 * l16 * u16 * u16 * k432 + m19 * l19 * u19 * u19 * k433
+                - m13 * l6 * u6 * u6 * k366 - m17 * l11 * u11 * u11 * k422
+                + m18 * l14 * u14 * u14 * k431 - m16 * l3 * u3 * u3 * k309
+                - m17 * l4 * u4 * u4 * k325 - m18 * l12 * u12 * u12 * k425
+                - m16 * l1 * u1 * u1 * k278 + m20 * l15 * u15 * u15 * k434)
+            + (-(m20 * l9 * u9 * u9 * k398) - m17 * l5 * u5 * u5 * k344
+                - m17 * l8 * u8 * u8 * k383 - m13 * l7 * u7 * u7 * k369
+                - m15 * l10 * u10 * u10 * k404 - m20 * l2 * u2 * u2 * k293
+                - m20 * l6 * u6 * u6 * k366 + m19 * l18 * u18 * u18 * k435
+                - m15 * l9 * u9 * u9 * k398 - m14 * l12 * u12 * u12 * k425
+                - m18 * l11 * u11 * u11 * k422 - m14 * l9 * u9 * u9 * k398
+                - m18 * l2 * u2 * u2 * k293 - m18 * l3 * u3 * u3 * k309
+                - m15 * l2 * u2 * u2 * k293 + m18 * l16 * u16 * u16 * k432)
+            + (-(m17 * l6 * u6 * u6 * k366) - m17 * l12 * u12 * u12 * k425
+                + m16 * l16 * u16 * u16 * k432 + m20 * l17 * u17 * u17 * k436
+                + m17 * l15 * u15 * u15 * k434 - m19 * l5 * u5 * u5 * k344
+                - m18 * l8 * u8 * u8 * k383 - m20 * g * k82
+                + m20 * l16 * u16 * u16 * k432 - m20 * l5 * u5 * u5 * k344
+                - m13 * l10 * u10 * u10 * k404 - m14 * l2 * u2 * u2 * k293
+                - m15 * l7 * u7 * u7 * k369 - m16 * l7 * u7 * u7 * k369
+                + m20 * l18 * u18 * u18 * k435 - m16 * l11 * u11 * u11 * k422)
+            + (-(m14 * l8 * u8 * u8 * k383) - m19 * l6 * u6 * u6 * k366
+                - m17 * l9 * u9 * u9 * k398 - m19 * l3 * u3 * u3 * k309
+                - m13 * l4 * u4 * u4 * k325 - m13 * l8 * u8 * u8 * k383
+                - m16 * l12 * u12 * u12 * k425 - m14 * l5 * u5 * u5 * k344
+                - m20 * l8 * u8 * u8 * k383 + m17 * l17 * u17 * u17 * k436
+                - m18 * l10 * u10 * u10 * k404 - m13 * l5 * u5 * u5 * k344
+                - m15 * l3 * u3 * u3 * k309 - m16 * g * k82 - m19 * l4 * u4 * u4 * k325
+                - m17 * l10 * u10 * u10 * k404)
+            + (m18 * l17 * u17 * u17 * k436 - m19 * l9 * u9 * u9 * k398
+                - m17 * l7 * u7 * u7 * k369 + m15 * l15 * u15 * u15 * k434
+                - m15 * l8 * u8 * u8 * k383 + m19 * l14 * u14 * u14 * k431
+                - m15 * l12 * u12 * u12 * k425 - m19 * l8 * u8 * u8 * k383
+                + m16 * l15 * u15 * u15 * k434 - m18 * l9 * u9 * u9 * k398
+                - m18 * g * k82 - m14 * l4 * u4 * u4 * k325 - m17 * g * k82
+                - m19 * g * k82 - m13 * g * k82 - m20 * l3 * u3 * u3 * k309)
+            + (m20 * l19 * u19 * u19 * k433 + m19 * l16 * u16 * u16 * k432
+                - m18 * l4 * u4 * u4 * k325 + m17 * l14 * u14 * u14 * k431
+                + m20 * l14 * u14 * u14 * k431 - m14 * l7 * u7 * u7 * k369
+                - m13 * l1 * u1 * u1 * k278 - m19 * l10 * u10 * u10 * k404
+                - m19 * l11 * u11 * u11 * k422 - m20 * l4 * u4 * u4 * k325
+                - m19 * l7 * u7 * u7 * k369 - m13 * l9 * u9 * u9 * k398
+                - m14 * l1 * u1 * u1 * k278 - m16 * l2 * u2 * u2 * k293
+                - m20 * l11 * u11 * u11 * k422 + m19 * l15 * u15 * u15 * k434)
+            + (-(m19 * l2 * u2 * u2 * k293) - m13 * l12 * u12 * u12 * k425
+                - m16 * l5 * u5 * u5 * k344 - m13 * l2 * u2 * u2 * k293
+                + m18 * l15 * u15 * u15 * k434 - m18 * l6 * u6 * u6 * k366
+                - m13 * l11 * u11 * u11 * k422 - m20 * l1 * u1 * u1 * k278
+                - m13 * l3 * u3 * u3 * k309 - m14 * l11 * u11 * u11 * k422
+                - m17 * l2 * u2 * u2 * k293 - m14 * l10 * u10 * u10 * k404
+                + m20 * l20 * u20 * u20 * k437 + m19 * l17 * u17 * u17 * k436
+                + m18 * l18 * u18 * u18 * k435 - m14 * l6 * u6 * u6 * k366)
+            + (-(m17 * l1 * u1 * u1 * k278) - m16 * l8 * u8 * u8 * k383 - m15 * g * k82
+                - m14 * g * k82));
     rhs[14] = l14
-        * ((-(m19 * l10 * u10 * u10 * k355) - m20 * l8 * u8 * u8 * k313
-            - m14 * l5 * u5 * u5 * k235 - m20 * l12 * u12 * u12 * k389
-            - m16 * l12 * u12 * u12 * k389 - m19 * l5 * u5 * u5 * k235
-            + m20 * l15 * u15 * u15 * k417 - m15 * l10 * u10 * u10 * k355
-            - m16 * l3 * u3 * u3 * k173 + m18 * l16 * u16 * u16 * k419
-            - m16 * l6 * u6 * u6 * k263 - m16 * l7 * u7 * u7 * k289
-            + m20 * l18 * u18 * u18 * k423 - m16 * l11 * u11 * u11 * k373
-            - m18 * l11 * u11 * u11 * k373 - m20 * l3 * u3 * u3 * k173)
-            + (-(m17 * l12 * u12 * u12 * k389) - m14 * l13 * u13 * u13 * k403
-                - m17 * l3 * u3 * u3 * k173 - m19 * l8 * u8 * u8 * k313
-                - m20 * l1 * u1 * u1 * k97 - m20 * l10 * u10 * u10 * k355
-                - m19 * l13 * u13 * u13 * k403 + m16 * l16 * u16 * u16 * k419
-                + m20 * l20 * u20 * u20 * k427 + m19 * l18 * u18 * u18 * k423
-                + m20 * l16 * u16 * u16 * k419 - m15 * l8 * u8 * u8 * k313
-                - m14 * l10 * u10 * u10 * k355 - m18 * l12 * u12 * u12 * k389
-                - m19 * l9 * u9 * u9 * k335 - m18 * l6 * u6 * u6 * k263)
-            + (-(m16 * l13 * u13 * u13 * k403) + m19 * l17 * u17 * u17 * k421
-                - m19 * l12 * u12 * u12 * k389 - m18 * l8 * u8 * u8 * k313
-                - m20 * l7 * u7 * u7 * k289 - m19 * l3 * u3 * u3 * k173
-                - m16 * l9 * u9 * u9 * k335 - m16 * l2 * u2 * u2 * k139
-                - m18 * l5 * u5 * u5 * k235 - m15 * l13 * u13 * u13 * k403
-                + m16 * l15 * u15 * u15 * k417 - m17 * l7 * u7 * u7 * k289
-                + m17 * l17 * u17 * u17 * k421 - m18 * l10 * u10 * u10 * k355
-                - m15 * l1 * u1 * u1 * k97 - m17 * l11 * u11 * u11 * k373)
-            + (-(m16 * l5 * u5 * u5 * k235) - m16 * l8 * u8 * u8 * k313
-                - m15 * l11 * u11 * u11 * k373 - m19 * l11 * u11 * u11 * k373
-                - m17 * l1 * u1 * u1 * k97 + m18 * l18 * u18 * u18 * k423
-                - m15 * l6 * u6 * u6 * k263 + m19 * l16 * u16 * u16 * k419
-                - m14 * l9 * u9 * u9 * k335 - m17 * l4 * u4 * u4 * k205
-                - m20 * l9 * u9 * u9 * k335 - m14 * l11 * u11 * u11 * k373
-                - m16 * l10 * u10 * u10 * k355 - m20 * l4 * u4 * u4 * k205
-                - m17 * g * k96 - m15 * l4 * u4 * u4 * k205)
-            + (-(m18 * l1 * u1 * u1 * k97) - m20 * g * k96 + m18 * l17 * u17 * u17 * k421
-                + m15 * l15 * u15 * u15 * k417 - m18 * l7 * u7 * u7 * k289
-                - m19 * l4 * u4 * u4 * k205 - m14 * l4 * u4 * u4 * k205
-                - m18 * l4 * u4 * u4 * k205 - m15 * l3 * u3 * u3 * k173
-                - m14 * l8 * u8 * u8 * k313 + m18 * l15 * u15 * u15 * k417
-                - m19 * l6 * u6 * u6 * k263 - m15 * l7 * u7 * u7 * k289
-                - m14 * l2 * u2 * u2 * k139 - m15 * l12 * u12 * u12 * k389
-                - m17 * l13 * u13 * u13 * k403)
-            + (-(m19 * g * k96) + m19 * l19 * u19 * u19 * k425
-                - m19 * l2 * u2 * u2 * k139 - m14 * l7 * u7 * u7 * k289
-                - m14 * l3 * u3 * u3 * k173 - m20 * l13 * u13 * u13 * k403
-                - m15 * l2 * u2 * u2 * k139 - m17 * l5 * u5 * u5 * k235
-                - m20 * l2 * u2 * u2 * k139 - m15 * l5 * u5 * u5 * k235
-                + m17 * l15 * u15 * u15 * k417 - m20 * l11 * u11 * u11 * k373
-                - m20 * l6 * u6 * u6 * k263 - m17 * l9 * u9 * u9 * k335
-                - m14 * l1 * u1 * u1 * k97 + m20 * l19 * u19 * u19 * k425)
-            + (-(m18 * l9 * u9 * u9 * k335) - m16 * l1 * u1 * u1 * k97
-                + m19 * l15 * u15 * u15 * k417 - m14 * l12 * u12 * u12 * k389
-                - m17 * l6 * u6 * u6 * k263 - m18 * l2 * u2 * u2 * k139 - m16 * g * k96
-                - m18 * g * k96 + m17 * l16 * u16 * u16 * k419
-                - m20 * l5 * u5 * u5 * k235 - m16 * l4 * u4 * u4 * k205
-                - m14 * l6 * u6 * u6 * k263 - m15 * g * k96 - m15 * l9 * u9 * u9 * k335
-                - m17 * l8 * u8 * u8 * k313 - m17 * l10 * u10 * u10 * k355)
-            + (-(m18 * l13 * u13 * u13 * k403) + m20 * l17 * u17 * u17 * k421
-                - m19 * l7 * u7 * u7 * k289 - m19 * l1 * u1 * u1 * k97 - m14 * g * k96
-                - m18 * l3 * u3 * u3 * k173 - m17 * l2 * u2 * u2 * k139));
+        * ((-(m19 * l10 * u10 * u10 * k409) - m20 * l8 * u8 * u8 * k381
+            - m14 * l5 * u5 * u5 * k349 - m20 * l12 * u12 * u12 * k427
+            - m16 * l12 * u12 * u12 * k427 - m19 * l5 * u5 * u5 * k349
+            + m20 * l15 * u15 * u15 * k438 - m15 * l10 * u10 * u10 * k409
+            - m16 * l3 * u3 * u3 * k318 + m18 * l16 * u16 * u16 * k439
+            - m16 * l6 * u6 * u6 * k361 - m16 * l7 * u7 * u7 * k374
+            + m20 * l18 * u18 * u18 * k440 - m16 * l11 * u11 * u11 * k414
+            - m18 * l11 * u11 * u11 * k414 - m20 * l3 * u3 * u3 * k318)
+            + (-(m17 * l12 * u12 * u12 * k427) - m14 * l13 * u13 * u13 * k431
+                - m17 * l3 * u3 * u3 * k318 - m19 * l8 * u8 * u8 * k381
+                - m20 * l1 * u1 * u1 * k275 - m20 * l10 * u10 * u10 * k409
+                - m19 * l13 * u13 * u13 * k431 + m16 * l16 * u16 * u16 * k439
+                + m20 * l20 * u20 * u20 * k441 + m19 * l18 * u18 * u18 * k440
+                + m20 * l16 * u16 * u16 * k439 - m15 * l8 * u8 * u8 * k381
+                - m14 * l10 * u10 * u10 * k409 - m18 * l12 * u12 * u12 * k427
+                - m19 * l9 * u9 * u9 * k399 - m18 * l6 * u6 * u6 * k361)
+            + (-(m16 * l13 * u13 * u13 * k431) + m19 * l17 * u17 * u17 * k442
+                - m19 * l12 * u12 * u12 * k427 - m18 * l8 * u8 * u8 * k381
+                - m20 * l7 * u7 * u7 * k374 - m19 * l3 * u3 * u3 * k318
+                - m16 * l9 * u9 * u9 * k399 - m16 * l2 * u2 * u2 * k301
+                - m18 * l5 * u5 * u5 * k349 - m15 * l13 * u13 * u13 * k431
+                + m16 * l15 * u15 * u15 * k438 - m17 * l7 * u7 * u7 * k374
+                + m17 * l17 * u17 * u17 * k442 - m18 * l10 * u10 * u10 * k409
+                - m15 * l1 * u1 * u1 * k275 - m17 * l11 * u11 * u11 * k414)
+            + (-(m16 * l5 * u5 * u5 * k349) - m16 * l8 * u8 * u8 * k381
+                - m15 * l11 * u11 * u11 * k414 - m19 * l11 * u11 * u11 * k414
+                - m17 * l1 * u1 * u1 * k275 + m18 * l18 * u18 * u18 * k440
+                - m15 * l6 * u6 * u6 * k361 + m19 * l16 * u16 * u16 * k439
+                - m14 * l9 * u9 * u9 * k399 - m17 * l4 * u4 * u4 * k335
+                - m20 * l9 * u9 * u9 * k399 - m14 * l11 * u11 * u11 * k414
+                - m16 * l10 * u10 * u10 * k409 - m20 * l4 * u4 * u4 * k335
+                - m17 * g * k84 - m15 * l4 * u4 * u4 * k335)
+            + (-(m18 * l1 * u1 * u1 * k275) - m20 * g * k84
+                + m18 * l17 * u17 * u17 * k442 + m15 * l15 * u15 * u15 * k438
+                - m18 * l7 * u7 * u7 * k374 - m19 * l4 * u4 * u4 * k335
+                - m14 * l4 * u4 * u4 * k335 - m18 * l4 * u4 * u4 * k335
+                - m15 * l3 * u3 * u3 * k318 - m14 * l8 * u8 * u8 * k381
+                + m18 * l15 * u15 * u15 * k438 - m19 * l6 * u6 * u6 * k361
+                - m15 * l7 * u7 * u7 * k374 - m14 * l2 * u2 * u2 * k301
+                - m15 * l12 * u12 * u12 * k427 - m17 * l13 * u13 * u13 * k431)
+            + (-(m19 * g * k84) + m19 * l19 * u19 * u19 * k443
+                - m19 * l2 * u2 * u2 * k301 - m14 * l7 * u7 * u7 * k374
+                - m14 * l3 * u3 * u3 * k318 - m20 * l13 * u13 * u13 * k431
+                - m15 * l2 * u2 * u2 * k301 - m17 * l5 * u5 * u5 * k349
+                - m20 * l2 * u2 * u2 * k301 - m15 * l5 * u5 * u5 * k349
+                + m17 * l15 * u15 * u15 * k438 - m20 * l11 * u11 * u11 * k414
+                - m20 * l6 * u6 * u6 * k361 - m17 * l9 * u9 * u9 * k399
+                - m14 * l1 * u1 * u1 * k275 + m20 * l19 * u19 * u19 * k443)
+            + (-(m18 * l9 * u9 * u9 * k399) - m16 * l1 * u1 * u1 * k275
+                + m19 * l15 * u15 * u15 * k438 - m14 * l12 * u12 * u12 * k427
+                - m17 * l6 * u6 * u6 * k361 - m18 * l2 * u2 * u2 * k301 - m16 * g * k84
+                - m18 * g * k84 + m17 * l16 * u16 * u16 * k439
+                - m20 * l5 * u5 * u5 * k349 - m16 * l4 * u4 * u4 * k335
+                - m14 * l6 * u6 * u6 * k361 - m15 * g * k84 - m15 * l9 * u9 * u9 * k399
+                - m17 * l8 * u8 * u8 * k381 - m17 * l10 * u10 * u10 * k409)
+            + (-(m18 * l13 * u13 * u13 * k431) + m20 * l17 * u17 * u17 * k442
+                - m19 * l7 * u7 * u7 * k374 - m19 * l1 * u1 * u1 * k275 - m14 * g * k84
+                - m18 * l3 * u3 * u3 * k318 - m17 * l2 * u2 * u2 * k301));
     rhs[15] = l15
-        * ((-(m18 * l4 * u4 * u4 * k207) - m19 * l2 * u2 * u2 * k141
-            - m19 * l9 * u9 * u9 * k337 + m18 * l16 * u16 * u16 * k429
-            - m20 * l13 * u13 * u13 * k405 - m16 * l11 * u11 * u11 * k375
-            - m18 * l14 * u14 * u14 * k417 - m15 * l9 * u9 * u9 * k337
-            + m20 * l18 * u18 * u18 * k433 - m16 * g * k99 - m18 * g * k99
-            - m15 * g * k99 - m17 * l6 * u6 * u6 * k265 + m17 * l17 * u17 * u17 * k431
-            + m20 * l16 * u16 * u16 * k429 - m19 * l7 * u7 * u7 * k291)
-            + (-(m18 * l3 * u3 * u3 * k175) - m20 * l5 * u5 * u5 * k237
-                - m19 * l8 * u8 * u8 * k315 - m19 * l1 * u1 * u1 * k100
-                - m18 * l10 * u10 * u10 * k357 - m17 * l4 * u4 * u4 * k207
-                - m17 * l7 * u7 * u7 * k291 + m16 * l16 * u16 * u16 * k429
-                - m17 * l3 * u3 * u3 * k175 - m15 * l12 * u12 * u12 * k391
-                - m18 * l2 * u2 * u2 * k141 - m16 * l9 * u9 * u9 * k337
-                - m15 * l1 * u1 * u1 * k100 - m17 * l9 * u9 * u9 * k337
-                - m18 * l5 * u5 * u5 * k237 - m18 * l13 * u13 * u13 * k405)
-            + (-(m15 * l11 * u11 * u11 * k375) - m17 * l10 * u10 * u10 * k357
-                - m20 * l12 * u12 * u12 * k391 - m20 * l6 * u6 * u6 * k265
-                - m17 * l2 * u2 * u2 * k141 - m16 * l10 * u10 * u10 * k357
-                - m16 * l2 * u2 * u2 * k141 - m19 * l6 * u6 * u6 * k265
-                - m15 * l7 * u7 * u7 * k291 - m18 * l1 * u1 * u1 * k100
-                - m15 * l14 * u14 * u14 * k417 - m16 * l12 * u12 * u12 * k391
-                - m16 * l14 * u14 * u14 * k417 - m18 * l6 * u6 * u6 * k265
-                - m17 * l12 * u12 * u12 * k391 - m20 * l8 * u8 * u8 * k315)
-            + (-(m20 * g * k99) - m16 * l5 * u5 * u5 * k237
-                + m20 * l19 * u19 * u19 * k435 - m16 * l3 * u3 * u3 * k175
-                - m20 * l4 * u4 * u4 * k207 - m16 * l7 * u7 * u7 * k291
-                - m17 * l11 * u11 * u11 * k375 - m15 * l3 * u3 * u3 * k175
-                - m17 * l13 * u13 * u13 * k405 - m19 * l11 * u11 * u11 * k375
-                - m15 * l10 * u10 * u10 * k357 - m15 * l8 * u8 * u8 * k315
-                - m17 * l5 * u5 * u5 * k237 - m20 * l3 * u3 * u3 * k175
-                - m19 * l13 * u13 * u13 * k405 - m20 * l2 * u2 * u2 * k141)
-            + (-(m17 * l14 * u14 * u14 * k417) - m19 * l3 * u3 * u3 * k175
-                + m19 * l19 * u19 * u19 * k435 + m17 * l16 * u16 * u16 * k429
-                - m19 * l4 * u4 * u4 * k207 - m20 * l10 * u10 * u10 * k357
-                - m15 * l2 * u2 * u2 * k141 - m18 * l9 * u9 * u9 * k337
-                - m19 * l12 * u12 * u12 * k391 - m16 * l8 * u8 * u8 * k315
-                - m18 * l11 * u11 * u11 * k375 - m20 * l7 * u7 * u7 * k291
-                - m15 * l4 * u4 * u4 * k207 - m20 * l9 * u9 * u9 * k337
-                - m20 * l11 * u11 * u11 * k375 - m17 * g * k99)
-            + (m19 * l17 * u17 * u17 * k431 - m17 * l1 * u1 * u1 * k100
-                - m18 * l12 * u12 * u12 * k391 - m17 * l8 * u8 * u8 * k315
-                - m15 * l13 * u13 * u13 * k405 - m16 * l6 * u6 * u6 * k265
-                - m15 * l6 * u6 * u6 * k265 - m18 * l8 * u8 * u8 * k315
-                - m20 * l1 * u1 * u1 * k100 + m19 * l18 * u18 * u18 * k433
-                - m19 * g * k99 + m19 * l16 * u16 * u16 * k429
-                - m19 * l10 * u10 * u10 * k357 - m20 * l14 * u14 * u14 * k417
-                - m18 * l7 * u7 * u7 * k291 - m16 * l4 * u4 * u4 * k207)
-            + (-(m19 * l5 * u5 * u5 * k237) + m20 * l20 * u20 * u20 * k437
-                + m20 * l17 * u17 * u17 * k431 + m18 * l17 * u17 * u17 * k431
-                - m16 * l1 * u1 * u1 * k100 - m19 * l14 * u14 * u14 * k417
-                - m16 * l13 * u13 * u13 * k405 - m15 * l5 * u5 * u5 * k237
-                + m18 * l18 * u18 * u18 * k433));
+        * ((-(m18 * l4 * u4 * u4 * k330) - m19 * l2 * u2 * u2 * k303
+            - m19 * l9 * u9 * u9 * k396 + m18 * l16 * u16 * u16 * k444
+            - m20 * l13 * u13 * u13 * k434 - m16 * l11 * u11 * u11 * k415
+            - m18 * l14 * u14 * u14 * k438 - m15 * l9 * u9 * u9 * k396
+            + m20 * l18 * u18 * u18 * k445 - m16 * g * k86 - m18 * g * k86
+            - m15 * g * k86 - m17 * l6 * u6 * u6 * k360 + m17 * l17 * u17 * u17 * k446
+            + m20 * l16 * u16 * u16 * k444 - m19 * l7 * u7 * u7 * k375)
+            + (-(m18 * l3 * u3 * u3 * k307) - m20 * l5 * u5 * u5 * k347
+                - m19 * l8 * u8 * u8 * k389 - m19 * l1 * u1 * u1 * k273
+                - m18 * l10 * u10 * u10 * k412 - m17 * l4 * u4 * u4 * k330
+                - m17 * l7 * u7 * u7 * k375 + m16 * l16 * u16 * u16 * k444
+                - m17 * l3 * u3 * u3 * k307 - m15 * l12 * u12 * u12 * k426
+                - m18 * l2 * u2 * u2 * k303 - m16 * l9 * u9 * u9 * k396
+                - m15 * l1 * u1 * u1 * k273 - m17 * l9 * u9 * u9 * k396
+                - m18 * l5 * u5 * u5 * k347 - m18 * l13 * u13 * u13 * k434)
+            + (-(m15 * l11 * u11 * u11 * k415) - m17 * l10 * u10 * u10 * k412
+                - m20 * l12 * u12 * u12 * k426 - m20 * l6 * u6 * u6 * k360
+                - m17 * l2 * u2 * u2 * k303 - m16 * l10 * u10 * u10 * k412
+                - m16 * l2 * u2 * u2 * k303 - m19 * l6 * u6 * u6 * k360
+                - m15 * l7 * u7 * u7 * k375 - m18 * l1 * u1 * u1 * k273
+                - m15 * l14 * u14 * u14 * k438 - m16 * l12 * u12 * u12 * k426
+                - m16 * l14 * u14 * u14 * k438 - m18 * l6 * u6 * u6 * k360
+                - m17 * l12 * u12 * u12 * k426 - m20 * l8 * u8 * u8 * k389)
+            + (-(m20 * g * k86) - m16 * l5 * u5 * u5 * k347
+                + m20 * l19 * u19 * u19 * k447 - m16 * l3 * u3 * u3 * k307
+                - m20 * l4 * u4 * u4 * k330 - m16 * l7 * u7 * u7 * k375
+                - m17 * l11 * u11 * u11 * k415 - m15 * l3 * u3 * u3 * k307
+                - m17 * l13 * u13 * u13 * k434 - m19 * l11 * u11 * u11 * k415
+                - m15 * l10 * u10 * u10 * k412 - m15 * l8 * u8 * u8 * k389
+                - m17 * l5 * u5 * u5 * k347 - m20 * l3 * u3 * u3 * k307
+                - m19 * l13 * u13 * u13 * k434 - m20 * l2 * u2 * u2 * k303)
+            + (-(m17 * l14 * u14 * u14 * k438) - m19 * l3 * u3 * u3 * k307
+                + m19 * l19 * u19 * u19 * k447 + m17 * l16 * u16 * u16 * k444
+                - m19 * l4 * u4 * u4 * k330 - m20 * l10 * u10 * u10 * k412
+                - m15 * l2 * u2 * u2 * k303 - m18 * l9 * u9 * u9 * k396
+                - m19 * l12 * u12 * u12 * k426 - m16 * l8 * u8 * u8 * k389
+                - m18 * l11 * u11 * u11 * k415 - m20 * l7 * u7 * u7 * k375
+                - m15 * l4 * u4 * u4 * k330 - m20 * l9 * u9 * u9 * k396
+                - m20 * l11 * u11 * u11 * k415 - m17 * g * k86)
+            + (m19 * l17 * u17 * u17 * k446 - m17 * l1 * u1 * u1 * k273
+                - m18 * l12 * u12 * u12 * k426 - m17 * l8 * u8 * u8 * k389
+                - m15 * l13 * u13 * u13 * k434 - m16 * l6 * u6 * u6 * k360
+                - m15 * l6 * u6 * u6 * k360 - m18 * l8 * u8 * u8 * k389
+                - m20 * l1 * u1 * u1 * k273 + m19 * l18 * u18 * u18 * k445
+                - m19 * g * k86 + m19 * l16 * u16 * u16 * k444
+                - m19 * l10 * u10 * u10 * k412 - m20 * l14 * u14 * u14 * k438
+                - m18 * l7 * u7 * u7 * k375 - m16 * l4 * u4 * u4 * k330)
+            + (-(m19 * l5 * u5 * u5 * k347) + m20 * l20 * u20 * u20 * k448
+                + m20 * l17 * u17 * u17 * k446 + m18 * l17 * u17 * u17 * k446
+                - m16 * l1 * u1 * u1 * k273 - m19 * l14 * u14 * u14 * k438
+                - m16 * l13 * u13 * u13 * k434 - m15 * l5 * u5 * u5 * k347
+                + m18 * l18 * u18 * u18 * k445));
     rhs[16] = l16
-        * ((-(m19 * l15 * u15 * u15 * k429) - m16 * l11 * u11 * u11 * k377
-            - m16 * l6 * u6 * u6 * k267 - m17 * l5 * u5 * u5 * k239
-            - m20 * l1 * u1 * u1 * k103 - m18 * l8 * u8 * u8 * k317
-            - m16 * l3 * u3 * u3 * k177 - m18 * l15 * u15 * u15 * k429
-            - m18 * l1 * u1 * u1 * k103 - m17 * l11 * u11 * u11 * k377
-            + m19 * l19 * u19 * u19 * k443 - m16 * l10 * u10 * u10 * k359
-            - m20 * l5 * u5 * u5 * k239 - m17 * l8 * u8 * u8 * k317
-            - m17 * l3 * u3 * u3 * k177 - m16 * l14 * u14 * u14 * k419)
-            + (-(m20 * l2 * u2 * u2 * k143) - m20 * l14 * u14 * u14 * k419
-                - m19 * l12 * u12 * u12 * k393 - m18 * g * k102
-                - m16 * l15 * u15 * u15 * k429 + m20 * l20 * u20 * u20 * k445
-                - m16 * l4 * u4 * u4 * k209 - m17 * l7 * u7 * u7 * k293
-                - m19 * l4 * u4 * u4 * k209 - m19 * l14 * u14 * u14 * k419
-                - m16 * l13 * u13 * u13 * k407 - m16 * l5 * u5 * u5 * k239
-                - m17 * g * k102 - m18 * l3 * u3 * u3 * k177
-                - m20 * l15 * u15 * u15 * k429 - m18 * l2 * u2 * u2 * k143)
-            + (-(m16 * l9 * u9 * u9 * k339) - m20 * l9 * u9 * u9 * k339
-                - m18 * l7 * u7 * u7 * k293 - m19 * l2 * u2 * u2 * k143
-                - m19 * l10 * u10 * u10 * k359 - m17 * l15 * u15 * u15 * k429
-                - m16 * l7 * u7 * u7 * k293 - m19 * l7 * u7 * u7 * k293
-                + m18 * l17 * u17 * u17 * k439 - m20 * l6 * u6 * u6 * k267
-                - m18 * l12 * u12 * u12 * k393 + m20 * l18 * u18 * u18 * k441
-                - m18 * l14 * u14 * u14 * k419 + m17 * l17 * u17 * u17 * k439
-                - m17 * l6 * u6 * u6 * k267 - m19 * l5 * u5 * u5 * k239)
-            + (-(m20 * l8 * u8 * u8 * k317) + m20 * l17 * u17 * u17 * k439
-                - m20 * l4 * u4 * u4 * k209 - m16 * l2 * u2 * u2 * k143
-                - m20 * l13 * u13 * u13 * k407 - m17 * l2 * u2 * u2 * k143
-                - m16 * l1 * u1 * u1 * k103 - m18 * l13 * u13 * u13 * k407
-                - m18 * l5 * u5 * u5 * k239 - m17 * l14 * u14 * u14 * k419
-                - m19 * l6 * u6 * u6 * k267 - m20 * l11 * u11 * u11 * k377
-                - m20 * l3 * u3 * u3 * k177 + m19 * l18 * u18 * u18 * k441
-                - m16 * l8 * u8 * u8 * k317 - m20 * l12 * u12 * u12 * k393)
-            + (-(m17 * l1 * u1 * u1 * k103) - m18 * l9 * u9 * u9 * k339
-                - m19 * l3 * u3 * u3 * k177 - m19 * g * k102
-                + m18 * l18 * u18 * u18 * k441 - m20 * l7 * u7 * u7 * k293
-                - m19 * l13 * u13 * u13 * k407 - m17 * l9 * u9 * u9 * k339
-                - m19 * l1 * u1 * u1 * k103 + m19 * l17 * u17 * u17 * k439
-                - m19 * l11 * u11 * u11 * k377 - m20 * l10 * u10 * u10 * k359
-                - m18 * l11 * u11 * u11 * k377 - m16 * l12 * u12 * u12 * k393
-                - m17 * l10 * u10 * u10 * k359 + m20 * l19 * u19 * u19 * k443)
-            + (-(m18 * l4 * u4 * u4 * k209) - m19 * l9 * u9 * u9 * k339
-                - m19 * l8 * u8 * u8 * k317 - m17 * l4 * u4 * u4 * k209
-                - m17 * l13 * u13 * u13 * k407 - m18 * l6 * u6 * u6 * k267
-                - m20 * g * k102 - m16 * g * k102 - m18 * l10 * u10 * u10 * k359
-                - m17 * l12 * u12 * u12 * k393));
+        * ((-(m19 * l15 * u15 * u15 * k444) - m16 * l11 * u11 * u11 * k418
+            - m16 * l6 * u6 * u6 * k363 - m17 * l5 * u5 * u5 * k345
+            - m20 * l1 * u1 * u1 * k282 - m18 * l8 * u8 * u8 * k390
+            - m16 * l3 * u3 * u3 * k321 - m18 * l15 * u15 * u15 * k444
+            - m18 * l1 * u1 * u1 * k282 - m17 * l11 * u11 * u11 * k418
+            + m19 * l19 * u19 * u19 * k449 - m16 * l10 * u10 * u10 * k406
+            - m20 * l5 * u5 * u5 * k345 - m17 * l8 * u8 * u8 * k390
+            - m17 * l3 * u3 * u3 * k321 - m16 * l14 * u14 * u14 * k439)
+            + (-(m20 * l2 * u2 * u2 * k288) - m20 * l14 * u14 * u14 * k439
+                - m19 * l12 * u12 * u12 * k428 - m18 * g * k88
+                - m16 * l15 * u15 * u15 * k444 + m20 * l20 * u20 * u20 * k450
+                - m16 * l4 * u4 * u4 * k337 - m17 * l7 * u7 * u7 * k377
+                - m19 * l4 * u4 * u4 * k337 - m19 * l14 * u14 * u14 * k439
+                - m16 * l13 * u13 * u13 * k432 - m16 * l5 * u5 * u5 * k345
+                - m17 * g * k88 - m18 * l3 * u3 * u3 * k321
+                - m20 * l15 * u15 * u15 * k444 - m18 * l2 * u2 * u2 * k288)
+            + (-(m16 * l9 * u9 * u9 * k393) - m20 * l9 * u9 * u9 * k393
+                - m18 * l7 * u7 * u7 * k377 - m19 * l2 * u2 * u2 * k288
+                - m19 * l10 * u10 * u10 * k406 - m17 * l15 * u15 * u15 * k444
+                - m16 * l7 * u7 * u7 * k377 - m19 * l7 * u7 * u7 * k377
+                + m18 * l17 * u17 * u17 * k451 - m20 * l6 * u6 * u6 * k363
+                - m18 * l12 * u12 * u12 * k428 + m20 * l18 * u18 * u18 * k452
+                - m18 * l14 * u14 * u14 * k439 + m17 * l17 * u17 * u17 * k451
+                - m17 * l6 * u6 * u6 * k363 - m19 * l5 * u5 * u5 * k345)
+            + (-(m20 * l8 * u8 * u8 * k390) + m20 * l17 * u17 * u17 * k451
+                - m20 * l4 * u4 * u4 * k337 - m16 * l2 * u2 * u2 * k288
+                - m20 * l13 * u13 * u13 * k432 - m17 * l2 * u2 * u2 * k288
+                - m16 * l1 * u1 * u1 * k282 - m18 * l13 * u13 * u13 * k432
+                - m18 * l5 * u5 * u5 * k345 - m17 * l14 * u14 * u14 * k439
+                - m19 * l6 * u6 * u6 * k363 - m20 * l11 * u11 * u11 * k418
+                - m20 * l3 * u3 * u3 * k321 + m19 * l18 * u18 * u18 * k452
+                - m16 * l8 * u8 * u8 * k390 - m20 * l12 * u12 * u12 * k428)
+            + (-(m17 * l1 * u1 * u1 * k282) - m18 * l9 * u9 * u9 * k393
+                - m19 * l3 * u3 * u3 * k321 - m19 * g * k88
+                + m18 * l18 * u18 * u18 * k452 - m20 * l7 * u7 * u7 * k377
+                - m19 * l13 * u13 * u13 * k432 - m17 * l9 * u9 * u9 * k393
+                - m19 * l1 * u1 * u1 * k282 + m19 * l17 * u17 * u17 * k451
+                - m19 * l11 * u11 * u11 * k418 - m20 * l10 * u10 * u10 * k406
+                - m18 * l11 * u11 * u11 * k418 - m16 * l12 * u12 * u12 * k428
+                - m17 * l10 * u10 * u10 * k406 + m20 * l19 * u19 * u19 * k449)
+            + (-(m18 * l4 * u4 * u4 * k337) - m19 * l9 * u9 * u9 * k393
+                - m19 * l8 * u8 * u8 * k390 - m17 * l4 * u4 * u4 * k337
+                - m17 * l13 * u13 * u13 * k432 - m18 * l6 * u6 * u6 * k363
+                - m20 * g * k88 - m16 * g * k88 - m18 * l10 * u10 * u10 * k406
+                - m17 * l12 * u12 * u12 * k428));
     rhs[17] = l17
-        * ((-(m17 * l7 * u7 * u7 * k295) - m19 * l15 * u15 * u15 * k431
-            - m18 * l12 * u12 * u12 * k395 - m19 * l11 * u11 * u11 * k379
-            - m20 * l8 * u8 * u8 * k319 + m19 * l19 * u19 * u19 * k449
-            + m18 * l18 * u18 * u18 * k447 - m19 * l12 * u12 * u12 * k395
-            - m20 * l16 * u16 * u16 * k439 - m17 * l3 * u3 * u3 * k179
-            - m19 * l1 * u1 * u1 * k106 - m17 * l11 * u11 * u11 * k379
-            - m19 * l5 * u5 * u5 * k241 - m20 * l2 * u2 * u2 * k145
-            + m20 * l20 * u20 * u20 * k451 - m20 * l11 * u11 * u11 * k379)
-            + (-(m20 * l13 * u13 * u13 * k409) - m19 * l7 * u7 * u7 * k295
-                - m20 * g * k105 - m19 * l2 * u2 * u2 * k145 - m18 * l2 * u2 * u2 * k145
-                - m17 * l6 * u6 * u6 * k269 - m18 * l15 * u15 * u15 * k431
-                - m19 * l14 * u14 * u14 * k421 - m20 * l15 * u15 * u15 * k431
-                - m20 * l6 * u6 * u6 * k269 - m18 * l5 * u5 * u5 * k241
-                - m18 * l9 * u9 * u9 * k341 - m18 * l3 * u3 * u3 * k179
-                - m19 * l3 * u3 * u3 * k179 - m20 * l3 * u3 * u3 * k179
-                - m18 * l7 * u7 * u7 * k295)
-            + (-(m18 * l14 * u14 * u14 * k421) - m17 * l4 * u4 * u4 * k211
-                - m18 * l8 * u8 * u8 * k319 + m20 * l19 * u19 * u19 * k449
-                - m20 * l12 * u12 * u12 * k395 - m18 * l11 * u11 * u11 * k379
-                - m17 * l2 * u2 * u2 * k145 - m19 * l8 * u8 * u8 * k319
-                - m18 * l16 * u16 * u16 * k439 - m18 * l13 * u13 * u13 * k409
-                - m17 * l1 * u1 * u1 * k106 - m17 * l5 * u5 * u5 * k241
-                - m18 * l6 * u6 * u6 * k269 - m20 * l5 * u5 * u5 * k241 - m18 * g * k105
-                - m20 * l10 * u10 * u10 * k361)
-            + (-(m19 * l9 * u9 * u9 * k341) - m19 * l6 * u6 * u6 * k269
-                - m18 * l1 * u1 * u1 * k106 - m20 * l7 * u7 * u7 * k295
-                + m20 * l18 * u18 * u18 * k447 - m19 * g * k105
-                - m17 * l13 * u13 * u13 * k409 - m19 * l13 * u13 * u13 * k409
-                - m17 * l9 * u9 * u9 * k341 - m17 * g * k105 - m20 * l4 * u4 * u4 * k211
-                - m19 * l10 * u10 * u10 * k361 - m17 * l8 * u8 * u8 * k319
-                - m19 * l16 * u16 * u16 * k439 - m19 * l4 * u4 * u4 * k211
-                - m18 * l10 * u10 * u10 * k361)
-            + (-(m20 * l1 * u1 * u1 * k106) + m19 * l18 * u18 * u18 * k447
-                - m20 * l14 * u14 * u14 * k421 - m20 * l9 * u9 * u9 * k341
-                - m17 * l16 * u16 * u16 * k439 - m17 * l14 * u14 * u14 * k421
-                - m17 * l15 * u15 * u15 * k431 - m17 * l12 * u12 * u12 * k395
-                - m17 * l10 * u10 * u10 * k361 - m18 * l4 * u4 * u4 * k211));
+        * ((-(m17 * l7 * u7 * u7 * k380) - m19 * l15 * u15 * u15 * k446
+            - m18 * l12 * u12 * u12 * k423 - m19 * l11 * u11 * u11 * k421
+            - m20 * l8 * u8 * u8 * k387 + m19 * l19 * u19 * u19 * k453
+            + m18 * l18 * u18 * u18 * k454 - m19 * l12 * u12 * u12 * k423
+            - m20 * l16 * u16 * u16 * k451 - m17 * l3 * u3 * u3 * k319
+            - m19 * l1 * u1 * u1 * k287 - m17 * l11 * u11 * u11 * k421
+            - m19 * l5 * u5 * u5 * k352 - m20 * l2 * u2 * u2 * k292
+            + m20 * l20 * u20 * u20 * k455 - m20 * l11 * u11 * u11 * k421)
+            + (-(m20 * l13 * u13 * u13 * k436) - m19 * l7 * u7 * u7 * k380
+                - m20 * g * k90 - m19 * l2 * u2 * u2 * k292 - m18 * l2 * u2 * u2 * k292
+                - m17 * l6 * u6 * u6 * k364 - m18 * l15 * u15 * u15 * k446
+                - m19 * l14 * u14 * u14 * k442 - m20 * l15 * u15 * u15 * k446
+                - m20 * l6 * u6 * u6 * k364 - m18 * l5 * u5 * u5 * k352
+                - m18 * l9 * u9 * u9 * k400 - m18 * l3 * u3 * u3 * k319
+                - m19 * l3 * u3 * u3 * k319 - m20 * l3 * u3 * u3 * k319
+                - m18 * l7 * u7 * u7 * k380)
+            + (-(m18 * l14 * u14 * u14 * k442) - m17 * l4 * u4 * u4 * k332
+                - m18 * l8 * u8 * u8 * k387 + m20 * l19 * u19 * u19 * k453
+                - m20 * l12 * u12 * u12 * k423 - m18 * l11 * u11 * u11 * k421
+                - m17 * l2 * u2 * u2 * k292 - m19 * l8 * u8 * u8 * k387
+                - m18 * l16 * u16 * u16 * k451 - m18 * l13 * u13 * u13 * k436
+                - m17 * l1 * u1 * u1 * k287 - m17 * l5 * u5 * u5 * k352
+                - m18 * l6 * u6 * u6 * k364 - m20 * l5 * u5 * u5 * k352 - m18 * g * k90
+                - m20 * l10 * u10 * u10 * k411)
+            + (-(m19 * l9 * u9 * u9 * k400) - m19 * l6 * u6 * u6 * k364
+                - m18 * l1 * u1 * u1 * k287 - m20 * l7 * u7 * u7 * k380
+                + m20 * l18 * u18 * u18 * k454 - m19 * g * k90
+                - m17 * l13 * u13 * u13 * k436 - m19 * l13 * u13 * u13 * k436
+                - m17 * l9 * u9 * u9 * k400 - m17 * g * k90 - m20 * l4 * u4 * u4 * k332
+                - m19 * l10 * u10 * u10 * k411 - m17 * l8 * u8 * u8 * k387
+                - m19 * l16 * u16 * u16 * k451 - m19 * l4 * u4 * u4 * k332
+                - m18 * l10 * u10 * u10 * k411)
+            + (-(m20 * l1 * u1 * u1 * k287) + m19 * l18 * u18 * u18 * k454
+                - m20 * l14 * u14 * u14 * k442 - m20 * l9 * u9 * u9 * k400
+                - m17 * l16 * u16 * u16 * k451 - m17 * l14 * u14 * u14 * k442
+                - m17 * l15 * u15 * u15 * k446 - m17 * l12 * u12 * u12 * k423
+                - m17 * l10 * u10 * u10 * k411 - m18 * l4 * u4 * u4 * k332));
     rhs[18] = l18
-        * ((-(m20 * l8 * u8 * u8 * k321) - m18 * l10 * u10 * u10 * k363
-            - m19 * l3 * u3 * u3 * k181 - m20 * l9 * u9 * u9 * k343
-            - m18 * l12 * u12 * u12 * k397 - m20 * l6 * u6 * u6 * k271
-            - m20 * l2 * u2 * u2 * k147 - m19 * l6 * u6 * u6 * k271
-            - m19 * l16 * u16 * u16 * k441 - m18 * l4 * u4 * u4 * k213
-            - m20 * l7 * u7 * u7 * k297 - m18 * l14 * u14 * u14 * k423
-            - m19 * l14 * u14 * u14 * k423 - m19 * l8 * u8 * u8 * k321
-            - m18 * l3 * u3 * u3 * k181 + m20 * l20 * u20 * u20 * k455)
-            + (-(m19 * l5 * u5 * u5 * k243) - m18 * l8 * u8 * u8 * k321
-                - m18 * l1 * u1 * u1 * k109 - m18 * l11 * u11 * u11 * k381
-                + m20 * l19 * u19 * u19 * k453 - m19 * l9 * u9 * u9 * k343
-                - m19 * l15 * u15 * u15 * k433 - m20 * l10 * u10 * u10 * k363
-                - m20 * l4 * u4 * u4 * k213 - m18 * l2 * u2 * u2 * k147
-                + m19 * l19 * u19 * u19 * k453 - m19 * l10 * u10 * u10 * k363
-                - m20 * l12 * u12 * u12 * k397 - m18 * g * k108
-                - m20 * l3 * u3 * u3 * k181 - m19 * l7 * u7 * u7 * k297)
-            + (-(m18 * l6 * u6 * u6 * k271) - m18 * l15 * u15 * u15 * k433
-                - m18 * l7 * u7 * u7 * k297 - m20 * l14 * u14 * u14 * k423
-                - m18 * l17 * u17 * u17 * k447 - m19 * l17 * u17 * u17 * k447
-                - m19 * g * k108 - m18 * l9 * u9 * u9 * k343 - m20 * l5 * u5 * u5 * k243
-                - m20 * l15 * u15 * u15 * k433 - m20 * l13 * u13 * u13 * k411
-                - m20 * l17 * u17 * u17 * k447 - m18 * l13 * u13 * u13 * k411
-                - m18 * l16 * u16 * u16 * k441 - m19 * l2 * u2 * u2 * k147
-                - m19 * l13 * u13 * u13 * k411)
-            + (-(m18 * l5 * u5 * u5 * k243) - m20 * l1 * u1 * u1 * k109
-                - m20 * l16 * u16 * u16 * k441 - m19 * l12 * u12 * u12 * k397
-                - m20 * l11 * u11 * u11 * k381 - m20 * g * k108
-                - m19 * l11 * u11 * u11 * k381 - m19 * l4 * u4 * u4 * k213
-                - m19 * l1 * u1 * u1 * k109));
+        * ((-(m20 * l8 * u8 * u8 * k392) - m18 * l10 * u10 * u10 * k408
+            - m19 * l3 * u3 * u3 * k320 - m20 * l9 * u9 * u9 * k402
+            - m18 * l12 * u12 * u12 * k424 - m20 * l6 * u6 * u6 * k355
+            - m20 * l2 * u2 * u2 * k304 - m19 * l6 * u6 * u6 * k355
+            - m19 * l16 * u16 * u16 * k452 - m18 * l4 * u4 * u4 * k336
+            - m20 * l7 * u7 * u7 * k376 - m18 * l14 * u14 * u14 * k440
+            - m19 * l14 * u14 * u14 * k440 - m19 * l8 * u8 * u8 * k392
+            - m18 * l3 * u3 * u3 * k320 + m20 * l20 * u20 * u20 * k456)
+            + (-(m19 * l5 * u5 * u5 * k343) - m18 * l8 * u8 * u8 * k392
+                - m18 * l1 * u1 * u1 * k284 - m18 * l11 * u11 * u11 * k419
+                + m20 * l19 * u19 * u19 * k457 - m19 * l9 * u9 * u9 * k402
+                - m19 * l15 * u15 * u15 * k445 - m20 * l10 * u10 * u10 * k408
+                - m20 * l4 * u4 * u4 * k336 - m18 * l2 * u2 * u2 * k304
+                + m19 * l19 * u19 * u19 * k457 - m19 * l10 * u10 * u10 * k408
+                - m20 * l12 * u12 * u12 * k424 - m18 * g * k92
+                - m20 * l3 * u3 * u3 * k320 - m19 * l7 * u7 * u7 * k376)
+            + (-(m18 * l6 * u6 * u6 * k355) - m18 * l15 * u15 * u15 * k445
+                - m18 * l7 * u7 * u7 * k376 - m20 * l14 * u14 * u14 * k440
+                - m18 * l17 * u17 * u17 * k454 - m19 * l17 * u17 * u17 * k454
+                - m19 * g * k92 - m18 * l9 * u9 * u9 * k402 - m20 * l5 * u5 * u5 * k343
+                - m20 * l15 * u15 * u15 * k445 - m20 * l13 * u13 * u13 * k435
+                - m20 * l17 * u17 * u17 * k454 - m18 * l13 * u13 * u13 * k435
+                - m18 * l16 * u16 * u16 * k452 - m19 * l2 * u2 * u2 * k304
+                - m19 * l13 * u13 * u13 * k435)
+            + (-(m18 * l5 * u5 * u5 * k343) - m20 * l1 * u1 * u1 * k284
+                - m20 * l16 * u16 * u16 * k452 - m19 * l12 * u12 * u12 * k424
+                - m20 * l11 * u11 * u11 * k419 - m20 * g * k92
+                - m19 * l11 * u11 * u11 * k419 - m19 * l4 * u4 * u4 * k336
+                - m19 * l1 * u1 * u1 * k284));
     rhs[19] = l19
-        * ((-(m19 * l11 * u11 * u11 * k383) - m19 * l16 * u16 * u16 * k443
-            - m19 * l6 * u6 * u6 * k273 - m20 * g * k111 - m20 * l17 * u17 * u17 * k449
-            - m20 * l12 * u12 * u12 * k399 - m20 * l4 * u4 * u4 * k215
-            - m19 * l13 * u13 * u13 * k413 - m19 * l4 * u4 * u4 * k215
-            - m19 * l8 * u8 * u8 * k323 - m20 * l5 * u5 * u5 * k245
-            - m20 * l10 * u10 * u10 * k365 - m19 * g * k111
-            - m20 * l18 * u18 * u18 * k453 - m19 * l1 * u1 * u1 * k112
-            - m20 * l6 * u6 * u6 * k273)
-            + (-(m20 * l16 * u16 * u16 * k443) - m19 * l12 * u12 * u12 * k399
-                - m19 * l7 * u7 * u7 * k299 - m19 * l2 * u2 * u2 * k149
-                - m20 * l15 * u15 * u15 * k435 - m19 * l10 * u10 * u10 * k365
-                - m20 * l1 * u1 * u1 * k112 + m20 * l20 * u20 * u20 * k457
-                - m20 * l9 * u9 * u9 * k345 - m20 * l7 * u7 * u7 * k299
-                - m20 * l13 * u13 * u13 * k413 - m20 * l11 * u11 * u11 * k383
-                - m20 * l8 * u8 * u8 * k323 - m19 * l3 * u3 * u3 * k183
-                - m19 * l17 * u17 * u17 * k449 - m20 * l2 * u2 * u2 * k149)
-            + (-(m19 * l5 * u5 * u5 * k245) - m20 * l14 * u14 * u14 * k425
-                - m19 * l9 * u9 * u9 * k345 - m20 * l3 * u3 * u3 * k183
-                - m19 * l15 * u15 * u15 * k435 - m19 * l14 * u14 * u14 * k425
-                - m19 * l18 * u18 * u18 * k453));
+        * ((-(m19 * l11 * u11 * u11 * k416) - m19 * l16 * u16 * u16 * k449
+            - m19 * l6 * u6 * u6 * k367 - m20 * g * k94 - m20 * l17 * u17 * u17 * k453
+            - m20 * l12 * u12 * u12 * k429 - m20 * l4 * u4 * u4 * k334
+            - m19 * l13 * u13 * u13 * k433 - m19 * l4 * u4 * u4 * k334
+            - m19 * l8 * u8 * u8 * k391 - m20 * l5 * u5 * u5 * k351
+            - m20 * l10 * u10 * u10 * k410 - m19 * g * k94 - m20 * l18 * u18 * u18 * k457
+            - m19 * l1 * u1 * u1 * k286 - m20 * l6 * u6 * u6 * k367)
+            + (-(m20 * l16 * u16 * u16 * k449) - m19 * l12 * u12 * u12 * k429
+                - m19 * l7 * u7 * u7 * k379 - m19 * l2 * u2 * u2 * k295
+                - m20 * l15 * u15 * u15 * k447 - m19 * l10 * u10 * u10 * k410
+                - m20 * l1 * u1 * u1 * k286 + m20 * l20 * u20 * u20 * k458
+                - m20 * l9 * u9 * u9 * k401 - m20 * l7 * u7 * u7 * k379
+                - m20 * l13 * u13 * u13 * k433 - m20 * l11 * u11 * u11 * k416
+                - m20 * l8 * u8 * u8 * k391 - m19 * l3 * u3 * u3 * k306
+                - m19 * l17 * u17 * u17 * k453 - m20 * l2 * u2 * u2 * k295)
+            + (-(m19 * l5 * u5 * u5 * k351) - m20 * l14 * u14 * u14 * k443
+                - m19 * l9 * u9 * u9 * k401 - m20 * l3 * u3 * u3 * k306
+                - m19 * l15 * u15 * u15 * k447 - m19 * l14 * u14 * u14 * k443
+                - m19 * l18 * u18 * u18 * k457));
     rhs[20] = -(m20 * l20
-        * ((l8 * u8 * u8 * k325 + l2 * u2 * u2 * k151 + l17 * u17 * u17 * k451
-            + l11 * u11 * u11 * k385 + l19 * u19 * u19 * k457 + l10 * u10 * u10 * k367
-            + l13 * u13 * u13 * k415 + l9 * u9 * u9 * k347 + l5 * u5 * u5 * k247
-            + g * k114 + l4 * u4 * u4 * k217 + l3 * u3 * u3 * k185 + l1 * u1 * u1 * k115
-            + l15 * u15 * u15 * k437 + l6 * u6 * u6 * k275 + l18 * u18 * u18 * k455)
-            + (l12 * u12 * u12 * k401 + l16 * u16 * u16 * k445 + l7 * u7 * u7 * k301
-                + l14 * u14 * u14 * k427)));
+        * ((l8 * u8 * u8 * k388 + l2 * u2 * u2 * k305 + l17 * u17 * u17 * k455
+            + l11 * u11 * u11 * k420 + l19 * u19 * u19 * k458 + l10 * u10 * u10 * k413
+            + l13 * u13 * u13 * k437 + l9 * u9 * u9 * k403 + l5 * u5 * u5 * k353
+            + g * k96 + l4 * u4 * u4 * k338 + l3 * u3 * u3 * k322 + l1 * u1 * u1 * k283
+            + l15 * u15 * u15 * k448 + l6 * u6 * u6 * k365 + l18 * u18 * u18 * k456)
+            + (l12 * u12 * u12 * k430 + l16 * u16 * u16 * k450 + l7 * u7 * u7 * k378
+                + l14 * u14 * u14 * k441)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -3121,2007 +3122,2021 @@ pub fn energy(
     let l19 = p[39];
     let l20 = p[40];
     let g = p[41];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::sin(q4);
-    let k4 = ::libm::sin(q5);
-    let k5 = ::libm::sin(q6);
-    let k6 = ::libm::sin(q7);
-    let k7 = ::libm::sin(q8);
-    let k8 = ::libm::sin(q9);
-    let k9 = ::libm::sin(q10);
-    let k10 = ::libm::sin(q11);
-    let k11 = ::libm::sin(q12);
-    let k12 = ::libm::sin(q13);
-    let k13 = ::libm::sin(q14);
-    let k14 = ::libm::sin(q15);
-    let k15 = ::libm::sin(q16);
-    let k16 = ::libm::sin(q17);
-    let k17 = ::libm::sin(q18);
-    let k18 = ::libm::sin(q19);
-    let k19 = ::libm::sin(q20);
-    let k20 = ::libm::cos(q1);
-    let k21 = ::libm::cos(q2);
-    let k22 = ::libm::cos(q3);
-    let k23 = ::libm::cos(q4);
-    let k24 = ::libm::cos(q5);
-    let k25 = ::libm::cos(q6);
-    let k26 = ::libm::cos(q7);
-    let k27 = ::libm::cos(q8);
-    let k28 = ::libm::cos(q9);
-    let k29 = ::libm::cos(q10);
-    let k30 = ::libm::cos(q11);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::cos(q5);
+    let k2 = ::libm::cos(q13);
+    let k3 = ::libm::cos(q11);
+    let k4 = ::libm::cos(q4);
+    let k5 = ::libm::cos(q14);
+    let k6 = ::libm::sin(q2);
+    let k7 = ::libm::sin(q16);
+    let k8 = ::libm::sin(q1);
+    let k9 = ::libm::sin(q6);
+    let k10 = ::libm::cos(q8);
+    let k11 = ::libm::cos(q3);
+    let k12 = ::libm::cos(q1);
+    let k13 = ::libm::sin(q11);
+    let k14 = ::libm::sin(q9);
+    let k15 = ::libm::sin(q14);
+    let k16 = ::libm::sin(q18);
+    let k17 = ::libm::sin(q3);
+    let k18 = ::libm::sin(q17);
+    let k19 = ::libm::sin(q10);
+    let k20 = ::libm::sin(q7);
+    let k21 = ::libm::sin(q15);
+    let k22 = ::libm::cos(q17);
+    let k23 = ::libm::cos(q9);
+    let k24 = ::libm::cos(q6);
+    let k25 = ::libm::sin(q4);
+    let k26 = ::libm::cos(q10);
+    let k27 = ::libm::cos(q18);
+    let k28 = ::libm::cos(q7);
+    let k29 = ::libm::sin(q5);
+    let k30 = ::libm::sin(q12);
     let k31 = ::libm::cos(q12);
-    let k32 = ::libm::cos(q13);
-    let k33 = ::libm::cos(q14);
-    let k34 = ::libm::cos(q15);
-    let k35 = ::libm::cos(q16);
-    let k36 = ::libm::cos(q17);
-    let k37 = ::libm::cos(q18);
-    let k38 = ::libm::cos(q19);
-    let k39 = ::libm::cos(q20);
-    out[0] = (m18 * l2 * l5 * u2 * u5 * k21 * k24
-        + m18 * l11 * l13 * u11 * u13 * k32 * k30 + m19 * l4 * l14 * u4 * u14 * k23 * k33
-        - m17 * l2 * u0 * u2 * k1 + 0.5 * m12 * l4 * l4 * u4 * u4
-        - m16 * l16 * u0 * u16 * k15 - m11 * l1 * u0 * u1 * k0
-        + m18 * l1 * l16 * u1 * u16 * k15 * k0 + m10 * l2 * l6 * u2 * u6 * k5 * k1
-        + m19 * l4 * l8 * u4 * u8 * k27 * k23 + m13 * l1 * l3 * u1 * u3 * k22 * k20
-        + m15 * l9 * l11 * u9 * u11 * k10 * k8 + m20 * l2 * l14 * u2 * u14 * k1 * k13
-        + m20 * l14 * l18 * u14 * u18 * k17 * k13 + m20 * l3 * l17 * u3 * u17 * k2 * k16
-        - m12 * l10 * u0 * u10 * k9)
-        + (m7 * l3 * l4 * u3 * u4 * k22 * k23 + m20 * l7 * l15 * u7 * u15 * k6 * k14
-            + m8 * l1 * l3 * u1 * u3 * k2 * k0 + m9 * l2 * l7 * u2 * u7 * k6 * k1
-            + m7 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l14 * l17 * u14 * u17 * k36 * k33
-            + m9 * l6 * l9 * u6 * u9 * k28 * k25 + m8 * l4 * l5 * u4 * u5 * k24 * k23
-            + m12 * l1 * l4 * u1 * u4 * k0 * k3 + m20 * l6 * l10 * u6 * u10 * k25 * k29
-            - m14 * l14 * u0 * u14 * k13 + m16 * l10 * l16 * u10 * u16 * k15 * k9
-            + m19 * l3 * l18 * u3 * u18 * k22 * k37 + m7 * l1 * l7 * u1 * u7 * k26 * k20
-            + m19 * l2 * l18 * u2 * u18 * k1 * k17 + m18 * l5 * l7 * u5 * u7 * k6 * k4)
-        + (m19 * l2 * l8 * u2 * u8 * k21 * k27 + m16 * l2 * l12 * u2 * u12 * k1 * k11
-            + m20 * l4 * l14 * u4 * u14 * k23 * k33
-            + m18 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l3 * l10 * u3 * u10 * k22 * k29
-            + m19 * l10 * l18 * u10 * u18 * k37 * k29
-            + m16 * l9 * l14 * u9 * u14 * k28 * k33 + m10 * l1 * l10 * u1 * u10 * k9 * k0
-            + m9 * l7 * l9 * u7 * u9 * k6 * k8 + m20 * l1 * l13 * u1 * u13 * k32 * k20
-            + m15 * l12 * l13 * u12 * u13 * k32 * k31
-            + m17 * l1 * l10 * u1 * u10 * k9 * k0 + m13 * l1 * l10 * u1 * u10 * k9 * k0
-            + m20 * l2 * l7 * u2 * u7 * k21 * k26 + m13 * l6 * l13 * u6 * u13 * k32 * k25
-            + m20 * l10 * l15 * u10 * u15 * k34 * k29)
-        + (m11 * l1 * l3 * u1 * u3 * k22 * k20 + m6 * l3 * l6 * u3 * u6 * k22 * k25
-            + m18 * l7 * l13 * u7 * u13 * k6 * k12
-            + m17 * l6 * l15 * u6 * u15 * k25 * k34 + m17 * l1 * l5 * u1 * u5 * k24 * k20
-            + m15 * l4 * l13 * u4 * u13 * k12 * k3
-            + m20 * l1 * l14 * u1 * u14 * k33 * k20
-            + m18 * l1 * l10 * u1 * u10 * k20 * k29
-            + m20 * l10 * l18 * u10 * u18 * k37 * k29
-            + m19 * l3 * l8 * u3 * u8 * k22 * k27 + m20 * l5 * l11 * u5 * u11 * k24 * k30
-            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k36 * k29
-            + m15 * l14 * l15 * u14 * u15 * k14 * k13 + m11 * l2 * l5 * u2 * u5 * k1 * k4
-            + 0.5 * m20 * u0 * u0)
-        + (m10 * l4 * l7 * u4 * u7 * k26 * k23 + m20 * l13 * l19 * u13 * u19 * k32 * k38
-            + m20 * l11 * l20 * u11 * u20 * k10 * k19
-            + m20 * l12 * l15 * u12 * u15 * k11 * k14 + m15 * l5 * l8 * u5 * u8 * k4 * k7
-            + m12 * l2 * l9 * u2 * u9 * k28 * k21 + m12 * l3 * l11 * u3 * u11 * k10 * k2
-            + m18 * l13 * l14 * u13 * u14 * k12 * k13
-            + m8 * l1 * l8 * u1 * u8 * k27 * k20 + m18 * l4 * l18 * u4 * u18 * k23 * k37
-            + m18 * l12 * l13 * u12 * u13 * k32 * k31
-            + m4 * l1 * l2 * u1 * u2 * k21 * k20
-            + m13 * l11 * l13 * u11 * u13 * k10 * k12
-            + m15 * l1 * l13 * u1 * u13 * k12 * k0 - m9 * l2 * u0 * u2 * k1
-            + m15 * l12 * l15 * u12 * u15 * k31 * k34)
-        + (m18 * l14 * l15 * u14 * u15 * k14 * k13 + m20 * l5 * l10 * u5 * u10 * k9 * k4
-            - m18 * l4 * u0 * u4 * k3 + m20 * l9 * l17 * u9 * u17 * k16 * k8
-            + m16 * l1 * l8 * u1 * u8 * k27 * k20 + m16 * l2 * l9 * u2 * u9 * k28 * k21
-            + m18 * l4 * l13 * u4 * u13 * k12 * k3 - m17 * l14 * u0 * u14 * k13
-            + m15 * l5 * l10 * u5 * u10 * k9 * k4 - m6 * l2 * u0 * u2 * k1
-            + m15 * l4 * l9 * u4 * u9 * k28 * k23 + m18 * l7 * l17 * u7 * u17 * k6 * k16
-            + m10 * l8 * l10 * u8 * u10 * k9 * k7 + m15 * l8 * l10 * u8 * u10 * k9 * k7
-            + m13 * l5 * l8 * u5 * u8 * k27 * k24 + 0.5 * m10 * u0 * u0)
-        + (-(m2 * l1 * u0 * u1 * k0) + m7 * l2 * l5 * u2 * u5 * k21 * k24
-            - m8 * l7 * u0 * u7 * k6 + m19 * l11 * l13 * u11 * u13 * k10 * k12
-            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k24 * k30
-            + m14 * l2 * l13 * u2 * u13 * k12 * k1 + m10 * l1 * l7 * u1 * u7 * k26 * k20
-            + m18 * l5 * l17 * u5 * u17 * k16 * k4 + m17 * l9 * l11 * u9 * u11 * k10 * k8
-            + m7 * l2 * l7 * u2 * u7 * k21 * k26 + m9 * l1 * l8 * u1 * u8 * k0 * k7
-            + m17 * l3 * l17 * u3 * u17 * k22 * k36
-            + m13 * l2 * l10 * u2 * u10 * k21 * k29 - m10 * l10 * u0 * u10 * k9
-            + m16 * l4 * l14 * u4 * u14 * k3 * k13)
-        + (m18 * l6 * l16 * u6 * u16 * k5 * k15 + m20 * l13 * l17 * u13 * u17 * k12 * k16
-            + m9 * l1 * l5 * u1 * u5 * k0 * k4 - m9 * l1 * u0 * u1 * k0
-            + m19 * l8 * l10 * u8 * u10 * k27 * k29
-            + m17 * l6 * l12 * u6 * u12 * k5 * k11 + m4 * l1 * l3 * u1 * u3 * k2 * k0
-            + m15 * l3 * l7 * u3 * u7 * k22 * k26 + m15 * l6 * l14 * u6 * u14 * k5 * k13
-            + m17 * l2 * l16 * u2 * u16 * k21 * k35 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m19 * l13 * l19 * u13 * u19 * k32 * k38
-            + m18 * l10 * l11 * u10 * u11 * k10 * k9
-            + m13 * l5 * l13 * u5 * u13 * k24 * k32 - m16 * l13 * u0 * u13 * k12
-            + m4 * l3 * l4 * u3 * u4 * k22 * k23)
-        + (m18 * l4 * l11 * u4 * u11 * k23 * k30 + m14 * l1 * l4 * u1 * u4 * k0 * k3
-            + m12 * l1 * l9 * u1 * u9 * k28 * k20 + m7 * l5 * l6 * u5 * u6 * k5 * k4
-            + m11 * l4 * l6 * u4 * u6 * k5 * k3 + m13 * l7 * l13 * u7 * u13 * k26 * k32
-            + m16 * l2 * l16 * u2 * u16 * k21 * k35
-            + m15 * l4 * l10 * u4 * u10 * k23 * k29 + m9 * l3 * l4 * u3 * u4 * k2 * k3
-            + m16 * l6 * l12 * u6 * u12 * k5 * k11 - m16 * l11 * u0 * u11 * k10
-            + m20 * l1 * l20 * u1 * u20 * k39 * k20 - m17 * l4 * u0 * u4 * k3
-            + m14 * l2 * l12 * u2 * u12 * k1 * k11 + m5 * l2 * l5 * u2 * u5 * k21 * k24
-            + m7 * l4 * l7 * u4 * u7 * k6 * k3)
-        + (m16 * l13 * l15 * u13 * u15 * k12 * k14 + m12 * l2 * l7 * u2 * u7 * k21 * k26
-            + m20 * l3 * l14 * u3 * u14 * k22 * k33 + m15 * l6 * l8 * u6 * u8 * k27 * k25
-            + m18 * l1 * l2 * u1 * u2 * k21 * k20 + m19 * l9 * l11 * u9 * u11 * k28 * k30
-            - m18 * l10 * u0 * u10 * k9 + m20 * l8 * l14 * u8 * u14 * k7 * k13
-            + m20 * l7 * l10 * u7 * u10 * k6 * k9 + m18 * l4 * l17 * u4 * u17 * k16 * k3
-            + m15 * l5 * l10 * u5 * u10 * k24 * k29 + m9 * l1 * l2 * u1 * u2 * k21 * k20
-            + m19 * l4 * l10 * u4 * u10 * k23 * k29
-            + m15 * l11 * l15 * u11 * u15 * k10 * k14
-            + m14 * l5 * l11 * u5 * u11 * k10 * k4 - m20 * l1 * u0 * u1 * k0)
-        + (m20 * l3 * l10 * u3 * u10 * k2 * k9 + m20 * l1 * l16 * u1 * u16 * k35 * k20
-            + m12 * l1 * l11 * u1 * u11 * k10 * k0 + m17 * l1 * l8 * u1 * u8 * k27 * k20
-            + m15 * l4 * l5 * u4 * u5 * k3 * k4 + m18 * l2 * l14 * u2 * u14 * k21 * k33
-            - m1 * l1 * u0 * u1 * k0 + m19 * l6 * l17 * u6 * u17 * k36 * k25
-            + m19 * l8 * l15 * u8 * u15 * k27 * k34
-            + m15 * l13 * l14 * u13 * u14 * k12 * k13
-            + m13 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l2 * l13 * u2 * u13 * k21 * k32
-            + m20 * l2 * l18 * u2 * u18 * k1 * k17 + m17 * l4 * l10 * u4 * u10 * k9 * k3
-            + m20 * l19 * l20 * u19 * u20 * k38 * k39
-            + m19 * l8 * l10 * u8 * u10 * k9 * k7)
-        + (m12 * l6 * l11 * u6 * u11 * k25 * k30
-            + m17 * l11 * l16 * u11 * u16 * k35 * k30
-            + m16 * l10 * l15 * u10 * u15 * k34 * k29
-            + m17 * l15 * l17 * u15 * u17 * k36 * k34
-            + m14 * l2 * l11 * u2 * u11 * k21 * k30 + m11 * l3 * l4 * u3 * u4 * k2 * k3
-            + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k11 * k0
-            + m19 * l10 * l12 * u10 * u12 * k11 * k9
-            + m19 * l16 * l17 * u16 * u17 * k15 * k16
-            + m14 * l1 * l8 * u1 * u8 * k27 * k20
-            + m16 * l14 * l16 * u14 * u16 * k15 * k13
-            + m19 * l2 * l16 * u2 * u16 * k21 * k35 + m12 * l2 * l9 * u2 * u9 * k1 * k8
-            - m10 * l7 * u0 * u7 * k6 + m15 * l5 * l7 * u5 * u7 * k6 * k4)
-        + (m2 * l1 * l2 * u1 * u2 * k1 * k0 + 0.5 * m17 * l8 * l8 * u8 * u8
-            + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k17
-            + m20 * l1 * l7 * u1 * u7 * k26 * k20 + m19 * l3 * l16 * u3 * u16 * k2 * k15
-            + m8 * l7 * l8 * u7 * u8 * k27 * k26 + m15 * l2 * l14 * u2 * u14 * k1 * k13
-            + m18 * l5 * l18 * u5 * u18 * k24 * k37 + m7 * l1 * l5 * u1 * u5 * k0 * k4
-            + m18 * l12 * l16 * u12 * u16 * k11 * k15
-            + m20 * l17 * l19 * u17 * u19 * k36 * k38 + m20 * l1 * l2 * u1 * u2 * k1 * k0
-            + 0.5 * m15 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k21 * k25
-            + m14 * l10 * l12 * u10 * u12 * k11 * k9)
-        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k21 * k36
-            + m14 * l7 * l12 * u7 * u12 * k26 * k31 + 0.5 * m11 * l4 * l4 * u4 * u4
-            + m20 * l9 * l18 * u9 * u18 * k28 * k37 + m15 * l2 * l8 * u2 * u8 * k1 * k7
-            - m5 * l5 * u0 * u5 * k4 + m14 * l3 * l6 * u3 * u6 * k5 * k2
-            + m17 * l4 * l16 * u4 * u16 * k15 * k3 + m16 * l8 * l13 * u8 * u13 * k12 * k7
-            + m12 * l2 * l6 * u2 * u6 * k5 * k1 + m20 * l5 * l6 * u5 * u6 * k24 * k25
-            + m13 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l4 * l8 * u4 * u8 * k27 * k23
-            - m12 * l4 * u0 * u4 * k3 + m20 * l11 * l19 * u11 * u19 * k38 * k30)
-        + (m19 * l6 * l10 * u6 * u10 * k5 * k9 + m6 * l4 * l6 * u4 * u6 * k25 * k23
-            + m16 * l3 * l4 * u3 * u4 * k22 * k23 + m13 * l5 * l13 * u5 * u13 * k12 * k4
-            + m19 * l11 * l15 * u11 * u15 * k10 * k14
-            + m12 * l8 * l12 * u8 * u12 * k11 * k7 + m12 * l8 * l10 * u8 * u10 * k9 * k7
-            + m14 * l2 * l4 * u2 * u4 * k21 * k23 + m13 * l2 * l8 * u2 * u8 * k1 * k7
-            + m13 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l9 * l10 * u9 * u10 * k28 * k29
-            + m14 * l7 * l9 * u7 * u9 * k6 * k8 - m18 * l12 * u0 * u12 * k11
-            + m20 * l3 * l20 * u3 * u20 * k22 * k39 + m19 * l6 * l7 * u6 * u7 * k5 * k6
-            + m18 * l1 * l14 * u1 * u14 * k33 * k20)
-        + (m20 * l1 * l5 * u1 * u5 * k24 * k20 + m19 * l8 * l9 * u8 * u9 * k28 * k27
-            + m19 * l8 * l19 * u8 * u19 * k18 * k7 + m8 * l2 * l3 * u2 * u3 * k22 * k21
-            + m7 * l5 * l7 * u5 * u7 * k6 * k4 + m20 * l7 * l14 * u7 * u14 * k6 * k13
-            + m16 * l9 * l12 * u9 * u12 * k28 * k31
-            + m16 * l1 * l14 * u1 * u14 * k33 * k20 + m14 * l1 * l10 * u1 * u10 * k9 * k0
-            + m19 * l1 * l5 * u1 * u5 * k24 * k20 + m20 * l2 * l15 * u2 * u15 * k21 * k34
-            + m11 * l2 * l3 * u2 * u3 * k22 * k21 + 0.5 * m15 * l2 * l2 * u2 * u2
-            + m14 * l4 * l8 * u4 * u8 * k27 * k23 + m6 * l1 * l2 * u1 * u2 * k21 * k20
-            + m20 * l8 * l20 * u8 * u20 * k19 * k7)
-        + (m18 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l5 * l20 * u5 * u20 * k19 * k4
-            + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l13 * l16 * u13 * u16 * k32 * k35
-            + m19 * l8 * l13 * u8 * u13 * k12 * k7 - m12 * l6 * u0 * u6 * k5
-            + m11 * l2 * l11 * u2 * u11 * k21 * k30 - m17 * l11 * u0 * u11 * k10
-            + m19 * l4 * l15 * u4 * u15 * k14 * k3
-            + m15 * l2 * l14 * u2 * u14 * k21 * k33
-            + m17 * l13 * l15 * u13 * u15 * k12 * k14 + 0.5 * m7 * l3 * l3 * u3 * u3
-            + m20 * l7 * l13 * u7 * u13 * k26 * k32
-            + m18 * l9 * l15 * u9 * u15 * k14 * k8
-            + m16 * l10 * l16 * u10 * u16 * k35 * k29)
-        + (m16 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m13 * l7 * l7 * u7 * u7
-            + m17 * l5 * l9 * u5 * u9 * k8 * k4 + m20 * l13 * l18 * u13 * u18 * k12 * k17
-            + m5 * l1 * l3 * u1 * u3 * k2 * k0 + m17 * l3 * l16 * u3 * u16 * k22 * k35
-            + m10 * l7 * l10 * u7 * u10 * k6 * k9 + m14 * l9 * l11 * u9 * u11 * k28 * k30
-            + m12 * l1 * l6 * u1 * u6 * k5 * k0 + m11 * l1 * l4 * u1 * u4 * k0 * k3
-            + m16 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l1 * l12 * u1 * u12 * k31 * k20
-            + m15 * l3 * l10 * u3 * u10 * k22 * k29
-            + m20 * l1 * l19 * u1 * u19 * k18 * k0 + m4 * l3 * l4 * u3 * u4 * k2 * k3
-            + m18 * l4 * l12 * u4 * u12 * k31 * k23)
-        + (m20 * l1 * l11 * u1 * u11 * k30 * k20 + m16 * l4 * l16 * u4 * u16 * k35 * k23
-            + m12 * l6 * l8 * u6 * u8 * k27 * k25 + m18 * l9 * l18 * u9 * u18 * k28 * k37
-            + m8 * l1 * l7 * u1 * u7 * k6 * k0 + m13 * l8 * l12 * u8 * u12 * k11 * k7
-            - m15 * l11 * u0 * u11 * k10 + m15 * l1 * l9 * u1 * u9 * k28 * k20
-            + m11 * l6 * l7 * u6 * u7 * k26 * k25 + 0.5 * m7 * l2 * l2 * u2 * u2
-            + m14 * l2 * l9 * u2 * u9 * k1 * k8 - m18 * l13 * u0 * u13 * k12
-            + m14 * l5 * l10 * u5 * u10 * k9 * k4
-            + m18 * l11 * l17 * u11 * u17 * k10 * k16
-            + m15 * l1 * l13 * u1 * u13 * k32 * k20 + m14 * l2 * l7 * u2 * u7 * k6 * k1)
-        + (m13 * l3 * l6 * u3 * u6 * k5 * k2 + 0.5 * m9 * l1 * l1 * u1 * u1
-            + m19 * l1 * l17 * u1 * u17 * k0 * k16
-            + m20 * l17 * l19 * u17 * u19 * k18 * k16
-            + m19 * l3 * l16 * u3 * u16 * k22 * k35
-            + m17 * l14 * l16 * u14 * u16 * k15 * k13 + m17 * l4 * l5 * u4 * u5 * k3 * k4
-            + m8 * l3 * l8 * u3 * u8 * k22 * k27 + m17 * l10 * l16 * u10 * u16 * k15 * k9
-            + m3 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l4 * l16 * u4 * u16 * k35 * k23
-            + 0.5 * m14 * l6 * l6 * u6 * u6 + 0.5 * m12 * l11 * l11 * u11 * u11
-            + m18 * l17 * l18 * u17 * u18 * k17 * k16 + 0.5 * m14 * l1 * l1 * u1 * u1
-            + m11 * l7 * l11 * u7 * u11 * k10 * k6)
-        + (m14 * l6 * l14 * u6 * u14 * k5 * k13 + m20 * l5 * l13 * u5 * u13 * k24 * k32
-            + m18 * l10 * l13 * u10 * u13 * k12 * k9
-            + m13 * l2 * l9 * u2 * u9 * k28 * k21 + m8 * l2 * l7 * u2 * u7 * k21 * k26
-            + m7 * l4 * l5 * u4 * u5 * k3 * k4 + m20 * l2 * l5 * u2 * u5 * k1 * k4
-            + m5 * l1 * l5 * u1 * u5 * k0 * k4 - m8 * l3 * u0 * u3 * k2
-            + 0.5 * m16 * l4 * l4 * u4 * u4 + m15 * l11 * l13 * u11 * u13 * k10 * k12
-            + m16 * l12 * l14 * u12 * u14 * k31 * k33
-            + m15 * l2 * l15 * u2 * u15 * k1 * k14
-            + m20 * l8 * l11 * u8 * u11 * k27 * k30 + 0.5 * m13 * l1 * l1 * u1 * u1
-            + m14 * l2 * l10 * u2 * u10 * k1 * k9)
-        + (m9 * l3 * l4 * u3 * u4 * k22 * k23 + m13 * l9 * l10 * u9 * u10 * k9 * k8
-            + m20 * l10 * l15 * u10 * u15 * k14 * k9 + m19 * l3 * l6 * u3 * u6 * k5 * k2
-            - m18 * l7 * u0 * u7 * k6 + m19 * l17 * l19 * u17 * u19 * k18 * k16
-            + m19 * l3 * l6 * u3 * u6 * k22 * k25 + m15 * l8 * l11 * u8 * u11 * k27 * k30
-            + m15 * l8 * l12 * u8 * u12 * k11 * k7 + m18 * l1 * l5 * u1 * u5 * k0 * k4
-            + m10 * l2 * l7 * u2 * u7 * k6 * k1 + m12 * l1 * l11 * u1 * u11 * k30 * k20
-            + m8 * l1 * l4 * u1 * u4 * k0 * k3 + m18 * l3 * l9 * u3 * u9 * k28 * k22
-            - m12 * l8 * u0 * u8 * k7 + m18 * l10 * l11 * u10 * u11 * k30 * k29)
-        + (m20 * l1 * l11 * u1 * u11 * k10 * k0 + m18 * l16 * l18 * u16 * u18 * k15 * k17
-            + m19 * l11 * l16 * u11 * u16 * k35 * k30
-            + m17 * l7 * l16 * u7 * u16 * k6 * k15 + m9 * l3 * l6 * u3 * u6 * k22 * k25
-            + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k12 * k0
-            - m2 * l2 * u0 * u2 * k1 + m15 * l1 * l6 * u1 * u6 * k5 * k0
-            + m15 * l9 * l13 * u9 * u13 * k12 * k8
-            + m20 * l4 * l10 * u4 * u10 * k23 * k29
-            + m13 * l3 * l13 * u3 * u13 * k22 * k32 + m5 * l1 * l5 * u1 * u5 * k24 * k20
-            + m17 * l1 * l12 * u1 * u12 * k11 * k0 + m20 * l1 * l9 * u1 * u9 * k0 * k8
-            + m13 * l3 * l9 * u3 * u9 * k2 * k8)
-        + (m11 * l2 * l9 * u2 * u9 * k28 * k21 + m6 * l4 * l5 * u4 * u5 * k24 * k23
-            + m15 * l4 * l12 * u4 * u12 * k31 * k23
-            + m10 * l3 * l10 * u3 * u10 * k22 * k29
-            + m19 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l6 * l7 * u6 * u7 * k26 * k25
-            + m13 * l7 * l12 * u7 * u12 * k26 * k31 + m8 * l5 * l6 * u5 * u6 * k24 * k25
-            + m16 * l2 * l13 * u2 * u13 * k12 * k1 + m19 * l7 * l18 * u7 * u18 * k6 * k17
-            + m14 * l3 * l11 * u3 * u11 * k10 * k2 + m16 * l2 * l15 * u2 * u15 * k1 * k14
-            + m17 * l8 * l10 * u8 * u10 * k9 * k7 + m17 * l8 * l15 * u8 * u15 * k27 * k34
-            + m10 * l3 * l6 * u3 * u6 * k5 * k2 + m20 * l2 * l17 * u2 * u17 * k1 * k16)
-        + (m20 * l8 * l9 * u8 * u9 * k28 * k27 + m20 * l14 * l20 * u14 * u20 * k33 * k39
-            + m13 * l7 * l13 * u7 * u13 * k6 * k12 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m20 * l12 * l20 * u12 * u20 * k31 * k39
-            + m20 * l15 * l17 * u15 * u17 * k14 * k16
-            + m15 * l2 * l3 * u2 * u3 * k22 * k21 + m19 * l1 * l2 * u1 * u2 * k1 * k0
-            + m10 * l7 * l10 * u7 * u10 * k26 * k29
-            + m18 * l2 * l16 * u2 * u16 * k1 * k15
-            + m15 * l2 * l12 * u2 * u12 * k21 * k31 + m6 * l4 * l6 * u4 * u6 * k5 * k3
-            + 0.5 * m18 * l9 * l9 * u9 * u9 + m16 * l12 * l15 * u12 * u15 * k31 * k34
-            + m18 * l14 * l17 * u14 * u17 * k16 * k13
-            + m17 * l6 * l10 * u6 * u10 * k5 * k9)
-        + (m17 * l14 * l16 * u14 * u16 * k35 * k33 + m13 * l5 * l6 * u5 * u6 * k24 * k25
-            + m20 * l3 * l4 * u3 * u4 * k22 * k23 + m18 * l6 * l8 * u6 * u8 * k27 * k25
-            + m8 * l4 * l5 * u4 * u5 * k3 * k4 + m6 * l4 * l5 * u4 * u5 * k3 * k4
-            + m10 * l2 * l8 * u2 * u8 * k21 * k27 + m15 * l3 * l6 * u3 * u6 * k5 * k2
-            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k31 * k29
-            + m16 * l12 * l16 * u12 * u16 * k35 * k31
-            + m17 * l6 * l13 * u6 * u13 * k5 * k12 + m6 * l3 * l6 * u3 * u6 * k5 * k2
-            + m15 * l3 * l14 * u3 * u14 * k2 * k13 + m17 * l9 * l12 * u9 * u12 * k11 * k8
-            + m19 * l9 * l16 * u9 * u16 * k28 * k35)
-        + (m16 * l5 * l11 * u5 * u11 * k24 * k30
-            + m19 * l11 * l17 * u11 * u17 * k10 * k16
-            + m19 * l3 * l11 * u3 * u11 * k22 * k30 - m11 * l8 * u0 * u8 * k7
-            + m20 * l14 * l15 * u14 * u15 * k33 * k34
-            + m18 * l5 * l8 * u5 * u8 * k27 * k24 + m18 * l2 * l9 * u2 * u9 * k1 * k8
-            + m15 * l4 * l9 * u4 * u9 * k8 * k3 - m20 * l17 * u0 * u17 * k16
-            + m20 * l1 * l8 * u1 * u8 * k27 * k20 + m10 * l1 * l4 * u1 * u4 * k23 * k20
-            + m7 * l6 * l7 * u6 * u7 * k5 * k6 + m13 * l10 * l13 * u10 * u13 * k12 * k9
-            + m20 * l6 * l13 * u6 * u13 * k32 * k25 + m16 * l1 * l7 * u1 * u7 * k26 * k20
-            + m13 * l1 * l8 * u1 * u8 * k0 * k7)
-        + (m15 * l5 * l12 * u5 * u12 * k24 * k31 + m20 * l8 * l17 * u8 * u17 * k27 * k36
-            - m20 * l11 * u0 * u11 * k10 + m15 * l4 * l7 * u4 * u7 * k26 * k23
-            + m20 * l1 * l10 * u1 * u10 * k9 * k0 + m20 * l4 * l6 * u4 * u6 * k5 * k3
-            + m20 * l6 * l19 * u6 * u19 * k18 * k5
-            + m20 * l13 * l20 * u13 * u20 * k32 * k39
-            + m8 * l1 * l4 * u1 * u4 * k23 * k20 + m15 * l5 * l14 * u5 * u14 * k4 * k13
-            + m11 * l4 * l7 * u4 * u7 * k26 * k23 + 0.5 * m6 * l2 * l2 * u2 * u2
-            + m17 * l13 * l17 * u13 * u17 * k12 * k16 + m14 * l5 * l6 * u5 * u6 * k5 * k4
-            + m15 * l8 * l13 * u8 * u13 * k27 * k32
-            + m17 * l4 * l6 * u4 * u6 * k25 * k23)
-        + (m18 * l13 * l16 * u13 * u16 * k12 * k15 + m19 * l2 * l19 * u2 * u19 * k18 * k1
-            + m12 * l5 * l10 * u5 * u10 * k24 * k29
-            + m13 * l9 * l12 * u9 * u12 * k28 * k31
-            + m18 * l13 * l18 * u13 * u18 * k32 * k37 + m10 * l5 * l9 * u5 * u9 * k8 * k4
-            + m13 * l2 * l4 * u2 * u4 * k1 * k3 + m10 * l3 * l5 * u3 * u5 * k2 * k4
-            + m10 * l3 * l8 * u3 * u8 * k2 * k7 + m16 * l8 * l9 * u8 * u9 * k28 * k27
-            + m3 * l2 * l3 * u2 * u3 * k1 * k2 + m17 * l11 * l14 * u11 * u14 * k33 * k30
-            + m20 * l5 * l18 * u5 * u18 * k24 * k37
-            + m20 * l3 * l15 * u3 * u15 * k2 * k14
-            + m16 * l2 * l11 * u2 * u11 * k21 * k30 + m8 * l1 * l5 * u1 * u5 * k24 * k20)
-        + (m20 * l5 * l12 * u5 * u12 * k11 * k4 + m20 * l7 * l14 * u7 * u14 * k26 * k33
-            + m17 * l3 * l17 * u3 * u17 * k2 * k16 + m16 * l6 * l7 * u6 * u7 * k26 * k25
-            + m15 * l10 * l15 * u10 * u15 * k34 * k29
-            + m20 * l16 * l18 * u16 * u18 * k15 * k17
-            + m19 * l6 * l11 * u6 * u11 * k25 * k30 + m14 * l2 * l6 * u2 * u6 * k21 * k25
-            + m12 * l4 * l9 * u4 * u9 * k28 * k23 + m14 * l2 * l11 * u2 * u11 * k10 * k1
-            - m17 * l9 * u0 * u9 * k8 + m16 * l5 * l6 * u5 * u6 * k24 * k25
-            + m19 * l8 * l14 * u8 * u14 * k27 * k33 + m10 * l8 * l9 * u8 * u9 * k8 * k7
-            + m12 * l4 * l11 * u4 * u11 * k23 * k30 + 0.5 * m16 * l5 * l5 * u5 * u5)
-        + (m18 * l15 * l16 * u15 * u16 * k14 * k15
-            + m19 * l10 * l13 * u10 * u13 * k12 * k9
-            + m13 * l9 * l10 * u9 * u10 * k28 * k29 + 0.5 * m18 * l10 * l10 * u10 * u10
-            + m19 * l2 * l15 * u2 * u15 * k21 * k34
-            + m13 * l6 * l10 * u6 * u10 * k25 * k29
-            + m15 * l3 * l12 * u3 * u12 * k2 * k11
-            + m18 * l7 * l10 * u7 * u10 * k26 * k29 + m13 * l7 * l9 * u7 * u9 * k28 * k26
-            + m16 * l10 * l13 * u10 * u13 * k32 * k29
-            + m5 * l1 * l3 * u1 * u3 * k22 * k20
-            + m18 * l17 * l18 * u17 * u18 * k36 * k37
-            + m16 * l3 * l10 * u3 * u10 * k22 * k29 + m16 * l7 * l10 * u7 * u10 * k6 * k9
-            + m19 * l2 * l9 * u2 * u9 * k28 * k21
-            + m18 * l9 * l14 * u9 * u14 * k28 * k33)
-        + (m13 * l3 * l13 * u3 * u13 * k12 * k2 + m15 * l6 * l9 * u6 * u9 * k28 * k25
-            + m19 * l3 * l19 * u3 * u19 * k22 * k38 + m12 * l5 * l7 * u5 * u7 * k6 * k4
-            - m11 * l10 * u0 * u10 * k9 + m6 * l3 * l5 * u3 * u5 * k2 * k4
-            + m20 * l6 * l10 * u6 * u10 * k5 * k9 + m17 * l2 * l11 * u2 * u11 * k10 * k1
-            + m18 * l4 * l6 * u4 * u6 * k25 * k23 + m8 * l3 * l5 * u3 * u5 * k22 * k24
-            + m16 * l7 * l16 * u7 * u16 * k6 * k15 + m11 * l6 * l8 * u6 * u8 * k5 * k7
-            + m20 * l15 * l20 * u15 * u20 * k39 * k34
-            + m10 * l2 * l4 * u2 * u4 * k21 * k23 + m16 * l3 * l13 * u3 * u13 * k22 * k32
-            + m20 * l1 * l3 * u1 * u3 * k22 * k20)
-        + (m20 * l1 * l17 * u1 * u17 * k36 * k20
-            + m19 * l12 * l18 * u12 * u18 * k11 * k17
-            + m15 * l3 * l4 * u3 * u4 * k22 * k23 - m16 * l1 * u0 * u1 * k0
-            + m19 * l2 * l16 * u2 * u16 * k1 * k15 + m17 * l1 * l2 * u1 * u2 * k1 * k0
-            + m18 * l1 * l8 * u1 * u8 * k0 * k7 + m18 * l7 * l8 * u7 * u8 * k6 * k7
-            + m17 * l7 * l12 * u7 * u12 * k6 * k11 + m15 * l7 * l11 * u7 * u11 * k10 * k6
-            - m16 * l10 * u0 * u10 * k9 + m18 * l2 * l3 * u2 * u3 * k1 * k2
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k27 * k24
-            + m7 * l2 * l6 * u2 * u6 * k5 * k1 + 0.5 * m16 * l6 * l6 * u6 * u6)
-        + (-(m19 * l6 * u0 * u6 * k5) + m20 * l1 * l18 * u1 * u18 * k0 * k17
-            + m5 * l1 * l2 * u1 * u2 * k21 * k20 - m15 * l7 * u0 * u7 * k6
-            + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k2 * k8
-            + m18 * l7 * l11 * u7 * u11 * k26 * k30
-            + m15 * l2 * l12 * u2 * u12 * k1 * k11 + m14 * l2 * l8 * u2 * u8 * k1 * k7
-            + m20 * l6 * l14 * u6 * u14 * k5 * k13
-            + m14 * l5 * l13 * u5 * u13 * k24 * k32 + m9 * l4 * l9 * u4 * u9 * k8 * k3
-            + m18 * l15 * l17 * u15 * u17 * k14 * k16 + m11 * l3 * l8 * u3 * u8 * k2 * k7
-            + m6 * l2 * l3 * u2 * u3 * k1 * k2 + m20 * l5 * l19 * u5 * u19 * k18 * k4)
-        + (m17 * l10 * l11 * u10 * u11 * k30 * k29 + m13 * l1 * l4 * u1 * u4 * k23 * k20
-            + m20 * l3 * l12 * u3 * u12 * k2 * k11 - m8 * l6 * u0 * u6 * k5
-            + m16 * l2 * l8 * u2 * u8 * k1 * k7 + m18 * l5 * l6 * u5 * u6 * k24 * k25
-            + m15 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l2 * l8 * u2 * u8 * k21 * k27
-            - m20 * l5 * u0 * u5 * k4 + m13 * l2 * l9 * u2 * u9 * k1 * k8
-            + m18 * l9 * l12 * u9 * u12 * k11 * k8 + m10 * l5 * l9 * u5 * u9 * k28 * k24
-            + m19 * l4 * l11 * u4 * u11 * k10 * k3 + m7 * l2 * l4 * u2 * u4 * k1 * k3
-            + m17 * l7 * l13 * u7 * u13 * k6 * k12 + m18 * l6 * l10 * u6 * u10 * k5 * k9)
-        + (-(m9 * l8 * u0 * u8 * k7) + m19 * l6 * l19 * u6 * u19 * k18 * k5
-            + m17 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m2 * u0 * u0
-            + m18 * l1 * l11 * u1 * u11 * k10 * k0 - m17 * l17 * u0 * u17 * k16
-            + m17 * l4 * l5 * u4 * u5 * k24 * k23 + m18 * l3 * l13 * u3 * u13 * k12 * k2
-            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k22 * k23
-            + m8 * l1 * l2 * u1 * u2 * k1 * k0 + m20 * l14 * l20 * u14 * u20 * k19 * k13
-            + m15 * l3 * l12 * u3 * u12 * k22 * k31
-            + m15 * l9 * l13 * u9 * u13 * k28 * k32
-            + m18 * l9 * l16 * u9 * u16 * k15 * k8 + m9 * l4 * l8 * u4 * u8 * k27 * k23)
-        + (m13 * l1 * l11 * u1 * u11 * k10 * k0 + m12 * l9 * l11 * u9 * u11 * k28 * k30
-            + m18 * l3 * l6 * u3 * u6 * k5 * k2 + m18 * l6 * l14 * u6 * u14 * k5 * k13
-            + m15 * l2 * l5 * u2 * u5 * k21 * k24 + m19 * l8 * l11 * u8 * u11 * k27 * k30
-            + m16 * l10 * l14 * u10 * u14 * k33 * k29
-            + m19 * l8 * l11 * u8 * u11 * k10 * k7
-            + m17 * l4 * l16 * u4 * u16 * k35 * k23
-            + m14 * l10 * l14 * u10 * u14 * k9 * k13 + m17 * l6 * l9 * u6 * u9 * k5 * k8
-            + m15 * l2 * l13 * u2 * u13 * k21 * k32
-            + m18 * l11 * l15 * u11 * u15 * k10 * k14 + 0.5 * m17 * l2 * l2 * u2 * u2
-            + m11 * l3 * l6 * u3 * u6 * k22 * k25
-            + m20 * l9 * l20 * u9 * u20 * k28 * k39)
-        + (m10 * l4 * l10 * u4 * u10 * k23 * k29
-            + m13 * l12 * l13 * u12 * u13 * k12 * k11
-            + m18 * l1 * l17 * u1 * u17 * k36 * k20
-            + m19 * l7 * l14 * u7 * u14 * k6 * k13 + m19 * l4 * l10 * u4 * u10 * k9 * k3
-            + 0.5 * m18 * l13 * l13 * u13 * u13 + m10 * l3 * l9 * u3 * u9 * k28 * k22
-            + m19 * l2 * l3 * u2 * u3 * k1 * k2 + 0.5 * m20 * l19 * l19 * u19 * u19
-            + m17 * l7 * l10 * u7 * u10 * k26 * k29
-            + m17 * l5 * l12 * u5 * u12 * k11 * k4 + m15 * l8 * l13 * u8 * u13 * k12 * k7
-            + m14 * l6 * l11 * u6 * u11 * k5 * k10 + m7 * l3 * l4 * u3 * u4 * k2 * k3
-            + m16 * l8 * l15 * u8 * u15 * k27 * k34
-            + m16 * l1 * l16 * u1 * u16 * k15 * k0)
-        + (m8 * l2 * l4 * u2 * u4 * k21 * k23 + m16 * l2 * l10 * u2 * u10 * k1 * k9
-            + m13 * l5 * l11 * u5 * u11 * k10 * k4 + m17 * l5 * l15 * u5 * u15 * k14 * k4
-            + m19 * l1 * l10 * u1 * u10 * k9 * k0 + m16 * l7 * l9 * u7 * u9 * k28 * k26
-            + m19 * l4 * l5 * u4 * u5 * k3 * k4 + m12 * l8 * l9 * u8 * u9 * k8 * k7
-            + m17 * l6 * l8 * u6 * u8 * k5 * k7 + m11 * l4 * l6 * u4 * u6 * k25 * k23
-            + m13 * l4 * l11 * u4 * u11 * k10 * k3
-            + m19 * l5 * l11 * u5 * u11 * k24 * k30 + 0.5 * m16 * l8 * l8 * u8 * u8
-            - m3 * l2 * u0 * u2 * k1 + m11 * l3 * l10 * u3 * u10 * k22 * k29
-            + m19 * l10 * l17 * u10 * u17 * k36 * k29)
-        + (m17 * l7 * l12 * u7 * u12 * k26 * k31 + m16 * l9 * l15 * u9 * u15 * k28 * k34
-            + m19 * l8 * l12 * u8 * u12 * k11 * k7 + m19 * l1 * l8 * u1 * u8 * k27 * k20
-            + m20 * l12 * l16 * u12 * u16 * k11 * k15
-            + m16 * l1 * l11 * u1 * u11 * k30 * k20 + m10 * l6 * l8 * u6 * u8 * k5 * k7
-            + m20 * l2 * l3 * u2 * u3 * k1 * k2 + m14 * l4 * l13 * u4 * u13 * k12 * k3
-            + m16 * l8 * l11 * u8 * u11 * k27 * k30
-            + m18 * l16 * l17 * u16 * u17 * k15 * k16 - m20 * l13 * u0 * u13 * k12
-            + m5 * l1 * l4 * u1 * u4 * k0 * k3 + m18 * l4 * l15 * u4 * u15 * k14 * k3
-            + m18 * l2 * l13 * u2 * u13 * k21 * k32
-            + m17 * l5 * l9 * u5 * u9 * k28 * k24)
-        + (m16 * l6 * l16 * u6 * u16 * k35 * k25
-            + m20 * l13 * l19 * u13 * u19 * k18 * k12
-            + m15 * l4 * l11 * u4 * u11 * k10 * k3 + m12 * l2 * l7 * u2 * u7 * k6 * k1
-            + m20 * l11 * l15 * u11 * u15 * k30 * k34 + m17 * l2 * l3 * u2 * u3 * k1 * k2
-            + m12 * l5 * l8 * u5 * u8 * k4 * k7 + m11 * l6 * l10 * u6 * u10 * k25 * k29
-            + m13 * l1 * l12 * u1 * u12 * k11 * k0
-            + m15 * l11 * l12 * u11 * u12 * k10 * k11
-            + m19 * l6 * l17 * u6 * u17 * k5 * k16
-            + m18 * l10 * l12 * u10 * u12 * k31 * k29
-            + m20 * l2 * l13 * u2 * u13 * k12 * k1 + 0.5 * m20 * l9 * l9 * u9 * u9
-            + m10 * l4 * l7 * u4 * u7 * k6 * k3 + m20 * l9 * l12 * u9 * u12 * k11 * k8)
-        + (-(m16 * l7 * u0 * u7 * k6) + m15 * l5 * l6 * u5 * u6 * k24 * k25
-            + m16 * l6 * l11 * u6 * u11 * k5 * k10 + m10 * l6 * l9 * u6 * u9 * k28 * k25
-            + m17 * l3 * l9 * u3 * u9 * k2 * k8 + m20 * l1 * l17 * u1 * u17 * k0 * k16
-            + m12 * l2 * l4 * u2 * u4 * k1 * k3 + m20 * l9 * l11 * u9 * u11 * k10 * k8
-            + m18 * l1 * l6 * u1 * u6 * k5 * k0 + m17 * l1 * l16 * u1 * u16 * k15 * k0
-            + m15 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l2 * l3 * u2 * u3 * k22 * k21
-            + m19 * l11 * l13 * u11 * u13 * k32 * k30
-            + m17 * l2 * l17 * u2 * u17 * k1 * k16 + m9 * l2 * l5 * u2 * u5 * k21 * k24
+    let k32 = ::libm::cos(q15);
+    let k33 = ::libm::sin(q13);
+    let k34 = ::libm::cos(q19);
+    let k35 = ::libm::sin(q20);
+    let k36 = ::libm::sin(q8);
+    let k37 = ::libm::cos(q16);
+    let k38 = ::libm::cos(q20);
+    let k39 = ::libm::sin(q19);
+    out[0] = (m18 * l2 * l5 * u2 * u5 * k0 * k1 + m18 * l11 * l13 * u11 * u13 * k2 * k3
+        + m19 * l4 * l14 * u4 * u14 * k4 * k5 - m17 * l2 * u0 * u2 * k6
+        + 0.5 * m12 * l4 * l4 * u4 * u4 - m16 * l16 * u0 * u16 * k7
+        - m11 * l1 * u0 * u1 * k8 + m18 * l1 * l16 * u1 * u16 * k7 * k8
+        + m10 * l2 * l6 * u2 * u6 * k9 * k6 + m19 * l4 * l8 * u4 * u8 * k10 * k4
+        + m13 * l1 * l3 * u1 * u3 * k11 * k12 + m15 * l9 * l11 * u9 * u11 * k13 * k14
+        + m20 * l2 * l14 * u2 * u14 * k6 * k15 + m20 * l14 * l18 * u14 * u18 * k16 * k15
+        + m20 * l3 * l17 * u3 * u17 * k17 * k18 - m12 * l10 * u0 * u10 * k19)
+        + (m7 * l3 * l4 * u3 * u4 * k11 * k4 + m20 * l7 * l15 * u7 * u15 * k20 * k21
+            + m8 * l1 * l3 * u1 * u3 * k17 * k8 + m9 * l2 * l7 * u2 * u7 * k20 * k6
+            + m7 * l1 * l2 * u1 * u2 * k6 * k8 + m19 * l14 * l17 * u14 * u17 * k22 * k5
+            + m9 * l6 * l9 * u6 * u9 * k23 * k24 + m8 * l4 * l5 * u4 * u5 * k1 * k4
+            + m12 * l1 * l4 * u1 * u4 * k8 * k25 + m20 * l6 * l10 * u6 * u10 * k24 * k26
+            - m14 * l14 * u0 * u14 * k15 + m16 * l10 * l16 * u10 * u16 * k7 * k19
+            + m19 * l3 * l18 * u3 * u18 * k11 * k27 + m7 * l1 * l7 * u1 * u7 * k28 * k12
+            + m19 * l2 * l18 * u2 * u18 * k6 * k16 + m18 * l5 * l7 * u5 * u7 * k20 * k29)
+        + (m19 * l2 * l8 * u2 * u8 * k0 * k10 + m16 * l2 * l12 * u2 * u12 * k6 * k30
+            + m20 * l4 * l14 * u4 * u14 * k4 * k5 + m18 * l3 * l15 * u3 * u15 * k17 * k21
+            + m17 * l3 * l10 * u3 * u10 * k11 * k26
+            + m19 * l10 * l18 * u10 * u18 * k27 * k26
+            + m16 * l9 * l14 * u9 * u14 * k23 * k5 + m10 * l1 * l10 * u1 * u10 * k19 * k8
+            + m9 * l7 * l9 * u7 * u9 * k20 * k14 + m20 * l1 * l13 * u1 * u13 * k2 * k12
+            + m15 * l12 * l13 * u12 * u13 * k2 * k31
+            + m17 * l1 * l10 * u1 * u10 * k19 * k8 + m13 * l1 * l10 * u1 * u10 * k19 * k8
+            + m20 * l2 * l7 * u2 * u7 * k0 * k28 + m13 * l6 * l13 * u6 * u13 * k2 * k24
+            + m20 * l10 * l15 * u10 * u15 * k32 * k26)
+        + (m11 * l1 * l3 * u1 * u3 * k11 * k12 + m6 * l3 * l6 * u3 * u6 * k11 * k24
+            + m18 * l7 * l13 * u7 * u13 * k20 * k33
+            + m17 * l6 * l15 * u6 * u15 * k24 * k32 + m17 * l1 * l5 * u1 * u5 * k1 * k12
+            + m15 * l4 * l13 * u4 * u13 * k33 * k25
+            + m20 * l1 * l14 * u1 * u14 * k5 * k12
+            + m18 * l1 * l10 * u1 * u10 * k12 * k26
+            + m20 * l10 * l18 * u10 * u18 * k27 * k26
+            + m19 * l3 * l8 * u3 * u8 * k11 * k10 + m20 * l5 * l11 * u5 * u11 * k1 * k3
+            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k22 * k26
+            + m15 * l14 * l15 * u14 * u15 * k21 * k15
+            + m11 * l2 * l5 * u2 * u5 * k6 * k29 + 0.5 * m20 * u0 * u0)
+        + (m10 * l4 * l7 * u4 * u7 * k28 * k4 + m20 * l13 * l19 * u13 * u19 * k2 * k34
+            + m20 * l11 * l20 * u11 * u20 * k13 * k35
+            + m20 * l12 * l15 * u12 * u15 * k30 * k21
+            + m15 * l5 * l8 * u5 * u8 * k29 * k36 + m12 * l2 * l9 * u2 * u9 * k23 * k0
+            + m12 * l3 * l11 * u3 * u11 * k13 * k17
+            + m18 * l13 * l14 * u13 * u14 * k33 * k15
+            + m8 * l1 * l8 * u1 * u8 * k10 * k12 + m18 * l4 * l18 * u4 * u18 * k4 * k27
+            + m18 * l12 * l13 * u12 * u13 * k2 * k31 + m4 * l1 * l2 * u1 * u2 * k0 * k12
+            + m13 * l11 * l13 * u11 * u13 * k13 * k33
+            + m15 * l1 * l13 * u1 * u13 * k33 * k8 - m9 * l2 * u0 * u2 * k6
+            + m15 * l12 * l15 * u12 * u15 * k31 * k32)
+        + (m18 * l14 * l15 * u14 * u15 * k21 * k15
+            + m20 * l5 * l10 * u5 * u10 * k19 * k29 - m18 * l4 * u0 * u4 * k25
+            + m20 * l9 * l17 * u9 * u17 * k18 * k14 + m16 * l1 * l8 * u1 * u8 * k10 * k12
+            + m16 * l2 * l9 * u2 * u9 * k23 * k0 + m18 * l4 * l13 * u4 * u13 * k33 * k25
+            - m17 * l14 * u0 * u14 * k15 + m15 * l5 * l10 * u5 * u10 * k19 * k29
+            - m6 * l2 * u0 * u2 * k6 + m15 * l4 * l9 * u4 * u9 * k23 * k4
+            + m18 * l7 * l17 * u7 * u17 * k20 * k18
+            + m10 * l8 * l10 * u8 * u10 * k19 * k36
+            + m15 * l8 * l10 * u8 * u10 * k19 * k36 + m13 * l5 * l8 * u5 * u8 * k10 * k1
+            + 0.5 * m10 * u0 * u0)
+        + (-(m2 * l1 * u0 * u1 * k8) + m7 * l2 * l5 * u2 * u5 * k0 * k1
+            - m8 * l7 * u0 * u7 * k20 + m19 * l11 * l13 * u11 * u13 * k13 * k33
+            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k1 * k3
+            + m14 * l2 * l13 * u2 * u13 * k33 * k6 + m10 * l1 * l7 * u1 * u7 * k28 * k12
+            + m18 * l5 * l17 * u5 * u17 * k18 * k29
+            + m17 * l9 * l11 * u9 * u11 * k13 * k14 + m7 * l2 * l7 * u2 * u7 * k0 * k28
+            + m9 * l1 * l8 * u1 * u8 * k8 * k36 + m17 * l3 * l17 * u3 * u17 * k11 * k22
+            + m13 * l2 * l10 * u2 * u10 * k0 * k26 - m10 * l10 * u0 * u10 * k19
+            + m16 * l4 * l14 * u4 * u14 * k25 * k15)
+        + (m18 * l6 * l16 * u6 * u16 * k9 * k7 + m20 * l13 * l17 * u13 * u17 * k33 * k18
+            + m9 * l1 * l5 * u1 * u5 * k8 * k29 - m9 * l1 * u0 * u1 * k8
+            + m19 * l8 * l10 * u8 * u10 * k10 * k26
+            + m17 * l6 * l12 * u6 * u12 * k9 * k30 + m4 * l1 * l3 * u1 * u3 * k17 * k8
+            + m15 * l3 * l7 * u3 * u7 * k11 * k28 + m15 * l6 * l14 * u6 * u14 * k9 * k15
+            + m17 * l2 * l16 * u2 * u16 * k0 * k37 + 0.5 * m5 * l4 * l4 * u4 * u4
+            + m19 * l13 * l19 * u13 * u19 * k2 * k34
+            + m18 * l10 * l11 * u10 * u11 * k13 * k19
+            + m13 * l5 * l13 * u5 * u13 * k1 * k2 - m16 * l13 * u0 * u13 * k33
+            + m4 * l3 * l4 * u3 * u4 * k11 * k4)
+        + (m18 * l4 * l11 * u4 * u11 * k4 * k3 + m14 * l1 * l4 * u1 * u4 * k8 * k25
+            + m12 * l1 * l9 * u1 * u9 * k23 * k12 + m7 * l5 * l6 * u5 * u6 * k9 * k29
+            + m11 * l4 * l6 * u4 * u6 * k9 * k25 + m13 * l7 * l13 * u7 * u13 * k28 * k2
+            + m16 * l2 * l16 * u2 * u16 * k0 * k37 + m15 * l4 * l10 * u4 * u10 * k4 * k26
+            + m9 * l3 * l4 * u3 * u4 * k17 * k25 + m16 * l6 * l12 * u6 * u12 * k9 * k30
+            - m16 * l11 * u0 * u11 * k13 + m20 * l1 * l20 * u1 * u20 * k38 * k12
+            - m17 * l4 * u0 * u4 * k25 + m14 * l2 * l12 * u2 * u12 * k6 * k30
+            + m5 * l2 * l5 * u2 * u5 * k0 * k1 + m7 * l4 * l7 * u4 * u7 * k20 * k25)
+        + (m16 * l13 * l15 * u13 * u15 * k33 * k21 + m12 * l2 * l7 * u2 * u7 * k0 * k28
+            + m20 * l3 * l14 * u3 * u14 * k11 * k5 + m15 * l6 * l8 * u6 * u8 * k10 * k24
+            + m18 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l9 * l11 * u9 * u11 * k23 * k3
+            - m18 * l10 * u0 * u10 * k19 + m20 * l8 * l14 * u8 * u14 * k36 * k15
+            + m20 * l7 * l10 * u7 * u10 * k20 * k19
+            + m18 * l4 * l17 * u4 * u17 * k18 * k25
+            + m15 * l5 * l10 * u5 * u10 * k1 * k26 + m9 * l1 * l2 * u1 * u2 * k0 * k12
+            + m19 * l4 * l10 * u4 * u10 * k4 * k26
+            + m15 * l11 * l15 * u11 * u15 * k13 * k21
+            + m14 * l5 * l11 * u5 * u11 * k13 * k29 - m20 * l1 * u0 * u1 * k8)
+        + (m20 * l3 * l10 * u3 * u10 * k17 * k19 + m20 * l1 * l16 * u1 * u16 * k37 * k12
+            + m12 * l1 * l11 * u1 * u11 * k13 * k8 + m17 * l1 * l8 * u1 * u8 * k10 * k12
+            + m15 * l4 * l5 * u4 * u5 * k25 * k29 + m18 * l2 * l14 * u2 * u14 * k0 * k5
+            - m1 * l1 * u0 * u1 * k8 + m19 * l6 * l17 * u6 * u17 * k22 * k24
+            + m19 * l8 * l15 * u8 * u15 * k10 * k32
+            + m15 * l13 * l14 * u13 * u14 * k33 * k15
+            + m13 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l2 * l13 * u2 * u13 * k0 * k2
+            + m20 * l2 * l18 * u2 * u18 * k6 * k16
+            + m17 * l4 * l10 * u4 * u10 * k19 * k25
+            + m20 * l19 * l20 * u19 * u20 * k34 * k38
+            + m19 * l8 * l10 * u8 * u10 * k19 * k36)
+        + (m12 * l6 * l11 * u6 * u11 * k24 * k3 + m17 * l11 * l16 * u11 * u16 * k37 * k3
+            + m16 * l10 * l15 * u10 * u15 * k32 * k26
+            + m17 * l15 * l17 * u15 * u17 * k22 * k32
+            + m14 * l2 * l11 * u2 * u11 * k0 * k3 + m11 * l3 * l4 * u3 * u4 * k17 * k25
+            + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k30 * k8
+            + m19 * l10 * l12 * u10 * u12 * k30 * k19
+            + m19 * l16 * l17 * u16 * u17 * k7 * k18
+            + m14 * l1 * l8 * u1 * u8 * k10 * k12
+            + m16 * l14 * l16 * u14 * u16 * k7 * k15
+            + m19 * l2 * l16 * u2 * u16 * k0 * k37 + m12 * l2 * l9 * u2 * u9 * k6 * k14
+            - m10 * l7 * u0 * u7 * k20 + m15 * l5 * l7 * u5 * u7 * k20 * k29)
+        + (m2 * l1 * l2 * u1 * u2 * k6 * k8 + 0.5 * m17 * l8 * l8 * u8 * u8
+            + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k16
+            + m20 * l1 * l7 * u1 * u7 * k28 * k12 + m19 * l3 * l16 * u3 * u16 * k17 * k7
+            + m8 * l7 * l8 * u7 * u8 * k10 * k28 + m15 * l2 * l14 * u2 * u14 * k6 * k15
+            + m18 * l5 * l18 * u5 * u18 * k1 * k27 + m7 * l1 * l5 * u1 * u5 * k8 * k29
+            + m18 * l12 * l16 * u12 * u16 * k30 * k7
+            + m20 * l17 * l19 * u17 * u19 * k22 * k34 + m20 * l1 * l2 * u1 * u2 * k6 * k8
+            + 0.5 * m15 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k0 * k24
+            + m14 * l10 * l12 * u10 * u12 * k30 * k19)
+        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k0 * k22
+            + m14 * l7 * l12 * u7 * u12 * k28 * k31 + 0.5 * m11 * l4 * l4 * u4 * u4
+            + m20 * l9 * l18 * u9 * u18 * k23 * k27 + m15 * l2 * l8 * u2 * u8 * k6 * k36
+            - m5 * l5 * u0 * u5 * k29 + m14 * l3 * l6 * u3 * u6 * k9 * k17
+            + m17 * l4 * l16 * u4 * u16 * k7 * k25
+            + m16 * l8 * l13 * u8 * u13 * k33 * k36 + m12 * l2 * l6 * u2 * u6 * k9 * k6
+            + m20 * l5 * l6 * u5 * u6 * k1 * k24 + m13 * l5 * l8 * u5 * u8 * k29 * k36
+            + m11 * l4 * l8 * u4 * u8 * k10 * k4 - m12 * l4 * u0 * u4 * k25
+            + m20 * l11 * l19 * u11 * u19 * k34 * k3)
+        + (m19 * l6 * l10 * u6 * u10 * k9 * k19 + m6 * l4 * l6 * u4 * u6 * k24 * k4
+            + m16 * l3 * l4 * u3 * u4 * k11 * k4 + m13 * l5 * l13 * u5 * u13 * k33 * k29
+            + m19 * l11 * l15 * u11 * u15 * k13 * k21
+            + m12 * l8 * l12 * u8 * u12 * k30 * k36
+            + m12 * l8 * l10 * u8 * u10 * k19 * k36 + m14 * l2 * l4 * u2 * u4 * k0 * k4
+            + m13 * l2 * l8 * u2 * u8 * k6 * k36 + m13 * l5 * l6 * u5 * u6 * k9 * k29
+            + m11 * l9 * l10 * u9 * u10 * k23 * k26 + m14 * l7 * l9 * u7 * u9 * k20 * k14
+            - m18 * l12 * u0 * u12 * k30 + m20 * l3 * l20 * u3 * u20 * k11 * k38
+            + m19 * l6 * l7 * u6 * u7 * k9 * k20 + m18 * l1 * l14 * u1 * u14 * k5 * k12)
+        + (m20 * l1 * l5 * u1 * u5 * k1 * k12 + m19 * l8 * l9 * u8 * u9 * k23 * k10
+            + m19 * l8 * l19 * u8 * u19 * k39 * k36 + m8 * l2 * l3 * u2 * u3 * k11 * k0
+            + m7 * l5 * l7 * u5 * u7 * k20 * k29 + m20 * l7 * l14 * u7 * u14 * k20 * k15
+            + m16 * l9 * l12 * u9 * u12 * k23 * k31
+            + m16 * l1 * l14 * u1 * u14 * k5 * k12 + m14 * l1 * l10 * u1 * u10 * k19 * k8
+            + m19 * l1 * l5 * u1 * u5 * k1 * k12 + m20 * l2 * l15 * u2 * u15 * k0 * k32
+            + m11 * l2 * l3 * u2 * u3 * k11 * k0 + 0.5 * m15 * l2 * l2 * u2 * u2
+            + m14 * l4 * l8 * u4 * u8 * k10 * k4 + m6 * l1 * l2 * u1 * u2 * k0 * k12
+            + m20 * l8 * l20 * u8 * u20 * k35 * k36)
+        + (m18 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l5 * l20 * u5 * u20 * k35 * k29
+            + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k8 * k25
+            + m18 * l13 * l16 * u13 * u16 * k2 * k37
+            + m19 * l8 * l13 * u8 * u13 * k33 * k36 - m12 * l6 * u0 * u6 * k9
+            + m11 * l2 * l11 * u2 * u11 * k0 * k3 - m17 * l11 * u0 * u11 * k13
+            + m19 * l4 * l15 * u4 * u15 * k21 * k25 + m15 * l2 * l14 * u2 * u14 * k0 * k5
+            + m17 * l13 * l15 * u13 * u15 * k33 * k21 + 0.5 * m7 * l3 * l3 * u3 * u3
+            + m20 * l7 * l13 * u7 * u13 * k28 * k2
+            + m18 * l9 * l15 * u9 * u15 * k21 * k14
+            + m16 * l10 * l16 * u10 * u16 * k37 * k26)
+        + (m16 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m13 * l7 * l7 * u7 * u7
+            + m17 * l5 * l9 * u5 * u9 * k14 * k29
+            + m20 * l13 * l18 * u13 * u18 * k33 * k16 + m5 * l1 * l3 * u1 * u3 * k17 * k8
+            + m17 * l3 * l16 * u3 * u16 * k11 * k37
+            + m10 * l7 * l10 * u7 * u10 * k20 * k19
+            + m14 * l9 * l11 * u9 * u11 * k23 * k3 + m12 * l1 * l6 * u1 * u6 * k9 * k8
+            + m11 * l1 * l4 * u1 * u4 * k8 * k25 + m16 * l8 * l9 * u8 * u9 * k14 * k36
+            + m17 * l1 * l12 * u1 * u12 * k31 * k12
+            + m15 * l3 * l10 * u3 * u10 * k11 * k26
+            + m20 * l1 * l19 * u1 * u19 * k39 * k8 + m4 * l3 * l4 * u3 * u4 * k17 * k25
+            + m18 * l4 * l12 * u4 * u12 * k31 * k4)
+        + (m20 * l1 * l11 * u1 * u11 * k3 * k12 + m16 * l4 * l16 * u4 * u16 * k37 * k4
+            + m12 * l6 * l8 * u6 * u8 * k10 * k24 + m18 * l9 * l18 * u9 * u18 * k23 * k27
+            + m8 * l1 * l7 * u1 * u7 * k20 * k8 + m13 * l8 * l12 * u8 * u12 * k30 * k36
+            - m15 * l11 * u0 * u11 * k13 + m15 * l1 * l9 * u1 * u9 * k23 * k12
+            + m11 * l6 * l7 * u6 * u7 * k28 * k24 + 0.5 * m7 * l2 * l2 * u2 * u2
+            + m14 * l2 * l9 * u2 * u9 * k6 * k14 - m18 * l13 * u0 * u13 * k33
+            + m14 * l5 * l10 * u5 * u10 * k19 * k29
+            + m18 * l11 * l17 * u11 * u17 * k13 * k18
+            + m15 * l1 * l13 * u1 * u13 * k2 * k12 + m14 * l2 * l7 * u2 * u7 * k20 * k6)
+        + (m13 * l3 * l6 * u3 * u6 * k9 * k17 + 0.5 * m9 * l1 * l1 * u1 * u1
+            + m19 * l1 * l17 * u1 * u17 * k8 * k18
+            + m20 * l17 * l19 * u17 * u19 * k39 * k18
+            + m19 * l3 * l16 * u3 * u16 * k11 * k37
+            + m17 * l14 * l16 * u14 * u16 * k7 * k15
+            + m17 * l4 * l5 * u4 * u5 * k25 * k29 + m8 * l3 * l8 * u3 * u8 * k11 * k10
+            + m17 * l10 * l16 * u10 * u16 * k7 * k19 + m3 * l1 * l2 * u1 * u2 * k6 * k8
+            + m19 * l4 * l16 * u4 * u16 * k37 * k4 + 0.5 * m14 * l6 * l6 * u6 * u6
+            + 0.5 * m12 * l11 * l11 * u11 * u11 + m18 * l17 * l18 * u17 * u18 * k16 * k18
+            + 0.5 * m14 * l1 * l1 * u1 * u1 + m11 * l7 * l11 * u7 * u11 * k13 * k20)
+        + (m14 * l6 * l14 * u6 * u14 * k9 * k15 + m20 * l5 * l13 * u5 * u13 * k1 * k2
+            + m18 * l10 * l13 * u10 * u13 * k33 * k19
+            + m13 * l2 * l9 * u2 * u9 * k23 * k0 + m8 * l2 * l7 * u2 * u7 * k0 * k28
+            + m7 * l4 * l5 * u4 * u5 * k25 * k29 + m20 * l2 * l5 * u2 * u5 * k6 * k29
+            + m5 * l1 * l5 * u1 * u5 * k8 * k29 - m8 * l3 * u0 * u3 * k17
+            + 0.5 * m16 * l4 * l4 * u4 * u4 + m15 * l11 * l13 * u11 * u13 * k13 * k33
+            + m16 * l12 * l14 * u12 * u14 * k31 * k5
+            + m15 * l2 * l15 * u2 * u15 * k6 * k21 + m20 * l8 * l11 * u8 * u11 * k10 * k3
+            + 0.5 * m13 * l1 * l1 * u1 * u1 + m14 * l2 * l10 * u2 * u10 * k6 * k19)
+        + (m9 * l3 * l4 * u3 * u4 * k11 * k4 + m13 * l9 * l10 * u9 * u10 * k19 * k14
+            + m20 * l10 * l15 * u10 * u15 * k21 * k19
+            + m19 * l3 * l6 * u3 * u6 * k9 * k17 - m18 * l7 * u0 * u7 * k20
+            + m19 * l17 * l19 * u17 * u19 * k39 * k18
+            + m19 * l3 * l6 * u3 * u6 * k11 * k24 + m15 * l8 * l11 * u8 * u11 * k10 * k3
+            + m15 * l8 * l12 * u8 * u12 * k30 * k36 + m18 * l1 * l5 * u1 * u5 * k8 * k29
+            + m10 * l2 * l7 * u2 * u7 * k20 * k6 + m12 * l1 * l11 * u1 * u11 * k3 * k12
+            + m8 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l3 * l9 * u3 * u9 * k23 * k11
+            - m12 * l8 * u0 * u8 * k36 + m18 * l10 * l11 * u10 * u11 * k3 * k26)
+        + (m20 * l1 * l11 * u1 * u11 * k13 * k8 + m18 * l16 * l18 * u16 * u18 * k7 * k16
+            + m19 * l11 * l16 * u11 * u16 * k37 * k3
+            + m17 * l7 * l16 * u7 * u16 * k20 * k7 + m9 * l3 * l6 * u3 * u6 * k11 * k24
+            + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k33 * k8
+            - m2 * l2 * u0 * u2 * k6 + m15 * l1 * l6 * u1 * u6 * k9 * k8
+            + m15 * l9 * l13 * u9 * u13 * k33 * k14
+            + m20 * l4 * l10 * u4 * u10 * k4 * k26 + m13 * l3 * l13 * u3 * u13 * k11 * k2
+            + m5 * l1 * l5 * u1 * u5 * k1 * k12 + m17 * l1 * l12 * u1 * u12 * k30 * k8
+            + m20 * l1 * l9 * u1 * u9 * k8 * k14 + m13 * l3 * l9 * u3 * u9 * k17 * k14)
+        + (m11 * l2 * l9 * u2 * u9 * k23 * k0 + m6 * l4 * l5 * u4 * u5 * k1 * k4
+            + m15 * l4 * l12 * u4 * u12 * k31 * k4
+            + m10 * l3 * l10 * u3 * u10 * k11 * k26
+            + m19 * l6 * l12 * u6 * u12 * k9 * k30 + m8 * l6 * l7 * u6 * u7 * k28 * k24
+            + m13 * l7 * l12 * u7 * u12 * k28 * k31 + m8 * l5 * l6 * u5 * u6 * k1 * k24
+            + m16 * l2 * l13 * u2 * u13 * k33 * k6
+            + m19 * l7 * l18 * u7 * u18 * k20 * k16
+            + m14 * l3 * l11 * u3 * u11 * k13 * k17
+            + m16 * l2 * l15 * u2 * u15 * k6 * k21
+            + m17 * l8 * l10 * u8 * u10 * k19 * k36
+            + m17 * l8 * l15 * u8 * u15 * k10 * k32 + m10 * l3 * l6 * u3 * u6 * k9 * k17
+            + m20 * l2 * l17 * u2 * u17 * k6 * k18)
+        + (m20 * l8 * l9 * u8 * u9 * k23 * k10 + m20 * l14 * l20 * u14 * u20 * k5 * k38
+            + m13 * l7 * l13 * u7 * u13 * k20 * k33 + 0.5 * m6 * l1 * l1 * u1 * u1
+            + m20 * l12 * l20 * u12 * u20 * k31 * k38
+            + m20 * l15 * l17 * u15 * u17 * k21 * k18
+            + m15 * l2 * l3 * u2 * u3 * k11 * k0 + m19 * l1 * l2 * u1 * u2 * k6 * k8
+            + m10 * l7 * l10 * u7 * u10 * k28 * k26 + m18 * l2 * l16 * u2 * u16 * k6 * k7
+            + m15 * l2 * l12 * u2 * u12 * k0 * k31 + m6 * l4 * l6 * u4 * u6 * k9 * k25
+            + 0.5 * m18 * l9 * l9 * u9 * u9 + m16 * l12 * l15 * u12 * u15 * k31 * k32
+            + m18 * l14 * l17 * u14 * u17 * k18 * k15
+            + m17 * l6 * l10 * u6 * u10 * k9 * k19)
+        + (m17 * l14 * l16 * u14 * u16 * k37 * k5 + m13 * l5 * l6 * u5 * u6 * k1 * k24
+            + m20 * l3 * l4 * u3 * u4 * k11 * k4 + m18 * l6 * l8 * u6 * u8 * k10 * k24
+            + m8 * l4 * l5 * u4 * u5 * k25 * k29 + m6 * l4 * l5 * u4 * u5 * k25 * k29
+            + m10 * l2 * l8 * u2 * u8 * k0 * k10 + m15 * l3 * l6 * u3 * u6 * k9 * k17
+            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k31 * k26
+            + m16 * l12 * l16 * u12 * u16 * k37 * k31
+            + m17 * l6 * l13 * u6 * u13 * k9 * k33 + m6 * l3 * l6 * u3 * u6 * k9 * k17
+            + m15 * l3 * l14 * u3 * u14 * k17 * k15
+            + m17 * l9 * l12 * u9 * u12 * k30 * k14
+            + m19 * l9 * l16 * u9 * u16 * k23 * k37)
+        + (m16 * l5 * l11 * u5 * u11 * k1 * k3 + m19 * l11 * l17 * u11 * u17 * k13 * k18
+            + m19 * l3 * l11 * u3 * u11 * k11 * k3 - m11 * l8 * u0 * u8 * k36
+            + m20 * l14 * l15 * u14 * u15 * k5 * k32 + m18 * l5 * l8 * u5 * u8 * k10 * k1
+            + m18 * l2 * l9 * u2 * u9 * k6 * k14 + m15 * l4 * l9 * u4 * u9 * k14 * k25
+            - m20 * l17 * u0 * u17 * k18 + m20 * l1 * l8 * u1 * u8 * k10 * k12
+            + m10 * l1 * l4 * u1 * u4 * k4 * k12 + m7 * l6 * l7 * u6 * u7 * k9 * k20
+            + m13 * l10 * l13 * u10 * u13 * k33 * k19
+            + m20 * l6 * l13 * u6 * u13 * k2 * k24 + m16 * l1 * l7 * u1 * u7 * k28 * k12
+            + m13 * l1 * l8 * u1 * u8 * k8 * k36)
+        + (m15 * l5 * l12 * u5 * u12 * k1 * k31 + m20 * l8 * l17 * u8 * u17 * k10 * k22
+            - m20 * l11 * u0 * u11 * k13 + m15 * l4 * l7 * u4 * u7 * k28 * k4
+            + m20 * l1 * l10 * u1 * u10 * k19 * k8 + m20 * l4 * l6 * u4 * u6 * k9 * k25
+            + m20 * l6 * l19 * u6 * u19 * k39 * k9
+            + m20 * l13 * l20 * u13 * u20 * k2 * k38 + m8 * l1 * l4 * u1 * u4 * k4 * k12
+            + m15 * l5 * l14 * u5 * u14 * k29 * k15 + m11 * l4 * l7 * u4 * u7 * k28 * k4
+            + 0.5 * m6 * l2 * l2 * u2 * u2 + m17 * l13 * l17 * u13 * u17 * k33 * k18
+            + m14 * l5 * l6 * u5 * u6 * k9 * k29 + m15 * l8 * l13 * u8 * u13 * k10 * k2
+            + m17 * l4 * l6 * u4 * u6 * k24 * k4)
+        + (m18 * l13 * l16 * u13 * u16 * k33 * k7 + m19 * l2 * l19 * u2 * u19 * k39 * k6
+            + m12 * l5 * l10 * u5 * u10 * k1 * k26
+            + m13 * l9 * l12 * u9 * u12 * k23 * k31
+            + m18 * l13 * l18 * u13 * u18 * k2 * k27
+            + m10 * l5 * l9 * u5 * u9 * k14 * k29 + m13 * l2 * l4 * u2 * u4 * k6 * k25
+            + m10 * l3 * l5 * u3 * u5 * k17 * k29 + m10 * l3 * l8 * u3 * u8 * k17 * k36
+            + m16 * l8 * l9 * u8 * u9 * k23 * k10 + m3 * l2 * l3 * u2 * u3 * k6 * k17
+            + m17 * l11 * l14 * u11 * u14 * k5 * k3
+            + m20 * l5 * l18 * u5 * u18 * k1 * k27
+            + m20 * l3 * l15 * u3 * u15 * k17 * k21 + m16 * l2 * l11 * u2 * u11 * k0 * k3
+            + m8 * l1 * l5 * u1 * u5 * k1 * k12)
+        + (m20 * l5 * l12 * u5 * u12 * k30 * k29 + m20 * l7 * l14 * u7 * u14 * k28 * k5
+            + m17 * l3 * l17 * u3 * u17 * k17 * k18 + m16 * l6 * l7 * u6 * u7 * k28 * k24
+            + m15 * l10 * l15 * u10 * u15 * k32 * k26
+            + m20 * l16 * l18 * u16 * u18 * k7 * k16
+            + m19 * l6 * l11 * u6 * u11 * k24 * k3 + m14 * l2 * l6 * u2 * u6 * k0 * k24
+            + m12 * l4 * l9 * u4 * u9 * k23 * k4 + m14 * l2 * l11 * u2 * u11 * k13 * k6
+            - m17 * l9 * u0 * u9 * k14 + m16 * l5 * l6 * u5 * u6 * k1 * k24
+            + m19 * l8 * l14 * u8 * u14 * k10 * k5 + m10 * l8 * l9 * u8 * u9 * k14 * k36
+            + m12 * l4 * l11 * u4 * u11 * k4 * k3 + 0.5 * m16 * l5 * l5 * u5 * u5)
+        + (m18 * l15 * l16 * u15 * u16 * k21 * k7
+            + m19 * l10 * l13 * u10 * u13 * k33 * k19
+            + m13 * l9 * l10 * u9 * u10 * k23 * k26 + 0.5 * m18 * l10 * l10 * u10 * u10
+            + m19 * l2 * l15 * u2 * u15 * k0 * k32
+            + m13 * l6 * l10 * u6 * u10 * k24 * k26
+            + m15 * l3 * l12 * u3 * u12 * k17 * k30
+            + m18 * l7 * l10 * u7 * u10 * k28 * k26 + m13 * l7 * l9 * u7 * u9 * k23 * k28
+            + m16 * l10 * l13 * u10 * u13 * k2 * k26 + m5 * l1 * l3 * u1 * u3 * k11 * k12
+            + m18 * l17 * l18 * u17 * u18 * k22 * k27
+            + m16 * l3 * l10 * u3 * u10 * k11 * k26
+            + m16 * l7 * l10 * u7 * u10 * k20 * k19 + m19 * l2 * l9 * u2 * u9 * k23 * k0
+            + m18 * l9 * l14 * u9 * u14 * k23 * k5)
+        + (m13 * l3 * l13 * u3 * u13 * k33 * k17 + m15 * l6 * l9 * u6 * u9 * k23 * k24
+            + m19 * l3 * l19 * u3 * u19 * k11 * k34 + m12 * l5 * l7 * u5 * u7 * k20 * k29
+            - m11 * l10 * u0 * u10 * k19 + m6 * l3 * l5 * u3 * u5 * k17 * k29
+            + m20 * l6 * l10 * u6 * u10 * k9 * k19 + m17 * l2 * l11 * u2 * u11 * k13 * k6
+            + m18 * l4 * l6 * u4 * u6 * k24 * k4 + m8 * l3 * l5 * u3 * u5 * k11 * k1
+            + m16 * l7 * l16 * u7 * u16 * k20 * k7 + m11 * l6 * l8 * u6 * u8 * k9 * k36
+            + m20 * l15 * l20 * u15 * u20 * k38 * k32 + m10 * l2 * l4 * u2 * u4 * k0 * k4
+            + m16 * l3 * l13 * u3 * u13 * k11 * k2 + m20 * l1 * l3 * u1 * u3 * k11 * k12)
+        + (m20 * l1 * l17 * u1 * u17 * k22 * k12
+            + m19 * l12 * l18 * u12 * u18 * k30 * k16
+            + m15 * l3 * l4 * u3 * u4 * k11 * k4 - m16 * l1 * u0 * u1 * k8
+            + m19 * l2 * l16 * u2 * u16 * k6 * k7 + m17 * l1 * l2 * u1 * u2 * k6 * k8
+            + m18 * l1 * l8 * u1 * u8 * k8 * k36 + m18 * l7 * l8 * u7 * u8 * k20 * k36
+            + m17 * l7 * l12 * u7 * u12 * k20 * k30
+            + m15 * l7 * l11 * u7 * u11 * k13 * k20 - m16 * l10 * u0 * u10 * k19
+            + m18 * l2 * l3 * u2 * u3 * k6 * k17 + 0.5 * m3 * l3 * l3 * u3 * u3
+            + m9 * l5 * l8 * u5 * u8 * k10 * k1 + m7 * l2 * l6 * u2 * u6 * k9 * k6
+            + 0.5 * m16 * l6 * l6 * u6 * u6)
+        + (-(m19 * l6 * u0 * u6 * k9) + m20 * l1 * l18 * u1 * u18 * k8 * k16
+            + m5 * l1 * l2 * u1 * u2 * k0 * k12 - m15 * l7 * u0 * u7 * k20
+            + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k17 * k14
+            + m18 * l7 * l11 * u7 * u11 * k28 * k3 + m15 * l2 * l12 * u2 * u12 * k6 * k30
+            + m14 * l2 * l8 * u2 * u8 * k6 * k36 + m20 * l6 * l14 * u6 * u14 * k9 * k15
+            + m14 * l5 * l13 * u5 * u13 * k1 * k2 + m9 * l4 * l9 * u4 * u9 * k14 * k25
+            + m18 * l15 * l17 * u15 * u17 * k21 * k18
+            + m11 * l3 * l8 * u3 * u8 * k17 * k36 + m6 * l2 * l3 * u2 * u3 * k6 * k17
+            + m20 * l5 * l19 * u5 * u19 * k39 * k29)
+        + (m17 * l10 * l11 * u10 * u11 * k3 * k26 + m13 * l1 * l4 * u1 * u4 * k4 * k12
+            + m20 * l3 * l12 * u3 * u12 * k17 * k30 - m8 * l6 * u0 * u6 * k9
+            + m16 * l2 * l8 * u2 * u8 * k6 * k36 + m18 * l5 * l6 * u5 * u6 * k1 * k24
+            + m15 * l1 * l9 * u1 * u9 * k8 * k14 + m20 * l2 * l8 * u2 * u8 * k0 * k10
+            - m20 * l5 * u0 * u5 * k29 + m13 * l2 * l9 * u2 * u9 * k6 * k14
+            + m18 * l9 * l12 * u9 * u12 * k30 * k14 + m10 * l5 * l9 * u5 * u9 * k23 * k1
+            + m19 * l4 * l11 * u4 * u11 * k13 * k25 + m7 * l2 * l4 * u2 * u4 * k6 * k25
+            + m17 * l7 * l13 * u7 * u13 * k20 * k33
+            + m18 * l6 * l10 * u6 * u10 * k9 * k19)
+        + (-(m9 * l8 * u0 * u8 * k36) + m19 * l6 * l19 * u6 * u19 * k39 * k9
+            + m17 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m2 * u0 * u0
+            + m18 * l1 * l11 * u1 * u11 * k13 * k8 - m17 * l17 * u0 * u17 * k18
+            + m17 * l4 * l5 * u4 * u5 * k1 * k4 + m18 * l3 * l13 * u3 * u13 * k33 * k17
+            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k11 * k4
+            + m8 * l1 * l2 * u1 * u2 * k6 * k8 + m20 * l14 * l20 * u14 * u20 * k35 * k15
+            + m15 * l3 * l12 * u3 * u12 * k11 * k31
+            + m15 * l9 * l13 * u9 * u13 * k23 * k2 + m18 * l9 * l16 * u9 * u16 * k7 * k14
+            + m9 * l4 * l8 * u4 * u8 * k10 * k4)
+        + (m13 * l1 * l11 * u1 * u11 * k13 * k8 + m12 * l9 * l11 * u9 * u11 * k23 * k3
+            + m18 * l3 * l6 * u3 * u6 * k9 * k17 + m18 * l6 * l14 * u6 * u14 * k9 * k15
+            + m15 * l2 * l5 * u2 * u5 * k0 * k1 + m19 * l8 * l11 * u8 * u11 * k10 * k3
+            + m16 * l10 * l14 * u10 * u14 * k5 * k26
+            + m19 * l8 * l11 * u8 * u11 * k13 * k36
+            + m17 * l4 * l16 * u4 * u16 * k37 * k4
+            + m14 * l10 * l14 * u10 * u14 * k19 * k15
+            + m17 * l6 * l9 * u6 * u9 * k9 * k14 + m15 * l2 * l13 * u2 * u13 * k0 * k2
+            + m18 * l11 * l15 * u11 * u15 * k13 * k21 + 0.5 * m17 * l2 * l2 * u2 * u2
+            + m11 * l3 * l6 * u3 * u6 * k11 * k24
+            + m20 * l9 * l20 * u9 * u20 * k23 * k38)
+        + (m10 * l4 * l10 * u4 * u10 * k4 * k26 + m13 * l12 * l13 * u12 * u13 * k33 * k30
+            + m18 * l1 * l17 * u1 * u17 * k22 * k12
+            + m19 * l7 * l14 * u7 * u14 * k20 * k15
+            + m19 * l4 * l10 * u4 * u10 * k19 * k25 + 0.5 * m18 * l13 * l13 * u13 * u13
+            + m10 * l3 * l9 * u3 * u9 * k23 * k11 + m19 * l2 * l3 * u2 * u3 * k6 * k17
+            + 0.5 * m20 * l19 * l19 * u19 * u19 + m17 * l7 * l10 * u7 * u10 * k28 * k26
+            + m17 * l5 * l12 * u5 * u12 * k30 * k29
+            + m15 * l8 * l13 * u8 * u13 * k33 * k36
+            + m14 * l6 * l11 * u6 * u11 * k9 * k13 + m7 * l3 * l4 * u3 * u4 * k17 * k25
+            + m16 * l8 * l15 * u8 * u15 * k10 * k32
+            + m16 * l1 * l16 * u1 * u16 * k7 * k8)
+        + (m8 * l2 * l4 * u2 * u4 * k0 * k4 + m16 * l2 * l10 * u2 * u10 * k6 * k19
+            + m13 * l5 * l11 * u5 * u11 * k13 * k29
+            + m17 * l5 * l15 * u5 * u15 * k21 * k29
+            + m19 * l1 * l10 * u1 * u10 * k19 * k8 + m16 * l7 * l9 * u7 * u9 * k23 * k28
+            + m19 * l4 * l5 * u4 * u5 * k25 * k29 + m12 * l8 * l9 * u8 * u9 * k14 * k36
+            + m17 * l6 * l8 * u6 * u8 * k9 * k36 + m11 * l4 * l6 * u4 * u6 * k24 * k4
+            + m13 * l4 * l11 * u4 * u11 * k13 * k25 + m19 * l5 * l11 * u5 * u11 * k1 * k3
+            + 0.5 * m16 * l8 * l8 * u8 * u8 - m3 * l2 * u0 * u2 * k6
+            + m11 * l3 * l10 * u3 * u10 * k11 * k26
+            + m19 * l10 * l17 * u10 * u17 * k22 * k26)
+        + (m17 * l7 * l12 * u7 * u12 * k28 * k31 + m16 * l9 * l15 * u9 * u15 * k23 * k32
+            + m19 * l8 * l12 * u8 * u12 * k30 * k36 + m19 * l1 * l8 * u1 * u8 * k10 * k12
+            + m20 * l12 * l16 * u12 * u16 * k30 * k7
+            + m16 * l1 * l11 * u1 * u11 * k3 * k12 + m10 * l6 * l8 * u6 * u8 * k9 * k36
+            + m20 * l2 * l3 * u2 * u3 * k6 * k17 + m14 * l4 * l13 * u4 * u13 * k33 * k25
+            + m16 * l8 * l11 * u8 * u11 * k10 * k3
+            + m18 * l16 * l17 * u16 * u17 * k7 * k18 - m20 * l13 * u0 * u13 * k33
+            + m5 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l4 * l15 * u4 * u15 * k21 * k25
+            + m18 * l2 * l13 * u2 * u13 * k0 * k2 + m17 * l5 * l9 * u5 * u9 * k23 * k1)
+        + (m16 * l6 * l16 * u6 * u16 * k37 * k24
+            + m20 * l13 * l19 * u13 * u19 * k39 * k33
+            + m15 * l4 * l11 * u4 * u11 * k13 * k25 + m12 * l2 * l7 * u2 * u7 * k20 * k6
+            + m20 * l11 * l15 * u11 * u15 * k3 * k32 + m17 * l2 * l3 * u2 * u3 * k6 * k17
+            + m12 * l5 * l8 * u5 * u8 * k29 * k36 + m11 * l6 * l10 * u6 * u10 * k24 * k26
+            + m13 * l1 * l12 * u1 * u12 * k30 * k8
+            + m15 * l11 * l12 * u11 * u12 * k13 * k30
+            + m19 * l6 * l17 * u6 * u17 * k9 * k18
+            + m18 * l10 * l12 * u10 * u12 * k31 * k26
+            + m20 * l2 * l13 * u2 * u13 * k33 * k6 + 0.5 * m20 * l9 * l9 * u9 * u9
+            + m10 * l4 * l7 * u4 * u7 * k20 * k25
+            + m20 * l9 * l12 * u9 * u12 * k30 * k14)
+        + (-(m16 * l7 * u0 * u7 * k20) + m15 * l5 * l6 * u5 * u6 * k1 * k24
+            + m16 * l6 * l11 * u6 * u11 * k9 * k13 + m10 * l6 * l9 * u6 * u9 * k23 * k24
+            + m17 * l3 * l9 * u3 * u9 * k17 * k14 + m20 * l1 * l17 * u1 * u17 * k8 * k18
+            + m12 * l2 * l4 * u2 * u4 * k6 * k25 + m20 * l9 * l11 * u9 * u11 * k13 * k14
+            + m18 * l1 * l6 * u1 * u6 * k9 * k8 + m17 * l1 * l16 * u1 * u16 * k7 * k8
+            + m15 * l5 * l6 * u5 * u6 * k9 * k29 + m19 * l2 * l3 * u2 * u3 * k11 * k0
+            + m19 * l11 * l13 * u11 * u13 * k2 * k3
+            + m17 * l2 * l17 * u2 * u17 * k6 * k18 + m9 * l2 * l5 * u2 * u5 * k0 * k1
             + 0.5 * m18 * l12 * l12 * u12 * u12)
-        + (m19 * l4 * l11 * u4 * u11 * k23 * k30 + m12 * l1 * l5 * u1 * u5 * k0 * k4
-            + m17 * l4 * l12 * u4 * u12 * k31 * k23
-            + m14 * l4 * l12 * u4 * u12 * k11 * k3 + m15 * l3 * l8 * u3 * u8 * k22 * k27
-            + m14 * l4 * l11 * u4 * u11 * k23 * k30 + m14 * l6 * l9 * u6 * u9 * k28 * k25
-            + m14 * l7 * l10 * u7 * u10 * k26 * k29 + m6 * l2 * l6 * u2 * u6 * k21 * k25
-            + m16 * l5 * l6 * u5 * u6 * k5 * k4 + m13 * l3 * l11 * u3 * u11 * k10 * k2
-            + m18 * l5 * l10 * u5 * u10 * k24 * k29 + m13 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l8 * l9 * u8 * u9 * k8 * k7 + m17 * l14 * l17 * u14 * u17 * k36 * k33
-            + m12 * l3 * l6 * u3 * u6 * k5 * k2)
-        + (m8 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l5 * l16 * u5 * u16 * k24 * k35
-            + m18 * l5 * l12 * u5 * u12 * k24 * k31
-            + m11 * l8 * l11 * u8 * u11 * k27 * k30 + m19 * l1 * l9 * u1 * u9 * k28 * k20
-            + m19 * l7 * l8 * u7 * u8 * k6 * k7 + m14 * l12 * l14 * u12 * u14 * k11 * k13
-            + m17 * l3 * l7 * u3 * u7 * k6 * k2 + m8 * l2 * l6 * u2 * u6 * k5 * k1
-            + m17 * l1 * l17 * u1 * u17 * k0 * k16 + 0.5 * m12 * l7 * l7 * u7 * u7
-            + m12 * l5 * l9 * u5 * u9 * k28 * k24 + m18 * l6 * l18 * u6 * u18 * k5 * k17
-            + m18 * l3 * l12 * u3 * u12 * k2 * k11
-            + m19 * l1 * l19 * u1 * u19 * k38 * k20 + 0.5 * m10 * l9 * l9 * u9 * u9)
-        + (m19 * l4 * l19 * u4 * u19 * k23 * k38
-            + m16 * l11 * l13 * u11 * u13 * k32 * k30
-            + m20 * l8 * l18 * u8 * u18 * k17 * k7
-            + m12 * l10 * l11 * u10 * u11 * k30 * k29 + 0.5 * m17 * l17 * l17 * u17 * u17
-            + m16 * l10 * l15 * u10 * u15 * k14 * k9
-            + m20 * l6 * l19 * u6 * u19 * k25 * k38 - m10 * l8 * u0 * u8 * k7
-            + m14 * l1 * l3 * u1 * u3 * k2 * k0 + m17 * l7 * l14 * u7 * u14 * k6 * k13
-            + m19 * l6 * l8 * u6 * u8 * k27 * k25 + m10 * l2 * l5 * u2 * u5 * k21 * k24
-            - m4 * l1 * u0 * u1 * k0 + m11 * l2 * l7 * u2 * u7 * k6 * k1
-            + m15 * l4 * l6 * u4 * u6 * k25 * k23
-            + m13 * l12 * l13 * u12 * u13 * k32 * k31)
-        + (m18 * l7 * l10 * u7 * u10 * k6 * k9 - m18 * l5 * u0 * u5 * k4
-            + m13 * l2 * l10 * u2 * u10 * k1 * k9 + m20 * l2 * l19 * u2 * u19 * k18 * k1
-            + m16 * l1 * l3 * u1 * u3 * k22 * k20
-            + m18 * l14 * l16 * u14 * u16 * k35 * k33 + m19 * l2 * l8 * u2 * u8 * k1 * k7
-            + m12 * l6 * l12 * u6 * u12 * k31 * k25
-            + m14 * l8 * l14 * u8 * u14 * k7 * k13
-            + m14 * l8 * l10 * u8 * u10 * k27 * k29 - m17 * l7 * u0 * u7 * k6
-            + m12 * l3 * l5 * u3 * u5 * k22 * k24 + m20 * l6 * l20 * u6 * u20 * k25 * k39
-            + m6 * l2 * l5 * u2 * u5 * k1 * k4 + m17 * l10 * l16 * u10 * u16 * k35 * k29
-            + m8 * l2 * l8 * u2 * u8 * k21 * k27)
-        + (m14 * l2 * l6 * u2 * u6 * k5 * k1 + m14 * l11 * l13 * u11 * u13 * k32 * k30
-            + m18 * l9 * l10 * u9 * u10 * k28 * k29 + m18 * l1 * l3 * u1 * u3 * k2 * k0
-            + m14 * l8 * l13 * u8 * u13 * k12 * k7 + m17 * l5 * l6 * u5 * u6 * k5 * k4
-            + m9 * l1 * l9 * u1 * u9 * k0 * k8 + m20 * l5 * l20 * u5 * u20 * k24 * k39
-            + m16 * l3 * l7 * u3 * u7 * k6 * k2 + m11 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l4 * l5 * u4 * u5 * k24 * k23 + m15 * l1 * l14 * u1 * u14 * k0 * k13
-            + m5 * l3 * l4 * u3 * u4 * k22 * k23 + m17 * l1 * l9 * u1 * u9 * k0 * k8
-            + m16 * l11 * l13 * u11 * u13 * k10 * k12
-            + m18 * l3 * l5 * u3 * u5 * k2 * k4)
-        + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k6 * k1
-            + m20 * l6 * l13 * u6 * u13 * k5 * k12
-            + m17 * l10 * l14 * u10 * u14 * k33 * k29 + m14 * l2 * l3 * u2 * u3 * k1 * k2
-            + m20 * l1 * l14 * u1 * u14 * k0 * k13 + 0.5 * m12 * l12 * l12 * u12 * u12
-            + m17 * l2 * l15 * u2 * u15 * k1 * k14
-            + m19 * l8 * l17 * u8 * u17 * k27 * k36
-            + m19 * l13 * l18 * u13 * u18 * k12 * k17
-            + m13 * l7 * l10 * u7 * u10 * k6 * k9 + m20 * l3 * l18 * u3 * u18 * k22 * k37
-            + m17 * l4 * l17 * u4 * u17 * k36 * k23 + m15 * l5 * l8 * u5 * u8 * k27 * k24
-            + m13 * l2 * l12 * u2 * u12 * k1 * k11 + m19 * l1 * l5 * u1 * u5 * k0 * k4)
-        + (m9 * l3 * l9 * u3 * u9 * k28 * k22 + m14 * l3 * l4 * u3 * u4 * k22 * k23
-            + m19 * l8 * l17 * u8 * u17 * k16 * k7
-            + m16 * l12 * l13 * u12 * u13 * k12 * k11
-            + m17 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l2 * l6 * u2 * u6 * k21 * k25
-            + m12 * l6 * l11 * u6 * u11 * k5 * k10 + m13 * l1 * l6 * u1 * u6 * k25 * k20
-            + m20 * l1 * l7 * u1 * u7 * k6 * k0 + m20 * l15 * l20 * u15 * u20 * k14 * k19
-            + 0.5 * m15 * u0 * u0 + m5 * l2 * l3 * u2 * u3 * k22 * k21
-            + m12 * l2 * l3 * u2 * u3 * k22 * k21 + m15 * l8 * l12 * u8 * u12 * k27 * k31
-            + m18 * l3 * l17 * u3 * u17 * k22 * k36 + 0.5 * m15 * l8 * l8 * u8 * u8)
-        + (m13 * l10 * l11 * u10 * u11 * k30 * k29 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + m20 * l1 * l9 * u1 * u9 * k28 * k20 + m19 * l7 * l19 * u7 * u19 * k26 * k38
-            + m13 * l1 * l7 * u1 * u7 * k6 * k0 + 0.5 * m8 * l2 * l2 * u2 * u2
-            + m15 * l1 * l7 * u1 * u7 * k6 * k0 + m11 * l1 * l2 * u1 * u2 * k1 * k0
-            + m19 * l6 * l15 * u6 * u15 * k5 * k14
-            + m16 * l6 * l15 * u6 * u15 * k25 * k34
-            + m15 * l3 * l15 * u3 * u15 * k2 * k14 - m12 * l9 * u0 * u9 * k8
-            - m18 * l11 * u0 * u11 * k10 + m20 * l10 * l19 * u10 * u19 * k18 * k9
-            + m18 * l8 * l15 * u8 * u15 * k27 * k34 + m9 * l2 * l8 * u2 * u8 * k1 * k7)
-        + (m20 * l14 * l19 * u14 * u19 * k18 * k13 + m14 * l7 * l10 * u7 * u10 * k6 * k9
-            + m15 * l8 * l11 * u8 * u11 * k10 * k7
-            + m14 * l10 * l11 * u10 * u11 * k10 * k9
-            + m13 * l5 * l10 * u5 * u10 * k9 * k4 + m18 * l4 * l10 * u4 * u10 * k9 * k3
-            + m13 * l4 * l8 * u4 * u8 * k3 * k7 + m16 * l4 * l11 * u4 * u11 * k10 * k3
-            + m20 * l4 * l18 * u4 * u18 * k23 * k37 + m12 * l7 * l10 * u7 * u10 * k6 * k9
-            + m11 * l3 * l9 * u3 * u9 * k28 * k22
-            + m15 * l10 * l12 * u10 * u12 * k31 * k29
-            + m18 * l4 * l10 * u4 * u10 * k23 * k29 + m8 * l2 * l6 * u2 * u6 * k21 * k25
-            + m17 * l8 * l14 * u8 * u14 * k7 * k13 + m17 * l4 * l7 * u4 * u7 * k26 * k23)
-        + (m14 * l9 * l10 * u9 * u10 * k28 * k29 + m10 * l2 * l3 * u2 * u3 * k22 * k21
-            + m19 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l6 * l17 * u6 * u17 * k36 * k25
-            + m18 * l3 * l18 * u3 * u18 * k2 * k17 + m18 * l3 * l8 * u3 * u8 * k2 * k7
-            + m14 * l7 * l8 * u7 * u8 * k6 * k7 + 0.5 * m5 * u0 * u0
-            + m18 * l2 * l15 * u2 * u15 * k1 * k14 + m20 * l6 * l18 * u6 * u18 * k5 * k17
+        + (m19 * l4 * l11 * u4 * u11 * k4 * k3 + m12 * l1 * l5 * u1 * u5 * k8 * k29
+            + m17 * l4 * l12 * u4 * u12 * k31 * k4
+            + m14 * l4 * l12 * u4 * u12 * k30 * k25 + m15 * l3 * l8 * u3 * u8 * k11 * k10
+            + m14 * l4 * l11 * u4 * u11 * k4 * k3 + m14 * l6 * l9 * u6 * u9 * k23 * k24
+            + m14 * l7 * l10 * u7 * u10 * k28 * k26 + m6 * l2 * l6 * u2 * u6 * k0 * k24
+            + m16 * l5 * l6 * u5 * u6 * k9 * k29 + m13 * l3 * l11 * u3 * u11 * k13 * k17
+            + m18 * l5 * l10 * u5 * u10 * k1 * k26 + m13 * l1 * l4 * u1 * u4 * k8 * k25
+            + m18 * l8 * l9 * u8 * u9 * k14 * k36
+            + m17 * l14 * l17 * u14 * u17 * k22 * k5
+            + m12 * l3 * l6 * u3 * u6 * k9 * k17)
+        + (m8 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l5 * l16 * u5 * u16 * k1 * k37
+            + m18 * l5 * l12 * u5 * u12 * k1 * k31 + m11 * l8 * l11 * u8 * u11 * k10 * k3
+            + m19 * l1 * l9 * u1 * u9 * k23 * k12 + m19 * l7 * l8 * u7 * u8 * k20 * k36
+            + m14 * l12 * l14 * u12 * u14 * k30 * k15
+            + m17 * l3 * l7 * u3 * u7 * k20 * k17 + m8 * l2 * l6 * u2 * u6 * k9 * k6
+            + m17 * l1 * l17 * u1 * u17 * k8 * k18 + 0.5 * m12 * l7 * l7 * u7 * u7
+            + m12 * l5 * l9 * u5 * u9 * k23 * k1 + m18 * l6 * l18 * u6 * u18 * k9 * k16
+            + m18 * l3 * l12 * u3 * u12 * k17 * k30
+            + m19 * l1 * l19 * u1 * u19 * k34 * k12 + 0.5 * m10 * l9 * l9 * u9 * u9)
+        + (m19 * l4 * l19 * u4 * u19 * k4 * k34 + m16 * l11 * l13 * u11 * u13 * k2 * k3
+            + m20 * l8 * l18 * u8 * u18 * k16 * k36
+            + m12 * l10 * l11 * u10 * u11 * k3 * k26 + 0.5 * m17 * l17 * l17 * u17 * u17
+            + m16 * l10 * l15 * u10 * u15 * k21 * k19
+            + m20 * l6 * l19 * u6 * u19 * k24 * k34 - m10 * l8 * u0 * u8 * k36
+            + m14 * l1 * l3 * u1 * u3 * k17 * k8 + m17 * l7 * l14 * u7 * u14 * k20 * k15
+            + m19 * l6 * l8 * u6 * u8 * k10 * k24 + m10 * l2 * l5 * u2 * u5 * k0 * k1
+            - m4 * l1 * u0 * u1 * k8 + m11 * l2 * l7 * u2 * u7 * k20 * k6
+            + m15 * l4 * l6 * u4 * u6 * k24 * k4
+            + m13 * l12 * l13 * u12 * u13 * k2 * k31)
+        + (m18 * l7 * l10 * u7 * u10 * k20 * k19 - m18 * l5 * u0 * u5 * k29
+            + m13 * l2 * l10 * u2 * u10 * k6 * k19 + m20 * l2 * l19 * u2 * u19 * k39 * k6
+            + m16 * l1 * l3 * u1 * u3 * k11 * k12
+            + m18 * l14 * l16 * u14 * u16 * k37 * k5 + m19 * l2 * l8 * u2 * u8 * k6 * k36
+            + m12 * l6 * l12 * u6 * u12 * k31 * k24
+            + m14 * l8 * l14 * u8 * u14 * k36 * k15
+            + m14 * l8 * l10 * u8 * u10 * k10 * k26 - m17 * l7 * u0 * u7 * k20
+            + m12 * l3 * l5 * u3 * u5 * k11 * k1 + m20 * l6 * l20 * u6 * u20 * k24 * k38
+            + m6 * l2 * l5 * u2 * u5 * k6 * k29 + m17 * l10 * l16 * u10 * u16 * k37 * k26
+            + m8 * l2 * l8 * u2 * u8 * k0 * k10)
+        + (m14 * l2 * l6 * u2 * u6 * k9 * k6 + m14 * l11 * l13 * u11 * u13 * k2 * k3
+            + m18 * l9 * l10 * u9 * u10 * k23 * k26 + m18 * l1 * l3 * u1 * u3 * k17 * k8
+            + m14 * l8 * l13 * u8 * u13 * k33 * k36 + m17 * l5 * l6 * u5 * u6 * k9 * k29
+            + m9 * l1 * l9 * u1 * u9 * k8 * k14 + m20 * l5 * l20 * u5 * u20 * k1 * k38
+            + m16 * l3 * l7 * u3 * u7 * k20 * k17
+            + m11 * l10 * l11 * u10 * u11 * k13 * k19 + m18 * l4 * l5 * u4 * u5 * k1 * k4
+            + m15 * l1 * l14 * u1 * u14 * k8 * k15 + m5 * l3 * l4 * u3 * u4 * k11 * k4
+            + m17 * l1 * l9 * u1 * u9 * k8 * k14
+            + m16 * l11 * l13 * u11 * u13 * k13 * k33
+            + m18 * l3 * l5 * u3 * u5 * k17 * k29)
+        + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k20 * k6
+            + m20 * l6 * l13 * u6 * u13 * k9 * k33
+            + m17 * l10 * l14 * u10 * u14 * k5 * k26 + m14 * l2 * l3 * u2 * u3 * k6 * k17
+            + m20 * l1 * l14 * u1 * u14 * k8 * k15 + 0.5 * m12 * l12 * l12 * u12 * u12
+            + m17 * l2 * l15 * u2 * u15 * k6 * k21
+            + m19 * l8 * l17 * u8 * u17 * k10 * k22
+            + m19 * l13 * l18 * u13 * u18 * k33 * k16
+            + m13 * l7 * l10 * u7 * u10 * k20 * k19
+            + m20 * l3 * l18 * u3 * u18 * k11 * k27
+            + m17 * l4 * l17 * u4 * u17 * k22 * k4 + m15 * l5 * l8 * u5 * u8 * k10 * k1
+            + m13 * l2 * l12 * u2 * u12 * k6 * k30 + m19 * l1 * l5 * u1 * u5 * k8 * k29)
+        + (m9 * l3 * l9 * u3 * u9 * k23 * k11 + m14 * l3 * l4 * u3 * u4 * k11 * k4
+            + m19 * l8 * l17 * u8 * u17 * k18 * k36
+            + m16 * l12 * l13 * u12 * u13 * k33 * k30
+            + m17 * l9 * l10 * u9 * u10 * k19 * k14 + m13 * l2 * l6 * u2 * u6 * k0 * k24
+            + m12 * l6 * l11 * u6 * u11 * k9 * k13 + m13 * l1 * l6 * u1 * u6 * k24 * k12
+            + m20 * l1 * l7 * u1 * u7 * k20 * k8
+            + m20 * l15 * l20 * u15 * u20 * k21 * k35 + 0.5 * m15 * u0 * u0
+            + m5 * l2 * l3 * u2 * u3 * k11 * k0 + m12 * l2 * l3 * u2 * u3 * k11 * k0
+            + m15 * l8 * l12 * u8 * u12 * k10 * k31
+            + m18 * l3 * l17 * u3 * u17 * k11 * k22 + 0.5 * m15 * l8 * l8 * u8 * u8)
+        + (m13 * l10 * l11 * u10 * u11 * k3 * k26 + 0.5 * m9 * l4 * l4 * u4 * u4
+            + m20 * l1 * l9 * u1 * u9 * k23 * k12 + m19 * l7 * l19 * u7 * u19 * k28 * k34
+            + m13 * l1 * l7 * u1 * u7 * k20 * k8 + 0.5 * m8 * l2 * l2 * u2 * u2
+            + m15 * l1 * l7 * u1 * u7 * k20 * k8 + m11 * l1 * l2 * u1 * u2 * k6 * k8
+            + m19 * l6 * l15 * u6 * u15 * k9 * k21
+            + m16 * l6 * l15 * u6 * u15 * k24 * k32
+            + m15 * l3 * l15 * u3 * u15 * k17 * k21 - m12 * l9 * u0 * u9 * k14
+            - m18 * l11 * u0 * u11 * k13 + m20 * l10 * l19 * u10 * u19 * k39 * k19
+            + m18 * l8 * l15 * u8 * u15 * k10 * k32 + m9 * l2 * l8 * u2 * u8 * k6 * k36)
+        + (m20 * l14 * l19 * u14 * u19 * k39 * k15
+            + m14 * l7 * l10 * u7 * u10 * k20 * k19
+            + m15 * l8 * l11 * u8 * u11 * k13 * k36
+            + m14 * l10 * l11 * u10 * u11 * k13 * k19
+            + m13 * l5 * l10 * u5 * u10 * k19 * k29
+            + m18 * l4 * l10 * u4 * u10 * k19 * k25 + m13 * l4 * l8 * u4 * u8 * k25 * k36
+            + m16 * l4 * l11 * u4 * u11 * k13 * k25
+            + m20 * l4 * l18 * u4 * u18 * k4 * k27
+            + m12 * l7 * l10 * u7 * u10 * k20 * k19 + m11 * l3 * l9 * u3 * u9 * k23 * k11
+            + m15 * l10 * l12 * u10 * u12 * k31 * k26
+            + m18 * l4 * l10 * u4 * u10 * k4 * k26 + m8 * l2 * l6 * u2 * u6 * k0 * k24
+            + m17 * l8 * l14 * u8 * u14 * k36 * k15 + m17 * l4 * l7 * u4 * u7 * k28 * k4)
+        + (m14 * l9 * l10 * u9 * u10 * k23 * k26 + m10 * l2 * l3 * u2 * u3 * k11 * k0
+            + m19 * l3 * l15 * u3 * u15 * k17 * k21
+            + m17 * l6 * l17 * u6 * u17 * k22 * k24
+            + m18 * l3 * l18 * u3 * u18 * k17 * k16 + m18 * l3 * l8 * u3 * u8 * k17 * k36
+            + m14 * l7 * l8 * u7 * u8 * k20 * k36 + 0.5 * m5 * u0 * u0
+            + m18 * l2 * l15 * u2 * u15 * k6 * k21 + m20 * l6 * l18 * u6 * u18 * k9 * k16
             + 0.5 * m18 * l6 * l6 * u6 * u6 + 0.5 * m2 * l1 * l1 * u1 * u1
-            + m13 * l4 * l5 * u4 * u5 * k24 * k23
-            + m20 * l12 * l16 * u12 * u16 * k35 * k31
-            + m14 * l9 * l13 * u9 * u13 * k28 * k32
-            + m10 * l1 * l8 * u1 * u8 * k27 * k20)
-        + (m12 * l6 * l7 * u6 * u7 * k5 * k6 + m13 * l3 * l9 * u3 * u9 * k28 * k22
-            + m19 * l10 * l15 * u10 * u15 * k14 * k9
-            + m19 * l10 * l14 * u10 * u14 * k33 * k29
-            + m16 * l7 * l15 * u7 * u15 * k26 * k34 + m15 * l2 * l8 * u2 * u8 * k21 * k27
-            + m17 * l14 * l17 * u14 * u17 * k16 * k13 + 0.5 * m17 * l9 * l9 * u9 * u9
-            + m19 * l10 * l19 * u10 * u19 * k18 * k9
-            + m10 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l1 * l15 * u1 * u15 * k34 * k20
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k21 * k23
-            + m19 * l6 * l16 * u6 * u16 * k5 * k15 + m3 * l1 * l3 * u1 * u3 * k2 * k0
-            + m17 * l8 * l13 * u8 * u13 * k12 * k7)
-        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k26 * k35
-            + m15 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l5 * l7 * u5 * u7 * k26 * k24
-            + m19 * l3 * l18 * u3 * u18 * k2 * k17 - m20 * l8 * u0 * u8 * k7
-            - m15 * l6 * u0 * u6 * k5 + m16 * l4 * l5 * u4 * u5 * k3 * k4
-            + m12 * l6 * l10 * u6 * u10 * k25 * k29 + 0.5 * m15 * l7 * l7 * u7 * u7
-            + m18 * l2 * l4 * u2 * u4 * k1 * k3 + m16 * l1 * l11 * u1 * u11 * k10 * k0
-            + m11 * l2 * l8 * u2 * u8 * k1 * k7 + m19 * l7 * l17 * u7 * u17 * k6 * k16
-            + m16 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l5 * l8 * u5 * u8 * k27 * k24)
-        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k25 * k20
-            + m19 * l11 * l18 * u11 * u18 * k10 * k17
-            + m7 * l1 * l4 * u1 * u4 * k23 * k20 + m11 * l6 * l9 * u6 * u9 * k5 * k8
-            + m8 * l3 * l7 * u3 * u7 * k6 * k2 + 0.5 * m14 * l3 * l3 * u3 * u3
-            + m19 * l1 * l13 * u1 * u13 * k12 * k0
-            + m17 * l12 * l15 * u12 * u15 * k11 * k14
-            + m19 * l15 * l16 * u15 * u16 * k35 * k34
-            + m18 * l11 * l16 * u11 * u16 * k10 * k15
-            + m19 * l6 * l7 * u6 * u7 * k26 * k25 - m5 * l4 * u0 * u4 * k3
-            + m20 * l12 * l17 * u12 * u17 * k36 * k31 + 0.5 * m17 * l16 * l16 * u16 * u16
-            + m20 * l5 * l17 * u5 * u17 * k36 * k24)
-        + (m15 * l6 * l15 * u6 * u15 * k25 * k34 + m19 * l1 * l11 * u1 * u11 * k10 * k0
-            + m16 * l6 * l13 * u6 * u13 * k32 * k25
-            + m15 * l12 * l14 * u12 * u14 * k11 * k13 + m15 * l3 * l9 * u3 * u9 * k2 * k8
-            + m16 * l3 * l15 * u3 * u15 * k2 * k14 + m9 * l7 * l8 * u7 * u8 * k6 * k7
-            + m20 * l1 * l16 * u1 * u16 * k15 * k0 + m15 * l6 * l9 * u6 * u9 * k5 * k8
-            + m20 * l14 * l17 * u14 * u17 * k16 * k13
-            + m20 * l8 * l10 * u8 * u10 * k9 * k7 + m14 * l6 * l14 * u6 * u14 * k25 * k33
-            + m20 * l1 * l4 * u1 * u4 * k23 * k20
-            + m17 * l12 * l13 * u12 * u13 * k12 * k11
-            + m16 * l11 * l15 * u11 * u15 * k30 * k34
-            + m14 * l3 * l9 * u3 * u9 * k28 * k22)
-        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k26 * k29
-            + m16 * l12 * l16 * u12 * u16 * k11 * k15
-            + m17 * l13 * l16 * u13 * u16 * k32 * k35
-            + m19 * l4 * l16 * u4 * u16 * k15 * k3 + m11 * l5 * l8 * u5 * u8 * k27 * k24
-            + m16 * l2 * l8 * u2 * u8 * k21 * k27 - m13 * l3 * u0 * u3 * k2
-            + m20 * l4 * l16 * u4 * u16 * k15 * k3 + m9 * l3 * l8 * u3 * u8 * k2 * k7
-            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k21 * k30
-            + m17 * l8 * l14 * u8 * u14 * k27 * k33 + m16 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l4 * l7 * u4 * u7 * k26 * k23
-            + m19 * l12 * l19 * u12 * u19 * k18 * k11)
-        + (m17 * l1 * l14 * u1 * u14 * k33 * k20 + m19 * l5 * l17 * u5 * u17 * k36 * k24
-            + m12 * l3 * l6 * u3 * u6 * k22 * k25 + m8 * l2 * l7 * u2 * u7 * k6 * k1
-            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k35 * k37
-            + m18 * l5 * l13 * u5 * u13 * k24 * k32 + m11 * l7 * l9 * u7 * u9 * k28 * k26
-            + m12 * l3 * l10 * u3 * u10 * k22 * k29 + m20 * l2 * l9 * u2 * u9 * k28 * k21
-            + m12 * l2 * l10 * u2 * u10 * k1 * k9
-            + m17 * l10 * l15 * u10 * u15 * k14 * k9 + 0.5 * m12 * l5 * l5 * u5 * u5
-            + m12 * l5 * l10 * u5 * u10 * k9 * k4 - m8 * l4 * u0 * u4 * k3
-            + m7 * l5 * l7 * u5 * u7 * k26 * k24)
-        + (m18 * l7 * l15 * u7 * u15 * k6 * k14 - m12 * l12 * u0 * u12 * k11
-            + m19 * l3 * l9 * u3 * u9 * k28 * k22 + m16 * l6 * l13 * u6 * u13 * k5 * k12
-            - m20 * l12 * u0 * u12 * k11 + m17 * l6 * l11 * u6 * u11 * k5 * k10
-            + m14 * l3 * l10 * u3 * u10 * k2 * k9 + m13 * l2 * l13 * u2 * u13 * k12 * k1
-            + m11 * l2 * l10 * u2 * u10 * k1 * k9
-            + m14 * l11 * l12 * u11 * u12 * k31 * k30 + 0.5 * m6 * l3 * l3 * u3 * u3
-            + m16 * l2 * l7 * u2 * u7 * k21 * k26 + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m17 * l6 * l7 * u6 * u7 * k5 * k6 + m16 * l1 * l12 * u1 * u12 * k11 * k0
-            + m16 * l12 * l15 * u12 * u15 * k11 * k14)
-        + (m18 * l8 * l17 * u8 * u17 * k16 * k7 + m12 * l7 * l9 * u7 * u9 * k6 * k8
-            + m17 * l11 * l12 * u11 * u12 * k31 * k30
-            + m20 * l2 * l18 * u2 * u18 * k21 * k37
-            + m18 * l5 * l16 * u5 * u16 * k15 * k4 + 0.5 * m13 * l8 * l8 * u8 * u8
-            + 0.5 * m11 * l3 * l3 * u3 * u3 + m12 * l3 * l9 * u3 * u9 * k2 * k8
-            + m17 * l3 * l16 * u3 * u16 * k2 * k15
-            + m17 * l9 * l15 * u9 * u15 * k28 * k34
-            + m19 * l3 * l14 * u3 * u14 * k2 * k13
-            + m13 * l10 * l11 * u10 * u11 * k10 * k9 + 0.5 * m11 * l8 * l8 * u8 * u8
-            + m7 * l3 * l5 * u3 * u5 * k2 * k4 + m19 * l2 * l9 * u2 * u9 * k1 * k8
-            + m12 * l2 * l12 * u2 * u12 * k21 * k31)
-        + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k1 * k2
-            + m15 * l5 * l15 * u5 * u15 * k24 * k34
-            + m15 * l6 * l13 * u6 * u13 * k32 * k25 - m17 * l8 * u0 * u8 * k7
-            - m17 * l13 * u0 * u13 * k12 + m14 * l2 * l3 * u2 * u3 * k22 * k21
-            + m10 * l2 * l5 * u2 * u5 * k1 * k4 + m13 * l1 * l13 * u1 * u13 * k32 * k20
-            + m18 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l1 * l9 * u1 * u9 * k28 * k20
-            + m17 * l9 * l17 * u9 * u17 * k28 * k36 + m18 * l2 * l7 * u2 * u7 * k21 * k26
-            + 0.5 * m11 * l2 * l2 * u2 * u2 + m15 * l2 * l3 * u2 * u3 * k1 * k2
-            + m14 * l5 * l10 * u5 * u10 * k24 * k29)
-        + (m14 * l8 * l9 * u8 * u9 * k28 * k27 + m13 * l6 * l12 * u6 * u12 * k5 * k11
-            + m12 * l4 * l8 * u4 * u8 * k27 * k23 + 0.5 * m20 * l7 * l7 * u7 * u7
-            + m15 * l1 * l5 * u1 * u5 * k24 * k20 + m19 * l9 * l13 * u9 * u13 * k28 * k32
-            + m12 * l9 * l12 * u9 * u12 * k11 * k8
-            + m19 * l3 * l10 * u3 * u10 * k22 * k29
-            + m20 * l6 * l16 * u6 * u16 * k35 * k25
-            + m18 * l1 * l15 * u1 * u15 * k14 * k0 + m18 * l5 * l6 * u5 * u6 * k5 * k4
-            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k27 * k31
-            + m7 * l4 * l7 * u4 * u7 * k26 * k23
-            + m20 * l15 * l17 * u15 * u17 * k36 * k34
-            + m13 * l1 * l10 * u1 * u10 * k20 * k29)
-        + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k4 * k7
-            + m19 * l9 * l12 * u9 * u12 * k28 * k31 - m14 * l4 * u0 * u4 * k3
-            + m13 * l4 * l12 * u4 * u12 * k31 * k23
-            + m19 * l2 * l12 * u2 * u12 * k1 * k11 + m18 * l7 * l9 * u7 * u9 * k6 * k8
-            + m20 * l3 * l12 * u3 * u12 * k22 * k31
-            + m17 * l2 * l16 * u2 * u16 * k1 * k15
-            + m20 * l9 * l19 * u9 * u19 * k28 * k38 + m16 * l4 * l9 * u4 * u9 * k8 * k3
-            + m17 * l2 * l6 * u2 * u6 * k5 * k1 + m15 * l3 * l11 * u3 * u11 * k22 * k30
-            + m19 * l10 * l11 * u10 * u11 * k30 * k29 + m8 * l1 * l8 * u1 * u8 * k0 * k7
-            + m8 * l1 * l5 * u1 * u5 * k0 * k4)
-        + (m17 * l7 * l17 * u7 * u17 * k6 * k16 - m7 * l7 * u0 * u7 * k6
-            + m18 * l2 * l6 * u2 * u6 * k5 * k1 + m16 * l10 * l14 * u10 * u14 * k9 * k13
-            + m16 * l3 * l8 * u3 * u8 * k22 * k27 - m19 * l2 * u0 * u2 * k1
-            + m9 * l5 * l9 * u5 * u9 * k28 * k24 + m16 * l6 * l15 * u6 * u15 * k5 * k14
-            + m12 * l2 * l6 * u2 * u6 * k21 * k25 + m16 * l5 * l14 * u5 * u14 * k4 * k13
-            + m19 * l4 * l14 * u4 * u14 * k3 * k13 + 0.5 * m17 * l11 * l11 * u11 * u11
-            + m16 * l11 * l12 * u11 * u12 * k31 * k30 + 0.5 * m11 * l9 * l9 * u9 * u9
-            + m17 * l3 * l12 * u3 * u12 * k2 * k11 + m18 * l2 * l3 * u2 * u3 * k22 * k21)
-        + (m18 * l12 * l17 * u12 * u17 * k36 * k31 + m19 * l9 * l10 * u9 * u10 * k9 * k8
-            + m15 * l1 * l11 * u1 * u11 * k10 * k0 + m13 * l7 * l8 * u7 * u8 * k27 * k26
-            + m8 * l3 * l4 * u3 * u4 * k2 * k3 + m16 * l8 * l11 * u8 * u11 * k10 * k7
-            + m11 * l8 * l10 * u8 * u10 * k9 * k7 + m13 * l2 * l8 * u2 * u8 * k21 * k27
-            + m16 * l2 * l7 * u2 * u7 * k6 * k1 + 0.5 * m12 * l2 * l2 * u2 * u2
-            - m19 * l4 * u0 * u4 * k3 + m19 * l18 * l19 * u18 * u19 * k38 * k37
-            + m18 * l13 * l15 * u13 * u15 * k12 * k14
-            + m19 * l2 * l13 * u2 * u13 * k12 * k1 + m6 * l1 * l6 * u1 * u6 * k25 * k20
-            + m18 * l9 * l14 * u9 * u14 * k8 * k13)
-        + (m20 * l4 * l12 * u4 * u12 * k11 * k3 + 0.5 * m13 * l13 * l13 * u13 * u13
-            + m18 * l10 * l12 * u10 * u12 * k11 * k9
-            + m16 * l5 * l11 * u5 * u11 * k10 * k4
-            + m18 * l12 * l18 * u12 * u18 * k31 * k37 + m20 * l1 * l6 * u1 * u6 * k5 * k0
-            + m18 * l6 * l18 * u6 * u18 * k25 * k37
-            + m20 * l4 * l16 * u4 * u16 * k35 * k23
-            + m20 * l14 * l16 * u14 * u16 * k35 * k33
-            + m18 * l4 * l15 * u4 * u15 * k23 * k34 + m8 * l1 * l2 * u1 * u2 * k21 * k20
-            + m19 * l6 * l9 * u6 * u9 * k5 * k8 + m12 * l6 * l7 * u6 * u7 * k26 * k25
-            - m11 * l11 * u0 * u11 * k10 + m20 * l16 * l20 * u16 * u20 * k35 * k39
-            + m18 * l5 * l11 * u5 * u11 * k10 * k4)
-        + (m7 * l6 * l7 * u6 * u7 * k26 * k25 + m10 * l1 * l6 * u1 * u6 * k25 * k20
-            + m11 * l1 * l10 * u1 * u10 * k9 * k0
-            + m18 * l12 * l17 * u12 * u17 * k11 * k16
-            + m13 * l1 * l2 * u1 * u2 * k21 * k20 + m7 * l1 * l5 * u1 * u5 * k24 * k20
-            + m18 * l6 * l15 * u6 * u15 * k5 * k14 + m17 * l3 * l15 * u3 * u15 * k2 * k14
-            + m17 * l3 * l8 * u3 * u8 * k2 * k7 + m19 * l7 * l11 * u7 * u11 * k26 * k30
-            + m10 * l1 * l8 * u1 * u8 * k0 * k7 + m16 * l2 * l3 * u2 * u3 * k1 * k2
-            - m19 * l5 * u0 * u5 * k4 - m17 * l6 * u0 * u6 * k5
-            + m3 * l2 * l3 * u2 * u3 * k22 * k21 + m19 * l4 * l17 * u4 * u17 * k36 * k23)
-        + (-(m14 * l6 * u0 * u6 * k5) + m20 * l5 * l14 * u5 * u14 * k24 * k33
-            + m10 * l3 * l4 * u3 * u4 * k22 * k23
-            + m18 * l10 * l17 * u10 * u17 * k9 * k16
-            + m14 * l1 * l6 * u1 * u6 * k25 * k20 + m18 * l5 * l15 * u5 * u15 * k14 * k4
-            + m14 * l3 * l10 * u3 * u10 * k22 * k29 + m15 * l1 * l10 * u1 * u10 * k9 * k0
-            + m18 * l1 * l18 * u1 * u18 * k0 * k17 + m19 * l5 * l6 * u5 * u6 * k24 * k25
-            + m14 * l3 * l12 * u3 * u12 * k22 * k31 + m18 * l2 * l8 * u2 * u8 * k21 * k27
-            + m17 * l8 * l15 * u8 * u15 * k14 * k7 + 0.5 * m19 * l18 * l18 * u18 * u18
-            + m11 * l1 * l11 * u1 * u11 * k30 * k20
-            + m14 * l6 * l7 * u6 * u7 * k26 * k25)
-        + (m12 * l1 * l5 * u1 * u5 * k24 * k20 + m12 * l3 * l8 * u3 * u8 * k22 * k27
-            + m17 * l4 * l13 * u4 * u13 * k32 * k23 + m10 * l7 * l9 * u7 * u9 * k6 * k8
-            + m15 * l3 * l10 * u3 * u10 * k2 * k9
-            + m18 * l10 * l15 * u10 * u15 * k14 * k9 + m20 * l7 * l9 * u7 * u9 * k6 * k8
-            + m18 * l7 * l11 * u7 * u11 * k10 * k6 - m19 * l11 * u0 * u11 * k10
-            + m15 * l11 * l12 * u11 * u12 * k31 * k30 - m17 * l16 * u0 * u16 * k15
-            + m16 * l1 * l14 * u1 * u14 * k0 * k13 + m7 * l1 * l2 * u1 * u2 * k21 * k20
-            + m19 * l6 * l14 * u6 * u14 * k5 * k13
-            + m19 * l11 * l14 * u11 * u14 * k33 * k30
-            + m14 * l3 * l7 * u3 * u7 * k22 * k26)
-        + (-(m8 * l2 * u0 * u2 * k1) + m12 * l7 * l8 * u7 * u8 * k6 * k7
-            + m16 * l5 * l8 * u5 * u8 * k27 * k24 + 0.5 * m19 * l11 * l11 * u11 * u11
-            + m13 * l5 * l7 * u5 * u7 * k26 * k24 + m19 * l1 * l3 * u1 * u3 * k2 * k0
-            + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k5 * k15
-            + m20 * l2 * l12 * u2 * u12 * k1 * k11 + m14 * l3 * l14 * u3 * u14 * k2 * k13
-            + m10 * l6 * l10 * u6 * u10 * k5 * k9 + m16 * l4 * l13 * u4 * u13 * k12 * k3
-            + m15 * l6 * l15 * u6 * u15 * k5 * k14
-            + m20 * l7 * l15 * u7 * u15 * k26 * k34 + m20 * l1 * l6 * u1 * u6 * k25 * k20
-            + m18 * l6 * l8 * u6 * u8 * k5 * k7)
-        + (m17 * l4 * l11 * u4 * u11 * k10 * k3 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m16 * l6 * l14 * u6 * u14 * k25 * k33 - m20 * l4 * u0 * u4 * k3
-            + m11 * l3 * l10 * u3 * u10 * k2 * k9 + m10 * l4 * l9 * u4 * u9 * k28 * k23
-            + m17 * l9 * l16 * u9 * u16 * k15 * k8
-            + m18 * l9 * l17 * u9 * u17 * k28 * k36
-            + m15 * l9 * l10 * u9 * u10 * k28 * k29 + 0.5 * m12 * l8 * l8 * u8 * u8
-            + m16 * l5 * l16 * u5 * u16 * k24 * k35 + m14 * l4 * l9 * u4 * u9 * k28 * k23
-            + m12 * l9 * l10 * u9 * u10 * k28 * k29 + m10 * l5 * l6 * u5 * u6 * k24 * k25
-            + m17 * l1 * l13 * u1 * u13 * k32 * k20 + 0.5 * m4 * l3 * l3 * u3 * u3)
-        + (m18 * l14 * l17 * u14 * u17 * k36 * k33
-            + m18 * l11 * l12 * u11 * u12 * k31 * k30
-            + m16 * l11 * l14 * u11 * u14 * k33 * k30 - m12 * l1 * u0 * u1 * k0
-            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k27 * k26
-            + m15 * l3 * l5 * u3 * u5 * k22 * k24 + 0.5 * m14 * l2 * l2 * u2 * u2
-            + m11 * l3 * l4 * u3 * u4 * k22 * k23 + 0.5 * m16 * l9 * l9 * u9 * u9
-            - m17 * l5 * u0 * u5 * k4 + m11 * l3 * l5 * u3 * u5 * k22 * k24
-            + m11 * l3 * l7 * u3 * u7 * k22 * k26 + m19 * l6 * l19 * u6 * u19 * k25 * k38
-            + m19 * l1 * l7 * u1 * u7 * k6 * k0
-            + m17 * l14 * l15 * u14 * u15 * k33 * k34)
-        + (m19 * l9 * l19 * u9 * u19 * k28 * k38
-            + m18 * l10 * l18 * u10 * u18 * k37 * k29
-            + m20 * l4 * l14 * u4 * u14 * k3 * k13 + m11 * l9 * l11 * u9 * u11 * k10 * k8
-            + 0.5 * m20 * l20 * l20 * u20 * u20 + 0.5 * m14 * l13 * l13 * u13 * u13
-            + m15 * l4 * l8 * u4 * u8 * k3 * k7 + m19 * l3 * l11 * u3 * u11 * k10 * k2
-            + m12 * l1 * l8 * u1 * u8 * k0 * k7 + m20 * l13 * l16 * u13 * u16 * k12 * k15
-            + m20 * l10 * l13 * u10 * u13 * k32 * k29
-            + m14 * l6 * l12 * u6 * u12 * k5 * k11 + m9 * l6 * l7 * u6 * u7 * k5 * k6
-            + m12 * l2 * l5 * u2 * u5 * k21 * k24 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m20 * l3 * l6 * u3 * u6 * k22 * k25)
-        + (m17 * l7 * l8 * u7 * u8 * k6 * k7 + m5 * l3 * l5 * u3 * u5 * k2 * k4
-            + m20 * l3 * l17 * u3 * u17 * k22 * k36 + 0.5 * m17 * l15 * l15 * u15 * u15
-            + m6 * l2 * l3 * u2 * u3 * k22 * k21 + m12 * l2 * l3 * u2 * u3 * k1 * k2
-            + m17 * l3 * l4 * u3 * u4 * k2 * k3 + m17 * l1 * l3 * u1 * u3 * k2 * k0
-            + m17 * l1 * l4 * u1 * u4 * k0 * k3 + m15 * l3 * l8 * u3 * u8 * k2 * k7
-            + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k11 * k9
-            + m18 * l8 * l10 * u8 * u10 * k27 * k29 - m20 * l19 * u0 * u19 * k18
-            + m19 * l1 * l9 * u1 * u9 * k0 * k8 + m14 * l7 * l14 * u7 * u14 * k6 * k13)
-        + (m9 * l2 * l3 * u2 * u3 * k1 * k2 + m20 * l3 * l9 * u3 * u9 * k28 * k22
-            + m20 * l12 * l15 * u12 * u15 * k31 * k34
-            + m18 * l8 * l12 * u8 * u12 * k11 * k7 + m13 * l2 * l11 * u2 * u11 * k10 * k1
-            + m17 * l9 * l16 * u9 * u16 * k28 * k35 + m20 * l5 * l7 * u5 * u7 * k26 * k24
-            + m6 * l2 * l6 * u2 * u6 * k5 * k1 + m11 * l6 * l11 * u6 * u11 * k25 * k30
-            + m10 * l2 * l3 * u2 * u3 * k1 * k2 + m13 * l4 * l13 * u4 * u13 * k12 * k3
-            + m13 * l10 * l12 * u10 * u12 * k31 * k29
-            + m15 * l1 * l12 * u1 * u12 * k31 * k20 + 0.5 * m18 * l18 * l18 * u18 * u18
-            + m19 * l17 * l19 * u17 * u19 * k36 * k38
-            + m20 * l3 * l20 * u3 * u20 * k2 * k19)
-        + (m19 * l15 * l17 * u15 * u17 * k14 * k16
-            + m18 * l5 * l16 * u5 * u16 * k24 * k35
-            + m20 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l1 * l4 * u1 * u4 * k23 * k20
-            + m18 * l4 * l7 * u4 * u7 * k26 * k23 + m19 * l5 * l7 * u5 * u7 * k6 * k4
-            - m9 * l7 * u0 * u7 * k6 + m20 * l8 * l10 * u8 * u10 * k27 * k29
-            + m12 * l1 * l9 * u1 * u9 * k0 * k8 + m18 * l2 * l10 * u2 * u10 * k1 * k9
-            + m18 * l12 * l15 * u12 * u15 * k31 * k34 + 0.5 * m14 * l7 * l7 * u7 * u7
-            + m9 * l5 * l7 * u5 * u7 * k26 * k24 + m17 * l9 * l11 * u9 * u11 * k28 * k30
-            + m16 * l1 * l9 * u1 * u9 * k28 * k20
-            + m20 * l8 * l14 * u8 * u14 * k27 * k33)
-        + (m8 * l3 * l4 * u3 * u4 * k22 * k23 + m15 * l4 * l13 * u4 * u13 * k32 * k23
-            + m9 * l3 * l9 * u3 * u9 * k2 * k8 + m16 * l7 * l12 * u7 * u12 * k26 * k31
-            + m17 * l12 * l15 * u12 * u15 * k31 * k34
-            + m15 * l1 * l15 * u1 * u15 * k34 * k20
-            + m18 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l14 * u3 * u14 * k2 * k13
-            + m20 * l3 * l19 * u3 * u19 * k18 * k2 + m15 * l4 * l12 * u4 * u12 * k11 * k3
-            + m16 * l1 * l15 * u1 * u15 * k34 * k20 + m15 * l2 * l10 * u2 * u10 * k1 * k9
-            + m17 * l7 * l9 * u7 * u9 * k6 * k8 + m18 * l14 * l18 * u14 * u18 * k17 * k13
-            + m18 * l3 * l11 * u3 * u11 * k22 * k30
-            + m14 * l8 * l12 * u8 * u12 * k11 * k7)
-        + (m13 * l6 * l12 * u6 * u12 * k31 * k25 - m5 * l1 * u0 * u1 * k0
-            + m18 * l5 * l8 * u5 * u8 * k4 * k7 + m18 * l4 * l5 * u4 * u5 * k3 * k4
-            + m12 * l8 * l9 * u8 * u9 * k28 * k27 + m14 * l9 * l10 * u9 * u10 * k9 * k8
-            + m16 * l4 * l9 * u4 * u9 * k28 * k23 + m8 * l3 * l6 * u3 * u6 * k22 * k25
-            + m20 * l11 * l12 * u11 * u12 * k31 * k30 - m20 * l16 * u0 * u16 * k15
-            + m9 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l1 * l18 * u1 * u18 * k37 * k20
-            + m16 * l1 * l2 * u1 * u2 * k1 * k0 + m16 * l4 * l8 * u4 * u8 * k27 * k23
-            + m20 * l9 * l20 * u9 * u20 * k19 * k8
-            + m15 * l4 * l14 * u4 * u14 * k23 * k33)
-        + (m14 * l2 * l7 * u2 * u7 * k21 * k26 + m19 * l13 * l19 * u13 * u19 * k18 * k12
-            + m17 * l15 * l17 * u15 * u17 * k14 * k16
-            + m18 * l11 * l13 * u11 * u13 * k10 * k12
-            + m14 * l8 * l14 * u8 * u14 * k27 * k33 + m20 * l6 * l7 * u6 * u7 * k26 * k25
-            + m16 * l1 * l6 * u1 * u6 * k25 * k20 + m16 * l5 * l9 * u5 * u9 * k28 * k24
-            + m17 * l2 * l12 * u2 * u12 * k21 * k31
-            + m10 * l9 * l10 * u9 * u10 * k28 * k29 + m16 * l3 * l4 * u3 * u4 * k2 * k3
-            + m6 * l2 * l4 * u2 * u4 * k1 * k3 + m11 * l5 * l11 * u5 * u11 * k10 * k4
-            + m15 * l4 * l15 * u4 * u15 * k14 * k3
-            + m20 * l10 * l11 * u10 * u11 * k30 * k29 - m9 * l5 * u0 * u5 * k4)
-        + (m20 * l11 * l16 * u11 * u16 * k35 * k30 + m7 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l6 * l8 * u6 * u8 * k5 * k7 + 0.5 * m3 * l2 * l2 * u2 * u2
-            + m20 * l4 * l19 * u4 * u19 * k18 * k3 + m20 * l7 * l8 * u7 * u8 * k6 * k7
-            + m14 * l6 * l8 * u6 * u8 * k27 * k25 + m9 * l6 * l8 * u6 * u8 * k27 * k25
-            + m11 * l1 * l6 * u1 * u6 * k5 * k0 + m17 * l2 * l13 * u2 * u13 * k21 * k32
-            + m15 * l5 * l9 * u5 * u9 * k28 * k24 - m15 * l10 * u0 * u10 * k9
-            + m19 * l2 * l4 * u2 * u4 * k21 * k23 - m6 * l6 * u0 * u6 * k5
-            - m19 * l3 * u0 * u3 * k2 + 0.5 * m20 * l2 * l2 * u2 * u2)
-        + (m16 * l3 * l6 * u3 * u6 * k5 * k2 + m15 * l5 * l15 * u5 * u15 * k14 * k4
-            + m18 * l8 * l9 * u8 * u9 * k28 * k27 + m6 * l1 * l5 * u1 * u5 * k0 * k4
-            + m13 * l2 * l5 * u2 * u5 * k1 * k4 + m13 * l7 * l9 * u7 * u9 * k6 * k8
-            - m13 * l13 * u0 * u13 * k12 + m20 * l6 * l12 * u6 * u12 * k31 * k25
-            + m20 * l12 * l13 * u12 * u13 * k12 * k11 + m18 * l4 * l9 * u4 * u9 * k8 * k3
-            + m19 * l18 * l19 * u18 * u19 * k18 * k17
-            + m11 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l7 * l11 * u7 * u11 * k26 * k30
-            + m20 * l10 * l17 * u10 * u17 * k36 * k29
-            + m12 * l4 * l7 * u4 * u7 * k26 * k23
-            + m12 * l1 * l12 * u1 * u12 * k31 * k20)
-        + (m18 * l14 * l18 * u14 * u18 * k33 * k37
-            + m18 * l13 * l15 * u13 * u15 * k32 * k34 + m14 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l2 * l11 * u2 * u11 * k21 * k30
-            + m20 * l10 * l14 * u10 * u14 * k9 * k13
-            + m19 * l7 * l15 * u7 * u15 * k26 * k34
-            + m20 * l4 * l12 * u4 * u12 * k31 * k23 + m15 * l7 * l10 * u7 * u10 * k6 * k9
-            + 0.5 * m15 * l3 * l3 * u3 * u3 - m20 * l7 * u0 * u7 * k6
-            + m14 * l4 * l12 * u4 * u12 * k31 * k23
-            + m17 * l8 * l12 * u8 * u12 * k11 * k7 + m20 * l2 * l15 * u2 * u15 * k1 * k14
-            + m18 * l15 * l18 * u15 * u18 * k37 * k34
-            + m13 * l1 * l12 * u1 * u12 * k31 * k20 + m17 * l1 * l6 * u1 * u6 * k5 * k0)
-        + (m12 * l6 * l9 * u6 * u9 * k5 * k8 + m20 * l4 * l15 * u4 * u15 * k14 * k3
-            + m9 * l4 * l7 * u4 * u7 * k26 * k23 + m18 * l8 * l13 * u8 * u13 * k12 * k7
-            + m19 * l3 * l17 * u3 * u17 * k2 * k16 + m9 * l2 * l5 * u2 * u5 * k1 * k4
-            + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k10 * k6
-            + m10 * l9 * l10 * u9 * u10 * k9 * k8
-            + m14 * l13 * l14 * u13 * u14 * k12 * k13 + 0.5 * m7 * u0 * u0
-            + m18 * l15 * l18 * u15 * u18 * k14 * k17
-            + m19 * l9 * l16 * u9 * u16 * k15 * k8 + m7 * l2 * l5 * u2 * u5 * k1 * k4
-            + m20 * l5 * l9 * u5 * u9 * k28 * k24
-            + m17 * l10 * l12 * u10 * u12 * k31 * k29)
-        + (m11 * l4 * l9 * u4 * u9 * k28 * k23 + m19 * l7 * l10 * u7 * u10 * k6 * k9
-            + m15 * l4 * l6 * u4 * u6 * k5 * k3 + m20 * l5 * l10 * u5 * u10 * k24 * k29
-            + m16 * l1 * l7 * u1 * u7 * k6 * k0 + m10 * l3 * l5 * u3 * u5 * k22 * k24
-            + m17 * l6 * l8 * u6 * u8 * k27 * k25
-            + m18 * l13 * l17 * u13 * u17 * k12 * k16
-            + m16 * l9 * l11 * u9 * u11 * k10 * k8
-            + m15 * l2 * l10 * u2 * u10 * k21 * k29 + 0.5 * m5 * l2 * l2 * u2 * u2
-            - m12 * l7 * u0 * u7 * k6 + m20 * l1 * l8 * u1 * u8 * k0 * k7
-            + m14 * l1 * l13 * u1 * u13 * k12 * k0
-            + m18 * l6 * l11 * u6 * u11 * k25 * k30 + m18 * l4 * l6 * u4 * u6 * k5 * k3)
-        + (m19 * l14 * l18 * u14 * u18 * k33 * k37 + m9 * l5 * l7 * u5 * u7 * k6 * k4
-            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k28 * k25
-            + m20 * l15 * l19 * u15 * u19 * k18 * k14 + m19 * l5 * l8 * u5 * u8 * k4 * k7
-            + 0.5 * m16 * l10 * l10 * u10 * u10 + m17 * l9 * l10 * u9 * u10 * k28 * k29
-            - m20 * l20 * u0 * u20 * k19 + m20 * l6 * l15 * u6 * u15 * k25 * k34
-            + m19 * l1 * l2 * u1 * u2 * k21 * k20 + m16 * l3 * l9 * u3 * u9 * k28 * k22
-            + m17 * l4 * l8 * u4 * u8 * k27 * k23
-            + m15 * l11 * l13 * u11 * u13 * k32 * k30
-            + m9 * l1 * l6 * u1 * u6 * k25 * k20
-            + m20 * l16 * l17 * u16 * u17 * k36 * k35)
-        + (m19 * l5 * l17 * u5 * u17 * k16 * k4 + m15 * l10 * l14 * u10 * u14 * k33 * k29
-            + m10 * l1 * l3 * u1 * u3 * k2 * k0 + m9 * l1 * l7 * u1 * u7 * k26 * k20
-            + m19 * l3 * l8 * u3 * u8 * k2 * k7 + m20 * l8 * l20 * u8 * u20 * k27 * k39
-            + m17 * l1 * l3 * u1 * u3 * k22 * k20 - m13 * l6 * u0 * u6 * k5
-            + m7 * l1 * l4 * u1 * u4 * k0 * k3 + m19 * l4 * l9 * u4 * u9 * k8 * k3
-            + m14 * l11 * l14 * u11 * u14 * k10 * k13
-            + m12 * l4 * l11 * u4 * u11 * k10 * k3 + m12 * l4 * l10 * u4 * u10 * k9 * k3
-            + m20 * l1 * l3 * u1 * u3 * k2 * k0 + m11 * l5 * l8 * u5 * u8 * k4 * k7
-            + m20 * l16 * l19 * u16 * u19 * k35 * k38)
-        + (m18 * l9 * l16 * u9 * u16 * k28 * k35 - m18 * l18 * u0 * u18 * k17
-            + m14 * l10 * l14 * u10 * u14 * k33 * k29
-            + m16 * l4 * l7 * u4 * u7 * k26 * k23 + 0.5 * m15 * l6 * l6 * u6 * u6
-            + m20 * l4 * l7 * u4 * u7 * k26 * k23 + m20 * l1 * l15 * u1 * u15 * k14 * k0
-            + m14 * l1 * l14 * u1 * u14 * k33 * k20 - m20 * l3 * u0 * u3 * k2
-            + m15 * l6 * l11 * u6 * u11 * k25 * k30
-            + m12 * l11 * l12 * u11 * u12 * k31 * k30
-            + m16 * l9 * l10 * u9 * u10 * k9 * k8 + m14 * l1 * l5 * u1 * u5 * k0 * k4
-            + m13 * l3 * l6 * u3 * u6 * k22 * k25 + m14 * l8 * l11 * u8 * u11 * k10 * k7
-            + m15 * l13 * l15 * u13 * u15 * k12 * k14)
-        + (m20 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l5 * l9 * u5 * u9 * k28 * k24
-            + m15 * l6 * l12 * u6 * u12 * k31 * k25
-            + m20 * l3 * l19 * u3 * u19 * k22 * k38
-            + m13 * l5 * l12 * u5 * u12 * k24 * k31 + 0.5 * m13 * l6 * l6 * u6 * u6
-            + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k5 * k6
-            + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k15 * k4
-            - m14 * l11 * u0 * u11 * k10 + m20 * l14 * l18 * u14 * u18 * k33 * k37
-            + m11 * l3 * l7 * u3 * u7 * k6 * k2 + m15 * l3 * l13 * u3 * u13 * k22 * k32
-            + m18 * l2 * l12 * u2 * u12 * k1 * k11 + 0.5 * m9 * l7 * l7 * u7 * u7)
-        + (m8 * l5 * l8 * u5 * u8 * k27 * k24 + m16 * l13 * l14 * u13 * u14 * k32 * k33
-            + m20 * l10 * l17 * u10 * u17 * k9 * k16
-            + m16 * l5 * l13 * u5 * u13 * k12 * k4 + m12 * l7 * l11 * u7 * u11 * k10 * k6
-            + m6 * l1 * l4 * u1 * u4 * k0 * k3 - m9 * l3 * u0 * u3 * k2
-            + m20 * l10 * l18 * u10 * u18 * k9 * k17
-            + m20 * l9 * l10 * u9 * u10 * k9 * k8 + m13 * l4 * l8 * u4 * u8 * k27 * k23
-            - m19 * l9 * u0 * u9 * k8 + m20 * l11 * l14 * u11 * u14 * k33 * k30
-            + m10 * l3 * l7 * u3 * u7 * k6 * k2 + m20 * l7 * l19 * u7 * u19 * k18 * k6
-            + m17 * l11 * l15 * u11 * u15 * k10 * k14
+            + m13 * l4 * l5 * u4 * u5 * k1 * k4 + m20 * l12 * l16 * u12 * u16 * k37 * k31
+            + m14 * l9 * l13 * u9 * u13 * k23 * k2 + m10 * l1 * l8 * u1 * u8 * k10 * k12)
+        + (m12 * l6 * l7 * u6 * u7 * k9 * k20 + m13 * l3 * l9 * u3 * u9 * k23 * k11
+            + m19 * l10 * l15 * u10 * u15 * k21 * k19
+            + m19 * l10 * l14 * u10 * u14 * k5 * k26
+            + m16 * l7 * l15 * u7 * u15 * k28 * k32 + m15 * l2 * l8 * u2 * u8 * k0 * k10
+            + m17 * l14 * l17 * u14 * u17 * k18 * k15 + 0.5 * m17 * l9 * l9 * u9 * u9
+            + m19 * l10 * l19 * u10 * u19 * k39 * k19
+            + m10 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l1 * l15 * u1 * u15 * k32 * k12
+            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k0 * k4
+            + m19 * l6 * l16 * u6 * u16 * k9 * k7 + m3 * l1 * l3 * u1 * u3 * k17 * k8
+            + m17 * l8 * l13 * u8 * u13 * k33 * k36)
+        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k28 * k37
+            + m15 * l7 * l9 * u7 * u9 * k20 * k14 + m19 * l5 * l7 * u5 * u7 * k28 * k1
+            + m19 * l3 * l18 * u3 * u18 * k17 * k16 - m20 * l8 * u0 * u8 * k36
+            - m15 * l6 * u0 * u6 * k9 + m16 * l4 * l5 * u4 * u5 * k25 * k29
+            + m12 * l6 * l10 * u6 * u10 * k24 * k26 + 0.5 * m15 * l7 * l7 * u7 * u7
+            + m18 * l2 * l4 * u2 * u4 * k6 * k25 + m16 * l1 * l11 * u1 * u11 * k13 * k8
+            + m11 * l2 * l8 * u2 * u8 * k6 * k36 + m19 * l7 * l17 * u7 * u17 * k20 * k18
+            + m16 * l8 * l15 * u8 * u15 * k21 * k36 + m12 * l5 * l8 * u5 * u8 * k10 * k1)
+        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k24 * k12
+            + m19 * l11 * l18 * u11 * u18 * k13 * k16 + m7 * l1 * l4 * u1 * u4 * k4 * k12
+            + m11 * l6 * l9 * u6 * u9 * k9 * k14 + m8 * l3 * l7 * u3 * u7 * k20 * k17
+            + 0.5 * m14 * l3 * l3 * u3 * u3 + m19 * l1 * l13 * u1 * u13 * k33 * k8
+            + m17 * l12 * l15 * u12 * u15 * k30 * k21
+            + m19 * l15 * l16 * u15 * u16 * k37 * k32
+            + m18 * l11 * l16 * u11 * u16 * k13 * k7
+            + m19 * l6 * l7 * u6 * u7 * k28 * k24 - m5 * l4 * u0 * u4 * k25
+            + m20 * l12 * l17 * u12 * u17 * k22 * k31 + 0.5 * m17 * l16 * l16 * u16 * u16
+            + m20 * l5 * l17 * u5 * u17 * k22 * k1)
+        + (m15 * l6 * l15 * u6 * u15 * k24 * k32 + m19 * l1 * l11 * u1 * u11 * k13 * k8
+            + m16 * l6 * l13 * u6 * u13 * k2 * k24
+            + m15 * l12 * l14 * u12 * u14 * k30 * k15
+            + m15 * l3 * l9 * u3 * u9 * k17 * k14 + m16 * l3 * l15 * u3 * u15 * k17 * k21
+            + m9 * l7 * l8 * u7 * u8 * k20 * k36 + m20 * l1 * l16 * u1 * u16 * k7 * k8
+            + m15 * l6 * l9 * u6 * u9 * k9 * k14
+            + m20 * l14 * l17 * u14 * u17 * k18 * k15
+            + m20 * l8 * l10 * u8 * u10 * k19 * k36
+            + m14 * l6 * l14 * u6 * u14 * k24 * k5 + m20 * l1 * l4 * u1 * u4 * k4 * k12
+            + m17 * l12 * l13 * u12 * u13 * k33 * k30
+            + m16 * l11 * l15 * u11 * u15 * k3 * k32
+            + m14 * l3 * l9 * u3 * u9 * k23 * k11)
+        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k28 * k26
+            + m16 * l12 * l16 * u12 * u16 * k30 * k7
+            + m17 * l13 * l16 * u13 * u16 * k2 * k37
+            + m19 * l4 * l16 * u4 * u16 * k7 * k25 + m11 * l5 * l8 * u5 * u8 * k10 * k1
+            + m16 * l2 * l8 * u2 * u8 * k0 * k10 - m13 * l3 * u0 * u3 * k17
+            + m20 * l4 * l16 * u4 * u16 * k7 * k25 + m9 * l3 * l8 * u3 * u8 * k17 * k36
+            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k0 * k3
+            + m17 * l8 * l14 * u8 * u14 * k10 * k5 + m16 * l2 * l5 * u2 * u5 * k6 * k29
+            + m13 * l4 * l7 * u4 * u7 * k28 * k4
+            + m19 * l12 * l19 * u12 * u19 * k39 * k30)
+        + (m17 * l1 * l14 * u1 * u14 * k5 * k12 + m19 * l5 * l17 * u5 * u17 * k22 * k1
+            + m12 * l3 * l6 * u3 * u6 * k11 * k24 + m8 * l2 * l7 * u2 * u7 * k20 * k6
+            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k37 * k27
+            + m18 * l5 * l13 * u5 * u13 * k1 * k2 + m11 * l7 * l9 * u7 * u9 * k23 * k28
+            + m12 * l3 * l10 * u3 * u10 * k11 * k26 + m20 * l2 * l9 * u2 * u9 * k23 * k0
+            + m12 * l2 * l10 * u2 * u10 * k6 * k19
+            + m17 * l10 * l15 * u10 * u15 * k21 * k19 + 0.5 * m12 * l5 * l5 * u5 * u5
+            + m12 * l5 * l10 * u5 * u10 * k19 * k29 - m8 * l4 * u0 * u4 * k25
+            + m7 * l5 * l7 * u5 * u7 * k28 * k1)
+        + (m18 * l7 * l15 * u7 * u15 * k20 * k21 - m12 * l12 * u0 * u12 * k30
+            + m19 * l3 * l9 * u3 * u9 * k23 * k11 + m16 * l6 * l13 * u6 * u13 * k9 * k33
+            - m20 * l12 * u0 * u12 * k30 + m17 * l6 * l11 * u6 * u11 * k9 * k13
+            + m14 * l3 * l10 * u3 * u10 * k17 * k19
+            + m13 * l2 * l13 * u2 * u13 * k33 * k6 + m11 * l2 * l10 * u2 * u10 * k6 * k19
+            + m14 * l11 * l12 * u11 * u12 * k31 * k3 + 0.5 * m6 * l3 * l3 * u3 * u3
+            + m16 * l2 * l7 * u2 * u7 * k0 * k28 + 0.5 * m5 * l5 * l5 * u5 * u5
+            + m17 * l6 * l7 * u6 * u7 * k9 * k20 + m16 * l1 * l12 * u1 * u12 * k30 * k8
+            + m16 * l12 * l15 * u12 * u15 * k30 * k21)
+        + (m18 * l8 * l17 * u8 * u17 * k18 * k36 + m12 * l7 * l9 * u7 * u9 * k20 * k14
+            + m17 * l11 * l12 * u11 * u12 * k31 * k3
+            + m20 * l2 * l18 * u2 * u18 * k0 * k27 + m18 * l5 * l16 * u5 * u16 * k7 * k29
+            + 0.5 * m13 * l8 * l8 * u8 * u8 + 0.5 * m11 * l3 * l3 * u3 * u3
+            + m12 * l3 * l9 * u3 * u9 * k17 * k14 + m17 * l3 * l16 * u3 * u16 * k17 * k7
+            + m17 * l9 * l15 * u9 * u15 * k23 * k32
+            + m19 * l3 * l14 * u3 * u14 * k17 * k15
+            + m13 * l10 * l11 * u10 * u11 * k13 * k19 + 0.5 * m11 * l8 * l8 * u8 * u8
+            + m7 * l3 * l5 * u3 * u5 * k17 * k29 + m19 * l2 * l9 * u2 * u9 * k6 * k14
+            + m12 * l2 * l12 * u2 * u12 * k0 * k31)
+        + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k6 * k17
+            + m15 * l5 * l15 * u5 * u15 * k1 * k32 + m15 * l6 * l13 * u6 * u13 * k2 * k24
+            - m17 * l8 * u0 * u8 * k36 - m17 * l13 * u0 * u13 * k33
+            + m14 * l2 * l3 * u2 * u3 * k11 * k0 + m10 * l2 * l5 * u2 * u5 * k6 * k29
+            + m13 * l1 * l13 * u1 * u13 * k2 * k12 + m18 * l4 * l7 * u4 * u7 * k20 * k25
+            + m9 * l1 * l9 * u1 * u9 * k23 * k12 + m17 * l9 * l17 * u9 * u17 * k23 * k22
+            + m18 * l2 * l7 * u2 * u7 * k0 * k28 + 0.5 * m11 * l2 * l2 * u2 * u2
+            + m15 * l2 * l3 * u2 * u3 * k6 * k17 + m14 * l5 * l10 * u5 * u10 * k1 * k26)
+        + (m14 * l8 * l9 * u8 * u9 * k23 * k10 + m13 * l6 * l12 * u6 * u12 * k9 * k30
+            + m12 * l4 * l8 * u4 * u8 * k10 * k4 + 0.5 * m20 * l7 * l7 * u7 * u7
+            + m15 * l1 * l5 * u1 * u5 * k1 * k12 + m19 * l9 * l13 * u9 * u13 * k23 * k2
+            + m12 * l9 * l12 * u9 * u12 * k30 * k14
+            + m19 * l3 * l10 * u3 * u10 * k11 * k26
+            + m20 * l6 * l16 * u6 * u16 * k37 * k24
+            + m18 * l1 * l15 * u1 * u15 * k21 * k8 + m18 * l5 * l6 * u5 * u6 * k9 * k29
+            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k10 * k31
+            + m7 * l4 * l7 * u4 * u7 * k28 * k4 + m20 * l15 * l17 * u15 * u17 * k22 * k32
+            + m13 * l1 * l10 * u1 * u10 * k12 * k26)
+        + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k29 * k36
+            + m19 * l9 * l12 * u9 * u12 * k23 * k31 - m14 * l4 * u0 * u4 * k25
+            + m13 * l4 * l12 * u4 * u12 * k31 * k4 + m19 * l2 * l12 * u2 * u12 * k6 * k30
+            + m18 * l7 * l9 * u7 * u9 * k20 * k14 + m20 * l3 * l12 * u3 * u12 * k11 * k31
+            + m17 * l2 * l16 * u2 * u16 * k6 * k7 + m20 * l9 * l19 * u9 * u19 * k23 * k34
+            + m16 * l4 * l9 * u4 * u9 * k14 * k25 + m17 * l2 * l6 * u2 * u6 * k9 * k6
+            + m15 * l3 * l11 * u3 * u11 * k11 * k3
+            + m19 * l10 * l11 * u10 * u11 * k3 * k26 + m8 * l1 * l8 * u1 * u8 * k8 * k36
+            + m8 * l1 * l5 * u1 * u5 * k8 * k29)
+        + (m17 * l7 * l17 * u7 * u17 * k20 * k18 - m7 * l7 * u0 * u7 * k20
+            + m18 * l2 * l6 * u2 * u6 * k9 * k6 + m16 * l10 * l14 * u10 * u14 * k19 * k15
+            + m16 * l3 * l8 * u3 * u8 * k11 * k10 - m19 * l2 * u0 * u2 * k6
+            + m9 * l5 * l9 * u5 * u9 * k23 * k1 + m16 * l6 * l15 * u6 * u15 * k9 * k21
+            + m12 * l2 * l6 * u2 * u6 * k0 * k24 + m16 * l5 * l14 * u5 * u14 * k29 * k15
+            + m19 * l4 * l14 * u4 * u14 * k25 * k15 + 0.5 * m17 * l11 * l11 * u11 * u11
+            + m16 * l11 * l12 * u11 * u12 * k31 * k3 + 0.5 * m11 * l9 * l9 * u9 * u9
+            + m17 * l3 * l12 * u3 * u12 * k17 * k30 + m18 * l2 * l3 * u2 * u3 * k11 * k0)
+        + (m18 * l12 * l17 * u12 * u17 * k22 * k31
+            + m19 * l9 * l10 * u9 * u10 * k19 * k14
+            + m15 * l1 * l11 * u1 * u11 * k13 * k8 + m13 * l7 * l8 * u7 * u8 * k10 * k28
+            + m8 * l3 * l4 * u3 * u4 * k17 * k25 + m16 * l8 * l11 * u8 * u11 * k13 * k36
+            + m11 * l8 * l10 * u8 * u10 * k19 * k36 + m13 * l2 * l8 * u2 * u8 * k0 * k10
+            + m16 * l2 * l7 * u2 * u7 * k20 * k6 + 0.5 * m12 * l2 * l2 * u2 * u2
+            - m19 * l4 * u0 * u4 * k25 + m19 * l18 * l19 * u18 * u19 * k34 * k27
+            + m18 * l13 * l15 * u13 * u15 * k33 * k21
+            + m19 * l2 * l13 * u2 * u13 * k33 * k6 + m6 * l1 * l6 * u1 * u6 * k24 * k12
+            + m18 * l9 * l14 * u9 * u14 * k14 * k15)
+        + (m20 * l4 * l12 * u4 * u12 * k30 * k25 + 0.5 * m13 * l13 * l13 * u13 * u13
+            + m18 * l10 * l12 * u10 * u12 * k30 * k19
+            + m16 * l5 * l11 * u5 * u11 * k13 * k29
+            + m18 * l12 * l18 * u12 * u18 * k31 * k27 + m20 * l1 * l6 * u1 * u6 * k9 * k8
+            + m18 * l6 * l18 * u6 * u18 * k24 * k27
+            + m20 * l4 * l16 * u4 * u16 * k37 * k4
+            + m20 * l14 * l16 * u14 * u16 * k37 * k5
+            + m18 * l4 * l15 * u4 * u15 * k4 * k32 + m8 * l1 * l2 * u1 * u2 * k0 * k12
+            + m19 * l6 * l9 * u6 * u9 * k9 * k14 + m12 * l6 * l7 * u6 * u7 * k28 * k24
+            - m11 * l11 * u0 * u11 * k13 + m20 * l16 * l20 * u16 * u20 * k37 * k38
+            + m18 * l5 * l11 * u5 * u11 * k13 * k29)
+        + (m7 * l6 * l7 * u6 * u7 * k28 * k24 + m10 * l1 * l6 * u1 * u6 * k24 * k12
+            + m11 * l1 * l10 * u1 * u10 * k19 * k8
+            + m18 * l12 * l17 * u12 * u17 * k30 * k18
+            + m13 * l1 * l2 * u1 * u2 * k0 * k12 + m7 * l1 * l5 * u1 * u5 * k1 * k12
+            + m18 * l6 * l15 * u6 * u15 * k9 * k21
+            + m17 * l3 * l15 * u3 * u15 * k17 * k21 + m17 * l3 * l8 * u3 * u8 * k17 * k36
+            + m19 * l7 * l11 * u7 * u11 * k28 * k3 + m10 * l1 * l8 * u1 * u8 * k8 * k36
+            + m16 * l2 * l3 * u2 * u3 * k6 * k17 - m19 * l5 * u0 * u5 * k29
+            - m17 * l6 * u0 * u6 * k9 + m3 * l2 * l3 * u2 * u3 * k11 * k0
+            + m19 * l4 * l17 * u4 * u17 * k22 * k4)
+        + (-(m14 * l6 * u0 * u6 * k9) + m20 * l5 * l14 * u5 * u14 * k1 * k5
+            + m10 * l3 * l4 * u3 * u4 * k11 * k4
+            + m18 * l10 * l17 * u10 * u17 * k19 * k18
+            + m14 * l1 * l6 * u1 * u6 * k24 * k12 + m18 * l5 * l15 * u5 * u15 * k21 * k29
+            + m14 * l3 * l10 * u3 * u10 * k11 * k26
+            + m15 * l1 * l10 * u1 * u10 * k19 * k8 + m18 * l1 * l18 * u1 * u18 * k8 * k16
+            + m19 * l5 * l6 * u5 * u6 * k1 * k24 + m14 * l3 * l12 * u3 * u12 * k11 * k31
+            + m18 * l2 * l8 * u2 * u8 * k0 * k10 + m17 * l8 * l15 * u8 * u15 * k21 * k36
+            + 0.5 * m19 * l18 * l18 * u18 * u18 + m11 * l1 * l11 * u1 * u11 * k3 * k12
+            + m14 * l6 * l7 * u6 * u7 * k28 * k24)
+        + (m12 * l1 * l5 * u1 * u5 * k1 * k12 + m12 * l3 * l8 * u3 * u8 * k11 * k10
+            + m17 * l4 * l13 * u4 * u13 * k2 * k4 + m10 * l7 * l9 * u7 * u9 * k20 * k14
+            + m15 * l3 * l10 * u3 * u10 * k17 * k19
+            + m18 * l10 * l15 * u10 * u15 * k21 * k19
+            + m20 * l7 * l9 * u7 * u9 * k20 * k14 + m18 * l7 * l11 * u7 * u11 * k13 * k20
+            - m19 * l11 * u0 * u11 * k13 + m15 * l11 * l12 * u11 * u12 * k31 * k3
+            - m17 * l16 * u0 * u16 * k7 + m16 * l1 * l14 * u1 * u14 * k8 * k15
+            + m7 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l6 * l14 * u6 * u14 * k9 * k15
+            + m19 * l11 * l14 * u11 * u14 * k5 * k3
+            + m14 * l3 * l7 * u3 * u7 * k11 * k28)
+        + (-(m8 * l2 * u0 * u2 * k6) + m12 * l7 * l8 * u7 * u8 * k20 * k36
+            + m16 * l5 * l8 * u5 * u8 * k10 * k1 + 0.5 * m19 * l11 * l11 * u11 * u11
+            + m13 * l5 * l7 * u5 * u7 * k28 * k1 + m19 * l1 * l3 * u1 * u3 * k17 * k8
+            + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k9 * k7
+            + m20 * l2 * l12 * u2 * u12 * k6 * k30
+            + m14 * l3 * l14 * u3 * u14 * k17 * k15
+            + m10 * l6 * l10 * u6 * u10 * k9 * k19
+            + m16 * l4 * l13 * u4 * u13 * k33 * k25
+            + m15 * l6 * l15 * u6 * u15 * k9 * k21
+            + m20 * l7 * l15 * u7 * u15 * k28 * k32 + m20 * l1 * l6 * u1 * u6 * k24 * k12
+            + m18 * l6 * l8 * u6 * u8 * k9 * k36)
+        + (m17 * l4 * l11 * u4 * u11 * k13 * k25 + 0.5 * m10 * l7 * l7 * u7 * u7
+            + m16 * l6 * l14 * u6 * u14 * k24 * k5 - m20 * l4 * u0 * u4 * k25
+            + m11 * l3 * l10 * u3 * u10 * k17 * k19 + m10 * l4 * l9 * u4 * u9 * k23 * k4
+            + m17 * l9 * l16 * u9 * u16 * k7 * k14
+            + m18 * l9 * l17 * u9 * u17 * k23 * k22
+            + m15 * l9 * l10 * u9 * u10 * k23 * k26 + 0.5 * m12 * l8 * l8 * u8 * u8
+            + m16 * l5 * l16 * u5 * u16 * k1 * k37 + m14 * l4 * l9 * u4 * u9 * k23 * k4
+            + m12 * l9 * l10 * u9 * u10 * k23 * k26 + m10 * l5 * l6 * u5 * u6 * k1 * k24
+            + m17 * l1 * l13 * u1 * u13 * k2 * k12 + 0.5 * m4 * l3 * l3 * u3 * u3)
+        + (m18 * l14 * l17 * u14 * u17 * k22 * k5
+            + m18 * l11 * l12 * u11 * u12 * k31 * k3
+            + m16 * l11 * l14 * u11 * u14 * k5 * k3 - m12 * l1 * u0 * u1 * k8
+            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k10 * k28
+            + m15 * l3 * l5 * u3 * u5 * k11 * k1 + 0.5 * m14 * l2 * l2 * u2 * u2
+            + m11 * l3 * l4 * u3 * u4 * k11 * k4 + 0.5 * m16 * l9 * l9 * u9 * u9
+            - m17 * l5 * u0 * u5 * k29 + m11 * l3 * l5 * u3 * u5 * k11 * k1
+            + m11 * l3 * l7 * u3 * u7 * k11 * k28 + m19 * l6 * l19 * u6 * u19 * k24 * k34
+            + m19 * l1 * l7 * u1 * u7 * k20 * k8
+            + m17 * l14 * l15 * u14 * u15 * k5 * k32)
+        + (m19 * l9 * l19 * u9 * u19 * k23 * k34
+            + m18 * l10 * l18 * u10 * u18 * k27 * k26
+            + m20 * l4 * l14 * u4 * u14 * k25 * k15
+            + m11 * l9 * l11 * u9 * u11 * k13 * k14 + 0.5 * m20 * l20 * l20 * u20 * u20
+            + 0.5 * m14 * l13 * l13 * u13 * u13 + m15 * l4 * l8 * u4 * u8 * k25 * k36
+            + m19 * l3 * l11 * u3 * u11 * k13 * k17 + m12 * l1 * l8 * u1 * u8 * k8 * k36
+            + m20 * l13 * l16 * u13 * u16 * k33 * k7
+            + m20 * l10 * l13 * u10 * u13 * k2 * k26
+            + m14 * l6 * l12 * u6 * u12 * k9 * k30 + m9 * l6 * l7 * u6 * u7 * k9 * k20
+            + m12 * l2 * l5 * u2 * u5 * k0 * k1 + 0.5 * m7 * l7 * l7 * u7 * u7
+            + m20 * l3 * l6 * u3 * u6 * k11 * k24)
+        + (m17 * l7 * l8 * u7 * u8 * k20 * k36 + m5 * l3 * l5 * u3 * u5 * k17 * k29
+            + m20 * l3 * l17 * u3 * u17 * k11 * k22 + 0.5 * m17 * l15 * l15 * u15 * u15
+            + m6 * l2 * l3 * u2 * u3 * k11 * k0 + m12 * l2 * l3 * u2 * u3 * k6 * k17
+            + m17 * l3 * l4 * u3 * u4 * k17 * k25 + m17 * l1 * l3 * u1 * u3 * k17 * k8
+            + m17 * l1 * l4 * u1 * u4 * k8 * k25 + m15 * l3 * l8 * u3 * u8 * k17 * k36
+            + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k30 * k19
+            + m18 * l8 * l10 * u8 * u10 * k10 * k26 - m20 * l19 * u0 * u19 * k39
+            + m19 * l1 * l9 * u1 * u9 * k8 * k14 + m14 * l7 * l14 * u7 * u14 * k20 * k15)
+        + (m9 * l2 * l3 * u2 * u3 * k6 * k17 + m20 * l3 * l9 * u3 * u9 * k23 * k11
+            + m20 * l12 * l15 * u12 * u15 * k31 * k32
+            + m18 * l8 * l12 * u8 * u12 * k30 * k36
+            + m13 * l2 * l11 * u2 * u11 * k13 * k6
+            + m17 * l9 * l16 * u9 * u16 * k23 * k37 + m20 * l5 * l7 * u5 * u7 * k28 * k1
+            + m6 * l2 * l6 * u2 * u6 * k9 * k6 + m11 * l6 * l11 * u6 * u11 * k24 * k3
+            + m10 * l2 * l3 * u2 * u3 * k6 * k17 + m13 * l4 * l13 * u4 * u13 * k33 * k25
+            + m13 * l10 * l12 * u10 * u12 * k31 * k26
+            + m15 * l1 * l12 * u1 * u12 * k31 * k12 + 0.5 * m18 * l18 * l18 * u18 * u18
+            + m19 * l17 * l19 * u17 * u19 * k22 * k34
+            + m20 * l3 * l20 * u3 * u20 * k17 * k35)
+        + (m19 * l15 * l17 * u15 * u17 * k21 * k18 + m18 * l5 * l16 * u5 * u16 * k1 * k37
+            + m20 * l4 * l13 * u4 * u13 * k33 * k25 + m14 * l1 * l4 * u1 * u4 * k4 * k12
+            + m18 * l4 * l7 * u4 * u7 * k28 * k4 + m19 * l5 * l7 * u5 * u7 * k20 * k29
+            - m9 * l7 * u0 * u7 * k20 + m20 * l8 * l10 * u8 * u10 * k10 * k26
+            + m12 * l1 * l9 * u1 * u9 * k8 * k14 + m18 * l2 * l10 * u2 * u10 * k6 * k19
+            + m18 * l12 * l15 * u12 * u15 * k31 * k32 + 0.5 * m14 * l7 * l7 * u7 * u7
+            + m9 * l5 * l7 * u5 * u7 * k28 * k1 + m17 * l9 * l11 * u9 * u11 * k23 * k3
+            + m16 * l1 * l9 * u1 * u9 * k23 * k12 + m20 * l8 * l14 * u8 * u14 * k10 * k5)
+        + (m8 * l3 * l4 * u3 * u4 * k11 * k4 + m15 * l4 * l13 * u4 * u13 * k2 * k4
+            + m9 * l3 * l9 * u3 * u9 * k17 * k14 + m16 * l7 * l12 * u7 * u12 * k28 * k31
+            + m17 * l12 * l15 * u12 * u15 * k31 * k32
+            + m15 * l1 * l15 * u1 * u15 * k32 * k12
+            + m18 * l5 * l12 * u5 * u12 * k30 * k29
+            + m17 * l3 * l14 * u3 * u14 * k17 * k15
+            + m20 * l3 * l19 * u3 * u19 * k39 * k17
+            + m15 * l4 * l12 * u4 * u12 * k30 * k25
+            + m16 * l1 * l15 * u1 * u15 * k32 * k12
+            + m15 * l2 * l10 * u2 * u10 * k6 * k19 + m17 * l7 * l9 * u7 * u9 * k20 * k14
+            + m18 * l14 * l18 * u14 * u18 * k16 * k15
+            + m18 * l3 * l11 * u3 * u11 * k11 * k3
+            + m14 * l8 * l12 * u8 * u12 * k30 * k36)
+        + (m13 * l6 * l12 * u6 * u12 * k31 * k24 - m5 * l1 * u0 * u1 * k8
+            + m18 * l5 * l8 * u5 * u8 * k29 * k36 + m18 * l4 * l5 * u4 * u5 * k25 * k29
+            + m12 * l8 * l9 * u8 * u9 * k23 * k10 + m14 * l9 * l10 * u9 * u10 * k19 * k14
+            + m16 * l4 * l9 * u4 * u9 * k23 * k4 + m8 * l3 * l6 * u3 * u6 * k11 * k24
+            + m20 * l11 * l12 * u11 * u12 * k31 * k3 - m20 * l16 * u0 * u16 * k7
+            + m9 * l4 * l6 * u4 * u6 * k9 * k25 + m20 * l1 * l18 * u1 * u18 * k27 * k12
+            + m16 * l1 * l2 * u1 * u2 * k6 * k8 + m16 * l4 * l8 * u4 * u8 * k10 * k4
+            + m20 * l9 * l20 * u9 * u20 * k35 * k14
+            + m15 * l4 * l14 * u4 * u14 * k4 * k5)
+        + (m14 * l2 * l7 * u2 * u7 * k0 * k28 + m19 * l13 * l19 * u13 * u19 * k39 * k33
+            + m17 * l15 * l17 * u15 * u17 * k21 * k18
+            + m18 * l11 * l13 * u11 * u13 * k13 * k33
+            + m14 * l8 * l14 * u8 * u14 * k10 * k5 + m20 * l6 * l7 * u6 * u7 * k28 * k24
+            + m16 * l1 * l6 * u1 * u6 * k24 * k12 + m16 * l5 * l9 * u5 * u9 * k23 * k1
+            + m17 * l2 * l12 * u2 * u12 * k0 * k31
+            + m10 * l9 * l10 * u9 * u10 * k23 * k26 + m16 * l3 * l4 * u3 * u4 * k17 * k25
+            + m6 * l2 * l4 * u2 * u4 * k6 * k25 + m11 * l5 * l11 * u5 * u11 * k13 * k29
+            + m15 * l4 * l15 * u4 * u15 * k21 * k25
+            + m20 * l10 * l11 * u10 * u11 * k3 * k26 - m9 * l5 * u0 * u5 * k29)
+        + (m20 * l11 * l16 * u11 * u16 * k37 * k3 + m7 * l1 * l6 * u1 * u6 * k9 * k8
+            + m20 * l6 * l8 * u6 * u8 * k9 * k36 + 0.5 * m3 * l2 * l2 * u2 * u2
+            + m20 * l4 * l19 * u4 * u19 * k39 * k25 + m20 * l7 * l8 * u7 * u8 * k20 * k36
+            + m14 * l6 * l8 * u6 * u8 * k10 * k24 + m9 * l6 * l8 * u6 * u8 * k10 * k24
+            + m11 * l1 * l6 * u1 * u6 * k9 * k8 + m17 * l2 * l13 * u2 * u13 * k0 * k2
+            + m15 * l5 * l9 * u5 * u9 * k23 * k1 - m15 * l10 * u0 * u10 * k19
+            + m19 * l2 * l4 * u2 * u4 * k0 * k4 - m6 * l6 * u0 * u6 * k9
+            - m19 * l3 * u0 * u3 * k17 + 0.5 * m20 * l2 * l2 * u2 * u2)
+        + (m16 * l3 * l6 * u3 * u6 * k9 * k17 + m15 * l5 * l15 * u5 * u15 * k21 * k29
+            + m18 * l8 * l9 * u8 * u9 * k23 * k10 + m6 * l1 * l5 * u1 * u5 * k8 * k29
+            + m13 * l2 * l5 * u2 * u5 * k6 * k29 + m13 * l7 * l9 * u7 * u9 * k20 * k14
+            - m13 * l13 * u0 * u13 * k33 + m20 * l6 * l12 * u6 * u12 * k31 * k24
+            + m20 * l12 * l13 * u12 * u13 * k33 * k30
+            + m18 * l4 * l9 * u4 * u9 * k14 * k25
+            + m19 * l18 * l19 * u18 * u19 * k39 * k16
+            + m11 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l7 * l11 * u7 * u11 * k28 * k3
+            + m20 * l10 * l17 * u10 * u17 * k22 * k26
+            + m12 * l4 * l7 * u4 * u7 * k28 * k4 + m12 * l1 * l12 * u1 * u12 * k31 * k12)
+        + (m18 * l14 * l18 * u14 * u18 * k5 * k27
+            + m18 * l13 * l15 * u13 * u15 * k2 * k32 + m14 * l2 * l5 * u2 * u5 * k6 * k29
+            + m13 * l2 * l11 * u2 * u11 * k0 * k3
+            + m20 * l10 * l14 * u10 * u14 * k19 * k15
+            + m19 * l7 * l15 * u7 * u15 * k28 * k32
+            + m20 * l4 * l12 * u4 * u12 * k31 * k4
+            + m15 * l7 * l10 * u7 * u10 * k20 * k19 + 0.5 * m15 * l3 * l3 * u3 * u3
+            - m20 * l7 * u0 * u7 * k20 + m14 * l4 * l12 * u4 * u12 * k31 * k4
+            + m17 * l8 * l12 * u8 * u12 * k30 * k36
+            + m20 * l2 * l15 * u2 * u15 * k6 * k21
+            + m18 * l15 * l18 * u15 * u18 * k27 * k32
+            + m13 * l1 * l12 * u1 * u12 * k31 * k12 + m17 * l1 * l6 * u1 * u6 * k9 * k8)
+        + (m12 * l6 * l9 * u6 * u9 * k9 * k14 + m20 * l4 * l15 * u4 * u15 * k21 * k25
+            + m9 * l4 * l7 * u4 * u7 * k28 * k4 + m18 * l8 * l13 * u8 * u13 * k33 * k36
+            + m19 * l3 * l17 * u3 * u17 * k17 * k18 + m9 * l2 * l5 * u2 * u5 * k6 * k29
+            + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k13 * k20
+            + m10 * l9 * l10 * u9 * u10 * k19 * k14
+            + m14 * l13 * l14 * u13 * u14 * k33 * k15 + 0.5 * m7 * u0 * u0
+            + m18 * l15 * l18 * u15 * u18 * k21 * k16
+            + m19 * l9 * l16 * u9 * u16 * k7 * k14 + m7 * l2 * l5 * u2 * u5 * k6 * k29
+            + m20 * l5 * l9 * u5 * u9 * k23 * k1
+            + m17 * l10 * l12 * u10 * u12 * k31 * k26)
+        + (m11 * l4 * l9 * u4 * u9 * k23 * k4 + m19 * l7 * l10 * u7 * u10 * k20 * k19
+            + m15 * l4 * l6 * u4 * u6 * k9 * k25 + m20 * l5 * l10 * u5 * u10 * k1 * k26
+            + m16 * l1 * l7 * u1 * u7 * k20 * k8 + m10 * l3 * l5 * u3 * u5 * k11 * k1
+            + m17 * l6 * l8 * u6 * u8 * k10 * k24
+            + m18 * l13 * l17 * u13 * u17 * k33 * k18
+            + m16 * l9 * l11 * u9 * u11 * k13 * k14
+            + m15 * l2 * l10 * u2 * u10 * k0 * k26 + 0.5 * m5 * l2 * l2 * u2 * u2
+            - m12 * l7 * u0 * u7 * k20 + m20 * l1 * l8 * u1 * u8 * k8 * k36
+            + m14 * l1 * l13 * u1 * u13 * k33 * k8 + m18 * l6 * l11 * u6 * u11 * k24 * k3
+            + m18 * l4 * l6 * u4 * u6 * k9 * k25)
+        + (m19 * l14 * l18 * u14 * u18 * k5 * k27 + m9 * l5 * l7 * u5 * u7 * k20 * k29
+            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k23 * k24
+            + m20 * l15 * l19 * u15 * u19 * k39 * k21
+            + m19 * l5 * l8 * u5 * u8 * k29 * k36 + 0.5 * m16 * l10 * l10 * u10 * u10
+            + m17 * l9 * l10 * u9 * u10 * k23 * k26 - m20 * l20 * u0 * u20 * k35
+            + m20 * l6 * l15 * u6 * u15 * k24 * k32 + m19 * l1 * l2 * u1 * u2 * k0 * k12
+            + m16 * l3 * l9 * u3 * u9 * k23 * k11 + m17 * l4 * l8 * u4 * u8 * k10 * k4
+            + m15 * l11 * l13 * u11 * u13 * k2 * k3 + m9 * l1 * l6 * u1 * u6 * k24 * k12
+            + m20 * l16 * l17 * u16 * u17 * k22 * k37)
+        + (m19 * l5 * l17 * u5 * u17 * k18 * k29 + m15 * l10 * l14 * u10 * u14 * k5 * k26
+            + m10 * l1 * l3 * u1 * u3 * k17 * k8 + m9 * l1 * l7 * u1 * u7 * k28 * k12
+            + m19 * l3 * l8 * u3 * u8 * k17 * k36 + m20 * l8 * l20 * u8 * u20 * k10 * k38
+            + m17 * l1 * l3 * u1 * u3 * k11 * k12 - m13 * l6 * u0 * u6 * k9
+            + m7 * l1 * l4 * u1 * u4 * k8 * k25 + m19 * l4 * l9 * u4 * u9 * k14 * k25
+            + m14 * l11 * l14 * u11 * u14 * k13 * k15
+            + m12 * l4 * l11 * u4 * u11 * k13 * k25
+            + m12 * l4 * l10 * u4 * u10 * k19 * k25 + m20 * l1 * l3 * u1 * u3 * k17 * k8
+            + m11 * l5 * l8 * u5 * u8 * k29 * k36
+            + m20 * l16 * l19 * u16 * u19 * k37 * k34)
+        + (m18 * l9 * l16 * u9 * u16 * k23 * k37 - m18 * l18 * u0 * u18 * k16
+            + m14 * l10 * l14 * u10 * u14 * k5 * k26 + m16 * l4 * l7 * u4 * u7 * k28 * k4
+            + 0.5 * m15 * l6 * l6 * u6 * u6 + m20 * l4 * l7 * u4 * u7 * k28 * k4
+            + m20 * l1 * l15 * u1 * u15 * k21 * k8 + m14 * l1 * l14 * u1 * u14 * k5 * k12
+            - m20 * l3 * u0 * u3 * k17 + m15 * l6 * l11 * u6 * u11 * k24 * k3
+            + m12 * l11 * l12 * u11 * u12 * k31 * k3
+            + m16 * l9 * l10 * u9 * u10 * k19 * k14 + m14 * l1 * l5 * u1 * u5 * k8 * k29
+            + m13 * l3 * l6 * u3 * u6 * k11 * k24 + m14 * l8 * l11 * u8 * u11 * k13 * k36
+            + m15 * l13 * l15 * u13 * u15 * k33 * k21)
+        + (m20 * l7 * l12 * u7 * u12 * k20 * k30 + m11 * l5 * l9 * u5 * u9 * k23 * k1
+            + m15 * l6 * l12 * u6 * u12 * k31 * k24
+            + m20 * l3 * l19 * u3 * u19 * k11 * k34
+            + m13 * l5 * l12 * u5 * u12 * k1 * k31 + 0.5 * m13 * l6 * l6 * u6 * u6
+            + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k9 * k20
+            + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k7 * k29
+            - m14 * l11 * u0 * u11 * k13 + m20 * l14 * l18 * u14 * u18 * k5 * k27
+            + m11 * l3 * l7 * u3 * u7 * k20 * k17 + m15 * l3 * l13 * u3 * u13 * k11 * k2
+            + m18 * l2 * l12 * u2 * u12 * k6 * k30 + 0.5 * m9 * l7 * l7 * u7 * u7)
+        + (m8 * l5 * l8 * u5 * u8 * k10 * k1 + m16 * l13 * l14 * u13 * u14 * k2 * k5
+            + m20 * l10 * l17 * u10 * u17 * k19 * k18
+            + m16 * l5 * l13 * u5 * u13 * k33 * k29
+            + m12 * l7 * l11 * u7 * u11 * k13 * k20 + m6 * l1 * l4 * u1 * u4 * k8 * k25
+            - m9 * l3 * u0 * u3 * k17 + m20 * l10 * l18 * u10 * u18 * k19 * k16
+            + m20 * l9 * l10 * u9 * u10 * k19 * k14 + m13 * l4 * l8 * u4 * u8 * k10 * k4
+            - m19 * l9 * u0 * u9 * k14 + m20 * l11 * l14 * u11 * u14 * k5 * k3
+            + m10 * l3 * l7 * u3 * u7 * k20 * k17 + m20 * l7 * l19 * u7 * u19 * k39 * k20
+            + m17 * l11 * l15 * u11 * u15 * k13 * k21
             + 0.5 * m20 * l11 * l11 * u11 * u11)
-        + (m20 * l4 * l20 * u4 * u20 * k23 * k39 + m4 * l1 * l2 * u1 * u2 * k1 * k0
-            + m16 * l5 * l7 * u5 * u7 * k26 * k24 + m18 * l7 * l18 * u7 * u18 * k26 * k37
-            + m15 * l10 * l11 * u10 * u11 * k10 * k9 + m10 * l1 * l9 * u1 * u9 * k0 * k8
-            + m19 * l7 * l16 * u7 * u16 * k26 * k35 + m11 * l3 * l6 * u3 * u6 * k5 * k2
-            + m15 * l1 * l2 * u1 * u2 * k21 * k20 + m11 * l5 * l11 * u5 * u11 * k24 * k30
-            - m11 * l2 * u0 * u2 * k1 + m13 * l6 * l13 * u6 * u13 * k5 * k12
-            + m18 * l1 * l17 * u1 * u17 * k0 * k16
-            + m14 * l1 * l11 * u1 * u11 * k30 * k20 + 0.5 * m14 * l9 * l9 * u9 * u9
-            + m19 * l8 * l18 * u8 * u18 * k17 * k7)
-        + (m19 * l6 * l12 * u6 * u12 * k31 * k25 - m7 * l6 * u0 * u6 * k5
-            + m16 * l1 * l2 * u1 * u2 * k21 * k20 + m19 * l1 * l3 * u1 * u3 * k22 * k20
-            + m6 * l5 * l6 * u5 * u6 * k5 * k4 + m19 * l1 * l4 * u1 * u4 * k23 * k20
-            + m19 * l2 * l7 * u2 * u7 * k21 * k26 + m17 * l2 * l4 * u2 * u4 * k1 * k3
-            + m17 * l4 * l15 * u4 * u15 * k14 * k3
-            + m19 * l13 * l17 * u13 * u17 * k12 * k16
-            + m8 * l4 * l8 * u4 * u8 * k27 * k23 + m16 * l9 * l16 * u9 * u16 * k15 * k8
-            - m10 * l4 * u0 * u4 * k3 + m19 * l5 * l15 * u5 * u15 * k24 * k34
-            + m10 * l2 * l10 * u2 * u10 * k1 * k9
-            + m19 * l11 * l19 * u11 * u19 * k38 * k30)
-        + (m15 * l2 * l13 * u2 * u13 * k12 * k1 + m15 * l1 * l2 * u1 * u2 * k1 * k0
-            + m14 * l5 * l9 * u5 * u9 * k28 * k24 + m11 * l5 * l7 * u5 * u7 * k6 * k4
-            + m19 * l15 * l18 * u15 * u18 * k14 * k17
-            + m16 * l8 * l10 * u8 * u10 * k9 * k7
-            + m20 * l17 * l18 * u17 * u18 * k36 * k37
-            + m16 * l4 * l12 * u4 * u12 * k31 * k23
-            + m16 * l2 * l11 * u2 * u11 * k10 * k1
-            + m20 * l3 * l15 * u3 * u15 * k22 * k34
-            + m17 * l5 * l14 * u5 * u14 * k24 * k33 + m16 * l3 * l6 * u3 * u6 * k22 * k25
-            + m14 * l7 * l11 * u7 * u11 * k10 * k6
-            + m16 * l14 * l16 * u14 * u16 * k35 * k33
-            + m10 * l6 * l7 * u6 * u7 * k26 * k25 + m18 * l3 * l7 * u3 * u7 * k6 * k2)
-        + (m16 * l1 * l16 * u1 * u16 * k35 * k20
-            + m18 * l12 * l14 * u12 * u14 * k31 * k33 + m13 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l15 * l16 * u15 * u16 * k35 * k34
-            + m19 * l4 * l12 * u4 * u12 * k11 * k3 + m15 * l2 * l11 * u2 * u11 * k10 * k1
-            + m9 * l3 * l6 * u3 * u6 * k5 * k2 + m17 * l5 * l13 * u5 * u13 * k24 * k32
-            + m11 * l2 * l6 * u2 * u6 * k21 * k25 + m14 * l5 * l8 * u5 * u8 * k27 * k24
-            + m11 * l5 * l6 * u5 * u6 * k5 * k4 + m5 * l2 * l5 * u2 * u5 * k1 * k4
-            + m14 * l3 * l14 * u3 * u14 * k22 * k33 + m14 * l8 * l10 * u8 * u10 * k9 * k7
-            + m17 * l1 * l10 * u1 * u10 * k20 * k29
-            + m20 * l2 * l20 * u2 * u20 * k1 * k19)
-        + (m20 * l8 * l13 * u8 * u13 * k12 * k7 + m18 * l3 * l13 * u3 * u13 * k22 * k32
-            + m14 * l2 * l4 * u2 * u4 * k1 * k3 + m10 * l5 * l7 * u5 * u7 * k26 * k24
-            + m16 * l1 * l4 * u1 * u4 * k0 * k3 + m20 * l5 * l15 * u5 * u15 * k14 * k4
-            + m17 * l7 * l14 * u7 * u14 * k26 * k33
-            + m18 * l5 * l18 * u5 * u18 * k17 * k4 + m18 * l1 * l4 * u1 * u4 * k23 * k20
-            + m19 * l2 * l14 * u2 * u14 * k21 * k33
-            + m16 * l14 * l15 * u14 * u15 * k14 * k13
-            + m20 * l4 * l17 * u4 * u17 * k16 * k3
-            + m20 * l18 * l20 * u18 * u20 * k39 * k37
-            + m14 * l6 * l13 * u6 * u13 * k32 * k25 + m4 * l1 * l3 * u1 * u3 * k22 * k20
+        + (m20 * l4 * l20 * u4 * u20 * k4 * k38 + m4 * l1 * l2 * u1 * u2 * k6 * k8
+            + m16 * l5 * l7 * u5 * u7 * k28 * k1 + m18 * l7 * l18 * u7 * u18 * k28 * k27
+            + m15 * l10 * l11 * u10 * u11 * k13 * k19
+            + m10 * l1 * l9 * u1 * u9 * k8 * k14 + m19 * l7 * l16 * u7 * u16 * k28 * k37
+            + m11 * l3 * l6 * u3 * u6 * k9 * k17 + m15 * l1 * l2 * u1 * u2 * k0 * k12
+            + m11 * l5 * l11 * u5 * u11 * k1 * k3 - m11 * l2 * u0 * u2 * k6
+            + m13 * l6 * l13 * u6 * u13 * k9 * k33 + m18 * l1 * l17 * u1 * u17 * k8 * k18
+            + m14 * l1 * l11 * u1 * u11 * k3 * k12 + 0.5 * m14 * l9 * l9 * u9 * u9
+            + m19 * l8 * l18 * u8 * u18 * k16 * k36)
+        + (m19 * l6 * l12 * u6 * u12 * k31 * k24 - m7 * l6 * u0 * u6 * k9
+            + m16 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l1 * l3 * u1 * u3 * k11 * k12
+            + m6 * l5 * l6 * u5 * u6 * k9 * k29 + m19 * l1 * l4 * u1 * u4 * k4 * k12
+            + m19 * l2 * l7 * u2 * u7 * k0 * k28 + m17 * l2 * l4 * u2 * u4 * k6 * k25
+            + m17 * l4 * l15 * u4 * u15 * k21 * k25
+            + m19 * l13 * l17 * u13 * u17 * k33 * k18 + m8 * l4 * l8 * u4 * u8 * k10 * k4
+            + m16 * l9 * l16 * u9 * u16 * k7 * k14 - m10 * l4 * u0 * u4 * k25
+            + m19 * l5 * l15 * u5 * u15 * k1 * k32 + m10 * l2 * l10 * u2 * u10 * k6 * k19
+            + m19 * l11 * l19 * u11 * u19 * k34 * k3)
+        + (m15 * l2 * l13 * u2 * u13 * k33 * k6 + m15 * l1 * l2 * u1 * u2 * k6 * k8
+            + m14 * l5 * l9 * u5 * u9 * k23 * k1 + m11 * l5 * l7 * u5 * u7 * k20 * k29
+            + m19 * l15 * l18 * u15 * u18 * k21 * k16
+            + m16 * l8 * l10 * u8 * u10 * k19 * k36
+            + m20 * l17 * l18 * u17 * u18 * k22 * k27
+            + m16 * l4 * l12 * u4 * u12 * k31 * k4 + m16 * l2 * l11 * u2 * u11 * k13 * k6
+            + m20 * l3 * l15 * u3 * u15 * k11 * k32 + m17 * l5 * l14 * u5 * u14 * k1 * k5
+            + m16 * l3 * l6 * u3 * u6 * k11 * k24 + m14 * l7 * l11 * u7 * u11 * k13 * k20
+            + m16 * l14 * l16 * u14 * u16 * k37 * k5
+            + m10 * l6 * l7 * u6 * u7 * k28 * k24 + m18 * l3 * l7 * u3 * u7 * k20 * k17)
+        + (m16 * l1 * l16 * u1 * u16 * k37 * k12 + m18 * l12 * l14 * u12 * u14 * k31 * k5
+            + m13 * l1 * l6 * u1 * u6 * k9 * k8 + m20 * l15 * l16 * u15 * u16 * k37 * k32
+            + m19 * l4 * l12 * u4 * u12 * k30 * k25
+            + m15 * l2 * l11 * u2 * u11 * k13 * k6 + m9 * l3 * l6 * u3 * u6 * k9 * k17
+            + m17 * l5 * l13 * u5 * u13 * k1 * k2 + m11 * l2 * l6 * u2 * u6 * k0 * k24
+            + m14 * l5 * l8 * u5 * u8 * k10 * k1 + m11 * l5 * l6 * u5 * u6 * k9 * k29
+            + m5 * l2 * l5 * u2 * u5 * k6 * k29 + m14 * l3 * l14 * u3 * u14 * k11 * k5
+            + m14 * l8 * l10 * u8 * u10 * k19 * k36
+            + m17 * l1 * l10 * u1 * u10 * k12 * k26
+            + m20 * l2 * l20 * u2 * u20 * k6 * k35)
+        + (m20 * l8 * l13 * u8 * u13 * k33 * k36 + m18 * l3 * l13 * u3 * u13 * k11 * k2
+            + m14 * l2 * l4 * u2 * u4 * k6 * k25 + m10 * l5 * l7 * u5 * u7 * k28 * k1
+            + m16 * l1 * l4 * u1 * u4 * k8 * k25 + m20 * l5 * l15 * u5 * u15 * k21 * k29
+            + m17 * l7 * l14 * u7 * u14 * k28 * k5
+            + m18 * l5 * l18 * u5 * u18 * k16 * k29 + m18 * l1 * l4 * u1 * u4 * k4 * k12
+            + m19 * l2 * l14 * u2 * u14 * k0 * k5
+            + m16 * l14 * l15 * u14 * u15 * k21 * k15
+            + m20 * l4 * l17 * u4 * u17 * k18 * k25
+            + m20 * l18 * l20 * u18 * u20 * k38 * k27
+            + m14 * l6 * l13 * u6 * u13 * k2 * k24 + m4 * l1 * l3 * u1 * u3 * k11 * k12
             + 0.5 * m12 * l10 * l10 * u10 * u10)
-        + (m20 * l7 * l18 * u7 * u18 * k26 * k37 - m5 * l3 * u0 * u3 * k2
-            + m19 * l2 * l11 * u2 * u11 * k10 * k1
-            + m12 * l4 * l10 * u4 * u10 * k23 * k29
-            + m16 * l1 * l13 * u1 * u13 * k32 * k20 + m12 * l5 * l6 * u5 * u6 * k24 * k25
-            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k22 * k21
-            + m20 * l4 * l15 * u4 * u15 * k23 * k34 + m19 * l8 * l9 * u8 * u9 * k8 * k7
-            + m16 * l2 * l4 * u2 * u4 * k1 * k3 + m16 * l8 * l16 * u8 * u16 * k15 * k7
-            + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k1 * k0
-            + m17 * l12 * l13 * u12 * u13 * k32 * k31
-            + m17 * l1 * l2 * u1 * u2 * k21 * k20)
-        + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k12 * k13
-            + m19 * l10 * l18 * u10 * u18 * k9 * k17 - m16 * l12 * u0 * u12 * k11
-            + m13 * l1 * l11 * u1 * u11 * k30 * k20 + m9 * l2 * l4 * u2 * u4 * k1 * k3
-            + m12 * l4 * l12 * u4 * u12 * k31 * k23 + m17 * l5 * l7 * u5 * u7 * k26 * k24
-            + m18 * l5 * l15 * u5 * u15 * k24 * k34
-            + m13 * l8 * l13 * u8 * u13 * k27 * k32 + m10 * l4 * l8 * u4 * u8 * k3 * k7
-            + m20 * l10 * l11 * u10 * u11 * k10 * k9
-            + m15 * l5 * l12 * u5 * u12 * k11 * k4 + m19 * l2 * l15 * u2 * u15 * k1 * k14
-            + m17 * l13 * l15 * u13 * u15 * k32 * k34
-            + m17 * l7 * l11 * u7 * u11 * k26 * k30)
-        + (m12 * l8 * l11 * u8 * u11 * k27 * k30 + m19 * l5 * l12 * u5 * u12 * k24 * k31
-            + m8 * l2 * l5 * u2 * u5 * k21 * k24 + m16 * l4 * l6 * u4 * u6 * k25 * k23
-            + m14 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l1 * l7 * u1 * u7 * k6 * k0
-            + m13 * l10 * l12 * u10 * u12 * k11 * k9
-            + m16 * l11 * l12 * u11 * u12 * k10 * k11
-            + m16 * l6 * l11 * u6 * u11 * k25 * k30 + m11 * l3 * l9 * u3 * u9 * k2 * k8
-            + m19 * l2 * l11 * u2 * u11 * k21 * k30
-            + m16 * l5 * l13 * u5 * u13 * k24 * k32
-            + m17 * l7 * l15 * u7 * u15 * k6 * k14 + m14 * l1 * l9 * u1 * u9 * k0 * k8
-            + m14 * l9 * l13 * u9 * u13 * k12 * k8
-            + m17 * l16 * l17 * u16 * u17 * k36 * k35)
-        + (m12 * l8 * l11 * u8 * u11 * k10 * k7 - m20 * l2 * u0 * u2 * k1
-            + m19 * l3 * l14 * u3 * u14 * k22 * k33
-            + m17 * l5 * l17 * u5 * u17 * k36 * k24 + m18 * l4 * l8 * u4 * u8 * k3 * k7
-            + m14 * l4 * l10 * u4 * u10 * k23 * k29 + m13 * l8 * l9 * u8 * u9 * k8 * k7
-            + m13 * l8 * l9 * u8 * u9 * k28 * k27
-            + m19 * l14 * l16 * u14 * u16 * k15 * k13 - m8 * l8 * u0 * u8 * k7
-            + m18 * l11 * l14 * u11 * u14 * k33 * k30
-            + m18 * l8 * l16 * u8 * u16 * k27 * k35 + m7 * l3 * l5 * u3 * u5 * k22 * k24
-            + m14 * l8 * l12 * u8 * u12 * k27 * k31 + m10 * l2 * l6 * u2 * u6 * k21 * k25
-            + m16 * l1 * l5 * u1 * u5 * k0 * k4)
-        + (m14 * l5 * l6 * u5 * u6 * k24 * k25 + m9 * l1 * l6 * u1 * u6 * k5 * k0
-            + m18 * l3 * l5 * u3 * u5 * k22 * k24 + m15 * l9 * l15 * u9 * u15 * k14 * k8
-            + m16 * l11 * l14 * u11 * u14 * k10 * k13
-            + m20 * l12 * l14 * u12 * u14 * k11 * k13
-            + m4 * l1 * l4 * u1 * u4 * k23 * k20 + m9 * l4 * l8 * u4 * u8 * k3 * k7
-            + m19 * l12 * l19 * u12 * u19 * k31 * k38
-            + m10 * l1 * l10 * u1 * u10 * k20 * k29 + m9 * l8 * l9 * u8 * u9 * k28 * k27
-            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k24 * k34
-            + m14 * l4 * l8 * u4 * u8 * k3 * k7 + m17 * l8 * l11 * u8 * u11 * k10 * k7
-            + m13 * l8 * l12 * u8 * u12 * k27 * k31)
-        + (m19 * l2 * l5 * u2 * u5 * k21 * k24 + m19 * l17 * l18 * u17 * u18 * k36 * k37
-            + m17 * l1 * l11 * u1 * u11 * k10 * k0 + m18 * l5 * l14 * u5 * u14 * k4 * k13
-            + m15 * l7 * l9 * u7 * u9 * k28 * k26 + m18 * l8 * l18 * u8 * u18 * k27 * k37
-            + m19 * l4 * l7 * u4 * u7 * k6 * k3 + m18 * l1 * l7 * u1 * u7 * k26 * k20
-            + m10 * l2 * l7 * u2 * u7 * k21 * k26 + m14 * l5 * l8 * u5 * u8 * k4 * k7
-            + 0.5 * m6 * l6 * l6 * u6 * u6 + m19 * l3 * l15 * u3 * u15 * k22 * k34
-            - m6 * l1 * u0 * u1 * k0 + 0.5 * m12 * l6 * l6 * u6 * u6
-            + 0.5 * m9 * l6 * l6 * u6 * u6 + m19 * l13 * l18 * u13 * u18 * k32 * k37)
-        + (m14 * l2 * l12 * u2 * u12 * k21 * k31 + m16 * l5 * l10 * u5 * u10 * k24 * k29
-            + m12 * l1 * l2 * u1 * u2 * k21 * k20 + m17 * l3 * l5 * u3 * u5 * k22 * k24
-            + m16 * l6 * l14 * u6 * u14 * k5 * k13 + 0.5 * m14 * l10 * l10 * u10 * u10
-            + m17 * l2 * l14 * u2 * u14 * k1 * k13 + m16 * l3 * l5 * u3 * u5 * k22 * k24
-            - m19 * l1 * u0 * u1 * k0 + m19 * l5 * l9 * u5 * u9 * k8 * k4
-            + m11 * l2 * l9 * u2 * u9 * k1 * k8 + m16 * l3 * l11 * u3 * u11 * k10 * k2
-            - m19 * l19 * u0 * u19 * k18 + m19 * l4 * l7 * u4 * u7 * k26 * k23
-            + m20 * l4 * l20 * u4 * u20 * k19 * k3 + m17 * l2 * l5 * u2 * u5 * k1 * k4)
-        + (m17 * l6 * l16 * u6 * u16 * k35 * k25 + m16 * l1 * l5 * u1 * u5 * k24 * k20
-            + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k6 * k2
-            + m19 * l3 * l4 * u3 * u4 * k2 * k3 + m9 * l5 * l6 * u5 * u6 * k5 * k4
-            + m19 * l13 * l15 * u13 * u15 * k12 * k14
-            + m16 * l9 * l10 * u9 * u10 * k28 * k29
-            + m18 * l3 * l16 * u3 * u16 * k22 * k35 + m20 * l2 * l4 * u2 * u4 * k1 * k3
-            + m16 * l1 * l9 * u1 * u9 * k0 * k8 + m15 * l4 * l7 * u4 * u7 * k6 * k3
-            + m12 * l4 * l7 * u4 * u7 * k6 * k3 + m19 * l11 * l14 * u11 * u14 * k10 * k13
-            + m12 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l3 * l4 * u3 * u4 * k22 * k23)
-        + (m16 * l5 * l15 * u5 * u15 * k14 * k4 + m15 * l3 * l9 * u3 * u9 * k28 * k22
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k23 * k20
-            + m17 * l6 * l9 * u6 * u9 * k28 * k25 + m18 * l6 * l11 * u6 * u11 * k5 * k10
-            + m18 * l5 * l9 * u5 * u9 * k28 * k24 + m19 * l1 * l17 * u1 * u17 * k36 * k20
-            + m18 * l4 * l9 * u4 * u9 * k28 * k23 + m15 * l6 * l14 * u6 * u14 * k25 * k33
-            + m16 * l5 * l14 * u5 * u14 * k24 * k33 + 0.5 * m20 * l4 * l4 * u4 * u4
-            + m14 * l2 * l14 * u2 * u14 * k1 * k13 + m15 * l2 * l6 * u2 * u6 * k21 * k25
-            + m5 * l2 * l4 * u2 * u4 * k1 * k3 + m17 * l4 * l15 * u4 * u15 * k23 * k34)
-        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k21 * k24
-            + m17 * l12 * l17 * u12 * u17 * k11 * k16
-            + m18 * l12 * l13 * u12 * u13 * k12 * k11
-            + m7 * l5 * l6 * u5 * u6 * k24 * k25 + m16 * l7 * l10 * u7 * u10 * k26 * k29
-            + m16 * l3 * l16 * u3 * u16 * k22 * k35
-            + m14 * l4 * l14 * u4 * u14 * k3 * k13
-            + m19 * l11 * l19 * u11 * u19 * k18 * k10
-            + m18 * l10 * l14 * u10 * u14 * k33 * k29
-            + m10 * l3 * l8 * u3 * u8 * k22 * k27 + 0.5 * m16 * l15 * l15 * u15 * u15
-            - m13 * l7 * u0 * u7 * k6 + m18 * l8 * l11 * u8 * u11 * k10 * k7
-            + m7 * l3 * l7 * u3 * u7 * k6 * k2 + m20 * l8 * l11 * u8 * u11 * k10 * k7)
-        + (m5 * l4 * l5 * u4 * u5 * k24 * k23 + m14 * l3 * l13 * u3 * u13 * k12 * k2
+        + (m20 * l7 * l18 * u7 * u18 * k28 * k27 - m5 * l3 * u0 * u3 * k17
+            + m19 * l2 * l11 * u2 * u11 * k13 * k6 + m12 * l4 * l10 * u4 * u10 * k4 * k26
+            + m16 * l1 * l13 * u1 * u13 * k2 * k12 + m12 * l5 * l6 * u5 * u6 * k1 * k24
+            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k11 * k0
+            + m20 * l4 * l15 * u4 * u15 * k4 * k32 + m19 * l8 * l9 * u8 * u9 * k14 * k36
+            + m16 * l2 * l4 * u2 * u4 * k6 * k25 + m16 * l8 * l16 * u8 * u16 * k7 * k36
+            + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k6 * k8
+            + m17 * l12 * l13 * u12 * u13 * k2 * k31
+            + m17 * l1 * l2 * u1 * u2 * k0 * k12)
+        + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k33 * k15
+            + m19 * l10 * l18 * u10 * u18 * k19 * k16 - m16 * l12 * u0 * u12 * k30
+            + m13 * l1 * l11 * u1 * u11 * k3 * k12 + m9 * l2 * l4 * u2 * u4 * k6 * k25
+            + m12 * l4 * l12 * u4 * u12 * k31 * k4 + m17 * l5 * l7 * u5 * u7 * k28 * k1
+            + m18 * l5 * l15 * u5 * u15 * k1 * k32 + m13 * l8 * l13 * u8 * u13 * k10 * k2
+            + m10 * l4 * l8 * u4 * u8 * k25 * k36
+            + m20 * l10 * l11 * u10 * u11 * k13 * k19
+            + m15 * l5 * l12 * u5 * u12 * k30 * k29
+            + m19 * l2 * l15 * u2 * u15 * k6 * k21
+            + m17 * l13 * l15 * u13 * u15 * k2 * k32
+            + m17 * l7 * l11 * u7 * u11 * k28 * k3)
+        + (m12 * l8 * l11 * u8 * u11 * k10 * k3 + m19 * l5 * l12 * u5 * u12 * k1 * k31
+            + m8 * l2 * l5 * u2 * u5 * k0 * k1 + m16 * l4 * l6 * u4 * u6 * k24 * k4
+            + m14 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l1 * l7 * u1 * u7 * k20 * k8
+            + m13 * l10 * l12 * u10 * u12 * k30 * k19
+            + m16 * l11 * l12 * u11 * u12 * k13 * k30
+            + m16 * l6 * l11 * u6 * u11 * k24 * k3 + m11 * l3 * l9 * u3 * u9 * k17 * k14
+            + m19 * l2 * l11 * u2 * u11 * k0 * k3 + m16 * l5 * l13 * u5 * u13 * k1 * k2
+            + m17 * l7 * l15 * u7 * u15 * k20 * k21 + m14 * l1 * l9 * u1 * u9 * k8 * k14
+            + m14 * l9 * l13 * u9 * u13 * k33 * k14
+            + m17 * l16 * l17 * u16 * u17 * k22 * k37)
+        + (m12 * l8 * l11 * u8 * u11 * k13 * k36 - m20 * l2 * u0 * u2 * k6
+            + m19 * l3 * l14 * u3 * u14 * k11 * k5 + m17 * l5 * l17 * u5 * u17 * k22 * k1
+            + m18 * l4 * l8 * u4 * u8 * k25 * k36 + m14 * l4 * l10 * u4 * u10 * k4 * k26
+            + m13 * l8 * l9 * u8 * u9 * k14 * k36 + m13 * l8 * l9 * u8 * u9 * k23 * k10
+            + m19 * l14 * l16 * u14 * u16 * k7 * k15 - m8 * l8 * u0 * u8 * k36
+            + m18 * l11 * l14 * u11 * u14 * k5 * k3
+            + m18 * l8 * l16 * u8 * u16 * k10 * k37 + m7 * l3 * l5 * u3 * u5 * k11 * k1
+            + m14 * l8 * l12 * u8 * u12 * k10 * k31 + m10 * l2 * l6 * u2 * u6 * k0 * k24
+            + m16 * l1 * l5 * u1 * u5 * k8 * k29)
+        + (m14 * l5 * l6 * u5 * u6 * k1 * k24 + m9 * l1 * l6 * u1 * u6 * k9 * k8
+            + m18 * l3 * l5 * u3 * u5 * k11 * k1 + m15 * l9 * l15 * u9 * u15 * k21 * k14
+            + m16 * l11 * l14 * u11 * u14 * k13 * k15
+            + m20 * l12 * l14 * u12 * u14 * k30 * k15 + m4 * l1 * l4 * u1 * u4 * k4 * k12
+            + m9 * l4 * l8 * u4 * u8 * k25 * k36
+            + m19 * l12 * l19 * u12 * u19 * k31 * k34
+            + m10 * l1 * l10 * u1 * u10 * k12 * k26 + m9 * l8 * l9 * u8 * u9 * k23 * k10
+            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k1 * k32
+            + m14 * l4 * l8 * u4 * u8 * k25 * k36 + m17 * l8 * l11 * u8 * u11 * k13 * k36
+            + m13 * l8 * l12 * u8 * u12 * k10 * k31)
+        + (m19 * l2 * l5 * u2 * u5 * k0 * k1 + m19 * l17 * l18 * u17 * u18 * k22 * k27
+            + m17 * l1 * l11 * u1 * u11 * k13 * k8
+            + m18 * l5 * l14 * u5 * u14 * k29 * k15 + m15 * l7 * l9 * u7 * u9 * k23 * k28
+            + m18 * l8 * l18 * u8 * u18 * k10 * k27 + m19 * l4 * l7 * u4 * u7 * k20 * k25
+            + m18 * l1 * l7 * u1 * u7 * k28 * k12 + m10 * l2 * l7 * u2 * u7 * k0 * k28
+            + m14 * l5 * l8 * u5 * u8 * k29 * k36 + 0.5 * m6 * l6 * l6 * u6 * u6
+            + m19 * l3 * l15 * u3 * u15 * k11 * k32 - m6 * l1 * u0 * u1 * k8
+            + 0.5 * m12 * l6 * l6 * u6 * u6 + 0.5 * m9 * l6 * l6 * u6 * u6
+            + m19 * l13 * l18 * u13 * u18 * k2 * k27)
+        + (m14 * l2 * l12 * u2 * u12 * k0 * k31 + m16 * l5 * l10 * u5 * u10 * k1 * k26
+            + m12 * l1 * l2 * u1 * u2 * k0 * k12 + m17 * l3 * l5 * u3 * u5 * k11 * k1
+            + m16 * l6 * l14 * u6 * u14 * k9 * k15 + 0.5 * m14 * l10 * l10 * u10 * u10
+            + m17 * l2 * l14 * u2 * u14 * k6 * k15 + m16 * l3 * l5 * u3 * u5 * k11 * k1
+            - m19 * l1 * u0 * u1 * k8 + m19 * l5 * l9 * u5 * u9 * k14 * k29
+            + m11 * l2 * l9 * u2 * u9 * k6 * k14 + m16 * l3 * l11 * u3 * u11 * k13 * k17
+            - m19 * l19 * u0 * u19 * k39 + m19 * l4 * l7 * u4 * u7 * k28 * k4
+            + m20 * l4 * l20 * u4 * u20 * k35 * k25 + m17 * l2 * l5 * u2 * u5 * k6 * k29)
+        + (m17 * l6 * l16 * u6 * u16 * k37 * k24 + m16 * l1 * l5 * u1 * u5 * k1 * k12
+            + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k20 * k17
+            + m19 * l3 * l4 * u3 * u4 * k17 * k25 + m9 * l5 * l6 * u5 * u6 * k9 * k29
+            + m19 * l13 * l15 * u13 * u15 * k33 * k21
+            + m16 * l9 * l10 * u9 * u10 * k23 * k26
+            + m18 * l3 * l16 * u3 * u16 * k11 * k37 + m20 * l2 * l4 * u2 * u4 * k6 * k25
+            + m16 * l1 * l9 * u1 * u9 * k8 * k14 + m15 * l4 * l7 * u4 * u7 * k20 * k25
+            + m12 * l4 * l7 * u4 * u7 * k20 * k25
+            + m19 * l11 * l14 * u11 * u14 * k13 * k15
+            + m12 * l4 * l5 * u4 * u5 * k25 * k29 + m19 * l3 * l4 * u3 * u4 * k11 * k4)
+        + (m16 * l5 * l15 * u5 * u15 * k21 * k29 + m15 * l3 * l9 * u3 * u9 * k23 * k11
+            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k4 * k12
+            + m17 * l6 * l9 * u6 * u9 * k23 * k24 + m18 * l6 * l11 * u6 * u11 * k9 * k13
+            + m18 * l5 * l9 * u5 * u9 * k23 * k1 + m19 * l1 * l17 * u1 * u17 * k22 * k12
+            + m18 * l4 * l9 * u4 * u9 * k23 * k4 + m15 * l6 * l14 * u6 * u14 * k24 * k5
+            + m16 * l5 * l14 * u5 * u14 * k1 * k5 + 0.5 * m20 * l4 * l4 * u4 * u4
+            + m14 * l2 * l14 * u2 * u14 * k6 * k15 + m15 * l2 * l6 * u2 * u6 * k0 * k24
+            + m5 * l2 * l4 * u2 * u4 * k6 * k25 + m17 * l4 * l15 * u4 * u15 * k4 * k32)
+        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k0 * k1
+            + m17 * l12 * l17 * u12 * u17 * k30 * k18
+            + m18 * l12 * l13 * u12 * u13 * k33 * k30 + m7 * l5 * l6 * u5 * u6 * k1 * k24
+            + m16 * l7 * l10 * u7 * u10 * k28 * k26
+            + m16 * l3 * l16 * u3 * u16 * k11 * k37
+            + m14 * l4 * l14 * u4 * u14 * k25 * k15
+            + m19 * l11 * l19 * u11 * u19 * k39 * k13
+            + m18 * l10 * l14 * u10 * u14 * k5 * k26
+            + m10 * l3 * l8 * u3 * u8 * k11 * k10 + 0.5 * m16 * l15 * l15 * u15 * u15
+            - m13 * l7 * u0 * u7 * k20 + m18 * l8 * l11 * u8 * u11 * k13 * k36
+            + m7 * l3 * l7 * u3 * u7 * k20 * k17 + m20 * l8 * l11 * u8 * u11 * k13 * k36)
+        + (m5 * l4 * l5 * u4 * u5 * k1 * k4 + m14 * l3 * l13 * u3 * u13 * k33 * k17
             + 0.5 * m3 * u0 * u0 + 0.5 * m15 * l11 * l11 * u11 * u11
-            + m12 * l2 * l8 * u2 * u8 * k21 * k27 + m13 * l6 * l11 * u6 * u11 * k25 * k30
-            + m15 * l5 * l7 * u5 * u7 * k26 * k24 + m8 * l2 * l8 * u2 * u8 * k1 * k7
-            + m13 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l4 * u3 * u4 * k22 * k23
-            + m10 * l3 * l4 * u3 * u4 * k2 * k3 + m17 * l3 * l7 * u3 * u7 * k22 * k26
-            + m15 * l13 * l14 * u13 * u14 * k32 * k33 + m13 * l1 * l5 * u1 * u5 * k0 * k4
-            + m18 * l9 * l11 * u9 * u11 * k28 * k30
-            + m18 * l4 * l14 * u4 * u14 * k23 * k33)
-        + (m17 * l11 * l17 * u11 * u17 * k36 * k30 + m18 * l3 * l16 * u3 * u16 * k2 * k15
-            + m18 * l7 * l14 * u7 * u14 * k26 * k33
-            + m18 * l5 * l14 * u5 * u14 * k24 * k33
-            + m20 * l2 * l10 * u2 * u10 * k21 * k29
-            + m14 * l5 * l14 * u5 * u14 * k24 * k33 + m15 * l7 * l8 * u7 * u8 * k27 * k26
-            + m15 * l10 * l11 * u10 * u11 * k30 * k29
-            + m20 * l7 * l18 * u7 * u18 * k6 * k17 + m11 * l1 * l5 * u1 * u5 * k0 * k4
-            + m20 * l17 * l18 * u17 * u18 * k17 * k16
-            + m19 * l4 * l9 * u4 * u9 * k28 * k23 + m16 * l2 * l9 * u2 * u9 * k1 * k8
-            + m18 * l2 * l5 * u2 * u5 * k1 * k4 + m11 * l6 * l10 * u6 * u10 * k5 * k9
-            + m16 * l3 * l16 * u3 * u16 * k2 * k15)
-        + (m16 * l1 * l4 * u1 * u4 * k23 * k20 + m20 * l4 * l11 * u4 * u11 * k10 * k3
-            + m13 * l5 * l9 * u5 * u9 * k8 * k4 + m18 * l9 * l17 * u9 * u17 * k16 * k8
-            + m13 * l6 * l9 * u6 * u9 * k28 * k25
-            + m19 * l11 * l12 * u11 * u12 * k10 * k11
-            + m18 * l1 * l6 * u1 * u6 * k25 * k20 + m20 * l5 * l8 * u5 * u8 * k27 * k24
-            + m17 * l3 * l14 * u3 * u14 * k22 * k33 - m4 * l3 * u0 * u3 * k2
-            + m16 * l10 * l11 * u10 * u11 * k30 * k29
-            + m10 * l4 * l5 * u4 * u5 * k24 * k23 - m11 * l6 * u0 * u6 * k5
-            + 0.5 * m10 * l5 * l5 * u5 * u5 + m19 * l3 * l19 * u3 * u19 * k18 * k2
-            + m17 * l12 * l16 * u12 * u16 * k11 * k15)
-        + (m12 * l3 * l12 * u3 * u12 * k22 * k31 + m14 * l7 * l13 * u7 * u13 * k26 * k32
-            + m16 * l2 * l4 * u2 * u4 * k21 * k23 + m18 * l3 * l17 * u3 * u17 * k2 * k16
-            + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k5 * k1
-            + m14 * l3 * l8 * u3 * u8 * k2 * k7 - m15 * l4 * u0 * u4 * k3
-            + m18 * l2 * l17 * u2 * u17 * k1 * k16 + m15 * l2 * l5 * u2 * u5 * k1 * k4
-            + m13 * l3 * l4 * u3 * u4 * k22 * k23 + m17 * l3 * l10 * u3 * u10 * k2 * k9
-            - m11 * l3 * u0 * u3 * k2 + m13 * l1 * l9 * u1 * u9 * k28 * k20
-            + m16 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l9 * l12 * u9 * u12 * k28 * k31)
-        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k26 * k33
-            + m7 * l2 * l4 * u2 * u4 * k21 * k23 + m17 * l1 * l5 * u1 * u5 * k0 * k4
-            + m19 * l14 * l19 * u14 * u19 * k18 * k13
-            + m18 * l12 * l14 * u12 * u14 * k11 * k13 + 0.5 * m19 * l9 * l9 * u9 * u9
-            + m16 * l4 * l15 * u4 * u15 * k23 * k34
-            + m16 * l4 * l14 * u4 * u14 * k23 * k33 - m14 * l1 * u0 * u1 * k0
-            + m11 * l4 * l8 * u4 * u8 * k3 * k7 + m17 * l10 * l17 * u10 * u17 * k9 * k16
-            + 0.5 * m9 * u0 * u0 + m10 * l4 * l6 * u4 * u6 * k5 * k3
-            + m14 * l5 * l7 * u5 * u7 * k6 * k4 + m15 * l3 * l6 * u3 * u6 * k22 * k25)
-        + (m17 * l5 * l16 * u5 * u16 * k24 * k35 + m17 * l10 * l13 * u10 * u13 * k12 * k9
-            + m16 * l4 * l12 * u4 * u12 * k11 * k3 + 0.5 * m18 * l2 * l2 * u2 * u2
-            + m20 * l12 * l17 * u12 * u17 * k11 * k16 - m9 * l4 * u0 * u4 * k3
-            + m14 * l6 * l12 * u6 * u12 * k31 * k25 + m6 * l1 * l4 * u1 * u4 * k23 * k20
-            + m17 * l7 * l16 * u7 * u16 * k26 * k35 - m16 * l5 * u0 * u5 * k4
-            + m9 * l8 * l9 * u8 * u9 * k8 * k7 + m15 * l3 * l11 * u3 * u11 * k10 * k2
-            + m19 * l1 * l14 * u1 * u14 * k33 * k20
-            + m18 * l9 * l18 * u9 * u18 * k17 * k8 + m18 * l1 * l7 * u1 * u7 * k6 * k0
-            + m9 * l3 * l7 * u3 * u7 * k22 * k26)
-        + (m14 * l1 * l11 * u1 * u11 * k10 * k0 + m13 * l1 * l9 * u1 * u9 * k0 * k8
-            + m13 * l2 * l6 * u2 * u6 * k5 * k1 + m16 * l10 * l12 * u10 * u12 * k31 * k29
-            + m17 * l4 * l9 * u4 * u9 * k28 * k23
-            + m17 * l11 * l12 * u11 * u12 * k10 * k11
-            + m20 * l18 * l20 * u18 * u20 * k19 * k17
-            + m19 * l5 * l10 * u5 * u10 * k9 * k4 + m9 * l6 * l9 * u6 * u9 * k5 * k8
-            + m14 * l8 * l11 * u8 * u11 * k27 * k30
-            + m20 * l8 * l12 * u8 * u12 * k11 * k7 + m18 * l1 * l9 * u1 * u9 * k28 * k20
-            - m14 * l10 * u0 * u10 * k9 + m20 * l5 * l19 * u5 * u19 * k24 * k38
-            + m12 * l8 * l10 * u8 * u10 * k27 * k29
-            + m15 * l12 * l15 * u12 * u15 * k11 * k14)
-        + (m16 * l9 * l14 * u9 * u14 * k8 * k13 + m8 * l7 * l8 * u7 * u8 * k6 * k7
-            + m17 * l2 * l13 * u2 * u13 * k12 * k1
-            + m20 * l2 * l14 * u2 * u14 * k21 * k33 + 0.5 * m5 * l1 * l1 * u1 * u1
-            + m20 * l7 * l20 * u7 * u20 * k26 * k39 + m9 * l4 * l7 * u4 * u7 * k6 * k3
-            + m20 * l8 * l16 * u8 * u16 * k27 * k35 + m9 * l1 * l3 * u1 * u3 * k22 * k20
-            + m19 * l15 * l17 * u15 * u17 * k36 * k34
-            + m7 * l2 * l6 * u2 * u6 * k21 * k25 + 0.5 * m15 * l13 * l13 * u13 * u13
-            + m19 * l9 * l13 * u9 * u13 * k12 * k8 + m6 * l3 * l4 * u3 * u4 * k2 * k3
-            - m16 * l8 * u0 * u8 * k7 + m12 * l5 * l12 * u5 * u12 * k11 * k4)
-        + (m14 * l6 * l10 * u6 * u10 * k25 * k29 - m13 * l10 * u0 * u10 * k9
-            + m11 * l4 * l11 * u4 * u11 * k23 * k30
-            + m20 * l11 * l14 * u11 * u14 * k10 * k13 + m13 * l4 * l7 * u4 * u7 * k6 * k3
-            - m7 * l4 * u0 * u4 * k3 + m12 * l6 * l8 * u6 * u8 * k5 * k7
-            + m8 * l3 * l8 * u3 * u8 * k2 * k7 - m13 * l11 * u0 * u11 * k10
-            + m19 * l1 * l19 * u1 * u19 * k18 * k0
-            + m19 * l17 * l18 * u17 * u18 * k17 * k16 + 0.5 * m18 * l15 * l15 * u15 * u15
-            + m19 * l7 * l8 * u7 * u8 * k27 * k26 + m9 * l6 * l8 * u6 * u8 * k5 * k7
-            - m10 * l3 * u0 * u3 * k2 + m19 * l3 * l13 * u3 * u13 * k12 * k2)
-        + (-(m19 * l18 * u0 * u18 * k17) + 0.5 * m13 * l9 * l9 * u9 * u9
-            + m19 * l7 * l9 * u7 * u9 * k28 * k26 + m10 * l1 * l2 * u1 * u2 * k21 * k20
-            + m20 * l9 * l13 * u9 * u13 * k28 * k32 + m10 * l7 * l8 * u7 * u8 * k27 * k26
-            + m20 * l3 * l10 * u3 * u10 * k22 * k29
-            + m15 * l1 * l11 * u1 * u11 * k30 * k20
-            + m17 * l5 * l13 * u5 * u13 * k12 * k4 + m10 * l2 * l4 * u2 * u4 * k1 * k3
-            + m17 * l13 * l16 * u13 * u16 * k12 * k15
-            + m20 * l7 * l16 * u7 * u16 * k26 * k35 + m17 * l1 * l8 * u1 * u8 * k0 * k7
-            + m12 * l5 * l7 * u5 * u7 * k26 * k24 + m17 * l7 * l10 * u7 * u10 * k6 * k9
-            + m14 * l1 * l14 * u1 * u14 * k0 * k13)
-        + (m18 * l2 * l6 * u2 * u6 * k21 * k25 + m17 * l10 * l15 * u10 * u15 * k34 * k29
-            + m19 * l4 * l8 * u4 * u8 * k3 * k7 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k36 * k24
-            + m13 * l1 * l8 * u1 * u8 * k27 * k20 + m11 * l7 * l9 * u7 * u9 * k6 * k8
-            + m11 * l3 * l11 * u3 * u11 * k22 * k30 - m18 * l16 * u0 * u16 * k15
-            + m15 * l3 * l4 * u3 * u4 * k2 * k3 - m12 * l3 * u0 * u3 * k2
-            + m17 * l3 * l13 * u3 * u13 * k12 * k2
-            + m20 * l11 * l12 * u11 * u12 * k10 * k11
-            + m9 * l2 * l9 * u2 * u9 * k28 * k21
-            + m15 * l11 * l15 * u11 * u15 * k30 * k34)
-        + (m18 * l3 * l14 * u3 * u14 * k2 * k13 + m12 * l1 * l12 * u1 * u12 * k11 * k0
-            + m14 * l6 * l10 * u6 * u10 * k5 * k9 + m11 * l2 * l10 * u2 * u10 * k21 * k29
-            + m19 * l3 * l5 * u3 * u5 * k22 * k24 + m13 * l6 * l7 * u6 * u7 * k5 * k6
-            + m10 * l2 * l10 * u2 * u10 * k21 * k29
-            + m15 * l6 * l13 * u6 * u13 * k5 * k12 + m19 * l5 * l18 * u5 * u18 * k17 * k4
-            + m13 * l6 * l8 * u6 * u8 * k5 * k7 + m13 * l8 * l10 * u8 * u10 * k27 * k29
-            + m18 * l1 * l10 * u1 * u10 * k9 * k0 + m11 * l4 * l5 * u4 * u5 * k24 * k23
-            + m20 * l8 * l16 * u8 * u16 * k15 * k7 + m20 * l5 * l17 * u5 * u17 * k16 * k4
-            + m19 * l3 * l9 * u3 * u9 * k2 * k8)
-        + (m13 * l5 * l11 * u5 * u11 * k24 * k30 + m19 * l8 * l16 * u8 * u16 * k15 * k7
-            + m16 * l2 * l6 * u2 * u6 * k5 * k1 + m19 * l9 * l15 * u9 * u15 * k14 * k8
-            + m14 * l3 * l13 * u3 * u13 * k22 * k32 + m11 * l2 * l4 * u2 * u4 * k21 * k23
-            + m12 * l5 * l12 * u5 * u12 * k24 * k31
-            + m17 * l8 * l10 * u8 * u10 * k27 * k29
-            + m15 * l7 * l15 * u7 * u15 * k6 * k14
-            + m17 * l13 * l17 * u13 * u17 * k36 * k32
-            + m18 * l3 * l14 * u3 * u14 * k22 * k33 + m17 * l1 * l7 * u1 * u7 * k26 * k20
-            + m18 * l9 * l13 * u9 * u13 * k28 * k32
-            + m19 * l4 * l17 * u4 * u17 * k16 * k3 + m11 * l9 * l10 * u9 * u10 * k9 * k8
-            + m17 * l2 * l3 * u2 * u3 * k22 * k21)
-        + (m19 * l12 * l14 * u12 * u14 * k31 * k33 + m19 * l6 * l18 * u6 * u18 * k5 * k17
-            + m20 * l3 * l5 * u3 * u5 * k22 * k24 + m15 * l9 * l11 * u9 * u11 * k28 * k30
-            + 0.5 * m4 * l2 * l2 * u2 * u2 - m12 * l5 * u0 * u5 * k4
-            + m19 * l1 * l10 * u1 * u10 * k20 * k29
-            + m16 * l2 * l14 * u2 * u14 * k21 * k33
-            + m16 * l13 * l16 * u13 * u16 * k12 * k15 - m16 * l14 * u0 * u14 * k13
-            + m19 * l5 * l18 * u5 * u18 * k24 * k37
-            + m18 * l8 * l17 * u8 * u17 * k27 * k36
-            + m20 * l13 * l16 * u13 * u16 * k32 * k35
-            + m18 * l6 * l17 * u6 * u17 * k5 * k16 + 0.5 * m9 * l3 * l3 * u3 * u3
-            + m13 * l4 * l10 * u4 * u10 * k9 * k3)
-        + (m18 * l2 * l17 * u2 * u17 * k21 * k36 + m17 * l4 * l8 * u4 * u8 * k3 * k7
-            + m9 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l6 * l7 * u6 * u7 * k5 * k6
-            + m16 * l1 * l10 * u1 * u10 * k20 * k29 + m20 * l3 * l7 * u3 * u7 * k22 * k26
-            + m14 * l1 * l8 * u1 * u8 * k0 * k7 + m18 * l3 * l18 * u3 * u18 * k22 * k37
-            + m12 * l11 * l12 * u11 * u12 * k10 * k11
-            + m16 * l3 * l10 * u3 * u10 * k2 * k9 + m15 * l8 * l9 * u8 * u9 * k28 * k27
-            + m19 * l5 * l14 * u5 * u14 * k24 * k33 + m17 * l3 * l6 * u3 * u6 * k5 * k2
-            + m10 * l5 * l6 * u5 * u6 * k5 * k4 + m11 * l2 * l7 * u2 * u7 * k21 * k26
-            + m12 * l7 * l9 * u7 * u9 * k28 * k26)
-        + (-(m19 * l10 * u0 * u10 * k9) + m18 * l11 * l18 * u11 * u18 * k10 * k17
-            + m11 * l3 * l11 * u3 * u11 * k10 * k2 - m20 * l6 * u0 * u6 * k5
-            + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k6 * k7
-            + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k6
-            + m12 * l1 * l4 * u1 * u4 * k23 * k20 + m11 * l6 * l7 * u6 * u7 * k5 * k6
-            + m18 * l7 * l13 * u7 * u13 * k26 * k32
-            + m16 * l14 * l15 * u14 * u15 * k33 * k34
-            + m19 * l10 * l16 * u10 * u16 * k35 * k29 - m16 * l6 * u0 * u6 * k5
-            + m18 * l11 * l12 * u11 * u12 * k10 * k11
-            + m10 * l3 * l10 * u3 * u10 * k2 * k9)
-        + (m18 * l13 * l18 * u13 * u18 * k12 * k17
-            + m19 * l13 * l16 * u13 * u16 * k12 * k15
-            + m14 * l10 * l13 * u10 * u13 * k12 * k9
-            + m20 * l11 * l15 * u11 * u15 * k10 * k14
-            + m16 * l2 * l3 * u2 * u3 * k22 * k21 + m20 * l6 * l11 * u6 * u11 * k25 * k30
-            + m18 * l7 * l18 * u7 * u18 * k6 * k17 + 0.5 * m13 * l11 * l11 * u11 * u11
-            + m17 * l8 * l9 * u8 * u9 * k28 * k27 - m13 * l12 * u0 * u12 * k11
-            + m19 * l8 * l18 * u8 * u18 * k27 * k37
-            + m17 * l13 * l14 * u13 * u14 * k12 * k13 + 0.5 * m6 * l4 * l4 * u4 * u4
-            + m19 * l7 * l11 * u7 * u11 * k10 * k6 + 0.5 * m19 * l6 * l6 * u6 * u6
-            + m16 * l6 * l16 * u6 * u16 * k5 * k15)
-        + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k6 * k11
-            + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k12 * k13
-            - m14 * l9 * u0 * u9 * k8 + m11 * l1 * l2 * u1 * u2 * k21 * k20
-            + m15 * l7 * l8 * u7 * u8 * k6 * k7 + m18 * l4 * l17 * u4 * u17 * k36 * k23
-            + m17 * l10 * l12 * u10 * u12 * k11 * k9
-            + m17 * l1 * l15 * u1 * u15 * k34 * k20
-            + m19 * l1 * l12 * u1 * u12 * k11 * k0 + m14 * l5 * l7 * u5 * u7 * k26 * k24
-            + m15 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l7 * l15 * u7 * u15 * k26 * k34
-            - m18 * l8 * u0 * u8 * k7 + m17 * l2 * l9 * u2 * u9 * k1 * k8)
-        + (m11 * l5 * l6 * u5 * u6 * k24 * k25 + m17 * l15 * l16 * u15 * u16 * k14 * k15
-            + m6 * l1 * l6 * u1 * u6 * k5 * k0 + m16 * l2 * l15 * u2 * u15 * k21 * k34
-            + m20 * l1 * l19 * u1 * u19 * k38 * k20
-            + m19 * l8 * l16 * u8 * u16 * k27 * k35
-            + m16 * l10 * l13 * u10 * u13 * k12 * k9 + m12 * l3 * l4 * u3 * u4 * k2 * k3
-            + m9 * l5 * l8 * u5 * u8 * k4 * k7 + m20 * l8 * l13 * u8 * u13 * k27 * k32
-            + m6 * l3 * l4 * u3 * u4 * k22 * k23 + m20 * l3 * l11 * u3 * u11 * k10 * k2
-            + m10 * l5 * l7 * u5 * u7 * k6 * k4 + m19 * l4 * l19 * u4 * u19 * k18 * k3
-            + m12 * l6 * l12 * u6 * u12 * k5 * k11
-            + m19 * l7 * l18 * u7 * u18 * k26 * k37)
-        + (m19 * l3 * l7 * u3 * u7 * k22 * k26 + m17 * l2 * l14 * u2 * u14 * k21 * k33
-            + m17 * l4 * l14 * u4 * u14 * k23 * k33
-            + m20 * l16 * l17 * u16 * u17 * k15 * k16
-            + m20 * l16 * l18 * u16 * u18 * k35 * k37
-            + m19 * l1 * l15 * u1 * u15 * k14 * k0 + m16 * l1 * l13 * u1 * u13 * k12 * k0
-            + m18 * l6 * l9 * u6 * u9 * k28 * k25 + m11 * l2 * l6 * u2 * u6 * k5 * k1
-            + m18 * l4 * l14 * u4 * u14 * k3 * k13 + m12 * l3 * l12 * u3 * u12 * k2 * k11
-            + m19 * l9 * l19 * u9 * u19 * k18 * k8 + m18 * l7 * l8 * u7 * u8 * k27 * k26
-            + m20 * l1 * l4 * u1 * u4 * k0 * k3 - m4 * l2 * u0 * u2 * k1
+            + m12 * l2 * l8 * u2 * u8 * k0 * k10 + m13 * l6 * l11 * u6 * u11 * k24 * k3
+            + m15 * l5 * l7 * u5 * u7 * k28 * k1 + m8 * l2 * l8 * u2 * u8 * k6 * k36
+            + m13 * l5 * l12 * u5 * u12 * k30 * k29 + m17 * l3 * l4 * u3 * u4 * k11 * k4
+            + m10 * l3 * l4 * u3 * u4 * k17 * k25 + m17 * l3 * l7 * u3 * u7 * k11 * k28
+            + m15 * l13 * l14 * u13 * u14 * k2 * k5 + m13 * l1 * l5 * u1 * u5 * k8 * k29
+            + m18 * l9 * l11 * u9 * u11 * k23 * k3 + m18 * l4 * l14 * u4 * u14 * k4 * k5)
+        + (m17 * l11 * l17 * u11 * u17 * k22 * k3 + m18 * l3 * l16 * u3 * u16 * k17 * k7
+            + m18 * l7 * l14 * u7 * u14 * k28 * k5 + m18 * l5 * l14 * u5 * u14 * k1 * k5
+            + m20 * l2 * l10 * u2 * u10 * k0 * k26 + m14 * l5 * l14 * u5 * u14 * k1 * k5
+            + m15 * l7 * l8 * u7 * u8 * k10 * k28
+            + m15 * l10 * l11 * u10 * u11 * k3 * k26
+            + m20 * l7 * l18 * u7 * u18 * k20 * k16 + m11 * l1 * l5 * u1 * u5 * k8 * k29
+            + m20 * l17 * l18 * u17 * u18 * k16 * k18
+            + m19 * l4 * l9 * u4 * u9 * k23 * k4 + m16 * l2 * l9 * u2 * u9 * k6 * k14
+            + m18 * l2 * l5 * u2 * u5 * k6 * k29 + m11 * l6 * l10 * u6 * u10 * k9 * k19
+            + m16 * l3 * l16 * u3 * u16 * k17 * k7)
+        + (m16 * l1 * l4 * u1 * u4 * k4 * k12 + m20 * l4 * l11 * u4 * u11 * k13 * k25
+            + m13 * l5 * l9 * u5 * u9 * k14 * k29 + m18 * l9 * l17 * u9 * u17 * k18 * k14
+            + m13 * l6 * l9 * u6 * u9 * k23 * k24
+            + m19 * l11 * l12 * u11 * u12 * k13 * k30
+            + m18 * l1 * l6 * u1 * u6 * k24 * k12 + m20 * l5 * l8 * u5 * u8 * k10 * k1
+            + m17 * l3 * l14 * u3 * u14 * k11 * k5 - m4 * l3 * u0 * u3 * k17
+            + m16 * l10 * l11 * u10 * u11 * k3 * k26 + m10 * l4 * l5 * u4 * u5 * k1 * k4
+            - m11 * l6 * u0 * u6 * k9 + 0.5 * m10 * l5 * l5 * u5 * u5
+            + m19 * l3 * l19 * u3 * u19 * k39 * k17
+            + m17 * l12 * l16 * u12 * u16 * k30 * k7)
+        + (m12 * l3 * l12 * u3 * u12 * k11 * k31 + m14 * l7 * l13 * u7 * u13 * k28 * k2
+            + m16 * l2 * l4 * u2 * u4 * k0 * k4 + m18 * l3 * l17 * u3 * u17 * k17 * k18
+            + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k9 * k6
+            + m14 * l3 * l8 * u3 * u8 * k17 * k36 - m15 * l4 * u0 * u4 * k25
+            + m18 * l2 * l17 * u2 * u17 * k6 * k18 + m15 * l2 * l5 * u2 * u5 * k6 * k29
+            + m13 * l3 * l4 * u3 * u4 * k11 * k4 + m17 * l3 * l10 * u3 * u10 * k17 * k19
+            - m11 * l3 * u0 * u3 * k17 + m13 * l1 * l9 * u1 * u9 * k23 * k12
+            + m16 * l10 * l11 * u10 * u11 * k13 * k19
+            + m18 * l9 * l12 * u9 * u12 * k23 * k31)
+        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k28 * k5
+            + m7 * l2 * l4 * u2 * u4 * k0 * k4 + m17 * l1 * l5 * u1 * u5 * k8 * k29
+            + m19 * l14 * l19 * u14 * u19 * k39 * k15
+            + m18 * l12 * l14 * u12 * u14 * k30 * k15 + 0.5 * m19 * l9 * l9 * u9 * u9
+            + m16 * l4 * l15 * u4 * u15 * k4 * k32 + m16 * l4 * l14 * u4 * u14 * k4 * k5
+            - m14 * l1 * u0 * u1 * k8 + m11 * l4 * l8 * u4 * u8 * k25 * k36
+            + m17 * l10 * l17 * u10 * u17 * k19 * k18 + 0.5 * m9 * u0 * u0
+            + m10 * l4 * l6 * u4 * u6 * k9 * k25 + m14 * l5 * l7 * u5 * u7 * k20 * k29
+            + m15 * l3 * l6 * u3 * u6 * k11 * k24)
+        + (m17 * l5 * l16 * u5 * u16 * k1 * k37 + m17 * l10 * l13 * u10 * u13 * k33 * k19
+            + m16 * l4 * l12 * u4 * u12 * k30 * k25 + 0.5 * m18 * l2 * l2 * u2 * u2
+            + m20 * l12 * l17 * u12 * u17 * k30 * k18 - m9 * l4 * u0 * u4 * k25
+            + m14 * l6 * l12 * u6 * u12 * k31 * k24 + m6 * l1 * l4 * u1 * u4 * k4 * k12
+            + m17 * l7 * l16 * u7 * u16 * k28 * k37 - m16 * l5 * u0 * u5 * k29
+            + m9 * l8 * l9 * u8 * u9 * k14 * k36 + m15 * l3 * l11 * u3 * u11 * k13 * k17
+            + m19 * l1 * l14 * u1 * u14 * k5 * k12
+            + m18 * l9 * l18 * u9 * u18 * k16 * k14 + m18 * l1 * l7 * u1 * u7 * k20 * k8
+            + m9 * l3 * l7 * u3 * u7 * k11 * k28)
+        + (m14 * l1 * l11 * u1 * u11 * k13 * k8 + m13 * l1 * l9 * u1 * u9 * k8 * k14
+            + m13 * l2 * l6 * u2 * u6 * k9 * k6 + m16 * l10 * l12 * u10 * u12 * k31 * k26
+            + m17 * l4 * l9 * u4 * u9 * k23 * k4
+            + m17 * l11 * l12 * u11 * u12 * k13 * k30
+            + m20 * l18 * l20 * u18 * u20 * k35 * k16
+            + m19 * l5 * l10 * u5 * u10 * k19 * k29 + m9 * l6 * l9 * u6 * u9 * k9 * k14
+            + m14 * l8 * l11 * u8 * u11 * k10 * k3
+            + m20 * l8 * l12 * u8 * u12 * k30 * k36 + m18 * l1 * l9 * u1 * u9 * k23 * k12
+            - m14 * l10 * u0 * u10 * k19 + m20 * l5 * l19 * u5 * u19 * k1 * k34
+            + m12 * l8 * l10 * u8 * u10 * k10 * k26
+            + m15 * l12 * l15 * u12 * u15 * k30 * k21)
+        + (m16 * l9 * l14 * u9 * u14 * k14 * k15 + m8 * l7 * l8 * u7 * u8 * k20 * k36
+            + m17 * l2 * l13 * u2 * u13 * k33 * k6 + m20 * l2 * l14 * u2 * u14 * k0 * k5
+            + 0.5 * m5 * l1 * l1 * u1 * u1 + m20 * l7 * l20 * u7 * u20 * k28 * k38
+            + m9 * l4 * l7 * u4 * u7 * k20 * k25 + m20 * l8 * l16 * u8 * u16 * k10 * k37
+            + m9 * l1 * l3 * u1 * u3 * k11 * k12
+            + m19 * l15 * l17 * u15 * u17 * k22 * k32 + m7 * l2 * l6 * u2 * u6 * k0 * k24
+            + 0.5 * m15 * l13 * l13 * u13 * u13 + m19 * l9 * l13 * u9 * u13 * k33 * k14
+            + m6 * l3 * l4 * u3 * u4 * k17 * k25 - m16 * l8 * u0 * u8 * k36
+            + m12 * l5 * l12 * u5 * u12 * k30 * k29)
+        + (m14 * l6 * l10 * u6 * u10 * k24 * k26 - m13 * l10 * u0 * u10 * k19
+            + m11 * l4 * l11 * u4 * u11 * k4 * k3
+            + m20 * l11 * l14 * u11 * u14 * k13 * k15
+            + m13 * l4 * l7 * u4 * u7 * k20 * k25 - m7 * l4 * u0 * u4 * k25
+            + m12 * l6 * l8 * u6 * u8 * k9 * k36 + m8 * l3 * l8 * u3 * u8 * k17 * k36
+            - m13 * l11 * u0 * u11 * k13 + m19 * l1 * l19 * u1 * u19 * k39 * k8
+            + m19 * l17 * l18 * u17 * u18 * k16 * k18 + 0.5 * m18 * l15 * l15 * u15 * u15
+            + m19 * l7 * l8 * u7 * u8 * k10 * k28 + m9 * l6 * l8 * u6 * u8 * k9 * k36
+            - m10 * l3 * u0 * u3 * k17 + m19 * l3 * l13 * u3 * u13 * k33 * k17)
+        + (-(m19 * l18 * u0 * u18 * k16) + 0.5 * m13 * l9 * l9 * u9 * u9
+            + m19 * l7 * l9 * u7 * u9 * k23 * k28 + m10 * l1 * l2 * u1 * u2 * k0 * k12
+            + m20 * l9 * l13 * u9 * u13 * k23 * k2 + m10 * l7 * l8 * u7 * u8 * k10 * k28
+            + m20 * l3 * l10 * u3 * u10 * k11 * k26
+            + m15 * l1 * l11 * u1 * u11 * k3 * k12
+            + m17 * l5 * l13 * u5 * u13 * k33 * k29 + m10 * l2 * l4 * u2 * u4 * k6 * k25
+            + m17 * l13 * l16 * u13 * u16 * k33 * k7
+            + m20 * l7 * l16 * u7 * u16 * k28 * k37 + m17 * l1 * l8 * u1 * u8 * k8 * k36
+            + m12 * l5 * l7 * u5 * u7 * k28 * k1 + m17 * l7 * l10 * u7 * u10 * k20 * k19
+            + m14 * l1 * l14 * u1 * u14 * k8 * k15)
+        + (m18 * l2 * l6 * u2 * u6 * k0 * k24 + m17 * l10 * l15 * u10 * u15 * k32 * k26
+            + m19 * l4 * l8 * u4 * u8 * k25 * k36 + 0.5 * m4 * l4 * l4 * u4 * u4
+            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k22 * k1
+            + m13 * l1 * l8 * u1 * u8 * k10 * k12 + m11 * l7 * l9 * u7 * u9 * k20 * k14
+            + m11 * l3 * l11 * u3 * u11 * k11 * k3 - m18 * l16 * u0 * u16 * k7
+            + m15 * l3 * l4 * u3 * u4 * k17 * k25 - m12 * l3 * u0 * u3 * k17
+            + m17 * l3 * l13 * u3 * u13 * k33 * k17
+            + m20 * l11 * l12 * u11 * u12 * k13 * k30 + m9 * l2 * l9 * u2 * u9 * k23 * k0
+            + m15 * l11 * l15 * u11 * u15 * k3 * k32)
+        + (m18 * l3 * l14 * u3 * u14 * k17 * k15 + m12 * l1 * l12 * u1 * u12 * k30 * k8
+            + m14 * l6 * l10 * u6 * u10 * k9 * k19 + m11 * l2 * l10 * u2 * u10 * k0 * k26
+            + m19 * l3 * l5 * u3 * u5 * k11 * k1 + m13 * l6 * l7 * u6 * u7 * k9 * k20
+            + m10 * l2 * l10 * u2 * u10 * k0 * k26 + m15 * l6 * l13 * u6 * u13 * k9 * k33
+            + m19 * l5 * l18 * u5 * u18 * k16 * k29 + m13 * l6 * l8 * u6 * u8 * k9 * k36
+            + m13 * l8 * l10 * u8 * u10 * k10 * k26
+            + m18 * l1 * l10 * u1 * u10 * k19 * k8 + m11 * l4 * l5 * u4 * u5 * k1 * k4
+            + m20 * l8 * l16 * u8 * u16 * k7 * k36
+            + m20 * l5 * l17 * u5 * u17 * k18 * k29
+            + m19 * l3 * l9 * u3 * u9 * k17 * k14)
+        + (m13 * l5 * l11 * u5 * u11 * k1 * k3 + m19 * l8 * l16 * u8 * u16 * k7 * k36
+            + m16 * l2 * l6 * u2 * u6 * k9 * k6 + m19 * l9 * l15 * u9 * u15 * k21 * k14
+            + m14 * l3 * l13 * u3 * u13 * k11 * k2 + m11 * l2 * l4 * u2 * u4 * k0 * k4
+            + m12 * l5 * l12 * u5 * u12 * k1 * k31
+            + m17 * l8 * l10 * u8 * u10 * k10 * k26
+            + m15 * l7 * l15 * u7 * u15 * k20 * k21
+            + m17 * l13 * l17 * u13 * u17 * k22 * k2
+            + m18 * l3 * l14 * u3 * u14 * k11 * k5 + m17 * l1 * l7 * u1 * u7 * k28 * k12
+            + m18 * l9 * l13 * u9 * u13 * k23 * k2
+            + m19 * l4 * l17 * u4 * u17 * k18 * k25
+            + m11 * l9 * l10 * u9 * u10 * k19 * k14 + m17 * l2 * l3 * u2 * u3 * k11 * k0)
+        + (m19 * l12 * l14 * u12 * u14 * k31 * k5 + m19 * l6 * l18 * u6 * u18 * k9 * k16
+            + m20 * l3 * l5 * u3 * u5 * k11 * k1 + m15 * l9 * l11 * u9 * u11 * k23 * k3
+            + 0.5 * m4 * l2 * l2 * u2 * u2 - m12 * l5 * u0 * u5 * k29
+            + m19 * l1 * l10 * u1 * u10 * k12 * k26 + m16 * l2 * l14 * u2 * u14 * k0 * k5
+            + m16 * l13 * l16 * u13 * u16 * k33 * k7 - m16 * l14 * u0 * u14 * k15
+            + m19 * l5 * l18 * u5 * u18 * k1 * k27
+            + m18 * l8 * l17 * u8 * u17 * k10 * k22
+            + m20 * l13 * l16 * u13 * u16 * k2 * k37
+            + m18 * l6 * l17 * u6 * u17 * k9 * k18 + 0.5 * m9 * l3 * l3 * u3 * u3
+            + m13 * l4 * l10 * u4 * u10 * k19 * k25)
+        + (m18 * l2 * l17 * u2 * u17 * k0 * k22 + m17 * l4 * l8 * u4 * u8 * k25 * k36
+            + m9 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l6 * l7 * u6 * u7 * k9 * k20
+            + m16 * l1 * l10 * u1 * u10 * k12 * k26 + m20 * l3 * l7 * u3 * u7 * k11 * k28
+            + m14 * l1 * l8 * u1 * u8 * k8 * k36 + m18 * l3 * l18 * u3 * u18 * k11 * k27
+            + m12 * l11 * l12 * u11 * u12 * k13 * k30
+            + m16 * l3 * l10 * u3 * u10 * k17 * k19 + m15 * l8 * l9 * u8 * u9 * k23 * k10
+            + m19 * l5 * l14 * u5 * u14 * k1 * k5 + m17 * l3 * l6 * u3 * u6 * k9 * k17
+            + m10 * l5 * l6 * u5 * u6 * k9 * k29 + m11 * l2 * l7 * u2 * u7 * k0 * k28
+            + m12 * l7 * l9 * u7 * u9 * k23 * k28)
+        + (-(m19 * l10 * u0 * u10 * k19) + m18 * l11 * l18 * u11 * u18 * k13 * k16
+            + m11 * l3 * l11 * u3 * u11 * k13 * k17 - m20 * l6 * u0 * u6 * k9
+            + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k20 * k36
+            + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k20
+            + m12 * l1 * l4 * u1 * u4 * k4 * k12 + m11 * l6 * l7 * u6 * u7 * k9 * k20
+            + m18 * l7 * l13 * u7 * u13 * k28 * k2
+            + m16 * l14 * l15 * u14 * u15 * k5 * k32
+            + m19 * l10 * l16 * u10 * u16 * k37 * k26 - m16 * l6 * u0 * u6 * k9
+            + m18 * l11 * l12 * u11 * u12 * k13 * k30
+            + m10 * l3 * l10 * u3 * u10 * k17 * k19)
+        + (m18 * l13 * l18 * u13 * u18 * k33 * k16
+            + m19 * l13 * l16 * u13 * u16 * k33 * k7
+            + m14 * l10 * l13 * u10 * u13 * k33 * k19
+            + m20 * l11 * l15 * u11 * u15 * k13 * k21
+            + m16 * l2 * l3 * u2 * u3 * k11 * k0 + m20 * l6 * l11 * u6 * u11 * k24 * k3
+            + m18 * l7 * l18 * u7 * u18 * k20 * k16 + 0.5 * m13 * l11 * l11 * u11 * u11
+            + m17 * l8 * l9 * u8 * u9 * k23 * k10 - m13 * l12 * u0 * u12 * k30
+            + m19 * l8 * l18 * u8 * u18 * k10 * k27
+            + m17 * l13 * l14 * u13 * u14 * k33 * k15 + 0.5 * m6 * l4 * l4 * u4 * u4
+            + m19 * l7 * l11 * u7 * u11 * k13 * k20 + 0.5 * m19 * l6 * l6 * u6 * u6
+            + m16 * l6 * l16 * u6 * u16 * k9 * k7)
+        + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k20 * k30
+            + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k33 * k15
+            - m14 * l9 * u0 * u9 * k14 + m11 * l1 * l2 * u1 * u2 * k0 * k12
+            + m15 * l7 * l8 * u7 * u8 * k20 * k36 + m18 * l4 * l17 * u4 * u17 * k22 * k4
+            + m17 * l10 * l12 * u10 * u12 * k30 * k19
+            + m17 * l1 * l15 * u1 * u15 * k32 * k12
+            + m19 * l1 * l12 * u1 * u12 * k30 * k8 + m14 * l5 * l7 * u5 * u7 * k28 * k1
+            + m15 * l5 * l9 * u5 * u9 * k14 * k29 + m17 * l7 * l15 * u7 * u15 * k28 * k32
+            - m18 * l8 * u0 * u8 * k36 + m17 * l2 * l9 * u2 * u9 * k6 * k14)
+        + (m11 * l5 * l6 * u5 * u6 * k1 * k24 + m17 * l15 * l16 * u15 * u16 * k21 * k7
+            + m6 * l1 * l6 * u1 * u6 * k9 * k8 + m16 * l2 * l15 * u2 * u15 * k0 * k32
+            + m20 * l1 * l19 * u1 * u19 * k34 * k12
+            + m19 * l8 * l16 * u8 * u16 * k10 * k37
+            + m16 * l10 * l13 * u10 * u13 * k33 * k19
+            + m12 * l3 * l4 * u3 * u4 * k17 * k25 + m9 * l5 * l8 * u5 * u8 * k29 * k36
+            + m20 * l8 * l13 * u8 * u13 * k10 * k2 + m6 * l3 * l4 * u3 * u4 * k11 * k4
+            + m20 * l3 * l11 * u3 * u11 * k13 * k17 + m10 * l5 * l7 * u5 * u7 * k20 * k29
+            + m19 * l4 * l19 * u4 * u19 * k39 * k25
+            + m12 * l6 * l12 * u6 * u12 * k9 * k30
+            + m19 * l7 * l18 * u7 * u18 * k28 * k27)
+        + (m19 * l3 * l7 * u3 * u7 * k11 * k28 + m17 * l2 * l14 * u2 * u14 * k0 * k5
+            + m17 * l4 * l14 * u4 * u14 * k4 * k5
+            + m20 * l16 * l17 * u16 * u17 * k7 * k18
+            + m20 * l16 * l18 * u16 * u18 * k37 * k27
+            + m19 * l1 * l15 * u1 * u15 * k21 * k8 + m16 * l1 * l13 * u1 * u13 * k33 * k8
+            + m18 * l6 * l9 * u6 * u9 * k23 * k24 + m11 * l2 * l6 * u2 * u6 * k9 * k6
+            + m18 * l4 * l14 * u4 * u14 * k25 * k15
+            + m12 * l3 * l12 * u3 * u12 * k17 * k30
+            + m19 * l9 * l19 * u9 * u19 * k39 * k14 + m18 * l7 * l8 * u7 * u8 * k10 * k28
+            + m20 * l1 * l4 * u1 * u4 * k8 * k25 - m4 * l2 * u0 * u2 * k6
             + 0.5 * m17 * l7 * l7 * u7 * u7)
-        + (m15 * l7 * l13 * u7 * u13 * k26 * k32 + m17 * l5 * l8 * u5 * u8 * k4 * k7
-            + m20 * l8 * l19 * u8 * u19 * k18 * k7
-            + m16 * l13 * l16 * u13 * u16 * k32 * k35
-            + m7 * l3 * l6 * u3 * u6 * k22 * k25
-            + m15 * l13 * l15 * u13 * u15 * k32 * k34
-            + m17 * l5 * l14 * u5 * u14 * k4 * k13
-            + m18 * l16 * l17 * u16 * u17 * k36 * k35
-            + m16 * l3 * l12 * u3 * u12 * k22 * k31 - m17 * l10 * u0 * u10 * k9
-            + m20 * l6 * l15 * u6 * u15 * k5 * k14
-            + m20 * l13 * l18 * u13 * u18 * k32 * k37
-            + m15 * l8 * l10 * u8 * u10 * k27 * k29 - m17 * l15 * u0 * u15 * k14
-            + m19 * l13 * l16 * u13 * u16 * k32 * k35 + 0.5 * m12 * u0 * u0)
-        + (m7 * l4 * l6 * u4 * u6 * k5 * k3 - m15 * l9 * u0 * u9 * k8
-            + m20 * l4 * l7 * u4 * u7 * k6 * k3 + m20 * l3 * l7 * u3 * u7 * k6 * k2
-            + m17 * l6 * l12 * u6 * u12 * k31 * k25 - m19 * l12 * u0 * u12 * k11
-            + m19 * l6 * l9 * u6 * u9 * k28 * k25 - m13 * l1 * u0 * u1 * k0
-            + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k8 * k13
-            + m14 * l9 * l14 * u9 * u14 * k28 * k33
-            + m16 * l2 * l10 * u2 * u10 * k21 * k29
-            + m20 * l9 * l19 * u9 * u19 * k18 * k8
-            + m20 * l16 * l19 * u16 * u19 * k18 * k15
-            + m20 * l2 * l10 * u2 * u10 * k1 * k9
-            + m19 * l5 * l19 * u5 * u19 * k24 * k38)
-        + (m19 * l7 * l9 * u7 * u9 * k6 * k8 + m16 * l12 * l13 * u12 * u13 * k32 * k31
-            + m18 * l10 * l14 * u10 * u14 * k9 * k13 + m18 * l2 * l8 * u2 * u8 * k1 * k7
-            + 0.5 * m20 * l17 * l17 * u17 * u17 + m7 * l2 * l7 * u2 * u7 * k6 * k1
-            + m18 * l4 * l12 * u4 * u12 * k11 * k3 + m13 * l2 * l7 * u2 * u7 * k21 * k26
-            + m20 * l3 * l8 * u3 * u8 * k2 * k7 + m15 * l7 * l11 * u7 * u11 * k26 * k30
-            + m17 * l5 * l11 * u5 * u11 * k10 * k4 + m18 * l3 * l11 * u3 * u11 * k10 * k2
-            + m16 * l4 * l15 * u4 * u15 * k14 * k3
-            + m18 * l6 * l15 * u6 * u15 * k25 * k34 + 0.5 * m19 * l7 * l7 * u7 * u7
+        + (m15 * l7 * l13 * u7 * u13 * k28 * k2 + m17 * l5 * l8 * u5 * u8 * k29 * k36
+            + m20 * l8 * l19 * u8 * u19 * k39 * k36
+            + m16 * l13 * l16 * u13 * u16 * k2 * k37 + m7 * l3 * l6 * u3 * u6 * k11 * k24
+            + m15 * l13 * l15 * u13 * u15 * k2 * k32
+            + m17 * l5 * l14 * u5 * u14 * k29 * k15
+            + m18 * l16 * l17 * u16 * u17 * k22 * k37
+            + m16 * l3 * l12 * u3 * u12 * k11 * k31 - m17 * l10 * u0 * u10 * k19
+            + m20 * l6 * l15 * u6 * u15 * k9 * k21
+            + m20 * l13 * l18 * u13 * u18 * k2 * k27
+            + m15 * l8 * l10 * u8 * u10 * k10 * k26 - m17 * l15 * u0 * u15 * k21
+            + m19 * l13 * l16 * u13 * u16 * k2 * k37 + 0.5 * m12 * u0 * u0)
+        + (m7 * l4 * l6 * u4 * u6 * k9 * k25 - m15 * l9 * u0 * u9 * k14
+            + m20 * l4 * l7 * u4 * u7 * k20 * k25 + m20 * l3 * l7 * u3 * u7 * k20 * k17
+            + m17 * l6 * l12 * u6 * u12 * k31 * k24 - m19 * l12 * u0 * u12 * k30
+            + m19 * l6 * l9 * u6 * u9 * k23 * k24 - m13 * l1 * u0 * u1 * k8
+            + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k14 * k15
+            + m14 * l9 * l14 * u9 * u14 * k23 * k5 + m16 * l2 * l10 * u2 * u10 * k0 * k26
+            + m20 * l9 * l19 * u9 * u19 * k39 * k14
+            + m20 * l16 * l19 * u16 * u19 * k39 * k7
+            + m20 * l2 * l10 * u2 * u10 * k6 * k19
+            + m19 * l5 * l19 * u5 * u19 * k1 * k34)
+        + (m19 * l7 * l9 * u7 * u9 * k20 * k14 + m16 * l12 * l13 * u12 * u13 * k2 * k31
+            + m18 * l10 * l14 * u10 * u14 * k19 * k15
+            + m18 * l2 * l8 * u2 * u8 * k6 * k36 + 0.5 * m20 * l17 * l17 * u17 * u17
+            + m7 * l2 * l7 * u2 * u7 * k20 * k6 + m18 * l4 * l12 * u4 * u12 * k30 * k25
+            + m13 * l2 * l7 * u2 * u7 * k0 * k28 + m20 * l3 * l8 * u3 * u8 * k17 * k36
+            + m15 * l7 * l11 * u7 * u11 * k28 * k3
+            + m17 * l5 * l11 * u5 * u11 * k13 * k29
+            + m18 * l3 * l11 * u3 * u11 * k13 * k17
+            + m16 * l4 * l15 * u4 * u15 * k21 * k25
+            + m18 * l6 * l15 * u6 * u15 * k24 * k32 + 0.5 * m19 * l7 * l7 * u7 * u7
             + 0.5 * m10 * l6 * l6 * u6 * u6)
-        + (m20 * l7 * l10 * u7 * u10 * k26 * k29 + m6 * l1 * l3 * u1 * u3 * k22 * k20
-            + m19 * l9 * l11 * u9 * u11 * k10 * k8 + m19 * l4 * l6 * u4 * u6 * k25 * k23
-            + m13 * l2 * l12 * u2 * u12 * k21 * k31
-            + m14 * l7 * l13 * u7 * u13 * k6 * k12 - m17 * l1 * u0 * u1 * k0
-            + m19 * l8 * l19 * u8 * u19 * k27 * k38 + m7 * l3 * l7 * u3 * u7 * k22 * k26
-            + m18 * l8 * l10 * u8 * u10 * k9 * k7 + m19 * l1 * l13 * u1 * u13 * k32 * k20
-            + m16 * l3 * l14 * u3 * u14 * k22 * k33
-            + m17 * l8 * l17 * u8 * u17 * k16 * k7
-            + m20 * l3 * l16 * u3 * u16 * k22 * k35 + m3 * l1 * l2 * u1 * u2 * k21 * k20
-            + m20 * l4 * l9 * u4 * u9 * k28 * k23)
-        + (m20 * l3 * l13 * u3 * u13 * k22 * k32 + m14 * l7 * l9 * u7 * u9 * k28 * k26
-            + m13 * l4 * l11 * u4 * u11 * k23 * k30 - m9 * l6 * u0 * u6 * k5
-            + m17 * l2 * l6 * u2 * u6 * k21 * k25 + m8 * l6 * l7 * u6 * u7 * k5 * k6
-            + m16 * l4 * l8 * u4 * u8 * k3 * k7 + m5 * l2 * l3 * u2 * u3 * k1 * k2
-            + m20 * l9 * l13 * u9 * u13 * k12 * k8 + m16 * l6 * l9 * u6 * u9 * k5 * k8
-            + m18 * l6 * l10 * u6 * u10 * k25 * k29 + m15 * l9 * l10 * u9 * u10 * k9 * k8
-            + m19 * l4 * l15 * u4 * u15 * k23 * k34 + 0.5 * m19 * l10 * l10 * u10 * u10
-            + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k4)
-        + (m19 * l6 * l13 * u6 * u13 * k32 * k25 + m9 * l3 * l5 * u3 * u5 * k2 * k4
-            + m5 * l2 * l4 * u2 * u4 * k21 * k23 + m14 * l3 * l8 * u3 * u8 * k22 * k27
-            + m4 * l2 * l3 * u2 * u3 * k1 * k2 + 0.5 * m15 * l15 * l15 * u15 * u15
-            + m20 * l6 * l16 * u6 * u16 * k5 * k15 + m10 * l5 * l8 * u5 * u8 * k27 * k24
-            + m19 * l11 * l12 * u11 * u12 * k31 * k30
-            + m18 * l11 * l16 * u11 * u16 * k35 * k30
-            + m19 * l7 * l13 * u7 * u13 * k26 * k32 + m4 * l2 * l4 * u2 * u4 * k21 * k23
-            + m18 * l1 * l18 * u1 * u18 * k37 * k20 + 0.5 * m17 * l12 * l12 * u12 * u12
-            + m20 * l14 * l16 * u14 * u16 * k15 * k13
-            + m20 * l8 * l18 * u8 * u18 * k27 * k37)
-        + (m10 * l5 * l10 * u5 * u10 * k9 * k4 + m8 * l2 * l3 * u2 * u3 * k1 * k2
-            + m14 * l5 * l12 * u5 * u12 * k11 * k4 + m17 * l3 * l6 * u3 * u6 * k22 * k25
-            + m11 * l1 * l3 * u1 * u3 * k2 * k0 + m20 * l6 * l17 * u6 * u17 * k5 * k16
-            + m19 * l9 * l12 * u9 * u12 * k11 * k8 + m20 * l3 * l5 * u3 * u5 * k2 * k4
-            + m16 * l15 * l16 * u15 * u16 * k35 * k34 + m13 * l6 * l9 * u6 * u9 * k5 * k8
-            + m20 * l9 * l16 * u9 * u16 * k28 * k35 + m7 * l1 * l3 * u1 * u3 * k2 * k0
-            + m15 * l11 * l14 * u11 * u14 * k10 * k13
-            + m20 * l4 * l5 * u4 * u5 * k24 * k23 + m13 * l9 * l12 * u9 * u12 * k11 * k8
-            + m6 * l1 * l2 * u1 * u2 * k1 * k0)
-        + (m18 * l5 * l13 * u5 * u13 * k12 * k4 + m15 * l9 * l15 * u9 * u15 * k28 * k34
-            + m13 * l3 * l7 * u3 * u7 * k22 * k26 + m18 * l1 * l11 * u1 * u11 * k30 * k20
-            + m12 * l4 * l6 * u4 * u6 * k25 * k23 + m19 * l5 * l9 * u5 * u9 * k28 * k24
-            + m16 * l12 * l14 * u12 * u14 * k11 * k13
-            + m8 * l5 * l7 * u5 * u7 * k26 * k24 + m13 * l9 * l11 * u9 * u11 * k10 * k8
-            + m12 * l3 * l10 * u3 * u10 * k2 * k9 + m17 * l3 * l11 * u3 * u11 * k22 * k30
-            + m16 * l5 * l12 * u5 * u12 * k11 * k4 - m14 * l3 * u0 * u3 * k2
-            + m14 * l6 * l13 * u6 * u13 * k5 * k12
-            + m20 * l13 * l15 * u13 * u15 * k12 * k14
-            + m11 * l5 * l9 * u5 * u9 * k8 * k4)
-        + (m19 * l1 * l14 * u1 * u14 * k0 * k13 + m19 * l5 * l16 * u5 * u16 * k24 * k35
-            - m11 * l9 * u0 * u9 * k8 + 0.5 * m20 * l8 * l8 * u8 * u8
-            - m8 * l1 * u0 * u1 * k0 + m20 * l7 * l19 * u7 * u19 * k26 * k38
-            - m13 * l2 * u0 * u2 * k1 + 0.5 * m16 * u0 * u0
-            + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k10 * k15
-            - m4 * l4 * u0 * u4 * k3 + m12 * l1 * l2 * u1 * u2 * k1 * k0
-            + m16 * l8 * l13 * u8 * u13 * k27 * k32
-            + m13 * l3 * l11 * u3 * u11 * k22 * k30
-            + m13 * l8 * l11 * u8 * u11 * k27 * k30 + 0.5 * m18 * l17 * l17 * u17 * u17)
-        + (m19 * l13 * l17 * u13 * u17 * k36 * k32
-            + m19 * l6 * l16 * u6 * u16 * k35 * k25 + m11 * l7 * l8 * u7 * u8 * k27 * k26
-            + m15 * l1 * l4 * u1 * u4 * k23 * k20
-            + m20 * l14 * l19 * u14 * u19 * k33 * k38 + m8 * l4 * l6 * u4 * u6 * k5 * k3
-            + m13 * l3 * l5 * u3 * u5 * k22 * k24 + 0.5 * m15 * l10 * l10 * u10 * u10
+        + (m20 * l7 * l10 * u7 * u10 * k28 * k26 + m6 * l1 * l3 * u1 * u3 * k11 * k12
+            + m19 * l9 * l11 * u9 * u11 * k13 * k14 + m19 * l4 * l6 * u4 * u6 * k24 * k4
+            + m13 * l2 * l12 * u2 * u12 * k0 * k31
+            + m14 * l7 * l13 * u7 * u13 * k20 * k33 - m17 * l1 * u0 * u1 * k8
+            + m19 * l8 * l19 * u8 * u19 * k10 * k34 + m7 * l3 * l7 * u3 * u7 * k11 * k28
+            + m18 * l8 * l10 * u8 * u10 * k19 * k36
+            + m19 * l1 * l13 * u1 * u13 * k2 * k12 + m16 * l3 * l14 * u3 * u14 * k11 * k5
+            + m17 * l8 * l17 * u8 * u17 * k18 * k36
+            + m20 * l3 * l16 * u3 * u16 * k11 * k37 + m3 * l1 * l2 * u1 * u2 * k0 * k12
+            + m20 * l4 * l9 * u4 * u9 * k23 * k4)
+        + (m20 * l3 * l13 * u3 * u13 * k11 * k2 + m14 * l7 * l9 * u7 * u9 * k23 * k28
+            + m13 * l4 * l11 * u4 * u11 * k4 * k3 - m9 * l6 * u0 * u6 * k9
+            + m17 * l2 * l6 * u2 * u6 * k0 * k24 + m8 * l6 * l7 * u6 * u7 * k9 * k20
+            + m16 * l4 * l8 * u4 * u8 * k25 * k36 + m5 * l2 * l3 * u2 * u3 * k6 * k17
+            + m20 * l9 * l13 * u9 * u13 * k33 * k14 + m16 * l6 * l9 * u6 * u9 * k9 * k14
+            + m18 * l6 * l10 * u6 * u10 * k24 * k26
+            + m15 * l9 * l10 * u9 * u10 * k19 * k14
+            + m19 * l4 * l15 * u4 * u15 * k4 * k32 + 0.5 * m19 * l10 * l10 * u10 * u10
+            + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k29)
+        + (m19 * l6 * l13 * u6 * u13 * k2 * k24 + m9 * l3 * l5 * u3 * u5 * k17 * k29
+            + m5 * l2 * l4 * u2 * u4 * k0 * k4 + m14 * l3 * l8 * u3 * u8 * k11 * k10
+            + m4 * l2 * l3 * u2 * u3 * k6 * k17 + 0.5 * m15 * l15 * l15 * u15 * u15
+            + m20 * l6 * l16 * u6 * u16 * k9 * k7 + m10 * l5 * l8 * u5 * u8 * k10 * k1
+            + m19 * l11 * l12 * u11 * u12 * k31 * k3
+            + m18 * l11 * l16 * u11 * u16 * k37 * k3
+            + m19 * l7 * l13 * u7 * u13 * k28 * k2 + m4 * l2 * l4 * u2 * u4 * k0 * k4
+            + m18 * l1 * l18 * u1 * u18 * k27 * k12 + 0.5 * m17 * l12 * l12 * u12 * u12
+            + m20 * l14 * l16 * u14 * u16 * k7 * k15
+            + m20 * l8 * l18 * u8 * u18 * k10 * k27)
+        + (m10 * l5 * l10 * u5 * u10 * k19 * k29 + m8 * l2 * l3 * u2 * u3 * k6 * k17
+            + m14 * l5 * l12 * u5 * u12 * k30 * k29 + m17 * l3 * l6 * u3 * u6 * k11 * k24
+            + m11 * l1 * l3 * u1 * u3 * k17 * k8 + m20 * l6 * l17 * u6 * u17 * k9 * k18
+            + m19 * l9 * l12 * u9 * u12 * k30 * k14 + m20 * l3 * l5 * u3 * u5 * k17 * k29
+            + m16 * l15 * l16 * u15 * u16 * k37 * k32
+            + m13 * l6 * l9 * u6 * u9 * k9 * k14 + m20 * l9 * l16 * u9 * u16 * k23 * k37
+            + m7 * l1 * l3 * u1 * u3 * k17 * k8 + m15 * l11 * l14 * u11 * u14 * k13 * k15
+            + m20 * l4 * l5 * u4 * u5 * k1 * k4 + m13 * l9 * l12 * u9 * u12 * k30 * k14
+            + m6 * l1 * l2 * u1 * u2 * k6 * k8)
+        + (m18 * l5 * l13 * u5 * u13 * k33 * k29 + m15 * l9 * l15 * u9 * u15 * k23 * k32
+            + m13 * l3 * l7 * u3 * u7 * k11 * k28 + m18 * l1 * l11 * u1 * u11 * k3 * k12
+            + m12 * l4 * l6 * u4 * u6 * k24 * k4 + m19 * l5 * l9 * u5 * u9 * k23 * k1
+            + m16 * l12 * l14 * u12 * u14 * k30 * k15 + m8 * l5 * l7 * u5 * u7 * k28 * k1
+            + m13 * l9 * l11 * u9 * u11 * k13 * k14
+            + m12 * l3 * l10 * u3 * u10 * k17 * k19
+            + m17 * l3 * l11 * u3 * u11 * k11 * k3
+            + m16 * l5 * l12 * u5 * u12 * k30 * k29 - m14 * l3 * u0 * u3 * k17
+            + m14 * l6 * l13 * u6 * u13 * k9 * k33
+            + m20 * l13 * l15 * u13 * u15 * k33 * k21
+            + m11 * l5 * l9 * u5 * u9 * k14 * k29)
+        + (m19 * l1 * l14 * u1 * u14 * k8 * k15 + m19 * l5 * l16 * u5 * u16 * k1 * k37
+            - m11 * l9 * u0 * u9 * k14 + 0.5 * m20 * l8 * l8 * u8 * u8
+            - m8 * l1 * u0 * u1 * k8 + m20 * l7 * l19 * u7 * u19 * k28 * k34
+            - m13 * l2 * u0 * u2 * k6 + 0.5 * m16 * u0 * u0
+            + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k13 * k7
+            - m4 * l4 * u0 * u4 * k25 + m12 * l1 * l2 * u1 * u2 * k6 * k8
+            + m16 * l8 * l13 * u8 * u13 * k10 * k2 + m13 * l3 * l11 * u3 * u11 * k11 * k3
+            + m13 * l8 * l11 * u8 * u11 * k10 * k3 + 0.5 * m18 * l17 * l17 * u17 * u17)
+        + (m19 * l13 * l17 * u13 * u17 * k22 * k2 + m19 * l6 * l16 * u6 * u16 * k37 * k24
+            + m11 * l7 * l8 * u7 * u8 * k10 * k28 + m15 * l1 * l4 * u1 * u4 * k4 * k12
+            + m20 * l14 * l19 * u14 * u19 * k5 * k34 + m8 * l4 * l6 * u4 * u6 * k9 * k25
+            + m13 * l3 * l5 * u3 * u5 * k11 * k1 + 0.5 * m15 * l10 * l10 * u10 * u10
             + 0.5 * m11 * l11 * l11 * u11 * u11 + 0.5 * m10 * l8 * l8 * u8 * u8
-            + m18 * l10 * l15 * u10 * u15 * k34 * k29 + m10 * l1 * l7 * u1 * u7 * k6 * k0
-            + m16 * l7 * l9 * u7 * u9 * k6 * k8 + m19 * l9 * l14 * u9 * u14 * k28 * k33
-            + m18 * l14 * l16 * u14 * u16 * k15 * k13
-            + m15 * l1 * l6 * u1 * u6 * k25 * k20)
-        + (m17 * l11 * l17 * u11 * u17 * k10 * k16
-            + m16 * l6 * l12 * u6 * u12 * k31 * k25 + m19 * l6 * l8 * u6 * u8 * k5 * k7
-            + m18 * l8 * l14 * u8 * u14 * k27 * k33
-            + m16 * l7 * l13 * u7 * u13 * k26 * k32 + m19 * l2 * l7 * u2 * u7 * k6 * k1
-            + m12 * l1 * l6 * u1 * u6 * k25 * k20 + m19 * l6 * l18 * u6 * u18 * k25 * k37
-            + m19 * l16 * l17 * u16 * u17 * k36 * k35
-            + m19 * l8 * l14 * u8 * u14 * k7 * k13
-            + m17 * l10 * l17 * u10 * u17 * k36 * k29
-            + m19 * l1 * l15 * u1 * u15 * k34 * k20
-            + m17 * l10 * l14 * u10 * u14 * k9 * k13
-            + m20 * l3 * l14 * u3 * u14 * k2 * k13
-            + m14 * l2 * l14 * u2 * u14 * k21 * k33
-            + m17 * l8 * l17 * u8 * u17 * k27 * k36)
-        + (m14 * l2 * l10 * u2 * u10 * k21 * k29 + m15 * l1 * l3 * u1 * u3 * k22 * k20
-            + m19 * l5 * l8 * u5 * u8 * k27 * k24 + m20 * l2 * l16 * u2 * u16 * k21 * k35
-            + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k1
-            + m17 * l11 * l15 * u11 * u15 * k30 * k34
-            + m14 * l5 * l11 * u5 * u11 * k24 * k30
-            + m11 * l5 * l10 * u5 * u10 * k24 * k29 + m17 * l5 * l7 * u5 * u7 * k6 * k4
-            + m13 * l4 * l9 * u4 * u9 * k8 * k3 + m20 * l13 * l14 * u13 * u14 * k32 * k33
-            + m10 * l2 * l8 * u2 * u8 * k1 * k7 + m18 * l10 * l18 * u10 * u18 * k9 * k17
-            + m16 * l3 * l12 * u3 * u12 * k2 * k11 + m15 * l8 * l9 * u8 * u9 * k8 * k7)
-        + (m8 * l6 * l8 * u6 * u8 * k27 * k25 - m17 * l12 * u0 * u12 * k11
-            + m12 * l1 * l10 * u1 * u10 * k9 * k0 + m17 * l2 * l7 * u2 * u7 * k6 * k1
-            + m14 * l1 * l12 * u1 * u12 * k11 * k0 + m11 * l1 * l7 * u1 * u7 * k6 * k0
-            + m19 * l12 * l17 * u12 * u17 * k36 * k31
-            + m20 * l4 * l19 * u4 * u19 * k23 * k38 + m11 * l4 * l5 * u4 * u5 * k3 * k4
-            - m7 * l3 * u0 * u3 * k2 + m19 * l12 * l14 * u12 * u14 * k11 * k13
-            + m13 * l9 * l11 * u9 * u11 * k28 * k30
-            + m20 * l1 * l10 * u1 * u10 * k20 * k29 - m16 * l15 * u0 * u15 * k14
-            + m18 * l11 * l14 * u11 * u14 * k10 * k13 + 0.5 * m13 * l5 * l5 * u5 * u5)
-        + (m19 * l10 * l16 * u10 * u16 * k15 * k9 + m16 * l9 * l13 * u9 * u13 * k28 * k32
-            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k32 * k23
-            + m19 * l4 * l12 * u4 * u12 * k31 * k23 + m18 * l6 * l7 * u6 * u7 * k5 * k6
-            + m15 * l6 * l12 * u6 * u12 * k5 * k11 + m15 * l2 * l7 * u2 * u7 * k6 * k1
-            + m13 * l8 * l10 * u8 * u10 * k9 * k7 + m18 * l3 * l4 * u3 * u4 * k2 * k3
-            + m9 * l5 * l9 * u5 * u9 * k8 * k4 + m11 * l1 * l11 * u1 * u11 * k10 * k0
-            - m6 * l3 * u0 * u3 * k2 + m13 * l5 * l7 * u5 * u7 * k6 * k4
-            + m18 * l1 * l15 * u1 * u15 * k34 * k20
-            + m12 * l9 * l12 * u9 * u12 * k28 * k31)
-        + (m17 * l7 * l11 * u7 * u11 * k10 * k6 + m17 * l12 * l17 * u12 * u17 * k36 * k31
-            + m12 * l9 * l10 * u9 * u10 * k9 * k8 + m18 * l1 * l13 * u1 * u13 * k12 * k0
-            - m14 * l13 * u0 * u13 * k12 + m19 * l3 * l7 * u3 * u7 * k6 * k2
-            + m12 * l3 * l8 * u3 * u8 * k2 * k7 + m18 * l9 * l13 * u9 * u13 * k12 * k8
-            + m20 * l5 * l8 * u5 * u8 * k4 * k7 + m8 * l4 * l7 * u4 * u7 * k26 * k23
-            + m13 * l2 * l3 * u2 * u3 * k1 * k2 + m8 * l2 * l5 * u2 * u5 * k1 * k4
-            + m20 * l11 * l20 * u11 * u20 * k39 * k30
-            + m18 * l7 * l12 * u7 * u12 * k6 * k11 + 0.5 * m0 * u0 * u0
-            + m19 * l9 * l10 * u9 * u10 * k28 * k29)
-        + (m18 * l12 * l18 * u12 * u18 * k11 * k17 - m16 * l3 * u0 * u3 * k2
-            + m18 * l3 * l7 * u3 * u7 * k22 * k26 - m11 * l5 * u0 * u5 * k4
-            + m18 * l3 * l6 * u3 * u6 * k22 * k25 + m15 * l7 * l14 * u7 * u14 * k26 * k33
-            + m18 * l6 * l17 * u6 * u17 * k36 * k25 + m14 * l3 * l6 * u3 * u6 * k22 * k25
-            + m17 * l2 * l7 * u2 * u7 * k21 * k26 + m17 * l5 * l11 * u5 * u11 * k24 * k30
-            + m19 * l7 * l17 * u7 * u17 * k36 * k26
-            + m17 * l11 * l14 * u11 * u14 * k10 * k13
-            + m16 * l6 * l10 * u6 * u10 * k25 * k29 + m16 * l6 * l8 * u6 * u8 * k5 * k7
-            + m19 * l5 * l13 * u5 * u13 * k12 * k4 + 0.5 * m16 * l1 * l1 * u1 * u1)
-        + (m15 * l4 * l11 * u4 * u11 * k23 * k30 + m19 * l6 * l10 * u6 * u10 * k25 * k29
-            + m19 * l13 * l15 * u13 * u15 * k32 * k34
-            + m20 * l3 * l8 * u3 * u8 * k22 * k27
-            + m20 * l10 * l16 * u10 * u16 * k35 * k29 + m8 * l5 * l7 * u5 * u7 * k6 * k4
-            + m16 * l6 * l10 * u6 * u10 * k5 * k9 + m19 * l5 * l11 * u5 * u11 * k10 * k4
-            + m20 * l10 * l20 * u10 * u20 * k39 * k29
-            + m17 * l1 * l15 * u1 * u15 * k14 * k0 + m13 * l2 * l3 * u2 * u3 * k22 * k21
-            + m20 * l1 * l12 * u1 * u12 * k11 * k0
-            + m16 * l7 * l14 * u7 * u14 * k26 * k33
-            + m19 * l5 * l15 * u5 * u15 * k14 * k4
-            + m14 * l4 * l14 * u4 * u14 * k23 * k33 - m9 * l9 * u0 * u9 * k8)
-        + (m14 * l10 * l12 * u10 * u12 * k31 * k29 - m13 * l8 * u0 * u8 * k7
-            + m18 * l6 * l12 * u6 * u12 * k5 * k11 + m8 * l1 * l6 * u1 * u6 * k25 * k20
-            + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k0 * k8
-            + m20 * l2 * l7 * u2 * u7 * k6 * k1 - m12 * l2 * u0 * u2 * k1
-            + m20 * l9 * l14 * u9 * u14 * k28 * k33 + m12 * l5 * l9 * u5 * u9 * k8 * k4
-            + m8 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l2 * l5 * u2 * u5 * k21 * k24
-            + m19 * l14 * l15 * u14 * u15 * k14 * k13
-            + m18 * l7 * l14 * u7 * u14 * k6 * k13 + m9 * l1 * l3 * u1 * u3 * k2 * k0
-            + m10 * l2 * l9 * u2 * u9 * k1 * k8)
-        + (-(m18 * l1 * u0 * u1 * k0) + m15 * l8 * l15 * u8 * u15 * k14 * k7
-            + m16 * l8 * l10 * u8 * u10 * k27 * k29 + m13 * l5 * l9 * u5 * u9 * k28 * k24
-            + m17 * l8 * l9 * u8 * u9 * k8 * k7 + m10 * l3 * l9 * u3 * u9 * k2 * k8
-            + m15 * l9 * l12 * u9 * u12 * k28 * k31 + m15 * l1 * l8 * u1 * u8 * k0 * k7
-            + m9 * l4 * l5 * u4 * u5 * k24 * k23 + m16 * l4 * l10 * u4 * u10 * k9 * k3
-            + m3 * l1 * l3 * u1 * u3 * k22 * k20 + m15 * l6 * l7 * u6 * u7 * k26 * k25
-            + m18 * l3 * l4 * u3 * u4 * k22 * k23 + m14 * l4 * l11 * u4 * u11 * k10 * k3
-            - m17 * l3 * u0 * u3 * k2 + m13 * l3 * l4 * u3 * u4 * k2 * k3)
-        + (m20 * l10 * l14 * u10 * u14 * k33 * k29
-            + m20 * l9 * l10 * u9 * u10 * k28 * k29 + m20 * l4 * l8 * u4 * u8 * k3 * k7
-            + m14 * l10 * l11 * u10 * u11 * k30 * k29
-            + m18 * l8 * l15 * u8 * u15 * k14 * k7
-            + m20 * l13 * l15 * u13 * u15 * k32 * k34
-            + m18 * l6 * l13 * u6 * u13 * k5 * k12 + m12 * l1 * l3 * u1 * u3 * k2 * k0
-            + m17 * l6 * l17 * u6 * u17 * k5 * k16
-            + m18 * l5 * l11 * u5 * u11 * k24 * k30 + m6 * l1 * l5 * u1 * u5 * k24 * k20
-            - m18 * l2 * u0 * u2 * k1 + m18 * l15 * l16 * u15 * u16 * k35 * k34
-            + m13 * l3 * l5 * u3 * u5 * k2 * k4 + m10 * l4 * l10 * u4 * u10 * k9 * k3
-            + m19 * l3 * l13 * u3 * u13 * k22 * k32)
-        + (m5 * l4 * l5 * u4 * u5 * k3 * k4 + m11 * l2 * l3 * u2 * u3 * k1 * k2
-            + m20 * l4 * l13 * u4 * u13 * k32 * k23
-            + m19 * l8 * l12 * u8 * u12 * k27 * k31
-            + m14 * l2 * l13 * u2 * u13 * k21 * k32
-            + m17 * l4 * l12 * u4 * u12 * k11 * k3 - m15 * l12 * u0 * u12 * k11
-            + m19 * l12 * l18 * u12 * u18 * k31 * k37
-            + m20 * l6 * l11 * u6 * u11 * k5 * k10
-            + m20 * l11 * l13 * u11 * u13 * k10 * k12
-            + m17 * l11 * l13 * u11 * u13 * k32 * k30
-            + m20 * l2 * l5 * u2 * u5 * k21 * k24
-            + m17 * l13 * l14 * u13 * u14 * k32 * k33 + m19 * l2 * l4 * u2 * u4 * k1 * k3
-            + m9 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l6 * l9 * u6 * u9 * k5 * k8)
-        + (m14 * l6 * l9 * u6 * u9 * k5 * k8 + m13 * l11 * l12 * u11 * u12 * k31 * k30
-            + m7 * l3 * l6 * u3 * u6 * k5 * k2 + m16 * l1 * l3 * u1 * u3 * k2 * k0
-            + m14 * l1 * l2 * u1 * u2 * k1 * k0 + m19 * l8 * l13 * u8 * u13 * k27 * k32
-            + m19 * l12 * l17 * u12 * u17 * k11 * k16
-            + m17 * l3 * l9 * u3 * u9 * k28 * k22 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m20 * l13 * l17 * u13 * u17 * k36 * k32
-            + m12 * l7 * l12 * u7 * u12 * k26 * k31
-            + m15 * l2 * l11 * u2 * u11 * k21 * k30
-            + m17 * l4 * l10 * u4 * u10 * k23 * k29
-            + m19 * l6 * l13 * u6 * u13 * k5 * k12
-            + m14 * l10 * l13 * u10 * u13 * k32 * k29
-            + m20 * l2 * l6 * u2 * u6 * k5 * k1)
-        + (m17 * l3 * l15 * u3 * u15 * k22 * k34 + m18 * l7 * l9 * u7 * u9 * k28 * k26
-            + m17 * l5 * l16 * u5 * u16 * k15 * k4 + m10 * l6 * l7 * u6 * u7 * k5 * k6
-            + m16 * l9 * l13 * u9 * u13 * k12 * k8
-            + m17 * l10 * l11 * u10 * u11 * k10 * k9
-            + m18 * l8 * l16 * u8 * u16 * k15 * k7 + m16 * l6 * l9 * u6 * u9 * k28 * k25
-            + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k17 * k8
-            - m6 * l4 * u0 * u4 * k3 + m13 * l3 * l12 * u3 * u12 * k2 * k11
-            + m15 * l3 * l13 * u3 * u13 * k12 * k2
-            + m19 * l3 * l12 * u3 * u12 * k22 * k31
-            + m19 * l9 * l15 * u9 * u15 * k28 * k34
-            + m20 * l1 * l13 * u1 * u13 * k12 * k0)
-        + (m18 * l9 * l10 * u9 * u10 * k9 * k8 + m19 * l11 * l18 * u11 * u18 * k30 * k37
-            + m19 * l5 * l10 * u5 * u10 * k24 * k29 - m18 * l14 * u0 * u14 * k13
-            + m20 * l11 * l17 * u11 * u17 * k36 * k30 + m20 * l3 * l4 * u3 * u4 * k2 * k3
-            + m18 * l1 * l16 * u1 * u16 * k35 * k20 + m19 * l2 * l5 * u2 * u5 * k1 * k4
-            + m19 * l3 * l12 * u3 * u12 * k2 * k11 + m8 * l3 * l6 * u3 * u6 * k5 * k2
-            + m20 * l18 * l19 * u18 * u19 * k38 * k37 - m14 * l12 * u0 * u12 * k11
-            + m12 * l7 * l11 * u7 * u11 * k26 * k30
-            + m17 * l3 * l12 * u3 * u12 * k22 * k31
-            + m19 * l7 * l15 * u7 * u15 * k6 * k14 + m16 * l4 * l7 * u4 * u7 * k6 * k3)
-        + (m16 * l3 * l13 * u3 * u13 * k12 * k2 + m18 * l1 * l5 * u1 * u5 * k24 * k20
-            + m18 * l3 * l8 * u3 * u8 * k22 * k27 + m20 * l3 * l11 * u3 * u11 * k22 * k30
-            - m14 * l5 * u0 * u5 * k4 - m20 * l14 * u0 * u14 * k13
-            + m13 * l3 * l8 * u3 * u8 * k2 * k7 + m17 * l1 * l14 * u1 * u14 * k0 * k13
-            + m16 * l4 * l11 * u4 * u11 * k23 * k30
-            + m19 * l5 * l12 * u5 * u12 * k11 * k4
-            + m20 * l11 * l13 * u11 * u13 * k32 * k30
-            + m19 * l2 * l19 * u2 * u19 * k21 * k38
-            + m20 * l10 * l16 * u10 * u16 * k15 * k9
-            + m20 * l6 * l12 * u6 * u12 * k5 * k11
-            + m20 * l7 * l12 * u7 * u12 * k26 * k31 + 0.5 * m14 * l5 * l5 * u5 * u5)
-        + (m20 * l2 * l8 * u2 * u8 * k1 * k7 + m15 * l3 * l5 * u3 * u5 * k2 * k4
-            + m15 * l10 * l14 * u10 * u14 * k9 * k13
-            + m14 * l2 * l5 * u2 * u5 * k21 * k24 + m13 * l4 * l10 * u4 * u10 * k23 * k29
-            + m19 * l16 * l18 * u16 * u18 * k15 * k17 + m18 * l1 * l4 * u1 * u4 * k0 * k3
-            - m19 * l16 * u0 * u16 * k15 + m18 * l5 * l10 * u5 * u10 * k9 * k4
-            + m11 * l7 * l10 * u7 * u10 * k6 * k9
-            + m16 * l11 * l16 * u11 * u16 * k35 * k30
-            + m20 * l3 * l18 * u3 * u18 * k2 * k17
-            + m17 * l1 * l16 * u1 * u16 * k35 * k20 + m11 * l3 * l5 * u3 * u5 * k2 * k4
-            + m17 * l2 * l8 * u2 * u8 * k1 * k7 - m15 * l5 * u0 * u5 * k4)
-        + (m20 * l2 * l19 * u2 * u19 * k21 * k38 + m12 * l2 * l12 * u2 * u12 * k1 * k11
-            + m17 * l2 * l10 * u2 * u10 * k1 * k9 + m20 * l9 * l12 * u9 * u12 * k28 * k31
-            + m17 * l8 * l11 * u8 * u11 * k27 * k30
-            + m18 * l12 * l16 * u12 * u16 * k35 * k31
-            + m17 * l2 * l12 * u2 * u12 * k1 * k11
-            + m15 * l3 * l15 * u3 * u15 * k22 * k34 + m9 * l7 * l8 * u7 * u8 * k27 * k26
-            + m20 * l15 * l18 * u15 * u18 * k37 * k34
-            + m14 * l5 * l12 * u5 * u12 * k24 * k31
-            + m20 * l9 * l15 * u9 * u15 * k28 * k34
-            + m14 * l4 * l13 * u4 * u13 * k32 * k23
-            + m20 * l7 * l17 * u7 * u17 * k36 * k26
-            + m18 * l7 * l12 * u7 * u12 * k26 * k31 + m8 * l2 * l4 * u2 * u4 * k1 * k3)
-        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k22 * k20
-            + m13 * l10 * l13 * u10 * u13 * k32 * k29
-            + m18 * l3 * l10 * u3 * u10 * k22 * k29 + m20 * l4 * l10 * u4 * u10 * k9 * k3
-            + 0.5 * m20 * l3 * l3 * u3 * u3 + m18 * l2 * l13 * u2 * u13 * k12 * k1
-            + m11 * l10 * l11 * u10 * u11 * k30 * k29
-            + m19 * l4 * l18 * u4 * u18 * k23 * k37
-            + m14 * l12 * l13 * u12 * u13 * k12 * k11 - m20 * l15 * u0 * u15 * k14
-            + m19 * l4 * l18 * u4 * u18 * k17 * k3
-            + m18 * l3 * l15 * u3 * u15 * k22 * k34
-            + m19 * l12 * l13 * u12 * u13 * k32 * k31
-            + m13 * l7 * l11 * u7 * u11 * k10 * k6
-            + m20 * l8 * l17 * u8 * u17 * k16 * k7)
-        + (m11 * l7 * l11 * u7 * u11 * k26 * k30
-            + m20 * l11 * l18 * u11 * u18 * k30 * k37 + m10 * l5 * l8 * u5 * u8 * k4 * k7
-            + m11 * l8 * l10 * u8 * u10 * k27 * k29 + 0.5 * m14 * u0 * u0
-            + m20 * l1 * l5 * u1 * u5 * k0 * k4 + m20 * l5 * l15 * u5 * u15 * k24 * k34
-            + m15 * l5 * l13 * u5 * u13 * k12 * k4 + m11 * l2 * l11 * u2 * u11 * k10 * k1
-            + m6 * l1 * l3 * u1 * u3 * k2 * k0 + m13 * l7 * l11 * u7 * u11 * k26 * k30
-            + m19 * l3 * l5 * u3 * u5 * k2 * k4 - m15 * l8 * u0 * u8 * k7
-            + 0.5 * m10 * l10 * l10 * u10 * u10 + m17 * l1 * l6 * u1 * u6 * k25 * k20
-            + m15 * l12 * l14 * u12 * u14 * k31 * k33)
-        + (m16 * l7 * l12 * u7 * u12 * k6 * k11 - m16 * l2 * u0 * u2 * k1
-            + m16 * l10 * l12 * u10 * u12 * k11 * k9 - m13 * l5 * u0 * u5 * k4
-            + m18 * l7 * l17 * u7 * u17 * k36 * k26
-            + m18 * l16 * l18 * u16 * u18 * k35 * k37
-            + m17 * l2 * l8 * u2 * u8 * k21 * k27 + m14 * l1 * l7 * u1 * u7 * k26 * k20
-            + m15 * l5 * l14 * u5 * u14 * k24 * k33
-            + m17 * l12 * l16 * u12 * u16 * k35 * k31 + m8 * l1 * l6 * u1 * u6 * k5 * k0
-            - m14 * l8 * u0 * u8 * k7 + m14 * l3 * l7 * u3 * u7 * k6 * k2
-            + m19 * l15 * l19 * u15 * u19 * k38 * k34
-            + m9 * l2 * l3 * u2 * u3 * k22 * k21 + m13 * l4 * l13 * u4 * u13 * k32 * k23)
-        + (m15 * l9 * l12 * u9 * u12 * k11 * k8 - m13 * l9 * u0 * u9 * k8
-            - m15 * l14 * u0 * u14 * k13 + m8 * l4 * l8 * u4 * u8 * k3 * k7
-            + m18 * l2 * l10 * u2 * u10 * k21 * k29
-            + m19 * l12 * l15 * u12 * u15 * k31 * k34
-            + m19 * l7 * l12 * u7 * u12 * k26 * k31 + m10 * l3 * l6 * u3 * u6 * k22 * k25
-            + m16 * l6 * l8 * u6 * u8 * k27 * k25
-            + m19 * l12 * l16 * u12 * u16 * k11 * k15
-            + m15 * l7 * l12 * u7 * u12 * k26 * k31
-            + m20 * l7 * l16 * u7 * u16 * k6 * k15 + m17 * l4 * l17 * u4 * u17 * k16 * k3
-            + m20 * l5 * l13 * u5 * u13 * k12 * k4
-            + m16 * l2 * l12 * u2 * u12 * k21 * k31
-            + m19 * l14 * l17 * u14 * u17 * k16 * k13)
-        + (m15 * l14 * l15 * u14 * u15 * k33 * k34 + m12 * l4 * l8 * u4 * u8 * k3 * k7
-            - m19 * l14 * u0 * u14 * k13 + m16 * l5 * l7 * u5 * u7 * k6 * k4
-            + m15 * l8 * l14 * u8 * u14 * k7 * k13 + m16 * l8 * l14 * u8 * u14 * k7 * k13
-            + m20 * l5 * l18 * u5 * u18 * k17 * k4 + m17 * l5 * l10 * u5 * u10 * k9 * k4
-            + m11 * l1 * l10 * u1 * u10 * k20 * k29 + m15 * l2 * l6 * u2 * u6 * k5 * k1
-            + m20 * l7 * l17 * u7 * u17 * k6 * k16 + m14 * l4 * l5 * u4 * u5 * k3 * k4
-            - m15 * l15 * u0 * u15 * k14 + m19 * l15 * l19 * u15 * u19 * k18 * k14
-            + m20 * l5 * l9 * u5 * u9 * k8 * k4 + m20 * l4 * l5 * u4 * u5 * k3 * k4)
-        + (-(m20 * l10 * u0 * u10 * k9) + m16 * l3 * l8 * u3 * u8 * k2 * k7
-            + m8 * l5 * l6 * u5 * u6 * k5 * k4 + m5 * l1 * l4 * u1 * u4 * k23 * k20
-            + m19 * l10 * l19 * u10 * u19 * k38 * k29
-            + m17 * l3 * l13 * u3 * u13 * k22 * k32
-            + m20 * l12 * l13 * u12 * u13 * k32 * k31 + m19 * l5 * l6 * u5 * u6 * k5 * k4
-            + m20 * l6 * l9 * u6 * u9 * k28 * k25 + m18 * l1 * l2 * u1 * u2 * k1 * k0
-            + m9 * l1 * l7 * u1 * u7 * k6 * k0 + m18 * l4 * l8 * u4 * u8 * k27 * k23
-            + m14 * l11 * l13 * u11 * u13 * k10 * k12
-            + m4 * l2 * l3 * u2 * u3 * k22 * k21 + m14 * l7 * l12 * u7 * u12 * k6 * k11
-            + m10 * l1 * l4 * u1 * u4 * k0 * k3)
-        + (m20 * l5 * l14 * u5 * u14 * k4 * k13 + m14 * l3 * l5 * u3 * u5 * k22 * k24
-            + m17 * l6 * l15 * u6 * u15 * k5 * k14
-            + m12 * l2 * l11 * u2 * u11 * k21 * k30
-            + m18 * l8 * l13 * u8 * u13 * k27 * k32 + m15 * l1 * l5 * u1 * u5 * k0 * k4
-            - m10 * l9 * u0 * u9 * k8 + m12 * l8 * l12 * u8 * u12 * k27 * k31
-            + m9 * l3 * l8 * u3 * u8 * k22 * k27 - m20 * l9 * u0 * u9 * k8
-            + m20 * l10 * l12 * u10 * u12 * k11 * k9 - m19 * l17 * u0 * u17 * k16
-            + m18 * l10 * l16 * u10 * u16 * k15 * k9
-            + m17 * l4 * l14 * u4 * u14 * k3 * k13 + m11 * l3 * l8 * u3 * u8 * k22 * k27
-            + m19 * l14 * l16 * u14 * u16 * k35 * k33)
-        + (m17 * l9 * l13 * u9 * u13 * k28 * k32 + m16 * l7 * l13 * u7 * u13 * k6 * k12
-            + m16 * l3 * l9 * u3 * u9 * k2 * k8 + m13 * l4 * l12 * u4 * u12 * k11 * k3
-            + m20 * l4 * l6 * u4 * u6 * k25 * k23 - m19 * l13 * u0 * u13 * k12
-            + m14 * l4 * l5 * u4 * u5 * k24 * k23 + m14 * l3 * l12 * u3 * u12 * k2 * k11
-            + m9 * l2 * l7 * u2 * u7 * k21 * k26
-            + m20 * l15 * l16 * u15 * u16 * k14 * k15
-            + m19 * l10 * l12 * u10 * u12 * k31 * k29
-            + m18 * l3 * l10 * u3 * u10 * k2 * k9 + m10 * l1 * l6 * u1 * u6 * k5 * k0
-            + m19 * l1 * l18 * u1 * u18 * k37 * k20
-            + m17 * l8 * l16 * u8 * u16 * k15 * k7 - m16 * l4 * u0 * u4 * k3)
-        + (m13 * l9 * l13 * u9 * u13 * k28 * k32 + 0.5 * m13 * l12 * l12 * u12 * u12
-            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k21 * k23
-            + m10 * l1 * l5 * u1 * u5 * k24 * k20 + m17 * l5 * l8 * u5 * u8 * k27 * k24
-            + m15 * l3 * l14 * u3 * u14 * k22 * k33 + m10 * l6 * l9 * u6 * u9 * k5 * k8
-            + m19 * l2 * l10 * u2 * u10 * k21 * k29 + m15 * l4 * l10 * u4 * u10 * k9 * k3
-            + m16 * l4 * l5 * u4 * u5 * k24 * k23 + m20 * l3 * l6 * u3 * u6 * k5 * k2
-            + m12 * l2 * l4 * u2 * u4 * k21 * k23 + 0.5 * m12 * l3 * l3 * u3 * u3
-            - m10 * l5 * u0 * u5 * k4 + m11 * l1 * l5 * u1 * u5 * k24 * k20)
-        + (m11 * l4 * l10 * u4 * u10 * k23 * k29
-            + m16 * l11 * l16 * u11 * u16 * k10 * k15
-            + m20 * l2 * l12 * u2 * u12 * k21 * k31 + m10 * l4 * l6 * u4 * u6 * k25 * k23
-            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k28 * k21
-            + m15 * l4 * l8 * u4 * u8 * k27 * k23 + m17 * l6 * l14 * u6 * u14 * k25 * k33
-            + m17 * l6 * l11 * u6 * u11 * k25 * k30 + m11 * l1 * l6 * u1 * u6 * k25 * k20
-            + m16 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l7 * l13 * u7 * u13 * k26 * k32
-            + m20 * l19 * l20 * u19 * u20 * k18 * k19 + 0.5 * m19 * l19 * l19 * u19 * u19
-            + m12 * l4 * l5 * u4 * u5 * k24 * k23 + m9 * l1 * l4 * u1 * u4 * k0 * k3)
-        + (m17 * l4 * l11 * u4 * u11 * k23 * k30 + m20 * l5 * l6 * u5 * u6 * k5 * k4
-            + m16 * l7 * l11 * u7 * u11 * k26 * k30 + m16 * l3 * l7 * u3 * u7 * k22 * k26
-            + m20 * l17 * l20 * u17 * u20 * k19 * k16
-            + m17 * l8 * l12 * u8 * u12 * k27 * k31
-            + m16 * l7 * l14 * u7 * u14 * k6 * k13 - m12 * l11 * u0 * u11 * k10
-            - m11 * l7 * u0 * u7 * k6 + m14 * l5 * l9 * u5 * u9 * k8 * k4
-            + m16 * l1 * l10 * u1 * u10 * k9 * k0 - m7 * l2 * u0 * u2 * k1
-            + m16 * l9 * l16 * u9 * u16 * k28 * k35 - m15 * l3 * u0 * u3 * k2
-            + m11 * l4 * l7 * u4 * u7 * k6 * k3 + m12 * l3 * l11 * u3 * u11 * k22 * k30)
-        + (m9 * l6 * l7 * u6 * u7 * k26 * k25 + m17 * l8 * l16 * u8 * u16 * k27 * k35
-            + m5 * l3 * l4 * u3 * u4 * k2 * k3 + m20 * l1 * l2 * u1 * u2 * k21 * k20
-            + m9 * l5 * l6 * u5 * u6 * k24 * k25 + m19 * l10 * l14 * u10 * u14 * k9 * k13
-            + m15 * l10 * l15 * u10 * u15 * k14 * k9 - m18 * l15 * u0 * u15 * k14
-            + m11 * l1 * l8 * u1 * u8 * k0 * k7 + m20 * l6 * l17 * u6 * u17 * k36 * k25
-            + m12 * l5 * l6 * u5 * u6 * k5 * k4 + m18 * l7 * l15 * u7 * u15 * k26 * k34
-            + m12 * l1 * l10 * u1 * u10 * k20 * k29
-            + m20 * l9 * l18 * u9 * u18 * k17 * k8 - m15 * l1 * u0 * u1 * k0
-            + m12 * l7 * l12 * u7 * u12 * k6 * k11)
-        + (m15 * l1 * l14 * u1 * u14 * k33 * k20 + m8 * l3 * l7 * u3 * u7 * k22 * k26
-            + m14 * l12 * l13 * u12 * u13 * k32 * k31 + m16 * l4 * l6 * u4 * u6 * k5 * k3
-            + m10 * l4 * l8 * u4 * u8 * k27 * k23 + m19 * l7 * l16 * u7 * u16 * k6 * k15
-            + m18 * l8 * l11 * u8 * u11 * k27 * k30
-            + m16 * l3 * l11 * u3 * u11 * k22 * k30 - m10 * l1 * u0 * u1 * k0
-            + 0.5 * m18 * l8 * l8 * u8 * u8 + m17 * l2 * l10 * u2 * u10 * k21 * k29
-            + m17 * l2 * l15 * u2 * u15 * k21 * k34 + 0.5 * m20 * l1 * l1 * u1 * u1
-            + m15 * l7 * l12 * u7 * u12 * k6 * k11 + m11 * l2 * l5 * u2 * u5 * k21 * k24
-            + 0.5 * m16 * l2 * l2 * u2 * u2)
-        + (m9 * l4 * l5 * u4 * u5 * k3 * k4 + m19 * l16 * l19 * u16 * u19 * k35 * k38
-            + m20 * l11 * l16 * u11 * u16 * k10 * k15
-            + m11 * l4 * l11 * u4 * u11 * k10 * k3
-            + m19 * l13 * l14 * u13 * u14 * k32 * k33 + 0.5 * m17 * l6 * l6 * u6 * u6
-            + m20 * l11 * l17 * u11 * u17 * k10 * k16 + m8 * l4 * l7 * u4 * u7 * k6 * k3
-            + m8 * l1 * l3 * u1 * u3 * k22 * k20 + m11 * l5 * l10 * u5 * u10 * k9 * k4
-            + 0.5 * m9 * l9 * l9 * u9 * u9 + m19 * l15 * l18 * u15 * u18 * k37 * k34
-            + m20 * l8 * l19 * u8 * u19 * k27 * k38 + m18 * l2 * l4 * u2 * u4 * k21 * k23
-            + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k5 * k3)
-        + (m12 * l10 * l12 * u10 * u12 * k11 * k9 + m13 * l4 * l5 * u4 * u5 * k3 * k4
-            + m11 * l2 * l8 * u2 * u8 * k21 * k27 + m16 * l2 * l14 * u2 * u14 * k1 * k13
-            + m19 * l2 * l14 * u2 * u14 * k1 * k13 + m11 * l6 * l11 * u6 * u11 * k5 * k10
-            + m8 * l6 * l8 * u6 * u8 * k5 * k7 + m19 * l12 * l15 * u12 * u15 * k11 * k14
-            + 0.5 * m17 * l3 * l3 * u3 * u3 + m18 * l4 * l11 * u4 * u11 * k10 * k3
-            + m13 * l2 * l4 * u2 * u4 * k21 * k23 + m19 * l1 * l16 * u1 * u16 * k15 * k0
-            + m18 * l1 * l12 * u1 * u12 * k11 * k0
-            + m20 * l10 * l19 * u10 * u19 * k38 * k29
-            + m9 * l1 * l4 * u1 * u4 * k23 * k20 + m19 * l6 * l15 * u6 * u15 * k25 * k34)
-        + (m15 * l11 * l14 * u11 * u14 * k33 * k30
-            + m19 * l2 * l12 * u2 * u12 * k21 * k31 + m7 * l2 * l3 * u2 * u3 * k22 * k21
-            - m14 * l2 * u0 * u2 * k1 + m14 * l1 * l3 * u1 * u3 * k22 * k20
-            - m7 * l1 * u0 * u1 * k0 + m19 * l7 * l14 * u7 * u14 * k26 * k33
-            + 0.5 * m19 * l17 * l17 * u17 * u17 + m18 * l14 * l15 * u14 * u15 * k33 * k34
-            + m11 * l2 * l4 * u2 * u4 * k1 * k3 + 0.5 * m16 * l13 * l13 * u13 * u13
-            + 0.5 * m11 * l10 * l10 * u10 * u10 + m12 * l1 * l7 * u1 * u7 * k26 * k20
-            - m8 * l5 * u0 * u5 * k4 + m17 * l2 * l5 * u2 * u5 * k21 * k24
-            + m14 * l1 * l12 * u1 * u12 * k31 * k20)
-        + (m20 * l7 * l13 * u7 * u13 * k6 * k12 + m9 * l1 * l5 * u1 * u5 * k24 * k20
-            + m20 * l6 * l18 * u6 * u18 * k25 * k37
-            + m11 * l9 * l11 * u9 * u11 * k28 * k30
-            + m16 * l3 * l14 * u3 * u14 * k2 * k13 - m7 * l5 * u0 * u5 * k4
-            + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k2 * k4
-            + m14 * l1 * l5 * u1 * u5 * k24 * k20 + m18 * l5 * l7 * u5 * u7 * k26 * k24
-            + m13 * l3 * l12 * u3 * u12 * k22 * k31 + m10 * l1 * l5 * u1 * u5 * k0 * k4
-            + m12 * l5 * l11 * u5 * u11 * k10 * k4 + m10 * l7 * l8 * u7 * u8 * k6 * k7
-            + m14 * l9 * l14 * u9 * u14 * k8 * k13
-            + m20 * l7 * l20 * u7 * u20 * k6 * k19)
-        + (m9 * l2 * l9 * u2 * u9 * k1 * k8 + m19 * l2 * l17 * u2 * u17 * k1 * k16
-            + m17 * l9 * l17 * u9 * u17 * k16 * k8
-            + m18 * l6 * l16 * u6 * u16 * k35 * k25
-            + m14 * l12 * l14 * u12 * u14 * k31 * k33
-            + m12 * l6 * l10 * u6 * u10 * k5 * k9
-            + m15 * l12 * l13 * u12 * u13 * k12 * k11 + m14 * l3 * l4 * u3 * u4 * k2 * k3
-            + m14 * l6 * l8 * u6 * u8 * k5 * k7 + m19 * l7 * l19 * u7 * u19 * k18 * k6
-            + m20 * l17 * l20 * u17 * u20 * k36 * k39 + 0.5 * m15 * l1 * l1 * u1 * u1
-            + m13 * l6 * l7 * u6 * u7 * k26 * k25 + m13 * l1 * l3 * u1 * u3 * k2 * k0
-            + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k8 * k3)
-        + (m17 * l1 * l7 * u1 * u7 * k6 * k0 + 0.5 * m19 * l4 * l4 * u4 * u4
-            + m13 * l8 * l11 * u8 * u11 * k10 * k7
-            + m18 * l1 * l12 * u1 * u12 * k31 * k20 + m9 * l3 * l5 * u3 * u5 * k22 * k24
-            + m20 * l1 * l12 * u1 * u12 * k31 * k20 + m12 * l2 * l8 * u2 * u8 * k1 * k7
-            + m20 * l4 * l11 * u4 * u11 * k23 * k30
-            + m18 * l10 * l13 * u10 * u13 * k32 * k29
-            + m18 * l3 * l12 * u3 * u12 * k22 * k31
-            + m20 * l13 * l14 * u13 * u14 * k12 * k13
-            + m19 * l5 * l14 * u5 * u14 * k4 * k13 + m18 * l8 * l14 * u8 * u14 * k7 * k13
-            + m15 * l6 * l7 * u6 * u7 * k5 * k6 + m17 * l1 * l17 * u1 * u17 * k36 * k20
-            + m11 * l1 * l8 * u1 * u8 * k27 * k20)
-        + (m20 * l2 * l9 * u2 * u9 * k1 * k8 + m16 * l4 * l10 * u4 * u10 * k23 * k29
-            + m19 * l2 * l10 * u2 * u10 * k1 * k9 - m18 * l6 * u0 * u6 * k5
-            + m20 * l9 * l11 * u9 * u11 * k28 * k30
-            + m19 * l9 * l14 * u9 * u14 * k8 * k13
-            + m18 * l4 * l13 * u4 * u13 * k32 * k23 + m10 * l1 * l9 * u1 * u9 * k28 * k20
-            + m13 * l2 * l5 * u2 * u5 * k21 * k24 + m11 * l7 * l8 * u7 * u8 * k6 * k7
-            + 0.5 * m12 * l9 * l9 * u9 * u9 + 0.5 * m18 * u0 * u0
-            + m20 * l4 * l18 * u4 * u18 * k17 * k3
-            + m20 * l8 * l12 * u8 * u12 * k27 * k31
-            + m17 * l12 * l14 * u12 * u14 * k31 * k33
-            + m20 * l18 * l19 * u18 * u19 * k18 * k17)
-        + (m19 * l1 * l6 * u1 * u6 * k5 * k0 + m15 * l10 * l13 * u10 * u13 * k12 * k9
-            + m14 * l6 * l11 * u6 * u11 * k25 * k30 + m17 * l7 * l8 * u7 * u8 * k27 * k26
-            + m13 * l9 * l13 * u9 * u13 * k12 * k8 + 0.5 * m1 * u0 * u0
-            + m17 * l5 * l17 * u5 * u17 * k16 * k4 + m20 * l1 * l20 * u1 * u20 * k0 * k19
-            + m17 * l4 * l7 * u4 * u7 * k6 * k3 + m9 * l4 * l9 * u4 * u9 * k28 * k23
-            + 0.5 * m16 * l11 * l11 * u11 * u11 + m13 * l1 * l13 * u1 * u13 * k12 * k0
-            + m17 * l11 * l13 * u11 * u13 * k10 * k12 + m12 * l4 * l9 * u4 * u9 * k8 * k3
-            + m15 * l6 * l11 * u6 * u11 * k5 * k10 - m18 * l3 * u0 * u3 * k2)
-        + (m19 * l10 * l17 * u10 * u17 * k9 * k16 + m20 * l3 * l16 * u3 * u16 * k2 * k15
-            + m7 * l4 * l6 * u4 * u6 * k25 * k23 + m14 * l4 * l9 * u4 * u9 * k8 * k3
-            + m18 * l11 * l15 * u11 * u15 * k30 * k34
-            + m19 * l6 * l11 * u6 * u11 * k5 * k10 + m10 * l4 * l5 * u4 * u5 * k3 * k4
-            + m19 * l15 * l16 * u15 * u16 * k14 * k15
-            + m15 * l7 * l13 * u7 * u13 * k6 * k12
-            + m18 * l11 * l17 * u11 * u17 * k36 * k30
-            + m13 * l2 * l13 * u2 * u13 * k21 * k32
-            + m18 * l1 * l13 * u1 * u13 * k32 * k20
-            + m10 * l5 * l10 * u5 * u10 * k24 * k29
-            + m20 * l13 * l20 * u13 * u20 * k12 * k19 + 0.5 * m8 * l1 * l1 * u1 * u1
-            + m13 * l7 * l12 * u7 * u12 * k6 * k11)
-        + (m6 * l5 * l6 * u5 * u6 * k24 * k25 + 0.5 * m11 * l5 * l5 * u5 * u5
-            + m12 * l10 * l12 * u10 * u12 * k31 * k29
-            + m20 * l9 * l15 * u9 * u15 * k14 * k8 + 0.5 * m17 * l10 * l10 * u10 * u10
-            + m19 * l2 * l18 * u2 * u18 * k21 * k37 + m20 * l7 * l8 * u7 * u8 * k27 * k26
-            + m20 * l6 * l14 * u6 * u14 * k25 * k33 + m9 * l1 * l2 * u1 * u2 * k1 * k0
-            + m19 * l6 * l14 * u6 * u14 * k25 * k33
-            + m16 * l1 * l15 * u1 * u15 * k14 * k0
-            + m20 * l2 * l20 * u2 * u20 * k21 * k39 + m15 * l2 * l7 * u2 * u7 * k21 * k26
-            + m19 * l9 * l17 * u9 * u17 * k28 * k36 + 0.5 * m19 * l2 * l2 * u2 * u2
-            + m20 * l5 * l16 * u5 * u16 * k15 * k4)
-        + (m13 * l3 * l10 * u3 * u10 * k2 * k9 + m14 * l5 * l14 * u5 * u14 * k4 * k13
-            + m16 * l8 * l14 * u8 * u14 * k27 * k33 + 0.5 * m4 * u0 * u0
-            + m19 * l1 * l18 * u1 * u18 * k0 * k17 + m10 * l4 * l9 * u4 * u9 * k8 * k3
-            + m15 * l8 * l15 * u8 * u15 * k27 * k34
-            + m17 * l12 * l14 * u12 * u14 * k11 * k13
-            + m17 * l1 * l4 * u1 * u4 * k23 * k20 + m18 * l2 * l11 * u2 * u11 * k10 * k1
-            + m20 * l12 * l20 * u12 * u20 * k11 * k19
-            + m11 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l2 * l13 * u2 * u13 * k21 * k32
-            + m6 * l2 * l4 * u2 * u4 * k21 * k23 + m15 * l1 * l8 * u1 * u8 * k27 * k20
-            + m18 * l6 * l13 * u6 * u13 * k32 * k25)
-        + (m17 * l1 * l9 * u1 * u9 * k28 * k20 + m14 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l6 * l8 * u6 * u8 * k27 * k25 + m8 * l5 * l8 * u5 * u8 * k4 * k7
-            + m15 * l1 * l7 * u1 * u7 * k26 * k20 + m12 * l1 * l7 * u1 * u7 * k6 * k0
-            + m18 * l2 * l12 * u2 * u12 * k21 * k31
-            + m18 * l2 * l14 * u2 * u14 * k1 * k13 - m19 * l7 * u0 * u7 * k6
-            + m14 * l1 * l13 * u1 * u13 * k32 * k20 + m18 * l6 * l9 * u6 * u9 * k5 * k8
-            - m5 * l2 * u0 * u2 * k1 + m20 * l10 * l13 * u10 * u13 * k12 * k9
-            + m18 * l2 * l18 * u2 * u18 * k1 * k17 + m9 * l2 * l4 * u2 * u4 * k21 * k23
-            + m18 * l1 * l9 * u1 * u9 * k0 * k8)
-        + (-(m15 * l13 * u0 * u13 * k12) + m19 * l14 * l15 * u14 * u15 * k33 * k34
-            + m13 * l1 * l7 * u1 * u7 * k26 * k20 + m16 * l1 * l12 * u1 * u12 * k31 * k20
-            - m19 * l15 * u0 * u15 * k14 + m17 * l6 * l10 * u6 * u10 * k25 * k29
-            + m14 * l4 * l6 * u4 * u6 * k25 * k23 + m20 * l2 * l6 * u2 * u6 * k21 * k25
-            + m15 * l1 * l10 * u1 * u10 * k20 * k29 + m10 * l1 * l2 * u1 * u2 * k1 * k0
-            + m17 * l2 * l11 * u2 * u11 * k21 * k30
-            + m16 * l5 * l16 * u5 * u16 * k15 * k4 + m17 * l9 * l14 * u9 * u14 * k8 * k13
-            + m14 * l5 * l13 * u5 * u13 * k12 * k4 + m18 * l4 * l16 * u4 * u16 * k15 * k3
-            - m15 * l2 * u0 * u2 * k1)
-        + (m20 * l2 * l11 * u2 * u11 * k21 * k30 + m15 * l1 * l15 * u1 * u15 * k14 * k0
-            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k28 * k21
-            + m12 * l2 * l5 * u2 * u5 * k1 * k4 + m10 * l6 * l10 * u6 * u10 * k25 * k29
-            + m19 * l14 * l19 * u14 * u19 * k33 * k38
-            + m17 * l6 * l7 * u6 * u7 * k26 * k25 + m18 * l5 * l9 * u5 * u9 * k8 * k4
-            + m15 * l6 * l8 * u6 * u8 * k5 * k7 + m12 * l7 * l10 * u7 * u10 * k26 * k29
-            + m16 * l5 * l10 * u5 * u10 * k9 * k4 + m19 * l3 * l10 * u3 * u10 * k2 * k9
-            + m18 * l9 * l15 * u9 * u15 * k28 * k34
-            + m18 * l13 * l14 * u13 * u14 * k32 * k33 - m3 * l1 * u0 * u1 * k0)
-        + (m16 * l11 * l15 * u11 * u15 * k10 * k14 + m20 * l2 * l11 * u2 * u11 * k10 * k1
-            + m20 * l11 * l18 * u11 * u18 * k10 * k17 - m18 * l17 * u0 * u17 * k16
-            + m17 * l10 * l13 * u10 * u13 * k32 * k29
-            + m15 * l5 * l11 * u5 * u11 * k10 * k4 + 0.5 * m8 * l6 * l6 * u6 * u6
-            + m20 * l14 * l15 * u14 * u15 * k14 * k13 + m19 * l4 * l6 * u4 * u6 * k5 * k3
-            + m17 * l1 * l11 * u1 * u11 * k30 * k20
-            + m15 * l9 * l14 * u9 * u14 * k28 * k33
-            + m12 * l2 * l10 * u2 * u10 * k21 * k29 + 0.5 * m14 * l11 * l11 * u11 * u11
-            + m19 * l7 * l10 * u7 * u10 * k26 * k29
-            + m20 * l12 * l18 * u12 * u18 * k31 * k37 + 0.5 * m19 * l3 * l3 * u3 * u3)
-        + (m10 * l6 * l8 * u6 * u8 * k27 * k25 + m20 * l9 * l16 * u9 * u16 * k15 * k8
-            + m14 * l11 * l12 * u11 * u12 * k10 * k11
-            + m19 * l2 * l17 * u2 * u17 * k21 * k36 + m14 * l7 * l8 * u7 * u8 * k27 * k26
-            + m19 * l16 * l19 * u16 * u19 * k18 * k15
-            + m18 * l13 * l17 * u13 * u17 * k36 * k32
-            + m20 * l12 * l18 * u12 * u18 * k11 * k17
-            + m15 * l7 * l15 * u7 * u15 * k26 * k34
-            + m15 * l4 * l15 * u4 * u15 * k23 * k34 + m17 * l4 * l6 * u4 * u6 * k5 * k3
-            + m16 * l3 * l15 * u3 * u15 * k22 * k34 + 0.5 * m18 * l16 * l16 * u16 * u16
-            + m18 * l7 * l16 * u7 * u16 * k26 * k35
-            + m17 * l8 * l13 * u8 * u13 * k27 * k32
-            + m19 * l9 * l17 * u9 * u17 * k16 * k8)
-        + (m15 * l7 * l14 * u7 * u14 * k6 * k13 + m13 * l5 * l10 * u5 * u10 * k24 * k29
-            + m19 * l12 * l16 * u12 * u16 * k35 * k31
-            + m15 * l6 * l10 * u6 * u10 * k5 * k9 + m14 * l4 * l7 * u4 * u7 * k6 * k3
-            + m13 * l11 * l13 * u11 * u13 * k32 * k30
-            + m18 * l4 * l18 * u4 * u18 * k17 * k3 + m16 * l1 * l6 * u1 * u6 * k5 * k0
-            + m20 * l15 * l19 * u15 * u19 * k38 * k34 + m19 * l1 * l8 * u1 * u8 * k0 * k7
-            + m13 * l11 * l12 * u11 * u12 * k10 * k11
-            + m14 * l4 * l10 * u4 * u10 * k9 * k3 + m17 * l5 * l15 * u5 * u15 * k24 * k34
-            + m20 * l9 * l17 * u9 * u17 * k28 * k36
-            + m16 * l7 * l15 * u7 * u15 * k6 * k14 + m9 * l4 * l6 * u4 * u6 * k25 * k23)
-        + (m18 * l15 * l17 * u15 * u17 * k36 * k34
-            + m18 * l2 * l18 * u2 * u18 * k21 * k37
-            + m14 * l1 * l10 * u1 * u10 * k20 * k29
-            + m14 * l13 * l14 * u13 * u14 * k32 * k33 + m9 * l2 * l6 * u2 * u6 * k5 * k1
-            + m19 * l7 * l13 * u7 * u13 * k6 * k12 - m18 * l9 * u0 * u9 * k8
-            + m19 * l10 * l11 * u10 * u11 * k10 * k9
-            + m19 * l11 * l17 * u11 * u17 * k36 * k30
-            + m20 * l8 * l15 * u8 * u15 * k14 * k7 + m12 * l6 * l9 * u6 * u9 * k28 * k25
-            + m20 * l2 * l17 * u2 * u17 * k21 * k36
-            + m14 * l11 * l14 * u11 * u14 * k33 * k30
-            + m18 * l2 * l16 * u2 * u16 * k21 * k35
-            + m18 * l6 * l14 * u6 * u14 * k25 * k33
-            + m13 * l1 * l5 * u1 * u5 * k24 * k20)
-        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k35 * k23
-            + m20 * l12 * l19 * u12 * u19 * k31 * k38
-            + m20 * l12 * l19 * u12 * u19 * k18 * k11 + m8 * l3 * l5 * u3 * u5 * k2 * k4
-            + m19 * l11 * l15 * u11 * u15 * k30 * k34 - m11 * l4 * u0 * u4 * k3
-            + m19 * l1 * l12 * u1 * u12 * k31 * k20
-            + m16 * l4 * l13 * u4 * u13 * k32 * k23 + m6 * l3 * l5 * u3 * u5 * k22 * k24
-            + m14 * l9 * l12 * u9 * u12 * k28 * k31 + 0.5 * m18 * l1 * l1 * u1 * u1
-            + m13 * l1 * l2 * u1 * u2 * k1 * k0 + m15 * l4 * l5 * u4 * u5 * k24 * k23
-            + m14 * l1 * l2 * u1 * u2 * k21 * k20 + 0.5 * m7 * l6 * l6 * u6 * u6)
-        + (m19 * l4 * l5 * u4 * u5 * k24 * k23 + m18 * l12 * l15 * u12 * u15 * k11 * k14
-            + m15 * l2 * l9 * u2 * u9 * k28 * k21 + m20 * l7 * l11 * u7 * u11 * k10 * k6
-            + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k6 * k7
-            + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k5 * k19
-            + m15 * l10 * l13 * u10 * u13 * k32 * k29
-            + m10 * l1 * l3 * u1 * u3 * k22 * k20 + m9 * l2 * l8 * u2 * u8 * k21 * k27
-            + m19 * l4 * l13 * u4 * u13 * k12 * k3 + m14 * l4 * l7 * u4 * u7 * k26 * k23
-            + m15 * l1 * l4 * u1 * u4 * k0 * k3 - m19 * l8 * u0 * u8 * k7
-            + m15 * l2 * l9 * u2 * u9 * k1 * k8)
-        + (m18 * l8 * l12 * u8 * u12 * k27 * k31 + m19 * l5 * l13 * u5 * u13 * k24 * k32
-            + m16 * l13 * l15 * u13 * u15 * k32 * k34
-            + m20 * l5 * l12 * u5 * u12 * k24 * k31
-            + m17 * l9 * l14 * u9 * u14 * k28 * k33 + 0.5 * m15 * l5 * l5 * u5 * u5
-            + m14 * l3 * l9 * u3 * u9 * k2 * k8 + m13 * l8 * l13 * u8 * u13 * k12 * k7
-            + m11 * l4 * l9 * u4 * u9 * k8 * k3 + 0.5 * m14 * l14 * l14 * u14 * u14
-            + 0.5 * m20 * l10 * l10 * u10 * u10 + m17 * l6 * l14 * u6 * u14 * k5 * k13
-            + m16 * l9 * l12 * u9 * u12 * k11 * k8 + m12 * l9 * l11 * u9 * u11 * k10 * k8
-            + m14 * l9 * l12 * u9 * u12 * k11 * k8
-            + m12 * l2 * l11 * u2 * u11 * k10 * k1)
-        + (m19 * l12 * l13 * u12 * u13 * k12 * k11
-            + m15 * l5 * l13 * u5 * u13 * k24 * k32 + 0.5 * m7 * l4 * l4 * u4 * u4
-            + m16 * l9 * l11 * u9 * u11 * k28 * k30 + m17 * l2 * l9 * u2 * u9 * k28 * k21
-            + m15 * l2 * l4 * u2 * u4 * k1 * k3 - m16 * l9 * u0 * u9 * k8
-            + m11 * l7 * l10 * u7 * u10 * k26 * k29
-            + m14 * l3 * l11 * u3 * u11 * k22 * k30 + m12 * l3 * l9 * u3 * u9 * k28 * k22
-            + m16 * l2 * l16 * u2 * u16 * k1 * k15 + m13 * l4 * l6 * u4 * u6 * k5 * k3
-            + m19 * l11 * l16 * u11 * u16 * k10 * k15
-            + m20 * l11 * l19 * u11 * u19 * k18 * k10
-            + m17 * l5 * l10 * u5 * u10 * k24 * k29 + m16 * l3 * l5 * u3 * u5 * k2 * k4)
-        + (m17 * l7 * l9 * u7 * u9 * k28 * k26 + m20 * l12 * l14 * u12 * u14 * k31 * k33
-            + m10 * l3 * l7 * u3 * u7 * k22 * k26 + m4 * l2 * l4 * u2 * u4 * k1 * k3
-            - m13 * l4 * u0 * u4 * k3 + m16 * l8 * l16 * u8 * u16 * k27 * k35
-            + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k15 * k19
-            + m17 * l3 * l11 * u3 * u11 * k10 * k2
-            + m17 * l16 * l17 * u16 * u17 * k15 * k16 + 0.5 * m17 * l1 * l1 * u1 * u1
-            + m15 * l8 * l14 * u8 * u14 * k27 * k33 + m13 * l3 * l8 * u3 * u8 * k22 * k27
-            + m11 * l4 * l10 * u4 * u10 * k9 * k3 + m11 * l5 * l7 * u5 * u7 * k26 * k24
-            + m19 * l10 * l15 * u10 * u15 * k34 * k29)
-        + (m19 * l2 * l13 * u2 * u13 * k21 * k32 + m20 * l7 * l11 * u7 * u11 * k26 * k30
-            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k27 * k25
-            + m20 * l4 * l8 * u4 * u8 * k27 * k23 + m19 * l9 * l18 * u9 * u18 * k28 * k37
-            + m14 * l2 * l8 * u2 * u8 * k21 * k27 - m10 * l6 * u0 * u6 * k5
-            + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k0 * k13
-            + m19 * l1 * l11 * u1 * u11 * k30 * k20
-            + m19 * l3 * l17 * u3 * u17 * k22 * k36 + m12 * l4 * l6 * u4 * u6 * k5 * k3
-            + m16 * l4 * l16 * u4 * u16 * k15 * k3 + m19 * l8 * l15 * u8 * u15 * k14 * k7
-            + m17 * l9 * l13 * u9 * u13 * k12 * k8)
-        + (m15 * l6 * l10 * u6 * u10 * k25 * k29 + m18 * l9 * l11 * u9 * u11 * k10 * k8
-            + m19 * l5 * l19 * u5 * u19 * k18 * k4 + m15 * l3 * l7 * u3 * u7 * k6 * k2
-            + m19 * l10 * l13 * u10 * u13 * k32 * k29
-            + m13 * l4 * l9 * u4 * u9 * k28 * k23 + m20 * l5 * l11 * u5 * u11 * k10 * k4
-            + m17 * l4 * l9 * u4 * u9 * k8 * k3 + m16 * l15 * l16 * u15 * u16 * k14 * k15
-            + 0.5 * m17 * l5 * l5 * u5 * u5 + m19 * l1 * l4 * u1 * u4 * k0 * k3
-            + m18 * l1 * l3 * u1 * u3 * k22 * k20 + 0.5 * m8 * l3 * l3 * u3 * u3
-            + m12 * l3 * l7 * u3 * u7 * k22 * k26 + m9 * l2 * l6 * u2 * u6 * k21 * k25
-            + m15 * l5 * l11 * u5 * u11 * k24 * k30)
-        + (m13 * l6 * l11 * u6 * u11 * k5 * k10 + m17 * l9 * l12 * u9 * u12 * k28 * k31
-            + m15 * l4 * l14 * u4 * u14 * k3 * k13
-            + m20 * l10 * l20 * u10 * u20 * k9 * k19 + m14 * l3 * l5 * u3 * u5 * k2 * k4
-            + m16 * l5 * l9 * u5 * u9 * k8 * k4 + m17 * l5 * l12 * u5 * u12 * k24 * k31
-            + 0.5 * m18 * l14 * l14 * u14 * u14 + m14 * l8 * l9 * u8 * u9 * k8 * k7
-            + m14 * l9 * l11 * u9 * u11 * k10 * k8 + m16 * l1 * l8 * u1 * u8 * k0 * k7
-            + m10 * l8 * l9 * u8 * u9 * k28 * k27 + m13 * l3 * l10 * u3 * u10 * k22 * k29
-            + m18 * l6 * l12 * u6 * u12 * k31 * k25 + m17 * l3 * l8 * u3 * u8 * k22 * k27
+            + m18 * l10 * l15 * u10 * u15 * k32 * k26
+            + m10 * l1 * l7 * u1 * u7 * k20 * k8 + m16 * l7 * l9 * u7 * u9 * k20 * k14
+            + m19 * l9 * l14 * u9 * u14 * k23 * k5
+            + m18 * l14 * l16 * u14 * u16 * k7 * k15
+            + m15 * l1 * l6 * u1 * u6 * k24 * k12)
+        + (m17 * l11 * l17 * u11 * u17 * k13 * k18
+            + m16 * l6 * l12 * u6 * u12 * k31 * k24 + m19 * l6 * l8 * u6 * u8 * k9 * k36
+            + m18 * l8 * l14 * u8 * u14 * k10 * k5 + m16 * l7 * l13 * u7 * u13 * k28 * k2
+            + m19 * l2 * l7 * u2 * u7 * k20 * k6 + m12 * l1 * l6 * u1 * u6 * k24 * k12
+            + m19 * l6 * l18 * u6 * u18 * k24 * k27
+            + m19 * l16 * l17 * u16 * u17 * k22 * k37
+            + m19 * l8 * l14 * u8 * u14 * k36 * k15
+            + m17 * l10 * l17 * u10 * u17 * k22 * k26
+            + m19 * l1 * l15 * u1 * u15 * k32 * k12
+            + m17 * l10 * l14 * u10 * u14 * k19 * k15
+            + m20 * l3 * l14 * u3 * u14 * k17 * k15 + m14 * l2 * l14 * u2 * u14 * k0 * k5
+            + m17 * l8 * l17 * u8 * u17 * k10 * k22)
+        + (m14 * l2 * l10 * u2 * u10 * k0 * k26 + m15 * l1 * l3 * u1 * u3 * k11 * k12
+            + m19 * l5 * l8 * u5 * u8 * k10 * k1 + m20 * l2 * l16 * u2 * u16 * k0 * k37
+            + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k6
+            + m17 * l11 * l15 * u11 * u15 * k3 * k32
+            + m14 * l5 * l11 * u5 * u11 * k1 * k3 + m11 * l5 * l10 * u5 * u10 * k1 * k26
+            + m17 * l5 * l7 * u5 * u7 * k20 * k29 + m13 * l4 * l9 * u4 * u9 * k14 * k25
+            + m20 * l13 * l14 * u13 * u14 * k2 * k5 + m10 * l2 * l8 * u2 * u8 * k6 * k36
+            + m18 * l10 * l18 * u10 * u18 * k19 * k16
+            + m16 * l3 * l12 * u3 * u12 * k17 * k30
+            + m15 * l8 * l9 * u8 * u9 * k14 * k36)
+        + (m8 * l6 * l8 * u6 * u8 * k10 * k24 - m17 * l12 * u0 * u12 * k30
+            + m12 * l1 * l10 * u1 * u10 * k19 * k8 + m17 * l2 * l7 * u2 * u7 * k20 * k6
+            + m14 * l1 * l12 * u1 * u12 * k30 * k8 + m11 * l1 * l7 * u1 * u7 * k20 * k8
+            + m19 * l12 * l17 * u12 * u17 * k22 * k31
+            + m20 * l4 * l19 * u4 * u19 * k4 * k34 + m11 * l4 * l5 * u4 * u5 * k25 * k29
+            - m7 * l3 * u0 * u3 * k17 + m19 * l12 * l14 * u12 * u14 * k30 * k15
+            + m13 * l9 * l11 * u9 * u11 * k23 * k3
+            + m20 * l1 * l10 * u1 * u10 * k12 * k26 - m16 * l15 * u0 * u15 * k21
+            + m18 * l11 * l14 * u11 * u14 * k13 * k15 + 0.5 * m13 * l5 * l5 * u5 * u5)
+        + (m19 * l10 * l16 * u10 * u16 * k7 * k19 + m16 * l9 * l13 * u9 * u13 * k23 * k2
+            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k2 * k4
+            + m19 * l4 * l12 * u4 * u12 * k31 * k4 + m18 * l6 * l7 * u6 * u7 * k9 * k20
+            + m15 * l6 * l12 * u6 * u12 * k9 * k30 + m15 * l2 * l7 * u2 * u7 * k20 * k6
+            + m13 * l8 * l10 * u8 * u10 * k19 * k36 + m18 * l3 * l4 * u3 * u4 * k17 * k25
+            + m9 * l5 * l9 * u5 * u9 * k14 * k29 + m11 * l1 * l11 * u1 * u11 * k13 * k8
+            - m6 * l3 * u0 * u3 * k17 + m13 * l5 * l7 * u5 * u7 * k20 * k29
+            + m18 * l1 * l15 * u1 * u15 * k32 * k12
+            + m12 * l9 * l12 * u9 * u12 * k23 * k31)
+        + (m17 * l7 * l11 * u7 * u11 * k13 * k20
+            + m17 * l12 * l17 * u12 * u17 * k22 * k31
+            + m12 * l9 * l10 * u9 * u10 * k19 * k14
+            + m18 * l1 * l13 * u1 * u13 * k33 * k8 - m14 * l13 * u0 * u13 * k33
+            + m19 * l3 * l7 * u3 * u7 * k20 * k17 + m12 * l3 * l8 * u3 * u8 * k17 * k36
+            + m18 * l9 * l13 * u9 * u13 * k33 * k14 + m20 * l5 * l8 * u5 * u8 * k29 * k36
+            + m8 * l4 * l7 * u4 * u7 * k28 * k4 + m13 * l2 * l3 * u2 * u3 * k6 * k17
+            + m8 * l2 * l5 * u2 * u5 * k6 * k29 + m20 * l11 * l20 * u11 * u20 * k38 * k3
+            + m18 * l7 * l12 * u7 * u12 * k20 * k30 + 0.5 * m0 * u0 * u0
+            + m19 * l9 * l10 * u9 * u10 * k23 * k26)
+        + (m18 * l12 * l18 * u12 * u18 * k30 * k16 - m16 * l3 * u0 * u3 * k17
+            + m18 * l3 * l7 * u3 * u7 * k11 * k28 - m11 * l5 * u0 * u5 * k29
+            + m18 * l3 * l6 * u3 * u6 * k11 * k24 + m15 * l7 * l14 * u7 * u14 * k28 * k5
+            + m18 * l6 * l17 * u6 * u17 * k22 * k24 + m14 * l3 * l6 * u3 * u6 * k11 * k24
+            + m17 * l2 * l7 * u2 * u7 * k0 * k28 + m17 * l5 * l11 * u5 * u11 * k1 * k3
+            + m19 * l7 * l17 * u7 * u17 * k22 * k28
+            + m17 * l11 * l14 * u11 * u14 * k13 * k15
+            + m16 * l6 * l10 * u6 * u10 * k24 * k26 + m16 * l6 * l8 * u6 * u8 * k9 * k36
+            + m19 * l5 * l13 * u5 * u13 * k33 * k29 + 0.5 * m16 * l1 * l1 * u1 * u1)
+        + (m15 * l4 * l11 * u4 * u11 * k4 * k3 + m19 * l6 * l10 * u6 * u10 * k24 * k26
+            + m19 * l13 * l15 * u13 * u15 * k2 * k32
+            + m20 * l3 * l8 * u3 * u8 * k11 * k10
+            + m20 * l10 * l16 * u10 * u16 * k37 * k26
+            + m8 * l5 * l7 * u5 * u7 * k20 * k29 + m16 * l6 * l10 * u6 * u10 * k9 * k19
+            + m19 * l5 * l11 * u5 * u11 * k13 * k29
+            + m20 * l10 * l20 * u10 * u20 * k38 * k26
+            + m17 * l1 * l15 * u1 * u15 * k21 * k8 + m13 * l2 * l3 * u2 * u3 * k11 * k0
+            + m20 * l1 * l12 * u1 * u12 * k30 * k8 + m16 * l7 * l14 * u7 * u14 * k28 * k5
+            + m19 * l5 * l15 * u5 * u15 * k21 * k29 + m14 * l4 * l14 * u4 * u14 * k4 * k5
+            - m9 * l9 * u0 * u9 * k14)
+        + (m14 * l10 * l12 * u10 * u12 * k31 * k26 - m13 * l8 * u0 * u8 * k36
+            + m18 * l6 * l12 * u6 * u12 * k9 * k30 + m8 * l1 * l6 * u1 * u6 * k24 * k12
+            + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k8 * k14
+            + m20 * l2 * l7 * u2 * u7 * k20 * k6 - m12 * l2 * u0 * u2 * k6
+            + m20 * l9 * l14 * u9 * u14 * k23 * k5 + m12 * l5 * l9 * u5 * u9 * k14 * k29
+            + m8 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l2 * l5 * u2 * u5 * k0 * k1
+            + m19 * l14 * l15 * u14 * u15 * k21 * k15
+            + m18 * l7 * l14 * u7 * u14 * k20 * k15 + m9 * l1 * l3 * u1 * u3 * k17 * k8
+            + m10 * l2 * l9 * u2 * u9 * k6 * k14)
+        + (-(m18 * l1 * u0 * u1 * k8) + m15 * l8 * l15 * u8 * u15 * k21 * k36
+            + m16 * l8 * l10 * u8 * u10 * k10 * k26 + m13 * l5 * l9 * u5 * u9 * k23 * k1
+            + m17 * l8 * l9 * u8 * u9 * k14 * k36 + m10 * l3 * l9 * u3 * u9 * k17 * k14
+            + m15 * l9 * l12 * u9 * u12 * k23 * k31 + m15 * l1 * l8 * u1 * u8 * k8 * k36
+            + m9 * l4 * l5 * u4 * u5 * k1 * k4 + m16 * l4 * l10 * u4 * u10 * k19 * k25
+            + m3 * l1 * l3 * u1 * u3 * k11 * k12 + m15 * l6 * l7 * u6 * u7 * k28 * k24
+            + m18 * l3 * l4 * u3 * u4 * k11 * k4 + m14 * l4 * l11 * u4 * u11 * k13 * k25
+            - m17 * l3 * u0 * u3 * k17 + m13 * l3 * l4 * u3 * u4 * k17 * k25)
+        + (m20 * l10 * l14 * u10 * u14 * k5 * k26 + m20 * l9 * l10 * u9 * u10 * k23 * k26
+            + m20 * l4 * l8 * u4 * u8 * k25 * k36
+            + m14 * l10 * l11 * u10 * u11 * k3 * k26
+            + m18 * l8 * l15 * u8 * u15 * k21 * k36
+            + m20 * l13 * l15 * u13 * u15 * k2 * k32
+            + m18 * l6 * l13 * u6 * u13 * k9 * k33 + m12 * l1 * l3 * u1 * u3 * k17 * k8
+            + m17 * l6 * l17 * u6 * u17 * k9 * k18 + m18 * l5 * l11 * u5 * u11 * k1 * k3
+            + m6 * l1 * l5 * u1 * u5 * k1 * k12 - m18 * l2 * u0 * u2 * k6
+            + m18 * l15 * l16 * u15 * u16 * k37 * k32
+            + m13 * l3 * l5 * u3 * u5 * k17 * k29 + m10 * l4 * l10 * u4 * u10 * k19 * k25
+            + m19 * l3 * l13 * u3 * u13 * k11 * k2)
+        + (m5 * l4 * l5 * u4 * u5 * k25 * k29 + m11 * l2 * l3 * u2 * u3 * k6 * k17
+            + m20 * l4 * l13 * u4 * u13 * k2 * k4 + m19 * l8 * l12 * u8 * u12 * k10 * k31
+            + m14 * l2 * l13 * u2 * u13 * k0 * k2 + m17 * l4 * l12 * u4 * u12 * k30 * k25
+            - m15 * l12 * u0 * u12 * k30 + m19 * l12 * l18 * u12 * u18 * k31 * k27
+            + m20 * l6 * l11 * u6 * u11 * k9 * k13
+            + m20 * l11 * l13 * u11 * u13 * k13 * k33
+            + m17 * l11 * l13 * u11 * u13 * k2 * k3 + m20 * l2 * l5 * u2 * u5 * k0 * k1
+            + m17 * l13 * l14 * u13 * u14 * k2 * k5 + m19 * l2 * l4 * u2 * u4 * k6 * k25
+            + m9 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l6 * l9 * u6 * u9 * k9 * k14)
+        + (m14 * l6 * l9 * u6 * u9 * k9 * k14 + m13 * l11 * l12 * u11 * u12 * k31 * k3
+            + m7 * l3 * l6 * u3 * u6 * k9 * k17 + m16 * l1 * l3 * u1 * u3 * k17 * k8
+            + m14 * l1 * l2 * u1 * u2 * k6 * k8 + m19 * l8 * l13 * u8 * u13 * k10 * k2
+            + m19 * l12 * l17 * u12 * u17 * k30 * k18
+            + m17 * l3 * l9 * u3 * u9 * k23 * k11 + 0.5 * m8 * l8 * l8 * u8 * u8
+            + m20 * l13 * l17 * u13 * u17 * k22 * k2
+            + m12 * l7 * l12 * u7 * u12 * k28 * k31 + m15 * l2 * l11 * u2 * u11 * k0 * k3
+            + m17 * l4 * l10 * u4 * u10 * k4 * k26 + m19 * l6 * l13 * u6 * u13 * k9 * k33
+            + m14 * l10 * l13 * u10 * u13 * k2 * k26 + m20 * l2 * l6 * u2 * u6 * k9 * k6)
+        + (m17 * l3 * l15 * u3 * u15 * k11 * k32 + m18 * l7 * l9 * u7 * u9 * k23 * k28
+            + m17 * l5 * l16 * u5 * u16 * k7 * k29 + m10 * l6 * l7 * u6 * u7 * k9 * k20
+            + m16 * l9 * l13 * u9 * u13 * k33 * k14
+            + m17 * l10 * l11 * u10 * u11 * k13 * k19
+            + m18 * l8 * l16 * u8 * u16 * k7 * k36 + m16 * l6 * l9 * u6 * u9 * k23 * k24
+            + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k16 * k14
+            - m6 * l4 * u0 * u4 * k25 + m13 * l3 * l12 * u3 * u12 * k17 * k30
+            + m15 * l3 * l13 * u3 * u13 * k33 * k17
+            + m19 * l3 * l12 * u3 * u12 * k11 * k31
+            + m19 * l9 * l15 * u9 * u15 * k23 * k32
+            + m20 * l1 * l13 * u1 * u13 * k33 * k8)
+        + (m18 * l9 * l10 * u9 * u10 * k19 * k14 + m19 * l11 * l18 * u11 * u18 * k3 * k27
+            + m19 * l5 * l10 * u5 * u10 * k1 * k26 - m18 * l14 * u0 * u14 * k15
+            + m20 * l11 * l17 * u11 * u17 * k22 * k3
+            + m20 * l3 * l4 * u3 * u4 * k17 * k25 + m18 * l1 * l16 * u1 * u16 * k37 * k12
+            + m19 * l2 * l5 * u2 * u5 * k6 * k29 + m19 * l3 * l12 * u3 * u12 * k17 * k30
+            + m8 * l3 * l6 * u3 * u6 * k9 * k17 + m20 * l18 * l19 * u18 * u19 * k34 * k27
+            - m14 * l12 * u0 * u12 * k30 + m12 * l7 * l11 * u7 * u11 * k28 * k3
+            + m17 * l3 * l12 * u3 * u12 * k11 * k31
+            + m19 * l7 * l15 * u7 * u15 * k20 * k21
+            + m16 * l4 * l7 * u4 * u7 * k20 * k25)
+        + (m16 * l3 * l13 * u3 * u13 * k33 * k17 + m18 * l1 * l5 * u1 * u5 * k1 * k12
+            + m18 * l3 * l8 * u3 * u8 * k11 * k10 + m20 * l3 * l11 * u3 * u11 * k11 * k3
+            - m14 * l5 * u0 * u5 * k29 - m20 * l14 * u0 * u14 * k15
+            + m13 * l3 * l8 * u3 * u8 * k17 * k36 + m17 * l1 * l14 * u1 * u14 * k8 * k15
+            + m16 * l4 * l11 * u4 * u11 * k4 * k3 + m19 * l5 * l12 * u5 * u12 * k30 * k29
+            + m20 * l11 * l13 * u11 * u13 * k2 * k3
+            + m19 * l2 * l19 * u2 * u19 * k0 * k34
+            + m20 * l10 * l16 * u10 * u16 * k7 * k19
+            + m20 * l6 * l12 * u6 * u12 * k9 * k30
+            + m20 * l7 * l12 * u7 * u12 * k28 * k31 + 0.5 * m14 * l5 * l5 * u5 * u5)
+        + (m20 * l2 * l8 * u2 * u8 * k6 * k36 + m15 * l3 * l5 * u3 * u5 * k17 * k29
+            + m15 * l10 * l14 * u10 * u14 * k19 * k15 + m14 * l2 * l5 * u2 * u5 * k0 * k1
+            + m13 * l4 * l10 * u4 * u10 * k4 * k26
+            + m19 * l16 * l18 * u16 * u18 * k7 * k16 + m18 * l1 * l4 * u1 * u4 * k8 * k25
+            - m19 * l16 * u0 * u16 * k7 + m18 * l5 * l10 * u5 * u10 * k19 * k29
+            + m11 * l7 * l10 * u7 * u10 * k20 * k19
+            + m16 * l11 * l16 * u11 * u16 * k37 * k3
+            + m20 * l3 * l18 * u3 * u18 * k17 * k16
+            + m17 * l1 * l16 * u1 * u16 * k37 * k12 + m11 * l3 * l5 * u3 * u5 * k17 * k29
+            + m17 * l2 * l8 * u2 * u8 * k6 * k36 - m15 * l5 * u0 * u5 * k29)
+        + (m20 * l2 * l19 * u2 * u19 * k0 * k34 + m12 * l2 * l12 * u2 * u12 * k6 * k30
+            + m17 * l2 * l10 * u2 * u10 * k6 * k19
+            + m20 * l9 * l12 * u9 * u12 * k23 * k31
+            + m17 * l8 * l11 * u8 * u11 * k10 * k3
+            + m18 * l12 * l16 * u12 * u16 * k37 * k31
+            + m17 * l2 * l12 * u2 * u12 * k6 * k30
+            + m15 * l3 * l15 * u3 * u15 * k11 * k32 + m9 * l7 * l8 * u7 * u8 * k10 * k28
+            + m20 * l15 * l18 * u15 * u18 * k27 * k32
+            + m14 * l5 * l12 * u5 * u12 * k1 * k31
+            + m20 * l9 * l15 * u9 * u15 * k23 * k32 + m14 * l4 * l13 * u4 * u13 * k2 * k4
+            + m20 * l7 * l17 * u7 * u17 * k22 * k28
+            + m18 * l7 * l12 * u7 * u12 * k28 * k31 + m8 * l2 * l4 * u2 * u4 * k6 * k25)
+        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k11 * k12
+            + m13 * l10 * l13 * u10 * u13 * k2 * k26
+            + m18 * l3 * l10 * u3 * u10 * k11 * k26
+            + m20 * l4 * l10 * u4 * u10 * k19 * k25 + 0.5 * m20 * l3 * l3 * u3 * u3
+            + m18 * l2 * l13 * u2 * u13 * k33 * k6
+            + m11 * l10 * l11 * u10 * u11 * k3 * k26
+            + m19 * l4 * l18 * u4 * u18 * k4 * k27
+            + m14 * l12 * l13 * u12 * u13 * k33 * k30 - m20 * l15 * u0 * u15 * k21
+            + m19 * l4 * l18 * u4 * u18 * k16 * k25
+            + m18 * l3 * l15 * u3 * u15 * k11 * k32
+            + m19 * l12 * l13 * u12 * u13 * k2 * k31
+            + m13 * l7 * l11 * u7 * u11 * k13 * k20
+            + m20 * l8 * l17 * u8 * u17 * k18 * k36)
+        + (m11 * l7 * l11 * u7 * u11 * k28 * k3 + m20 * l11 * l18 * u11 * u18 * k3 * k27
+            + m10 * l5 * l8 * u5 * u8 * k29 * k36 + m11 * l8 * l10 * u8 * u10 * k10 * k26
+            + 0.5 * m14 * u0 * u0 + m20 * l1 * l5 * u1 * u5 * k8 * k29
+            + m20 * l5 * l15 * u5 * u15 * k1 * k32
+            + m15 * l5 * l13 * u5 * u13 * k33 * k29
+            + m11 * l2 * l11 * u2 * u11 * k13 * k6 + m6 * l1 * l3 * u1 * u3 * k17 * k8
+            + m13 * l7 * l11 * u7 * u11 * k28 * k3 + m19 * l3 * l5 * u3 * u5 * k17 * k29
+            - m15 * l8 * u0 * u8 * k36 + 0.5 * m10 * l10 * l10 * u10 * u10
+            + m17 * l1 * l6 * u1 * u6 * k24 * k12
+            + m15 * l12 * l14 * u12 * u14 * k31 * k5)
+        + (m16 * l7 * l12 * u7 * u12 * k20 * k30 - m16 * l2 * u0 * u2 * k6
+            + m16 * l10 * l12 * u10 * u12 * k30 * k19 - m13 * l5 * u0 * u5 * k29
+            + m18 * l7 * l17 * u7 * u17 * k22 * k28
+            + m18 * l16 * l18 * u16 * u18 * k37 * k27
+            + m17 * l2 * l8 * u2 * u8 * k0 * k10 + m14 * l1 * l7 * u1 * u7 * k28 * k12
+            + m15 * l5 * l14 * u5 * u14 * k1 * k5
+            + m17 * l12 * l16 * u12 * u16 * k37 * k31 + m8 * l1 * l6 * u1 * u6 * k9 * k8
+            - m14 * l8 * u0 * u8 * k36 + m14 * l3 * l7 * u3 * u7 * k20 * k17
+            + m19 * l15 * l19 * u15 * u19 * k34 * k32 + m9 * l2 * l3 * u2 * u3 * k11 * k0
+            + m13 * l4 * l13 * u4 * u13 * k2 * k4)
+        + (m15 * l9 * l12 * u9 * u12 * k30 * k14 - m13 * l9 * u0 * u9 * k14
+            - m15 * l14 * u0 * u14 * k15 + m8 * l4 * l8 * u4 * u8 * k25 * k36
+            + m18 * l2 * l10 * u2 * u10 * k0 * k26
+            + m19 * l12 * l15 * u12 * u15 * k31 * k32
+            + m19 * l7 * l12 * u7 * u12 * k28 * k31 + m10 * l3 * l6 * u3 * u6 * k11 * k24
+            + m16 * l6 * l8 * u6 * u8 * k10 * k24
+            + m19 * l12 * l16 * u12 * u16 * k30 * k7
+            + m15 * l7 * l12 * u7 * u12 * k28 * k31
+            + m20 * l7 * l16 * u7 * u16 * k20 * k7
+            + m17 * l4 * l17 * u4 * u17 * k18 * k25
+            + m20 * l5 * l13 * u5 * u13 * k33 * k29
+            + m16 * l2 * l12 * u2 * u12 * k0 * k31
+            + m19 * l14 * l17 * u14 * u17 * k18 * k15)
+        + (m15 * l14 * l15 * u14 * u15 * k5 * k32 + m12 * l4 * l8 * u4 * u8 * k25 * k36
+            - m19 * l14 * u0 * u14 * k15 + m16 * l5 * l7 * u5 * u7 * k20 * k29
+            + m15 * l8 * l14 * u8 * u14 * k36 * k15
+            + m16 * l8 * l14 * u8 * u14 * k36 * k15
+            + m20 * l5 * l18 * u5 * u18 * k16 * k29
+            + m17 * l5 * l10 * u5 * u10 * k19 * k29
+            + m11 * l1 * l10 * u1 * u10 * k12 * k26 + m15 * l2 * l6 * u2 * u6 * k9 * k6
+            + m20 * l7 * l17 * u7 * u17 * k20 * k18 + m14 * l4 * l5 * u4 * u5 * k25 * k29
+            - m15 * l15 * u0 * u15 * k21 + m19 * l15 * l19 * u15 * u19 * k39 * k21
+            + m20 * l5 * l9 * u5 * u9 * k14 * k29 + m20 * l4 * l5 * u4 * u5 * k25 * k29)
+        + (-(m20 * l10 * u0 * u10 * k19) + m16 * l3 * l8 * u3 * u8 * k17 * k36
+            + m8 * l5 * l6 * u5 * u6 * k9 * k29 + m5 * l1 * l4 * u1 * u4 * k4 * k12
+            + m19 * l10 * l19 * u10 * u19 * k34 * k26
+            + m17 * l3 * l13 * u3 * u13 * k11 * k2
+            + m20 * l12 * l13 * u12 * u13 * k2 * k31 + m19 * l5 * l6 * u5 * u6 * k9 * k29
+            + m20 * l6 * l9 * u6 * u9 * k23 * k24 + m18 * l1 * l2 * u1 * u2 * k6 * k8
+            + m9 * l1 * l7 * u1 * u7 * k20 * k8 + m18 * l4 * l8 * u4 * u8 * k10 * k4
+            + m14 * l11 * l13 * u11 * u13 * k13 * k33 + m4 * l2 * l3 * u2 * u3 * k11 * k0
+            + m14 * l7 * l12 * u7 * u12 * k20 * k30 + m10 * l1 * l4 * u1 * u4 * k8 * k25)
+        + (m20 * l5 * l14 * u5 * u14 * k29 * k15 + m14 * l3 * l5 * u3 * u5 * k11 * k1
+            + m17 * l6 * l15 * u6 * u15 * k9 * k21 + m12 * l2 * l11 * u2 * u11 * k0 * k3
+            + m18 * l8 * l13 * u8 * u13 * k10 * k2 + m15 * l1 * l5 * u1 * u5 * k8 * k29
+            - m10 * l9 * u0 * u9 * k14 + m12 * l8 * l12 * u8 * u12 * k10 * k31
+            + m9 * l3 * l8 * u3 * u8 * k11 * k10 - m20 * l9 * u0 * u9 * k14
+            + m20 * l10 * l12 * u10 * u12 * k30 * k19 - m19 * l17 * u0 * u17 * k18
+            + m18 * l10 * l16 * u10 * u16 * k7 * k19
+            + m17 * l4 * l14 * u4 * u14 * k25 * k15 + m11 * l3 * l8 * u3 * u8 * k11 * k10
+            + m19 * l14 * l16 * u14 * u16 * k37 * k5)
+        + (m17 * l9 * l13 * u9 * u13 * k23 * k2 + m16 * l7 * l13 * u7 * u13 * k20 * k33
+            + m16 * l3 * l9 * u3 * u9 * k17 * k14 + m13 * l4 * l12 * u4 * u12 * k30 * k25
+            + m20 * l4 * l6 * u4 * u6 * k24 * k4 - m19 * l13 * u0 * u13 * k33
+            + m14 * l4 * l5 * u4 * u5 * k1 * k4 + m14 * l3 * l12 * u3 * u12 * k17 * k30
+            + m9 * l2 * l7 * u2 * u7 * k0 * k28 + m20 * l15 * l16 * u15 * u16 * k21 * k7
+            + m19 * l10 * l12 * u10 * u12 * k31 * k26
+            + m18 * l3 * l10 * u3 * u10 * k17 * k19 + m10 * l1 * l6 * u1 * u6 * k9 * k8
+            + m19 * l1 * l18 * u1 * u18 * k27 * k12
+            + m17 * l8 * l16 * u8 * u16 * k7 * k36 - m16 * l4 * u0 * u4 * k25)
+        + (m13 * l9 * l13 * u9 * u13 * k23 * k2 + 0.5 * m13 * l12 * l12 * u12 * u12
+            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k0 * k4
+            + m10 * l1 * l5 * u1 * u5 * k1 * k12 + m17 * l5 * l8 * u5 * u8 * k10 * k1
+            + m15 * l3 * l14 * u3 * u14 * k11 * k5 + m10 * l6 * l9 * u6 * u9 * k9 * k14
+            + m19 * l2 * l10 * u2 * u10 * k0 * k26
+            + m15 * l4 * l10 * u4 * u10 * k19 * k25 + m16 * l4 * l5 * u4 * u5 * k1 * k4
+            + m20 * l3 * l6 * u3 * u6 * k9 * k17 + m12 * l2 * l4 * u2 * u4 * k0 * k4
+            + 0.5 * m12 * l3 * l3 * u3 * u3 - m10 * l5 * u0 * u5 * k29
+            + m11 * l1 * l5 * u1 * u5 * k1 * k12)
+        + (m11 * l4 * l10 * u4 * u10 * k4 * k26 + m16 * l11 * l16 * u11 * u16 * k13 * k7
+            + m20 * l2 * l12 * u2 * u12 * k0 * k31 + m10 * l4 * l6 * u4 * u6 * k24 * k4
+            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k23 * k0
+            + m15 * l4 * l8 * u4 * u8 * k10 * k4 + m17 * l6 * l14 * u6 * u14 * k24 * k5
+            + m17 * l6 * l11 * u6 * u11 * k24 * k3 + m11 * l1 * l6 * u1 * u6 * k24 * k12
+            + m16 * l6 * l7 * u6 * u7 * k9 * k20 + m17 * l7 * l13 * u7 * u13 * k28 * k2
+            + m20 * l19 * l20 * u19 * u20 * k39 * k35 + 0.5 * m19 * l19 * l19 * u19 * u19
+            + m12 * l4 * l5 * u4 * u5 * k1 * k4 + m9 * l1 * l4 * u1 * u4 * k8 * k25)
+        + (m17 * l4 * l11 * u4 * u11 * k4 * k3 + m20 * l5 * l6 * u5 * u6 * k9 * k29
+            + m16 * l7 * l11 * u7 * u11 * k28 * k3 + m16 * l3 * l7 * u3 * u7 * k11 * k28
+            + m20 * l17 * l20 * u17 * u20 * k35 * k18
+            + m17 * l8 * l12 * u8 * u12 * k10 * k31
+            + m16 * l7 * l14 * u7 * u14 * k20 * k15 - m12 * l11 * u0 * u11 * k13
+            - m11 * l7 * u0 * u7 * k20 + m14 * l5 * l9 * u5 * u9 * k14 * k29
+            + m16 * l1 * l10 * u1 * u10 * k19 * k8 - m7 * l2 * u0 * u2 * k6
+            + m16 * l9 * l16 * u9 * u16 * k23 * k37 - m15 * l3 * u0 * u3 * k17
+            + m11 * l4 * l7 * u4 * u7 * k20 * k25 + m12 * l3 * l11 * u3 * u11 * k11 * k3)
+        + (m9 * l6 * l7 * u6 * u7 * k28 * k24 + m17 * l8 * l16 * u8 * u16 * k10 * k37
+            + m5 * l3 * l4 * u3 * u4 * k17 * k25 + m20 * l1 * l2 * u1 * u2 * k0 * k12
+            + m9 * l5 * l6 * u5 * u6 * k1 * k24 + m19 * l10 * l14 * u10 * u14 * k19 * k15
+            + m15 * l10 * l15 * u10 * u15 * k21 * k19 - m18 * l15 * u0 * u15 * k21
+            + m11 * l1 * l8 * u1 * u8 * k8 * k36 + m20 * l6 * l17 * u6 * u17 * k22 * k24
+            + m12 * l5 * l6 * u5 * u6 * k9 * k29 + m18 * l7 * l15 * u7 * u15 * k28 * k32
+            + m12 * l1 * l10 * u1 * u10 * k12 * k26
+            + m20 * l9 * l18 * u9 * u18 * k16 * k14 - m15 * l1 * u0 * u1 * k8
+            + m12 * l7 * l12 * u7 * u12 * k20 * k30)
+        + (m15 * l1 * l14 * u1 * u14 * k5 * k12 + m8 * l3 * l7 * u3 * u7 * k11 * k28
+            + m14 * l12 * l13 * u12 * u13 * k2 * k31 + m16 * l4 * l6 * u4 * u6 * k9 * k25
+            + m10 * l4 * l8 * u4 * u8 * k10 * k4 + m19 * l7 * l16 * u7 * u16 * k20 * k7
+            + m18 * l8 * l11 * u8 * u11 * k10 * k3 + m16 * l3 * l11 * u3 * u11 * k11 * k3
+            - m10 * l1 * u0 * u1 * k8 + 0.5 * m18 * l8 * l8 * u8 * u8
+            + m17 * l2 * l10 * u2 * u10 * k0 * k26 + m17 * l2 * l15 * u2 * u15 * k0 * k32
+            + 0.5 * m20 * l1 * l1 * u1 * u1 + m15 * l7 * l12 * u7 * u12 * k20 * k30
+            + m11 * l2 * l5 * u2 * u5 * k0 * k1 + 0.5 * m16 * l2 * l2 * u2 * u2)
+        + (m9 * l4 * l5 * u4 * u5 * k25 * k29 + m19 * l16 * l19 * u16 * u19 * k37 * k34
+            + m20 * l11 * l16 * u11 * u16 * k13 * k7
+            + m11 * l4 * l11 * u4 * u11 * k13 * k25
+            + m19 * l13 * l14 * u13 * u14 * k2 * k5 + 0.5 * m17 * l6 * l6 * u6 * u6
+            + m20 * l11 * l17 * u11 * u17 * k13 * k18
+            + m8 * l4 * l7 * u4 * u7 * k20 * k25 + m8 * l1 * l3 * u1 * u3 * k11 * k12
+            + m11 * l5 * l10 * u5 * u10 * k19 * k29 + 0.5 * m9 * l9 * l9 * u9 * u9
+            + m19 * l15 * l18 * u15 * u18 * k27 * k32
+            + m20 * l8 * l19 * u8 * u19 * k10 * k34 + m18 * l2 * l4 * u2 * u4 * k0 * k4
+            + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k9 * k25)
+        + (m12 * l10 * l12 * u10 * u12 * k30 * k19 + m13 * l4 * l5 * u4 * u5 * k25 * k29
+            + m11 * l2 * l8 * u2 * u8 * k0 * k10 + m16 * l2 * l14 * u2 * u14 * k6 * k15
+            + m19 * l2 * l14 * u2 * u14 * k6 * k15 + m11 * l6 * l11 * u6 * u11 * k9 * k13
+            + m8 * l6 * l8 * u6 * u8 * k9 * k36 + m19 * l12 * l15 * u12 * u15 * k30 * k21
+            + 0.5 * m17 * l3 * l3 * u3 * u3 + m18 * l4 * l11 * u4 * u11 * k13 * k25
+            + m13 * l2 * l4 * u2 * u4 * k0 * k4 + m19 * l1 * l16 * u1 * u16 * k7 * k8
+            + m18 * l1 * l12 * u1 * u12 * k30 * k8
+            + m20 * l10 * l19 * u10 * u19 * k34 * k26 + m9 * l1 * l4 * u1 * u4 * k4 * k12
+            + m19 * l6 * l15 * u6 * u15 * k24 * k32)
+        + (m15 * l11 * l14 * u11 * u14 * k5 * k3 + m19 * l2 * l12 * u2 * u12 * k0 * k31
+            + m7 * l2 * l3 * u2 * u3 * k11 * k0 - m14 * l2 * u0 * u2 * k6
+            + m14 * l1 * l3 * u1 * u3 * k11 * k12 - m7 * l1 * u0 * u1 * k8
+            + m19 * l7 * l14 * u7 * u14 * k28 * k5 + 0.5 * m19 * l17 * l17 * u17 * u17
+            + m18 * l14 * l15 * u14 * u15 * k5 * k32 + m11 * l2 * l4 * u2 * u4 * k6 * k25
+            + 0.5 * m16 * l13 * l13 * u13 * u13 + 0.5 * m11 * l10 * l10 * u10 * u10
+            + m12 * l1 * l7 * u1 * u7 * k28 * k12 - m8 * l5 * u0 * u5 * k29
+            + m17 * l2 * l5 * u2 * u5 * k0 * k1 + m14 * l1 * l12 * u1 * u12 * k31 * k12)
+        + (m20 * l7 * l13 * u7 * u13 * k20 * k33 + m9 * l1 * l5 * u1 * u5 * k1 * k12
+            + m20 * l6 * l18 * u6 * u18 * k24 * k27
+            + m11 * l9 * l11 * u9 * u11 * k23 * k3
+            + m16 * l3 * l14 * u3 * u14 * k17 * k15 - m7 * l5 * u0 * u5 * k29
+            + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k17 * k29
+            + m14 * l1 * l5 * u1 * u5 * k1 * k12 + m18 * l5 * l7 * u5 * u7 * k28 * k1
+            + m13 * l3 * l12 * u3 * u12 * k11 * k31 + m10 * l1 * l5 * u1 * u5 * k8 * k29
+            + m12 * l5 * l11 * u5 * u11 * k13 * k29 + m10 * l7 * l8 * u7 * u8 * k20 * k36
+            + m14 * l9 * l14 * u9 * u14 * k14 * k15
+            + m20 * l7 * l20 * u7 * u20 * k20 * k35)
+        + (m9 * l2 * l9 * u2 * u9 * k6 * k14 + m19 * l2 * l17 * u2 * u17 * k6 * k18
+            + m17 * l9 * l17 * u9 * u17 * k18 * k14
+            + m18 * l6 * l16 * u6 * u16 * k37 * k24
+            + m14 * l12 * l14 * u12 * u14 * k31 * k5
+            + m12 * l6 * l10 * u6 * u10 * k9 * k19
+            + m15 * l12 * l13 * u12 * u13 * k33 * k30
+            + m14 * l3 * l4 * u3 * u4 * k17 * k25 + m14 * l6 * l8 * u6 * u8 * k9 * k36
+            + m19 * l7 * l19 * u7 * u19 * k39 * k20
+            + m20 * l17 * l20 * u17 * u20 * k22 * k38 + 0.5 * m15 * l1 * l1 * u1 * u1
+            + m13 * l6 * l7 * u6 * u7 * k28 * k24 + m13 * l1 * l3 * u1 * u3 * k17 * k8
+            + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k14 * k25)
+        + (m17 * l1 * l7 * u1 * u7 * k20 * k8 + 0.5 * m19 * l4 * l4 * u4 * u4
+            + m13 * l8 * l11 * u8 * u11 * k13 * k36
+            + m18 * l1 * l12 * u1 * u12 * k31 * k12 + m9 * l3 * l5 * u3 * u5 * k11 * k1
+            + m20 * l1 * l12 * u1 * u12 * k31 * k12 + m12 * l2 * l8 * u2 * u8 * k6 * k36
+            + m20 * l4 * l11 * u4 * u11 * k4 * k3
+            + m18 * l10 * l13 * u10 * u13 * k2 * k26
+            + m18 * l3 * l12 * u3 * u12 * k11 * k31
+            + m20 * l13 * l14 * u13 * u14 * k33 * k15
+            + m19 * l5 * l14 * u5 * u14 * k29 * k15
+            + m18 * l8 * l14 * u8 * u14 * k36 * k15 + m15 * l6 * l7 * u6 * u7 * k9 * k20
+            + m17 * l1 * l17 * u1 * u17 * k22 * k12
+            + m11 * l1 * l8 * u1 * u8 * k10 * k12)
+        + (m20 * l2 * l9 * u2 * u9 * k6 * k14 + m16 * l4 * l10 * u4 * u10 * k4 * k26
+            + m19 * l2 * l10 * u2 * u10 * k6 * k19 - m18 * l6 * u0 * u6 * k9
+            + m20 * l9 * l11 * u9 * u11 * k23 * k3
+            + m19 * l9 * l14 * u9 * u14 * k14 * k15 + m18 * l4 * l13 * u4 * u13 * k2 * k4
+            + m10 * l1 * l9 * u1 * u9 * k23 * k12 + m13 * l2 * l5 * u2 * u5 * k0 * k1
+            + m11 * l7 * l8 * u7 * u8 * k20 * k36 + 0.5 * m12 * l9 * l9 * u9 * u9
+            + 0.5 * m18 * u0 * u0 + m20 * l4 * l18 * u4 * u18 * k16 * k25
+            + m20 * l8 * l12 * u8 * u12 * k10 * k31
+            + m17 * l12 * l14 * u12 * u14 * k31 * k5
+            + m20 * l18 * l19 * u18 * u19 * k39 * k16)
+        + (m19 * l1 * l6 * u1 * u6 * k9 * k8 + m15 * l10 * l13 * u10 * u13 * k33 * k19
+            + m14 * l6 * l11 * u6 * u11 * k24 * k3 + m17 * l7 * l8 * u7 * u8 * k10 * k28
+            + m13 * l9 * l13 * u9 * u13 * k33 * k14 + 0.5 * m1 * u0 * u0
+            + m17 * l5 * l17 * u5 * u17 * k18 * k29
+            + m20 * l1 * l20 * u1 * u20 * k8 * k35 + m17 * l4 * l7 * u4 * u7 * k20 * k25
+            + m9 * l4 * l9 * u4 * u9 * k23 * k4 + 0.5 * m16 * l11 * l11 * u11 * u11
+            + m13 * l1 * l13 * u1 * u13 * k33 * k8
+            + m17 * l11 * l13 * u11 * u13 * k13 * k33
+            + m12 * l4 * l9 * u4 * u9 * k14 * k25 + m15 * l6 * l11 * u6 * u11 * k9 * k13
+            - m18 * l3 * u0 * u3 * k17)
+        + (m19 * l10 * l17 * u10 * u17 * k19 * k18 + m20 * l3 * l16 * u3 * u16 * k17 * k7
+            + m7 * l4 * l6 * u4 * u6 * k24 * k4 + m14 * l4 * l9 * u4 * u9 * k14 * k25
+            + m18 * l11 * l15 * u11 * u15 * k3 * k32
+            + m19 * l6 * l11 * u6 * u11 * k9 * k13 + m10 * l4 * l5 * u4 * u5 * k25 * k29
+            + m19 * l15 * l16 * u15 * u16 * k21 * k7
+            + m15 * l7 * l13 * u7 * u13 * k20 * k33
+            + m18 * l11 * l17 * u11 * u17 * k22 * k3
+            + m13 * l2 * l13 * u2 * u13 * k0 * k2 + m18 * l1 * l13 * u1 * u13 * k2 * k12
+            + m10 * l5 * l10 * u5 * u10 * k1 * k26
+            + m20 * l13 * l20 * u13 * u20 * k33 * k35 + 0.5 * m8 * l1 * l1 * u1 * u1
+            + m13 * l7 * l12 * u7 * u12 * k20 * k30)
+        + (m6 * l5 * l6 * u5 * u6 * k1 * k24 + 0.5 * m11 * l5 * l5 * u5 * u5
+            + m12 * l10 * l12 * u10 * u12 * k31 * k26
+            + m20 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m17 * l10 * l10 * u10 * u10
+            + m19 * l2 * l18 * u2 * u18 * k0 * k27 + m20 * l7 * l8 * u7 * u8 * k10 * k28
+            + m20 * l6 * l14 * u6 * u14 * k24 * k5 + m9 * l1 * l2 * u1 * u2 * k6 * k8
+            + m19 * l6 * l14 * u6 * u14 * k24 * k5 + m16 * l1 * l15 * u1 * u15 * k21 * k8
+            + m20 * l2 * l20 * u2 * u20 * k0 * k38 + m15 * l2 * l7 * u2 * u7 * k0 * k28
+            + m19 * l9 * l17 * u9 * u17 * k23 * k22 + 0.5 * m19 * l2 * l2 * u2 * u2
+            + m20 * l5 * l16 * u5 * u16 * k7 * k29)
+        + (m13 * l3 * l10 * u3 * u10 * k17 * k19 + m14 * l5 * l14 * u5 * u14 * k29 * k15
+            + m16 * l8 * l14 * u8 * u14 * k10 * k5 + 0.5 * m4 * u0 * u0
+            + m19 * l1 * l18 * u1 * u18 * k8 * k16 + m10 * l4 * l9 * u4 * u9 * k14 * k25
+            + m15 * l8 * l15 * u8 * u15 * k10 * k32
+            + m17 * l12 * l14 * u12 * u14 * k30 * k15
+            + m17 * l1 * l4 * u1 * u4 * k4 * k12 + m18 * l2 * l11 * u2 * u11 * k13 * k6
+            + m20 * l12 * l20 * u12 * u20 * k30 * k35
+            + m11 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l2 * l13 * u2 * u13 * k0 * k2
+            + m6 * l2 * l4 * u2 * u4 * k0 * k4 + m15 * l1 * l8 * u1 * u8 * k10 * k12
+            + m18 * l6 * l13 * u6 * u13 * k2 * k24)
+        + (m17 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l1 * l6 * u1 * u6 * k9 * k8
+            + m20 * l6 * l8 * u6 * u8 * k10 * k24 + m8 * l5 * l8 * u5 * u8 * k29 * k36
+            + m15 * l1 * l7 * u1 * u7 * k28 * k12 + m12 * l1 * l7 * u1 * u7 * k20 * k8
+            + m18 * l2 * l12 * u2 * u12 * k0 * k31 + m18 * l2 * l14 * u2 * u14 * k6 * k15
+            - m19 * l7 * u0 * u7 * k20 + m14 * l1 * l13 * u1 * u13 * k2 * k12
+            + m18 * l6 * l9 * u6 * u9 * k9 * k14 - m5 * l2 * u0 * u2 * k6
+            + m20 * l10 * l13 * u10 * u13 * k33 * k19
+            + m18 * l2 * l18 * u2 * u18 * k6 * k16 + m9 * l2 * l4 * u2 * u4 * k0 * k4
+            + m18 * l1 * l9 * u1 * u9 * k8 * k14)
+        + (-(m15 * l13 * u0 * u13 * k33) + m19 * l14 * l15 * u14 * u15 * k5 * k32
+            + m13 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l1 * l12 * u1 * u12 * k31 * k12
+            - m19 * l15 * u0 * u15 * k21 + m17 * l6 * l10 * u6 * u10 * k24 * k26
+            + m14 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l2 * l6 * u2 * u6 * k0 * k24
+            + m15 * l1 * l10 * u1 * u10 * k12 * k26 + m10 * l1 * l2 * u1 * u2 * k6 * k8
+            + m17 * l2 * l11 * u2 * u11 * k0 * k3 + m16 * l5 * l16 * u5 * u16 * k7 * k29
+            + m17 * l9 * l14 * u9 * u14 * k14 * k15
+            + m14 * l5 * l13 * u5 * u13 * k33 * k29
+            + m18 * l4 * l16 * u4 * u16 * k7 * k25 - m15 * l2 * u0 * u2 * k6)
+        + (m20 * l2 * l11 * u2 * u11 * k0 * k3 + m15 * l1 * l15 * u1 * u15 * k21 * k8
+            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k23 * k0
+            + m12 * l2 * l5 * u2 * u5 * k6 * k29 + m10 * l6 * l10 * u6 * u10 * k24 * k26
+            + m19 * l14 * l19 * u14 * u19 * k5 * k34
+            + m17 * l6 * l7 * u6 * u7 * k28 * k24 + m18 * l5 * l9 * u5 * u9 * k14 * k29
+            + m15 * l6 * l8 * u6 * u8 * k9 * k36 + m12 * l7 * l10 * u7 * u10 * k28 * k26
+            + m16 * l5 * l10 * u5 * u10 * k19 * k29
+            + m19 * l3 * l10 * u3 * u10 * k17 * k19
+            + m18 * l9 * l15 * u9 * u15 * k23 * k32
+            + m18 * l13 * l14 * u13 * u14 * k2 * k5 - m3 * l1 * u0 * u1 * k8)
+        + (m16 * l11 * l15 * u11 * u15 * k13 * k21 + m20 * l2 * l11 * u2 * u11 * k13 * k6
+            + m20 * l11 * l18 * u11 * u18 * k13 * k16 - m18 * l17 * u0 * u17 * k18
+            + m17 * l10 * l13 * u10 * u13 * k2 * k26
+            + m15 * l5 * l11 * u5 * u11 * k13 * k29 + 0.5 * m8 * l6 * l6 * u6 * u6
+            + m20 * l14 * l15 * u14 * u15 * k21 * k15
+            + m19 * l4 * l6 * u4 * u6 * k9 * k25 + m17 * l1 * l11 * u1 * u11 * k3 * k12
+            + m15 * l9 * l14 * u9 * u14 * k23 * k5 + m12 * l2 * l10 * u2 * u10 * k0 * k26
+            + 0.5 * m14 * l11 * l11 * u11 * u11 + m19 * l7 * l10 * u7 * u10 * k28 * k26
+            + m20 * l12 * l18 * u12 * u18 * k31 * k27 + 0.5 * m19 * l3 * l3 * u3 * u3)
+        + (m10 * l6 * l8 * u6 * u8 * k10 * k24 + m20 * l9 * l16 * u9 * u16 * k7 * k14
+            + m14 * l11 * l12 * u11 * u12 * k13 * k30
+            + m19 * l2 * l17 * u2 * u17 * k0 * k22 + m14 * l7 * l8 * u7 * u8 * k10 * k28
+            + m19 * l16 * l19 * u16 * u19 * k39 * k7
+            + m18 * l13 * l17 * u13 * u17 * k22 * k2
+            + m20 * l12 * l18 * u12 * u18 * k30 * k16
+            + m15 * l7 * l15 * u7 * u15 * k28 * k32
+            + m15 * l4 * l15 * u4 * u15 * k4 * k32 + m17 * l4 * l6 * u4 * u6 * k9 * k25
+            + m16 * l3 * l15 * u3 * u15 * k11 * k32 + 0.5 * m18 * l16 * l16 * u16 * u16
+            + m18 * l7 * l16 * u7 * u16 * k28 * k37
+            + m17 * l8 * l13 * u8 * u13 * k10 * k2
+            + m19 * l9 * l17 * u9 * u17 * k18 * k14)
+        + (m15 * l7 * l14 * u7 * u14 * k20 * k15 + m13 * l5 * l10 * u5 * u10 * k1 * k26
+            + m19 * l12 * l16 * u12 * u16 * k37 * k31
+            + m15 * l6 * l10 * u6 * u10 * k9 * k19 + m14 * l4 * l7 * u4 * u7 * k20 * k25
+            + m13 * l11 * l13 * u11 * u13 * k2 * k3
+            + m18 * l4 * l18 * u4 * u18 * k16 * k25 + m16 * l1 * l6 * u1 * u6 * k9 * k8
+            + m20 * l15 * l19 * u15 * u19 * k34 * k32
+            + m19 * l1 * l8 * u1 * u8 * k8 * k36
+            + m13 * l11 * l12 * u11 * u12 * k13 * k30
+            + m14 * l4 * l10 * u4 * u10 * k19 * k25
+            + m17 * l5 * l15 * u5 * u15 * k1 * k32
+            + m20 * l9 * l17 * u9 * u17 * k23 * k22
+            + m16 * l7 * l15 * u7 * u15 * k20 * k21 + m9 * l4 * l6 * u4 * u6 * k24 * k4)
+        + (m18 * l15 * l17 * u15 * u17 * k22 * k32 + m18 * l2 * l18 * u2 * u18 * k0 * k27
+            + m14 * l1 * l10 * u1 * u10 * k12 * k26
+            + m14 * l13 * l14 * u13 * u14 * k2 * k5 + m9 * l2 * l6 * u2 * u6 * k9 * k6
+            + m19 * l7 * l13 * u7 * u13 * k20 * k33 - m18 * l9 * u0 * u9 * k14
+            + m19 * l10 * l11 * u10 * u11 * k13 * k19
+            + m19 * l11 * l17 * u11 * u17 * k22 * k3
+            + m20 * l8 * l15 * u8 * u15 * k21 * k36 + m12 * l6 * l9 * u6 * u9 * k23 * k24
+            + m20 * l2 * l17 * u2 * u17 * k0 * k22
+            + m14 * l11 * l14 * u11 * u14 * k5 * k3
+            + m18 * l2 * l16 * u2 * u16 * k0 * k37 + m18 * l6 * l14 * u6 * u14 * k24 * k5
+            + m13 * l1 * l5 * u1 * u5 * k1 * k12)
+        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k37 * k4
+            + m20 * l12 * l19 * u12 * u19 * k31 * k34
+            + m20 * l12 * l19 * u12 * u19 * k39 * k30
+            + m8 * l3 * l5 * u3 * u5 * k17 * k29 + m19 * l11 * l15 * u11 * u15 * k3 * k32
+            - m11 * l4 * u0 * u4 * k25 + m19 * l1 * l12 * u1 * u12 * k31 * k12
+            + m16 * l4 * l13 * u4 * u13 * k2 * k4 + m6 * l3 * l5 * u3 * u5 * k11 * k1
+            + m14 * l9 * l12 * u9 * u12 * k23 * k31 + 0.5 * m18 * l1 * l1 * u1 * u1
+            + m13 * l1 * l2 * u1 * u2 * k6 * k8 + m15 * l4 * l5 * u4 * u5 * k1 * k4
+            + m14 * l1 * l2 * u1 * u2 * k0 * k12 + 0.5 * m7 * l6 * l6 * u6 * u6)
+        + (m19 * l4 * l5 * u4 * u5 * k1 * k4 + m18 * l12 * l15 * u12 * u15 * k30 * k21
+            + m15 * l2 * l9 * u2 * u9 * k23 * k0 + m20 * l7 * l11 * u7 * u11 * k13 * k20
+            + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k20 * k36
+            + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k9 * k35
+            + m15 * l10 * l13 * u10 * u13 * k2 * k26
+            + m10 * l1 * l3 * u1 * u3 * k11 * k12 + m9 * l2 * l8 * u2 * u8 * k0 * k10
+            + m19 * l4 * l13 * u4 * u13 * k33 * k25 + m14 * l4 * l7 * u4 * u7 * k28 * k4
+            + m15 * l1 * l4 * u1 * u4 * k8 * k25 - m19 * l8 * u0 * u8 * k36
+            + m15 * l2 * l9 * u2 * u9 * k6 * k14)
+        + (m18 * l8 * l12 * u8 * u12 * k10 * k31 + m19 * l5 * l13 * u5 * u13 * k1 * k2
+            + m16 * l13 * l15 * u13 * u15 * k2 * k32
+            + m20 * l5 * l12 * u5 * u12 * k1 * k31 + m17 * l9 * l14 * u9 * u14 * k23 * k5
+            + 0.5 * m15 * l5 * l5 * u5 * u5 + m14 * l3 * l9 * u3 * u9 * k17 * k14
+            + m13 * l8 * l13 * u8 * u13 * k33 * k36 + m11 * l4 * l9 * u4 * u9 * k14 * k25
+            + 0.5 * m14 * l14 * l14 * u14 * u14 + 0.5 * m20 * l10 * l10 * u10 * u10
+            + m17 * l6 * l14 * u6 * u14 * k9 * k15
+            + m16 * l9 * l12 * u9 * u12 * k30 * k14
+            + m12 * l9 * l11 * u9 * u11 * k13 * k14
+            + m14 * l9 * l12 * u9 * u12 * k30 * k14
+            + m12 * l2 * l11 * u2 * u11 * k13 * k6)
+        + (m19 * l12 * l13 * u12 * u13 * k33 * k30 + m15 * l5 * l13 * u5 * u13 * k1 * k2
+            + 0.5 * m7 * l4 * l4 * u4 * u4 + m16 * l9 * l11 * u9 * u11 * k23 * k3
+            + m17 * l2 * l9 * u2 * u9 * k23 * k0 + m15 * l2 * l4 * u2 * u4 * k6 * k25
+            - m16 * l9 * u0 * u9 * k14 + m11 * l7 * l10 * u7 * u10 * k28 * k26
+            + m14 * l3 * l11 * u3 * u11 * k11 * k3 + m12 * l3 * l9 * u3 * u9 * k23 * k11
+            + m16 * l2 * l16 * u2 * u16 * k6 * k7 + m13 * l4 * l6 * u4 * u6 * k9 * k25
+            + m19 * l11 * l16 * u11 * u16 * k13 * k7
+            + m20 * l11 * l19 * u11 * u19 * k39 * k13
+            + m17 * l5 * l10 * u5 * u10 * k1 * k26 + m16 * l3 * l5 * u3 * u5 * k17 * k29)
+        + (m17 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l12 * l14 * u12 * u14 * k31 * k5
+            + m10 * l3 * l7 * u3 * u7 * k11 * k28 + m4 * l2 * l4 * u2 * u4 * k6 * k25
+            - m13 * l4 * u0 * u4 * k25 + m16 * l8 * l16 * u8 * u16 * k10 * k37
+            + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k7 * k35
+            + m17 * l3 * l11 * u3 * u11 * k13 * k17
+            + m17 * l16 * l17 * u16 * u17 * k7 * k18 + 0.5 * m17 * l1 * l1 * u1 * u1
+            + m15 * l8 * l14 * u8 * u14 * k10 * k5 + m13 * l3 * l8 * u3 * u8 * k11 * k10
+            + m11 * l4 * l10 * u4 * u10 * k19 * k25 + m11 * l5 * l7 * u5 * u7 * k28 * k1
+            + m19 * l10 * l15 * u10 * u15 * k32 * k26)
+        + (m19 * l2 * l13 * u2 * u13 * k0 * k2 + m20 * l7 * l11 * u7 * u11 * k28 * k3
+            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k10 * k24
+            + m20 * l4 * l8 * u4 * u8 * k10 * k4 + m19 * l9 * l18 * u9 * u18 * k23 * k27
+            + m14 * l2 * l8 * u2 * u8 * k0 * k10 - m10 * l6 * u0 * u6 * k9
+            + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k8 * k15
+            + m19 * l1 * l11 * u1 * u11 * k3 * k12
+            + m19 * l3 * l17 * u3 * u17 * k11 * k22 + m12 * l4 * l6 * u4 * u6 * k9 * k25
+            + m16 * l4 * l16 * u4 * u16 * k7 * k25
+            + m19 * l8 * l15 * u8 * u15 * k21 * k36
+            + m17 * l9 * l13 * u9 * u13 * k33 * k14)
+        + (m15 * l6 * l10 * u6 * u10 * k24 * k26 + m18 * l9 * l11 * u9 * u11 * k13 * k14
+            + m19 * l5 * l19 * u5 * u19 * k39 * k29 + m15 * l3 * l7 * u3 * u7 * k20 * k17
+            + m19 * l10 * l13 * u10 * u13 * k2 * k26 + m13 * l4 * l9 * u4 * u9 * k23 * k4
+            + m20 * l5 * l11 * u5 * u11 * k13 * k29 + m17 * l4 * l9 * u4 * u9 * k14 * k25
+            + m16 * l15 * l16 * u15 * u16 * k21 * k7 + 0.5 * m17 * l5 * l5 * u5 * u5
+            + m19 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l1 * l3 * u1 * u3 * k11 * k12
+            + 0.5 * m8 * l3 * l3 * u3 * u3 + m12 * l3 * l7 * u3 * u7 * k11 * k28
+            + m9 * l2 * l6 * u2 * u6 * k0 * k24 + m15 * l5 * l11 * u5 * u11 * k1 * k3)
+        + (m13 * l6 * l11 * u6 * u11 * k9 * k13 + m17 * l9 * l12 * u9 * u12 * k23 * k31
+            + m15 * l4 * l14 * u4 * u14 * k25 * k15
+            + m20 * l10 * l20 * u10 * u20 * k19 * k35
+            + m14 * l3 * l5 * u3 * u5 * k17 * k29 + m16 * l5 * l9 * u5 * u9 * k14 * k29
+            + m17 * l5 * l12 * u5 * u12 * k1 * k31 + 0.5 * m18 * l14 * l14 * u14 * u14
+            + m14 * l8 * l9 * u8 * u9 * k14 * k36 + m14 * l9 * l11 * u9 * u11 * k13 * k14
+            + m16 * l1 * l8 * u1 * u8 * k8 * k36 + m10 * l8 * l9 * u8 * u9 * k23 * k10
+            + m13 * l3 * l10 * u3 * u10 * k11 * k26
+            + m18 * l6 * l12 * u6 * u12 * k31 * k24 + m17 * l3 * l8 * u3 * u8 * k11 * k10
             + 0.5 * m14 * l4 * l4 * u4 * u4)
-        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k22 * k20
-            + m12 * l3 * l7 * u3 * u7 * k6 * k2 + m19 * l14 * l18 * u14 * u18 * k17 * k13
-            + m12 * l1 * l8 * u1 * u8 * k27 * k20 + m20 * l8 * l15 * u8 * u15 * k27 * k34
-            + m17 * l4 * l13 * u4 * u13 * k12 * k3
-            + m19 * l1 * l16 * u1 * u16 * k35 * k20 + m20 * l3 * l9 * u3 * u9 * k2 * k8
-            + m7 * l1 * l6 * u1 * u6 * k25 * k20
-            + m17 * l15 * l16 * u15 * u16 * k35 * k34 + m7 * l1 * l7 * u1 * u7 * k6 * k0
-            + m16 * l5 * l12 * u5 * u12 * k24 * k31 + m7 * l4 * l5 * u4 * u5 * k24 * k23
-            + 0.5 * m19 * l8 * l8 * u8 * u8 + m2 * l1 * l2 * u1 * u2 * k21 * k20)
-        + (m12 * l7 * l8 * u7 * u8 * k27 * k26 + m18 * l6 * l7 * u6 * u7 * k26 * k25
-            + m17 * l5 * l6 * u5 * u6 * k24 * k25 + 0.5 * m8 * l4 * l4 * u4 * u4
-            + m19 * l1 * l7 * u1 * u7 * k26 * k20 + m17 * l7 * l17 * u7 * u17 * k36 * k26
-            + m12 * l3 * l5 * u3 * u5 * k2 * k4 + m11 * l8 * l9 * u8 * u9 * k8 * k7
-            + m18 * l8 * l18 * u8 * u18 * k17 * k7
-            + m20 * l4 * l17 * u4 * u17 * k36 * k23
-            + m17 * l6 * l13 * u6 * u13 * k32 * k25
-            + m17 * l14 * l15 * u14 * u15 * k14 * k13
-            + m13 * l7 * l10 * u7 * u10 * k26 * k29
-            + m18 * l11 * l18 * u11 * u18 * k30 * k37 + m9 * l3 * l7 * u3 * u7 * k6 * k2
-            + m15 * l9 * l14 * u9 * u14 * k8 * k13)
-        + (m5 * l3 * l5 * u3 * u5 * k22 * k24 + m11 * l8 * l11 * u8 * u11 * k10 * k7
-            + m13 * l6 * l10 * u6 * u10 * k5 * k9
-            + m20 * l15 * l18 * u15 * u18 * k14 * k17
-            + m12 * l4 * l12 * u4 * u12 * k11 * k3 - m3 * l3 * u0 * u3 * k2
-            + m20 * l2 * l16 * u2 * u16 * k1 * k15 + m11 * l6 * l8 * u6 * u8 * k27 * k25
-            + m15 * l2 * l15 * u2 * u15 * k21 * k34
-            + m18 * l10 * l16 * u10 * u16 * k35 * k29
-            + m20 * l7 * l9 * u7 * u9 * k28 * k26 + m18 * l2 * l15 * u2 * u15 * k21 * k34
-            + m14 * l8 * l13 * u8 * u13 * k27 * k32 + m16 * l2 * l6 * u2 * u6 * k21 * k25
-            + m20 * l5 * l7 * u5 * u7 * k6 * k4 + m12 * l10 * l11 * u10 * u11 * k10 * k9)
+        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k11 * k12
+            + m12 * l3 * l7 * u3 * u7 * k20 * k17
+            + m19 * l14 * l18 * u14 * u18 * k16 * k15
+            + m12 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l8 * l15 * u8 * u15 * k10 * k32
+            + m17 * l4 * l13 * u4 * u13 * k33 * k25
+            + m19 * l1 * l16 * u1 * u16 * k37 * k12 + m20 * l3 * l9 * u3 * u9 * k17 * k14
+            + m7 * l1 * l6 * u1 * u6 * k24 * k12
+            + m17 * l15 * l16 * u15 * u16 * k37 * k32 + m7 * l1 * l7 * u1 * u7 * k20 * k8
+            + m16 * l5 * l12 * u5 * u12 * k1 * k31 + m7 * l4 * l5 * u4 * u5 * k1 * k4
+            + 0.5 * m19 * l8 * l8 * u8 * u8 + m2 * l1 * l2 * u1 * u2 * k0 * k12)
+        + (m12 * l7 * l8 * u7 * u8 * k10 * k28 + m18 * l6 * l7 * u6 * u7 * k28 * k24
+            + m17 * l5 * l6 * u5 * u6 * k1 * k24 + 0.5 * m8 * l4 * l4 * u4 * u4
+            + m19 * l1 * l7 * u1 * u7 * k28 * k12 + m17 * l7 * l17 * u7 * u17 * k22 * k28
+            + m12 * l3 * l5 * u3 * u5 * k17 * k29 + m11 * l8 * l9 * u8 * u9 * k14 * k36
+            + m18 * l8 * l18 * u8 * u18 * k16 * k36
+            + m20 * l4 * l17 * u4 * u17 * k22 * k4 + m17 * l6 * l13 * u6 * u13 * k2 * k24
+            + m17 * l14 * l15 * u14 * u15 * k21 * k15
+            + m13 * l7 * l10 * u7 * u10 * k28 * k26
+            + m18 * l11 * l18 * u11 * u18 * k3 * k27 + m9 * l3 * l7 * u3 * u7 * k20 * k17
+            + m15 * l9 * l14 * u9 * u14 * k14 * k15)
+        + (m5 * l3 * l5 * u3 * u5 * k11 * k1 + m11 * l8 * l11 * u8 * u11 * k13 * k36
+            + m13 * l6 * l10 * u6 * u10 * k9 * k19
+            + m20 * l15 * l18 * u15 * u18 * k21 * k16
+            + m12 * l4 * l12 * u4 * u12 * k30 * k25 - m3 * l3 * u0 * u3 * k17
+            + m20 * l2 * l16 * u2 * u16 * k6 * k7 + m11 * l6 * l8 * u6 * u8 * k10 * k24
+            + m15 * l2 * l15 * u2 * u15 * k0 * k32
+            + m18 * l10 * l16 * u10 * u16 * k37 * k26
+            + m20 * l7 * l9 * u7 * u9 * k23 * k28 + m18 * l2 * l15 * u2 * u15 * k0 * k32
+            + m14 * l8 * l13 * u8 * u13 * k10 * k2 + m16 * l2 * l6 * u2 * u6 * k0 * k24
+            + m20 * l5 * l7 * u5 * u7 * k20 * k29
+            + m12 * l10 * l11 * u10 * u11 * k13 * k19)
         + (0.5 * m19 * l14 * l14 * u14 * u14 + 0.5 * m16 * l12 * l12 * u12 * u12
-            + m18 * l7 * l16 * u7 * u16 * k6 * k15 + m20 * l3 * l13 * u3 * u13 * k12 * k2
-            + m18 * l2 * l9 * u2 * u9 * k28 * k21 + m16 * l8 * l12 * u8 * u12 * k11 * k7
-            + m15 * l1 * l3 * u1 * u3 * k2 * k0 + m20 * l2 * l4 * u2 * u4 * k21 * k23
-            + m11 * l8 * l9 * u8 * u9 * k28 * k27 + m20 * l8 * l9 * u8 * u9 * k8 * k7
-            + m10 * l8 * l10 * u8 * u10 * k27 * k29 + m18 * l2 * l7 * u2 * u7 * k6 * k1
-            + m20 * l14 * l17 * u14 * u17 * k36 * k33);
-    out[1] = (m13 * l9 * g * k8 + m19 * l17 * g * k16 + m5 * l3 * g * k2
-        + m17 * l5 * g * k4 + m17 * l8 * g * k7 + m15 * l1 * g * k0 + m19 * l18 * g * k17
-        + m11 * l7 * g * k6 + m17 * l12 * g * k11 + m7 * l4 * g * k3 + m18 * l2 * g * k1
-        + m9 * l4 * g * k3 + m15 * l4 * g * k3 + m14 * l4 * g * k3 + m9 * l3 * g * k2
-        + m11 * l6 * g * k5)
-        + (m15 * l15 * g * k14 + m6 * l5 * g * k4 + m15 * l12 * g * k11
-            + m16 * l9 * g * k8 + m16 * l4 * g * k3 + m15 * l6 * g * k5
-            + m12 * l9 * g * k8 + m17 * l11 * g * k10 + m20 * l10 * g * k9
-            + m14 * l6 * g * k5 + m8 * l1 * g * k0 + m13 * l12 * g * k11
-            + m16 * l2 * g * k1 + m13 * l13 * g * k12 + m15 * l2 * g * k1
-            + m14 * l7 * g * k6)
-        + (m20 * l3 * g * k2 + m19 * l1 * g * k0 + m20 * l17 * g * k16 + m4 * l4 * g * k3
-            + m19 * l11 * g * k10 + m12 * l2 * g * k1 + m16 * l14 * g * k13
-            + m18 * l16 * g * k15 + m20 * l11 * g * k10 + m13 * l3 * g * k2
-            + m20 * l16 * g * k15 + m7 * l5 * g * k4 + m17 * l6 * g * k5
-            + m18 * l13 * g * k12 + m12 * l12 * g * k11 + m10 * l8 * g * k7)
-        + (m18 * l17 * g * k16 + m12 * l11 * g * k10 + m15 * l3 * g * k2
-            + m20 * l8 * g * k7 + m9 * l2 * g * k1 + m11 * l9 * g * k8 + m7 * l1 * g * k0
-            + m12 * l6 * g * k5 + m14 * l12 * g * k11 + m10 * l7 * g * k6
-            + m20 * l13 * g * k12 + m15 * l8 * g * k7 + m20 * l2 * g * k1
-            + m19 * l8 * g * k7 + m17 * l17 * g * k16 + m5 * l4 * g * k3)
-        + (m15 * l14 * g * k13 + m7 * l3 * g * k2 + m15 * l13 * g * k12
-            + m19 * l9 * g * k8 + m8 * l8 * g * k7 + m12 * l8 * g * k7
-            + m19 * l19 * g * k18 + m17 * l16 * g * k15 + m13 * l6 * g * k5
-            + m19 * l4 * g * k3 + m8 * l5 * g * k4 + m18 * l8 * g * k7
-            + m14 * l13 * g * k12 + m16 * l3 * g * k2 + m19 * l15 * g * k14
-            + m17 * l1 * g * k0)
-        + (m18 * l10 * g * k9 + m13 * l2 * g * k1 + m20 * l7 * g * k6
-            + m18 * l12 * g * k11 + m17 * l9 * g * k8 + m10 * l6 * g * k5
-            + m14 * l8 * g * k7 + m8 * l7 * g * k6 + m17 * l4 * g * k3
-            + m12 * l10 * g * k9 + m18 * l18 * g * k17 + m13 * l11 * g * k10
-            + m15 * l5 * g * k4 + m4 * l2 * g * k1 + m16 * l10 * g * k9
-            + m12 * l1 * g * k0)
-        + (m20 * l9 * g * k8 + m7 * l2 * g * k1 + m13 * l4 * g * k3 + m14 * l9 * g * k8
-            + m12 * l7 * g * k6 + m10 * l9 * g * k8 + m20 * l5 * g * k4
-            + m16 * l7 * g * k6 + m18 * l9 * g * k8 + m18 * l6 * g * k5
-            + m19 * l5 * g * k4 + m14 * l10 * g * k9 + m8 * l6 * g * k5
-            + m16 * l1 * g * k0 + m4 * l1 * g * k0 + m10 * l5 * g * k4)
-        + (m9 * l1 * g * k0 + m13 * l1 * g * k0 + m13 * l7 * g * k6 + m18 * l4 * g * k3
-            + m16 * l13 * g * k12 + m16 * l11 * g * k10 + m13 * l8 * g * k7
-            + m6 * l6 * g * k5 + m14 * l1 * g * k0 + m19 * l3 * g * k2 + m8 * l4 * g * k3
-            + m20 * l4 * g * k3 + m14 * l11 * g * k10 + m11 * l8 * g * k7
-            + m8 * l3 * g * k2 + m16 * l5 * g * k4)
-        + (m17 * l15 * g * k14 + m17 * l10 * g * k9 + m15 * l7 * g * k6
-            + m6 * l1 * g * k0 + m5 * l2 * g * k1 + m19 * l12 * g * k11
-            + m19 * l13 * g * k12 + m15 * l11 * g * k10 + m18 * l7 * g * k6
-            + m10 * l4 * g * k3 + m3 * l1 * g * k0 + m6 * l4 * g * k3 + m2 * l1 * g * k0
-            + m18 * l11 * g * k10 + m18 * l1 * g * k0 + m3 * l3 * g * k2)
-        + (m16 * l8 * g * k7 + m15 * l9 * g * k8 + m10 * l10 * g * k9 + m19 * l2 * g * k1
-            + m1 * l1 * g * k0 + m20 * l12 * g * k11 + m6 * l3 * g * k2
-            + m14 * l14 * g * k13 + m17 * l14 * g * k13 + m16 * l16 * g * k15
-            + m12 * l3 * g * k2 + m6 * l2 * g * k1 + m12 * l5 * g * k4
-            + m19 * l14 * g * k13 + m11 * l5 * g * k4 + m20 * l6 * g * k5)
-        + (m20 * l18 * g * k17 + m17 * l13 * g * k12 + m19 * l6 * g * k5
-            + m13 * l5 * g * k4 + m10 * l2 * g * k1 + m11 * l2 * g * k1
-            + m18 * l5 * g * k4 + m2 * l2 * g * k1 + m10 * l3 * g * k2 + m9 * l9 * g * k8
-            + m4 * l3 * g * k2 + m11 * l1 * g * k0 + m13 * l10 * g * k9
-            + m9 * l8 * g * k7 + m11 * l10 * g * k9 + m16 * l12 * g * k11)
-        + (m20 * l15 * g * k14 + m16 * l6 * g * k5 + m9 * l5 * g * k4 + m12 * l4 * g * k3
-            + m8 * l2 * g * k1 + m20 * l19 * g * k18 + m19 * l7 * g * k6
-            + m11 * l3 * g * k2 + m18 * l14 * g * k13 + m17 * l3 * g * k2
-            + m16 * l15 * g * k14 + m11 * l11 * g * k10 + m10 * l1 * g * k0
-            + m19 * l10 * g * k9 + m18 * l3 * g * k2 + m14 * l3 * g * k2)
-        + (m7 * l6 * g * k5 + m7 * l7 * g * k6 + m11 * l4 * g * k3 + m9 * l7 * g * k6
-            + m14 * l2 * g * k1 + m20 * l1 * g * k0 + m20 * l20 * g * k19
-            + m17 * l7 * g * k6 + m5 * l5 * g * k4 + m5 * l1 * g * k0 + m3 * l2 * g * k1
-            + m17 * l2 * g * k1 + m20 * l14 * g * k13 + m19 * l16 * g * k15
-            + m15 * l10 * g * k9 + m14 * l5 * g * k4)
-        + (m18 * l15 * g * k14 + m9 * l6 * g * k5);
+            + m18 * l7 * l16 * u7 * u16 * k20 * k7
+            + m20 * l3 * l13 * u3 * u13 * k33 * k17 + m18 * l2 * l9 * u2 * u9 * k23 * k0
+            + m16 * l8 * l12 * u8 * u12 * k30 * k36 + m15 * l1 * l3 * u1 * u3 * k17 * k8
+            + m20 * l2 * l4 * u2 * u4 * k0 * k4 + m11 * l8 * l9 * u8 * u9 * k23 * k10
+            + m20 * l8 * l9 * u8 * u9 * k14 * k36 + m10 * l8 * l10 * u8 * u10 * k10 * k26
+            + m18 * l2 * l7 * u2 * u7 * k20 * k6
+            + m20 * l14 * l17 * u14 * u17 * k22 * k5);
+    out[1] = (m13 * l9 * g * k14 + m19 * l17 * g * k18 + m5 * l3 * g * k17
+        + m17 * l5 * g * k29 + m17 * l8 * g * k36 + m15 * l1 * g * k8
+        + m19 * l18 * g * k16 + m11 * l7 * g * k20 + m17 * l12 * g * k30
+        + m7 * l4 * g * k25 + m18 * l2 * g * k6 + m9 * l4 * g * k25 + m15 * l4 * g * k25
+        + m14 * l4 * g * k25 + m9 * l3 * g * k17 + m11 * l6 * g * k9)
+        + (m15 * l15 * g * k21 + m6 * l5 * g * k29 + m15 * l12 * g * k30
+            + m16 * l9 * g * k14 + m16 * l4 * g * k25 + m15 * l6 * g * k9
+            + m12 * l9 * g * k14 + m17 * l11 * g * k13 + m20 * l10 * g * k19
+            + m14 * l6 * g * k9 + m8 * l1 * g * k8 + m13 * l12 * g * k30
+            + m16 * l2 * g * k6 + m13 * l13 * g * k33 + m15 * l2 * g * k6
+            + m14 * l7 * g * k20)
+        + (m20 * l3 * g * k17 + m19 * l1 * g * k8 + m20 * l17 * g * k18
+            + m4 * l4 * g * k25 + m19 * l11 * g * k13 + m12 * l2 * g * k6
+            + m16 * l14 * g * k15 + m18 * l16 * g * k7 + m20 * l11 * g * k13
+            + m13 * l3 * g * k17 + m20 * l16 * g * k7 + m7 * l5 * g * k29
+            + m17 * l6 * g * k9 + m18 * l13 * g * k33 + m12 * l12 * g * k30
+            + m10 * l8 * g * k36)
+        + (m18 * l17 * g * k18 + m12 * l11 * g * k13 + m15 * l3 * g * k17
+            + m20 * l8 * g * k36 + m9 * l2 * g * k6 + m11 * l9 * g * k14
+            + m7 * l1 * g * k8 + m12 * l6 * g * k9 + m14 * l12 * g * k30
+            + m10 * l7 * g * k20 + m20 * l13 * g * k33 + m15 * l8 * g * k36
+            + m20 * l2 * g * k6 + m19 * l8 * g * k36 + m17 * l17 * g * k18
+            + m5 * l4 * g * k25)
+        + (m15 * l14 * g * k15 + m7 * l3 * g * k17 + m15 * l13 * g * k33
+            + m19 * l9 * g * k14 + m8 * l8 * g * k36 + m12 * l8 * g * k36
+            + m19 * l19 * g * k39 + m17 * l16 * g * k7 + m13 * l6 * g * k9
+            + m19 * l4 * g * k25 + m8 * l5 * g * k29 + m18 * l8 * g * k36
+            + m14 * l13 * g * k33 + m16 * l3 * g * k17 + m19 * l15 * g * k21
+            + m17 * l1 * g * k8)
+        + (m18 * l10 * g * k19 + m13 * l2 * g * k6 + m20 * l7 * g * k20
+            + m18 * l12 * g * k30 + m17 * l9 * g * k14 + m10 * l6 * g * k9
+            + m14 * l8 * g * k36 + m8 * l7 * g * k20 + m17 * l4 * g * k25
+            + m12 * l10 * g * k19 + m18 * l18 * g * k16 + m13 * l11 * g * k13
+            + m15 * l5 * g * k29 + m4 * l2 * g * k6 + m16 * l10 * g * k19
+            + m12 * l1 * g * k8)
+        + (m20 * l9 * g * k14 + m7 * l2 * g * k6 + m13 * l4 * g * k25
+            + m14 * l9 * g * k14 + m12 * l7 * g * k20 + m10 * l9 * g * k14
+            + m20 * l5 * g * k29 + m16 * l7 * g * k20 + m18 * l9 * g * k14
+            + m18 * l6 * g * k9 + m19 * l5 * g * k29 + m14 * l10 * g * k19
+            + m8 * l6 * g * k9 + m16 * l1 * g * k8 + m4 * l1 * g * k8
+            + m10 * l5 * g * k29)
+        + (m9 * l1 * g * k8 + m13 * l1 * g * k8 + m13 * l7 * g * k20 + m18 * l4 * g * k25
+            + m16 * l13 * g * k33 + m16 * l11 * g * k13 + m13 * l8 * g * k36
+            + m6 * l6 * g * k9 + m14 * l1 * g * k8 + m19 * l3 * g * k17
+            + m8 * l4 * g * k25 + m20 * l4 * g * k25 + m14 * l11 * g * k13
+            + m11 * l8 * g * k36 + m8 * l3 * g * k17 + m16 * l5 * g * k29)
+        + (m17 * l15 * g * k21 + m17 * l10 * g * k19 + m15 * l7 * g * k20
+            + m6 * l1 * g * k8 + m5 * l2 * g * k6 + m19 * l12 * g * k30
+            + m19 * l13 * g * k33 + m15 * l11 * g * k13 + m18 * l7 * g * k20
+            + m10 * l4 * g * k25 + m3 * l1 * g * k8 + m6 * l4 * g * k25
+            + m2 * l1 * g * k8 + m18 * l11 * g * k13 + m18 * l1 * g * k8
+            + m3 * l3 * g * k17)
+        + (m16 * l8 * g * k36 + m15 * l9 * g * k14 + m10 * l10 * g * k19
+            + m19 * l2 * g * k6 + m1 * l1 * g * k8 + m20 * l12 * g * k30
+            + m6 * l3 * g * k17 + m14 * l14 * g * k15 + m17 * l14 * g * k15
+            + m16 * l16 * g * k7 + m12 * l3 * g * k17 + m6 * l2 * g * k6
+            + m12 * l5 * g * k29 + m19 * l14 * g * k15 + m11 * l5 * g * k29
+            + m20 * l6 * g * k9)
+        + (m20 * l18 * g * k16 + m17 * l13 * g * k33 + m19 * l6 * g * k9
+            + m13 * l5 * g * k29 + m10 * l2 * g * k6 + m11 * l2 * g * k6
+            + m18 * l5 * g * k29 + m2 * l2 * g * k6 + m10 * l3 * g * k17
+            + m9 * l9 * g * k14 + m4 * l3 * g * k17 + m11 * l1 * g * k8
+            + m13 * l10 * g * k19 + m9 * l8 * g * k36 + m11 * l10 * g * k19
+            + m16 * l12 * g * k30)
+        + (m20 * l15 * g * k21 + m16 * l6 * g * k9 + m9 * l5 * g * k29
+            + m12 * l4 * g * k25 + m8 * l2 * g * k6 + m20 * l19 * g * k39
+            + m19 * l7 * g * k20 + m11 * l3 * g * k17 + m18 * l14 * g * k15
+            + m17 * l3 * g * k17 + m16 * l15 * g * k21 + m11 * l11 * g * k13
+            + m10 * l1 * g * k8 + m19 * l10 * g * k19 + m18 * l3 * g * k17
+            + m14 * l3 * g * k17)
+        + (m7 * l6 * g * k9 + m7 * l7 * g * k20 + m11 * l4 * g * k25 + m9 * l7 * g * k20
+            + m14 * l2 * g * k6 + m20 * l1 * g * k8 + m20 * l20 * g * k35
+            + m17 * l7 * g * k20 + m5 * l5 * g * k29 + m5 * l1 * g * k8
+            + m3 * l2 * g * k6 + m17 * l2 * g * k6 + m20 * l14 * g * k15
+            + m19 * l16 * g * k7 + m15 * l10 * g * k19 + m14 * l5 * g * k29)
+        + (m18 * l15 * g * k21 + m9 * l6 * g * k9);
     check_finite(out, "energy")
 }
 

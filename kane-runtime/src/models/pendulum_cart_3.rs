@@ -121,49 +121,49 @@ pub fn linear_system(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = m1 + m2 + m3;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k1 * k0);
-    let k3 = m2 + m3;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k4 * k3);
+    let k0 = ::libm::sin(q1);
+    let k1 = m1 + m2 + m3;
+    let k2 = -(l1 * k0 * k1);
+    let k3 = ::libm::sin(q2);
+    let k4 = m2 + m3;
+    let k5 = -(l2 * k3 * k4);
     let k6 = ::libm::sin(q3);
     let k7 = -(m3 * l3 * k6);
-    let k8 = ::libm::cos(q1);
-    let k9 = ::libm::cos(q2);
-    let k10 = k4 * k8 - k9 * k1;
-    let k11 = l1 * l2 * (k9 * k8 + k4 * k1) * k3;
-    let k12 = ::libm::cos(q3);
-    let k13 = -(k12 * k1) + k6 * k8;
-    let k14 = m3 * l1 * l3 * (k6 * k1 + k12 * k8);
-    let k15 = -(k12 * k4) + k9 * k6;
-    let k16 = m3 * l2 * l3 * (k12 * k9 + k4 * k6);
+    let k8 = ::libm::cos(q2);
+    let k9 = ::libm::cos(q1);
+    let k10 = l1 * l2 * (k8 * k9 + k3 * k0) * k4;
+    let k11 = ::libm::cos(q3);
+    let k12 = m3 * l1 * l3 * (k6 * k0 + k11 * k9);
+    let k13 = m3 * l2 * l3 * (k11 * k8 + k3 * k6);
+    let k14 = k3 * k9 - k8 * k0;
+    let k15 = -(k11 * k0) + k6 * k9;
+    let k16 = -(k11 * k3) + k8 * k6;
     t_matrix[0][0] = m0 + m1 + m2 + m3;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
     t_matrix[0][3] = k7;
     t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k11;
-    t_matrix[1][3] = k14;
+    t_matrix[1][1] = l1 * l1 * k1;
+    t_matrix[1][2] = k10;
+    t_matrix[1][3] = k12;
     t_matrix[2][0] = k5;
-    t_matrix[2][1] = k11;
-    t_matrix[2][2] = l2 * l2 * k3;
-    t_matrix[2][3] = k16;
+    t_matrix[2][1] = k10;
+    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][3] = k13;
     t_matrix[3][0] = k7;
-    t_matrix[3][1] = k14;
-    t_matrix[3][2] = k16;
+    t_matrix[3][1] = k12;
+    t_matrix[3][2] = k13;
     t_matrix[3][3] = m3 * l3 * l3;
-    rhs[0] = F + m3 * l3 * u3 * u3 * k12 + m2 * l1 * u1 * u1 * k8
-        + m1 * l1 * u1 * u1 * k8 + m3 * l1 * u1 * u1 * k8 + m2 * l2 * u2 * u2 * k9
-        + m3 * l2 * u2 * u2 * k9;
+    rhs[0] = F + m3 * l3 * u3 * u3 * k11 + m2 * l1 * u1 * u1 * k9
+        + m1 * l1 * u1 * u1 * k9 + m3 * l1 * u1 * u1 * k9 + m2 * l2 * u2 * u2 * k8
+        + m3 * l2 * u2 * u2 * k8;
     rhs[1] = l1
-        * (-(m2 * g * k8) - m1 * g * k8 + m3 * l2 * u2 * u2 * k10
-            + m2 * l2 * u2 * u2 * k10 + m3 * l3 * u3 * u3 * k13 - m3 * g * k8);
+        * (-(m2 * g * k9) - m1 * g * k9 + m3 * l2 * u2 * u2 * k14
+            + m2 * l2 * u2 * u2 * k14 + m3 * l3 * u3 * u3 * k15 - m3 * g * k9);
     rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k10) - m2 * g * k9 + m3 * l3 * u3 * u3 * k15
-            - m2 * l1 * u1 * u1 * k10 - m3 * g * k9);
-    rhs[3] = -(m3 * l3 * (g * k12 + l2 * u2 * u2 * k15 + l1 * u1 * u1 * k13));
+        * (-(m3 * l1 * u1 * u1 * k14) - m2 * g * k8 + m3 * l3 * u3 * u3 * k16
+            - m2 * l1 * u1 * u1 * k14 - m3 * g * k8);
+    rhs[3] = -(m3 * l3 * (g * k11 + l2 * u2 * u2 * k16 + l1 * u1 * u1 * k15));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -420,21 +420,21 @@ pub fn energy(
     let k0 = ::libm::sin(q1);
     let k1 = ::libm::sin(q2);
     let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
+    let k3 = ::libm::cos(q3);
     let k4 = ::libm::cos(q2);
-    let k5 = ::libm::cos(q3);
+    let k5 = ::libm::cos(q1);
     out[0] = (-(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
         + m2 * l1 * l2 * u1 * u2 * k1 * k0 + m3 * l1 * l2 * u1 * u2 * k1 * k0
         - m2 * l2 * u0 * u2 * k1 + m3 * l2 * l3 * u2 * u3 * k1 * k2
         + 0.5 * m3 * l3 * l3 * u3 * u3 + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k1
         + 0.5 * m2 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k2 * k0
-        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k5 * k4
+        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k3 * k4
         + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m1 * l1 * l1 * u1 * u1
         + 0.5 * m3 * u0 * u0)
-        + (m3 * l1 * l2 * u1 * u2 * k4 * k3 + 0.5 * m0 * u0 * u0
-            + m3 * l1 * l3 * u1 * u3 * k5 * k3 + 0.5 * m1 * u0 * u0
+        + (m3 * l1 * l2 * u1 * u2 * k4 * k5 + 0.5 * m0 * u0 * u0
+            + m3 * l1 * l3 * u1 * u3 * k3 * k5 + 0.5 * m1 * u0 * u0
             - m3 * l1 * u0 * u1 * k0 + 0.5 * m3 * l1 * l1 * u1 * u1
-            + m2 * l1 * l2 * u1 * u2 * k4 * k3 - m3 * l3 * u0 * u3 * k2);
+            + m2 * l1 * l2 * u1 * u2 * k4 * k5 - m3 * l3 * u0 * u3 * k2);
     out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k2 + m1 * l1 * g * k0
         + m2 * l2 * g * k1 + m3 * l2 * g * k1;
     check_finite(out, "energy")

@@ -128,45 +128,45 @@ pub fn u_dot(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q1);
-    let k1 = r * k0;
-    let k2 = ::libm::sin(q1);
-    let k3 = r * k2;
-    let k4 = ::libm::sin(q2);
-    let k5 = 1.0 + 5.0 * k4 * k4;
-    let k6 = m * r * r;
-    let k7 = ::libm::cos(q2);
-    let k8 = u3 + 5.0 * u1 * k4;
-    let k9 = 4.0 * g * k4 + 2.0 * r * u1 * u3 * k7 + 5.0 * r * u1 * u1 * k7 * k4;
-    let k10 = (m * r * r * k4 * k2 * k2 + m * r * r * k4 * k0 * k0
-        + 0.5 * m * r * r * k4) / (0.25 * m * r * r * k5);
-    let k11 = m * r * r * u1 * u3 * k2 * k0;
-    let k12 = m * r * r * u1 * u3 * k10 * k4 * k2 * k0;
-    let k13 = m * r * r * k7 * k2 * k0;
-    let k14 = (-k13 + k13) / (1.25 * k6);
-    let k15 = m * r * r * k7 * k14 * k2 * k0;
-    let k16 = -(-(m * r * r * k10 * k4 * k0 * k0) - m * r * r * k10 * k4 * k2 * k2
-        - 0.5 * m * r * r * k10 * k4 + m * k1 * k1 + m * k3 * k3 + 0.5 * k6) - k15 + k15;
-    let k17 = -k16;
-    let k18 = -(m * r * r * u1 * u3 * k7 * k14 * k0 * k0) - 0.25 * m * r * k9 * k14
-        - (m * r * r * k2
-            * (u2 * u2 * k4 * k0 + 2.0 * u1 * u2 * k7 * k2 + u1 * u1 * k4 * k0)
-            + 0.5 * m * r * r * u1 * u2 * k7 + k11 - 0.5 * m * r * r * u2 * k10 * k7 * k8
-            - k11
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q2);
+    let k2 = u3 + 5.0 * u1 * k1;
+    let k3 = ::libm::sin(q1);
+    let k4 = ::libm::cos(q1);
+    let k5 = 1.0 + 5.0 * k1 * k1;
+    let k6 = (m * r * r * k1 * k3 * k3 + m * r * r * k1 * k4 * k4 + 0.5 * m * r * r * k1)
+        / (0.25 * m * r * r * k5);
+    let k7 = r * k4;
+    let k8 = r * k3;
+    let k9 = m * r * r;
+    let k10 = m * r * r * k0 * k3 * k4;
+    let k11 = (-k10 + k10) / (1.25 * k9);
+    let k12 = m * r * r * k0 * k11 * k3 * k4;
+    let k13 = -(-(m * r * r * k6 * k1 * k4 * k4) - m * r * r * k6 * k1 * k3 * k3
+        - 0.5 * m * r * r * k6 * k1 + m * k7 * k7 + m * k8 * k8 + 0.5 * k9) - k12 + k12;
+    let k14 = m * r * r * u1 * u3 * k1 * k3 * k13 * k4;
+    let k15 = 4.0 * g * k1 + 2.0 * r * u1 * u3 * k0 + 5.0 * r * u1 * u1 * k0 * k1;
+    let k16 = m * r * r * u1 * u3 * k3 * k4;
+    let k17 = m * r * r * u1 * u3 * k6 * k1 * k3 * k4;
+    let k18 = -(m * r * r * u1 * u3 * k0 * k11 * k4 * k4) - 0.25 * m * r * k15 * k11
+        - (m * r * r * k3
+            * (u2 * u2 * k1 * k4 + 2.0 * u1 * u2 * k0 * k3 + u1 * u1 * k1 * k4)
+            + 0.5 * m * r * r * u1 * u2 * k0 + k16 - 0.5 * m * r * r * u2 * k6 * k0 * k2
+            - k16
             - m * r * r
-                * (u1 * u1 * k4 * k2 + u2 * u2 * k4 * k2 - 2.0 * u1 * u2 * k7 * k0) * k0
-            - k12 + k12) - m * r * r * u1 * u3 * k7 * k14 * k2 * k2;
-    let k19 = m * r * r * u1 * u3 * k4 * k2 * k16 * k0;
-    let k20 = m * r * r * k7 * k18 * k2 * k0;
-    out[0] = -(-(0.5 * m * r * r * u2 * k7 * k8 * k16) + k19
-        + m * r * r * k4 * k18 * k2 * k2 + m * r * r * k4 * k18 * k0 * k0
-        + 0.5 * m * r * r * k4 * k18 - k19) / -(0.25 * m * r * r * k5 * k16);
-    out[1] = -(m * r * r * u1 * u3 * k7 * k16 * k0 * k0 + k20
-        + m * r * r * u1 * u3 * k7 * k2 * k2 * k16 - k20 + 0.25 * m * r * k9 * k16)
-        / -(1.25 * m * r * r * k16);
-    out[2] = k18 / k17;
-    out[3] = (r * k18 * k0 + r * u1 * u3 * k2 * k16) / k17;
-    out[4] = (r * k18 * k2 - r * u1 * u3 * k16 * k0) / k17;
+                * (u1 * u1 * k1 * k3 + u2 * u2 * k1 * k3 - 2.0 * u1 * u2 * k0 * k4) * k4
+            - k17 + k17) - m * r * r * u1 * u3 * k0 * k11 * k3 * k3;
+    let k19 = m * r * r * k0 * k18 * k3 * k4;
+    let k20 = -k13;
+    out[0] = -(-(0.5 * m * r * r * u2 * k0 * k2 * k13) + k14
+        + m * r * r * k1 * k18 * k3 * k3 + m * r * r * k1 * k18 * k4 * k4
+        + 0.5 * m * r * r * k1 * k18 - k14) / -(0.25 * m * r * r * k5 * k13);
+    out[1] = -(m * r * r * u1 * u3 * k0 * k13 * k4 * k4 + k19
+        + m * r * r * u1 * u3 * k0 * k3 * k3 * k13 - k19 + 0.25 * m * r * k15 * k13)
+        / -(1.25 * m * r * r * k13);
+    out[2] = k18 / k20;
+    out[3] = (r * k18 * k4 + r * u1 * u3 * k3 * k13) / k20;
+    out[4] = (r * k18 * k3 - r * u1 * u3 * k13 * k4) / k20;
     check_finite(out, "u_dot")
 }
 
@@ -210,71 +210,72 @@ pub fn constraint_forces(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q1);
-    let k1 = r * k0;
+    let k0 = ::libm::sin(q2);
+    let k1 = ::libm::cos(q2);
     let k2 = ::libm::sin(q1);
-    let k3 = r * k2;
-    let k4 = ::libm::sin(q2);
-    let k5 = 1.0 + 5.0 * k4 * k4;
-    let k6 = m * r * r;
-    let k7 = ::libm::cos(q2);
-    let k8 = u3 + 5.0 * u1 * k4;
-    let k9 = 4.0 * g * k4 + 2.0 * r * u1 * u3 * k7 + 5.0 * r * u1 * u1 * k7 * k4;
-    let k10 = u1 * u1 * k4 * k2 + u2 * u2 * k4 * k2 - 2.0 * u1 * u2 * k7 * k0;
-    let k11 = u2 * u2 * k4 * k0 + 2.0 * u1 * u2 * k7 * k2 + u1 * u1 * k4 * k0;
-    let k12 = (m * r * r * k4 * k2 * k2 + m * r * r * k4 * k0 * k0
-        + 0.5 * m * r * r * k4) / (0.25 * m * r * r * k5);
-    let k13 = m * r * r * u1 * u3 * k2 * k0;
-    let k14 = m * r * r * u1 * u3 * k12 * k4 * k2 * k0;
-    let k15 = m * r * r * k7 * k2 * k0;
-    let k16 = (-k15 + k15) / (1.25 * k6);
-    let k17 = m * r * r * k7 * k16 * k2 * k0;
-    let k18 = -(-(m * r * r * k12 * k4 * k0 * k0) - m * r * r * k12 * k4 * k2 * k2
-        - 0.5 * m * r * r * k12 * k4 + m * k1 * k1 + m * k3 * k3 + 0.5 * k6) - k17 + k17;
-    let k19 = -(m * r * r * u1 * u3 * k7 * k16 * k0 * k0) - 0.25 * m * r * k9 * k16
-        - (m * r * r * k2 * k11 + 0.5 * m * r * r * u1 * u2 * k7 + k13
-            - 0.5 * m * r * r * u2 * k12 * k7 * k8 - k13 - m * r * r * k10 * k0 - k14
-            + k14) - m * r * r * u1 * u3 * k7 * k16 * k2 * k2;
-    let k20 = m * m * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k18 * k0;
-    let k21 = m * m * m * r * r * r * r * r * k5 * k7 * k7 * k19 * k2 * k2 * k0;
-    let k22 = m * m * m * r * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k18 * k0 * k0;
-    let k23 = -(0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k2 * k18)
-        + 0.3125 * m * m * m * r * r * r * r * r * k5 * k18 * k10
-        - 0.625 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k0
-        + 0.3125 * m * m * m * r * r * r * r * r * k5 * k19 * k0
-        - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2 * k2 * k0
-        - 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k2 * k18 * k0
-            * k0 - 0.25 * k21 + 0.25 * k21 - 1.25 * k22
-        + 0.3125 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k2 * k18
-        - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k0 * k0 * k0
-        + 0.625 * m * m * m * r * r * r * r * r * u2 * k7 * k4 * k8 * k18 * k0
-        - 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k2 * k2 * k2
-            * k18 + 1.25 * k22;
-    let k24 = -(0.3125 * m * m * r * r * r * r * k5 * k18);
-    let k25 = m * m * m * r * r * r * r * r * k5 * k7 * k7 * k19 * k2 * k0 * k0;
-    let k26 = m * m * m * r * r * r * r * r * u1 * u3 * k4 * k4 * k2 * k2 * k18 * k0;
-    let k27 = 0.625 * m * m * m * r * r * r * r * r * u2 * k7 * k4 * k8 * k2 * k18
-        - 0.3125 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k18 * k0
-        - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2 * k0 * k0
-        + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k2 * k2 * k18
-            * k0
-        + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k5 * k7 * k7 * k18 * k0 * k0
-            * k0 - 0.25 * k25
-        - 0.625 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2
-        + 0.3125 * m * m * m * r * r * r * r * r * k5 * k19 * k2
-        + 0.0625 * m * m * m * r * r * r * r * k5 * k7 * k9 * k18 * k0 + 1.25 * k26
+    let k3 = ::libm::cos(q1);
+    let k4 = m * r * r * k1 * k2 * k3;
+    let k5 = m * r * r;
+    let k6 = (-k4 + k4) / (1.25 * k5);
+    let k7 = 4.0 * g * k0 + 2.0 * r * u1 * u3 * k1 + 5.0 * r * u1 * u1 * k1 * k0;
+    let k8 = u2 * u2 * k0 * k3 + 2.0 * u1 * u2 * k1 * k2 + u1 * u1 * k0 * k3;
+    let k9 = m * r * r * u1 * u3 * k2 * k3;
+    let k10 = 1.0 + 5.0 * k0 * k0;
+    let k11 = (m * r * r * k0 * k2 * k2 + m * r * r * k0 * k3 * k3
+        + 0.5 * m * r * r * k0) / (0.25 * m * r * r * k10);
+    let k12 = u3 + 5.0 * u1 * k0;
+    let k13 = u1 * u1 * k0 * k2 + u2 * u2 * k0 * k2 - 2.0 * u1 * u2 * k1 * k3;
+    let k14 = m * r * r * u1 * u3 * k11 * k0 * k2 * k3;
+    let k15 = -(m * r * r * u1 * u3 * k1 * k6 * k3 * k3) - 0.25 * m * r * k7 * k6
+        - (m * r * r * k2 * k8 + 0.5 * m * r * r * u1 * u2 * k1 + k9
+            - 0.5 * m * r * r * u2 * k11 * k1 * k12 - k9 - m * r * r * k13 * k3 - k14
+            + k14) - m * r * r * u1 * u3 * k1 * k6 * k2 * k2;
+    let k16 = r * k3;
+    let k17 = r * k2;
+    let k18 = m * r * r * k1 * k6 * k2 * k3;
+    let k19 = -(-(m * r * r * k11 * k0 * k3 * k3) - m * r * r * k11 * k0 * k2 * k2
+        - 0.5 * m * r * r * k11 * k0 + m * k16 * k16 + m * k17 * k17 + 0.5 * k5) - k18
+        + k18;
+    let k20 = m * m * r * r * r * r * u1 * u3 * k0 * k0 * k2 * k19 * k3;
+    let k21 = m * m * m * r * r * r * r * r * k10 * k1 * k1 * k15 * k2 * k2 * k3;
+    let k22 = m * m * m * r * r * r * r * r * u1 * u3 * k0 * k0 * k2 * k19 * k3 * k3;
+    let k23 = -(0.0625 * m * m * m * r * r * r * r * k10 * k1 * k7 * k2 * k19)
+        + 0.3125 * m * m * m * r * r * r * r * r * k10 * k19 * k13
+        - 0.625 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k3
+        + 0.3125 * m * m * m * r * r * r * r * r * k10 * k15 * k3
+        - 1.25 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k2 * k2 * k3
+        - 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k1 * k1 * k2 * k19 * k3
+            * k3 - 0.25 * k21 + 0.25 * k21 - 1.25 * k22
+        + 0.3125 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k2 * k19
+        - 1.25 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k3 * k3 * k3
+        + 0.625 * m * m * m * r * r * r * r * r * u2 * k1 * k0 * k12 * k19 * k3
+        - 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k1 * k1 * k2 * k2 * k2
+            * k19 + 1.25 * k22;
+    let k24 = -(0.3125 * m * m * r * r * r * r * k10 * k19);
+    let k25 = m * m * m * r * r * r * r * r * k10 * k1 * k1 * k15 * k2 * k3 * k3;
+    let k26 = m * m * m * r * r * r * r * r * u1 * u3 * k0 * k0 * k2 * k2 * k19 * k3;
+    let k27 = 0.625 * m * m * m * r * r * r * r * r * u2 * k1 * k0 * k12 * k2 * k19
+        - 0.3125 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k19 * k3
+        - 1.25 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k2 * k3 * k3
+        + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k1 * k1 * k2 * k2 * k19
+            * k3
+        + 0.25 * m * m * m * r * r * r * r * r * u1 * u3 * k10 * k1 * k1 * k19 * k3 * k3
+            * k3 - 0.25 * k25
+        - 0.625 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k2
+        + 0.3125 * m * m * m * r * r * r * r * r * k10 * k15 * k2
+        + 0.0625 * m * m * m * r * r * r * r * k10 * k1 * k7 * k19 * k3 + 1.25 * k26
         + 0.25 * k25 - 1.25 * k26
-        - 1.25 * m * m * m * r * r * r * r * r * k4 * k4 * k19 * k2 * k2 * k2
-        - 0.3125 * m * m * m * r * r * r * r * r * k5 * k18 * k11;
+        - 1.25 * m * m * m * r * r * r * r * r * k0 * k0 * k15 * k2 * k2 * k2
+        - 0.3125 * m * m * m * r * r * r * r * r * k10 * k19 * k8;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = -(0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k0 * k0
-        + 0.25 * m * m * r * r * r * r * k4 * k4 * k19 + 0.5 * k20
-        + 0.5 * m * m * r * r * r * r * k4 * k4 * k19 * k2 * k2
-        - 0.125 * m * m * r * r * r * r * k5 * k19
-        + 0.125 * m * m * r * r * r * r * u1 * u2 * k5 * k7 * k18 - 0.5 * k20
-        - 0.25 * m * m * r * r * r * r * u2 * k7 * k4 * k8 * k18)
-        / -(0.25 * m * r * r * k5 * k18);
+    out[2] = -(0.5 * m * m * r * r * r * r * k0 * k0 * k15 * k3 * k3
+        + 0.25 * m * m * r * r * r * r * k0 * k0 * k15 + 0.5 * k20
+        + 0.5 * m * m * r * r * r * r * k0 * k0 * k15 * k2 * k2
+        - 0.125 * m * m * r * r * r * r * k10 * k15
+        + 0.125 * m * m * r * r * r * r * u1 * u2 * k10 * k1 * k19 - 0.5 * k20
+        - 0.25 * m * m * r * r * r * r * u2 * k1 * k0 * k12 * k19)
+        / -(0.25 * m * r * r * k10 * k19);
     out[3] = k23 / k24;
     out[4] = k27 / k24;
     check_finite(out, "constraint_forces")
@@ -423,16 +424,16 @@ pub fn energy(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q1);
-    let k1 = ::libm::sin(q1);
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::cos(q1);
     let k2 = ::libm::sin(q2);
-    let k3 = ::libm::cos(q2);
-    out[0] = -(m * r * u2 * u5 * k3 * k0) + 0.625 * m * r * r * u2 * u2
-        + m * r * u1 * u5 * k2 * k1 + 0.625 * m * r * r * u1 * u1 * k2 * k2
-        + m * r * u2 * u4 * k3 * k1 + m * r * u1 * u4 * k2 * k0 + 0.5 * m * u5 * u5
+    let k3 = ::libm::sin(q1);
+    out[0] = -(m * r * u2 * u5 * k0 * k1) + 0.625 * m * r * r * u2 * u2
+        + m * r * u1 * u5 * k2 * k3 + 0.625 * m * r * r * u1 * u1 * k2 * k2
+        + m * r * u2 * u4 * k0 * k3 + m * r * u1 * u4 * k2 * k1 + 0.5 * m * u5 * u5
         + 0.5 * m * u4 * u4 + 0.5 * m * r * r * u1 * u3 * k2 + 0.25 * m * r * r * u3 * u3
         + 0.125 * m * r * r * u1 * u1;
-    out[1] = m * r * g * k3;
+    out[1] = m * r * g * k0;
     check_finite(out, "energy")
 }
 
@@ -530,172 +531,173 @@ fn linearize_jacobians(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q1);
-    let k1 = r * k0;
-    let k2 = ::libm::sin(q1);
-    let k3 = r * k2;
-    let k4 = ::libm::sin(q2);
-    let k5 = 1.0 + 5.0 * k4 * k4;
-    let k6 = 0.25 * m * r * r * k5;
-    let k7 = m * r * r;
-    let k8 = 1.25 * k7;
-    let k9 = ::libm::cos(q2);
-    let k10 = u3 + 5.0 * u1 * k4;
-    let k11 = 4.0 * g * k4 + 2.0 * r * u1 * u3 * k9 + 5.0 * r * u1 * u1 * k9 * k4;
-    let k12 = u1 * u2 * k9 * k0;
-    let k13 = u1 * u1 * k4 * k2;
-    let k14 = u2 * u2 * k4 * k2;
-    let k15 = k13 + k14 - 2.0 * k12;
-    let k16 = u2 * u2 * k4 * k0 + 2.0 * u1 * u2 * k9 * k2 + u1 * u1 * k4 * k0;
-    let k17 = (m * r * r * k4 * k2 * k2 + m * r * r * k4 * k0 * k0
-        + 0.5 * m * r * r * k4) / k6;
-    let k18 = m * r * r * u1 * u3 * k2 * k0;
-    let k19 = m * r * r * u1 * u3 * k17 * k4 * k2 * k0;
-    let k20 = m * r * r * k9 * k2 * k0;
-    let k21 = (-k20 + k20) / k8;
-    let k22 = m * r * r * k9 * k21 * k2 * k0;
-    let k23 = -(-(m * r * r * k17 * k4 * k0 * k0) - m * r * r * k17 * k4 * k2 * k2
-        - 0.5 * m * r * r * k17 * k4 + m * k1 * k1 + m * k3 * k3 + 0.5 * k7) - k22 + k22;
+    let k0 = ::libm::cos(q2);
+    let k1 = ::libm::sin(q1);
+    let k2 = ::libm::cos(q1);
+    let k3 = m * r * r * k0 * k1 * k2;
+    let k4 = m * r * r;
+    let k5 = 1.25 * k4;
+    let k6 = (-k3 + k3) / k5;
+    let k7 = m * r * r * k0 * k6 * k2 * k2;
+    let k8 = -(m * r * r * k0 * k6 * k1 * k1);
+    let k9 = m * r * r * k0 * k1 * k1;
+    let k10 = -k9;
+    let k11 = m * r * r * k0 * k2 * k2;
+    let k12 = (k10 - (k10 + k11) + k11) / k5;
+    let k13 = m * r * r * k0 * k1 * k12 * k2;
+    let k14 = ::libm::sin(q2);
+    let k15 = m * r * r * k14 * k1 * k2;
+    let k16 = -k15;
+    let k17 = 1.0 + 5.0 * k14 * k14;
+    let k18 = 0.25 * m * r * r * k17;
+    let k19 = (k15 + k15 + k16 + k16) / k18;
+    let k20 = (m * r * r * k14 * k1 * k1 + m * r * r * k14 * k2 * k2
+        + 0.5 * m * r * r * k14) / k18;
+    let k21 = m * r * r * k20 * k14 * k1 * k2;
+    let k22 = -k21;
+    let k23 = m * r * r * k1 * k2;
     let k24 = -k23;
-    let k25 = -(m * r * r * u1 * u3 * k9 * k21 * k0 * k0) - 0.25 * m * r * k11 * k21
-        - (m * r * r * k2 * k16 + 0.5 * m * r * r * u1 * u2 * k9 + k18
-            - 0.5 * m * r * r * u2 * k17 * k9 * k10 - k18 - m * r * r * k15 * k0 - k19
-            + k19) - m * r * r * u1 * u3 * k9 * k21 * k2 * k2;
-    let k26 = -(0.25 * m * r * r * k5 * k23);
-    let k27 = m * r * r * u1 * u3 * k4 * k2 * k23 * k0;
-    let k28 = -(-(0.5 * m * r * r * u2 * k9 * k10 * k23) + k27
-        + m * r * r * k4 * k25 * k2 * k2 + m * r * r * k4 * k25 * k0 * k0
-        + 0.5 * m * r * r * k4 * k25 - k27) / k26;
-    let k29 = m * r * r * k9 * k25 * k2 * k0;
-    let k30 = -(1.25 * m * r * r * k23);
-    let k31 = -(m * r * r * u1 * u3 * k9 * k23 * k0 * k0 + k29
-        + m * r * r * u1 * u3 * k9 * k2 * k2 * k23 - k29 + 0.25 * m * r * k11 * k23)
-        / k30;
-    let k32 = k25 / k24;
-    let k33 = r * k25 * k0;
-    let k34 = r * u1 * u3 * k2 * k23;
-    let k35 = (k33 + k34) / k24;
-    let k36 = r * k25 * k2;
-    let k37 = r * u1 * u3 * k23 * k0;
-    let k38 = (k36 - k37) / k24;
-    let k39 = m * r * r * k4 * k2 * k0;
-    let k40 = -k39;
-    let k41 = (k39 + k39 + k40 + k40) / k6;
-    let k42 = m * r * r * k2 * k0;
-    let k43 = -k42;
-    let k44 = m * r * r * k17 * k4 * k2 * k0;
-    let k45 = -k44;
-    let k46 = m * r * r * u1 * u3 * k0 * k0;
-    let k47 = -(m * r * r * u1 * u3 * k2 * k2);
-    let k48 = m * r * r * k16 * k0;
-    let k49 = m * r * r * u1 * u3 * k41 * k4 * k2 * k0;
-    let k50 = m * r * r * u1 * u3 * k17 * k4 * k0 * k0;
-    let k51 = -(m * r * r * u1 * u3 * k17 * k4 * k2 * k2);
-    let k52 = -(-(k50 + k51 + k49) + k50 + k48 - 0.5 * m * r * r * u2 * k9 * k41 * k10
-        + k51 + k47 + m * r * r * (2.0 * k12 - k13 - k14) * k2 + k46 - (k47 + k46)
-        - (k48 - m * r * r * k2 * k15) + k49);
-    let k53 = m * r * r * k9 * k0 * k0;
-    let k54 = m * r * r * k9 * k2 * k2;
-    let k55 = -k54;
-    let k56 = (k55 - (k55 + k53) + k53) / k8;
-    let k57 = m * r * r * k9 * k2 * k56 * k0;
-    let k58 = m * r * r * k9 * k21 * k0 * k0;
-    let k59 = -(m * r * r * k9 * k21 * k2 * k2);
-    let k60 = k58 + k59 + k57 - (k58 + k59 + k57)
-        - (-(0.5 * m * r * r * k41 * k4) - (m * r * r * k41 * k4 * k0 * k0 + k45 + k45)
-            + k42 + k42 - (k44 + k44 + m * r * r * k41 * k4 * k2 * k2) + k43 + k43);
-    let k61 = m * r * r * u1 * u3 * k9 * k21 * k2 * k0;
-    let k62 = -(m * r * r * u1 * u3 * k9 * k2 * k2 * k56 + k61 + k61);
-    let k63 = -k61;
-    let k64 = -(m * r * r * u1 * u3 * k9 * k56 * k0 * k0 + k63 + k63);
-    let k65 = -(0.25 * m * r * k11 * k56);
-    let k66 = k64 + k65 + k62 + k52;
-    let k67 = m * r * r * k4 * k25 * k2 * k0;
-    let k68 = -k67;
-    let k69 = m * r * r * u1 * u3 * k4 * k23 * k0 * k0;
-    let k70 = m * r * r * u1 * u3 * k60 * k4 * k2 * k0;
-    let k71 = -(m * r * r * u1 * u3 * k4 * k2 * k2 * k23);
-    let k72 = (-(-(0.5 * m * r * r * u2 * k9 * k60 * k10) + k68 + k68 + k71 + k67 + k67
-        + m * r * r * k4 * k66 * k2 * k2 + k69 + k70 - (k71 + k69 + k70)
-        + 0.5 * m * r * r * k4 * k66 + m * r * r * k4 * k66 * k0 * k0)
-        + 0.25 * m * r * r * k5 * k60 * k28) / k26;
-    let k73 = m * r * r * k9 * k66 * k2 * k0;
-    let k74 = m * r * r * k9 * k25 * k0 * k0;
-    let k75 = m * r * r * k9 * k25 * k2 * k2;
-    let k76 = -k75;
-    let k77 = m * r * r * u1 * u3 * k9 * k2 * k23 * k0;
-    let k78 = -k77;
-    let k79 = (-(k76 + m * r * r * u1 * u3 * k9 * k60 * k0 * k0 + k77 + k77
-        + 0.25 * m * r * k60 * k11 - (k76 + k74 + k73) + k74
-        + m * r * r * u1 * u3 * k9 * k60 * k2 * k2 + k73 + k78 + k78)
-        + 1.25 * m * r * r * k31 * k60) / k30;
-    let k80 = k9 * k4;
-    let k81 = k80 + k80;
-    let k82 = 5.0 * (r * u1 * u1 * k9 * k9 - r * u1 * u1 * k4 * k4) + 4.0 * g * k9
-        - 2.0 * r * u1 * u3 * k4;
-    let k83 = (k54 - 1.25 * m * r * r * k17 * k81 + k53 + 0.5 * m * r * r * k9) / k6;
-    let k84 = m * r * r * u1 * u3 * k83 * k4 * k2 * k0;
-    let k85 = m * r * r * u1 * u3 * k17 * k9 * k2 * k0;
-    let k86 = -(k85 + k84
-        + m * r * r * k2
-            * (u1 * u1 * k9 * k0 - 2.0 * u1 * u2 * k4 * k2 + u2 * u2 * k9 * k0)
-        - (k85 + k84)
+    let k25 = k7 + k8 + k13 - (k7 + k8 + k13)
+        - (-(0.5 * m * r * r * k19 * k14) - (m * r * r * k19 * k14 * k2 * k2 + k22 + k22)
+            + k23 + k23 - (k21 + k21 + m * r * r * k19 * k14 * k1 * k1) + k24 + k24);
+    let k26 = u3 + 5.0 * u1 * k14;
+    let k27 = 4.0 * g * k14 + 2.0 * r * u1 * u3 * k0 + 5.0 * r * u1 * u1 * k0 * k14;
+    let k28 = u2 * u2 * k14 * k2 + 2.0 * u1 * u2 * k0 * k1 + u1 * u1 * k14 * k2;
+    let k29 = m * r * r * u1 * u3 * k1 * k2;
+    let k30 = u1 * u1 * k14 * k1;
+    let k31 = u2 * u2 * k14 * k1;
+    let k32 = u1 * u2 * k0 * k2;
+    let k33 = k30 + k31 - 2.0 * k32;
+    let k34 = m * r * r * u1 * u3 * k20 * k14 * k1 * k2;
+    let k35 = -(m * r * r * u1 * u3 * k0 * k6 * k2 * k2) - 0.25 * m * r * k27 * k6
+        - (m * r * r * k1 * k28 + 0.5 * m * r * r * u1 * u2 * k0 + k29
+            - 0.5 * m * r * r * u2 * k20 * k0 * k26 - k29 - m * r * r * k33 * k2 - k34
+            + k34) - m * r * r * u1 * u3 * k0 * k6 * k1 * k1;
+    let k36 = m * r * r * k14 * k35 * k1 * k2;
+    let k37 = -k36;
+    let k38 = r * k2;
+    let k39 = r * k1;
+    let k40 = m * r * r * k0 * k6 * k1 * k2;
+    let k41 = -(-(m * r * r * k20 * k14 * k2 * k2) - m * r * r * k20 * k14 * k1 * k1
+        - 0.5 * m * r * r * k20 * k14 + m * k38 * k38 + m * k39 * k39 + 0.5 * k4) - k40
+        + k40;
+    let k42 = -(m * r * r * u1 * u3 * k14 * k1 * k1 * k41);
+    let k43 = m * r * r * u1 * u3 * k0 * k6 * k1 * k2;
+    let k44 = -k43;
+    let k45 = -(m * r * r * u1 * u3 * k0 * k12 * k2 * k2 + k44 + k44);
+    let k46 = -(0.25 * m * r * k27 * k12);
+    let k47 = -(m * r * r * u1 * u3 * k0 * k1 * k1 * k12 + k43 + k43);
+    let k48 = m * r * r * u1 * u3 * k20 * k14 * k2 * k2;
+    let k49 = -(m * r * r * u1 * u3 * k20 * k14 * k1 * k1);
+    let k50 = m * r * r * u1 * u3 * k19 * k14 * k1 * k2;
+    let k51 = m * r * r * k28 * k2;
+    let k52 = -(m * r * r * u1 * u3 * k1 * k1);
+    let k53 = m * r * r * u1 * u3 * k2 * k2;
+    let k54 = -(-(k48 + k49 + k50) + k48 + k51 - 0.5 * m * r * r * u2 * k0 * k19 * k26
+        + k49 + k52 + m * r * r * (2.0 * k32 - k30 - k31) * k1 + k53 - (k52 + k53)
+        - (k51 - m * r * r * k1 * k33) + k50);
+    let k55 = k45 + k46 + k47 + k54;
+    let k56 = m * r * r * u1 * u3 * k14 * k41 * k2 * k2;
+    let k57 = m * r * r * u1 * u3 * k25 * k14 * k1 * k2;
+    let k58 = m * r * r * u1 * u3 * k14 * k1 * k41 * k2;
+    let k59 = -(0.25 * m * r * r * k17 * k41);
+    let k60 = -(-(0.5 * m * r * r * u2 * k0 * k26 * k41) + k58
+        + m * r * r * k14 * k35 * k1 * k1 + m * r * r * k14 * k35 * k2 * k2
+        + 0.5 * m * r * r * k14 * k35 - k58) / k59;
+    let k61 = (-(-(0.5 * m * r * r * u2 * k0 * k25 * k26) + k37 + k37 + k42 + k36 + k36
+        + m * r * r * k14 * k55 * k1 * k1 + k56 + k57 - (k42 + k56 + k57)
+        + 0.5 * m * r * r * k14 * k55 + m * r * r * k14 * k55 * k2 * k2)
+        + 0.25 * m * r * r * k17 * k25 * k60) / k59;
+    let k62 = -(m * r * r * k14 * k6 * k1 * k2);
+    let k63 = (k15 + k16) / k5;
+    let k64 = m * r * r * k0 * k63 * k1 * k2;
+    let k65 = k0 * k14;
+    let k66 = k65 + k65;
+    let k67 = (k9 - 1.25 * m * r * r * k20 * k66 + k11 + 0.5 * m * r * r * k0) / k18;
+    let k68 = -(k62 + k64)
+        - (-(0.5 * (m * r * r * k67 * k14 + m * r * r * k20 * k0))
+            - (m * r * r * k20 * k0 * k1 * k1 + m * r * r * k67 * k14 * k1 * k1)
+            - (m * r * r * k67 * k14 * k2 * k2 + m * r * r * k20 * k0 * k2 * k2)) + k62
+        + k64;
+    let k69 = m * r * r * u1 * u3 * k0 * k1 * k41 * k2;
+    let k70 = m * r * r * k0 * k35 * k1 * k1;
+    let k71 = m * r * r * k0 * k35 * k2 * k2;
+    let k72 = m * r * r * u1 * u3 * k14 * k68 * k1 * k2;
+    let k73 = m * r * r * u1 * u3 * k20 * k0 * k1 * k2;
+    let k74 = m * r * r * u1 * u3 * k67 * k14 * k1 * k2;
+    let k75 = -(k73 + k74
+        + m * r * r * k1
+            * (u1 * u1 * k0 * k2 - 2.0 * u1 * u2 * k14 * k1 + u2 * u2 * k0 * k2)
+        - (k73 + k74)
         - 0.5
-            * (5.0 * m * r * r * u1 * u2 * k17 * k9 * k9
-                + m * r * r * u2 * k9 * k83 * k10 - m * r * r * u2 * k17 * k4 * k10)
-        - m * r * r * (2.0 * u1 * u2 * k4 * k0 + u2 * u2 * k9 * k2 + u1 * u1 * k9 * k2)
-            * k0 - 0.5 * m * r * r * u1 * u2 * k4);
-    let k87 = (k39 + k40) / k8;
-    let k88 = -(m * r * r * k4 * k21 * k2 * k0);
-    let k89 = m * r * r * k9 * k87 * k2 * k0;
-    let k90 = -(k88 + k89)
-        - (-(0.5 * (m * r * r * k83 * k4 + m * r * r * k17 * k9))
-            - (m * r * r * k17 * k9 * k2 * k2 + m * r * r * k83 * k4 * k2 * k2)
-            - (m * r * r * k83 * k4 * k0 * k0 + m * r * r * k17 * k9 * k0 * k0)) + k88
-        + k89;
-    let k91 = -(-(m * r * r * u1 * u3 * k4 * k21 * k2 * k2)
-        + m * r * r * u1 * u3 * k9 * k87 * k2 * k2);
-    let k92 = -(-(m * r * r * u1 * u3 * k4 * k21 * k0 * k0)
-        + m * r * r * u1 * u3 * k9 * k87 * k0 * k0);
-    let k93 = -(0.25 * (m * r * k21 * k82 + m * r * k11 * k87));
-    let k94 = k86 + k92 + k91 + k93;
-    let k95 = m * r * r * u1 * u3 * k4 * k90 * k2 * k0;
-    let k96 = 0.25 * k28 * (m * r * r * k5 * k90 + 5.0 * m * r * r * k81 * k23)
-        - (k77 + k75 + k74 - (k77 + k95)
-            + 0.5 * (m * r * r * k9 * k25 + m * r * r * k4 * k94)
+            * (5.0 * m * r * r * u1 * u2 * k20 * k0 * k0
+                + m * r * r * u2 * k0 * k67 * k26 - m * r * r * u2 * k20 * k14 * k26)
+        - m * r * r * (2.0 * u1 * u2 * k14 * k2 + u2 * u2 * k0 * k1 + u1 * u1 * k0 * k1)
+            * k2 - 0.5 * m * r * r * u1 * u2 * k14);
+    let k76 = -(-(m * r * r * u1 * u3 * k14 * k6 * k2 * k2)
+        + m * r * r * u1 * u3 * k0 * k63 * k2 * k2);
+    let k77 = -(-(m * r * r * u1 * u3 * k14 * k6 * k1 * k1)
+        + m * r * r * u1 * u3 * k0 * k63 * k1 * k1);
+    let k78 = 5.0 * (r * u1 * u1 * k0 * k0 - r * u1 * u1 * k14 * k14) + 4.0 * g * k0
+        - 2.0 * r * u1 * u3 * k14;
+    let k79 = -(0.25 * (m * r * k6 * k78 + m * r * k27 * k63));
+    let k80 = k75 + k76 + k77 + k79;
+    let k81 = 0.25 * k60 * (m * r * r * k17 * k68 + 5.0 * m * r * r * k66 * k41)
+        - (k69 + k70 + k71 - (k69 + k72)
+            + 0.5 * (m * r * r * k0 * k35 + m * r * r * k14 * k80)
             - 0.5
-                * (m * r * r * u2 * k9 * k10 * k90
-                    + 5.0 * m * r * r * u1 * u2 * k9 * k9 * k23
-                    - m * r * r * u2 * k4 * k10 * k23) + k95
-            + m * r * r * k4 * k2 * k2 * k94 + m * r * r * k4 * k0 * k0 * k94);
-    let k97 = m * r * r * k9 * k2 * k0 * k94;
-    let k98 = r * u1 * k9 * k4;
-    let k99 = 2.0 * r * u3 * k9 + 5.0 * (k98 + k98);
-    let k100 = u1 * k4 * k2;
-    let k101 = u1 * k4 * k0;
-    let k102 = m * r * r * u3 * k2 * k0;
-    let k103 = m * r * r * u3 * k17 * k4 * k2 * k0;
-    let k104 = -(k102 + k103 - k103 - 2.5 * m * r * r * u2 * k17 * k9 * k4
-        - m * r * r * (k100 + k100 - 2.0 * u2 * k9 * k0) * k0 - k102
-        + m * r * r * k2 * (k101 + k101 + 2.0 * u2 * k9 * k2)
-        + 0.5 * m * r * r * u2 * k9) - m * r * r * u3 * k9 * k21 * k2 * k2
-        - 0.25 * m * r * k99 * k21 - m * r * r * u3 * k9 * k21 * k0 * k0;
-    let k105 = m * r * r * u3 * k4 * k2 * k23 * k0;
-    let k106 = m * r * r * k9 * k104 * k2 * k0;
-    let k107 = u2 * k4 * k2;
-    let k108 = u2 * k4 * k0;
-    let k109 = 0.5 * m * r * r * u1 * k9
-        - m * r * r * (-(2.0 * u1 * k9 * k0) + k107 + k107) * k0
-        + m * r * r * (2.0 * u1 * k9 * k2 + k108 + k108) * k2
-        - 0.5 * m * r * r * k17 * k9 * k10;
-    let k110 = m * r * r * k9 * k109 * k2 * k0;
-    let k111 = m * r * r * u1 * k2 * k0;
-    let k112 = m * r * r * u1 * k17 * k4 * k2 * k0;
-    let k113 = -(m * r * r * u1 * k9 * k21 * k0 * k0) - 0.5 * m * r * r * u1 * k9 * k21
-        - (k111 - k112 + k112 - k111 - 0.5 * m * r * r * u2 * k17 * k9)
-        - m * r * r * u1 * k9 * k21 * k2 * k2;
-    let k114 = m * r * r * u1 * k4 * k2 * k23 * k0;
-    let k115 = m * r * r * k9 * k113 * k2 * k0;
+                * (m * r * r * u2 * k0 * k26 * k68
+                    + 5.0 * m * r * r * u1 * u2 * k0 * k0 * k41
+                    - m * r * r * u2 * k14 * k26 * k41) + k72
+            + m * r * r * k14 * k1 * k1 * k80 + m * r * r * k14 * k2 * k2 * k80);
+    let k82 = m * r * r * u3 * k1 * k2;
+    let k83 = m * r * r * u3 * k20 * k14 * k1 * k2;
+    let k84 = u1 * k14 * k1;
+    let k85 = u1 * k14 * k2;
+    let k86 = r * u1 * k0 * k14;
+    let k87 = 2.0 * r * u3 * k0 + 5.0 * (k86 + k86);
+    let k88 = -(k82 + k83 - k83 - 2.5 * m * r * r * u2 * k20 * k0 * k14
+        - m * r * r * (k84 + k84 - 2.0 * u2 * k0 * k2) * k2 - k82
+        + m * r * r * k1 * (k85 + k85 + 2.0 * u2 * k0 * k1) + 0.5 * m * r * r * u2 * k0)
+        - m * r * r * u3 * k0 * k6 * k1 * k1 - 0.25 * m * r * k87 * k6
+        - m * r * r * u3 * k0 * k6 * k2 * k2;
+    let k89 = m * r * r * u3 * k14 * k1 * k41 * k2;
+    let k90 = u2 * k14 * k1;
+    let k91 = u2 * k14 * k2;
+    let k92 = 0.5 * m * r * r * u1 * k0
+        - m * r * r * (-(2.0 * u1 * k0 * k2) + k90 + k90) * k2
+        + m * r * r * (2.0 * u1 * k0 * k1 + k91 + k91) * k1
+        - 0.5 * m * r * r * k20 * k0 * k26;
+    let k93 = m * r * r * u1 * k1 * k2;
+    let k94 = m * r * r * u1 * k20 * k14 * k1 * k2;
+    let k95 = -(m * r * r * u1 * k0 * k6 * k2 * k2) - 0.5 * m * r * r * u1 * k0 * k6
+        - (k93 - k94 + k94 - k93 - 0.5 * m * r * r * u2 * k20 * k0)
+        - m * r * r * u1 * k0 * k6 * k1 * k1;
+    let k96 = m * r * r * u1 * k14 * k1 * k41 * k2;
+    let k97 = -k70;
+    let k98 = m * r * r * k0 * k55 * k1 * k2;
+    let k99 = -k69;
+    let k100 = m * r * r * k0 * k35 * k1 * k2;
+    let k101 = -(1.25 * m * r * r * k41);
+    let k102 = -(m * r * r * u1 * u3 * k0 * k41 * k2 * k2 + k100
+        + m * r * r * u1 * u3 * k0 * k1 * k1 * k41 - k100 + 0.25 * m * r * k27 * k41)
+        / k101;
+    let k103 = (-(k97 + m * r * r * u1 * u3 * k0 * k25 * k2 * k2 + k69 + k69
+        + 0.25 * m * r * k25 * k27 - (k97 + k71 + k98) + k71
+        + m * r * r * u1 * u3 * k0 * k25 * k1 * k1 + k98 + k99 + k99)
+        + 1.25 * m * r * r * k102 * k25) / k101;
+    let k104 = m * r * r * k0 * k1 * k2 * k80;
+    let k105 = m * r * r * k0 * k88 * k1 * k2;
+    let k106 = m * r * r * k0 * k92 * k1 * k2;
+    let k107 = m * r * r * k0 * k95 * k1 * k2;
+    let k108 = -k41;
+    let k109 = k35 / k108;
+    let k110 = r * u1 * u3 * k41 * k2;
+    let k111 = r * k35 * k1;
+    let k112 = r * k35 * k2;
+    let k113 = r * u1 * u3 * k1 * k41;
+    let k114 = (k112 + k113) / k108;
+    let k115 = (k111 - k110) / k108;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -746,85 +748,86 @@ fn linearize_jacobians(
     out[47] = 0.0;
     out[48] = 0.0;
     out[49] = 1.0;
-    out[50] = k72;
-    out[51] = k96 / k26;
+    out[50] = k61;
+    out[51] = k81 / k59;
     out[52] = 0.0;
     out[53] = 0.0;
     out[54] = 0.0;
-    out[55] = -(m * r * r * k4 * k104 * k0 * k0 + k105 + 0.5 * m * r * r * k4 * k104
-        + m * r * r * k4 * k104 * k2 * k2 - k105 - 2.5 * m * r * r * u2 * k9 * k4 * k23)
-        / k26;
-    out[56] = -(-(0.5 * m * r * r * k109 * k4) - 0.5 * m * r * r * k9 * k10 * k23
-        - m * r * r * k109 * k4 * k2 * k2 - m * r * r * k109 * k4 * k0 * k0) / k26;
-    out[57] = -(m * r * r * k4 * k113 * k2 * k2 - 0.5 * m * r * r * u2 * k9 * k23
-        + m * r * r * k4 * k113 * k0 * k0 - k114 + k114 + 0.5 * m * r * r * k4 * k113)
-        / k26;
+    out[55] = -(m * r * r * k14 * k88 * k2 * k2 + k89 + 0.5 * m * r * r * k14 * k88
+        + m * r * r * k14 * k88 * k1 * k1 - k89 - 2.5 * m * r * r * u2 * k0 * k14 * k41)
+        / k59;
+    out[56] = -(-(0.5 * m * r * r * k92 * k14) - 0.5 * m * r * r * k0 * k26 * k41
+        - m * r * r * k92 * k14 * k1 * k1 - m * r * r * k92 * k14 * k2 * k2) / k59;
+    out[57] = -(m * r * r * k14 * k95 * k1 * k1 - 0.5 * m * r * r * u2 * k0 * k41
+        + m * r * r * k14 * k95 * k2 * k2 - k96 + k96 + 0.5 * m * r * r * k14 * k95)
+        / k59;
     out[58] = 0.0;
     out[59] = 0.0;
-    out[60] = k79;
-    out[61] = (-(k68 + m * r * r * u1 * u3 * k9 * k90 * k0 * k0 + k71
-        + 0.25 * (m * r * k23 * k82 + m * r * k11 * k90) + k97 - (k68 + k97)
-        + m * r * r * u1 * u3 * k9 * k90 * k2 * k2 - k69) + 1.25 * m * r * r * k31 * k90)
-        / k30;
+    out[60] = k103;
+    out[61] = (-(k37 + m * r * r * u1 * u3 * k0 * k68 * k2 * k2 + k42
+        + 0.25 * (m * r * k41 * k78 + m * r * k27 * k68) + k104 - (k37 + k104)
+        + m * r * r * u1 * u3 * k0 * k68 * k1 * k1 - k56)
+        + 1.25 * m * r * r * k102 * k68) / k101;
     out[62] = 0.0;
     out[63] = 0.0;
     out[64] = 0.0;
-    out[65] = -(0.25 * m * r * k99 * k23 - k106 + m * r * r * u3 * k9 * k23 * k0 * k0
-        + k106 + m * r * r * u3 * k9 * k2 * k2 * k23) / k30;
-    out[66] = -(-k110 + k110) / k30;
-    out[67] = -(-k115 + 0.5 * m * r * r * u1 * k9 * k23 + k115
-        + m * r * r * u1 * k9 * k23 * k0 * k0 + m * r * r * u1 * k9 * k2 * k2 * k23)
-        / k30;
+    out[65] = -(0.25 * m * r * k87 * k41 - k105 + m * r * r * u3 * k0 * k41 * k2 * k2
+        + k105 + m * r * r * u3 * k0 * k1 * k1 * k41) / k101;
+    out[66] = -(-k106 + k106) / k101;
+    out[67] = -(-k107 + 0.5 * m * r * r * u1 * k0 * k41 + k107
+        + m * r * r * u1 * k0 * k41 * k2 * k2 + m * r * r * u1 * k0 * k1 * k1 * k41)
+        / k101;
     out[68] = 0.0;
     out[69] = 0.0;
-    out[70] = (k64 + k65 + k62 + k60 * k32 + k52) / k24;
-    out[71] = (k86 + k92 + k91 + k90 * k32 + k93) / k24;
+    out[70] = (k45 + k46 + k47 + k25 * k109 + k54) / k108;
+    out[71] = (k75 + k76 + k77 + k68 * k109 + k79) / k108;
     out[72] = 0.0;
     out[73] = 0.0;
     out[74] = 0.0;
-    out[75] = k104 / k24;
-    out[76] = -k109 / k24;
-    out[77] = k113 / k24;
+    out[75] = k88 / k108;
+    out[76] = -k92 / k108;
+    out[77] = k95 / k108;
     out[78] = 0.0;
     out[79] = 0.0;
-    out[80] = (k37 - k36 + k60 * k35 + r * k66 * k0 + r * u1 * u3 * k60 * k2) / k24;
-    out[81] = (k90 * k35 + r * u1 * u3 * k90 * k2 + r * k0 * k94) / k24;
+    out[80] = (k110 - k111 + k25 * k114 + r * k55 * k2 + r * u1 * u3 * k25 * k1) / k108;
+    out[81] = (k68 * k114 + r * u1 * u3 * k68 * k1 + r * k2 * k80) / k108;
     out[82] = 0.0;
     out[83] = 0.0;
     out[84] = 0.0;
-    out[85] = (r * u3 * k2 * k23 + r * k104 * k0) / k24;
-    out[86] = -(r * k109 * k0) / k24;
-    out[87] = (r * u1 * k2 * k23 + r * k113 * k0) / k24;
+    out[85] = (r * u3 * k1 * k41 + r * k88 * k2) / k108;
+    out[86] = -(r * k92 * k2) / k108;
+    out[87] = (r * u1 * k1 * k41 + r * k95 * k2) / k108;
     out[88] = 0.0;
     out[89] = 0.0;
-    out[90] = (k33 - (r * u1 * u3 * k60 * k0 - k34) + r * k66 * k2 + k60 * k38) / k24;
-    out[91] = (k90 * k38 - r * u1 * u3 * k90 * k0 + r * k2 * k94) / k24;
+    out[90] = (k112 - (r * u1 * u3 * k25 * k2 - k113) + r * k55 * k1 + k25 * k115)
+        / k108;
+    out[91] = (k68 * k115 - r * u1 * u3 * k68 * k2 + r * k1 * k80) / k108;
     out[92] = 0.0;
     out[93] = 0.0;
     out[94] = 0.0;
-    out[95] = (-(r * u3 * k23 * k0) + r * k104 * k2) / k24;
-    out[96] = -(r * k109 * k2) / k24;
-    out[97] = (r * k113 * k2 - r * u1 * k23 * k0) / k24;
+    out[95] = (-(r * u3 * k41 * k2) + r * k88 * k1) / k108;
+    out[96] = -(r * k92 * k1) / k108;
+    out[97] = (r * k95 * k1 - r * u1 * k41 * k2) / k108;
     out[98] = 0.0;
     out[99] = 0.0;
-    out[100] = r * u3 * k2;
+    out[100] = r * u3 * k1;
     out[101] = 0.0;
     out[102] = 0.0;
     out[103] = 0.0;
     out[104] = 0.0;
     out[105] = 0.0;
     out[106] = 0.0;
-    out[107] = -k1;
+    out[107] = -k38;
     out[108] = 1.0;
     out[109] = 0.0;
-    out[110] = -(r * u3 * k0);
+    out[110] = -(r * u3 * k2);
     out[111] = 0.0;
     out[112] = 0.0;
     out[113] = 0.0;
     out[114] = 0.0;
     out[115] = 0.0;
     out[116] = 0.0;
-    out[117] = -k3;
+    out[117] = -k39;
     out[118] = 0.0;
     out[119] = 1.0;
 }
