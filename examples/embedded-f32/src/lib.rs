@@ -6,6 +6,18 @@
 pub mod paper_ex2 {
     include!(concat!(env!("OUT_DIR"), "/paper_ex2.rs"));
 }
+/// Example 3 in `f32` (for the accuracy table).
+pub mod paper_ex3 {
+    include!(concat!(env!("OUT_DIR"), "/paper_ex3.rs"));
+}
+/// The double pendulum on a cart in `f32` (for the accuracy table).
+pub mod pendulum_cart_2 {
+    include!(concat!(env!("OUT_DIR"), "/pendulum_cart_2.rs"));
+}
+/// The 5-link chain in `f32` (for the accuracy table; LDL^T solve).
+pub mod pendulum_cart_5 {
+    include!(concat!(env!("OUT_DIR"), "/pendulum_cart_5.rs"));
+}
 
 #[cfg(test)]
 mod tests {
@@ -28,5 +40,77 @@ mod tests {
             let rel = ((out[i] as f64) - ref64[i]).abs() / ref64[i].abs().max(1e-3);
             assert!(rel < 1e-5, "u{}': f32 {} vs f64 {} (rel {rel:e})", i + 1, out[i], ref64[i]);
         }
+    }
+
+    /// Rounding of the f32 code in f32 ulps (2^-23 ~ 1.2e-7), norm-wise on u', over 200 random
+    /// states per model. The reference is the f64 model evaluated at the same (f32-rounded)
+    /// inputs: its own error (at most ~140 f64 ulps, see BENCHMARKS.md) is 1e-9 of an f32 ulp.
+    /// Measured worst: 28 f32 ulps (pendulum_cart_5, through its LDL^T solve); the bound 300 is
+    /// ten times that (the same sequences reach ~150 ulps in f64 for larger chains), and a
+    /// wrong term would be O(1) = 8e6 ulps. Printed for BENCHMARKS.md:
+    /// `cargo test -p kane-example-embedded-f32 -- --nocapture`.
+    #[test]
+    fn f32_rounding_in_ulps() {
+        extern crate std;
+        use std::println;
+        use std::vec::Vec;
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rnd = move |a: f64, b: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        macro_rules! table {
+            ($m32:ident, $m64:ident, $state:expr) => {{
+                use super::$m32 as m;
+                let (mut worst, mut sum, mut count) = (0.0f64, 0.0f64, 0usize);
+                for _ in 0..200 {
+                    let (q, u, p, w): (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) = $state(&mut rnd);
+                    let r32 = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<f32>>();
+                    let (q32, u32_, p32, w32) = (r32(&q), r32(&u), r32(&p), r32(&w));
+                    let back = |v: &[f32]| v.iter().map(|x| *x as f64).collect::<Vec<f64>>();
+                    let mut reference = [0.0f64; m::NU];
+                    if kane_runtime::models::$m64::Model.u_dot(0.0, &back(&q32), &back(&u32_), &back(&p32), &back(&w32), &mut reference).is_err() {
+                        continue;
+                    }
+                    let mut out = [0.0f32; m::NU];
+                    m::u_dot(0.0, &q32.try_into().unwrap(), &u32_.try_into().unwrap(), &p32.try_into().unwrap(), &w32.try_into().unwrap(), &mut out).unwrap();
+                    let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                    let err = out.iter().zip(&reference).fold(0.0f64, |a, (x, y)| a.max((*x as f64 - y).abs())) / scale;
+                    let ulps = err / f32::EPSILON as f64;
+                    worst = worst.max(ulps);
+                    sum += ulps;
+                    count += 1;
+                }
+                println!("{}: f32 u' norm-wise, worst {worst:.1} ulps, mean {:.1} ulps over {count} states", m::NAME, sum / count as f64);
+                assert!(count >= 150 && worst < 300.0, "{}: worst {worst} f32 ulps over {count} states", m::NAME);
+            }};
+        }
+        type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+        table!(paper_ex2, paper_ex2, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
+            let (z, u1, alpha) = (r(-2.0, 2.0), r(-2.0, 2.0), r(-1.0, 1.0));
+            (std::vec![r(-2.0, 2.0), r(-2.0, 2.0), z], std::vec![u1, r(-2.0, 2.0), z * u1 + alpha], std::vec![r(0.5, 5.0)],
+             std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0), alpha, r(-1.0, 1.0)])
+        });
+        table!(paper_ex3, paper_ex3, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
+            let (a, b, c, x0) = (r(0.5, 2.0), r(0.5, 2.0), r(0.5, 2.0), r(-1.0, 1.0));
+            let th = r(0.2, 2.9) * if r(0.0, 1.0) < 0.5 { 1.0 } else { -1.0 };
+            let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
+            let u1 = r(-2.0, 2.0);
+            (std::vec![x, y], std::vec![u1, -a * (x - x0) / (b * y) * u1], std::vec![r(0.5, 5.0), r(0.5, 5.0), a, b, c, x0], std::vec![])
+        });
+        table!(pendulum_cart_2, pendulum_cart_2, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
+            (std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)], std::vec![r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0)],
+             std::vec![r(0.5, 2.0), r(0.5, 2.0), r(0.5, 2.0), r(0.5, 1.5), r(0.5, 1.5), 9.81], std::vec![r(-5.0, 5.0)])
+        });
+        table!(pendulum_cart_5, pendulum_cart_5, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
+            let q = (0..6).map(|_| r(-3.0, 3.0)).collect();
+            let u = (0..6).map(|_| r(-2.0, 2.0)).collect();
+            let mut p: Vec<f64> = (0..6).map(|_| r(0.5, 2.0)).collect();
+            p.extend((0..5).map(|_| r(0.5, 1.5)));
+            p.push(9.81);
+            (q, u, p, std::vec![r(-5.0, 5.0)])
+        });
     }
 }
