@@ -1,10 +1,13 @@
 """Side-by-side table of kane (target/bench-summary/u_dot.json) and its peers
 (target/bench-summary/peers.json), with the largest relative difference of the three
-formulations' accelerations at the shared state. Prints Markdown."""
+formulations' accelerations at the shared state. Ratios are against kane's generated `u_dot`
+called directly (fixed-size arrays, what a controller links and what the peers' C/C++
+functions are), where the u' bench measured it. Prints Markdown."""
 import json, pathlib, sys
 
 root = pathlib.Path(__file__).resolve().parents[2] / "target" / "bench-summary"
-kane = json.loads((root / "u_dot.json").read_text())["models"]
+summary = json.loads((root / "u_dot.json").read_text())
+kane, direct = summary["models"], summary.get("direct_ns_per_call", {})
 peers = json.loads((root / "peers.json").read_text())
 by = {}
 for r in peers["runs"]:
@@ -17,15 +20,17 @@ def rel(a, b):
 
 
 print(f"Peers measured {peers['date']} on {peers['cpu']} (gcc {peers['gcc']}, SymPy {peers['sympy']}, Pinocchio {peers['pinocchio']}).\n")
-print("| n | kane u' [ns] | SymPy cse + gcc -O3 [ns] | Pinocchio ABA [ns] | SymPy / kane | ABA / kane | SymPy derive [s] | max rel. diff of u' |")
-print("|---|---|---|---|---|---|---|---|")
+print("| n | kane u' via Model [ns] | kane u_dot direct [ns] | SymPy cse + gcc -O3 [ns] | Pinocchio ABA [ns] | SymPy / kane | ABA / kane | SymPy derive [s] | max rel. diff of u' |")
+print("|---|---|---|---|---|---|---|---|---|")
 for n in sorted(by):
     k = kane.get(f"pendulum_cart_{n}")
     s, p = by[n].get("sympy"), by[n].get("pinocchio_aba")
     if not (k and s and p):
         continue
     d = max(rel(k["u_dot"], s["u_dot"]), rel(k["u_dot"], p["u_dot"]))
-    print(f"| {n} | {k['ns_per_call']:.1f} | {s['ns_per_call']:.1f} | {p['ns_per_call']:.1f} | {s['ns_per_call'] / k['ns_per_call']:.2f} | "
-          f"{p['ns_per_call'] / k['ns_per_call']:.2f} | {s['derive_seconds']:.2f} | {d:.1e} |")
+    dk = direct.get(f"pendulum_cart_{n}")
+    best = dk if dk else k["ns_per_call"]  # the generated function itself is what a C peer compares with
+    print(f"| {n} | {k['ns_per_call']:.1f} | {f'{dk:.1f}' if dk else '—'} | {s['ns_per_call']:.1f} | {p['ns_per_call']:.1f} | {s['ns_per_call'] / best:.2f} | "
+          f"{p['ns_per_call'] / best:.2f} | {s['derive_seconds']:.2f} | {d:.1e} |")
     if d > 1e-9:
         print(f"WARNING: n = {n}: the formulations disagree by {d:.1e}", file=sys.stderr)

@@ -73,6 +73,58 @@ fn arithmetic_rate() -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// ns per call of `f`: batches doubled until one takes 50 ms, then the best of 5 batches.
+fn best_ns(mut f: impl FnMut()) -> f64 {
+    let mut n = 1usize;
+    loop {
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        if t.elapsed().as_secs_f64() > 0.05 {
+            break;
+        }
+        n *= 2;
+    }
+    (0..5)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            for _ in 0..n {
+                f();
+            }
+            t.elapsed().as_secs_f64() * 1e9 / n as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// ns per call of the generated `u_dot` itself (fixed-size arrays, as a no_std controller
+/// links it: no `Model` trait, no slice checks) for the chains kane-runtime compiles in, at
+/// the same state: the figure comparable with a peer's C function.
+fn direct_chain_ns() -> serde_json::Map<String, serde_json::Value> {
+    use kane_runtime::models::{pendulum_cart_1, pendulum_cart_2, pendulum_cart_3, pendulum_cart_5, pendulum_cart_10, pendulum_cart_20};
+    let mut rows = serde_json::Map::new();
+    macro_rules! direct {
+        ($m:ident) => {{
+            let (q, u, p, w) = state(&$m::Model);
+            let (q, u, p, w): ([f64; $m::NQ], [f64; $m::NU], [f64; $m::NP], [f64; $m::NW]) =
+                (q.try_into().unwrap(), u.try_into().unwrap(), p.try_into().unwrap(), w.try_into().unwrap());
+            let mut out = [0.0; $m::NU];
+            let ns = best_ns(|| {
+                $m::u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
+                std::hint::black_box(&out);
+            });
+            rows.insert($m::NAME.to_string(), ns.into());
+        }};
+    }
+    direct!(pendulum_cart_1);
+    direct!(pendulum_cart_2);
+    direct!(pendulum_cart_3);
+    direct!(pendulum_cart_5);
+    direct!(pendulum_cart_10);
+    direct!(pendulum_cart_20);
+    rows
+}
+
 /// A machine-readable summary of this run: ns per call of every model's `u'`, timed here with
 /// a plain loop (best of 5 batches of ~50 ms) so the file does not depend on criterion's
 /// internal layout. Written to `target/bench-summary/u_dot.json`.
@@ -82,26 +134,9 @@ fn write_summary() {
     for model in every_model() {
         let (q, u, p, w) = state(model);
         let mut out = vec![0.0; model.nu()];
-        let mut n = 1usize;
-        loop {
-            let t = std::time::Instant::now();
-            for _ in 0..n {
-                model.u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
-            }
-            if t.elapsed().as_secs_f64() > 0.05 {
-                break;
-            }
-            n *= 2;
-        }
-        let best = (0..5)
-            .map(|_| {
-                let t = std::time::Instant::now();
-                for _ in 0..n {
-                    model.u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
-                }
-                t.elapsed().as_secs_f64() * 1e9 / n as f64
-            })
-            .fold(f64::INFINITY, f64::min);
+        let best = best_ns(|| {
+            model.u_dot(0.0, std::hint::black_box(&q), std::hint::black_box(&u), &p, &w, &mut out).expect("regular");
+        });
         let ops = model.u_dot_ops();
         let floor = ops.map(|o| o as f64 / rate);
         rows.insert(
@@ -113,7 +148,7 @@ fn write_summary() {
     }
     let doc = serde_json::json!({"bench": "u_dot", "unit": "ns per call, best of 5 batches",
         "arithmetic_rate_ops_per_ns": rate, "floor": "ops / arithmetic_rate (scalar f64 add and mul; divisions and libm calls cost more, so the floor is optimistic)",
-        "models": rows.clone()});
+        "models": rows.clone(), "direct_ns_per_call": direct_chain_ns()});
     let dir = kane_examples::workspace_root().join("target/bench-summary");
     std::fs::create_dir_all(&dir).expect("target is writable");
     let path = dir.join("u_dot.json");

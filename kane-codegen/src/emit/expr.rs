@@ -278,3 +278,44 @@ impl Printer<'_> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::VarKind;
+
+    /// The same expressions built with their nodes created in opposite orders print the same
+    /// program: temporaries are scheduled by structure, not by node ids. (Node creation order
+    /// follows Symbolica's term order during lowering, which is not fixed by the math.)
+    #[test]
+    fn schedule_ignores_creation_order() {
+        let print = |reverse: bool| {
+            let mut g = Graph::new();
+            let (a, b) = (Var { kind: VarKind::Coordinate, index: 0 }, Var { kind: VarKind::Coordinate, index: 1 });
+            g.name_var(a, "q1");
+            g.name_var(b, "q2");
+            let (xa, xb) = if reverse {
+                let xb = g.var(b);
+                (g.var(a), xb)
+            } else {
+                let xa = g.var(a);
+                (xa, g.var(b))
+            };
+            let (ca, cb) = if reverse {
+                let cb = g.call(Func::Cos, xb);
+                (g.call(Func::Cos, xa), cb)
+            } else {
+                let ca = g.call(Func::Cos, xa);
+                (ca, g.call(Func::Cos, xb))
+            };
+            // Each cosine is used twice, so both become temporaries.
+            let (p, s) = (g.mul([ca, cb]), g.add([ca, cb]));
+            let idents: HashMap<Var, String> = [(a, "q1".to_string()), (b, "q2".to_string())].into();
+            let body = body(&g, &[p, s], &crate::Config::new(), &idents, "k").unwrap();
+            (body.lets, body.roots)
+        };
+        let (forward, backward) = (print(false), print(true));
+        assert_eq!(forward.0.len(), 2, "{forward:?}");
+        assert_eq!(forward, backward);
+    }
+}
