@@ -13,7 +13,8 @@ pub enum Accelerations {
     /// `u'` in closed form, one expression per speed (T inverted symbolically).
     Explicit(Vec<NodeId>),
     /// The linear system `T u' = rhs` (row-major `T`, `n × n`), solved numerically by the
-    /// generated code (partial-pivoting LU, unrolled sizes, no allocation).
+    /// generated code (LDLᵀ of `T = Q` without constraints, the reduced `p × p` LDLᵀ with them;
+    /// fixed sizes, no allocation).
     Linear {
         /// `T`, row-major.
         t: Vec<NodeId>,
