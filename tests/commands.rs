@@ -153,6 +153,25 @@ fn sim_projection_holds_the_four_bar_and_reports_energy() {
     }
 }
 
+/// Baumgarte's stabilization pulls the same off-closure start (residual 0.41) onto the loop
+/// closure by itself, at the rate its gains set (10/s by default: e^-20 of the start within
+/// the first sample interval of 2 s), and then holds it at the local-error level of rtol 1e-6
+/// (bound 1e-5, as for projection), through the partition switches.
+#[test]
+fn sim_baumgarte_pulls_the_four_bar_onto_its_loop_closure() {
+    let start = r#"{"t0":0,"t_end":20,"q":{"q1":0.8,"q2":0.3,"q3":1.4},"u":{"u1":1.0},"params":{"la":1,"lb":2.2,"lc":1.8,"ln":2.5,"m1":1,"m2":1,"g":9.81}}"#;
+    let out = sim(&["four_bar", "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--stabilize", "baumgarte", "--samples", "11"], start);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rp = v["residual_position"].as_array().unwrap();
+    assert!(rp[0].as_array().unwrap().iter().any(|x| x.as_f64().unwrap().abs() > 0.1), "the start is off the closure");
+    for r in rp.iter().skip(1).chain(v["residual_velocity"].as_array().unwrap().iter().skip(1)) {
+        for x in r.as_array().unwrap() {
+            assert!(x.as_f64().unwrap().abs() < 1e-5, "residual {x}");
+        }
+    }
+}
+
 #[test]
 fn sim_errors_name_the_problem() {
     let cases: &[(&[&str], &str, &str)] = &[
@@ -160,7 +179,7 @@ fn sim_errors_name_the_problem() {
         (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "unknown method `euler`"),
         (&["chaplygin_sleigh", "--method", "rk4"], SLEIGH_START, "needs --dt"),
         (&["chaplygin_sleigh", "--method", "dopri5"], &SLEIGH_START.replace(r#""t_end":3,"#, ""), "missing `t_end`"),
-        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte"], SLEIGH_START, "baumgarte is not implemented"),
+        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte", "--alpha", "-3"], SLEIGH_START, "--alpha needs a positive number"),
         (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "yes"], SLEIGH_START, "unknown --stabilize `yes`"),
         (&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "-1"], SLEIGH_START, "positive number"),
         (&["paper_ex3", "--method", "dopri5"], r#"{"t0":0,"t_end":1,"q":{"x":0.5,"y":0.0},"u":{"u1":0.3},"params":{"m":1,"K":2,"a":1,"b":2,"c":1,"x0":0.5}}"#, "not finite"),

@@ -49,6 +49,57 @@ fn projection_removes_example_3_drift() {
     assert!(projected.1 < plain.1, "velocity drift {plain:?} -> {projected:?}");
 }
 
+/// Baumgarte stabilization (gains 20/s, critically damped) holds Example 3 near its ellipse
+/// over 100 s where the plain acceleration form drifts: the residuals obey
+/// `e' = -2 alpha e + (local error rate)` instead of accumulating, so what is left is the local
+/// error of about one 1/(2 alpha) window (rtol 1e-8; measured 2.9e-8 in position, 2.5e-7 in
+/// velocity at the passes near the toggle position y = 0, where `A ~ 1/y` magnifies it): bound
+/// 1e-6, and at least 100x (position) and 10x (velocity) below the plain drift.
+#[test]
+fn baumgarte_holds_example_3_on_its_constraints() {
+    let m = Method::Dopri5 { rtol: 1e-8, atol: 1e-10 };
+    let worst = |rec: &kane_runtime::Record| {
+        let p = rec.residual_position.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+        let v = rec.residual_velocity.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+        (p, v)
+    };
+    let plain = worst(&ex3_run_with(m.clone(), 100.0, kane_runtime::Stabilization::None));
+    let rec = ex3_run_with(m, 100.0, kane_runtime::Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 });
+    let stabilized = worst(&rec);
+    println!("Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, Baumgarte {stabilized:?}, {} rhs calls", rec.rhs_calls);
+    assert!(stabilized.0 < 1e-6 && stabilized.0 < plain.0 / 100.0, "position drift {plain:?} -> {stabilized:?}");
+    assert!(stabilized.1 < 1e-6 && stabilized.1 < plain.1 / 10.0, "velocity drift {plain:?} -> {stabilized:?}");
+}
+
+/// Baumgarte gains are checked (a negative gain is named), and a model generated without
+/// `u_dot_corrected` is refused with a message that says so.
+#[test]
+fn baumgarte_inputs_are_checked() {
+    let (a, b) = (1.0, 2.0);
+    let mut sim = Simulation {
+        params: vec![1.0, 2.0, a, b, 1.0, 0.5],
+        inputs: vec![],
+        q0: vec![1.2, 0.4],
+        u0: vec![0.3, 0.0],
+        t0: 0.0,
+        t_end: 1.0,
+        samples: 2,
+        method: Method::Rk4 { dt: 0.01 },
+        stabilization: kane_runtime::Stabilization::Baumgarte { alpha: -1.0, beta: 5.0 },
+    };
+    let ex3 = models::by_name("paper_ex3").unwrap();
+    let err = simulate(ex3, &sim, &|_, _| {}).unwrap_err().to_string();
+    assert!(err.contains("non-negative") && err.contains("alpha -1"), "{err}");
+    sim.stabilization = kane_runtime::Stabilization::Baumgarte { alpha: 5.0, beta: 5.0 };
+    assert!(simulate(ex3, &sim, &|_, _| {}).is_ok());
+    let err = simulate(&paper_ex3_numeric::Model, &sim, &|_, _| {}).unwrap_err().to_string();
+    assert!(err.contains("without `u_dot_corrected`") && err.contains("paper_ex3"), "{err}");
+}
+
+/// Generated like every model, without `u_dot_corrected` (see `kane_sym::generate::bench_models`).
+#[path = "../examples/benches/models/paper_ex3_numeric.rs"]
+mod paper_ex3_numeric;
+
 /// The benchmark bicycle at 5 m/s (between the weave and capsize speeds, so self-stable by the
 /// linear theory) recovers from a lean-rate kick on the nonlinear model, and conserves energy
 /// (rolling without slip and gravity do no net work): an independent physical check of the
@@ -257,3 +308,4 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
         }
     }
 }
+

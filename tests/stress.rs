@@ -85,9 +85,13 @@ proptest! {
 
     /// `u'` keeps the velocity constraints: d/dt (u_D - A u_I - B) = 0 along (q', u'), by a
     /// central difference of the residual along the motion's tangent (truncation ~h^2 ~ 1e-10,
-    /// rounding ~eps/h ~ 1e-11 at h = 1e-5; a missing term is O(1)).
+    /// rounding ~eps/h ~ 1e-11 at h = 1e-5; a missing term is O(1)). And the generated
+    /// `u_dot_corrected` (Baumgarte's) moves them by exactly its shift: along (q', u'(shift))
+    /// the rate is `shift` (same bound), and `shift = 0` gives `u_dot` to rounding (1e-12 of
+    /// the rate scale: the two are separately emitted roundings of the same closed form).
     #[test]
-    fn accelerations_keep_the_velocity_constraints(k in 0usize..4, q in proptest::collection::vec(-1.0f64..1.0, 8), u in proptest::collection::vec(-1.0f64..1.0, 8)) {
+    fn accelerations_keep_the_velocity_constraints(k in 0usize..4, q in proptest::collection::vec(-1.0f64..1.0, 8), u in proptest::collection::vec(-1.0f64..1.0, 8),
+                                                   shift in proptest::collection::vec(-1.0f64..1.0, 8), shifted in any::<bool>()) {
         let (m, p): (&dyn Model, Vec<f64>) = match k {
             0 => (&models::chaplygin_sleigh::Model, vec![1.3, 0.7, 0.4]),
             1 => (&models::rolling_disc::Model, vec![1.3, 0.7, 9.81]),
@@ -107,11 +111,21 @@ proptest! {
         let w = vec![0.0; m.inputs().len()];
         let mut x: Vec<f64> = q0.iter().chain(&u[..nu]).copied().collect();
         project(m, 0.0, &mut x, &p, &w);
+        let nd = nu - m.n_independent();
+        let shift: Vec<f64> = if shifted { shift[..nd].to_vec() } else { vec![0.0; nd] };
         let mut dx = vec![0.0; nq + nu];
+        let mut plain = vec![0.0; nu];
         {
             let (dq, du) = dx.split_at_mut(nq);
             m.q_dot(0.0, &x[..nq], &x[nq..], &p, &w, dq).unwrap();
-            m.u_dot(0.0, &x[..nq], &x[nq..], &p, &w, du).unwrap();
+            m.u_dot_corrected(0.0, &x[..nq], &x[nq..], &p, &w, &shift, du).unwrap();
+            m.u_dot(0.0, &x[..nq], &x[nq..], &p, &w, &mut plain).unwrap();
+        }
+        if !shifted {
+            let scale = plain.iter().fold(1.0f64, |a, b| a.max(b.abs()));
+            for (a, b) in plain.iter().zip(&dx[nq..]) {
+                prop_assert!((a - b).abs() < 1e-12 * scale, "{}: u_dot {a} vs u_dot_corrected(0) {b}", m.name());
+            }
         }
         let h = 1e-5;
         let r = |s: f64| {
@@ -122,9 +136,9 @@ proptest! {
         };
         let (rp, rm) = (r(h), r(-h));
         let scale = dx.iter().fold(1.0f64, |a, b| a.max(b.abs()));
-        for (a, b) in rp.iter().zip(&rm) {
+        for ((a, b), want) in rp.iter().zip(&rm).zip(&shift) {
             let rate = (a - b) / (2.0 * h);
-            prop_assert!(rate.abs() < 1e-6 * scale, "{}: residual rate {rate}", m.name());
+            prop_assert!((rate - want).abs() < 1e-6 * scale, "{}: residual rate {rate}, shift {want}", m.name());
         }
     }
 }

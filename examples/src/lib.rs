@@ -11,6 +11,7 @@ pub fn workspace_root() -> std::path::PathBuf {
 pub mod bicycle;
 pub mod eval;
 pub mod plot;
+pub mod scenarios;
 
 /// Run a command's `run`: its output on stdout and exit 0, or `<name>: <error>` on stderr, a
 /// non-zero exit and nothing on stdout (the contract of kane-eval and kane-sim).

@@ -23,6 +23,18 @@ pub enum Accelerations {
     },
 }
 
+/// How `u_dot_corrected` (u' with the acceleration-level constraints shifted by `delta`) is
+/// given, when it is wanted.
+#[derive(Clone, Debug)]
+pub enum Corrected {
+    /// Closed forms over the [`VarKind::Correction`](crate::VarKind::Correction) variables, one
+    /// per speed (for an [`Accelerations::Explicit`] `u'`).
+    Explicit(Vec<NodeId>),
+    /// `T u' = rhs + [delta; 0]`: the generated code shifts the first `n - p` entries of the
+    /// right-hand side of `linear_system` (for an [`Accelerations::Linear`] `u'`).
+    ShiftedRhs,
+}
+
 /// A derived model, ready to emit.
 #[derive(Clone, Debug)]
 pub struct Equations {
@@ -46,6 +58,11 @@ pub struct Equations {
     pub q_dot: Vec<NodeId>,
     /// `u'`.
     pub u_dot: Accelerations,
+    /// Emit `u_dot_corrected(.., delta, out)`: `u'` with the acceleration-level constraints
+    /// `u_D' - A u_I' - A' u_I - B' = delta` instead of `= 0`. Baumgarte stabilization drives
+    /// `delta` from the constraint residuals; `None` where it is not wanted (or there are no
+    /// constraints).
+    pub u_dot_corrected: Option<Corrected>,
     /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed, written in
     /// terms of the accelerations (`VarKind::Acceleration`) so `u'` is never recomputed.
     pub constraint_forces: Option<Vec<NodeId>>,

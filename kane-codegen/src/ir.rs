@@ -36,6 +36,9 @@ pub enum VarKind {
     Parameter,
     /// A specified input `w[i]` (forces, prescribed functions of time and their derivatives).
     Input,
+    /// The shift `shift[k]` of the `k`-th acceleration-level constraint in `u_dot_corrected`
+    /// (`u_D' - A u_I' - A' u_I - B' = shift`), which Baumgarte stabilization chooses.
+    Correction,
 }
 
 /// A variable: its kind and its index within that kind's array.
@@ -141,6 +144,7 @@ impl Graph {
             VarKind::Acceleration => format!("u{}_dot", var.index),
             VarKind::Parameter => format!("p{}", var.index),
             VarKind::Input => format!("w{}", var.index),
+            VarKind::Correction => format!("shift{}", var.index),
         }
     }
 
@@ -426,6 +430,7 @@ fn var_rank(kind: VarKind) -> u8 {
         VarKind::Coordinate => 3,
         VarKind::Speed => 4,
         VarKind::Acceleration => 5,
+        VarKind::Correction => 6,
     }
 }
 

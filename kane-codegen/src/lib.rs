@@ -16,6 +16,6 @@ mod ir;
 mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
-pub use equations::{Accelerations, Equations};
+pub use equations::{Accelerations, Corrected, Equations};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
 pub use rational::{Precision, Rational, RationalError};

@@ -23,9 +23,13 @@ pub mod integrate;
 mod partition;
 #[cfg(feature = "std")]
 mod simulate;
+#[cfg(feature = "std")]
+mod stabilize;
 
 pub use model::{EvalError, Model, Output, Uses};
 #[cfg(feature = "std")]
 pub use partition::Partitioned;
 #[cfg(feature = "std")]
-pub use simulate::{Method, Record, SimError, Simulation, Stabilization, project, simulate};
+pub use simulate::{Method, Record, SimError, Simulation, simulate};
+#[cfg(feature = "std")]
+pub use stabilize::{Stabilization, baumgarte_u_dot, project};

@@ -122,6 +122,22 @@ pub trait Model {
     /// manifold uses it.
     fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
 
+    /// `u'` with the acceleration-level constraints shifted, `u_D' - A u_I' - A' u_I - B' =
+    /// delta` (one entry per dependent speed; `delta = 0` gives [`Model::u_dot`]): what
+    /// Baumgarte stabilization integrates. Generated on request (`Options::stabilization`).
+    #[allow(clippy::too_many_arguments)]
+    fn u_dot_corrected(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _delta: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
+        Err(EvalError::NotGenerated { output: "u_dot_corrected" })
+    }
+
+    /// `u'` under Baumgarte stabilization with gains `alpha`, `beta`
+    /// ([`crate::baumgarte_u_dot`]). Models made of pieces evaluate it in the piece of the step.
+    #[cfg(feature = "std")]
+    #[allow(clippy::too_many_arguments)]
+    fn u_dot_baumgarte(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
+        crate::baumgarte_u_dot(self, t, q, u, p, w, alpha, beta, out)
+    }
+
     /// Whether [`Model::energy`] was generated (the model's loads other than gravity vanish
     /// with the inputs).
     fn has_energy(&self) -> bool {

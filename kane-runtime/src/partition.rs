@@ -137,6 +137,16 @@ impl Model for Partitioned {
         self.from_member(k, &v, out);
         Ok(())
     }
+    /// Baumgarte's shift is formed in the partition of the step, from its own residuals.
+    fn u_dot_baumgarte(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
+        self.check("u", u)?;
+        self.check("out", out)?;
+        let k = self.current(t, q, p, w);
+        let mut v = vec![0.0; out.len()];
+        self.members[k].u_dot_baumgarte(t, q, &self.to_member(k, u), p, w, alpha, beta, &mut v)?;
+        self.from_member(k, &v, out);
+        Ok(())
+    }
     fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.check("u", u)?;
         self.check("out", out)?;

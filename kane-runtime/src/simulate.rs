@@ -2,6 +2,7 @@
 
 use crate::integrate::{Dopri5, Integrator, Rk4, StepError};
 use crate::model::{EvalError, Model};
+use crate::stabilize::{Stabilization, project};
 use std::fmt;
 
 /// The integration method.
@@ -42,89 +43,6 @@ pub struct Simulation {
     pub method: Method,
     /// How constraint drift is controlled.
     pub stabilization: Stabilization,
-}
-
-/// How constraint drift is controlled. The paper's acceleration form keeps the constraints'
-/// derivatives zero, so their values drift with integration error (its Example 3 remark).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Stabilization {
-    /// Integrate the acceleration form as it is.
-    #[default]
-    None,
-    /// Before each step, move `q` back onto the configuration constraints by Gauss–Newton
-    /// (minimal-norm corrections `dq = -J^T (J J^T)^-1 f` with the generated exact Jacobian
-    /// `J`), then set the dependent speeds from the velocity constraints (`u_D = A u_I + B`).
-    Projection,
-}
-
-/// Project `x = [q; u]` onto the constraints (see [`Stabilization::Projection`]); returns
-/// whether anything moved. Gives up quietly (leaving the state as it is) where the Jacobian
-/// is singular: the step's own error check reports real trouble.
-pub fn project(model: &dyn Model, t: f64, x: &mut [f64], p: &[f64], w: &[f64]) -> bool {
-    let (nq, nu, ni, npos) = (model.nq(), model.nu(), model.n_independent(), model.n_position_constraints());
-    let mut moved = false;
-    let (q, u) = x.split_at_mut(nq);
-    if npos > 0 {
-        let mut f = vec![0.0; npos];
-        let mut jac = vec![0.0; npos * nq];
-        for _ in 0..4 {
-            if model.residual_position(t, q, p, w, &mut f).is_err() || model.position_jacobian(t, q, p, w, &mut jac).is_err() {
-                break;
-            }
-            let scale = q.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-            if f.iter().all(|r| r.abs() <= 4.0 * f64::EPSILON * scale) {
-                break;
-            }
-            // (J J^T) y = f, then dq = -J^T y.
-            let mut m = vec![vec![0.0; npos]; npos];
-            for i in 0..npos {
-                for j in 0..npos {
-                    m[i][j] = (0..nq).map(|k| jac[i * nq + k] * jac[j * nq + k]).sum();
-                }
-            }
-            let Some(y) = solve_dense(m, f.clone()) else { break };
-            for k in 0..nq {
-                q[k] -= (0..npos).map(|i| jac[i * nq + k] * y[i]).sum::<f64>();
-            }
-            moved = true;
-        }
-    }
-    if nu > ni {
-        let mut r = vec![0.0; nu - ni];
-        if model.residual_velocity(t, q, u, p, w, &mut r).is_ok() && r.iter().any(|v| *v != 0.0) {
-            // u_D - A u_I - B is linear in u_D with unit coefficient: one step is exact.
-            for k in 0..nu - ni {
-                u[ni + k] -= r[k];
-            }
-            moved = true;
-        }
-    }
-    moved
-}
-
-/// Gaussian elimination with partial pivoting for the small normal equations of a projection.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    let n = b.len();
-    for k in 0..n {
-        let piv = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
-        if !(a[piv][k].abs() > 0.0) {
-            return None;
-        }
-        a.swap(k, piv);
-        b.swap(k, piv);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            for j in k..n {
-                a[i][j] -= f * a[k][j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k][j] * b[j]).sum();
-        b[k] = (b[k] - s) / a[k][k];
-    }
-    Some(b)
 }
 
 /// The recorded motion.
@@ -206,6 +124,18 @@ impl Simulation {
         if self.samples < 2 {
             return Err(SimError::Invalid("at least 2 samples (start and end) are needed".into()));
         }
+        if let Stabilization::Baumgarte { alpha, beta } = self.stabilization {
+            if !(alpha >= 0.0 && beta >= 0.0 && alpha.is_finite() && beta.is_finite()) {
+                return Err(SimError::Invalid(format!("Baumgarte gains must be finite and non-negative (got alpha {alpha}, beta {beta})")));
+            }
+            let mut du = vec![0.0; model.nu()];
+            if let Err(EvalError::NotGenerated { .. }) = model.u_dot_baumgarte(self.t0, &self.q0, &self.u0, &self.params, &self.inputs, alpha, beta, &mut du) {
+                return Err(SimError::Invalid(format!(
+                    "model `{}` was generated without `u_dot_corrected`, which Baumgarte stabilization integrates (generate it with Options::stabilization, or use projection)",
+                    model.name()
+                )));
+            }
+        }
         match self.method {
             Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(SimError::Invalid(format!("RK4 step must be positive (got {dt})"))),
             Method::Dopri5 { rtol, atol } if !(rtol > 0.0 && atol > 0.0) => {
@@ -242,13 +172,17 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
             let (q, u) = x.split_at(self.nq);
             let (dq, du) = dx.split_at_mut(self.nq);
             self.model.q_dot(t, q, u, &self.sim.params, &self.w, dq).map_err(|e| (t, e))?;
-            self.model.u_dot(t, q, u, &self.sim.params, &self.w, du).map_err(|e| (t, e))
+            match self.sim.stabilization {
+                Stabilization::Baumgarte { alpha, beta } => self.model.u_dot_baumgarte(t, q, u, &self.sim.params, &self.w, alpha, beta, du),
+                _ => self.model.u_dot(t, q, u, &self.sim.params, &self.w, du),
+            }
+            .map_err(|e| (t, e))
         }
         fn begin_step(&mut self, t: f64, x: &mut [f64]) -> bool {
             (self.inputs_at)(t, &mut self.w);
             let changed = self.model.begin_step(t, &x[..self.nq], &self.sim.params, &self.w);
             let projected = match self.sim.stabilization {
-                Stabilization::None => false,
+                Stabilization::None | Stabilization::Baumgarte { .. } => false,
                 Stabilization::Projection => {
                     self.projections += 1;
                     project(self.model, t, x, &self.sim.params, &self.w)

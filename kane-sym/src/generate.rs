@@ -36,13 +36,17 @@ pub struct Options {
     pub linearization: bool,
     /// Emit kinetic and potential energy, where the model defines them.
     pub energy: bool,
+    /// Emit `u_dot_corrected` (u' with the acceleration-level constraints shifted by a
+    /// caller's `delta`), which Baumgarte stabilization integrates; models without constraints
+    /// have nothing to shift and skip it.
+    pub stabilization: bool,
     /// Code generation settings.
     pub codegen: Config,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, energy: false, codegen: Config::new() }
+        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, energy: false, stabilization: false, codegen: Config::new() }
     }
 }
 
@@ -74,7 +78,7 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
         &scened
     };
     let eqs = kane::derive_with(system, options.energy)?;
-    let sol = eqs.solve_for(options.inversion, options.constraint_forces)?;
+    let sol = eqs.solve_outputs(options.inversion, options.constraint_forces, options.stabilization)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut ir = crate::lower::lower_with_energy(&eqs, &sol, options.constraint_forces, options.energy)?;
@@ -151,6 +155,12 @@ impl Generator {
         self
     }
 
+    /// Emit `u_dot_corrected` for Baumgarte stabilization ([`Options::stabilization`]).
+    pub fn stabilization(&mut self, yes: bool) -> &mut Self {
+        self.options.stabilization = yes;
+        self
+    }
+
     /// Emit the linearization (`linearize`) as well.
     pub fn linearization(&mut self, yes: bool) -> &mut Self {
         self.options.linearization = yes;
@@ -191,6 +201,7 @@ pub fn runtime_model_options(name: &str) -> Options {
     o.codegen.model_impl("crate").command(REFRESH_COMMAND);
     o.linearization = LINEARIZED_MODELS.contains(&name);
     o.energy = true;
+    o.stabilization = true;
     o
 }
 

@@ -192,7 +192,13 @@ pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_fo
     for (i, (n, sym)) in s.inputs.iter().enumerate() {
         bind(&mut l, *sym, VarKind::Input, i, n.clone());
     }
+    if sol.corrected {
+        for k in 0..eqs.n_speeds() - eqs.n_independent {
+            bind(&mut l, eqs.correction_symbol(k), VarKind::Correction, k, format!("shift_{k}"));
+        }
+    }
     let q_dot = l.all(&eqs.q_dot)?;
+    let mut u_dot_corrected = None;
     let (u_dot, constraint_forces) = match (&sol.compact, &sol.u_dot) {
         (Some(c), _) => {
             for (sym, def) in &c.defs {
@@ -200,6 +206,9 @@ pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_fo
                 l.defs.insert(*sym, id);
             }
             let fc = if with_constraint_forces { Some(l.all(&c.constraint_forces)?) } else { None };
+            if let Some(x) = &c.u_dot_corrected {
+                u_dot_corrected = Some(kane_codegen::Corrected::Explicit(l.all(x)?));
+            }
             (kane_codegen::Accelerations::Explicit(l.all(&c.u_dot)?), fc)
         }
         (None, Accelerations::Explicit(x)) => {
@@ -209,6 +218,9 @@ pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_fo
         (None, Accelerations::Linear { t, rhs }) => {
             let flat: Vec<Atom> = t.iter().flatten().cloned().collect();
             let fc = if with_constraint_forces { Some(l.all(&sol.constraint_forces)?) } else { None };
+            if sol.corrected {
+                u_dot_corrected = Some(kane_codegen::Corrected::ShiftedRhs);
+            }
             (kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }, fc)
         }
     };
@@ -234,6 +246,7 @@ pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_fo
         graph: l.graph,
         q_dot,
         u_dot,
+        u_dot_corrected,
         constraint_forces,
         constraint_matrix,
         residual_position,

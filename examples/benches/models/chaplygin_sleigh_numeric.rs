@@ -2,10 +2,10 @@
 // Model `chaplygin_sleigh_numeric`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 24 muls, 7 divs, 1 cos, 1 sin (47 total)
-//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 24 muls, 7 divs, 1 sincos (46 total)
+//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
+//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
@@ -107,8 +107,7 @@ pub fn linear_system(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
+    let (k0, k1) = ::libm::sincos(theta);
     t_matrix[0][0] = -k0 / k1;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = 1.0;
@@ -272,7 +271,8 @@ pub fn constraint_matrix(
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
     let theta = q[2];
-    out[0] = ::libm::sin(theta) / ::libm::cos(theta);
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = k0 / k1;
     out[1] = 0.0;
     check_finite(out, "constraint_matrix")
 }
@@ -320,8 +320,8 @@ pub fn residual_velocity(
     let theta = q[2];
     let u1 = u[0];
     let u2 = u[2];
-    let k0 = ::libm::cos(theta);
-    out[0] = -(u1 * ::libm::sin(theta) - u2 * k0) / k0;
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = -(u1 * k0 - u2 * k1) / k1;
     check_finite(out, "residual_velocity")
 }
 
@@ -383,7 +383,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 47;
+pub const U_DOT_OPS: usize = 46;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,11 +2,11 @@
 // Model `four_bar_numeric`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 170 muls, 8 divs, 3 cos, 3 sin (231 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
-//   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
-//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 170 muls, 8 divs, 3 sincos (228 total)
+//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
+//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_numeric";
@@ -113,43 +113,40 @@ pub fn linear_system(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q3);
-    let k1 = ::libm::cos(q1);
-    let k2 = k0 * k1;
-    let k3 = ::libm::cos(q3);
-    let k4 = ::libm::sin(q1);
-    let k5 = k3 * k4;
-    let k6 = ::libm::sin(q2);
-    let k7 = ::libm::cos(q2);
-    let k8 = k3 * k6 - k7 * k0;
-    let k9 = k6 * k1 - k7 * k4;
-    let k10 = k7 * k1 + k6 * k4;
-    t_matrix[0][0] = la * (-k2 + k5) / (lb * k8);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k0 * k3;
+    let k5 = k1 * k2;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k1 * k6 - k7 * k0;
+    let k9 = k6 * k3 - k7 * k2;
+    let k10 = k7 * k3 + k6 * k2;
+    t_matrix[0][0] = la * (-k4 + k5) / (lb * k8);
     t_matrix[0][1] = 1.0;
     t_matrix[0][2] = 0.0;
     t_matrix[1][0] = -(la * k9) / (lc * k8);
     t_matrix[1][1] = 0.0;
     t_matrix[1][2] = 1.0;
     t_matrix[2][0] = la * la
-        * (-(m1 * k7 * k0) + m2 * k10 * k0 * k1 - m2 * k3 * k10 * k4 - m2 * k7 * k0
-            + m2 * k3 * k6 + m1 * k3 * k6) / k8;
-    t_matrix[2][1] = la * lb * m2 * (-k5 + k3 * k10 * k6 - k7 * k10 * k0 + k2) / k8;
+        * (-(m1 * k7 * k0) + m2 * k10 * k0 * k3 - m2 * k1 * k10 * k2 - m2 * k7 * k0
+            + m2 * k1 * k6 + m1 * k1 * k6) / k8;
+    t_matrix[2][1] = la * lb * m2 * (-k5 + k1 * k10 * k6 - k7 * k10 * k0 + k4) / k8;
     t_matrix[2][2] = 0.0;
     rhs[0] = -(la * u1
-        * (-(u2 * k3 * k6 * k0 * k4) - u1 * k6 * k0 * k0 * k1 + u3 * k7 * k4
-            - u3 * k6 * k1 + u1 * k6 * k1 - u2 * k7 * k4 - u1 * k7 * k0 * k0 * k4
-            + u2 * k6 * k0 * k0 * k1 + u2 * k7 * k0 * k0 * k4 + u2 * k3 * k7 * k0 * k1
-            - u1 * k3 * k7 * k0 * k1 + u1 * k3 * k6 * k0 * k4)) / (lb * k8 * k8);
+        * (-(u2 * k1 * k6 * k0 * k2) - u1 * k6 * k0 * k0 * k3 + u3 * k7 * k2
+            - u3 * k6 * k3 + u1 * k6 * k3 - u2 * k7 * k2 - u1 * k7 * k0 * k0 * k2
+            + u2 * k6 * k0 * k0 * k3 + u2 * k7 * k0 * k0 * k2 + u2 * k1 * k7 * k0 * k3
+            - u1 * k1 * k7 * k0 * k3 + u1 * k1 * k6 * k0 * k2)) / (lb * k8 * k8);
     rhs[1] = -(la * u1
-        * (-(u3 * k3 * k6 * k6 * k4) + u2 * k0 * k1 + u3 * k3 * k4
-            + u1 * k3 * k7 * k6 * k1 - u2 * k3 * k4 - u3 * k3 * k7 * k6 * k1
-            - u3 * k6 * k6 * k0 * k1 + u1 * k6 * k6 * k0 * k1 - u1 * k0 * k1
-            - u1 * k7 * k6 * k0 * k4 + u1 * k3 * k6 * k6 * k4 + u3 * k7 * k6 * k0 * k4))
+        * (-(u3 * k1 * k6 * k6 * k2) + u2 * k0 * k3 + u3 * k1 * k2
+            + u1 * k1 * k7 * k6 * k3 - u2 * k1 * k2 - u3 * k1 * k7 * k6 * k3
+            - u3 * k6 * k6 * k0 * k3 + u1 * k6 * k6 * k0 * k3 - u1 * k0 * k3
+            - u1 * k7 * k6 * k0 * k2 + u1 * k1 * k6 * k6 * k2 + u3 * k7 * k6 * k0 * k2))
         / (lc * k8 * k8);
     rhs[2] = -(la
-        * (-(lb * m2 * u2 * u2 * k3 * k6 * k9) - la * m2 * u1 * u1 * k3 * k4 * k9
-            - m1 * g * k7 * k0 * k1 + m1 * g * k3 * k6 * k1 - m2 * g * k3 * k7 * k4
-            + m2 * g * k3 * k6 * k1 + la * m2 * u1 * u1 * k0 * k1 * k9
+        * (-(lb * m2 * u2 * u2 * k1 * k6 * k9) - la * m2 * u1 * u1 * k1 * k2 * k9
+            - m1 * g * k7 * k0 * k3 + m1 * g * k1 * k6 * k3 - m2 * g * k1 * k7 * k2
+            + m2 * g * k1 * k6 * k3 + la * m2 * u1 * u1 * k0 * k3 * k9
             + lb * m2 * u2 * u2 * k7 * k0 * k9)) / k8;
 }
 
@@ -307,15 +304,12 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::sin(q1);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k0 * k4 - k5 * k2;
-    out[0] = -(la * k0 * k1 - la * k2 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k1) + la * k4 * k3) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = k1 * k4 - k5 * k0;
+    out[0] = -(la * k1 * k2 - la * k0 * k3) / (lb * k6);
+    out[1] = (-(la * k5 * k2) + la * k4 * k3) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -345,8 +339,11 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    out[0] = -ln + lb * ::libm::cos(q2) - lc * ::libm::cos(q3) + la * ::libm::cos(q1);
-    out[1] = -(lc * ::libm::sin(q3)) + la * ::libm::sin(q1) + lb * ::libm::sin(q2);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
+    out[1] = -(lc * k2) + la * k4 + lb * k0;
     check_finite(out, "residual_position")
 }
 
@@ -379,17 +376,14 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::sin(q2);
-    let k6 = k2 * k5 - k0 * k1;
-    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
-        + lb * u2 * k2 * k5) / (lb * k6);
-    out[1] = (lc * u3 * k2 * k5 - lc * u3 * k0 * k1 - la * u1 * k5 * k4
-        + la * u1 * k0 * k3) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k0 - k1 * k2;
+    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
+        + lb * u2 * k3 * k0) / (lb * k6);
+    out[1] = (lc * u3 * k3 * k0 - lc * u3 * k1 * k2 - la * u1 * k0 * k5
+        + la * u1 * k1 * k4) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -416,12 +410,15 @@ pub fn position_jacobian(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    out[0] = -(la * ::libm::sin(q1));
-    out[1] = -(lb * ::libm::sin(q2));
-    out[2] = lc * ::libm::sin(q3);
-    out[3] = la * ::libm::cos(q1);
-    out[4] = lb * ::libm::cos(q2);
-    out[5] = -(lc * ::libm::cos(q3));
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
+    out[0] = -(la * k0);
+    out[1] = -(lb * k2);
+    out[2] = lc * k4;
+    out[3] = la * k1;
+    out[4] = lb * k3;
+    out[5] = -(lc * k5);
     check_finite(out, "position_jacobian")
 }
 
@@ -463,7 +460,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 231;
+pub const U_DOT_OPS: usize = 228;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `paper_ex1_numeric`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 42 muls, 6 divs, 1 cos, 1 sin (68 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 42 muls, 6 divs, 1 sincos (67 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -112,8 +112,7 @@ pub fn linear_system(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let k0 = ::libm::sin(phi);
-    let k1 = ::libm::cos(phi);
+    let (k0, k1) = ::libm::sincos(phi);
     let k2 = r * k0;
     t_matrix[0][0] = -phi;
     t_matrix[0][1] = 0.0;
@@ -398,7 +397,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 68;
+pub const U_DOT_OPS: usize = 67;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_10_scene`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 519 adds, 901 muls, 66 divs, 10 cos, 10 sin (1506 total)
+//   u_dot (incl. LDL^T solve): 519 adds, 901 muls, 66 divs, 10 sincos (1496 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -169,150 +169,140 @@ pub fn linear_system(
     let u8 = u[8];
     let u9 = u[9];
     let u10 = u[10];
-    let k0 = ::libm::sin(q1);
-    let k1 = -(10.0 * k0);
-    let k2 = ::libm::sin(q2);
-    let k3 = -(9.0 * k2);
-    let k4 = ::libm::sin(q3);
-    let k5 = -(8.0 * k4);
-    let k6 = ::libm::sin(q4);
-    let k7 = -(7.0 * k6);
-    let k8 = ::libm::sin(q5);
-    let k9 = -(6.0 * k8);
-    let k10 = ::libm::sin(q6);
-    let k11 = -(5.0 * k10);
-    let k12 = ::libm::sin(q7);
-    let k13 = -(4.0 * k12);
-    let k14 = ::libm::sin(q8);
-    let k15 = -(3.0 * k14);
-    let k16 = ::libm::sin(q9);
-    let k17 = -(2.0 * k16);
-    let k18 = ::libm::sin(q10);
-    let k19 = -k18;
-    let k20 = ::libm::cos(q2);
-    let k21 = ::libm::cos(q1);
-    let k22 = 9.0 * (k20 * k21 + k2 * k0);
-    let k23 = ::libm::cos(q3);
-    let k24 = 8.0 * (k4 * k0 + k23 * k21);
-    let k25 = ::libm::cos(q4);
-    let k26 = 7.0 * (k25 * k21 + k0 * k6);
-    let k27 = ::libm::cos(q5);
-    let k28 = 6.0 * (k27 * k21 + k0 * k8);
-    let k29 = ::libm::cos(q6);
-    let k30 = 5.0 * (k10 * k0 + k29 * k21);
-    let k31 = ::libm::cos(q7);
-    let k32 = 4.0 * (k12 * k0 + k31 * k21);
-    let k33 = ::libm::cos(q8);
-    let k34 = 3.0 * (k0 * k14 + k33 * k21);
-    let k35 = ::libm::cos(q9);
-    let k36 = 2.0 * (k0 * k16 + k35 * k21);
-    let k37 = ::libm::cos(q10);
-    let k38 = k21 * k37 + k18 * k0;
-    let k39 = 8.0 * (k23 * k20 + k2 * k4);
-    let k40 = 7.0 * (k2 * k6 + k20 * k25);
-    let k41 = 6.0 * (k20 * k27 + k2 * k8);
-    let k42 = 5.0 * (k20 * k29 + k10 * k2);
-    let k43 = 4.0 * (k20 * k31 + k12 * k2);
-    let k44 = 3.0 * (k2 * k14 + k20 * k33);
-    let k45 = 2.0 * (k35 * k20 + k2 * k16);
-    let k46 = k20 * k37 + k2 * k18;
-    let k47 = 7.0 * (k23 * k25 + k4 * k6);
-    let k48 = 6.0 * (k4 * k8 + k23 * k27);
-    let k49 = 5.0 * (k10 * k4 + k23 * k29);
-    let k50 = 4.0 * (k12 * k4 + k23 * k31);
-    let k51 = 3.0 * (k4 * k14 + k23 * k33);
-    let k52 = 2.0 * (k4 * k16 + k35 * k23);
-    let k53 = k4 * k18 + k23 * k37;
-    let k54 = 6.0 * (k27 * k25 + k6 * k8);
-    let k55 = 5.0 * (k10 * k6 + k29 * k25);
-    let k56 = 4.0 * (k31 * k25 + k12 * k6);
-    let k57 = 3.0 * (k33 * k25 + k6 * k14);
-    let k58 = 2.0 * (k16 * k6 + k35 * k25);
-    let k59 = k18 * k6 + k25 * k37;
-    let k60 = 5.0 * (k10 * k8 + k27 * k29);
-    let k61 = 4.0 * (k31 * k27 + k12 * k8);
-    let k62 = 3.0 * (k33 * k27 + k8 * k14);
-    let k63 = 2.0 * (k16 * k8 + k35 * k27);
-    let k64 = k27 * k37 + k18 * k8;
-    let k65 = 4.0 * (k10 * k12 + k31 * k29);
-    let k66 = 3.0 * (k33 * k29 + k10 * k14);
-    let k67 = 2.0 * (k35 * k29 + k10 * k16);
-    let k68 = k29 * k37 + k10 * k18;
-    let k69 = 3.0 * (k33 * k31 + k12 * k14);
-    let k70 = 2.0 * (k12 * k16 + k35 * k31);
-    let k71 = k12 * k18 + k31 * k37;
-    let k72 = 2.0 * (k35 * k33 + k16 * k14);
-    let k73 = k33 * k37 + k18 * k14;
-    let k74 = k18 * k16 + k35 * k37;
-    let k75 = -(k27 * k0) + k8 * k21;
-    let k76 = k6 * k21 - k25 * k0;
-    let k77 = -(k31 * k0) + k12 * k21;
-    let k78 = k18 * k21 - k0 * k37;
-    let k79 = k16 * k21 - k35 * k0;
-    let k80 = -(k33 * k0) + k14 * k21;
-    let k81 = k2 * k21 - k20 * k0;
-    let k82 = -(k29 * k0) + k10 * k21;
-    let k83 = -(k23 * k0) + k4 * k21;
-    let k84 = -(k2 * k37) + k20 * k18;
-    let k85 = -(k33 * k2) + k20 * k14;
-    let k86 = -(k2 * k27) + k20 * k8;
-    let k87 = k20 * k6 - k2 * k25;
-    let k88 = k20 * k16 - k35 * k2;
-    let k89 = -(k23 * k2) + k20 * k4;
-    let k90 = -(k2 * k29) + k20 * k10;
-    let k91 = k20 * k12 - k31 * k2;
-    let k92 = k23 * k6 - k4 * k25;
-    let k93 = -(k4 * k37) + k23 * k18;
-    let k94 = k23 * k8 - k27 * k4;
-    let k95 = k23 * k12 - k31 * k4;
-    let k96 = k23 * k10 - k4 * k29;
-    let k97 = k23 * k14 - k33 * k4;
-    let k98 = k23 * k16 - k35 * k4;
-    let k99 = -(k6 * k37) + k25 * k18;
-    let k100 = -(k31 * k6) + k12 * k25;
-    let k101 = k10 * k25 - k29 * k6;
-    let k102 = -(k27 * k6) + k25 * k8;
-    let k103 = k25 * k14 - k33 * k6;
-    let k104 = k25 * k16 - k35 * k6;
-    let k105 = k27 * k16 - k35 * k8;
-    let k106 = -(k29 * k8) + k10 * k27;
-    let k107 = -(k31 * k8) + k12 * k27;
-    let k108 = k27 * k18 - k8 * k37;
-    let k109 = -(k33 * k8) + k27 * k14;
-    let k110 = -(k10 * k37) + k29 * k18;
-    let k111 = -(k35 * k10) + k29 * k16;
-    let k112 = k29 * k14 - k33 * k10;
-    let k113 = -(k10 * k31) + k12 * k29;
-    let k114 = -(k12 * k37) + k31 * k18;
-    let k115 = -(k35 * k12) + k31 * k16;
-    let k116 = k31 * k14 - k33 * k12;
-    let k117 = k33 * k18 - k14 * k37;
-    let k118 = -(k35 * k14) + k33 * k16;
-    let k119 = -(k16 * k37) + k35 * k18;
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = -(10.0 * k0);
+    let (k3, k4) = ::libm::sincos(q2);
+    let k5 = -(9.0 * k3);
+    let (k6, k7) = ::libm::sincos(q3);
+    let k8 = -(8.0 * k6);
+    let (k9, k10) = ::libm::sincos(q4);
+    let k11 = -(7.0 * k9);
+    let (k12, k13) = ::libm::sincos(q5);
+    let k14 = -(6.0 * k12);
+    let (k15, k16) = ::libm::sincos(q6);
+    let k17 = -(5.0 * k15);
+    let (k18, k19) = ::libm::sincos(q7);
+    let k20 = -(4.0 * k18);
+    let (k21, k22) = ::libm::sincos(q8);
+    let k23 = -(3.0 * k21);
+    let (k24, k25) = ::libm::sincos(q9);
+    let k26 = -(2.0 * k24);
+    let (k27, k28) = ::libm::sincos(q10);
+    let k29 = -k27;
+    let k30 = 9.0 * (k4 * k1 + k3 * k0);
+    let k31 = 8.0 * (k6 * k0 + k7 * k1);
+    let k32 = 7.0 * (k10 * k1 + k0 * k9);
+    let k33 = 6.0 * (k13 * k1 + k0 * k12);
+    let k34 = 5.0 * (k15 * k0 + k16 * k1);
+    let k35 = 4.0 * (k18 * k0 + k19 * k1);
+    let k36 = 3.0 * (k0 * k21 + k22 * k1);
+    let k37 = 2.0 * (k0 * k24 + k25 * k1);
+    let k38 = k1 * k28 + k27 * k0;
+    let k39 = 8.0 * (k7 * k4 + k3 * k6);
+    let k40 = 7.0 * (k3 * k9 + k4 * k10);
+    let k41 = 6.0 * (k4 * k13 + k3 * k12);
+    let k42 = 5.0 * (k4 * k16 + k15 * k3);
+    let k43 = 4.0 * (k4 * k19 + k18 * k3);
+    let k44 = 3.0 * (k3 * k21 + k4 * k22);
+    let k45 = 2.0 * (k25 * k4 + k3 * k24);
+    let k46 = k4 * k28 + k3 * k27;
+    let k47 = 7.0 * (k7 * k10 + k6 * k9);
+    let k48 = 6.0 * (k6 * k12 + k7 * k13);
+    let k49 = 5.0 * (k15 * k6 + k7 * k16);
+    let k50 = 4.0 * (k18 * k6 + k7 * k19);
+    let k51 = 3.0 * (k6 * k21 + k7 * k22);
+    let k52 = 2.0 * (k6 * k24 + k25 * k7);
+    let k53 = k6 * k27 + k7 * k28;
+    let k54 = 6.0 * (k13 * k10 + k9 * k12);
+    let k55 = 5.0 * (k15 * k9 + k16 * k10);
+    let k56 = 4.0 * (k19 * k10 + k18 * k9);
+    let k57 = 3.0 * (k22 * k10 + k9 * k21);
+    let k58 = 2.0 * (k24 * k9 + k25 * k10);
+    let k59 = k27 * k9 + k10 * k28;
+    let k60 = 5.0 * (k15 * k12 + k13 * k16);
+    let k61 = 4.0 * (k19 * k13 + k18 * k12);
+    let k62 = 3.0 * (k22 * k13 + k12 * k21);
+    let k63 = 2.0 * (k24 * k12 + k25 * k13);
+    let k64 = k13 * k28 + k27 * k12;
+    let k65 = 4.0 * (k15 * k18 + k19 * k16);
+    let k66 = 3.0 * (k22 * k16 + k15 * k21);
+    let k67 = 2.0 * (k25 * k16 + k15 * k24);
+    let k68 = k16 * k28 + k15 * k27;
+    let k69 = 3.0 * (k22 * k19 + k18 * k21);
+    let k70 = 2.0 * (k18 * k24 + k25 * k19);
+    let k71 = k18 * k27 + k19 * k28;
+    let k72 = 2.0 * (k25 * k22 + k24 * k21);
+    let k73 = k22 * k28 + k27 * k21;
+    let k74 = k27 * k24 + k25 * k28;
+    let k75 = -(k13 * k0) + k12 * k1;
+    let k76 = k9 * k1 - k10 * k0;
+    let k77 = -(k19 * k0) + k18 * k1;
+    let k78 = k27 * k1 - k0 * k28;
+    let k79 = k24 * k1 - k25 * k0;
+    let k80 = -(k22 * k0) + k21 * k1;
+    let k81 = k3 * k1 - k4 * k0;
+    let k82 = -(k16 * k0) + k15 * k1;
+    let k83 = -(k7 * k0) + k6 * k1;
+    let k84 = -(k3 * k28) + k4 * k27;
+    let k85 = -(k22 * k3) + k4 * k21;
+    let k86 = -(k3 * k13) + k4 * k12;
+    let k87 = k4 * k9 - k3 * k10;
+    let k88 = k4 * k24 - k25 * k3;
+    let k89 = -(k7 * k3) + k4 * k6;
+    let k90 = -(k3 * k16) + k4 * k15;
+    let k91 = k4 * k18 - k19 * k3;
+    let k92 = k7 * k9 - k6 * k10;
+    let k93 = -(k6 * k28) + k7 * k27;
+    let k94 = k7 * k12 - k13 * k6;
+    let k95 = k7 * k18 - k19 * k6;
+    let k96 = k7 * k15 - k6 * k16;
+    let k97 = k7 * k21 - k22 * k6;
+    let k98 = k7 * k24 - k25 * k6;
+    let k99 = -(k9 * k28) + k10 * k27;
+    let k100 = -(k19 * k9) + k18 * k10;
+    let k101 = k15 * k10 - k16 * k9;
+    let k102 = -(k13 * k9) + k10 * k12;
+    let k103 = k10 * k21 - k22 * k9;
+    let k104 = k10 * k24 - k25 * k9;
+    let k105 = k13 * k24 - k25 * k12;
+    let k106 = -(k16 * k12) + k15 * k13;
+    let k107 = -(k19 * k12) + k18 * k13;
+    let k108 = k13 * k27 - k12 * k28;
+    let k109 = -(k22 * k12) + k13 * k21;
+    let k110 = -(k15 * k28) + k16 * k27;
+    let k111 = -(k25 * k15) + k16 * k24;
+    let k112 = k16 * k21 - k22 * k15;
+    let k113 = -(k15 * k19) + k18 * k16;
+    let k114 = -(k18 * k28) + k19 * k27;
+    let k115 = -(k25 * k18) + k19 * k24;
+    let k116 = k19 * k21 - k22 * k18;
+    let k117 = k22 * k27 - k21 * k28;
+    let k118 = -(k25 * k21) + k22 * k24;
+    let k119 = -(k24 * k28) + k25 * k27;
     t_matrix[0][0] = 11.0;
-    t_matrix[0][1] = k1;
-    t_matrix[0][2] = k3;
-    t_matrix[0][3] = k5;
-    t_matrix[0][4] = k7;
-    t_matrix[0][5] = k9;
-    t_matrix[0][6] = k11;
-    t_matrix[0][7] = k13;
-    t_matrix[0][8] = k15;
-    t_matrix[0][9] = k17;
-    t_matrix[0][10] = k19;
-    t_matrix[1][0] = k1;
+    t_matrix[0][1] = k2;
+    t_matrix[0][2] = k5;
+    t_matrix[0][3] = k8;
+    t_matrix[0][4] = k11;
+    t_matrix[0][5] = k14;
+    t_matrix[0][6] = k17;
+    t_matrix[0][7] = k20;
+    t_matrix[0][8] = k23;
+    t_matrix[0][9] = k26;
+    t_matrix[0][10] = k29;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = 10.0;
-    t_matrix[1][2] = k22;
-    t_matrix[1][3] = k24;
-    t_matrix[1][4] = k26;
-    t_matrix[1][5] = k28;
-    t_matrix[1][6] = k30;
-    t_matrix[1][7] = k32;
-    t_matrix[1][8] = k34;
-    t_matrix[1][9] = k36;
+    t_matrix[1][2] = k30;
+    t_matrix[1][3] = k31;
+    t_matrix[1][4] = k32;
+    t_matrix[1][5] = k33;
+    t_matrix[1][6] = k34;
+    t_matrix[1][7] = k35;
+    t_matrix[1][8] = k36;
+    t_matrix[1][9] = k37;
     t_matrix[1][10] = k38;
-    t_matrix[2][0] = k3;
-    t_matrix[2][1] = k22;
+    t_matrix[2][0] = k5;
+    t_matrix[2][1] = k30;
     t_matrix[2][2] = 9.0;
     t_matrix[2][3] = k39;
     t_matrix[2][4] = k40;
@@ -322,8 +312,8 @@ pub fn linear_system(
     t_matrix[2][8] = k44;
     t_matrix[2][9] = k45;
     t_matrix[2][10] = k46;
-    t_matrix[3][0] = k5;
-    t_matrix[3][1] = k24;
+    t_matrix[3][0] = k8;
+    t_matrix[3][1] = k31;
     t_matrix[3][2] = k39;
     t_matrix[3][3] = 8.0;
     t_matrix[3][4] = k47;
@@ -333,8 +323,8 @@ pub fn linear_system(
     t_matrix[3][8] = k51;
     t_matrix[3][9] = k52;
     t_matrix[3][10] = k53;
-    t_matrix[4][0] = k7;
-    t_matrix[4][1] = k26;
+    t_matrix[4][0] = k11;
+    t_matrix[4][1] = k32;
     t_matrix[4][2] = k40;
     t_matrix[4][3] = k47;
     t_matrix[4][4] = 7.0;
@@ -344,8 +334,8 @@ pub fn linear_system(
     t_matrix[4][8] = k57;
     t_matrix[4][9] = k58;
     t_matrix[4][10] = k59;
-    t_matrix[5][0] = k9;
-    t_matrix[5][1] = k28;
+    t_matrix[5][0] = k14;
+    t_matrix[5][1] = k33;
     t_matrix[5][2] = k41;
     t_matrix[5][3] = k48;
     t_matrix[5][4] = k54;
@@ -355,8 +345,8 @@ pub fn linear_system(
     t_matrix[5][8] = k62;
     t_matrix[5][9] = k63;
     t_matrix[5][10] = k64;
-    t_matrix[6][0] = k11;
-    t_matrix[6][1] = k30;
+    t_matrix[6][0] = k17;
+    t_matrix[6][1] = k34;
     t_matrix[6][2] = k42;
     t_matrix[6][3] = k49;
     t_matrix[6][4] = k55;
@@ -366,8 +356,8 @@ pub fn linear_system(
     t_matrix[6][8] = k66;
     t_matrix[6][9] = k67;
     t_matrix[6][10] = k68;
-    t_matrix[7][0] = k13;
-    t_matrix[7][1] = k32;
+    t_matrix[7][0] = k20;
+    t_matrix[7][1] = k35;
     t_matrix[7][2] = k43;
     t_matrix[7][3] = k50;
     t_matrix[7][4] = k56;
@@ -377,8 +367,8 @@ pub fn linear_system(
     t_matrix[7][8] = k69;
     t_matrix[7][9] = k70;
     t_matrix[7][10] = k71;
-    t_matrix[8][0] = k15;
-    t_matrix[8][1] = k34;
+    t_matrix[8][0] = k23;
+    t_matrix[8][1] = k36;
     t_matrix[8][2] = k44;
     t_matrix[8][3] = k51;
     t_matrix[8][4] = k57;
@@ -388,8 +378,8 @@ pub fn linear_system(
     t_matrix[8][8] = 3.0;
     t_matrix[8][9] = k72;
     t_matrix[8][10] = k73;
-    t_matrix[9][0] = k17;
-    t_matrix[9][1] = k36;
+    t_matrix[9][0] = k26;
+    t_matrix[9][1] = k37;
     t_matrix[9][2] = k45;
     t_matrix[9][3] = k52;
     t_matrix[9][4] = k58;
@@ -399,7 +389,7 @@ pub fn linear_system(
     t_matrix[9][8] = k72;
     t_matrix[9][9] = 2.0;
     t_matrix[9][10] = k74;
-    t_matrix[10][0] = k19;
+    t_matrix[10][0] = k29;
     t_matrix[10][1] = k38;
     t_matrix[10][2] = k46;
     t_matrix[10][3] = k53;
@@ -410,41 +400,41 @@ pub fn linear_system(
     t_matrix[10][8] = k73;
     t_matrix[10][9] = k74;
     t_matrix[10][10] = 1.0;
-    rhs[0] = 6.0 * u5 * u5 * k27 + 3.0 * u8 * u8 * k33 + u10 * u10 * k37
-        + 10.0 * u1 * u1 * k21 + 4.0 * u7 * u7 * k31 + 9.0 * u2 * u2 * k20
-        + 5.0 * u6 * u6 * k29 + 8.0 * u3 * u3 * k23 + 2.0 * u9 * u9 * k35
-        + 7.0 * u4 * u4 * k25;
+    rhs[0] = 6.0 * u5 * u5 * k13 + 3.0 * u8 * u8 * k22 + u10 * u10 * k28
+        + 10.0 * u1 * u1 * k1 + 4.0 * u7 * u7 * k19 + 9.0 * u2 * u2 * k4
+        + 5.0 * u6 * u6 * k16 + 8.0 * u3 * u3 * k7 + 2.0 * u9 * u9 * k25
+        + 7.0 * u4 * u4 * k10;
     rhs[1] = 6.0 * u5 * u5 * k75 + 7.0 * u4 * u4 * k76 + 4.0 * u7 * u7 * k77
         + u10 * u10 * k78 + 2.0 * u9 * u9 * k79 + 3.0 * u8 * u8 * k80
-        + 9.0 * u2 * u2 * k81 + 5.0 * u6 * u6 * k82 - 98.1 * k21 + 8.0 * u3 * u3 * k83;
+        + 9.0 * u2 * u2 * k81 + 5.0 * u6 * u6 * k82 - 98.1 * k1 + 8.0 * u3 * u3 * k83;
     rhs[2] = -(9.0 * u1 * u1 * k81) + u10 * u10 * k84 + 3.0 * u8 * u8 * k85
         + 6.0 * u5 * u5 * k86 + 7.0 * u4 * u4 * k87 + 2.0 * u9 * u9 * k88
-        + 8.0 * u3 * u3 * k89 + 5.0 * u6 * u6 * k90 - 88.29 * k20 + 4.0 * u7 * u7 * k91;
-    rhs[3] = -(78.48 * k23) - 8.0 * u2 * u2 * k89 + 7.0 * u4 * u4 * k92 + u10 * u10 * k93
+        + 8.0 * u3 * u3 * k89 + 5.0 * u6 * u6 * k90 - 88.29 * k4 + 4.0 * u7 * u7 * k91;
+    rhs[3] = -(78.48 * k7) - 8.0 * u2 * u2 * k89 + 7.0 * u4 * u4 * k92 + u10 * u10 * k93
         + 6.0 * u5 * u5 * k94 + 4.0 * u7 * u7 * k95 + 5.0 * u6 * u6 * k96
         + 3.0 * u8 * u8 * k97 - 8.0 * u1 * u1 * k83 + 2.0 * u9 * u9 * k98;
     rhs[4] = u10 * u10 * k99 + 4.0 * u7 * u7 * k100 + 5.0 * u6 * u6 * k101
         - 7.0 * u3 * u3 * k92 + 6.0 * u5 * u5 * k102 - 7.0 * u2 * u2 * k87
-        - 7.0 * u1 * u1 * k76 - 68.67 * k25 + 3.0 * u8 * u8 * k103
+        - 7.0 * u1 * u1 * k76 - 68.67 * k10 + 3.0 * u8 * u8 * k103
         + 2.0 * u9 * u9 * k104;
     rhs[5] = 2.0 * u9 * u9 * k105 + 5.0 * u6 * u6 * k106 + 4.0 * u7 * u7 * k107
         - 6.0 * u4 * u4 * k102 - 6.0 * u2 * u2 * k86 + u10 * u10 * k108
-        - 6.0 * u3 * u3 * k94 - 58.86 * k27 - 6.0 * u1 * u1 * k75 + 3.0 * u8 * u8 * k109;
+        - 6.0 * u3 * u3 * k94 - 58.86 * k13 - 6.0 * u1 * u1 * k75 + 3.0 * u8 * u8 * k109;
     rhs[6] = u10 * u10 * k110 - 5.0 * u5 * u5 * k106 - 5.0 * u4 * u4 * k101
         + 2.0 * u9 * u9 * k111 - 5.0 * u1 * u1 * k82 + 3.0 * u8 * u8 * k112
-        - 5.0 * u2 * u2 * k90 - 49.05 * k29 - 5.0 * u3 * u3 * k96 + 4.0 * u7 * u7 * k113;
+        - 5.0 * u2 * u2 * k90 - 49.05 * k16 - 5.0 * u3 * u3 * k96 + 4.0 * u7 * u7 * k113;
     rhs[7] = -(4.0 * u2 * u2 * k91) - 4.0 * u4 * u4 * k100 - 4.0 * u6 * u6 * k113
-        - 39.24 * k31 - 4.0 * u3 * u3 * k95 - 4.0 * u1 * u1 * k77 + u10 * u10 * k114
+        - 39.24 * k19 - 4.0 * u3 * u3 * k95 - 4.0 * u1 * u1 * k77 + u10 * u10 * k114
         - 4.0 * u5 * u5 * k107 + 2.0 * u9 * u9 * k115 + 3.0 * u8 * u8 * k116;
-    rhs[8] = u10 * u10 * k117 - 3.0 * u1 * u1 * k80 - 29.43 * k33 - 3.0 * u4 * u4 * k103
+    rhs[8] = u10 * u10 * k117 - 3.0 * u1 * u1 * k80 - 29.43 * k22 - 3.0 * u4 * u4 * k103
         - 3.0 * u3 * u3 * k97 - 3.0 * u5 * u5 * k109 - 3.0 * u7 * u7 * k116
         - 3.0 * u2 * u2 * k85 + 2.0 * u9 * u9 * k118 - 3.0 * u6 * u6 * k112;
     rhs[9] = -(2.0 * u4 * u4 * k104) - 2.0 * u3 * u3 * k98 - 2.0 * u5 * u5 * k105
-        - 2.0 * u1 * u1 * k79 - 2.0 * u6 * u6 * k111 - 19.62 * k35 - 2.0 * u8 * u8 * k118
+        - 2.0 * u1 * u1 * k79 - 2.0 * u6 * u6 * k111 - 19.62 * k25 - 2.0 * u8 * u8 * k118
         + u10 * u10 * k119 - 2.0 * u7 * u7 * k115 - 2.0 * u2 * u2 * k88;
     rhs[10] = -(u5 * u5 * k108) - u2 * u2 * k84 - u3 * u3 * k93 - u6 * u6 * k110
         - u7 * u7 * k114 - u1 * u1 * k78 - u8 * u8 * k117 - u9 * u9 * k119
-        - u4 * u4 * k99 - 9.81 * k37;
+        - u4 * u4 * k99 - 9.81 * k28;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -657,7 +647,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1506;
+pub const U_DOT_OPS: usize = 1496;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

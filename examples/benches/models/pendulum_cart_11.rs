@@ -2,7 +2,7 @@
 // Model `pendulum_cart_11`: Planar 11-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1155 adds, 3070 muls, 78 divs, 11 cos, 11 sin (4325 total)
+//   u_dot (incl. LDL^T solve): 1155 adds, 3070 muls, 78 divs, 11 sincos (4314 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -227,185 +227,174 @@ pub fn linear_system(
     let g = p[23];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = ::libm::sin(q4);
-    let k10 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10 + m11;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = ::libm::sin(q10);
-    let k28 = m10 + m11;
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = -(m11 * l11 * k30);
-    let k32 = ::libm::cos(q2);
-    let k33 = ::libm::cos(q1);
-    let k34 = l1 * l2 * (k32 * k33 + k3 * k1) * k4;
-    let k35 = ::libm::cos(q3);
-    let k36 = l1 * l3 * (k6 * k1 + k35 * k33) * k7;
-    let k37 = ::libm::cos(q4);
-    let k38 = l1 * l4 * (k37 * k33 + k1 * k9) * k10;
-    let k39 = ::libm::cos(q5);
-    let k40 = l1 * l5 * k12 * (k39 * k33 + k1 * k13);
-    let k41 = ::libm::cos(q6);
-    let k42 = l1 * l6 * (k15 * k1 + k41 * k33) * k16;
-    let k43 = ::libm::cos(q7);
-    let k44 = l1 * l7 * (k18 * k1 + k43 * k33) * k19;
-    let k45 = ::libm::cos(q8);
-    let k46 = l1 * l8 * (k1 * k22 + k45 * k33) * k21;
-    let k47 = ::libm::cos(q9);
-    let k48 = l1 * l9 * k24 * (k1 * k25 + k47 * k33);
-    let k49 = ::libm::cos(q10);
-    let k50 = l1 * l10 * (k33 * k49 + k27 * k1) * k28;
-    let k51 = ::libm::cos(q11);
-    let k52 = m11 * l1 * l11 * (k30 * k1 + k51 * k33);
-    let k53 = l2 * l3 * (k35 * k32 + k3 * k6) * k7;
-    let k54 = l2 * l4 * (k3 * k9 + k32 * k37) * k10;
-    let k55 = l2 * l5 * (k32 * k39 + k3 * k13) * k12;
-    let k56 = l2 * l6 * (k32 * k41 + k15 * k3) * k16;
-    let k57 = l2 * l7 * (k32 * k43 + k18 * k3) * k19;
-    let k58 = l2 * l8 * k21 * (k3 * k22 + k32 * k45);
-    let k59 = l2 * l9 * (k47 * k32 + k3 * k25) * k24;
-    let k60 = l2 * l10 * (k32 * k49 + k3 * k27) * k28;
-    let k61 = m11 * l2 * l11 * (k30 * k3 + k32 * k51);
-    let k62 = l3 * l4 * (k35 * k37 + k6 * k9) * k10;
-    let k63 = l3 * l5 * k12 * (k6 * k13 + k35 * k39);
-    let k64 = l3 * l6 * (k15 * k6 + k35 * k41) * k16;
-    let k65 = l3 * l7 * (k18 * k6 + k35 * k43) * k19;
-    let k66 = l3 * l8 * k21 * (k6 * k22 + k35 * k45);
-    let k67 = l3 * l9 * k24 * (k6 * k25 + k47 * k35);
-    let k68 = l3 * l10 * (k6 * k27 + k35 * k49) * k28;
-    let k69 = m11 * l3 * l11 * (k30 * k6 + k35 * k51);
-    let k70 = l4 * l5 * (k39 * k37 + k9 * k13) * k12;
-    let k71 = l4 * l6 * (k15 * k9 + k41 * k37) * k16;
-    let k72 = l4 * l7 * (k43 * k37 + k18 * k9) * k19;
-    let k73 = l4 * l8 * (k45 * k37 + k9 * k22) * k21;
-    let k74 = l4 * l9 * k24 * (k25 * k9 + k47 * k37);
-    let k75 = l4 * l10 * k28 * (k27 * k9 + k37 * k49);
-    let k76 = m11 * l4 * l11 * (k30 * k9 + k37 * k51);
-    let k77 = l5 * l6 * (k15 * k13 + k39 * k41) * k16;
-    let k78 = l5 * l7 * k19 * (k43 * k39 + k18 * k13);
-    let k79 = l5 * l8 * k21 * (k45 * k39 + k13 * k22);
-    let k80 = l5 * l9 * k24 * (k25 * k13 + k47 * k39);
-    let k81 = l5 * l10 * (k39 * k49 + k27 * k13) * k28;
-    let k82 = m11 * l5 * l11 * (k30 * k13 + k39 * k51);
-    let k83 = l6 * l7 * (k15 * k18 + k43 * k41) * k19;
-    let k84 = l6 * l8 * (k45 * k41 + k15 * k22) * k21;
-    let k85 = l6 * l9 * k24 * (k47 * k41 + k15 * k25);
-    let k86 = l6 * l10 * k28 * (k41 * k49 + k15 * k27);
-    let k87 = m11 * l6 * l11 * (k41 * k51 + k15 * k30);
-    let k88 = l7 * l8 * k21 * (k45 * k43 + k18 * k22);
-    let k89 = l7 * l9 * k24 * (k18 * k25 + k47 * k43);
-    let k90 = l7 * l10 * (k18 * k27 + k43 * k49) * k28;
-    let k91 = m11 * l7 * l11 * (k30 * k18 + k43 * k51);
-    let k92 = l8 * l9 * k24 * (k47 * k45 + k25 * k22);
-    let k93 = l8 * l10 * k28 * (k45 * k49 + k27 * k22);
-    let k94 = m11 * l8 * l11 * (k30 * k22 + k45 * k51);
-    let k95 = l9 * l10 * (k27 * k25 + k47 * k49) * k28;
-    let k96 = m11 * l9 * l11 * (k47 * k51 + k30 * k25);
-    let k97 = m11 * l10 * l11 * (k30 * k27 + k51 * k49);
-    let k98 = k3 * k33 - k32 * k1;
-    let k99 = -(k45 * k1) + k22 * k33;
-    let k100 = -(k39 * k1) + k13 * k33;
-    let k101 = -(k35 * k1) + k6 * k33;
-    let k102 = -(k43 * k1) + k18 * k33;
-    let k103 = -(k41 * k1) + k15 * k33;
-    let k104 = k9 * k33 - k37 * k1;
-    let k105 = k27 * k33 - k1 * k49;
-    let k106 = -(k1 * k51) + k30 * k33;
-    let k107 = k25 * k33 - k47 * k1;
-    let k108 = -(k3 * k49) + k32 * k27;
-    let k109 = k32 * k18 - k43 * k3;
-    let k110 = -(k3 * k39) + k32 * k13;
-    let k111 = -(k35 * k3) + k32 * k6;
-    let k112 = -(k3 * k51) + k32 * k30;
-    let k113 = -(k3 * k41) + k32 * k15;
-    let k114 = -(k45 * k3) + k32 * k22;
-    let k115 = k32 * k9 - k3 * k37;
-    let k116 = k32 * k25 - k47 * k3;
-    let k117 = k35 * k30 - k6 * k51;
-    let k118 = k35 * k9 - k6 * k37;
-    let k119 = k35 * k22 - k45 * k6;
-    let k120 = k35 * k13 - k39 * k6;
-    let k121 = k35 * k18 - k43 * k6;
-    let k122 = -(k6 * k49) + k35 * k27;
-    let k123 = k35 * k15 - k6 * k41;
-    let k124 = k35 * k25 - k47 * k6;
-    let k125 = -(k39 * k9) + k37 * k13;
-    let k126 = k15 * k37 - k41 * k9;
-    let k127 = k37 * k25 - k47 * k9;
-    let k128 = k37 * k22 - k45 * k9;
-    let k129 = -(k9 * k49) + k37 * k27;
-    let k130 = -(k43 * k9) + k18 * k37;
-    let k131 = -(k9 * k51) + k30 * k37;
-    let k132 = -(k45 * k13) + k39 * k22;
-    let k133 = -(k41 * k13) + k15 * k39;
-    let k134 = k39 * k27 - k13 * k49;
-    let k135 = -(k43 * k13) + k18 * k39;
-    let k136 = k39 * k25 - k47 * k13;
-    let k137 = -(k51 * k13) + k30 * k39;
-    let k138 = k41 * k22 - k45 * k15;
-    let k139 = -(k15 * k43) + k18 * k41;
-    let k140 = -(k15 * k49) + k41 * k27;
-    let k141 = -(k47 * k15) + k41 * k25;
-    let k142 = -(k15 * k51) + k30 * k41;
-    let k143 = -(k47 * k18) + k43 * k25;
-    let k144 = k43 * k22 - k45 * k18;
-    let k145 = k30 * k43 - k18 * k51;
-    let k146 = -(k18 * k49) + k43 * k27;
-    let k147 = k45 * k27 - k22 * k49;
-    let k148 = -(k51 * k22) + k45 * k30;
-    let k149 = -(k47 * k22) + k45 * k25;
-    let k150 = -(k25 * k49) + k47 * k27;
-    let k151 = -(k25 * k51) + k47 * k30;
-    let k152 = -(k27 * k51) + k30 * k49;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k11 = -(l3 * k8 * k10);
+    let (k12, k13) = ::libm::sincos(q4);
+    let k14 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k15 = -(l4 * k12 * k14);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10 + m11;
+    let k27 = -(l7 * k24 * k26);
+    let k28 = m8 + m9 + m10 + m11;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let k32 = m9 + m10 + m11;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let (k36, k37) = ::libm::sincos(q10);
+    let k38 = m10 + m11;
+    let k39 = -(l10 * k36 * k38);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = -(m11 * l11 * k40);
+    let k43 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
+    let k44 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k45 = l1 * l4 * (k13 * k2 + k1 * k12) * k14;
+    let k46 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k47 = l1 * l6 * (k20 * k1 + k21 * k2) * k22;
+    let k48 = l1 * l7 * (k24 * k1 + k25 * k2) * k26;
+    let k49 = l1 * l8 * (k1 * k29 + k30 * k2) * k28;
+    let k50 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
+    let k51 = l1 * l10 * (k2 * k37 + k36 * k1) * k38;
+    let k52 = m11 * l1 * l11 * (k40 * k1 + k41 * k2);
+    let k53 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k54 = l2 * l4 * (k4 * k12 + k5 * k13) * k14;
+    let k55 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k56 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k57 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k58 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
+    let k59 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k60 = l2 * l10 * (k5 * k37 + k4 * k36) * k38;
+    let k61 = m11 * l2 * l11 * (k40 * k4 + k5 * k41);
+    let k62 = l3 * l4 * (k9 * k13 + k8 * k12) * k14;
+    let k63 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k64 = l3 * l6 * (k20 * k8 + k9 * k21) * k22;
+    let k65 = l3 * l7 * (k24 * k8 + k9 * k25) * k26;
+    let k66 = l3 * l8 * k28 * (k8 * k29 + k9 * k30);
+    let k67 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k68 = l3 * l10 * (k8 * k36 + k9 * k37) * k38;
+    let k69 = m11 * l3 * l11 * (k40 * k8 + k9 * k41);
+    let k70 = l4 * l5 * (k18 * k13 + k12 * k17) * k16;
+    let k71 = l4 * l6 * (k20 * k12 + k21 * k13) * k22;
+    let k72 = l4 * l7 * (k25 * k13 + k24 * k12) * k26;
+    let k73 = l4 * l8 * (k30 * k13 + k12 * k29) * k28;
+    let k74 = l4 * l9 * k32 * (k33 * k12 + k34 * k13);
+    let k75 = l4 * l10 * k38 * (k36 * k12 + k13 * k37);
+    let k76 = m11 * l4 * l11 * (k40 * k12 + k13 * k41);
+    let k77 = l5 * l6 * (k20 * k17 + k18 * k21) * k22;
+    let k78 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k79 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
+    let k80 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k81 = l5 * l10 * (k18 * k37 + k36 * k17) * k38;
+    let k82 = m11 * l5 * l11 * (k40 * k17 + k18 * k41);
+    let k83 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k84 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k85 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k86 = l6 * l10 * k38 * (k21 * k37 + k20 * k36);
+    let k87 = m11 * l6 * l11 * (k21 * k41 + k20 * k40);
+    let k88 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
+    let k89 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k90 = l7 * l10 * (k24 * k36 + k25 * k37) * k38;
+    let k91 = m11 * l7 * l11 * (k40 * k24 + k25 * k41);
+    let k92 = l8 * l9 * k32 * (k34 * k30 + k33 * k29);
+    let k93 = l8 * l10 * k38 * (k30 * k37 + k36 * k29);
+    let k94 = m11 * l8 * l11 * (k40 * k29 + k30 * k41);
+    let k95 = l9 * l10 * (k36 * k33 + k34 * k37) * k38;
+    let k96 = m11 * l9 * l11 * (k34 * k41 + k40 * k33);
+    let k97 = m11 * l10 * l11 * (k40 * k36 + k41 * k37);
+    let k98 = k4 * k2 - k5 * k1;
+    let k99 = -(k30 * k1) + k29 * k2;
+    let k100 = -(k18 * k1) + k17 * k2;
+    let k101 = -(k9 * k1) + k8 * k2;
+    let k102 = -(k25 * k1) + k24 * k2;
+    let k103 = -(k21 * k1) + k20 * k2;
+    let k104 = k12 * k2 - k13 * k1;
+    let k105 = k36 * k2 - k1 * k37;
+    let k106 = -(k1 * k41) + k40 * k2;
+    let k107 = k33 * k2 - k34 * k1;
+    let k108 = -(k4 * k37) + k5 * k36;
+    let k109 = k5 * k24 - k25 * k4;
+    let k110 = -(k4 * k18) + k5 * k17;
+    let k111 = -(k9 * k4) + k5 * k8;
+    let k112 = -(k4 * k41) + k5 * k40;
+    let k113 = -(k4 * k21) + k5 * k20;
+    let k114 = -(k30 * k4) + k5 * k29;
+    let k115 = k5 * k12 - k4 * k13;
+    let k116 = k5 * k33 - k34 * k4;
+    let k117 = k9 * k40 - k8 * k41;
+    let k118 = k9 * k12 - k8 * k13;
+    let k119 = k9 * k29 - k30 * k8;
+    let k120 = k9 * k17 - k18 * k8;
+    let k121 = k9 * k24 - k25 * k8;
+    let k122 = -(k8 * k37) + k9 * k36;
+    let k123 = k9 * k20 - k8 * k21;
+    let k124 = k9 * k33 - k34 * k8;
+    let k125 = -(k18 * k12) + k13 * k17;
+    let k126 = k20 * k13 - k21 * k12;
+    let k127 = k13 * k33 - k34 * k12;
+    let k128 = k13 * k29 - k30 * k12;
+    let k129 = -(k12 * k37) + k13 * k36;
+    let k130 = -(k25 * k12) + k24 * k13;
+    let k131 = -(k12 * k41) + k40 * k13;
+    let k132 = -(k30 * k17) + k18 * k29;
+    let k133 = -(k21 * k17) + k20 * k18;
+    let k134 = k18 * k36 - k17 * k37;
+    let k135 = -(k25 * k17) + k24 * k18;
+    let k136 = k18 * k33 - k34 * k17;
+    let k137 = -(k41 * k17) + k40 * k18;
+    let k138 = k21 * k29 - k30 * k20;
+    let k139 = -(k20 * k25) + k24 * k21;
+    let k140 = -(k20 * k37) + k21 * k36;
+    let k141 = -(k34 * k20) + k21 * k33;
+    let k142 = -(k20 * k41) + k40 * k21;
+    let k143 = -(k34 * k24) + k25 * k33;
+    let k144 = k25 * k29 - k30 * k24;
+    let k145 = k40 * k25 - k24 * k41;
+    let k146 = -(k24 * k37) + k25 * k36;
+    let k147 = k30 * k36 - k29 * k37;
+    let k148 = -(k41 * k29) + k30 * k40;
+    let k149 = -(k34 * k29) + k30 * k33;
+    let k150 = -(k33 * k37) + k34 * k36;
+    let k151 = -(k33 * k41) + k34 * k40;
+    let k152 = -(k36 * k41) + k40 * k37;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k31;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k42;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k34;
-    t_matrix[1][3] = k36;
-    t_matrix[1][4] = k38;
-    t_matrix[1][5] = k40;
-    t_matrix[1][6] = k42;
-    t_matrix[1][7] = k44;
-    t_matrix[1][8] = k46;
-    t_matrix[1][9] = k48;
-    t_matrix[1][10] = k50;
+    t_matrix[1][2] = k43;
+    t_matrix[1][3] = k44;
+    t_matrix[1][4] = k45;
+    t_matrix[1][5] = k46;
+    t_matrix[1][6] = k47;
+    t_matrix[1][7] = k48;
+    t_matrix[1][8] = k49;
+    t_matrix[1][9] = k50;
+    t_matrix[1][10] = k51;
     t_matrix[1][11] = k52;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k34;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k43;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k53;
     t_matrix[2][4] = k54;
     t_matrix[2][5] = k55;
@@ -415,10 +404,10 @@ pub fn linear_system(
     t_matrix[2][9] = k59;
     t_matrix[2][10] = k60;
     t_matrix[2][11] = k61;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k36;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k44;
     t_matrix[3][2] = k53;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k62;
     t_matrix[3][5] = k63;
     t_matrix[3][6] = k64;
@@ -427,11 +416,11 @@ pub fn linear_system(
     t_matrix[3][9] = k67;
     t_matrix[3][10] = k68;
     t_matrix[3][11] = k69;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k38;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k45;
     t_matrix[4][2] = k54;
     t_matrix[4][3] = k62;
-    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][4] = l4 * l4 * k14;
     t_matrix[4][5] = k70;
     t_matrix[4][6] = k71;
     t_matrix[4][7] = k72;
@@ -439,56 +428,56 @@ pub fn linear_system(
     t_matrix[4][9] = k74;
     t_matrix[4][10] = k75;
     t_matrix[4][11] = k76;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k40;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k46;
     t_matrix[5][2] = k55;
     t_matrix[5][3] = k63;
     t_matrix[5][4] = k70;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k77;
     t_matrix[5][7] = k78;
     t_matrix[5][8] = k79;
     t_matrix[5][9] = k80;
     t_matrix[5][10] = k81;
     t_matrix[5][11] = k82;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k42;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k47;
     t_matrix[6][2] = k56;
     t_matrix[6][3] = k64;
     t_matrix[6][4] = k71;
     t_matrix[6][5] = k77;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k83;
     t_matrix[6][8] = k84;
     t_matrix[6][9] = k85;
     t_matrix[6][10] = k86;
     t_matrix[6][11] = k87;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k44;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k48;
     t_matrix[7][2] = k57;
     t_matrix[7][3] = k65;
     t_matrix[7][4] = k72;
     t_matrix[7][5] = k78;
     t_matrix[7][6] = k83;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k88;
     t_matrix[7][9] = k89;
     t_matrix[7][10] = k90;
     t_matrix[7][11] = k91;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k46;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k49;
     t_matrix[8][2] = k58;
     t_matrix[8][3] = k66;
     t_matrix[8][4] = k73;
     t_matrix[8][5] = k79;
     t_matrix[8][6] = k84;
     t_matrix[8][7] = k88;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k92;
     t_matrix[8][10] = k93;
     t_matrix[8][11] = k94;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k48;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k50;
     t_matrix[9][2] = k59;
     t_matrix[9][3] = k67;
     t_matrix[9][4] = k74;
@@ -496,11 +485,11 @@ pub fn linear_system(
     t_matrix[9][6] = k85;
     t_matrix[9][7] = k89;
     t_matrix[9][8] = k92;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k95;
     t_matrix[9][11] = k96;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k50;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k51;
     t_matrix[10][2] = k60;
     t_matrix[10][3] = k68;
     t_matrix[10][4] = k75;
@@ -509,9 +498,9 @@ pub fn linear_system(
     t_matrix[10][7] = k90;
     t_matrix[10][8] = k93;
     t_matrix[10][9] = k95;
-    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][10] = l10 * l10 * k38;
     t_matrix[10][11] = k97;
-    t_matrix[11][0] = k31;
+    t_matrix[11][0] = k42;
     t_matrix[11][1] = k52;
     t_matrix[11][2] = k61;
     t_matrix[11][3] = k69;
@@ -523,64 +512,61 @@ pub fn linear_system(
     t_matrix[11][9] = k96;
     t_matrix[11][10] = k97;
     t_matrix[11][11] = m11 * l11 * l11;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k37 + m11 * l1 * u1 * u1 * k33
-        + m11 * l3 * u3 * u3 * k35 + m3 * l3 * u3 * u3 * k35 + m2 * l1 * u1 * u1 * k33
-        + m6 * l3 * u3 * u3 * k35 + m1 * l1 * u1 * u1 * k33 + m5 * l1 * u1 * u1 * k33
-        + m10 * l1 * u1 * u1 * k33 + m6 * l2 * u2 * u2 * k32 + m5 * l4 * u4 * u4 * k37
-        + m7 * l3 * u3 * u3 * k35 + m10 * l6 * u6 * u6 * k41 + m3 * l1 * u1 * u1 * k33
-        + m11 * l5 * u5 * u5 * k39)
-        + (m10 * l9 * u9 * u9 * k47 + m8 * l6 * u6 * u6 * k41 + m9 * l4 * u4 * u4 * k37
-            + m8 * l5 * u5 * u5 * k39 + m9 * l8 * u8 * u8 * k45 + m8 * l2 * u2 * u2 * k32
-            + m10 * l2 * u2 * u2 * k32 + m8 * l3 * u3 * u3 * k35
-            + m5 * l2 * u2 * u2 * k32 + m8 * l1 * u1 * u1 * k33 + m7 * l7 * u7 * u7 * k43
-            + m7 * l5 * u5 * u5 * k39 + m7 * l1 * u1 * u1 * k33
-            + m11 * l10 * u10 * u10 * k49 + m4 * l3 * u3 * u3 * k35
-            + m4 * l1 * u1 * u1 * k33)
-        + (m8 * l7 * u7 * u7 * k43 + m7 * l4 * u4 * u4 * k37 + m7 * l6 * u6 * u6 * k41
-            + m6 * l4 * u4 * u4 * k37 + m11 * l8 * u8 * u8 * k45
-            + m4 * l2 * u2 * u2 * k32 + m5 * l5 * u5 * u5 * k39
-            + m10 * l5 * u5 * u5 * k39 + m10 * l7 * u7 * u7 * k43
-            + m2 * l2 * u2 * u2 * k32 + m6 * l5 * u5 * u5 * k39
-            + m11 * l6 * u6 * u6 * k41 + m10 * l4 * u4 * u4 * k37
-            + m11 * l9 * u9 * u9 * k47 + m9 * l6 * u6 * u6 * k41
-            + m9 * l5 * u5 * u5 * k39)
-        + (m9 * l2 * u2 * u2 * k32 + m6 * l6 * u6 * u6 * k41 + m11 * l2 * u2 * u2 * k32
-            + m9 * l3 * u3 * u3 * k35 + m11 * l7 * u7 * u7 * k43
-            + m8 * l4 * u4 * u4 * k37 + m8 * l8 * u8 * u8 * k45 + m9 * l1 * u1 * u1 * k33
-            + m11 * l4 * u4 * u4 * k37 + m6 * l1 * u1 * u1 * k33
-            + m3 * l2 * u2 * u2 * k32 + m9 * l9 * u9 * u9 * k47
-            + m10 * l8 * u8 * u8 * k45 + m10 * l3 * u3 * u3 * k35
-            + m11 * l11 * u11 * u11 * k51 + m9 * l7 * u7 * u7 * k43)
-        + (m5 * l3 * u3 * u3 * k35 + m10 * l10 * u10 * u10 * k49
-            + m7 * l2 * u2 * u2 * k32);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k13 + m11 * l1 * u1 * u1 * k2
+        + m11 * l3 * u3 * u3 * k9 + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k2
+        + m6 * l3 * u3 * u3 * k9 + m1 * l1 * u1 * u1 * k2 + m5 * l1 * u1 * u1 * k2
+        + m10 * l1 * u1 * u1 * k2 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k13
+        + m7 * l3 * u3 * u3 * k9 + m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k2
+        + m11 * l5 * u5 * u5 * k18)
+        + (m10 * l9 * u9 * u9 * k34 + m8 * l6 * u6 * u6 * k21 + m9 * l4 * u4 * u4 * k13
+            + m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30 + m8 * l2 * u2 * u2 * k5
+            + m10 * l2 * u2 * u2 * k5 + m8 * l3 * u3 * u3 * k9 + m5 * l2 * u2 * u2 * k5
+            + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18
+            + m7 * l1 * u1 * u1 * k2 + m11 * l10 * u10 * u10 * k37
+            + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k2)
+        + (m8 * l7 * u7 * u7 * k25 + m7 * l4 * u4 * u4 * k13 + m7 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k13 + m11 * l8 * u8 * u8 * k30 + m4 * l2 * u2 * u2 * k5
+            + m5 * l5 * u5 * u5 * k18 + m10 * l5 * u5 * u5 * k18
+            + m10 * l7 * u7 * u7 * k25 + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18
+            + m11 * l6 * u6 * u6 * k21 + m10 * l4 * u4 * u4 * k13
+            + m11 * l9 * u9 * u9 * k34 + m9 * l6 * u6 * u6 * k21
+            + m9 * l5 * u5 * u5 * k18)
+        + (m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k21 + m11 * l2 * u2 * u2 * k5
+            + m9 * l3 * u3 * u3 * k9 + m11 * l7 * u7 * u7 * k25 + m8 * l4 * u4 * u4 * k13
+            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k2 + m11 * l4 * u4 * u4 * k13
+            + m6 * l1 * u1 * u1 * k2 + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34
+            + m10 * l8 * u8 * u8 * k30 + m10 * l3 * u3 * u3 * k9
+            + m11 * l11 * u11 * u11 * k41 + m9 * l7 * u7 * u7 * k25)
+        + (m5 * l3 * u3 * u3 * k9 + m10 * l10 * u10 * u10 * k37
+            + m7 * l2 * u2 * u2 * k5);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k98 + m8 * l8 * u8 * u8 * k99 + m9 * l5 * u5 * u5 * k100
             + m7 * l2 * u2 * u2 * k98 + m11 * l3 * u3 * u3 * k101
             + m7 * l7 * u7 * u7 * k102 + m10 * l6 * u6 * u6 * k103
             + m4 * l2 * u2 * u2 * k98 + m5 * l4 * u4 * u4 * k104
             + m8 * l6 * u6 * u6 * k103 + m10 * l10 * u10 * u10 * k105
-            + m11 * l11 * u11 * u11 * k106 + m9 * l9 * u9 * u9 * k107 - m8 * g * k33
-            + m11 * l7 * u7 * u7 * k102 - m11 * g * k33)
-            + (m5 * l5 * u5 * u5 * k100 - m2 * g * k33 + m6 * l6 * u6 * u6 * k103
-                - m4 * g * k33 + m9 * l2 * u2 * u2 * k98 + m6 * l3 * u3 * u3 * k101
+            + m11 * l11 * u11 * u11 * k106 + m9 * l9 * u9 * u9 * k107 - m8 * g * k2
+            + m11 * l7 * u7 * u7 * k102 - m11 * g * k2)
+            + (m5 * l5 * u5 * u5 * k100 - m2 * g * k2 + m6 * l6 * u6 * u6 * k103
+                - m4 * g * k2 + m9 * l2 * u2 * u2 * k98 + m6 * l3 * u3 * u3 * k101
                 + m11 * l8 * u8 * u8 * k99 + m6 * l4 * u4 * u4 * k104
                 + m10 * l4 * u4 * u4 * k104 + m8 * l4 * u4 * u4 * k104
                 + m4 * l4 * u4 * u4 * k104 + m7 * l3 * u3 * u3 * k101
-                + m9 * l3 * u3 * u3 * k101 - m1 * g * k33 + m11 * l5 * u5 * u5 * k100
+                + m9 * l3 * u3 * u3 * k101 - m1 * g * k2 + m11 * l5 * u5 * u5 * k100
                 + m7 * l5 * u5 * u5 * k100)
-            + (-(m9 * g * k33) + m9 * l8 * u8 * u8 * k99 + m5 * l3 * u3 * u3 * k101
+            + (-(m9 * g * k2) + m9 * l8 * u8 * u8 * k99 + m5 * l3 * u3 * u3 * k101
                 + m10 * l8 * u8 * u8 * k99 + m8 * l7 * u7 * u7 * k102
                 + m11 * l9 * u9 * u9 * k107 + m7 * l4 * u4 * u4 * k104
                 + m11 * l4 * u4 * u4 * k104 + m9 * l6 * u6 * u6 * k103
                 + m8 * l5 * u5 * u5 * k100 + m3 * l2 * u2 * u2 * k98
                 + m10 * l9 * u9 * u9 * k107 + m2 * l2 * u2 * u2 * k98
-                + m11 * l2 * u2 * u2 * k98 + m7 * l6 * u6 * u6 * k103 - m6 * g * k33)
+                + m11 * l2 * u2 * u2 * k98 + m7 * l6 * u6 * u6 * k103 - m6 * g * k2)
             + (m10 * l2 * u2 * u2 * k98 + m9 * l4 * u4 * u4 * k104
                 + m8 * l2 * u2 * u2 * k98 + m3 * l3 * u3 * u3 * k101
                 + m10 * l3 * u3 * u3 * k101 + m11 * l6 * u6 * u6 * k103
-                + m6 * l2 * u2 * u2 * k98 - m10 * g * k33 + m6 * l5 * u5 * u5 * k100
-                - m7 * g * k33 + m4 * l3 * u3 * u3 * k101 + m10 * l7 * u7 * u7 * k102
-                - m3 * g * k33 + m8 * l3 * u3 * u3 * k101 - m5 * g * k33
+                + m6 * l2 * u2 * u2 * k98 - m10 * g * k2 + m6 * l5 * u5 * u5 * k100
+                - m7 * g * k2 + m4 * l3 * u3 * u3 * k101 + m10 * l7 * u7 * u7 * k102
+                - m3 * g * k2 + m8 * l3 * u3 * u3 * k101 - m5 * g * k2
                 + m11 * l10 * u10 * u10 * k105)
             + (m10 * l5 * u5 * u5 * k100 + m9 * l7 * u7 * u7 * k102));
     rhs[2] = l2
@@ -589,103 +575,103 @@ pub fn linear_system(
             + m10 * l5 * u5 * u5 * k110 + m7 * l7 * u7 * u7 * k109
             + m6 * l3 * u3 * u3 * k111 + m11 * l11 * u11 * u11 * k112
             + m10 * l3 * u3 * u3 * k111 + m5 * l3 * u3 * u3 * k111
-            - m5 * l1 * u1 * u1 * k98 - m2 * g * k32 + m3 * l3 * u3 * u3 * k111
+            - m5 * l1 * u1 * u1 * k98 - m2 * g * k5 + m3 * l3 * u3 * u3 * k111
             + m7 * l6 * u6 * u6 * k113 + m6 * l6 * u6 * u6 * k113
             + m8 * l8 * u8 * u8 * k114)
-            + (m11 * l4 * u4 * u4 * k115 + m11 * l6 * u6 * u6 * k113 - m5 * g * k32
-                + m10 * l7 * u7 * u7 * k109 + m11 * l8 * u8 * u8 * k114 - m4 * g * k32
-                + m9 * l5 * u5 * u5 * k110 - m11 * g * k32 + m8 * l3 * u3 * u3 * k111
+            + (m11 * l4 * u4 * u4 * k115 + m11 * l6 * u6 * u6 * k113 - m5 * g * k5
+                + m10 * l7 * u7 * u7 * k109 + m11 * l8 * u8 * u8 * k114 - m4 * g * k5
+                + m9 * l5 * u5 * u5 * k110 - m11 * g * k5 + m8 * l3 * u3 * u3 * k111
                 + m5 * l5 * u5 * u5 * k110 + m8 * l6 * u6 * u6 * k113
                 + m7 * l5 * u5 * u5 * k110 + m8 * l4 * u4 * u4 * k115
                 + m5 * l4 * u4 * u4 * k115 + m4 * l3 * u3 * u3 * k111
                 + m11 * l5 * u5 * u5 * k110)
             + (m11 * l7 * u7 * u7 * k109 - m7 * l1 * u1 * u1 * k98
-                + m7 * l4 * u4 * u4 * k115 - m4 * l1 * u1 * u1 * k98 - m9 * g * k32
+                + m7 * l4 * u4 * u4 * k115 - m4 * l1 * u1 * u1 * k98 - m9 * g * k5
                 + m10 * l9 * u9 * u9 * k116 + m10 * l10 * u10 * u10 * k108
-                + m8 * l7 * u7 * u7 * k109 - m7 * g * k32 - m9 * l1 * u1 * u1 * k98
-                - m10 * g * k32 + m9 * l8 * u8 * u8 * k114 + m11 * l3 * u3 * u3 * k111
+                + m8 * l7 * u7 * u7 * k109 - m7 * g * k5 - m9 * l1 * u1 * u1 * k98
+                - m10 * g * k5 + m9 * l8 * u8 * u8 * k114 + m11 * l3 * u3 * u3 * k111
                 - m8 * l1 * u1 * u1 * k98 + m6 * l4 * u4 * u4 * k115
                 + m10 * l6 * u6 * u6 * k113)
             + (m9 * l3 * u3 * u3 * k111 + m10 * l8 * u8 * u8 * k114
-                + m9 * l6 * u6 * u6 * k113 - m8 * g * k32 + m9 * l4 * u4 * u4 * k115
+                + m9 * l6 * u6 * u6 * k113 - m8 * g * k5 + m9 * l4 * u4 * u4 * k115
                 + m8 * l5 * u5 * u5 * k110 + m9 * l9 * u9 * u9 * k116
-                - m11 * l1 * u1 * u1 * k98 - m10 * l1 * u1 * u1 * k98 - m6 * g * k32
+                - m11 * l1 * u1 * u1 * k98 - m10 * l1 * u1 * u1 * k98 - m6 * g * k5
                 + m10 * l4 * u4 * u4 * k115 + m7 * l3 * u3 * u3 * k111
                 - m2 * l1 * u1 * u1 * k98 + m11 * l9 * u9 * u9 * k116
-                + m6 * l5 * u5 * u5 * k110 - m3 * g * k32) + (m4 * l4 * u4 * u4 * k115));
+                + m6 * l5 * u5 * u5 * k110 - m3 * g * k5) + (m4 * l4 * u4 * u4 * k115));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k117 - m4 * g * k35 + m10 * l4 * u4 * u4 * k118
+        * ((m11 * l11 * u11 * u11 * k117 - m4 * g * k9 + m10 * l4 * u4 * u4 * k118
             + m10 * l8 * u8 * u8 * k119 + m10 * l5 * u5 * u5 * k120
             + m11 * l8 * u8 * u8 * k119 - m4 * l2 * u2 * u2 * k111
             + m7 * l7 * u7 * u7 * k121 + m11 * l5 * u5 * u5 * k120
             + m6 * l4 * u4 * u4 * k118 + m11 * l10 * u10 * u10 * k122
-            - m6 * l1 * u1 * u1 * k101 - m10 * l2 * u2 * u2 * k111 - m10 * g * k35
+            - m6 * l1 * u1 * u1 * k101 - m10 * l2 * u2 * u2 * k111 - m10 * g * k9
             + m9 * l8 * u8 * u8 * k119 + m5 * l4 * u4 * u4 * k118)
             + (m7 * l5 * u5 * u5 * k120 + m8 * l6 * u6 * u6 * k123
                 + m10 * l7 * u7 * u7 * k121 + m9 * l9 * u9 * u9 * k124
                 - m3 * l2 * u2 * u2 * k111 - m7 * l2 * u2 * u2 * k111
-                + m10 * l10 * u10 * u10 * k122 - m9 * l2 * u2 * u2 * k111 - m8 * g * k35
+                + m10 * l10 * u10 * u10 * k122 - m9 * l2 * u2 * u2 * k111 - m8 * g * k9
                 - m11 * l1 * u1 * u1 * k101 - m8 * l2 * u2 * u2 * k111
                 - m4 * l1 * u1 * u1 * k101 + m8 * l5 * u5 * u5 * k120
                 + m6 * l6 * u6 * u6 * k123 + m11 * l7 * u7 * u7 * k121
                 - m5 * l2 * u2 * u2 * k111)
-            + (-(m6 * g * k35) + m5 * l5 * u5 * u5 * k120 + m7 * l4 * u4 * u4 * k118
-                - m11 * g * k35 + m11 * l9 * u9 * u9 * k124 + m9 * l7 * u7 * u7 * k121
+            + (-(m6 * g * k9) + m5 * l5 * u5 * u5 * k120 + m7 * l4 * u4 * u4 * k118
+                - m11 * g * k9 + m11 * l9 * u9 * u9 * k124 + m9 * l7 * u7 * u7 * k121
                 + m8 * l4 * u4 * u4 * k118 + m10 * l6 * u6 * u6 * k123
                 - m11 * l2 * u2 * u2 * k111 - m9 * l1 * u1 * u1 * k101
                 + m9 * l6 * u6 * u6 * k123 + m10 * l9 * u9 * u9 * k124
                 + m11 * l4 * u4 * u4 * k118 + m8 * l8 * u8 * u8 * k119
                 - m10 * l1 * u1 * u1 * k101 - m3 * l1 * u1 * u1 * k101)
-            + (-(m7 * g * k35) - m8 * l1 * u1 * u1 * k101 + m9 * l5 * u5 * u5 * k120
-                + m11 * l6 * u6 * u6 * k123 - m3 * g * k35 + m4 * l4 * u4 * u4 * k118
+            + (-(m7 * g * k9) - m8 * l1 * u1 * u1 * k101 + m9 * l5 * u5 * u5 * k120
+                + m11 * l6 * u6 * u6 * k123 - m3 * g * k9 + m4 * l4 * u4 * u4 * k118
                 - m7 * l1 * u1 * u1 * k101 + m6 * l5 * u5 * u5 * k120
-                - m6 * l2 * u2 * u2 * k111 + m7 * l6 * u6 * u6 * k123 - m9 * g * k35
-                + m9 * l4 * u4 * u4 * k118 - m5 * g * k35 + m8 * l7 * u7 * u7 * k121
+                - m6 * l2 * u2 * u2 * k111 + m7 * l6 * u6 * u6 * k123 - m9 * g * k9
+                + m9 * l4 * u4 * u4 * k118 - m5 * g * k9 + m8 * l7 * u7 * u7 * k121
                 - m5 * l1 * u1 * u1 * k101));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k115) - m7 * g * k37 - m8 * g * k37
+        * ((-(m4 * l2 * u2 * u2 * k115) - m7 * g * k13 - m8 * g * k13
             - m11 * l1 * u1 * u1 * k104 + m7 * l5 * u5 * u5 * k125
-            - m7 * l2 * u2 * u2 * k115 - m6 * g * k37 + m9 * l6 * u6 * u6 * k126
+            - m7 * l2 * u2 * u2 * k115 - m6 * g * k13 + m9 * l6 * u6 * u6 * k126
             + m9 * l9 * u9 * u9 * k127 - m7 * l3 * u3 * u3 * k118
             + m9 * l8 * u8 * u8 * k128 - m4 * l1 * u1 * u1 * k104
             - m6 * l3 * u3 * u3 * k118 - m5 * l1 * u1 * u1 * k104
             + m10 * l10 * u10 * u10 * k129 - m5 * l2 * u2 * u2 * k115)
             + (-(m6 * l1 * u1 * u1 * k104) - m9 * l3 * u3 * u3 * k118
-                + m8 * l7 * u7 * u7 * k130 - m9 * g * k37 + m11 * l9 * u9 * u9 * k127
+                + m8 * l7 * u7 * u7 * k130 - m9 * g * k13 + m11 * l9 * u9 * u9 * k127
                 + m8 * l5 * u5 * u5 * k125 + m11 * l5 * u5 * u5 * k125
                 + m11 * l8 * u8 * u8 * k128 + m10 * l5 * u5 * u5 * k125
                 - m11 * l3 * u3 * u3 * k118 + m7 * l6 * u6 * u6 * k126
                 + m6 * l5 * u5 * u5 * k125 - m10 * l1 * u1 * u1 * k104
-                + m10 * l8 * u8 * u8 * k128 + m10 * l7 * u7 * u7 * k130 - m10 * g * k37)
+                + m10 * l8 * u8 * u8 * k128 + m10 * l7 * u7 * u7 * k130 - m10 * g * k13)
             + (m5 * l5 * u5 * u5 * k125 + m6 * l6 * u6 * u6 * k126
                 + m11 * l6 * u6 * u6 * k126 + m8 * l6 * u6 * u6 * k126
                 - m9 * l1 * u1 * u1 * k104 - m8 * l3 * u3 * u3 * k118
                 - m6 * l2 * u2 * u2 * k115 - m9 * l2 * u2 * u2 * k115
                 + m8 * l8 * u8 * u8 * k128 + m11 * l7 * u7 * u7 * k130
-                - m10 * l3 * u3 * u3 * k118 - m11 * l2 * u2 * u2 * k115 - m11 * g * k37
+                - m10 * l3 * u3 * u3 * k118 - m11 * l2 * u2 * u2 * k115 - m11 * g * k13
                 + m11 * l11 * u11 * u11 * k131 + m11 * l10 * u10 * u10 * k129
                 + m9 * l7 * u7 * u7 * k130)
-            + (m10 * l6 * u6 * u6 * k126 - m8 * l1 * u1 * u1 * k104 - m5 * g * k37
+            + (m10 * l6 * u6 * u6 * k126 - m8 * l1 * u1 * u1 * k104 - m5 * g * k13
                 - m7 * l1 * u1 * u1 * k104 + m10 * l9 * u9 * u9 * k127
                 - m5 * l3 * u3 * u3 * k118 - m10 * l2 * u2 * u2 * k115
                 + m9 * l5 * u5 * u5 * k125 - m8 * l2 * u2 * u2 * k115
-                - m4 * l3 * u3 * u3 * k118 + m7 * l7 * u7 * u7 * k130 - m4 * g * k37));
+                - m4 * l3 * u3 * u3 * k118 + m7 * l7 * u7 * u7 * k130 - m4 * g * k13));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k100) + m9 * l8 * u8 * u8 * k132
             + m7 * l6 * u6 * u6 * k133 + m11 * l10 * u10 * u10 * k134
             - m5 * l2 * u2 * u2 * k110 + m9 * l6 * u6 * u6 * k133
             - m5 * l4 * u4 * u4 * k125 + m10 * l10 * u10 * u10 * k134
-            - m8 * l4 * u4 * u4 * k125 - m9 * l3 * u3 * u3 * k120 - m7 * g * k39
-            + m10 * l8 * u8 * u8 * k132 - m6 * g * k39 + m9 * l7 * u7 * u7 * k135
+            - m8 * l4 * u4 * u4 * k125 - m9 * l3 * u3 * u3 * k120 - m7 * g * k18
+            + m10 * l8 * u8 * u8 * k132 - m6 * g * k18 + m9 * l7 * u7 * u7 * k135
             + m10 * l6 * u6 * u6 * k133 - m6 * l1 * u1 * u1 * k100)
-            + (-(m11 * l2 * u2 * u2 * k110) + m11 * l7 * u7 * u7 * k135 - m5 * g * k39
+            + (-(m11 * l2 * u2 * u2 * k110) + m11 * l7 * u7 * u7 * k135 - m5 * g * k18
                 - m6 * l3 * u3 * u3 * k120 - m8 * l1 * u1 * u1 * k100
                 - m10 * l1 * u1 * u1 * k100 + m7 * l7 * u7 * u7 * k135
                 - m7 * l2 * u2 * u2 * k110 + m11 * l8 * u8 * u8 * k132
                 - m8 * l2 * u2 * u2 * k110 - m10 * l2 * u2 * u2 * k110
-                + m9 * l9 * u9 * u9 * k136 - m6 * l4 * u4 * u4 * k125 - m9 * g * k39
-                - m8 * g * k39 - m11 * g * k39)
-            + (-(m10 * g * k39) + m8 * l8 * u8 * u8 * k132 - m11 * l4 * u4 * u4 * k125
+                + m9 * l9 * u9 * u9 * k136 - m6 * l4 * u4 * u4 * k125 - m9 * g * k18
+                - m8 * g * k18 - m11 * g * k18)
+            + (-(m10 * g * k18) + m8 * l8 * u8 * u8 * k132 - m11 * l4 * u4 * u4 * k125
                 - m5 * l1 * u1 * u1 * k100 + m8 * l6 * u6 * u6 * k133
                 + m11 * l11 * u11 * u11 * k137 - m9 * l4 * u4 * u4 * k125
                 - m10 * l3 * u3 * u3 * k120 - m7 * l1 * u1 * u1 * k100
@@ -703,74 +689,74 @@ pub fn linear_system(
             - m10 * l5 * u5 * u5 * k133 - m9 * l5 * u5 * u5 * k133
             - m7 * l5 * u5 * u5 * k133 - m8 * l5 * u5 * u5 * k133
             + m11 * l8 * u8 * u8 * k138 + m10 * l8 * u8 * u8 * k138
-            + m11 * l7 * u7 * u7 * k139 + m10 * l10 * u10 * u10 * k140 - m8 * g * k41
+            + m11 * l7 * u7 * u7 * k139 + m10 * l10 * u10 * u10 * k140 - m8 * g * k21
             - m9 * l1 * u1 * u1 * k103 - m6 * l2 * u2 * u2 * k113
             - m9 * l3 * u3 * u3 * k123)
             + (m8 * l8 * u8 * u8 * k138 - m11 * l3 * u3 * u3 * k123
                 + m8 * l7 * u7 * u7 * k139 - m6 * l3 * u3 * u3 * k123
                 + m9 * l9 * u9 * u9 * k141 + m11 * l11 * u11 * u11 * k142
-                - m10 * l3 * u3 * u3 * k123 - m9 * l2 * u2 * u2 * k113 - m11 * g * k41
+                - m10 * l3 * u3 * u3 * k123 - m9 * l2 * u2 * u2 * k113 - m11 * g * k21
                 - m7 * l4 * u4 * u4 * k126 - m6 * l5 * u5 * u5 * k133
                 - m11 * l2 * u2 * u2 * k113 - m10 * l1 * u1 * u1 * k103
-                - m11 * l5 * u5 * u5 * k133 - m9 * g * k41 - m10 * g * k41)
+                - m11 * l5 * u5 * u5 * k133 - m9 * g * k21 - m10 * g * k21)
             + (m11 * l9 * u9 * u9 * k141 + m10 * l9 * u9 * u9 * k141
                 - m7 * l3 * u3 * u3 * k123 - m7 * l1 * u1 * u1 * k103
                 - m6 * l1 * u1 * u1 * k103 + m7 * l7 * u7 * u7 * k139
                 + m10 * l7 * u7 * u7 * k139 + m11 * l10 * u10 * u10 * k140
                 - m6 * l4 * u4 * u4 * k126 - m10 * l2 * u2 * u2 * k113
-                + m9 * l8 * u8 * u8 * k138 + m9 * l7 * u7 * u7 * k139 - m7 * g * k41
-                - m6 * g * k41 - m8 * l1 * u1 * u1 * k103 - m10 * l4 * u4 * u4 * k126)
+                + m9 * l8 * u8 * u8 * k138 + m9 * l7 * u7 * u7 * k139 - m7 * g * k21
+                - m6 * g * k21 - m8 * l1 * u1 * u1 * k103 - m10 * l4 * u4 * u4 * k126)
             + (-(m11 * l4 * u4 * u4 * k126) - m8 * l2 * u2 * u2 * k113
                 - m11 * l1 * u1 * u1 * k103));
     rhs[7] = l7
         * ((-(m7 * l5 * u5 * u5 * k135) - m10 * l1 * u1 * u1 * k102
             - m8 * l3 * u3 * u3 * k121 + m11 * l9 * u9 * u9 * k143
             + m11 * l8 * u8 * u8 * k144 - m11 * l3 * u3 * u3 * k121
-            - m10 * l6 * u6 * u6 * k139 - m8 * l5 * u5 * u5 * k135 - m11 * g * k43
-            - m7 * l2 * u2 * u2 * k109 - m10 * g * k43 + m10 * l8 * u8 * u8 * k144
+            - m10 * l6 * u6 * u6 * k139 - m8 * l5 * u5 * u5 * k135 - m11 * g * k25
+            - m7 * l2 * u2 * u2 * k109 - m10 * g * k25 + m10 * l8 * u8 * u8 * k144
             - m9 * l3 * u3 * u3 * k121 + m11 * l11 * u11 * u11 * k145
             - m7 * l1 * u1 * u1 * k102 - m7 * l4 * u4 * u4 * k130)
             + (-(m8 * l4 * u4 * u4 * k130) + m8 * l8 * u8 * u8 * k144
                 - m10 * l3 * u3 * u3 * k121 + m10 * l10 * u10 * u10 * k146
-                - m9 * l5 * u5 * u5 * k135 - m9 * l2 * u2 * u2 * k109 - m9 * g * k43
+                - m9 * l5 * u5 * u5 * k135 - m9 * l2 * u2 * u2 * k109 - m9 * g * k25
                 - m9 * l4 * u4 * u4 * k130 - m11 * l2 * u2 * u2 * k109
                 - m10 * l5 * u5 * u5 * k135 - m8 * l2 * u2 * u2 * k109
-                - m11 * l5 * u5 * u5 * k135 - m10 * l2 * u2 * u2 * k109 - m7 * g * k43
+                - m11 * l5 * u5 * u5 * k135 - m10 * l2 * u2 * u2 * k109 - m7 * g * k25
                 - m8 * l6 * u6 * u6 * k139 + m11 * l10 * u10 * u10 * k146)
             + (-(m7 * l3 * u3 * u3 * k121) - m8 * l1 * u1 * u1 * k102
                 - m9 * l6 * u6 * u6 * k139 - m10 * l4 * u4 * u4 * k130
                 + m9 * l9 * u9 * u9 * k143 - m11 * l1 * u1 * u1 * k102
                 + m9 * l8 * u8 * u8 * k144 - m7 * l6 * u6 * u6 * k139
-                - m11 * l6 * u6 * u6 * k139 - m9 * l1 * u1 * u1 * k102 - m8 * g * k43
+                - m11 * l6 * u6 * u6 * k139 - m9 * l1 * u1 * u1 * k102 - m8 * g * k25
                 + m10 * l9 * u9 * u9 * k143 - m11 * l4 * u4 * u4 * k130));
     rhs[8] = l8
         * ((-(m11 * l3 * u3 * u3 * k119) - m10 * l7 * u7 * u7 * k144
             - m9 * l5 * u5 * u5 * k132 - m10 * l3 * u3 * u3 * k119
             - m9 * l2 * u2 * u2 * k114 - m8 * l3 * u3 * u3 * k119
-            - m8 * l1 * u1 * u1 * k99 - m9 * g * k45 - m8 * l2 * u2 * u2 * k114
+            - m8 * l1 * u1 * u1 * k99 - m9 * g * k30 - m8 * l2 * u2 * u2 * k114
             - m8 * l4 * u4 * u4 * k128 + m10 * l10 * u10 * u10 * k147
             + m11 * l11 * u11 * u11 * k148 - m10 * l5 * u5 * u5 * k132
             - m8 * l6 * u6 * u6 * k138 - m11 * l6 * u6 * u6 * k138
             + m9 * l9 * u9 * u9 * k149)
-            + (-(m10 * g * k45) - m9 * l4 * u4 * u4 * k128 - m10 * l6 * u6 * u6 * k138
+            + (-(m10 * g * k30) - m9 * l4 * u4 * u4 * k128 - m10 * l6 * u6 * u6 * k138
                 - m11 * l2 * u2 * u2 * k114 - m11 * l7 * u7 * u7 * k144
                 - m9 * l7 * u7 * u7 * k144 - m9 * l3 * u3 * u3 * k119
                 + m11 * l10 * u10 * u10 * k147 - m8 * l5 * u5 * u5 * k132
-                + m11 * l9 * u9 * u9 * k149 - m11 * g * k45 - m11 * l5 * u5 * u5 * k132
+                + m11 * l9 * u9 * u9 * k149 - m11 * g * k30 - m11 * l5 * u5 * u5 * k132
                 - m9 * l1 * u1 * u1 * k99 - m9 * l6 * u6 * u6 * k138
                 - m11 * l4 * u4 * u4 * k128 - m10 * l4 * u4 * u4 * k128)
-            + (-(m10 * l2 * u2 * u2 * k114) - m8 * l7 * u7 * u7 * k144 - m8 * g * k45
+            + (-(m10 * l2 * u2 * u2 * k114) - m8 * l7 * u7 * u7 * k144 - m8 * g * k30
                 + m10 * l9 * u9 * u9 * k149 - m10 * l1 * u1 * u1 * k99
                 - m11 * l1 * u1 * u1 * k99));
     rhs[9] = l9
-        * ((-(m9 * g * k47) - m11 * l1 * u1 * u1 * k107 - m9 * l6 * u6 * u6 * k141
+        * ((-(m9 * g * k34) - m11 * l1 * u1 * u1 * k107 - m9 * l6 * u6 * u6 * k141
             - m11 * l8 * u8 * u8 * k149 - m11 * l2 * u2 * u2 * k116
             + m10 * l10 * u10 * u10 * k150 - m11 * l6 * u6 * u6 * k141
-            - m10 * l8 * u8 * u8 * k149 - m9 * l3 * u3 * u3 * k124 - m11 * g * k47
+            - m10 * l8 * u8 * u8 * k149 - m9 * l3 * u3 * u3 * k124 - m11 * g * k34
             - m9 * l8 * u8 * u8 * k149 - m9 * l7 * u7 * u7 * k143
             - m11 * l3 * u3 * u3 * k124 - m10 * l5 * u5 * u5 * k136
             + m11 * l11 * u11 * u11 * k151 - m9 * l4 * u4 * u4 * k127)
-            + (-(m10 * g * k47) - m10 * l7 * u7 * u7 * k143 - m9 * l2 * u2 * u2 * k116
+            + (-(m10 * g * k34) - m10 * l7 * u7 * u7 * k143 - m9 * l2 * u2 * u2 * k116
                 - m9 * l1 * u1 * u1 * k107 + m11 * l10 * u10 * u10 * k150
                 - m10 * l6 * u6 * u6 * k141 - m11 * l4 * u4 * u4 * k127
                 - m10 * l2 * u2 * u2 * k116 - m10 * l1 * u1 * u1 * k107
@@ -778,20 +764,20 @@ pub fn linear_system(
                 - m11 * l5 * u5 * u5 * k136 - m9 * l5 * u5 * u5 * k136
                 - m10 * l3 * u3 * u3 * k124));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k105) - m10 * g * k49 - m10 * l4 * u4 * u4 * k129
+        * ((-(m10 * l1 * u1 * u1 * k105) - m10 * g * k37 - m10 * l4 * u4 * u4 * k129
             - m10 * l8 * u8 * u8 * k147 - m11 * l2 * u2 * u2 * k108
             - m11 * l9 * u9 * u9 * k150 - m11 * l8 * u8 * u8 * k147
             - m10 * l5 * u5 * u5 * k134 - m11 * l6 * u6 * u6 * k140
             - m10 * l3 * u3 * u3 * k122 - m10 * l7 * u7 * u7 * k146
             - m11 * l1 * u1 * u1 * k105 - m10 * l2 * u2 * u2 * k108
-            - m11 * l7 * u7 * u7 * k146 + m11 * l11 * u11 * u11 * k152 - m11 * g * k49)
+            - m11 * l7 * u7 * u7 * k146 + m11 * l11 * u11 * u11 * k152 - m11 * g * k37)
             + (-(m10 * l9 * u9 * u9 * k150) - m11 * l4 * u4 * u4 * k129
                 - m10 * l6 * u6 * u6 * k140 - m11 * l5 * u5 * u5 * k134
                 - m11 * l3 * u3 * u3 * k122));
     rhs[11] = -(m11 * l11
         * (l6 * u6 * u6 * k142 + l3 * u3 * u3 * k117 + l8 * u8 * u8 * k148
             + l7 * u7 * u7 * k145 + l9 * u9 * u9 * k151 + l10 * u10 * u10 * k152
-            + l4 * u4 * u4 * k131 + l2 * u2 * u2 * k112 + g * k51 + l5 * u5 * u5 * k137
+            + l4 * u4 * u4 * k131 + l2 * u2 * u2 * k112 + g * k41 + l5 * u5 * u5 * k137
             + l1 * u1 * u1 * k106));
 }
 
@@ -1007,7 +993,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 4325;
+pub const U_DOT_OPS: usize = 4314;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_12`: Planar 12-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1446 adds, 3865 muls, 91 divs, 12 cos, 12 sin (5426 total)
+//   u_dot (incl. LDL^T solve): 1446 adds, 3865 muls, 91 divs, 12 sincos (5414 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -238,213 +238,201 @@ pub fn linear_system(
     let g = p[25];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = ::libm::sin(q5);
-    let k13 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = ::libm::sin(q10);
-    let k28 = m10 + m11 + m12;
-    let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k30 * k31);
-    let k33 = ::libm::sin(q12);
-    let k34 = -(m12 * l12 * k33);
-    let k35 = ::libm::cos(q2);
-    let k36 = ::libm::cos(q1);
-    let k37 = l1 * l2 * k3 * (k35 * k36 + k4 * k1);
-    let k38 = ::libm::cos(q3);
-    let k39 = l1 * l3 * (k6 * k1 + k38 * k36) * k7;
-    let k40 = ::libm::cos(q4);
-    let k41 = l1 * l4 * k9 * (k40 * k36 + k1 * k10);
-    let k42 = ::libm::cos(q5);
-    let k43 = l1 * l5 * k13 * (k42 * k36 + k1 * k12);
-    let k44 = ::libm::cos(q6);
-    let k45 = l1 * l6 * (k15 * k1 + k44 * k36) * k16;
-    let k46 = ::libm::cos(q7);
-    let k47 = l1 * l7 * (k19 * k1 + k46 * k36) * k18;
-    let k48 = ::libm::cos(q8);
-    let k49 = l1 * l8 * k21 * (k1 * k22 + k48 * k36);
-    let k50 = ::libm::cos(q9);
-    let k51 = l1 * l9 * k24 * (k1 * k25 + k50 * k36);
-    let k52 = ::libm::cos(q10);
-    let k53 = l1 * l10 * (k36 * k52 + k27 * k1) * k28;
-    let k54 = ::libm::cos(q11);
-    let k55 = l1 * l11 * (k31 * k1 + k54 * k36) * k30;
-    let k56 = ::libm::cos(q12);
-    let k57 = m12 * l1 * l12 * (k56 * k36 + k33 * k1);
-    let k58 = l2 * l3 * (k38 * k35 + k4 * k6) * k7;
-    let k59 = l2 * l4 * k9 * (k4 * k10 + k35 * k40);
-    let k60 = l2 * l5 * (k35 * k42 + k4 * k12) * k13;
-    let k61 = l2 * l6 * (k35 * k44 + k15 * k4) * k16;
-    let k62 = l2 * l7 * (k35 * k46 + k19 * k4) * k18;
-    let k63 = l2 * l8 * k21 * (k4 * k22 + k35 * k48);
-    let k64 = l2 * l9 * (k50 * k35 + k4 * k25) * k24;
-    let k65 = l2 * l10 * (k35 * k52 + k4 * k27) * k28;
-    let k66 = l2 * l11 * (k31 * k4 + k35 * k54) * k30;
-    let k67 = m12 * l2 * l12 * (k4 * k33 + k35 * k56);
-    let k68 = l3 * l4 * (k38 * k40 + k6 * k10) * k9;
-    let k69 = l3 * l5 * (k6 * k12 + k38 * k42) * k13;
-    let k70 = l3 * l6 * k16 * (k15 * k6 + k38 * k44);
-    let k71 = l3 * l7 * k18 * (k19 * k6 + k38 * k46);
-    let k72 = l3 * l8 * k21 * (k6 * k22 + k38 * k48);
-    let k73 = l3 * l9 * k24 * (k6 * k25 + k50 * k38);
-    let k74 = l3 * l10 * (k6 * k27 + k38 * k52) * k28;
-    let k75 = l3 * l11 * k30 * (k31 * k6 + k38 * k54);
-    let k76 = m12 * l3 * l12 * (k6 * k33 + k38 * k56);
-    let k77 = l4 * l5 * (k42 * k40 + k10 * k12) * k13;
-    let k78 = l4 * l6 * k16 * (k15 * k10 + k44 * k40);
-    let k79 = l4 * l7 * k18 * (k46 * k40 + k19 * k10);
-    let k80 = l4 * l8 * (k48 * k40 + k10 * k22) * k21;
-    let k81 = l4 * l9 * k24 * (k25 * k10 + k50 * k40);
-    let k82 = l4 * l10 * k28 * (k27 * k10 + k40 * k52);
-    let k83 = l4 * l11 * k30 * (k31 * k10 + k40 * k54);
-    let k84 = m12 * l4 * l12 * (k56 * k40 + k33 * k10);
-    let k85 = l5 * l6 * k16 * (k15 * k12 + k42 * k44);
-    let k86 = l5 * l7 * k18 * (k46 * k42 + k19 * k12);
-    let k87 = l5 * l8 * k21 * (k48 * k42 + k12 * k22);
-    let k88 = l5 * l9 * k24 * (k25 * k12 + k50 * k42);
-    let k89 = l5 * l10 * k28 * (k42 * k52 + k27 * k12);
-    let k90 = l5 * l11 * k30 * (k31 * k12 + k42 * k54);
-    let k91 = m12 * l5 * l12 * (k33 * k12 + k42 * k56);
-    let k92 = l6 * l7 * k18 * (k15 * k19 + k46 * k44);
-    let k93 = l6 * l8 * (k48 * k44 + k15 * k22) * k21;
-    let k94 = l6 * l9 * k24 * (k50 * k44 + k15 * k25);
-    let k95 = l6 * l10 * k28 * (k44 * k52 + k15 * k27);
-    let k96 = l6 * l11 * k30 * (k44 * k54 + k15 * k31);
-    let k97 = m12 * l6 * l12 * (k56 * k44 + k15 * k33);
-    let k98 = l7 * l8 * k21 * (k48 * k46 + k19 * k22);
-    let k99 = l7 * l9 * k24 * (k19 * k25 + k50 * k46);
-    let k100 = l7 * l10 * (k19 * k27 + k46 * k52) * k28;
-    let k101 = l7 * l11 * k30 * (k31 * k19 + k46 * k54);
-    let k102 = m12 * l7 * l12 * (k19 * k33 + k46 * k56);
-    let k103 = l8 * l9 * k24 * (k50 * k48 + k25 * k22);
-    let k104 = l8 * l10 * k28 * (k48 * k52 + k27 * k22);
-    let k105 = l8 * l11 * k30 * (k31 * k22 + k48 * k54);
-    let k106 = m12 * l8 * l12 * (k33 * k22 + k48 * k56);
-    let k107 = l9 * l10 * (k27 * k25 + k50 * k52) * k28;
-    let k108 = l9 * l11 * k30 * (k50 * k54 + k31 * k25);
-    let k109 = m12 * l9 * l12 * (k33 * k25 + k50 * k56);
-    let k110 = l10 * l11 * (k31 * k27 + k54 * k52) * k30;
-    let k111 = m12 * l10 * l12 * (k33 * k27 + k56 * k52);
-    let k112 = m12 * l11 * l12 * (k56 * k54 + k31 * k33);
-    let k113 = k4 * k36 - k35 * k1;
-    let k114 = -(k48 * k1) + k22 * k36;
-    let k115 = -(k42 * k1) + k12 * k36;
-    let k116 = -(k38 * k1) + k6 * k36;
-    let k117 = -(k46 * k1) + k19 * k36;
-    let k118 = -(k44 * k1) + k15 * k36;
-    let k119 = k10 * k36 - k40 * k1;
-    let k120 = k27 * k36 - k1 * k52;
-    let k121 = -(k1 * k54) + k31 * k36;
-    let k122 = k25 * k36 - k50 * k1;
-    let k123 = k33 * k36 - k56 * k1;
-    let k124 = -(k4 * k52) + k35 * k27;
-    let k125 = k35 * k19 - k46 * k4;
-    let k126 = -(k4 * k42) + k35 * k12;
-    let k127 = -(k38 * k4) + k35 * k6;
-    let k128 = -(k4 * k54) + k35 * k31;
-    let k129 = -(k4 * k44) + k35 * k15;
-    let k130 = -(k48 * k4) + k35 * k22;
-    let k131 = k35 * k10 - k4 * k40;
-    let k132 = k35 * k25 - k50 * k4;
-    let k133 = -(k4 * k56) + k35 * k33;
-    let k134 = k38 * k31 - k6 * k54;
-    let k135 = k38 * k10 - k6 * k40;
-    let k136 = k38 * k22 - k48 * k6;
-    let k137 = k38 * k12 - k42 * k6;
-    let k138 = k38 * k19 - k46 * k6;
-    let k139 = -(k6 * k52) + k38 * k27;
-    let k140 = k38 * k15 - k6 * k44;
-    let k141 = k38 * k25 - k50 * k6;
-    let k142 = -(k6 * k56) + k38 * k33;
-    let k143 = k40 * k22 - k48 * k10;
-    let k144 = -(k46 * k10) + k19 * k40;
-    let k145 = -(k42 * k10) + k40 * k12;
-    let k146 = k15 * k40 - k44 * k10;
-    let k147 = k40 * k25 - k50 * k10;
-    let k148 = -(k10 * k54) + k31 * k40;
-    let k149 = -(k10 * k52) + k40 * k27;
-    let k150 = -(k56 * k10) + k33 * k40;
-    let k151 = -(k48 * k12) + k42 * k22;
-    let k152 = -(k44 * k12) + k15 * k42;
-    let k153 = k42 * k27 - k12 * k52;
-    let k154 = -(k46 * k12) + k19 * k42;
-    let k155 = k42 * k33 - k56 * k12;
-    let k156 = k42 * k25 - k50 * k12;
-    let k157 = -(k54 * k12) + k31 * k42;
-    let k158 = k44 * k33 - k15 * k56;
-    let k159 = k44 * k22 - k48 * k15;
-    let k160 = -(k15 * k52) + k44 * k27;
-    let k161 = -(k15 * k46) + k19 * k44;
-    let k162 = -(k50 * k15) + k44 * k25;
-    let k163 = -(k15 * k54) + k31 * k44;
-    let k164 = -(k50 * k19) + k46 * k25;
-    let k165 = k46 * k22 - k48 * k19;
-    let k166 = k31 * k46 - k19 * k54;
-    let k167 = -(k19 * k56) + k46 * k33;
-    let k168 = -(k19 * k52) + k46 * k27;
-    let k169 = -(k54 * k22) + k48 * k31;
-    let k170 = -(k56 * k22) + k48 * k33;
-    let k171 = k48 * k27 - k22 * k52;
-    let k172 = -(k50 * k22) + k48 * k25;
-    let k173 = -(k25 * k52) + k50 * k27;
-    let k174 = -(k25 * k54) + k50 * k31;
-    let k175 = k50 * k33 - k56 * k25;
-    let k176 = -(k27 * k54) + k31 * k52;
-    let k177 = -(k56 * k27) + k33 * k52;
-    let k178 = k33 * k54 - k31 * k56;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let (k16, k17) = ::libm::sincos(q5);
+    let k18 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k19 = -(l5 * k16 * k18);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k23 = -(l6 * k20 * k22);
+    let k24 = m7 + m8 + m9 + m10 + m11 + m12;
+    let (k25, k26) = ::libm::sincos(q7);
+    let k27 = -(l7 * k24 * k25);
+    let k28 = m8 + m9 + m10 + m11 + m12;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let k32 = m9 + m10 + m11 + m12;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let (k36, k37) = ::libm::sincos(q10);
+    let k38 = m10 + m11 + m12;
+    let k39 = -(l10 * k36 * k38);
+    let k40 = m11 + m12;
+    let (k41, k42) = ::libm::sincos(q11);
+    let k43 = -(l11 * k40 * k41);
+    let (k44, k45) = ::libm::sincos(q12);
+    let k46 = -(m12 * l12 * k44);
+    let k47 = l1 * l2 * k4 * (k6 * k2 + k5 * k1);
+    let k48 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k49 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k50 = l1 * l5 * k18 * (k17 * k2 + k1 * k16);
+    let k51 = l1 * l6 * (k20 * k1 + k21 * k2) * k22;
+    let k52 = l1 * l7 * (k25 * k1 + k26 * k2) * k24;
+    let k53 = l1 * l8 * k28 * (k1 * k29 + k30 * k2);
+    let k54 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
+    let k55 = l1 * l10 * (k2 * k37 + k36 * k1) * k38;
+    let k56 = l1 * l11 * (k41 * k1 + k42 * k2) * k40;
+    let k57 = m12 * l1 * l12 * (k45 * k2 + k44 * k1);
+    let k58 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k59 = l2 * l4 * k12 * (k5 * k13 + k6 * k14);
+    let k60 = l2 * l5 * (k6 * k17 + k5 * k16) * k18;
+    let k61 = l2 * l6 * (k6 * k21 + k20 * k5) * k22;
+    let k62 = l2 * l7 * (k6 * k26 + k25 * k5) * k24;
+    let k63 = l2 * l8 * k28 * (k5 * k29 + k6 * k30);
+    let k64 = l2 * l9 * (k34 * k6 + k5 * k33) * k32;
+    let k65 = l2 * l10 * (k6 * k37 + k5 * k36) * k38;
+    let k66 = l2 * l11 * (k41 * k5 + k6 * k42) * k40;
+    let k67 = m12 * l2 * l12 * (k5 * k44 + k6 * k45);
+    let k68 = l3 * l4 * (k9 * k14 + k8 * k13) * k12;
+    let k69 = l3 * l5 * (k8 * k16 + k9 * k17) * k18;
+    let k70 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k71 = l3 * l7 * k24 * (k25 * k8 + k9 * k26);
+    let k72 = l3 * l8 * k28 * (k8 * k29 + k9 * k30);
+    let k73 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k74 = l3 * l10 * (k8 * k36 + k9 * k37) * k38;
+    let k75 = l3 * l11 * k40 * (k41 * k8 + k9 * k42);
+    let k76 = m12 * l3 * l12 * (k8 * k44 + k9 * k45);
+    let k77 = l4 * l5 * (k17 * k14 + k13 * k16) * k18;
+    let k78 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k79 = l4 * l7 * k24 * (k26 * k14 + k25 * k13);
+    let k80 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
+    let k81 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k82 = l4 * l10 * k38 * (k36 * k13 + k14 * k37);
+    let k83 = l4 * l11 * k40 * (k41 * k13 + k14 * k42);
+    let k84 = m12 * l4 * l12 * (k45 * k14 + k44 * k13);
+    let k85 = l5 * l6 * k22 * (k20 * k16 + k17 * k21);
+    let k86 = l5 * l7 * k24 * (k26 * k17 + k25 * k16);
+    let k87 = l5 * l8 * k28 * (k30 * k17 + k16 * k29);
+    let k88 = l5 * l9 * k32 * (k33 * k16 + k34 * k17);
+    let k89 = l5 * l10 * k38 * (k17 * k37 + k36 * k16);
+    let k90 = l5 * l11 * k40 * (k41 * k16 + k17 * k42);
+    let k91 = m12 * l5 * l12 * (k44 * k16 + k17 * k45);
+    let k92 = l6 * l7 * k24 * (k20 * k25 + k26 * k21);
+    let k93 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k94 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k95 = l6 * l10 * k38 * (k21 * k37 + k20 * k36);
+    let k96 = l6 * l11 * k40 * (k21 * k42 + k20 * k41);
+    let k97 = m12 * l6 * l12 * (k45 * k21 + k20 * k44);
+    let k98 = l7 * l8 * k28 * (k30 * k26 + k25 * k29);
+    let k99 = l7 * l9 * k32 * (k25 * k33 + k34 * k26);
+    let k100 = l7 * l10 * (k25 * k36 + k26 * k37) * k38;
+    let k101 = l7 * l11 * k40 * (k41 * k25 + k26 * k42);
+    let k102 = m12 * l7 * l12 * (k25 * k44 + k26 * k45);
+    let k103 = l8 * l9 * k32 * (k34 * k30 + k33 * k29);
+    let k104 = l8 * l10 * k38 * (k30 * k37 + k36 * k29);
+    let k105 = l8 * l11 * k40 * (k41 * k29 + k30 * k42);
+    let k106 = m12 * l8 * l12 * (k44 * k29 + k30 * k45);
+    let k107 = l9 * l10 * (k36 * k33 + k34 * k37) * k38;
+    let k108 = l9 * l11 * k40 * (k34 * k42 + k41 * k33);
+    let k109 = m12 * l9 * l12 * (k44 * k33 + k34 * k45);
+    let k110 = l10 * l11 * (k41 * k36 + k42 * k37) * k40;
+    let k111 = m12 * l10 * l12 * (k44 * k36 + k45 * k37);
+    let k112 = m12 * l11 * l12 * (k45 * k42 + k41 * k44);
+    let k113 = k5 * k2 - k6 * k1;
+    let k114 = -(k30 * k1) + k29 * k2;
+    let k115 = -(k17 * k1) + k16 * k2;
+    let k116 = -(k9 * k1) + k8 * k2;
+    let k117 = -(k26 * k1) + k25 * k2;
+    let k118 = -(k21 * k1) + k20 * k2;
+    let k119 = k13 * k2 - k14 * k1;
+    let k120 = k36 * k2 - k1 * k37;
+    let k121 = -(k1 * k42) + k41 * k2;
+    let k122 = k33 * k2 - k34 * k1;
+    let k123 = k44 * k2 - k45 * k1;
+    let k124 = -(k5 * k37) + k6 * k36;
+    let k125 = k6 * k25 - k26 * k5;
+    let k126 = -(k5 * k17) + k6 * k16;
+    let k127 = -(k9 * k5) + k6 * k8;
+    let k128 = -(k5 * k42) + k6 * k41;
+    let k129 = -(k5 * k21) + k6 * k20;
+    let k130 = -(k30 * k5) + k6 * k29;
+    let k131 = k6 * k13 - k5 * k14;
+    let k132 = k6 * k33 - k34 * k5;
+    let k133 = -(k5 * k45) + k6 * k44;
+    let k134 = k9 * k41 - k8 * k42;
+    let k135 = k9 * k13 - k8 * k14;
+    let k136 = k9 * k29 - k30 * k8;
+    let k137 = k9 * k16 - k17 * k8;
+    let k138 = k9 * k25 - k26 * k8;
+    let k139 = -(k8 * k37) + k9 * k36;
+    let k140 = k9 * k20 - k8 * k21;
+    let k141 = k9 * k33 - k34 * k8;
+    let k142 = -(k8 * k45) + k9 * k44;
+    let k143 = k14 * k29 - k30 * k13;
+    let k144 = -(k26 * k13) + k25 * k14;
+    let k145 = -(k17 * k13) + k14 * k16;
+    let k146 = k20 * k14 - k21 * k13;
+    let k147 = k14 * k33 - k34 * k13;
+    let k148 = -(k13 * k42) + k41 * k14;
+    let k149 = -(k13 * k37) + k14 * k36;
+    let k150 = -(k45 * k13) + k44 * k14;
+    let k151 = -(k30 * k16) + k17 * k29;
+    let k152 = -(k21 * k16) + k20 * k17;
+    let k153 = k17 * k36 - k16 * k37;
+    let k154 = -(k26 * k16) + k25 * k17;
+    let k155 = k17 * k44 - k45 * k16;
+    let k156 = k17 * k33 - k34 * k16;
+    let k157 = -(k42 * k16) + k41 * k17;
+    let k158 = k21 * k44 - k20 * k45;
+    let k159 = k21 * k29 - k30 * k20;
+    let k160 = -(k20 * k37) + k21 * k36;
+    let k161 = -(k20 * k26) + k25 * k21;
+    let k162 = -(k34 * k20) + k21 * k33;
+    let k163 = -(k20 * k42) + k41 * k21;
+    let k164 = -(k34 * k25) + k26 * k33;
+    let k165 = k26 * k29 - k30 * k25;
+    let k166 = k41 * k26 - k25 * k42;
+    let k167 = -(k25 * k45) + k26 * k44;
+    let k168 = -(k25 * k37) + k26 * k36;
+    let k169 = -(k42 * k29) + k30 * k41;
+    let k170 = -(k45 * k29) + k30 * k44;
+    let k171 = k30 * k36 - k29 * k37;
+    let k172 = -(k34 * k29) + k30 * k33;
+    let k173 = -(k33 * k37) + k34 * k36;
+    let k174 = -(k33 * k42) + k34 * k41;
+    let k175 = k34 * k44 - k45 * k33;
+    let k176 = -(k36 * k42) + k41 * k37;
+    let k177 = -(k45 * k36) + k44 * k37;
+    let k178 = k44 * k42 - k41 * k45;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k34;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k46;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k37;
-    t_matrix[1][3] = k39;
-    t_matrix[1][4] = k41;
-    t_matrix[1][5] = k43;
-    t_matrix[1][6] = k45;
-    t_matrix[1][7] = k47;
-    t_matrix[1][8] = k49;
-    t_matrix[1][9] = k51;
-    t_matrix[1][10] = k53;
-    t_matrix[1][11] = k55;
+    t_matrix[1][2] = k47;
+    t_matrix[1][3] = k48;
+    t_matrix[1][4] = k49;
+    t_matrix[1][5] = k50;
+    t_matrix[1][6] = k51;
+    t_matrix[1][7] = k52;
+    t_matrix[1][8] = k53;
+    t_matrix[1][9] = k54;
+    t_matrix[1][10] = k55;
+    t_matrix[1][11] = k56;
     t_matrix[1][12] = k57;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k37;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k47;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k58;
     t_matrix[2][4] = k59;
     t_matrix[2][5] = k60;
@@ -455,10 +443,10 @@ pub fn linear_system(
     t_matrix[2][10] = k65;
     t_matrix[2][11] = k66;
     t_matrix[2][12] = k67;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k39;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k48;
     t_matrix[3][2] = k58;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k68;
     t_matrix[3][5] = k69;
     t_matrix[3][6] = k70;
@@ -468,11 +456,11 @@ pub fn linear_system(
     t_matrix[3][10] = k74;
     t_matrix[3][11] = k75;
     t_matrix[3][12] = k76;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k41;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k49;
     t_matrix[4][2] = k59;
     t_matrix[4][3] = k68;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k77;
     t_matrix[4][6] = k78;
     t_matrix[4][7] = k79;
@@ -481,12 +469,12 @@ pub fn linear_system(
     t_matrix[4][10] = k82;
     t_matrix[4][11] = k83;
     t_matrix[4][12] = k84;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k43;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k50;
     t_matrix[5][2] = k60;
     t_matrix[5][3] = k69;
     t_matrix[5][4] = k77;
-    t_matrix[5][5] = l5 * l5 * k13;
+    t_matrix[5][5] = l5 * l5 * k18;
     t_matrix[5][6] = k85;
     t_matrix[5][7] = k86;
     t_matrix[5][8] = k87;
@@ -494,47 +482,47 @@ pub fn linear_system(
     t_matrix[5][10] = k89;
     t_matrix[5][11] = k90;
     t_matrix[5][12] = k91;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k45;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k51;
     t_matrix[6][2] = k61;
     t_matrix[6][3] = k70;
     t_matrix[6][4] = k78;
     t_matrix[6][5] = k85;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k92;
     t_matrix[6][8] = k93;
     t_matrix[6][9] = k94;
     t_matrix[6][10] = k95;
     t_matrix[6][11] = k96;
     t_matrix[6][12] = k97;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k47;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k52;
     t_matrix[7][2] = k62;
     t_matrix[7][3] = k71;
     t_matrix[7][4] = k79;
     t_matrix[7][5] = k86;
     t_matrix[7][6] = k92;
-    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][7] = l7 * l7 * k24;
     t_matrix[7][8] = k98;
     t_matrix[7][9] = k99;
     t_matrix[7][10] = k100;
     t_matrix[7][11] = k101;
     t_matrix[7][12] = k102;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k49;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k53;
     t_matrix[8][2] = k63;
     t_matrix[8][3] = k72;
     t_matrix[8][4] = k80;
     t_matrix[8][5] = k87;
     t_matrix[8][6] = k93;
     t_matrix[8][7] = k98;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k103;
     t_matrix[8][10] = k104;
     t_matrix[8][11] = k105;
     t_matrix[8][12] = k106;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k51;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k54;
     t_matrix[9][2] = k64;
     t_matrix[9][3] = k73;
     t_matrix[9][4] = k81;
@@ -542,12 +530,12 @@ pub fn linear_system(
     t_matrix[9][6] = k94;
     t_matrix[9][7] = k99;
     t_matrix[9][8] = k103;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k107;
     t_matrix[9][11] = k108;
     t_matrix[9][12] = k109;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k53;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k55;
     t_matrix[10][2] = k65;
     t_matrix[10][3] = k74;
     t_matrix[10][4] = k82;
@@ -556,11 +544,11 @@ pub fn linear_system(
     t_matrix[10][7] = k100;
     t_matrix[10][8] = k104;
     t_matrix[10][9] = k107;
-    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][10] = l10 * l10 * k38;
     t_matrix[10][11] = k110;
     t_matrix[10][12] = k111;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k55;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k56;
     t_matrix[11][2] = k66;
     t_matrix[11][3] = k75;
     t_matrix[11][4] = k83;
@@ -570,9 +558,9 @@ pub fn linear_system(
     t_matrix[11][8] = k105;
     t_matrix[11][9] = k108;
     t_matrix[11][10] = k110;
-    t_matrix[11][11] = l11 * l11 * k30;
+    t_matrix[11][11] = l11 * l11 * k40;
     t_matrix[11][12] = k112;
-    t_matrix[12][0] = k34;
+    t_matrix[12][0] = k46;
     t_matrix[12][1] = k57;
     t_matrix[12][2] = k67;
     t_matrix[12][3] = k76;
@@ -585,59 +573,56 @@ pub fn linear_system(
     t_matrix[12][10] = k111;
     t_matrix[12][11] = k112;
     t_matrix[12][12] = m12 * l12 * l12;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k40 + m11 * l1 * u1 * u1 * k36
-        + m11 * l3 * u3 * u3 * k38 + m12 * l2 * u2 * u2 * k35 + m3 * l3 * u3 * u3 * k38
-        + m2 * l1 * u1 * u1 * k36 + m6 * l3 * u3 * u3 * k38 + m1 * l1 * u1 * u1 * k36
-        + m5 * l1 * u1 * u1 * k36 + m12 * l8 * u8 * u8 * k48 + m10 * l1 * u1 * u1 * k36
-        + m12 * l11 * u11 * u11 * k54 + m6 * l2 * u2 * u2 * k35 + m5 * l4 * u4 * u4 * k40
-        + m7 * l3 * u3 * u3 * k38)
-        + (m10 * l6 * u6 * u6 * k44 + m3 * l1 * u1 * u1 * k36 + m11 * l5 * u5 * u5 * k42
-            + m10 * l9 * u9 * u9 * k50 + m8 * l6 * u6 * u6 * k44
-            + m9 * l4 * u4 * u4 * k40 + m8 * l5 * u5 * u5 * k42 + m9 * l8 * u8 * u8 * k48
-            + m12 * l12 * u12 * u12 * k56 + m8 * l2 * u2 * u2 * k35
-            + m10 * l2 * u2 * u2 * k35 + m8 * l3 * u3 * u3 * k38
-            + m5 * l2 * u2 * u2 * k35 + m8 * l1 * u1 * u1 * k36 + m7 * l7 * u7 * u7 * k46
-            + m7 * l5 * u5 * u5 * k42)
-        + (m7 * l1 * u1 * u1 * k36 + m11 * l10 * u10 * u10 * k52
-            + m4 * l3 * u3 * u3 * k38 + m4 * l1 * u1 * u1 * k36
-            + m12 * l5 * u5 * u5 * k42 + m12 * l7 * u7 * u7 * k46
-            + m8 * l7 * u7 * u7 * k46 + m7 * l4 * u4 * u4 * k40 + m7 * l6 * u6 * u6 * k44
-            + m6 * l4 * u4 * u4 * k40 + m11 * l8 * u8 * u8 * k48
-            + m4 * l2 * u2 * u2 * k35 + m5 * l5 * u5 * u5 * k42
-            + m12 * l1 * u1 * u1 * k36 + m10 * l5 * u5 * u5 * k42
-            + m10 * l7 * u7 * u7 * k46)
-        + (m2 * l2 * u2 * u2 * k35 + m6 * l5 * u5 * u5 * k42 + m11 * l6 * u6 * u6 * k44
-            + m10 * l4 * u4 * u4 * k40 + m11 * l9 * u9 * u9 * k50
-            + m9 * l6 * u6 * u6 * k44 + m9 * l5 * u5 * u5 * k42 + m9 * l2 * u2 * u2 * k35
-            + m6 * l6 * u6 * u6 * k44 + m11 * l2 * u2 * u2 * k35
-            + m12 * l6 * u6 * u6 * k44 + m9 * l3 * u3 * u3 * k38
-            + m11 * l7 * u7 * u7 * k46 + m8 * l4 * u4 * u4 * k40
-            + m8 * l8 * u8 * u8 * k48 + m9 * l1 * u1 * u1 * k36)
-        + (m11 * l4 * u4 * u4 * k40 + m12 * l4 * u4 * u4 * k40
-            + m12 * l10 * u10 * u10 * k52 + m6 * l1 * u1 * u1 * k36
-            + m3 * l2 * u2 * u2 * k35 + m9 * l9 * u9 * u9 * k50
-            + m10 * l8 * u8 * u8 * k48 + m10 * l3 * u3 * u3 * k38
-            + m12 * l9 * u9 * u9 * k50 + m11 * l11 * u11 * u11 * k54
-            + m9 * l7 * u7 * u7 * k46 + m5 * l3 * u3 * u3 * k38
-            + m10 * l10 * u10 * u10 * k52 + m7 * l2 * u2 * u2 * k35
-            + m12 * l3 * u3 * u3 * k38);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m11 * l1 * u1 * u1 * k2
+        + m11 * l3 * u3 * u3 * k9 + m12 * l2 * u2 * u2 * k6 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k9 + m1 * l1 * u1 * u1 * k2
+        + m5 * l1 * u1 * u1 * k2 + m12 * l8 * u8 * u8 * k30 + m10 * l1 * u1 * u1 * k2
+        + m12 * l11 * u11 * u11 * k42 + m6 * l2 * u2 * u2 * k6 + m5 * l4 * u4 * u4 * k14
+        + m7 * l3 * u3 * u3 * k9)
+        + (m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k2 + m11 * l5 * u5 * u5 * k17
+            + m10 * l9 * u9 * u9 * k34 + m8 * l6 * u6 * u6 * k21
+            + m9 * l4 * u4 * u4 * k14 + m8 * l5 * u5 * u5 * k17 + m9 * l8 * u8 * u8 * k30
+            + m12 * l12 * u12 * u12 * k45 + m8 * l2 * u2 * u2 * k6
+            + m10 * l2 * u2 * u2 * k6 + m8 * l3 * u3 * u3 * k9 + m5 * l2 * u2 * u2 * k6
+            + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k26 + m7 * l5 * u5 * u5 * k17)
+        + (m7 * l1 * u1 * u1 * k2 + m11 * l10 * u10 * u10 * k37 + m4 * l3 * u3 * u3 * k9
+            + m4 * l1 * u1 * u1 * k2 + m12 * l5 * u5 * u5 * k17
+            + m12 * l7 * u7 * u7 * k26 + m8 * l7 * u7 * u7 * k26
+            + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21 + m6 * l4 * u4 * u4 * k14
+            + m11 * l8 * u8 * u8 * k30 + m4 * l2 * u2 * u2 * k6 + m5 * l5 * u5 * u5 * k17
+            + m12 * l1 * u1 * u1 * k2 + m10 * l5 * u5 * u5 * k17
+            + m10 * l7 * u7 * u7 * k26)
+        + (m2 * l2 * u2 * u2 * k6 + m6 * l5 * u5 * u5 * k17 + m11 * l6 * u6 * u6 * k21
+            + m10 * l4 * u4 * u4 * k14 + m11 * l9 * u9 * u9 * k34
+            + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k17 + m9 * l2 * u2 * u2 * k6
+            + m6 * l6 * u6 * u6 * k21 + m11 * l2 * u2 * u2 * k6
+            + m12 * l6 * u6 * u6 * k21 + m9 * l3 * u3 * u3 * k9
+            + m11 * l7 * u7 * u7 * k26 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k2)
+        + (m11 * l4 * u4 * u4 * k14 + m12 * l4 * u4 * u4 * k14
+            + m12 * l10 * u10 * u10 * k37 + m6 * l1 * u1 * u1 * k2
+            + m3 * l2 * u2 * u2 * k6 + m9 * l9 * u9 * u9 * k34 + m10 * l8 * u8 * u8 * k30
+            + m10 * l3 * u3 * u3 * k9 + m12 * l9 * u9 * u9 * k34
+            + m11 * l11 * u11 * u11 * k42 + m9 * l7 * u7 * u7 * k26
+            + m5 * l3 * u3 * u3 * k9 + m10 * l10 * u10 * u10 * k37
+            + m7 * l2 * u2 * u2 * k6 + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k113 + m8 * l8 * u8 * u8 * k114
             + m9 * l5 * u5 * u5 * k115 + m7 * l2 * u2 * u2 * k113
             + m11 * l3 * u3 * u3 * k116 + m7 * l7 * u7 * u7 * k117
             + m10 * l6 * u6 * u6 * k118 + m4 * l2 * u2 * u2 * k113
             + m12 * l5 * u5 * u5 * k115 + m5 * l4 * u4 * u4 * k119
-            + m8 * l6 * u6 * u6 * k118 + m10 * l10 * u10 * u10 * k120 - m12 * g * k36
-            + m11 * l11 * u11 * u11 * k121 + m9 * l9 * u9 * u9 * k122 - m8 * g * k36)
-            + (m11 * l7 * u7 * u7 * k117 - m11 * g * k36 + m5 * l5 * u5 * u5 * k115
-                + m12 * l2 * u2 * u2 * k113 - m2 * g * k36 + m6 * l6 * u6 * u6 * k118
-                - m4 * g * k36 + m9 * l2 * u2 * u2 * k113 + m6 * l3 * u3 * u3 * k116
+            + m8 * l6 * u6 * u6 * k118 + m10 * l10 * u10 * u10 * k120 - m12 * g * k2
+            + m11 * l11 * u11 * u11 * k121 + m9 * l9 * u9 * u9 * k122 - m8 * g * k2)
+            + (m11 * l7 * u7 * u7 * k117 - m11 * g * k2 + m5 * l5 * u5 * u5 * k115
+                + m12 * l2 * u2 * u2 * k113 - m2 * g * k2 + m6 * l6 * u6 * u6 * k118
+                - m4 * g * k2 + m9 * l2 * u2 * u2 * k113 + m6 * l3 * u3 * u3 * k116
                 + m11 * l8 * u8 * u8 * k114 + m6 * l4 * u4 * u4 * k119
                 + m12 * l7 * u7 * u7 * k117 + m10 * l4 * u4 * u4 * k119
                 + m12 * l4 * u4 * u4 * k119 + m8 * l4 * u4 * u4 * k119
                 + m4 * l4 * u4 * u4 * k119)
-            + (m7 * l3 * u3 * u3 * k116 + m9 * l3 * u3 * u3 * k116 - m1 * g * k36
-                + m11 * l5 * u5 * u5 * k115 + m7 * l5 * u5 * u5 * k115 - m9 * g * k36
+            + (m7 * l3 * u3 * u3 * k116 + m9 * l3 * u3 * u3 * k116 - m1 * g * k2
+                + m11 * l5 * u5 * u5 * k115 + m7 * l5 * u5 * u5 * k115 - m9 * g * k2
                 + m12 * l8 * u8 * u8 * k114 + m9 * l8 * u8 * u8 * k114
                 + m5 * l3 * u3 * u3 * k116 + m10 * l8 * u8 * u8 * k114
                 + m8 * l7 * u7 * u7 * k117 + m12 * l6 * u6 * u6 * k118
@@ -646,14 +631,14 @@ pub fn linear_system(
             + (m8 * l5 * u5 * u5 * k115 + m3 * l2 * u2 * u2 * k113
                 + m10 * l9 * u9 * u9 * k122 + m2 * l2 * u2 * u2 * k113
                 + m11 * l2 * u2 * u2 * k113 + m7 * l6 * u6 * u6 * k118
-                + m12 * l9 * u9 * u9 * k122 + m12 * l12 * u12 * u12 * k123 - m6 * g * k36
+                + m12 * l9 * u9 * u9 * k122 + m12 * l12 * u12 * u12 * k123 - m6 * g * k2
                 + m10 * l2 * u2 * u2 * k113 + m9 * l4 * u4 * u4 * k119
                 + m8 * l2 * u2 * u2 * k113 + m12 * l10 * u10 * u10 * k120
                 + m3 * l3 * u3 * u3 * k116 + m10 * l3 * u3 * u3 * k116
                 + m11 * l6 * u6 * u6 * k118)
-            + (m6 * l2 * u2 * u2 * k113 - m10 * g * k36 + m6 * l5 * u5 * u5 * k115
-                - m7 * g * k36 + m4 * l3 * u3 * u3 * k116 + m10 * l7 * u7 * u7 * k117
-                - m3 * g * k36 + m8 * l3 * u3 * u3 * k116 - m5 * g * k36
+            + (m6 * l2 * u2 * u2 * k113 - m10 * g * k2 + m6 * l5 * u5 * u5 * k115
+                - m7 * g * k2 + m4 * l3 * u3 * u3 * k116 + m10 * l7 * u7 * u7 * k117
+                - m3 * g * k2 + m8 * l3 * u3 * u3 * k116 - m5 * g * k2
                 + m11 * l10 * u10 * u10 * k120 + m12 * l11 * u11 * u11 * k121
                 + m10 * l5 * u5 * u5 * k115 + m12 * l3 * u3 * u3 * k116
                 + m9 * l7 * u7 * u7 * k117));
@@ -663,14 +648,14 @@ pub fn linear_system(
             + m9 * l7 * u7 * u7 * k125 + m10 * l5 * u5 * u5 * k126
             + m7 * l7 * u7 * u7 * k125 + m6 * l3 * u3 * u3 * k127
             + m11 * l11 * u11 * u11 * k128 + m10 * l3 * u3 * u3 * k127
-            + m5 * l3 * u3 * u3 * k127 - m5 * l1 * u1 * u1 * k113 - m2 * g * k35
+            + m5 * l3 * u3 * u3 * k127 - m5 * l1 * u1 * u1 * k113 - m2 * g * k6
             + m3 * l3 * u3 * u3 * k127 - m12 * l1 * u1 * u1 * k113
             + m7 * l6 * u6 * u6 * k129)
             + (m6 * l6 * u6 * u6 * k129 + m8 * l8 * u8 * u8 * k130
                 + m12 * l3 * u3 * u3 * k127 + m11 * l4 * u4 * u4 * k131
-                + m11 * l6 * u6 * u6 * k129 - m5 * g * k35 + m10 * l7 * u7 * u7 * k125
-                + m11 * l8 * u8 * u8 * k130 - m4 * g * k35 + m12 * l9 * u9 * u9 * k132
-                + m9 * l5 * u5 * u5 * k126 - m11 * g * k35 + m8 * l3 * u3 * u3 * k127
+                + m11 * l6 * u6 * u6 * k129 - m5 * g * k6 + m10 * l7 * u7 * u7 * k125
+                + m11 * l8 * u8 * u8 * k130 - m4 * g * k6 + m12 * l9 * u9 * u9 * k132
+                + m9 * l5 * u5 * u5 * k126 - m11 * g * k6 + m8 * l3 * u3 * u3 * k127
                 + m12 * l7 * u7 * u7 * k125 + m5 * l5 * u5 * u5 * k126
                 + m8 * l6 * u6 * u6 * k129)
             + (m7 * l5 * u5 * u5 * k126 + m12 * l5 * u5 * u5 * k126
@@ -679,59 +664,59 @@ pub fn linear_system(
                 + m12 * l4 * u4 * u4 * k131 + m12 * l11 * u11 * u11 * k128
                 + m4 * l3 * u3 * u3 * k127 + m11 * l5 * u5 * u5 * k126
                 + m11 * l7 * u7 * u7 * k125 - m7 * l1 * u1 * u1 * k113
-                + m7 * l4 * u4 * u4 * k131 - m4 * l1 * u1 * u1 * k113 - m9 * g * k35
+                + m7 * l4 * u4 * u4 * k131 - m4 * l1 * u1 * u1 * k113 - m9 * g * k6
                 + m10 * l9 * u9 * u9 * k132)
-            + (m10 * l10 * u10 * u10 * k124 + m8 * l7 * u7 * u7 * k125 - m7 * g * k35
-                - m9 * l1 * u1 * u1 * k113 - m10 * g * k35 + m9 * l8 * u8 * u8 * k130
+            + (m10 * l10 * u10 * u10 * k124 + m8 * l7 * u7 * u7 * k125 - m7 * g * k6
+                - m9 * l1 * u1 * u1 * k113 - m10 * g * k6 + m9 * l8 * u8 * u8 * k130
                 + m11 * l3 * u3 * u3 * k127 - m8 * l1 * u1 * u1 * k113
                 + m12 * l12 * u12 * u12 * k133 + m6 * l4 * u4 * u4 * k131
                 + m10 * l6 * u6 * u6 * k129 + m9 * l3 * u3 * u3 * k127
-                + m10 * l8 * u8 * u8 * k130 + m9 * l6 * u6 * u6 * k129 - m8 * g * k35
+                + m10 * l8 * u8 * u8 * k130 + m9 * l6 * u6 * u6 * k129 - m8 * g * k6
                 + m9 * l4 * u4 * u4 * k131)
-            + (m8 * l5 * u5 * u5 * k126 - m12 * g * k35 + m9 * l9 * u9 * u9 * k132
-                - m11 * l1 * u1 * u1 * k113 - m10 * l1 * u1 * u1 * k113 - m6 * g * k35
+            + (m8 * l5 * u5 * u5 * k126 - m12 * g * k6 + m9 * l9 * u9 * u9 * k132
+                - m11 * l1 * u1 * u1 * k113 - m10 * l1 * u1 * u1 * k113 - m6 * g * k6
                 + m10 * l4 * u4 * u4 * k131 + m7 * l3 * u3 * u3 * k127
                 - m2 * l1 * u1 * u1 * k113 + m11 * l9 * u9 * u9 * k132
-                + m6 * l5 * u5 * u5 * k126 - m3 * g * k35 + m4 * l4 * u4 * u4 * k131));
+                + m6 * l5 * u5 * u5 * k126 - m3 * g * k6 + m4 * l4 * u4 * u4 * k131));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k134 - m4 * g * k38 + m10 * l4 * u4 * u4 * k135
+        * ((m11 * l11 * u11 * u11 * k134 - m4 * g * k9 + m10 * l4 * u4 * u4 * k135
             + m10 * l8 * u8 * u8 * k136 + m10 * l5 * u5 * u5 * k137
             + m11 * l8 * u8 * u8 * k136 + m12 * l5 * u5 * u5 * k137
             - m4 * l2 * u2 * u2 * k127 + m7 * l7 * u7 * u7 * k138
             + m11 * l5 * u5 * u5 * k137 + m6 * l4 * u4 * u4 * k135
             + m11 * l10 * u10 * u10 * k139 - m6 * l1 * u1 * u1 * k116
-            - m10 * l2 * u2 * u2 * k127 - m10 * g * k38 + m9 * l8 * u8 * u8 * k136)
+            - m10 * l2 * u2 * u2 * k127 - m10 * g * k9 + m9 * l8 * u8 * u8 * k136)
             + (m5 * l4 * u4 * u4 * k135 + m7 * l5 * u5 * u5 * k137
                 + m8 * l6 * u6 * u6 * k140 + m10 * l7 * u7 * u7 * k138
                 - m12 * l2 * u2 * u2 * k127 + m9 * l9 * u9 * u9 * k141
                 + m12 * l9 * u9 * u9 * k141 - m3 * l2 * u2 * u2 * k127
                 - m7 * l2 * u2 * u2 * k127 + m10 * l10 * u10 * u10 * k139
-                + m12 * l4 * u4 * u4 * k135 - m9 * l2 * u2 * u2 * k127 - m8 * g * k38
+                + m12 * l4 * u4 * u4 * k135 - m9 * l2 * u2 * u2 * k127 - m8 * g * k9
                 - m11 * l1 * u1 * u1 * k116 - m8 * l2 * u2 * u2 * k127
                 + m12 * l8 * u8 * u8 * k136)
             + (-(m4 * l1 * u1 * u1 * k116) + m8 * l5 * u5 * u5 * k137
                 + m6 * l6 * u6 * u6 * k140 + m11 * l7 * u7 * u7 * k138
-                - m5 * l2 * u2 * u2 * k127 - m6 * g * k38 + m12 * l12 * u12 * u12 * k142
-                + m5 * l5 * u5 * u5 * k137 + m7 * l4 * u4 * u4 * k135 - m11 * g * k38
+                - m5 * l2 * u2 * u2 * k127 - m6 * g * k9 + m12 * l12 * u12 * u12 * k142
+                + m5 * l5 * u5 * u5 * k137 + m7 * l4 * u4 * u4 * k135 - m11 * g * k9
                 + m11 * l9 * u9 * u9 * k141 + m9 * l7 * u7 * u7 * k138
                 + m8 * l4 * u4 * u4 * k135 + m10 * l6 * u6 * u6 * k140
                 - m11 * l2 * u2 * u2 * k127 - m9 * l1 * u1 * u1 * k116)
-            + (m9 * l6 * u6 * u6 * k140 + m10 * l9 * u9 * u9 * k141 - m12 * g * k38
+            + (m9 * l6 * u6 * u6 * k140 + m10 * l9 * u9 * u9 * k141 - m12 * g * k9
                 + m11 * l4 * u4 * u4 * k135 + m8 * l8 * u8 * u8 * k136
                 - m10 * l1 * u1 * u1 * k116 + m12 * l11 * u11 * u11 * k134
                 + m12 * l7 * u7 * u7 * k138 - m3 * l1 * u1 * u1 * k116
-                + m12 * l6 * u6 * u6 * k140 - m7 * g * k38 - m12 * l1 * u1 * u1 * k116
+                + m12 * l6 * u6 * u6 * k140 - m7 * g * k9 - m12 * l1 * u1 * u1 * k116
                 - m8 * l1 * u1 * u1 * k116 + m9 * l5 * u5 * u5 * k137
-                + m11 * l6 * u6 * u6 * k140 - m3 * g * k38)
+                + m11 * l6 * u6 * u6 * k140 - m3 * g * k9)
             + (m4 * l4 * u4 * u4 * k135 - m7 * l1 * u1 * u1 * k116
                 + m6 * l5 * u5 * u5 * k137 - m6 * l2 * u2 * u2 * k127
-                + m7 * l6 * u6 * u6 * k140 - m9 * g * k38 + m9 * l4 * u4 * u4 * k135
-                + m12 * l10 * u10 * u10 * k139 - m5 * g * k38 + m8 * l7 * u7 * u7 * k138
+                + m7 * l6 * u6 * u6 * k140 - m9 * g * k9 + m9 * l4 * u4 * u4 * k135
+                + m12 * l10 * u10 * u10 * k139 - m5 * g * k9 + m8 * l7 * u7 * u7 * k138
                 - m5 * l1 * u1 * u1 * k116));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k131) + m12 * l8 * u8 * u8 * k143 - m7 * g * k40
-            + m12 * l7 * u7 * u7 * k144 - m8 * g * k40 - m11 * l1 * u1 * u1 * k119
-            + m7 * l5 * u5 * u5 * k145 - m7 * l2 * u2 * u2 * k131 - m6 * g * k40
+        * ((-(m4 * l2 * u2 * u2 * k131) + m12 * l8 * u8 * u8 * k143 - m7 * g * k14
+            + m12 * l7 * u7 * u7 * k144 - m8 * g * k14 - m11 * l1 * u1 * u1 * k119
+            + m7 * l5 * u5 * u5 * k145 - m7 * l2 * u2 * u2 * k131 - m6 * g * k14
             + m9 * l6 * u6 * u6 * k146 + m9 * l9 * u9 * u9 * k147
             - m7 * l3 * u3 * u3 * k135 + m12 * l11 * u11 * u11 * k148
             - m12 * l2 * u2 * u2 * k131 + m9 * l8 * u8 * u8 * k143
@@ -740,48 +725,48 @@ pub fn linear_system(
                 + m10 * l10 * u10 * u10 * k149 - m5 * l2 * u2 * u2 * k131
                 - m6 * l1 * u1 * u1 * k119 - m9 * l3 * u3 * u3 * k135
                 + m8 * l7 * u7 * u7 * k144 + m12 * l5 * u5 * u5 * k145
-                + m12 * l12 * u12 * u12 * k150 - m9 * g * k40 + m11 * l9 * u9 * u9 * k147
+                + m12 * l12 * u12 * u12 * k150 - m9 * g * k14 + m11 * l9 * u9 * u9 * k147
                 + m12 * l6 * u6 * u6 * k146 + m12 * l10 * u10 * u10 * k149
                 + m8 * l5 * u5 * u5 * k145 + m11 * l5 * u5 * u5 * k145
                 + m11 * l8 * u8 * u8 * k143)
             + (m10 * l5 * u5 * u5 * k145 - m11 * l3 * u3 * u3 * k135
                 + m7 * l6 * u6 * u6 * k146 + m6 * l5 * u5 * u5 * k145
                 - m10 * l1 * u1 * u1 * k119 + m10 * l8 * u8 * u8 * k143
-                + m10 * l7 * u7 * u7 * k144 - m10 * g * k40 + m5 * l5 * u5 * u5 * k145
+                + m10 * l7 * u7 * u7 * k144 - m10 * g * k14 + m5 * l5 * u5 * u5 * k145
                 + m6 * l6 * u6 * u6 * k146 + m11 * l6 * u6 * u6 * k146
                 + m8 * l6 * u6 * u6 * k146 - m9 * l1 * u1 * u1 * k119
                 + m12 * l9 * u9 * u9 * k147 - m8 * l3 * u3 * u3 * k135
                 - m6 * l2 * u2 * u2 * k131)
             + (-(m9 * l2 * u2 * u2 * k131) + m8 * l8 * u8 * u8 * k143
                 + m11 * l7 * u7 * u7 * k144 - m10 * l3 * u3 * u3 * k135
-                - m11 * l2 * u2 * u2 * k131 - m11 * g * k40
+                - m11 * l2 * u2 * u2 * k131 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k148 + m11 * l10 * u10 * u10 * k149
                 + m9 * l7 * u7 * u7 * k144 - m12 * l1 * u1 * u1 * k119
-                + m10 * l6 * u6 * u6 * k146 - m8 * l1 * u1 * u1 * k119 - m5 * g * k40
-                - m12 * g * k40 - m7 * l1 * u1 * u1 * k119 + m10 * l9 * u9 * u9 * k147)
+                + m10 * l6 * u6 * u6 * k146 - m8 * l1 * u1 * u1 * k119 - m5 * g * k14
+                - m12 * g * k14 - m7 * l1 * u1 * u1 * k119 + m10 * l9 * u9 * u9 * k147)
             + (-(m12 * l3 * u3 * u3 * k135) - m5 * l3 * u3 * u3 * k135
                 - m10 * l2 * u2 * u2 * k131 + m9 * l5 * u5 * u5 * k145
                 - m8 * l2 * u2 * u2 * k131 - m4 * l3 * u3 * u3 * k135
-                + m7 * l7 * u7 * u7 * k144 - m4 * g * k40));
+                + m7 * l7 * u7 * u7 * k144 - m4 * g * k14));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k115) + m9 * l8 * u8 * u8 * k151
             + m7 * l6 * u6 * u6 * k152 + m11 * l10 * u10 * u10 * k153
             - m5 * l2 * u2 * u2 * k126 + m9 * l6 * u6 * u6 * k152
             - m5 * l4 * u4 * u4 * k145 + m10 * l10 * u10 * u10 * k153
             - m8 * l4 * u4 * u4 * k145 - m9 * l3 * u3 * u3 * k137
-            - m12 * l4 * u4 * u4 * k145 + m12 * l10 * u10 * u10 * k153 - m7 * g * k42
-            + m10 * l8 * u8 * u8 * k151 - m6 * g * k42 + m9 * l7 * u7 * u7 * k154)
+            - m12 * l4 * u4 * u4 * k145 + m12 * l10 * u10 * u10 * k153 - m7 * g * k17
+            + m10 * l8 * u8 * u8 * k151 - m6 * g * k17 + m9 * l7 * u7 * u7 * k154)
             + (m10 * l6 * u6 * u6 * k152 + m12 * l12 * u12 * u12 * k155
                 + m12 * l6 * u6 * u6 * k152 - m6 * l1 * u1 * u1 * k115
-                - m11 * l2 * u2 * u2 * k126 + m11 * l7 * u7 * u7 * k154 - m5 * g * k42
+                - m11 * l2 * u2 * u2 * k126 + m11 * l7 * u7 * u7 * k154 - m5 * g * k17
                 - m6 * l3 * u3 * u3 * k137 - m8 * l1 * u1 * u1 * k115
                 - m10 * l1 * u1 * u1 * k115 + m12 * l8 * u8 * u8 * k151
                 - m12 * l1 * u1 * u1 * k115 + m7 * l7 * u7 * u7 * k154
                 - m7 * l2 * u2 * u2 * k126 + m11 * l8 * u8 * u8 * k151
                 - m8 * l2 * u2 * u2 * k126)
             + (-(m10 * l2 * u2 * u2 * k126) + m9 * l9 * u9 * u9 * k156
-                - m6 * l4 * u4 * u4 * k145 - m9 * g * k42 - m12 * g * k42 - m8 * g * k42
-                - m11 * g * k42 - m10 * g * k42 + m8 * l8 * u8 * u8 * k151
+                - m6 * l4 * u4 * u4 * k145 - m9 * g * k17 - m12 * g * k17 - m8 * g * k17
+                - m11 * g * k17 - m10 * g * k17 + m8 * l8 * u8 * u8 * k151
                 - m11 * l4 * u4 * u4 * k145 - m5 * l1 * u1 * u1 * k115
                 + m8 * l6 * u6 * u6 * k152 + m11 * l11 * u11 * u11 * k157
                 + m12 * l11 * u11 * u11 * k157 - m12 * l3 * u3 * u3 * k137
@@ -800,12 +785,12 @@ pub fn linear_system(
         * ((-(m7 * l2 * u2 * u2 * k129) - m9 * l4 * u4 * u4 * k146
             - m8 * l3 * u3 * u3 * k140 + m12 * l12 * u12 * u12 * k158
             - m12 * l4 * u4 * u4 * k146 - m8 * l4 * u4 * u4 * k146
-            - m10 * l5 * u5 * u5 * k152 - m9 * l5 * u5 * u5 * k152 - m12 * g * k44
+            - m10 * l5 * u5 * u5 * k152 - m9 * l5 * u5 * u5 * k152 - m12 * g * k21
             - m7 * l5 * u5 * u5 * k152 - m8 * l5 * u5 * u5 * k152
             + m11 * l8 * u8 * u8 * k159 + m10 * l8 * u8 * u8 * k159
             + m12 * l10 * u10 * u10 * k160 + m12 * l8 * u8 * u8 * k159
             + m11 * l7 * u7 * u7 * k161)
-            + (m10 * l10 * u10 * u10 * k160 - m8 * g * k44 - m12 * l1 * u1 * u1 * k118
+            + (m10 * l10 * u10 * u10 * k160 - m8 * g * k21 - m12 * l1 * u1 * u1 * k118
                 - m12 * l5 * u5 * u5 * k152 - m9 * l1 * u1 * u1 * k118
                 - m12 * l3 * u3 * u3 * k140 - m6 * l2 * u2 * u2 * k129
                 - m9 * l3 * u3 * u3 * k140 + m8 * l8 * u8 * u8 * k159
@@ -813,18 +798,18 @@ pub fn linear_system(
                 - m6 * l3 * u3 * u3 * k140 + m9 * l9 * u9 * u9 * k162
                 + m11 * l11 * u11 * u11 * k163 - m10 * l3 * u3 * u3 * k140
                 - m9 * l2 * u2 * u2 * k129)
-            + (-(m11 * g * k44) - m7 * l4 * u4 * u4 * k146 - m6 * l5 * u5 * u5 * k152
+            + (-(m11 * g * k21) - m7 * l4 * u4 * u4 * k146 - m6 * l5 * u5 * u5 * k152
                 - m12 * l2 * u2 * u2 * k129 + m12 * l11 * u11 * u11 * k163
                 + m12 * l9 * u9 * u9 * k162 + m12 * l7 * u7 * u7 * k161
                 - m11 * l2 * u2 * u2 * k129 - m10 * l1 * u1 * u1 * k118
-                - m11 * l5 * u5 * u5 * k152 - m9 * g * k44 - m10 * g * k44
+                - m11 * l5 * u5 * u5 * k152 - m9 * g * k21 - m10 * g * k21
                 + m11 * l9 * u9 * u9 * k162 + m10 * l9 * u9 * u9 * k162
                 - m7 * l3 * u3 * u3 * k140 - m7 * l1 * u1 * u1 * k118)
             + (-(m6 * l1 * u1 * u1 * k118) + m7 * l7 * u7 * u7 * k161
                 + m10 * l7 * u7 * u7 * k161 + m11 * l10 * u10 * u10 * k160
                 - m6 * l4 * u4 * u4 * k146 - m10 * l2 * u2 * u2 * k129
-                + m9 * l8 * u8 * u8 * k159 + m9 * l7 * u7 * u7 * k161 - m7 * g * k44
-                - m6 * g * k44 - m8 * l1 * u1 * u1 * k118 - m10 * l4 * u4 * u4 * k146
+                + m9 * l8 * u8 * u8 * k159 + m9 * l7 * u7 * u7 * k161 - m7 * g * k21
+                - m6 * g * k21 - m8 * l1 * u1 * u1 * k118 - m10 * l4 * u4 * u4 * k146
                 - m11 * l4 * u4 * u4 * k146 - m8 * l2 * u2 * u2 * k129
                 - m11 * l1 * u1 * u1 * k118));
     rhs[7] = l7
@@ -833,62 +818,62 @@ pub fn linear_system(
             - m12 * l4 * u4 * u4 * k144 - m12 * l3 * u3 * u3 * k138
             + m11 * l8 * u8 * u8 * k165 - m11 * l3 * u3 * u3 * k138
             - m10 * l6 * u6 * u6 * k161 - m8 * l5 * u5 * u5 * k154
-            - m12 * l6 * u6 * u6 * k161 - m11 * g * k46 - m7 * l2 * u2 * u2 * k125
-            - m10 * g * k46 + m10 * l8 * u8 * u8 * k165 - m9 * l3 * u3 * u3 * k138)
+            - m12 * l6 * u6 * u6 * k161 - m11 * g * k26 - m7 * l2 * u2 * u2 * k125
+            - m10 * g * k26 + m10 * l8 * u8 * u8 * k165 - m9 * l3 * u3 * u3 * k138)
             + (m11 * l11 * u11 * u11 * k166 - m7 * l1 * u1 * u1 * k117
                 - m7 * l4 * u4 * u4 * k144 + m12 * l11 * u11 * u11 * k166
                 - m8 * l4 * u4 * u4 * k144 + m8 * l8 * u8 * u8 * k165
                 - m10 * l3 * u3 * u3 * k138 + m12 * l12 * u12 * u12 * k167
                 + m10 * l10 * u10 * u10 * k168 - m9 * l5 * u5 * u5 * k154
-                - m9 * l2 * u2 * u2 * k125 - m9 * g * k46 - m9 * l4 * u4 * u4 * k144
+                - m9 * l2 * u2 * u2 * k125 - m9 * g * k26 - m9 * l4 * u4 * u4 * k144
                 - m11 * l2 * u2 * u2 * k125 - m10 * l5 * u5 * u5 * k154
                 + m12 * l10 * u10 * u10 * k168)
             + (-(m8 * l2 * u2 * u2 * k125) + m12 * l9 * u9 * u9 * k164
-                - m11 * l5 * u5 * u5 * k154 - m10 * l2 * u2 * u2 * k125 - m7 * g * k46
+                - m11 * l5 * u5 * u5 * k154 - m10 * l2 * u2 * u2 * k125 - m7 * g * k26
                 - m8 * l6 * u6 * u6 * k161 + m12 * l8 * u8 * u8 * k165
-                + m11 * l10 * u10 * u10 * k168 - m12 * g * k46 - m7 * l3 * u3 * u3 * k138
+                + m11 * l10 * u10 * u10 * k168 - m12 * g * k26 - m7 * l3 * u3 * u3 * k138
                 - m8 * l1 * u1 * u1 * k117 - m9 * l6 * u6 * u6 * k161
                 - m10 * l4 * u4 * u4 * k144 + m9 * l9 * u9 * u9 * k164
                 - m12 * l1 * u1 * u1 * k117 - m12 * l2 * u2 * u2 * k125)
             + (-(m11 * l1 * u1 * u1 * k117) + m9 * l8 * u8 * u8 * k165
                 - m7 * l6 * u6 * u6 * k161 - m12 * l5 * u5 * u5 * k154
-                - m11 * l6 * u6 * u6 * k161 - m9 * l1 * u1 * u1 * k117 - m8 * g * k46
+                - m11 * l6 * u6 * u6 * k161 - m9 * l1 * u1 * u1 * k117 - m8 * g * k26
                 + m10 * l9 * u9 * u9 * k164 - m11 * l4 * u4 * u4 * k144));
     rhs[8] = l8
         * ((-(m12 * l1 * u1 * u1 * k114) - m11 * l3 * u3 * u3 * k136
             + m12 * l11 * u11 * u11 * k169 - m12 * l4 * u4 * u4 * k143
             - m10 * l7 * u7 * u7 * k165 - m9 * l5 * u5 * u5 * k151
-            - m10 * l3 * u3 * u3 * k136 - m12 * g * k48 - m12 * l7 * u7 * u7 * k165
+            - m10 * l3 * u3 * u3 * k136 - m12 * g * k30 - m12 * l7 * u7 * u7 * k165
             - m9 * l2 * u2 * u2 * k130 - m8 * l3 * u3 * u3 * k136
-            + m12 * l12 * u12 * u12 * k170 - m8 * l1 * u1 * u1 * k114 - m9 * g * k48
+            + m12 * l12 * u12 * u12 * k170 - m8 * l1 * u1 * u1 * k114 - m9 * g * k30
             - m8 * l2 * u2 * u2 * k130 + m12 * l10 * u10 * u10 * k171)
             + (-(m8 * l4 * u4 * u4 * k143) + m10 * l10 * u10 * u10 * k171
                 + m11 * l11 * u11 * u11 * k169 - m10 * l5 * u5 * u5 * k151
                 - m8 * l6 * u6 * u6 * k159 - m11 * l6 * u6 * u6 * k159
-                + m9 * l9 * u9 * u9 * k172 - m10 * g * k48 - m12 * l6 * u6 * u6 * k159
+                + m9 * l9 * u9 * u9 * k172 - m10 * g * k30 - m12 * l6 * u6 * u6 * k159
                 - m9 * l4 * u4 * u4 * k143 - m10 * l6 * u6 * u6 * k159
                 - m11 * l2 * u2 * u2 * k130 - m11 * l7 * u7 * u7 * k165
                 - m9 * l7 * u7 * u7 * k165 - m9 * l3 * u3 * u3 * k136
                 - m12 * l3 * u3 * u3 * k136)
             + (m11 * l10 * u10 * u10 * k171 - m8 * l5 * u5 * u5 * k151
-                + m11 * l9 * u9 * u9 * k172 - m11 * g * k48 + m12 * l9 * u9 * u9 * k172
+                + m11 * l9 * u9 * u9 * k172 - m11 * g * k30 + m12 * l9 * u9 * u9 * k172
                 - m11 * l5 * u5 * u5 * k151 - m9 * l1 * u1 * u1 * k114
                 - m9 * l6 * u6 * u6 * k159 - m11 * l4 * u4 * u4 * k143
                 - m10 * l4 * u4 * u4 * k143 - m10 * l2 * u2 * u2 * k130
-                - m8 * l7 * u7 * u7 * k165 - m8 * g * k48 - m12 * l2 * u2 * u2 * k130
+                - m8 * l7 * u7 * u7 * k165 - m8 * g * k30 - m12 * l2 * u2 * u2 * k130
                 + m10 * l9 * u9 * u9 * k172 - m12 * l5 * u5 * u5 * k151)
             + (-(m10 * l1 * u1 * u1 * k114) - m11 * l1 * u1 * u1 * k114));
     rhs[9] = l9
-        * ((-(m9 * g * k50) - m11 * l1 * u1 * u1 * k122 - m12 * g * k50
+        * ((-(m9 * g * k34) - m11 * l1 * u1 * u1 * k122 - m12 * g * k34
             - m9 * l6 * u6 * u6 * k162 - m11 * l8 * u8 * u8 * k172
             - m11 * l2 * u2 * u2 * k132 + m10 * l10 * u10 * u10 * k173
             - m11 * l6 * u6 * u6 * k162 - m12 * l8 * u8 * u8 * k172
-            - m10 * l8 * u8 * u8 * k172 - m9 * l3 * u3 * u3 * k141 - m11 * g * k50
+            - m10 * l8 * u8 * u8 * k172 - m9 * l3 * u3 * u3 * k141 - m11 * g * k34
             - m12 * l6 * u6 * u6 * k162 + m12 * l11 * u11 * u11 * k174
             - m9 * l8 * u8 * u8 * k172 - m9 * l7 * u7 * u7 * k164)
             + (-(m12 * l7 * u7 * u7 * k164) - m11 * l3 * u3 * u3 * k141
                 - m10 * l5 * u5 * u5 * k156 + m11 * l11 * u11 * u11 * k174
-                - m9 * l4 * u4 * u4 * k147 - m10 * g * k50 + m12 * l12 * u12 * u12 * k175
+                - m9 * l4 * u4 * u4 * k147 - m10 * g * k34 + m12 * l12 * u12 * u12 * k175
                 - m12 * l3 * u3 * u3 * k141 - m10 * l7 * u7 * u7 * k164
                 - m12 * l1 * u1 * u1 * k122 - m9 * l2 * u2 * u2 * k132
                 - m12 * l2 * u2 * u2 * k132 - m9 * l1 * u1 * u1 * k122
@@ -900,7 +885,7 @@ pub fn linear_system(
                 - m11 * l5 * u5 * u5 * k156 + m12 * l10 * u10 * u10 * k173
                 - m9 * l5 * u5 * u5 * k156 - m10 * l3 * u3 * u3 * k141));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k120) - m10 * g * k52 - m10 * l4 * u4 * u4 * k149
+        * ((-(m10 * l1 * u1 * u1 * k120) - m10 * g * k37 - m10 * l4 * u4 * u4 * k149
             - m12 * l1 * u1 * u1 * k120 - m10 * l8 * u8 * u8 * k171
             - m12 * l6 * u6 * u6 * k160 - m11 * l2 * u2 * u2 * k124
             - m11 * l9 * u9 * u9 * k173 - m12 * l4 * u4 * u4 * k149
@@ -910,15 +895,15 @@ pub fn linear_system(
             - m11 * l1 * u1 * u1 * k120)
             + (-(m10 * l2 * u2 * u2 * k124) - m11 * l7 * u7 * u7 * k168
                 + m12 * l11 * u11 * u11 * k176 + m11 * l11 * u11 * u11 * k176
-                - m12 * l5 * u5 * u5 * k153 - m12 * g * k52 - m12 * l3 * u3 * u3 * k139
-                - m11 * g * k52 + m12 * l12 * u12 * u12 * k177
+                - m12 * l5 * u5 * u5 * k153 - m12 * g * k37 - m12 * l3 * u3 * u3 * k139
+                - m11 * g * k37 + m12 * l12 * u12 * u12 * k177
                 - m10 * l9 * u9 * u9 * k173 - m11 * l4 * u4 * u4 * k149
                 - m10 * l6 * u6 * u6 * k160 - m12 * l7 * u7 * u7 * k168
                 - m12 * l2 * u2 * u2 * k124 - m11 * l5 * u5 * u5 * k153
                 - m12 * l8 * u8 * u8 * k171) + (-(m11 * l3 * u3 * u3 * k139)));
     rhs[11] = l11
         * ((m12 * l12 * u12 * u12 * k178 - m12 * l5 * u5 * u5 * k157
-            - m12 * l7 * u7 * u7 * k166 - m12 * l10 * u10 * u10 * k176 - m11 * g * k54
+            - m12 * l7 * u7 * u7 * k166 - m12 * l10 * u10 * u10 * k176 - m11 * g * k42
             - m11 * l6 * u6 * u6 * k163 - m11 * l10 * u10 * u10 * k176
             - m11 * l8 * u8 * u8 * k169 - m12 * l3 * u3 * u3 * k134
             - m11 * l4 * u4 * u4 * k148 - m12 * l6 * u6 * u6 * k163
@@ -927,13 +912,13 @@ pub fn linear_system(
             - m11 * l5 * u5 * u5 * k157)
             + (-(m11 * l3 * u3 * u3 * k134) - m12 * l4 * u4 * u4 * k148
                 - m12 * l8 * u8 * u8 * k169 - m11 * l1 * u1 * u1 * k121
-                - m11 * l7 * u7 * u7 * k166 - m12 * g * k54
+                - m11 * l7 * u7 * u7 * k166 - m12 * g * k42
                 - m12 * l9 * u9 * u9 * k174));
     rhs[12] = -(m12 * l12
         * (l5 * u5 * u5 * k155 + l4 * u4 * u4 * k150 + l3 * u3 * u3 * k142
             + l1 * u1 * u1 * k123 + l7 * u7 * u7 * k167 + l10 * u10 * u10 * k177
             + l11 * u11 * u11 * k178 + l6 * u6 * u6 * k158 + l9 * u9 * u9 * k175
-            + l2 * u2 * u2 * k133 + g * k56 + l8 * u8 * u8 * k170));
+            + l2 * u2 * u2 * k133 + g * k45 + l8 * u8 * u8 * k170));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1149,7 +1134,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 5426;
+pub const U_DOT_OPS: usize = 5414;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_13`: Planar 13-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1781 adds, 4785 muls, 105 divs, 13 cos, 13 sin (6697 total)
+//   u_dot (incl. LDL^T solve): 1781 adds, 4785 muls, 105 divs, 13 sincos (6684 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -249,244 +249,231 @@ pub fn linear_system(
     let g = p[27];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = m8 + m9 + m10 + m11 + m12 + m13;
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = ::libm::sin(q12);
-    let k34 = m12 + m13;
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = -(m13 * l13 * k36);
-    let k38 = ::libm::cos(q2);
-    let k39 = ::libm::cos(q1);
-    let k40 = l1 * l2 * (k38 * k39 + k3 * k1) * k4;
-    let k41 = ::libm::cos(q3);
-    let k42 = l1 * l3 * (k7 * k1 + k41 * k39) * k6;
-    let k43 = ::libm::cos(q4);
-    let k44 = l1 * l4 * k9 * (k43 * k39 + k1 * k10);
-    let k45 = ::libm::cos(q5);
-    let k46 = l1 * l5 * k12 * (k45 * k39 + k1 * k13);
-    let k47 = ::libm::cos(q6);
-    let k48 = l1 * l6 * k16 * (k15 * k1 + k47 * k39);
-    let k49 = ::libm::cos(q7);
-    let k50 = l1 * l7 * (k19 * k1 + k49 * k39) * k18;
-    let k51 = ::libm::cos(q8);
-    let k52 = l1 * l8 * (k1 * k21 + k51 * k39) * k22;
-    let k53 = ::libm::cos(q9);
-    let k54 = l1 * l9 * k24 * (k1 * k25 + k53 * k39);
-    let k55 = ::libm::cos(q10);
-    let k56 = l1 * l10 * (k39 * k55 + k28 * k1) * k27;
-    let k57 = ::libm::cos(q11);
-    let k58 = l1 * l11 * (k30 * k1 + k57 * k39) * k31;
-    let k59 = ::libm::cos(q12);
-    let k60 = l1 * l12 * k34 * (k59 * k39 + k33 * k1);
-    let k61 = ::libm::cos(q13);
-    let k62 = m13 * l1 * l13 * (k61 * k39 + k36 * k1);
-    let k63 = l2 * l3 * (k41 * k38 + k3 * k7) * k6;
-    let k64 = l2 * l4 * k9 * (k3 * k10 + k38 * k43);
-    let k65 = l2 * l5 * (k38 * k45 + k3 * k13) * k12;
-    let k66 = l2 * l6 * (k38 * k47 + k15 * k3) * k16;
-    let k67 = l2 * l7 * (k38 * k49 + k19 * k3) * k18;
-    let k68 = l2 * l8 * (k3 * k21 + k38 * k51) * k22;
-    let k69 = l2 * l9 * (k53 * k38 + k3 * k25) * k24;
-    let k70 = l2 * l10 * (k38 * k55 + k3 * k28) * k27;
-    let k71 = l2 * l11 * (k30 * k3 + k38 * k57) * k31;
-    let k72 = l2 * l12 * k34 * (k3 * k33 + k38 * k59);
-    let k73 = m13 * l2 * l13 * (k36 * k3 + k38 * k61);
-    let k74 = l3 * l4 * k9 * (k41 * k43 + k7 * k10);
-    let k75 = l3 * l5 * k12 * (k7 * k13 + k41 * k45);
-    let k76 = l3 * l6 * k16 * (k15 * k7 + k41 * k47);
-    let k77 = l3 * l7 * k18 * (k19 * k7 + k41 * k49);
-    let k78 = l3 * l8 * k22 * (k7 * k21 + k41 * k51);
-    let k79 = l3 * l9 * k24 * (k7 * k25 + k53 * k41);
-    let k80 = l3 * l10 * (k7 * k28 + k41 * k55) * k27;
-    let k81 = l3 * l11 * (k30 * k7 + k41 * k57) * k31;
-    let k82 = l3 * l12 * k34 * (k7 * k33 + k41 * k59);
-    let k83 = m13 * l3 * l13 * (k36 * k7 + k41 * k61);
-    let k84 = l4 * l5 * (k45 * k43 + k10 * k13) * k12;
-    let k85 = l4 * l6 * k16 * (k15 * k10 + k47 * k43);
-    let k86 = l4 * l7 * k18 * (k49 * k43 + k19 * k10);
-    let k87 = l4 * l8 * (k51 * k43 + k10 * k21) * k22;
-    let k88 = l4 * l9 * k24 * (k25 * k10 + k53 * k43);
-    let k89 = l4 * l10 * k27 * (k28 * k10 + k43 * k55);
-    let k90 = l4 * l11 * (k30 * k10 + k43 * k57) * k31;
-    let k91 = l4 * l12 * k34 * (k59 * k43 + k33 * k10);
-    let k92 = m13 * l4 * l13 * (k36 * k10 + k61 * k43);
-    let k93 = l5 * l6 * k16 * (k15 * k13 + k45 * k47);
-    let k94 = l5 * l7 * k18 * (k49 * k45 + k19 * k13);
-    let k95 = l5 * l8 * (k51 * k45 + k13 * k21) * k22;
-    let k96 = l5 * l9 * k24 * (k25 * k13 + k53 * k45);
-    let k97 = l5 * l10 * k27 * (k45 * k55 + k28 * k13);
-    let k98 = l5 * l11 * (k30 * k13 + k45 * k57) * k31;
-    let k99 = l5 * l12 * k34 * (k33 * k13 + k45 * k59);
-    let k100 = m13 * l5 * l13 * (k45 * k61 + k36 * k13);
-    let k101 = l6 * l7 * k18 * (k15 * k19 + k49 * k47);
-    let k102 = l6 * l8 * (k51 * k47 + k15 * k21) * k22;
-    let k103 = l6 * l9 * k24 * (k53 * k47 + k15 * k25);
-    let k104 = l6 * l10 * k27 * (k47 * k55 + k15 * k28);
-    let k105 = l6 * l11 * (k47 * k57 + k15 * k30) * k31;
-    let k106 = l6 * l12 * k34 * (k59 * k47 + k15 * k33);
-    let k107 = m13 * l6 * l13 * (k61 * k47 + k15 * k36);
-    let k108 = l7 * l8 * (k51 * k49 + k19 * k21) * k22;
-    let k109 = l7 * l9 * k24 * (k19 * k25 + k53 * k49);
-    let k110 = l7 * l10 * k27 * (k19 * k28 + k49 * k55);
-    let k111 = l7 * l11 * (k30 * k19 + k49 * k57) * k31;
-    let k112 = l7 * l12 * (k19 * k33 + k49 * k59) * k34;
-    let k113 = m13 * l7 * l13 * (k19 * k36 + k49 * k61);
-    let k114 = l8 * l9 * k24 * (k53 * k51 + k25 * k21);
-    let k115 = l8 * l10 * k27 * (k51 * k55 + k28 * k21);
-    let k116 = l8 * l11 * k31 * (k30 * k21 + k51 * k57);
-    let k117 = l8 * l12 * (k33 * k21 + k51 * k59) * k34;
-    let k118 = m13 * l8 * l13 * (k36 * k21 + k51 * k61);
-    let k119 = l9 * l10 * (k28 * k25 + k53 * k55) * k27;
-    let k120 = l9 * l11 * (k53 * k57 + k30 * k25) * k31;
-    let k121 = l9 * l12 * k34 * (k33 * k25 + k53 * k59);
-    let k122 = m13 * l9 * l13 * (k53 * k61 + k36 * k25);
-    let k123 = l10 * l11 * (k30 * k28 + k57 * k55) * k31;
-    let k124 = l10 * l12 * (k33 * k28 + k59 * k55) * k34;
-    let k125 = m13 * l10 * l13 * (k61 * k55 + k36 * k28);
-    let k126 = l11 * l12 * k34 * (k59 * k57 + k30 * k33);
-    let k127 = m13 * l11 * l13 * (k30 * k36 + k61 * k57);
-    let k128 = m13 * l12 * l13 * (k36 * k33 + k61 * k59);
-    let k129 = k3 * k39 - k38 * k1;
-    let k130 = -(k51 * k1) + k21 * k39;
-    let k131 = -(k45 * k1) + k13 * k39;
-    let k132 = -(k41 * k1) + k7 * k39;
-    let k133 = k28 * k39 - k1 * k55;
-    let k134 = -(k49 * k1) + k19 * k39;
-    let k135 = -(k47 * k1) + k15 * k39;
-    let k136 = k10 * k39 - k43 * k1;
-    let k137 = -(k1 * k57) + k30 * k39;
-    let k138 = k25 * k39 - k53 * k1;
-    let k139 = k33 * k39 - k59 * k1;
-    let k140 = k36 * k39 - k61 * k1;
-    let k141 = -(k3 * k55) + k38 * k28;
-    let k142 = -(k3 * k61) + k38 * k36;
-    let k143 = k38 * k19 - k49 * k3;
-    let k144 = -(k3 * k45) + k38 * k13;
-    let k145 = -(k41 * k3) + k38 * k7;
-    let k146 = -(k3 * k57) + k38 * k30;
-    let k147 = -(k3 * k47) + k38 * k15;
-    let k148 = -(k51 * k3) + k38 * k21;
-    let k149 = k38 * k10 - k3 * k43;
-    let k150 = k38 * k25 - k53 * k3;
-    let k151 = -(k3 * k59) + k38 * k33;
-    let k152 = k41 * k30 - k7 * k57;
-    let k153 = k41 * k10 - k7 * k43;
-    let k154 = k41 * k21 - k51 * k7;
-    let k155 = k41 * k13 - k45 * k7;
-    let k156 = k41 * k19 - k49 * k7;
-    let k157 = -(k7 * k55) + k41 * k28;
-    let k158 = k41 * k15 - k7 * k47;
-    let k159 = k41 * k25 - k53 * k7;
-    let k160 = -(k7 * k59) + k41 * k33;
-    let k161 = -(k61 * k7) + k41 * k36;
-    let k162 = k43 * k21 - k51 * k10;
-    let k163 = -(k49 * k10) + k19 * k43;
-    let k164 = -(k45 * k10) + k43 * k13;
-    let k165 = k15 * k43 - k47 * k10;
-    let k166 = k43 * k25 - k53 * k10;
-    let k167 = -(k59 * k10) + k33 * k43;
-    let k168 = -(k10 * k57) + k30 * k43;
-    let k169 = -(k10 * k55) + k43 * k28;
-    let k170 = k36 * k43 - k61 * k10;
-    let k171 = -(k51 * k13) + k45 * k21;
-    let k172 = -(k47 * k13) + k15 * k45;
-    let k173 = k45 * k28 - k13 * k55;
-    let k174 = -(k61 * k13) + k36 * k45;
-    let k175 = k45 * k33 - k59 * k13;
-    let k176 = -(k49 * k13) + k19 * k45;
-    let k177 = k45 * k25 - k53 * k13;
-    let k178 = -(k57 * k13) + k30 * k45;
-    let k179 = -(k53 * k15) + k47 * k25;
-    let k180 = k47 * k21 - k51 * k15;
-    let k181 = k47 * k33 - k15 * k59;
-    let k182 = -(k15 * k55) + k47 * k28;
-    let k183 = -(k15 * k49) + k19 * k47;
-    let k184 = -(k15 * k57) + k30 * k47;
-    let k185 = -(k15 * k61) + k36 * k47;
-    let k186 = k36 * k49 - k19 * k61;
-    let k187 = -(k53 * k19) + k49 * k25;
-    let k188 = k49 * k21 - k51 * k19;
-    let k189 = -(k19 * k55) + k49 * k28;
-    let k190 = k30 * k49 - k19 * k57;
-    let k191 = -(k19 * k59) + k49 * k33;
-    let k192 = -(k59 * k21) + k51 * k33;
-    let k193 = -(k57 * k21) + k51 * k30;
-    let k194 = -(k61 * k21) + k51 * k36;
-    let k195 = k51 * k28 - k21 * k55;
-    let k196 = -(k53 * k21) + k51 * k25;
-    let k197 = -(k25 * k55) + k53 * k28;
-    let k198 = -(k61 * k25) + k53 * k36;
-    let k199 = -(k25 * k57) + k53 * k30;
-    let k200 = k53 * k33 - k59 * k25;
-    let k201 = -(k61 * k28) + k36 * k55;
-    let k202 = -(k28 * k57) + k30 * k55;
-    let k203 = -(k59 * k28) + k33 * k55;
-    let k204 = k33 * k57 - k30 * k59;
-    let k205 = k36 * k57 - k30 * k61;
-    let k206 = -(k61 * k33) + k36 * k59;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k7 = -(l2 * k4 * k6);
+    let k8 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(l3 * k8 * k9);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k23 = -(l6 * k20 * k22);
+    let k24 = m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let (k25, k26) = ::libm::sincos(q7);
+    let k27 = -(l7 * k24 * k25);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = m8 + m9 + m10 + m11 + m12 + m13;
+    let k31 = -(l8 * k28 * k30);
+    let k32 = m9 + m10 + m11 + m12 + m13;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let k36 = m10 + m11 + m12 + m13;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13;
+    let k43 = -(l11 * k40 * k42);
+    let (k44, k45) = ::libm::sincos(q12);
+    let k46 = m12 + m13;
+    let k47 = -(l12 * k44 * k46);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = -(m13 * l13 * k48);
+    let k51 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
+    let k52 = l1 * l3 * (k9 * k1 + k10 * k2) * k8;
+    let k53 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k54 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k55 = l1 * l6 * k22 * (k20 * k1 + k21 * k2);
+    let k56 = l1 * l7 * (k25 * k1 + k26 * k2) * k24;
+    let k57 = l1 * l8 * (k1 * k28 + k29 * k2) * k30;
+    let k58 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
+    let k59 = l1 * l10 * (k2 * k38 + k37 * k1) * k36;
+    let k60 = l1 * l11 * (k40 * k1 + k41 * k2) * k42;
+    let k61 = l1 * l12 * k46 * (k45 * k2 + k44 * k1);
+    let k62 = m13 * l1 * l13 * (k49 * k2 + k48 * k1);
+    let k63 = l2 * l3 * (k10 * k5 + k4 * k9) * k8;
+    let k64 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k65 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k66 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k67 = l2 * l7 * (k5 * k26 + k25 * k4) * k24;
+    let k68 = l2 * l8 * (k4 * k28 + k5 * k29) * k30;
+    let k69 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k70 = l2 * l10 * (k5 * k38 + k4 * k37) * k36;
+    let k71 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k72 = l2 * l12 * k46 * (k4 * k44 + k5 * k45);
+    let k73 = m13 * l2 * l13 * (k48 * k4 + k5 * k49);
+    let k74 = l3 * l4 * k12 * (k10 * k14 + k9 * k13);
+    let k75 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
+    let k76 = l3 * l6 * k22 * (k20 * k9 + k10 * k21);
+    let k77 = l3 * l7 * k24 * (k25 * k9 + k10 * k26);
+    let k78 = l3 * l8 * k30 * (k9 * k28 + k10 * k29);
+    let k79 = l3 * l9 * k32 * (k9 * k33 + k34 * k10);
+    let k80 = l3 * l10 * (k9 * k37 + k10 * k38) * k36;
+    let k81 = l3 * l11 * (k40 * k9 + k10 * k41) * k42;
+    let k82 = l3 * l12 * k46 * (k9 * k44 + k10 * k45);
+    let k83 = m13 * l3 * l13 * (k48 * k9 + k10 * k49);
+    let k84 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k85 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k86 = l4 * l7 * k24 * (k26 * k14 + k25 * k13);
+    let k87 = l4 * l8 * (k29 * k14 + k13 * k28) * k30;
+    let k88 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k89 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
+    let k90 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k91 = l4 * l12 * k46 * (k45 * k14 + k44 * k13);
+    let k92 = m13 * l4 * l13 * (k48 * k13 + k49 * k14);
+    let k93 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k94 = l5 * l7 * k24 * (k26 * k18 + k25 * k17);
+    let k95 = l5 * l8 * (k29 * k18 + k17 * k28) * k30;
+    let k96 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k97 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k98 = l5 * l11 * (k40 * k17 + k18 * k41) * k42;
+    let k99 = l5 * l12 * k46 * (k44 * k17 + k18 * k45);
+    let k100 = m13 * l5 * l13 * (k18 * k49 + k48 * k17);
+    let k101 = l6 * l7 * k24 * (k20 * k25 + k26 * k21);
+    let k102 = l6 * l8 * (k29 * k21 + k20 * k28) * k30;
+    let k103 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k104 = l6 * l10 * k36 * (k21 * k38 + k20 * k37);
+    let k105 = l6 * l11 * (k21 * k41 + k20 * k40) * k42;
+    let k106 = l6 * l12 * k46 * (k45 * k21 + k20 * k44);
+    let k107 = m13 * l6 * l13 * (k49 * k21 + k20 * k48);
+    let k108 = l7 * l8 * (k29 * k26 + k25 * k28) * k30;
+    let k109 = l7 * l9 * k32 * (k25 * k33 + k34 * k26);
+    let k110 = l7 * l10 * k36 * (k25 * k37 + k26 * k38);
+    let k111 = l7 * l11 * (k40 * k25 + k26 * k41) * k42;
+    let k112 = l7 * l12 * (k25 * k44 + k26 * k45) * k46;
+    let k113 = m13 * l7 * l13 * (k25 * k48 + k26 * k49);
+    let k114 = l8 * l9 * k32 * (k34 * k29 + k33 * k28);
+    let k115 = l8 * l10 * k36 * (k29 * k38 + k37 * k28);
+    let k116 = l8 * l11 * k42 * (k40 * k28 + k29 * k41);
+    let k117 = l8 * l12 * (k44 * k28 + k29 * k45) * k46;
+    let k118 = m13 * l8 * l13 * (k48 * k28 + k29 * k49);
+    let k119 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
+    let k120 = l9 * l11 * (k34 * k41 + k40 * k33) * k42;
+    let k121 = l9 * l12 * k46 * (k44 * k33 + k34 * k45);
+    let k122 = m13 * l9 * l13 * (k34 * k49 + k48 * k33);
+    let k123 = l10 * l11 * (k40 * k37 + k41 * k38) * k42;
+    let k124 = l10 * l12 * (k44 * k37 + k45 * k38) * k46;
+    let k125 = m13 * l10 * l13 * (k49 * k38 + k48 * k37);
+    let k126 = l11 * l12 * k46 * (k45 * k41 + k40 * k44);
+    let k127 = m13 * l11 * l13 * (k40 * k48 + k49 * k41);
+    let k128 = m13 * l12 * l13 * (k48 * k44 + k49 * k45);
+    let k129 = k4 * k2 - k5 * k1;
+    let k130 = -(k29 * k1) + k28 * k2;
+    let k131 = -(k18 * k1) + k17 * k2;
+    let k132 = -(k10 * k1) + k9 * k2;
+    let k133 = k37 * k2 - k1 * k38;
+    let k134 = -(k26 * k1) + k25 * k2;
+    let k135 = -(k21 * k1) + k20 * k2;
+    let k136 = k13 * k2 - k14 * k1;
+    let k137 = -(k1 * k41) + k40 * k2;
+    let k138 = k33 * k2 - k34 * k1;
+    let k139 = k44 * k2 - k45 * k1;
+    let k140 = k48 * k2 - k49 * k1;
+    let k141 = -(k4 * k38) + k5 * k37;
+    let k142 = -(k4 * k49) + k5 * k48;
+    let k143 = k5 * k25 - k26 * k4;
+    let k144 = -(k4 * k18) + k5 * k17;
+    let k145 = -(k10 * k4) + k5 * k9;
+    let k146 = -(k4 * k41) + k5 * k40;
+    let k147 = -(k4 * k21) + k5 * k20;
+    let k148 = -(k29 * k4) + k5 * k28;
+    let k149 = k5 * k13 - k4 * k14;
+    let k150 = k5 * k33 - k34 * k4;
+    let k151 = -(k4 * k45) + k5 * k44;
+    let k152 = k10 * k40 - k9 * k41;
+    let k153 = k10 * k13 - k9 * k14;
+    let k154 = k10 * k28 - k29 * k9;
+    let k155 = k10 * k17 - k18 * k9;
+    let k156 = k10 * k25 - k26 * k9;
+    let k157 = -(k9 * k38) + k10 * k37;
+    let k158 = k10 * k20 - k9 * k21;
+    let k159 = k10 * k33 - k34 * k9;
+    let k160 = -(k9 * k45) + k10 * k44;
+    let k161 = -(k49 * k9) + k10 * k48;
+    let k162 = k14 * k28 - k29 * k13;
+    let k163 = -(k26 * k13) + k25 * k14;
+    let k164 = -(k18 * k13) + k14 * k17;
+    let k165 = k20 * k14 - k21 * k13;
+    let k166 = k14 * k33 - k34 * k13;
+    let k167 = -(k45 * k13) + k44 * k14;
+    let k168 = -(k13 * k41) + k40 * k14;
+    let k169 = -(k13 * k38) + k14 * k37;
+    let k170 = k48 * k14 - k49 * k13;
+    let k171 = -(k29 * k17) + k18 * k28;
+    let k172 = -(k21 * k17) + k20 * k18;
+    let k173 = k18 * k37 - k17 * k38;
+    let k174 = -(k49 * k17) + k48 * k18;
+    let k175 = k18 * k44 - k45 * k17;
+    let k176 = -(k26 * k17) + k25 * k18;
+    let k177 = k18 * k33 - k34 * k17;
+    let k178 = -(k41 * k17) + k40 * k18;
+    let k179 = -(k34 * k20) + k21 * k33;
+    let k180 = k21 * k28 - k29 * k20;
+    let k181 = k21 * k44 - k20 * k45;
+    let k182 = -(k20 * k38) + k21 * k37;
+    let k183 = -(k20 * k26) + k25 * k21;
+    let k184 = -(k20 * k41) + k40 * k21;
+    let k185 = -(k20 * k49) + k48 * k21;
+    let k186 = k48 * k26 - k25 * k49;
+    let k187 = -(k34 * k25) + k26 * k33;
+    let k188 = k26 * k28 - k29 * k25;
+    let k189 = -(k25 * k38) + k26 * k37;
+    let k190 = k40 * k26 - k25 * k41;
+    let k191 = -(k25 * k45) + k26 * k44;
+    let k192 = -(k45 * k28) + k29 * k44;
+    let k193 = -(k41 * k28) + k29 * k40;
+    let k194 = -(k49 * k28) + k29 * k48;
+    let k195 = k29 * k37 - k28 * k38;
+    let k196 = -(k34 * k28) + k29 * k33;
+    let k197 = -(k33 * k38) + k34 * k37;
+    let k198 = -(k49 * k33) + k34 * k48;
+    let k199 = -(k33 * k41) + k34 * k40;
+    let k200 = k34 * k44 - k45 * k33;
+    let k201 = -(k49 * k37) + k48 * k38;
+    let k202 = -(k37 * k41) + k40 * k38;
+    let k203 = -(k45 * k37) + k44 * k38;
+    let k204 = k44 * k41 - k40 * k45;
+    let k205 = k48 * k41 - k40 * k49;
+    let k206 = -(k49 * k44) + k48 * k45;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k37;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k50;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k40;
-    t_matrix[1][3] = k42;
-    t_matrix[1][4] = k44;
-    t_matrix[1][5] = k46;
-    t_matrix[1][6] = k48;
-    t_matrix[1][7] = k50;
-    t_matrix[1][8] = k52;
-    t_matrix[1][9] = k54;
-    t_matrix[1][10] = k56;
-    t_matrix[1][11] = k58;
-    t_matrix[1][12] = k60;
+    t_matrix[1][2] = k51;
+    t_matrix[1][3] = k52;
+    t_matrix[1][4] = k53;
+    t_matrix[1][5] = k54;
+    t_matrix[1][6] = k55;
+    t_matrix[1][7] = k56;
+    t_matrix[1][8] = k57;
+    t_matrix[1][9] = k58;
+    t_matrix[1][10] = k59;
+    t_matrix[1][11] = k60;
+    t_matrix[1][12] = k61;
     t_matrix[1][13] = k62;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k40;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k51;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k63;
     t_matrix[2][4] = k64;
     t_matrix[2][5] = k65;
@@ -498,10 +485,10 @@ pub fn linear_system(
     t_matrix[2][11] = k71;
     t_matrix[2][12] = k72;
     t_matrix[2][13] = k73;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k42;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k52;
     t_matrix[3][2] = k63;
-    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][3] = l3 * l3 * k8;
     t_matrix[3][4] = k74;
     t_matrix[3][5] = k75;
     t_matrix[3][6] = k76;
@@ -512,11 +499,11 @@ pub fn linear_system(
     t_matrix[3][11] = k81;
     t_matrix[3][12] = k82;
     t_matrix[3][13] = k83;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k44;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k53;
     t_matrix[4][2] = k64;
     t_matrix[4][3] = k74;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k84;
     t_matrix[4][6] = k85;
     t_matrix[4][7] = k86;
@@ -526,12 +513,12 @@ pub fn linear_system(
     t_matrix[4][11] = k90;
     t_matrix[4][12] = k91;
     t_matrix[4][13] = k92;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k46;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k54;
     t_matrix[5][2] = k65;
     t_matrix[5][3] = k75;
     t_matrix[5][4] = k84;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k93;
     t_matrix[5][7] = k94;
     t_matrix[5][8] = k95;
@@ -540,13 +527,13 @@ pub fn linear_system(
     t_matrix[5][11] = k98;
     t_matrix[5][12] = k99;
     t_matrix[5][13] = k100;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k48;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k55;
     t_matrix[6][2] = k66;
     t_matrix[6][3] = k76;
     t_matrix[6][4] = k85;
     t_matrix[6][5] = k93;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k101;
     t_matrix[6][8] = k102;
     t_matrix[6][9] = k103;
@@ -554,36 +541,36 @@ pub fn linear_system(
     t_matrix[6][11] = k105;
     t_matrix[6][12] = k106;
     t_matrix[6][13] = k107;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k50;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k56;
     t_matrix[7][2] = k67;
     t_matrix[7][3] = k77;
     t_matrix[7][4] = k86;
     t_matrix[7][5] = k94;
     t_matrix[7][6] = k101;
-    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][7] = l7 * l7 * k24;
     t_matrix[7][8] = k108;
     t_matrix[7][9] = k109;
     t_matrix[7][10] = k110;
     t_matrix[7][11] = k111;
     t_matrix[7][12] = k112;
     t_matrix[7][13] = k113;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k52;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k57;
     t_matrix[8][2] = k68;
     t_matrix[8][3] = k78;
     t_matrix[8][4] = k87;
     t_matrix[8][5] = k95;
     t_matrix[8][6] = k102;
     t_matrix[8][7] = k108;
-    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][8] = l8 * l8 * k30;
     t_matrix[8][9] = k114;
     t_matrix[8][10] = k115;
     t_matrix[8][11] = k116;
     t_matrix[8][12] = k117;
     t_matrix[8][13] = k118;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k54;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k58;
     t_matrix[9][2] = k69;
     t_matrix[9][3] = k79;
     t_matrix[9][4] = k88;
@@ -591,13 +578,13 @@ pub fn linear_system(
     t_matrix[9][6] = k103;
     t_matrix[9][7] = k109;
     t_matrix[9][8] = k114;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k119;
     t_matrix[9][11] = k120;
     t_matrix[9][12] = k121;
     t_matrix[9][13] = k122;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k56;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k59;
     t_matrix[10][2] = k70;
     t_matrix[10][3] = k80;
     t_matrix[10][4] = k89;
@@ -606,12 +593,12 @@ pub fn linear_system(
     t_matrix[10][7] = k110;
     t_matrix[10][8] = k115;
     t_matrix[10][9] = k119;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k123;
     t_matrix[10][12] = k124;
     t_matrix[10][13] = k125;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k58;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k60;
     t_matrix[11][2] = k71;
     t_matrix[11][3] = k81;
     t_matrix[11][4] = k90;
@@ -621,11 +608,11 @@ pub fn linear_system(
     t_matrix[11][8] = k116;
     t_matrix[11][9] = k120;
     t_matrix[11][10] = k123;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k126;
     t_matrix[11][13] = k127;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k60;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k61;
     t_matrix[12][2] = k72;
     t_matrix[12][3] = k82;
     t_matrix[12][4] = k91;
@@ -636,9 +623,9 @@ pub fn linear_system(
     t_matrix[12][9] = k121;
     t_matrix[12][10] = k124;
     t_matrix[12][11] = k126;
-    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][12] = l12 * l12 * k46;
     t_matrix[12][13] = k128;
-    t_matrix[13][0] = k37;
+    t_matrix[13][0] = k50;
     t_matrix[13][1] = k62;
     t_matrix[13][2] = k73;
     t_matrix[13][3] = k83;
@@ -652,69 +639,66 @@ pub fn linear_system(
     t_matrix[13][11] = k127;
     t_matrix[13][12] = k128;
     t_matrix[13][13] = m13 * l13 * l13;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k43 + m11 * l1 * u1 * u1 * k39
-        + m11 * l3 * u3 * u3 * k41 + m12 * l2 * u2 * u2 * k38 + m3 * l3 * u3 * u3 * k41
-        + m2 * l1 * u1 * u1 * k39 + m6 * l3 * u3 * u3 * k41 + m1 * l1 * u1 * u1 * k39
-        + m5 * l1 * u1 * u1 * k39 + m12 * l8 * u8 * u8 * k51 + m10 * l1 * u1 * u1 * k39
-        + m12 * l11 * u11 * u11 * k57 + m13 * l6 * u6 * u6 * k47
-        + m6 * l2 * u2 * u2 * k38 + m5 * l4 * u4 * u4 * k43)
-        + (m7 * l3 * u3 * u3 * k41 + m10 * l6 * u6 * u6 * k47 + m3 * l1 * u1 * u1 * k39
-            + m11 * l5 * u5 * u5 * k45 + m10 * l9 * u9 * u9 * k53
-            + m8 * l6 * u6 * u6 * k47 + m9 * l4 * u4 * u4 * k43 + m8 * l5 * u5 * u5 * k45
-            + m9 * l8 * u8 * u8 * k51 + m12 * l12 * u12 * u12 * k59
-            + m8 * l2 * u2 * u2 * k38 + m10 * l2 * u2 * u2 * k38
-            + m8 * l3 * u3 * u3 * k41 + m5 * l2 * u2 * u2 * k38 + m8 * l1 * u1 * u1 * k39
-            + m7 * l7 * u7 * u7 * k49)
-        + (m7 * l5 * u5 * u5 * k45 + m7 * l1 * u1 * u1 * k39
-            + m11 * l10 * u10 * u10 * k55 + m13 * l7 * u7 * u7 * k49
-            + m4 * l3 * u3 * u3 * k41 + m4 * l1 * u1 * u1 * k39
-            + m12 * l5 * u5 * u5 * k45 + m12 * l7 * u7 * u7 * k49
-            + m8 * l7 * u7 * u7 * k49 + m13 * l11 * u11 * u11 * k57
-            + m7 * l4 * u4 * u4 * k43 + m7 * l6 * u6 * u6 * k47 + m6 * l4 * u4 * u4 * k43
-            + m11 * l8 * u8 * u8 * k51 + m4 * l2 * u2 * u2 * k38
-            + m5 * l5 * u5 * u5 * k45)
-        + (m12 * l1 * u1 * u1 * k39 + m10 * l5 * u5 * u5 * k45 + m10 * l7 * u7 * u7 * k49
-            + m2 * l2 * u2 * u2 * k38 + m6 * l5 * u5 * u5 * k45
-            + m13 * l13 * u13 * u13 * k61 + m13 * l9 * u9 * u9 * k53
-            + m11 * l6 * u6 * u6 * k47 + m10 * l4 * u4 * u4 * k43
-            + m11 * l9 * u9 * u9 * k53 + m13 * l1 * u1 * u1 * k39
-            + m9 * l6 * u6 * u6 * k47 + m9 * l5 * u5 * u5 * k45
-            + m13 * l3 * u3 * u3 * k41 + m9 * l2 * u2 * u2 * k38
-            + m6 * l6 * u6 * u6 * k47)
-        + (m13 * l8 * u8 * u8 * k51 + m11 * l2 * u2 * u2 * k38 + m12 * l6 * u6 * u6 * k47
-            + m13 * l5 * u5 * u5 * k45 + m9 * l3 * u3 * u3 * k41
-            + m11 * l7 * u7 * u7 * k49 + m8 * l4 * u4 * u4 * k43
-            + m8 * l8 * u8 * u8 * k51 + m9 * l1 * u1 * u1 * k39
-            + m11 * l4 * u4 * u4 * k43 + m12 * l4 * u4 * u4 * k43
-            + m12 * l10 * u10 * u10 * k55 + m6 * l1 * u1 * u1 * k39
-            + m3 * l2 * u2 * u2 * k38 + m9 * l9 * u9 * u9 * k53
-            + m13 * l10 * u10 * u10 * k55)
-        + (m10 * l8 * u8 * u8 * k51 + m10 * l3 * u3 * u3 * k41
-            + m13 * l12 * u12 * u12 * k59 + m12 * l9 * u9 * u9 * k53
-            + m11 * l11 * u11 * u11 * k57 + m9 * l7 * u7 * u7 * k49
-            + m13 * l4 * u4 * u4 * k43 + m13 * l2 * u2 * u2 * k38
-            + m5 * l3 * u3 * u3 * k41 + m10 * l10 * u10 * u10 * k55
-            + m7 * l2 * u2 * u2 * k38 + m12 * l3 * u3 * u3 * k41);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m11 * l1 * u1 * u1 * k2
+        + m11 * l3 * u3 * u3 * k10 + m12 * l2 * u2 * u2 * k5 + m3 * l3 * u3 * u3 * k10
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k10 + m1 * l1 * u1 * u1 * k2
+        + m5 * l1 * u1 * u1 * k2 + m12 * l8 * u8 * u8 * k29 + m10 * l1 * u1 * u1 * k2
+        + m12 * l11 * u11 * u11 * k41 + m13 * l6 * u6 * u6 * k21 + m6 * l2 * u2 * u2 * k5
+        + m5 * l4 * u4 * u4 * k14)
+        + (m7 * l3 * u3 * u3 * k10 + m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k2
+            + m11 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
+            + m8 * l6 * u6 * u6 * k21 + m9 * l4 * u4 * u4 * k14 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k29 + m12 * l12 * u12 * u12 * k45
+            + m8 * l2 * u2 * u2 * k5 + m10 * l2 * u2 * u2 * k5 + m8 * l3 * u3 * u3 * k10
+            + m5 * l2 * u2 * u2 * k5 + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k26)
+        + (m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k2 + m11 * l10 * u10 * u10 * k38
+            + m13 * l7 * u7 * u7 * k26 + m4 * l3 * u3 * u3 * k10 + m4 * l1 * u1 * u1 * k2
+            + m12 * l5 * u5 * u5 * k18 + m12 * l7 * u7 * u7 * k26
+            + m8 * l7 * u7 * u7 * k26 + m13 * l11 * u11 * u11 * k41
+            + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21 + m6 * l4 * u4 * u4 * k14
+            + m11 * l8 * u8 * u8 * k29 + m4 * l2 * u2 * u2 * k5
+            + m5 * l5 * u5 * u5 * k18)
+        + (m12 * l1 * u1 * u1 * k2 + m10 * l5 * u5 * u5 * k18 + m10 * l7 * u7 * u7 * k26
+            + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18
+            + m13 * l13 * u13 * u13 * k49 + m13 * l9 * u9 * u9 * k34
+            + m11 * l6 * u6 * u6 * k21 + m10 * l4 * u4 * u4 * k14
+            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k2
+            + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k18
+            + m13 * l3 * u3 * u3 * k10 + m9 * l2 * u2 * u2 * k5
+            + m6 * l6 * u6 * u6 * k21)
+        + (m13 * l8 * u8 * u8 * k29 + m11 * l2 * u2 * u2 * k5 + m12 * l6 * u6 * u6 * k21
+            + m13 * l5 * u5 * u5 * k18 + m9 * l3 * u3 * u3 * k10
+            + m11 * l7 * u7 * u7 * k26 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k29 + m9 * l1 * u1 * u1 * k2 + m11 * l4 * u4 * u4 * k14
+            + m12 * l4 * u4 * u4 * k14 + m12 * l10 * u10 * u10 * k38
+            + m6 * l1 * u1 * u1 * k2 + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k38)
+        + (m10 * l8 * u8 * u8 * k29 + m10 * l3 * u3 * u3 * k10
+            + m13 * l12 * u12 * u12 * k45 + m12 * l9 * u9 * u9 * k34
+            + m11 * l11 * u11 * u11 * k41 + m9 * l7 * u7 * u7 * k26
+            + m13 * l4 * u4 * u4 * k14 + m13 * l2 * u2 * u2 * k5
+            + m5 * l3 * u3 * u3 * k10 + m10 * l10 * u10 * u10 * k38
+            + m7 * l2 * u2 * u2 * k5 + m12 * l3 * u3 * u3 * k10);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k129 + m8 * l8 * u8 * u8 * k130
             + m9 * l5 * u5 * u5 * k131 + m7 * l2 * u2 * u2 * k129
             + m11 * l3 * u3 * u3 * k132 + m13 * l10 * u10 * u10 * k133
             + m13 * l3 * u3 * u3 * k132 + m7 * l7 * u7 * u7 * k134
             + m10 * l6 * u6 * u6 * k135 + m4 * l2 * u2 * u2 * k129
-            + m12 * l5 * u5 * u5 * k131 - m13 * g * k39 + m5 * l4 * u4 * u4 * k136
-            + m8 * l6 * u6 * u6 * k135 + m10 * l10 * u10 * u10 * k133 - m12 * g * k39)
-            + (m11 * l11 * u11 * u11 * k137 + m9 * l9 * u9 * u9 * k138 - m8 * g * k39
-                + m11 * l7 * u7 * u7 * k134 - m11 * g * k39 + m5 * l5 * u5 * u5 * k131
-                + m12 * l2 * u2 * u2 * k129 - m2 * g * k39 + m6 * l6 * u6 * u6 * k135
-                - m4 * g * k39 + m9 * l2 * u2 * u2 * k129 + m6 * l3 * u3 * u3 * k132
+            + m12 * l5 * u5 * u5 * k131 - m13 * g * k2 + m5 * l4 * u4 * u4 * k136
+            + m8 * l6 * u6 * u6 * k135 + m10 * l10 * u10 * u10 * k133 - m12 * g * k2)
+            + (m11 * l11 * u11 * u11 * k137 + m9 * l9 * u9 * u9 * k138 - m8 * g * k2
+                + m11 * l7 * u7 * u7 * k134 - m11 * g * k2 + m5 * l5 * u5 * u5 * k131
+                + m12 * l2 * u2 * u2 * k129 - m2 * g * k2 + m6 * l6 * u6 * u6 * k135
+                - m4 * g * k2 + m9 * l2 * u2 * u2 * k129 + m6 * l3 * u3 * u3 * k132
                 + m11 * l8 * u8 * u8 * k130 + m6 * l4 * u4 * u4 * k136
                 + m12 * l7 * u7 * u7 * k134 + m13 * l6 * u6 * u6 * k135)
             + (m10 * l4 * u4 * u4 * k136 + m13 * l7 * u7 * u7 * k134
                 + m12 * l4 * u4 * u4 * k136 + m8 * l4 * u4 * u4 * k136
                 + m4 * l4 * u4 * u4 * k136 + m7 * l3 * u3 * u3 * k132
                 + m13 * l4 * u4 * u4 * k136 + m9 * l3 * u3 * u3 * k132
-                + m13 * l8 * u8 * u8 * k130 - m1 * g * k39 + m13 * l12 * u12 * u12 * k139
-                + m11 * l5 * u5 * u5 * k131 + m7 * l5 * u5 * u5 * k131 - m9 * g * k39
+                + m13 * l8 * u8 * u8 * k130 - m1 * g * k2 + m13 * l12 * u12 * u12 * k139
+                + m11 * l5 * u5 * u5 * k131 + m7 * l5 * u5 * u5 * k131 - m9 * g * k2
                 + m12 * l8 * u8 * u8 * k130 + m9 * l8 * u8 * u8 * k130)
             + (m5 * l3 * u3 * u3 * k132 + m10 * l8 * u8 * u8 * k130
                 + m8 * l7 * u7 * u7 * k134 + m12 * l6 * u6 * u6 * k135
@@ -725,14 +709,14 @@ pub fn linear_system(
                 + m2 * l2 * u2 * u2 * k129 + m11 * l2 * u2 * u2 * k129
                 + m13 * l13 * u13 * u13 * k140 + m13 * l2 * u2 * u2 * k129)
             + (m7 * l6 * u6 * u6 * k135 + m12 * l9 * u9 * u9 * k138
-                + m12 * l12 * u12 * u12 * k139 - m6 * g * k39 + m10 * l2 * u2 * u2 * k129
+                + m12 * l12 * u12 * u12 * k139 - m6 * g * k2 + m10 * l2 * u2 * u2 * k129
                 + m9 * l4 * u4 * u4 * k136 + m8 * l2 * u2 * u2 * k129
                 + m12 * l10 * u10 * u10 * k133 + m3 * l3 * u3 * u3 * k132
                 + m13 * l9 * u9 * u9 * k138 + m10 * l3 * u3 * u3 * k132
-                + m11 * l6 * u6 * u6 * k135 + m6 * l2 * u2 * u2 * k129 - m10 * g * k39
-                + m6 * l5 * u5 * u5 * k131 - m7 * g * k39)
-            + (m4 * l3 * u3 * u3 * k132 + m10 * l7 * u7 * u7 * k134 - m3 * g * k39
-                + m8 * l3 * u3 * u3 * k132 - m5 * g * k39 + m13 * l11 * u11 * u11 * k137
+                + m11 * l6 * u6 * u6 * k135 + m6 * l2 * u2 * u2 * k129 - m10 * g * k2
+                + m6 * l5 * u5 * u5 * k131 - m7 * g * k2)
+            + (m4 * l3 * u3 * u3 * k132 + m10 * l7 * u7 * u7 * k134 - m3 * g * k2
+                + m8 * l3 * u3 * u3 * k132 - m5 * g * k2 + m13 * l11 * u11 * u11 * k137
                 + m11 * l10 * u10 * u10 * k133 + m12 * l11 * u11 * u11 * k137
                 + m10 * l5 * u5 * u5 * k131 + m12 * l3 * u3 * u3 * k132
                 + m9 * l7 * u7 * u7 * k134));
@@ -743,15 +727,15 @@ pub fn linear_system(
             + m10 * l5 * u5 * u5 * k144 + m7 * l7 * u7 * u7 * k143
             - m13 * l1 * u1 * u1 * k129 + m6 * l3 * u3 * u3 * k145
             + m11 * l11 * u11 * u11 * k146 + m10 * l3 * u3 * u3 * k145
-            + m5 * l3 * u3 * u3 * k145 - m5 * l1 * u1 * u1 * k129 - m2 * g * k38
+            + m5 * l3 * u3 * u3 * k145 - m5 * l1 * u1 * u1 * k129 - m2 * g * k5
             + m3 * l3 * u3 * u3 * k145)
             + (m13 * l11 * u11 * u11 * k146 - m12 * l1 * u1 * u1 * k129
                 + m7 * l6 * u6 * u6 * k147 + m6 * l6 * u6 * u6 * k147
                 + m8 * l8 * u8 * u8 * k148 + m12 * l3 * u3 * u3 * k145
-                + m11 * l4 * u4 * u4 * k149 + m11 * l6 * u6 * u6 * k147 - m5 * g * k38
-                + m10 * l7 * u7 * u7 * k143 + m11 * l8 * u8 * u8 * k148 - m4 * g * k38
+                + m11 * l4 * u4 * u4 * k149 + m11 * l6 * u6 * u6 * k147 - m5 * g * k5
+                + m10 * l7 * u7 * u7 * k143 + m11 * l8 * u8 * u8 * k148 - m4 * g * k5
                 + m13 * l5 * u5 * u5 * k144 + m12 * l9 * u9 * u9 * k150
-                + m9 * l5 * u5 * u5 * k144 - m11 * g * k38)
+                + m9 * l5 * u5 * u5 * k144 - m11 * g * k5)
             + (m8 * l3 * u3 * u3 * k145 + m12 * l7 * u7 * u7 * k143
                 + m13 * l12 * u12 * u12 * k151 + m5 * l5 * u5 * u5 * k144
                 + m8 * l6 * u6 * u6 * k147 + m7 * l5 * u5 * u5 * k144
@@ -762,24 +746,24 @@ pub fn linear_system(
                 + m12 * l11 * u11 * u11 * k146 + m4 * l3 * u3 * u3 * k145)
             + (m11 * l5 * u5 * u5 * k144 + m11 * l7 * u7 * u7 * k143
                 - m7 * l1 * u1 * u1 * k129 + m7 * l4 * u4 * u4 * k149
-                - m4 * l1 * u1 * u1 * k129 - m9 * g * k38 + m10 * l9 * u9 * u9 * k150
+                - m4 * l1 * u1 * u1 * k129 - m9 * g * k5 + m10 * l9 * u9 * u9 * k150
                 + m10 * l10 * u10 * u10 * k141 + m8 * l7 * u7 * u7 * k143
-                + m13 * l4 * u4 * u4 * k149 - m7 * g * k38 - m9 * l1 * u1 * u1 * k129
-                - m10 * g * k38 + m9 * l8 * u8 * u8 * k148 + m13 * l6 * u6 * u6 * k147
+                + m13 * l4 * u4 * u4 * k149 - m7 * g * k5 - m9 * l1 * u1 * u1 * k129
+                - m10 * g * k5 + m9 * l8 * u8 * u8 * k148 + m13 * l6 * u6 * u6 * k147
                 + m13 * l7 * u7 * u7 * k143)
             + (m11 * l3 * u3 * u3 * k145 - m8 * l1 * u1 * u1 * k129
                 + m12 * l12 * u12 * u12 * k151 + m6 * l4 * u4 * u4 * k149
-                + m10 * l6 * u6 * u6 * k147 + m9 * l3 * u3 * u3 * k145 - m13 * g * k38
+                + m10 * l6 * u6 * u6 * k147 + m9 * l3 * u3 * u3 * k145 - m13 * g * k5
                 + m10 * l8 * u8 * u8 * k148 + m13 * l10 * u10 * u10 * k141
-                + m9 * l6 * u6 * u6 * k147 + m13 * l9 * u9 * u9 * k150 - m8 * g * k38
-                + m9 * l4 * u4 * u4 * k149 + m8 * l5 * u5 * u5 * k144 - m12 * g * k38
+                + m9 * l6 * u6 * u6 * k147 + m13 * l9 * u9 * u9 * k150 - m8 * g * k5
+                + m9 * l4 * u4 * u4 * k149 + m8 * l5 * u5 * u5 * k144 - m12 * g * k5
                 + m9 * l9 * u9 * u9 * k150)
-            + (-(m11 * l1 * u1 * u1 * k129) - m10 * l1 * u1 * u1 * k129 - m6 * g * k38
+            + (-(m11 * l1 * u1 * u1 * k129) - m10 * l1 * u1 * u1 * k129 - m6 * g * k5
                 + m10 * l4 * u4 * u4 * k149 + m7 * l3 * u3 * u3 * k145
                 - m2 * l1 * u1 * u1 * k129 + m11 * l9 * u9 * u9 * k150
-                + m6 * l5 * u5 * u5 * k144 - m3 * g * k38 + m4 * l4 * u4 * u4 * k149));
+                + m6 * l5 * u5 * u5 * k144 - m3 * g * k5 + m4 * l4 * u4 * u4 * k149));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k152 - m4 * g * k41 + m10 * l4 * u4 * u4 * k153
+        * ((m11 * l11 * u11 * u11 * k152 - m4 * g * k10 + m10 * l4 * u4 * u4 * k153
             + m10 * l8 * u8 * u8 * k154 + m10 * l5 * u5 * u5 * k155
             - m13 * l2 * u2 * u2 * k145 + m11 * l8 * u8 * u8 * k154
             + m12 * l5 * u5 * u5 * k155 - m4 * l2 * u2 * u2 * k145
@@ -787,7 +771,7 @@ pub fn linear_system(
             + m6 * l4 * u4 * u4 * k153 + m13 * l8 * u8 * u8 * k154
             + m11 * l10 * u10 * u10 * k157 - m6 * l1 * u1 * u1 * k132
             - m10 * l2 * u2 * u2 * k145)
-            + (-(m10 * g * k41) + m9 * l8 * u8 * u8 * k154 + m5 * l4 * u4 * u4 * k153
+            + (-(m10 * g * k10) + m9 * l8 * u8 * u8 * k154 + m5 * l4 * u4 * u4 * k153
                 + m7 * l5 * u5 * u5 * k155 + m8 * l6 * u6 * u6 * k158
                 + m10 * l7 * u7 * u7 * k156 - m12 * l2 * u2 * u2 * k145
                 + m9 * l9 * u9 * u9 * k159 + m12 * l9 * u9 * u9 * k159
@@ -795,35 +779,35 @@ pub fn linear_system(
                 + m13 * l4 * u4 * u4 * k153 + m10 * l10 * u10 * u10 * k157
                 + m12 * l4 * u4 * u4 * k153 - m9 * l2 * u2 * u2 * k145
                 + m13 * l5 * u5 * u5 * k155)
-            + (-(m8 * g * k41) - m11 * l1 * u1 * u1 * k132 - m8 * l2 * u2 * u2 * k145
+            + (-(m8 * g * k10) - m11 * l1 * u1 * u1 * k132 - m8 * l2 * u2 * u2 * k145
                 + m13 * l10 * u10 * u10 * k157 + m12 * l8 * u8 * u8 * k154
                 - m4 * l1 * u1 * u1 * k132 + m8 * l5 * u5 * u5 * k155
                 + m6 * l6 * u6 * u6 * k158 + m11 * l7 * u7 * u7 * k156
-                - m5 * l2 * u2 * u2 * k145 - m6 * g * k41 + m12 * l12 * u12 * u12 * k160
-                + m5 * l5 * u5 * u5 * k155 + m7 * l4 * u4 * u4 * k153 - m11 * g * k41
+                - m5 * l2 * u2 * u2 * k145 - m6 * g * k10 + m12 * l12 * u12 * u12 * k160
+                + m5 * l5 * u5 * u5 * k155 + m7 * l4 * u4 * u4 * k153 - m11 * g * k10
                 + m11 * l9 * u9 * u9 * k159)
             + (m9 * l7 * u7 * u7 * k156 + m13 * l12 * u12 * u12 * k160
                 + m8 * l4 * u4 * u4 * k153 + m10 * l6 * u6 * u6 * k158
                 + m13 * l13 * u13 * u13 * k161 - m11 * l2 * u2 * u2 * k145
                 - m9 * l1 * u1 * u1 * k132 + m9 * l6 * u6 * u6 * k158
-                + m10 * l9 * u9 * u9 * k159 - m12 * g * k41 + m11 * l4 * u4 * u4 * k153
+                + m10 * l9 * u9 * u9 * k159 - m12 * g * k10 + m11 * l4 * u4 * u4 * k153
                 + m8 * l8 * u8 * u8 * k154 - m10 * l1 * u1 * u1 * k132
                 + m12 * l11 * u11 * u11 * k152 + m12 * l7 * u7 * u7 * k156
-                - m13 * g * k41)
+                - m13 * g * k10)
             + (-(m3 * l1 * u1 * u1 * k132) + m12 * l6 * u6 * u6 * k158
-                + m13 * l6 * u6 * u6 * k158 - m7 * g * k41 - m12 * l1 * u1 * u1 * k132
+                + m13 * l6 * u6 * u6 * k158 - m7 * g * k10 - m12 * l1 * u1 * u1 * k132
                 - m8 * l1 * u1 * u1 * k132 + m9 * l5 * u5 * u5 * k155
-                + m13 * l7 * u7 * u7 * k156 + m11 * l6 * u6 * u6 * k158 - m3 * g * k41
+                + m13 * l7 * u7 * u7 * k156 + m11 * l6 * u6 * u6 * k158 - m3 * g * k10
                 - m13 * l1 * u1 * u1 * k132 + m4 * l4 * u4 * u4 * k153
                 - m7 * l1 * u1 * u1 * k132 + m6 * l5 * u5 * u5 * k155
                 - m6 * l2 * u2 * u2 * k145 + m7 * l6 * u6 * u6 * k158)
-            + (m13 * l11 * u11 * u11 * k152 - m9 * g * k41 + m9 * l4 * u4 * u4 * k153
-                + m12 * l10 * u10 * u10 * k157 + m13 * l9 * u9 * u9 * k159 - m5 * g * k41
+            + (m13 * l11 * u11 * u11 * k152 - m9 * g * k10 + m9 * l4 * u4 * u4 * k153
+                + m12 * l10 * u10 * u10 * k157 + m13 * l9 * u9 * u9 * k159 - m5 * g * k10
                 + m8 * l7 * u7 * u7 * k156 - m5 * l1 * u1 * u1 * k132));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k149) + m12 * l8 * u8 * u8 * k162 - m7 * g * k43
-            + m12 * l7 * u7 * u7 * k163 - m8 * g * k43 - m11 * l1 * u1 * u1 * k136
-            + m7 * l5 * u5 * u5 * k164 - m7 * l2 * u2 * u2 * k149 - m6 * g * k43
+        * ((-(m4 * l2 * u2 * u2 * k149) + m12 * l8 * u8 * u8 * k162 - m7 * g * k14
+            + m12 * l7 * u7 * u7 * k163 - m8 * g * k14 - m11 * l1 * u1 * u1 * k136
+            + m7 * l5 * u5 * u5 * k164 - m7 * l2 * u2 * u2 * k149 - m6 * g * k14
             + m9 * l6 * u6 * u6 * k165 + m9 * l9 * u9 * u9 * k166
             + m13 * l12 * u12 * u12 * k167 - m7 * l3 * u3 * u3 * k153
             + m12 * l11 * u11 * u11 * k168 - m12 * l2 * u2 * u2 * k149
@@ -834,7 +818,7 @@ pub fn linear_system(
                 + m13 * l5 * u5 * u5 * k164 - m6 * l1 * u1 * u1 * k136
                 - m9 * l3 * u3 * u3 * k153 + m8 * l7 * u7 * u7 * k163
                 + m12 * l5 * u5 * u5 * k164 + m12 * l12 * u12 * u12 * k167
-                + m13 * l9 * u9 * u9 * k166 - m9 * g * k43 + m11 * l9 * u9 * u9 * k166
+                + m13 * l9 * u9 * u9 * k166 - m9 * g * k14 + m11 * l9 * u9 * u9 * k166
                 + m13 * l8 * u8 * u8 * k162)
             + (m12 * l6 * u6 * u6 * k165 + m12 * l10 * u10 * u10 * k169
                 - m13 * l3 * u3 * u3 * k153 + m8 * l5 * u5 * u5 * k164
@@ -844,22 +828,22 @@ pub fn linear_system(
                 - m11 * l3 * u3 * u3 * k153 + m7 * l6 * u6 * u6 * k165
                 + m13 * l13 * u13 * u13 * k170 + m6 * l5 * u5 * u5 * k164
                 - m10 * l1 * u1 * u1 * k136 + m10 * l8 * u8 * u8 * k162)
-            + (m10 * l7 * u7 * u7 * k163 - m10 * g * k43 + m5 * l5 * u5 * u5 * k164
+            + (m10 * l7 * u7 * u7 * k163 - m10 * g * k14 + m5 * l5 * u5 * u5 * k164
                 + m6 * l6 * u6 * u6 * k165 + m11 * l6 * u6 * u6 * k165
                 + m8 * l6 * u6 * u6 * k165 - m9 * l1 * u1 * u1 * k136
                 + m12 * l9 * u9 * u9 * k166 - m8 * l3 * u3 * u3 * k153
                 - m6 * l2 * u2 * u2 * k149 - m9 * l2 * u2 * u2 * k149
                 + m8 * l8 * u8 * u8 * k162 + m11 * l7 * u7 * u7 * k163
-                - m10 * l3 * u3 * u3 * k153 - m11 * l2 * u2 * u2 * k149 - m11 * g * k43)
+                - m10 * l3 * u3 * u3 * k153 - m11 * l2 * u2 * u2 * k149 - m11 * g * k14)
             + (m11 * l11 * u11 * u11 * k168 + m11 * l10 * u10 * u10 * k169
                 + m9 * l7 * u7 * u7 * k163 - m12 * l1 * u1 * u1 * k136
-                + m10 * l6 * u6 * u6 * k165 - m8 * l1 * u1 * u1 * k136 - m5 * g * k43
-                - m12 * g * k43 - m13 * l2 * u2 * u2 * k149 - m7 * l1 * u1 * u1 * k136
+                + m10 * l6 * u6 * u6 * k165 - m8 * l1 * u1 * u1 * k136 - m5 * g * k14
+                - m12 * g * k14 - m13 * l2 * u2 * u2 * k149 - m7 * l1 * u1 * u1 * k136
                 + m10 * l9 * u9 * u9 * k166 - m12 * l3 * u3 * u3 * k153
-                - m5 * l3 * u3 * u3 * k153 - m13 * g * k43 - m10 * l2 * u2 * u2 * k149
+                - m5 * l3 * u3 * u3 * k153 - m13 * g * k14 - m10 * l2 * u2 * u2 * k149
                 + m9 * l5 * u5 * u5 * k164)
             + (m13 * l7 * u7 * u7 * k163 - m8 * l2 * u2 * u2 * k149
-                - m4 * l3 * u3 * u3 * k153 + m7 * l7 * u7 * u7 * k163 - m4 * g * k43));
+                - m4 * l3 * u3 * u3 * k153 + m7 * l7 * u7 * u7 * k163 - m4 * g * k14));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k131) + m9 * l8 * u8 * u8 * k171
             + m7 * l6 * u6 * u6 * k172 + m11 * l10 * u10 * u10 * k173
@@ -867,21 +851,21 @@ pub fn linear_system(
             + m9 * l6 * u6 * u6 * k172 - m5 * l4 * u4 * u4 * k164
             + m10 * l10 * u10 * u10 * k173 - m8 * l4 * u4 * u4 * k164
             - m9 * l3 * u3 * u3 * k155 - m12 * l4 * u4 * u4 * k164
-            + m12 * l10 * u10 * u10 * k173 - m7 * g * k45 + m13 * l12 * u12 * u12 * k175
+            + m12 * l10 * u10 * u10 * k173 - m7 * g * k18 + m13 * l12 * u12 * u12 * k175
             + m10 * l8 * u8 * u8 * k171)
-            + (m13 * l10 * u10 * u10 * k173 - m6 * g * k45 + m9 * l7 * u7 * u7 * k176
+            + (m13 * l10 * u10 * u10 * k173 - m6 * g * k18 + m9 * l7 * u7 * u7 * k176
                 - m13 * l2 * u2 * u2 * k144 + m10 * l6 * u6 * u6 * k172
-                + m12 * l12 * u12 * u12 * k175 - m13 * g * k45
+                + m12 * l12 * u12 * u12 * k175 - m13 * g * k18
                 + m12 * l6 * u6 * u6 * k172 - m6 * l1 * u1 * u1 * k131
-                - m11 * l2 * u2 * u2 * k144 + m11 * l7 * u7 * u7 * k176 - m5 * g * k45
+                - m11 * l2 * u2 * u2 * k144 + m11 * l7 * u7 * u7 * k176 - m5 * g * k18
                 - m6 * l3 * u3 * u3 * k155 - m8 * l1 * u1 * u1 * k131
                 - m10 * l1 * u1 * u1 * k131 + m12 * l8 * u8 * u8 * k171)
             + (-(m12 * l1 * u1 * u1 * k131) + m7 * l7 * u7 * u7 * k176
                 - m7 * l2 * u2 * u2 * k144 + m11 * l8 * u8 * u8 * k171
                 - m8 * l2 * u2 * u2 * k144 - m10 * l2 * u2 * u2 * k144
                 - m13 * l3 * u3 * u3 * k155 + m9 * l9 * u9 * u9 * k177
-                - m6 * l4 * u4 * u4 * k164 - m9 * g * k45 - m12 * g * k45 - m8 * g * k45
-                - m11 * g * k45 - m10 * g * k45 + m13 * l7 * u7 * u7 * k176
+                - m6 * l4 * u4 * u4 * k164 - m9 * g * k18 - m12 * g * k18 - m8 * g * k18
+                - m11 * g * k18 - m10 * g * k18 + m13 * l7 * u7 * u7 * k176
                 + m8 * l8 * u8 * u8 * k171)
             + (-(m11 * l4 * u4 * u4 * k164) - m5 * l1 * u1 * u1 * k131
                 + m8 * l6 * u6 * u6 * k172 + m11 * l11 * u11 * u11 * k178
@@ -906,12 +890,12 @@ pub fn linear_system(
             + m13 * l8 * u8 * u8 * k180 + m12 * l12 * u12 * u12 * k181
             - m13 * l3 * u3 * u3 * k158 - m12 * l4 * u4 * u4 * k165
             - m8 * l4 * u4 * u4 * k165 - m10 * l5 * u5 * u5 * k172
-            - m9 * l5 * u5 * u5 * k172 - m12 * g * k47 - m7 * l5 * u5 * u5 * k172
+            - m9 * l5 * u5 * u5 * k172 - m12 * g * k21 - m7 * l5 * u5 * u5 * k172
             - m8 * l5 * u5 * u5 * k172 + m11 * l8 * u8 * u8 * k180
             + m10 * l8 * u8 * u8 * k180)
             + (m12 * l10 * u10 * u10 * k182 + m12 * l8 * u8 * u8 * k180
-                + m11 * l7 * u7 * u7 * k183 + m10 * l10 * u10 * u10 * k182 - m8 * g * k47
-                - m13 * g * k47 - m12 * l1 * u1 * u1 * k135 - m12 * l5 * u5 * u5 * k172
+                + m11 * l7 * u7 * u7 * k183 + m10 * l10 * u10 * u10 * k182 - m8 * g * k21
+                - m13 * g * k21 - m12 * l1 * u1 * u1 * k135 - m12 * l5 * u5 * u5 * k172
                 - m9 * l1 * u1 * u1 * k135 - m12 * l3 * u3 * u3 * k158
                 - m6 * l2 * u2 * u2 * k147 - m9 * l3 * u3 * u3 * k158
                 + m8 * l8 * u8 * u8 * k180 - m11 * l3 * u3 * u3 * k158
@@ -919,33 +903,33 @@ pub fn linear_system(
             + (m9 * l9 * u9 * u9 * k179 + m13 * l7 * u7 * u7 * k183
                 + m13 * l11 * u11 * u11 * k184 - m13 * l2 * u2 * u2 * k147
                 + m11 * l11 * u11 * u11 * k184 - m10 * l3 * u3 * u3 * k158
-                - m13 * l1 * u1 * u1 * k135 - m9 * l2 * u2 * u2 * k147 - m11 * g * k47
+                - m13 * l1 * u1 * u1 * k135 - m9 * l2 * u2 * u2 * k147 - m11 * g * k21
                 - m7 * l4 * u4 * u4 * k165 - m6 * l5 * u5 * u5 * k172
                 - m12 * l2 * u2 * u2 * k147 + m12 * l11 * u11 * u11 * k184
                 + m13 * l12 * u12 * u12 * k181 + m12 * l9 * u9 * u9 * k179
                 + m12 * l7 * u7 * u7 * k183)
             + (-(m11 * l2 * u2 * u2 * k147) - m10 * l1 * u1 * u1 * k135
-                - m11 * l5 * u5 * u5 * k172 - m13 * l5 * u5 * u5 * k172 - m9 * g * k47
-                - m10 * g * k47 + m11 * l9 * u9 * u9 * k179 + m10 * l9 * u9 * u9 * k179
+                - m11 * l5 * u5 * u5 * k172 - m13 * l5 * u5 * u5 * k172 - m9 * g * k21
+                - m10 * g * k21 + m11 * l9 * u9 * u9 * k179 + m10 * l9 * u9 * u9 * k179
                 - m7 * l3 * u3 * u3 * k158 - m7 * l1 * u1 * u1 * k135
                 - m6 * l1 * u1 * u1 * k135 + m7 * l7 * u7 * u7 * k183
                 + m10 * l7 * u7 * u7 * k183 + m11 * l10 * u10 * u10 * k182
                 + m13 * l13 * u13 * u13 * k185 - m6 * l4 * u4 * u4 * k165)
             + (-(m10 * l2 * u2 * u2 * k147) + m9 * l8 * u8 * u8 * k180
-                + m9 * l7 * u7 * u7 * k183 - m7 * g * k47 - m6 * g * k47
+                + m9 * l7 * u7 * u7 * k183 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k135 - m10 * l4 * u4 * u4 * k165
                 - m11 * l4 * u4 * u4 * k165 - m8 * l2 * u2 * u2 * k147
                 - m11 * l1 * u1 * u1 * k135 + m13 * l10 * u10 * u10 * k182
                 - m13 * l4 * u4 * u4 * k165));
     rhs[7] = l7
-        * ((-(m7 * l5 * u5 * u5 * k176) - m13 * g * k49 - m10 * l1 * u1 * u1 * k134
+        * ((-(m7 * l5 * u5 * u5 * k176) - m13 * g * k26 - m10 * l1 * u1 * u1 * k134
             + m13 * l13 * u13 * u13 * k186 - m13 * l4 * u4 * u4 * k163
             - m8 * l3 * u3 * u3 * k156 + m11 * l9 * u9 * u9 * k187
             - m12 * l4 * u4 * u4 * k163 - m12 * l3 * u3 * u3 * k156
             + m11 * l8 * u8 * u8 * k188 - m11 * l3 * u3 * u3 * k156
             - m10 * l6 * u6 * u6 * k183 - m8 * l5 * u5 * u5 * k176
-            - m12 * l6 * u6 * u6 * k183 - m11 * g * k49 - m7 * l2 * u2 * u2 * k143)
-            + (-(m10 * g * k49) + m10 * l8 * u8 * u8 * k188
+            - m12 * l6 * u6 * u6 * k183 - m11 * g * k26 - m7 * l2 * u2 * u2 * k143)
+            + (-(m10 * g * k26) + m10 * l8 * u8 * u8 * k188
                 + m13 * l10 * u10 * u10 * k189 - m9 * l3 * u3 * u3 * k156
                 + m11 * l11 * u11 * u11 * k190 - m7 * l1 * u1 * u1 * k134
                 - m13 * l6 * u6 * u6 * k183 - m7 * l4 * u4 * u4 * k163
@@ -953,14 +937,14 @@ pub fn linear_system(
                 + m8 * l8 * u8 * u8 * k188 - m10 * l3 * u3 * u3 * k156
                 + m13 * l12 * u12 * u12 * k191 + m12 * l12 * u12 * u12 * k191
                 + m10 * l10 * u10 * u10 * k189 - m9 * l5 * u5 * u5 * k176)
-            + (-(m13 * l1 * u1 * u1 * k134) - m9 * l2 * u2 * u2 * k143 - m9 * g * k49
+            + (-(m13 * l1 * u1 * u1 * k134) - m9 * l2 * u2 * u2 * k143 - m9 * g * k26
                 - m9 * l4 * u4 * u4 * k163 - m11 * l2 * u2 * u2 * k143
                 - m10 * l5 * u5 * u5 * k176 + m12 * l10 * u10 * u10 * k189
                 - m8 * l2 * u2 * u2 * k143 + m12 * l9 * u9 * u9 * k187
-                - m11 * l5 * u5 * u5 * k176 - m10 * l2 * u2 * u2 * k143 - m7 * g * k49
+                - m11 * l5 * u5 * u5 * k176 - m10 * l2 * u2 * u2 * k143 - m7 * g * k26
                 - m8 * l6 * u6 * u6 * k183 + m12 * l8 * u8 * u8 * k188
                 - m13 * l2 * u2 * u2 * k143 + m11 * l10 * u10 * u10 * k189)
-            + (-(m12 * g * k49) - m7 * l3 * u3 * u3 * k156 + m13 * l8 * u8 * u8 * k188
+            + (-(m12 * g * k26) - m7 * l3 * u3 * u3 * k156 + m13 * l8 * u8 * u8 * k188
                 - m8 * l1 * u1 * u1 * k134 + m13 * l11 * u11 * u11 * k190
                 - m9 * l6 * u6 * u6 * k183 - m10 * l4 * u4 * u4 * k163
                 + m9 * l9 * u9 * u9 * k187 - m13 * l5 * u5 * u5 * k176
@@ -968,7 +952,7 @@ pub fn linear_system(
                 - m11 * l1 * u1 * u1 * k134 + m9 * l8 * u8 * u8 * k188
                 - m7 * l6 * u6 * u6 * k183 - m12 * l5 * u5 * u5 * k176
                 - m11 * l6 * u6 * u6 * k183)
-            + (-(m9 * l1 * u1 * u1 * k134) - m8 * g * k49 - m13 * l3 * u3 * u3 * k156
+            + (-(m9 * l1 * u1 * u1 * k134) - m8 * g * k26 - m13 * l3 * u3 * u3 * k156
                 + m10 * l9 * u9 * u9 * k187 - m11 * l4 * u4 * u4 * k163
                 + m13 * l9 * u9 * u9 * k187));
     rhs[8] = l8
@@ -977,46 +961,46 @@ pub fn linear_system(
             + m13 * l13 * u13 * u13 * k194 - m12 * l4 * u4 * u4 * k162
             - m13 * l1 * u1 * u1 * k130 - m10 * l7 * u7 * u7 * k188
             - m13 * l7 * u7 * u7 * k188 - m13 * l5 * u5 * u5 * k171
-            - m9 * l5 * u5 * u5 * k171 - m10 * l3 * u3 * u3 * k154 - m12 * g * k51
+            - m9 * l5 * u5 * u5 * k171 - m10 * l3 * u3 * u3 * k154 - m12 * g * k29
             - m12 * l7 * u7 * u7 * k188 - m9 * l2 * u2 * u2 * k148
             - m8 * l3 * u3 * u3 * k154)
-            + (m12 * l12 * u12 * u12 * k192 - m8 * l1 * u1 * u1 * k130 - m9 * g * k51
+            + (m12 * l12 * u12 * u12 * k192 - m8 * l1 * u1 * u1 * k130 - m9 * g * k29
                 - m8 * l2 * u2 * u2 * k148 + m12 * l10 * u10 * u10 * k195
                 - m13 * l6 * u6 * u6 * k180 - m8 * l4 * u4 * u4 * k162
                 + m10 * l10 * u10 * u10 * k195 + m11 * l11 * u11 * u11 * k193
                 - m10 * l5 * u5 * u5 * k171 - m8 * l6 * u6 * u6 * k180
-                - m11 * l6 * u6 * u6 * k180 - m13 * g * k51 - m13 * l4 * u4 * u4 * k162
-                + m9 * l9 * u9 * u9 * k196 - m10 * g * k51)
+                - m11 * l6 * u6 * u6 * k180 - m13 * g * k29 - m13 * l4 * u4 * u4 * k162
+                + m9 * l9 * u9 * u9 * k196 - m10 * g * k29)
             + (-(m12 * l6 * u6 * u6 * k180) - m9 * l4 * u4 * u4 * k162
                 + m13 * l9 * u9 * u9 * k196 - m10 * l6 * u6 * u6 * k180
                 - m11 * l2 * u2 * u2 * k148 - m11 * l7 * u7 * u7 * k188
                 - m9 * l7 * u7 * u7 * k188 - m9 * l3 * u3 * u3 * k154
                 - m12 * l3 * u3 * u3 * k154 + m11 * l10 * u10 * u10 * k195
                 - m8 * l5 * u5 * u5 * k171 + m13 * l11 * u11 * u11 * k193
-                + m11 * l9 * u9 * u9 * k196 - m11 * g * k51 - m13 * l3 * u3 * u3 * k154
+                + m11 * l9 * u9 * u9 * k196 - m11 * g * k29 - m13 * l3 * u3 * u3 * k154
                 + m12 * l9 * u9 * u9 * k196)
             + (-(m11 * l5 * u5 * u5 * k171) - m9 * l1 * u1 * u1 * k130
                 - m9 * l6 * u6 * u6 * k180 - m11 * l4 * u4 * u4 * k162
                 - m10 * l4 * u4 * u4 * k162 - m10 * l2 * u2 * u2 * k148
-                + m13 * l10 * u10 * u10 * k195 - m8 * l7 * u7 * u7 * k188 - m8 * g * k51
+                + m13 * l10 * u10 * u10 * k195 - m8 * l7 * u7 * u7 * k188 - m8 * g * k29
                 - m12 * l2 * u2 * u2 * k148 + m10 * l9 * u9 * u9 * k196
                 - m13 * l2 * u2 * u2 * k148 - m12 * l5 * u5 * u5 * k171
                 - m10 * l1 * u1 * u1 * k130 - m11 * l1 * u1 * u1 * k130));
     rhs[9] = l9
-        * ((-(m9 * g * k53) - m13 * l6 * u6 * u6 * k179 - m11 * l1 * u1 * u1 * k138
-            - m12 * g * k53 - m13 * l7 * u7 * u7 * k187 - m9 * l6 * u6 * u6 * k179
+        * ((-(m9 * g * k34) - m13 * l6 * u6 * u6 * k179 - m11 * l1 * u1 * u1 * k138
+            - m12 * g * k34 - m13 * l7 * u7 * u7 * k187 - m9 * l6 * u6 * u6 * k179
             - m11 * l8 * u8 * u8 * k196 - m11 * l2 * u2 * u2 * k150
-            + m10 * l10 * u10 * u10 * k197 - m11 * l6 * u6 * u6 * k179 - m13 * g * k53
+            + m10 * l10 * u10 * u10 * k197 - m11 * l6 * u6 * u6 * k179 - m13 * g * k34
             - m13 * l2 * u2 * u2 * k150 - m12 * l8 * u8 * u8 * k196
             - m10 * l8 * u8 * u8 * k196 - m13 * l5 * u5 * u5 * k177
             + m13 * l13 * u13 * u13 * k198)
-            + (-(m9 * l3 * u3 * u3 * k159) - m11 * g * k53 - m13 * l8 * u8 * u8 * k196
+            + (-(m9 * l3 * u3 * u3 * k159) - m11 * g * k34 - m13 * l8 * u8 * u8 * k196
                 - m12 * l6 * u6 * u6 * k179 + m13 * l11 * u11 * u11 * k199
                 + m12 * l11 * u11 * u11 * k199 - m9 * l8 * u8 * u8 * k196
                 - m9 * l7 * u7 * u7 * k187 - m12 * l7 * u7 * u7 * k187
                 - m11 * l3 * u3 * u3 * k159 - m10 * l5 * u5 * u5 * k177
                 + m11 * l11 * u11 * u11 * k199 - m9 * l4 * u4 * u4 * k166
-                - m13 * l3 * u3 * u3 * k159 - m10 * g * k53
+                - m13 * l3 * u3 * u3 * k159 - m10 * g * k34
                 + m12 * l12 * u12 * u12 * k200)
             + (-(m13 * l1 * u1 * u1 * k138) - m12 * l3 * u3 * u3 * k159
                 + m13 * l10 * u10 * u10 * k197 - m10 * l7 * u7 * u7 * k187
@@ -1031,7 +1015,7 @@ pub fn linear_system(
                 + m12 * l10 * u10 * u10 * k197 - m9 * l5 * u5 * u5 * k177
                 - m10 * l3 * u3 * u3 * k159));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k133) - m10 * g * k55 + m13 * l13 * u13 * u13 * k201
+        * ((-(m10 * l1 * u1 * u1 * k133) - m10 * g * k38 + m13 * l13 * u13 * u13 * k201
             - m10 * l4 * u4 * u4 * k169 - m13 * l8 * u8 * u8 * k195
             - m13 * l3 * u3 * u3 * k157 - m12 * l1 * u1 * u1 * k133
             - m10 * l8 * u8 * u8 * k195 - m12 * l6 * u6 * u6 * k182
@@ -1045,9 +1029,9 @@ pub fn linear_system(
                 - m10 * l2 * u2 * u2 * k141 - m11 * l7 * u7 * u7 * k189
                 + m12 * l11 * u11 * u11 * k202 - m13 * l4 * u4 * u4 * k169
                 + m11 * l11 * u11 * u11 * k202 - m13 * l1 * u1 * u1 * k133
-                - m12 * l5 * u5 * u5 * k173 - m13 * g * k55 - m12 * g * k55
+                - m12 * l5 * u5 * u5 * k173 - m13 * g * k38 - m12 * g * k38
                 - m12 * l3 * u3 * u3 * k157)
-            + (-(m11 * g * k55) + m12 * l12 * u12 * u12 * k203
+            + (-(m11 * g * k38) + m12 * l12 * u12 * u12 * k203
                 - m13 * l2 * u2 * u2 * k141 - m10 * l9 * u9 * u9 * k197
                 - m13 * l6 * u6 * u6 * k182 - m11 * l4 * u4 * u4 * k169
                 + m13 * l12 * u12 * u12 * k203 - m10 * l6 * u6 * u6 * k182
@@ -1057,8 +1041,8 @@ pub fn linear_system(
     rhs[11] = l11
         * ((m12 * l12 * u12 * u12 * k204 - m12 * l5 * u5 * u5 * k178
             - m12 * l7 * u7 * u7 * k190 - m13 * l10 * u10 * u10 * k202
-            - m12 * l10 * u10 * u10 * k202 - m13 * g * k57 - m13 * l6 * u6 * u6 * k184
-            - m11 * g * k57 - m13 * l4 * u4 * u4 * k168 - m11 * l6 * u6 * u6 * k184
+            - m12 * l10 * u10 * u10 * k202 - m13 * g * k41 - m13 * l6 * u6 * u6 * k184
+            - m11 * g * k41 - m13 * l4 * u4 * u4 * k168 - m11 * l6 * u6 * u6 * k184
             - m11 * l10 * u10 * u10 * k202 - m11 * l8 * u8 * u8 * k193
             - m12 * l3 * u3 * u3 * k152 - m11 * l4 * u4 * u4 * k168
             - m12 * l6 * u6 * u6 * k184 - m11 * l9 * u9 * u9 * k199)
@@ -1070,15 +1054,15 @@ pub fn linear_system(
                 + m13 * l12 * u12 * u12 * k204 - m13 * l1 * u1 * u1 * k137
                 - m12 * l8 * u8 * u8 * k193 - m11 * l1 * u1 * u1 * k137
                 - m11 * l7 * u7 * u7 * k190 - m13 * l5 * u5 * u5 * k178)
-            + (m13 * l13 * u13 * u13 * k205 - m12 * g * k57 - m12 * l9 * u9 * u9 * k199
+            + (m13 * l13 * u13 * u13 * k205 - m12 * g * k41 - m12 * l9 * u9 * u9 * k199
                 - m13 * l9 * u9 * u9 * k199));
     rhs[12] = l12
         * ((-(m13 * l8 * u8 * u8 * k192) - m12 * l10 * u10 * u10 * k203
             - m12 * l7 * u7 * u7 * k191 - m12 * l8 * u8 * u8 * k192
             - m13 * l2 * u2 * u2 * k151 + m13 * l13 * u13 * u13 * k206
             - m13 * l5 * u5 * u5 * k175 - m12 * l4 * u4 * u4 * k167
-            - m13 * l9 * u9 * u9 * k200 - m12 * g * k59 - m12 * l5 * u5 * u5 * k175
-            - m12 * l9 * u9 * u9 * k200 - m13 * g * k59 - m12 * l2 * u2 * u2 * k151
+            - m13 * l9 * u9 * u9 * k200 - m12 * g * k45 - m12 * l5 * u5 * u5 * k175
+            - m12 * l9 * u9 * u9 * k200 - m13 * g * k45 - m12 * l2 * u2 * u2 * k151
             - m13 * l3 * u3 * u3 * k160 - m12 * l1 * u1 * u1 * k139)
             + (-(m13 * l6 * u6 * u6 * k181) - m13 * l1 * u1 * u1 * k139
                 - m12 * l3 * u3 * u3 * k160 - m13 * l4 * u4 * u4 * k167
@@ -1089,7 +1073,7 @@ pub fn linear_system(
         * (l11 * u11 * u11 * k205 + l1 * u1 * u1 * k140 + l3 * u3 * u3 * k161
             + l7 * u7 * u7 * k186 + l4 * u4 * u4 * k170 + l9 * u9 * u9 * k198
             + l10 * u10 * u10 * k201 + l5 * u5 * u5 * k174 + l6 * u6 * u6 * k185
-            + g * k61 + l12 * u12 * u12 * k206 + l8 * u8 * u8 * k194
+            + g * k49 + l12 * u12 * u12 * k206 + l8 * u8 * u8 * k194
             + l2 * u2 * u2 * k142));
 }
 
@@ -1306,7 +1290,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 6697;
+pub const U_DOT_OPS: usize = 6684;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_14`: Planar 14-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 2163 adds, 5839 muls, 120 divs, 14 cos, 14 sin (8150 total)
+//   u_dot (incl. LDL^T solve): 2163 adds, 5839 muls, 120 divs, 14 sincos (8136 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -260,276 +260,262 @@ pub fn linear_system(
     let g = p[29];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13 + m14;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = ::libm::sin(q14);
-    let k40 = -(m14 * l14 * k39);
-    let k41 = ::libm::cos(q2);
-    let k42 = ::libm::cos(q1);
-    let k43 = l1 * l2 * k3 * (k41 * k42 + k4 * k1);
-    let k44 = ::libm::cos(q3);
-    let k45 = l1 * l3 * (k6 * k1 + k44 * k42) * k7;
-    let k46 = ::libm::cos(q4);
-    let k47 = l1 * l4 * k9 * (k46 * k42 + k1 * k10);
-    let k48 = ::libm::cos(q5);
-    let k49 = l1 * l5 * k12 * (k48 * k42 + k1 * k13);
-    let k50 = ::libm::cos(q6);
-    let k51 = l1 * l6 * k16 * (k15 * k1 + k50 * k42);
-    let k52 = ::libm::cos(q7);
-    let k53 = l1 * l7 * (k18 * k1 + k52 * k42) * k19;
-    let k54 = ::libm::cos(q8);
-    let k55 = l1 * l8 * (k1 * k21 + k54 * k42) * k22;
-    let k56 = ::libm::cos(q9);
-    let k57 = l1 * l9 * k24 * (k1 * k25 + k56 * k42);
-    let k58 = ::libm::cos(q10);
-    let k59 = l1 * l10 * (k42 * k58 + k28 * k1) * k27;
-    let k60 = ::libm::cos(q11);
-    let k61 = l1 * l11 * k30 * (k31 * k1 + k60 * k42);
-    let k62 = ::libm::cos(q12);
-    let k63 = l1 * l12 * k33 * (k62 * k42 + k34 * k1);
-    let k64 = ::libm::cos(q13);
-    let k65 = l1 * l13 * k37 * (k64 * k42 + k36 * k1);
-    let k66 = ::libm::cos(q14);
-    let k67 = m14 * l1 * l14 * (k66 * k42 + k1 * k39);
-    let k68 = l2 * l3 * (k44 * k41 + k4 * k6) * k7;
-    let k69 = l2 * l4 * k9 * (k4 * k10 + k41 * k46);
-    let k70 = l2 * l5 * (k41 * k48 + k4 * k13) * k12;
-    let k71 = l2 * l6 * (k41 * k50 + k15 * k4) * k16;
-    let k72 = l2 * l7 * (k41 * k52 + k18 * k4) * k19;
-    let k73 = l2 * l8 * (k4 * k21 + k41 * k54) * k22;
-    let k74 = l2 * l9 * (k56 * k41 + k4 * k25) * k24;
-    let k75 = l2 * l10 * (k41 * k58 + k4 * k28) * k27;
-    let k76 = l2 * l11 * k30 * (k31 * k4 + k41 * k60);
-    let k77 = l2 * l12 * k33 * (k4 * k34 + k41 * k62);
-    let k78 = l2 * l13 * (k36 * k4 + k41 * k64) * k37;
-    let k79 = m14 * l2 * l14 * (k4 * k39 + k41 * k66);
-    let k80 = l3 * l4 * (k44 * k46 + k6 * k10) * k9;
-    let k81 = l3 * l5 * k12 * (k6 * k13 + k44 * k48);
-    let k82 = l3 * l6 * k16 * (k15 * k6 + k44 * k50);
-    let k83 = l3 * l7 * (k18 * k6 + k44 * k52) * k19;
-    let k84 = l3 * l8 * (k6 * k21 + k44 * k54) * k22;
-    let k85 = l3 * l9 * k24 * (k6 * k25 + k56 * k44);
-    let k86 = l3 * l10 * (k6 * k28 + k44 * k58) * k27;
-    let k87 = l3 * l11 * k30 * (k31 * k6 + k44 * k60);
-    let k88 = l3 * l12 * k33 * (k6 * k34 + k44 * k62);
-    let k89 = l3 * l13 * k37 * (k36 * k6 + k44 * k64);
-    let k90 = m14 * l3 * l14 * (k6 * k39 + k44 * k66);
-    let k91 = l4 * l5 * (k48 * k46 + k10 * k13) * k12;
-    let k92 = l4 * l6 * k16 * (k15 * k10 + k50 * k46);
-    let k93 = l4 * l7 * k19 * (k52 * k46 + k18 * k10);
-    let k94 = l4 * l8 * (k54 * k46 + k10 * k21) * k22;
-    let k95 = l4 * l9 * k24 * (k25 * k10 + k56 * k46);
-    let k96 = l4 * l10 * k27 * (k28 * k10 + k46 * k58);
-    let k97 = l4 * l11 * k30 * (k31 * k10 + k46 * k60);
-    let k98 = l4 * l12 * k33 * (k62 * k46 + k34 * k10);
-    let k99 = l4 * l13 * (k36 * k10 + k64 * k46) * k37;
-    let k100 = m14 * l4 * l14 * (k46 * k66 + k10 * k39);
-    let k101 = l5 * l6 * k16 * (k15 * k13 + k48 * k50);
-    let k102 = l5 * l7 * k19 * (k52 * k48 + k18 * k13);
-    let k103 = l5 * l8 * (k54 * k48 + k13 * k21) * k22;
-    let k104 = l5 * l9 * k24 * (k25 * k13 + k56 * k48);
-    let k105 = l5 * l10 * k27 * (k48 * k58 + k28 * k13);
-    let k106 = l5 * l11 * k30 * (k31 * k13 + k48 * k60);
-    let k107 = l5 * l12 * k33 * (k34 * k13 + k48 * k62);
-    let k108 = l5 * l13 * (k48 * k64 + k36 * k13) * k37;
-    let k109 = m14 * l5 * l14 * (k13 * k39 + k48 * k66);
-    let k110 = l6 * l7 * (k15 * k18 + k52 * k50) * k19;
-    let k111 = l6 * l8 * (k54 * k50 + k15 * k21) * k22;
-    let k112 = l6 * l9 * k24 * (k56 * k50 + k15 * k25);
-    let k113 = l6 * l10 * k27 * (k50 * k58 + k15 * k28);
-    let k114 = l6 * l11 * k30 * (k50 * k60 + k15 * k31);
-    let k115 = l6 * l12 * k33 * (k62 * k50 + k15 * k34);
-    let k116 = l6 * l13 * (k64 * k50 + k15 * k36) * k37;
-    let k117 = m14 * l6 * l14 * (k50 * k66 + k15 * k39);
-    let k118 = l7 * l8 * (k54 * k52 + k18 * k21) * k22;
-    let k119 = l7 * l9 * k24 * (k18 * k25 + k56 * k52);
-    let k120 = l7 * l10 * k27 * (k18 * k28 + k52 * k58);
-    let k121 = l7 * l11 * k30 * (k31 * k18 + k52 * k60);
-    let k122 = l7 * l12 * k33 * (k18 * k34 + k52 * k62);
-    let k123 = l7 * l13 * (k18 * k36 + k52 * k64) * k37;
-    let k124 = m14 * l7 * l14 * (k52 * k66 + k18 * k39);
-    let k125 = l8 * l9 * k24 * (k56 * k54 + k25 * k21);
-    let k126 = l8 * l10 * k27 * (k54 * k58 + k28 * k21);
-    let k127 = l8 * l11 * k30 * (k31 * k21 + k54 * k60);
-    let k128 = l8 * l12 * (k34 * k21 + k54 * k62) * k33;
-    let k129 = l8 * l13 * k37 * (k36 * k21 + k54 * k64);
-    let k130 = m14 * l8 * l14 * (k54 * k66 + k21 * k39);
-    let k131 = l9 * l10 * (k28 * k25 + k56 * k58) * k27;
-    let k132 = l9 * l11 * k30 * (k56 * k60 + k31 * k25);
-    let k133 = l9 * l12 * k33 * (k34 * k25 + k56 * k62);
-    let k134 = l9 * l13 * (k56 * k64 + k36 * k25) * k37;
-    let k135 = m14 * l9 * l14 * (k56 * k66 + k25 * k39);
-    let k136 = l10 * l11 * k30 * (k31 * k28 + k60 * k58);
-    let k137 = l10 * l12 * k33 * (k34 * k28 + k62 * k58);
-    let k138 = l10 * l13 * k37 * (k64 * k58 + k36 * k28);
-    let k139 = m14 * l10 * l14 * (k28 * k39 + k66 * k58);
-    let k140 = l11 * l12 * k33 * (k62 * k60 + k31 * k34);
-    let k141 = l11 * l13 * k37 * (k31 * k36 + k64 * k60);
-    let k142 = m14 * l11 * l14 * (k66 * k60 + k31 * k39);
-    let k143 = l12 * l13 * k37 * (k36 * k34 + k64 * k62);
-    let k144 = m14 * l12 * l14 * (k34 * k39 + k62 * k66);
-    let k145 = m14 * l13 * l14 * (k36 * k39 + k64 * k66);
-    let k146 = -(k1 * k60) + k31 * k42;
-    let k147 = k4 * k42 - k41 * k1;
-    let k148 = -(k54 * k1) + k21 * k42;
-    let k149 = -(k48 * k1) + k13 * k42;
-    let k150 = -(k44 * k1) + k6 * k42;
-    let k151 = k42 * k39 - k66 * k1;
-    let k152 = k28 * k42 - k1 * k58;
-    let k153 = -(k52 * k1) + k18 * k42;
-    let k154 = -(k50 * k1) + k15 * k42;
-    let k155 = k25 * k42 - k56 * k1;
-    let k156 = k10 * k42 - k46 * k1;
-    let k157 = k34 * k42 - k62 * k1;
-    let k158 = k36 * k42 - k64 * k1;
-    let k159 = -(k4 * k58) + k41 * k28;
-    let k160 = -(k4 * k64) + k41 * k36;
-    let k161 = k41 * k18 - k52 * k4;
-    let k162 = -(k4 * k48) + k41 * k13;
-    let k163 = -(k44 * k4) + k41 * k6;
-    let k164 = k41 * k25 - k56 * k4;
-    let k165 = -(k4 * k60) + k41 * k31;
-    let k166 = -(k4 * k50) + k41 * k15;
-    let k167 = -(k54 * k4) + k41 * k21;
-    let k168 = k41 * k10 - k4 * k46;
-    let k169 = -(k4 * k62) + k41 * k34;
-    let k170 = k41 * k39 - k4 * k66;
-    let k171 = k44 * k31 - k6 * k60;
-    let k172 = k44 * k10 - k6 * k46;
-    let k173 = k44 * k21 - k54 * k6;
-    let k174 = k44 * k13 - k48 * k6;
-    let k175 = k44 * k18 - k52 * k6;
-    let k176 = -(k6 * k58) + k44 * k28;
-    let k177 = k44 * k15 - k6 * k50;
-    let k178 = -(k64 * k6) + k44 * k36;
-    let k179 = k44 * k25 - k56 * k6;
-    let k180 = -(k6 * k62) + k44 * k34;
-    let k181 = k44 * k39 - k6 * k66;
-    let k182 = k46 * k21 - k54 * k10;
-    let k183 = -(k52 * k10) + k18 * k46;
-    let k184 = k36 * k46 - k64 * k10;
-    let k185 = -(k48 * k10) + k46 * k13;
-    let k186 = k15 * k46 - k50 * k10;
-    let k187 = k46 * k25 - k56 * k10;
-    let k188 = -(k62 * k10) + k34 * k46;
-    let k189 = -(k10 * k60) + k31 * k46;
-    let k190 = -(k10 * k58) + k46 * k28;
-    let k191 = k46 * k39 - k66 * k10;
-    let k192 = -(k54 * k13) + k48 * k21;
-    let k193 = -(k50 * k13) + k15 * k48;
-    let k194 = k48 * k28 - k13 * k58;
-    let k195 = -(k64 * k13) + k36 * k48;
-    let k196 = k48 * k25 - k56 * k13;
-    let k197 = k48 * k34 - k62 * k13;
-    let k198 = -(k52 * k13) + k18 * k48;
-    let k199 = -(k66 * k13) + k48 * k39;
-    let k200 = -(k60 * k13) + k31 * k48;
-    let k201 = -(k56 * k15) + k50 * k25;
-    let k202 = k50 * k21 - k54 * k15;
-    let k203 = k50 * k34 - k15 * k62;
-    let k204 = -(k15 * k58) + k50 * k28;
-    let k205 = -(k15 * k52) + k18 * k50;
-    let k206 = -(k15 * k60) + k31 * k50;
-    let k207 = k50 * k39 - k15 * k66;
-    let k208 = -(k15 * k64) + k36 * k50;
-    let k209 = k36 * k52 - k18 * k64;
-    let k210 = -(k56 * k18) + k52 * k25;
-    let k211 = -(k18 * k62) + k52 * k34;
-    let k212 = k52 * k21 - k54 * k18;
-    let k213 = -(k18 * k58) + k52 * k28;
-    let k214 = k31 * k52 - k18 * k60;
-    let k215 = -(k18 * k66) + k52 * k39;
-    let k216 = -(k62 * k21) + k54 * k34;
-    let k217 = -(k60 * k21) + k54 * k31;
-    let k218 = -(k64 * k21) + k54 * k36;
-    let k219 = -(k56 * k21) + k54 * k25;
-    let k220 = k54 * k28 - k21 * k58;
-    let k221 = -(k66 * k21) + k54 * k39;
-    let k222 = -(k25 * k58) + k56 * k28;
-    let k223 = -(k64 * k25) + k56 * k36;
-    let k224 = -(k25 * k60) + k56 * k31;
-    let k225 = k56 * k39 - k66 * k25;
-    let k226 = k56 * k34 - k62 * k25;
-    let k227 = -(k64 * k28) + k36 * k58;
-    let k228 = -(k28 * k60) + k31 * k58;
-    let k229 = k39 * k58 - k66 * k28;
-    let k230 = -(k62 * k28) + k34 * k58;
-    let k231 = k34 * k60 - k31 * k62;
-    let k232 = k36 * k60 - k31 * k64;
-    let k233 = k60 * k39 - k31 * k66;
-    let k234 = -(k64 * k34) + k36 * k62;
-    let k235 = k62 * k39 - k34 * k66;
-    let k236 = k64 * k39 - k36 * k66;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k27 = -(l7 * k24 * k26);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k31 = -(l8 * k28 * k30);
+    let k32 = m9 + m10 + m11 + m12 + m13 + m14;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let k36 = m10 + m11 + m12 + m13 + m14;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let k40 = m11 + m12 + m13 + m14;
+    let (k41, k42) = ::libm::sincos(q11);
+    let k43 = -(l11 * k40 * k41);
+    let k44 = m12 + m13 + m14;
+    let (k45, k46) = ::libm::sincos(q12);
+    let k47 = -(l12 * k44 * k45);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14;
+    let k51 = -(l13 * k48 * k50);
+    let (k52, k53) = ::libm::sincos(q14);
+    let k54 = -(m14 * l14 * k52);
+    let k55 = l1 * l2 * k4 * (k6 * k2 + k5 * k1);
+    let k56 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k57 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k58 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k59 = l1 * l6 * k22 * (k20 * k1 + k21 * k2);
+    let k60 = l1 * l7 * (k24 * k1 + k25 * k2) * k26;
+    let k61 = l1 * l8 * (k1 * k28 + k29 * k2) * k30;
+    let k62 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
+    let k63 = l1 * l10 * (k2 * k38 + k37 * k1) * k36;
+    let k64 = l1 * l11 * k40 * (k41 * k1 + k42 * k2);
+    let k65 = l1 * l12 * k44 * (k46 * k2 + k45 * k1);
+    let k66 = l1 * l13 * k50 * (k49 * k2 + k48 * k1);
+    let k67 = m14 * l1 * l14 * (k53 * k2 + k1 * k52);
+    let k68 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k69 = l2 * l4 * k12 * (k5 * k13 + k6 * k14);
+    let k70 = l2 * l5 * (k6 * k18 + k5 * k17) * k16;
+    let k71 = l2 * l6 * (k6 * k21 + k20 * k5) * k22;
+    let k72 = l2 * l7 * (k6 * k25 + k24 * k5) * k26;
+    let k73 = l2 * l8 * (k5 * k28 + k6 * k29) * k30;
+    let k74 = l2 * l9 * (k34 * k6 + k5 * k33) * k32;
+    let k75 = l2 * l10 * (k6 * k38 + k5 * k37) * k36;
+    let k76 = l2 * l11 * k40 * (k41 * k5 + k6 * k42);
+    let k77 = l2 * l12 * k44 * (k5 * k45 + k6 * k46);
+    let k78 = l2 * l13 * (k48 * k5 + k6 * k49) * k50;
+    let k79 = m14 * l2 * l14 * (k5 * k52 + k6 * k53);
+    let k80 = l3 * l4 * (k9 * k14 + k8 * k13) * k12;
+    let k81 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k82 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k83 = l3 * l7 * (k24 * k8 + k9 * k25) * k26;
+    let k84 = l3 * l8 * (k8 * k28 + k9 * k29) * k30;
+    let k85 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k86 = l3 * l10 * (k8 * k37 + k9 * k38) * k36;
+    let k87 = l3 * l11 * k40 * (k41 * k8 + k9 * k42);
+    let k88 = l3 * l12 * k44 * (k8 * k45 + k9 * k46);
+    let k89 = l3 * l13 * k50 * (k48 * k8 + k9 * k49);
+    let k90 = m14 * l3 * l14 * (k8 * k52 + k9 * k53);
+    let k91 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k92 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k93 = l4 * l7 * k26 * (k25 * k14 + k24 * k13);
+    let k94 = l4 * l8 * (k29 * k14 + k13 * k28) * k30;
+    let k95 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k96 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
+    let k97 = l4 * l11 * k40 * (k41 * k13 + k14 * k42);
+    let k98 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
+    let k99 = l4 * l13 * (k48 * k13 + k49 * k14) * k50;
+    let k100 = m14 * l4 * l14 * (k14 * k53 + k13 * k52);
+    let k101 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k102 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k103 = l5 * l8 * (k29 * k18 + k17 * k28) * k30;
+    let k104 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k105 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k106 = l5 * l11 * k40 * (k41 * k17 + k18 * k42);
+    let k107 = l5 * l12 * k44 * (k45 * k17 + k18 * k46);
+    let k108 = l5 * l13 * (k18 * k49 + k48 * k17) * k50;
+    let k109 = m14 * l5 * l14 * (k17 * k52 + k18 * k53);
+    let k110 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k111 = l6 * l8 * (k29 * k21 + k20 * k28) * k30;
+    let k112 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k113 = l6 * l10 * k36 * (k21 * k38 + k20 * k37);
+    let k114 = l6 * l11 * k40 * (k21 * k42 + k20 * k41);
+    let k115 = l6 * l12 * k44 * (k46 * k21 + k20 * k45);
+    let k116 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k117 = m14 * l6 * l14 * (k21 * k53 + k20 * k52);
+    let k118 = l7 * l8 * (k29 * k25 + k24 * k28) * k30;
+    let k119 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k120 = l7 * l10 * k36 * (k24 * k37 + k25 * k38);
+    let k121 = l7 * l11 * k40 * (k41 * k24 + k25 * k42);
+    let k122 = l7 * l12 * k44 * (k24 * k45 + k25 * k46);
+    let k123 = l7 * l13 * (k24 * k48 + k25 * k49) * k50;
+    let k124 = m14 * l7 * l14 * (k25 * k53 + k24 * k52);
+    let k125 = l8 * l9 * k32 * (k34 * k29 + k33 * k28);
+    let k126 = l8 * l10 * k36 * (k29 * k38 + k37 * k28);
+    let k127 = l8 * l11 * k40 * (k41 * k28 + k29 * k42);
+    let k128 = l8 * l12 * (k45 * k28 + k29 * k46) * k44;
+    let k129 = l8 * l13 * k50 * (k48 * k28 + k29 * k49);
+    let k130 = m14 * l8 * l14 * (k29 * k53 + k28 * k52);
+    let k131 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
+    let k132 = l9 * l11 * k40 * (k34 * k42 + k41 * k33);
+    let k133 = l9 * l12 * k44 * (k45 * k33 + k34 * k46);
+    let k134 = l9 * l13 * (k34 * k49 + k48 * k33) * k50;
+    let k135 = m14 * l9 * l14 * (k34 * k53 + k33 * k52);
+    let k136 = l10 * l11 * k40 * (k41 * k37 + k42 * k38);
+    let k137 = l10 * l12 * k44 * (k45 * k37 + k46 * k38);
+    let k138 = l10 * l13 * k50 * (k49 * k38 + k48 * k37);
+    let k139 = m14 * l10 * l14 * (k37 * k52 + k53 * k38);
+    let k140 = l11 * l12 * k44 * (k46 * k42 + k41 * k45);
+    let k141 = l11 * l13 * k50 * (k41 * k48 + k49 * k42);
+    let k142 = m14 * l11 * l14 * (k53 * k42 + k41 * k52);
+    let k143 = l12 * l13 * k50 * (k48 * k45 + k49 * k46);
+    let k144 = m14 * l12 * l14 * (k45 * k52 + k46 * k53);
+    let k145 = m14 * l13 * l14 * (k48 * k52 + k49 * k53);
+    let k146 = -(k1 * k42) + k41 * k2;
+    let k147 = k5 * k2 - k6 * k1;
+    let k148 = -(k29 * k1) + k28 * k2;
+    let k149 = -(k18 * k1) + k17 * k2;
+    let k150 = -(k9 * k1) + k8 * k2;
+    let k151 = k2 * k52 - k53 * k1;
+    let k152 = k37 * k2 - k1 * k38;
+    let k153 = -(k25 * k1) + k24 * k2;
+    let k154 = -(k21 * k1) + k20 * k2;
+    let k155 = k33 * k2 - k34 * k1;
+    let k156 = k13 * k2 - k14 * k1;
+    let k157 = k45 * k2 - k46 * k1;
+    let k158 = k48 * k2 - k49 * k1;
+    let k159 = -(k5 * k38) + k6 * k37;
+    let k160 = -(k5 * k49) + k6 * k48;
+    let k161 = k6 * k24 - k25 * k5;
+    let k162 = -(k5 * k18) + k6 * k17;
+    let k163 = -(k9 * k5) + k6 * k8;
+    let k164 = k6 * k33 - k34 * k5;
+    let k165 = -(k5 * k42) + k6 * k41;
+    let k166 = -(k5 * k21) + k6 * k20;
+    let k167 = -(k29 * k5) + k6 * k28;
+    let k168 = k6 * k13 - k5 * k14;
+    let k169 = -(k5 * k46) + k6 * k45;
+    let k170 = k6 * k52 - k5 * k53;
+    let k171 = k9 * k41 - k8 * k42;
+    let k172 = k9 * k13 - k8 * k14;
+    let k173 = k9 * k28 - k29 * k8;
+    let k174 = k9 * k17 - k18 * k8;
+    let k175 = k9 * k24 - k25 * k8;
+    let k176 = -(k8 * k38) + k9 * k37;
+    let k177 = k9 * k20 - k8 * k21;
+    let k178 = -(k49 * k8) + k9 * k48;
+    let k179 = k9 * k33 - k34 * k8;
+    let k180 = -(k8 * k46) + k9 * k45;
+    let k181 = k9 * k52 - k8 * k53;
+    let k182 = k14 * k28 - k29 * k13;
+    let k183 = -(k25 * k13) + k24 * k14;
+    let k184 = k48 * k14 - k49 * k13;
+    let k185 = -(k18 * k13) + k14 * k17;
+    let k186 = k20 * k14 - k21 * k13;
+    let k187 = k14 * k33 - k34 * k13;
+    let k188 = -(k46 * k13) + k45 * k14;
+    let k189 = -(k13 * k42) + k41 * k14;
+    let k190 = -(k13 * k38) + k14 * k37;
+    let k191 = k14 * k52 - k53 * k13;
+    let k192 = -(k29 * k17) + k18 * k28;
+    let k193 = -(k21 * k17) + k20 * k18;
+    let k194 = k18 * k37 - k17 * k38;
+    let k195 = -(k49 * k17) + k48 * k18;
+    let k196 = k18 * k33 - k34 * k17;
+    let k197 = k18 * k45 - k46 * k17;
+    let k198 = -(k25 * k17) + k24 * k18;
+    let k199 = -(k53 * k17) + k18 * k52;
+    let k200 = -(k42 * k17) + k41 * k18;
+    let k201 = -(k34 * k20) + k21 * k33;
+    let k202 = k21 * k28 - k29 * k20;
+    let k203 = k21 * k45 - k20 * k46;
+    let k204 = -(k20 * k38) + k21 * k37;
+    let k205 = -(k20 * k25) + k24 * k21;
+    let k206 = -(k20 * k42) + k41 * k21;
+    let k207 = k21 * k52 - k20 * k53;
+    let k208 = -(k20 * k49) + k48 * k21;
+    let k209 = k48 * k25 - k24 * k49;
+    let k210 = -(k34 * k24) + k25 * k33;
+    let k211 = -(k24 * k46) + k25 * k45;
+    let k212 = k25 * k28 - k29 * k24;
+    let k213 = -(k24 * k38) + k25 * k37;
+    let k214 = k41 * k25 - k24 * k42;
+    let k215 = -(k24 * k53) + k25 * k52;
+    let k216 = -(k46 * k28) + k29 * k45;
+    let k217 = -(k42 * k28) + k29 * k41;
+    let k218 = -(k49 * k28) + k29 * k48;
+    let k219 = -(k34 * k28) + k29 * k33;
+    let k220 = k29 * k37 - k28 * k38;
+    let k221 = -(k53 * k28) + k29 * k52;
+    let k222 = -(k33 * k38) + k34 * k37;
+    let k223 = -(k49 * k33) + k34 * k48;
+    let k224 = -(k33 * k42) + k34 * k41;
+    let k225 = k34 * k52 - k53 * k33;
+    let k226 = k34 * k45 - k46 * k33;
+    let k227 = -(k49 * k37) + k48 * k38;
+    let k228 = -(k37 * k42) + k41 * k38;
+    let k229 = k52 * k38 - k53 * k37;
+    let k230 = -(k46 * k37) + k45 * k38;
+    let k231 = k45 * k42 - k41 * k46;
+    let k232 = k48 * k42 - k41 * k49;
+    let k233 = k42 * k52 - k41 * k53;
+    let k234 = -(k49 * k45) + k48 * k46;
+    let k235 = k46 * k52 - k45 * k53;
+    let k236 = k49 * k52 - k48 * k53;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k40;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k54;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k43;
-    t_matrix[1][3] = k45;
-    t_matrix[1][4] = k47;
-    t_matrix[1][5] = k49;
-    t_matrix[1][6] = k51;
-    t_matrix[1][7] = k53;
-    t_matrix[1][8] = k55;
-    t_matrix[1][9] = k57;
-    t_matrix[1][10] = k59;
-    t_matrix[1][11] = k61;
-    t_matrix[1][12] = k63;
-    t_matrix[1][13] = k65;
+    t_matrix[1][2] = k55;
+    t_matrix[1][3] = k56;
+    t_matrix[1][4] = k57;
+    t_matrix[1][5] = k58;
+    t_matrix[1][6] = k59;
+    t_matrix[1][7] = k60;
+    t_matrix[1][8] = k61;
+    t_matrix[1][9] = k62;
+    t_matrix[1][10] = k63;
+    t_matrix[1][11] = k64;
+    t_matrix[1][12] = k65;
+    t_matrix[1][13] = k66;
     t_matrix[1][14] = k67;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k43;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k55;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k68;
     t_matrix[2][4] = k69;
     t_matrix[2][5] = k70;
@@ -542,10 +528,10 @@ pub fn linear_system(
     t_matrix[2][12] = k77;
     t_matrix[2][13] = k78;
     t_matrix[2][14] = k79;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k45;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k56;
     t_matrix[3][2] = k68;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k80;
     t_matrix[3][5] = k81;
     t_matrix[3][6] = k82;
@@ -557,11 +543,11 @@ pub fn linear_system(
     t_matrix[3][12] = k88;
     t_matrix[3][13] = k89;
     t_matrix[3][14] = k90;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k47;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k57;
     t_matrix[4][2] = k69;
     t_matrix[4][3] = k80;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k91;
     t_matrix[4][6] = k92;
     t_matrix[4][7] = k93;
@@ -572,12 +558,12 @@ pub fn linear_system(
     t_matrix[4][12] = k98;
     t_matrix[4][13] = k99;
     t_matrix[4][14] = k100;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k49;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k58;
     t_matrix[5][2] = k70;
     t_matrix[5][3] = k81;
     t_matrix[5][4] = k91;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k101;
     t_matrix[5][7] = k102;
     t_matrix[5][8] = k103;
@@ -587,13 +573,13 @@ pub fn linear_system(
     t_matrix[5][12] = k107;
     t_matrix[5][13] = k108;
     t_matrix[5][14] = k109;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k51;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k59;
     t_matrix[6][2] = k71;
     t_matrix[6][3] = k82;
     t_matrix[6][4] = k92;
     t_matrix[6][5] = k101;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k110;
     t_matrix[6][8] = k111;
     t_matrix[6][9] = k112;
@@ -602,14 +588,14 @@ pub fn linear_system(
     t_matrix[6][12] = k115;
     t_matrix[6][13] = k116;
     t_matrix[6][14] = k117;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k53;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k60;
     t_matrix[7][2] = k72;
     t_matrix[7][3] = k83;
     t_matrix[7][4] = k93;
     t_matrix[7][5] = k102;
     t_matrix[7][6] = k110;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k118;
     t_matrix[7][9] = k119;
     t_matrix[7][10] = k120;
@@ -617,23 +603,23 @@ pub fn linear_system(
     t_matrix[7][12] = k122;
     t_matrix[7][13] = k123;
     t_matrix[7][14] = k124;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k55;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k61;
     t_matrix[8][2] = k73;
     t_matrix[8][3] = k84;
     t_matrix[8][4] = k94;
     t_matrix[8][5] = k103;
     t_matrix[8][6] = k111;
     t_matrix[8][7] = k118;
-    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][8] = l8 * l8 * k30;
     t_matrix[8][9] = k125;
     t_matrix[8][10] = k126;
     t_matrix[8][11] = k127;
     t_matrix[8][12] = k128;
     t_matrix[8][13] = k129;
     t_matrix[8][14] = k130;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k57;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k62;
     t_matrix[9][2] = k74;
     t_matrix[9][3] = k85;
     t_matrix[9][4] = k95;
@@ -641,14 +627,14 @@ pub fn linear_system(
     t_matrix[9][6] = k112;
     t_matrix[9][7] = k119;
     t_matrix[9][8] = k125;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k131;
     t_matrix[9][11] = k132;
     t_matrix[9][12] = k133;
     t_matrix[9][13] = k134;
     t_matrix[9][14] = k135;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k59;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k63;
     t_matrix[10][2] = k75;
     t_matrix[10][3] = k86;
     t_matrix[10][4] = k96;
@@ -657,13 +643,13 @@ pub fn linear_system(
     t_matrix[10][7] = k120;
     t_matrix[10][8] = k126;
     t_matrix[10][9] = k131;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k136;
     t_matrix[10][12] = k137;
     t_matrix[10][13] = k138;
     t_matrix[10][14] = k139;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k61;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k64;
     t_matrix[11][2] = k76;
     t_matrix[11][3] = k87;
     t_matrix[11][4] = k97;
@@ -673,12 +659,12 @@ pub fn linear_system(
     t_matrix[11][8] = k127;
     t_matrix[11][9] = k132;
     t_matrix[11][10] = k136;
-    t_matrix[11][11] = l11 * l11 * k30;
+    t_matrix[11][11] = l11 * l11 * k40;
     t_matrix[11][12] = k140;
     t_matrix[11][13] = k141;
     t_matrix[11][14] = k142;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k63;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k65;
     t_matrix[12][2] = k77;
     t_matrix[12][3] = k88;
     t_matrix[12][4] = k98;
@@ -689,11 +675,11 @@ pub fn linear_system(
     t_matrix[12][9] = k133;
     t_matrix[12][10] = k137;
     t_matrix[12][11] = k140;
-    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][12] = l12 * l12 * k44;
     t_matrix[12][13] = k143;
     t_matrix[12][14] = k144;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k65;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k66;
     t_matrix[13][2] = k78;
     t_matrix[13][3] = k89;
     t_matrix[13][4] = k99;
@@ -705,9 +691,9 @@ pub fn linear_system(
     t_matrix[13][10] = k138;
     t_matrix[13][11] = k141;
     t_matrix[13][12] = k143;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k145;
-    t_matrix[14][0] = k40;
+    t_matrix[14][0] = k54;
     t_matrix[14][1] = k67;
     t_matrix[14][2] = k79;
     t_matrix[14][3] = k90;
@@ -722,56 +708,52 @@ pub fn linear_system(
     t_matrix[14][12] = k144;
     t_matrix[14][13] = k145;
     t_matrix[14][14] = m14 * l14 * l14;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k46 + m14 * l9 * u9 * u9 * k56
-        + m11 * l1 * u1 * u1 * k42 + m11 * l3 * u3 * u3 * k44 + m12 * l2 * u2 * u2 * k41
-        + m3 * l3 * u3 * u3 * k44 + m2 * l1 * u1 * u1 * k42 + m6 * l3 * u3 * u3 * k44
-        + m14 * l13 * u13 * u13 * k64 + m1 * l1 * u1 * u1 * k42 + m5 * l1 * u1 * u1 * k42
-        + m12 * l8 * u8 * u8 * k54 + m10 * l1 * u1 * u1 * k42
-        + m12 * l11 * u11 * u11 * k60 + m13 * l6 * u6 * u6 * k50)
-        + (m6 * l2 * u2 * u2 * k41 + m5 * l4 * u4 * u4 * k46 + m7 * l3 * u3 * u3 * k44
-            + m10 * l6 * u6 * u6 * k50 + m3 * l1 * u1 * u1 * k42
-            + m11 * l5 * u5 * u5 * k48 + m10 * l9 * u9 * u9 * k56
-            + m8 * l6 * u6 * u6 * k50 + m9 * l4 * u4 * u4 * k46
-            + m14 * l1 * u1 * u1 * k42 + m14 * l14 * u14 * u14 * k66
-            + m8 * l5 * u5 * u5 * k48 + m9 * l8 * u8 * u8 * k54
-            + m12 * l12 * u12 * u12 * k62 + m14 * l2 * u2 * u2 * k41
-            + m8 * l2 * u2 * u2 * k41)
-        + (m14 * l10 * u10 * u10 * k58 + m10 * l2 * u2 * u2 * k41
-            + m8 * l3 * u3 * u3 * k44 + m5 * l2 * u2 * u2 * k41 + m8 * l1 * u1 * u1 * k42
-            + m7 * l7 * u7 * u7 * k52 + m7 * l5 * u5 * u5 * k48 + m7 * l1 * u1 * u1 * k42
-            + m11 * l10 * u10 * u10 * k58 + m14 * l5 * u5 * u5 * k48
-            + m13 * l7 * u7 * u7 * k52 + m4 * l3 * u3 * u3 * k44
-            + m4 * l1 * u1 * u1 * k42 + m12 * l5 * u5 * u5 * k48
-            + m12 * l7 * u7 * u7 * k52 + m8 * l7 * u7 * u7 * k52)
-        + (m13 * l11 * u11 * u11 * k60 + m7 * l4 * u4 * u4 * k46
-            + m7 * l6 * u6 * u6 * k50 + m14 * l6 * u6 * u6 * k50
-            + m6 * l4 * u4 * u4 * k46 + m11 * l8 * u8 * u8 * k54
-            + m4 * l2 * u2 * u2 * k41 + m5 * l5 * u5 * u5 * k48
-            + m12 * l1 * u1 * u1 * k42 + m14 * l3 * u3 * u3 * k44
-            + m10 * l5 * u5 * u5 * k48 + m10 * l7 * u7 * u7 * k52
-            + m2 * l2 * u2 * u2 * k41 + m6 * l5 * u5 * u5 * k48
-            + m14 * l4 * u4 * u4 * k46 + m14 * l8 * u8 * u8 * k54)
-        + (m13 * l13 * u13 * u13 * k64 + m13 * l9 * u9 * u9 * k56
-            + m11 * l6 * u6 * u6 * k50 + m10 * l4 * u4 * u4 * k46
-            + m11 * l9 * u9 * u9 * k56 + m13 * l1 * u1 * u1 * k42
-            + m9 * l6 * u6 * u6 * k50 + m9 * l5 * u5 * u5 * k48
-            + m13 * l3 * u3 * u3 * k44 + m9 * l2 * u2 * u2 * k41
-            + m6 * l6 * u6 * u6 * k50 + m13 * l8 * u8 * u8 * k54
-            + m11 * l2 * u2 * u2 * k41 + m12 * l6 * u6 * u6 * k50
-            + m13 * l5 * u5 * u5 * k48 + m9 * l3 * u3 * u3 * k44)
-        + (m11 * l7 * u7 * u7 * k52 + m8 * l4 * u4 * u4 * k46 + m8 * l8 * u8 * u8 * k54
-            + m9 * l1 * u1 * u1 * k42 + m11 * l4 * u4 * u4 * k46
-            + m12 * l4 * u4 * u4 * k46 + m12 * l10 * u10 * u10 * k58
-            + m14 * l12 * u12 * u12 * k62 + m6 * l1 * u1 * u1 * k42
-            + m14 * l7 * u7 * u7 * k52 + m3 * l2 * u2 * u2 * k41
-            + m9 * l9 * u9 * u9 * k56 + m13 * l10 * u10 * u10 * k58
-            + m10 * l8 * u8 * u8 * k54 + m10 * l3 * u3 * u3 * k44
-            + m13 * l12 * u12 * u12 * k62)
-        + (m12 * l9 * u9 * u9 * k56 + m11 * l11 * u11 * u11 * k60
-            + m9 * l7 * u7 * u7 * k52 + m13 * l4 * u4 * u4 * k46
-            + m13 * l2 * u2 * u2 * k41 + m5 * l3 * u3 * u3 * k44
-            + m10 * l10 * u10 * u10 * k58 + m14 * l11 * u11 * u11 * k60
-            + m7 * l2 * u2 * u2 * k41 + m12 * l3 * u3 * u3 * k44);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m14 * l9 * u9 * u9 * k34
+        + m11 * l1 * u1 * u1 * k2 + m11 * l3 * u3 * u3 * k9 + m12 * l2 * u2 * u2 * k6
+        + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k9
+        + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k2 + m5 * l1 * u1 * u1 * k2
+        + m12 * l8 * u8 * u8 * k29 + m10 * l1 * u1 * u1 * k2
+        + m12 * l11 * u11 * u11 * k42 + m13 * l6 * u6 * u6 * k21)
+        + (m6 * l2 * u2 * u2 * k6 + m5 * l4 * u4 * u4 * k14 + m7 * l3 * u3 * u3 * k9
+            + m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k2
+            + m11 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
+            + m8 * l6 * u6 * u6 * k21 + m9 * l4 * u4 * u4 * k14 + m14 * l1 * u1 * u1 * k2
+            + m14 * l14 * u14 * u14 * k53 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k29 + m12 * l12 * u12 * u12 * k46
+            + m14 * l2 * u2 * u2 * k6 + m8 * l2 * u2 * u2 * k6)
+        + (m14 * l10 * u10 * u10 * k38 + m10 * l2 * u2 * u2 * k6 + m8 * l3 * u3 * u3 * k9
+            + m5 * l2 * u2 * u2 * k6 + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k25
+            + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k2
+            + m11 * l10 * u10 * u10 * k38 + m14 * l5 * u5 * u5 * k18
+            + m13 * l7 * u7 * u7 * k25 + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k2
+            + m12 * l5 * u5 * u5 * k18 + m12 * l7 * u7 * u7 * k25
+            + m8 * l7 * u7 * u7 * k25)
+        + (m13 * l11 * u11 * u11 * k42 + m7 * l4 * u4 * u4 * k14
+            + m7 * l6 * u6 * u6 * k21 + m14 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k14 + m11 * l8 * u8 * u8 * k29 + m4 * l2 * u2 * u2 * k6
+            + m5 * l5 * u5 * u5 * k18 + m12 * l1 * u1 * u1 * k2 + m14 * l3 * u3 * u3 * k9
+            + m10 * l5 * u5 * u5 * k18 + m10 * l7 * u7 * u7 * k25
+            + m2 * l2 * u2 * u2 * k6 + m6 * l5 * u5 * u5 * k18 + m14 * l4 * u4 * u4 * k14
+            + m14 * l8 * u8 * u8 * k29)
+        + (m13 * l13 * u13 * u13 * k49 + m13 * l9 * u9 * u9 * k34
+            + m11 * l6 * u6 * u6 * k21 + m10 * l4 * u4 * u4 * k14
+            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k2
+            + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k18 + m13 * l3 * u3 * u3 * k9
+            + m9 * l2 * u2 * u2 * k6 + m6 * l6 * u6 * u6 * k21 + m13 * l8 * u8 * u8 * k29
+            + m11 * l2 * u2 * u2 * k6 + m12 * l6 * u6 * u6 * k21
+            + m13 * l5 * u5 * u5 * k18 + m9 * l3 * u3 * u3 * k9)
+        + (m11 * l7 * u7 * u7 * k25 + m8 * l4 * u4 * u4 * k14 + m8 * l8 * u8 * u8 * k29
+            + m9 * l1 * u1 * u1 * k2 + m11 * l4 * u4 * u4 * k14
+            + m12 * l4 * u4 * u4 * k14 + m12 * l10 * u10 * u10 * k38
+            + m14 * l12 * u12 * u12 * k46 + m6 * l1 * u1 * u1 * k2
+            + m14 * l7 * u7 * u7 * k25 + m3 * l2 * u2 * u2 * k6 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k38 + m10 * l8 * u8 * u8 * k29
+            + m10 * l3 * u3 * u3 * k9 + m13 * l12 * u12 * u12 * k46)
+        + (m12 * l9 * u9 * u9 * k34 + m11 * l11 * u11 * u11 * k42
+            + m9 * l7 * u7 * u7 * k25 + m13 * l4 * u4 * u4 * k14
+            + m13 * l2 * u2 * u2 * k6 + m5 * l3 * u3 * u3 * k9
+            + m10 * l10 * u10 * u10 * k38 + m14 * l11 * u11 * u11 * k42
+            + m7 * l2 * u2 * u2 * k6 + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k146 + m5 * l2 * u2 * u2 * k147
             + m8 * l8 * u8 * u8 * k148 + m9 * l5 * u5 * u5 * k149
@@ -780,13 +762,13 @@ pub fn linear_system(
             + m13 * l3 * u3 * u3 * k150 + m7 * l7 * u7 * u7 * k153
             + m10 * l6 * u6 * u6 * k154 + m14 * l9 * u9 * u9 * k155
             + m4 * l2 * u2 * u2 * k147 + m12 * l5 * u5 * u5 * k149
-            + m14 * l2 * u2 * u2 * k147 - m13 * g * k42)
+            + m14 * l2 * u2 * u2 * k147 - m13 * g * k2)
             + (m5 * l4 * u4 * u4 * k156 + m8 * l6 * u6 * u6 * k154
-                + m10 * l10 * u10 * u10 * k152 - m12 * g * k42
-                + m11 * l11 * u11 * u11 * k146 + m9 * l9 * u9 * u9 * k155 - m8 * g * k42
-                + m11 * l7 * u7 * u7 * k153 - m11 * g * k42 + m5 * l5 * u5 * u5 * k149
-                + m12 * l2 * u2 * u2 * k147 - m2 * g * k42 + m14 * l12 * u12 * u12 * k157
-                + m14 * l5 * u5 * u5 * k149 + m6 * l6 * u6 * u6 * k154 - m4 * g * k42)
+                + m10 * l10 * u10 * u10 * k152 - m12 * g * k2
+                + m11 * l11 * u11 * u11 * k146 + m9 * l9 * u9 * u9 * k155 - m8 * g * k2
+                + m11 * l7 * u7 * u7 * k153 - m11 * g * k2 + m5 * l5 * u5 * u5 * k149
+                + m12 * l2 * u2 * u2 * k147 - m2 * g * k2 + m14 * l12 * u12 * u12 * k157
+                + m14 * l5 * u5 * u5 * k149 + m6 * l6 * u6 * u6 * k154 - m4 * g * k2)
             + (m9 * l2 * u2 * u2 * k147 + m6 * l3 * u3 * u3 * k150
                 + m11 * l8 * u8 * u8 * k148 + m6 * l4 * u4 * u4 * k156
                 + m12 * l7 * u7 * u7 * k153 + m13 * l6 * u6 * u6 * k154
@@ -795,8 +777,8 @@ pub fn linear_system(
                 + m4 * l4 * u4 * u4 * k156 + m14 * l7 * u7 * u7 * k153
                 + m7 * l3 * u3 * u3 * k150 + m13 * l4 * u4 * u4 * k156
                 + m9 * l3 * u3 * u3 * k150 + m13 * l8 * u8 * u8 * k148)
-            + (-(m1 * g * k42) + m13 * l12 * u12 * u12 * k157 - m14 * g * k42
-                + m11 * l5 * u5 * u5 * k149 + m7 * l5 * u5 * u5 * k149 - m9 * g * k42
+            + (-(m1 * g * k2) + m13 * l12 * u12 * u12 * k157 - m14 * g * k2
+                + m11 * l5 * u5 * u5 * k149 + m7 * l5 * u5 * u5 * k149 - m9 * g * k2
                 + m12 * l8 * u8 * u8 * k148 + m9 * l8 * u8 * u8 * k148
                 + m5 * l3 * u3 * u3 * k150 + m10 * l8 * u8 * u8 * k148
                 + m8 * l7 * u7 * u7 * k153 + m12 * l6 * u6 * u6 * k154
@@ -808,16 +790,16 @@ pub fn linear_system(
                 + m11 * l2 * u2 * u2 * k147 + m13 * l13 * u13 * u13 * k158
                 + m13 * l2 * u2 * u2 * k147 + m7 * l6 * u6 * u6 * k154
                 + m12 * l9 * u9 * u9 * k155 + m12 * l12 * u12 * u12 * k157
-                + m14 * l10 * u10 * u10 * k152 - m6 * g * k42 + m10 * l2 * u2 * u2 * k147
+                + m14 * l10 * u10 * u10 * k152 - m6 * g * k2 + m10 * l2 * u2 * u2 * k147
                 + m9 * l4 * u4 * u4 * k156)
             + (m14 * l8 * u8 * u8 * k148 + m14 * l4 * u4 * u4 * k156
                 + m14 * l6 * u6 * u6 * k154 + m8 * l2 * u2 * u2 * k147
                 + m12 * l10 * u10 * u10 * k152 + m3 * l3 * u3 * u3 * k150
                 + m13 * l9 * u9 * u9 * k155 + m10 * l3 * u3 * u3 * k150
-                + m11 * l6 * u6 * u6 * k154 + m6 * l2 * u2 * u2 * k147 - m10 * g * k42
-                + m6 * l5 * u5 * u5 * k149 - m7 * g * k42 + m14 * l3 * u3 * u3 * k150
+                + m11 * l6 * u6 * u6 * k154 + m6 * l2 * u2 * u2 * k147 - m10 * g * k2
+                + m6 * l5 * u5 * u5 * k149 - m7 * g * k2 + m14 * l3 * u3 * u3 * k150
                 + m4 * l3 * u3 * u3 * k150 + m10 * l7 * u7 * u7 * k153)
-            + (-(m3 * g * k42) + m8 * l3 * u3 * u3 * k150 - m5 * g * k42
+            + (-(m3 * g * k2) + m8 * l3 * u3 * u3 * k150 - m5 * g * k2
                 + m13 * l11 * u11 * u11 * k146 + m11 * l10 * u10 * u10 * k152
                 + m12 * l11 * u11 * u11 * k146 + m10 * l5 * u5 * u5 * k149
                 + m12 * l3 * u3 * u3 * k150 + m9 * l7 * u7 * u7 * k153));
@@ -829,15 +811,15 @@ pub fn linear_system(
             - m13 * l1 * u1 * u1 * k147 + m6 * l3 * u3 * u3 * k163
             + m14 * l9 * u9 * u9 * k164 + m11 * l11 * u11 * u11 * k165
             + m10 * l3 * u3 * u3 * k163 + m5 * l3 * u3 * u3 * k163
-            - m5 * l1 * u1 * u1 * k147 - m2 * g * k41)
+            - m5 * l1 * u1 * u1 * k147 - m2 * g * k6)
             + (m3 * l3 * u3 * u3 * k163 + m13 * l11 * u11 * u11 * k165
                 - m12 * l1 * u1 * u1 * k147 + m7 * l6 * u6 * u6 * k166
                 + m6 * l6 * u6 * u6 * k166 + m8 * l8 * u8 * u8 * k167
                 + m12 * l3 * u3 * u3 * k163 + m11 * l4 * u4 * u4 * k168
-                + m11 * l6 * u6 * u6 * k166 - m5 * g * k41 + m10 * l7 * u7 * u7 * k161
-                + m11 * l8 * u8 * u8 * k167 - m4 * g * k41 - m14 * g * k41
+                + m11 * l6 * u6 * u6 * k166 - m5 * g * k6 + m10 * l7 * u7 * u7 * k161
+                + m11 * l8 * u8 * u8 * k167 - m4 * g * k6 - m14 * g * k6
                 + m13 * l5 * u5 * u5 * k162 + m12 * l9 * u9 * u9 * k164)
-            + (m9 * l5 * u5 * u5 * k162 - m11 * g * k41 + m8 * l3 * u3 * u3 * k163
+            + (m9 * l5 * u5 * u5 * k162 - m11 * g * k6 + m8 * l3 * u3 * u3 * k163
                 + m14 * l12 * u12 * u12 * k169 + m12 * l7 * u7 * u7 * k161
                 + m13 * l12 * u12 * u12 * k169 + m5 * l5 * u5 * u5 * k162
                 + m8 * l6 * u6 * u6 * k166 + m7 * l5 * u5 * u5 * k162
@@ -849,29 +831,29 @@ pub fn linear_system(
                 + m12 * l11 * u11 * u11 * k165 + m4 * l3 * u3 * u3 * k163
                 + m11 * l5 * u5 * u5 * k162 + m11 * l7 * u7 * u7 * k161
                 - m7 * l1 * u1 * u1 * k147 + m7 * l4 * u4 * u4 * k168
-                - m4 * l1 * u1 * u1 * k147 + m14 * l14 * u14 * u14 * k170 - m9 * g * k41
+                - m4 * l1 * u1 * u1 * k147 + m14 * l14 * u14 * u14 * k170 - m9 * g * k6
                 + m14 * l3 * u3 * u3 * k163 + m10 * l9 * u9 * u9 * k164
                 + m14 * l5 * u5 * u5 * k162 + m10 * l10 * u10 * u10 * k159
                 + m8 * l7 * u7 * u7 * k161)
-            + (m14 * l8 * u8 * u8 * k167 + m13 * l4 * u4 * u4 * k168 - m7 * g * k41
-                - m9 * l1 * u1 * u1 * k147 - m10 * g * k41 + m9 * l8 * u8 * u8 * k167
+            + (m14 * l8 * u8 * u8 * k167 + m13 * l4 * u4 * u4 * k168 - m7 * g * k6
+                - m9 * l1 * u1 * u1 * k147 - m10 * g * k6 + m9 * l8 * u8 * u8 * k167
                 + m13 * l6 * u6 * u6 * k166 + m13 * l7 * u7 * u7 * k161
                 + m11 * l3 * u3 * u3 * k163 - m14 * l1 * u1 * u1 * k147
                 - m8 * l1 * u1 * u1 * k147 + m12 * l12 * u12 * u12 * k169
                 + m6 * l4 * u4 * u4 * k168 + m14 * l11 * u11 * u11 * k165
                 + m14 * l4 * u4 * u4 * k168 + m10 * l6 * u6 * u6 * k166)
             + (m14 * l13 * u13 * u13 * k160 + m9 * l3 * u3 * u3 * k163
-                + m14 * l6 * u6 * u6 * k166 - m13 * g * k41 + m10 * l8 * u8 * u8 * k167
+                + m14 * l6 * u6 * u6 * k166 - m13 * g * k6 + m10 * l8 * u8 * u8 * k167
                 + m13 * l10 * u10 * u10 * k159 + m9 * l6 * u6 * u6 * k166
-                + m13 * l9 * u9 * u9 * k164 - m8 * g * k41 + m9 * l4 * u4 * u4 * k168
-                + m8 * l5 * u5 * u5 * k162 - m12 * g * k41 + m9 * l9 * u9 * u9 * k164
+                + m13 * l9 * u9 * u9 * k164 - m8 * g * k6 + m9 * l4 * u4 * u4 * k168
+                + m8 * l5 * u5 * u5 * k162 - m12 * g * k6 + m9 * l9 * u9 * u9 * k164
                 + m14 * l10 * u10 * u10 * k159 - m11 * l1 * u1 * u1 * k147
                 - m10 * l1 * u1 * u1 * k147)
-            + (-(m6 * g * k41) + m10 * l4 * u4 * u4 * k168 + m7 * l3 * u3 * u3 * k163
+            + (-(m6 * g * k6) + m10 * l4 * u4 * u4 * k168 + m7 * l3 * u3 * u3 * k163
                 - m2 * l1 * u1 * u1 * k147 + m11 * l9 * u9 * u9 * k164
-                + m6 * l5 * u5 * u5 * k162 - m3 * g * k41 + m4 * l4 * u4 * u4 * k168));
+                + m6 * l5 * u5 * u5 * k162 - m3 * g * k6 + m4 * l4 * u4 * u4 * k168));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k171 - m4 * g * k44 + m10 * l4 * u4 * u4 * k172
+        * ((m11 * l11 * u11 * u11 * k171 - m4 * g * k9 + m10 * l4 * u4 * u4 * k172
             + m10 * l8 * u8 * u8 * k173 + m10 * l5 * u5 * u5 * k174
             - m14 * l2 * u2 * u2 * k163 - m13 * l2 * u2 * u2 * k163
             + m11 * l8 * u8 * u8 * k173 + m12 * l5 * u5 * u5 * k174
@@ -879,50 +861,50 @@ pub fn linear_system(
             + m11 * l5 * u5 * u5 * k174 + m6 * l4 * u4 * u4 * k172
             + m14 * l4 * u4 * u4 * k172 + m13 * l8 * u8 * u8 * k173
             + m11 * l10 * u10 * u10 * k176)
-            + (-(m6 * l1 * u1 * u1 * k150) - m10 * l2 * u2 * u2 * k163 - m10 * g * k44
+            + (-(m6 * l1 * u1 * u1 * k150) - m10 * l2 * u2 * u2 * k163 - m10 * g * k9
                 + m9 * l8 * u8 * u8 * k173 + m5 * l4 * u4 * u4 * k172
                 + m7 * l5 * u5 * u5 * k174 + m8 * l6 * u6 * u6 * k177
                 + m14 * l13 * u13 * u13 * k178 + m10 * l7 * u7 * u7 * k175
-                - m12 * l2 * u2 * u2 * k163 + m9 * l9 * u9 * u9 * k179 - m14 * g * k44
+                - m12 * l2 * u2 * u2 * k163 + m9 * l9 * u9 * u9 * k179 - m14 * g * k9
                 + m12 * l9 * u9 * u9 * k179 - m3 * l2 * u2 * u2 * k163
                 - m7 * l2 * u2 * u2 * k163 + m13 * l4 * u4 * u4 * k172)
             + (m10 * l10 * u10 * u10 * k176 + m12 * l4 * u4 * u4 * k172
                 - m9 * l2 * u2 * u2 * k163 + m13 * l5 * u5 * u5 * k174
-                + m14 * l10 * u10 * u10 * k176 - m8 * g * k44 - m11 * l1 * u1 * u1 * k150
+                + m14 * l10 * u10 * u10 * k176 - m8 * g * k9 - m11 * l1 * u1 * u1 * k150
                 - m8 * l2 * u2 * u2 * k163 + m13 * l10 * u10 * u10 * k176
                 + m12 * l8 * u8 * u8 * k173 + m14 * l8 * u8 * u8 * k173
                 - m4 * l1 * u1 * u1 * k150 + m8 * l5 * u5 * u5 * k174
                 + m6 * l6 * u6 * u6 * k177 + m11 * l7 * u7 * u7 * k175
                 - m5 * l2 * u2 * u2 * k163)
-            + (-(m14 * l1 * u1 * u1 * k150) - m6 * g * k44 + m12 * l12 * u12 * u12 * k180
-                + m5 * l5 * u5 * u5 * k174 + m7 * l4 * u4 * u4 * k172 - m11 * g * k44
+            + (-(m14 * l1 * u1 * u1 * k150) - m6 * g * k9 + m12 * l12 * u12 * u12 * k180
+                + m5 * l5 * u5 * u5 * k174 + m7 * l4 * u4 * u4 * k172 - m11 * g * k9
                 + m11 * l9 * u9 * u9 * k179 + m9 * l7 * u7 * u7 * k175
                 + m13 * l12 * u12 * u12 * k180 + m8 * l4 * u4 * u4 * k172
                 + m10 * l6 * u6 * u6 * k177 + m13 * l13 * u13 * u13 * k178
                 - m11 * l2 * u2 * u2 * k163 - m9 * l1 * u1 * u1 * k150
                 + m9 * l6 * u6 * u6 * k177 + m10 * l9 * u9 * u9 * k179)
-            + (-(m12 * g * k44) + m14 * l12 * u12 * u12 * k180
-                + m11 * l4 * u4 * u4 * k172 + m14 * l9 * u9 * u9 * k179
-                + m8 * l8 * u8 * u8 * k173 - m10 * l1 * u1 * u1 * k150
-                + m12 * l11 * u11 * u11 * k171 + m12 * l7 * u7 * u7 * k175
-                - m13 * g * k44 - m3 * l1 * u1 * u1 * k150 + m12 * l6 * u6 * u6 * k177
-                + m13 * l6 * u6 * u6 * k177 - m7 * g * k44 + m14 * l14 * u14 * u14 * k181
-                - m12 * l1 * u1 * u1 * k150 - m8 * l1 * u1 * u1 * k150)
+            + (-(m12 * g * k9) + m14 * l12 * u12 * u12 * k180 + m11 * l4 * u4 * u4 * k172
+                + m14 * l9 * u9 * u9 * k179 + m8 * l8 * u8 * u8 * k173
+                - m10 * l1 * u1 * u1 * k150 + m12 * l11 * u11 * u11 * k171
+                + m12 * l7 * u7 * u7 * k175 - m13 * g * k9 - m3 * l1 * u1 * u1 * k150
+                + m12 * l6 * u6 * u6 * k177 + m13 * l6 * u6 * u6 * k177 - m7 * g * k9
+                + m14 * l14 * u14 * u14 * k181 - m12 * l1 * u1 * u1 * k150
+                - m8 * l1 * u1 * u1 * k150)
             + (m9 * l5 * u5 * u5 * k174 + m13 * l7 * u7 * u7 * k175
-                + m14 * l6 * u6 * u6 * k177 + m11 * l6 * u6 * u6 * k177 - m3 * g * k44
+                + m14 * l6 * u6 * u6 * k177 + m11 * l6 * u6 * u6 * k177 - m3 * g * k9
                 - m13 * l1 * u1 * u1 * k150 + m14 * l7 * u7 * u7 * k175
                 + m4 * l4 * u4 * u4 * k172 - m7 * l1 * u1 * u1 * k150
                 + m6 * l5 * u5 * u5 * k174 - m6 * l2 * u2 * u2 * k163
                 + m7 * l6 * u6 * u6 * k177 + m14 * l11 * u11 * u11 * k171
-                + m13 * l11 * u11 * u11 * k171 - m9 * g * k44 + m9 * l4 * u4 * u4 * k172)
-            + (m12 * l10 * u10 * u10 * k176 + m13 * l9 * u9 * u9 * k179 - m5 * g * k44
+                + m13 * l11 * u11 * u11 * k171 - m9 * g * k9 + m9 * l4 * u4 * u4 * k172)
+            + (m12 * l10 * u10 * u10 * k176 + m13 * l9 * u9 * u9 * k179 - m5 * g * k9
                 + m14 * l5 * u5 * u5 * k174 + m8 * l7 * u7 * u7 * k175
                 - m5 * l1 * u1 * u1 * k150));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k168) + m12 * l8 * u8 * u8 * k182 - m7 * g * k46
-            + m12 * l7 * u7 * u7 * k183 - m8 * g * k46 - m11 * l1 * u1 * u1 * k156
+        * ((-(m4 * l2 * u2 * u2 * k168) + m12 * l8 * u8 * u8 * k182 - m7 * g * k14
+            + m12 * l7 * u7 * u7 * k183 - m8 * g * k14 - m11 * l1 * u1 * u1 * k156
             + m14 * l13 * u13 * u13 * k184 + m7 * l5 * u5 * u5 * k185
-            - m7 * l2 * u2 * u2 * k168 - m6 * g * k46 + m9 * l6 * u6 * u6 * k186
+            - m7 * l2 * u2 * u2 * k168 - m6 * g * k14 + m9 * l6 * u6 * u6 * k186
             + m9 * l9 * u9 * u9 * k187 + m13 * l12 * u12 * u12 * k188
             - m7 * l3 * u3 * u3 * k172 + m12 * l11 * u11 * u11 * k189
             - m12 * l2 * u2 * u2 * k168)
@@ -934,7 +916,7 @@ pub fn linear_system(
                 - m6 * l1 * u1 * u1 * k156 - m9 * l3 * u3 * u3 * k172
                 + m8 * l7 * u7 * u7 * k183 + m12 * l5 * u5 * u5 * k185
                 - m14 * l2 * u2 * u2 * k168 + m12 * l12 * u12 * u12 * k188)
-            + (m13 * l9 * u9 * u9 * k187 - m9 * g * k46 + m11 * l9 * u9 * u9 * k187
+            + (m13 * l9 * u9 * u9 * k187 - m9 * g * k14 + m11 * l9 * u9 * u9 * k187
                 + m13 * l8 * u8 * u8 * k182 + m14 * l7 * u7 * u7 * k183
                 + m12 * l6 * u6 * u6 * k186 + m14 * l5 * u5 * u5 * k185
                 + m12 * l10 * u10 * u10 * k190 + m14 * l14 * u14 * u14 * k191
@@ -946,7 +928,7 @@ pub fn linear_system(
                 + m7 * l6 * u6 * u6 * k186 + m13 * l13 * u13 * u13 * k184
                 + m6 * l5 * u5 * u5 * k185 - m10 * l1 * u1 * u1 * k156
                 + m10 * l8 * u8 * u8 * k182 + m10 * l7 * u7 * u7 * k183
-                - m14 * l3 * u3 * u3 * k172 - m10 * g * k46 + m5 * l5 * u5 * u5 * k185
+                - m14 * l3 * u3 * u3 * k172 - m10 * g * k14 + m5 * l5 * u5 * u5 * k185
                 + m6 * l6 * u6 * u6 * k186 + m11 * l6 * u6 * u6 * k186
                 + m14 * l11 * u11 * u11 * k189 + m8 * l6 * u6 * u6 * k186
                 - m9 * l1 * u1 * u1 * k156)
@@ -954,18 +936,18 @@ pub fn linear_system(
                 - m8 * l3 * u3 * u3 * k172 - m6 * l2 * u2 * u2 * k168
                 - m9 * l2 * u2 * u2 * k168 + m8 * l8 * u8 * u8 * k182
                 + m11 * l7 * u7 * u7 * k183 - m10 * l3 * u3 * u3 * k172
-                - m11 * l2 * u2 * u2 * k168 - m11 * g * k46
+                - m11 * l2 * u2 * u2 * k168 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k189 + m11 * l10 * u10 * u10 * k190
                 + m9 * l7 * u7 * u7 * k183 - m12 * l1 * u1 * u1 * k156
                 + m10 * l6 * u6 * u6 * k186 - m8 * l1 * u1 * u1 * k156)
-            + (-(m14 * g * k46) - m5 * g * k46 - m12 * g * k46
+            + (-(m14 * g * k14) - m5 * g * k14 - m12 * g * k14
                 - m13 * l2 * u2 * u2 * k168 + m14 * l9 * u9 * u9 * k187
                 - m7 * l1 * u1 * u1 * k156 + m10 * l9 * u9 * u9 * k187
                 - m12 * l3 * u3 * u3 * k172 + m14 * l12 * u12 * u12 * k188
-                + m14 * l8 * u8 * u8 * k182 - m5 * l3 * u3 * u3 * k172 - m13 * g * k46
+                + m14 * l8 * u8 * u8 * k182 - m5 * l3 * u3 * u3 * k172 - m13 * g * k14
                 - m10 * l2 * u2 * u2 * k168 + m9 * l5 * u5 * u5 * k185
                 + m13 * l7 * u7 * u7 * k183 - m8 * l2 * u2 * u2 * k168)
-            + (-(m4 * l3 * u3 * u3 * k172) + m7 * l7 * u7 * u7 * k183 - m4 * g * k46));
+            + (-(m4 * l3 * u3 * u3 * k172) + m7 * l7 * u7 * u7 * k183 - m4 * g * k14));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k149) + m9 * l8 * u8 * u8 * k192
             + m7 * l6 * u6 * u6 * k193 + m11 * l10 * u10 * u10 * k194
@@ -973,26 +955,26 @@ pub fn linear_system(
             + m9 * l6 * u6 * u6 * k193 - m5 * l4 * u4 * u4 * k185
             + m10 * l10 * u10 * u10 * k194 - m8 * l4 * u4 * u4 * k185
             - m9 * l3 * u3 * u3 * k174 - m12 * l4 * u4 * u4 * k185
-            + m12 * l10 * u10 * u10 * k194 - m7 * g * k48 - m14 * l2 * u2 * u2 * k162
+            + m12 * l10 * u10 * u10 * k194 - m7 * g * k18 - m14 * l2 * u2 * u2 * k162
             + m14 * l9 * u9 * u9 * k196)
             + (m13 * l12 * u12 * u12 * k197 + m10 * l8 * u8 * u8 * k192
-                + m13 * l10 * u10 * u10 * k194 - m6 * g * k48 + m9 * l7 * u7 * u7 * k198
+                + m13 * l10 * u10 * u10 * k194 - m6 * g * k18 + m9 * l7 * u7 * u7 * k198
                 - m14 * l4 * u4 * u4 * k185 - m13 * l2 * u2 * u2 * k162
                 + m10 * l6 * u6 * u6 * k193 + m12 * l12 * u12 * u12 * k197
-                - m13 * g * k48 + m14 * l13 * u13 * u13 * k195
+                - m13 * g * k18 + m14 * l13 * u13 * u13 * k195
                 + m12 * l6 * u6 * u6 * k193 - m6 * l1 * u1 * u1 * k149
                 - m11 * l2 * u2 * u2 * k162 + m14 * l14 * u14 * u14 * k199
                 + m11 * l7 * u7 * u7 * k198)
-            + (-(m5 * g * k48) - m6 * l3 * u3 * u3 * k174 - m8 * l1 * u1 * u1 * k149
+            + (-(m5 * g * k18) - m6 * l3 * u3 * u3 * k174 - m8 * l1 * u1 * u1 * k149
                 + m14 * l6 * u6 * u6 * k193 - m10 * l1 * u1 * u1 * k149
-                + m12 * l8 * u8 * u8 * k192 - m12 * l1 * u1 * u1 * k149 - m14 * g * k48
+                + m12 * l8 * u8 * u8 * k192 - m12 * l1 * u1 * u1 * k149 - m14 * g * k18
                 + m14 * l8 * u8 * u8 * k192 + m7 * l7 * u7 * u7 * k198
                 - m7 * l2 * u2 * u2 * k162 - m14 * l1 * u1 * u1 * k149
                 + m11 * l8 * u8 * u8 * k192 - m8 * l2 * u2 * u2 * k162
                 - m10 * l2 * u2 * u2 * k162 - m13 * l3 * u3 * u3 * k174)
-            + (m9 * l9 * u9 * u9 * k196 - m6 * l4 * u4 * u4 * k185 - m9 * g * k48
-                - m12 * g * k48 + m14 * l11 * u11 * u11 * k200 - m8 * g * k48
-                - m11 * g * k48 - m10 * g * k48 + m13 * l7 * u7 * u7 * k198
+            + (m9 * l9 * u9 * u9 * k196 - m6 * l4 * u4 * u4 * k185 - m9 * g * k18
+                - m12 * g * k18 + m14 * l11 * u11 * u11 * k200 - m8 * g * k18
+                - m11 * g * k18 - m10 * g * k18 + m13 * l7 * u7 * u7 * k198
                 + m8 * l8 * u8 * u8 * k192 - m11 * l4 * u4 * u4 * k185
                 - m5 * l1 * u1 * u1 * k149 + m8 * l6 * u6 * u6 * k193
                 + m11 * l11 * u11 * u11 * k200 + m12 * l11 * u11 * u11 * k200
@@ -1019,14 +1001,14 @@ pub fn linear_system(
             - m8 * l3 * u3 * u3 * k177 + m13 * l8 * u8 * u8 * k202
             + m12 * l12 * u12 * u12 * k203 - m13 * l3 * u3 * u3 * k177
             - m12 * l4 * u4 * u4 * k186 - m8 * l4 * u4 * u4 * k186
-            - m10 * l5 * u5 * u5 * k193 - m9 * l5 * u5 * u5 * k193 - m12 * g * k50
+            - m10 * l5 * u5 * u5 * k193 - m9 * l5 * u5 * u5 * k193 - m12 * g * k21
             - m7 * l5 * u5 * u5 * k193 - m8 * l5 * u5 * u5 * k193
             + m11 * l8 * u8 * u8 * k202)
             + (m10 * l8 * u8 * u8 * k202 + m12 * l10 * u10 * u10 * k204
                 + m12 * l8 * u8 * u8 * k202 + m11 * l7 * u7 * u7 * k205
-                + m10 * l10 * u10 * u10 * k204 - m8 * g * k50 + m14 * l7 * u7 * u7 * k205
-                - m13 * g * k50 - m12 * l1 * u1 * u1 * k154 - m12 * l5 * u5 * u5 * k193
-                - m14 * g * k50 - m9 * l1 * u1 * u1 * k154 - m12 * l3 * u3 * u3 * k177
+                + m10 * l10 * u10 * u10 * k204 - m8 * g * k21 + m14 * l7 * u7 * u7 * k205
+                - m13 * g * k21 - m12 * l1 * u1 * u1 * k154 - m12 * l5 * u5 * u5 * k193
+                - m14 * g * k21 - m9 * l1 * u1 * u1 * k154 - m12 * l3 * u3 * u3 * k177
                 - m6 * l2 * u2 * u2 * k166 - m9 * l3 * u3 * u3 * k177
                 - m14 * l4 * u4 * u4 * k186)
             + (m8 * l8 * u8 * u8 * k202 - m11 * l3 * u3 * u3 * k177
@@ -1036,13 +1018,13 @@ pub fn linear_system(
                 + m13 * l11 * u11 * u11 * k206 - m13 * l2 * u2 * u2 * k166
                 + m11 * l11 * u11 * u11 * k206 - m10 * l3 * u3 * u3 * k177
                 - m13 * l1 * u1 * u1 * k154 - m9 * l2 * u2 * u2 * k166
-                + m14 * l9 * u9 * u9 * k201 - m11 * g * k50)
+                + m14 * l9 * u9 * u9 * k201 - m11 * g * k21)
             + (-(m7 * l4 * u4 * u4 * k186) - m6 * l5 * u5 * u5 * k193
                 - m12 * l2 * u2 * u2 * k166 + m12 * l11 * u11 * u11 * k206
                 + m13 * l12 * u12 * u12 * k203 + m12 * l9 * u9 * u9 * k201
                 + m12 * l7 * u7 * u7 * k205 - m11 * l2 * u2 * u2 * k166
                 - m10 * l1 * u1 * u1 * k154 - m11 * l5 * u5 * u5 * k193
-                - m13 * l5 * u5 * u5 * k193 - m9 * g * k50 - m10 * g * k50
+                - m13 * l5 * u5 * u5 * k193 - m9 * g * k21 - m10 * g * k21
                 + m11 * l9 * u9 * u9 * k201 + m14 * l10 * u10 * u10 * k204
                 + m10 * l9 * u9 * u9 * k201)
             + (-(m7 * l3 * u3 * u3 * k177) - m7 * l1 * u1 * u1 * k154
@@ -1053,13 +1035,13 @@ pub fn linear_system(
                 - m14 * l2 * u2 * u2 * k166 - m6 * l4 * u4 * u4 * k186
                 - m14 * l3 * u3 * u3 * k177 - m10 * l2 * u2 * u2 * k166
                 + m9 * l8 * u8 * u8 * k202 + m14 * l13 * u13 * u13 * k208)
-            + (m9 * l7 * u7 * u7 * k205 - m7 * g * k50 - m6 * g * k50
+            + (m9 * l7 * u7 * u7 * k205 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k154 - m10 * l4 * u4 * u4 * k186
                 - m11 * l4 * u4 * u4 * k186 - m8 * l2 * u2 * u2 * k166
                 - m11 * l1 * u1 * u1 * k154 + m13 * l10 * u10 * u10 * k204
                 - m13 * l4 * u4 * u4 * k186));
     rhs[7] = l7
-        * ((-(m14 * l1 * u1 * u1 * k153) - m7 * l5 * u5 * u5 * k198 - m13 * g * k52
+        * ((-(m14 * l1 * u1 * u1 * k153) - m7 * l5 * u5 * u5 * k198 - m13 * g * k25
             - m10 * l1 * u1 * u1 * k153 + m13 * l13 * u13 * u13 * k209
             - m13 * l4 * u4 * u4 * k183 - m8 * l3 * u3 * u3 * k175
             + m11 * l9 * u9 * u9 * k210 + m14 * l9 * u9 * u9 * k210
@@ -1067,9 +1049,9 @@ pub fn linear_system(
             - m12 * l3 * u3 * u3 * k175 + m11 * l8 * u8 * u8 * k212
             - m11 * l3 * u3 * u3 * k175 - m10 * l6 * u6 * u6 * k205
             - m8 * l5 * u5 * u5 * k198)
-            + (-(m12 * l6 * u6 * u6 * k205) - m11 * g * k52 - m7 * l2 * u2 * u2 * k161
+            + (-(m12 * l6 * u6 * u6 * k205) - m11 * g * k25 - m7 * l2 * u2 * u2 * k161
                 + m14 * l8 * u8 * u8 * k212 + m14 * l10 * u10 * u10 * k213
-                - m10 * g * k52 + m10 * l8 * u8 * u8 * k212
+                - m10 * g * k25 + m10 * l8 * u8 * u8 * k212
                 + m13 * l10 * u10 * u10 * k213 + m14 * l13 * u13 * u13 * k209
                 - m9 * l3 * u3 * u3 * k175 + m11 * l11 * u11 * u11 * k214
                 - m7 * l1 * u1 * u1 * k153 - m13 * l6 * u6 * u6 * k205
@@ -1080,15 +1062,15 @@ pub fn linear_system(
                 + m14 * l14 * u14 * u14 * k215 - m14 * l3 * u3 * u3 * k175
                 + m12 * l12 * u12 * u12 * k211 + m10 * l10 * u10 * u10 * k213
                 - m9 * l5 * u5 * u5 * k198 - m13 * l1 * u1 * u1 * k153
-                - m9 * l2 * u2 * u2 * k161 - m9 * g * k52 - m9 * l4 * u4 * u4 * k183
+                - m9 * l2 * u2 * u2 * k161 - m9 * g * k25 - m9 * l4 * u4 * u4 * k183
                 - m11 * l2 * u2 * u2 * k161 - m10 * l5 * u5 * u5 * k198
                 + m12 * l10 * u10 * u10 * k213)
             + (-(m8 * l2 * u2 * u2 * k161) + m12 * l9 * u9 * u9 * k210
                 - m11 * l5 * u5 * u5 * k198 - m10 * l2 * u2 * u2 * k161
-                - m14 * l2 * u2 * u2 * k161 - m7 * g * k52 - m8 * l6 * u6 * u6 * k205
+                - m14 * l2 * u2 * u2 * k161 - m7 * g * k25 - m8 * l6 * u6 * u6 * k205
                 + m12 * l8 * u8 * u8 * k212 - m13 * l2 * u2 * u2 * k161
-                + m11 * l10 * u10 * u10 * k213 - m12 * g * k52 - m7 * l3 * u3 * u3 * k175
-                + m13 * l8 * u8 * u8 * k212 - m8 * l1 * u1 * u1 * k153 - m14 * g * k52
+                + m11 * l10 * u10 * u10 * k213 - m12 * g * k25 - m7 * l3 * u3 * u3 * k175
+                + m13 * l8 * u8 * u8 * k212 - m8 * l1 * u1 * u1 * k153 - m14 * g * k25
                 + m13 * l11 * u11 * u11 * k214)
             + (-(m9 * l6 * u6 * u6 * k205) - m10 * l4 * u4 * u4 * k183
                 + m9 * l9 * u9 * u9 * k210 - m13 * l5 * u5 * u5 * k198
@@ -1096,7 +1078,7 @@ pub fn linear_system(
                 - m11 * l1 * u1 * u1 * k153 + m9 * l8 * u8 * u8 * k212
                 - m14 * l5 * u5 * u5 * k198 - m7 * l6 * u6 * u6 * k205
                 - m12 * l5 * u5 * u5 * k198 - m11 * l6 * u6 * u6 * k205
-                - m9 * l1 * u1 * u1 * k153 - m8 * g * k52 - m13 * l3 * u3 * u3 * k175
+                - m9 * l1 * u1 * u1 * k153 - m8 * g * k25 - m13 * l3 * u3 * u3 * k175
                 + m10 * l9 * u9 * u9 * k210)
             + (m14 * l11 * u11 * u11 * k214 - m11 * l4 * u4 * u4 * k183
                 - m14 * l6 * u6 * u6 * k205 + m13 * l9 * u9 * u9 * k210));
@@ -1109,52 +1091,52 @@ pub fn linear_system(
             - m10 * l7 * u7 * u7 * k212 - m13 * l7 * u7 * u7 * k212
             - m13 * l5 * u5 * u5 * k192 - m9 * l5 * u5 * u5 * k192
             + m14 * l12 * u12 * u12 * k216 - m10 * l3 * u3 * u3 * k173)
-            + (-(m12 * g * k54) - m14 * l1 * u1 * u1 * k148 - m12 * l7 * u7 * u7 * k212
+            + (-(m12 * g * k29) - m14 * l1 * u1 * u1 * k148 - m12 * l7 * u7 * u7 * k212
                 - m9 * l2 * u2 * u2 * k167 - m8 * l3 * u3 * u3 * k173
                 - m14 * l5 * u5 * u5 * k192 + m14 * l9 * u9 * u9 * k219
-                + m12 * l12 * u12 * u12 * k216 - m8 * l1 * u1 * u1 * k148 - m9 * g * k54
+                + m12 * l12 * u12 * u12 * k216 - m8 * l1 * u1 * u1 * k148 - m9 * g * k29
                 - m8 * l2 * u2 * u2 * k167 + m12 * l10 * u10 * u10 * k220
                 + m14 * l13 * u13 * u13 * k218 - m13 * l6 * u6 * u6 * k202
                 - m8 * l4 * u4 * u4 * k182 + m10 * l10 * u10 * u10 * k220)
             + (m14 * l14 * u14 * u14 * k221 - m14 * l2 * u2 * u2 * k167
                 + m11 * l11 * u11 * u11 * k217 - m10 * l5 * u5 * u5 * k192
                 - m8 * l6 * u6 * u6 * k202 - m14 * l3 * u3 * u3 * k173
-                - m11 * l6 * u6 * u6 * k202 - m13 * g * k54 - m13 * l4 * u4 * u4 * k182
-                + m9 * l9 * u9 * u9 * k219 - m10 * g * k54 - m12 * l6 * u6 * u6 * k202
+                - m11 * l6 * u6 * u6 * k202 - m13 * g * k29 - m13 * l4 * u4 * u4 * k182
+                + m9 * l9 * u9 * u9 * k219 - m10 * g * k29 - m12 * l6 * u6 * u6 * k202
                 - m9 * l4 * u4 * u4 * k182 + m13 * l9 * u9 * u9 * k219
                 - m10 * l6 * u6 * u6 * k202 - m11 * l2 * u2 * u2 * k167)
             + (-(m11 * l7 * u7 * u7 * k212) - m9 * l7 * u7 * u7 * k212
                 - m9 * l3 * u3 * u3 * k173 - m12 * l3 * u3 * u3 * k173
                 + m11 * l10 * u10 * u10 * k220 - m8 * l5 * u5 * u5 * k192
                 + m13 * l11 * u11 * u11 * k217 + m11 * l9 * u9 * u9 * k219
-                - m11 * g * k54 - m13 * l3 * u3 * u3 * k173 + m12 * l9 * u9 * u9 * k219
+                - m11 * g * k29 - m13 * l3 * u3 * u3 * k173 + m12 * l9 * u9 * u9 * k219
                 - m11 * l5 * u5 * u5 * k192 - m9 * l1 * u1 * u1 * k148
                 - m14 * l7 * u7 * u7 * k212 - m9 * l6 * u6 * u6 * k202
                 - m11 * l4 * u4 * u4 * k182)
             + (-(m10 * l4 * u4 * u4 * k182) + m14 * l10 * u10 * u10 * k220
                 - m10 * l2 * u2 * u2 * k167 + m13 * l10 * u10 * u10 * k220
-                - m8 * l7 * u7 * u7 * k212 - m8 * g * k54 - m12 * l2 * u2 * u2 * k167
-                - m14 * g * k54 + m10 * l9 * u9 * u9 * k219 - m13 * l2 * u2 * u2 * k167
+                - m8 * l7 * u7 * u7 * k212 - m8 * g * k29 - m12 * l2 * u2 * u2 * k167
+                - m14 * g * k29 + m10 * l9 * u9 * u9 * k219 - m13 * l2 * u2 * u2 * k167
                 - m12 * l5 * u5 * u5 * k192 - m10 * l1 * u1 * u1 * k148
                 - m11 * l1 * u1 * u1 * k148));
     rhs[9] = l9
-        * ((-(m14 * g * k56) - m9 * g * k56 - m13 * l6 * u6 * u6 * k201
-            - m11 * l1 * u1 * u1 * k155 - m12 * g * k56 - m14 * l1 * u1 * u1 * k155
+        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k201
+            - m11 * l1 * u1 * u1 * k155 - m12 * g * k34 - m14 * l1 * u1 * u1 * k155
             - m13 * l7 * u7 * u7 * k210 + m14 * l10 * u10 * u10 * k222
             - m9 * l6 * u6 * u6 * k201 - m11 * l8 * u8 * u8 * k219
             - m11 * l2 * u2 * u2 * k164 + m14 * l13 * u13 * u13 * k223
-            + m10 * l10 * u10 * u10 * k222 - m11 * l6 * u6 * u6 * k201 - m13 * g * k56
+            + m10 * l10 * u10 * u10 * k222 - m11 * l6 * u6 * u6 * k201 - m13 * g * k34
             - m13 * l2 * u2 * u2 * k164)
             + (-(m14 * l6 * u6 * u6 * k201) - m12 * l8 * u8 * u8 * k219
                 - m10 * l8 * u8 * u8 * k219 - m13 * l5 * u5 * u5 * k196
-                + m13 * l13 * u13 * u13 * k223 - m9 * l3 * u3 * u3 * k179 - m11 * g * k56
+                + m13 * l13 * u13 * u13 * k223 - m9 * l3 * u3 * u3 * k179 - m11 * g * k34
                 - m13 * l8 * u8 * u8 * k219 - m12 * l6 * u6 * u6 * k201
                 + m13 * l11 * u11 * u11 * k224 + m12 * l11 * u11 * u11 * k224
                 - m9 * l8 * u8 * u8 * k219 - m9 * l7 * u7 * u7 * k210
                 - m12 * l7 * u7 * u7 * k210 - m11 * l3 * u3 * u3 * k179
                 - m10 * l5 * u5 * u5 * k196)
             + (m11 * l11 * u11 * u11 * k224 - m9 * l4 * u4 * u4 * k187
-                - m13 * l3 * u3 * u3 * k179 - m10 * g * k56
+                - m13 * l3 * u3 * u3 * k179 - m10 * g * k34
                 + m14 * l14 * u14 * u14 * k225 + m12 * l12 * u12 * u12 * k226
                 - m13 * l1 * u1 * u1 * k155 - m12 * l3 * u3 * u3 * k179
                 + m13 * l10 * u10 * u10 * k222 - m10 * l7 * u7 * u7 * k210
@@ -1173,7 +1155,7 @@ pub fn linear_system(
                 + m12 * l10 * u10 * u10 * k222 - m9 * l5 * u5 * u5 * k196
                 - m10 * l3 * u3 * u3 * k179));
     rhs[10] = l10
-        * ((-(m10 * l1 * u1 * u1 * k152) - m14 * l1 * u1 * u1 * k152 - m10 * g * k58
+        * ((-(m10 * l1 * u1 * u1 * k152) - m14 * l1 * u1 * u1 * k152 - m10 * g * k38
             + m13 * l13 * u13 * u13 * k227 - m10 * l4 * u4 * u4 * k190
             - m13 * l8 * u8 * u8 * k220 - m13 * l3 * u3 * u3 * k176
             - m12 * l1 * u1 * u1 * k152 - m10 * l8 * u8 * u8 * k220
@@ -1189,11 +1171,11 @@ pub fn linear_system(
                 - m14 * l3 * u3 * u3 * k176 - m13 * l9 * u9 * u9 * k222
                 - m10 * l2 * u2 * u2 * k159 - m11 * l7 * u7 * u7 * k213
                 + m14 * l11 * u11 * u11 * k228 + m12 * l11 * u11 * u11 * k228)
-            + (-(m13 * l4 * u4 * u4 * k190) - m14 * g * k58
+            + (-(m13 * l4 * u4 * u4 * k190) - m14 * g * k38
                 + m14 * l14 * u14 * u14 * k229 - m14 * l6 * u6 * u6 * k204
                 + m11 * l11 * u11 * u11 * k228 - m13 * l1 * u1 * u1 * k152
-                - m12 * l5 * u5 * u5 * k194 - m13 * g * k58 - m12 * g * k58
-                - m12 * l3 * u3 * u3 * k176 - m11 * g * k58
+                - m12 * l5 * u5 * u5 * k194 - m13 * g * k38 - m12 * g * k38
+                - m12 * l3 * u3 * u3 * k176 - m11 * g * k38
                 + m12 * l12 * u12 * u12 * k230 - m13 * l2 * u2 * u2 * k159
                 - m10 * l9 * u9 * u9 * k222 - m14 * l4 * u4 * u4 * k190
                 + m14 * l13 * u13 * u13 * k227)
@@ -1207,8 +1189,8 @@ pub fn linear_system(
         * ((-(m14 * l1 * u1 * u1 * k146) + m12 * l12 * u12 * u12 * k231
             - m14 * l3 * u3 * u3 * k171 - m12 * l5 * u5 * u5 * k200
             - m12 * l7 * u7 * u7 * k214 - m13 * l10 * u10 * u10 * k228
-            - m12 * l10 * u10 * u10 * k228 - m13 * g * k60 - m13 * l6 * u6 * u6 * k206
-            - m11 * g * k60 - m13 * l4 * u4 * u4 * k189 - m11 * l6 * u6 * u6 * k206
+            - m12 * l10 * u10 * u10 * k228 - m13 * g * k42 - m13 * l6 * u6 * u6 * k206
+            - m11 * g * k42 - m13 * l4 * u4 * u4 * k189 - m11 * l6 * u6 * u6 * k206
             - m11 * l10 * u10 * u10 * k228 - m14 * l6 * u6 * u6 * k206
             - m14 * l4 * u4 * u4 * k189 - m11 * l8 * u8 * u8 * k217)
             + (-(m12 * l3 * u3 * u3 * k171) - m14 * l7 * u7 * u7 * k214
@@ -1219,24 +1201,24 @@ pub fn linear_system(
                 + m14 * l13 * u13 * u13 * k232 - m14 * l8 * u8 * u8 * k217
                 - m12 * l1 * u1 * u1 * k146 - m13 * l8 * u8 * u8 * k217
                 - m13 * l7 * u7 * u7 * k214 - m11 * l5 * u5 * u5 * k200)
-            + (-(m14 * g * k60) - m13 * l2 * u2 * u2 * k165 - m14 * l9 * u9 * u9 * k224
+            + (-(m14 * g * k42) - m13 * l2 * u2 * u2 * k165 - m14 * l9 * u9 * u9 * k224
                 - m11 * l3 * u3 * u3 * k171 - m12 * l4 * u4 * u4 * k189
                 + m14 * l14 * u14 * u14 * k233 + m13 * l12 * u12 * u12 * k231
                 - m13 * l1 * u1 * u1 * k146 - m12 * l8 * u8 * u8 * k217
                 - m14 * l5 * u5 * u5 * k200 - m11 * l1 * u1 * u1 * k146
                 - m11 * l7 * u7 * u7 * k214 - m13 * l5 * u5 * u5 * k200
-                + m13 * l13 * u13 * u13 * k232 - m12 * g * k60
+                + m13 * l13 * u13 * u13 * k232 - m12 * g * k42
                 - m14 * l2 * u2 * u2 * k165)
             + (-(m12 * l9 * u9 * u9 * k224) - m13 * l9 * u9 * u9 * k224));
     rhs[12] = l12
         * ((-(m14 * l10 * u10 * u10 * k230) - m13 * l8 * u8 * u8 * k216
-            - m14 * l8 * u8 * u8 * k216 - m14 * l11 * u11 * u11 * k231 - m14 * g * k62
+            - m14 * l8 * u8 * u8 * k216 - m14 * l11 * u11 * u11 * k231 - m14 * g * k46
             - m12 * l10 * u10 * u10 * k230 - m12 * l7 * u7 * u7 * k211
             - m12 * l8 * u8 * u8 * k216 - m14 * l2 * u2 * u2 * k169
             - m13 * l2 * u2 * u2 * k169 + m13 * l13 * u13 * u13 * k234
             - m14 * l5 * u5 * u5 * k197 - m13 * l5 * u5 * u5 * k197
-            - m12 * l4 * u4 * u4 * k188 - m13 * l9 * u9 * u9 * k226 - m12 * g * k62)
-            + (-(m12 * l5 * u5 * u5 * k197) - m12 * l9 * u9 * u9 * k226 - m13 * g * k62
+            - m12 * l4 * u4 * u4 * k188 - m13 * l9 * u9 * u9 * k226 - m12 * g * k46)
+            + (-(m12 * l5 * u5 * u5 * k197) - m12 * l9 * u9 * u9 * k226 - m13 * g * k46
                 - m14 * l4 * u4 * u4 * k188 - m12 * l2 * u2 * u2 * k169
                 - m13 * l3 * u3 * u3 * k180 - m12 * l1 * u1 * u1 * k157
                 - m13 * l6 * u6 * u6 * k203 - m14 * l6 * u6 * u6 * k203
@@ -1255,17 +1237,17 @@ pub fn linear_system(
             - m13 * l10 * u10 * u10 * k227 - m14 * l2 * u2 * u2 * k160
             - m14 * l8 * u8 * u8 * k218 - m13 * l4 * u4 * u4 * k184
             - m13 * l8 * u8 * u8 * k218 - m14 * l5 * u5 * u5 * k195
-            - m13 * l5 * u5 * u5 * k195 - m14 * l4 * u4 * u4 * k184 - m13 * g * k64
+            - m13 * l5 * u5 * u5 * k195 - m14 * l4 * u4 * u4 * k184 - m13 * g * k49
             - m14 * l7 * u7 * u7 * k209)
             + (-(m13 * l1 * u1 * u1 * k158) - m13 * l9 * u9 * u9 * k223
                 - m14 * l1 * u1 * u1 * k158 - m13 * l12 * u12 * u12 * k234
                 - m13 * l2 * u2 * u2 * k160 - m13 * l11 * u11 * u11 * k232
                 - m13 * l3 * u3 * u3 * k178 - m14 * l11 * u11 * u11 * k232
                 - m14 * l10 * u10 * u10 * k227 - m14 * l6 * u6 * u6 * k208
-                - m14 * g * k64));
+                - m14 * g * k49));
     rhs[14] = -(m14 * l14
         * (l11 * u11 * u11 * k233 + l10 * u10 * u10 * k229 + l4 * u4 * u4 * k191
-            + l9 * u9 * u9 * k225 + l5 * u5 * u5 * k199 + g * k66 + l8 * u8 * u8 * k221
+            + l9 * u9 * u9 * k225 + l5 * u5 * u5 * k199 + g * k53 + l8 * u8 * u8 * k221
             + l3 * u3 * u3 * k181 + l1 * u1 * u1 * k151 + l6 * u6 * u6 * k207
             + l2 * u2 * u2 * k170 + l7 * u7 * u7 * k215 + l12 * u12 * u12 * k235
             + l13 * u13 * u13 * k236));
@@ -1484,7 +1466,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 8150;
+pub const U_DOT_OPS: usize = 8136;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_15`: Planar 15-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 2595 adds, 7036 muls, 136 divs, 15 cos, 15 sin (9797 total)
+//   u_dot (incl. LDL^T solve): 2595 adds, 7036 muls, 136 divs, 15 sincos (9782 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -270,312 +270,297 @@ pub fn linear_system(
     let l15 = p[30];
     let g = p[31];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k23 = -(l8 * k21 * k22);
-    let k24 = ::libm::sin(q9);
-    let k25 = m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13 + m14 + m15;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14 + m15;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14 + m15;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = ::libm::sin(q15);
-    let k43 = -(m15 * l15 * k42);
-    let k44 = ::libm::cos(q2);
-    let k45 = ::libm::cos(q1);
-    let k46 = l1 * l2 * (k44 * k45 + k3 * k0) * k4;
-    let k47 = ::libm::cos(q3);
-    let k48 = l1 * l3 * (k6 * k0 + k47 * k45) * k7;
-    let k49 = ::libm::cos(q4);
-    let k50 = l1 * l4 * k9 * (k49 * k45 + k0 * k10);
-    let k51 = ::libm::cos(q5);
-    let k52 = l1 * l5 * k12 * (k51 * k45 + k0 * k13);
-    let k53 = ::libm::cos(q6);
-    let k54 = l1 * l6 * (k15 * k0 + k53 * k45) * k16;
-    let k55 = ::libm::cos(q7);
-    let k56 = l1 * l7 * k18 * (k19 * k0 + k55 * k45);
-    let k57 = ::libm::cos(q8);
-    let k58 = l1 * l8 * (k0 * k21 + k57 * k45) * k22;
-    let k59 = ::libm::cos(q9);
-    let k60 = l1 * l9 * (k0 * k24 + k59 * k45) * k25;
-    let k61 = ::libm::cos(q10);
-    let k62 = l1 * l10 * (k45 * k61 + k28 * k0) * k27;
-    let k63 = ::libm::cos(q11);
-    let k64 = l1 * l11 * (k30 * k0 + k63 * k45) * k31;
-    let k65 = ::libm::cos(q12);
-    let k66 = l1 * l12 * k33 * (k65 * k45 + k34 * k0);
-    let k67 = ::libm::cos(q13);
-    let k68 = l1 * l13 * k37 * (k67 * k45 + k36 * k0);
-    let k69 = ::libm::cos(q14);
-    let k70 = l1 * l14 * k39 * (k69 * k45 + k0 * k40);
-    let k71 = ::libm::cos(q15);
-    let k72 = m15 * l1 * l15 * (k42 * k0 + k71 * k45);
-    let k73 = l2 * l3 * (k47 * k44 + k3 * k6) * k7;
-    let k74 = l2 * l4 * k9 * (k3 * k10 + k44 * k49);
-    let k75 = l2 * l5 * (k44 * k51 + k3 * k13) * k12;
-    let k76 = l2 * l6 * (k44 * k53 + k15 * k3) * k16;
-    let k77 = l2 * l7 * k18 * (k44 * k55 + k19 * k3);
-    let k78 = l2 * l8 * (k3 * k21 + k44 * k57) * k22;
-    let k79 = l2 * l9 * (k59 * k44 + k3 * k24) * k25;
-    let k80 = l2 * l10 * (k44 * k61 + k3 * k28) * k27;
-    let k81 = l2 * l11 * (k30 * k3 + k44 * k63) * k31;
-    let k82 = l2 * l12 * k33 * (k3 * k34 + k44 * k65);
-    let k83 = l2 * l13 * (k36 * k3 + k44 * k67) * k37;
-    let k84 = l2 * l14 * (k3 * k40 + k44 * k69) * k39;
-    let k85 = m15 * l2 * l15 * (k44 * k71 + k3 * k42);
-    let k86 = l3 * l4 * k9 * (k47 * k49 + k6 * k10);
-    let k87 = l3 * l5 * k12 * (k6 * k13 + k47 * k51);
-    let k88 = l3 * l6 * k16 * (k15 * k6 + k47 * k53);
-    let k89 = l3 * l7 * k18 * (k19 * k6 + k47 * k55);
-    let k90 = l3 * l8 * (k6 * k21 + k47 * k57) * k22;
-    let k91 = l3 * l9 * k25 * (k6 * k24 + k59 * k47);
-    let k92 = l3 * l10 * (k6 * k28 + k47 * k61) * k27;
-    let k93 = l3 * l11 * (k30 * k6 + k47 * k63) * k31;
-    let k94 = l3 * l12 * k33 * (k6 * k34 + k47 * k65);
-    let k95 = l3 * l13 * (k36 * k6 + k47 * k67) * k37;
-    let k96 = l3 * l14 * k39 * (k6 * k40 + k47 * k69);
-    let k97 = m15 * l3 * l15 * (k47 * k71 + k6 * k42);
-    let k98 = l4 * l5 * (k51 * k49 + k10 * k13) * k12;
-    let k99 = l4 * l6 * k16 * (k15 * k10 + k53 * k49);
-    let k100 = l4 * l7 * k18 * (k55 * k49 + k19 * k10);
-    let k101 = l4 * l8 * (k57 * k49 + k10 * k21) * k22;
-    let k102 = l4 * l9 * (k24 * k10 + k59 * k49) * k25;
-    let k103 = l4 * l10 * k27 * (k28 * k10 + k49 * k61);
-    let k104 = l4 * l11 * (k30 * k10 + k49 * k63) * k31;
-    let k105 = l4 * l12 * k33 * (k65 * k49 + k34 * k10);
-    let k106 = l4 * l13 * (k36 * k10 + k67 * k49) * k37;
-    let k107 = l4 * l14 * (k49 * k69 + k10 * k40) * k39;
-    let k108 = m15 * l4 * l15 * (k42 * k10 + k49 * k71);
-    let k109 = l5 * l6 * k16 * (k15 * k13 + k51 * k53);
-    let k110 = l5 * l7 * k18 * (k55 * k51 + k19 * k13);
-    let k111 = l5 * l8 * (k57 * k51 + k13 * k21) * k22;
-    let k112 = l5 * l9 * (k24 * k13 + k59 * k51) * k25;
-    let k113 = l5 * l10 * k27 * (k51 * k61 + k28 * k13);
-    let k114 = l5 * l11 * (k30 * k13 + k51 * k63) * k31;
-    let k115 = l5 * l12 * k33 * (k34 * k13 + k51 * k65);
-    let k116 = l5 * l13 * (k51 * k67 + k36 * k13) * k37;
-    let k117 = l5 * l14 * (k13 * k40 + k51 * k69) * k39;
-    let k118 = m15 * l5 * l15 * (k42 * k13 + k51 * k71);
-    let k119 = l6 * l7 * k18 * (k15 * k19 + k55 * k53);
-    let k120 = l6 * l8 * (k57 * k53 + k15 * k21) * k22;
-    let k121 = l6 * l9 * k25 * (k59 * k53 + k15 * k24);
-    let k122 = l6 * l10 * k27 * (k53 * k61 + k15 * k28);
-    let k123 = l6 * l11 * (k53 * k63 + k15 * k30) * k31;
-    let k124 = l6 * l12 * k33 * (k65 * k53 + k15 * k34);
-    let k125 = l6 * l13 * (k67 * k53 + k15 * k36) * k37;
-    let k126 = l6 * l14 * (k53 * k69 + k15 * k40) * k39;
-    let k127 = m15 * l6 * l15 * (k15 * k42 + k53 * k71);
-    let k128 = l7 * l8 * (k57 * k55 + k19 * k21) * k22;
-    let k129 = l7 * l9 * k25 * (k19 * k24 + k59 * k55);
-    let k130 = l7 * l10 * k27 * (k19 * k28 + k55 * k61);
-    let k131 = l7 * l11 * (k30 * k19 + k55 * k63) * k31;
-    let k132 = l7 * l12 * k33 * (k19 * k34 + k55 * k65);
-    let k133 = l7 * l13 * (k19 * k36 + k55 * k67) * k37;
-    let k134 = l7 * l14 * (k55 * k69 + k19 * k40) * k39;
-    let k135 = m15 * l7 * l15 * (k55 * k71 + k19 * k42);
-    let k136 = l8 * l9 * (k59 * k57 + k24 * k21) * k25;
-    let k137 = l8 * l10 * k27 * (k57 * k61 + k28 * k21);
-    let k138 = l8 * l11 * (k30 * k21 + k57 * k63) * k31;
-    let k139 = l8 * l12 * k33 * (k34 * k21 + k57 * k65);
-    let k140 = l8 * l13 * (k36 * k21 + k57 * k67) * k37;
-    let k141 = l8 * l14 * k39 * (k57 * k69 + k21 * k40);
-    let k142 = m15 * l8 * l15 * (k57 * k71 + k42 * k21);
-    let k143 = l9 * l10 * (k28 * k24 + k59 * k61) * k27;
-    let k144 = l9 * l11 * (k59 * k63 + k30 * k24) * k31;
-    let k145 = l9 * l12 * k33 * (k34 * k24 + k59 * k65);
-    let k146 = l9 * l13 * (k59 * k67 + k36 * k24) * k37;
-    let k147 = l9 * l14 * (k59 * k69 + k24 * k40) * k39;
-    let k148 = m15 * l9 * l15 * (k59 * k71 + k42 * k24);
-    let k149 = l10 * l11 * (k30 * k28 + k63 * k61) * k31;
-    let k150 = l10 * l12 * k33 * (k34 * k28 + k65 * k61);
-    let k151 = l10 * l13 * k37 * (k67 * k61 + k36 * k28);
-    let k152 = l10 * l14 * (k28 * k40 + k69 * k61) * k39;
-    let k153 = m15 * l10 * l15 * (k71 * k61 + k42 * k28);
-    let k154 = l11 * l12 * k33 * (k65 * k63 + k30 * k34);
-    let k155 = l11 * l13 * k37 * (k30 * k36 + k67 * k63);
-    let k156 = l11 * l14 * (k69 * k63 + k30 * k40) * k39;
-    let k157 = m15 * l11 * l15 * (k63 * k71 + k30 * k42);
-    let k158 = l12 * l13 * (k36 * k34 + k67 * k65) * k37;
-    let k159 = l12 * l14 * k39 * (k34 * k40 + k65 * k69);
-    let k160 = m15 * l12 * l15 * (k65 * k71 + k34 * k42);
-    let k161 = l13 * l14 * (k36 * k40 + k67 * k69) * k39;
-    let k162 = m15 * l13 * l15 * (k36 * k42 + k67 * k71);
-    let k163 = m15 * l14 * l15 * (k42 * k40 + k69 * k71);
-    let k164 = -(k0 * k63) + k30 * k45;
-    let k165 = k3 * k45 - k44 * k0;
-    let k166 = -(k57 * k0) + k21 * k45;
-    let k167 = -(k51 * k0) + k13 * k45;
-    let k168 = -(k47 * k0) + k6 * k45;
-    let k169 = k45 * k40 - k69 * k0;
-    let k170 = k28 * k45 - k0 * k61;
-    let k171 = k10 * k45 - k49 * k0;
-    let k172 = -(k55 * k0) + k19 * k45;
-    let k173 = -(k53 * k0) + k15 * k45;
-    let k174 = k24 * k45 - k59 * k0;
-    let k175 = k34 * k45 - k65 * k0;
-    let k176 = k36 * k45 - k67 * k0;
-    let k177 = -(k0 * k71) + k42 * k45;
-    let k178 = -(k3 * k61) + k44 * k28;
-    let k179 = -(k3 * k67) + k44 * k36;
-    let k180 = -(k3 * k53) + k44 * k15;
-    let k181 = k44 * k19 - k55 * k3;
-    let k182 = -(k3 * k51) + k44 * k13;
-    let k183 = -(k47 * k3) + k44 * k6;
-    let k184 = k44 * k24 - k59 * k3;
-    let k185 = -(k3 * k63) + k44 * k30;
-    let k186 = -(k57 * k3) + k44 * k21;
-    let k187 = k44 * k10 - k3 * k49;
-    let k188 = -(k3 * k65) + k44 * k34;
-    let k189 = k44 * k40 - k3 * k69;
-    let k190 = k44 * k42 - k3 * k71;
-    let k191 = k47 * k30 - k6 * k63;
-    let k192 = k47 * k10 - k6 * k49;
-    let k193 = k47 * k21 - k57 * k6;
-    let k194 = k47 * k13 - k51 * k6;
-    let k195 = -(k67 * k6) + k47 * k36;
-    let k196 = k47 * k19 - k55 * k6;
-    let k197 = -(k6 * k61) + k47 * k28;
-    let k198 = k47 * k15 - k6 * k53;
-    let k199 = k47 * k24 - k59 * k6;
-    let k200 = -(k6 * k65) + k47 * k34;
-    let k201 = k47 * k40 - k6 * k69;
-    let k202 = -(k6 * k71) + k47 * k42;
-    let k203 = k36 * k49 - k67 * k10;
-    let k204 = k42 * k49 - k10 * k71;
-    let k205 = k49 * k21 - k57 * k10;
-    let k206 = -(k55 * k10) + k19 * k49;
-    let k207 = -(k51 * k10) + k49 * k13;
-    let k208 = -(k10 * k63) + k30 * k49;
-    let k209 = k15 * k49 - k53 * k10;
-    let k210 = k49 * k24 - k59 * k10;
-    let k211 = -(k65 * k10) + k34 * k49;
-    let k212 = -(k10 * k61) + k49 * k28;
-    let k213 = k49 * k40 - k69 * k10;
-    let k214 = -(k57 * k13) + k51 * k21;
-    let k215 = -(k53 * k13) + k15 * k51;
-    let k216 = k51 * k28 - k13 * k61;
-    let k217 = -(k67 * k13) + k36 * k51;
-    let k218 = k51 * k24 - k59 * k13;
-    let k219 = k51 * k34 - k65 * k13;
-    let k220 = -(k69 * k13) + k51 * k40;
-    let k221 = -(k55 * k13) + k19 * k51;
-    let k222 = -(k63 * k13) + k30 * k51;
-    let k223 = k51 * k42 - k71 * k13;
-    let k224 = -(k59 * k15) + k53 * k24;
-    let k225 = k53 * k21 - k57 * k15;
-    let k226 = k53 * k34 - k15 * k65;
-    let k227 = -(k15 * k63) + k30 * k53;
-    let k228 = k53 * k40 - k15 * k69;
-    let k229 = -(k15 * k61) + k53 * k28;
-    let k230 = -(k15 * k55) + k19 * k53;
-    let k231 = -(k15 * k71) + k53 * k42;
-    let k232 = -(k15 * k67) + k36 * k53;
-    let k233 = k55 * k21 - k57 * k19;
-    let k234 = k36 * k55 - k19 * k67;
-    let k235 = -(k59 * k19) + k55 * k24;
-    let k236 = -(k19 * k65) + k55 * k34;
-    let k237 = k55 * k42 - k19 * k71;
-    let k238 = -(k19 * k61) + k55 * k28;
-    let k239 = k30 * k55 - k19 * k63;
-    let k240 = -(k19 * k69) + k55 * k40;
-    let k241 = -(k65 * k21) + k57 * k34;
-    let k242 = -(k63 * k21) + k57 * k30;
-    let k243 = -(k67 * k21) + k57 * k36;
-    let k244 = -(k69 * k21) + k57 * k40;
-    let k245 = -(k59 * k21) + k57 * k24;
-    let k246 = k57 * k28 - k21 * k61;
-    let k247 = k57 * k42 - k71 * k21;
-    let k248 = -(k24 * k61) + k59 * k28;
-    let k249 = -(k24 * k63) + k59 * k30;
-    let k250 = -(k67 * k24) + k59 * k36;
-    let k251 = -(k24 * k71) + k59 * k42;
-    let k252 = k59 * k40 - k69 * k24;
-    let k253 = k59 * k34 - k65 * k24;
-    let k254 = -(k28 * k63) + k30 * k61;
-    let k255 = -(k67 * k28) + k36 * k61;
-    let k256 = k40 * k61 - k69 * k28;
-    let k257 = -(k28 * k71) + k42 * k61;
-    let k258 = -(k65 * k28) + k34 * k61;
-    let k259 = k34 * k63 - k30 * k65;
-    let k260 = k36 * k63 - k30 * k67;
-    let k261 = k63 * k40 - k30 * k69;
-    let k262 = k42 * k63 - k30 * k71;
-    let k263 = k65 * k42 - k34 * k71;
-    let k264 = -(k67 * k34) + k36 * k65;
-    let k265 = k65 * k40 - k34 * k69;
-    let k266 = k67 * k40 - k36 * k69;
-    let k267 = k67 * k42 - k36 * k71;
-    let k268 = -(k71 * k40) + k42 * k69;
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k23 = -(l6 * k20 * k22);
+    let k24 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let (k25, k26) = ::libm::sincos(q7);
+    let k27 = -(l7 * k24 * k25);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k31 = -(l8 * k28 * k30);
+    let (k32, k33) = ::libm::sincos(q9);
+    let k34 = m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k35 = -(l9 * k32 * k34);
+    let k36 = m10 + m11 + m12 + m13 + m14 + m15;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13 + m14 + m15;
+    let k43 = -(l11 * k40 * k42);
+    let k44 = m12 + m13 + m14 + m15;
+    let (k45, k46) = ::libm::sincos(q12);
+    let k47 = -(l12 * k44 * k45);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14 + m15;
+    let k51 = -(l13 * k48 * k50);
+    let k52 = m14 + m15;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let (k56, k57) = ::libm::sincos(q15);
+    let k58 = -(m15 * l15 * k56);
+    let k59 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k60 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k61 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k62 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k63 = l1 * l6 * (k20 * k0 + k21 * k1) * k22;
+    let k64 = l1 * l7 * k24 * (k25 * k0 + k26 * k1);
+    let k65 = l1 * l8 * (k0 * k28 + k29 * k1) * k30;
+    let k66 = l1 * l9 * (k0 * k32 + k33 * k1) * k34;
+    let k67 = l1 * l10 * (k1 * k38 + k37 * k0) * k36;
+    let k68 = l1 * l11 * (k40 * k0 + k41 * k1) * k42;
+    let k69 = l1 * l12 * k44 * (k46 * k1 + k45 * k0);
+    let k70 = l1 * l13 * k50 * (k49 * k1 + k48 * k0);
+    let k71 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
+    let k72 = m15 * l1 * l15 * (k56 * k0 + k57 * k1);
+    let k73 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k74 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k75 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k76 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k77 = l2 * l7 * k24 * (k5 * k26 + k25 * k4);
+    let k78 = l2 * l8 * (k4 * k28 + k5 * k29) * k30;
+    let k79 = l2 * l9 * (k33 * k5 + k4 * k32) * k34;
+    let k80 = l2 * l10 * (k5 * k38 + k4 * k37) * k36;
+    let k81 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k82 = l2 * l12 * k44 * (k4 * k45 + k5 * k46);
+    let k83 = l2 * l13 * (k48 * k4 + k5 * k49) * k50;
+    let k84 = l2 * l14 * (k4 * k53 + k5 * k54) * k52;
+    let k85 = m15 * l2 * l15 * (k5 * k57 + k4 * k56);
+    let k86 = l3 * l4 * k12 * (k9 * k14 + k8 * k13);
+    let k87 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k88 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k89 = l3 * l7 * k24 * (k25 * k8 + k9 * k26);
+    let k90 = l3 * l8 * (k8 * k28 + k9 * k29) * k30;
+    let k91 = l3 * l9 * k34 * (k8 * k32 + k33 * k9);
+    let k92 = l3 * l10 * (k8 * k37 + k9 * k38) * k36;
+    let k93 = l3 * l11 * (k40 * k8 + k9 * k41) * k42;
+    let k94 = l3 * l12 * k44 * (k8 * k45 + k9 * k46);
+    let k95 = l3 * l13 * (k48 * k8 + k9 * k49) * k50;
+    let k96 = l3 * l14 * k52 * (k8 * k53 + k9 * k54);
+    let k97 = m15 * l3 * l15 * (k9 * k57 + k8 * k56);
+    let k98 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k99 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k100 = l4 * l7 * k24 * (k26 * k14 + k25 * k13);
+    let k101 = l4 * l8 * (k29 * k14 + k13 * k28) * k30;
+    let k102 = l4 * l9 * (k32 * k13 + k33 * k14) * k34;
+    let k103 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
+    let k104 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k105 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
+    let k106 = l4 * l13 * (k48 * k13 + k49 * k14) * k50;
+    let k107 = l4 * l14 * (k14 * k54 + k13 * k53) * k52;
+    let k108 = m15 * l4 * l15 * (k56 * k13 + k14 * k57);
+    let k109 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k110 = l5 * l7 * k24 * (k26 * k18 + k25 * k17);
+    let k111 = l5 * l8 * (k29 * k18 + k17 * k28) * k30;
+    let k112 = l5 * l9 * (k32 * k17 + k33 * k18) * k34;
+    let k113 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k114 = l5 * l11 * (k40 * k17 + k18 * k41) * k42;
+    let k115 = l5 * l12 * k44 * (k45 * k17 + k18 * k46);
+    let k116 = l5 * l13 * (k18 * k49 + k48 * k17) * k50;
+    let k117 = l5 * l14 * (k17 * k53 + k18 * k54) * k52;
+    let k118 = m15 * l5 * l15 * (k56 * k17 + k18 * k57);
+    let k119 = l6 * l7 * k24 * (k20 * k25 + k26 * k21);
+    let k120 = l6 * l8 * (k29 * k21 + k20 * k28) * k30;
+    let k121 = l6 * l9 * k34 * (k33 * k21 + k20 * k32);
+    let k122 = l6 * l10 * k36 * (k21 * k38 + k20 * k37);
+    let k123 = l6 * l11 * (k21 * k41 + k20 * k40) * k42;
+    let k124 = l6 * l12 * k44 * (k46 * k21 + k20 * k45);
+    let k125 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k126 = l6 * l14 * (k21 * k54 + k20 * k53) * k52;
+    let k127 = m15 * l6 * l15 * (k20 * k56 + k21 * k57);
+    let k128 = l7 * l8 * (k29 * k26 + k25 * k28) * k30;
+    let k129 = l7 * l9 * k34 * (k25 * k32 + k33 * k26);
+    let k130 = l7 * l10 * k36 * (k25 * k37 + k26 * k38);
+    let k131 = l7 * l11 * (k40 * k25 + k26 * k41) * k42;
+    let k132 = l7 * l12 * k44 * (k25 * k45 + k26 * k46);
+    let k133 = l7 * l13 * (k25 * k48 + k26 * k49) * k50;
+    let k134 = l7 * l14 * (k26 * k54 + k25 * k53) * k52;
+    let k135 = m15 * l7 * l15 * (k26 * k57 + k25 * k56);
+    let k136 = l8 * l9 * (k33 * k29 + k32 * k28) * k34;
+    let k137 = l8 * l10 * k36 * (k29 * k38 + k37 * k28);
+    let k138 = l8 * l11 * (k40 * k28 + k29 * k41) * k42;
+    let k139 = l8 * l12 * k44 * (k45 * k28 + k29 * k46);
+    let k140 = l8 * l13 * (k48 * k28 + k29 * k49) * k50;
+    let k141 = l8 * l14 * k52 * (k29 * k54 + k28 * k53);
+    let k142 = m15 * l8 * l15 * (k29 * k57 + k56 * k28);
+    let k143 = l9 * l10 * (k37 * k32 + k33 * k38) * k36;
+    let k144 = l9 * l11 * (k33 * k41 + k40 * k32) * k42;
+    let k145 = l9 * l12 * k44 * (k45 * k32 + k33 * k46);
+    let k146 = l9 * l13 * (k33 * k49 + k48 * k32) * k50;
+    let k147 = l9 * l14 * (k33 * k54 + k32 * k53) * k52;
+    let k148 = m15 * l9 * l15 * (k33 * k57 + k56 * k32);
+    let k149 = l10 * l11 * (k40 * k37 + k41 * k38) * k42;
+    let k150 = l10 * l12 * k44 * (k45 * k37 + k46 * k38);
+    let k151 = l10 * l13 * k50 * (k49 * k38 + k48 * k37);
+    let k152 = l10 * l14 * (k37 * k53 + k54 * k38) * k52;
+    let k153 = m15 * l10 * l15 * (k57 * k38 + k56 * k37);
+    let k154 = l11 * l12 * k44 * (k46 * k41 + k40 * k45);
+    let k155 = l11 * l13 * k50 * (k40 * k48 + k49 * k41);
+    let k156 = l11 * l14 * (k54 * k41 + k40 * k53) * k52;
+    let k157 = m15 * l11 * l15 * (k41 * k57 + k40 * k56);
+    let k158 = l12 * l13 * (k48 * k45 + k49 * k46) * k50;
+    let k159 = l12 * l14 * k52 * (k45 * k53 + k46 * k54);
+    let k160 = m15 * l12 * l15 * (k46 * k57 + k45 * k56);
+    let k161 = l13 * l14 * (k48 * k53 + k49 * k54) * k52;
+    let k162 = m15 * l13 * l15 * (k48 * k56 + k49 * k57);
+    let k163 = m15 * l14 * l15 * (k56 * k53 + k54 * k57);
+    let k164 = -(k0 * k41) + k40 * k1;
+    let k165 = k4 * k1 - k5 * k0;
+    let k166 = -(k29 * k0) + k28 * k1;
+    let k167 = -(k18 * k0) + k17 * k1;
+    let k168 = -(k9 * k0) + k8 * k1;
+    let k169 = k1 * k53 - k54 * k0;
+    let k170 = k37 * k1 - k0 * k38;
+    let k171 = k13 * k1 - k14 * k0;
+    let k172 = -(k26 * k0) + k25 * k1;
+    let k173 = -(k21 * k0) + k20 * k1;
+    let k174 = k32 * k1 - k33 * k0;
+    let k175 = k45 * k1 - k46 * k0;
+    let k176 = k48 * k1 - k49 * k0;
+    let k177 = -(k0 * k57) + k56 * k1;
+    let k178 = -(k4 * k38) + k5 * k37;
+    let k179 = -(k4 * k49) + k5 * k48;
+    let k180 = -(k4 * k21) + k5 * k20;
+    let k181 = k5 * k25 - k26 * k4;
+    let k182 = -(k4 * k18) + k5 * k17;
+    let k183 = -(k9 * k4) + k5 * k8;
+    let k184 = k5 * k32 - k33 * k4;
+    let k185 = -(k4 * k41) + k5 * k40;
+    let k186 = -(k29 * k4) + k5 * k28;
+    let k187 = k5 * k13 - k4 * k14;
+    let k188 = -(k4 * k46) + k5 * k45;
+    let k189 = k5 * k53 - k4 * k54;
+    let k190 = k5 * k56 - k4 * k57;
+    let k191 = k9 * k40 - k8 * k41;
+    let k192 = k9 * k13 - k8 * k14;
+    let k193 = k9 * k28 - k29 * k8;
+    let k194 = k9 * k17 - k18 * k8;
+    let k195 = -(k49 * k8) + k9 * k48;
+    let k196 = k9 * k25 - k26 * k8;
+    let k197 = -(k8 * k38) + k9 * k37;
+    let k198 = k9 * k20 - k8 * k21;
+    let k199 = k9 * k32 - k33 * k8;
+    let k200 = -(k8 * k46) + k9 * k45;
+    let k201 = k9 * k53 - k8 * k54;
+    let k202 = -(k8 * k57) + k9 * k56;
+    let k203 = k48 * k14 - k49 * k13;
+    let k204 = k56 * k14 - k13 * k57;
+    let k205 = k14 * k28 - k29 * k13;
+    let k206 = -(k26 * k13) + k25 * k14;
+    let k207 = -(k18 * k13) + k14 * k17;
+    let k208 = -(k13 * k41) + k40 * k14;
+    let k209 = k20 * k14 - k21 * k13;
+    let k210 = k14 * k32 - k33 * k13;
+    let k211 = -(k46 * k13) + k45 * k14;
+    let k212 = -(k13 * k38) + k14 * k37;
+    let k213 = k14 * k53 - k54 * k13;
+    let k214 = -(k29 * k17) + k18 * k28;
+    let k215 = -(k21 * k17) + k20 * k18;
+    let k216 = k18 * k37 - k17 * k38;
+    let k217 = -(k49 * k17) + k48 * k18;
+    let k218 = k18 * k32 - k33 * k17;
+    let k219 = k18 * k45 - k46 * k17;
+    let k220 = -(k54 * k17) + k18 * k53;
+    let k221 = -(k26 * k17) + k25 * k18;
+    let k222 = -(k41 * k17) + k40 * k18;
+    let k223 = k18 * k56 - k57 * k17;
+    let k224 = -(k33 * k20) + k21 * k32;
+    let k225 = k21 * k28 - k29 * k20;
+    let k226 = k21 * k45 - k20 * k46;
+    let k227 = -(k20 * k41) + k40 * k21;
+    let k228 = k21 * k53 - k20 * k54;
+    let k229 = -(k20 * k38) + k21 * k37;
+    let k230 = -(k20 * k26) + k25 * k21;
+    let k231 = -(k20 * k57) + k21 * k56;
+    let k232 = -(k20 * k49) + k48 * k21;
+    let k233 = k26 * k28 - k29 * k25;
+    let k234 = k48 * k26 - k25 * k49;
+    let k235 = -(k33 * k25) + k26 * k32;
+    let k236 = -(k25 * k46) + k26 * k45;
+    let k237 = k26 * k56 - k25 * k57;
+    let k238 = -(k25 * k38) + k26 * k37;
+    let k239 = k40 * k26 - k25 * k41;
+    let k240 = -(k25 * k54) + k26 * k53;
+    let k241 = -(k46 * k28) + k29 * k45;
+    let k242 = -(k41 * k28) + k29 * k40;
+    let k243 = -(k49 * k28) + k29 * k48;
+    let k244 = -(k54 * k28) + k29 * k53;
+    let k245 = -(k33 * k28) + k29 * k32;
+    let k246 = k29 * k37 - k28 * k38;
+    let k247 = k29 * k56 - k57 * k28;
+    let k248 = -(k32 * k38) + k33 * k37;
+    let k249 = -(k32 * k41) + k33 * k40;
+    let k250 = -(k49 * k32) + k33 * k48;
+    let k251 = -(k32 * k57) + k33 * k56;
+    let k252 = k33 * k53 - k54 * k32;
+    let k253 = k33 * k45 - k46 * k32;
+    let k254 = -(k37 * k41) + k40 * k38;
+    let k255 = -(k49 * k37) + k48 * k38;
+    let k256 = k53 * k38 - k54 * k37;
+    let k257 = -(k37 * k57) + k56 * k38;
+    let k258 = -(k46 * k37) + k45 * k38;
+    let k259 = k45 * k41 - k40 * k46;
+    let k260 = k48 * k41 - k40 * k49;
+    let k261 = k41 * k53 - k40 * k54;
+    let k262 = k56 * k41 - k40 * k57;
+    let k263 = k46 * k56 - k45 * k57;
+    let k264 = -(k49 * k45) + k48 * k46;
+    let k265 = k46 * k53 - k45 * k54;
+    let k266 = k49 * k53 - k48 * k54;
+    let k267 = k49 * k56 - k48 * k57;
+    let k268 = -(k57 * k53) + k56 * k54;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k43;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k46;
-    t_matrix[1][3] = k48;
-    t_matrix[1][4] = k50;
-    t_matrix[1][5] = k52;
-    t_matrix[1][6] = k54;
-    t_matrix[1][7] = k56;
-    t_matrix[1][8] = k58;
-    t_matrix[1][9] = k60;
-    t_matrix[1][10] = k62;
-    t_matrix[1][11] = k64;
-    t_matrix[1][12] = k66;
-    t_matrix[1][13] = k68;
-    t_matrix[1][14] = k70;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k58;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k59;
+    t_matrix[1][3] = k60;
+    t_matrix[1][4] = k61;
+    t_matrix[1][5] = k62;
+    t_matrix[1][6] = k63;
+    t_matrix[1][7] = k64;
+    t_matrix[1][8] = k65;
+    t_matrix[1][9] = k66;
+    t_matrix[1][10] = k67;
+    t_matrix[1][11] = k68;
+    t_matrix[1][12] = k69;
+    t_matrix[1][13] = k70;
+    t_matrix[1][14] = k71;
     t_matrix[1][15] = k72;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k46;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k59;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k73;
     t_matrix[2][4] = k74;
     t_matrix[2][5] = k75;
@@ -589,10 +574,10 @@ pub fn linear_system(
     t_matrix[2][13] = k83;
     t_matrix[2][14] = k84;
     t_matrix[2][15] = k85;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k48;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k60;
     t_matrix[3][2] = k73;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k86;
     t_matrix[3][5] = k87;
     t_matrix[3][6] = k88;
@@ -605,11 +590,11 @@ pub fn linear_system(
     t_matrix[3][13] = k95;
     t_matrix[3][14] = k96;
     t_matrix[3][15] = k97;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k50;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k61;
     t_matrix[4][2] = k74;
     t_matrix[4][3] = k86;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k98;
     t_matrix[4][6] = k99;
     t_matrix[4][7] = k100;
@@ -621,12 +606,12 @@ pub fn linear_system(
     t_matrix[4][13] = k106;
     t_matrix[4][14] = k107;
     t_matrix[4][15] = k108;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k52;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k62;
     t_matrix[5][2] = k75;
     t_matrix[5][3] = k87;
     t_matrix[5][4] = k98;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k109;
     t_matrix[5][7] = k110;
     t_matrix[5][8] = k111;
@@ -637,13 +622,13 @@ pub fn linear_system(
     t_matrix[5][13] = k116;
     t_matrix[5][14] = k117;
     t_matrix[5][15] = k118;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k54;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k63;
     t_matrix[6][2] = k76;
     t_matrix[6][3] = k88;
     t_matrix[6][4] = k99;
     t_matrix[6][5] = k109;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k119;
     t_matrix[6][8] = k120;
     t_matrix[6][9] = k121;
@@ -653,14 +638,14 @@ pub fn linear_system(
     t_matrix[6][13] = k125;
     t_matrix[6][14] = k126;
     t_matrix[6][15] = k127;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k56;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k64;
     t_matrix[7][2] = k77;
     t_matrix[7][3] = k89;
     t_matrix[7][4] = k100;
     t_matrix[7][5] = k110;
     t_matrix[7][6] = k119;
-    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][7] = l7 * l7 * k24;
     t_matrix[7][8] = k128;
     t_matrix[7][9] = k129;
     t_matrix[7][10] = k130;
@@ -669,15 +654,15 @@ pub fn linear_system(
     t_matrix[7][13] = k133;
     t_matrix[7][14] = k134;
     t_matrix[7][15] = k135;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k58;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k65;
     t_matrix[8][2] = k78;
     t_matrix[8][3] = k90;
     t_matrix[8][4] = k101;
     t_matrix[8][5] = k111;
     t_matrix[8][6] = k120;
     t_matrix[8][7] = k128;
-    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][8] = l8 * l8 * k30;
     t_matrix[8][9] = k136;
     t_matrix[8][10] = k137;
     t_matrix[8][11] = k138;
@@ -685,8 +670,8 @@ pub fn linear_system(
     t_matrix[8][13] = k140;
     t_matrix[8][14] = k141;
     t_matrix[8][15] = k142;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k60;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k66;
     t_matrix[9][2] = k79;
     t_matrix[9][3] = k91;
     t_matrix[9][4] = k102;
@@ -694,15 +679,15 @@ pub fn linear_system(
     t_matrix[9][6] = k121;
     t_matrix[9][7] = k129;
     t_matrix[9][8] = k136;
-    t_matrix[9][9] = l9 * l9 * k25;
+    t_matrix[9][9] = l9 * l9 * k34;
     t_matrix[9][10] = k143;
     t_matrix[9][11] = k144;
     t_matrix[9][12] = k145;
     t_matrix[9][13] = k146;
     t_matrix[9][14] = k147;
     t_matrix[9][15] = k148;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k62;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k67;
     t_matrix[10][2] = k80;
     t_matrix[10][3] = k92;
     t_matrix[10][4] = k103;
@@ -711,14 +696,14 @@ pub fn linear_system(
     t_matrix[10][7] = k130;
     t_matrix[10][8] = k137;
     t_matrix[10][9] = k143;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k149;
     t_matrix[10][12] = k150;
     t_matrix[10][13] = k151;
     t_matrix[10][14] = k152;
     t_matrix[10][15] = k153;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k64;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k68;
     t_matrix[11][2] = k81;
     t_matrix[11][3] = k93;
     t_matrix[11][4] = k104;
@@ -728,13 +713,13 @@ pub fn linear_system(
     t_matrix[11][8] = k138;
     t_matrix[11][9] = k144;
     t_matrix[11][10] = k149;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k154;
     t_matrix[11][13] = k155;
     t_matrix[11][14] = k156;
     t_matrix[11][15] = k157;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k66;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k69;
     t_matrix[12][2] = k82;
     t_matrix[12][3] = k94;
     t_matrix[12][4] = k105;
@@ -745,12 +730,12 @@ pub fn linear_system(
     t_matrix[12][9] = k145;
     t_matrix[12][10] = k150;
     t_matrix[12][11] = k154;
-    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][12] = l12 * l12 * k44;
     t_matrix[12][13] = k158;
     t_matrix[12][14] = k159;
     t_matrix[12][15] = k160;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k68;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k70;
     t_matrix[13][2] = k83;
     t_matrix[13][3] = k95;
     t_matrix[13][4] = k106;
@@ -762,11 +747,11 @@ pub fn linear_system(
     t_matrix[13][10] = k151;
     t_matrix[13][11] = k155;
     t_matrix[13][12] = k158;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k161;
     t_matrix[13][15] = k162;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k70;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k71;
     t_matrix[14][2] = k84;
     t_matrix[14][3] = k96;
     t_matrix[14][4] = k107;
@@ -779,9 +764,9 @@ pub fn linear_system(
     t_matrix[14][11] = k156;
     t_matrix[14][12] = k159;
     t_matrix[14][13] = k161;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k163;
-    t_matrix[15][0] = k43;
+    t_matrix[15][0] = k58;
     t_matrix[15][1] = k72;
     t_matrix[15][2] = k85;
     t_matrix[15][3] = k97;
@@ -797,64 +782,59 @@ pub fn linear_system(
     t_matrix[15][13] = k162;
     t_matrix[15][14] = k163;
     t_matrix[15][15] = m15 * l15 * l15;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k49 + m14 * l9 * u9 * u9 * k59
-        + m11 * l1 * u1 * u1 * k45 + m11 * l3 * u3 * u3 * k47 + m12 * l2 * u2 * u2 * k44
-        + m3 * l3 * u3 * u3 * k47 + m2 * l1 * u1 * u1 * k45 + m6 * l3 * u3 * u3 * k47
-        + m14 * l13 * u13 * u13 * k67 + m1 * l1 * u1 * u1 * k45 + m5 * l1 * u1 * u1 * k45
-        + m12 * l8 * u8 * u8 * k57 + m10 * l1 * u1 * u1 * k45
-        + m12 * l11 * u11 * u11 * k63 + m13 * l6 * u6 * u6 * k53)
-        + (m15 * l6 * u6 * u6 * k53 + m6 * l2 * u2 * u2 * k44 + m5 * l4 * u4 * u4 * k49
-            + m7 * l3 * u3 * u3 * k47 + m10 * l6 * u6 * u6 * k53
-            + m3 * l1 * u1 * u1 * k45 + m11 * l5 * u5 * u5 * k51
-            + m15 * l5 * u5 * u5 * k51 + m10 * l9 * u9 * u9 * k59
-            + m15 * l11 * u11 * u11 * k63 + m8 * l6 * u6 * u6 * k53
-            + m9 * l4 * u4 * u4 * k49 + m14 * l1 * u1 * u1 * k45
-            + m14 * l14 * u14 * u14 * k69 + m8 * l5 * u5 * u5 * k51
-            + m9 * l8 * u8 * u8 * k57)
-        + (m12 * l12 * u12 * u12 * k65 + m14 * l2 * u2 * u2 * k44
-            + m8 * l2 * u2 * u2 * k44 + m15 * l1 * u1 * u1 * k45
-            + m14 * l10 * u10 * u10 * k61 + m15 * l9 * u9 * u9 * k59
-            + m10 * l2 * u2 * u2 * k44 + m15 * l15 * u15 * u15 * k71
-            + m8 * l3 * u3 * u3 * k47 + m5 * l2 * u2 * u2 * k44 + m8 * l1 * u1 * u1 * k45
-            + m7 * l7 * u7 * u7 * k55 + m7 * l5 * u5 * u5 * k51 + m7 * l1 * u1 * u1 * k45
-            + m11 * l10 * u10 * u10 * k61 + m14 * l5 * u5 * u5 * k51)
-        + (m13 * l7 * u7 * u7 * k55 + m15 * l10 * u10 * u10 * k61
-            + m4 * l3 * u3 * u3 * k47 + m4 * l1 * u1 * u1 * k45
-            + m12 * l5 * u5 * u5 * k51 + m12 * l7 * u7 * u7 * k55
-            + m15 * l13 * u13 * u13 * k67 + m8 * l7 * u7 * u7 * k55
-            + m13 * l11 * u11 * u11 * k63 + m15 * l3 * u3 * u3 * k47
-            + m7 * l4 * u4 * u4 * k49 + m7 * l6 * u6 * u6 * k53
-            + m15 * l2 * u2 * u2 * k44 + m14 * l6 * u6 * u6 * k53
-            + m6 * l4 * u4 * u4 * k49 + m11 * l8 * u8 * u8 * k57)
-        + (m4 * l2 * u2 * u2 * k44 + m5 * l5 * u5 * u5 * k51 + m12 * l1 * u1 * u1 * k45
-            + m14 * l3 * u3 * u3 * k47 + m15 * l8 * u8 * u8 * k57
-            + m10 * l5 * u5 * u5 * k51 + m10 * l7 * u7 * u7 * k55
-            + m2 * l2 * u2 * u2 * k44 + m6 * l5 * u5 * u5 * k51
-            + m14 * l4 * u4 * u4 * k49 + m14 * l8 * u8 * u8 * k57
-            + m13 * l13 * u13 * u13 * k67 + m13 * l9 * u9 * u9 * k59
-            + m11 * l6 * u6 * u6 * k53 + m10 * l4 * u4 * u4 * k49
-            + m11 * l9 * u9 * u9 * k59)
-        + (m13 * l1 * u1 * u1 * k45 + m9 * l6 * u6 * u6 * k53 + m9 * l5 * u5 * u5 * k51
-            + m13 * l3 * u3 * u3 * k47 + m9 * l2 * u2 * u2 * k44
-            + m6 * l6 * u6 * u6 * k53 + m15 * l12 * u12 * u12 * k65
-            + m13 * l8 * u8 * u8 * k57 + m11 * l2 * u2 * u2 * k44
-            + m12 * l6 * u6 * u6 * k53 + m13 * l5 * u5 * u5 * k51
-            + m9 * l3 * u3 * u3 * k47 + m11 * l7 * u7 * u7 * k55
-            + m8 * l4 * u4 * u4 * k49 + m8 * l8 * u8 * u8 * k57
-            + m9 * l1 * u1 * u1 * k45)
-        + (m11 * l4 * u4 * u4 * k49 + m12 * l4 * u4 * u4 * k49
-            + m12 * l10 * u10 * u10 * k61 + m14 * l12 * u12 * u12 * k65
-            + m6 * l1 * u1 * u1 * k45 + m14 * l7 * u7 * u7 * k55
-            + m3 * l2 * u2 * u2 * k44 + m9 * l9 * u9 * u9 * k59
-            + m13 * l10 * u10 * u10 * k61 + m10 * l8 * u8 * u8 * k57
-            + m10 * l3 * u3 * u3 * k47 + m13 * l12 * u12 * u12 * k65
-            + m12 * l9 * u9 * u9 * k59 + m11 * l11 * u11 * u11 * k63
-            + m9 * l7 * u7 * u7 * k55 + m13 * l4 * u4 * u4 * k49)
-        + (m13 * l2 * u2 * u2 * k44 + m5 * l3 * u3 * u3 * k47
-            + m15 * l14 * u14 * u14 * k69 + m15 * l7 * u7 * u7 * k55
-            + m10 * l10 * u10 * u10 * k61 + m14 * l11 * u11 * u11 * k63
-            + m7 * l2 * u2 * u2 * k44 + m15 * l4 * u4 * u4 * k49
-            + m12 * l3 * u3 * u3 * k47);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m14 * l9 * u9 * u9 * k33
+        + m11 * l1 * u1 * u1 * k1 + m11 * l3 * u3 * u3 * k9 + m12 * l2 * u2 * u2 * k5
+        + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k9
+        + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k1 + m5 * l1 * u1 * u1 * k1
+        + m12 * l8 * u8 * u8 * k29 + m10 * l1 * u1 * u1 * k1
+        + m12 * l11 * u11 * u11 * k41 + m13 * l6 * u6 * u6 * k21)
+        + (m15 * l6 * u6 * u6 * k21 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+            + m7 * l3 * u3 * u3 * k9 + m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k1
+            + m11 * l5 * u5 * u5 * k18 + m15 * l5 * u5 * u5 * k18
+            + m10 * l9 * u9 * u9 * k33 + m15 * l11 * u11 * u11 * k41
+            + m8 * l6 * u6 * u6 * k21 + m9 * l4 * u4 * u4 * k14 + m14 * l1 * u1 * u1 * k1
+            + m14 * l14 * u14 * u14 * k54 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k29)
+        + (m12 * l12 * u12 * u12 * k46 + m14 * l2 * u2 * u2 * k5 + m8 * l2 * u2 * u2 * k5
+            + m15 * l1 * u1 * u1 * k1 + m14 * l10 * u10 * u10 * k38
+            + m15 * l9 * u9 * u9 * k33 + m10 * l2 * u2 * u2 * k5
+            + m15 * l15 * u15 * u15 * k57 + m8 * l3 * u3 * u3 * k9
+            + m5 * l2 * u2 * u2 * k5 + m8 * l1 * u1 * u1 * k1 + m7 * l7 * u7 * u7 * k26
+            + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k1
+            + m11 * l10 * u10 * u10 * k38 + m14 * l5 * u5 * u5 * k18)
+        + (m13 * l7 * u7 * u7 * k26 + m15 * l10 * u10 * u10 * k38
+            + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k1 + m12 * l5 * u5 * u5 * k18
+            + m12 * l7 * u7 * u7 * k26 + m15 * l13 * u13 * u13 * k49
+            + m8 * l7 * u7 * u7 * k26 + m13 * l11 * u11 * u11 * k41
+            + m15 * l3 * u3 * u3 * k9 + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21
+            + m15 * l2 * u2 * u2 * k5 + m14 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k14 + m11 * l8 * u8 * u8 * k29)
+        + (m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m12 * l1 * u1 * u1 * k1
+            + m14 * l3 * u3 * u3 * k9 + m15 * l8 * u8 * u8 * k29
+            + m10 * l5 * u5 * u5 * k18 + m10 * l7 * u7 * u7 * k26
+            + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18 + m14 * l4 * u4 * u4 * k14
+            + m14 * l8 * u8 * u8 * k29 + m13 * l13 * u13 * u13 * k49
+            + m13 * l9 * u9 * u9 * k33 + m11 * l6 * u6 * u6 * k21
+            + m10 * l4 * u4 * u4 * k14 + m11 * l9 * u9 * u9 * k33)
+        + (m13 * l1 * u1 * u1 * k1 + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k18
+            + m13 * l3 * u3 * u3 * k9 + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k21
+            + m15 * l12 * u12 * u12 * k46 + m13 * l8 * u8 * u8 * k29
+            + m11 * l2 * u2 * u2 * k5 + m12 * l6 * u6 * u6 * k21
+            + m13 * l5 * u5 * u5 * k18 + m9 * l3 * u3 * u3 * k9
+            + m11 * l7 * u7 * u7 * k26 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k29 + m9 * l1 * u1 * u1 * k1)
+        + (m11 * l4 * u4 * u4 * k14 + m12 * l4 * u4 * u4 * k14
+            + m12 * l10 * u10 * u10 * k38 + m14 * l12 * u12 * u12 * k46
+            + m6 * l1 * u1 * u1 * k1 + m14 * l7 * u7 * u7 * k26 + m3 * l2 * u2 * u2 * k5
+            + m9 * l9 * u9 * u9 * k33 + m13 * l10 * u10 * u10 * k38
+            + m10 * l8 * u8 * u8 * k29 + m10 * l3 * u3 * u3 * k9
+            + m13 * l12 * u12 * u12 * k46 + m12 * l9 * u9 * u9 * k33
+            + m11 * l11 * u11 * u11 * k41 + m9 * l7 * u7 * u7 * k26
+            + m13 * l4 * u4 * u4 * k14)
+        + (m13 * l2 * u2 * u2 * k5 + m5 * l3 * u3 * u3 * k9 + m15 * l14 * u14 * u14 * k54
+            + m15 * l7 * u7 * u7 * k26 + m10 * l10 * u10 * u10 * k38
+            + m14 * l11 * u11 * u11 * k41 + m7 * l2 * u2 * u2 * k5
+            + m15 * l4 * u4 * u4 * k14 + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k164 + m5 * l2 * u2 * u2 * k165
             + m8 * l8 * u8 * u8 * k166 + m9 * l5 * u5 * u5 * k167
@@ -864,26 +844,26 @@ pub fn linear_system(
             + m7 * l7 * u7 * u7 * k172 + m10 * l6 * u6 * u6 * k173
             + m15 * l6 * u6 * u6 * k173 + m14 * l9 * u9 * u9 * k174
             + m4 * l2 * u2 * u2 * k165 + m12 * l5 * u5 * u5 * k167)
-            + (m14 * l2 * u2 * u2 * k165 - m13 * g * k45 + m5 * l4 * u4 * u4 * k171
-                + m8 * l6 * u6 * u6 * k173 + m10 * l10 * u10 * u10 * k170 - m12 * g * k45
-                + m11 * l11 * u11 * u11 * k164 + m9 * l9 * u9 * u9 * k174 - m8 * g * k45
-                + m11 * l7 * u7 * u7 * k172 + m15 * l10 * u10 * u10 * k170
-                - m11 * g * k45 + m5 * l5 * u5 * u5 * k167 + m12 * l2 * u2 * u2 * k165
-                - m2 * g * k45 + m14 * l12 * u12 * u12 * k175)
+            + (m14 * l2 * u2 * u2 * k165 - m13 * g * k1 + m5 * l4 * u4 * u4 * k171
+                + m8 * l6 * u6 * u6 * k173 + m10 * l10 * u10 * u10 * k170 - m12 * g * k1
+                + m11 * l11 * u11 * u11 * k164 + m9 * l9 * u9 * u9 * k174 - m8 * g * k1
+                + m11 * l7 * u7 * u7 * k172 + m15 * l10 * u10 * u10 * k170 - m11 * g * k1
+                + m5 * l5 * u5 * u5 * k167 + m12 * l2 * u2 * u2 * k165 - m2 * g * k1
+                + m14 * l12 * u12 * u12 * k175)
             + (m15 * l11 * u11 * u11 * k164 + m14 * l5 * u5 * u5 * k167
-                + m6 * l6 * u6 * u6 * k173 - m4 * g * k45 + m9 * l2 * u2 * u2 * k165
+                + m6 * l6 * u6 * u6 * k173 - m4 * g * k1 + m9 * l2 * u2 * u2 * k165
                 + m6 * l3 * u3 * u3 * k168 + m11 * l8 * u8 * u8 * k166
-                + m6 * l4 * u4 * u4 * k171 + m15 * l2 * u2 * u2 * k165 - m15 * g * k45
+                + m6 * l4 * u4 * u4 * k171 + m15 * l2 * u2 * u2 * k165 - m15 * g * k1
                 + m12 * l7 * u7 * u7 * k172 + m13 * l6 * u6 * u6 * k173
                 + m10 * l4 * u4 * u4 * k171 + m13 * l7 * u7 * u7 * k172
                 + m12 * l4 * u4 * u4 * k171 + m15 * l8 * u8 * u8 * k166)
             + (m8 * l4 * u4 * u4 * k171 + m4 * l4 * u4 * u4 * k171
                 + m14 * l7 * u7 * u7 * k172 + m7 * l3 * u3 * u3 * k168
                 + m13 * l4 * u4 * u4 * k171 + m15 * l3 * u3 * u3 * k168
-                + m9 * l3 * u3 * u3 * k168 + m13 * l8 * u8 * u8 * k166 - m1 * g * k45
-                + m13 * l12 * u12 * u12 * k175 - m14 * g * k45
-                + m11 * l5 * u5 * u5 * k167 + m7 * l5 * u5 * u5 * k167 - m9 * g * k45
-                + m15 * l7 * u7 * u7 * k172 + m12 * l8 * u8 * u8 * k166)
+                + m9 * l3 * u3 * u3 * k168 + m13 * l8 * u8 * u8 * k166 - m1 * g * k1
+                + m13 * l12 * u12 * u12 * k175 - m14 * g * k1 + m11 * l5 * u5 * u5 * k167
+                + m7 * l5 * u5 * u5 * k167 - m9 * g * k1 + m15 * l7 * u7 * u7 * k172
+                + m12 * l8 * u8 * u8 * k166)
             + (m9 * l8 * u8 * u8 * k166 + m5 * l3 * u3 * u3 * k168
                 + m10 * l8 * u8 * u8 * k166 + m8 * l7 * u7 * u7 * k172
                 + m12 * l6 * u6 * u6 * k173 + m11 * l9 * u9 * u9 * k174
@@ -896,18 +876,18 @@ pub fn linear_system(
                 + m13 * l13 * u13 * u13 * k176 + m13 * l2 * u2 * u2 * k165
                 + m7 * l6 * u6 * u6 * k173 + m12 * l9 * u9 * u9 * k174
                 + m12 * l12 * u12 * u12 * k175 + m15 * l13 * u13 * u13 * k176
-                + m14 * l10 * u10 * u10 * k170 - m6 * g * k45 + m10 * l2 * u2 * u2 * k165
+                + m14 * l10 * u10 * u10 * k170 - m6 * g * k1 + m10 * l2 * u2 * u2 * k165
                 + m9 * l4 * u4 * u4 * k171 + m14 * l8 * u8 * u8 * k166
                 + m14 * l4 * u4 * u4 * k171 + m15 * l14 * u14 * u14 * k169
                 + m14 * l6 * u6 * u6 * k173)
             + (m8 * l2 * u2 * u2 * k165 + m15 * l5 * u5 * u5 * k167
                 + m12 * l10 * u10 * u10 * k170 + m3 * l3 * u3 * u3 * k168
                 + m13 * l9 * u9 * u9 * k174 + m10 * l3 * u3 * u3 * k168
-                + m11 * l6 * u6 * u6 * k173 + m6 * l2 * u2 * u2 * k165 - m10 * g * k45
-                + m6 * l5 * u5 * u5 * k167 - m7 * g * k45 + m14 * l3 * u3 * u3 * k168
-                + m4 * l3 * u3 * u3 * k168 + m10 * l7 * u7 * u7 * k172 - m3 * g * k45
+                + m11 * l6 * u6 * u6 * k173 + m6 * l2 * u2 * u2 * k165 - m10 * g * k1
+                + m6 * l5 * u5 * u5 * k167 - m7 * g * k1 + m14 * l3 * u3 * u3 * k168
+                + m4 * l3 * u3 * u3 * k168 + m10 * l7 * u7 * u7 * k172 - m3 * g * k1
                 + m8 * l3 * u3 * u3 * k168)
-            + (-(m5 * g * k45) + m13 * l11 * u11 * u11 * k164
+            + (-(m5 * g * k1) + m13 * l11 * u11 * u11 * k164
                 + m11 * l10 * u10 * u10 * k170 + m12 * l11 * u11 * u11 * k164
                 + m10 * l5 * u5 * u5 * k167 + m12 * l3 * u3 * u3 * k168
                 + m15 * l9 * u9 * u9 * k174 + m9 * l7 * u7 * u7 * k172));
@@ -920,16 +900,16 @@ pub fn linear_system(
             + m6 * l3 * u3 * u3 * k183 + m14 * l9 * u9 * u9 * k184
             + m11 * l11 * u11 * u11 * k185 + m10 * l3 * u3 * u3 * k183
             + m5 * l3 * u3 * u3 * k183 - m5 * l1 * u1 * u1 * k165)
-            + (-(m2 * g * k44) + m3 * l3 * u3 * u3 * k183 + m13 * l11 * u11 * u11 * k185
+            + (-(m2 * g * k5) + m3 * l3 * u3 * u3 * k183 + m13 * l11 * u11 * u11 * k185
                 - m12 * l1 * u1 * u1 * k165 + m7 * l6 * u6 * u6 * k180
                 + m6 * l6 * u6 * u6 * k180 + m8 * l8 * u8 * u8 * k186
                 + m12 * l3 * u3 * u3 * k183 + m11 * l4 * u4 * u4 * k187
-                + m11 * l6 * u6 * u6 * k180 - m5 * g * k44 + m15 * l11 * u11 * u11 * k185
-                + m10 * l7 * u7 * u7 * k181 + m11 * l8 * u8 * u8 * k186 - m4 * g * k44
-                - m14 * g * k44)
+                + m11 * l6 * u6 * u6 * k180 - m5 * g * k5 + m15 * l11 * u11 * u11 * k185
+                + m10 * l7 * u7 * u7 * k181 + m11 * l8 * u8 * u8 * k186 - m4 * g * k5
+                - m14 * g * k5)
             + (m13 * l5 * u5 * u5 * k182 + m12 * l9 * u9 * u9 * k184
                 + m15 * l5 * u5 * u5 * k182 + m9 * l5 * u5 * u5 * k182
-                + m15 * l10 * u10 * u10 * k178 - m11 * g * k44 + m8 * l3 * u3 * u3 * k183
+                + m15 * l10 * u10 * u10 * k178 - m11 * g * k5 + m8 * l3 * u3 * u3 * k183
                 + m14 * l12 * u12 * u12 * k188 + m12 * l7 * u7 * u7 * k181
                 + m13 * l12 * u12 * u12 * k188 + m5 * l5 * u5 * u5 * k182
                 + m8 * l6 * u6 * u6 * k180 + m7 * l5 * u5 * u5 * k182
@@ -943,12 +923,12 @@ pub fn linear_system(
                 + m15 * l9 * u9 * u9 * k184 + m11 * l5 * u5 * u5 * k182
                 + m11 * l7 * u7 * u7 * k181 - m7 * l1 * u1 * u1 * k165
                 + m7 * l4 * u4 * u4 * k187 - m4 * l1 * u1 * u1 * k165)
-            + (m14 * l14 * u14 * u14 * k189 - m9 * g * k44 + m14 * l3 * u3 * u3 * k183
+            + (m14 * l14 * u14 * u14 * k189 - m9 * g * k5 + m14 * l3 * u3 * u3 * k183
                 + m10 * l9 * u9 * u9 * k184 + m14 * l5 * u5 * u5 * k182
                 + m10 * l10 * u10 * u10 * k178 + m8 * l7 * u7 * u7 * k181
                 + m15 * l3 * u3 * u3 * k183 - m15 * l1 * u1 * u1 * k165
-                + m14 * l8 * u8 * u8 * k186 + m13 * l4 * u4 * u4 * k187 - m7 * g * k44
-                - m9 * l1 * u1 * u1 * k165 - m10 * g * k44 + m9 * l8 * u8 * u8 * k186
+                + m14 * l8 * u8 * u8 * k186 + m13 * l4 * u4 * u4 * k187 - m7 * g * k5
+                - m9 * l1 * u1 * u1 * k165 - m10 * g * k5 + m9 * l8 * u8 * u8 * k186
                 + m13 * l6 * u6 * u6 * k180)
             + (m13 * l7 * u7 * u7 * k181 + m11 * l3 * u3 * u3 * k183
                 + m15 * l15 * u15 * u15 * k190 - m14 * l1 * u1 * u1 * k165
@@ -957,19 +937,19 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k185 + m14 * l4 * u4 * u4 * k187
                 + m10 * l6 * u6 * u6 * k180 + m14 * l13 * u13 * u13 * k179
                 + m15 * l8 * u8 * u8 * k186 + m9 * l3 * u3 * u3 * k183
-                + m14 * l6 * u6 * u6 * k180 - m13 * g * k44)
+                + m14 * l6 * u6 * u6 * k180 - m13 * g * k5)
             + (m10 * l8 * u8 * u8 * k186 + m13 * l10 * u10 * u10 * k178
                 + m9 * l6 * u6 * u6 * k180 + m15 * l4 * u4 * u4 * k187
-                + m13 * l9 * u9 * u9 * k184 - m8 * g * k44 + m9 * l4 * u4 * u4 * k187
-                + m15 * l14 * u14 * u14 * k189 + m8 * l5 * u5 * u5 * k182 - m12 * g * k44
+                + m13 * l9 * u9 * u9 * k184 - m8 * g * k5 + m9 * l4 * u4 * u4 * k187
+                + m15 * l14 * u14 * u14 * k189 + m8 * l5 * u5 * u5 * k182 - m12 * g * k5
                 + m9 * l9 * u9 * u9 * k184 + m14 * l10 * u10 * u10 * k178
-                - m11 * l1 * u1 * u1 * k165 - m10 * l1 * u1 * u1 * k165 - m6 * g * k44
+                - m11 * l1 * u1 * u1 * k165 - m10 * l1 * u1 * u1 * k165 - m6 * g * k5
                 + m10 * l4 * u4 * u4 * k187)
-            + (-(m15 * g * k44) + m7 * l3 * u3 * u3 * k183 - m2 * l1 * u1 * u1 * k165
-                + m11 * l9 * u9 * u9 * k184 + m6 * l5 * u5 * u5 * k182 - m3 * g * k44
+            + (-(m15 * g * k5) + m7 * l3 * u3 * u3 * k183 - m2 * l1 * u1 * u1 * k165
+                + m11 * l9 * u9 * u9 * k184 + m6 * l5 * u5 * u5 * k182 - m3 * g * k5
                 + m4 * l4 * u4 * u4 * k187));
     rhs[3] = l3
-        * ((m11 * l11 * u11 * u11 * k191 - m4 * g * k47 + m10 * l4 * u4 * u4 * k192
+        * ((m11 * l11 * u11 * u11 * k191 - m4 * g * k9 + m10 * l4 * u4 * u4 * k192
             + m10 * l8 * u8 * u8 * k193 + m10 * l5 * u5 * u5 * k194
             - m14 * l2 * u2 * u2 * k183 - m13 * l2 * u2 * u2 * k183
             + m11 * l8 * u8 * u8 * k193 + m12 * l5 * u5 * u5 * k194
@@ -978,57 +958,56 @@ pub fn linear_system(
             + m6 * l4 * u4 * u4 * k192 + m14 * l4 * u4 * u4 * k192
             + m13 * l8 * u8 * u8 * k193)
             + (m11 * l10 * u10 * u10 * k197 - m6 * l1 * u1 * u1 * k168
-                - m10 * l2 * u2 * u2 * k183 - m10 * g * k47 + m9 * l8 * u8 * u8 * k193
+                - m10 * l2 * u2 * u2 * k183 - m10 * g * k9 + m9 * l8 * u8 * u8 * k193
                 + m5 * l4 * u4 * u4 * k192 + m7 * l5 * u5 * u5 * k194
                 + m8 * l6 * u6 * u6 * k198 + m14 * l13 * u13 * u13 * k195
                 + m15 * l11 * u11 * u11 * k191 + m10 * l7 * u7 * u7 * k196
                 - m12 * l2 * u2 * u2 * k183 - m15 * l1 * u1 * u1 * k168
-                + m9 * l9 * u9 * u9 * k199 - m14 * g * k47 + m12 * l9 * u9 * u9 * k199)
+                + m9 * l9 * u9 * u9 * k199 - m14 * g * k9 + m12 * l9 * u9 * u9 * k199)
             + (-(m3 * l2 * u2 * u2 * k183) - m7 * l2 * u2 * u2 * k183
                 + m13 * l4 * u4 * u4 * k192 + m10 * l10 * u10 * u10 * k197
                 + m12 * l4 * u4 * u4 * k192 - m9 * l2 * u2 * u2 * k183
-                + m13 * l5 * u5 * u5 * k194 + m14 * l10 * u10 * u10 * k197
-                - m15 * g * k47 - m8 * g * k47 - m11 * l1 * u1 * u1 * k168
-                - m8 * l2 * u2 * u2 * k183 + m13 * l10 * u10 * u10 * k197
-                + m12 * l8 * u8 * u8 * k193 + m15 * l8 * u8 * u8 * k193
-                + m14 * l8 * u8 * u8 * k193)
+                + m13 * l5 * u5 * u5 * k194 + m14 * l10 * u10 * u10 * k197 - m15 * g * k9
+                - m8 * g * k9 - m11 * l1 * u1 * u1 * k168 - m8 * l2 * u2 * u2 * k183
+                + m13 * l10 * u10 * u10 * k197 + m12 * l8 * u8 * u8 * k193
+                + m15 * l8 * u8 * u8 * k193 + m14 * l8 * u8 * u8 * k193)
             + (-(m4 * l1 * u1 * u1 * k168) + m8 * l5 * u5 * u5 * k194
                 + m6 * l6 * u6 * u6 * k198 + m11 * l7 * u7 * u7 * k196
                 + m15 * l9 * u9 * u9 * k199 - m5 * l2 * u2 * u2 * k183
-                - m14 * l1 * u1 * u1 * k168 - m6 * g * k47 + m12 * l12 * u12 * u12 * k200
+                - m14 * l1 * u1 * u1 * k168 - m6 * g * k9 + m12 * l12 * u12 * u12 * k200
                 + m5 * l5 * u5 * u5 * k194 + m15 * l4 * u4 * u4 * k192
-                + m7 * l4 * u4 * u4 * k192 - m11 * g * k47 + m11 * l9 * u9 * u9 * k199
+                + m7 * l4 * u4 * u4 * k192 - m11 * g * k9 + m11 * l9 * u9 * u9 * k199
                 + m9 * l7 * u7 * u7 * k196 + m15 * l12 * u12 * u12 * k200)
             + (m13 * l12 * u12 * u12 * k200 + m8 * l4 * u4 * u4 * k192
                 + m10 * l6 * u6 * u6 * k198 + m15 * l14 * u14 * u14 * k201
                 + m15 * l15 * u15 * u15 * k202 + m13 * l13 * u13 * u13 * k195
                 + m15 * l5 * u5 * u5 * k194 - m11 * l2 * u2 * u2 * k183
                 - m9 * l1 * u1 * u1 * k168 + m9 * l6 * u6 * u6 * k198
-                + m15 * l10 * u10 * u10 * k197 + m10 * l9 * u9 * u9 * k199
-                - m12 * g * k47 + m14 * l12 * u12 * u12 * k200
-                + m11 * l4 * u4 * u4 * k192 + m15 * l6 * u6 * u6 * k198)
+                + m15 * l10 * u10 * u10 * k197 + m10 * l9 * u9 * u9 * k199 - m12 * g * k9
+                + m14 * l12 * u12 * u12 * k200 + m11 * l4 * u4 * u4 * k192
+                + m15 * l6 * u6 * u6 * k198)
             + (m14 * l9 * u9 * u9 * k199 + m8 * l8 * u8 * u8 * k193
                 - m15 * l2 * u2 * u2 * k183 - m10 * l1 * u1 * u1 * k168
-                + m12 * l11 * u11 * u11 * k191 + m12 * l7 * u7 * u7 * k196
-                - m13 * g * k47 - m3 * l1 * u1 * u1 * k168 + m12 * l6 * u6 * u6 * k198
-                + m13 * l6 * u6 * u6 * k198 - m7 * g * k47 + m14 * l14 * u14 * u14 * k201
+                + m12 * l11 * u11 * u11 * k191 + m12 * l7 * u7 * u7 * k196 - m13 * g * k9
+                - m3 * l1 * u1 * u1 * k168 + m12 * l6 * u6 * u6 * k198
+                + m13 * l6 * u6 * u6 * k198 - m7 * g * k9 + m14 * l14 * u14 * u14 * k201
                 + m15 * l7 * u7 * u7 * k196 - m12 * l1 * u1 * u1 * k168
                 - m8 * l1 * u1 * u1 * k168 + m9 * l5 * u5 * u5 * k194)
             + (m13 * l7 * u7 * u7 * k196 + m14 * l6 * u6 * u6 * k198
-                + m11 * l6 * u6 * u6 * k198 - m3 * g * k47 - m13 * l1 * u1 * u1 * k168
+                + m11 * l6 * u6 * u6 * k198 - m3 * g * k9 - m13 * l1 * u1 * u1 * k168
                 + m14 * l7 * u7 * u7 * k196 + m4 * l4 * u4 * u4 * k192
                 - m7 * l1 * u1 * u1 * k168 + m6 * l5 * u5 * u5 * k194
                 - m6 * l2 * u2 * u2 * k183 + m7 * l6 * u6 * u6 * k198
                 + m14 * l11 * u11 * u11 * k191 + m13 * l11 * u11 * u11 * k191
-                - m9 * g * k47 + m9 * l4 * u4 * u4 * k192 + m12 * l10 * u10 * u10 * k197)
-            + (m13 * l9 * u9 * u9 * k199 - m5 * g * k47 + m14 * l5 * u5 * u5 * k194
+                - m9 * g * k9 + m9 * l4 * u4 * u4 * k192 + m12 * l10 * u10 * u10 * k197)
+            + (m13 * l9 * u9 * u9 * k199 - m5 * g * k9 + m14 * l5 * u5 * u5 * k194
                 + m8 * l7 * u7 * u7 * k196 - m5 * l1 * u1 * u1 * k168));
     rhs[4] = l4
-        * ((m15 * l13 * u13 * u13 * k203 - m4 * l2 * u2 * u2 * k187 - m15 * g * k49
-            + m15 * l15 * u15 * u15 * k204 + m12 * l8 * u8 * u8 * k205 - m7 * g * k49
-            + m12 * l7 * u7 * u7 * k206 - m8 * g * k49 - m11 * l1 * u1 * u1 * k171
+        * ((m15 * l13 * u13 * u13 * k203 - m4 * l2 * u2 * u2 * k187 - m15 * g * k14
+            + m15 * l15 * u15 * u15 * k204 + m12 * l8 * u8 * u8 * k205 - m7 * g * k14
+            + m12 * l7 * u7 * u7 * k206 - m8 * g * k14 - m11 * l1 * u1 * u1 * k171
             + m14 * l13 * u13 * u13 * k203 + m7 * l5 * u5 * u5 * k207
-            + m15 * l11 * u11 * u11 * k208 - m7 * l2 * u2 * u2 * k187 - m6 * g * k49
+            + m15 * l11 * u11 * u11 * k208 - m7 * l2 * u2 * u2 * k187 - m6 * g * k14
             + m9 * l6 * u6 * u6 * k209 - m15 * l3 * u3 * u3 * k192)
             + (m9 * l9 * u9 * u9 * k210 + m13 * l12 * u12 * u12 * k211
                 - m7 * l3 * u3 * u3 * k192 + m12 * l11 * u11 * u11 * k208
@@ -1042,7 +1021,7 @@ pub fn linear_system(
                 - m6 * l1 * u1 * u1 * k171 - m9 * l3 * u3 * u3 * k192
                 + m8 * l7 * u7 * u7 * k206 + m15 * l8 * u8 * u8 * k205
                 + m12 * l5 * u5 * u5 * k207 - m14 * l2 * u2 * u2 * k187
-                + m12 * l12 * u12 * u12 * k211 + m13 * l9 * u9 * u9 * k210 - m9 * g * k49
+                + m12 * l12 * u12 * u12 * k211 + m13 * l9 * u9 * u9 * k210 - m9 * g * k14
                 + m15 * l5 * u5 * u5 * k207 + m11 * l9 * u9 * u9 * k210
                 + m13 * l8 * u8 * u8 * k205 + m14 * l7 * u7 * u7 * k206
                 + m12 * l6 * u6 * u6 * k209)
@@ -1056,7 +1035,7 @@ pub fn linear_system(
                 + m7 * l6 * u6 * u6 * k209 + m13 * l13 * u13 * u13 * k203)
             + (m6 * l5 * u5 * u5 * k207 - m10 * l1 * u1 * u1 * k171
                 + m10 * l8 * u8 * u8 * k205 + m10 * l7 * u7 * u7 * k206
-                - m14 * l3 * u3 * u3 * k192 - m10 * g * k49 + m5 * l5 * u5 * u5 * k207
+                - m14 * l3 * u3 * u3 * k192 - m10 * g * k14 + m5 * l5 * u5 * u5 * k207
                 + m6 * l6 * u6 * u6 * k209 + m11 * l6 * u6 * u6 * k209
                 + m14 * l11 * u11 * u11 * k208 + m15 * l9 * u9 * u9 * k210
                 + m8 * l6 * u6 * u6 * k209 - m9 * l1 * u1 * u1 * k171
@@ -1065,18 +1044,18 @@ pub fn linear_system(
             + (-(m8 * l3 * u3 * u3 * k192) - m6 * l2 * u2 * u2 * k187
                 - m9 * l2 * u2 * u2 * k187 + m15 * l14 * u14 * u14 * k213
                 + m8 * l8 * u8 * u8 * k205 + m11 * l7 * u7 * u7 * k206
-                - m10 * l3 * u3 * u3 * k192 - m11 * l2 * u2 * u2 * k187 - m11 * g * k49
+                - m10 * l3 * u3 * u3 * k192 - m11 * l2 * u2 * u2 * k187 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k208 + m11 * l10 * u10 * u10 * k212
                 + m9 * l7 * u7 * u7 * k206 - m12 * l1 * u1 * u1 * k171
-                + m10 * l6 * u6 * u6 * k209 - m8 * l1 * u1 * u1 * k171 - m14 * g * k49)
-            + (-(m5 * g * k49) - m12 * g * k49 - m13 * l2 * u2 * u2 * k187
+                + m10 * l6 * u6 * u6 * k209 - m8 * l1 * u1 * u1 * k171 - m14 * g * k14)
+            + (-(m5 * g * k14) - m12 * g * k14 - m13 * l2 * u2 * u2 * k187
                 + m14 * l9 * u9 * u9 * k210 - m7 * l1 * u1 * u1 * k171
                 + m10 * l9 * u9 * u9 * k210 - m12 * l3 * u3 * u3 * k192
                 + m14 * l12 * u12 * u12 * k211 + m14 * l8 * u8 * u8 * k205
-                - m5 * l3 * u3 * u3 * k192 - m13 * g * k49 - m10 * l2 * u2 * u2 * k187
+                - m5 * l3 * u3 * u3 * k192 - m13 * g * k14 - m10 * l2 * u2 * u2 * k187
                 + m9 * l5 * u5 * u5 * k207 + m13 * l7 * u7 * u7 * k206
                 - m8 * l2 * u2 * u2 * k187 - m4 * l3 * u3 * u3 * k192)
-            + (m7 * l7 * u7 * u7 * k206 - m4 * g * k49));
+            + (m7 * l7 * u7 * u7 * k206 - m4 * g * k14));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k167) + m9 * l8 * u8 * u8 * k214
             + m7 * l6 * u6 * u6 * k215 + m11 * l10 * u10 * u10 * k216
@@ -1084,30 +1063,30 @@ pub fn linear_system(
             + m9 * l6 * u6 * u6 * k215 - m5 * l4 * u4 * u4 * k207
             + m10 * l10 * u10 * u10 * k216 - m8 * l4 * u4 * u4 * k207
             - m9 * l3 * u3 * u3 * k194 - m12 * l4 * u4 * u4 * k207
-            + m12 * l10 * u10 * u10 * k216 - m7 * g * k51 - m14 * l2 * u2 * u2 * k182
+            + m12 * l10 * u10 * u10 * k216 - m7 * g * k18 - m14 * l2 * u2 * u2 * k182
             + m14 * l9 * u9 * u9 * k218)
             + (m13 * l12 * u12 * u12 * k219 + m15 * l14 * u14 * u14 * k220
-                + m10 * l8 * u8 * u8 * k214 + m13 * l10 * u10 * u10 * k216 - m6 * g * k51
+                + m10 * l8 * u8 * u8 * k214 + m13 * l10 * u10 * u10 * k216 - m6 * g * k18
                 + m9 * l7 * u7 * u7 * k221 - m14 * l4 * u4 * u4 * k207
                 - m13 * l2 * u2 * u2 * k182 + m10 * l6 * u6 * u6 * k215
-                + m12 * l12 * u12 * u12 * k219 - m13 * g * k51
+                + m12 * l12 * u12 * u12 * k219 - m13 * g * k18
                 + m14 * l13 * u13 * u13 * k217 + m12 * l6 * u6 * u6 * k215
                 - m6 * l1 * u1 * u1 * k167 - m11 * l2 * u2 * u2 * k182
                 + m14 * l14 * u14 * u14 * k220)
-            + (m11 * l7 * u7 * u7 * k221 - m5 * g * k51 + m15 * l7 * u7 * u7 * k221
+            + (m11 * l7 * u7 * u7 * k221 - m5 * g * k18 + m15 * l7 * u7 * u7 * k221
                 - m6 * l3 * u3 * u3 * k194 - m8 * l1 * u1 * u1 * k167
                 + m14 * l6 * u6 * u6 * k215 - m10 * l1 * u1 * u1 * k167
                 + m12 * l8 * u8 * u8 * k214 - m12 * l1 * u1 * u1 * k167
-                + m15 * l12 * u12 * u12 * k219 - m14 * g * k51
+                + m15 * l12 * u12 * u12 * k219 - m14 * g * k18
                 + m14 * l8 * u8 * u8 * k214 + m7 * l7 * u7 * u7 * k221
                 - m7 * l2 * u2 * u2 * k182 - m14 * l1 * u1 * u1 * k167
                 + m11 * l8 * u8 * u8 * k214)
             + (-(m8 * l2 * u2 * u2 * k182) + m15 * l13 * u13 * u13 * k217
                 - m15 * l2 * u2 * u2 * k182 - m15 * l4 * u4 * u4 * k207
                 - m10 * l2 * u2 * u2 * k182 - m13 * l3 * u3 * u3 * k194
-                + m9 * l9 * u9 * u9 * k218 - m15 * g * k51 - m6 * l4 * u4 * u4 * k207
-                - m9 * g * k51 - m12 * g * k51 + m14 * l11 * u11 * u11 * k222
-                - m8 * g * k51 - m11 * g * k51 - m10 * g * k51
+                + m9 * l9 * u9 * u9 * k218 - m15 * g * k18 - m6 * l4 * u4 * u4 * k207
+                - m9 * g * k18 - m12 * g * k18 + m14 * l11 * u11 * u11 * k222
+                - m8 * g * k18 - m11 * g * k18 - m10 * g * k18
                 + m13 * l7 * u7 * u7 * k221)
             + (m8 * l8 * u8 * u8 * k214 - m11 * l4 * u4 * u4 * k207
                 - m5 * l1 * u1 * u1 * k167 + m8 * l6 * u6 * u6 * k215
@@ -1140,15 +1119,15 @@ pub fn linear_system(
             + m12 * l12 * u12 * u12 * k226 - m13 * l3 * u3 * u3 * k198
             - m12 * l4 * u4 * u4 * k209 - m8 * l4 * u4 * u4 * k209
             + m15 * l11 * u11 * u11 * k227 - m10 * l5 * u5 * u5 * k215
-            - m9 * l5 * u5 * u5 * k215 - m12 * g * k53)
+            - m9 * l5 * u5 * u5 * k215 - m12 * g * k21)
             + (-(m7 * l5 * u5 * u5 * k215) - m8 * l5 * u5 * u5 * k215
                 + m15 * l9 * u9 * u9 * k224 + m11 * l8 * u8 * u8 * k225
                 + m10 * l8 * u8 * u8 * k225 + m15 * l14 * u14 * u14 * k228
                 + m12 * l10 * u10 * u10 * k229 + m12 * l8 * u8 * u8 * k225
-                + m11 * l7 * u7 * u7 * k230 + m10 * l10 * u10 * u10 * k229 - m8 * g * k53
-                + m14 * l7 * u7 * u7 * k230 - m13 * g * k53 - m12 * l1 * u1 * u1 * k173
+                + m11 * l7 * u7 * u7 * k230 + m10 * l10 * u10 * u10 * k229 - m8 * g * k21
+                + m14 * l7 * u7 * u7 * k230 - m13 * g * k21 - m12 * l1 * u1 * u1 * k173
                 - m12 * l5 * u5 * u5 * k215 - m15 * l2 * u2 * u2 * k180)
-            + (-(m14 * g * k53) - m9 * l1 * u1 * u1 * k173 - m12 * l3 * u3 * u3 * k198
+            + (-(m14 * g * k21) - m9 * l1 * u1 * u1 * k173 - m12 * l3 * u3 * u3 * k198
                 - m6 * l2 * u2 * u2 * k180 - m9 * l3 * u3 * u3 * k198
                 - m14 * l4 * u4 * u4 * k209 + m8 * l8 * u8 * u8 * k225
                 - m11 * l3 * u3 * u3 * k198 + m8 * l7 * u7 * u7 * k230
@@ -1158,16 +1137,16 @@ pub fn linear_system(
                 + m13 * l11 * u11 * u11 * k227)
             + (-(m13 * l2 * u2 * u2 * k180) - m15 * l5 * u5 * u5 * k215
                 + m11 * l11 * u11 * u11 * k227 - m10 * l3 * u3 * u3 * k198
-                - m13 * l1 * u1 * u1 * k173 - m9 * l2 * u2 * u2 * k180 - m15 * g * k53
-                + m14 * l9 * u9 * u9 * k224 - m11 * g * k53 - m7 * l4 * u4 * u4 * k209
+                - m13 * l1 * u1 * u1 * k173 - m9 * l2 * u2 * u2 * k180 - m15 * g * k21
+                + m14 * l9 * u9 * u9 * k224 - m11 * g * k21 - m7 * l4 * u4 * u4 * k209
                 - m6 * l5 * u5 * u5 * k215 - m12 * l2 * u2 * u2 * k180
                 + m15 * l15 * u15 * u15 * k231 + m12 * l11 * u11 * u11 * k227
                 + m13 * l12 * u12 * u12 * k226 + m15 * l12 * u12 * u12 * k226)
             + (m12 * l9 * u9 * u9 * k224 + m12 * l7 * u7 * u7 * k230
                 + m15 * l10 * u10 * u10 * k229 - m11 * l2 * u2 * u2 * k180
                 - m10 * l1 * u1 * u1 * k173 - m11 * l5 * u5 * u5 * k215
-                + m15 * l13 * u13 * u13 * k232 - m13 * l5 * u5 * u5 * k215 - m9 * g * k53
-                - m10 * g * k53 + m11 * l9 * u9 * u9 * k224
+                + m15 * l13 * u13 * u13 * k232 - m13 * l5 * u5 * u5 * k215 - m9 * g * k21
+                - m10 * g * k21 + m11 * l9 * u9 * u9 * k224
                 + m14 * l10 * u10 * u10 * k229 + m10 * l9 * u9 * u9 * k224
                 + m15 * l8 * u8 * u8 * k225 - m7 * l3 * u3 * u3 * k198
                 - m7 * l1 * u1 * u1 * k173)
@@ -1179,13 +1158,13 @@ pub fn linear_system(
                 - m6 * l4 * u4 * u4 * k209 - m14 * l3 * u3 * u3 * k198
                 - m10 * l2 * u2 * u2 * k180 + m9 * l8 * u8 * u8 * k225
                 + m14 * l13 * u13 * u13 * k232 + m9 * l7 * u7 * u7 * k230)
-            + (-(m7 * g * k53) - m6 * g * k53 - m8 * l1 * u1 * u1 * k173
+            + (-(m7 * g * k21) - m6 * g * k21 - m8 * l1 * u1 * u1 * k173
                 - m10 * l4 * u4 * u4 * k209 - m11 * l4 * u4 * u4 * k209
                 - m8 * l2 * u2 * u2 * k180 - m11 * l1 * u1 * u1 * k173
                 + m13 * l10 * u10 * u10 * k229 - m13 * l4 * u4 * u4 * k209));
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k233 - m14 * l1 * u1 * u1 * k172
-            - m7 * l5 * u5 * u5 * k221 - m13 * g * k55 - m10 * l1 * u1 * u1 * k172
+            - m7 * l5 * u5 * u5 * k221 - m13 * g * k26 - m10 * l1 * u1 * u1 * k172
             + m13 * l13 * u13 * u13 * k234 - m13 * l4 * u4 * u4 * k206
             - m8 * l3 * u3 * u3 * k196 + m11 * l9 * u9 * u9 * k235
             + m14 * l9 * u9 * u9 * k235 + m14 * l12 * u12 * u12 * k236
@@ -1193,9 +1172,9 @@ pub fn linear_system(
             + m15 * l15 * u15 * u15 * k237 + m11 * l8 * u8 * u8 * k233
             - m11 * l3 * u3 * u3 * k196)
             + (-(m10 * l6 * u6 * u6 * k230) - m8 * l5 * u5 * u5 * k221
-                - m12 * l6 * u6 * u6 * k230 - m11 * g * k55 - m7 * l2 * u2 * u2 * k181
+                - m12 * l6 * u6 * u6 * k230 - m11 * g * k26 - m7 * l2 * u2 * u2 * k181
                 + m14 * l8 * u8 * u8 * k233 + m14 * l10 * u10 * u10 * k238
-                - m10 * g * k55 + m15 * l9 * u9 * u9 * k235 + m10 * l8 * u8 * u8 * k233
+                - m10 * g * k26 + m15 * l9 * u9 * u9 * k235 + m10 * l8 * u8 * u8 * k233
                 + m13 * l10 * u10 * u10 * k238 + m14 * l13 * u13 * u13 * k234
                 + m15 * l11 * u11 * u11 * k239 + m15 * l13 * u13 * u13 * k234
                 + m15 * l10 * u10 * u10 * k238 - m9 * l3 * u3 * u3 * k196)
@@ -1209,15 +1188,15 @@ pub fn linear_system(
                 + m14 * l14 * u14 * u14 * k240 - m14 * l3 * u3 * u3 * k196)
             + (m12 * l12 * u12 * u12 * k236 + m10 * l10 * u10 * u10 * k238
                 - m9 * l5 * u5 * u5 * k221 - m13 * l1 * u1 * u1 * k172
-                - m9 * l2 * u2 * u2 * k181 - m9 * g * k55 - m9 * l4 * u4 * u4 * k206
-                - m11 * l2 * u2 * u2 * k181 - m15 * g * k55 - m10 * l5 * u5 * u5 * k221
+                - m9 * l2 * u2 * u2 * k181 - m9 * g * k26 - m9 * l4 * u4 * u4 * k206
+                - m11 * l2 * u2 * u2 * k181 - m15 * g * k26 - m10 * l5 * u5 * u5 * k221
                 + m12 * l10 * u10 * u10 * k238 - m8 * l2 * u2 * u2 * k181
                 + m12 * l9 * u9 * u9 * k235 - m11 * l5 * u5 * u5 * k221
                 - m10 * l2 * u2 * u2 * k181 - m14 * l2 * u2 * u2 * k181)
-            + (-(m7 * g * k55) - m8 * l6 * u6 * u6 * k230 + m12 * l8 * u8 * u8 * k233
+            + (-(m7 * g * k26) - m8 * l6 * u6 * u6 * k230 + m12 * l8 * u8 * u8 * k233
                 - m13 * l2 * u2 * u2 * k181 + m11 * l10 * u10 * u10 * k238
-                + m15 * l14 * u14 * u14 * k240 - m12 * g * k55 - m7 * l3 * u3 * u3 * k196
-                + m13 * l8 * u8 * u8 * k233 - m8 * l1 * u1 * u1 * k172 - m14 * g * k55
+                + m15 * l14 * u14 * u14 * k240 - m12 * g * k26 - m7 * l3 * u3 * u3 * k196
+                + m13 * l8 * u8 * u8 * k233 - m8 * l1 * u1 * u1 * k172 - m14 * g * k26
                 - m15 * l6 * u6 * u6 * k230 + m13 * l11 * u11 * u11 * k239
                 - m9 * l6 * u6 * u6 * k230 - m10 * l4 * u4 * u4 * k206
                 + m9 * l9 * u9 * u9 * k235)
@@ -1226,13 +1205,13 @@ pub fn linear_system(
                 - m12 * l2 * u2 * u2 * k181 - m11 * l1 * u1 * u1 * k172
                 + m9 * l8 * u8 * u8 * k233 - m14 * l5 * u5 * u5 * k221
                 - m7 * l6 * u6 * u6 * k230 - m12 * l5 * u5 * u5 * k221
-                - m11 * l6 * u6 * u6 * k230 - m9 * l1 * u1 * u1 * k172 - m8 * g * k55
+                - m11 * l6 * u6 * u6 * k230 - m9 * l1 * u1 * u1 * k172 - m8 * g * k26
                 - m13 * l3 * u3 * u3 * k196 + m10 * l9 * u9 * u9 * k235
                 + m14 * l11 * u11 * u11 * k239)
             + (-(m11 * l4 * u4 * u4 * k206) - m14 * l6 * u6 * u6 * k230
                 + m13 * l9 * u9 * u9 * k235));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k166) - m14 * l4 * u4 * u4 * k205 - m15 * g * k57
+        * ((-(m12 * l1 * u1 * u1 * k166) - m14 * l4 * u4 * u4 * k205 - m15 * g * k29
             - m14 * l6 * u6 * u6 * k225 - m11 * l3 * u3 * u3 * k193
             + m13 * l12 * u12 * u12 * k241 + m12 * l11 * u11 * u11 * k242
             + m14 * l11 * u11 * u11 * k242 + m15 * l12 * u12 * u12 * k241
@@ -1242,20 +1221,20 @@ pub fn linear_system(
             - m13 * l7 * u7 * u7 * k233)
             + (-(m13 * l5 * u5 * u5 * k214) - m9 * l5 * u5 * u5 * k214
                 + m14 * l12 * u12 * u12 * k241 + m15 * l14 * u14 * u14 * k244
-                - m10 * l3 * u3 * u3 * k193 - m12 * g * k57 - m14 * l1 * u1 * u1 * k166
+                - m10 * l3 * u3 * u3 * k193 - m12 * g * k29 - m14 * l1 * u1 * u1 * k166
                 - m12 * l7 * u7 * u7 * k233 - m9 * l2 * u2 * u2 * k186
                 - m8 * l3 * u3 * u3 * k193 - m14 * l5 * u5 * u5 * k214
                 + m14 * l9 * u9 * u9 * k245 + m12 * l12 * u12 * u12 * k241
-                - m8 * l1 * u1 * u1 * k166 - m9 * g * k57 - m8 * l2 * u2 * u2 * k186)
+                - m8 * l1 * u1 * u1 * k166 - m9 * g * k29 - m8 * l2 * u2 * u2 * k186)
             + (m12 * l10 * u10 * u10 * k246 + m14 * l13 * u13 * u13 * k243
                 - m13 * l6 * u6 * u6 * k225 - m15 * l2 * u2 * u2 * k186
                 - m8 * l4 * u4 * u4 * k205 + m15 * l15 * u15 * u15 * k247
                 + m10 * l10 * u10 * u10 * k246 + m14 * l14 * u14 * u14 * k244
                 - m14 * l2 * u2 * u2 * k186 + m11 * l11 * u11 * u11 * k242
                 - m10 * l5 * u5 * u5 * k214 - m8 * l6 * u6 * u6 * k225
-                - m14 * l3 * u3 * u3 * k193 - m11 * l6 * u6 * u6 * k225 - m13 * g * k57
+                - m14 * l3 * u3 * u3 * k193 - m11 * l6 * u6 * u6 * k225 - m13 * g * k29
                 - m13 * l4 * u4 * u4 * k205)
-            + (m9 * l9 * u9 * u9 * k245 - m10 * g * k57 - m12 * l6 * u6 * u6 * k225
+            + (m9 * l9 * u9 * u9 * k245 - m10 * g * k29 - m12 * l6 * u6 * u6 * k225
                 - m15 * l4 * u4 * u4 * k205 - m9 * l4 * u4 * u4 * k205
                 + m13 * l9 * u9 * u9 * k245 - m10 * l6 * u6 * u6 * k225
                 + m15 * l11 * u11 * u11 * k242 - m11 * l2 * u2 * u2 * k186
@@ -1265,30 +1244,30 @@ pub fn linear_system(
                 - m8 * l5 * u5 * u5 * k214)
             + (m13 * l11 * u11 * u11 * k242 - m15 * l5 * u5 * u5 * k214
                 + m11 * l9 * u9 * u9 * k245 - m15 * l3 * u3 * u3 * k193
-                - m15 * l6 * u6 * u6 * k225 - m11 * g * k57 - m13 * l3 * u3 * u3 * k193
+                - m15 * l6 * u6 * u6 * k225 - m11 * g * k29 - m13 * l3 * u3 * u3 * k193
                 + m12 * l9 * u9 * u9 * k245 - m11 * l5 * u5 * u5 * k214
                 - m9 * l1 * u1 * u1 * k166 - m14 * l7 * u7 * u7 * k233
                 - m9 * l6 * u6 * u6 * k225 - m11 * l4 * u4 * u4 * k205
                 - m10 * l4 * u4 * u4 * k205 + m15 * l9 * u9 * u9 * k245
                 + m14 * l10 * u10 * u10 * k246)
             + (-(m15 * l7 * u7 * u7 * k233) - m10 * l2 * u2 * u2 * k186
-                + m13 * l10 * u10 * u10 * k246 - m8 * l7 * u7 * u7 * k233 - m8 * g * k57
-                - m12 * l2 * u2 * u2 * k186 - m14 * g * k57 + m10 * l9 * u9 * u9 * k245
+                + m13 * l10 * u10 * u10 * k246 - m8 * l7 * u7 * u7 * k233 - m8 * g * k29
+                - m12 * l2 * u2 * u2 * k186 - m14 * g * k29 + m10 * l9 * u9 * u9 * k245
                 - m13 * l2 * u2 * u2 * k186 - m12 * l5 * u5 * u5 * k214
                 - m10 * l1 * u1 * u1 * k166 - m11 * l1 * u1 * u1 * k166));
     rhs[9] = l9
-        * ((-(m14 * g * k59) - m9 * g * k59 - m13 * l6 * u6 * u6 * k224
-            - m11 * l1 * u1 * u1 * k174 - m12 * g * k59 - m14 * l1 * u1 * u1 * k174
+        * ((-(m14 * g * k33) - m9 * g * k33 - m13 * l6 * u6 * u6 * k224
+            - m11 * l1 * u1 * u1 * k174 - m12 * g * k33 - m14 * l1 * u1 * u1 * k174
             - m13 * l7 * u7 * u7 * k235 + m14 * l10 * u10 * u10 * k248
             + m15 * l11 * u11 * u11 * k249 - m9 * l6 * u6 * u6 * k224
             - m11 * l8 * u8 * u8 * k245 - m11 * l2 * u2 * u2 * k184
             + m14 * l13 * u13 * u13 * k250 + m10 * l10 * u10 * u10 * k248
-            - m11 * l6 * u6 * u6 * k224 - m13 * g * k59)
+            - m11 * l6 * u6 * u6 * k224 - m13 * g * k33)
             + (-(m13 * l2 * u2 * u2 * k184) - m14 * l6 * u6 * u6 * k224
                 - m12 * l8 * u8 * u8 * k245 + m15 * l15 * u15 * u15 * k251
                 - m15 * l7 * u7 * u7 * k235 - m10 * l8 * u8 * u8 * k245
                 - m13 * l5 * u5 * u5 * k218 + m13 * l13 * u13 * u13 * k250
-                - m15 * l4 * u4 * u4 * k210 - m9 * l3 * u3 * u3 * k199 - m11 * g * k59
+                - m15 * l4 * u4 * u4 * k210 - m9 * l3 * u3 * u3 * k199 - m11 * g * k33
                 - m13 * l8 * u8 * u8 * k245 - m12 * l6 * u6 * u6 * k224
                 + m13 * l11 * u11 * u11 * k249 + m12 * l11 * u11 * u11 * k249
                 - m9 * l8 * u8 * u8 * k245)
@@ -1298,10 +1277,10 @@ pub fn linear_system(
                 + m11 * l11 * u11 * u11 * k249 - m9 * l4 * u4 * u4 * k210
                 + m15 * l13 * u13 * u13 * k250 - m13 * l3 * u3 * u3 * k199
                 - m15 * l3 * u3 * u3 * k199 + m15 * l14 * u14 * u14 * k252
-                - m10 * g * k59 + m14 * l14 * u14 * u14 * k252
+                - m10 * g * k33 + m14 * l14 * u14 * u14 * k252
                 - m15 * l8 * u8 * u8 * k245 + m12 * l12 * u12 * u12 * k253)
             + (-(m13 * l1 * u1 * u1 * k174) - m12 * l3 * u3 * u3 * k199
-                + m13 * l10 * u10 * u10 * k248 - m15 * g * k59
+                + m13 * l10 * u10 * u10 * k248 - m15 * g * k33
                 - m10 * l7 * u7 * u7 * k235 - m13 * l4 * u4 * u4 * k210
                 - m14 * l2 * u2 * u2 * k184 - m14 * l8 * u8 * u8 * k245
                 - m12 * l1 * u1 * u1 * k174 - m9 * l2 * u2 * u2 * k184
@@ -1320,11 +1299,11 @@ pub fn linear_system(
                 + m15 * l12 * u12 * u12 * k253 - m10 * l3 * u3 * u3 * k199));
     rhs[10] = l10
         * ((-(m10 * l1 * u1 * u1 * k170) - m14 * l1 * u1 * u1 * k170
-            - m15 * l5 * u5 * u5 * k216 - m10 * g * k61 + m15 * l11 * u11 * u11 * k254
+            - m15 * l5 * u5 * u5 * k216 - m10 * g * k38 + m15 * l11 * u11 * u11 * k254
             + m13 * l13 * u13 * u13 * k255 - m10 * l4 * u4 * u4 * k212
             - m15 * l1 * u1 * u1 * k170 - m13 * l8 * u8 * u8 * k246
             - m13 * l3 * u3 * u3 * k197 - m15 * l7 * u7 * u7 * k238
-            - m12 * l1 * u1 * u1 * k170 - m10 * l8 * u8 * u8 * k246 - m15 * g * k61
+            - m12 * l1 * u1 * u1 * k170 - m10 * l8 * u8 * u8 * k246 - m15 * g * k38
             - m12 * l6 * u6 * u6 * k229 - m11 * l2 * u2 * u2 * k178)
             + (-(m11 * l9 * u9 * u9 * k248) - m12 * l4 * u4 * u4 * k212
                 - m11 * l8 * u8 * u8 * k246 - m10 * l5 * u5 * u5 * k216
@@ -1338,13 +1317,13 @@ pub fn linear_system(
                 - m13 * l9 * u9 * u9 * k248 - m10 * l2 * u2 * u2 * k178
                 - m11 * l7 * u7 * u7 * k238 + m14 * l11 * u11 * u11 * k254
                 - m15 * l6 * u6 * u6 * k229 + m12 * l11 * u11 * u11 * k254
-                - m13 * l4 * u4 * u4 * k212 - m14 * g * k61
+                - m13 * l4 * u4 * u4 * k212 - m14 * g * k38
                 + m15 * l14 * u14 * u14 * k256 + m15 * l15 * u15 * u15 * k257
                 + m14 * l14 * u14 * u14 * k256 - m14 * l6 * u6 * u6 * k229
                 + m11 * l11 * u11 * u11 * k254 - m13 * l1 * u1 * u1 * k170)
             + (-(m12 * l5 * u5 * u5 * k216) + m15 * l12 * u12 * u12 * k258
-                - m13 * g * k61 - m12 * g * k61 - m12 * l3 * u3 * u3 * k197
-                - m11 * g * k61 + m12 * l12 * u12 * u12 * k258
+                - m13 * g * k38 - m12 * g * k38 - m12 * l3 * u3 * u3 * k197
+                - m11 * g * k38 + m12 * l12 * u12 * u12 * k258
                 - m15 * l2 * u2 * u2 * k178 + m15 * l13 * u13 * u13 * k255
                 - m13 * l2 * u2 * u2 * k178 - m10 * l9 * u9 * u9 * k248
                 - m14 * l4 * u4 * u4 * k212 + m14 * l13 * u13 * u13 * k255
@@ -1358,11 +1337,11 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k216));
     rhs[11] = l11
         * ((-(m15 * l2 * u2 * u2 * k185) - m14 * l1 * u1 * u1 * k164
-            + m12 * l12 * u12 * u12 * k259 - m15 * g * k63 - m14 * l3 * u3 * u3 * k191
+            + m12 * l12 * u12 * u12 * k259 - m15 * g * k41 - m14 * l3 * u3 * u3 * k191
             - m12 * l5 * u5 * u5 * k222 - m15 * l6 * u6 * u6 * k227
             - m12 * l7 * u7 * u7 * k239 - m15 * l4 * u4 * u4 * k208
-            - m13 * l10 * u10 * u10 * k254 - m12 * l10 * u10 * u10 * k254 - m13 * g * k63
-            - m13 * l6 * u6 * u6 * k227 - m11 * g * k63 - m15 * l10 * u10 * u10 * k254
+            - m13 * l10 * u10 * u10 * k254 - m12 * l10 * u10 * u10 * k254 - m13 * g * k41
+            - m13 * l6 * u6 * u6 * k227 - m11 * g * k41 - m15 * l10 * u10 * u10 * k254
             - m13 * l4 * u4 * u4 * k208)
             + (-(m11 * l6 * u6 * u6 * k227) - m11 * l10 * u10 * u10 * k254
                 - m14 * l6 * u6 * u6 * k227 - m14 * l4 * u4 * u4 * k208
@@ -1375,7 +1354,7 @@ pub fn linear_system(
             + (-(m12 * l2 * u2 * u2 * k185) - m11 * l2 * u2 * u2 * k185
                 + m14 * l13 * u13 * u13 * k260 - m14 * l8 * u8 * u8 * k242
                 - m12 * l1 * u1 * u1 * k164 - m13 * l8 * u8 * u8 * k242
-                - m13 * l7 * u7 * u7 * k239 - m11 * l5 * u5 * u5 * k222 - m14 * g * k63
+                - m13 * l7 * u7 * u7 * k239 - m11 * l5 * u5 * u5 * k222 - m14 * g * k41
                 - m13 * l2 * u2 * u2 * k185 - m14 * l9 * u9 * u9 * k249
                 - m15 * l3 * u3 * u3 * k191 - m15 * l5 * u5 * u5 * k222
                 - m11 * l3 * u3 * u3 * k191 - m12 * l4 * u4 * u4 * k208
@@ -1386,11 +1365,11 @@ pub fn linear_system(
                 - m14 * l5 * u5 * u5 * k222 - m11 * l1 * u1 * u1 * k164
                 - m15 * l7 * u7 * u7 * k239 - m11 * l7 * u7 * u7 * k239
                 - m13 * l5 * u5 * u5 * k222 + m13 * l13 * u13 * u13 * k260
-                - m12 * g * k63 - m14 * l2 * u2 * u2 * k185 - m12 * l9 * u9 * u9 * k249
+                - m12 * g * k41 - m14 * l2 * u2 * u2 * k185 - m12 * l9 * u9 * u9 * k249
                 - m13 * l9 * u9 * u9 * k249) + (-(m15 * l1 * u1 * u1 * k164)));
     rhs[12] = l12
         * ((-(m14 * l10 * u10 * u10 * k258) - m13 * l8 * u8 * u8 * k241
-            - m14 * l8 * u8 * u8 * k241 - m14 * l11 * u11 * u11 * k259 - m14 * g * k65
+            - m14 * l8 * u8 * u8 * k241 - m14 * l11 * u11 * u11 * k259 - m14 * g * k46
             - m12 * l10 * u10 * u10 * k258 + m15 * l15 * u15 * u15 * k263
             - m12 * l7 * u7 * u7 * k236 - m12 * l8 * u8 * u8 * k241
             - m14 * l2 * u2 * u2 * k188 - m13 * l2 * u2 * u2 * k188
@@ -1398,9 +1377,9 @@ pub fn linear_system(
             - m14 * l5 * u5 * u5 * k219 + m15 * l13 * u13 * u13 * k264
             - m15 * l6 * u6 * u6 * k226)
             + (-(m13 * l5 * u5 * u5 * k219) - m12 * l4 * u4 * u4 * k211
-                - m13 * l9 * u9 * u9 * k253 - m12 * g * k65 - m12 * l5 * u5 * u5 * k219
-                - m15 * l4 * u4 * u4 * k211 - m12 * l9 * u9 * u9 * k253 - m13 * g * k65
-                - m14 * l4 * u4 * u4 * k211 - m15 * g * k65 - m12 * l2 * u2 * u2 * k188
+                - m13 * l9 * u9 * u9 * k253 - m12 * g * k46 - m12 * l5 * u5 * u5 * k219
+                - m15 * l4 * u4 * u4 * k211 - m12 * l9 * u9 * u9 * k253 - m13 * g * k46
+                - m14 * l4 * u4 * u4 * k211 - m15 * g * k46 - m12 * l2 * u2 * u2 * k188
                 - m15 * l5 * u5 * u5 * k219 - m13 * l3 * u3 * u3 * k200
                 + m15 * l14 * u14 * u14 * k265 - m15 * l3 * u3 * u3 * k200
                 - m12 * l1 * u1 * u1 * k175)
@@ -1430,13 +1409,13 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k217 - m15 * l3 * u3 * u3 * k195
                 + m15 * l15 * u15 * u15 * k267 - m15 * l8 * u8 * u8 * k243
                 - m15 * l12 * u12 * u12 * k264 - m14 * l4 * u4 * u4 * k203
-                - m13 * g * k67 - m14 * l7 * u7 * u7 * k234 - m13 * l1 * u1 * u1 * k176
+                - m13 * g * k49 - m14 * l7 * u7 * u7 * k234 - m13 * l1 * u1 * u1 * k176
                 - m13 * l9 * u9 * u9 * k250)
             + (-(m14 * l1 * u1 * u1 * k176) - m13 * l12 * u12 * u12 * k264
                 - m13 * l2 * u2 * u2 * k179 - m13 * l11 * u11 * u11 * k260
                 - m13 * l3 * u3 * u3 * k195 - m14 * l11 * u11 * u11 * k260
                 - m14 * l10 * u10 * u10 * k255 - m14 * l6 * u6 * u6 * k232
-                - m15 * g * k67 - m14 * g * k67));
+                - m15 * g * k49 - m14 * g * k49));
     rhs[14] = l14
         * ((-(m14 * l5 * u5 * u5 * k220) - m15 * l10 * u10 * u10 * k256
             - m14 * l13 * u13 * u13 * k266 - m15 * l8 * u8 * u8 * k244
@@ -1451,9 +1430,9 @@ pub fn linear_system(
                 - m14 * l3 * u3 * u3 * k201 - m15 * l2 * u2 * u2 * k189
                 - m15 * l5 * u5 * u5 * k220 - m14 * l1 * u1 * u1 * k169
                 - m14 * l12 * u12 * u12 * k265 - m14 * l6 * u6 * u6 * k228
-                - m15 * g * k69 - m15 * l9 * u9 * u9 * k252 - m14 * g * k69));
+                - m15 * g * k54 - m15 * l9 * u9 * u9 * k252 - m14 * g * k54));
     rhs[15] = -(m15 * l15
-        * (l2 * u2 * u2 * k190 + l9 * u9 * u9 * k251 + l6 * u6 * u6 * k231 + g * k71
+        * (l2 * u2 * u2 * k190 + l9 * u9 * u9 * k251 + l6 * u6 * u6 * k231 + g * k57
             + l14 * u14 * u14 * k268 + l13 * u13 * u13 * k267 + l1 * u1 * u1 * k177
             + l5 * u5 * u5 * k223 + l12 * u12 * u12 * k263 + l10 * u10 * u10 * k257
             + l11 * u11 * u11 * k262 + l4 * u4 * u4 * k204 + l3 * u3 * u3 * k202
@@ -1673,7 +1652,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 9797;
+pub const U_DOT_OPS: usize = 9782;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_16`: Planar 16-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 3080 adds, 8385 muls, 153 divs, 16 cos, 16 sin (11650 total)
+//   u_dot (incl. LDL^T solve): 3080 adds, 8385 muls, 153 divs, 16 sincos (11634 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -281,349 +281,333 @@ pub fn linear_system(
     let l16 = p[32];
     let g = p[33];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = ::libm::sin(q10);
-    let k28 = m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13 + m14 + m15 + m16;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = ::libm::sin(q12);
-    let k34 = m12 + m13 + m14 + m15 + m16;
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14 + m15 + m16;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15 + m16;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = ::libm::sin(q15);
-    let k43 = m15 + m16;
-    let k44 = -(l15 * k42 * k43);
-    let k45 = ::libm::sin(q16);
-    let k46 = -(m16 * l16 * k45);
-    let k47 = ::libm::cos(q2);
-    let k48 = ::libm::cos(q1);
-    let k49 = l1 * l2 * (k47 * k48 + k3 * k0) * k4;
-    let k50 = ::libm::cos(q3);
-    let k51 = l1 * l3 * (k6 * k0 + k50 * k48) * k7;
-    let k52 = ::libm::cos(q4);
-    let k53 = l1 * l4 * k9 * (k52 * k48 + k0 * k10);
-    let k54 = ::libm::cos(q5);
-    let k55 = l1 * l5 * k12 * (k54 * k48 + k0 * k13);
-    let k56 = ::libm::cos(q6);
-    let k57 = l1 * l6 * (k15 * k0 + k56 * k48) * k16;
-    let k58 = ::libm::cos(q7);
-    let k59 = l1 * l7 * (k18 * k0 + k58 * k48) * k19;
-    let k60 = ::libm::cos(q8);
-    let k61 = l1 * l8 * k21 * (k0 * k22 + k60 * k48);
-    let k62 = ::libm::cos(q9);
-    let k63 = l1 * l9 * k24 * (k0 * k25 + k62 * k48);
-    let k64 = ::libm::cos(q10);
-    let k65 = l1 * l10 * (k48 * k64 + k27 * k0) * k28;
-    let k66 = ::libm::cos(q11);
-    let k67 = l1 * l11 * (k30 * k0 + k66 * k48) * k31;
-    let k68 = ::libm::cos(q12);
-    let k69 = l1 * l12 * (k68 * k48 + k33 * k0) * k34;
-    let k70 = ::libm::cos(q13);
-    let k71 = l1 * l13 * k37 * (k70 * k48 + k36 * k0);
-    let k72 = ::libm::cos(q14);
-    let k73 = l1 * l14 * k39 * (k72 * k48 + k0 * k40);
-    let k74 = ::libm::cos(q15);
-    let k75 = l1 * l15 * (k42 * k0 + k74 * k48) * k43;
-    let k76 = ::libm::cos(q16);
-    let k77 = m16 * l1 * l16 * (k45 * k0 + k76 * k48);
-    let k78 = l2 * l3 * (k50 * k47 + k3 * k6) * k7;
-    let k79 = l2 * l4 * k9 * (k3 * k10 + k47 * k52);
-    let k80 = l2 * l5 * (k47 * k54 + k3 * k13) * k12;
-    let k81 = l2 * l6 * (k47 * k56 + k15 * k3) * k16;
-    let k82 = l2 * l7 * (k47 * k58 + k18 * k3) * k19;
-    let k83 = l2 * l8 * k21 * (k3 * k22 + k47 * k60);
-    let k84 = l2 * l9 * (k62 * k47 + k3 * k25) * k24;
-    let k85 = l2 * l10 * (k47 * k64 + k3 * k27) * k28;
-    let k86 = l2 * l11 * (k30 * k3 + k47 * k66) * k31;
-    let k87 = l2 * l12 * (k3 * k33 + k47 * k68) * k34;
-    let k88 = l2 * l13 * (k36 * k3 + k47 * k70) * k37;
-    let k89 = l2 * l14 * (k3 * k40 + k47 * k72) * k39;
-    let k90 = l2 * l15 * k43 * (k47 * k74 + k3 * k42);
-    let k91 = m16 * l2 * l16 * (k47 * k76 + k3 * k45);
-    let k92 = l3 * l4 * (k50 * k52 + k6 * k10) * k9;
-    let k93 = l3 * l5 * k12 * (k6 * k13 + k50 * k54);
-    let k94 = l3 * l6 * k16 * (k15 * k6 + k50 * k56);
-    let k95 = l3 * l7 * (k18 * k6 + k50 * k58) * k19;
-    let k96 = l3 * l8 * k21 * (k6 * k22 + k50 * k60);
-    let k97 = l3 * l9 * k24 * (k6 * k25 + k62 * k50);
-    let k98 = l3 * l10 * (k6 * k27 + k50 * k64) * k28;
-    let k99 = l3 * l11 * k31 * (k30 * k6 + k50 * k66);
-    let k100 = l3 * l12 * (k6 * k33 + k50 * k68) * k34;
-    let k101 = l3 * l13 * k37 * (k36 * k6 + k50 * k70);
-    let k102 = l3 * l14 * k39 * (k6 * k40 + k50 * k72);
-    let k103 = l3 * l15 * (k50 * k74 + k6 * k42) * k43;
-    let k104 = m16 * l3 * l16 * (k50 * k76 + k6 * k45);
-    let k105 = l4 * l5 * (k54 * k52 + k10 * k13) * k12;
-    let k106 = l4 * l6 * k16 * (k15 * k10 + k56 * k52);
-    let k107 = l4 * l7 * (k58 * k52 + k18 * k10) * k19;
-    let k108 = l4 * l8 * (k60 * k52 + k10 * k22) * k21;
-    let k109 = l4 * l9 * k24 * (k25 * k10 + k62 * k52);
-    let k110 = l4 * l10 * (k27 * k10 + k52 * k64) * k28;
-    let k111 = l4 * l11 * (k30 * k10 + k52 * k66) * k31;
-    let k112 = l4 * l12 * (k68 * k52 + k33 * k10) * k34;
-    let k113 = l4 * l13 * (k36 * k10 + k70 * k52) * k37;
-    let k114 = l4 * l14 * k39 * (k52 * k72 + k10 * k40);
-    let k115 = l4 * l15 * (k42 * k10 + k52 * k74) * k43;
-    let k116 = m16 * l4 * l16 * (k76 * k52 + k45 * k10);
-    let k117 = l5 * l6 * k16 * (k15 * k13 + k54 * k56);
-    let k118 = l5 * l7 * k19 * (k58 * k54 + k18 * k13);
-    let k119 = l5 * l8 * k21 * (k60 * k54 + k13 * k22);
-    let k120 = l5 * l9 * k24 * (k25 * k13 + k62 * k54);
-    let k121 = l5 * l10 * (k54 * k64 + k27 * k13) * k28;
-    let k122 = l5 * l11 * k31 * (k30 * k13 + k54 * k66);
-    let k123 = l5 * l12 * (k33 * k13 + k54 * k68) * k34;
-    let k124 = l5 * l13 * (k54 * k70 + k36 * k13) * k37;
-    let k125 = l5 * l14 * k39 * (k13 * k40 + k54 * k72);
-    let k126 = l5 * l15 * k43 * (k42 * k13 + k54 * k74);
-    let k127 = m16 * l5 * l16 * (k45 * k13 + k54 * k76);
-    let k128 = l6 * l7 * (k15 * k18 + k58 * k56) * k19;
-    let k129 = l6 * l8 * (k60 * k56 + k15 * k22) * k21;
-    let k130 = l6 * l9 * k24 * (k62 * k56 + k15 * k25);
-    let k131 = l6 * l10 * (k56 * k64 + k15 * k27) * k28;
-    let k132 = l6 * l11 * (k56 * k66 + k15 * k30) * k31;
-    let k133 = l6 * l12 * k34 * (k68 * k56 + k15 * k33);
-    let k134 = l6 * l13 * (k70 * k56 + k15 * k36) * k37;
-    let k135 = l6 * l14 * (k56 * k72 + k15 * k40) * k39;
-    let k136 = l6 * l15 * k43 * (k15 * k42 + k56 * k74);
-    let k137 = m16 * l6 * l16 * (k15 * k45 + k76 * k56);
-    let k138 = l7 * l8 * k21 * (k60 * k58 + k18 * k22);
-    let k139 = l7 * l9 * k24 * (k18 * k25 + k62 * k58);
-    let k140 = l7 * l10 * (k18 * k27 + k58 * k64) * k28;
-    let k141 = l7 * l11 * (k30 * k18 + k58 * k66) * k31;
-    let k142 = l7 * l12 * (k18 * k33 + k58 * k68) * k34;
-    let k143 = l7 * l13 * (k18 * k36 + k58 * k70) * k37;
-    let k144 = l7 * l14 * (k58 * k72 + k18 * k40) * k39;
-    let k145 = l7 * l15 * (k58 * k74 + k18 * k42) * k43;
-    let k146 = m16 * l7 * l16 * (k58 * k76 + k18 * k45);
-    let k147 = l8 * l9 * k24 * (k62 * k60 + k25 * k22);
-    let k148 = l8 * l10 * (k60 * k64 + k27 * k22) * k28;
-    let k149 = l8 * l11 * k31 * (k30 * k22 + k60 * k66);
-    let k150 = l8 * l12 * (k33 * k22 + k60 * k68) * k34;
-    let k151 = l8 * l13 * k37 * (k36 * k22 + k60 * k70);
-    let k152 = l8 * l14 * k39 * (k60 * k72 + k22 * k40);
-    let k153 = l8 * l15 * k43 * (k60 * k74 + k42 * k22);
-    let k154 = m16 * l8 * l16 * (k60 * k76 + k45 * k22);
-    let k155 = l9 * l10 * (k27 * k25 + k62 * k64) * k28;
-    let k156 = l9 * l11 * (k62 * k66 + k30 * k25) * k31;
-    let k157 = l9 * l12 * (k33 * k25 + k62 * k68) * k34;
-    let k158 = l9 * l13 * (k62 * k70 + k36 * k25) * k37;
-    let k159 = l9 * l14 * (k62 * k72 + k25 * k40) * k39;
-    let k160 = l9 * l15 * (k62 * k74 + k42 * k25) * k43;
-    let k161 = m16 * l9 * l16 * (k62 * k76 + k45 * k25);
-    let k162 = l10 * l11 * (k30 * k27 + k66 * k64) * k31;
-    let k163 = l10 * l12 * (k33 * k27 + k68 * k64) * k34;
-    let k164 = l10 * l13 * k37 * (k70 * k64 + k36 * k27);
-    let k165 = l10 * l14 * k39 * (k27 * k40 + k72 * k64);
-    let k166 = l10 * l15 * k43 * (k74 * k64 + k42 * k27);
-    let k167 = m16 * l10 * l16 * (k45 * k27 + k76 * k64);
-    let k168 = l11 * l12 * (k68 * k66 + k30 * k33) * k34;
-    let k169 = l11 * l13 * k37 * (k30 * k36 + k70 * k66);
-    let k170 = l11 * l14 * (k72 * k66 + k30 * k40) * k39;
-    let k171 = l11 * l15 * k43 * (k66 * k74 + k30 * k42);
-    let k172 = m16 * l11 * l16 * (k30 * k45 + k76 * k66);
-    let k173 = l12 * l13 * k37 * (k36 * k33 + k70 * k68);
-    let k174 = l12 * l14 * k39 * (k33 * k40 + k68 * k72);
-    let k175 = l12 * l15 * (k68 * k74 + k33 * k42) * k43;
-    let k176 = m16 * l12 * l16 * (k76 * k68 + k33 * k45);
-    let k177 = l13 * l14 * k39 * (k36 * k40 + k70 * k72);
-    let k178 = l13 * l15 * k43 * (k36 * k42 + k70 * k74);
-    let k179 = m16 * l13 * l16 * (k70 * k76 + k36 * k45);
-    let k180 = l14 * l15 * (k42 * k40 + k72 * k74) * k43;
-    let k181 = m16 * l14 * l16 * (k45 * k40 + k76 * k72);
-    let k182 = m16 * l15 * l16 * (k76 * k74 + k42 * k45);
-    let k183 = -(k0 * k66) + k30 * k48;
-    let k184 = k3 * k48 - k47 * k0;
-    let k185 = -(k60 * k0) + k22 * k48;
-    let k186 = -(k54 * k0) + k13 * k48;
-    let k187 = -(k50 * k0) + k6 * k48;
-    let k188 = k48 * k40 - k72 * k0;
-    let k189 = k27 * k48 - k0 * k64;
-    let k190 = k10 * k48 - k52 * k0;
-    let k191 = -(k58 * k0) + k18 * k48;
-    let k192 = -(k56 * k0) + k15 * k48;
-    let k193 = k25 * k48 - k62 * k0;
-    let k194 = k33 * k48 - k68 * k0;
-    let k195 = -(k0 * k74) + k42 * k48;
-    let k196 = k36 * k48 - k70 * k0;
-    let k197 = -(k76 * k0) + k45 * k48;
-    let k198 = -(k3 * k64) + k47 * k27;
-    let k199 = -(k3 * k70) + k47 * k36;
-    let k200 = -(k3 * k56) + k47 * k15;
-    let k201 = k47 * k18 - k58 * k3;
-    let k202 = -(k3 * k54) + k47 * k13;
-    let k203 = k47 * k25 - k62 * k3;
-    let k204 = -(k50 * k3) + k47 * k6;
-    let k205 = k47 * k40 - k3 * k72;
-    let k206 = -(k3 * k66) + k47 * k30;
-    let k207 = -(k60 * k3) + k47 * k22;
-    let k208 = k47 * k10 - k3 * k52;
-    let k209 = k47 * k42 - k3 * k74;
-    let k210 = -(k3 * k68) + k47 * k33;
-    let k211 = k47 * k45 - k3 * k76;
-    let k212 = -(k6 * k74) + k50 * k42;
-    let k213 = k50 * k30 - k6 * k66;
-    let k214 = -(k70 * k6) + k50 * k36;
-    let k215 = k50 * k10 - k6 * k52;
-    let k216 = k50 * k22 - k60 * k6;
-    let k217 = k50 * k13 - k54 * k6;
-    let k218 = k50 * k18 - k58 * k6;
-    let k219 = -(k6 * k68) + k50 * k33;
-    let k220 = -(k6 * k64) + k50 * k27;
-    let k221 = k50 * k15 - k6 * k56;
-    let k222 = k50 * k25 - k62 * k6;
-    let k223 = -(k76 * k6) + k50 * k45;
-    let k224 = k50 * k40 - k6 * k72;
-    let k225 = -(k10 * k66) + k30 * k52;
-    let k226 = k36 * k52 - k70 * k10;
-    let k227 = k15 * k52 - k56 * k10;
-    let k228 = k42 * k52 - k10 * k74;
-    let k229 = k52 * k22 - k60 * k10;
-    let k230 = k52 * k25 - k62 * k10;
-    let k231 = -(k58 * k10) + k18 * k52;
-    let k232 = -(k54 * k10) + k52 * k13;
-    let k233 = k52 * k40 - k72 * k10;
-    let k234 = -(k68 * k10) + k33 * k52;
-    let k235 = -(k10 * k64) + k52 * k27;
-    let k236 = k45 * k52 - k76 * k10;
-    let k237 = k54 * k25 - k62 * k13;
-    let k238 = -(k60 * k13) + k54 * k22;
-    let k239 = -(k56 * k13) + k15 * k54;
-    let k240 = k54 * k27 - k13 * k64;
-    let k241 = -(k70 * k13) + k36 * k54;
-    let k242 = k54 * k33 - k68 * k13;
-    let k243 = -(k72 * k13) + k54 * k40;
-    let k244 = -(k58 * k13) + k18 * k54;
-    let k245 = k54 * k42 - k74 * k13;
-    let k246 = -(k66 * k13) + k30 * k54;
-    let k247 = k54 * k45 - k76 * k13;
-    let k248 = -(k62 * k15) + k56 * k25;
-    let k249 = k56 * k22 - k60 * k15;
-    let k250 = k56 * k33 - k15 * k68;
-    let k251 = -(k15 * k66) + k30 * k56;
-    let k252 = -(k15 * k58) + k18 * k56;
-    let k253 = k56 * k40 - k15 * k72;
-    let k254 = -(k15 * k64) + k56 * k27;
-    let k255 = -(k15 * k70) + k36 * k56;
-    let k256 = -(k15 * k74) + k56 * k42;
-    let k257 = k56 * k45 - k15 * k76;
-    let k258 = k58 * k22 - k60 * k18;
-    let k259 = k36 * k58 - k18 * k70;
-    let k260 = -(k62 * k18) + k58 * k25;
-    let k261 = -(k18 * k68) + k58 * k33;
-    let k262 = -(k18 * k72) + k58 * k40;
-    let k263 = k58 * k42 - k18 * k74;
-    let k264 = -(k18 * k64) + k58 * k27;
-    let k265 = k30 * k58 - k18 * k66;
-    let k266 = -(k18 * k76) + k58 * k45;
-    let k267 = -(k72 * k22) + k60 * k40;
-    let k268 = -(k70 * k22) + k60 * k36;
-    let k269 = -(k68 * k22) + k60 * k33;
-    let k270 = -(k66 * k22) + k60 * k30;
-    let k271 = k60 * k45 - k76 * k22;
-    let k272 = k60 * k42 - k74 * k22;
-    let k273 = -(k62 * k22) + k60 * k25;
-    let k274 = k60 * k27 - k22 * k64;
-    let k275 = -(k76 * k25) + k62 * k45;
-    let k276 = k62 * k33 - k68 * k25;
-    let k277 = -(k25 * k66) + k62 * k30;
-    let k278 = -(k25 * k74) + k62 * k42;
-    let k279 = -(k25 * k64) + k62 * k27;
-    let k280 = -(k70 * k25) + k62 * k36;
-    let k281 = k62 * k40 - k72 * k25;
-    let k282 = -(k68 * k27) + k33 * k64;
-    let k283 = k45 * k64 - k76 * k27;
-    let k284 = -(k27 * k66) + k30 * k64;
-    let k285 = -(k70 * k27) + k36 * k64;
-    let k286 = k40 * k64 - k72 * k27;
-    let k287 = -(k27 * k74) + k42 * k64;
-    let k288 = k33 * k66 - k30 * k68;
-    let k289 = k66 * k40 - k30 * k72;
-    let k290 = -(k30 * k76) + k45 * k66;
-    let k291 = k36 * k66 - k30 * k70;
-    let k292 = k42 * k66 - k30 * k74;
-    let k293 = k68 * k42 - k33 * k74;
-    let k294 = -(k70 * k33) + k36 * k68;
-    let k295 = k68 * k40 - k33 * k72;
-    let k296 = k68 * k45 - k76 * k33;
-    let k297 = k70 * k40 - k36 * k72;
-    let k298 = k70 * k45 - k36 * k76;
-    let k299 = k70 * k42 - k36 * k74;
-    let k300 = -(k76 * k40) + k45 * k72;
-    let k301 = -(k74 * k40) + k42 * k72;
-    let k302 = -(k76 * k42) + k45 * k74;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k27 = -(l7 * k24 * k26);
+    let k28 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let k32 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let (k36, k37) = ::libm::sincos(q10);
+    let k38 = m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k39 = -(l10 * k36 * k38);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13 + m14 + m15 + m16;
+    let k43 = -(l11 * k40 * k42);
+    let (k44, k45) = ::libm::sincos(q12);
+    let k46 = m12 + m13 + m14 + m15 + m16;
+    let k47 = -(l12 * k44 * k46);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14 + m15 + m16;
+    let k51 = -(l13 * k48 * k50);
+    let k52 = m14 + m15 + m16;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let (k56, k57) = ::libm::sincos(q15);
+    let k58 = m15 + m16;
+    let k59 = -(l15 * k56 * k58);
+    let (k60, k61) = ::libm::sincos(q16);
+    let k62 = -(m16 * l16 * k60);
+    let k63 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k64 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k65 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k66 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k67 = l1 * l6 * (k20 * k0 + k21 * k1) * k22;
+    let k68 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
+    let k69 = l1 * l8 * k28 * (k0 * k29 + k30 * k1);
+    let k70 = l1 * l9 * k32 * (k0 * k33 + k34 * k1);
+    let k71 = l1 * l10 * (k1 * k37 + k36 * k0) * k38;
+    let k72 = l1 * l11 * (k40 * k0 + k41 * k1) * k42;
+    let k73 = l1 * l12 * (k45 * k1 + k44 * k0) * k46;
+    let k74 = l1 * l13 * k50 * (k49 * k1 + k48 * k0);
+    let k75 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
+    let k76 = l1 * l15 * (k56 * k0 + k57 * k1) * k58;
+    let k77 = m16 * l1 * l16 * (k60 * k0 + k61 * k1);
+    let k78 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k79 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k80 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k81 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k82 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k83 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
+    let k84 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k85 = l2 * l10 * (k5 * k37 + k4 * k36) * k38;
+    let k86 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k87 = l2 * l12 * (k4 * k44 + k5 * k45) * k46;
+    let k88 = l2 * l13 * (k48 * k4 + k5 * k49) * k50;
+    let k89 = l2 * l14 * (k4 * k53 + k5 * k54) * k52;
+    let k90 = l2 * l15 * k58 * (k5 * k57 + k4 * k56);
+    let k91 = m16 * l2 * l16 * (k5 * k61 + k4 * k60);
+    let k92 = l3 * l4 * (k9 * k14 + k8 * k13) * k12;
+    let k93 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k94 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k95 = l3 * l7 * (k24 * k8 + k9 * k25) * k26;
+    let k96 = l3 * l8 * k28 * (k8 * k29 + k9 * k30);
+    let k97 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k98 = l3 * l10 * (k8 * k36 + k9 * k37) * k38;
+    let k99 = l3 * l11 * k42 * (k40 * k8 + k9 * k41);
+    let k100 = l3 * l12 * (k8 * k44 + k9 * k45) * k46;
+    let k101 = l3 * l13 * k50 * (k48 * k8 + k9 * k49);
+    let k102 = l3 * l14 * k52 * (k8 * k53 + k9 * k54);
+    let k103 = l3 * l15 * (k9 * k57 + k8 * k56) * k58;
+    let k104 = m16 * l3 * l16 * (k9 * k61 + k8 * k60);
+    let k105 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k106 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k107 = l4 * l7 * (k25 * k14 + k24 * k13) * k26;
+    let k108 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
+    let k109 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k110 = l4 * l10 * (k36 * k13 + k14 * k37) * k38;
+    let k111 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k112 = l4 * l12 * (k45 * k14 + k44 * k13) * k46;
+    let k113 = l4 * l13 * (k48 * k13 + k49 * k14) * k50;
+    let k114 = l4 * l14 * k52 * (k14 * k54 + k13 * k53);
+    let k115 = l4 * l15 * (k56 * k13 + k14 * k57) * k58;
+    let k116 = m16 * l4 * l16 * (k61 * k14 + k60 * k13);
+    let k117 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k118 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k119 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
+    let k120 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k121 = l5 * l10 * (k18 * k37 + k36 * k17) * k38;
+    let k122 = l5 * l11 * k42 * (k40 * k17 + k18 * k41);
+    let k123 = l5 * l12 * (k44 * k17 + k18 * k45) * k46;
+    let k124 = l5 * l13 * (k18 * k49 + k48 * k17) * k50;
+    let k125 = l5 * l14 * k52 * (k17 * k53 + k18 * k54);
+    let k126 = l5 * l15 * k58 * (k56 * k17 + k18 * k57);
+    let k127 = m16 * l5 * l16 * (k60 * k17 + k18 * k61);
+    let k128 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k129 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k130 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k131 = l6 * l10 * (k21 * k37 + k20 * k36) * k38;
+    let k132 = l6 * l11 * (k21 * k41 + k20 * k40) * k42;
+    let k133 = l6 * l12 * k46 * (k45 * k21 + k20 * k44);
+    let k134 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k135 = l6 * l14 * (k21 * k54 + k20 * k53) * k52;
+    let k136 = l6 * l15 * k58 * (k20 * k56 + k21 * k57);
+    let k137 = m16 * l6 * l16 * (k20 * k60 + k61 * k21);
+    let k138 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
+    let k139 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k140 = l7 * l10 * (k24 * k36 + k25 * k37) * k38;
+    let k141 = l7 * l11 * (k40 * k24 + k25 * k41) * k42;
+    let k142 = l7 * l12 * (k24 * k44 + k25 * k45) * k46;
+    let k143 = l7 * l13 * (k24 * k48 + k25 * k49) * k50;
+    let k144 = l7 * l14 * (k25 * k54 + k24 * k53) * k52;
+    let k145 = l7 * l15 * (k25 * k57 + k24 * k56) * k58;
+    let k146 = m16 * l7 * l16 * (k25 * k61 + k24 * k60);
+    let k147 = l8 * l9 * k32 * (k34 * k30 + k33 * k29);
+    let k148 = l8 * l10 * (k30 * k37 + k36 * k29) * k38;
+    let k149 = l8 * l11 * k42 * (k40 * k29 + k30 * k41);
+    let k150 = l8 * l12 * (k44 * k29 + k30 * k45) * k46;
+    let k151 = l8 * l13 * k50 * (k48 * k29 + k30 * k49);
+    let k152 = l8 * l14 * k52 * (k30 * k54 + k29 * k53);
+    let k153 = l8 * l15 * k58 * (k30 * k57 + k56 * k29);
+    let k154 = m16 * l8 * l16 * (k30 * k61 + k60 * k29);
+    let k155 = l9 * l10 * (k36 * k33 + k34 * k37) * k38;
+    let k156 = l9 * l11 * (k34 * k41 + k40 * k33) * k42;
+    let k157 = l9 * l12 * (k44 * k33 + k34 * k45) * k46;
+    let k158 = l9 * l13 * (k34 * k49 + k48 * k33) * k50;
+    let k159 = l9 * l14 * (k34 * k54 + k33 * k53) * k52;
+    let k160 = l9 * l15 * (k34 * k57 + k56 * k33) * k58;
+    let k161 = m16 * l9 * l16 * (k34 * k61 + k60 * k33);
+    let k162 = l10 * l11 * (k40 * k36 + k41 * k37) * k42;
+    let k163 = l10 * l12 * (k44 * k36 + k45 * k37) * k46;
+    let k164 = l10 * l13 * k50 * (k49 * k37 + k48 * k36);
+    let k165 = l10 * l14 * k52 * (k36 * k53 + k54 * k37);
+    let k166 = l10 * l15 * k58 * (k57 * k37 + k56 * k36);
+    let k167 = m16 * l10 * l16 * (k60 * k36 + k61 * k37);
+    let k168 = l11 * l12 * (k45 * k41 + k40 * k44) * k46;
+    let k169 = l11 * l13 * k50 * (k40 * k48 + k49 * k41);
+    let k170 = l11 * l14 * (k54 * k41 + k40 * k53) * k52;
+    let k171 = l11 * l15 * k58 * (k41 * k57 + k40 * k56);
+    let k172 = m16 * l11 * l16 * (k40 * k60 + k61 * k41);
+    let k173 = l12 * l13 * k50 * (k48 * k44 + k49 * k45);
+    let k174 = l12 * l14 * k52 * (k44 * k53 + k45 * k54);
+    let k175 = l12 * l15 * (k45 * k57 + k44 * k56) * k58;
+    let k176 = m16 * l12 * l16 * (k61 * k45 + k44 * k60);
+    let k177 = l13 * l14 * k52 * (k48 * k53 + k49 * k54);
+    let k178 = l13 * l15 * k58 * (k48 * k56 + k49 * k57);
+    let k179 = m16 * l13 * l16 * (k49 * k61 + k48 * k60);
+    let k180 = l14 * l15 * (k56 * k53 + k54 * k57) * k58;
+    let k181 = m16 * l14 * l16 * (k60 * k53 + k61 * k54);
+    let k182 = m16 * l15 * l16 * (k61 * k57 + k56 * k60);
+    let k183 = -(k0 * k41) + k40 * k1;
+    let k184 = k4 * k1 - k5 * k0;
+    let k185 = -(k30 * k0) + k29 * k1;
+    let k186 = -(k18 * k0) + k17 * k1;
+    let k187 = -(k9 * k0) + k8 * k1;
+    let k188 = k1 * k53 - k54 * k0;
+    let k189 = k36 * k1 - k0 * k37;
+    let k190 = k13 * k1 - k14 * k0;
+    let k191 = -(k25 * k0) + k24 * k1;
+    let k192 = -(k21 * k0) + k20 * k1;
+    let k193 = k33 * k1 - k34 * k0;
+    let k194 = k44 * k1 - k45 * k0;
+    let k195 = -(k0 * k57) + k56 * k1;
+    let k196 = k48 * k1 - k49 * k0;
+    let k197 = -(k61 * k0) + k60 * k1;
+    let k198 = -(k4 * k37) + k5 * k36;
+    let k199 = -(k4 * k49) + k5 * k48;
+    let k200 = -(k4 * k21) + k5 * k20;
+    let k201 = k5 * k24 - k25 * k4;
+    let k202 = -(k4 * k18) + k5 * k17;
+    let k203 = k5 * k33 - k34 * k4;
+    let k204 = -(k9 * k4) + k5 * k8;
+    let k205 = k5 * k53 - k4 * k54;
+    let k206 = -(k4 * k41) + k5 * k40;
+    let k207 = -(k30 * k4) + k5 * k29;
+    let k208 = k5 * k13 - k4 * k14;
+    let k209 = k5 * k56 - k4 * k57;
+    let k210 = -(k4 * k45) + k5 * k44;
+    let k211 = k5 * k60 - k4 * k61;
+    let k212 = -(k8 * k57) + k9 * k56;
+    let k213 = k9 * k40 - k8 * k41;
+    let k214 = -(k49 * k8) + k9 * k48;
+    let k215 = k9 * k13 - k8 * k14;
+    let k216 = k9 * k29 - k30 * k8;
+    let k217 = k9 * k17 - k18 * k8;
+    let k218 = k9 * k24 - k25 * k8;
+    let k219 = -(k8 * k45) + k9 * k44;
+    let k220 = -(k8 * k37) + k9 * k36;
+    let k221 = k9 * k20 - k8 * k21;
+    let k222 = k9 * k33 - k34 * k8;
+    let k223 = -(k61 * k8) + k9 * k60;
+    let k224 = k9 * k53 - k8 * k54;
+    let k225 = -(k13 * k41) + k40 * k14;
+    let k226 = k48 * k14 - k49 * k13;
+    let k227 = k20 * k14 - k21 * k13;
+    let k228 = k56 * k14 - k13 * k57;
+    let k229 = k14 * k29 - k30 * k13;
+    let k230 = k14 * k33 - k34 * k13;
+    let k231 = -(k25 * k13) + k24 * k14;
+    let k232 = -(k18 * k13) + k14 * k17;
+    let k233 = k14 * k53 - k54 * k13;
+    let k234 = -(k45 * k13) + k44 * k14;
+    let k235 = -(k13 * k37) + k14 * k36;
+    let k236 = k60 * k14 - k61 * k13;
+    let k237 = k18 * k33 - k34 * k17;
+    let k238 = -(k30 * k17) + k18 * k29;
+    let k239 = -(k21 * k17) + k20 * k18;
+    let k240 = k18 * k36 - k17 * k37;
+    let k241 = -(k49 * k17) + k48 * k18;
+    let k242 = k18 * k44 - k45 * k17;
+    let k243 = -(k54 * k17) + k18 * k53;
+    let k244 = -(k25 * k17) + k24 * k18;
+    let k245 = k18 * k56 - k57 * k17;
+    let k246 = -(k41 * k17) + k40 * k18;
+    let k247 = k18 * k60 - k61 * k17;
+    let k248 = -(k34 * k20) + k21 * k33;
+    let k249 = k21 * k29 - k30 * k20;
+    let k250 = k21 * k44 - k20 * k45;
+    let k251 = -(k20 * k41) + k40 * k21;
+    let k252 = -(k20 * k25) + k24 * k21;
+    let k253 = k21 * k53 - k20 * k54;
+    let k254 = -(k20 * k37) + k21 * k36;
+    let k255 = -(k20 * k49) + k48 * k21;
+    let k256 = -(k20 * k57) + k21 * k56;
+    let k257 = k21 * k60 - k20 * k61;
+    let k258 = k25 * k29 - k30 * k24;
+    let k259 = k48 * k25 - k24 * k49;
+    let k260 = -(k34 * k24) + k25 * k33;
+    let k261 = -(k24 * k45) + k25 * k44;
+    let k262 = -(k24 * k54) + k25 * k53;
+    let k263 = k25 * k56 - k24 * k57;
+    let k264 = -(k24 * k37) + k25 * k36;
+    let k265 = k40 * k25 - k24 * k41;
+    let k266 = -(k24 * k61) + k25 * k60;
+    let k267 = -(k54 * k29) + k30 * k53;
+    let k268 = -(k49 * k29) + k30 * k48;
+    let k269 = -(k45 * k29) + k30 * k44;
+    let k270 = -(k41 * k29) + k30 * k40;
+    let k271 = k30 * k60 - k61 * k29;
+    let k272 = k30 * k56 - k57 * k29;
+    let k273 = -(k34 * k29) + k30 * k33;
+    let k274 = k30 * k36 - k29 * k37;
+    let k275 = -(k61 * k33) + k34 * k60;
+    let k276 = k34 * k44 - k45 * k33;
+    let k277 = -(k33 * k41) + k34 * k40;
+    let k278 = -(k33 * k57) + k34 * k56;
+    let k279 = -(k33 * k37) + k34 * k36;
+    let k280 = -(k49 * k33) + k34 * k48;
+    let k281 = k34 * k53 - k54 * k33;
+    let k282 = -(k45 * k36) + k44 * k37;
+    let k283 = k60 * k37 - k61 * k36;
+    let k284 = -(k36 * k41) + k40 * k37;
+    let k285 = -(k49 * k36) + k48 * k37;
+    let k286 = k53 * k37 - k54 * k36;
+    let k287 = -(k36 * k57) + k56 * k37;
+    let k288 = k44 * k41 - k40 * k45;
+    let k289 = k41 * k53 - k40 * k54;
+    let k290 = -(k40 * k61) + k60 * k41;
+    let k291 = k48 * k41 - k40 * k49;
+    let k292 = k56 * k41 - k40 * k57;
+    let k293 = k45 * k56 - k44 * k57;
+    let k294 = -(k49 * k44) + k48 * k45;
+    let k295 = k45 * k53 - k44 * k54;
+    let k296 = k45 * k60 - k61 * k44;
+    let k297 = k49 * k53 - k48 * k54;
+    let k298 = k49 * k60 - k48 * k61;
+    let k299 = k49 * k56 - k48 * k57;
+    let k300 = -(k61 * k53) + k60 * k54;
+    let k301 = -(k57 * k53) + k56 * k54;
+    let k302 = -(k61 * k56) + k60 * k57;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16);
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k44;
-    t_matrix[0][16] = k46;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k49;
-    t_matrix[1][3] = k51;
-    t_matrix[1][4] = k53;
-    t_matrix[1][5] = k55;
-    t_matrix[1][6] = k57;
-    t_matrix[1][7] = k59;
-    t_matrix[1][8] = k61;
-    t_matrix[1][9] = k63;
-    t_matrix[1][10] = k65;
-    t_matrix[1][11] = k67;
-    t_matrix[1][12] = k69;
-    t_matrix[1][13] = k71;
-    t_matrix[1][14] = k73;
-    t_matrix[1][15] = k75;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k59;
+    t_matrix[0][16] = k62;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k63;
+    t_matrix[1][3] = k64;
+    t_matrix[1][4] = k65;
+    t_matrix[1][5] = k66;
+    t_matrix[1][6] = k67;
+    t_matrix[1][7] = k68;
+    t_matrix[1][8] = k69;
+    t_matrix[1][9] = k70;
+    t_matrix[1][10] = k71;
+    t_matrix[1][11] = k72;
+    t_matrix[1][12] = k73;
+    t_matrix[1][13] = k74;
+    t_matrix[1][14] = k75;
+    t_matrix[1][15] = k76;
     t_matrix[1][16] = k77;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k49;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k63;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k78;
     t_matrix[2][4] = k79;
     t_matrix[2][5] = k80;
@@ -638,10 +622,10 @@ pub fn linear_system(
     t_matrix[2][14] = k89;
     t_matrix[2][15] = k90;
     t_matrix[2][16] = k91;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k51;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k64;
     t_matrix[3][2] = k78;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k92;
     t_matrix[3][5] = k93;
     t_matrix[3][6] = k94;
@@ -655,11 +639,11 @@ pub fn linear_system(
     t_matrix[3][14] = k102;
     t_matrix[3][15] = k103;
     t_matrix[3][16] = k104;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k53;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k65;
     t_matrix[4][2] = k79;
     t_matrix[4][3] = k92;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k105;
     t_matrix[4][6] = k106;
     t_matrix[4][7] = k107;
@@ -672,12 +656,12 @@ pub fn linear_system(
     t_matrix[4][14] = k114;
     t_matrix[4][15] = k115;
     t_matrix[4][16] = k116;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k55;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k66;
     t_matrix[5][2] = k80;
     t_matrix[5][3] = k93;
     t_matrix[5][4] = k105;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k117;
     t_matrix[5][7] = k118;
     t_matrix[5][8] = k119;
@@ -689,13 +673,13 @@ pub fn linear_system(
     t_matrix[5][14] = k125;
     t_matrix[5][15] = k126;
     t_matrix[5][16] = k127;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k57;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k67;
     t_matrix[6][2] = k81;
     t_matrix[6][3] = k94;
     t_matrix[6][4] = k106;
     t_matrix[6][5] = k117;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k128;
     t_matrix[6][8] = k129;
     t_matrix[6][9] = k130;
@@ -706,14 +690,14 @@ pub fn linear_system(
     t_matrix[6][14] = k135;
     t_matrix[6][15] = k136;
     t_matrix[6][16] = k137;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k59;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k68;
     t_matrix[7][2] = k82;
     t_matrix[7][3] = k95;
     t_matrix[7][4] = k107;
     t_matrix[7][5] = k118;
     t_matrix[7][6] = k128;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k138;
     t_matrix[7][9] = k139;
     t_matrix[7][10] = k140;
@@ -723,15 +707,15 @@ pub fn linear_system(
     t_matrix[7][14] = k144;
     t_matrix[7][15] = k145;
     t_matrix[7][16] = k146;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k61;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k69;
     t_matrix[8][2] = k83;
     t_matrix[8][3] = k96;
     t_matrix[8][4] = k108;
     t_matrix[8][5] = k119;
     t_matrix[8][6] = k129;
     t_matrix[8][7] = k138;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k147;
     t_matrix[8][10] = k148;
     t_matrix[8][11] = k149;
@@ -740,8 +724,8 @@ pub fn linear_system(
     t_matrix[8][14] = k152;
     t_matrix[8][15] = k153;
     t_matrix[8][16] = k154;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k63;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k70;
     t_matrix[9][2] = k84;
     t_matrix[9][3] = k97;
     t_matrix[9][4] = k109;
@@ -749,7 +733,7 @@ pub fn linear_system(
     t_matrix[9][6] = k130;
     t_matrix[9][7] = k139;
     t_matrix[9][8] = k147;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k155;
     t_matrix[9][11] = k156;
     t_matrix[9][12] = k157;
@@ -757,8 +741,8 @@ pub fn linear_system(
     t_matrix[9][14] = k159;
     t_matrix[9][15] = k160;
     t_matrix[9][16] = k161;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k65;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k71;
     t_matrix[10][2] = k85;
     t_matrix[10][3] = k98;
     t_matrix[10][4] = k110;
@@ -767,15 +751,15 @@ pub fn linear_system(
     t_matrix[10][7] = k140;
     t_matrix[10][8] = k148;
     t_matrix[10][9] = k155;
-    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][10] = l10 * l10 * k38;
     t_matrix[10][11] = k162;
     t_matrix[10][12] = k163;
     t_matrix[10][13] = k164;
     t_matrix[10][14] = k165;
     t_matrix[10][15] = k166;
     t_matrix[10][16] = k167;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k67;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k72;
     t_matrix[11][2] = k86;
     t_matrix[11][3] = k99;
     t_matrix[11][4] = k111;
@@ -785,14 +769,14 @@ pub fn linear_system(
     t_matrix[11][8] = k149;
     t_matrix[11][9] = k156;
     t_matrix[11][10] = k162;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k168;
     t_matrix[11][13] = k169;
     t_matrix[11][14] = k170;
     t_matrix[11][15] = k171;
     t_matrix[11][16] = k172;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k69;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k73;
     t_matrix[12][2] = k87;
     t_matrix[12][3] = k100;
     t_matrix[12][4] = k112;
@@ -803,13 +787,13 @@ pub fn linear_system(
     t_matrix[12][9] = k157;
     t_matrix[12][10] = k163;
     t_matrix[12][11] = k168;
-    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][12] = l12 * l12 * k46;
     t_matrix[12][13] = k173;
     t_matrix[12][14] = k174;
     t_matrix[12][15] = k175;
     t_matrix[12][16] = k176;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k71;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k74;
     t_matrix[13][2] = k88;
     t_matrix[13][3] = k101;
     t_matrix[13][4] = k113;
@@ -821,12 +805,12 @@ pub fn linear_system(
     t_matrix[13][10] = k164;
     t_matrix[13][11] = k169;
     t_matrix[13][12] = k173;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k177;
     t_matrix[13][15] = k178;
     t_matrix[13][16] = k179;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k73;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k75;
     t_matrix[14][2] = k89;
     t_matrix[14][3] = k102;
     t_matrix[14][4] = k114;
@@ -839,11 +823,11 @@ pub fn linear_system(
     t_matrix[14][11] = k170;
     t_matrix[14][12] = k174;
     t_matrix[14][13] = k177;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k180;
     t_matrix[14][16] = k181;
-    t_matrix[15][0] = k44;
-    t_matrix[15][1] = k75;
+    t_matrix[15][0] = k59;
+    t_matrix[15][1] = k76;
     t_matrix[15][2] = k90;
     t_matrix[15][3] = k103;
     t_matrix[15][4] = k115;
@@ -857,9 +841,9 @@ pub fn linear_system(
     t_matrix[15][12] = k175;
     t_matrix[15][13] = k178;
     t_matrix[15][14] = k180;
-    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][15] = l15 * l15 * k58;
     t_matrix[15][16] = k182;
-    t_matrix[16][0] = k46;
+    t_matrix[16][0] = k62;
     t_matrix[16][1] = k77;
     t_matrix[16][2] = k91;
     t_matrix[16][3] = k104;
@@ -876,73 +860,69 @@ pub fn linear_system(
     t_matrix[16][14] = k181;
     t_matrix[16][15] = k182;
     t_matrix[16][16] = m16 * l16 * l16;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k52 + m14 * l9 * u9 * u9 * k62
-        + m11 * l1 * u1 * u1 * k48 + m11 * l3 * u3 * u3 * k50 + m12 * l2 * u2 * u2 * k47
-        + m3 * l3 * u3 * u3 * k50 + m2 * l1 * u1 * u1 * k48 + m6 * l3 * u3 * u3 * k50
-        + m16 * l2 * u2 * u2 * k47 + m14 * l13 * u13 * u13 * k70
-        + m1 * l1 * u1 * u1 * k48 + m5 * l1 * u1 * u1 * k48 + m12 * l8 * u8 * u8 * k60
-        + m16 * l13 * u13 * u13 * k70 + m10 * l1 * u1 * u1 * k48)
-        + (m12 * l11 * u11 * u11 * k66 + m13 * l6 * u6 * u6 * k56
-            + m15 * l6 * u6 * u6 * k56 + m6 * l2 * u2 * u2 * k47
-            + m5 * l4 * u4 * u4 * k52 + m16 * l7 * u7 * u7 * k58
-            + m7 * l3 * u3 * u3 * k50 + m16 * l4 * u4 * u4 * k52
-            + m10 * l6 * u6 * u6 * k56 + m3 * l1 * u1 * u1 * k48
-            + m11 * l5 * u5 * u5 * k54 + m15 * l5 * u5 * u5 * k54
-            + m10 * l9 * u9 * u9 * k62 + m15 * l11 * u11 * u11 * k66
-            + m8 * l6 * u6 * u6 * k56 + m16 * l16 * u16 * u16 * k76)
-        + (m9 * l4 * u4 * u4 * k52 + m14 * l1 * u1 * u1 * k48
-            + m14 * l14 * u14 * u14 * k72 + m8 * l5 * u5 * u5 * k54
-            + m9 * l8 * u8 * u8 * k60 + m12 * l12 * u12 * u12 * k68
-            + m14 * l2 * u2 * u2 * k47 + m8 * l2 * u2 * u2 * k47
-            + m15 * l1 * u1 * u1 * k48 + m14 * l10 * u10 * u10 * k64
-            + m16 * l15 * u15 * u15 * k74 + m15 * l9 * u9 * u9 * k62
-            + m16 * l8 * u8 * u8 * k60 + m10 * l2 * u2 * u2 * k47
-            + m15 * l15 * u15 * u15 * k74 + m8 * l3 * u3 * u3 * k50)
-        + (m5 * l2 * u2 * u2 * k47 + m8 * l1 * u1 * u1 * k48
-            + m16 * l14 * u14 * u14 * k72 + m7 * l7 * u7 * u7 * k58
-            + m7 * l5 * u5 * u5 * k54 + m7 * l1 * u1 * u1 * k48
-            + m11 * l10 * u10 * u10 * k64 + m14 * l5 * u5 * u5 * k54
-            + m13 * l7 * u7 * u7 * k58 + m15 * l10 * u10 * u10 * k64
-            + m4 * l3 * u3 * u3 * k50 + m4 * l1 * u1 * u1 * k48
-            + m16 * l1 * u1 * u1 * k48 + m12 * l5 * u5 * u5 * k54
-            + m12 * l7 * u7 * u7 * k58 + m15 * l13 * u13 * u13 * k70)
-        + (m8 * l7 * u7 * u7 * k58 + m13 * l11 * u11 * u11 * k66
-            + m15 * l3 * u3 * u3 * k50 + m16 * l9 * u9 * u9 * k62
-            + m7 * l4 * u4 * u4 * k52 + m7 * l6 * u6 * u6 * k56
-            + m15 * l2 * u2 * u2 * k47 + m14 * l6 * u6 * u6 * k56
-            + m6 * l4 * u4 * u4 * k52 + m11 * l8 * u8 * u8 * k60
-            + m4 * l2 * u2 * u2 * k47 + m5 * l5 * u5 * u5 * k54
-            + m12 * l1 * u1 * u1 * k48 + m14 * l3 * u3 * u3 * k50
-            + m15 * l8 * u8 * u8 * k60 + m10 * l5 * u5 * u5 * k54)
-        + (m10 * l7 * u7 * u7 * k58 + m2 * l2 * u2 * u2 * k47 + m6 * l5 * u5 * u5 * k54
-            + m14 * l4 * u4 * u4 * k52 + m14 * l8 * u8 * u8 * k60
-            + m13 * l13 * u13 * u13 * k70 + m13 * l9 * u9 * u9 * k62
-            + m11 * l6 * u6 * u6 * k56 + m10 * l4 * u4 * u4 * k52
-            + m11 * l9 * u9 * u9 * k62 + m13 * l1 * u1 * u1 * k48
-            + m16 * l6 * u6 * u6 * k56 + m9 * l6 * u6 * u6 * k56
-            + m9 * l5 * u5 * u5 * k54 + m13 * l3 * u3 * u3 * k50
-            + m9 * l2 * u2 * u2 * k47)
-        + (m6 * l6 * u6 * u6 * k56 + m15 * l12 * u12 * u12 * k68
-            + m13 * l8 * u8 * u8 * k60 + m11 * l2 * u2 * u2 * k47
-            + m12 * l6 * u6 * u6 * k56 + m16 * l3 * u3 * u3 * k50
-            + m13 * l5 * u5 * u5 * k54 + m9 * l3 * u3 * u3 * k50
-            + m11 * l7 * u7 * u7 * k58 + m8 * l4 * u4 * u4 * k52
-            + m8 * l8 * u8 * u8 * k60 + m9 * l1 * u1 * u1 * k48
-            + m16 * l11 * u11 * u11 * k66 + m11 * l4 * u4 * u4 * k52
-            + m12 * l4 * u4 * u4 * k52 + m16 * l12 * u12 * u12 * k68)
-        + (m12 * l10 * u10 * u10 * k64 + m14 * l12 * u12 * u12 * k68
-            + m6 * l1 * u1 * u1 * k48 + m16 * l5 * u5 * u5 * k54
-            + m14 * l7 * u7 * u7 * k58 + m3 * l2 * u2 * u2 * k47
-            + m9 * l9 * u9 * u9 * k62 + m13 * l10 * u10 * u10 * k64
-            + m10 * l8 * u8 * u8 * k60 + m10 * l3 * u3 * u3 * k50
-            + m13 * l12 * u12 * u12 * k68 + m12 * l9 * u9 * u9 * k62
-            + m11 * l11 * u11 * u11 * k66 + m16 * l10 * u10 * u10 * k64
-            + m9 * l7 * u7 * u7 * k58 + m13 * l4 * u4 * u4 * k52)
-        + (m13 * l2 * u2 * u2 * k47 + m5 * l3 * u3 * u3 * k50
-            + m15 * l14 * u14 * u14 * k72 + m15 * l7 * u7 * u7 * k58
-            + m10 * l10 * u10 * u10 * k64 + m14 * l11 * u11 * u11 * k66
-            + m7 * l2 * u2 * u2 * k47 + m15 * l4 * u4 * u4 * k52
-            + m12 * l3 * u3 * u3 * k50);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m14 * l9 * u9 * u9 * k34
+        + m11 * l1 * u1 * u1 * k1 + m11 * l3 * u3 * u3 * k9 + m12 * l2 * u2 * u2 * k5
+        + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k9
+        + m16 * l2 * u2 * u2 * k5 + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k1
+        + m5 * l1 * u1 * u1 * k1 + m12 * l8 * u8 * u8 * k30 + m16 * l13 * u13 * u13 * k49
+        + m10 * l1 * u1 * u1 * k1)
+        + (m12 * l11 * u11 * u11 * k41 + m13 * l6 * u6 * u6 * k21
+            + m15 * l6 * u6 * u6 * k21 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+            + m16 * l7 * u7 * u7 * k25 + m7 * l3 * u3 * u3 * k9
+            + m16 * l4 * u4 * u4 * k14 + m10 * l6 * u6 * u6 * k21
+            + m3 * l1 * u1 * u1 * k1 + m11 * l5 * u5 * u5 * k18
+            + m15 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
+            + m15 * l11 * u11 * u11 * k41 + m8 * l6 * u6 * u6 * k21
+            + m16 * l16 * u16 * u16 * k61)
+        + (m9 * l4 * u4 * u4 * k14 + m14 * l1 * u1 * u1 * k1
+            + m14 * l14 * u14 * u14 * k54 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k30 + m12 * l12 * u12 * u12 * k45
+            + m14 * l2 * u2 * u2 * k5 + m8 * l2 * u2 * u2 * k5 + m15 * l1 * u1 * u1 * k1
+            + m14 * l10 * u10 * u10 * k37 + m16 * l15 * u15 * u15 * k57
+            + m15 * l9 * u9 * u9 * k34 + m16 * l8 * u8 * u8 * k30
+            + m10 * l2 * u2 * u2 * k5 + m15 * l15 * u15 * u15 * k57
+            + m8 * l3 * u3 * u3 * k9)
+        + (m5 * l2 * u2 * u2 * k5 + m8 * l1 * u1 * u1 * k1 + m16 * l14 * u14 * u14 * k54
+            + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k1
+            + m11 * l10 * u10 * u10 * k37 + m14 * l5 * u5 * u5 * k18
+            + m13 * l7 * u7 * u7 * k25 + m15 * l10 * u10 * u10 * k37
+            + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k1 + m16 * l1 * u1 * u1 * k1
+            + m12 * l5 * u5 * u5 * k18 + m12 * l7 * u7 * u7 * k25
+            + m15 * l13 * u13 * u13 * k49)
+        + (m8 * l7 * u7 * u7 * k25 + m13 * l11 * u11 * u11 * k41
+            + m15 * l3 * u3 * u3 * k9 + m16 * l9 * u9 * u9 * k34
+            + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21 + m15 * l2 * u2 * u2 * k5
+            + m14 * l6 * u6 * u6 * k21 + m6 * l4 * u4 * u4 * k14
+            + m11 * l8 * u8 * u8 * k30 + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18
+            + m12 * l1 * u1 * u1 * k1 + m14 * l3 * u3 * u3 * k9
+            + m15 * l8 * u8 * u8 * k30 + m10 * l5 * u5 * u5 * k18)
+        + (m10 * l7 * u7 * u7 * k25 + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18
+            + m14 * l4 * u4 * u4 * k14 + m14 * l8 * u8 * u8 * k30
+            + m13 * l13 * u13 * u13 * k49 + m13 * l9 * u9 * u9 * k34
+            + m11 * l6 * u6 * u6 * k21 + m10 * l4 * u4 * u4 * k14
+            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k1
+            + m16 * l6 * u6 * u6 * k21 + m9 * l6 * u6 * u6 * k21
+            + m9 * l5 * u5 * u5 * k18 + m13 * l3 * u3 * u3 * k9 + m9 * l2 * u2 * u2 * k5)
+        + (m6 * l6 * u6 * u6 * k21 + m15 * l12 * u12 * u12 * k45
+            + m13 * l8 * u8 * u8 * k30 + m11 * l2 * u2 * u2 * k5
+            + m12 * l6 * u6 * u6 * k21 + m16 * l3 * u3 * u3 * k9
+            + m13 * l5 * u5 * u5 * k18 + m9 * l3 * u3 * u3 * k9
+            + m11 * l7 * u7 * u7 * k25 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k1
+            + m16 * l11 * u11 * u11 * k41 + m11 * l4 * u4 * u4 * k14
+            + m12 * l4 * u4 * u4 * k14 + m16 * l12 * u12 * u12 * k45)
+        + (m12 * l10 * u10 * u10 * k37 + m14 * l12 * u12 * u12 * k45
+            + m6 * l1 * u1 * u1 * k1 + m16 * l5 * u5 * u5 * k18
+            + m14 * l7 * u7 * u7 * k25 + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k37 + m10 * l8 * u8 * u8 * k30
+            + m10 * l3 * u3 * u3 * k9 + m13 * l12 * u12 * u12 * k45
+            + m12 * l9 * u9 * u9 * k34 + m11 * l11 * u11 * u11 * k41
+            + m16 * l10 * u10 * u10 * k37 + m9 * l7 * u7 * u7 * k25
+            + m13 * l4 * u4 * u4 * k14)
+        + (m13 * l2 * u2 * u2 * k5 + m5 * l3 * u3 * u3 * k9 + m15 * l14 * u14 * u14 * k54
+            + m15 * l7 * u7 * u7 * k25 + m10 * l10 * u10 * u10 * k37
+            + m14 * l11 * u11 * u11 * k41 + m7 * l2 * u2 * u2 * k5
+            + m15 * l4 * u4 * u4 * k14 + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k183 + m5 * l2 * u2 * u2 * k184
             + m8 * l8 * u8 * u8 * k185 + m9 * l5 * u5 * u5 * k186
@@ -952,29 +932,28 @@ pub fn linear_system(
             + m7 * l7 * u7 * u7 * k191 + m10 * l6 * u6 * u6 * k192
             + m15 * l6 * u6 * u6 * k192 + m14 * l9 * u9 * u9 * k193
             + m4 * l2 * u2 * u2 * k184 + m12 * l5 * u5 * u5 * k186)
-            + (m14 * l2 * u2 * u2 * k184 + m16 * l2 * u2 * u2 * k184 - m13 * g * k48
+            + (m14 * l2 * u2 * u2 * k184 + m16 * l2 * u2 * u2 * k184 - m13 * g * k1
                 + m5 * l4 * u4 * u4 * k190 + m8 * l6 * u6 * u6 * k192
-                + m10 * l10 * u10 * u10 * k189 - m12 * g * k48
-                + m11 * l11 * u11 * u11 * k183 + m9 * l9 * u9 * u9 * k193 - m8 * g * k48
-                + m11 * l7 * u7 * u7 * k191 + m15 * l10 * u10 * u10 * k189
-                - m11 * g * k48 + m5 * l5 * u5 * u5 * k186 + m12 * l2 * u2 * u2 * k184
-                - m2 * g * k48)
+                + m10 * l10 * u10 * u10 * k189 - m12 * g * k1
+                + m11 * l11 * u11 * u11 * k183 + m9 * l9 * u9 * u9 * k193 - m8 * g * k1
+                + m11 * l7 * u7 * u7 * k191 + m15 * l10 * u10 * u10 * k189 - m11 * g * k1
+                + m5 * l5 * u5 * u5 * k186 + m12 * l2 * u2 * u2 * k184 - m2 * g * k1)
             + (m16 * l14 * u14 * u14 * k188 + m14 * l12 * u12 * u12 * k194
                 + m15 * l11 * u11 * u11 * k183 + m14 * l5 * u5 * u5 * k186
-                + m16 * l15 * u15 * u15 * k195 + m6 * l6 * u6 * u6 * k192 - m4 * g * k48
+                + m16 * l15 * u15 * u15 * k195 + m6 * l6 * u6 * u6 * k192 - m4 * g * k1
                 + m9 * l2 * u2 * u2 * k184 + m6 * l3 * u3 * u3 * k187
                 + m11 * l8 * u8 * u8 * k185 + m6 * l4 * u4 * u4 * k190
-                + m15 * l2 * u2 * u2 * k184 + m16 * l6 * u6 * u6 * k192 - m15 * g * k48
+                + m15 * l2 * u2 * u2 * k184 + m16 * l6 * u6 * u6 * k192 - m15 * g * k1
                 + m12 * l7 * u7 * u7 * k191 + m13 * l6 * u6 * u6 * k192)
             + (m10 * l4 * u4 * u4 * k190 + m13 * l7 * u7 * u7 * k191
                 + m12 * l4 * u4 * u4 * k190 + m15 * l8 * u8 * u8 * k185
                 + m8 * l4 * u4 * u4 * k190 + m4 * l4 * u4 * u4 * k190
                 + m14 * l7 * u7 * u7 * k191 + m7 * l3 * u3 * u3 * k187
                 + m13 * l4 * u4 * u4 * k190 + m15 * l3 * u3 * u3 * k187
-                + m9 * l3 * u3 * u3 * k187 + m13 * l8 * u8 * u8 * k185 - m1 * g * k48
-                + m13 * l12 * u12 * u12 * k194 - m14 * g * k48
+                + m9 * l3 * u3 * u3 * k187 + m13 * l8 * u8 * u8 * k185 - m1 * g * k1
+                + m13 * l12 * u12 * u12 * k194 - m14 * g * k1
                 + m11 * l5 * u5 * u5 * k186)
-            + (m7 * l5 * u5 * u5 * k186 - m9 * g * k48 + m15 * l7 * u7 * u7 * k191
+            + (m7 * l5 * u5 * u5 * k186 - m9 * g * k1 + m15 * l7 * u7 * u7 * k191
                 + m16 * l5 * u5 * u5 * k186 + m12 * l8 * u8 * u8 * k185
                 + m9 * l8 * u8 * u8 * k185 + m5 * l3 * u3 * u3 * k187
                 + m10 * l8 * u8 * u8 * k185 + m16 * l9 * u9 * u9 * k193
@@ -990,9 +969,8 @@ pub fn linear_system(
                 + m13 * l13 * u13 * u13 * k196 + m13 * l2 * u2 * u2 * k184
                 + m16 * l13 * u13 * u13 * k196 + m7 * l6 * u6 * u6 * k192
                 + m12 * l9 * u9 * u9 * k193 + m12 * l12 * u12 * u12 * k194)
-            + (-(m16 * g * k48) + m15 * l13 * u13 * u13 * k196
-                + m16 * l4 * u4 * u4 * k190 + m16 * l8 * u8 * u8 * k185
-                + m14 * l10 * u10 * u10 * k189 - m6 * g * k48
+            + (-(m16 * g * k1) + m15 * l13 * u13 * u13 * k196 + m16 * l4 * u4 * u4 * k190
+                + m16 * l8 * u8 * u8 * k185 + m14 * l10 * u10 * u10 * k189 - m6 * g * k1
                 + m16 * l11 * u11 * u11 * k183 + m10 * l2 * u2 * u2 * k184
                 + m16 * l10 * u10 * u10 * k189 + m9 * l4 * u4 * u4 * k190
                 + m14 * l8 * u8 * u8 * k185 + m14 * l4 * u4 * u4 * k190
@@ -1001,10 +979,10 @@ pub fn linear_system(
             + (m16 * l7 * u7 * u7 * k191 + m12 * l10 * u10 * u10 * k189
                 + m3 * l3 * u3 * u3 * k187 + m13 * l9 * u9 * u9 * k193
                 + m10 * l3 * u3 * u3 * k187 + m11 * l6 * u6 * u6 * k192
-                + m6 * l2 * u2 * u2 * k184 - m10 * g * k48 + m6 * l5 * u5 * u5 * k186
-                - m7 * g * k48 + m14 * l3 * u3 * u3 * k187 + m4 * l3 * u3 * u3 * k187
-                + m10 * l7 * u7 * u7 * k191 - m3 * g * k48 + m8 * l3 * u3 * u3 * k187
-                - m5 * g * k48)
+                + m6 * l2 * u2 * u2 * k184 - m10 * g * k1 + m6 * l5 * u5 * u5 * k186
+                - m7 * g * k1 + m14 * l3 * u3 * u3 * k187 + m4 * l3 * u3 * u3 * k187
+                + m10 * l7 * u7 * u7 * k191 - m3 * g * k1 + m8 * l3 * u3 * u3 * k187
+                - m5 * g * k1)
             + (m13 * l11 * u11 * u11 * k183 + m11 * l10 * u10 * u10 * k189
                 + m16 * l16 * u16 * u16 * k197 + m12 * l11 * u11 * u11 * k183
                 + m10 * l5 * u5 * u5 * k186 + m12 * l3 * u3 * u3 * k187
@@ -1018,20 +996,20 @@ pub fn linear_system(
             - m13 * l1 * u1 * u1 * k184 + m6 * l3 * u3 * u3 * k204
             + m14 * l9 * u9 * u9 * k203 + m16 * l14 * u14 * u14 * k205
             + m11 * l11 * u11 * u11 * k206 + m10 * l3 * u3 * u3 * k204)
-            + (m5 * l3 * u3 * u3 * k204 - m5 * l1 * u1 * u1 * k184 - m2 * g * k47
+            + (m5 * l3 * u3 * u3 * k204 - m5 * l1 * u1 * u1 * k184 - m2 * g * k5
                 + m3 * l3 * u3 * u3 * k204 + m13 * l11 * u11 * u11 * k206
                 - m12 * l1 * u1 * u1 * k184 + m7 * l6 * u6 * u6 * k200
                 - m16 * l1 * u1 * u1 * k184 + m6 * l6 * u6 * u6 * k200
                 + m8 * l8 * u8 * u8 * k207 + m12 * l3 * u3 * u3 * k204
                 + m11 * l4 * u4 * u4 * k208 + m11 * l6 * u6 * u6 * k200
-                + m16 * l11 * u11 * u11 * k206 - m5 * g * k47
+                + m16 * l11 * u11 * u11 * k206 - m5 * g * k5
                 + m15 * l11 * u11 * u11 * k206)
             + (m10 * l7 * u7 * u7 * k201 + m16 * l7 * u7 * u7 * k201
-                + m11 * l8 * u8 * u8 * k207 - m16 * g * k47 + m16 * l6 * u6 * u6 * k200
-                - m4 * g * k47 - m14 * g * k47 + m13 * l5 * u5 * u5 * k202
+                + m11 * l8 * u8 * u8 * k207 - m16 * g * k5 + m16 * l6 * u6 * u6 * k200
+                - m4 * g * k5 - m14 * g * k5 + m13 * l5 * u5 * u5 * k202
                 + m12 * l9 * u9 * u9 * k203 + m15 * l5 * u5 * u5 * k202
                 + m9 * l5 * u5 * u5 * k202 + m15 * l10 * u10 * u10 * k198
-                + m16 * l15 * u15 * u15 * k209 - m11 * g * k47 + m8 * l3 * u3 * u3 * k204
+                + m16 * l15 * u15 * u15 * k209 - m11 * g * k5 + m8 * l3 * u3 * u3 * k204
                 + m16 * l8 * u8 * u8 * k207)
             + (m14 * l12 * u12 * u12 * k210 + m12 * l7 * u7 * u7 * k201
                 + m13 * l12 * u12 * u12 * k210 + m5 * l5 * u5 * u5 * k202
@@ -1046,13 +1024,13 @@ pub fn linear_system(
                 + m15 * l9 * u9 * u9 * k203 + m11 * l5 * u5 * u5 * k202
                 + m11 * l7 * u7 * u7 * k201 + m16 * l10 * u10 * u10 * k198
                 - m7 * l1 * u1 * u1 * k184 + m7 * l4 * u4 * u4 * k208
-                - m4 * l1 * u1 * u1 * k184 + m14 * l14 * u14 * u14 * k205 - m9 * g * k47
+                - m4 * l1 * u1 * u1 * k184 + m14 * l14 * u14 * u14 * k205 - m9 * g * k5
                 + m14 * l3 * u3 * u3 * k204 + m10 * l9 * u9 * u9 * k203
                 + m14 * l5 * u5 * u5 * k202)
             + (m10 * l10 * u10 * u10 * k198 + m8 * l7 * u7 * u7 * k201
                 + m15 * l3 * u3 * u3 * k204 - m15 * l1 * u1 * u1 * k184
-                + m14 * l8 * u8 * u8 * k207 + m13 * l4 * u4 * u4 * k208 - m7 * g * k47
-                - m9 * l1 * u1 * u1 * k184 - m10 * g * k47 + m9 * l8 * u8 * u8 * k207
+                + m14 * l8 * u8 * u8 * k207 + m13 * l4 * u4 * u4 * k208 - m7 * g * k5
+                - m9 * l1 * u1 * u1 * k184 - m10 * g * k5 + m9 * l8 * u8 * u8 * k207
                 + m13 * l6 * u6 * u6 * k200 + m13 * l7 * u7 * u7 * k201
                 + m11 * l3 * u3 * u3 * k204 + m16 * l13 * u13 * u13 * k199
                 + m15 * l15 * u15 * u15 * k209 - m14 * l1 * u1 * u1 * k184)
@@ -1061,22 +1039,22 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k206 + m14 * l4 * u4 * u4 * k208
                 + m10 * l6 * u6 * u6 * k200 + m14 * l13 * u13 * u13 * k199
                 + m15 * l8 * u8 * u8 * k207 + m9 * l3 * u3 * u3 * k204
-                + m14 * l6 * u6 * u6 * k200 - m13 * g * k47 + m10 * l8 * u8 * u8 * k207
+                + m14 * l6 * u6 * u6 * k200 - m13 * g * k5 + m10 * l8 * u8 * u8 * k207
                 + m13 * l10 * u10 * u10 * k198 + m9 * l6 * u6 * u6 * k200
                 + m15 * l4 * u4 * u4 * k208)
-            + (m13 * l9 * u9 * u9 * k203 - m8 * g * k47 + m9 * l4 * u4 * u4 * k208
+            + (m13 * l9 * u9 * u9 * k203 - m8 * g * k5 + m9 * l4 * u4 * u4 * k208
                 + m15 * l14 * u14 * u14 * k205 + m16 * l4 * u4 * u4 * k208
-                + m16 * l3 * u3 * u3 * k204 + m8 * l5 * u5 * u5 * k202 - m12 * g * k47
+                + m16 * l3 * u3 * u3 * k204 + m8 * l5 * u5 * u5 * k202 - m12 * g * k5
                 + m9 * l9 * u9 * u9 * k203 + m16 * l5 * u5 * u5 * k202
                 + m14 * l10 * u10 * u10 * k198 - m11 * l1 * u1 * u1 * k184
-                - m10 * l1 * u1 * u1 * k184 - m6 * g * k47 + m10 * l4 * u4 * u4 * k208
-                - m15 * g * k47)
+                - m10 * l1 * u1 * u1 * k184 - m6 * g * k5 + m10 * l4 * u4 * u4 * k208
+                - m15 * g * k5)
             + (m7 * l3 * u3 * u3 * k204 + m16 * l12 * u12 * u12 * k210
                 - m2 * l1 * u1 * u1 * k184 + m11 * l9 * u9 * u9 * k203
-                + m6 * l5 * u5 * u5 * k202 - m3 * g * k47 + m4 * l4 * u4 * u4 * k208));
+                + m6 * l5 * u5 * u5 * k202 - m3 * g * k5 + m4 * l4 * u4 * u4 * k208));
     rhs[3] = l3
         * ((m16 * l15 * u15 * u15 * k212 + m11 * l11 * u11 * u11 * k213
-            + m16 * l13 * u13 * u13 * k214 - m4 * g * k50 + m10 * l4 * u4 * u4 * k215
+            + m16 * l13 * u13 * u13 * k214 - m4 * g * k9 + m10 * l4 * u4 * u4 * k215
             + m10 * l8 * u8 * u8 * k216 + m10 * l5 * u5 * u5 * k217
             - m14 * l2 * u2 * u2 * k204 - m13 * l2 * u2 * u2 * k204
             + m11 * l8 * u8 * u8 * k216 + m12 * l5 * u5 * u5 * k217
@@ -1085,68 +1063,67 @@ pub fn linear_system(
             + m11 * l5 * u5 * u5 * k217)
             + (m6 * l4 * u4 * u4 * k215 + m14 * l4 * u4 * u4 * k215
                 + m13 * l8 * u8 * u8 * k216 + m11 * l10 * u10 * u10 * k220
-                - m6 * l1 * u1 * u1 * k187 - m10 * l2 * u2 * u2 * k204 - m10 * g * k50
+                - m6 * l1 * u1 * u1 * k187 - m10 * l2 * u2 * u2 * k204 - m10 * g * k9
                 + m9 * l8 * u8 * u8 * k216 + m5 * l4 * u4 * u4 * k215
                 + m7 * l5 * u5 * u5 * k217 + m8 * l6 * u6 * u6 * k221
                 + m14 * l13 * u13 * u13 * k214 + m15 * l11 * u11 * u11 * k213
                 + m10 * l7 * u7 * u7 * k218 - m12 * l2 * u2 * u2 * k204
                 - m15 * l1 * u1 * u1 * k187)
-            + (m9 * l9 * u9 * u9 * k222 - m14 * g * k50 + m12 * l9 * u9 * u9 * k222
+            + (m9 * l9 * u9 * u9 * k222 - m14 * g * k9 + m12 * l9 * u9 * u9 * k222
                 - m3 * l2 * u2 * u2 * k204 - m7 * l2 * u2 * u2 * k204
                 + m13 * l4 * u4 * u4 * k215 + m10 * l10 * u10 * u10 * k220
                 + m12 * l4 * u4 * u4 * k215 - m9 * l2 * u2 * u2 * k204
-                + m13 * l5 * u5 * u5 * k217 + m14 * l10 * u10 * u10 * k220
-                - m15 * g * k50 - m8 * g * k50 - m11 * l1 * u1 * u1 * k187
-                + m16 * l6 * u6 * u6 * k221 - m8 * l2 * u2 * u2 * k204)
+                + m13 * l5 * u5 * u5 * k217 + m14 * l10 * u10 * u10 * k220 - m15 * g * k9
+                - m8 * g * k9 - m11 * l1 * u1 * u1 * k187 + m16 * l6 * u6 * u6 * k221
+                - m8 * l2 * u2 * u2 * k204)
             + (m13 * l10 * u10 * u10 * k220 + m12 * l8 * u8 * u8 * k216
                 - m16 * l2 * u2 * u2 * k204 + m15 * l8 * u8 * u8 * k216
                 + m14 * l8 * u8 * u8 * k216 - m4 * l1 * u1 * u1 * k187
                 + m8 * l5 * u5 * u5 * k217 + m6 * l6 * u6 * u6 * k221
                 + m11 * l7 * u7 * u7 * k218 + m15 * l9 * u9 * u9 * k222
-                - m5 * l2 * u2 * u2 * k204 - m14 * l1 * u1 * u1 * k187 - m6 * g * k50
+                - m5 * l2 * u2 * u2 * k204 - m14 * l1 * u1 * u1 * k187 - m6 * g * k9
                 + m12 * l12 * u12 * u12 * k219 + m5 * l5 * u5 * u5 * k217
                 + m15 * l4 * u4 * u4 * k215)
             + (m16 * l16 * u16 * u16 * k223 + m16 * l5 * u5 * u5 * k217
-                + m7 * l4 * u4 * u4 * k215 - m11 * g * k50 + m11 * l9 * u9 * u9 * k222
+                + m7 * l4 * u4 * u4 * k215 - m11 * g * k9 + m11 * l9 * u9 * u9 * k222
                 + m9 * l7 * u7 * u7 * k218 + m15 * l12 * u12 * u12 * k219
                 + m13 * l12 * u12 * u12 * k219 + m8 * l4 * u4 * u4 * k215
-                + m10 * l6 * u6 * u6 * k221 - m16 * g * k50
-                + m15 * l14 * u14 * u14 * k224 + m15 * l15 * u15 * u15 * k212
-                + m13 * l13 * u13 * u13 * k214 + m15 * l5 * u5 * u5 * k217
-                - m11 * l2 * u2 * u2 * k204)
+                + m10 * l6 * u6 * u6 * k221 - m16 * g * k9 + m15 * l14 * u14 * u14 * k224
+                + m15 * l15 * u15 * u15 * k212 + m13 * l13 * u13 * u13 * k214
+                + m15 * l5 * u5 * u5 * k217 - m11 * l2 * u2 * u2 * k204)
             + (-(m9 * l1 * u1 * u1 * k187) + m16 * l7 * u7 * u7 * k218
                 + m9 * l6 * u6 * u6 * k221 + m15 * l10 * u10 * u10 * k220
-                + m10 * l9 * u9 * u9 * k222 - m12 * g * k50
-                + m14 * l12 * u12 * u12 * k219 + m11 * l4 * u4 * u4 * k215
-                + m15 * l6 * u6 * u6 * k221 + m16 * l8 * u8 * u8 * k216
-                + m16 * l14 * u14 * u14 * k224 + m14 * l9 * u9 * u9 * k222
-                + m8 * l8 * u8 * u8 * k216 - m16 * l1 * u1 * u1 * k187
-                - m15 * l2 * u2 * u2 * k204 - m10 * l1 * u1 * u1 * k187)
+                + m10 * l9 * u9 * u9 * k222 - m12 * g * k9 + m14 * l12 * u12 * u12 * k219
+                + m11 * l4 * u4 * u4 * k215 + m15 * l6 * u6 * u6 * k221
+                + m16 * l8 * u8 * u8 * k216 + m16 * l14 * u14 * u14 * k224
+                + m14 * l9 * u9 * u9 * k222 + m8 * l8 * u8 * u8 * k216
+                - m16 * l1 * u1 * u1 * k187 - m15 * l2 * u2 * u2 * k204
+                - m10 * l1 * u1 * u1 * k187)
             + (m12 * l11 * u11 * u11 * k213 + m16 * l9 * u9 * u9 * k222
-                + m16 * l10 * u10 * u10 * k220 + m12 * l7 * u7 * u7 * k218
-                - m13 * g * k50 - m3 * l1 * u1 * u1 * k187 + m12 * l6 * u6 * u6 * k221
-                + m13 * l6 * u6 * u6 * k221 - m7 * g * k50 + m14 * l14 * u14 * u14 * k224
+                + m16 * l10 * u10 * u10 * k220 + m12 * l7 * u7 * u7 * k218 - m13 * g * k9
+                - m3 * l1 * u1 * u1 * k187 + m12 * l6 * u6 * u6 * k221
+                + m13 * l6 * u6 * u6 * k221 - m7 * g * k9 + m14 * l14 * u14 * u14 * k224
                 + m15 * l7 * u7 * u7 * k218 - m12 * l1 * u1 * u1 * k187
                 - m8 * l1 * u1 * u1 * k187 + m9 * l5 * u5 * u5 * k217
                 + m13 * l7 * u7 * u7 * k218 + m14 * l6 * u6 * u6 * k221)
-            + (m11 * l6 * u6 * u6 * k221 + m16 * l11 * u11 * u11 * k213 - m3 * g * k50
+            + (m11 * l6 * u6 * u6 * k221 + m16 * l11 * u11 * u11 * k213 - m3 * g * k9
                 + m16 * l4 * u4 * u4 * k215 - m13 * l1 * u1 * u1 * k187
                 + m14 * l7 * u7 * u7 * k218 + m4 * l4 * u4 * u4 * k215
                 - m7 * l1 * u1 * u1 * k187 + m6 * l5 * u5 * u5 * k217
                 - m6 * l2 * u2 * u2 * k204 + m7 * l6 * u6 * u6 * k221
                 + m14 * l11 * u11 * u11 * k213 + m13 * l11 * u11 * u11 * k213
-                - m9 * g * k50 + m9 * l4 * u4 * u4 * k215 + m12 * l10 * u10 * u10 * k220)
-            + (m13 * l9 * u9 * u9 * k222 - m5 * g * k50 + m14 * l5 * u5 * u5 * k217
+                - m9 * g * k9 + m9 * l4 * u4 * u4 * k215 + m12 * l10 * u10 * u10 * k220)
+            + (m13 * l9 * u9 * u9 * k222 - m5 * g * k9 + m14 * l5 * u5 * u5 * k217
                 + m8 * l7 * u7 * u7 * k218 - m5 * l1 * u1 * u1 * k187));
     rhs[4] = l4
         * ((m16 * l11 * u11 * u11 * k225 + m15 * l13 * u13 * u13 * k226
-            + m16 * l6 * u6 * u6 * k227 - m4 * l2 * u2 * u2 * k208 - m15 * g * k52
-            + m15 * l15 * u15 * u15 * k228 + m12 * l8 * u8 * u8 * k229 - m7 * g * k52
-            + m16 * l9 * u9 * u9 * k230 + m12 * l7 * u7 * u7 * k231 - m8 * g * k52
+            + m16 * l6 * u6 * u6 * k227 - m4 * l2 * u2 * u2 * k208 - m15 * g * k14
+            + m15 * l15 * u15 * u15 * k228 + m12 * l8 * u8 * u8 * k229 - m7 * g * k14
+            + m16 * l9 * u9 * u9 * k230 + m12 * l7 * u7 * u7 * k231 - m8 * g * k14
             - m11 * l1 * u1 * u1 * k190 - m16 * l1 * u1 * u1 * k190
             + m14 * l13 * u13 * u13 * k226 + m7 * l5 * u5 * u5 * k232
             + m15 * l11 * u11 * u11 * k225)
-            + (-(m7 * l2 * u2 * u2 * k208) - m6 * g * k52 + m9 * l6 * u6 * u6 * k227
+            + (-(m7 * l2 * u2 * u2 * k208) - m6 * g * k14 + m9 * l6 * u6 * u6 * k227
                 - m15 * l3 * u3 * u3 * k215 + m9 * l9 * u9 * u9 * k230
                 + m16 * l14 * u14 * u14 * k233 + m13 * l12 * u12 * u12 * k234
                 - m7 * l3 * u3 * u3 * k215 + m12 * l11 * u11 * u11 * k225
@@ -1155,7 +1132,7 @@ pub fn linear_system(
                 + m9 * l8 * u8 * u8 * k229 - m4 * l1 * u1 * u1 * k190
                 - m14 * l1 * u1 * u1 * k190)
             + (m14 * l6 * u6 * u6 * k227 + m16 * l12 * u12 * u12 * k234
-                + m16 * l5 * u5 * u5 * k232 - m16 * g * k52 + m13 * l6 * u6 * u6 * k227
+                + m16 * l5 * u5 * u5 * k232 - m16 * g * k14 + m13 * l6 * u6 * u6 * k227
                 + m16 * l7 * u7 * u7 * k231 + m16 * l13 * u13 * u13 * k226
                 - m6 * l3 * u3 * u3 * k215 - m5 * l1 * u1 * u1 * k190
                 + m10 * l10 * u10 * u10 * k235 - m5 * l2 * u2 * u2 * k208
@@ -1164,7 +1141,7 @@ pub fn linear_system(
                 + m15 * l8 * u8 * u8 * k229)
             + (m12 * l5 * u5 * u5 * k232 - m14 * l2 * u2 * u2 * k208
                 + m12 * l12 * u12 * u12 * k234 + m13 * l9 * u9 * u9 * k230
-                + m16 * l8 * u8 * u8 * k229 - m9 * g * k52 + m15 * l5 * u5 * u5 * k232
+                + m16 * l8 * u8 * u8 * k229 - m9 * g * k14 + m15 * l5 * u5 * u5 * k232
                 + m11 * l9 * u9 * u9 * k230 + m13 * l8 * u8 * u8 * k229
                 + m14 * l7 * u7 * u7 * k231 + m12 * l6 * u6 * u6 * k227
                 + m14 * l5 * u5 * u5 * k232 + m12 * l10 * u10 * u10 * k235
@@ -1179,7 +1156,7 @@ pub fn linear_system(
                 + m13 * l13 * u13 * u13 * k226 + m6 * l5 * u5 * u5 * k232
                 - m10 * l1 * u1 * u1 * k190 + m16 * l10 * u10 * u10 * k235)
             + (m10 * l8 * u8 * u8 * k229 + m10 * l7 * u7 * u7 * k231
-                - m14 * l3 * u3 * u3 * k215 - m10 * g * k52 + m5 * l5 * u5 * u5 * k232
+                - m14 * l3 * u3 * u3 * k215 - m10 * g * k14 + m5 * l5 * u5 * u5 * k232
                 + m6 * l6 * u6 * u6 * k227 + m11 * l6 * u6 * u6 * k227
                 + m14 * l11 * u11 * u11 * k225 + m15 * l9 * u9 * u9 * k230
                 + m8 * l6 * u6 * u6 * k227 - m9 * l1 * u1 * u1 * k190
@@ -1188,19 +1165,19 @@ pub fn linear_system(
                 - m6 * l2 * u2 * u2 * k208)
             + (-(m9 * l2 * u2 * u2 * k208) + m15 * l14 * u14 * u14 * k233
                 + m8 * l8 * u8 * u8 * k229 + m11 * l7 * u7 * u7 * k231
-                - m10 * l3 * u3 * u3 * k215 - m11 * l2 * u2 * u2 * k208 - m11 * g * k52
+                - m10 * l3 * u3 * u3 * k215 - m11 * l2 * u2 * u2 * k208 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k225 + m11 * l10 * u10 * u10 * k235
                 + m9 * l7 * u7 * u7 * k231 - m16 * l2 * u2 * u2 * k208
                 - m12 * l1 * u1 * u1 * k190 + m10 * l6 * u6 * u6 * k227
-                - m8 * l1 * u1 * u1 * k190 - m14 * g * k52 - m5 * g * k52)
-            + (-(m12 * g * k52) - m13 * l2 * u2 * u2 * k208 + m14 * l9 * u9 * u9 * k230
+                - m8 * l1 * u1 * u1 * k190 - m14 * g * k14 - m5 * g * k14)
+            + (-(m12 * g * k14) - m13 * l2 * u2 * u2 * k208 + m14 * l9 * u9 * u9 * k230
                 - m7 * l1 * u1 * u1 * k190 + m10 * l9 * u9 * u9 * k230
                 + m16 * l16 * u16 * u16 * k236 - m12 * l3 * u3 * u3 * k215
                 + m14 * l12 * u12 * u12 * k234 + m14 * l8 * u8 * u8 * k229
-                - m5 * l3 * u3 * u3 * k215 - m13 * g * k52 - m10 * l2 * u2 * u2 * k208
+                - m5 * l3 * u3 * u3 * k215 - m13 * g * k14 - m10 * l2 * u2 * u2 * k208
                 + m9 * l5 * u5 * u5 * k232 + m13 * l7 * u7 * u7 * k231
                 - m8 * l2 * u2 * u2 * k208 - m4 * l3 * u3 * u3 * k215)
-            + (m7 * l7 * u7 * u7 * k231 - m4 * g * k52));
+            + (m7 * l7 * u7 * u7 * k231 - m4 * g * k14));
     rhs[5] = l5
         * ((m16 * l9 * u9 * u9 * k237 - m9 * l1 * u1 * u1 * k186
             + m9 * l8 * u8 * u8 * k238 + m7 * l6 * u6 * u6 * k239
@@ -1208,25 +1185,25 @@ pub fn linear_system(
             + m13 * l13 * u13 * u13 * k241 + m9 * l6 * u6 * u6 * k239
             - m5 * l4 * u4 * u4 * k232 + m10 * l10 * u10 * u10 * k240
             - m8 * l4 * u4 * u4 * k232 - m9 * l3 * u3 * u3 * k217
-            - m12 * l4 * u4 * u4 * k232 + m12 * l10 * u10 * u10 * k240 - m7 * g * k54
+            - m12 * l4 * u4 * u4 * k232 + m12 * l10 * u10 * u10 * k240 - m7 * g * k18
             - m14 * l2 * u2 * u2 * k202)
             + (m14 * l9 * u9 * u9 * k237 + m13 * l12 * u12 * u12 * k242
                 + m15 * l14 * u14 * u14 * k243 + m10 * l8 * u8 * u8 * k238
-                + m13 * l10 * u10 * u10 * k240 + m16 * l7 * u7 * u7 * k244 - m6 * g * k54
+                + m13 * l10 * u10 * u10 * k240 + m16 * l7 * u7 * u7 * k244 - m6 * g * k18
                 + m9 * l7 * u7 * u7 * k244 - m14 * l4 * u4 * u4 * k232
                 - m13 * l2 * u2 * u2 * k202 + m10 * l6 * u6 * u6 * k239
-                + m12 * l12 * u12 * u12 * k242 - m13 * g * k54
+                + m12 * l12 * u12 * u12 * k242 - m13 * g * k18
                 + m14 * l13 * u13 * u13 * k241 + m12 * l6 * u6 * u6 * k239
                 - m6 * l1 * u1 * u1 * k186)
             + (-(m11 * l2 * u2 * u2 * k202) + m14 * l14 * u14 * u14 * k243
-                + m11 * l7 * u7 * u7 * k244 - m5 * g * k54 + m15 * l7 * u7 * u7 * k244
+                + m11 * l7 * u7 * u7 * k244 - m5 * g * k18 + m15 * l7 * u7 * u7 * k244
                 - m16 * l1 * u1 * u1 * k186 - m6 * l3 * u3 * u3 * k217
                 - m8 * l1 * u1 * u1 * k186 + m16 * l8 * u8 * u8 * k238
                 + m14 * l6 * u6 * u6 * k239 - m10 * l1 * u1 * u1 * k186
                 + m12 * l8 * u8 * u8 * k238 - m12 * l1 * u1 * u1 * k186
                 + m16 * l13 * u13 * u13 * k241 + m15 * l12 * u12 * u12 * k242
                 + m16 * l15 * u15 * u15 * k245)
-            + (-(m14 * g * k54) - m16 * g * k54 + m14 * l8 * u8 * u8 * k238
+            + (-(m14 * g * k18) - m16 * g * k18 + m14 * l8 * u8 * u8 * k238
                 - m16 * l3 * u3 * u3 * k217 + m7 * l7 * u7 * u7 * k244
                 - m7 * l2 * u2 * u2 * k202 - m14 * l1 * u1 * u1 * k186
                 + m11 * l8 * u8 * u8 * k238 + m16 * l11 * u11 * u11 * k246
@@ -1234,9 +1211,9 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k202 - m15 * l4 * u4 * u4 * k232
                 - m10 * l2 * u2 * u2 * k202 - m13 * l3 * u3 * u3 * k217
                 + m9 * l9 * u9 * u9 * k237)
-            + (-(m15 * g * k54) - m6 * l4 * u4 * u4 * k232 - m16 * l4 * u4 * u4 * k232
-                - m9 * g * k54 - m12 * g * k54 + m14 * l11 * u11 * u11 * k246
-                - m8 * g * k54 - m11 * g * k54 - m10 * g * k54
+            + (-(m15 * g * k18) - m6 * l4 * u4 * u4 * k232 - m16 * l4 * u4 * u4 * k232
+                - m9 * g * k18 - m12 * g * k18 + m14 * l11 * u11 * u11 * k246
+                - m8 * g * k18 - m11 * g * k18 - m10 * g * k18
                 + m16 * l16 * u16 * u16 * k247 + m13 * l7 * u7 * u7 * k244
                 + m8 * l8 * u8 * u8 * k238 - m11 * l4 * u4 * u4 * k232
                 - m5 * l1 * u1 * u1 * k186 + m8 * l6 * u6 * u6 * k239
@@ -1273,16 +1250,16 @@ pub fn linear_system(
             - m13 * l3 * u3 * u3 * k221 - m12 * l4 * u4 * u4 * k227
             - m8 * l4 * u4 * u4 * k227 + m15 * l11 * u11 * u11 * k251
             - m10 * l5 * u5 * u5 * k239 - m9 * l5 * u5 * u5 * k239)
-            + (-(m12 * g * k56) + m16 * l7 * u7 * u7 * k252 - m7 * l5 * u5 * u5 * k239
+            + (-(m12 * g * k21) + m16 * l7 * u7 * u7 * k252 - m7 * l5 * u5 * u5 * k239
                 - m8 * l5 * u5 * u5 * k239 + m15 * l9 * u9 * u9 * k248
                 + m11 * l8 * u8 * u8 * k249 + m10 * l8 * u8 * u8 * k249
                 + m15 * l14 * u14 * u14 * k253 + m12 * l10 * u10 * u10 * k254
                 + m12 * l8 * u8 * u8 * k249 + m11 * l7 * u7 * u7 * k252
-                + m10 * l10 * u10 * u10 * k254 - m8 * g * k56 + m14 * l7 * u7 * u7 * k252
-                + m16 * l14 * u14 * u14 * k253 - m13 * g * k56)
+                + m10 * l10 * u10 * u10 * k254 - m8 * g * k21 + m14 * l7 * u7 * u7 * k252
+                + m16 * l14 * u14 * u14 * k253 - m13 * g * k21)
             + (-(m12 * l1 * u1 * u1 * k192) - m12 * l5 * u5 * u5 * k239
-                - m15 * l2 * u2 * u2 * k200 - m16 * l4 * u4 * u4 * k227 - m16 * g * k56
-                - m14 * g * k56 - m9 * l1 * u1 * u1 * k192 - m12 * l3 * u3 * u3 * k221
+                - m15 * l2 * u2 * u2 * k200 - m16 * l4 * u4 * u4 * k227 - m16 * g * k21
+                - m14 * g * k21 - m9 * l1 * u1 * u1 * k192 - m12 * l3 * u3 * u3 * k221
                 - m6 * l2 * u2 * u2 * k200 - m9 * l3 * u3 * u3 * k221
                 - m14 * l4 * u4 * u4 * k227 + m16 * l13 * u13 * u13 * k255
                 + m8 * l8 * u8 * u8 * k249 - m11 * l3 * u3 * u3 * k221
@@ -1292,8 +1269,8 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k251 + m13 * l11 * u11 * u11 * k251
                 - m13 * l2 * u2 * u2 * k200 - m15 * l5 * u5 * u5 * k239
                 + m11 * l11 * u11 * u11 * k251 - m10 * l3 * u3 * u3 * k221
-                - m13 * l1 * u1 * u1 * k192 - m9 * l2 * u2 * u2 * k200 - m15 * g * k56
-                + m14 * l9 * u9 * u9 * k248 - m11 * g * k56 - m7 * l4 * u4 * u4 * k227)
+                - m13 * l1 * u1 * u1 * k192 - m9 * l2 * u2 * u2 * k200 - m15 * g * k21
+                + m14 * l9 * u9 * u9 * k248 - m11 * g * k21 - m7 * l4 * u4 * u4 * k227)
             + (-(m6 * l5 * u5 * u5 * k239) - m12 * l2 * u2 * u2 * k200
                 + m15 * l15 * u15 * u15 * k256 + m12 * l11 * u11 * u11 * k251
                 + m13 * l12 * u12 * u12 * k250 + m15 * l12 * u12 * u12 * k250
@@ -1302,7 +1279,7 @@ pub fn linear_system(
                 - m11 * l2 * u2 * u2 * k200 - m10 * l1 * u1 * u1 * k192
                 - m11 * l5 * u5 * u5 * k239 + m15 * l13 * u13 * u13 * k255
                 - m13 * l5 * u5 * u5 * k239 + m16 * l15 * u15 * u15 * k256)
-            + (-(m9 * g * k56) - m10 * g * k56 + m11 * l9 * u9 * u9 * k248
+            + (-(m9 * g * k21) - m10 * g * k21 + m11 * l9 * u9 * u9 * k248
                 + m14 * l10 * u10 * u10 * k254 + m16 * l12 * u12 * u12 * k250
                 + m10 * l9 * u9 * u9 * k248 + m15 * l8 * u8 * u8 * k249
                 - m7 * l3 * u3 * u3 * k221 - m7 * l1 * u1 * u1 * k192
@@ -1316,8 +1293,8 @@ pub fn linear_system(
                 - m14 * l2 * u2 * u2 * k200 - m6 * l4 * u4 * u4 * k227
                 - m14 * l3 * u3 * u3 * k221 + m16 * l8 * u8 * u8 * k249
                 - m10 * l2 * u2 * u2 * k200 + m9 * l8 * u8 * u8 * k249
-                + m14 * l13 * u13 * u13 * k255 + m9 * l7 * u7 * u7 * k252 - m7 * g * k56
-                - m6 * g * k56)
+                + m14 * l13 * u13 * u13 * k255 + m9 * l7 * u7 * u7 * k252 - m7 * g * k21
+                - m6 * g * k21)
             + (-(m8 * l1 * u1 * u1 * k192) - m10 * l4 * u4 * u4 * k227
                 - m11 * l4 * u4 * u4 * k227 - m8 * l2 * u2 * u2 * k200
                 - m16 * l1 * u1 * u1 * k192 - m11 * l1 * u1 * u1 * k192
@@ -1325,7 +1302,7 @@ pub fn linear_system(
                 - m13 * l4 * u4 * u4 * k227));
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k258 - m14 * l1 * u1 * u1 * k191
-            + m16 * l13 * u13 * u13 * k259 - m7 * l5 * u5 * u5 * k244 - m13 * g * k58
+            + m16 * l13 * u13 * u13 * k259 - m7 * l5 * u5 * u5 * k244 - m13 * g * k25
             - m10 * l1 * u1 * u1 * k191 + m13 * l13 * u13 * u13 * k259
             - m13 * l4 * u4 * u4 * k231 - m8 * l3 * u3 * u3 * k218
             + m11 * l9 * u9 * u9 * k260 + m14 * l9 * u9 * u9 * k260
@@ -1335,9 +1312,9 @@ pub fn linear_system(
             + (m15 * l15 * u15 * u15 * k263 + m11 * l8 * u8 * u8 * k258
                 - m16 * l2 * u2 * u2 * k201 - m11 * l3 * u3 * u3 * k218
                 - m10 * l6 * u6 * u6 * k252 - m8 * l5 * u5 * u5 * k244
-                - m12 * l6 * u6 * u6 * k252 - m11 * g * k58 - m7 * l2 * u2 * u2 * k201
+                - m12 * l6 * u6 * u6 * k252 - m11 * g * k25 - m7 * l2 * u2 * u2 * k201
                 + m14 * l8 * u8 * u8 * k258 - m16 * l1 * u1 * u1 * k191
-                + m14 * l10 * u10 * u10 * k264 - m10 * g * k58
+                + m14 * l10 * u10 * u10 * k264 - m10 * g * k25
                 + m15 * l9 * u9 * u9 * k260 - m16 * l3 * u3 * u3 * k218
                 + m10 * l8 * u8 * u8 * k258)
             + (m13 * l10 * u10 * u10 * k264 + m14 * l13 * u13 * u13 * k259
@@ -1353,18 +1330,18 @@ pub fn linear_system(
                 + m14 * l14 * u14 * u14 * k262 - m14 * l3 * u3 * u3 * k218
                 + m12 * l12 * u12 * u12 * k261 + m10 * l10 * u10 * u10 * k264
                 - m9 * l5 * u5 * u5 * k244 + m16 * l10 * u10 * u10 * k264
-                - m13 * l1 * u1 * u1 * k191 - m9 * l2 * u2 * u2 * k201 - m9 * g * k58
+                - m13 * l1 * u1 * u1 * k191 - m9 * l2 * u2 * u2 * k201 - m9 * g * k25
                 + m16 * l15 * u15 * u15 * k263 - m9 * l4 * u4 * u4 * k231
                 - m11 * l2 * u2 * u2 * k201)
-            + (-(m15 * g * k58) - m10 * l5 * u5 * u5 * k244
+            + (-(m15 * g * k25) - m10 * l5 * u5 * u5 * k244
                 + m12 * l10 * u10 * u10 * k264 - m8 * l2 * u2 * u2 * k201
                 + m12 * l9 * u9 * u9 * k260 - m11 * l5 * u5 * u5 * k244
                 - m16 * l6 * u6 * u6 * k252 - m10 * l2 * u2 * u2 * k201
-                - m14 * l2 * u2 * u2 * k201 - m7 * g * k58 - m8 * l6 * u6 * u6 * k252
-                + m12 * l8 * u8 * u8 * k258 - m16 * g * k58 - m13 * l2 * u2 * u2 * k201
+                - m14 * l2 * u2 * u2 * k201 - m7 * g * k25 - m8 * l6 * u6 * u6 * k252
+                + m12 * l8 * u8 * u8 * k258 - m16 * g * k25 - m13 * l2 * u2 * u2 * k201
                 + m11 * l10 * u10 * u10 * k264 + m15 * l14 * u14 * u14 * k262)
-            + (-(m12 * g * k58) - m7 * l3 * u3 * u3 * k218 + m13 * l8 * u8 * u8 * k258
-                - m8 * l1 * u1 * u1 * k191 - m14 * g * k58 - m15 * l6 * u6 * u6 * k252
+            + (-(m12 * g * k25) - m7 * l3 * u3 * u3 * k218 + m13 * l8 * u8 * u8 * k258
+                - m8 * l1 * u1 * u1 * k191 - m14 * g * k25 - m15 * l6 * u6 * u6 * k252
                 + m13 * l11 * u11 * u11 * k265 + m16 * l16 * u16 * u16 * k266
                 + m16 * l12 * u12 * u12 * k261 - m9 * l6 * u6 * u6 * k252
                 - m10 * l4 * u4 * u4 * k231 + m9 * l9 * u9 * u9 * k260
@@ -1374,14 +1351,14 @@ pub fn linear_system(
                 - m16 * l5 * u5 * u5 * k244 + m9 * l8 * u8 * u8 * k258
                 - m14 * l5 * u5 * u5 * k244 - m7 * l6 * u6 * u6 * k252
                 - m12 * l5 * u5 * u5 * k244 - m11 * l6 * u6 * u6 * k252
-                - m9 * l1 * u1 * u1 * k191 + m16 * l11 * u11 * u11 * k265 - m8 * g * k58
+                - m9 * l1 * u1 * u1 * k191 + m16 * l11 * u11 * u11 * k265 - m8 * g * k25
                 - m13 * l3 * u3 * u3 * k218 + m10 * l9 * u9 * u9 * k260
                 + m14 * l11 * u11 * u11 * k265 + m16 * l8 * u8 * u8 * k258
                 + m16 * l9 * u9 * u9 * k260)
             + (-(m11 * l4 * u4 * u4 * k231) - m14 * l6 * u6 * u6 * k252
                 + m13 * l9 * u9 * u9 * k260));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k185) - m14 * l4 * u4 * u4 * k229 - m15 * g * k60
+        * ((-(m12 * l1 * u1 * u1 * k185) - m14 * l4 * u4 * u4 * k229 - m15 * g * k30
             - m14 * l6 * u6 * u6 * k249 + m16 * l14 * u14 * u14 * k267
             - m11 * l3 * u3 * u3 * k216 + m16 * l13 * u13 * u13 * k268
             + m13 * l12 * u12 * u12 * k269 + m12 * l11 * u11 * u11 * k270
@@ -1393,12 +1370,12 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k238 - m9 * l5 * u5 * u5 * k238
                 + m16 * l16 * u16 * u16 * k271 - m16 * l3 * u3 * u3 * k216
                 + m14 * l12 * u12 * u12 * k269 + m15 * l14 * u14 * u14 * k267
-                - m10 * l3 * u3 * u3 * k216 - m12 * g * k60 - m14 * l1 * u1 * u1 * k185
+                - m10 * l3 * u3 * u3 * k216 - m12 * g * k30 - m14 * l1 * u1 * u1 * k185
                 + m16 * l15 * u15 * u15 * k272 - m12 * l7 * u7 * u7 * k258
                 - m9 * l2 * u2 * u2 * k207 - m8 * l3 * u3 * u3 * k216
                 - m14 * l5 * u5 * u5 * k238)
             + (m14 * l9 * u9 * u9 * k273 + m12 * l12 * u12 * u12 * k269
-                - m8 * l1 * u1 * u1 * k185 - m9 * g * k60 - m16 * l7 * u7 * u7 * k258
+                - m8 * l1 * u1 * u1 * k185 - m9 * g * k30 - m16 * l7 * u7 * u7 * k258
                 - m8 * l2 * u2 * u2 * k207 + m12 * l10 * u10 * u10 * k274
                 + m14 * l13 * u13 * u13 * k268 - m13 * l6 * u6 * u6 * k249
                 - m15 * l2 * u2 * u2 * k207 - m8 * l4 * u4 * u4 * k229
@@ -1408,8 +1385,8 @@ pub fn linear_system(
             + (-(m10 * l5 * u5 * u5 * k238) - m8 * l6 * u6 * u6 * k249
                 - m14 * l3 * u3 * u3 * k216 - m16 * l6 * u6 * u6 * k249
                 + m16 * l12 * u12 * u12 * k269 - m11 * l6 * u6 * u6 * k249
-                - m13 * g * k60 - m13 * l4 * u4 * u4 * k229 + m9 * l9 * u9 * u9 * k273
-                - m10 * g * k60 - m12 * l6 * u6 * u6 * k249 - m15 * l4 * u4 * u4 * k229
+                - m13 * g * k30 - m13 * l4 * u4 * u4 * k229 + m9 * l9 * u9 * u9 * k273
+                - m10 * g * k30 - m12 * l6 * u6 * u6 * k249 - m15 * l4 * u4 * u4 * k229
                 - m9 * l4 * u4 * u4 * k229 + m13 * l9 * u9 * u9 * k273
                 - m10 * l6 * u6 * u6 * k249 + m15 * l11 * u11 * u11 * k270)
             + (-(m16 * l2 * u2 * u2 * k207) - m11 * l2 * u2 * u2 * k207
@@ -1418,7 +1395,7 @@ pub fn linear_system(
                 + m15 * l10 * u10 * u10 * k274 + m11 * l10 * u10 * u10 * k274
                 - m8 * l5 * u5 * u5 * k238 + m13 * l11 * u11 * u11 * k270
                 - m15 * l5 * u5 * u5 * k238 + m11 * l9 * u9 * u9 * k273
-                - m15 * l3 * u3 * u3 * k216 - m15 * l6 * u6 * u6 * k249 - m11 * g * k60
+                - m15 * l3 * u3 * u3 * k216 - m15 * l6 * u6 * u6 * k249 - m11 * g * k30
                 - m13 * l3 * u3 * u3 * k216)
             + (m16 * l11 * u11 * u11 * k270 + m12 * l9 * u9 * u9 * k273
                 - m11 * l5 * u5 * u5 * k238 - m16 * l1 * u1 * u1 * k185
@@ -1428,26 +1405,26 @@ pub fn linear_system(
                 - m10 * l4 * u4 * u4 * k229 - m16 * l4 * u4 * u4 * k229
                 + m15 * l9 * u9 * u9 * k273 + m14 * l10 * u10 * u10 * k274
                 - m15 * l7 * u7 * u7 * k258 - m10 * l2 * u2 * u2 * k207)
-            + (m13 * l10 * u10 * u10 * k274 - m8 * l7 * u7 * u7 * k258 - m8 * g * k60
-                - m12 * l2 * u2 * u2 * k207 - m14 * g * k60 + m10 * l9 * u9 * u9 * k273
-                - m13 * l2 * u2 * u2 * k207 - m12 * l5 * u5 * u5 * k238 - m16 * g * k60
+            + (m13 * l10 * u10 * u10 * k274 - m8 * l7 * u7 * u7 * k258 - m8 * g * k30
+                - m12 * l2 * u2 * u2 * k207 - m14 * g * k30 + m10 * l9 * u9 * u9 * k273
+                - m13 * l2 * u2 * u2 * k207 - m12 * l5 * u5 * u5 * k238 - m16 * g * k30
                 + m16 * l10 * u10 * u10 * k274 - m10 * l1 * u1 * u1 * k185
                 - m11 * l1 * u1 * u1 * k185));
     rhs[9] = l9
-        * ((-(m14 * g * k62) - m9 * g * k62 - m13 * l6 * u6 * u6 * k248
+        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k248
             - m11 * l1 * u1 * u1 * k193 + m16 * l16 * u16 * u16 * k275
-            + m16 * l12 * u12 * u12 * k276 - m12 * g * k62 + m16 * l11 * u11 * u11 * k277
+            + m16 * l12 * u12 * u12 * k276 - m12 * g * k34 + m16 * l11 * u11 * u11 * k277
             - m14 * l1 * u1 * u1 * k193 + m16 * l15 * u15 * u15 * k278
             - m13 * l7 * u7 * u7 * k260 + m14 * l10 * u10 * u10 * k279
             + m15 * l11 * u11 * u11 * k277 - m9 * l6 * u6 * u6 * k248
             - m11 * l8 * u8 * u8 * k273 - m11 * l2 * u2 * u2 * k203)
             + (m14 * l13 * u13 * u13 * k280 + m10 * l10 * u10 * u10 * k279
-                - m11 * l6 * u6 * u6 * k248 - m13 * g * k62 - m13 * l2 * u2 * u2 * k203
+                - m11 * l6 * u6 * u6 * k248 - m13 * g * k34 - m13 * l2 * u2 * u2 * k203
                 - m14 * l6 * u6 * u6 * k248 - m12 * l8 * u8 * u8 * k273
                 + m15 * l15 * u15 * u15 * k278 - m15 * l7 * u7 * u7 * k260
                 - m10 * l8 * u8 * u8 * k273 - m13 * l5 * u5 * u5 * k237
                 + m13 * l13 * u13 * u13 * k280 - m15 * l4 * u4 * u4 * k230
-                - m9 * l3 * u3 * u3 * k222 - m11 * g * k62 - m13 * l8 * u8 * u8 * k273)
+                - m9 * l3 * u3 * u3 * k222 - m11 * g * k34 - m13 * l8 * u8 * u8 * k273)
             + (-(m12 * l6 * u6 * u6 * k248) + m16 * l14 * u14 * u14 * k281
                 + m13 * l11 * u11 * u11 * k277 + m12 * l11 * u11 * u11 * k277
                 - m16 * l6 * u6 * u6 * k248 - m9 * l8 * u8 * u8 * k273
@@ -1457,12 +1434,12 @@ pub fn linear_system(
                 - m15 * l1 * u1 * u1 * k193 + m11 * l11 * u11 * u11 * k277
                 - m9 * l4 * u4 * u4 * k230 + m15 * l13 * u13 * u13 * k280)
             + (-(m13 * l3 * u3 * u3 * k222) - m15 * l3 * u3 * u3 * k222
-                + m15 * l14 * u14 * u14 * k281 - m10 * g * k62
+                + m15 * l14 * u14 * u14 * k281 - m10 * g * k34
                 + m14 * l14 * u14 * u14 * k281 + m16 * l13 * u13 * u13 * k280
                 - m15 * l8 * u8 * u8 * k273 + m12 * l12 * u12 * u12 * k276
                 - m16 * l3 * u3 * u3 * k222 - m13 * l1 * u1 * u1 * k193
                 - m12 * l3 * u3 * u3 * k222 + m13 * l10 * u10 * u10 * k279
-                - m15 * g * k62 - m16 * l1 * u1 * u1 * k193
+                - m15 * g * k34 - m16 * l1 * u1 * u1 * k193
                 + m16 * l10 * u10 * u10 * k279 - m10 * l7 * u7 * u7 * k260)
             + (-(m16 * l5 * u5 * u5 * k237) - m13 * l4 * u4 * u4 * k230
                 - m14 * l2 * u2 * u2 * k203 - m14 * l8 * u8 * u8 * k273
@@ -1473,7 +1450,7 @@ pub fn linear_system(
                 - m14 * l4 * u4 * u4 * k230 - m14 * l5 * u5 * u5 * k237
                 + m11 * l10 * u10 * u10 * k279 + m15 * l10 * u10 * u10 * k279)
             + (m14 * l11 * u11 * u11 * k277 - m10 * l6 * u6 * u6 * k248
-                - m16 * l2 * u2 * u2 * k203 - m11 * l4 * u4 * u4 * k230 - m16 * g * k62
+                - m16 * l2 * u2 * u2 * k203 - m11 * l4 * u4 * u4 * k230 - m16 * g * k34
                 + m14 * l12 * u12 * u12 * k276 - m14 * l7 * u7 * u7 * k260
                 - m12 * l4 * u4 * u4 * k230 - m15 * l2 * u2 * u2 * k203
                 - m10 * l2 * u2 * u2 * k203 - m10 * l1 * u1 * u1 * k193
@@ -1485,14 +1462,14 @@ pub fn linear_system(
     rhs[10] = l10
         * ((-(m10 * l1 * u1 * u1 * k189) - m16 * l4 * u4 * u4 * k235
             - m14 * l1 * u1 * u1 * k189 - m15 * l5 * u5 * u5 * k240
-            + m16 * l12 * u12 * u12 * k282 - m10 * g * k64 - m16 * l7 * u7 * u7 * k264
+            + m16 * l12 * u12 * u12 * k282 - m10 * g * k37 - m16 * l7 * u7 * u7 * k264
             + m16 * l16 * u16 * u16 * k283 + m15 * l11 * u11 * u11 * k284
             + m13 * l13 * u13 * u13 * k285 - m10 * l4 * u4 * u4 * k235
             - m15 * l1 * u1 * u1 * k189 - m13 * l8 * u8 * u8 * k274
             - m13 * l3 * u3 * u3 * k220 - m15 * l7 * u7 * u7 * k264
             + m16 * l11 * u11 * u11 * k284)
             + (-(m12 * l1 * u1 * u1 * k189) - m10 * l8 * u8 * u8 * k274
-                - m16 * l9 * u9 * u9 * k279 - m15 * g * k64 - m12 * l6 * u6 * u6 * k254
+                - m16 * l9 * u9 * u9 * k279 - m15 * g * k37 - m12 * l6 * u6 * u6 * k254
                 - m11 * l2 * u2 * u2 * k198 - m11 * l9 * u9 * u9 * k279
                 - m12 * l4 * u4 * u4 * k235 - m11 * l8 * u8 * u8 * k274
                 - m10 * l5 * u5 * u5 * k240 - m15 * l9 * u9 * u9 * k279
@@ -1507,13 +1484,13 @@ pub fn linear_system(
                 - m14 * l3 * u3 * u3 * k220 - m13 * l9 * u9 * u9 * k279
                 - m10 * l2 * u2 * u2 * k198 - m11 * l7 * u7 * u7 * k264
                 + m14 * l11 * u11 * u11 * k284 - m15 * l6 * u6 * u6 * k254)
-            + (m12 * l11 * u11 * u11 * k284 - m13 * l4 * u4 * u4 * k235 - m14 * g * k64
+            + (m12 * l11 * u11 * u11 * k284 - m13 * l4 * u4 * u4 * k235 - m14 * g * k37
                 + m15 * l14 * u14 * u14 * k286 + m15 * l15 * u15 * u15 * k287
                 + m14 * l14 * u14 * u14 * k286 - m14 * l6 * u6 * u6 * k254
                 + m11 * l11 * u11 * u11 * k284 - m13 * l1 * u1 * u1 * k189
                 - m12 * l5 * u5 * u5 * k240 + m15 * l12 * u12 * u12 * k282
-                - m13 * g * k64 - m12 * g * k64 - m12 * l3 * u3 * u3 * k220
-                - m11 * g * k64 + m12 * l12 * u12 * u12 * k282)
+                - m13 * g * k37 - m12 * g * k37 - m12 * l3 * u3 * u3 * k220
+                - m11 * g * k37 + m12 * l12 * u12 * u12 * k282)
             + (-(m16 * l2 * u2 * u2 * k198) + m16 * l13 * u13 * u13 * k285
                 - m15 * l2 * u2 * u2 * k198 + m15 * l13 * u13 * u13 * k285
                 - m13 * l2 * u2 * u2 * k198 - m10 * l9 * u9 * u9 * k279
@@ -1524,18 +1501,18 @@ pub fn linear_system(
                 - m16 * l3 * u3 * u3 * k220 + m13 * l12 * u12 * u12 * k282)
             + (-(m15 * l8 * u8 * u8 * k274) + m16 * l15 * u15 * u15 * k287
                 - m10 * l6 * u6 * u6 * k254 - m12 * l7 * u7 * u7 * k264
-                - m12 * l2 * u2 * u2 * k198 - m16 * g * k64 - m11 * l5 * u5 * u5 * k240
+                - m12 * l2 * u2 * u2 * k198 - m16 * g * k37 - m11 * l5 * u5 * u5 * k240
                 - m12 * l8 * u8 * u8 * k274 - m11 * l3 * u3 * u3 * k220
                 - m16 * l6 * u6 * u6 * k254 - m13 * l5 * u5 * u5 * k240));
     rhs[11] = l11
         * ((-(m15 * l2 * u2 * u2 * k206) - m14 * l1 * u1 * u1 * k183
-            - m16 * l2 * u2 * u2 * k206 + m12 * l12 * u12 * u12 * k288 - m15 * g * k66
+            - m16 * l2 * u2 * u2 * k206 + m12 * l12 * u12 * u12 * k288 - m15 * g * k41
             + m16 * l12 * u12 * u12 * k288 - m14 * l3 * u3 * u3 * k213
             - m16 * l9 * u9 * u9 * k277 - m12 * l5 * u5 * u5 * k246
             - m15 * l6 * u6 * u6 * k251 - m12 * l7 * u7 * u7 * k265
             - m15 * l4 * u4 * u4 * k225 - m13 * l10 * u10 * u10 * k284
-            - m16 * l6 * u6 * u6 * k251 - m12 * l10 * u10 * u10 * k284 - m13 * g * k66)
-            + (-(m13 * l6 * u6 * u6 * k251) - m11 * g * k66 - m16 * l4 * u4 * u4 * k225
+            - m16 * l6 * u6 * u6 * k251 - m12 * l10 * u10 * u10 * k284 - m13 * g * k41)
+            + (-(m13 * l6 * u6 * u6 * k251) - m11 * g * k41 - m16 * l4 * u4 * u4 * k225
                 - m15 * l10 * u10 * u10 * k284 + m16 * l14 * u14 * u14 * k289
                 - m13 * l4 * u4 * u4 * k225 - m11 * l6 * u6 * u6 * k251
                 - m11 * l10 * u10 * u10 * k284 - m14 * l6 * u6 * u6 * k251
@@ -1548,11 +1525,11 @@ pub fn linear_system(
                 - m12 * l6 * u6 * u6 * k251 - m14 * l10 * u10 * u10 * k284
                 - m11 * l9 * u9 * u9 * k277 - m15 * l9 * u9 * u9 * k277
                 - m13 * l3 * u3 * u3 * k213 + m15 * l14 * u14 * u14 * k289
-                - m12 * l2 * u2 * u2 * k206 - m11 * l2 * u2 * u2 * k206 - m16 * g * k66
+                - m12 * l2 * u2 * u2 * k206 - m11 * l2 * u2 * u2 * k206 - m16 * g * k41
                 + m14 * l13 * u13 * u13 * k291 - m14 * l8 * u8 * u8 * k270
                 - m12 * l1 * u1 * u1 * k183)
             + (-(m13 * l8 * u8 * u8 * k270) - m13 * l7 * u7 * u7 * k265
-                - m11 * l5 * u5 * u5 * k246 - m16 * l8 * u8 * u8 * k270 - m14 * g * k66
+                - m11 * l5 * u5 * u5 * k246 - m16 * l8 * u8 * u8 * k270 - m14 * g * k41
                 - m13 * l2 * u2 * u2 * k206 - m14 * l9 * u9 * u9 * k277
                 - m15 * l3 * u3 * u3 * k213 - m15 * l5 * u5 * u5 * k246
                 - m11 * l3 * u3 * u3 * k213 - m12 * l4 * u4 * u4 * k225
@@ -1564,13 +1541,13 @@ pub fn linear_system(
                 - m14 * l5 * u5 * u5 * k246 - m11 * l1 * u1 * u1 * k183
                 - m15 * l7 * u7 * u7 * k265 - m11 * l7 * u7 * u7 * k265
                 - m13 * l5 * u5 * u5 * k246 + m13 * l13 * u13 * u13 * k291
-                - m16 * l7 * u7 * u7 * k265 - m12 * g * k66 - m14 * l2 * u2 * u2 * k206
+                - m16 * l7 * u7 * u7 * k265 - m12 * g * k41 - m14 * l2 * u2 * u2 * k206
                 - m12 * l9 * u9 * u9 * k277 - m13 * l9 * u9 * u9 * k277
                 - m15 * l1 * u1 * u1 * k183) + (m16 * l15 * u15 * u15 * k292));
     rhs[12] = l12
         * ((-(m14 * l10 * u10 * u10 * k282) - m13 * l8 * u8 * u8 * k269
             - m16 * l5 * u5 * u5 * k242 - m14 * l8 * u8 * u8 * k269
-            - m14 * l11 * u11 * u11 * k288 - m14 * g * k68 - m12 * l10 * u10 * u10 * k282
+            - m14 * l11 * u11 * u11 * k288 - m14 * g * k45 - m12 * l10 * u10 * u10 * k282
             + m15 * l15 * u15 * u15 * k293 - m12 * l7 * u7 * u7 * k261
             - m12 * l8 * u8 * u8 * k269 - m14 * l2 * u2 * u2 * k210
             - m13 * l2 * u2 * u2 * k210 + m16 * l15 * u15 * u15 * k293
@@ -1579,16 +1556,16 @@ pub fn linear_system(
             + (m16 * l14 * u14 * u14 * k295 + m15 * l13 * u13 * u13 * k294
                 - m15 * l6 * u6 * u6 * k250 - m13 * l5 * u5 * u5 * k242
                 - m16 * l7 * u7 * u7 * k261 - m12 * l4 * u4 * u4 * k234
-                - m13 * l9 * u9 * u9 * k276 - m12 * g * k68 - m12 * l5 * u5 * u5 * k242
+                - m13 * l9 * u9 * u9 * k276 - m12 * g * k45 - m12 * l5 * u5 * u5 * k242
                 - m16 * l9 * u9 * u9 * k276 - m15 * l4 * u4 * u4 * k234
-                - m12 * l9 * u9 * u9 * k276 - m13 * g * k68 - m14 * l4 * u4 * u4 * k234
-                - m15 * g * k68 - m16 * l6 * u6 * u6 * k250)
+                - m12 * l9 * u9 * u9 * k276 - m13 * g * k45 - m14 * l4 * u4 * u4 * k234
+                - m15 * g * k45 - m16 * l6 * u6 * u6 * k250)
             + (-(m16 * l4 * u4 * u4 * k234) - m12 * l2 * u2 * u2 * k210
                 - m15 * l5 * u5 * u5 * k242 - m13 * l3 * u3 * u3 * k219
                 + m15 * l14 * u14 * u14 * k295 - m16 * l10 * u10 * u10 * k282
                 - m15 * l3 * u3 * u3 * k219 - m12 * l1 * u1 * u1 * k194
                 - m16 * l8 * u8 * u8 * k269 - m16 * l3 * u3 * u3 * k219
-                - m15 * l10 * u10 * u10 * k282 - m16 * g * k68
+                - m15 * l10 * u10 * u10 * k282 - m16 * g * k45
                 - m13 * l6 * u6 * u6 * k250 - m14 * l6 * u6 * u6 * k250
                 - m14 * l1 * u1 * u1 * k194 + m14 * l13 * u13 * u13 * k294)
             + (-(m16 * l11 * u11 * u11 * k288) - m15 * l1 * u1 * u1 * k194
@@ -1620,18 +1597,18 @@ pub fn linear_system(
                 - m14 * l8 * u8 * u8 * k268 - m13 * l4 * u4 * u4 * k226
                 - m13 * l8 * u8 * u8 * k268 - m16 * l12 * u12 * u12 * k294)
             + (-(m14 * l5 * u5 * u5 * k241) - m13 * l5 * u5 * u5 * k241
-                - m15 * l3 * u3 * u3 * k214 - m16 * g * k70
+                - m15 * l3 * u3 * u3 * k214 - m16 * g * k49
                 + m15 * l15 * u15 * u15 * k299 - m15 * l8 * u8 * u8 * k268
                 - m15 * l12 * u12 * u12 * k294 + m16 * l15 * u15 * u15 * k299
-                - m14 * l4 * u4 * u4 * k226 - m13 * g * k70 - m14 * l7 * u7 * u7 * k259
+                - m14 * l4 * u4 * u4 * k226 - m13 * g * k49 - m14 * l7 * u7 * u7 * k259
                 - m13 * l1 * u1 * u1 * k196 - m13 * l9 * u9 * u9 * k280
                 - m14 * l1 * u1 * u1 * k196 - m16 * l2 * u2 * u2 * k199
                 - m13 * l12 * u12 * u12 * k294)
             + (-(m16 * l5 * u5 * u5 * k241) - m13 * l2 * u2 * u2 * k199
                 - m13 * l11 * u11 * u11 * k291 - m13 * l3 * u3 * u3 * k214
                 - m14 * l11 * u11 * u11 * k291 - m14 * l10 * u10 * u10 * k285
-                - m14 * l6 * u6 * u6 * k255 - m16 * l8 * u8 * u8 * k268 - m15 * g * k70
-                - m14 * g * k70));
+                - m14 * l6 * u6 * u6 * k255 - m16 * l8 * u8 * u8 * k268 - m15 * g * k49
+                - m14 * g * k49));
     rhs[14] = l14
         * ((-(m14 * l5 * u5 * u5 * k243) - m16 * l12 * u12 * u12 * k295
             - m15 * l10 * u10 * u10 * k286 - m16 * l3 * u3 * u3 * k224
@@ -1652,12 +1629,12 @@ pub fn linear_system(
             + (-(m14 * l7 * u7 * u7 * k262) - m14 * l3 * u3 * u3 * k224
                 - m15 * l2 * u2 * u2 * k205 - m15 * l5 * u5 * u5 * k243
                 - m14 * l1 * u1 * u1 * k188 - m16 * l1 * u1 * u1 * k188
-                - m14 * l12 * u12 * u12 * k295 - m16 * g * k72
-                - m16 * l4 * u4 * u4 * k233 - m14 * l6 * u6 * u6 * k253 - m15 * g * k72
-                - m15 * l9 * u9 * u9 * k281 - m14 * g * k72));
+                - m14 * l12 * u12 * u12 * k295 - m16 * g * k54
+                - m16 * l4 * u4 * u4 * k233 - m14 * l6 * u6 * u6 * k253 - m15 * g * k54
+                - m15 * l9 * u9 * u9 * k281 - m14 * g * k54));
     rhs[15] = l15
-        * ((-(m16 * l11 * u11 * u11 * k292) - m15 * l9 * u9 * u9 * k278 - m16 * g * k74
-            - m15 * g * k74 + m16 * l16 * u16 * u16 * k302 - m15 * l12 * u12 * u12 * k293
+        * ((-(m16 * l11 * u11 * u11 * k292) - m15 * l9 * u9 * u9 * k278 - m16 * g * k57
+            - m15 * g * k57 + m16 * l16 * u16 * u16 * k302 - m15 * l12 * u12 * u12 * k293
             - m16 * l9 * u9 * u9 * k278 - m15 * l1 * u1 * u1 * k195
             - m15 * l11 * u11 * u11 * k292 - m16 * l10 * u10 * u10 * k287
             - m16 * l2 * u2 * u2 * k209 - m15 * l7 * u7 * u7 * k263
@@ -1674,7 +1651,7 @@ pub fn linear_system(
     rhs[16] = -(m16 * l16
         * (l7 * u7 * u7 * k266 + l2 * u2 * u2 * k211 + l14 * u14 * u14 * k300
             + l13 * u13 * u13 * k298 + l10 * u10 * u10 * k283 + l3 * u3 * u3 * k223
-            + l9 * u9 * u9 * k275 + l5 * u5 * u5 * k247 + l4 * u4 * u4 * k236 + g * k76
+            + l9 * u9 * u9 * k275 + l5 * u5 * u5 * k247 + l4 * u4 * u4 * k236 + g * k61
             + l12 * u12 * u12 * k296 + l11 * u11 * u11 * k290 + l8 * u8 * u8 * k271
             + l6 * u6 * u6 * k257 + l15 * u15 * u15 * k302 + l1 * u1 * u1 * k197));
 }
@@ -1892,7 +1869,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 11650;
+pub const U_DOT_OPS: usize = 11634;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

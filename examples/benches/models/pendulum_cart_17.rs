@@ -2,7 +2,7 @@
 // Model `pendulum_cart_17`: Planar 17-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 3621 adds, 9895 muls, 171 divs, 17 cos, 17 sin (13721 total)
+//   u_dot (incl. LDL^T solve): 3621 adds, 9895 muls, 171 divs, 17 sincos (13704 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -292,388 +292,372 @@ pub fn linear_system(
     let l17 = p[34];
     let g = p[35];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14 + m15 + m16 + m17;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14 + m15 + m16 + m17;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15 + m16 + m17;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = ::libm::sin(q15);
-    let k43 = m15 + m16 + m17;
-    let k44 = -(l15 * k42 * k43);
-    let k45 = m16 + m17;
-    let k46 = ::libm::sin(q16);
-    let k47 = -(l16 * k45 * k46);
-    let k48 = ::libm::sin(q17);
-    let k49 = -(m17 * l17 * k48);
-    let k50 = ::libm::cos(q2);
-    let k51 = ::libm::cos(q1);
-    let k52 = l1 * l2 * (k50 * k51 + k3 * k0) * k4;
-    let k53 = ::libm::cos(q3);
-    let k54 = l1 * l3 * (k6 * k0 + k53 * k51) * k7;
-    let k55 = ::libm::cos(q4);
-    let k56 = l1 * l4 * k9 * (k55 * k51 + k0 * k10);
-    let k57 = ::libm::cos(q5);
-    let k58 = l1 * l5 * k12 * (k57 * k51 + k0 * k13);
-    let k59 = ::libm::cos(q6);
-    let k60 = l1 * l6 * k16 * (k15 * k0 + k59 * k51);
-    let k61 = ::libm::cos(q7);
-    let k62 = l1 * l7 * (k19 * k0 + k61 * k51) * k18;
-    let k63 = ::libm::cos(q8);
-    let k64 = l1 * l8 * (k0 * k21 + k63 * k51) * k22;
-    let k65 = ::libm::cos(q9);
-    let k66 = l1 * l9 * k24 * (k0 * k25 + k65 * k51);
-    let k67 = ::libm::cos(q10);
-    let k68 = l1 * l10 * k27 * (k51 * k67 + k28 * k0);
-    let k69 = ::libm::cos(q11);
-    let k70 = l1 * l11 * (k30 * k0 + k69 * k51) * k31;
-    let k71 = ::libm::cos(q12);
-    let k72 = l1 * l12 * k33 * (k71 * k51 + k34 * k0);
-    let k73 = ::libm::cos(q13);
-    let k74 = l1 * l13 * k37 * (k73 * k51 + k36 * k0);
-    let k75 = ::libm::cos(q14);
-    let k76 = l1 * l14 * k39 * (k75 * k51 + k0 * k40);
-    let k77 = ::libm::cos(q15);
-    let k78 = l1 * l15 * (k42 * k0 + k77 * k51) * k43;
-    let k79 = ::libm::cos(q16);
-    let k80 = l1 * l16 * k45 * (k46 * k0 + k79 * k51);
-    let k81 = ::libm::cos(q17);
-    let k82 = m17 * l1 * l17 * (k0 * k48 + k81 * k51);
-    let k83 = l2 * l3 * (k53 * k50 + k3 * k6) * k7;
-    let k84 = l2 * l4 * k9 * (k3 * k10 + k50 * k55);
-    let k85 = l2 * l5 * (k50 * k57 + k3 * k13) * k12;
-    let k86 = l2 * l6 * (k50 * k59 + k15 * k3) * k16;
-    let k87 = l2 * l7 * (k50 * k61 + k19 * k3) * k18;
-    let k88 = l2 * l8 * (k3 * k21 + k50 * k63) * k22;
-    let k89 = l2 * l9 * (k65 * k50 + k3 * k25) * k24;
-    let k90 = l2 * l10 * k27 * (k50 * k67 + k3 * k28);
-    let k91 = l2 * l11 * (k30 * k3 + k50 * k69) * k31;
-    let k92 = l2 * l12 * k33 * (k3 * k34 + k50 * k71);
-    let k93 = l2 * l13 * (k36 * k3 + k50 * k73) * k37;
-    let k94 = l2 * l14 * (k3 * k40 + k50 * k75) * k39;
-    let k95 = l2 * l15 * k43 * (k50 * k77 + k3 * k42);
-    let k96 = l2 * l16 * (k50 * k79 + k3 * k46) * k45;
-    let k97 = m17 * l2 * l17 * (k3 * k48 + k50 * k81);
-    let k98 = l3 * l4 * (k53 * k55 + k6 * k10) * k9;
-    let k99 = l3 * l5 * k12 * (k6 * k13 + k53 * k57);
-    let k100 = l3 * l6 * k16 * (k15 * k6 + k53 * k59);
-    let k101 = l3 * l7 * k18 * (k19 * k6 + k53 * k61);
-    let k102 = l3 * l8 * k22 * (k6 * k21 + k53 * k63);
-    let k103 = l3 * l9 * k24 * (k6 * k25 + k65 * k53);
-    let k104 = l3 * l10 * k27 * (k6 * k28 + k53 * k67);
-    let k105 = l3 * l11 * k31 * (k30 * k6 + k53 * k69);
-    let k106 = l3 * l12 * k33 * (k6 * k34 + k53 * k71);
-    let k107 = l3 * l13 * k37 * (k36 * k6 + k53 * k73);
-    let k108 = l3 * l14 * k39 * (k6 * k40 + k53 * k75);
-    let k109 = l3 * l15 * (k53 * k77 + k6 * k42) * k43;
-    let k110 = l3 * l16 * k45 * (k53 * k79 + k6 * k46);
-    let k111 = m17 * l3 * l17 * (k6 * k48 + k53 * k81);
-    let k112 = l4 * l5 * (k57 * k55 + k10 * k13) * k12;
-    let k113 = l4 * l6 * k16 * (k15 * k10 + k59 * k55);
-    let k114 = l4 * l7 * k18 * (k61 * k55 + k19 * k10);
-    let k115 = l4 * l8 * (k63 * k55 + k10 * k21) * k22;
-    let k116 = l4 * l9 * k24 * (k25 * k10 + k65 * k55);
-    let k117 = l4 * l10 * k27 * (k28 * k10 + k55 * k67);
-    let k118 = l4 * l11 * (k30 * k10 + k55 * k69) * k31;
-    let k119 = l4 * l12 * k33 * (k71 * k55 + k34 * k10);
-    let k120 = l4 * l13 * (k36 * k10 + k73 * k55) * k37;
-    let k121 = l4 * l14 * k39 * (k55 * k75 + k10 * k40);
-    let k122 = l4 * l15 * (k42 * k10 + k55 * k77) * k43;
-    let k123 = l4 * l16 * k45 * (k79 * k55 + k46 * k10);
-    let k124 = m17 * l4 * l17 * (k48 * k10 + k81 * k55);
-    let k125 = l5 * l6 * k16 * (k15 * k13 + k57 * k59);
-    let k126 = l5 * l7 * k18 * (k61 * k57 + k19 * k13);
-    let k127 = l5 * l8 * (k63 * k57 + k13 * k21) * k22;
-    let k128 = l5 * l9 * k24 * (k25 * k13 + k65 * k57);
-    let k129 = l5 * l10 * k27 * (k57 * k67 + k28 * k13);
-    let k130 = l5 * l11 * k31 * (k30 * k13 + k57 * k69);
-    let k131 = l5 * l12 * k33 * (k34 * k13 + k57 * k71);
-    let k132 = l5 * l13 * (k57 * k73 + k36 * k13) * k37;
-    let k133 = l5 * l14 * k39 * (k13 * k40 + k57 * k75);
-    let k134 = l5 * l15 * k43 * (k42 * k13 + k57 * k77);
-    let k135 = l5 * l16 * (k46 * k13 + k57 * k79) * k45;
-    let k136 = m17 * l5 * l17 * (k81 * k57 + k48 * k13);
-    let k137 = l6 * l7 * k18 * (k15 * k19 + k61 * k59);
-    let k138 = l6 * l8 * (k63 * k59 + k15 * k21) * k22;
-    let k139 = l6 * l9 * k24 * (k65 * k59 + k15 * k25);
-    let k140 = l6 * l10 * k27 * (k59 * k67 + k15 * k28);
-    let k141 = l6 * l11 * k31 * (k59 * k69 + k15 * k30);
-    let k142 = l6 * l12 * k33 * (k71 * k59 + k15 * k34);
-    let k143 = l6 * l13 * (k73 * k59 + k15 * k36) * k37;
-    let k144 = l6 * l14 * (k59 * k75 + k15 * k40) * k39;
-    let k145 = l6 * l15 * (k15 * k42 + k59 * k77) * k43;
-    let k146 = l6 * l16 * (k15 * k46 + k79 * k59) * k45;
-    let k147 = m17 * l6 * l17 * (k81 * k59 + k15 * k48);
-    let k148 = l7 * l8 * (k63 * k61 + k19 * k21) * k22;
-    let k149 = l7 * l9 * k24 * (k19 * k25 + k65 * k61);
-    let k150 = l7 * l10 * k27 * (k19 * k28 + k61 * k67);
-    let k151 = l7 * l11 * k31 * (k30 * k19 + k61 * k69);
-    let k152 = l7 * l12 * k33 * (k19 * k34 + k61 * k71);
-    let k153 = l7 * l13 * (k19 * k36 + k61 * k73) * k37;
-    let k154 = l7 * l14 * (k61 * k75 + k19 * k40) * k39;
-    let k155 = l7 * l15 * (k61 * k77 + k19 * k42) * k43;
-    let k156 = l7 * l16 * k45 * (k61 * k79 + k19 * k46);
-    let k157 = m17 * l7 * l17 * (k81 * k61 + k19 * k48);
-    let k158 = l8 * l9 * k24 * (k65 * k63 + k25 * k21);
-    let k159 = l8 * l10 * k27 * (k63 * k67 + k28 * k21);
-    let k160 = l8 * l11 * k31 * (k30 * k21 + k63 * k69);
-    let k161 = l8 * l12 * k33 * (k34 * k21 + k63 * k71);
-    let k162 = l8 * l13 * k37 * (k36 * k21 + k63 * k73);
-    let k163 = l8 * l14 * k39 * (k63 * k75 + k21 * k40);
-    let k164 = l8 * l15 * (k63 * k77 + k42 * k21) * k43;
-    let k165 = l8 * l16 * (k63 * k79 + k46 * k21) * k45;
-    let k166 = m17 * l8 * l17 * (k63 * k81 + k48 * k21);
-    let k167 = l9 * l10 * (k28 * k25 + k65 * k67) * k27;
-    let k168 = l9 * l11 * k31 * (k65 * k69 + k30 * k25);
-    let k169 = l9 * l12 * k33 * (k34 * k25 + k65 * k71);
-    let k170 = l9 * l13 * k37 * (k65 * k73 + k36 * k25);
-    let k171 = l9 * l14 * (k65 * k75 + k25 * k40) * k39;
-    let k172 = l9 * l15 * (k65 * k77 + k42 * k25) * k43;
-    let k173 = l9 * l16 * k45 * (k65 * k79 + k46 * k25);
-    let k174 = m17 * l9 * l17 * (k65 * k81 + k48 * k25);
-    let k175 = l10 * l11 * (k30 * k28 + k69 * k67) * k31;
-    let k176 = l10 * l12 * k33 * (k34 * k28 + k71 * k67);
-    let k177 = l10 * l13 * k37 * (k73 * k67 + k36 * k28);
-    let k178 = l10 * l14 * k39 * (k28 * k40 + k75 * k67);
-    let k179 = l10 * l15 * k43 * (k77 * k67 + k42 * k28);
-    let k180 = l10 * l16 * k45 * (k46 * k28 + k79 * k67);
-    let k181 = m17 * l10 * l17 * (k28 * k48 + k81 * k67);
-    let k182 = l11 * l12 * k33 * (k71 * k69 + k30 * k34);
-    let k183 = l11 * l13 * k37 * (k30 * k36 + k73 * k69);
-    let k184 = l11 * l14 * (k75 * k69 + k30 * k40) * k39;
-    let k185 = l11 * l15 * (k69 * k77 + k30 * k42) * k43;
-    let k186 = l11 * l16 * k45 * (k30 * k46 + k79 * k69);
-    let k187 = m17 * l11 * l17 * (k81 * k69 + k30 * k48);
-    let k188 = l12 * l13 * k37 * (k36 * k34 + k73 * k71);
-    let k189 = l12 * l14 * k39 * (k34 * k40 + k71 * k75);
-    let k190 = l12 * l15 * (k71 * k77 + k34 * k42) * k43;
-    let k191 = l12 * l16 * k45 * (k79 * k71 + k34 * k46);
-    let k192 = m17 * l12 * l17 * (k34 * k48 + k81 * k71);
-    let k193 = l13 * l14 * k39 * (k36 * k40 + k73 * k75);
-    let k194 = l13 * l15 * k43 * (k36 * k42 + k73 * k77);
-    let k195 = l13 * l16 * k45 * (k73 * k79 + k36 * k46);
-    let k196 = m17 * l13 * l17 * (k36 * k48 + k81 * k73);
-    let k197 = l14 * l15 * (k42 * k40 + k75 * k77) * k43;
-    let k198 = l14 * l16 * k45 * (k46 * k40 + k79 * k75);
-    let k199 = m17 * l14 * l17 * (k81 * k75 + k48 * k40);
-    let k200 = l15 * l16 * (k79 * k77 + k42 * k46) * k45;
-    let k201 = m17 * l15 * l17 * (k81 * k77 + k42 * k48);
-    let k202 = m17 * l16 * l17 * (k81 * k79 + k46 * k48);
-    let k203 = -(k0 * k69) + k30 * k51;
-    let k204 = k3 * k51 - k50 * k0;
-    let k205 = -(k63 * k0) + k21 * k51;
-    let k206 = -(k57 * k0) + k13 * k51;
-    let k207 = -(k53 * k0) + k6 * k51;
-    let k208 = k51 * k40 - k75 * k0;
-    let k209 = k28 * k51 - k0 * k67;
-    let k210 = k10 * k51 - k55 * k0;
-    let k211 = -(k61 * k0) + k19 * k51;
-    let k212 = -(k59 * k0) + k15 * k51;
-    let k213 = k25 * k51 - k65 * k0;
-    let k214 = -(k79 * k0) + k46 * k51;
-    let k215 = k34 * k51 - k71 * k0;
-    let k216 = -(k0 * k77) + k42 * k51;
-    let k217 = k48 * k51 - k81 * k0;
-    let k218 = k36 * k51 - k73 * k0;
-    let k219 = k50 * k10 - k3 * k55;
-    let k220 = -(k3 * k67) + k50 * k28;
-    let k221 = -(k3 * k73) + k50 * k36;
-    let k222 = -(k3 * k59) + k50 * k15;
-    let k223 = k50 * k19 - k61 * k3;
-    let k224 = -(k3 * k57) + k50 * k13;
-    let k225 = k50 * k25 - k65 * k3;
-    let k226 = -(k53 * k3) + k50 * k6;
-    let k227 = k50 * k40 - k3 * k75;
-    let k228 = -(k3 * k69) + k50 * k30;
-    let k229 = -(k63 * k3) + k50 * k21;
-    let k230 = k50 * k46 - k3 * k79;
-    let k231 = k50 * k42 - k3 * k77;
-    let k232 = -(k3 * k71) + k50 * k34;
-    let k233 = -(k81 * k3) + k50 * k48;
-    let k234 = -(k6 * k77) + k53 * k42;
-    let k235 = k53 * k30 - k6 * k69;
-    let k236 = -(k73 * k6) + k53 * k36;
-    let k237 = k53 * k10 - k6 * k55;
-    let k238 = k53 * k21 - k63 * k6;
-    let k239 = k53 * k13 - k57 * k6;
-    let k240 = k53 * k19 - k61 * k6;
-    let k241 = -(k6 * k71) + k53 * k34;
-    let k242 = -(k6 * k67) + k53 * k28;
-    let k243 = k53 * k15 - k6 * k59;
-    let k244 = k53 * k25 - k65 * k6;
-    let k245 = k53 * k40 - k6 * k75;
-    let k246 = k53 * k48 - k81 * k6;
-    let k247 = -(k79 * k6) + k53 * k46;
-    let k248 = k55 * k21 - k63 * k10;
-    let k249 = -(k10 * k69) + k30 * k55;
-    let k250 = k36 * k55 - k73 * k10;
-    let k251 = k15 * k55 - k59 * k10;
-    let k252 = -(k61 * k10) + k19 * k55;
-    let k253 = -(k10 * k67) + k55 * k28;
-    let k254 = k42 * k55 - k10 * k77;
-    let k255 = k55 * k25 - k65 * k10;
-    let k256 = -(k57 * k10) + k55 * k13;
-    let k257 = k55 * k40 - k75 * k10;
-    let k258 = -(k71 * k10) + k34 * k55;
-    let k259 = k46 * k55 - k79 * k10;
-    let k260 = -(k81 * k10) + k55 * k48;
-    let k261 = k57 * k25 - k65 * k13;
-    let k262 = -(k63 * k13) + k57 * k21;
-    let k263 = -(k59 * k13) + k15 * k57;
-    let k264 = k57 * k28 - k13 * k67;
-    let k265 = -(k73 * k13) + k36 * k57;
-    let k266 = k57 * k46 - k79 * k13;
-    let k267 = -(k69 * k13) + k30 * k57;
-    let k268 = k57 * k34 - k71 * k13;
-    let k269 = -(k75 * k13) + k57 * k40;
-    let k270 = -(k61 * k13) + k19 * k57;
-    let k271 = k57 * k42 - k77 * k13;
-    let k272 = k57 * k48 - k81 * k13;
-    let k273 = -(k65 * k15) + k59 * k25;
-    let k274 = k59 * k21 - k63 * k15;
-    let k275 = k59 * k34 - k15 * k71;
-    let k276 = -(k15 * k69) + k30 * k59;
-    let k277 = -(k15 * k61) + k19 * k59;
-    let k278 = k59 * k40 - k15 * k75;
-    let k279 = -(k15 * k67) + k59 * k28;
-    let k280 = k59 * k46 - k15 * k79;
-    let k281 = -(k15 * k73) + k36 * k59;
-    let k282 = k59 * k48 - k15 * k81;
-    let k283 = -(k15 * k77) + k59 * k42;
-    let k284 = k61 * k21 - k63 * k19;
-    let k285 = k36 * k61 - k19 * k73;
-    let k286 = -(k19 * k67) + k61 * k28;
-    let k287 = -(k65 * k19) + k61 * k25;
-    let k288 = -(k19 * k71) + k61 * k34;
-    let k289 = k30 * k61 - k19 * k69;
-    let k290 = -(k19 * k75) + k61 * k40;
-    let k291 = k61 * k42 - k19 * k77;
-    let k292 = -(k19 * k79) + k61 * k46;
-    let k293 = k61 * k48 - k19 * k81;
-    let k294 = -(k75 * k21) + k63 * k40;
-    let k295 = -(k73 * k21) + k63 * k36;
-    let k296 = -(k71 * k21) + k63 * k34;
-    let k297 = -(k69 * k21) + k63 * k30;
-    let k298 = k63 * k46 - k79 * k21;
-    let k299 = k63 * k42 - k77 * k21;
-    let k300 = -(k65 * k21) + k63 * k25;
-    let k301 = k63 * k28 - k21 * k67;
-    let k302 = -(k81 * k21) + k63 * k48;
-    let k303 = -(k79 * k25) + k65 * k46;
-    let k304 = k65 * k34 - k71 * k25;
-    let k305 = -(k25 * k69) + k65 * k30;
-    let k306 = -(k25 * k77) + k65 * k42;
-    let k307 = -(k25 * k67) + k65 * k28;
-    let k308 = -(k73 * k25) + k65 * k36;
-    let k309 = k65 * k40 - k75 * k25;
-    let k310 = k65 * k48 - k81 * k25;
-    let k311 = -(k71 * k28) + k34 * k67;
-    let k312 = k46 * k67 - k79 * k28;
-    let k313 = -(k28 * k69) + k30 * k67;
-    let k314 = -(k73 * k28) + k36 * k67;
-    let k315 = k40 * k67 - k75 * k28;
-    let k316 = -(k81 * k28) + k48 * k67;
-    let k317 = -(k28 * k77) + k42 * k67;
-    let k318 = k34 * k69 - k30 * k71;
-    let k319 = k69 * k40 - k30 * k75;
-    let k320 = k48 * k69 - k30 * k81;
-    let k321 = -(k30 * k79) + k46 * k69;
-    let k322 = k36 * k69 - k30 * k73;
-    let k323 = k42 * k69 - k30 * k77;
-    let k324 = -(k81 * k34) + k71 * k48;
-    let k325 = k71 * k42 - k34 * k77;
-    let k326 = -(k73 * k34) + k36 * k71;
-    let k327 = k71 * k40 - k34 * k75;
-    let k328 = k71 * k46 - k79 * k34;
-    let k329 = k73 * k40 - k36 * k75;
-    let k330 = k73 * k46 - k36 * k79;
-    let k331 = k73 * k42 - k36 * k77;
-    let k332 = -(k36 * k81) + k73 * k48;
-    let k333 = -(k79 * k40) + k46 * k75;
-    let k334 = -(k77 * k40) + k42 * k75;
-    let k335 = k75 * k48 - k81 * k40;
-    let k336 = k48 * k77 - k81 * k42;
-    let k337 = -(k79 * k42) + k46 * k77;
-    let k338 = -(k81 * k46) + k79 * k48;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k23 = -(l6 * k20 * k22);
+    let k24 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let (k25, k26) = ::libm::sincos(q7);
+    let k27 = -(l7 * k24 * k25);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k31 = -(l8 * k28 * k30);
+    let k32 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let k36 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k43 = -(l11 * k40 * k42);
+    let k44 = m12 + m13 + m14 + m15 + m16 + m17;
+    let (k45, k46) = ::libm::sincos(q12);
+    let k47 = -(l12 * k44 * k45);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14 + m15 + m16 + m17;
+    let k51 = -(l13 * k48 * k50);
+    let k52 = m14 + m15 + m16 + m17;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let (k56, k57) = ::libm::sincos(q15);
+    let k58 = m15 + m16 + m17;
+    let k59 = -(l15 * k56 * k58);
+    let k60 = m16 + m17;
+    let (k61, k62) = ::libm::sincos(q16);
+    let k63 = -(l16 * k60 * k61);
+    let (k64, k65) = ::libm::sincos(q17);
+    let k66 = -(m17 * l17 * k64);
+    let k67 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k68 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k69 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k70 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k71 = l1 * l6 * k22 * (k20 * k0 + k21 * k1);
+    let k72 = l1 * l7 * (k25 * k0 + k26 * k1) * k24;
+    let k73 = l1 * l8 * (k0 * k28 + k29 * k1) * k30;
+    let k74 = l1 * l9 * k32 * (k0 * k33 + k34 * k1);
+    let k75 = l1 * l10 * k36 * (k1 * k38 + k37 * k0);
+    let k76 = l1 * l11 * (k40 * k0 + k41 * k1) * k42;
+    let k77 = l1 * l12 * k44 * (k46 * k1 + k45 * k0);
+    let k78 = l1 * l13 * k50 * (k49 * k1 + k48 * k0);
+    let k79 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
+    let k80 = l1 * l15 * (k56 * k0 + k57 * k1) * k58;
+    let k81 = l1 * l16 * k60 * (k61 * k0 + k62 * k1);
+    let k82 = m17 * l1 * l17 * (k0 * k64 + k65 * k1);
+    let k83 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k84 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k85 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k86 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k87 = l2 * l7 * (k5 * k26 + k25 * k4) * k24;
+    let k88 = l2 * l8 * (k4 * k28 + k5 * k29) * k30;
+    let k89 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k90 = l2 * l10 * k36 * (k5 * k38 + k4 * k37);
+    let k91 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k92 = l2 * l12 * k44 * (k4 * k45 + k5 * k46);
+    let k93 = l2 * l13 * (k48 * k4 + k5 * k49) * k50;
+    let k94 = l2 * l14 * (k4 * k53 + k5 * k54) * k52;
+    let k95 = l2 * l15 * k58 * (k5 * k57 + k4 * k56);
+    let k96 = l2 * l16 * (k5 * k62 + k4 * k61) * k60;
+    let k97 = m17 * l2 * l17 * (k4 * k64 + k5 * k65);
+    let k98 = l3 * l4 * (k9 * k14 + k8 * k13) * k12;
+    let k99 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k100 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k101 = l3 * l7 * k24 * (k25 * k8 + k9 * k26);
+    let k102 = l3 * l8 * k30 * (k8 * k28 + k9 * k29);
+    let k103 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k104 = l3 * l10 * k36 * (k8 * k37 + k9 * k38);
+    let k105 = l3 * l11 * k42 * (k40 * k8 + k9 * k41);
+    let k106 = l3 * l12 * k44 * (k8 * k45 + k9 * k46);
+    let k107 = l3 * l13 * k50 * (k48 * k8 + k9 * k49);
+    let k108 = l3 * l14 * k52 * (k8 * k53 + k9 * k54);
+    let k109 = l3 * l15 * (k9 * k57 + k8 * k56) * k58;
+    let k110 = l3 * l16 * k60 * (k9 * k62 + k8 * k61);
+    let k111 = m17 * l3 * l17 * (k8 * k64 + k9 * k65);
+    let k112 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k113 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k114 = l4 * l7 * k24 * (k26 * k14 + k25 * k13);
+    let k115 = l4 * l8 * (k29 * k14 + k13 * k28) * k30;
+    let k116 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k117 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
+    let k118 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k119 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
+    let k120 = l4 * l13 * (k48 * k13 + k49 * k14) * k50;
+    let k121 = l4 * l14 * k52 * (k14 * k54 + k13 * k53);
+    let k122 = l4 * l15 * (k56 * k13 + k14 * k57) * k58;
+    let k123 = l4 * l16 * k60 * (k62 * k14 + k61 * k13);
+    let k124 = m17 * l4 * l17 * (k64 * k13 + k65 * k14);
+    let k125 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k126 = l5 * l7 * k24 * (k26 * k18 + k25 * k17);
+    let k127 = l5 * l8 * (k29 * k18 + k17 * k28) * k30;
+    let k128 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k129 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k130 = l5 * l11 * k42 * (k40 * k17 + k18 * k41);
+    let k131 = l5 * l12 * k44 * (k45 * k17 + k18 * k46);
+    let k132 = l5 * l13 * (k18 * k49 + k48 * k17) * k50;
+    let k133 = l5 * l14 * k52 * (k17 * k53 + k18 * k54);
+    let k134 = l5 * l15 * k58 * (k56 * k17 + k18 * k57);
+    let k135 = l5 * l16 * (k61 * k17 + k18 * k62) * k60;
+    let k136 = m17 * l5 * l17 * (k65 * k18 + k64 * k17);
+    let k137 = l6 * l7 * k24 * (k20 * k25 + k26 * k21);
+    let k138 = l6 * l8 * (k29 * k21 + k20 * k28) * k30;
+    let k139 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k140 = l6 * l10 * k36 * (k21 * k38 + k20 * k37);
+    let k141 = l6 * l11 * k42 * (k21 * k41 + k20 * k40);
+    let k142 = l6 * l12 * k44 * (k46 * k21 + k20 * k45);
+    let k143 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k144 = l6 * l14 * (k21 * k54 + k20 * k53) * k52;
+    let k145 = l6 * l15 * (k20 * k56 + k21 * k57) * k58;
+    let k146 = l6 * l16 * (k20 * k61 + k62 * k21) * k60;
+    let k147 = m17 * l6 * l17 * (k65 * k21 + k20 * k64);
+    let k148 = l7 * l8 * (k29 * k26 + k25 * k28) * k30;
+    let k149 = l7 * l9 * k32 * (k25 * k33 + k34 * k26);
+    let k150 = l7 * l10 * k36 * (k25 * k37 + k26 * k38);
+    let k151 = l7 * l11 * k42 * (k40 * k25 + k26 * k41);
+    let k152 = l7 * l12 * k44 * (k25 * k45 + k26 * k46);
+    let k153 = l7 * l13 * (k25 * k48 + k26 * k49) * k50;
+    let k154 = l7 * l14 * (k26 * k54 + k25 * k53) * k52;
+    let k155 = l7 * l15 * (k26 * k57 + k25 * k56) * k58;
+    let k156 = l7 * l16 * k60 * (k26 * k62 + k25 * k61);
+    let k157 = m17 * l7 * l17 * (k65 * k26 + k25 * k64);
+    let k158 = l8 * l9 * k32 * (k34 * k29 + k33 * k28);
+    let k159 = l8 * l10 * k36 * (k29 * k38 + k37 * k28);
+    let k160 = l8 * l11 * k42 * (k40 * k28 + k29 * k41);
+    let k161 = l8 * l12 * k44 * (k45 * k28 + k29 * k46);
+    let k162 = l8 * l13 * k50 * (k48 * k28 + k29 * k49);
+    let k163 = l8 * l14 * k52 * (k29 * k54 + k28 * k53);
+    let k164 = l8 * l15 * (k29 * k57 + k56 * k28) * k58;
+    let k165 = l8 * l16 * (k29 * k62 + k61 * k28) * k60;
+    let k166 = m17 * l8 * l17 * (k29 * k65 + k64 * k28);
+    let k167 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
+    let k168 = l9 * l11 * k42 * (k34 * k41 + k40 * k33);
+    let k169 = l9 * l12 * k44 * (k45 * k33 + k34 * k46);
+    let k170 = l9 * l13 * k50 * (k34 * k49 + k48 * k33);
+    let k171 = l9 * l14 * (k34 * k54 + k33 * k53) * k52;
+    let k172 = l9 * l15 * (k34 * k57 + k56 * k33) * k58;
+    let k173 = l9 * l16 * k60 * (k34 * k62 + k61 * k33);
+    let k174 = m17 * l9 * l17 * (k34 * k65 + k64 * k33);
+    let k175 = l10 * l11 * (k40 * k37 + k41 * k38) * k42;
+    let k176 = l10 * l12 * k44 * (k45 * k37 + k46 * k38);
+    let k177 = l10 * l13 * k50 * (k49 * k38 + k48 * k37);
+    let k178 = l10 * l14 * k52 * (k37 * k53 + k54 * k38);
+    let k179 = l10 * l15 * k58 * (k57 * k38 + k56 * k37);
+    let k180 = l10 * l16 * k60 * (k61 * k37 + k62 * k38);
+    let k181 = m17 * l10 * l17 * (k37 * k64 + k65 * k38);
+    let k182 = l11 * l12 * k44 * (k46 * k41 + k40 * k45);
+    let k183 = l11 * l13 * k50 * (k40 * k48 + k49 * k41);
+    let k184 = l11 * l14 * (k54 * k41 + k40 * k53) * k52;
+    let k185 = l11 * l15 * (k41 * k57 + k40 * k56) * k58;
+    let k186 = l11 * l16 * k60 * (k40 * k61 + k62 * k41);
+    let k187 = m17 * l11 * l17 * (k65 * k41 + k40 * k64);
+    let k188 = l12 * l13 * k50 * (k48 * k45 + k49 * k46);
+    let k189 = l12 * l14 * k52 * (k45 * k53 + k46 * k54);
+    let k190 = l12 * l15 * (k46 * k57 + k45 * k56) * k58;
+    let k191 = l12 * l16 * k60 * (k62 * k46 + k45 * k61);
+    let k192 = m17 * l12 * l17 * (k45 * k64 + k65 * k46);
+    let k193 = l13 * l14 * k52 * (k48 * k53 + k49 * k54);
+    let k194 = l13 * l15 * k58 * (k48 * k56 + k49 * k57);
+    let k195 = l13 * l16 * k60 * (k49 * k62 + k48 * k61);
+    let k196 = m17 * l13 * l17 * (k48 * k64 + k65 * k49);
+    let k197 = l14 * l15 * (k56 * k53 + k54 * k57) * k58;
+    let k198 = l14 * l16 * k60 * (k61 * k53 + k62 * k54);
+    let k199 = m17 * l14 * l17 * (k65 * k54 + k64 * k53);
+    let k200 = l15 * l16 * (k62 * k57 + k56 * k61) * k60;
+    let k201 = m17 * l15 * l17 * (k65 * k57 + k56 * k64);
+    let k202 = m17 * l16 * l17 * (k65 * k62 + k61 * k64);
+    let k203 = -(k0 * k41) + k40 * k1;
+    let k204 = k4 * k1 - k5 * k0;
+    let k205 = -(k29 * k0) + k28 * k1;
+    let k206 = -(k18 * k0) + k17 * k1;
+    let k207 = -(k9 * k0) + k8 * k1;
+    let k208 = k1 * k53 - k54 * k0;
+    let k209 = k37 * k1 - k0 * k38;
+    let k210 = k13 * k1 - k14 * k0;
+    let k211 = -(k26 * k0) + k25 * k1;
+    let k212 = -(k21 * k0) + k20 * k1;
+    let k213 = k33 * k1 - k34 * k0;
+    let k214 = -(k62 * k0) + k61 * k1;
+    let k215 = k45 * k1 - k46 * k0;
+    let k216 = -(k0 * k57) + k56 * k1;
+    let k217 = k64 * k1 - k65 * k0;
+    let k218 = k48 * k1 - k49 * k0;
+    let k219 = k5 * k13 - k4 * k14;
+    let k220 = -(k4 * k38) + k5 * k37;
+    let k221 = -(k4 * k49) + k5 * k48;
+    let k222 = -(k4 * k21) + k5 * k20;
+    let k223 = k5 * k25 - k26 * k4;
+    let k224 = -(k4 * k18) + k5 * k17;
+    let k225 = k5 * k33 - k34 * k4;
+    let k226 = -(k9 * k4) + k5 * k8;
+    let k227 = k5 * k53 - k4 * k54;
+    let k228 = -(k4 * k41) + k5 * k40;
+    let k229 = -(k29 * k4) + k5 * k28;
+    let k230 = k5 * k61 - k4 * k62;
+    let k231 = k5 * k56 - k4 * k57;
+    let k232 = -(k4 * k46) + k5 * k45;
+    let k233 = -(k65 * k4) + k5 * k64;
+    let k234 = -(k8 * k57) + k9 * k56;
+    let k235 = k9 * k40 - k8 * k41;
+    let k236 = -(k49 * k8) + k9 * k48;
+    let k237 = k9 * k13 - k8 * k14;
+    let k238 = k9 * k28 - k29 * k8;
+    let k239 = k9 * k17 - k18 * k8;
+    let k240 = k9 * k25 - k26 * k8;
+    let k241 = -(k8 * k46) + k9 * k45;
+    let k242 = -(k8 * k38) + k9 * k37;
+    let k243 = k9 * k20 - k8 * k21;
+    let k244 = k9 * k33 - k34 * k8;
+    let k245 = k9 * k53 - k8 * k54;
+    let k246 = k9 * k64 - k65 * k8;
+    let k247 = -(k62 * k8) + k9 * k61;
+    let k248 = k14 * k28 - k29 * k13;
+    let k249 = -(k13 * k41) + k40 * k14;
+    let k250 = k48 * k14 - k49 * k13;
+    let k251 = k20 * k14 - k21 * k13;
+    let k252 = -(k26 * k13) + k25 * k14;
+    let k253 = -(k13 * k38) + k14 * k37;
+    let k254 = k56 * k14 - k13 * k57;
+    let k255 = k14 * k33 - k34 * k13;
+    let k256 = -(k18 * k13) + k14 * k17;
+    let k257 = k14 * k53 - k54 * k13;
+    let k258 = -(k46 * k13) + k45 * k14;
+    let k259 = k61 * k14 - k62 * k13;
+    let k260 = -(k65 * k13) + k14 * k64;
+    let k261 = k18 * k33 - k34 * k17;
+    let k262 = -(k29 * k17) + k18 * k28;
+    let k263 = -(k21 * k17) + k20 * k18;
+    let k264 = k18 * k37 - k17 * k38;
+    let k265 = -(k49 * k17) + k48 * k18;
+    let k266 = k18 * k61 - k62 * k17;
+    let k267 = -(k41 * k17) + k40 * k18;
+    let k268 = k18 * k45 - k46 * k17;
+    let k269 = -(k54 * k17) + k18 * k53;
+    let k270 = -(k26 * k17) + k25 * k18;
+    let k271 = k18 * k56 - k57 * k17;
+    let k272 = k18 * k64 - k65 * k17;
+    let k273 = -(k34 * k20) + k21 * k33;
+    let k274 = k21 * k28 - k29 * k20;
+    let k275 = k21 * k45 - k20 * k46;
+    let k276 = -(k20 * k41) + k40 * k21;
+    let k277 = -(k20 * k26) + k25 * k21;
+    let k278 = k21 * k53 - k20 * k54;
+    let k279 = -(k20 * k38) + k21 * k37;
+    let k280 = k21 * k61 - k20 * k62;
+    let k281 = -(k20 * k49) + k48 * k21;
+    let k282 = k21 * k64 - k20 * k65;
+    let k283 = -(k20 * k57) + k21 * k56;
+    let k284 = k26 * k28 - k29 * k25;
+    let k285 = k48 * k26 - k25 * k49;
+    let k286 = -(k25 * k38) + k26 * k37;
+    let k287 = -(k34 * k25) + k26 * k33;
+    let k288 = -(k25 * k46) + k26 * k45;
+    let k289 = k40 * k26 - k25 * k41;
+    let k290 = -(k25 * k54) + k26 * k53;
+    let k291 = k26 * k56 - k25 * k57;
+    let k292 = -(k25 * k62) + k26 * k61;
+    let k293 = k26 * k64 - k25 * k65;
+    let k294 = -(k54 * k28) + k29 * k53;
+    let k295 = -(k49 * k28) + k29 * k48;
+    let k296 = -(k46 * k28) + k29 * k45;
+    let k297 = -(k41 * k28) + k29 * k40;
+    let k298 = k29 * k61 - k62 * k28;
+    let k299 = k29 * k56 - k57 * k28;
+    let k300 = -(k34 * k28) + k29 * k33;
+    let k301 = k29 * k37 - k28 * k38;
+    let k302 = -(k65 * k28) + k29 * k64;
+    let k303 = -(k62 * k33) + k34 * k61;
+    let k304 = k34 * k45 - k46 * k33;
+    let k305 = -(k33 * k41) + k34 * k40;
+    let k306 = -(k33 * k57) + k34 * k56;
+    let k307 = -(k33 * k38) + k34 * k37;
+    let k308 = -(k49 * k33) + k34 * k48;
+    let k309 = k34 * k53 - k54 * k33;
+    let k310 = k34 * k64 - k65 * k33;
+    let k311 = -(k46 * k37) + k45 * k38;
+    let k312 = k61 * k38 - k62 * k37;
+    let k313 = -(k37 * k41) + k40 * k38;
+    let k314 = -(k49 * k37) + k48 * k38;
+    let k315 = k53 * k38 - k54 * k37;
+    let k316 = -(k65 * k37) + k64 * k38;
+    let k317 = -(k37 * k57) + k56 * k38;
+    let k318 = k45 * k41 - k40 * k46;
+    let k319 = k41 * k53 - k40 * k54;
+    let k320 = k64 * k41 - k40 * k65;
+    let k321 = -(k40 * k62) + k61 * k41;
+    let k322 = k48 * k41 - k40 * k49;
+    let k323 = k56 * k41 - k40 * k57;
+    let k324 = -(k65 * k45) + k46 * k64;
+    let k325 = k46 * k56 - k45 * k57;
+    let k326 = -(k49 * k45) + k48 * k46;
+    let k327 = k46 * k53 - k45 * k54;
+    let k328 = k46 * k61 - k62 * k45;
+    let k329 = k49 * k53 - k48 * k54;
+    let k330 = k49 * k61 - k48 * k62;
+    let k331 = k49 * k56 - k48 * k57;
+    let k332 = -(k48 * k65) + k49 * k64;
+    let k333 = -(k62 * k53) + k61 * k54;
+    let k334 = -(k57 * k53) + k56 * k54;
+    let k335 = k54 * k64 - k65 * k53;
+    let k336 = k64 * k57 - k65 * k56;
+    let k337 = -(k62 * k56) + k61 * k57;
+    let k338 = -(k65 * k61) + k62 * k64;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17);
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k44;
-    t_matrix[0][16] = k47;
-    t_matrix[0][17] = k49;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k52;
-    t_matrix[1][3] = k54;
-    t_matrix[1][4] = k56;
-    t_matrix[1][5] = k58;
-    t_matrix[1][6] = k60;
-    t_matrix[1][7] = k62;
-    t_matrix[1][8] = k64;
-    t_matrix[1][9] = k66;
-    t_matrix[1][10] = k68;
-    t_matrix[1][11] = k70;
-    t_matrix[1][12] = k72;
-    t_matrix[1][13] = k74;
-    t_matrix[1][14] = k76;
-    t_matrix[1][15] = k78;
-    t_matrix[1][16] = k80;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k59;
+    t_matrix[0][16] = k63;
+    t_matrix[0][17] = k66;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k67;
+    t_matrix[1][3] = k68;
+    t_matrix[1][4] = k69;
+    t_matrix[1][5] = k70;
+    t_matrix[1][6] = k71;
+    t_matrix[1][7] = k72;
+    t_matrix[1][8] = k73;
+    t_matrix[1][9] = k74;
+    t_matrix[1][10] = k75;
+    t_matrix[1][11] = k76;
+    t_matrix[1][12] = k77;
+    t_matrix[1][13] = k78;
+    t_matrix[1][14] = k79;
+    t_matrix[1][15] = k80;
+    t_matrix[1][16] = k81;
     t_matrix[1][17] = k82;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k52;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k67;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k83;
     t_matrix[2][4] = k84;
     t_matrix[2][5] = k85;
@@ -689,10 +673,10 @@ pub fn linear_system(
     t_matrix[2][15] = k95;
     t_matrix[2][16] = k96;
     t_matrix[2][17] = k97;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k54;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k68;
     t_matrix[3][2] = k83;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k98;
     t_matrix[3][5] = k99;
     t_matrix[3][6] = k100;
@@ -707,11 +691,11 @@ pub fn linear_system(
     t_matrix[3][15] = k109;
     t_matrix[3][16] = k110;
     t_matrix[3][17] = k111;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k56;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k69;
     t_matrix[4][2] = k84;
     t_matrix[4][3] = k98;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k112;
     t_matrix[4][6] = k113;
     t_matrix[4][7] = k114;
@@ -725,12 +709,12 @@ pub fn linear_system(
     t_matrix[4][15] = k122;
     t_matrix[4][16] = k123;
     t_matrix[4][17] = k124;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k58;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k70;
     t_matrix[5][2] = k85;
     t_matrix[5][3] = k99;
     t_matrix[5][4] = k112;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k125;
     t_matrix[5][7] = k126;
     t_matrix[5][8] = k127;
@@ -743,13 +727,13 @@ pub fn linear_system(
     t_matrix[5][15] = k134;
     t_matrix[5][16] = k135;
     t_matrix[5][17] = k136;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k60;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k71;
     t_matrix[6][2] = k86;
     t_matrix[6][3] = k100;
     t_matrix[6][4] = k113;
     t_matrix[6][5] = k125;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k137;
     t_matrix[6][8] = k138;
     t_matrix[6][9] = k139;
@@ -761,14 +745,14 @@ pub fn linear_system(
     t_matrix[6][15] = k145;
     t_matrix[6][16] = k146;
     t_matrix[6][17] = k147;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k62;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k72;
     t_matrix[7][2] = k87;
     t_matrix[7][3] = k101;
     t_matrix[7][4] = k114;
     t_matrix[7][5] = k126;
     t_matrix[7][6] = k137;
-    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][7] = l7 * l7 * k24;
     t_matrix[7][8] = k148;
     t_matrix[7][9] = k149;
     t_matrix[7][10] = k150;
@@ -779,15 +763,15 @@ pub fn linear_system(
     t_matrix[7][15] = k155;
     t_matrix[7][16] = k156;
     t_matrix[7][17] = k157;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k64;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k73;
     t_matrix[8][2] = k88;
     t_matrix[8][3] = k102;
     t_matrix[8][4] = k115;
     t_matrix[8][5] = k127;
     t_matrix[8][6] = k138;
     t_matrix[8][7] = k148;
-    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][8] = l8 * l8 * k30;
     t_matrix[8][9] = k158;
     t_matrix[8][10] = k159;
     t_matrix[8][11] = k160;
@@ -797,8 +781,8 @@ pub fn linear_system(
     t_matrix[8][15] = k164;
     t_matrix[8][16] = k165;
     t_matrix[8][17] = k166;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k66;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k74;
     t_matrix[9][2] = k89;
     t_matrix[9][3] = k103;
     t_matrix[9][4] = k116;
@@ -806,7 +790,7 @@ pub fn linear_system(
     t_matrix[9][6] = k139;
     t_matrix[9][7] = k149;
     t_matrix[9][8] = k158;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k167;
     t_matrix[9][11] = k168;
     t_matrix[9][12] = k169;
@@ -815,8 +799,8 @@ pub fn linear_system(
     t_matrix[9][15] = k172;
     t_matrix[9][16] = k173;
     t_matrix[9][17] = k174;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k68;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k75;
     t_matrix[10][2] = k90;
     t_matrix[10][3] = k104;
     t_matrix[10][4] = k117;
@@ -825,7 +809,7 @@ pub fn linear_system(
     t_matrix[10][7] = k150;
     t_matrix[10][8] = k159;
     t_matrix[10][9] = k167;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k175;
     t_matrix[10][12] = k176;
     t_matrix[10][13] = k177;
@@ -833,8 +817,8 @@ pub fn linear_system(
     t_matrix[10][15] = k179;
     t_matrix[10][16] = k180;
     t_matrix[10][17] = k181;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k70;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k76;
     t_matrix[11][2] = k91;
     t_matrix[11][3] = k105;
     t_matrix[11][4] = k118;
@@ -844,15 +828,15 @@ pub fn linear_system(
     t_matrix[11][8] = k160;
     t_matrix[11][9] = k168;
     t_matrix[11][10] = k175;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k182;
     t_matrix[11][13] = k183;
     t_matrix[11][14] = k184;
     t_matrix[11][15] = k185;
     t_matrix[11][16] = k186;
     t_matrix[11][17] = k187;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k72;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k77;
     t_matrix[12][2] = k92;
     t_matrix[12][3] = k106;
     t_matrix[12][4] = k119;
@@ -863,14 +847,14 @@ pub fn linear_system(
     t_matrix[12][9] = k169;
     t_matrix[12][10] = k176;
     t_matrix[12][11] = k182;
-    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][12] = l12 * l12 * k44;
     t_matrix[12][13] = k188;
     t_matrix[12][14] = k189;
     t_matrix[12][15] = k190;
     t_matrix[12][16] = k191;
     t_matrix[12][17] = k192;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k74;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k78;
     t_matrix[13][2] = k93;
     t_matrix[13][3] = k107;
     t_matrix[13][4] = k120;
@@ -882,13 +866,13 @@ pub fn linear_system(
     t_matrix[13][10] = k177;
     t_matrix[13][11] = k183;
     t_matrix[13][12] = k188;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k193;
     t_matrix[13][15] = k194;
     t_matrix[13][16] = k195;
     t_matrix[13][17] = k196;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k76;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k79;
     t_matrix[14][2] = k94;
     t_matrix[14][3] = k108;
     t_matrix[14][4] = k121;
@@ -901,12 +885,12 @@ pub fn linear_system(
     t_matrix[14][11] = k184;
     t_matrix[14][12] = k189;
     t_matrix[14][13] = k193;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k197;
     t_matrix[14][16] = k198;
     t_matrix[14][17] = k199;
-    t_matrix[15][0] = k44;
-    t_matrix[15][1] = k78;
+    t_matrix[15][0] = k59;
+    t_matrix[15][1] = k80;
     t_matrix[15][2] = k95;
     t_matrix[15][3] = k109;
     t_matrix[15][4] = k122;
@@ -920,11 +904,11 @@ pub fn linear_system(
     t_matrix[15][12] = k190;
     t_matrix[15][13] = k194;
     t_matrix[15][14] = k197;
-    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][15] = l15 * l15 * k58;
     t_matrix[15][16] = k200;
     t_matrix[15][17] = k201;
-    t_matrix[16][0] = k47;
-    t_matrix[16][1] = k80;
+    t_matrix[16][0] = k63;
+    t_matrix[16][1] = k81;
     t_matrix[16][2] = k96;
     t_matrix[16][3] = k110;
     t_matrix[16][4] = k123;
@@ -939,9 +923,9 @@ pub fn linear_system(
     t_matrix[16][13] = k195;
     t_matrix[16][14] = k198;
     t_matrix[16][15] = k200;
-    t_matrix[16][16] = l16 * l16 * k45;
+    t_matrix[16][16] = l16 * l16 * k60;
     t_matrix[16][17] = k202;
-    t_matrix[17][0] = k49;
+    t_matrix[17][0] = k66;
     t_matrix[17][1] = k82;
     t_matrix[17][2] = k97;
     t_matrix[17][3] = k111;
@@ -959,81 +943,77 @@ pub fn linear_system(
     t_matrix[17][15] = k201;
     t_matrix[17][16] = k202;
     t_matrix[17][17] = m17 * l17 * l17;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k61 + m17 * l10 * u10 * u10 * k67
-        + m4 * l4 * u4 * u4 * k55 + m14 * l9 * u9 * u9 * k65 + m11 * l1 * u1 * u1 * k51
-        + m17 * l8 * u8 * u8 * k63 + m11 * l3 * u3 * u3 * k53 + m12 * l2 * u2 * u2 * k50
-        + m3 * l3 * u3 * u3 * k53 + m2 * l1 * u1 * u1 * k51 + m6 * l3 * u3 * u3 * k53
-        + m16 * l2 * u2 * u2 * k50 + m14 * l13 * u13 * u13 * k73
-        + m1 * l1 * u1 * u1 * k51 + m5 * l1 * u1 * u1 * k51)
-        + (m12 * l8 * u8 * u8 * k63 + m16 * l13 * u13 * u13 * k73
-            + m10 * l1 * u1 * u1 * k51 + m12 * l11 * u11 * u11 * k69
-            + m13 * l6 * u6 * u6 * k59 + m15 * l6 * u6 * u6 * k59
-            + m6 * l2 * u2 * u2 * k50 + m5 * l4 * u4 * u4 * k55
-            + m16 * l7 * u7 * u7 * k61 + m17 * l1 * u1 * u1 * k51
-            + m7 * l3 * u3 * u3 * k53 + m16 * l4 * u4 * u4 * k55
-            + m10 * l6 * u6 * u6 * k59 + m3 * l1 * u1 * u1 * k51
-            + m11 * l5 * u5 * u5 * k57 + m15 * l5 * u5 * u5 * k57)
-        + (m10 * l9 * u9 * u9 * k65 + m15 * l11 * u11 * u11 * k69
-            + m8 * l6 * u6 * u6 * k59 + m16 * l16 * u16 * u16 * k79
-            + m9 * l4 * u4 * u4 * k55 + m14 * l1 * u1 * u1 * k51
-            + m14 * l14 * u14 * u14 * k75 + m8 * l5 * u5 * u5 * k57
-            + m9 * l8 * u8 * u8 * k63 + m12 * l12 * u12 * u12 * k71
-            + m14 * l2 * u2 * u2 * k50 + m8 * l2 * u2 * u2 * k50
-            + m15 * l1 * u1 * u1 * k51 + m14 * l10 * u10 * u10 * k67
-            + m16 * l15 * u15 * u15 * k77 + m15 * l9 * u9 * u9 * k65)
-        + (m16 * l8 * u8 * u8 * k63 + m10 * l2 * u2 * u2 * k50
-            + m15 * l15 * u15 * u15 * k77 + m17 * l17 * u17 * u17 * k81
-            + m17 * l15 * u15 * u15 * k77 + m8 * l3 * u3 * u3 * k53
-            + m5 * l2 * u2 * u2 * k50 + m17 * l4 * u4 * u4 * k55
-            + m8 * l1 * u1 * u1 * k51 + m16 * l14 * u14 * u14 * k75
-            + m17 * l12 * u12 * u12 * k71 + m7 * l7 * u7 * u7 * k61
-            + m7 * l5 * u5 * u5 * k57 + m7 * l1 * u1 * u1 * k51
-            + m17 * l3 * u3 * u3 * k53 + m11 * l10 * u10 * u10 * k67)
-        + (m14 * l5 * u5 * u5 * k57 + m13 * l7 * u7 * u7 * k61
-            + m15 * l10 * u10 * u10 * k67 + m4 * l3 * u3 * u3 * k53
-            + m4 * l1 * u1 * u1 * k51 + m17 * l11 * u11 * u11 * k69
-            + m16 * l1 * u1 * u1 * k51 + m17 * l9 * u9 * u9 * k65
-            + m12 * l5 * u5 * u5 * k57 + m12 * l7 * u7 * u7 * k61
-            + m15 * l13 * u13 * u13 * k73 + m8 * l7 * u7 * u7 * k61
-            + m13 * l11 * u11 * u11 * k69 + m15 * l3 * u3 * u3 * k53
-            + m16 * l9 * u9 * u9 * k65 + m7 * l4 * u4 * u4 * k55)
-        + (m7 * l6 * u6 * u6 * k59 + m17 * l5 * u5 * u5 * k57 + m15 * l2 * u2 * u2 * k50
-            + m17 * l13 * u13 * u13 * k73 + m14 * l6 * u6 * u6 * k59
-            + m6 * l4 * u4 * u4 * k55 + m11 * l8 * u8 * u8 * k63
-            + m17 * l6 * u6 * u6 * k59 + m4 * l2 * u2 * u2 * k50
-            + m5 * l5 * u5 * u5 * k57 + m12 * l1 * u1 * u1 * k51
-            + m14 * l3 * u3 * u3 * k53 + m15 * l8 * u8 * u8 * k63
-            + m10 * l5 * u5 * u5 * k57 + m10 * l7 * u7 * u7 * k61
-            + m2 * l2 * u2 * u2 * k50)
-        + (m6 * l5 * u5 * u5 * k57 + m14 * l4 * u4 * u4 * k55 + m14 * l8 * u8 * u8 * k63
-            + m13 * l13 * u13 * u13 * k73 + m13 * l9 * u9 * u9 * k65
-            + m11 * l6 * u6 * u6 * k59 + m10 * l4 * u4 * u4 * k55
-            + m11 * l9 * u9 * u9 * k65 + m13 * l1 * u1 * u1 * k51
-            + m16 * l6 * u6 * u6 * k59 + m9 * l6 * u6 * u6 * k59
-            + m9 * l5 * u5 * u5 * k57 + m13 * l3 * u3 * u3 * k53
-            + m9 * l2 * u2 * u2 * k50 + m6 * l6 * u6 * u6 * k59
-            + m15 * l12 * u12 * u12 * k71)
-        + (m13 * l8 * u8 * u8 * k63 + m11 * l2 * u2 * u2 * k50 + m12 * l6 * u6 * u6 * k59
-            + m16 * l3 * u3 * u3 * k53 + m13 * l5 * u5 * u5 * k57
-            + m17 * l14 * u14 * u14 * k75 + m9 * l3 * u3 * u3 * k53
-            + m11 * l7 * u7 * u7 * k61 + m8 * l4 * u4 * u4 * k55
-            + m8 * l8 * u8 * u8 * k63 + m9 * l1 * u1 * u1 * k51
-            + m16 * l11 * u11 * u11 * k69 + m11 * l4 * u4 * u4 * k55
-            + m12 * l4 * u4 * u4 * k55 + m16 * l12 * u12 * u12 * k71
-            + m12 * l10 * u10 * u10 * k67)
-        + (m14 * l12 * u12 * u12 * k71 + m6 * l1 * u1 * u1 * k51
-            + m16 * l5 * u5 * u5 * k57 + m17 * l16 * u16 * u16 * k79
-            + m14 * l7 * u7 * u7 * k61 + m3 * l2 * u2 * u2 * k50
-            + m9 * l9 * u9 * u9 * k65 + m13 * l10 * u10 * u10 * k67
-            + m10 * l8 * u8 * u8 * k63 + m10 * l3 * u3 * u3 * k53
-            + m13 * l12 * u12 * u12 * k71 + m12 * l9 * u9 * u9 * k65
-            + m11 * l11 * u11 * u11 * k69 + m16 * l10 * u10 * u10 * k67
-            + m9 * l7 * u7 * u7 * k61 + m13 * l4 * u4 * u4 * k55)
-        + (m13 * l2 * u2 * u2 * k50 + m5 * l3 * u3 * u3 * k53
-            + m15 * l14 * u14 * u14 * k75 + m15 * l7 * u7 * u7 * k61
-            + m10 * l10 * u10 * u10 * k67 + m14 * l11 * u11 * u11 * k69
-            + m7 * l2 * u2 * u2 * k50 + m17 * l2 * u2 * u2 * k50
-            + m15 * l4 * u4 * u4 * k55 + m12 * l3 * u3 * u3 * k53);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k26 + m17 * l10 * u10 * u10 * k38
+        + m4 * l4 * u4 * u4 * k14 + m14 * l9 * u9 * u9 * k34 + m11 * l1 * u1 * u1 * k1
+        + m17 * l8 * u8 * u8 * k29 + m11 * l3 * u3 * u3 * k9 + m12 * l2 * u2 * u2 * k5
+        + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k9
+        + m16 * l2 * u2 * u2 * k5 + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k1
+        + m5 * l1 * u1 * u1 * k1)
+        + (m12 * l8 * u8 * u8 * k29 + m16 * l13 * u13 * u13 * k49
+            + m10 * l1 * u1 * u1 * k1 + m12 * l11 * u11 * u11 * k41
+            + m13 * l6 * u6 * u6 * k21 + m15 * l6 * u6 * u6 * k21
+            + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14 + m16 * l7 * u7 * u7 * k26
+            + m17 * l1 * u1 * u1 * k1 + m7 * l3 * u3 * u3 * k9 + m16 * l4 * u4 * u4 * k14
+            + m10 * l6 * u6 * u6 * k21 + m3 * l1 * u1 * u1 * k1
+            + m11 * l5 * u5 * u5 * k18 + m15 * l5 * u5 * u5 * k18)
+        + (m10 * l9 * u9 * u9 * k34 + m15 * l11 * u11 * u11 * k41
+            + m8 * l6 * u6 * u6 * k21 + m16 * l16 * u16 * u16 * k62
+            + m9 * l4 * u4 * u4 * k14 + m14 * l1 * u1 * u1 * k1
+            + m14 * l14 * u14 * u14 * k54 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k29 + m12 * l12 * u12 * u12 * k46
+            + m14 * l2 * u2 * u2 * k5 + m8 * l2 * u2 * u2 * k5 + m15 * l1 * u1 * u1 * k1
+            + m14 * l10 * u10 * u10 * k38 + m16 * l15 * u15 * u15 * k57
+            + m15 * l9 * u9 * u9 * k34)
+        + (m16 * l8 * u8 * u8 * k29 + m10 * l2 * u2 * u2 * k5
+            + m15 * l15 * u15 * u15 * k57 + m17 * l17 * u17 * u17 * k65
+            + m17 * l15 * u15 * u15 * k57 + m8 * l3 * u3 * u3 * k9
+            + m5 * l2 * u2 * u2 * k5 + m17 * l4 * u4 * u4 * k14 + m8 * l1 * u1 * u1 * k1
+            + m16 * l14 * u14 * u14 * k54 + m17 * l12 * u12 * u12 * k46
+            + m7 * l7 * u7 * u7 * k26 + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k1
+            + m17 * l3 * u3 * u3 * k9 + m11 * l10 * u10 * u10 * k38)
+        + (m14 * l5 * u5 * u5 * k18 + m13 * l7 * u7 * u7 * k26
+            + m15 * l10 * u10 * u10 * k38 + m4 * l3 * u3 * u3 * k9
+            + m4 * l1 * u1 * u1 * k1 + m17 * l11 * u11 * u11 * k41
+            + m16 * l1 * u1 * u1 * k1 + m17 * l9 * u9 * u9 * k34
+            + m12 * l5 * u5 * u5 * k18 + m12 * l7 * u7 * u7 * k26
+            + m15 * l13 * u13 * u13 * k49 + m8 * l7 * u7 * u7 * k26
+            + m13 * l11 * u11 * u11 * k41 + m15 * l3 * u3 * u3 * k9
+            + m16 * l9 * u9 * u9 * k34 + m7 * l4 * u4 * u4 * k14)
+        + (m7 * l6 * u6 * u6 * k21 + m17 * l5 * u5 * u5 * k18 + m15 * l2 * u2 * u2 * k5
+            + m17 * l13 * u13 * u13 * k49 + m14 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k14 + m11 * l8 * u8 * u8 * k29
+            + m17 * l6 * u6 * u6 * k21 + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18
+            + m12 * l1 * u1 * u1 * k1 + m14 * l3 * u3 * u3 * k9
+            + m15 * l8 * u8 * u8 * k29 + m10 * l5 * u5 * u5 * k18
+            + m10 * l7 * u7 * u7 * k26 + m2 * l2 * u2 * u2 * k5)
+        + (m6 * l5 * u5 * u5 * k18 + m14 * l4 * u4 * u4 * k14 + m14 * l8 * u8 * u8 * k29
+            + m13 * l13 * u13 * u13 * k49 + m13 * l9 * u9 * u9 * k34
+            + m11 * l6 * u6 * u6 * k21 + m10 * l4 * u4 * u4 * k14
+            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k1
+            + m16 * l6 * u6 * u6 * k21 + m9 * l6 * u6 * u6 * k21
+            + m9 * l5 * u5 * u5 * k18 + m13 * l3 * u3 * u3 * k9 + m9 * l2 * u2 * u2 * k5
+            + m6 * l6 * u6 * u6 * k21 + m15 * l12 * u12 * u12 * k46)
+        + (m13 * l8 * u8 * u8 * k29 + m11 * l2 * u2 * u2 * k5 + m12 * l6 * u6 * u6 * k21
+            + m16 * l3 * u3 * u3 * k9 + m13 * l5 * u5 * u5 * k18
+            + m17 * l14 * u14 * u14 * k54 + m9 * l3 * u3 * u3 * k9
+            + m11 * l7 * u7 * u7 * k26 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k29 + m9 * l1 * u1 * u1 * k1
+            + m16 * l11 * u11 * u11 * k41 + m11 * l4 * u4 * u4 * k14
+            + m12 * l4 * u4 * u4 * k14 + m16 * l12 * u12 * u12 * k46
+            + m12 * l10 * u10 * u10 * k38)
+        + (m14 * l12 * u12 * u12 * k46 + m6 * l1 * u1 * u1 * k1
+            + m16 * l5 * u5 * u5 * k18 + m17 * l16 * u16 * u16 * k62
+            + m14 * l7 * u7 * u7 * k26 + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k38 + m10 * l8 * u8 * u8 * k29
+            + m10 * l3 * u3 * u3 * k9 + m13 * l12 * u12 * u12 * k46
+            + m12 * l9 * u9 * u9 * k34 + m11 * l11 * u11 * u11 * k41
+            + m16 * l10 * u10 * u10 * k38 + m9 * l7 * u7 * u7 * k26
+            + m13 * l4 * u4 * u4 * k14)
+        + (m13 * l2 * u2 * u2 * k5 + m5 * l3 * u3 * u3 * k9 + m15 * l14 * u14 * u14 * k54
+            + m15 * l7 * u7 * u7 * k26 + m10 * l10 * u10 * u10 * k38
+            + m14 * l11 * u11 * u11 * k41 + m7 * l2 * u2 * u2 * k5
+            + m17 * l2 * u2 * u2 * k5 + m15 * l4 * u4 * u4 * k14
+            + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k203 + m5 * l2 * u2 * u2 * k204
             + m8 * l8 * u8 * u8 * k205 + m9 * l5 * u5 * u5 * k206
@@ -1043,21 +1023,21 @@ pub fn linear_system(
             + m7 * l7 * u7 * u7 * k211 + m10 * l6 * u6 * u6 * k212
             + m15 * l6 * u6 * u6 * k212 + m14 * l9 * u9 * u9 * k213
             + m4 * l2 * u2 * u2 * k204 + m12 * l5 * u5 * u5 * k206)
-            + (m14 * l2 * u2 * u2 * k204 + m16 * l2 * u2 * u2 * k204 - m13 * g * k51
+            + (m14 * l2 * u2 * u2 * k204 + m16 * l2 * u2 * u2 * k204 - m13 * g * k1
                 + m17 * l16 * u16 * u16 * k214 + m5 * l4 * u4 * u4 * k210
-                + m8 * l6 * u6 * u6 * k212 + m10 * l10 * u10 * u10 * k209 - m12 * g * k51
+                + m8 * l6 * u6 * u6 * k212 + m10 * l10 * u10 * u10 * k209 - m12 * g * k1
                 + m17 * l14 * u14 * u14 * k208 + m11 * l11 * u11 * u11 * k203
-                + m9 * l9 * u9 * u9 * k213 - m8 * g * k51 + m11 * l7 * u7 * u7 * k211
+                + m9 * l9 * u9 * u9 * k213 - m8 * g * k1 + m11 * l7 * u7 * u7 * k211
                 + m17 * l7 * u7 * u7 * k211 + m15 * l10 * u10 * u10 * k209
-                - m11 * g * k51)
-            + (m5 * l5 * u5 * u5 * k206 + m12 * l2 * u2 * u2 * k204 - m2 * g * k51
+                - m11 * g * k1)
+            + (m5 * l5 * u5 * u5 * k206 + m12 * l2 * u2 * u2 * k204 - m2 * g * k1
                 + m16 * l14 * u14 * u14 * k208 + m14 * l12 * u12 * u12 * k215
                 + m15 * l11 * u11 * u11 * k203 + m14 * l5 * u5 * u5 * k206
-                + m16 * l15 * u15 * u15 * k216 + m6 * l6 * u6 * u6 * k212 - m4 * g * k51
+                + m16 * l15 * u15 * u15 * k216 + m6 * l6 * u6 * u6 * k212 - m4 * g * k1
                 + m9 * l2 * u2 * u2 * k204 + m17 * l4 * u4 * u4 * k210
                 + m6 * l3 * u3 * u3 * k207 + m17 * l3 * u3 * u3 * k207
                 + m11 * l8 * u8 * u8 * k205 + m6 * l4 * u4 * u4 * k210)
-            + (m15 * l2 * u2 * u2 * k204 + m16 * l6 * u6 * u6 * k212 - m15 * g * k51
+            + (m15 * l2 * u2 * u2 * k204 + m16 * l6 * u6 * u6 * k212 - m15 * g * k1
                 + m12 * l7 * u7 * u7 * k211 + m13 * l6 * u6 * u6 * k212
                 + m10 * l4 * u4 * u4 * k210 + m13 * l7 * u7 * u7 * k211
                 + m12 * l4 * u4 * u4 * k210 + m15 * l8 * u8 * u8 * k205
@@ -1065,9 +1045,9 @@ pub fn linear_system(
                 + m14 * l7 * u7 * u7 * k211 + m7 * l3 * u3 * u3 * k207
                 + m13 * l4 * u4 * u4 * k210 + m15 * l3 * u3 * u3 * k207
                 + m9 * l3 * u3 * u3 * k207)
-            + (m13 * l8 * u8 * u8 * k205 - m1 * g * k51 + m13 * l12 * u12 * u12 * k215
-                - m14 * g * k51 + m11 * l5 * u5 * u5 * k206 + m7 * l5 * u5 * u5 * k206
-                - m9 * g * k51 + m15 * l7 * u7 * u7 * k211 + m16 * l5 * u5 * u5 * k206
+            + (m13 * l8 * u8 * u8 * k205 - m1 * g * k1 + m13 * l12 * u12 * u12 * k215
+                - m14 * g * k1 + m11 * l5 * u5 * u5 * k206 + m7 * l5 * u5 * u5 * k206
+                - m9 * g * k1 + m15 * l7 * u7 * u7 * k211 + m16 * l5 * u5 * u5 * k206
                 + m12 * l8 * u8 * u8 * k205 + m17 * l17 * u17 * u17 * k217
                 + m9 * l8 * u8 * u8 * k205 + m17 * l12 * u12 * u12 * k215
                 + m5 * l3 * u3 * u3 * k207 + m10 * l8 * u8 * u8 * k205
@@ -1085,10 +1065,10 @@ pub fn linear_system(
                 + m13 * l2 * u2 * u2 * k204 + m16 * l13 * u13 * u13 * k218
                 + m7 * l6 * u6 * u6 * k212 + m12 * l9 * u9 * u9 * k213
                 + m12 * l12 * u12 * u12 * k215 + m17 * l15 * u15 * u15 * k216
-                - m16 * g * k51 + m15 * l13 * u13 * u13 * k218
-                + m17 * l5 * u5 * u5 * k206 + m17 * l2 * u2 * u2 * k204
-                + m16 * l4 * u4 * u4 * k210 + m16 * l8 * u8 * u8 * k205)
-            + (m14 * l10 * u10 * u10 * k209 - m6 * g * k51 + m17 * l8 * u8 * u8 * k205
+                - m16 * g * k1 + m15 * l13 * u13 * u13 * k218 + m17 * l5 * u5 * u5 * k206
+                + m17 * l2 * u2 * u2 * k204 + m16 * l4 * u4 * u4 * k210
+                + m16 * l8 * u8 * u8 * k205)
+            + (m14 * l10 * u10 * u10 * k209 - m6 * g * k1 + m17 * l8 * u8 * u8 * k205
                 + m16 * l11 * u11 * u11 * k203 + m10 * l2 * u2 * u2 * k204
                 + m17 * l6 * u6 * u6 * k212 + m17 * l13 * u13 * u13 * k218
                 + m16 * l10 * u10 * u10 * k209 + m9 * l4 * u4 * u4 * k210
@@ -1098,10 +1078,10 @@ pub fn linear_system(
                 + m16 * l7 * u7 * u7 * k211)
             + (m12 * l10 * u10 * u10 * k209 + m3 * l3 * u3 * u3 * k207
                 + m13 * l9 * u9 * u9 * k213 + m10 * l3 * u3 * u3 * k207
-                + m11 * l6 * u6 * u6 * k212 + m6 * l2 * u2 * u2 * k204 - m10 * g * k51
-                + m6 * l5 * u5 * u5 * k206 - m7 * g * k51 + m14 * l3 * u3 * u3 * k207
-                + m4 * l3 * u3 * u3 * k207 + m10 * l7 * u7 * u7 * k211 - m3 * g * k51
-                - m17 * g * k51 + m8 * l3 * u3 * u3 * k207 - m5 * g * k51)
+                + m11 * l6 * u6 * u6 * k212 + m6 * l2 * u2 * u2 * k204 - m10 * g * k1
+                + m6 * l5 * u5 * u5 * k206 - m7 * g * k1 + m14 * l3 * u3 * u3 * k207
+                + m4 * l3 * u3 * u3 * k207 + m10 * l7 * u7 * u7 * k211 - m3 * g * k1
+                - m17 * g * k1 + m8 * l3 * u3 * u3 * k207 - m5 * g * k1)
             + (m13 * l11 * u11 * u11 * k203 + m11 * l10 * u10 * u10 * k209
                 + m17 * l11 * u11 * u11 * k203 + m16 * l16 * u16 * u16 * k214
                 + m12 * l11 * u11 * u11 * k203 + m10 * l5 * u5 * u5 * k206
@@ -1117,7 +1097,7 @@ pub fn linear_system(
             + m6 * l3 * u3 * u3 * k226 + m14 * l9 * u9 * u9 * k225
             + m16 * l14 * u14 * u14 * k227 + m11 * l11 * u11 * u11 * k228)
             + (m10 * l3 * u3 * u3 * k226 + m5 * l3 * u3 * u3 * k226
-                - m5 * l1 * u1 * u1 * k204 - m2 * g * k50 + m3 * l3 * u3 * u3 * k226
+                - m5 * l1 * u1 * u1 * k204 - m2 * g * k5 + m3 * l3 * u3 * u3 * k226
                 + m17 * l13 * u13 * u13 * k221 + m17 * l10 * u10 * u10 * k220
                 + m13 * l11 * u11 * u11 * k228 - m12 * l1 * u1 * u1 * k204
                 + m7 * l6 * u6 * u6 * k222 + m17 * l14 * u14 * u14 * k227
@@ -1125,14 +1105,14 @@ pub fn linear_system(
                 + m8 * l8 * u8 * u8 * k229 + m12 * l3 * u3 * u3 * k226
                 + m17 * l16 * u16 * u16 * k230)
             + (m11 * l4 * u4 * u4 * k219 + m11 * l6 * u6 * u6 * k222
-                + m16 * l11 * u11 * u11 * k228 - m5 * g * k50
+                + m16 * l11 * u11 * u11 * k228 - m5 * g * k5
                 + m15 * l11 * u11 * u11 * k228 + m10 * l7 * u7 * u7 * k223
-                + m16 * l7 * u7 * u7 * k223 + m11 * l8 * u8 * u8 * k229 - m16 * g * k50
-                + m16 * l6 * u6 * u6 * k222 - m4 * g * k50 - m14 * g * k50
+                + m16 * l7 * u7 * u7 * k223 + m11 * l8 * u8 * u8 * k229 - m16 * g * k5
+                + m16 * l6 * u6 * u6 * k222 - m4 * g * k5 - m14 * g * k5
                 + m13 * l5 * u5 * u5 * k224 + m17 * l11 * u11 * u11 * k228
                 + m12 * l9 * u9 * u9 * k225 + m15 * l5 * u5 * u5 * k224)
             + (m9 * l5 * u5 * u5 * k224 + m15 * l10 * u10 * u10 * k220
-                + m16 * l15 * u15 * u15 * k231 - m11 * g * k50 + m8 * l3 * u3 * u3 * k226
+                + m16 * l15 * u15 * u15 * k231 - m11 * g * k5 + m8 * l3 * u3 * u3 * k226
                 + m16 * l8 * u8 * u8 * k229 + m14 * l12 * u12 * u12 * k232
                 + m12 * l7 * u7 * u7 * k223 + m13 * l12 * u12 * u12 * k232
                 + m5 * l5 * u5 * u5 * k224 + m8 * l6 * u6 * u6 * k222
@@ -1140,7 +1120,7 @@ pub fn linear_system(
                 + m12 * l5 * u5 * u5 * k224 - m17 * l1 * u1 * u1 * k204
                 + m17 * l17 * u17 * u17 * k233)
             + (m15 * l13 * u13 * u13 * k221 + m8 * l4 * u4 * u4 * k219
-                + m13 * l8 * u8 * u8 * k229 - m17 * g * k50 + m12 * l6 * u6 * u6 * k222
+                + m13 * l8 * u8 * u8 * k229 - m17 * g * k5 + m12 * l6 * u6 * u6 * k222
                 + m5 * l4 * u4 * u4 * k219 + m12 * l8 * u8 * u8 * k229
                 + m15 * l12 * u12 * u12 * k232 + m14 * l7 * u7 * u7 * k223
                 + m16 * l16 * u16 * u16 * k230 + m12 * l4 * u4 * u4 * k219
@@ -1149,13 +1129,13 @@ pub fn linear_system(
                 + m11 * l7 * u7 * u7 * k223)
             + (m16 * l10 * u10 * u10 * k220 - m7 * l1 * u1 * u1 * k204
                 + m7 * l4 * u4 * u4 * k219 - m4 * l1 * u1 * u1 * k204
-                + m17 * l7 * u7 * u7 * k223 + m14 * l14 * u14 * u14 * k227 - m9 * g * k50
+                + m17 * l7 * u7 * u7 * k223 + m14 * l14 * u14 * u14 * k227 - m9 * g * k5
                 + m14 * l3 * u3 * u3 * k226 + m10 * l9 * u9 * u9 * k225
                 + m14 * l5 * u5 * u5 * k224 + m10 * l10 * u10 * u10 * k220
                 + m8 * l7 * u7 * u7 * k223 + m15 * l3 * u3 * u3 * k226
                 - m15 * l1 * u1 * u1 * k204 + m14 * l8 * u8 * u8 * k229
                 + m13 * l4 * u4 * u4 * k219)
-            + (-(m7 * g * k50) - m9 * l1 * u1 * u1 * k204 - m10 * g * k50
+            + (-(m7 * g * k5) - m9 * l1 * u1 * u1 * k204 - m10 * g * k5
                 + m9 * l8 * u8 * u8 * k229 + m13 * l6 * u6 * u6 * k222
                 + m13 * l7 * u7 * u7 * k223 + m11 * l3 * u3 * u3 * k226
                 + m16 * l13 * u13 * u13 * k221 + m15 * l15 * u15 * u15 * k231
@@ -1165,25 +1145,25 @@ pub fn linear_system(
                 + m14 * l4 * u4 * u4 * k219)
             + (m10 * l6 * u6 * u6 * k222 + m14 * l13 * u13 * u13 * k221
                 + m15 * l8 * u8 * u8 * k229 + m9 * l3 * u3 * u3 * k226
-                + m14 * l6 * u6 * u6 * k222 - m13 * g * k50 + m10 * l8 * u8 * u8 * k229
+                + m14 * l6 * u6 * u6 * k222 - m13 * g * k5 + m10 * l8 * u8 * u8 * k229
                 + m13 * l10 * u10 * u10 * k220 + m17 * l6 * u6 * u6 * k222
                 + m9 * l6 * u6 * u6 * k222 + m15 * l4 * u4 * u4 * k219
-                + m13 * l9 * u9 * u9 * k225 - m8 * g * k50 + m9 * l4 * u4 * u4 * k219
+                + m13 * l9 * u9 * u9 * k225 - m8 * g * k5 + m9 * l4 * u4 * u4 * k219
                 + m15 * l14 * u14 * u14 * k227 + m16 * l4 * u4 * u4 * k219)
             + (m16 * l3 * u3 * u3 * k226 + m8 * l5 * u5 * u5 * k224
-                + m17 * l3 * u3 * u3 * k226 - m12 * g * k50 + m9 * l9 * u9 * u9 * k225
+                + m17 * l3 * u3 * u3 * k226 - m12 * g * k5 + m9 * l9 * u9 * u9 * k225
                 + m16 * l5 * u5 * u5 * k224 + m14 * l10 * u10 * u10 * k220
                 - m11 * l1 * u1 * u1 * k204 + m17 * l5 * u5 * u5 * k224
                 + m17 * l9 * u9 * u9 * k225 + m17 * l15 * u15 * u15 * k231
-                - m10 * l1 * u1 * u1 * k204 - m6 * g * k50 + m10 * l4 * u4 * u4 * k219
-                - m15 * g * k50 + m7 * l3 * u3 * u3 * k226)
+                - m10 * l1 * u1 * u1 * k204 - m6 * g * k5 + m10 * l4 * u4 * u4 * k219
+                - m15 * g * k5 + m7 * l3 * u3 * u3 * k226)
             + (m16 * l12 * u12 * u12 * k232 + m17 * l8 * u8 * u8 * k229
                 + m17 * l12 * u12 * u12 * k232 - m2 * l1 * u1 * u1 * k204
-                + m11 * l9 * u9 * u9 * k225 + m6 * l5 * u5 * u5 * k224 - m3 * g * k50
+                + m11 * l9 * u9 * u9 * k225 + m6 * l5 * u5 * u5 * k224 - m3 * g * k5
                 + m4 * l4 * u4 * u4 * k219));
     rhs[3] = l3
         * ((m16 * l15 * u15 * u15 * k234 + m11 * l11 * u11 * u11 * k235
-            + m16 * l13 * u13 * u13 * k236 - m4 * g * k53 + m10 * l4 * u4 * u4 * k237
+            + m16 * l13 * u13 * u13 * k236 - m4 * g * k9 + m10 * l4 * u4 * u4 * k237
             + m10 * l8 * u8 * u8 * k238 + m10 * l5 * u5 * u5 * k239
             - m14 * l2 * u2 * u2 * k226 - m13 * l2 * u2 * u2 * k226
             + m11 * l8 * u8 * u8 * k238 + m12 * l5 * u5 * u5 * k239
@@ -1193,20 +1173,20 @@ pub fn linear_system(
             + (m11 * l5 * u5 * u5 * k239 + m6 * l4 * u4 * u4 * k237
                 + m14 * l4 * u4 * u4 * k237 + m13 * l8 * u8 * u8 * k238
                 + m11 * l10 * u10 * u10 * k242 - m6 * l1 * u1 * u1 * k207
-                - m10 * l2 * u2 * u2 * k226 - m10 * g * k53 + m9 * l8 * u8 * u8 * k238
+                - m10 * l2 * u2 * u2 * k226 - m10 * g * k9 + m9 * l8 * u8 * u8 * k238
                 + m5 * l4 * u4 * u4 * k237 + m7 * l5 * u5 * u5 * k239
                 + m8 * l6 * u6 * u6 * k243 + m14 * l13 * u13 * u13 * k236
                 + m15 * l11 * u11 * u11 * k235 + m17 * l10 * u10 * u10 * k242
                 + m10 * l7 * u7 * u7 * k240)
             + (-(m12 * l2 * u2 * u2 * k226) - m15 * l1 * u1 * u1 * k207
-                + m17 * l5 * u5 * u5 * k239 + m9 * l9 * u9 * u9 * k244 - m14 * g * k53
+                + m17 * l5 * u5 * u5 * k239 + m9 * l9 * u9 * u9 * k244 - m14 * g * k9
                 + m17 * l14 * u14 * u14 * k245 + m12 * l9 * u9 * u9 * k244
                 - m3 * l2 * u2 * u2 * k226 - m7 * l2 * u2 * u2 * k226
                 + m13 * l4 * u4 * u4 * k237 + m10 * l10 * u10 * u10 * k242
                 + m12 * l4 * u4 * u4 * k237 - m9 * l2 * u2 * u2 * k226
                 + m13 * l5 * u5 * u5 * k239 + m14 * l10 * u10 * u10 * k242
                 + m17 * l15 * u15 * u15 * k234)
-            + (-(m15 * g * k53) - m8 * g * k53 - m11 * l1 * u1 * u1 * k207
+            + (-(m15 * g * k9) - m8 * g * k9 - m11 * l1 * u1 * u1 * k207
                 + m16 * l6 * u6 * u6 * k243 - m8 * l2 * u2 * u2 * k226
                 + m13 * l10 * u10 * u10 * k242 + m12 * l8 * u8 * u8 * k238
                 - m16 * l2 * u2 * u2 * k226 + m15 * l8 * u8 * u8 * k238
@@ -1214,21 +1194,21 @@ pub fn linear_system(
                 + m8 * l5 * u5 * u5 * k239 + m6 * l6 * u6 * u6 * k243
                 + m11 * l7 * u7 * u7 * k240 + m15 * l9 * u9 * u9 * k244
                 - m5 * l2 * u2 * u2 * k226)
-            + (-(m14 * l1 * u1 * u1 * k207) - m6 * g * k53 + m12 * l12 * u12 * u12 * k241
+            + (-(m14 * l1 * u1 * u1 * k207) - m6 * g * k9 + m12 * l12 * u12 * u12 * k241
                 + m5 * l5 * u5 * u5 * k239 + m15 * l4 * u4 * u4 * k237
                 + m17 * l6 * u6 * u6 * k243 + m17 * l17 * u17 * u17 * k246
                 + m16 * l16 * u16 * u16 * k247 + m16 * l5 * u5 * u5 * k239
-                + m7 * l4 * u4 * u4 * k237 - m11 * g * k53 + m11 * l9 * u9 * u9 * k244
+                + m7 * l4 * u4 * u4 * k237 - m11 * g * k9 + m11 * l9 * u9 * u9 * k244
                 + m9 * l7 * u7 * u7 * k240 + m15 * l12 * u12 * u12 * k241
-                + m17 * l4 * u4 * u4 * k237 - m17 * g * k53)
+                + m17 * l4 * u4 * u4 * k237 - m17 * g * k9)
             + (m13 * l12 * u12 * u12 * k241 + m8 * l4 * u4 * u4 * k237
-                + m17 * l9 * u9 * u9 * k244 + m10 * l6 * u6 * u6 * k243 - m16 * g * k53
+                + m17 * l9 * u9 * u9 * k244 + m10 * l6 * u6 * u6 * k243 - m16 * g * k9
                 + m15 * l14 * u14 * u14 * k245 + m15 * l15 * u15 * u15 * k234
                 + m13 * l13 * u13 * u13 * k236 + m15 * l5 * u5 * u5 * k239
                 - m11 * l2 * u2 * u2 * k226 - m9 * l1 * u1 * u1 * k207
                 + m16 * l7 * u7 * u7 * k240 + m9 * l6 * u6 * u6 * k243
                 + m15 * l10 * u10 * u10 * k242 + m10 * l9 * u9 * u9 * k244
-                - m12 * g * k53)
+                - m12 * g * k9)
             + (m17 * l11 * u11 * u11 * k235 + m14 * l12 * u12 * u12 * k241
                 + m11 * l4 * u4 * u4 * k237 + m15 * l6 * u6 * u6 * k243
                 + m17 * l7 * u7 * u7 * k240 + m16 * l8 * u8 * u8 * k238
@@ -1237,34 +1217,34 @@ pub fn linear_system(
                 - m16 * l1 * u1 * u1 * k207 - m15 * l2 * u2 * u2 * k226
                 - m10 * l1 * u1 * u1 * k207 + m12 * l11 * u11 * u11 * k235
                 + m16 * l9 * u9 * u9 * k244 + m16 * l10 * u10 * u10 * k242)
-            + (m12 * l7 * u7 * u7 * k240 - m13 * g * k53 - m3 * l1 * u1 * u1 * k207
-                + m12 * l6 * u6 * u6 * k243 + m13 * l6 * u6 * u6 * k243 - m7 * g * k53
+            + (m12 * l7 * u7 * u7 * k240 - m13 * g * k9 - m3 * l1 * u1 * u1 * k207
+                + m12 * l6 * u6 * u6 * k243 + m13 * l6 * u6 * u6 * k243 - m7 * g * k9
                 + m14 * l14 * u14 * u14 * k245 + m15 * l7 * u7 * u7 * k240
                 - m12 * l1 * u1 * u1 * k207 - m8 * l1 * u1 * u1 * k207
                 + m9 * l5 * u5 * u5 * k239 + m13 * l7 * u7 * u7 * k240
                 + m14 * l6 * u6 * u6 * k243 + m11 * l6 * u6 * u6 * k243
                 + m16 * l11 * u11 * u11 * k235 + m17 * l8 * u8 * u8 * k238)
-            + (-(m17 * l1 * u1 * u1 * k207) - m3 * g * k53 + m16 * l4 * u4 * u4 * k237
+            + (-(m17 * l1 * u1 * u1 * k207) - m3 * g * k9 + m16 * l4 * u4 * u4 * k237
                 - m13 * l1 * u1 * u1 * k207 + m14 * l7 * u7 * u7 * k240
                 + m4 * l4 * u4 * u4 * k237 - m7 * l1 * u1 * u1 * k207
                 + m6 * l5 * u5 * u5 * k239 + m17 * l16 * u16 * u16 * k247
                 - m6 * l2 * u2 * u2 * k226 + m7 * l6 * u6 * u6 * k243
                 + m14 * l11 * u11 * u11 * k235 + m13 * l11 * u11 * u11 * k235
-                - m9 * g * k53 + m9 * l4 * u4 * u4 * k237 + m12 * l10 * u10 * u10 * k242)
-            + (m13 * l9 * u9 * u9 * k244 - m5 * g * k53 + m17 * l12 * u12 * u12 * k241
+                - m9 * g * k9 + m9 * l4 * u4 * u4 * k237 + m12 * l10 * u10 * u10 * k242)
+            + (m13 * l9 * u9 * u9 * k244 - m5 * g * k9 + m17 * l12 * u12 * u12 * k241
                 + m14 * l5 * u5 * u5 * k239 + m8 * l7 * u7 * u7 * k240
                 - m5 * l1 * u1 * u1 * k207));
     rhs[4] = l4
         * ((m17 * l8 * u8 * u8 * k248 + m17 * l11 * u11 * u11 * k249
             + m16 * l11 * u11 * u11 * k249 + m15 * l13 * u13 * u13 * k250
             + m16 * l6 * u6 * u6 * k251 - m4 * l2 * u2 * u2 * k219
-            + m17 * l7 * u7 * u7 * k252 - m15 * g * k55 + m17 * l10 * u10 * u10 * k253
-            + m15 * l15 * u15 * u15 * k254 + m12 * l8 * u8 * u8 * k248 - m7 * g * k55
-            + m16 * l9 * u9 * u9 * k255 + m12 * l7 * u7 * u7 * k252 - m8 * g * k55
+            + m17 * l7 * u7 * u7 * k252 - m15 * g * k14 + m17 * l10 * u10 * u10 * k253
+            + m15 * l15 * u15 * u15 * k254 + m12 * l8 * u8 * u8 * k248 - m7 * g * k14
+            + m16 * l9 * u9 * u9 * k255 + m12 * l7 * u7 * u7 * k252 - m8 * g * k14
             - m11 * l1 * u1 * u1 * k210)
             + (-(m16 * l1 * u1 * u1 * k210) + m14 * l13 * u13 * u13 * k250
                 + m7 * l5 * u5 * u5 * k256 - m17 * l3 * u3 * u3 * k237
-                + m15 * l11 * u11 * u11 * k249 - m7 * l2 * u2 * u2 * k219 - m6 * g * k55
+                + m15 * l11 * u11 * u11 * k249 - m7 * l2 * u2 * u2 * k219 - m6 * g * k14
                 + m9 * l6 * u6 * u6 * k251 - m15 * l3 * u3 * u3 * k237
                 + m9 * l9 * u9 * u9 * k255 + m16 * l14 * u14 * u14 * k257
                 + m13 * l12 * u12 * u12 * k258 - m7 * l3 * u3 * u3 * k237
@@ -1274,7 +1254,7 @@ pub fn linear_system(
                 + m9 * l8 * u8 * u8 * k248 - m4 * l1 * u1 * u1 * k210
                 - m14 * l1 * u1 * u1 * k210 + m14 * l6 * u6 * u6 * k251
                 + m16 * l12 * u12 * u12 * k258 + m16 * l5 * u5 * u5 * k256
-                - m16 * g * k55 + m13 * l6 * u6 * u6 * k251 + m16 * l7 * u7 * u7 * k252
+                - m16 * g * k14 + m13 * l6 * u6 * u6 * k251 + m16 * l7 * u7 * u7 * k252
                 + m16 * l13 * u13 * u13 * k250 - m6 * l3 * u3 * u3 * k237
                 - m17 * l1 * u1 * u1 * k210 - m5 * l1 * u1 * u1 * k210
                 + m10 * l10 * u10 * u10 * k253)
@@ -1283,7 +1263,7 @@ pub fn linear_system(
                 + m8 * l7 * u7 * u7 * k252 + m15 * l8 * u8 * u8 * k248
                 + m12 * l5 * u5 * u5 * k256 - m14 * l2 * u2 * u2 * k219
                 + m12 * l12 * u12 * u12 * k258 + m13 * l9 * u9 * u9 * k255
-                + m16 * l8 * u8 * u8 * k248 - m9 * g * k55 + m15 * l5 * u5 * u5 * k256
+                + m16 * l8 * u8 * u8 * k248 - m9 * g * k14 + m15 * l5 * u5 * u5 * k256
                 + m11 * l9 * u9 * u9 * k255 + m13 * l8 * u8 * u8 * k248
                 + m14 * l7 * u7 * u7 * k252)
             + (m12 * l6 * u6 * u6 * k251 - m17 * l2 * u2 * u2 * k219
@@ -1299,8 +1279,8 @@ pub fn linear_system(
                 + m13 * l13 * u13 * u13 * k250 + m6 * l5 * u5 * u5 * k256
                 - m10 * l1 * u1 * u1 * k210 + m16 * l10 * u10 * u10 * k253
                 + m10 * l8 * u8 * u8 * k248 + m17 * l13 * u13 * u13 * k250
-                + m10 * l7 * u7 * u7 * k252 - m17 * g * k55 - m14 * l3 * u3 * u3 * k237
-                - m10 * g * k55 + m5 * l5 * u5 * u5 * k256 + m6 * l6 * u6 * u6 * k251)
+                + m10 * l7 * u7 * u7 * k252 - m17 * g * k14 - m14 * l3 * u3 * u3 * k237
+                - m10 * g * k14 + m5 * l5 * u5 * u5 * k256 + m6 * l6 * u6 * u6 * k251)
             + (m11 * l6 * u6 * u6 * k251 + m14 * l11 * u11 * u11 * k249
                 + m15 * l9 * u9 * u9 * k255 + m17 * l14 * u14 * u14 * k257
                 + m8 * l6 * u6 * u6 * k251 - m9 * l1 * u1 * u1 * k210
@@ -1309,22 +1289,22 @@ pub fn linear_system(
                 - m6 * l2 * u2 * u2 * k219 + m17 * l12 * u12 * u12 * k258
                 - m9 * l2 * u2 * u2 * k219 + m15 * l14 * u14 * u14 * k257
                 + m8 * l8 * u8 * u8 * k248 + m11 * l7 * u7 * u7 * k252)
-            + (-(m10 * l3 * u3 * u3 * k237) - m11 * l2 * u2 * u2 * k219 - m11 * g * k55
+            + (-(m10 * l3 * u3 * u3 * k237) - m11 * l2 * u2 * u2 * k219 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k249 + m11 * l10 * u10 * u10 * k253
                 + m9 * l7 * u7 * u7 * k252 + m17 * l16 * u16 * u16 * k259
                 + m17 * l9 * u9 * u9 * k255 - m16 * l2 * u2 * u2 * k219
                 - m12 * l1 * u1 * u1 * k210 + m10 * l6 * u6 * u6 * k251
-                - m8 * l1 * u1 * u1 * k210 - m14 * g * k55 - m5 * g * k55 - m12 * g * k55
+                - m8 * l1 * u1 * u1 * k210 - m14 * g * k14 - m5 * g * k14 - m12 * g * k14
                 - m13 * l2 * u2 * u2 * k219)
             + (m14 * l9 * u9 * u9 * k255 - m7 * l1 * u1 * u1 * k210
                 + m10 * l9 * u9 * u9 * k255 + m16 * l16 * u16 * u16 * k259
                 - m12 * l3 * u3 * u3 * k237 + m14 * l12 * u12 * u12 * k258
-                + m14 * l8 * u8 * u8 * k248 - m5 * l3 * u3 * u3 * k237 - m13 * g * k55
+                + m14 * l8 * u8 * u8 * k248 - m5 * l3 * u3 * u3 * k237 - m13 * g * k14
                 - m10 * l2 * u2 * u2 * k219 + m9 * l5 * u5 * u5 * k256
                 + m13 * l7 * u7 * u7 * k252 - m8 * l2 * u2 * u2 * k219
                 - m4 * l3 * u3 * u3 * k237 + m17 * l17 * u17 * u17 * k260
                 + m17 * l15 * u15 * u15 * k254)
-            + (m7 * l7 * u7 * u7 * k252 + m17 * l6 * u6 * u6 * k251 - m4 * g * k55));
+            + (m7 * l7 * u7 * u7 * k252 + m17 * l6 * u6 * u6 * k251 - m4 * g * k14));
     rhs[5] = l5
         * ((m16 * l9 * u9 * u9 * k261 - m9 * l1 * u1 * u1 * k206
             + m9 * l8 * u8 * u8 * k262 + m7 * l6 * u6 * u6 * k263
@@ -1335,26 +1315,26 @@ pub fn linear_system(
             + m10 * l10 * u10 * u10 * k264 - m8 * l4 * u4 * u4 * k256
             - m17 * l2 * u2 * u2 * k224 + m17 * l11 * u11 * u11 * k267)
             + (-(m9 * l3 * u3 * u3 * k239) - m12 * l4 * u4 * u4 * k256
-                + m12 * l10 * u10 * u10 * k264 - m7 * g * k57 - m14 * l2 * u2 * u2 * k224
+                + m12 * l10 * u10 * u10 * k264 - m7 * g * k18 - m14 * l2 * u2 * u2 * k224
                 + m14 * l9 * u9 * u9 * k261 + m13 * l12 * u12 * u12 * k268
                 + m15 * l14 * u14 * u14 * k269 + m10 * l8 * u8 * u8 * k262
                 + m13 * l10 * u10 * u10 * k264 + m17 * l9 * u9 * u9 * k261
-                + m16 * l7 * u7 * u7 * k270 - m6 * g * k57 + m9 * l7 * u7 * u7 * k270
+                + m16 * l7 * u7 * u7 * k270 - m6 * g * k18 + m9 * l7 * u7 * u7 * k270
                 + m17 * l12 * u12 * u12 * k268 - m14 * l4 * u4 * u4 * k256)
             + (-(m13 * l2 * u2 * u2 * k224) + m10 * l6 * u6 * u6 * k263
-                + m12 * l12 * u12 * u12 * k268 - m13 * g * k57
+                + m12 * l12 * u12 * u12 * k268 - m13 * g * k18
                 + m14 * l13 * u13 * u13 * k265 + m17 * l7 * u7 * u7 * k270
                 + m12 * l6 * u6 * u6 * k263 + m17 * l10 * u10 * u10 * k264
                 - m6 * l1 * u1 * u1 * k206 - m17 * l4 * u4 * u4 * k256
                 - m11 * l2 * u2 * u2 * k224 + m14 * l14 * u14 * u14 * k269
-                + m11 * l7 * u7 * u7 * k270 - m5 * g * k57 + m15 * l7 * u7 * u7 * k270
+                + m11 * l7 * u7 * u7 * k270 - m5 * g * k18 + m15 * l7 * u7 * u7 * k270
                 - m16 * l1 * u1 * u1 * k206)
             + (-(m6 * l3 * u3 * u3 * k239) - m8 * l1 * u1 * u1 * k206
                 + m16 * l8 * u8 * u8 * k262 + m14 * l6 * u6 * u6 * k263
                 - m10 * l1 * u1 * u1 * k206 + m12 * l8 * u8 * u8 * k262
                 + m17 * l15 * u15 * u15 * k271 - m12 * l1 * u1 * u1 * k206
                 + m16 * l13 * u13 * u13 * k265 + m15 * l12 * u12 * u12 * k268
-                + m16 * l15 * u15 * u15 * k271 - m14 * g * k57 - m16 * g * k57
+                + m16 * l15 * u15 * u15 * k271 - m14 * g * k18 - m16 * g * k18
                 + m14 * l8 * u8 * u8 * k262 - m16 * l3 * u3 * u3 * k239
                 + m7 * l7 * u7 * u7 * k270)
             + (-(m7 * l2 * u2 * u2 * k224) - m14 * l1 * u1 * u1 * k206
@@ -1363,15 +1343,15 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k224 - m15 * l4 * u4 * u4 * k256
                 - m10 * l2 * u2 * u2 * k224 - m17 * l3 * u3 * u3 * k239
                 + m17 * l17 * u17 * u17 * k272 - m13 * l3 * u3 * u3 * k239
-                + m9 * l9 * u9 * u9 * k261 - m15 * g * k57 - m6 * l4 * u4 * u4 * k256
+                + m9 * l9 * u9 * u9 * k261 - m15 * g * k18 - m6 * l4 * u4 * u4 * k256
                 - m16 * l4 * u4 * u4 * k256)
-            + (-(m9 * g * k57) - m12 * g * k57 + m14 * l11 * u11 * u11 * k267
-                - m8 * g * k57 - m11 * g * k57 - m10 * g * k57
+            + (-(m9 * g * k18) - m12 * g * k18 + m14 * l11 * u11 * u11 * k267
+                - m8 * g * k18 - m11 * g * k18 - m10 * g * k18
                 + m16 * l16 * u16 * u16 * k266 + m13 * l7 * u7 * u7 * k270
                 + m8 * l8 * u8 * u8 * k262 - m11 * l4 * u4 * u4 * k256
                 - m5 * l1 * u1 * u1 * k206 + m17 * l14 * u14 * u14 * k269
                 + m8 * l6 * u6 * u6 * k263 + m15 * l11 * u11 * u11 * k267
-                + m11 * l11 * u11 * u11 * k267 - m17 * g * k57)
+                + m11 * l11 * u11 * u11 * k267 - m17 * g * k18)
             + (m12 * l11 * u11 * u11 * k267 + m13 * l9 * u9 * u9 * k261
                 - m12 * l3 * u3 * u3 * k239 + m13 * l8 * u8 * u8 * k262
                 - m9 * l4 * u4 * u4 * k256 - m10 * l3 * u3 * u3 * k239
@@ -1400,12 +1380,12 @@ pub fn linear_system(
         * ((-(m7 * l2 * u2 * u2 * k222) - m15 * l3 * u3 * u3 * k243
             - m14 * l1 * u1 * u1 * k212 - m9 * l4 * u4 * u4 * k251
             + m13 * l9 * u9 * u9 * k273 - m8 * l3 * u3 * u3 * k243
-            - m16 * l5 * u5 * u5 * k263 - m15 * l4 * u4 * u4 * k251 - m17 * g * k59
+            - m16 * l5 * u5 * u5 * k263 - m15 * l4 * u4 * u4 * k251 - m17 * g * k21
             + m13 * l8 * u8 * u8 * k274 + m12 * l12 * u12 * u12 * k275
             - m13 * l3 * u3 * u3 * k243 - m12 * l4 * u4 * u4 * k251
             - m17 * l1 * u1 * u1 * k212 - m8 * l4 * u4 * u4 * k251
             + m15 * l11 * u11 * u11 * k276)
-            + (-(m10 * l5 * u5 * u5 * k263) - m9 * l5 * u5 * u5 * k263 - m12 * g * k59
+            + (-(m10 * l5 * u5 * u5 * k263) - m9 * l5 * u5 * u5 * k263 - m12 * g * k21
                 + m16 * l7 * u7 * u7 * k277 - m7 * l5 * u5 * u5 * k263
                 - m8 * l5 * u5 * u5 * k263 + m15 * l9 * u9 * u9 * k273
                 + m11 * l8 * u8 * u8 * k274 + m10 * l8 * u8 * u8 * k274
@@ -1413,10 +1393,10 @@ pub fn linear_system(
                 + m12 * l10 * u10 * u10 * k279 + m12 * l8 * u8 * u8 * k274
                 + m11 * l7 * u7 * u7 * k277 + m17 * l16 * u16 * u16 * k280
                 + m10 * l10 * u10 * u10 * k279)
-            + (-(m8 * g * k59) + m14 * l7 * u7 * u7 * k277 + m16 * l14 * u14 * u14 * k278
-                - m13 * g * k59 - m12 * l1 * u1 * u1 * k212 - m12 * l5 * u5 * u5 * k263
+            + (-(m8 * g * k21) + m14 * l7 * u7 * u7 * k277 + m16 * l14 * u14 * u14 * k278
+                - m13 * g * k21 - m12 * l1 * u1 * u1 * k212 - m12 * l5 * u5 * u5 * k263
                 + m17 * l9 * u9 * u9 * k273 - m15 * l2 * u2 * u2 * k222
-                - m16 * l4 * u4 * u4 * k251 - m16 * g * k59 - m14 * g * k59
+                - m16 * l4 * u4 * u4 * k251 - m16 * g * k21 - m14 * g * k21
                 - m9 * l1 * u1 * u1 * k212 + m17 * l13 * u13 * u13 * k281
                 + m17 * l17 * u17 * u17 * k282 - m12 * l3 * u3 * u3 * k243
                 - m6 * l2 * u2 * u2 * k222)
@@ -1429,8 +1409,8 @@ pub fn linear_system(
                 + m13 * l11 * u11 * u11 * k276 - m17 * l5 * u5 * u5 * k263
                 - m13 * l2 * u2 * u2 * k222 - m15 * l5 * u5 * u5 * k263)
             + (m11 * l11 * u11 * u11 * k276 - m10 * l3 * u3 * u3 * k243
-                - m13 * l1 * u1 * u1 * k212 - m9 * l2 * u2 * u2 * k222 - m15 * g * k59
-                + m14 * l9 * u9 * u9 * k273 - m11 * g * k59 - m7 * l4 * u4 * u4 * k251
+                - m13 * l1 * u1 * u1 * k212 - m9 * l2 * u2 * u2 * k222 - m15 * g * k21
+                + m14 * l9 * u9 * u9 * k273 - m11 * g * k21 - m7 * l4 * u4 * u4 * k251
                 - m6 * l5 * u5 * u5 * k263 - m12 * l2 * u2 * u2 * k222
                 + m15 * l15 * u15 * u15 * k283 + m12 * l11 * u11 * u11 * k276
                 + m13 * l12 * u12 * u12 * k275 + m15 * l12 * u12 * u12 * k275
@@ -1438,8 +1418,8 @@ pub fn linear_system(
             + (m12 * l7 * u7 * u7 * k277 + m15 * l10 * u10 * u10 * k279
                 - m11 * l2 * u2 * u2 * k222 - m10 * l1 * u1 * u1 * k212
                 - m11 * l5 * u5 * u5 * k263 + m15 * l13 * u13 * u13 * k281
-                - m13 * l5 * u5 * u5 * k263 + m16 * l15 * u15 * u15 * k283 - m9 * g * k59
-                - m10 * g * k59 - m17 * l4 * u4 * u4 * k251 + m11 * l9 * u9 * u9 * k273
+                - m13 * l5 * u5 * u5 * k263 + m16 * l15 * u15 * u15 * k283 - m9 * g * k21
+                - m10 * g * k21 - m17 * l4 * u4 * u4 * k251 + m11 * l9 * u9 * u9 * k273
                 + m14 * l10 * u10 * u10 * k279 + m16 * l12 * u12 * u12 * k275
                 + m10 * l9 * u9 * u9 * k273 + m17 * l12 * u12 * u12 * k275)
             + (m15 * l8 * u8 * u8 * k274 - m7 * l3 * u3 * u3 * k243
@@ -1456,7 +1436,7 @@ pub fn linear_system(
                 - m14 * l3 * u3 * u3 * k243 + m16 * l8 * u8 * u8 * k274
                 + m17 * l8 * u8 * u8 * k274 - m10 * l2 * u2 * u2 * k222
                 + m9 * l8 * u8 * u8 * k274 + m14 * l13 * u13 * u13 * k281
-                + m9 * l7 * u7 * u7 * k277 - m7 * g * k59 - m6 * g * k59
+                + m9 * l7 * u7 * u7 * k277 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k212)
             + (-(m10 * l4 * u4 * u4 * k251) - m11 * l4 * u4 * u4 * k251
                 - m8 * l2 * u2 * u2 * k222 - m16 * l1 * u1 * u1 * k212
@@ -1466,7 +1446,7 @@ pub fn linear_system(
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k284 - m14 * l1 * u1 * u1 * k211
             + m16 * l13 * u13 * u13 * k285 - m17 * l4 * u4 * u4 * k252
-            - m7 * l5 * u5 * u5 * k270 - m13 * g * k61 - m10 * l1 * u1 * u1 * k211
+            - m7 * l5 * u5 * u5 * k270 - m13 * g * k26 - m10 * l1 * u1 * u1 * k211
             + m17 * l10 * u10 * u10 * k286 - m17 * l1 * u1 * u1 * k211
             + m13 * l13 * u13 * u13 * k285 - m13 * l4 * u4 * u4 * k252
             - m8 * l3 * u3 * u3 * k240 + m11 * l9 * u9 * u9 * k287
@@ -1477,11 +1457,11 @@ pub fn linear_system(
                 + m15 * l15 * u15 * u15 * k291 + m11 * l8 * u8 * u8 * k284
                 - m16 * l2 * u2 * u2 * k223 - m11 * l3 * u3 * u3 * k240
                 + m17 * l9 * u9 * u9 * k287 - m10 * l6 * u6 * u6 * k277
-                - m8 * l5 * u5 * u5 * k270 - m12 * l6 * u6 * u6 * k277 - m11 * g * k61
+                - m8 * l5 * u5 * u5 * k270 - m12 * l6 * u6 * u6 * k277 - m11 * g * k26
                 + m17 * l13 * u13 * u13 * k285 - m7 * l2 * u2 * u2 * k223
                 - m17 * l5 * u5 * u5 * k270)
             + (m14 * l8 * u8 * u8 * k284 - m16 * l1 * u1 * u1 * k211
-                + m14 * l10 * u10 * u10 * k286 - m10 * g * k61
+                + m14 * l10 * u10 * u10 * k286 - m10 * g * k26
                 + m15 * l9 * u9 * u9 * k287 - m16 * l3 * u3 * u3 * k240
                 + m10 * l8 * u8 * u8 * k284 + m13 * l10 * u10 * u10 * k286
                 + m14 * l13 * u13 * u13 * k285 + m15 * l11 * u11 * u11 * k289
@@ -1498,17 +1478,17 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k223 + m12 * l12 * u12 * u12 * k288)
             + (m17 * l12 * u12 * u12 * k288 + m10 * l10 * u10 * u10 * k286
                 - m9 * l5 * u5 * u5 * k270 + m16 * l10 * u10 * u10 * k286
-                - m13 * l1 * u1 * u1 * k211 - m9 * l2 * u2 * u2 * k223 - m9 * g * k61
+                - m13 * l1 * u1 * u1 * k211 - m9 * l2 * u2 * u2 * k223 - m9 * g * k26
                 + m16 * l15 * u15 * u15 * k291 + m17 * l14 * u14 * u14 * k290
-                - m9 * l4 * u4 * u4 * k252 - m11 * l2 * u2 * u2 * k223 - m15 * g * k61
+                - m9 * l4 * u4 * u4 * k252 - m11 * l2 * u2 * u2 * k223 - m15 * g * k26
                 - m10 * l5 * u5 * u5 * k270 + m12 * l10 * u10 * u10 * k286
                 - m8 * l2 * u2 * u2 * k223 + m12 * l9 * u9 * u9 * k287)
             + (-(m11 * l5 * u5 * u5 * k270) - m16 * l6 * u6 * u6 * k277
-                - m10 * l2 * u2 * u2 * k223 - m14 * l2 * u2 * u2 * k223 - m7 * g * k61
-                - m8 * l6 * u6 * u6 * k277 + m12 * l8 * u8 * u8 * k284 - m16 * g * k61
+                - m10 * l2 * u2 * u2 * k223 - m14 * l2 * u2 * u2 * k223 - m7 * g * k26
+                - m8 * l6 * u6 * u6 * k277 + m12 * l8 * u8 * u8 * k284 - m16 * g * k26
                 - m13 * l2 * u2 * u2 * k223 + m11 * l10 * u10 * u10 * k286
-                + m15 * l14 * u14 * u14 * k290 - m12 * g * k61 - m7 * l3 * u3 * u3 * k240
-                + m13 * l8 * u8 * u8 * k284 - m8 * l1 * u1 * u1 * k211 - m14 * g * k61)
+                + m15 * l14 * u14 * u14 * k290 - m12 * g * k26 - m7 * l3 * u3 * u3 * k240
+                + m13 * l8 * u8 * u8 * k284 - m8 * l1 * u1 * u1 * k211 - m14 * g * k26)
             + (-(m15 * l6 * u6 * u6 * k277) + m13 * l11 * u11 * u11 * k289
                 + m16 * l16 * u16 * u16 * k292 + m16 * l12 * u12 * u12 * k288
                 - m9 * l6 * u6 * u6 * k277 - m10 * l4 * u4 * u4 * k252
@@ -1520,15 +1500,15 @@ pub fn linear_system(
             + (-(m16 * l5 * u5 * u5 * k270) + m9 * l8 * u8 * u8 * k284
                 - m14 * l5 * u5 * u5 * k270 - m7 * l6 * u6 * u6 * k277
                 - m12 * l5 * u5 * u5 * k270 - m11 * l6 * u6 * u6 * k277
-                - m9 * l1 * u1 * u1 * k211 + m16 * l11 * u11 * u11 * k289 - m8 * g * k61
+                - m9 * l1 * u1 * u1 * k211 + m16 * l11 * u11 * u11 * k289 - m8 * g * k26
                 - m13 * l3 * u3 * u3 * k240 + m10 * l9 * u9 * u9 * k287
-                - m17 * l3 * u3 * u3 * k240 - m17 * g * k61
+                - m17 * l3 * u3 * u3 * k240 - m17 * g * k26
                 + m14 * l11 * u11 * u11 * k289 + m16 * l8 * u8 * u8 * k284
                 + m16 * l9 * u9 * u9 * k287)
             + (-(m11 * l4 * u4 * u4 * k252) - m14 * l6 * u6 * u6 * k277
                 + m13 * l9 * u9 * u9 * k287 + m17 * l8 * u8 * u8 * k284));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k205) - m14 * l4 * u4 * u4 * k248 - m15 * g * k63
+        * ((-(m12 * l1 * u1 * u1 * k205) - m14 * l4 * u4 * u4 * k248 - m15 * g * k29
             - m14 * l6 * u6 * u6 * k274 + m16 * l14 * u14 * u14 * k294
             - m11 * l3 * u3 * u3 * k238 + m16 * l13 * u13 * u13 * k295
             + m13 * l12 * u12 * u12 * k296 + m12 * l11 * u11 * u11 * k297
@@ -1541,15 +1521,15 @@ pub fn linear_system(
                 + m16 * l16 * u16 * u16 * k298 - m16 * l3 * u3 * u3 * k238
                 + m14 * l12 * u12 * u12 * k296 + m17 * l13 * u13 * u13 * k295
                 + m15 * l14 * u14 * u14 * k294 - m10 * l3 * u3 * u3 * k238
-                - m12 * g * k63 - m14 * l1 * u1 * u1 * k205
+                - m12 * g * k29 - m14 * l1 * u1 * u1 * k205
                 + m16 * l15 * u15 * u15 * k299 + m17 * l14 * u14 * u14 * k294
                 - m12 * l7 * u7 * u7 * k284 - m9 * l2 * u2 * u2 * k229)
             + (-(m17 * l5 * u5 * u5 * k262) - m8 * l3 * u3 * u3 * k238
                 - m14 * l5 * u5 * u5 * k262 + m14 * l9 * u9 * u9 * k300
-                + m12 * l12 * u12 * u12 * k296 - m8 * l1 * u1 * u1 * k205 - m9 * g * k63
+                + m12 * l12 * u12 * u12 * k296 - m8 * l1 * u1 * u1 * k205 - m9 * g * k29
                 - m16 * l7 * u7 * u7 * k284 - m8 * l2 * u2 * u2 * k229
                 + m12 * l10 * u10 * u10 * k301 - m17 * l2 * u2 * u2 * k229
-                - m17 * g * k63 + m14 * l13 * u13 * u13 * k295
+                - m17 * g * k29 + m14 * l13 * u13 * u13 * k295
                 - m13 * l6 * u6 * u6 * k274 - m15 * l2 * u2 * u2 * k229
                 - m8 * l4 * u4 * u4 * k248)
             + (m15 * l15 * u15 * u15 * k299 + m10 * l10 * u10 * u10 * k301
@@ -1558,9 +1538,9 @@ pub fn linear_system(
                 - m17 * l4 * u4 * u4 * k248 - m8 * l6 * u6 * u6 * k274
                 - m14 * l3 * u3 * u3 * k238 - m16 * l6 * u6 * u6 * k274
                 + m16 * l12 * u12 * u12 * k296 + m17 * l17 * u17 * u17 * k302
-                - m11 * l6 * u6 * u6 * k274 - m13 * g * k63 - m13 * l4 * u4 * u4 * k248
+                - m11 * l6 * u6 * u6 * k274 - m13 * g * k29 - m13 * l4 * u4 * u4 * k248
                 + m17 * l15 * u15 * u15 * k299)
-            + (m9 * l9 * u9 * u9 * k300 - m10 * g * k63 - m12 * l6 * u6 * u6 * k274
+            + (m9 * l9 * u9 * u9 * k300 - m10 * g * k29 - m12 * l6 * u6 * u6 * k274
                 - m15 * l4 * u4 * u4 * k248 + m17 * l11 * u11 * u11 * k297
                 - m9 * l4 * u4 * u4 * k248 + m13 * l9 * u9 * u9 * k300
                 - m10 * l6 * u6 * u6 * k274 + m15 * l11 * u11 * u11 * k297
@@ -1572,7 +1552,7 @@ pub fn linear_system(
                 - m17 * l1 * u1 * u1 * k205 - m8 * l5 * u5 * u5 * k262
                 + m13 * l11 * u11 * u11 * k297 - m15 * l5 * u5 * u5 * k262
                 + m11 * l9 * u9 * u9 * k300 - m15 * l3 * u3 * u3 * k238
-                - m15 * l6 * u6 * u6 * k274 - m11 * g * k63 - m13 * l3 * u3 * u3 * k238
+                - m15 * l6 * u6 * u6 * k274 - m11 * g * k29 - m13 * l3 * u3 * u3 * k238
                 + m16 * l11 * u11 * u11 * k297 + m12 * l9 * u9 * u9 * k300
                 - m11 * l5 * u5 * u5 * k262 - m16 * l1 * u1 * u1 * k205
                 - m16 * l5 * u5 * u5 * k262)
@@ -1583,30 +1563,30 @@ pub fn linear_system(
                 - m16 * l4 * u4 * u4 * k248 + m15 * l9 * u9 * u9 * k300
                 + m14 * l10 * u10 * u10 * k301 - m15 * l7 * u7 * u7 * k284
                 - m10 * l2 * u2 * u2 * k229 + m13 * l10 * u10 * u10 * k301
-                - m8 * l7 * u7 * u7 * k284 - m8 * g * k63)
-            + (-(m12 * l2 * u2 * u2 * k229) - m14 * g * k63 + m10 * l9 * u9 * u9 * k300
+                - m8 * l7 * u7 * u7 * k284 - m8 * g * k29)
+            + (-(m12 * l2 * u2 * u2 * k229) - m14 * g * k29 + m10 * l9 * u9 * u9 * k300
                 - m13 * l2 * u2 * u2 * k229 - m17 * l6 * u6 * u6 * k274
-                - m12 * l5 * u5 * u5 * k262 - m16 * g * k63
+                - m12 * l5 * u5 * u5 * k262 - m16 * g * k29
                 + m16 * l10 * u10 * u10 * k301 + m17 * l12 * u12 * u12 * k296
                 - m10 * l1 * u1 * u1 * k205 + m17 * l9 * u9 * u9 * k300
                 - m11 * l1 * u1 * u1 * k205 + m17 * l10 * u10 * u10 * k301));
     rhs[9] = l9
-        * ((-(m14 * g * k65) - m9 * g * k65 - m13 * l6 * u6 * u6 * k273
+        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k273
             - m11 * l1 * u1 * u1 * k213 + m16 * l16 * u16 * u16 * k303
-            + m16 * l12 * u12 * u12 * k304 - m12 * g * k65 + m16 * l11 * u11 * u11 * k305
+            + m16 * l12 * u12 * u12 * k304 - m12 * g * k34 + m16 * l11 * u11 * u11 * k305
             - m14 * l1 * u1 * u1 * k213 + m16 * l15 * u15 * u15 * k306
             - m13 * l7 * u7 * u7 * k287 + m14 * l10 * u10 * u10 * k307
             + m15 * l11 * u11 * u11 * k305 - m9 * l6 * u6 * u6 * k273
             - m11 * l8 * u8 * u8 * k300 - m11 * l2 * u2 * u2 * k225)
             + (m14 * l13 * u13 * u13 * k308 + m10 * l10 * u10 * u10 * k307
-                - m17 * l6 * u6 * u6 * k273 - m11 * l6 * u6 * u6 * k273 - m13 * g * k65
+                - m17 * l6 * u6 * u6 * k273 - m11 * l6 * u6 * u6 * k273 - m13 * g * k34
                 - m13 * l2 * u2 * u2 * k225 - m14 * l6 * u6 * u6 * k273
                 + m17 * l15 * u15 * u15 * k306 - m12 * l8 * u8 * u8 * k300
                 + m15 * l15 * u15 * u15 * k306 - m15 * l7 * u7 * u7 * k287
                 - m10 * l8 * u8 * u8 * k300 - m13 * l5 * u5 * u5 * k261
                 + m13 * l13 * u13 * u13 * k308 - m17 * l7 * u7 * u7 * k287
                 - m15 * l4 * u4 * u4 * k255)
-            + (-(m9 * l3 * u3 * u3 * k244) - m11 * g * k65 - m13 * l8 * u8 * u8 * k300
+            + (-(m9 * l3 * u3 * u3 * k244) - m11 * g * k34 - m13 * l8 * u8 * u8 * k300
                 - m12 * l6 * u6 * u6 * k273 + m17 * l14 * u14 * u14 * k309
                 + m16 * l14 * u14 * u14 * k309 + m13 * l11 * u11 * u11 * k305
                 + m12 * l11 * u11 * u11 * k305 - m16 * l6 * u6 * u6 * k273
@@ -1619,11 +1599,11 @@ pub fn linear_system(
                 + m17 * l17 * u17 * u17 * k310 - m13 * l3 * u3 * u3 * k244
                 - m17 * l5 * u5 * u5 * k261 - m15 * l3 * u3 * u3 * k244
                 + m15 * l14 * u14 * u14 * k309 + m17 * l10 * u10 * u10 * k307
-                - m10 * g * k65 + m14 * l14 * u14 * u14 * k309
+                - m10 * g * k34 + m14 * l14 * u14 * u14 * k309
                 + m16 * l13 * u13 * u13 * k308 - m15 * l8 * u8 * u8 * k300
                 + m12 * l12 * u12 * u12 * k304 - m16 * l3 * u3 * u3 * k244)
             + (-(m13 * l1 * u1 * u1 * k213) - m12 * l3 * u3 * u3 * k244
-                + m13 * l10 * u10 * u10 * k307 - m15 * g * k65
+                + m13 * l10 * u10 * u10 * k307 - m15 * g * k34
                 - m16 * l1 * u1 * u1 * k213 + m16 * l10 * u10 * u10 * k307
                 + m17 * l12 * u12 * u12 * k304 - m10 * l7 * u7 * u7 * k287
                 - m17 * l3 * u3 * u3 * k244 - m16 * l5 * u5 * u5 * k261
@@ -1638,8 +1618,8 @@ pub fn linear_system(
                 - m14 * l5 * u5 * u5 * k261 + m17 * l16 * u16 * u16 * k303
                 + m11 * l10 * u10 * u10 * k307 + m15 * l10 * u10 * u10 * k307
                 + m14 * l11 * u11 * u11 * k305 - m10 * l6 * u6 * u6 * k273)
-            + (-(m17 * g * k65) - m16 * l2 * u2 * u2 * k225 - m11 * l4 * u4 * u4 * k255
-                + m17 * l13 * u13 * u13 * k308 - m16 * g * k65
+            + (-(m17 * g * k34) - m16 * l2 * u2 * u2 * k225 - m11 * l4 * u4 * u4 * k255
+                + m17 * l13 * u13 * u13 * k308 - m16 * g * k34
                 + m14 * l12 * u12 * u12 * k304 - m14 * l7 * u7 * u7 * k287
                 - m12 * l4 * u4 * u4 * k255 - m15 * l2 * u2 * u2 * k225
                 - m10 * l2 * u2 * u2 * k225 - m10 * l1 * u1 * u1 * k213
@@ -1652,7 +1632,7 @@ pub fn linear_system(
     rhs[10] = l10
         * ((-(m10 * l1 * u1 * u1 * k209) - m17 * l3 * u3 * u3 * k242
             - m16 * l4 * u4 * u4 * k253 - m14 * l1 * u1 * u1 * k209
-            - m15 * l5 * u5 * u5 * k264 + m16 * l12 * u12 * u12 * k311 - m10 * g * k67
+            - m15 * l5 * u5 * u5 * k264 + m16 * l12 * u12 * u12 * k311 - m10 * g * k38
             - m16 * l7 * u7 * u7 * k286 + m16 * l16 * u16 * u16 * k312
             + m15 * l11 * u11 * u11 * k313 + m17 * l12 * u12 * u12 * k311
             + m13 * l13 * u13 * u13 * k314 - m10 * l4 * u4 * u4 * k253
@@ -1661,7 +1641,7 @@ pub fn linear_system(
             + (-(m15 * l7 * u7 * u7 * k286) + m16 * l11 * u11 * u11 * k313
                 + m17 * l11 * u11 * u11 * k313 + m17 * l14 * u14 * u14 * k315
                 - m12 * l1 * u1 * u1 * k209 - m10 * l8 * u8 * u8 * k301
-                - m16 * l9 * u9 * u9 * k307 - m17 * l4 * u4 * u4 * k253 - m15 * g * k67
+                - m16 * l9 * u9 * u9 * k307 - m17 * l4 * u4 * u4 * k253 - m15 * g * k38
                 - m12 * l6 * u6 * u6 * k279 - m11 * l2 * u2 * u2 * k220
                 - m11 * l9 * u9 * u9 * k307 - m12 * l4 * u4 * u4 * k253
                 - m11 * l8 * u8 * u8 * k301 - m10 * l5 * u5 * u5 * k264
@@ -1674,19 +1654,19 @@ pub fn linear_system(
                 - m14 * l8 * u8 * u8 * k301 - m17 * l2 * u2 * u2 * k220
                 - m12 * l9 * u9 * u9 * k307 - m10 * l3 * u3 * u3 * k242
                 - m10 * l7 * u7 * u7 * k286 - m16 * l5 * u5 * u5 * k264)
-            + (-(m15 * l3 * u3 * u3 * k242) - m11 * l1 * u1 * u1 * k209 - m17 * g * k67
+            + (-(m15 * l3 * u3 * u3 * k242) - m11 * l1 * u1 * u1 * k209 - m17 * g * k38
                 - m14 * l3 * u3 * u3 * k242 - m13 * l9 * u9 * u9 * k307
                 - m17 * l7 * u7 * u7 * k286 - m10 * l2 * u2 * u2 * k220
                 - m11 * l7 * u7 * u7 * k286 + m14 * l11 * u11 * u11 * k313
                 + m17 * l13 * u13 * u13 * k314 - m15 * l6 * u6 * u6 * k279
                 - m17 * l1 * u1 * u1 * k209 + m12 * l11 * u11 * u11 * k313
-                - m13 * l4 * u4 * u4 * k253 - m14 * g * k67
+                - m13 * l4 * u4 * u4 * k253 - m14 * g * k38
                 + m15 * l14 * u14 * u14 * k315)
             + (m15 * l15 * u15 * u15 * k317 + m14 * l14 * u14 * u14 * k315
                 - m14 * l6 * u6 * u6 * k279 + m11 * l11 * u11 * u11 * k313
                 - m13 * l1 * u1 * u1 * k209 - m12 * l5 * u5 * u5 * k264
-                + m15 * l12 * u12 * u12 * k311 - m13 * g * k67 - m12 * g * k67
-                - m12 * l3 * u3 * u3 * k242 - m11 * g * k67
+                + m15 * l12 * u12 * u12 * k311 - m13 * g * k38 - m12 * g * k38
+                - m12 * l3 * u3 * u3 * k242 - m11 * g * k38
                 + m12 * l12 * u12 * u12 * k311 - m16 * l2 * u2 * u2 * k220
                 + m16 * l13 * u13 * u13 * k314 - m15 * l2 * u2 * u2 * k220
                 + m15 * l13 * u13 * u13 * k314)
@@ -1700,21 +1680,21 @@ pub fn linear_system(
                 + m16 * l15 * u15 * u15 * k317 - m10 * l6 * u6 * u6 * k279)
             + (m17 * l15 * u15 * u15 * k317 - m12 * l7 * u7 * u7 * k286
                 + m17 * l16 * u16 * u16 * k312 - m12 * l2 * u2 * u2 * k220
-                - m16 * g * k67 - m11 * l5 * u5 * u5 * k264 - m12 * l8 * u8 * u8 * k301
+                - m16 * g * k38 - m11 * l5 * u5 * u5 * k264 - m12 * l8 * u8 * u8 * k301
                 - m11 * l3 * u3 * u3 * k242 - m17 * l8 * u8 * u8 * k301
                 - m16 * l6 * u6 * u6 * k279 - m17 * l5 * u5 * u5 * k264
                 - m13 * l5 * u5 * u5 * k264));
     rhs[11] = l11
         * ((-(m15 * l2 * u2 * u2 * k228) - m14 * l1 * u1 * u1 * k203
-            - m16 * l2 * u2 * u2 * k228 + m12 * l12 * u12 * u12 * k318 - m15 * g * k69
+            - m16 * l2 * u2 * u2 * k228 + m12 * l12 * u12 * u12 * k318 - m15 * g * k41
             + m16 * l12 * u12 * u12 * k318 - m14 * l3 * u3 * u3 * k235
             - m16 * l9 * u9 * u9 * k305 - m12 * l5 * u5 * u5 * k267
             - m15 * l6 * u6 * u6 * k276 - m12 * l7 * u7 * u7 * k289
             - m15 * l4 * u4 * u4 * k249 + m17 * l14 * u14 * u14 * k319
             - m13 * l10 * u10 * u10 * k313 - m16 * l6 * u6 * u6 * k276
             - m12 * l10 * u10 * u10 * k313)
-            + (m17 * l17 * u17 * u17 * k320 - m17 * l7 * u7 * u7 * k289 - m13 * g * k69
-                - m13 * l6 * u6 * u6 * k276 - m11 * g * k69 - m16 * l4 * u4 * u4 * k249
+            + (m17 * l17 * u17 * u17 * k320 - m17 * l7 * u7 * u7 * k289 - m13 * g * k41
+                - m13 * l6 * u6 * u6 * k276 - m11 * g * k41 - m16 * l4 * u4 * u4 * k249
                 - m17 * l10 * u10 * u10 * k313 - m15 * l10 * u10 * u10 * k313
                 + m16 * l14 * u14 * u14 * k319 - m13 * l4 * u4 * u4 * k249
                 - m11 * l6 * u6 * u6 * k276 - m11 * l10 * u10 * u10 * k313
@@ -1729,12 +1709,12 @@ pub fn linear_system(
                 - m11 * l9 * u9 * u9 * k305 - m15 * l9 * u9 * u9 * k305
                 - m13 * l3 * u3 * u3 * k235 + m15 * l14 * u14 * u14 * k319)
             + (-(m12 * l2 * u2 * u2 * k228) - m11 * l2 * u2 * u2 * k228
-                - m17 * l3 * u3 * u3 * k235 - m16 * g * k69
+                - m17 * l3 * u3 * u3 * k235 - m16 * g * k41
                 + m17 * l15 * u15 * u15 * k323 + m14 * l13 * u13 * u13 * k322
                 - m14 * l8 * u8 * u8 * k297 - m12 * l1 * u1 * u1 * k203
                 - m13 * l8 * u8 * u8 * k297 - m17 * l4 * u4 * u4 * k249
                 - m13 * l7 * u7 * u7 * k289 - m11 * l5 * u5 * u5 * k267
-                - m16 * l8 * u8 * u8 * k297 - m14 * g * k69
+                - m16 * l8 * u8 * u8 * k297 - m14 * g * k41
                 + m17 * l16 * u16 * u16 * k321 - m13 * l2 * u2 * u2 * k228)
             + (-(m14 * l9 * u9 * u9 * k305) - m15 * l3 * u3 * u3 * k235
                 - m15 * l5 * u5 * u5 * k267 - m17 * l2 * u2 * u2 * k228
@@ -1745,17 +1725,17 @@ pub fn linear_system(
                 - m16 * l10 * u10 * u10 * k313 + m15 * l15 * u15 * u15 * k323
                 - m17 * l9 * u9 * u9 * k305 - m13 * l1 * u1 * u1 * k203)
             + (-(m12 * l8 * u8 * u8 * k297) - m14 * l5 * u5 * u5 * k267
-                - m17 * l5 * u5 * u5 * k267 - m11 * l1 * u1 * u1 * k203 - m17 * g * k69
+                - m17 * l5 * u5 * u5 * k267 - m11 * l1 * u1 * u1 * k203 - m17 * g * k41
                 - m15 * l7 * u7 * u7 * k289 + m17 * l12 * u12 * u12 * k318
                 - m17 * l6 * u6 * u6 * k276 - m11 * l7 * u7 * u7 * k289
                 - m13 * l5 * u5 * u5 * k267 + m13 * l13 * u13 * u13 * k322
-                - m16 * l7 * u7 * u7 * k289 - m12 * g * k69 - m14 * l2 * u2 * u2 * k228
+                - m16 * l7 * u7 * u7 * k289 - m12 * g * k41 - m14 * l2 * u2 * u2 * k228
                 - m12 * l9 * u9 * u9 * k305 - m13 * l9 * u9 * u9 * k305)
             + (-(m15 * l1 * u1 * u1 * k203) + m16 * l15 * u15 * u15 * k323));
     rhs[12] = l12
         * ((-(m14 * l10 * u10 * u10 * k311) - m13 * l8 * u8 * u8 * k296
             - m16 * l5 * u5 * u5 * k268 - m14 * l8 * u8 * u8 * k296
-            - m14 * l11 * u11 * u11 * k318 + m17 * l17 * u17 * u17 * k324 - m14 * g * k71
+            - m14 * l11 * u11 * u11 * k318 + m17 * l17 * u17 * u17 * k324 - m14 * g * k46
             - m12 * l10 * u10 * u10 * k311 + m15 * l15 * u15 * u15 * k325
             - m12 * l7 * u7 * u7 * k288 - m12 * l8 * u8 * u8 * k296
             - m14 * l2 * u2 * u2 * k232 - m13 * l2 * u2 * u2 * k232
@@ -1766,12 +1746,12 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k268 - m16 * l7 * u7 * u7 * k288
                 - m12 * l4 * u4 * u4 * k258 - m17 * l1 * u1 * u1 * k215
                 - m17 * l10 * u10 * u10 * k311 - m13 * l9 * u9 * u9 * k304
-                - m12 * g * k71 - m12 * l5 * u5 * u5 * k268 - m17 * l8 * u8 * u8 * k296
+                - m12 * g * k46 - m12 * l5 * u5 * u5 * k268 - m17 * l8 * u8 * u8 * k296
                 - m16 * l9 * u9 * u9 * k304 - m15 * l4 * u4 * u4 * k258
                 - m12 * l9 * u9 * u9 * k304)
-            + (-(m13 * g * k71) - m14 * l4 * u4 * u4 * k258
+            + (-(m13 * g * k46) - m14 * l4 * u4 * u4 * k258
                 - m17 * l11 * u11 * u11 * k318 - m17 * l5 * u5 * u5 * k268
-                + m17 * l13 * u13 * u13 * k326 - m15 * g * k71
+                + m17 * l13 * u13 * u13 * k326 - m15 * g * k46
                 - m16 * l6 * u6 * u6 * k275 - m16 * l4 * u4 * u4 * k258
                 - m12 * l2 * u2 * u2 * k232 - m15 * l5 * u5 * u5 * k268
                 - m13 * l3 * u3 * u3 * k241 - m17 * l6 * u6 * u6 * k275
@@ -1779,7 +1759,7 @@ pub fn linear_system(
                 - m15 * l3 * u3 * u3 * k241 - m17 * l3 * u3 * u3 * k241)
             + (-(m12 * l1 * u1 * u1 * k215) - m16 * l8 * u8 * u8 * k296
                 - m16 * l3 * u3 * u3 * k241 - m15 * l10 * u10 * u10 * k311
-                - m16 * g * k71 - m13 * l6 * u6 * u6 * k275 - m14 * l6 * u6 * u6 * k275
+                - m16 * g * k46 - m13 * l6 * u6 * u6 * k275 - m14 * l6 * u6 * u6 * k275
                 - m14 * l1 * u1 * u1 * k215 - m17 * l2 * u2 * u2 * k232
                 - m17 * l7 * u7 * u7 * k288 + m14 * l13 * u13 * u13 * k326
                 - m16 * l11 * u11 * u11 * k318 - m15 * l1 * u1 * u1 * k215
@@ -1791,7 +1771,7 @@ pub fn linear_system(
                 + m14 * l14 * u14 * u14 * k327 - m15 * l9 * u9 * u9 * k304
                 - m12 * l6 * u6 * u6 * k275 - m13 * l11 * u11 * u11 * k318
                 + m16 * l16 * u16 * u16 * k328 + m17 * l15 * u15 * u15 * k325
-                - m17 * g * k71 + m16 * l13 * u13 * u13 * k326
+                - m17 * g * k46 + m16 * l13 * u13 * u13 * k326
                 - m16 * l1 * u1 * u1 * k215 - m13 * l10 * u10 * u10 * k311)
             + (-(m17 * l9 * u9 * u9 * k304) - m17 * l4 * u4 * u4 * k258
                 - m14 * l9 * u9 * u9 * k304 - m16 * l2 * u2 * u2 * k232
@@ -1820,12 +1800,12 @@ pub fn linear_system(
                 - m17 * l9 * u9 * u9 * k308 - m13 * l4 * u4 * u4 * k250
                 - m13 * l8 * u8 * u8 * k295 - m16 * l12 * u12 * u12 * k326
                 - m14 * l5 * u5 * u5 * k265 + m17 * l17 * u17 * u17 * k332
-                - m13 * l5 * u5 * u5 * k265 - m15 * l3 * u3 * u3 * k236 - m16 * g * k73
+                - m13 * l5 * u5 * u5 * k265 - m15 * l3 * u3 * u3 * k236 - m16 * g * k49
                 - m17 * l10 * u10 * u10 * k314)
             + (-(m17 * l7 * u7 * u7 * k285) + m15 * l15 * u15 * u15 * k331
                 - m15 * l8 * u8 * u8 * k295 - m15 * l12 * u12 * u12 * k326
                 + m16 * l15 * u15 * u15 * k331 - m14 * l4 * u4 * u4 * k250
-                - m17 * g * k73 - m13 * g * k73 + m17 * l14 * u14 * u14 * k329
+                - m17 * g * k49 - m13 * g * k49 + m17 * l14 * u14 * u14 * k329
                 - m14 * l7 * u7 * u7 * k285 - m13 * l1 * u1 * u1 * k218
                 - m13 * l9 * u9 * u9 * k308 - m14 * l1 * u1 * u1 * k218
                 - m16 * l2 * u2 * u2 * k221 - m13 * l12 * u12 * u12 * k326
@@ -1834,7 +1814,7 @@ pub fn linear_system(
                 - m13 * l3 * u3 * u3 * k236 - m14 * l11 * u11 * u11 * k322
                 - m17 * l2 * u2 * u2 * k221 - m14 * l10 * u10 * u10 * k314
                 - m14 * l6 * u6 * u6 * k281 - m17 * l1 * u1 * u1 * k218
-                - m16 * l8 * u8 * u8 * k295 - m15 * g * k73 - m14 * g * k73));
+                - m16 * l8 * u8 * u8 * k295 - m15 * g * k49 - m14 * g * k49));
     rhs[14] = l14
         * ((-(m14 * l5 * u5 * u5 * k269) - m16 * l12 * u12 * u12 * k327
             - m15 * l10 * u10 * u10 * k315 - m16 * l3 * u3 * u3 * k245
@@ -1851,7 +1831,7 @@ pub fn linear_system(
                 - m15 * l11 * u11 * u11 * k319 - m17 * l1 * u1 * u1 * k208
                 - m15 * l6 * u6 * u6 * k278 - m14 * l9 * u9 * u9 * k309
                 - m17 * l4 * u4 * u4 * k257 - m14 * l11 * u11 * u11 * k319
-                - m16 * l10 * u10 * u10 * k315 - m17 * g * k75)
+                - m16 * l10 * u10 * u10 * k315 - m17 * g * k54)
             + (-(m15 * l4 * u4 * u4 * k257) + m15 * l15 * u15 * u15 * k334
                 - m14 * l4 * u4 * u4 * k257 - m15 * l3 * u3 * u3 * k245
                 - m14 * l8 * u8 * u8 * k294 - m15 * l7 * u7 * u7 * k290
@@ -1862,14 +1842,14 @@ pub fn linear_system(
                 + m17 * l15 * u15 * u15 * k334 - m17 * l9 * u9 * u9 * k309)
             + (-(m14 * l1 * u1 * u1 * k208) - m16 * l1 * u1 * u1 * k208
                 - m14 * l12 * u12 * u12 * k327 - m17 * l6 * u6 * u6 * k278
-                - m16 * g * k75 + m17 * l16 * u16 * u16 * k333
-                - m16 * l4 * u4 * u4 * k257 - m14 * l6 * u6 * u6 * k278 - m15 * g * k75
+                - m16 * g * k54 + m17 * l16 * u16 * u16 * k333
+                - m16 * l4 * u4 * u4 * k257 - m14 * l6 * u6 * u6 * k278 - m15 * g * k54
                 - m15 * l9 * u9 * u9 * k309 - m17 * l8 * u8 * u8 * k294
-                - m17 * l10 * u10 * u10 * k315 - m14 * g * k75
+                - m17 * l10 * u10 * u10 * k315 - m14 * g * k54
                 - m17 * l2 * u2 * u2 * k227));
     rhs[15] = l15
-        * ((-(m16 * l11 * u11 * u11 * k323) - m15 * l9 * u9 * u9 * k306 - m16 * g * k77
-            - m15 * g * k77 - m17 * l6 * u6 * u6 * k283 + m17 * l17 * u17 * u17 * k336
+        * ((-(m16 * l11 * u11 * u11 * k323) - m15 * l9 * u9 * u9 * k306 - m16 * g * k57
+            - m15 * g * k57 - m17 * l6 * u6 * u6 * k283 + m17 * l17 * u17 * u17 * k336
             - m17 * l4 * u4 * u4 * k254 - m17 * l7 * u7 * u7 * k291
             + m16 * l16 * u16 * u16 * k337 - m17 * l3 * u3 * u3 * k234
             - m15 * l12 * u12 * u12 * k325 - m16 * l9 * u9 * u9 * k306
@@ -1885,7 +1865,7 @@ pub fn linear_system(
                 - m15 * l10 * u10 * u10 * k317 - m15 * l8 * u8 * u8 * k299)
             + (-(m17 * l5 * u5 * u5 * k271) - m17 * l14 * u14 * u14 * k334
                 + m17 * l16 * u16 * u16 * k337 - m15 * l2 * u2 * u2 * k231
-                - m16 * l8 * u8 * u8 * k299 - m15 * l4 * u4 * u4 * k254 - m17 * g * k77
+                - m16 * l8 * u8 * u8 * k299 - m15 * l4 * u4 * u4 * k254 - m17 * g * k57
                 - m17 * l1 * u1 * u1 * k216 - m17 * l8 * u8 * u8 * k299
                 - m15 * l13 * u13 * u13 * k331 - m16 * l6 * u6 * u6 * k283
                 - m15 * l6 * u6 * u6 * k283 - m16 * l4 * u4 * u4 * k254
@@ -1898,7 +1878,7 @@ pub fn linear_system(
             - m17 * l8 * u8 * u8 * k298 - m17 * l3 * u3 * u3 * k247
             - m16 * l14 * u14 * u14 * k333 - m16 * l15 * u15 * u15 * k337
             - m16 * l4 * u4 * u4 * k259 - m17 * l7 * u7 * u7 * k292
-            - m16 * l13 * u13 * u13 * k330 - m16 * l5 * u5 * u5 * k266 - m17 * g * k79
+            - m16 * l13 * u13 * u13 * k330 - m16 * l5 * u5 * u5 * k266 - m17 * g * k62
             - m16 * l9 * u9 * u9 * k303)
             + (-(m17 * l15 * u15 * u15 * k337) - m16 * l7 * u7 * u7 * k292
                 + m17 * l17 * u17 * u17 * k338 - m17 * l6 * u6 * u6 * k280
@@ -1907,14 +1887,14 @@ pub fn linear_system(
                 - m16 * l8 * u8 * u8 * k298 - m17 * l1 * u1 * u1 * k214
                 - m17 * l9 * u9 * u9 * k303 - m16 * l12 * u12 * u12 * k328
                 - m17 * l10 * u10 * u10 * k312 - m17 * l4 * u4 * u4 * k259
-                - m17 * l13 * u13 * u13 * k330 - m16 * g * k79)
+                - m17 * l13 * u13 * u13 * k330 - m16 * g * k62)
             + (-(m17 * l12 * u12 * u12 * k328)));
     rhs[17] = -(m17 * l17
         * ((l6 * u6 * u6 * k282 + l13 * u13 * u13 * k332 + l7 * u7 * u7 * k293
             + l9 * u9 * u9 * k310 + l4 * u4 * u4 * k260 + l12 * u12 * u12 * k324
             + l11 * u11 * u11 * k320 + l3 * u3 * u3 * k246 + l15 * u15 * u15 * k336
             + l14 * u14 * u14 * k335 + l8 * u8 * u8 * k302 + l16 * u16 * u16 * k338
-            + l10 * u10 * u10 * k316 + g * k81 + l2 * u2 * u2 * k233
+            + l10 * u10 * u10 * k316 + g * k65 + l2 * u2 * u2 * k233
             + l1 * u1 * u1 * k217) + (l5 * u5 * u5 * k272)));
 }
 
@@ -2131,7 +2111,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 13721;
+pub const U_DOT_OPS: usize = 13704;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_18`: Planar 18-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 4221 adds, 11575 muls, 190 divs, 18 cos, 18 sin (16022 total)
+//   u_dot (incl. LDL^T solve): 4221 adds, 11575 muls, 190 divs, 18 sincos (16004 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -305,428 +305,410 @@ pub fn linear_system(
     let F = w[0];
     let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18);
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = ::libm::sin(q5);
-    let k13 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let (k16, k17) = ::libm::sincos(q5);
+    let k18 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18;
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k19 = ::libm::sin(q7);
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = ::libm::sin(q9);
-    let k25 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k26 = -(l9 * k24 * k25);
-    let k27 = ::libm::sin(q10);
-    let k28 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14 + m15 + m16 + m17 + m18;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15 + m16 + m17 + m18;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = ::libm::sin(q15);
-    let k43 = m15 + m16 + m17 + m18;
-    let k44 = -(l15 * k42 * k43);
-    let k45 = m16 + m17 + m18;
-    let k46 = ::libm::sin(q16);
-    let k47 = -(l16 * k45 * k46);
-    let k48 = m17 + m18;
-    let k49 = ::libm::sin(q17);
-    let k50 = -(l17 * k48 * k49);
-    let k51 = ::libm::sin(q18);
-    let k52 = -(m18 * l18 * k51);
-    let k53 = ::libm::cos(q2);
-    let k54 = ::libm::cos(q1);
-    let k55 = l1 * l2 * (k53 * k54 + k3 * k1) * k4;
-    let k56 = ::libm::cos(q3);
-    let k57 = l1 * l3 * (k6 * k1 + k56 * k54) * k7;
-    let k58 = ::libm::cos(q4);
-    let k59 = l1 * l4 * k9 * (k58 * k54 + k1 * k10);
-    let k60 = ::libm::cos(q5);
-    let k61 = l1 * l5 * k13 * (k60 * k54 + k1 * k12);
-    let k62 = ::libm::cos(q6);
-    let k63 = l1 * l6 * k16 * (k15 * k1 + k62 * k54);
-    let k64 = ::libm::cos(q7);
-    let k65 = l1 * l7 * (k19 * k1 + k64 * k54) * k18;
-    let k66 = ::libm::cos(q8);
-    let k67 = l1 * l8 * (k1 * k22 + k66 * k54) * k21;
-    let k68 = ::libm::cos(q9);
-    let k69 = l1 * l9 * (k1 * k24 + k68 * k54) * k25;
-    let k70 = ::libm::cos(q10);
-    let k71 = l1 * l10 * (k54 * k70 + k27 * k1) * k28;
-    let k72 = ::libm::cos(q11);
-    let k73 = l1 * l11 * (k30 * k1 + k72 * k54) * k31;
-    let k74 = ::libm::cos(q12);
-    let k75 = l1 * l12 * k33 * (k74 * k54 + k34 * k1);
-    let k76 = ::libm::cos(q13);
-    let k77 = l1 * l13 * k37 * (k76 * k54 + k36 * k1);
-    let k78 = ::libm::cos(q14);
-    let k79 = l1 * l14 * k39 * (k78 * k54 + k1 * k40);
-    let k80 = ::libm::cos(q15);
-    let k81 = l1 * l15 * (k42 * k1 + k80 * k54) * k43;
-    let k82 = ::libm::cos(q16);
-    let k83 = l1 * l16 * k45 * (k46 * k1 + k82 * k54);
-    let k84 = ::libm::cos(q17);
-    let k85 = l1 * l17 * (k1 * k49 + k84 * k54) * k48;
-    let k86 = ::libm::cos(q18);
-    let k87 = m18 * l1 * l18 * (k1 * k51 + k86 * k54);
-    let k88 = l2 * l3 * (k56 * k53 + k3 * k6) * k7;
-    let k89 = l2 * l4 * k9 * (k3 * k10 + k53 * k58);
-    let k90 = l2 * l5 * (k53 * k60 + k3 * k12) * k13;
-    let k91 = l2 * l6 * (k53 * k62 + k15 * k3) * k16;
-    let k92 = l2 * l7 * (k53 * k64 + k19 * k3) * k18;
-    let k93 = l2 * l8 * (k3 * k22 + k53 * k66) * k21;
-    let k94 = l2 * l9 * (k68 * k53 + k3 * k24) * k25;
-    let k95 = l2 * l10 * (k53 * k70 + k3 * k27) * k28;
-    let k96 = l2 * l11 * (k30 * k3 + k53 * k72) * k31;
-    let k97 = l2 * l12 * k33 * (k3 * k34 + k53 * k74);
-    let k98 = l2 * l13 * (k36 * k3 + k53 * k76) * k37;
-    let k99 = l2 * l14 * k39 * (k3 * k40 + k53 * k78);
-    let k100 = l2 * l15 * (k53 * k80 + k3 * k42) * k43;
-    let k101 = l2 * l16 * (k53 * k82 + k3 * k46) * k45;
-    let k102 = l2 * l17 * k48 * (k3 * k49 + k53 * k84);
-    let k103 = m18 * l2 * l18 * (k53 * k86 + k3 * k51);
-    let k104 = l3 * l4 * (k56 * k58 + k6 * k10) * k9;
-    let k105 = l3 * l5 * (k6 * k12 + k56 * k60) * k13;
-    let k106 = l3 * l6 * k16 * (k15 * k6 + k56 * k62);
-    let k107 = l3 * l7 * k18 * (k19 * k6 + k56 * k64);
-    let k108 = l3 * l8 * k21 * (k6 * k22 + k56 * k66);
-    let k109 = l3 * l9 * k25 * (k6 * k24 + k68 * k56);
-    let k110 = l3 * l10 * (k6 * k27 + k56 * k70) * k28;
-    let k111 = l3 * l11 * (k30 * k6 + k56 * k72) * k31;
-    let k112 = l3 * l12 * k33 * (k6 * k34 + k56 * k74);
-    let k113 = l3 * l13 * k37 * (k36 * k6 + k56 * k76);
-    let k114 = l3 * l14 * k39 * (k6 * k40 + k56 * k78);
-    let k115 = l3 * l15 * (k56 * k80 + k6 * k42) * k43;
-    let k116 = l3 * l16 * k45 * (k56 * k82 + k6 * k46);
-    let k117 = l3 * l17 * k48 * (k6 * k49 + k56 * k84);
-    let k118 = m18 * l3 * l18 * (k6 * k51 + k56 * k86);
-    let k119 = l4 * l5 * (k60 * k58 + k10 * k12) * k13;
-    let k120 = l4 * l6 * k16 * (k15 * k10 + k62 * k58);
-    let k121 = l4 * l7 * k18 * (k64 * k58 + k19 * k10);
-    let k122 = l4 * l8 * (k66 * k58 + k10 * k22) * k21;
-    let k123 = l4 * l9 * (k24 * k10 + k68 * k58) * k25;
-    let k124 = l4 * l10 * k28 * (k27 * k10 + k58 * k70);
-    let k125 = l4 * l11 * (k30 * k10 + k58 * k72) * k31;
-    let k126 = l4 * l12 * k33 * (k74 * k58 + k34 * k10);
-    let k127 = l4 * l13 * (k36 * k10 + k76 * k58) * k37;
-    let k128 = l4 * l14 * k39 * (k58 * k78 + k10 * k40);
-    let k129 = l4 * l15 * (k42 * k10 + k58 * k80) * k43;
-    let k130 = l4 * l16 * k45 * (k82 * k58 + k46 * k10);
-    let k131 = l4 * l17 * (k49 * k10 + k84 * k58) * k48;
-    let k132 = m18 * l4 * l18 * (k51 * k10 + k58 * k86);
-    let k133 = l5 * l6 * k16 * (k15 * k12 + k60 * k62);
-    let k134 = l5 * l7 * k18 * (k64 * k60 + k19 * k12);
-    let k135 = l5 * l8 * (k66 * k60 + k12 * k22) * k21;
-    let k136 = l5 * l9 * (k24 * k12 + k68 * k60) * k25;
-    let k137 = l5 * l10 * (k60 * k70 + k27 * k12) * k28;
-    let k138 = l5 * l11 * (k30 * k12 + k60 * k72) * k31;
-    let k139 = l5 * l12 * k33 * (k34 * k12 + k60 * k74);
-    let k140 = l5 * l13 * (k60 * k76 + k36 * k12) * k37;
-    let k141 = l5 * l14 * k39 * (k12 * k40 + k60 * k78);
-    let k142 = l5 * l15 * k43 * (k42 * k12 + k60 * k80);
-    let k143 = l5 * l16 * (k46 * k12 + k60 * k82) * k45;
-    let k144 = l5 * l17 * (k84 * k60 + k49 * k12) * k48;
-    let k145 = m18 * l5 * l18 * (k51 * k12 + k60 * k86);
-    let k146 = l6 * l7 * k18 * (k15 * k19 + k64 * k62);
-    let k147 = l6 * l8 * (k66 * k62 + k15 * k22) * k21;
-    let k148 = l6 * l9 * k25 * (k68 * k62 + k15 * k24);
-    let k149 = l6 * l10 * k28 * (k62 * k70 + k15 * k27);
-    let k150 = l6 * l11 * (k62 * k72 + k15 * k30) * k31;
-    let k151 = l6 * l12 * k33 * (k74 * k62 + k15 * k34);
-    let k152 = l6 * l13 * (k76 * k62 + k15 * k36) * k37;
-    let k153 = l6 * l14 * k39 * (k62 * k78 + k15 * k40);
-    let k154 = l6 * l15 * (k15 * k42 + k62 * k80) * k43;
-    let k155 = l6 * l16 * (k15 * k46 + k82 * k62) * k45;
-    let k156 = l6 * l17 * (k84 * k62 + k15 * k49) * k48;
-    let k157 = m18 * l6 * l18 * (k15 * k51 + k62 * k86);
-    let k158 = l7 * l8 * (k66 * k64 + k19 * k22) * k21;
-    let k159 = l7 * l9 * (k19 * k24 + k68 * k64) * k25;
-    let k160 = l7 * l10 * (k19 * k27 + k64 * k70) * k28;
-    let k161 = l7 * l11 * (k30 * k19 + k64 * k72) * k31;
-    let k162 = l7 * l12 * k33 * (k19 * k34 + k64 * k74);
-    let k163 = l7 * l13 * (k19 * k36 + k64 * k76) * k37;
-    let k164 = l7 * l14 * k39 * (k64 * k78 + k19 * k40);
-    let k165 = l7 * l15 * (k64 * k80 + k19 * k42) * k43;
-    let k166 = l7 * l16 * k45 * (k64 * k82 + k19 * k46);
-    let k167 = l7 * l17 * (k84 * k64 + k19 * k49) * k48;
-    let k168 = m18 * l7 * l18 * (k19 * k51 + k64 * k86);
-    let k169 = l8 * l9 * (k68 * k66 + k24 * k22) * k25;
-    let k170 = l8 * l10 * k28 * (k66 * k70 + k27 * k22);
-    let k171 = l8 * l11 * k31 * (k30 * k22 + k66 * k72);
-    let k172 = l8 * l12 * k33 * (k34 * k22 + k66 * k74);
-    let k173 = l8 * l13 * k37 * (k36 * k22 + k66 * k76);
-    let k174 = l8 * l14 * k39 * (k66 * k78 + k22 * k40);
-    let k175 = l8 * l15 * (k66 * k80 + k42 * k22) * k43;
-    let k176 = l8 * l16 * (k66 * k82 + k46 * k22) * k45;
-    let k177 = l8 * l17 * (k66 * k84 + k49 * k22) * k48;
-    let k178 = m18 * l8 * l18 * (k51 * k22 + k66 * k86);
-    let k179 = l9 * l10 * (k27 * k24 + k68 * k70) * k28;
-    let k180 = l9 * l11 * (k68 * k72 + k30 * k24) * k31;
-    let k181 = l9 * l12 * k33 * (k34 * k24 + k68 * k74);
-    let k182 = l9 * l13 * (k68 * k76 + k36 * k24) * k37;
-    let k183 = l9 * l14 * k39 * (k68 * k78 + k24 * k40);
-    let k184 = l9 * l15 * (k68 * k80 + k42 * k24) * k43;
-    let k185 = l9 * l16 * k45 * (k68 * k82 + k46 * k24);
-    let k186 = l9 * l17 * k48 * (k68 * k84 + k49 * k24);
-    let k187 = m18 * l9 * l18 * (k68 * k86 + k51 * k24);
-    let k188 = l10 * l11 * (k30 * k27 + k72 * k70) * k31;
-    let k189 = l10 * l12 * k33 * (k34 * k27 + k74 * k70);
-    let k190 = l10 * l13 * k37 * (k76 * k70 + k36 * k27);
-    let k191 = l10 * l14 * k39 * (k27 * k40 + k78 * k70);
-    let k192 = l10 * l15 * (k80 * k70 + k42 * k27) * k43;
-    let k193 = l10 * l16 * k45 * (k46 * k27 + k82 * k70);
-    let k194 = l10 * l17 * k48 * (k27 * k49 + k84 * k70);
-    let k195 = m18 * l10 * l18 * (k86 * k70 + k27 * k51);
-    let k196 = l11 * l12 * k33 * (k74 * k72 + k30 * k34);
-    let k197 = l11 * l13 * k37 * (k30 * k36 + k76 * k72);
-    let k198 = l11 * l14 * k39 * (k78 * k72 + k30 * k40);
-    let k199 = l11 * l15 * (k72 * k80 + k30 * k42) * k43;
-    let k200 = l11 * l16 * k45 * (k30 * k46 + k82 * k72);
-    let k201 = l11 * l17 * k48 * (k84 * k72 + k30 * k49);
-    let k202 = m18 * l11 * l18 * (k30 * k51 + k72 * k86);
-    let k203 = l12 * l13 * k37 * (k36 * k34 + k76 * k74);
-    let k204 = l12 * l14 * k39 * (k34 * k40 + k74 * k78);
-    let k205 = l12 * l15 * (k74 * k80 + k34 * k42) * k43;
-    let k206 = l12 * l16 * k45 * (k82 * k74 + k34 * k46);
-    let k207 = l12 * l17 * k48 * (k34 * k49 + k84 * k74);
-    let k208 = m18 * l12 * l18 * (k74 * k86 + k34 * k51);
-    let k209 = l13 * l14 * k39 * (k36 * k40 + k76 * k78);
-    let k210 = l13 * l15 * (k36 * k42 + k76 * k80) * k43;
-    let k211 = l13 * l16 * k45 * (k76 * k82 + k36 * k46);
-    let k212 = l13 * l17 * k48 * (k36 * k49 + k84 * k76);
-    let k213 = m18 * l13 * l18 * (k76 * k86 + k36 * k51);
-    let k214 = l14 * l15 * (k42 * k40 + k78 * k80) * k43;
-    let k215 = l14 * l16 * k45 * (k46 * k40 + k82 * k78);
-    let k216 = l14 * l17 * k48 * (k84 * k78 + k49 * k40);
-    let k217 = m18 * l14 * l18 * (k78 * k86 + k51 * k40);
-    let k218 = l15 * l16 * (k82 * k80 + k42 * k46) * k45;
-    let k219 = l15 * l17 * (k84 * k80 + k42 * k49) * k48;
-    let k220 = m18 * l15 * l18 * (k86 * k80 + k42 * k51);
-    let k221 = l16 * l17 * k48 * (k84 * k82 + k46 * k49);
-    let k222 = m18 * l16 * l18 * (k82 * k86 + k46 * k51);
-    let k223 = m18 * l17 * l18 * (k84 * k86 + k51 * k49);
-    let k224 = -(k1 * k72) + k30 * k54;
-    let k225 = k3 * k54 - k53 * k1;
-    let k226 = -(k66 * k1) + k22 * k54;
-    let k227 = -(k60 * k1) + k12 * k54;
-    let k228 = -(k1 * k80) + k42 * k54;
-    let k229 = -(k56 * k1) + k6 * k54;
-    let k230 = k54 * k40 - k78 * k1;
-    let k231 = k27 * k54 - k1 * k70;
-    let k232 = k10 * k54 - k58 * k1;
-    let k233 = -(k64 * k1) + k19 * k54;
-    let k234 = -(k62 * k1) + k15 * k54;
-    let k235 = k24 * k54 - k68 * k1;
-    let k236 = -(k82 * k1) + k46 * k54;
-    let k237 = k34 * k54 - k74 * k1;
-    let k238 = k49 * k54 - k84 * k1;
-    let k239 = k36 * k54 - k76 * k1;
-    let k240 = -(k1 * k86) + k51 * k54;
-    let k241 = k53 * k46 - k3 * k82;
-    let k242 = k53 * k10 - k3 * k58;
-    let k243 = -(k3 * k70) + k53 * k27;
-    let k244 = -(k3 * k60) + k53 * k12;
-    let k245 = -(k84 * k3) + k53 * k49;
-    let k246 = -(k3 * k76) + k53 * k36;
-    let k247 = -(k3 * k62) + k53 * k15;
-    let k248 = k53 * k19 - k64 * k3;
-    let k249 = k53 * k24 - k68 * k3;
-    let k250 = -(k56 * k3) + k53 * k6;
-    let k251 = k53 * k40 - k3 * k78;
-    let k252 = -(k3 * k72) + k53 * k30;
-    let k253 = -(k66 * k3) + k53 * k22;
-    let k254 = k53 * k42 - k3 * k80;
-    let k255 = -(k3 * k74) + k53 * k34;
-    let k256 = k53 * k51 - k3 * k86;
-    let k257 = -(k6 * k80) + k56 * k42;
-    let k258 = k56 * k30 - k6 * k72;
-    let k259 = -(k76 * k6) + k56 * k36;
-    let k260 = k56 * k10 - k6 * k58;
-    let k261 = k56 * k22 - k66 * k6;
-    let k262 = k56 * k12 - k60 * k6;
-    let k263 = k56 * k19 - k64 * k6;
-    let k264 = -(k6 * k74) + k56 * k34;
-    let k265 = -(k6 * k70) + k56 * k27;
-    let k266 = k56 * k15 - k6 * k62;
-    let k267 = k56 * k24 - k68 * k6;
-    let k268 = k56 * k40 - k6 * k78;
-    let k269 = k56 * k51 - k6 * k86;
-    let k270 = k56 * k49 - k84 * k6;
-    let k271 = -(k82 * k6) + k56 * k46;
-    let k272 = k58 * k22 - k66 * k10;
-    let k273 = -(k10 * k72) + k30 * k58;
-    let k274 = k36 * k58 - k76 * k10;
-    let k275 = k15 * k58 - k62 * k10;
-    let k276 = -(k64 * k10) + k19 * k58;
-    let k277 = -(k10 * k70) + k58 * k27;
-    let k278 = -(k74 * k10) + k34 * k58;
-    let k279 = k42 * k58 - k10 * k80;
-    let k280 = k58 * k24 - k68 * k10;
-    let k281 = -(k84 * k10) + k58 * k49;
-    let k282 = -(k60 * k10) + k58 * k12;
-    let k283 = k58 * k40 - k78 * k10;
-    let k284 = -(k10 * k86) + k58 * k51;
-    let k285 = k46 * k58 - k82 * k10;
-    let k286 = k60 * k24 - k68 * k12;
-    let k287 = -(k66 * k12) + k60 * k22;
-    let k288 = -(k62 * k12) + k15 * k60;
-    let k289 = k60 * k27 - k12 * k70;
-    let k290 = -(k76 * k12) + k36 * k60;
-    let k291 = k60 * k46 - k82 * k12;
-    let k292 = -(k72 * k12) + k30 * k60;
-    let k293 = k60 * k34 - k74 * k12;
-    let k294 = -(k78 * k12) + k60 * k40;
-    let k295 = -(k64 * k12) + k19 * k60;
-    let k296 = k60 * k42 - k80 * k12;
-    let k297 = k60 * k49 - k84 * k12;
-    let k298 = k60 * k51 - k86 * k12;
-    let k299 = -(k68 * k15) + k62 * k24;
-    let k300 = k62 * k22 - k66 * k15;
-    let k301 = k62 * k34 - k15 * k74;
-    let k302 = -(k15 * k72) + k30 * k62;
-    let k303 = -(k15 * k64) + k19 * k62;
-    let k304 = k62 * k40 - k15 * k78;
-    let k305 = -(k15 * k70) + k62 * k27;
-    let k306 = k62 * k46 - k15 * k82;
-    let k307 = -(k15 * k80) + k62 * k42;
-    let k308 = -(k15 * k76) + k36 * k62;
-    let k309 = k62 * k49 - k15 * k84;
-    let k310 = k62 * k51 - k15 * k86;
-    let k311 = k64 * k22 - k66 * k19;
-    let k312 = k36 * k64 - k19 * k76;
-    let k313 = -(k19 * k70) + k64 * k27;
-    let k314 = -(k68 * k19) + k64 * k24;
-    let k315 = -(k19 * k74) + k64 * k34;
-    let k316 = k30 * k64 - k19 * k72;
-    let k317 = -(k19 * k78) + k64 * k40;
-    let k318 = k64 * k42 - k19 * k80;
-    let k319 = -(k19 * k86) + k64 * k51;
-    let k320 = -(k19 * k82) + k64 * k46;
-    let k321 = k64 * k49 - k19 * k84;
-    let k322 = -(k78 * k22) + k66 * k40;
-    let k323 = -(k76 * k22) + k66 * k36;
-    let k324 = -(k74 * k22) + k66 * k34;
-    let k325 = -(k72 * k22) + k66 * k30;
-    let k326 = -(k68 * k22) + k66 * k24;
-    let k327 = k66 * k46 - k82 * k22;
-    let k328 = k66 * k42 - k80 * k22;
-    let k329 = k66 * k27 - k22 * k70;
-    let k330 = -(k84 * k22) + k66 * k49;
-    let k331 = k66 * k51 - k86 * k22;
-    let k332 = -(k82 * k24) + k68 * k46;
-    let k333 = k68 * k34 - k74 * k24;
-    let k334 = -(k24 * k72) + k68 * k30;
-    let k335 = -(k24 * k80) + k68 * k42;
-    let k336 = -(k24 * k70) + k68 * k27;
-    let k337 = -(k76 * k24) + k68 * k36;
-    let k338 = k68 * k40 - k78 * k24;
-    let k339 = k68 * k49 - k84 * k24;
-    let k340 = -(k24 * k86) + k68 * k51;
-    let k341 = -(k74 * k27) + k34 * k70;
-    let k342 = k46 * k70 - k82 * k27;
-    let k343 = -(k27 * k72) + k30 * k70;
-    let k344 = -(k76 * k27) + k36 * k70;
-    let k345 = k40 * k70 - k78 * k27;
-    let k346 = -(k84 * k27) + k49 * k70;
-    let k347 = -(k27 * k80) + k42 * k70;
-    let k348 = k51 * k70 - k27 * k86;
-    let k349 = k72 * k40 - k30 * k78;
-    let k350 = k42 * k72 - k30 * k80;
-    let k351 = k34 * k72 - k30 * k74;
-    let k352 = k49 * k72 - k30 * k84;
-    let k353 = k36 * k72 - k30 * k76;
-    let k354 = -(k30 * k86) + k51 * k72;
-    let k355 = -(k30 * k82) + k46 * k72;
-    let k356 = -(k84 * k34) + k74 * k49;
-    let k357 = -(k76 * k34) + k36 * k74;
-    let k358 = k74 * k42 - k34 * k80;
-    let k359 = k74 * k40 - k34 * k78;
-    let k360 = k74 * k46 - k82 * k34;
-    let k361 = -(k34 * k86) + k74 * k51;
-    let k362 = k76 * k40 - k36 * k78;
-    let k363 = k76 * k46 - k36 * k82;
-    let k364 = k76 * k42 - k36 * k80;
-    let k365 = -(k36 * k84) + k76 * k49;
-    let k366 = k76 * k51 - k36 * k86;
-    let k367 = -(k82 * k40) + k46 * k78;
-    let k368 = -(k80 * k40) + k42 * k78;
-    let k369 = k78 * k49 - k84 * k40;
-    let k370 = -(k86 * k40) + k78 * k51;
-    let k371 = -(k82 * k42) + k46 * k80;
-    let k372 = k49 * k80 - k84 * k42;
-    let k373 = -(k42 * k86) + k51 * k80;
-    let k374 = -(k84 * k46) + k82 * k49;
-    let k375 = k82 * k51 - k46 * k86;
-    let k376 = k84 * k51 - k49 * k86;
+    let k19 = -(l5 * k16 * k18);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k23 = -(l6 * k20 * k22);
+    let k24 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let (k25, k26) = ::libm::sincos(q7);
+    let k27 = -(l7 * k24 * k25);
+    let k28 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let (k32, k33) = ::libm::sincos(q9);
+    let k34 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k35 = -(l9 * k32 * k34);
+    let (k36, k37) = ::libm::sincos(q10);
+    let k38 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k39 = -(l10 * k36 * k38);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let k43 = -(l11 * k40 * k42);
+    let k44 = m12 + m13 + m14 + m15 + m16 + m17 + m18;
+    let (k45, k46) = ::libm::sincos(q12);
+    let k47 = -(l12 * k44 * k45);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14 + m15 + m16 + m17 + m18;
+    let k51 = -(l13 * k48 * k50);
+    let k52 = m14 + m15 + m16 + m17 + m18;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let (k56, k57) = ::libm::sincos(q15);
+    let k58 = m15 + m16 + m17 + m18;
+    let k59 = -(l15 * k56 * k58);
+    let k60 = m16 + m17 + m18;
+    let (k61, k62) = ::libm::sincos(q16);
+    let k63 = -(l16 * k60 * k61);
+    let k64 = m17 + m18;
+    let (k65, k66) = ::libm::sincos(q17);
+    let k67 = -(l17 * k64 * k65);
+    let (k68, k69) = ::libm::sincos(q18);
+    let k70 = -(m18 * l18 * k68);
+    let k71 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
+    let k72 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k73 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k74 = l1 * l5 * k18 * (k17 * k2 + k1 * k16);
+    let k75 = l1 * l6 * k22 * (k20 * k1 + k21 * k2);
+    let k76 = l1 * l7 * (k25 * k1 + k26 * k2) * k24;
+    let k77 = l1 * l8 * (k1 * k29 + k30 * k2) * k28;
+    let k78 = l1 * l9 * (k1 * k32 + k33 * k2) * k34;
+    let k79 = l1 * l10 * (k2 * k37 + k36 * k1) * k38;
+    let k80 = l1 * l11 * (k40 * k1 + k41 * k2) * k42;
+    let k81 = l1 * l12 * k44 * (k46 * k2 + k45 * k1);
+    let k82 = l1 * l13 * k50 * (k49 * k2 + k48 * k1);
+    let k83 = l1 * l14 * k52 * (k54 * k2 + k1 * k53);
+    let k84 = l1 * l15 * (k56 * k1 + k57 * k2) * k58;
+    let k85 = l1 * l16 * k60 * (k61 * k1 + k62 * k2);
+    let k86 = l1 * l17 * (k1 * k65 + k66 * k2) * k64;
+    let k87 = m18 * l1 * l18 * (k1 * k68 + k69 * k2);
+    let k88 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k89 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k90 = l2 * l5 * (k5 * k17 + k4 * k16) * k18;
+    let k91 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k92 = l2 * l7 * (k5 * k26 + k25 * k4) * k24;
+    let k93 = l2 * l8 * (k4 * k29 + k5 * k30) * k28;
+    let k94 = l2 * l9 * (k33 * k5 + k4 * k32) * k34;
+    let k95 = l2 * l10 * (k5 * k37 + k4 * k36) * k38;
+    let k96 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k97 = l2 * l12 * k44 * (k4 * k45 + k5 * k46);
+    let k98 = l2 * l13 * (k48 * k4 + k5 * k49) * k50;
+    let k99 = l2 * l14 * k52 * (k4 * k53 + k5 * k54);
+    let k100 = l2 * l15 * (k5 * k57 + k4 * k56) * k58;
+    let k101 = l2 * l16 * (k5 * k62 + k4 * k61) * k60;
+    let k102 = l2 * l17 * k64 * (k4 * k65 + k5 * k66);
+    let k103 = m18 * l2 * l18 * (k5 * k69 + k4 * k68);
+    let k104 = l3 * l4 * (k9 * k14 + k8 * k13) * k12;
+    let k105 = l3 * l5 * (k8 * k16 + k9 * k17) * k18;
+    let k106 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k107 = l3 * l7 * k24 * (k25 * k8 + k9 * k26);
+    let k108 = l3 * l8 * k28 * (k8 * k29 + k9 * k30);
+    let k109 = l3 * l9 * k34 * (k8 * k32 + k33 * k9);
+    let k110 = l3 * l10 * (k8 * k36 + k9 * k37) * k38;
+    let k111 = l3 * l11 * (k40 * k8 + k9 * k41) * k42;
+    let k112 = l3 * l12 * k44 * (k8 * k45 + k9 * k46);
+    let k113 = l3 * l13 * k50 * (k48 * k8 + k9 * k49);
+    let k114 = l3 * l14 * k52 * (k8 * k53 + k9 * k54);
+    let k115 = l3 * l15 * (k9 * k57 + k8 * k56) * k58;
+    let k116 = l3 * l16 * k60 * (k9 * k62 + k8 * k61);
+    let k117 = l3 * l17 * k64 * (k8 * k65 + k9 * k66);
+    let k118 = m18 * l3 * l18 * (k8 * k68 + k9 * k69);
+    let k119 = l4 * l5 * (k17 * k14 + k13 * k16) * k18;
+    let k120 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k121 = l4 * l7 * k24 * (k26 * k14 + k25 * k13);
+    let k122 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
+    let k123 = l4 * l9 * (k32 * k13 + k33 * k14) * k34;
+    let k124 = l4 * l10 * k38 * (k36 * k13 + k14 * k37);
+    let k125 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k126 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
+    let k127 = l4 * l13 * (k48 * k13 + k49 * k14) * k50;
+    let k128 = l4 * l14 * k52 * (k14 * k54 + k13 * k53);
+    let k129 = l4 * l15 * (k56 * k13 + k14 * k57) * k58;
+    let k130 = l4 * l16 * k60 * (k62 * k14 + k61 * k13);
+    let k131 = l4 * l17 * (k65 * k13 + k66 * k14) * k64;
+    let k132 = m18 * l4 * l18 * (k68 * k13 + k14 * k69);
+    let k133 = l5 * l6 * k22 * (k20 * k16 + k17 * k21);
+    let k134 = l5 * l7 * k24 * (k26 * k17 + k25 * k16);
+    let k135 = l5 * l8 * (k30 * k17 + k16 * k29) * k28;
+    let k136 = l5 * l9 * (k32 * k16 + k33 * k17) * k34;
+    let k137 = l5 * l10 * (k17 * k37 + k36 * k16) * k38;
+    let k138 = l5 * l11 * (k40 * k16 + k17 * k41) * k42;
+    let k139 = l5 * l12 * k44 * (k45 * k16 + k17 * k46);
+    let k140 = l5 * l13 * (k17 * k49 + k48 * k16) * k50;
+    let k141 = l5 * l14 * k52 * (k16 * k53 + k17 * k54);
+    let k142 = l5 * l15 * k58 * (k56 * k16 + k17 * k57);
+    let k143 = l5 * l16 * (k61 * k16 + k17 * k62) * k60;
+    let k144 = l5 * l17 * (k66 * k17 + k65 * k16) * k64;
+    let k145 = m18 * l5 * l18 * (k68 * k16 + k17 * k69);
+    let k146 = l6 * l7 * k24 * (k20 * k25 + k26 * k21);
+    let k147 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k148 = l6 * l9 * k34 * (k33 * k21 + k20 * k32);
+    let k149 = l6 * l10 * k38 * (k21 * k37 + k20 * k36);
+    let k150 = l6 * l11 * (k21 * k41 + k20 * k40) * k42;
+    let k151 = l6 * l12 * k44 * (k46 * k21 + k20 * k45);
+    let k152 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k153 = l6 * l14 * k52 * (k21 * k54 + k20 * k53);
+    let k154 = l6 * l15 * (k20 * k56 + k21 * k57) * k58;
+    let k155 = l6 * l16 * (k20 * k61 + k62 * k21) * k60;
+    let k156 = l6 * l17 * (k66 * k21 + k20 * k65) * k64;
+    let k157 = m18 * l6 * l18 * (k20 * k68 + k21 * k69);
+    let k158 = l7 * l8 * (k30 * k26 + k25 * k29) * k28;
+    let k159 = l7 * l9 * (k25 * k32 + k33 * k26) * k34;
+    let k160 = l7 * l10 * (k25 * k36 + k26 * k37) * k38;
+    let k161 = l7 * l11 * (k40 * k25 + k26 * k41) * k42;
+    let k162 = l7 * l12 * k44 * (k25 * k45 + k26 * k46);
+    let k163 = l7 * l13 * (k25 * k48 + k26 * k49) * k50;
+    let k164 = l7 * l14 * k52 * (k26 * k54 + k25 * k53);
+    let k165 = l7 * l15 * (k26 * k57 + k25 * k56) * k58;
+    let k166 = l7 * l16 * k60 * (k26 * k62 + k25 * k61);
+    let k167 = l7 * l17 * (k66 * k26 + k25 * k65) * k64;
+    let k168 = m18 * l7 * l18 * (k25 * k68 + k26 * k69);
+    let k169 = l8 * l9 * (k33 * k30 + k32 * k29) * k34;
+    let k170 = l8 * l10 * k38 * (k30 * k37 + k36 * k29);
+    let k171 = l8 * l11 * k42 * (k40 * k29 + k30 * k41);
+    let k172 = l8 * l12 * k44 * (k45 * k29 + k30 * k46);
+    let k173 = l8 * l13 * k50 * (k48 * k29 + k30 * k49);
+    let k174 = l8 * l14 * k52 * (k30 * k54 + k29 * k53);
+    let k175 = l8 * l15 * (k30 * k57 + k56 * k29) * k58;
+    let k176 = l8 * l16 * (k30 * k62 + k61 * k29) * k60;
+    let k177 = l8 * l17 * (k30 * k66 + k65 * k29) * k64;
+    let k178 = m18 * l8 * l18 * (k68 * k29 + k30 * k69);
+    let k179 = l9 * l10 * (k36 * k32 + k33 * k37) * k38;
+    let k180 = l9 * l11 * (k33 * k41 + k40 * k32) * k42;
+    let k181 = l9 * l12 * k44 * (k45 * k32 + k33 * k46);
+    let k182 = l9 * l13 * (k33 * k49 + k48 * k32) * k50;
+    let k183 = l9 * l14 * k52 * (k33 * k54 + k32 * k53);
+    let k184 = l9 * l15 * (k33 * k57 + k56 * k32) * k58;
+    let k185 = l9 * l16 * k60 * (k33 * k62 + k61 * k32);
+    let k186 = l9 * l17 * k64 * (k33 * k66 + k65 * k32);
+    let k187 = m18 * l9 * l18 * (k33 * k69 + k68 * k32);
+    let k188 = l10 * l11 * (k40 * k36 + k41 * k37) * k42;
+    let k189 = l10 * l12 * k44 * (k45 * k36 + k46 * k37);
+    let k190 = l10 * l13 * k50 * (k49 * k37 + k48 * k36);
+    let k191 = l10 * l14 * k52 * (k36 * k53 + k54 * k37);
+    let k192 = l10 * l15 * (k57 * k37 + k56 * k36) * k58;
+    let k193 = l10 * l16 * k60 * (k61 * k36 + k62 * k37);
+    let k194 = l10 * l17 * k64 * (k36 * k65 + k66 * k37);
+    let k195 = m18 * l10 * l18 * (k69 * k37 + k36 * k68);
+    let k196 = l11 * l12 * k44 * (k46 * k41 + k40 * k45);
+    let k197 = l11 * l13 * k50 * (k40 * k48 + k49 * k41);
+    let k198 = l11 * l14 * k52 * (k54 * k41 + k40 * k53);
+    let k199 = l11 * l15 * (k41 * k57 + k40 * k56) * k58;
+    let k200 = l11 * l16 * k60 * (k40 * k61 + k62 * k41);
+    let k201 = l11 * l17 * k64 * (k66 * k41 + k40 * k65);
+    let k202 = m18 * l11 * l18 * (k40 * k68 + k41 * k69);
+    let k203 = l12 * l13 * k50 * (k48 * k45 + k49 * k46);
+    let k204 = l12 * l14 * k52 * (k45 * k53 + k46 * k54);
+    let k205 = l12 * l15 * (k46 * k57 + k45 * k56) * k58;
+    let k206 = l12 * l16 * k60 * (k62 * k46 + k45 * k61);
+    let k207 = l12 * l17 * k64 * (k45 * k65 + k66 * k46);
+    let k208 = m18 * l12 * l18 * (k46 * k69 + k45 * k68);
+    let k209 = l13 * l14 * k52 * (k48 * k53 + k49 * k54);
+    let k210 = l13 * l15 * (k48 * k56 + k49 * k57) * k58;
+    let k211 = l13 * l16 * k60 * (k49 * k62 + k48 * k61);
+    let k212 = l13 * l17 * k64 * (k48 * k65 + k66 * k49);
+    let k213 = m18 * l13 * l18 * (k49 * k69 + k48 * k68);
+    let k214 = l14 * l15 * (k56 * k53 + k54 * k57) * k58;
+    let k215 = l14 * l16 * k60 * (k61 * k53 + k62 * k54);
+    let k216 = l14 * l17 * k64 * (k66 * k54 + k65 * k53);
+    let k217 = m18 * l14 * l18 * (k54 * k69 + k68 * k53);
+    let k218 = l15 * l16 * (k62 * k57 + k56 * k61) * k60;
+    let k219 = l15 * l17 * (k66 * k57 + k56 * k65) * k64;
+    let k220 = m18 * l15 * l18 * (k69 * k57 + k56 * k68);
+    let k221 = l16 * l17 * k64 * (k66 * k62 + k61 * k65);
+    let k222 = m18 * l16 * l18 * (k62 * k69 + k61 * k68);
+    let k223 = m18 * l17 * l18 * (k66 * k69 + k68 * k65);
+    let k224 = -(k1 * k41) + k40 * k2;
+    let k225 = k4 * k2 - k5 * k1;
+    let k226 = -(k30 * k1) + k29 * k2;
+    let k227 = -(k17 * k1) + k16 * k2;
+    let k228 = -(k1 * k57) + k56 * k2;
+    let k229 = -(k9 * k1) + k8 * k2;
+    let k230 = k2 * k53 - k54 * k1;
+    let k231 = k36 * k2 - k1 * k37;
+    let k232 = k13 * k2 - k14 * k1;
+    let k233 = -(k26 * k1) + k25 * k2;
+    let k234 = -(k21 * k1) + k20 * k2;
+    let k235 = k32 * k2 - k33 * k1;
+    let k236 = -(k62 * k1) + k61 * k2;
+    let k237 = k45 * k2 - k46 * k1;
+    let k238 = k65 * k2 - k66 * k1;
+    let k239 = k48 * k2 - k49 * k1;
+    let k240 = -(k1 * k69) + k68 * k2;
+    let k241 = k5 * k61 - k4 * k62;
+    let k242 = k5 * k13 - k4 * k14;
+    let k243 = -(k4 * k37) + k5 * k36;
+    let k244 = -(k4 * k17) + k5 * k16;
+    let k245 = -(k66 * k4) + k5 * k65;
+    let k246 = -(k4 * k49) + k5 * k48;
+    let k247 = -(k4 * k21) + k5 * k20;
+    let k248 = k5 * k25 - k26 * k4;
+    let k249 = k5 * k32 - k33 * k4;
+    let k250 = -(k9 * k4) + k5 * k8;
+    let k251 = k5 * k53 - k4 * k54;
+    let k252 = -(k4 * k41) + k5 * k40;
+    let k253 = -(k30 * k4) + k5 * k29;
+    let k254 = k5 * k56 - k4 * k57;
+    let k255 = -(k4 * k46) + k5 * k45;
+    let k256 = k5 * k68 - k4 * k69;
+    let k257 = -(k8 * k57) + k9 * k56;
+    let k258 = k9 * k40 - k8 * k41;
+    let k259 = -(k49 * k8) + k9 * k48;
+    let k260 = k9 * k13 - k8 * k14;
+    let k261 = k9 * k29 - k30 * k8;
+    let k262 = k9 * k16 - k17 * k8;
+    let k263 = k9 * k25 - k26 * k8;
+    let k264 = -(k8 * k46) + k9 * k45;
+    let k265 = -(k8 * k37) + k9 * k36;
+    let k266 = k9 * k20 - k8 * k21;
+    let k267 = k9 * k32 - k33 * k8;
+    let k268 = k9 * k53 - k8 * k54;
+    let k269 = k9 * k68 - k8 * k69;
+    let k270 = k9 * k65 - k66 * k8;
+    let k271 = -(k62 * k8) + k9 * k61;
+    let k272 = k14 * k29 - k30 * k13;
+    let k273 = -(k13 * k41) + k40 * k14;
+    let k274 = k48 * k14 - k49 * k13;
+    let k275 = k20 * k14 - k21 * k13;
+    let k276 = -(k26 * k13) + k25 * k14;
+    let k277 = -(k13 * k37) + k14 * k36;
+    let k278 = -(k46 * k13) + k45 * k14;
+    let k279 = k56 * k14 - k13 * k57;
+    let k280 = k14 * k32 - k33 * k13;
+    let k281 = -(k66 * k13) + k14 * k65;
+    let k282 = -(k17 * k13) + k14 * k16;
+    let k283 = k14 * k53 - k54 * k13;
+    let k284 = -(k13 * k69) + k14 * k68;
+    let k285 = k61 * k14 - k62 * k13;
+    let k286 = k17 * k32 - k33 * k16;
+    let k287 = -(k30 * k16) + k17 * k29;
+    let k288 = -(k21 * k16) + k20 * k17;
+    let k289 = k17 * k36 - k16 * k37;
+    let k290 = -(k49 * k16) + k48 * k17;
+    let k291 = k17 * k61 - k62 * k16;
+    let k292 = -(k41 * k16) + k40 * k17;
+    let k293 = k17 * k45 - k46 * k16;
+    let k294 = -(k54 * k16) + k17 * k53;
+    let k295 = -(k26 * k16) + k25 * k17;
+    let k296 = k17 * k56 - k57 * k16;
+    let k297 = k17 * k65 - k66 * k16;
+    let k298 = k17 * k68 - k69 * k16;
+    let k299 = -(k33 * k20) + k21 * k32;
+    let k300 = k21 * k29 - k30 * k20;
+    let k301 = k21 * k45 - k20 * k46;
+    let k302 = -(k20 * k41) + k40 * k21;
+    let k303 = -(k20 * k26) + k25 * k21;
+    let k304 = k21 * k53 - k20 * k54;
+    let k305 = -(k20 * k37) + k21 * k36;
+    let k306 = k21 * k61 - k20 * k62;
+    let k307 = -(k20 * k57) + k21 * k56;
+    let k308 = -(k20 * k49) + k48 * k21;
+    let k309 = k21 * k65 - k20 * k66;
+    let k310 = k21 * k68 - k20 * k69;
+    let k311 = k26 * k29 - k30 * k25;
+    let k312 = k48 * k26 - k25 * k49;
+    let k313 = -(k25 * k37) + k26 * k36;
+    let k314 = -(k33 * k25) + k26 * k32;
+    let k315 = -(k25 * k46) + k26 * k45;
+    let k316 = k40 * k26 - k25 * k41;
+    let k317 = -(k25 * k54) + k26 * k53;
+    let k318 = k26 * k56 - k25 * k57;
+    let k319 = -(k25 * k69) + k26 * k68;
+    let k320 = -(k25 * k62) + k26 * k61;
+    let k321 = k26 * k65 - k25 * k66;
+    let k322 = -(k54 * k29) + k30 * k53;
+    let k323 = -(k49 * k29) + k30 * k48;
+    let k324 = -(k46 * k29) + k30 * k45;
+    let k325 = -(k41 * k29) + k30 * k40;
+    let k326 = -(k33 * k29) + k30 * k32;
+    let k327 = k30 * k61 - k62 * k29;
+    let k328 = k30 * k56 - k57 * k29;
+    let k329 = k30 * k36 - k29 * k37;
+    let k330 = -(k66 * k29) + k30 * k65;
+    let k331 = k30 * k68 - k69 * k29;
+    let k332 = -(k62 * k32) + k33 * k61;
+    let k333 = k33 * k45 - k46 * k32;
+    let k334 = -(k32 * k41) + k33 * k40;
+    let k335 = -(k32 * k57) + k33 * k56;
+    let k336 = -(k32 * k37) + k33 * k36;
+    let k337 = -(k49 * k32) + k33 * k48;
+    let k338 = k33 * k53 - k54 * k32;
+    let k339 = k33 * k65 - k66 * k32;
+    let k340 = -(k32 * k69) + k33 * k68;
+    let k341 = -(k46 * k36) + k45 * k37;
+    let k342 = k61 * k37 - k62 * k36;
+    let k343 = -(k36 * k41) + k40 * k37;
+    let k344 = -(k49 * k36) + k48 * k37;
+    let k345 = k53 * k37 - k54 * k36;
+    let k346 = -(k66 * k36) + k65 * k37;
+    let k347 = -(k36 * k57) + k56 * k37;
+    let k348 = k68 * k37 - k36 * k69;
+    let k349 = k41 * k53 - k40 * k54;
+    let k350 = k56 * k41 - k40 * k57;
+    let k351 = k45 * k41 - k40 * k46;
+    let k352 = k65 * k41 - k40 * k66;
+    let k353 = k48 * k41 - k40 * k49;
+    let k354 = -(k40 * k69) + k68 * k41;
+    let k355 = -(k40 * k62) + k61 * k41;
+    let k356 = -(k66 * k45) + k46 * k65;
+    let k357 = -(k49 * k45) + k48 * k46;
+    let k358 = k46 * k56 - k45 * k57;
+    let k359 = k46 * k53 - k45 * k54;
+    let k360 = k46 * k61 - k62 * k45;
+    let k361 = -(k45 * k69) + k46 * k68;
+    let k362 = k49 * k53 - k48 * k54;
+    let k363 = k49 * k61 - k48 * k62;
+    let k364 = k49 * k56 - k48 * k57;
+    let k365 = -(k48 * k66) + k49 * k65;
+    let k366 = k49 * k68 - k48 * k69;
+    let k367 = -(k62 * k53) + k61 * k54;
+    let k368 = -(k57 * k53) + k56 * k54;
+    let k369 = k54 * k65 - k66 * k53;
+    let k370 = -(k69 * k53) + k54 * k68;
+    let k371 = -(k62 * k56) + k61 * k57;
+    let k372 = k65 * k57 - k66 * k56;
+    let k373 = -(k56 * k69) + k68 * k57;
+    let k374 = -(k66 * k61) + k62 * k65;
+    let k375 = k62 * k68 - k61 * k69;
+    let k376 = k66 * k68 - k65 * k69;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18);
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k44;
-    t_matrix[0][16] = k47;
-    t_matrix[0][17] = k50;
-    t_matrix[0][18] = k52;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k59;
+    t_matrix[0][16] = k63;
+    t_matrix[0][17] = k67;
+    t_matrix[0][18] = k70;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k55;
-    t_matrix[1][3] = k57;
-    t_matrix[1][4] = k59;
-    t_matrix[1][5] = k61;
-    t_matrix[1][6] = k63;
-    t_matrix[1][7] = k65;
-    t_matrix[1][8] = k67;
-    t_matrix[1][9] = k69;
-    t_matrix[1][10] = k71;
-    t_matrix[1][11] = k73;
-    t_matrix[1][12] = k75;
-    t_matrix[1][13] = k77;
-    t_matrix[1][14] = k79;
-    t_matrix[1][15] = k81;
-    t_matrix[1][16] = k83;
-    t_matrix[1][17] = k85;
+    t_matrix[1][2] = k71;
+    t_matrix[1][3] = k72;
+    t_matrix[1][4] = k73;
+    t_matrix[1][5] = k74;
+    t_matrix[1][6] = k75;
+    t_matrix[1][7] = k76;
+    t_matrix[1][8] = k77;
+    t_matrix[1][9] = k78;
+    t_matrix[1][10] = k79;
+    t_matrix[1][11] = k80;
+    t_matrix[1][12] = k81;
+    t_matrix[1][13] = k82;
+    t_matrix[1][14] = k83;
+    t_matrix[1][15] = k84;
+    t_matrix[1][16] = k85;
+    t_matrix[1][17] = k86;
     t_matrix[1][18] = k87;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k55;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k71;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k88;
     t_matrix[2][4] = k89;
     t_matrix[2][5] = k90;
@@ -743,10 +725,10 @@ pub fn linear_system(
     t_matrix[2][16] = k101;
     t_matrix[2][17] = k102;
     t_matrix[2][18] = k103;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k57;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k72;
     t_matrix[3][2] = k88;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k104;
     t_matrix[3][5] = k105;
     t_matrix[3][6] = k106;
@@ -762,11 +744,11 @@ pub fn linear_system(
     t_matrix[3][16] = k116;
     t_matrix[3][17] = k117;
     t_matrix[3][18] = k118;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k59;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k73;
     t_matrix[4][2] = k89;
     t_matrix[4][3] = k104;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k119;
     t_matrix[4][6] = k120;
     t_matrix[4][7] = k121;
@@ -781,12 +763,12 @@ pub fn linear_system(
     t_matrix[4][16] = k130;
     t_matrix[4][17] = k131;
     t_matrix[4][18] = k132;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k61;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k74;
     t_matrix[5][2] = k90;
     t_matrix[5][3] = k105;
     t_matrix[5][4] = k119;
-    t_matrix[5][5] = l5 * l5 * k13;
+    t_matrix[5][5] = l5 * l5 * k18;
     t_matrix[5][6] = k133;
     t_matrix[5][7] = k134;
     t_matrix[5][8] = k135;
@@ -800,13 +782,13 @@ pub fn linear_system(
     t_matrix[5][16] = k143;
     t_matrix[5][17] = k144;
     t_matrix[5][18] = k145;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k63;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k75;
     t_matrix[6][2] = k91;
     t_matrix[6][3] = k106;
     t_matrix[6][4] = k120;
     t_matrix[6][5] = k133;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k146;
     t_matrix[6][8] = k147;
     t_matrix[6][9] = k148;
@@ -819,14 +801,14 @@ pub fn linear_system(
     t_matrix[6][16] = k155;
     t_matrix[6][17] = k156;
     t_matrix[6][18] = k157;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k65;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k76;
     t_matrix[7][2] = k92;
     t_matrix[7][3] = k107;
     t_matrix[7][4] = k121;
     t_matrix[7][5] = k134;
     t_matrix[7][6] = k146;
-    t_matrix[7][7] = l7 * l7 * k18;
+    t_matrix[7][7] = l7 * l7 * k24;
     t_matrix[7][8] = k158;
     t_matrix[7][9] = k159;
     t_matrix[7][10] = k160;
@@ -838,15 +820,15 @@ pub fn linear_system(
     t_matrix[7][16] = k166;
     t_matrix[7][17] = k167;
     t_matrix[7][18] = k168;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k67;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k77;
     t_matrix[8][2] = k93;
     t_matrix[8][3] = k108;
     t_matrix[8][4] = k122;
     t_matrix[8][5] = k135;
     t_matrix[8][6] = k147;
     t_matrix[8][7] = k158;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k169;
     t_matrix[8][10] = k170;
     t_matrix[8][11] = k171;
@@ -857,8 +839,8 @@ pub fn linear_system(
     t_matrix[8][16] = k176;
     t_matrix[8][17] = k177;
     t_matrix[8][18] = k178;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k69;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k78;
     t_matrix[9][2] = k94;
     t_matrix[9][3] = k109;
     t_matrix[9][4] = k123;
@@ -866,7 +848,7 @@ pub fn linear_system(
     t_matrix[9][6] = k148;
     t_matrix[9][7] = k159;
     t_matrix[9][8] = k169;
-    t_matrix[9][9] = l9 * l9 * k25;
+    t_matrix[9][9] = l9 * l9 * k34;
     t_matrix[9][10] = k179;
     t_matrix[9][11] = k180;
     t_matrix[9][12] = k181;
@@ -876,8 +858,8 @@ pub fn linear_system(
     t_matrix[9][16] = k185;
     t_matrix[9][17] = k186;
     t_matrix[9][18] = k187;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k71;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k79;
     t_matrix[10][2] = k95;
     t_matrix[10][3] = k110;
     t_matrix[10][4] = k124;
@@ -886,7 +868,7 @@ pub fn linear_system(
     t_matrix[10][7] = k160;
     t_matrix[10][8] = k170;
     t_matrix[10][9] = k179;
-    t_matrix[10][10] = l10 * l10 * k28;
+    t_matrix[10][10] = l10 * l10 * k38;
     t_matrix[10][11] = k188;
     t_matrix[10][12] = k189;
     t_matrix[10][13] = k190;
@@ -895,8 +877,8 @@ pub fn linear_system(
     t_matrix[10][16] = k193;
     t_matrix[10][17] = k194;
     t_matrix[10][18] = k195;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k73;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k80;
     t_matrix[11][2] = k96;
     t_matrix[11][3] = k111;
     t_matrix[11][4] = k125;
@@ -906,7 +888,7 @@ pub fn linear_system(
     t_matrix[11][8] = k171;
     t_matrix[11][9] = k180;
     t_matrix[11][10] = k188;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k196;
     t_matrix[11][13] = k197;
     t_matrix[11][14] = k198;
@@ -914,8 +896,8 @@ pub fn linear_system(
     t_matrix[11][16] = k200;
     t_matrix[11][17] = k201;
     t_matrix[11][18] = k202;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k75;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k81;
     t_matrix[12][2] = k97;
     t_matrix[12][3] = k112;
     t_matrix[12][4] = k126;
@@ -926,15 +908,15 @@ pub fn linear_system(
     t_matrix[12][9] = k181;
     t_matrix[12][10] = k189;
     t_matrix[12][11] = k196;
-    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][12] = l12 * l12 * k44;
     t_matrix[12][13] = k203;
     t_matrix[12][14] = k204;
     t_matrix[12][15] = k205;
     t_matrix[12][16] = k206;
     t_matrix[12][17] = k207;
     t_matrix[12][18] = k208;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k77;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k82;
     t_matrix[13][2] = k98;
     t_matrix[13][3] = k113;
     t_matrix[13][4] = k127;
@@ -946,14 +928,14 @@ pub fn linear_system(
     t_matrix[13][10] = k190;
     t_matrix[13][11] = k197;
     t_matrix[13][12] = k203;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k209;
     t_matrix[13][15] = k210;
     t_matrix[13][16] = k211;
     t_matrix[13][17] = k212;
     t_matrix[13][18] = k213;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k79;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k83;
     t_matrix[14][2] = k99;
     t_matrix[14][3] = k114;
     t_matrix[14][4] = k128;
@@ -966,13 +948,13 @@ pub fn linear_system(
     t_matrix[14][11] = k198;
     t_matrix[14][12] = k204;
     t_matrix[14][13] = k209;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k214;
     t_matrix[14][16] = k215;
     t_matrix[14][17] = k216;
     t_matrix[14][18] = k217;
-    t_matrix[15][0] = k44;
-    t_matrix[15][1] = k81;
+    t_matrix[15][0] = k59;
+    t_matrix[15][1] = k84;
     t_matrix[15][2] = k100;
     t_matrix[15][3] = k115;
     t_matrix[15][4] = k129;
@@ -986,12 +968,12 @@ pub fn linear_system(
     t_matrix[15][12] = k205;
     t_matrix[15][13] = k210;
     t_matrix[15][14] = k214;
-    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][15] = l15 * l15 * k58;
     t_matrix[15][16] = k218;
     t_matrix[15][17] = k219;
     t_matrix[15][18] = k220;
-    t_matrix[16][0] = k47;
-    t_matrix[16][1] = k83;
+    t_matrix[16][0] = k63;
+    t_matrix[16][1] = k85;
     t_matrix[16][2] = k101;
     t_matrix[16][3] = k116;
     t_matrix[16][4] = k130;
@@ -1006,11 +988,11 @@ pub fn linear_system(
     t_matrix[16][13] = k211;
     t_matrix[16][14] = k215;
     t_matrix[16][15] = k218;
-    t_matrix[16][16] = l16 * l16 * k45;
+    t_matrix[16][16] = l16 * l16 * k60;
     t_matrix[16][17] = k221;
     t_matrix[16][18] = k222;
-    t_matrix[17][0] = k50;
-    t_matrix[17][1] = k85;
+    t_matrix[17][0] = k67;
+    t_matrix[17][1] = k86;
     t_matrix[17][2] = k102;
     t_matrix[17][3] = k117;
     t_matrix[17][4] = k131;
@@ -1026,9 +1008,9 @@ pub fn linear_system(
     t_matrix[17][14] = k216;
     t_matrix[17][15] = k219;
     t_matrix[17][16] = k221;
-    t_matrix[17][17] = l17 * l17 * k48;
+    t_matrix[17][17] = l17 * l17 * k64;
     t_matrix[17][18] = k223;
-    t_matrix[18][0] = k52;
+    t_matrix[18][0] = k70;
     t_matrix[18][1] = k87;
     t_matrix[18][2] = k103;
     t_matrix[18][3] = k118;
@@ -1047,91 +1029,87 @@ pub fn linear_system(
     t_matrix[18][16] = k222;
     t_matrix[18][17] = k223;
     t_matrix[18][18] = m18 * l18 * l18;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k64 + m17 * l10 * u10 * u10 * k70
-        + m4 * l4 * u4 * u4 * k58 + m14 * l9 * u9 * u9 * k68 + m11 * l1 * u1 * u1 * k54
-        + m17 * l8 * u8 * u8 * k66 + m11 * l3 * u3 * u3 * k56
-        + m18 * l16 * u16 * u16 * k82 + m12 * l2 * u2 * u2 * k53
-        + m3 * l3 * u3 * u3 * k56 + m2 * l1 * u1 * u1 * k54 + m6 * l3 * u3 * u3 * k56
-        + m16 * l2 * u2 * u2 * k53 + m14 * l13 * u13 * u13 * k76
-        + m1 * l1 * u1 * u1 * k54)
-        + (m5 * l1 * u1 * u1 * k54 + m12 * l8 * u8 * u8 * k66
-            + m16 * l13 * u13 * u13 * k76 + m10 * l1 * u1 * u1 * k54
-            + m12 * l11 * u11 * u11 * k72 + m13 * l6 * u6 * u6 * k62
-            + m15 * l6 * u6 * u6 * k62 + m6 * l2 * u2 * u2 * k53
-            + m5 * l4 * u4 * u4 * k58 + m16 * l7 * u7 * u7 * k64
-            + m17 * l1 * u1 * u1 * k54 + m7 * l3 * u3 * u3 * k56
-            + m16 * l4 * u4 * u4 * k58 + m10 * l6 * u6 * u6 * k62
-            + m3 * l1 * u1 * u1 * k54 + m11 * l5 * u5 * u5 * k60)
-        + (m15 * l5 * u5 * u5 * k60 + m10 * l9 * u9 * u9 * k68
-            + m18 * l18 * u18 * u18 * k86 + m15 * l11 * u11 * u11 * k72
-            + m8 * l6 * u6 * u6 * k62 + m16 * l16 * u16 * u16 * k82
-            + m9 * l4 * u4 * u4 * k58 + m14 * l1 * u1 * u1 * k54
-            + m14 * l14 * u14 * u14 * k78 + m8 * l5 * u5 * u5 * k60
-            + m9 * l8 * u8 * u8 * k66 + m18 * l13 * u13 * u13 * k76
-            + m12 * l12 * u12 * u12 * k74 + m14 * l2 * u2 * u2 * k53
-            + m8 * l2 * u2 * u2 * k53 + m15 * l1 * u1 * u1 * k54)
-        + (m14 * l10 * u10 * u10 * k70 + m16 * l15 * u15 * u15 * k80
-            + m15 * l9 * u9 * u9 * k68 + m16 * l8 * u8 * u8 * k66
-            + m10 * l2 * u2 * u2 * k53 + m15 * l15 * u15 * u15 * k80
-            + m17 * l17 * u17 * u17 * k84 + m17 * l15 * u15 * u15 * k80
-            + m8 * l3 * u3 * u3 * k56 + m5 * l2 * u2 * u2 * k53
-            + m17 * l4 * u4 * u4 * k58 + m8 * l1 * u1 * u1 * k54
-            + m18 * l5 * u5 * u5 * k60 + m18 * l6 * u6 * u6 * k62
-            + m16 * l14 * u14 * u14 * k78 + m17 * l12 * u12 * u12 * k74)
-        + (m7 * l7 * u7 * u7 * k64 + m7 * l5 * u5 * u5 * k60 + m7 * l1 * u1 * u1 * k54
-            + m18 * l11 * u11 * u11 * k72 + m17 * l3 * u3 * u3 * k56
-            + m11 * l10 * u10 * u10 * k70 + m14 * l5 * u5 * u5 * k60
-            + m13 * l7 * u7 * u7 * k64 + m15 * l10 * u10 * u10 * k70
-            + m4 * l3 * u3 * u3 * k56 + m4 * l1 * u1 * u1 * k54
-            + m17 * l11 * u11 * u11 * k72 + m16 * l1 * u1 * u1 * k54
-            + m17 * l9 * u9 * u9 * k68 + m18 * l17 * u17 * u17 * k84
-            + m12 * l5 * u5 * u5 * k60)
-        + (m12 * l7 * u7 * u7 * k64 + m15 * l13 * u13 * u13 * k76
-            + m8 * l7 * u7 * u7 * k64 + m13 * l11 * u11 * u11 * k72
-            + m15 * l3 * u3 * u3 * k56 + m16 * l9 * u9 * u9 * k68
-            + m7 * l4 * u4 * u4 * k58 + m7 * l6 * u6 * u6 * k62
-            + m17 * l5 * u5 * u5 * k60 + m15 * l2 * u2 * u2 * k53
-            + m17 * l13 * u13 * u13 * k76 + m18 * l10 * u10 * u10 * k70
-            + m14 * l6 * u6 * u6 * k62 + m18 * l2 * u2 * u2 * k53
-            + m6 * l4 * u4 * u4 * k58 + m11 * l8 * u8 * u8 * k66)
-        + (m17 * l6 * u6 * u6 * k62 + m18 * l7 * u7 * u7 * k64 + m4 * l2 * u2 * u2 * k53
-            + m5 * l5 * u5 * u5 * k60 + m12 * l1 * u1 * u1 * k54
-            + m18 * l3 * u3 * u3 * k56 + m14 * l3 * u3 * u3 * k56
-            + m15 * l8 * u8 * u8 * k66 + m10 * l5 * u5 * u5 * k60
-            + m10 * l7 * u7 * u7 * k64 + m2 * l2 * u2 * u2 * k53
-            + m6 * l5 * u5 * u5 * k60 + m18 * l9 * u9 * u9 * k68
-            + m14 * l4 * u4 * u4 * k58 + m14 * l8 * u8 * u8 * k66
-            + m13 * l13 * u13 * u13 * k76)
-        + (m13 * l9 * u9 * u9 * k68 + m11 * l6 * u6 * u6 * k62 + m18 * l8 * u8 * u8 * k66
-            + m10 * l4 * u4 * u4 * k58 + m11 * l9 * u9 * u9 * k68
-            + m13 * l1 * u1 * u1 * k54 + m16 * l6 * u6 * u6 * k62
-            + m9 * l6 * u6 * u6 * k62 + m9 * l5 * u5 * u5 * k60
-            + m18 * l12 * u12 * u12 * k74 + m13 * l3 * u3 * u3 * k56
-            + m9 * l2 * u2 * u2 * k53 + m6 * l6 * u6 * u6 * k62
-            + m15 * l12 * u12 * u12 * k74 + m13 * l8 * u8 * u8 * k66
-            + m11 * l2 * u2 * u2 * k53)
-        + (m12 * l6 * u6 * u6 * k62 + m18 * l1 * u1 * u1 * k54 + m16 * l3 * u3 * u3 * k56
-            + m13 * l5 * u5 * u5 * k60 + m17 * l14 * u14 * u14 * k78
-            + m9 * l3 * u3 * u3 * k56 + m11 * l7 * u7 * u7 * k64
-            + m8 * l4 * u4 * u4 * k58 + m18 * l14 * u14 * u14 * k78
-            + m8 * l8 * u8 * u8 * k66 + m9 * l1 * u1 * u1 * k54
-            + m16 * l11 * u11 * u11 * k72 + m11 * l4 * u4 * u4 * k58
-            + m12 * l4 * u4 * u4 * k58 + m16 * l12 * u12 * u12 * k74
-            + m12 * l10 * u10 * u10 * k70)
-        + (m14 * l12 * u12 * u12 * k74 + m6 * l1 * u1 * u1 * k54
-            + m16 * l5 * u5 * u5 * k60 + m17 * l16 * u16 * u16 * k82
-            + m14 * l7 * u7 * u7 * k64 + m3 * l2 * u2 * u2 * k53
-            + m9 * l9 * u9 * u9 * k68 + m13 * l10 * u10 * u10 * k70
-            + m10 * l8 * u8 * u8 * k66 + m10 * l3 * u3 * u3 * k56
-            + m18 * l15 * u15 * u15 * k80 + m13 * l12 * u12 * u12 * k74
-            + m12 * l9 * u9 * u9 * k68 + m11 * l11 * u11 * u11 * k72
-            + m16 * l10 * u10 * u10 * k70 + m9 * l7 * u7 * u7 * k64)
-        + (m13 * l4 * u4 * u4 * k58 + m13 * l2 * u2 * u2 * k53 + m5 * l3 * u3 * u3 * k56
-            + m18 * l4 * u4 * u4 * k58 + m15 * l14 * u14 * u14 * k78
-            + m15 * l7 * u7 * u7 * k64 + m10 * l10 * u10 * u10 * k70
-            + m14 * l11 * u11 * u11 * k72 + m7 * l2 * u2 * u2 * k53
-            + m17 * l2 * u2 * u2 * k53 + m15 * l4 * u4 * u4 * k58
-            + m12 * l3 * u3 * u3 * k56);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k26 + m17 * l10 * u10 * u10 * k37
+        + m4 * l4 * u4 * u4 * k14 + m14 * l9 * u9 * u9 * k33 + m11 * l1 * u1 * u1 * k2
+        + m17 * l8 * u8 * u8 * k30 + m11 * l3 * u3 * u3 * k9
+        + m18 * l16 * u16 * u16 * k62 + m12 * l2 * u2 * u2 * k5 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k9 + m16 * l2 * u2 * u2 * k5
+        + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k2)
+        + (m5 * l1 * u1 * u1 * k2 + m12 * l8 * u8 * u8 * k30
+            + m16 * l13 * u13 * u13 * k49 + m10 * l1 * u1 * u1 * k2
+            + m12 * l11 * u11 * u11 * k41 + m13 * l6 * u6 * u6 * k21
+            + m15 * l6 * u6 * u6 * k21 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+            + m16 * l7 * u7 * u7 * k26 + m17 * l1 * u1 * u1 * k2 + m7 * l3 * u3 * u3 * k9
+            + m16 * l4 * u4 * u4 * k14 + m10 * l6 * u6 * u6 * k21
+            + m3 * l1 * u1 * u1 * k2 + m11 * l5 * u5 * u5 * k17)
+        + (m15 * l5 * u5 * u5 * k17 + m10 * l9 * u9 * u9 * k33
+            + m18 * l18 * u18 * u18 * k69 + m15 * l11 * u11 * u11 * k41
+            + m8 * l6 * u6 * u6 * k21 + m16 * l16 * u16 * u16 * k62
+            + m9 * l4 * u4 * u4 * k14 + m14 * l1 * u1 * u1 * k2
+            + m14 * l14 * u14 * u14 * k54 + m8 * l5 * u5 * u5 * k17
+            + m9 * l8 * u8 * u8 * k30 + m18 * l13 * u13 * u13 * k49
+            + m12 * l12 * u12 * u12 * k46 + m14 * l2 * u2 * u2 * k5
+            + m8 * l2 * u2 * u2 * k5 + m15 * l1 * u1 * u1 * k2)
+        + (m14 * l10 * u10 * u10 * k37 + m16 * l15 * u15 * u15 * k57
+            + m15 * l9 * u9 * u9 * k33 + m16 * l8 * u8 * u8 * k30
+            + m10 * l2 * u2 * u2 * k5 + m15 * l15 * u15 * u15 * k57
+            + m17 * l17 * u17 * u17 * k66 + m17 * l15 * u15 * u15 * k57
+            + m8 * l3 * u3 * u3 * k9 + m5 * l2 * u2 * u2 * k5 + m17 * l4 * u4 * u4 * k14
+            + m8 * l1 * u1 * u1 * k2 + m18 * l5 * u5 * u5 * k17
+            + m18 * l6 * u6 * u6 * k21 + m16 * l14 * u14 * u14 * k54
+            + m17 * l12 * u12 * u12 * k46)
+        + (m7 * l7 * u7 * u7 * k26 + m7 * l5 * u5 * u5 * k17 + m7 * l1 * u1 * u1 * k2
+            + m18 * l11 * u11 * u11 * k41 + m17 * l3 * u3 * u3 * k9
+            + m11 * l10 * u10 * u10 * k37 + m14 * l5 * u5 * u5 * k17
+            + m13 * l7 * u7 * u7 * k26 + m15 * l10 * u10 * u10 * k37
+            + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k2
+            + m17 * l11 * u11 * u11 * k41 + m16 * l1 * u1 * u1 * k2
+            + m17 * l9 * u9 * u9 * k33 + m18 * l17 * u17 * u17 * k66
+            + m12 * l5 * u5 * u5 * k17)
+        + (m12 * l7 * u7 * u7 * k26 + m15 * l13 * u13 * u13 * k49
+            + m8 * l7 * u7 * u7 * k26 + m13 * l11 * u11 * u11 * k41
+            + m15 * l3 * u3 * u3 * k9 + m16 * l9 * u9 * u9 * k33
+            + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21
+            + m17 * l5 * u5 * u5 * k17 + m15 * l2 * u2 * u2 * k5
+            + m17 * l13 * u13 * u13 * k49 + m18 * l10 * u10 * u10 * k37
+            + m14 * l6 * u6 * u6 * k21 + m18 * l2 * u2 * u2 * k5
+            + m6 * l4 * u4 * u4 * k14 + m11 * l8 * u8 * u8 * k30)
+        + (m17 * l6 * u6 * u6 * k21 + m18 * l7 * u7 * u7 * k26 + m4 * l2 * u2 * u2 * k5
+            + m5 * l5 * u5 * u5 * k17 + m12 * l1 * u1 * u1 * k2 + m18 * l3 * u3 * u3 * k9
+            + m14 * l3 * u3 * u3 * k9 + m15 * l8 * u8 * u8 * k30
+            + m10 * l5 * u5 * u5 * k17 + m10 * l7 * u7 * u7 * k26
+            + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k17 + m18 * l9 * u9 * u9 * k33
+            + m14 * l4 * u4 * u4 * k14 + m14 * l8 * u8 * u8 * k30
+            + m13 * l13 * u13 * u13 * k49)
+        + (m13 * l9 * u9 * u9 * k33 + m11 * l6 * u6 * u6 * k21 + m18 * l8 * u8 * u8 * k30
+            + m10 * l4 * u4 * u4 * k14 + m11 * l9 * u9 * u9 * k33
+            + m13 * l1 * u1 * u1 * k2 + m16 * l6 * u6 * u6 * k21
+            + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k17
+            + m18 * l12 * u12 * u12 * k46 + m13 * l3 * u3 * u3 * k9
+            + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k21
+            + m15 * l12 * u12 * u12 * k46 + m13 * l8 * u8 * u8 * k30
+            + m11 * l2 * u2 * u2 * k5)
+        + (m12 * l6 * u6 * u6 * k21 + m18 * l1 * u1 * u1 * k2 + m16 * l3 * u3 * u3 * k9
+            + m13 * l5 * u5 * u5 * k17 + m17 * l14 * u14 * u14 * k54
+            + m9 * l3 * u3 * u3 * k9 + m11 * l7 * u7 * u7 * k26 + m8 * l4 * u4 * u4 * k14
+            + m18 * l14 * u14 * u14 * k54 + m8 * l8 * u8 * u8 * k30
+            + m9 * l1 * u1 * u1 * k2 + m16 * l11 * u11 * u11 * k41
+            + m11 * l4 * u4 * u4 * k14 + m12 * l4 * u4 * u4 * k14
+            + m16 * l12 * u12 * u12 * k46 + m12 * l10 * u10 * u10 * k37)
+        + (m14 * l12 * u12 * u12 * k46 + m6 * l1 * u1 * u1 * k2
+            + m16 * l5 * u5 * u5 * k17 + m17 * l16 * u16 * u16 * k62
+            + m14 * l7 * u7 * u7 * k26 + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k33
+            + m13 * l10 * u10 * u10 * k37 + m10 * l8 * u8 * u8 * k30
+            + m10 * l3 * u3 * u3 * k9 + m18 * l15 * u15 * u15 * k57
+            + m13 * l12 * u12 * u12 * k46 + m12 * l9 * u9 * u9 * k33
+            + m11 * l11 * u11 * u11 * k41 + m16 * l10 * u10 * u10 * k37
+            + m9 * l7 * u7 * u7 * k26)
+        + (m13 * l4 * u4 * u4 * k14 + m13 * l2 * u2 * u2 * k5 + m5 * l3 * u3 * u3 * k9
+            + m18 * l4 * u4 * u4 * k14 + m15 * l14 * u14 * u14 * k54
+            + m15 * l7 * u7 * u7 * k26 + m10 * l10 * u10 * u10 * k37
+            + m14 * l11 * u11 * u11 * k41 + m7 * l2 * u2 * u2 * k5
+            + m17 * l2 * u2 * u2 * k5 + m15 * l4 * u4 * u4 * k14
+            + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k224 + m5 * l2 * u2 * u2 * k225
             + m8 * l8 * u8 * u8 * k226 + m18 * l2 * u2 * u2 * k225
@@ -1143,32 +1121,32 @@ pub fn linear_system(
             + m15 * l6 * u6 * u6 * k234 + m14 * l9 * u9 * u9 * k235)
             + (m4 * l2 * u2 * u2 * k225 + m12 * l5 * u5 * u5 * k227
                 + m14 * l2 * u2 * u2 * k225 + m16 * l2 * u2 * u2 * k225
-                + m18 * l16 * u16 * u16 * k236 - m13 * g * k54
+                + m18 * l16 * u16 * u16 * k236 - m13 * g * k2
                 + m17 * l16 * u16 * u16 * k236 + m5 * l4 * u4 * u4 * k232
-                + m8 * l6 * u6 * u6 * k234 + m10 * l10 * u10 * u10 * k231 - m12 * g * k54
+                + m8 * l6 * u6 * u6 * k234 + m10 * l10 * u10 * u10 * k231 - m12 * g * k2
                 + m17 * l14 * u14 * u14 * k230 + m11 * l11 * u11 * u11 * k224
-                + m9 * l9 * u9 * u9 * k235 - m8 * g * k54 + m11 * l7 * u7 * u7 * k233)
-            + (m17 * l7 * u7 * u7 * k233 + m15 * l10 * u10 * u10 * k231 - m11 * g * k54
+                + m9 * l9 * u9 * u9 * k235 - m8 * g * k2 + m11 * l7 * u7 * u7 * k233)
+            + (m17 * l7 * u7 * u7 * k233 + m15 * l10 * u10 * u10 * k231 - m11 * g * k2
                 + m18 * l6 * u6 * u6 * k234 + m5 * l5 * u5 * u5 * k227
-                + m12 * l2 * u2 * u2 * k225 - m2 * g * k54 + m16 * l14 * u14 * u14 * k230
+                + m12 * l2 * u2 * u2 * k225 - m2 * g * k2 + m16 * l14 * u14 * u14 * k230
                 + m14 * l12 * u12 * u12 * k237 + m15 * l11 * u11 * u11 * k224
                 + m14 * l5 * u5 * u5 * k227 + m16 * l15 * u15 * u15 * k228
-                + m6 * l6 * u6 * u6 * k234 - m4 * g * k54 + m9 * l2 * u2 * u2 * k225
+                + m6 * l6 * u6 * u6 * k234 - m4 * g * k2 + m9 * l2 * u2 * u2 * k225
                 + m17 * l4 * u4 * u4 * k232)
             + (m6 * l3 * u3 * u3 * k229 + m17 * l3 * u3 * u3 * k229
                 + m11 * l8 * u8 * u8 * k226 + m6 * l4 * u4 * u4 * k232
-                + m15 * l2 * u2 * u2 * k225 + m16 * l6 * u6 * u6 * k234 - m15 * g * k54
+                + m15 * l2 * u2 * u2 * k225 + m16 * l6 * u6 * u6 * k234 - m15 * g * k2
                 + m12 * l7 * u7 * u7 * k233 + m13 * l6 * u6 * u6 * k234
-                + m10 * l4 * u4 * u4 * k232 - m18 * g * k54 + m13 * l7 * u7 * u7 * k233
+                + m10 * l4 * u4 * u4 * k232 - m18 * g * k2 + m13 * l7 * u7 * u7 * k233
                 + m12 * l4 * u4 * u4 * k232 + m15 * l8 * u8 * u8 * k226
                 + m8 * l4 * u4 * u4 * k232 + m18 * l12 * u12 * u12 * k237)
             + (m4 * l4 * u4 * u4 * k232 + m14 * l7 * u7 * u7 * k233
                 + m7 * l3 * u3 * u3 * k229 + m13 * l4 * u4 * u4 * k232
                 + m15 * l3 * u3 * u3 * k229 + m18 * l14 * u14 * u14 * k230
                 + m18 * l11 * u11 * u11 * k224 + m9 * l3 * u3 * u3 * k229
-                + m13 * l8 * u8 * u8 * k226 - m1 * g * k54 + m13 * l12 * u12 * u12 * k237
-                - m14 * g * k54 + m11 * l5 * u5 * u5 * k227 + m7 * l5 * u5 * u5 * k227
-                + m18 * l4 * u4 * u4 * k232 - m9 * g * k54)
+                + m13 * l8 * u8 * u8 * k226 - m1 * g * k2 + m13 * l12 * u12 * u12 * k237
+                - m14 * g * k2 + m11 * l5 * u5 * u5 * k227 + m7 * l5 * u5 * u5 * k227
+                + m18 * l4 * u4 * u4 * k232 - m9 * g * k2)
             + (m15 * l7 * u7 * u7 * k233 + m18 * l7 * u7 * u7 * k233
                 + m16 * l5 * u5 * u5 * k227 + m12 * l8 * u8 * u8 * k226
                 + m17 * l17 * u17 * u17 * k238 + m9 * l8 * u8 * u8 * k226
@@ -1188,11 +1166,11 @@ pub fn linear_system(
             + (m13 * l13 * u13 * u13 * k239 + m13 * l2 * u2 * u2 * k225
                 + m16 * l13 * u13 * u13 * k239 + m7 * l6 * u6 * u6 * k234
                 + m12 * l9 * u9 * u9 * k235 + m12 * l12 * u12 * u12 * k237
-                + m17 * l15 * u15 * u15 * k228 - m16 * g * k54
+                + m17 * l15 * u15 * u15 * k228 - m16 * g * k2
                 + m15 * l13 * u13 * u13 * k239 + m18 * l17 * u17 * u17 * k238
                 + m17 * l5 * u5 * u5 * k227 + m17 * l2 * u2 * u2 * k225
                 + m16 * l4 * u4 * u4 * k232 + m16 * l8 * u8 * u8 * k226
-                + m14 * l10 * u10 * u10 * k231 - m6 * g * k54)
+                + m14 * l10 * u10 * u10 * k231 - m6 * g * k2)
             + (m17 * l8 * u8 * u8 * k226 + m16 * l11 * u11 * u11 * k224
                 + m10 * l2 * u2 * u2 * k225 + m18 * l8 * u8 * u8 * k226
                 + m17 * l6 * u6 * u6 * k234 + m17 * l13 * u13 * u13 * k239
@@ -1204,11 +1182,11 @@ pub fn linear_system(
             + (m12 * l10 * u10 * u10 * k231 + m3 * l3 * u3 * u3 * k229
                 + m13 * l9 * u9 * u9 * k235 + m10 * l3 * u3 * u3 * k229
                 + m11 * l6 * u6 * u6 * k234 + m6 * l2 * u2 * u2 * k225
-                + m18 * l3 * u3 * u3 * k229 - m10 * g * k54 + m6 * l5 * u5 * u5 * k227
-                - m7 * g * k54 + m14 * l3 * u3 * u3 * k229 + m4 * l3 * u3 * u3 * k229
-                + m10 * l7 * u7 * u7 * k233 - m3 * g * k54 - m17 * g * k54
+                + m18 * l3 * u3 * u3 * k229 - m10 * g * k2 + m6 * l5 * u5 * u5 * k227
+                - m7 * g * k2 + m14 * l3 * u3 * u3 * k229 + m4 * l3 * u3 * u3 * k229
+                + m10 * l7 * u7 * u7 * k233 - m3 * g * k2 - m17 * g * k2
                 + m8 * l3 * u3 * u3 * k229)
-            + (-(m5 * g * k54) + m13 * l11 * u11 * u11 * k224
+            + (-(m5 * g * k2) + m13 * l11 * u11 * u11 * k224
                 + m11 * l10 * u10 * u10 * k231 + m17 * l11 * u11 * u11 * k224
                 + m16 * l16 * u16 * u16 * k236 + m12 * l11 * u11 * u11 * k224
                 + m10 * l5 * u5 * u5 * k227 + m12 * l3 * u3 * u3 * k229
@@ -1226,7 +1204,7 @@ pub fn linear_system(
             + (m14 * l9 * u9 * u9 * k249 + m16 * l14 * u14 * u14 * k251
                 + m11 * l11 * u11 * u11 * k252 + m10 * l3 * u3 * u3 * k250
                 + m5 * l3 * u3 * u3 * k250 + m18 * l13 * u13 * u13 * k246
-                - m5 * l1 * u1 * u1 * k225 - m2 * g * k53 + m3 * l3 * u3 * u3 * k250
+                - m5 * l1 * u1 * u1 * k225 - m2 * g * k5 + m3 * l3 * u3 * u3 * k250
                 + m17 * l13 * u13 * u13 * k246 + m17 * l10 * u10 * u10 * k243
                 + m13 * l11 * u11 * u11 * k252 - m12 * l1 * u1 * u1 * k225
                 + m7 * l6 * u6 * u6 * k247 + m17 * l14 * u14 * u14 * k251
@@ -1234,15 +1212,15 @@ pub fn linear_system(
             + (m6 * l6 * u6 * u6 * k247 + m8 * l8 * u8 * u8 * k253
                 + m12 * l3 * u3 * u3 * k250 + m17 * l16 * u16 * u16 * k241
                 + m11 * l4 * u4 * u4 * k242 + m11 * l6 * u6 * u6 * k247
-                + m16 * l11 * u11 * u11 * k252 - m5 * g * k53
+                + m16 * l11 * u11 * u11 * k252 - m5 * g * k5
                 + m15 * l11 * u11 * u11 * k252 + m10 * l7 * u7 * u7 * k248
-                + m16 * l7 * u7 * u7 * k248 + m11 * l8 * u8 * u8 * k253 - m16 * g * k53
-                + m16 * l6 * u6 * u6 * k247 - m4 * g * k53 - m14 * g * k53)
+                + m16 * l7 * u7 * u7 * k248 + m11 * l8 * u8 * u8 * k253 - m16 * g * k5
+                + m16 * l6 * u6 * u6 * k247 - m4 * g * k5 - m14 * g * k5)
             + (m13 * l5 * u5 * u5 * k244 + m17 * l11 * u11 * u11 * k252
                 + m18 * l14 * u14 * u14 * k251 + m12 * l9 * u9 * u9 * k249
                 + m15 * l5 * u5 * u5 * k244 + m9 * l5 * u5 * u5 * k244
                 + m15 * l10 * u10 * u10 * k243 + m16 * l15 * u15 * u15 * k254
-                - m11 * g * k53 + m8 * l3 * u3 * u3 * k250 + m16 * l8 * u8 * u8 * k253
+                - m11 * g * k5 + m8 * l3 * u3 * u3 * k250 + m16 * l8 * u8 * u8 * k253
                 + m14 * l12 * u12 * u12 * k255 + m12 * l7 * u7 * u7 * k248
                 + m13 * l12 * u12 * u12 * k255 + m5 * l5 * u5 * u5 * k244
                 + m8 * l6 * u6 * u6 * k247)
@@ -1250,7 +1228,7 @@ pub fn linear_system(
                 + m12 * l5 * u5 * u5 * k244 - m17 * l1 * u1 * u1 * k225
                 + m17 * l17 * u17 * u17 * k245 + m15 * l13 * u13 * u13 * k246
                 + m8 * l4 * u4 * u4 * k242 + m18 * l3 * u3 * u3 * k250
-                + m13 * l8 * u8 * u8 * k253 - m17 * g * k53 + m12 * l6 * u6 * u6 * k247
+                + m13 * l8 * u8 * u8 * k253 - m17 * g * k5 + m12 * l6 * u6 * u6 * k247
                 + m5 * l4 * u4 * u4 * k242 + m12 * l8 * u8 * u8 * k253
                 + m15 * l12 * u12 * u12 * k255 + m14 * l7 * u7 * u7 * k248
                 + m16 * l16 * u16 * u16 * k241)
@@ -1260,13 +1238,13 @@ pub fn linear_system(
                 + m16 * l10 * u10 * u10 * k243 - m7 * l1 * u1 * u1 * k225
                 + m7 * l4 * u4 * u4 * k242 - m4 * l1 * u1 * u1 * k225
                 + m18 * l15 * u15 * u15 * k254 + m17 * l7 * u7 * u7 * k248
-                + m14 * l14 * u14 * u14 * k251 - m9 * g * k53 + m18 * l9 * u9 * u9 * k249
+                + m14 * l14 * u14 * u14 * k251 - m9 * g * k5 + m18 * l9 * u9 * u9 * k249
                 + m14 * l3 * u3 * u3 * k250)
             + (m10 * l9 * u9 * u9 * k249 + m14 * l5 * u5 * u5 * k244
                 + m10 * l10 * u10 * u10 * k243 + m8 * l7 * u7 * u7 * k248
                 + m15 * l3 * u3 * u3 * k250 - m15 * l1 * u1 * u1 * k225
-                + m14 * l8 * u8 * u8 * k253 + m13 * l4 * u4 * u4 * k242 - m7 * g * k53
-                - m9 * l1 * u1 * u1 * k225 + m18 * l8 * u8 * u8 * k253 - m10 * g * k53
+                + m14 * l8 * u8 * u8 * k253 + m13 * l4 * u4 * u4 * k242 - m7 * g * k5
+                - m9 * l1 * u1 * u1 * k225 + m18 * l8 * u8 * u8 * k253 - m10 * g * k5
                 + m9 * l8 * u8 * u8 * k253 + m13 * l6 * u6 * u6 * k247
                 + m18 * l7 * u7 * u7 * k248 + m13 * l7 * u7 * u7 * k248)
             + (m18 * l6 * u6 * u6 * k247 + m11 * l3 * u3 * u3 * k250
@@ -1277,28 +1255,28 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k252 + m14 * l4 * u4 * u4 * k242
                 + m10 * l6 * u6 * u6 * k247 + m14 * l13 * u13 * u13 * k246
                 + m15 * l8 * u8 * u8 * k253 + m9 * l3 * u3 * u3 * k250)
-            + (m14 * l6 * u6 * u6 * k247 - m13 * g * k53 + m10 * l8 * u8 * u8 * k253
+            + (m14 * l6 * u6 * u6 * k247 - m13 * g * k5 + m10 * l8 * u8 * u8 * k253
                 + m18 * l18 * u18 * u18 * k256 + m13 * l10 * u10 * u10 * k243
                 + m17 * l6 * u6 * u6 * k247 + m9 * l6 * u6 * u6 * k247
-                + m15 * l4 * u4 * u4 * k242 + m13 * l9 * u9 * u9 * k249 - m8 * g * k53
-                - m18 * g * k53 + m9 * l4 * u4 * u4 * k242 + m15 * l14 * u14 * u14 * k251
+                + m15 * l4 * u4 * u4 * k242 + m13 * l9 * u9 * u9 * k249 - m8 * g * k5
+                - m18 * g * k5 + m9 * l4 * u4 * u4 * k242 + m15 * l14 * u14 * u14 * k251
                 + m16 * l4 * u4 * u4 * k242 + m16 * l3 * u3 * u3 * k250
                 + m8 * l5 * u5 * u5 * k244)
-            + (m17 * l3 * u3 * u3 * k250 + m18 * l11 * u11 * u11 * k252 - m12 * g * k53
+            + (m17 * l3 * u3 * u3 * k250 + m18 * l11 * u11 * u11 * k252 - m12 * g * k5
                 + m9 * l9 * u9 * u9 * k249 + m16 * l5 * u5 * u5 * k244
                 + m14 * l10 * u10 * u10 * k243 - m11 * l1 * u1 * u1 * k225
                 + m17 * l5 * u5 * u5 * k244 + m17 * l9 * u9 * u9 * k249
                 + m17 * l15 * u15 * u15 * k254 - m10 * l1 * u1 * u1 * k225
-                + m18 * l10 * u10 * u10 * k243 - m6 * g * k53 + m10 * l4 * u4 * u4 * k242
-                - m15 * g * k53 + m7 * l3 * u3 * u3 * k250)
+                + m18 * l10 * u10 * u10 * k243 - m6 * g * k5 + m10 * l4 * u4 * u4 * k242
+                - m15 * g * k5 + m7 * l3 * u3 * u3 * k250)
             + (m16 * l12 * u12 * u12 * k255 + m18 * l12 * u12 * u12 * k255
                 + m17 * l8 * u8 * u8 * k253 + m17 * l12 * u12 * u12 * k255
                 + m18 * l4 * u4 * u4 * k242 - m2 * l1 * u1 * u1 * k225
-                + m11 * l9 * u9 * u9 * k249 + m6 * l5 * u5 * u5 * k244 - m3 * g * k53
+                + m11 * l9 * u9 * u9 * k249 + m6 * l5 * u5 * u5 * k244 - m3 * g * k5
                 + m4 * l4 * u4 * u4 * k242));
     rhs[3] = l3
         * ((m16 * l15 * u15 * u15 * k257 + m11 * l11 * u11 * u11 * k258
-            + m16 * l13 * u13 * u13 * k259 - m4 * g * k56 + m10 * l4 * u4 * u4 * k260
+            + m16 * l13 * u13 * u13 * k259 - m4 * g * k9 + m10 * l4 * u4 * u4 * k260
             + m10 * l8 * u8 * u8 * k261 + m10 * l5 * u5 * u5 * k262
             - m14 * l2 * u2 * u2 * k250 - m13 * l2 * u2 * u2 * k250
             + m11 * l8 * u8 * u8 * k261 + m12 * l5 * u5 * u5 * k262
@@ -1308,49 +1286,49 @@ pub fn linear_system(
             + (m11 * l5 * u5 * u5 * k262 + m6 * l4 * u4 * u4 * k260
                 + m14 * l4 * u4 * u4 * k260 + m13 * l8 * u8 * u8 * k261
                 + m11 * l10 * u10 * u10 * k265 - m6 * l1 * u1 * u1 * k229
-                - m10 * l2 * u2 * u2 * k250 - m10 * g * k56 + m9 * l8 * u8 * u8 * k261
+                - m10 * l2 * u2 * u2 * k250 - m10 * g * k9 + m9 * l8 * u8 * u8 * k261
                 + m5 * l4 * u4 * u4 * k260 + m7 * l5 * u5 * u5 * k262
                 + m8 * l6 * u6 * u6 * k266 + m14 * l13 * u13 * u13 * k259
                 + m15 * l11 * u11 * u11 * k258 + m18 * l4 * u4 * u4 * k260
                 + m17 * l10 * u10 * u10 * k265)
             + (m10 * l7 * u7 * u7 * k263 - m12 * l2 * u2 * u2 * k250
                 - m15 * l1 * u1 * u1 * k229 + m17 * l5 * u5 * u5 * k262
-                + m9 * l9 * u9 * u9 * k267 - m14 * g * k56 + m17 * l14 * u14 * u14 * k268
+                + m9 * l9 * u9 * u9 * k267 - m14 * g * k9 + m17 * l14 * u14 * u14 * k268
                 + m12 * l9 * u9 * u9 * k267 - m3 * l2 * u2 * u2 * k250
                 - m7 * l2 * u2 * u2 * k250 + m13 * l4 * u4 * u4 * k260
                 + m10 * l10 * u10 * u10 * k265 + m18 * l18 * u18 * u18 * k269
                 + m12 * l4 * u4 * u4 * k260 - m9 * l2 * u2 * u2 * k250
                 + m13 * l5 * u5 * u5 * k262)
-            + (m14 * l10 * u10 * u10 * k265 + m17 * l15 * u15 * u15 * k257
-                - m15 * g * k56 - m8 * g * k56 - m11 * l1 * u1 * u1 * k229
-                - m18 * g * k56 + m16 * l6 * u6 * u6 * k266 - m8 * l2 * u2 * u2 * k250
+            + (m14 * l10 * u10 * u10 * k265 + m17 * l15 * u15 * u15 * k257 - m15 * g * k9
+                - m8 * g * k9 - m11 * l1 * u1 * u1 * k229 - m18 * g * k9
+                + m16 * l6 * u6 * u6 * k266 - m8 * l2 * u2 * u2 * k250
                 + m13 * l10 * u10 * u10 * k265 + m12 * l8 * u8 * u8 * k261
                 - m16 * l2 * u2 * u2 * k250 + m15 * l8 * u8 * u8 * k261
                 + m14 * l8 * u8 * u8 * k261 - m4 * l1 * u1 * u1 * k229
                 + m8 * l5 * u5 * u5 * k262 + m6 * l6 * u6 * u6 * k266)
             + (m11 * l7 * u7 * u7 * k263 + m15 * l9 * u9 * u9 * k267
-                - m5 * l2 * u2 * u2 * k250 - m14 * l1 * u1 * u1 * k229 - m6 * g * k56
+                - m5 * l2 * u2 * u2 * k250 - m14 * l1 * u1 * u1 * k229 - m6 * g * k9
                 + m12 * l12 * u12 * u12 * k264 + m5 * l5 * u5 * u5 * k262
                 + m15 * l4 * u4 * u4 * k260 + m18 * l6 * u6 * u6 * k266
                 + m17 * l6 * u6 * u6 * k266 + m18 * l17 * u17 * u17 * k270
                 + m17 * l17 * u17 * u17 * k270 - m18 * l1 * u1 * u1 * k229
                 + m16 * l16 * u16 * u16 * k271 + m16 * l5 * u5 * u5 * k262
                 + m7 * l4 * u4 * u4 * k260)
-            + (-(m18 * l2 * u2 * u2 * k250) - m11 * g * k56 + m11 * l9 * u9 * u9 * k267
+            + (-(m18 * l2 * u2 * u2 * k250) - m11 * g * k9 + m11 * l9 * u9 * u9 * k267
                 + m18 * l14 * u14 * u14 * k268 + m9 * l7 * u7 * u7 * k263
                 + m15 * l12 * u12 * u12 * k264 + m18 * l5 * u5 * u5 * k262
-                + m17 * l4 * u4 * u4 * k260 - m17 * g * k56
-                + m13 * l12 * u12 * u12 * k264 + m18 * l13 * u13 * u13 * k259
-                + m18 * l9 * u9 * u9 * k267 + m8 * l4 * u4 * u4 * k260
-                + m17 * l9 * u9 * u9 * k267 + m10 * l6 * u6 * u6 * k266 - m16 * g * k56)
+                + m17 * l4 * u4 * u4 * k260 - m17 * g * k9 + m13 * l12 * u12 * u12 * k264
+                + m18 * l13 * u13 * u13 * k259 + m18 * l9 * u9 * u9 * k267
+                + m8 * l4 * u4 * u4 * k260 + m17 * l9 * u9 * u9 * k267
+                + m10 * l6 * u6 * u6 * k266 - m16 * g * k9)
             + (m15 * l14 * u14 * u14 * k268 + m15 * l15 * u15 * u15 * k257
                 + m13 * l13 * u13 * u13 * k259 + m18 * l16 * u16 * u16 * k271
                 + m15 * l5 * u5 * u5 * k262 - m11 * l2 * u2 * u2 * k250
                 + m18 * l8 * u8 * u8 * k261 - m9 * l1 * u1 * u1 * k229
                 + m16 * l7 * u7 * u7 * k263 + m9 * l6 * u6 * u6 * k266
-                + m15 * l10 * u10 * u10 * k265 + m10 * l9 * u9 * u9 * k267
-                - m12 * g * k56 + m17 * l11 * u11 * u11 * k258
-                + m14 * l12 * u12 * u12 * k264 + m11 * l4 * u4 * u4 * k260)
+                + m15 * l10 * u10 * u10 * k265 + m10 * l9 * u9 * u9 * k267 - m12 * g * k9
+                + m17 * l11 * u11 * u11 * k258 + m14 * l12 * u12 * u12 * k264
+                + m11 * l4 * u4 * u4 * k260)
             + (m15 * l6 * u6 * u6 * k266 + m17 * l7 * u7 * u7 * k263
                 + m16 * l8 * u8 * u8 * k261 + m16 * l14 * u14 * u14 * k268
                 + m17 * l13 * u13 * u13 * k259 + m14 * l9 * u9 * u9 * k267
@@ -1358,40 +1336,39 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k250 - m10 * l1 * u1 * u1 * k229
                 + m12 * l11 * u11 * u11 * k258 + m16 * l9 * u9 * u9 * k267
                 + m18 * l10 * u10 * u10 * k265 + m16 * l10 * u10 * u10 * k265
-                + m12 * l7 * u7 * u7 * k263 - m13 * g * k56)
+                + m12 * l7 * u7 * u7 * k263 - m13 * g * k9)
             + (-(m3 * l1 * u1 * u1 * k229) + m12 * l6 * u6 * u6 * k266
-                + m13 * l6 * u6 * u6 * k266 - m7 * g * k56 + m14 * l14 * u14 * u14 * k268
+                + m13 * l6 * u6 * u6 * k266 - m7 * g * k9 + m14 * l14 * u14 * u14 * k268
                 + m15 * l7 * u7 * u7 * k263 + m18 * l15 * u15 * u15 * k257
                 - m12 * l1 * u1 * u1 * k229 - m8 * l1 * u1 * u1 * k229
                 + m9 * l5 * u5 * u5 * k262 + m13 * l7 * u7 * u7 * k263
                 + m14 * l6 * u6 * u6 * k266 + m11 * l6 * u6 * u6 * k266
                 + m16 * l11 * u11 * u11 * k258 + m17 * l8 * u8 * u8 * k261
                 - m17 * l1 * u1 * u1 * k229)
-            + (-(m3 * g * k56) + m16 * l4 * u4 * u4 * k260 - m13 * l1 * u1 * u1 * k229
+            + (-(m3 * g * k9) + m16 * l4 * u4 * u4 * k260 - m13 * l1 * u1 * u1 * k229
                 + m14 * l7 * u7 * u7 * k263 + m18 * l12 * u12 * u12 * k264
                 + m4 * l4 * u4 * u4 * k260 + m18 * l11 * u11 * u11 * k258
                 - m7 * l1 * u1 * u1 * k229 + m6 * l5 * u5 * u5 * k262
                 + m17 * l16 * u16 * u16 * k271 - m6 * l2 * u2 * u2 * k250
                 + m7 * l6 * u6 * u6 * k266 + m14 * l11 * u11 * u11 * k258
-                + m18 * l7 * u7 * u7 * k263 + m13 * l11 * u11 * u11 * k258
-                - m9 * g * k56)
+                + m18 * l7 * u7 * u7 * k263 + m13 * l11 * u11 * u11 * k258 - m9 * g * k9)
             + (m9 * l4 * u4 * u4 * k260 + m12 * l10 * u10 * u10 * k265
-                + m13 * l9 * u9 * u9 * k267 - m5 * g * k56 + m17 * l12 * u12 * u12 * k264
+                + m13 * l9 * u9 * u9 * k267 - m5 * g * k9 + m17 * l12 * u12 * u12 * k264
                 + m14 * l5 * u5 * u5 * k262 + m8 * l7 * u7 * u7 * k263
                 - m5 * l1 * u1 * u1 * k229));
     rhs[4] = l4
         * ((m17 * l8 * u8 * u8 * k272 + m17 * l11 * u11 * u11 * k273
             + m16 * l11 * u11 * u11 * k273 + m15 * l13 * u13 * u13 * k274
             + m16 * l6 * u6 * u6 * k275 - m4 * l2 * u2 * u2 * k242
-            + m17 * l7 * u7 * u7 * k276 - m15 * g * k58 + m17 * l10 * u10 * u10 * k277
+            + m17 * l7 * u7 * u7 * k276 - m15 * g * k14 + m17 * l10 * u10 * u10 * k277
             + m18 * l12 * u12 * u12 * k278 + m15 * l15 * u15 * u15 * k279
-            + m12 * l8 * u8 * u8 * k272 - m7 * g * k58 + m16 * l9 * u9 * u9 * k280
-            + m12 * l7 * u7 * u7 * k276 - m8 * g * k58)
+            + m12 * l8 * u8 * u8 * k272 - m7 * g * k14 + m16 * l9 * u9 * u9 * k280
+            + m12 * l7 * u7 * u7 * k276 - m8 * g * k14)
             + (m18 * l9 * u9 * u9 * k280 - m11 * l1 * u1 * u1 * k232
                 - m16 * l1 * u1 * u1 * k232 + m18 * l17 * u17 * u17 * k281
                 + m14 * l13 * u13 * u13 * k274 + m7 * l5 * u5 * u5 * k282
                 - m17 * l3 * u3 * u3 * k260 + m15 * l11 * u11 * u11 * k273
-                - m7 * l2 * u2 * u2 * k242 - m6 * g * k58 - m18 * g * k58
+                - m7 * l2 * u2 * u2 * k242 - m6 * g * k14 - m18 * g * k14
                 + m9 * l6 * u6 * u6 * k275 - m15 * l3 * u3 * u3 * k260
                 + m9 * l9 * u9 * u9 * k280 + m16 * l14 * u14 * u14 * k283
                 + m13 * l12 * u12 * u12 * k278)
@@ -1402,7 +1379,7 @@ pub fn linear_system(
                 + m9 * l8 * u8 * u8 * k272 - m4 * l1 * u1 * u1 * k232
                 - m14 * l1 * u1 * u1 * k232 + m14 * l6 * u6 * u6 * k275
                 + m16 * l12 * u12 * u12 * k278 + m16 * l5 * u5 * u5 * k282
-                - m16 * g * k58 + m13 * l6 * u6 * u6 * k275)
+                - m16 * g * k14 + m13 * l6 * u6 * u6 * k275)
             + (m16 * l7 * u7 * u7 * k276 + m16 * l13 * u13 * u13 * k274
                 + m18 * l11 * u11 * u11 * k273 - m6 * l3 * u3 * u3 * k260
                 - m17 * l1 * u1 * u1 * k232 + m18 * l18 * u18 * u18 * k284
@@ -1412,7 +1389,7 @@ pub fn linear_system(
                 - m9 * l3 * u3 * u3 * k260 + m8 * l7 * u7 * u7 * k276
                 + m15 * l8 * u8 * u8 * k272 + m12 * l5 * u5 * u5 * k282)
             + (-(m14 * l2 * u2 * u2 * k242) + m12 * l12 * u12 * u12 * k278
-                + m13 * l9 * u9 * u9 * k280 + m16 * l8 * u8 * u8 * k272 - m9 * g * k58
+                + m13 * l9 * u9 * u9 * k280 + m16 * l8 * u8 * u8 * k272 - m9 * g * k14
                 + m15 * l5 * u5 * u5 * k282 + m18 * l6 * u6 * u6 * k275
                 + m18 * l10 * u10 * u10 * k277 + m11 * l9 * u9 * u9 * k280
                 + m13 * l8 * u8 * u8 * k272 + m14 * l7 * u7 * u7 * k276
@@ -1431,8 +1408,8 @@ pub fn linear_system(
                 + m6 * l5 * u5 * u5 * k282 + m18 * l13 * u13 * u13 * k274
                 - m10 * l1 * u1 * u1 * k232 + m16 * l10 * u10 * u10 * k277
                 + m10 * l8 * u8 * u8 * k272 + m17 * l13 * u13 * u13 * k274
-                + m10 * l7 * u7 * u7 * k276 - m17 * g * k58 - m14 * l3 * u3 * u3 * k260
-                + m18 * l5 * u5 * u5 * k282 - m10 * g * k58 + m5 * l5 * u5 * u5 * k282
+                + m10 * l7 * u7 * u7 * k276 - m17 * g * k14 - m14 * l3 * u3 * u3 * k260
+                + m18 * l5 * u5 * u5 * k282 - m10 * g * k14 + m5 * l5 * u5 * u5 * k282
                 + m6 * l6 * u6 * u6 * k275 + m11 * l6 * u6 * u6 * k275)
             + (-(m18 * l2 * u2 * u2 * k242) + m14 * l11 * u11 * u11 * k273
                 + m15 * l9 * u9 * u9 * k280 + m17 * l14 * u14 * u14 * k283
@@ -1442,24 +1419,24 @@ pub fn linear_system(
                 - m6 * l2 * u2 * u2 * k242 + m17 * l12 * u12 * u12 * k278
                 - m9 * l2 * u2 * u2 * k242 + m15 * l14 * u14 * u14 * k283
                 + m8 * l8 * u8 * u8 * k272 + m11 * l7 * u7 * u7 * k276)
-            + (-(m10 * l3 * u3 * u3 * k260) - m11 * l2 * u2 * u2 * k242 - m11 * g * k58
+            + (-(m10 * l3 * u3 * u3 * k260) - m11 * l2 * u2 * u2 * k242 - m11 * g * k14
                 + m11 * l11 * u11 * u11 * k273 + m11 * l10 * u10 * u10 * k277
                 + m9 * l7 * u7 * u7 * k276 + m17 * l16 * u16 * u16 * k285
                 + m17 * l9 * u9 * u9 * k280 - m16 * l2 * u2 * u2 * k242
                 - m12 * l1 * u1 * u1 * k232 + m10 * l6 * u6 * u6 * k275
-                - m8 * l1 * u1 * u1 * k232 - m14 * g * k58 - m5 * g * k58 - m12 * g * k58
+                - m8 * l1 * u1 * u1 * k232 - m14 * g * k14 - m5 * g * k14 - m12 * g * k14
                 - m13 * l2 * u2 * u2 * k242)
             + (m14 * l9 * u9 * u9 * k280 - m7 * l1 * u1 * u1 * k232
                 + m10 * l9 * u9 * u9 * k280 + m16 * l16 * u16 * u16 * k285
                 - m12 * l3 * u3 * u3 * k260 + m14 * l12 * u12 * u12 * k278
-                + m14 * l8 * u8 * u8 * k272 - m5 * l3 * u3 * u3 * k260 - m13 * g * k58
+                + m14 * l8 * u8 * u8 * k272 - m5 * l3 * u3 * u3 * k260 - m13 * g * k14
                 - m10 * l2 * u2 * u2 * k242 - m18 * l1 * u1 * u1 * k232
                 + m9 * l5 * u5 * u5 * k282 + m13 * l7 * u7 * u7 * k276
                 - m8 * l2 * u2 * u2 * k242 - m4 * l3 * u3 * u3 * k260
                 + m17 * l17 * u17 * u17 * k281)
             + (m17 * l15 * u15 * u15 * k279 + m7 * l7 * u7 * u7 * k276
                 + m17 * l6 * u6 * u6 * k275 + m18 * l16 * u16 * u16 * k285
-                - m4 * g * k58));
+                - m4 * g * k14));
     rhs[5] = l5
         * ((m16 * l9 * u9 * u9 * k286 - m9 * l1 * u1 * u1 * k227
             + m9 * l8 * u8 * u8 * k287 + m7 * l6 * u6 * u6 * k288
@@ -1470,20 +1447,20 @@ pub fn linear_system(
             + m10 * l10 * u10 * u10 * k289 - m8 * l4 * u4 * u4 * k282
             - m17 * l2 * u2 * u2 * k244 + m17 * l11 * u11 * u11 * k292)
             + (-(m9 * l3 * u3 * u3 * k262) + m18 * l11 * u11 * u11 * k292
-                - m12 * l4 * u4 * u4 * k282 + m12 * l10 * u10 * u10 * k289 - m7 * g * k60
+                - m12 * l4 * u4 * u4 * k282 + m12 * l10 * u10 * u10 * k289 - m7 * g * k17
                 + m18 * l8 * u8 * u8 * k287 - m14 * l2 * u2 * u2 * k244
                 + m14 * l9 * u9 * u9 * k286 + m13 * l12 * u12 * u12 * k293
                 + m15 * l14 * u14 * u14 * k294 + m10 * l8 * u8 * u8 * k287
                 + m13 * l10 * u10 * u10 * k289 + m17 * l9 * u9 * u9 * k286
-                + m16 * l7 * u7 * u7 * k295 - m6 * g * k60 + m9 * l7 * u7 * u7 * k295)
+                + m16 * l7 * u7 * u7 * k295 - m6 * g * k17 + m9 * l7 * u7 * u7 * k295)
             + (m17 * l12 * u12 * u12 * k293 - m14 * l4 * u4 * u4 * k282
                 - m13 * l2 * u2 * u2 * k244 + m10 * l6 * u6 * u6 * k288
-                + m12 * l12 * u12 * u12 * k293 - m13 * g * k60
+                + m12 * l12 * u12 * u12 * k293 - m13 * g * k17
                 + m14 * l13 * u13 * u13 * k290 + m17 * l7 * u7 * u7 * k295
                 + m12 * l6 * u6 * u6 * k288 + m17 * l10 * u10 * u10 * k289
                 - m6 * l1 * u1 * u1 * k227 - m17 * l4 * u4 * u4 * k282
                 - m11 * l2 * u2 * u2 * k244 + m14 * l14 * u14 * u14 * k294
-                + m11 * l7 * u7 * u7 * k295 - m5 * g * k60)
+                + m11 * l7 * u7 * u7 * k295 - m5 * g * k17)
             + (m15 * l7 * u7 * u7 * k295 - m16 * l1 * u1 * u1 * k227
                 - m6 * l3 * u3 * u3 * k262 + m18 * l12 * u12 * u12 * k293
                 - m8 * l1 * u1 * u1 * k227 + m16 * l8 * u8 * u8 * k287
@@ -1491,8 +1468,8 @@ pub fn linear_system(
                 + m12 * l8 * u8 * u8 * k287 + m17 * l15 * u15 * u15 * k296
                 - m12 * l1 * u1 * u1 * k227 + m16 * l13 * u13 * u13 * k290
                 + m18 * l17 * u17 * u17 * k297 + m15 * l12 * u12 * u12 * k293
-                + m16 * l15 * u15 * u15 * k296 - m14 * g * k60)
-            + (m18 * l16 * u16 * u16 * k291 - m16 * g * k60
+                + m16 * l15 * u15 * u15 * k296 - m14 * g * k17)
+            + (m18 * l16 * u16 * u16 * k291 - m16 * g * k17
                 + m18 * l13 * u13 * u13 * k290 + m18 * l6 * u6 * u6 * k288
                 + m14 * l8 * u8 * u8 * k287 - m16 * l3 * u3 * u3 * k262
                 + m7 * l7 * u7 * u7 * k295 - m7 * l2 * u2 * u2 * k244
@@ -1502,16 +1479,16 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k244 - m15 * l4 * u4 * u4 * k282)
             + (-(m10 * l2 * u2 * u2 * k244) - m17 * l3 * u3 * u3 * k262
                 + m17 * l17 * u17 * u17 * k297 - m13 * l3 * u3 * u3 * k262
-                + m9 * l9 * u9 * u9 * k286 - m15 * g * k60 - m6 * l4 * u4 * u4 * k282
-                - m16 * l4 * u4 * u4 * k282 - m9 * g * k60 - m12 * g * k60
-                + m14 * l11 * u11 * u11 * k292 - m8 * g * k60 - m11 * g * k60
-                - m10 * g * k60 + m16 * l16 * u16 * u16 * k291
+                + m9 * l9 * u9 * u9 * k286 - m15 * g * k17 - m6 * l4 * u4 * u4 * k282
+                - m16 * l4 * u4 * u4 * k282 - m9 * g * k17 - m12 * g * k17
+                + m14 * l11 * u11 * u11 * k292 - m8 * g * k17 - m11 * g * k17
+                - m10 * g * k17 + m16 * l16 * u16 * u16 * k291
                 + m13 * l7 * u7 * u7 * k295)
             + (m8 * l8 * u8 * u8 * k287 - m11 * l4 * u4 * u4 * k282
                 - m18 * l2 * u2 * u2 * k244 - m5 * l1 * u1 * u1 * k227
                 + m18 * l18 * u18 * u18 * k298 + m17 * l14 * u14 * u14 * k294
                 + m8 * l6 * u6 * u6 * k288 + m15 * l11 * u11 * u11 * k292
-                + m11 * l11 * u11 * u11 * k292 - m17 * g * k60
+                + m11 * l11 * u11 * u11 * k292 - m17 * g * k17
                 + m12 * l11 * u11 * u11 * k292 + m13 * l9 * u9 * u9 * k286
                 - m12 * l3 * u3 * u3 * k262 + m13 * l8 * u8 * u8 * k287
                 - m9 * l4 * u4 * u4 * k282 + m18 * l9 * u9 * u9 * k286)
@@ -1531,7 +1508,7 @@ pub fn linear_system(
                 + m15 * l9 * u9 * u9 * k286 - m14 * l3 * u3 * u3 * k262
                 + m15 * l15 * u15 * u15 * k296 - m12 * l2 * u2 * u2 * k244
                 - m11 * l3 * u3 * u3 * k262 + m16 * l12 * u12 * u12 * k293)
-            + (-(m18 * g * k60) + m14 * l10 * u10 * u10 * k289
+            + (-(m18 * g * k17) + m14 * l10 * u10 * u10 * k289
                 + m15 * l10 * u10 * u10 * k289 + m16 * l14 * u14 * u14 * k294
                 - m15 * l3 * u3 * u3 * k262 + m10 * l7 * u7 * u7 * k295
                 - m18 * l4 * u4 * u4 * k282 + m14 * l7 * u7 * u7 * k295
@@ -1544,25 +1521,25 @@ pub fn linear_system(
         * ((-(m7 * l2 * u2 * u2 * k247) - m15 * l3 * u3 * u3 * k266
             - m14 * l1 * u1 * u1 * k234 - m9 * l4 * u4 * u4 * k275
             + m13 * l9 * u9 * u9 * k299 - m8 * l3 * u3 * u3 * k266
-            - m16 * l5 * u5 * u5 * k288 - m15 * l4 * u4 * u4 * k275 - m17 * g * k62
+            - m16 * l5 * u5 * u5 * k288 - m15 * l4 * u4 * u4 * k275 - m17 * g * k21
             + m13 * l8 * u8 * u8 * k300 + m12 * l12 * u12 * u12 * k301
             - m13 * l3 * u3 * u3 * k266 - m12 * l4 * u4 * u4 * k275
             - m17 * l1 * u1 * u1 * k234 - m8 * l4 * u4 * u4 * k275
             + m18 * l12 * u12 * u12 * k301)
             + (m15 * l11 * u11 * u11 * k302 - m10 * l5 * u5 * u5 * k288
-                - m9 * l5 * u5 * u5 * k288 - m12 * g * k62 + m16 * l7 * u7 * u7 * k303
+                - m9 * l5 * u5 * u5 * k288 - m12 * g * k21 + m16 * l7 * u7 * u7 * k303
                 - m7 * l5 * u5 * u5 * k288 - m8 * l5 * u5 * u5 * k288
                 + m15 * l9 * u9 * u9 * k299 + m11 * l8 * u8 * u8 * k300
                 + m10 * l8 * u8 * u8 * k300 + m17 * l7 * u7 * u7 * k303
                 + m15 * l14 * u14 * u14 * k304 + m12 * l10 * u10 * u10 * k305
                 + m12 * l8 * u8 * u8 * k300 + m11 * l7 * u7 * u7 * k303
                 + m17 * l16 * u16 * u16 * k306)
-            + (m10 * l10 * u10 * u10 * k305 - m8 * g * k62 + m14 * l7 * u7 * u7 * k303
-                + m16 * l14 * u14 * u14 * k304 - m13 * g * k62
+            + (m10 * l10 * u10 * u10 * k305 - m8 * g * k21 + m14 * l7 * u7 * u7 * k303
+                + m16 * l14 * u14 * u14 * k304 - m13 * g * k21
                 - m12 * l1 * u1 * u1 * k234 + m18 * l15 * u15 * u15 * k307
                 - m18 * l3 * u3 * u3 * k266 - m12 * l5 * u5 * u5 * k288
                 + m17 * l9 * u9 * u9 * k299 - m15 * l2 * u2 * u2 * k247
-                - m16 * l4 * u4 * u4 * k275 - m16 * g * k62 - m14 * g * k62
+                - m16 * l4 * u4 * u4 * k275 - m16 * g * k21 - m14 * g * k21
                 - m9 * l1 * u1 * u1 * k234 + m18 * l7 * u7 * u7 * k303)
             + (m17 * l13 * u13 * u13 * k308 + m17 * l17 * u17 * u17 * k309
                 - m12 * l3 * u3 * u3 * k266 - m6 * l2 * u2 * u2 * k247
@@ -1577,8 +1554,8 @@ pub fn linear_system(
                 - m17 * l5 * u5 * u5 * k288 - m13 * l2 * u2 * u2 * k247
                 - m15 * l5 * u5 * u5 * k288 + m11 * l11 * u11 * u11 * k302
                 - m10 * l3 * u3 * u3 * k266 - m13 * l1 * u1 * u1 * k234
-                - m9 * l2 * u2 * u2 * k247 - m15 * g * k62 + m14 * l9 * u9 * u9 * k299
-                - m11 * g * k62 - m7 * l4 * u4 * u4 * k275 - m6 * l5 * u5 * u5 * k288)
+                - m9 * l2 * u2 * u2 * k247 - m15 * g * k21 + m14 * l9 * u9 * u9 * k299
+                - m11 * g * k21 - m7 * l4 * u4 * u4 * k275 - m6 * l5 * u5 * u5 * k288)
             + (-(m12 * l2 * u2 * u2 * k247) + m15 * l15 * u15 * u15 * k307
                 + m12 * l11 * u11 * u11 * k302 + m13 * l12 * u12 * u12 * k301
                 + m15 * l12 * u12 * u12 * k301 + m16 * l16 * u16 * u16 * k306
@@ -1587,7 +1564,7 @@ pub fn linear_system(
                 - m11 * l2 * u2 * u2 * k247 - m18 * l2 * u2 * u2 * k247
                 - m10 * l1 * u1 * u1 * k234 - m11 * l5 * u5 * u5 * k288
                 + m15 * l13 * u13 * u13 * k308 - m13 * l5 * u5 * u5 * k288)
-            + (m16 * l15 * u15 * u15 * k307 - m9 * g * k62 - m10 * g * k62
+            + (m16 * l15 * u15 * u15 * k307 - m9 * g * k21 - m10 * g * k21
                 - m17 * l4 * u4 * u4 * k275 + m11 * l9 * u9 * u9 * k299
                 + m14 * l10 * u10 * u10 * k305 + m16 * l12 * u12 * u12 * k301
                 + m10 * l9 * u9 * u9 * k299 + m17 * l12 * u12 * u12 * k301
@@ -1601,7 +1578,7 @@ pub fn linear_system(
                 + m17 * l14 * u14 * u14 * k304 - m15 * l1 * u1 * u1 * k234
                 + m11 * l10 * u10 * u10 * k305 + m14 * l8 * u8 * u8 * k300
                 - m17 * l2 * u2 * u2 * k247 - m16 * l3 * u3 * u3 * k266
-                + m17 * l10 * u10 * u10 * k305 - m18 * g * k62
+                + m17 * l10 * u10 * u10 * k305 - m18 * g * k21
                 - m14 * l5 * u5 * u5 * k288 + m14 * l14 * u14 * u14 * k304)
             + (m16 * l9 * u9 * u9 * k299 + m13 * l13 * u13 * u13 * k308
                 + m18 * l18 * u18 * u18 * k310 - m16 * l2 * u2 * u2 * k247
@@ -1609,7 +1586,7 @@ pub fn linear_system(
                 - m14 * l3 * u3 * u3 * k266 + m16 * l8 * u8 * u8 * k300
                 + m17 * l8 * u8 * u8 * k300 - m10 * l2 * u2 * u2 * k247
                 + m9 * l8 * u8 * u8 * k300 + m14 * l13 * u13 * u13 * k308
-                + m9 * l7 * u7 * u7 * k303 - m7 * g * k62 - m6 * g * k62
+                + m9 * l7 * u7 * u7 * k303 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k234)
             + (-(m10 * l4 * u4 * u4 * k275) - m11 * l4 * u4 * u4 * k275
                 - m8 * l2 * u2 * u2 * k247 + m18 * l13 * u13 * u13 * k308
@@ -1620,7 +1597,7 @@ pub fn linear_system(
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k311 - m14 * l1 * u1 * u1 * k233
             + m16 * l13 * u13 * u13 * k312 - m17 * l4 * u4 * u4 * k276
-            - m7 * l5 * u5 * u5 * k295 - m13 * g * k64 - m10 * l1 * u1 * u1 * k233
+            - m7 * l5 * u5 * u5 * k295 - m13 * g * k26 - m10 * l1 * u1 * u1 * k233
             + m17 * l10 * u10 * u10 * k313 - m17 * l1 * u1 * u1 * k233
             + m13 * l13 * u13 * u13 * k312 - m13 * l4 * u4 * u4 * k276
             - m18 * l2 * u2 * u2 * k248 - m8 * l3 * u3 * u3 * k263
@@ -1632,12 +1609,12 @@ pub fn linear_system(
                 + m15 * l15 * u15 * u15 * k318 + m11 * l8 * u8 * u8 * k311
                 - m16 * l2 * u2 * u2 * k248 - m11 * l3 * u3 * u3 * k263
                 + m17 * l9 * u9 * u9 * k314 - m10 * l6 * u6 * u6 * k303
-                - m8 * l5 * u5 * u5 * k295 - m12 * l6 * u6 * u6 * k303 - m11 * g * k64
+                - m8 * l5 * u5 * u5 * k295 - m12 * l6 * u6 * u6 * k303 - m11 * g * k26
                 + m17 * l13 * u13 * u13 * k312)
             + (-(m7 * l2 * u2 * u2 * k248) - m17 * l5 * u5 * u5 * k295
                 - m18 * l3 * u3 * u3 * k263 + m14 * l8 * u8 * u8 * k311
                 - m16 * l1 * u1 * u1 * k233 + m14 * l10 * u10 * u10 * k313
-                - m10 * g * k64 + m15 * l9 * u9 * u9 * k314 - m16 * l3 * u3 * u3 * k263
+                - m10 * g * k26 + m15 * l9 * u9 * u9 * k314 - m16 * l3 * u3 * u3 * k263
                 + m10 * l8 * u8 * u8 * k311 + m13 * l10 * u10 * u10 * k313
                 + m14 * l13 * u13 * u13 * k312 + m15 * l11 * u11 * u11 * k316
                 + m15 * l13 * u13 * u13 * k312 + m15 * l10 * u10 * u10 * k313
@@ -1648,7 +1625,7 @@ pub fn linear_system(
                 + m18 * l8 * u8 * u8 * k311 - m15 * l2 * u2 * u2 * k248
                 + m18 * l14 * u14 * u14 * k317 + m17 * l16 * u16 * u16 * k320
                 - m7 * l4 * u4 * u4 * k276 + m12 * l11 * u11 * u11 * k316
-                - m8 * l4 * u4 * u4 * k276 - m15 * l3 * u3 * u3 * k263 - m18 * g * k64
+                - m8 * l4 * u4 * u4 * k276 - m15 * l3 * u3 * u3 * k263 - m18 * g * k26
                 + m18 * l10 * u10 * u10 * k313)
             + (m8 * l8 * u8 * u8 * k311 - m10 * l3 * u3 * u3 * k263
                 + m13 * l12 * u12 * u12 * k315 - m14 * l4 * u4 * u4 * k276
@@ -1658,19 +1635,19 @@ pub fn linear_system(
                 + m10 * l10 * u10 * u10 * k313 - m18 * l6 * u6 * u6 * k303
                 - m9 * l5 * u5 * u5 * k295 + m16 * l10 * u10 * u10 * k313
                 - m13 * l1 * u1 * u1 * k233 - m9 * l2 * u2 * u2 * k248)
-            + (-(m9 * g * k64) + m16 * l15 * u15 * u15 * k318
+            + (-(m9 * g * k26) + m16 * l15 * u15 * u15 * k318
                 + m17 * l14 * u14 * u14 * k317 - m9 * l4 * u4 * u4 * k276
-                - m11 * l2 * u2 * u2 * k248 - m15 * g * k64 - m10 * l5 * u5 * u5 * k295
+                - m11 * l2 * u2 * u2 * k248 - m15 * g * k26 - m10 * l5 * u5 * u5 * k295
                 + m12 * l10 * u10 * u10 * k313 - m8 * l2 * u2 * u2 * k248
                 + m12 * l9 * u9 * u9 * k314 - m18 * l4 * u4 * u4 * k276
                 - m11 * l5 * u5 * u5 * k295 - m16 * l6 * u6 * u6 * k303
                 - m10 * l2 * u2 * u2 * k248 - m14 * l2 * u2 * u2 * k248
                 - m18 * l1 * u1 * u1 * k233)
-            + (-(m7 * g * k64) - m8 * l6 * u6 * u6 * k303 + m12 * l8 * u8 * u8 * k311
-                - m16 * g * k64 - m13 * l2 * u2 * u2 * k248
+            + (-(m7 * g * k26) - m8 * l6 * u6 * u6 * k303 + m12 * l8 * u8 * u8 * k311
+                - m16 * g * k26 - m13 * l2 * u2 * u2 * k248
                 + m11 * l10 * u10 * u10 * k313 + m15 * l14 * u14 * u14 * k317
-                - m12 * g * k64 - m7 * l3 * u3 * u3 * k263 + m13 * l8 * u8 * u8 * k311
-                - m8 * l1 * u1 * u1 * k233 - m14 * g * k64 + m18 * l16 * u16 * u16 * k320
+                - m12 * g * k26 - m7 * l3 * u3 * u3 * k263 + m13 * l8 * u8 * u8 * k311
+                - m8 * l1 * u1 * u1 * k233 - m14 * g * k26 + m18 * l16 * u16 * u16 * k320
                 - m15 * l6 * u6 * u6 * k303 + m13 * l11 * u11 * u11 * k316
                 - m18 * l5 * u5 * u5 * k295)
             + (m16 * l16 * u16 * u16 * k320 + m16 * l12 * u12 * u12 * k315
@@ -1686,15 +1663,15 @@ pub fn linear_system(
                 - m7 * l6 * u6 * u6 * k303 - m12 * l5 * u5 * u5 * k295
                 - m11 * l6 * u6 * u6 * k303 - m9 * l1 * u1 * u1 * k233
                 + m18 * l15 * u15 * u15 * k318 + m16 * l11 * u11 * u11 * k316
-                - m8 * g * k64 - m13 * l3 * u3 * u3 * k263 + m10 * l9 * u9 * u9 * k314
-                - m17 * l3 * u3 * u3 * k263 - m17 * g * k64
+                - m8 * g * k26 - m13 * l3 * u3 * u3 * k263 + m10 * l9 * u9 * u9 * k314
+                - m17 * l3 * u3 * u3 * k263 - m17 * g * k26
                 + m14 * l11 * u11 * u11 * k316)
             + (m16 * l8 * u8 * u8 * k311 + m16 * l9 * u9 * u9 * k314
                 - m11 * l4 * u4 * u4 * k276 - m14 * l6 * u6 * u6 * k303
                 + m13 * l9 * u9 * u9 * k314 + m17 * l8 * u8 * u8 * k311));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k226) - m18 * g * k66 - m14 * l4 * u4 * u4 * k272
-            - m15 * g * k66 - m14 * l6 * u6 * u6 * k300 + m16 * l14 * u14 * u14 * k322
+        * ((-(m12 * l1 * u1 * u1 * k226) - m18 * g * k30 - m14 * l4 * u4 * u4 * k272
+            - m15 * g * k30 - m14 * l6 * u6 * u6 * k300 + m16 * l14 * u14 * u14 * k322
             - m11 * l3 * u3 * u3 * k261 + m18 * l14 * u14 * u14 * k322
             + m16 * l13 * u13 * u13 * k323 + m13 * l12 * u12 * u12 * k324
             + m12 * l11 * u11 * u11 * k325 + m14 * l11 * u11 * u11 * k325
@@ -1707,16 +1684,16 @@ pub fn linear_system(
                 - m16 * l3 * u3 * u3 * k261 + m14 * l12 * u12 * u12 * k324
                 + m17 * l13 * u13 * u13 * k323 + m15 * l14 * u14 * u14 * k322
                 + m18 * l11 * u11 * u11 * k325 - m10 * l3 * u3 * u3 * k261
-                - m12 * g * k66 - m14 * l1 * u1 * u1 * k226)
+                - m12 * g * k30 - m14 * l1 * u1 * u1 * k226)
             + (m16 * l15 * u15 * u15 * k328 + m17 * l14 * u14 * u14 * k322
                 - m12 * l7 * u7 * u7 * k311 - m18 * l6 * u6 * u6 * k300
                 - m9 * l2 * u2 * u2 * k253 - m17 * l5 * u5 * u5 * k287
                 - m8 * l3 * u3 * u3 * k261 - m14 * l5 * u5 * u5 * k287
                 + m14 * l9 * u9 * u9 * k326 + m12 * l12 * u12 * u12 * k324
-                - m8 * l1 * u1 * u1 * k226 - m9 * g * k66 - m16 * l7 * u7 * u7 * k311
+                - m8 * l1 * u1 * u1 * k226 - m9 * g * k30 - m16 * l7 * u7 * u7 * k311
                 - m8 * l2 * u2 * u2 * k253 + m18 * l13 * u13 * u13 * k323
                 + m12 * l10 * u10 * u10 * k329)
-            + (-(m17 * l2 * u2 * u2 * k253) - m17 * g * k66
+            + (-(m17 * l2 * u2 * u2 * k253) - m17 * g * k30
                 + m14 * l13 * u13 * u13 * k323 - m13 * l6 * u6 * u6 * k300
                 - m15 * l2 * u2 * u2 * k253 - m8 * l4 * u4 * u4 * k272
                 + m15 * l15 * u15 * u15 * k328 + m10 * l10 * u10 * u10 * k329
@@ -1726,9 +1703,9 @@ pub fn linear_system(
                 + m18 * l12 * u12 * u12 * k324 - m8 * l6 * u6 * u6 * k300)
             + (-(m14 * l3 * u3 * u3 * k261) - m16 * l6 * u6 * u6 * k300
                 + m16 * l12 * u12 * u12 * k324 + m17 * l17 * u17 * u17 * k330
-                - m11 * l6 * u6 * u6 * k300 - m13 * g * k66 - m18 * l5 * u5 * u5 * k287
+                - m11 * l6 * u6 * u6 * k300 - m13 * g * k30 - m18 * l5 * u5 * u5 * k287
                 - m13 * l4 * u4 * u4 * k272 + m17 * l15 * u15 * u15 * k328
-                + m9 * l9 * u9 * u9 * k326 - m10 * g * k66 - m12 * l6 * u6 * u6 * k300
+                + m9 * l9 * u9 * u9 * k326 - m10 * g * k30 - m12 * l6 * u6 * u6 * k300
                 - m15 * l4 * u4 * u4 * k272 + m17 * l11 * u11 * u11 * k325
                 - m9 * l4 * u4 * u4 * k272 + m13 * l9 * u9 * u9 * k326)
             + (-(m10 * l6 * u6 * u6 * k300) + m18 * l10 * u10 * u10 * k329
@@ -1742,7 +1719,7 @@ pub fn linear_system(
             + (-(m8 * l5 * u5 * u5 * k287) + m13 * l11 * u11 * u11 * k325
                 + m18 * l15 * u15 * u15 * k328 - m15 * l5 * u5 * u5 * k287
                 + m11 * l9 * u9 * u9 * k326 - m15 * l3 * u3 * u3 * k261
-                - m15 * l6 * u6 * u6 * k300 - m11 * g * k66 - m13 * l3 * u3 * u3 * k261
+                - m15 * l6 * u6 * u6 * k300 - m11 * g * k30 - m13 * l3 * u3 * u3 * k261
                 + m16 * l11 * u11 * u11 * k325 + m12 * l9 * u9 * u9 * k326
                 - m11 * l5 * u5 * u5 * k287 - m16 * l1 * u1 * u1 * k226
                 - m16 * l5 * u5 * u5 * k287 + m16 * l9 * u9 * u9 * k326
@@ -1755,24 +1732,24 @@ pub fn linear_system(
                 + m14 * l10 * u10 * u10 * k329 - m15 * l7 * u7 * u7 * k311
                 - m10 * l2 * u2 * u2 * k253 + m18 * l18 * u18 * u18 * k331
                 + m13 * l10 * u10 * u10 * k329 - m8 * l7 * u7 * u7 * k311)
-            + (-(m8 * g * k66) - m12 * l2 * u2 * u2 * k253 - m14 * g * k66
+            + (-(m8 * g * k30) - m12 * l2 * u2 * u2 * k253 - m14 * g * k30
                 + m10 * l9 * u9 * u9 * k326 - m13 * l2 * u2 * u2 * k253
-                - m17 * l6 * u6 * u6 * k300 - m12 * l5 * u5 * u5 * k287 - m16 * g * k66
+                - m17 * l6 * u6 * u6 * k300 - m12 * l5 * u5 * u5 * k287 - m16 * g * k30
                 + m16 * l10 * u10 * u10 * k329 + m17 * l12 * u12 * u12 * k324
                 - m10 * l1 * u1 * u1 * k226 + m18 * l16 * u16 * u16 * k327
                 + m17 * l9 * u9 * u9 * k326 - m11 * l1 * u1 * u1 * k226
                 + m17 * l10 * u10 * u10 * k329));
     rhs[9] = l9
-        * ((-(m14 * g * k68) - m9 * g * k68 - m13 * l6 * u6 * u6 * k299
+        * ((-(m14 * g * k33) - m9 * g * k33 - m13 * l6 * u6 * u6 * k299
             - m11 * l1 * u1 * u1 * k235 + m16 * l16 * u16 * u16 * k332
-            + m16 * l12 * u12 * u12 * k333 - m12 * g * k68 - m18 * l7 * u7 * u7 * k314
+            + m16 * l12 * u12 * u12 * k333 - m12 * g * k33 - m18 * l7 * u7 * u7 * k314
             + m16 * l11 * u11 * u11 * k334 - m14 * l1 * u1 * u1 * k235
             + m16 * l15 * u15 * u15 * k335 - m13 * l7 * u7 * u7 * k314
             + m14 * l10 * u10 * u10 * k336 + m15 * l11 * u11 * u11 * k334
             - m9 * l6 * u6 * u6 * k299 - m11 * l8 * u8 * u8 * k326)
             + (-(m11 * l2 * u2 * u2 * k249) + m14 * l13 * u13 * u13 * k337
                 + m10 * l10 * u10 * u10 * k336 + m18 * l13 * u13 * u13 * k337
-                - m17 * l6 * u6 * u6 * k299 - m11 * l6 * u6 * u6 * k299 - m13 * g * k68
+                - m17 * l6 * u6 * u6 * k299 - m11 * l6 * u6 * u6 * k299 - m13 * g * k33
                 - m13 * l2 * u2 * u2 * k249 - m18 * l5 * u5 * u5 * k286
                 - m14 * l6 * u6 * u6 * k299 + m17 * l15 * u15 * u15 * k335
                 - m12 * l8 * u8 * u8 * k326 + m15 * l15 * u15 * u15 * k335
@@ -1780,7 +1757,7 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k286)
             + (m13 * l13 * u13 * u13 * k337 - m17 * l7 * u7 * u7 * k314
                 - m15 * l4 * u4 * u4 * k280 + m18 * l10 * u10 * u10 * k336
-                - m9 * l3 * u3 * u3 * k267 - m11 * g * k68 - m13 * l8 * u8 * u8 * k326
+                - m9 * l3 * u3 * u3 * k267 - m11 * g * k33 - m13 * l8 * u8 * u8 * k326
                 - m12 * l6 * u6 * u6 * k299 - m18 * l6 * u6 * u6 * k299
                 + m17 * l14 * u14 * u14 * k338 + m16 * l14 * u14 * u14 * k338
                 + m13 * l11 * u11 * u11 * k334 + m12 * l11 * u11 * u11 * k334
@@ -1794,12 +1771,12 @@ pub fn linear_system(
                 + m15 * l13 * u13 * u13 * k337 + m17 * l17 * u17 * u17 * k339
                 - m13 * l3 * u3 * u3 * k267 - m17 * l5 * u5 * u5 * k286
                 - m15 * l3 * u3 * u3 * k267 + m15 * l14 * u14 * u14 * k338)
-            + (m17 * l10 * u10 * u10 * k336 - m10 * g * k68
+            + (m17 * l10 * u10 * u10 * k336 - m10 * g * k33
                 + m14 * l14 * u14 * u14 * k338 + m16 * l13 * u13 * u13 * k337
-                - m15 * l8 * u8 * u8 * k326 - m18 * g * k68
+                - m15 * l8 * u8 * u8 * k326 - m18 * g * k33
                 + m12 * l12 * u12 * u12 * k333 - m16 * l3 * u3 * u3 * k267
                 - m13 * l1 * u1 * u1 * k235 - m12 * l3 * u3 * u3 * k267
-                + m13 * l10 * u10 * u10 * k336 - m15 * g * k68
+                + m13 * l10 * u10 * u10 * k336 - m15 * g * k33
                 + m18 * l15 * u15 * u15 * k335 - m16 * l1 * u1 * u1 * k235
                 + m16 * l10 * u10 * u10 * k336 + m17 * l12 * u12 * u12 * k333)
             + (-(m10 * l7 * u7 * u7 * k314) - m17 * l3 * u3 * u3 * k267
@@ -1817,9 +1794,9 @@ pub fn linear_system(
                 - m18 * l4 * u4 * u4 * k280 + m17 * l16 * u16 * u16 * k332
                 + m11 * l10 * u10 * u10 * k336 + m15 * l10 * u10 * u10 * k336
                 + m14 * l11 * u11 * u11 * k334 - m10 * l6 * u6 * u6 * k299
-                - m17 * g * k68 - m16 * l2 * u2 * u2 * k249)
+                - m17 * g * k33 - m16 * l2 * u2 * u2 * k249)
             + (-(m18 * l3 * u3 * u3 * k267) - m11 * l4 * u4 * u4 * k280
-                + m17 * l13 * u13 * u13 * k337 - m16 * g * k68
+                + m17 * l13 * u13 * u13 * k337 - m16 * g * k33
                 + m14 * l12 * u12 * u12 * k333 - m14 * l7 * u7 * u7 * k314
                 - m12 * l4 * u4 * u4 * k280 - m15 * l2 * u2 * u2 * k249
                 - m10 * l2 * u2 * u2 * k249 - m10 * l1 * u1 * u1 * k235
@@ -1834,17 +1811,17 @@ pub fn linear_system(
         * ((-(m18 * l7 * u7 * u7 * k313) - m10 * l1 * u1 * u1 * k231
             - m17 * l3 * u3 * u3 * k265 - m16 * l4 * u4 * u4 * k277
             - m14 * l1 * u1 * u1 * k231 - m15 * l5 * u5 * u5 * k289
-            + m16 * l12 * u12 * u12 * k341 - m10 * g * k70 - m16 * l7 * u7 * u7 * k313
+            + m16 * l12 * u12 * u12 * k341 - m10 * g * k37 - m16 * l7 * u7 * u7 * k313
             + m16 * l16 * u16 * u16 * k342 + m15 * l11 * u11 * u11 * k343
             - m18 * l5 * u5 * u5 * k289 + m17 * l12 * u12 * u12 * k341
             + m13 * l13 * u13 * u13 * k344 - m10 * l4 * u4 * u4 * k277
             - m15 * l1 * u1 * u1 * k231)
             + (-(m13 * l8 * u8 * u8 * k329) - m13 * l3 * u3 * u3 * k265
                 - m15 * l7 * u7 * u7 * k313 + m16 * l11 * u11 * u11 * k343
-                - m18 * g * k70 + m17 * l11 * u11 * u11 * k343
+                - m18 * g * k37 + m17 * l11 * u11 * u11 * k343
                 + m17 * l14 * u14 * u14 * k345 - m12 * l1 * u1 * u1 * k231
                 - m10 * l8 * u8 * u8 * k329 - m16 * l9 * u9 * u9 * k336
-                - m17 * l4 * u4 * u4 * k277 - m15 * g * k70 - m12 * l6 * u6 * u6 * k305
+                - m17 * l4 * u4 * u4 * k277 - m15 * g * k37 - m12 * l6 * u6 * u6 * k305
                 - m11 * l2 * u2 * u2 * k243 - m11 * l9 * u9 * u9 * k336
                 - m12 * l4 * u4 * u4 * k277)
             + (-(m11 * l8 * u8 * u8 * k329) - m10 * l5 * u5 * u5 * k289
@@ -1858,7 +1835,7 @@ pub fn linear_system(
             + (-(m18 * l6 * u6 * u6 * k305) - m17 * l2 * u2 * u2 * k243
                 - m12 * l9 * u9 * u9 * k336 - m10 * l3 * u3 * u3 * k265
                 - m10 * l7 * u7 * u7 * k313 - m16 * l5 * u5 * u5 * k289
-                - m15 * l3 * u3 * u3 * k265 - m11 * l1 * u1 * u1 * k231 - m17 * g * k70
+                - m15 * l3 * u3 * u3 * k265 - m11 * l1 * u1 * u1 * k231 - m17 * g * k37
                 - m14 * l3 * u3 * u3 * k265 - m13 * l9 * u9 * u9 * k336
                 - m17 * l7 * u7 * u7 * k313 - m10 * l2 * u2 * u2 * k243
                 - m11 * l7 * u7 * u7 * k313 + m14 * l11 * u11 * u11 * k343
@@ -1866,14 +1843,14 @@ pub fn linear_system(
             + (-(m15 * l6 * u6 * u6 * k305) - m18 * l3 * u3 * u3 * k265
                 + m18 * l12 * u12 * u12 * k341 - m17 * l1 * u1 * u1 * k231
                 + m12 * l11 * u11 * u11 * k343 - m13 * l4 * u4 * u4 * k277
-                - m14 * g * k70 + m15 * l14 * u14 * u14 * k345
+                - m14 * g * k37 + m15 * l14 * u14 * u14 * k345
                 + m15 * l15 * u15 * u15 * k347 + m18 * l14 * u14 * u14 * k345
                 + m14 * l14 * u14 * u14 * k345 + m18 * l17 * u17 * u17 * k346
                 - m14 * l6 * u6 * u6 * k305 + m11 * l11 * u11 * u11 * k343
                 - m13 * l1 * u1 * u1 * k231 - m12 * l5 * u5 * u5 * k289)
             + (m15 * l12 * u12 * u12 * k341 + m18 * l15 * u15 * u15 * k347
-                - m13 * g * k70 - m12 * g * k70 - m12 * l3 * u3 * u3 * k265
-                - m11 * g * k70 + m12 * l12 * u12 * u12 * k341
+                - m13 * g * k37 - m12 * g * k37 - m12 * l3 * u3 * u3 * k265
+                - m11 * g * k37 + m12 * l12 * u12 * u12 * k341
                 - m16 * l2 * u2 * u2 * k243 + m18 * l18 * u18 * u18 * k348
                 + m16 * l13 * u13 * u13 * k344 + m18 * l13 * u13 * u13 * k344
                 - m15 * l2 * u2 * u2 * k243 + m15 * l13 * u13 * u13 * k344
@@ -1889,7 +1866,7 @@ pub fn linear_system(
                 - m10 * l6 * u6 * u6 * k305 - m18 * l9 * u9 * u9 * k336)
             + (m17 * l15 * u15 * u15 * k347 - m18 * l1 * u1 * u1 * k231
                 - m12 * l7 * u7 * u7 * k313 + m17 * l16 * u16 * u16 * k342
-                - m12 * l2 * u2 * u2 * k243 - m16 * g * k70 - m11 * l5 * u5 * u5 * k289
+                - m12 * l2 * u2 * u2 * k243 - m16 * g * k37 - m11 * l5 * u5 * u5 * k289
                 - m12 * l8 * u8 * u8 * k329 - m18 * l2 * u2 * u2 * k243
                 - m11 * l3 * u3 * u3 * k265 - m17 * l8 * u8 * u8 * k329
                 - m16 * l6 * u6 * u6 * k305 - m17 * l5 * u5 * u5 * k289
@@ -1898,7 +1875,7 @@ pub fn linear_system(
         * ((m18 * l14 * u14 * u14 * k349 - m15 * l2 * u2 * u2 * k252
             + m18 * l15 * u15 * u15 * k350 - m14 * l1 * u1 * u1 * k224
             - m18 * l9 * u9 * u9 * k334 - m16 * l2 * u2 * u2 * k252
-            - m18 * l1 * u1 * u1 * k224 + m12 * l12 * u12 * u12 * k351 - m15 * g * k72
+            - m18 * l1 * u1 * u1 * k224 + m12 * l12 * u12 * u12 * k351 - m15 * g * k41
             + m16 * l12 * u12 * u12 * k351 - m14 * l3 * u3 * u3 * k258
             - m16 * l9 * u9 * u9 * k334 - m12 * l5 * u5 * u5 * k292
             - m15 * l6 * u6 * u6 * k302 - m12 * l7 * u7 * u7 * k316
@@ -1906,10 +1883,10 @@ pub fn linear_system(
             + (m17 * l14 * u14 * u14 * k349 - m13 * l10 * u10 * u10 * k343
                 - m18 * l4 * u4 * u4 * k273 - m16 * l6 * u6 * u6 * k302
                 - m12 * l10 * u10 * u10 * k343 + m17 * l17 * u17 * u17 * k352
-                - m17 * l7 * u7 * u7 * k316 - m13 * g * k72 - m13 * l6 * u6 * u6 * k302
-                - m11 * g * k72 + m18 * l13 * u13 * u13 * k353
+                - m17 * l7 * u7 * u7 * k316 - m13 * g * k41 - m13 * l6 * u6 * u6 * k302
+                - m11 * g * k41 + m18 * l13 * u13 * u13 * k353
                 - m16 * l4 * u4 * u4 * k273 + m18 * l18 * u18 * u18 * k354
-                - m17 * l10 * u10 * u10 * k343 - m18 * g * k72
+                - m17 * l10 * u10 * u10 * k343 - m18 * g * k41
                 - m15 * l10 * u10 * u10 * k343)
             + (m16 * l14 * u14 * u14 * k349 - m13 * l4 * u4 * u4 * k273
                 - m11 * l6 * u6 * u6 * k302 - m11 * l10 * u10 * u10 * k343
@@ -1925,14 +1902,14 @@ pub fn linear_system(
                 - m11 * l9 * u9 * u9 * k334 - m18 * l6 * u6 * u6 * k302
                 - m15 * l9 * u9 * u9 * k334 - m13 * l3 * u3 * u3 * k258
                 + m15 * l14 * u14 * u14 * k349 - m12 * l2 * u2 * u2 * k252
-                - m11 * l2 * u2 * u2 * k252 - m17 * l3 * u3 * u3 * k258 - m16 * g * k72
+                - m11 * l2 * u2 * u2 * k252 - m17 * l3 * u3 * u3 * k258 - m16 * g * k41
                 + m17 * l15 * u15 * u15 * k350)
             + (m14 * l13 * u13 * u13 * k353 - m14 * l8 * u8 * u8 * k325
                 - m12 * l1 * u1 * u1 * k224 - m13 * l8 * u8 * u8 * k325
                 - m17 * l4 * u4 * u4 * k273 - m18 * l5 * u5 * u5 * k292
                 - m13 * l7 * u7 * u7 * k316 - m11 * l5 * u5 * u5 * k292
                 - m18 * l10 * u10 * u10 * k343 - m16 * l8 * u8 * u8 * k325
-                - m14 * g * k72 + m17 * l16 * u16 * u16 * k355
+                - m14 * g * k41 + m17 * l16 * u16 * u16 * k355
                 - m13 * l2 * u2 * u2 * k252 - m14 * l9 * u9 * u9 * k334
                 - m15 * l3 * u3 * u3 * k258 - m15 * l5 * u5 * u5 * k292)
             + (-(m17 * l2 * u2 * u2 * k252) - m11 * l3 * u3 * u3 * k258
@@ -1943,12 +1920,12 @@ pub fn linear_system(
                 + m15 * l15 * u15 * u15 * k350 - m17 * l9 * u9 * u9 * k334
                 - m13 * l1 * u1 * u1 * k224 - m12 * l8 * u8 * u8 * k325
                 - m14 * l5 * u5 * u5 * k292 - m17 * l5 * u5 * u5 * k292)
-            + (-(m18 * l3 * u3 * u3 * k258) - m11 * l1 * u1 * u1 * k224 - m17 * g * k72
+            + (-(m18 * l3 * u3 * u3 * k258) - m11 * l1 * u1 * u1 * k224 - m17 * g * k41
                 - m15 * l7 * u7 * u7 * k316 + m18 * l12 * u12 * u12 * k351
                 + m17 * l12 * u12 * u12 * k351 - m17 * l6 * u6 * u6 * k302
                 - m11 * l7 * u7 * u7 * k316 - m13 * l5 * u5 * u5 * k292
                 + m13 * l13 * u13 * u13 * k353 + m18 * l17 * u17 * u17 * k352
-                - m16 * l7 * u7 * u7 * k316 - m12 * g * k72 - m14 * l2 * u2 * u2 * k252
+                - m16 * l7 * u7 * u7 * k316 - m12 * g * k41 - m14 * l2 * u2 * u2 * k252
                 - m12 * l9 * u9 * u9 * k334 - m13 * l9 * u9 * u9 * k334)
             + (-(m18 * l2 * u2 * u2 * k252) - m15 * l1 * u1 * u1 * k224
                 + m18 * l16 * u16 * u16 * k355 + m16 * l15 * u15 * u15 * k350));
@@ -1957,7 +1934,7 @@ pub fn linear_system(
             - m16 * l5 * u5 * u5 * k293 - m14 * l8 * u8 * u8 * k324
             - m14 * l11 * u11 * u11 * k351 + m17 * l17 * u17 * u17 * k356
             + m18 * l13 * u13 * u13 * k357 - m18 * l10 * u10 * u10 * k341
-            - m18 * l8 * u8 * u8 * k324 - m14 * g * k74 - m12 * l10 * u10 * u10 * k341
+            - m18 * l8 * u8 * u8 * k324 - m14 * g * k46 - m12 * l10 * u10 * u10 * k341
             + m15 * l15 * u15 * u15 * k358 - m12 * l7 * u7 * u7 * k315
             - m12 * l8 * u8 * u8 * k324 - m14 * l2 * u2 * u2 * k255
             - m18 * l1 * u1 * u1 * k237)
@@ -1969,14 +1946,14 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k293 - m16 * l7 * u7 * u7 * k315
                 - m12 * l4 * u4 * u4 * k278 - m18 * l9 * u9 * u9 * k333
                 - m17 * l1 * u1 * u1 * k237 - m17 * l10 * u10 * u10 * k341)
-            + (-(m18 * l7 * u7 * u7 * k315) - m13 * l9 * u9 * u9 * k333 - m12 * g * k74
+            + (-(m18 * l7 * u7 * u7 * k315) - m13 * l9 * u9 * u9 * k333 - m12 * g * k46
                 - m12 * l5 * u5 * u5 * k293 - m17 * l8 * u8 * u8 * k324
                 - m16 * l9 * u9 * u9 * k333 - m15 * l4 * u4 * u4 * k278
                 - m12 * l9 * u9 * u9 * k333 - m18 * l11 * u11 * u11 * k351
-                - m13 * g * k74 + m18 * l16 * u16 * u16 * k360
+                - m13 * g * k46 + m18 * l16 * u16 * u16 * k360
                 - m14 * l4 * u4 * u4 * k278 - m17 * l11 * u11 * u11 * k351
                 - m17 * l5 * u5 * u5 * k293 + m17 * l13 * u13 * u13 * k357
-                - m15 * g * k74)
+                - m15 * g * k46)
             + (-(m16 * l6 * u6 * u6 * k301) - m16 * l4 * u4 * u4 * k278
                 - m12 * l2 * u2 * u2 * k255 - m15 * l5 * u5 * u5 * k293
                 - m13 * l3 * u3 * u3 * k264 - m17 * l6 * u6 * u6 * k301
@@ -1985,11 +1962,11 @@ pub fn linear_system(
                 - m12 * l1 * u1 * u1 * k237 + m18 * l18 * u18 * u18 * k361
                 + m18 * l17 * u17 * u17 * k356 - m16 * l8 * u8 * u8 * k324
                 - m16 * l3 * u3 * u3 * k264 - m15 * l10 * u10 * u10 * k341)
-            + (-(m16 * g * k74) - m13 * l6 * u6 * u6 * k301 - m14 * l6 * u6 * u6 * k301
+            + (-(m16 * g * k46) - m13 * l6 * u6 * u6 * k301 - m14 * l6 * u6 * u6 * k301
                 - m14 * l1 * u1 * u1 * k237 - m17 * l2 * u2 * u2 * k255
                 - m17 * l7 * u7 * u7 * k315 + m18 * l15 * u15 * u15 * k358
                 + m14 * l13 * u13 * u13 * k357 - m16 * l11 * u11 * u11 * k351
-                - m15 * l1 * u1 * u1 * k237 - m13 * l1 * u1 * u1 * k237 - m18 * g * k74
+                - m15 * l1 * u1 * u1 * k237 - m13 * l1 * u1 * u1 * k237 - m18 * g * k46
                 - m12 * l3 * u3 * u3 * k264 - m13 * l4 * u4 * u4 * k278
                 + m17 * l14 * u14 * u14 * k359 - m13 * l7 * u7 * u7 * k315)
             + (-(m14 * l7 * u7 * u7 * k315) - m18 * l2 * u2 * u2 * k255
@@ -1997,7 +1974,7 @@ pub fn linear_system(
                 - m12 * l11 * u11 * u11 * k351 + m14 * l14 * u14 * u14 * k359
                 - m15 * l9 * u9 * u9 * k333 - m12 * l6 * u6 * u6 * k301
                 - m13 * l11 * u11 * u11 * k351 + m16 * l16 * u16 * u16 * k360
-                + m17 * l15 * u15 * u15 * k358 - m17 * g * k74
+                + m17 * l15 * u15 * u15 * k358 - m17 * g * k46
                 + m16 * l13 * u13 * u13 * k357 - m18 * l3 * u3 * u3 * k264
                 - m16 * l1 * u1 * u1 * k237 - m13 * l10 * u10 * u10 * k341)
             + (-(m17 * l9 * u9 * u9 * k333) + m18 * l14 * u14 * u14 * k359
@@ -2034,12 +2011,12 @@ pub fn linear_system(
                 - m13 * l8 * u8 * u8 * k323 - m16 * l12 * u12 * u12 * k357
                 - m14 * l5 * u5 * u5 * k290 + m17 * l17 * u17 * u17 * k365
                 - m18 * l10 * u10 * u10 * k344 - m13 * l5 * u5 * u5 * k290
-                - m15 * l3 * u3 * u3 * k259 - m16 * g * k76
+                - m15 * l3 * u3 * u3 * k259 - m16 * g * k49
                 - m17 * l10 * u10 * u10 * k344 + m18 * l17 * u17 * u17 * k365
                 - m17 * l7 * u7 * u7 * k312 + m15 * l15 * u15 * u15 * k364
                 - m15 * l8 * u8 * u8 * k323 - m15 * l12 * u12 * u12 * k357)
-            + (m16 * l15 * u15 * u15 * k364 - m18 * l9 * u9 * u9 * k337 - m18 * g * k76
-                - m14 * l4 * u4 * u4 * k274 - m17 * g * k76 - m13 * g * k76
+            + (m16 * l15 * u15 * u15 * k364 - m18 * l9 * u9 * u9 * k337 - m18 * g * k49
+                - m14 * l4 * u4 * u4 * k274 - m17 * g * k49 - m13 * g * k49
                 - m18 * l4 * u4 * u4 * k274 + m17 * l14 * u14 * u14 * k362
                 - m14 * l7 * u7 * u7 * k312 - m13 * l1 * u1 * u1 * k239
                 - m13 * l9 * u9 * u9 * k337 - m14 * l1 * u1 * u1 * k239
@@ -2050,7 +2027,7 @@ pub fn linear_system(
                 - m14 * l11 * u11 * u11 * k353 - m17 * l2 * u2 * u2 * k246
                 - m14 * l10 * u10 * u10 * k344 + m18 * l18 * u18 * u18 * k366
                 - m14 * l6 * u6 * u6 * k308 - m17 * l1 * u1 * u1 * k239
-                - m16 * l8 * u8 * u8 * k323 - m15 * g * k76 - m14 * g * k76));
+                - m16 * l8 * u8 * u8 * k323 - m15 * g * k49 - m14 * g * k49));
     rhs[14] = l14
         * ((-(m14 * l5 * u5 * u5 * k294) - m16 * l12 * u12 * u12 * k359
             - m15 * l10 * u10 * u10 * k345 - m16 * l3 * u3 * u3 * k268
@@ -2071,7 +2048,7 @@ pub fn linear_system(
             + (-(m17 * l1 * u1 * u1 * k230) + m18 * l18 * u18 * u18 * k370
                 - m15 * l6 * u6 * u6 * k304 - m14 * l9 * u9 * u9 * k338
                 - m17 * l4 * u4 * u4 * k283 - m14 * l11 * u11 * u11 * k349
-                - m16 * l10 * u10 * u10 * k345 - m17 * g * k78
+                - m16 * l10 * u10 * u10 * k345 - m17 * g * k54
                 - m15 * l4 * u4 * u4 * k283 - m18 * l1 * u1 * u1 * k230
                 + m18 * l17 * u17 * u17 * k369 + m15 * l15 * u15 * u15 * k368
                 - m18 * l7 * u7 * u7 * k317 - m14 * l4 * u4 * u4 * k283
@@ -2085,16 +2062,16 @@ pub fn linear_system(
                 - m17 * l9 * u9 * u9 * k338 - m14 * l1 * u1 * u1 * k230
                 - m18 * l9 * u9 * u9 * k338 - m16 * l1 * u1 * u1 * k230)
             + (-(m14 * l12 * u12 * u12 * k359) - m17 * l6 * u6 * u6 * k304
-                - m18 * l2 * u2 * u2 * k251 - m16 * g * k78 - m18 * g * k78
+                - m18 * l2 * u2 * u2 * k251 - m16 * g * k54 - m18 * g * k54
                 + m17 * l16 * u16 * u16 * k367 - m16 * l4 * u4 * u4 * k283
-                - m14 * l6 * u6 * u6 * k304 - m15 * g * k78 - m15 * l9 * u9 * u9 * k338
+                - m14 * l6 * u6 * u6 * k304 - m15 * g * k54 - m15 * l9 * u9 * u9 * k338
                 - m17 * l8 * u8 * u8 * k322 - m17 * l10 * u10 * u10 * k345
-                - m18 * l13 * u13 * u13 * k362 - m14 * g * k78
+                - m18 * l13 * u13 * u13 * k362 - m14 * g * k54
                 - m18 * l3 * u3 * u3 * k268 - m17 * l2 * u2 * u2 * k251));
     rhs[15] = l15
         * ((-(m18 * l4 * u4 * u4 * k279) + m18 * l16 * u16 * u16 * k371
             - m16 * l11 * u11 * u11 * k350 - m18 * l14 * u14 * u14 * k368
-            - m15 * l9 * u9 * u9 * k335 - m16 * g * k80 - m18 * g * k80 - m15 * g * k80
+            - m15 * l9 * u9 * u9 * k335 - m16 * g * k57 - m18 * g * k57 - m15 * g * k57
             - m17 * l6 * u6 * u6 * k307 + m17 * l17 * u17 * u17 * k372
             - m18 * l3 * u3 * u3 * k257 - m18 * l10 * u10 * u10 * k347
             - m17 * l4 * u4 * u4 * k279 - m17 * l7 * u7 * u7 * k318
@@ -2116,7 +2093,7 @@ pub fn linear_system(
                 - m17 * l14 * u14 * u14 * k368 + m17 * l16 * u16 * u16 * k371
                 - m15 * l2 * u2 * u2 * k254 - m18 * l9 * u9 * u9 * k335)
             + (-(m16 * l8 * u8 * u8 * k328) - m18 * l11 * u11 * u11 * k350
-                - m15 * l4 * u4 * u4 * k279 - m17 * g * k80 - m17 * l1 * u1 * u1 * k228
+                - m15 * l4 * u4 * u4 * k279 - m17 * g * k57 - m17 * l1 * u1 * u1 * k228
                 - m18 * l12 * u12 * u12 * k358 - m17 * l8 * u8 * u8 * k328
                 - m15 * l13 * u13 * u13 * k364 - m16 * l6 * u6 * u6 * k307
                 - m15 * l6 * u6 * u6 * k307 - m18 * l8 * u8 * u8 * k328
@@ -2130,11 +2107,11 @@ pub fn linear_system(
             - m16 * l3 * u3 * u3 * k271 - m18 * l15 * u15 * u15 * k371
             - m18 * l1 * u1 * u1 * k236 - m17 * l11 * u11 * u11 * k355
             - m16 * l10 * u10 * u10 * k342 - m17 * l8 * u8 * u8 * k327
-            - m17 * l3 * u3 * u3 * k271 - m16 * l14 * u14 * u14 * k367 - m18 * g * k82
+            - m17 * l3 * u3 * u3 * k271 - m16 * l14 * u14 * u14 * k367 - m18 * g * k62
             - m16 * l15 * u15 * u15 * k371 - m16 * l4 * u4 * u4 * k285
             - m17 * l7 * u7 * u7 * k320)
             + (-(m16 * l13 * u13 * u13 * k363) - m16 * l5 * u5 * u5 * k291
-                - m17 * g * k82 - m18 * l3 * u3 * u3 * k271 - m18 * l2 * u2 * u2 * k241
+                - m17 * g * k62 - m18 * l3 * u3 * u3 * k271 - m18 * l2 * u2 * u2 * k241
                 - m16 * l9 * u9 * u9 * k332 - m18 * l7 * u7 * u7 * k320
                 - m17 * l15 * u15 * u15 * k371 - m16 * l7 * u7 * u7 * k320
                 + m18 * l17 * u17 * u17 * k374 - m18 * l12 * u12 * u12 * k360
@@ -2149,7 +2126,7 @@ pub fn linear_system(
                 - m16 * l12 * u12 * u12 * k360 - m17 * l10 * u10 * u10 * k342
                 - m18 * l4 * u4 * u4 * k285 - m17 * l4 * u4 * u4 * k285
                 - m17 * l13 * u13 * u13 * k363 - m18 * l6 * u6 * u6 * k306)
-            + (-(m16 * g * k82) - m18 * l10 * u10 * u10 * k342
+            + (-(m16 * g * k62) - m18 * l10 * u10 * u10 * k342
                 - m17 * l12 * u12 * u12 * k360));
     rhs[17] = l17
         * ((-(m17 * l7 * u7 * u7 * k321) - m18 * l12 * u12 * u12 * k356
@@ -2162,9 +2139,9 @@ pub fn linear_system(
             - m18 * l8 * u8 * u8 * k330 - m18 * l11 * u11 * u11 * k352)
             + (-(m17 * l2 * u2 * u2 * k245) - m18 * l16 * u16 * u16 * k374
                 - m18 * l13 * u13 * u13 * k365 - m17 * l1 * u1 * u1 * k238
-                - m17 * l5 * u5 * u5 * k297 - m18 * l6 * u6 * u6 * k309 - m18 * g * k84
+                - m17 * l5 * u5 * u5 * k297 - m18 * l6 * u6 * u6 * k309 - m18 * g * k66
                 - m18 * l1 * u1 * u1 * k238 - m17 * l13 * u13 * u13 * k365
-                - m17 * l9 * u9 * u9 * k339 - m17 * g * k84 - m17 * l8 * u8 * u8 * k330
+                - m17 * l9 * u9 * u9 * k339 - m17 * g * k66 - m17 * l8 * u8 * u8 * k330
                 - m18 * l10 * u10 * u10 * k346 - m17 * l16 * u16 * u16 * k374
                 - m17 * l14 * u14 * u14 * k369 - m17 * l15 * u15 * u15 * k372)
             + (-(m17 * l12 * u12 * u12 * k356) - m17 * l10 * u10 * u10 * k346
@@ -2172,7 +2149,7 @@ pub fn linear_system(
     rhs[18] = -(m18 * l18
         * ((l15 * u15 * u15 * k373 + l6 * u6 * u6 * k310 + l2 * u2 * u2 * k256
             + l9 * u9 * u9 * k340 + l4 * u4 * u4 * k284 + l3 * u3 * u3 * k269
-            + l16 * u16 * u16 * k375 + l7 * u7 * u7 * k319 + g * k86
+            + l16 * u16 * u16 * k375 + l7 * u7 * u7 * k319 + g * k69
             + l1 * u1 * u1 * k240 + l5 * u5 * u5 * k298 + l10 * u10 * u10 * k348
             + l13 * u13 * u13 * k366 + l12 * u12 * u12 * k361 + l11 * u11 * u11 * k354
             + l8 * u8 * u8 * k331) + (l17 * u17 * u17 * k376 + l14 * u14 * u14 * k370)));
@@ -2391,7 +2368,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 16022;
+pub const U_DOT_OPS: usize = 16004;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_19`: Planar 19-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 4883 adds, 13434 muls, 210 divs, 19 cos, 19 sin (18565 total)
+//   u_dot (incl. LDL^T solve): 4883 adds, 13434 muls, 210 divs, 19 sincos (18546 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -314,473 +314,454 @@ pub fn linear_system(
     let l19 = p[38];
     let g = p[39];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k3 = -(l1 * k0 * k2);
+    let k4 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19);
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18) + (m19);
-    let k8 = -(l3 * k6 * k7);
-    let k9 = ::libm::sin(q4);
-    let k10 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k11 = -(l3 * k8 * k10);
+    let (k12, k13) = ::libm::sincos(q4);
+    let k14 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19;
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let k15 = -(l4 * k12 * k14);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k31 = ::libm::sin(q11);
-    let k32 = -(l11 * k30 * k31);
-    let k33 = ::libm::sin(q12);
-    let k34 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k35 = -(l12 * k33 * k34);
-    let k36 = ::libm::sin(q13);
-    let k37 = m13 + m14 + m15 + m16 + m17 + m18 + m19;
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15 + m16 + m17 + m18 + m19;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = ::libm::sin(q15);
-    let k43 = m15 + m16 + m17 + m18 + m19;
-    let k44 = -(l15 * k42 * k43);
-    let k45 = ::libm::sin(q16);
-    let k46 = m16 + m17 + m18 + m19;
-    let k47 = -(l16 * k45 * k46);
-    let k48 = m17 + m18 + m19;
-    let k49 = ::libm::sin(q17);
-    let k50 = -(l17 * k48 * k49);
-    let k51 = m18 + m19;
-    let k52 = ::libm::sin(q18);
-    let k53 = -(l18 * k51 * k52);
-    let k54 = ::libm::sin(q19);
-    let k55 = -(m19 * l19 * k54);
-    let k56 = ::libm::cos(q2);
-    let k57 = ::libm::cos(q1);
-    let k58 = l1 * l2 * (k56 * k57 + k4 * k0) * k3;
-    let k59 = ::libm::cos(q3);
-    let k60 = l1 * l3 * (k6 * k0 + k59 * k57) * k7;
-    let k61 = ::libm::cos(q4);
-    let k62 = l1 * l4 * (k61 * k57 + k0 * k9) * k10;
-    let k63 = ::libm::cos(q5);
-    let k64 = l1 * l5 * k12 * (k63 * k57 + k0 * k13);
-    let k65 = ::libm::cos(q6);
-    let k66 = l1 * l6 * (k15 * k0 + k65 * k57) * k16;
-    let k67 = ::libm::cos(q7);
-    let k68 = l1 * l7 * (k18 * k0 + k67 * k57) * k19;
-    let k69 = ::libm::cos(q8);
-    let k70 = l1 * l8 * (k0 * k21 + k69 * k57) * k22;
-    let k71 = ::libm::cos(q9);
-    let k72 = l1 * l9 * k24 * (k0 * k25 + k71 * k57);
-    let k73 = ::libm::cos(q10);
-    let k74 = l1 * l10 * (k57 * k73 + k28 * k0) * k27;
-    let k75 = ::libm::cos(q11);
-    let k76 = l1 * l11 * k30 * (k31 * k0 + k75 * k57);
-    let k77 = ::libm::cos(q12);
-    let k78 = l1 * l12 * (k77 * k57 + k33 * k0) * k34;
-    let k79 = ::libm::cos(q13);
-    let k80 = l1 * l13 * k37 * (k79 * k57 + k36 * k0);
-    let k81 = ::libm::cos(q14);
-    let k82 = l1 * l14 * k39 * (k81 * k57 + k0 * k40);
-    let k83 = ::libm::cos(q15);
-    let k84 = l1 * l15 * (k42 * k0 + k83 * k57) * k43;
-    let k85 = ::libm::cos(q16);
-    let k86 = l1 * l16 * (k45 * k0 + k85 * k57) * k46;
-    let k87 = ::libm::cos(q17);
-    let k88 = l1 * l17 * k48 * (k0 * k49 + k87 * k57);
-    let k89 = ::libm::cos(q18);
-    let k90 = l1 * l18 * k51 * (k0 * k52 + k89 * k57);
-    let k91 = ::libm::cos(q19);
-    let k92 = m19 * l1 * l19 * (k54 * k0 + k91 * k57);
-    let k93 = l2 * l3 * (k59 * k56 + k4 * k6) * k7;
-    let k94 = l2 * l4 * (k4 * k9 + k56 * k61) * k10;
-    let k95 = l2 * l5 * (k56 * k63 + k4 * k13) * k12;
-    let k96 = l2 * l6 * (k56 * k65 + k15 * k4) * k16;
-    let k97 = l2 * l7 * (k56 * k67 + k18 * k4) * k19;
-    let k98 = l2 * l8 * (k4 * k21 + k56 * k69) * k22;
-    let k99 = l2 * l9 * (k71 * k56 + k4 * k25) * k24;
-    let k100 = l2 * l10 * k27 * (k56 * k73 + k4 * k28);
-    let k101 = l2 * l11 * (k31 * k4 + k56 * k75) * k30;
-    let k102 = l2 * l12 * (k4 * k33 + k56 * k77) * k34;
-    let k103 = l2 * l13 * (k36 * k4 + k56 * k79) * k37;
-    let k104 = l2 * l14 * (k4 * k40 + k56 * k81) * k39;
-    let k105 = l2 * l15 * (k56 * k83 + k4 * k42) * k43;
-    let k106 = l2 * l16 * (k56 * k85 + k4 * k45) * k46;
-    let k107 = l2 * l17 * k48 * (k4 * k49 + k56 * k87);
-    let k108 = l2 * l18 * (k56 * k89 + k4 * k52) * k51;
-    let k109 = m19 * l2 * l19 * (k56 * k91 + k54 * k4);
-    let k110 = l3 * l4 * (k59 * k61 + k6 * k9) * k10;
-    let k111 = l3 * l5 * k12 * (k6 * k13 + k59 * k63);
-    let k112 = l3 * l6 * k16 * (k15 * k6 + k59 * k65);
-    let k113 = l3 * l7 * (k18 * k6 + k59 * k67) * k19;
-    let k114 = l3 * l8 * (k6 * k21 + k59 * k69) * k22;
-    let k115 = l3 * l9 * k24 * (k6 * k25 + k71 * k59);
-    let k116 = l3 * l10 * k27 * (k6 * k28 + k59 * k73);
-    let k117 = l3 * l11 * k30 * (k31 * k6 + k59 * k75);
-    let k118 = l3 * l12 * (k6 * k33 + k59 * k77) * k34;
-    let k119 = l3 * l13 * k37 * (k36 * k6 + k59 * k79);
-    let k120 = l3 * l14 * k39 * (k6 * k40 + k59 * k81);
-    let k121 = l3 * l15 * (k59 * k83 + k6 * k42) * k43;
-    let k122 = l3 * l16 * (k59 * k85 + k6 * k45) * k46;
-    let k123 = l3 * l17 * k48 * (k6 * k49 + k59 * k87);
-    let k124 = l3 * l18 * k51 * (k6 * k52 + k59 * k89);
-    let k125 = m19 * l3 * l19 * (k59 * k91 + k54 * k6);
-    let k126 = l4 * l5 * (k63 * k61 + k9 * k13) * k12;
-    let k127 = l4 * l6 * k16 * (k15 * k9 + k65 * k61);
-    let k128 = l4 * l7 * (k67 * k61 + k18 * k9) * k19;
-    let k129 = l4 * l8 * (k69 * k61 + k9 * k21) * k22;
-    let k130 = l4 * l9 * k24 * (k25 * k9 + k71 * k61);
-    let k131 = l4 * l10 * k27 * (k28 * k9 + k61 * k73);
-    let k132 = l4 * l11 * k30 * (k31 * k9 + k61 * k75);
-    let k133 = l4 * l12 * (k77 * k61 + k33 * k9) * k34;
-    let k134 = l4 * l13 * (k36 * k9 + k79 * k61) * k37;
-    let k135 = l4 * l14 * k39 * (k61 * k81 + k9 * k40);
-    let k136 = l4 * l15 * (k42 * k9 + k61 * k83) * k43;
-    let k137 = l4 * l16 * k46 * (k85 * k61 + k45 * k9);
-    let k138 = l4 * l17 * k48 * (k49 * k9 + k87 * k61);
-    let k139 = l4 * l18 * k51 * (k52 * k9 + k61 * k89);
-    let k140 = m19 * l4 * l19 * (k61 * k91 + k54 * k9);
-    let k141 = l5 * l6 * k16 * (k15 * k13 + k63 * k65);
-    let k142 = l5 * l7 * k19 * (k67 * k63 + k18 * k13);
-    let k143 = l5 * l8 * (k69 * k63 + k13 * k21) * k22;
-    let k144 = l5 * l9 * k24 * (k25 * k13 + k71 * k63);
-    let k145 = l5 * l10 * k27 * (k63 * k73 + k28 * k13);
-    let k146 = l5 * l11 * k30 * (k31 * k13 + k63 * k75);
-    let k147 = l5 * l12 * (k33 * k13 + k63 * k77) * k34;
-    let k148 = l5 * l13 * (k63 * k79 + k36 * k13) * k37;
-    let k149 = l5 * l14 * k39 * (k13 * k40 + k63 * k81);
-    let k150 = l5 * l15 * k43 * (k42 * k13 + k63 * k83);
-    let k151 = l5 * l16 * (k45 * k13 + k63 * k85) * k46;
-    let k152 = l5 * l17 * (k87 * k63 + k49 * k13) * k48;
-    let k153 = l5 * l18 * k51 * (k52 * k13 + k63 * k89);
-    let k154 = m19 * l5 * l19 * (k63 * k91 + k54 * k13);
-    let k155 = l6 * l7 * (k15 * k18 + k67 * k65) * k19;
-    let k156 = l6 * l8 * (k69 * k65 + k15 * k21) * k22;
-    let k157 = l6 * l9 * k24 * (k71 * k65 + k15 * k25);
-    let k158 = l6 * l10 * k27 * (k65 * k73 + k15 * k28);
-    let k159 = l6 * l11 * k30 * (k65 * k75 + k15 * k31);
-    let k160 = l6 * l12 * k34 * (k77 * k65 + k15 * k33);
-    let k161 = l6 * l13 * (k79 * k65 + k15 * k36) * k37;
-    let k162 = l6 * l14 * (k65 * k81 + k15 * k40) * k39;
-    let k163 = l6 * l15 * (k15 * k42 + k65 * k83) * k43;
-    let k164 = l6 * l16 * (k15 * k45 + k85 * k65) * k46;
-    let k165 = l6 * l17 * (k87 * k65 + k15 * k49) * k48;
-    let k166 = l6 * l18 * (k15 * k52 + k65 * k89) * k51;
-    let k167 = m19 * l6 * l19 * (k54 * k15 + k65 * k91);
-    let k168 = l7 * l8 * (k69 * k67 + k18 * k21) * k22;
-    let k169 = l7 * l9 * k24 * (k18 * k25 + k71 * k67);
-    let k170 = l7 * l10 * k27 * (k18 * k28 + k67 * k73);
-    let k171 = l7 * l11 * k30 * (k31 * k18 + k67 * k75);
-    let k172 = l7 * l12 * (k18 * k33 + k67 * k77) * k34;
-    let k173 = l7 * l13 * (k18 * k36 + k67 * k79) * k37;
-    let k174 = l7 * l14 * (k67 * k81 + k18 * k40) * k39;
-    let k175 = l7 * l15 * (k67 * k83 + k18 * k42) * k43;
-    let k176 = l7 * l16 * (k67 * k85 + k18 * k45) * k46;
-    let k177 = l7 * l17 * k48 * (k87 * k67 + k18 * k49);
-    let k178 = l7 * l18 * (k18 * k52 + k67 * k89) * k51;
-    let k179 = m19 * l7 * l19 * (k54 * k18 + k67 * k91);
-    let k180 = l8 * l9 * k24 * (k71 * k69 + k25 * k21);
-    let k181 = l8 * l10 * k27 * (k69 * k73 + k28 * k21);
-    let k182 = l8 * l11 * k30 * (k31 * k21 + k69 * k75);
-    let k183 = l8 * l12 * (k33 * k21 + k69 * k77) * k34;
-    let k184 = l8 * l13 * k37 * (k36 * k21 + k69 * k79);
-    let k185 = l8 * l14 * k39 * (k69 * k81 + k21 * k40);
-    let k186 = l8 * l15 * (k69 * k83 + k42 * k21) * k43;
-    let k187 = l8 * l16 * (k69 * k85 + k45 * k21) * k46;
-    let k188 = l8 * l17 * k48 * (k69 * k87 + k49 * k21);
-    let k189 = l8 * l18 * k51 * (k52 * k21 + k69 * k89);
-    let k190 = m19 * l8 * l19 * (k69 * k91 + k54 * k21);
-    let k191 = l9 * l10 * (k28 * k25 + k71 * k73) * k27;
-    let k192 = l9 * l11 * k30 * (k71 * k75 + k31 * k25);
-    let k193 = l9 * l12 * k34 * (k33 * k25 + k71 * k77);
-    let k194 = l9 * l13 * (k71 * k79 + k36 * k25) * k37;
-    let k195 = l9 * l14 * (k71 * k81 + k25 * k40) * k39;
-    let k196 = l9 * l15 * (k71 * k83 + k42 * k25) * k43;
-    let k197 = l9 * l16 * (k71 * k85 + k45 * k25) * k46;
-    let k198 = l9 * l17 * k48 * (k71 * k87 + k49 * k25);
-    let k199 = l9 * l18 * k51 * (k71 * k89 + k52 * k25);
-    let k200 = m19 * l9 * l19 * (k54 * k25 + k71 * k91);
-    let k201 = l10 * l11 * (k31 * k28 + k75 * k73) * k30;
-    let k202 = l10 * l12 * (k33 * k28 + k77 * k73) * k34;
-    let k203 = l10 * l13 * k37 * (k79 * k73 + k36 * k28);
-    let k204 = l10 * l14 * k39 * (k28 * k40 + k81 * k73);
-    let k205 = l10 * l15 * (k83 * k73 + k42 * k28) * k43;
-    let k206 = l10 * l16 * k46 * (k45 * k28 + k85 * k73);
-    let k207 = l10 * l17 * k48 * (k28 * k49 + k87 * k73);
-    let k208 = l10 * l18 * (k89 * k73 + k28 * k52) * k51;
-    let k209 = m19 * l10 * l19 * (k91 * k73 + k54 * k28);
-    let k210 = l11 * l12 * k34 * (k77 * k75 + k31 * k33);
-    let k211 = l11 * l13 * k37 * (k31 * k36 + k79 * k75);
-    let k212 = l11 * l14 * (k81 * k75 + k31 * k40) * k39;
-    let k213 = l11 * l15 * (k75 * k83 + k31 * k42) * k43;
-    let k214 = l11 * l16 * (k31 * k45 + k85 * k75) * k46;
-    let k215 = l11 * l17 * k48 * (k87 * k75 + k31 * k49);
-    let k216 = l11 * l18 * k51 * (k31 * k52 + k75 * k89);
-    let k217 = m19 * l11 * l19 * (k54 * k31 + k91 * k75);
-    let k218 = l12 * l13 * (k36 * k33 + k79 * k77) * k37;
-    let k219 = l12 * l14 * k39 * (k33 * k40 + k77 * k81);
-    let k220 = l12 * l15 * (k77 * k83 + k33 * k42) * k43;
-    let k221 = l12 * l16 * (k85 * k77 + k33 * k45) * k46;
-    let k222 = l12 * l17 * k48 * (k33 * k49 + k87 * k77);
-    let k223 = l12 * l18 * k51 * (k77 * k89 + k33 * k52);
-    let k224 = m19 * l12 * l19 * (k54 * k33 + k77 * k91);
-    let k225 = l13 * l14 * k39 * (k36 * k40 + k79 * k81);
-    let k226 = l13 * l15 * (k36 * k42 + k79 * k83) * k43;
-    let k227 = l13 * l16 * k46 * (k79 * k85 + k36 * k45);
-    let k228 = l13 * l17 * k48 * (k36 * k49 + k87 * k79);
-    let k229 = l13 * l18 * k51 * (k79 * k89 + k36 * k52);
-    let k230 = m19 * l13 * l19 * (k79 * k91 + k54 * k36);
-    let k231 = l14 * l15 * (k42 * k40 + k81 * k83) * k43;
-    let k232 = l14 * l16 * (k45 * k40 + k85 * k81) * k46;
-    let k233 = l14 * l17 * k48 * (k87 * k81 + k49 * k40);
-    let k234 = l14 * l18 * k51 * (k81 * k89 + k52 * k40);
-    let k235 = m19 * l14 * l19 * (k54 * k40 + k81 * k91);
-    let k236 = l15 * l16 * (k85 * k83 + k42 * k45) * k46;
-    let k237 = l15 * l17 * (k87 * k83 + k42 * k49) * k48;
-    let k238 = l15 * l18 * k51 * (k89 * k83 + k42 * k52);
-    let k239 = m19 * l15 * l19 * (k54 * k42 + k91 * k83);
-    let k240 = l16 * l17 * k48 * (k87 * k85 + k45 * k49);
-    let k241 = l16 * l18 * (k85 * k89 + k45 * k52) * k51;
-    let k242 = m19 * l16 * l19 * (k85 * k91 + k54 * k45);
-    let k243 = l17 * l18 * (k87 * k89 + k52 * k49) * k51;
-    let k244 = m19 * l17 * l19 * (k87 * k91 + k54 * k49);
-    let k245 = m19 * l18 * l19 * (k91 * k89 + k54 * k52);
-    let k246 = -(k0 * k75) + k31 * k57;
-    let k247 = k4 * k57 - k56 * k0;
-    let k248 = -(k69 * k0) + k21 * k57;
-    let k249 = -(k63 * k0) + k13 * k57;
-    let k250 = -(k0 * k83) + k42 * k57;
-    let k251 = -(k59 * k0) + k6 * k57;
-    let k252 = k57 * k40 - k81 * k0;
-    let k253 = k28 * k57 - k0 * k73;
-    let k254 = k9 * k57 - k61 * k0;
-    let k255 = -(k67 * k0) + k18 * k57;
-    let k256 = -(k65 * k0) + k15 * k57;
-    let k257 = k25 * k57 - k71 * k0;
-    let k258 = -(k85 * k0) + k45 * k57;
-    let k259 = -(k0 * k89) + k52 * k57;
-    let k260 = k33 * k57 - k77 * k0;
-    let k261 = -(k91 * k0) + k54 * k57;
-    let k262 = k49 * k57 - k87 * k0;
-    let k263 = k36 * k57 - k79 * k0;
-    let k264 = k56 * k45 - k4 * k85;
-    let k265 = k56 * k9 - k4 * k61;
-    let k266 = -(k4 * k73) + k56 * k28;
-    let k267 = -(k4 * k63) + k56 * k13;
-    let k268 = -(k87 * k4) + k56 * k49;
-    let k269 = -(k4 * k79) + k56 * k36;
-    let k270 = -(k4 * k65) + k56 * k15;
-    let k271 = k56 * k18 - k67 * k4;
-    let k272 = -(k4 * k75) + k56 * k31;
-    let k273 = k56 * k25 - k71 * k4;
-    let k274 = -(k59 * k4) + k56 * k6;
-    let k275 = k56 * k40 - k4 * k81;
-    let k276 = -(k69 * k4) + k56 * k21;
-    let k277 = k56 * k54 - k4 * k91;
-    let k278 = k56 * k42 - k4 * k83;
-    let k279 = -(k4 * k77) + k56 * k33;
-    let k280 = k56 * k52 - k4 * k89;
-    let k281 = -(k6 * k83) + k59 * k42;
-    let k282 = k59 * k31 - k6 * k75;
-    let k283 = -(k79 * k6) + k59 * k36;
-    let k284 = k59 * k9 - k6 * k61;
-    let k285 = k59 * k21 - k69 * k6;
-    let k286 = k59 * k13 - k63 * k6;
-    let k287 = k59 * k18 - k67 * k6;
-    let k288 = -(k6 * k77) + k59 * k33;
-    let k289 = -(k6 * k73) + k59 * k28;
-    let k290 = k59 * k15 - k6 * k65;
-    let k291 = k59 * k25 - k71 * k6;
-    let k292 = k59 * k40 - k6 * k81;
-    let k293 = k59 * k52 - k6 * k89;
-    let k294 = k59 * k49 - k87 * k6;
-    let k295 = -(k85 * k6) + k59 * k45;
-    let k296 = k59 * k54 - k6 * k91;
-    let k297 = k61 * k21 - k69 * k9;
-    let k298 = -(k9 * k75) + k31 * k61;
-    let k299 = k36 * k61 - k79 * k9;
-    let k300 = k15 * k61 - k65 * k9;
-    let k301 = -(k67 * k9) + k18 * k61;
-    let k302 = -(k9 * k73) + k61 * k28;
-    let k303 = -(k77 * k9) + k33 * k61;
-    let k304 = k42 * k61 - k9 * k83;
-    let k305 = k61 * k25 - k71 * k9;
-    let k306 = -(k87 * k9) + k61 * k49;
-    let k307 = -(k63 * k9) + k61 * k13;
-    let k308 = k61 * k40 - k81 * k9;
-    let k309 = -(k9 * k89) + k61 * k52;
-    let k310 = k45 * k61 - k85 * k9;
-    let k311 = k54 * k61 - k91 * k9;
-    let k312 = k63 * k25 - k71 * k13;
-    let k313 = -(k69 * k13) + k63 * k21;
-    let k314 = -(k65 * k13) + k15 * k63;
-    let k315 = k63 * k28 - k13 * k73;
-    let k316 = k63 * k52 - k89 * k13;
-    let k317 = -(k79 * k13) + k36 * k63;
-    let k318 = k63 * k45 - k85 * k13;
-    let k319 = -(k75 * k13) + k31 * k63;
-    let k320 = k63 * k42 - k83 * k13;
-    let k321 = k63 * k33 - k77 * k13;
-    let k322 = -(k81 * k13) + k63 * k40;
-    let k323 = -(k67 * k13) + k18 * k63;
-    let k324 = k54 * k63 - k91 * k13;
-    let k325 = k63 * k49 - k87 * k13;
-    let k326 = -(k71 * k15) + k65 * k25;
-    let k327 = k65 * k52 - k15 * k89;
-    let k328 = k65 * k21 - k69 * k15;
-    let k329 = k65 * k33 - k15 * k77;
-    let k330 = -(k15 * k75) + k31 * k65;
-    let k331 = -(k15 * k67) + k18 * k65;
-    let k332 = k65 * k40 - k15 * k81;
-    let k333 = -(k15 * k73) + k65 * k28;
-    let k334 = k65 * k45 - k15 * k85;
-    let k335 = k65 * k49 - k15 * k87;
-    let k336 = -(k15 * k83) + k65 * k42;
-    let k337 = -(k15 * k79) + k36 * k65;
-    let k338 = -(k15 * k91) + k54 * k65;
-    let k339 = k67 * k21 - k69 * k18;
-    let k340 = k36 * k67 - k18 * k79;
-    let k341 = -(k18 * k73) + k67 * k28;
-    let k342 = -(k71 * k18) + k67 * k25;
-    let k343 = -(k18 * k77) + k67 * k33;
-    let k344 = k31 * k67 - k18 * k75;
-    let k345 = -(k18 * k81) + k67 * k40;
-    let k346 = k67 * k42 - k18 * k83;
-    let k347 = -(k18 * k89) + k67 * k52;
-    let k348 = -(k18 * k85) + k67 * k45;
-    let k349 = k67 * k49 - k18 * k87;
-    let k350 = k54 * k67 - k18 * k91;
-    let k351 = -(k81 * k21) + k69 * k40;
-    let k352 = k69 * k28 - k21 * k73;
-    let k353 = -(k79 * k21) + k69 * k36;
-    let k354 = -(k77 * k21) + k69 * k33;
-    let k355 = -(k75 * k21) + k69 * k31;
-    let k356 = -(k71 * k21) + k69 * k25;
-    let k357 = -(k87 * k21) + k69 * k49;
-    let k358 = k69 * k45 - k85 * k21;
-    let k359 = k69 * k54 - k91 * k21;
-    let k360 = k69 * k42 - k83 * k21;
-    let k361 = k69 * k52 - k89 * k21;
-    let k362 = -(k85 * k25) + k71 * k45;
-    let k363 = k71 * k33 - k77 * k25;
-    let k364 = -(k25 * k75) + k71 * k31;
-    let k365 = -(k25 * k83) + k71 * k42;
-    let k366 = -(k25 * k73) + k71 * k28;
-    let k367 = -(k79 * k25) + k71 * k36;
-    let k368 = k71 * k40 - k81 * k25;
-    let k369 = k71 * k49 - k87 * k25;
-    let k370 = -(k91 * k25) + k71 * k54;
-    let k371 = -(k25 * k89) + k71 * k52;
-    let k372 = -(k79 * k28) + k36 * k73;
-    let k373 = -(k77 * k28) + k33 * k73;
-    let k374 = k45 * k73 - k85 * k28;
-    let k375 = -(k28 * k75) + k31 * k73;
-    let k376 = k40 * k73 - k81 * k28;
-    let k377 = k52 * k73 - k28 * k89;
-    let k378 = -(k87 * k28) + k49 * k73;
-    let k379 = -(k28 * k83) + k42 * k73;
-    let k380 = k54 * k73 - k28 * k91;
-    let k381 = k75 * k40 - k31 * k81;
-    let k382 = k42 * k75 - k31 * k83;
-    let k383 = k33 * k75 - k31 * k77;
-    let k384 = -(k31 * k85) + k45 * k75;
-    let k385 = -(k31 * k89) + k52 * k75;
-    let k386 = -(k31 * k91) + k54 * k75;
-    let k387 = k49 * k75 - k31 * k87;
-    let k388 = k36 * k75 - k31 * k79;
-    let k389 = -(k87 * k33) + k77 * k49;
-    let k390 = -(k79 * k33) + k36 * k77;
-    let k391 = k77 * k42 - k33 * k83;
-    let k392 = k77 * k40 - k33 * k81;
-    let k393 = k77 * k45 - k85 * k33;
-    let k394 = -(k33 * k89) + k77 * k52;
-    let k395 = -(k33 * k91) + k54 * k77;
-    let k396 = k79 * k40 - k36 * k81;
-    let k397 = k79 * k45 - k36 * k85;
-    let k398 = k54 * k79 - k36 * k91;
-    let k399 = k79 * k52 - k36 * k89;
-    let k400 = k79 * k42 - k36 * k83;
-    let k401 = -(k36 * k87) + k79 * k49;
-    let k402 = -(k85 * k40) + k45 * k81;
-    let k403 = -(k89 * k40) + k81 * k52;
-    let k404 = k81 * k49 - k87 * k40;
-    let k405 = -(k83 * k40) + k42 * k81;
-    let k406 = -(k91 * k40) + k54 * k81;
-    let k407 = -(k85 * k42) + k45 * k83;
-    let k408 = k49 * k83 - k87 * k42;
-    let k409 = -(k42 * k91) + k54 * k83;
-    let k410 = -(k42 * k89) + k52 * k83;
-    let k411 = k54 * k85 - k45 * k91;
-    let k412 = -(k87 * k45) + k85 * k49;
-    let k413 = k85 * k52 - k45 * k89;
-    let k414 = -(k91 * k49) + k54 * k87;
-    let k415 = k87 * k52 - k49 * k89;
-    let k416 = k54 * k89 - k91 * k52;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k27 = -(l7 * k24 * k26);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k31 = -(l8 * k28 * k30);
+    let k32 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let k36 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let k40 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let (k41, k42) = ::libm::sincos(q11);
+    let k43 = -(l11 * k40 * k41);
+    let (k44, k45) = ::libm::sincos(q12);
+    let k46 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k47 = -(l12 * k44 * k46);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = m13 + m14 + m15 + m16 + m17 + m18 + m19;
+    let k51 = -(l13 * k48 * k50);
+    let k52 = m14 + m15 + m16 + m17 + m18 + m19;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let (k56, k57) = ::libm::sincos(q15);
+    let k58 = m15 + m16 + m17 + m18 + m19;
+    let k59 = -(l15 * k56 * k58);
+    let (k60, k61) = ::libm::sincos(q16);
+    let k62 = m16 + m17 + m18 + m19;
+    let k63 = -(l16 * k60 * k62);
+    let k64 = m17 + m18 + m19;
+    let (k65, k66) = ::libm::sincos(q17);
+    let k67 = -(l17 * k64 * k65);
+    let k68 = m18 + m19;
+    let (k69, k70) = ::libm::sincos(q18);
+    let k71 = -(l18 * k68 * k69);
+    let (k72, k73) = ::libm::sincos(q19);
+    let k74 = -(m19 * l19 * k72);
+    let k75 = l1 * l2 * (k6 * k1 + k5 * k0) * k4;
+    let k76 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k77 = l1 * l4 * (k13 * k1 + k0 * k12) * k14;
+    let k78 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k79 = l1 * l6 * (k20 * k0 + k21 * k1) * k22;
+    let k80 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
+    let k81 = l1 * l8 * (k0 * k28 + k29 * k1) * k30;
+    let k82 = l1 * l9 * k32 * (k0 * k33 + k34 * k1);
+    let k83 = l1 * l10 * (k1 * k38 + k37 * k0) * k36;
+    let k84 = l1 * l11 * k40 * (k41 * k0 + k42 * k1);
+    let k85 = l1 * l12 * (k45 * k1 + k44 * k0) * k46;
+    let k86 = l1 * l13 * k50 * (k49 * k1 + k48 * k0);
+    let k87 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
+    let k88 = l1 * l15 * (k56 * k0 + k57 * k1) * k58;
+    let k89 = l1 * l16 * (k60 * k0 + k61 * k1) * k62;
+    let k90 = l1 * l17 * k64 * (k0 * k65 + k66 * k1);
+    let k91 = l1 * l18 * k68 * (k0 * k69 + k70 * k1);
+    let k92 = m19 * l1 * l19 * (k72 * k0 + k73 * k1);
+    let k93 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k94 = l2 * l4 * (k5 * k12 + k6 * k13) * k14;
+    let k95 = l2 * l5 * (k6 * k18 + k5 * k17) * k16;
+    let k96 = l2 * l6 * (k6 * k21 + k20 * k5) * k22;
+    let k97 = l2 * l7 * (k6 * k25 + k24 * k5) * k26;
+    let k98 = l2 * l8 * (k5 * k28 + k6 * k29) * k30;
+    let k99 = l2 * l9 * (k34 * k6 + k5 * k33) * k32;
+    let k100 = l2 * l10 * k36 * (k6 * k38 + k5 * k37);
+    let k101 = l2 * l11 * (k41 * k5 + k6 * k42) * k40;
+    let k102 = l2 * l12 * (k5 * k44 + k6 * k45) * k46;
+    let k103 = l2 * l13 * (k48 * k5 + k6 * k49) * k50;
+    let k104 = l2 * l14 * (k5 * k53 + k6 * k54) * k52;
+    let k105 = l2 * l15 * (k6 * k57 + k5 * k56) * k58;
+    let k106 = l2 * l16 * (k6 * k61 + k5 * k60) * k62;
+    let k107 = l2 * l17 * k64 * (k5 * k65 + k6 * k66);
+    let k108 = l2 * l18 * (k6 * k70 + k5 * k69) * k68;
+    let k109 = m19 * l2 * l19 * (k6 * k73 + k72 * k5);
+    let k110 = l3 * l4 * (k9 * k13 + k8 * k12) * k14;
+    let k111 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k112 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k113 = l3 * l7 * (k24 * k8 + k9 * k25) * k26;
+    let k114 = l3 * l8 * (k8 * k28 + k9 * k29) * k30;
+    let k115 = l3 * l9 * k32 * (k8 * k33 + k34 * k9);
+    let k116 = l3 * l10 * k36 * (k8 * k37 + k9 * k38);
+    let k117 = l3 * l11 * k40 * (k41 * k8 + k9 * k42);
+    let k118 = l3 * l12 * (k8 * k44 + k9 * k45) * k46;
+    let k119 = l3 * l13 * k50 * (k48 * k8 + k9 * k49);
+    let k120 = l3 * l14 * k52 * (k8 * k53 + k9 * k54);
+    let k121 = l3 * l15 * (k9 * k57 + k8 * k56) * k58;
+    let k122 = l3 * l16 * (k9 * k61 + k8 * k60) * k62;
+    let k123 = l3 * l17 * k64 * (k8 * k65 + k9 * k66);
+    let k124 = l3 * l18 * k68 * (k8 * k69 + k9 * k70);
+    let k125 = m19 * l3 * l19 * (k9 * k73 + k72 * k8);
+    let k126 = l4 * l5 * (k18 * k13 + k12 * k17) * k16;
+    let k127 = l4 * l6 * k22 * (k20 * k12 + k21 * k13);
+    let k128 = l4 * l7 * (k25 * k13 + k24 * k12) * k26;
+    let k129 = l4 * l8 * (k29 * k13 + k12 * k28) * k30;
+    let k130 = l4 * l9 * k32 * (k33 * k12 + k34 * k13);
+    let k131 = l4 * l10 * k36 * (k37 * k12 + k13 * k38);
+    let k132 = l4 * l11 * k40 * (k41 * k12 + k13 * k42);
+    let k133 = l4 * l12 * (k45 * k13 + k44 * k12) * k46;
+    let k134 = l4 * l13 * (k48 * k12 + k49 * k13) * k50;
+    let k135 = l4 * l14 * k52 * (k13 * k54 + k12 * k53);
+    let k136 = l4 * l15 * (k56 * k12 + k13 * k57) * k58;
+    let k137 = l4 * l16 * k62 * (k61 * k13 + k60 * k12);
+    let k138 = l4 * l17 * k64 * (k65 * k12 + k66 * k13);
+    let k139 = l4 * l18 * k68 * (k69 * k12 + k13 * k70);
+    let k140 = m19 * l4 * l19 * (k13 * k73 + k72 * k12);
+    let k141 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k142 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k143 = l5 * l8 * (k29 * k18 + k17 * k28) * k30;
+    let k144 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k145 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k146 = l5 * l11 * k40 * (k41 * k17 + k18 * k42);
+    let k147 = l5 * l12 * (k44 * k17 + k18 * k45) * k46;
+    let k148 = l5 * l13 * (k18 * k49 + k48 * k17) * k50;
+    let k149 = l5 * l14 * k52 * (k17 * k53 + k18 * k54);
+    let k150 = l5 * l15 * k58 * (k56 * k17 + k18 * k57);
+    let k151 = l5 * l16 * (k60 * k17 + k18 * k61) * k62;
+    let k152 = l5 * l17 * (k66 * k18 + k65 * k17) * k64;
+    let k153 = l5 * l18 * k68 * (k69 * k17 + k18 * k70);
+    let k154 = m19 * l5 * l19 * (k18 * k73 + k72 * k17);
+    let k155 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k156 = l6 * l8 * (k29 * k21 + k20 * k28) * k30;
+    let k157 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k158 = l6 * l10 * k36 * (k21 * k38 + k20 * k37);
+    let k159 = l6 * l11 * k40 * (k21 * k42 + k20 * k41);
+    let k160 = l6 * l12 * k46 * (k45 * k21 + k20 * k44);
+    let k161 = l6 * l13 * (k49 * k21 + k20 * k48) * k50;
+    let k162 = l6 * l14 * (k21 * k54 + k20 * k53) * k52;
+    let k163 = l6 * l15 * (k20 * k56 + k21 * k57) * k58;
+    let k164 = l6 * l16 * (k20 * k60 + k61 * k21) * k62;
+    let k165 = l6 * l17 * (k66 * k21 + k20 * k65) * k64;
+    let k166 = l6 * l18 * (k20 * k69 + k21 * k70) * k68;
+    let k167 = m19 * l6 * l19 * (k72 * k20 + k21 * k73);
+    let k168 = l7 * l8 * (k29 * k25 + k24 * k28) * k30;
+    let k169 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k170 = l7 * l10 * k36 * (k24 * k37 + k25 * k38);
+    let k171 = l7 * l11 * k40 * (k41 * k24 + k25 * k42);
+    let k172 = l7 * l12 * (k24 * k44 + k25 * k45) * k46;
+    let k173 = l7 * l13 * (k24 * k48 + k25 * k49) * k50;
+    let k174 = l7 * l14 * (k25 * k54 + k24 * k53) * k52;
+    let k175 = l7 * l15 * (k25 * k57 + k24 * k56) * k58;
+    let k176 = l7 * l16 * (k25 * k61 + k24 * k60) * k62;
+    let k177 = l7 * l17 * k64 * (k66 * k25 + k24 * k65);
+    let k178 = l7 * l18 * (k24 * k69 + k25 * k70) * k68;
+    let k179 = m19 * l7 * l19 * (k72 * k24 + k25 * k73);
+    let k180 = l8 * l9 * k32 * (k34 * k29 + k33 * k28);
+    let k181 = l8 * l10 * k36 * (k29 * k38 + k37 * k28);
+    let k182 = l8 * l11 * k40 * (k41 * k28 + k29 * k42);
+    let k183 = l8 * l12 * (k44 * k28 + k29 * k45) * k46;
+    let k184 = l8 * l13 * k50 * (k48 * k28 + k29 * k49);
+    let k185 = l8 * l14 * k52 * (k29 * k54 + k28 * k53);
+    let k186 = l8 * l15 * (k29 * k57 + k56 * k28) * k58;
+    let k187 = l8 * l16 * (k29 * k61 + k60 * k28) * k62;
+    let k188 = l8 * l17 * k64 * (k29 * k66 + k65 * k28);
+    let k189 = l8 * l18 * k68 * (k69 * k28 + k29 * k70);
+    let k190 = m19 * l8 * l19 * (k29 * k73 + k72 * k28);
+    let k191 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
+    let k192 = l9 * l11 * k40 * (k34 * k42 + k41 * k33);
+    let k193 = l9 * l12 * k46 * (k44 * k33 + k34 * k45);
+    let k194 = l9 * l13 * (k34 * k49 + k48 * k33) * k50;
+    let k195 = l9 * l14 * (k34 * k54 + k33 * k53) * k52;
+    let k196 = l9 * l15 * (k34 * k57 + k56 * k33) * k58;
+    let k197 = l9 * l16 * (k34 * k61 + k60 * k33) * k62;
+    let k198 = l9 * l17 * k64 * (k34 * k66 + k65 * k33);
+    let k199 = l9 * l18 * k68 * (k34 * k70 + k69 * k33);
+    let k200 = m19 * l9 * l19 * (k72 * k33 + k34 * k73);
+    let k201 = l10 * l11 * (k41 * k37 + k42 * k38) * k40;
+    let k202 = l10 * l12 * (k44 * k37 + k45 * k38) * k46;
+    let k203 = l10 * l13 * k50 * (k49 * k38 + k48 * k37);
+    let k204 = l10 * l14 * k52 * (k37 * k53 + k54 * k38);
+    let k205 = l10 * l15 * (k57 * k38 + k56 * k37) * k58;
+    let k206 = l10 * l16 * k62 * (k60 * k37 + k61 * k38);
+    let k207 = l10 * l17 * k64 * (k37 * k65 + k66 * k38);
+    let k208 = l10 * l18 * (k70 * k38 + k37 * k69) * k68;
+    let k209 = m19 * l10 * l19 * (k73 * k38 + k72 * k37);
+    let k210 = l11 * l12 * k46 * (k45 * k42 + k41 * k44);
+    let k211 = l11 * l13 * k50 * (k41 * k48 + k49 * k42);
+    let k212 = l11 * l14 * (k54 * k42 + k41 * k53) * k52;
+    let k213 = l11 * l15 * (k42 * k57 + k41 * k56) * k58;
+    let k214 = l11 * l16 * (k41 * k60 + k61 * k42) * k62;
+    let k215 = l11 * l17 * k64 * (k66 * k42 + k41 * k65);
+    let k216 = l11 * l18 * k68 * (k41 * k69 + k42 * k70);
+    let k217 = m19 * l11 * l19 * (k72 * k41 + k73 * k42);
+    let k218 = l12 * l13 * (k48 * k44 + k49 * k45) * k50;
+    let k219 = l12 * l14 * k52 * (k44 * k53 + k45 * k54);
+    let k220 = l12 * l15 * (k45 * k57 + k44 * k56) * k58;
+    let k221 = l12 * l16 * (k61 * k45 + k44 * k60) * k62;
+    let k222 = l12 * l17 * k64 * (k44 * k65 + k66 * k45);
+    let k223 = l12 * l18 * k68 * (k45 * k70 + k44 * k69);
+    let k224 = m19 * l12 * l19 * (k72 * k44 + k45 * k73);
+    let k225 = l13 * l14 * k52 * (k48 * k53 + k49 * k54);
+    let k226 = l13 * l15 * (k48 * k56 + k49 * k57) * k58;
+    let k227 = l13 * l16 * k62 * (k49 * k61 + k48 * k60);
+    let k228 = l13 * l17 * k64 * (k48 * k65 + k66 * k49);
+    let k229 = l13 * l18 * k68 * (k49 * k70 + k48 * k69);
+    let k230 = m19 * l13 * l19 * (k49 * k73 + k72 * k48);
+    let k231 = l14 * l15 * (k56 * k53 + k54 * k57) * k58;
+    let k232 = l14 * l16 * (k60 * k53 + k61 * k54) * k62;
+    let k233 = l14 * l17 * k64 * (k66 * k54 + k65 * k53);
+    let k234 = l14 * l18 * k68 * (k54 * k70 + k69 * k53);
+    let k235 = m19 * l14 * l19 * (k72 * k53 + k54 * k73);
+    let k236 = l15 * l16 * (k61 * k57 + k56 * k60) * k62;
+    let k237 = l15 * l17 * (k66 * k57 + k56 * k65) * k64;
+    let k238 = l15 * l18 * k68 * (k70 * k57 + k56 * k69);
+    let k239 = m19 * l15 * l19 * (k72 * k56 + k73 * k57);
+    let k240 = l16 * l17 * k64 * (k66 * k61 + k60 * k65);
+    let k241 = l16 * l18 * (k61 * k70 + k60 * k69) * k68;
+    let k242 = m19 * l16 * l19 * (k61 * k73 + k72 * k60);
+    let k243 = l17 * l18 * (k66 * k70 + k69 * k65) * k68;
+    let k244 = m19 * l17 * l19 * (k66 * k73 + k72 * k65);
+    let k245 = m19 * l18 * l19 * (k73 * k70 + k72 * k69);
+    let k246 = -(k0 * k42) + k41 * k1;
+    let k247 = k5 * k1 - k6 * k0;
+    let k248 = -(k29 * k0) + k28 * k1;
+    let k249 = -(k18 * k0) + k17 * k1;
+    let k250 = -(k0 * k57) + k56 * k1;
+    let k251 = -(k9 * k0) + k8 * k1;
+    let k252 = k1 * k53 - k54 * k0;
+    let k253 = k37 * k1 - k0 * k38;
+    let k254 = k12 * k1 - k13 * k0;
+    let k255 = -(k25 * k0) + k24 * k1;
+    let k256 = -(k21 * k0) + k20 * k1;
+    let k257 = k33 * k1 - k34 * k0;
+    let k258 = -(k61 * k0) + k60 * k1;
+    let k259 = -(k0 * k70) + k69 * k1;
+    let k260 = k44 * k1 - k45 * k0;
+    let k261 = -(k73 * k0) + k72 * k1;
+    let k262 = k65 * k1 - k66 * k0;
+    let k263 = k48 * k1 - k49 * k0;
+    let k264 = k6 * k60 - k5 * k61;
+    let k265 = k6 * k12 - k5 * k13;
+    let k266 = -(k5 * k38) + k6 * k37;
+    let k267 = -(k5 * k18) + k6 * k17;
+    let k268 = -(k66 * k5) + k6 * k65;
+    let k269 = -(k5 * k49) + k6 * k48;
+    let k270 = -(k5 * k21) + k6 * k20;
+    let k271 = k6 * k24 - k25 * k5;
+    let k272 = -(k5 * k42) + k6 * k41;
+    let k273 = k6 * k33 - k34 * k5;
+    let k274 = -(k9 * k5) + k6 * k8;
+    let k275 = k6 * k53 - k5 * k54;
+    let k276 = -(k29 * k5) + k6 * k28;
+    let k277 = k6 * k72 - k5 * k73;
+    let k278 = k6 * k56 - k5 * k57;
+    let k279 = -(k5 * k45) + k6 * k44;
+    let k280 = k6 * k69 - k5 * k70;
+    let k281 = -(k8 * k57) + k9 * k56;
+    let k282 = k9 * k41 - k8 * k42;
+    let k283 = -(k49 * k8) + k9 * k48;
+    let k284 = k9 * k12 - k8 * k13;
+    let k285 = k9 * k28 - k29 * k8;
+    let k286 = k9 * k17 - k18 * k8;
+    let k287 = k9 * k24 - k25 * k8;
+    let k288 = -(k8 * k45) + k9 * k44;
+    let k289 = -(k8 * k38) + k9 * k37;
+    let k290 = k9 * k20 - k8 * k21;
+    let k291 = k9 * k33 - k34 * k8;
+    let k292 = k9 * k53 - k8 * k54;
+    let k293 = k9 * k69 - k8 * k70;
+    let k294 = k9 * k65 - k66 * k8;
+    let k295 = -(k61 * k8) + k9 * k60;
+    let k296 = k9 * k72 - k8 * k73;
+    let k297 = k13 * k28 - k29 * k12;
+    let k298 = -(k12 * k42) + k41 * k13;
+    let k299 = k48 * k13 - k49 * k12;
+    let k300 = k20 * k13 - k21 * k12;
+    let k301 = -(k25 * k12) + k24 * k13;
+    let k302 = -(k12 * k38) + k13 * k37;
+    let k303 = -(k45 * k12) + k44 * k13;
+    let k304 = k56 * k13 - k12 * k57;
+    let k305 = k13 * k33 - k34 * k12;
+    let k306 = -(k66 * k12) + k13 * k65;
+    let k307 = -(k18 * k12) + k13 * k17;
+    let k308 = k13 * k53 - k54 * k12;
+    let k309 = -(k12 * k70) + k13 * k69;
+    let k310 = k60 * k13 - k61 * k12;
+    let k311 = k72 * k13 - k73 * k12;
+    let k312 = k18 * k33 - k34 * k17;
+    let k313 = -(k29 * k17) + k18 * k28;
+    let k314 = -(k21 * k17) + k20 * k18;
+    let k315 = k18 * k37 - k17 * k38;
+    let k316 = k18 * k69 - k70 * k17;
+    let k317 = -(k49 * k17) + k48 * k18;
+    let k318 = k18 * k60 - k61 * k17;
+    let k319 = -(k42 * k17) + k41 * k18;
+    let k320 = k18 * k56 - k57 * k17;
+    let k321 = k18 * k44 - k45 * k17;
+    let k322 = -(k54 * k17) + k18 * k53;
+    let k323 = -(k25 * k17) + k24 * k18;
+    let k324 = k72 * k18 - k73 * k17;
+    let k325 = k18 * k65 - k66 * k17;
+    let k326 = -(k34 * k20) + k21 * k33;
+    let k327 = k21 * k69 - k20 * k70;
+    let k328 = k21 * k28 - k29 * k20;
+    let k329 = k21 * k44 - k20 * k45;
+    let k330 = -(k20 * k42) + k41 * k21;
+    let k331 = -(k20 * k25) + k24 * k21;
+    let k332 = k21 * k53 - k20 * k54;
+    let k333 = -(k20 * k38) + k21 * k37;
+    let k334 = k21 * k60 - k20 * k61;
+    let k335 = k21 * k65 - k20 * k66;
+    let k336 = -(k20 * k57) + k21 * k56;
+    let k337 = -(k20 * k49) + k48 * k21;
+    let k338 = -(k20 * k73) + k72 * k21;
+    let k339 = k25 * k28 - k29 * k24;
+    let k340 = k48 * k25 - k24 * k49;
+    let k341 = -(k24 * k38) + k25 * k37;
+    let k342 = -(k34 * k24) + k25 * k33;
+    let k343 = -(k24 * k45) + k25 * k44;
+    let k344 = k41 * k25 - k24 * k42;
+    let k345 = -(k24 * k54) + k25 * k53;
+    let k346 = k25 * k56 - k24 * k57;
+    let k347 = -(k24 * k70) + k25 * k69;
+    let k348 = -(k24 * k61) + k25 * k60;
+    let k349 = k25 * k65 - k24 * k66;
+    let k350 = k72 * k25 - k24 * k73;
+    let k351 = -(k54 * k28) + k29 * k53;
+    let k352 = k29 * k37 - k28 * k38;
+    let k353 = -(k49 * k28) + k29 * k48;
+    let k354 = -(k45 * k28) + k29 * k44;
+    let k355 = -(k42 * k28) + k29 * k41;
+    let k356 = -(k34 * k28) + k29 * k33;
+    let k357 = -(k66 * k28) + k29 * k65;
+    let k358 = k29 * k60 - k61 * k28;
+    let k359 = k29 * k72 - k73 * k28;
+    let k360 = k29 * k56 - k57 * k28;
+    let k361 = k29 * k69 - k70 * k28;
+    let k362 = -(k61 * k33) + k34 * k60;
+    let k363 = k34 * k44 - k45 * k33;
+    let k364 = -(k33 * k42) + k34 * k41;
+    let k365 = -(k33 * k57) + k34 * k56;
+    let k366 = -(k33 * k38) + k34 * k37;
+    let k367 = -(k49 * k33) + k34 * k48;
+    let k368 = k34 * k53 - k54 * k33;
+    let k369 = k34 * k65 - k66 * k33;
+    let k370 = -(k73 * k33) + k34 * k72;
+    let k371 = -(k33 * k70) + k34 * k69;
+    let k372 = -(k49 * k37) + k48 * k38;
+    let k373 = -(k45 * k37) + k44 * k38;
+    let k374 = k60 * k38 - k61 * k37;
+    let k375 = -(k37 * k42) + k41 * k38;
+    let k376 = k53 * k38 - k54 * k37;
+    let k377 = k69 * k38 - k37 * k70;
+    let k378 = -(k66 * k37) + k65 * k38;
+    let k379 = -(k37 * k57) + k56 * k38;
+    let k380 = k72 * k38 - k37 * k73;
+    let k381 = k42 * k53 - k41 * k54;
+    let k382 = k56 * k42 - k41 * k57;
+    let k383 = k44 * k42 - k41 * k45;
+    let k384 = -(k41 * k61) + k60 * k42;
+    let k385 = -(k41 * k70) + k69 * k42;
+    let k386 = -(k41 * k73) + k72 * k42;
+    let k387 = k65 * k42 - k41 * k66;
+    let k388 = k48 * k42 - k41 * k49;
+    let k389 = -(k66 * k44) + k45 * k65;
+    let k390 = -(k49 * k44) + k48 * k45;
+    let k391 = k45 * k56 - k44 * k57;
+    let k392 = k45 * k53 - k44 * k54;
+    let k393 = k45 * k60 - k61 * k44;
+    let k394 = -(k44 * k70) + k45 * k69;
+    let k395 = -(k44 * k73) + k72 * k45;
+    let k396 = k49 * k53 - k48 * k54;
+    let k397 = k49 * k60 - k48 * k61;
+    let k398 = k72 * k49 - k48 * k73;
+    let k399 = k49 * k69 - k48 * k70;
+    let k400 = k49 * k56 - k48 * k57;
+    let k401 = -(k48 * k66) + k49 * k65;
+    let k402 = -(k61 * k53) + k60 * k54;
+    let k403 = -(k70 * k53) + k54 * k69;
+    let k404 = k54 * k65 - k66 * k53;
+    let k405 = -(k57 * k53) + k56 * k54;
+    let k406 = -(k73 * k53) + k72 * k54;
+    let k407 = -(k61 * k56) + k60 * k57;
+    let k408 = k65 * k57 - k66 * k56;
+    let k409 = -(k56 * k73) + k72 * k57;
+    let k410 = -(k56 * k70) + k69 * k57;
+    let k411 = k72 * k61 - k60 * k73;
+    let k412 = -(k66 * k60) + k61 * k65;
+    let k413 = k61 * k69 - k60 * k70;
+    let k414 = -(k73 * k65) + k72 * k66;
+    let k415 = k66 * k69 - k65 * k70;
+    let k416 = k72 * k70 - k73 * k69;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19);
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k44;
-    t_matrix[0][16] = k47;
-    t_matrix[0][17] = k50;
-    t_matrix[0][18] = k53;
-    t_matrix[0][19] = k55;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k58;
-    t_matrix[1][3] = k60;
-    t_matrix[1][4] = k62;
-    t_matrix[1][5] = k64;
-    t_matrix[1][6] = k66;
-    t_matrix[1][7] = k68;
-    t_matrix[1][8] = k70;
-    t_matrix[1][9] = k72;
-    t_matrix[1][10] = k74;
-    t_matrix[1][11] = k76;
-    t_matrix[1][12] = k78;
-    t_matrix[1][13] = k80;
-    t_matrix[1][14] = k82;
-    t_matrix[1][15] = k84;
-    t_matrix[1][16] = k86;
-    t_matrix[1][17] = k88;
-    t_matrix[1][18] = k90;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k59;
+    t_matrix[0][16] = k63;
+    t_matrix[0][17] = k67;
+    t_matrix[0][18] = k71;
+    t_matrix[0][19] = k74;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k75;
+    t_matrix[1][3] = k76;
+    t_matrix[1][4] = k77;
+    t_matrix[1][5] = k78;
+    t_matrix[1][6] = k79;
+    t_matrix[1][7] = k80;
+    t_matrix[1][8] = k81;
+    t_matrix[1][9] = k82;
+    t_matrix[1][10] = k83;
+    t_matrix[1][11] = k84;
+    t_matrix[1][12] = k85;
+    t_matrix[1][13] = k86;
+    t_matrix[1][14] = k87;
+    t_matrix[1][15] = k88;
+    t_matrix[1][16] = k89;
+    t_matrix[1][17] = k90;
+    t_matrix[1][18] = k91;
     t_matrix[1][19] = k92;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k58;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k75;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k93;
     t_matrix[2][4] = k94;
     t_matrix[2][5] = k95;
@@ -798,10 +779,10 @@ pub fn linear_system(
     t_matrix[2][17] = k107;
     t_matrix[2][18] = k108;
     t_matrix[2][19] = k109;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k60;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k76;
     t_matrix[3][2] = k93;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k110;
     t_matrix[3][5] = k111;
     t_matrix[3][6] = k112;
@@ -818,11 +799,11 @@ pub fn linear_system(
     t_matrix[3][17] = k123;
     t_matrix[3][18] = k124;
     t_matrix[3][19] = k125;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k62;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k77;
     t_matrix[4][2] = k94;
     t_matrix[4][3] = k110;
-    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][4] = l4 * l4 * k14;
     t_matrix[4][5] = k126;
     t_matrix[4][6] = k127;
     t_matrix[4][7] = k128;
@@ -838,12 +819,12 @@ pub fn linear_system(
     t_matrix[4][17] = k138;
     t_matrix[4][18] = k139;
     t_matrix[4][19] = k140;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k64;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k78;
     t_matrix[5][2] = k95;
     t_matrix[5][3] = k111;
     t_matrix[5][4] = k126;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k141;
     t_matrix[5][7] = k142;
     t_matrix[5][8] = k143;
@@ -858,13 +839,13 @@ pub fn linear_system(
     t_matrix[5][17] = k152;
     t_matrix[5][18] = k153;
     t_matrix[5][19] = k154;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k66;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k79;
     t_matrix[6][2] = k96;
     t_matrix[6][3] = k112;
     t_matrix[6][4] = k127;
     t_matrix[6][5] = k141;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k155;
     t_matrix[6][8] = k156;
     t_matrix[6][9] = k157;
@@ -878,14 +859,14 @@ pub fn linear_system(
     t_matrix[6][17] = k165;
     t_matrix[6][18] = k166;
     t_matrix[6][19] = k167;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k68;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k80;
     t_matrix[7][2] = k97;
     t_matrix[7][3] = k113;
     t_matrix[7][4] = k128;
     t_matrix[7][5] = k142;
     t_matrix[7][6] = k155;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k168;
     t_matrix[7][9] = k169;
     t_matrix[7][10] = k170;
@@ -898,15 +879,15 @@ pub fn linear_system(
     t_matrix[7][17] = k177;
     t_matrix[7][18] = k178;
     t_matrix[7][19] = k179;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k70;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k81;
     t_matrix[8][2] = k98;
     t_matrix[8][3] = k114;
     t_matrix[8][4] = k129;
     t_matrix[8][5] = k143;
     t_matrix[8][6] = k156;
     t_matrix[8][7] = k168;
-    t_matrix[8][8] = l8 * l8 * k22;
+    t_matrix[8][8] = l8 * l8 * k30;
     t_matrix[8][9] = k180;
     t_matrix[8][10] = k181;
     t_matrix[8][11] = k182;
@@ -918,8 +899,8 @@ pub fn linear_system(
     t_matrix[8][17] = k188;
     t_matrix[8][18] = k189;
     t_matrix[8][19] = k190;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k72;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k82;
     t_matrix[9][2] = k99;
     t_matrix[9][3] = k115;
     t_matrix[9][4] = k130;
@@ -927,7 +908,7 @@ pub fn linear_system(
     t_matrix[9][6] = k157;
     t_matrix[9][7] = k169;
     t_matrix[9][8] = k180;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k191;
     t_matrix[9][11] = k192;
     t_matrix[9][12] = k193;
@@ -938,8 +919,8 @@ pub fn linear_system(
     t_matrix[9][17] = k198;
     t_matrix[9][18] = k199;
     t_matrix[9][19] = k200;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k74;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k83;
     t_matrix[10][2] = k100;
     t_matrix[10][3] = k116;
     t_matrix[10][4] = k131;
@@ -948,7 +929,7 @@ pub fn linear_system(
     t_matrix[10][7] = k170;
     t_matrix[10][8] = k181;
     t_matrix[10][9] = k191;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k201;
     t_matrix[10][12] = k202;
     t_matrix[10][13] = k203;
@@ -958,8 +939,8 @@ pub fn linear_system(
     t_matrix[10][17] = k207;
     t_matrix[10][18] = k208;
     t_matrix[10][19] = k209;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k76;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k84;
     t_matrix[11][2] = k101;
     t_matrix[11][3] = k117;
     t_matrix[11][4] = k132;
@@ -969,7 +950,7 @@ pub fn linear_system(
     t_matrix[11][8] = k182;
     t_matrix[11][9] = k192;
     t_matrix[11][10] = k201;
-    t_matrix[11][11] = l11 * l11 * k30;
+    t_matrix[11][11] = l11 * l11 * k40;
     t_matrix[11][12] = k210;
     t_matrix[11][13] = k211;
     t_matrix[11][14] = k212;
@@ -978,8 +959,8 @@ pub fn linear_system(
     t_matrix[11][17] = k215;
     t_matrix[11][18] = k216;
     t_matrix[11][19] = k217;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k78;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k85;
     t_matrix[12][2] = k102;
     t_matrix[12][3] = k118;
     t_matrix[12][4] = k133;
@@ -990,7 +971,7 @@ pub fn linear_system(
     t_matrix[12][9] = k193;
     t_matrix[12][10] = k202;
     t_matrix[12][11] = k210;
-    t_matrix[12][12] = l12 * l12 * k34;
+    t_matrix[12][12] = l12 * l12 * k46;
     t_matrix[12][13] = k218;
     t_matrix[12][14] = k219;
     t_matrix[12][15] = k220;
@@ -998,8 +979,8 @@ pub fn linear_system(
     t_matrix[12][17] = k222;
     t_matrix[12][18] = k223;
     t_matrix[12][19] = k224;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k80;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k86;
     t_matrix[13][2] = k103;
     t_matrix[13][3] = k119;
     t_matrix[13][4] = k134;
@@ -1011,15 +992,15 @@ pub fn linear_system(
     t_matrix[13][10] = k203;
     t_matrix[13][11] = k211;
     t_matrix[13][12] = k218;
-    t_matrix[13][13] = l13 * l13 * k37;
+    t_matrix[13][13] = l13 * l13 * k50;
     t_matrix[13][14] = k225;
     t_matrix[13][15] = k226;
     t_matrix[13][16] = k227;
     t_matrix[13][17] = k228;
     t_matrix[13][18] = k229;
     t_matrix[13][19] = k230;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k82;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k87;
     t_matrix[14][2] = k104;
     t_matrix[14][3] = k120;
     t_matrix[14][4] = k135;
@@ -1032,14 +1013,14 @@ pub fn linear_system(
     t_matrix[14][11] = k212;
     t_matrix[14][12] = k219;
     t_matrix[14][13] = k225;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k231;
     t_matrix[14][16] = k232;
     t_matrix[14][17] = k233;
     t_matrix[14][18] = k234;
     t_matrix[14][19] = k235;
-    t_matrix[15][0] = k44;
-    t_matrix[15][1] = k84;
+    t_matrix[15][0] = k59;
+    t_matrix[15][1] = k88;
     t_matrix[15][2] = k105;
     t_matrix[15][3] = k121;
     t_matrix[15][4] = k136;
@@ -1053,13 +1034,13 @@ pub fn linear_system(
     t_matrix[15][12] = k220;
     t_matrix[15][13] = k226;
     t_matrix[15][14] = k231;
-    t_matrix[15][15] = l15 * l15 * k43;
+    t_matrix[15][15] = l15 * l15 * k58;
     t_matrix[15][16] = k236;
     t_matrix[15][17] = k237;
     t_matrix[15][18] = k238;
     t_matrix[15][19] = k239;
-    t_matrix[16][0] = k47;
-    t_matrix[16][1] = k86;
+    t_matrix[16][0] = k63;
+    t_matrix[16][1] = k89;
     t_matrix[16][2] = k106;
     t_matrix[16][3] = k122;
     t_matrix[16][4] = k137;
@@ -1074,12 +1055,12 @@ pub fn linear_system(
     t_matrix[16][13] = k227;
     t_matrix[16][14] = k232;
     t_matrix[16][15] = k236;
-    t_matrix[16][16] = l16 * l16 * k46;
+    t_matrix[16][16] = l16 * l16 * k62;
     t_matrix[16][17] = k240;
     t_matrix[16][18] = k241;
     t_matrix[16][19] = k242;
-    t_matrix[17][0] = k50;
-    t_matrix[17][1] = k88;
+    t_matrix[17][0] = k67;
+    t_matrix[17][1] = k90;
     t_matrix[17][2] = k107;
     t_matrix[17][3] = k123;
     t_matrix[17][4] = k138;
@@ -1095,11 +1076,11 @@ pub fn linear_system(
     t_matrix[17][14] = k233;
     t_matrix[17][15] = k237;
     t_matrix[17][16] = k240;
-    t_matrix[17][17] = l17 * l17 * k48;
+    t_matrix[17][17] = l17 * l17 * k64;
     t_matrix[17][18] = k243;
     t_matrix[17][19] = k244;
-    t_matrix[18][0] = k53;
-    t_matrix[18][1] = k90;
+    t_matrix[18][0] = k71;
+    t_matrix[18][1] = k91;
     t_matrix[18][2] = k108;
     t_matrix[18][3] = k124;
     t_matrix[18][4] = k139;
@@ -1116,9 +1097,9 @@ pub fn linear_system(
     t_matrix[18][15] = k238;
     t_matrix[18][16] = k241;
     t_matrix[18][17] = k243;
-    t_matrix[18][18] = l18 * l18 * k51;
+    t_matrix[18][18] = l18 * l18 * k68;
     t_matrix[18][19] = k245;
-    t_matrix[19][0] = k55;
+    t_matrix[19][0] = k74;
     t_matrix[19][1] = k92;
     t_matrix[19][2] = k109;
     t_matrix[19][3] = k125;
@@ -1138,102 +1119,97 @@ pub fn linear_system(
     t_matrix[19][17] = k244;
     t_matrix[19][18] = k245;
     t_matrix[19][19] = m19 * l19 * l19;
-    rhs[0] = (F + m17 * l7 * u7 * u7 * k67 + m17 * l10 * u10 * u10 * k73
-        + m4 * l4 * u4 * u4 * k61 + m14 * l9 * u9 * u9 * k71
-        + m19 * l17 * u17 * u17 * k87 + m11 * l1 * u1 * u1 * k57
-        + m17 * l8 * u8 * u8 * k69 + m11 * l3 * u3 * u3 * k59
-        + m18 * l16 * u16 * u16 * k85 + m12 * l2 * u2 * u2 * k56
-        + m19 * l14 * u14 * u14 * k81 + m3 * l3 * u3 * u3 * k59
-        + m19 * l10 * u10 * u10 * k73 + m2 * l1 * u1 * u1 * k57
-        + m6 * l3 * u3 * u3 * k59)
-        + (m19 * l8 * u8 * u8 * k69 + m16 * l2 * u2 * u2 * k56
-            + m14 * l13 * u13 * u13 * k79 + m1 * l1 * u1 * u1 * k57
-            + m5 * l1 * u1 * u1 * k57 + m12 * l8 * u8 * u8 * k69
-            + m16 * l13 * u13 * u13 * k79 + m10 * l1 * u1 * u1 * k57
-            + m12 * l11 * u11 * u11 * k75 + m13 * l6 * u6 * u6 * k65
-            + m15 * l6 * u6 * u6 * k65 + m6 * l2 * u2 * u2 * k56
-            + m5 * l4 * u4 * u4 * k61 + m16 * l7 * u7 * u7 * k67
-            + m17 * l1 * u1 * u1 * k57 + m7 * l3 * u3 * u3 * k59)
-        + (m16 * l4 * u4 * u4 * k61 + m10 * l6 * u6 * u6 * k65 + m19 * l6 * u6 * u6 * k65
-            + m3 * l1 * u1 * u1 * k57 + m11 * l5 * u5 * u5 * k63
-            + m15 * l5 * u5 * u5 * k63 + m10 * l9 * u9 * u9 * k71
-            + m18 * l18 * u18 * u18 * k89 + m15 * l11 * u11 * u11 * k75
-            + m8 * l6 * u6 * u6 * k65 + m16 * l16 * u16 * u16 * k85
-            + m9 * l4 * u4 * u4 * k61 + m14 * l1 * u1 * u1 * k57
-            + m14 * l14 * u14 * u14 * k81 + m8 * l5 * u5 * u5 * k63
-            + m9 * l8 * u8 * u8 * k69)
-        + (m18 * l13 * u13 * u13 * k79 + m12 * l12 * u12 * u12 * k77
-            + m14 * l2 * u2 * u2 * k56 + m8 * l2 * u2 * u2 * k56
-            + m15 * l1 * u1 * u1 * k57 + m14 * l10 * u10 * u10 * k73
-            + m16 * l15 * u15 * u15 * k83 + m15 * l9 * u9 * u9 * k71
-            + m16 * l8 * u8 * u8 * k69 + m10 * l2 * u2 * u2 * k56
-            + m15 * l15 * u15 * u15 * k83 + m17 * l17 * u17 * u17 * k87
-            + m17 * l15 * u15 * u15 * k83 + m8 * l3 * u3 * u3 * k59
-            + m19 * l3 * u3 * u3 * k59 + m5 * l2 * u2 * u2 * k56)
-        + (m17 * l4 * u4 * u4 * k61 + m8 * l1 * u1 * u1 * k57 + m18 * l5 * u5 * u5 * k63
-            + m18 * l6 * u6 * u6 * k65 + m16 * l14 * u14 * u14 * k81
-            + m19 * l2 * u2 * u2 * k56 + m17 * l12 * u12 * u12 * k77
-            + m19 * l1 * u1 * u1 * k57 + m7 * l7 * u7 * u7 * k67
-            + m7 * l5 * u5 * u5 * k63 + m7 * l1 * u1 * u1 * k57
-            + m18 * l11 * u11 * u11 * k75 + m17 * l3 * u3 * u3 * k59
-            + m11 * l10 * u10 * u10 * k73 + m14 * l5 * u5 * u5 * k63
-            + m13 * l7 * u7 * u7 * k67)
-        + (m15 * l10 * u10 * u10 * k73 + m4 * l3 * u3 * u3 * k59
-            + m4 * l1 * u1 * u1 * k57 + m17 * l11 * u11 * u11 * k75
-            + m16 * l1 * u1 * u1 * k57 + m17 * l9 * u9 * u9 * k71
-            + m19 * l15 * u15 * u15 * k83 + m18 * l17 * u17 * u17 * k87
-            + m12 * l5 * u5 * u5 * k63 + m12 * l7 * u7 * u7 * k67
-            + m15 * l13 * u13 * u13 * k79 + m8 * l7 * u7 * u7 * k67
-            + m13 * l11 * u11 * u11 * k75 + m15 * l3 * u3 * u3 * k59
-            + m16 * l9 * u9 * u9 * k71 + m7 * l4 * u4 * u4 * k61)
-        + (m7 * l6 * u6 * u6 * k65 + m17 * l5 * u5 * u5 * k63 + m15 * l2 * u2 * u2 * k56
-            + m17 * l13 * u13 * u13 * k79 + m18 * l10 * u10 * u10 * k73
-            + m14 * l6 * u6 * u6 * k65 + m18 * l2 * u2 * u2 * k56
-            + m6 * l4 * u4 * u4 * k61 + m11 * l8 * u8 * u8 * k69
-            + m17 * l6 * u6 * u6 * k65 + m18 * l7 * u7 * u7 * k67
-            + m4 * l2 * u2 * u2 * k56 + m5 * l5 * u5 * u5 * k63
-            + m12 * l1 * u1 * u1 * k57 + m18 * l3 * u3 * u3 * k59
-            + m14 * l3 * u3 * u3 * k59)
-        + (m15 * l8 * u8 * u8 * k69 + m10 * l5 * u5 * u5 * k63 + m10 * l7 * u7 * u7 * k67
-            + m19 * l12 * u12 * u12 * k77 + m2 * l2 * u2 * u2 * k56
-            + m6 * l5 * u5 * u5 * k63 + m18 * l9 * u9 * u9 * k71
-            + m14 * l4 * u4 * u4 * k61 + m14 * l8 * u8 * u8 * k69
-            + m13 * l13 * u13 * u13 * k79 + m13 * l9 * u9 * u9 * k71
-            + m19 * l19 * u19 * u19 * k91 + m11 * l6 * u6 * u6 * k65
-            + m19 * l5 * u5 * u5 * k63 + m18 * l8 * u8 * u8 * k69
-            + m10 * l4 * u4 * u4 * k61)
-        + (m11 * l9 * u9 * u9 * k71 + m13 * l1 * u1 * u1 * k57 + m16 * l6 * u6 * u6 * k65
-            + m9 * l6 * u6 * u6 * k65 + m9 * l5 * u5 * u5 * k63
-            + m18 * l12 * u12 * u12 * k77 + m13 * l3 * u3 * u3 * k59
-            + m9 * l2 * u2 * u2 * k56 + m6 * l6 * u6 * u6 * k65
-            + m15 * l12 * u12 * u12 * k77 + m13 * l8 * u8 * u8 * k69
-            + m11 * l2 * u2 * u2 * k56 + m12 * l6 * u6 * u6 * k65
-            + m18 * l1 * u1 * u1 * k57 + m16 * l3 * u3 * u3 * k59
-            + m13 * l5 * u5 * u5 * k63)
-        + (m17 * l14 * u14 * u14 * k81 + m9 * l3 * u3 * u3 * k59
-            + m11 * l7 * u7 * u7 * k67 + m8 * l4 * u4 * u4 * k61
-            + m18 * l14 * u14 * u14 * k81 + m8 * l8 * u8 * u8 * k69
-            + m9 * l1 * u1 * u1 * k57 + m16 * l11 * u11 * u11 * k75
-            + m19 * l9 * u9 * u9 * k71 + m11 * l4 * u4 * u4 * k61
-            + m12 * l4 * u4 * u4 * k61 + m16 * l12 * u12 * u12 * k77
-            + m12 * l10 * u10 * u10 * k73 + m14 * l12 * u12 * u12 * k77
-            + m6 * l1 * u1 * u1 * k57 + m19 * l11 * u11 * u11 * k75)
-        + (m16 * l5 * u5 * u5 * k63 + m17 * l16 * u16 * u16 * k85
-            + m14 * l7 * u7 * u7 * k67 + m3 * l2 * u2 * u2 * k56
-            + m19 * l13 * u13 * u13 * k79 + m9 * l9 * u9 * u9 * k71
-            + m13 * l10 * u10 * u10 * k73 + m10 * l8 * u8 * u8 * k69
-            + m10 * l3 * u3 * u3 * k59 + m18 * l15 * u15 * u15 * k83
-            + m13 * l12 * u12 * u12 * k77 + m12 * l9 * u9 * u9 * k71
-            + m11 * l11 * u11 * u11 * k75 + m16 * l10 * u10 * u10 * k73
-            + m9 * l7 * u7 * u7 * k67 + m13 * l4 * u4 * u4 * k61)
-        + (m19 * l16 * u16 * u16 * k85 + m13 * l2 * u2 * u2 * k56
-            + m5 * l3 * u3 * u3 * k59 + m18 * l4 * u4 * u4 * k61
-            + m15 * l14 * u14 * u14 * k81 + m15 * l7 * u7 * u7 * k67
-            + m10 * l10 * u10 * u10 * k73 + m14 * l11 * u11 * u11 * k75
-            + m19 * l18 * u18 * u18 * k89 + m19 * l4 * u4 * u4 * k61
-            + m19 * l7 * u7 * u7 * k67 + m7 * l2 * u2 * u2 * k56
-            + m17 * l2 * u2 * u2 * k56 + m15 * l4 * u4 * u4 * k61
-            + m12 * l3 * u3 * u3 * k59);
+    rhs[0] = (F + m17 * l7 * u7 * u7 * k25 + m17 * l10 * u10 * u10 * k38
+        + m4 * l4 * u4 * u4 * k13 + m14 * l9 * u9 * u9 * k34
+        + m19 * l17 * u17 * u17 * k66 + m11 * l1 * u1 * u1 * k1
+        + m17 * l8 * u8 * u8 * k29 + m11 * l3 * u3 * u3 * k9
+        + m18 * l16 * u16 * u16 * k61 + m12 * l2 * u2 * u2 * k6
+        + m19 * l14 * u14 * u14 * k54 + m3 * l3 * u3 * u3 * k9
+        + m19 * l10 * u10 * u10 * k38 + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k9)
+        + (m19 * l8 * u8 * u8 * k29 + m16 * l2 * u2 * u2 * k6
+            + m14 * l13 * u13 * u13 * k49 + m1 * l1 * u1 * u1 * k1
+            + m5 * l1 * u1 * u1 * k1 + m12 * l8 * u8 * u8 * k29
+            + m16 * l13 * u13 * u13 * k49 + m10 * l1 * u1 * u1 * k1
+            + m12 * l11 * u11 * u11 * k42 + m13 * l6 * u6 * u6 * k21
+            + m15 * l6 * u6 * u6 * k21 + m6 * l2 * u2 * u2 * k6 + m5 * l4 * u4 * u4 * k13
+            + m16 * l7 * u7 * u7 * k25 + m17 * l1 * u1 * u1 * k1
+            + m7 * l3 * u3 * u3 * k9)
+        + (m16 * l4 * u4 * u4 * k13 + m10 * l6 * u6 * u6 * k21 + m19 * l6 * u6 * u6 * k21
+            + m3 * l1 * u1 * u1 * k1 + m11 * l5 * u5 * u5 * k18
+            + m15 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
+            + m18 * l18 * u18 * u18 * k70 + m15 * l11 * u11 * u11 * k42
+            + m8 * l6 * u6 * u6 * k21 + m16 * l16 * u16 * u16 * k61
+            + m9 * l4 * u4 * u4 * k13 + m14 * l1 * u1 * u1 * k1
+            + m14 * l14 * u14 * u14 * k54 + m8 * l5 * u5 * u5 * k18
+            + m9 * l8 * u8 * u8 * k29)
+        + (m18 * l13 * u13 * u13 * k49 + m12 * l12 * u12 * u12 * k45
+            + m14 * l2 * u2 * u2 * k6 + m8 * l2 * u2 * u2 * k6 + m15 * l1 * u1 * u1 * k1
+            + m14 * l10 * u10 * u10 * k38 + m16 * l15 * u15 * u15 * k57
+            + m15 * l9 * u9 * u9 * k34 + m16 * l8 * u8 * u8 * k29
+            + m10 * l2 * u2 * u2 * k6 + m15 * l15 * u15 * u15 * k57
+            + m17 * l17 * u17 * u17 * k66 + m17 * l15 * u15 * u15 * k57
+            + m8 * l3 * u3 * u3 * k9 + m19 * l3 * u3 * u3 * k9 + m5 * l2 * u2 * u2 * k6)
+        + (m17 * l4 * u4 * u4 * k13 + m8 * l1 * u1 * u1 * k1 + m18 * l5 * u5 * u5 * k18
+            + m18 * l6 * u6 * u6 * k21 + m16 * l14 * u14 * u14 * k54
+            + m19 * l2 * u2 * u2 * k6 + m17 * l12 * u12 * u12 * k45
+            + m19 * l1 * u1 * u1 * k1 + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18
+            + m7 * l1 * u1 * u1 * k1 + m18 * l11 * u11 * u11 * k42
+            + m17 * l3 * u3 * u3 * k9 + m11 * l10 * u10 * u10 * k38
+            + m14 * l5 * u5 * u5 * k18 + m13 * l7 * u7 * u7 * k25)
+        + (m15 * l10 * u10 * u10 * k38 + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k1
+            + m17 * l11 * u11 * u11 * k42 + m16 * l1 * u1 * u1 * k1
+            + m17 * l9 * u9 * u9 * k34 + m19 * l15 * u15 * u15 * k57
+            + m18 * l17 * u17 * u17 * k66 + m12 * l5 * u5 * u5 * k18
+            + m12 * l7 * u7 * u7 * k25 + m15 * l13 * u13 * u13 * k49
+            + m8 * l7 * u7 * u7 * k25 + m13 * l11 * u11 * u11 * k42
+            + m15 * l3 * u3 * u3 * k9 + m16 * l9 * u9 * u9 * k34
+            + m7 * l4 * u4 * u4 * k13)
+        + (m7 * l6 * u6 * u6 * k21 + m17 * l5 * u5 * u5 * k18 + m15 * l2 * u2 * u2 * k6
+            + m17 * l13 * u13 * u13 * k49 + m18 * l10 * u10 * u10 * k38
+            + m14 * l6 * u6 * u6 * k21 + m18 * l2 * u2 * u2 * k6
+            + m6 * l4 * u4 * u4 * k13 + m11 * l8 * u8 * u8 * k29
+            + m17 * l6 * u6 * u6 * k21 + m18 * l7 * u7 * u7 * k25
+            + m4 * l2 * u2 * u2 * k6 + m5 * l5 * u5 * u5 * k18 + m12 * l1 * u1 * u1 * k1
+            + m18 * l3 * u3 * u3 * k9 + m14 * l3 * u3 * u3 * k9)
+        + (m15 * l8 * u8 * u8 * k29 + m10 * l5 * u5 * u5 * k18 + m10 * l7 * u7 * u7 * k25
+            + m19 * l12 * u12 * u12 * k45 + m2 * l2 * u2 * u2 * k6
+            + m6 * l5 * u5 * u5 * k18 + m18 * l9 * u9 * u9 * k34
+            + m14 * l4 * u4 * u4 * k13 + m14 * l8 * u8 * u8 * k29
+            + m13 * l13 * u13 * u13 * k49 + m13 * l9 * u9 * u9 * k34
+            + m19 * l19 * u19 * u19 * k73 + m11 * l6 * u6 * u6 * k21
+            + m19 * l5 * u5 * u5 * k18 + m18 * l8 * u8 * u8 * k29
+            + m10 * l4 * u4 * u4 * k13)
+        + (m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k1 + m16 * l6 * u6 * u6 * k21
+            + m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k18
+            + m18 * l12 * u12 * u12 * k45 + m13 * l3 * u3 * u3 * k9
+            + m9 * l2 * u2 * u2 * k6 + m6 * l6 * u6 * u6 * k21
+            + m15 * l12 * u12 * u12 * k45 + m13 * l8 * u8 * u8 * k29
+            + m11 * l2 * u2 * u2 * k6 + m12 * l6 * u6 * u6 * k21
+            + m18 * l1 * u1 * u1 * k1 + m16 * l3 * u3 * u3 * k9
+            + m13 * l5 * u5 * u5 * k18)
+        + (m17 * l14 * u14 * u14 * k54 + m9 * l3 * u3 * u3 * k9
+            + m11 * l7 * u7 * u7 * k25 + m8 * l4 * u4 * u4 * k13
+            + m18 * l14 * u14 * u14 * k54 + m8 * l8 * u8 * u8 * k29
+            + m9 * l1 * u1 * u1 * k1 + m16 * l11 * u11 * u11 * k42
+            + m19 * l9 * u9 * u9 * k34 + m11 * l4 * u4 * u4 * k13
+            + m12 * l4 * u4 * u4 * k13 + m16 * l12 * u12 * u12 * k45
+            + m12 * l10 * u10 * u10 * k38 + m14 * l12 * u12 * u12 * k45
+            + m6 * l1 * u1 * u1 * k1 + m19 * l11 * u11 * u11 * k42)
+        + (m16 * l5 * u5 * u5 * k18 + m17 * l16 * u16 * u16 * k61
+            + m14 * l7 * u7 * u7 * k25 + m3 * l2 * u2 * u2 * k6
+            + m19 * l13 * u13 * u13 * k49 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k38 + m10 * l8 * u8 * u8 * k29
+            + m10 * l3 * u3 * u3 * k9 + m18 * l15 * u15 * u15 * k57
+            + m13 * l12 * u12 * u12 * k45 + m12 * l9 * u9 * u9 * k34
+            + m11 * l11 * u11 * u11 * k42 + m16 * l10 * u10 * u10 * k38
+            + m9 * l7 * u7 * u7 * k25 + m13 * l4 * u4 * u4 * k13)
+        + (m19 * l16 * u16 * u16 * k61 + m13 * l2 * u2 * u2 * k6 + m5 * l3 * u3 * u3 * k9
+            + m18 * l4 * u4 * u4 * k13 + m15 * l14 * u14 * u14 * k54
+            + m15 * l7 * u7 * u7 * k25 + m10 * l10 * u10 * u10 * k38
+            + m14 * l11 * u11 * u11 * k42 + m19 * l18 * u18 * u18 * k70
+            + m19 * l4 * u4 * u4 * k13 + m19 * l7 * u7 * u7 * k25
+            + m7 * l2 * u2 * u2 * k6 + m17 * l2 * u2 * u2 * k6 + m15 * l4 * u4 * u4 * k13
+            + m12 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k246 + m5 * l2 * u2 * u2 * k247
             + m8 * l8 * u8 * u8 * k248 + m18 * l2 * u2 * u2 * k247
@@ -1245,26 +1221,26 @@ pub fn linear_system(
             + m15 * l6 * u6 * u6 * k256 + m14 * l9 * u9 * u9 * k257)
             + (m4 * l2 * u2 * u2 * k247 + m19 * l16 * u16 * u16 * k258
                 + m12 * l5 * u5 * u5 * k249 + m14 * l2 * u2 * u2 * k247
-                + m16 * l2 * u2 * u2 * k247 + m18 * l16 * u16 * u16 * k258
-                - m13 * g * k57 + m17 * l16 * u16 * u16 * k258 + m5 * l4 * u4 * u4 * k254
-                + m8 * l6 * u6 * u6 * k256 + m10 * l10 * u10 * u10 * k253 - m12 * g * k57
+                + m16 * l2 * u2 * u2 * k247 + m18 * l16 * u16 * u16 * k258 - m13 * g * k1
+                + m17 * l16 * u16 * u16 * k258 + m5 * l4 * u4 * u4 * k254
+                + m8 * l6 * u6 * u6 * k256 + m10 * l10 * u10 * u10 * k253 - m12 * g * k1
                 + m19 * l9 * u9 * u9 * k257 + m17 * l14 * u14 * u14 * k252
                 + m11 * l11 * u11 * u11 * k246 + m9 * l9 * u9 * u9 * k257)
-            + (-(m8 * g * k57) + m11 * l7 * u7 * u7 * k255 + m19 * l10 * u10 * u10 * k253
+            + (-(m8 * g * k1) + m11 * l7 * u7 * u7 * k255 + m19 * l10 * u10 * u10 * k253
                 + m19 * l18 * u18 * u18 * k259 + m17 * l7 * u7 * u7 * k255
-                + m15 * l10 * u10 * u10 * k253 - m11 * g * k57
-                + m18 * l6 * u6 * u6 * k256 + m5 * l5 * u5 * u5 * k249
-                + m12 * l2 * u2 * u2 * k247 - m2 * g * k57 + m19 * l5 * u5 * u5 * k249
-                + m16 * l14 * u14 * u14 * k252 + m14 * l12 * u12 * u12 * k260
-                + m19 * l19 * u19 * u19 * k261 + m19 * l4 * u4 * u4 * k254)
+                + m15 * l10 * u10 * u10 * k253 - m11 * g * k1 + m18 * l6 * u6 * u6 * k256
+                + m5 * l5 * u5 * u5 * k249 + m12 * l2 * u2 * u2 * k247 - m2 * g * k1
+                + m19 * l5 * u5 * u5 * k249 + m16 * l14 * u14 * u14 * k252
+                + m14 * l12 * u12 * u12 * k260 + m19 * l19 * u19 * u19 * k261
+                + m19 * l4 * u4 * u4 * k254)
             + (m15 * l11 * u11 * u11 * k246 + m14 * l5 * u5 * u5 * k249
-                + m16 * l15 * u15 * u15 * k250 + m6 * l6 * u6 * u6 * k256 - m4 * g * k57
+                + m16 * l15 * u15 * u15 * k250 + m6 * l6 * u6 * u6 * k256 - m4 * g * k1
                 + m9 * l2 * u2 * u2 * k247 + m17 * l4 * u4 * u4 * k254
                 + m6 * l3 * u3 * u3 * k251 + m17 * l3 * u3 * u3 * k251
                 + m11 * l8 * u8 * u8 * k248 + m6 * l4 * u4 * u4 * k254
-                + m15 * l2 * u2 * u2 * k247 + m16 * l6 * u6 * u6 * k256 - m15 * g * k57
+                + m15 * l2 * u2 * u2 * k247 + m16 * l6 * u6 * u6 * k256 - m15 * g * k1
                 + m12 * l7 * u7 * u7 * k255 + m13 * l6 * u6 * u6 * k256)
-            + (m10 * l4 * u4 * u4 * k254 - m18 * g * k57 + m13 * l7 * u7 * u7 * k255
+            + (m10 * l4 * u4 * u4 * k254 - m18 * g * k1 + m13 * l7 * u7 * u7 * k255
                 + m12 * l4 * u4 * u4 * k254 + m15 * l8 * u8 * u8 * k248
                 + m8 * l4 * u4 * u4 * k254 + m18 * l12 * u12 * u12 * k260
                 + m4 * l4 * u4 * u4 * k254 + m14 * l7 * u7 * u7 * k255
@@ -1272,10 +1248,10 @@ pub fn linear_system(
                 + m15 * l3 * u3 * u3 * k251 + m18 * l14 * u14 * u14 * k252
                 + m18 * l11 * u11 * u11 * k246 + m9 * l3 * u3 * u3 * k251
                 + m13 * l8 * u8 * u8 * k248)
-            + (-(m1 * g * k57) + m13 * l12 * u12 * u12 * k260 - m14 * g * k57
+            + (-(m1 * g * k1) + m13 * l12 * u12 * u12 * k260 - m14 * g * k1
                 + m11 * l5 * u5 * u5 * k249 + m19 * l17 * u17 * u17 * k262
                 + m19 * l12 * u12 * u12 * k260 + m7 * l5 * u5 * u5 * k249
-                + m18 * l4 * u4 * u4 * k254 - m9 * g * k57 + m15 * l7 * u7 * u7 * k255
+                + m18 * l4 * u4 * u4 * k254 - m9 * g * k1 + m15 * l7 * u7 * u7 * k255
                 + m18 * l7 * u7 * u7 * k255 + m16 * l5 * u5 * u5 * k249
                 + m12 * l8 * u8 * u8 * k248 + m17 * l17 * u17 * u17 * k262
                 + m9 * l8 * u8 * u8 * k248 + m17 * l12 * u12 * u12 * k260)
@@ -1295,12 +1271,12 @@ pub fn linear_system(
                 + m13 * l13 * u13 * u13 * k263 + m13 * l2 * u2 * u2 * k247
                 + m19 * l2 * u2 * u2 * k247 + m16 * l13 * u13 * u13 * k263
                 + m7 * l6 * u6 * u6 * k256 + m12 * l9 * u9 * u9 * k257)
-            + (m12 * l12 * u12 * u12 * k260 + m17 * l15 * u15 * u15 * k250
-                - m19 * g * k57 - m16 * g * k57 + m15 * l13 * u13 * u13 * k263
+            + (m12 * l12 * u12 * u12 * k260 + m17 * l15 * u15 * u15 * k250 - m19 * g * k1
+                - m16 * g * k1 + m15 * l13 * u13 * u13 * k263
                 + m18 * l17 * u17 * u17 * k262 + m17 * l5 * u5 * u5 * k249
                 + m17 * l2 * u2 * u2 * k247 + m16 * l4 * u4 * u4 * k254
                 + m16 * l8 * u8 * u8 * k248 + m14 * l10 * u10 * u10 * k253
-                + m19 * l7 * u7 * u7 * k255 - m6 * g * k57 + m17 * l8 * u8 * u8 * k248
+                + m19 * l7 * u7 * u7 * k255 - m6 * g * k1 + m17 * l8 * u8 * u8 * k248
                 + m16 * l11 * u11 * u11 * k246 + m10 * l2 * u2 * u2 * k247)
             + (m18 * l8 * u8 * u8 * k248 + m17 * l6 * u6 * u6 * k256
                 + m17 * l13 * u13 * u13 * k263 + m16 * l10 * u10 * u10 * k253
@@ -1312,12 +1288,12 @@ pub fn linear_system(
                 + m3 * l3 * u3 * u3 * k251 + m13 * l9 * u9 * u9 * k257)
             + (m19 * l14 * u14 * u14 * k252 + m10 * l3 * u3 * u3 * k251
                 + m11 * l6 * u6 * u6 * k256 + m6 * l2 * u2 * u2 * k247
-                + m19 * l13 * u13 * u13 * k263 + m18 * l3 * u3 * u3 * k251
-                - m10 * g * k57 + m6 * l5 * u5 * u5 * k249 + m19 * l11 * u11 * u11 * k246
-                + m19 * l3 * u3 * u3 * k251 - m7 * g * k57 + m14 * l3 * u3 * u3 * k251
-                + m4 * l3 * u3 * u3 * k251 + m10 * l7 * u7 * u7 * k255 - m3 * g * k57
-                - m17 * g * k57)
-            + (m19 * l15 * u15 * u15 * k250 + m8 * l3 * u3 * u3 * k251 - m5 * g * k57
+                + m19 * l13 * u13 * u13 * k263 + m18 * l3 * u3 * u3 * k251 - m10 * g * k1
+                + m6 * l5 * u5 * u5 * k249 + m19 * l11 * u11 * u11 * k246
+                + m19 * l3 * u3 * u3 * k251 - m7 * g * k1 + m14 * l3 * u3 * u3 * k251
+                + m4 * l3 * u3 * u3 * k251 + m10 * l7 * u7 * u7 * k255 - m3 * g * k1
+                - m17 * g * k1)
+            + (m19 * l15 * u15 * u15 * k250 + m8 * l3 * u3 * u3 * k251 - m5 * g * k1
                 + m13 * l11 * u11 * u11 * k246 + m11 * l10 * u10 * u10 * k253
                 + m17 * l11 * u11 * u11 * k246 + m16 * l16 * u16 * u16 * k258
                 + m19 * l8 * u8 * u8 * k248 + m12 * l11 * u11 * u11 * k246
@@ -1336,7 +1312,7 @@ pub fn linear_system(
             + (m6 * l3 * u3 * u3 * k274 + m14 * l9 * u9 * u9 * k273
                 + m16 * l14 * u14 * u14 * k275 + m11 * l11 * u11 * u11 * k272
                 + m10 * l3 * u3 * u3 * k274 + m5 * l3 * u3 * u3 * k274
-                + m18 * l13 * u13 * u13 * k269 - m5 * l1 * u1 * u1 * k247 - m2 * g * k56
+                + m18 * l13 * u13 * u13 * k269 - m5 * l1 * u1 * u1 * k247 - m2 * g * k6
                 + m3 * l3 * u3 * u3 * k274 + m19 * l8 * u8 * u8 * k276
                 + m17 * l13 * u13 * u13 * k269 + m17 * l10 * u10 * u10 * k266
                 + m13 * l11 * u11 * u11 * k272 - m12 * l1 * u1 * u1 * k247
@@ -1346,16 +1322,16 @@ pub fn linear_system(
                 + m8 * l8 * u8 * u8 * k276 + m12 * l3 * u3 * u3 * k274
                 + m19 * l13 * u13 * u13 * k269 + m19 * l5 * u5 * u5 * k267
                 + m17 * l16 * u16 * u16 * k264 + m11 * l4 * u4 * u4 * k265
-                + m11 * l6 * u6 * u6 * k270 + m16 * l11 * u11 * u11 * k272 - m5 * g * k56
+                + m11 * l6 * u6 * u6 * k270 + m16 * l11 * u11 * u11 * k272 - m5 * g * k6
                 + m15 * l11 * u11 * u11 * k272 + m10 * l7 * u7 * u7 * k271
                 + m16 * l7 * u7 * u7 * k271)
-            + (m11 * l8 * u8 * u8 * k276 + m19 * l19 * u19 * u19 * k277 - m16 * g * k56
-                + m16 * l6 * u6 * u6 * k270 - m4 * g * k56 - m14 * g * k56
+            + (m11 * l8 * u8 * u8 * k276 + m19 * l19 * u19 * u19 * k277 - m16 * g * k6
+                + m16 * l6 * u6 * u6 * k270 - m4 * g * k6 - m14 * g * k6
                 + m13 * l5 * u5 * u5 * k267 + m17 * l11 * u11 * u11 * k272
                 + m18 * l14 * u14 * u14 * k275 + m12 * l9 * u9 * u9 * k273
                 + m15 * l5 * u5 * u5 * k267 + m9 * l5 * u5 * u5 * k267
-                + m15 * l10 * u10 * u10 * k266 - m19 * g * k56
-                + m16 * l15 * u15 * u15 * k278 - m11 * g * k56)
+                + m15 * l10 * u10 * u10 * k266 - m19 * g * k6
+                + m16 * l15 * u15 * u15 * k278 - m11 * g * k6)
             + (m8 * l3 * u3 * u3 * k274 + m16 * l8 * u8 * u8 * k276
                 + m14 * l12 * u12 * u12 * k279 + m12 * l7 * u7 * u7 * k271
                 + m13 * l12 * u12 * u12 * k279 + m5 * l5 * u5 * u5 * k267
@@ -1364,7 +1340,7 @@ pub fn linear_system(
                 - m17 * l1 * u1 * u1 * k247 + m17 * l17 * u17 * u17 * k268
                 + m15 * l13 * u13 * u13 * k269 + m8 * l4 * u4 * u4 * k265
                 + m18 * l3 * u3 * u3 * k274 + m13 * l8 * u8 * u8 * k276)
-            + (m19 * l15 * u15 * u15 * k278 - m17 * g * k56 + m12 * l6 * u6 * u6 * k270
+            + (m19 * l15 * u15 * u15 * k278 - m17 * g * k6 + m12 * l6 * u6 * u6 * k270
                 + m5 * l4 * u4 * u4 * k265 + m19 * l4 * u4 * u4 * k265
                 + m12 * l8 * u8 * u8 * k276 + m15 * l12 * u12 * u12 * k279
                 + m14 * l7 * u7 * u7 * k271 + m16 * l16 * u16 * u16 * k264
@@ -1376,14 +1352,14 @@ pub fn linear_system(
                 - m4 * l1 * u1 * u1 * k247 + m19 * l10 * u10 * u10 * k266
                 + m18 * l15 * u15 * u15 * k278 + m17 * l7 * u7 * u7 * k271
                 + m14 * l14 * u14 * u14 * k275 + m19 * l12 * u12 * u12 * k279
-                - m9 * g * k56 + m18 * l9 * u9 * u9 * k273 + m14 * l3 * u3 * u3 * k274
+                - m9 * g * k6 + m18 * l9 * u9 * u9 * k273 + m14 * l3 * u3 * u3 * k274
                 + m10 * l9 * u9 * u9 * k273 + m14 * l5 * u5 * u5 * k267
                 + m10 * l10 * u10 * u10 * k266 + m8 * l7 * u7 * u7 * k271
                 + m19 * l16 * u16 * u16 * k264)
             + (m15 * l3 * u3 * u3 * k274 + m19 * l18 * u18 * u18 * k280
                 - m15 * l1 * u1 * u1 * k247 + m14 * l8 * u8 * u8 * k276
-                + m13 * l4 * u4 * u4 * k265 - m19 * l1 * u1 * u1 * k247 - m7 * g * k56
-                - m9 * l1 * u1 * u1 * k247 + m18 * l8 * u8 * u8 * k276 - m10 * g * k56
+                + m13 * l4 * u4 * u4 * k265 - m19 * l1 * u1 * u1 * k247 - m7 * g * k6
+                - m9 * l1 * u1 * u1 * k247 + m18 * l8 * u8 * u8 * k276 - m10 * g * k6
                 + m9 * l8 * u8 * u8 * k276 + m13 * l6 * u6 * u6 * k270
                 + m18 * l7 * u7 * u7 * k271 + m13 * l7 * u7 * u7 * k271
                 + m18 * l6 * u6 * u6 * k270 + m11 * l3 * u3 * u3 * k274)
@@ -1395,30 +1371,29 @@ pub fn linear_system(
                 + m10 * l6 * u6 * u6 * k270 + m19 * l14 * u14 * u14 * k275
                 + m14 * l13 * u13 * u13 * k269 + m15 * l8 * u8 * u8 * k276
                 + m9 * l3 * u3 * u3 * k274 + m14 * l6 * u6 * u6 * k270)
-            + (-(m13 * g * k56) + m10 * l8 * u8 * u8 * k276
-                + m18 * l18 * u18 * u18 * k280 + m13 * l10 * u10 * u10 * k266
-                + m19 * l9 * u9 * u9 * k273 + m17 * l6 * u6 * u6 * k270
-                + m9 * l6 * u6 * u6 * k270 + m19 * l17 * u17 * u17 * k268
-                + m15 * l4 * u4 * u4 * k265 + m13 * l9 * u9 * u9 * k273 - m8 * g * k56
-                - m18 * g * k56 + m9 * l4 * u4 * u4 * k265 + m15 * l14 * u14 * u14 * k275
+            + (-(m13 * g * k6) + m10 * l8 * u8 * u8 * k276 + m18 * l18 * u18 * u18 * k280
+                + m13 * l10 * u10 * u10 * k266 + m19 * l9 * u9 * u9 * k273
+                + m17 * l6 * u6 * u6 * k270 + m9 * l6 * u6 * u6 * k270
+                + m19 * l17 * u17 * u17 * k268 + m15 * l4 * u4 * u4 * k265
+                + m13 * l9 * u9 * u9 * k273 - m8 * g * k6 - m18 * g * k6
+                + m9 * l4 * u4 * u4 * k265 + m15 * l14 * u14 * u14 * k275
                 + m16 * l4 * u4 * u4 * k265 + m16 * l3 * u3 * u3 * k274)
             + (m8 * l5 * u5 * u5 * k267 + m17 * l3 * u3 * u3 * k274
-                + m18 * l11 * u11 * u11 * k272 + m19 * l7 * u7 * u7 * k271
-                - m12 * g * k56 + m9 * l9 * u9 * u9 * k273 + m16 * l5 * u5 * u5 * k267
+                + m18 * l11 * u11 * u11 * k272 + m19 * l7 * u7 * u7 * k271 - m12 * g * k6
+                + m9 * l9 * u9 * u9 * k273 + m16 * l5 * u5 * u5 * k267
                 + m14 * l10 * u10 * u10 * k266 - m11 * l1 * u1 * u1 * k247
                 + m17 * l5 * u5 * u5 * k267 + m17 * l9 * u9 * u9 * k273
                 + m17 * l15 * u15 * u15 * k278 - m10 * l1 * u1 * u1 * k247
-                + m18 * l10 * u10 * u10 * k266 - m6 * g * k56
-                + m10 * l4 * u4 * u4 * k265)
-            + (-(m15 * g * k56) + m7 * l3 * u3 * u3 * k274 + m16 * l12 * u12 * u12 * k279
+                + m18 * l10 * u10 * u10 * k266 - m6 * g * k6 + m10 * l4 * u4 * u4 * k265)
+            + (-(m15 * g * k6) + m7 * l3 * u3 * u3 * k274 + m16 * l12 * u12 * u12 * k279
                 + m18 * l12 * u12 * u12 * k279 + m17 * l8 * u8 * u8 * k276
                 + m17 * l12 * u12 * u12 * k279 + m18 * l4 * u4 * u4 * k265
                 - m2 * l1 * u1 * u1 * k247 + m11 * l9 * u9 * u9 * k273
-                + m19 * l6 * u6 * u6 * k270 + m6 * l5 * u5 * u5 * k267 - m3 * g * k56
+                + m19 * l6 * u6 * u6 * k270 + m6 * l5 * u5 * u5 * k267 - m3 * g * k6
                 + m4 * l4 * u4 * u4 * k265));
     rhs[3] = l3
         * ((m16 * l15 * u15 * u15 * k281 + m11 * l11 * u11 * u11 * k282
-            + m16 * l13 * u13 * u13 * k283 - m4 * g * k59 + m10 * l4 * u4 * u4 * k284
+            + m16 * l13 * u13 * u13 * k283 - m4 * g * k9 + m10 * l4 * u4 * u4 * k284
             + m10 * l8 * u8 * u8 * k285 + m10 * l5 * u5 * u5 * k286
             - m14 * l2 * u2 * u2 * k274 + m19 * l11 * u11 * u11 * k282
             - m13 * l2 * u2 * u2 * k274 + m11 * l8 * u8 * u8 * k285
@@ -1428,7 +1403,7 @@ pub fn linear_system(
             + (-(m17 * l2 * u2 * u2 * k274) + m11 * l5 * u5 * u5 * k286
                 + m6 * l4 * u4 * u4 * k284 + m14 * l4 * u4 * u4 * k284
                 + m13 * l8 * u8 * u8 * k285 + m11 * l10 * u10 * u10 * k289
-                - m6 * l1 * u1 * u1 * k251 - m10 * l2 * u2 * u2 * k274 - m10 * g * k59
+                - m6 * l1 * u1 * u1 * k251 - m10 * l2 * u2 * u2 * k274 - m10 * g * k9
                 + m9 * l8 * u8 * u8 * k285 + m5 * l4 * u4 * u4 * k284
                 + m7 * l5 * u5 * u5 * k286 + m8 * l6 * u6 * u6 * k290
                 + m14 * l13 * u13 * u13 * k283 + m15 * l11 * u11 * u11 * k282
@@ -1436,7 +1411,7 @@ pub fn linear_system(
             + (m18 * l4 * u4 * u4 * k284 + m17 * l10 * u10 * u10 * k289
                 + m10 * l7 * u7 * u7 * k287 - m12 * l2 * u2 * u2 * k274
                 - m15 * l1 * u1 * u1 * k251 + m17 * l5 * u5 * u5 * k286
-                + m9 * l9 * u9 * u9 * k291 - m14 * g * k59 + m17 * l14 * u14 * u14 * k292
+                + m9 * l9 * u9 * u9 * k291 - m14 * g * k9 + m17 * l14 * u14 * u14 * k292
                 + m12 * l9 * u9 * u9 * k291 + m19 * l10 * u10 * u10 * k289
                 - m3 * l2 * u2 * u2 * k274 - m7 * l2 * u2 * u2 * k274
                 + m19 * l13 * u13 * u13 * k283 + m13 * l4 * u4 * u4 * k284
@@ -1444,8 +1419,8 @@ pub fn linear_system(
             + (m18 * l18 * u18 * u18 * k293 + m12 * l4 * u4 * u4 * k284
                 - m9 * l2 * u2 * u2 * k274 + m13 * l5 * u5 * u5 * k286
                 + m14 * l10 * u10 * u10 * k289 + m17 * l15 * u15 * u15 * k281
-                - m15 * g * k59 - m8 * g * k59 + m19 * l15 * u15 * u15 * k281
-                - m11 * l1 * u1 * u1 * k251 - m18 * g * k59 + m16 * l6 * u6 * u6 * k290
+                - m15 * g * k9 - m8 * g * k9 + m19 * l15 * u15 * u15 * k281
+                - m11 * l1 * u1 * u1 * k251 - m18 * g * k9 + m16 * l6 * u6 * u6 * k290
                 - m8 * l2 * u2 * u2 * k274 + m13 * l10 * u10 * u10 * k289
                 + m12 * l8 * u8 * u8 * k285 - m16 * l2 * u2 * u2 * k274)
             + (m19 * l14 * u14 * u14 * k292 + m15 * l8 * u8 * u8 * k285
@@ -1454,46 +1429,46 @@ pub fn linear_system(
                 + m19 * l8 * u8 * u8 * k285 + m11 * l7 * u7 * u7 * k287
                 + m19 * l5 * u5 * u5 * k286 + m15 * l9 * u9 * u9 * k291
                 - m5 * l2 * u2 * u2 * k274 - m19 * l1 * u1 * u1 * k251
-                - m14 * l1 * u1 * u1 * k251 - m6 * g * k59 - m19 * g * k59
+                - m14 * l1 * u1 * u1 * k251 - m6 * g * k9 - m19 * g * k9
                 + m12 * l12 * u12 * u12 * k288)
             + (m5 * l5 * u5 * u5 * k286 + m15 * l4 * u4 * u4 * k284
                 + m18 * l6 * u6 * u6 * k290 + m17 * l6 * u6 * u6 * k290
                 + m18 * l17 * u17 * u17 * k294 + m17 * l17 * u17 * u17 * k294
                 - m18 * l1 * u1 * u1 * k251 + m16 * l16 * u16 * u16 * k295
                 + m16 * l5 * u5 * u5 * k286 + m7 * l4 * u4 * u4 * k284
-                - m18 * l2 * u2 * u2 * k274 - m11 * g * k59 + m11 * l9 * u9 * u9 * k291
+                - m18 * l2 * u2 * u2 * k274 - m11 * g * k9 + m11 * l9 * u9 * u9 * k291
                 + m18 * l14 * u14 * u14 * k292 + m9 * l7 * u7 * u7 * k287
                 + m15 * l12 * u12 * u12 * k288)
-            + (m18 * l5 * u5 * u5 * k286 + m17 * l4 * u4 * u4 * k284 - m17 * g * k59
+            + (m18 * l5 * u5 * u5 * k286 + m17 * l4 * u4 * u4 * k284 - m17 * g * k9
                 + m13 * l12 * u12 * u12 * k288 + m18 * l13 * u13 * u13 * k283
                 + m18 * l9 * u9 * u9 * k291 + m8 * l4 * u4 * u4 * k284
-                + m17 * l9 * u9 * u9 * k291 + m10 * l6 * u6 * u6 * k290 - m16 * g * k59
+                + m17 * l9 * u9 * u9 * k291 + m10 * l6 * u6 * u6 * k290 - m16 * g * k9
                 + m15 * l14 * u14 * u14 * k292 + m15 * l15 * u15 * u15 * k281
                 + m13 * l13 * u13 * u13 * k283 + m18 * l16 * u16 * u16 * k295
                 + m15 * l5 * u5 * u5 * k286 - m11 * l2 * u2 * u2 * k274)
             + (m18 * l8 * u8 * u8 * k285 - m9 * l1 * u1 * u1 * k251
                 + m16 * l7 * u7 * u7 * k287 + m9 * l6 * u6 * u6 * k290
-                + m15 * l10 * u10 * u10 * k289 + m10 * l9 * u9 * u9 * k291
-                - m12 * g * k59 + m17 * l11 * u11 * u11 * k282
-                + m14 * l12 * u12 * u12 * k288 + m11 * l4 * u4 * u4 * k284
-                + m19 * l7 * u7 * u7 * k287 + m15 * l6 * u6 * u6 * k290
-                + m19 * l12 * u12 * u12 * k288 + m17 * l7 * u7 * u7 * k287
-                + m16 * l8 * u8 * u8 * k285 + m16 * l14 * u14 * u14 * k292)
+                + m15 * l10 * u10 * u10 * k289 + m10 * l9 * u9 * u9 * k291 - m12 * g * k9
+                + m17 * l11 * u11 * u11 * k282 + m14 * l12 * u12 * u12 * k288
+                + m11 * l4 * u4 * u4 * k284 + m19 * l7 * u7 * u7 * k287
+                + m15 * l6 * u6 * u6 * k290 + m19 * l12 * u12 * u12 * k288
+                + m17 * l7 * u7 * u7 * k287 + m16 * l8 * u8 * u8 * k285
+                + m16 * l14 * u14 * u14 * k292)
             + (m17 * l13 * u13 * u13 * k283 + m14 * l9 * u9 * u9 * k291
                 + m8 * l8 * u8 * u8 * k285 - m16 * l1 * u1 * u1 * k251
                 - m15 * l2 * u2 * u2 * k274 - m10 * l1 * u1 * u1 * k251
                 + m19 * l16 * u16 * u16 * k295 + m12 * l11 * u11 * u11 * k282
                 + m16 * l9 * u9 * u9 * k291 + m18 * l10 * u10 * u10 * k289
-                + m16 * l10 * u10 * u10 * k289 + m12 * l7 * u7 * u7 * k287
-                - m13 * g * k59 - m3 * l1 * u1 * u1 * k251 + m19 * l17 * u17 * u17 * k294
+                + m16 * l10 * u10 * u10 * k289 + m12 * l7 * u7 * u7 * k287 - m13 * g * k9
+                - m3 * l1 * u1 * u1 * k251 + m19 * l17 * u17 * u17 * k294
                 + m12 * l6 * u6 * u6 * k290)
-            + (m13 * l6 * u6 * u6 * k290 - m7 * g * k59 + m14 * l14 * u14 * u14 * k292
+            + (m13 * l6 * u6 * u6 * k290 - m7 * g * k9 + m14 * l14 * u14 * u14 * k292
                 + m15 * l7 * u7 * u7 * k287 + m18 * l15 * u15 * u15 * k281
                 - m12 * l1 * u1 * u1 * k251 + m19 * l19 * u19 * u19 * k296
                 - m8 * l1 * u1 * u1 * k251 + m9 * l5 * u5 * u5 * k286
                 + m13 * l7 * u7 * u7 * k287 + m14 * l6 * u6 * u6 * k290
                 + m11 * l6 * u6 * u6 * k290 + m16 * l11 * u11 * u11 * k282
-                + m17 * l8 * u8 * u8 * k285 - m17 * l1 * u1 * u1 * k251 - m3 * g * k59)
+                + m17 * l8 * u8 * u8 * k285 - m17 * l1 * u1 * u1 * k251 - m3 * g * k9)
             + (m16 * l4 * u4 * u4 * k284 - m13 * l1 * u1 * u1 * k251
                 - m19 * l2 * u2 * u2 * k274 + m14 * l7 * u7 * u7 * k287
                 + m18 * l12 * u12 * u12 * k288 + m4 * l4 * u4 * u4 * k284
@@ -1502,24 +1477,24 @@ pub fn linear_system(
                 - m7 * l1 * u1 * u1 * k251 + m6 * l5 * u5 * u5 * k286
                 + m17 * l16 * u16 * u16 * k295 - m6 * l2 * u2 * u2 * k274
                 + m7 * l6 * u6 * u6 * k290 + m14 * l11 * u11 * u11 * k282)
-            + (m18 * l7 * u7 * u7 * k287 + m13 * l11 * u11 * u11 * k282 - m9 * g * k59
+            + (m18 * l7 * u7 * u7 * k287 + m13 * l11 * u11 * u11 * k282 - m9 * g * k9
                 + m9 * l4 * u4 * u4 * k284 + m12 * l10 * u10 * u10 * k289
-                + m13 * l9 * u9 * u9 * k291 - m5 * g * k59 + m17 * l12 * u12 * u12 * k288
+                + m13 * l9 * u9 * u9 * k291 - m5 * g * k9 + m17 * l12 * u12 * u12 * k288
                 + m14 * l5 * u5 * u5 * k286 + m8 * l7 * u7 * u7 * k287
                 - m5 * l1 * u1 * u1 * k251));
     rhs[4] = l4
         * ((m17 * l8 * u8 * u8 * k297 + m17 * l11 * u11 * u11 * k298
             + m16 * l11 * u11 * u11 * k298 + m15 * l13 * u13 * u13 * k299
             + m16 * l6 * u6 * u6 * k300 - m4 * l2 * u2 * u2 * k265
-            + m17 * l7 * u7 * u7 * k301 - m15 * g * k61 + m17 * l10 * u10 * u10 * k302
+            + m17 * l7 * u7 * u7 * k301 - m15 * g * k13 + m17 * l10 * u10 * u10 * k302
             + m18 * l12 * u12 * u12 * k303 + m15 * l15 * u15 * u15 * k304
-            + m12 * l8 * u8 * u8 * k297 - m7 * g * k61 + m16 * l9 * u9 * u9 * k305
+            + m12 * l8 * u8 * u8 * k297 - m7 * g * k13 + m16 * l9 * u9 * u9 * k305
             + m19 * l13 * u13 * u13 * k299 + m12 * l7 * u7 * u7 * k301)
-            + (-(m8 * g * k61) + m18 * l9 * u9 * u9 * k305 - m11 * l1 * u1 * u1 * k254
+            + (-(m8 * g * k13) + m18 * l9 * u9 * u9 * k305 - m11 * l1 * u1 * u1 * k254
                 - m16 * l1 * u1 * u1 * k254 + m18 * l17 * u17 * u17 * k306
                 + m14 * l13 * u13 * u13 * k299 + m7 * l5 * u5 * u5 * k307
                 - m17 * l3 * u3 * u3 * k284 + m15 * l11 * u11 * u11 * k298
-                - m7 * l2 * u2 * u2 * k265 - m6 * g * k61 - m18 * g * k61
+                - m7 * l2 * u2 * u2 * k265 - m6 * g * k13 - m18 * g * k13
                 + m9 * l6 * u6 * u6 * k300 - m15 * l3 * u3 * u3 * k284
                 + m9 * l9 * u9 * u9 * k305 + m16 * l14 * u14 * u14 * k308)
             + (m13 * l12 * u12 * u12 * k303 - m18 * l3 * u3 * u3 * k284
@@ -1527,10 +1502,10 @@ pub fn linear_system(
                 + m15 * l6 * u6 * u6 * k300 + m15 * l12 * u12 * u12 * k303
                 + m18 * l15 * u15 * u15 * k304 - m12 * l2 * u2 * u2 * k265
                 + m15 * l10 * u10 * u10 * k302 + m9 * l8 * u8 * u8 * k297
-                - m4 * l1 * u1 * u1 * k254 - m19 * g * k61 - m14 * l1 * u1 * u1 * k254
+                - m4 * l1 * u1 * u1 * k254 - m19 * g * k13 - m14 * l1 * u1 * u1 * k254
                 + m14 * l6 * u6 * u6 * k300 + m16 * l12 * u12 * u12 * k303
                 + m16 * l5 * u5 * u5 * k307)
-            + (-(m16 * g * k61) + m13 * l6 * u6 * u6 * k300
+            + (-(m16 * g * k13) + m13 * l6 * u6 * u6 * k300
                 + m19 * l10 * u10 * u10 * k302 + m16 * l7 * u7 * u7 * k301
                 + m16 * l13 * u13 * u13 * k299 + m18 * l11 * u11 * u11 * k298
                 - m6 * l3 * u3 * u3 * k284 - m17 * l1 * u1 * u1 * k254
@@ -1542,7 +1517,7 @@ pub fn linear_system(
                 + m15 * l8 * u8 * u8 * k297 + m12 * l5 * u5 * u5 * k307
                 - m14 * l2 * u2 * u2 * k265 + m12 * l12 * u12 * u12 * k303
                 + m19 * l18 * u18 * u18 * k309 + m13 * l9 * u9 * u9 * k305
-                + m16 * l8 * u8 * u8 * k297 + m19 * l5 * u5 * u5 * k307 - m9 * g * k61
+                + m16 * l8 * u8 * u8 * k297 + m19 * l5 * u5 * u5 * k307 - m9 * g * k13
                 + m19 * l9 * u9 * u9 * k305 + m15 * l5 * u5 * u5 * k307
                 + m18 * l6 * u6 * u6 * k300 + m18 * l10 * u10 * u10 * k302
                 + m19 * l14 * u14 * u14 * k308)
@@ -1564,8 +1539,8 @@ pub fn linear_system(
                 + m18 * l13 * u13 * u13 * k299 - m10 * l1 * u1 * u1 * k254)
             + (m16 * l10 * u10 * u10 * k302 + m10 * l8 * u8 * u8 * k297
                 + m17 * l13 * u13 * u13 * k299 + m10 * l7 * u7 * u7 * k301
-                - m17 * g * k61 - m14 * l3 * u3 * u3 * k284 + m18 * l5 * u5 * u5 * k307
-                - m10 * g * k61 + m5 * l5 * u5 * u5 * k307 + m6 * l6 * u6 * u6 * k300
+                - m17 * g * k13 - m14 * l3 * u3 * u3 * k284 + m18 * l5 * u5 * u5 * k307
+                - m10 * g * k13 + m5 * l5 * u5 * u5 * k307 + m6 * l6 * u6 * u6 * k300
                 + m11 * l6 * u6 * u6 * k300 - m18 * l2 * u2 * u2 * k265
                 + m14 * l11 * u11 * u11 * k298 + m15 * l9 * u9 * u9 * k305
                 + m17 * l14 * u14 * u14 * k308 - m19 * l2 * u2 * u2 * k265)
@@ -1576,27 +1551,27 @@ pub fn linear_system(
                 + m17 * l12 * u12 * u12 * k303 - m9 * l2 * u2 * u2 * k265
                 + m15 * l14 * u14 * u14 * k308 + m8 * l8 * u8 * u8 * k297
                 + m11 * l7 * u7 * u7 * k301 - m10 * l3 * u3 * u3 * k284
-                - m11 * l2 * u2 * u2 * k265 - m11 * g * k61)
+                - m11 * l2 * u2 * u2 * k265 - m11 * g * k13)
             + (m11 * l11 * u11 * u11 * k298 + m19 * l15 * u15 * u15 * k304
                 + m11 * l10 * u10 * u10 * k302 + m9 * l7 * u7 * u7 * k301
                 + m17 * l16 * u16 * u16 * k310 + m17 * l9 * u9 * u9 * k305
                 - m16 * l2 * u2 * u2 * k265 - m12 * l1 * u1 * u1 * k254
                 + m10 * l6 * u6 * u6 * k300 - m8 * l1 * u1 * u1 * k254
                 + m19 * l17 * u17 * u17 * k306 + m19 * l11 * u11 * u11 * k298
-                - m14 * g * k61 - m5 * g * k61 - m12 * g * k61
+                - m14 * g * k13 - m5 * g * k13 - m12 * g * k13
                 - m13 * l2 * u2 * u2 * k265)
             + (m19 * l6 * u6 * u6 * k300 + m14 * l9 * u9 * u9 * k305
                 - m7 * l1 * u1 * u1 * k254 + m10 * l9 * u9 * u9 * k305
                 + m16 * l16 * u16 * u16 * k310 + m19 * l7 * u7 * u7 * k301
                 - m12 * l3 * u3 * u3 * k284 + m14 * l12 * u12 * u12 * k303
-                + m14 * l8 * u8 * u8 * k297 - m5 * l3 * u3 * u3 * k284 - m13 * g * k61
+                + m14 * l8 * u8 * u8 * k297 - m5 * l3 * u3 * u3 * k284 - m13 * g * k13
                 - m19 * l3 * u3 * u3 * k284 - m10 * l2 * u2 * u2 * k265
                 - m18 * l1 * u1 * u1 * k254 + m9 * l5 * u5 * u5 * k307
                 + m13 * l7 * u7 * u7 * k301)
             + (-(m8 * l2 * u2 * u2 * k265) - m4 * l3 * u3 * u3 * k284
                 + m17 * l17 * u17 * u17 * k306 + m17 * l15 * u15 * u15 * k304
                 + m7 * l7 * u7 * u7 * k301 + m17 * l6 * u6 * u6 * k300
-                + m18 * l16 * u16 * u16 * k310 - m4 * g * k61));
+                + m18 * l16 * u16 * u16 * k310 - m4 * g * k13));
     rhs[5] = l5
         * ((m16 * l9 * u9 * u9 * k312 - m9 * l1 * u1 * u1 * k249
             + m9 * l8 * u8 * u8 * k313 + m7 * l6 * u6 * u6 * k314
@@ -1609,21 +1584,21 @@ pub fn linear_system(
             + (-(m8 * l4 * u4 * u4 * k307) - m17 * l2 * u2 * u2 * k267
                 + m17 * l11 * u11 * u11 * k319 - m9 * l3 * u3 * u3 * k286
                 + m18 * l11 * u11 * u11 * k319 + m19 * l15 * u15 * u15 * k320
-                - m12 * l4 * u4 * u4 * k307 + m12 * l10 * u10 * u10 * k315 - m7 * g * k63
+                - m12 * l4 * u4 * u4 * k307 + m12 * l10 * u10 * u10 * k315 - m7 * g * k18
                 + m18 * l8 * u8 * u8 * k313 - m14 * l2 * u2 * u2 * k267
                 + m14 * l9 * u9 * u9 * k312 + m13 * l12 * u12 * u12 * k321
                 + m15 * l14 * u14 * u14 * k322 + m10 * l8 * u8 * u8 * k313
                 + m13 * l10 * u10 * u10 * k315)
-            + (m17 * l9 * u9 * u9 * k312 + m16 * l7 * u7 * u7 * k323 - m6 * g * k63
+            + (m17 * l9 * u9 * u9 * k312 + m16 * l7 * u7 * u7 * k323 - m6 * g * k18
                 + m9 * l7 * u7 * u7 * k323 + m17 * l12 * u12 * u12 * k321
                 - m14 * l4 * u4 * u4 * k307 - m13 * l2 * u2 * u2 * k267
                 + m10 * l6 * u6 * u6 * k314 + m12 * l12 * u12 * u12 * k321
-                - m13 * g * k63 + m14 * l13 * u13 * u13 * k317
+                - m13 * g * k18 + m14 * l13 * u13 * u13 * k317
                 + m17 * l7 * u7 * u7 * k323 + m12 * l6 * u6 * u6 * k314
                 + m17 * l10 * u10 * u10 * k315 - m6 * l1 * u1 * u1 * k249
                 - m17 * l4 * u4 * u4 * k307)
             + (-(m11 * l2 * u2 * u2 * k267) + m14 * l14 * u14 * u14 * k322
-                + m11 * l7 * u7 * u7 * k323 - m5 * g * k63 + m15 * l7 * u7 * u7 * k323
+                + m11 * l7 * u7 * u7 * k323 - m5 * g * k18 + m15 * l7 * u7 * u7 * k323
                 - m16 * l1 * u1 * u1 * k249 - m6 * l3 * u3 * u3 * k286
                 + m18 * l12 * u12 * u12 * k321 - m8 * l1 * u1 * u1 * k249
                 + m16 * l8 * u8 * u8 * k313 + m14 * l6 * u6 * u6 * k314
@@ -1631,9 +1606,9 @@ pub fn linear_system(
                 + m17 * l15 * u15 * u15 * k320 - m12 * l1 * u1 * u1 * k249
                 + m16 * l13 * u13 * u13 * k317)
             + (m19 * l19 * u19 * u19 * k324 + m18 * l17 * u17 * u17 * k325
-                + m15 * l12 * u12 * u12 * k321 - m19 * g * k63
-                + m16 * l15 * u15 * u15 * k320 - m14 * g * k63
-                + m18 * l16 * u16 * u16 * k318 - m16 * g * k63
+                + m15 * l12 * u12 * u12 * k321 - m19 * g * k18
+                + m16 * l15 * u15 * u15 * k320 - m14 * g * k18
+                + m18 * l16 * u16 * u16 * k318 - m16 * g * k18
                 + m18 * l13 * u13 * u13 * k317 + m18 * l6 * u6 * u6 * k314
                 + m14 * l8 * u8 * u8 * k313 - m16 * l3 * u3 * u3 * k286
                 + m7 * l7 * u7 * u7 * k323 - m7 * l2 * u2 * u2 * k267
@@ -1643,11 +1618,11 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k267 - m15 * l4 * u4 * u4 * k307
                 - m10 * l2 * u2 * u2 * k267 - m17 * l3 * u3 * u3 * k286
                 + m19 * l11 * u11 * u11 * k319 + m17 * l17 * u17 * u17 * k325
-                - m13 * l3 * u3 * u3 * k286 + m9 * l9 * u9 * u9 * k312 - m15 * g * k63
-                - m6 * l4 * u4 * u4 * k307 - m16 * l4 * u4 * u4 * k307 - m9 * g * k63)
-            + (-(m12 * g * k63) + m14 * l11 * u11 * u11 * k319 - m8 * g * k63
-                - m11 * g * k63 - m19 * l2 * u2 * u2 * k267
-                + m19 * l12 * u12 * u12 * k321 - m10 * g * k63
+                - m13 * l3 * u3 * u3 * k286 + m9 * l9 * u9 * u9 * k312 - m15 * g * k18
+                - m6 * l4 * u4 * u4 * k307 - m16 * l4 * u4 * u4 * k307 - m9 * g * k18)
+            + (-(m12 * g * k18) + m14 * l11 * u11 * u11 * k319 - m8 * g * k18
+                - m11 * g * k18 - m19 * l2 * u2 * u2 * k267
+                + m19 * l12 * u12 * u12 * k321 - m10 * g * k18
                 + m16 * l16 * u16 * u16 * k318 + m13 * l7 * u7 * u7 * k323
                 + m8 * l8 * u8 * u8 * k313 - m11 * l4 * u4 * u4 * k307
                 + m19 * l14 * u14 * u14 * k322 - m18 * l2 * u2 * u2 * k267
@@ -1656,7 +1631,7 @@ pub fn linear_system(
             + (m17 * l14 * u14 * u14 * k322 + m8 * l6 * u6 * u6 * k314
                 + m15 * l11 * u11 * u11 * k319 + m11 * l11 * u11 * u11 * k319
                 + m19 * l17 * u17 * u17 * k325 - m19 * l4 * u4 * u4 * k307
-                - m17 * g * k63 + m12 * l11 * u11 * u11 * k319
+                - m17 * g * k18 + m12 * l11 * u11 * u11 * k319
                 + m13 * l9 * u9 * u9 * k312 - m12 * l3 * u3 * u3 * k286
                 + m13 * l8 * u8 * u8 * k313 - m9 * l4 * u4 * u4 * k307
                 + m18 * l9 * u9 * u9 * k312 - m10 * l3 * u3 * u3 * k286
@@ -1677,7 +1652,7 @@ pub fn linear_system(
                 + m15 * l9 * u9 * u9 * k312 - m14 * l3 * u3 * u3 * k286
                 + m15 * l15 * u15 * u15 * k320 + m19 * l13 * u13 * u13 * k317
                 - m12 * l2 * u2 * u2 * k267 - m11 * l3 * u3 * u3 * k286)
-            + (m19 * l7 * u7 * u7 * k323 + m16 * l12 * u12 * u12 * k321 - m18 * g * k63
+            + (m19 * l7 * u7 * u7 * k323 + m16 * l12 * u12 * u12 * k321 - m18 * g * k18
                 + m14 * l10 * u10 * u10 * k315 + m15 * l10 * u10 * u10 * k315
                 + m16 * l14 * u14 * u14 * k322 - m15 * l3 * u3 * u3 * k286
                 + m10 * l7 * u7 * u7 * k323 - m18 * l4 * u4 * u4 * k307
@@ -1692,13 +1667,13 @@ pub fn linear_system(
             - m14 * l1 * u1 * u1 * k256 - m9 * l4 * u4 * u4 * k300
             + m13 * l9 * u9 * u9 * k326 - m8 * l3 * u3 * u3 * k290
             - m16 * l5 * u5 * u5 * k314 - m15 * l4 * u4 * u4 * k300
-            + m19 * l18 * u18 * u18 * k327 - m17 * g * k65 + m13 * l8 * u8 * u8 * k328
+            + m19 * l18 * u18 * u18 * k327 - m17 * g * k21 + m13 * l8 * u8 * u8 * k328
             + m12 * l12 * u12 * u12 * k329 - m13 * l3 * u3 * u3 * k290
             - m12 * l4 * u4 * u4 * k300 - m17 * l1 * u1 * u1 * k256
             - m8 * l4 * u4 * u4 * k300)
             + (-(m19 * l1 * u1 * u1 * k256) + m18 * l12 * u12 * u12 * k329
                 - m19 * l2 * u2 * u2 * k270 + m15 * l11 * u11 * u11 * k330
-                - m10 * l5 * u5 * u5 * k314 - m9 * l5 * u5 * u5 * k314 - m12 * g * k65
+                - m10 * l5 * u5 * u5 * k314 - m9 * l5 * u5 * u5 * k314 - m12 * g * k21
                 + m16 * l7 * u7 * u7 * k331 - m7 * l5 * u5 * u5 * k314
                 - m8 * l5 * u5 * u5 * k314 + m15 * l9 * u9 * u9 * k326
                 + m11 * l8 * u8 * u8 * k328 + m10 * l8 * u8 * u8 * k328
@@ -1706,13 +1681,13 @@ pub fn linear_system(
                 + m12 * l10 * u10 * u10 * k333)
             + (m19 * l10 * u10 * u10 * k333 + m12 * l8 * u8 * u8 * k328
                 + m11 * l7 * u7 * u7 * k331 + m17 * l16 * u16 * u16 * k334
-                + m10 * l10 * u10 * u10 * k333 - m8 * g * k65 + m14 * l7 * u7 * u7 * k331
+                + m10 * l10 * u10 * u10 * k333 - m8 * g * k21 + m14 * l7 * u7 * u7 * k331
                 + m16 * l14 * u14 * u14 * k332 + m19 * l17 * u17 * u17 * k335
-                - m13 * g * k65 - m12 * l1 * u1 * u1 * k256
+                - m13 * g * k21 - m12 * l1 * u1 * u1 * k256
                 + m18 * l15 * u15 * u15 * k336 - m18 * l3 * u3 * u3 * k290
                 - m12 * l5 * u5 * u5 * k314 + m17 * l9 * u9 * u9 * k326
                 - m15 * l2 * u2 * u2 * k270)
-            + (-(m16 * l4 * u4 * u4 * k300) - m16 * g * k65 - m14 * g * k65
+            + (-(m16 * l4 * u4 * u4 * k300) - m16 * g * k21 - m14 * g * k21
                 - m9 * l1 * u1 * u1 * k256 + m18 * l7 * u7 * u7 * k331
                 + m17 * l13 * u13 * u13 * k337 - m19 * l4 * u4 * u4 * k300
                 + m17 * l17 * u17 * u17 * k335 - m12 * l3 * u3 * u3 * k290
@@ -1728,9 +1703,9 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k330 + m13 * l11 * u11 * u11 * k330
                 - m17 * l5 * u5 * u5 * k314 - m13 * l2 * u2 * u2 * k270
                 - m15 * l5 * u5 * u5 * k314 + m11 * l11 * u11 * u11 * k330)
-            + (-(m10 * l3 * u3 * u3 * k290) - m13 * l1 * u1 * u1 * k256 - m19 * g * k65
-                - m9 * l2 * u2 * u2 * k270 - m15 * g * k65 + m19 * l7 * u7 * u7 * k331
-                + m14 * l9 * u9 * u9 * k326 - m11 * g * k65 - m7 * l4 * u4 * u4 * k300
+            + (-(m10 * l3 * u3 * u3 * k290) - m13 * l1 * u1 * u1 * k256 - m19 * g * k21
+                - m9 * l2 * u2 * u2 * k270 - m15 * g * k21 + m19 * l7 * u7 * u7 * k331
+                + m14 * l9 * u9 * u9 * k326 - m11 * g * k21 - m7 * l4 * u4 * u4 * k300
                 - m6 * l5 * u5 * u5 * k314 - m12 * l2 * u2 * u2 * k270
                 + m15 * l15 * u15 * u15 * k336 + m12 * l11 * u11 * u11 * k330
                 + m13 * l12 * u12 * u12 * k329 + m15 * l12 * u12 * u12 * k329
@@ -1742,8 +1717,8 @@ pub fn linear_system(
                 - m10 * l1 * u1 * u1 * k256 - m11 * l5 * u5 * u5 * k314
                 + m15 * l13 * u13 * u13 * k337 - m13 * l5 * u5 * u5 * k314
                 + m16 * l15 * u15 * u15 * k336 + m19 * l19 * u19 * u19 * k338
-                - m9 * g * k65 - m19 * l5 * u5 * u5 * k314)
-            + (m19 * l14 * u14 * u14 * k332 - m10 * g * k65 - m17 * l4 * u4 * u4 * k300
+                - m9 * g * k21 - m19 * l5 * u5 * u5 * k314)
+            + (m19 * l14 * u14 * u14 * k332 - m10 * g * k21 - m17 * l4 * u4 * u4 * k300
                 + m11 * l9 * u9 * u9 * k326 + m14 * l10 * u10 * u10 * k333
                 + m16 * l12 * u12 * u12 * k329 + m10 * l9 * u9 * u9 * k326
                 + m17 * l12 * u12 * u12 * k329 - m19 * l3 * u3 * u3 * k290
@@ -1759,7 +1734,7 @@ pub fn linear_system(
                 - m15 * l1 * u1 * u1 * k256 + m11 * l10 * u10 * u10 * k333
                 + m14 * l8 * u8 * u8 * k328 - m17 * l2 * u2 * u2 * k270
                 - m16 * l3 * u3 * u3 * k290 + m17 * l10 * u10 * u10 * k333)
-            + (-(m18 * g * k65) - m14 * l5 * u5 * u5 * k314
+            + (-(m18 * g * k21) - m14 * l5 * u5 * u5 * k314
                 + m14 * l14 * u14 * u14 * k332 + m16 * l9 * u9 * u9 * k326
                 + m13 * l13 * u13 * u13 * k337 + m18 * l18 * u18 * u18 * k327
                 - m16 * l2 * u2 * u2 * k270 - m14 * l2 * u2 * u2 * k270
@@ -1767,7 +1742,7 @@ pub fn linear_system(
                 + m16 * l8 * u8 * u8 * k328 + m17 * l8 * u8 * u8 * k328
                 - m10 * l2 * u2 * u2 * k270 + m9 * l8 * u8 * u8 * k328
                 + m14 * l13 * u13 * u13 * k337 + m9 * l7 * u7 * u7 * k331)
-            + (-(m7 * g * k65) - m6 * g * k65 - m8 * l1 * u1 * u1 * k256
+            + (-(m7 * g * k21) - m6 * g * k21 - m8 * l1 * u1 * u1 * k256
                 - m10 * l4 * u4 * u4 * k300 - m11 * l4 * u4 * u4 * k300
                 - m8 * l2 * u2 * u2 * k270 + m18 * l13 * u13 * u13 * k337
                 - m16 * l1 * u1 * u1 * k256 - m11 * l1 * u1 * u1 * k256
@@ -1777,7 +1752,7 @@ pub fn linear_system(
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k339 - m14 * l1 * u1 * u1 * k255
             + m16 * l13 * u13 * u13 * k340 - m17 * l4 * u4 * u4 * k301
-            - m7 * l5 * u5 * u5 * k323 - m13 * g * k67 - m10 * l1 * u1 * u1 * k255
+            - m7 * l5 * u5 * u5 * k323 - m13 * g * k25 - m10 * l1 * u1 * u1 * k255
             + m17 * l10 * u10 * u10 * k341 - m17 * l1 * u1 * u1 * k255
             + m13 * l13 * u13 * u13 * k340 - m13 * l4 * u4 * u4 * k301
             - m18 * l2 * u2 * u2 * k271 - m8 * l3 * u3 * u3 * k287
@@ -1791,12 +1766,12 @@ pub fn linear_system(
                 + m19 * l18 * u18 * u18 * k347 - m16 * l2 * u2 * u2 * k271
                 - m11 * l3 * u3 * u3 * k287 + m17 * l9 * u9 * u9 * k342
                 - m10 * l6 * u6 * u6 * k331 - m8 * l5 * u5 * u5 * k323)
-            + (-(m12 * l6 * u6 * u6 * k331) - m11 * g * k67
+            + (-(m12 * l6 * u6 * u6 * k331) - m11 * g * k25
                 + m17 * l13 * u13 * u13 * k340 - m7 * l2 * u2 * u2 * k271
                 + m19 * l15 * u15 * u15 * k346 - m17 * l5 * u5 * u5 * k323
                 + m19 * l8 * u8 * u8 * k339 - m18 * l3 * u3 * u3 * k287
-                + m14 * l8 * u8 * u8 * k339 - m16 * l1 * u1 * u1 * k255 - m19 * g * k67
-                + m14 * l10 * u10 * u10 * k341 - m10 * g * k67
+                + m14 * l8 * u8 * u8 * k339 - m16 * l1 * u1 * u1 * k255 - m19 * g * k25
+                + m14 * l10 * u10 * u10 * k341 - m10 * g * k25
                 + m15 * l9 * u9 * u9 * k342 - m16 * l3 * u3 * u3 * k287
                 + m10 * l8 * u8 * u8 * k339)
             + (m13 * l10 * u10 * u10 * k341 + m14 * l13 * u13 * u13 * k340
@@ -1809,7 +1784,7 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k271 + m18 * l14 * u14 * u14 * k345)
             + (m17 * l16 * u16 * u16 * k348 - m7 * l4 * u4 * u4 * k301
                 + m12 * l11 * u11 * u11 * k344 - m8 * l4 * u4 * u4 * k301
-                - m15 * l3 * u3 * u3 * k287 - m18 * g * k67
+                - m15 * l3 * u3 * u3 * k287 - m18 * g * k25
                 + m18 * l10 * u10 * u10 * k341 + m8 * l8 * u8 * u8 * k339
                 - m10 * l3 * u3 * u3 * k287 + m13 * l12 * u12 * u12 * k343
                 - m14 * l4 * u4 * u4 * k301 + m14 * l14 * u14 * u14 * k345
@@ -1818,23 +1793,23 @@ pub fn linear_system(
             + (m17 * l12 * u12 * u12 * k343 + m10 * l10 * u10 * u10 * k341
                 - m18 * l6 * u6 * u6 * k331 - m9 * l5 * u5 * u5 * k323
                 + m16 * l10 * u10 * u10 * k341 - m13 * l1 * u1 * u1 * k255
-                - m9 * l2 * u2 * u2 * k271 - m9 * g * k67 + m19 * l9 * u9 * u9 * k342
+                - m9 * l2 * u2 * u2 * k271 - m9 * g * k25 + m19 * l9 * u9 * u9 * k342
                 + m19 * l16 * u16 * u16 * k348 + m16 * l15 * u15 * u15 * k346
                 - m19 * l3 * u3 * u3 * k287 + m17 * l14 * u14 * u14 * k345
                 - m9 * l4 * u4 * u4 * k301 - m11 * l2 * u2 * u2 * k271
                 + m19 * l13 * u13 * u13 * k340)
-            + (-(m19 * l2 * u2 * u2 * k271) - m15 * g * k67 - m10 * l5 * u5 * u5 * k323
+            + (-(m19 * l2 * u2 * u2 * k271) - m15 * g * k25 - m10 * l5 * u5 * u5 * k323
                 + m12 * l10 * u10 * u10 * k341 - m8 * l2 * u2 * u2 * k271
                 + m12 * l9 * u9 * u9 * k342 - m18 * l4 * u4 * u4 * k301
                 - m11 * l5 * u5 * u5 * k323 - m16 * l6 * u6 * u6 * k331
                 - m19 * l5 * u5 * u5 * k323 - m10 * l2 * u2 * u2 * k271
-                - m14 * l2 * u2 * u2 * k271 - m18 * l1 * u1 * u1 * k255 - m7 * g * k67
+                - m14 * l2 * u2 * u2 * k271 - m18 * l1 * u1 * u1 * k255 - m7 * g * k25
                 - m8 * l6 * u6 * u6 * k331 + m12 * l8 * u8 * u8 * k339)
-            + (-(m16 * g * k67) + m19 * l10 * u10 * u10 * k341
+            + (-(m16 * g * k25) + m19 * l10 * u10 * u10 * k341
                 - m13 * l2 * u2 * u2 * k271 + m11 * l10 * u10 * u10 * k341
                 + m15 * l14 * u14 * u14 * k345 + m19 * l14 * u14 * u14 * k345
-                - m12 * g * k67 - m7 * l3 * u3 * u3 * k287 + m13 * l8 * u8 * u8 * k339
-                - m8 * l1 * u1 * u1 * k255 - m14 * g * k67 + m18 * l16 * u16 * u16 * k348
+                - m12 * g * k25 - m7 * l3 * u3 * u3 * k287 + m13 * l8 * u8 * u8 * k339
+                - m8 * l1 * u1 * u1 * k255 - m14 * g * k25 + m18 * l16 * u16 * u16 * k348
                 - m15 * l6 * u6 * u6 * k331 + m13 * l11 * u11 * u11 * k344
                 + m19 * l17 * u17 * u17 * k349 - m18 * l5 * u5 * u5 * k323)
             + (m16 * l16 * u16 * u16 * k348 + m16 * l12 * u12 * u12 * k343
@@ -1851,16 +1826,16 @@ pub fn linear_system(
                 - m7 * l6 * u6 * u6 * k331 - m12 * l5 * u5 * u5 * k323
                 + m19 * l19 * u19 * u19 * k350 - m11 * l6 * u6 * u6 * k331
                 - m9 * l1 * u1 * u1 * k255 + m18 * l15 * u15 * u15 * k346
-                + m16 * l11 * u11 * u11 * k344 - m8 * g * k67 - m13 * l3 * u3 * u3 * k287
+                + m16 * l11 * u11 * u11 * k344 - m8 * g * k25 - m13 * l3 * u3 * u3 * k287
                 + m10 * l9 * u9 * u9 * k342)
-            + (-(m17 * l3 * u3 * u3 * k287) - m17 * g * k67
+            + (-(m17 * l3 * u3 * u3 * k287) - m17 * g * k25
                 + m14 * l11 * u11 * u11 * k344 + m16 * l8 * u8 * u8 * k339
                 + m16 * l9 * u9 * u9 * k342 - m11 * l4 * u4 * u4 * k301
                 - m14 * l6 * u6 * u6 * k331 + m13 * l9 * u9 * u9 * k342
                 + m17 * l8 * u8 * u8 * k339));
     rhs[8] = l8
-        * ((-(m12 * l1 * u1 * u1 * k248) - m18 * g * k69 - m14 * l4 * u4 * u4 * k297
-            - m15 * g * k69 - m14 * l6 * u6 * u6 * k328 + m16 * l14 * u14 * u14 * k351
+        * ((-(m12 * l1 * u1 * u1 * k248) - m18 * g * k29 - m14 * l4 * u4 * u4 * k297
+            - m15 * g * k29 - m14 * l6 * u6 * u6 * k328 + m16 * l14 * u14 * u14 * k351
             - m11 * l3 * u3 * u3 * k285 + m18 * l14 * u14 * u14 * k351
             + m19 * l10 * u10 * u10 * k352 + m16 * l13 * u13 * u13 * k353
             + m13 * l12 * u12 * u12 * k354 + m12 * l11 * u11 * u11 * k355
@@ -1876,18 +1851,18 @@ pub fn linear_system(
                 + m15 * l14 * u14 * u14 * k351 + m19 * l9 * u9 * u9 * k356)
             + (-(m19 * l2 * u2 * u2 * k276) + m18 * l11 * u11 * u11 * k355
                 - m19 * l7 * u7 * u7 * k339 + m19 * l19 * u19 * u19 * k359
-                - m10 * l3 * u3 * u3 * k285 - m12 * g * k69 - m14 * l1 * u1 * u1 * k248
+                - m10 * l3 * u3 * u3 * k285 - m12 * g * k29 - m14 * l1 * u1 * u1 * k248
                 - m19 * l4 * u4 * u4 * k297 + m16 * l15 * u15 * u15 * k360
                 + m17 * l14 * u14 * u14 * k351 - m12 * l7 * u7 * u7 * k339
                 - m18 * l6 * u6 * u6 * k328 - m9 * l2 * u2 * u2 * k276
                 - m17 * l5 * u5 * u5 * k313 - m8 * l3 * u3 * u3 * k285
                 - m14 * l5 * u5 * u5 * k313)
             + (m14 * l9 * u9 * u9 * k356 + m12 * l12 * u12 * u12 * k354
-                + m19 * l18 * u18 * u18 * k361 - m8 * l1 * u1 * u1 * k248 - m9 * g * k69
-                - m19 * g * k69 - m16 * l7 * u7 * u7 * k339 - m8 * l2 * u2 * u2 * k276
+                + m19 * l18 * u18 * u18 * k361 - m8 * l1 * u1 * u1 * k248 - m9 * g * k29
+                - m19 * g * k29 - m16 * l7 * u7 * u7 * k339 - m8 * l2 * u2 * u2 * k276
                 + m19 * l16 * u16 * u16 * k358 + m18 * l13 * u13 * u13 * k353
                 + m12 * l10 * u10 * u10 * k352 - m17 * l2 * u2 * u2 * k276
-                - m17 * g * k69 + m14 * l13 * u13 * u13 * k353
+                - m17 * g * k29 + m14 * l13 * u13 * u13 * k353
                 + m19 * l15 * u15 * u15 * k360 - m13 * l6 * u6 * u6 * k328)
             + (-(m19 * l6 * u6 * u6 * k328) - m15 * l2 * u2 * u2 * k276
                 - m8 * l4 * u4 * u4 * k297 + m15 * l15 * u15 * u15 * k360
@@ -1897,9 +1872,9 @@ pub fn linear_system(
                 - m17 * l4 * u4 * u4 * k297 + m18 * l12 * u12 * u12 * k354
                 - m8 * l6 * u6 * u6 * k328 - m14 * l3 * u3 * u3 * k285
                 - m16 * l6 * u6 * u6 * k328 + m16 * l12 * u12 * u12 * k354)
-            + (m17 * l17 * u17 * u17 * k357 - m11 * l6 * u6 * u6 * k328 - m13 * g * k69
+            + (m17 * l17 * u17 * u17 * k357 - m11 * l6 * u6 * u6 * k328 - m13 * g * k29
                 - m18 * l5 * u5 * u5 * k313 - m13 * l4 * u4 * u4 * k297
-                + m17 * l15 * u15 * u15 * k360 + m9 * l9 * u9 * u9 * k356 - m10 * g * k69
+                + m17 * l15 * u15 * u15 * k360 + m9 * l9 * u9 * u9 * k356 - m10 * g * k29
                 - m12 * l6 * u6 * u6 * k328 - m15 * l4 * u4 * u4 * k297
                 + m17 * l11 * u11 * u11 * k355 - m9 * l4 * u4 * u4 * k297
                 + m13 * l9 * u9 * u9 * k356 - m10 * l6 * u6 * u6 * k328
@@ -1914,7 +1889,7 @@ pub fn linear_system(
                 - m8 * l5 * u5 * u5 * k313 + m13 * l11 * u11 * u11 * k355)
             + (m18 * l15 * u15 * u15 * k360 - m15 * l5 * u5 * u5 * k313
                 - m19 * l3 * u3 * u3 * k285 + m11 * l9 * u9 * u9 * k356
-                - m15 * l3 * u3 * u3 * k285 - m15 * l6 * u6 * u6 * k328 - m11 * g * k69
+                - m15 * l3 * u3 * u3 * k285 - m15 * l6 * u6 * u6 * k328 - m11 * g * k29
                 - m19 * l5 * u5 * u5 * k313 - m13 * l3 * u3 * u3 * k285
                 + m16 * l11 * u11 * u11 * k355 + m12 * l9 * u9 * u9 * k356
                 - m11 * l5 * u5 * u5 * k313 - m16 * l1 * u1 * u1 * k248
@@ -1928,18 +1903,18 @@ pub fn linear_system(
                 + m15 * l9 * u9 * u9 * k356 + m19 * l11 * u11 * u11 * k355
                 + m14 * l10 * u10 * u10 * k352 - m15 * l7 * u7 * u7 * k339
                 - m10 * l2 * u2 * u2 * k276 + m18 * l18 * u18 * u18 * k361)
-            + (m13 * l10 * u10 * u10 * k352 - m8 * l7 * u7 * u7 * k339 - m8 * g * k69
+            + (m13 * l10 * u10 * u10 * k352 - m8 * l7 * u7 * u7 * k339 - m8 * g * k29
                 + m19 * l12 * u12 * u12 * k354 - m12 * l2 * u2 * u2 * k276
-                - m14 * g * k69 + m10 * l9 * u9 * u9 * k356 - m13 * l2 * u2 * u2 * k276
-                - m17 * l6 * u6 * u6 * k328 - m12 * l5 * u5 * u5 * k313 - m16 * g * k69
+                - m14 * g * k29 + m10 * l9 * u9 * u9 * k356 - m13 * l2 * u2 * u2 * k276
+                - m17 * l6 * u6 * u6 * k328 - m12 * l5 * u5 * u5 * k313 - m16 * g * k29
                 + m16 * l10 * u10 * u10 * k352 + m17 * l12 * u12 * u12 * k354
                 - m10 * l1 * u1 * u1 * k248 + m18 * l16 * u16 * u16 * k358
                 + m17 * l9 * u9 * u9 * k356)
             + (-(m11 * l1 * u1 * u1 * k248) + m17 * l10 * u10 * u10 * k352));
     rhs[9] = l9
-        * ((-(m14 * g * k71) - m9 * g * k71 - m13 * l6 * u6 * u6 * k326
+        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k326
             - m11 * l1 * u1 * u1 * k257 + m16 * l16 * u16 * u16 * k362
-            - m19 * l4 * u4 * u4 * k305 + m16 * l12 * u12 * u12 * k363 - m12 * g * k71
+            - m19 * l4 * u4 * u4 * k305 + m16 * l12 * u12 * u12 * k363 - m12 * g * k34
             - m18 * l7 * u7 * u7 * k342 + m16 * l11 * u11 * u11 * k364
             - m14 * l1 * u1 * u1 * k257 + m16 * l15 * u15 * u15 * k365
             - m13 * l7 * u7 * u7 * k342 + m14 * l10 * u10 * u10 * k366
@@ -1948,14 +1923,14 @@ pub fn linear_system(
                 + m14 * l13 * u13 * u13 * k367 + m10 * l10 * u10 * u10 * k366
                 + m18 * l13 * u13 * u13 * k367 - m17 * l6 * u6 * u6 * k326
                 - m11 * l6 * u6 * u6 * k326 + m19 * l15 * u15 * u15 * k365
-                - m13 * g * k71 - m13 * l2 * u2 * u2 * k273 - m18 * l5 * u5 * u5 * k312
+                - m13 * g * k34 - m13 * l2 * u2 * u2 * k273 - m18 * l5 * u5 * u5 * k312
                 - m14 * l6 * u6 * u6 * k326 + m17 * l15 * u15 * u15 * k365
                 - m12 * l8 * u8 * u8 * k356 + m19 * l13 * u13 * u13 * k367
                 + m15 * l15 * u15 * u15 * k365)
             + (-(m15 * l7 * u7 * u7 * k342) - m10 * l8 * u8 * u8 * k356
                 - m13 * l5 * u5 * u5 * k312 + m13 * l13 * u13 * u13 * k367
                 - m17 * l7 * u7 * u7 * k342 - m15 * l4 * u4 * u4 * k305
-                + m18 * l10 * u10 * u10 * k366 - m9 * l3 * u3 * u3 * k291 - m11 * g * k71
+                + m18 * l10 * u10 * u10 * k366 - m9 * l3 * u3 * u3 * k291 - m11 * g * k34
                 - m13 * l8 * u8 * u8 * k356 - m12 * l6 * u6 * u6 * k326
                 - m18 * l6 * u6 * u6 * k326 + m17 * l14 * u14 * u14 * k368
                 + m16 * l14 * u14 * u14 * k368 + m13 * l11 * u11 * u11 * k364
@@ -1972,13 +1947,13 @@ pub fn linear_system(
                 - m19 * l1 * u1 * u1 * k257 - m13 * l3 * u3 * u3 * k291
                 - m17 * l5 * u5 * u5 * k312 - m15 * l3 * u3 * u3 * k291
                 + m15 * l14 * u14 * u14 * k368 + m17 * l10 * u10 * u10 * k366
-                - m10 * g * k71 + m19 * l19 * u19 * u19 * k370
+                - m10 * g * k34 + m19 * l19 * u19 * u19 * k370
                 + m14 * l14 * u14 * u14 * k368 + m16 * l13 * u13 * u13 * k367
-                - m15 * l8 * u8 * u8 * k356 - m18 * g * k71
+                - m15 * l8 * u8 * u8 * k356 - m18 * g * k34
                 + m12 * l12 * u12 * u12 * k363 + m19 * l10 * u10 * u10 * k366)
             + (-(m16 * l3 * u3 * u3 * k291) - m19 * l8 * u8 * u8 * k356
                 - m13 * l1 * u1 * u1 * k257 - m12 * l3 * u3 * u3 * k291
-                + m13 * l10 * u10 * u10 * k366 - m19 * g * k71 - m15 * g * k71
+                + m13 * l10 * u10 * u10 * k366 - m19 * g * k34 - m15 * g * k34
                 + m18 * l15 * u15 * u15 * k365 + m19 * l14 * u14 * u14 * k368
                 - m16 * l1 * u1 * u1 * k257 + m16 * l10 * u10 * u10 * k366
                 - m19 * l2 * u2 * u2 * k273 + m17 * l12 * u12 * u12 * k363
@@ -1999,10 +1974,10 @@ pub fn linear_system(
                 - m18 * l4 * u4 * u4 * k305 + m19 * l18 * u18 * u18 * k371
                 + m17 * l16 * u16 * u16 * k362 + m11 * l10 * u10 * u10 * k366
                 + m15 * l10 * u10 * u10 * k366 + m14 * l11 * u11 * u11 * k364
-                - m10 * l6 * u6 * u6 * k326 - m17 * g * k71)
+                - m10 * l6 * u6 * u6 * k326 - m17 * g * k34)
             + (-(m16 * l2 * u2 * u2 * k273) - m18 * l3 * u3 * u3 * k291
                 - m11 * l4 * u4 * u4 * k305 + m17 * l13 * u13 * u13 * k367
-                - m16 * g * k71 + m14 * l12 * u12 * u12 * k363
+                - m16 * g * k34 + m14 * l12 * u12 * u12 * k363
                 - m14 * l7 * u7 * u7 * k342 - m12 * l4 * u4 * u4 * k305
                 - m15 * l2 * u2 * u2 * k273 - m10 * l2 * u2 * u2 * k273
                 - m10 * l1 * u1 * u1 * k257 - m10 * l4 * u4 * u4 * k305
@@ -2019,18 +1994,18 @@ pub fn linear_system(
             + m19 * l13 * u13 * u13 * k372 - m19 * l6 * u6 * u6 * k333
             - m16 * l4 * u4 * u4 * k302 - m19 * l2 * u2 * u2 * k266
             - m14 * l1 * u1 * u1 * k253 - m15 * l5 * u5 * u5 * k315
-            + m16 * l12 * u12 * u12 * k373 - m10 * g * k73 - m16 * l7 * u7 * u7 * k341
+            + m16 * l12 * u12 * u12 * k373 - m10 * g * k38 - m16 * l7 * u7 * u7 * k341
             + m16 * l16 * u16 * u16 * k374 + m15 * l11 * u11 * u11 * k375
             - m18 * l5 * u5 * u5 * k315)
             + (m17 * l12 * u12 * u12 * k373 + m19 * l14 * u14 * u14 * k376
                 + m13 * l13 * u13 * u13 * k372 - m10 * l4 * u4 * u4 * k302
                 - m15 * l1 * u1 * u1 * k253 - m13 * l8 * u8 * u8 * k352
                 - m13 * l3 * u3 * u3 * k289 - m15 * l7 * u7 * u7 * k341
-                + m16 * l11 * u11 * u11 * k375 - m18 * g * k73
+                + m16 * l11 * u11 * u11 * k375 - m18 * g * k38
                 + m17 * l11 * u11 * u11 * k375 + m17 * l14 * u14 * u14 * k376
                 - m12 * l1 * u1 * u1 * k253 - m19 * l5 * u5 * u5 * k315
                 - m10 * l8 * u8 * u8 * k352 - m16 * l9 * u9 * u9 * k366)
-            + (-(m17 * l4 * u4 * u4 * k302) - m15 * g * k73 - m12 * l6 * u6 * u6 * k333
+            + (-(m17 * l4 * u4 * u4 * k302) - m15 * g * k38 - m12 * l6 * u6 * u6 * k333
                 - m11 * l2 * u2 * u2 * k266 + m19 * l18 * u18 * u18 * k377
                 - m11 * l9 * u9 * u9 * k366 - m12 * l4 * u4 * u4 * k302
                 - m11 * l8 * u8 * u8 * k352 - m10 * l5 * u5 * u5 * k315
@@ -2047,7 +2022,7 @@ pub fn linear_system(
                 - m18 * l6 * u6 * u6 * k333 - m17 * l2 * u2 * u2 * k266
                 - m12 * l9 * u9 * u9 * k366 - m10 * l3 * u3 * u3 * k289)
             + (-(m10 * l7 * u7 * u7 * k341) - m16 * l5 * u5 * u5 * k315
-                - m15 * l3 * u3 * u3 * k289 - m11 * l1 * u1 * u1 * k253 - m17 * g * k73
+                - m15 * l3 * u3 * u3 * k289 - m11 * l1 * u1 * u1 * k253 - m17 * g * k38
                 - m14 * l3 * u3 * u3 * k289 - m13 * l9 * u9 * u9 * k366
                 - m17 * l7 * u7 * u7 * k341 - m10 * l2 * u2 * u2 * k266
                 - m11 * l7 * u7 * u7 * k341 + m19 * l19 * u19 * u19 * k380
@@ -2055,15 +2030,15 @@ pub fn linear_system(
                 - m15 * l6 * u6 * u6 * k333 - m18 * l3 * u3 * u3 * k289
                 + m18 * l12 * u12 * u12 * k373)
             + (-(m17 * l1 * u1 * u1 * k253) + m12 * l11 * u11 * u11 * k375
-                - m13 * l4 * u4 * u4 * k302 - m14 * g * k73
+                - m13 * l4 * u4 * u4 * k302 - m14 * g * k38
                 + m15 * l14 * u14 * u14 * k376 + m19 * l11 * u11 * u11 * k375
                 + m15 * l15 * u15 * u15 * k379 + m18 * l14 * u14 * u14 * k376
                 + m14 * l14 * u14 * u14 * k376 + m18 * l17 * u17 * u17 * k378
                 - m14 * l6 * u6 * u6 * k333 + m11 * l11 * u11 * u11 * k375
                 - m13 * l1 * u1 * u1 * k253 + m19 * l12 * u12 * u12 * k373
                 - m12 * l5 * u5 * u5 * k315 + m15 * l12 * u12 * u12 * k373)
-            + (m18 * l15 * u15 * u15 * k379 - m13 * g * k73 - m12 * g * k73
-                - m12 * l3 * u3 * u3 * k289 - m11 * g * k73
+            + (m18 * l15 * u15 * u15 * k379 - m13 * g * k38 - m12 * g * k38
+                - m12 * l3 * u3 * u3 * k289 - m11 * g * k38
                 + m12 * l12 * u12 * u12 * k373 - m16 * l2 * u2 * u2 * k266
                 + m18 * l18 * u18 * u18 * k377 + m16 * l13 * u13 * u13 * k372
                 + m18 * l13 * u13 * u13 * k372 - m15 * l2 * u2 * u2 * k266
@@ -2078,10 +2053,10 @@ pub fn linear_system(
                 - m18 * l4 * u4 * u4 * k302 - m19 * l8 * u8 * u8 * k352
                 + m13 * l12 * u12 * u12 * k373 - m15 * l8 * u8 * u8 * k352
                 + m16 * l15 * u15 * u15 * k379 - m10 * l6 * u6 * u6 * k333)
-            + (-(m18 * l9 * u9 * u9 * k366) - m19 * g * k73
+            + (-(m18 * l9 * u9 * u9 * k366) - m19 * g * k38
                 + m17 * l15 * u15 * u15 * k379 - m18 * l1 * u1 * u1 * k253
                 - m12 * l7 * u7 * u7 * k341 + m17 * l16 * u16 * u16 * k374
-                - m12 * l2 * u2 * u2 * k266 - m16 * g * k73 - m19 * l9 * u9 * u9 * k366
+                - m12 * l2 * u2 * u2 * k266 - m16 * g * k38 - m19 * l9 * u9 * u9 * k366
                 - m11 * l5 * u5 * u5 * k315 - m12 * l8 * u8 * u8 * k352
                 - m18 * l2 * u2 * u2 * k266 - m11 * l3 * u3 * u3 * k289
                 - m17 * l8 * u8 * u8 * k352 - m16 * l6 * u6 * u6 * k333
@@ -2091,7 +2066,7 @@ pub fn linear_system(
             + m18 * l15 * u15 * u15 * k382 - m14 * l1 * u1 * u1 * k246
             - m18 * l9 * u9 * u9 * k364 - m16 * l2 * u2 * u2 * k272
             - m18 * l1 * u1 * u1 * k246 + m12 * l12 * u12 * u12 * k383
-            - m19 * l3 * u3 * u3 * k282 + m19 * l16 * u16 * u16 * k384 - m15 * g * k75
+            - m19 * l3 * u3 * u3 * k282 + m19 * l16 * u16 * u16 * k384 - m15 * g * k42
             + m16 * l12 * u12 * u12 * k383 + m19 * l18 * u18 * u18 * k385
             - m14 * l3 * u3 * u3 * k282 + m19 * l19 * u19 * u19 * k386
             - m16 * l9 * u9 * u9 * k364)
@@ -2101,17 +2076,17 @@ pub fn linear_system(
                 - m18 * l4 * u4 * u4 * k298 - m16 * l6 * u6 * u6 * k330
                 + m19 * l15 * u15 * u15 * k382 - m12 * l10 * u10 * u10 * k375
                 + m17 * l17 * u17 * u17 * k387 - m17 * l7 * u7 * u7 * k344
-                - m13 * g * k75 + m19 * l13 * u13 * u13 * k388
-                - m13 * l6 * u6 * u6 * k330 - m11 * g * k75)
+                - m13 * g * k42 + m19 * l13 * u13 * u13 * k388
+                - m13 * l6 * u6 * u6 * k330 - m11 * g * k42)
             + (m18 * l13 * u13 * u13 * k388 - m16 * l4 * u4 * u4 * k298
                 + m18 * l18 * u18 * u18 * k385 - m17 * l10 * u10 * u10 * k375
-                - m18 * g * k75 - m15 * l10 * u10 * u10 * k375
+                - m18 * g * k42 - m15 * l10 * u10 * u10 * k375
                 + m16 * l14 * u14 * u14 * k381 - m19 * l2 * u2 * u2 * k272
                 - m13 * l4 * u4 * u4 * k298 + m19 * l12 * u12 * u12 * k383
                 - m11 * l6 * u6 * u6 * k330 - m11 * l10 * u10 * u10 * k375
                 - m14 * l6 * u6 * u6 * k330 - m19 * l4 * u4 * u4 * k298
                 - m18 * l7 * u7 * u7 * k344 - m17 * l1 * u1 * u1 * k246)
-            + (-(m16 * l3 * u3 * u3 * k282) - m17 * l8 * u8 * u8 * k355 - m19 * g * k75
+            + (-(m16 * l3 * u3 * u3 * k282) - m17 * l8 * u8 * u8 * k355 - m19 * g * k42
                 - m14 * l4 * u4 * u4 * k298 + m16 * l16 * u16 * u16 * k384
                 - m11 * l8 * u8 * u8 * k355 + m16 * l13 * u13 * u13 * k388
                 - m12 * l3 * u3 * u3 * k282 - m14 * l7 * u7 * u7 * k344
@@ -2123,14 +2098,14 @@ pub fn linear_system(
                 - m15 * l9 * u9 * u9 * k364 - m13 * l3 * u3 * u3 * k282
                 + m15 * l14 * u14 * u14 * k381 - m12 * l2 * u2 * u2 * k272
                 + m19 * l14 * u14 * u14 * k381 - m11 * l2 * u2 * u2 * k272
-                - m17 * l3 * u3 * u3 * k282 - m16 * g * k75
+                - m17 * l3 * u3 * u3 * k282 - m16 * g * k42
                 + m17 * l15 * u15 * u15 * k382 - m19 * l6 * u6 * u6 * k330
                 + m14 * l13 * u13 * u13 * k388 - m14 * l8 * u8 * u8 * k355
                 - m12 * l1 * u1 * u1 * k246 - m13 * l8 * u8 * u8 * k355)
             + (-(m17 * l4 * u4 * u4 * k298) - m18 * l5 * u5 * u5 * k319
                 - m13 * l7 * u7 * u7 * k344 - m11 * l5 * u5 * u5 * k319
                 - m19 * l5 * u5 * u5 * k319 - m18 * l10 * u10 * u10 * k375
-                - m16 * l8 * u8 * u8 * k355 - m14 * g * k75
+                - m16 * l8 * u8 * u8 * k355 - m14 * g * k42
                 + m17 * l16 * u16 * u16 * k384 - m13 * l2 * u2 * u2 * k272
                 + m19 * l17 * u17 * u17 * k387 - m14 * l9 * u9 * u9 * k364
                 - m15 * l3 * u3 * u3 * k282 - m19 * l1 * u1 * u1 * k246
@@ -2144,13 +2119,13 @@ pub fn linear_system(
                 + m15 * l15 * u15 * u15 * k382 - m17 * l9 * u9 * u9 * k364
                 - m13 * l1 * u1 * u1 * k246 - m12 * l8 * u8 * u8 * k355)
             + (-(m14 * l5 * u5 * u5 * k319) - m17 * l5 * u5 * u5 * k319
-                - m18 * l3 * u3 * u3 * k282 - m11 * l1 * u1 * u1 * k246 - m17 * g * k75
+                - m18 * l3 * u3 * u3 * k282 - m11 * l1 * u1 * u1 * k246 - m17 * g * k42
                 - m15 * l7 * u7 * u7 * k344 + m18 * l12 * u12 * u12 * k383
                 + m17 * l12 * u12 * u12 * k383 - m19 * l9 * u9 * u9 * k364
                 - m17 * l6 * u6 * u6 * k330 - m11 * l7 * u7 * u7 * k344
                 - m13 * l5 * u5 * u5 * k319 + m13 * l13 * u13 * u13 * k388
                 + m18 * l17 * u17 * u17 * k387 - m16 * l7 * u7 * u7 * k344
-                - m12 * g * k75)
+                - m12 * g * k42)
             + (-(m14 * l2 * u2 * u2 * k272) - m12 * l9 * u9 * u9 * k364
                 - m13 * l9 * u9 * u9 * k364 - m18 * l2 * u2 * u2 * k272
                 - m15 * l1 * u1 * u1 * k246 + m18 * l16 * u16 * u16 * k384
@@ -2162,7 +2137,7 @@ pub fn linear_system(
             - m19 * l5 * u5 * u5 * k321 - m14 * l8 * u8 * u8 * k354
             - m14 * l11 * u11 * u11 * k383 + m17 * l17 * u17 * u17 * k389
             + m18 * l13 * u13 * u13 * k390 - m18 * l10 * u10 * u10 * k373
-            - m18 * l8 * u8 * u8 * k354 - m14 * g * k77 - m12 * l10 * u10 * u10 * k373
+            - m18 * l8 * u8 * u8 * k354 - m14 * g * k45 - m12 * l10 * u10 * u10 * k373
             + m15 * l15 * u15 * u15 * k391)
             + (-(m12 * l7 * u7 * u7 * k343) - m12 * l8 * u8 * u8 * k354
                 - m14 * l2 * u2 * u2 * k279 - m18 * l1 * u1 * u1 * k260
@@ -2175,16 +2150,16 @@ pub fn linear_system(
             + (-(m16 * l7 * u7 * u7 * k343) - m12 * l4 * u4 * u4 * k303
                 - m18 * l9 * u9 * u9 * k363 - m17 * l1 * u1 * u1 * k260
                 + m19 * l16 * u16 * u16 * k393 - m17 * l10 * u10 * u10 * k373
-                - m18 * l7 * u7 * u7 * k343 - m13 * l9 * u9 * u9 * k363 - m12 * g * k77
+                - m18 * l7 * u7 * u7 * k343 - m13 * l9 * u9 * u9 * k363 - m12 * g * k45
                 - m12 * l5 * u5 * u5 * k321 - m17 * l8 * u8 * u8 * k354
                 - m19 * l11 * u11 * u11 * k383 - m16 * l9 * u9 * u9 * k363
                 - m15 * l4 * u4 * u4 * k303 - m12 * l9 * u9 * u9 * k363
                 - m18 * l11 * u11 * u11 * k383)
-            + (m19 * l18 * u18 * u18 * k394 - m13 * g * k77
+            + (m19 * l18 * u18 * u18 * k394 - m13 * g * k45
                 + m18 * l16 * u16 * u16 * k393 - m14 * l4 * u4 * u4 * k303
                 - m17 * l11 * u11 * u11 * k383 - m19 * l2 * u2 * u2 * k279
                 - m17 * l5 * u5 * u5 * k321 + m17 * l13 * u13 * u13 * k390
-                - m15 * g * k77 - m16 * l6 * u6 * u6 * k329 - m16 * l4 * u4 * u4 * k303
+                - m15 * g * k45 - m16 * l6 * u6 * u6 * k329 - m16 * l4 * u4 * u4 * k303
                 - m12 * l2 * u2 * u2 * k279 - m15 * l5 * u5 * u5 * k321
                 - m13 * l3 * u3 * u3 * k288 - m17 * l6 * u6 * u6 * k329
                 + m15 * l14 * u14 * u14 * k392)
@@ -2192,7 +2167,7 @@ pub fn linear_system(
                 - m17 * l3 * u3 * u3 * k288 - m12 * l1 * u1 * u1 * k260
                 + m18 * l18 * u18 * u18 * k394 + m18 * l17 * u17 * u17 * k389
                 - m16 * l8 * u8 * u8 * k354 - m16 * l3 * u3 * u3 * k288
-                - m15 * l10 * u10 * u10 * k373 - m16 * g * k77
+                - m15 * l10 * u10 * u10 * k373 - m16 * g * k45
                 - m19 * l7 * u7 * u7 * k343 - m13 * l6 * u6 * u6 * k329
                 - m19 * l9 * u9 * u9 * k363 - m19 * l1 * u1 * u1 * k260
                 - m14 * l6 * u6 * u6 * k329 - m14 * l1 * u1 * u1 * k260)
@@ -2200,16 +2175,16 @@ pub fn linear_system(
                 + m18 * l15 * u15 * u15 * k391 + m14 * l13 * u13 * u13 * k390
                 - m16 * l11 * u11 * u11 * k383 + m19 * l19 * u19 * u19 * k395
                 - m19 * l6 * u6 * u6 * k329 - m15 * l1 * u1 * u1 * k260
-                - m13 * l1 * u1 * u1 * k260 - m18 * g * k77 - m12 * l3 * u3 * u3 * k288
+                - m13 * l1 * u1 * u1 * k260 - m18 * g * k45 - m12 * l3 * u3 * u3 * k288
                 - m13 * l4 * u4 * u4 * k303 + m17 * l14 * u14 * u14 * k392
                 - m13 * l7 * u7 * u7 * k343 + m19 * l15 * u15 * u15 * k391
                 - m14 * l7 * u7 * u7 * k343)
             + (-(m18 * l2 * u2 * u2 * k279) - m15 * l8 * u8 * u8 * k354
-                + m17 * l16 * u16 * u16 * k393 - m19 * g * k77
+                + m17 * l16 * u16 * u16 * k393 - m19 * g * k45
                 - m12 * l11 * u11 * u11 * k383 + m14 * l14 * u14 * u14 * k392
                 - m15 * l9 * u9 * u9 * k363 - m12 * l6 * u6 * u6 * k329
                 - m13 * l11 * u11 * u11 * k383 + m16 * l16 * u16 * u16 * k393
-                + m17 * l15 * u15 * u15 * k391 - m17 * g * k77
+                + m17 * l15 * u15 * u15 * k391 - m17 * g * k45
                 + m16 * l13 * u13 * u13 * k390 - m18 * l3 * u3 * u3 * k288
                 - m16 * l1 * u1 * u1 * k260 - m13 * l10 * u10 * u10 * k373)
             + (-(m17 * l9 * u9 * u9 * k363) + m18 * l14 * u14 * u14 * k392
@@ -2251,15 +2226,15 @@ pub fn linear_system(
                 - m16 * l12 * u12 * u12 * k390 - m14 * l5 * u5 * u5 * k317
                 + m17 * l17 * u17 * u17 * k401 - m18 * l10 * u10 * u10 * k372
                 - m13 * l5 * u5 * u5 * k317 - m15 * l3 * u3 * u3 * k283)
-            + (-(m16 * g * k79) - m19 * l4 * u4 * u4 * k299
+            + (-(m16 * g * k49) - m19 * l4 * u4 * u4 * k299
                 - m17 * l10 * u10 * u10 * k372 + m18 * l17 * u17 * u17 * k401
                 - m19 * l9 * u9 * u9 * k367 - m17 * l7 * u7 * u7 * k340
                 + m15 * l15 * u15 * u15 * k400 - m15 * l8 * u8 * u8 * k353
                 + m19 * l14 * u14 * u14 * k396 - m15 * l12 * u12 * u12 * k390
                 - m19 * l8 * u8 * u8 * k353 + m16 * l15 * u15 * u15 * k400
-                - m18 * l9 * u9 * u9 * k367 - m18 * g * k79 - m14 * l4 * u4 * u4 * k299
-                - m17 * g * k79)
-            + (-(m19 * g * k79) - m13 * g * k79 + m19 * l16 * u16 * u16 * k397
+                - m18 * l9 * u9 * u9 * k367 - m18 * g * k49 - m14 * l4 * u4 * u4 * k299
+                - m17 * g * k49)
+            + (-(m19 * g * k49) - m13 * g * k49 + m19 * l16 * u16 * u16 * k397
                 - m18 * l4 * u4 * u4 * k299 + m17 * l14 * u14 * u14 * k396
                 - m14 * l7 * u7 * u7 * k340 - m13 * l1 * u1 * u1 * k263
                 - m19 * l10 * u10 * u10 * k372 - m19 * l11 * u11 * u11 * k388
@@ -2273,8 +2248,8 @@ pub fn linear_system(
                 - m14 * l11 * u11 * u11 * k388 - m17 * l2 * u2 * u2 * k269
                 - m14 * l10 * u10 * u10 * k372 + m19 * l17 * u17 * u17 * k401
                 + m18 * l18 * u18 * u18 * k399 - m14 * l6 * u6 * u6 * k337
-                - m17 * l1 * u1 * u1 * k263 - m16 * l8 * u8 * u8 * k353 - m15 * g * k79
-                - m14 * g * k79));
+                - m17 * l1 * u1 * u1 * k263 - m16 * l8 * u8 * u8 * k353 - m15 * g * k49
+                - m14 * g * k49));
     rhs[14] = l14
         * ((-(m19 * l10 * u10 * u10 * k376) - m14 * l5 * u5 * u5 * k322
             - m16 * l12 * u12 * u12 * k392 - m19 * l5 * u5 * u5 * k322
@@ -2301,7 +2276,7 @@ pub fn linear_system(
                 - m15 * l6 * u6 * u6 * k332 + m19 * l16 * u16 * u16 * k402
                 - m14 * l9 * u9 * u9 * k368 - m17 * l4 * u4 * u4 * k308)
             + (-(m14 * l11 * u11 * u11 * k381) - m16 * l10 * u10 * u10 * k376
-                - m17 * g * k81 - m15 * l4 * u4 * u4 * k308 - m18 * l1 * u1 * u1 * k252
+                - m17 * g * k54 - m15 * l4 * u4 * u4 * k308 - m18 * l1 * u1 * u1 * k252
                 + m18 * l17 * u17 * u17 * k404 + m15 * l15 * u15 * u15 * k405
                 - m18 * l7 * u7 * u7 * k345 - m19 * l4 * u4 * u4 * k308
                 - m14 * l4 * u4 * u4 * k308 - m18 * l4 * u4 * u4 * k308
@@ -2309,7 +2284,7 @@ pub fn linear_system(
                 + m18 * l15 * u15 * u15 * k405 - m19 * l6 * u6 * u6 * k332
                 - m15 * l7 * u7 * u7 * k345)
             + (-(m14 * l2 * u2 * u2 * k275) - m15 * l12 * u12 * u12 * k392
-                - m17 * l13 * u13 * u13 * k396 - m19 * g * k81
+                - m17 * l13 * u13 * u13 * k396 - m19 * g * k54
                 + m19 * l19 * u19 * u19 * k406 - m19 * l2 * u2 * u2 * k275
                 - m14 * l7 * u7 * u7 * k345 - m14 * l3 * u3 * u3 * k292
                 - m15 * l2 * u2 * u2 * k275 - m17 * l5 * u5 * u5 * k322
@@ -2317,19 +2292,19 @@ pub fn linear_system(
                 - m17 * l9 * u9 * u9 * k368 - m14 * l1 * u1 * u1 * k252
                 - m18 * l9 * u9 * u9 * k368 - m16 * l1 * u1 * u1 * k252)
             + (m19 * l15 * u15 * u15 * k405 - m14 * l12 * u12 * u12 * k392
-                - m17 * l6 * u6 * u6 * k332 - m18 * l2 * u2 * u2 * k275 - m16 * g * k81
-                - m18 * g * k81 + m17 * l16 * u16 * u16 * k402
-                - m16 * l4 * u4 * u4 * k308 - m14 * l6 * u6 * u6 * k332 - m15 * g * k81
+                - m17 * l6 * u6 * u6 * k332 - m18 * l2 * u2 * u2 * k275 - m16 * g * k54
+                - m18 * g * k54 + m17 * l16 * u16 * u16 * k402
+                - m16 * l4 * u4 * u4 * k308 - m14 * l6 * u6 * u6 * k332 - m15 * g * k54
                 - m15 * l9 * u9 * u9 * k368 - m17 * l8 * u8 * u8 * k351
                 - m17 * l10 * u10 * u10 * k376 - m18 * l13 * u13 * u13 * k396
                 - m19 * l7 * u7 * u7 * k345 - m19 * l1 * u1 * u1 * k252)
-            + (-(m14 * g * k81) - m18 * l3 * u3 * u3 * k292
+            + (-(m14 * g * k54) - m18 * l3 * u3 * u3 * k292
                 - m17 * l2 * u2 * u2 * k275));
     rhs[15] = l15
         * ((-(m18 * l4 * u4 * u4 * k304) - m19 * l2 * u2 * u2 * k278
             - m19 * l9 * u9 * u9 * k365 + m18 * l16 * u16 * u16 * k407
             - m16 * l11 * u11 * u11 * k382 - m18 * l14 * u14 * u14 * k405
-            - m15 * l9 * u9 * u9 * k365 - m16 * g * k83 - m18 * g * k83 - m15 * g * k83
+            - m15 * l9 * u9 * u9 * k365 - m16 * g * k57 - m18 * g * k57 - m15 * g * k57
             - m17 * l6 * u6 * u6 * k336 + m17 * l17 * u17 * u17 * k408
             - m19 * l7 * u7 * u7 * k346 - m18 * l3 * u3 * u3 * k281
             - m19 * l8 * u8 * u8 * k360 - m19 * l1 * u1 * u1 * k250)
@@ -2356,12 +2331,12 @@ pub fn linear_system(
                 - m19 * l4 * u4 * u4 * k304 - m15 * l2 * u2 * u2 * k278
                 - m18 * l9 * u9 * u9 * k365 - m19 * l12 * u12 * u12 * k391
                 - m16 * l8 * u8 * u8 * k360 - m18 * l11 * u11 * u11 * k382
-                - m15 * l4 * u4 * u4 * k304 - m17 * g * k83)
+                - m15 * l4 * u4 * u4 * k304 - m17 * g * k57)
             + (m19 * l17 * u17 * u17 * k408 - m17 * l1 * u1 * u1 * k250
                 - m18 * l12 * u12 * u12 * k391 - m17 * l8 * u8 * u8 * k360
                 - m15 * l13 * u13 * u13 * k400 - m16 * l6 * u6 * u6 * k336
                 - m15 * l6 * u6 * u6 * k336 - m18 * l8 * u8 * u8 * k360
-                + m19 * l18 * u18 * u18 * k410 - m19 * g * k83
+                + m19 * l18 * u18 * u18 * k410 - m19 * g * k57
                 + m19 * l16 * u16 * u16 * k407 - m19 * l10 * u10 * u10 * k379
                 - m18 * l7 * u7 * u7 * k346 - m16 * l4 * u4 * u4 * k304
                 - m19 * l5 * u5 * u5 * k320 + m18 * l17 * u17 * u17 * k408)
@@ -2376,11 +2351,11 @@ pub fn linear_system(
             - m17 * l11 * u11 * u11 * k384 + m19 * l19 * u19 * u19 * k411
             - m16 * l10 * u10 * u10 * k374 - m17 * l8 * u8 * u8 * k358
             - m17 * l3 * u3 * u3 * k295 - m16 * l14 * u14 * u14 * k402
-            - m19 * l12 * u12 * u12 * k393 - m18 * g * k85)
+            - m19 * l12 * u12 * u12 * k393 - m18 * g * k61)
             + (-(m16 * l15 * u15 * u15 * k407) - m16 * l4 * u4 * u4 * k310
                 - m17 * l7 * u7 * u7 * k348 - m19 * l4 * u4 * u4 * k310
                 - m19 * l14 * u14 * u14 * k402 - m16 * l13 * u13 * u13 * k397
-                - m16 * l5 * u5 * u5 * k318 - m17 * g * k85 - m18 * l3 * u3 * u3 * k295
+                - m16 * l5 * u5 * u5 * k318 - m17 * g * k61 - m18 * l3 * u3 * u3 * k295
                 - m18 * l2 * u2 * u2 * k264 - m16 * l9 * u9 * u9 * k362
                 - m18 * l7 * u7 * u7 * k348 - m19 * l2 * u2 * u2 * k264
                 - m19 * l10 * u10 * u10 * k374 - m17 * l15 * u15 * u15 * k407
@@ -2394,7 +2369,7 @@ pub fn linear_system(
                 - m17 * l14 * u14 * u14 * k402 - m19 * l6 * u6 * u6 * k334
                 + m19 * l18 * u18 * u18 * k413 - m16 * l8 * u8 * u8 * k358)
             + (-(m17 * l1 * u1 * u1 * k258) - m18 * l9 * u9 * u9 * k362
-                - m19 * l3 * u3 * u3 * k295 - m19 * g * k85
+                - m19 * l3 * u3 * u3 * k295 - m19 * g * k61
                 + m18 * l18 * u18 * u18 * k413 - m19 * l13 * u13 * u13 * k397
                 - m17 * l9 * u9 * u9 * k362 - m19 * l1 * u1 * u1 * k258
                 + m19 * l17 * u17 * u17 * k412 - m19 * l11 * u11 * u11 * k384
@@ -2402,7 +2377,7 @@ pub fn linear_system(
                 - m17 * l10 * u10 * u10 * k374 - m18 * l4 * u4 * u4 * k310
                 - m19 * l9 * u9 * u9 * k362 - m19 * l8 * u8 * u8 * k358)
             + (-(m17 * l4 * u4 * u4 * k310) - m17 * l13 * u13 * u13 * k397
-                - m18 * l6 * u6 * u6 * k334 - m16 * g * k85
+                - m18 * l6 * u6 * u6 * k334 - m16 * g * k61
                 - m18 * l10 * u10 * u10 * k374 - m17 * l12 * u12 * u12 * k393));
     rhs[17] = l17
         * ((-(m17 * l7 * u7 * u7 * k349) - m19 * l15 * u15 * u15 * k408
@@ -2421,10 +2396,10 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k268 - m19 * l8 * u8 * u8 * k357
                 - m18 * l16 * u16 * u16 * k412 - m18 * l13 * u13 * u13 * k401
                 - m17 * l1 * u1 * u1 * k262 - m17 * l5 * u5 * u5 * k325)
-            + (-(m18 * l6 * u6 * u6 * k335) - m18 * g * k87 - m19 * l9 * u9 * u9 * k369
-                - m19 * l6 * u6 * u6 * k335 - m18 * l1 * u1 * u1 * k262 - m19 * g * k87
+            + (-(m18 * l6 * u6 * u6 * k335) - m18 * g * k66 - m19 * l9 * u9 * u9 * k369
+                - m19 * l6 * u6 * u6 * k335 - m18 * l1 * u1 * u1 * k262 - m19 * g * k66
                 - m17 * l13 * u13 * u13 * k401 - m19 * l13 * u13 * u13 * k401
-                - m17 * l9 * u9 * u9 * k369 - m17 * g * k87
+                - m17 * l9 * u9 * u9 * k369 - m17 * g * k66
                 - m19 * l10 * u10 * u10 * k378 - m17 * l8 * u8 * u8 * k357
                 - m19 * l16 * u16 * u16 * k412 - m19 * l4 * u4 * u4 * k306
                 - m18 * l10 * u10 * u10 * k378 + m19 * l18 * u18 * u18 * k415)
@@ -2441,11 +2416,11 @@ pub fn linear_system(
             - m18 * l1 * u1 * u1 * k259 - m18 * l11 * u11 * u11 * k385
             - m19 * l9 * u9 * u9 * k371 - m19 * l15 * u15 * u15 * k410)
             + (-(m18 * l2 * u2 * u2 * k280) + m19 * l19 * u19 * u19 * k416
-                - m19 * l10 * u10 * u10 * k377 - m18 * g * k89
+                - m19 * l10 * u10 * u10 * k377 - m18 * g * k70
                 - m19 * l7 * u7 * u7 * k347 - m18 * l6 * u6 * u6 * k327
                 - m18 * l15 * u15 * u15 * k410 - m18 * l7 * u7 * u7 * k347
                 - m18 * l17 * u17 * u17 * k415 - m19 * l17 * u17 * u17 * k415
-                - m19 * g * k89 - m18 * l9 * u9 * u9 * k371
+                - m19 * g * k70 - m18 * l9 * u9 * u9 * k371
                 - m18 * l13 * u13 * u13 * k399 - m18 * l16 * u16 * u16 * k413
                 - m19 * l2 * u2 * u2 * k280 - m19 * l13 * u13 * u13 * k399)
             + (-(m18 * l5 * u5 * u5 * k316) - m19 * l12 * u12 * u12 * k394
@@ -2453,7 +2428,7 @@ pub fn linear_system(
                 - m19 * l1 * u1 * u1 * k259));
     rhs[19] = -(m19 * l19
         * ((l12 * u12 * u12 * k395 + l10 * u10 * u10 * k380 + l17 * u17 * u17 * k414
-            + l15 * u15 * u15 * k409 + l9 * u9 * u9 * k370 + g * k91
+            + l15 * u15 * u15 * k409 + l9 * u9 * u9 * k370 + g * k73
             + l8 * u8 * u8 * k359 + l7 * u7 * u7 * k350 + l2 * u2 * u2 * k277
             + l14 * u14 * u14 * k406 + l18 * u18 * u18 * k416 + l4 * u4 * u4 * k311
             + l1 * u1 * u1 * k261 + l6 * u6 * u6 * k338 + l13 * u13 * u13 * k398
@@ -2674,7 +2649,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 18565;
+pub const U_DOT_OPS: usize = 18546;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_1_numeric`: Planar 1-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5 adds, 15 muls, 3 divs, 1 cos, 1 sin (25 total)
+//   u_dot (incl. LDL^T solve): 5 adds, 15 muls, 3 divs, 1 sincos (24 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -105,11 +105,11 @@ pub fn linear_system(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = -(m1 * l1 * ::libm::sin(q1));
-    let k1 = ::libm::cos(q1);
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = -(m1 * l1 * k0);
     t_matrix[0][0] = m0 + m1;
-    t_matrix[0][1] = k0;
-    t_matrix[1][0] = k0;
+    t_matrix[0][1] = k2;
+    t_matrix[1][0] = k2;
     t_matrix[1][1] = m1 * l1 * l1;
     rhs[0] = F + m1 * l1 * u1 * u1 * k1;
     rhs[1] = -(m1 * l1 * g * k1);
@@ -325,7 +325,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 25;
+pub const U_DOT_OPS: usize = 24;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

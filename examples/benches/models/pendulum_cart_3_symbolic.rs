@@ -2,7 +2,7 @@
 // Model `pendulum_cart_3_symbolic`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 60 adds, 194 muls, 10 divs, 3 cos, 3 sin (270 total)
+//   u_dot: 60 adds, 194 muls, 10 divs, 3 sincos (267 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -128,54 +128,51 @@ pub fn u_dot(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::cos(q1);
-    let k2 = ::libm::cos(q2);
-    let k3 = F + m3 * l3 * u3 * u3 * k0 + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
-        + m3 * l1 * u1 * u1 * k1 + m2 * l2 * u2 * u2 * k2 + m3 * l2 * u2 * u2 * k2;
-    let k4 = ::libm::sin(q2);
-    let k5 = m2 + m3;
-    let k6 = m0 + m1 + m2 + m3;
-    let k7 = -(l2 * k4 * k5) / k6;
-    let k8 = ::libm::sin(q1);
-    let k9 = -(l1 * l2 * (k2 * k1 + k4 * k8) * k5);
-    let k10 = m1 + m2 + m3;
-    let k11 = -(l1 * k8 * k10) / k6;
-    let k12 = k9 - l2 * k4 * k5 * k11;
-    let k13 = -(l1 * k8 * k10 * k11) - l1 * l1 * k10;
-    let k14 = -k13;
-    let k15 = -(-(l1 * k8 * k10 * k7) + k9) / k14;
-    let k16 = -(l2 * k4 * k5 * k7) - l2 * l2 * k5 - k12 * k15;
-    let k17 = ::libm::sin(q3);
-    let k18 = -(m3 * l2 * l3 * (k0 * k2 + k4 * k17));
-    let k19 = -(m3 * l3 * k17) / k6;
-    let k20 = -(m3 * l1 * l3 * (k17 * k8 + k0 * k1));
-    let k21 = -(k20 - l1 * k19 * k8 * k10) / k14;
-    let k22 = -(k18 - l2 * k19 * k4 * k5 - k21 * k12) / -k16;
-    let k23 = -(m3 * l3 * k17 * k11) + k20;
-    let k24 = k18 - k23 * k15 - m3 * l3 * k17 * k7;
-    let k25 = -(k22 * k24) - m3 * l3 * l3 - m3 * l3 * k19 * k17 - k21 * k23;
-    let k26 = k4 * k1 - k2 * k8;
-    let k27 = -(k0 * k8) + k17 * k1;
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = F + m3 * l3 * u3 * u3 * k1 + m2 * l1 * u1 * u1 * k3 + m1 * l1 * u1 * u1 * k3
+        + m3 * l1 * u1 * u1 * k3 + m2 * l2 * u2 * u2 * k5 + m3 * l2 * u2 * u2 * k5;
+    let k7 = m2 + m3;
+    let k8 = m0 + m1 + m2 + m3;
+    let k9 = -(l2 * k4 * k7) / k8;
+    let k10 = -(l1 * l2 * (k5 * k3 + k4 * k2) * k7);
+    let k11 = m1 + m2 + m3;
+    let k12 = -(l1 * k2 * k11) / k8;
+    let k13 = k10 - l2 * k4 * k7 * k12;
+    let k14 = -(l1 * k2 * k11 * k12) - l1 * l1 * k11;
+    let k15 = -k14;
+    let k16 = -(-(l1 * k2 * k11 * k9) + k10) / k15;
+    let k17 = -(l2 * k4 * k7 * k9) - l2 * l2 * k7 - k13 * k16;
+    let k18 = -(m3 * l2 * l3 * (k1 * k5 + k4 * k0));
+    let k19 = -(m3 * l3 * k0) / k8;
+    let k20 = -(m3 * l1 * l3 * (k0 * k2 + k1 * k3));
+    let k21 = -(k20 - l1 * k19 * k2 * k11) / k15;
+    let k22 = -(k18 - l2 * k19 * k4 * k7 - k21 * k13) / -k17;
+    let k23 = -(m3 * l3 * k0 * k12) + k20;
+    let k24 = k18 - k23 * k16 - m3 * l3 * k0 * k9;
+    let k25 = -(k22 * k24) - m3 * l3 * l3 - m3 * l3 * k19 * k0 - k21 * k23;
+    let k26 = k4 * k3 - k5 * k2;
+    let k27 = -(k1 * k2) + k0 * k3;
     let k28 = l1
-        * (-(m3 * l2 * u2 * u2 * k26) + m1 * g * k1 + m2 * g * k1
-            - m3 * l3 * u3 * u3 * k27 - m2 * l2 * u2 * u2 * k26 + m3 * g * k1)
-        + k3 * k11;
-    let k29 = -(k0 * k4) + k2 * k17;
-    let k30 = -(k28 * k15)
+        * (-(m3 * l2 * u2 * u2 * k26) + m1 * g * k3 + m2 * g * k3
+            - m3 * l3 * u3 * u3 * k27 - m2 * l2 * u2 * u2 * k26 + m3 * g * k3)
+        + k6 * k12;
+    let k29 = -(k1 * k4) + k5 * k0;
+    let k30 = -(k28 * k16)
         + l2
             * (-(m3 * l3 * u3 * u3 * k29) + m2 * l1 * u1 * u1 * k26
-                + m3 * l1 * u1 * u1 * k26 + m3 * g * k2 + m2 * g * k2) + k3 * k7;
-    let k31 = -(k30 * k22) + m3 * l3 * (g * k0 + l2 * u2 * u2 * k29 + l1 * u1 * u1 * k27)
-        - k28 * k21 + k3 * k19;
-    out[0] = (-(k3 * k16 * k13 * k25) + l1 * k30 * k12 * k8 * k10 * k25
-        - l2 * k30 * k4 * k13 * k5 * k25 - l1 * k12 * k8 * k31 * k10 * k24
-        + l1 * k16 * k8 * k31 * k10 * k23 - m3 * l3 * k16 * k17 * k13 * k31
-        + l2 * k4 * k13 * k31 * k5 * k24 - l1 * k16 * k28 * k8 * k10 * k25)
-        / -(k16 * k6 * k13 * k25);
-    out[1] = (k16 * k31 * k23 - k16 * k28 * k25 - k12 * k31 * k24 + k30 * k12 * k25)
-        / -(k16 * k13 * k25);
-    out[2] = (k30 * k25 - k31 * k24) / (k16 * k25);
+                + m3 * l1 * u1 * u1 * k26 + m3 * g * k5 + m2 * g * k5) + k6 * k9;
+    let k31 = -(k30 * k22) + m3 * l3 * (g * k1 + l2 * u2 * u2 * k29 + l1 * u1 * u1 * k27)
+        - k28 * k21 + k6 * k19;
+    out[0] = (-(k6 * k17 * k14 * k25) + l1 * k30 * k13 * k2 * k11 * k25
+        - l2 * k30 * k4 * k14 * k7 * k25 - l1 * k13 * k2 * k31 * k11 * k24
+        + l1 * k17 * k2 * k31 * k11 * k23 - m3 * l3 * k17 * k0 * k14 * k31
+        + l2 * k4 * k14 * k31 * k7 * k24 - l1 * k17 * k28 * k2 * k11 * k25)
+        / -(k17 * k8 * k14 * k25);
+    out[1] = (k17 * k31 * k23 - k17 * k28 * k25 - k13 * k31 * k24 + k30 * k13 * k25)
+        / -(k17 * k14 * k25);
+    out[2] = (k30 * k25 - k31 * k24) / (k17 * k25);
     out[3] = -k31 / -k25;
     check_finite(out, "u_dot")
 }
@@ -304,7 +301,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 270;
+pub const U_DOT_OPS: usize = 267;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

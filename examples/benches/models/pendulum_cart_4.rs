@@ -2,7 +2,7 @@
 // Model `pendulum_cart_4`: Planar 4-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 98 adds, 249 muls, 15 divs, 4 cos, 4 sin (370 total)
+//   u_dot (incl. LDL^T solve): 98 adds, 249 muls, 15 divs, 4 sincos (366 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -137,77 +137,72 @@ pub fn linear_system(
     let l4 = p[8];
     let g = p[9];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3 + m4;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = ::libm::sin(q4);
-    let k10 = -(m4 * l4 * k9);
-    let k11 = ::libm::cos(q2);
-    let k12 = ::libm::cos(q1);
-    let k13 = l1 * l2 * k3 * (k11 * k12 + k4 * k0);
-    let k14 = ::libm::cos(q3);
-    let k15 = l1 * l3 * (k6 * k0 + k14 * k12) * k7;
-    let k16 = ::libm::cos(q4);
-    let k17 = m4 * l1 * l4 * (k16 * k12 + k0 * k9);
-    let k18 = l2 * l3 * (k14 * k11 + k4 * k6) * k7;
-    let k19 = m4 * l2 * l4 * (k4 * k9 + k11 * k16);
-    let k20 = m4 * l3 * l4 * (k14 * k16 + k6 * k9);
-    let k21 = k4 * k12 - k11 * k0;
-    let k22 = k9 * k12 - k16 * k0;
-    let k23 = -(k14 * k0) + k6 * k12;
-    let k24 = -(k14 * k4) + k11 * k6;
-    let k25 = k11 * k9 - k4 * k16;
-    let k26 = k14 * k9 - k6 * k16;
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3 + m4;
+    let k3 = -(l1 * k0 * k2);
+    let k4 = m2 + m3 + m4;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4;
+    let k11 = -(l3 * k8 * k10);
+    let (k12, k13) = ::libm::sincos(q4);
+    let k14 = -(m4 * l4 * k12);
+    let k15 = l1 * l2 * k4 * (k6 * k1 + k5 * k0);
+    let k16 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k17 = m4 * l1 * l4 * (k13 * k1 + k0 * k12);
+    let k18 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k19 = m4 * l2 * l4 * (k5 * k12 + k6 * k13);
+    let k20 = m4 * l3 * l4 * (k9 * k13 + k8 * k12);
+    let k21 = k5 * k1 - k6 * k0;
+    let k22 = k12 * k1 - k13 * k0;
+    let k23 = -(k9 * k0) + k8 * k1;
+    let k24 = -(k9 * k5) + k6 * k8;
+    let k25 = k6 * k12 - k5 * k13;
+    let k26 = k9 * k12 - k8 * k13;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k10;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k13;
-    t_matrix[1][3] = k15;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k14;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k15;
+    t_matrix[1][3] = k16;
     t_matrix[1][4] = k17;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k13;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k15;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k18;
     t_matrix[2][4] = k19;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k15;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k16;
     t_matrix[3][2] = k18;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k20;
-    t_matrix[4][0] = k10;
+    t_matrix[4][0] = k14;
     t_matrix[4][1] = k17;
     t_matrix[4][2] = k19;
     t_matrix[4][3] = k20;
     t_matrix[4][4] = m4 * l4 * l4;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k16 + m3 * l3 * u3 * u3 * k14
-        + m2 * l1 * u1 * u1 * k12 + m1 * l1 * u1 * u1 * k12 + m3 * l1 * u1 * u1 * k12
-        + m4 * l3 * u3 * u3 * k14 + m4 * l1 * u1 * u1 * k12 + m4 * l2 * u2 * u2 * k11
-        + m2 * l2 * u2 * u2 * k11 + m3 * l2 * u2 * u2 * k11;
+    rhs[0] = F + m4 * l4 * u4 * u4 * k13 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1 + m3 * l1 * u1 * u1 * k1
+        + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k1 + m4 * l2 * u2 * u2 * k6
+        + m2 * l2 * u2 * u2 * k6 + m3 * l2 * u2 * u2 * k6;
     rhs[1] = l1
-        * (m4 * l2 * u2 * u2 * k21 - m2 * g * k12 - m4 * g * k12
-            + m4 * l4 * u4 * u4 * k22 - m1 * g * k12 + m3 * l2 * u2 * u2 * k21
-            + m2 * l2 * u2 * u2 * k21 + m3 * l3 * u3 * u3 * k23 + m4 * l3 * u3 * u3 * k23
-            - m3 * g * k12);
+        * (m4 * l2 * u2 * u2 * k21 - m2 * g * k1 - m4 * g * k1 + m4 * l4 * u4 * u4 * k22
+            - m1 * g * k1 + m3 * l2 * u2 * u2 * k21 + m2 * l2 * u2 * u2 * k21
+            + m3 * l3 * u3 * u3 * k23 + m4 * l3 * u3 * u3 * k23 - m3 * g * k1);
     rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k21) - m2 * g * k11 + m3 * l3 * u3 * u3 * k24
-            - m4 * g * k11 + m4 * l3 * u3 * u3 * k24 - m4 * l1 * u1 * u1 * k21
-            - m2 * l1 * u1 * u1 * k21 - m3 * g * k11 + m4 * l4 * u4 * u4 * k25);
+        * (-(m3 * l1 * u1 * u1 * k21) - m2 * g * k6 + m3 * l3 * u3 * u3 * k24
+            - m4 * g * k6 + m4 * l3 * u3 * u3 * k24 - m4 * l1 * u1 * u1 * k21
+            - m2 * l1 * u1 * u1 * k21 - m3 * g * k6 + m4 * l4 * u4 * u4 * k25);
     rhs[3] = l3
-        * (-(m4 * g * k14) - m4 * l2 * u2 * u2 * k24 - m3 * l2 * u2 * u2 * k24
-            - m4 * l1 * u1 * u1 * k23 - m3 * l1 * u1 * u1 * k23 - m3 * g * k14
+        * (-(m4 * g * k9) - m4 * l2 * u2 * u2 * k24 - m3 * l2 * u2 * u2 * k24
+            - m4 * l1 * u1 * u1 * k23 - m3 * l1 * u1 * u1 * k23 - m3 * g * k9
             + m4 * l4 * u4 * u4 * k26);
     rhs[4] = -(m4 * l4
-        * (l1 * u1 * u1 * k22 + l2 * u2 * u2 * k25 + l3 * u3 * u3 * k26 + g * k16));
+        * (l1 * u1 * u1 * k22 + l2 * u2 * u2 * k25 + l3 * u3 * u3 * k26 + g * k13));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -420,7 +415,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 370;
+pub const U_DOT_OPS: usize = 366;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_6`: Planar 6-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 255 adds, 655 muls, 28 divs, 6 cos, 6 sin (950 total)
+//   u_dot (incl. LDL^T solve): 255 adds, 655 muls, 28 divs, 6 sincos (944 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -156,154 +156,147 @@ pub fn linear_system(
     let g = p[13];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5 + m6;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = ::libm::sin(q4);
-    let k10 = m4 + m5 + m6;
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = -(m6 * l6 * k15);
-    let k17 = ::libm::cos(q2);
-    let k18 = ::libm::cos(q1);
-    let k19 = l1 * l2 * k3 * (k17 * k18 + k4 * k1);
-    let k20 = ::libm::cos(q3);
-    let k21 = l1 * l3 * (k6 * k1 + k20 * k18) * k7;
-    let k22 = ::libm::cos(q4);
-    let k23 = l1 * l4 * (k22 * k18 + k1 * k9) * k10;
-    let k24 = ::libm::cos(q5);
-    let k25 = l1 * l5 * k12 * (k24 * k18 + k1 * k13);
-    let k26 = ::libm::cos(q6);
-    let k27 = m6 * l1 * l6 * (k15 * k1 + k26 * k18);
-    let k28 = l2 * l3 * (k20 * k17 + k4 * k6) * k7;
-    let k29 = l2 * l4 * (k4 * k9 + k17 * k22) * k10;
-    let k30 = l2 * l5 * (k17 * k24 + k4 * k13) * k12;
-    let k31 = m6 * l2 * l6 * (k17 * k26 + k15 * k4);
-    let k32 = l3 * l4 * (k20 * k22 + k6 * k9) * k10;
-    let k33 = l3 * l5 * k12 * (k6 * k13 + k20 * k24);
-    let k34 = m6 * l3 * l6 * (k15 * k6 + k20 * k26);
-    let k35 = l4 * l5 * (k24 * k22 + k9 * k13) * k12;
-    let k36 = m6 * l4 * l6 * (k15 * k9 + k26 * k22);
-    let k37 = m6 * l5 * l6 * (k15 * k13 + k24 * k26);
-    let k38 = k4 * k18 - k17 * k1;
-    let k39 = k9 * k18 - k22 * k1;
-    let k40 = -(k24 * k1) + k13 * k18;
-    let k41 = -(k26 * k1) + k15 * k18;
-    let k42 = -(k20 * k1) + k6 * k18;
-    let k43 = -(k20 * k4) + k17 * k6;
-    let k44 = -(k4 * k26) + k17 * k15;
-    let k45 = -(k4 * k24) + k17 * k13;
-    let k46 = k17 * k9 - k4 * k22;
-    let k47 = k20 * k9 - k6 * k22;
-    let k48 = k20 * k15 - k6 * k26;
-    let k49 = k20 * k13 - k24 * k6;
-    let k50 = -(k24 * k9) + k22 * k13;
-    let k51 = k15 * k22 - k26 * k9;
-    let k52 = -(k26 * k13) + k15 * k24;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let k4 = m2 + m3 + m4 + m5 + m6;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6;
+    let k11 = -(l3 * k8 * k10);
+    let (k12, k13) = ::libm::sincos(q4);
+    let k14 = m4 + m5 + m6;
+    let k15 = -(l4 * k12 * k14);
+    let k16 = m5 + m6;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = -(m6 * l6 * k20);
+    let k23 = l1 * l2 * k4 * (k6 * k2 + k5 * k1);
+    let k24 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k25 = l1 * l4 * (k13 * k2 + k1 * k12) * k14;
+    let k26 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k27 = m6 * l1 * l6 * (k20 * k1 + k21 * k2);
+    let k28 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k29 = l2 * l4 * (k5 * k12 + k6 * k13) * k14;
+    let k30 = l2 * l5 * (k6 * k18 + k5 * k17) * k16;
+    let k31 = m6 * l2 * l6 * (k6 * k21 + k20 * k5);
+    let k32 = l3 * l4 * (k9 * k13 + k8 * k12) * k14;
+    let k33 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k34 = m6 * l3 * l6 * (k20 * k8 + k9 * k21);
+    let k35 = l4 * l5 * (k18 * k13 + k12 * k17) * k16;
+    let k36 = m6 * l4 * l6 * (k20 * k12 + k21 * k13);
+    let k37 = m6 * l5 * l6 * (k20 * k17 + k18 * k21);
+    let k38 = k5 * k2 - k6 * k1;
+    let k39 = k12 * k2 - k13 * k1;
+    let k40 = -(k18 * k1) + k17 * k2;
+    let k41 = -(k21 * k1) + k20 * k2;
+    let k42 = -(k9 * k1) + k8 * k2;
+    let k43 = -(k9 * k5) + k6 * k8;
+    let k44 = -(k5 * k21) + k6 * k20;
+    let k45 = -(k5 * k18) + k6 * k17;
+    let k46 = k6 * k12 - k5 * k13;
+    let k47 = k9 * k12 - k8 * k13;
+    let k48 = k9 * k20 - k8 * k21;
+    let k49 = k9 * k17 - k18 * k8;
+    let k50 = -(k18 * k12) + k13 * k17;
+    let k51 = k20 * k13 - k21 * k12;
+    let k52 = -(k21 * k17) + k20 * k18;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k16;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k22;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k19;
-    t_matrix[1][3] = k21;
-    t_matrix[1][4] = k23;
-    t_matrix[1][5] = k25;
+    t_matrix[1][2] = k23;
+    t_matrix[1][3] = k24;
+    t_matrix[1][4] = k25;
+    t_matrix[1][5] = k26;
     t_matrix[1][6] = k27;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k19;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k23;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k28;
     t_matrix[2][4] = k29;
     t_matrix[2][5] = k30;
     t_matrix[2][6] = k31;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k21;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k24;
     t_matrix[3][2] = k28;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k32;
     t_matrix[3][5] = k33;
     t_matrix[3][6] = k34;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k23;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k25;
     t_matrix[4][2] = k29;
     t_matrix[4][3] = k32;
-    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][4] = l4 * l4 * k14;
     t_matrix[4][5] = k35;
     t_matrix[4][6] = k36;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k25;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k26;
     t_matrix[5][2] = k30;
     t_matrix[5][3] = k33;
     t_matrix[5][4] = k35;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k37;
-    t_matrix[6][0] = k16;
+    t_matrix[6][0] = k22;
     t_matrix[6][1] = k27;
     t_matrix[6][2] = k31;
     t_matrix[6][3] = k34;
     t_matrix[6][4] = k36;
     t_matrix[6][5] = k37;
     t_matrix[6][6] = m6 * l6 * l6;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k22 + m3 * l3 * u3 * u3 * k20
-        + m2 * l1 * u1 * u1 * k18 + m6 * l3 * u3 * u3 * k20 + m1 * l1 * u1 * u1 * k18
-        + m5 * l1 * u1 * u1 * k18 + m6 * l2 * u2 * u2 * k17 + m5 * l4 * u4 * u4 * k22
-        + m3 * l1 * u1 * u1 * k18 + m5 * l2 * u2 * u2 * k17 + m4 * l3 * u3 * u3 * k20
-        + m4 * l1 * u1 * u1 * k18 + m6 * l4 * u4 * u4 * k22 + m4 * l2 * u2 * u2 * k17
-        + m5 * l5 * u5 * u5 * k24)
-        + (m2 * l2 * u2 * u2 * k17 + m6 * l5 * u5 * u5 * k24 + m6 * l6 * u6 * u6 * k26
-            + m6 * l1 * u1 * u1 * k18 + m3 * l2 * u2 * u2 * k17
-            + m5 * l3 * u3 * u3 * k20);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k13 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k9 + m1 * l1 * u1 * u1 * k2
+        + m5 * l1 * u1 * u1 * k2 + m6 * l2 * u2 * u2 * k6 + m5 * l4 * u4 * u4 * k13
+        + m3 * l1 * u1 * u1 * k2 + m5 * l2 * u2 * u2 * k6 + m4 * l3 * u3 * u3 * k9
+        + m4 * l1 * u1 * u1 * k2 + m6 * l4 * u4 * u4 * k13 + m4 * l2 * u2 * u2 * k6
+        + m5 * l5 * u5 * u5 * k18)
+        + (m2 * l2 * u2 * u2 * k6 + m6 * l5 * u5 * u5 * k18 + m6 * l6 * u6 * u6 * k21
+            + m6 * l1 * u1 * u1 * k2 + m3 * l2 * u2 * u2 * k6 + m5 * l3 * u3 * u3 * k9);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k38 + m4 * l2 * u2 * u2 * k38 + m5 * l4 * u4 * u4 * k39
-            + m5 * l5 * u5 * u5 * k40 - m2 * g * k18 + m6 * l6 * u6 * u6 * k41
-            - m4 * g * k18 + m6 * l3 * u3 * u3 * k42 + m6 * l4 * u4 * u4 * k39
-            + m4 * l4 * u4 * u4 * k39 - m1 * g * k18 + m5 * l3 * u3 * u3 * k42
-            + m3 * l2 * u2 * u2 * k38 + m2 * l2 * u2 * u2 * k38 - m6 * g * k18
+            + m5 * l5 * u5 * u5 * k40 - m2 * g * k2 + m6 * l6 * u6 * u6 * k41
+            - m4 * g * k2 + m6 * l3 * u3 * u3 * k42 + m6 * l4 * u4 * u4 * k39
+            + m4 * l4 * u4 * u4 * k39 - m1 * g * k2 + m5 * l3 * u3 * u3 * k42
+            + m3 * l2 * u2 * u2 * k38 + m2 * l2 * u2 * u2 * k38 - m6 * g * k2
             + m3 * l3 * u3 * u3 * k42)
             + (m6 * l2 * u2 * u2 * k38 + m6 * l5 * u5 * u5 * k40
-                + m4 * l3 * u3 * u3 * k42 - m3 * g * k18 - m5 * g * k18));
+                + m4 * l3 * u3 * u3 * k42 - m3 * g * k2 - m5 * g * k2));
     rhs[2] = l2
         * ((-(m3 * l1 * u1 * u1 * k38) - m6 * l1 * u1 * u1 * k38
             + m6 * l3 * u3 * u3 * k43 + m5 * l3 * u3 * u3 * k43 - m5 * l1 * u1 * u1 * k38
-            - m2 * g * k17 + m3 * l3 * u3 * u3 * k43 + m6 * l6 * u6 * u6 * k44
-            - m5 * g * k17 - m4 * g * k17 + m5 * l5 * u5 * u5 * k45
+            - m2 * g * k6 + m3 * l3 * u3 * u3 * k43 + m6 * l6 * u6 * u6 * k44
+            - m5 * g * k6 - m4 * g * k6 + m5 * l5 * u5 * u5 * k45
             + m5 * l4 * u4 * u4 * k46 + m4 * l3 * u3 * u3 * k43 - m4 * l1 * u1 * u1 * k38
-            + m6 * l4 * u4 * u4 * k46 - m6 * g * k17)
-            + (-(m2 * l1 * u1 * u1 * k38) + m6 * l5 * u5 * u5 * k45 - m3 * g * k17
+            + m6 * l4 * u4 * u4 * k46 - m6 * g * k6)
+            + (-(m2 * l1 * u1 * u1 * k38) + m6 * l5 * u5 * u5 * k45 - m3 * g * k6
                 + m4 * l4 * u4 * u4 * k46));
     rhs[3] = l3
-        * ((-(m4 * g * k20) - m4 * l2 * u2 * u2 * k43 + m6 * l4 * u4 * u4 * k47
+        * ((-(m4 * g * k9) - m4 * l2 * u2 * u2 * k43 + m6 * l4 * u4 * u4 * k47
             - m6 * l1 * u1 * u1 * k42 + m5 * l4 * u4 * u4 * k47 - m3 * l2 * u2 * u2 * k43
             - m4 * l1 * u1 * u1 * k42 + m6 * l6 * u6 * u6 * k48 - m5 * l2 * u2 * u2 * k43
-            - m6 * g * k20 + m5 * l5 * u5 * u5 * k49 - m3 * l1 * u1 * u1 * k42
-            - m3 * g * k20 + m4 * l4 * u4 * u4 * k47 + m6 * l5 * u5 * u5 * k49
-            - m6 * l2 * u2 * u2 * k43) + (-(m5 * g * k20) - m5 * l1 * u1 * u1 * k42));
+            - m6 * g * k9 + m5 * l5 * u5 * u5 * k49 - m3 * l1 * u1 * u1 * k42
+            - m3 * g * k9 + m4 * l4 * u4 * u4 * k47 + m6 * l5 * u5 * u5 * k49
+            - m6 * l2 * u2 * u2 * k43) + (-(m5 * g * k9) - m5 * l1 * u1 * u1 * k42));
     rhs[4] = l4
-        * (-(m4 * l2 * u2 * u2 * k46) - m6 * g * k22 - m4 * l1 * u1 * u1 * k39
+        * (-(m4 * l2 * u2 * u2 * k46) - m6 * g * k13 - m4 * l1 * u1 * u1 * k39
             - m6 * l3 * u3 * u3 * k47 - m5 * l1 * u1 * u1 * k39 - m5 * l2 * u2 * u2 * k46
             - m6 * l1 * u1 * u1 * k39 + m6 * l5 * u5 * u5 * k50 + m5 * l5 * u5 * u5 * k50
-            + m6 * l6 * u6 * u6 * k51 - m6 * l2 * u2 * u2 * k46 - m5 * g * k22
-            - m5 * l3 * u3 * u3 * k47 - m4 * l3 * u3 * u3 * k47 - m4 * g * k22);
+            + m6 * l6 * u6 * u6 * k51 - m6 * l2 * u2 * u2 * k46 - m5 * g * k13
+            - m5 * l3 * u3 * u3 * k47 - m4 * l3 * u3 * u3 * k47 - m4 * g * k13);
     rhs[5] = l5
-        * (-(m5 * l2 * u2 * u2 * k45) - m5 * l4 * u4 * u4 * k50 - m6 * g * k24
-            - m6 * l1 * u1 * u1 * k40 - m5 * g * k24 - m6 * l3 * u3 * u3 * k49
+        * (-(m5 * l2 * u2 * u2 * k45) - m5 * l4 * u4 * u4 * k50 - m6 * g * k18
+            - m6 * l1 * u1 * u1 * k40 - m5 * g * k18 - m6 * l3 * u3 * u3 * k49
             - m6 * l4 * u4 * u4 * k50 - m5 * l1 * u1 * u1 * k40 - m5 * l3 * u3 * u3 * k49
             + m6 * l6 * u6 * u6 * k52 - m6 * l2 * u2 * u2 * k45);
     rhs[6] = -(m6 * l6
-        * (l1 * u1 * u1 * k41 + l4 * u4 * u4 * k51 + l2 * u2 * u2 * k44 + g * k26
+        * (l1 * u1 * u1 * k41 + l4 * u4 * u4 * k51 + l2 * u2 * u2 * k44 + g * k21
             + l3 * u3 * u3 * k48 + l5 * u5 * u5 * k52));
 }
 
@@ -517,7 +510,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 950;
+pub const U_DOT_OPS: usize = 944;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

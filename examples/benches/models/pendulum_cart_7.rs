@@ -2,7 +2,7 @@
 // Model `pendulum_cart_7`: Planar 7-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 371 adds, 960 muls, 36 divs, 7 cos, 7 sin (1381 total)
+//   u_dot (incl. LDL^T solve): 371 adds, 960 muls, 36 divs, 7 sincos (1374 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -165,131 +165,124 @@ pub fn linear_system(
     let g = p[15];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = -(m7 * l7 * k18);
-    let k20 = ::libm::cos(q2);
-    let k21 = ::libm::cos(q1);
-    let k22 = l1 * l2 * (k20 * k21 + k3 * k1) * k4;
-    let k23 = ::libm::cos(q3);
-    let k24 = l1 * l3 * (k6 * k1 + k23 * k21) * k7;
-    let k25 = ::libm::cos(q4);
-    let k26 = l1 * l4 * k9 * (k25 * k21 + k1 * k10);
-    let k27 = ::libm::cos(q5);
-    let k28 = l1 * l5 * k12 * (k27 * k21 + k1 * k13);
-    let k29 = ::libm::cos(q6);
-    let k30 = l1 * l6 * (k15 * k1 + k29 * k21) * k16;
-    let k31 = ::libm::cos(q7);
-    let k32 = m7 * l1 * l7 * (k18 * k1 + k31 * k21);
-    let k33 = l2 * l3 * (k23 * k20 + k3 * k6) * k7;
-    let k34 = l2 * l4 * k9 * (k3 * k10 + k20 * k25);
-    let k35 = l2 * l5 * (k20 * k27 + k3 * k13) * k12;
-    let k36 = l2 * l6 * (k20 * k29 + k15 * k3) * k16;
-    let k37 = m7 * l2 * l7 * (k20 * k31 + k18 * k3);
-    let k38 = l3 * l4 * k9 * (k23 * k25 + k6 * k10);
-    let k39 = l3 * l5 * k12 * (k6 * k13 + k23 * k27);
-    let k40 = l3 * l6 * k16 * (k15 * k6 + k23 * k29);
-    let k41 = m7 * l3 * l7 * (k18 * k6 + k23 * k31);
-    let k42 = l4 * l5 * (k27 * k25 + k10 * k13) * k12;
-    let k43 = l4 * l6 * k16 * (k15 * k10 + k29 * k25);
-    let k44 = m7 * l4 * l7 * (k31 * k25 + k18 * k10);
-    let k45 = l5 * l6 * k16 * (k15 * k13 + k27 * k29);
-    let k46 = m7 * l5 * l7 * (k31 * k27 + k18 * k13);
-    let k47 = m7 * l6 * l7 * (k15 * k18 + k31 * k29);
-    let k48 = k3 * k21 - k20 * k1;
-    let k49 = -(k31 * k1) + k18 * k21;
-    let k50 = k10 * k21 - k25 * k1;
-    let k51 = -(k27 * k1) + k13 * k21;
-    let k52 = -(k29 * k1) + k15 * k21;
-    let k53 = -(k23 * k1) + k6 * k21;
-    let k54 = k20 * k18 - k31 * k3;
-    let k55 = -(k23 * k3) + k20 * k6;
-    let k56 = -(k3 * k29) + k20 * k15;
-    let k57 = -(k3 * k27) + k20 * k13;
-    let k58 = k20 * k10 - k3 * k25;
-    let k59 = k23 * k18 - k31 * k6;
-    let k60 = k23 * k10 - k6 * k25;
-    let k61 = k23 * k13 - k27 * k6;
-    let k62 = k23 * k15 - k6 * k29;
-    let k63 = -(k27 * k10) + k25 * k13;
-    let k64 = k15 * k25 - k29 * k10;
-    let k65 = -(k31 * k10) + k18 * k25;
-    let k66 = -(k29 * k13) + k15 * k27;
-    let k67 = -(k31 * k13) + k18 * k27;
-    let k68 = -(k15 * k31) + k18 * k29;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = -(m7 * l7 * k24);
+    let k27 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
+    let k28 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k29 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k30 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k31 = l1 * l6 * (k20 * k1 + k21 * k2) * k22;
+    let k32 = m7 * l1 * l7 * (k24 * k1 + k25 * k2);
+    let k33 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k34 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k35 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k36 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k37 = m7 * l2 * l7 * (k5 * k25 + k24 * k4);
+    let k38 = l3 * l4 * k12 * (k9 * k14 + k8 * k13);
+    let k39 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k40 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k41 = m7 * l3 * l7 * (k24 * k8 + k9 * k25);
+    let k42 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k43 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k44 = m7 * l4 * l7 * (k25 * k14 + k24 * k13);
+    let k45 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k46 = m7 * l5 * l7 * (k25 * k18 + k24 * k17);
+    let k47 = m7 * l6 * l7 * (k20 * k24 + k25 * k21);
+    let k48 = k4 * k2 - k5 * k1;
+    let k49 = -(k25 * k1) + k24 * k2;
+    let k50 = k13 * k2 - k14 * k1;
+    let k51 = -(k18 * k1) + k17 * k2;
+    let k52 = -(k21 * k1) + k20 * k2;
+    let k53 = -(k9 * k1) + k8 * k2;
+    let k54 = k5 * k24 - k25 * k4;
+    let k55 = -(k9 * k4) + k5 * k8;
+    let k56 = -(k4 * k21) + k5 * k20;
+    let k57 = -(k4 * k18) + k5 * k17;
+    let k58 = k5 * k13 - k4 * k14;
+    let k59 = k9 * k24 - k25 * k8;
+    let k60 = k9 * k13 - k8 * k14;
+    let k61 = k9 * k17 - k18 * k8;
+    let k62 = k9 * k20 - k8 * k21;
+    let k63 = -(k18 * k13) + k14 * k17;
+    let k64 = k20 * k14 - k21 * k13;
+    let k65 = -(k25 * k13) + k24 * k14;
+    let k66 = -(k21 * k17) + k20 * k18;
+    let k67 = -(k25 * k17) + k24 * k18;
+    let k68 = -(k20 * k25) + k24 * k21;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k19;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k26;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k22;
-    t_matrix[1][3] = k24;
-    t_matrix[1][4] = k26;
-    t_matrix[1][5] = k28;
-    t_matrix[1][6] = k30;
+    t_matrix[1][2] = k27;
+    t_matrix[1][3] = k28;
+    t_matrix[1][4] = k29;
+    t_matrix[1][5] = k30;
+    t_matrix[1][6] = k31;
     t_matrix[1][7] = k32;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k22;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k27;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k33;
     t_matrix[2][4] = k34;
     t_matrix[2][5] = k35;
     t_matrix[2][6] = k36;
     t_matrix[2][7] = k37;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k24;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k28;
     t_matrix[3][2] = k33;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k38;
     t_matrix[3][5] = k39;
     t_matrix[3][6] = k40;
     t_matrix[3][7] = k41;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k26;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k29;
     t_matrix[4][2] = k34;
     t_matrix[4][3] = k38;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k42;
     t_matrix[4][6] = k43;
     t_matrix[4][7] = k44;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k28;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k30;
     t_matrix[5][2] = k35;
     t_matrix[5][3] = k39;
     t_matrix[5][4] = k42;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k45;
     t_matrix[5][7] = k46;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k30;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k31;
     t_matrix[6][2] = k36;
     t_matrix[6][3] = k40;
     t_matrix[6][4] = k43;
     t_matrix[6][5] = k45;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k47;
-    t_matrix[7][0] = k19;
+    t_matrix[7][0] = k26;
     t_matrix[7][1] = k32;
     t_matrix[7][2] = k37;
     t_matrix[7][3] = k41;
@@ -297,63 +290,63 @@ pub fn linear_system(
     t_matrix[7][5] = k46;
     t_matrix[7][6] = k47;
     t_matrix[7][7] = m7 * l7 * l7;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k25 + m3 * l3 * u3 * u3 * k23
-        + m2 * l1 * u1 * u1 * k21 + m6 * l3 * u3 * u3 * k23 + m1 * l1 * u1 * u1 * k21
-        + m5 * l1 * u1 * u1 * k21 + m6 * l2 * u2 * u2 * k20 + m5 * l4 * u4 * u4 * k25
-        + m7 * l3 * u3 * u3 * k23 + m3 * l1 * u1 * u1 * k21 + m5 * l2 * u2 * u2 * k20
-        + m7 * l7 * u7 * u7 * k31 + m7 * l5 * u5 * u5 * k27 + m7 * l1 * u1 * u1 * k21
-        + m4 * l3 * u3 * u3 * k23)
-        + (m4 * l1 * u1 * u1 * k21 + m7 * l4 * u4 * u4 * k25 + m7 * l6 * u6 * u6 * k29
-            + m6 * l4 * u4 * u4 * k25 + m4 * l2 * u2 * u2 * k20 + m5 * l5 * u5 * u5 * k27
-            + m2 * l2 * u2 * u2 * k20 + m6 * l5 * u5 * u5 * k27 + m6 * l6 * u6 * u6 * k29
-            + m6 * l1 * u1 * u1 * k21 + m3 * l2 * u2 * u2 * k20 + m5 * l3 * u3 * u3 * k23
-            + m7 * l2 * u2 * u2 * k20);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k9 + m1 * l1 * u1 * u1 * k2
+        + m5 * l1 * u1 * u1 * k2 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+        + m7 * l3 * u3 * u3 * k9 + m3 * l1 * u1 * u1 * k2 + m5 * l2 * u2 * u2 * k5
+        + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k2
+        + m4 * l3 * u3 * u3 * k9)
+        + (m4 * l1 * u1 * u1 * k2 + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k14 + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18
+            + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18 + m6 * l6 * u6 * u6 * k21
+            + m6 * l1 * u1 * u1 * k2 + m3 * l2 * u2 * u2 * k5 + m5 * l3 * u3 * u3 * k9
+            + m7 * l2 * u2 * u2 * k5);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k48 + m7 * l2 * u2 * u2 * k48 + m7 * l7 * u7 * u7 * k49
             + m4 * l2 * u2 * u2 * k48 + m5 * l4 * u4 * u4 * k50 + m5 * l5 * u5 * u5 * k51
-            - m2 * g * k21 + m6 * l6 * u6 * u6 * k52 - m4 * g * k21
+            - m2 * g * k2 + m6 * l6 * u6 * u6 * k52 - m4 * g * k2
             + m6 * l3 * u3 * u3 * k53 + m6 * l4 * u4 * u4 * k50 + m4 * l4 * u4 * u4 * k50
-            + m7 * l3 * u3 * u3 * k53 - m1 * g * k21 + m7 * l5 * u5 * u5 * k51
+            + m7 * l3 * u3 * u3 * k53 - m1 * g * k2 + m7 * l5 * u5 * u5 * k51
             + m5 * l3 * u3 * u3 * k53)
             + (m7 * l4 * u4 * u4 * k50 + m3 * l2 * u2 * u2 * k48
-                + m2 * l2 * u2 * u2 * k48 + m7 * l6 * u6 * u6 * k52 - m6 * g * k21
+                + m2 * l2 * u2 * u2 * k48 + m7 * l6 * u6 * u6 * k52 - m6 * g * k2
                 + m3 * l3 * u3 * u3 * k53 + m6 * l2 * u2 * u2 * k48
-                + m6 * l5 * u5 * u5 * k51 - m7 * g * k21 + m4 * l3 * u3 * u3 * k53
-                - m3 * g * k21 - m5 * g * k21));
+                + m6 * l5 * u5 * u5 * k51 - m7 * g * k2 + m4 * l3 * u3 * u3 * k53
+                - m3 * g * k2 - m5 * g * k2));
     rhs[2] = l2
         * ((-(m3 * l1 * u1 * u1 * k48) - m6 * l1 * u1 * u1 * k48
             + m7 * l7 * u7 * u7 * k54 + m6 * l3 * u3 * u3 * k55 + m5 * l3 * u3 * u3 * k55
-            - m5 * l1 * u1 * u1 * k48 - m2 * g * k20 + m3 * l3 * u3 * u3 * k55
-            + m7 * l6 * u6 * u6 * k56 + m6 * l6 * u6 * u6 * k56 - m5 * g * k20
-            - m4 * g * k20 + m5 * l5 * u5 * u5 * k57 + m7 * l5 * u5 * u5 * k57
+            - m5 * l1 * u1 * u1 * k48 - m2 * g * k5 + m3 * l3 * u3 * u3 * k55
+            + m7 * l6 * u6 * u6 * k56 + m6 * l6 * u6 * u6 * k56 - m5 * g * k5
+            - m4 * g * k5 + m5 * l5 * u5 * u5 * k57 + m7 * l5 * u5 * u5 * k57
             + m5 * l4 * u4 * u4 * k58 + m4 * l3 * u3 * u3 * k55)
             + (-(m7 * l1 * u1 * u1 * k48) + m7 * l4 * u4 * u4 * k58
-                - m4 * l1 * u1 * u1 * k48 - m7 * g * k20 + m6 * l4 * u4 * u4 * k58
-                - m6 * g * k20 + m7 * l3 * u3 * u3 * k55 - m2 * l1 * u1 * u1 * k48
-                + m6 * l5 * u5 * u5 * k57 - m3 * g * k20 + m4 * l4 * u4 * u4 * k58));
+                - m4 * l1 * u1 * u1 * k48 - m7 * g * k5 + m6 * l4 * u4 * u4 * k58
+                - m6 * g * k5 + m7 * l3 * u3 * u3 * k55 - m2 * l1 * u1 * u1 * k48
+                + m6 * l5 * u5 * u5 * k57 - m3 * g * k5 + m4 * l4 * u4 * u4 * k58));
     rhs[3] = l3
-        * ((-(m4 * g * k23) - m4 * l2 * u2 * u2 * k55 + m7 * l7 * u7 * u7 * k59
+        * ((-(m4 * g * k9) - m4 * l2 * u2 * u2 * k55 + m7 * l7 * u7 * u7 * k59
             + m6 * l4 * u4 * u4 * k60 - m6 * l1 * u1 * u1 * k53 + m5 * l4 * u4 * u4 * k60
             + m7 * l5 * u5 * u5 * k61 - m3 * l2 * u2 * u2 * k55 - m7 * l2 * u2 * u2 * k55
             - m4 * l1 * u1 * u1 * k53 + m6 * l6 * u6 * u6 * k62 - m5 * l2 * u2 * u2 * k55
-            - m6 * g * k23 + m5 * l5 * u5 * u5 * k61 + m7 * l4 * u4 * u4 * k60
+            - m6 * g * k9 + m5 * l5 * u5 * u5 * k61 + m7 * l4 * u4 * u4 * k60
             - m3 * l1 * u1 * u1 * k53)
-            + (-(m7 * g * k23) - m3 * g * k23 + m4 * l4 * u4 * u4 * k60
+            + (-(m7 * g * k9) - m3 * g * k9 + m4 * l4 * u4 * u4 * k60
                 - m7 * l1 * u1 * u1 * k53 + m6 * l5 * u5 * u5 * k61
-                - m6 * l2 * u2 * u2 * k55 + m7 * l6 * u6 * u6 * k62 - m5 * g * k23
+                - m6 * l2 * u2 * u2 * k55 + m7 * l6 * u6 * u6 * k62 - m5 * g * k9
                 - m5 * l1 * u1 * u1 * k53));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k58) - m7 * g * k25 + m7 * l5 * u5 * u5 * k63
-            - m7 * l2 * u2 * u2 * k58 - m6 * g * k25 - m7 * l3 * u3 * u3 * k60
+        * ((-(m4 * l2 * u2 * u2 * k58) - m7 * g * k14 + m7 * l5 * u5 * u5 * k63
+            - m7 * l2 * u2 * u2 * k58 - m6 * g * k14 - m7 * l3 * u3 * u3 * k60
             - m4 * l1 * u1 * u1 * k50 - m6 * l3 * u3 * u3 * k60 - m5 * l1 * u1 * u1 * k50
             - m5 * l2 * u2 * u2 * k58 - m6 * l1 * u1 * u1 * k50 + m7 * l6 * u6 * u6 * k64
             + m6 * l5 * u5 * u5 * k63 + m5 * l5 * u5 * u5 * k63 + m6 * l6 * u6 * u6 * k64
             - m6 * l2 * u2 * u2 * k58)
-            + (-(m5 * g * k25) - m7 * l1 * u1 * u1 * k50 - m5 * l3 * u3 * u3 * k60
-                - m4 * l3 * u3 * u3 * k60 + m7 * l7 * u7 * u7 * k65 - m4 * g * k25));
+            + (-(m5 * g * k14) - m7 * l1 * u1 * u1 * k50 - m5 * l3 * u3 * u3 * k60
+                - m4 * l3 * u3 * u3 * k60 + m7 * l7 * u7 * u7 * k65 - m4 * g * k14));
     rhs[5] = l5
         * ((m7 * l6 * u6 * u6 * k66 - m5 * l2 * u2 * u2 * k57 - m5 * l4 * u4 * u4 * k63
-            - m7 * g * k27 - m6 * g * k27 - m6 * l1 * u1 * u1 * k51 - m5 * g * k27
+            - m7 * g * k18 - m6 * g * k18 - m6 * l1 * u1 * u1 * k51 - m5 * g * k18
             - m6 * l3 * u3 * u3 * k61 + m7 * l7 * u7 * u7 * k67 - m7 * l2 * u2 * u2 * k57
             - m6 * l4 * u4 * u4 * k63 - m5 * l1 * u1 * u1 * k51 - m7 * l1 * u1 * u1 * k51
             - m5 * l3 * u3 * u3 * k61 + m6 * l6 * u6 * u6 * k66
@@ -363,10 +356,10 @@ pub fn linear_system(
         * (-(m7 * l2 * u2 * u2 * k56) - m7 * l5 * u5 * u5 * k66 - m6 * l2 * u2 * u2 * k56
             - m6 * l3 * u3 * u3 * k62 - m7 * l4 * u4 * u4 * k64 - m6 * l5 * u5 * u5 * k66
             - m7 * l3 * u3 * u3 * k62 - m7 * l1 * u1 * u1 * k52 - m6 * l1 * u1 * u1 * k52
-            + m7 * l7 * u7 * u7 * k68 - m6 * l4 * u4 * u4 * k64 - m7 * g * k29
-            - m6 * g * k29);
+            + m7 * l7 * u7 * u7 * k68 - m6 * l4 * u4 * u4 * k64 - m7 * g * k21
+            - m6 * g * k21);
     rhs[7] = -(m7 * l7
-        * (l5 * u5 * u5 * k67 + g * k31 + l4 * u4 * u4 * k65 + l6 * u6 * u6 * k68
+        * (l5 * u5 * u5 * k67 + g * k25 + l4 * u4 * u4 * k65 + l6 * u6 * u6 * k68
             + l3 * u3 * u3 * k59 + l1 * u1 * u1 * k49 + l2 * u2 * u2 * k54));
 }
 
@@ -582,7 +575,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1381;
+pub const U_DOT_OPS: usize = 1374;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

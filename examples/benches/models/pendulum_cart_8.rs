@@ -2,7 +2,7 @@
 // Model `pendulum_cart_8`: Planar 8-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 516 adds, 1345 muls, 45 divs, 8 cos, 8 sin (1922 total)
+//   u_dot (incl. LDL^T solve): 516 adds, 1345 muls, 45 divs, 8 sincos (1914 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -183,166 +183,158 @@ pub fn linear_system(
     let l8 = p[16];
     let g = p[17];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = ::libm::sin(q8);
-    let k22 = -(m8 * l8 * k21);
-    let k23 = ::libm::cos(q2);
-    let k24 = ::libm::cos(q1);
-    let k25 = l1 * l2 * (k23 * k24 + k3 * k0) * k4;
-    let k26 = ::libm::cos(q3);
-    let k27 = l1 * l3 * k6 * (k7 * k0 + k26 * k24);
-    let k28 = ::libm::cos(q4);
-    let k29 = l1 * l4 * k9 * (k28 * k24 + k0 * k10);
-    let k30 = ::libm::cos(q5);
-    let k31 = l1 * l5 * k12 * (k30 * k24 + k0 * k13);
-    let k32 = ::libm::cos(q6);
-    let k33 = l1 * l6 * (k15 * k0 + k32 * k24) * k16;
-    let k34 = ::libm::cos(q7);
-    let k35 = l1 * l7 * (k18 * k0 + k34 * k24) * k19;
-    let k36 = ::libm::cos(q8);
-    let k37 = m8 * l1 * l8 * (k0 * k21 + k36 * k24);
-    let k38 = l2 * l3 * k6 * (k26 * k23 + k3 * k7);
-    let k39 = l2 * l4 * k9 * (k3 * k10 + k23 * k28);
-    let k40 = l2 * l5 * (k23 * k30 + k3 * k13) * k12;
-    let k41 = l2 * l6 * (k23 * k32 + k15 * k3) * k16;
-    let k42 = l2 * l7 * (k23 * k34 + k18 * k3) * k19;
-    let k43 = m8 * l2 * l8 * (k3 * k21 + k23 * k36);
-    let k44 = l3 * l4 * k9 * (k26 * k28 + k7 * k10);
-    let k45 = l3 * l5 * k12 * (k7 * k13 + k26 * k30);
-    let k46 = l3 * l6 * k16 * (k15 * k7 + k26 * k32);
-    let k47 = l3 * l7 * (k18 * k7 + k26 * k34) * k19;
-    let k48 = m8 * l3 * l8 * (k7 * k21 + k26 * k36);
-    let k49 = l4 * l5 * (k30 * k28 + k10 * k13) * k12;
-    let k50 = l4 * l6 * k16 * (k15 * k10 + k32 * k28);
-    let k51 = l4 * l7 * (k34 * k28 + k18 * k10) * k19;
-    let k52 = m8 * l4 * l8 * (k36 * k28 + k10 * k21);
-    let k53 = l5 * l6 * k16 * (k15 * k13 + k30 * k32);
-    let k54 = l5 * l7 * k19 * (k34 * k30 + k18 * k13);
-    let k55 = m8 * l5 * l8 * (k36 * k30 + k13 * k21);
-    let k56 = l6 * l7 * (k15 * k18 + k34 * k32) * k19;
-    let k57 = m8 * l6 * l8 * (k36 * k32 + k15 * k21);
-    let k58 = m8 * l7 * l8 * (k36 * k34 + k18 * k21);
-    let k59 = k3 * k24 - k23 * k0;
-    let k60 = -(k36 * k0) + k21 * k24;
-    let k61 = -(k34 * k0) + k18 * k24;
-    let k62 = k10 * k24 - k28 * k0;
-    let k63 = -(k32 * k0) + k15 * k24;
-    let k64 = -(k30 * k0) + k13 * k24;
-    let k65 = -(k26 * k0) + k7 * k24;
-    let k66 = k23 * k18 - k34 * k3;
-    let k67 = -(k26 * k3) + k23 * k7;
-    let k68 = -(k3 * k32) + k23 * k15;
-    let k69 = -(k36 * k3) + k23 * k21;
-    let k70 = -(k3 * k30) + k23 * k13;
-    let k71 = k23 * k10 - k3 * k28;
-    let k72 = k26 * k18 - k34 * k7;
-    let k73 = k26 * k10 - k7 * k28;
-    let k74 = k26 * k13 - k30 * k7;
-    let k75 = k26 * k15 - k7 * k32;
-    let k76 = k26 * k21 - k36 * k7;
-    let k77 = -(k30 * k10) + k28 * k13;
-    let k78 = -(k34 * k10) + k18 * k28;
-    let k79 = k15 * k28 - k32 * k10;
-    let k80 = k28 * k21 - k36 * k10;
-    let k81 = -(k32 * k13) + k15 * k30;
-    let k82 = -(k34 * k13) + k18 * k30;
-    let k83 = -(k36 * k13) + k30 * k21;
-    let k84 = k32 * k21 - k36 * k15;
-    let k85 = -(k15 * k34) + k18 * k32;
-    let k86 = k34 * k21 - k36 * k18;
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k7 = -(l2 * k4 * k6);
+    let k8 = m3 + m4 + m5 + m6 + m7 + m8;
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(l3 * k8 * k9);
+    let k12 = m4 + m5 + m6 + m7 + m8;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8;
+    let k27 = -(l7 * k24 * k26);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = -(m8 * l8 * k28);
+    let k31 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k32 = l1 * l3 * k8 * (k9 * k0 + k10 * k1);
+    let k33 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k34 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k35 = l1 * l6 * (k20 * k0 + k21 * k1) * k22;
+    let k36 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
+    let k37 = m8 * l1 * l8 * (k0 * k28 + k29 * k1);
+    let k38 = l2 * l3 * k8 * (k10 * k5 + k4 * k9);
+    let k39 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k40 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k41 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k42 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k43 = m8 * l2 * l8 * (k4 * k28 + k5 * k29);
+    let k44 = l3 * l4 * k12 * (k10 * k14 + k9 * k13);
+    let k45 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
+    let k46 = l3 * l6 * k22 * (k20 * k9 + k10 * k21);
+    let k47 = l3 * l7 * (k24 * k9 + k10 * k25) * k26;
+    let k48 = m8 * l3 * l8 * (k9 * k28 + k10 * k29);
+    let k49 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k50 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k51 = l4 * l7 * (k25 * k14 + k24 * k13) * k26;
+    let k52 = m8 * l4 * l8 * (k29 * k14 + k13 * k28);
+    let k53 = l5 * l6 * k22 * (k20 * k17 + k18 * k21);
+    let k54 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k55 = m8 * l5 * l8 * (k29 * k18 + k17 * k28);
+    let k56 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k57 = m8 * l6 * l8 * (k29 * k21 + k20 * k28);
+    let k58 = m8 * l7 * l8 * (k29 * k25 + k24 * k28);
+    let k59 = k4 * k1 - k5 * k0;
+    let k60 = -(k29 * k0) + k28 * k1;
+    let k61 = -(k25 * k0) + k24 * k1;
+    let k62 = k13 * k1 - k14 * k0;
+    let k63 = -(k21 * k0) + k20 * k1;
+    let k64 = -(k18 * k0) + k17 * k1;
+    let k65 = -(k10 * k0) + k9 * k1;
+    let k66 = k5 * k24 - k25 * k4;
+    let k67 = -(k10 * k4) + k5 * k9;
+    let k68 = -(k4 * k21) + k5 * k20;
+    let k69 = -(k29 * k4) + k5 * k28;
+    let k70 = -(k4 * k18) + k5 * k17;
+    let k71 = k5 * k13 - k4 * k14;
+    let k72 = k10 * k24 - k25 * k9;
+    let k73 = k10 * k13 - k9 * k14;
+    let k74 = k10 * k17 - k18 * k9;
+    let k75 = k10 * k20 - k9 * k21;
+    let k76 = k10 * k28 - k29 * k9;
+    let k77 = -(k18 * k13) + k14 * k17;
+    let k78 = -(k25 * k13) + k24 * k14;
+    let k79 = k20 * k14 - k21 * k13;
+    let k80 = k14 * k28 - k29 * k13;
+    let k81 = -(k21 * k17) + k20 * k18;
+    let k82 = -(k25 * k17) + k24 * k18;
+    let k83 = -(k29 * k17) + k18 * k28;
+    let k84 = k21 * k28 - k29 * k20;
+    let k85 = -(k20 * k25) + k24 * k21;
+    let k86 = k25 * k28 - k29 * k24;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k22;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k25;
-    t_matrix[1][3] = k27;
-    t_matrix[1][4] = k29;
-    t_matrix[1][5] = k31;
-    t_matrix[1][6] = k33;
-    t_matrix[1][7] = k35;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k30;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k31;
+    t_matrix[1][3] = k32;
+    t_matrix[1][4] = k33;
+    t_matrix[1][5] = k34;
+    t_matrix[1][6] = k35;
+    t_matrix[1][7] = k36;
     t_matrix[1][8] = k37;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k25;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k31;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k38;
     t_matrix[2][4] = k39;
     t_matrix[2][5] = k40;
     t_matrix[2][6] = k41;
     t_matrix[2][7] = k42;
     t_matrix[2][8] = k43;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k27;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k32;
     t_matrix[3][2] = k38;
-    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][3] = l3 * l3 * k8;
     t_matrix[3][4] = k44;
     t_matrix[3][5] = k45;
     t_matrix[3][6] = k46;
     t_matrix[3][7] = k47;
     t_matrix[3][8] = k48;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k29;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k33;
     t_matrix[4][2] = k39;
     t_matrix[4][3] = k44;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k49;
     t_matrix[4][6] = k50;
     t_matrix[4][7] = k51;
     t_matrix[4][8] = k52;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k31;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k34;
     t_matrix[5][2] = k40;
     t_matrix[5][3] = k45;
     t_matrix[5][4] = k49;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k53;
     t_matrix[5][7] = k54;
     t_matrix[5][8] = k55;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k33;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k35;
     t_matrix[6][2] = k41;
     t_matrix[6][3] = k46;
     t_matrix[6][4] = k50;
     t_matrix[6][5] = k53;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k56;
     t_matrix[6][8] = k57;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k35;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k36;
     t_matrix[7][2] = k42;
     t_matrix[7][3] = k47;
     t_matrix[7][4] = k51;
     t_matrix[7][5] = k54;
     t_matrix[7][6] = k56;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k58;
-    t_matrix[8][0] = k22;
+    t_matrix[8][0] = k30;
     t_matrix[8][1] = k37;
     t_matrix[8][2] = k43;
     t_matrix[8][3] = k48;
@@ -351,68 +343,68 @@ pub fn linear_system(
     t_matrix[8][6] = k57;
     t_matrix[8][7] = k58;
     t_matrix[8][8] = m8 * l8 * l8;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k28 + m3 * l3 * u3 * u3 * k26
-        + m2 * l1 * u1 * u1 * k24 + m6 * l3 * u3 * u3 * k26 + m1 * l1 * u1 * u1 * k24
-        + m5 * l1 * u1 * u1 * k24 + m6 * l2 * u2 * u2 * k23 + m5 * l4 * u4 * u4 * k28
-        + m7 * l3 * u3 * u3 * k26 + m3 * l1 * u1 * u1 * k24 + m8 * l6 * u6 * u6 * k32
-        + m8 * l5 * u5 * u5 * k30 + m8 * l2 * u2 * u2 * k23 + m8 * l3 * u3 * u3 * k26
-        + m5 * l2 * u2 * u2 * k23)
-        + (m8 * l1 * u1 * u1 * k24 + m7 * l7 * u7 * u7 * k34 + m7 * l5 * u5 * u5 * k30
-            + m7 * l1 * u1 * u1 * k24 + m4 * l3 * u3 * u3 * k26 + m4 * l1 * u1 * u1 * k24
-            + m8 * l7 * u7 * u7 * k34 + m7 * l4 * u4 * u4 * k28 + m7 * l6 * u6 * u6 * k32
-            + m6 * l4 * u4 * u4 * k28 + m4 * l2 * u2 * u2 * k23 + m5 * l5 * u5 * u5 * k30
-            + m2 * l2 * u2 * u2 * k23 + m6 * l5 * u5 * u5 * k30 + m6 * l6 * u6 * u6 * k32
-            + m8 * l4 * u4 * u4 * k28)
-        + (m8 * l8 * u8 * u8 * k36 + m6 * l1 * u1 * u1 * k24 + m3 * l2 * u2 * u2 * k23
-            + m5 * l3 * u3 * u3 * k26 + m7 * l2 * u2 * u2 * k23);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m3 * l3 * u3 * u3 * k10
+        + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k10 + m1 * l1 * u1 * u1 * k1
+        + m5 * l1 * u1 * u1 * k1 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+        + m7 * l3 * u3 * u3 * k10 + m3 * l1 * u1 * u1 * k1 + m8 * l6 * u6 * u6 * k21
+        + m8 * l5 * u5 * u5 * k18 + m8 * l2 * u2 * u2 * k5 + m8 * l3 * u3 * u3 * k10
+        + m5 * l2 * u2 * u2 * k5)
+        + (m8 * l1 * u1 * u1 * k1 + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18
+            + m7 * l1 * u1 * u1 * k1 + m4 * l3 * u3 * u3 * k10 + m4 * l1 * u1 * u1 * k1
+            + m8 * l7 * u7 * u7 * k25 + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k14 + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18
+            + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18 + m6 * l6 * u6 * u6 * k21
+            + m8 * l4 * u4 * u4 * k14)
+        + (m8 * l8 * u8 * u8 * k29 + m6 * l1 * u1 * u1 * k1 + m3 * l2 * u2 * u2 * k5
+            + m5 * l3 * u3 * u3 * k10 + m7 * l2 * u2 * u2 * k5);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k59 + m8 * l8 * u8 * u8 * k60 + m7 * l2 * u2 * u2 * k59
             + m7 * l7 * u7 * u7 * k61 + m4 * l2 * u2 * u2 * k59 + m5 * l4 * u4 * u4 * k62
-            + m8 * l6 * u6 * u6 * k63 - m8 * g * k24 + m5 * l5 * u5 * u5 * k64
-            - m2 * g * k24 + m6 * l6 * u6 * u6 * k63 - m4 * g * k24
+            + m8 * l6 * u6 * u6 * k63 - m8 * g * k1 + m5 * l5 * u5 * u5 * k64
+            - m2 * g * k1 + m6 * l6 * u6 * u6 * k63 - m4 * g * k1
             + m6 * l3 * u3 * u3 * k65 + m6 * l4 * u4 * u4 * k62 + m8 * l4 * u4 * u4 * k62
             + m4 * l4 * u4 * u4 * k62)
-            + (m7 * l3 * u3 * u3 * k65 - m1 * g * k24 + m7 * l5 * u5 * u5 * k64
+            + (m7 * l3 * u3 * u3 * k65 - m1 * g * k1 + m7 * l5 * u5 * u5 * k64
                 + m5 * l3 * u3 * u3 * k65 + m8 * l7 * u7 * u7 * k61
                 + m7 * l4 * u4 * u4 * k62 + m8 * l5 * u5 * u5 * k64
                 + m3 * l2 * u2 * u2 * k59 + m2 * l2 * u2 * u2 * k59
-                + m7 * l6 * u6 * u6 * k63 - m6 * g * k24 + m8 * l2 * u2 * u2 * k59
+                + m7 * l6 * u6 * u6 * k63 - m6 * g * k1 + m8 * l2 * u2 * u2 * k59
                 + m3 * l3 * u3 * u3 * k65 + m6 * l2 * u2 * u2 * k59
-                + m6 * l5 * u5 * u5 * k64 - m7 * g * k24)
-            + (m4 * l3 * u3 * u3 * k65 - m3 * g * k24 + m8 * l3 * u3 * u3 * k65
-                - m5 * g * k24));
+                + m6 * l5 * u5 * u5 * k64 - m7 * g * k1)
+            + (m4 * l3 * u3 * u3 * k65 - m3 * g * k1 + m8 * l3 * u3 * u3 * k65
+                - m5 * g * k1));
     rhs[2] = l2
         * ((-(m3 * l1 * u1 * u1 * k59) - m6 * l1 * u1 * u1 * k59
             + m7 * l7 * u7 * u7 * k66 + m6 * l3 * u3 * u3 * k67 + m5 * l3 * u3 * u3 * k67
-            - m5 * l1 * u1 * u1 * k59 - m2 * g * k23 + m3 * l3 * u3 * u3 * k67
+            - m5 * l1 * u1 * u1 * k59 - m2 * g * k5 + m3 * l3 * u3 * u3 * k67
             + m7 * l6 * u6 * u6 * k68 + m6 * l6 * u6 * u6 * k68 + m8 * l8 * u8 * u8 * k69
-            - m5 * g * k23 - m4 * g * k23 + m8 * l3 * u3 * u3 * k67
+            - m5 * g * k5 - m4 * g * k5 + m8 * l3 * u3 * u3 * k67
             + m5 * l5 * u5 * u5 * k70 + m8 * l6 * u6 * u6 * k68)
             + (m7 * l5 * u5 * u5 * k70 + m8 * l4 * u4 * u4 * k71
                 + m5 * l4 * u4 * u4 * k71 + m4 * l3 * u3 * u3 * k67
                 - m7 * l1 * u1 * u1 * k59 + m7 * l4 * u4 * u4 * k71
-                - m4 * l1 * u1 * u1 * k59 + m8 * l7 * u7 * u7 * k66 - m7 * g * k23
-                - m8 * l1 * u1 * u1 * k59 + m6 * l4 * u4 * u4 * k71 - m8 * g * k23
-                + m8 * l5 * u5 * u5 * k70 - m6 * g * k23 + m7 * l3 * u3 * u3 * k67
+                - m4 * l1 * u1 * u1 * k59 + m8 * l7 * u7 * u7 * k66 - m7 * g * k5
+                - m8 * l1 * u1 * u1 * k59 + m6 * l4 * u4 * u4 * k71 - m8 * g * k5
+                + m8 * l5 * u5 * u5 * k70 - m6 * g * k5 + m7 * l3 * u3 * u3 * k67
                 - m2 * l1 * u1 * u1 * k59)
-            + (m6 * l5 * u5 * u5 * k70 - m3 * g * k23 + m4 * l4 * u4 * u4 * k71));
+            + (m6 * l5 * u5 * u5 * k70 - m3 * g * k5 + m4 * l4 * u4 * u4 * k71));
     rhs[3] = l3
-        * ((-(m4 * g * k26) - m4 * l2 * u2 * u2 * k67 + m7 * l7 * u7 * u7 * k72
+        * ((-(m4 * g * k10) - m4 * l2 * u2 * u2 * k67 + m7 * l7 * u7 * u7 * k72
             + m6 * l4 * u4 * u4 * k73 - m6 * l1 * u1 * u1 * k65 + m5 * l4 * u4 * u4 * k73
             + m7 * l5 * u5 * u5 * k74 + m8 * l6 * u6 * u6 * k75 - m3 * l2 * u2 * u2 * k67
-            - m7 * l2 * u2 * u2 * k67 - m8 * g * k26 - m8 * l2 * u2 * u2 * k67
+            - m7 * l2 * u2 * u2 * k67 - m8 * g * k10 - m8 * l2 * u2 * u2 * k67
             - m4 * l1 * u1 * u1 * k65 + m8 * l5 * u5 * u5 * k74 + m6 * l6 * u6 * u6 * k75
             - m5 * l2 * u2 * u2 * k67)
-            + (-(m6 * g * k26) + m5 * l5 * u5 * u5 * k74 + m7 * l4 * u4 * u4 * k73
+            + (-(m6 * g * k10) + m5 * l5 * u5 * u5 * k74 + m7 * l4 * u4 * u4 * k73
                 + m8 * l4 * u4 * u4 * k73 + m8 * l8 * u8 * u8 * k76
-                - m3 * l1 * u1 * u1 * k65 - m7 * g * k26 - m8 * l1 * u1 * u1 * k65
-                - m3 * g * k26 + m4 * l4 * u4 * u4 * k73 - m7 * l1 * u1 * u1 * k65
+                - m3 * l1 * u1 * u1 * k65 - m7 * g * k10 - m8 * l1 * u1 * u1 * k65
+                - m3 * g * k10 + m4 * l4 * u4 * u4 * k73 - m7 * l1 * u1 * u1 * k65
                 + m6 * l5 * u5 * u5 * k74 - m6 * l2 * u2 * u2 * k67
-                + m7 * l6 * u6 * u6 * k75 - m5 * g * k26 + m8 * l7 * u7 * u7 * k72)
+                + m7 * l6 * u6 * u6 * k75 - m5 * g * k10 + m8 * l7 * u7 * u7 * k72)
             + (-(m5 * l1 * u1 * u1 * k65)));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k71) - m7 * g * k28 - m8 * g * k28
-            + m7 * l5 * u5 * u5 * k77 - m7 * l2 * u2 * u2 * k71 - m6 * g * k28
+        * ((-(m4 * l2 * u2 * u2 * k71) - m7 * g * k14 - m8 * g * k14
+            + m7 * l5 * u5 * u5 * k77 - m7 * l2 * u2 * u2 * k71 - m6 * g * k14
             - m7 * l3 * u3 * u3 * k73 - m4 * l1 * u1 * u1 * k62 - m6 * l3 * u3 * u3 * k73
             - m5 * l1 * u1 * u1 * k62 - m5 * l2 * u2 * u2 * k71 - m6 * l1 * u1 * u1 * k62
             + m8 * l7 * u7 * u7 * k78 + m8 * l5 * u5 * u5 * k77 + m7 * l6 * u6 * u6 * k79
@@ -420,15 +412,15 @@ pub fn linear_system(
             + (m5 * l5 * u5 * u5 * k77 + m6 * l6 * u6 * u6 * k79
                 + m8 * l6 * u6 * u6 * k79 - m8 * l3 * u3 * u3 * k73
                 - m6 * l2 * u2 * u2 * k71 + m8 * l8 * u8 * u8 * k80
-                - m8 * l1 * u1 * u1 * k62 - m5 * g * k28 - m7 * l1 * u1 * u1 * k62
+                - m8 * l1 * u1 * u1 * k62 - m5 * g * k14 - m7 * l1 * u1 * u1 * k62
                 - m5 * l3 * u3 * u3 * k73 - m8 * l2 * u2 * u2 * k71
-                - m4 * l3 * u3 * u3 * k73 + m7 * l7 * u7 * u7 * k78 - m4 * g * k28));
+                - m4 * l3 * u3 * u3 * k73 + m7 * l7 * u7 * u7 * k78 - m4 * g * k14));
     rhs[5] = l5
         * ((m7 * l6 * u6 * u6 * k81 - m5 * l2 * u2 * u2 * k70 - m5 * l4 * u4 * u4 * k77
-            - m8 * l4 * u4 * u4 * k77 - m7 * g * k30 - m6 * g * k30
-            - m6 * l1 * u1 * u1 * k64 - m5 * g * k30 - m6 * l3 * u3 * u3 * k74
+            - m8 * l4 * u4 * u4 * k77 - m7 * g * k18 - m6 * g * k18
+            - m6 * l1 * u1 * u1 * k64 - m5 * g * k18 - m6 * l3 * u3 * u3 * k74
             - m8 * l1 * u1 * u1 * k64 + m7 * l7 * u7 * u7 * k82 - m7 * l2 * u2 * u2 * k70
-            - m8 * l2 * u2 * u2 * k70 - m6 * l4 * u4 * u4 * k77 - m8 * g * k30
+            - m8 * l2 * u2 * u2 * k70 - m6 * l4 * u4 * u4 * k77 - m8 * g * k18
             + m8 * l8 * u8 * u8 * k83)
             + (-(m5 * l1 * u1 * u1 * k64) + m8 * l6 * u6 * u6 * k81
                 - m7 * l1 * u1 * u1 * k64 - m5 * l3 * u3 * u3 * k74
@@ -438,20 +430,20 @@ pub fn linear_system(
     rhs[6] = l6
         * ((-(m7 * l2 * u2 * u2 * k68) - m8 * l3 * u3 * u3 * k75
             - m8 * l4 * u4 * u4 * k79 - m7 * l5 * u5 * u5 * k81 - m8 * l5 * u5 * u5 * k81
-            - m8 * g * k32 - m6 * l2 * u2 * u2 * k68 + m8 * l8 * u8 * u8 * k84
+            - m8 * g * k21 - m6 * l2 * u2 * u2 * k68 + m8 * l8 * u8 * u8 * k84
             + m8 * l7 * u7 * u7 * k85 - m6 * l3 * u3 * u3 * k75 - m7 * l4 * u4 * u4 * k79
             - m6 * l5 * u5 * u5 * k81 - m7 * l3 * u3 * u3 * k75 - m7 * l1 * u1 * u1 * k63
             - m6 * l1 * u1 * u1 * k63 + m7 * l7 * u7 * u7 * k85)
-            + (-(m6 * l4 * u4 * u4 * k79) - m7 * g * k32 - m6 * g * k32
+            + (-(m6 * l4 * u4 * u4 * k79) - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k63 - m8 * l2 * u2 * u2 * k68));
     rhs[7] = l7
         * (-(m7 * l5 * u5 * u5 * k82) - m8 * l3 * u3 * u3 * k72 - m8 * l5 * u5 * u5 * k82
             - m7 * l2 * u2 * u2 * k66 - m7 * l1 * u1 * u1 * k61 - m7 * l4 * u4 * u4 * k78
             - m8 * l4 * u4 * u4 * k78 + m8 * l8 * u8 * u8 * k86 - m8 * l2 * u2 * u2 * k66
-            - m7 * g * k34 - m8 * l6 * u6 * u6 * k85 - m7 * l3 * u3 * u3 * k72
-            - m8 * l1 * u1 * u1 * k61 - m7 * l6 * u6 * u6 * k85 - m8 * g * k34);
+            - m7 * g * k25 - m8 * l6 * u6 * u6 * k85 - m7 * l3 * u3 * u3 * k72
+            - m8 * l1 * u1 * u1 * k61 - m7 * l6 * u6 * u6 * k85 - m8 * g * k25);
     rhs[8] = -(m8 * l8
-        * (g * k36 + l5 * u5 * u5 * k83 + l4 * u4 * u4 * k80 + l6 * u6 * u6 * k84
+        * (g * k29 + l5 * u5 * u5 * k83 + l4 * u4 * u4 * k80 + l6 * u6 * u6 * k84
             + l1 * u1 * u1 * k60 + l7 * u7 * u7 * k86 + l3 * u3 * u3 * k76
             + l2 * u2 * u2 * k69));
 }
@@ -668,7 +660,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1922;
+pub const U_DOT_OPS: usize = 1914;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

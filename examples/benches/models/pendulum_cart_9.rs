@@ -2,7 +2,7 @@
 // Model `pendulum_cart_9`: Planar 9-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 693 adds, 1819 muls, 55 divs, 9 cos, 9 sin (2585 total)
+//   u_dot (incl. LDL^T solve): 693 adds, 1819 muls, 55 divs, 9 sincos (2576 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -204,136 +204,127 @@ pub fn linear_system(
     let l9 = p[18];
     let g = p[19];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5 + m6 + m7 + m8 + m9;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = ::libm::sin(q9);
-    let k25 = -(m9 * l9 * k24);
-    let k26 = ::libm::cos(q2);
-    let k27 = ::libm::cos(q1);
-    let k28 = l1 * l2 * (k26 * k27 + k3 * k0) * k4;
-    let k29 = ::libm::cos(q3);
-    let k30 = l1 * l3 * (k6 * k0 + k29 * k27) * k7;
-    let k31 = ::libm::cos(q4);
-    let k32 = l1 * l4 * k9 * (k31 * k27 + k0 * k10);
-    let k33 = ::libm::cos(q5);
-    let k34 = l1 * l5 * k12 * (k33 * k27 + k0 * k13);
-    let k35 = ::libm::cos(q6);
-    let k36 = l1 * l6 * (k15 * k0 + k35 * k27) * k16;
-    let k37 = ::libm::cos(q7);
-    let k38 = l1 * l7 * (k18 * k0 + k37 * k27) * k19;
-    let k39 = ::libm::cos(q8);
-    let k40 = l1 * l8 * k21 * (k0 * k22 + k39 * k27);
-    let k41 = ::libm::cos(q9);
-    let k42 = m9 * l1 * l9 * (k0 * k24 + k41 * k27);
-    let k43 = l2 * l3 * (k29 * k26 + k3 * k6) * k7;
-    let k44 = l2 * l4 * k9 * (k3 * k10 + k26 * k31);
-    let k45 = l2 * l5 * (k26 * k33 + k3 * k13) * k12;
-    let k46 = l2 * l6 * (k26 * k35 + k15 * k3) * k16;
-    let k47 = l2 * l7 * (k26 * k37 + k18 * k3) * k19;
-    let k48 = l2 * l8 * k21 * (k3 * k22 + k26 * k39);
-    let k49 = m9 * l2 * l9 * (k41 * k26 + k3 * k24);
-    let k50 = l3 * l4 * k9 * (k29 * k31 + k6 * k10);
-    let k51 = l3 * l5 * k12 * (k6 * k13 + k29 * k33);
-    let k52 = l3 * l6 * k16 * (k15 * k6 + k29 * k35);
-    let k53 = l3 * l7 * (k18 * k6 + k29 * k37) * k19;
-    let k54 = l3 * l8 * k21 * (k6 * k22 + k29 * k39);
-    let k55 = m9 * l3 * l9 * (k6 * k24 + k41 * k29);
-    let k56 = l4 * l5 * (k33 * k31 + k10 * k13) * k12;
-    let k57 = l4 * l6 * k16 * (k15 * k10 + k35 * k31);
-    let k58 = l4 * l7 * k19 * (k37 * k31 + k18 * k10);
-    let k59 = l4 * l8 * (k39 * k31 + k10 * k22) * k21;
-    let k60 = m9 * l4 * l9 * (k24 * k10 + k41 * k31);
-    let k61 = l5 * l6 * (k15 * k13 + k33 * k35) * k16;
-    let k62 = l5 * l7 * k19 * (k37 * k33 + k18 * k13);
-    let k63 = l5 * l8 * k21 * (k39 * k33 + k13 * k22);
-    let k64 = m9 * l5 * l9 * (k24 * k13 + k41 * k33);
-    let k65 = l6 * l7 * (k15 * k18 + k37 * k35) * k19;
-    let k66 = l6 * l8 * (k39 * k35 + k15 * k22) * k21;
-    let k67 = m9 * l6 * l9 * (k41 * k35 + k15 * k24);
-    let k68 = l7 * l8 * k21 * (k39 * k37 + k18 * k22);
-    let k69 = m9 * l7 * l9 * (k18 * k24 + k41 * k37);
-    let k70 = m9 * l8 * l9 * (k41 * k39 + k24 * k22);
-    let k71 = k3 * k27 - k26 * k0;
-    let k72 = -(k39 * k0) + k22 * k27;
-    let k73 = -(k33 * k0) + k13 * k27;
-    let k74 = -(k37 * k0) + k18 * k27;
-    let k75 = k10 * k27 - k31 * k0;
-    let k76 = -(k35 * k0) + k15 * k27;
-    let k77 = k24 * k27 - k41 * k0;
-    let k78 = -(k29 * k0) + k6 * k27;
-    let k79 = k26 * k18 - k37 * k3;
-    let k80 = -(k29 * k3) + k26 * k6;
-    let k81 = -(k3 * k35) + k26 * k15;
-    let k82 = -(k39 * k3) + k26 * k22;
-    let k83 = -(k3 * k33) + k26 * k13;
-    let k84 = k26 * k10 - k3 * k31;
-    let k85 = k26 * k24 - k41 * k3;
-    let k86 = k29 * k18 - k37 * k6;
-    let k87 = k29 * k10 - k6 * k31;
-    let k88 = k29 * k22 - k39 * k6;
-    let k89 = k29 * k13 - k33 * k6;
-    let k90 = k29 * k15 - k6 * k35;
-    let k91 = k29 * k24 - k41 * k6;
-    let k92 = -(k33 * k10) + k31 * k13;
-    let k93 = k15 * k31 - k35 * k10;
-    let k94 = k31 * k24 - k41 * k10;
-    let k95 = k31 * k22 - k39 * k10;
-    let k96 = -(k37 * k10) + k18 * k31;
-    let k97 = -(k39 * k13) + k33 * k22;
-    let k98 = -(k35 * k13) + k15 * k33;
-    let k99 = -(k37 * k13) + k18 * k33;
-    let k100 = k33 * k24 - k41 * k13;
-    let k101 = k35 * k22 - k39 * k15;
-    let k102 = -(k15 * k37) + k18 * k35;
-    let k103 = -(k41 * k15) + k35 * k24;
-    let k104 = k37 * k22 - k39 * k18;
-    let k105 = -(k41 * k18) + k37 * k24;
-    let k106 = -(k41 * k22) + k39 * k24;
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5 + m6 + m7 + m8 + m9;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9;
+    let k27 = -(l7 * k24 * k26);
+    let k28 = m8 + m9;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let (k32, k33) = ::libm::sincos(q9);
+    let k34 = -(m9 * l9 * k32);
+    let k35 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k36 = l1 * l3 * (k8 * k0 + k9 * k1) * k10;
+    let k37 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k38 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k39 = l1 * l6 * (k20 * k0 + k21 * k1) * k22;
+    let k40 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
+    let k41 = l1 * l8 * k28 * (k0 * k29 + k30 * k1);
+    let k42 = m9 * l1 * l9 * (k0 * k32 + k33 * k1);
+    let k43 = l2 * l3 * (k9 * k5 + k4 * k8) * k10;
+    let k44 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k45 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k46 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k47 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k48 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
+    let k49 = m9 * l2 * l9 * (k33 * k5 + k4 * k32);
+    let k50 = l3 * l4 * k12 * (k9 * k14 + k8 * k13);
+    let k51 = l3 * l5 * k16 * (k8 * k17 + k9 * k18);
+    let k52 = l3 * l6 * k22 * (k20 * k8 + k9 * k21);
+    let k53 = l3 * l7 * (k24 * k8 + k9 * k25) * k26;
+    let k54 = l3 * l8 * k28 * (k8 * k29 + k9 * k30);
+    let k55 = m9 * l3 * l9 * (k8 * k32 + k33 * k9);
+    let k56 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k57 = l4 * l6 * k22 * (k20 * k13 + k21 * k14);
+    let k58 = l4 * l7 * k26 * (k25 * k14 + k24 * k13);
+    let k59 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
+    let k60 = m9 * l4 * l9 * (k32 * k13 + k33 * k14);
+    let k61 = l5 * l6 * (k20 * k17 + k18 * k21) * k22;
+    let k62 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k63 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
+    let k64 = m9 * l5 * l9 * (k32 * k17 + k33 * k18);
+    let k65 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k66 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k67 = m9 * l6 * l9 * (k33 * k21 + k20 * k32);
+    let k68 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
+    let k69 = m9 * l7 * l9 * (k24 * k32 + k33 * k25);
+    let k70 = m9 * l8 * l9 * (k33 * k30 + k32 * k29);
+    let k71 = k4 * k1 - k5 * k0;
+    let k72 = -(k30 * k0) + k29 * k1;
+    let k73 = -(k18 * k0) + k17 * k1;
+    let k74 = -(k25 * k0) + k24 * k1;
+    let k75 = k13 * k1 - k14 * k0;
+    let k76 = -(k21 * k0) + k20 * k1;
+    let k77 = k32 * k1 - k33 * k0;
+    let k78 = -(k9 * k0) + k8 * k1;
+    let k79 = k5 * k24 - k25 * k4;
+    let k80 = -(k9 * k4) + k5 * k8;
+    let k81 = -(k4 * k21) + k5 * k20;
+    let k82 = -(k30 * k4) + k5 * k29;
+    let k83 = -(k4 * k18) + k5 * k17;
+    let k84 = k5 * k13 - k4 * k14;
+    let k85 = k5 * k32 - k33 * k4;
+    let k86 = k9 * k24 - k25 * k8;
+    let k87 = k9 * k13 - k8 * k14;
+    let k88 = k9 * k29 - k30 * k8;
+    let k89 = k9 * k17 - k18 * k8;
+    let k90 = k9 * k20 - k8 * k21;
+    let k91 = k9 * k32 - k33 * k8;
+    let k92 = -(k18 * k13) + k14 * k17;
+    let k93 = k20 * k14 - k21 * k13;
+    let k94 = k14 * k32 - k33 * k13;
+    let k95 = k14 * k29 - k30 * k13;
+    let k96 = -(k25 * k13) + k24 * k14;
+    let k97 = -(k30 * k17) + k18 * k29;
+    let k98 = -(k21 * k17) + k20 * k18;
+    let k99 = -(k25 * k17) + k24 * k18;
+    let k100 = k18 * k32 - k33 * k17;
+    let k101 = k21 * k29 - k30 * k20;
+    let k102 = -(k20 * k25) + k24 * k21;
+    let k103 = -(k33 * k20) + k21 * k32;
+    let k104 = k25 * k29 - k30 * k24;
+    let k105 = -(k33 * k24) + k25 * k32;
+    let k106 = -(k33 * k29) + k30 * k32;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k25;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k28;
-    t_matrix[1][3] = k30;
-    t_matrix[1][4] = k32;
-    t_matrix[1][5] = k34;
-    t_matrix[1][6] = k36;
-    t_matrix[1][7] = k38;
-    t_matrix[1][8] = k40;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k34;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k35;
+    t_matrix[1][3] = k36;
+    t_matrix[1][4] = k37;
+    t_matrix[1][5] = k38;
+    t_matrix[1][6] = k39;
+    t_matrix[1][7] = k40;
+    t_matrix[1][8] = k41;
     t_matrix[1][9] = k42;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k28;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k35;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k43;
     t_matrix[2][4] = k44;
     t_matrix[2][5] = k45;
@@ -341,67 +332,67 @@ pub fn linear_system(
     t_matrix[2][7] = k47;
     t_matrix[2][8] = k48;
     t_matrix[2][9] = k49;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k30;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k36;
     t_matrix[3][2] = k43;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k50;
     t_matrix[3][5] = k51;
     t_matrix[3][6] = k52;
     t_matrix[3][7] = k53;
     t_matrix[3][8] = k54;
     t_matrix[3][9] = k55;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k32;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k37;
     t_matrix[4][2] = k44;
     t_matrix[4][3] = k50;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k56;
     t_matrix[4][6] = k57;
     t_matrix[4][7] = k58;
     t_matrix[4][8] = k59;
     t_matrix[4][9] = k60;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k34;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k38;
     t_matrix[5][2] = k45;
     t_matrix[5][3] = k51;
     t_matrix[5][4] = k56;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k61;
     t_matrix[5][7] = k62;
     t_matrix[5][8] = k63;
     t_matrix[5][9] = k64;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k36;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k39;
     t_matrix[6][2] = k46;
     t_matrix[6][3] = k52;
     t_matrix[6][4] = k57;
     t_matrix[6][5] = k61;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k65;
     t_matrix[6][8] = k66;
     t_matrix[6][9] = k67;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k38;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k40;
     t_matrix[7][2] = k47;
     t_matrix[7][3] = k53;
     t_matrix[7][4] = k58;
     t_matrix[7][5] = k62;
     t_matrix[7][6] = k65;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k68;
     t_matrix[7][9] = k69;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k40;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k41;
     t_matrix[8][2] = k48;
     t_matrix[8][3] = k54;
     t_matrix[8][4] = k59;
     t_matrix[8][5] = k63;
     t_matrix[8][6] = k66;
     t_matrix[8][7] = k68;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k70;
-    t_matrix[9][0] = k25;
+    t_matrix[9][0] = k34;
     t_matrix[9][1] = k42;
     t_matrix[9][2] = k49;
     t_matrix[9][3] = k55;
@@ -411,106 +402,106 @@ pub fn linear_system(
     t_matrix[9][7] = k69;
     t_matrix[9][8] = k70;
     t_matrix[9][9] = m9 * l9 * l9;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k31 + m3 * l3 * u3 * u3 * k29
-        + m2 * l1 * u1 * u1 * k27 + m6 * l3 * u3 * u3 * k29 + m1 * l1 * u1 * u1 * k27
-        + m5 * l1 * u1 * u1 * k27 + m6 * l2 * u2 * u2 * k26 + m5 * l4 * u4 * u4 * k31
-        + m7 * l3 * u3 * u3 * k29 + m3 * l1 * u1 * u1 * k27 + m8 * l6 * u6 * u6 * k35
-        + m9 * l4 * u4 * u4 * k31 + m8 * l5 * u5 * u5 * k33 + m9 * l8 * u8 * u8 * k39
-        + m8 * l2 * u2 * u2 * k26)
-        + (m8 * l3 * u3 * u3 * k29 + m5 * l2 * u2 * u2 * k26 + m8 * l1 * u1 * u1 * k27
-            + m7 * l7 * u7 * u7 * k37 + m7 * l5 * u5 * u5 * k33 + m7 * l1 * u1 * u1 * k27
-            + m4 * l3 * u3 * u3 * k29 + m4 * l1 * u1 * u1 * k27 + m8 * l7 * u7 * u7 * k37
-            + m7 * l4 * u4 * u4 * k31 + m7 * l6 * u6 * u6 * k35 + m6 * l4 * u4 * u4 * k31
-            + m4 * l2 * u2 * u2 * k26 + m5 * l5 * u5 * u5 * k33 + m2 * l2 * u2 * u2 * k26
-            + m6 * l5 * u5 * u5 * k33)
-        + (m9 * l6 * u6 * u6 * k35 + m9 * l5 * u5 * u5 * k33 + m9 * l2 * u2 * u2 * k26
-            + m6 * l6 * u6 * u6 * k35 + m9 * l3 * u3 * u3 * k29 + m8 * l4 * u4 * u4 * k31
-            + m8 * l8 * u8 * u8 * k39 + m9 * l1 * u1 * u1 * k27 + m6 * l1 * u1 * u1 * k27
-            + m3 * l2 * u2 * u2 * k26 + m9 * l9 * u9 * u9 * k41 + m9 * l7 * u7 * u7 * k37
-            + m5 * l3 * u3 * u3 * k29 + m7 * l2 * u2 * u2 * k26);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k14 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k1 + m6 * l3 * u3 * u3 * k9 + m1 * l1 * u1 * u1 * k1
+        + m5 * l1 * u1 * u1 * k1 + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+        + m7 * l3 * u3 * u3 * k9 + m3 * l1 * u1 * u1 * k1 + m8 * l6 * u6 * u6 * k21
+        + m9 * l4 * u4 * u4 * k14 + m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30
+        + m8 * l2 * u2 * u2 * k5)
+        + (m8 * l3 * u3 * u3 * k9 + m5 * l2 * u2 * u2 * k5 + m8 * l1 * u1 * u1 * k1
+            + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18 + m7 * l1 * u1 * u1 * k1
+            + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k1 + m8 * l7 * u7 * u7 * k25
+            + m7 * l4 * u4 * u4 * k14 + m7 * l6 * u6 * u6 * k21 + m6 * l4 * u4 * u4 * k14
+            + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m2 * l2 * u2 * u2 * k5
+            + m6 * l5 * u5 * u5 * k18)
+        + (m9 * l6 * u6 * u6 * k21 + m9 * l5 * u5 * u5 * k18 + m9 * l2 * u2 * u2 * k5
+            + m6 * l6 * u6 * u6 * k21 + m9 * l3 * u3 * u3 * k9 + m8 * l4 * u4 * u4 * k14
+            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k1 + m6 * l1 * u1 * u1 * k1
+            + m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k33 + m9 * l7 * u7 * u7 * k25
+            + m5 * l3 * u3 * u3 * k9 + m7 * l2 * u2 * u2 * k5);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k71 + m8 * l8 * u8 * u8 * k72 + m9 * l5 * u5 * u5 * k73
             + m7 * l2 * u2 * u2 * k71 + m7 * l7 * u7 * u7 * k74 + m4 * l2 * u2 * u2 * k71
             + m5 * l4 * u4 * u4 * k75 + m8 * l6 * u6 * u6 * k76 + m9 * l9 * u9 * u9 * k77
-            - m8 * g * k27 + m5 * l5 * u5 * u5 * k73 - m2 * g * k27
-            + m6 * l6 * u6 * u6 * k76 - m4 * g * k27 + m9 * l2 * u2 * u2 * k71
+            - m8 * g * k1 + m5 * l5 * u5 * u5 * k73 - m2 * g * k1
+            + m6 * l6 * u6 * u6 * k76 - m4 * g * k1 + m9 * l2 * u2 * u2 * k71
             + m6 * l3 * u3 * u3 * k78)
             + (m6 * l4 * u4 * u4 * k75 + m8 * l4 * u4 * u4 * k75
                 + m4 * l4 * u4 * u4 * k75 + m7 * l3 * u3 * u3 * k78
-                + m9 * l3 * u3 * u3 * k78 - m1 * g * k27 + m7 * l5 * u5 * u5 * k73
-                - m9 * g * k27 + m9 * l8 * u8 * u8 * k72 + m5 * l3 * u3 * u3 * k78
+                + m9 * l3 * u3 * u3 * k78 - m1 * g * k1 + m7 * l5 * u5 * u5 * k73
+                - m9 * g * k1 + m9 * l8 * u8 * u8 * k72 + m5 * l3 * u3 * u3 * k78
                 + m8 * l7 * u7 * u7 * k74 + m7 * l4 * u4 * u4 * k75
                 + m9 * l6 * u6 * u6 * k76 + m8 * l5 * u5 * u5 * k73
                 + m3 * l2 * u2 * u2 * k71 + m2 * l2 * u2 * u2 * k71)
-            + (m7 * l6 * u6 * u6 * k76 - m6 * g * k27 + m9 * l4 * u4 * u4 * k75
+            + (m7 * l6 * u6 * u6 * k76 - m6 * g * k1 + m9 * l4 * u4 * u4 * k75
                 + m8 * l2 * u2 * u2 * k71 + m3 * l3 * u3 * u3 * k78
-                + m6 * l2 * u2 * u2 * k71 + m6 * l5 * u5 * u5 * k73 - m7 * g * k27
-                + m4 * l3 * u3 * u3 * k78 - m3 * g * k27 + m8 * l3 * u3 * u3 * k78
-                - m5 * g * k27 + m9 * l7 * u7 * u7 * k74));
+                + m6 * l2 * u2 * u2 * k71 + m6 * l5 * u5 * u5 * k73 - m7 * g * k1
+                + m4 * l3 * u3 * u3 * k78 - m3 * g * k1 + m8 * l3 * u3 * u3 * k78
+                - m5 * g * k1 + m9 * l7 * u7 * u7 * k74));
     rhs[2] = l2
         * ((-(m3 * l1 * u1 * u1 * k71) - m6 * l1 * u1 * u1 * k71
             + m9 * l7 * u7 * u7 * k79 + m7 * l7 * u7 * u7 * k79 + m6 * l3 * u3 * u3 * k80
-            + m5 * l3 * u3 * u3 * k80 - m5 * l1 * u1 * u1 * k71 - m2 * g * k26
+            + m5 * l3 * u3 * u3 * k80 - m5 * l1 * u1 * u1 * k71 - m2 * g * k5
             + m3 * l3 * u3 * u3 * k80 + m7 * l6 * u6 * u6 * k81 + m6 * l6 * u6 * u6 * k81
-            + m8 * l8 * u8 * u8 * k82 - m5 * g * k26 - m4 * g * k26
+            + m8 * l8 * u8 * u8 * k82 - m5 * g * k5 - m4 * g * k5
             + m9 * l5 * u5 * u5 * k83 + m8 * l3 * u3 * u3 * k80)
             + (m5 * l5 * u5 * u5 * k83 + m8 * l6 * u6 * u6 * k81
                 + m7 * l5 * u5 * u5 * k83 + m8 * l4 * u4 * u4 * k84
                 + m5 * l4 * u4 * u4 * k84 + m4 * l3 * u3 * u3 * k80
                 - m7 * l1 * u1 * u1 * k71 + m7 * l4 * u4 * u4 * k84
-                - m4 * l1 * u1 * u1 * k71 - m9 * g * k26 + m8 * l7 * u7 * u7 * k79
-                - m7 * g * k26 - m9 * l1 * u1 * u1 * k71 + m9 * l8 * u8 * u8 * k82
+                - m4 * l1 * u1 * u1 * k71 - m9 * g * k5 + m8 * l7 * u7 * u7 * k79
+                - m7 * g * k5 - m9 * l1 * u1 * u1 * k71 + m9 * l8 * u8 * u8 * k82
                 - m8 * l1 * u1 * u1 * k71 + m6 * l4 * u4 * u4 * k84)
-            + (m9 * l3 * u3 * u3 * k80 + m9 * l6 * u6 * u6 * k81 - m8 * g * k26
+            + (m9 * l3 * u3 * u3 * k80 + m9 * l6 * u6 * u6 * k81 - m8 * g * k5
                 + m9 * l4 * u4 * u4 * k84 + m8 * l5 * u5 * u5 * k83
-                + m9 * l9 * u9 * u9 * k85 - m6 * g * k26 + m7 * l3 * u3 * u3 * k80
-                - m2 * l1 * u1 * u1 * k71 + m6 * l5 * u5 * u5 * k83 - m3 * g * k26
+                + m9 * l9 * u9 * u9 * k85 - m6 * g * k5 + m7 * l3 * u3 * u3 * k80
+                - m2 * l1 * u1 * u1 * k71 + m6 * l5 * u5 * u5 * k83 - m3 * g * k5
                 + m4 * l4 * u4 * u4 * k84));
     rhs[3] = l3
-        * ((-(m4 * g * k29) - m4 * l2 * u2 * u2 * k80 + m7 * l7 * u7 * u7 * k86
+        * ((-(m4 * g * k9) - m4 * l2 * u2 * u2 * k80 + m7 * l7 * u7 * u7 * k86
             + m6 * l4 * u4 * u4 * k87 - m6 * l1 * u1 * u1 * k78 + m9 * l8 * u8 * u8 * k88
             + m5 * l4 * u4 * u4 * k87 + m7 * l5 * u5 * u5 * k89 + m8 * l6 * u6 * u6 * k90
             + m9 * l9 * u9 * u9 * k91 - m3 * l2 * u2 * u2 * k80 - m7 * l2 * u2 * u2 * k80
-            - m9 * l2 * u2 * u2 * k80 - m8 * g * k29 - m8 * l2 * u2 * u2 * k80
+            - m9 * l2 * u2 * u2 * k80 - m8 * g * k9 - m8 * l2 * u2 * u2 * k80
             - m4 * l1 * u1 * u1 * k78)
             + (m8 * l5 * u5 * u5 * k89 + m6 * l6 * u6 * u6 * k90
-                - m5 * l2 * u2 * u2 * k80 - m6 * g * k29 + m5 * l5 * u5 * u5 * k89
+                - m5 * l2 * u2 * u2 * k80 - m6 * g * k9 + m5 * l5 * u5 * u5 * k89
                 + m7 * l4 * u4 * u4 * k87 + m9 * l7 * u7 * u7 * k86
                 + m8 * l4 * u4 * u4 * k87 - m9 * l1 * u1 * u1 * k78
                 + m9 * l6 * u6 * u6 * k90 + m8 * l8 * u8 * u8 * k88
-                - m3 * l1 * u1 * u1 * k78 - m7 * g * k29 - m8 * l1 * u1 * u1 * k78
-                + m9 * l5 * u5 * u5 * k89 - m3 * g * k29)
+                - m3 * l1 * u1 * u1 * k78 - m7 * g * k9 - m8 * l1 * u1 * u1 * k78
+                + m9 * l5 * u5 * u5 * k89 - m3 * g * k9)
             + (m4 * l4 * u4 * u4 * k87 - m7 * l1 * u1 * u1 * k78
                 + m6 * l5 * u5 * u5 * k89 - m6 * l2 * u2 * u2 * k80
-                + m7 * l6 * u6 * u6 * k90 - m9 * g * k29 + m9 * l4 * u4 * u4 * k87
-                - m5 * g * k29 + m8 * l7 * u7 * u7 * k86 - m5 * l1 * u1 * u1 * k78));
+                + m7 * l6 * u6 * u6 * k90 - m9 * g * k9 + m9 * l4 * u4 * u4 * k87
+                - m5 * g * k9 + m8 * l7 * u7 * u7 * k86 - m5 * l1 * u1 * u1 * k78));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k84) - m7 * g * k31 - m8 * g * k31
-            + m7 * l5 * u5 * u5 * k92 - m7 * l2 * u2 * u2 * k84 - m6 * g * k31
+        * ((-(m4 * l2 * u2 * u2 * k84) - m7 * g * k14 - m8 * g * k14
+            + m7 * l5 * u5 * u5 * k92 - m7 * l2 * u2 * u2 * k84 - m6 * g * k14
             + m9 * l6 * u6 * u6 * k93 + m9 * l9 * u9 * u9 * k94 - m7 * l3 * u3 * u3 * k87
             + m9 * l8 * u8 * u8 * k95 - m4 * l1 * u1 * u1 * k75 - m6 * l3 * u3 * u3 * k87
             - m5 * l1 * u1 * u1 * k75 - m5 * l2 * u2 * u2 * k84 - m6 * l1 * u1 * u1 * k75
             - m9 * l3 * u3 * u3 * k87)
-            + (m8 * l7 * u7 * u7 * k96 - m9 * g * k31 + m8 * l5 * u5 * u5 * k92
+            + (m8 * l7 * u7 * u7 * k96 - m9 * g * k14 + m8 * l5 * u5 * u5 * k92
                 + m7 * l6 * u6 * u6 * k93 + m6 * l5 * u5 * u5 * k92
                 + m5 * l5 * u5 * u5 * k92 + m6 * l6 * u6 * u6 * k93
                 + m8 * l6 * u6 * u6 * k93 - m9 * l1 * u1 * u1 * k75
                 - m8 * l3 * u3 * u3 * k87 - m6 * l2 * u2 * u2 * k84
                 - m9 * l2 * u2 * u2 * k84 + m8 * l8 * u8 * u8 * k95
-                + m9 * l7 * u7 * u7 * k96 - m8 * l1 * u1 * u1 * k75 - m5 * g * k31)
+                + m9 * l7 * u7 * u7 * k96 - m8 * l1 * u1 * u1 * k75 - m5 * g * k14)
             + (-(m7 * l1 * u1 * u1 * k75) - m5 * l3 * u3 * u3 * k87
                 + m9 * l5 * u5 * u5 * k92 - m8 * l2 * u2 * u2 * k84
-                - m4 * l3 * u3 * u3 * k87 + m7 * l7 * u7 * u7 * k96 - m4 * g * k31));
+                - m4 * l3 * u3 * u3 * k87 + m7 * l7 * u7 * u7 * k96 - m4 * g * k14));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k73) + m9 * l8 * u8 * u8 * k97
             + m7 * l6 * u6 * u6 * k98 - m5 * l2 * u2 * u2 * k83 + m9 * l6 * u6 * u6 * k98
             - m5 * l4 * u4 * u4 * k92 - m8 * l4 * u4 * u4 * k92 - m9 * l3 * u3 * u3 * k89
-            - m7 * g * k33 - m6 * g * k33 + m9 * l7 * u7 * u7 * k99
-            - m6 * l1 * u1 * u1 * k73 - m5 * g * k33 - m6 * l3 * u3 * u3 * k89
+            - m7 * g * k18 - m6 * g * k18 + m9 * l7 * u7 * u7 * k99
+            - m6 * l1 * u1 * u1 * k73 - m5 * g * k18 - m6 * l3 * u3 * u3 * k89
             - m8 * l1 * u1 * u1 * k73 + m7 * l7 * u7 * u7 * k99)
             + (-(m7 * l2 * u2 * u2 * k83) - m8 * l2 * u2 * u2 * k83
-                + m9 * l9 * u9 * u9 * k100 - m6 * l4 * u4 * u4 * k92 - m9 * g * k33
-                - m8 * g * k33 + m8 * l8 * u8 * u8 * k97 - m5 * l1 * u1 * u1 * k73
+                + m9 * l9 * u9 * u9 * k100 - m6 * l4 * u4 * u4 * k92 - m9 * g * k18
+                - m8 * g * k18 + m8 * l8 * u8 * u8 * k97 - m5 * l1 * u1 * u1 * k73
                 + m8 * l6 * u6 * u6 * k98 - m9 * l4 * u4 * u4 * k92
                 - m7 * l1 * u1 * u1 * k73 - m5 * l3 * u3 * u3 * k89
                 + m6 * l6 * u6 * u6 * k98 + m8 * l7 * u7 * u7 * k99
@@ -520,38 +511,38 @@ pub fn linear_system(
     rhs[6] = l6
         * ((-(m7 * l2 * u2 * u2 * k81) - m9 * l4 * u4 * u4 * k93
             - m8 * l3 * u3 * u3 * k90 - m8 * l4 * u4 * u4 * k93 - m9 * l5 * u5 * u5 * k98
-            - m7 * l5 * u5 * u5 * k98 - m8 * l5 * u5 * u5 * k98 - m8 * g * k35
+            - m7 * l5 * u5 * u5 * k98 - m8 * l5 * u5 * u5 * k98 - m8 * g * k21
             - m9 * l1 * u1 * u1 * k76 - m6 * l2 * u2 * u2 * k81 - m9 * l3 * u3 * u3 * k90
             + m8 * l8 * u8 * u8 * k101 + m8 * l7 * u7 * u7 * k102
             - m6 * l3 * u3 * u3 * k90 + m9 * l9 * u9 * u9 * k103
             - m9 * l2 * u2 * u2 * k81)
-            + (-(m7 * l4 * u4 * u4 * k93) - m6 * l5 * u5 * u5 * k98 - m9 * g * k35
+            + (-(m7 * l4 * u4 * u4 * k93) - m6 * l5 * u5 * u5 * k98 - m9 * g * k21
                 - m7 * l3 * u3 * u3 * k90 - m7 * l1 * u1 * u1 * k76
                 - m6 * l1 * u1 * u1 * k76 + m7 * l7 * u7 * u7 * k102
                 - m6 * l4 * u4 * u4 * k93 + m9 * l8 * u8 * u8 * k101
-                + m9 * l7 * u7 * u7 * k102 - m7 * g * k35 - m6 * g * k35
+                + m9 * l7 * u7 * u7 * k102 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k76 - m8 * l2 * u2 * u2 * k81));
     rhs[7] = l7
         * ((-(m7 * l5 * u5 * u5 * k99) - m8 * l3 * u3 * u3 * k86
             - m8 * l5 * u5 * u5 * k99 - m7 * l2 * u2 * u2 * k79 - m9 * l3 * u3 * u3 * k86
             - m7 * l1 * u1 * u1 * k74 - m7 * l4 * u4 * u4 * k96 - m8 * l4 * u4 * u4 * k96
             + m8 * l8 * u8 * u8 * k104 - m9 * l5 * u5 * u5 * k99
-            - m9 * l2 * u2 * u2 * k79 - m9 * g * k37 - m9 * l4 * u4 * u4 * k96
-            - m8 * l2 * u2 * u2 * k79 - m7 * g * k37 - m8 * l6 * u6 * u6 * k102)
+            - m9 * l2 * u2 * u2 * k79 - m9 * g * k25 - m9 * l4 * u4 * u4 * k96
+            - m8 * l2 * u2 * u2 * k79 - m7 * g * k25 - m8 * l6 * u6 * u6 * k102)
             + (-(m7 * l3 * u3 * u3 * k86) - m8 * l1 * u1 * u1 * k74
                 - m9 * l6 * u6 * u6 * k102 + m9 * l9 * u9 * u9 * k105
                 + m9 * l8 * u8 * u8 * k104 - m7 * l6 * u6 * u6 * k102
-                - m9 * l1 * u1 * u1 * k74 - m8 * g * k37));
+                - m9 * l1 * u1 * u1 * k74 - m8 * g * k25));
     rhs[8] = l8
         * ((-(m9 * l5 * u5 * u5 * k97) - m9 * l2 * u2 * u2 * k82
-            - m8 * l3 * u3 * u3 * k88 - m8 * l1 * u1 * u1 * k72 - m9 * g * k39
+            - m8 * l3 * u3 * u3 * k88 - m8 * l1 * u1 * u1 * k72 - m9 * g * k30
             - m8 * l2 * u2 * u2 * k82 - m8 * l4 * u4 * u4 * k95
             - m8 * l6 * u6 * u6 * k101 + m9 * l9 * u9 * u9 * k106
             - m9 * l4 * u4 * u4 * k95 - m9 * l7 * u7 * u7 * k104
             - m9 * l3 * u3 * u3 * k88 - m8 * l5 * u5 * u5 * k97 - m9 * l1 * u1 * u1 * k72
-            - m9 * l6 * u6 * u6 * k101 - m8 * l7 * u7 * u7 * k104) + (-(m8 * g * k39)));
+            - m9 * l6 * u6 * u6 * k101 - m8 * l7 * u7 * u7 * k104) + (-(m8 * g * k30)));
     rhs[9] = -(m9 * l9
-        * (l4 * u4 * u4 * k94 + l5 * u5 * u5 * k100 + g * k41 + l3 * u3 * u3 * k91
+        * (l4 * u4 * u4 * k94 + l5 * u5 * u5 * k100 + g * k33 + l3 * u3 * u3 * k91
             + l1 * u1 * u1 * k77 + l2 * u2 * u2 * k85 + l7 * u7 * u7 * k105
             + l8 * u8 * u8 * k106 + l6 * u6 * u6 * k103));
 }
@@ -768,7 +759,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 2585;
+pub const U_DOT_OPS: usize = 2576;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,11 +2,11 @@
 // Model `whipple_bicycle_numeric`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7059 muls, 714 divs, 7 cos, 2 pow, 7 sin, 1 sqrt (10130 total)
-//   constraint_matrix: 241 adds, 523 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (845 total)
-//   residual_position: 25 adds, 58 muls, 2 divs, 4 cos, 4 sin, 1 sqrt (94 total)
-//   residual_velocity: 255 adds, 537 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (873 total)
-//   position_jacobian: 59 adds, 161 muls, 9 divs, 4 cos, 4 sin, 1 sqrt (238 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7059 muls, 714 divs, 2 pow, 7 sincos, 1 sqrt (10123 total)
+//   constraint_matrix: 241 adds, 523 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (838 total)
+//   residual_position: 25 adds, 58 muls, 2 divs, 4 sincos, 1 sqrt (90 total)
+//   residual_velocity: 255 adds, 537 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (866 total)
+//   position_jacobian: 59 adds, 161 muls, 9 divs, 4 sincos, 1 sqrt (234 total)
 
 /// Model name.
 pub const NAME: &str = "whipple_bicycle_numeric";
@@ -202,501 +202,492 @@ pub fn linear_system(
     let T_phi = w[0];
     let T_delta = w[1];
     let T_thetaR = w[2];
-    let k0 = ::libm::cos(psi);
-    let k1 = ::libm::cos(theta);
-    let k2 = ::libm::cos(delta);
-    let k3 = ::libm::sin(thetaF);
-    let k4 = ::libm::cos(lambda);
-    let k5 = ::libm::sin(lambda);
-    let k6 = ::libm::cos(thetaF);
-    let k7 = k2 * k3 * k4 + k5 * k6;
-    let k8 = k1 * k7;
-    let k9 = k5 * k2 * k3;
-    let k10 = k4 * k6;
-    let k11 = -k9 + k10;
-    let k12 = ::libm::sin(theta);
-    let k13 = k8 + k11 * k12;
-    let k14 = ::libm::cos(phi);
-    let k15 = ::libm::sin(delta);
-    let k16 = k14 * k3 * k15;
-    let k17 = ::libm::sin(phi);
-    let k18 = k7 * k12;
-    let k19 = -k18 + k11 * k1;
-    let k20 = k16 - k17 * k19;
-    let k21 = ::libm::sin(psi);
-    let k22 = k0 * k13 - k20 * k21;
-    let k23 = k5 * k12;
-    let k24 = k4 * k1;
+    let (k0, k1) = ::libm::sincos(psi);
+    let (k2, k3) = ::libm::sincos(theta);
+    let (k4, k5) = ::libm::sincos(delta);
+    let (k6, k7) = ::libm::sincos(thetaF);
+    let (k8, k9) = ::libm::sincos(lambda);
+    let k10 = k5 * k6 * k9 + k8 * k7;
+    let k11 = k3 * k10;
+    let k12 = k8 * k5 * k6;
+    let k13 = k9 * k7;
+    let k14 = -k12 + k13;
+    let k15 = k11 + k14 * k2;
+    let (k16, k17) = ::libm::sincos(phi);
+    let k18 = k17 * k6 * k4;
+    let k19 = k10 * k2;
+    let k20 = -k19 + k14 * k3;
+    let k21 = k18 - k16 * k20;
+    let k22 = k1 * k15 - k21 * k0;
+    let k23 = k8 * k2;
+    let k24 = k9 * k3;
     let k25 = k23 - k24;
-    let k26 = k3 * k4 + k5 * k2 * k6;
-    let k27 = -(k5 * k3) + k2 * k4 * k6;
-    let k28 = k26 * k1 + k27 * k12;
-    let k29 = -(k28 * k14) + k17 * k6 * k15;
-    let k30 = k25 * k29 * k15;
-    let k31 = k2 * k17;
-    let k32 = k4 * k12 + k5 * k1;
-    let k33 = k32 * k14 * k15;
-    let k34 = k31 + k14 * k4 * k12 * k15 + k5 * k14 * k1 * k15;
+    let k26 = k6 * k9 + k8 * k5 * k7;
+    let k27 = -(k8 * k6) + k5 * k9 * k7;
+    let k28 = k26 * k3 + k27 * k2;
+    let k29 = -(k28 * k17) + k16 * k7 * k4;
+    let k30 = k25 * k29 * k4;
+    let k31 = k5 * k16;
+    let k32 = k9 * k2 + k8 * k3;
+    let k33 = k32 * k17 * k4;
+    let k34 = k31 + k17 * k9 * k2 * k4 + k8 * k17 * k3 * k4;
     let k35 = -k34;
     let k36 = k31 + k33 + k35;
-    let k37 = k1 * k27 - k26 * k12;
+    let k37 = k3 * k27 - k26 * k2;
     let k38 = k36 * k37;
     let k39 = -k30 + k38;
     let k40 = k34 * k34;
     let k41 = -k40;
     let k42 = 1.0 + k41;
     let k43 = ::libm::sqrt(k42);
-    let k44 = k2 * k14;
-    let k45 = k44 - k32 * k17 * k15;
-    let k46 = -(k45 * k21) + k25 * k0 * k15;
+    let k44 = k5 * k17;
+    let k45 = k44 - k32 * k16 * k4;
+    let k46 = -(k45 * k0) + k25 * k1 * k4;
     let k47 = k24 - k23;
-    let k48 = c * k5 + rF * k4;
-    let k49 = -(k5 * k48);
+    let k48 = c * k8 + rF * k9;
+    let k49 = -(k8 * k48);
     let k50 = wheelbase + c + k49;
     let k51 = -k50;
     let k52 = wheelbase + k51;
-    let k53 = k4 * k48;
+    let k53 = k9 * k48;
     let k54 = -k53;
     let k55 = rF + k54;
-    let k56 = -(k5 * k52) + k4 * k55;
-    let k57 = k5 * k55;
-    let k58 = k4 * k52;
+    let k56 = -(k8 * k52) + k9 * k55;
+    let k57 = k8 * k55;
+    let k58 = k9 * k52;
     let k59 = k57 + k58;
     let k60 = k32 * k59;
-    let k61 = k47 * k56 * k2 + k60;
-    let k62 = k32 * k0;
-    let k63 = k62 + k47 * k17 * k21;
-    let k64 = k14 * k15;
-    let k65 = k32 * k2 * k17 + k64;
-    let k66 = k65 * k21;
-    let k67 = -k66 + k47 * k2 * k0;
-    let k68 = k4 * k1 * k48;
-    let k69 = rR * k1;
+    let k61 = k47 * k56 * k5 + k60;
+    let k62 = k32 * k1;
+    let k63 = k62 + k47 * k16 * k0;
+    let k64 = k17 * k4;
+    let k65 = k32 * k5 * k16 + k64;
+    let k66 = k65 * k0;
+    let k67 = -k66 + k47 * k5 * k1;
+    let k68 = k9 * k3 * k48;
+    let k69 = rR * k3;
     let k70 = -k69;
     let k71 = wheelbase + c;
-    let k72 = k12 * k71;
-    let k73 = k5 * k48 * k12;
+    let k72 = k2 * k71;
+    let k73 = k8 * k48 * k2;
     let k74 = -k73;
     let k75 = k68 + k70 + k72 + k74;
-    let k76 = k13 * k36;
-    let k77 = k17 * k3 * k15;
-    let k78 = k14 * k19;
+    let k76 = k15 * k36;
+    let k77 = k16 * k6 * k4;
+    let k78 = k17 * k20;
     let k79 = k77 + k78;
-    let k80 = -k76 + k25 * k79 * k15;
-    let k81 = k14 * k6 * k15 + k28 * k17;
-    let k82 = -(k81 * k21) + k0 * k37;
-    let k83 = k13 * k29 - k79 * k37;
-    let k84 = -(rR * k14 * k21);
-    let k85 = rF * k22 * k39 / k43 + k46 * k61 - k25 * k59 * k63 * k15
-        - k25 * k56 * k67 * k15 - k14 * k75 * k21 + rF * k80 * k82 / k43
+    let k80 = -k76 + k25 * k79 * k4;
+    let k81 = k17 * k7 * k4 + k28 * k16;
+    let k82 = -(k81 * k0) + k1 * k37;
+    let k83 = k15 * k29 - k79 * k37;
+    let k84 = -(rR * k17 * k0);
+    let k85 = rF * k22 * k39 / k43 + k46 * k61 - k25 * k59 * k63 * k4
+        - k25 * k56 * k67 * k4 - k17 * k75 * k0 + rF * k80 * k82 / k43
         + rF * k83 * k46 / k43 + k84;
-    let k86 = k0 * k65;
-    let k87 = k47 * k2 * k21 + k86;
-    let k88 = -(k25 * k56 * k87 * k15);
-    let k89 = k25 * k15 * k21 + k0 * k45;
+    let k86 = k1 * k65;
+    let k87 = k47 * k5 * k0 + k86;
+    let k88 = -(k25 * k56 * k87 * k4);
+    let k89 = k25 * k4 * k0 + k1 * k45;
     let k90 = k89 * k61;
-    let k91 = k47 * k17 * k0;
-    let k92 = k32 * k21;
+    let k91 = k47 * k16 * k1;
+    let k92 = k32 * k0;
     let k93 = -k91 + k92;
-    let k94 = -(k25 * k59 * k93 * k15);
-    let k95 = rR * k14 * k0;
+    let k94 = -(k25 * k59 * k93 * k4);
+    let k95 = rR * k17 * k1;
     let k96 = rF * k89 * k83 / k43;
-    let k97 = k0 * k20 + k13 * k21;
+    let k97 = k1 * k21 + k15 * k0;
     let k98 = rF * k97 * k39 / k43;
-    let k99 = k14 * k0 * k75;
-    let k100 = k37 * k21 + k0 * k81;
+    let k99 = k17 * k1 * k75;
+    let k100 = k37 * k0 + k1 * k81;
     let k101 = rF * k100 * k80 / k43;
     let k102 = k88 + k90 + k94 + k95 + k96 + k98 + k99 + k101;
-    let k103 = ::libm::cos(thetaR);
-    let k104 = k103 * k1;
-    let k105 = ::libm::sin(thetaR);
-    let k106 = k105 * k12;
-    let k107 = k104 - k106;
-    let k108 = k1 * k105 + k103 * k12;
-    let k109 = -(k17 * k108 * k21) + k107 * k0;
+    let (k103, k104) = ::libm::sincos(thetaR);
+    let k105 = k104 * k3;
+    let k106 = k103 * k2;
+    let k107 = k105 - k106;
+    let k108 = k3 * k103 + k104 * k2;
+    let k109 = -(k16 * k108 * k0) + k107 * k1;
     let k110 = k107 * k108;
     let k111 = k110 - k110;
-    let k112 = k0 * k108;
-    let k113 = k107 * k17 * k21;
+    let k112 = k1 * k108;
+    let k113 = k107 * k16 * k0;
     let k114 = k112 + k113;
-    let k115 = k107 * k17 * k109 - k17 * k0 + k14 * k14 * k111 * k21 + k17 * k114 * k108;
-    let k116 = k107 * k21 + k17 * k0 * k108;
-    let k117 = k107 * k17 * k116;
-    let k118 = k17 * k21;
-    let k119 = k108 * k21;
-    let k120 = k107 * k17 * k0;
+    let k115 = k107 * k16 * k109 - k16 * k1 + k17 * k17 * k111 * k0 + k16 * k114 * k108;
+    let k116 = k107 * k0 + k16 * k1 * k108;
+    let k117 = k107 * k16 * k116;
+    let k118 = k16 * k0;
+    let k119 = k108 * k0;
+    let k120 = k107 * k16 * k1;
     let k121 = -k120;
     let k122 = k119 + k121;
-    let k123 = k14 * k14 * k111 * k0;
-    let k124 = k117 - k118 + k17 * k108 * k122 - k123;
-    let k125 = k17 * k15;
-    let k126 = k32 * k2 * k14;
+    let k123 = k17 * k17 * k111 * k1;
+    let k124 = k117 - k118 + k16 * k108 * k122 - k123;
+    let k125 = k16 * k4;
+    let k126 = k32 * k5 * k17;
     let k127 = k125 - k126;
     let k128 = k56 * k127;
-    let k129 = k59 * k47 * k14;
+    let k129 = k59 * k47 * k17;
     let k130 = k128 + k129;
     let k131 = k130 * k46;
-    let k132 = k0 * k12 + k17 * k1 * k21;
-    let k133 = -(k17 * k50 * k132);
-    let k134 = k1 * k71;
-    let k135 = rR * k12;
-    let k136 = k134 + k135 - k5 * k1 * k48 - k4 * k48 * k12;
-    let k137 = -(k14 * k14 * k136 * k21);
+    let k132 = k1 * k2 + k16 * k3 * k0;
+    let k133 = -(k16 * k50 * k132);
+    let k134 = k3 * k71;
+    let k135 = rR * k2;
+    let k136 = k134 + k135 - k8 * k3 * k48 - k9 * k48 * k2;
+    let k137 = -(k17 * k17 * k136 * k0);
     let k138 = k31 + k33;
     let k139 = k31 - k138 + k33 + k35;
     let k140 = -(k138 * k56 * k67);
     let k141 = -(k138 * k59 * k63);
     let k142 = -k36 + k31 + k33;
-    let k143 = k0 * k1 - k17 * k12 * k21;
+    let k143 = k1 * k3 - k16 * k2 * k0;
     let k144 = rR + k54;
-    let k145 = k17 * k143 * k144;
-    let k146 = -(rR * k17 * k0);
+    let k145 = k16 * k143 * k144;
+    let k146 = -(rR * k16 * k1);
     let k147 = k131 + k133 + k137 + rF * k22 * k139 * k29 / k43 + k140 + k141
         + rF * k142 * k82 * k79 / k43 + k145 + k146;
-    let k148 = k12 * k21;
-    let k149 = k17 * k0 * k1;
+    let k148 = k2 * k0;
+    let k149 = k16 * k1 * k3;
     let k150 = k148 - k149;
-    let k151 = -(k17 * k50 * k150);
+    let k151 = -(k16 * k50 * k150);
     let k152 = rF * k142 * k100 * k79;
     let k153 = -(k138 * k59 * k93);
-    let k154 = k14 * k14 * k0 * k136;
+    let k154 = k17 * k17 * k1 * k136;
     let k155 = rF * k97 * k139 * k29;
     let k156 = k89 * k130;
-    let k157 = k17 * k0 * k12 + k1 * k21;
-    let k158 = k17 * k144 * k157;
+    let k157 = k16 * k1 * k2 + k3 * k0;
+    let k158 = k16 * k144 * k157;
     let k159 = k138 * k56 * k87;
     let k160 = -k159;
-    let k161 = rR * k17 * k21;
+    let k161 = rR * k16 * k0;
     let k162 = -k161;
     let k163 = k151 + k152 / k43 + k153 + k154 + k155 / k43 + k156 + k158 + k160 + k162;
-    let k164 = rR * k115 * k21 - rR * k0 * k124 - k147 * k21 + k0 * k163;
-    let k165 = rF * k47 * k34 * k15;
+    let k164 = rR * k115 * k0 - rR * k1 * k124 - k147 * k0 + k1 * k163;
+    let k165 = rF * k47 * k34 * k4;
     let k166 = ::libm::pow(k42, 1.5);
-    let k167 = k5 * k5 * k1;
-    let k168 = k5 * k2 * k4 * k12;
-    let k169 = k2 * k4 * k4 * k1;
-    let k170 = k5 * k4 * k12;
-    let k171 = k5 * k2 * k4 * k1;
-    let k172 = k4 * k4 * k12;
-    let k173 = k5 * k5 * k2 * k12;
-    let k174 = k5 * k4 * k1;
+    let k167 = k8 * k8 * k3;
+    let k168 = k8 * k5 * k9 * k2;
+    let k169 = k5 * k9 * k9 * k3;
+    let k170 = k8 * k9 * k2;
+    let k171 = k8 * k5 * k9 * k3;
+    let k172 = k9 * k9 * k2;
+    let k173 = k8 * k8 * k5 * k2;
+    let k174 = k8 * k9 * k3;
     let k175 = -k174;
     let k176 = -(2.0 * k165) / k43 - k135 + k165 / k166
-        + (-k167 + k168 - k169 - k170) * k52 + -(rF * k47 * k34 * k40 * k15) / k166
+        + (-k167 + k168 - k169 - k170) * k52 + -(rF * k47 * k34 * k40 * k4) / k166
         - (k171 - k172 - k173 + k175) * k55 - k134 + k32 * k48;
     let k177 = 1.0 - (k108 * k108 + k107 * k107);
-    let k178 = -(k85 * k21) + k102 * k0;
-    let k179 = rR * k14 * k177 * k21 * k21 + rR * k14 * k0 * k0 * k177 - k178;
-    let k180 = -(rR * k124 * k21) - rR * k0 * k115 + k163 * k21 + k0 * k147;
+    let k178 = -(k85 * k0) + k102 * k1;
+    let k179 = rR * k17 * k177 * k0 * k0 + rR * k17 * k1 * k1 * k177 - k178;
+    let k180 = -(rR * k124 * k0) - rR * k1 * k115 + k163 * k0 + k1 * k147;
     let k181 = k107 * k116;
     let k182 = k108 * k122;
     let k183 = k181 + k182;
     let k184 = -(k50 * k150);
-    let k185 = -(k6 * k79) + k3 * k29;
-    let k186 = rF * k185 * k89 * k15 / k43;
-    let k187 = -(k59 * k93 * k2);
-    let k188 = k56 * k89 * k15;
-    let k189 = k3 * k36 * k15;
-    let k190 = k2 * k79 - k189;
+    let k185 = -(k7 * k79) + k6 * k29;
+    let k186 = rF * k185 * k89 * k4 / k43;
+    let k187 = -(k59 * k93 * k5);
+    let k188 = k56 * k89 * k4;
+    let k189 = k6 * k36 * k4;
+    let k190 = k5 * k79 - k189;
     let k191 = rF * k190 * k100 / k43;
-    let k192 = k2 * k29;
-    let k193 = k6 * k36 * k15;
+    let k192 = k5 * k29;
+    let k193 = k7 * k36 * k4;
     let k194 = -k192 + k193;
     let k195 = rF * k194 * k97 / k43;
     let k196 = k144 * k157;
-    let k197 = -(k56 * k2 * k87);
+    let k197 = -(k56 * k5 * k87);
     let k198 = k184 + k186 + k187 + k188 + k191 + k195 + k196 + k197;
     let k199 = k107 * k109;
     let k200 = k114 * k108;
     let k201 = k199 + k200;
-    let k202 = -(k59 * k2 * k63);
+    let k202 = -(k59 * k5 * k63);
     let k203 = -(k50 * k132);
-    let k204 = -(k56 * k2 * k67);
-    let k205 = k56 * k46 * k15;
+    let k204 = -(k56 * k5 * k67);
+    let k205 = k56 * k46 * k4;
     let k206 = k143 * k144;
-    let k207 = rF * k185 * k46 * k15 / k43 + rF * k194 * k22 / k43 + k202 + k203 + k204
+    let k207 = rF * k185 * k46 * k4 / k43 + rF * k194 * k22 / k43 + k202 + k203 + k204
         + rF * k190 * k82 / k43 + k205 + k206;
-    let k208 = -(rR * k0 * k183) + k0 * k198 + rR * k201 * k21 - k207 * k21;
-    let k209 = -(k208 * k180) + k0 * k164 * k207 - rR * k183 * k164 * k21
-        - rR * k0 * k164 * k201 + k164 * k198 * k21;
-    let k210 = k44 - k17 * k4 * k12 * k15 - k5 * k17 * k1 * k15;
+    let k208 = -(rR * k1 * k183) + k1 * k198 + rR * k201 * k0 - k207 * k0;
+    let k209 = -(k208 * k180) + k1 * k164 * k207 - rR * k183 * k164 * k0
+        - rR * k1 * k164 * k201 + k164 * k198 * k0;
+    let k210 = k44 - k16 * k9 * k2 * k4 - k8 * k16 * k3 * k4;
     let k211 = rF * k34 * k210;
-    let k212 = rR * k17;
+    let k212 = rR * k16;
     let k213 = -(rF * k34 * k210 * k40) / k166
-        - (-(k5 * k2 * k17 * k4 * k12) - k5 * k14 * k15 - k5 * k5 * k2 * k17 * k1
-            + k5 * k17 * k4 * k12 - k17 * k4 * k4 * k1) * k55
-        + (k5 * k5 * k17 * k12 + k14 * k4 * k15 + k5 * k2 * k17 * k4 * k1
-            - k5 * k17 * k4 * k1 + k2 * k17 * k4 * k4 * k12) * k52 + -(2.0 * k211) / k43
-        - rR * k17 * k1 - k25 * k17 * k48 + k211 / k166 + k17 * k12 * k71 + k212;
-    let k214 = -((k85 * k0 + k102 * k21) * k14 * k164 * k176) - k14 * k176 * k179 * k180
+        - (-(k8 * k5 * k16 * k9 * k2) - k8 * k17 * k4 - k8 * k8 * k5 * k16 * k3
+            + k8 * k16 * k9 * k2 - k16 * k9 * k9 * k3) * k55
+        + (k8 * k8 * k16 * k2 + k17 * k9 * k4 + k8 * k5 * k16 * k9 * k3
+            - k8 * k16 * k9 * k3 + k5 * k16 * k9 * k9 * k2) * k52 + -(2.0 * k211) / k43
+        - rR * k16 * k3 - k25 * k16 * k48 + k211 / k166 + k16 * k2 * k71 + k212;
+    let k214 = -((k85 * k1 + k102 * k0) * k17 * k164 * k176) - k17 * k176 * k179 * k180
         + k209 * k213;
     let k215 = k100 * k79 - k97 * k29;
     let k216 = -(k22 * k29) + k82 * k79;
-    let k217 = k0 * k215 - k216 * k21;
+    let k217 = k1 * k215 - k216 * k0;
     let k218 = k114 * k108 * k164 + k107 * k109 * k164 - k208 * k115;
-    let k219 = k0 * k216 * k164 - k217 * k180 + k164 * k215 * k21;
-    let k220 = k214 * k115 * k217 + k218 * k213 * k219 - k14 * k115 * k176 * k219 * k179
-        + k14 * k14 * k164 * k176 * k177 * k219 * k21;
-    let k221 = k14 * k164 * k176 * k219;
-    let k222 = k6 * k29 + k3 * k79;
-    let k223 = k59 * k46 + -(rF * k22 * k3 * k36) / k43 + rF * k222 * k46 / k43
-        + -(rF * k6 * k82 * k36) / k43;
-    let k224 = rF * k89 * k222 / k43 + k59 * k89 + -(rF * k97 * k3 * k36) / k43
-        + -(rF * k6 * k100 * k36) / k43;
-    let k225 = -(k223 * k21) + k0 * k224;
+    let k219 = k1 * k216 * k164 - k217 * k180 + k164 * k215 * k0;
+    let k220 = k214 * k115 * k217 + k218 * k213 * k219 - k17 * k115 * k176 * k219 * k179
+        + k17 * k17 * k164 * k176 * k177 * k219 * k0;
+    let k221 = k17 * k164 * k176 * k219;
+    let k222 = k7 * k29 + k6 * k79;
+    let k223 = k59 * k46 + -(rF * k22 * k6 * k36) / k43 + rF * k222 * k46 / k43
+        + -(rF * k7 * k82 * k36) / k43;
+    let k224 = rF * k89 * k222 / k43 + k59 * k89 + -(rF * k97 * k6 * k36) / k43
+        + -(rF * k7 * k100 * k36) / k43;
+    let k225 = -(k223 * k0) + k1 * k224;
     let k226 = -k125;
-    let k227 = k226 + k5 * k2 * k14 * k1 + k2 * k14 * k4 * k12;
+    let k227 = k226 + k8 * k5 * k17 * k3 + k5 * k17 * k9 * k2;
     let k228 = rF * k227;
     let k229 = -(rF * k227 * k34 * k34) / k166 + k57 + k228 / k166 + -(2.0 * k228) / k43
         + k58;
-    let k230 = k14 * k225 * k176 * k180 - (k224 * k21 + k0 * k223) * k14 * k164 * k176
+    let k230 = k17 * k225 * k176 * k180 - (k224 * k0 + k1 * k223) * k17 * k164 * k176
         + k34 * k229 * k209;
-    let k231 = k115 * k217 * k230 + k14 * k225 * k115 * k176 * k219
+    let k231 = k115 * k217 * k230 + k17 * k225 * k115 * k176 * k219
         + k34 * k218 * k229 * k219;
-    let k232 = k0 * k183 - k201 * k21;
-    let k233 = -(k232 * k180) + k0 * k164 * k201 + k183 * k164 * k21;
+    let k232 = k1 * k183 - k201 * k0;
+    let k233 = -(k232 * k180) + k1 * k164 * k201 + k183 * k164 * k0;
     let k234 = -(rR * k232 * k115 * k219) + rR * k115 * k217 * k233 - k164 * k201 * k219;
     let k235 = k164 * k219;
     let k236 = -(k208 * k124) + k107 * k164 * k116 + k108 * k164 * k122;
-    let k237 = k213 * k219 * k236 - k14 * k176 * k124 * k219 * k179
-        - k14 * k14 * k0 * k164 * k176 * k177 * k219 + k214 * k217 * k124;
-    let k238 = k34 * k229 * k219 * k236 + k14 * k225 * k176 * k124 * k219
+    let k237 = k213 * k219 * k236 - k17 * k176 * k124 * k219 * k179
+        - k17 * k17 * k1 * k164 * k176 * k177 * k219 + k214 * k217 * k124;
+    let k238 = k34 * k229 * k219 * k236 + k17 * k225 * k176 * k124 * k219
         + k217 * k124 * k230;
     let k239 = rR * k217 * k124 * k233 - k183 * k164 * k219 - rR * k232 * k124 * k219;
-    let k240 = rR * k14 * k14 * k0 * k0 * k176 * k177 * k219 + k208 * k213 * k219
-        - k214 * k217 - k14 * k176 * k219 * k178
-        + rR * k14 * k14 * k176 * k177 * k219 * k21 * k21;
-    let k241 = -(k14 * k225 * k176 * k219) - k217 * k230 + k34 * k208 * k229 * k219;
-    let k242 = -(k201 * k219 * k21) + k0 * k183 * k219 - k217 * k233;
-    let k243 = k14 * k176;
-    let k244 = rF * k14 * k176 * k219;
+    let k240 = rR * k17 * k17 * k1 * k1 * k176 * k177 * k219 + k208 * k213 * k219
+        - k214 * k217 - k17 * k176 * k219 * k178
+        + rR * k17 * k17 * k176 * k177 * k219 * k0 * k0;
+    let k241 = -(k17 * k225 * k176 * k219) - k217 * k230 + k34 * k208 * k229 * k219;
+    let k242 = -(k201 * k219 * k0) + k1 * k183 * k219 - k217 * k233;
+    let k243 = k17 * k176;
+    let k244 = rF * k17 * k176 * k219;
     let k245 = rR + zB;
-    let k246 = k1 * k245;
-    let k247 = xB * k12;
+    let k246 = k3 * k245;
+    let k247 = xB * k2;
     let k248 = rR - k246 + k247;
     let k249 = xH + k51;
     let k250 = zH + k53;
-    let k251 = k4 * k249 - k5 * k250;
-    let k252 = k5 * k249;
-    let k253 = k4 * k250;
+    let k251 = k9 * k249 - k8 * k250;
+    let k252 = k8 * k249;
+    let k253 = k9 * k250;
     let k254 = k252 + k253;
-    let k255 = k32 * k251 - k47 * k2 * k254;
-    let k256 = k25 * k254 * k15 * k15;
-    let k257 = rR + k255 * k2 + k256 + k68 + k70 + k72 + k74;
-    let k258 = k25 * k56 * k15 * k15;
-    let k259 = rR - k258 + k68 + k70 + k72 + k74 + k2 * k61;
-    let k260 = -(k25 * k59 * k47) + k32 * k61 + k32 * k25 * k56 * k2;
-    let k261 = -(k25 * k47 * k251) + k32 * k255 - k32 * k25 * k2 * k254;
-    let k262 = -(rR * mR * k14 * k21) - mB * k14 * k21 * k248 - mH * k14 * k257 * k21
-        - mF * k14 * k259 * k21 + mF * k260 * k17 * k15 * k21
-        + mH * k17 * k15 * k21 * k261;
-    let k263 = IBxz * k1;
-    let k264 = mF * k14 * k0 * k259 - mH * k17 * k0 * k15 * k261
-        - mF * k260 * k17 * k0 * k15 + mB * k14 * k0 * k248 + mH * k14 * k0 * k257
-        + rR * mR * k14 * k0;
-    let k265 = k5 * k4;
-    let k266 = k5 * k2 * k4;
+    let k255 = k32 * k251 - k47 * k5 * k254;
+    let k256 = k25 * k254 * k4 * k4;
+    let k257 = rR + k255 * k5 + k256 + k68 + k70 + k72 + k74;
+    let k258 = k25 * k56 * k4 * k4;
+    let k259 = rR - k258 + k68 + k70 + k72 + k74 + k5 * k61;
+    let k260 = -(k25 * k59 * k47) + k32 * k61 + k32 * k25 * k56 * k5;
+    let k261 = -(k25 * k47 * k251) + k32 * k255 - k32 * k25 * k5 * k254;
+    let k262 = -(rR * mR * k17 * k0) - mB * k17 * k0 * k248 - mH * k17 * k257 * k0
+        - mF * k17 * k259 * k0 + mF * k260 * k16 * k4 * k0 + mH * k16 * k4 * k0 * k261;
+    let k263 = IBxz * k3;
+    let k264 = mF * k17 * k1 * k259 - mH * k16 * k1 * k4 * k261
+        - mF * k260 * k16 * k1 * k4 + mB * k17 * k1 * k248 + mH * k17 * k1 * k257
+        + rR * mR * k17 * k1;
+    let k265 = k8 * k9;
+    let k266 = k8 * k5 * k9;
     let k267 = k265 - k266;
-    let k268 = k5 * k5 * k2 + k4 * k4;
-    let k269 = k267 * k1 + k268 * k12;
-    let k270 = k2 * k4 * k4 + k5 * k5;
+    let k268 = k8 * k8 * k5 + k9 * k9;
+    let k269 = k267 * k3 + k268 * k2;
+    let k270 = k5 * k9 * k9 + k8 * k8;
     let k271 = k266 - k265;
-    let k272 = k270 * k1 - k12 * k271;
-    let k273 = IBxz * k12;
-    let k274 = IHxz * k5;
-    let k275 = IHxx * k4 - k274;
-    let k276 = IHxz * k4;
-    let k277 = -(IHzz * k5) + k276;
-    let k278 = k1 * k50;
-    let k279 = k144 * k12;
-    let k280 = k47 * k2 * k251 + k278 + k32 * k254 * k15 * k15 + k32 * k2 * k2 * k254
+    let k272 = k270 * k3 - k2 * k271;
+    let k273 = IBxz * k2;
+    let k274 = IHxz * k8;
+    let k275 = IHxx * k9 - k274;
+    let k276 = IHxz * k9;
+    let k277 = -(IHzz * k8) + k276;
+    let k278 = k3 * k50;
+    let k279 = k144 * k2;
+    let k280 = k47 * k5 * k251 + k278 + k32 * k254 * k4 * k4 + k32 * k5 * k5 * k254
         + k279;
-    let k281 = k278 - k32 * k56 * k2 * k2 + k59 * k47 * k2 - k32 * k56 * k15 * k15
-        + k279;
-    let k282 = IFyy * k25 * k2 + k275 * k272 + k269 * k277 - mH * k280 * k261
-        + IFxx * k47 * k2 - mF * k281 * k260 + IHyy * k25 * k2;
-    let k283 = IBzz * k1 - k273;
-    let k284 = -(k17 * k1 * k50);
-    let k285 = -(k17 * k144 * k12);
-    let k286 = k32 * k130 * k15 + k284 + k32 * k138 * k56 * k2 - k138 * k59 * k47 + k285;
-    let k287 = rR * k14 * k12;
-    let k288 = -(k5 * k14 * k1 * k48);
-    let k289 = k14 * k1 * k71;
-    let k290 = -(k14 * k4 * k48 * k12);
-    let k291 = k2 * k130;
-    let k292 = -(k138 * k56 * k15);
+    let k281 = k278 - k32 * k56 * k5 * k5 + k59 * k47 * k5 - k32 * k56 * k4 * k4 + k279;
+    let k282 = IFyy * k25 * k5 + k275 * k272 + k269 * k277 - mH * k280 * k261
+        + IFxx * k47 * k5 - mF * k281 * k260 + IHyy * k25 * k5;
+    let k283 = IBzz * k3 - k273;
+    let k284 = -(k16 * k3 * k50);
+    let k285 = -(k16 * k144 * k2);
+    let k286 = k32 * k130 * k4 + k284 + k32 * k138 * k56 * k5 - k138 * k59 * k47 + k285;
+    let k287 = rR * k17 * k2;
+    let k288 = -(k8 * k17 * k3 * k48);
+    let k289 = k17 * k3 * k71;
+    let k290 = -(k17 * k9 * k48 * k2);
+    let k291 = k5 * k130;
+    let k292 = -(k138 * k56 * k4);
     let k293 = k287 + k288 + k289 + k290 + k291 + k292;
     let k294 = -(k254 * k127);
-    let k295 = k47 * k14 * k251;
+    let k295 = k47 * k17 * k251;
     let k296 = k294 + k295;
-    let k297 = k2 * k296;
-    let k298 = k138 * k254 * k15;
+    let k297 = k5 * k296;
+    let k298 = k138 * k254 * k4;
     let k299 = k287 + k288 + k289 + k290 + k297 + k298;
-    let k300 = k5 * k17 * k15;
-    let k301 = k1 * k268 - k267 * k12;
-    let k302 = -k300 + k14 * k301;
-    let k303 = k270 * k12 + k1 * k271;
-    let k304 = k17 * k4 * k15;
-    let k305 = -(k303 * k14) + k304;
+    let k300 = k8 * k16 * k4;
+    let k301 = k3 * k268 - k267 * k2;
+    let k302 = -k300 + k17 * k301;
+    let k303 = k270 * k2 + k3 * k271;
+    let k304 = k16 * k9 * k4;
+    let k305 = -(k303 * k17) + k304;
     let k306 = IHzz * k302 + IHxz * k305;
     let k307 = IHxx * k305 + IHxz * k302;
-    let k308 = k284 + k32 * k296 * k15 - k32 * k138 * k2 * k254 - k138 * k47 * k251
+    let k308 = k284 + k32 * k296 * k4 - k32 * k138 * k5 * k254 - k138 * k47 * k251
         + k285;
-    let k309 = k263 - IBxx * k12;
-    let k310 = k245 * k12 + xB * k1;
-    let k311 = k14 * k283 * k12 + mF * k260 * k286 * k15 + mF * k259 * k293
-        + mH * k257 * k299 + k306 * k269 + IHyy * k138 * k25 * k15 + k307 * k272
-        + IFxx * k47 * k2 * k127 + mH * k308 * k15 * k261 + IFxx * k32 * k47 * k14
-        + k14 * k1 * k309 + mB * k14 * k310 * k248 + IFyy * k138 * k25 * k15;
+    let k309 = k263 - IBxx * k2;
+    let k310 = k245 * k2 + xB * k3;
+    let k311 = k17 * k283 * k2 + mF * k260 * k286 * k4 + mF * k259 * k293
+        + mH * k257 * k299 + k306 * k269 + IHyy * k138 * k25 * k4 + k307 * k272
+        + IFxx * k47 * k5 * k127 + mH * k308 * k4 * k261 + IFxx * k32 * k47 * k17
+        + k17 * k3 * k309 + mB * k17 * k310 * k248 + IFyy * k138 * k25 * k4;
     let k312 = (rR * rF * k220 * k262 / k43
-        + rF * (k263 + IBzz * k12) * k14 * k164 * k176 * k219 * k12 / k43
-        + IRxx * rF * k14 * k164 * k176 * k219 * k12 * k12 / k43
-        + rF * IFxx * k32 * k32 * k14 * k164 * k176 * k219 / k43
-        + IFyy * k25 * k214 * k164 * k15 + rR * rF * k264 * k237 / k43
-        + rF * k14 * k269 * (IHzz * k269 + IHxz * k272) * k164 * k176 * k219 / k43
-        + rF * (IBxx * k1 + k273) * k14 * k1 * k164 * k176 * k219 / k43
-        + rF * IFxx * k47 * k47 * k2 * k2 * k14 * k164 * k176 * k219 / k43
-        + -(rF * k164 * k213 * k282 * k219 * k15) / k43
-        + rF * mF * k260 * k260 * k14 * k164 * k176 * k219 * k15 * k15 / k43
-        + rR * rR * mR * rF * k14 * k164 * k176 * k219 / k43
-        + rF * k14 * (IHxx * k272 + IHxz * k269) * k272 * k164 * k176 * k219 / k43
-        + mB * rF * k14 * k164 * k176 * k219 * k248 * k248 / k43
-        + IHyy * rF * k25 * k25 * k14 * k164 * k176 * k219 * k15 * k15 / k43
-        + IRxx * rF * k14 * k1 * k1 * k164 * k176 * k219 / k43)
-        + (rF * IFyy * k25 * k25 * k14 * k164 * k176 * k219 * k15 * k15 / k43
-            + mH * rF * k14 * k164 * k176 * k257 * k257 * k219 / k43
+        + rF * (k263 + IBzz * k2) * k17 * k164 * k176 * k219 * k2 / k43
+        + IRxx * rF * k17 * k164 * k176 * k219 * k2 * k2 / k43
+        + rF * IFxx * k32 * k32 * k17 * k164 * k176 * k219 / k43
+        + IFyy * k25 * k214 * k164 * k4 + rR * rF * k264 * k237 / k43
+        + rF * k17 * k269 * (IHzz * k269 + IHxz * k272) * k164 * k176 * k219 / k43
+        + rF * (IBxx * k3 + k273) * k17 * k3 * k164 * k176 * k219 / k43
+        + rF * IFxx * k47 * k47 * k5 * k5 * k17 * k164 * k176 * k219 / k43
+        + -(rF * k164 * k213 * k282 * k219 * k4) / k43
+        + rF * mF * k260 * k260 * k17 * k164 * k176 * k219 * k4 * k4 / k43
+        + rR * rR * mR * rF * k17 * k164 * k176 * k219 / k43
+        + rF * k17 * (IHxx * k272 + IHxz * k269) * k272 * k164 * k176 * k219 / k43
+        + mB * rF * k17 * k164 * k176 * k219 * k248 * k248 / k43
+        + IHyy * rF * k25 * k25 * k17 * k164 * k176 * k219 * k4 * k4 / k43
+        + IRxx * rF * k17 * k3 * k3 * k164 * k176 * k219 / k43)
+        + (rF * IFyy * k25 * k25 * k17 * k164 * k176 * k219 * k4 * k4 / k43
+            + mH * rF * k17 * k164 * k176 * k257 * k257 * k219 / k43
             + rF * k240 * k311 / k43
-            + rF * mF * k14 * k259 * k259 * k164 * k176 * k219 / k43
-            + mH * rF * k14 * k164 * k176 * k219 * k15 * k15 * k261 * k261 / k43);
-    let k313 = rF * k14 * k164 * k176 * k219;
+            + rF * mF * k17 * k259 * k259 * k164 * k176 * k219 / k43
+            + mH * rF * k17 * k164 * k176 * k219 * k4 * k4 * k261 * k261 / k43);
+    let k313 = rF * k17 * k164 * k176 * k219;
     let k314 = mF * k59 + mH * k251;
-    let k315 = k4 * k144;
-    let k316 = k5 * k50;
+    let k315 = k9 * k144;
+    let k316 = k8 * k50;
     let k317 = k315 - k56 + k316;
     let k318 = k315 + k252 + k316 + k253;
-    let k319 = -(mF * k59 * k317) + k4 * k277 + k5 * k275 - mH * k318 * k251;
-    let k320 = k276 + IHxx * k5;
-    let k321 = -(k5 * k17 * k50 * k15);
-    let k322 = -(k17 * k4 * k144 * k15);
-    let k323 = -(rR * k25 * k17 * k15);
-    let k324 = k2 * k14 * k136;
+    let k319 = -(mF * k59 * k317) + k9 * k277 + k8 * k275 - mH * k318 * k251;
+    let k320 = k276 + IHxx * k8;
+    let k321 = -(k8 * k16 * k50 * k4);
+    let k322 = -(k16 * k9 * k144 * k4);
+    let k323 = -(rR * k25 * k16 * k4);
+    let k324 = k5 * k17 * k136;
     let k325 = k321 + k294 + k322 + k295 + k323 + k324;
     let k326 = k321 + k322 + k128 + k129 + k323 + k324;
-    let k327 = k306 * k4 + mH * k251 * k325 + k307 * k5 + mF * k326 * k59
-        + IFxx * k47 * k14;
-    let k328 = k274 + IHzz * k4;
+    let k327 = k306 * k9 + mH * k251 * k325 + k307 * k8 + mF * k326 * k59
+        + IFxx * k47 * k17;
+    let k328 = k274 + IHzz * k9;
     let k329 = mB * (k143 * k245 - xB * k132)
-        + mH * (k2 * k67 * k254 + k203 - k2 * k251 * k63 - k46 * k254 * k15 + k206)
+        + mH * (k5 * k67 * k254 + k203 - k5 * k251 * k63 - k46 * k254 * k4 + k206)
         + mF * (k202 + k203 + k204 + k205 + k206);
     let k330 = mR + mB + mH + mF;
-    let k331 = mF * (k131 + k133 + k137 + k140 + k141 + k145 + k146) - rR * mR * k17 * k0
-        + mB * (-(k14 * k14 * k310 * k21) + k17 * k143 * k245 - xB * k17 * k132 + k146)
+    let k331 = mF * (k131 + k133 + k137 + k140 + k141 + k145 + k146) - rR * mR * k16 * k1
+        + mB * (-(k17 * k17 * k310 * k0) + k16 * k143 * k245 - xB * k16 * k132 + k146)
         + mH
             * (k133 + k137 + k138 * k67 * k254 - k138 * k251 * k63 + k145 + k146
                 + k296 * k46);
     let k332 = mH
-        * (-(k93 * k2 * k251) + k184 - k89 * k254 * k15 + k196 + k2 * k87 * k254)
+        * (-(k93 * k5 * k251) + k184 - k89 * k254 * k4 + k196 + k5 * k87 * k254)
         + mF * (k184 + k187 + k188 + k196 + k197) + mB * (k245 * k157 - xB * k150);
     let k333 = mF * (k151 + k153 + k154 + k156 + k158 + k160 + k162)
-        + mB * (k17 * k245 * k157 - xB * k17 * k150 + k162 + k14 * k14 * k310 * k0)
+        + mB * (k16 * k245 * k157 - xB * k16 * k150 + k162 + k17 * k17 * k310 * k1)
         + mH
             * (k151 - k138 * k93 * k251 + k138 * k87 * k254 + k296 * k89 + k154 + k158
-                + k162) - rR * mR * k17 * k21;
-    let k334 = -(k17 * k50 * k12);
-    let k335 = k17 * k1 * k144;
+                + k162) - rR * mR * k16 * k0;
+    let k334 = -(k16 * k50 * k2);
+    let k335 = k16 * k3 * k144;
     let k336 = -k212;
-    let k337 = k334 + k335 + k138 * k47 * k2 * k254 + k336 - k32 * k138 * k251
-        + k25 * k296 * k15;
-    let k338 = k1 * k144;
-    let k339 = -(k50 * k12);
+    let k337 = k334 + k335 + k138 * k47 * k5 * k254 + k336 - k32 * k138 * k251
+        + k25 * k296 * k4;
+    let k338 = k3 * k144;
+    let k339 = -(k50 * k2);
     let k340 = -k247;
     let k341 = k246 - rR + k340;
-    let k342 = -(k32 * k138 * k59) + k334 + k335 + k25 * k130 * k15
-        - k138 * k47 * k56 * k2 + k336;
+    let k342 = -(k32 * k138 * k59) + k334 + k335 + k25 * k130 * k4
+        - k138 * k47 * k56 * k5 + k336;
     let k343 = -(mF * k281 * k286)
-        + mH * k337 * (k338 + k339 - k256 + k47 * k2 * k2 * k254 - k32 * k2 * k251)
-        + mB * k17 * k341 * (k246 + k340) - mH * k280 * k308 + mB * k17 * k310 * k310
-        + k275 * k305 * k15 + IFyy * k138 * k2 + IHyy * k138 * k2 + IByy * k17
-        + IFxx * k127 * k15
-        + mF * k342 * (k258 + k338 - k47 * k56 * k2 * k2 + k339 - k32 * k59 * k2)
-        + IRyy * k17 + k302 * k277 * k15;
-    let k344 = k14 * k136;
+        + mH * k337 * (k338 + k339 - k256 + k47 * k5 * k5 * k254 - k32 * k5 * k251)
+        + mB * k16 * k341 * (k246 + k340) - mH * k280 * k308 + mB * k16 * k310 * k310
+        + k275 * k305 * k4 + IFyy * k138 * k5 + IHyy * k138 * k5 + IByy * k16
+        + IFxx * k127 * k4
+        + mF * k342 * (k258 + k338 - k47 * k56 * k5 * k5 + k339 - k32 * k59 * k5)
+        + IRyy * k16 + k302 * k277 * k4;
+    let k344 = k17 * k136;
     let k345 = k291 + k292 + k344;
     let k346 = k344 + k297 + k298;
-    let k347 = (mF * k342 * k342 + IFxx * k47 * k47 * k14 * k14
-        + mB * k17 * k17 * k341 * k341 + mF * k293 * k345 + IFxx * k127 * k127
-        + IByy * k17 * k17 - k14 * k14 * k12 * k309 + mF * k286 * k286 + mH * k346 * k299
-        + IRxx * k14 * k14 * k1 * k1 + k307 * k305 + k306 * k302 + IFyy * k138 * k138
-        + IRyy * k17 * k17 + IRxx * k14 * k14 * k12 * k12 + k14 * k14 * k1 * k283)
-        + (mH * k337 * k337 + mB * k17 * k17 * k310 * k310 + mH * k308 * k308
-            + IHyy * k138 * k138 + mB * k14 * k14 * k310 * k310
-            + rR * rR * mR * k17 * k17);
-    let k348 = (rF * mF * k14 * k259 * k293 * k164 * k176 * k219 / k43
+    let k347 = (mF * k342 * k342 + IFxx * k47 * k47 * k17 * k17
+        + mB * k16 * k16 * k341 * k341 + mF * k293 * k345 + IFxx * k127 * k127
+        + IByy * k16 * k16 - k17 * k17 * k2 * k309 + mF * k286 * k286 + mH * k346 * k299
+        + IRxx * k17 * k17 * k3 * k3 + k307 * k305 + k306 * k302 + IFyy * k138 * k138
+        + IRyy * k16 * k16 + IRxx * k17 * k17 * k2 * k2 + k17 * k17 * k3 * k283)
+        + (mH * k337 * k337 + mB * k16 * k16 * k310 * k310 + mH * k308 * k308
+            + IHyy * k138 * k138 + mB * k17 * k17 * k310 * k310
+            + rR * rR * mR * k16 * k16);
+    let k348 = (rF * mF * k17 * k259 * k293 * k164 * k176 * k219 / k43
         + IFyy * k138 * k214 * k164
-        + rF * IFyy * k138 * k25 * k14 * k164 * k176 * k219 * k15 / k43
-        + rF * k14 * k14 * k283 * k164 * k176 * k219 * k12 / k43
-        + rF * IFxx * k32 * k47 * k14 * k14 * k164 * k176 * k219 / k43
+        + rF * IFyy * k138 * k25 * k17 * k164 * k176 * k219 * k4 / k43
+        + rF * k17 * k17 * k283 * k164 * k176 * k219 * k2 / k43
+        + rF * IFxx * k32 * k47 * k17 * k17 * k164 * k176 * k219 / k43
         + rR * rF * k237 * k333 / k43
-        + rF * IFxx * k47 * k2 * k14 * k164 * k176 * k219 * k127 / k43
-        + rF * k307 * k14 * k272 * k164 * k176 * k219 / k43
+        + rF * IFxx * k47 * k5 * k17 * k164 * k176 * k219 * k127 / k43
+        + rF * k307 * k17 * k272 * k164 * k176 * k219 / k43
         + -(rF * k164 * k213 * k219 * k343) / k43
-        + mH * rF * k14 * k164 * k176 * k257 * k219 * k299 / k43
-        + rF * mF * k260 * k286 * k14 * k164 * k176 * k219 * k15 / k43
-        + rF * k306 * k14 * k269 * k164 * k176 * k219 / k43 + rR * rF * k220 * k331 / k43
-        + rF * k14 * k14 * k1 * k164 * k176 * k219 * k309 / k43
-        + mB * rF * k14 * k14 * k310 * k164 * k176 * k219 * k248 / k43
+        + mH * rF * k17 * k164 * k176 * k257 * k219 * k299 / k43
+        + rF * mF * k260 * k286 * k17 * k164 * k176 * k219 * k4 / k43
+        + rF * k306 * k17 * k269 * k164 * k176 * k219 / k43 + rR * rF * k220 * k331 / k43
+        + rF * k17 * k17 * k3 * k164 * k176 * k219 * k309 / k43
+        + mB * rF * k17 * k17 * k310 * k164 * k176 * k219 * k248 / k43
         + rF * k240 * k347 / k43)
-        + (IHyy * rF * k138 * k25 * k14 * k164 * k176 * k219 * k15 / k43
-            + mH * rF * k14 * k308 * k164 * k176 * k219 * k15 * k261 / k43);
-    let k349 = rR - k5 * k59 * k2 - k56 * k2 * k2 * k4 - k56 * k4 * k15 * k15 + k54;
-    let k350 = wheelbase + c - k5 * k56 * k15 * k15 + k49 + k59 * k2 * k4
-        - k5 * k56 * k2 * k2;
-    let k351 = rR - k5 * k2 * k251 + k54 + k4 * k254 * k15 * k15 + k2 * k2 * k4 * k254;
-    let k352 = wheelbase + c + k5 * k2 * k2 * k254 + k49 + k5 * k254 * k15 * k15
-        + k2 * k4 * k251;
-    let k353 = IRyy + IByy + mB * k245 * k245 + mF * k349 * k349 + k275 * k4 * k15 * k15
-        + mF * k350 * k350 + IFyy * k2 * k2 + IFxx * k15 * k15 + IHyy * k2 * k2
-        + mH * k351 * k351 - k5 * k277 * k15 * k15 + xB * xB * mB + mH * k352 * k352;
+        + (IHyy * rF * k138 * k25 * k17 * k164 * k176 * k219 * k4 / k43
+            + mH * rF * k17 * k308 * k164 * k176 * k219 * k4 * k261 / k43);
+    let k349 = rR - k8 * k59 * k5 - k56 * k5 * k5 * k9 - k56 * k9 * k4 * k4 + k54;
+    let k350 = wheelbase + c - k8 * k56 * k4 * k4 + k49 + k59 * k5 * k9
+        - k8 * k56 * k5 * k5;
+    let k351 = rR - k8 * k5 * k251 + k54 + k9 * k254 * k4 * k4 + k5 * k5 * k9 * k254;
+    let k352 = wheelbase + c + k8 * k5 * k5 * k254 + k49 + k8 * k254 * k4 * k4
+        + k5 * k9 * k251;
+    let k353 = IRyy + IByy + mB * k245 * k245 + mF * k349 * k349 + k275 * k9 * k4 * k4
+        + mF * k350 * k350 + IFyy * k5 * k5 + IFxx * k4 * k4 + IHyy * k5 * k5
+        + mH * k351 * k351 - k8 * k277 * k4 * k4 + xB * xB * mB + mH * k352 * k352;
     let k354 = k43
         * (rR * rF * k237 * k332 / k43
-            + rF * IFyy * k25 * k2 * k14 * k164 * k176 * k219 * k15 / k43
-            + IHyy * rF * k25 * k2 * k14 * k164 * k176 * k219 * k15 / k43
-            + IFyy * k2 * k214 * k164
-            + rF * k14 * k269 * k164 * k176 * k219 * k277 * k15 / k43
+            + rF * IFyy * k25 * k5 * k17 * k164 * k176 * k219 * k4 / k43
+            + IHyy * rF * k25 * k5 * k17 * k164 * k176 * k219 * k4 / k43
+            + IFyy * k5 * k214 * k164
+            + rF * k17 * k269 * k164 * k176 * k219 * k277 * k4 / k43
             + rR * rF * k220 * k329 / k43
-            + -(rF * mF * k281 * k260 * k14 * k164 * k176 * k219 * k15) / k43
-            + rF * IFxx * k47 * k2 * k14 * k164 * k176 * k219 * k15 / k43
+            + -(rF * mF * k281 * k260 * k17 * k164 * k176 * k219 * k4) / k43
+            + rF * IFxx * k47 * k5 * k17 * k164 * k176 * k219 * k4 / k43
             + rF * k240 * k343 / k43
-            + -(mH * rF * k14 * k280 * k164 * k176 * k219 * k15 * k261) / k43
-            + rF * k275 * k14 * k272 * k164 * k176 * k219 * k15 / k43
+            + -(mH * rF * k17 * k280 * k164 * k176 * k219 * k4 * k261) / k43
+            + rF * k275 * k17 * k272 * k164 * k176 * k219 * k4 / k43
             + -(rF * k353 * k164 * k213 * k219) / k43);
     let k355 = rR * rF * k231 * k262 / k43 + rF * k241 * k311 / k43
-        + mH * rF * k32 * k14 * k251 * k164 * k176 * k219 * k15 * k15 * k261 / k43
-        + rF * k14 * k269 * k164 * k176 * k219 * k328 / k43
-        + rF * mF * k59 * k2 * k14 * k259 * k164 * k176 * k219 / k43
-        + mH * rF * k2 * k14 * k251 * k164 * k176 * k257 * k219 / k43
+        + mH * rF * k32 * k17 * k251 * k164 * k176 * k219 * k4 * k4 * k261 / k43
+        + rF * k17 * k269 * k164 * k176 * k219 * k328 / k43
+        + rF * mF * k59 * k5 * k17 * k259 * k164 * k176 * k219 / k43
+        + mH * rF * k5 * k17 * k251 * k164 * k176 * k257 * k219 / k43
         + rR * rF * k264 * k238 / k43
-        + -(rF * k34 * k229 * k164 * k282 * k219 * k15) / k43
-        + rF * IFxx * k32 * k14 * k164 * k176 * k219 / k43
-        + rF * mF * k32 * k260 * k59 * k14 * k164 * k176 * k219 * k15 * k15 / k43
-        + rF * k14 * k272 * k164 * k176 * k219 * k320 / k43
-        + IFyy * k25 * k164 * k230 * k15;
+        + -(rF * k34 * k229 * k164 * k282 * k219 * k4) / k43
+        + rF * IFxx * k32 * k17 * k164 * k176 * k219 / k43
+        + rF * mF * k32 * k260 * k59 * k17 * k164 * k176 * k219 * k4 * k4 / k43
+        + rF * k17 * k272 * k164 * k176 * k219 * k320 / k43
+        + IFyy * k25 * k164 * k230 * k4;
     let k356 = k43
         * (-(rF * k34 * k353 * k229 * k164 * k219) / k43
-            + rF * k14 * k4 * k164 * k176 * k219 * k277 * k15 / k43
-            + rF * k5 * k275 * k14 * k164 * k176 * k219 * k15 / k43
-            + -(mH * rF * k14 * k318 * k251 * k164 * k176 * k219 * k15) / k43
-            + -(rF * mF * k59 * k14 * k164 * k176 * k219 * k317 * k15) / k43
+            + rF * k17 * k9 * k164 * k176 * k219 * k277 * k4 / k43
+            + rF * k8 * k275 * k17 * k164 * k176 * k219 * k4 / k43
+            + -(mH * rF * k17 * k318 * k251 * k164 * k176 * k219 * k4) / k43
+            + -(rF * mF * k59 * k17 * k164 * k176 * k219 * k317 * k4) / k43
             + rF * k241 * k343 / k43 + rR * rF * k332 * k238 / k43
-            + rR * rF * k329 * k231 / k43 + IFyy * k2 * k164 * k230) / k313;
+            + rR * rF * k329 * k231 / k43 + IFyy * k5 * k164 * k230) / k313;
     let k357 = rF * k164 * k219;
     let k358 = -k119 + k120;
-    let k359 = k123 - k117 + k17 * k108 * k358 + k118;
+    let k359 = k123 - k117 + k16 * k108 * k358 + k118;
     let k360 = rR * k359;
     let k361 = k91 - k92;
     let k362 = -(k138 * k59 * k361);
     let k363 = -k148 + k149;
-    let k364 = -(k17 * k50 * k363);
+    let k364 = -(k16 * k50 * k363);
     let k365 = rR * k124;
     let k366 = k360 - k163
         - (k161 + -k152 / k43 + k362 - k154 + k159 - k158 + k364 - k156 + -k155 / k43)
@@ -704,175 +695,173 @@ pub fn linear_system(
     let k367 = k108 * k358;
     let k368 = k367 - k181;
     let k369 = k151 + k153 - k365 + k362 + k364 - k360;
-    let k370 = -(k0 * k217 * k164 * k369) + k366 * k217 * k180 * k21;
+    let k370 = -(k1 * k217 * k164 * k369) + k366 * k217 * k180 * k0;
     let k371 = k367 + k182;
-    let k372 = k0 * k164 * k164 * k368 + k371 * k164 * k180 * k21
-        + k232 * k366 * k180 * k21 + k0 * k183 * k164 * k164 - k232 * k0 * k164 * k369;
-    let k373 = k107 * k17 * k0 * k108;
-    let k374 = k373 - k21 + k181 + 2.0 * k17 * k111 * k0 - k373 + k182;
-    let k375 = k107 * k17 * k108 * k21;
-    let k376 = k199 + k200 - 2.0 * k17 * k111 * k21 - k0 + k375 - k375;
-    let k377 = k59 * k47 * k17 - k56 * k65;
+    let k372 = k1 * k164 * k164 * k368 + k371 * k164 * k180 * k0
+        + k232 * k366 * k180 * k0 + k1 * k183 * k164 * k164 - k232 * k1 * k164 * k369;
+    let k373 = k107 * k16 * k1 * k108;
+    let k374 = k373 - k0 + k181 + 2.0 * k16 * k111 * k1 - k373 + k182;
+    let k375 = k107 * k16 * k108 * k0;
+    let k376 = k199 + k200 - 2.0 * k16 * k111 * k0 - k1 + k375 - k375;
+    let k377 = k59 * k47 * k16 - k56 * k65;
     let k378 = -k210 / k43 + k45 / k43 + -(k34 * k34 * k210) / k166
         + k138 * k34 * k210 / k166;
     let k379 = -(k138 * k34 * k210 * k29) / k166 + -(k45 * k29) / k43 + k81 * k36 / k43
         + k378 * k29 + -(k138 * k81) / k43;
     let k380 = k45 * k79 / k43 - k378 * k79 + k138 * k34 * k210 * k79 / k166
-        + -(k20 * k36) / k43 + k138 * k20 / k43;
-    let k381 = k17 * k14 * k0 * k144 * k12 + -(rF * k0 * k139 * k79 * k29) / k43
-        - k56 * k45 * k87 + k14 * k144 * k157 - 2.0 * k17 * k14 * k0 * k136 - k89 * k377
-        + k138 * k56 * k0 * k127 + k138 * k59 * k47 * k14 * k0
-        + k17 * k14 * k0 * k1 * k50 - k14 * k50 * k150
-        + -(rF * k142 * k0 * k79 * k29) / k43 - k138 * k0 * k130 - k59 * k93 * k45 + k84
+        + -(k21 * k36) / k43 + k138 * k21 / k43;
+    let k381 = k16 * k17 * k1 * k144 * k2 + -(rF * k1 * k139 * k79 * k29) / k43
+        - k56 * k45 * k87 + k17 * k144 * k157 - 2.0 * k16 * k17 * k1 * k136 - k89 * k377
+        + k138 * k56 * k1 * k127 + k138 * k59 * k47 * k17 * k1
+        + k16 * k17 * k1 * k3 * k50 - k17 * k50 * k150
+        + -(rF * k142 * k1 * k79 * k29) / k43 - k138 * k1 * k130 - k59 * k93 * k45 + k84
         + rF * k97 * k379 + rF * k100 * k380;
-    let k382 = -(k138 * k56 * k127 * k21) - k17 * k14 * k144 * k12 * k21
-        + rF * k142 * k79 * k29 * k21 / k43 - k95 + rF * k22 * k379 + k138 * k130 * k21
-        + k14 * k143 * k144 - k59 * k45 * k63 - k56 * k45 * k67 - k377 * k46
-        - k138 * k59 * k47 * k14 * k21 + 2.0 * k17 * k14 * k136 * k21 - k14 * k50 * k132
-        + rF * k380 * k82 + rF * k139 * k79 * k29 * k21 / k43
-        - k17 * k14 * k1 * k50 * k21;
-    let k383 = -(rR * k14 * k0 * k374) + rR * k376 * k14 * k21 + k0 * k381 - k382 * k21;
-    let k384 = -(rR * k14 * k374 * k21) - rR * k376 * k14 * k0 + k381 * k21 + k0 * k382;
-    let k385 = k0 * k0 + k21 * k21;
+    let k382 = -(k138 * k56 * k127 * k0) - k16 * k17 * k144 * k2 * k0
+        + rF * k142 * k79 * k29 * k0 / k43 - k95 + rF * k22 * k379 + k138 * k130 * k0
+        + k17 * k143 * k144 - k59 * k45 * k63 - k56 * k45 * k67 - k377 * k46
+        - k138 * k59 * k47 * k17 * k0 + 2.0 * k16 * k17 * k136 * k0 - k17 * k50 * k132
+        + rF * k380 * k82 + rF * k139 * k79 * k29 * k0 / k43 - k16 * k17 * k3 * k50 * k0;
+    let k383 = -(rR * k17 * k1 * k374) + rR * k376 * k17 * k0 + k1 * k381 - k382 * k0;
+    let k384 = -(rR * k17 * k374 * k0) - rR * k376 * k17 * k1 + k381 * k0 + k1 * k382;
+    let k385 = k1 * k1 + k0 * k0;
     let k386 = -(k232 * k164 * k384) + k232 * k383 * k180
-        + k14 * k385 * k111 * k164 * k180;
+        + k17 * k385 * k111 * k164 * k180;
     let k387 = -(k22 * k34 * k210 * k29) / k166 + -(k22 * k81) / k43
-        + k34 * k210 * k82 * k79 / k166 + k82 * k20 / k43;
-    let k388 = -(k97 * k34 * k210 * k29) / k166 + k100 * k20 / k43 + -(k97 * k81) / k43
+        + k34 * k210 * k82 * k79 / k166 + k82 * k21 / k43;
+    let k388 = -(k97 * k34 * k210 * k29) / k166 + k100 * k21 / k43 + -(k97 * k81) / k43
         + k34 * k100 * k210 * k79 / k166;
-    let k389 = -(k387 * k21) + k0 * k388;
+    let k389 = -(k387 * k0) + k1 * k388;
     let k390 = -(k389 * k164 * k180) + -(k217 * k164 * k384) / k43
-        + k217 * k383 * k180 / k43 + k0 * k164 * k164 * k387 + k164 * k164 * k388 * k21;
+        + k217 * k383 * k180 / k43 + k1 * k164 * k164 * k387 + k164 * k164 * k388 * k0;
     let k391 = -(k227 * k97 * k34 * k29) / k166 + k227 * k34 * k100 * k79 / k166
-        + k89 * k6 * k79 / k43 + -(k3 * k89 * k29) / k43 + k138 * k3 * k100 / k43
-        + -(k138 * k97 * k6) / k43;
-    let k392 = k66 + k25 * k2 * k0;
+        + k89 * k7 * k79 / k43 + -(k6 * k89 * k29) / k43 + k138 * k6 * k100 / k43
+        + -(k138 * k97 * k7) / k43;
+    let k392 = k66 + k25 * k5 * k1;
     let k393 = k226 + k126;
     let k394 = -(k227 * k34 * k34) / k166 + -k227 / k43 + k227 * k138 * k34 / k166
         + k393 / k43;
-    let k395 = k138 * k138 * k3 / k43 - k394 * k79 + k393 * k79 / k43
-        + k227 * k138 * k34 * k79 / k166 + -(k138 * k3 * k36) / k43;
-    let k396 = k138 * k6 * k36 / k43 + k394 * k29 + -(k393 * k29) / k43
-        + -(k227 * k138 * k34 * k29) / k166 + -(k138 * k138 * k6) / k43;
+    let k395 = k138 * k138 * k6 / k43 - k394 * k79 + k393 * k79 / k43
+        + k227 * k138 * k34 * k79 / k166 + -(k138 * k6 * k36) / k43;
+    let k396 = k138 * k7 * k36 / k43 + k394 * k29 + -(k393 * k29) / k43
+        + -(k227 * k138 * k34 * k29) / k166 + -(k138 * k138 * k7) / k43;
     let k397 = k392 * k130 + rF * k395 * k82 - k56 * k393 * k67
-        + rF * k3 * k139 * k29 * k46 / k43 + rF * k22 * k396 - k59 * k393 * k63
-        + rF * k142 * k6 * k79 * k46 / k43;
-    let k398 = k25 * k2 * k21 - k86;
-    let k399 = rF * k97 * k396 + rF * k3 * k89 * k139 * k29 / k43 + rF * k395 * k100
+        + rF * k6 * k139 * k29 * k46 / k43 + rF * k22 * k396 - k59 * k393 * k63
+        + rF * k142 * k7 * k79 * k46 / k43;
+    let k398 = k25 * k5 * k0 - k86;
+    let k399 = rF * k97 * k396 + rF * k6 * k89 * k139 * k29 / k43 + rF * k395 * k100
         - k59 * k93 * k393 + k130 * k398 - k56 * k393 * k87
-        + rF * k142 * k89 * k6 * k79 / k43;
-    let k400 = k0 * k397 + k399 * k21;
-    let k401 = -(k397 * k21) + k0 * k399;
-    let k402 = -(k3 * k29 * k46) / k43 + k227 * k34 * k82 * k79 / k166
-        + k6 * k79 * k46 / k43 + k138 * k3 * k82 / k43 + -(k22 * k227 * k34 * k29) / k166
-        + -(k22 * k138 * k6) / k43;
-    let k403 = -(k402 * k21) + k0 * k391;
-    let k404 = k391 * k164 * k164 * k21 + -(k400 * k217 * k164) / k43
-        + k217 * k401 * k180 / k43 + k402 * k0 * k164 * k164 - k164 * k403 * k180;
+        + rF * k142 * k89 * k7 * k79 / k43;
+    let k400 = k1 * k397 + k399 * k0;
+    let k401 = -(k397 * k0) + k1 * k399;
+    let k402 = -(k6 * k29 * k46) / k43 + k227 * k34 * k82 * k79 / k166
+        + k7 * k79 * k46 / k43 + k138 * k6 * k82 / k43 + -(k22 * k227 * k34 * k29) / k166
+        + -(k22 * k138 * k7) / k43;
+    let k403 = -(k402 * k0) + k1 * k391;
+    let k404 = k391 * k164 * k164 * k0 + -(k400 * k217 * k164) / k43
+        + k217 * k401 * k180 / k43 + k402 * k1 * k164 * k164 - k164 * k403 * k180;
     let k405 = k404 * k217 * k233;
     let k406 = -(k400 * k164) + k401 * k180;
     let k407 = k232 * k217 * k219 * k406;
     let k408 = k164 * k403 * k219 * k233;
     let k409 = -k405 + k407 / k43 + -(k217 * k401 * k219 * k233) / k43 + k408
         + k232 * k401 * k219 * k219 / k43;
-    let k410 = -k104 + k106;
-    let k411 = k17 * k410 * k21;
+    let k410 = -k105 + k106;
+    let k411 = k16 * k410 * k0;
     let k412 = k411 - k112;
-    let k413 = k17 * k114 + k17 * k412;
-    let k414 = k17 * k0 * k410 + k119;
-    let k415 = k17 * k122 - k17 * k414;
-    let k416 = k413 * k21 - k0 * k415;
+    let k413 = k16 * k114 + k16 * k412;
+    let k414 = k16 * k1 * k410 + k119;
+    let k415 = k16 * k122 - k16 * k414;
+    let k416 = k413 * k0 - k1 * k415;
     let k417 = -k414 + k119 + k121;
-    let k418 = k0 * k417;
+    let k418 = k1 * k417;
     let k419 = k411 + k113;
-    let k420 = k419 * k21;
+    let k420 = k419 * k0;
     let k421 = k418 - k420;
-    let k422 = k413 * k0 + k415 * k21;
+    let k422 = k413 * k1 + k415 * k0;
     let k423 = k180 * k416 + k164 * k422;
-    let k424 = k419 * k0 * k164 * k164;
-    let k425 = k164 * k164 * k417 * k21;
+    let k424 = k419 * k1 * k164 * k164;
+    let k425 = k164 * k164 * k417 * k0;
     let k426 = rR * k232 * k164 * k422 + k424 + k425 - k164 * k421 * k180
         + rR * k232 * k180 * k416;
-    let k427 = k9 - k10;
-    let k428 = k12 * k427 - k8;
-    let k429 = k1 * k427 + k18;
-    let k430 = k17 * k429 + k16;
-    let k431 = k0 * k428 + k430 * k21;
-    let k432 = k14 * k429;
+    let k427 = k12 - k13;
+    let k428 = k2 * k427 - k11;
+    let k429 = k3 * k427 + k19;
+    let k430 = k16 * k429 + k18;
+    let k431 = k1 * k428 + k430 * k0;
+    let k432 = k17 * k429;
     let k433 = k432 - k77;
     let k434 = k142 * k431 * k79 + k142 * k82 * k29 + k139 * k82 * k29
         + k22 * k139 * k433;
-    let k435 = -(k430 * k0) + k428 * k21;
+    let k435 = -(k430 * k1) + k428 * k0;
     let k436 = k97 * k139 * k433 + k139 * k100 * k29 + k142 * k435 * k79
         + k142 * k100 * k29;
-    let k437 = k0 * k434 + k436 * k21;
+    let k437 = k1 * k434 + k436 * k0;
     let k438 = -(k22 * k433) + k431 * k79;
     let k439 = -(k97 * k433) + k435 * k79;
-    let k440 = k0 * k439 - k438 * k21;
-    let k441 = k0 * k436 - k434 * k21;
-    let k442 = -(rF * k217 * k164 * k437) / k43 + k0 * k164 * k164 * k438
-        - k440 * k164 * k180 + k164 * k164 * k439 * k21 + rF * k441 * k217 * k180 / k43;
+    let k440 = k1 * k439 - k438 * k0;
+    let k441 = k1 * k436 - k434 * k0;
+    let k442 = -(rF * k217 * k164 * k437) / k43 + k1 * k164 * k164 * k438
+        - k440 * k164 * k180 + k164 * k164 * k439 * k0 + rF * k441 * k217 * k180 / k43;
     let k443 = k442 * k217 * k233;
     let k444 = k440 * k164 * k219 * k233;
     let k445 = -(k164 * k437) + k441 * k180;
     let k446 = rF * k445 * k232 * k217 * k219;
     let k447 = -k443 + rF * k441 * k232 * k219 * k219 / k43 + k444 + k446 / k43
         + -(rF * k441 * k217 * k219 * k233) / k43;
-    let k448 = -(k17 * k0 * k37) + k28 * k21;
-    let k449 = k19 * k21 + k17 * k0 * k13;
-    let k450 = k25 * k17 * k0 + k92;
+    let k448 = -(k16 * k1 * k37) + k28 * k0;
+    let k449 = k20 * k0 + k16 * k1 * k15;
+    let k450 = k25 * k16 * k1 + k92;
     let k451 = k41 / k166 + k138 * k34 / k166;
-    let k452 = k47 * k79 * k15 / k43 - k47 * k79 * k451 * k15
-        + k138 * k47 * k34 * k79 * k15 / k166 + -(k138 * k13) / k43 + k76 / k43;
+    let k452 = k47 * k79 * k4 / k43 - k47 * k79 * k451 * k4
+        + k138 * k47 * k34 * k79 * k4 / k166 + -(k138 * k15) / k43 + k76 / k43;
     let k453 = k69 - k72 - k68 + k73;
-    let k454 = k47 * k21 + k32 * k17 * k0;
+    let k454 = k47 * k0 + k32 * k16 * k1;
     let k455 = -k38;
-    let k456 = k47 * k451 * k29 * k15 + -(k47 * k29 * k15) / k43 + k455 / k43
-        + k138 * k37 / k43 + -(k138 * k47 * k34 * k29 * k15) / k166;
-    let k457 = k60 - k25 * k56 * k2;
+    let k456 = k47 * k451 * k29 * k4 + -(k47 * k29 * k4) / k43 + k455 / k43
+        + k138 * k37 / k43 + -(k138 * k47 * k34 * k29 * k4) / k166;
+    let k457 = k60 - k25 * k56 * k5;
     let k458 = -(rF * k142 * k448 * k79) / k43 + rF * k449 * k139 * k29 / k43
-        + k138 * k56 * k2 * k450 + k17 * k363 * k144 - k47 * k56 * k14 * k87 * k15
-        - k59 * k47 * k93 * k14 * k15 + rF * k14 * k452 * k100 + k14 * k14 * k0 * k453
-        + k93 * k130 * k15 - k17 * k50 * k157 - k138 * k59 * k454 + rF * k97 * k14 * k456
-        - k14 * k457 * k89;
-    let k459 = -(k32 * k17 * k21) + k47 * k0;
-    let k460 = -(k17 * k13 * k21) + k0 * k19;
-    let k461 = -k62 + k25 * k17 * k21;
-    let k462 = k17 * k37 * k21 + k28 * k0;
-    let k463 = -(k138 * k59 * k459) - k14 * k457 * k46 + rF * k22 * k14 * k456
-        + rF * k460 * k139 * k29 / k43 - k59 * k47 * k14 * k63 * k15
-        + rF * k14 * k452 * k82 - k138 * k56 * k2 * k461 - k17 * k50 * k143
-        - k14 * k14 * k453 * k21 + k130 * k63 * k15 - k17 * k132 * k144
-        + -(rF * k142 * k462 * k79) / k43 - k47 * k56 * k14 * k67 * k15;
-    let k464 = rR * k413 * k107 * k21 - rR * k107 * k0 * k415 + k0 * k458 - k463 * k21;
-    let k465 = k22 * k14 * k37 / k43 + -(k14 * k13 * k82) / k43
-        + k47 * k14 * k34 * k82 * k79 * k15 / k166 + -(k462 * k79) / k43
-        + -(k460 * k29) / k43 + -(k22 * k47 * k14 * k34 * k29 * k15) / k166;
-    let k466 = -(rR * k413 * k107 * k0) + k463 * k0 - rR * k107 * k415 * k21
-        + k458 * k21;
-    let k467 = -(k14 * k13 * k100) / k43 + -(k449 * k29) / k43
-        + -(k47 * k97 * k14 * k34 * k29 * k15) / k166 + -(k448 * k79) / k43
-        + k47 * k14 * k34 * k100 * k79 * k15 / k166 + k97 * k14 * k37 / k43;
-    let k468 = -(k465 * k21) + k0 * k467;
-    let k469 = k0 * k164 * k164 * k465 + -(k466 * k217 * k164) / k43 - k164 * k468 * k180
-        + k464 * k217 * k180 / k43 + k467 * k164 * k164 * k21;
-    let k470 = k419 * k107 * k0 * k164 * k164 + k232 * k464 * k180
-        + k107 * k164 * k164 * k417 * k21 - k232 * k466 * k164
+        + k138 * k56 * k5 * k450 + k16 * k363 * k144 - k47 * k56 * k17 * k87 * k4
+        - k59 * k47 * k93 * k17 * k4 + rF * k17 * k452 * k100 + k17 * k17 * k1 * k453
+        + k93 * k130 * k4 - k16 * k50 * k157 - k138 * k59 * k454 + rF * k97 * k17 * k456
+        - k17 * k457 * k89;
+    let k459 = -(k32 * k16 * k0) + k47 * k1;
+    let k460 = -(k16 * k15 * k0) + k1 * k20;
+    let k461 = -k62 + k25 * k16 * k0;
+    let k462 = k16 * k37 * k0 + k28 * k1;
+    let k463 = -(k138 * k59 * k459) - k17 * k457 * k46 + rF * k22 * k17 * k456
+        + rF * k460 * k139 * k29 / k43 - k59 * k47 * k17 * k63 * k4
+        + rF * k17 * k452 * k82 - k138 * k56 * k5 * k461 - k16 * k50 * k143
+        - k17 * k17 * k453 * k0 + k130 * k63 * k4 - k16 * k132 * k144
+        + -(rF * k142 * k462 * k79) / k43 - k47 * k56 * k17 * k67 * k4;
+    let k464 = rR * k413 * k107 * k0 - rR * k107 * k1 * k415 + k1 * k458 - k463 * k0;
+    let k465 = k22 * k17 * k37 / k43 + -(k17 * k15 * k82) / k43
+        + k47 * k17 * k34 * k82 * k79 * k4 / k166 + -(k462 * k79) / k43
+        + -(k460 * k29) / k43 + -(k22 * k47 * k17 * k34 * k29 * k4) / k166;
+    let k466 = -(rR * k413 * k107 * k1) + k463 * k1 - rR * k107 * k415 * k0 + k458 * k0;
+    let k467 = -(k17 * k15 * k100) / k43 + -(k449 * k29) / k43
+        + -(k47 * k97 * k17 * k34 * k29 * k4) / k166 + -(k448 * k79) / k43
+        + k47 * k17 * k34 * k100 * k79 * k4 / k166 + k97 * k17 * k37 / k43;
+    let k468 = -(k465 * k0) + k1 * k467;
+    let k469 = k1 * k164 * k164 * k465 + -(k466 * k217 * k164) / k43 - k164 * k468 * k180
+        + k464 * k217 * k180 / k43 + k467 * k164 * k164 * k0;
+    let k470 = k419 * k107 * k1 * k164 * k164 + k232 * k464 * k180
+        + k107 * k164 * k164 * k417 * k0 - k232 * k466 * k164
         - k107 * k164 * k421 * k180;
     let k471 = u_psi
-        * (-(rR * k366 * k115 * k217 * k219 * k233 * k21)
+        * (-(rR * k366 * k115 * k217 * k219 * k233 * k0)
             - rR * k232 * k164 * k219 * k219 * k359
             + rR * k217 * k164 * k219 * k359 * k233 - k164 * k164 * k368 * k219 * k219
             - rR * k370 * k115 * k217 * k233 + rR * k115 * k217 * k372 * k219
-            + rR * k115 * k371 * k164 * k219 * k219 * k21
-            + rR * k232 * k366 * k115 * k219 * k219 * k21) / k43
+            + rR * k115 * k371 * k164 * k219 * k219 * k0
+            + rR * k232 * k366 * k115 * k219 * k219 * k0) / k43
         + u_phi
             * (rR * k232 * k115 * k383 * k219 * k219 / k43
                 + rR * k115 * k217 * k386 * k219 / k43 - rR * k115 * k217 * k390 * k233
-                + rR * k14 * k385 * k111 * k115 * k164 * k219 * k219 / k43
-                + -(k14 * k111 * k164 * k164 * k219 * k219 * k21) / k43
-                + rR * k376 * k14 * k217 * k164 * k219 * k233 / k43
-                + -(rR * k376 * k14 * k232 * k164 * k219 * k219) / k43
+                + rR * k17 * k385 * k111 * k115 * k164 * k219 * k219 / k43
+                + -(k17 * k111 * k164 * k164 * k219 * k219 * k0) / k43
+                + rR * k376 * k17 * k217 * k164 * k219 * k233 / k43
+                + -(rR * k376 * k17 * k232 * k164 * k219 * k219) / k43
                 + rR * k389 * k115 * k164 * k219 * k233
                 + -(rR * k115 * k217 * k383 * k219 * k233) / k43)
         + rR * u_delta * k115 * k409
@@ -898,391 +887,387 @@ pub fn linear_system(
     let k472 = k78 + k432;
     let k473 = -(k435 * k36) + k89 * k472 - k97 * k36;
     let k474 = k472 * k46 - k22 * k36 - k431 * k36;
-    let k475 = k473 * k0 - k474 * k21;
-    let k476 = rF * k475 * k14 * k6 * k164 * k176 * k219 * k219;
-    let k477 = k2 * k433 + k189;
+    let k475 = k473 * k1 - k474 * k0;
+    let k476 = rF * k475 * k17 * k7 * k164 * k176 * k219 * k219;
+    let k477 = k5 * k433 + k189;
     let k478 = k192 - k193;
     let k479 = -(k22 * k477) + k194 * k82 + k190 * k431 + k478 * k82
-        + k3 * k472 * k46 * k15;
+        + k6 * k472 * k46 * k4;
     let k480 = -(k97 * k477) + k190 * k435 + k194 * k100 + k100 * k478
-        + k3 * k89 * k472 * k15;
-    let k481 = -(k479 * k21) + k480 * k0;
-    let k482 = k479 * k0 * k164 * k164 - k208 * k164 * k437 + k441 * k208 * k180
-        + k480 * k164 * k164 * k21 - k164 * k481 * k180;
-    let k483 = -(k14 * k6 * k164 * k164 * k176 * (k473 * k21 + k0 * k474))
-        - k441 * k14 * k225 * k176 * k180 + k482 * k34 * k229
-        + k475 * k14 * k6 * k164 * k176 * k180 + k14 * k225 * k164 * k176 * k437;
+        + k6 * k89 * k472 * k4;
+    let k481 = -(k479 * k0) + k480 * k1;
+    let k482 = k479 * k1 * k164 * k164 - k208 * k164 * k437 + k441 * k208 * k180
+        + k480 * k164 * k164 * k0 - k164 * k481 * k180;
+    let k483 = -(k17 * k7 * k164 * k164 * k176 * (k473 * k0 + k1 * k474))
+        - k441 * k17 * k225 * k176 * k180 + k482 * k34 * k229
+        + k475 * k17 * k7 * k164 * k176 * k180 + k17 * k225 * k164 * k176 * k437;
     let k484 = rF * k217 * k483 * k219;
     let k485 = k441 * k208 - k164 * k481;
     let k486 = k442 * k217 * k230;
     let k487 = k440 * k164 * k219 * k230;
     let k488 = k476 / k43 + -(rF * k441 * k217 * k219 * k230) / k43 + k484 / k43
         + rF * k34 * k229 * k219 * k219 * k485 / k43
-        + -(rF * k441 * k14 * k225 * k176 * k219 * k219) / k43 - k486 + k487;
-    let k489 = k107 * k14 * k108 * k164 * k164 * k21;
-    let k490 = k3 * k81 / k43 + -(k34 * k6 * k210 * k79) / k166 + -(k6 * k20) / k43
-        + k3 * k34 * k210 * k29 / k166;
-    let k491 = -(k2 * k81) / k43 + -(k2 * k34 * k210 * k29) / k166 + k378 * k6 * k15;
-    let k492 = k2 * k20 / k43 - k378 * k3 * k15 + k2 * k34 * k210 * k79 / k166;
-    let k493 = rF * k490 * k46 * k15 + rF * k190 * k29 * k21 / k43
-        + rF * k194 * k79 * k21 / k43 + rF * k22 * k491
-        + rF * k138 * k185 * k15 * k21 / k43 + rF * k492 * k82 - k14 * k144 * k12 * k21
-        - k14 * k1 * k50 * k21 + k138 * k56 * k15 * k21 - k59 * k47 * k2 * k14 * k21
-        - k56 * k2 * k127 * k21;
-    let k494 = rF * k89 * k490 * k15 + k14 * k0 * k1 * k50 + rF * k97 * k491
-        + k56 * k2 * k0 * k127 - k138 * k56 * k0 * k15 + -(rF * k190 * k0 * k29) / k43
-        + -(rF * k194 * k0 * k79) / k43 + k59 * k47 * k2 * k14 * k0
-        + k14 * k0 * k144 * k12 + -(rF * k138 * k185 * k0 * k15) / k43
-        + rF * k492 * k100;
-    let k495 = rR * k14 * k111 * k21 * k21 - k493 * k21 + k494 * k0
-        + rR * k14 * k111 * k0 * k0;
-    let k496 = -k489 - k376 * k14 * k208 * k164 + k489 - k115 * k495 * k164
+        + -(rF * k441 * k17 * k225 * k176 * k219 * k219) / k43 - k486 + k487;
+    let k489 = k107 * k17 * k108 * k164 * k164 * k0;
+    let k490 = k6 * k81 / k43 + -(k34 * k7 * k210 * k79) / k166 + -(k7 * k21) / k43
+        + k6 * k34 * k210 * k29 / k166;
+    let k491 = -(k5 * k81) / k43 + -(k5 * k34 * k210 * k29) / k166 + k378 * k7 * k4;
+    let k492 = k5 * k21 / k43 - k378 * k6 * k4 + k5 * k34 * k210 * k79 / k166;
+    let k493 = rF * k490 * k46 * k4 + rF * k190 * k29 * k0 / k43
+        + rF * k194 * k79 * k0 / k43 + rF * k22 * k491 + rF * k138 * k185 * k4 * k0 / k43
+        + rF * k492 * k82 - k17 * k144 * k2 * k0 - k17 * k3 * k50 * k0
+        + k138 * k56 * k4 * k0 - k59 * k47 * k5 * k17 * k0 - k56 * k5 * k127 * k0;
+    let k494 = rF * k89 * k490 * k4 + k17 * k1 * k3 * k50 + rF * k97 * k491
+        + k56 * k5 * k1 * k127 - k138 * k56 * k1 * k4 + -(rF * k190 * k1 * k29) / k43
+        + -(rF * k194 * k1 * k79) / k43 + k59 * k47 * k5 * k17 * k1
+        + k17 * k1 * k144 * k2 + -(rF * k138 * k185 * k1 * k4) / k43 + rF * k492 * k100;
+    let k495 = rR * k17 * k111 * k0 * k0 - k493 * k0 + k494 * k1
+        + rR * k17 * k111 * k1 * k1;
+    let k496 = -k489 - k376 * k17 * k208 * k164 + k489 - k115 * k495 * k164
         + k208 * k115 * k383;
-    let k497 = k3 * k34 * k210 * k79 / k166 + k34 * k6 * k210 * k29 / k166
-        + k3 * k20 / k43 + k6 * k81 / k43;
-    let k498 = -(rF * k378 * k6 * k82) + k138 * k59 * k21 + rF * k497 * k46
-        + -(rF * k3 * k79 * k36 * k21) / k43 + -(rF * k6 * k29 * k36 * k21) / k43
-        + rF * k138 * k222 * k21 / k43 - rF * k22 * k378 * k3;
-    let k499 = rF * k0 * k6 * k29 * k36 / k43 + -(rF * k138 * k0 * k222) / k43
-        + rF * k497 * k89 - k138 * k59 * k0 - rF * k378 * k6 * k100
-        + rF * k3 * k0 * k79 * k36 / k43 - rF * k378 * k97 * k3;
-    let k500 = k2 * k17 * k4 * k12 + k5 * k2 * k17 * k1 + k64;
+    let k497 = k6 * k34 * k210 * k79 / k166 + k34 * k7 * k210 * k29 / k166
+        + k6 * k21 / k43 + k7 * k81 / k43;
+    let k498 = -(rF * k378 * k7 * k82) + k138 * k59 * k0 + rF * k497 * k46
+        + -(rF * k6 * k79 * k36 * k0) / k43 + -(rF * k7 * k29 * k36 * k0) / k43
+        + rF * k138 * k222 * k0 / k43 - rF * k22 * k378 * k6;
+    let k499 = rF * k1 * k7 * k29 * k36 / k43 + -(rF * k138 * k1 * k222) / k43
+        + rF * k497 * k89 - k138 * k59 * k1 - rF * k378 * k7 * k100
+        + rF * k6 * k1 * k79 * k36 / k43 - rF * k378 * k97 * k6;
+    let k500 = k5 * k16 * k9 * k2 + k8 * k5 * k16 * k3 + k64;
     let k501 = rF * k500 * k34;
     let k502 = rF * k227 * k210;
     let k503 = ::libm::pow(k42, 2.5);
     let k504 = rF * k227 * k34 * k34 * k210;
     let k505 = -k501 / k166 + -(2.0 * k502) / k43
         + -(3.0 * rF * k227 * k210 * k40 * k40) / k503 + 3.0 * k504 / k503 + k502 / k166
-        + 2.0 * k501 / k43 + k4 * k210 * k52 + rF * k500 * k34 * k40 / k166
-        + k5 * k55 * k210 + -(5.0 * k504) / k166;
-    let k506 = rF * k47 * k14 * k210 * k15;
-    let k507 = rF * k47 * k14 * k34 * k34 * k210 * k15;
+        + 2.0 * k501 / k43 + k9 * k210 * k52 + rF * k500 * k34 * k40 / k166
+        + k8 * k55 * k210 + -(5.0 * k504) / k166;
+    let k506 = rF * k47 * k17 * k210 * k4;
+    let k507 = rF * k47 * k17 * k34 * k34 * k210 * k4;
     let k508 = -k168;
-    let k509 = rF * k25 * k17 * k34 * k15;
-    let k510 = k506 / k166 + k17 * k1 * k71 + -(rF * k25 * k17 * k34 * k40 * k15) / k166
-        + -(3.0 * rF * k47 * k14 * k210 * k40 * k40 * k15) / k503 - k32 * k17 * k48
-        + 3.0 * k507 / k503 + (k169 + k508 + k170 + k167) * k17 * k52
-        - k17 * k55 * (k174 + k172 - k171 + k173) + -(5.0 * k507) / k166
-        + -(2.0 * k509) / k43 + -(2.0 * k506) / k43 + rR * k17 * k12 + k509 / k166;
-    let k511 = k499 * k0 - k498 * k21;
-    let k512 = k494 * k164 * k164 * k21 + k208 * k383 * k180 + k0 * k164 * k164 * k493
+    let k509 = rF * k25 * k16 * k34 * k4;
+    let k510 = k506 / k166 + k16 * k3 * k71 + -(rF * k25 * k16 * k34 * k40 * k4) / k166
+        + -(3.0 * rF * k47 * k17 * k210 * k40 * k40 * k4) / k503 - k32 * k16 * k48
+        + 3.0 * k507 / k503 + (k169 + k508 + k170 + k167) * k16 * k52
+        - k16 * k55 * (k174 + k172 - k171 + k173) + -(5.0 * k507) / k166
+        + -(2.0 * k509) / k43 + -(2.0 * k506) / k43 + rR * k16 * k2 + k509 / k166;
+    let k511 = k499 * k1 - k498 * k0;
+    let k512 = k494 * k164 * k164 * k0 + k208 * k383 * k180 + k1 * k164 * k164 * k493
         - k208 * k164 * k384 - k495 * k164 * k180;
-    let k513 = -(k14 * k14 * k164 * k164 * k176 * k176 * (k0 * k498 + k499 * k21))
-        + k14 * k505 * k164 * k209 * k176 - k510 * k34 * k229 * k164 * k209
-        + k511 * k14 * k14 * k164 * k176 * k176 * k180
-        + k14 * k14 * k225 * k164 * k176 * k176 * k384 + k14 * k512 * k34 * k229 * k176
-        - k14 * k14 * k225 * k383 * k176 * k176 * k180;
-    let k514 = k14 * k14;
+    let k513 = -(k17 * k17 * k164 * k164 * k176 * k176 * (k1 * k498 + k499 * k0))
+        + k17 * k505 * k164 * k209 * k176 - k510 * k34 * k229 * k164 * k209
+        + k511 * k17 * k17 * k164 * k176 * k176 * k180
+        + k17 * k17 * k225 * k164 * k176 * k176 * k384 + k17 * k512 * k34 * k229 * k176
+        - k17 * k17 * k225 * k383 * k176 * k176 * k180;
+    let k514 = k17 * k17;
     let k515 = u_phi
-        * (k376 * k14 * k14 * k217 * k164 * k176 * k219 * k230 / k43
-            + k496 * k14 * k34 * k229 * k176 * k219 * k219 / k43
-            + -(k14 * k115 * k217 * k383 * k176 * k219 * k230) / k43
+        * (k376 * k17 * k17 * k217 * k164 * k176 * k219 * k230 / k43
+            + k496 * k17 * k34 * k229 * k176 * k219 * k219 / k43
+            + -(k17 * k115 * k217 * k383 * k176 * k219 * k230) / k43
             + k115 * k217 * k219 * k513 / k43
-            + k14 * k389 * k115 * k164 * k176 * k219 * k230
-            + k14 * k505 * k218 * k164 * k176 * k219 * k219 / k43
-            + -(k14 * k14 * k225 * k115 * k383 * k176 * k176 * k219 * k219) / k43
-            - k14 * k115 * k217 * k390 * k176 * k230
+            + k17 * k389 * k115 * k164 * k176 * k219 * k230
+            + k17 * k505 * k218 * k164 * k176 * k219 * k219 / k43
+            + -(k17 * k17 * k225 * k115 * k383 * k176 * k176 * k219 * k219) / k43
+            - k17 * k115 * k217 * k390 * k176 * k230
             + -(k510 * k34 * k218 * k229 * k164 * k219 * k219) / k43
-            + k511 * k14 * k14 * k115 * k164 * k176 * k176 * k219 * k219 / k43
-            + k376 * k514 * k14 * k225 * k164 * k176 * k176 * k219 * k219 / k43);
-    let k516 = k59 * k63 * k15;
-    let k517 = -(k227 * k34 * k6 * k79 * k15) / k166 + k2 * k3 * k29 / k43
-        + k227 * k3 * k34 * k29 * k15 / k166 + -(k2 * k6 * k79) / k43;
-    let k518 = -(k79 * k15) / k43 - k394 * k3 * k15 + -(k2 * k3 * k36) / k43
-        + k227 * k2 * k34 * k79 / k166 + k138 * k2 * k3 / k43;
-    let k519 = k394 * k6 * k15 + k29 * k15 / k43 + k2 * k6 * k36 / k43
-        + -(k227 * k2 * k34 * k29) / k166 + -(k138 * k2 * k6) / k43;
-    let k520 = rF * k194 * k3 * k46 / k43 + k516 + rF * k517 * k46 + k56 * k67 * k15
-        + rF * k185 * k392 * k15 / k43 + rF * k190 * k6 * k46 / k43 + rF * k518 * k82
-        + k56 * k392 * k15 + rF * k22 * k519;
-    let k521 = k59 * k93 * k15;
-    let k522 = k56 * k87 * k15 + rF * k190 * k89 * k6 / k43 + rF * k89 * k517
-        + rF * k194 * k3 * k89 / k43 + k56 * k398 * k15 + rF * k185 * k398 * k15 / k43
+            + k511 * k17 * k17 * k115 * k164 * k176 * k176 * k219 * k219 / k43
+            + k376 * k514 * k17 * k225 * k164 * k176 * k176 * k219 * k219 / k43);
+    let k516 = k59 * k63 * k4;
+    let k517 = -(k227 * k34 * k7 * k79 * k4) / k166 + k5 * k6 * k29 / k43
+        + k227 * k6 * k34 * k29 * k4 / k166 + -(k5 * k7 * k79) / k43;
+    let k518 = -(k79 * k4) / k43 - k394 * k6 * k4 + -(k5 * k6 * k36) / k43
+        + k227 * k5 * k34 * k79 / k166 + k138 * k5 * k6 / k43;
+    let k519 = k394 * k7 * k4 + k29 * k4 / k43 + k5 * k7 * k36 / k43
+        + -(k227 * k5 * k34 * k29) / k166 + -(k138 * k5 * k7) / k43;
+    let k520 = rF * k194 * k6 * k46 / k43 + k516 + rF * k517 * k46 + k56 * k67 * k4
+        + rF * k185 * k392 * k4 / k43 + rF * k190 * k7 * k46 / k43 + rF * k518 * k82
+        + k56 * k392 * k4 + rF * k22 * k519;
+    let k521 = k59 * k93 * k4;
+    let k522 = k56 * k87 * k4 + rF * k190 * k89 * k7 / k43 + rF * k89 * k517
+        + rF * k194 * k6 * k89 / k43 + k56 * k398 * k4 + rF * k185 * k398 * k4 / k43
         + k521 + rF * k97 * k519 + rF * k518 * k100;
-    let k523 = -(k520 * k21) + k0 * k522;
+    let k523 = -(k520 * k0) + k1 * k522;
     let k524 = -(k523 * k164) + k208 * k401;
-    let k525 = k138 * k3 * k3 / k43 + k227 * k3 * k34 * k79 / k166
-        + k227 * k34 * k6 * k29 / k166 + k138 * k6 * k6 / k43;
-    let k526 = rF * k89 * k525 + -(rF * k3 * k3 * k89 * k36) / k43
-        + -(rF * k89 * k6 * k6 * k36) / k43 - rF * k394 * k97 * k3
-        + rF * k222 * k398 / k43 + k59 * k398 - rF * k394 * k6 * k100;
-    let k527 = k59 * k392 - rF * k394 * k6 * k82 - rF * k394 * k22 * k3
-        + -(rF * k3 * k3 * k46 * k36) / k43 + rF * k222 * k392 / k43 + rF * k525 * k46
-        + -(rF * k6 * k6 * k46 * k36) / k43;
-    let k528 = k526 * k0 - k527 * k21;
-    let k529 = -(k400 * k208 * k164) + k522 * k164 * k164 * k21 - k523 * k164 * k180
-        + k208 * k401 * k180 + k0 * k520 * k164 * k164;
+    let k525 = k138 * k6 * k6 / k43 + k227 * k6 * k34 * k79 / k166
+        + k227 * k34 * k7 * k29 / k166 + k138 * k7 * k7 / k43;
+    let k526 = rF * k89 * k525 + -(rF * k6 * k6 * k89 * k36) / k43
+        + -(rF * k89 * k7 * k7 * k36) / k43 - rF * k394 * k97 * k6
+        + rF * k222 * k398 / k43 + k59 * k398 - rF * k394 * k7 * k100;
+    let k527 = k59 * k392 - rF * k394 * k7 * k82 - rF * k394 * k22 * k6
+        + -(rF * k6 * k6 * k46 * k36) / k43 + rF * k222 * k392 / k43 + rF * k525 * k46
+        + -(rF * k7 * k7 * k46 * k36) / k43;
+    let k528 = k526 * k1 - k527 * k0;
+    let k529 = -(k400 * k208 * k164) + k522 * k164 * k164 * k0 - k523 * k164 * k180
+        + k208 * k401 * k180 + k1 * k520 * k164 * k164;
     let k530 = rF * k227 * k227;
     let k531 = rF * k34 * k34;
     let k532 = -k531 / k166;
     let k533 = 2.0 * k531 / k43;
     let k534 = rF * k40 * k40 / k166;
     let k535 = rF * k227 * k227 * k34 * k34;
-    let k536 = k227 * k4 * k52 + k530 / k166 + k532 + -(2.0 * k530) / k43 + k533 + k534
+    let k536 = k227 * k9 * k52 + k530 / k166 + k532 + -(2.0 * k530) / k43 + k533 + k534
         + 3.0 * k535 / k503 + -(3.0 * rF * k227 * k227 * k40 * k40) / k503
-        + -(5.0 * k535) / k166 + k227 * k5 * k55;
-    let k537 = rF * k227 * k34 * k34 * k15;
-    let k538 = rF * k227 * k15;
-    let k539 = rF * k2 * k34;
-    let k540 = -(5.0 * k537) / k166 + -(3.0 * rF * k227 * k40 * k40 * k15) / k503
-        + 3.0 * k537 / k503 + -(rF * k2 * k34 * k40) / k166 + -(2.0 * k538) / k43
-        + k538 / k166 + -(2.0 * k539) / k43 + k539 / k166 + k4 * k15 * k52
-        + k5 * k55 * k15;
-    let k541 = k529 * k34 * k229 * k176 + k400 * k14 * k225 * k164 * k176 * k176
-        + k14 * k164 * k176 * k176 * k528 * k180 + k536 * k164 * k209 * k176
+        + -(5.0 * k535) / k166 + k227 * k8 * k55;
+    let k537 = rF * k227 * k34 * k34 * k4;
+    let k538 = rF * k227 * k4;
+    let k539 = rF * k5 * k34;
+    let k540 = -(5.0 * k537) / k166 + -(3.0 * rF * k227 * k40 * k40 * k4) / k503
+        + 3.0 * k537 / k503 + -(rF * k5 * k34 * k40) / k166 + -(2.0 * k538) / k43
+        + k538 / k166 + -(2.0 * k539) / k43 + k539 / k166 + k9 * k4 * k52
+        + k8 * k55 * k4;
+    let k541 = k529 * k34 * k229 * k176 + k400 * k17 * k225 * k164 * k176 * k176
+        + k17 * k164 * k176 * k176 * k528 * k180 + k536 * k164 * k209 * k176
         - k47 * k34 * k229 * k164 * k209 * k540
-        - k14 * k164 * k164 * k176 * k176 * (k0 * k527 + k526 * k21)
-        - k14 * k225 * k401 * k176 * k176 * k180;
+        - k17 * k164 * k164 * k176 * k176 * (k1 * k527 + k526 * k0)
+        - k17 * k225 * k401 * k176 * k176 * k180;
     let k542 = -k418 + k420;
     let k543 = k114 * k164 * k164 + rR * k208 * k115 * k416 - k413 * k208 * k164
         - rR * k115 * k164 * k542 + k412 * k164 * k164;
     let k544 = -k425 - k424 + k208 * k164 * k422 + k208 * k180 * k416
         - k164 * k542 * k180;
-    let k545 = -(k14 * k225 * k176 * k180 * k416) + k34 * k229 * k544
-        - k14 * k225 * k164 * k176 * k422;
+    let k545 = -(k17 * k225 * k176 * k180 * k416) + k34 * k229 * k544
+        - k17 * k225 * k164 * k176 * k422;
     let k546 = k50 * k363;
-    let k547 = k59 * k2 * k361;
+    let k547 = k59 * k5 * k361;
     let k548 = rR * k183 + k186 + k188 + k191 + k195 + k196 - k198 + k546 + rR * k368
         + k197 + k547;
-    let k549 = k208 * k366 * k180 * k21 - k0 * k208 * k164 * k369
-        - rR * k0 * k183 * k164 * k164 - k548 * k164 * k180 * k21
-        - k0 * (k186 + k188 + k191 + k195 + k196 + k546 + k197 + k547) * k164 * k164
-        + k0 * k164 * k164 * k198 - rR * k0 * k164 * k164 * k368;
-    let k550 = k34 * k229 * k549 - k14 * k366 * k225 * k176 * k180 * k21
-        + k14 * k0 * k225 * k164 * k176 * k369;
-    let k551 = -(k548 * k115 * k164 * k21) + k108 * k358 * k164 * k164
-        - k107 * k164 * k164 * k116 - k208 * k164 * k359 + k208 * k366 * k115 * k21;
-    let k552 = -(k6 * k37) / k43 + k47 * k3 * k34 * k79 * k15 / k166 + -(k3 * k13) / k43
-        + k47 * k34 * k6 * k29 * k15 / k166;
-    let k553 = -(rF * k47 * k97 * k14 * k3 * k451 * k15)
-        - rF * k47 * k14 * k6 * k100 * k451 * k15 + rF * k6 * k448 * k36 / k43
-        + rF * k14 * k89 * k552 + k521 + rF * k93 * k222 * k15 / k43
-        + -(rF * k3 * k449 * k36) / k43;
-    let k554 = -(rF * k3 * k460 * k36) / k43 + rF * k14 * k552 * k46 + k516
-        + rF * k462 * k6 * k36 / k43 - rF * k47 * k14 * k6 * k82 * k451 * k15
-        + rF * k222 * k63 * k15 / k43 - rF * k22 * k47 * k14 * k3 * k451 * k15;
-    let k555 = k553 * k0 - k554 * k21;
-    let k556 = rF * k32 * k34 * k15;
-    let k557 = rF * k47 * k47 * k14 * k15 * k15;
-    let k558 = rF * k47 * k47 * k14 * k34 * k34 * k15 * k15;
+    let k549 = k208 * k366 * k180 * k0 - k1 * k208 * k164 * k369
+        - rR * k1 * k183 * k164 * k164 - k548 * k164 * k180 * k0
+        - k1 * (k186 + k188 + k191 + k195 + k196 + k546 + k197 + k547) * k164 * k164
+        + k1 * k164 * k164 * k198 - rR * k1 * k164 * k164 * k368;
+    let k550 = k34 * k229 * k549 - k17 * k366 * k225 * k176 * k180 * k0
+        + k17 * k1 * k225 * k164 * k176 * k369;
+    let k551 = -(k548 * k115 * k164 * k0) + k108 * k358 * k164 * k164
+        - k107 * k164 * k164 * k116 - k208 * k164 * k359 + k208 * k366 * k115 * k0;
+    let k552 = -(k7 * k37) / k43 + k47 * k6 * k34 * k79 * k4 / k166 + -(k6 * k15) / k43
+        + k47 * k34 * k7 * k29 * k4 / k166;
+    let k553 = -(rF * k47 * k97 * k17 * k6 * k451 * k4)
+        - rF * k47 * k17 * k7 * k100 * k451 * k4 + rF * k7 * k448 * k36 / k43
+        + rF * k17 * k89 * k552 + k521 + rF * k93 * k222 * k4 / k43
+        + -(rF * k6 * k449 * k36) / k43;
+    let k554 = -(rF * k6 * k460 * k36) / k43 + rF * k17 * k552 * k46 + k516
+        + rF * k462 * k7 * k36 / k43 - rF * k47 * k17 * k7 * k82 * k451 * k4
+        + rF * k222 * k63 * k4 / k43 - rF * k22 * k47 * k17 * k6 * k451 * k4;
+    let k555 = k553 * k1 - k554 * k0;
+    let k556 = rF * k32 * k34 * k4;
+    let k557 = rF * k47 * k47 * k17 * k4 * k4;
+    let k558 = rF * k47 * k47 * k17 * k34 * k34 * k4 * k4;
     let k559 = 2.0 * k556 / k43
-        - k55 * (-(k5 * k5 * k2 * k1) + k508 + k170 - k4 * k4 * k1) + -(2.0 * k557) / k43
+        - k55 * (-(k8 * k8 * k5 * k3) + k508 + k170 - k9 * k9 * k3) + -(2.0 * k557) / k43
         + 3.0 * k558 / k503 + -(5.0 * k558) / k166
-        + -(3.0 * rF * k47 * k47 * k14 * k40 * k40 * k15 * k15) / k503 + -k556 / k166
-        + k70 + k72 - k25 * k48 + rF * k32 * k34 * k40 * k15 / k166 + k557 / k166
-        + (k5 * k5 * k12 + k2 * k4 * k4 * k12 + k171 + k175) * k52;
-    let k560 = -(k3 * k37) / k43 + k47 * k3 * k34 * k29 * k15 / k166
-        + -(k47 * k34 * k6 * k79 * k15) / k166 + k13 * k6 / k43;
-    let k561 = -(k47 * k2 * k34 * k29 * k15) / k166 + k47 * k6 * k451 * k15 * k15
-        + k2 * k37 / k43;
-    let k562 = -(k47 * k3 * k451 * k15 * k15) + -(k2 * k13) / k43
-        + k47 * k2 * k34 * k79 * k15 / k166;
-    let k563 = k56 * k2 * k2 * k450 + rF * k194 * k449 / k43 - k50 * k157
-        - k59 * k2 * k454 + k363 * k144 + rF * k560 * k14 * k89 * k15
-        + k56 * k93 * k15 * k15 + -(rF * k190 * k448) / k43 + rF * k97 * k14 * k561
-        + rF * k14 * k100 * k562 + rF * k93 * k185 * k15 * k15 / k43;
+        + -(3.0 * rF * k47 * k47 * k17 * k40 * k40 * k4 * k4) / k503 + -k556 / k166 + k70
+        + k72 - k25 * k48 + rF * k32 * k34 * k40 * k4 / k166 + k557 / k166
+        + (k8 * k8 * k2 + k5 * k9 * k9 * k2 + k171 + k175) * k52;
+    let k560 = -(k6 * k37) / k43 + k47 * k6 * k34 * k29 * k4 / k166
+        + -(k47 * k34 * k7 * k79 * k4) / k166 + k15 * k7 / k43;
+    let k561 = -(k47 * k5 * k34 * k29 * k4) / k166 + k47 * k7 * k451 * k4 * k4
+        + k5 * k37 / k43;
+    let k562 = -(k47 * k6 * k451 * k4 * k4) + -(k5 * k15) / k43
+        + k47 * k5 * k34 * k79 * k4 / k166;
+    let k563 = k56 * k5 * k5 * k450 + rF * k194 * k449 / k43 - k50 * k157
+        - k59 * k5 * k454 + k363 * k144 + rF * k560 * k17 * k89 * k4
+        + k56 * k93 * k4 * k4 + -(rF * k190 * k448) / k43 + rF * k97 * k17 * k561
+        + rF * k17 * k100 * k562 + rF * k93 * k185 * k4 * k4 / k43;
     let k564 = -(rF * k190 * k462) / k43 - k132 * k144 + rF * k194 * k460 / k43
-        + rF * k14 * k562 * k82 + rF * k560 * k14 * k46 * k15 + rF * k22 * k14 * k561
-        - k59 * k2 * k459 + k56 * k63 * k15 * k15 - k50 * k143 - k56 * k2 * k2 * k461
-        + rF * k185 * k63 * k15 * k15 / k43;
-    let k565 = k0 * k563 - rR * k107 * k0 * k417 - k564 * k21 + rR * k419 * k107 * k21;
-    let k566 = -(rR * k107 * k164 * k164 * k417 * k21) - k164 * k565 * k180
-        + k563 * k164 * k164 * k21 + k564 * k0 * k164 * k164 - k466 * k208 * k164
-        - rR * k419 * k107 * k0 * k164 * k164 + k208 * k464 * k180;
-    let k567 = k47 * k14 * k164 * k209 * k176 * k540
-        + k14 * k164 * k555 * k176 * k176 * k180 - k34 * k229 * k164 * k209 * k559
-        + k566 * k34 * k229 * k176 + k14 * k466 * k225 * k164 * k176 * k176
-        - k14 * k164 * k164 * k176 * k176 * (k553 * k21 + k0 * k554)
-        - k14 * k464 * k225 * k176 * k176 * k180;
+        + rF * k17 * k562 * k82 + rF * k560 * k17 * k46 * k4 + rF * k22 * k17 * k561
+        - k59 * k5 * k459 + k56 * k63 * k4 * k4 - k50 * k143 - k56 * k5 * k5 * k461
+        + rF * k185 * k63 * k4 * k4 / k43;
+    let k565 = k1 * k563 - rR * k107 * k1 * k417 - k564 * k0 + rR * k419 * k107 * k0;
+    let k566 = -(rR * k107 * k164 * k164 * k417 * k0) - k164 * k565 * k180
+        + k563 * k164 * k164 * k0 + k564 * k1 * k164 * k164 - k466 * k208 * k164
+        - rR * k419 * k107 * k1 * k164 * k164 + k208 * k464 * k180;
+    let k567 = k47 * k17 * k164 * k209 * k176 * k540
+        + k17 * k164 * k555 * k176 * k176 * k180 - k34 * k229 * k164 * k209 * k559
+        + k566 * k34 * k229 * k176 + k17 * k466 * k225 * k164 * k176 * k176
+        - k17 * k164 * k164 * k176 * k176 * (k553 * k0 + k1 * k554)
+        - k17 * k464 * k225 * k176 * k176 * k180;
     let k568 = k208 * k464 * k115 - k413 * k107 * k208 * k164 - k115 * k164 * k565
         + k107 * k412 * k164 * k164 + k107 * k114 * k164 * k164;
-    let k569 = u_theta * k14
-        * (k413 * k107 * k14 * k225 * k164 * k176 * k176 * k219 * k219 / k43
-            + k47 * k14 * k218 * k164 * k176 * k540 * k219 * k219 / k43
+    let k569 = u_theta * k17
+        * (k413 * k107 * k17 * k225 * k164 * k176 * k176 * k219 * k219 / k43
+            + k47 * k17 * k218 * k164 * k176 * k540 * k219 * k219 / k43
             - k469 * k115 * k217 * k176 * k230
             + -(k464 * k115 * k217 * k176 * k219 * k230) / k43
-            + k14 * k115 * k164 * k555 * k176 * k176 * k219 * k219 / k43
-            + -(k14 * k464 * k225 * k115 * k176 * k176 * k219 * k219) / k43
+            + k17 * k115 * k164 * k555 * k176 * k176 * k219 * k219 / k43
+            + -(k17 * k464 * k225 * k115 * k176 * k176 * k219 * k219) / k43
             + k115 * k217 * k567 * k219 / k43
             + k413 * k107 * k217 * k164 * k176 * k219 * k230 / k43
             + k568 * k34 * k229 * k176 * k219 * k219 / k43
             + k115 * k164 * k468 * k176 * k219 * k230
             + -(k34 * k218 * k229 * k164 * k219 * k219 * k559) / k43);
-    let k570 = u_thetaF * k488 * k14 * k115 * k176 / k43 + k515
-        + u_delta * k14
+    let k570 = u_thetaF * k488 * k17 * k115 * k176 / k43 + k515
+        + u_delta * k17
             * (k524 * k34 * k115 * k229 * k176 * k219 * k219 / k43
-                + k14 * k115 * k164 * k176 * k176 * k219 * k219 * k528 / k43
+                + k17 * k115 * k164 * k176 * k176 * k219 * k219 * k528 / k43
                 + k541 * k115 * k217 * k219 / k43
                 + -(k47 * k34 * k218 * k229 * k164 * k540 * k219 * k219) / k43
                 - k404 * k115 * k217 * k176 * k230
-                + -(k14 * k225 * k115 * k401 * k176 * k176 * k219 * k219) / k43
+                + -(k17 * k225 * k115 * k401 * k176 * k176 * k219 * k219) / k43
                 + -(k115 * k217 * k401 * k176 * k219 * k230) / k43
                 + k536 * k218 * k164 * k176 * k219 * k219 / k43
                 + k115 * k164 * k403 * k176 * k219 * k230)
-        + u_thetaR * k107 * k14
+        + u_thetaR * k107 * k17
             * (-(rR * k423 * k115 * k217 * k217 * k230) + k34 * k229 * k543 * k219 * k219
-                + k413 * k14 * k225 * k164 * k176 * k219 * k219
+                + k413 * k17 * k225 * k164 * k176 * k219 * k219
                 + rR * k115 * k217 * k219 * k545
-                - rR * k14 * k225 * k115 * k176 * k219 * k219 * k416
+                - rR * k17 * k225 * k115 * k176 * k219 * k219 * k416
                 - rR * k115 * k217 * k219 * k230 * k416
                 + k413 * k217 * k164 * k219 * k230) * k176 / k43
-        + u_psi * k14
-            * (k115 * k217 * k219 * k550 + k14 * k225 * k164 * k176 * k219 * k219 * k359
+        + u_psi * k17
+            * (k115 * k217 * k219 * k550 + k17 * k225 * k164 * k176 * k219 * k219 * k359
                 + k34 * k229 * k551 * k219 * k219 - k370 * k115 * k217 * k230
-                - k14 * k366 * k225 * k115 * k176 * k219 * k219 * k21
+                - k17 * k366 * k225 * k115 * k176 * k219 * k219 * k0
                 + k217 * k164 * k219 * k230 * k359
-                - k366 * k115 * k217 * k219 * k230 * k21) * k176 / k43 + k569;
+                - k366 * k115 * k217 * k219 * k230 * k0) * k176 / k43 + k569;
     let k571 = rF * k210 * k210;
     let k572 = rF * k34 * k34 * k210 * k210;
-    let k573 = k532 + rR * k14 + -(2.0 * k571) / k43
+    let k573 = k532 + rR * k17 + -(2.0 * k571) / k43
         + -(3.0 * rF * k210 * k210 * k40 * k40) / k503 + k533 + k571 / k166 + k534
-        + -(5.0 * k572) / k166 - k25 * k14 * k48 + 3.0 * k572 / k503 + k14 * k12 * k71
-        + (k2 * k14 * k4 * k4 * k12 + k5 * k2 * k14 * k4 * k1 + k5 * k5 * k14 * k12
-            - k5 * k14 * k4 * k1 - k304) * k52
+        + -(5.0 * k572) / k166 - k25 * k17 * k48 + 3.0 * k572 / k503 + k17 * k2 * k71
+        + (k5 * k17 * k9 * k9 * k2 + k8 * k5 * k17 * k9 * k3 + k8 * k8 * k17 * k2
+            - k8 * k17 * k9 * k3 - k304) * k52
         - k55
-            * (-(k5 * k5 * k2 * k14 * k1) + k300 + k5 * k14 * k4 * k12
-                - k5 * k2 * k14 * k4 * k12 - k14 * k4 * k4 * k1) - rR * k14 * k1;
-    let k574 = -(k25 * k81 * k15) / k43 + k378 * k37
-        + -(k25 * k34 * k210 * k29 * k15) / k166;
-    let k575 = k25 * k20 * k15 / k43 - k378 * k13 + k25 * k34 * k210 * k79 * k15 / k166;
-    let k576 = k13 * k81 / k43 + -(k34 * k210 * k79 * k37) / k166
-        + k34 * k13 * k210 * k29 / k166 + -(k20 * k37) / k43;
-    let k577 = k25 * k56 * k0 * k127 * k15 + rF * k97 * k574
-        + k25 * k59 * k47 * k14 * k0 * k15 + -(rF * k138 * k0 * k83) / k43
-        - k17 * k0 * k75 + rF * k575 * k100 + rF * k89 * k576
-        + -(rF * k0 * k80 * k29) / k43 + k146 + -(rF * k0 * k79 * k39) / k43
-        - k138 * k0 * k61;
-    let k578 = k161 + rF * k576 * k46 + rF * k80 * k29 * k21 / k43
-        - k25 * k59 * k47 * k14 * k15 * k21 - k25 * k56 * k127 * k15 * k21
-        + k17 * k75 * k21 + k138 * k61 * k21 + rF * k22 * k574
-        + rF * k79 * k39 * k21 / k43 + rF * k138 * k83 * k21 / k43 + rF * k575 * k82;
-    let k579 = -(k578 * k21);
-    let k580 = k577 * k0;
-    let k581 = k579 + rR * k17 * k177 * k21 * k21 + k580 + rR * k17 * k0 * k0 * k177;
-    let k582 = k573 * k14 * k164 * k209 * k176 - k510 * k164 * k209 * k213
-        - k14 * k14 * (k577 * k21 + k0 * k578) * k164 * k164 * k176 * k176
-        + k14 * k512 * k176 * k213 + k14 * k14 * k383 * k176 * k176 * k179 * k180
-        + k14 * k14 * k164 * k176 * k176 * k180 * k581
-        - k14 * k14 * k164 * k176 * k176 * k384 * k179;
-    let k583 = -(k14 * k214 * k115 * k217 * k383 * k176 * k219) / k43
-        + -(k17 * k14 * k14 * k164 * k164 * k176 * k176 * k177 * k219 * k219 * k21) / k43
+            * (-(k8 * k8 * k5 * k17 * k3) + k300 + k8 * k17 * k9 * k2
+                - k8 * k5 * k17 * k9 * k2 - k17 * k9 * k9 * k3) - rR * k17 * k3;
+    let k574 = -(k25 * k81 * k4) / k43 + k378 * k37
+        + -(k25 * k34 * k210 * k29 * k4) / k166;
+    let k575 = k25 * k21 * k4 / k43 - k378 * k15 + k25 * k34 * k210 * k79 * k4 / k166;
+    let k576 = k15 * k81 / k43 + -(k34 * k210 * k79 * k37) / k166
+        + k34 * k15 * k210 * k29 / k166 + -(k21 * k37) / k43;
+    let k577 = k25 * k56 * k1 * k127 * k4 + rF * k97 * k574
+        + k25 * k59 * k47 * k17 * k1 * k4 + -(rF * k138 * k1 * k83) / k43
+        - k16 * k1 * k75 + rF * k575 * k100 + rF * k89 * k576
+        + -(rF * k1 * k80 * k29) / k43 + k146 + -(rF * k1 * k79 * k39) / k43
+        - k138 * k1 * k61;
+    let k578 = k161 + rF * k576 * k46 + rF * k80 * k29 * k0 / k43
+        - k25 * k59 * k47 * k17 * k4 * k0 - k25 * k56 * k127 * k4 * k0 + k16 * k75 * k0
+        + k138 * k61 * k0 + rF * k22 * k574 + rF * k79 * k39 * k0 / k43
+        + rF * k138 * k83 * k0 / k43 + rF * k575 * k82;
+    let k579 = -(k578 * k0);
+    let k580 = k577 * k1;
+    let k581 = k579 + rR * k16 * k177 * k0 * k0 + k580 + rR * k16 * k1 * k1 * k177;
+    let k582 = k573 * k17 * k164 * k209 * k176 - k510 * k164 * k209 * k213
+        - k17 * k17 * (k577 * k0 + k1 * k578) * k164 * k164 * k176 * k176
+        + k17 * k512 * k176 * k213 + k17 * k17 * k383 * k176 * k176 * k179 * k180
+        + k17 * k17 * k164 * k176 * k176 * k180 * k581
+        - k17 * k17 * k164 * k176 * k176 * k384 * k179;
+    let k583 = -(k17 * k214 * k115 * k217 * k383 * k176 * k219) / k43
+        + -(k16 * k17 * k17 * k164 * k164 * k176 * k176 * k177 * k219 * k219 * k0) / k43
         + -(k510 * k218 * k164 * k213 * k219 * k219) / k43
-        + k376 * k14 * k14 * k214 * k217 * k164 * k176 * k219 / k43
-        + k496 * k14 * k176 * k213 * k219 * k219 / k43
-        + k14 * k14 * k115 * k383 * k176 * k176 * k219 * k219 * k179 / k43
-        - k14 * k214 * k115 * k217 * k390 * k176
-        + -(k376 * k514 * k14 * k164 * k176 * k176 * k219 * k219 * k179) / k43
-        + k573 * k14 * k218 * k164 * k176 * k219 * k219 / k43
+        + k376 * k17 * k17 * k214 * k217 * k164 * k176 * k219 / k43
+        + k496 * k17 * k176 * k213 * k219 * k219 / k43
+        + k17 * k17 * k115 * k383 * k176 * k176 * k219 * k219 * k179 / k43
+        - k17 * k214 * k115 * k217 * k390 * k176
+        + -(k376 * k514 * k17 * k164 * k176 * k176 * k219 * k219 * k179) / k43
+        + k573 * k17 * k218 * k164 * k176 * k219 * k219 / k43
         + k115 * k217 * k582 * k219 / k43
-        + k14 * k14 * k115 * k164 * k176 * k176 * k219 * k219 * k581 / k43
-        + k14 * k214 * k389 * k115 * k164 * k176 * k219;
-    let k584 = -(k138 * k3 * k37) / k43 + k138 * k13 * k6 / k43
-        + -(k25 * k6 * k79 * k15) / k43 + k25 * k3 * k29 * k15 / k43
-        + -(k227 * k34 * k79 * k37) / k166 + k227 * k34 * k13 * k29 / k166;
-    let k585 = -(k394 * k13) + -(k25 * k3 * k36 * k15) / k43
-        + k138 * k25 * k3 * k15 / k43 + k227 * k25 * k34 * k79 * k15 / k166
-        + k25 * k2 * k79 / k43;
-    let k586 = k25 * k6 * k36 * k15 / k43 + -(k227 * k25 * k34 * k29 * k15) / k166
-        + k394 * k37 + -(k25 * k2 * k29) / k43 + -(k138 * k25 * k6 * k15) / k43;
-    let k587 = rF * k83 * k398 / k43 + rF * k3 * k89 * k39 / k43 + rF * k584 * k89
-        - k25 * k59 * k93 * k2 + rF * k585 * k100 + rF * k89 * k6 * k80 / k43
-        + k398 * k61 - k25 * k56 * k2 * k87 + rF * k586 * k97;
-    let k588 = rF * k83 * k392 / k43 + rF * k3 * k46 * k39 / k43 + rF * k22 * k586
-        - k25 * k59 * k2 * k63 + rF * k6 * k80 * k46 / k43 + k392 * k61
-        - k25 * k56 * k2 * k67 + rF * k585 * k82 + rF * k584 * k46;
-    let k589 = k0 * k587 - k588 * k21;
-    let k590 = k505 * k164 * k209 * k176 + k14 * k164 * k589 * k176 * k176 * k180
-        - k14 * (k588 * k0 + k587 * k21) * k164 * k164 * k176 * k176 + k529 * k176 * k213
-        - k47 * k164 * k209 * k213 * k540 + k14 * k401 * k176 * k176 * k179 * k180
-        - k400 * k14 * k164 * k176 * k176 * k179;
+        + k17 * k17 * k115 * k164 * k176 * k176 * k219 * k219 * k581 / k43
+        + k17 * k214 * k389 * k115 * k164 * k176 * k219;
+    let k584 = -(k138 * k6 * k37) / k43 + k138 * k15 * k7 / k43
+        + -(k25 * k7 * k79 * k4) / k43 + k25 * k6 * k29 * k4 / k43
+        + -(k227 * k34 * k79 * k37) / k166 + k227 * k34 * k15 * k29 / k166;
+    let k585 = -(k394 * k15) + -(k25 * k6 * k36 * k4) / k43 + k138 * k25 * k6 * k4 / k43
+        + k227 * k25 * k34 * k79 * k4 / k166 + k25 * k5 * k79 / k43;
+    let k586 = k25 * k7 * k36 * k4 / k43 + -(k227 * k25 * k34 * k29 * k4) / k166
+        + k394 * k37 + -(k25 * k5 * k29) / k43 + -(k138 * k25 * k7 * k4) / k43;
+    let k587 = rF * k83 * k398 / k43 + rF * k6 * k89 * k39 / k43 + rF * k584 * k89
+        - k25 * k59 * k93 * k5 + rF * k585 * k100 + rF * k89 * k7 * k80 / k43
+        + k398 * k61 - k25 * k56 * k5 * k87 + rF * k586 * k97;
+    let k588 = rF * k83 * k392 / k43 + rF * k6 * k46 * k39 / k43 + rF * k22 * k586
+        - k25 * k59 * k5 * k63 + rF * k7 * k80 * k46 / k43 + k392 * k61
+        - k25 * k56 * k5 * k67 + rF * k585 * k82 + rF * k584 * k46;
+    let k589 = k1 * k587 - k588 * k0;
+    let k590 = k505 * k164 * k209 * k176 + k17 * k164 * k589 * k176 * k176 * k180
+        - k17 * (k588 * k1 + k587 * k0) * k164 * k164 * k176 * k176 + k529 * k176 * k213
+        - k47 * k164 * k209 * k213 * k540 + k17 * k401 * k176 * k176 * k179 * k180
+        - k400 * k17 * k164 * k176 * k176 * k179;
     let k591 = k88 + k90 + k94 + k95 + k96 + k98
-        - (k88 + k90 + k25 * k59 * k361 * k15 + k95 + k96 + k98 + k99 + k101) + k99
+        - (k88 + k90 + k25 * k59 * k361 * k4 + k95 + k96 + k98 + k99 + k101) + k99
         + k101;
-    let k592 = -(k591 * k14 * k164 * k176 * k180 * k21)
-        - k14 * k0 * k164 * k176 * k369 * k179 + k213 * k549
-        + k14 * k366 * k176 * k179 * k180 * k21 - k591 * k14 * k0 * k164 * k164 * k176;
-    let k593 = -(k25 * k47 * k14 * k34 * k29 * k15 * k15) / k166 + -(k28 * k36) / k43
-        + -(k32 * k29 * k15) / k43 + k25 * k14 * k37 * k15 / k43
-        + k47 * k14 * k451 * k37 * k15;
-    let k594 = k59 * k47 - k32 * k56 * k2;
-    let k595 = -(k47 * k14 * k13 * k451 * k15) + -(k25 * k14 * k13 * k15) / k43
-        + -(k19 * k36) / k43 + k32 * k79 * k15 / k43
-        + k25 * k47 * k14 * k34 * k79 * k15 * k15 / k166;
-    let k596 = k47 * k14 * k34 * k13 * k29 * k15 / k166
-        + -(k47 * k14 * k34 * k79 * k37 * k15) / k166 + k19 * k29 / k43
-        + k28 * k79 / k43;
-    let k597 = -(rF * k462 * k80) / k43 - k25 * k56 * k2 * k461 * k15 + rF * k22 * k593
-        - k14 * k136 * k21 + k63 * k61 * k15 - k32 * k59 * k63 * k15 + k594 * k46
-        + rF * k83 * k63 * k15 / k43 + rF * k460 * k39 / k43 - k25 * k59 * k459 * k15
-        - k32 * k56 * k67 * k15 + rF * k595 * k82 + rF * k596 * k46;
-    let k598 = k14 * k0 * k136 + k25 * k56 * k2 * k450 * k15 - k32 * k59 * k93 * k15
-        + -(rF * k80 * k448) / k43 + k594 * k89 + k93 * k61 * k15 + rF * k97 * k593
-        + rF * k93 * k83 * k15 / k43 - k25 * k59 * k15 * k454 + rF * k595 * k100
-        + rF * k449 * k39 / k43 + rF * k89 * k596 - k32 * k56 * k87 * k15;
-    let k599 = -(k597 * k21) + k0 * k598;
-    let k600 = k566 * k176 * k213 - k14 * k466 * k164 * k176 * k176 * k179
+    let k592 = -(k591 * k17 * k164 * k176 * k180 * k0)
+        - k17 * k1 * k164 * k176 * k369 * k179 + k213 * k549
+        + k17 * k366 * k176 * k179 * k180 * k0 - k591 * k17 * k1 * k164 * k164 * k176;
+    let k593 = -(k25 * k47 * k17 * k34 * k29 * k4 * k4) / k166 + -(k28 * k36) / k43
+        + -(k32 * k29 * k4) / k43 + k25 * k17 * k37 * k4 / k43
+        + k47 * k17 * k451 * k37 * k4;
+    let k594 = k59 * k47 - k32 * k56 * k5;
+    let k595 = -(k47 * k17 * k15 * k451 * k4) + -(k25 * k17 * k15 * k4) / k43
+        + -(k20 * k36) / k43 + k32 * k79 * k4 / k43
+        + k25 * k47 * k17 * k34 * k79 * k4 * k4 / k166;
+    let k596 = k47 * k17 * k34 * k15 * k29 * k4 / k166
+        + -(k47 * k17 * k34 * k79 * k37 * k4) / k166 + k20 * k29 / k43 + k28 * k79 / k43;
+    let k597 = -(rF * k462 * k80) / k43 - k25 * k56 * k5 * k461 * k4 + rF * k22 * k593
+        - k17 * k136 * k0 + k63 * k61 * k4 - k32 * k59 * k63 * k4 + k594 * k46
+        + rF * k83 * k63 * k4 / k43 + rF * k460 * k39 / k43 - k25 * k59 * k459 * k4
+        - k32 * k56 * k67 * k4 + rF * k595 * k82 + rF * k596 * k46;
+    let k598 = k17 * k1 * k136 + k25 * k56 * k5 * k450 * k4 - k32 * k59 * k93 * k4
+        + -(rF * k80 * k448) / k43 + k594 * k89 + k93 * k61 * k4 + rF * k97 * k593
+        + rF * k93 * k83 * k4 / k43 - k25 * k59 * k4 * k454 + rF * k595 * k100
+        + rF * k449 * k39 / k43 + rF * k89 * k596 - k32 * k56 * k87 * k4;
+    let k599 = -(k597 * k0) + k1 * k598;
+    let k600 = k566 * k176 * k213 - k17 * k466 * k164 * k176 * k176 * k179
         - k164 * k209 * k213 * k559
-        - k14 * (k0 * k597 + k598 * k21) * k164 * k164 * k176 * k176
-        + k14 * k464 * k176 * k176 * k179 * k180 + k510 * k164 * k209 * k176
-        + k14 * k599 * k164 * k176 * k176 * k180;
-    let k601 = u_theta * k14
+        - k17 * (k1 * k597 + k598 * k0) * k164 * k164 * k176 * k176
+        + k17 * k464 * k176 * k176 * k179 * k180 + k510 * k164 * k209 * k176
+        + k17 * k599 * k164 * k176 * k176 * k180;
+    let k601 = u_theta * k17
         * (-(k214 * k464 * k115 * k217 * k176 * k219) / k43
             + -(k218 * k164 * k213 * k219 * k219 * k559) / k43
-            + k14 * k464 * k115 * k176 * k176 * k219 * k219 * k179 / k43
+            + k17 * k464 * k115 * k176 * k176 * k219 * k219 * k179 / k43
             - k469 * k214 * k115 * k217 * k176
             + k413 * k107 * k214 * k217 * k164 * k176 * k219 / k43
-            + k14 * k599 * k115 * k164 * k176 * k176 * k219 * k219 / k43
+            + k17 * k599 * k115 * k164 * k176 * k176 * k219 * k219 / k43
             + k568 * k176 * k213 * k219 * k219 / k43
-            + -(k413 * k107 * k14 * k164 * k176 * k176 * k219 * k219 * k179) / k43
+            + -(k413 * k107 * k17 * k164 * k176 * k176 * k219 * k219 * k179) / k43
             + k214 * k115 * k164 * k468 * k176 * k219
             + k510 * k218 * k164 * k176 * k219 * k219 / k43
             + k600 * k115 * k217 * k219 / k43);
     let k602 = k442 * k214 * k217;
-    let k603 = k36 * k428 - k25 * k433 * k15;
-    let k604 = -(k79 * k428) + k13 * k433;
+    let k603 = k36 * k428 - k25 * k433 * k4;
+    let k604 = -(k79 * k428) + k15 * k433;
     let k605 = k455 + k30;
     let k606 = k22 * k603 + k431 * k80 + k604 * k46 + k82 * k39 + k82 * k605;
     let k607 = k89 * k604 + k97 * k603 + k100 * k605 + k80 * k435 + k100 * k39;
-    let k608 = k0 * k607 - k606 * k21;
-    let k609 = -(k14 * k164 * k164 * k176 * (k0 * k606 + k607 * k21)) + k482 * k213
-        + k608 * k14 * k164 * k176 * k180 + k441 * k14 * k176 * k179 * k180
-        - k14 * k164 * k176 * k437 * k179;
+    let k608 = k1 * k607 - k606 * k0;
+    let k609 = -(k17 * k164 * k164 * k176 * (k1 * k606 + k607 * k0)) + k482 * k213
+        + k608 * k17 * k164 * k176 * k180 + k441 * k17 * k176 * k179 * k180
+        - k17 * k164 * k176 * k437 * k179;
     let k610 = rF * k217 * k219 * k609;
-    let k611 = rF * k608 * k14 * k164 * k176 * k219 * k219;
+    let k611 = rF * k608 * k17 * k164 * k176 * k219 * k219;
     let k612 = k214 * k440 * k164 * k219;
     let k613 = -(rF * k441 * k214 * k217 * k219) / k43
-        + rF * k441 * k14 * k176 * k219 * k219 * k179 / k43 - k602 + k610 / k43
+        + rF * k441 * k17 * k176 * k219 * k219 * k179 / k43 - k602 + k610 / k43
         + rF * k213 * k219 * k219 * k485 / k43 + k611 / k43 + k612;
-    let k614 = k14 * k164 * k176 * k422 * k179 + k213 * k544
-        + k14 * k176 * k179 * k180 * k416;
+    let k614 = k17 * k164 * k176 * k422 * k179 + k213 * k544
+        + k17 * k176 * k179 * k180 * k416;
     let k615 = u_phi * k583
-        + u_delta * k14
+        + u_delta * k17
             * (k524 * k115 * k176 * k213 * k219 * k219 / k43
                 - k404 * k214 * k115 * k217 * k176
                 + -(k214 * k115 * k217 * k401 * k176 * k219) / k43
-                + k14 * k115 * k164 * k589 * k176 * k176 * k219 * k219 / k43
-                + k14 * k115 * k401 * k176 * k176 * k219 * k219 * k179 / k43
+                + k17 * k115 * k164 * k589 * k176 * k176 * k219 * k219 / k43
+                + k17 * k115 * k401 * k176 * k176 * k219 * k219 * k179 / k43
                 + k590 * k115 * k217 * k219 / k43
                 + k214 * k115 * k164 * k403 * k176 * k219
                 + -(k47 * k218 * k164 * k213 * k540 * k219 * k219) / k43
                 + k505 * k218 * k164 * k176 * k219 * k219 / k43)
         + u_psi
-            * (k14 * k366 * k115 * k176 * k219 * k219 * k179 * k21
-                - k214 * k366 * k115 * k217 * k219 * k21 + k551 * k213 * k219 * k219
+            * (k17 * k366 * k115 * k176 * k219 * k219 * k179 * k0
+                - k214 * k366 * k115 * k217 * k219 * k0 + k551 * k213 * k219 * k219
                 - k370 * k214 * k115 * k217 + k115 * k217 * k219 * k592
                 + k214 * k217 * k164 * k219 * k359
-                - k14 * k164 * k176 * k219 * k219 * k179 * k359
-                - k591 * k14 * k115 * k164 * k176 * k219 * k219 * k21
-                + k14 * k14 * k0 * k164 * k164 * k176 * k177 * k219 * k219) * k14 * k176
-            / k43 + k601 + u_thetaF * k14 * k613 * k115 * k176 / k43
-        + u_thetaR * k107 * k14 * k176
-            * (rR * k14 * k115 * k176 * k219 * k219 * k179 * k416
+                - k17 * k164 * k176 * k219 * k219 * k179 * k359
+                - k591 * k17 * k115 * k164 * k176 * k219 * k219 * k0
+                + k17 * k17 * k1 * k164 * k164 * k176 * k177 * k219 * k219) * k17 * k176
+            / k43 + k601 + u_thetaF * k17 * k613 * k115 * k176 / k43
+        + u_thetaR * k107 * k17 * k176
+            * (rR * k17 * k115 * k176 * k219 * k219 * k179 * k416
                 - rR * k423 * k214 * k115 * k217 * k217
-                - k413 * k14 * k164 * k176 * k219 * k219 * k179
+                - k413 * k17 * k164 * k176 * k219 * k219 * k179
                 - rR * k214 * k115 * k217 * k219 * k416 + k213 * k543 * k219 * k219
                 + k413 * k214 * k217 * k164 * k219 + rR * k115 * k217 * k219 * k614)
             / k43;
-    let k616 = k14 * k14 * k164 * k164 * k176 * k176 * k219 * k219;
+    let k616 = k17 * k17 * k164 * k164 * k176 * k176 * k219 * k219;
     let k617 = u_theta
         * (rR * k164 * k468 * k124 * k219 * k233
             + -(rR * k107 * k164 * k124 * k421 * k219 * k219) / k43
@@ -1294,13 +1279,13 @@ pub fn linear_system(
             + rR * k232 * k464 * k124 * k219 * k219 / k43)
         + u_phi
             * (-(rR * k217 * k383 * k124 * k219 * k233) / k43
-                + rR * k14 * k385 * k111 * k164 * k124 * k219 * k219 / k43
-                + k14 * k111 * k0 * k164 * k164 * k219 * k219 / k43
+                + rR * k17 * k385 * k111 * k164 * k124 * k219 * k219 / k43
+                + k17 * k111 * k1 * k164 * k164 * k219 * k219 / k43
                 - rR * k217 * k390 * k124 * k233 + rR * k389 * k164 * k124 * k219 * k233
                 + rR * k232 * k383 * k124 * k219 * k219 / k43
-                + rR * k14 * k217 * k164 * k374 * k219 * k233 / k43
+                + rR * k17 * k217 * k164 * k374 * k219 * k233 / k43
                 + rR * k217 * k386 * k124 * k219 / k43
-                + -(rR * k14 * k232 * k164 * k374 * k219 * k219) / k43)
+                + -(rR * k17 * k232 * k164 * k374 * k219 * k219) / k43)
         + u_thetaR * k107
             * (-(rR * rR * k217 * k124 * k219 * k416 * k233)
                 + rR * rR * k232 * k124 * k219 * k219 * k416
@@ -1312,213 +1297,212 @@ pub fn linear_system(
             / k43
         + u_psi
             * (-(k164 * k164 * k201 * k219 * k219)
-                - rR * k366 * k217 * k124 * k219 * k233 * k21
-                + rR * k232 * k366 * k124 * k219 * k219 * k21
+                - rR * k366 * k217 * k124 * k219 * k233 * k0
+                + rR * k232 * k366 * k124 * k219 * k219 * k0
                 - rR * k370 * k217 * k124 * k233 + rR * k217 * k372 * k124 * k219
-                + rR * k371 * k164 * k124 * k219 * k219 * k21
+                + rR * k371 * k164 * k124 * k219 * k219 * k0
                 + rR * k115 * k217 * k164 * k219 * k233
                 - rR * k232 * k115 * k164 * k219 * k219) / k43
         + rR * u_thetaF * k447 * k124 / k43 + rR * u_delta * k409 * k124;
     let k618 = -(k164 * k164 * k414) - rR * k164 * k542 * k124 - k208 * k164 * k415
         + rR * k208 * k124 * k416 + k164 * k164 * k122;
-    let k619 = k107 * k109 * k164 * k164 - k208 * k115 * k164 - k548 * k164 * k124 * k21
-        + k208 * k366 * k124 * k21 + k114 * k108 * k164 * k164;
-    let k620 = k107 * k14 * k0 * k108 * k164 * k164;
-    let k621 = k620 - k14 * k208 * k164 * k374 + k208 * k383 * k124 - k620
+    let k619 = k107 * k109 * k164 * k164 - k208 * k115 * k164 - k548 * k164 * k124 * k0
+        + k208 * k366 * k124 * k0 + k114 * k108 * k164 * k164;
+    let k620 = k107 * k17 * k1 * k108 * k164 * k164;
+    let k621 = k620 - k17 * k208 * k164 * k374 + k208 * k383 * k124 - k620
         - k495 * k164 * k124;
-    let k622 = k14 * k621 * k176 * k213 * k219 * k219 / k43
+    let k622 = k17 * k621 * k176 * k213 * k219 * k219 / k43
         + k217 * k582 * k124 * k219 / k43
-        + k14 * k14 * k383 * k176 * k176 * k124 * k219 * k219 * k179 / k43
-        + k17 * k14 * k14 * k0 * k164 * k164 * k176 * k176 * k177 * k219 * k219 / k43
-        - k14 * k214 * k217 * k390 * k176 * k124
-        + k14 * k14 * k214 * k217 * k164 * k176 * k374 * k219 / k43
-        + k14 * k14 * k164 * k176 * k176 * k124 * k219 * k219 * k581 / k43
-        + -(k14 * k214 * k217 * k383 * k176 * k124 * k219) / k43
-        + -(k514 * k14 * k164 * k176 * k176 * k374 * k219 * k219 * k179) / k43
+        + k17 * k17 * k383 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+        + k16 * k17 * k17 * k1 * k164 * k164 * k176 * k176 * k177 * k219 * k219 / k43
+        - k17 * k214 * k217 * k390 * k176 * k124
+        + k17 * k17 * k214 * k217 * k164 * k176 * k374 * k219 / k43
+        + k17 * k17 * k164 * k176 * k176 * k124 * k219 * k219 * k581 / k43
+        + -(k17 * k214 * k217 * k383 * k176 * k124 * k219) / k43
+        + -(k514 * k17 * k164 * k176 * k176 * k374 * k219 * k219 * k179) / k43
         + -(k510 * k164 * k213 * k219 * k219 * k236) / k43
-        + k573 * k14 * k164 * k176 * k219 * k219 * k236 / k43
-        + k14 * k214 * k389 * k164 * k176 * k124 * k219;
+        + k573 * k17 * k164 * k176 * k219 * k219 * k236 / k43
+        + k17 * k214 * k389 * k164 * k176 * k124 * k219;
     let k623 = -(k107 * k164 * k164 * k414) + k208 * k464 * k124
         + k107 * k164 * k164 * k122 - k107 * k208 * k164 * k415 - k164 * k124 * k565;
-    let k624 = u_theta * k14
-        * (k14 * k464 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+    let k624 = u_theta * k17
+        * (k17 * k464 * k176 * k176 * k124 * k219 * k219 * k179 / k43
             + k176 * k213 * k623 * k219 * k219 / k43
             + k107 * k214 * k217 * k164 * k176 * k219 * k415 / k43
-            + -(k107 * k14 * k164 * k176 * k176 * k219 * k219 * k179 * k415) / k43
+            + -(k107 * k17 * k164 * k176 * k176 * k219 * k219 * k179 * k415) / k43
             + k510 * k164 * k176 * k219 * k219 * k236 / k43
             + -(k214 * k464 * k217 * k176 * k124 * k219) / k43
             + -(k164 * k213 * k219 * k219 * k236 * k559) / k43
             - k469 * k214 * k217 * k176 * k124 + k600 * k217 * k124 * k219 / k43
-            + k14 * k599 * k164 * k176 * k176 * k124 * k219 * k219 / k43
+            + k17 * k599 * k164 * k176 * k176 * k124 * k219 * k219 / k43
             + k214 * k164 * k468 * k176 * k124 * k219);
-    let k625 = u_thetaR * k107 * k14 * k176
+    let k625 = u_thetaR * k107 * k17 * k176
         * (k214 * k217 * k164 * k219 * k415 + rR * k217 * k124 * k219 * k614
-            + k213 * k219 * k219 * k618 - k14 * k164 * k176 * k219 * k219 * k179 * k415
+            + k213 * k219 * k219 * k618 - k17 * k164 * k176 * k219 * k219 * k179 * k415
             - rR * k214 * k217 * k124 * k219 * k416
-            + rR * k14 * k176 * k124 * k219 * k219 * k179 * k416
+            + rR * k17 * k176 * k124 * k219 * k219 * k179 * k416
             - rR * k423 * k214 * k217 * k217 * k124) / k43
-        + u_psi * k14
-            * (k217 * k124 * k219 * k592 - k214 * k366 * k217 * k124 * k219 * k21
+        + u_psi * k17
+            * (k217 * k124 * k219 * k592 - k214 * k366 * k217 * k124 * k219 * k0
                 + k214 * k115 * k217 * k164 * k219 - k370 * k214 * k217 * k124
-                + k14 * k14 * k164 * k164 * k176 * k177 * k219 * k219 * k21
-                - k591 * k14 * k164 * k176 * k124 * k219 * k219 * k21
+                + k17 * k17 * k164 * k164 * k176 * k177 * k219 * k219 * k0
+                - k591 * k17 * k164 * k176 * k124 * k219 * k219 * k0
                 + k619 * k213 * k219 * k219
-                + k14 * k366 * k176 * k124 * k219 * k219 * k179 * k21
-                - k14 * k115 * k164 * k176 * k219 * k219 * k179) * k176 / k43
-        + u_phi * k622 + u_thetaF * k14 * k613 * k176 * k124 / k43
-        + u_delta * k14
-            * (k14 * k164 * k589 * k176 * k176 * k124 * k219 * k219 / k43
+                + k17 * k366 * k176 * k124 * k219 * k219 * k179 * k0
+                - k17 * k115 * k164 * k176 * k219 * k219 * k179) * k176 / k43
+        + u_phi * k622 + u_thetaF * k17 * k613 * k176 * k124 / k43
+        + u_delta * k17
+            * (k17 * k164 * k589 * k176 * k176 * k124 * k219 * k219 / k43
                 + -(k47 * k164 * k213 * k540 * k219 * k219 * k236) / k43
                 + k505 * k164 * k176 * k219 * k219 * k236 / k43
                 + k524 * k176 * k213 * k124 * k219 * k219 / k43
                 + k214 * k164 * k403 * k176 * k124 * k219
                 - k404 * k214 * k217 * k176 * k124
-                + k14 * k401 * k176 * k176 * k124 * k219 * k219 * k179 / k43
+                + k17 * k401 * k176 * k176 * k124 * k219 * k219 * k179 / k43
                 + -(k214 * k217 * k401 * k176 * k124 * k219) / k43
                 + k590 * k217 * k124 * k219 / k43) + k624;
-    let k626 = u_theta * k14
+    let k626 = u_theta * k17
         * (k217 * k567 * k124 * k219 / k43
-            + -(k14 * k464 * k225 * k176 * k176 * k124 * k219 * k219) / k43
-            + k47 * k14 * k164 * k176 * k540 * k219 * k219 * k236 / k43
+            + -(k17 * k464 * k225 * k176 * k176 * k124 * k219 * k219) / k43
+            + k47 * k17 * k164 * k176 * k540 * k219 * k219 * k236 / k43
             - k469 * k217 * k176 * k124 * k230
             + k34 * k229 * k176 * k623 * k219 * k219 / k43
             + k164 * k468 * k176 * k124 * k219 * k230
             + -(k34 * k229 * k164 * k219 * k219 * k236 * k559) / k43
             + -(k464 * k217 * k176 * k124 * k219 * k230) / k43
             + k107 * k217 * k164 * k176 * k219 * k230 * k415 / k43
-            + k14 * k164 * k555 * k176 * k176 * k124 * k219 * k219 / k43
-            + k107 * k14 * k225 * k164 * k176 * k176 * k219 * k219 * k415 / k43);
+            + k17 * k164 * k555 * k176 * k176 * k124 * k219 * k219 / k43
+            + k107 * k17 * k225 * k164 * k176 * k176 * k219 * k219 * k415 / k43);
     let k627 = u_phi
-        * (-(k14 * k14 * k225 * k383 * k176 * k176 * k124 * k219 * k219) / k43
-            + k14 * k34 * k621 * k229 * k176 * k219 * k219 / k43
-            + k14 * k14 * k217 * k164 * k176 * k374 * k219 * k230 / k43
+        * (-(k17 * k17 * k225 * k383 * k176 * k176 * k124 * k219 * k219) / k43
+            + k17 * k34 * k621 * k229 * k176 * k219 * k219 / k43
+            + k17 * k17 * k217 * k164 * k176 * k374 * k219 * k230 / k43
             + k217 * k124 * k219 * k513 / k43
             + -(k510 * k34 * k229 * k164 * k219 * k219 * k236) / k43
-            + -(k14 * k217 * k383 * k176 * k124 * k219 * k230) / k43
-            + k511 * k14 * k14 * k164 * k176 * k176 * k124 * k219 * k219 / k43
-            + k14 * k505 * k164 * k176 * k219 * k219 * k236 / k43
-            + k14 * k389 * k164 * k176 * k124 * k219 * k230
-            + k514 * k14 * k225 * k164 * k176 * k176 * k374 * k219 * k219 / k43
-            - k14 * k217 * k390 * k176 * k124 * k230);
+            + -(k17 * k217 * k383 * k176 * k124 * k219 * k230) / k43
+            + k511 * k17 * k17 * k164 * k176 * k176 * k124 * k219 * k219 / k43
+            + k17 * k505 * k164 * k176 * k219 * k219 * k236 / k43
+            + k17 * k389 * k164 * k176 * k124 * k219 * k230
+            + k514 * k17 * k225 * k164 * k176 * k176 * k374 * k219 * k219 / k43
+            - k17 * k217 * k390 * k176 * k124 * k230);
     let k628 = k626
-        + u_delta * k14
-            * (k14 * k164 * k176 * k176 * k124 * k219 * k219 * k528 / k43
+        + u_delta * k17
+            * (k17 * k164 * k176 * k176 * k124 * k219 * k219 * k528 / k43
                 - k404 * k217 * k176 * k124 * k230
                 + -(k47 * k34 * k229 * k164 * k540 * k219 * k219 * k236) / k43
                 + k536 * k164 * k176 * k219 * k219 * k236 / k43
                 + k524 * k34 * k229 * k176 * k124 * k219 * k219 / k43
-                + -(k14 * k225 * k401 * k176 * k176 * k124 * k219 * k219) / k43
+                + -(k17 * k225 * k401 * k176 * k176 * k124 * k219 * k219) / k43
                 + k164 * k403 * k176 * k124 * k219 * k230
                 + -(k217 * k401 * k176 * k124 * k219 * k230) / k43
                 + k541 * k217 * k124 * k219 / k43)
-        + u_thetaF * k488 * k14 * k176 * k124 / k43 + k627
-        + u_psi * k14
-            * (k619 * k34 * k229 * k219 * k219 - k366 * k217 * k124 * k219 * k230 * k21
-                + k14 * k225 * k115 * k164 * k176 * k219 * k219
+        + u_thetaF * k488 * k17 * k176 * k124 / k43 + k627
+        + u_psi * k17
+            * (k619 * k34 * k229 * k219 * k219 - k366 * k217 * k124 * k219 * k230 * k0
+                + k17 * k225 * k115 * k164 * k176 * k219 * k219
                 + k217 * k124 * k219 * k550 + k115 * k217 * k164 * k219 * k230
                 - k370 * k217 * k124 * k230
-                - k14 * k366 * k225 * k176 * k124 * k219 * k219 * k21) * k176 / k43
-        + u_thetaR * k107 * k14 * k176
+                - k17 * k366 * k225 * k176 * k124 * k219 * k219 * k0) * k176 / k43
+        + u_thetaR * k107 * k17 * k176
             * (k217 * k164 * k219 * k230 * k415 - rR * k217 * k124 * k219 * k230 * k416
-                + k14 * k225 * k164 * k176 * k219 * k219 * k415
-                - rR * k14 * k225 * k176 * k124 * k219 * k219 * k416
+                + k17 * k225 * k164 * k176 * k219 * k219 * k415
+                - rR * k17 * k225 * k176 * k124 * k219 * k219 * k416
                 + rR * k217 * k124 * k219 * k545 - rR * k423 * k217 * k217 * k124 * k230
                 + k34 * k229 * k219 * k219 * k618) / k43;
-    let k629 = u_thetaF * k14
+    let k629 = u_thetaF * k17
         * (-k476 / k43 + k486 + rF * k34 * k229 * k164 * k481 * k219 * k219 / k43
             + -k484 / k43 - k487 + -(rF * k241 * k441 * k219) / k43) * k176 / k43
-        + u_delta * k14
+        + u_delta * k17
             * (k34 * k523 * k229 * k164 * k176 * k219 * k219 / k43
                 + k536 * k208 * k164 * k176 * k219 * k219 / k43
                 - k164 * k403 * k176 * k219 * k230
-                + -(k14 * k164 * k176 * k176 * k219 * k219 * k528) / k43
+                + -(k17 * k164 * k176 * k176 * k219 * k219 * k528) / k43
                 + -(k47 * k34 * k208 * k229 * k164 * k540 * k219 * k219) / k43
                 + -(k241 * k401 * k176 * k219) / k43 + k404 * k217 * k176 * k230
                 + -(k541 * k217 * k219) / k43)
         + u_phi
-            * (k14 * k34 * k495 * k229 * k164 * k176 * k219 * k219 / k43
-                - k14 * k389 * k164 * k176 * k219 * k230
-                + -(k241 * k14 * k383 * k176 * k219) / k43
+            * (k17 * k34 * k495 * k229 * k164 * k176 * k219 * k219 / k43
+                - k17 * k389 * k164 * k176 * k219 * k230
+                + -(k241 * k17 * k383 * k176 * k219) / k43
                 + -(k510 * k34 * k208 * k229 * k164 * k219 * k219) / k43
-                + k14 * k505 * k208 * k164 * k176 * k219 * k219 / k43
-                + -(k511 * k14 * k14 * k164 * k176 * k176 * k219 * k219) / k43
-                + -(k217 * k219 * k513) / k43 + k14 * k217 * k390 * k176 * k230)
-        + u_psi * k14 * k176
-            * (-(k217 * k219 * k550) - k241 * k366 * k219 * k21
-                + k548 * k34 * k229 * k164 * k219 * k219 * k21 + k370 * k217 * k230)
-            / k43
-        + u_theta * k14
+                + k17 * k505 * k208 * k164 * k176 * k219 * k219 / k43
+                + -(k511 * k17 * k17 * k164 * k176 * k176 * k219 * k219) / k43
+                + -(k217 * k219 * k513) / k43 + k17 * k217 * k390 * k176 * k230)
+        + u_psi * k17 * k176
+            * (-(k217 * k219 * k550) - k241 * k366 * k219 * k0
+                + k548 * k34 * k229 * k164 * k219 * k219 * k0 + k370 * k217 * k230) / k43
+        + u_theta * k17
             * (-(k164 * k468 * k176 * k219 * k230) + -(k217 * k567 * k219) / k43
                 + k469 * k217 * k176 * k230
                 + -(k34 * k208 * k229 * k164 * k219 * k219 * k559) / k43
                 + -(k241 * k464 * k176 * k219) / k43
-                + k47 * k14 * k208 * k164 * k176 * k540 * k219 * k219 / k43
+                + k47 * k17 * k208 * k164 * k176 * k540 * k219 * k219 / k43
                 + k34 * k229 * k164 * k176 * k565 * k219 * k219 / k43
-                + -(k14 * k164 * k555 * k176 * k176 * k219 * k219) / k43)
-        + rR * u_thetaR * k107 * k14 * k176
+                + -(k17 * k164 * k555 * k176 * k176 * k219 * k219) / k43)
+        + rR * u_thetaR * k107 * k17 * k176
             * (k423 * k217 * k217 * k230 - k217 * k219 * k545 - k241 * k219 * k416
                 + k34 * k229 * k164 * k542 * k219 * k219) / k43;
-    let k630 = k14 * k214 * k217 * k390 * k176
-        + -(rR * k17 * k14 * k14 * k164 * k176 * k176 * k177 * k219 * k219 * k21 * k21)
-            / k43 + k14 * k495 * k164 * k176 * k213 * k219 * k219 / k43
-        - k14 * k214 * k389 * k164 * k176 * k219
-        + -(k14 * k14 * k164 * k176 * k176 * (k579 + k580) * k219 * k219) / k43
+    let k630 = k17 * k214 * k217 * k390 * k176
+        + -(rR * k16 * k17 * k17 * k164 * k176 * k176 * k177 * k219 * k219 * k0 * k0)
+            / k43 + k17 * k495 * k164 * k176 * k213 * k219 * k219 / k43
+        - k17 * k214 * k389 * k164 * k176 * k219
+        + -(k17 * k17 * k164 * k176 * k176 * (k579 + k580) * k219 * k219) / k43
         + -(k217 * k582 * k219) / k43
-        + -(rR * k17 * k14 * k14 * k0 * k0 * k164 * k176 * k176 * k177 * k219 * k219)
+        + -(rR * k16 * k17 * k17 * k1 * k1 * k164 * k176 * k176 * k177 * k219 * k219)
             / k43 + -(k510 * k208 * k164 * k213 * k219 * k219) / k43
-        + k573 * k14 * k208 * k164 * k176 * k219 * k219 / k43
-        + -(k240 * k14 * k383 * k176 * k219) / k43;
+        + k573 * k17 * k208 * k164 * k176 * k219 * k219 / k43
+        + -(k240 * k17 * k383 * k176 * k219) / k43;
     let k631 = u_thetaF
         * (-k611 / k43 + k602 + -(rF * k240 * k441 * k219) / k43 - k612 + -k610 / k43
-            + rF * k164 * k213 * k481 * k219 * k219 / k43) * k14 * k176 / k43
-        + rR * u_thetaR * k107 * k14
+            + rF * k164 * k213 * k481 * k219 * k219 / k43) * k17 * k176 / k43
+        + rR * u_thetaR * k107 * k17
             * (k164 * k542 * k213 * k219 * k219 + k423 * k214 * k217 * k217
                 - k217 * k219 * k614 - k240 * k219 * k416) * k176 / k43
-        + u_delta * k14
+        + u_delta * k17
             * (-(k47 * k208 * k164 * k213 * k540 * k219 * k219) / k43
                 - k214 * k164 * k403 * k176 * k219
                 + k523 * k164 * k176 * k213 * k219 * k219 / k43
                 + k505 * k208 * k164 * k176 * k219 * k219 / k43
-                + -(k14 * k164 * k589 * k176 * k176 * k219 * k219) / k43
+                + -(k17 * k164 * k589 * k176 * k176 * k219 * k219) / k43
                 + k404 * k214 * k217 * k176 + -(k240 * k401 * k176 * k219) / k43
                 + -(k590 * k217 * k219) / k43)
-        + u_theta * k14
+        + u_theta * k17
             * (-(k208 * k164 * k213 * k219 * k219 * k559) / k43
                 + -(k240 * k464 * k176 * k219) / k43
                 + k510 * k208 * k164 * k176 * k219 * k219 / k43
                 + k469 * k214 * k217 * k176
                 + k164 * k176 * k213 * k565 * k219 * k219 / k43
-                + -(k14 * k599 * k164 * k176 * k176 * k219 * k219) / k43
+                + -(k17 * k599 * k164 * k176 * k176 * k219 * k219) / k43
                 - k214 * k164 * k468 * k176 * k219 + -(k600 * k217 * k219) / k43)
         + u_phi * k630
         + u_psi
-            * (k548 * k164 * k213 * k219 * k219 * k21 + k370 * k214 * k217
-                - k217 * k219 * k592 - k240 * k366 * k219 * k21
-                + k591 * k14 * k164 * k176 * k219 * k219 * k21) * k14 * k176 / k43;
-    let k632 = rR * u_thetaR * k14 * k14
+            * (k548 * k164 * k213 * k219 * k219 * k0 + k370 * k214 * k217
+                - k217 * k219 * k592 - k240 * k366 * k219 * k0
+                + k591 * k17 * k164 * k176 * k219 * k219 * k0) * k17 * k176 / k43;
+    let k632 = rR * u_thetaR * k17 * k17
         * (u_thetaF * (-k444 + -k446 / k43 + -(rF * k441 * k242 * k219) / k43 + k443)
             / k43
             + u_psi
-                * (-(k183 * k164 * k219 * k219 * k21) - k164 * k368 * k219 * k219 * k21
-                    - k217 * k372 * k219 - k366 * k242 * k219 * k21 + k370 * k217 * k233)
+                * (-(k183 * k164 * k219 * k219 * k0) - k164 * k368 * k219 * k219 * k0
+                    - k217 * k372 * k219 - k366 * k242 * k219 * k0 + k370 * k217 * k233)
                 / k43
             + u_delta * (k405 + -k407 / k43 - k408 + -(k401 * k242 * k219) / k43)
             + u_theta
-                * (-(k419 * k107 * k164 * k219 * k219 * k21) / k43 + k469 * k217 * k233
+                * (-(k419 * k107 * k164 * k219 * k219 * k0) / k43 + k469 * k217 * k233
                     + -(k464 * k242 * k219) / k43 - k164 * k468 * k219 * k233
-                    + k107 * k0 * k164 * k417 * k219 * k219 / k43
+                    + k107 * k1 * k164 * k417 * k219 * k219 / k43
                     + -(k217 * k470 * k219) / k43)
             + u_thetaR * k107
                 * (rR * k423 * k217 * k217 * k233 - k217 * k219 * k426
-                    - k419 * k164 * k219 * k219 * k21 + k0 * k164 * k417 * k219 * k219
+                    - k419 * k164 * k219 * k219 * k0 + k1 * k164 * k417 * k219 * k219
                     - rR * k242 * k219 * k416) / k43
             + u_phi
                 * (-(k389 * k164 * k219 * k233) + k217 * k390 * k233
-                    + -(k14 * k111 * k0 * k0 * k164 * k219 * k219) / k43
+                    + -(k17 * k111 * k1 * k1 * k164 * k219 * k219) / k43
                     + -(k217 * k386 * k219) / k43
-                    + -(k14 * k111 * k164 * k219 * k219 * k21 * k21) / k43
+                    + -(k17 * k111 * k164 * k219 * k219 * k0 * k0) / k43
                     + -(k383 * k242 * k219) / k43)) * k176 * k176;
-    let k633 = rR * u_thetaR * k14 * k14
+    let k633 = rR * u_thetaR * k17 * k17
         * (u_phi * (-(k390 * k233) + k386 * k219 / k43)
             + u_thetaR * k107 * (k219 * k426 - rR * k423 * k217 * k233) / k43
             + u_thetaF * (rF * k445 * k232 * k219 / k43 - k442 * k233) / k43
@@ -1526,80 +1510,80 @@ pub fn linear_system(
             + u_theta * (-(k469 * k233) + k470 * k219 / k43)
             + u_delta * (-(k404 * k233) + k232 * k219 * k406 / k43)) * k176 * k176;
     let k634 = u_phi
-        * (rR * u_thetaR * k107 * k14 * (-(k423 * k214 * k217) + k219 * k614) * k176
-            / k43 + u_delta * k14 * (k590 * k219 / k43 - k404 * k214 * k176)
-            + u_phi * (k582 * k219 / k43 - k14 * k214 * k390 * k176)
-            + u_theta * k14 * (k600 * k219 / k43 - k469 * k214 * k176)
-            + u_psi * k14 * k176 * (k219 * k592 - k370 * k214) / k43
-            + u_thetaF * k14 * (rF * k219 * k609 / k43 - k442 * k214) * k176 / k43)
+        * (rR * u_thetaR * k107 * k17 * (-(k423 * k214 * k217) + k219 * k614) * k176
+            / k43 + u_delta * k17 * (k590 * k219 / k43 - k404 * k214 * k176)
+            + u_phi * (k582 * k219 / k43 - k17 * k214 * k390 * k176)
+            + u_theta * k17 * (k600 * k219 / k43 - k469 * k214 * k176)
+            + u_psi * k17 * k176 * (k219 * k592 - k370 * k214) / k43
+            + u_thetaF * k17 * (rF * k219 * k609 / k43 - k442 * k214) * k176 / k43)
         + k633
         + u_delta
-            * (u_psi * k14 * (k219 * k550 - k370 * k230) * k176 / k43
-                + rR * u_thetaR * k107 * k14 * (k219 * k545 - k423 * k217 * k230) * k176
-                    / k43 + u_phi * (k219 * k513 / k43 - k14 * k390 * k176 * k230)
-                + u_thetaF * (rF * k483 * k219 / k43 - k442 * k230) * k14 * k176 / k43
-                + u_delta * (k541 * k219 / k43 - k404 * k176 * k230) * k14
-                + u_theta * k14 * (k567 * k219 / k43 - k469 * k176 * k230));
-    let k635 = IRyy * u_phi * u_psi * k14;
-    let k636 = u_theta * k2;
+            * (u_psi * k17 * (k219 * k550 - k370 * k230) * k176 / k43
+                + rR * u_thetaR * k107 * k17 * (k219 * k545 - k423 * k217 * k230) * k176
+                    / k43 + u_phi * (k219 * k513 / k43 - k17 * k390 * k176 * k230)
+                + u_thetaF * (rF * k483 * k219 / k43 - k442 * k230) * k17 * k176 / k43
+                + u_delta * (k541 * k219 / k43 - k404 * k176 * k230) * k17
+                + u_theta * k17 * (k567 * k219 / k43 - k469 * k176 * k230));
+    let k635 = IRyy * u_phi * u_psi * k17;
+    let k636 = u_theta * k5;
     let k637 = u_psi * k138;
-    let k638 = u_phi * k25 * k15;
+    let k638 = u_phi * k25 * k4;
     let k639 = k636 + k637 + k638;
-    let k640 = u_phi * k1 - u_psi * k14 * k12;
-    let k641 = u_phi * k12 + u_psi * k14 * k1;
-    let k642 = u_delta * k4 * k639 + u_phi * u_psi * k14 * k4 * k15
-        - u_theta * k271 * k640 - u_theta * k270 * k641 + u_phi * u_psi * k303 * k17;
-    let k643 = u_theta * k268 * k640 - u_theta * k267 * k641 - u_phi * u_psi * k17 * k301
-        - u_phi * u_psi * k5 * k14 * k15 - u_delta * k5 * k639;
+    let k640 = u_phi * k3 - u_psi * k17 * k2;
+    let k641 = u_phi * k2 + u_psi * k17 * k3;
+    let k642 = u_delta * k9 * k639 + u_phi * u_psi * k17 * k9 * k4
+        - u_theta * k271 * k640 - u_theta * k270 * k641 + u_phi * u_psi * k303 * k16;
+    let k643 = u_theta * k268 * k640 - u_theta * k267 * k641 - u_phi * u_psi * k16 * k301
+        - u_phi * u_psi * k8 * k17 * k4 - u_delta * k8 * k639;
     let k644 = IHxz * k642 + IHzz * k643;
-    let k645 = u_psi * k79 + u_delta * k6 + u_phi * k13 + u_theta * k3 * k15;
-    let k646 = u_theta * k15;
-    let k647 = u_phi * k47 * k2 + u_psi * k127 + k646;
+    let k645 = u_psi * k79 + u_delta * k7 + u_phi * k15 + u_theta * k6 * k4;
+    let k646 = u_theta * k4;
+    let k647 = u_phi * k47 * k5 + u_psi * k127 + k646;
     let k648 = u_phi * k32;
-    let k649 = u_psi * k47 * k14;
+    let k649 = u_psi * k47 * k17;
     let k650 = u_delta + k648 + k649;
-    let k651 = k3 * k647 + k6 * k650;
+    let k651 = k6 * k647 + k7 * k650;
     let k652 = -(IFyy * k645) + IFxx * k651;
     let k653 = u_thetaF + k636 + k637 + k638;
     let k654 = IBzz * k641 + IBxz * k640;
     let k655 = -(k654 * k640);
-    let k656 = u_theta * k4 * k15 + u_delta * k5 + u_psi * k305 + u_phi * k272;
-    let k657 = u_delta * k4 - u_theta * k5 * k15 + u_psi * k302 + u_phi * k269;
+    let k656 = u_theta * k9 * k4 + u_delta * k8 + u_psi * k305 + u_phi * k272;
+    let k657 = u_delta * k9 - u_theta * k8 * k4 + u_psi * k302 + u_phi * k269;
     let k658 = IHxx * k656 + IHxz * k657;
-    let k659 = k5 * k658;
+    let k659 = k8 * k658;
     let k660 = IHzz * k657 + IHxz * k656;
-    let k661 = k4 * k660;
+    let k661 = k9 * k660;
     let k662 = k659 - IHyy * k650 + k661;
-    let k663 = u_psi * k17;
+    let k663 = u_psi * k16;
     let k664 = u_theta + k663;
     let k665 = -(k664 * k664 * k245);
     let k666 = -(k245 * k640) + xB * k641;
     let k667 = k666 * k640;
-    let k668 = -(2.0 * rR * u_phi * u_psi * k14 * k12);
-    let k669 = u_phi * u_phi + u_psi * u_psi * k17 * k17;
-    let k670 = rR * k1 * k669;
-    let k671 = -(xB * u_phi * u_psi * k14);
-    let k672 = IByy * u_phi * u_psi * k14;
-    let k673 = -(k3 * k650) + k6 * k647;
-    let k674 = u_theta * k6 * k15 + u_phi * k37 - u_delta * k3 + u_psi * k29;
+    let k668 = -(2.0 * rR * u_phi * u_psi * k17 * k2);
+    let k669 = u_phi * u_phi + u_psi * u_psi * k16 * k16;
+    let k670 = rR * k3 * k669;
+    let k671 = -(xB * u_phi * u_psi * k17);
+    let k672 = IByy * u_phi * u_psi * k17;
+    let k673 = -(k6 * k650) + k7 * k647;
+    let k674 = u_theta * k7 * k4 + u_phi * k37 - u_delta * k6 + u_psi * k29;
     let k675 = -(IFxx * k673) + IFyy * k674;
     let k676 = -(k664 * k664 * k144);
-    let k677 = -(k5 * k48 * k641) + k4 * k48 * k640 - rR * k640 + k641 * k71;
+    let k677 = -(k8 * k48 * k641) + k9 * k48 * k640 - rR * k640 + k641 * k71;
     let k678 = k677 * k640;
-    let k679 = -(u_phi * u_psi * k14 * k50);
-    let k680 = -k646 + u_psi * k393 + u_phi * k25 * k2;
+    let k679 = -(u_phi * u_psi * k17 * k50);
+    let k680 = -k646 + u_psi * k393 + u_phi * k25 * k5;
     let k681 = -(k647 * k254) + k251 * k650;
     let k682 = k648 + k649;
     let k683 = u_delta * k680 * k254 - k251 * k639 * k639 - k681 * k650
-        + u_phi * u_psi * k45 * k254 + u_theta * k254 * k682 * k15;
+        + u_phi * u_psi * k45 * k254 + u_theta * k254 * k682 * k4;
     let k684 = -(u_phi * u_psi * k45 * k251) - k639 * k639 * k254
-        - u_theta * k251 * k682 * k15 + k647 * k681 - u_delta * k251 * k680;
-    let k685 = -(u_phi * u_psi * (k65 * k254 + k47 * k17 * k251));
+        - u_theta * k251 * k682 * k4 + k647 * k681 - u_delta * k251 * k680;
+    let k685 = -(u_phi * u_psi * (k65 * k254 + k47 * k16 * k251));
     let k686 = k639 * k254 * k650;
     let k687 = -(u_delta * k639 * k254);
-    let k688 = u_phi * k47 - u_psi * k32 * k14;
-    let k689 = -k648 + u_psi * k25 * k14;
-    let k690 = u_theta * (k251 * k688 - k689 * k2 * k254);
+    let k688 = u_phi * k47 - u_psi * k32 * k17;
+    let k689 = -k648 + u_psi * k25 * k17;
+    let k690 = u_theta * (k251 * k688 - k689 * k5 * k254);
     let k691 = k647 * k251 * k639;
     let k692 = k685 + k686 + k687 + k690 + k691;
     let k693 = IHxx * k642 + IHxz * k643;
@@ -1608,187 +1592,186 @@ pub fn linear_system(
     let k696 = k695 * k641;
     let k697 = k56 * k647 + k59 * k650;
     let k698 = k59 * k639 * k639 + u_delta * k56 * k680 + k697 * k650
-        + u_phi * u_psi * k56 * k45 + u_theta * k56 * k682 * k15;
+        + u_phi * u_psi * k56 * k45 + u_theta * k56 * k682 * k4;
     let k699 = -(u_delta * k59 * k680) - u_phi * u_psi * k59 * k45 + k56 * k639 * k639
-        + k647 * k697 - u_theta * k59 * k682 * k15;
+        + k647 * k697 - u_theta * k59 * k682 * k4;
     let k700 = u_delta * k56 * k639;
     let k701 = -(k56 * k639 * k650);
     let k702 = -(u_phi * u_psi * k377);
     let k703 = k59 * k647 * k639;
-    let k704 = u_theta * (k59 * k688 + k689 * k56 * k2);
+    let k704 = u_theta * (k59 * k688 + k689 * k56 * k5);
     let k705 = k700 + k701 + k702 + k703 + k704;
-    let k706 = -(k5 * k660) + k4 * k658;
+    let k706 = -(k8 * k660) + k9 * k658;
     let k707 = k706 * k650 - k647 * (k659 + k661);
-    let k708 = k103 * k641 + k105 * k640;
-    let k709 = u_phi * k107 - u_psi * k14 * k108;
+    let k708 = k104 * k641 + k103 * k640;
+    let k709 = u_phi * k107 - u_psi * k17 * k108;
     let k710 = -(IRxx * k708 * k709);
     let k711 = -(k641 * k666);
-    let k712 = -(rR * k669 * k12);
+    let k712 = -(rR * k669 * k2);
     let k713 = -(xB * k664 * k664);
-    let k714 = u_phi * u_psi * k14 * k245;
-    let k715 = -(2.0 * rR * u_phi * u_psi * k14 * k1);
+    let k714 = u_phi * u_psi * k17 * k245;
+    let k715 = -(2.0 * rR * u_phi * u_psi * k17 * k3);
     let k716 = -(k677 * k641);
     let k717 = -(k50 * k664 * k664);
-    let k718 = u_phi * u_psi * k14 * k144;
-    let k719 = u_thetaF * k674 * k3 + u_delta * k639 - u_theta * k2 * k4 * k641
-        + u_phi * u_psi * k14 * k15 - u_theta * k5 * k2 * k640 - u_thetaF * k645 * k6
-        + u_phi * u_psi * k32 * k2 * k17;
-    let k720 = -(k641 * k105) + k103 * k640;
-    let k721 = u_psi * k107 * k14 + u_phi * k108;
+    let k718 = u_phi * u_psi * k17 * k144;
+    let k719 = u_thetaF * k674 * k6 + u_delta * k639 - u_theta * k5 * k9 * k641
+        + u_phi * u_psi * k17 * k4 - u_theta * k8 * k5 * k640 - u_thetaF * k645 * k7
+        + u_phi * u_psi * k32 * k5 * k16;
+    let k720 = -(k641 * k103) + k104 * k640;
+    let k721 = u_psi * k107 * k17 + u_phi * k108;
     let k722 = IRxx * k720 * k721;
-    let k723 = -(u_delta * k647) + u_theta * k4 * k641 * k15
-        - u_phi * u_psi * k32 * k17 * k15 + u_phi * u_psi * k2 * k14
-        + u_theta * k5 * k640 * k15;
-    let k724 = (k635 - k5 * k644 * k15 + k6 * k652 * k653 * k15 + k655
-        + k662 * k639 * k15 - xB * mB * (k665 + k667 + k668 + k670 + k671) + k672
-        + k3 * k653 * k675 * k15
+    let k723 = -(u_delta * k647) + u_theta * k9 * k641 * k4
+        - u_phi * u_psi * k32 * k16 * k4 + u_phi * u_psi * k5 * k17
+        + u_theta * k8 * k640 * k4;
+    let k724 = (k635 - k8 * k644 * k4 + k7 * k652 * k653 * k4 + k655 + k662 * k639 * k4
+        - xB * mB * (k665 + k667 + k668 + k670 + k671) + k672 + k6 * k653 * k675 * k4
         - mH
-            * (k676 + k678 + k679 + k668 - k5 * k683 * k2 + k670 + k4 * k684
-                + k5 * k692 * k15) * k352 + g * xB * mB * k14 * k1 + k4 * k693 * k15
-        + g * mB * k14 * k245 * k12 + IFxx * k694 * k2 + k696
+            * (k676 + k678 + k679 + k668 - k8 * k683 * k5 + k670 + k9 * k684
+                + k8 * k692 * k4) * k352 + g * xB * mB * k17 * k3 + k9 * k693 * k4
+        + g * mB * k17 * k245 * k2 + IFxx * k694 * k5 + k696
         - mF * k350
-            * (k5 * k2 * k698 + k4 * k699 + k676 + k678 + k679 + k705 * k5 * k15 + k668
-                + k670) + k707 * k2)
+            * (k8 * k5 * k698 + k9 * k699 + k676 + k678 + k679 + k705 * k8 * k4 + k668
+                + k670) + k707 * k5)
         + (k710 + mB * (k711 + k712 + k713 + k714 + k715) * k245
-            + g * mF * k14 * k349 * k12
+            + g * mF * k17 * k349 * k2
             + mH * k351
-                * (-(k692 * k4 * k15) + k683 * k2 * k4 + k716 + k5 * k684 + k717 + k712
+                * (-(k692 * k9 * k4) + k683 * k5 * k9 + k716 + k8 * k684 + k717 + k712
                     + k718 + k715)
             + mF
-                * (-(k2 * k4 * k698) + k716 + k5 * k699 + k717 - k705 * k4 * k15 + k712
-                    + k718 + k715) * k349 + IFxx * k719 * k15 + g * mH * k14 * k1 * k352
-            + k722 + g * mF * k14 * k350 * k1 + IHyy * k2 * k723
-            + g * mH * k14 * k351 * k12 + IFyy * k2 * k723);
-    let k725 = -(u_phi * u_psi * k17 * k1);
+                * (-(k5 * k9 * k698) + k716 + k8 * k699 + k717 - k705 * k9 * k4 + k712
+                    + k718 + k715) * k349 + IFxx * k719 * k4 + g * mH * k17 * k3 * k352
+            + k722 + g * mF * k17 * k350 * k3 + IHyy * k5 * k723
+            + g * mH * k17 * k351 * k2 + IFyy * k5 * k723);
+    let k725 = -(u_phi * u_psi * k16 * k3);
     let k726 = u_theta * k640;
-    let k727 = k725 + k726 + u_thetaR * k103 * k709 + u_thetaR * k721 * k105;
+    let k727 = k725 + k726 + u_thetaR * k104 * k709 + u_thetaR * k721 * k103;
     let k728 = u_thetaR + u_theta + k663;
     let k729 = IRyy * k709 - IRxx * k720;
-    let k730 = -(u_phi * u_psi * k17 * k136);
-    let k731 = -(rR * u_psi * u_psi * k17 * k14);
+    let k730 = -(u_phi * u_psi * k16 * k136);
+    let k731 = -(rR * u_psi * u_psi * k16 * k17);
     let k732 = k664 * k641 * k144;
     let k733 = k50 * k664 * k640;
-    let k734 = u_theta * (-(k4 * k48 * k641) - k5 * k48 * k640 + rR * k641 + k640 * k71);
-    let k735 = -(k698 * k15) + k730 + k731 + k732 + k733 + k734 + k705 * k2;
+    let k734 = u_theta * (-(k9 * k48 * k641) - k8 * k48 * k640 + rR * k641 + k640 * k71);
+    let k735 = -(k698 * k4) + k730 + k731 + k732 + k733 + k734 + k705 * k5;
     let k736 = k716 + k717 + k718;
-    let k737 = -(k736 * k12);
+    let k737 = -(k736 * k2);
     let k738 = rR * u_phi * u_phi;
-    let k739 = rR * u_psi * u_psi * k17 * k17;
+    let k739 = rR * u_psi * u_psi * k16 * k16;
     let k740 = k676 + k678 + k679;
-    let k741 = k1 * k740;
-    let k742 = -(k32 * k683 * k2) + k47 * k684 + k737 + k32 * k692 * k15 + k738 + k739
+    let k741 = k3 * k740;
+    let k742 = -(k32 * k683 * k5) + k47 * k684 + k737 + k32 * k692 * k4 + k738 + k739
         + k741;
     let k743 = IHyy * k647 - k706;
     let k744 = k711 + k713 + k714;
     let k745 = k665 + k667 + k671;
-    let k746 = k683 * k15 + k692 * k2 + k730 + k731 + k732 + k733 + k734;
-    let k747 = -(2.0 * rR * u_phi * u_psi * k14);
-    let k748 = k1 * k736;
-    let k749 = k12 * k740;
+    let k746 = k683 * k4 + k692 * k5 + k730 + k731 + k732 + k733 + k734;
+    let k747 = -(2.0 * rR * u_phi * u_psi * k17);
+    let k748 = k3 * k736;
+    let k749 = k2 * k740;
     let k750 = -(IRyy * k721) + IRxx * k708;
-    let k751 = u_thetaF * k645 * k3 + u_theta * k4 * k640 - u_theta * k5 * k641
-        - u_phi * u_psi * k47 * k17 + u_thetaF * k674 * k6;
-    let k752 = k737 + k738 + k32 * k705 * k15 + k32 * k2 * k698 + k739 + k741
+    let k751 = u_thetaF * k645 * k6 + u_theta * k9 * k640 - u_theta * k8 * k641
+        - u_phi * u_psi * k47 * k16 + u_thetaF * k674 * k7;
+    let k752 = k737 + k738 + k32 * k705 * k4 + k32 * k5 * k698 + k739 + k741
         + k47 * k699;
     let k753 = k725 + k726;
-    let k754 = u_phi * u_psi * k17 * k12;
+    let k754 = u_phi * u_psi * k16 * k2;
     let k755 = -(u_theta * k641);
     let k756 = k754 + k755;
     let k757 = -(IByy * k664 * k641) + IBxz * k753 + IBxx * k756 + k664 * k654;
     let k758 = IBzz * k753 + IByy * k664 * k640 + IBxz * k756 - k695 * k664;
-    let k759 = u_thetaR * k709 * k105 + k754 - u_thetaR * k103 * k721 + k755;
+    let k759 = u_thetaR * k709 * k103 + k754 - u_thetaR * k104 * k721 + k755;
     let k760 = k664 * k245 * k641;
-    let k761 = -(u_phi * u_psi * k17 * k310);
+    let k761 = -(u_phi * u_psi * k16 * k310);
     let k762 = xB * k664 * k640;
     let k763 = u_theta * (xB * k640 + k245 * k641);
     let k764 = k760 + k731 + k761 + k762 + k763;
-    let k765 = (k305 * k693 + IRxx * k14 * k1 * k727
-        + IRxx * (-(k708 * k709) + k720 * k721) * k17 + IFxx * k719 * k127
-        + k107 * k14 * k728 * k729 + k17 * (k655 + k672 + k696) + mF * k735 * k345
-        + IRyy * u_phi * u_psi * k17 * k14 + k662 * k639 * k127 + IFxx * k138 * k694
-        + mH * k308 * k742 + k47 * k14 * k639 * k743 + IFyy * k138 * k723
-        - mB * k17 * k310 * (k738 - k744 * k12 + k739 + k745 * k1) + mH * k346 * k746
+    let k765 = (k305 * k693 + IRxx * k17 * k3 * k727
+        + IRxx * (-(k708 * k709) + k720 * k721) * k16 + IFxx * k719 * k127
+        + k107 * k17 * k728 * k729 + k16 * (k655 + k672 + k696) + mF * k735 * k345
+        + IRyy * u_phi * u_psi * k16 * k17 + k662 * k639 * k127 + IFxx * k138 * k694
+        + mH * k308 * k742 + k47 * k17 * k639 * k743 + IFyy * k138 * k723
+        - mB * k16 * k310 * (k738 - k744 * k2 + k739 + k745 * k3) + mH * k346 * k746
         + k652 * k653 * k29)
         + (mF * k342
-            * (k747 + k705 * k25 * k15 - k47 * k2 * k698 + k32 * k699 + k748 + k749)
-            - k14 * k108 * k728 * k750 + IFxx * k47 * k14 * k751
-            + mB * k17 * (k747 + k745 * k12 + k744 * k1) * k341 + k138 * k707
-            + mF * k752 * k286 + k79 * k653 * k675 + IHyy * k138 * k723
-            - k757 * k14 * k12 + k14 * k1 * k758 + k644 * k302 - IRxx * k14 * k759 * k12
+            * (k747 + k705 * k25 * k4 - k47 * k5 * k698 + k32 * k699 + k748 + k749)
+            - k17 * k108 * k728 * k750 + IFxx * k47 * k17 * k751
+            + mB * k16 * (k747 + k745 * k2 + k744 * k3) * k341 + k138 * k707
+            + mF * k752 * k286 + k79 * k653 * k675 + IHyy * k138 * k723 - k757 * k17 * k2
+            + k17 * k3 * k758 + k644 * k302 - IRxx * k17 * k759 * k2
             + mH * k337
-                * (k747 + k32 * k684 + k683 * k47 * k2 + k748 + k25 * k692 * k15 + k749)
-            + 2.0 * rR * rR * mR * u_phi * u_psi * k17 * k14 + mB * k14 * k310 * k764);
-    let k766 = g * mH * k17 * k299 + g * mH * k14 * k308 + g * mF * k17 * k293
-        + g * mF * k286 * k14 - k765;
+                * (k747 + k32 * k684 + k683 * k47 * k5 + k748 + k25 * k692 * k4 + k749)
+            + 2.0 * rR * rR * mR * u_phi * u_psi * k16 * k17 + mB * k17 * k310 * k764);
+    let k766 = g * mH * k16 * k299 + g * mH * k17 * k308 + g * mF * k16 * k293
+        + g * mF * k286 * k17 - k765;
     let k767 = rF
-        * ((k758 * k12 + mB * k764 * k248 + k272 * k693 + IFxx * k694 * k25 * k15
-            + IFxx * k47 * k2 * k719 + k652 * k653 * k37 + k644 * k269 + k757 * k1
-            - rR * rR * mR * u_psi * u_psi * k17 * k14 + k13 * k653 * k675
-            + k25 * k707 * k15 + k32 * k639 * k743 + IFyy * k25 * k723 * k15
-            + mH * k742 * k15 * k261 + k47 * k2 * k662 * k639 + mF * k260 * k752 * k15)
-            + (mF * k259 * k735 + k108 * k728 * k729 + IRxx * k1 * k759
-                + IFxx * k32 * k751 + IHyy * k25 * k723 * k15 + k107 * k728 * k750
-                + mH * k257 * k746 + IRxx * k12 * k727)) * k14 * k164 * k176 * k219;
-    let k768 = -(rR * k17 * k0 * k669);
-    let k769 = -(rR * u_psi * u_psi * k17 * k14 * k14 * k0);
-    let k770 = -(2.0 * rR * u_phi * u_psi * k14 * k21);
+        * ((k758 * k2 + mB * k764 * k248 + k272 * k693 + IFxx * k694 * k25 * k4
+            + IFxx * k47 * k5 * k719 + k652 * k653 * k37 + k644 * k269 + k757 * k3
+            - rR * rR * mR * u_psi * u_psi * k16 * k17 + k15 * k653 * k675
+            + k25 * k707 * k4 + k32 * k639 * k743 + IFyy * k25 * k723 * k4
+            + mH * k742 * k4 * k261 + k47 * k5 * k662 * k639 + mF * k260 * k752 * k4)
+            + (mF * k259 * k735 + k108 * k728 * k729 + IRxx * k3 * k759
+                + IFxx * k32 * k751 + IHyy * k25 * k723 * k4 + k107 * k728 * k750
+                + mH * k257 * k746 + IRxx * k2 * k727)) * k17 * k164 * k176 * k219;
+    let k768 = -(rR * k16 * k1 * k669);
+    let k769 = -(rR * u_psi * u_psi * k16 * k17 * k17 * k1);
+    let k770 = -(2.0 * rR * u_phi * u_psi * k17 * k0);
     let k771 = k736 * k157;
     let k772 = k730 + k732 + k733 + k734;
-    let k773 = k772 * k14 * k0;
+    let k773 = k772 * k17 * k1;
     let k774 = k150 * k740;
     let k775 = k760 + k761 + k762 + k763;
     let k776 = mH
         * (k768 + k769 + k770 + k692 * k89 + k771 + k773 + k774 + k683 * k87
             + k93 * k684)
-        + mB * (k768 + k769 + k745 * k150 + k770 + k744 * k157 + k14 * k0 * k775)
+        + mB * (k768 + k769 + k745 * k150 + k770 + k744 * k157 + k17 * k1 * k775)
         + mF
             * (k768 + k705 * k89 + k769 + k770 - k698 * k87 + k771 + k773 + k774
                 + k93 * k699)
         + rR * mR
-            * (-(2.0 * u_phi * u_psi * k14 * k21) - u_psi * u_psi * k17 * k14 * k14 * k0
-                - k17 * k0 * k669);
+            * (-(2.0 * u_phi * u_psi * k17 * k0) - u_psi * u_psi * k16 * k17 * k17 * k1
+                - k16 * k1 * k669);
     let k777 = IFxx * k645 * k673 - IFxx * k674 * k651 + IFyy * k723;
-    let k778 = rR * k17 * k669 * k21;
-    let k779 = -(2.0 * rR * u_phi * u_psi * k14 * k0);
-    let k780 = rR * u_psi * u_psi * k17 * k14 * k14 * k21;
+    let k778 = rR * k16 * k669 * k0;
+    let k779 = -(2.0 * rR * u_phi * u_psi * k17 * k1);
+    let k780 = rR * u_psi * u_psi * k16 * k17 * k17 * k0;
     let k781 = k132 * k740;
     let k782 = k143 * k736;
-    let k783 = -(k772 * k14 * k21);
-    let k784 = mB * (k778 + k779 + k780 + k744 * k143 - k14 * k775 * k21 + k745 * k132)
+    let k783 = -(k772 * k17 * k0);
+    let k784 = mB * (k778 + k779 + k780 + k744 * k143 - k17 * k775 * k0 + k745 * k132)
         + mF
             * (k705 * k46 + k778 + k781 + k779 + k780 + k782 - k67 * k698 + k63 * k699
                 + k783)
         + rR * mR
-            * (k17 * k669 * k21 - 2.0 * u_phi * u_psi * k14 * k0
-                + u_psi * u_psi * k17 * k14 * k14 * k21)
+            * (k16 * k669 * k0 - 2.0 * u_phi * u_psi * k17 * k1
+                + u_psi * u_psi * k16 * k17 * k17 * k0)
         + mH
             * (k778 + k781 + k779 + k683 * k67 + k780 + k692 * k46 + k782 + k684 * k63
                 + k783);
-    let k785 = g * rR * mR * rF * k17 * k14 * k164 * k176 * k219 / k43
-        + g * rF * mF * k17 * k14 * k259 * k164 * k176 * k219 / k43
+    let k785 = g * rR * mR * rF * k16 * k17 * k164 * k176 * k219 / k43
+        + g * rF * mF * k16 * k17 * k259 * k164 * k176 * k219 / k43
         + rF * k724 * k164 * k213 * k219 / k43
-        + g * rF * mF * k260 * k14 * k14 * k164 * k176 * k219 * k15 / k43
-        + rF * T_phi * k14 * k164 * k176 * k219 / k43
-        + g * mH * rF * k17 * k14 * k164 * k176 * k257 * k219 / k43
+        + g * rF * mF * k260 * k17 * k17 * k164 * k176 * k219 * k4 / k43
+        + rF * T_phi * k17 * k164 * k176 * k219 / k43
+        + g * mH * rF * k16 * k17 * k164 * k176 * k257 * k219 / k43
         + rF * k766 * k240 / k43
-        + g * mB * rF * k17 * k14 * k164 * k176 * k219 * k248 / k43 + -k767 / k43
+        + g * mB * rF * k16 * k17 * k164 * k176 * k219 * k248 / k43 + -k767 / k43
         + -(rR * rF * k776 * k237) / k43
-        + g * mH * rF * k14 * k14 * k164 * k176 * k219 * k15 * k261 / k43
+        + g * mH * rF * k17 * k17 * k164 * k176 * k219 * k4 * k261 / k43
         - k214 * k164 * k777 + -(rR * rF * k220 * k784) / k43;
-    let k786 = -(k4 * k736 * k15);
-    let k787 = k772 * k2;
-    let k788 = k5 * k740 * k15;
-    let k789 = -(2.0 * rR * u_phi * u_psi * k25 * k14 * k15);
-    let k790 = rR * k32 * k669 * k15;
-    let k791 = -(rR * u_psi * u_psi * k2 * k17 * k14);
-    let k792 = rF * k14 * k164 * k176 * k219
-        * (k5 * k693 - k706 * k639 + IHyy * k647 * k639 + IFxx * k751
+    let k786 = -(k9 * k736 * k4);
+    let k787 = k772 * k5;
+    let k788 = k8 * k740 * k4;
+    let k789 = -(2.0 * rR * u_phi * u_psi * k25 * k17 * k4);
+    let k790 = rR * k32 * k669 * k4;
+    let k791 = -(rR * u_psi * u_psi * k5 * k16 * k17);
+    let k792 = rF * k17 * k164 * k176 * k219
+        * (k8 * k693 - k706 * k639 + IHyy * k647 * k639 + IFxx * k751
             + mF * k59
                 * (k786 + k700 + k787 + k701 + k788 + k789 + k790 + k702 + k703 + k704
                     + k791)
             + mH
                 * (k786 + k685 + k686 + k687 + k690 + k787 + k788 + k789 + k790 + k691
-                    + k791) * k251 - k3 * k652 * k653 + k644 * k4 + k6 * k653 * k675);
+                    + k791) * k251 - k6 * k652 * k653 + k644 * k9 + k7 * k653 * k675);
     t_matrix[0][0] = -(rR * k220) / k221;
     t_matrix[0][1] = -(rR * k231) / k221;
     t_matrix[0][2] = -(rR * k234) / k235;
@@ -1830,99 +1813,99 @@ pub fn linear_system(
     t_matrix[4][6] = 0.0;
     t_matrix[4][7] = 1.0;
     t_matrix[5][0] = k312 * k43 / k313;
-    t_matrix[5][1] = (rR * k89 * k237 * k314 - k164 * k213 * k319 * k219 * k15
-        + k14 * k272 * k164 * k176 * k219 * k320
-        + mH * k32 * k14 * k251 * k164 * k176 * k219 * k15 * k15 * k261 + k240 * k327
-        + k14 * k269 * k164 * k176 * k219 * k328 + rR * k220 * k314 * k46
-        + IFxx * k32 * k14 * k164 * k176 * k219
-        + mF * k59 * k2 * k14 * k259 * k164 * k176 * k219
-        + mF * k32 * k260 * k59 * k14 * k164 * k176 * k219 * k15 * k15
-        + mH * k2 * k14 * k251 * k164 * k176 * k257 * k219) / k221;
-    t_matrix[5][2] = IRyy * (k240 * k17 - k164 * k213 * k219) / k221;
-    t_matrix[5][3] = (mH * k17 * k14 * k164 * k176 * k219 * k15 * k21 * k261
-        + mF * k260 * k17 * k14 * k164 * k176 * k219 * k15 * k21
-        - mF * k14 * k14 * k259 * k164 * k176 * k219 * k21 - k164 * k213 * k329 * k219
-        - mB * k14 * k14 * k164 * k176 * k219 * k21 * k248 + rR * k220 * k330
-        - mH * k14 * k14 * k164 * k176 * k257 * k219 * k21 + k240 * k331
-        - rR * mR * k14 * k14 * k164 * k176 * k219 * k21) / k221;
-    t_matrix[5][4] = (mB * k14 * k14 * k0 * k164 * k176 * k219 * k248
-        - mF * k260 * k17 * k14 * k0 * k164 * k176 * k219 * k15
-        - k164 * k213 * k219 * k332 + mF * k14 * k14 * k0 * k259 * k164 * k176 * k219
+    t_matrix[5][1] = (rR * k89 * k237 * k314 - k164 * k213 * k319 * k219 * k4
+        + k17 * k272 * k164 * k176 * k219 * k320
+        + mH * k32 * k17 * k251 * k164 * k176 * k219 * k4 * k4 * k261 + k240 * k327
+        + k17 * k269 * k164 * k176 * k219 * k328 + rR * k220 * k314 * k46
+        + IFxx * k32 * k17 * k164 * k176 * k219
+        + mF * k59 * k5 * k17 * k259 * k164 * k176 * k219
+        + mF * k32 * k260 * k59 * k17 * k164 * k176 * k219 * k4 * k4
+        + mH * k5 * k17 * k251 * k164 * k176 * k257 * k219) / k221;
+    t_matrix[5][2] = IRyy * (k240 * k16 - k164 * k213 * k219) / k221;
+    t_matrix[5][3] = (mH * k16 * k17 * k164 * k176 * k219 * k4 * k0 * k261
+        + mF * k260 * k16 * k17 * k164 * k176 * k219 * k4 * k0
+        - mF * k17 * k17 * k259 * k164 * k176 * k219 * k0 - k164 * k213 * k329 * k219
+        - mB * k17 * k17 * k164 * k176 * k219 * k0 * k248 + rR * k220 * k330
+        - mH * k17 * k17 * k164 * k176 * k257 * k219 * k0 + k240 * k331
+        - rR * mR * k17 * k17 * k164 * k176 * k219 * k0) / k221;
+    t_matrix[5][4] = (mB * k17 * k17 * k1 * k164 * k176 * k219 * k248
+        - mF * k260 * k16 * k17 * k1 * k164 * k176 * k219 * k4
+        - k164 * k213 * k219 * k332 + mF * k17 * k17 * k1 * k259 * k164 * k176 * k219
         + rR * k237 * k330 + k240 * k333
-        + mH * k14 * k14 * k0 * k164 * k176 * k257 * k219
-        + rR * mR * k14 * k14 * k0 * k164 * k176 * k219
-        - mH * k17 * k14 * k0 * k164 * k176 * k219 * k15 * k261) / k221;
+        + mH * k17 * k17 * k1 * k164 * k176 * k257 * k219
+        + rR * mR * k17 * k17 * k1 * k164 * k176 * k219
+        - mH * k16 * k17 * k1 * k164 * k176 * k219 * k4 * k261) / k221;
     t_matrix[5][5] = k43 * k348 / k313;
     t_matrix[5][6] = k354 / k313;
     t_matrix[5][7] = IFyy * k43
-        * (rF * k25 * k14 * k164 * k176 * k219 * k15 / k43
-            + -(rF * k2 * k164 * k213 * k219) / k43 + k214 * k164
+        * (rF * k25 * k17 * k164 * k176 * k219 * k4 / k43
+            + -(rF * k5 * k164 * k213 * k219) / k43 + k214 * k164
             + rF * k240 * k138 / k43) / k313;
     t_matrix[6][0] = k355 * k43 / k313;
-    t_matrix[6][1] = (mF * k59 * k59 * k14 * k164 * k176 * k219
-        + k5 * k14 * k164 * k176 * k219 * k320 + rR * k314 * k46 * k231
-        + IFxx * k14 * k164 * k176 * k219 + k241 * k327
-        + mH * k14 * k251 * k251 * k164 * k176 * k219 + rR * k89 * k314 * k238
-        + k14 * k4 * k164 * k176 * k219 * k328 - k34 * k229 * k164 * k319 * k219 * k15)
+    t_matrix[6][1] = (mF * k59 * k59 * k17 * k164 * k176 * k219
+        + k8 * k17 * k164 * k176 * k219 * k320 + rR * k314 * k46 * k231
+        + IFxx * k17 * k164 * k176 * k219 + k241 * k327
+        + mH * k17 * k251 * k251 * k164 * k176 * k219 + rR * k89 * k314 * k238
+        + k17 * k9 * k164 * k176 * k219 * k328 - k34 * k229 * k164 * k319 * k219 * k4)
         / k221;
-    t_matrix[6][2] = IRyy * (-(k34 * k229 * k164 * k219) + k241 * k17) / k221;
-    t_matrix[6][3] = (k241 * k331 + mH * k14 * k251 * k164 * k176 * k219 * k46
-        - k34 * k229 * k164 * k329 * k219 + mF * k59 * k14 * k164 * k176 * k219 * k46
+    t_matrix[6][2] = IRyy * (-(k34 * k229 * k164 * k219) + k241 * k16) / k221;
+    t_matrix[6][3] = (k241 * k331 + mH * k17 * k251 * k164 * k176 * k219 * k46
+        - k34 * k229 * k164 * k329 * k219 + mF * k59 * k17 * k164 * k176 * k219 * k46
         + rR * k231 * k330) / k221;
-    t_matrix[6][4] = (mH * k14 * k89 * k251 * k164 * k176 * k219
+    t_matrix[6][4] = (mH * k17 * k89 * k251 * k164 * k176 * k219
         - k34 * k229 * k164 * k219 * k332 + k241 * k333
-        + mF * k59 * k14 * k89 * k164 * k176 * k219 + rR * k238 * k330) / k221;
+        + mF * k59 * k17 * k89 * k164 * k176 * k219 + rR * k238 * k330) / k221;
     t_matrix[6][5] = k43
-        * (rR * rF * k331 * k231 / k43 + rF * k306 * k14 * k4 * k164 * k176 * k219 / k43
+        * (rR * rF * k331 * k231 / k43 + rF * k306 * k17 * k9 * k164 * k176 * k219 / k43
             + IFyy * k138 * k164 * k230
-            + rF * mF * k326 * k59 * k14 * k164 * k176 * k219 / k43
-            + rF * IFxx * k47 * k14 * k14 * k164 * k176 * k219 / k43
-            + mH * rF * k14 * k251 * k164 * k176 * k219 * k325 / k43
+            + rF * mF * k326 * k59 * k17 * k164 * k176 * k219 / k43
+            + rF * IFxx * k47 * k17 * k17 * k164 * k176 * k219 / k43
+            + mH * rF * k17 * k251 * k164 * k176 * k219 * k325 / k43
             + rR * rF * k238 * k333 / k43
-            + rF * k307 * k5 * k14 * k164 * k176 * k219 / k43 + rF * k241 * k347 / k43
+            + rF * k307 * k8 * k17 * k164 * k176 * k219 / k43 + rF * k241 * k347 / k43
             + -(rF * k34 * k229 * k164 * k219 * k343) / k43) / k313;
     t_matrix[6][6] = k356;
     t_matrix[6][7] = IFyy * k43
-        * (-(rF * k2 * k34 * k229 * k164 * k219) / k43 + rF * k241 * k138 / k43
+        * (-(rF * k5 * k34 * k229 * k164 * k219) / k43 + rF * k241 * k138 / k43
             + k164 * k230) / k313;
     t_matrix[7][0] = rR
         * (rF * k264 * k239 / k43 + rF * k311 * k242 / k43 + rF * k234 * k262 / k43
-            + IFyy * k25 * k164 * k233 * k15) * k43 / k357;
+            + IFyy * k25 * k164 * k233 * k4) * k43 / k357;
     t_matrix[7][1] = rR * (k314 * k234 * k46 + k89 * k314 * k239 + k242 * k327) / k235;
-    t_matrix[7][2] = IRyy * (rR * k17 * k242 + k235) / k235;
+    t_matrix[7][2] = IRyy * (rR * k16 * k242 + k235) / k235;
     t_matrix[7][3] = rR * (k242 * k331 + k234 * k330) / k235;
     t_matrix[7][4] = rR * (k239 * k330 + k242 * k333) / k235;
     t_matrix[7][5] = k43
         * (rR * rF * k347 * k242 / k43 + rR * IFyy * k138 * k164 * k233
-            + IRyy * rF * k17 * k164 * k219 / k43 + rR * rF * k239 * k333 / k43
+            + IRyy * rF * k16 * k164 * k219 / k43 + rR * rF * k239 * k333 / k43
             + rR * rF * k234 * k331 / k43) / k357;
     t_matrix[7][6] = k43
-        * (IRyy * rF * k164 * k219 / k43 + rR * IFyy * k2 * k164 * k233
+        * (IRyy * rF * k164 * k219 / k43 + rR * IFyy * k5 * k164 * k233
             + rR * rF * k242 * k343 / k43 + rR * rF * k234 * k329 / k43
             + rR * rF * k239 * k332 / k43) / k357;
     t_matrix[7][7] = rR * IFyy * k43 * (rF * k138 * k242 / k43 + k164 * k233) / k357;
     rhs[0] = rR * k43
-        * (u_thetaR * k14 * k14 * k471 * k176 * k176 + u_delta * k570 + u_phi * k615)
+        * (u_thetaR * k17 * k17 * k471 * k176 * k176 + u_delta * k570 + u_phi * k615)
         / k616;
     rhs[1] = rR
-        * (u_thetaR * k617 * k14 * k14 * k176 * k176 + u_phi * k625 + u_delta * k628)
+        * (u_thetaR * k617 * k17 * k17 * k176 * k176 + u_phi * k625 + u_delta * k628)
         * k43 / k616;
     rhs[2] = k43 * (u_delta * k629 + u_phi * k631 + k632) / k616;
     rhs[3] = (u_delta
-        * (u_delta * k14 * (k47 * k34 * k229 * k540 - k536 * k176)
-            + u_phi * (-(k14 * k505 * k176) + k510 * k34 * k229)
-            + u_theta * k14 * (k34 * k229 * k559 - k47 * k14 * k176 * k540))
+        * (u_delta * k17 * (k47 * k34 * k229 * k540 - k536 * k176)
+            + u_phi * (-(k17 * k505 * k176) + k510 * k34 * k229)
+            + u_theta * k17 * (k34 * k229 * k559 - k47 * k17 * k176 * k540))
         + u_phi
-            * (u_phi * (k510 * k213 - k573 * k14 * k176)
-                + u_theta * k14 * (k213 * k559 - k510 * k176)
-                + u_delta * k14 * (k47 * k213 * k540 - k505 * k176)))
-        / (k14 * k14 * k176 * k176);
-    rhs[4] = k42 * k634 / (rF * k14 * k14 * k164 * k176 * k176 * k219 * k219);
+            * (u_phi * (k510 * k213 - k573 * k17 * k176)
+                + u_theta * k17 * (k213 * k559 - k510 * k176)
+                + u_delta * k17 * (k47 * k213 * k540 - k505 * k176)))
+        / (k17 * k17 * k176 * k176);
+    rhs[4] = k42 * k634 / (rF * k17 * k17 * k164 * k176 * k176 * k219 * k219);
     rhs[5] = k43 * k785 / k313;
     rhs[6] = (-(rR * rF * k231 * k784) / k43
-        + g * mH * rF * k138 * k14 * k251 * k164 * k176 * k219 / k43 + -k792 / k43
-        - k164 * k230 * k777 + rF * T_delta * k14 * k164 * k176 * k219 / k43
-        + g * rF * mF * k138 * k59 * k14 * k164 * k176 * k219 / k43
+        + g * mH * rF * k138 * k17 * k251 * k164 * k176 * k219 / k43 + -k792 / k43
+        - k164 * k230 * k777 + rF * T_delta * k17 * k164 * k176 * k219 / k43
+        + g * rF * mF * k138 * k59 * k17 * k164 * k176 * k219 / k43
         + rF * k34 * k724 * k229 * k164 * k219 / k43 + -(rR * rF * k776 * k238) / k43
         + rF * k766 * k241 / k43) * k43 / k313;
     rhs[7] = (-(rR * rF * k234 * k784) / k43 - rR * k164 * k777 * k233
@@ -2103,176 +2086,169 @@ pub fn constraint_matrix(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(psi);
-    let k1 = ::libm::sin(lambda);
-    let k2 = ::libm::sin(theta);
-    let k3 = ::libm::sin(delta);
-    let k4 = ::libm::cos(lambda);
-    let k5 = ::libm::cos(theta);
-    let k6 = k1 * k2 * k3 - k4 * k5 * k3;
-    let k7 = ::libm::sin(phi);
-    let k8 = k1 * k5 * k3 + k4 * k2 * k3;
-    let k9 = ::libm::cos(delta);
-    let k10 = ::libm::cos(phi);
-    let k11 = k9 * k10;
-    let k12 = -(k7 * k8) + k11;
-    let k13 = ::libm::sin(psi);
-    let k14 = k0 * k6 - k12 * k13;
-    let k15 = ::libm::sin(thetaF);
-    let k16 = ::libm::cos(thetaF);
-    let k17 = -(k1 * k15) + k9 * k4 * k16;
-    let k18 = -(k15 * k4) - k1 * k9 * k16;
-    let k19 = k5 * k17 + k18 * k2;
-    let k20 = k9 * k15 * k4 + k1 * k16;
-    let k21 = -(k1 * k9 * k15) + k4 * k16;
-    let k22 = -(k20 * k2) + k21 * k5;
-    let k23 = k7 * k15 * k3 + k10 * k22;
-    let k24 = k9 * k7;
-    let k25 = k24 + k10 * k4 * k2 * k3 + k1 * k10 * k5 * k3;
+    let (k0, k1) = ::libm::sincos(psi);
+    let (k2, k3) = ::libm::sincos(lambda);
+    let (k4, k5) = ::libm::sincos(theta);
+    let (k6, k7) = ::libm::sincos(delta);
+    let k8 = k2 * k4 * k6 - k3 * k5 * k6;
+    let (k9, k10) = ::libm::sincos(phi);
+    let k11 = k2 * k5 * k6 + k3 * k4 * k6;
+    let k12 = k7 * k10;
+    let k13 = -(k9 * k11) + k12;
+    let k14 = k1 * k8 - k13 * k0;
+    let (k15, k16) = ::libm::sincos(thetaF);
+    let k17 = -(k2 * k15) + k7 * k3 * k16;
+    let k18 = -(k15 * k3) - k2 * k7 * k16;
+    let k19 = k5 * k17 + k18 * k4;
+    let k20 = k7 * k15 * k3 + k2 * k16;
+    let k21 = -(k2 * k7 * k15) + k3 * k16;
+    let k22 = -(k20 * k4) + k21 * k5;
+    let k23 = k9 * k15 * k6 + k10 * k22;
+    let k24 = k7 * k9;
+    let k25 = k24 + k10 * k3 * k4 * k6 + k2 * k10 * k5 * k6;
     let k26 = k25 * k25;
     let k27 = 1.0 - k26;
     let k28 = ::libm::sqrt(k27);
-    let k29 = k5 * k20 + k21 * k2;
-    let k30 = k18 * k5 - k17 * k2;
-    let k31 = k10 * k30 + k7 * k16 * k3;
+    let k29 = k5 * k20 + k21 * k4;
+    let k30 = k18 * k5 - k17 * k4;
+    let k31 = k10 * k30 + k9 * k16 * k6;
     let k32 = -(rF * k19 * k23) / k28 + rF * k29 * k31 / k28;
-    let k33 = -(rF * k4) - c * k1;
+    let k33 = -(rF * k3) - c * k2;
     let k34 = wheelbase + c;
-    let k35 = -(k4 * k5 * k33) + k1 * k33 * k2 - rR * k5 + k2 * k34;
-    let k36 = k1 * k33;
+    let k35 = -(k3 * k5 * k33) + k2 * k33 * k4 - rR * k5 + k4 * k34;
+    let k36 = k2 * k33;
     let k37 = wheelbase - (wheelbase + c + k36);
-    let k38 = k4 * k33;
+    let k38 = k3 * k33;
     let k39 = -rF - k38;
-    let k40 = k37 * k1 + k4 * k39;
-    let k41 = -(k1 * k9 * k2) + k9 * k4 * k5;
-    let k42 = k4 * k2 + k1 * k5;
-    let k43 = -(k1 * k39) + k37 * k4;
+    let k40 = k37 * k2 + k3 * k39;
+    let k41 = -(k2 * k7 * k4) + k7 * k3 * k5;
+    let k42 = k3 * k4 + k2 * k5;
+    let k43 = -(k2 * k39) + k37 * k3;
     let k44 = -(k40 * k41) + k42 * k43;
-    let k45 = -(k9 * k4 * k2) - k1 * k9 * k5;
-    let k46 = -(k45 * k7) + k10 * k3;
-    let k47 = -(k46 * k13) + k0 * k41;
-    let k48 = k10 * k15 * k3 - k7 * k22;
-    let k49 = k0 * k29 - k48 * k13;
-    let k50 = k24 + k10 * k8;
+    let k45 = -(k7 * k3 * k4) - k2 * k7 * k5;
+    let k46 = -(k45 * k9) + k10 * k6;
+    let k47 = -(k46 * k0) + k1 * k41;
+    let k48 = k10 * k15 * k6 - k9 * k22;
+    let k49 = k1 * k29 - k48 * k0;
+    let k50 = k24 + k10 * k11;
     let k51 = -(rF * k25) / k28 + rF * k50 / k28;
-    let k52 = -(rF * k6 * k31) / k28 + k51 * k19;
-    let k53 = k4 * k5 - k1 * k2;
-    let k54 = k42 * k0 + k53 * k7 * k13;
-    let k55 = -(k7 * k30) + k10 * k16 * k3;
-    let k56 = -(k55 * k13) + k0 * k19;
-    let k57 = rF * k23 * k6 / k28 - k51 * k29;
-    let k58 = -(rR * k10 * k13);
-    let k59 = k14 * k32 - k10 * k35 * k13 + k14 * k44 + k47 * k40 * k6 + k49 * k52
-        - k43 * k6 * k54 + k56 * k57 + k58;
-    let k60 = k41 * k13 + k0 * k46;
-    let k61 = k0 * k55 + k19 * k13;
-    let k62 = rR * k10 * k0;
-    let k63 = -(k53 * k7 * k0) + k42 * k13;
-    let k64 = k0 * k48 + k29 * k13;
-    let k65 = k12 * k0 + k6 * k13;
-    let k66 = k10 * k35 * k0 + k60 * k40 * k6 + k61 * k57 + k62 - k63 * k43 * k6
+    let k52 = -(rF * k8 * k31) / k28 + k51 * k19;
+    let k53 = k3 * k5 - k2 * k4;
+    let k54 = k42 * k1 + k53 * k9 * k0;
+    let k55 = -(k9 * k30) + k10 * k16 * k6;
+    let k56 = -(k55 * k0) + k1 * k19;
+    let k57 = rF * k23 * k8 / k28 - k51 * k29;
+    let k58 = -(rR * k10 * k0);
+    let k59 = k14 * k32 - k10 * k35 * k0 + k14 * k44 + k47 * k40 * k8 + k49 * k52
+        - k43 * k8 * k54 + k56 * k57 + k58;
+    let k60 = k41 * k0 + k1 * k46;
+    let k61 = k1 * k55 + k19 * k0;
+    let k62 = rR * k10 * k1;
+    let k63 = -(k53 * k9 * k1) + k42 * k0;
+    let k64 = k1 * k48 + k29 * k0;
+    let k65 = k13 * k1 + k8 * k0;
+    let k66 = k10 * k35 * k1 + k60 * k40 * k8 + k61 * k57 + k62 - k63 * k43 * k8
         + k52 * k64 + k65 * k32 + k65 * k44;
-    let k67 = -(-(k59 * k13) + k0 * k66);
-    let k68 = ::libm::sin(thetaR);
-    let k69 = k5 * k68;
-    let k70 = ::libm::cos(thetaR);
-    let k71 = k70 * k2;
-    let k72 = k69 + k71;
-    let k73 = k70 * k5 - k68 * k2;
+    let k67 = -(-(k59 * k0) + k1 * k66);
+    let (k68, k69) = ::libm::sincos(thetaR);
+    let k70 = k5 * k68;
+    let k71 = k69 * k4;
+    let k72 = k70 + k71;
+    let k73 = k69 * k5 - k68 * k4;
     let k74 = -(rR * k72 * k72) - rR * k73 * k73;
-    let k75 = -(k10 * k74 * k13) + k58;
-    let k76 = -(k75 * k13);
-    let k77 = k62 + k10 * k0 * k74;
-    let k78 = k0 * k77;
+    let k75 = -(k10 * k74 * k0) + k58;
+    let k76 = -(k75 * k0);
+    let k77 = k62 + k10 * k1 * k74;
+    let k78 = k1 * k77;
     let k79 = k67 + k76 + k78;
-    let k80 = -k69 - k71;
+    let k80 = -k70 - k71;
     let k81 = -(rR * k73 * k10 * k72) - rR * k73 * k10 * k80;
-    let k82 = k73 * k0 + k7 * k80 * k13;
-    let k83 = k0 * k72 + k73 * k7 * k13;
-    let k84 = -(rR * k7 * k0);
-    let k85 = -(k81 * k10 * k13) + rR * k73 * k7 * k82 + rR * k7 * k83 * k72 + k84;
-    let k86 = k72 * k13 - k73 * k7 * k0;
-    let k87 = k73 * k13 - k7 * k0 * k80;
-    let k88 = -(rR * k7 * k13);
-    let k89 = rR * k7 * k72 * k86 + k81 * k10 * k0 + rR * k73 * k7 * k87 + k88;
-    let k90 = k7 * k3;
+    let k82 = k73 * k1 + k9 * k80 * k0;
+    let k83 = k1 * k72 + k73 * k9 * k0;
+    let k84 = -(rR * k9 * k1);
+    let k85 = -(k81 * k10 * k0) + rR * k73 * k9 * k82 + rR * k9 * k83 * k72 + k84;
+    let k86 = k72 * k0 - k73 * k9 * k1;
+    let k87 = k73 * k0 - k9 * k1 * k80;
+    let k88 = -(rR * k9 * k0);
+    let k89 = rR * k9 * k72 * k86 + k81 * k10 * k1 + rR * k73 * k9 * k87 + k88;
+    let k90 = k9 * k6;
     let k91 = k53 * k10 * k43 - k40 * (k45 * k10 + k90);
     let k92 = rF * k50 * k23 / k28 - k51 * k23;
-    let k93 = k2 * k13 - k7 * k0 * k5;
-    let k94 = -(k1 * k7 * k33) - k7 * k34;
-    let k95 = rR * k7;
-    let k96 = k7 * k4 * k33 + k95;
-    let k97 = k7 * k0 * k2 + k5 * k13;
-    let k98 = rR * k10 * k2;
+    let k93 = k4 * k0 - k9 * k1 * k5;
+    let k94 = -(k2 * k9 * k33) - k9 * k34;
+    let k95 = rR * k9;
+    let k96 = k9 * k3 * k33 + k95;
+    let k97 = k9 * k1 * k4 + k5 * k0;
+    let k98 = rR * k10 * k4;
     let k99 = k10 * k5 * k34;
-    let k100 = k98 + k99 + k10 * k4 * k33 * k2 + k1 * k10 * k5 * k33;
+    let k100 = k98 + k99 + k10 * k3 * k33 * k4 + k2 * k10 * k5 * k33;
     let k101 = -(rF * k50 * k31) / k28 + k51 * k31;
     let k102 = k65 * k91 + k60 * k50 * k40 + k61 * k92 + k93 * k94 - k50 * k63 * k43
-        + k96 * k97 + k10 * k0 * k100 + k64 * k101 + k88;
-    let k103 = k0 * k5 - k7 * k2 * k13;
-    let k104 = k0 * k2 + k7 * k5 * k13;
-    let k105 = -(k10 * k100 * k13) - k50 * k43 * k54 + k103 * k96 + k104 * k94
+        + k96 * k97 + k10 * k1 * k100 + k64 * k101 + k88;
+    let k103 = k1 * k5 - k9 * k4 * k0;
+    let k104 = k1 * k4 + k9 * k5 * k0;
+    let k105 = -(k10 * k100 * k0) - k50 * k43 * k54 + k103 * k96 + k104 * k94
         + k50 * k47 * k40 + k56 * k92 + k49 * k101 + k14 * k91 + k84;
-    let k106 = -(k0 * k89) + k0 * k102 - k13 * k105 + k85 * k13;
-    let k107 = k0 * k105 + k102 * k13 - k85 * k0 - k89 * k13;
+    let k106 = -(k1 * k89) + k1 * k102 - k0 * k105 + k85 * k0;
+    let k107 = k1 * k105 + k102 * k0 - k85 * k1 - k89 * k0;
     let k108 = rR * k83 * k72;
     let k109 = rR * k73 * k82;
     let k110 = k108 + k109;
-    let k111 = k13 * k110;
-    let k112 = k51 * k16 * k3 + -(rF * k9 * k31) / k28;
-    let k113 = rF * k9 * k23 / k28 - k15 * k51 * k3;
-    let k114 = rF * k15 * k31 * k3 / k28 + -(rF * k16 * k23 * k3) / k28;
+    let k111 = k0 * k110;
+    let k112 = k51 * k16 * k6 + -(rF * k7 * k31) / k28;
+    let k113 = rF * k7 * k23 / k28 - k15 * k51 * k6;
+    let k114 = rF * k15 * k31 * k6 / k28 + -(rF * k16 * k23 * k6) / k28;
     let k115 = rR + k38;
     let k116 = -k34 - k36;
-    let k117 = k60 * k9 * k40 + k64 * k112 + k61 * k113 + k65 * k114 + k115 * k97
-        - k63 * k9 * k43 + k116 * k93 - k65 * k40 * k3;
-    let k118 = k49 * k112 + k14 * k114 + k56 * k113 + k9 * k47 * k40 + k115 * k103
-        - k9 * k43 * k54 - k14 * k40 * k3 + k116 * k104;
+    let k117 = k60 * k7 * k40 + k64 * k112 + k61 * k113 + k65 * k114 + k115 * k97
+        - k63 * k7 * k43 + k116 * k93 - k65 * k40 * k6;
+    let k118 = k49 * k112 + k14 * k114 + k56 * k113 + k7 * k47 * k40 + k115 * k103
+        - k7 * k43 * k54 - k14 * k40 * k6 + k116 * k104;
     let k119 = rR * k72 * k86;
     let k120 = rR * k73 * k87;
     let k121 = k119 + k120;
-    let k122 = k0 * k121;
-    let k123 = k111 + k0 * k117 - k118 * k13 - k122;
-    let k124 = k0 * k110;
-    let k125 = k121 * k13;
-    let k126 = -(k107 * k123) / k106 + k0 * k118 - k124 + k117 * k13 - k125;
-    let k127 = k11 - k7 * k4 * k2 * k3 - k1 * k7 * k5 * k3;
+    let k122 = k1 * k121;
+    let k123 = k111 + k1 * k117 - k118 * k0 - k122;
+    let k124 = k1 * k110;
+    let k125 = k121 * k0;
+    let k126 = -(k107 * k123) / k106 + k1 * k118 - k124 + k117 * k0 - k125;
+    let k127 = k12 - k9 * k3 * k4 * k6 - k2 * k9 * k5 * k6;
     let k128 = ::libm::pow(k27, 1.5);
     let k129 = rF * k25 * k127;
     let k130 = -(rF * k25 * k127 * k26) / k128 + -(2.0 * k129) / k28
-        + (-(k1 * k9 * k7 * k4 * k2) - k1 * k10 * k3 - k1 * k1 * k9 * k7 * k5
-            + k1 * k7 * k4 * k2 - k7 * k4 * k4 * k5) * k39 - rR * k7 * k5
-        + k33 * (-(k7 * k4 * k5) + k1 * k7 * k2)
+        + (-(k2 * k7 * k9 * k3 * k4) - k2 * k10 * k6 - k2 * k2 * k7 * k9 * k5
+            + k2 * k9 * k3 * k4 - k9 * k3 * k3 * k5) * k39 - rR * k9 * k5
+        + k33 * (-(k9 * k3 * k5) + k2 * k9 * k4)
         + k37
-            * (k1 * k1 * k7 * k2 + k10 * k4 * k3 + k1 * k9 * k7 * k4 * k5
-                - k1 * k7 * k4 * k5 + k9 * k7 * k4 * k4 * k2) + k129 / k128
-        + k7 * k2 * k34 + k95;
-    let k131 = k10 * k4 * k5 * k3 - k1 * k10 * k2 * k3;
+            * (k2 * k2 * k9 * k4 + k10 * k3 * k6 + k2 * k7 * k9 * k3 * k5
+                - k2 * k9 * k3 * k5 + k7 * k9 * k3 * k3 * k4) + k129 / k128
+        + k9 * k4 * k34 + k95;
+    let k131 = k10 * k3 * k5 * k6 - k2 * k10 * k4 * k6;
     let k132 = rF * k25 * k131;
     let k133 = k37
-        * (k1 * k9 * k10 * k4 * k2 - k1 * k1 * k10 * k5 - k9 * k10 * k4 * k4 * k5
-            - k1 * k10 * k4 * k2) + -(rF * k25 * k26 * k131) / k128 + -(2.0 * k132) / k28
-        + (-(k1 * k10 * k5) - k10 * k4 * k2) * k33 + k132 / k128
-        + (-(k10 * k4 * k4 * k2) + k1 * k9 * k10 * k4 * k5 - k1 * k10 * k4 * k5
-            - k1 * k1 * k9 * k10 * k2) * k39 - k98 - k99;
-    let k134 = k0 * k75 + -(k79 * k107) / k106 - (k66 * k13 + k59 * k0) + k77 * k13
+        * (k2 * k7 * k10 * k3 * k4 - k2 * k2 * k10 * k5 - k7 * k10 * k3 * k3 * k5
+            - k2 * k10 * k3 * k4) + -(rF * k25 * k26 * k131) / k128 + -(2.0 * k132) / k28
+        + (-(k2 * k10 * k5) - k10 * k3 * k4) * k33 + k132 / k128
+        + (-(k10 * k3 * k3 * k4) + k2 * k7 * k10 * k3 * k5 - k2 * k10 * k3 * k5
+            - k2 * k2 * k7 * k10 * k4) * k39 - k98 - k99;
+    let k134 = k1 * k75 + -(k79 * k107) / k106 - (k66 * k0 + k59 * k1) + k77 * k0
         + k126 * k130 / k133;
     let k135 = -(rF * k64 * k31) / k28 + rF * k61 * k23 / k28;
     let k136 = rF * k56 * k23 / k28 + -(rF * k49 * k31) / k28;
-    let k137 = k0 * k135 - k136 * k13;
-    let k138 = -(k107 * k137) / k106 + k135 * k13 + k0 * k136;
+    let k137 = k1 * k135 - k136 * k0;
+    let k138 = -(k107 * k137) / k106 + k135 * k0 + k1 * k136;
     let k139 = k106 * k138;
     let k140 = k108 + k109 + -(k85 * k123) / k106;
     let k141 = rF * k15 * k23 / k28 + rF * k16 * k31 / k28;
     let k142 = k65 * k141 - k51 * k16 * k61 + k65 * k43 - k64 * k15 * k51;
     let k143 = k14 * k141 + k14 * k43 - k49 * k15 * k51 - k56 * k51 * k16;
-    let k144 = k0 * k142 - k143 * k13;
-    let k145 = -k90 + k1 * k9 * k10 * k5 + k9 * k10 * k4 * k2;
+    let k144 = k1 * k142 - k143 * k0;
+    let k145 = -k90 + k2 * k7 * k10 * k5 + k7 * k10 * k3 * k4;
     let k146 = rF * k145 * k25;
-    let k147 = (-(k1 * k9 * k7) - k1 * k10 * k4 * k2 * k3 - k1 * k1 * k10 * k5 * k3)
+    let k147 = (-(k2 * k7 * k9) - k2 * k10 * k3 * k4 * k6 - k2 * k2 * k10 * k5 * k6)
         * k39 + k146 / k128 + -(rF * k145 * k25 * k26) / k128 + -(2.0 * k146) / k28
-        + k37 * (k10 * k4 * k4 * k2 * k3 + k9 * k7 * k4 + k1 * k10 * k4 * k5 * k3);
-    let k148 = k147 * k126 / k133 - (k142 * k13 + k0 * k143) + k107 * k144 / k106;
+        + k37 * (k10 * k3 * k3 * k4 * k6 + k7 * k9 * k3 + k2 * k10 * k3 * k5 * k6);
+    let k148 = k147 * k126 / k133 - (k142 * k0 + k1 * k143) + k107 * k144 / k106;
     let k149 = -k111;
     let k150 = k149 + k122;
     let k151 = -(k107 * k150) / k106 + k124 + k125;
@@ -2321,24 +2297,20 @@ pub fn residual_position(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(delta);
-    let k1 = ::libm::sin(phi);
-    let k2 = ::libm::cos(phi);
-    let k3 = ::libm::cos(lambda);
-    let k4 = ::libm::sin(theta);
-    let k5 = ::libm::sin(delta);
-    let k6 = ::libm::sin(lambda);
-    let k7 = ::libm::cos(theta);
-    let k8 = k0 * k1 + k2 * k3 * k4 * k5 + k6 * k2 * k7 * k5;
+    let (k0, k1) = ::libm::sincos(delta);
+    let (k2, k3) = ::libm::sincos(phi);
+    let (k4, k5) = ::libm::sincos(lambda);
+    let (k6, k7) = ::libm::sincos(theta);
+    let k8 = k1 * k2 + k3 * k5 * k6 * k0 + k4 * k3 * k7 * k0;
     let k9 = ::libm::sqrt(1.0 - k8 * k8);
-    let k10 = -(rF * k3) - c * k6;
-    out[0] = -(rF * k8 * k8) / k9 + rR * k2 * k7 - rR * k2
-        + k10 * (-(k6 * k2 * k4) + k2 * k3 * k7)
-        + (k2 * k3 * k3 * k7 - k6 * k1 * k5 + k6 * k0 * k2 * k3 * k4 - k6 * k2 * k3 * k4
-            + k6 * k6 * k0 * k2 * k7) * (-rF - k3 * k10) + rF / k9
-        + (wheelbase - (wheelbase + c + k6 * k10))
-            * (-(k0 * k2 * k3 * k3 * k4) + k6 * k2 * k3 * k7 - k6 * k0 * k2 * k3 * k7
-                - k6 * k6 * k2 * k4 + k1 * k3 * k5) - k2 * k4 * (wheelbase + c);
+    let k10 = -(rF * k5) - c * k4;
+    out[0] = -(rF * k8 * k8) / k9 + rR * k3 * k7 - rR * k3
+        + k10 * (-(k4 * k3 * k6) + k3 * k5 * k7)
+        + (k3 * k5 * k5 * k7 - k4 * k2 * k0 + k4 * k1 * k3 * k5 * k6 - k4 * k3 * k5 * k6
+            + k4 * k4 * k1 * k3 * k7) * (-rF - k5 * k10) + rF / k9
+        + (wheelbase - (wheelbase + c + k4 * k10))
+            * (-(k1 * k3 * k5 * k5 * k6) + k4 * k3 * k5 * k7 - k4 * k1 * k3 * k5 * k7
+                - k4 * k4 * k3 * k6 + k2 * k5 * k0) - k3 * k6 * (wheelbase + c);
     check_finite(out, "residual_position")
 }
 
@@ -2384,180 +2356,171 @@ pub fn residual_velocity(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(thetaR);
-    let k1 = ::libm::cos(theta);
-    let k2 = ::libm::sin(thetaR);
-    let k3 = ::libm::sin(theta);
-    let k4 = k0 * k1 - k2 * k3;
-    let k5 = ::libm::cos(phi);
-    let k6 = k1 * k2;
-    let k7 = k0 * k3;
-    let k8 = k6 + k7;
-    let k9 = -k6 - k7;
-    let k10 = -(rR * k4 * k5 * k8) - rR * k4 * k5 * k9;
-    let k11 = ::libm::sin(psi);
-    let k12 = ::libm::sin(phi);
-    let k13 = ::libm::cos(psi);
-    let k14 = k4 * k13 + k12 * k9 * k11;
-    let k15 = k13 * k8 + k4 * k12 * k11;
-    let k16 = -(rR * k12 * k13);
-    let k17 = -(k10 * k5 * k11) + rR * k4 * k12 * k14 + rR * k12 * k15 * k8 + k16;
-    let k18 = ::libm::sin(lambda);
-    let k19 = ::libm::sin(delta);
-    let k20 = ::libm::cos(lambda);
-    let k21 = k18 * k1 * k19 + k20 * k3 * k19;
-    let k22 = ::libm::cos(delta);
-    let k23 = k22 * k5;
-    let k24 = -(k12 * k21) + k23;
-    let k25 = k18 * k3 * k19 - k20 * k1 * k19;
-    let k26 = k24 * k13 + k25 * k11;
-    let k27 = ::libm::sin(thetaF);
-    let k28 = ::libm::cos(thetaF);
-    let k29 = k22 * k27 * k20 + k18 * k28;
-    let k30 = -(k18 * k22 * k27) + k20 * k28;
-    let k31 = -(k29 * k3) + k30 * k1;
-    let k32 = k12 * k27 * k19 + k5 * k31;
-    let k33 = k22 * k12;
-    let k34 = k33 + k5 * k20 * k3 * k19 + k18 * k5 * k1 * k19;
+    let (k0, k1) = ::libm::sincos(thetaR);
+    let (k2, k3) = ::libm::sincos(theta);
+    let k4 = k1 * k3 - k0 * k2;
+    let (k5, k6) = ::libm::sincos(phi);
+    let k7 = k3 * k0;
+    let k8 = k1 * k2;
+    let k9 = k7 + k8;
+    let k10 = -k7 - k8;
+    let k11 = -(rR * k4 * k6 * k9) - rR * k4 * k6 * k10;
+    let (k12, k13) = ::libm::sincos(psi);
+    let k14 = k4 * k13 + k5 * k10 * k12;
+    let k15 = k13 * k9 + k4 * k5 * k12;
+    let k16 = -(rR * k5 * k13);
+    let k17 = -(k11 * k6 * k12) + rR * k4 * k5 * k14 + rR * k5 * k15 * k9 + k16;
+    let (k18, k19) = ::libm::sincos(lambda);
+    let (k20, k21) = ::libm::sincos(delta);
+    let k22 = k18 * k3 * k20 + k19 * k2 * k20;
+    let k23 = k21 * k6;
+    let k24 = -(k5 * k22) + k23;
+    let k25 = k18 * k2 * k20 - k19 * k3 * k20;
+    let k26 = k24 * k13 + k25 * k12;
+    let (k27, k28) = ::libm::sincos(thetaF);
+    let k29 = k21 * k27 * k19 + k18 * k28;
+    let k30 = -(k18 * k21 * k27) + k19 * k28;
+    let k31 = -(k29 * k2) + k30 * k3;
+    let k32 = k5 * k27 * k20 + k6 * k31;
+    let k33 = k21 * k5;
+    let k34 = k33 + k6 * k19 * k2 * k20 + k18 * k6 * k3 * k20;
     let k35 = k34 * k34;
     let k36 = 1.0 - k35;
     let k37 = ::libm::sqrt(k36);
-    let k38 = -(k27 * k20) - k18 * k22 * k28;
-    let k39 = -(k18 * k27) + k22 * k20 * k28;
-    let k40 = k38 * k1 - k39 * k3;
-    let k41 = k5 * k40 + k12 * k28 * k19;
+    let k38 = -(k27 * k19) - k18 * k21 * k28;
+    let k39 = -(k18 * k27) + k21 * k19 * k28;
+    let k40 = k38 * k3 - k39 * k2;
+    let k41 = k6 * k40 + k5 * k28 * k20;
     let k42 = rF * k27 * k32 / k37 + rF * k28 * k41 / k37;
-    let k43 = k33 + k5 * k21;
+    let k43 = k33 + k6 * k22;
     let k44 = -(rF * k34) / k37 + rF * k43 / k37;
-    let k45 = -(k12 * k40) + k5 * k28 * k19;
-    let k46 = k1 * k39 + k38 * k3;
-    let k47 = k13 * k45 + k46 * k11;
-    let k48 = -(rF * k20) - c * k18;
-    let k49 = k20 * k48;
+    let k45 = -(k5 * k40) + k6 * k28 * k20;
+    let k46 = k3 * k39 + k38 * k2;
+    let k47 = k13 * k45 + k46 * k12;
+    let k48 = -(rF * k19) - c * k18;
+    let k49 = k19 * k48;
     let k50 = -rF - k49;
     let k51 = k18 * k48;
     let k52 = wheelbase - (wheelbase + c + k51);
-    let k53 = -(k18 * k50) + k52 * k20;
-    let k54 = k5 * k27 * k19 - k12 * k31;
-    let k55 = k1 * k29 + k30 * k3;
-    let k56 = k13 * k54 + k55 * k11;
+    let k53 = -(k18 * k50) + k52 * k19;
+    let k54 = k6 * k27 * k20 - k5 * k31;
+    let k55 = k3 * k29 + k30 * k2;
+    let k56 = k13 * k54 + k55 * k12;
     let k57 = k26 * k42 - k44 * k28 * k47 + k26 * k53 - k56 * k27 * k44;
-    let k58 = k13 * k25 - k24 * k11;
-    let k59 = k13 * k55 - k54 * k11;
-    let k60 = -(k45 * k11) + k13 * k46;
+    let k58 = k13 * k25 - k24 * k12;
+    let k59 = k13 * k55 - k54 * k12;
+    let k60 = -(k45 * k12) + k13 * k46;
     let k61 = k58 * k42 + k58 * k53 - k59 * k27 * k44 - k60 * k44 * k28;
-    let k62 = k13 * k57 - k61 * k11;
-    let k63 = k8 * k11 - k4 * k12 * k13;
-    let k64 = k4 * k11 - k12 * k13 * k9;
-    let k65 = -(rR * k12 * k11);
-    let k66 = rR * k12 * k8 * k63 + k10 * k5 * k13 + rR * k4 * k12 * k64 + k65;
-    let k67 = k20 * k1 - k18 * k3;
-    let k68 = k52 * k18 + k20 * k50;
-    let k69 = -(k22 * k20 * k3) - k18 * k22 * k1;
-    let k70 = k12 * k19;
-    let k71 = k67 * k5 * k53 - k68 * (k69 * k5 + k70);
-    let k72 = -(k18 * k22 * k3) + k22 * k20 * k1;
-    let k73 = -(k69 * k12) + k5 * k19;
-    let k74 = k72 * k11 + k13 * k73;
+    let k62 = k13 * k57 - k61 * k12;
+    let k63 = k9 * k12 - k4 * k5 * k13;
+    let k64 = k4 * k12 - k5 * k13 * k10;
+    let k65 = -(rR * k5 * k12);
+    let k66 = rR * k5 * k9 * k63 + k11 * k6 * k13 + rR * k4 * k5 * k64 + k65;
+    let k67 = k19 * k3 - k18 * k2;
+    let k68 = k52 * k18 + k19 * k50;
+    let k69 = -(k21 * k19 * k2) - k18 * k21 * k3;
+    let k70 = k5 * k20;
+    let k71 = k67 * k6 * k53 - k68 * (k69 * k6 + k70);
+    let k72 = -(k18 * k21 * k2) + k21 * k19 * k3;
+    let k73 = -(k69 * k5) + k6 * k20;
+    let k74 = k72 * k12 + k13 * k73;
     let k75 = rF * k43 * k32 / k37 - k44 * k32;
-    let k76 = k3 * k11 - k12 * k13 * k1;
+    let k76 = k2 * k12 - k5 * k13 * k3;
     let k77 = wheelbase + c;
-    let k78 = -(k18 * k12 * k48) - k12 * k77;
-    let k79 = k20 * k3 + k18 * k1;
-    let k80 = -(k67 * k12 * k13) + k79 * k11;
-    let k81 = rR * k12;
-    let k82 = k12 * k20 * k48 + k81;
-    let k83 = k12 * k13 * k3 + k1 * k11;
-    let k84 = rR * k5 * k3;
-    let k85 = k5 * k1 * k77;
-    let k86 = k84 + k85 + k5 * k20 * k48 * k3 + k18 * k5 * k1 * k48;
+    let k78 = -(k18 * k5 * k48) - k5 * k77;
+    let k79 = k19 * k2 + k18 * k3;
+    let k80 = -(k67 * k5 * k13) + k79 * k12;
+    let k81 = rR * k5;
+    let k82 = k5 * k19 * k48 + k81;
+    let k83 = k5 * k13 * k2 + k3 * k12;
+    let k84 = rR * k6 * k2;
+    let k85 = k6 * k3 * k77;
+    let k86 = k84 + k85 + k6 * k19 * k48 * k2 + k18 * k6 * k3 * k48;
     let k87 = -(rF * k43 * k41) / k37 + k44 * k41;
     let k88 = k26 * k71 + k74 * k43 * k68 + k47 * k75 + k76 * k78 - k43 * k80 * k53
-        + k82 * k83 + k5 * k13 * k86 + k56 * k87 + k65;
-    let k89 = k79 * k13 + k67 * k12 * k11;
-    let k90 = k13 * k1 - k12 * k3 * k11;
-    let k91 = k13 * k3 + k12 * k1 * k11;
-    let k92 = -(k73 * k11) + k13 * k72;
-    let k93 = -(k5 * k86 * k11) - k43 * k53 * k89 + k90 * k82 + k91 * k78
+        + k82 * k83 + k6 * k13 * k86 + k56 * k87 + k65;
+    let k89 = k79 * k13 + k67 * k5 * k12;
+    let k90 = k13 * k3 - k5 * k2 * k12;
+    let k91 = k13 * k2 + k5 * k3 * k12;
+    let k92 = -(k73 * k12) + k13 * k72;
+    let k93 = -(k6 * k86 * k12) - k43 * k53 * k89 + k90 * k82 + k91 * k78
         + k43 * k92 * k68 + k60 * k75 + k59 * k87 + k58 * k71 + k16;
-    let k94 = -(k13 * k66) + k13 * k88 - k11 * k93 + k17 * k11;
-    let k95 = -k70 + k18 * k22 * k5 * k1 + k22 * k5 * k20 * k3;
+    let k94 = -(k13 * k66) + k13 * k88 - k12 * k93 + k17 * k12;
+    let k95 = -k70 + k18 * k21 * k6 * k3 + k21 * k6 * k19 * k2;
     let k96 = rF * k95 * k34;
     let k97 = ::libm::pow(k36, 1.5);
-    let k98 = (-(k18 * k22 * k12) - k18 * k5 * k20 * k3 * k19
-        - k18 * k18 * k5 * k1 * k19) * k50 + k96 / k97 + -(rF * k95 * k34 * k35) / k97
-        + -(2.0 * k96) / k37
-        + k52
-            * (k5 * k20 * k20 * k3 * k19 + k22 * k12 * k20 + k18 * k5 * k20 * k1 * k19);
-    let k99 = rR * k15 * k8;
+    let k98 = (-(k18 * k21 * k5) - k18 * k6 * k19 * k2 * k20 - k18 * k18 * k6 * k3 * k20)
+        * k50 + k96 / k97 + -(rF * k95 * k34 * k35) / k97 + -(2.0 * k96) / k37
+        + k52 * (k6 * k19 * k19 * k2 * k20 + k21 * k5 * k19 + k18 * k6 * k19 * k3 * k20);
+    let k99 = rR * k15 * k9;
     let k100 = rR * k4 * k14;
     let k101 = k99 + k100;
-    let k102 = k11 * k101;
-    let k103 = k44 * k28 * k19 + -(rF * k22 * k41) / k37;
-    let k104 = rF * k22 * k32 / k37 - k27 * k44 * k19;
-    let k105 = rF * k27 * k41 * k19 / k37 + -(rF * k28 * k32 * k19) / k37;
+    let k102 = k12 * k101;
+    let k103 = k44 * k28 * k20 + -(rF * k21 * k41) / k37;
+    let k104 = rF * k21 * k32 / k37 - k27 * k44 * k20;
+    let k105 = rF * k27 * k41 * k20 / k37 + -(rF * k28 * k32 * k20) / k37;
     let k106 = rR + k49;
     let k107 = -k77 - k51;
-    let k108 = k74 * k22 * k68 + k56 * k103 + k47 * k104 + k26 * k105 + k106 * k83
-        - k80 * k22 * k53 + k107 * k76 - k26 * k68 * k19;
-    let k109 = k59 * k103 + k58 * k105 + k60 * k104 + k22 * k92 * k68 + k106 * k90
-        - k22 * k53 * k89 - k58 * k68 * k19 + k107 * k91;
-    let k110 = rR * k8 * k63;
+    let k108 = k74 * k21 * k68 + k56 * k103 + k47 * k104 + k26 * k105 + k106 * k83
+        - k80 * k21 * k53 + k107 * k76 - k26 * k68 * k20;
+    let k109 = k59 * k103 + k58 * k105 + k60 * k104 + k21 * k92 * k68 + k106 * k90
+        - k21 * k53 * k89 - k58 * k68 * k20 + k107 * k91;
+    let k110 = rR * k9 * k63;
     let k111 = rR * k4 * k64;
     let k112 = k110 + k111;
     let k113 = k13 * k112;
-    let k114 = k102 + k13 * k108 - k109 * k11 - k113;
+    let k114 = k102 + k13 * k108 - k109 * k12 - k113;
     let k115 = k99 + k100 + -(k17 * k114) / k94;
-    let k116 = k5 * k20 * k1 * k19 - k18 * k5 * k3 * k19;
+    let k116 = k6 * k19 * k3 * k20 - k18 * k6 * k2 * k20;
     let k117 = rF * k34 * k116;
     let k118 = k52
-        * (k18 * k22 * k5 * k20 * k3 - k18 * k18 * k5 * k1 - k22 * k5 * k20 * k20 * k1
-            - k18 * k5 * k20 * k3) + -(rF * k34 * k35 * k116) / k97 + -(2.0 * k117) / k37
-        + (-(k18 * k5 * k1) - k5 * k20 * k3) * k48 + k117 / k97
-        + (-(k5 * k20 * k20 * k3) + k18 * k22 * k5 * k20 * k1 - k18 * k5 * k20 * k1
-            - k18 * k18 * k22 * k5 * k3) * k50 - k84 - k85;
-    let k119 = k13 * k93 + k88 * k11 - k17 * k13 - k66 * k11;
+        * (k18 * k21 * k6 * k19 * k2 - k18 * k18 * k6 * k3 - k21 * k6 * k19 * k19 * k3
+            - k18 * k6 * k19 * k2) + -(rF * k34 * k35 * k116) / k97 + -(2.0 * k117) / k37
+        + (-(k18 * k6 * k3) - k6 * k19 * k2) * k48 + k117 / k97
+        + (-(k6 * k19 * k19 * k2) + k18 * k21 * k6 * k19 * k3 - k18 * k6 * k19 * k3
+            - k18 * k18 * k21 * k6 * k2) * k50 - k84 - k85;
+    let k119 = k13 * k93 + k88 * k12 - k17 * k13 - k66 * k12;
     let k120 = k13 * k101;
-    let k121 = k112 * k11;
-    let k122 = -(k119 * k114) / k94 + k13 * k109 - k120 + k108 * k11 - k121;
-    let k123 = k98 * k122 / k118 - (k57 * k11 + k13 * k61) + k119 * k62 / k94;
+    let k121 = k112 * k12;
+    let k122 = -(k119 * k114) / k94 + k13 * k109 - k120 + k108 * k12 - k121;
+    let k123 = k98 * k122 / k118 - (k57 * k12 + k13 * k61) + k119 * k62 / k94;
     let k124 = -(rF * k56 * k41) / k37 + rF * k47 * k32 / k37;
     let k125 = rF * k60 * k32 / k37 + -(rF * k59 * k41) / k37;
-    let k126 = k13 * k124 - k125 * k11;
-    let k127 = -(k119 * k126) / k94 + k124 * k11 + k13 * k125;
+    let k126 = k13 * k124 - k125 * k12;
+    let k127 = -(k119 * k126) / k94 + k124 * k12 + k13 * k125;
     let k128 = k94 * k127;
     let k129 = -k102;
     let k130 = k129 + k113;
     let k131 = -(k119 * k130) / k94 + k120 + k121;
     let k132 = -(rF * k46 * k32) / k37 + rF * k55 * k41 / k37;
-    let k133 = -(k20 * k1 * k48) + k18 * k48 * k3 - rR * k1 + k3 * k77;
+    let k133 = -(k19 * k3 * k48) + k18 * k48 * k2 - rR * k3 + k2 * k77;
     let k134 = -(k68 * k72) + k79 * k53;
     let k135 = -(rF * k25 * k41) / k37 + k44 * k46;
     let k136 = rF * k32 * k25 / k37 - k44 * k55;
-    let k137 = -(rR * k5 * k11);
-    let k138 = k58 * k132 - k5 * k133 * k11 + k58 * k134 + k92 * k68 * k25 + k59 * k135
+    let k137 = -(rR * k6 * k12);
+    let k138 = k58 * k132 - k6 * k133 * k12 + k58 * k134 + k92 * k68 * k25 + k59 * k135
         - k53 * k25 * k89 + k60 * k136 + k137;
-    let k139 = rR * k5 * k13;
-    let k140 = k5 * k133 * k13 + k74 * k68 * k25 + k47 * k136 + k139 - k80 * k53 * k25
+    let k139 = rR * k6 * k13;
+    let k140 = k6 * k133 * k13 + k74 * k68 * k25 + k47 * k136 + k139 - k80 * k53 * k25
         + k135 * k56 + k26 * k132 + k26 * k134;
-    let k141 = -(-(k138 * k11) + k13 * k140);
-    let k142 = -(rR * k8 * k8) - rR * k4 * k4;
-    let k143 = -(k5 * k142 * k11) + k137;
-    let k144 = -(k143 * k11);
-    let k145 = k139 + k5 * k13 * k142;
+    let k141 = -(-(k138 * k12) + k13 * k140);
+    let k142 = -(rR * k9 * k9) - rR * k4 * k4;
+    let k143 = -(k6 * k142 * k12) + k137;
+    let k144 = -(k143 * k12);
+    let k145 = k139 + k6 * k13 * k142;
     let k146 = k13 * k145;
     let k147 = k141 + k144 + k146;
-    let k148 = k23 - k12 * k20 * k3 * k19 - k18 * k12 * k1 * k19;
+    let k148 = k23 - k5 * k19 * k2 * k20 - k18 * k5 * k3 * k20;
     let k149 = rF * k34 * k148;
     let k150 = -(rF * k34 * k148 * k35) / k97 + -(2.0 * k149) / k37
-        + (-(k18 * k22 * k12 * k20 * k3) - k18 * k5 * k19 - k18 * k18 * k22 * k12 * k1
-            + k18 * k12 * k20 * k3 - k12 * k20 * k20 * k1) * k50 - rR * k12 * k1
-        + k48 * (-(k12 * k20 * k1) + k18 * k12 * k3)
+        + (-(k18 * k21 * k5 * k19 * k2) - k18 * k6 * k20 - k18 * k18 * k21 * k5 * k3
+            + k18 * k5 * k19 * k2 - k5 * k19 * k19 * k3) * k50 - rR * k5 * k3
+        + k48 * (-(k5 * k19 * k3) + k18 * k5 * k2)
         + k52
-            * (k18 * k18 * k12 * k3 + k5 * k20 * k19 + k18 * k22 * k12 * k20 * k1
-                - k18 * k12 * k20 * k1 + k22 * k12 * k20 * k20 * k3) + k149 / k97
-        + k12 * k3 * k77 + k81;
-    let k151 = k13 * k143 + -(k147 * k119) / k94 - (k140 * k11 + k138 * k13) + k145 * k11
+            * (k18 * k18 * k5 * k2 + k6 * k19 * k20 + k18 * k21 * k5 * k19 * k3
+                - k18 * k5 * k19 * k3 + k21 * k5 * k19 * k19 * k2) + k149 / k97
+        + k5 * k2 * k77 + k81;
+    let k151 = k13 * k143 + -(k147 * k119) / k94 - (k140 * k12 + k138 * k13) + k145 * k12
         + k122 * k150 / k118;
     let k152 = k110 + k111 + -(k66 * k114) / k94;
     out[0] = u_x
@@ -2607,32 +2570,28 @@ pub fn position_jacobian(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let k0 = ::libm::cos(delta);
-    let k1 = ::libm::sin(phi);
-    let k2 = ::libm::cos(phi);
-    let k3 = ::libm::cos(lambda);
-    let k4 = ::libm::sin(theta);
-    let k5 = ::libm::sin(delta);
-    let k6 = ::libm::sin(lambda);
-    let k7 = ::libm::cos(theta);
-    let k8 = k0 * k1 + k2 * k3 * k4 * k5 + k6 * k2 * k7 * k5;
+    let (k0, k1) = ::libm::sincos(delta);
+    let (k2, k3) = ::libm::sincos(phi);
+    let (k4, k5) = ::libm::sincos(lambda);
+    let (k6, k7) = ::libm::sincos(theta);
+    let k8 = k1 * k2 + k3 * k5 * k6 * k0 + k4 * k3 * k7 * k0;
     let k9 = ::libm::sqrt(1.0 - k8 * k8);
     let k10 = 1.0 / (2.0 * k9);
-    let k11 = k0 * k2 - k1 * k3 * k4 * k5 - k6 * k1 * k7 * k5;
+    let k11 = k1 * k3 - k2 * k5 * k6 * k0 - k4 * k2 * k7 * k0;
     let k12 = k8 * k11;
     let k13 = k12 + k12;
     let k14 = rF / k9;
     let k15 = rF * k8 * k11;
     let k16 = -(rF * k8 * k8) / k9;
-    let k17 = -(rF * k3) - c * k6;
-    let k18 = -rF - k3 * k17;
-    let k19 = wheelbase - (wheelbase + c + k6 * k17);
+    let k17 = -(rF * k5) - c * k4;
+    let k18 = -rF - k5 * k17;
+    let k19 = wheelbase - (wheelbase + c + k4 * k17);
     let k20 = wheelbase + c;
-    let k21 = k2 * k3 * k7 * k5 - k6 * k2 * k4 * k5;
+    let k21 = k3 * k5 * k7 * k0 - k4 * k3 * k6 * k0;
     let k22 = rF * k8 * k21;
     let k23 = k8 * k21;
     let k24 = k23 + k23;
-    let k25 = -(k1 * k5) + k6 * k0 * k2 * k7 + k0 * k2 * k3 * k4;
+    let k25 = -(k2 * k0) + k4 * k1 * k3 * k7 + k1 * k3 * k5 * k6;
     let k26 = k25 * k8;
     let k27 = k26 + k26;
     let k28 = rF * k25 * k8;
@@ -2640,21 +2599,21 @@ pub fn position_jacobian(
     out[1] = 0.0;
     out[2] = 0.0;
     out[3] = k10 * k13 * k14 / k9 + (-(k15 + k15) + k10 * k16 * k13) / k9
-        + (-(k6 * k0 * k1 * k3 * k4) - k6 * k2 * k5 - k6 * k6 * k0 * k1 * k7
-            + k6 * k1 * k3 * k4 - k1 * k3 * k3 * k7) * k18 - rR * k1 * k7
-        + k17 * (-(k1 * k3 * k7) + k6 * k1 * k4)
+        + (-(k4 * k1 * k2 * k5 * k6) - k4 * k3 * k0 - k4 * k4 * k1 * k2 * k7
+            + k4 * k2 * k5 * k6 - k2 * k5 * k5 * k7) * k18 - rR * k2 * k7
+        + k17 * (-(k2 * k5 * k7) + k4 * k2 * k6)
         + k19
-            * (k6 * k6 * k1 * k4 + k2 * k3 * k5 + k6 * k0 * k1 * k3 * k7
-                - k6 * k1 * k3 * k7 + k0 * k1 * k3 * k3 * k4) + k1 * k4 * k20 + rR * k1;
+            * (k4 * k4 * k2 * k6 + k3 * k5 * k0 + k4 * k1 * k2 * k5 * k7
+                - k4 * k2 * k5 * k7 + k1 * k2 * k5 * k5 * k6) + k2 * k6 * k20 + rR * k2;
     out[4] = (-(k22 + k22) + k10 * k16 * k24) / k9 + k10 * k24 * k14 / k9
         + k19
-            * (k6 * k0 * k2 * k3 * k4 - k6 * k6 * k2 * k7 - k0 * k2 * k3 * k3 * k7
-                - k6 * k2 * k3 * k4) + (-(k6 * k2 * k7) - k2 * k3 * k4) * k17
-        + (-(k2 * k3 * k3 * k4) + k6 * k0 * k2 * k3 * k7 - k6 * k2 * k3 * k7
-            - k6 * k6 * k0 * k2 * k4) * k18 - rR * k2 * k4 - k2 * k7 * k20;
-    out[5] = (-(k6 * k0 * k1) - k6 * k2 * k3 * k4 * k5 - k6 * k6 * k2 * k7 * k5) * k18
+            * (k4 * k1 * k3 * k5 * k6 - k4 * k4 * k3 * k7 - k1 * k3 * k5 * k5 * k7
+                - k4 * k3 * k5 * k6) + (-(k4 * k3 * k7) - k3 * k5 * k6) * k17
+        + (-(k3 * k5 * k5 * k6) + k4 * k1 * k3 * k5 * k7 - k4 * k3 * k5 * k7
+            - k4 * k4 * k1 * k3 * k6) * k18 - rR * k3 * k6 - k3 * k7 * k20;
+    out[5] = (-(k4 * k1 * k2) - k4 * k3 * k5 * k6 * k0 - k4 * k4 * k3 * k7 * k0) * k18
         + k10 * k14 * k27 / k9
-        + k19 * (k2 * k3 * k3 * k4 * k5 + k0 * k1 * k3 + k6 * k2 * k3 * k7 * k5)
+        + k19 * (k3 * k5 * k5 * k6 * k0 + k1 * k2 * k5 + k4 * k3 * k5 * k7 * k0)
         + (k10 * k16 * k27 - (k28 + k28)) / k9;
     out[6] = 0.0;
     out[7] = 0.0;
@@ -2702,7 +2661,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 10130;
+pub const U_DOT_OPS: usize = 10123;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

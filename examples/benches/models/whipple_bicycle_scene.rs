@@ -2,11 +2,11 @@
 // Model `whipple_bicycle_scene`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 2568 adds, 4329 muls, 858 divs, 7 cos, 2 pow, 7 sin, 1 sqrt (7772 total)
-//   constraint_matrix: 239 adds, 525 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (845 total)
-//   residual_position: 23 adds, 57 muls, 2 divs, 4 cos, 4 sin, 1 sqrt (91 total)
-//   residual_velocity: 253 adds, 539 muls, 65 divs, 7 cos, 1 pow, 7 sin, 1 sqrt (873 total)
-//   position_jacobian: 54 adds, 157 muls, 9 divs, 4 cos, 4 sin, 1 sqrt (229 total)
+//   u_dot: 2568 adds, 4329 muls, 858 divs, 2 pow, 7 sincos, 1 sqrt (7765 total)
+//   constraint_matrix: 239 adds, 525 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (838 total)
+//   residual_position: 23 adds, 57 muls, 2 divs, 4 sincos, 1 sqrt (87 total)
+//   residual_velocity: 253 adds, 539 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (866 total)
+//   position_jacobian: 54 adds, 157 muls, 9 divs, 4 sincos, 1 sqrt (225 total)
 
 /// Model name.
 pub const NAME: &str = "whipple_bicycle_scene";
@@ -162,8 +162,7 @@ pub fn u_dot(
     let lambda = p[0];
     let T_phi = w[0];
     let T_delta = w[1];
-    let k0 = ::libm::sin(lambda);
-    let k1 = ::libm::cos(lambda);
+    let (k0, k1) = ::libm::sincos(lambda);
     let k2 = -(0.35 * k1) - 0.08 * k0;
     let k3 = k0 * k2;
     let k4 = -(1.1 + k3);
@@ -172,281 +171,275 @@ pub fn u_dot(
     let k7 = -k6;
     let k8 = -0.35 + k7;
     let k9 = k5 * k1 - k0 * k8;
-    let k10 = ::libm::cos(theta);
-    let k11 = ::libm::sin(theta);
-    let k12 = k1 * k10 - k0 * k11;
-    let k13 = ::libm::sin(delta);
-    let k14 = k0 * k11 * k13;
-    let k15 = k1 * k10 * k13;
-    let k16 = k14 - k15;
-    let k17 = k9 * k12 * k16;
-    let k18 = k0 * k10 * k13 + k1 * k11 * k13;
-    let k19 = k5 * k0 + k1 * k8;
-    let k20 = ::libm::cos(delta);
-    let k21 = k0 * k20 * k11;
-    let k22 = k20 * k1 * k10;
+    let (k10, k11) = ::libm::sincos(theta);
+    let k12 = k1 * k11 - k0 * k10;
+    let (k13, k14) = ::libm::sincos(delta);
+    let k15 = k0 * k10 * k13;
+    let k16 = k1 * k11 * k13;
+    let k17 = k15 - k16;
+    let k18 = k9 * k12 * k17;
+    let k19 = k0 * k11 * k13 + k1 * k10 * k13;
+    let k20 = k5 * k0 + k1 * k8;
+    let k21 = k0 * k14 * k10;
+    let k22 = k14 * k1 * k11;
     let k23 = -k21 + k22;
-    let k24 = k1 * k11;
-    let k25 = k0 * k10;
+    let k24 = k1 * k10;
+    let k25 = k0 * k11;
     let k26 = k24 + k25;
-    let k27 = -(k19 * k23) + k26 * k9;
-    let k28 = k18 * k27;
-    let k29 = k20 * k1 * k11;
-    let k30 = k0 * k20 * k10;
+    let k27 = -(k20 * k23) + k26 * k9;
+    let k28 = k19 * k27;
+    let k29 = k14 * k1 * k10;
+    let k30 = k0 * k14 * k11;
     let k31 = -k29 - k30;
-    let k32 = k31 * k19 * k16;
-    let k33 = -k17 + k28 + k32;
-    let k34 = ::libm::cos(phi);
-    let k35 = 29.43 * k33 * k34;
-    let k36 = ::libm::cos(psi);
-    let k37 = k34 * k36;
-    let k38 = 0.3 * k37;
-    let k39 = ::libm::cos(thetaR);
-    let k40 = k39 * k10;
-    let k41 = ::libm::sin(thetaR);
-    let k42 = k41 * k11;
-    let k43 = k40 - k42;
-    let k44 = k10 * k41;
-    let k45 = k39 * k11;
-    let k46 = k44 + k45;
-    let k47 = -(0.3 * k43 * k43) - 0.3 * k46 * k46;
-    let k48 = k34 * k36 * k47;
-    let k49 = k38 + k48;
-    let k50 = k36 * k49;
-    let k51 = ::libm::sin(psi);
-    let k52 = k34 * k51;
-    let k53 = -(0.3 * k52);
-    let k54 = -(k34 * k47 * k51) + k53;
-    let k55 = -(k54 * k51);
-    let k56 = ::libm::sin(phi);
-    let k57 = k20 * k34;
-    let k58 = -(k56 * k18) + k57;
-    let k59 = k36 * k16 - k58 * k51;
-    let k60 = ::libm::sin(thetaF);
-    let k61 = k20 * k60 * k1;
-    let k62 = ::libm::cos(thetaF);
-    let k63 = k0 * k62;
-    let k64 = k61 + k63;
-    let k65 = k10 * k64;
-    let k66 = k0 * k20 * k60;
-    let k67 = k1 * k62;
+    let k32 = k31 * k20 * k17;
+    let k33 = -k18 + k28 + k32;
+    let (k34, k35) = ::libm::sincos(phi);
+    let k36 = 29.43 * k33 * k35;
+    let (k37, k38) = ::libm::sincos(psi);
+    let k39 = k35 * k38;
+    let k40 = 0.3 * k39;
+    let (k41, k42) = ::libm::sincos(thetaR);
+    let k43 = k42 * k11;
+    let k44 = k41 * k10;
+    let k45 = k43 - k44;
+    let k46 = k11 * k41;
+    let k47 = k42 * k10;
+    let k48 = k46 + k47;
+    let k49 = -(0.3 * k45 * k45) - 0.3 * k48 * k48;
+    let k50 = k35 * k38 * k49;
+    let k51 = k40 + k50;
+    let k52 = k38 * k51;
+    let k53 = k35 * k37;
+    let k54 = -(0.3 * k53);
+    let k55 = -(k35 * k49 * k37) + k54;
+    let k56 = -(k55 * k37);
+    let k57 = k14 * k35;
+    let k58 = -(k34 * k19) + k57;
+    let k59 = k38 * k17 - k58 * k37;
+    let (k60, k61) = ::libm::sincos(thetaF);
+    let k62 = k14 * k60 * k1;
+    let k63 = k0 * k61;
+    let k64 = k62 + k63;
+    let k65 = k11 * k64;
+    let k66 = k0 * k14 * k60;
+    let k67 = k1 * k61;
     let k68 = -k66 + k67;
-    let k69 = k68 * k11;
+    let k69 = k68 * k10;
     let k70 = k65 + k69;
-    let k71 = k34 * k60 * k13;
-    let k72 = -(k64 * k11) + k68 * k10;
-    let k73 = k71 - k56 * k72;
-    let k74 = k36 * k70 - k73 * k51;
-    let k75 = -(k0 * k60) + k20 * k1 * k62;
-    let k76 = k10 * k75;
-    let k77 = -(k60 * k1) - k0 * k20 * k62;
-    let k78 = k77 * k11;
+    let k71 = k35 * k60 * k13;
+    let k72 = -(k64 * k10) + k68 * k11;
+    let k73 = k71 - k34 * k72;
+    let k74 = k38 * k70 - k73 * k37;
+    let k75 = -(k0 * k60) + k14 * k1 * k61;
+    let k76 = k11 * k75;
+    let k77 = -(k60 * k1) - k0 * k14 * k61;
+    let k78 = k77 * k10;
     let k79 = k76 + k78;
-    let k80 = k20 * k56;
-    let k81 = k34 * k1 * k11 * k13;
-    let k82 = k0 * k34 * k10 * k13;
+    let k80 = k14 * k34;
+    let k81 = k35 * k1 * k10 * k13;
+    let k82 = k0 * k35 * k11 * k13;
     let k83 = k80 + k81 + k82;
     let k84 = k83 * k83;
     let k85 = 1.0 - k84;
     let k86 = ::libm::sqrt(k85);
-    let k87 = k34 * k18;
+    let k87 = k35 * k19;
     let k88 = k80 + k87;
     let k89 = -(0.35 * k83) / k86 + 0.35 * k88 / k86;
     let k90 = k79 * k89;
-    let k91 = k77 * k10 - k75 * k11;
-    let k92 = k34 * k91;
-    let k93 = k56 * k62 * k13;
+    let k91 = k77 * k11 - k75 * k10;
+    let k92 = k35 * k91;
+    let k93 = k34 * k61 * k13;
     let k94 = k92 + k93;
-    let k95 = k16 * k94;
+    let k95 = k17 * k94;
     let k96 = k90 + -(0.35 * k95) / k86;
-    let k97 = k34 * k13;
-    let k98 = -(k31 * k56) + k97;
-    let k99 = -(k98 * k51) + k36 * k23;
-    let k100 = -(k56 * k91) + k34 * k62 * k13;
-    let k101 = -(k100 * k51) + k36 * k79;
-    let k102 = k56 * k60 * k13;
-    let k103 = k34 * k72;
+    let k97 = k35 * k13;
+    let k98 = -(k31 * k34) + k97;
+    let k99 = -(k98 * k37) + k38 * k23;
+    let k100 = -(k34 * k91) + k35 * k61 * k13;
+    let k101 = -(k100 * k37) + k38 * k79;
+    let k102 = k34 * k60 * k13;
+    let k103 = k35 * k72;
     let k104 = k102 + k103;
-    let k105 = -(k70 * k89) + 0.35 * k104 * k16 / k86;
+    let k105 = -(k70 * k89) + 0.35 * k104 * k17 / k86;
     let k106 = -(0.35 * k79 * k104) / k86 + 0.35 * k70 * k94 / k86;
-    let k107 = -(k1 * k10 * k2);
-    let k108 = -(0.3 * k10);
-    let k109 = k0 * k2 * k11;
-    let k110 = 1.1 * k11;
+    let k107 = -(k1 * k11 * k2);
+    let k108 = -(0.3 * k11);
+    let k109 = k0 * k2 * k10;
+    let k110 = 1.1 * k10;
     let k111 = k107 + k108 + k109 + k110;
-    let k112 = k26 * k36 + k12 * k56 * k51;
-    let k113 = k59 * k27 + k74 * k96 + k53 + k99 * k19 * k16 + k101 * k105 + k106 * k59
-        - k34 * k51 * k111 - k9 * k16 * k112;
-    let k114 = k36 * k73;
-    let k115 = k70 * k51;
+    let k112 = k26 * k38 + k12 * k34 * k37;
+    let k113 = k59 * k27 + k74 * k96 + k54 + k99 * k20 * k17 + k101 * k105 + k106 * k59
+        - k35 * k37 * k111 - k9 * k17 * k112;
+    let k114 = k38 * k73;
+    let k115 = k70 * k37;
     let k116 = k114 + k115;
-    let k117 = k12 * k56 * k36;
-    let k118 = k26 * k51;
+    let k117 = k12 * k34 * k38;
+    let k118 = k26 * k37;
     let k119 = -k117 + k118;
-    let k120 = k34 * k36 * k111;
-    let k121 = k58 * k36;
-    let k122 = k16 * k51;
+    let k120 = k35 * k38 * k111;
+    let k121 = k58 * k38;
+    let k122 = k17 * k37;
     let k123 = k121 + k122;
-    let k124 = k36 * k100;
-    let k125 = k79 * k51;
+    let k124 = k38 * k100;
+    let k125 = k79 * k37;
     let k126 = k124 + k125;
-    let k127 = k23 * k51;
-    let k128 = k36 * k98;
+    let k127 = k23 * k37;
+    let k128 = k38 * k98;
     let k129 = k127 + k128;
-    let k130 = k116 * k96 - k9 * k119 * k16 + k38 + k120 + k123 * k106 + k105 * k126
-        + k129 * k19 * k16 + k123 * k27;
-    let k131 = k36 * k130;
-    let k132 = -(-(k113 * k51) + k131);
-    let k133 = k50 + k55 + k132;
-    let k134 = k36 * k46 + k43 * k56 * k51;
-    let k135 = -k44 - k45;
-    let k136 = -(0.3 * k43 * k34 * k135) - 0.3 * k43 * k34 * k46;
-    let k137 = k43 * k36 + k56 * k135 * k51;
-    let k138 = k56 * k36;
+    let k130 = k116 * k96 - k9 * k119 * k17 + k40 + k120 + k123 * k106 + k105 * k126
+        + k129 * k20 * k17 + k123 * k27;
+    let k131 = k38 * k130;
+    let k132 = -(-(k113 * k37) + k131);
+    let k133 = k52 + k56 + k132;
+    let k134 = k38 * k48 + k45 * k34 * k37;
+    let k135 = -k46 - k47;
+    let k136 = -(0.3 * k45 * k35 * k135) - 0.3 * k45 * k35 * k48;
+    let k137 = k45 * k38 + k34 * k135 * k37;
+    let k138 = k34 * k38;
     let k139 = -(0.3 * k138);
-    let k140 = 0.3 * k56 * k134 * k46 - k136 * k34 * k51 + 0.3 * k43 * k56 * k137 + k139;
-    let k141 = k34 * k1 * k2 * k11;
-    let k142 = k34 * k11;
+    let k140 = 0.3 * k34 * k134 * k48 - k136 * k35 * k37 + 0.3 * k45 * k34 * k137 + k139;
+    let k141 = k35 * k1 * k2 * k10;
+    let k142 = k35 * k10;
     let k143 = 0.3 * k142;
-    let k144 = k34 * k10;
+    let k144 = k35 * k11;
     let k145 = 1.1 * k144;
-    let k146 = k0 * k34 * k10 * k2;
+    let k146 = k0 * k35 * k11 * k2;
     let k147 = k141 + k143 + k145 + k146;
-    let k148 = -(k34 * k147 * k51);
-    let k149 = k88 * k99 * k19;
-    let k150 = k9 * k12 * k34;
-    let k151 = k31 * k34;
-    let k152 = k56 * k13;
+    let k148 = -(k35 * k147 * k37);
+    let k149 = k88 * k99 * k20;
+    let k150 = k9 * k12 * k35;
+    let k151 = k31 * k35;
+    let k152 = k34 * k13;
     let k153 = k151 + k152;
-    let k154 = -(k19 * k153);
+    let k154 = -(k20 * k153);
     let k155 = k150 + k154;
     let k156 = k59 * k155;
-    let k157 = -(k0 * k56 * k2) - 1.1 * k56;
-    let k158 = k36 * k11;
-    let k159 = k56 * k10 * k51;
+    let k157 = -(k0 * k34 * k2) - 1.1 * k34;
+    let k158 = k38 * k10;
+    let k159 = k34 * k11 * k37;
     let k160 = k158 + k159;
     let k161 = k157 * k160;
     let k162 = -(k104 * k89) + 0.35 * k88 * k104 / k86;
-    let k163 = 0.3 * k56;
-    let k164 = k163 + k56 * k1 * k2;
-    let k165 = k36 * k10 - k56 * k11 * k51;
+    let k163 = 0.3 * k34;
+    let k164 = k163 + k34 * k1 * k2;
+    let k165 = k38 * k11 - k34 * k10 * k37;
     let k166 = k164 * k165;
     let k167 = -(k9 * k88 * k112);
     let k168 = k88 * k94;
     let k169 = k89 * k94;
     let k170 = -(0.35 * k168) / k86 + k169;
     let k171 = k148 + k149 + k156 + k161 + k101 * k162 + k166 + k167 + k74 * k170 + k139;
-    let k172 = k43 * k51;
-    let k173 = k56 * k36 * k135;
+    let k172 = k45 * k37;
+    let k173 = k34 * k38 * k135;
     let k174 = k172 - k173;
-    let k175 = k46 * k51;
-    let k176 = k43 * k56 * k36;
+    let k175 = k48 * k37;
+    let k176 = k45 * k34 * k38;
     let k177 = k175 - k176;
-    let k178 = k56 * k51;
+    let k178 = k34 * k37;
     let k179 = -(0.3 * k178);
-    let k180 = k136 * k34 * k36;
-    let k181 = 0.3 * k43 * k56 * k174 + 0.3 * k56 * k46 * k177 + k179 + k180;
-    let k182 = k181 * k51;
+    let k180 = k136 * k35 * k38;
+    let k181 = 0.3 * k45 * k34 * k174 + 0.3 * k34 * k48 * k177 + k179 + k180;
+    let k182 = k181 * k37;
     let k183 = k123 * k155;
-    let k184 = k11 * k51;
-    let k185 = k56 * k36 * k10;
+    let k184 = k10 * k37;
+    let k185 = k34 * k38 * k11;
     let k186 = k184 - k185;
     let k187 = k157 * k186;
-    let k188 = k56 * k36 * k11;
-    let k189 = k10 * k51;
+    let k188 = k34 * k38 * k10;
+    let k189 = k11 * k37;
     let k190 = k188 + k189;
     let k191 = k164 * k190;
-    let k192 = k129 * k88 * k19;
-    let k193 = k34 * k36 * k147;
+    let k192 = k129 * k88 * k20;
+    let k193 = k35 * k38 * k147;
     let k194 = -(k9 * k88 * k119);
     let k195 = k183 + k187 + k116 * k170 + k191 + k192 + k126 * k162 + k193 + k194
         + k179;
-    let k196 = k195 * k51;
-    let k197 = -(k36 * k140) + k36 * k171 - k182 + k196;
-    let k198 = -(k36 * k181);
-    let k199 = k195 * k36;
-    let k200 = -(k171 * k51) + k198 + k140 * k51 + k199;
-    let k201 = k49 * k51;
-    let k202 = 0.3 * k43 * k137;
-    let k203 = 0.3 * k134 * k46;
+    let k196 = k195 * k37;
+    let k197 = -(k38 * k140) + k38 * k171 - k182 + k196;
+    let k198 = -(k38 * k181);
+    let k199 = k195 * k38;
+    let k200 = -(k171 * k37) + k198 + k140 * k37 + k199;
+    let k201 = k51 * k37;
+    let k202 = 0.3 * k45 * k137;
+    let k203 = 0.3 * k134 * k48;
     let k204 = k202 + k203;
-    let k205 = k36 * k204;
-    let k206 = -(0.35 * k62 * k104 * k13) / k86 + 0.35 * k60 * k94 * k13 / k86;
+    let k205 = k38 * k204;
+    let k206 = -(0.35 * k61 * k104 * k13) / k86 + 0.35 * k60 * k94 * k13 / k86;
     let k207 = -(k60 * k89 * k13);
-    let k208 = 0.35 * k20 * k104 / k86 + k207;
+    let k208 = 0.35 * k14 * k104 / k86 + k207;
     let k209 = 0.3 + k6;
     let k210 = k209 * k190;
-    let k211 = k129 * k20 * k19;
-    let k212 = -(k9 * k119 * k20);
+    let k211 = k129 * k14 * k20;
+    let k212 = -(k9 * k119 * k14);
     let k213 = -k3;
     let k214 = -1.1 + k213;
     let k215 = k214 * k186;
-    let k216 = k62 * k89 * k13;
-    let k217 = k20 * k94;
+    let k216 = k61 * k89 * k13;
+    let k217 = k14 * k94;
     let k218 = k216 + -(0.35 * k217) / k86;
-    let k219 = -(k123 * k19 * k13);
+    let k219 = -(k123 * k20 * k13);
     let k220 = k123 * k206 + k126 * k208 + k210 + k211 + k212 + k215 + k116 * k218
         + k219;
-    let k221 = k220 * k51;
+    let k221 = k220 * k37;
     let k222 = k214 * k160;
-    let k223 = -(k59 * k19 * k13);
-    let k224 = k20 * k99 * k19;
-    let k225 = -(k9 * k20 * k112);
+    let k223 = -(k59 * k20 * k13);
+    let k224 = k14 * k99 * k20;
+    let k225 = -(k9 * k14 * k112);
     let k226 = k165 * k209;
     let k227 = k222 + k206 * k59 + k101 * k208 + k223 + k224 + k225 + k226 + k74 * k218;
-    let k228 = k204 * k51;
-    let k229 = 0.3 * k46 * k177;
-    let k230 = 0.3 * k43 * k174;
+    let k228 = k204 * k37;
+    let k229 = 0.3 * k48 * k177;
+    let k230 = 0.3 * k45 * k174;
     let k231 = k229 + k230;
-    let k232 = k36 * k231;
+    let k232 = k38 * k231;
     let k233 = -k232;
-    let k234 = k36 * k220;
-    let k235 = k228 + k233 + k234 - k227 * k51;
-    let k236 = k231 * k51;
+    let k234 = k38 * k220;
+    let k235 = k228 + k233 + k234 - k227 * k37;
+    let k236 = k231 * k37;
     let k237 = -k236;
-    let k238 = -k205 + k221 + k227 * k36 + -(k197 * k235) / k200 + k237;
-    let k239 = k0 * k20 * k56 * k1 * k10;
-    let k240 = k0 * k56 * k1 * k10;
-    let k241 = k56 * k10;
+    let k238 = -k205 + k221 + k227 * k38 + -(k197 * k235) / k200 + k237;
+    let k239 = k0 * k14 * k34 * k1 * k11;
+    let k240 = k0 * k34 * k1 * k11;
+    let k241 = k34 * k11;
     let k242 = -(0.3 * k241);
-    let k243 = k57 - k56 * k1 * k11 * k13 - k0 * k56 * k10 * k13;
+    let k243 = k57 - k34 * k1 * k10 * k13 - k0 * k34 * k11 * k13;
     let k244 = ::libm::pow(k85, 1.5);
     let k245 = k83 * k243;
-    let k246 = -(k0 * k20 * k56 * k1 * k11);
-    let k247 = k0 * k56 * k1 * k11;
-    let k248 = k56 * k11;
+    let k246 = -(k0 * k14 * k34 * k1 * k10);
+    let k247 = k0 * k34 * k1 * k10;
+    let k248 = k34 * k10;
     let k249 = k5
-        * (k0 * k0 * k56 * k11 + k34 * k1 * k13 + k239 - k240
-            + k20 * k56 * k1 * k1 * k11) + k163 + k242
+        * (k0 * k0 * k34 * k10 + k35 * k1 * k13 + k239 - k240
+            + k14 * k34 * k1 * k1 * k10) + k163 + k242
         + -(0.35 * k83 * k243 * k84) / k244 + -(0.7 * k245) / k86 + 0.35 * k245 / k244
-        + k2 * (-(k56 * k1 * k10) + k0 * k56 * k11)
-        + (k246 - k0 * k34 * k13 - k0 * k0 * k20 * k56 * k10 + k247
-            - k56 * k1 * k1 * k10) * k8 + 1.1 * k248;
-    let k250 = k0 * k20 * k34 * k1 * k10;
-    let k251 = -(k0 * k34 * k1 * k10);
-    let k252 = k34 * k1 * k10 * k13 - k0 * k34 * k11 * k13;
+        + k2 * (-(k34 * k1 * k11) + k0 * k34 * k10)
+        + (k246 - k0 * k35 * k13 - k0 * k0 * k14 * k34 * k11 + k247
+            - k34 * k1 * k1 * k11) * k8 + 1.1 * k248;
+    let k250 = k0 * k14 * k35 * k1 * k11;
+    let k251 = -(k0 * k35 * k1 * k11);
+    let k252 = k35 * k1 * k11 * k13 - k0 * k35 * k10 * k13;
     let k253 = k83 * k252;
-    let k254 = k0 * k20 * k34 * k1 * k11;
-    let k255 = k0 * k34 * k1 * k11;
-    let k256 = -(0.3 * k142) + k2 * (-(k0 * k34 * k10) - k34 * k1 * k11)
-        + k8 * (-(k34 * k1 * k1 * k11) + k250 + k251 - k0 * k0 * k20 * k34 * k11)
+    let k254 = k0 * k14 * k35 * k1 * k10;
+    let k255 = k0 * k35 * k1 * k10;
+    let k256 = -(0.3 * k142) + k2 * (-(k0 * k35 * k11) - k35 * k1 * k10)
+        + k8 * (-(k35 * k1 * k1 * k10) + k250 + k251 - k0 * k0 * k14 * k35 * k10)
         + 0.35 * k253 / k244 + -(0.7 * k253) / k86
-        + k5 * (k254 - k0 * k0 * k34 * k10 - k20 * k34 * k1 * k1 * k10 - k255)
+        + k5 * (k254 - k0 * k0 * k35 * k11 - k14 * k35 * k1 * k1 * k11 - k255)
         - 1.1 * k144 + -(0.35 * k83 * k84 * k252) / k244;
-    let k257 = k130 * k51;
-    let k258 = -(k133 * k197) / k200 + k36 * k54 + k201 + k238 * k249 / k256
-        - (k36 * k113 + k257);
+    let k257 = k130 * k37;
+    let k258 = -(k133 * k197) / k200 + k38 * k55 + k201 + k238 * k249 / k256
+        - (k38 * k113 + k257);
     let k259 = 0.35 * k101 * k104 / k86 + -(0.35 * k74 * k94) / k86;
     let k260 = -(0.35 * k116 * k94) / k86 + 0.35 * k126 * k104 / k86;
-    let k261 = k260 * k51;
-    let k262 = k260 * k36;
-    let k263 = k262 - k259 * k51;
-    let k264 = k36 * k259 + k261 + -(k197 * k263) / k200;
+    let k261 = k260 * k37;
+    let k262 = k260 * k38;
+    let k263 = k262 - k259 * k37;
+    let k264 = k38 * k259 + k261 + -(k197 * k263) / k200;
     let k265 = k258 / k264;
-    let k266 = k50 + k55 + k235 * k249 / k256 + k132 + -(k258 * k263) / k264;
+    let k266 = k52 + k56 + k235 * k249 / k256 + k132 + -(k258 * k263) / k264;
     let k267 = k266 / k200;
     let k268 = -k249 / k256;
-    let k269 = 0.28 * k265 + 0.28 * k88 * k267 + 0.28 * k20 * k268 + 0.28 * k16;
+    let k269 = 0.28 * k265 + 0.28 * k88 * k267 + 0.28 * k14 * k268 + 0.28 * k17;
     let k270 = -k228;
     let k271 = k232 + k270;
     let k272 = k205 + k236 + -(k271 * k197) / k200;
@@ -454,161 +447,161 @@ pub fn u_dot(
     let k274 = -0.7 + k7;
     let k275 = 0.9 + k4;
     let k276 = k1 * k274 + k0 * k275;
-    let k277 = k16 * k276 * k13;
+    let k277 = k17 * k276 * k13;
     let k278 = k1 * k275 - k0 * k274;
     let k279 = k26 * k278 - k23 * k276;
-    let k280 = k279 * k20;
+    let k280 = k279 * k14;
     let k281 = 1.2 + 4.0 * k277 + 4.0 * k280 + 4.0 * k111;
-    let k282 = k34 * k281 * k36;
-    let k283 = 0.6 * k10;
-    let k284 = 0.3 * k11;
+    let k282 = k35 * k281 * k38;
+    let k283 = 0.6 * k11;
+    let k284 = 0.3 * k10;
     let k285 = 25.5 + 85.0 * (k283 + k284);
-    let k286 = k34 * k36 * k285;
-    let k287 = k20 * k27;
-    let k288 = k19 * k16 * k13;
+    let k286 = k35 * k38 * k285;
+    let k287 = k14 * k27;
+    let k288 = k20 * k17 * k13;
     let k289 = 0.9 + 3.0 * k111 + 3.0 * k287 + 3.0 * k288;
-    let k290 = k34 * k36 * k289;
+    let k290 = k35 * k38 * k289;
     let k291 = k229 + k230 + -(k181 * k235) / k200;
     let k292 = k200 * k264;
     let k293 = k291 * k249 / k256 + -(k181 * k133) / k200 + k181 * k258 * k263 / k292
-        - k49;
-    let k294 = k279 * k18;
-    let k295 = k12 * k278 * k16;
-    let k296 = k31 * k16 * k276;
+        - k51;
+    let k294 = k279 * k19;
+    let k295 = k12 * k278 * k17;
+    let k296 = k31 * k17 * k276;
     let k297 = 4.0 * k294 - 4.0 * k295 + 4.0 * k296;
-    let k298 = -(k56 * k36 * k297);
-    let k299 = 0.6 * k37;
-    let k300 = 3.0 * k28 + 3.0 * k32 - 3.0 * k17;
-    let k301 = -(k56 * k36 * k300);
+    let k298 = -(k34 * k38 * k297);
+    let k299 = 0.6 * k39;
+    let k300 = 3.0 * k28 + 3.0 * k32 - 3.0 * k18;
+    let k301 = -(k34 * k38 * k300);
     let k302 = 3.0 * (k210 + k211 + k212 + k215 + k219)
-        + 4.0 * (k210 - k123 * k276 * k13 + k129 * k20 * k276 + k215 - k119 * k20 * k278)
+        + 4.0 * (k210 - k123 * k276 * k13 + k129 * k14 * k276 + k215 - k119 * k14 * k278)
         + 85.0 * (-(0.3 * k186) - 0.6 * k190);
-    let k303 = k26 * k278 * k16;
-    let k304 = k16 * k23 * k276;
-    let k305 = k279 * k16;
+    let k303 = k26 * k278 * k17;
+    let k304 = k17 * k23 * k276;
+    let k305 = k279 * k17;
     let k306 = -(4.0 * k303) + 4.0 * k304 + 4.0 * k305;
-    let k307 = k306 * k51;
-    let k308 = k19 * k16 * k23;
-    let k309 = k16 * k27;
-    let k310 = k26 * k9 * k16;
+    let k307 = k306 * k37;
+    let k308 = k20 * k17 * k23;
+    let k309 = k17 * k27;
+    let k310 = k26 * k9 * k17;
     let k311 = 3.0 * k308 + 3.0 * k309 - 3.0 * k310;
-    let k312 = k311 * k51;
+    let k312 = k311 * k37;
     let k313 = 0.3 * k144;
     let k314 = -(0.6 * k142) + k313;
     let k315 = -(k276 * k153);
-    let k316 = k12 * k34 * k278;
+    let k316 = k12 * k35 * k278;
     let k317 = k315 + k316;
     let k318 = -(0.6 * k178) + 3.0 * (k183 + k187 + k191 + k192 + k193 + k194 + k179)
-        + 85.0 * (k34 * k36 * k314 - 0.6 * k56 * k190 + k179 - 0.3 * k56 * k186)
+        + 85.0 * (k35 * k38 * k314 - 0.6 * k34 * k190 + k179 - 0.3 * k34 * k186)
         + 4.0
             * (k187 + k191 + k317 * k123 + k129 * k88 * k276 - k88 * k119 * k278 + k193
                 + k179);
     let k319 = k282 + k286 + k290 + 94.0 * k293 + k298 + k299 + k301 + k302 * k268 + k307
         + k312 + k267 * k318;
     let k320 = k181 * k272 * k263 / k292 - k231 + -(k271 * k181) / k200;
-    let k321 = -(25.5 * k248) - 51.0 * k241 - 25.5 * k56;
+    let k321 = -(25.5 * k248) - 51.0 * k241 - 25.5 * k34;
     let k322 = -(0.3 * k248);
-    let k323 = -(0.3 * k56);
-    let k324 = k164 * k11;
+    let k323 = -(0.3 * k34);
+    let k324 = k164 * k10;
     let k325 = -k324;
-    let k326 = k10 * k157;
-    let k327 = k317 * k18;
+    let k326 = k11 * k157;
+    let k327 = k317 * k19;
     let k328 = k88 * k12 * k278;
     let k329 = k88 * k31 * k276;
     let k330 = k325 + k326 + k327 - k328 + k329;
     let k331 = 4.0 * k327 + 4.0 * k329 + 4.0 * k326 - 4.0 * k328 - 4.0 * k324;
     let k332 = k88 * k276 * k13;
-    let k333 = k317 * k20;
+    let k333 = k317 * k14;
     let k334 = 4.0 * k332 + 4.0 * k333 + 4.0 * k147;
     let k335 = k141 + k332 + k333 + k143 + k145 + k146;
     let k336 = 2.8 * k144 - 2.4 * k142;
-    let k337 = k0 * k56 * k13;
-    let k338 = k0 * k0 * k20 + k1 * k1;
-    let k339 = k0 * k1 - k0 * k20 * k1;
-    let k340 = k339 * k11;
-    let k341 = k10 * k338 - k340;
-    let k342 = -k337 + k34 * k341;
-    let k343 = k339 * k10;
-    let k344 = k20 * k1 * k1 + k0 * k0;
-    let k345 = k343 - k344 * k11;
-    let k346 = k56 * k1 * k13;
-    let k347 = k34 * k345 + k346;
+    let k337 = k0 * k34 * k13;
+    let k338 = k0 * k0 * k14 + k1 * k1;
+    let k339 = k0 * k1 - k0 * k14 * k1;
+    let k340 = k339 * k10;
+    let k341 = k11 * k338 - k340;
+    let k342 = -k337 + k35 * k341;
+    let k343 = k339 * k11;
+    let k344 = k14 * k1 * k1 + k0 * k0;
+    let k345 = k343 - k344 * k10;
+    let k346 = k34 * k1 * k13;
+    let k347 = k35 * k345 + k346;
     let k348 = 0.00708 * k342 - 0.00756 * k347;
-    let k349 = k155 * k18;
+    let k349 = k155 * k19;
     let k350 = k9 * k88 * k12;
-    let k351 = k88 * k31 * k19;
+    let k351 = k88 * k31 * k20;
     let k352 = k349 + k325 - k350 + k326 + k351;
     let k353 = -(3.0 * k350) + 3.0 * k349 + 3.0 * k326 - 3.0 * k324 + 3.0 * k351;
     let k354 = k26 * k88 * k278;
     let k355 = k88 * k23 * k276;
-    let k356 = k317 * k16;
-    let k357 = k10 * k164;
-    let k358 = k157 * k11;
+    let k356 = k317 * k17;
+    let k357 = k11 * k164;
+    let k358 = k157 * k10;
     let k359 = -k354 + k355 + k356 + k357 + k358 + k323;
-    let k360 = 4.0 * k355 + 4.0 * k358 - 1.2 * k56 + 4.0 * k356 - 4.0 * k354
+    let k360 = 4.0 * k355 + 4.0 * k358 - 1.2 * k34 + 4.0 * k356 - 4.0 * k354
         + 4.0 * k357;
     let k361 = 2.4 * k144 - 9.2 * k142;
     let k362 = 51.0 * k248 - 25.5 * k241;
     let k363 = k242 + 0.6 * k248;
     let k364 = -(0.00756 * k342) + 0.05892 * k347;
-    let k365 = k20 * k155;
-    let k366 = k88 * k19 * k13;
+    let k365 = k14 * k155;
+    let k366 = k88 * k20 * k13;
     let k367 = k141 + k143 + k365 + k145 + k366 + k146;
     let k368 = 3.0 * k365 + 3.0 * k366 + 3.0 * k147;
-    let k369 = k88 * k19 * k23;
-    let k370 = k155 * k16;
+    let k369 = k88 * k20 * k23;
+    let k370 = k155 * k17;
     let k371 = k26 * k9 * k88;
     let k372 = k369 + k370 + k357 + k358 + k323 - k371;
-    let k373 = -(0.9 * k56) - 3.0 * k371 + 3.0 * k358 + 3.0 * k357 + 3.0 * k369
+    let k373 = -(0.9 * k34) - 3.0 * k371 + 3.0 * k358 + 3.0 * k357 + 3.0 * k369
         + 3.0 * k370;
-    let k374 = (0.1405 * k12 * k12 * k34 * k34 + 11.3 * k56 * k56
+    let k374 = (0.1405 * k12 * k12 * k35 * k35 + 11.3 * k34 * k34
         + k321 * (k322 - 0.6 * k241 + k323) + 0.1405 * k153 * k153 + k330 * k331
-        + k334 * k335 + 0.0603 * k34 * k34 * k10 * k10 + k34 * k10 * k336 + k342 * k348
-        + k352 * k353 + 0.34 * k88 * k88 + k359 * k360 - k361 * k34 * k11
+        + k334 * k335 + 0.0603 * k35 * k35 * k11 * k11 + k35 * k11 * k336 + k342 * k348
+        + k352 * k353 + 0.34 * k88 * k88 + k359 * k360 - k361 * k35 * k10
         + 85.0 * k314 * k314 + k362 * k363 + k347 * k364)
-        + (k367 * k368 + 0.0603 * k34 * k34 * k11 * k11 + k372 * k373);
-    let k375 = 0.34 * k88 * k16;
-    let k376 = 85.0 * (-(0.3 * k56 * k160) - 0.6 * k56 * k165 - k34 * k314 * k51 + k139)
+        + (k367 * k368 + 0.0603 * k35 * k35 * k10 * k10 + k372 * k373);
+    let k375 = 0.34 * k88 * k17;
+    let k376 = 85.0 * (-(0.3 * k34 * k160) - 0.6 * k34 * k165 - k35 * k314 * k37 + k139)
         + 4.0
             * (k148 + k161 + k317 * k59 - k88 * k278 * k112 + k166 + k88 * k99 * k276
                 + k139) + 3.0 * (k148 + k149 + k156 + k161 + k166 + k167 + k139)
         - 0.6 * k138;
     let k377 = -(k235 * k140) / k200;
     let k378 = k202 + k377 + k203;
-    let k379 = -k54;
+    let k379 = -k55;
     let k380 = -(k133 * k140) / k200;
     let k381 = k258 * k140 * k263 / k292;
     let k382 = k378 * k249 / k256 + k379 + k380 + k381;
-    let k383 = 0.1405 * k26 * k12 * k34;
-    let k384 = k344 * k10 + k340;
+    let k383 = 0.1405 * k26 * k12 * k35;
+    let k384 = k344 * k11 + k340;
     let k385 = k364 * k384;
     let k386 = k297 * k330;
     let k387 = k314 * k285;
     let k388 = k372 * k311;
-    let k389 = k361 * k10;
+    let k389 = k361 * k11;
     let k390 = 0.1405 * k23 * k153;
     let k391 = k306 * k359;
     let k392 = k367 * k289;
-    let k393 = k336 * k11;
+    let k393 = k336 * k10;
     let k394 = k281 * k335;
-    let k395 = k343 + k338 * k11;
+    let k395 = k343 + k338 * k10;
     let k396 = k395 * k348;
     let k397 = k352 * k300;
-    let k398 = k10 * k214;
-    let k399 = -(k209 * k11);
-    let k400 = -(k12 * k20 * k278) - k18 * k276 * k13 + k398 + k31 * k20 * k276 + k399;
-    let k401 = k31 * k20 * k19 + k398 - k9 * k12 * k20 + k399 - k19 * k18 * k13;
-    let k402 = k214 * k11;
-    let k403 = k10 * k209;
-    let k404 = -(k26 * k9 * k20) + k402 + k403 - k288 + k20 * k19 * k23;
-    let k405 = k402 + k403 - k277 + k20 * k23 * k276 - k26 * k20 * k278;
+    let k398 = k11 * k214;
+    let k399 = -(k209 * k10);
+    let k400 = -(k12 * k14 * k278) - k19 * k276 * k13 + k398 + k31 * k14 * k276 + k399;
+    let k401 = k31 * k14 * k20 + k398 - k9 * k12 * k14 + k399 - k20 * k19 * k13;
+    let k402 = k214 * k10;
+    let k403 = k11 * k209;
+    let k404 = -(k26 * k9 * k14) + k402 + k403 - k288 + k14 * k20 * k23;
+    let k405 = k402 + k403 - k277 + k14 * k23 * k276 - k26 * k14 * k278;
     let k406 = k0 * k13;
     let k407 = k1 * k13;
     let k408 = -(0.00708 * k406) - 0.00756 * k407;
     let k409 = 0.00756 * k406 + 0.05892 * k407;
-    let k410 = k400 * k331 + k321 * (-(0.3 * k11) - 0.6 * k10) + k401 * k353
-        + 0.34 * k88 * k20 + 0.1405 * k13 * k153 + k373 * k404 + k360 * k405
-        + k408 * k342 + 11.12 * k56 + k347 * k409 + k362 * (k108 + 0.6 * k11);
+    let k410 = k400 * k331 + k321 * (-(0.3 * k10) - 0.6 * k11) + k401 * k353
+        + 0.34 * k88 * k14 + 0.1405 * k13 * k153 + k373 * k404 + k360 * k405
+        + k408 * k342 + 11.12 * k34 + k347 * k409 + k362 * (k108 + 0.6 * k10);
     let k411 = (k267 * k374 + k375 + k376 * k382 + k383 + k385 + k386 + k387 + k388
         + k389 + k390 + k391 + k318 * k293 + k392 + k393 + k394 + k396)
         + (k397 + 0.28 * k88 * k265 + k268 * k410);
@@ -618,37 +611,37 @@ pub fn u_dot(
     let k415 = -(k271 * k140) / k200;
     let k416 = k272 * k140 * k263 / k292;
     let k417 = k414 + k415 + k416;
-    let k418 = -(k34 * k285 * k51);
-    let k419 = -(k34 * k289 * k51);
-    let k420 = -(k34 * k281 * k51);
-    let k421 = k36 * k311;
-    let k422 = -(0.6 * k52);
-    let k423 = k306 * k36;
+    let k418 = -(k35 * k285 * k37);
+    let k419 = -(k35 * k289 * k37);
+    let k420 = -(k35 * k281 * k37);
+    let k421 = k38 * k311;
+    let k422 = -(0.6 * k53);
+    let k423 = k306 * k38;
     let k424 = 3.0 * (k222 + k223 + k224 + k225 + k226)
         + 4.0
-            * (-(k59 * k276 * k13) + k222 + k20 * k99 * k276 + k226 - k20 * k278 * k112)
+            * (-(k59 * k276 * k13) + k222 + k14 * k99 * k276 + k226 - k14 * k278 * k112)
         + 85.0 * (-(0.3 * k160) - 0.6 * k165);
-    let k425 = k56 * k297 * k51;
-    let k426 = k56 * k300 * k51;
+    let k425 = k34 * k297 * k37;
+    let k426 = k34 * k300 * k37;
     let k427 = k418 + k419 + k420 + k421 + k422 + k423 + k424 * k268 + 94.0 * k382 + k425
         + k267 * k376 + k426;
-    let k428 = k269 * k273 + k319 * k320 + k411 * k413 + 0.12 * k267 * k56 + 0.12 * k268
+    let k428 = k269 * k273 + k319 * k320 + k411 * k413 + 0.12 * k267 * k34 + 0.12 * k268
         + k417 * k427;
-    let k429 = u_theta * k62 * k13 - u_delta * k60 + u_phi * k79 + u_psi * k94;
-    let k430 = u_delta + u_phi * k26 + u_psi * k12 * k34;
+    let k429 = u_theta * k61 * k13 - u_delta * k60 + u_phi * k79 + u_psi * k94;
+    let k430 = u_delta + u_phi * k26 + u_psi * k12 * k35;
     let k431 = u_theta * k13;
     let k432 = u_phi * k23 + u_psi * k153 + k431;
-    let k433 = 0.1405 * k62 * k430 + 0.1405 * k60 * k432;
+    let k433 = 0.1405 * k61 * k430 + 0.1405 * k60 * k432;
     let k434 = -(k429 * k433);
-    let k435 = u_psi * k104 + u_delta * k62 + u_phi * k70 + u_theta * k60 * k13;
-    let k436 = -(0.1405 * k60 * k430) + 0.1405 * k62 * k432;
+    let k435 = u_psi * k104 + u_delta * k61 + u_phi * k70 + u_theta * k60 * k13;
+    let k436 = -(0.1405 * k60 * k430) + 0.1405 * k61 * k432;
     let k437 = k435 * k436;
-    let k438 = u_phi * k11;
-    let k439 = u_psi * k34 * k10;
+    let k438 = u_phi * k10;
+    let k439 = u_psi * k35 * k11;
     let k440 = k438 + k439;
-    let k441 = u_phi * k10 - u_psi * k34 * k11;
-    let k442 = u_theta * k1 * k440 * k13 - u_phi * u_psi * k56 * k18
-        + u_phi * u_psi * k20 * k34 - u_delta * k432 + u_theta * k0 * k441 * k13;
+    let k441 = u_phi * k11 - u_psi * k35 * k10;
+    let k442 = u_theta * k1 * k440 * k13 - u_phi * u_psi * k34 * k19
+        + u_phi * u_psi * k14 * k35 - u_delta * k432 + u_theta * k0 * k441 * k13;
     let k443 = k434 + k437 + 0.28 * k442;
     let k444 = u_theta * k1 * k13 + u_delta * k0 + u_psi * k347 + u_phi * k384;
     let k445 = u_delta * k1 - u_theta * k0 * k13 + u_psi * k342 + u_phi * k395;
@@ -657,108 +650,108 @@ pub fn u_dot(
     let k448 = -(k446 * k0) + k447 * k1;
     let k449 = k0 * k447 + k446 * k1;
     let k450 = k448 * k430 - k449 * k432;
-    let k451 = u_theta * k20;
-    let k452 = u_phi * k16;
+    let k451 = u_theta * k14;
+    let k452 = u_phi * k17;
     let k453 = u_psi * k88;
     let k454 = k451 + k452 + k453;
     let k455 = -(k448 * k454);
     let k456 = 0.06 * k454 * k432;
     let k457 = k455 + k456;
     let k458 = u_thetaF * k435 * k60 + u_theta * k1 * k441 - u_theta * k0 * k440
-        + u_thetaF * k62 * k429 - u_phi * u_psi * k12 * k56;
-    let k459 = u_phi * u_psi * k34;
+        + u_thetaF * k61 * k429 - u_phi * u_psi * k12 * k34;
+    let k459 = u_phi * u_psi * k35;
     let k460 = 2.4 * k440 + 9.2 * k441;
     let k461 = k460 * k440;
     let k462 = 2.8 * k440 + 2.4 * k441;
     let k463 = -(k462 * k441);
-    let k464 = u_theta * k338 * k441 - u_theta * k339 * k440 - u_phi * u_psi * k56 * k341
-        - u_delta * k0 * k454 - u_phi * u_psi * k0 * k34 * k13;
-    let k465 = -(u_phi * u_psi * k56 * k345) + u_theta * k339 * k441
-        + u_phi * u_psi * k34 * k1 * k13 - u_theta * k344 * k440 + u_delta * k1 * k454;
+    let k464 = u_theta * k338 * k441 - u_theta * k339 * k440 - u_phi * u_psi * k34 * k341
+        - u_delta * k0 * k454 - u_phi * u_psi * k0 * k35 * k13;
+    let k465 = -(u_phi * u_psi * k34 * k345) + u_theta * k339 * k441
+        + u_phi * u_psi * k35 * k1 * k13 - u_theta * k344 * k440 + u_delta * k1 * k454;
     let k466 = -(0.00756 * k464) + 0.05892 * k465;
-    let k467 = u_phi * u_psi * k56 * k11;
-    let k468 = u_phi * k43 + u_psi * k34 * k135;
-    let k469 = u_psi * k43 * k34 + u_phi * k46;
+    let k467 = u_phi * u_psi * k34 * k10;
+    let k468 = u_phi * k45 + u_psi * k35 * k135;
+    let k469 = u_psi * k45 * k35 + u_phi * k48;
     let k470 = -(u_theta * k440);
-    let k471 = k467 + u_thetaR * k468 * k41 - u_thetaR * k39 * k469 + k470;
-    let k472 = -(u_phi * u_psi * k56 * k10);
+    let k471 = k467 + u_thetaR * k468 * k41 - u_thetaR * k42 * k469 + k470;
+    let k472 = -(u_phi * u_psi * k34 * k11);
     let k473 = u_theta * k441;
-    let k474 = k472 + k473 + u_thetaR * k469 * k41 + u_thetaR * k468 * k39;
+    let k474 = k472 + k473 + u_thetaR * k469 * k41 + u_thetaR * k468 * k42;
     let k475 = -(u_delta * k454 * k276);
-    let k476 = u_phi * (-(u_psi * k12 * k56 * k278) - u_psi * k98 * k276);
+    let k476 = u_phi * (-(u_psi * k12 * k34 * k278) - u_psi * k98 * k276);
     let k477 = k21 - k22;
-    let k478 = u_psi * k477 * k34 + u_phi * k31;
+    let k478 = u_psi * k477 * k35 + u_phi * k31;
     let k479 = -k25 - k24;
-    let k480 = u_psi * k34 * k479 + u_phi * k12;
+    let k480 = u_psi * k35 * k479 + u_phi * k12;
     let k481 = u_theta * (-(k478 * k276) + k480 * k278);
     let k482 = k454 * k276 * k430;
     let k483 = k278 * k454 * k432;
     let k484 = k475 + k476 + k481 + k482 + k483;
     let k485 = -(0.3 * k441) - k1 * k2 * k441 + 1.1 * k440 + k0 * k2 * k440;
     let k486 = -(k485 * k440);
-    let k487 = u_psi * k56;
+    let k487 = u_psi * k34;
     let k488 = u_theta + k487;
     let k489 = -(k0 * k2 * k488) - 1.1 * k488;
     let k490 = k488 * k489;
-    let k491 = u_psi * k34;
-    let k492 = u_phi * (0.3 * k491 + u_psi * k34 * k1 * k2);
+    let k491 = u_psi * k35;
+    let k492 = u_phi * (0.3 * k491 + u_psi * k35 * k1 * k2);
     let k493 = k486 + k490 + k492;
-    let k494 = k493 * k10;
+    let k494 = k493 * k11;
     let k495 = -(0.6 * k459);
-    let k496 = u_phi * (-(1.1 * k491) - u_psi * k0 * k34 * k2);
+    let k496 = u_phi * (-(1.1 * k491) - u_psi * k0 * k35 * k2);
     let k497 = 0.3 * k488 + k1 * k2 * k488;
     let k498 = -(k497 * k488);
     let k499 = k485 * k441;
     let k500 = k496 + k498 + k499;
-    let k501 = k500 * k11;
+    let k501 = k500 * k10;
     let k502 = -k152;
     let k503 = k29 + k30;
-    let k504 = k502 + k503 * k34;
+    let k504 = k502 + k503 * k35;
     let k505 = -k431 + u_phi * k477 + u_psi * k504;
     let k506 = -(k432 * k276) + k278 * k430;
-    let k507 = -k14 + k15;
-    let k508 = u_phi * k18 + u_psi * k34 * k507;
+    let k507 = -k15 + k16;
+    let k508 = u_phi * k19 + u_psi * k35 * k507;
     let k509 = -(u_delta * k278 * k505) - k454 * k454 * k276 + k506 * k432
         - u_theta * k278 * k508 - u_phi * u_psi * k58 * k278;
     let k510 = -(k278 * k454 * k454) - k506 * k430 + u_delta * k505 * k276
         + u_theta * k276 * k508 + u_phi * u_psi * k58 * k276;
-    let k511 = k16 * k484 + k494 + k495 + k501 + k26 * k509 + k510 * k23;
+    let k511 = k17 * k484 + k494 + k495 + k501 + k26 * k509 + k510 * k23;
     let k512 = u_thetaR + u_theta + k487;
-    let k513 = 0.0603 * k39 * k440 + 0.0603 * k41 * k441;
+    let k513 = 0.0603 * k42 * k440 + 0.0603 * k41 * k441;
     let k514 = -(0.12 * k512 * k469) + k512 * k513;
-    let k515 = u_thetaF * k60 * k429 - u_theta * k20 * k1 * k440
-        + u_phi * u_psi * k34 * k13 - u_phi * u_psi * k31 * k56 + u_delta * k454
-        - u_theta * k0 * k20 * k441 - u_thetaF * k435 * k62;
-    let k516 = k9 * k430 - k19 * k432;
+    let k515 = u_thetaF * k60 * k429 - u_theta * k14 * k1 * k440
+        + u_phi * u_psi * k35 * k13 - u_phi * u_psi * k31 * k34 + u_delta * k454
+        - u_theta * k0 * k14 * k441 - u_thetaF * k435 * k61;
+    let k516 = k9 * k430 - k20 * k432;
     let k517 = -(u_theta * k9 * k508) + k516 * k432 - u_phi * u_psi * k9 * k58
-        - k19 * k454 * k454 - u_delta * k9 * k505;
-    let k518 = 0.3 * u_psi * u_psi * k56 * k56;
-    let k519 = -(k9 * k454 * k454) + u_delta * k19 * k505 - k516 * k430
-        + u_phi * u_psi * k58 * k19 + u_theta * k19 * k508;
-    let k520 = k500 * k10;
-    let k521 = -(k493 * k11);
-    let k522 = -(u_delta * k19 * k454);
-    let k523 = u_theta * (-(k478 * k19) + k9 * k480);
-    let k524 = u_phi * (-(u_psi * k9 * k12 * k56) - u_psi * k19 * k98);
+        - k20 * k454 * k454 - u_delta * k9 * k505;
+    let k518 = 0.3 * u_psi * u_psi * k34 * k34;
+    let k519 = -(k9 * k454 * k454) + u_delta * k20 * k505 - k516 * k430
+        + u_phi * u_psi * k58 * k20 + u_theta * k20 * k508;
+    let k520 = k500 * k11;
+    let k521 = -(k493 * k10);
+    let k522 = -(u_delta * k20 * k454);
+    let k523 = u_theta * (-(k478 * k20) + k9 * k480);
+    let k524 = u_phi * (-(u_psi * k9 * k12 * k34) - u_psi * k20 * k98);
     let k525 = k9 * k454 * k432;
-    let k526 = k19 * k454 * k430;
+    let k526 = k20 * k454 * k430;
     let k527 = k522 + k523 + k524 + k525 + k526;
     let k528 = 0.3 * u_phi * u_phi;
-    let k529 = k12 * k517 + k518 + k31 * k519 + k520 + k521 + k18 * k527 + k528;
+    let k529 = k12 * k517 + k518 + k31 * k519 + k520 + k521 + k19 * k527 + k528;
     let k530 = k497 * k440;
-    let k531 = u_psi * k56 * k11;
-    let k532 = u_psi * k56 * k10;
+    let k531 = u_psi * k34 * k10;
+    let k532 = u_psi * k34 * k11;
     let k533 = u_phi
-        * (-(0.3 * k531) - u_psi * k0 * k56 * k10 * k2 - 1.1 * k532
-            - u_psi * k56 * k1 * k2 * k11);
+        * (-(0.3 * k531) - u_psi * k0 * k34 * k11 * k2 - 1.1 * k532
+            - u_psi * k34 * k1 * k2 * k10);
     let k534 = -k439 - k438;
     let k535 = u_theta * (1.1 * k441 + k0 * k2 * k441 - k1 * k2 * k534 - 0.3 * k534);
     let k536 = -(k441 * k489);
-    let k537 = u_psi * u_psi * k56 * k34;
+    let k537 = u_psi * u_psi * k34 * k35;
     let k538 = -(0.3 * k537);
-    let k539 = k530 + k510 * k13 + k533 + k20 * k484 + k535 + k536 + k538;
-    let k540 = k16 * k527 + k26 * k517 + k494 + k495 + k501 + k519 * k23;
-    let k541 = 0.0603 * k39 * k441 - 0.0603 * k440 * k41;
+    let k539 = k530 + k510 * k13 + k533 + k14 * k484 + k535 + k536 + k538;
+    let k540 = k17 * k527 + k26 * k517 + k494 + k495 + k501 + k519 * k23;
+    let k541 = 0.0603 * k42 * k441 - 0.0603 * k440 * k41;
     let k542 = 0.12 * k468 * k512 - k512 * k541;
     let k543 = k434 + k437;
     let k544 = k488 * k440;
@@ -767,13 +760,13 @@ pub fn u_dot(
     let k547 = -(11.0 * k544) + 9.2 * k545 + 2.4 * k546 + k488 * k462;
     let k548 = u_thetaF + k451 + k452 + k453;
     let k549 = 0.28 * k429 * k548 - k436 * k548;
-    let k550 = k530 + k533 + k20 * k527 + k519 * k13 + k535 + k536 + k538;
+    let k550 = k530 + k533 + k14 * k527 + k519 * k13 + k535 + k536 + k538;
     let k551 = k488 * k441;
     let k552 = 2.8 * k546 + 2.4 * k545 + 11.0 * k551 - k460 * k488;
     let k553 = k541 * k469;
     let k554 = -(k468 * k513);
     let k555 = -(0.00756 * k465) + 0.00708 * k464;
-    let k556 = k31 * k510 + k518 + k520 + k521 + k528 + k18 * k484 + k12 * k509;
+    let k556 = k31 * k510 + k518 + k520 + k521 + k528 + k19 * k484 + k12 * k509;
     let k557 = 0.3 * k551;
     let k558 = u_theta * (0.6 * k534 + 0.3 * k441);
     let k559 = -(0.6 * k544);
@@ -790,29 +783,29 @@ pub fn u_dot(
     let k570 = -(0.3 * k459);
     let k571 = k564 * k441;
     let k572 = k569 + k570 + k571;
-    let k573 = (k88 * k450 + k12 * k34 * k457 + 0.1405 * k12 * k34 * k458
-        + k56 * (11.0 * k459 + k461 + k463) + k347 * k466 - 0.0603 * k34 * k471 * k11
-        + 0.0603 * k34 * k10 * k474 + k360 * k511 + k34 * k135 * k514
+    let k573 = (k88 * k450 + k12 * k35 * k457 + 0.1405 * k12 * k35 * k458
+        + k34 * (11.0 * k459 + k461 + k463) + k347 * k466 - 0.0603 * k35 * k471 * k10
+        + 0.0603 * k35 * k11 * k474 + k360 * k511 + k35 * k135 * k514
         + 0.1405 * k515 * k153 + k529 * k353 + k539 * k334 + k540 * k373
-        + k542 * k43 * k34 + k88 * k543 + 0.48 * u_phi * u_psi * k56 * k34)
-        + (-(k547 * k34 * k11) + k104 * k549 + 0.34 * k88 * k442 + k550 * k368
-            + k552 * k34 * k10 + k56 * (k553 + k554) + k555 * k342 + k556 * k331
+        + k542 * k45 * k35 + k88 * k543 + 0.48 * u_phi * u_psi * k34 * k35)
+        + (-(k547 * k35 * k10) + k104 * k549 + 0.34 * k88 * k442 + k550 * k368
+            + k552 * k35 * k11 + k34 * (k553 + k554) + k555 * k342 + k556 * k331
             + 85.0 * k561 * k314 + k562 * k153 + k563 * k94
-            + k321 * (k495 + k10 * k568 + k572 * k11)
-            + k362 * (k10 * k572 + k518 + k528 - k568 * k11));
-    let k574 = 29.43 * k34 * k352 + 39.24 * k56 * k335 + 833.85 * k34 * k363
-        + 833.85 * k56 * k314 + 29.43 * k367 * k56 - k573 + 39.24 * k34 * k330;
+            + k321 * (k495 + k11 * k568 + k572 * k10)
+            + k362 * (k11 * k572 + k518 + k528 - k568 * k10));
+    let k574 = 29.43 * k35 * k352 + 39.24 * k34 * k335 + 833.85 * k35 * k363
+        + 833.85 * k34 * k314 + 29.43 * k367 * k34 - k573 + 39.24 * k35 * k330;
     let k575 = k518 + k528;
-    let k576 = k56 * k575 * k51;
-    let k577 = -(0.6 * u_phi * u_psi * k34 * k36);
-    let k578 = 0.3 * u_psi * u_psi * k56 * k34 * k34 * k51;
+    let k576 = k34 * k575 * k37;
+    let k577 = -(0.6 * u_phi * u_psi * k35 * k38);
+    let k578 = 0.3 * u_psi * u_psi * k34 * k35 * k35 * k37;
     let k579 = k557 + k558 + k559 + k560;
     let k580 = k530 + k533 + k535 + k536;
-    let k581 = -(k34 * k51 * k580);
+    let k581 = -(k35 * k37 * k580);
     let k582 = k500 * k160;
     let k583 = k493 * k165;
     let k584 = 2.0 * (k576 + k577 + k578)
-        + 85.0 * (k572 * k160 + k576 + k577 + k165 * k568 + k578 - k34 * k579 * k51)
+        + 85.0 * (k572 * k160 + k576 + k577 + k165 * k568 + k578 - k35 * k579 * k37)
         + 3.0
             * (k99 * k519 + k581 + k59 * k527 + k576 + k582 + k517 * k112 + k577 + k583
                 + k578)
@@ -823,36 +816,36 @@ pub fn u_dot(
     let k586 = 3.0 * k585;
     let k587 = 4.0 * k59 * k278;
     let k588 = k586 + k587;
-    let k589 = 0.35 * k62 * k94 / k86 + 0.35 * k60 * k104 / k86;
-    let k590 = -(k101 * k62 * k89) - k74 * k60 * k89 + k585 + k59 * k589;
+    let k589 = 0.35 * k61 * k94 / k86 + 0.35 * k60 * k104 / k86;
+    let k590 = -(k101 * k61 * k89) - k74 * k60 * k89 + k585 + k59 * k589;
     let k591 = k9 * k123;
-    let k592 = -(k116 * k60 * k89) - k62 * k126 * k89 + k591 + k123 * k589;
-    let k593 = k36 * k592;
-    let k594 = -(k590 * k51) + k593;
-    let k595 = k502 + k0 * k20 * k34 * k10 + k20 * k34 * k1 * k11;
+    let k592 = -(k116 * k60 * k89) - k61 * k126 * k89 + k591 + k123 * k589;
+    let k593 = k38 * k592;
+    let k594 = -(k590 * k37) + k593;
+    let k595 = k502 + k0 * k14 * k35 * k11 + k14 * k35 * k1 * k10;
     let k596 = k595 * k83;
-    let k597 = -(k0 * k34 * k1 * k11 * k13);
-    let k598 = k0 * k34 * k1 * k10 * k13;
+    let k597 = -(k0 * k35 * k1 * k10 * k13);
+    let k598 = k0 * k35 * k1 * k11 * k13;
     let k599 = -(0.35 * k595 * k83 * k84) / k244 + -(0.7 * k596) / k86
-        + k8 * (-(k0 * k20 * k56) + k597 - k0 * k0 * k34 * k10 * k13)
-        + 0.35 * k596 / k244 + k5 * (k34 * k1 * k1 * k11 * k13 + k20 * k56 * k1 + k598);
-    let k600 = k592 * k51;
-    let k601 = k599 * k238 / k256 + k594 * k197 / k200 - (k590 * k36 + k600);
+        + k8 * (-(k0 * k14 * k34) + k597 - k0 * k0 * k35 * k11 * k13)
+        + 0.35 * k596 / k244 + k5 * (k35 * k1 * k1 * k10 * k13 + k14 * k34 * k1 + k598);
+    let k600 = k592 * k37;
+    let k601 = k599 * k238 / k256 + k594 * k197 / k200 - (k590 * k38 + k600);
     let k602 = k181 * k594 / k200 + k599 * k291 / k256 + k601 * k181 * k263 / k292;
     let k603 = k318 * k413 + 94.0 * k320;
-    let k604 = 0.12 + k413 * k410 + 0.28 * k20 * k273 + k302 * k320 + k417 * k424;
+    let k604 = 0.12 + k413 * k410 + 0.28 * k14 * k273 + k302 * k320 + k417 * k424;
     let k605 = -k599 / k256;
     let k606 = k0 * k157 * k13;
-    let k607 = -(0.3 * k56 * k16);
-    let k608 = k20 * k147;
+    let k607 = -(0.3 * k34 * k17);
+    let k608 = k14 * k147;
     let k609 = -(k1 * k164 * k13);
     let k610 = 3.0 * k9 * (k606 + k150 + k607 + k608 + k609 + k154);
     let k611 = 4.0 * k278 * (k315 + k606 + k607 + k608 + k609 + k316);
     let k612 = k0 * k364;
-    let k613 = 0.1405 * k12 * k34;
+    let k613 = 0.1405 * k12 * k35;
     let k614 = k1 * k348;
     let k615 = k610 + k611 + k612 + k613 + k614;
-    let k616 = k318 * k320 + k413 * k374 + k417 * k376 + 0.12 * k56 + 0.28 * k88 * k273;
+    let k616 = k318 * k320 + k413 * k374 + k417 * k376 + 0.12 * k34 + 0.28 * k88 * k273;
     let k617 = -(k601 * k263) / k264 - k594 + k599 * k235 / k256;
     let k618 = k617 / k200;
     let k619 = 0.28 * k273 + 0.28 * k88 * k413;
@@ -875,51 +868,51 @@ pub fn u_dot(
     let k635 = k300 * k401;
     let k636 = k311 * k404;
     let k637 = k297 * k400;
-    let k638 = 0.34 * k20 * k16;
+    let k638 = 0.34 * k14 * k17;
     let k639 = k631 + k632 + k633 + k634 + k635 + k636 + k637 + k638;
     let k640 = 0.3 + k107 + k108 + k280 + k277 + k109 + k110;
-    let k641 = k0 * k20 * k20 * k276;
+    let k641 = k0 * k14 * k14 * k276;
     let k642 = k0 * k276 * k13 * k13;
-    let k643 = k20 * k1 * k278;
+    let k643 = k14 * k1 * k278;
     let k644 = -1.1 + k213 - k641 - k642 - k643;
     let k645 = -(4.0 * k641) - 4.0 * k642 + 4.0 * k214 - 4.0 * k643;
-    let k646 = k0 * k20 * k278;
-    let k647 = k20 * k20 * k1 * k276;
+    let k646 = k0 * k14 * k278;
+    let k647 = k14 * k14 * k1 * k276;
     let k648 = k1 * k276 * k13 * k13;
     let k649 = 0.3 - k646 + k6 + k647 + k648;
     let k650 = 4.0 * k209 - 4.0 * k646 + 4.0 * k648 + 4.0 * k647;
-    let k651 = k9 * k0 * k20;
-    let k652 = k20 * k20 * k1 * k19;
-    let k653 = k1 * k19 * k13 * k13;
+    let k651 = k9 * k0 * k14;
+    let k652 = k14 * k14 * k1 * k20;
+    let k653 = k1 * k20 * k13 * k13;
     let k654 = -(3.0 * k651) + 3.0 * k652 + 3.0 * k209 + 3.0 * k653;
     let k655 = 0.3 + k6 + k653 - k651 + k652;
-    let k656 = k9 * k20 * k1;
-    let k657 = k0 * k20 * k20 * k19;
-    let k658 = k0 * k19 * k13 * k13;
+    let k656 = k9 * k14 * k1;
+    let k657 = k0 * k14 * k14 * k20;
+    let k658 = k0 * k20 * k13 * k13;
     let k659 = -1.1 + k213 - k656 - k657 - k658;
     let k660 = 3.0 * k214 - 3.0 * k657 - 3.0 * k656 - 3.0 * k658;
-    let k661 = 49.37 + k644 * k645 + k1 * k409 * k13 + 0.34 * k20 * k20 + k649 * k650
+    let k661 = 49.37 + k644 * k645 + k1 * k409 * k13 + 0.34 * k14 * k14 + k649 * k650
         + k654 * k655 + k659 * k660 + 0.1405 * k13 * k13 - k408 * k0 * k13;
-    let k662 = k424 * k382 + k631 + k267 * k410 + 0.28 * k20 * k265 + k632 + k633
+    let k662 = k424 * k382 + k631 + k267 * k410 + 0.28 * k14 * k265 + k632 + k633
         + k661 * k268 + k634 + k635 + k636 + k637 + k293 * k302 + k638;
     let k663 = (0.18 + k427 * k382 + k297 * k628 + k319 * k293
         + k384 * (-(0.00756 * k395) + 0.05892 * k384) + k267 * k624
-        + k10 * (2.4 * k11 + 9.2 * k10) + k627 * k382 + 0.1405 * k23 * k23 + k293 * k626
-        + (2.4 * k10 + 2.8 * k11) * k11 + 0.1405 * k26 * k26
-        + (-k303 + k305 + k304) * k306 + k265 * k269 + 0.0603 * k10 * k10 + k629 * k289)
-        + (k285 * k630 + 0.0603 * k11 * k11 + k33 * k300 + (k308 - k310 + k309) * k311
+        + k11 * (2.4 * k10 + 9.2 * k11) + k627 * k382 + 0.1405 * k23 * k23 + k293 * k626
+        + (2.4 * k11 + 2.8 * k10) * k10 + 0.1405 * k26 * k26
+        + (-k303 + k305 + k304) * k306 + k265 * k269 + 0.0603 * k11 * k11 + k629 * k289)
+        + (k285 * k630 + 0.0603 * k10 * k10 + k33 * k300 + (k308 - k310 + k309) * k311
             + k639 * k268 + k281 * k640 + (-(0.00756 * k384) + 0.00708 * k395) * k395
-            + 0.34 * k16 * k16 + k267 * k411 + 0.28 * k265 * k16 + k662 * k268);
-    let k664 = (k413 * k624 + k604 * k268 + 0.28 * k16 * k273 + k293 * k603 + k625 * k382
+            + 0.34 * k17 * k17 + k267 * k411 + 0.28 * k265 * k17 + k662 * k268);
+    let k664 = (k413 * k624 + k604 * k268 + 0.28 * k17 * k273 + k293 * k603 + k625 * k382
         + k626 * k320 + k619 * k265 + k616 * k267 + k417 * k627) / k663;
-    let k665 = k297 * k18 * k278;
-    let k666 = k9 * k311 * k16;
-    let k667 = k306 * k278 * k16;
+    let k665 = k297 * k19 * k278;
+    let k666 = k9 * k311 * k17;
+    let k667 = k306 * k278 * k17;
     let k668 = -(0.00756 * k0) + 0.00708 * k1;
     let k669 = k395 * k668;
     let k670 = k0 * k214 * k13;
     let k671 = -(k1 * k209 * k13);
-    let k672 = 3.0 * k9 * (k670 - k19 * k13 + k671);
+    let k672 = 3.0 * k9 * (k670 - k20 * k13 + k671);
     let k673 = k408 * k1;
     let k674 = k0 * k409;
     let k675 = 4.0 * k278 * (k670 + k671 - k276 * k13);
@@ -928,112 +921,112 @@ pub fn u_dot(
     let k678 = k594 * k140 / k200;
     let k679 = k601 * k140 * k263 / k292;
     let k680 = k678 + k599 * k378 / k256 + k679;
-    let k681 = k20 * k281 * k278;
+    let k681 = k14 * k281 * k278;
     let k682 = 0.05892 * k0 - 0.00756 * k1;
     let k683 = k682 * k384;
-    let k684 = k9 * k300 * k18;
-    let k685 = k9 * k20 * k289;
+    let k684 = k9 * k300 * k19;
+    let k685 = k9 * k14 * k289;
     let k686 = (k588 * k382 + k665 + k666 + k267 * k615 + k667 + k669 + k620 * k269
         + k676 * k268 + k319 * k602 + k677 + k680 * k427 + k411 * k618 + k681 + k683
         + k662 * k605 + k684) + (k623 * k293 + k685);
-    let k687 = 0.28 * k88 * k618 + 0.28 * k620 + 0.28 * k20 * k605;
+    let k687 = 0.28 * k88 * k618 + 0.28 * k620 + 0.28 * k14 * k605;
     let k688 = 94.0 * k680 + k618 * k376 + k586 + k424 * k605 + k587;
     let k689 = k602 * k302 + k672 + k673 + k674 + k661 * k605 + k675 + k424 * k680
-        + 0.28 * k20 * k620 + k618 * k410;
+        + 0.28 * k14 * k620 + k618 * k410;
     let k690 = k610 + k611 + k612 + k618 * k374 + k613 + k614 + 0.28 * k88 * k620
         + k680 * k376 + k318 * k602 + k410 * k605;
     let k691 = k318 * k618 + k621 + k302 * k605 + 94.0 * k602 + k622;
     let k692 = ((k689 * k268 + k688 * k382 + k624 * k618 + k639 * k605 + k665 + k666
         + k667 + k265 * k687 + k669 + k677 + k681 + k683 + k267 * k690 + k680 * k627
-        + k684 + 0.28 * k16 * k620) + (k685 + k602 * k626 + k691 * k293)) / k663;
+        + k684 + 0.28 * k17 * k620) + (k685 + k602 * k626 + k691 * k293)) / k663;
     let k693 = 0.1405 + k620 * k687 + k615 * k618 + k0 * k682 + k680 * k688 + k689 * k605
         + k588 * k680 + k676 * k605 + 4.0 * k278 * k278 + k623 * k602 + 3.0 * k9 * k9
         + k1 * k668 + k690 * k618 - k692 * k686 + k691 * k602;
     let k694 = (k417 * k588 + k602 * k603 + k604 * k605 + k413 * k615 + k616 * k618
         + k619 * k620 + k623 * k320 - k664 * k686 + k625 * k680) / k693;
-    let k695 = -(0.6 * u_phi * u_psi * k34 * k16);
-    let k696 = -(0.3 * u_psi * u_psi * k20 * k56 * k34);
+    let k695 = -(0.6 * u_phi * u_psi * k35 * k17);
+    let k696 = -(0.3 * u_psi * u_psi * k14 * k34 * k35);
     let k697 = -(k493 * k1 * k13);
-    let k698 = k18 * k575;
-    let k699 = k20 * k580;
+    let k698 = k19 * k575;
+    let k699 = k14 * k580;
     let k700 = k500 * k0 * k13;
     let k701 = -(4.0
         * (k475 + k695 + k696 + k476 + k697 + k481 + k698 + k699 + k482 + k700 + k483)
         * k278
         + 3.0 * k9
             * (k522 + k695 + k523 + k524 + k696 + k697 + k525 + k698 + k699 + k700
-                + k526) + k62 * k549 + k0 * k466 + k455 + k1 * k555 + 0.1405 * k458
+                + k526) + k61 * k549 + k0 * k466 + k455 + k1 * k555 + 0.1405 * k458
         - k60 * k563 + k456);
     let k702 = -k78 - k76;
-    let k703 = k702 * k56 * k51 + k36 * k91;
+    let k703 = k702 * k34 * k37 + k38 * k91;
     let k704 = -k69 - k65;
-    let k705 = k56 * k704 * k51 + k36 * k72;
-    let k706 = 0.35 * k703 * k104 / k86 + -(0.35 * k74 * k702 * k34) / k86
+    let k705 = k34 * k704 * k37 + k38 * k72;
+    let k706 = 0.35 * k703 * k104 / k86 + -(0.35 * k74 * k702 * k35) / k86
         + -(0.35 * k74 * k83 * k252 * k94) / k244
         + 0.35 * k101 * k83 * k104 * k252 / k244 + -(0.35 * k705 * k94) / k86
-        + 0.35 * k101 * k34 * k704 / k86;
-    let k707 = -(k702 * k56 * k36) + k51 * k91;
-    let k708 = -(k56 * k36 * k704) + k72 * k51;
+        + 0.35 * k101 * k35 * k704 / k86;
+    let k707 = -(k702 * k34 * k38) + k37 * k91;
+    let k708 = -(k34 * k38 * k704) + k72 * k37;
     let k709 = -(0.35 * k116 * k83 * k252 * k94) / k244
-        + -(0.35 * k702 * k116 * k34) / k86 + 0.35 * k83 * k126 * k104 * k252 / k244
+        + -(0.35 * k702 * k116 * k35) / k86 + 0.35 * k83 * k126 * k104 * k252 / k244
         + 0.35 * k104 * k707 / k86 + -(0.35 * k708 * k94) / k86
-        + 0.35 * k34 * k126 * k704 / k86;
-    let k710 = -(k706 * k51) + k709 * k36;
-    let k711 = -k40 + k42;
-    let k712 = -(0.3 * k43 * k34 * k711) - 0.3 * k43 * k43 * k34;
-    let k713 = k135 * k51 - k56 * k36 * k711;
-    let k714 = k712 * k34 * k36 + 0.3 * k43 * k56 * k177 + 0.3 * k43 * k56 * k713;
-    let k715 = -(k36 * k714);
+        + 0.35 * k35 * k126 * k704 / k86;
+    let k710 = -(k706 * k37) + k709 * k38;
+    let k711 = -k43 + k44;
+    let k712 = -(0.3 * k45 * k35 * k711) - 0.3 * k45 * k45 * k35;
+    let k713 = k135 * k37 - k34 * k38 * k711;
+    let k714 = k712 * k35 * k38 + 0.3 * k45 * k34 * k177 + 0.3 * k45 * k34 * k713;
+    let k715 = -(k38 * k714);
     let k716 = -k159 - k158;
-    let k717 = k56 * k479 * k51 + k12 * k36;
-    let k718 = -(k477 * k34 * k19) + k9 * k34 * k479;
-    let k719 = k477 * k56 * k51 + k31 * k36;
-    let k720 = -(1.1 * k142) + k34 * k1 * k10 * k2 - k0 * k34 * k2 * k11 + k313;
-    let k721 = k56 * k507 * k51 + k36 * k18;
+    let k717 = k34 * k479 * k37 + k12 * k38;
+    let k718 = -(k477 * k35 * k20) + k9 * k35 * k479;
+    let k719 = k477 * k34 * k37 + k31 * k38;
+    let k720 = -(1.1 * k142) + k35 * k1 * k11 * k2 - k0 * k35 * k2 * k10 + k313;
+    let k721 = k34 * k507 * k37 + k38 * k19;
     let k722 = -(0.35 * k83 * k83 * k252) / k244 + 0.35 * k88 * k83 * k252 / k244
-        + 0.35 * k34 * k507 / k86 + -(0.35 * k252) / k86;
-    let k723 = -(k34 * k89 * k704) - k104 * k722 + 0.35 * k34 * k104 * k507 / k86
-        + 0.35 * k88 * k34 * k704 / k86 + 0.35 * k88 * k83 * k104 * k252 / k244;
-    let k724 = -(0.35 * k34 * k94 * k507) / k86 + k722 * k94
-        + -(0.35 * k88 * k83 * k252 * k94) / k244 + k702 * k34 * k89
-        + -(0.35 * k88 * k702 * k34) / k86;
-    let k725 = k164 * k716 - k9 * k88 * k717 + k59 * k718 - k9 * k34 * k112 * k507
-        + k157 * k165 + k88 * k19 * k719 + k703 * k162 + k170 * k705
-        + k34 * k99 * k19 * k507 - k34 * k720 * k51 + k155 * k721 + k101 * k723
+        + 0.35 * k35 * k507 / k86 + -(0.35 * k252) / k86;
+    let k723 = -(k35 * k89 * k704) - k104 * k722 + 0.35 * k35 * k104 * k507 / k86
+        + 0.35 * k88 * k35 * k704 / k86 + 0.35 * k88 * k83 * k104 * k252 / k244;
+    let k724 = -(0.35 * k35 * k94 * k507) / k86 + k722 * k94
+        + -(0.35 * k88 * k83 * k252 * k94) / k244 + k702 * k35 * k89
+        + -(0.35 * k88 * k702 * k35) / k86;
+    let k725 = k164 * k716 - k9 * k88 * k717 + k59 * k718 - k9 * k35 * k112 * k507
+        + k157 * k165 + k88 * k20 * k719 + k703 * k162 + k170 * k705
+        + k35 * k99 * k20 * k507 - k35 * k720 * k37 + k155 * k721 + k101 * k723
         + k74 * k724;
-    let k726 = -(k56 * k479 * k36) + k12 * k51;
-    let k727 = -(k56 * k36 * k507) + k18 * k51;
+    let k726 = -(k34 * k479 * k38) + k12 * k37;
+    let k727 = -(k34 * k38 * k507) + k19 * k37;
     let k728 = -k184 + k185;
-    let k729 = k31 * k51 - k477 * k56 * k36;
-    let k730 = -(k9 * k119 * k34 * k507) + k129 * k34 * k19 * k507 - k9 * k88 * k726
-        + k34 * k36 * k720 + k155 * k727 + k123 * k718 + k116 * k724 + k164 * k728
-        + k162 * k707 + k126 * k723 + k157 * k190 + k170 * k708 + k88 * k729 * k19;
-    let k731 = k56 * k711 * k51 + k36 * k135;
-    let k732 = 0.3 * k43 * k56 * k134 + 0.3 * k43 * k56 * k731 - k712 * k34 * k51;
-    let k733 = k732 * k51;
-    let k734 = k715 - k725 * k51 + k730 * k36 + k733;
+    let k729 = k31 * k37 - k477 * k34 * k38;
+    let k730 = -(k9 * k119 * k35 * k507) + k129 * k35 * k20 * k507 - k9 * k88 * k726
+        + k35 * k38 * k720 + k155 * k727 + k123 * k718 + k116 * k724 + k164 * k728
+        + k162 * k707 + k126 * k723 + k157 * k190 + k170 * k708 + k88 * k729 * k20;
+    let k731 = k34 * k711 * k37 + k38 * k135;
+    let k732 = 0.3 * k45 * k34 * k134 + 0.3 * k45 * k34 * k731 - k712 * k35 * k37;
+    let k733 = k732 * k37;
+    let k734 = k715 - k725 * k37 + k730 * k38 + k733;
     let k735 = k200 * k200;
-    let k736 = 0.3 * k43 * k134;
-    let k737 = 0.3 * k43 * k731;
+    let k736 = 0.3 * k45 * k134;
+    let k737 = 0.3 * k45 * k731;
     let k738 = k736 + k737;
-    let k739 = k36 * k738;
-    let k740 = -(k714 * k51);
-    let k741 = -(k36 * k732);
-    let k742 = k36 * k725 + k740 + k730 * k51 + k741;
-    let k743 = 0.3 * k43 * k177;
-    let k744 = 0.3 * k43 * k713;
+    let k739 = k38 * k738;
+    let k740 = -(k714 * k37);
+    let k741 = -(k38 * k732);
+    let k742 = k38 * k725 + k740 + k730 * k37 + k741;
+    let k743 = 0.3 * k45 * k177;
+    let k744 = 0.3 * k45 * k713;
     let k745 = k743 + k744;
-    let k746 = k745 * k51;
-    let k747 = k738 * k51;
+    let k746 = k745 * k37;
+    let k747 = k738 * k37;
     let k748 = -k747;
-    let k749 = k745 * k36;
+    let k749 = k745 * k38;
     let k750 = k748 + k749;
     let k751 = -(k750 * k197) / k200;
     let k752 = k739 + -(k271 * k742) / k200 + k271 * k734 * k197 / k735 + k746 + k751;
     let k753 = k200 * k200 * k264;
     let k754 = -k745;
-    let k755 = -(k197 * k710) / k200 + k709 * k51 + -(k742 * k263) / k200
-        + k734 * k197 * k263 / k735 + k36 * k706;
+    let k755 = -(k197 * k710) / k200 + k709 * k37 + -(k742 * k263) / k200
+        + k734 * k197 * k263 / k735 + k38 * k706;
     let k756 = k200 * k264 * k264;
     let k757 = -(k271 * k714) / k200;
     let k758 = -(k181 * k750) / k200;
@@ -1045,106 +1038,106 @@ pub fn u_dot(
     let k764 = -k114 - k115;
     let k765 = -k124 - k125;
     let k766 = -(0.35 * k764 * k94) / k86 + 0.35 * k104 * k765 / k86;
-    let k767 = -k261 - k766 * k51;
+    let k767 = -k261 - k766 * k37;
     let k768 = -k172 + k173;
-    let k769 = 0.3 * k43 * k768;
+    let k769 = 0.3 * k45 * k768;
     let k770 = -k175 + k176;
-    let k771 = 0.3 * k46 * k770;
+    let k771 = 0.3 * k48 * k770;
     let k772 = k769 + k771;
-    let k773 = k772 * k51;
+    let k773 = k772 * k37;
     let k774 = -k773;
     let k775 = k774 + k237;
-    let k776 = k772 * k36;
+    let k776 = k772 * k38;
     let k777 = 0.3 * k178;
-    let k778 = 0.3 * k56 * k46 * k770 + k777 - k180 + 0.3 * k43 * k56 * k768;
+    let k778 = 0.3 * k34 * k48 * k770 + k777 - k180 + 0.3 * k45 * k34 * k768;
     let k779 = k117 - k118;
     let k780 = -k121 - k122;
     let k781 = -k127 - k128;
     let k782 = -k189 - k188;
     let k783 = k162 * k765 - k9 * k88 * k779 - k193 + k777 + k155 * k780 + k157 * k728
-        + k170 * k764 + k88 * k19 * k781 + k164 * k782;
-    let k784 = k778 * k51 - k196 - k783 * k51 + k182;
-    let k785 = k198 + k36 * k783 + k199 - k36 * k778;
+        + k170 * k764 + k88 * k20 * k781 + k164 * k782;
+    let k784 = k778 * k37 - k196 - k783 * k37 + k182;
+    let k785 = k198 + k38 * k783 + k199 - k38 * k778;
     let k786 = -(k775 * k197) / k200 + k776 + k271 * k784 * k197 / k735
         + -(k271 * k785) / k200 + k232;
-    let k787 = -(k785 * k263) / k200 + k262 + k784 * k197 * k263 / k735 + k36 * k766
+    let k787 = -(k785 * k263) / k200 + k262 + k784 * k197 * k263 / k735 + k38 * k766
         + -(k767 * k197) / k200;
     let k788 = k66 - k67;
-    let k789 = -k61 - k63;
-    let k790 = k10 * k788 - k789 * k11;
+    let k789 = -k62 - k63;
+    let k790 = k11 * k788 - k789 * k10;
     let k791 = -k102;
-    let k792 = k34 * k790 + k791;
-    let k793 = k11 * k788 + k10 * k789;
-    let k794 = -k71 - k56 * k790;
-    let k795 = k793 * k51 + k36 * k794;
+    let k792 = k35 * k790 + k791;
+    let k793 = k10 * k788 + k11 * k789;
+    let k794 = -k71 - k34 * k790;
+    let k795 = k793 * k37 + k38 * k794;
     let k796 = -(0.35 * k116 * k792) / k86 + 0.35 * k795 * k104 / k86;
-    let k797 = k793 * k36 - k794 * k51;
+    let k797 = k793 * k38 - k794 * k37;
     let k798 = -(0.35 * k74 * k792) / k86 + 0.35 * k797 * k104 / k86;
-    let k799 = k796 * k36 - k798 * k51;
+    let k799 = k796 * k38 - k798 * k37;
     let k800 = -(0.35 * k88 * k792) / k86 + k792 * k89;
     let k801 = 0.35 * k168 / k86 - k169;
     let k802 = k74 * k800 + k101 * k801 + k797 * k162 + k101 * k170;
     let k803 = k116 * k800 + k126 * k801 + k170 * k126 + k795 * k162;
-    let k804 = -(k802 * k51) + k803 * k36;
-    let k805 = k803 * k51 + k36 * k802;
-    let k806 = k36 * k798 + k796 * k51 + k804 * k197 * k263 / k735
+    let k804 = -(k802 * k37) + k803 * k38;
+    let k805 = k803 * k37 + k38 * k802;
+    let k806 = k38 * k798 + k796 * k37 + k804 * k197 * k263 / k735
         + -(k805 * k263) / k200 + -(k197 * k799) / k200;
     let k807 = k271 * k804 * k197 / k735 + -(k271 * k805) / k200;
-    let k808 = k0 * k10 * k62 * k13 + k1 * k62 * k11 * k13;
-    let k809 = k20 * k56 * k62 + k34 * k808;
+    let k808 = k0 * k11 * k61 * k13 + k1 * k61 * k10 * k13;
+    let k809 = k14 * k34 * k61 + k35 * k808;
     let k810 = -(0.35 * k595 * k83 * k83) / k244 + 0.35 * k88 * k595 * k83 / k244
         + 0.35 * k504 / k86 + -(0.35 * k595) / k86;
     let k811 = -(0.35 * k88 * k809) / k86 + k810 * k94
         + -(0.35 * k88 * k595 * k83 * k94) / k244 + -(0.35 * k504 * k94) / k86
         + k809 * k89;
-    let k812 = k0 * k60 * k11 * k13 - k60 * k1 * k10 * k13;
-    let k813 = k60 * k1 * k11 * k13 + k0 * k60 * k10 * k13;
-    let k814 = k20 * k34 * k60 - k813 * k56;
-    let k815 = k812 * k51 + k36 * k814;
+    let k812 = k0 * k60 * k10 * k13 - k60 * k1 * k11 * k13;
+    let k813 = k60 * k1 * k10 * k13 + k0 * k60 * k11 * k13;
+    let k814 = k14 * k35 * k60 - k813 * k34;
+    let k815 = k812 * k37 + k38 * k814;
     let k816 = -k97;
-    let k817 = -(k503 * k56) + k816;
-    let k818 = k477 * k51 + k36 * k817;
-    let k819 = k20 * k56 * k60 + k813 * k34;
+    let k817 = -(k503 * k34) + k816;
+    let k818 = k477 * k37 + k38 * k817;
+    let k819 = k14 * k34 * k60 + k813 * k35;
     let k820 = 0.35 * k88 * k819 / k86 - k819 * k89 - k104 * k810
         + 0.35 * k88 * k595 * k83 * k104 / k244 + 0.35 * k504 * k104 / k86;
-    let k821 = -(k56 * k808) + k20 * k34 * k62;
-    let k822 = k0 * k62 * k11 * k13 - k1 * k10 * k62 * k13;
-    let k823 = k36 * k821 + k822 * k51;
-    let k824 = k811 * k116 + k170 * k815 + k818 * k155 + k129 * k19 * k504 + k126 * k820
+    let k821 = -(k34 * k808) + k14 * k35 * k61;
+    let k822 = k0 * k61 * k10 * k13 - k1 * k11 * k61 * k13;
+    let k823 = k38 * k821 + k822 * k37;
+    let k824 = k811 * k116 + k170 * k815 + k818 * k155 + k129 * k20 * k504 + k126 * k820
         - k9 * k119 * k504 + k823 * k162;
-    let k825 = k36 * k812 - k814 * k51;
-    let k826 = k822 * k36 - k821 * k51;
-    let k827 = -(k817 * k51) + k477 * k36;
+    let k825 = k38 * k812 - k814 * k37;
+    let k826 = k822 * k38 - k821 * k37;
+    let k827 = -(k817 * k37) + k477 * k38;
     let k828 = k170 * k825 - k9 * k504 * k112 + k826 * k162 + k811 * k74
-        + k99 * k19 * k504 + k101 * k820 + k155 * k827;
-    let k829 = k36 * k824 - k828 * k51;
+        + k99 * k20 * k504 + k101 * k820 + k155 * k827;
+    let k829 = k38 * k824 - k828 * k37;
     let k830 = -(0.35 * k116 * k809) / k86 + 0.35 * k819 * k126 / k86
         + 0.35 * k823 * k104 / k86 + 0.35 * k595 * k83 * k126 * k104 / k244
         + -(0.35 * k815 * k94) / k86 + -(0.35 * k595 * k116 * k83 * k94) / k244;
     let k831 = -(0.35 * k825 * k94) / k86 + -(0.35 * k74 * k595 * k83 * k94) / k244
         + 0.35 * k101 * k595 * k83 * k104 / k244 + 0.35 * k826 * k104 / k86
         + -(0.35 * k74 * k809) / k86 + 0.35 * k101 * k819 / k86;
-    let k832 = k830 * k36 - k831 * k51;
-    let k833 = k36 * k828 + k824 * k51;
-    let k834 = k830 * k51 + -(k832 * k197) / k200 + k829 * k197 * k263 / k735
-        + -(k833 * k263) / k200 + k36 * k831;
+    let k832 = k830 * k38 - k831 * k37;
+    let k833 = k38 * k828 + k824 * k37;
+    let k834 = k830 * k37 + -(k832 * k197) / k200 + k829 * k197 * k263 / k735
+        + -(k833 * k263) / k200 + k38 * k831;
     let k835 = -(k833 * k271) / k200 + k271 * k829 * k197 / k735;
-    let k836 = 0.3 * k43 * k56 * k135 + 0.3 * k43 * k56 * k46;
-    let k837 = -(k136 * k56 * k36) + k53 - 0.3 * k43 * k56 * k34 * k36 * k135
-        + 0.3 * k34 * k46 * k177 - 0.3 * k43 * k56 * k34 * k36 * k46 + k34 * k36 * k836
-        + 0.3 * k43 * k34 * k174;
-    let k838 = 0.3 * k43 * k34 * k135 * k51;
-    let k839 = 0.3 * k43 * k34 * k46 * k51;
+    let k836 = 0.3 * k45 * k34 * k135 + 0.3 * k45 * k34 * k48;
+    let k837 = -(k136 * k34 * k38) + k54 - 0.3 * k45 * k34 * k35 * k38 * k135
+        + 0.3 * k35 * k48 * k177 - 0.3 * k45 * k34 * k35 * k38 * k48 + k35 * k38 * k836
+        + 0.3 * k45 * k35 * k174;
+    let k838 = 0.3 * k45 * k35 * k135 * k37;
+    let k839 = 0.3 * k45 * k35 * k48 * k37;
     let k840 = k838 + k839;
-    let k841 = k840 * k51;
+    let k841 = k840 * k37;
     let k842 = -k841;
-    let k843 = -(0.3 * k43 * k34 * k36 * k135);
-    let k844 = -(0.3 * k43 * k34 * k36 * k46);
+    let k843 = -(0.3 * k45 * k35 * k38 * k135);
+    let k844 = -(0.3 * k45 * k35 * k38 * k48);
     let k845 = k843 + k844;
-    let k846 = k36 * k845;
+    let k846 = k38 * k845;
     let k847 = k842 + k846;
     let k848 = k502 - k151;
-    let k849 = k322 - 1.1 * k241 - k0 * k56 * k10 * k2 - k56 * k1 * k2 * k11;
+    let k849 = k322 - 1.1 * k241 - k0 * k34 * k11 * k2 - k34 * k1 * k2 * k10;
     let k850 = -(0.35 * k243) / k86 + -(0.35 * k83 * k83 * k243) / k244
         + 0.35 * k88 * k83 * k243 / k244 + 0.35 * k58 / k86;
     let k851 = k850 * k94 + -(0.35 * k88 * k83 * k243 * k94) / k244
@@ -1152,41 +1145,41 @@ pub fn u_dot(
     let k852 = -k93 - k92;
     let k853 = 0.35 * k58 * k104 / k86 - k73 * k89 - k850 * k104
         + 0.35 * k88 * k83 * k243 * k104 / k244 + 0.35 * k88 * k73 / k86;
-    let k854 = -(k9 * k12 * k56) - k19 * k98;
-    let k855 = -(k0 * k34 * k2) - 1.1 * k34;
+    let k854 = -(k9 * k12 * k34) - k20 * k98;
+    let k855 = -(k0 * k35 * k2) - 1.1 * k35;
     let k856 = -k80;
     let k857 = k856 - k87;
-    let k858 = 0.3 * k34;
-    let k859 = k858 + k34 * k1 * k2;
+    let k858 = 0.3 * k35;
+    let k859 = k858 + k35 * k1 * k2;
     let k860 = -k103 + k791;
-    let k861 = -(0.3 * k37);
-    let k862 = (-(k88 * k19 * k848 * k51) - k34 * k849 * k51 + k74 * k851
-        + k34 * k10 * k157 * k51 - k162 * k852 * k51 - k9 * k88 * k12 * k34 * k51
-        - k34 * k164 * k11 * k51 + k101 * k853 + k58 * k99 * k19 + k59 * k854
-        - k9 * k58 * k112 + k160 * k855 + k56 * k147 * k51 - k155 * k857 * k51
-        + k859 * k165 - k170 * k860 * k51) + (k861);
-    let k863 = (k170 * k36 * k860 + k34 * k36 * k849 + k129 * k58 * k19
-        + k9 * k88 * k12 * k34 * k36 + k116 * k851 + k88 * k36 * k19 * k848
-        + k36 * k162 * k852 + k186 * k855 + k53 + k853 * k126 - k56 * k36 * k147
-        - k9 * k58 * k119 + k36 * k155 * k857 + k34 * k36 * k164 * k11 + k123 * k854
-        + k859 * k190) + (-(k34 * k36 * k10 * k157));
-    let k864 = 0.3 * k43 * k56 * k34 * k46 * k51 + 0.3 * k43 * k56 * k34 * k135 * k51
-        + 0.3 * k43 * k34 * k137 + k136 * k56 * k51 - k34 * k836 * k51 + k861
-        + 0.3 * k34 * k134 * k46;
-    let k865 = -(k837 * k36) - k51 * k862 + k863 * k36 + k864 * k51;
-    let k866 = -(0.35 * k36 * k860 * k94) / k86 + -(0.35 * k116 * k100) / k86
-        + 0.35 * k36 * k104 * k852 / k86 + -(0.35 * k116 * k83 * k243 * k94) / k244
+    let k861 = -(0.3 * k39);
+    let k862 = (-(k88 * k20 * k848 * k37) - k35 * k849 * k37 + k74 * k851
+        + k35 * k11 * k157 * k37 - k162 * k852 * k37 - k9 * k88 * k12 * k35 * k37
+        - k35 * k164 * k10 * k37 + k101 * k853 + k58 * k99 * k20 + k59 * k854
+        - k9 * k58 * k112 + k160 * k855 + k34 * k147 * k37 - k155 * k857 * k37
+        + k859 * k165 - k170 * k860 * k37) + (k861);
+    let k863 = (k170 * k38 * k860 + k35 * k38 * k849 + k129 * k58 * k20
+        + k9 * k88 * k12 * k35 * k38 + k116 * k851 + k88 * k38 * k20 * k848
+        + k38 * k162 * k852 + k186 * k855 + k54 + k853 * k126 - k34 * k38 * k147
+        - k9 * k58 * k119 + k38 * k155 * k857 + k35 * k38 * k164 * k10 + k123 * k854
+        + k859 * k190) + (-(k35 * k38 * k11 * k157));
+    let k864 = 0.3 * k45 * k34 * k35 * k48 * k37 + 0.3 * k45 * k34 * k35 * k135 * k37
+        + 0.3 * k45 * k35 * k137 + k136 * k34 * k37 - k35 * k836 * k37 + k861
+        + 0.3 * k35 * k134 * k48;
+    let k865 = -(k837 * k38) - k37 * k862 + k863 * k38 + k864 * k37;
+    let k866 = -(0.35 * k38 * k860 * k94) / k86 + -(0.35 * k116 * k100) / k86
+        + 0.35 * k38 * k104 * k852 / k86 + -(0.35 * k116 * k83 * k243 * k94) / k244
         + 0.35 * k83 * k126 * k243 * k104 / k244 + 0.35 * k126 * k73 / k86;
-    let k867 = -(0.35 * k104 * k852 * k51) / k86 + -(0.35 * k74 * k100) / k86
-        + 0.35 * k860 * k94 * k51 / k86 + 0.35 * k101 * k73 / k86
+    let k867 = -(0.35 * k104 * k852 * k37) / k86 + -(0.35 * k74 * k100) / k86
+        + 0.35 * k860 * k94 * k37 / k86 + 0.35 * k101 * k73 / k86
         + -(0.35 * k74 * k83 * k243 * k94) / k244
         + 0.35 * k101 * k83 * k243 * k104 / k244;
-    let k868 = k36 * k866 - k867 * k51;
-    let k869 = -(k36 * k864) - k837 * k51 + k36 * k862 + k863 * k51;
+    let k868 = k38 * k866 - k867 * k37;
+    let k869 = -(k38 * k864) - k837 * k37 + k38 * k862 + k863 * k37;
     let k870 = -(k197 * k868) / k200 + k865 * k197 * k263 / k735 + -(k869 * k263) / k200
-        + k36 * k867 + k866 * k51;
-    let k871 = k36 * k840;
-    let k872 = k845 * k51;
+        + k38 * k867 + k866 * k37;
+    let k871 = k38 * k840;
+    let k872 = k845 * k37;
     let k873 = k271 * k865 * k197 / k735 + k871 + k872 + -(k847 * k197) / k200
         + -(k271 * k869) / k200;
     let k874 = u_thetaR
@@ -1216,64 +1209,64 @@ pub fn u_dot(
                     + -(k837 * k271) / k200 + -(k870 * k181 * k272 * k263) / k756
                     + k181 * k873 * k263 / k292 + k271 * k865 * k181 / k735 - k845));
     let k875 = k243 * k252;
-    let k876 = -(k56 * k1 * k10 * k13) + k0 * k56 * k11 * k13;
+    let k876 = -(k34 * k1 * k11 * k13) + k0 * k34 * k10 * k13;
     let k877 = ::libm::pow(k85, 2.5);
     let k878 = k83 * k83 * k243 * k252;
     let k879 = k876 * k83;
-    let k880 = (k0 * k56 * k10 + k56 * k1 * k11) * k2
-        + (k240 + k56 * k1 * k1 * k11 + k0 * k0 * k20 * k56 * k11 - k239) * k8
+    let k880 = (k0 * k34 * k11 + k34 * k1 * k10) * k2
+        + (k240 + k34 * k1 * k1 * k10 + k0 * k0 * k14 * k34 * k10 - k239) * k8
         + 1.1 * k241 + -(0.7 * k875) / k86 + -(0.35 * k876 * k83 * k84) / k244
         + -(1.05 * k243 * k84 * k84 * k252) / k877 + 0.3 * k248 + 1.05 * k878 / k877
         + 0.35 * k879 / k244 + -(1.75 * k878) / k244 + -(0.7 * k879) / k86
-        + k5 * (k246 + k20 * k56 * k1 * k1 * k10 + k247 + k0 * k0 * k56 * k10)
+        + k5 * (k246 + k14 * k34 * k1 * k1 * k11 + k247 + k0 * k0 * k34 * k11)
         + 0.35 * k875 / k244;
     let k881 = -(k133 * k714) / k200;
     let k882 = -k749;
-    let k883 = 0.35 * k20 * k34 * k704 / k86 + 0.35 * k20 * k83 * k104 * k252 / k244
+    let k883 = 0.35 * k14 * k35 * k704 / k86 + 0.35 * k14 * k83 * k104 * k252 / k244
         - k60 * k722 * k13;
-    let k884 = -(0.35 * k20 * k83 * k252 * k94) / k244 + -(0.35 * k702 * k20 * k34) / k86
-        + k62 * k722 * k13;
-    let k885 = -(0.35 * k34 * k62 * k704 * k13) / k86
-        + 0.35 * k702 * k34 * k60 * k13 / k86
+    let k884 = -(0.35 * k14 * k83 * k252 * k94) / k244 + -(0.35 * k702 * k14 * k35) / k86
+        + k61 * k722 * k13;
+    let k885 = -(0.35 * k35 * k61 * k704 * k13) / k86
+        + 0.35 * k702 * k35 * k60 * k13 / k86
         + 0.35 * k60 * k83 * k252 * k94 * k13 / k244
-        + -(0.35 * k83 * k62 * k104 * k252 * k13) / k244;
-    let k886 = k209 * k728 + k729 * k20 * k19 - k19 * k727 * k13 + k208 * k707
-        - k9 * k20 * k726 + k126 * k883 + k116 * k884 + k885 * k123 + k206 * k727
+        + -(0.35 * k83 * k61 * k104 * k252 * k13) / k244;
+    let k886 = k209 * k728 + k729 * k14 * k20 - k20 * k727 * k13 + k208 * k707
+        - k9 * k14 * k726 + k126 * k883 + k116 * k884 + k885 * k123 + k206 * k727
         + k214 * k190 + k708 * k218;
-    let k887 = k101 * k883 - k19 * k721 * k13 + k74 * k884 - k9 * k20 * k717
-        + k206 * k721 + k20 * k19 * k719 + k165 * k214 + k705 * k218 + k885 * k59
+    let k887 = k101 * k883 - k20 * k721 * k13 + k74 * k884 - k9 * k14 * k717
+        + k206 * k721 + k14 * k20 * k719 + k165 * k214 + k705 * k218 + k885 * k59
         + k209 * k716 + k703 * k208;
-    let k888 = k882 + k36 * k886 + k747 - k887 * k51;
+    let k888 = k882 + k38 * k886 + k747 - k887 * k37;
     let k889 = -(k714 * k235) / k200;
     let k890 = -(k181 * k888) / k200 + k743 + k889 + k744 + k181 * k734 * k235 / k735;
     let k891 = -(0.35 * k104 * k91) / k86 + -(0.35 * k83 * k79 * k104 * k252) / k244
-        + 0.35 * k72 * k94 / k86 + 0.35 * k702 * k34 * k70 / k86
-        + 0.35 * k83 * k70 * k252 * k94 / k244 + -(0.35 * k34 * k79 * k704) / k86;
-    let k892 = 0.35 * k18 * k104 / k86 + 0.35 * k34 * k16 * k704 / k86
-        + 0.35 * k83 * k104 * k252 * k16 / k244 - k70 * k722 - k72 * k89;
-    let k893 = k9 * k12 - k31 * k19;
-    let k894 = k79 * k722 + -(0.35 * k702 * k34 * k16) / k86 + k89 * k91
-        + -(0.35 * k18 * k94) / k86 + -(0.35 * k83 * k252 * k16 * k94) / k244;
-    let k895 = k1 * k2 * k11 + k0 * k10 * k2 + k284 + 1.1 * k10;
-    let k896 = k729 * k19 * k16 + k727 * k27 + k129 * k19 * k18 + k123 * k891
+        + 0.35 * k72 * k94 / k86 + 0.35 * k702 * k35 * k70 / k86
+        + 0.35 * k83 * k70 * k252 * k94 / k244 + -(0.35 * k35 * k79 * k704) / k86;
+    let k892 = 0.35 * k19 * k104 / k86 + 0.35 * k35 * k17 * k704 / k86
+        + 0.35 * k83 * k104 * k252 * k17 / k244 - k70 * k722 - k72 * k89;
+    let k893 = k9 * k12 - k31 * k20;
+    let k894 = k79 * k722 + -(0.35 * k702 * k35 * k17) / k86 + k89 * k91
+        + -(0.35 * k19 * k94) / k86 + -(0.35 * k83 * k252 * k17 * k94) / k244;
+    let k895 = k1 * k2 * k10 + k0 * k11 * k2 + k284 + 1.1 * k11;
+    let k896 = k729 * k20 * k17 + k727 * k27 + k129 * k20 * k19 + k123 * k891
         + k126 * k892 + k105 * k707 + k123 * k893 + k708 * k96 + k116 * k894
-        - k9 * k119 * k18 - k9 * k16 * k726 + k106 * k727 + k34 * k36 * k895;
-    let k897 = k74 * k894 + k99 * k19 * k18 + k705 * k96 + k59 * k893 - k9 * k717 * k16
-        + k19 * k719 * k16 + k721 * k27 + k105 * k703 - k34 * k895 * k51 + k59 * k891
-        + k101 * k892 - k9 * k18 * k112 + k106 * k721;
-    let k898 = k36 * k896 - k897 * k51;
+        - k9 * k119 * k19 - k9 * k17 * k726 + k106 * k727 + k35 * k38 * k895;
+    let k897 = k74 * k894 + k99 * k20 * k19 + k705 * k96 + k59 * k893 - k9 * k717 * k17
+        + k20 * k719 * k17 + k721 * k27 + k105 * k703 - k35 * k895 * k37 + k59 * k891
+        + k101 * k892 - k9 * k19 * k112 + k106 * k721;
+    let k898 = k38 * k896 - k897 * k37;
     let k899 = k252 * k252;
     let k900 = k83 * k83 * k252 * k252;
-    let k901 = -(k0 * k0 * k20 * k34 * k10);
+    let k901 = -(k0 * k0 * k14 * k35 * k11);
     let k902 = -k254;
-    let k903 = -(k34 * k1 * k1 * k10);
-    let k904 = k2 * (-(k34 * k1 * k10) + k0 * k34 * k11);
+    let k903 = -(k35 * k1 * k1 * k11);
+    let k904 = k2 * (-(k35 * k1 * k11) + k0 * k35 * k10);
     let k905 = 1.1 * k142;
     let k906 = -k82;
     let k907 = -k81;
     let k908 = k906 + k907;
-    let k909 = k20 * k34 * k1 * k1 * k11;
-    let k910 = k0 * k0 * k34 * k11;
+    let k909 = k14 * k35 * k1 * k1 * k10;
+    let k910 = k0 * k0 * k35 * k10;
     let k911 = k83 * k908;
     let k912 = -(0.3 * k144);
     let k913 = 0.35 * k899 / k244 + -(1.75 * k900) / k244
@@ -1284,120 +1277,120 @@ pub fn u_dot(
     let k914 = k256 * k256;
     let k915 = -k739;
     let k916 = -k746;
-    let k917 = k887 * k36 + -(k197 * k888) / k200 + k915 + k734 * k197 * k235 / k735
-        + -(k235 * k742) / k200 + k916 + k886 * k51;
+    let k917 = k887 * k38 + -(k197 * k888) / k200 + k915 + k734 * k197 * k235 / k735
+        + -(k235 * k742) / k200 + k916 + k886 * k37;
     let k918 = -(k913 * k238 * k249) / k914 + k238 * k880 / k256
         + k133 * k734 * k197 / k735 + -(k133 * k742) / k200 + k917 * k249 / k256
-        + k898 * k197 / k200 - (k897 * k36 + k896 * k51);
+        + k898 * k197 / k200 - (k897 * k38 + k896 * k37);
     let k919 = k258 * k714 * k263 / k292;
-    let k920 = k793 * k89 + -(0.35 * k792 * k16) / k86;
+    let k920 = k793 * k89 + -(0.35 * k792 * k17) / k86;
     let k921 = 0.35 * k95 / k86 - k90;
     let k922 = 0.35 * k792 * k70 / k86 + -(0.35 * k793 * k104) / k86;
     let k923 = k105 * k797 + k101 * k96 + k74 * k920 + k101 * k921 + k59 * k922;
     let k924 = k126 * k96 + k123 * k922 + k105 * k795 + k920 * k116 + k921 * k126;
-    let k925 = -(k923 * k51) + k36 * k924;
-    let k926 = -(0.35 * k20 * k792) / k86 + k207;
+    let k925 = -(k923 * k37) + k38 * k924;
+    let k926 = -(0.35 * k14 * k792) / k86 + k207;
     let k927 = 0.35 * k60 * k792 * k13 / k86 + 0.35 * k60 * k104 * k13 / k86;
     let k928 = 0.35 * k217 / k86 - k216;
     let k929 = k74 * k926 + k797 * k208 + k101 * k218 + k59 * k927 + k101 * k928;
     let k930 = k123 * k927 + k116 * k926 + k795 * k208 + k126 * k218 + k126 * k928;
-    let k931 = -(k51 * k929) + k36 * k930;
-    let k932 = k36 * k929 + -(k805 * k235) / k200 + -(k931 * k197) / k200
-        + k804 * k197 * k235 / k735 + k930 * k51;
+    let k931 = -(k37 * k929) + k38 * k930;
+    let k932 = k38 * k929 + -(k805 * k235) / k200 + -(k931 * k197) / k200
+        + k804 * k197 * k235 / k735 + k930 * k37;
     let k933 = k932 * k249 / k256 + k197 * k925 / k200 + k804 * k133 * k197 / k735
-        + -(k805 * k133) / k200 - (k36 * k923 + k924 * k51);
+        + -(k805 * k133) / k200 - (k38 * k923 + k924 * k37);
     let k934 = -(k931 * k181) / k200 + k181 * k804 * k235 / k735;
-    let k935 = -(k70 * k810) + 0.35 * k595 * k83 * k104 * k16 / k244
-        + 0.35 * k477 * k104 / k86 + 0.35 * k819 * k16 / k86 - k89 * k812;
-    let k936 = k79 * k810 + -(0.35 * k477 * k94) / k86 + -(0.35 * k809 * k16) / k86
-        + k822 * k89 + -(0.35 * k595 * k83 * k16 * k94) / k244;
+    let k935 = -(k70 * k810) + 0.35 * k595 * k83 * k104 * k17 / k244
+        + 0.35 * k477 * k104 / k86 + 0.35 * k819 * k17 / k86 - k89 * k812;
+    let k936 = k79 * k810 + -(0.35 * k477 * k94) / k86 + -(0.35 * k809 * k17) / k86
+        + k822 * k89 + -(0.35 * k595 * k83 * k17 * k94) / k244;
     let k937 = 0.35 * k595 * k83 * k70 * k94 / k244 + 0.35 * k70 * k809 / k86
         + -(0.35 * k822 * k104) / k86 + -(0.35 * k819 * k79) / k86
         + -(0.35 * k595 * k83 * k79 * k104) / k244 + 0.35 * k812 * k94 / k86;
-    let k938 = k126 * k935 + k129 * k477 * k19 + k116 * k936 + k823 * k105 + k815 * k96
+    let k938 = k126 * k935 + k129 * k477 * k20 + k116 * k936 + k823 * k105 + k815 * k96
         + k818 * k27 + k937 * k123 + k106 * k818 - k9 * k477 * k119;
     let k939 = k937 * k59 + k101 * k935 + k74 * k936 - k9 * k477 * k112 + k27 * k827
-        + k477 * k99 * k19 + k105 * k826 + k106 * k827 + k825 * k96;
-    let k940 = k36 * k938 - k939 * k51;
-    let k941 = -(k20 * k56 * k1 * k11) + k816 - k0 * k20 * k56 * k10;
+        + k477 * k99 * k20 + k105 * k826 + k106 * k827 + k825 * k96;
+    let k940 = k38 * k938 - k939 * k37;
+    let k941 = -(k14 * k34 * k1 * k10) + k816 - k0 * k14 * k34 * k11;
     let k942 = k83 * k941;
     let k943 = k595 * k83 * k83 * k243;
     let k944 = k595 * k243;
     let k945 = -(0.7 * k942) / k86 + -(1.75 * k943) / k244
-        + (k0 * k56 * k1 * k11 * k13 - k0 * k20 * k34 + k0 * k0 * k56 * k10 * k13) * k8
+        + (k0 * k34 * k1 * k10 * k13 - k0 * k14 * k35 + k0 * k0 * k34 * k11 * k13) * k8
         + -(0.7 * k944) / k86 + 0.35 * k944 / k244
         + -(1.05 * k595 * k243 * k84 * k84) / k877
         + k5
-            * (-(k56 * k1 * k1 * k11 * k13) - k0 * k56 * k1 * k10 * k13 + k20 * k34 * k1)
+            * (-(k34 * k1 * k1 * k10 * k13) - k0 * k34 * k1 * k11 * k13 + k14 * k35 * k1)
         + -(0.35 * k83 * k941 * k84) / k244 + 0.35 * k942 / k244 + 1.05 * k943 / k877;
     let k946 = k945 * k291 / k256;
     let k947 = k595 * k83 * k83 * k252;
     let k948 = k595 * k252;
-    let k949 = -(k0 * k20 * k34 * k11) + k20 * k34 * k1 * k10;
+    let k949 = -(k0 * k14 * k35 * k10) + k14 * k35 * k1 * k11;
     let k950 = k949 * k83;
-    let k951 = 1.05 * k947 / k877 + k8 * (k0 * k0 * k34 * k11 * k13 - k598)
+    let k951 = 1.05 * k947 / k877 + k8 * (k0 * k0 * k35 * k10 * k13 - k598)
         + -(0.7 * k948) / k86 + 0.35 * k948 / k244 + 0.35 * k950 / k244
         + -(0.35 * k949 * k83 * k84) / k244 + -(1.75 * k947) / k244
         + -(1.05 * k595 * k84 * k84 * k252) / k877 + -(0.7 * k950) / k86
-        + k5 * (k34 * k1 * k1 * k10 * k13 + k597);
-    let k952 = -(0.35 * k595 * k20 * k83 * k94) / k244 + -(0.35 * k20 * k809) / k86
-        + k20 * k62 * k89 + 0.35 * k94 * k13 / k86 + k62 * k810 * k13;
+        + k5 * (k35 * k1 * k1 * k11 * k13 + k597);
+    let k952 = -(0.35 * k595 * k14 * k83 * k94) / k244 + -(0.35 * k14 * k809) / k86
+        + k14 * k61 * k89 + 0.35 * k94 * k13 / k86 + k61 * k810 * k13;
     let k953 = -(0.35 * k104 * k13) / k86 - k60 * k810 * k13
-        + 0.35 * k595 * k20 * k83 * k104 / k244 - k20 * k60 * k89
-        + 0.35 * k20 * k819 / k86;
+        + 0.35 * k595 * k14 * k83 * k104 / k244 - k14 * k60 * k89
+        + 0.35 * k14 * k819 / k86;
     let k954 = 0.35 * k595 * k60 * k83 * k94 * k13 / k244 + 0.35 * k60 * k809 * k13 / k86
-        + -(0.35 * k595 * k83 * k62 * k104 * k13) / k244
-        + -(0.35 * k20 * k62 * k104) / k86 + -(0.35 * k62 * k819 * k13) / k86
-        + 0.35 * k20 * k60 * k94 / k86;
-    let k955 = k206 * k818 + k116 * k952 - k818 * k19 * k13 + k815 * k218
-        + k9 * k119 * k13 - k129 * k19 * k13 + k823 * k208 + k126 * k953 + k123 * k954;
-    let k956 = -(k19 * k827 * k13) + k206 * k827 + k9 * k112 * k13 + k101 * k953
-        + k826 * k208 + k74 * k952 + k954 * k59 - k99 * k19 * k13 + k825 * k218;
-    let k957 = k955 * k36 - k956 * k51;
+        + -(0.35 * k595 * k83 * k61 * k104 * k13) / k244
+        + -(0.35 * k14 * k61 * k104) / k86 + -(0.35 * k61 * k819 * k13) / k86
+        + 0.35 * k14 * k60 * k94 / k86;
+    let k955 = k206 * k818 + k116 * k952 - k818 * k20 * k13 + k815 * k218
+        + k9 * k119 * k13 - k129 * k20 * k13 + k823 * k208 + k126 * k953 + k123 * k954;
+    let k956 = -(k20 * k827 * k13) + k206 * k827 + k9 * k112 * k13 + k101 * k953
+        + k826 * k208 + k74 * k952 + k954 * k59 - k99 * k20 * k13 + k825 * k218;
+    let k957 = k955 * k38 - k956 * k37;
     let k958 = -(k181 * k957) / k200 + k181 * k829 * k235 / k735;
-    let k959 = k955 * k51 + -(k833 * k235) / k200 + -(k197 * k957) / k200 + k36 * k956
+    let k959 = k955 * k37 + -(k833 * k235) / k200 + -(k197 * k957) / k200 + k38 * k956
         + k829 * k197 * k235 / k735;
     let k960 = k945 * k238 / k256;
     let k961 = -(k833 * k133) / k200 + k959 * k249 / k256 + k829 * k133 * k197 / k735
         + -(k951 * k238 * k249) / k914 + k960 + k940 * k197 / k200
-        - (k36 * k939 + k51 * k938);
+        - (k38 * k939 + k37 * k938);
     let k962 = -k201;
-    let k963 = -k48 + k861;
-    let k964 = -(k963 * k51);
-    let k965 = k780 * k27 + k106 * k780 - k9 * k779 * k16 + k19 * k16 * k781
+    let k963 = -k50 + k861;
+    let k964 = -(k963 * k37);
+    let k965 = k780 * k27 + k106 * k780 - k9 * k779 * k17 + k20 * k17 * k781
         + k105 * k765 + k96 * k764 - k120 + k861;
-    let k966 = -(-(k965 * k51) - k257);
+    let k966 = -(-(k965 * k37) - k257);
     let k967 = k962 + k964 + k966;
-    let k968 = -(k9 * k20 * k779) + k218 * k764 + k728 * k214 + k208 * k765
-        + k20 * k19 * k781 + k206 * k780 - k19 * k780 * k13 + k782 * k209;
-    let k969 = -k221 + k236 - k968 * k51 + k773;
+    let k968 = -(k9 * k14 * k779) + k218 * k764 + k728 * k214 + k208 * k765
+        + k14 * k20 * k781 + k206 * k780 - k20 * k780 * k13 + k782 * k209;
+    let k969 = -k221 + k236 - k968 * k37 + k773;
     let k970 = k202 + k181 * k784 * k235 / k735 + k377 + k203 + -(k181 * k969) / k200;
-    let k971 = k784 * k197 * k235 / k735 + k233 - k776 + k234 + k36 * k968
+    let k971 = k784 * k197 * k235 / k735 + k233 - k776 + k234 + k38 * k968
         + -(k785 * k235) / k200 + -(k969 * k197) / k200;
-    let k972 = k50 + k971 * k249 / k256 + k963 * k36 + -(k967 * k197) / k200
-        - (k965 * k36 + k131) + k133 * k784 * k197 / k735 + -(k785 * k133) / k200;
+    let k972 = k52 + k971 * k249 / k256 + k963 * k38 + -(k967 * k197) / k200
+        - (k965 * k38 + k131) + k133 * k784 * k197 / k735 + -(k785 * k133) / k200;
     let k973 = k882 + k747;
     let k974 = -(k761 * k235) / k200 + k915 + k760 * k197 * k235 / k735 + k916
         + -(k973 * k197) / k200;
     let k975 = k760 * k133 * k197 / k735 + k974 * k249 / k256 + -(k761 * k133) / k200;
     let k976 = k743 + k889 + k744 + k760 * k181 * k235 / k735 + -(k973 * k181) / k200;
-    let k977 = -(0.35 * k83 * k243 * k16 * k94) / k244 + k850 * k79
-        + -(0.35 * k16 * k100) / k86;
-    let k978 = 0.35 * k73 * k16 / k86 - k850 * k70
-        + 0.35 * k83 * k243 * k104 * k16 / k244;
+    let k977 = -(0.35 * k83 * k243 * k17 * k94) / k244 + k850 * k79
+        + -(0.35 * k17 * k100) / k86;
+    let k978 = 0.35 * k73 * k17 / k86 - k850 * k70
+        + 0.35 * k83 * k243 * k104 * k17 / k244;
     let k979 = -(0.35 * k79 * k73) / k86 + 0.35 * k83 * k70 * k243 * k94 / k244
         + 0.35 * k70 * k100 / k86 + -(0.35 * k83 * k243 * k79 * k104) / k244;
-    let k980 = -(k857 * k27 * k51) - k9 * k12 * k34 * k16 * k51 + k74 * k977
-        + k101 * k978 - k105 * k852 * k51 + k56 * k51 * k111 - k106 * k857 * k51
-        - k860 * k96 * k51 - k19 * k16 * k848 * k51 + k777 + k59 * k979;
-    let k981 = -(k56 * k36 * k111) + k116 * k977 + k123 * k979 + k978 * k126
-        + k36 * k19 * k16 * k848 + k9 * k12 * k34 * k36 * k16 + k36 * k857 * k27
-        + k36 * k860 * k96 + k36 * k105 * k852 + k36 * k106 * k857 + k139;
-    let k982 = -(-(k980 * k51) + k36 * k981);
-    let k983 = -(k56 * k36 * k47) + k139;
-    let k984 = k36 * k983;
-    let k985 = k777 + k56 * k47 * k51;
-    let k986 = -(k985 * k51);
+    let k980 = -(k857 * k27 * k37) - k9 * k12 * k35 * k17 * k37 + k74 * k977
+        + k101 * k978 - k105 * k852 * k37 + k34 * k37 * k111 - k106 * k857 * k37
+        - k860 * k96 * k37 - k20 * k17 * k848 * k37 + k777 + k59 * k979;
+    let k981 = -(k34 * k38 * k111) + k116 * k977 + k123 * k979 + k978 * k126
+        + k38 * k20 * k17 * k848 + k9 * k12 * k35 * k38 * k17 + k38 * k857 * k27
+        + k38 * k860 * k96 + k38 * k105 * k852 + k38 * k106 * k857 + k139;
+    let k982 = -(-(k980 * k37) + k38 * k981);
+    let k983 = -(k34 * k38 * k49) + k139;
+    let k984 = k38 * k983;
+    let k985 = k777 + k34 * k49 * k37;
+    let k986 = -(k985 * k37);
     let k987 = k982 + k984 + k986;
     let k988 = k243 * k243;
     let k989 = k906 + k856 + k907;
@@ -1412,26 +1405,26 @@ pub fn u_dot(
         + k5 * (k909 + k250 + k910 + k251 + k994) + k912 + k995
         + -(1.05 * k243 * k243 * k84 * k84) / k877
         + k8 * (k901 + k337 + k255 + k902 + k903);
-    let k997 = k850 * k62 * k13 + -(0.35 * k20 * k100) / k86
-        + -(0.35 * k20 * k83 * k243 * k94) / k244;
-    let k998 = -(0.35 * k83 * k62 * k243 * k104 * k13) / k244
-        + -(0.35 * k62 * k73 * k13) / k86 + 0.35 * k60 * k100 * k13 / k86
+    let k997 = k850 * k61 * k13 + -(0.35 * k14 * k100) / k86
+        + -(0.35 * k14 * k83 * k243 * k94) / k244;
+    let k998 = -(0.35 * k83 * k61 * k243 * k104 * k13) / k244
+        + -(0.35 * k61 * k73 * k13) / k86 + 0.35 * k60 * k100 * k13 / k86
         + 0.35 * k60 * k83 * k243 * k94 * k13 / k244;
-    let k999 = 0.35 * k20 * k73 / k86 - k850 * k60 * k13
-        + 0.35 * k20 * k83 * k243 * k104 / k244;
-    let k1000 = k997 * k74 + k19 * k857 * k13 * k51 - k20 * k19 * k848 * k51
-        - k9 * k12 * k20 * k34 * k51 - k206 * k857 * k51 + k998 * k59 - k208 * k852 * k51
-        + k34 * k10 * k214 * k51 - k34 * k209 * k11 * k51 + k101 * k999
-        - k218 * k860 * k51;
-    let k1001 = k20 * k36 * k19 * k848 + k36 * k218 * k860 + k206 * k36 * k857
-        - k36 * k19 * k857 * k13 + k997 * k116 - k34 * k36 * k10 * k214
-        + k9 * k12 * k20 * k34 * k36 + k34 * k36 * k209 * k11 + k123 * k998 + k999 * k126
-        + k36 * k208 * k852;
-    let k1002 = -(k1000 * k51) + k841 - k846 + k36 * k1001;
-    let k1003 = -k872 + k36 * k1000 - k871 + k865 * k197 * k235 / k735
-        + -(k869 * k235) / k200 + -(k1002 * k197) / k200 + k1001 * k51;
-    let k1004 = k865 * k133 * k197 / k735 - (k36 * k980 + k981 * k51)
-        + -(k987 * k197) / k200 + k36 * k985 + k238 * k996 / k256 + k983 * k51
+    let k999 = 0.35 * k14 * k73 / k86 - k850 * k60 * k13
+        + 0.35 * k14 * k83 * k243 * k104 / k244;
+    let k1000 = k997 * k74 + k20 * k857 * k13 * k37 - k14 * k20 * k848 * k37
+        - k9 * k12 * k14 * k35 * k37 - k206 * k857 * k37 + k998 * k59 - k208 * k852 * k37
+        + k35 * k11 * k214 * k37 - k35 * k209 * k10 * k37 + k101 * k999
+        - k218 * k860 * k37;
+    let k1001 = k14 * k38 * k20 * k848 + k38 * k218 * k860 + k206 * k38 * k857
+        - k38 * k20 * k857 * k13 + k997 * k116 - k35 * k38 * k11 * k214
+        + k9 * k12 * k14 * k35 * k38 + k35 * k38 * k209 * k10 + k123 * k998 + k999 * k126
+        + k38 * k208 * k852;
+    let k1002 = -(k1000 * k37) + k841 - k846 + k38 * k1001;
+    let k1003 = -k872 + k38 * k1000 - k871 + k865 * k197 * k235 / k735
+        + -(k869 * k235) / k200 + -(k1002 * k197) / k200 + k1001 * k37;
+    let k1004 = k865 * k133 * k197 / k735 - (k38 * k980 + k981 * k37)
+        + -(k987 * k197) / k200 + k38 * k985 + k238 * k996 / k256 + k983 * k37
         + -(k869 * k133) / k200 + -(k238 * k880 * k249) / k914 + k1003 * k249 / k256;
     let k1005 = -(k837 * k235) / k200 + -(k181 * k1002) / k200 + k843
         + k865 * k181 * k235 / k735 + k844;
@@ -1468,20 +1461,20 @@ pub fn u_dot(
                 + -(k870 * k181 * k258 * k263) / k756 + -(k291 * k880 * k249) / k914
                 + k865 * k181 * k133 / k735 + -(k837 * k133) / k200);
     let k1007 = u_phi * k1006;
-    let k1008 = k780 * k589 - k60 * k764 * k89 + k9 * k780 - k62 * k765 * k89;
-    let k1009 = -k600 - k1008 * k51;
-    let k1010 = k1009 * k197 / k200 - (k36 * k1008 + k593) + -(k594 * k784 * k197) / k735
+    let k1008 = k780 * k589 - k60 * k764 * k89 + k9 * k780 - k61 * k765 * k89;
+    let k1009 = -k600 - k1008 * k37;
+    let k1010 = k1009 * k197 / k200 - (k38 * k1008 + k593) + -(k594 * k784 * k197) / k735
         + k785 * k594 / k200 + k971 * k599 / k256;
     let k1011 = k599 * k974 / k256 + -(k760 * k594 * k197) / k735 + k761 * k594 / k200;
     let k1012 = k594 * k714 / k200;
     let k1013 = k601 * k714 * k263 / k292;
-    let k1014 = 0.35 * k62 * k809 / k86 + 0.35 * k595 * k83 * k62 * k94 / k244
+    let k1014 = 0.35 * k61 * k809 / k86 + 0.35 * k595 * k83 * k61 * k94 / k244
         + 0.35 * k60 * k819 / k86 + 0.35 * k595 * k60 * k83 * k104 / k244;
-    let k1015 = -(k74 * k60 * k810) - k62 * k826 * k89 + k9 * k827 - k101 * k62 * k810
+    let k1015 = -(k74 * k60 * k810) - k61 * k826 * k89 + k9 * k827 - k101 * k61 * k810
         + k589 * k827 - k60 * k825 * k89 + k59 * k1014;
-    let k1016 = -(k823 * k62 * k89) + k123 * k1014 - k62 * k126 * k810 + k9 * k818
+    let k1016 = -(k823 * k61 * k89) + k123 * k1014 - k61 * k126 * k810 + k9 * k818
         - k60 * k815 * k89 - k116 * k60 * k810 + k818 * k589;
-    let k1017 = -(k1015 * k51) + k36 * k1016;
+    let k1017 = -(k1015 * k37) + k38 * k1016;
     let k1018 = k595 * k595 * k83 * k83;
     let k1019 = k595 * k595;
     let k1020 = 1.05 * k1018 / k877 + k991 + -(1.75 * k1018) / k244 + 0.35 * k1019 / k244
@@ -1489,31 +1482,31 @@ pub fn u_dot(
         + -(0.7 * k1019) / k86 + k993 + k995 + k8 * (k901 + k337 + k902);
     let k1021 = -(k829 * k594 * k197) / k735 + k959 * k599 / k256 + k1017 * k197 / k200
         + k833 * k594 / k200 + -(k599 * k951 * k238) / k914 + k238 * k1020 / k256
-        - (k36 * k1015 + k1016 * k51);
-    let k1022 = 0.35 * k83 * k62 * k243 * k94 / k244 + 0.35 * k60 * k73 / k86
-        + 0.35 * k60 * k83 * k243 * k104 / k244 + 0.35 * k62 * k100 / k86;
-    let k1023 = -(k60 * k36 * k860 * k89) + k9 * k36 * k857 + k36 * k857 * k589
-        + k123 * k1022 - k850 * k116 * k60 - k850 * k62 * k126 - k36 * k62 * k89 * k852;
-    let k1024 = -(k857 * k589 * k51) + k62 * k89 * k852 * k51 - k74 * k850 * k60
-        + k60 * k860 * k89 * k51 - k9 * k857 * k51 - k101 * k850 * k62 + k1022 * k59;
-    let k1025 = k36 * k1023 - k1024 * k51;
-    let k1026 = -(k865 * k594 * k197) / k735 - (k51 * k1023 + k36 * k1024)
+        - (k38 * k1015 + k1016 * k37);
+    let k1022 = 0.35 * k83 * k61 * k243 * k94 / k244 + 0.35 * k60 * k73 / k86
+        + 0.35 * k60 * k83 * k243 * k104 / k244 + 0.35 * k61 * k100 / k86;
+    let k1023 = -(k60 * k38 * k860 * k89) + k9 * k38 * k857 + k38 * k857 * k589
+        + k123 * k1022 - k850 * k116 * k60 - k850 * k61 * k126 - k38 * k61 * k89 * k852;
+    let k1024 = -(k857 * k589 * k37) + k61 * k89 * k852 * k37 - k74 * k850 * k60
+        + k60 * k860 * k89 * k37 - k9 * k857 * k37 - k101 * k850 * k61 + k1022 * k59;
+    let k1025 = k38 * k1023 - k1024 * k37;
+    let k1026 = -(k865 * k594 * k197) / k735 - (k37 * k1023 + k38 * k1024)
         + k599 * k1003 / k256 + k960 + -(k599 * k238 * k880) / k914 + k869 * k594 / k200
         + k197 * k1025 / k200;
-    let k1027 = 0.35 * k62 * k104 / k86 + 0.35 * k792 * k62 / k86;
-    let k1028 = -(k62 * k797 * k89) + k59 * k1027 - k74 * k62 * k89;
-    let k1029 = -(k62 * k795 * k89) + k123 * k1027 - k116 * k62 * k89;
-    let k1030 = -(k1028 * k51) + k36 * k1029;
+    let k1027 = 0.35 * k61 * k104 / k86 + 0.35 * k792 * k61 / k86;
+    let k1028 = -(k61 * k797 * k89) + k59 * k1027 - k74 * k61 * k89;
+    let k1029 = -(k61 * k795 * k89) + k123 * k1027 - k116 * k61 * k89;
+    let k1030 = -(k1028 * k37) + k38 * k1029;
     let k1031 = k805 * k594 / k200 + -(k804 * k594 * k197) / k735
-        - (k36 * k1028 + k1029 * k51) + k1030 * k197 / k200 + k932 * k599 / k256;
-    let k1032 = 0.35 * k702 * k34 * k62 / k86 + 0.35 * k34 * k60 * k704 / k86
-        + 0.35 * k83 * k62 * k252 * k94 / k244 + 0.35 * k60 * k83 * k104 * k252 / k244;
-    let k1033 = -(k62 * k703 * k89) - k101 * k62 * k722 - k74 * k60 * k722 + k721 * k589
+        - (k38 * k1028 + k1029 * k37) + k1030 * k197 / k200 + k932 * k599 / k256;
+    let k1032 = 0.35 * k702 * k35 * k61 / k86 + 0.35 * k35 * k60 * k704 / k86
+        + 0.35 * k83 * k61 * k252 * k94 / k244 + 0.35 * k60 * k83 * k104 * k252 / k244;
+    let k1033 = -(k61 * k703 * k89) - k101 * k61 * k722 - k74 * k60 * k722 + k721 * k589
         - k60 * k705 * k89 + k9 * k721 + k59 * k1032;
-    let k1034 = -(k60 * k708 * k89) - k62 * k89 * k707 + k123 * k1032 - k116 * k60 * k722
-        + k589 * k727 + k9 * k727 - k62 * k126 * k722;
-    let k1035 = -(k1033 * k51) + k36 * k1034;
-    let k1036 = -(k1034 * k51 + k36 * k1033) + k917 * k599 / k256 + k1035 * k197 / k200
+    let k1034 = -(k60 * k708 * k89) - k61 * k89 * k707 + k123 * k1032 - k116 * k60 * k722
+        + k589 * k727 + k9 * k727 - k61 * k126 * k722;
+    let k1035 = -(k1033 * k37) + k38 * k1034;
+    let k1036 = -(k1034 * k37 + k38 * k1033) + k917 * k599 / k256 + k1035 * k197 / k200
         + -(k599 * k913 * k238) / k914 + k951 * k238 / k256 + k594 * k742 / k200
         + -(k594 * k734 * k197) / k735;
     let k1037 = u_psi
@@ -1771,42 +1764,42 @@ pub fn u_dot(
     let k1077 = k1071 + k1074 + k1076;
     let k1078 = -(k691 * k1039 + k689 * k1043 + k1065 * k688 + k1070 * k687
         + k690 * k1077);
-    let k1079 = 39.24 * k34 * k628;
+    let k1079 = 39.24 * k35 * k628;
     let k1080 = -(k584 * k382);
-    let k1081 = -(0.6 * u_phi * u_psi * k34 * k10);
-    let k1082 = -(k575 * k11);
-    let k1083 = -(0.6 * u_phi * u_psi * k34 * k11);
-    let k1084 = k10 * k575;
-    let k1085 = ((-(k1 * k13 * k484) + k20 * k1 * k510 + k1081 + k0 * k509 + k1082 + k486
-        + k490 + k492) * k650 + 0.34 * k20 * k442
+    let k1081 = -(0.6 * u_phi * u_psi * k35 * k11);
+    let k1082 = -(k575 * k10);
+    let k1083 = -(0.6 * u_phi * u_psi * k35 * k10);
+    let k1084 = k11 * k575;
+    let k1085 = ((-(k1 * k13 * k484) + k14 * k1 * k510 + k1081 + k0 * k509 + k1082 + k486
+        + k490 + k492) * k650 + 0.34 * k14 * k442
         - 25.5 * (k569 + k570 + k571 + k1083 + k1084) + k553 + 0.1405 * k515 * k13
         + k654
-            * (-(k1 * k13 * k527) + k1081 + k0 * k517 + k1082 + k20 * k1 * k519 + k486
-                + k490 + k492) + k562 * k13 + k20 * k450 + k62 * k563 * k13
+            * (-(k1 * k13 * k527) + k1081 + k0 * k517 + k1082 + k14 * k1 * k519 + k486
+                + k490 + k492) + k562 * k13 + k14 * k450 + k61 * k563 * k13
         + 11.12 * k459
         + k645
-            * (k0 * k13 * k484 + k496 - k0 * k20 * k510 + k498 + k1 * k509 + k1083
+            * (k0 * k13 * k484 + k496 - k0 * k14 * k510 + k498 + k1 * k509 + k1083
                 + k1084 + k499) + k461 - k0 * k555 * k13 + k463
-        + (k1 * k517 + k496 + k498 + k1083 - k0 * k20 * k519 + k0 * k13 * k527 + k1084
+        + (k1 * k517 + k496 + k498 + k1083 - k0 * k14 * k519 + k0 * k13 * k527 + k1084
             + k499) * k660 + k554)
-        + (k60 * k13 * k549 + k1 * k466 * k13 + k20 * k543
+        + (k60 * k13 * k549 + k1 * k466 * k13 + k14 * k543
             - 51.0 * (k565 + k567 + k495 + k1081 + k1082));
-    let k1086 = 39.24 * k34 * k10 * k644 - 250.155 * k144 - 29.43 * k34 * k655 * k11
-        + 500.31 * k142 - 39.24 * k649 * k34 * k11 - k1085 + 29.43 * k34 * k659 * k10;
+    let k1086 = 39.24 * k35 * k11 * k644 - 250.155 * k144 - 29.43 * k35 * k655 * k10
+        + 500.31 * k142 - 39.24 * k649 * k35 * k10 - k1085 + 29.43 * k35 * k659 * k11;
     let k1087 = k1086 * k268;
-    let k1088 = 29.43 * k629 * k56;
+    let k1088 = 29.43 * k629 * k34;
     let k1089 = k267 * k574;
-    let k1090 = 39.24 * k56 * k640;
+    let k1090 = 39.24 * k34 * k640;
     let k1091 = -(k1039 * k319 + k662 * k1043 + k1070 * k269 + k411 * k1077
         + k1065 * k427);
-    let k1092 = -(0.3 * u_psi * u_psi * k56 * k34 * k34 * k36);
-    let k1093 = -(0.6 * u_phi * u_psi * k34 * k51);
-    let k1094 = -(k56 * k36 * k575);
+    let k1092 = -(0.3 * u_psi * u_psi * k34 * k35 * k35 * k38);
+    let k1093 = -(0.6 * u_phi * u_psi * k35 * k37);
+    let k1094 = -(k34 * k38 * k575);
     let k1095 = k493 * k190;
-    let k1096 = k34 * k36 * k580;
+    let k1096 = k35 * k38 * k580;
     let k1097 = k500 * k186;
     let k1098 = 85.0
-        * (k568 * k190 + k1092 + k34 * k36 * k579 + k1093 + k1094 + k572 * k186)
+        * (k568 * k190 + k1092 + k35 * k38 * k579 + k1093 + k1094 + k572 * k186)
         + 4.0
             * (k1095 + k123 * k484 + k1092 + k1096 + k119 * k509 + k129 * k510 + k1093
                 + k1097 + k1094) + 2.0 * (k1092 + k1093 + k1094)
@@ -1814,16 +1807,16 @@ pub fn u_dot(
             * (k1095 + k123 * k527 + k1092 + k1096 + k1093 + k1097 + k129 * k519 + k1094
                 + k119 * k517);
     let k1099 = -(k293 * k1098);
-    let k1100 = -((k450 * k16 + k26 * k457 + k552 * k11 + k395 * k555 + k542 * k46
-        + 0.0603 * k474 * k11 + k297 * k556 + k561 * k285 + 0.0603 * k10 * k471
-        + k306 * k511 + k547 * k10 + k550 * k289 + k79 * k563 + 0.1405 * k26 * k458
-        + k43 * k514 + k562 * k23)
+    let k1100 = -((k450 * k17 + k26 * k457 + k552 * k10 + k395 * k555 + k542 * k48
+        + 0.0603 * k474 * k10 + k297 * k556 + k561 * k285 + 0.0603 * k11 * k471
+        + k306 * k511 + k547 * k11 + k550 * k289 + k79 * k563 + 0.1405 * k26 * k458
+        + k45 * k514 + k562 * k23)
         + (-(0.18 * k537) + k281 * k539 + k70 * k549 + k466 * k384 + 0.1405 * k515 * k23
-            + 0.34 * k16 * k442 + k529 * k300 + k540 * k311 + k543 * k16));
-    let k1101 = 833.85 * k56 * k630;
+            + 0.34 * k17 * k442 + k529 * k300 + k540 * k311 + k543 * k17));
+    let k1101 = 833.85 * k34 * k630;
     let k1102 = -(k443 * k265);
-    let k1103 = 5.886 * k56;
-    let k1104 = T_phi + k35 + k1079 + k1080 + k1087 + k1088 + k1089 + k1090 + k1091
+    let k1103 = 5.886 * k34;
+    let k1104 = T_phi + k36 + k1079 + k1080 + k1087 + k1088 + k1089 + k1090 + k1091
         + k1099 + k1100 + k1101 + k1102 + k1103;
     let k1105 = -(k1104 * k692);
     let k1106 = 39.24 * k88 * k278;
@@ -1839,13 +1832,13 @@ pub fn u_dot(
                 + k1111 + k1112) - k1104 * k664
         - (k1039 * k603 + k1043 * k604 + k619 * k1070 + k625 * k1065 + k616 * k1077)
         - k1098 * k320;
-    let k1114 = -(k428 * k692) + k417 * k688 + 0.12 * k56 * k618 + 0.12 * k605
+    let k1114 = -(k428 * k692) + k417 * k688 + 0.12 * k34 * k618 + 0.12 * k605
         + k691 * k320 + k687 * k273 + k413 * k690;
-    let k1115 = 0.12 - k664 * k428 + 0.12 * k56 * k413 + k603 * k320 + k619 * k273
+    let k1115 = 0.12 - k664 * k428 + 0.12 * k34 * k413 + k603 * k320 + k619 * k273
         + k616 * k413 - k1114 * k694 + k417 * k625;
     let k1116 = T_delta + k701 + k1078 + k1105 + k1106 + k1107 + k1108 + k1109 + k1110
         + -(k1113 * k1114) / k1115 + k1111 + k1112;
-    let k1117 = T_phi + k35 + -(k428 * k1113) / k1115 + k1079 + k1080 + k1087 + k1088
+    let k1117 = T_phi + k36 + -(k428 * k1113) / k1115 + k1079 + k1080 + k1087 + k1088
         + k1089 + -(k686 * k1116) / k693 + k1090 + k1091 + k1099 + k1100 + k1101 + k1102
         + k1103;
     out[0] = k1117 / k663;
@@ -1904,194 +1897,185 @@ pub fn constraint_matrix(
     let thetaR = q[6];
     let thetaF = q[7];
     let lambda = p[0];
-    let k0 = ::libm::cos(thetaR);
-    let k1 = ::libm::cos(theta);
-    let k2 = ::libm::sin(thetaR);
-    let k3 = ::libm::sin(theta);
-    let k4 = k0 * k1 - k2 * k3;
-    let k5 = ::libm::cos(psi);
-    let k6 = ::libm::sin(phi);
-    let k7 = k1 * k2;
-    let k8 = k0 * k3;
-    let k9 = -k7 - k8;
-    let k10 = ::libm::sin(psi);
-    let k11 = k4 * k5 + k6 * k9 * k10;
-    let k12 = 0.3 * k4 * k11;
-    let k13 = k7 + k8;
-    let k14 = k5 * k13 + k4 * k6 * k10;
-    let k15 = 0.3 * k14 * k13;
-    let k16 = k12 + k15;
-    let k17 = k16 * k10;
-    let k18 = k13 * k10 - k4 * k6 * k5;
-    let k19 = 0.3 * k13 * k18;
-    let k20 = k4 * k10 - k6 * k5 * k9;
-    let k21 = 0.3 * k4 * k20;
-    let k22 = k19 + k21;
-    let k23 = k5 * k22;
-    let k24 = ::libm::sin(lambda);
-    let k25 = ::libm::sin(delta);
-    let k26 = ::libm::cos(lambda);
-    let k27 = k24 * k1 * k25 + k26 * k3 * k25;
-    let k28 = ::libm::cos(delta);
-    let k29 = ::libm::cos(phi);
-    let k30 = k28 * k29;
-    let k31 = -(k6 * k27) + k30;
-    let k32 = k24 * k3 * k25 - k26 * k1 * k25;
-    let k33 = k31 * k5 + k32 * k10;
-    let k34 = ::libm::cos(thetaF);
-    let k35 = ::libm::sin(thetaF);
-    let k36 = k28 * k35 * k26 + k24 * k34;
-    let k37 = -(k24 * k28 * k35) + k26 * k34;
-    let k38 = -(k36 * k3) + k37 * k1;
-    let k39 = k6 * k35 * k25 + k29 * k38;
-    let k40 = k28 * k6;
-    let k41 = k40 + k29 * k26 * k3 * k25 + k24 * k29 * k1 * k25;
+    let (k0, k1) = ::libm::sincos(thetaR);
+    let (k2, k3) = ::libm::sincos(theta);
+    let k4 = k1 * k3 - k0 * k2;
+    let (k5, k6) = ::libm::sincos(psi);
+    let (k7, k8) = ::libm::sincos(phi);
+    let k9 = k3 * k0;
+    let k10 = k1 * k2;
+    let k11 = -k9 - k10;
+    let k12 = k4 * k6 + k7 * k11 * k5;
+    let k13 = 0.3 * k4 * k12;
+    let k14 = k9 + k10;
+    let k15 = k6 * k14 + k4 * k7 * k5;
+    let k16 = 0.3 * k15 * k14;
+    let k17 = k13 + k16;
+    let k18 = k17 * k5;
+    let k19 = k14 * k5 - k4 * k7 * k6;
+    let k20 = 0.3 * k14 * k19;
+    let k21 = k4 * k5 - k7 * k6 * k11;
+    let k22 = 0.3 * k4 * k21;
+    let k23 = k20 + k22;
+    let k24 = k6 * k23;
+    let (k25, k26) = ::libm::sincos(lambda);
+    let (k27, k28) = ::libm::sincos(delta);
+    let k29 = k25 * k3 * k27 + k26 * k2 * k27;
+    let k30 = k28 * k8;
+    let k31 = -(k7 * k29) + k30;
+    let k32 = k25 * k2 * k27 - k26 * k3 * k27;
+    let k33 = k31 * k6 + k32 * k5;
+    let (k34, k35) = ::libm::sincos(thetaF);
+    let k36 = k28 * k34 * k26 + k25 * k35;
+    let k37 = -(k25 * k28 * k34) + k26 * k35;
+    let k38 = -(k36 * k2) + k37 * k3;
+    let k39 = k7 * k34 * k27 + k8 * k38;
+    let k40 = k28 * k7;
+    let k41 = k40 + k8 * k26 * k2 * k27 + k25 * k8 * k3 * k27;
     let k42 = k41 * k41;
     let k43 = 1.0 - k42;
     let k44 = ::libm::sqrt(k43);
-    let k45 = -(k35 * k26) - k24 * k28 * k34;
-    let k46 = -(k24 * k35) + k28 * k26 * k34;
-    let k47 = k45 * k1 - k46 * k3;
-    let k48 = k29 * k47 + k6 * k34 * k25;
-    let k49 = -(0.35 * k34 * k39 * k25) / k44 + 0.35 * k35 * k48 * k25 / k44;
-    let k50 = -(k6 * k47) + k29 * k34 * k25;
-    let k51 = k1 * k46 + k45 * k3;
-    let k52 = k5 * k50 + k51 * k10;
-    let k53 = k40 + k29 * k27;
+    let k45 = -(k34 * k26) - k25 * k28 * k35;
+    let k46 = -(k25 * k34) + k28 * k26 * k35;
+    let k47 = k45 * k3 - k46 * k2;
+    let k48 = k8 * k47 + k7 * k35 * k27;
+    let k49 = -(0.35 * k35 * k39 * k27) / k44 + 0.35 * k34 * k48 * k27 / k44;
+    let k50 = -(k7 * k47) + k8 * k35 * k27;
+    let k51 = k3 * k46 + k45 * k2;
+    let k52 = k6 * k50 + k51 * k5;
+    let k53 = k40 + k8 * k29;
     let k54 = -(0.35 * k41) / k44 + 0.35 * k53 / k44;
-    let k55 = 0.35 * k28 * k39 / k44 - k35 * k54 * k25;
-    let k56 = -(0.35 * k26) - 0.08 * k24;
+    let k55 = 0.35 * k28 * k39 / k44 - k34 * k54 * k27;
+    let k56 = -(0.35 * k26) - 0.08 * k25;
     let k57 = k26 * k56;
     let k58 = 0.3 + k57;
-    let k59 = k6 * k5 * k3 + k1 * k10;
-    let k60 = -(k24 * k28 * k3) + k28 * k26 * k1;
-    let k61 = -(k28 * k26 * k3) - k24 * k28 * k1;
-    let k62 = -(k61 * k6) + k29 * k25;
-    let k63 = k60 * k10 + k5 * k62;
-    let k64 = k24 * k56;
+    let k59 = k7 * k6 * k2 + k3 * k5;
+    let k60 = -(k25 * k28 * k2) + k28 * k26 * k3;
+    let k61 = -(k28 * k26 * k2) - k25 * k28 * k3;
+    let k62 = -(k61 * k7) + k8 * k27;
+    let k63 = k60 * k5 + k6 * k62;
+    let k64 = k25 * k56;
     let k65 = 1.02 - (1.1 + k64);
     let k66 = -0.35 - k57;
-    let k67 = k65 * k24 + k26 * k66;
-    let k68 = k65 * k26 - k24 * k66;
-    let k69 = k26 * k1 - k24 * k3;
-    let k70 = k26 * k3 + k24 * k1;
-    let k71 = -(k69 * k6 * k5) + k70 * k10;
+    let k67 = k65 * k25 + k26 * k66;
+    let k68 = k65 * k26 - k25 * k66;
+    let k69 = k26 * k3 - k25 * k2;
+    let k70 = k26 * k2 + k25 * k3;
+    let k71 = -(k69 * k7 * k6) + k70 * k5;
     let k72 = -1.1 - k64;
-    let k73 = k3 * k10 - k6 * k5 * k1;
-    let k74 = k29 * k35 * k25 - k6 * k38;
-    let k75 = k1 * k36 + k37 * k3;
-    let k76 = k5 * k74 + k75 * k10;
-    let k77 = k34 * k54 * k25 + -(0.35 * k28 * k48) / k44;
+    let k73 = k2 * k5 - k7 * k6 * k3;
+    let k74 = k8 * k34 * k27 - k7 * k38;
+    let k75 = k3 * k36 + k37 * k2;
+    let k76 = k6 * k74 + k75 * k5;
+    let k77 = k35 * k54 * k27 + -(0.35 * k28 * k48) / k44;
     let k78 = k33 * k49 + k52 * k55 + k58 * k59 + k63 * k28 * k67 - k68 * k71 * k28
-        + k72 * k73 + k76 * k77 - k33 * k67 * k25;
-    let k79 = k5 * k3 + k6 * k1 * k10;
-    let k80 = k5 * k32 - k31 * k10;
-    let k81 = -(k50 * k10) + k5 * k51;
-    let k82 = -(k62 * k10) + k5 * k60;
-    let k83 = k70 * k5 + k69 * k6 * k10;
-    let k84 = k5 * k1 - k6 * k3 * k10;
-    let k85 = k5 * k75 - k74 * k10;
-    let k86 = k72 * k79 + k49 * k80 + k81 * k55 - k80 * k67 * k25 + k28 * k82 * k67
+        + k72 * k73 + k76 * k77 - k33 * k67 * k27;
+    let k79 = k6 * k2 + k7 * k3 * k5;
+    let k80 = k6 * k32 - k31 * k5;
+    let k81 = -(k50 * k5) + k6 * k51;
+    let k82 = -(k62 * k5) + k6 * k60;
+    let k83 = k70 * k6 + k69 * k7 * k5;
+    let k84 = k6 * k3 - k7 * k2 * k5;
+    let k85 = k6 * k75 - k74 * k5;
+    let k86 = k72 * k79 + k49 * k80 + k81 * k55 - k80 * k67 * k27 + k28 * k82 * k67
         - k68 * k28 * k83 + k84 * k58 + k85 * k77;
-    let k87 = k17 - k23 + k5 * k78 - k86 * k10;
-    let k88 = -(0.3 * k4 * k29 * k9) - 0.3 * k4 * k29 * k13;
-    let k89 = -(0.3 * k6 * k5);
-    let k90 = 0.3 * k6 * k14 * k13 - k88 * k29 * k10 + 0.3 * k4 * k6 * k11 + k89;
-    let k91 = k29 * k3;
-    let k92 = k29 * k1;
-    let k93 = k29 * k26 * k56 * k3 + 0.3 * k91 + 1.1 * k92 + k24 * k29 * k1 * k56;
-    let k94 = k6 * k25;
-    let k95 = k68 * k69 * k29 - k67 * (k61 * k29 + k94);
-    let k96 = -(k24 * k6 * k56) - 1.1 * k6;
+    let k87 = k18 - k24 + k6 * k78 - k86 * k5;
+    let k88 = -(0.3 * k4 * k8 * k11) - 0.3 * k4 * k8 * k14;
+    let k89 = -(0.3 * k7 * k6);
+    let k90 = 0.3 * k7 * k15 * k14 - k88 * k8 * k5 + 0.3 * k4 * k7 * k12 + k89;
+    let k91 = k8 * k2;
+    let k92 = k8 * k3;
+    let k93 = k8 * k26 * k56 * k2 + 0.3 * k91 + 1.1 * k92 + k25 * k8 * k3 * k56;
+    let k94 = k7 * k27;
+    let k95 = k68 * k69 * k8 - k67 * (k61 * k8 + k94);
+    let k96 = -(k25 * k7 * k56) - 1.1 * k7;
     let k97 = -(k39 * k54) + 0.35 * k53 * k39 / k44;
-    let k98 = 0.3 * k6;
-    let k99 = k98 + k6 * k26 * k56;
+    let k98 = 0.3 * k7;
+    let k99 = k98 + k7 * k26 * k56;
     let k100 = -(0.35 * k53 * k48) / k44 + k54 * k48;
-    let k101 = -(k29 * k93 * k10) + k53 * k82 * k67 + k80 * k95 + k96 * k79 + k81 * k97
+    let k101 = -(k8 * k93 * k5) + k53 * k82 * k67 + k80 * k95 + k96 * k79 + k81 * k97
         + k99 * k84 - k68 * k53 * k83 + k85 * k100 + k89;
-    let k102 = -(0.3 * k6 * k10);
-    let k103 = 0.3 * k4 * k6 * k20 + 0.3 * k6 * k13 * k18 + k102 + k88 * k29 * k5;
+    let k102 = -(0.3 * k7 * k5);
+    let k103 = 0.3 * k4 * k7 * k21 + 0.3 * k7 * k14 * k19 + k102 + k88 * k8 * k6;
     let k104 = k33 * k95 + k96 * k73 + k76 * k100 + k99 * k59 + k63 * k53 * k67
-        + k52 * k97 + k29 * k5 * k93 - k68 * k53 * k71 + k102;
-    let k105 = -(k101 * k10) - k5 * k103 + k90 * k10 + k104 * k5;
-    let k106 = k12 + -(k87 * k90) / k105 + k15;
-    let k107 = k30 - k6 * k26 * k3 * k25 - k24 * k6 * k1 * k25;
+        + k52 * k97 + k8 * k6 * k93 - k68 * k53 * k71 + k102;
+    let k105 = -(k101 * k5) - k6 * k103 + k90 * k5 + k104 * k6;
+    let k106 = k13 + -(k87 * k90) / k105 + k16;
+    let k107 = k30 - k7 * k26 * k2 * k27 - k25 * k7 * k3 * k27;
     let k108 = ::libm::pow(k43, 1.5);
     let k109 = k41 * k107;
     let k110 = k65
-        * (k24 * k24 * k6 * k3 + k29 * k26 * k25 + k24 * k28 * k6 * k26 * k1
-            - k24 * k6 * k26 * k1 + k28 * k6 * k26 * k26 * k3) + k98 - 0.3 * k6 * k1
+        * (k25 * k25 * k7 * k2 + k8 * k26 * k27 + k25 * k28 * k7 * k26 * k3
+            - k25 * k7 * k26 * k3 + k28 * k7 * k26 * k26 * k2) + k98 - 0.3 * k7 * k3
         + -(0.35 * k41 * k107 * k42) / k108 + -(0.7 * k109) / k44 + 0.35 * k109 / k108
-        + k56 * (-(k6 * k26 * k1) + k24 * k6 * k3)
-        + (-(k24 * k28 * k6 * k26 * k3) - k24 * k29 * k25 - k24 * k24 * k28 * k6 * k1
-            + k24 * k6 * k26 * k3 - k6 * k26 * k26 * k1) * k66 + 1.1 * k6 * k3;
-    let k111 = k29 * k26 * k1 * k25 - k24 * k29 * k3 * k25;
+        + k56 * (-(k7 * k26 * k3) + k25 * k7 * k2)
+        + (-(k25 * k28 * k7 * k26 * k2) - k25 * k8 * k27 - k25 * k25 * k28 * k7 * k3
+            + k25 * k7 * k26 * k2 - k7 * k26 * k26 * k3) * k66 + 1.1 * k7 * k2;
+    let k111 = k8 * k26 * k3 * k27 - k25 * k8 * k2 * k27;
     let k112 = k41 * k111;
-    let k113 = -(0.3 * k91) + k56 * (-(k24 * k29 * k1) - k29 * k26 * k3)
+    let k113 = -(0.3 * k91) + k56 * (-(k25 * k8 * k3) - k8 * k26 * k2)
         + k66
-            * (-(k29 * k26 * k26 * k3) + k24 * k28 * k29 * k26 * k1
-                - k24 * k29 * k26 * k1 - k24 * k24 * k28 * k29 * k3) + 0.35 * k112 / k108
-        + -(0.7 * k112) / k44
+            * (-(k8 * k26 * k26 * k2) + k25 * k28 * k8 * k26 * k3 - k25 * k8 * k26 * k3
+                - k25 * k25 * k28 * k8 * k2) + 0.35 * k112 / k108 + -(0.7 * k112) / k44
         + k65
-            * (k24 * k28 * k29 * k26 * k3 - k24 * k24 * k29 * k1
-                - k28 * k29 * k26 * k26 * k1 - k24 * k29 * k26 * k3) - 1.1 * k92
+            * (k25 * k28 * k8 * k26 * k2 - k25 * k25 * k8 * k3
+                - k28 * k8 * k26 * k26 * k3 - k25 * k8 * k26 * k2) - 1.1 * k92
         + -(0.35 * k41 * k42 * k111) / k108;
-    let k114 = -(0.3 * k4 * k4) - 0.3 * k13 * k13;
-    let k115 = -(0.3 * k29 * k10);
-    let k116 = -(k29 * k114 * k10) + k115;
-    let k117 = 0.3 * k29 * k5;
-    let k118 = k117 + k29 * k5 * k114;
-    let k119 = k5 * k118;
-    let k120 = -(k116 * k10);
+    let k114 = -(0.3 * k4 * k4) - 0.3 * k14 * k14;
+    let k115 = -(0.3 * k8 * k5);
+    let k116 = -(k8 * k114 * k5) + k115;
+    let k117 = 0.3 * k8 * k6;
+    let k118 = k117 + k8 * k6 * k114;
+    let k119 = k6 * k118;
+    let k120 = -(k116 * k5);
     let k121 = -(k67 * k60) + k70 * k68;
     let k122 = k51 * k54 + -(0.35 * k32 * k48) / k44;
     let k123 = -(k75 * k54) + 0.35 * k39 * k32 / k44;
     let k124 = -(0.35 * k51 * k39) / k44 + 0.35 * k75 * k48 / k44;
-    let k125 = -(k26 * k1 * k56) - 0.3 * k1 + k24 * k56 * k3 + 1.1 * k3;
+    let k125 = -(k26 * k3 * k56) - 0.3 * k3 + k25 * k56 * k2 + 1.1 * k2;
     let k126 = k80 * k121 + k85 * k122 + k115 + k82 * k67 * k32 + k81 * k123 + k124 * k80
-        - k29 * k10 * k125 - k68 * k32 * k83;
-    let k127 = k76 * k122 - k68 * k71 * k32 + k117 + k29 * k5 * k125 + k33 * k124
+        - k8 * k5 * k125 - k68 * k32 * k83;
+    let k127 = k76 * k122 - k68 * k71 * k32 + k117 + k8 * k6 * k125 + k33 * k124
         + k123 * k52 + k63 * k67 * k32 + k33 * k121;
-    let k128 = -(-(k126 * k10) + k5 * k127);
+    let k128 = -(-(k126 * k5) + k6 * k127);
     let k129 = k119 + k120 + k128;
-    let k130 = -(k5 * k90) + k5 * k101 - k103 * k10 + k104 * k10;
-    let k131 = k5 * k16;
-    let k132 = k22 * k10;
-    let k133 = -k131 + k78 * k10 + k86 * k5 + -(k130 * k87) / k105 - k132;
-    let k134 = -(k129 * k130) / k105 + k5 * k116 + k118 * k10 + k133 * k110 / k113
-        - (k5 * k126 + k127 * k10);
+    let k130 = -(k6 * k90) + k6 * k101 - k103 * k5 + k104 * k5;
+    let k131 = k6 * k17;
+    let k132 = k23 * k5;
+    let k133 = -k131 + k78 * k5 + k86 * k6 + -(k130 * k87) / k105 - k132;
+    let k134 = -(k129 * k130) / k105 + k6 * k116 + k118 * k5 + k133 * k110 / k113
+        - (k6 * k126 + k127 * k5);
     let k135 = -(0.35 * k76 * k48) / k44 + 0.35 * k52 * k39 / k44;
     let k136 = 0.35 * k81 * k39 / k44 + -(0.35 * k85 * k48) / k44;
-    let k137 = k135 * k5 - k136 * k10;
-    let k138 = k5 * k136 + k135 * k10 + -(k130 * k137) / k105;
+    let k137 = k135 * k6 - k136 * k5;
+    let k138 = k6 * k136 + k135 * k5 + -(k130 * k137) / k105;
     let k139 = k105 * k138;
-    let k140 = 0.35 * k34 * k48 / k44 + 0.35 * k35 * k39 / k44;
-    let k141 = -(k81 * k34 * k54) - k85 * k35 * k54 + k68 * k80 + k80 * k140;
-    let k142 = -(k76 * k35 * k54) - k34 * k52 * k54 + k68 * k33 + k33 * k140;
-    let k143 = -(k141 * k10) + k5 * k142;
-    let k144 = -k94 + k24 * k28 * k29 * k1 + k28 * k29 * k26 * k3;
+    let k140 = 0.35 * k35 * k48 / k44 + 0.35 * k34 * k39 / k44;
+    let k141 = -(k81 * k35 * k54) - k85 * k34 * k54 + k68 * k80 + k80 * k140;
+    let k142 = -(k76 * k34 * k54) - k35 * k52 * k54 + k68 * k33 + k33 * k140;
+    let k143 = -(k141 * k5) + k6 * k142;
+    let k144 = -k94 + k25 * k28 * k8 * k3 + k28 * k8 * k26 * k2;
     let k145 = k144 * k41;
     let k146 = -(0.35 * k144 * k41 * k42) / k108 + -(0.7 * k145) / k44
         + k66
-            * (-(k24 * k28 * k6) - k24 * k29 * k26 * k3 * k25
-                - k24 * k24 * k29 * k1 * k25) + 0.35 * k145 / k108
-        + k65
-            * (k29 * k26 * k26 * k3 * k25 + k28 * k6 * k26 + k24 * k29 * k26 * k1 * k25);
-    let k147 = k146 * k133 / k113 + k143 * k130 / k105 - (k141 * k5 + k142 * k10);
-    let k148 = -k17;
-    let k149 = k23 + k148;
+            * (-(k25 * k28 * k7) - k25 * k8 * k26 * k2 * k27 - k25 * k25 * k8 * k3 * k27)
+        + 0.35 * k145 / k108
+        + k65 * (k8 * k26 * k26 * k2 * k27 + k28 * k7 * k26 + k25 * k8 * k26 * k3 * k27);
+    let k147 = k146 * k133 / k113 + k143 * k130 / k105 - (k141 * k6 + k142 * k5);
+    let k148 = -k18;
+    let k149 = k24 + k148;
     let k150 = k131 + k132 + -(k149 * k130) / k105;
-    let k151 = k19 + k21 + -(k103 * k87) / k105;
+    let k151 = k20 + k22 + -(k103 * k87) / k105;
     out[0] = k106 * k110 / k113 - k116 + -(k129 * k90) / k105 + k134 * k90 * k137 / k139;
     out[1] = k143 * k90 / k105 + k146 * k106 / k113 + k147 * k90 * k137 / k139;
-    out[2] = -k16 + -(k149 * k90) / k105 + k150 * k90 * k137 / k139;
+    out[2] = -k17 + -(k149 * k90) / k105 + k150 * k90 * k137 / k139;
     out[3] = k151 * k110 / k113 + -(k103 * k129) / k105 + k103 * k134 * k137 / k139
         - k118;
     out[4] = k103 * k143 / k105 + k146 * k151 / k113 + k147 * k103 * k137 / k139;
-    out[5] = k103 * k150 * k137 / k139 - k22 + -(k149 * k103) / k105;
+    out[5] = k103 * k150 * k137 / k139 - k23 + -(k149 * k103) / k105;
     out[6] = (k119 + k120 + k87 * k110 / k113 + k128 + -(k134 * k137) / k138) / k105;
     out[7] = (-(k147 * k137) / k138 - k143 + k146 * k87 / k113) / k105;
-    out[8] = (-(k150 * k137) / k138 + k23 + k148) / k105;
+    out[8] = (-(k150 * k137) / k138 + k24 + k148) / k105;
     out[9] = -k110 / k113;
     out[10] = -k146 / k113;
     out[11] = 0.0;
@@ -2123,26 +2107,22 @@ pub fn residual_position(
     let theta = q[4];
     let delta = q[5];
     let lambda = p[0];
-    let k0 = ::libm::cos(phi);
-    let k1 = ::libm::sin(theta);
-    let k2 = ::libm::cos(lambda);
-    let k3 = ::libm::sin(lambda);
-    let k4 = -(0.35 * k2) - 0.08 * k3;
-    let k5 = ::libm::cos(theta);
-    let k6 = ::libm::sin(phi);
-    let k7 = ::libm::sin(delta);
-    let k8 = ::libm::cos(delta);
-    let k9 = k8 * k6 + k0 * k2 * k1 * k7 + k3 * k0 * k5 * k7;
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(theta);
+    let (k4, k5) = ::libm::sincos(lambda);
+    let k6 = -(0.35 * k5) - 0.08 * k4;
+    let (k7, k8) = ::libm::sincos(delta);
+    let k9 = k8 * k0 + k1 * k5 * k2 * k7 + k4 * k1 * k3 * k7;
     let k10 = k9 * k9;
     let k11 = ::libm::sqrt(1.0 - k10);
-    out[0] = -(1.1 * k0 * k1)
-        + (-0.35 - k2 * k4)
-            * (k0 * k2 * k2 * k5 - k3 * k6 * k7 + k3 * k8 * k0 * k2 * k1
-                - k3 * k0 * k2 * k1 + k3 * k3 * k8 * k0 * k5) + 0.35 / k11 - 0.3 * k0
-        + (1.02 - (1.1 + k3 * k4))
-            * (-(k8 * k0 * k2 * k2 * k1) + k3 * k0 * k2 * k5 - k3 * k8 * k0 * k2 * k5
-                - k3 * k3 * k0 * k1 + k6 * k2 * k7)
-        + k4 * (-(k3 * k0 * k1) + k0 * k2 * k5) + -(0.35 * k10) / k11 + 0.3 * k0 * k5;
+    out[0] = -(1.1 * k1 * k2)
+        + (-0.35 - k5 * k6)
+            * (k1 * k5 * k5 * k3 - k4 * k0 * k7 + k4 * k8 * k1 * k5 * k2
+                - k4 * k1 * k5 * k2 + k4 * k4 * k8 * k1 * k3) + 0.35 / k11 - 0.3 * k1
+        + (1.02 - (1.1 + k4 * k6))
+            * (-(k8 * k1 * k5 * k5 * k2) + k4 * k1 * k5 * k3 - k4 * k8 * k1 * k5 * k3
+                - k4 * k4 * k1 * k2 + k0 * k5 * k7)
+        + k6 * (-(k4 * k1 * k2) + k1 * k5 * k3) + -(0.35 * k10) / k11 + 0.3 * k1 * k3;
     check_finite(out, "residual_position")
 }
 
@@ -2184,185 +2164,176 @@ pub fn residual_velocity(
     let u_theta = u[6];
     let u_thetaF = u[7];
     let lambda = p[0];
-    let k0 = ::libm::cos(thetaR);
-    let k1 = ::libm::cos(theta);
-    let k2 = ::libm::sin(thetaR);
-    let k3 = ::libm::sin(theta);
-    let k4 = k0 * k1 - k2 * k3;
-    let k5 = ::libm::cos(psi);
-    let k6 = ::libm::sin(phi);
-    let k7 = k1 * k2;
-    let k8 = k0 * k3;
-    let k9 = -k7 - k8;
-    let k10 = ::libm::sin(psi);
-    let k11 = k4 * k5 + k6 * k9 * k10;
-    let k12 = 0.3 * k4 * k11;
-    let k13 = k7 + k8;
-    let k14 = k5 * k13 + k4 * k6 * k10;
-    let k15 = 0.3 * k14 * k13;
-    let k16 = k12 + k15;
-    let k17 = k13 * k10 - k4 * k6 * k5;
-    let k18 = 0.3 * k13 * k17;
-    let k19 = k4 * k10 - k6 * k5 * k9;
-    let k20 = 0.3 * k4 * k19;
-    let k21 = k18 + k20;
-    let k22 = k5 * k21;
-    let k23 = k16 * k10;
-    let k24 = -k23;
-    let k25 = k22 + k24;
-    let k26 = ::libm::cos(phi);
-    let k27 = -(0.3 * k4 * k26 * k9) - 0.3 * k4 * k26 * k13;
-    let k28 = -(0.3 * k6 * k5);
-    let k29 = 0.3 * k6 * k14 * k13 - k27 * k26 * k10 + 0.3 * k4 * k6 * k11 + k28;
-    let k30 = ::libm::cos(lambda);
-    let k31 = ::libm::sin(lambda);
-    let k32 = -(0.35 * k30) - 0.08 * k31;
-    let k33 = k26 * k3;
-    let k34 = k26 * k1;
-    let k35 = k26 * k30 * k32 * k3 + 0.3 * k33 + 1.1 * k34 + k31 * k26 * k1 * k32;
-    let k36 = ::libm::cos(delta);
-    let k37 = k36 * k6;
-    let k38 = ::libm::sin(delta);
-    let k39 = k31 * k1 * k38 + k30 * k3 * k38;
-    let k40 = k37 + k26 * k39;
-    let k41 = -(k36 * k30 * k3) - k31 * k36 * k1;
-    let k42 = -(k41 * k6) + k26 * k38;
-    let k43 = -(k31 * k36 * k3) + k36 * k30 * k1;
-    let k44 = -(k42 * k10) + k5 * k43;
-    let k45 = k31 * k32;
+    let (k0, k1) = ::libm::sincos(thetaR);
+    let (k2, k3) = ::libm::sincos(theta);
+    let k4 = k1 * k3 - k0 * k2;
+    let (k5, k6) = ::libm::sincos(psi);
+    let (k7, k8) = ::libm::sincos(phi);
+    let k9 = k3 * k0;
+    let k10 = k1 * k2;
+    let k11 = -k9 - k10;
+    let k12 = k4 * k6 + k7 * k11 * k5;
+    let k13 = 0.3 * k4 * k12;
+    let k14 = k9 + k10;
+    let k15 = k6 * k14 + k4 * k7 * k5;
+    let k16 = 0.3 * k15 * k14;
+    let k17 = k13 + k16;
+    let k18 = k14 * k5 - k4 * k7 * k6;
+    let k19 = 0.3 * k14 * k18;
+    let k20 = k4 * k5 - k7 * k6 * k11;
+    let k21 = 0.3 * k4 * k20;
+    let k22 = k19 + k21;
+    let k23 = k6 * k22;
+    let k24 = k17 * k5;
+    let k25 = -k24;
+    let k26 = k23 + k25;
+    let k27 = -(0.3 * k4 * k8 * k11) - 0.3 * k4 * k8 * k14;
+    let k28 = -(0.3 * k7 * k6);
+    let k29 = 0.3 * k7 * k15 * k14 - k27 * k8 * k5 + 0.3 * k4 * k7 * k12 + k28;
+    let (k30, k31) = ::libm::sincos(lambda);
+    let k32 = -(0.35 * k31) - 0.08 * k30;
+    let k33 = k8 * k2;
+    let k34 = k8 * k3;
+    let k35 = k8 * k31 * k32 * k2 + 0.3 * k33 + 1.1 * k34 + k30 * k8 * k3 * k32;
+    let (k36, k37) = ::libm::sincos(delta);
+    let k38 = k37 * k7;
+    let k39 = k30 * k3 * k36 + k31 * k2 * k36;
+    let k40 = k38 + k8 * k39;
+    let k41 = -(k37 * k31 * k2) - k30 * k37 * k3;
+    let k42 = -(k41 * k7) + k8 * k36;
+    let k43 = -(k30 * k37 * k2) + k37 * k31 * k3;
+    let k44 = -(k42 * k5) + k6 * k43;
+    let k45 = k30 * k32;
     let k46 = 1.02 - (1.1 + k45);
-    let k47 = k30 * k32;
+    let k47 = k31 * k32;
     let k48 = -0.35 - k47;
-    let k49 = k46 * k31 + k30 * k48;
-    let k50 = k31 * k3 * k38 - k30 * k1 * k38;
-    let k51 = k36 * k26;
-    let k52 = -(k6 * k39) + k51;
-    let k53 = k5 * k50 - k52 * k10;
-    let k54 = k46 * k30 - k31 * k48;
-    let k55 = k30 * k1 - k31 * k3;
-    let k56 = k6 * k38;
-    let k57 = k54 * k55 * k26 - k49 * (k41 * k26 + k56);
-    let k58 = -(k31 * k6 * k32) - 1.1 * k6;
-    let k59 = k5 * k3 + k6 * k1 * k10;
-    let k60 = ::libm::sin(thetaF);
-    let k61 = ::libm::cos(thetaF);
-    let k62 = -(k60 * k30) - k31 * k36 * k61;
-    let k63 = -(k31 * k60) + k36 * k30 * k61;
-    let k64 = k62 * k1 - k63 * k3;
-    let k65 = -(k6 * k64) + k26 * k61 * k38;
-    let k66 = k1 * k63 + k62 * k3;
-    let k67 = -(k65 * k10) + k5 * k66;
-    let k68 = k36 * k60 * k30 + k31 * k61;
-    let k69 = -(k31 * k36 * k60) + k30 * k61;
-    let k70 = -(k68 * k3) + k69 * k1;
-    let k71 = k6 * k60 * k38 + k26 * k70;
-    let k72 = k37 + k26 * k30 * k3 * k38 + k31 * k26 * k1 * k38;
+    let k49 = k46 * k30 + k31 * k48;
+    let k50 = k30 * k2 * k36 - k31 * k3 * k36;
+    let k51 = k37 * k8;
+    let k52 = -(k7 * k39) + k51;
+    let k53 = k6 * k50 - k52 * k5;
+    let k54 = k46 * k31 - k30 * k48;
+    let k55 = k31 * k3 - k30 * k2;
+    let k56 = k7 * k36;
+    let k57 = k54 * k55 * k8 - k49 * (k41 * k8 + k56);
+    let k58 = -(k30 * k7 * k32) - 1.1 * k7;
+    let k59 = k6 * k2 + k7 * k3 * k5;
+    let (k60, k61) = ::libm::sincos(thetaF);
+    let k62 = -(k60 * k31) - k30 * k37 * k61;
+    let k63 = -(k30 * k60) + k37 * k31 * k61;
+    let k64 = k62 * k3 - k63 * k2;
+    let k65 = -(k7 * k64) + k8 * k61 * k36;
+    let k66 = k3 * k63 + k62 * k2;
+    let k67 = -(k65 * k5) + k6 * k66;
+    let k68 = k37 * k60 * k31 + k30 * k61;
+    let k69 = -(k30 * k37 * k60) + k31 * k61;
+    let k70 = -(k68 * k2) + k69 * k3;
+    let k71 = k7 * k60 * k36 + k8 * k70;
+    let k72 = k38 + k8 * k31 * k2 * k36 + k30 * k8 * k3 * k36;
     let k73 = k72 * k72;
     let k74 = 1.0 - k73;
     let k75 = ::libm::sqrt(k74);
     let k76 = -(0.35 * k72) / k75 + 0.35 * k40 / k75;
     let k77 = -(k71 * k76) + 0.35 * k40 * k71 / k75;
-    let k78 = 0.3 * k6;
-    let k79 = k78 + k6 * k30 * k32;
-    let k80 = k5 * k1 - k6 * k3 * k10;
-    let k81 = k30 * k3 + k31 * k1;
-    let k82 = k81 * k5 + k55 * k6 * k10;
-    let k83 = k1 * k68 + k69 * k3;
-    let k84 = k26 * k60 * k38 - k6 * k70;
-    let k85 = k5 * k83 - k84 * k10;
-    let k86 = k26 * k64 + k6 * k61 * k38;
+    let k78 = 0.3 * k7;
+    let k79 = k78 + k7 * k31 * k32;
+    let k80 = k6 * k3 - k7 * k2 * k5;
+    let k81 = k31 * k2 + k30 * k3;
+    let k82 = k81 * k6 + k55 * k7 * k5;
+    let k83 = k3 * k68 + k69 * k2;
+    let k84 = k8 * k60 * k36 - k7 * k70;
+    let k85 = k6 * k83 - k84 * k5;
+    let k86 = k8 * k64 + k7 * k61 * k36;
     let k87 = -(0.35 * k40 * k86) / k75 + k76 * k86;
-    let k88 = -(k26 * k35 * k10) + k40 * k44 * k49 + k53 * k57 + k58 * k59 + k67 * k77
+    let k88 = -(k8 * k35 * k5) + k40 * k44 * k49 + k53 * k57 + k58 * k59 + k67 * k77
         + k79 * k80 - k54 * k40 * k82 + k85 * k87 + k28;
-    let k89 = -(0.3 * k6 * k10);
-    let k90 = 0.3 * k4 * k6 * k19 + 0.3 * k6 * k13 * k17 + k89 + k27 * k26 * k5;
-    let k91 = k52 * k5 + k50 * k10;
-    let k92 = k3 * k10 - k6 * k5 * k1;
-    let k93 = k5 * k84 + k83 * k10;
-    let k94 = k6 * k5 * k3 + k1 * k10;
-    let k95 = k43 * k10 + k5 * k42;
-    let k96 = k5 * k65 + k66 * k10;
-    let k97 = -(k55 * k6 * k5) + k81 * k10;
+    let k89 = -(0.3 * k7 * k5);
+    let k90 = 0.3 * k4 * k7 * k20 + 0.3 * k7 * k14 * k18 + k89 + k27 * k8 * k6;
+    let k91 = k52 * k6 + k50 * k5;
+    let k92 = k2 * k5 - k7 * k6 * k3;
+    let k93 = k6 * k84 + k83 * k5;
+    let k94 = k7 * k6 * k2 + k3 * k5;
+    let k95 = k43 * k5 + k6 * k42;
+    let k96 = k6 * k65 + k66 * k5;
+    let k97 = -(k55 * k7 * k6) + k81 * k5;
     let k98 = k91 * k57 + k58 * k92 + k93 * k87 + k79 * k94 + k95 * k40 * k49 + k96 * k77
-        + k26 * k5 * k35 - k54 * k40 * k97 + k89;
-    let k99 = -(k88 * k10) - k5 * k90 + k29 * k10 + k98 * k5;
-    let k100 = k5 * k16;
-    let k101 = k21 * k10;
-    let k102 = -(k5 * k29) + k5 * k88 - k90 * k10 + k98 * k10;
-    let k103 = k100 + k101 + -(k25 * k102) / k99;
+        + k8 * k6 * k35 - k54 * k40 * k97 + k89;
+    let k99 = -(k88 * k5) - k6 * k90 + k29 * k5 + k98 * k6;
+    let k100 = k6 * k17;
+    let k101 = k22 * k5;
+    let k102 = -(k6 * k29) + k6 * k88 - k90 * k5 + k98 * k5;
+    let k103 = k100 + k101 + -(k26 * k102) / k99;
     let k104 = -(0.35 * k93 * k86) / k75 + 0.35 * k96 * k71 / k75;
     let k105 = 0.35 * k67 * k71 / k75 + -(0.35 * k85 * k86) / k75;
-    let k106 = k104 * k5 - k105 * k10;
-    let k107 = k5 * k105 + k104 * k10 + -(k102 * k106) / k99;
+    let k106 = k104 * k6 - k105 * k5;
+    let k107 = k6 * k105 + k104 * k5 + -(k102 * k106) / k99;
     let k108 = k99 * k107;
-    let k109 = -(0.35 * k61 * k71 * k38) / k75 + 0.35 * k60 * k86 * k38 / k75;
-    let k110 = 0.35 * k36 * k71 / k75 - k60 * k76 * k38;
+    let k109 = -(0.35 * k61 * k71 * k36) / k75 + 0.35 * k60 * k86 * k36 / k75;
+    let k110 = 0.35 * k37 * k71 / k75 - k60 * k76 * k36;
     let k111 = 0.3 + k47;
     let k112 = -1.1 - k45;
-    let k113 = k61 * k76 * k38 + -(0.35 * k36 * k86) / k75;
-    let k114 = k91 * k109 + k96 * k110 + k111 * k94 + k95 * k36 * k49 - k54 * k97 * k36
-        + k112 * k92 + k93 * k113 - k91 * k49 * k38;
-    let k115 = k112 * k59 + k109 * k53 + k67 * k110 - k53 * k49 * k38 + k36 * k44 * k49
-        - k54 * k36 * k82 + k80 * k111 + k85 * k113;
-    let k116 = k23 - k22 + k5 * k114 - k115 * k10;
-    let k117 = k12 + -(k116 * k29) / k99 + k15;
-    let k118 = k51 - k6 * k30 * k3 * k38 - k31 * k6 * k1 * k38;
+    let k113 = k61 * k76 * k36 + -(0.35 * k37 * k86) / k75;
+    let k114 = k91 * k109 + k96 * k110 + k111 * k94 + k95 * k37 * k49 - k54 * k97 * k37
+        + k112 * k92 + k93 * k113 - k91 * k49 * k36;
+    let k115 = k112 * k59 + k109 * k53 + k67 * k110 - k53 * k49 * k36 + k37 * k44 * k49
+        - k54 * k37 * k82 + k80 * k111 + k85 * k113;
+    let k116 = k24 - k23 + k6 * k114 - k115 * k5;
+    let k117 = k13 + -(k116 * k29) / k99 + k16;
+    let k118 = k51 - k7 * k31 * k2 * k36 - k30 * k7 * k3 * k36;
     let k119 = ::libm::pow(k74, 1.5);
     let k120 = k72 * k118;
     let k121 = k46
-        * (k31 * k31 * k6 * k3 + k26 * k30 * k38 + k31 * k36 * k6 * k30 * k1
-            - k31 * k6 * k30 * k1 + k36 * k6 * k30 * k30 * k3) + k78 - 0.3 * k6 * k1
+        * (k30 * k30 * k7 * k2 + k8 * k31 * k36 + k30 * k37 * k7 * k31 * k3
+            - k30 * k7 * k31 * k3 + k37 * k7 * k31 * k31 * k2) + k78 - 0.3 * k7 * k3
         + -(0.35 * k72 * k118 * k73) / k119 + -(0.7 * k120) / k75 + 0.35 * k120 / k119
-        + k32 * (-(k6 * k30 * k1) + k31 * k6 * k3)
-        + (-(k31 * k36 * k6 * k30 * k3) - k31 * k26 * k38 - k31 * k31 * k36 * k6 * k1
-            + k31 * k6 * k30 * k3 - k6 * k30 * k30 * k1) * k48 + 1.1 * k6 * k3;
-    let k122 = k26 * k30 * k1 * k38 - k31 * k26 * k3 * k38;
+        + k32 * (-(k7 * k31 * k3) + k30 * k7 * k2)
+        + (-(k30 * k37 * k7 * k31 * k2) - k30 * k8 * k36 - k30 * k30 * k37 * k7 * k3
+            + k30 * k7 * k31 * k2 - k7 * k31 * k31 * k3) * k48 + 1.1 * k7 * k2;
+    let k122 = k8 * k31 * k3 * k36 - k30 * k8 * k2 * k36;
     let k123 = k72 * k122;
-    let k124 = -(0.3 * k33) + k32 * (-(k31 * k26 * k1) - k26 * k30 * k3)
+    let k124 = -(0.3 * k33) + k32 * (-(k30 * k8 * k3) - k8 * k31 * k2)
         + k48
-            * (-(k26 * k30 * k30 * k3) + k31 * k36 * k26 * k30 * k1
-                - k31 * k26 * k30 * k1 - k31 * k31 * k36 * k26 * k3) + 0.35 * k123 / k119
-        + -(0.7 * k123) / k75
+            * (-(k8 * k31 * k31 * k2) + k30 * k37 * k8 * k31 * k3 - k30 * k8 * k31 * k3
+                - k30 * k30 * k37 * k8 * k2) + 0.35 * k123 / k119 + -(0.7 * k123) / k75
         + k46
-            * (k31 * k36 * k26 * k30 * k3 - k31 * k31 * k26 * k1
-                - k36 * k26 * k30 * k30 * k1 - k31 * k26 * k30 * k3) - 1.1 * k34
+            * (k30 * k37 * k8 * k31 * k2 - k30 * k30 * k8 * k3
+                - k37 * k8 * k31 * k31 * k3 - k30 * k8 * k31 * k2) - 1.1 * k34
         + -(0.35 * k72 * k73 * k122) / k119;
-    let k125 = -(0.3 * k4 * k4) - 0.3 * k13 * k13;
-    let k126 = -(0.3 * k26 * k10);
-    let k127 = -(k26 * k125 * k10) + k126;
-    let k128 = 0.3 * k26 * k5;
-    let k129 = k128 + k26 * k5 * k125;
-    let k130 = k5 * k129;
-    let k131 = -(k127 * k10);
+    let k125 = -(0.3 * k4 * k4) - 0.3 * k14 * k14;
+    let k126 = -(0.3 * k8 * k5);
+    let k127 = -(k8 * k125 * k5) + k126;
+    let k128 = 0.3 * k8 * k6;
+    let k129 = k128 + k8 * k6 * k125;
+    let k130 = k6 * k129;
+    let k131 = -(k127 * k5);
     let k132 = -(k49 * k43) + k81 * k54;
     let k133 = k66 * k76 + -(0.35 * k50 * k86) / k75;
     let k134 = -(k83 * k76) + 0.35 * k71 * k50 / k75;
     let k135 = -(0.35 * k66 * k71) / k75 + 0.35 * k83 * k86 / k75;
-    let k136 = -(k30 * k1 * k32) - 0.3 * k1 + k31 * k32 * k3 + 1.1 * k3;
+    let k136 = -(k31 * k3 * k32) - 0.3 * k3 + k30 * k32 * k2 + 1.1 * k2;
     let k137 = k53 * k132 + k85 * k133 + k126 + k44 * k49 * k50 + k67 * k134 + k135 * k53
-        - k26 * k10 * k136 - k54 * k50 * k82;
-    let k138 = k93 * k133 - k54 * k97 * k50 + k128 + k26 * k5 * k136 + k91 * k135
+        - k8 * k5 * k136 - k54 * k50 * k82;
+    let k138 = k93 * k133 - k54 * k97 * k50 + k128 + k8 * k6 * k136 + k91 * k135
         + k134 * k96 + k95 * k49 * k50 + k91 * k132;
-    let k139 = -(-(k137 * k10) + k5 * k138);
+    let k139 = -(-(k137 * k5) + k6 * k138);
     let k140 = k130 + k131 + k139;
-    let k141 = -k100 + k114 * k10 + k115 * k5 + -(k102 * k116) / k99 - k101;
-    let k142 = -(k140 * k102) / k99 + k5 * k127 + k129 * k10 + k141 * k121 / k124
-        - (k5 * k137 + k138 * k10);
+    let k141 = -k100 + k114 * k5 + k115 * k6 + -(k102 * k116) / k99 - k101;
+    let k142 = -(k140 * k102) / k99 + k6 * k127 + k129 * k5 + k141 * k121 / k124
+        - (k6 * k137 + k138 * k5);
     let k143 = 0.35 * k61 * k86 / k75 + 0.35 * k60 * k71 / k75;
     let k144 = -(k67 * k61 * k76) - k85 * k60 * k76 + k54 * k53 + k53 * k143;
     let k145 = -(k93 * k60 * k76) - k61 * k96 * k76 + k54 * k91 + k91 * k143;
-    let k146 = -(k144 * k10) + k5 * k145;
-    let k147 = -k56 + k31 * k36 * k26 * k1 + k36 * k26 * k30 * k3;
+    let k146 = -(k144 * k5) + k6 * k145;
+    let k147 = -k56 + k30 * k37 * k8 * k3 + k37 * k8 * k31 * k2;
     let k148 = k147 * k72;
     let k149 = -(0.35 * k147 * k72 * k73) / k119 + -(0.7 * k148) / k75
         + k48
-            * (-(k31 * k36 * k6) - k31 * k26 * k30 * k3 * k38
-                - k31 * k31 * k26 * k1 * k38) + 0.35 * k148 / k119
-        + k46
-            * (k26 * k30 * k30 * k3 * k38 + k36 * k6 * k30 + k31 * k26 * k30 * k1 * k38);
-    let k150 = k149 * k141 / k124 + k146 * k102 / k99 - (k144 * k5 + k145 * k10);
-    let k151 = k18 + k20 + -(k90 * k116) / k99;
-    out[0] = u_x - u_thetaR * (-k16 + -(k25 * k29) / k99 + k103 * k29 * k106 / k108)
+            * (-(k30 * k37 * k7) - k30 * k8 * k31 * k2 * k36 - k30 * k30 * k8 * k3 * k36)
+        + 0.35 * k148 / k119
+        + k46 * (k8 * k31 * k31 * k2 * k36 + k37 * k7 * k31 + k30 * k8 * k31 * k3 * k36);
+    let k150 = k149 * k141 / k124 + k146 * k102 / k99 - (k144 * k6 + k145 * k5);
+    let k151 = k19 + k21 + -(k90 * k116) / k99;
+    out[0] = u_x - u_thetaR * (-k17 + -(k26 * k29) / k99 + k103 * k29 * k106 / k108)
         - u_phi
             * (k117 * k121 / k124 - k127 + -(k140 * k29) / k99
                 + k142 * k29 * k106 / k108)
@@ -2371,11 +2342,11 @@ pub fn residual_velocity(
         - u_phi
             * (k151 * k121 / k124 + -(k90 * k140) / k99 + k90 * k142 * k106 / k108
                 - k129)
-        - u_thetaR * (k90 * k103 * k106 / k108 - k21 + -(k25 * k90) / k99)
+        - u_thetaR * (k90 * k103 * k106 / k108 - k22 + -(k26 * k90) / k99)
         - u_delta * (k90 * k146 / k99 + k149 * k151 / k124 + k150 * k90 * k106 / k108);
     out[2] = u_psi
         + -(u_delta * (-(k150 * k106) / k107 - k146 + k149 * k116 / k124)) / k99
-        + -(u_thetaR * (-(k103 * k106) / k107 + k22 + k24)) / k99
+        + -(u_thetaR * (-(k103 * k106) / k107 + k23 + k25)) / k99
         + -(u_phi * (k130 + k131 + k116 * k121 / k124 + k139 + -(k142 * k106) / k107))
             / k99;
     out[3] = u_theta + u_delta * k149 / k124 + u_phi * k121 / k124;
@@ -2405,48 +2376,44 @@ pub fn position_jacobian(
     let theta = q[4];
     let delta = q[5];
     let lambda = p[0];
-    let k0 = ::libm::sin(lambda);
-    let k1 = ::libm::cos(lambda);
+    let (k0, k1) = ::libm::sincos(lambda);
     let k2 = -(0.35 * k1) - 0.08 * k0;
     let k3 = 1.02 - (1.1 + k0 * k2);
-    let k4 = ::libm::sin(phi);
-    let k5 = ::libm::sin(theta);
-    let k6 = ::libm::cos(phi);
-    let k7 = ::libm::sin(delta);
-    let k8 = ::libm::cos(delta);
-    let k9 = ::libm::cos(theta);
-    let k10 = k8 * k4 + k6 * k1 * k5 * k7 + k0 * k6 * k9 * k7;
+    let (k4, k5) = ::libm::sincos(phi);
+    let (k6, k7) = ::libm::sincos(theta);
+    let (k8, k9) = ::libm::sincos(delta);
+    let k10 = k9 * k4 + k5 * k1 * k6 * k8 + k0 * k5 * k7 * k8;
     let k11 = k10 * k10;
     let k12 = ::libm::sqrt(1.0 - k11);
     let k13 = 1.0 / (2.0 * k12);
     let k14 = 0.35 / k12;
-    let k15 = k10 * (k8 * k6 - k4 * k1 * k5 * k7 - k0 * k4 * k9 * k7);
+    let k15 = k10 * (k9 * k5 - k4 * k1 * k6 * k8 - k0 * k4 * k7 * k8);
     let k16 = k15 + k15;
     let k17 = -(0.35 * k11) / k12;
     let k18 = -0.35 - k1 * k2;
-    let k19 = k10 * (k6 * k1 * k9 * k7 - k0 * k6 * k5 * k7);
+    let k19 = k10 * (k5 * k1 * k7 * k8 - k0 * k5 * k6 * k8);
     let k20 = k19 + k19;
-    let k21 = (-(k4 * k7) + k0 * k8 * k6 * k9 + k8 * k6 * k1 * k5) * k10;
+    let k21 = (-(k4 * k8) + k0 * k9 * k5 * k7 + k9 * k5 * k1 * k6) * k10;
     let k22 = k21 + k21;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
     out[3] = k3
-        * (k0 * k0 * k4 * k5 + k6 * k1 * k7 + k0 * k8 * k4 * k1 * k9 - k0 * k4 * k1 * k9
-            + k8 * k4 * k1 * k1 * k5) + 0.3 * k4 - 0.3 * k4 * k9 + k13 * k14 * k16 / k12
-        + (k13 * k16 * k17 - 0.35 * k16) / k12 + k2 * (-(k4 * k1 * k9) + k0 * k4 * k5)
-        + (-(k0 * k8 * k4 * k1 * k5) - k0 * k6 * k7 - k0 * k0 * k8 * k4 * k9
-            + k0 * k4 * k1 * k5 - k4 * k1 * k1 * k9) * k18 + 1.1 * k4 * k5;
-    out[4] = -(0.3 * k6 * k5) + k2 * (-(k0 * k6 * k9) - k6 * k1 * k5)
+        * (k0 * k0 * k4 * k6 + k5 * k1 * k8 + k0 * k9 * k4 * k1 * k7 - k0 * k4 * k1 * k7
+            + k9 * k4 * k1 * k1 * k6) + 0.3 * k4 - 0.3 * k4 * k7 + k13 * k14 * k16 / k12
+        + (k13 * k16 * k17 - 0.35 * k16) / k12 + k2 * (-(k4 * k1 * k7) + k0 * k4 * k6)
+        + (-(k0 * k9 * k4 * k1 * k6) - k0 * k5 * k8 - k0 * k0 * k9 * k4 * k7
+            + k0 * k4 * k1 * k6 - k4 * k1 * k1 * k7) * k18 + 1.1 * k4 * k6;
+    out[4] = -(0.3 * k5 * k6) + k2 * (-(k0 * k5 * k7) - k5 * k1 * k6)
         + k18
-            * (-(k6 * k1 * k1 * k5) + k0 * k8 * k6 * k1 * k9 - k0 * k6 * k1 * k9
-                - k0 * k0 * k8 * k6 * k5) + (-(0.35 * k20) + k13 * k20 * k17) / k12
+            * (-(k5 * k1 * k1 * k6) + k0 * k9 * k5 * k1 * k7 - k0 * k5 * k1 * k7
+                - k0 * k0 * k9 * k5 * k6) + (-(0.35 * k20) + k13 * k20 * k17) / k12
         + k3
-            * (k0 * k8 * k6 * k1 * k5 - k0 * k0 * k6 * k9 - k8 * k6 * k1 * k1 * k9
-                - k0 * k6 * k1 * k5) - 1.1 * k6 * k9 + k13 * k14 * k20 / k12;
-    out[5] = k18 * (-(k0 * k8 * k4) - k0 * k6 * k1 * k5 * k7 - k0 * k0 * k6 * k9 * k7)
+            * (k0 * k9 * k5 * k1 * k6 - k0 * k0 * k5 * k7 - k9 * k5 * k1 * k1 * k7
+                - k0 * k5 * k1 * k6) - 1.1 * k5 * k7 + k13 * k14 * k20 / k12;
+    out[5] = k18 * (-(k0 * k9 * k4) - k0 * k5 * k1 * k6 * k8 - k0 * k0 * k5 * k7 * k8)
         + (k13 * k17 * k22 - 0.35 * k22) / k12 + k13 * k14 * k22 / k12
-        + k3 * (k6 * k1 * k1 * k5 * k7 + k8 * k4 * k1 + k0 * k6 * k1 * k9 * k7);
+        + k3 * (k5 * k1 * k1 * k6 * k8 + k9 * k4 * k1 + k0 * k5 * k1 * k7 * k8);
     out[6] = 0.0;
     out[7] = 0.0;
     check_finite(out, "position_jacobian")
@@ -2490,7 +2457,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 7772;
+pub const U_DOT_OPS: usize = 7765;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -1,5 +1,7 @@
 //! `kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h]
-//! [--stabilize none|baumgarte|projection] [--samples k]`: simulate a compiled model.
+//! [--stabilize none|baumgarte|projection] [--alpha a] [--beta b] [--samples k]`: simulate a
+//! compiled model. Baumgarte's gains `--alpha`, `--beta` (1/s) default to 10: larger gains pull
+//! drift down faster and make the equations stiffer (more steps for an explicit method).
 //!
 //! Reads `{"t0":..,"t_end":..,"q":{..},"u":{..},"params":{..},"inputs":{..}}` on stdin
 //! (dependent speeds may be omitted: they are computed from the constraints) and prints JSON
@@ -25,9 +27,10 @@ fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
 }
 
 fn run() -> Result<String, String> {
-    let usage = "usage: kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h] [--stabilize none|baumgarte|projection] [--samples k] < start.json";
+    let usage = "usage: kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h] [--stabilize none|baumgarte|projection] [--alpha a] [--beta b] [--samples k] < start.json";
     let mut args = std::env::args().skip(1);
     let (mut name, mut method, mut rtol, mut atol, mut dt, mut samples, mut stabilize) = (None, None, 1e-8, 1e-10, None, 101usize, "none".to_string());
+    let (mut alpha, mut beta) = (10.0, 10.0);
     while let Some(a) = args.next() {
         let mut val = |flag: &str| args.next().ok_or_else(|| format!("{flag} needs a value\n{usage}"));
         let num = |flag: &str, v: String| v.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| format!("{flag} needs a positive number, got `{v}`"));
@@ -41,6 +44,8 @@ fn run() -> Result<String, String> {
                 samples = v.parse().ok().filter(|k| *k >= 2).ok_or_else(|| format!("--samples needs a whole number >= 2, got `{v}`"))?
             }
             "--stabilize" => stabilize = val("--stabilize")?,
+            "--alpha" => alpha = num("--alpha", val("--alpha")?)?,
+            "--beta" => beta = num("--beta", val("--beta")?)?,
             s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{usage}")),
             s if name.is_none() => name = Some(s.to_string()),
             s => return Err(format!("unexpected argument `{s}`\n{usage}")),
@@ -67,7 +72,7 @@ fn run() -> Result<String, String> {
     let stabilization = match stabilize.as_str() {
         "none" => kane_runtime::Stabilization::None,
         "projection" => kane_runtime::Stabilization::Projection,
-        "baumgarte" => return Err("--stabilize baumgarte is not implemented (use projection, or none)".into()),
+        "baumgarte" => kane_runtime::Stabilization::Baumgarte { alpha, beta },
         other => return Err(format!("unknown --stabilize `{other}` (none, baumgarte, projection)")),
     };
     let mut s = String::new();

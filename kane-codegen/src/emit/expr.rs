@@ -12,11 +12,14 @@ use std::collections::HashMap;
 
 /// A function body: `let` bindings, then one expression per root.
 pub(crate) struct Body {
+    /// `(pattern, expression)`: a temporary's name, or `(s, c)` for a `sincos` pair.
     pub lets: Vec<(String, String)>,
     /// The temporaries live in one array (`kk[i]`) rather than `let` bindings: bodies with
     /// more than [`MAX_LETS`] temporaries, whose thousands of nested `let` scopes overflow
     /// the compiler's stack.
     pub array: bool,
+    /// Number of temporaries (a `sincos` pair binds two in one `let`).
+    pub n_temps: usize,
     pub roots: Vec<String>,
     pub counts: OpCounts,
     pub vars: Vec<Var>,
@@ -99,11 +102,34 @@ pub(crate) fn body(
             }
         }
     }
+    // The sine and the cosine of one argument come from one `sincos` call (one argument
+    // reduction instead of two: libm's sin + cos cost about 1.7 times its sincos).
+    let mut partner: HashMap<NodeId, NodeId> = HashMap::new();
+    {
+        let mut sines: HashMap<NodeId, NodeId> = HashMap::new();
+        for (i, node) in graph.nodes().iter().enumerate() {
+            if let (true, Node::Call(Func::Sin, x)) = (reached[i], node) {
+                sines.insert(*x, NodeId(i as u32));
+            }
+        }
+        for (i, node) in graph.nodes().iter().enumerate() {
+            if let (true, Node::Call(Func::Cos, x)) = (reached[i], node) {
+                if let Some(s) = sines.get(x) {
+                    partner.insert(*s, NodeId(i as u32));
+                    partner.insert(NodeId(i as u32), *s);
+                }
+            }
+        }
+    }
     let mut depth = vec![0usize; graph.nodes().len()];
     let mut bound = Vec::new();
     for id in order {
         let (i, node) = (id.index(), graph.node(id));
         if !reached[i] || matches!(node, Node::Num(_) | Node::Var(_)) {
+            continue;
+        }
+        if partner.contains_key(&id) {
+            bound.push(id);
             continue;
         }
         // A chain of k operands nests k deep (grouped in MAX_CHAIN-long parts for sums).
@@ -117,9 +143,29 @@ pub(crate) fn body(
         bound.push(NodeId(i as u32));
     }
     let array = bound.len() > MAX_LETS;
+    let mut n_temps = 0;
+    let mut fresh = || {
+        let name = if array { format!("{TEMP_ARRAY}[{n_temps}]") } else { format!("{prefix}{n_temps}") };
+        n_temps += 1;
+        name
+    };
     for id in bound {
+        if p.temps.contains_key(&id) {
+            continue; // bound with its sincos partner
+        }
+        if let Some(&other) = partner.get(&id) {
+            let (sin, cos) = if matches!(graph.node(id), Node::Call(Func::Sin, _)) { (id, other) } else { (other, id) };
+            let Node::Call(_, x) = *graph.node(sin) else { unreachable!("partners are calls") };
+            let x = p.expr(x)?.0;
+            *p.counts.calls.entry("sincos").or_default() += 1;
+            let (s, c) = (fresh(), fresh());
+            p.temps.insert(sin, s.clone());
+            p.temps.insert(cos, c.clone());
+            lets.push((format!("({s}, {c})"), format!("{}({x})", p.sincos_name())));
+            continue;
+        }
         let (text, _) = p.print_node(id)?;
-        let name = if array { format!("{TEMP_ARRAY}[{}]", lets.len()) } else { format!("{prefix}{}", lets.len()) };
+        let name = fresh();
         p.temps.insert(id, name.clone());
         lets.push((name, text));
     }
@@ -127,7 +173,7 @@ pub(crate) fn body(
     for r in roots {
         out.push(p.expr(*r)?.0);
     }
-    Ok(Body { lets, array, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
+    Ok(Body { lets, array, n_temps, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
 }
 
 impl Printer<'_> {
@@ -170,6 +216,15 @@ impl Printer<'_> {
             (MathBackend::Libm, Precision::F64) => format!("::libm::{base}"),
             (MathBackend::Libm, Precision::F32) => format!("::libm::{base}f"),
             (MathBackend::Std, p) => format!("{}::{}", p.type_name(), if f == Func::Ln { "ln" } else { base }),
+        }
+    }
+
+    /// The function returning `(sin x, cos x)`.
+    fn sincos_name(&self) -> String {
+        match (self.cfg.math, self.cfg.precision) {
+            (MathBackend::Libm, Precision::F64) => "::libm::sincos".to_string(),
+            (MathBackend::Libm, Precision::F32) => "::libm::sincosf".to_string(),
+            (MathBackend::Std, p) => format!("{}::sin_cos", p.type_name()),
         }
     }
 
@@ -283,6 +338,25 @@ impl Printer<'_> {
 mod tests {
     use super::*;
     use crate::ir::VarKind;
+
+    /// The sine and cosine of one argument are bound by one `sincos` call, counted once; a
+    /// lone sine stays a `sin` call.
+    #[test]
+    fn sine_and_cosine_of_one_argument_share_a_sincos() {
+        let mut g = Graph::new();
+        let (a, b) = (Var { kind: VarKind::Coordinate, index: 0 }, Var { kind: VarKind::Coordinate, index: 1 });
+        g.name_var(a, "q1");
+        g.name_var(b, "q2");
+        let (xa, xb) = (g.var(a), g.var(b));
+        let (sa, ca, sb) = (g.call(Func::Sin, xa), g.call(Func::Cos, xa), g.call(Func::Sin, xb));
+        let root = g.mul([sa, ca, sb]);
+        let idents: HashMap<Var, String> = [(a, "q1".to_string()), (b, "q2".to_string())].into();
+        let body = body(&g, &[root], &crate::Config::new(), &idents, "k").unwrap();
+        assert_eq!(body.lets, vec![("(k0, k1)".to_string(), "::libm::sincos(q1)".to_string())]);
+        assert_eq!(body.roots, vec!["::libm::sin(q2) * k0 * k1".to_string()]);
+        assert_eq!((body.n_temps, body.counts.calls.get("sincos"), body.counts.calls.get("sin")), (2, Some(&1), Some(&1)));
+        assert_eq!(body.counts.calls.get("cos"), None);
+    }
 
     /// The same expressions built with their nodes created in opposite orders print the same
     /// program: temporaries are scheduled by structure, not by node ids. (Node creation order

@@ -3,7 +3,7 @@
 use super::counts::OpCounts;
 use super::expr::{Body, body};
 use super::{Config, EmitError};
-use crate::equations::{Accelerations, Equations};
+use crate::equations::{Accelerations, Corrected, Equations};
 use crate::ir::{NodeId, Var, VarKind};
 use crate::rational::Precision;
 use proc_macro2::TokenStream;
@@ -11,7 +11,7 @@ use quote::{format_ident, quote};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "out", "u_dot", "t_matrix", "rhs", super::expr::TEMP_ARRAY];
+const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "shift", "out", "u_dot", "t_matrix", "rhs", super::expr::TEMP_ARRAY];
 const KEYWORDS: &[&str] = &[
     "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
     "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
@@ -73,11 +73,12 @@ impl Function {
                 VarKind::Acceleration => quote!(let #name = u_dot[#idx];),
                 VarKind::Parameter => quote!(let #name = p[#idx];),
                 VarKind::Input => quote!(let #name = w[#idx];),
+                VarKind::Correction => quote!(let #name = shift[#idx];),
             });
         }
         if self.body.array {
             let arr = format_ident!("{}", super::expr::TEMP_ARRAY);
-            let n = lit(self.body.lets.len());
+            let n = lit(self.body.n_temps);
             ts.extend(quote!(let mut #arr = [0.0; #n];));
             for (name, expr) in &self.body.lets {
                 let (target, e) = (parse(name), parse(expr));
@@ -85,7 +86,7 @@ impl Function {
             }
         } else {
             for (name, expr) in &self.body.lets {
-                let name = format_ident!("{name}");
+                let name = parse(name);
                 let e = parse(expr);
                 ts.extend(quote!(let #name = #e;));
             }
@@ -151,7 +152,7 @@ pub(super) fn docs(text: &str) -> TokenStream {
 ///     name: "oscillator".into(), title: "x'' = -k x".into(),
 ///     coordinates: vec!["x".into()], speeds: vec!["v".into()], n_independent: 1,
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
-///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]),
+///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
 ///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
 ///     linearization: None, energy: None,
 /// };
@@ -214,6 +215,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     }
     for (i, n) in eqs.inputs.iter().enumerate() {
         add(Var { kind: VarKind::Input, index: i }, n.clone(), "input")?;
+    }
+    if eqs.u_dot_corrected.is_some() {
+        for k in 0..nu - eqs.n_independent {
+            add(Var { kind: VarKind::Correction, index: k }, format!("shift_{k}"), "constraint shift")?;
+        }
     }
 
     let g = &eqs.graph;
@@ -442,6 +448,56 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             }
             uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
         }
+    }
+
+    // u' with the acceleration-level constraints shifted (Baumgarte stabilization).
+    if let Some(corrected) = &eqs.u_dot_corrected {
+        let d = docs(&format!(
+            "Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`\ninstead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the\nconstraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.\n{args_doc}- `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]\n{errors_doc}"
+        ));
+        let (body, c) = match (corrected, &eqs.u_dot) {
+            (Corrected::Explicit(roots), Accelerations::Explicit(_)) => {
+                if roots.len() != nu {
+                    return Err(EmitError::Shape(format!("{} corrected accelerations for {nu} speeds", roots.len())));
+                }
+                let f = func(roots)?;
+                let (lets, assign) = (f.lets(&idents), f.assign("out"));
+                (quote! { #lets #assign }, f.body.counts.clone())
+            }
+            (Corrected::ShiftedRhs, Accelerations::Linear { .. }) => {
+                let solver = if eqs.n_independent == nu {
+                    quote!(solve_spd(&mut t_matrix, out)?;)
+                } else {
+                    quote! {
+                        let rhs = *out;
+                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
+                    }
+                };
+                let mut c = counts.iter().find(|(n, _)| n.starts_with("u_dot")).map(|(_, c)| c.clone()).unwrap_or_default();
+                c.adds += nu - eqs.n_independent;
+                (
+                    quote! {
+                        let mut t_matrix = [[0.0; NU]; NU];
+                        linear_system(t, q, u, p, w, &mut t_matrix, out);
+                        for k in 0..N_VELOCITY_CONSTRAINTS {
+                            out[k] += shift[k];
+                        }
+                        #solver
+                    },
+                    c,
+                )
+            }
+            _ => return Err(EmitError::Shape("u_dot_corrected must take the form of u_dot (closed form, or the shifted linear system)".into())),
+        };
+        items.extend(quote! {
+            #d
+            #[allow(unused_variables, non_snake_case, clippy::all)]
+            pub fn u_dot_corrected(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], shift: &[#ty; N_VELOCITY_CONSTRAINTS], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                #body
+                check_finite(out, "u_dot_corrected")
+            }
+        });
+        counts.push(("u_dot_corrected", c));
     }
 
     // Constraint forces.
@@ -788,6 +844,15 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
         quote!()
     };
     let energy_arm = if eqs.energy.is_some() { quote!() } else { quote!(#rt::Output::Energy => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let corrected_items = if eqs.u_dot_corrected.is_some() {
+        quote! {
+            fn u_dot_corrected(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], shift: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                u_dot_corrected(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed(shift, "shift")?, fixed_mut(out, "out")?)
+            }
+        }
+    } else {
+        quote!()
+    };
     let lin_items = if eqs.linearization.is_some() {
         quote! {
             fn states(&self) -> &'static [&'static str] { &STATES }
@@ -855,6 +920,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             }
             #lin_items
             #energy_items
+            #corrected_items
         }
     }
 }

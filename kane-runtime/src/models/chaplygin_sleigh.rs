@@ -2,14 +2,15 @@
 // Model `chaplygin_sleigh`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 18 adds, 82 muls, 6 divs, 1 cos, 1 sin (108 total)
-//   constraint_forces: 18 adds, 81 muls, 5 divs, 1 cos, 1 sin (106 total)
-//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
+//   u_dot: 18 adds, 82 muls, 6 divs, 1 sincos (107 total)
+//   u_dot_corrected: 22 adds, 93 muls, 6 divs, 1 sincos (122 total)
+//   constraint_forces: 18 adds, 81 muls, 5 divs, 1 sincos (105 total)
+//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
+//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 5 adds, 22 muls, 0 divs, 1 cos, 1 sin (29 total)
-//   linearize (Jacobians, before the elimination): 98 adds, 358 muls, 24 divs, 1 cos, 1 sin (482 total)
+//   energy: 5 adds, 22 muls, 0 divs, 1 sincos (28 total)
+//   linearize (Jacobians, before the elimination): 98 adds, 358 muls, 24 divs, 1 sincos (481 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh";
@@ -118,8 +119,7 @@ pub fn u_dot(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::sin(theta);
-    let k1 = ::libm::cos(theta);
+    let (k0, k1) = ::libm::sincos(theta);
     let k2 = k0 / k1;
     let k3 = 1.0 + k2 * k2;
     let k4 = (m * a * k1 * k2 - m * a * k0) / (m * k3);
@@ -134,6 +134,58 @@ pub fn u_dot(
     out[2] = (-(m * k7 * k5) - m * a * u3 * u3 * k7 * k2 * k2 * k0 + m * a * k2 * k0 * k6
         - m * a * u3 * u3 * k7 * k1 * k2 - m * a * k1 * k2 * k2 * k6) / k8;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let theta = q[2];
+    let u1 = u[0];
+    let u3 = u[1];
+    let m = p[0];
+    let I = p[1];
+    let a = p[2];
+    let shift_0 = shift[0];
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
+    let k3 = 1.0 + k2 * k2;
+    let k4 = (m * a * k1 * k2 - m * a * k0) / (m * k3);
+    let k5 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
+    let k6 = -(m * a * u3 * u3 * k4 * k2 * k0) - m * a * u3 * u3 * k1 * k4
+        - m * a * k1 * k5 - m * a * shift_0 * k1 + m * shift_0 * k4 * k2
+        + m * k4 * k2 * k5;
+    let k7 = m * a * k1 * k4 * k2 - m * a * k4 * k0 - (I + m * a * a);
+    let k8 = -(m * k7 * k3);
+    out[0] = -(m * a * k1 * k2 * k6 - m * a * k6 * k0 + m * a * u3 * u3 * k7 * k2 * k0
+        - m * shift_0 * k7 * k2 + m * a * u3 * u3 * k7 * k1 - m * k7 * k2 * k5) / k8;
+    out[1] = k6 / -k7;
+    out[2] = (-(m * k7 * k5) + m * a * k2 * k6 * k0 - m * shift_0 * k7
+        - m * a * k1 * k2 * k2 * k6 - m * a * u3 * u3 * k7 * k2 * k2 * k0
+        - m * a * u3 * u3 * k7 * k1 * k2) / k8;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -172,22 +224,21 @@ pub fn constraint_forces(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::cos(theta);
-    let k1 = ::libm::sin(theta);
-    let k2 = k1 / k0;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
     let k3 = 1.0 + k2 * k2;
-    let k4 = (m * a * k0 * k2 - m * a * k1) / (m * k3);
-    let k5 = m * a * k0 * k4 * k2 - m * a * k4 * k1 - (I + m * a * a);
-    let k6 = -(u1 * u3) / ((1.0 + k1) * (-1.0 + k1));
-    let k7 = -(m * a * u3 * u3 * k4 * k2 * k1) - m * a * u3 * u3 * k0 * k4
-        - m * a * k0 * k6 + m * k4 * k2 * k6;
+    let k4 = (m * a * k1 * k2 - m * a * k0) / (m * k3);
+    let k5 = m * a * k1 * k4 * k2 - m * a * k4 * k0 - (I + m * a * a);
+    let k6 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
+    let k7 = -(m * a * u3 * u3 * k4 * k2 * k0) - m * a * u3 * u3 * k1 * k4
+        - m * a * k1 * k6 + m * k4 * k2 * k6;
     let k8 = -(k5 * k3);
-    out[0] = -(m * a * u3 * u3 * k5 * k2 * k1 + m * a * k2 * k2 * k1 * k7
-        + m * a * k0 * k2 * k7 - m * a * u3 * u3 * k5 * k0 * k2 * k2 - m * k5 * k2 * k6)
+    out[0] = -(m * a * u3 * u3 * k5 * k2 * k0 + m * a * k2 * k2 * k0 * k7
+        + m * a * k1 * k2 * k7 - m * a * u3 * u3 * k5 * k1 * k2 * k2 - m * k5 * k2 * k6)
         / k8;
     out[1] = 0.0;
-    out[2] = (-(m * k5 * k6) + m * a * u3 * u3 * k5 * k1 + m * a * k2 * k1 * k7
-        - m * a * u3 * u3 * k5 * k0 * k2 + m * a * k0 * k7) / k8;
+    out[2] = (-(m * k5 * k6) + m * a * u3 * u3 * k5 * k0 + m * a * k2 * k0 * k7
+        - m * a * u3 * u3 * k5 * k1 * k2 + m * a * k1 * k7) / k8;
     check_finite(out, "constraint_forces")
 }
 
@@ -213,7 +264,8 @@ pub fn constraint_matrix(
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
     let theta = q[2];
-    out[0] = ::libm::sin(theta) / ::libm::cos(theta);
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = k0 / k1;
     out[1] = 0.0;
     check_finite(out, "constraint_matrix")
 }
@@ -261,8 +313,8 @@ pub fn residual_velocity(
     let theta = q[2];
     let u1 = u[0];
     let u2 = u[2];
-    let k0 = ::libm::cos(theta);
-    out[0] = -(u1 * ::libm::sin(theta) - u2 * k0) / k0;
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = -(u1 * k0 - u2 * k1) / k1;
     check_finite(out, "residual_velocity")
 }
 
@@ -319,9 +371,9 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    out[0] = m * a * u3 * u2 * ::libm::cos(theta) + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
-        + 0.5 * m * u1 * u1 + 0.5 * m * a * a * u3 * u3
-        - m * a * u1 * u3 * ::libm::sin(theta);
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = m * a * u3 * u2 * k1 + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
+        + 0.5 * m * u1 * u1 + 0.5 * m * a * a * u3 * u3 - m * a * u1 * u3 * k0;
     out[1] = 0.0;
     check_finite(out, "energy")
 }
@@ -417,62 +469,61 @@ fn linearize_jacobians(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::cos(theta);
-    let k1 = ::libm::sin(theta);
-    let k2 = k1 / k0;
-    let k3 = (k0 + k2 * k1) / k0;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
+    let k3 = (k1 + k2 * k0) / k1;
     let k4 = 1.0 + k2 * k2;
     let k5 = m * k4;
-    let k6 = (m * a * k0 * k2 - m * a * k1) / k5;
+    let k6 = (m * a * k1 * k2 - m * a * k0) / k5;
     let k7 = k3 * k2;
     let k8 = k7 + k7;
-    let k9 = (-(m * a * k2 * k1) - m * a * k0 - m * k6 * k8 + m * a * k3 * k0) / k5;
-    let k10 = m * a * k3 * k0 * k6 - m * a * k6 * k2 * k1 + m * a * k9 * k0 * k2
-        - (m * a * k9 * k1 + m * a * k0 * k6);
-    let k11 = 1.0 + k1;
-    let k12 = -1.0 + k1;
+    let k9 = (-(m * a * k2 * k0) - m * a * k1 - m * k6 * k8 + m * a * k3 * k1) / k5;
+    let k10 = m * a * k3 * k1 * k6 - m * a * k6 * k2 * k0 + m * a * k9 * k1 * k2
+        - (m * a * k9 * k0 + m * a * k1 * k6);
+    let k11 = 1.0 + k0;
+    let k12 = -1.0 + k0;
     let k13 = k11 * k12;
     let k14 = -(u1 * u3) / k13;
-    let k15 = -(m * a * u3 * u3 * k6 * k2 * k1) - m * a * u3 * u3 * k0 * k6
-        - m * a * k0 * k14 + m * k6 * k2 * k14;
-    let k16 = m * a * k2 * k1 * k15;
-    let k17 = m * a * k0 * k6 * k2 - m * a * k6 * k1 - (I + m * a * a);
-    let k18 = m * a * u3 * u3 * k17 * k0 * k2;
-    let k19 = -((k0 * k11 + k0 * k12) * k14) / k13;
-    let k20 = -(m * a * u3 * u3 * k9 * k2 * k1 + m * a * u3 * u3 * k3 * k6 * k1
-        + m * a * u3 * u3 * k0 * k6 * k2);
-    let k21 = -(m * a * u3 * u3 * k9 * k0 - m * a * u3 * u3 * k6 * k1);
+    let k15 = -(m * a * u3 * u3 * k6 * k2 * k0) - m * a * u3 * u3 * k1 * k6
+        - m * a * k1 * k14 + m * k6 * k2 * k14;
+    let k16 = m * a * k2 * k0 * k15;
+    let k17 = m * a * k1 * k6 * k2 - m * a * k6 * k0 - (I + m * a * a);
+    let k18 = m * a * u3 * u3 * k17 * k1 * k2;
+    let k19 = -((k1 * k11 + k1 * k12) * k14) / k13;
+    let k20 = -(m * a * u3 * u3 * k9 * k2 * k0 + m * a * u3 * u3 * k3 * k6 * k0
+        + m * a * u3 * u3 * k1 * k6 * k2);
+    let k21 = -(m * a * u3 * u3 * k9 * k1 - m * a * u3 * u3 * k6 * k0);
     let k22 = m * k3 * k6 * k14;
     let k23 = m * k9 * k2 * k14;
     let k24 = m * k6 * k19 * k2;
-    let k25 = -(m * a * k0 * k19 - m * a * k14 * k1);
+    let k25 = -(m * a * k1 * k19 - m * a * k14 * k0);
     let k26 = k20 + k21 + k22 + k23 + k24 + k25;
     let k27 = m * k17 * k8 + m * k10 * k4;
-    let k28 = m * a * u3 * u3 * k17 * k2 * k1;
-    let k29 = m * a * k0 * k2 * k15;
+    let k28 = m * a * u3 * u3 * k17 * k2 * k0;
+    let k29 = m * a * k1 * k2 * k15;
     let k30 = -(m * k17 * k4);
     let k31 = -u3 / k13;
-    let k32 = -(m * a * k0 * k31) + m * k31 * k6 * k2;
-    let k33 = m * a * u3 * k17 * k2 * k1;
-    let k34 = m * a * u3 * k0 * k6;
+    let k32 = -(m * a * k1 * k31) + m * k31 * k6 * k2;
+    let k33 = m * a * u3 * k17 * k2 * k0;
+    let k34 = m * a * u3 * k1 * k6;
     let k35 = -u1 / k13;
-    let k36 = m * a * u3 * k6 * k2 * k1;
-    let k37 = -(k34 + k34) + m * k35 * k6 * k2 - (k36 + k36) - m * a * k35 * k0;
-    let k38 = m * a * u3 * k17 * k0;
+    let k36 = m * a * u3 * k6 * k2 * k0;
+    let k37 = -(k34 + k34) + m * k35 * k6 * k2 - (k36 + k36) - m * a * k35 * k1;
+    let k38 = m * a * u3 * k17 * k1;
     let k39 = -k17;
-    let k40 = m * a * u3 * u3 * k17 * k3 * k2 * k1;
-    let k41 = m * a * k3 * k0 * k2 * k15;
-    let k42 = -(k40 + k40 + m * a * u3 * u3 * k17 * k0 * k2 * k2
-        + m * a * u3 * u3 * k10 * k2 * k2 * k1)
-        - (k41 + k41 - m * a * k2 * k2 * k1 * k15 + m * a * k26 * k0 * k2 * k2)
-        - (m * k17 * k19 + m * k10 * k14) + m * a * k3 * k1 * k15 + k29
+    let k40 = m * a * u3 * u3 * k17 * k3 * k2 * k0;
+    let k41 = m * a * k3 * k1 * k2 * k15;
+    let k42 = -(k40 + k40 + m * a * u3 * u3 * k17 * k1 * k2 * k2
+        + m * a * u3 * u3 * k10 * k2 * k2 * k0)
+        - (k41 + k41 - m * a * k2 * k2 * k0 * k15 + m * a * k26 * k1 * k2 * k2)
+        - (m * k17 * k19 + m * k10 * k14) + m * a * k3 * k0 * k15 + k29
         + k27
-            * ((-(m * k17 * k14) - m * a * u3 * u3 * k17 * k2 * k2 * k1 + k16 - k18
-                - m * a * k0 * k2 * k2 * k15) / k30)
-        - (m * a * u3 * u3 * k10 * k0 * k2 + m * a * u3 * u3 * k17 * k3 * k0 - k28)
-        + m * a * k26 * k2 * k1;
-    let k43 = m * a * u3 * k17 * k0 * k2;
-    let k44 = m * a * u3 * k17 * k2 * k2 * k1;
+            * ((-(m * k17 * k14) - m * a * u3 * u3 * k17 * k2 * k2 * k0 + k16 - k18
+                - m * a * k1 * k2 * k2 * k15) / k30)
+        - (m * a * u3 * u3 * k10 * k1 * k2 + m * a * u3 * u3 * k17 * k3 * k1 - k28)
+        + m * a * k26 * k2 * k0;
+    let k43 = m * a * u3 * k17 * k1 * k2;
+    let k44 = m * a * u3 * k17 * k2 * k2 * k0;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -493,16 +544,16 @@ fn linearize_jacobians(
     out[17] = 0.0;
     out[18] = 0.0;
     out[19] = 0.0;
-    out[20] = (-(m * a * u3 * u3 * k10 * k2 * k1 - k16 + k18
+    out[20] = (-(m * a * u3 * u3 * k10 * k2 * k0 - k16 + k18
         - (m * k10 * k2 * k14 + m * k17 * k3 * k14 + m * k17 * k19 * k2)
-        + m * a * k3 * k0 * k15 - m * a * u3 * u3 * k17 * k1
-        - (m * a * k26 * k1 + m * a * k0 * k15) + m * a * k26 * k0 * k2
-        + m * a * u3 * u3 * k10 * k0 + m * a * u3 * u3 * k17 * k3 * k1)
+        + m * a * k3 * k1 * k15 - m * a * u3 * u3 * k17 * k0
+        - (m * a * k26 * k0 + m * a * k1 * k15) + m * a * k26 * k1 * k2
+        + m * a * u3 * u3 * k10 * k1 + m * a * u3 * u3 * k17 * k3 * k0)
         + k27
-            * (-(-(m * a * k1 * k15) + k28 + k29 + m * a * u3 * u3 * k17 * k0
+            * (-(-(m * a * k0 * k15) + k28 + k29 + m * a * u3 * u3 * k17 * k1
                 - m * k17 * k2 * k14) / k30)) / k30;
-    out[21] = -(-(m * k17 * k31 * k2) + m * a * k0 * k32 * k2 - m * a * k32 * k1) / k30;
-    out[22] = -(k33 + k33 + m * a * k37 * k0 * k2 - m * a * k37 * k1 - m * k35 * k17 * k2
+    out[21] = -(-(m * k17 * k31 * k2) + m * a * k1 * k32 * k2 - m * a * k32 * k0) / k30;
+    out[22] = -(k33 + k33 + m * a * k37 * k1 * k2 - m * a * k37 * k0 - m * k35 * k17 * k2
         + k38 + k38) / k30;
     out[23] = 0.0;
     out[24] = 0.0;
@@ -514,17 +565,17 @@ fn linearize_jacobians(
     out[30] = 0.0;
     out[31] = 0.0;
     out[32] = k42 / k30;
-    out[33] = (-(m * a * k0 * k32 * k2 * k2) + m * a * k32 * k2 * k1 - m * k17 * k31)
+    out[33] = (-(m * a * k1 * k32 * k2 * k2) + m * a * k32 * k2 * k0 - m * k17 * k31)
         / k30;
-    out[34] = (-(m * k35 * k17) - m * a * k37 * k0 * k2 * k2 + m * a * k37 * k2 * k1
+    out[34] = (-(m * k35 * k17) - m * a * k37 * k1 * k2 * k2 + m * a * k37 * k2 * k0
         - (k43 + k43) - (k44 + k44)) / k30;
     out[35] = 0.0;
     out[36] = 0.0;
     out[37] = 0.0;
-    out[38] = (-(u1 * k1 - u2 * k0) / k0 * k1 - (u1 * k0 + u2 * k1)) / k0;
-    out[39] = -k1 / k0;
+    out[38] = (-(u1 * k0 - u2 * k1) / k1 * k0 - (u1 * k1 + u2 * k0)) / k1;
+    out[39] = -k0 / k1;
     out[40] = 0.0;
-    out[41] = k0 / k0;
+    out[41] = k1 / k1;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -547,7 +598,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 482 operations before the elimination.
+/// The Jacobian body costs 481 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -696,7 +747,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 108;
+pub const U_DOT_OPS: usize = 107;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -965,6 +1016,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

@@ -2,13 +2,14 @@
 // Model `chaplygin_sleigh_dep_u1`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 11 adds, 47 muls, 6 divs, 1 cos, 1 sin (66 total)
-//   constraint_forces: 17 adds, 94 muls, 5 divs, 1 cos, 1 sin (118 total)
-//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 cos, 1 sin (3 total)
+//   u_dot: 11 adds, 47 muls, 6 divs, 1 sincos (65 total)
+//   u_dot_corrected: 15 adds, 58 muls, 6 divs, 1 sincos (80 total)
+//   constraint_forces: 17 adds, 94 muls, 5 divs, 1 sincos (117 total)
+//   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 cos, 1 sin (6 total)
+//   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 5 adds, 22 muls, 0 divs, 1 cos, 1 sin (29 total)
+//   energy: 5 adds, 22 muls, 0 divs, 1 sincos (28 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
@@ -117,20 +118,67 @@ pub fn u_dot(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::cos(theta);
-    let k1 = ::libm::sin(theta);
-    let k2 = k0 / k1;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k1 / k0;
     let k3 = I + m * a * a;
-    let k4 = (m * a * k0 - m * a * k2 * k1) / k3;
-    let k5 = m + m * k2 * k2 - m * a * k4 * k0 + m * a * k4 * k2 * k1;
-    let k6 = -(u3 * u2) / (k1 * k1);
-    let k7 = m * a * k4 * k6 * k1 - m * a * u3 * u3 * k1 + m * k2 * k6
-        - m * a * u3 * u3 * k2 * k0;
-    out[0] = -(-(m * a * k5 * k6 * k1) - m * a * k0 * k7 + m * a * k2 * k1 * k7)
+    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
+    let k5 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
+    let k6 = -(u3 * u2) / (k0 * k0);
+    let k7 = m * a * k4 * k6 * k0 - m * a * u3 * u3 * k0 + m * k2 * k6
+        - m * a * u3 * u3 * k2 * k1;
+    out[0] = -(-(m * a * k5 * k6 * k0) - m * a * k1 * k7 + m * a * k2 * k0 * k7)
         / (k5 * k3);
     out[1] = -k7 / k5;
     out[2] = (k5 * k6 - k2 * k7) / k5;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let theta = q[2];
+    let u3 = u[0];
+    let u2 = u[1];
+    let m = p[0];
+    let I = p[1];
+    let a = p[2];
+    let shift_0 = shift[0];
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k1 / k0;
+    let k3 = I + m * a * a;
+    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
+    let k5 = -(u3 * u2) / (k0 * k0);
+    let k6 = m * shift_0 * k2 + m * a * k4 * k5 * k0 - m * a * u3 * u3 * k0 + m * k2 * k5
+        + m * a * shift_0 * k4 * k0 - m * a * u3 * u3 * k2 * k1;
+    let k7 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
+    out[0] = -(m * a * k2 * k6 * k0 - m * a * k1 * k6 - m * a * k7 * k5 * k0
+        - m * a * shift_0 * k7 * k0) / (k7 * k3);
+    out[1] = -k6 / k7;
+    out[2] = (k7 * k5 + shift_0 * k7 - k2 * k6) / k7;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -169,23 +217,22 @@ pub fn constraint_forces(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = ::libm::cos(theta);
-    let k1 = ::libm::sin(theta);
-    let k2 = k0 / k1;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k1 / k0;
     let k3 = I + m * a * a;
-    let k4 = (m * a * k0 - m * a * k2 * k1) / k3;
-    let k5 = m + m * k2 * k2 - m * a * k4 * k0 + m * a * k4 * k2 * k1;
-    let k6 = -(u3 * u2) / (k1 * k1);
-    let k7 = m * a * k4 * k6 * k1 - m * a * u3 * u3 * k1 + m * k2 * k6
-        - m * a * u3 * u3 * k2 * k0;
+    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
+    let k5 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
+    let k6 = -(u3 * u2) / (k0 * k0);
+    let k7 = m * a * k4 * k6 * k0 - m * a * u3 * u3 * k0 + m * k2 * k6
+        - m * a * u3 * u3 * k2 * k1;
     let k8 = k5 * k3;
     out[0] = 0.0;
-    out[1] = -(-(m * m * a * a * k0 * k5 * k6 * k1) - m * m * a * a * k0 * k0 * k7
-        + m * k3 * k7 + m * a * u3 * u3 * k5 * k3 * k1
-        + m * m * a * a * k2 * k0 * k1 * k7) / k8;
-    out[2] = (-(m * m * a * a * k0 * k1 * k7) + m * k5 * k6 * k3
-        - m * a * u3 * u3 * k0 * k5 * k3 - m * k2 * k3 * k7
-        + m * m * a * a * k2 * k1 * k1 * k7 - m * m * a * a * k5 * k6 * k1 * k1) / k8;
+    out[1] = -(-(m * m * a * a * k1 * k5 * k6 * k0) - m * m * a * a * k1 * k1 * k7
+        + m * k3 * k7 + m * a * u3 * u3 * k5 * k3 * k0
+        + m * m * a * a * k2 * k1 * k0 * k7) / k8;
+    out[2] = (-(m * m * a * a * k1 * k0 * k7) + m * k5 * k6 * k3
+        - m * a * u3 * u3 * k1 * k5 * k3 - m * k2 * k3 * k7
+        + m * m * a * a * k2 * k0 * k0 * k7 - m * m * a * a * k5 * k6 * k0 * k0) / k8;
     check_finite(out, "constraint_forces")
 }
 
@@ -211,8 +258,9 @@ pub fn constraint_matrix(
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
     let theta = q[2];
+    let (k0, k1) = ::libm::sincos(theta);
     out[0] = 0.0;
-    out[1] = ::libm::cos(theta) / ::libm::sin(theta);
+    out[1] = k1 / k0;
     check_finite(out, "constraint_matrix")
 }
 
@@ -259,8 +307,8 @@ pub fn residual_velocity(
     let theta = q[2];
     let u2 = u[1];
     let u1 = u[2];
-    let k0 = ::libm::sin(theta);
-    out[0] = (u1 * k0 - u2 * ::libm::cos(theta)) / k0;
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = (u1 * k0 - u2 * k1) / k0;
     check_finite(out, "residual_velocity")
 }
 
@@ -317,9 +365,9 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    out[0] = m * a * u3 * u2 * ::libm::cos(theta) + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
-        + 0.5 * m * u1 * u1 - m * a * u3 * u1 * ::libm::sin(theta)
-        + 0.5 * m * a * a * u3 * u3;
+    let (k0, k1) = ::libm::sincos(theta);
+    out[0] = m * a * u3 * u2 * k1 + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
+        + 0.5 * m * u1 * u1 - m * a * u3 * u1 * k0 + 0.5 * m * a * a * u3 * u3;
     out[1] = 0.0;
     check_finite(out, "energy")
 }
@@ -374,7 +422,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 66;
+pub const U_DOT_OPS: usize = 65;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -600,6 +648,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

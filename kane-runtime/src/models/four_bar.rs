@@ -2,14 +2,15 @@
 // Model `four_bar`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 46 adds, 177 muls, 7 divs, 3 cos, 3 sin (236 total)
-//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 cos, 3 sin (196 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
-//   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
-//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
-//   linearize (Jacobians, before the elimination): 324 adds, 1011 muls, 55 divs, 3 cos, 3 sin (1396 total)
+//   u_dot: 46 adds, 177 muls, 7 divs, 3 sincos (233 total)
+//   u_dot_corrected: 56 adds, 216 muls, 7 divs, 3 sincos (282 total)
+//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 sincos (193 total)
+//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
+//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
+//   linearize (Jacobians, before the elimination): 324 adds, 1011 muls, 55 divs, 3 sincos (1393 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar";
@@ -124,32 +125,29 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q3);
-    let k1 = ::libm::cos(q1);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k2 * k4 - k5 * k0;
-    let k7 = -(la * (-(k0 * k1) + k2 * k3)) / (lb * k6);
-    let k8 = k4 * k1 - k5 * k3;
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = k1 * k4 - k5 * k0;
+    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
+    let k8 = k4 * k3 - k5 * k2;
     let k9 = g * k5 + la * u1 * u1 * k8;
-    let k10 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k8;
-    let k11 = k5 * k1 + k4 * k3;
+    let k10 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
+    let k11 = k5 * k3 + k4 * k2;
     let k12 = -(la * u1
-        * (-(u2 * k2 * k4 * k0 * k3) - u1 * k4 * k0 * k0 * k1 + u3 * k5 * k3
-            - u3 * k4 * k1 + u1 * k4 * k1 - u2 * k5 * k3 - u1 * k5 * k0 * k0 * k3
-            + u2 * k4 * k0 * k0 * k1 + u2 * k5 * k0 * k0 * k3 + u2 * k2 * k5 * k0 * k1
-            - u1 * k2 * k5 * k0 * k1 + u1 * k2 * k4 * k0 * k3)) / (lb * k6 * k6);
+        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
+            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
+            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
+            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
     let k13 = m1 + m2;
     let k14 = la * lb * m2 * k11 * k7;
     let k15 = lb * lb * m2 * k7 * k7 + la * la * k13 + k14 + k14;
     let k16 = la * k8 / (lc * k6);
     let k17 = -(la * u1
-        * (-(u3 * k2 * k4 * k4 * k3) + u2 * k0 * k1 + u3 * k2 * k3
-            + u1 * k2 * k5 * k4 * k1 - u2 * k2 * k3 - u3 * k2 * k5 * k4 * k1
-            - u3 * k4 * k4 * k0 * k1 + u1 * k4 * k4 * k0 * k1 - u1 * k0 * k1
-            - u1 * k5 * k4 * k0 * k3 + u1 * k2 * k4 * k4 * k3 + u3 * k5 * k4 * k0 * k3))
+        * (-(u3 * k1 * k4 * k4 * k2) + u2 * k0 * k3 + u3 * k1 * k2
+            + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k2 - u3 * k1 * k5 * k4 * k3
+            - u3 * k4 * k4 * k0 * k3 + u1 * k4 * k4 * k0 * k3 - u1 * k0 * k3
+            - u1 * k5 * k4 * k0 * k2 + u1 * k1 * k4 * k4 * k2 + u3 * k5 * k4 * k0 * k2))
         / (lc * k6 * k6);
     let k18 = la * lb * m2 * k11 * k7 * k17;
     out[0] = -(lb * m2 * k7 * k9 + la * k10 + la * lb * m2 * k11 * k12
@@ -160,6 +158,87 @@ pub fn u_dot(
         - la * lb * m2 * k11 * k16 * k12 + la * la * k13 * k17 - lb * m2 * k16 * k7 * k9
         - la * k16 * k10 + k18 + k18) / k15;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    let m1 = p[4];
+    let m2 = p[5];
+    let g = p[6];
+    let shift_0 = shift[0];
+    let shift_1 = shift[1];
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = k1 * k4 - k5 * k0;
+    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
+    let k8 = k4 * k3 - k5 * k2;
+    let k9 = g * k5 + la * u1 * u1 * k8;
+    let k10 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
+    let k11 = k5 * k3 + k4 * k2;
+    let k12 = -(la * u1
+        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
+            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
+            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
+            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
+    let k13 = m1 + m2;
+    let k14 = la * lb * m2 * k11 * k7;
+    let k15 = lb * lb * m2 * k7 * k7 + la * la * k13 + k14 + k14;
+    let k16 = la * k8 / (lc * k6);
+    let k17 = -(la * u1
+        * (-(u3 * k1 * k4 * k4 * k2) + u2 * k0 * k3 + u3 * k1 * k2
+            + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k2 - u3 * k1 * k5 * k4 * k3
+            - u3 * k4 * k4 * k0 * k3 + u1 * k4 * k4 * k0 * k3 - u1 * k0 * k3
+            - u1 * k5 * k4 * k0 * k2 + u1 * k1 * k4 * k4 * k2 + u3 * k5 * k4 * k0 * k2))
+        / (lc * k6 * k6);
+    let k18 = la * lb * m2 * shift_1 * k11 * k7;
+    let k19 = la * lb * m2 * k11 * k7 * k17;
+    out[0] = -(lb * m2 * k7 * k9 + la * k10 + la * lb * m2 * k11 * k12
+        + lb * lb * m2 * shift_0 * k7 + la * lb * m2 * shift_0 * k11
+        + lb * lb * m2 * k7 * k12) / k15;
+    out[1] = (la * la * k13 * k12 - la * k7 * k10 - lb * m2 * k7 * k7 * k9
+        + la * lb * m2 * shift_0 * k11 * k7 + la * lb * m2 * k11 * k7 * k12
+        + la * la * shift_0 * k13) / k15;
+    out[2] = (la * la * shift_1 * k13 - lb * lb * m2 * k16 * k7 * k12
+        + lb * lb * m2 * k7 * k7 * k17 - la * lb * m2 * k11 * k16 * k12 + k18 + k18
+        + la * la * k13 * k17 - lb * m2 * k16 * k7 * k9
+        + lb * lb * m2 * shift_1 * k7 * k7 - la * k16 * k10
+        - lb * lb * m2 * shift_0 * k16 * k7 - la * lb * m2 * shift_0 * k11 * k16 + k19
+        + k19) / k15;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -203,24 +282,21 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q3);
-    let k1 = ::libm::cos(q1);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k2 * k4 - k5 * k0;
-    let k7 = -(la * (-(k0 * k1) + k2 * k3)) / (lb * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = k1 * k4 - k5 * k0;
+    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
     let k8 = m1 + m2;
-    let k9 = k4 * k1 - k5 * k3;
+    let k9 = k4 * k3 - k5 * k2;
     let k10 = g * k5 + la * u1 * u1 * k9;
     let k11 = -(la * u1
-        * (-(u2 * k2 * k4 * k0 * k3) - u1 * k4 * k0 * k0 * k1 + u3 * k5 * k3
-            - u3 * k4 * k1 + u1 * k4 * k1 - u2 * k5 * k3 - u1 * k5 * k0 * k0 * k3
-            + u2 * k4 * k0 * k0 * k1 + u2 * k5 * k0 * k0 * k3 + u2 * k2 * k5 * k0 * k1
-            - u1 * k2 * k5 * k0 * k1 + u1 * k2 * k4 * k0 * k3)) / (lb * k6 * k6);
-    let k12 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k9;
-    let k13 = k5 * k1 + k4 * k3;
+        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
+            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
+            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
+            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
+    let k12 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k9;
+    let k13 = k5 * k3 + k4 * k2;
     let k14 = la * lb * m2 * k13 * k7;
     let k15 = lb * lb * m2 * k7 * k7 + la * la * k8 + k14 + k14;
     out[0] = (-(la * la * lb * m2 * k7 * k8 * k10)
@@ -263,15 +339,12 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::sin(q1);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = k0 * k4 - k5 * k2;
-    out[0] = -(la * k0 * k1 - la * k2 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k1) + la * k4 * k3) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = k1 * k4 - k5 * k0;
+    out[0] = -(la * k1 * k2 - la * k0 * k3) / (lb * k6);
+    out[1] = (-(la * k5 * k2) + la * k4 * k3) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -301,8 +374,11 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    out[0] = -ln + lb * ::libm::cos(q2) - lc * ::libm::cos(q3) + la * ::libm::cos(q1);
-    out[1] = -(lc * ::libm::sin(q3)) + la * ::libm::sin(q1) + lb * ::libm::sin(q2);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
+    out[1] = -(lc * k2) + la * k4 + lb * k0;
     check_finite(out, "residual_position")
 }
 
@@ -335,17 +411,14 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::sin(q2);
-    let k6 = k2 * k5 - k0 * k1;
-    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
-        + lb * u2 * k2 * k5) / (lb * k6);
-    out[1] = (lc * u3 * k2 * k5 - lc * u3 * k0 * k1 - la * u1 * k5 * k4
-        + la * u1 * k0 * k3) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k0 - k1 * k2;
+    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
+        + lb * u2 * k3 * k0) / (lb * k6);
+    out[1] = (lc * u3 * k3 * k0 - lc * u3 * k1 * k2 - la * u1 * k0 * k5
+        + la * u1 * k1 * k4) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -372,12 +445,15 @@ pub fn position_jacobian(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    out[0] = -(la * ::libm::sin(q1));
-    out[1] = -(lb * ::libm::sin(q2));
-    out[2] = lc * ::libm::sin(q3);
-    out[3] = la * ::libm::cos(q1);
-    out[4] = lb * ::libm::cos(q2);
-    out[5] = -(lc * ::libm::cos(q3));
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
+    out[0] = -(la * k0);
+    out[1] = -(lb * k2);
+    out[2] = lc * k4;
+    out[3] = la * k1;
+    out[4] = lb * k3;
+    out[5] = -(lc * k5);
     check_finite(out, "position_jacobian")
 }
 
@@ -416,12 +492,11 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1
-        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1);
-    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
+        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * (k1 * k3 + k0 * k2);
+    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
     check_finite(out, "energy")
 }
 
@@ -521,38 +596,35 @@ fn linearize_jacobians(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::cos(q1);
-    let k2 = k0 * k1;
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::sin(q1);
-    let k5 = k3 * k4;
-    let k6 = k2 + k5;
-    let k7 = ::libm::sin(q3);
-    let k8 = k7 * k4;
-    let k9 = ::libm::cos(q3);
-    let k10 = k9 * k1;
-    let k11 = k9 * k3 - k0 * k7;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k1 * k3;
+    let k5 = k0 * k2;
+    let k6 = k4 + k5;
+    let (k7, k8) = ::libm::sincos(q3);
+    let k9 = k7 * k2;
+    let k10 = k8 * k3;
+    let k11 = k8 * k0 - k1 * k7;
     let k12 = lb * k11;
-    let k13 = -(la * (k8 + k10)) / k12;
+    let k13 = -(la * (k9 + k10)) / k12;
     let k14 = la * lb * m2 * k6 * k13;
-    let k15 = k7 * k1;
+    let k15 = k7 * k3;
     let k16 = -k15;
-    let k17 = k9 * k4;
+    let k17 = k8 * k2;
     let k18 = -(la * (k16 + k17)) / k12;
     let k19 = lb * lb * m2 * k13 * k18;
-    let k20 = k3 * k1;
-    let k21 = k0 * k4;
+    let k20 = k0 * k3;
+    let k21 = k1 * k2;
     let k22 = -k21;
     let k23 = k20 + k22;
     let k24 = la * lb * m2 * k18 * k23;
     let k25 = k14 + k14 + k19 + k19 + k24 + k24;
-    let k26 = g * k0 + la * u1 * u1 * k23;
-    let k27 = m1 * g * k1 + m2 * g * k1 - lb * m2 * u2 * u2 * k23;
-    let k28 = -(u2 * k9 * k3 * k7 * k4) - u1 * k3 * k7 * k7 * k1 + u3 * k0 * k4
-        - u3 * k3 * k1 + u1 * k3 * k1 - u2 * k0 * k4 - u1 * k0 * k7 * k7 * k4
-        + u2 * k3 * k7 * k7 * k1 + u2 * k0 * k7 * k7 * k4 + u2 * k9 * k0 * k7 * k1
-        - u1 * k9 * k0 * k7 * k1 + u1 * k9 * k3 * k7 * k4;
+    let k26 = g * k1 + la * u1 * u1 * k23;
+    let k27 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k23;
+    let k28 = -(u2 * k8 * k0 * k7 * k2) - u1 * k0 * k7 * k7 * k3 + u3 * k1 * k2
+        - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k7 * k7 * k2
+        + u2 * k0 * k7 * k7 * k3 + u2 * k1 * k7 * k7 * k2 + u2 * k8 * k1 * k7 * k3
+        - u1 * k8 * k1 * k7 * k3 + u1 * k8 * k0 * k7 * k2;
     let k29 = lb * k11 * k11;
     let k30 = -(la * u1 * k28) / k29;
     let k31 = m1 + m2;
@@ -560,31 +632,31 @@ fn linearize_jacobians(
     let k33 = lb * lb * m2 * k18 * k18 + la * la * k31 + k32 + k32;
     let k34 = -(lb * m2 * k18 * k26 + la * k27 + la * lb * m2 * k6 * k30
         + lb * lb * m2 * k18 * k30) / k33;
-    let k35 = u2 * k9 * k0 * k7 * k4;
+    let k35 = u2 * k8 * k1 * k7 * k2;
     let k36 = -k35;
-    let k37 = u1 * k3 * k7 * k7 * k4;
-    let k38 = u1 * k9 * k0 * k7 * k4;
-    let k39 = u3 * k0 * k1;
-    let k40 = -(u1 * k0 * k7 * k7 * k1);
-    let k41 = u3 * k3 * k4;
-    let k42 = u1 * k9 * k3 * k7 * k1;
-    let k43 = u2 * k0 * k7 * k7 * k1;
-    let k44 = -(u2 * k3 * k7 * k7 * k4);
-    let k45 = u2 * k9 * k3 * k7 * k1;
+    let k37 = u1 * k0 * k7 * k7 * k2;
+    let k38 = u1 * k8 * k1 * k7 * k2;
+    let k39 = u3 * k1 * k3;
+    let k40 = -(u1 * k1 * k7 * k7 * k3);
+    let k41 = u3 * k0 * k2;
+    let k42 = u1 * k8 * k0 * k7 * k3;
+    let k43 = u2 * k1 * k7 * k7 * k3;
+    let k44 = -(u2 * k0 * k7 * k7 * k2);
+    let k45 = u2 * k8 * k0 * k7 * k3;
     let k46 = -k45;
     let k47 = -(la * u1
-        * (k36 + k37 + k38 + k39 - u1 * k3 * k4 + k40 + k41 + k42 + k43 + k44
-            - u2 * k0 * k1 + k46)) / k29;
-    let k48 = -k5 - k2;
-    let k49 = -(lb * m2 * u2 * u2 * k48) - m2 * g * k4 - m1 * g * k4;
-    let k50 = k9 * k0;
-    let k51 = k3 * k7;
+        * (k36 + k37 + k38 + k39 - u1 * k0 * k2 + k40 + k41 + k42 + k43 + k44
+            - u2 * k1 * k3 + k46)) / k29;
+    let k48 = -k5 - k4;
+    let k49 = -(lb * m2 * u2 * u2 * k48) - m2 * g * k2 - m1 * g * k2;
+    let k50 = k8 * k1;
+    let k51 = k0 * k7;
     let k52 = k50 + k51;
     let k53 = lb * k11 * k52;
     let k54 = (-(la * u1
-        * (k36 + k37 + k38 - k39 - k41 + u2 * k3 * k4 + u1 * k0 * k1 + k40 + k42 + k43
+        * (k36 + k37 + k38 - k39 - k41 + u2 * k0 * k2 + u1 * k1 * k3 + k40 + k42 + k43
             + k44 + k46)) - (k53 + k53) * k30) / k29;
-    let k55 = la * u1 * u1 * k6 - g * k3;
+    let k55 = la * u1 * u1 * k6 - g * k0;
     let k56 = -(lb * k52 * k18) / k12;
     let k57 = k21 - k20;
     let k58 = la * lb * m2 * k6 * k56;
@@ -592,22 +664,22 @@ fn linearize_jacobians(
     let k60 = lb * lb * m2 * k18 * k56;
     let k61 = k58 + k58 + k59 + k59 + k60 + k60;
     let k62 = -k51 - k50;
-    let k63 = (-(la * (-k10 - k8)) - lb * k18 * k62) / k12;
+    let k63 = (-(la * (-k10 - k9)) - lb * k18 * k62) / k12;
     let k64 = la * lb * m2 * k6 * k63;
     let k65 = lb * lb * m2 * k18 * k63;
     let k66 = k64 + k64 + k65 + k65;
     let k67 = lb * k11 * k62;
     let k68 = -(la * u1
-        * (-(k40 + u1 * k9 * k9 * k0 * k1) + u2 * k9 * k9 * k0 * k1 + k45 + k45
-            - (u2 * k9 * k9 * k3 * k4 + k44) + u1 * k9 * k9 * k3 * k4 - k37 - (k38 + k38)
+        * (-(k40 + u1 * k8 * k8 * k1 * k3) + u2 * k8 * k8 * k1 * k3 + k45 + k45
+            - (u2 * k8 * k8 * k0 * k2 + k44) + u1 * k8 * k8 * k0 * k2 - k37 - (k38 + k38)
             + k35 + k35 - (k42 + k42) - k43)) - k30 * (k67 + k67);
     let k69 = k68 / k29;
     let k70 = la * u1 * k23;
     let k71 = k70 + k70;
-    let k72 = k9 * k3 * k7 * k4;
-    let k73 = k3 * k7 * k7 * k1;
-    let k74 = k9 * k0 * k7 * k1;
-    let k75 = k0 * k7 * k7 * k4;
+    let k72 = k8 * k0 * k7 * k2;
+    let k73 = k0 * k7 * k7 * k3;
+    let k74 = k8 * k1 * k7 * k3;
+    let k75 = k1 * k7 * k7 * k2;
     let k76 = -(la * u1 * (k72 + k20 - k73 - k74 - k75) + la * k28) / k29;
     let k77 = -(la * u1 * (k75 + k22 - k72 + k73 + k74)) / k29;
     let k78 = lb * m2 * u2 * k23;
@@ -618,10 +690,10 @@ fn linearize_jacobians(
         + la * lb * m2 * k6 * k18 * k30) / k33;
     let k83 = lb * m2 * k18 * k26 * k56;
     let k84 = lb * m2 * k18 * k63 * k26;
-    let k85 = -(u3 * k9 * k3 * k3 * k4) + u2 * k7 * k1 + u3 * k9 * k4
-        + u1 * k9 * k0 * k3 * k1 - u2 * k9 * k4 - u3 * k9 * k0 * k3 * k1
-        - u3 * k3 * k3 * k7 * k1 + u1 * k3 * k3 * k7 * k1 - u1 * k7 * k1
-        - u1 * k0 * k3 * k7 * k4 + u1 * k9 * k3 * k3 * k4 + u3 * k0 * k3 * k7 * k4;
+    let k85 = -(u3 * k8 * k0 * k0 * k2) + u2 * k7 * k3 + u3 * k8 * k2
+        + u1 * k8 * k1 * k0 * k3 - u2 * k8 * k2 - u3 * k8 * k1 * k0 * k3
+        - u3 * k0 * k0 * k7 * k3 + u1 * k0 * k0 * k7 * k3 - u1 * k7 * k3
+        - u1 * k1 * k0 * k7 * k2 + u1 * k8 * k0 * k0 * k2 + u3 * k1 * k0 * k7 * k2;
     let k86 = lc * k11 * k11;
     let k87 = -(la * u1 * k85) / k86;
     let k88 = la * lb * m2 * k6 * k13 * k87;
@@ -633,21 +705,21 @@ fn linearize_jacobians(
     let k94 = (-(lb * lb * m2 * k91 * k18 * k30) + lb * lb * m2 * k18 * k18 * k87
         - la * lb * m2 * k6 * k91 * k30 + la * la * k31 * k87 - lb * m2 * k91 * k18 * k26
         - la * k91 * k27 + k93 + k93) / k33;
-    let k95 = -(u1 * k3 * k3 * k7 * k4);
-    let k96 = u3 * k9 * k0 * k3 * k4;
-    let k97 = u2 * k7 * k4;
-    let k98 = u1 * k9 * k0 * k3 * k4;
+    let k95 = -(u1 * k0 * k0 * k7 * k2);
+    let k96 = u3 * k8 * k1 * k0 * k2;
+    let k97 = u2 * k7 * k2;
+    let k98 = u1 * k8 * k1 * k0 * k2;
     let k99 = -k98;
-    let k100 = -(u3 * k9 * k3 * k3 * k1);
-    let k101 = u3 * k3 * k3 * k7 * k4;
-    let k102 = u3 * k0 * k3 * k7 * k1;
-    let k103 = u1 * k9 * k3 * k3 * k1;
-    let k104 = u2 * k9 * k1;
-    let k105 = u1 * k0 * k3 * k7 * k1;
+    let k100 = -(u3 * k8 * k0 * k0 * k3);
+    let k101 = u3 * k0 * k0 * k7 * k2;
+    let k102 = u3 * k1 * k0 * k7 * k3;
+    let k103 = u1 * k8 * k0 * k0 * k3;
+    let k104 = u2 * k8 * k3;
+    let k105 = u1 * k1 * k0 * k7 * k3;
     let k106 = -k105;
     let k107 = -(la * u1
-        * (k95 + k96 - k97 + k99 + k100 + k101 + k102 + k103 - k104 + k106 + u1 * k7 * k4
-            + u3 * k9 * k1)) / k86;
+        * (k95 + k96 - k97 + k99 + k100 + k101 + k102 + k103 - k104 + k106 + u1 * k7 * k2
+            + u3 * k8 * k3)) / k86;
     let k108 = la * lb * m2 * k107 * k6 * k18;
     let k109 = la * lb * m2 * k18 * k87 * k23;
     let k110 = k88 + k88
@@ -663,9 +735,9 @@ fn linearize_jacobians(
     let k112 = lb * lb * m2 * k18 * k87 * k56;
     let k113 = lc * k11 * k52;
     let k114 = -(la * u1
-        * (u1 * k9 * k0 * k0 * k1 - k103 + k105 + k105 - (k95 + u1 * k0 * k0 * k7 * k4)
-            - (u3 * k9 * k0 * k0 * k1 + k100) + k98 + k98 - k101 - (k102 + k102)
-            - (k96 + k96) + u3 * k0 * k0 * k7 * k4)) - k87 * (k113 + k113);
+        * (u1 * k8 * k1 * k1 * k3 - k103 + k105 + k105 - (k95 + u1 * k1 * k1 * k7 * k2)
+            - (u3 * k8 * k1 * k1 * k3 + k100) + k98 + k98 - k101 - (k102 + k102)
+            - (k96 + k96) + u3 * k1 * k1 * k7 * k2)) - k87 * (k113 + k113);
     let k115 = k114 / k86;
     let k116 = la * lb * m2 * k18 * k87 * k57;
     let k117 = la * lb * m2 * k6 * k115 * k18;
@@ -681,7 +753,7 @@ fn linearize_jacobians(
     let k120 = lc * k11 * k62;
     let k121 = (-((k120 + k120) * k87)
         - la * u1
-            * (k104 + k95 - u1 * k9 * k1 + k96 + k99 + k100 + k101 + k102 - u3 * k7 * k4
+            * (k104 + k95 - u1 * k8 * k3 + k96 + k99 + k100 + k101 + k102 - u3 * k7 * k2
                 + k103 + k106 + k97)) / k86;
     let k122 = la * lb * m2 * k6 * k121 * k18;
     let k123 = -(lc * k91 * k62) / k89;
@@ -693,28 +765,28 @@ fn linearize_jacobians(
             + lb * lb * m2 * k123 * k18 * k30) + la * la * k121 * k31 - k66 * k94
         - (la * lb * m2 * k6 * k123 * k30 + la * lb * m2 * k6 * k91 * k69) + k124 + k124
         + k125 + k125) / k33;
-    let k127 = k9 * k0 * k3 * k1;
-    let k128 = k9 * k3 * k3 * k4;
-    let k129 = k0 * k3 * k7 * k4;
-    let k130 = k3 * k3 * k7 * k1;
+    let k127 = k8 * k1 * k0 * k3;
+    let k128 = k8 * k0 * k0 * k2;
+    let k129 = k1 * k0 * k7 * k2;
+    let k130 = k0 * k0 * k7 * k3;
     let k131 = -(la * u1 * (k16 + k127 + k128 - k129 + k130) + la * k85) / k86;
     let k132 = la * lb * m2 * k6 * k18 * k131;
     let k133 = -(la * u1 * (-k17 + k15)) / k86;
     let k134 = la * lb * m2 * k133 * k6 * k18;
     let k135 = -(la * u1 * (k129 + k17 - k128 - k127 - k130)) / k86;
     let k136 = la * lb * m2 * k135 * k6 * k18;
-    let k137 = la * u1 * k9 * k1;
-    let k138 = la * u1 * k7 * k4;
-    let k139 = lb * u2 * k9 * k0;
-    let k140 = (-(lb * u2 * k0 * k7) + la * u1 * k9 * k4 - la * u1 * k7 * k1
-        + lb * u2 * k9 * k3) / k12;
-    let k141 = lb * u2 * k3 * k7;
-    let k142 = la * u1 * k0 * k1;
-    let k143 = la * u1 * k3 * k4;
-    let k144 = (lc * u3 * k9 * k3 - lc * u3 * k0 * k7 - la * u1 * k3 * k1
-        + la * u1 * k0 * k4) / k89;
-    let k145 = lc * u3 * k3 * k7;
-    let k146 = lc * u3 * k9 * k0;
+    let k137 = la * u1 * k8 * k3;
+    let k138 = la * u1 * k7 * k2;
+    let k139 = lb * u2 * k8 * k1;
+    let k140 = (-(lb * u2 * k1 * k7) + la * u1 * k8 * k2 - la * u1 * k7 * k3
+        + lb * u2 * k8 * k0) / k12;
+    let k141 = lb * u2 * k0 * k7;
+    let k142 = la * u1 * k1 * k3;
+    let k143 = la * u1 * k0 * k2;
+    let k144 = (lc * u3 * k8 * k0 - lc * u3 * k1 * k7 - la * u1 * k0 * k3
+        + la * u1 * k1 * k2) / k89;
+    let k145 = lc * u3 * k0 * k7;
+    let k146 = lc * u3 * k8 * k1;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -773,24 +845,24 @@ fn linearize_jacobians(
         + la * k91 * k79) / k33;
     out[35] = (lb * lb * m2 * k135 * k18 * k18 - la * lb * m2 * k80 * k6 * k91
         + la * la * k135 * k31 + k136 + k136 - lb * lb * m2 * k80 * k91 * k18) / k33;
-    out[36] = -(la * k4);
-    out[37] = -(lb * k3);
+    out[36] = -(la * k2);
+    out[37] = -(lb * k0);
     out[38] = lc * k7;
-    out[39] = la * k1;
-    out[40] = lb * k0;
-    out[41] = -(lc * k9);
+    out[39] = la * k3;
+    out[40] = lb * k1;
+    out[41] = -(lc * k8);
     out[42] = (k137 + k138) / k12;
     out[43] = (k139 - lb * k140 * k52 + k141) / k12;
     out[44] = (-(lb * k140 * k62) - k138 - k141 - k139 - k137) / k12;
-    out[45] = (la * k9 * k4 - la * k7 * k1) / k12;
-    out[46] = (-(lb * k0 * k7) + lb * k9 * k3) / k12;
+    out[45] = (la * k8 * k2 - la * k7 * k3) / k12;
+    out[46] = (-(lb * k1 * k7) + lb * k8 * k0) / k12;
     out[47] = 0.0;
     out[48] = (k142 + k143) / k89;
     out[49] = (-k142 - lc * k144 * k52 + k145 - k143 + k146) / k89;
     out[50] = (-k146 - lc * k144 * k62 - k145) / k89;
-    out[51] = (-(la * k3 * k1) + la * k0 * k4) / k89;
+    out[51] = (-(la * k0 * k3) + la * k1 * k2) / k89;
     out[52] = 0.0;
-    out[53] = (lc * k9 * k3 - lc * k0 * k7) / k89;
+    out[53] = (lc * k8 * k0 - lc * k1 * k7) / k89;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -813,7 +885,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 1396 operations before the elimination.
+/// The Jacobian body costs 1393 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -962,7 +1034,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 236;
+pub const U_DOT_OPS: usize = 233;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -1231,6 +1303,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

@@ -2,13 +2,14 @@
 // Model `four_bar_dep_u1_u2`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 49 adds, 206 muls, 7 divs, 3 cos, 3 sin (268 total)
-//   constraint_forces: 48 adds, 253 muls, 6 divs, 3 cos, 3 sin (313 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
-//   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
-//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
+//   u_dot: 49 adds, 206 muls, 7 divs, 3 sincos (265 total)
+//   u_dot_corrected: 61 adds, 268 muls, 7 divs, 3 sincos (339 total)
+//   constraint_forces: 48 adds, 253 muls, 6 divs, 3 sincos (310 total)
+//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
+//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u2";
@@ -123,34 +124,31 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::cos(q3);
-    let k5 = ::libm::cos(q2);
-    let k6 = k5 * k2;
-    let k7 = k0 * k3;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k1 * k4;
+    let k7 = k0 * k5;
     let k8 = k6 - k7;
     let k9 = -(lc * u3
-        * (-(u3 * k0 * k1 * k2 * k3) + u1 * k4 * k0 + u3 * k4 * k0 * k2 * k2
-            - u3 * k4 * k0 + u3 * k4 * k5 * k2 * k3 + u2 * k0 * k1 * k2 * k3
-            + u3 * k5 * k1 * k2 * k2 + u2 * k5 * k1 - u2 * k5 * k1 * k2 * k2
-            - u2 * k4 * k5 * k2 * k3 - u2 * k4 * k0 * k2 * k2 - u1 * k5 * k1))
+        * (-(u3 * k0 * k2 * k4 * k5) + u1 * k3 * k0 + u3 * k3 * k0 * k4 * k4
+            - u3 * k3 * k0 + u3 * k3 * k1 * k4 * k5 + u2 * k0 * k2 * k4 * k5
+            + u3 * k1 * k2 * k4 * k4 + u2 * k1 * k2 - u2 * k1 * k2 * k4 * k4
+            - u2 * k3 * k1 * k4 * k5 - u2 * k3 * k0 * k4 * k4 - u1 * k1 * k2))
         / (lb * k8 * k8);
-    let k10 = k5 * k3 + k0 * k2;
-    let k11 = lc * (-(k4 * k0) + k5 * k1) / (la * k8);
+    let k10 = k1 * k5 + k0 * k4;
+    let k11 = lc * (-(k3 * k0) + k1 * k2) / (la * k8);
     let k12 = k7 - k6;
-    let k13 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k12;
+    let k13 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k12;
     let k14 = m1 + m2;
     let k15 = -(lc * u3
-        * (-(u3 * k5 * k0 * k1 * k2) + u2 * k4 * k2 + u1 * k1 * k3
-            - u1 * k4 * k5 * k0 * k3 - u1 * k4 * k0 * k0 * k2 + u3 * k0 * k0 * k1 * k3
-            - u1 * k0 * k0 * k1 * k3 + u3 * k4 * k0 * k0 * k2 - u2 * k1 * k3
-            - u3 * k4 * k2 + u1 * k5 * k0 * k1 * k2 + u3 * k4 * k5 * k0 * k3))
+        * (-(u3 * k1 * k0 * k2 * k4) + u2 * k3 * k4 + u1 * k2 * k5
+            - u1 * k3 * k1 * k0 * k5 - u1 * k3 * k0 * k0 * k4 + u3 * k0 * k0 * k2 * k5
+            - u1 * k0 * k0 * k2 * k5 + u3 * k3 * k0 * k0 * k4 - u2 * k2 * k5
+            - u3 * k3 * k4 + u1 * k1 * k0 * k2 * k4 + u3 * k3 * k1 * k0 * k5))
         / (la * k8 * k8);
-    let k16 = lc * (-(k1 * k3) + k4 * k2) / (lb * k8);
-    let k17 = g * k5 + la * u1 * u1 * k12;
+    let k16 = lc * (-(k2 * k5) + k3 * k4) / (lb * k8);
+    let k17 = g * k1 + la * u1 * u1 * k12;
     let k18 = la * lb * m2 * k16 * k10 * k11;
     let k19 = lb * lb * m2 * k16 * k16 + la * la * k11 * k11 * k14 + k18 + k18;
     out[0] = -(la * lb * m2 * k9 * k10 * k11 + la * k11 * k13 + la * la * k11 * k14 * k15
@@ -163,6 +161,92 @@ pub fn u_dot(
         - la * la * k16 * k11 * k14 * k15 + la * lb * m2 * k9 * k16 * k10 * k11
         - la * k16 * k11 * k13 - lb * m2 * k16 * k16 * k17) / k19;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let u3 = u[0];
+    let u1 = u[1];
+    let u2 = u[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    let m1 = p[4];
+    let m2 = p[5];
+    let g = p[6];
+    let shift_0 = shift[0];
+    let shift_1 = shift[1];
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k4;
+    let k7 = k2 * k5;
+    let k8 = k6 - k7;
+    let k9 = lc * (-(k1 * k2) + k3 * k0) / (la * k8);
+    let k10 = m1 + m2;
+    let k11 = -(lc * u3
+        * (-(u3 * k2 * k0 * k4 * k5) + u1 * k1 * k2 + u3 * k1 * k2 * k4 * k4
+            - u3 * k1 * k2 + u3 * k1 * k3 * k4 * k5 + u2 * k2 * k0 * k4 * k5
+            + u3 * k3 * k0 * k4 * k4 + u2 * k3 * k0 - u2 * k3 * k0 * k4 * k4
+            - u2 * k1 * k3 * k4 * k5 - u2 * k1 * k2 * k4 * k4 - u1 * k3 * k0))
+        / (lb * k8 * k8);
+    let k12 = k3 * k5 + k2 * k4;
+    let k13 = k7 - k6;
+    let k14 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k13;
+    let k15 = -(lc * u3
+        * (-(u3 * k3 * k2 * k0 * k4) + u2 * k1 * k4 + u1 * k0 * k5
+            - u1 * k1 * k3 * k2 * k5 - u1 * k1 * k2 * k2 * k4 + u3 * k2 * k2 * k0 * k5
+            - u1 * k2 * k2 * k0 * k5 + u3 * k1 * k2 * k2 * k4 - u2 * k0 * k5
+            - u3 * k1 * k4 + u1 * k3 * k2 * k0 * k4 + u3 * k1 * k3 * k2 * k5))
+        / (la * k8 * k8);
+    let k16 = lc * (-(k0 * k5) + k1 * k4) / (lb * k8);
+    let k17 = g * k3 + la * u1 * u1 * k13;
+    let k18 = la * lb * m2 * k16 * k12 * k9;
+    let k19 = lb * lb * m2 * k16 * k16 + la * la * k9 * k9 * k10 + k18 + k18;
+    out[0] = -(la * la * shift_0 * k9 * k10 + la * lb * m2 * k11 * k12 * k9
+        + la * k9 * k14 + la * la * k9 * k10 * k15 + lb * lb * m2 * shift_1 * k16
+        + la * lb * m2 * shift_1 * k12 * k9 + lb * m2 * k16 * k17
+        + la * lb * m2 * shift_0 * k16 * k12 + lb * lb * m2 * k11 * k16
+        + la * lb * m2 * k16 * k12 * k15) / k19;
+    out[1] = -(-(la * lb * m2 * shift_0 * k16 * k12 * k9)
+        - la * lb * m2 * k16 * k12 * k9 * k15 + lb * lb * m2 * k11 * k16 * k9
+        + lb * m2 * k16 * k9 * k17 - lb * lb * m2 * shift_0 * k16 * k16
+        + lb * lb * m2 * shift_1 * k16 * k9 + la * lb * m2 * shift_1 * k12 * k9 * k9
+        + la * k9 * k9 * k14 - lb * lb * m2 * k16 * k16 * k15
+        + la * lb * m2 * k11 * k12 * k9 * k9) / k19;
+    out[2] = (la * la * k11 * k9 * k9 * k10 - la * lb * m2 * k16 * k16 * k12 * k15
+        - la * la * k16 * k9 * k10 * k15 - la * la * shift_0 * k16 * k9 * k10
+        + la * lb * m2 * k11 * k16 * k12 * k9 + la * la * shift_1 * k9 * k9 * k10
+        + la * lb * m2 * shift_1 * k16 * k12 * k9 - la * k16 * k9 * k14
+        - lb * m2 * k16 * k16 * k17 - la * lb * m2 * shift_0 * k16 * k16 * k12) / k19;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -207,33 +291,30 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::cos(q1);
-    let k4 = ::libm::cos(q3);
-    let k5 = ::libm::cos(q2);
-    let k6 = k5 * k2;
-    let k7 = k0 * k3;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k1 * k4;
+    let k7 = k0 * k5;
     let k8 = k6 - k7;
     let k9 = -(lc * u3
-        * (-(u3 * k0 * k1 * k2 * k3) + u1 * k4 * k0 + u3 * k4 * k0 * k2 * k2
-            - u3 * k4 * k0 + u3 * k4 * k5 * k2 * k3 + u2 * k0 * k1 * k2 * k3
-            + u3 * k5 * k1 * k2 * k2 + u2 * k5 * k1 - u2 * k5 * k1 * k2 * k2
-            - u2 * k4 * k5 * k2 * k3 - u2 * k4 * k0 * k2 * k2 - u1 * k5 * k1))
+        * (-(u3 * k0 * k2 * k4 * k5) + u1 * k3 * k0 + u3 * k3 * k0 * k4 * k4
+            - u3 * k3 * k0 + u3 * k3 * k1 * k4 * k5 + u2 * k0 * k2 * k4 * k5
+            + u3 * k1 * k2 * k4 * k4 + u2 * k1 * k2 - u2 * k1 * k2 * k4 * k4
+            - u2 * k3 * k1 * k4 * k5 - u2 * k3 * k0 * k4 * k4 - u1 * k1 * k2))
         / (lb * k8 * k8);
-    let k10 = lc * (-(k1 * k3) + k4 * k2) / (lb * k8);
-    let k11 = k5 * k3 + k0 * k2;
-    let k12 = lc * (-(k4 * k0) + k5 * k1) / (la * k8);
+    let k10 = lc * (-(k2 * k5) + k3 * k4) / (lb * k8);
+    let k11 = k1 * k5 + k0 * k4;
+    let k12 = lc * (-(k3 * k0) + k1 * k2) / (la * k8);
     let k13 = m1 + m2;
     let k14 = k7 - k6;
-    let k15 = g * k5 + la * u1 * u1 * k14;
-    let k16 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k14;
+    let k15 = g * k1 + la * u1 * u1 * k14;
+    let k16 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k14;
     let k17 = -(lc * u3
-        * (-(u3 * k5 * k0 * k1 * k2) + u2 * k4 * k2 + u1 * k1 * k3
-            - u1 * k4 * k5 * k0 * k3 - u1 * k4 * k0 * k0 * k2 + u3 * k0 * k0 * k1 * k3
-            - u1 * k0 * k0 * k1 * k3 + u3 * k4 * k0 * k0 * k2 - u2 * k1 * k3
-            - u3 * k4 * k2 + u1 * k5 * k0 * k1 * k2 + u3 * k4 * k5 * k0 * k3))
+        * (-(u3 * k1 * k0 * k2 * k4) + u2 * k3 * k4 + u1 * k2 * k5
+            - u1 * k3 * k1 * k0 * k5 - u1 * k3 * k0 * k0 * k4 + u3 * k0 * k0 * k2 * k5
+            - u1 * k0 * k0 * k2 * k5 + u3 * k3 * k0 * k0 * k4 - u2 * k2 * k5
+            - u3 * k3 * k4 + u1 * k1 * k0 * k2 * k4 + u3 * k3 * k1 * k0 * k5))
         / (la * k8 * k8);
     let k18 = la * lb * m2 * k10 * k11 * k12;
     let k19 = lb * lb * m2 * k10 * k10 + la * la * k12 * k12 * k13 + k18 + k18;
@@ -283,15 +364,12 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::cos(q2);
-    let k3 = ::libm::sin(q3);
-    let k4 = ::libm::sin(q1);
-    let k5 = ::libm::cos(q1);
-    let k6 = k2 * k4 - k1 * k5;
-    out[0] = (-(lc * k0 * k1) + lc * k2 * k3) / (la * k6);
-    out[1] = (-(lc * k3 * k5) + lc * k0 * k4) / (lb * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k4 - k2 * k5;
+    out[0] = (-(lc * k1 * k2) + lc * k3 * k0) / (la * k6);
+    out[1] = (-(lc * k0 * k5) + lc * k1 * k4) / (lb * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -321,8 +399,11 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    out[0] = -ln + lb * ::libm::cos(q2) - lc * ::libm::cos(q3) + la * ::libm::cos(q1);
-    out[1] = -(lc * ::libm::sin(q3)) + la * ::libm::sin(q1) + lb * ::libm::sin(q2);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
+    out[1] = -(lc * k2) + la * k4 + lb * k0;
     check_finite(out, "residual_position")
 }
 
@@ -355,17 +436,14 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::cos(q2);
-    let k3 = ::libm::sin(q3);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::sin(q1);
-    let k6 = k2 * k5 - k1 * k4;
-    out[0] = (lc * u3 * k0 * k1 - lc * u3 * k2 * k3 - la * u1 * k1 * k4
-        + la * u1 * k2 * k5) / (la * k6);
-    out[1] = (lc * u3 * k3 * k4 + lb * u2 * k2 * k5 - lc * u3 * k0 * k5
-        - lb * u2 * k1 * k4) / (lb * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k4 - k2 * k5;
+    out[0] = (lc * u3 * k1 * k2 - lc * u3 * k3 * k0 - la * u1 * k2 * k5
+        + la * u1 * k3 * k4) / (la * k6);
+    out[1] = (lc * u3 * k0 * k5 + lb * u2 * k3 * k4 - lc * u3 * k1 * k4
+        - lb * u2 * k2 * k5) / (lb * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -392,12 +470,15 @@ pub fn position_jacobian(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    out[0] = -(la * ::libm::sin(q1));
-    out[1] = -(lb * ::libm::sin(q2));
-    out[2] = lc * ::libm::sin(q3);
-    out[3] = la * ::libm::cos(q1);
-    out[4] = lb * ::libm::cos(q2);
-    out[5] = -(lc * ::libm::cos(q3));
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
+    out[0] = -(la * k0);
+    out[1] = -(lb * k2);
+    out[2] = lc * k4;
+    out[3] = la * k1;
+    out[4] = lb * k3;
+    out[5] = -(lc * k5);
     check_finite(out, "position_jacobian")
 }
 
@@ -436,12 +517,11 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1
-        + la * lb * m2 * u1 * u2 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1);
-    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
+        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * (k1 * k3 + k0 * k2);
+    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
     check_finite(out, "energy")
 }
 
@@ -495,7 +575,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 268;
+pub const U_DOT_OPS: usize = 265;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -721,6 +801,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

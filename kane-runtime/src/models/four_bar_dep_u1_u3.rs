@@ -2,13 +2,14 @@
 // Model `four_bar_dep_u1_u3`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 47 adds, 177 muls, 7 divs, 3 cos, 3 sin (237 total)
-//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 cos, 3 sin (196 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 cos, 3 sin (23 total)
-//   residual_position: 5 adds, 6 muls, 0 divs, 3 cos, 3 sin (17 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 cos, 3 sin (43 total)
-//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 cos, 3 sin (12 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 cos, 2 sin (41 total)
+//   u_dot: 47 adds, 177 muls, 7 divs, 3 sincos (234 total)
+//   u_dot_corrected: 57 adds, 216 muls, 7 divs, 3 sincos (283 total)
+//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 sincos (193 total)
+//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
+//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
+//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u3";
@@ -123,34 +124,31 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::cos(q1);
-    let k3 = k1 * k2;
-    let k4 = ::libm::sin(q1);
-    let k5 = k0 * k4;
-    let k6 = k3 - k5;
-    let k7 = g * k0 + la * u1 * u1 * k6;
-    let k8 = ::libm::cos(q3);
-    let k9 = ::libm::sin(q3);
-    let k10 = -(k9 * k2) + k8 * k4;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k0 * k3;
+    let k5 = k1 * k2;
+    let k6 = k4 - k5;
+    let k7 = g * k1 + la * u1 * u1 * k6;
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = -(k8 * k3) + k9 * k2;
     let k11 = lb * u2
-        * (-(u2 * k8 * k1 * k9 * k4) - u1 * k1 * k9 * k9 * k2 + u3 * k0 * k4
-            - u3 * k1 * k2 + u1 * k1 * k2 - u2 * k0 * k4 - u1 * k0 * k9 * k9 * k4
-            + u2 * k1 * k9 * k9 * k2 + u2 * k0 * k9 * k9 * k4 + u2 * k8 * k0 * k9 * k2
-            - u1 * k8 * k0 * k9 * k2 + u1 * k8 * k1 * k9 * k4) / (la * k10 * k10);
+        * (-(u2 * k9 * k0 * k8 * k2) - u1 * k0 * k8 * k8 * k3 + u3 * k1 * k2
+            - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k8 * k8 * k2
+            + u2 * k0 * k8 * k8 * k3 + u2 * k1 * k8 * k8 * k2 + u2 * k9 * k1 * k8 * k3
+            - u1 * k9 * k1 * k8 * k3 + u1 * k9 * k0 * k8 * k2) / (la * k10 * k10);
     let k12 = m1 + m2;
-    let k13 = -(lb * (k8 * k1 - k0 * k9)) / (la * k10);
-    let k14 = m1 * g * k2 + m2 * g * k2 - lb * m2 * u2 * u2 * k6;
-    let k15 = k0 * k2 + k1 * k4;
+    let k13 = -(lb * (k9 * k0 - k1 * k8)) / (la * k10);
+    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k6;
+    let k15 = k1 * k3 + k0 * k2;
     let k16 = la * lb * m2 * k15 * k13;
     let k17 = lb * lb * m2 + la * la * k12 * k13 * k13 + k16 + k16;
-    let k18 = lb * (k5 - k3) / (lc * k10);
+    let k18 = lb * (k5 - k4) / (lc * k10);
     let k19 = -(lb * u2
-        * (u2 * k8 * k1 * k4 * k4 - u1 * k8 * k1 - u3 * k8 * k1 * k4 * k4 + u3 * k8 * k1
-            - u3 * k8 * k0 * k4 * k2 - u2 * k0 * k9 + u2 * k0 * k9 * k4 * k4
-            - u2 * k1 * k9 * k4 * k2 + u2 * k8 * k0 * k4 * k2 + u1 * k0 * k9
-            - u3 * k0 * k9 * k4 * k4 + u3 * k1 * k9 * k4 * k2)) / (lc * k10 * k10);
+        * (u2 * k9 * k0 * k2 * k2 - u1 * k9 * k0 - u3 * k9 * k0 * k2 * k2 + u3 * k9 * k0
+            - u3 * k9 * k1 * k2 * k3 - u2 * k1 * k8 + u2 * k1 * k8 * k2 * k2
+            - u2 * k0 * k8 * k2 * k3 + u2 * k9 * k1 * k2 * k3 + u1 * k1 * k8
+            - u3 * k1 * k8 * k2 * k2 + u3 * k0 * k8 * k2 * k3)) / (lc * k10 * k10);
     let k20 = la * lb * m2 * k15 * k13 * k19;
     out[0] = -(lb * m2 * k7 + la * la * k11 * k12 * k13 + la * k14 * k13
         + la * lb * m2 * k11 * k15) / k17;
@@ -160,6 +158,87 @@ pub fn u_dot(
         - la * la * k11 * k18 * k12 * k13 + la * la * k12 * k13 * k13 * k19 + k20 + k20
         - la * lb * m2 * k11 * k15 * k18) / k17;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q3 = q[2];
+    let u2 = u[0];
+    let u1 = u[1];
+    let u3 = u[2];
+    let la = p[0];
+    let lb = p[1];
+    let lc = p[2];
+    let m1 = p[4];
+    let m2 = p[5];
+    let g = p[6];
+    let shift_0 = shift[0];
+    let shift_1 = shift[1];
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k0 * k3;
+    let k5 = k1 * k2;
+    let k6 = k4 - k5;
+    let k7 = g * k1 + la * u1 * u1 * k6;
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = -(k8 * k3) + k9 * k2;
+    let k11 = lb * u2
+        * (-(u2 * k9 * k0 * k8 * k2) - u1 * k0 * k8 * k8 * k3 + u3 * k1 * k2
+            - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k8 * k8 * k2
+            + u2 * k0 * k8 * k8 * k3 + u2 * k1 * k8 * k8 * k2 + u2 * k9 * k1 * k8 * k3
+            - u1 * k9 * k1 * k8 * k3 + u1 * k9 * k0 * k8 * k2) / (la * k10 * k10);
+    let k12 = m1 + m2;
+    let k13 = -(lb * (k9 * k0 - k1 * k8)) / (la * k10);
+    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k6;
+    let k15 = k1 * k3 + k0 * k2;
+    let k16 = la * lb * m2 * k15 * k13;
+    let k17 = lb * lb * m2 + la * la * k12 * k13 * k13 + k16 + k16;
+    let k18 = lb * (k5 - k4) / (lc * k10);
+    let k19 = la * lb * m2 * shift_1 * k15 * k13;
+    let k20 = -(lb * u2
+        * (u2 * k9 * k0 * k2 * k2 - u1 * k9 * k0 - u3 * k9 * k0 * k2 * k2 + u3 * k9 * k0
+            - u3 * k9 * k1 * k2 * k3 - u2 * k1 * k8 + u2 * k1 * k8 * k2 * k2
+            - u2 * k0 * k8 * k2 * k3 + u2 * k9 * k1 * k2 * k3 + u1 * k1 * k8
+            - u3 * k1 * k8 * k2 * k2 + u3 * k0 * k8 * k2 * k3)) / (lc * k10 * k10);
+    let k21 = la * lb * m2 * k15 * k13 * k20;
+    out[0] = -(lb * m2 * k7 + la * la * k11 * k12 * k13 + la * k14 * k13
+        + la * lb * m2 * shift_0 * k15 + la * la * shift_0 * k12 * k13
+        + la * lb * m2 * k11 * k15) / k17;
+    out[1] = (-(lb * m2 * k7 * k13) + lb * lb * m2 * shift_0
+        + la * lb * m2 * k11 * k15 * k13 + lb * lb * m2 * k11
+        + la * lb * m2 * shift_0 * k15 * k13 - la * k14 * k13 * k13) / k17;
+    out[2] = (-(lb * m2 * k18 * k7) + la * la * shift_1 * k12 * k13 * k13
+        - la * lb * m2 * shift_0 * k15 * k18 + lb * lb * m2 * shift_1 + k19 + k19
+        + lb * lb * m2 * k20 - la * k18 * k14 * k13 - la * la * k11 * k18 * k12 * k13
+        - la * la * shift_0 * k18 * k12 * k13 + la * la * k12 * k13 * k13 * k20 + k21
+        + k21 - la * lb * m2 * k11 * k15 * k18) / k17;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -203,24 +282,21 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::cos(q3);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::cos(q2);
-    let k6 = -(k2 * k4) + k0 * k3;
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = -(k0 * k5) + k1 * k4;
     let k7 = lb * u2
-        * (-(u2 * k0 * k1 * k2 * k3) - u1 * k1 * k2 * k2 * k4 + u3 * k5 * k3
-            - u3 * k1 * k4 + u1 * k1 * k4 - u2 * k5 * k3 - u1 * k5 * k2 * k2 * k3
-            + u2 * k1 * k2 * k2 * k4 + u2 * k5 * k2 * k2 * k3 + u2 * k0 * k5 * k2 * k4
-            - u1 * k0 * k5 * k2 * k4 + u1 * k0 * k1 * k2 * k3) / (la * k6 * k6);
-    let k8 = k5 * k4 + k1 * k3;
-    let k9 = -(lb * (k0 * k1 - k5 * k2)) / (la * k6);
+        * (-(u2 * k1 * k2 * k0 * k4) - u1 * k2 * k0 * k0 * k5 + u3 * k3 * k4
+            - u3 * k2 * k5 + u1 * k2 * k5 - u2 * k3 * k4 - u1 * k3 * k0 * k0 * k4
+            + u2 * k2 * k0 * k0 * k5 + u2 * k3 * k0 * k0 * k4 + u2 * k1 * k3 * k0 * k5
+            - u1 * k1 * k3 * k0 * k5 + u1 * k1 * k2 * k0 * k4) / (la * k6 * k6);
+    let k8 = k3 * k5 + k2 * k4;
+    let k9 = -(lb * (k1 * k2 - k3 * k0)) / (la * k6);
     let k10 = m1 + m2;
-    let k11 = k1 * k4 - k5 * k3;
-    let k12 = m1 * g * k4 + m2 * g * k4 - lb * m2 * u2 * u2 * k11;
-    let k13 = g * k5 + la * u1 * u1 * k11;
+    let k11 = k2 * k5 - k3 * k4;
+    let k12 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k11;
+    let k13 = g * k3 + la * u1 * u1 * k11;
     let k14 = la * lb * m2 * k8 * k9;
     let k15 = lb * lb * m2 + la * la * k10 * k9 * k9 + k14 + k14;
     out[0] = (la * la * lb * lb * m2 * m2 * k7 * k8 * k8 * k9
@@ -263,15 +339,12 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q2);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::sin(q1);
-    let k6 = -(k1 * k4) + k2 * k5;
-    out[0] = -(-(lb * k0 * k1) + lb * k2 * k3) / (la * k6);
-    out[1] = (-(lb * k3 * k4) + lb * k0 * k5) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = -(k2 * k5) + k3 * k4;
+    out[0] = -(-(lb * k1 * k2) + lb * k3 * k0) / (la * k6);
+    out[1] = (-(lb * k0 * k5) + lb * k1 * k4) / (lc * k6);
     check_finite(out, "constraint_matrix")
 }
 
@@ -301,8 +374,11 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    out[0] = -ln + lb * ::libm::cos(q2) - lc * ::libm::cos(q3) + la * ::libm::cos(q1);
-    out[1] = -(lc * ::libm::sin(q3)) + la * ::libm::sin(q1) + lb * ::libm::sin(q2);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
+    out[1] = -(lc * k2) + la * k4 + lb * k0;
     check_finite(out, "residual_position")
 }
 
@@ -335,17 +411,14 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q3);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::cos(q1);
-    let k5 = ::libm::sin(q2);
-    let k6 = -(k1 * k4) + k2 * k3;
-    out[0] = (-(lb * u2 * k0 * k1) + la * u1 * k2 * k3 - la * u1 * k1 * k4
-        + lb * u2 * k2 * k5) / (la * k6);
-    out[1] = (lb * u2 * k5 * k4 - lc * u3 * k1 * k4 - lb * u2 * k0 * k3
-        + lc * u3 * k2 * k3) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = -(k2 * k5) + k3 * k4;
+    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
+        + lb * u2 * k3 * k0) / (la * k6);
+    out[1] = (lb * u2 * k0 * k5 - lc * u3 * k2 * k5 - lb * u2 * k1 * k4
+        + lc * u3 * k3 * k4) / (lc * k6);
     check_finite(out, "residual_velocity")
 }
 
@@ -372,12 +445,15 @@ pub fn position_jacobian(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    out[0] = -(la * ::libm::sin(q1));
-    out[1] = -(lb * ::libm::sin(q2));
-    out[2] = lc * ::libm::sin(q3);
-    out[3] = la * ::libm::cos(q1);
-    out[4] = lb * ::libm::cos(q2);
-    out[5] = -(lc * ::libm::cos(q3));
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
+    out[0] = -(la * k0);
+    out[1] = -(lb * k2);
+    out[2] = lc * k4;
+    out[3] = la * k1;
+    out[4] = lb * k3;
+    out[5] = -(lc * k5);
     check_finite(out, "position_jacobian")
 }
 
@@ -416,12 +492,11 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
     out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + la * lb * m2 * u2 * u1 * (::libm::cos(q2) * ::libm::cos(q1) + k0 * k1)
-        + 0.5 * la * la * m2 * u1 * u1;
-    out[1] = la * m2 * g * k1 + lb * m2 * g * k0 + la * m1 * g * k1;
+        + la * lb * m2 * u2 * u1 * (k1 * k3 + k0 * k2) + 0.5 * la * la * m2 * u1 * u1;
+    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
     check_finite(out, "energy")
 }
 
@@ -475,7 +550,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 237;
+pub const U_DOT_OPS: usize = 234;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -701,6 +776,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

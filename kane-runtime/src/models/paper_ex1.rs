@@ -2,8 +2,9 @@
 // Model `paper_ex1`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot: 11 adds, 32 muls, 7 divs, 1 cos, 1 sin (52 total)
-//   constraint_forces: 9 adds, 23 muls, 5 divs, 1 cos, 1 sin (39 total)
+//   u_dot: 11 adds, 32 muls, 7 divs, 1 sincos (51 total)
+//   u_dot_corrected: 13 adds, 35 muls, 7 divs, 1 sincos (56 total)
+//   constraint_forces: 9 adds, 23 muls, 5 divs, 1 sincos (38 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -124,15 +125,62 @@ pub fn u_dot(
     let F_phi = w[2];
     let k0 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
     let k1 = -(u1 * u3) / r;
-    let k2 = ::libm::cos(phi);
-    let k3 = ::libm::sin(phi);
-    let k4 = r * k3;
-    let k5 = (-(m * u2 * u2 * k2) - m * u1 * u3 * k3 + F_phi * r * k3) / k4;
+    let (k2, k3) = ::libm::sincos(phi);
+    let k4 = r * k2;
+    let k5 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / k4;
     let k6 = m * (1.0 + phi * phi);
     out[0] = -(-k0 + m * phi * k1 - phi * k5) / k6;
-    out[1] = (-(m * u1 * u2 * k3) + F_theta * r * k3 + m * u2 * u3 * k2) / k4 / m;
+    out[1] = (-(m * u1 * u2 * k2) + F_theta * r * k2 + m * u2 * u3 * k3) / k4 / m;
     out[2] = (m * k1 + phi * phi * k5 + phi * k0) / k6;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let r = q[0];
+    let phi = q[2];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let m = p[0];
+    let F_r = w[0];
+    let F_theta = w[1];
+    let F_phi = w[2];
+    let shift_0 = shift[0];
+    let k0 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
+    let k1 = -(u1 * u3) / r;
+    let (k2, k3) = ::libm::sincos(phi);
+    let k4 = r * k2;
+    let k5 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / k4;
+    let k6 = m * (1.0 + phi * phi);
+    out[0] = -(-k0 + m * phi * k1 + m * phi * shift_0 - phi * k5) / k6;
+    out[1] = (-(m * u1 * u2 * k2) + F_theta * r * k2 + m * u2 * u3 * k3) / k4 / m;
+    out[2] = (m * k1 + phi * phi * k5 + m * shift_0 + phi * k0) / k6;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -175,13 +223,12 @@ pub fn constraint_forces(
     let F_phi = w[2];
     let k0 = -(u1 * u3) / r;
     let k1 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let k2 = ::libm::sin(phi);
-    let k3 = (-(m * u2 * u2 * ::libm::cos(phi)) - m * u1 * u3 * k2 + F_phi * r * k2)
-        / (r * k2);
-    let k4 = 1.0 + phi * phi;
-    out[0] = -(m * phi * k0 + phi * phi * k1 - phi * k3) / k4;
+    let (k2, k3) = ::libm::sincos(phi);
+    let k4 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / (r * k2);
+    let k5 = 1.0 + phi * phi;
+    out[0] = -(m * phi * k0 + phi * phi * k1 - phi * k4) / k5;
     out[1] = 0.0;
-    out[2] = (m * k0 - k3 + phi * k1) / k4;
+    out[2] = (m * k0 - k4 + phi * k1) / k5;
     check_finite(out, "constraint_forces")
 }
 
@@ -373,7 +420,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 52;
+pub const U_DOT_OPS: usize = 51;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -599,6 +646,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

@@ -3,6 +3,7 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 6 adds, 10 muls, 3 divs (19 total)
+//   u_dot_corrected: 8 adds, 13 muls, 3 divs (24 total)
 //   constraint_forces: 6 adds, 9 muls, 2 divs (17 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -125,6 +126,49 @@ pub fn u_dot(
     out[1] = F_z / m;
     out[2] = (F_x * z + m * k0 + F_y * z * z) / k1;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let z = q[2];
+    let u1 = u[0];
+    let u2 = u[1];
+    let m = p[0];
+    let F_x = w[0];
+    let F_y = w[1];
+    let F_z = w[2];
+    let alpha_dot = w[4];
+    let shift_0 = shift[0];
+    let k0 = alpha_dot + u1 * u2;
+    let k1 = m * (1.0 + z * z);
+    out[0] = -(-(F_y * z) - F_x + m * z * k0 + m * z * shift_0) / k1;
+    out[1] = F_z / m;
+    out[2] = (F_x * z + m * k0 + F_y * z * z + m * shift_0) / k1;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -578,6 +622,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

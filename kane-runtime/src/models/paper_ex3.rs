@@ -3,6 +3,7 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 8 adds, 22 muls, 4 divs (34 total)
+//   u_dot_corrected: 10 adds, 25 muls, 4 divs (39 total)
 //   constraint_forces: 8 adds, 21 muls, 4 divs (33 total)
 //   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
@@ -122,6 +123,50 @@ pub fn u_dot(
     out[0] = -(K * y * k0 + m * k1 * k0 + K * x) / k2;
     out[1] = (-(K * x * k0) - K * y * k0 * k0 + m * k1) / k2;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let x = q[0];
+    let y = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let m = p[0];
+    let K = p[1];
+    let a = p[2];
+    let b = p[3];
+    let x0 = p[5];
+    let shift_0 = shift[0];
+    let k0 = -(a * (x - x0)) / (b * y);
+    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
+    let k2 = m * (1.0 + k0 * k0);
+    out[0] = -(K * y * k0 + m * shift_0 * k0 + m * k1 * k0 + K * x) / k2;
+    out[1] = (-(K * x * k0) - K * y * k0 * k0 + m * k1 + m * shift_0) / k2;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -841,5 +886,25 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
+            fixed_mut(out, "out")?,
+        )
     }
 }

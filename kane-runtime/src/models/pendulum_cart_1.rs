@@ -2,14 +2,14 @@
 // Model `pendulum_cart_1`: Planar 1-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 5 adds, 20 muls, 3 divs, 1 cos, 1 sin (30 total)
+//   u_dot: 5 adds, 20 muls, 3 divs, 1 sincos (29 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 3 adds, 18 muls, 0 divs, 1 sin (22 total)
-//   linearize (Jacobians, before the elimination): 16 adds, 61 muls, 10 divs, 1 cos, 1 sin (89 total)
+//   linearize (Jacobians, before the elimination): 16 adds, 61 muls, 10 divs, 1 sincos (88 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_1";
@@ -115,14 +115,13 @@ pub fn u_dot(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = ::libm::cos(q1);
-    let k1 = F + m1 * l1 * u1 * u1 * k0;
-    let k2 = ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = F + m1 * l1 * u1 * u1 * k1;
     let k3 = m0 + m1;
-    let k4 = -(m1 * l1 * k2) / k3;
-    let k5 = -(m1 * l1 * k4 * k2) - m1 * l1 * l1;
-    let k6 = m1 * l1 * g * k0 + k4 * k1;
-    out[0] = (-(k1 * k5) - m1 * l1 * k2 * k6) / -(k3 * k5);
+    let k4 = -(m1 * l1 * k0) / k3;
+    let k5 = -(m1 * l1 * k4 * k0) - m1 * l1 * l1;
+    let k6 = m1 * l1 * g * k1 + k4 * k2;
+    out[0] = (-(k2 * k5) - m1 * l1 * k0 * k6) / -(k3 * k5);
     out[1] = -k6 / -k5;
     check_finite(out, "u_dot")
 }
@@ -378,19 +377,18 @@ fn linearize_jacobians(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = ::libm::cos(q1);
-    let k1 = ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q1);
     let k2 = m0 + m1;
-    let k3 = -(m1 * l1 * k1) / k2;
-    let k4 = F + m1 * l1 * u1 * u1 * k0;
-    let k5 = m1 * l1 * g * k0 + k3 * k4;
-    let k6 = -(m1 * l1 * k0) / k2;
-    let k7 = -(m1 * l1 * u1 * u1 * k3 * k1) - m1 * l1 * g * k1 + k4 * k6;
-    let k8 = -(m1 * l1 * k3 * k1);
+    let k3 = -(m1 * l1 * k0) / k2;
+    let k4 = F + m1 * l1 * u1 * u1 * k1;
+    let k5 = m1 * l1 * g * k1 + k3 * k4;
+    let k6 = -(m1 * l1 * k1) / k2;
+    let k7 = -(m1 * l1 * u1 * u1 * k3 * k0) - m1 * l1 * g * k0 + k4 * k6;
+    let k8 = -(m1 * l1 * k3 * k0);
     let k9 = k8 - m1 * l1 * l1;
-    let k10 = m1 * l1 * k1 * k6 + m1 * l1 * k3 * k0;
+    let k10 = m1 * l1 * k0 * k6 + m1 * l1 * k3 * k1;
     let k11 = -(k2 * k9);
-    let k12 = m1 * l1 * u1 * k0;
+    let k12 = m1 * l1 * u1 * k1;
     let k13 = k12 + k12;
     let k14 = -k9;
     out[0] = 0.0;
@@ -404,11 +402,11 @@ fn linearize_jacobians(
     out[8] = 1.0;
     out[9] = 0.0;
     out[10] = 0.0;
-    out[11] = (-(m1 * l1 * k5 * k0 + m1 * l1 * k7 * k1)
-        - (-(m1 * l1 * u1 * u1 * k1 * k9) - k10 * k4)
-        - (-(k4 * k9) - m1 * l1 * k1 * k5) / k11 * k2 * k10) / k11;
+    out[11] = (-(m1 * l1 * k5 * k1 + m1 * l1 * k7 * k0)
+        - (-(m1 * l1 * u1 * u1 * k0 * k9) - k10 * k4)
+        - (-(k4 * k9) - m1 * l1 * k0 * k5) / k11 * k2 * k10) / k11;
     out[12] = 0.0;
-    out[13] = (-(k13 * k9) - m1 * l1 * k3 * k1 * k13) / k11;
+    out[13] = (-(k13 * k9) - m1 * l1 * k3 * k0 * k13) / k11;
     out[14] = (k8 + k14) / k11;
     out[15] = 0.0;
     out[16] = (-k7 - k10 * (-k5 / k14)) / k14;
@@ -437,7 +435,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 89 operations before the elimination.
+/// The Jacobian body costs 88 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -586,7 +584,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 30;
+pub const U_DOT_OPS: usize = 29;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

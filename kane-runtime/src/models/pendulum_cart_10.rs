@@ -2,13 +2,13 @@
 // Model `pendulum_cart_10`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 905 adds, 2391 muls, 66 divs, 10 cos, 10 sin (3382 total)
+//   u_dot (incl. LDL^T solve): 905 adds, 2391 muls, 66 divs, 10 sincos (3372 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 504 adds, 2673 muls, 0 divs, 10 cos, 10 sin (3197 total)
+//   energy: 504 adds, 2673 muls, 0 divs, 10 sincos (3187 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_10";
@@ -218,159 +218,149 @@ pub fn linear_system(
     let g = p[21];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k6 * k7);
-    let k9 = ::libm::sin(q4);
-    let k10 = m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = ::libm::sin(q6);
-    let k16 = m6 + m7 + m8 + m9 + m10;
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = ::libm::sin(q10);
-    let k28 = -(m10 * l10 * k27);
-    let k29 = ::libm::cos(q2);
-    let k30 = ::libm::cos(q1);
-    let k31 = l1 * l2 * (k29 * k30 + k3 * k1) * k4;
-    let k32 = ::libm::cos(q3);
-    let k33 = l1 * l3 * (k7 * k1 + k32 * k30) * k6;
-    let k34 = ::libm::cos(q4);
-    let k35 = l1 * l4 * k10 * (k34 * k30 + k1 * k9);
-    let k36 = ::libm::cos(q5);
-    let k37 = l1 * l5 * k12 * (k36 * k30 + k1 * k13);
-    let k38 = ::libm::cos(q6);
-    let k39 = l1 * l6 * (k15 * k1 + k38 * k30) * k16;
-    let k40 = ::libm::cos(q7);
-    let k41 = l1 * l7 * (k18 * k1 + k40 * k30) * k19;
-    let k42 = ::libm::cos(q8);
-    let k43 = l1 * l8 * (k1 * k22 + k42 * k30) * k21;
-    let k44 = ::libm::cos(q9);
-    let k45 = l1 * l9 * k24 * (k1 * k25 + k44 * k30);
-    let k46 = ::libm::cos(q10);
-    let k47 = m10 * l1 * l10 * (k30 * k46 + k27 * k1);
-    let k48 = l2 * l3 * (k32 * k29 + k3 * k7) * k6;
-    let k49 = l2 * l4 * (k3 * k9 + k29 * k34) * k10;
-    let k50 = l2 * l5 * (k29 * k36 + k3 * k13) * k12;
-    let k51 = l2 * l6 * (k29 * k38 + k15 * k3) * k16;
-    let k52 = l2 * l7 * (k29 * k40 + k18 * k3) * k19;
-    let k53 = l2 * l8 * k21 * (k3 * k22 + k29 * k42);
-    let k54 = l2 * l9 * (k44 * k29 + k3 * k25) * k24;
-    let k55 = m10 * l2 * l10 * (k29 * k46 + k3 * k27);
-    let k56 = l3 * l4 * (k32 * k34 + k7 * k9) * k10;
-    let k57 = l3 * l5 * k12 * (k7 * k13 + k32 * k36);
-    let k58 = l3 * l6 * k16 * (k15 * k7 + k32 * k38);
-    let k59 = l3 * l7 * (k18 * k7 + k32 * k40) * k19;
-    let k60 = l3 * l8 * k21 * (k7 * k22 + k32 * k42);
-    let k61 = l3 * l9 * k24 * (k7 * k25 + k44 * k32);
-    let k62 = m10 * l3 * l10 * (k7 * k27 + k32 * k46);
-    let k63 = l4 * l5 * (k36 * k34 + k9 * k13) * k12;
-    let k64 = l4 * l6 * k16 * (k15 * k9 + k38 * k34);
-    let k65 = l4 * l7 * k19 * (k40 * k34 + k18 * k9);
-    let k66 = l4 * l8 * (k42 * k34 + k9 * k22) * k21;
-    let k67 = l4 * l9 * (k25 * k9 + k44 * k34) * k24;
-    let k68 = m10 * l4 * l10 * (k27 * k9 + k34 * k46);
-    let k69 = l5 * l6 * (k15 * k13 + k36 * k38) * k16;
-    let k70 = l5 * l7 * k19 * (k40 * k36 + k18 * k13);
-    let k71 = l5 * l8 * k21 * (k42 * k36 + k13 * k22);
-    let k72 = l5 * l9 * k24 * (k25 * k13 + k44 * k36);
-    let k73 = m10 * l5 * l10 * (k36 * k46 + k27 * k13);
-    let k74 = l6 * l7 * (k15 * k18 + k40 * k38) * k19;
-    let k75 = l6 * l8 * (k42 * k38 + k15 * k22) * k21;
-    let k76 = l6 * l9 * k24 * (k44 * k38 + k15 * k25);
-    let k77 = m10 * l6 * l10 * (k38 * k46 + k15 * k27);
-    let k78 = l7 * l8 * k21 * (k42 * k40 + k18 * k22);
-    let k79 = l7 * l9 * k24 * (k18 * k25 + k44 * k40);
-    let k80 = m10 * l7 * l10 * (k18 * k27 + k40 * k46);
-    let k81 = l8 * l9 * (k44 * k42 + k25 * k22) * k24;
-    let k82 = m10 * l8 * l10 * (k42 * k46 + k27 * k22);
-    let k83 = m10 * l9 * l10 * (k27 * k25 + k44 * k46);
-    let k84 = k3 * k30 - k29 * k1;
-    let k85 = -(k42 * k1) + k22 * k30;
-    let k86 = -(k36 * k1) + k13 * k30;
-    let k87 = -(k40 * k1) + k18 * k30;
-    let k88 = -(k38 * k1) + k15 * k30;
-    let k89 = k9 * k30 - k34 * k1;
-    let k90 = k27 * k30 - k1 * k46;
-    let k91 = k25 * k30 - k44 * k1;
-    let k92 = -(k32 * k1) + k7 * k30;
-    let k93 = k29 * k18 - k40 * k3;
-    let k94 = -(k3 * k36) + k29 * k13;
-    let k95 = -(k32 * k3) + k29 * k7;
-    let k96 = -(k3 * k38) + k29 * k15;
-    let k97 = -(k42 * k3) + k29 * k22;
-    let k98 = k29 * k9 - k3 * k34;
-    let k99 = k29 * k25 - k44 * k3;
-    let k100 = -(k3 * k46) + k29 * k27;
-    let k101 = k32 * k9 - k7 * k34;
-    let k102 = k32 * k22 - k42 * k7;
-    let k103 = k32 * k13 - k36 * k7;
-    let k104 = k32 * k18 - k40 * k7;
-    let k105 = k32 * k15 - k7 * k38;
-    let k106 = k32 * k25 - k44 * k7;
-    let k107 = -(k7 * k46) + k32 * k27;
-    let k108 = -(k36 * k9) + k34 * k13;
-    let k109 = k15 * k34 - k38 * k9;
-    let k110 = k34 * k25 - k44 * k9;
-    let k111 = k34 * k22 - k42 * k9;
-    let k112 = -(k9 * k46) + k34 * k27;
-    let k113 = -(k40 * k9) + k18 * k34;
-    let k114 = -(k42 * k13) + k36 * k22;
-    let k115 = -(k38 * k13) + k15 * k36;
-    let k116 = k36 * k27 - k13 * k46;
-    let k117 = -(k40 * k13) + k18 * k36;
-    let k118 = k36 * k25 - k44 * k13;
-    let k119 = k38 * k22 - k42 * k15;
-    let k120 = -(k15 * k46) + k38 * k27;
-    let k121 = -(k15 * k40) + k18 * k38;
-    let k122 = -(k44 * k15) + k38 * k25;
-    let k123 = k40 * k22 - k42 * k18;
-    let k124 = -(k18 * k46) + k40 * k27;
-    let k125 = -(k44 * k18) + k40 * k25;
-    let k126 = k42 * k27 - k22 * k46;
-    let k127 = -(k44 * k22) + k42 * k25;
-    let k128 = -(k25 * k46) + k44 * k27;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k7 = -(l2 * k4 * k6);
+    let k8 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(l3 * k8 * k9);
+    let (k12, k13) = ::libm::sincos(q4);
+    let k14 = m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k15 = -(l4 * k12 * k14);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = m6 + m7 + m8 + m9 + m10;
+    let k23 = -(l6 * k20 * k22);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10;
+    let k27 = -(l7 * k24 * k26);
+    let k28 = m8 + m9 + m10;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let k32 = m9 + m10;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let (k36, k37) = ::libm::sincos(q10);
+    let k38 = -(m10 * l10 * k36);
+    let k39 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
+    let k40 = l1 * l3 * (k9 * k1 + k10 * k2) * k8;
+    let k41 = l1 * l4 * k14 * (k13 * k2 + k1 * k12);
+    let k42 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
+    let k43 = l1 * l6 * (k20 * k1 + k21 * k2) * k22;
+    let k44 = l1 * l7 * (k24 * k1 + k25 * k2) * k26;
+    let k45 = l1 * l8 * (k1 * k29 + k30 * k2) * k28;
+    let k46 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
+    let k47 = m10 * l1 * l10 * (k2 * k37 + k36 * k1);
+    let k48 = l2 * l3 * (k10 * k5 + k4 * k9) * k8;
+    let k49 = l2 * l4 * (k4 * k12 + k5 * k13) * k14;
+    let k50 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k51 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
+    let k52 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k53 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
+    let k54 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k55 = m10 * l2 * l10 * (k5 * k37 + k4 * k36);
+    let k56 = l3 * l4 * (k10 * k13 + k9 * k12) * k14;
+    let k57 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
+    let k58 = l3 * l6 * k22 * (k20 * k9 + k10 * k21);
+    let k59 = l3 * l7 * (k24 * k9 + k10 * k25) * k26;
+    let k60 = l3 * l8 * k28 * (k9 * k29 + k10 * k30);
+    let k61 = l3 * l9 * k32 * (k9 * k33 + k34 * k10);
+    let k62 = m10 * l3 * l10 * (k9 * k36 + k10 * k37);
+    let k63 = l4 * l5 * (k18 * k13 + k12 * k17) * k16;
+    let k64 = l4 * l6 * k22 * (k20 * k12 + k21 * k13);
+    let k65 = l4 * l7 * k26 * (k25 * k13 + k24 * k12);
+    let k66 = l4 * l8 * (k30 * k13 + k12 * k29) * k28;
+    let k67 = l4 * l9 * (k33 * k12 + k34 * k13) * k32;
+    let k68 = m10 * l4 * l10 * (k36 * k12 + k13 * k37);
+    let k69 = l5 * l6 * (k20 * k17 + k18 * k21) * k22;
+    let k70 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k71 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
+    let k72 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k73 = m10 * l5 * l10 * (k18 * k37 + k36 * k17);
+    let k74 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
+    let k75 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
+    let k76 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
+    let k77 = m10 * l6 * l10 * (k21 * k37 + k20 * k36);
+    let k78 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
+    let k79 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k80 = m10 * l7 * l10 * (k24 * k36 + k25 * k37);
+    let k81 = l8 * l9 * (k34 * k30 + k33 * k29) * k32;
+    let k82 = m10 * l8 * l10 * (k30 * k37 + k36 * k29);
+    let k83 = m10 * l9 * l10 * (k36 * k33 + k34 * k37);
+    let k84 = k4 * k2 - k5 * k1;
+    let k85 = -(k30 * k1) + k29 * k2;
+    let k86 = -(k18 * k1) + k17 * k2;
+    let k87 = -(k25 * k1) + k24 * k2;
+    let k88 = -(k21 * k1) + k20 * k2;
+    let k89 = k12 * k2 - k13 * k1;
+    let k90 = k36 * k2 - k1 * k37;
+    let k91 = k33 * k2 - k34 * k1;
+    let k92 = -(k10 * k1) + k9 * k2;
+    let k93 = k5 * k24 - k25 * k4;
+    let k94 = -(k4 * k18) + k5 * k17;
+    let k95 = -(k10 * k4) + k5 * k9;
+    let k96 = -(k4 * k21) + k5 * k20;
+    let k97 = -(k30 * k4) + k5 * k29;
+    let k98 = k5 * k12 - k4 * k13;
+    let k99 = k5 * k33 - k34 * k4;
+    let k100 = -(k4 * k37) + k5 * k36;
+    let k101 = k10 * k12 - k9 * k13;
+    let k102 = k10 * k29 - k30 * k9;
+    let k103 = k10 * k17 - k18 * k9;
+    let k104 = k10 * k24 - k25 * k9;
+    let k105 = k10 * k20 - k9 * k21;
+    let k106 = k10 * k33 - k34 * k9;
+    let k107 = -(k9 * k37) + k10 * k36;
+    let k108 = -(k18 * k12) + k13 * k17;
+    let k109 = k20 * k13 - k21 * k12;
+    let k110 = k13 * k33 - k34 * k12;
+    let k111 = k13 * k29 - k30 * k12;
+    let k112 = -(k12 * k37) + k13 * k36;
+    let k113 = -(k25 * k12) + k24 * k13;
+    let k114 = -(k30 * k17) + k18 * k29;
+    let k115 = -(k21 * k17) + k20 * k18;
+    let k116 = k18 * k36 - k17 * k37;
+    let k117 = -(k25 * k17) + k24 * k18;
+    let k118 = k18 * k33 - k34 * k17;
+    let k119 = k21 * k29 - k30 * k20;
+    let k120 = -(k20 * k37) + k21 * k36;
+    let k121 = -(k20 * k25) + k24 * k21;
+    let k122 = -(k34 * k20) + k21 * k33;
+    let k123 = k25 * k29 - k30 * k24;
+    let k124 = -(k24 * k37) + k25 * k36;
+    let k125 = -(k34 * k24) + k25 * k33;
+    let k126 = k30 * k36 - k29 * k37;
+    let k127 = -(k34 * k29) + k30 * k33;
+    let k128 = -(k33 * k37) + k34 * k36;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k28;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k38;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k31;
-    t_matrix[1][3] = k33;
-    t_matrix[1][4] = k35;
-    t_matrix[1][5] = k37;
-    t_matrix[1][6] = k39;
-    t_matrix[1][7] = k41;
-    t_matrix[1][8] = k43;
-    t_matrix[1][9] = k45;
+    t_matrix[1][2] = k39;
+    t_matrix[1][3] = k40;
+    t_matrix[1][4] = k41;
+    t_matrix[1][5] = k42;
+    t_matrix[1][6] = k43;
+    t_matrix[1][7] = k44;
+    t_matrix[1][8] = k45;
+    t_matrix[1][9] = k46;
     t_matrix[1][10] = k47;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k31;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k39;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k48;
     t_matrix[2][4] = k49;
     t_matrix[2][5] = k50;
@@ -379,10 +369,10 @@ pub fn linear_system(
     t_matrix[2][8] = k53;
     t_matrix[2][9] = k54;
     t_matrix[2][10] = k55;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k33;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k40;
     t_matrix[3][2] = k48;
-    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][3] = l3 * l3 * k8;
     t_matrix[3][4] = k56;
     t_matrix[3][5] = k57;
     t_matrix[3][6] = k58;
@@ -390,63 +380,63 @@ pub fn linear_system(
     t_matrix[3][8] = k60;
     t_matrix[3][9] = k61;
     t_matrix[3][10] = k62;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k35;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k41;
     t_matrix[4][2] = k49;
     t_matrix[4][3] = k56;
-    t_matrix[4][4] = l4 * l4 * k10;
+    t_matrix[4][4] = l4 * l4 * k14;
     t_matrix[4][5] = k63;
     t_matrix[4][6] = k64;
     t_matrix[4][7] = k65;
     t_matrix[4][8] = k66;
     t_matrix[4][9] = k67;
     t_matrix[4][10] = k68;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k37;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k42;
     t_matrix[5][2] = k50;
     t_matrix[5][3] = k57;
     t_matrix[5][4] = k63;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k69;
     t_matrix[5][7] = k70;
     t_matrix[5][8] = k71;
     t_matrix[5][9] = k72;
     t_matrix[5][10] = k73;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k39;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k43;
     t_matrix[6][2] = k51;
     t_matrix[6][3] = k58;
     t_matrix[6][4] = k64;
     t_matrix[6][5] = k69;
-    t_matrix[6][6] = l6 * l6 * k16;
+    t_matrix[6][6] = l6 * l6 * k22;
     t_matrix[6][7] = k74;
     t_matrix[6][8] = k75;
     t_matrix[6][9] = k76;
     t_matrix[6][10] = k77;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k41;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k44;
     t_matrix[7][2] = k52;
     t_matrix[7][3] = k59;
     t_matrix[7][4] = k65;
     t_matrix[7][5] = k70;
     t_matrix[7][6] = k74;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k78;
     t_matrix[7][9] = k79;
     t_matrix[7][10] = k80;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k43;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k45;
     t_matrix[8][2] = k53;
     t_matrix[8][3] = k60;
     t_matrix[8][4] = k66;
     t_matrix[8][5] = k71;
     t_matrix[8][6] = k75;
     t_matrix[8][7] = k78;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k81;
     t_matrix[8][10] = k82;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k45;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k46;
     t_matrix[9][2] = k54;
     t_matrix[9][3] = k61;
     t_matrix[9][4] = k67;
@@ -454,9 +444,9 @@ pub fn linear_system(
     t_matrix[9][6] = k76;
     t_matrix[9][7] = k79;
     t_matrix[9][8] = k81;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k83;
-    t_matrix[10][0] = k28;
+    t_matrix[10][0] = k38;
     t_matrix[10][1] = k47;
     t_matrix[10][2] = k55;
     t_matrix[10][3] = k62;
@@ -467,139 +457,138 @@ pub fn linear_system(
     t_matrix[10][8] = k82;
     t_matrix[10][9] = k83;
     t_matrix[10][10] = m10 * l10 * l10;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k34 + m3 * l3 * u3 * u3 * k32
-        + m2 * l1 * u1 * u1 * k30 + m6 * l3 * u3 * u3 * k32 + m1 * l1 * u1 * u1 * k30
-        + m5 * l1 * u1 * u1 * k30 + m10 * l1 * u1 * u1 * k30 + m6 * l2 * u2 * u2 * k29
-        + m5 * l4 * u4 * u4 * k34 + m7 * l3 * u3 * u3 * k32 + m10 * l6 * u6 * u6 * k38
-        + m3 * l1 * u1 * u1 * k30 + m10 * l9 * u9 * u9 * k44 + m8 * l6 * u6 * u6 * k38
-        + m9 * l4 * u4 * u4 * k34)
-        + (m8 * l5 * u5 * u5 * k36 + m9 * l8 * u8 * u8 * k42 + m8 * l2 * u2 * u2 * k29
-            + m10 * l2 * u2 * u2 * k29 + m8 * l3 * u3 * u3 * k32
-            + m5 * l2 * u2 * u2 * k29 + m8 * l1 * u1 * u1 * k30 + m7 * l7 * u7 * u7 * k40
-            + m7 * l5 * u5 * u5 * k36 + m7 * l1 * u1 * u1 * k30 + m4 * l3 * u3 * u3 * k32
-            + m4 * l1 * u1 * u1 * k30 + m8 * l7 * u7 * u7 * k40 + m7 * l4 * u4 * u4 * k34
-            + m7 * l6 * u6 * u6 * k38 + m6 * l4 * u4 * u4 * k34)
-        + (m4 * l2 * u2 * u2 * k29 + m5 * l5 * u5 * u5 * k36 + m10 * l5 * u5 * u5 * k36
-            + m10 * l7 * u7 * u7 * k40 + m2 * l2 * u2 * u2 * k29
-            + m6 * l5 * u5 * u5 * k36 + m10 * l4 * u4 * u4 * k34
-            + m9 * l6 * u6 * u6 * k38 + m9 * l5 * u5 * u5 * k36 + m9 * l2 * u2 * u2 * k29
-            + m6 * l6 * u6 * u6 * k38 + m9 * l3 * u3 * u3 * k32 + m8 * l4 * u4 * u4 * k34
-            + m8 * l8 * u8 * u8 * k42 + m9 * l1 * u1 * u1 * k30
-            + m6 * l1 * u1 * u1 * k30)
-        + (m3 * l2 * u2 * u2 * k29 + m9 * l9 * u9 * u9 * k44 + m10 * l8 * u8 * u8 * k42
-            + m10 * l3 * u3 * u3 * k32 + m9 * l7 * u7 * u7 * k40
-            + m5 * l3 * u3 * u3 * k32 + m10 * l10 * u10 * u10 * k46
-            + m7 * l2 * u2 * u2 * k29);
+    rhs[0] = (F + m4 * l4 * u4 * u4 * k13 + m3 * l3 * u3 * u3 * k10
+        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k10 + m1 * l1 * u1 * u1 * k2
+        + m5 * l1 * u1 * u1 * k2 + m10 * l1 * u1 * u1 * k2 + m6 * l2 * u2 * u2 * k5
+        + m5 * l4 * u4 * u4 * k13 + m7 * l3 * u3 * u3 * k10 + m10 * l6 * u6 * u6 * k21
+        + m3 * l1 * u1 * u1 * k2 + m10 * l9 * u9 * u9 * k34 + m8 * l6 * u6 * u6 * k21
+        + m9 * l4 * u4 * u4 * k13)
+        + (m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30 + m8 * l2 * u2 * u2 * k5
+            + m10 * l2 * u2 * u2 * k5 + m8 * l3 * u3 * u3 * k10 + m5 * l2 * u2 * u2 * k5
+            + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18
+            + m7 * l1 * u1 * u1 * k2 + m4 * l3 * u3 * u3 * k10 + m4 * l1 * u1 * u1 * k2
+            + m8 * l7 * u7 * u7 * k25 + m7 * l4 * u4 * u4 * k13 + m7 * l6 * u6 * u6 * k21
+            + m6 * l4 * u4 * u4 * k13)
+        + (m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m10 * l5 * u5 * u5 * k18
+            + m10 * l7 * u7 * u7 * k25 + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18
+            + m10 * l4 * u4 * u4 * k13 + m9 * l6 * u6 * u6 * k21
+            + m9 * l5 * u5 * u5 * k18 + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k21
+            + m9 * l3 * u3 * u3 * k10 + m8 * l4 * u4 * u4 * k13 + m8 * l8 * u8 * u8 * k30
+            + m9 * l1 * u1 * u1 * k2 + m6 * l1 * u1 * u1 * k2)
+        + (m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34 + m10 * l8 * u8 * u8 * k30
+            + m10 * l3 * u3 * u3 * k10 + m9 * l7 * u7 * u7 * k25
+            + m5 * l3 * u3 * u3 * k10 + m10 * l10 * u10 * u10 * k37
+            + m7 * l2 * u2 * u2 * k5);
     rhs[1] = l1
         * ((m5 * l2 * u2 * u2 * k84 + m8 * l8 * u8 * u8 * k85 + m9 * l5 * u5 * u5 * k86
             + m7 * l2 * u2 * u2 * k84 + m7 * l7 * u7 * u7 * k87
             + m10 * l6 * u6 * u6 * k88 + m4 * l2 * u2 * u2 * k84
             + m5 * l4 * u4 * u4 * k89 + m8 * l6 * u6 * u6 * k88
-            + m10 * l10 * u10 * u10 * k90 + m9 * l9 * u9 * u9 * k91 - m8 * g * k30
-            + m5 * l5 * u5 * u5 * k86 - m2 * g * k30 + m6 * l6 * u6 * u6 * k88
-            - m4 * g * k30)
+            + m10 * l10 * u10 * u10 * k90 + m9 * l9 * u9 * u9 * k91 - m8 * g * k2
+            + m5 * l5 * u5 * u5 * k86 - m2 * g * k2 + m6 * l6 * u6 * u6 * k88
+            - m4 * g * k2)
             + (m9 * l2 * u2 * u2 * k84 + m6 * l3 * u3 * u3 * k92
                 + m6 * l4 * u4 * u4 * k89 + m10 * l4 * u4 * u4 * k89
                 + m8 * l4 * u4 * u4 * k89 + m4 * l4 * u4 * u4 * k89
-                + m7 * l3 * u3 * u3 * k92 + m9 * l3 * u3 * u3 * k92 - m1 * g * k30
-                + m7 * l5 * u5 * u5 * k86 - m9 * g * k30 + m9 * l8 * u8 * u8 * k85
+                + m7 * l3 * u3 * u3 * k92 + m9 * l3 * u3 * u3 * k92 - m1 * g * k2
+                + m7 * l5 * u5 * u5 * k86 - m9 * g * k2 + m9 * l8 * u8 * u8 * k85
                 + m5 * l3 * u3 * u3 * k92 + m10 * l8 * u8 * u8 * k85
                 + m8 * l7 * u7 * u7 * k87 + m7 * l4 * u4 * u4 * k89)
             + (m9 * l6 * u6 * u6 * k88 + m8 * l5 * u5 * u5 * k86
                 + m3 * l2 * u2 * u2 * k84 + m10 * l9 * u9 * u9 * k91
-                + m2 * l2 * u2 * u2 * k84 + m7 * l6 * u6 * u6 * k88 - m6 * g * k30
+                + m2 * l2 * u2 * u2 * k84 + m7 * l6 * u6 * u6 * k88 - m6 * g * k2
                 + m10 * l2 * u2 * u2 * k84 + m9 * l4 * u4 * u4 * k89
                 + m8 * l2 * u2 * u2 * k84 + m3 * l3 * u3 * u3 * k92
-                + m10 * l3 * u3 * u3 * k92 + m6 * l2 * u2 * u2 * k84 - m10 * g * k30
-                + m6 * l5 * u5 * u5 * k86 - m7 * g * k30)
-            + (m4 * l3 * u3 * u3 * k92 + m10 * l7 * u7 * u7 * k87 - m3 * g * k30
-                + m8 * l3 * u3 * u3 * k92 - m5 * g * k30 + m10 * l5 * u5 * u5 * k86
+                + m10 * l3 * u3 * u3 * k92 + m6 * l2 * u2 * u2 * k84 - m10 * g * k2
+                + m6 * l5 * u5 * u5 * k86 - m7 * g * k2)
+            + (m4 * l3 * u3 * u3 * k92 + m10 * l7 * u7 * u7 * k87 - m3 * g * k2
+                + m8 * l3 * u3 * u3 * k92 - m5 * g * k2 + m10 * l5 * u5 * u5 * k86
                 + m9 * l7 * u7 * u7 * k87));
     rhs[2] = l2
         * ((-(m3 * l1 * u1 * u1 * k84) - m6 * l1 * u1 * u1 * k84
             + m9 * l7 * u7 * u7 * k93 + m10 * l5 * u5 * u5 * k94
             + m7 * l7 * u7 * u7 * k93 + m6 * l3 * u3 * u3 * k95
             + m10 * l3 * u3 * u3 * k95 + m5 * l3 * u3 * u3 * k95
-            - m5 * l1 * u1 * u1 * k84 - m2 * g * k29 + m3 * l3 * u3 * u3 * k95
+            - m5 * l1 * u1 * u1 * k84 - m2 * g * k5 + m3 * l3 * u3 * u3 * k95
             + m7 * l6 * u6 * u6 * k96 + m6 * l6 * u6 * u6 * k96 + m8 * l8 * u8 * u8 * k97
-            - m5 * g * k29 + m10 * l7 * u7 * u7 * k93)
-            + (-(m4 * g * k29) + m9 * l5 * u5 * u5 * k94 + m8 * l3 * u3 * u3 * k95
+            - m5 * g * k5 + m10 * l7 * u7 * u7 * k93)
+            + (-(m4 * g * k5) + m9 * l5 * u5 * u5 * k94 + m8 * l3 * u3 * u3 * k95
                 + m5 * l5 * u5 * u5 * k94 + m8 * l6 * u6 * u6 * k96
                 + m7 * l5 * u5 * u5 * k94 + m8 * l4 * u4 * u4 * k98
                 + m5 * l4 * u4 * u4 * k98 + m4 * l3 * u3 * u3 * k95
                 - m7 * l1 * u1 * u1 * k84 + m7 * l4 * u4 * u4 * k98
-                - m4 * l1 * u1 * u1 * k84 - m9 * g * k29 + m10 * l9 * u9 * u9 * k99
+                - m4 * l1 * u1 * u1 * k84 - m9 * g * k5 + m10 * l9 * u9 * u9 * k99
                 + m10 * l10 * u10 * u10 * k100 + m8 * l7 * u7 * u7 * k93)
-            + (-(m7 * g * k29) - m9 * l1 * u1 * u1 * k84 - m10 * g * k29
+            + (-(m7 * g * k5) - m9 * l1 * u1 * u1 * k84 - m10 * g * k5
                 + m9 * l8 * u8 * u8 * k97 - m8 * l1 * u1 * u1 * k84
                 + m6 * l4 * u4 * u4 * k98 + m10 * l6 * u6 * u6 * k96
                 + m9 * l3 * u3 * u3 * k95 + m10 * l8 * u8 * u8 * k97
-                + m9 * l6 * u6 * u6 * k96 - m8 * g * k29 + m9 * l4 * u4 * u4 * k98
+                + m9 * l6 * u6 * u6 * k96 - m8 * g * k5 + m9 * l4 * u4 * u4 * k98
                 + m8 * l5 * u5 * u5 * k94 + m9 * l9 * u9 * u9 * k99
-                - m10 * l1 * u1 * u1 * k84 - m6 * g * k29)
+                - m10 * l1 * u1 * u1 * k84 - m6 * g * k5)
             + (m10 * l4 * u4 * u4 * k98 + m7 * l3 * u3 * u3 * k95
-                - m2 * l1 * u1 * u1 * k84 + m6 * l5 * u5 * u5 * k94 - m3 * g * k29
+                - m2 * l1 * u1 * u1 * k84 + m6 * l5 * u5 * u5 * k94 - m3 * g * k5
                 + m4 * l4 * u4 * u4 * k98));
     rhs[3] = l3
-        * ((-(m4 * g * k32) + m10 * l4 * u4 * u4 * k101 + m10 * l8 * u8 * u8 * k102
+        * ((-(m4 * g * k10) + m10 * l4 * u4 * u4 * k101 + m10 * l8 * u8 * u8 * k102
             + m10 * l5 * u5 * u5 * k103 - m4 * l2 * u2 * u2 * k95
             + m7 * l7 * u7 * u7 * k104 + m6 * l4 * u4 * u4 * k101
-            - m6 * l1 * u1 * u1 * k92 - m10 * l2 * u2 * u2 * k95 - m10 * g * k32
+            - m6 * l1 * u1 * u1 * k92 - m10 * l2 * u2 * u2 * k95 - m10 * g * k10
             + m9 * l8 * u8 * u8 * k102 + m5 * l4 * u4 * u4 * k101
             + m7 * l5 * u5 * u5 * k103 + m8 * l6 * u6 * u6 * k105
             + m10 * l7 * u7 * u7 * k104 + m9 * l9 * u9 * u9 * k106)
             + (-(m3 * l2 * u2 * u2 * k95) - m7 * l2 * u2 * u2 * k95
-                + m10 * l10 * u10 * u10 * k107 - m9 * l2 * u2 * u2 * k95 - m8 * g * k32
+                + m10 * l10 * u10 * u10 * k107 - m9 * l2 * u2 * u2 * k95 - m8 * g * k10
                 - m8 * l2 * u2 * u2 * k95 - m4 * l1 * u1 * u1 * k92
                 + m8 * l5 * u5 * u5 * k103 + m6 * l6 * u6 * u6 * k105
-                - m5 * l2 * u2 * u2 * k95 - m6 * g * k32 + m5 * l5 * u5 * u5 * k103
+                - m5 * l2 * u2 * u2 * k95 - m6 * g * k10 + m5 * l5 * u5 * u5 * k103
                 + m7 * l4 * u4 * u4 * k101 + m9 * l7 * u7 * u7 * k104
                 + m8 * l4 * u4 * u4 * k101 + m10 * l6 * u6 * u6 * k105)
             + (-(m9 * l1 * u1 * u1 * k92) + m9 * l6 * u6 * u6 * k105
                 + m10 * l9 * u9 * u9 * k106 + m8 * l8 * u8 * u8 * k102
-                - m10 * l1 * u1 * u1 * k92 - m3 * l1 * u1 * u1 * k92 - m7 * g * k32
-                - m8 * l1 * u1 * u1 * k92 + m9 * l5 * u5 * u5 * k103 - m3 * g * k32
+                - m10 * l1 * u1 * u1 * k92 - m3 * l1 * u1 * u1 * k92 - m7 * g * k10
+                - m8 * l1 * u1 * u1 * k92 + m9 * l5 * u5 * u5 * k103 - m3 * g * k10
                 + m4 * l4 * u4 * u4 * k101 - m7 * l1 * u1 * u1 * k92
                 + m6 * l5 * u5 * u5 * k103 - m6 * l2 * u2 * u2 * k95
-                + m7 * l6 * u6 * u6 * k105 - m9 * g * k32)
-            + (m9 * l4 * u4 * u4 * k101 - m5 * g * k32 + m8 * l7 * u7 * u7 * k104
+                + m7 * l6 * u6 * u6 * k105 - m9 * g * k10)
+            + (m9 * l4 * u4 * u4 * k101 - m5 * g * k10 + m8 * l7 * u7 * u7 * k104
                 - m5 * l1 * u1 * u1 * k92));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k98) - m7 * g * k34 - m8 * g * k34
-            + m7 * l5 * u5 * u5 * k108 - m7 * l2 * u2 * u2 * k98 - m6 * g * k34
+        * ((-(m4 * l2 * u2 * u2 * k98) - m7 * g * k13 - m8 * g * k13
+            + m7 * l5 * u5 * u5 * k108 - m7 * l2 * u2 * u2 * k98 - m6 * g * k13
             + m9 * l6 * u6 * u6 * k109 + m9 * l9 * u9 * u9 * k110
             - m7 * l3 * u3 * u3 * k101 + m9 * l8 * u8 * u8 * k111
             - m4 * l1 * u1 * u1 * k89 - m6 * l3 * u3 * u3 * k101
             - m5 * l1 * u1 * u1 * k89 + m10 * l10 * u10 * u10 * k112
             - m5 * l2 * u2 * u2 * k98 - m6 * l1 * u1 * u1 * k89)
-            + (-(m9 * l3 * u3 * u3 * k101) + m8 * l7 * u7 * u7 * k113 - m9 * g * k34
+            + (-(m9 * l3 * u3 * u3 * k101) + m8 * l7 * u7 * u7 * k113 - m9 * g * k13
                 + m8 * l5 * u5 * u5 * k108 + m10 * l5 * u5 * u5 * k108
                 + m7 * l6 * u6 * u6 * k109 + m6 * l5 * u5 * u5 * k108
                 - m10 * l1 * u1 * u1 * k89 + m10 * l8 * u8 * u8 * k111
-                + m10 * l7 * u7 * u7 * k113 - m10 * g * k34 + m5 * l5 * u5 * u5 * k108
+                + m10 * l7 * u7 * u7 * k113 - m10 * g * k13 + m5 * l5 * u5 * u5 * k108
                 + m6 * l6 * u6 * u6 * k109 + m8 * l6 * u6 * u6 * k109
                 - m9 * l1 * u1 * u1 * k89 - m8 * l3 * u3 * u3 * k101)
             + (-(m6 * l2 * u2 * u2 * k98) - m9 * l2 * u2 * u2 * k98
                 + m8 * l8 * u8 * u8 * k111 - m10 * l3 * u3 * u3 * k101
                 + m9 * l7 * u7 * u7 * k113 + m10 * l6 * u6 * u6 * k109
-                - m8 * l1 * u1 * u1 * k89 - m5 * g * k34 - m7 * l1 * u1 * u1 * k89
+                - m8 * l1 * u1 * u1 * k89 - m5 * g * k13 - m7 * l1 * u1 * u1 * k89
                 + m10 * l9 * u9 * u9 * k110 - m5 * l3 * u3 * u3 * k101
                 - m10 * l2 * u2 * u2 * k98 + m9 * l5 * u5 * u5 * k108
                 - m8 * l2 * u2 * u2 * k98 - m4 * l3 * u3 * u3 * k101
-                + m7 * l7 * u7 * u7 * k113) + (-(m4 * g * k34)));
+                + m7 * l7 * u7 * u7 * k113) + (-(m4 * g * k13)));
     rhs[5] = l5
         * ((-(m9 * l1 * u1 * u1 * k86) + m9 * l8 * u8 * u8 * k114
             + m7 * l6 * u6 * u6 * k115 - m5 * l2 * u2 * u2 * k94
             + m9 * l6 * u6 * u6 * k115 - m5 * l4 * u4 * u4 * k108
             + m10 * l10 * u10 * u10 * k116 - m8 * l4 * u4 * u4 * k108
-            - m9 * l3 * u3 * u3 * k103 - m7 * g * k36 + m10 * l8 * u8 * u8 * k114
-            - m6 * g * k36 + m9 * l7 * u7 * u7 * k117 + m10 * l6 * u6 * u6 * k115
-            - m6 * l1 * u1 * u1 * k86 - m5 * g * k36)
+            - m9 * l3 * u3 * u3 * k103 - m7 * g * k18 + m10 * l8 * u8 * u8 * k114
+            - m6 * g * k18 + m9 * l7 * u7 * u7 * k117 + m10 * l6 * u6 * u6 * k115
+            - m6 * l1 * u1 * u1 * k86 - m5 * g * k18)
             + (-(m6 * l3 * u3 * u3 * k103) - m8 * l1 * u1 * u1 * k86
                 - m10 * l1 * u1 * u1 * k86 + m7 * l7 * u7 * u7 * k117
                 - m7 * l2 * u2 * u2 * k94 - m8 * l2 * u2 * u2 * k94
                 - m10 * l2 * u2 * u2 * k94 + m9 * l9 * u9 * u9 * k118
-                - m6 * l4 * u4 * u4 * k108 - m9 * g * k36 - m8 * g * k36 - m10 * g * k36
+                - m6 * l4 * u4 * u4 * k108 - m9 * g * k18 - m8 * g * k18 - m10 * g * k18
                 + m8 * l8 * u8 * u8 * k114 - m5 * l1 * u1 * u1 * k86
                 + m8 * l6 * u6 * u6 * k115 - m9 * l4 * u4 * u4 * k108)
             + (-(m10 * l3 * u3 * u3 * k103) - m7 * l1 * u1 * u1 * k86
@@ -614,57 +603,57 @@ pub fn linear_system(
             - m8 * l3 * u3 * u3 * k105 - m8 * l4 * u4 * u4 * k109
             - m10 * l5 * u5 * u5 * k115 - m9 * l5 * u5 * u5 * k115
             - m7 * l5 * u5 * u5 * k115 - m8 * l5 * u5 * u5 * k115
-            + m10 * l8 * u8 * u8 * k119 + m10 * l10 * u10 * u10 * k120 - m8 * g * k38
+            + m10 * l8 * u8 * u8 * k119 + m10 * l10 * u10 * u10 * k120 - m8 * g * k21
             - m9 * l1 * u1 * u1 * k88 - m6 * l2 * u2 * u2 * k96
             - m9 * l3 * u3 * u3 * k105 + m8 * l8 * u8 * u8 * k119
             + m8 * l7 * u7 * u7 * k121)
             + (-(m6 * l3 * u3 * u3 * k105) + m9 * l9 * u9 * u9 * k122
                 - m10 * l3 * u3 * u3 * k105 - m9 * l2 * u2 * u2 * k96
                 - m7 * l4 * u4 * u4 * k109 - m6 * l5 * u5 * u5 * k115
-                - m10 * l1 * u1 * u1 * k88 - m9 * g * k38 - m10 * g * k38
+                - m10 * l1 * u1 * u1 * k88 - m9 * g * k21 - m10 * g * k21
                 + m10 * l9 * u9 * u9 * k122 - m7 * l3 * u3 * u3 * k105
                 - m7 * l1 * u1 * u1 * k88 - m6 * l1 * u1 * u1 * k88
                 + m7 * l7 * u7 * u7 * k121 + m10 * l7 * u7 * u7 * k121
                 - m6 * l4 * u4 * u4 * k109)
             + (-(m10 * l2 * u2 * u2 * k96) + m9 * l8 * u8 * u8 * k119
-                + m9 * l7 * u7 * u7 * k121 - m7 * g * k38 - m6 * g * k38
+                + m9 * l7 * u7 * u7 * k121 - m7 * g * k21 - m6 * g * k21
                 - m8 * l1 * u1 * u1 * k88 - m10 * l4 * u4 * u4 * k109
                 - m8 * l2 * u2 * u2 * k96));
     rhs[7] = l7
         * ((-(m7 * l5 * u5 * u5 * k117) - m10 * l1 * u1 * u1 * k87
             - m8 * l3 * u3 * u3 * k104 - m10 * l6 * u6 * u6 * k121
-            - m8 * l5 * u5 * u5 * k117 - m7 * l2 * u2 * u2 * k93 - m10 * g * k40
+            - m8 * l5 * u5 * u5 * k117 - m7 * l2 * u2 * u2 * k93 - m10 * g * k25
             + m10 * l8 * u8 * u8 * k123 - m9 * l3 * u3 * u3 * k104
             - m7 * l1 * u1 * u1 * k87 - m7 * l4 * u4 * u4 * k113
             - m8 * l4 * u4 * u4 * k113 + m8 * l8 * u8 * u8 * k123
             - m10 * l3 * u3 * u3 * k104 + m10 * l10 * u10 * u10 * k124
             - m9 * l5 * u5 * u5 * k117)
-            + (-(m9 * l2 * u2 * u2 * k93) - m9 * g * k40 - m9 * l4 * u4 * u4 * k113
+            + (-(m9 * l2 * u2 * u2 * k93) - m9 * g * k25 - m9 * l4 * u4 * u4 * k113
                 - m10 * l5 * u5 * u5 * k117 - m8 * l2 * u2 * u2 * k93
-                - m10 * l2 * u2 * u2 * k93 - m7 * g * k40 - m8 * l6 * u6 * u6 * k121
+                - m10 * l2 * u2 * u2 * k93 - m7 * g * k25 - m8 * l6 * u6 * u6 * k121
                 - m7 * l3 * u3 * u3 * k104 - m8 * l1 * u1 * u1 * k87
                 - m9 * l6 * u6 * u6 * k121 - m10 * l4 * u4 * u4 * k113
                 + m9 * l9 * u9 * u9 * k125 + m9 * l8 * u8 * u8 * k123
                 - m7 * l6 * u6 * u6 * k121 - m9 * l1 * u1 * u1 * k87)
-            + (-(m8 * g * k40) + m10 * l9 * u9 * u9 * k125));
+            + (-(m8 * g * k25) + m10 * l9 * u9 * u9 * k125));
     rhs[8] = l8
         * ((-(m10 * l7 * u7 * u7 * k123) - m9 * l5 * u5 * u5 * k114
             - m10 * l3 * u3 * u3 * k102 - m9 * l2 * u2 * u2 * k97
-            - m8 * l3 * u3 * u3 * k102 - m8 * l1 * u1 * u1 * k85 - m9 * g * k42
+            - m8 * l3 * u3 * u3 * k102 - m8 * l1 * u1 * u1 * k85 - m9 * g * k30
             - m8 * l2 * u2 * u2 * k97 - m8 * l4 * u4 * u4 * k111
             + m10 * l10 * u10 * u10 * k126 - m10 * l5 * u5 * u5 * k114
-            - m8 * l6 * u6 * u6 * k119 + m9 * l9 * u9 * u9 * k127 - m10 * g * k42
+            - m8 * l6 * u6 * u6 * k119 + m9 * l9 * u9 * u9 * k127 - m10 * g * k30
             - m9 * l4 * u4 * u4 * k111 - m10 * l6 * u6 * u6 * k119)
             + (-(m9 * l7 * u7 * u7 * k123) - m9 * l3 * u3 * u3 * k102
                 - m8 * l5 * u5 * u5 * k114 - m9 * l1 * u1 * u1 * k85
                 - m9 * l6 * u6 * u6 * k119 - m10 * l4 * u4 * u4 * k111
-                - m10 * l2 * u2 * u2 * k97 - m8 * l7 * u7 * u7 * k123 - m8 * g * k42
+                - m10 * l2 * u2 * u2 * k97 - m8 * l7 * u7 * u7 * k123 - m8 * g * k30
                 + m10 * l9 * u9 * u9 * k127 - m10 * l1 * u1 * u1 * k85));
     rhs[9] = l9
-        * ((-(m9 * g * k44) - m9 * l6 * u6 * u6 * k122 + m10 * l10 * u10 * u10 * k128
+        * ((-(m9 * g * k34) - m9 * l6 * u6 * u6 * k122 + m10 * l10 * u10 * u10 * k128
             - m10 * l8 * u8 * u8 * k127 - m9 * l3 * u3 * u3 * k106
             - m9 * l8 * u8 * u8 * k127 - m9 * l7 * u7 * u7 * k125
-            - m10 * l5 * u5 * u5 * k118 - m9 * l4 * u4 * u4 * k110 - m10 * g * k44
+            - m10 * l5 * u5 * u5 * k118 - m9 * l4 * u4 * u4 * k110 - m10 * g * k34
             - m10 * l7 * u7 * u7 * k125 - m9 * l2 * u2 * u2 * k99
             - m9 * l1 * u1 * u1 * k91 - m10 * l6 * u6 * u6 * k122
             - m10 * l2 * u2 * u2 * k99 - m10 * l1 * u1 * u1 * k91)
@@ -673,7 +662,7 @@ pub fn linear_system(
     rhs[10] = -(m10 * l10
         * (l1 * u1 * u1 * k90 + l6 * u6 * u6 * k120 + l2 * u2 * u2 * k100
             + l8 * u8 * u8 * k126 + l7 * u7 * u7 * k124 + l4 * u4 * u4 * k112
-            + l5 * u5 * u5 * k116 + l9 * u9 * u9 * k128 + g * k46
+            + l5 * u5 * u5 * k116 + l9 * u9 * u9 * k128 + g * k37
             + l3 * u3 * u3 * k107));
 }
 
@@ -970,268 +959,258 @@ pub fn energy(
     let l9 = p[19];
     let l10 = p[20];
     let g = p[21];
-    let k0 = ::libm::sin(q6);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::cos(q3);
-    let k3 = ::libm::cos(q4);
-    let k4 = ::libm::sin(q3);
-    let k5 = ::libm::sin(q1);
-    let k6 = ::libm::sin(q7);
-    let k7 = ::libm::cos(q9);
-    let k8 = ::libm::cos(q6);
-    let k9 = ::libm::cos(q5);
-    let k10 = ::libm::cos(q7);
-    let k11 = ::libm::cos(q1);
-    let k12 = ::libm::sin(q10);
-    let k13 = ::libm::sin(q9);
-    let k14 = ::libm::cos(q8);
-    let k15 = ::libm::cos(q2);
-    let k16 = ::libm::sin(q8);
-    let k17 = ::libm::sin(q5);
-    let k18 = ::libm::sin(q4);
-    let k19 = ::libm::cos(q10);
-    out[0] = (m10 * l2 * l6 * u2 * u6 * k0 * k1 + m7 * l3 * l4 * u3 * u4 * k2 * k3
-        + m8 * l1 * l3 * u1 * u3 * k4 * k5 + m9 * l2 * l7 * u2 * u7 * k6 * k1
-        + m7 * l1 * l2 * u1 * u2 * k1 * k5 + m9 * l6 * l9 * u6 * u9 * k7 * k8
-        + m8 * l4 * l5 * u4 * u5 * k9 * k3 + m7 * l1 * l7 * u1 * u7 * k10 * k11
-        + m10 * l1 * l10 * u1 * u10 * k12 * k5 + m9 * l7 * l9 * u7 * u9 * k6 * k13
-        + m6 * l3 * l6 * u3 * u6 * k2 * k8 + m10 * l4 * l7 * u4 * u7 * k10 * k3
-        + m8 * l1 * l8 * u1 * u8 * k14 * k11 + m4 * l1 * l2 * u1 * u2 * k15 * k11
-        - m9 * l2 * u0 * u2 * k1 - m6 * l2 * u0 * u2 * k1)
-        + (m10 * l8 * l10 * u8 * u10 * k12 * k16 + 0.5 * m10 * u0 * u0
-            - m2 * l1 * u0 * u1 * k5 + m7 * l2 * l5 * u2 * u5 * k15 * k9
-            - m8 * l7 * u0 * u7 * k6 + 0.5 * m8 * u0 * u0
-            + m10 * l1 * l7 * u1 * u7 * k10 * k11 + m7 * l2 * l7 * u2 * u7 * k15 * k10
-            + m9 * l1 * l8 * u1 * u8 * k5 * k16 - m10 * l10 * u0 * u10 * k12
-            + m9 * l1 * l5 * u1 * u5 * k5 * k17 - m9 * l1 * u0 * u1 * k5
-            + m4 * l1 * l3 * u1 * u3 * k4 * k5 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m4 * l3 * l4 * u3 * u4 * k2 * k3 + m7 * l5 * l6 * u5 * u6 * k0 * k17)
-        + (m9 * l3 * l4 * u3 * u4 * k4 * k18 + m5 * l2 * l5 * u2 * u5 * k15 * k9
-            + m7 * l4 * l7 * u4 * u7 * k6 * k18 + m9 * l1 * l2 * u1 * u2 * k15 * k11
-            - m1 * l1 * u0 * u1 * k5 - m10 * l7 * u0 * u7 * k6
-            + m2 * l1 * l2 * u1 * u2 * k1 * k5 + m8 * l7 * l8 * u7 * u8 * k14 * k10
-            + m7 * l1 * l5 * u1 * u5 * k5 * k17 - m5 * l5 * u0 * u5 * k17
-            + m6 * l4 * l6 * u4 * u6 * k8 * k3 + m8 * l2 * l3 * u2 * u3 * k2 * k15
-            + m7 * l5 * l7 * u5 * u7 * k6 * k17 + m6 * l1 * l2 * u1 * u2 * k15 * k11
-            + m4 * l1 * l4 * u1 * u4 * k5 * k18 + 0.5 * m7 * l3 * l3 * u3 * u3)
-        + (m5 * l1 * l3 * u1 * u3 * k4 * k5 + m10 * l7 * l10 * u7 * u10 * k6 * k12
-            + m4 * l3 * l4 * u3 * u4 * k4 * k18 + m8 * l1 * l7 * u1 * u7 * k6 * k5
+    let (k0, k1) = ::libm::sincos(q6);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
+    let (k6, k7) = ::libm::sincos(q4);
+    let (k8, k9) = ::libm::sincos(q1);
+    let (k10, k11) = ::libm::sincos(q7);
+    let (k12, k13) = ::libm::sincos(q9);
+    let (k14, k15) = ::libm::sincos(q5);
+    let (k16, k17) = ::libm::sincos(q10);
+    let (k18, k19) = ::libm::sincos(q8);
+    out[0] = (m10 * l2 * l6 * u2 * u6 * k0 * k2 + m7 * l3 * l4 * u3 * u4 * k5 * k7
+        + m8 * l1 * l3 * u1 * u3 * k4 * k8 + m9 * l2 * l7 * u2 * u7 * k10 * k2
+        + m7 * l1 * l2 * u1 * u2 * k2 * k8 + m9 * l6 * l9 * u6 * u9 * k13 * k1
+        + m8 * l4 * l5 * u4 * u5 * k15 * k7 + m7 * l1 * l7 * u1 * u7 * k11 * k9
+        + m10 * l1 * l10 * u1 * u10 * k16 * k8 + m9 * l7 * l9 * u7 * u9 * k10 * k12
+        + m6 * l3 * l6 * u3 * u6 * k5 * k1 + m10 * l4 * l7 * u4 * u7 * k11 * k7
+        + m8 * l1 * l8 * u1 * u8 * k19 * k9 + m4 * l1 * l2 * u1 * u2 * k3 * k9
+        - m9 * l2 * u0 * u2 * k2 - m6 * l2 * u0 * u2 * k2)
+        + (m10 * l8 * l10 * u8 * u10 * k16 * k18 + 0.5 * m10 * u0 * u0
+            - m2 * l1 * u0 * u1 * k8 + m7 * l2 * l5 * u2 * u5 * k3 * k15
+            - m8 * l7 * u0 * u7 * k10 + 0.5 * m8 * u0 * u0
+            + m10 * l1 * l7 * u1 * u7 * k11 * k9 + m7 * l2 * l7 * u2 * u7 * k3 * k11
+            + m9 * l1 * l8 * u1 * u8 * k8 * k18 - m10 * l10 * u0 * u10 * k16
+            + m9 * l1 * l5 * u1 * u5 * k8 * k14 - m9 * l1 * u0 * u1 * k8
+            + m4 * l1 * l3 * u1 * u3 * k4 * k8 + 0.5 * m5 * l4 * l4 * u4 * u4
+            + m4 * l3 * l4 * u3 * u4 * k5 * k7 + m7 * l5 * l6 * u5 * u6 * k0 * k14)
+        + (m9 * l3 * l4 * u3 * u4 * k4 * k6 + m5 * l2 * l5 * u2 * u5 * k3 * k15
+            + m7 * l4 * l7 * u4 * u7 * k10 * k6 + m9 * l1 * l2 * u1 * u2 * k3 * k9
+            - m1 * l1 * u0 * u1 * k8 - m10 * l7 * u0 * u7 * k10
+            + m2 * l1 * l2 * u1 * u2 * k2 * k8 + m8 * l7 * l8 * u7 * u8 * k19 * k11
+            + m7 * l1 * l5 * u1 * u5 * k8 * k14 - m5 * l5 * u0 * u5 * k14
+            + m6 * l4 * l6 * u4 * u6 * k1 * k7 + m8 * l2 * l3 * u2 * u3 * k5 * k3
+            + m7 * l5 * l7 * u5 * u7 * k10 * k14 + m6 * l1 * l2 * u1 * u2 * k3 * k9
+            + m4 * l1 * l4 * u1 * u4 * k8 * k6 + 0.5 * m7 * l3 * l3 * u3 * u3)
+        + (m5 * l1 * l3 * u1 * u3 * k4 * k8 + m10 * l7 * l10 * u7 * u10 * k10 * k16
+            + m4 * l3 * l4 * u3 * u4 * k4 * k6 + m8 * l1 * l7 * u1 * u7 * k10 * k8
             + 0.5 * m7 * l2 * l2 * u2 * u2 + 0.5 * m9 * l1 * l1 * u1 * u1
-            + m8 * l3 * l8 * u3 * u8 * k2 * k14 + m3 * l1 * l2 * u1 * u2 * k1 * k5
-            + m8 * l2 * l7 * u2 * u7 * k15 * k10 + m7 * l4 * l5 * u4 * u5 * k18 * k17
-            + m5 * l1 * l5 * u1 * u5 * k5 * k17 - m8 * l3 * u0 * u3 * k4
-            + m9 * l3 * l4 * u3 * u4 * k2 * k3 + m10 * l2 * l7 * u2 * u7 * k6 * k1
-            + m8 * l1 * l4 * u1 * u4 * k5 * k18 + m9 * l3 * l6 * u3 * u6 * k2 * k8)
-        + (-(m2 * l2 * u0 * u2 * k1) + m5 * l1 * l5 * u1 * u5 * k9 * k11
-            + m6 * l4 * l5 * u4 * u5 * k9 * k3 + m10 * l3 * l10 * u3 * u10 * k2 * k19
-            + m8 * l6 * l7 * u6 * u7 * k10 * k8 + m8 * l5 * l6 * u5 * u6 * k9 * k8
+            + m8 * l3 * l8 * u3 * u8 * k5 * k19 + m3 * l1 * l2 * u1 * u2 * k2 * k8
+            + m8 * l2 * l7 * u2 * u7 * k3 * k11 + m7 * l4 * l5 * u4 * u5 * k6 * k14
+            + m5 * l1 * l5 * u1 * u5 * k8 * k14 - m8 * l3 * u0 * u3 * k4
+            + m9 * l3 * l4 * u3 * u4 * k5 * k7 + m10 * l2 * l7 * u2 * u7 * k10 * k2
+            + m8 * l1 * l4 * u1 * u4 * k8 * k6 + m9 * l3 * l6 * u3 * u6 * k5 * k1)
+        + (-(m2 * l2 * u0 * u2 * k2) + m5 * l1 * l5 * u1 * u5 * k15 * k9
+            + m6 * l4 * l5 * u4 * u5 * k15 * k7 + m10 * l3 * l10 * u3 * u10 * k5 * k17
+            + m8 * l6 * l7 * u6 * u7 * k11 * k1 + m8 * l5 * l6 * u5 * u6 * k15 * k1
             + m10 * l3 * l6 * u3 * u6 * k0 * k4 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m10 * l7 * l10 * u7 * u10 * k10 * k19 + m6 * l4 * l6 * u4 * u6 * k0 * k18
-            + m8 * l4 * l5 * u4 * u5 * k18 * k17 + m6 * l4 * l5 * u4 * u5 * k18 * k17
-            + m10 * l2 * l8 * u2 * u8 * k15 * k14 + m6 * l3 * l6 * u3 * u6 * k0 * k4
-            + m10 * l1 * l4 * u1 * u4 * k3 * k11 + m7 * l6 * l7 * u6 * u7 * k0 * k6)
-        + (m8 * l1 * l4 * u1 * u4 * k3 * k11 + 0.5 * m6 * l2 * l2 * u2 * u2
-            + m10 * l5 * l9 * u5 * u9 * k13 * k17 + m10 * l3 * l5 * u3 * u5 * k4 * k17
-            + m10 * l3 * l8 * u3 * u8 * k4 * k16 + m3 * l2 * l3 * u2 * u3 * k1 * k4
-            + m8 * l1 * l5 * u1 * u5 * k9 * k11 + m10 * l8 * l9 * u8 * u9 * k13 * k16
-            + m5 * l1 * l3 * u1 * u3 * k2 * k11 + m6 * l3 * l5 * u3 * u5 * k4 * k17
-            + m8 * l3 * l5 * u3 * u5 * k2 * k9 + m10 * l2 * l4 * u2 * u4 * k15 * k3
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k14 * k9
-            + m7 * l2 * l6 * u2 * u6 * k0 * k1 + m5 * l1 * l2 * u1 * u2 * k15 * k11)
-        + (m9 * l4 * l9 * u4 * u9 * k13 * k18 + m6 * l2 * l3 * u2 * u3 * k1 * k4
-            - m8 * l6 * u0 * u6 * k0 + m10 * l5 * l9 * u5 * u9 * k7 * k9
-            + m7 * l2 * l4 * u2 * u4 * k1 * k18 - m9 * l8 * u0 * u8 * k16
-            + 0.5 * m2 * u0 * u0 + m8 * l1 * l2 * u1 * u2 * k1 * k5
-            + m9 * l4 * l8 * u4 * u8 * k14 * k3 + m10 * l4 * l10 * u4 * u10 * k3 * k19
-            + m10 * l3 * l9 * u3 * u9 * k7 * k2 + m7 * l3 * l4 * u3 * u4 * k4 * k18
-            + m8 * l2 * l4 * u2 * u4 * k15 * k3 - m3 * l2 * u0 * u2 * k1
-            + m10 * l6 * l8 * u6 * u8 * k0 * k16 + m5 * l1 * l4 * u1 * u4 * k5 * k18)
-        + (m10 * l4 * l7 * u4 * u7 * k6 * k18 + m10 * l6 * l9 * u6 * u9 * k7 * k8
-            + m9 * l2 * l5 * u2 * u5 * k15 * k9 + m6 * l2 * l6 * u2 * u6 * k15 * k8
-            + m8 * l4 * l6 * u4 * u6 * k8 * k3 + m8 * l2 * l6 * u2 * u6 * k0 * k1
-            + 0.5 * m10 * l9 * l9 * u9 * u9 - m10 * l8 * u0 * u8 * k16
-            + m10 * l2 * l5 * u2 * u5 * k15 * k9 - m4 * l1 * u0 * u1 * k5
-            + m6 * l2 * l5 * u2 * u5 * k1 * k17 + m8 * l2 * l8 * u2 * u8 * k15 * k14
-            + m9 * l1 * l9 * u1 * u9 * k5 * k13 + m5 * l3 * l4 * u3 * u4 * k2 * k3
-            + 0.5 * m5 * l3 * l3 * u3 * u3 + m9 * l3 * l9 * u3 * u9 * k7 * k2)
-        + (m5 * l2 * l3 * u2 * u3 * k2 * k15 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + 0.5 * m8 * l2 * l2 * u2 * u2 + m9 * l2 * l8 * u2 * u8 * k1 * k16
-            + m8 * l2 * l6 * u2 * u6 * k15 * k8 + m10 * l2 * l3 * u2 * u3 * k2 * k15
+            + m10 * l7 * l10 * u7 * u10 * k11 * k17 + m6 * l4 * l6 * u4 * u6 * k0 * k6
+            + m8 * l4 * l5 * u4 * u5 * k6 * k14 + m6 * l4 * l5 * u4 * u5 * k6 * k14
+            + m10 * l2 * l8 * u2 * u8 * k3 * k19 + m6 * l3 * l6 * u3 * u6 * k0 * k4
+            + m10 * l1 * l4 * u1 * u4 * k7 * k9 + m7 * l6 * l7 * u6 * u7 * k0 * k10)
+        + (m8 * l1 * l4 * u1 * u4 * k7 * k9 + 0.5 * m6 * l2 * l2 * u2 * u2
+            + m10 * l5 * l9 * u5 * u9 * k12 * k14 + m10 * l3 * l5 * u3 * u5 * k4 * k14
+            + m10 * l3 * l8 * u3 * u8 * k4 * k18 + m3 * l2 * l3 * u2 * u3 * k2 * k4
+            + m8 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l8 * l9 * u8 * u9 * k12 * k18
+            + m5 * l1 * l3 * u1 * u3 * k5 * k9 + m6 * l3 * l5 * u3 * u5 * k4 * k14
+            + m8 * l3 * l5 * u3 * u5 * k5 * k15 + m10 * l2 * l4 * u2 * u4 * k3 * k7
+            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k19 * k15
+            + m7 * l2 * l6 * u2 * u6 * k0 * k2 + m5 * l1 * l2 * u1 * u2 * k3 * k9)
+        + (m9 * l4 * l9 * u4 * u9 * k12 * k6 + m6 * l2 * l3 * u2 * u3 * k2 * k4
+            - m8 * l6 * u0 * u6 * k0 + m10 * l5 * l9 * u5 * u9 * k13 * k15
+            + m7 * l2 * l4 * u2 * u4 * k2 * k6 - m9 * l8 * u0 * u8 * k18
+            + 0.5 * m2 * u0 * u0 + m8 * l1 * l2 * u1 * u2 * k2 * k8
+            + m9 * l4 * l8 * u4 * u8 * k19 * k7 + m10 * l4 * l10 * u4 * u10 * k7 * k17
+            + m10 * l3 * l9 * u3 * u9 * k13 * k5 + m7 * l3 * l4 * u3 * u4 * k4 * k6
+            + m8 * l2 * l4 * u2 * u4 * k3 * k7 - m3 * l2 * u0 * u2 * k2
+            + m10 * l6 * l8 * u6 * u8 * k0 * k18 + m5 * l1 * l4 * u1 * u4 * k8 * k6)
+        + (m10 * l4 * l7 * u4 * u7 * k10 * k6 + m10 * l6 * l9 * u6 * u9 * k13 * k1
+            + m9 * l2 * l5 * u2 * u5 * k3 * k15 + m6 * l2 * l6 * u2 * u6 * k3 * k1
+            + m8 * l4 * l6 * u4 * u6 * k1 * k7 + m8 * l2 * l6 * u2 * u6 * k0 * k2
+            + 0.5 * m10 * l9 * l9 * u9 * u9 - m10 * l8 * u0 * u8 * k18
+            + m10 * l2 * l5 * u2 * u5 * k3 * k15 - m4 * l1 * u0 * u1 * k8
+            + m6 * l2 * l5 * u2 * u5 * k2 * k14 + m8 * l2 * l8 * u2 * u8 * k3 * k19
+            + m9 * l1 * l9 * u1 * u9 * k8 * k12 + m5 * l3 * l4 * u3 * u4 * k5 * k7
+            + 0.5 * m5 * l3 * l3 * u3 * u3 + m9 * l3 * l9 * u3 * u9 * k13 * k5)
+        + (m5 * l2 * l3 * u2 * u3 * k5 * k3 + 0.5 * m9 * l4 * l4 * u4 * u4
+            + 0.5 * m8 * l2 * l2 * u2 * u2 + m9 * l2 * l8 * u2 * u8 * k2 * k18
+            + m8 * l2 * l6 * u2 * u6 * k3 * k1 + m10 * l2 * l3 * u2 * u3 * k5 * k3
             + 0.5 * m5 * u0 * u0 + 0.5 * m2 * l1 * l1 * u1 * u1
-            + m10 * l1 * l8 * u1 * u8 * k14 * k11 + m10 * l7 * l9 * u7 * u9 * k7 * k10
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k4 * k5
-            + 0.5 * m2 * l2 * l2 * u2 * u2 + m7 * l1 * l4 * u1 * u4 * k3 * k11
-            + m8 * l3 * l7 * u3 * u7 * k6 * k4 - m5 * l4 * u0 * u4 * k18)
-        + (m9 * l7 * l8 * u7 * u8 * k6 * k16 + 0.5 * m8 * l5 * l5 * u5 * u5
-            + m9 * l3 * l8 * u3 * u8 * k4 * k16 + m8 * l2 * l7 * u2 * u7 * k6 * k1
-            - m8 * l4 * u0 * u4 * k18 + m7 * l5 * l7 * u5 * u7 * k10 * k9
+            + m10 * l1 * l8 * u1 * u8 * k19 * k9 + m10 * l7 * l9 * u7 * u9 * k13 * k11
+            + 0.5 * m4 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k4 * k8
+            + 0.5 * m2 * l2 * l2 * u2 * u2 + m7 * l1 * l4 * u1 * u4 * k7 * k9
+            + m8 * l3 * l7 * u3 * u7 * k10 * k4 - m5 * l4 * u0 * u4 * k6)
+        + (m9 * l7 * l8 * u7 * u8 * k10 * k18 + 0.5 * m8 * l5 * l5 * u5 * u5
+            + m9 * l3 * l8 * u3 * u8 * k4 * k18 + m8 * l2 * l7 * u2 * u7 * k10 * k2
+            - m8 * l4 * u0 * u4 * k6 + m7 * l5 * l7 * u5 * u7 * k11 * k15
             + 0.5 * m6 * l3 * l3 * u3 * u3 + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m7 * l3 * l5 * u3 * u5 * k4 * k17 + 0.5 * m10 * l1 * l1 * u1 * u1
-            + m7 * l2 * l3 * u2 * u3 * k1 * k4 + m10 * l2 * l5 * u2 * u5 * k1 * k17
-            + m9 * l1 * l9 * u1 * u9 * k7 * k11 + 0.5 * m10 * l4 * l4 * u4 * u4
-            + m7 * l4 * l7 * u4 * u7 * k10 * k3 + 0.5 * m8 * l7 * l7 * u7 * u7)
-        + (m8 * l1 * l8 * u1 * u8 * k5 * k16 + m8 * l1 * l5 * u1 * u5 * k5 * k17
-            - m7 * l7 * u0 * u7 * k6 + m9 * l5 * l9 * u5 * u9 * k7 * k9
-            + m8 * l3 * l4 * u3 * u4 * k4 * k18 + m6 * l1 * l6 * u1 * u6 * k8 * k11
-            + m8 * l1 * l2 * u1 * u2 * k15 * k11 + m7 * l6 * l7 * u6 * u7 * k10 * k8
-            + m10 * l1 * l6 * u1 * u6 * k8 * k11 + m7 * l1 * l5 * u1 * u5 * k9 * k11
-            + m10 * l1 * l8 * u1 * u8 * k5 * k16 + m3 * l2 * l3 * u2 * u3 * k2 * k15
-            + m10 * l3 * l4 * u3 * u4 * k2 * k3 + m10 * l7 * l9 * u7 * u9 * k6 * k13
-            + m7 * l1 * l2 * u1 * u2 * k15 * k11 - m8 * l2 * u0 * u2 * k1)
-        + (m10 * l6 * l10 * u6 * u10 * k0 * k12 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m10 * l4 * l9 * u4 * u9 * k7 * k3 + m10 * l5 * l6 * u5 * u6 * k9 * k8
+            + m7 * l3 * l5 * u3 * u5 * k4 * k14 + 0.5 * m10 * l1 * l1 * u1 * u1
+            + m7 * l2 * l3 * u2 * u3 * k2 * k4 + m10 * l2 * l5 * u2 * u5 * k2 * k14
+            + m9 * l1 * l9 * u1 * u9 * k13 * k9 + 0.5 * m10 * l4 * l4 * u4 * u4
+            + m7 * l4 * l7 * u4 * u7 * k11 * k7 + 0.5 * m8 * l7 * l7 * u7 * u7)
+        + (m8 * l1 * l8 * u1 * u8 * k8 * k18 + m8 * l1 * l5 * u1 * u5 * k8 * k14
+            - m7 * l7 * u0 * u7 * k10 + m9 * l5 * l9 * u5 * u9 * k13 * k15
+            + m8 * l3 * l4 * u3 * u4 * k4 * k6 + m6 * l1 * l6 * u1 * u6 * k1 * k9
+            + m8 * l1 * l2 * u1 * u2 * k3 * k9 + m7 * l6 * l7 * u6 * u7 * k11 * k1
+            + m10 * l1 * l6 * u1 * u6 * k1 * k9 + m7 * l1 * l5 * u1 * u5 * k15 * k9
+            + m10 * l1 * l8 * u1 * u8 * k8 * k18 + m3 * l2 * l3 * u2 * u3 * k5 * k3
+            + m10 * l3 * l4 * u3 * u4 * k5 * k7 + m10 * l7 * l9 * u7 * u9 * k10 * k12
+            + m7 * l1 * l2 * u1 * u2 * k3 * k9 - m8 * l2 * u0 * u2 * k2)
+        + (m10 * l6 * l10 * u6 * u10 * k0 * k16 + 0.5 * m10 * l7 * l7 * u7 * u7
+            + m10 * l4 * l9 * u4 * u9 * k13 * k7 + m10 * l5 * l6 * u5 * u6 * k15 * k1
             + 0.5 * m4 * l3 * l3 * u3 * u3 + 0.5 * m6 * l5 * l5 * u5 * u5
-            + m9 * l6 * l7 * u6 * u7 * k0 * k6 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m5 * l3 * l5 * u3 * u5 * k4 * k17 + m6 * l2 * l3 * u2 * u3 * k2 * k15
-            + m9 * l2 * l3 * u2 * u3 * k1 * k4 + m6 * l2 * l6 * u2 * u6 * k0 * k1
-            + m10 * l2 * l3 * u2 * u3 * k1 * k4 - m9 * l7 * u0 * u7 * k6
-            + m9 * l5 * l7 * u5 * u7 * k10 * k9 + m8 * l3 * l4 * u3 * u4 * k2 * k3)
-        + (m9 * l3 * l9 * u3 * u9 * k4 * k13 - m5 * l1 * u0 * u1 * k5
-            + m8 * l3 * l6 * u3 * u6 * k2 * k8 + m9 * l4 * l6 * u4 * u6 * k0 * k18
-            + m10 * l9 * l10 * u9 * u10 * k7 * k19 + m6 * l2 * l4 * u2 * u4 * k1 * k18
-            - m9 * l5 * u0 * u5 * k17 + m7 * l1 * l6 * u1 * u6 * k0 * k5
-            + 0.5 * m3 * l2 * l2 * u2 * u2 + m9 * l6 * l8 * u6 * u8 * k14 * k8
-            - m6 * l6 * u0 * u6 * k0 + m6 * l1 * l5 * u1 * u5 * k5 * k17
-            + m9 * l4 * l7 * u4 * u7 * k10 * k3 + m9 * l2 * l5 * u2 * u5 * k1 * k17
-            + m10 * l9 * l10 * u9 * u10 * k12 * k13 + 0.5 * m7 * u0 * u0)
-        + (m7 * l2 * l5 * u2 * u5 * k1 * k17 + m10 * l3 * l5 * u3 * u5 * k2 * k9
-            + 0.5 * m5 * l2 * l2 * u2 * u2 + m9 * l5 * l7 * u5 * u7 * k6 * k17
-            + m9 * l1 * l6 * u1 * u6 * k8 * k11 + m10 * l1 * l3 * u1 * u3 * k4 * k5
-            + m9 * l1 * l7 * u1 * u7 * k10 * k11 + m7 * l1 * l4 * u1 * u4 * k5 * k18
-            + 0.5 * m9 * l7 * l7 * u7 * u7 + m8 * l5 * l8 * u5 * u8 * k14 * k9
-            + m6 * l1 * l4 * u1 * u4 * k5 * k18 - m9 * l3 * u0 * u3 * k4
-            + m10 * l3 * l7 * u3 * u7 * k6 * k4 + m4 * l1 * l2 * u1 * u2 * k1 * k5
-            + m10 * l1 * l9 * u1 * u9 * k5 * k13 - m7 * l6 * u0 * u6 * k0)
-        + (m6 * l5 * l6 * u5 * u6 * k0 * k17 + m8 * l4 * l8 * u4 * u8 * k14 * k3
-            - m10 * l4 * u0 * u4 * k18 + m10 * l2 * l10 * u2 * u10 * k1 * k12
-            + m10 * l6 * l7 * u6 * u7 * k10 * k8 + m9 * l3 * l6 * u3 * u6 * k0 * k4
-            + m5 * l2 * l5 * u2 * u5 * k1 * k17 + m10 * l5 * l7 * u5 * u7 * k10 * k9
-            + m4 * l1 * l3 * u1 * u3 * k2 * k11 - m5 * l3 * u0 * u3 * k4
+            + m9 * l6 * l7 * u6 * u7 * k0 * k10 + 0.5 * m7 * l7 * l7 * u7 * u7
+            + m5 * l3 * l5 * u3 * u5 * k4 * k14 + m6 * l2 * l3 * u2 * u3 * k5 * k3
+            + m9 * l2 * l3 * u2 * u3 * k2 * k4 + m6 * l2 * l6 * u2 * u6 * k0 * k2
+            + m10 * l2 * l3 * u2 * u3 * k2 * k4 - m9 * l7 * u0 * u7 * k10
+            + m9 * l5 * l7 * u5 * u7 * k11 * k15 + m8 * l3 * l4 * u3 * u4 * k5 * k7)
+        + (m9 * l3 * l9 * u3 * u9 * k4 * k12 - m5 * l1 * u0 * u1 * k8
+            + m8 * l3 * l6 * u3 * u6 * k5 * k1 + m9 * l4 * l6 * u4 * u6 * k0 * k6
+            + m10 * l9 * l10 * u9 * u10 * k13 * k17 + m6 * l2 * l4 * u2 * u4 * k2 * k6
+            - m9 * l5 * u0 * u5 * k14 + m7 * l1 * l6 * u1 * u6 * k0 * k8
+            + 0.5 * m3 * l2 * l2 * u2 * u2 + m9 * l6 * l8 * u6 * u8 * k19 * k1
+            - m6 * l6 * u0 * u6 * k0 + m6 * l1 * l5 * u1 * u5 * k8 * k14
+            + m9 * l4 * l7 * u4 * u7 * k11 * k7 + m9 * l2 * l5 * u2 * u5 * k2 * k14
+            + m10 * l9 * l10 * u9 * u10 * k16 * k12 + 0.5 * m7 * u0 * u0)
+        + (m7 * l2 * l5 * u2 * u5 * k2 * k14 + m10 * l3 * l5 * u3 * u5 * k5 * k15
+            + 0.5 * m5 * l2 * l2 * u2 * u2 + m9 * l5 * l7 * u5 * u7 * k10 * k14
+            + m9 * l1 * l6 * u1 * u6 * k1 * k9 + m10 * l1 * l3 * u1 * u3 * k4 * k8
+            + m9 * l1 * l7 * u1 * u7 * k11 * k9 + m7 * l1 * l4 * u1 * u4 * k8 * k6
+            + 0.5 * m9 * l7 * l7 * u7 * u7 + m8 * l5 * l8 * u5 * u8 * k19 * k15
+            + m6 * l1 * l4 * u1 * u4 * k8 * k6 - m9 * l3 * u0 * u3 * k4
+            + m10 * l3 * l7 * u3 * u7 * k10 * k4 + m4 * l1 * l2 * u1 * u2 * k2 * k8
+            + m10 * l1 * l9 * u1 * u9 * k8 * k12 - m7 * l6 * u0 * u6 * k0)
+        + (m6 * l5 * l6 * u5 * u6 * k0 * k14 + m8 * l4 * l8 * u4 * u8 * k19 * k7
+            - m10 * l4 * u0 * u4 * k6 + m10 * l2 * l10 * u2 * u10 * k2 * k16
+            + m10 * l6 * l7 * u6 * u7 * k11 * k1 + m9 * l3 * l6 * u3 * u6 * k0 * k4
+            + m5 * l2 * l5 * u2 * u5 * k2 * k14 + m10 * l5 * l7 * u5 * u7 * k11 * k15
+            + m4 * l1 * l3 * u1 * u3 * k5 * k9 - m5 * l3 * u0 * u3 * k4
             + 0.5 * m9 * l8 * l8 * u8 * u8 + 0.5 * m7 * l1 * l1 * u1 * u1
-            + m5 * l1 * l2 * u1 * u2 * k1 * k5 + m9 * l2 * l4 * u2 * u4 * k1 * k18
-            + m10 * l4 * l8 * u4 * u8 * k18 * k16 + m8 * l2 * l5 * u2 * u5 * k15 * k9)
-        + (-(m8 * l8 * u0 * u8 * k16) + m7 * l3 * l5 * u3 * u5 * k2 * k9
-            + m10 * l2 * l6 * u2 * u6 * k15 * k8 + m9 * l1 * l6 * u1 * u6 * k0 * k5
-            + m4 * l1 * l4 * u1 * u4 * k3 * k11 + m9 * l4 * l8 * u4 * u8 * k18 * k16
-            + m10 * l1 * l10 * u1 * u10 * k11 * k19 + m9 * l8 * l9 * u8 * u9 * k7 * k14
-            + m10 * l2 * l7 * u2 * u7 * k15 * k10 + 0.5 * m6 * l6 * l6 * u6 * u6
-            - m6 * l1 * u0 * u1 * k5 + 0.5 * m9 * l6 * l6 * u6 * u6
-            + m9 * l5 * l6 * u5 * u6 * k0 * k17 + 0.5 * m1 * l1 * l1 * u1 * u1
-            + m5 * l2 * l4 * u2 * u4 * k1 * k18 + 0.5 * m10 * l2 * l2 * u2 * u2)
-        + (m6 * l2 * l5 * u2 * u5 * k15 * k9 + m7 * l5 * l6 * u5 * u6 * k9 * k8
-            + m10 * l3 * l8 * u3 * u8 * k2 * k14 + m7 * l3 * l7 * u3 * u7 * k6 * k4
-            + m5 * l4 * l5 * u4 * u5 * k9 * k3 + 0.5 * m3 * u0 * u0
-            + m8 * l2 * l8 * u2 * u8 * k1 * k16 + m10 * l3 * l4 * u3 * u4 * k4 * k18
-            - m4 * l3 * u0 * u3 * k4 + m10 * l4 * l5 * u4 * u5 * k9 * k3
-            + 0.5 * m10 * l5 * l5 * u5 * u5 + m7 * l2 * l4 * u2 * u4 * k15 * k3
-            + 0.5 * m9 * u0 * u0 + m10 * l4 * l6 * u4 * u6 * k0 * k18
-            - m9 * l4 * u0 * u4 * k18 + m6 * l1 * l4 * u1 * u4 * k3 * k11)
-        + (m9 * l8 * l9 * u8 * u9 * k13 * k16 + m9 * l3 * l7 * u3 * u7 * k2 * k10
-            + m9 * l6 * l9 * u6 * u9 * k0 * k13 + m8 * l7 * l8 * u7 * u8 * k6 * k16
-            + 0.5 * m5 * l1 * l1 * u1 * u1 + m9 * l4 * l7 * u4 * u7 * k6 * k18
-            + m9 * l1 * l3 * u1 * u3 * k2 * k11 + m7 * l2 * l6 * u2 * u6 * k15 * k8
-            + m6 * l3 * l4 * u3 * u4 * k4 * k18 - m7 * l4 * u0 * u4 * k18
-            + m8 * l3 * l8 * u3 * u8 * k4 * k16 + m9 * l6 * l8 * u6 * u8 * k0 * k16
-            - m10 * l3 * u0 * u3 * k4 + m10 * l1 * l2 * u1 * u2 * k15 * k11
-            + m10 * l7 * l8 * u7 * u8 * k14 * k10 + m10 * l2 * l4 * u2 * u4 * k1 * k18)
+            + m5 * l1 * l2 * u1 * u2 * k2 * k8 + m9 * l2 * l4 * u2 * u4 * k2 * k6
+            + m10 * l4 * l8 * u4 * u8 * k6 * k18 + m8 * l2 * l5 * u2 * u5 * k3 * k15)
+        + (-(m8 * l8 * u0 * u8 * k18) + m7 * l3 * l5 * u3 * u5 * k5 * k15
+            + m10 * l2 * l6 * u2 * u6 * k3 * k1 + m9 * l1 * l6 * u1 * u6 * k0 * k8
+            + m4 * l1 * l4 * u1 * u4 * k7 * k9 + m9 * l4 * l8 * u4 * u8 * k6 * k18
+            + m10 * l1 * l10 * u1 * u10 * k9 * k17 + m9 * l8 * l9 * u8 * u9 * k13 * k19
+            + m10 * l2 * l7 * u2 * u7 * k3 * k11 + 0.5 * m6 * l6 * l6 * u6 * u6
+            - m6 * l1 * u0 * u1 * k8 + 0.5 * m9 * l6 * l6 * u6 * u6
+            + m9 * l5 * l6 * u5 * u6 * k0 * k14 + 0.5 * m1 * l1 * l1 * u1 * u1
+            + m5 * l2 * l4 * u2 * u4 * k2 * k6 + 0.5 * m10 * l2 * l2 * u2 * u2)
+        + (m6 * l2 * l5 * u2 * u5 * k3 * k15 + m7 * l5 * l6 * u5 * u6 * k15 * k1
+            + m10 * l3 * l8 * u3 * u8 * k5 * k19 + m7 * l3 * l7 * u3 * u7 * k10 * k4
+            + m5 * l4 * l5 * u4 * u5 * k15 * k7 + 0.5 * m3 * u0 * u0
+            + m8 * l2 * l8 * u2 * u8 * k2 * k18 + m10 * l3 * l4 * u3 * u4 * k4 * k6
+            - m4 * l3 * u0 * u3 * k4 + m10 * l4 * l5 * u4 * u5 * k15 * k7
+            + 0.5 * m10 * l5 * l5 * u5 * u5 + m7 * l2 * l4 * u2 * u4 * k3 * k7
+            + 0.5 * m9 * u0 * u0 + m10 * l4 * l6 * u4 * u6 * k0 * k6
+            - m9 * l4 * u0 * u4 * k6 + m6 * l1 * l4 * u1 * u4 * k7 * k9)
+        + (m9 * l8 * l9 * u8 * u9 * k12 * k18 + m9 * l3 * l7 * u3 * u7 * k5 * k11
+            + m9 * l6 * l9 * u6 * u9 * k0 * k12 + m8 * l7 * l8 * u7 * u8 * k10 * k18
+            + 0.5 * m5 * l1 * l1 * u1 * u1 + m9 * l4 * l7 * u4 * u7 * k10 * k6
+            + m9 * l1 * l3 * u1 * u3 * k5 * k9 + m7 * l2 * l6 * u2 * u6 * k3 * k1
+            + m6 * l3 * l4 * u3 * u4 * k4 * k6 - m7 * l4 * u0 * u4 * k6
+            + m8 * l3 * l8 * u3 * u8 * k4 * k18 + m9 * l6 * l8 * u6 * u8 * k0 * k18
+            - m10 * l3 * u0 * u3 * k4 + m10 * l1 * l2 * u1 * u2 * k3 * k9
+            + m10 * l7 * l8 * u7 * u8 * k19 * k11 + m10 * l2 * l4 * u2 * u4 * k2 * k6)
         + (0.5 * m4 * l4 * l4 * u4 * u4 + 0.5 * m10 * l3 * l3 * u3 * u3
-            + m9 * l2 * l9 * u2 * u9 * k7 * k15 + m10 * l2 * l10 * u2 * u10 * k15 * k19
+            + m9 * l2 * l9 * u2 * u9 * k13 * k3 + m10 * l2 * l10 * u2 * u10 * k3 * k17
             + 0.5 * m4 * l2 * l2 * u2 * u2 + 0.5 * m9 * l3 * l3 * u3 * u3
-            + m9 * l7 * l9 * u7 * u9 * k7 * k10 + m10 * l5 * l6 * u5 * u6 * k0 * k17
-            + 0.5 * m9 * l5 * l5 * u5 * u5 + m10 * l3 * l10 * u3 * u10 * k4 * k12
-            + 0.5 * m6 * l4 * l4 * u4 * u4 + m6 * l1 * l6 * u1 * u6 * k0 * k5
-            + m9 * l5 * l8 * u5 * u8 * k17 * k16 + m6 * l3 * l4 * u3 * u4 * k2 * k3
-            + m10 * l5 * l7 * u5 * u7 * k6 * k17 - m4 * l2 * u0 * u2 * k1)
-        + (m7 * l3 * l6 * u3 * u6 * k2 * k8 + m7 * l4 * l6 * u4 * u6 * k0 * k18
-            + m7 * l2 * l7 * u2 * u7 * k6 * k1 + 0.5 * m10 * l6 * l6 * u6 * u6
-            + m6 * l1 * l3 * u1 * u3 * k2 * k11 + m7 * l3 * l7 * u3 * u7 * k2 * k10
-            + m3 * l1 * l2 * u1 * u2 * k15 * k11 - m9 * l6 * u0 * u6 * k0
-            + m8 * l6 * l7 * u6 * u7 * k0 * k6 + m5 * l2 * l3 * u2 * u3 * k1 * k4
-            - m6 * l5 * u0 * u5 * k17 + m9 * l3 * l5 * u3 * u5 * k4 * k17
-            + m5 * l2 * l4 * u2 * u4 * k15 * k3 + m4 * l2 * l3 * u2 * u3 * k1 * k4
-            + m10 * l5 * l8 * u5 * u8 * k14 * k9 + m4 * l2 * l4 * u2 * u4 * k15 * k3)
-        + (m10 * l5 * l10 * u5 * u10 * k12 * k17 + m8 * l2 * l3 * u2 * u3 * k1 * k4
-            + m7 * l1 * l3 * u1 * u3 * k4 * k5 + m6 * l1 * l2 * u1 * u2 * k1 * k5
-            + m8 * l5 * l7 * u5 * u7 * k10 * k9 - m8 * l1 * u0 * u1 * k5
-            - m4 * l4 * u0 * u4 * k18 + m8 * l4 * l6 * u4 * u6 * k0 * k18
-            + 0.5 * m10 * l8 * l8 * u8 * u8 + m10 * l1 * l7 * u1 * u7 * k6 * k5
-            - m10 * l2 * u0 * u2 * k1 + m10 * l2 * l8 * u2 * u8 * k1 * k16
-            + m8 * l6 * l8 * u6 * u8 * k14 * k8 - m7 * l3 * u0 * u3 * k4
-            + m9 * l5 * l9 * u5 * u9 * k13 * k17 - m6 * l3 * u0 * u3 * k4)
-        + (m8 * l4 * l7 * u4 * u7 * k10 * k3 + m8 * l2 * l5 * u2 * u5 * k1 * k17
-            + 0.5 * m0 * u0 * u0 + m8 * l5 * l7 * u5 * u7 * k6 * k17
-            - m9 * l9 * u0 * u9 * k13 + m8 * l1 * l6 * u1 * u6 * k8 * k11
-            + m8 * l1 * l7 * u1 * u7 * k10 * k11 + m9 * l1 * l3 * u1 * u3 * k4 * k5
-            + m10 * l2 * l9 * u2 * u9 * k1 * k13 + m10 * l3 * l9 * u3 * u9 * k4 * k13
-            + m9 * l4 * l5 * u4 * u5 * k9 * k3 + m3 * l1 * l3 * u1 * u3 * k2 * k11
-            + m6 * l1 * l5 * u1 * u5 * k9 * k11 + m10 * l4 * l10 * u4 * u10 * k12 * k18
-            + m5 * l4 * l5 * u4 * u5 * k18 * k17 + m9 * l1 * l8 * u1 * u8 * k14 * k11)
+            + m9 * l7 * l9 * u7 * u9 * k13 * k11 + m10 * l5 * l6 * u5 * u6 * k0 * k14
+            + 0.5 * m9 * l5 * l5 * u5 * u5 + m10 * l3 * l10 * u3 * u10 * k4 * k16
+            + 0.5 * m6 * l4 * l4 * u4 * u4 + m6 * l1 * l6 * u1 * u6 * k0 * k8
+            + m9 * l5 * l8 * u5 * u8 * k14 * k18 + m6 * l3 * l4 * u3 * u4 * k5 * k7
+            + m10 * l5 * l7 * u5 * u7 * k10 * k14 - m4 * l2 * u0 * u2 * k2)
+        + (m7 * l3 * l6 * u3 * u6 * k5 * k1 + m7 * l4 * l6 * u4 * u6 * k0 * k6
+            + m7 * l2 * l7 * u2 * u7 * k10 * k2 + 0.5 * m10 * l6 * l6 * u6 * u6
+            + m6 * l1 * l3 * u1 * u3 * k5 * k9 + m7 * l3 * l7 * u3 * u7 * k5 * k11
+            + m3 * l1 * l2 * u1 * u2 * k3 * k9 - m9 * l6 * u0 * u6 * k0
+            + m8 * l6 * l7 * u6 * u7 * k0 * k10 + m5 * l2 * l3 * u2 * u3 * k2 * k4
+            - m6 * l5 * u0 * u5 * k14 + m9 * l3 * l5 * u3 * u5 * k4 * k14
+            + m5 * l2 * l4 * u2 * u4 * k3 * k7 + m4 * l2 * l3 * u2 * u3 * k2 * k4
+            + m10 * l5 * l8 * u5 * u8 * k19 * k15 + m4 * l2 * l4 * u2 * u4 * k3 * k7)
+        + (m10 * l5 * l10 * u5 * u10 * k16 * k14 + m8 * l2 * l3 * u2 * u3 * k2 * k4
+            + m7 * l1 * l3 * u1 * u3 * k4 * k8 + m6 * l1 * l2 * u1 * u2 * k2 * k8
+            + m8 * l5 * l7 * u5 * u7 * k11 * k15 - m8 * l1 * u0 * u1 * k8
+            - m4 * l4 * u0 * u4 * k6 + m8 * l4 * l6 * u4 * u6 * k0 * k6
+            + 0.5 * m10 * l8 * l8 * u8 * u8 + m10 * l1 * l7 * u1 * u7 * k10 * k8
+            - m10 * l2 * u0 * u2 * k2 + m10 * l2 * l8 * u2 * u8 * k2 * k18
+            + m8 * l6 * l8 * u6 * u8 * k19 * k1 - m7 * l3 * u0 * u3 * k4
+            + m9 * l5 * l9 * u5 * u9 * k12 * k14 - m6 * l3 * u0 * u3 * k4)
+        + (m8 * l4 * l7 * u4 * u7 * k11 * k7 + m8 * l2 * l5 * u2 * u5 * k2 * k14
+            + 0.5 * m0 * u0 * u0 + m8 * l5 * l7 * u5 * u7 * k10 * k14
+            - m9 * l9 * u0 * u9 * k12 + m8 * l1 * l6 * u1 * u6 * k1 * k9
+            + m8 * l1 * l7 * u1 * u7 * k11 * k9 + m9 * l1 * l3 * u1 * u3 * k4 * k8
+            + m10 * l2 * l9 * u2 * u9 * k2 * k12 + m10 * l3 * l9 * u3 * u9 * k4 * k12
+            + m9 * l4 * l5 * u4 * u5 * k15 * k7 + m3 * l1 * l3 * u1 * u3 * k5 * k9
+            + m6 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l4 * l10 * u4 * u10 * k16 * k6
+            + m5 * l4 * l5 * u4 * u5 * k6 * k14 + m9 * l1 * l8 * u1 * u8 * k19 * k9)
         + (m7 * l3 * l6 * u3 * u6 * k0 * k4 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m10 * l6 * l7 * u6 * u7 * k0 * k6 - m6 * l4 * u0 * u4 * k18
-            + m8 * l3 * l6 * u3 * u6 * k0 * k4 + m9 * l7 * l8 * u7 * u8 * k14 * k10
-            + m8 * l2 * l4 * u2 * u4 * k1 * k18 + 0.5 * m9 * l2 * l2 * u2 * u2
-            + m7 * l1 * l3 * u1 * u3 * k2 * k11 + m10 * l5 * l8 * u5 * u8 * k17 * k16
-            + m6 * l1 * l3 * u1 * u3 * k4 * k5 + 0.5 * m10 * l10 * l10 * u10 * u10
-            + m8 * l1 * l6 * u1 * u6 * k0 * k5 + m9 * l2 * l3 * u2 * u3 * k2 * k15
-            + m8 * l4 * l8 * u4 * u8 * k18 * k16 + m10 * l3 * l6 * u3 * u6 * k2 * k8)
-        + (m8 * l5 * l6 * u5 * u6 * k0 * k17 + m5 * l1 * l4 * u1 * u4 * k3 * k11
-            + m9 * l1 * l7 * u1 * u7 * k6 * k5 + m4 * l2 * l3 * u2 * u3 * k2 * k15
-            + m10 * l1 * l4 * u1 * u4 * k5 * k18 - m10 * l9 * u0 * u9 * k13
-            + m9 * l3 * l8 * u3 * u8 * k2 * k14 + m9 * l2 * l7 * u2 * u7 * k15 * k10
-            + m10 * l1 * l6 * u1 * u6 * k0 * k5 + 0.5 * m6 * u0 * u0
-            + m10 * l1 * l5 * u1 * u5 * k9 * k11 + m10 * l6 * l9 * u6 * u9 * k0 * k13
-            - m10 * l5 * u0 * u5 * k17 + m10 * l4 * l6 * u4 * u6 * k8 * k3
-            + m9 * l1 * l4 * u1 * u4 * k5 * k18 - m7 * l2 * u0 * u2 * k1)
-        + (m9 * l6 * l7 * u6 * u7 * k10 * k8 + m5 * l3 * l4 * u3 * u4 * k4 * k18
-            + m9 * l5 * l6 * u5 * u6 * k9 * k8 + m8 * l3 * l7 * u3 * u7 * k2 * k10
-            + m10 * l4 * l8 * u4 * u8 * k14 * k3 - m10 * l1 * u0 * u1 * k5
-            + m9 * l4 * l5 * u4 * u5 * k18 * k17 + m8 * l4 * l7 * u4 * u7 * k6 * k18
-            + m8 * l1 * l3 * u1 * u3 * k2 * k11 + 0.5 * m9 * l9 * l9 * u9 * u9
-            + m8 * l6 * l8 * u6 * u8 * k0 * k16 + m9 * l1 * l4 * u1 * u4 * k3 * k11
-            + m7 * l2 * l3 * u2 * u3 * k2 * k15 - m7 * l1 * u0 * u1 * k5
-            - m8 * l5 * u0 * u5 * k17 + m9 * l1 * l5 * u1 * u5 * k9 * k11)
-        + (-(m7 * l5 * u0 * u5 * k17) + m10 * l1 * l5 * u1 * u5 * k5 * k17
-            + m10 * l7 * l8 * u7 * u8 * k6 * k16 + m9 * l2 * l9 * u2 * u9 * k1 * k13
-            + m9 * l3 * l5 * u3 * u5 * k2 * k9 + m10 * l1 * l9 * u1 * u9 * k7 * k11
-            + 0.5 * m1 * u0 * u0 + m9 * l4 * l9 * u4 * u9 * k7 * k3
-            + m7 * l4 * l6 * u4 * u6 * k8 * k3 + m10 * l4 * l5 * u4 * u5 * k18 * k17
-            + m10 * l5 * l10 * u5 * u10 * k9 * k19 + 0.5 * m8 * l1 * l1 * u1 * u1
-            + m6 * l5 * l6 * u5 * u6 * k9 * k8 + m9 * l1 * l2 * u1 * u2 * k1 * k5
-            + 0.5 * m4 * u0 * u0 + m10 * l4 * l9 * u4 * u9 * k13 * k18)
-        + (m6 * l2 * l4 * u2 * u4 * k15 * k3 + m8 * l5 * l8 * u5 * u8 * k17 * k16
-            - m5 * l2 * u0 * u2 * k1 + m9 * l2 * l4 * u2 * u4 * k15 * k3
-            + m10 * l1 * l2 * u1 * u2 * k1 * k5 + m10 * l2 * l9 * u2 * u9 * k7 * k15
-            + m10 * l6 * l10 * u6 * u10 * k8 * k19 - m3 * l1 * u0 * u1 * k5
-            + 0.5 * m8 * l6 * l6 * u6 * u6 + m10 * l6 * l8 * u6 * u8 * k14 * k8
-            + m9 * l4 * l6 * u4 * u6 * k8 * k3 + m9 * l2 * l6 * u2 * u6 * k0 * k1
-            + m8 * l3 * l5 * u3 * u5 * k4 * k17 + m6 * l3 * l5 * u3 * u5 * k2 * k9
+            + m10 * l6 * l7 * u6 * u7 * k0 * k10 - m6 * l4 * u0 * u4 * k6
+            + m8 * l3 * l6 * u3 * u6 * k0 * k4 + m9 * l7 * l8 * u7 * u8 * k19 * k11
+            + m8 * l2 * l4 * u2 * u4 * k2 * k6 + 0.5 * m9 * l2 * l2 * u2 * u2
+            + m7 * l1 * l3 * u1 * u3 * k5 * k9 + m10 * l5 * l8 * u5 * u8 * k14 * k18
+            + m6 * l1 * l3 * u1 * u3 * k4 * k8 + 0.5 * m10 * l10 * l10 * u10 * u10
+            + m8 * l1 * l6 * u1 * u6 * k0 * k8 + m9 * l2 * l3 * u2 * u3 * k5 * k3
+            + m8 * l4 * l8 * u4 * u8 * k6 * k18 + m10 * l3 * l6 * u3 * u6 * k5 * k1)
+        + (m8 * l5 * l6 * u5 * u6 * k0 * k14 + m5 * l1 * l4 * u1 * u4 * k7 * k9
+            + m9 * l1 * l7 * u1 * u7 * k10 * k8 + m4 * l2 * l3 * u2 * u3 * k5 * k3
+            + m10 * l1 * l4 * u1 * u4 * k8 * k6 - m10 * l9 * u0 * u9 * k12
+            + m9 * l3 * l8 * u3 * u8 * k5 * k19 + m9 * l2 * l7 * u2 * u7 * k3 * k11
+            + m10 * l1 * l6 * u1 * u6 * k0 * k8 + 0.5 * m6 * u0 * u0
+            + m10 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l6 * l9 * u6 * u9 * k0 * k12
+            - m10 * l5 * u0 * u5 * k14 + m10 * l4 * l6 * u4 * u6 * k1 * k7
+            + m9 * l1 * l4 * u1 * u4 * k8 * k6 - m7 * l2 * u0 * u2 * k2)
+        + (m9 * l6 * l7 * u6 * u7 * k11 * k1 + m5 * l3 * l4 * u3 * u4 * k4 * k6
+            + m9 * l5 * l6 * u5 * u6 * k15 * k1 + m8 * l3 * l7 * u3 * u7 * k5 * k11
+            + m10 * l4 * l8 * u4 * u8 * k19 * k7 - m10 * l1 * u0 * u1 * k8
+            + m9 * l4 * l5 * u4 * u5 * k6 * k14 + m8 * l4 * l7 * u4 * u7 * k10 * k6
+            + m8 * l1 * l3 * u1 * u3 * k5 * k9 + 0.5 * m9 * l9 * l9 * u9 * u9
+            + m8 * l6 * l8 * u6 * u8 * k0 * k18 + m9 * l1 * l4 * u1 * u4 * k7 * k9
+            + m7 * l2 * l3 * u2 * u3 * k5 * k3 - m7 * l1 * u0 * u1 * k8
+            - m8 * l5 * u0 * u5 * k14 + m9 * l1 * l5 * u1 * u5 * k15 * k9)
+        + (-(m7 * l5 * u0 * u5 * k14) + m10 * l1 * l5 * u1 * u5 * k8 * k14
+            + m10 * l7 * l8 * u7 * u8 * k10 * k18 + m9 * l2 * l9 * u2 * u9 * k2 * k12
+            + m9 * l3 * l5 * u3 * u5 * k5 * k15 + m10 * l1 * l9 * u1 * u9 * k13 * k9
+            + 0.5 * m1 * u0 * u0 + m9 * l4 * l9 * u4 * u9 * k13 * k7
+            + m7 * l4 * l6 * u4 * u6 * k1 * k7 + m10 * l4 * l5 * u4 * u5 * k6 * k14
+            + m10 * l5 * l10 * u5 * u10 * k15 * k17 + 0.5 * m8 * l1 * l1 * u1 * u1
+            + m6 * l5 * l6 * u5 * u6 * k15 * k1 + m9 * l1 * l2 * u1 * u2 * k2 * k8
+            + 0.5 * m4 * u0 * u0 + m10 * l4 * l9 * u4 * u9 * k12 * k6)
+        + (m6 * l2 * l4 * u2 * u4 * k3 * k7 + m8 * l5 * l8 * u5 * u8 * k14 * k18
+            - m5 * l2 * u0 * u2 * k2 + m9 * l2 * l4 * u2 * u4 * k3 * k7
+            + m10 * l1 * l2 * u1 * u2 * k2 * k8 + m10 * l2 * l9 * u2 * u9 * k13 * k3
+            + m10 * l6 * l10 * u6 * u10 * k1 * k17 - m3 * l1 * u0 * u1 * k8
+            + 0.5 * m8 * l6 * l6 * u6 * u6 + m10 * l6 * l8 * u6 * u8 * k19 * k1
+            + m9 * l4 * l6 * u4 * u6 * k1 * k7 + m9 * l2 * l6 * u2 * u6 * k0 * k2
+            + m8 * l3 * l5 * u3 * u5 * k4 * k14 + m6 * l3 * l5 * u3 * u5 * k5 * k15
             + 0.5 * m7 * l6 * l6 * u6 * u6 + 0.5 * m7 * l5 * l5 * u5 * u5)
-        + (m10 * l1 * l3 * u1 * u3 * k2 * k11 + m9 * l2 * l8 * u2 * u8 * k15 * k14
-            + 0.5 * m7 * l4 * l4 * u4 * u4 + m10 * l3 * l7 * u3 * u7 * k2 * k10
-            + m4 * l2 * l4 * u2 * u4 * k1 * k18 - m10 * l6 * u0 * u6 * k0
+        + (m10 * l1 * l3 * u1 * u3 * k5 * k9 + m9 * l2 * l8 * u2 * u8 * k3 * k19
+            + 0.5 * m7 * l4 * l4 * u4 * u4 + m10 * l3 * l7 * u3 * u7 * k5 * k11
+            + m4 * l2 * l4 * u2 * u4 * k2 * k6 - m10 * l6 * u0 * u6 * k0
             + 0.5 * m3 * l1 * l1 * u1 * u1 + 0.5 * m8 * l3 * l3 * u3 * u3
-            + m9 * l2 * l6 * u2 * u6 * k15 * k8 + m10 * l8 * l9 * u8 * u9 * k7 * k14
-            + m7 * l1 * l6 * u1 * u6 * k8 * k11 + m7 * l1 * l7 * u1 * u7 * k6 * k5
-            + m7 * l4 * l5 * u4 * u5 * k9 * k3 + m2 * l1 * l2 * u1 * u2 * k15 * k11
-            + 0.5 * m8 * l4 * l4 * u4 * u4 + m9 * l3 * l7 * u3 * u7 * k6 * k4)
-        + (m5 * l3 * l5 * u3 * u5 * k2 * k9 - m3 * l3 * u0 * u3 * k4
-            + m10 * l8 * l10 * u8 * u10 * k14 * k19);
-    out[1] = (m5 * l3 * g * k4 + m7 * l4 * g * k18 + m9 * l4 * g * k18 + m9 * l3 * g * k4
-        + m6 * l5 * g * k17 + m8 * l1 * g * k5 + m4 * l4 * g * k18 + m7 * l5 * g * k17
-        + m10 * l8 * g * k16 + m9 * l2 * g * k1 + m7 * l1 * g * k5 + m10 * l7 * g * k6
-        + m5 * l4 * g * k18 + m7 * l3 * g * k4 + m8 * l8 * g * k16 + m8 * l5 * g * k17)
-        + (m10 * l6 * g * k0 + m8 * l7 * g * k6 + m4 * l2 * g * k1 + m7 * l2 * g * k1
-            + m10 * l9 * g * k13 + m8 * l6 * g * k0 + m4 * l1 * g * k5
-            + m10 * l5 * g * k17 + m9 * l1 * g * k5 + m6 * l6 * g * k0
-            + m8 * l4 * g * k18 + m8 * l3 * g * k4 + m6 * l1 * g * k5 + m5 * l2 * g * k1
-            + m10 * l4 * g * k18 + m3 * l1 * g * k5)
-        + (m6 * l4 * g * k18 + m2 * l1 * g * k5 + m3 * l3 * g * k4 + m10 * l10 * g * k12
-            + m1 * l1 * g * k5 + m6 * l3 * g * k4 + m6 * l2 * g * k1 + m10 * l2 * g * k1
-            + m2 * l2 * g * k1 + m10 * l3 * g * k4 + m9 * l9 * g * k13 + m4 * l3 * g * k4
-            + m9 * l8 * g * k16 + m9 * l5 * g * k17 + m8 * l2 * g * k1
-            + m10 * l1 * g * k5)
-        + (m7 * l6 * g * k0 + m7 * l7 * g * k6 + m9 * l7 * g * k6 + m5 * l5 * g * k17
-            + m5 * l1 * g * k5 + m3 * l2 * g * k1 + m9 * l6 * g * k0);
+            + m9 * l2 * l6 * u2 * u6 * k3 * k1 + m10 * l8 * l9 * u8 * u9 * k13 * k19
+            + m7 * l1 * l6 * u1 * u6 * k1 * k9 + m7 * l1 * l7 * u1 * u7 * k10 * k8
+            + m7 * l4 * l5 * u4 * u5 * k15 * k7 + m2 * l1 * l2 * u1 * u2 * k3 * k9
+            + 0.5 * m8 * l4 * l4 * u4 * u4 + m9 * l3 * l7 * u3 * u7 * k10 * k4)
+        + (m5 * l3 * l5 * u3 * u5 * k5 * k15 - m3 * l3 * u0 * u3 * k4
+            + m10 * l8 * l10 * u8 * u10 * k19 * k17);
+    out[1] = (m5 * l3 * g * k4 + m7 * l4 * g * k6 + m9 * l4 * g * k6 + m9 * l3 * g * k4
+        + m6 * l5 * g * k14 + m8 * l1 * g * k8 + m4 * l4 * g * k6 + m7 * l5 * g * k14
+        + m10 * l8 * g * k18 + m9 * l2 * g * k2 + m7 * l1 * g * k8 + m10 * l7 * g * k10
+        + m5 * l4 * g * k6 + m7 * l3 * g * k4 + m8 * l8 * g * k18 + m8 * l5 * g * k14)
+        + (m10 * l6 * g * k0 + m8 * l7 * g * k10 + m4 * l2 * g * k2 + m7 * l2 * g * k2
+            + m10 * l9 * g * k12 + m8 * l6 * g * k0 + m4 * l1 * g * k8
+            + m10 * l5 * g * k14 + m9 * l1 * g * k8 + m6 * l6 * g * k0 + m8 * l4 * g * k6
+            + m8 * l3 * g * k4 + m6 * l1 * g * k8 + m5 * l2 * g * k2 + m10 * l4 * g * k6
+            + m3 * l1 * g * k8)
+        + (m6 * l4 * g * k6 + m2 * l1 * g * k8 + m3 * l3 * g * k4 + m10 * l10 * g * k16
+            + m1 * l1 * g * k8 + m6 * l3 * g * k4 + m6 * l2 * g * k2 + m10 * l2 * g * k2
+            + m2 * l2 * g * k2 + m10 * l3 * g * k4 + m9 * l9 * g * k12 + m4 * l3 * g * k4
+            + m9 * l8 * g * k18 + m9 * l5 * g * k14 + m8 * l2 * g * k2
+            + m10 * l1 * g * k8)
+        + (m7 * l6 * g * k0 + m7 * l7 * g * k10 + m9 * l7 * g * k10 + m5 * l5 * g * k14
+            + m5 * l1 * g * k8 + m3 * l2 * g * k2 + m9 * l6 * g * k0);
     check_finite(out, "energy")
 }
 
@@ -1289,7 +1268,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 3382;
+pub const U_DOT_OPS: usize = 3372;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

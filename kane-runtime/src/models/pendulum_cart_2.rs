@@ -2,14 +2,14 @@
 // Model `pendulum_cart_2`: Planar 2-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 23 adds, 77 muls, 6 divs, 2 cos, 2 sin (110 total)
+//   u_dot: 23 adds, 77 muls, 6 divs, 2 sincos (108 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 12 adds, 57 muls, 0 divs, 2 cos, 2 sin (73 total)
-//   linearize (Jacobians, before the elimination): 103 adds, 332 muls, 25 divs, 2 cos, 2 sin (464 total)
+//   energy: 12 adds, 57 muls, 0 divs, 2 sincos (71 total)
+//   linearize (Jacobians, before the elimination): 103 adds, 332 muls, 25 divs, 2 sincos (462 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_2";
@@ -123,26 +123,24 @@ pub fn u_dot(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2;
-    let k2 = m0 + m1 + m2;
-    let k3 = -(l1 * k0 * k1) / k2;
-    let k4 = ::libm::sin(q2);
-    let k5 = ::libm::cos(q2);
-    let k6 = ::libm::cos(q1);
-    let k7 = -(m2 * l1 * l2 * (k5 * k6 + k4 * k0));
-    let k8 = -(m2 * l2 * k3 * k4) + k7;
-    let k9 = -(m2 * l2 * k4) / k2;
-    let k10 = -(l1 * l1 * k1) - l1 * k3 * k0 * k1;
-    let k11 = -(k7 - l1 * k9 * k0 * k1) / -k10;
-    let k12 = -(k8 * k11) - m2 * l2 * l2 - m2 * l2 * k4 * k9;
-    let k13 = F + m2 * l1 * u1 * u1 * k6 + m1 * l1 * u1 * u1 * k6
-        + m2 * l2 * u2 * u2 * k5;
-    let k14 = k4 * k6 - k5 * k0;
-    let k15 = k3 * k13 + l1 * (m1 * g * k6 + m2 * g * k6 - m2 * l2 * u2 * u2 * k14);
-    let k16 = m2 * l2 * (l1 * u1 * u1 * k14 + g * k5) - k11 * k15 + k9 * k13;
-    out[0] = (l1 * k12 * k0 * k1 * k15 + k12 * k10 * k13 - l1 * k8 * k0 * k1 * k16
-        + m2 * l2 * k4 * k16 * k10) / (k12 * k2 * k10);
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2;
+    let k3 = m0 + m1 + m2;
+    let k4 = -(l1 * k0 * k2) / k3;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(m2 * l1 * l2 * (k6 * k1 + k5 * k0));
+    let k8 = -(m2 * l2 * k4 * k5) + k7;
+    let k9 = -(m2 * l2 * k5) / k3;
+    let k10 = -(l1 * l1 * k2) - l1 * k4 * k0 * k2;
+    let k11 = -(k7 - l1 * k9 * k0 * k2) / -k10;
+    let k12 = -(k8 * k11) - m2 * l2 * l2 - m2 * l2 * k5 * k9;
+    let k13 = F + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
+        + m2 * l2 * u2 * u2 * k6;
+    let k14 = k5 * k1 - k6 * k0;
+    let k15 = k4 * k13 + l1 * (m1 * g * k1 + m2 * g * k1 - m2 * l2 * u2 * u2 * k14);
+    let k16 = m2 * l2 * (l1 * u1 * u1 * k14 + g * k6) - k11 * k15 + k9 * k13;
+    out[0] = (l1 * k12 * k0 * k2 * k15 + k12 * k10 * k13 - l1 * k8 * k0 * k2 * k16
+        + m2 * l2 * k5 * k16 * k10) / (k12 * k3 * k10);
     out[1] = (k12 * k15 - k8 * k16) / (k12 * k10);
     out[2] = -k16 / -k12;
     check_finite(out, "u_dot")
@@ -307,14 +305,14 @@ pub fn energy(
     let l1 = p[3];
     let l2 = p[4];
     let g = p[5];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
     out[0] = -(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
-        + m2 * l1 * l2 * u1 * u2 * k1 * k0 - m2 * l2 * u0 * u2 * k1 + 0.5 * m2 * u0 * u0
+        + m2 * l1 * l2 * u1 * u2 * k2 * k0 - m2 * l2 * u0 * u2 * k2 + 0.5 * m2 * u0 * u0
         + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m2 * l2 * l2 * u2 * u2
         + 0.5 * m1 * l1 * l1 * u1 * u1 + 0.5 * m0 * u0 * u0 + 0.5 * m1 * u0 * u0
-        + m2 * l1 * l2 * u1 * u2 * ::libm::cos(q2) * ::libm::cos(q1);
-    out[1] = m2 * l1 * g * k0 + m1 * l1 * g * k0 + m2 * l2 * g * k1;
+        + m2 * l1 * l2 * u1 * u2 * k3 * k1;
+    out[1] = m2 * l1 * g * k0 + m1 * l1 * g * k0 + m2 * l2 * g * k2;
     check_finite(out, "energy")
 }
 
@@ -413,58 +411,56 @@ fn linearize_jacobians(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::cos(q1);
-    let k2 = k0 * k1;
-    let k3 = ::libm::cos(q2);
-    let k4 = ::libm::sin(q1);
-    let k5 = k3 * k4;
-    let k6 = k2 - k5;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k0 * k3;
+    let k5 = k1 * k2;
+    let k6 = k4 - k5;
     let k7 = -(m2 * l1 * l2 * k6);
     let k8 = m1 + m2;
     let k9 = m0 + m1 + m2;
-    let k10 = -(l1 * k8 * k1) / k9;
+    let k10 = -(l1 * k8 * k3) / k9;
     let k11 = k7 - m2 * l2 * k10 * k0;
-    let k12 = k3 * k1;
-    let k13 = k0 * k4;
+    let k12 = k1 * k3;
+    let k13 = k0 * k2;
     let k14 = k12 + k13;
     let k15 = -(m2 * l1 * l2 * k14);
     let k16 = -(m2 * l2 * k0) / k9;
-    let k17 = -(l1 * k4 * k8) / k9;
-    let k18 = -(l1 * l1 * k8) - l1 * k17 * k4 * k8;
+    let k17 = -(l1 * k2 * k8) / k9;
+    let k18 = -(l1 * l1 * k8) - l1 * k17 * k2 * k8;
     let k19 = -k18;
-    let k20 = -(k15 - l1 * k16 * k4 * k8) / k19;
+    let k20 = -(k15 - l1 * k16 * k2 * k8) / k19;
     let k21 = -(m2 * l2 * k17 * k0) + k15;
-    let k22 = l1 * k17 * k8 * k1 + l1 * k10 * k4 * k8;
-    let k23 = (-(k7 - l1 * k16 * k8 * k1) - k20 * k22) / k19;
+    let k22 = l1 * k17 * k8 * k3 + l1 * k10 * k2 * k8;
+    let k23 = (-(k7 - l1 * k16 * k8 * k3) - k20 * k22) / k19;
     let k24 = k11 * k20 + k21 * k23;
-    let k25 = F + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
-        + m2 * l2 * u2 * u2 * k3;
-    let k26 = k17 * k25 + l1 * (m1 * g * k1 + m2 * g * k1 - m2 * l2 * u2 * u2 * k6);
-    let k27 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k3) - k20 * k26 + k16 * k25;
+    let k25 = F + m2 * l1 * u1 * u1 * k3 + m1 * l1 * u1 * u1 * k3
+        + m2 * l2 * u2 * u2 * k1;
+    let k26 = k17 * k25 + l1 * (m1 * g * k3 + m2 * g * k3 - m2 * l2 * u2 * u2 * k6);
+    let k27 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k1) - k20 * k26 + k16 * k25;
     let k28 = -k13 - k12;
-    let k29 = -(m1 * l1 * u1 * u1 * k4) - m2 * l1 * u1 * u1 * k4;
-    let k30 = l1 * (-(m2 * g * k4) - m1 * g * k4 - m2 * l2 * u2 * u2 * k28) + k17 * k29
+    let k29 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
+    let k30 = l1 * (-(m2 * g * k2) - m1 * g * k2 - m2 * l2 * u2 * u2 * k28) + k17 * k29
         + k10 * k25;
     let k31 = m2 * l1 * l2 * u1 * u1 * k28 - (k23 * k26 + k30 * k20) + k16 * k29;
     let k32 = -(k21 * k20) - m2 * l2 * l2 - m2 * l2 * k0 * k16;
     let k33 = k32 * k9 * k18;
-    let k34 = (l1 * k32 * k4 * k8 * k26 + k32 * k18 * k25 - l1 * k21 * k4 * k8 * k27
+    let k34 = (l1 * k32 * k2 * k8 * k26 + k32 * k18 * k25 - l1 * k21 * k2 * k8 * k27
         + m2 * l2 * k0 * k27 * k18) / k33;
-    let k35 = -(m2 * l2 * k3) / k9;
-    let k36 = -(m2 * l1 * l2 * (k5 - k2));
-    let k37 = -(-(l1 * k4 * k35 * k8) + k36) / k19;
+    let k35 = -(m2 * l2 * k1) / k9;
+    let k36 = -(m2 * l1 * l2 * (k5 - k4));
+    let k37 = -(-(l1 * k2 * k35 * k8) + k36) / k19;
     let k38 = -(m2 * l1 * l2 * u2 * u2 * k14) - m2 * l2 * u2 * u2 * k17 * k0;
     let k39 = k35 * k25 + m2 * l2 * (l1 * u1 * u1 * k14 - g * k0)
         - (k37 * k26 + k38 * k20) - m2 * l2 * u2 * u2 * k0 * k16;
-    let k40 = -(m2 * l2 * k3 * k17) + k36;
-    let k41 = -(k37 * k21 + k20 * k40) - (m2 * l2 * k0 * k35 + m2 * l2 * k3 * k16);
+    let k40 = -(m2 * l2 * k1 * k17) + k36;
+    let k41 = -(k37 * k21 + k20 * k40) - (m2 * l2 * k0 * k35 + m2 * l2 * k1 * k16);
     let k42 = l1 * u1 * k6;
-    let k43 = m2 * l1 * u1 * k1;
-    let k44 = m1 * l1 * u1 * k1;
+    let k43 = m2 * l1 * u1 * k3;
+    let k44 = m1 * l1 * u1 * k3;
     let k45 = k43 + k43 + k44 + k44;
     let k46 = m2 * l2 * (k42 + k42) - k17 * k20 * k45 + k16 * k45;
-    let k47 = m2 * l2 * u2 * k3;
+    let k47 = m2 * l2 * u2 * k1;
     let k48 = k47 + k47;
     let k49 = m2 * l2 * u2 * k6;
     let k50 = k17 * k48 - l1 * (k49 + k49);
@@ -496,23 +492,23 @@ fn linearize_jacobians(
     out[19] = 1.0;
     out[20] = 0.0;
     out[21] = 0.0;
-    out[22] = (-(k24 * k18 * k25) - m2 * l2 * k0 * k27 * k22 - l1 * k4 * k24 * k8 * k26
+    out[22] = (-(k24 * k18 * k25) - m2 * l2 * k0 * k27 * k22 - l1 * k2 * k24 * k8 * k26
         + m2 * l2 * k0 * k31 * k18 - k32 * k25 * k22
-        - k34 * (-(k9 * k24 * k18) - k32 * k9 * k22) + l1 * k32 * k8 * k26 * k1
-        - (l1 * k21 * k4 * k8 * k31 + l1 * k21 * k8 * k27 * k1
-            + l1 * k4 * k11 * k8 * k27) + k32 * k18 * k29 + l1 * k30 * k32 * k4 * k8)
+        - k34 * (-(k9 * k24 * k18) - k32 * k9 * k22) + l1 * k32 * k8 * k26 * k3
+        - (l1 * k21 * k2 * k8 * k31 + l1 * k21 * k8 * k27 * k3
+            + l1 * k2 * k11 * k8 * k27) + k32 * k18 * k29 + l1 * k30 * k32 * k2 * k8)
         / k33;
     out[23] = (m2 * l2 * k0 * k18 * k39 - m2 * l2 * u2 * u2 * k0 * k32 * k18
-        + k41 * k18 * k25 - k34 * k41 * k9 * k18 + m2 * l2 * k3 * k27 * k18
-        - (l1 * k4 * k8 * k27 * k40 + l1 * k21 * k4 * k8 * k39)
-        + l1 * k41 * k4 * k8 * k26 + l1 * k32 * k38 * k4 * k8) / k33;
+        + k41 * k18 * k25 - k34 * k41 * k9 * k18 + m2 * l2 * k1 * k27 * k18
+        - (l1 * k2 * k8 * k27 * k40 + l1 * k21 * k2 * k8 * k39)
+        + l1 * k41 * k2 * k8 * k26 + l1 * k32 * k38 * k2 * k8) / k33;
     out[24] = 0.0;
-    out[25] = (m2 * l2 * k0 * k46 * k18 - l1 * k21 * k4 * k46 * k8
-        + l1 * k17 * k32 * k4 * k8 * k45 + k32 * k18 * k45) / k33;
-    out[26] = (l1 * k50 * k32 * k4 * k8 + m2 * l2 * k0 * k51 * k18
-        - l1 * k51 * k21 * k4 * k8 + k32 * k18 * k48) / k33;
-    out[27] = (l1 * k17 * k32 * k4 * k8 + k52 + m2 * l2 * k53 * k0 * k18
-        - l1 * k53 * k21 * k4 * k8) / k33;
+    out[25] = (m2 * l2 * k0 * k46 * k18 - l1 * k21 * k2 * k46 * k8
+        + l1 * k17 * k32 * k2 * k8 * k45 + k32 * k18 * k45) / k33;
+    out[26] = (l1 * k50 * k32 * k2 * k8 + m2 * l2 * k0 * k51 * k18
+        - l1 * k51 * k21 * k2 * k8 + k32 * k18 * k48) / k33;
+    out[27] = (l1 * k17 * k32 * k2 * k8 + k52 + m2 * l2 * k53 * k0 * k18
+        - l1 * k53 * k21 * k2 * k8) / k33;
     out[28] = 0.0;
     out[29] = (k30 * k32 - (-(k32 * k22) - k24 * k18) * k54 - (k11 * k27 + k21 * k31)
         - k24 * k26) / k52;
@@ -550,7 +546,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 464 operations before the elimination.
+/// The Jacobian body costs 462 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -699,7 +695,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 110;
+pub const U_DOT_OPS: usize = 108;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

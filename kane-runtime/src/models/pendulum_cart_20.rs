@@ -2,13 +2,13 @@
 // Model `pendulum_cart_20`: Planar 20-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5610 adds, 15481 muls, 231 divs, 20 cos, 20 sin (21362 total)
+//   u_dot (incl. LDL^T solve): 5610 adds, 15481 muls, 231 divs, 20 sincos (21342 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 3309 adds, 18543 muls, 0 divs, 20 cos, 20 sin (21892 total)
+//   energy: 3309 adds, 18543 muls, 0 divs, 20 sincos (21872 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_20";
@@ -327,518 +327,498 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19 + m20);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19 + m20);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let k7 = -(l2 * k4 * k6);
+    let k8 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18) + (m19 + m20);
-    let k7 = ::libm::sin(q3);
-    let k8 = -(l3 * k6 * k7);
-    let k9 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-        + m18 + m19) + (m20);
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(l3 * k8 * k9);
+    let k12 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18 + m19) + (m20);
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19 + m20;
-    let k13 = ::libm::sin(q5);
-    let k14 = -(l5 * k12 * k13);
-    let k15 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(l5 * k16 * k17);
+    let k20 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19 + m20;
-    let k16 = ::libm::sin(q6);
-    let k17 = -(l6 * k15 * k16);
-    let k18 = ::libm::sin(q7);
-    let k19 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
+    let (k21, k22) = ::libm::sincos(q6);
+    let k23 = -(l6 * k20 * k21);
+    let (k24, k25) = ::libm::sincos(q7);
+    let k26 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
         + m20;
-    let k20 = -(l7 * k18 * k19);
-    let k21 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k22 = ::libm::sin(q8);
-    let k23 = -(l8 * k21 * k22);
-    let k24 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k25 = ::libm::sin(q9);
-    let k26 = -(l9 * k24 * k25);
-    let k27 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k28 = ::libm::sin(q10);
-    let k29 = -(l10 * k27 * k28);
-    let k30 = ::libm::sin(q11);
-    let k31 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k32 = -(l11 * k30 * k31);
-    let k33 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k34 = ::libm::sin(q12);
-    let k35 = -(l12 * k33 * k34);
-    let k36 = m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k37 = ::libm::sin(q13);
-    let k38 = -(l13 * k36 * k37);
-    let k39 = m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k40 = ::libm::sin(q14);
-    let k41 = -(l14 * k39 * k40);
-    let k42 = m15 + m16 + m17 + m18 + m19 + m20;
-    let k43 = ::libm::sin(q15);
-    let k44 = -(l15 * k42 * k43);
-    let k45 = m16 + m17 + m18 + m19 + m20;
-    let k46 = ::libm::sin(q16);
-    let k47 = -(l16 * k45 * k46);
-    let k48 = ::libm::sin(q17);
-    let k49 = m17 + m18 + m19 + m20;
-    let k50 = -(l17 * k48 * k49);
-    let k51 = m18 + m19 + m20;
-    let k52 = ::libm::sin(q18);
-    let k53 = -(l18 * k51 * k52);
-    let k54 = ::libm::sin(q19);
-    let k55 = m19 + m20;
-    let k56 = -(l19 * k54 * k55);
-    let k57 = ::libm::sin(q20);
-    let k58 = -(m20 * l20 * k57);
-    let k59 = ::libm::cos(q2);
-    let k60 = ::libm::cos(q1);
-    let k61 = l1 * l2 * (k59 * k60 + k3 * k0) * k4;
-    let k62 = ::libm::cos(q3);
-    let k63 = l1 * l3 * (k7 * k0 + k62 * k60) * k6;
-    let k64 = ::libm::cos(q4);
-    let k65 = l1 * l4 * k9 * (k64 * k60 + k0 * k10);
-    let k66 = ::libm::cos(q5);
-    let k67 = l1 * l5 * k12 * (k66 * k60 + k0 * k13);
-    let k68 = ::libm::cos(q6);
-    let k69 = l1 * l6 * k15 * (k16 * k0 + k68 * k60);
-    let k70 = ::libm::cos(q7);
-    let k71 = l1 * l7 * (k18 * k0 + k70 * k60) * k19;
-    let k72 = ::libm::cos(q8);
-    let k73 = l1 * l8 * k21 * (k0 * k22 + k72 * k60);
-    let k74 = ::libm::cos(q9);
-    let k75 = l1 * l9 * k24 * (k0 * k25 + k74 * k60);
-    let k76 = ::libm::cos(q10);
-    let k77 = l1 * l10 * (k60 * k76 + k28 * k0) * k27;
-    let k78 = ::libm::cos(q11);
-    let k79 = l1 * l11 * (k30 * k0 + k78 * k60) * k31;
-    let k80 = ::libm::cos(q12);
-    let k81 = l1 * l12 * k33 * (k80 * k60 + k34 * k0);
-    let k82 = ::libm::cos(q13);
-    let k83 = l1 * l13 * k36 * (k82 * k60 + k37 * k0);
-    let k84 = ::libm::cos(q14);
-    let k85 = l1 * l14 * k39 * (k84 * k60 + k0 * k40);
-    let k86 = ::libm::cos(q15);
-    let k87 = l1 * l15 * (k43 * k0 + k86 * k60) * k42;
-    let k88 = ::libm::cos(q16);
-    let k89 = l1 * l16 * k45 * (k46 * k0 + k88 * k60);
-    let k90 = ::libm::cos(q17);
-    let k91 = l1 * l17 * (k0 * k48 + k90 * k60) * k49;
-    let k92 = ::libm::cos(q18);
-    let k93 = l1 * l18 * k51 * (k0 * k52 + k92 * k60);
-    let k94 = ::libm::cos(q19);
-    let k95 = l1 * l19 * (k54 * k0 + k94 * k60) * k55;
-    let k96 = ::libm::cos(q20);
-    let k97 = m20 * l1 * l20 * (k0 * k57 + k96 * k60);
-    let k98 = l2 * l3 * (k62 * k59 + k3 * k7) * k6;
-    let k99 = l2 * l4 * k9 * (k3 * k10 + k59 * k64);
-    let k100 = l2 * l5 * (k59 * k66 + k3 * k13) * k12;
-    let k101 = l2 * l6 * k15 * (k59 * k68 + k16 * k3);
-    let k102 = l2 * l7 * (k59 * k70 + k18 * k3) * k19;
-    let k103 = l2 * l8 * k21 * (k3 * k22 + k59 * k72);
-    let k104 = l2 * l9 * (k74 * k59 + k3 * k25) * k24;
-    let k105 = l2 * l10 * k27 * (k59 * k76 + k3 * k28);
-    let k106 = l2 * l11 * (k30 * k3 + k59 * k78) * k31;
-    let k107 = l2 * l12 * k33 * (k3 * k34 + k59 * k80);
-    let k108 = l2 * l13 * (k37 * k3 + k59 * k82) * k36;
-    let k109 = l2 * l14 * (k3 * k40 + k59 * k84) * k39;
-    let k110 = l2 * l15 * k42 * (k59 * k86 + k3 * k43);
-    let k111 = l2 * l16 * k45 * (k59 * k88 + k3 * k46);
-    let k112 = l2 * l17 * (k3 * k48 + k59 * k90) * k49;
-    let k113 = l2 * l18 * (k59 * k92 + k3 * k52) * k51;
-    let k114 = l2 * l19 * (k59 * k94 + k54 * k3) * k55;
-    let k115 = m20 * l2 * l20 * (k3 * k57 + k59 * k96);
-    let k116 = l3 * l4 * (k62 * k64 + k7 * k10) * k9;
-    let k117 = l3 * l5 * k12 * (k7 * k13 + k62 * k66);
-    let k118 = l3 * l6 * k15 * (k16 * k7 + k62 * k68);
-    let k119 = l3 * l7 * (k18 * k7 + k62 * k70) * k19;
-    let k120 = l3 * l8 * k21 * (k7 * k22 + k62 * k72);
-    let k121 = l3 * l9 * k24 * (k7 * k25 + k74 * k62);
-    let k122 = l3 * l10 * k27 * (k7 * k28 + k62 * k76);
-    let k123 = l3 * l11 * k31 * (k30 * k7 + k62 * k78);
-    let k124 = l3 * l12 * k33 * (k7 * k34 + k62 * k80);
-    let k125 = l3 * l13 * k36 * (k37 * k7 + k62 * k82);
-    let k126 = l3 * l14 * k39 * (k7 * k40 + k62 * k84);
-    let k127 = l3 * l15 * (k62 * k86 + k7 * k43) * k42;
-    let k128 = l3 * l16 * k45 * (k62 * k88 + k7 * k46);
-    let k129 = l3 * l17 * (k7 * k48 + k62 * k90) * k49;
-    let k130 = l3 * l18 * k51 * (k7 * k52 + k62 * k92);
-    let k131 = l3 * l19 * (k62 * k94 + k54 * k7) * k55;
-    let k132 = m20 * l3 * l20 * (k62 * k96 + k7 * k57);
-    let k133 = l4 * l5 * (k66 * k64 + k10 * k13) * k12;
-    let k134 = l4 * l6 * k15 * (k16 * k10 + k68 * k64);
-    let k135 = l4 * l7 * (k70 * k64 + k18 * k10) * k19;
-    let k136 = l4 * l8 * (k72 * k64 + k10 * k22) * k21;
-    let k137 = l4 * l9 * k24 * (k25 * k10 + k74 * k64);
-    let k138 = l4 * l10 * k27 * (k28 * k10 + k64 * k76);
-    let k139 = l4 * l11 * (k30 * k10 + k64 * k78) * k31;
-    let k140 = l4 * l12 * k33 * (k80 * k64 + k34 * k10);
-    let k141 = l4 * l13 * (k37 * k10 + k82 * k64) * k36;
-    let k142 = l4 * l14 * k39 * (k64 * k84 + k10 * k40);
-    let k143 = l4 * l15 * (k43 * k10 + k64 * k86) * k42;
-    let k144 = l4 * l16 * k45 * (k88 * k64 + k46 * k10);
-    let k145 = l4 * l17 * (k48 * k10 + k90 * k64) * k49;
-    let k146 = l4 * l18 * k51 * (k52 * k10 + k64 * k92);
-    let k147 = l4 * l19 * (k64 * k94 + k54 * k10) * k55;
-    let k148 = m20 * l4 * l20 * (k57 * k10 + k64 * k96);
-    let k149 = l5 * l6 * k15 * (k16 * k13 + k66 * k68);
-    let k150 = l5 * l7 * k19 * (k70 * k66 + k18 * k13);
-    let k151 = l5 * l8 * k21 * (k72 * k66 + k13 * k22);
-    let k152 = l5 * l9 * k24 * (k25 * k13 + k74 * k66);
-    let k153 = l5 * l10 * k27 * (k66 * k76 + k28 * k13);
-    let k154 = l5 * l11 * k31 * (k30 * k13 + k66 * k78);
-    let k155 = l5 * l12 * k33 * (k34 * k13 + k66 * k80);
-    let k156 = l5 * l13 * k36 * (k66 * k82 + k37 * k13);
-    let k157 = l5 * l14 * (k13 * k40 + k66 * k84) * k39;
-    let k158 = l5 * l15 * k42 * (k43 * k13 + k66 * k86);
-    let k159 = l5 * l16 * k45 * (k46 * k13 + k66 * k88);
-    let k160 = l5 * l17 * (k90 * k66 + k48 * k13) * k49;
-    let k161 = l5 * l18 * k51 * (k52 * k13 + k66 * k92);
-    let k162 = l5 * l19 * k55 * (k66 * k94 + k54 * k13);
-    let k163 = m20 * l5 * l20 * (k66 * k96 + k57 * k13);
-    let k164 = l6 * l7 * (k16 * k18 + k70 * k68) * k19;
-    let k165 = l6 * l8 * (k72 * k68 + k16 * k22) * k21;
-    let k166 = l6 * l9 * k24 * (k74 * k68 + k16 * k25);
-    let k167 = l6 * l10 * k27 * (k68 * k76 + k16 * k28);
-    let k168 = l6 * l11 * k31 * (k68 * k78 + k16 * k30);
-    let k169 = l6 * l12 * k33 * (k80 * k68 + k16 * k34);
-    let k170 = l6 * l13 * (k82 * k68 + k16 * k37) * k36;
-    let k171 = l6 * l14 * (k68 * k84 + k16 * k40) * k39;
-    let k172 = l6 * l15 * k42 * (k16 * k43 + k68 * k86);
-    let k173 = l6 * l16 * k45 * (k16 * k46 + k88 * k68);
-    let k174 = l6 * l17 * (k90 * k68 + k16 * k48) * k49;
-    let k175 = l6 * l18 * (k16 * k52 + k68 * k92) * k51;
-    let k176 = l6 * l19 * (k54 * k16 + k68 * k94) * k55;
-    let k177 = m20 * l6 * l20 * (k68 * k96 + k16 * k57);
-    let k178 = l7 * l8 * k21 * (k72 * k70 + k18 * k22);
-    let k179 = l7 * l9 * k24 * (k18 * k25 + k74 * k70);
-    let k180 = l7 * l10 * k27 * (k18 * k28 + k70 * k76);
-    let k181 = l7 * l11 * (k30 * k18 + k70 * k78) * k31;
-    let k182 = l7 * l12 * k33 * (k18 * k34 + k70 * k80);
-    let k183 = l7 * l13 * k36 * (k18 * k37 + k70 * k82);
-    let k184 = l7 * l14 * (k70 * k84 + k18 * k40) * k39;
-    let k185 = l7 * l15 * k42 * (k70 * k86 + k18 * k43);
-    let k186 = l7 * l16 * k45 * (k70 * k88 + k18 * k46);
-    let k187 = l7 * l17 * (k90 * k70 + k18 * k48) * k49;
-    let k188 = l7 * l18 * (k18 * k52 + k70 * k92) * k51;
-    let k189 = l7 * l19 * (k54 * k18 + k70 * k94) * k55;
-    let k190 = m20 * l7 * l20 * (k70 * k96 + k18 * k57);
-    let k191 = l8 * l9 * k24 * (k74 * k72 + k25 * k22);
-    let k192 = l8 * l10 * k27 * (k72 * k76 + k28 * k22);
-    let k193 = l8 * l11 * k31 * (k30 * k22 + k72 * k78);
-    let k194 = l8 * l12 * k33 * (k34 * k22 + k72 * k80);
-    let k195 = l8 * l13 * k36 * (k37 * k22 + k72 * k82);
-    let k196 = l8 * l14 * k39 * (k72 * k84 + k22 * k40);
-    let k197 = l8 * l15 * k42 * (k72 * k86 + k43 * k22);
-    let k198 = l8 * l16 * k45 * (k72 * k88 + k46 * k22);
-    let k199 = l8 * l17 * (k72 * k90 + k48 * k22) * k49;
-    let k200 = l8 * l18 * k51 * (k52 * k22 + k72 * k92);
-    let k201 = l8 * l19 * (k72 * k94 + k54 * k22) * k55;
-    let k202 = m20 * l8 * l20 * (k72 * k96 + k57 * k22);
-    let k203 = l9 * l10 * (k28 * k25 + k74 * k76) * k27;
-    let k204 = l9 * l11 * (k74 * k78 + k30 * k25) * k31;
-    let k205 = l9 * l12 * k33 * (k34 * k25 + k74 * k80);
-    let k206 = l9 * l13 * k36 * (k74 * k82 + k37 * k25);
-    let k207 = l9 * l14 * (k74 * k84 + k25 * k40) * k39;
-    let k208 = l9 * l15 * (k74 * k86 + k43 * k25) * k42;
-    let k209 = l9 * l16 * k45 * (k74 * k88 + k46 * k25);
-    let k210 = l9 * l17 * (k74 * k90 + k48 * k25) * k49;
-    let k211 = l9 * l18 * k51 * (k74 * k92 + k52 * k25);
-    let k212 = l9 * l19 * (k54 * k25 + k74 * k94) * k55;
-    let k213 = m20 * l9 * l20 * (k57 * k25 + k74 * k96);
-    let k214 = l10 * l11 * (k30 * k28 + k78 * k76) * k31;
-    let k215 = l10 * l12 * k33 * (k34 * k28 + k80 * k76);
-    let k216 = l10 * l13 * k36 * (k82 * k76 + k37 * k28);
-    let k217 = l10 * l14 * k39 * (k28 * k40 + k84 * k76);
-    let k218 = l10 * l15 * k42 * (k86 * k76 + k43 * k28);
-    let k219 = l10 * l16 * k45 * (k46 * k28 + k88 * k76);
-    let k220 = l10 * l17 * (k28 * k48 + k90 * k76) * k49;
-    let k221 = l10 * l18 * (k92 * k76 + k28 * k52) * k51;
-    let k222 = l10 * l19 * k55 * (k94 * k76 + k54 * k28);
-    let k223 = m20 * l10 * l20 * (k28 * k57 + k96 * k76);
-    let k224 = l11 * l12 * k33 * (k80 * k78 + k30 * k34);
-    let k225 = l11 * l13 * k36 * (k30 * k37 + k82 * k78);
-    let k226 = l11 * l14 * (k84 * k78 + k30 * k40) * k39;
-    let k227 = l11 * l15 * k42 * (k78 * k86 + k30 * k43);
-    let k228 = l11 * l16 * k45 * (k30 * k46 + k88 * k78);
-    let k229 = l11 * l17 * (k90 * k78 + k30 * k48) * k49;
-    let k230 = l11 * l18 * (k30 * k52 + k78 * k92) * k51;
-    let k231 = l11 * l19 * (k54 * k30 + k94 * k78) * k55;
-    let k232 = m20 * l11 * l20 * (k96 * k78 + k30 * k57);
-    let k233 = l12 * l13 * k36 * (k37 * k34 + k82 * k80);
-    let k234 = l12 * l14 * k39 * (k34 * k40 + k80 * k84);
-    let k235 = l12 * l15 * k42 * (k80 * k86 + k34 * k43);
-    let k236 = l12 * l16 * k45 * (k88 * k80 + k34 * k46);
-    let k237 = l12 * l17 * (k34 * k48 + k90 * k80) * k49;
-    let k238 = l12 * l18 * k51 * (k80 * k92 + k34 * k52);
-    let k239 = l12 * l19 * (k54 * k34 + k80 * k94) * k55;
-    let k240 = m20 * l12 * l20 * (k80 * k96 + k34 * k57);
-    let k241 = l13 * l14 * (k37 * k40 + k82 * k84) * k39;
-    let k242 = l13 * l15 * k42 * (k37 * k43 + k82 * k86);
-    let k243 = l13 * l16 * k45 * (k82 * k88 + k37 * k46);
-    let k244 = l13 * l17 * (k37 * k48 + k90 * k82) * k49;
-    let k245 = l13 * l18 * k51 * (k82 * k92 + k37 * k52);
-    let k246 = l13 * l19 * (k82 * k94 + k54 * k37) * k55;
-    let k247 = m20 * l13 * l20 * (k37 * k57 + k82 * k96);
-    let k248 = l14 * l15 * k42 * (k43 * k40 + k84 * k86);
-    let k249 = l14 * l16 * k45 * (k46 * k40 + k88 * k84);
-    let k250 = l14 * l17 * (k90 * k84 + k48 * k40) * k49;
-    let k251 = l14 * l18 * k51 * (k84 * k92 + k52 * k40);
-    let k252 = l14 * l19 * (k54 * k40 + k84 * k94) * k55;
-    let k253 = m20 * l14 * l20 * (k84 * k96 + k57 * k40);
-    let k254 = l15 * l16 * k45 * (k88 * k86 + k43 * k46);
-    let k255 = l15 * l17 * (k90 * k86 + k43 * k48) * k49;
-    let k256 = l15 * l18 * k51 * (k92 * k86 + k43 * k52);
-    let k257 = l15 * l19 * (k54 * k43 + k94 * k86) * k55;
-    let k258 = m20 * l15 * l20 * (k96 * k86 + k43 * k57);
-    let k259 = l16 * l17 * (k90 * k88 + k46 * k48) * k49;
-    let k260 = l16 * l18 * (k88 * k92 + k46 * k52) * k51;
-    let k261 = l16 * l19 * (k88 * k94 + k54 * k46) * k55;
-    let k262 = m20 * l16 * l20 * (k88 * k96 + k46 * k57);
-    let k263 = l17 * l18 * (k90 * k92 + k52 * k48) * k51;
-    let k264 = l17 * l19 * (k90 * k94 + k54 * k48) * k55;
-    let k265 = m20 * l17 * l20 * (k90 * k96 + k57 * k48);
-    let k266 = l18 * l19 * (k94 * k92 + k54 * k52) * k55;
-    let k267 = m20 * l18 * l20 * (k96 * k92 + k57 * k52);
-    let k268 = m20 * l19 * l20 * (k54 * k57 + k94 * k96);
-    let k269 = -(k0 * k78) + k30 * k60;
-    let k270 = k3 * k60 - k59 * k0;
-    let k271 = -(k72 * k0) + k22 * k60;
-    let k272 = -(k66 * k0) + k13 * k60;
-    let k273 = -(k0 * k86) + k43 * k60;
-    let k274 = -(k62 * k0) + k7 * k60;
-    let k275 = k60 * k40 - k84 * k0;
-    let k276 = k28 * k60 - k0 * k76;
-    let k277 = k10 * k60 - k64 * k0;
-    let k278 = k37 * k60 - k82 * k0;
-    let k279 = -(k70 * k0) + k18 * k60;
-    let k280 = -(k68 * k0) + k16 * k60;
-    let k281 = k25 * k60 - k74 * k0;
-    let k282 = -(k88 * k0) + k46 * k60;
-    let k283 = -(k0 * k96) + k57 * k60;
-    let k284 = -(k0 * k92) + k52 * k60;
-    let k285 = k34 * k60 - k80 * k0;
-    let k286 = -(k94 * k0) + k54 * k60;
-    let k287 = k48 * k60 - k90 * k0;
-    let k288 = k59 * k46 - k3 * k88;
-    let k289 = k59 * k10 - k3 * k64;
-    let k290 = -(k3 * k76) + k59 * k28;
-    let k291 = -(k3 * k66) + k59 * k13;
-    let k292 = -(k90 * k3) + k59 * k48;
-    let k293 = -(k3 * k82) + k59 * k37;
-    let k294 = -(k3 * k80) + k59 * k34;
-    let k295 = k59 * k54 - k3 * k94;
-    let k296 = -(k3 * k68) + k59 * k16;
-    let k297 = k59 * k18 - k70 * k3;
-    let k298 = -(k3 * k78) + k59 * k30;
-    let k299 = k59 * k25 - k74 * k3;
-    let k300 = -(k62 * k3) + k59 * k7;
-    let k301 = k59 * k40 - k3 * k84;
-    let k302 = -(k72 * k3) + k59 * k22;
-    let k303 = k59 * k43 - k3 * k86;
-    let k304 = k59 * k52 - k3 * k92;
-    let k305 = k59 * k57 - k3 * k96;
-    let k306 = k62 * k54 - k7 * k94;
-    let k307 = -(k7 * k86) + k62 * k43;
-    let k308 = k62 * k30 - k7 * k78;
-    let k309 = -(k82 * k7) + k62 * k37;
-    let k310 = k62 * k10 - k7 * k64;
-    let k311 = k62 * k22 - k72 * k7;
-    let k312 = k62 * k13 - k66 * k7;
-    let k313 = k62 * k18 - k70 * k7;
-    let k314 = -(k7 * k80) + k62 * k34;
-    let k315 = -(k7 * k76) + k62 * k28;
-    let k316 = k62 * k16 - k7 * k68;
-    let k317 = k62 * k25 - k74 * k7;
-    let k318 = k62 * k40 - k7 * k84;
-    let k319 = k62 * k48 - k90 * k7;
-    let k320 = k62 * k52 - k7 * k92;
-    let k321 = -(k88 * k7) + k62 * k46;
-    let k322 = k62 * k57 - k7 * k96;
-    let k323 = k64 * k22 - k72 * k10;
-    let k324 = -(k10 * k78) + k30 * k64;
-    let k325 = k37 * k64 - k82 * k10;
-    let k326 = k16 * k64 - k68 * k10;
-    let k327 = -(k70 * k10) + k18 * k64;
-    let k328 = -(k10 * k76) + k64 * k28;
-    let k329 = -(k80 * k10) + k34 * k64;
-    let k330 = k43 * k64 - k10 * k86;
-    let k331 = k64 * k25 - k74 * k10;
-    let k332 = -(k90 * k10) + k64 * k48;
-    let k333 = -(k66 * k10) + k64 * k13;
-    let k334 = k54 * k64 - k94 * k10;
-    let k335 = k64 * k40 - k84 * k10;
-    let k336 = -(k10 * k92) + k64 * k52;
-    let k337 = k46 * k64 - k88 * k10;
-    let k338 = k64 * k57 - k96 * k10;
-    let k339 = k66 * k25 - k74 * k13;
-    let k340 = -(k72 * k13) + k66 * k22;
-    let k341 = -(k68 * k13) + k16 * k66;
-    let k342 = k66 * k28 - k13 * k76;
-    let k343 = k66 * k52 - k92 * k13;
-    let k344 = -(k82 * k13) + k37 * k66;
-    let k345 = k66 * k46 - k88 * k13;
-    let k346 = -(k78 * k13) + k30 * k66;
-    let k347 = k66 * k43 - k86 * k13;
-    let k348 = k66 * k34 - k80 * k13;
-    let k349 = -(k84 * k13) + k66 * k40;
-    let k350 = -(k70 * k13) + k18 * k66;
-    let k351 = k54 * k66 - k94 * k13;
-    let k352 = k66 * k48 - k90 * k13;
-    let k353 = k66 * k57 - k96 * k13;
-    let k354 = -(k74 * k16) + k68 * k25;
-    let k355 = k68 * k52 - k16 * k92;
-    let k356 = k68 * k22 - k72 * k16;
-    let k357 = k68 * k34 - k16 * k80;
-    let k358 = -(k16 * k78) + k30 * k68;
-    let k359 = -(k16 * k70) + k18 * k68;
-    let k360 = -(k16 * k86) + k68 * k43;
-    let k361 = k68 * k40 - k16 * k84;
-    let k362 = -(k16 * k76) + k68 * k28;
-    let k363 = k68 * k46 - k16 * k88;
-    let k364 = k68 * k48 - k16 * k90;
-    let k365 = k68 * k57 - k16 * k96;
-    let k366 = -(k16 * k82) + k37 * k68;
-    let k367 = -(k16 * k94) + k54 * k68;
-    let k368 = k70 * k22 - k72 * k18;
-    let k369 = k37 * k70 - k18 * k82;
-    let k370 = -(k18 * k76) + k70 * k28;
-    let k371 = k30 * k70 - k18 * k78;
-    let k372 = -(k74 * k18) + k70 * k25;
-    let k373 = -(k18 * k80) + k70 * k34;
-    let k374 = -(k18 * k84) + k70 * k40;
-    let k375 = k70 * k43 - k18 * k86;
-    let k376 = -(k18 * k92) + k70 * k52;
-    let k377 = -(k18 * k88) + k70 * k46;
-    let k378 = k70 * k57 - k18 * k96;
-    let k379 = k54 * k70 - k18 * k94;
-    let k380 = k70 * k48 - k18 * k90;
-    let k381 = -(k84 * k22) + k72 * k40;
-    let k382 = k72 * k28 - k22 * k76;
-    let k383 = -(k82 * k22) + k72 * k37;
-    let k384 = -(k80 * k22) + k72 * k34;
-    let k385 = -(k78 * k22) + k72 * k30;
-    let k386 = -(k74 * k22) + k72 * k25;
-    let k387 = -(k90 * k22) + k72 * k48;
-    let k388 = k72 * k57 - k96 * k22;
-    let k389 = k72 * k43 - k86 * k22;
-    let k390 = k72 * k46 - k88 * k22;
-    let k391 = k72 * k54 - k94 * k22;
-    let k392 = k72 * k52 - k92 * k22;
-    let k393 = -(k88 * k25) + k74 * k46;
-    let k394 = k74 * k34 - k80 * k25;
-    let k395 = -(k25 * k78) + k74 * k30;
-    let k396 = -(k25 * k86) + k74 * k43;
-    let k397 = -(k25 * k76) + k74 * k28;
-    let k398 = -(k82 * k25) + k74 * k37;
-    let k399 = k74 * k40 - k84 * k25;
-    let k400 = k74 * k48 - k90 * k25;
-    let k401 = -(k94 * k25) + k74 * k54;
-    let k402 = -(k25 * k92) + k74 * k52;
-    let k403 = -(k96 * k25) + k74 * k57;
-    let k404 = -(k82 * k28) + k37 * k76;
-    let k405 = -(k80 * k28) + k34 * k76;
-    let k406 = k46 * k76 - k88 * k28;
-    let k407 = -(k28 * k78) + k30 * k76;
-    let k408 = k52 * k76 - k28 * k92;
-    let k409 = k40 * k76 - k84 * k28;
-    let k410 = k54 * k76 - k28 * k94;
-    let k411 = -(k90 * k28) + k48 * k76;
-    let k412 = -(k28 * k86) + k43 * k76;
-    let k413 = k57 * k76 - k28 * k96;
-    let k414 = k78 * k40 - k30 * k84;
-    let k415 = k43 * k78 - k30 * k86;
-    let k416 = -(k30 * k94) + k54 * k78;
-    let k417 = k34 * k78 - k30 * k80;
-    let k418 = -(k30 * k88) + k46 * k78;
-    let k419 = -(k30 * k92) + k52 * k78;
-    let k420 = k57 * k78 - k30 * k96;
-    let k421 = k48 * k78 - k30 * k90;
-    let k422 = k37 * k78 - k30 * k82;
-    let k423 = -(k90 * k34) + k80 * k48;
-    let k424 = -(k34 * k92) + k80 * k52;
-    let k425 = -(k82 * k34) + k37 * k80;
-    let k426 = k80 * k43 - k34 * k86;
-    let k427 = k80 * k40 - k34 * k84;
-    let k428 = k80 * k46 - k88 * k34;
-    let k429 = -(k34 * k94) + k54 * k80;
-    let k430 = -(k34 * k96) + k80 * k57;
-    let k431 = k82 * k40 - k37 * k84;
-    let k432 = k82 * k46 - k37 * k88;
-    let k433 = k54 * k82 - k37 * k94;
-    let k434 = k82 * k43 - k37 * k86;
-    let k435 = k82 * k52 - k37 * k92;
-    let k436 = -(k37 * k90) + k82 * k48;
-    let k437 = k82 * k57 - k37 * k96;
-    let k438 = -(k86 * k40) + k43 * k84;
-    let k439 = -(k88 * k40) + k46 * k84;
-    let k440 = -(k92 * k40) + k84 * k52;
-    let k441 = -(k96 * k40) + k84 * k57;
-    let k442 = k84 * k48 - k90 * k40;
-    let k443 = -(k94 * k40) + k54 * k84;
-    let k444 = -(k88 * k43) + k46 * k86;
-    let k445 = -(k43 * k92) + k52 * k86;
-    let k446 = k48 * k86 - k90 * k43;
-    let k447 = -(k43 * k94) + k54 * k86;
-    let k448 = -(k43 * k96) + k57 * k86;
-    let k449 = k54 * k88 - k46 * k94;
-    let k450 = k88 * k57 - k46 * k96;
-    let k451 = -(k90 * k46) + k88 * k48;
-    let k452 = k88 * k52 - k46 * k92;
-    let k453 = -(k94 * k48) + k54 * k90;
-    let k454 = k90 * k52 - k48 * k92;
-    let k455 = k90 * k57 - k96 * k48;
-    let k456 = k57 * k92 - k52 * k96;
-    let k457 = k54 * k92 - k94 * k52;
-    let k458 = -(k54 * k96) + k94 * k57;
+    let k27 = -(l7 * k24 * k26);
+    let k28 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k29, k30) = ::libm::sincos(q8);
+    let k31 = -(l8 * k28 * k29);
+    let k32 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k33, k34) = ::libm::sincos(q9);
+    let k35 = -(l9 * k32 * k33);
+    let k36 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k37, k38) = ::libm::sincos(q10);
+    let k39 = -(l10 * k36 * k37);
+    let (k40, k41) = ::libm::sincos(q11);
+    let k42 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k43 = -(l11 * k40 * k42);
+    let k44 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k45, k46) = ::libm::sincos(q12);
+    let k47 = -(l12 * k44 * k45);
+    let k48 = m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k49, k50) = ::libm::sincos(q13);
+    let k51 = -(l13 * k48 * k49);
+    let k52 = m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let (k53, k54) = ::libm::sincos(q14);
+    let k55 = -(l14 * k52 * k53);
+    let k56 = m15 + m16 + m17 + m18 + m19 + m20;
+    let (k57, k58) = ::libm::sincos(q15);
+    let k59 = -(l15 * k56 * k57);
+    let k60 = m16 + m17 + m18 + m19 + m20;
+    let (k61, k62) = ::libm::sincos(q16);
+    let k63 = -(l16 * k60 * k61);
+    let (k64, k65) = ::libm::sincos(q17);
+    let k66 = m17 + m18 + m19 + m20;
+    let k67 = -(l17 * k64 * k66);
+    let k68 = m18 + m19 + m20;
+    let (k69, k70) = ::libm::sincos(q18);
+    let k71 = -(l18 * k68 * k69);
+    let (k72, k73) = ::libm::sincos(q19);
+    let k74 = m19 + m20;
+    let k75 = -(l19 * k72 * k74);
+    let (k76, k77) = ::libm::sincos(q20);
+    let k78 = -(m20 * l20 * k76);
+    let k79 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k80 = l1 * l3 * (k9 * k0 + k10 * k1) * k8;
+    let k81 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
+    let k82 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
+    let k83 = l1 * l6 * k20 * (k21 * k0 + k22 * k1);
+    let k84 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
+    let k85 = l1 * l8 * k28 * (k0 * k29 + k30 * k1);
+    let k86 = l1 * l9 * k32 * (k0 * k33 + k34 * k1);
+    let k87 = l1 * l10 * (k1 * k38 + k37 * k0) * k36;
+    let k88 = l1 * l11 * (k40 * k0 + k41 * k1) * k42;
+    let k89 = l1 * l12 * k44 * (k46 * k1 + k45 * k0);
+    let k90 = l1 * l13 * k48 * (k50 * k1 + k49 * k0);
+    let k91 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
+    let k92 = l1 * l15 * (k57 * k0 + k58 * k1) * k56;
+    let k93 = l1 * l16 * k60 * (k61 * k0 + k62 * k1);
+    let k94 = l1 * l17 * (k0 * k64 + k65 * k1) * k66;
+    let k95 = l1 * l18 * k68 * (k0 * k69 + k70 * k1);
+    let k96 = l1 * l19 * (k72 * k0 + k73 * k1) * k74;
+    let k97 = m20 * l1 * l20 * (k0 * k76 + k77 * k1);
+    let k98 = l2 * l3 * (k10 * k5 + k4 * k9) * k8;
+    let k99 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
+    let k100 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
+    let k101 = l2 * l6 * k20 * (k5 * k22 + k21 * k4);
+    let k102 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
+    let k103 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
+    let k104 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
+    let k105 = l2 * l10 * k36 * (k5 * k38 + k4 * k37);
+    let k106 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
+    let k107 = l2 * l12 * k44 * (k4 * k45 + k5 * k46);
+    let k108 = l2 * l13 * (k49 * k4 + k5 * k50) * k48;
+    let k109 = l2 * l14 * (k4 * k53 + k5 * k54) * k52;
+    let k110 = l2 * l15 * k56 * (k5 * k58 + k4 * k57);
+    let k111 = l2 * l16 * k60 * (k5 * k62 + k4 * k61);
+    let k112 = l2 * l17 * (k4 * k64 + k5 * k65) * k66;
+    let k113 = l2 * l18 * (k5 * k70 + k4 * k69) * k68;
+    let k114 = l2 * l19 * (k5 * k73 + k72 * k4) * k74;
+    let k115 = m20 * l2 * l20 * (k4 * k76 + k5 * k77);
+    let k116 = l3 * l4 * (k10 * k14 + k9 * k13) * k12;
+    let k117 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
+    let k118 = l3 * l6 * k20 * (k21 * k9 + k10 * k22);
+    let k119 = l3 * l7 * (k24 * k9 + k10 * k25) * k26;
+    let k120 = l3 * l8 * k28 * (k9 * k29 + k10 * k30);
+    let k121 = l3 * l9 * k32 * (k9 * k33 + k34 * k10);
+    let k122 = l3 * l10 * k36 * (k9 * k37 + k10 * k38);
+    let k123 = l3 * l11 * k42 * (k40 * k9 + k10 * k41);
+    let k124 = l3 * l12 * k44 * (k9 * k45 + k10 * k46);
+    let k125 = l3 * l13 * k48 * (k49 * k9 + k10 * k50);
+    let k126 = l3 * l14 * k52 * (k9 * k53 + k10 * k54);
+    let k127 = l3 * l15 * (k10 * k58 + k9 * k57) * k56;
+    let k128 = l3 * l16 * k60 * (k10 * k62 + k9 * k61);
+    let k129 = l3 * l17 * (k9 * k64 + k10 * k65) * k66;
+    let k130 = l3 * l18 * k68 * (k9 * k69 + k10 * k70);
+    let k131 = l3 * l19 * (k10 * k73 + k72 * k9) * k74;
+    let k132 = m20 * l3 * l20 * (k10 * k77 + k9 * k76);
+    let k133 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
+    let k134 = l4 * l6 * k20 * (k21 * k13 + k22 * k14);
+    let k135 = l4 * l7 * (k25 * k14 + k24 * k13) * k26;
+    let k136 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
+    let k137 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
+    let k138 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
+    let k139 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
+    let k140 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
+    let k141 = l4 * l13 * (k49 * k13 + k50 * k14) * k48;
+    let k142 = l4 * l14 * k52 * (k14 * k54 + k13 * k53);
+    let k143 = l4 * l15 * (k57 * k13 + k14 * k58) * k56;
+    let k144 = l4 * l16 * k60 * (k62 * k14 + k61 * k13);
+    let k145 = l4 * l17 * (k64 * k13 + k65 * k14) * k66;
+    let k146 = l4 * l18 * k68 * (k69 * k13 + k14 * k70);
+    let k147 = l4 * l19 * (k14 * k73 + k72 * k13) * k74;
+    let k148 = m20 * l4 * l20 * (k76 * k13 + k14 * k77);
+    let k149 = l5 * l6 * k20 * (k21 * k17 + k18 * k22);
+    let k150 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
+    let k151 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
+    let k152 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
+    let k153 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
+    let k154 = l5 * l11 * k42 * (k40 * k17 + k18 * k41);
+    let k155 = l5 * l12 * k44 * (k45 * k17 + k18 * k46);
+    let k156 = l5 * l13 * k48 * (k18 * k50 + k49 * k17);
+    let k157 = l5 * l14 * (k17 * k53 + k18 * k54) * k52;
+    let k158 = l5 * l15 * k56 * (k57 * k17 + k18 * k58);
+    let k159 = l5 * l16 * k60 * (k61 * k17 + k18 * k62);
+    let k160 = l5 * l17 * (k65 * k18 + k64 * k17) * k66;
+    let k161 = l5 * l18 * k68 * (k69 * k17 + k18 * k70);
+    let k162 = l5 * l19 * k74 * (k18 * k73 + k72 * k17);
+    let k163 = m20 * l5 * l20 * (k18 * k77 + k76 * k17);
+    let k164 = l6 * l7 * (k21 * k24 + k25 * k22) * k26;
+    let k165 = l6 * l8 * (k30 * k22 + k21 * k29) * k28;
+    let k166 = l6 * l9 * k32 * (k34 * k22 + k21 * k33);
+    let k167 = l6 * l10 * k36 * (k22 * k38 + k21 * k37);
+    let k168 = l6 * l11 * k42 * (k22 * k41 + k21 * k40);
+    let k169 = l6 * l12 * k44 * (k46 * k22 + k21 * k45);
+    let k170 = l6 * l13 * (k50 * k22 + k21 * k49) * k48;
+    let k171 = l6 * l14 * (k22 * k54 + k21 * k53) * k52;
+    let k172 = l6 * l15 * k56 * (k21 * k57 + k22 * k58);
+    let k173 = l6 * l16 * k60 * (k21 * k61 + k62 * k22);
+    let k174 = l6 * l17 * (k65 * k22 + k21 * k64) * k66;
+    let k175 = l6 * l18 * (k21 * k69 + k22 * k70) * k68;
+    let k176 = l6 * l19 * (k72 * k21 + k22 * k73) * k74;
+    let k177 = m20 * l6 * l20 * (k22 * k77 + k21 * k76);
+    let k178 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
+    let k179 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
+    let k180 = l7 * l10 * k36 * (k24 * k37 + k25 * k38);
+    let k181 = l7 * l11 * (k40 * k24 + k25 * k41) * k42;
+    let k182 = l7 * l12 * k44 * (k24 * k45 + k25 * k46);
+    let k183 = l7 * l13 * k48 * (k24 * k49 + k25 * k50);
+    let k184 = l7 * l14 * (k25 * k54 + k24 * k53) * k52;
+    let k185 = l7 * l15 * k56 * (k25 * k58 + k24 * k57);
+    let k186 = l7 * l16 * k60 * (k25 * k62 + k24 * k61);
+    let k187 = l7 * l17 * (k65 * k25 + k24 * k64) * k66;
+    let k188 = l7 * l18 * (k24 * k69 + k25 * k70) * k68;
+    let k189 = l7 * l19 * (k72 * k24 + k25 * k73) * k74;
+    let k190 = m20 * l7 * l20 * (k25 * k77 + k24 * k76);
+    let k191 = l8 * l9 * k32 * (k34 * k30 + k33 * k29);
+    let k192 = l8 * l10 * k36 * (k30 * k38 + k37 * k29);
+    let k193 = l8 * l11 * k42 * (k40 * k29 + k30 * k41);
+    let k194 = l8 * l12 * k44 * (k45 * k29 + k30 * k46);
+    let k195 = l8 * l13 * k48 * (k49 * k29 + k30 * k50);
+    let k196 = l8 * l14 * k52 * (k30 * k54 + k29 * k53);
+    let k197 = l8 * l15 * k56 * (k30 * k58 + k57 * k29);
+    let k198 = l8 * l16 * k60 * (k30 * k62 + k61 * k29);
+    let k199 = l8 * l17 * (k30 * k65 + k64 * k29) * k66;
+    let k200 = l8 * l18 * k68 * (k69 * k29 + k30 * k70);
+    let k201 = l8 * l19 * (k30 * k73 + k72 * k29) * k74;
+    let k202 = m20 * l8 * l20 * (k30 * k77 + k76 * k29);
+    let k203 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
+    let k204 = l9 * l11 * (k34 * k41 + k40 * k33) * k42;
+    let k205 = l9 * l12 * k44 * (k45 * k33 + k34 * k46);
+    let k206 = l9 * l13 * k48 * (k34 * k50 + k49 * k33);
+    let k207 = l9 * l14 * (k34 * k54 + k33 * k53) * k52;
+    let k208 = l9 * l15 * (k34 * k58 + k57 * k33) * k56;
+    let k209 = l9 * l16 * k60 * (k34 * k62 + k61 * k33);
+    let k210 = l9 * l17 * (k34 * k65 + k64 * k33) * k66;
+    let k211 = l9 * l18 * k68 * (k34 * k70 + k69 * k33);
+    let k212 = l9 * l19 * (k72 * k33 + k34 * k73) * k74;
+    let k213 = m20 * l9 * l20 * (k76 * k33 + k34 * k77);
+    let k214 = l10 * l11 * (k40 * k37 + k41 * k38) * k42;
+    let k215 = l10 * l12 * k44 * (k45 * k37 + k46 * k38);
+    let k216 = l10 * l13 * k48 * (k50 * k38 + k49 * k37);
+    let k217 = l10 * l14 * k52 * (k37 * k53 + k54 * k38);
+    let k218 = l10 * l15 * k56 * (k58 * k38 + k57 * k37);
+    let k219 = l10 * l16 * k60 * (k61 * k37 + k62 * k38);
+    let k220 = l10 * l17 * (k37 * k64 + k65 * k38) * k66;
+    let k221 = l10 * l18 * (k70 * k38 + k37 * k69) * k68;
+    let k222 = l10 * l19 * k74 * (k73 * k38 + k72 * k37);
+    let k223 = m20 * l10 * l20 * (k37 * k76 + k77 * k38);
+    let k224 = l11 * l12 * k44 * (k46 * k41 + k40 * k45);
+    let k225 = l11 * l13 * k48 * (k40 * k49 + k50 * k41);
+    let k226 = l11 * l14 * (k54 * k41 + k40 * k53) * k52;
+    let k227 = l11 * l15 * k56 * (k41 * k58 + k40 * k57);
+    let k228 = l11 * l16 * k60 * (k40 * k61 + k62 * k41);
+    let k229 = l11 * l17 * (k65 * k41 + k40 * k64) * k66;
+    let k230 = l11 * l18 * (k40 * k69 + k41 * k70) * k68;
+    let k231 = l11 * l19 * (k72 * k40 + k73 * k41) * k74;
+    let k232 = m20 * l11 * l20 * (k77 * k41 + k40 * k76);
+    let k233 = l12 * l13 * k48 * (k49 * k45 + k50 * k46);
+    let k234 = l12 * l14 * k52 * (k45 * k53 + k46 * k54);
+    let k235 = l12 * l15 * k56 * (k46 * k58 + k45 * k57);
+    let k236 = l12 * l16 * k60 * (k62 * k46 + k45 * k61);
+    let k237 = l12 * l17 * (k45 * k64 + k65 * k46) * k66;
+    let k238 = l12 * l18 * k68 * (k46 * k70 + k45 * k69);
+    let k239 = l12 * l19 * (k72 * k45 + k46 * k73) * k74;
+    let k240 = m20 * l12 * l20 * (k46 * k77 + k45 * k76);
+    let k241 = l13 * l14 * (k49 * k53 + k50 * k54) * k52;
+    let k242 = l13 * l15 * k56 * (k49 * k57 + k50 * k58);
+    let k243 = l13 * l16 * k60 * (k50 * k62 + k49 * k61);
+    let k244 = l13 * l17 * (k49 * k64 + k65 * k50) * k66;
+    let k245 = l13 * l18 * k68 * (k50 * k70 + k49 * k69);
+    let k246 = l13 * l19 * (k50 * k73 + k72 * k49) * k74;
+    let k247 = m20 * l13 * l20 * (k49 * k76 + k50 * k77);
+    let k248 = l14 * l15 * k56 * (k57 * k53 + k54 * k58);
+    let k249 = l14 * l16 * k60 * (k61 * k53 + k62 * k54);
+    let k250 = l14 * l17 * (k65 * k54 + k64 * k53) * k66;
+    let k251 = l14 * l18 * k68 * (k54 * k70 + k69 * k53);
+    let k252 = l14 * l19 * (k72 * k53 + k54 * k73) * k74;
+    let k253 = m20 * l14 * l20 * (k54 * k77 + k76 * k53);
+    let k254 = l15 * l16 * k60 * (k62 * k58 + k57 * k61);
+    let k255 = l15 * l17 * (k65 * k58 + k57 * k64) * k66;
+    let k256 = l15 * l18 * k68 * (k70 * k58 + k57 * k69);
+    let k257 = l15 * l19 * (k72 * k57 + k73 * k58) * k74;
+    let k258 = m20 * l15 * l20 * (k77 * k58 + k57 * k76);
+    let k259 = l16 * l17 * (k65 * k62 + k61 * k64) * k66;
+    let k260 = l16 * l18 * (k62 * k70 + k61 * k69) * k68;
+    let k261 = l16 * l19 * (k62 * k73 + k72 * k61) * k74;
+    let k262 = m20 * l16 * l20 * (k62 * k77 + k61 * k76);
+    let k263 = l17 * l18 * (k65 * k70 + k69 * k64) * k68;
+    let k264 = l17 * l19 * (k65 * k73 + k72 * k64) * k74;
+    let k265 = m20 * l17 * l20 * (k65 * k77 + k76 * k64);
+    let k266 = l18 * l19 * (k73 * k70 + k72 * k69) * k74;
+    let k267 = m20 * l18 * l20 * (k77 * k70 + k76 * k69);
+    let k268 = m20 * l19 * l20 * (k72 * k76 + k73 * k77);
+    let k269 = -(k0 * k41) + k40 * k1;
+    let k270 = k4 * k1 - k5 * k0;
+    let k271 = -(k30 * k0) + k29 * k1;
+    let k272 = -(k18 * k0) + k17 * k1;
+    let k273 = -(k0 * k58) + k57 * k1;
+    let k274 = -(k10 * k0) + k9 * k1;
+    let k275 = k1 * k53 - k54 * k0;
+    let k276 = k37 * k1 - k0 * k38;
+    let k277 = k13 * k1 - k14 * k0;
+    let k278 = k49 * k1 - k50 * k0;
+    let k279 = -(k25 * k0) + k24 * k1;
+    let k280 = -(k22 * k0) + k21 * k1;
+    let k281 = k33 * k1 - k34 * k0;
+    let k282 = -(k62 * k0) + k61 * k1;
+    let k283 = -(k0 * k77) + k76 * k1;
+    let k284 = -(k0 * k70) + k69 * k1;
+    let k285 = k45 * k1 - k46 * k0;
+    let k286 = -(k73 * k0) + k72 * k1;
+    let k287 = k64 * k1 - k65 * k0;
+    let k288 = k5 * k61 - k4 * k62;
+    let k289 = k5 * k13 - k4 * k14;
+    let k290 = -(k4 * k38) + k5 * k37;
+    let k291 = -(k4 * k18) + k5 * k17;
+    let k292 = -(k65 * k4) + k5 * k64;
+    let k293 = -(k4 * k50) + k5 * k49;
+    let k294 = -(k4 * k46) + k5 * k45;
+    let k295 = k5 * k72 - k4 * k73;
+    let k296 = -(k4 * k22) + k5 * k21;
+    let k297 = k5 * k24 - k25 * k4;
+    let k298 = -(k4 * k41) + k5 * k40;
+    let k299 = k5 * k33 - k34 * k4;
+    let k300 = -(k10 * k4) + k5 * k9;
+    let k301 = k5 * k53 - k4 * k54;
+    let k302 = -(k30 * k4) + k5 * k29;
+    let k303 = k5 * k57 - k4 * k58;
+    let k304 = k5 * k69 - k4 * k70;
+    let k305 = k5 * k76 - k4 * k77;
+    let k306 = k10 * k72 - k9 * k73;
+    let k307 = -(k9 * k58) + k10 * k57;
+    let k308 = k10 * k40 - k9 * k41;
+    let k309 = -(k50 * k9) + k10 * k49;
+    let k310 = k10 * k13 - k9 * k14;
+    let k311 = k10 * k29 - k30 * k9;
+    let k312 = k10 * k17 - k18 * k9;
+    let k313 = k10 * k24 - k25 * k9;
+    let k314 = -(k9 * k46) + k10 * k45;
+    let k315 = -(k9 * k38) + k10 * k37;
+    let k316 = k10 * k21 - k9 * k22;
+    let k317 = k10 * k33 - k34 * k9;
+    let k318 = k10 * k53 - k9 * k54;
+    let k319 = k10 * k64 - k65 * k9;
+    let k320 = k10 * k69 - k9 * k70;
+    let k321 = -(k62 * k9) + k10 * k61;
+    let k322 = k10 * k76 - k9 * k77;
+    let k323 = k14 * k29 - k30 * k13;
+    let k324 = -(k13 * k41) + k40 * k14;
+    let k325 = k49 * k14 - k50 * k13;
+    let k326 = k21 * k14 - k22 * k13;
+    let k327 = -(k25 * k13) + k24 * k14;
+    let k328 = -(k13 * k38) + k14 * k37;
+    let k329 = -(k46 * k13) + k45 * k14;
+    let k330 = k57 * k14 - k13 * k58;
+    let k331 = k14 * k33 - k34 * k13;
+    let k332 = -(k65 * k13) + k14 * k64;
+    let k333 = -(k18 * k13) + k14 * k17;
+    let k334 = k72 * k14 - k73 * k13;
+    let k335 = k14 * k53 - k54 * k13;
+    let k336 = -(k13 * k70) + k14 * k69;
+    let k337 = k61 * k14 - k62 * k13;
+    let k338 = k14 * k76 - k77 * k13;
+    let k339 = k18 * k33 - k34 * k17;
+    let k340 = -(k30 * k17) + k18 * k29;
+    let k341 = -(k22 * k17) + k21 * k18;
+    let k342 = k18 * k37 - k17 * k38;
+    let k343 = k18 * k69 - k70 * k17;
+    let k344 = -(k50 * k17) + k49 * k18;
+    let k345 = k18 * k61 - k62 * k17;
+    let k346 = -(k41 * k17) + k40 * k18;
+    let k347 = k18 * k57 - k58 * k17;
+    let k348 = k18 * k45 - k46 * k17;
+    let k349 = -(k54 * k17) + k18 * k53;
+    let k350 = -(k25 * k17) + k24 * k18;
+    let k351 = k72 * k18 - k73 * k17;
+    let k352 = k18 * k64 - k65 * k17;
+    let k353 = k18 * k76 - k77 * k17;
+    let k354 = -(k34 * k21) + k22 * k33;
+    let k355 = k22 * k69 - k21 * k70;
+    let k356 = k22 * k29 - k30 * k21;
+    let k357 = k22 * k45 - k21 * k46;
+    let k358 = -(k21 * k41) + k40 * k22;
+    let k359 = -(k21 * k25) + k24 * k22;
+    let k360 = -(k21 * k58) + k22 * k57;
+    let k361 = k22 * k53 - k21 * k54;
+    let k362 = -(k21 * k38) + k22 * k37;
+    let k363 = k22 * k61 - k21 * k62;
+    let k364 = k22 * k64 - k21 * k65;
+    let k365 = k22 * k76 - k21 * k77;
+    let k366 = -(k21 * k50) + k49 * k22;
+    let k367 = -(k21 * k73) + k72 * k22;
+    let k368 = k25 * k29 - k30 * k24;
+    let k369 = k49 * k25 - k24 * k50;
+    let k370 = -(k24 * k38) + k25 * k37;
+    let k371 = k40 * k25 - k24 * k41;
+    let k372 = -(k34 * k24) + k25 * k33;
+    let k373 = -(k24 * k46) + k25 * k45;
+    let k374 = -(k24 * k54) + k25 * k53;
+    let k375 = k25 * k57 - k24 * k58;
+    let k376 = -(k24 * k70) + k25 * k69;
+    let k377 = -(k24 * k62) + k25 * k61;
+    let k378 = k25 * k76 - k24 * k77;
+    let k379 = k72 * k25 - k24 * k73;
+    let k380 = k25 * k64 - k24 * k65;
+    let k381 = -(k54 * k29) + k30 * k53;
+    let k382 = k30 * k37 - k29 * k38;
+    let k383 = -(k50 * k29) + k30 * k49;
+    let k384 = -(k46 * k29) + k30 * k45;
+    let k385 = -(k41 * k29) + k30 * k40;
+    let k386 = -(k34 * k29) + k30 * k33;
+    let k387 = -(k65 * k29) + k30 * k64;
+    let k388 = k30 * k76 - k77 * k29;
+    let k389 = k30 * k57 - k58 * k29;
+    let k390 = k30 * k61 - k62 * k29;
+    let k391 = k30 * k72 - k73 * k29;
+    let k392 = k30 * k69 - k70 * k29;
+    let k393 = -(k62 * k33) + k34 * k61;
+    let k394 = k34 * k45 - k46 * k33;
+    let k395 = -(k33 * k41) + k34 * k40;
+    let k396 = -(k33 * k58) + k34 * k57;
+    let k397 = -(k33 * k38) + k34 * k37;
+    let k398 = -(k50 * k33) + k34 * k49;
+    let k399 = k34 * k53 - k54 * k33;
+    let k400 = k34 * k64 - k65 * k33;
+    let k401 = -(k73 * k33) + k34 * k72;
+    let k402 = -(k33 * k70) + k34 * k69;
+    let k403 = -(k77 * k33) + k34 * k76;
+    let k404 = -(k50 * k37) + k49 * k38;
+    let k405 = -(k46 * k37) + k45 * k38;
+    let k406 = k61 * k38 - k62 * k37;
+    let k407 = -(k37 * k41) + k40 * k38;
+    let k408 = k69 * k38 - k37 * k70;
+    let k409 = k53 * k38 - k54 * k37;
+    let k410 = k72 * k38 - k37 * k73;
+    let k411 = -(k65 * k37) + k64 * k38;
+    let k412 = -(k37 * k58) + k57 * k38;
+    let k413 = k76 * k38 - k37 * k77;
+    let k414 = k41 * k53 - k40 * k54;
+    let k415 = k57 * k41 - k40 * k58;
+    let k416 = -(k40 * k73) + k72 * k41;
+    let k417 = k45 * k41 - k40 * k46;
+    let k418 = -(k40 * k62) + k61 * k41;
+    let k419 = -(k40 * k70) + k69 * k41;
+    let k420 = k76 * k41 - k40 * k77;
+    let k421 = k64 * k41 - k40 * k65;
+    let k422 = k49 * k41 - k40 * k50;
+    let k423 = -(k65 * k45) + k46 * k64;
+    let k424 = -(k45 * k70) + k46 * k69;
+    let k425 = -(k50 * k45) + k49 * k46;
+    let k426 = k46 * k57 - k45 * k58;
+    let k427 = k46 * k53 - k45 * k54;
+    let k428 = k46 * k61 - k62 * k45;
+    let k429 = -(k45 * k73) + k72 * k46;
+    let k430 = -(k45 * k77) + k46 * k76;
+    let k431 = k50 * k53 - k49 * k54;
+    let k432 = k50 * k61 - k49 * k62;
+    let k433 = k72 * k50 - k49 * k73;
+    let k434 = k50 * k57 - k49 * k58;
+    let k435 = k50 * k69 - k49 * k70;
+    let k436 = -(k49 * k65) + k50 * k64;
+    let k437 = k50 * k76 - k49 * k77;
+    let k438 = -(k58 * k53) + k57 * k54;
+    let k439 = -(k62 * k53) + k61 * k54;
+    let k440 = -(k70 * k53) + k54 * k69;
+    let k441 = -(k77 * k53) + k54 * k76;
+    let k442 = k54 * k64 - k65 * k53;
+    let k443 = -(k73 * k53) + k72 * k54;
+    let k444 = -(k62 * k57) + k61 * k58;
+    let k445 = -(k57 * k70) + k69 * k58;
+    let k446 = k64 * k58 - k65 * k57;
+    let k447 = -(k57 * k73) + k72 * k58;
+    let k448 = -(k57 * k77) + k76 * k58;
+    let k449 = k72 * k62 - k61 * k73;
+    let k450 = k62 * k76 - k61 * k77;
+    let k451 = -(k65 * k61) + k62 * k64;
+    let k452 = k62 * k69 - k61 * k70;
+    let k453 = -(k73 * k64) + k72 * k65;
+    let k454 = k65 * k69 - k64 * k70;
+    let k455 = k65 * k76 - k77 * k64;
+    let k456 = k76 * k70 - k69 * k77;
+    let k457 = k72 * k70 - k73 * k69;
+    let k458 = -(k72 * k77) + k73 * k76;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[0][11] = k32;
-    t_matrix[0][12] = k35;
-    t_matrix[0][13] = k38;
-    t_matrix[0][14] = k41;
-    t_matrix[0][15] = k44;
-    t_matrix[0][16] = k47;
-    t_matrix[0][17] = k50;
-    t_matrix[0][18] = k53;
-    t_matrix[0][19] = k56;
-    t_matrix[0][20] = k58;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k61;
-    t_matrix[1][3] = k63;
-    t_matrix[1][4] = k65;
-    t_matrix[1][5] = k67;
-    t_matrix[1][6] = k69;
-    t_matrix[1][7] = k71;
-    t_matrix[1][8] = k73;
-    t_matrix[1][9] = k75;
-    t_matrix[1][10] = k77;
-    t_matrix[1][11] = k79;
-    t_matrix[1][12] = k81;
-    t_matrix[1][13] = k83;
-    t_matrix[1][14] = k85;
-    t_matrix[1][15] = k87;
-    t_matrix[1][16] = k89;
-    t_matrix[1][17] = k91;
-    t_matrix[1][18] = k93;
-    t_matrix[1][19] = k95;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k19;
+    t_matrix[0][6] = k23;
+    t_matrix[0][7] = k27;
+    t_matrix[0][8] = k31;
+    t_matrix[0][9] = k35;
+    t_matrix[0][10] = k39;
+    t_matrix[0][11] = k43;
+    t_matrix[0][12] = k47;
+    t_matrix[0][13] = k51;
+    t_matrix[0][14] = k55;
+    t_matrix[0][15] = k59;
+    t_matrix[0][16] = k63;
+    t_matrix[0][17] = k67;
+    t_matrix[0][18] = k71;
+    t_matrix[0][19] = k75;
+    t_matrix[0][20] = k78;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k79;
+    t_matrix[1][3] = k80;
+    t_matrix[1][4] = k81;
+    t_matrix[1][5] = k82;
+    t_matrix[1][6] = k83;
+    t_matrix[1][7] = k84;
+    t_matrix[1][8] = k85;
+    t_matrix[1][9] = k86;
+    t_matrix[1][10] = k87;
+    t_matrix[1][11] = k88;
+    t_matrix[1][12] = k89;
+    t_matrix[1][13] = k90;
+    t_matrix[1][14] = k91;
+    t_matrix[1][15] = k92;
+    t_matrix[1][16] = k93;
+    t_matrix[1][17] = k94;
+    t_matrix[1][18] = k95;
+    t_matrix[1][19] = k96;
     t_matrix[1][20] = k97;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k61;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k79;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k98;
     t_matrix[2][4] = k99;
     t_matrix[2][5] = k100;
@@ -857,10 +837,10 @@ pub fn linear_system(
     t_matrix[2][18] = k113;
     t_matrix[2][19] = k114;
     t_matrix[2][20] = k115;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k63;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k80;
     t_matrix[3][2] = k98;
-    t_matrix[3][3] = l3 * l3 * k6;
+    t_matrix[3][3] = l3 * l3 * k8;
     t_matrix[3][4] = k116;
     t_matrix[3][5] = k117;
     t_matrix[3][6] = k118;
@@ -878,11 +858,11 @@ pub fn linear_system(
     t_matrix[3][18] = k130;
     t_matrix[3][19] = k131;
     t_matrix[3][20] = k132;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k65;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k81;
     t_matrix[4][2] = k99;
     t_matrix[4][3] = k116;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k133;
     t_matrix[4][6] = k134;
     t_matrix[4][7] = k135;
@@ -899,12 +879,12 @@ pub fn linear_system(
     t_matrix[4][18] = k146;
     t_matrix[4][19] = k147;
     t_matrix[4][20] = k148;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k67;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k82;
     t_matrix[5][2] = k100;
     t_matrix[5][3] = k117;
     t_matrix[5][4] = k133;
-    t_matrix[5][5] = l5 * l5 * k12;
+    t_matrix[5][5] = l5 * l5 * k16;
     t_matrix[5][6] = k149;
     t_matrix[5][7] = k150;
     t_matrix[5][8] = k151;
@@ -920,13 +900,13 @@ pub fn linear_system(
     t_matrix[5][18] = k161;
     t_matrix[5][19] = k162;
     t_matrix[5][20] = k163;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k69;
+    t_matrix[6][0] = k23;
+    t_matrix[6][1] = k83;
     t_matrix[6][2] = k101;
     t_matrix[6][3] = k118;
     t_matrix[6][4] = k134;
     t_matrix[6][5] = k149;
-    t_matrix[6][6] = l6 * l6 * k15;
+    t_matrix[6][6] = l6 * l6 * k20;
     t_matrix[6][7] = k164;
     t_matrix[6][8] = k165;
     t_matrix[6][9] = k166;
@@ -941,14 +921,14 @@ pub fn linear_system(
     t_matrix[6][18] = k175;
     t_matrix[6][19] = k176;
     t_matrix[6][20] = k177;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k71;
+    t_matrix[7][0] = k27;
+    t_matrix[7][1] = k84;
     t_matrix[7][2] = k102;
     t_matrix[7][3] = k119;
     t_matrix[7][4] = k135;
     t_matrix[7][5] = k150;
     t_matrix[7][6] = k164;
-    t_matrix[7][7] = l7 * l7 * k19;
+    t_matrix[7][7] = l7 * l7 * k26;
     t_matrix[7][8] = k178;
     t_matrix[7][9] = k179;
     t_matrix[7][10] = k180;
@@ -962,15 +942,15 @@ pub fn linear_system(
     t_matrix[7][18] = k188;
     t_matrix[7][19] = k189;
     t_matrix[7][20] = k190;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k73;
+    t_matrix[8][0] = k31;
+    t_matrix[8][1] = k85;
     t_matrix[8][2] = k103;
     t_matrix[8][3] = k120;
     t_matrix[8][4] = k136;
     t_matrix[8][5] = k151;
     t_matrix[8][6] = k165;
     t_matrix[8][7] = k178;
-    t_matrix[8][8] = l8 * l8 * k21;
+    t_matrix[8][8] = l8 * l8 * k28;
     t_matrix[8][9] = k191;
     t_matrix[8][10] = k192;
     t_matrix[8][11] = k193;
@@ -983,8 +963,8 @@ pub fn linear_system(
     t_matrix[8][18] = k200;
     t_matrix[8][19] = k201;
     t_matrix[8][20] = k202;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k75;
+    t_matrix[9][0] = k35;
+    t_matrix[9][1] = k86;
     t_matrix[9][2] = k104;
     t_matrix[9][3] = k121;
     t_matrix[9][4] = k137;
@@ -992,7 +972,7 @@ pub fn linear_system(
     t_matrix[9][6] = k166;
     t_matrix[9][7] = k179;
     t_matrix[9][8] = k191;
-    t_matrix[9][9] = l9 * l9 * k24;
+    t_matrix[9][9] = l9 * l9 * k32;
     t_matrix[9][10] = k203;
     t_matrix[9][11] = k204;
     t_matrix[9][12] = k205;
@@ -1004,8 +984,8 @@ pub fn linear_system(
     t_matrix[9][18] = k211;
     t_matrix[9][19] = k212;
     t_matrix[9][20] = k213;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k77;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k87;
     t_matrix[10][2] = k105;
     t_matrix[10][3] = k122;
     t_matrix[10][4] = k138;
@@ -1014,7 +994,7 @@ pub fn linear_system(
     t_matrix[10][7] = k180;
     t_matrix[10][8] = k192;
     t_matrix[10][9] = k203;
-    t_matrix[10][10] = l10 * l10 * k27;
+    t_matrix[10][10] = l10 * l10 * k36;
     t_matrix[10][11] = k214;
     t_matrix[10][12] = k215;
     t_matrix[10][13] = k216;
@@ -1025,8 +1005,8 @@ pub fn linear_system(
     t_matrix[10][18] = k221;
     t_matrix[10][19] = k222;
     t_matrix[10][20] = k223;
-    t_matrix[11][0] = k32;
-    t_matrix[11][1] = k79;
+    t_matrix[11][0] = k43;
+    t_matrix[11][1] = k88;
     t_matrix[11][2] = k106;
     t_matrix[11][3] = k123;
     t_matrix[11][4] = k139;
@@ -1036,7 +1016,7 @@ pub fn linear_system(
     t_matrix[11][8] = k193;
     t_matrix[11][9] = k204;
     t_matrix[11][10] = k214;
-    t_matrix[11][11] = l11 * l11 * k31;
+    t_matrix[11][11] = l11 * l11 * k42;
     t_matrix[11][12] = k224;
     t_matrix[11][13] = k225;
     t_matrix[11][14] = k226;
@@ -1046,8 +1026,8 @@ pub fn linear_system(
     t_matrix[11][18] = k230;
     t_matrix[11][19] = k231;
     t_matrix[11][20] = k232;
-    t_matrix[12][0] = k35;
-    t_matrix[12][1] = k81;
+    t_matrix[12][0] = k47;
+    t_matrix[12][1] = k89;
     t_matrix[12][2] = k107;
     t_matrix[12][3] = k124;
     t_matrix[12][4] = k140;
@@ -1058,7 +1038,7 @@ pub fn linear_system(
     t_matrix[12][9] = k205;
     t_matrix[12][10] = k215;
     t_matrix[12][11] = k224;
-    t_matrix[12][12] = l12 * l12 * k33;
+    t_matrix[12][12] = l12 * l12 * k44;
     t_matrix[12][13] = k233;
     t_matrix[12][14] = k234;
     t_matrix[12][15] = k235;
@@ -1067,8 +1047,8 @@ pub fn linear_system(
     t_matrix[12][18] = k238;
     t_matrix[12][19] = k239;
     t_matrix[12][20] = k240;
-    t_matrix[13][0] = k38;
-    t_matrix[13][1] = k83;
+    t_matrix[13][0] = k51;
+    t_matrix[13][1] = k90;
     t_matrix[13][2] = k108;
     t_matrix[13][3] = k125;
     t_matrix[13][4] = k141;
@@ -1080,7 +1060,7 @@ pub fn linear_system(
     t_matrix[13][10] = k216;
     t_matrix[13][11] = k225;
     t_matrix[13][12] = k233;
-    t_matrix[13][13] = l13 * l13 * k36;
+    t_matrix[13][13] = l13 * l13 * k48;
     t_matrix[13][14] = k241;
     t_matrix[13][15] = k242;
     t_matrix[13][16] = k243;
@@ -1088,8 +1068,8 @@ pub fn linear_system(
     t_matrix[13][18] = k245;
     t_matrix[13][19] = k246;
     t_matrix[13][20] = k247;
-    t_matrix[14][0] = k41;
-    t_matrix[14][1] = k85;
+    t_matrix[14][0] = k55;
+    t_matrix[14][1] = k91;
     t_matrix[14][2] = k109;
     t_matrix[14][3] = k126;
     t_matrix[14][4] = k142;
@@ -1102,15 +1082,15 @@ pub fn linear_system(
     t_matrix[14][11] = k226;
     t_matrix[14][12] = k234;
     t_matrix[14][13] = k241;
-    t_matrix[14][14] = l14 * l14 * k39;
+    t_matrix[14][14] = l14 * l14 * k52;
     t_matrix[14][15] = k248;
     t_matrix[14][16] = k249;
     t_matrix[14][17] = k250;
     t_matrix[14][18] = k251;
     t_matrix[14][19] = k252;
     t_matrix[14][20] = k253;
-    t_matrix[15][0] = k44;
-    t_matrix[15][1] = k87;
+    t_matrix[15][0] = k59;
+    t_matrix[15][1] = k92;
     t_matrix[15][2] = k110;
     t_matrix[15][3] = k127;
     t_matrix[15][4] = k143;
@@ -1124,14 +1104,14 @@ pub fn linear_system(
     t_matrix[15][12] = k235;
     t_matrix[15][13] = k242;
     t_matrix[15][14] = k248;
-    t_matrix[15][15] = l15 * l15 * k42;
+    t_matrix[15][15] = l15 * l15 * k56;
     t_matrix[15][16] = k254;
     t_matrix[15][17] = k255;
     t_matrix[15][18] = k256;
     t_matrix[15][19] = k257;
     t_matrix[15][20] = k258;
-    t_matrix[16][0] = k47;
-    t_matrix[16][1] = k89;
+    t_matrix[16][0] = k63;
+    t_matrix[16][1] = k93;
     t_matrix[16][2] = k111;
     t_matrix[16][3] = k128;
     t_matrix[16][4] = k144;
@@ -1146,13 +1126,13 @@ pub fn linear_system(
     t_matrix[16][13] = k243;
     t_matrix[16][14] = k249;
     t_matrix[16][15] = k254;
-    t_matrix[16][16] = l16 * l16 * k45;
+    t_matrix[16][16] = l16 * l16 * k60;
     t_matrix[16][17] = k259;
     t_matrix[16][18] = k260;
     t_matrix[16][19] = k261;
     t_matrix[16][20] = k262;
-    t_matrix[17][0] = k50;
-    t_matrix[17][1] = k91;
+    t_matrix[17][0] = k67;
+    t_matrix[17][1] = k94;
     t_matrix[17][2] = k112;
     t_matrix[17][3] = k129;
     t_matrix[17][4] = k145;
@@ -1168,12 +1148,12 @@ pub fn linear_system(
     t_matrix[17][14] = k250;
     t_matrix[17][15] = k255;
     t_matrix[17][16] = k259;
-    t_matrix[17][17] = l17 * l17 * k49;
+    t_matrix[17][17] = l17 * l17 * k66;
     t_matrix[17][18] = k263;
     t_matrix[17][19] = k264;
     t_matrix[17][20] = k265;
-    t_matrix[18][0] = k53;
-    t_matrix[18][1] = k93;
+    t_matrix[18][0] = k71;
+    t_matrix[18][1] = k95;
     t_matrix[18][2] = k113;
     t_matrix[18][3] = k130;
     t_matrix[18][4] = k146;
@@ -1190,11 +1170,11 @@ pub fn linear_system(
     t_matrix[18][15] = k256;
     t_matrix[18][16] = k260;
     t_matrix[18][17] = k263;
-    t_matrix[18][18] = l18 * l18 * k51;
+    t_matrix[18][18] = l18 * l18 * k68;
     t_matrix[18][19] = k266;
     t_matrix[18][20] = k267;
-    t_matrix[19][0] = k56;
-    t_matrix[19][1] = k95;
+    t_matrix[19][0] = k75;
+    t_matrix[19][1] = k96;
     t_matrix[19][2] = k114;
     t_matrix[19][3] = k131;
     t_matrix[19][4] = k147;
@@ -1212,9 +1192,9 @@ pub fn linear_system(
     t_matrix[19][16] = k261;
     t_matrix[19][17] = k264;
     t_matrix[19][18] = k266;
-    t_matrix[19][19] = l19 * l19 * k55;
+    t_matrix[19][19] = l19 * l19 * k74;
     t_matrix[19][20] = k268;
-    t_matrix[20][0] = k58;
+    t_matrix[20][0] = k78;
     t_matrix[20][1] = k97;
     t_matrix[20][2] = k115;
     t_matrix[20][3] = k132;
@@ -1235,111 +1215,110 @@ pub fn linear_system(
     t_matrix[20][18] = k267;
     t_matrix[20][19] = k268;
     t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = (F + m20 * l12 * u12 * u12 * k80 + m17 * l7 * u7 * u7 * k70
-        + m17 * l10 * u10 * u10 * k76 + m4 * l4 * u4 * u4 * k64
-        + m14 * l9 * u9 * u9 * k74 + m19 * l17 * u17 * u17 * k90
-        + m11 * l1 * u1 * u1 * k60 + m17 * l8 * u8 * u8 * k72 + m11 * l3 * u3 * u3 * k62
-        + m18 * l16 * u16 * u16 * k88 + m12 * l2 * u2 * u2 * k59
-        + m19 * l14 * u14 * u14 * k84 + m3 * l3 * u3 * u3 * k62
-        + m19 * l10 * u10 * u10 * k76 + m2 * l1 * u1 * u1 * k60)
-        + (m6 * l3 * u3 * u3 * k62 + m19 * l8 * u8 * u8 * k72 + m16 * l2 * u2 * u2 * k59
-            + m14 * l13 * u13 * u13 * k82 + m1 * l1 * u1 * u1 * k60
-            + m5 * l1 * u1 * u1 * k60 + m20 * l10 * u10 * u10 * k76
-            + m12 * l8 * u8 * u8 * k72 + m16 * l13 * u13 * u13 * k82
-            + m10 * l1 * u1 * u1 * k60 + m12 * l11 * u11 * u11 * k78
-            + m13 * l6 * u6 * u6 * k68 + m15 * l6 * u6 * u6 * k68
-            + m6 * l2 * u2 * u2 * k59 + m5 * l4 * u4 * u4 * k64
-            + m16 * l7 * u7 * u7 * k70)
-        + (m17 * l1 * u1 * u1 * k60 + m20 * l18 * u18 * u18 * k92
-            + m7 * l3 * u3 * u3 * k62 + m16 * l4 * u4 * u4 * k64
-            + m10 * l6 * u6 * u6 * k68 + m19 * l6 * u6 * u6 * k68
-            + m3 * l1 * u1 * u1 * k60 + m11 * l5 * u5 * u5 * k66
-            + m15 * l5 * u5 * u5 * k66 + m10 * l9 * u9 * u9 * k74
-            + m18 * l18 * u18 * u18 * k92 + m15 * l11 * u11 * u11 * k78
-            + m8 * l6 * u6 * u6 * k68 + m20 * l15 * u15 * u15 * k86
-            + m16 * l16 * u16 * u16 * k88 + m9 * l4 * u4 * u4 * k64)
-        + (m14 * l1 * u1 * u1 * k60 + m14 * l14 * u14 * u14 * k84
-            + m8 * l5 * u5 * u5 * k66 + m9 * l8 * u8 * u8 * k72
-            + m18 * l13 * u13 * u13 * k82 + m12 * l12 * u12 * u12 * k80
-            + m14 * l2 * u2 * u2 * k59 + m8 * l2 * u2 * u2 * k59
-            + m15 * l1 * u1 * u1 * k60 + m14 * l10 * u10 * u10 * k76
-            + m16 * l15 * u15 * u15 * k86 + m20 * l5 * u5 * u5 * k66
-            + m15 * l9 * u9 * u9 * k74 + m16 * l8 * u8 * u8 * k72
-            + m10 * l2 * u2 * u2 * k59 + m15 * l15 * u15 * u15 * k86)
-        + (m17 * l17 * u17 * u17 * k90 + m17 * l15 * u15 * u15 * k86
-            + m8 * l3 * u3 * u3 * k62 + m19 * l3 * u3 * u3 * k62
-            + m5 * l2 * u2 * u2 * k59 + m17 * l4 * u4 * u4 * k64
-            + m8 * l1 * u1 * u1 * k60 + m20 * l14 * u14 * u14 * k84
-            + m18 * l5 * u5 * u5 * k66 + m18 * l6 * u6 * u6 * k68
-            + m16 * l14 * u14 * u14 * k84 + m19 * l2 * u2 * u2 * k59
-            + m17 * l12 * u12 * u12 * k80 + m19 * l1 * u1 * u1 * k60
-            + m7 * l7 * u7 * u7 * k70 + m7 * l5 * u5 * u5 * k66)
-        + (m7 * l1 * u1 * u1 * k60 + m18 * l11 * u11 * u11 * k78
-            + m17 * l3 * u3 * u3 * k62 + m11 * l10 * u10 * u10 * k76
-            + m14 * l5 * u5 * u5 * k66 + m13 * l7 * u7 * u7 * k70
-            + m15 * l10 * u10 * u10 * k76 + m4 * l3 * u3 * u3 * k62
-            + m4 * l1 * u1 * u1 * k60 + m17 * l11 * u11 * u11 * k78
-            + m16 * l1 * u1 * u1 * k60 + m17 * l9 * u9 * u9 * k74
-            + m19 * l15 * u15 * u15 * k86 + m18 * l17 * u17 * u17 * k90
-            + m20 * l3 * u3 * u3 * k62 + m12 * l5 * u5 * u5 * k66)
-        + (m12 * l7 * u7 * u7 * k70 + m20 * l11 * u11 * u11 * k78
-            + m15 * l13 * u13 * u13 * k82 + m8 * l7 * u7 * u7 * k70
-            + m13 * l11 * u11 * u11 * k78 + m15 * l3 * u3 * u3 * k62
-            + m16 * l9 * u9 * u9 * k74 + m7 * l4 * u4 * u4 * k64
-            + m7 * l6 * u6 * u6 * k68 + m17 * l5 * u5 * u5 * k66
-            + m15 * l2 * u2 * u2 * k59 + m17 * l13 * u13 * u13 * k82
-            + m18 * l10 * u10 * u10 * k76 + m14 * l6 * u6 * u6 * k68
-            + m18 * l2 * u2 * u2 * k59 + m6 * l4 * u4 * u4 * k64)
-        + (m20 * l6 * u6 * u6 * k68 + m11 * l8 * u8 * u8 * k72 + m17 * l6 * u6 * u6 * k68
-            + m20 * l8 * u8 * u8 * k72 + m18 * l7 * u7 * u7 * k70
-            + m4 * l2 * u2 * u2 * k59 + m5 * l5 * u5 * u5 * k66
-            + m12 * l1 * u1 * u1 * k60 + m18 * l3 * u3 * u3 * k62
-            + m20 * l1 * u1 * u1 * k60 + m14 * l3 * u3 * u3 * k62
-            + m20 * l13 * u13 * u13 * k82 + m15 * l8 * u8 * u8 * k72
-            + m10 * l5 * u5 * u5 * k66 + m10 * l7 * u7 * u7 * k70
-            + m19 * l12 * u12 * u12 * k80)
-        + (m2 * l2 * u2 * u2 * k59 + m6 * l5 * u5 * u5 * k66 + m18 * l9 * u9 * u9 * k74
-            + m14 * l4 * u4 * u4 * k64 + m14 * l8 * u8 * u8 * k72
-            + m13 * l13 * u13 * u13 * k82 + m13 * l9 * u9 * u9 * k74
-            + m19 * l19 * u19 * u19 * k94 + m11 * l6 * u6 * u6 * k68
-            + m20 * l19 * u19 * u19 * k94 + m19 * l5 * u5 * u5 * k66
-            + m18 * l8 * u8 * u8 * k72 + m10 * l4 * u4 * u4 * k64
-            + m11 * l9 * u9 * u9 * k74 + m13 * l1 * u1 * u1 * k60
-            + m16 * l6 * u6 * u6 * k68)
-        + (m9 * l6 * u6 * u6 * k68 + m20 * l16 * u16 * u16 * k88
-            + m9 * l5 * u5 * u5 * k66 + m18 * l12 * u12 * u12 * k80
-            + m13 * l3 * u3 * u3 * k62 + m9 * l2 * u2 * u2 * k59
-            + m6 * l6 * u6 * u6 * k68 + m15 * l12 * u12 * u12 * k80
-            + m13 * l8 * u8 * u8 * k72 + m20 * l2 * u2 * u2 * k59
-            + m11 * l2 * u2 * u2 * k59 + m12 * l6 * u6 * u6 * k68
-            + m18 * l1 * u1 * u1 * k60 + m16 * l3 * u3 * u3 * k62
-            + m13 * l5 * u5 * u5 * k66 + m17 * l14 * u14 * u14 * k84)
-        + (m9 * l3 * u3 * u3 * k62 + m20 * l9 * u9 * u9 * k74 + m11 * l7 * u7 * u7 * k70
-            + m8 * l4 * u4 * u4 * k64 + m18 * l14 * u14 * u14 * k84
-            + m8 * l8 * u8 * u8 * k72 + m9 * l1 * u1 * u1 * k60
-            + m16 * l11 * u11 * u11 * k78 + m19 * l9 * u9 * u9 * k74
-            + m11 * l4 * u4 * u4 * k64 + m12 * l4 * u4 * u4 * k64
-            + m16 * l12 * u12 * u12 * k80 + m12 * l10 * u10 * u10 * k76
-            + m14 * l12 * u12 * u12 * k80 + m6 * l1 * u1 * u1 * k60
-            + m19 * l11 * u11 * u11 * k78)
-        + (m16 * l5 * u5 * u5 * k66 + m17 * l16 * u16 * u16 * k88
-            + m14 * l7 * u7 * u7 * k70 + m3 * l2 * u2 * u2 * k59
-            + m19 * l13 * u13 * u13 * k82 + m9 * l9 * u9 * u9 * k74
-            + m13 * l10 * u10 * u10 * k76 + m10 * l8 * u8 * u8 * k72
-            + m10 * l3 * u3 * u3 * k62 + m18 * l15 * u15 * u15 * k86
-            + m20 * l17 * u17 * u17 * k90 + m20 * l20 * u20 * u20 * k96
-            + m13 * l12 * u12 * u12 * k80 + m12 * l9 * u9 * u9 * k74
-            + m11 * l11 * u11 * u11 * k78 + m16 * l10 * u10 * u10 * k76)
-        + (m20 * l7 * u7 * u7 * k70 + m9 * l7 * u7 * u7 * k70 + m13 * l4 * u4 * u4 * k64
-            + m19 * l16 * u16 * u16 * k88 + m13 * l2 * u2 * u2 * k59
-            + m5 * l3 * u3 * u3 * k62 + m18 * l4 * u4 * u4 * k64
-            + m15 * l14 * u14 * u14 * k84 + m15 * l7 * u7 * u7 * k70
-            + m10 * l10 * u10 * u10 * k76 + m14 * l11 * u11 * u11 * k78
-            + m19 * l18 * u18 * u18 * k92 + m19 * l4 * u4 * u4 * k64
-            + m19 * l7 * u7 * u7 * k70 + m7 * l2 * u2 * u2 * k59
-            + m20 * l4 * u4 * u4 * k64)
-        + (m17 * l2 * u2 * u2 * k59 + m15 * l4 * u4 * u4 * k64
-            + m12 * l3 * u3 * u3 * k62);
+    rhs[0] = (F + m20 * l12 * u12 * u12 * k46 + m17 * l7 * u7 * u7 * k25
+        + m17 * l10 * u10 * u10 * k38 + m4 * l4 * u4 * u4 * k14
+        + m14 * l9 * u9 * u9 * k34 + m19 * l17 * u17 * u17 * k65
+        + m11 * l1 * u1 * u1 * k1 + m17 * l8 * u8 * u8 * k30 + m11 * l3 * u3 * u3 * k10
+        + m18 * l16 * u16 * u16 * k62 + m12 * l2 * u2 * u2 * k5
+        + m19 * l14 * u14 * u14 * k54 + m3 * l3 * u3 * u3 * k10
+        + m19 * l10 * u10 * u10 * k38 + m2 * l1 * u1 * u1 * k1)
+        + (m6 * l3 * u3 * u3 * k10 + m19 * l8 * u8 * u8 * k30 + m16 * l2 * u2 * u2 * k5
+            + m14 * l13 * u13 * u13 * k50 + m1 * l1 * u1 * u1 * k1
+            + m5 * l1 * u1 * u1 * k1 + m20 * l10 * u10 * u10 * k38
+            + m12 * l8 * u8 * u8 * k30 + m16 * l13 * u13 * u13 * k50
+            + m10 * l1 * u1 * u1 * k1 + m12 * l11 * u11 * u11 * k41
+            + m13 * l6 * u6 * u6 * k22 + m15 * l6 * u6 * u6 * k22
+            + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
+            + m16 * l7 * u7 * u7 * k25)
+        + (m17 * l1 * u1 * u1 * k1 + m20 * l18 * u18 * u18 * k70
+            + m7 * l3 * u3 * u3 * k10 + m16 * l4 * u4 * u4 * k14
+            + m10 * l6 * u6 * u6 * k22 + m19 * l6 * u6 * u6 * k22
+            + m3 * l1 * u1 * u1 * k1 + m11 * l5 * u5 * u5 * k18
+            + m15 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
+            + m18 * l18 * u18 * u18 * k70 + m15 * l11 * u11 * u11 * k41
+            + m8 * l6 * u6 * u6 * k22 + m20 * l15 * u15 * u15 * k58
+            + m16 * l16 * u16 * u16 * k62 + m9 * l4 * u4 * u4 * k14)
+        + (m14 * l1 * u1 * u1 * k1 + m14 * l14 * u14 * u14 * k54
+            + m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30
+            + m18 * l13 * u13 * u13 * k50 + m12 * l12 * u12 * u12 * k46
+            + m14 * l2 * u2 * u2 * k5 + m8 * l2 * u2 * u2 * k5 + m15 * l1 * u1 * u1 * k1
+            + m14 * l10 * u10 * u10 * k38 + m16 * l15 * u15 * u15 * k58
+            + m20 * l5 * u5 * u5 * k18 + m15 * l9 * u9 * u9 * k34
+            + m16 * l8 * u8 * u8 * k30 + m10 * l2 * u2 * u2 * k5
+            + m15 * l15 * u15 * u15 * k58)
+        + (m17 * l17 * u17 * u17 * k65 + m17 * l15 * u15 * u15 * k58
+            + m8 * l3 * u3 * u3 * k10 + m19 * l3 * u3 * u3 * k10 + m5 * l2 * u2 * u2 * k5
+            + m17 * l4 * u4 * u4 * k14 + m8 * l1 * u1 * u1 * k1
+            + m20 * l14 * u14 * u14 * k54 + m18 * l5 * u5 * u5 * k18
+            + m18 * l6 * u6 * u6 * k22 + m16 * l14 * u14 * u14 * k54
+            + m19 * l2 * u2 * u2 * k5 + m17 * l12 * u12 * u12 * k46
+            + m19 * l1 * u1 * u1 * k1 + m7 * l7 * u7 * u7 * k25
+            + m7 * l5 * u5 * u5 * k18)
+        + (m7 * l1 * u1 * u1 * k1 + m18 * l11 * u11 * u11 * k41
+            + m17 * l3 * u3 * u3 * k10 + m11 * l10 * u10 * u10 * k38
+            + m14 * l5 * u5 * u5 * k18 + m13 * l7 * u7 * u7 * k25
+            + m15 * l10 * u10 * u10 * k38 + m4 * l3 * u3 * u3 * k10
+            + m4 * l1 * u1 * u1 * k1 + m17 * l11 * u11 * u11 * k41
+            + m16 * l1 * u1 * u1 * k1 + m17 * l9 * u9 * u9 * k34
+            + m19 * l15 * u15 * u15 * k58 + m18 * l17 * u17 * u17 * k65
+            + m20 * l3 * u3 * u3 * k10 + m12 * l5 * u5 * u5 * k18)
+        + (m12 * l7 * u7 * u7 * k25 + m20 * l11 * u11 * u11 * k41
+            + m15 * l13 * u13 * u13 * k50 + m8 * l7 * u7 * u7 * k25
+            + m13 * l11 * u11 * u11 * k41 + m15 * l3 * u3 * u3 * k10
+            + m16 * l9 * u9 * u9 * k34 + m7 * l4 * u4 * u4 * k14
+            + m7 * l6 * u6 * u6 * k22 + m17 * l5 * u5 * u5 * k18
+            + m15 * l2 * u2 * u2 * k5 + m17 * l13 * u13 * u13 * k50
+            + m18 * l10 * u10 * u10 * k38 + m14 * l6 * u6 * u6 * k22
+            + m18 * l2 * u2 * u2 * k5 + m6 * l4 * u4 * u4 * k14)
+        + (m20 * l6 * u6 * u6 * k22 + m11 * l8 * u8 * u8 * k30 + m17 * l6 * u6 * u6 * k22
+            + m20 * l8 * u8 * u8 * k30 + m18 * l7 * u7 * u7 * k25
+            + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m12 * l1 * u1 * u1 * k1
+            + m18 * l3 * u3 * u3 * k10 + m20 * l1 * u1 * u1 * k1
+            + m14 * l3 * u3 * u3 * k10 + m20 * l13 * u13 * u13 * k50
+            + m15 * l8 * u8 * u8 * k30 + m10 * l5 * u5 * u5 * k18
+            + m10 * l7 * u7 * u7 * k25 + m19 * l12 * u12 * u12 * k46)
+        + (m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18 + m18 * l9 * u9 * u9 * k34
+            + m14 * l4 * u4 * u4 * k14 + m14 * l8 * u8 * u8 * k30
+            + m13 * l13 * u13 * u13 * k50 + m13 * l9 * u9 * u9 * k34
+            + m19 * l19 * u19 * u19 * k73 + m11 * l6 * u6 * u6 * k22
+            + m20 * l19 * u19 * u19 * k73 + m19 * l5 * u5 * u5 * k18
+            + m18 * l8 * u8 * u8 * k30 + m10 * l4 * u4 * u4 * k14
+            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k1
+            + m16 * l6 * u6 * u6 * k22)
+        + (m9 * l6 * u6 * u6 * k22 + m20 * l16 * u16 * u16 * k62
+            + m9 * l5 * u5 * u5 * k18 + m18 * l12 * u12 * u12 * k46
+            + m13 * l3 * u3 * u3 * k10 + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k22
+            + m15 * l12 * u12 * u12 * k46 + m13 * l8 * u8 * u8 * k30
+            + m20 * l2 * u2 * u2 * k5 + m11 * l2 * u2 * u2 * k5
+            + m12 * l6 * u6 * u6 * k22 + m18 * l1 * u1 * u1 * k1
+            + m16 * l3 * u3 * u3 * k10 + m13 * l5 * u5 * u5 * k18
+            + m17 * l14 * u14 * u14 * k54)
+        + (m9 * l3 * u3 * u3 * k10 + m20 * l9 * u9 * u9 * k34 + m11 * l7 * u7 * u7 * k25
+            + m8 * l4 * u4 * u4 * k14 + m18 * l14 * u14 * u14 * k54
+            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k1
+            + m16 * l11 * u11 * u11 * k41 + m19 * l9 * u9 * u9 * k34
+            + m11 * l4 * u4 * u4 * k14 + m12 * l4 * u4 * u4 * k14
+            + m16 * l12 * u12 * u12 * k46 + m12 * l10 * u10 * u10 * k38
+            + m14 * l12 * u12 * u12 * k46 + m6 * l1 * u1 * u1 * k1
+            + m19 * l11 * u11 * u11 * k41)
+        + (m16 * l5 * u5 * u5 * k18 + m17 * l16 * u16 * u16 * k62
+            + m14 * l7 * u7 * u7 * k25 + m3 * l2 * u2 * u2 * k5
+            + m19 * l13 * u13 * u13 * k50 + m9 * l9 * u9 * u9 * k34
+            + m13 * l10 * u10 * u10 * k38 + m10 * l8 * u8 * u8 * k30
+            + m10 * l3 * u3 * u3 * k10 + m18 * l15 * u15 * u15 * k58
+            + m20 * l17 * u17 * u17 * k65 + m20 * l20 * u20 * u20 * k77
+            + m13 * l12 * u12 * u12 * k46 + m12 * l9 * u9 * u9 * k34
+            + m11 * l11 * u11 * u11 * k41 + m16 * l10 * u10 * u10 * k38)
+        + (m20 * l7 * u7 * u7 * k25 + m9 * l7 * u7 * u7 * k25 + m13 * l4 * u4 * u4 * k14
+            + m19 * l16 * u16 * u16 * k62 + m13 * l2 * u2 * u2 * k5
+            + m5 * l3 * u3 * u3 * k10 + m18 * l4 * u4 * u4 * k14
+            + m15 * l14 * u14 * u14 * k54 + m15 * l7 * u7 * u7 * k25
+            + m10 * l10 * u10 * u10 * k38 + m14 * l11 * u11 * u11 * k41
+            + m19 * l18 * u18 * u18 * k70 + m19 * l4 * u4 * u4 * k14
+            + m19 * l7 * u7 * u7 * k25 + m7 * l2 * u2 * u2 * k5
+            + m20 * l4 * u4 * u4 * k14)
+        + (m17 * l2 * u2 * u2 * k5 + m15 * l4 * u4 * u4 * k14
+            + m12 * l3 * u3 * u3 * k10);
     rhs[1] = l1
         * ((m14 * l11 * u11 * u11 * k269 + m5 * l2 * u2 * u2 * k270
             + m8 * l8 * u8 * u8 * k271 + m18 * l2 * u2 * u2 * k270
@@ -1352,29 +1331,29 @@ pub fn linear_system(
             + (m14 * l9 * u9 * u9 * k281 + m4 * l2 * u2 * u2 * k270
                 + m19 * l16 * u16 * u16 * k282 + m12 * l5 * u5 * u5 * k272
                 + m14 * l2 * u2 * u2 * k270 + m16 * l2 * u2 * u2 * k270
-                + m18 * l16 * u16 * u16 * k282 - m13 * g * k60
+                + m18 * l16 * u16 * u16 * k282 - m13 * g * k1
                 + m17 * l16 * u16 * u16 * k282 + m5 * l4 * u4 * u4 * k277
                 + m8 * l6 * u6 * u6 * k280 + m10 * l10 * u10 * u10 * k276
-                + m20 * l20 * u20 * u20 * k283 - m12 * g * k60
-                + m19 * l9 * u9 * u9 * k281 + m17 * l14 * u14 * u14 * k275)
+                + m20 * l20 * u20 * u20 * k283 - m12 * g * k1 + m19 * l9 * u9 * u9 * k281
+                + m17 * l14 * u14 * u14 * k275)
             + (m11 * l11 * u11 * u11 * k269 + m9 * l9 * u9 * u9 * k281
-                + m20 * l16 * u16 * u16 * k282 - m8 * g * k60 + m11 * l7 * u7 * u7 * k279
+                + m20 * l16 * u16 * u16 * k282 - m8 * g * k1 + m11 * l7 * u7 * u7 * k279
                 + m19 * l10 * u10 * u10 * k276 + m19 * l18 * u18 * u18 * k284
                 + m17 * l7 * u7 * u7 * k279 + m15 * l10 * u10 * u10 * k276
-                + m20 * l10 * u10 * u10 * k276 - m11 * g * k60
-                + m18 * l6 * u6 * u6 * k280 + m5 * l5 * u5 * u5 * k272
-                + m12 * l2 * u2 * u2 * k270 - m2 * g * k60 + m19 * l5 * u5 * u5 * k272)
+                + m20 * l10 * u10 * u10 * k276 - m11 * g * k1 + m18 * l6 * u6 * u6 * k280
+                + m5 * l5 * u5 * u5 * k272 + m12 * l2 * u2 * u2 * k270 - m2 * g * k1
+                + m19 * l5 * u5 * u5 * k272)
             + (m16 * l14 * u14 * u14 * k275 + m14 * l12 * u12 * u12 * k285
                 + m19 * l19 * u19 * u19 * k286 + m19 * l4 * u4 * u4 * k277
                 + m15 * l11 * u11 * u11 * k269 + m14 * l5 * u5 * u5 * k272
                 + m16 * l15 * u15 * u15 * k273 + m6 * l6 * u6 * u6 * k280
-                + m20 * l9 * u9 * u9 * k281 - m4 * g * k60 + m20 * l14 * u14 * u14 * k275
+                + m20 * l9 * u9 * u9 * k281 - m4 * g * k1 + m20 * l14 * u14 * u14 * k275
                 + m9 * l2 * u2 * u2 * k270 + m17 * l4 * u4 * u4 * k277
                 + m6 * l3 * u3 * u3 * k274 + m17 * l3 * u3 * u3 * k274
                 + m11 * l8 * u8 * u8 * k271)
             + (m6 * l4 * u4 * u4 * k277 + m15 * l2 * u2 * u2 * k270
-                + m16 * l6 * u6 * u6 * k280 - m15 * g * k60 + m12 * l7 * u7 * u7 * k279
-                + m13 * l6 * u6 * u6 * k280 + m10 * l4 * u4 * u4 * k277 - m18 * g * k60
+                + m16 * l6 * u6 * u6 * k280 - m15 * g * k1 + m12 * l7 * u7 * u7 * k279
+                + m13 * l6 * u6 * u6 * k280 + m10 * l4 * u4 * u4 * k277 - m18 * g * k1
                 + m13 * l7 * u7 * u7 * k279 + m12 * l4 * u4 * u4 * k277
                 + m15 * l8 * u8 * u8 * k271 + m8 * l4 * u4 * u4 * k277
                 + m18 * l12 * u12 * u12 * k285 + m4 * l4 * u4 * u4 * k277
@@ -1383,11 +1362,10 @@ pub fn linear_system(
                 + m13 * l4 * u4 * u4 * k277 + m20 * l19 * u19 * u19 * k286
                 + m15 * l3 * u3 * u3 * k274 + m18 * l14 * u14 * u14 * k275
                 + m18 * l11 * u11 * u11 * k269 + m9 * l3 * u3 * u3 * k274
-                + m13 * l8 * u8 * u8 * k271 - m1 * g * k60 + m13 * l12 * u12 * u12 * k285
-                - m14 * g * k60 + m11 * l5 * u5 * u5 * k272
-                + m19 * l17 * u17 * u17 * k287 + m19 * l12 * u12 * u12 * k285
-                + m7 * l5 * u5 * u5 * k272)
-            + (m18 * l4 * u4 * u4 * k277 - m9 * g * k60 + m15 * l7 * u7 * u7 * k279
+                + m13 * l8 * u8 * u8 * k271 - m1 * g * k1 + m13 * l12 * u12 * u12 * k285
+                - m14 * g * k1 + m11 * l5 * u5 * u5 * k272 + m19 * l17 * u17 * u17 * k287
+                + m19 * l12 * u12 * u12 * k285 + m7 * l5 * u5 * u5 * k272)
+            + (m18 * l4 * u4 * u4 * k277 - m9 * g * k1 + m15 * l7 * u7 * u7 * k279
                 + m18 * l7 * u7 * u7 * k279 + m16 * l5 * u5 * u5 * k272
                 + m12 * l8 * u8 * u8 * k271 + m17 * l17 * u17 * u17 * k287
                 + m20 * l3 * u3 * u3 * k274 + m9 * l8 * u8 * u8 * k271
@@ -1411,17 +1389,17 @@ pub fn linear_system(
                 + m16 * l13 * u13 * u13 * k278 + m7 * l6 * u6 * u6 * k280
                 + m20 * l7 * u7 * u7 * k279 + m12 * l9 * u9 * u9 * k281
                 + m12 * l12 * u12 * u12 * k285 + m17 * l15 * u15 * u15 * k273)
-            + (-(m19 * g * k60) + m20 * l11 * u11 * u11 * k269 - m16 * g * k60
+            + (-(m19 * g * k1) + m20 * l11 * u11 * u11 * k269 - m16 * g * k1
                 + m15 * l13 * u13 * u13 * k278 + m18 * l17 * u17 * u17 * k287
                 + m17 * l5 * u5 * u5 * k272 + m17 * l2 * u2 * u2 * k270
                 + m16 * l4 * u4 * u4 * k277 + m16 * l8 * u8 * u8 * k271
-                + m14 * l10 * u10 * u10 * k276 + m19 * l7 * u7 * u7 * k279 - m6 * g * k60
+                + m14 * l10 * u10 * u10 * k276 + m19 * l7 * u7 * u7 * k279 - m6 * g * k1
                 + m17 * l8 * u8 * u8 * k271 + m16 * l11 * u11 * u11 * k269
                 + m20 * l18 * u18 * u18 * k284 + m10 * l2 * u2 * u2 * k270)
             + (m18 * l8 * u8 * u8 * k271 + m20 * l17 * u17 * u17 * k287
                 + m17 * l6 * u6 * u6 * k280 + m17 * l13 * u13 * u13 * k278
                 + m16 * l10 * u10 * u10 * k276 + m9 * l4 * u4 * u4 * k277
-                + m14 * l8 * u8 * u8 * k271 + m14 * l4 * u4 * u4 * k277 - m20 * g * k60
+                + m14 * l8 * u8 * u8 * k271 + m14 * l4 * u4 * u4 * k277 - m20 * g * k1
                 + m15 * l14 * u14 * u14 * k275 + m18 * l10 * u10 * u10 * k276
                 + m14 * l6 * u6 * u6 * k280 + m8 * l2 * u2 * u2 * k270
                 + m15 * l5 * u5 * u5 * k272 + m16 * l7 * u7 * u7 * k279
@@ -1429,12 +1407,12 @@ pub fn linear_system(
             + (m3 * l3 * u3 * u3 * k274 + m13 * l9 * u9 * u9 * k281
                 + m19 * l14 * u14 * u14 * k275 + m10 * l3 * u3 * u3 * k274
                 + m11 * l6 * u6 * u6 * k280 + m6 * l2 * u2 * u2 * k270
-                + m19 * l13 * u13 * u13 * k278 + m18 * l3 * u3 * u3 * k274
-                - m10 * g * k60 + m6 * l5 * u5 * u5 * k272 + m19 * l11 * u11 * u11 * k269
-                + m19 * l3 * u3 * u3 * k274 - m7 * g * k60 + m14 * l3 * u3 * u3 * k274
+                + m19 * l13 * u13 * u13 * k278 + m18 * l3 * u3 * u3 * k274 - m10 * g * k1
+                + m6 * l5 * u5 * u5 * k272 + m19 * l11 * u11 * u11 * k269
+                + m19 * l3 * u3 * u3 * k274 - m7 * g * k1 + m14 * l3 * u3 * u3 * k274
                 + m4 * l3 * u3 * u3 * k274 + m10 * l7 * u7 * u7 * k279)
-            + (-(m3 * g * k60) - m17 * g * k60 + m19 * l15 * u15 * u15 * k273
-                + m8 * l3 * u3 * u3 * k274 - m5 * g * k60 + m13 * l11 * u11 * u11 * k269
+            + (-(m3 * g * k1) - m17 * g * k1 + m19 * l15 * u15 * u15 * k273
+                + m8 * l3 * u3 * u3 * k274 - m5 * g * k1 + m13 * l11 * u11 * u11 * k269
                 + m11 * l10 * u10 * u10 * k276 + m17 * l11 * u11 * u11 * k269
                 + m16 * l16 * u16 * u16 * k282 + m19 * l8 * u8 * u8 * k271
                 + m12 * l11 * u11 * u11 * k269 + m10 * l5 * u5 * u5 * k272
@@ -1456,7 +1434,7 @@ pub fn linear_system(
                 + m16 * l14 * u14 * u14 * k301 + m20 * l3 * u3 * u3 * k300
                 + m11 * l11 * u11 * u11 * k298 + m10 * l3 * u3 * u3 * k300
                 + m5 * l3 * u3 * u3 * k300 + m18 * l13 * u13 * u13 * k293
-                - m5 * l1 * u1 * u1 * k270 + m20 * l6 * u6 * u6 * k296 - m2 * g * k59
+                - m5 * l1 * u1 * u1 * k270 + m20 * l6 * u6 * u6 * k296 - m2 * g * k5
                 + m3 * l3 * u3 * u3 * k300)
             + (m19 * l8 * u8 * u8 * k302 + m17 * l13 * u13 * u13 * k293
                 + m20 * l10 * u10 * u10 * k290 + m17 * l10 * u10 * u10 * k290
@@ -1467,17 +1445,16 @@ pub fn linear_system(
                 + m12 * l3 * u3 * u3 * k300 + m19 * l13 * u13 * u13 * k293
                 + m19 * l5 * u5 * u5 * k291 + m17 * l16 * u16 * u16 * k288)
             + (m11 * l4 * u4 * u4 * k289 + m11 * l6 * u6 * u6 * k296
-                + m16 * l11 * u11 * u11 * k298 - m5 * g * k59
+                + m16 * l11 * u11 * u11 * k298 - m5 * g * k5
                 + m15 * l11 * u11 * u11 * k298 + m10 * l7 * u7 * u7 * k297
                 + m16 * l7 * u7 * u7 * k297 + m11 * l8 * u8 * u8 * k302
-                + m19 * l19 * u19 * u19 * k295 - m16 * g * k59
-                + m16 * l6 * u6 * u6 * k296 - m4 * g * k59 - m14 * g * k59
-                + m13 * l5 * u5 * u5 * k291 + m17 * l11 * u11 * u11 * k298
-                + m18 * l14 * u14 * u14 * k301)
+                + m19 * l19 * u19 * u19 * k295 - m16 * g * k5 + m16 * l6 * u6 * u6 * k296
+                - m4 * g * k5 - m14 * g * k5 + m13 * l5 * u5 * u5 * k291
+                + m17 * l11 * u11 * u11 * k298 + m18 * l14 * u14 * u14 * k301)
             + (m12 * l9 * u9 * u9 * k299 + m15 * l5 * u5 * u5 * k291
                 + m9 * l5 * u5 * u5 * k291 + m15 * l10 * u10 * u10 * k290
-                + m20 * l16 * u16 * u16 * k288 - m19 * g * k59
-                + m16 * l15 * u15 * u15 * k303 - m11 * g * k59 + m8 * l3 * u3 * u3 * k300
+                + m20 * l16 * u16 * u16 * k288 - m19 * g * k5
+                + m16 * l15 * u15 * u15 * k303 - m11 * g * k5 + m8 * l3 * u3 * u3 * k300
                 + m16 * l8 * u8 * u8 * k302 + m14 * l12 * u12 * u12 * k294
                 + m12 * l7 * u7 * u7 * k297 + m20 * l11 * u11 * u11 * k298
                 + m13 * l12 * u12 * u12 * k294 + m5 * l5 * u5 * u5 * k291
@@ -1486,8 +1463,8 @@ pub fn linear_system(
                 + m12 * l5 * u5 * u5 * k291 - m17 * l1 * u1 * u1 * k270
                 + m17 * l17 * u17 * u17 * k292 + m15 * l13 * u13 * u13 * k293
                 + m8 * l4 * u4 * u4 * k289 + m18 * l3 * u3 * u3 * k300
-                + m13 * l8 * u8 * u8 * k302 + m19 * l15 * u15 * u15 * k303
-                - m17 * g * k59 + m12 * l6 * u6 * u6 * k296 + m5 * l4 * u4 * u4 * k289
+                + m13 * l8 * u8 * u8 * k302 + m19 * l15 * u15 * u15 * k303 - m17 * g * k5
+                + m12 * l6 * u6 * u6 * k296 + m5 * l4 * u4 * u4 * k289
                 + m19 * l4 * u4 * u4 * k289 + m12 * l8 * u8 * u8 * k302
                 + m15 * l12 * u12 * u12 * k294)
             + (m14 * l7 * u7 * u7 * k297 + m16 * l16 * u16 * u16 * k288
@@ -1499,7 +1476,7 @@ pub fn linear_system(
                 - m4 * l1 * u1 * u1 * k270 + m19 * l10 * u10 * u10 * k290
                 + m18 * l15 * u15 * u15 * k303 + m20 * l5 * u5 * u5 * k291)
             + (m17 * l7 * u7 * u7 * k297 + m14 * l14 * u14 * u14 * k301
-                + m19 * l12 * u12 * u12 * k294 + m20 * l7 * u7 * u7 * k297 - m9 * g * k59
+                + m19 * l12 * u12 * u12 * k294 + m20 * l7 * u7 * u7 * k297 - m9 * g * k5
                 + m18 * l9 * u9 * u9 * k299 + m14 * l3 * u3 * u3 * k300
                 + m10 * l9 * u9 * u9 * k299 + m14 * l5 * u5 * u5 * k291
                 + m20 * l17 * u17 * u17 * k292 + m10 * l10 * u10 * u10 * k290
@@ -1507,8 +1484,8 @@ pub fn linear_system(
                 + m15 * l3 * u3 * u3 * k300 + m19 * l18 * u18 * u18 * k304
                 - m15 * l1 * u1 * u1 * k270)
             + (m14 * l8 * u8 * u8 * k302 + m13 * l4 * u4 * u4 * k289
-                - m19 * l1 * u1 * u1 * k270 + m20 * l14 * u14 * u14 * k301 - m7 * g * k59
-                - m9 * l1 * u1 * u1 * k270 + m18 * l8 * u8 * u8 * k302 - m10 * g * k59
+                - m19 * l1 * u1 * u1 * k270 + m20 * l14 * u14 * u14 * k301 - m7 * g * k5
+                - m9 * l1 * u1 * u1 * k270 + m18 * l8 * u8 * u8 * k302 - m10 * g * k5
                 + m9 * l8 * u8 * u8 * k302 + m13 * l6 * u6 * u6 * k296
                 + m18 * l7 * u7 * u7 * k297 + m13 * l7 * u7 * u7 * k297
                 + m18 * l6 * u6 * u6 * k296 + m11 * l3 * u3 * u3 * k300
@@ -1519,33 +1496,33 @@ pub fn linear_system(
                 + m14 * l11 * u11 * u11 * k298 + m14 * l4 * u4 * u4 * k289
                 + m10 * l6 * u6 * u6 * k296 + m19 * l14 * u14 * u14 * k301
                 + m14 * l13 * u13 * u13 * k293 + m15 * l8 * u8 * u8 * k302
-                + m9 * l3 * u3 * u3 * k300 + m14 * l6 * u6 * u6 * k296 - m13 * g * k59
+                + m9 * l3 * u3 * u3 * k300 + m14 * l6 * u6 * u6 * k296 - m13 * g * k5
                 + m10 * l8 * u8 * u8 * k302)
             + (m18 * l18 * u18 * u18 * k304 + m20 * l13 * u13 * u13 * k293
                 + m13 * l10 * u10 * u10 * k290 + m19 * l9 * u9 * u9 * k299
                 + m17 * l6 * u6 * u6 * k296 + m20 * l8 * u8 * u8 * k302
                 + m9 * l6 * u6 * u6 * k296 + m19 * l17 * u17 * u17 * k292
-                + m15 * l4 * u4 * u4 * k289 + m13 * l9 * u9 * u9 * k299 - m8 * g * k59
-                - m18 * g * k59 + m9 * l4 * u4 * u4 * k289 + m15 * l14 * u14 * u14 * k301
+                + m15 * l4 * u4 * u4 * k289 + m13 * l9 * u9 * u9 * k299 - m8 * g * k5
+                - m18 * g * k5 + m9 * l4 * u4 * u4 * k289 + m15 * l14 * u14 * u14 * k301
                 + m16 * l4 * u4 * u4 * k289 + m16 * l3 * u3 * u3 * k300)
-            + (-(m20 * g * k59) + m8 * l5 * u5 * u5 * k291 + m17 * l3 * u3 * u3 * k300
-                + m18 * l11 * u11 * u11 * k298 + m19 * l7 * u7 * u7 * k297
-                - m12 * g * k59 + m9 * l9 * u9 * u9 * k299 + m16 * l5 * u5 * u5 * k291
+            + (-(m20 * g * k5) + m8 * l5 * u5 * u5 * k291 + m17 * l3 * u3 * u3 * k300
+                + m18 * l11 * u11 * u11 * k298 + m19 * l7 * u7 * u7 * k297 - m12 * g * k5
+                + m9 * l9 * u9 * u9 * k299 + m16 * l5 * u5 * u5 * k291
                 + m14 * l10 * u10 * u10 * k290 - m11 * l1 * u1 * u1 * k270
                 + m17 * l5 * u5 * u5 * k291 + m17 * l9 * u9 * u9 * k299
                 + m17 * l15 * u15 * u15 * k303 - m10 * l1 * u1 * u1 * k270
-                + m18 * l10 * u10 * u10 * k290 - m6 * g * k59)
-            + (m10 * l4 * u4 * u4 * k289 - m15 * g * k59 + m7 * l3 * u3 * u3 * k300
+                + m18 * l10 * u10 * u10 * k290 - m6 * g * k5)
+            + (m10 * l4 * u4 * u4 * k289 - m15 * g * k5 + m7 * l3 * u3 * u3 * k300
                 + m16 * l12 * u12 * u12 * k294 + m18 * l12 * u12 * u12 * k294
                 + m17 * l8 * u8 * u8 * k302 + m17 * l12 * u12 * u12 * k294
                 + m18 * l4 * u4 * u4 * k289 + m20 * l18 * u18 * u18 * k304
                 - m2 * l1 * u1 * u1 * k270 + m11 * l9 * u9 * u9 * k299
                 + m19 * l6 * u6 * u6 * k296 + m6 * l5 * u5 * u5 * k291
-                + m20 * l20 * u20 * u20 * k305 - m3 * g * k59 + m4 * l4 * u4 * u4 * k289)
+                + m20 * l20 * u20 * u20 * k305 - m3 * g * k5 + m4 * l4 * u4 * u4 * k289)
             + (m20 * l15 * u15 * u15 * k303));
     rhs[3] = l3
         * ((m20 * l19 * u19 * u19 * k306 + m16 * l15 * u15 * u15 * k307
-            + m11 * l11 * u11 * u11 * k308 + m16 * l13 * u13 * u13 * k309 - m4 * g * k62
+            + m11 * l11 * u11 * u11 * k308 + m16 * l13 * u13 * u13 * k309 - m4 * g * k10
             + m10 * l4 * u4 * u4 * k310 + m10 * l8 * u8 * u8 * k311
             + m10 * l5 * u5 * u5 * k312 - m14 * l2 * u2 * u2 * k300
             + m19 * l11 * u11 * u11 * k308 - m13 * l2 * u2 * u2 * k300
@@ -1556,15 +1533,15 @@ pub fn linear_system(
                 + m11 * l5 * u5 * u5 * k312 + m6 * l4 * u4 * u4 * k310
                 + m14 * l4 * u4 * u4 * k310 + m13 * l8 * u8 * u8 * k311
                 + m11 * l10 * u10 * u10 * k315 - m6 * l1 * u1 * u1 * k274
-                - m10 * l2 * u2 * u2 * k300 - m10 * g * k62 + m9 * l8 * u8 * u8 * k311
+                - m10 * l2 * u2 * u2 * k300 - m10 * g * k10 + m9 * l8 * u8 * u8 * k311
                 + m5 * l4 * u4 * u4 * k310 + m7 * l5 * u5 * u5 * k312
-                + m8 * l6 * u6 * u6 * k316 - m20 * g * k62
+                + m8 * l6 * u6 * u6 * k316 - m20 * g * k10
                 + m14 * l13 * u13 * u13 * k309)
             + (m15 * l11 * u11 * u11 * k308 + m19 * l6 * u6 * u6 * k316
                 + m18 * l4 * u4 * u4 * k310 + m17 * l10 * u10 * u10 * k315
                 + m10 * l7 * u7 * u7 * k313 - m12 * l2 * u2 * u2 * k300
                 - m15 * l1 * u1 * u1 * k274 + m17 * l5 * u5 * u5 * k312
-                + m9 * l9 * u9 * u9 * k317 - m14 * g * k62 + m17 * l14 * u14 * u14 * k318
+                + m9 * l9 * u9 * u9 * k317 - m14 * g * k10 + m17 * l14 * u14 * u14 * k318
                 + m12 * l9 * u9 * u9 * k317 + m19 * l10 * u10 * u10 * k315
                 + m20 * l17 * u17 * u17 * k319 - m3 * l2 * u2 * u2 * k300
                 - m7 * l2 * u2 * u2 * k300)
@@ -1573,8 +1550,8 @@ pub fn linear_system(
                 + m12 * l4 * u4 * u4 * k310 + m20 * l7 * u7 * u7 * k313
                 - m9 * l2 * u2 * u2 * k300 + m13 * l5 * u5 * u5 * k312
                 + m14 * l10 * u10 * u10 * k315 + m17 * l15 * u15 * u15 * k307
-                - m15 * g * k62 - m8 * g * k62 + m19 * l15 * u15 * u15 * k307
-                - m11 * l1 * u1 * u1 * k274 - m18 * g * k62 + m16 * l6 * u6 * u6 * k316)
+                - m15 * g * k10 - m8 * g * k10 + m19 * l15 * u15 * u15 * k307
+                - m11 * l1 * u1 * u1 * k274 - m18 * g * k10 + m16 * l6 * u6 * u6 * k316)
             + (m20 * l16 * u16 * u16 * k321 - m8 * l2 * u2 * u2 * k300
                 + m13 * l10 * u10 * u10 * k315 + m12 * l8 * u8 * u8 * k311
                 - m16 * l2 * u2 * u2 * k300 + m19 * l14 * u14 * u14 * k318
@@ -1584,23 +1561,23 @@ pub fn linear_system(
                 + m11 * l7 * u7 * u7 * k313 + m19 * l5 * u5 * u5 * k312
                 + m20 * l13 * u13 * u13 * k309 + m15 * l9 * u9 * u9 * k317)
             + (-(m5 * l2 * u2 * u2 * k300) - m19 * l1 * u1 * u1 * k274
-                - m14 * l1 * u1 * u1 * k274 - m6 * g * k62 - m19 * g * k62
+                - m14 * l1 * u1 * u1 * k274 - m6 * g * k10 - m19 * g * k10
                 + m12 * l12 * u12 * u12 * k314 + m5 * l5 * u5 * u5 * k312
                 + m15 * l4 * u4 * u4 * k310 + m18 * l6 * u6 * u6 * k316
                 + m17 * l6 * u6 * u6 * k316 + m18 * l17 * u17 * u17 * k319
                 + m20 * l8 * u8 * u8 * k311 + m17 * l17 * u17 * u17 * k319
                 - m18 * l1 * u1 * u1 * k274 + m16 * l16 * u16 * u16 * k321
                 + m16 * l5 * u5 * u5 * k312)
-            + (m7 * l4 * u4 * u4 * k310 - m18 * l2 * u2 * u2 * k300 - m11 * g * k62
+            + (m7 * l4 * u4 * u4 * k310 - m18 * l2 * u2 * u2 * k300 - m11 * g * k10
                 + m11 * l9 * u9 * u9 * k317 + m18 * l14 * u14 * u14 * k318
                 + m9 * l7 * u7 * u7 * k313 + m15 * l12 * u12 * u12 * k314
                 + m18 * l5 * u5 * u5 * k312 + m17 * l4 * u4 * u4 * k310
-                + m20 * l6 * u6 * u6 * k316 - m17 * g * k62
+                + m20 * l6 * u6 * u6 * k316 - m17 * g * k10
                 + m13 * l12 * u12 * u12 * k314 + m20 * l12 * u12 * u12 * k314
                 + m18 * l13 * u13 * u13 * k309 + m18 * l9 * u9 * u9 * k317
                 + m20 * l4 * u4 * u4 * k310)
             + (m8 * l4 * u4 * u4 * k310 + m17 * l9 * u9 * u9 * k317
-                + m10 * l6 * u6 * u6 * k316 - m16 * g * k62
+                + m10 * l6 * u6 * u6 * k316 - m16 * g * k10
                 + m15 * l14 * u14 * u14 * k318 + m15 * l15 * u15 * u15 * k307
                 + m13 * l13 * u13 * u13 * k309 + m18 * l16 * u16 * u16 * k321
                 + m15 * l5 * u5 * u5 * k312 - m20 * l2 * u2 * u2 * k300
@@ -1608,7 +1585,7 @@ pub fn linear_system(
                 - m9 * l1 * u1 * u1 * k274 + m16 * l7 * u7 * u7 * k313
                 + m9 * l6 * u6 * u6 * k316 - m20 * l1 * u1 * u1 * k274)
             + (m15 * l10 * u10 * u10 * k315 + m10 * l9 * u9 * u9 * k317
-                + m20 * l20 * u20 * u20 * k322 - m12 * g * k62
+                + m20 * l20 * u20 * u20 * k322 - m12 * g * k10
                 + m20 * l9 * u9 * u9 * k317 + m17 * l11 * u11 * u11 * k308
                 + m14 * l12 * u12 * u12 * k314 + m11 * l4 * u4 * u4 * k310
                 + m19 * l7 * u7 * u7 * k313 + m15 * l6 * u6 * u6 * k316
@@ -1621,9 +1598,9 @@ pub fn linear_system(
                 + m19 * l16 * u16 * u16 * k321 + m20 * l14 * u14 * u14 * k318
                 + m12 * l11 * u11 * u11 * k308 + m16 * l9 * u9 * u9 * k317
                 + m18 * l10 * u10 * u10 * k315 + m16 * l10 * u10 * u10 * k315
-                + m12 * l7 * u7 * u7 * k313 - m13 * g * k62 - m3 * l1 * u1 * u1 * k274
+                + m12 * l7 * u7 * u7 * k313 - m13 * g * k10 - m3 * l1 * u1 * u1 * k274
                 + m19 * l17 * u17 * u17 * k319)
-            + (m12 * l6 * u6 * u6 * k316 + m13 * l6 * u6 * u6 * k316 - m7 * g * k62
+            + (m12 * l6 * u6 * u6 * k316 + m13 * l6 * u6 * u6 * k316 - m7 * g * k10
                 + m14 * l14 * u14 * u14 * k318 + m15 * l7 * u7 * u7 * k313
                 + m18 * l15 * u15 * u15 * k307 + m20 * l10 * u10 * u10 * k315
                 - m12 * l1 * u1 * u1 * k274 + m20 * l5 * u5 * u5 * k312
@@ -1631,7 +1608,7 @@ pub fn linear_system(
                 + m9 * l5 * u5 * u5 * k312 + m13 * l7 * u7 * u7 * k313
                 + m14 * l6 * u6 * u6 * k316 + m11 * l6 * u6 * u6 * k316
                 + m16 * l11 * u11 * u11 * k308)
-            + (m17 * l8 * u8 * u8 * k311 - m17 * l1 * u1 * u1 * k274 - m3 * g * k62
+            + (m17 * l8 * u8 * u8 * k311 - m17 * l1 * u1 * u1 * k274 - m3 * g * k10
                 + m16 * l4 * u4 * u4 * k310 - m13 * l1 * u1 * u1 * k274
                 - m19 * l2 * u2 * u2 * k300 + m14 * l7 * u7 * u7 * k313
                 + m18 * l12 * u12 * u12 * k314 + m4 * l4 * u4 * u4 * k310
@@ -1641,8 +1618,8 @@ pub fn linear_system(
                 + m17 * l16 * u16 * u16 * k321)
             + (-(m6 * l2 * u2 * u2 * k300) + m7 * l6 * u6 * u6 * k316
                 + m14 * l11 * u11 * u11 * k308 + m18 * l7 * u7 * u7 * k313
-                + m13 * l11 * u11 * u11 * k308 - m9 * g * k62 + m9 * l4 * u4 * u4 * k310
-                + m12 * l10 * u10 * u10 * k315 + m13 * l9 * u9 * u9 * k317 - m5 * g * k62
+                + m13 * l11 * u11 * u11 * k308 - m9 * g * k10 + m9 * l4 * u4 * u4 * k310
+                + m12 * l10 * u10 * u10 * k315 + m13 * l9 * u9 * u9 * k317 - m5 * g * k10
                 + m20 * l11 * u11 * u11 * k308 + m17 * l12 * u12 * u12 * k314
                 + m14 * l5 * u5 * u5 * k312 + m8 * l7 * u7 * u7 * k313
                 - m5 * l1 * u1 * u1 * k274));
@@ -1650,16 +1627,16 @@ pub fn linear_system(
         * ((m17 * l8 * u8 * u8 * k323 + m17 * l11 * u11 * u11 * k324
             + m16 * l11 * u11 * u11 * k324 + m15 * l13 * u13 * u13 * k325
             + m16 * l6 * u6 * u6 * k326 - m4 * l2 * u2 * u2 * k289
-            + m17 * l7 * u7 * u7 * k327 - m15 * g * k64 + m17 * l10 * u10 * u10 * k328
+            + m17 * l7 * u7 * u7 * k327 - m15 * g * k14 + m17 * l10 * u10 * u10 * k328
             + m18 * l12 * u12 * u12 * k329 + m15 * l15 * u15 * u15 * k330
-            + m12 * l8 * u8 * u8 * k323 - m7 * g * k64 + m20 * l12 * u12 * u12 * k329
+            + m12 * l8 * u8 * u8 * k323 - m7 * g * k14 + m20 * l12 * u12 * u12 * k329
             + m16 * l9 * u9 * u9 * k331 + m19 * l13 * u13 * u13 * k325)
-            + (m12 * l7 * u7 * u7 * k327 - m8 * g * k64 + m18 * l9 * u9 * u9 * k331
+            + (m12 * l7 * u7 * u7 * k327 - m8 * g * k14 + m18 * l9 * u9 * u9 * k331
                 - m20 * l2 * u2 * u2 * k289 - m11 * l1 * u1 * u1 * k277
                 - m16 * l1 * u1 * u1 * k277 + m18 * l17 * u17 * u17 * k332
                 + m14 * l13 * u13 * u13 * k325 + m7 * l5 * u5 * u5 * k333
                 - m17 * l3 * u3 * u3 * k310 + m15 * l11 * u11 * u11 * k324
-                - m7 * l2 * u2 * u2 * k289 - m6 * g * k64 - m18 * g * k64
+                - m7 * l2 * u2 * u2 * k289 - m6 * g * k14 - m18 * g * k14
                 + m9 * l6 * u6 * u6 * k326 - m15 * l3 * u3 * u3 * k310)
             + (m20 * l19 * u19 * u19 * k334 + m9 * l9 * u9 * u9 * k331
                 + m16 * l14 * u14 * u14 * k335 + m13 * l12 * u12 * u12 * k329
@@ -1667,10 +1644,10 @@ pub fn linear_system(
                 + m12 * l11 * u11 * u11 * k324 + m15 * l6 * u6 * u6 * k326
                 + m15 * l12 * u12 * u12 * k329 + m18 * l15 * u15 * u15 * k330
                 - m12 * l2 * u2 * u2 * k289 + m15 * l10 * u10 * u10 * k328
-                + m9 * l8 * u8 * u8 * k323 - m4 * l1 * u1 * u1 * k277 - m19 * g * k64
+                + m9 * l8 * u8 * u8 * k323 - m4 * l1 * u1 * u1 * k277 - m19 * g * k14
                 - m14 * l1 * u1 * u1 * k277)
             + (m14 * l6 * u6 * u6 * k326 + m16 * l12 * u12 * u12 * k329
-                + m16 * l5 * u5 * u5 * k333 - m16 * g * k64
+                + m16 * l5 * u5 * u5 * k333 - m16 * g * k14
                 + m20 * l14 * u14 * u14 * k335 + m13 * l6 * u6 * u6 * k326
                 + m19 * l10 * u10 * u10 * k328 + m16 * l7 * u7 * u7 * k327
                 + m16 * l13 * u13 * u13 * k325 + m18 * l11 * u11 * u11 * k324
@@ -1684,7 +1661,7 @@ pub fn linear_system(
                 + m12 * l5 * u5 * u5 * k333 - m14 * l2 * u2 * u2 * k289
                 + m12 * l12 * u12 * u12 * k329 + m19 * l18 * u18 * u18 * k336
                 + m13 * l9 * u9 * u9 * k331 + m16 * l8 * u8 * u8 * k323
-                + m19 * l5 * u5 * u5 * k333 - m9 * g * k64)
+                + m19 * l5 * u5 * u5 * k333 - m9 * g * k14)
             + (m19 * l9 * u9 * u9 * k331 + m15 * l5 * u5 * u5 * k333
                 + m18 * l6 * u6 * u6 * k326 + m18 * l10 * u10 * u10 * k328
                 + m19 * l14 * u14 * u14 * k335 + m11 * l9 * u9 * u9 * k331
@@ -1707,9 +1684,9 @@ pub fn linear_system(
                 - m20 * l1 * u1 * u1 * k277 + m18 * l13 * u13 * u13 * k325
                 - m10 * l1 * u1 * u1 * k277 + m16 * l10 * u10 * u10 * k328
                 + m10 * l8 * u8 * u8 * k323 + m17 * l13 * u13 * u13 * k325
-                + m10 * l7 * u7 * u7 * k327 - m17 * g * k64 - m14 * l3 * u3 * u3 * k310
+                + m10 * l7 * u7 * u7 * k327 - m17 * g * k14 - m14 * l3 * u3 * u3 * k310
                 + m18 * l5 * u5 * u5 * k333)
-            + (-(m10 * g * k64) + m5 * l5 * u5 * u5 * k333 + m6 * l6 * u6 * u6 * k326
+            + (-(m10 * g * k14) + m5 * l5 * u5 * u5 * k333 + m6 * l6 * u6 * u6 * k326
                 + m11 * l6 * u6 * u6 * k326 + m20 * l8 * u8 * u8 * k323
                 - m18 * l2 * u2 * u2 * k289 + m14 * l11 * u11 * u11 * k324
                 + m15 * l9 * u9 * u9 * k331 + m17 * l14 * u14 * u14 * k335
@@ -1723,21 +1700,21 @@ pub fn linear_system(
                 + m8 * l8 * u8 * u8 * k323 + m11 * l7 * u7 * u7 * k327
                 + m20 * l15 * u15 * u15 * k330 - m10 * l3 * u3 * u3 * k310
                 - m11 * l2 * u2 * u2 * k289 + m20 * l11 * u11 * u11 * k324
-                - m11 * g * k64 + m20 * l18 * u18 * u18 * k336
+                - m11 * g * k14 + m20 * l18 * u18 * u18 * k336
                 + m11 * l11 * u11 * u11 * k324 + m19 * l15 * u15 * u15 * k330)
             + (m11 * l10 * u10 * u10 * k328 + m9 * l7 * u7 * u7 * k327
                 + m17 * l16 * u16 * u16 * k337 + m17 * l9 * u9 * u9 * k331
                 - m16 * l2 * u2 * u2 * k289 - m12 * l1 * u1 * u1 * k277
                 + m10 * l6 * u6 * u6 * k326 - m8 * l1 * u1 * u1 * k277
-                + m19 * l17 * u17 * u17 * k332 - m20 * g * k64
-                + m19 * l11 * u11 * u11 * k324 - m14 * g * k64 - m5 * g * k64
-                - m12 * g * k64 - m13 * l2 * u2 * u2 * k289 + m19 * l6 * u6 * u6 * k326)
+                + m19 * l17 * u17 * u17 * k332 - m20 * g * k14
+                + m19 * l11 * u11 * u11 * k324 - m14 * g * k14 - m5 * g * k14
+                - m12 * g * k14 - m13 * l2 * u2 * u2 * k289 + m19 * l6 * u6 * u6 * k326)
             + (m14 * l9 * u9 * u9 * k331 + m20 * l13 * u13 * u13 * k325
                 - m7 * l1 * u1 * u1 * k277 + m20 * l7 * u7 * u7 * k327
                 + m20 * l16 * u16 * u16 * k337 + m10 * l9 * u9 * u9 * k331
                 + m16 * l16 * u16 * u16 * k337 + m19 * l7 * u7 * u7 * k327
                 - m12 * l3 * u3 * u3 * k310 + m14 * l12 * u12 * u12 * k329
-                + m14 * l8 * u8 * u8 * k323 - m5 * l3 * u3 * u3 * k310 - m13 * g * k64
+                + m14 * l8 * u8 * u8 * k323 - m5 * l3 * u3 * u3 * k310 - m13 * g * k14
                 - m19 * l3 * u3 * u3 * k310 - m10 * l2 * u2 * u2 * k289
                 - m18 * l1 * u1 * u1 * k277)
             + (m9 * l5 * u5 * u5 * k333 + m13 * l7 * u7 * u7 * k327
@@ -1745,7 +1722,7 @@ pub fn linear_system(
                 - m4 * l3 * u3 * u3 * k310 + m17 * l17 * u17 * u17 * k332
                 + m17 * l15 * u15 * u15 * k330 + m20 * l6 * u6 * u6 * k326
                 + m7 * l7 * u7 * u7 * k327 + m17 * l6 * u6 * u6 * k326
-                + m18 * l16 * u16 * u16 * k337 - m4 * g * k64));
+                + m18 * l16 * u16 * u16 * k337 - m4 * g * k14));
     rhs[5] = l5
         * ((m20 * l9 * u9 * u9 * k339 + m16 * l9 * u9 * u9 * k339
             - m9 * l1 * u1 * u1 * k272 + m9 * l8 * u8 * u8 * k340
@@ -1760,22 +1737,22 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k291 + m20 * l6 * u6 * u6 * k341
                 + m17 * l11 * u11 * u11 * k346 - m9 * l3 * u3 * u3 * k312
                 + m18 * l11 * u11 * u11 * k346 + m19 * l15 * u15 * u15 * k347
-                - m12 * l4 * u4 * u4 * k333 + m12 * l10 * u10 * u10 * k342 - m7 * g * k66
+                - m12 * l4 * u4 * u4 * k333 + m12 * l10 * u10 * u10 * k342 - m7 * g * k18
                 + m18 * l8 * u8 * u8 * k340 - m14 * l2 * u2 * u2 * k291
                 + m14 * l9 * u9 * u9 * k339)
             + (m13 * l12 * u12 * u12 * k348 + m15 * l14 * u14 * u14 * k349
                 + m20 * l8 * u8 * u8 * k340 + m10 * l8 * u8 * u8 * k340
                 + m13 * l10 * u10 * u10 * k342 - m20 * l1 * u1 * u1 * k272
-                + m17 * l9 * u9 * u9 * k339 + m16 * l7 * u7 * u7 * k350 - m6 * g * k66
+                + m17 * l9 * u9 * u9 * k339 + m16 * l7 * u7 * u7 * k350 - m6 * g * k18
                 + m9 * l7 * u7 * u7 * k350 + m17 * l12 * u12 * u12 * k348
                 - m14 * l4 * u4 * u4 * k333 - m13 * l2 * u2 * u2 * k291
                 + m10 * l6 * u6 * u6 * k341 + m12 * l12 * u12 * u12 * k348
-                - m13 * g * k66)
+                - m13 * g * k18)
             + (m14 * l13 * u13 * u13 * k344 + m20 * l12 * u12 * u12 * k348
-                + m17 * l7 * u7 * u7 * k350 - m20 * g * k66 + m12 * l6 * u6 * u6 * k341
+                + m17 * l7 * u7 * u7 * k350 - m20 * g * k18 + m12 * l6 * u6 * u6 * k341
                 + m17 * l10 * u10 * u10 * k342 - m6 * l1 * u1 * u1 * k272
                 - m17 * l4 * u4 * u4 * k333 - m11 * l2 * u2 * u2 * k291
-                + m14 * l14 * u14 * u14 * k349 + m11 * l7 * u7 * u7 * k350 - m5 * g * k66
+                + m14 * l14 * u14 * u14 * k349 + m11 * l7 * u7 * u7 * k350 - m5 * g * k18
                 + m15 * l7 * u7 * u7 * k350 - m16 * l1 * u1 * u1 * k272
                 - m6 * l3 * u3 * u3 * k312 + m18 * l12 * u12 * u12 * k348)
             + (-(m8 * l1 * u1 * u1 * k272) + m16 * l8 * u8 * u8 * k340
@@ -1784,9 +1761,9 @@ pub fn linear_system(
                 - m12 * l1 * u1 * u1 * k272 - m20 * l4 * u4 * u4 * k333
                 + m16 * l13 * u13 * u13 * k344 + m19 * l19 * u19 * u19 * k351
                 + m18 * l17 * u17 * u17 * k352 + m15 * l12 * u12 * u12 * k348
-                - m19 * g * k66 + m16 * l15 * u15 * u15 * k347 - m14 * g * k66
+                - m19 * g * k18 + m16 * l15 * u15 * u15 * k347 - m14 * g * k18
                 + m18 * l16 * u16 * u16 * k345)
-            + (-(m16 * g * k66) + m20 * l13 * u13 * u13 * k344
+            + (-(m16 * g * k18) + m20 * l13 * u13 * u13 * k344
                 + m18 * l13 * u13 * u13 * k344 + m18 * l6 * u6 * u6 * k341
                 + m20 * l20 * u20 * u20 * k353 + m14 * l8 * u8 * u8 * k340
                 - m16 * l3 * u3 * u3 * k312 + m7 * l7 * u7 * u7 * k350
@@ -1798,11 +1775,11 @@ pub fn linear_system(
                 - m15 * l4 * u4 * u4 * k333 - m10 * l2 * u2 * u2 * k291
                 - m17 * l3 * u3 * u3 * k312 + m19 * l11 * u11 * u11 * k346
                 + m17 * l17 * u17 * u17 * k352 - m13 * l3 * u3 * u3 * k312
-                + m9 * l9 * u9 * u9 * k339 - m15 * g * k66 - m6 * l4 * u4 * u4 * k333
-                - m16 * l4 * u4 * u4 * k333 - m9 * g * k66 + m20 * l19 * u19 * u19 * k351
-                - m12 * g * k66 + m14 * l11 * u11 * u11 * k346)
-            + (-(m8 * g * k66) - m11 * g * k66 - m19 * l2 * u2 * u2 * k291
-                + m19 * l12 * u12 * u12 * k348 - m10 * g * k66
+                + m9 * l9 * u9 * u9 * k339 - m15 * g * k18 - m6 * l4 * u4 * u4 * k333
+                - m16 * l4 * u4 * u4 * k333 - m9 * g * k18 + m20 * l19 * u19 * u19 * k351
+                - m12 * g * k18 + m14 * l11 * u11 * u11 * k346)
+            + (-(m8 * g * k18) - m11 * g * k18 - m19 * l2 * u2 * u2 * k291
+                + m19 * l12 * u12 * u12 * k348 - m10 * g * k18
                 + m16 * l16 * u16 * u16 * k345 + m13 * l7 * u7 * u7 * k350
                 + m8 * l8 * u8 * u8 * k340 - m11 * l4 * u4 * u4 * k333
                 + m19 * l14 * u14 * u14 * k349 - m18 * l2 * u2 * u2 * k291
@@ -1811,7 +1788,7 @@ pub fn linear_system(
                 + m8 * l6 * u6 * u6 * k341)
             + (m15 * l11 * u11 * u11 * k346 + m11 * l11 * u11 * u11 * k346
                 + m19 * l17 * u17 * u17 * k352 - m19 * l4 * u4 * u4 * k333
-                - m17 * g * k66 + m12 * l11 * u11 * u11 * k346
+                - m17 * g * k18 + m12 * l11 * u11 * u11 * k346
                 + m20 * l15 * u15 * u15 * k347 + m13 * l9 * u9 * u9 * k339
                 - m12 * l3 * u3 * u3 * k312 + m13 * l8 * u8 * u8 * k340
                 - m9 * l4 * u4 * u4 * k333 + m18 * l9 * u9 * u9 * k339
@@ -1836,7 +1813,7 @@ pub fn linear_system(
             + (m15 * l15 * u15 * u15 * k347 + m19 * l13 * u13 * u13 * k344
                 - m12 * l2 * u2 * u2 * k291 - m11 * l3 * u3 * u3 * k312
                 + m19 * l7 * u7 * u7 * k350 + m16 * l12 * u12 * u12 * k348
-                - m18 * g * k66 + m14 * l10 * u10 * u10 * k342
+                - m18 * g * k18 + m14 * l10 * u10 * u10 * k342
                 + m15 * l10 * u10 * u10 * k342 + m16 * l14 * u14 * u14 * k349
                 - m15 * l3 * u3 * u3 * k312 + m10 * l7 * u7 * u7 * k350
                 - m18 * l4 * u4 * u4 * k333 + m14 * l7 * u7 * u7 * k350
@@ -1850,14 +1827,14 @@ pub fn linear_system(
             - m14 * l1 * u1 * u1 * k280 - m9 * l4 * u4 * u4 * k326
             - m20 * l4 * u4 * u4 * k326 + m13 * l9 * u9 * u9 * k354
             - m8 * l3 * u3 * u3 * k316 - m16 * l5 * u5 * u5 * k341
-            - m15 * l4 * u4 * u4 * k326 + m19 * l18 * u18 * u18 * k355 - m17 * g * k68
+            - m15 * l4 * u4 * u4 * k326 + m19 * l18 * u18 * u18 * k355 - m17 * g * k22
             + m13 * l8 * u8 * u8 * k356 + m12 * l12 * u12 * u12 * k357
             - m13 * l3 * u3 * u3 * k316 - m12 * l4 * u4 * u4 * k326
             - m17 * l1 * u1 * u1 * k280)
             + (-(m8 * l4 * u4 * u4 * k326) - m19 * l1 * u1 * u1 * k280
                 + m18 * l12 * u12 * u12 * k357 - m19 * l2 * u2 * u2 * k296
                 + m15 * l11 * u11 * u11 * k358 - m10 * l5 * u5 * u5 * k341
-                - m9 * l5 * u5 * u5 * k341 - m12 * g * k68 + m20 * l11 * u11 * u11 * k358
+                - m9 * l5 * u5 * u5 * k341 - m12 * g * k22 + m20 * l11 * u11 * u11 * k358
                 + m16 * l7 * u7 * u7 * k359 - m7 * l5 * u5 * u5 * k341
                 - m8 * l5 * u5 * u5 * k341 + m15 * l9 * u9 * u9 * k354
                 + m20 * l15 * u15 * u15 * k360 + m11 * l8 * u8 * u8 * k356
@@ -1866,16 +1843,16 @@ pub fn linear_system(
                 + m12 * l10 * u10 * u10 * k362 + m19 * l10 * u10 * u10 * k362
                 + m12 * l8 * u8 * u8 * k356 + m11 * l7 * u7 * u7 * k359
                 + m17 * l16 * u16 * u16 * k363 + m10 * l10 * u10 * u10 * k362
-                + m20 * l17 * u17 * u17 * k364 - m8 * g * k68 + m14 * l7 * u7 * u7 * k359
+                + m20 * l17 * u17 * u17 * k364 - m8 * g * k22 + m14 * l7 * u7 * u7 * k359
                 + m16 * l14 * u14 * u14 * k361 + m20 * l20 * u20 * u20 * k365
-                + m19 * l17 * u17 * u17 * k364 - m13 * g * k68
+                + m19 * l17 * u17 * u17 * k364 - m13 * g * k22
                 - m20 * l5 * u5 * u5 * k341)
             + (m20 * l8 * u8 * u8 * k356 - m12 * l1 * u1 * u1 * k280
                 + m18 * l15 * u15 * u15 * k360 + m20 * l9 * u9 * u9 * k354
                 - m18 * l3 * u3 * u3 * k316 + m20 * l16 * u16 * u16 * k363
                 - m12 * l5 * u5 * u5 * k341 + m17 * l9 * u9 * u9 * k354
-                - m15 * l2 * u2 * u2 * k296 - m16 * l4 * u4 * u4 * k326 - m16 * g * k68
-                - m14 * g * k68 - m9 * l1 * u1 * u1 * k280 + m18 * l7 * u7 * u7 * k359
+                - m15 * l2 * u2 * u2 * k296 - m16 * l4 * u4 * u4 * k326 - m16 * g * k22
+                - m14 * g * k22 - m9 * l1 * u1 * u1 * k280 + m18 * l7 * u7 * u7 * k359
                 + m17 * l13 * u13 * u13 * k366 - m19 * l4 * u4 * u4 * k326)
             + (m17 * l17 * u17 * u17 * k364 - m12 * l3 * u3 * u3 * k316
                 - m6 * l2 * u2 * u2 * k296 - m9 * l3 * u3 * u3 * k316
@@ -1892,9 +1869,9 @@ pub fn linear_system(
                 - m17 * l5 * u5 * u5 * k341 - m13 * l2 * u2 * u2 * k296
                 - m15 * l5 * u5 * u5 * k341 + m11 * l11 * u11 * u11 * k358
                 + m20 * l19 * u19 * u19 * k367 - m10 * l3 * u3 * u3 * k316
-                - m13 * l1 * u1 * u1 * k280 - m19 * g * k68)
-            + (-(m9 * l2 * u2 * u2 * k296) - m15 * g * k68 + m19 * l7 * u7 * u7 * k359
-                + m14 * l9 * u9 * u9 * k354 - m11 * g * k68 - m7 * l4 * u4 * u4 * k326
+                - m13 * l1 * u1 * u1 * k280 - m19 * g * k22)
+            + (-(m9 * l2 * u2 * u2 * k296) - m15 * g * k22 + m19 * l7 * u7 * u7 * k359
+                + m14 * l9 * u9 * u9 * k354 - m11 * g * k22 - m7 * l4 * u4 * u4 * k326
                 - m6 * l5 * u5 * u5 * k341 - m12 * l2 * u2 * u2 * k296
                 + m15 * l15 * u15 * u15 * k360 + m12 * l11 * u11 * u11 * k358
                 + m13 * l12 * u12 * u12 * k357 + m15 * l12 * u12 * u12 * k357
@@ -1906,14 +1883,14 @@ pub fn linear_system(
                 - m10 * l1 * u1 * u1 * k280 - m11 * l5 * u5 * u5 * k341
                 + m15 * l13 * u13 * u13 * k366 - m13 * l5 * u5 * u5 * k341
                 + m16 * l15 * u15 * u15 * k360 + m19 * l19 * u19 * u19 * k367
-                - m9 * g * k68 - m19 * l5 * u5 * u5 * k341 + m19 * l14 * u14 * u14 * k361
-                - m10 * g * k68)
+                - m9 * g * k22 - m19 * l5 * u5 * u5 * k341 + m19 * l14 * u14 * u14 * k361
+                - m10 * g * k22)
             + (-(m17 * l4 * u4 * u4 * k326) + m11 * l9 * u9 * u9 * k354
                 + m14 * l10 * u10 * u10 * k362 + m20 * l13 * u13 * u13 * k366
                 + m16 * l12 * u12 * u12 * k357 + m10 * l9 * u9 * u9 * k354
                 + m17 * l12 * u12 * u12 * k357 - m19 * l3 * u3 * u3 * k316
                 + m19 * l12 * u12 * u12 * k357 + m15 * l8 * u8 * u8 * k356
-                + m20 * l18 * u18 * u18 * k355 - m20 * g * k68 - m7 * l3 * u3 * u3 * k316
+                + m20 * l18 * u18 * u18 * k355 - m20 * g * k22 - m7 * l3 * u3 * u3 * k316
                 - m7 * l1 * u1 * u1 * k280 + m19 * l13 * u13 * u13 * k366
                 + m18 * l14 * u14 * u14 * k361)
             + (m18 * l16 * u16 * u16 * k363 - m6 * l1 * u1 * u1 * k280
@@ -1924,7 +1901,7 @@ pub fn linear_system(
                 + m17 * l14 * u14 * u14 * k361 - m15 * l1 * u1 * u1 * k280
                 + m11 * l10 * u10 * u10 * k362 + m14 * l8 * u8 * u8 * k356
                 - m17 * l2 * u2 * u2 * k296 - m16 * l3 * u3 * u3 * k316)
-            + (m17 * l10 * u10 * u10 * k362 - m18 * g * k68 - m14 * l5 * u5 * u5 * k341
+            + (m17 * l10 * u10 * u10 * k362 - m18 * g * k22 - m14 * l5 * u5 * u5 * k341
                 + m14 * l14 * u14 * u14 * k361 + m16 * l9 * u9 * u9 * k354
                 + m13 * l13 * u13 * u13 * k366 + m18 * l18 * u18 * u18 * k355
                 - m16 * l2 * u2 * u2 * k296 - m14 * l2 * u2 * u2 * k296
@@ -1932,7 +1909,7 @@ pub fn linear_system(
                 + m16 * l8 * u8 * u8 * k356 + m17 * l8 * u8 * u8 * k356
                 - m10 * l2 * u2 * u2 * k296 + m9 * l8 * u8 * u8 * k356
                 + m14 * l13 * u13 * u13 * k366)
-            + (m9 * l7 * u7 * u7 * k359 - m7 * g * k68 - m6 * g * k68
+            + (m9 * l7 * u7 * u7 * k359 - m7 * g * k22 - m6 * g * k22
                 - m20 * l2 * u2 * u2 * k296 - m8 * l1 * u1 * u1 * k280
                 - m10 * l4 * u4 * u4 * k326 - m11 * l4 * u4 * u4 * k326
                 - m8 * l2 * u2 * u2 * k296 + m18 * l13 * u13 * u13 * k366
@@ -1945,7 +1922,7 @@ pub fn linear_system(
     rhs[7] = l7
         * ((m15 * l8 * u8 * u8 * k368 - m14 * l1 * u1 * u1 * k279
             + m16 * l13 * u13 * u13 * k369 - m17 * l4 * u4 * u4 * k327
-            - m7 * l5 * u5 * u5 * k350 - m13 * g * k70 - m10 * l1 * u1 * u1 * k279
+            - m7 * l5 * u5 * u5 * k350 - m13 * g * k25 - m10 * l1 * u1 * u1 * k279
             + m17 * l10 * u10 * u10 * k370 + m20 * l11 * u11 * u11 * k371
             - m17 * l1 * u1 * u1 * k279 + m13 * l13 * u13 * u13 * k369
             - m13 * l4 * u4 * u4 * k327 - m18 * l2 * u2 * u2 * k297
@@ -1960,14 +1937,14 @@ pub fn linear_system(
                 - m16 * l2 * u2 * u2 * k297 + m20 * l10 * u10 * u10 * k370
                 - m11 * l3 * u3 * u3 * k313 + m17 * l9 * u9 * u9 * k372)
             + (-(m10 * l6 * u6 * u6 * k359) - m8 * l5 * u5 * u5 * k350
-                - m12 * l6 * u6 * u6 * k359 - m11 * g * k70
+                - m12 * l6 * u6 * u6 * k359 - m11 * g * k25
                 + m17 * l13 * u13 * u13 * k369 - m7 * l2 * u2 * u2 * k297
                 + m19 * l15 * u15 * u15 * k375 - m17 * l5 * u5 * u5 * k350
                 + m19 * l8 * u8 * u8 * k368 - m18 * l3 * u3 * u3 * k313
-                + m14 * l8 * u8 * u8 * k368 - m16 * l1 * u1 * u1 * k279 - m19 * g * k70
+                + m14 * l8 * u8 * u8 * k368 - m16 * l1 * u1 * u1 * k279 - m19 * g * k25
                 + m20 * l14 * u14 * u14 * k374 + m14 * l10 * u10 * u10 * k370
                 - m20 * l4 * u4 * u4 * k327)
-            + (-(m10 * g * k70) + m15 * l9 * u9 * u9 * k372 - m16 * l3 * u3 * u3 * k313
+            + (-(m10 * g * k25) + m15 * l9 * u9 * u9 * k372 - m16 * l3 * u3 * u3 * k313
                 + m10 * l8 * u8 * u8 * k368 + m13 * l10 * u10 * u10 * k370
                 + m14 * l13 * u13 * u13 * k369 + m15 * l11 * u11 * u11 * k371
                 + m15 * l13 * u13 * u13 * k369 + m15 * l10 * u10 * u10 * k370
@@ -1980,7 +1957,7 @@ pub fn linear_system(
                 - m15 * l2 * u2 * u2 * k297 + m18 * l14 * u14 * u14 * k374
                 + m17 * l16 * u16 * u16 * k377 - m7 * l4 * u4 * u4 * k327
                 + m12 * l11 * u11 * u11 * k371 - m8 * l4 * u4 * u4 * k327
-                - m15 * l3 * u3 * u3 * k313 - m18 * g * k70
+                - m15 * l3 * u3 * u3 * k313 - m18 * g * k25
                 + m18 * l10 * u10 * u10 * k370 + m8 * l8 * u8 * u8 * k368
                 - m10 * l3 * u3 * u3 * k313 + m13 * l12 * u12 * u12 * k373)
             + (-(m20 * l6 * u6 * u6 * k359) - m14 * l4 * u4 * u4 * k327
@@ -1990,25 +1967,25 @@ pub fn linear_system(
                 + m10 * l10 * u10 * u10 * k370 - m18 * l6 * u6 * u6 * k359
                 - m9 * l5 * u5 * u5 * k350 + m16 * l10 * u10 * u10 * k370
                 - m13 * l1 * u1 * u1 * k279 - m9 * l2 * u2 * u2 * k297
-                - m20 * l5 * u5 * u5 * k350 - m9 * g * k70)
+                - m20 * l5 * u5 * u5 * k350 - m9 * g * k25)
             + (m19 * l9 * u9 * u9 * k372 + m20 * l20 * u20 * u20 * k378
                 + m19 * l16 * u16 * u16 * k377 + m16 * l15 * u15 * u15 * k375
                 - m19 * l3 * u3 * u3 * k313 + m17 * l14 * u14 * u14 * k374
                 - m9 * l4 * u4 * u4 * k327 - m11 * l2 * u2 * u2 * k297
                 + m19 * l13 * u13 * u13 * k369 + m20 * l9 * u9 * u9 * k372
-                - m19 * l2 * u2 * u2 * k297 - m15 * g * k70 - m10 * l5 * u5 * u5 * k350
+                - m19 * l2 * u2 * u2 * k297 - m15 * g * k25 - m10 * l5 * u5 * u5 * k350
                 + m12 * l10 * u10 * u10 * k370 - m8 * l2 * u2 * u2 * k297
                 + m12 * l9 * u9 * u9 * k372)
             + (-(m18 * l4 * u4 * u4 * k327) - m11 * l5 * u5 * u5 * k350
                 - m16 * l6 * u6 * u6 * k359 - m19 * l5 * u5 * u5 * k350
                 + m20 * l8 * u8 * u8 * k368 - m10 * l2 * u2 * u2 * k297
-                - m14 * l2 * u2 * u2 * k297 - m18 * l1 * u1 * u1 * k279 - m7 * g * k70
-                - m8 * l6 * u6 * u6 * k359 + m12 * l8 * u8 * u8 * k368 - m16 * g * k70
+                - m14 * l2 * u2 * u2 * k297 - m18 * l1 * u1 * u1 * k279 - m7 * g * k25
+                - m8 * l6 * u6 * u6 * k359 + m12 * l8 * u8 * u8 * k368 - m16 * g * k25
                 + m19 * l10 * u10 * u10 * k370 + m20 * l18 * u18 * u18 * k376
                 - m13 * l2 * u2 * u2 * k297 + m11 * l10 * u10 * u10 * k370)
             + (m15 * l14 * u14 * u14 * k374 + m19 * l14 * u14 * u14 * k374
-                + m20 * l19 * u19 * u19 * k379 - m12 * g * k70 - m7 * l3 * u3 * u3 * k313
-                + m13 * l8 * u8 * u8 * k368 - m8 * l1 * u1 * u1 * k279 - m14 * g * k70
+                + m20 * l19 * u19 * u19 * k379 - m12 * g * k25 - m7 * l3 * u3 * u3 * k313
+                + m13 * l8 * u8 * u8 * k368 - m8 * l1 * u1 * u1 * k279 - m14 * g * k25
                 + m18 * l16 * u16 * u16 * k377 - m15 * l6 * u6 * u6 * k359
                 + m20 * l13 * u13 * u13 * k369 + m13 * l11 * u11 * u11 * k371
                 + m19 * l17 * u17 * u17 * k380 - m18 * l5 * u5 * u5 * k350
@@ -2021,7 +1998,7 @@ pub fn linear_system(
                 - m11 * l1 * u1 * u1 * k279 + m17 * l17 * u17 * u17 * k380
                 + m17 * l15 * u15 * u15 * k375 - m16 * l5 * u5 * u5 * k350
                 + m18 * l17 * u17 * u17 * k380 + m18 * l9 * u9 * u9 * k372)
-            + (m9 * l8 * u8 * u8 * k368 - m20 * g * k70 - m20 * l1 * u1 * u1 * k279
+            + (m9 * l8 * u8 * u8 * k368 - m20 * g * k25 - m20 * l1 * u1 * u1 * k279
                 + m19 * l11 * u11 * u11 * k371 - m14 * l5 * u5 * u5 * k350
                 - m19 * l4 * u4 * u4 * k327 - m7 * l6 * u6 * u6 * k359
                 - m12 * l5 * u5 * u5 * k350 + m20 * l15 * u15 * u15 * k375
@@ -2029,15 +2006,15 @@ pub fn linear_system(
                 + m20 * l17 * u17 * u17 * k380 - m9 * l1 * u1 * u1 * k279
                 + m18 * l15 * u15 * u15 * k375 + m16 * l11 * u11 * u11 * k371
                 + m20 * l12 * u12 * u12 * k373)
-            + (-(m8 * g * k70) - m13 * l3 * u3 * u3 * k313 + m10 * l9 * u9 * u9 * k372
-                - m17 * l3 * u3 * u3 * k313 - m17 * g * k70 - m20 * l3 * u3 * u3 * k313
+            + (-(m8 * g * k25) - m13 * l3 * u3 * u3 * k313 + m10 * l9 * u9 * u9 * k372
+                - m17 * l3 * u3 * u3 * k313 - m17 * g * k25 - m20 * l3 * u3 * u3 * k313
                 + m14 * l11 * u11 * u11 * k371 + m16 * l8 * u8 * u8 * k368
                 + m16 * l9 * u9 * u9 * k372 - m11 * l4 * u4 * u4 * k327
                 - m14 * l6 * u6 * u6 * k359 + m13 * l9 * u9 * u9 * k372
                 + m17 * l8 * u8 * u8 * k368));
     rhs[8] = l8
-        * ((-(m20 * l6 * u6 * u6 * k356) - m12 * l1 * u1 * u1 * k271 - m18 * g * k72
-            - m14 * l4 * u4 * u4 * k323 - m15 * g * k72 - m14 * l6 * u6 * u6 * k356
+        * ((-(m20 * l6 * u6 * u6 * k356) - m12 * l1 * u1 * u1 * k271 - m18 * g * k30
+            - m14 * l4 * u4 * u4 * k323 - m15 * g * k30 - m14 * l6 * u6 * u6 * k356
             + m16 * l14 * u14 * u14 * k381 - m11 * l3 * u3 * u3 * k311
             + m18 * l14 * u14 * u14 * k381 + m19 * l10 * u10 * u10 * k382
             + m16 * l13 * u13 * u13 * k383 + m13 * l12 * u12 * u12 * k384
@@ -2058,19 +2035,19 @@ pub fn linear_system(
                 + m19 * l9 * u9 * u9 * k386 + m20 * l12 * u12 * u12 * k384
                 - m19 * l2 * u2 * u2 * k302 + m18 * l11 * u11 * u11 * k385
                 - m19 * l7 * u7 * u7 * k368 + m19 * l19 * u19 * u19 * k391
-                - m10 * l3 * u3 * u3 * k311 - m12 * g * k72)
+                - m10 * l3 * u3 * u3 * k311 - m12 * g * k30)
             + (-(m14 * l1 * u1 * u1 * k271) - m19 * l4 * u4 * u4 * k323
                 + m16 * l15 * u15 * u15 * k389 + m17 * l14 * u14 * u14 * k381
                 - m12 * l7 * u7 * u7 * k368 - m18 * l6 * u6 * u6 * k356
                 - m9 * l2 * u2 * u2 * k302 - m17 * l5 * u5 * u5 * k340
                 - m8 * l3 * u3 * u3 * k311 - m14 * l5 * u5 * u5 * k340
                 + m14 * l9 * u9 * u9 * k386 + m12 * l12 * u12 * u12 * k384
-                + m19 * l18 * u18 * u18 * k392 - m8 * l1 * u1 * u1 * k271 - m9 * g * k72
-                - m19 * g * k72)
+                + m19 * l18 * u18 * u18 * k392 - m8 * l1 * u1 * u1 * k271 - m9 * g * k30
+                - m19 * g * k30)
             + (-(m16 * l7 * u7 * u7 * k368) - m8 * l2 * u2 * u2 * k302
                 + m19 * l16 * u16 * u16 * k390 + m18 * l13 * u13 * u13 * k383
                 + m12 * l10 * u10 * u10 * k382 - m17 * l2 * u2 * u2 * k302
-                - m17 * g * k72 + m14 * l13 * u13 * u13 * k383
+                - m17 * g * k30 + m14 * l13 * u13 * u13 * k383
                 + m19 * l15 * u15 * u15 * k389 - m13 * l6 * u6 * u6 * k356
                 - m19 * l6 * u6 * u6 * k356 - m15 * l2 * u2 * u2 * k302
                 - m8 * l4 * u4 * u4 * k323 + m15 * l15 * u15 * u15 * k389
@@ -2081,9 +2058,9 @@ pub fn linear_system(
                 - m8 * l6 * u6 * u6 * k356 - m14 * l3 * u3 * u3 * k311
                 - m16 * l6 * u6 * u6 * k356 + m16 * l12 * u12 * u12 * k384
                 + m17 * l17 * u17 * u17 * k387 - m11 * l6 * u6 * u6 * k356
-                - m13 * g * k72 - m18 * l5 * u5 * u5 * k340 - m13 * l4 * u4 * u4 * k323
+                - m13 * g * k30 - m18 * l5 * u5 * u5 * k340 - m13 * l4 * u4 * u4 * k323
                 + m20 * l17 * u17 * u17 * k387)
-            + (m17 * l15 * u15 * u15 * k389 + m9 * l9 * u9 * u9 * k386 - m10 * g * k72
+            + (m17 * l15 * u15 * u15 * k389 + m9 * l9 * u9 * u9 * k386 - m10 * g * k30
                 - m12 * l6 * u6 * u6 * k356 - m15 * l4 * u4 * u4 * k323
                 + m17 * l11 * u11 * u11 * k385 - m9 * l4 * u4 * u4 * k323
                 + m13 * l9 * u9 * u9 * k386 - m10 * l6 * u6 * u6 * k356
@@ -2100,7 +2077,7 @@ pub fn linear_system(
                 + m13 * l11 * u11 * u11 * k385 + m18 * l15 * u15 * u15 * k389
                 - m15 * l5 * u5 * u5 * k340 - m19 * l3 * u3 * u3 * k311)
             + (m11 * l9 * u9 * u9 * k386 - m15 * l3 * u3 * u3 * k311
-                - m15 * l6 * u6 * u6 * k356 - m11 * g * k72 - m19 * l5 * u5 * u5 * k340
+                - m15 * l6 * u6 * u6 * k356 - m11 * g * k30 - m19 * l5 * u5 * u5 * k340
                 - m13 * l3 * u3 * u3 * k311 + m16 * l11 * u11 * u11 * k385
                 + m12 * l9 * u9 * u9 * k386 + m20 * l18 * u18 * u18 * k392
                 - m11 * l5 * u5 * u5 * k340 - m16 * l1 * u1 * u1 * k271
@@ -2115,22 +2092,22 @@ pub fn linear_system(
                 + m14 * l10 * u10 * u10 * k382 - m15 * l7 * u7 * u7 * k368
                 - m10 * l2 * u2 * u2 * k302 + m18 * l18 * u18 * u18 * k392
                 + m13 * l10 * u10 * u10 * k382 - m8 * l7 * u7 * u7 * k368)
-            + (-(m8 * g * k72) + m19 * l12 * u12 * u12 * k384 - m12 * l2 * u2 * u2 * k302
-                - m14 * g * k72 + m20 * l19 * u19 * u19 * k391
+            + (-(m8 * g * k30) + m19 * l12 * u12 * u12 * k384 - m12 * l2 * u2 * u2 * k302
+                - m14 * g * k30 + m20 * l19 * u19 * u19 * k391
                 + m20 * l9 * u9 * u9 * k386 + m10 * l9 * u9 * u9 * k386
-                - m13 * l2 * u2 * u2 * k302 - m20 * g * k72 - m17 * l6 * u6 * u6 * k356
-                - m12 * l5 * u5 * u5 * k340 - m16 * g * k72
+                - m13 * l2 * u2 * u2 * k302 - m20 * g * k30 - m17 * l6 * u6 * u6 * k356
+                - m12 * l5 * u5 * u5 * k340 - m16 * g * k30
                 + m20 * l13 * u13 * u13 * k383 + m16 * l10 * u10 * u10 * k382
                 + m17 * l12 * u12 * u12 * k384 - m20 * l2 * u2 * u2 * k302)
             + (-(m10 * l1 * u1 * u1 * k271) + m18 * l16 * u16 * u16 * k390
                 + m17 * l9 * u9 * u9 * k386 + m20 * l14 * u14 * u14 * k381
                 - m11 * l1 * u1 * u1 * k271 + m17 * l10 * u10 * u10 * k382));
     rhs[9] = l9
-        * ((-(m14 * g * k74) - m9 * g * k74 - m13 * l6 * u6 * u6 * k354
+        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k354
             - m11 * l1 * u1 * u1 * k281 + m16 * l16 * u16 * u16 * k393
-            - m19 * l4 * u4 * u4 * k331 + m16 * l12 * u12 * u12 * k394 - m12 * g * k74
+            - m19 * l4 * u4 * u4 * k331 + m16 * l12 * u12 * u12 * k394 - m12 * g * k34
             - m18 * l7 * u7 * u7 * k372 + m16 * l11 * u11 * u11 * k395
-            - m14 * l1 * u1 * u1 * k281 + m16 * l15 * u15 * u15 * k396 - m20 * g * k74
+            - m14 * l1 * u1 * u1 * k281 + m16 * l15 * u15 * u15 * k396 - m20 * g * k34
             - m13 * l7 * u7 * u7 * k372 + m14 * l10 * u10 * u10 * k397
             + m15 * l11 * u11 * u11 * k395)
             + (-(m9 * l6 * u6 * u6 * k354) - m11 * l8 * u8 * u8 * k386
@@ -2138,7 +2115,7 @@ pub fn linear_system(
                 + m14 * l13 * u13 * u13 * k398 + m10 * l10 * u10 * u10 * k397
                 + m18 * l13 * u13 * u13 * k398 - m17 * l6 * u6 * u6 * k354
                 - m11 * l6 * u6 * u6 * k354 + m19 * l15 * u15 * u15 * k396
-                - m13 * g * k74 - m13 * l2 * u2 * u2 * k299 - m18 * l5 * u5 * u5 * k339
+                - m13 * g * k34 - m13 * l2 * u2 * u2 * k299 - m18 * l5 * u5 * u5 * k339
                 - m14 * l6 * u6 * u6 * k354 + m17 * l15 * u15 * u15 * k396
                 - m12 * l8 * u8 * u8 * k386)
             + (m19 * l13 * u13 * u13 * k398 + m15 * l15 * u15 * u15 * k396
@@ -2147,7 +2124,7 @@ pub fn linear_system(
                 - m13 * l5 * u5 * u5 * k339 + m13 * l13 * u13 * u13 * k398
                 - m17 * l7 * u7 * u7 * k372 - m15 * l4 * u4 * u4 * k331
                 - m20 * l7 * u7 * u7 * k372 + m18 * l10 * u10 * u10 * k397
-                - m9 * l3 * u3 * u3 * k317 - m11 * g * k74 - m13 * l8 * u8 * u8 * k386
+                - m9 * l3 * u3 * u3 * k317 - m11 * g * k34 - m13 * l8 * u8 * u8 * k386
                 - m12 * l6 * u6 * u6 * k354)
             + (-(m18 * l6 * u6 * u6 * k354) + m17 * l14 * u14 * u14 * k399
                 + m16 * l14 * u14 * u14 * k399 + m13 * l11 * u11 * u11 * k395
@@ -2164,13 +2141,13 @@ pub fn linear_system(
                 - m19 * l1 * u1 * u1 * k281 - m13 * l3 * u3 * u3 * k317
                 - m17 * l5 * u5 * u5 * k339 - m15 * l3 * u3 * u3 * k317
                 + m15 * l14 * u14 * u14 * k399 + m17 * l10 * u10 * u10 * k397
-                - m10 * g * k74 + m19 * l19 * u19 * u19 * k401)
+                - m10 * g * k34 + m19 * l19 * u19 * u19 * k401)
             + (m14 * l14 * u14 * u14 * k399 + m16 * l13 * u13 * u13 * k398
-                - m15 * l8 * u8 * u8 * k386 - m18 * g * k74
+                - m15 * l8 * u8 * u8 * k386 - m18 * g * k34
                 + m12 * l12 * u12 * u12 * k394 + m19 * l10 * u10 * u10 * k397
                 - m16 * l3 * u3 * u3 * k317 - m19 * l8 * u8 * u8 * k386
                 - m13 * l1 * u1 * u1 * k281 - m12 * l3 * u3 * u3 * k317
-                + m13 * l10 * u10 * u10 * k397 - m19 * g * k74 - m15 * g * k74
+                + m13 * l10 * u10 * u10 * k397 - m19 * g * k34 - m15 * g * k34
                 + m18 * l15 * u15 * u15 * k396 + m20 * l16 * u16 * u16 * k393
                 + m19 * l14 * u14 * u14 * k399)
             + (-(m16 * l1 * u1 * u1 * k281) + m16 * l10 * u10 * u10 * k397
@@ -2196,11 +2173,11 @@ pub fn linear_system(
                 - m20 * l3 * u3 * u3 * k317 + m19 * l18 * u18 * u18 * k402
                 + m17 * l16 * u16 * u16 * k393 + m11 * l10 * u10 * u10 * k397
                 + m15 * l10 * u10 * u10 * k397 + m14 * l11 * u11 * u11 * k395
-                - m10 * l6 * u6 * u6 * k354 - m17 * g * k74)
+                - m10 * l6 * u6 * u6 * k354 - m17 * g * k34)
             + (-(m20 * l4 * u4 * u4 * k331) - m16 * l2 * u2 * u2 * k299
                 + m20 * l20 * u20 * u20 * k403 - m18 * l3 * u3 * u3 * k317
                 + m20 * l14 * u14 * u14 * k399 - m11 * l4 * u4 * u4 * k331
-                + m17 * l13 * u13 * u13 * k398 - m16 * g * k74
+                + m17 * l13 * u13 * u13 * k398 - m16 * g * k34
                 + m14 * l12 * u12 * u12 * k394 - m14 * l7 * u7 * u7 * k372
                 - m12 * l4 * u4 * u4 * k331 - m15 * l2 * u2 * u2 * k299
                 - m10 * l2 * u2 * u2 * k299 - m10 * l1 * u1 * u1 * k281
@@ -2218,7 +2195,7 @@ pub fn linear_system(
             + m19 * l13 * u13 * u13 * k404 - m19 * l6 * u6 * u6 * k362
             - m16 * l4 * u4 * u4 * k328 - m19 * l2 * u2 * u2 * k290
             - m14 * l1 * u1 * u1 * k276 - m15 * l5 * u5 * u5 * k342
-            + m16 * l12 * u12 * u12 * k405 - m10 * g * k76 - m16 * l7 * u7 * u7 * k370
+            + m16 * l12 * u12 * u12 * k405 - m10 * g * k38 - m16 * l7 * u7 * u7 * k370
             + m16 * l16 * u16 * u16 * k406 + m15 * l11 * u11 * u11 * k407
             - m18 * l5 * u5 * u5 * k342)
             + (m17 * l12 * u12 * u12 * k405 + m20 * l18 * u18 * u18 * k408
@@ -2226,11 +2203,11 @@ pub fn linear_system(
                 - m20 * l3 * u3 * u3 * k315 - m10 * l4 * u4 * u4 * k328
                 - m15 * l1 * u1 * u1 * k276 - m13 * l8 * u8 * u8 * k382
                 - m13 * l3 * u3 * u3 * k315 - m15 * l7 * u7 * u7 * k370
-                + m16 * l11 * u11 * u11 * k407 - m18 * g * k76
+                + m16 * l11 * u11 * u11 * k407 - m18 * g * k38
                 + m17 * l11 * u11 * u11 * k407 + m17 * l14 * u14 * u14 * k409
                 - m12 * l1 * u1 * u1 * k276 - m19 * l5 * u5 * u5 * k342)
             + (-(m10 * l8 * u8 * u8 * k382) + m20 * l19 * u19 * u19 * k410
-                - m16 * l9 * u9 * u9 * k397 - m17 * l4 * u4 * u4 * k328 - m15 * g * k76
+                - m16 * l9 * u9 * u9 * k397 - m17 * l4 * u4 * u4 * k328 - m15 * g * k38
                 - m12 * l6 * u6 * u6 * k362 - m20 * l8 * u8 * u8 * k382
                 - m11 * l2 * u2 * u2 * k290 + m19 * l18 * u18 * u18 * k408
                 - m11 * l9 * u9 * u9 * k397 - m12 * l4 * u4 * u4 * k328
@@ -2240,7 +2217,7 @@ pub fn linear_system(
             + (-(m17 * l9 * u9 * u9 * k397) + m18 * l11 * u11 * u11 * k407
                 - m19 * l7 * u7 * u7 * k370 - m19 * l3 * u3 * u3 * k315
                 - m15 * l9 * u9 * u9 * k397 - m16 * l1 * u1 * u1 * k276
-                - m20 * l7 * u7 * u7 * k370 - m14 * l9 * u9 * u9 * k397 - m20 * g * k76
+                - m20 * l7 * u7 * u7 * k370 - m14 * l9 * u9 * u9 * k397 - m20 * g * k38
                 - m13 * l7 * u7 * u7 * k370 - m14 * l2 * u2 * u2 * k290
                 + m19 * l16 * u16 * u16 * k406 - m20 * l1 * u1 * u1 * k276
                 - m11 * l6 * u6 * u6 * k362 - m16 * l8 * u8 * u8 * k382
@@ -2250,7 +2227,7 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k290 - m12 * l9 * u9 * u9 * k397
                 - m20 * l6 * u6 * u6 * k362 - m10 * l3 * u3 * u3 * k315
                 - m10 * l7 * u7 * u7 * k370 - m16 * l5 * u5 * u5 * k342
-                - m15 * l3 * u3 * u3 * k315 - m11 * l1 * u1 * u1 * k276 - m17 * g * k76
+                - m15 * l3 * u3 * u3 * k315 - m11 * l1 * u1 * u1 * k276 - m17 * g * k38
                 - m14 * l3 * u3 * u3 * k315 - m13 * l9 * u9 * u9 * k397
                 - m17 * l7 * u7 * u7 * k370)
             + (-(m10 * l2 * u2 * u2 * k290) - m11 * l7 * u7 * u7 * k370
@@ -2260,7 +2237,7 @@ pub fn linear_system(
                 + m18 * l12 * u12 * u12 * k405 - m17 * l1 * u1 * u1 * k276
                 - m20 * l4 * u4 * u4 * k328 + m20 * l16 * u16 * u16 * k406
                 + m12 * l11 * u11 * u11 * k407 - m13 * l4 * u4 * u4 * k328
-                - m14 * g * k76 + m15 * l14 * u14 * u14 * k409)
+                - m14 * g * k38 + m15 * l14 * u14 * u14 * k409)
             + (m19 * l11 * u11 * u11 * k407 + m15 * l15 * u15 * u15 * k412
                 + m18 * l14 * u14 * u14 * k409 + m14 * l14 * u14 * u14 * k409
                 + m18 * l17 * u17 * u17 * k411 - m14 * l6 * u6 * u6 * k362
@@ -2268,8 +2245,8 @@ pub fn linear_system(
                 - m13 * l1 * u1 * u1 * k276 + m19 * l12 * u12 * u12 * k405
                 - m12 * l5 * u5 * u5 * k342 - m20 * l2 * u2 * u2 * k290
                 + m15 * l12 * u12 * u12 * k405 + m18 * l15 * u15 * u15 * k412
-                - m13 * g * k76 - m12 * g * k76)
-            + (-(m12 * l3 * u3 * u3 * k315) - m11 * g * k76
+                - m13 * g * k38 - m12 * g * k38)
+            + (-(m12 * l3 * u3 * u3 * k315) - m11 * g * k38
                 + m20 * l17 * u17 * u17 * k411 + m12 * l12 * u12 * u12 * k405
                 - m16 * l2 * u2 * u2 * k290 + m18 * l18 * u18 * u18 * k408
                 + m16 * l13 * u13 * u13 * k404 + m20 * l14 * u14 * u14 * k409
@@ -2287,10 +2264,10 @@ pub fn linear_system(
                 + m13 * l12 * u12 * u12 * k405 - m15 * l8 * u8 * u8 * k382)
             + (m16 * l15 * u15 * u15 * k412 - m10 * l6 * u6 * u6 * k362
                 + m20 * l12 * u12 * u12 * k405 - m18 * l9 * u9 * u9 * k397
-                - m19 * g * k76 + m17 * l15 * u15 * u15 * k412
+                - m19 * g * k38 + m17 * l15 * u15 * u15 * k412
                 - m18 * l1 * u1 * u1 * k276 - m12 * l7 * u7 * u7 * k370
                 + m17 * l16 * u16 * u16 * k406 - m12 * l2 * u2 * u2 * k290
-                - m16 * g * k76 - m19 * l9 * u9 * u9 * k397 - m11 * l5 * u5 * u5 * k342
+                - m16 * g * k38 - m19 * l9 * u9 * u9 * k397 - m11 * l5 * u5 * u5 * k342
                 - m12 * l8 * u8 * u8 * k382 - m18 * l2 * u2 * u2 * k290
                 - m11 * l3 * u3 * u3 * k315)
             + (-(m20 * l5 * u5 * u5 * k342) - m17 * l8 * u8 * u8 * k382
@@ -2302,7 +2279,7 @@ pub fn linear_system(
             - m14 * l1 * u1 * u1 * k269 + m20 * l19 * u19 * u19 * k416
             - m18 * l9 * u9 * u9 * k395 - m16 * l2 * u2 * u2 * k298
             - m18 * l1 * u1 * u1 * k269 + m12 * l12 * u12 * u12 * k417
-            - m19 * l3 * u3 * u3 * k308 + m19 * l16 * u16 * u16 * k418 - m15 * g * k78
+            - m19 * l3 * u3 * u3 * k308 + m19 * l16 * u16 * u16 * k418 - m15 * g * k41
             + m16 * l12 * u12 * u12 * k417 + m19 * l18 * u18 * u18 * k419
             - m14 * l3 * u3 * u3 * k308)
             + (m19 * l19 * u19 * u19 * k416 - m16 * l9 * u9 * u9 * k395
@@ -2313,18 +2290,18 @@ pub fn linear_system(
                 + m20 * l20 * u20 * u20 * k420 + m19 * l15 * u15 * u15 * k415
                 - m12 * l10 * u10 * u10 * k407 + m17 * l17 * u17 * u17 * k421
                 + m20 * l17 * u17 * u17 * k421 - m17 * l7 * u7 * u7 * k371)
-            + (-(m13 * g * k78) + m19 * l13 * u13 * u13 * k422
-                - m13 * l6 * u6 * u6 * k358 - m11 * g * k78
+            + (-(m13 * g * k41) + m19 * l13 * u13 * u13 * k422
+                - m13 * l6 * u6 * u6 * k358 - m11 * g * k41
                 + m18 * l13 * u13 * u13 * k422 - m16 * l4 * u4 * u4 * k324
                 + m18 * l18 * u18 * u18 * k419 - m17 * l10 * u10 * u10 * k407
-                - m18 * g * k78 - m15 * l10 * u10 * u10 * k407
+                - m18 * g * k41 - m15 * l10 * u10 * u10 * k407
                 + m16 * l14 * u14 * u14 * k414 - m19 * l2 * u2 * u2 * k298
                 - m13 * l4 * u4 * u4 * k324 + m19 * l12 * u12 * u12 * k417
                 - m11 * l6 * u6 * u6 * k358 - m20 * l7 * u7 * u7 * k371)
             + (-(m11 * l10 * u10 * u10 * k407) - m14 * l6 * u6 * u6 * k358
                 - m19 * l4 * u4 * u4 * k324 - m18 * l7 * u7 * u7 * k371
                 - m17 * l1 * u1 * u1 * k269 - m16 * l3 * u3 * u3 * k308
-                - m17 * l8 * u8 * u8 * k385 - m19 * g * k78 - m14 * l4 * u4 * u4 * k324
+                - m17 * l8 * u8 * u8 * k385 - m19 * g * k41 - m14 * l4 * u4 * u4 * k324
                 + m16 * l16 * u16 * u16 * k418 - m11 * l8 * u8 * u8 * k385
                 + m16 * l13 * u13 * u13 * k422 - m12 * l3 * u3 * u3 * k308
                 - m14 * l7 * u7 * u7 * k371 - m11 * l4 * u4 * u4 * k324
@@ -2337,7 +2314,7 @@ pub fn linear_system(
                 + m15 * l14 * u14 * u14 * k414 - m12 * l2 * u2 * u2 * k298
                 + m19 * l14 * u14 * u14 * k414 - m11 * l2 * u2 * u2 * k298
                 - m17 * l3 * u3 * u3 * k308 - m20 * l6 * u6 * u6 * k358)
-            + (-(m16 * g * k78) + m17 * l15 * u15 * u15 * k415
+            + (-(m16 * g * k41) + m17 * l15 * u15 * u15 * k415
                 - m19 * l6 * u6 * u6 * k358 + m14 * l13 * u13 * u13 * k422
                 - m14 * l8 * u8 * u8 * k385 - m12 * l1 * u1 * u1 * k269
                 - m13 * l8 * u8 * u8 * k385 - m20 * l1 * u1 * u1 * k269
@@ -2345,7 +2322,7 @@ pub fn linear_system(
                 - m13 * l7 * u7 * u7 * k371 - m11 * l5 * u5 * u5 * k346
                 - m19 * l5 * u5 * u5 * k346 - m20 * l5 * u5 * u5 * k346
                 - m18 * l10 * u10 * u10 * k407 - m16 * l8 * u8 * u8 * k385)
-            + (m20 * l14 * u14 * u14 * k414 - m14 * g * k78
+            + (m20 * l14 * u14 * u14 * k414 - m14 * g * k41
                 + m17 * l16 * u16 * u16 * k418 - m13 * l2 * u2 * u2 * k298
                 + m19 * l17 * u17 * u17 * k421 - m14 * l9 * u9 * u9 * k395
                 - m15 * l3 * u3 * u3 * k308 - m20 * l9 * u9 * u9 * k395
@@ -2362,14 +2339,14 @@ pub fn linear_system(
                 - m13 * l1 * u1 * u1 * k269 - m20 * l2 * u2 * u2 * k298
                 - m12 * l8 * u8 * u8 * k385 - m20 * l8 * u8 * u8 * k385)
             + (-(m14 * l5 * u5 * u5 * k346) - m17 * l5 * u5 * u5 * k346
-                - m18 * l3 * u3 * u3 * k308 - m11 * l1 * u1 * u1 * k269 - m17 * g * k78
+                - m18 * l3 * u3 * u3 * k308 - m11 * l1 * u1 * u1 * k269 - m17 * g * k41
                 + m20 * l16 * u16 * u16 * k418 - m15 * l7 * u7 * u7 * k371
-                + m18 * l12 * u12 * u12 * k417 - m20 * g * k78
+                + m18 * l12 * u12 * u12 * k417 - m20 * g * k41
                 + m17 * l12 * u12 * u12 * k417 - m19 * l9 * u9 * u9 * k395
                 + m20 * l15 * u15 * u15 * k415 - m17 * l6 * u6 * u6 * k358
                 - m11 * l7 * u7 * u7 * k371 - m13 * l5 * u5 * u5 * k346
                 + m13 * l13 * u13 * u13 * k422)
-            + (m18 * l17 * u17 * u17 * k421 - m16 * l7 * u7 * u7 * k371 - m12 * g * k78
+            + (m18 * l17 * u17 * u17 * k421 - m16 * l7 * u7 * u7 * k371 - m12 * g * k41
                 - m14 * l2 * u2 * u2 * k298 - m12 * l9 * u9 * u9 * k395
                 - m13 * l9 * u9 * u9 * k395 + m20 * l12 * u12 * u12 * k417
                 - m18 * l2 * u2 * u2 * k298 - m15 * l1 * u1 * u1 * k269
@@ -2381,7 +2358,7 @@ pub fn linear_system(
             + m19 * l13 * u13 * u13 * k425 - m19 * l5 * u5 * u5 * k348
             - m14 * l8 * u8 * u8 * k384 - m14 * l11 * u11 * u11 * k417
             + m17 * l17 * u17 * u17 * k423 + m18 * l13 * u13 * u13 * k425
-            - m18 * l10 * u10 * u10 * k405 - m18 * l8 * u8 * u8 * k384 - m14 * g * k80
+            - m18 * l10 * u10 * u10 * k405 - m18 * l8 * u8 * u8 * k384 - m14 * g * k46
             - m12 * l10 * u10 * u10 * k405)
             + (m15 * l15 * u15 * u15 * k426 - m12 * l7 * u7 * u7 * k373
                 - m12 * l8 * u8 * u8 * k384 - m14 * l2 * u2 * u2 * k294
@@ -2396,17 +2373,17 @@ pub fn linear_system(
                 - m18 * l9 * u9 * u9 * k394 - m17 * l1 * u1 * u1 * k285
                 - m20 * l1 * u1 * u1 * k285 - m20 * l11 * u11 * u11 * k417
                 + m19 * l16 * u16 * u16 * k428 - m17 * l10 * u10 * u10 * k405
-                - m18 * l7 * u7 * u7 * k373 - m13 * l9 * u9 * u9 * k394 - m12 * g * k80
+                - m18 * l7 * u7 * u7 * k373 - m13 * l9 * u9 * u9 * k394 - m12 * g * k46
                 - m12 * l5 * u5 * u5 * k348 - m17 * l8 * u8 * u8 * k384
                 - m19 * l11 * u11 * u11 * k417)
             + (-(m16 * l9 * u9 * u9 * k394) - m15 * l4 * u4 * u4 * k329
                 - m12 * l9 * u9 * u9 * k394 - m18 * l11 * u11 * u11 * k417
                 + m20 * l14 * u14 * u14 * k427 + m19 * l18 * u18 * u18 * k424
-                + m20 * l16 * u16 * u16 * k428 - m13 * g * k80
+                + m20 * l16 * u16 * u16 * k428 - m13 * g * k46
                 + m18 * l16 * u16 * u16 * k428 - m14 * l4 * u4 * u4 * k329
                 - m17 * l11 * u11 * u11 * k417 - m19 * l2 * u2 * u2 * k294
                 - m17 * l5 * u5 * u5 * k348 + m17 * l13 * u13 * u13 * k425
-                - m15 * g * k80 - m16 * l6 * u6 * u6 * k357)
+                - m15 * g * k46 - m16 * l6 * u6 * u6 * k357)
             + (-(m16 * l4 * u4 * u4 * k329) - m12 * l2 * u2 * u2 * k294
                 - m15 * l5 * u5 * u5 * k348 - m13 * l3 * u3 * u3 * k314
                 - m17 * l6 * u6 * u6 * k357 + m15 * l14 * u14 * u14 * k427
@@ -2417,27 +2394,27 @@ pub fn linear_system(
                 + m18 * l17 * u17 * u17 * k423 - m16 * l8 * u8 * u8 * k384)
             + (-(m16 * l3 * u3 * u3 * k314) - m15 * l10 * u10 * u10 * k405
                 - m20 * l7 * u7 * u7 * k373 + m20 * l17 * u17 * u17 * k423
-                - m20 * l8 * u8 * u8 * k384 - m16 * g * k80 - m19 * l7 * u7 * u7 * k373
+                - m20 * l8 * u8 * u8 * k384 - m16 * g * k46 - m19 * l7 * u7 * u7 * k373
                 - m13 * l6 * u6 * u6 * k357 - m19 * l9 * u9 * u9 * k394
                 - m19 * l1 * u1 * u1 * k285 - m14 * l6 * u6 * u6 * k357
                 - m14 * l1 * u1 * u1 * k285 - m17 * l2 * u2 * u2 * k294
                 - m20 * l10 * u10 * u10 * k405 - m17 * l7 * u7 * u7 * k373
                 + m18 * l15 * u15 * u15 * k426)
             + (m14 * l13 * u13 * u13 * k425 - m16 * l11 * u11 * u11 * k417
-                - m20 * g * k80 + m19 * l19 * u19 * u19 * k429
+                - m20 * g * k46 + m19 * l19 * u19 * u19 * k429
                 - m20 * l2 * u2 * u2 * k294 - m19 * l6 * u6 * u6 * k357
-                - m15 * l1 * u1 * u1 * k285 - m13 * l1 * u1 * u1 * k285 - m18 * g * k80
+                - m15 * l1 * u1 * u1 * k285 - m13 * l1 * u1 * u1 * k285 - m18 * g * k46
                 - m12 * l3 * u3 * u3 * k314 - m13 * l4 * u4 * u4 * k329
                 + m17 * l14 * u14 * u14 * k427 - m13 * l7 * u7 * u7 * k373
                 + m19 * l15 * u15 * u15 * k426 - m14 * l7 * u7 * u7 * k373
                 - m18 * l2 * u2 * u2 * k294)
             + (-(m15 * l8 * u8 * u8 * k384) + m17 * l16 * u16 * u16 * k428
-                + m20 * l20 * u20 * u20 * k430 - m19 * g * k80
+                + m20 * l20 * u20 * u20 * k430 - m19 * g * k46
                 - m20 * l5 * u5 * u5 * k348 - m12 * l11 * u11 * u11 * k417
                 + m14 * l14 * u14 * u14 * k427 - m15 * l9 * u9 * u9 * k394
                 - m12 * l6 * u6 * u6 * k357 - m13 * l11 * u11 * u11 * k417
                 + m16 * l16 * u16 * u16 * k428 + m17 * l15 * u15 * u15 * k426
-                - m17 * g * k80 + m20 * l19 * u19 * u19 * k429
+                - m17 * g * k46 + m20 * l19 * u19 * u19 * k429
                 + m20 * l13 * u13 * u13 * k425 + m16 * l13 * u13 * u13 * k425)
             + (-(m18 * l3 * u3 * u3 * k314) - m16 * l1 * u1 * u1 * k285
                 - m20 * l4 * u4 * u4 * k329 - m13 * l10 * u10 * u10 * k405
@@ -2475,7 +2452,7 @@ pub fn linear_system(
             + (-(m17 * l6 * u6 * u6 * k366) - m17 * l12 * u12 * u12 * k425
                 + m16 * l16 * u16 * u16 * k432 + m20 * l17 * u17 * u17 * k436
                 + m17 * l15 * u15 * u15 * k434 - m19 * l5 * u5 * u5 * k344
-                - m18 * l8 * u8 * u8 * k383 - m20 * g * k82
+                - m18 * l8 * u8 * u8 * k383 - m20 * g * k50
                 + m20 * l16 * u16 * u16 * k432 - m20 * l5 * u5 * u5 * k344
                 - m13 * l10 * u10 * u10 * k404 - m14 * l2 * u2 * u2 * k293
                 - m15 * l7 * u7 * u7 * k369 - m16 * l7 * u7 * u7 * k369
@@ -2486,15 +2463,15 @@ pub fn linear_system(
                 - m16 * l12 * u12 * u12 * k425 - m14 * l5 * u5 * u5 * k344
                 - m20 * l8 * u8 * u8 * k383 + m17 * l17 * u17 * u17 * k436
                 - m18 * l10 * u10 * u10 * k404 - m13 * l5 * u5 * u5 * k344
-                - m15 * l3 * u3 * u3 * k309 - m16 * g * k82 - m19 * l4 * u4 * u4 * k325
+                - m15 * l3 * u3 * u3 * k309 - m16 * g * k50 - m19 * l4 * u4 * u4 * k325
                 - m17 * l10 * u10 * u10 * k404)
             + (m18 * l17 * u17 * u17 * k436 - m19 * l9 * u9 * u9 * k398
                 - m17 * l7 * u7 * u7 * k369 + m15 * l15 * u15 * u15 * k434
                 - m15 * l8 * u8 * u8 * k383 + m19 * l14 * u14 * u14 * k431
                 - m15 * l12 * u12 * u12 * k425 - m19 * l8 * u8 * u8 * k383
                 + m16 * l15 * u15 * u15 * k434 - m18 * l9 * u9 * u9 * k398
-                - m18 * g * k82 - m14 * l4 * u4 * u4 * k325 - m17 * g * k82
-                - m19 * g * k82 - m13 * g * k82 - m20 * l3 * u3 * u3 * k309)
+                - m18 * g * k50 - m14 * l4 * u4 * u4 * k325 - m17 * g * k50
+                - m19 * g * k50 - m13 * g * k50 - m20 * l3 * u3 * u3 * k309)
             + (m20 * l19 * u19 * u19 * k433 + m19 * l16 * u16 * u16 * k432
                 - m18 * l4 * u4 * u4 * k325 + m17 * l14 * u14 * u14 * k431
                 + m20 * l14 * u14 * u14 * k431 - m14 * l7 * u7 * u7 * k369
@@ -2511,8 +2488,8 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k293 - m14 * l10 * u10 * u10 * k404
                 + m20 * l20 * u20 * u20 * k437 + m19 * l17 * u17 * u17 * k436
                 + m18 * l18 * u18 * u18 * k435 - m14 * l6 * u6 * u6 * k366)
-            + (-(m17 * l1 * u1 * u1 * k278) - m16 * l8 * u8 * u8 * k383 - m15 * g * k82
-                - m14 * g * k82));
+            + (-(m17 * l1 * u1 * u1 * k278) - m16 * l8 * u8 * u8 * k383 - m15 * g * k50
+                - m14 * g * k50));
     rhs[14] = l14
         * ((-(m19 * l10 * u10 * u10 * k409) - m20 * l8 * u8 * u8 * k381
             - m14 * l5 * u5 * u5 * k349 - m20 * l12 * u12 * u12 * k427
@@ -2545,8 +2522,8 @@ pub fn linear_system(
                 - m14 * l9 * u9 * u9 * k399 - m17 * l4 * u4 * u4 * k335
                 - m20 * l9 * u9 * u9 * k399 - m14 * l11 * u11 * u11 * k414
                 - m16 * l10 * u10 * u10 * k409 - m20 * l4 * u4 * u4 * k335
-                - m17 * g * k84 - m15 * l4 * u4 * u4 * k335)
-            + (-(m18 * l1 * u1 * u1 * k275) - m20 * g * k84
+                - m17 * g * k54 - m15 * l4 * u4 * u4 * k335)
+            + (-(m18 * l1 * u1 * u1 * k275) - m20 * g * k54
                 + m18 * l17 * u17 * u17 * k442 + m15 * l15 * u15 * u15 * k438
                 - m18 * l7 * u7 * u7 * k374 - m19 * l4 * u4 * u4 * k335
                 - m14 * l4 * u4 * u4 * k335 - m18 * l4 * u4 * u4 * k335
@@ -2554,7 +2531,7 @@ pub fn linear_system(
                 + m18 * l15 * u15 * u15 * k438 - m19 * l6 * u6 * u6 * k361
                 - m15 * l7 * u7 * u7 * k374 - m14 * l2 * u2 * u2 * k301
                 - m15 * l12 * u12 * u12 * k427 - m17 * l13 * u13 * u13 * k431)
-            + (-(m19 * g * k84) + m19 * l19 * u19 * u19 * k443
+            + (-(m19 * g * k54) + m19 * l19 * u19 * u19 * k443
                 - m19 * l2 * u2 * u2 * k301 - m14 * l7 * u7 * u7 * k374
                 - m14 * l3 * u3 * u3 * k318 - m20 * l13 * u13 * u13 * k431
                 - m15 * l2 * u2 * u2 * k301 - m17 * l5 * u5 * u5 * k349
@@ -2564,21 +2541,21 @@ pub fn linear_system(
                 - m14 * l1 * u1 * u1 * k275 + m20 * l19 * u19 * u19 * k443)
             + (-(m18 * l9 * u9 * u9 * k399) - m16 * l1 * u1 * u1 * k275
                 + m19 * l15 * u15 * u15 * k438 - m14 * l12 * u12 * u12 * k427
-                - m17 * l6 * u6 * u6 * k361 - m18 * l2 * u2 * u2 * k301 - m16 * g * k84
-                - m18 * g * k84 + m17 * l16 * u16 * u16 * k439
+                - m17 * l6 * u6 * u6 * k361 - m18 * l2 * u2 * u2 * k301 - m16 * g * k54
+                - m18 * g * k54 + m17 * l16 * u16 * u16 * k439
                 - m20 * l5 * u5 * u5 * k349 - m16 * l4 * u4 * u4 * k335
-                - m14 * l6 * u6 * u6 * k361 - m15 * g * k84 - m15 * l9 * u9 * u9 * k399
+                - m14 * l6 * u6 * u6 * k361 - m15 * g * k54 - m15 * l9 * u9 * u9 * k399
                 - m17 * l8 * u8 * u8 * k381 - m17 * l10 * u10 * u10 * k409)
             + (-(m18 * l13 * u13 * u13 * k431) + m20 * l17 * u17 * u17 * k442
-                - m19 * l7 * u7 * u7 * k374 - m19 * l1 * u1 * u1 * k275 - m14 * g * k84
+                - m19 * l7 * u7 * u7 * k374 - m19 * l1 * u1 * u1 * k275 - m14 * g * k54
                 - m18 * l3 * u3 * u3 * k318 - m17 * l2 * u2 * u2 * k301));
     rhs[15] = l15
         * ((-(m18 * l4 * u4 * u4 * k330) - m19 * l2 * u2 * u2 * k303
             - m19 * l9 * u9 * u9 * k396 + m18 * l16 * u16 * u16 * k444
             - m20 * l13 * u13 * u13 * k434 - m16 * l11 * u11 * u11 * k415
             - m18 * l14 * u14 * u14 * k438 - m15 * l9 * u9 * u9 * k396
-            + m20 * l18 * u18 * u18 * k445 - m16 * g * k86 - m18 * g * k86
-            - m15 * g * k86 - m17 * l6 * u6 * u6 * k360 + m17 * l17 * u17 * u17 * k446
+            + m20 * l18 * u18 * u18 * k445 - m16 * g * k58 - m18 * g * k58
+            - m15 * g * k58 - m17 * l6 * u6 * u6 * k360 + m17 * l17 * u17 * u17 * k446
             + m20 * l16 * u16 * u16 * k444 - m19 * l7 * u7 * u7 * k375)
             + (-(m18 * l3 * u3 * u3 * k307) - m20 * l5 * u5 * u5 * k347
                 - m19 * l8 * u8 * u8 * k389 - m19 * l1 * u1 * u1 * k273
@@ -2596,7 +2573,7 @@ pub fn linear_system(
                 - m15 * l14 * u14 * u14 * k438 - m16 * l12 * u12 * u12 * k426
                 - m16 * l14 * u14 * u14 * k438 - m18 * l6 * u6 * u6 * k360
                 - m17 * l12 * u12 * u12 * k426 - m20 * l8 * u8 * u8 * k389)
-            + (-(m20 * g * k86) - m16 * l5 * u5 * u5 * k347
+            + (-(m20 * g * k58) - m16 * l5 * u5 * u5 * k347
                 + m20 * l19 * u19 * u19 * k447 - m16 * l3 * u3 * u3 * k307
                 - m20 * l4 * u4 * u4 * k330 - m16 * l7 * u7 * u7 * k375
                 - m17 * l11 * u11 * u11 * k415 - m15 * l3 * u3 * u3 * k307
@@ -2611,13 +2588,13 @@ pub fn linear_system(
                 - m19 * l12 * u12 * u12 * k426 - m16 * l8 * u8 * u8 * k389
                 - m18 * l11 * u11 * u11 * k415 - m20 * l7 * u7 * u7 * k375
                 - m15 * l4 * u4 * u4 * k330 - m20 * l9 * u9 * u9 * k396
-                - m20 * l11 * u11 * u11 * k415 - m17 * g * k86)
+                - m20 * l11 * u11 * u11 * k415 - m17 * g * k58)
             + (m19 * l17 * u17 * u17 * k446 - m17 * l1 * u1 * u1 * k273
                 - m18 * l12 * u12 * u12 * k426 - m17 * l8 * u8 * u8 * k389
                 - m15 * l13 * u13 * u13 * k434 - m16 * l6 * u6 * u6 * k360
                 - m15 * l6 * u6 * u6 * k360 - m18 * l8 * u8 * u8 * k389
                 - m20 * l1 * u1 * u1 * k273 + m19 * l18 * u18 * u18 * k445
-                - m19 * g * k86 + m19 * l16 * u16 * u16 * k444
+                - m19 * g * k58 + m19 * l16 * u16 * u16 * k444
                 - m19 * l10 * u10 * u10 * k412 - m20 * l14 * u14 * u14 * k438
                 - m18 * l7 * u7 * u7 * k375 - m16 * l4 * u4 * u4 * k330)
             + (-(m19 * l5 * u5 * u5 * k347) + m20 * l20 * u20 * u20 * k448
@@ -2635,12 +2612,12 @@ pub fn linear_system(
             - m20 * l5 * u5 * u5 * k345 - m17 * l8 * u8 * u8 * k390
             - m17 * l3 * u3 * u3 * k321 - m16 * l14 * u14 * u14 * k439)
             + (-(m20 * l2 * u2 * u2 * k288) - m20 * l14 * u14 * u14 * k439
-                - m19 * l12 * u12 * u12 * k428 - m18 * g * k88
+                - m19 * l12 * u12 * u12 * k428 - m18 * g * k62
                 - m16 * l15 * u15 * u15 * k444 + m20 * l20 * u20 * u20 * k450
                 - m16 * l4 * u4 * u4 * k337 - m17 * l7 * u7 * u7 * k377
                 - m19 * l4 * u4 * u4 * k337 - m19 * l14 * u14 * u14 * k439
                 - m16 * l13 * u13 * u13 * k432 - m16 * l5 * u5 * u5 * k345
-                - m17 * g * k88 - m18 * l3 * u3 * u3 * k321
+                - m17 * g * k62 - m18 * l3 * u3 * u3 * k321
                 - m20 * l15 * u15 * u15 * k444 - m18 * l2 * u2 * u2 * k288)
             + (-(m16 * l9 * u9 * u9 * k393) - m20 * l9 * u9 * u9 * k393
                 - m18 * l7 * u7 * u7 * k377 - m19 * l2 * u2 * u2 * k288
@@ -2659,7 +2636,7 @@ pub fn linear_system(
                 - m20 * l3 * u3 * u3 * k321 + m19 * l18 * u18 * u18 * k452
                 - m16 * l8 * u8 * u8 * k390 - m20 * l12 * u12 * u12 * k428)
             + (-(m17 * l1 * u1 * u1 * k282) - m18 * l9 * u9 * u9 * k393
-                - m19 * l3 * u3 * u3 * k321 - m19 * g * k88
+                - m19 * l3 * u3 * u3 * k321 - m19 * g * k62
                 + m18 * l18 * u18 * u18 * k452 - m20 * l7 * u7 * u7 * k377
                 - m19 * l13 * u13 * u13 * k432 - m17 * l9 * u9 * u9 * k393
                 - m19 * l1 * u1 * u1 * k282 + m19 * l17 * u17 * u17 * k451
@@ -2669,7 +2646,7 @@ pub fn linear_system(
             + (-(m18 * l4 * u4 * u4 * k337) - m19 * l9 * u9 * u9 * k393
                 - m19 * l8 * u8 * u8 * k390 - m17 * l4 * u4 * u4 * k337
                 - m17 * l13 * u13 * u13 * k432 - m18 * l6 * u6 * u6 * k363
-                - m20 * g * k88 - m16 * g * k88 - m18 * l10 * u10 * u10 * k406
+                - m20 * g * k62 - m16 * g * k62 - m18 * l10 * u10 * u10 * k406
                 - m17 * l12 * u12 * u12 * k428));
     rhs[17] = l17
         * ((-(m17 * l7 * u7 * u7 * k380) - m19 * l15 * u15 * u15 * k446
@@ -2681,7 +2658,7 @@ pub fn linear_system(
             - m19 * l5 * u5 * u5 * k352 - m20 * l2 * u2 * u2 * k292
             + m20 * l20 * u20 * u20 * k455 - m20 * l11 * u11 * u11 * k421)
             + (-(m20 * l13 * u13 * u13 * k436) - m19 * l7 * u7 * u7 * k380
-                - m20 * g * k90 - m19 * l2 * u2 * u2 * k292 - m18 * l2 * u2 * u2 * k292
+                - m20 * g * k65 - m19 * l2 * u2 * u2 * k292 - m18 * l2 * u2 * u2 * k292
                 - m17 * l6 * u6 * u6 * k364 - m18 * l15 * u15 * u15 * k446
                 - m19 * l14 * u14 * u14 * k442 - m20 * l15 * u15 * u15 * k446
                 - m20 * l6 * u6 * u6 * k364 - m18 * l5 * u5 * u5 * k352
@@ -2694,13 +2671,13 @@ pub fn linear_system(
                 - m17 * l2 * u2 * u2 * k292 - m19 * l8 * u8 * u8 * k387
                 - m18 * l16 * u16 * u16 * k451 - m18 * l13 * u13 * u13 * k436
                 - m17 * l1 * u1 * u1 * k287 - m17 * l5 * u5 * u5 * k352
-                - m18 * l6 * u6 * u6 * k364 - m20 * l5 * u5 * u5 * k352 - m18 * g * k90
+                - m18 * l6 * u6 * u6 * k364 - m20 * l5 * u5 * u5 * k352 - m18 * g * k65
                 - m20 * l10 * u10 * u10 * k411)
             + (-(m19 * l9 * u9 * u9 * k400) - m19 * l6 * u6 * u6 * k364
                 - m18 * l1 * u1 * u1 * k287 - m20 * l7 * u7 * u7 * k380
-                + m20 * l18 * u18 * u18 * k454 - m19 * g * k90
+                + m20 * l18 * u18 * u18 * k454 - m19 * g * k65
                 - m17 * l13 * u13 * u13 * k436 - m19 * l13 * u13 * u13 * k436
-                - m17 * l9 * u9 * u9 * k400 - m17 * g * k90 - m20 * l4 * u4 * u4 * k332
+                - m17 * l9 * u9 * u9 * k400 - m17 * g * k65 - m20 * l4 * u4 * u4 * k332
                 - m19 * l10 * u10 * u10 * k411 - m17 * l8 * u8 * u8 * k387
                 - m19 * l16 * u16 * u16 * k451 - m19 * l4 * u4 * u4 * k332
                 - m18 * l10 * u10 * u10 * k411)
@@ -2724,28 +2701,28 @@ pub fn linear_system(
                 - m19 * l15 * u15 * u15 * k445 - m20 * l10 * u10 * u10 * k408
                 - m20 * l4 * u4 * u4 * k336 - m18 * l2 * u2 * u2 * k304
                 + m19 * l19 * u19 * u19 * k457 - m19 * l10 * u10 * u10 * k408
-                - m20 * l12 * u12 * u12 * k424 - m18 * g * k92
+                - m20 * l12 * u12 * u12 * k424 - m18 * g * k70
                 - m20 * l3 * u3 * u3 * k320 - m19 * l7 * u7 * u7 * k376)
             + (-(m18 * l6 * u6 * u6 * k355) - m18 * l15 * u15 * u15 * k445
                 - m18 * l7 * u7 * u7 * k376 - m20 * l14 * u14 * u14 * k440
                 - m18 * l17 * u17 * u17 * k454 - m19 * l17 * u17 * u17 * k454
-                - m19 * g * k92 - m18 * l9 * u9 * u9 * k402 - m20 * l5 * u5 * u5 * k343
+                - m19 * g * k70 - m18 * l9 * u9 * u9 * k402 - m20 * l5 * u5 * u5 * k343
                 - m20 * l15 * u15 * u15 * k445 - m20 * l13 * u13 * u13 * k435
                 - m20 * l17 * u17 * u17 * k454 - m18 * l13 * u13 * u13 * k435
                 - m18 * l16 * u16 * u16 * k452 - m19 * l2 * u2 * u2 * k304
                 - m19 * l13 * u13 * u13 * k435)
             + (-(m18 * l5 * u5 * u5 * k343) - m20 * l1 * u1 * u1 * k284
                 - m20 * l16 * u16 * u16 * k452 - m19 * l12 * u12 * u12 * k424
-                - m20 * l11 * u11 * u11 * k419 - m20 * g * k92
+                - m20 * l11 * u11 * u11 * k419 - m20 * g * k70
                 - m19 * l11 * u11 * u11 * k419 - m19 * l4 * u4 * u4 * k336
                 - m19 * l1 * u1 * u1 * k284));
     rhs[19] = l19
         * ((-(m19 * l11 * u11 * u11 * k416) - m19 * l16 * u16 * u16 * k449
-            - m19 * l6 * u6 * u6 * k367 - m20 * g * k94 - m20 * l17 * u17 * u17 * k453
+            - m19 * l6 * u6 * u6 * k367 - m20 * g * k73 - m20 * l17 * u17 * u17 * k453
             - m20 * l12 * u12 * u12 * k429 - m20 * l4 * u4 * u4 * k334
             - m19 * l13 * u13 * u13 * k433 - m19 * l4 * u4 * u4 * k334
             - m19 * l8 * u8 * u8 * k391 - m20 * l5 * u5 * u5 * k351
-            - m20 * l10 * u10 * u10 * k410 - m19 * g * k94 - m20 * l18 * u18 * u18 * k457
+            - m20 * l10 * u10 * u10 * k410 - m19 * g * k73 - m20 * l18 * u18 * u18 * k457
             - m19 * l1 * u1 * u1 * k286 - m20 * l6 * u6 * u6 * k367)
             + (-(m20 * l16 * u16 * u16 * k449) - m19 * l12 * u12 * u12 * k429
                 - m19 * l7 * u7 * u7 * k379 - m19 * l2 * u2 * u2 * k295
@@ -2763,7 +2740,7 @@ pub fn linear_system(
         * ((l8 * u8 * u8 * k388 + l2 * u2 * u2 * k305 + l17 * u17 * u17 * k455
             + l11 * u11 * u11 * k420 + l19 * u19 * u19 * k458 + l10 * u10 * u10 * k413
             + l13 * u13 * u13 * k437 + l9 * u9 * u9 * k403 + l5 * u5 * u5 * k353
-            + g * k96 + l4 * u4 * u4 * k338 + l3 * u3 * u3 * k322 + l1 * u1 * u1 * k283
+            + g * k77 + l4 * u4 * u4 * k338 + l3 * u3 * u3 * k322 + l1 * u1 * u1 * k283
             + l15 * u15 * u15 * k448 + l6 * u6 * u6 * k365 + l18 * u18 * u18 * k456)
             + (l12 * u12 * u12 * k430 + l16 * u16 * u16 * k450 + l7 * u7 * u7 * k378
                 + l14 * u14 * u14 * k441)));
@@ -3122,2021 +3099,1981 @@ pub fn energy(
     let l19 = p[39];
     let l20 = p[40];
     let g = p[41];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::cos(q5);
-    let k2 = ::libm::cos(q13);
-    let k3 = ::libm::cos(q11);
-    let k4 = ::libm::cos(q4);
-    let k5 = ::libm::cos(q14);
-    let k6 = ::libm::sin(q2);
-    let k7 = ::libm::sin(q16);
-    let k8 = ::libm::sin(q1);
-    let k9 = ::libm::sin(q6);
-    let k10 = ::libm::cos(q8);
-    let k11 = ::libm::cos(q3);
-    let k12 = ::libm::cos(q1);
-    let k13 = ::libm::sin(q11);
-    let k14 = ::libm::sin(q9);
-    let k15 = ::libm::sin(q14);
-    let k16 = ::libm::sin(q18);
-    let k17 = ::libm::sin(q3);
-    let k18 = ::libm::sin(q17);
-    let k19 = ::libm::sin(q10);
-    let k20 = ::libm::sin(q7);
-    let k21 = ::libm::sin(q15);
-    let k22 = ::libm::cos(q17);
-    let k23 = ::libm::cos(q9);
-    let k24 = ::libm::cos(q6);
-    let k25 = ::libm::sin(q4);
-    let k26 = ::libm::cos(q10);
-    let k27 = ::libm::cos(q18);
-    let k28 = ::libm::cos(q7);
-    let k29 = ::libm::sin(q5);
-    let k30 = ::libm::sin(q12);
-    let k31 = ::libm::cos(q12);
-    let k32 = ::libm::cos(q15);
-    let k33 = ::libm::sin(q13);
-    let k34 = ::libm::cos(q19);
-    let k35 = ::libm::sin(q20);
-    let k36 = ::libm::sin(q8);
-    let k37 = ::libm::cos(q16);
-    let k38 = ::libm::cos(q20);
-    let k39 = ::libm::sin(q19);
-    out[0] = (m18 * l2 * l5 * u2 * u5 * k0 * k1 + m18 * l11 * l13 * u11 * u13 * k2 * k3
-        + m19 * l4 * l14 * u4 * u14 * k4 * k5 - m17 * l2 * u0 * u2 * k6
-        + 0.5 * m12 * l4 * l4 * u4 * u4 - m16 * l16 * u0 * u16 * k7
-        - m11 * l1 * u0 * u1 * k8 + m18 * l1 * l16 * u1 * u16 * k7 * k8
-        + m10 * l2 * l6 * u2 * u6 * k9 * k6 + m19 * l4 * l8 * u4 * u8 * k10 * k4
-        + m13 * l1 * l3 * u1 * u3 * k11 * k12 + m15 * l9 * l11 * u9 * u11 * k13 * k14
-        + m20 * l2 * l14 * u2 * u14 * k6 * k15 + m20 * l14 * l18 * u14 * u18 * k16 * k15
-        + m20 * l3 * l17 * u3 * u17 * k17 * k18 - m12 * l10 * u0 * u10 * k19)
-        + (m7 * l3 * l4 * u3 * u4 * k11 * k4 + m20 * l7 * l15 * u7 * u15 * k20 * k21
-            + m8 * l1 * l3 * u1 * u3 * k17 * k8 + m9 * l2 * l7 * u2 * u7 * k20 * k6
-            + m7 * l1 * l2 * u1 * u2 * k6 * k8 + m19 * l14 * l17 * u14 * u17 * k22 * k5
-            + m9 * l6 * l9 * u6 * u9 * k23 * k24 + m8 * l4 * l5 * u4 * u5 * k1 * k4
-            + m12 * l1 * l4 * u1 * u4 * k8 * k25 + m20 * l6 * l10 * u6 * u10 * k24 * k26
-            - m14 * l14 * u0 * u14 * k15 + m16 * l10 * l16 * u10 * u16 * k7 * k19
-            + m19 * l3 * l18 * u3 * u18 * k11 * k27 + m7 * l1 * l7 * u1 * u7 * k28 * k12
-            + m19 * l2 * l18 * u2 * u18 * k6 * k16 + m18 * l5 * l7 * u5 * u7 * k20 * k29)
-        + (m19 * l2 * l8 * u2 * u8 * k0 * k10 + m16 * l2 * l12 * u2 * u12 * k6 * k30
-            + m20 * l4 * l14 * u4 * u14 * k4 * k5 + m18 * l3 * l15 * u3 * u15 * k17 * k21
-            + m17 * l3 * l10 * u3 * u10 * k11 * k26
-            + m19 * l10 * l18 * u10 * u18 * k27 * k26
-            + m16 * l9 * l14 * u9 * u14 * k23 * k5 + m10 * l1 * l10 * u1 * u10 * k19 * k8
-            + m9 * l7 * l9 * u7 * u9 * k20 * k14 + m20 * l1 * l13 * u1 * u13 * k2 * k12
-            + m15 * l12 * l13 * u12 * u13 * k2 * k31
-            + m17 * l1 * l10 * u1 * u10 * k19 * k8 + m13 * l1 * l10 * u1 * u10 * k19 * k8
-            + m20 * l2 * l7 * u2 * u7 * k0 * k28 + m13 * l6 * l13 * u6 * u13 * k2 * k24
-            + m20 * l10 * l15 * u10 * u15 * k32 * k26)
-        + (m11 * l1 * l3 * u1 * u3 * k11 * k12 + m6 * l3 * l6 * u3 * u6 * k11 * k24
-            + m18 * l7 * l13 * u7 * u13 * k20 * k33
-            + m17 * l6 * l15 * u6 * u15 * k24 * k32 + m17 * l1 * l5 * u1 * u5 * k1 * k12
-            + m15 * l4 * l13 * u4 * u13 * k33 * k25
-            + m20 * l1 * l14 * u1 * u14 * k5 * k12
-            + m18 * l1 * l10 * u1 * u10 * k12 * k26
-            + m20 * l10 * l18 * u10 * u18 * k27 * k26
-            + m19 * l3 * l8 * u3 * u8 * k11 * k10 + m20 * l5 * l11 * u5 * u11 * k1 * k3
-            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k22 * k26
-            + m15 * l14 * l15 * u14 * u15 * k21 * k15
-            + m11 * l2 * l5 * u2 * u5 * k6 * k29 + 0.5 * m20 * u0 * u0)
-        + (m10 * l4 * l7 * u4 * u7 * k28 * k4 + m20 * l13 * l19 * u13 * u19 * k2 * k34
-            + m20 * l11 * l20 * u11 * u20 * k13 * k35
-            + m20 * l12 * l15 * u12 * u15 * k30 * k21
-            + m15 * l5 * l8 * u5 * u8 * k29 * k36 + m12 * l2 * l9 * u2 * u9 * k23 * k0
-            + m12 * l3 * l11 * u3 * u11 * k13 * k17
-            + m18 * l13 * l14 * u13 * u14 * k33 * k15
-            + m8 * l1 * l8 * u1 * u8 * k10 * k12 + m18 * l4 * l18 * u4 * u18 * k4 * k27
-            + m18 * l12 * l13 * u12 * u13 * k2 * k31 + m4 * l1 * l2 * u1 * u2 * k0 * k12
-            + m13 * l11 * l13 * u11 * u13 * k13 * k33
-            + m15 * l1 * l13 * u1 * u13 * k33 * k8 - m9 * l2 * u0 * u2 * k6
-            + m15 * l12 * l15 * u12 * u15 * k31 * k32)
-        + (m18 * l14 * l15 * u14 * u15 * k21 * k15
-            + m20 * l5 * l10 * u5 * u10 * k19 * k29 - m18 * l4 * u0 * u4 * k25
-            + m20 * l9 * l17 * u9 * u17 * k18 * k14 + m16 * l1 * l8 * u1 * u8 * k10 * k12
-            + m16 * l2 * l9 * u2 * u9 * k23 * k0 + m18 * l4 * l13 * u4 * u13 * k33 * k25
-            - m17 * l14 * u0 * u14 * k15 + m15 * l5 * l10 * u5 * u10 * k19 * k29
-            - m6 * l2 * u0 * u2 * k6 + m15 * l4 * l9 * u4 * u9 * k23 * k4
-            + m18 * l7 * l17 * u7 * u17 * k20 * k18
-            + m10 * l8 * l10 * u8 * u10 * k19 * k36
-            + m15 * l8 * l10 * u8 * u10 * k19 * k36 + m13 * l5 * l8 * u5 * u8 * k10 * k1
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q5);
+    let (k4, k5) = ::libm::sincos(q13);
+    let (k6, k7) = ::libm::sincos(q11);
+    let (k8, k9) = ::libm::sincos(q4);
+    let (k10, k11) = ::libm::sincos(q14);
+    let (k12, k13) = ::libm::sincos(q16);
+    let (k14, k15) = ::libm::sincos(q1);
+    let (k16, k17) = ::libm::sincos(q6);
+    let (k18, k19) = ::libm::sincos(q8);
+    let (k20, k21) = ::libm::sincos(q3);
+    let (k22, k23) = ::libm::sincos(q9);
+    let (k24, k25) = ::libm::sincos(q18);
+    let (k26, k27) = ::libm::sincos(q17);
+    let (k28, k29) = ::libm::sincos(q10);
+    let (k30, k31) = ::libm::sincos(q7);
+    let (k32, k33) = ::libm::sincos(q15);
+    let (k34, k35) = ::libm::sincos(q12);
+    let (k36, k37) = ::libm::sincos(q19);
+    let (k38, k39) = ::libm::sincos(q20);
+    out[0] = (m18 * l2 * l5 * u2 * u5 * k1 * k3 + m18 * l11 * l13 * u11 * u13 * k5 * k7
+        + m19 * l4 * l14 * u4 * u14 * k9 * k11 - m17 * l2 * u0 * u2 * k0
+        + 0.5 * m12 * l4 * l4 * u4 * u4 - m16 * l16 * u0 * u16 * k12
+        - m11 * l1 * u0 * u1 * k14 + m18 * l1 * l16 * u1 * u16 * k12 * k14
+        + m10 * l2 * l6 * u2 * u6 * k16 * k0 + m19 * l4 * l8 * u4 * u8 * k19 * k9
+        + m13 * l1 * l3 * u1 * u3 * k21 * k15 + m15 * l9 * l11 * u9 * u11 * k6 * k22
+        + m20 * l2 * l14 * u2 * u14 * k0 * k10 + m20 * l14 * l18 * u14 * u18 * k24 * k10
+        + m20 * l3 * l17 * u3 * u17 * k20 * k26 - m12 * l10 * u0 * u10 * k28)
+        + (m7 * l3 * l4 * u3 * u4 * k21 * k9 + m20 * l7 * l15 * u7 * u15 * k30 * k32
+            + m8 * l1 * l3 * u1 * u3 * k20 * k14 + m9 * l2 * l7 * u2 * u7 * k30 * k0
+            + m7 * l1 * l2 * u1 * u2 * k0 * k14 + m19 * l14 * l17 * u14 * u17 * k27 * k11
+            + m9 * l6 * l9 * u6 * u9 * k23 * k17 + m8 * l4 * l5 * u4 * u5 * k3 * k9
+            + m12 * l1 * l4 * u1 * u4 * k14 * k8 + m20 * l6 * l10 * u6 * u10 * k17 * k29
+            - m14 * l14 * u0 * u14 * k10 + m16 * l10 * l16 * u10 * u16 * k12 * k28
+            + m19 * l3 * l18 * u3 * u18 * k21 * k25 + m7 * l1 * l7 * u1 * u7 * k31 * k15
+            + m19 * l2 * l18 * u2 * u18 * k0 * k24 + m18 * l5 * l7 * u5 * u7 * k30 * k2)
+        + (m19 * l2 * l8 * u2 * u8 * k1 * k19 + m16 * l2 * l12 * u2 * u12 * k0 * k34
+            + m20 * l4 * l14 * u4 * u14 * k9 * k11
+            + m18 * l3 * l15 * u3 * u15 * k20 * k32
+            + m17 * l3 * l10 * u3 * u10 * k21 * k29
+            + m19 * l10 * l18 * u10 * u18 * k25 * k29
+            + m16 * l9 * l14 * u9 * u14 * k23 * k11
+            + m10 * l1 * l10 * u1 * u10 * k28 * k14 + m9 * l7 * l9 * u7 * u9 * k30 * k22
+            + m20 * l1 * l13 * u1 * u13 * k5 * k15
+            + m15 * l12 * l13 * u12 * u13 * k5 * k35
+            + m17 * l1 * l10 * u1 * u10 * k28 * k14
+            + m13 * l1 * l10 * u1 * u10 * k28 * k14 + m20 * l2 * l7 * u2 * u7 * k1 * k31
+            + m13 * l6 * l13 * u6 * u13 * k5 * k17
+            + m20 * l10 * l15 * u10 * u15 * k33 * k29)
+        + (m11 * l1 * l3 * u1 * u3 * k21 * k15 + m6 * l3 * l6 * u3 * u6 * k21 * k17
+            + m18 * l7 * l13 * u7 * u13 * k30 * k4
+            + m17 * l6 * l15 * u6 * u15 * k17 * k33 + m17 * l1 * l5 * u1 * u5 * k3 * k15
+            + m15 * l4 * l13 * u4 * u13 * k4 * k8 + m20 * l1 * l14 * u1 * u14 * k11 * k15
+            + m18 * l1 * l10 * u1 * u10 * k15 * k29
+            + m20 * l10 * l18 * u10 * u18 * k25 * k29
+            + m19 * l3 * l8 * u3 * u8 * k21 * k19 + m20 * l5 * l11 * u5 * u11 * k3 * k7
+            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k27 * k29
+            + m15 * l14 * l15 * u14 * u15 * k32 * k10 + m11 * l2 * l5 * u2 * u5 * k0 * k2
+            + 0.5 * m20 * u0 * u0)
+        + (m10 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l13 * l19 * u13 * u19 * k5 * k37
+            + m20 * l11 * l20 * u11 * u20 * k6 * k38
+            + m20 * l12 * l15 * u12 * u15 * k34 * k32
+            + m15 * l5 * l8 * u5 * u8 * k2 * k18 + m12 * l2 * l9 * u2 * u9 * k23 * k1
+            + m12 * l3 * l11 * u3 * u11 * k6 * k20
+            + m18 * l13 * l14 * u13 * u14 * k4 * k10 + m8 * l1 * l8 * u1 * u8 * k19 * k15
+            + m18 * l4 * l18 * u4 * u18 * k9 * k25
+            + m18 * l12 * l13 * u12 * u13 * k5 * k35 + m4 * l1 * l2 * u1 * u2 * k1 * k15
+            + m13 * l11 * l13 * u11 * u13 * k6 * k4
+            + m15 * l1 * l13 * u1 * u13 * k4 * k14 - m9 * l2 * u0 * u2 * k0
+            + m15 * l12 * l15 * u12 * u15 * k35 * k33)
+        + (m18 * l14 * l15 * u14 * u15 * k32 * k10 + m20 * l5 * l10 * u5 * u10 * k28 * k2
+            - m18 * l4 * u0 * u4 * k8 + m20 * l9 * l17 * u9 * u17 * k26 * k22
+            + m16 * l1 * l8 * u1 * u8 * k19 * k15 + m16 * l2 * l9 * u2 * u9 * k23 * k1
+            + m18 * l4 * l13 * u4 * u13 * k4 * k8 - m17 * l14 * u0 * u14 * k10
+            + m15 * l5 * l10 * u5 * u10 * k28 * k2 - m6 * l2 * u0 * u2 * k0
+            + m15 * l4 * l9 * u4 * u9 * k23 * k9 + m18 * l7 * l17 * u7 * u17 * k30 * k26
+            + m10 * l8 * l10 * u8 * u10 * k28 * k18
+            + m15 * l8 * l10 * u8 * u10 * k28 * k18 + m13 * l5 * l8 * u5 * u8 * k19 * k3
             + 0.5 * m10 * u0 * u0)
-        + (-(m2 * l1 * u0 * u1 * k8) + m7 * l2 * l5 * u2 * u5 * k0 * k1
-            - m8 * l7 * u0 * u7 * k20 + m19 * l11 * l13 * u11 * u13 * k13 * k33
-            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k1 * k3
-            + m14 * l2 * l13 * u2 * u13 * k33 * k6 + m10 * l1 * l7 * u1 * u7 * k28 * k12
-            + m18 * l5 * l17 * u5 * u17 * k18 * k29
-            + m17 * l9 * l11 * u9 * u11 * k13 * k14 + m7 * l2 * l7 * u2 * u7 * k0 * k28
-            + m9 * l1 * l8 * u1 * u8 * k8 * k36 + m17 * l3 * l17 * u3 * u17 * k11 * k22
-            + m13 * l2 * l10 * u2 * u10 * k0 * k26 - m10 * l10 * u0 * u10 * k19
-            + m16 * l4 * l14 * u4 * u14 * k25 * k15)
-        + (m18 * l6 * l16 * u6 * u16 * k9 * k7 + m20 * l13 * l17 * u13 * u17 * k33 * k18
-            + m9 * l1 * l5 * u1 * u5 * k8 * k29 - m9 * l1 * u0 * u1 * k8
-            + m19 * l8 * l10 * u8 * u10 * k10 * k26
-            + m17 * l6 * l12 * u6 * u12 * k9 * k30 + m4 * l1 * l3 * u1 * u3 * k17 * k8
-            + m15 * l3 * l7 * u3 * u7 * k11 * k28 + m15 * l6 * l14 * u6 * u14 * k9 * k15
-            + m17 * l2 * l16 * u2 * u16 * k0 * k37 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m19 * l13 * l19 * u13 * u19 * k2 * k34
-            + m18 * l10 * l11 * u10 * u11 * k13 * k19
-            + m13 * l5 * l13 * u5 * u13 * k1 * k2 - m16 * l13 * u0 * u13 * k33
-            + m4 * l3 * l4 * u3 * u4 * k11 * k4)
-        + (m18 * l4 * l11 * u4 * u11 * k4 * k3 + m14 * l1 * l4 * u1 * u4 * k8 * k25
-            + m12 * l1 * l9 * u1 * u9 * k23 * k12 + m7 * l5 * l6 * u5 * u6 * k9 * k29
-            + m11 * l4 * l6 * u4 * u6 * k9 * k25 + m13 * l7 * l13 * u7 * u13 * k28 * k2
-            + m16 * l2 * l16 * u2 * u16 * k0 * k37 + m15 * l4 * l10 * u4 * u10 * k4 * k26
-            + m9 * l3 * l4 * u3 * u4 * k17 * k25 + m16 * l6 * l12 * u6 * u12 * k9 * k30
-            - m16 * l11 * u0 * u11 * k13 + m20 * l1 * l20 * u1 * u20 * k38 * k12
-            - m17 * l4 * u0 * u4 * k25 + m14 * l2 * l12 * u2 * u12 * k6 * k30
-            + m5 * l2 * l5 * u2 * u5 * k0 * k1 + m7 * l4 * l7 * u4 * u7 * k20 * k25)
-        + (m16 * l13 * l15 * u13 * u15 * k33 * k21 + m12 * l2 * l7 * u2 * u7 * k0 * k28
-            + m20 * l3 * l14 * u3 * u14 * k11 * k5 + m15 * l6 * l8 * u6 * u8 * k10 * k24
-            + m18 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l9 * l11 * u9 * u11 * k23 * k3
-            - m18 * l10 * u0 * u10 * k19 + m20 * l8 * l14 * u8 * u14 * k36 * k15
-            + m20 * l7 * l10 * u7 * u10 * k20 * k19
-            + m18 * l4 * l17 * u4 * u17 * k18 * k25
-            + m15 * l5 * l10 * u5 * u10 * k1 * k26 + m9 * l1 * l2 * u1 * u2 * k0 * k12
-            + m19 * l4 * l10 * u4 * u10 * k4 * k26
-            + m15 * l11 * l15 * u11 * u15 * k13 * k21
-            + m14 * l5 * l11 * u5 * u11 * k13 * k29 - m20 * l1 * u0 * u1 * k8)
-        + (m20 * l3 * l10 * u3 * u10 * k17 * k19 + m20 * l1 * l16 * u1 * u16 * k37 * k12
-            + m12 * l1 * l11 * u1 * u11 * k13 * k8 + m17 * l1 * l8 * u1 * u8 * k10 * k12
-            + m15 * l4 * l5 * u4 * u5 * k25 * k29 + m18 * l2 * l14 * u2 * u14 * k0 * k5
-            - m1 * l1 * u0 * u1 * k8 + m19 * l6 * l17 * u6 * u17 * k22 * k24
-            + m19 * l8 * l15 * u8 * u15 * k10 * k32
-            + m15 * l13 * l14 * u13 * u14 * k33 * k15
-            + m13 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l2 * l13 * u2 * u13 * k0 * k2
-            + m20 * l2 * l18 * u2 * u18 * k6 * k16
-            + m17 * l4 * l10 * u4 * u10 * k19 * k25
-            + m20 * l19 * l20 * u19 * u20 * k34 * k38
-            + m19 * l8 * l10 * u8 * u10 * k19 * k36)
-        + (m12 * l6 * l11 * u6 * u11 * k24 * k3 + m17 * l11 * l16 * u11 * u16 * k37 * k3
-            + m16 * l10 * l15 * u10 * u15 * k32 * k26
-            + m17 * l15 * l17 * u15 * u17 * k22 * k32
-            + m14 * l2 * l11 * u2 * u11 * k0 * k3 + m11 * l3 * l4 * u3 * u4 * k17 * k25
-            + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k30 * k8
-            + m19 * l10 * l12 * u10 * u12 * k30 * k19
-            + m19 * l16 * l17 * u16 * u17 * k7 * k18
-            + m14 * l1 * l8 * u1 * u8 * k10 * k12
-            + m16 * l14 * l16 * u14 * u16 * k7 * k15
-            + m19 * l2 * l16 * u2 * u16 * k0 * k37 + m12 * l2 * l9 * u2 * u9 * k6 * k14
-            - m10 * l7 * u0 * u7 * k20 + m15 * l5 * l7 * u5 * u7 * k20 * k29)
-        + (m2 * l1 * l2 * u1 * u2 * k6 * k8 + 0.5 * m17 * l8 * l8 * u8 * u8
-            + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k16
-            + m20 * l1 * l7 * u1 * u7 * k28 * k12 + m19 * l3 * l16 * u3 * u16 * k17 * k7
-            + m8 * l7 * l8 * u7 * u8 * k10 * k28 + m15 * l2 * l14 * u2 * u14 * k6 * k15
-            + m18 * l5 * l18 * u5 * u18 * k1 * k27 + m7 * l1 * l5 * u1 * u5 * k8 * k29
-            + m18 * l12 * l16 * u12 * u16 * k30 * k7
-            + m20 * l17 * l19 * u17 * u19 * k22 * k34 + m20 * l1 * l2 * u1 * u2 * k6 * k8
-            + 0.5 * m15 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k0 * k24
-            + m14 * l10 * l12 * u10 * u12 * k30 * k19)
-        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k0 * k22
-            + m14 * l7 * l12 * u7 * u12 * k28 * k31 + 0.5 * m11 * l4 * l4 * u4 * u4
-            + m20 * l9 * l18 * u9 * u18 * k23 * k27 + m15 * l2 * l8 * u2 * u8 * k6 * k36
-            - m5 * l5 * u0 * u5 * k29 + m14 * l3 * l6 * u3 * u6 * k9 * k17
-            + m17 * l4 * l16 * u4 * u16 * k7 * k25
-            + m16 * l8 * l13 * u8 * u13 * k33 * k36 + m12 * l2 * l6 * u2 * u6 * k9 * k6
-            + m20 * l5 * l6 * u5 * u6 * k1 * k24 + m13 * l5 * l8 * u5 * u8 * k29 * k36
-            + m11 * l4 * l8 * u4 * u8 * k10 * k4 - m12 * l4 * u0 * u4 * k25
-            + m20 * l11 * l19 * u11 * u19 * k34 * k3)
-        + (m19 * l6 * l10 * u6 * u10 * k9 * k19 + m6 * l4 * l6 * u4 * u6 * k24 * k4
-            + m16 * l3 * l4 * u3 * u4 * k11 * k4 + m13 * l5 * l13 * u5 * u13 * k33 * k29
-            + m19 * l11 * l15 * u11 * u15 * k13 * k21
-            + m12 * l8 * l12 * u8 * u12 * k30 * k36
-            + m12 * l8 * l10 * u8 * u10 * k19 * k36 + m14 * l2 * l4 * u2 * u4 * k0 * k4
-            + m13 * l2 * l8 * u2 * u8 * k6 * k36 + m13 * l5 * l6 * u5 * u6 * k9 * k29
-            + m11 * l9 * l10 * u9 * u10 * k23 * k26 + m14 * l7 * l9 * u7 * u9 * k20 * k14
-            - m18 * l12 * u0 * u12 * k30 + m20 * l3 * l20 * u3 * u20 * k11 * k38
-            + m19 * l6 * l7 * u6 * u7 * k9 * k20 + m18 * l1 * l14 * u1 * u14 * k5 * k12)
-        + (m20 * l1 * l5 * u1 * u5 * k1 * k12 + m19 * l8 * l9 * u8 * u9 * k23 * k10
-            + m19 * l8 * l19 * u8 * u19 * k39 * k36 + m8 * l2 * l3 * u2 * u3 * k11 * k0
-            + m7 * l5 * l7 * u5 * u7 * k20 * k29 + m20 * l7 * l14 * u7 * u14 * k20 * k15
-            + m16 * l9 * l12 * u9 * u12 * k23 * k31
-            + m16 * l1 * l14 * u1 * u14 * k5 * k12 + m14 * l1 * l10 * u1 * u10 * k19 * k8
-            + m19 * l1 * l5 * u1 * u5 * k1 * k12 + m20 * l2 * l15 * u2 * u15 * k0 * k32
-            + m11 * l2 * l3 * u2 * u3 * k11 * k0 + 0.5 * m15 * l2 * l2 * u2 * u2
-            + m14 * l4 * l8 * u4 * u8 * k10 * k4 + m6 * l1 * l2 * u1 * u2 * k0 * k12
-            + m20 * l8 * l20 * u8 * u20 * k35 * k36)
-        + (m18 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l5 * l20 * u5 * u20 * k35 * k29
-            + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k8 * k25
-            + m18 * l13 * l16 * u13 * u16 * k2 * k37
-            + m19 * l8 * l13 * u8 * u13 * k33 * k36 - m12 * l6 * u0 * u6 * k9
-            + m11 * l2 * l11 * u2 * u11 * k0 * k3 - m17 * l11 * u0 * u11 * k13
-            + m19 * l4 * l15 * u4 * u15 * k21 * k25 + m15 * l2 * l14 * u2 * u14 * k0 * k5
-            + m17 * l13 * l15 * u13 * u15 * k33 * k21 + 0.5 * m7 * l3 * l3 * u3 * u3
-            + m20 * l7 * l13 * u7 * u13 * k28 * k2
-            + m18 * l9 * l15 * u9 * u15 * k21 * k14
-            + m16 * l10 * l16 * u10 * u16 * k37 * k26)
-        + (m16 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m13 * l7 * l7 * u7 * u7
-            + m17 * l5 * l9 * u5 * u9 * k14 * k29
-            + m20 * l13 * l18 * u13 * u18 * k33 * k16 + m5 * l1 * l3 * u1 * u3 * k17 * k8
-            + m17 * l3 * l16 * u3 * u16 * k11 * k37
-            + m10 * l7 * l10 * u7 * u10 * k20 * k19
-            + m14 * l9 * l11 * u9 * u11 * k23 * k3 + m12 * l1 * l6 * u1 * u6 * k9 * k8
-            + m11 * l1 * l4 * u1 * u4 * k8 * k25 + m16 * l8 * l9 * u8 * u9 * k14 * k36
-            + m17 * l1 * l12 * u1 * u12 * k31 * k12
-            + m15 * l3 * l10 * u3 * u10 * k11 * k26
-            + m20 * l1 * l19 * u1 * u19 * k39 * k8 + m4 * l3 * l4 * u3 * u4 * k17 * k25
-            + m18 * l4 * l12 * u4 * u12 * k31 * k4)
-        + (m20 * l1 * l11 * u1 * u11 * k3 * k12 + m16 * l4 * l16 * u4 * u16 * k37 * k4
-            + m12 * l6 * l8 * u6 * u8 * k10 * k24 + m18 * l9 * l18 * u9 * u18 * k23 * k27
-            + m8 * l1 * l7 * u1 * u7 * k20 * k8 + m13 * l8 * l12 * u8 * u12 * k30 * k36
-            - m15 * l11 * u0 * u11 * k13 + m15 * l1 * l9 * u1 * u9 * k23 * k12
-            + m11 * l6 * l7 * u6 * u7 * k28 * k24 + 0.5 * m7 * l2 * l2 * u2 * u2
-            + m14 * l2 * l9 * u2 * u9 * k6 * k14 - m18 * l13 * u0 * u13 * k33
-            + m14 * l5 * l10 * u5 * u10 * k19 * k29
-            + m18 * l11 * l17 * u11 * u17 * k13 * k18
-            + m15 * l1 * l13 * u1 * u13 * k2 * k12 + m14 * l2 * l7 * u2 * u7 * k20 * k6)
-        + (m13 * l3 * l6 * u3 * u6 * k9 * k17 + 0.5 * m9 * l1 * l1 * u1 * u1
-            + m19 * l1 * l17 * u1 * u17 * k8 * k18
-            + m20 * l17 * l19 * u17 * u19 * k39 * k18
-            + m19 * l3 * l16 * u3 * u16 * k11 * k37
-            + m17 * l14 * l16 * u14 * u16 * k7 * k15
-            + m17 * l4 * l5 * u4 * u5 * k25 * k29 + m8 * l3 * l8 * u3 * u8 * k11 * k10
-            + m17 * l10 * l16 * u10 * u16 * k7 * k19 + m3 * l1 * l2 * u1 * u2 * k6 * k8
-            + m19 * l4 * l16 * u4 * u16 * k37 * k4 + 0.5 * m14 * l6 * l6 * u6 * u6
-            + 0.5 * m12 * l11 * l11 * u11 * u11 + m18 * l17 * l18 * u17 * u18 * k16 * k18
-            + 0.5 * m14 * l1 * l1 * u1 * u1 + m11 * l7 * l11 * u7 * u11 * k13 * k20)
-        + (m14 * l6 * l14 * u6 * u14 * k9 * k15 + m20 * l5 * l13 * u5 * u13 * k1 * k2
-            + m18 * l10 * l13 * u10 * u13 * k33 * k19
-            + m13 * l2 * l9 * u2 * u9 * k23 * k0 + m8 * l2 * l7 * u2 * u7 * k0 * k28
-            + m7 * l4 * l5 * u4 * u5 * k25 * k29 + m20 * l2 * l5 * u2 * u5 * k6 * k29
-            + m5 * l1 * l5 * u1 * u5 * k8 * k29 - m8 * l3 * u0 * u3 * k17
-            + 0.5 * m16 * l4 * l4 * u4 * u4 + m15 * l11 * l13 * u11 * u13 * k13 * k33
-            + m16 * l12 * l14 * u12 * u14 * k31 * k5
-            + m15 * l2 * l15 * u2 * u15 * k6 * k21 + m20 * l8 * l11 * u8 * u11 * k10 * k3
-            + 0.5 * m13 * l1 * l1 * u1 * u1 + m14 * l2 * l10 * u2 * u10 * k6 * k19)
-        + (m9 * l3 * l4 * u3 * u4 * k11 * k4 + m13 * l9 * l10 * u9 * u10 * k19 * k14
-            + m20 * l10 * l15 * u10 * u15 * k21 * k19
-            + m19 * l3 * l6 * u3 * u6 * k9 * k17 - m18 * l7 * u0 * u7 * k20
-            + m19 * l17 * l19 * u17 * u19 * k39 * k18
-            + m19 * l3 * l6 * u3 * u6 * k11 * k24 + m15 * l8 * l11 * u8 * u11 * k10 * k3
-            + m15 * l8 * l12 * u8 * u12 * k30 * k36 + m18 * l1 * l5 * u1 * u5 * k8 * k29
-            + m10 * l2 * l7 * u2 * u7 * k20 * k6 + m12 * l1 * l11 * u1 * u11 * k3 * k12
-            + m8 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l3 * l9 * u3 * u9 * k23 * k11
-            - m12 * l8 * u0 * u8 * k36 + m18 * l10 * l11 * u10 * u11 * k3 * k26)
-        + (m20 * l1 * l11 * u1 * u11 * k13 * k8 + m18 * l16 * l18 * u16 * u18 * k7 * k16
-            + m19 * l11 * l16 * u11 * u16 * k37 * k3
-            + m17 * l7 * l16 * u7 * u16 * k20 * k7 + m9 * l3 * l6 * u3 * u6 * k11 * k24
-            + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k33 * k8
-            - m2 * l2 * u0 * u2 * k6 + m15 * l1 * l6 * u1 * u6 * k9 * k8
-            + m15 * l9 * l13 * u9 * u13 * k33 * k14
-            + m20 * l4 * l10 * u4 * u10 * k4 * k26 + m13 * l3 * l13 * u3 * u13 * k11 * k2
-            + m5 * l1 * l5 * u1 * u5 * k1 * k12 + m17 * l1 * l12 * u1 * u12 * k30 * k8
-            + m20 * l1 * l9 * u1 * u9 * k8 * k14 + m13 * l3 * l9 * u3 * u9 * k17 * k14)
-        + (m11 * l2 * l9 * u2 * u9 * k23 * k0 + m6 * l4 * l5 * u4 * u5 * k1 * k4
-            + m15 * l4 * l12 * u4 * u12 * k31 * k4
-            + m10 * l3 * l10 * u3 * u10 * k11 * k26
-            + m19 * l6 * l12 * u6 * u12 * k9 * k30 + m8 * l6 * l7 * u6 * u7 * k28 * k24
-            + m13 * l7 * l12 * u7 * u12 * k28 * k31 + m8 * l5 * l6 * u5 * u6 * k1 * k24
-            + m16 * l2 * l13 * u2 * u13 * k33 * k6
-            + m19 * l7 * l18 * u7 * u18 * k20 * k16
-            + m14 * l3 * l11 * u3 * u11 * k13 * k17
-            + m16 * l2 * l15 * u2 * u15 * k6 * k21
-            + m17 * l8 * l10 * u8 * u10 * k19 * k36
-            + m17 * l8 * l15 * u8 * u15 * k10 * k32 + m10 * l3 * l6 * u3 * u6 * k9 * k17
-            + m20 * l2 * l17 * u2 * u17 * k6 * k18)
-        + (m20 * l8 * l9 * u8 * u9 * k23 * k10 + m20 * l14 * l20 * u14 * u20 * k5 * k38
-            + m13 * l7 * l13 * u7 * u13 * k20 * k33 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m20 * l12 * l20 * u12 * u20 * k31 * k38
-            + m20 * l15 * l17 * u15 * u17 * k21 * k18
-            + m15 * l2 * l3 * u2 * u3 * k11 * k0 + m19 * l1 * l2 * u1 * u2 * k6 * k8
-            + m10 * l7 * l10 * u7 * u10 * k28 * k26 + m18 * l2 * l16 * u2 * u16 * k6 * k7
-            + m15 * l2 * l12 * u2 * u12 * k0 * k31 + m6 * l4 * l6 * u4 * u6 * k9 * k25
-            + 0.5 * m18 * l9 * l9 * u9 * u9 + m16 * l12 * l15 * u12 * u15 * k31 * k32
-            + m18 * l14 * l17 * u14 * u17 * k18 * k15
-            + m17 * l6 * l10 * u6 * u10 * k9 * k19)
-        + (m17 * l14 * l16 * u14 * u16 * k37 * k5 + m13 * l5 * l6 * u5 * u6 * k1 * k24
-            + m20 * l3 * l4 * u3 * u4 * k11 * k4 + m18 * l6 * l8 * u6 * u8 * k10 * k24
-            + m8 * l4 * l5 * u4 * u5 * k25 * k29 + m6 * l4 * l5 * u4 * u5 * k25 * k29
-            + m10 * l2 * l8 * u2 * u8 * k0 * k10 + m15 * l3 * l6 * u3 * u6 * k9 * k17
-            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k31 * k26
-            + m16 * l12 * l16 * u12 * u16 * k37 * k31
-            + m17 * l6 * l13 * u6 * u13 * k9 * k33 + m6 * l3 * l6 * u3 * u6 * k9 * k17
-            + m15 * l3 * l14 * u3 * u14 * k17 * k15
-            + m17 * l9 * l12 * u9 * u12 * k30 * k14
-            + m19 * l9 * l16 * u9 * u16 * k23 * k37)
-        + (m16 * l5 * l11 * u5 * u11 * k1 * k3 + m19 * l11 * l17 * u11 * u17 * k13 * k18
-            + m19 * l3 * l11 * u3 * u11 * k11 * k3 - m11 * l8 * u0 * u8 * k36
-            + m20 * l14 * l15 * u14 * u15 * k5 * k32 + m18 * l5 * l8 * u5 * u8 * k10 * k1
-            + m18 * l2 * l9 * u2 * u9 * k6 * k14 + m15 * l4 * l9 * u4 * u9 * k14 * k25
-            - m20 * l17 * u0 * u17 * k18 + m20 * l1 * l8 * u1 * u8 * k10 * k12
-            + m10 * l1 * l4 * u1 * u4 * k4 * k12 + m7 * l6 * l7 * u6 * u7 * k9 * k20
-            + m13 * l10 * l13 * u10 * u13 * k33 * k19
-            + m20 * l6 * l13 * u6 * u13 * k2 * k24 + m16 * l1 * l7 * u1 * u7 * k28 * k12
-            + m13 * l1 * l8 * u1 * u8 * k8 * k36)
-        + (m15 * l5 * l12 * u5 * u12 * k1 * k31 + m20 * l8 * l17 * u8 * u17 * k10 * k22
-            - m20 * l11 * u0 * u11 * k13 + m15 * l4 * l7 * u4 * u7 * k28 * k4
-            + m20 * l1 * l10 * u1 * u10 * k19 * k8 + m20 * l4 * l6 * u4 * u6 * k9 * k25
-            + m20 * l6 * l19 * u6 * u19 * k39 * k9
-            + m20 * l13 * l20 * u13 * u20 * k2 * k38 + m8 * l1 * l4 * u1 * u4 * k4 * k12
-            + m15 * l5 * l14 * u5 * u14 * k29 * k15 + m11 * l4 * l7 * u4 * u7 * k28 * k4
-            + 0.5 * m6 * l2 * l2 * u2 * u2 + m17 * l13 * l17 * u13 * u17 * k33 * k18
-            + m14 * l5 * l6 * u5 * u6 * k9 * k29 + m15 * l8 * l13 * u8 * u13 * k10 * k2
-            + m17 * l4 * l6 * u4 * u6 * k24 * k4)
-        + (m18 * l13 * l16 * u13 * u16 * k33 * k7 + m19 * l2 * l19 * u2 * u19 * k39 * k6
-            + m12 * l5 * l10 * u5 * u10 * k1 * k26
-            + m13 * l9 * l12 * u9 * u12 * k23 * k31
-            + m18 * l13 * l18 * u13 * u18 * k2 * k27
-            + m10 * l5 * l9 * u5 * u9 * k14 * k29 + m13 * l2 * l4 * u2 * u4 * k6 * k25
-            + m10 * l3 * l5 * u3 * u5 * k17 * k29 + m10 * l3 * l8 * u3 * u8 * k17 * k36
-            + m16 * l8 * l9 * u8 * u9 * k23 * k10 + m3 * l2 * l3 * u2 * u3 * k6 * k17
-            + m17 * l11 * l14 * u11 * u14 * k5 * k3
-            + m20 * l5 * l18 * u5 * u18 * k1 * k27
-            + m20 * l3 * l15 * u3 * u15 * k17 * k21 + m16 * l2 * l11 * u2 * u11 * k0 * k3
-            + m8 * l1 * l5 * u1 * u5 * k1 * k12)
-        + (m20 * l5 * l12 * u5 * u12 * k30 * k29 + m20 * l7 * l14 * u7 * u14 * k28 * k5
-            + m17 * l3 * l17 * u3 * u17 * k17 * k18 + m16 * l6 * l7 * u6 * u7 * k28 * k24
-            + m15 * l10 * l15 * u10 * u15 * k32 * k26
-            + m20 * l16 * l18 * u16 * u18 * k7 * k16
-            + m19 * l6 * l11 * u6 * u11 * k24 * k3 + m14 * l2 * l6 * u2 * u6 * k0 * k24
-            + m12 * l4 * l9 * u4 * u9 * k23 * k4 + m14 * l2 * l11 * u2 * u11 * k13 * k6
-            - m17 * l9 * u0 * u9 * k14 + m16 * l5 * l6 * u5 * u6 * k1 * k24
-            + m19 * l8 * l14 * u8 * u14 * k10 * k5 + m10 * l8 * l9 * u8 * u9 * k14 * k36
-            + m12 * l4 * l11 * u4 * u11 * k4 * k3 + 0.5 * m16 * l5 * l5 * u5 * u5)
-        + (m18 * l15 * l16 * u15 * u16 * k21 * k7
-            + m19 * l10 * l13 * u10 * u13 * k33 * k19
-            + m13 * l9 * l10 * u9 * u10 * k23 * k26 + 0.5 * m18 * l10 * l10 * u10 * u10
-            + m19 * l2 * l15 * u2 * u15 * k0 * k32
-            + m13 * l6 * l10 * u6 * u10 * k24 * k26
-            + m15 * l3 * l12 * u3 * u12 * k17 * k30
-            + m18 * l7 * l10 * u7 * u10 * k28 * k26 + m13 * l7 * l9 * u7 * u9 * k23 * k28
-            + m16 * l10 * l13 * u10 * u13 * k2 * k26 + m5 * l1 * l3 * u1 * u3 * k11 * k12
-            + m18 * l17 * l18 * u17 * u18 * k22 * k27
-            + m16 * l3 * l10 * u3 * u10 * k11 * k26
-            + m16 * l7 * l10 * u7 * u10 * k20 * k19 + m19 * l2 * l9 * u2 * u9 * k23 * k0
-            + m18 * l9 * l14 * u9 * u14 * k23 * k5)
-        + (m13 * l3 * l13 * u3 * u13 * k33 * k17 + m15 * l6 * l9 * u6 * u9 * k23 * k24
-            + m19 * l3 * l19 * u3 * u19 * k11 * k34 + m12 * l5 * l7 * u5 * u7 * k20 * k29
-            - m11 * l10 * u0 * u10 * k19 + m6 * l3 * l5 * u3 * u5 * k17 * k29
-            + m20 * l6 * l10 * u6 * u10 * k9 * k19 + m17 * l2 * l11 * u2 * u11 * k13 * k6
-            + m18 * l4 * l6 * u4 * u6 * k24 * k4 + m8 * l3 * l5 * u3 * u5 * k11 * k1
-            + m16 * l7 * l16 * u7 * u16 * k20 * k7 + m11 * l6 * l8 * u6 * u8 * k9 * k36
-            + m20 * l15 * l20 * u15 * u20 * k38 * k32 + m10 * l2 * l4 * u2 * u4 * k0 * k4
-            + m16 * l3 * l13 * u3 * u13 * k11 * k2 + m20 * l1 * l3 * u1 * u3 * k11 * k12)
-        + (m20 * l1 * l17 * u1 * u17 * k22 * k12
-            + m19 * l12 * l18 * u12 * u18 * k30 * k16
-            + m15 * l3 * l4 * u3 * u4 * k11 * k4 - m16 * l1 * u0 * u1 * k8
-            + m19 * l2 * l16 * u2 * u16 * k6 * k7 + m17 * l1 * l2 * u1 * u2 * k6 * k8
-            + m18 * l1 * l8 * u1 * u8 * k8 * k36 + m18 * l7 * l8 * u7 * u8 * k20 * k36
-            + m17 * l7 * l12 * u7 * u12 * k20 * k30
-            + m15 * l7 * l11 * u7 * u11 * k13 * k20 - m16 * l10 * u0 * u10 * k19
-            + m18 * l2 * l3 * u2 * u3 * k6 * k17 + 0.5 * m3 * l3 * l3 * u3 * u3
-            + m9 * l5 * l8 * u5 * u8 * k10 * k1 + m7 * l2 * l6 * u2 * u6 * k9 * k6
-            + 0.5 * m16 * l6 * l6 * u6 * u6)
-        + (-(m19 * l6 * u0 * u6 * k9) + m20 * l1 * l18 * u1 * u18 * k8 * k16
-            + m5 * l1 * l2 * u1 * u2 * k0 * k12 - m15 * l7 * u0 * u7 * k20
-            + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k17 * k14
-            + m18 * l7 * l11 * u7 * u11 * k28 * k3 + m15 * l2 * l12 * u2 * u12 * k6 * k30
-            + m14 * l2 * l8 * u2 * u8 * k6 * k36 + m20 * l6 * l14 * u6 * u14 * k9 * k15
-            + m14 * l5 * l13 * u5 * u13 * k1 * k2 + m9 * l4 * l9 * u4 * u9 * k14 * k25
-            + m18 * l15 * l17 * u15 * u17 * k21 * k18
-            + m11 * l3 * l8 * u3 * u8 * k17 * k36 + m6 * l2 * l3 * u2 * u3 * k6 * k17
-            + m20 * l5 * l19 * u5 * u19 * k39 * k29)
-        + (m17 * l10 * l11 * u10 * u11 * k3 * k26 + m13 * l1 * l4 * u1 * u4 * k4 * k12
-            + m20 * l3 * l12 * u3 * u12 * k17 * k30 - m8 * l6 * u0 * u6 * k9
-            + m16 * l2 * l8 * u2 * u8 * k6 * k36 + m18 * l5 * l6 * u5 * u6 * k1 * k24
-            + m15 * l1 * l9 * u1 * u9 * k8 * k14 + m20 * l2 * l8 * u2 * u8 * k0 * k10
-            - m20 * l5 * u0 * u5 * k29 + m13 * l2 * l9 * u2 * u9 * k6 * k14
-            + m18 * l9 * l12 * u9 * u12 * k30 * k14 + m10 * l5 * l9 * u5 * u9 * k23 * k1
-            + m19 * l4 * l11 * u4 * u11 * k13 * k25 + m7 * l2 * l4 * u2 * u4 * k6 * k25
-            + m17 * l7 * l13 * u7 * u13 * k20 * k33
-            + m18 * l6 * l10 * u6 * u10 * k9 * k19)
-        + (-(m9 * l8 * u0 * u8 * k36) + m19 * l6 * l19 * u6 * u19 * k39 * k9
-            + m17 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m2 * u0 * u0
-            + m18 * l1 * l11 * u1 * u11 * k13 * k8 - m17 * l17 * u0 * u17 * k18
-            + m17 * l4 * l5 * u4 * u5 * k1 * k4 + m18 * l3 * l13 * u3 * u13 * k33 * k17
-            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k11 * k4
-            + m8 * l1 * l2 * u1 * u2 * k6 * k8 + m20 * l14 * l20 * u14 * u20 * k35 * k15
-            + m15 * l3 * l12 * u3 * u12 * k11 * k31
-            + m15 * l9 * l13 * u9 * u13 * k23 * k2 + m18 * l9 * l16 * u9 * u16 * k7 * k14
-            + m9 * l4 * l8 * u4 * u8 * k10 * k4)
-        + (m13 * l1 * l11 * u1 * u11 * k13 * k8 + m12 * l9 * l11 * u9 * u11 * k23 * k3
-            + m18 * l3 * l6 * u3 * u6 * k9 * k17 + m18 * l6 * l14 * u6 * u14 * k9 * k15
-            + m15 * l2 * l5 * u2 * u5 * k0 * k1 + m19 * l8 * l11 * u8 * u11 * k10 * k3
-            + m16 * l10 * l14 * u10 * u14 * k5 * k26
-            + m19 * l8 * l11 * u8 * u11 * k13 * k36
-            + m17 * l4 * l16 * u4 * u16 * k37 * k4
-            + m14 * l10 * l14 * u10 * u14 * k19 * k15
-            + m17 * l6 * l9 * u6 * u9 * k9 * k14 + m15 * l2 * l13 * u2 * u13 * k0 * k2
-            + m18 * l11 * l15 * u11 * u15 * k13 * k21 + 0.5 * m17 * l2 * l2 * u2 * u2
-            + m11 * l3 * l6 * u3 * u6 * k11 * k24
-            + m20 * l9 * l20 * u9 * u20 * k23 * k38)
-        + (m10 * l4 * l10 * u4 * u10 * k4 * k26 + m13 * l12 * l13 * u12 * u13 * k33 * k30
-            + m18 * l1 * l17 * u1 * u17 * k22 * k12
-            + m19 * l7 * l14 * u7 * u14 * k20 * k15
-            + m19 * l4 * l10 * u4 * u10 * k19 * k25 + 0.5 * m18 * l13 * l13 * u13 * u13
-            + m10 * l3 * l9 * u3 * u9 * k23 * k11 + m19 * l2 * l3 * u2 * u3 * k6 * k17
-            + 0.5 * m20 * l19 * l19 * u19 * u19 + m17 * l7 * l10 * u7 * u10 * k28 * k26
-            + m17 * l5 * l12 * u5 * u12 * k30 * k29
-            + m15 * l8 * l13 * u8 * u13 * k33 * k36
-            + m14 * l6 * l11 * u6 * u11 * k9 * k13 + m7 * l3 * l4 * u3 * u4 * k17 * k25
-            + m16 * l8 * l15 * u8 * u15 * k10 * k32
-            + m16 * l1 * l16 * u1 * u16 * k7 * k8)
-        + (m8 * l2 * l4 * u2 * u4 * k0 * k4 + m16 * l2 * l10 * u2 * u10 * k6 * k19
-            + m13 * l5 * l11 * u5 * u11 * k13 * k29
-            + m17 * l5 * l15 * u5 * u15 * k21 * k29
-            + m19 * l1 * l10 * u1 * u10 * k19 * k8 + m16 * l7 * l9 * u7 * u9 * k23 * k28
-            + m19 * l4 * l5 * u4 * u5 * k25 * k29 + m12 * l8 * l9 * u8 * u9 * k14 * k36
-            + m17 * l6 * l8 * u6 * u8 * k9 * k36 + m11 * l4 * l6 * u4 * u6 * k24 * k4
-            + m13 * l4 * l11 * u4 * u11 * k13 * k25 + m19 * l5 * l11 * u5 * u11 * k1 * k3
-            + 0.5 * m16 * l8 * l8 * u8 * u8 - m3 * l2 * u0 * u2 * k6
-            + m11 * l3 * l10 * u3 * u10 * k11 * k26
-            + m19 * l10 * l17 * u10 * u17 * k22 * k26)
-        + (m17 * l7 * l12 * u7 * u12 * k28 * k31 + m16 * l9 * l15 * u9 * u15 * k23 * k32
-            + m19 * l8 * l12 * u8 * u12 * k30 * k36 + m19 * l1 * l8 * u1 * u8 * k10 * k12
-            + m20 * l12 * l16 * u12 * u16 * k30 * k7
-            + m16 * l1 * l11 * u1 * u11 * k3 * k12 + m10 * l6 * l8 * u6 * u8 * k9 * k36
-            + m20 * l2 * l3 * u2 * u3 * k6 * k17 + m14 * l4 * l13 * u4 * u13 * k33 * k25
-            + m16 * l8 * l11 * u8 * u11 * k10 * k3
-            + m18 * l16 * l17 * u16 * u17 * k7 * k18 - m20 * l13 * u0 * u13 * k33
-            + m5 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l4 * l15 * u4 * u15 * k21 * k25
-            + m18 * l2 * l13 * u2 * u13 * k0 * k2 + m17 * l5 * l9 * u5 * u9 * k23 * k1)
-        + (m16 * l6 * l16 * u6 * u16 * k37 * k24
-            + m20 * l13 * l19 * u13 * u19 * k39 * k33
-            + m15 * l4 * l11 * u4 * u11 * k13 * k25 + m12 * l2 * l7 * u2 * u7 * k20 * k6
-            + m20 * l11 * l15 * u11 * u15 * k3 * k32 + m17 * l2 * l3 * u2 * u3 * k6 * k17
-            + m12 * l5 * l8 * u5 * u8 * k29 * k36 + m11 * l6 * l10 * u6 * u10 * k24 * k26
-            + m13 * l1 * l12 * u1 * u12 * k30 * k8
-            + m15 * l11 * l12 * u11 * u12 * k13 * k30
-            + m19 * l6 * l17 * u6 * u17 * k9 * k18
-            + m18 * l10 * l12 * u10 * u12 * k31 * k26
-            + m20 * l2 * l13 * u2 * u13 * k33 * k6 + 0.5 * m20 * l9 * l9 * u9 * u9
-            + m10 * l4 * l7 * u4 * u7 * k20 * k25
-            + m20 * l9 * l12 * u9 * u12 * k30 * k14)
-        + (-(m16 * l7 * u0 * u7 * k20) + m15 * l5 * l6 * u5 * u6 * k1 * k24
-            + m16 * l6 * l11 * u6 * u11 * k9 * k13 + m10 * l6 * l9 * u6 * u9 * k23 * k24
-            + m17 * l3 * l9 * u3 * u9 * k17 * k14 + m20 * l1 * l17 * u1 * u17 * k8 * k18
-            + m12 * l2 * l4 * u2 * u4 * k6 * k25 + m20 * l9 * l11 * u9 * u11 * k13 * k14
-            + m18 * l1 * l6 * u1 * u6 * k9 * k8 + m17 * l1 * l16 * u1 * u16 * k7 * k8
-            + m15 * l5 * l6 * u5 * u6 * k9 * k29 + m19 * l2 * l3 * u2 * u3 * k11 * k0
-            + m19 * l11 * l13 * u11 * u13 * k2 * k3
-            + m17 * l2 * l17 * u2 * u17 * k6 * k18 + m9 * l2 * l5 * u2 * u5 * k0 * k1
-            + 0.5 * m18 * l12 * l12 * u12 * u12)
-        + (m19 * l4 * l11 * u4 * u11 * k4 * k3 + m12 * l1 * l5 * u1 * u5 * k8 * k29
-            + m17 * l4 * l12 * u4 * u12 * k31 * k4
-            + m14 * l4 * l12 * u4 * u12 * k30 * k25 + m15 * l3 * l8 * u3 * u8 * k11 * k10
-            + m14 * l4 * l11 * u4 * u11 * k4 * k3 + m14 * l6 * l9 * u6 * u9 * k23 * k24
-            + m14 * l7 * l10 * u7 * u10 * k28 * k26 + m6 * l2 * l6 * u2 * u6 * k0 * k24
-            + m16 * l5 * l6 * u5 * u6 * k9 * k29 + m13 * l3 * l11 * u3 * u11 * k13 * k17
-            + m18 * l5 * l10 * u5 * u10 * k1 * k26 + m13 * l1 * l4 * u1 * u4 * k8 * k25
-            + m18 * l8 * l9 * u8 * u9 * k14 * k36
-            + m17 * l14 * l17 * u14 * u17 * k22 * k5
-            + m12 * l3 * l6 * u3 * u6 * k9 * k17)
-        + (m8 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l5 * l16 * u5 * u16 * k1 * k37
-            + m18 * l5 * l12 * u5 * u12 * k1 * k31 + m11 * l8 * l11 * u8 * u11 * k10 * k3
-            + m19 * l1 * l9 * u1 * u9 * k23 * k12 + m19 * l7 * l8 * u7 * u8 * k20 * k36
-            + m14 * l12 * l14 * u12 * u14 * k30 * k15
-            + m17 * l3 * l7 * u3 * u7 * k20 * k17 + m8 * l2 * l6 * u2 * u6 * k9 * k6
-            + m17 * l1 * l17 * u1 * u17 * k8 * k18 + 0.5 * m12 * l7 * l7 * u7 * u7
-            + m12 * l5 * l9 * u5 * u9 * k23 * k1 + m18 * l6 * l18 * u6 * u18 * k9 * k16
-            + m18 * l3 * l12 * u3 * u12 * k17 * k30
-            + m19 * l1 * l19 * u1 * u19 * k34 * k12 + 0.5 * m10 * l9 * l9 * u9 * u9)
-        + (m19 * l4 * l19 * u4 * u19 * k4 * k34 + m16 * l11 * l13 * u11 * u13 * k2 * k3
-            + m20 * l8 * l18 * u8 * u18 * k16 * k36
-            + m12 * l10 * l11 * u10 * u11 * k3 * k26 + 0.5 * m17 * l17 * l17 * u17 * u17
-            + m16 * l10 * l15 * u10 * u15 * k21 * k19
-            + m20 * l6 * l19 * u6 * u19 * k24 * k34 - m10 * l8 * u0 * u8 * k36
-            + m14 * l1 * l3 * u1 * u3 * k17 * k8 + m17 * l7 * l14 * u7 * u14 * k20 * k15
-            + m19 * l6 * l8 * u6 * u8 * k10 * k24 + m10 * l2 * l5 * u2 * u5 * k0 * k1
-            - m4 * l1 * u0 * u1 * k8 + m11 * l2 * l7 * u2 * u7 * k20 * k6
-            + m15 * l4 * l6 * u4 * u6 * k24 * k4
-            + m13 * l12 * l13 * u12 * u13 * k2 * k31)
-        + (m18 * l7 * l10 * u7 * u10 * k20 * k19 - m18 * l5 * u0 * u5 * k29
-            + m13 * l2 * l10 * u2 * u10 * k6 * k19 + m20 * l2 * l19 * u2 * u19 * k39 * k6
-            + m16 * l1 * l3 * u1 * u3 * k11 * k12
-            + m18 * l14 * l16 * u14 * u16 * k37 * k5 + m19 * l2 * l8 * u2 * u8 * k6 * k36
-            + m12 * l6 * l12 * u6 * u12 * k31 * k24
-            + m14 * l8 * l14 * u8 * u14 * k36 * k15
-            + m14 * l8 * l10 * u8 * u10 * k10 * k26 - m17 * l7 * u0 * u7 * k20
-            + m12 * l3 * l5 * u3 * u5 * k11 * k1 + m20 * l6 * l20 * u6 * u20 * k24 * k38
-            + m6 * l2 * l5 * u2 * u5 * k6 * k29 + m17 * l10 * l16 * u10 * u16 * k37 * k26
-            + m8 * l2 * l8 * u2 * u8 * k0 * k10)
-        + (m14 * l2 * l6 * u2 * u6 * k9 * k6 + m14 * l11 * l13 * u11 * u13 * k2 * k3
-            + m18 * l9 * l10 * u9 * u10 * k23 * k26 + m18 * l1 * l3 * u1 * u3 * k17 * k8
-            + m14 * l8 * l13 * u8 * u13 * k33 * k36 + m17 * l5 * l6 * u5 * u6 * k9 * k29
-            + m9 * l1 * l9 * u1 * u9 * k8 * k14 + m20 * l5 * l20 * u5 * u20 * k1 * k38
-            + m16 * l3 * l7 * u3 * u7 * k20 * k17
-            + m11 * l10 * l11 * u10 * u11 * k13 * k19 + m18 * l4 * l5 * u4 * u5 * k1 * k4
-            + m15 * l1 * l14 * u1 * u14 * k8 * k15 + m5 * l3 * l4 * u3 * u4 * k11 * k4
-            + m17 * l1 * l9 * u1 * u9 * k8 * k14
-            + m16 * l11 * l13 * u11 * u13 * k13 * k33
-            + m18 * l3 * l5 * u3 * u5 * k17 * k29)
-        + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k20 * k6
-            + m20 * l6 * l13 * u6 * u13 * k9 * k33
-            + m17 * l10 * l14 * u10 * u14 * k5 * k26 + m14 * l2 * l3 * u2 * u3 * k6 * k17
-            + m20 * l1 * l14 * u1 * u14 * k8 * k15 + 0.5 * m12 * l12 * l12 * u12 * u12
-            + m17 * l2 * l15 * u2 * u15 * k6 * k21
-            + m19 * l8 * l17 * u8 * u17 * k10 * k22
-            + m19 * l13 * l18 * u13 * u18 * k33 * k16
-            + m13 * l7 * l10 * u7 * u10 * k20 * k19
-            + m20 * l3 * l18 * u3 * u18 * k11 * k27
-            + m17 * l4 * l17 * u4 * u17 * k22 * k4 + m15 * l5 * l8 * u5 * u8 * k10 * k1
-            + m13 * l2 * l12 * u2 * u12 * k6 * k30 + m19 * l1 * l5 * u1 * u5 * k8 * k29)
-        + (m9 * l3 * l9 * u3 * u9 * k23 * k11 + m14 * l3 * l4 * u3 * u4 * k11 * k4
-            + m19 * l8 * l17 * u8 * u17 * k18 * k36
-            + m16 * l12 * l13 * u12 * u13 * k33 * k30
-            + m17 * l9 * l10 * u9 * u10 * k19 * k14 + m13 * l2 * l6 * u2 * u6 * k0 * k24
-            + m12 * l6 * l11 * u6 * u11 * k9 * k13 + m13 * l1 * l6 * u1 * u6 * k24 * k12
-            + m20 * l1 * l7 * u1 * u7 * k20 * k8
-            + m20 * l15 * l20 * u15 * u20 * k21 * k35 + 0.5 * m15 * u0 * u0
-            + m5 * l2 * l3 * u2 * u3 * k11 * k0 + m12 * l2 * l3 * u2 * u3 * k11 * k0
-            + m15 * l8 * l12 * u8 * u12 * k10 * k31
-            + m18 * l3 * l17 * u3 * u17 * k11 * k22 + 0.5 * m15 * l8 * l8 * u8 * u8)
-        + (m13 * l10 * l11 * u10 * u11 * k3 * k26 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + m20 * l1 * l9 * u1 * u9 * k23 * k12 + m19 * l7 * l19 * u7 * u19 * k28 * k34
-            + m13 * l1 * l7 * u1 * u7 * k20 * k8 + 0.5 * m8 * l2 * l2 * u2 * u2
-            + m15 * l1 * l7 * u1 * u7 * k20 * k8 + m11 * l1 * l2 * u1 * u2 * k6 * k8
-            + m19 * l6 * l15 * u6 * u15 * k9 * k21
-            + m16 * l6 * l15 * u6 * u15 * k24 * k32
-            + m15 * l3 * l15 * u3 * u15 * k17 * k21 - m12 * l9 * u0 * u9 * k14
-            - m18 * l11 * u0 * u11 * k13 + m20 * l10 * l19 * u10 * u19 * k39 * k19
-            + m18 * l8 * l15 * u8 * u15 * k10 * k32 + m9 * l2 * l8 * u2 * u8 * k6 * k36)
-        + (m20 * l14 * l19 * u14 * u19 * k39 * k15
-            + m14 * l7 * l10 * u7 * u10 * k20 * k19
-            + m15 * l8 * l11 * u8 * u11 * k13 * k36
-            + m14 * l10 * l11 * u10 * u11 * k13 * k19
-            + m13 * l5 * l10 * u5 * u10 * k19 * k29
-            + m18 * l4 * l10 * u4 * u10 * k19 * k25 + m13 * l4 * l8 * u4 * u8 * k25 * k36
-            + m16 * l4 * l11 * u4 * u11 * k13 * k25
-            + m20 * l4 * l18 * u4 * u18 * k4 * k27
-            + m12 * l7 * l10 * u7 * u10 * k20 * k19 + m11 * l3 * l9 * u3 * u9 * k23 * k11
-            + m15 * l10 * l12 * u10 * u12 * k31 * k26
-            + m18 * l4 * l10 * u4 * u10 * k4 * k26 + m8 * l2 * l6 * u2 * u6 * k0 * k24
-            + m17 * l8 * l14 * u8 * u14 * k36 * k15 + m17 * l4 * l7 * u4 * u7 * k28 * k4)
-        + (m14 * l9 * l10 * u9 * u10 * k23 * k26 + m10 * l2 * l3 * u2 * u3 * k11 * k0
-            + m19 * l3 * l15 * u3 * u15 * k17 * k21
-            + m17 * l6 * l17 * u6 * u17 * k22 * k24
-            + m18 * l3 * l18 * u3 * u18 * k17 * k16 + m18 * l3 * l8 * u3 * u8 * k17 * k36
-            + m14 * l7 * l8 * u7 * u8 * k20 * k36 + 0.5 * m5 * u0 * u0
-            + m18 * l2 * l15 * u2 * u15 * k6 * k21 + m20 * l6 * l18 * u6 * u18 * k9 * k16
-            + 0.5 * m18 * l6 * l6 * u6 * u6 + 0.5 * m2 * l1 * l1 * u1 * u1
-            + m13 * l4 * l5 * u4 * u5 * k1 * k4 + m20 * l12 * l16 * u12 * u16 * k37 * k31
-            + m14 * l9 * l13 * u9 * u13 * k23 * k2 + m10 * l1 * l8 * u1 * u8 * k10 * k12)
-        + (m12 * l6 * l7 * u6 * u7 * k9 * k20 + m13 * l3 * l9 * u3 * u9 * k23 * k11
-            + m19 * l10 * l15 * u10 * u15 * k21 * k19
-            + m19 * l10 * l14 * u10 * u14 * k5 * k26
-            + m16 * l7 * l15 * u7 * u15 * k28 * k32 + m15 * l2 * l8 * u2 * u8 * k0 * k10
-            + m17 * l14 * l17 * u14 * u17 * k18 * k15 + 0.5 * m17 * l9 * l9 * u9 * u9
-            + m19 * l10 * l19 * u10 * u19 * k39 * k19
-            + m10 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l1 * l15 * u1 * u15 * k32 * k12
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k0 * k4
-            + m19 * l6 * l16 * u6 * u16 * k9 * k7 + m3 * l1 * l3 * u1 * u3 * k17 * k8
-            + m17 * l8 * l13 * u8 * u13 * k33 * k36)
-        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k28 * k37
-            + m15 * l7 * l9 * u7 * u9 * k20 * k14 + m19 * l5 * l7 * u5 * u7 * k28 * k1
-            + m19 * l3 * l18 * u3 * u18 * k17 * k16 - m20 * l8 * u0 * u8 * k36
-            - m15 * l6 * u0 * u6 * k9 + m16 * l4 * l5 * u4 * u5 * k25 * k29
-            + m12 * l6 * l10 * u6 * u10 * k24 * k26 + 0.5 * m15 * l7 * l7 * u7 * u7
-            + m18 * l2 * l4 * u2 * u4 * k6 * k25 + m16 * l1 * l11 * u1 * u11 * k13 * k8
-            + m11 * l2 * l8 * u2 * u8 * k6 * k36 + m19 * l7 * l17 * u7 * u17 * k20 * k18
-            + m16 * l8 * l15 * u8 * u15 * k21 * k36 + m12 * l5 * l8 * u5 * u8 * k10 * k1)
-        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k24 * k12
-            + m19 * l11 * l18 * u11 * u18 * k13 * k16 + m7 * l1 * l4 * u1 * u4 * k4 * k12
-            + m11 * l6 * l9 * u6 * u9 * k9 * k14 + m8 * l3 * l7 * u3 * u7 * k20 * k17
-            + 0.5 * m14 * l3 * l3 * u3 * u3 + m19 * l1 * l13 * u1 * u13 * k33 * k8
-            + m17 * l12 * l15 * u12 * u15 * k30 * k21
-            + m19 * l15 * l16 * u15 * u16 * k37 * k32
-            + m18 * l11 * l16 * u11 * u16 * k13 * k7
-            + m19 * l6 * l7 * u6 * u7 * k28 * k24 - m5 * l4 * u0 * u4 * k25
-            + m20 * l12 * l17 * u12 * u17 * k22 * k31 + 0.5 * m17 * l16 * l16 * u16 * u16
-            + m20 * l5 * l17 * u5 * u17 * k22 * k1)
-        + (m15 * l6 * l15 * u6 * u15 * k24 * k32 + m19 * l1 * l11 * u1 * u11 * k13 * k8
-            + m16 * l6 * l13 * u6 * u13 * k2 * k24
-            + m15 * l12 * l14 * u12 * u14 * k30 * k15
-            + m15 * l3 * l9 * u3 * u9 * k17 * k14 + m16 * l3 * l15 * u3 * u15 * k17 * k21
-            + m9 * l7 * l8 * u7 * u8 * k20 * k36 + m20 * l1 * l16 * u1 * u16 * k7 * k8
-            + m15 * l6 * l9 * u6 * u9 * k9 * k14
-            + m20 * l14 * l17 * u14 * u17 * k18 * k15
-            + m20 * l8 * l10 * u8 * u10 * k19 * k36
-            + m14 * l6 * l14 * u6 * u14 * k24 * k5 + m20 * l1 * l4 * u1 * u4 * k4 * k12
-            + m17 * l12 * l13 * u12 * u13 * k33 * k30
-            + m16 * l11 * l15 * u11 * u15 * k3 * k32
-            + m14 * l3 * l9 * u3 * u9 * k23 * k11)
-        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k28 * k26
-            + m16 * l12 * l16 * u12 * u16 * k30 * k7
-            + m17 * l13 * l16 * u13 * u16 * k2 * k37
-            + m19 * l4 * l16 * u4 * u16 * k7 * k25 + m11 * l5 * l8 * u5 * u8 * k10 * k1
-            + m16 * l2 * l8 * u2 * u8 * k0 * k10 - m13 * l3 * u0 * u3 * k17
-            + m20 * l4 * l16 * u4 * u16 * k7 * k25 + m9 * l3 * l8 * u3 * u8 * k17 * k36
-            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k0 * k3
-            + m17 * l8 * l14 * u8 * u14 * k10 * k5 + m16 * l2 * l5 * u2 * u5 * k6 * k29
-            + m13 * l4 * l7 * u4 * u7 * k28 * k4
-            + m19 * l12 * l19 * u12 * u19 * k39 * k30)
-        + (m17 * l1 * l14 * u1 * u14 * k5 * k12 + m19 * l5 * l17 * u5 * u17 * k22 * k1
-            + m12 * l3 * l6 * u3 * u6 * k11 * k24 + m8 * l2 * l7 * u2 * u7 * k20 * k6
-            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k37 * k27
-            + m18 * l5 * l13 * u5 * u13 * k1 * k2 + m11 * l7 * l9 * u7 * u9 * k23 * k28
-            + m12 * l3 * l10 * u3 * u10 * k11 * k26 + m20 * l2 * l9 * u2 * u9 * k23 * k0
-            + m12 * l2 * l10 * u2 * u10 * k6 * k19
-            + m17 * l10 * l15 * u10 * u15 * k21 * k19 + 0.5 * m12 * l5 * l5 * u5 * u5
-            + m12 * l5 * l10 * u5 * u10 * k19 * k29 - m8 * l4 * u0 * u4 * k25
-            + m7 * l5 * l7 * u5 * u7 * k28 * k1)
-        + (m18 * l7 * l15 * u7 * u15 * k20 * k21 - m12 * l12 * u0 * u12 * k30
-            + m19 * l3 * l9 * u3 * u9 * k23 * k11 + m16 * l6 * l13 * u6 * u13 * k9 * k33
-            - m20 * l12 * u0 * u12 * k30 + m17 * l6 * l11 * u6 * u11 * k9 * k13
-            + m14 * l3 * l10 * u3 * u10 * k17 * k19
-            + m13 * l2 * l13 * u2 * u13 * k33 * k6 + m11 * l2 * l10 * u2 * u10 * k6 * k19
-            + m14 * l11 * l12 * u11 * u12 * k31 * k3 + 0.5 * m6 * l3 * l3 * u3 * u3
-            + m16 * l2 * l7 * u2 * u7 * k0 * k28 + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m17 * l6 * l7 * u6 * u7 * k9 * k20 + m16 * l1 * l12 * u1 * u12 * k30 * k8
-            + m16 * l12 * l15 * u12 * u15 * k30 * k21)
-        + (m18 * l8 * l17 * u8 * u17 * k18 * k36 + m12 * l7 * l9 * u7 * u9 * k20 * k14
-            + m17 * l11 * l12 * u11 * u12 * k31 * k3
-            + m20 * l2 * l18 * u2 * u18 * k0 * k27 + m18 * l5 * l16 * u5 * u16 * k7 * k29
-            + 0.5 * m13 * l8 * l8 * u8 * u8 + 0.5 * m11 * l3 * l3 * u3 * u3
-            + m12 * l3 * l9 * u3 * u9 * k17 * k14 + m17 * l3 * l16 * u3 * u16 * k17 * k7
-            + m17 * l9 * l15 * u9 * u15 * k23 * k32
-            + m19 * l3 * l14 * u3 * u14 * k17 * k15
-            + m13 * l10 * l11 * u10 * u11 * k13 * k19 + 0.5 * m11 * l8 * l8 * u8 * u8
-            + m7 * l3 * l5 * u3 * u5 * k17 * k29 + m19 * l2 * l9 * u2 * u9 * k6 * k14
-            + m12 * l2 * l12 * u2 * u12 * k0 * k31)
-        + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k6 * k17
-            + m15 * l5 * l15 * u5 * u15 * k1 * k32 + m15 * l6 * l13 * u6 * u13 * k2 * k24
-            - m17 * l8 * u0 * u8 * k36 - m17 * l13 * u0 * u13 * k33
-            + m14 * l2 * l3 * u2 * u3 * k11 * k0 + m10 * l2 * l5 * u2 * u5 * k6 * k29
-            + m13 * l1 * l13 * u1 * u13 * k2 * k12 + m18 * l4 * l7 * u4 * u7 * k20 * k25
-            + m9 * l1 * l9 * u1 * u9 * k23 * k12 + m17 * l9 * l17 * u9 * u17 * k23 * k22
-            + m18 * l2 * l7 * u2 * u7 * k0 * k28 + 0.5 * m11 * l2 * l2 * u2 * u2
-            + m15 * l2 * l3 * u2 * u3 * k6 * k17 + m14 * l5 * l10 * u5 * u10 * k1 * k26)
-        + (m14 * l8 * l9 * u8 * u9 * k23 * k10 + m13 * l6 * l12 * u6 * u12 * k9 * k30
-            + m12 * l4 * l8 * u4 * u8 * k10 * k4 + 0.5 * m20 * l7 * l7 * u7 * u7
-            + m15 * l1 * l5 * u1 * u5 * k1 * k12 + m19 * l9 * l13 * u9 * u13 * k23 * k2
-            + m12 * l9 * l12 * u9 * u12 * k30 * k14
-            + m19 * l3 * l10 * u3 * u10 * k11 * k26
-            + m20 * l6 * l16 * u6 * u16 * k37 * k24
-            + m18 * l1 * l15 * u1 * u15 * k21 * k8 + m18 * l5 * l6 * u5 * u6 * k9 * k29
-            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k10 * k31
-            + m7 * l4 * l7 * u4 * u7 * k28 * k4 + m20 * l15 * l17 * u15 * u17 * k22 * k32
-            + m13 * l1 * l10 * u1 * u10 * k12 * k26)
-        + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k29 * k36
-            + m19 * l9 * l12 * u9 * u12 * k23 * k31 - m14 * l4 * u0 * u4 * k25
-            + m13 * l4 * l12 * u4 * u12 * k31 * k4 + m19 * l2 * l12 * u2 * u12 * k6 * k30
-            + m18 * l7 * l9 * u7 * u9 * k20 * k14 + m20 * l3 * l12 * u3 * u12 * k11 * k31
-            + m17 * l2 * l16 * u2 * u16 * k6 * k7 + m20 * l9 * l19 * u9 * u19 * k23 * k34
-            + m16 * l4 * l9 * u4 * u9 * k14 * k25 + m17 * l2 * l6 * u2 * u6 * k9 * k6
-            + m15 * l3 * l11 * u3 * u11 * k11 * k3
-            + m19 * l10 * l11 * u10 * u11 * k3 * k26 + m8 * l1 * l8 * u1 * u8 * k8 * k36
-            + m8 * l1 * l5 * u1 * u5 * k8 * k29)
-        + (m17 * l7 * l17 * u7 * u17 * k20 * k18 - m7 * l7 * u0 * u7 * k20
-            + m18 * l2 * l6 * u2 * u6 * k9 * k6 + m16 * l10 * l14 * u10 * u14 * k19 * k15
-            + m16 * l3 * l8 * u3 * u8 * k11 * k10 - m19 * l2 * u0 * u2 * k6
-            + m9 * l5 * l9 * u5 * u9 * k23 * k1 + m16 * l6 * l15 * u6 * u15 * k9 * k21
-            + m12 * l2 * l6 * u2 * u6 * k0 * k24 + m16 * l5 * l14 * u5 * u14 * k29 * k15
-            + m19 * l4 * l14 * u4 * u14 * k25 * k15 + 0.5 * m17 * l11 * l11 * u11 * u11
-            + m16 * l11 * l12 * u11 * u12 * k31 * k3 + 0.5 * m11 * l9 * l9 * u9 * u9
-            + m17 * l3 * l12 * u3 * u12 * k17 * k30 + m18 * l2 * l3 * u2 * u3 * k11 * k0)
-        + (m18 * l12 * l17 * u12 * u17 * k22 * k31
-            + m19 * l9 * l10 * u9 * u10 * k19 * k14
-            + m15 * l1 * l11 * u1 * u11 * k13 * k8 + m13 * l7 * l8 * u7 * u8 * k10 * k28
-            + m8 * l3 * l4 * u3 * u4 * k17 * k25 + m16 * l8 * l11 * u8 * u11 * k13 * k36
-            + m11 * l8 * l10 * u8 * u10 * k19 * k36 + m13 * l2 * l8 * u2 * u8 * k0 * k10
-            + m16 * l2 * l7 * u2 * u7 * k20 * k6 + 0.5 * m12 * l2 * l2 * u2 * u2
-            - m19 * l4 * u0 * u4 * k25 + m19 * l18 * l19 * u18 * u19 * k34 * k27
-            + m18 * l13 * l15 * u13 * u15 * k33 * k21
-            + m19 * l2 * l13 * u2 * u13 * k33 * k6 + m6 * l1 * l6 * u1 * u6 * k24 * k12
-            + m18 * l9 * l14 * u9 * u14 * k14 * k15)
-        + (m20 * l4 * l12 * u4 * u12 * k30 * k25 + 0.5 * m13 * l13 * l13 * u13 * u13
-            + m18 * l10 * l12 * u10 * u12 * k30 * k19
-            + m16 * l5 * l11 * u5 * u11 * k13 * k29
-            + m18 * l12 * l18 * u12 * u18 * k31 * k27 + m20 * l1 * l6 * u1 * u6 * k9 * k8
-            + m18 * l6 * l18 * u6 * u18 * k24 * k27
-            + m20 * l4 * l16 * u4 * u16 * k37 * k4
-            + m20 * l14 * l16 * u14 * u16 * k37 * k5
-            + m18 * l4 * l15 * u4 * u15 * k4 * k32 + m8 * l1 * l2 * u1 * u2 * k0 * k12
-            + m19 * l6 * l9 * u6 * u9 * k9 * k14 + m12 * l6 * l7 * u6 * u7 * k28 * k24
-            - m11 * l11 * u0 * u11 * k13 + m20 * l16 * l20 * u16 * u20 * k37 * k38
-            + m18 * l5 * l11 * u5 * u11 * k13 * k29)
-        + (m7 * l6 * l7 * u6 * u7 * k28 * k24 + m10 * l1 * l6 * u1 * u6 * k24 * k12
-            + m11 * l1 * l10 * u1 * u10 * k19 * k8
-            + m18 * l12 * l17 * u12 * u17 * k30 * k18
-            + m13 * l1 * l2 * u1 * u2 * k0 * k12 + m7 * l1 * l5 * u1 * u5 * k1 * k12
-            + m18 * l6 * l15 * u6 * u15 * k9 * k21
-            + m17 * l3 * l15 * u3 * u15 * k17 * k21 + m17 * l3 * l8 * u3 * u8 * k17 * k36
-            + m19 * l7 * l11 * u7 * u11 * k28 * k3 + m10 * l1 * l8 * u1 * u8 * k8 * k36
-            + m16 * l2 * l3 * u2 * u3 * k6 * k17 - m19 * l5 * u0 * u5 * k29
-            - m17 * l6 * u0 * u6 * k9 + m3 * l2 * l3 * u2 * u3 * k11 * k0
-            + m19 * l4 * l17 * u4 * u17 * k22 * k4)
-        + (-(m14 * l6 * u0 * u6 * k9) + m20 * l5 * l14 * u5 * u14 * k1 * k5
-            + m10 * l3 * l4 * u3 * u4 * k11 * k4
-            + m18 * l10 * l17 * u10 * u17 * k19 * k18
-            + m14 * l1 * l6 * u1 * u6 * k24 * k12 + m18 * l5 * l15 * u5 * u15 * k21 * k29
-            + m14 * l3 * l10 * u3 * u10 * k11 * k26
-            + m15 * l1 * l10 * u1 * u10 * k19 * k8 + m18 * l1 * l18 * u1 * u18 * k8 * k16
-            + m19 * l5 * l6 * u5 * u6 * k1 * k24 + m14 * l3 * l12 * u3 * u12 * k11 * k31
-            + m18 * l2 * l8 * u2 * u8 * k0 * k10 + m17 * l8 * l15 * u8 * u15 * k21 * k36
-            + 0.5 * m19 * l18 * l18 * u18 * u18 + m11 * l1 * l11 * u1 * u11 * k3 * k12
-            + m14 * l6 * l7 * u6 * u7 * k28 * k24)
-        + (m12 * l1 * l5 * u1 * u5 * k1 * k12 + m12 * l3 * l8 * u3 * u8 * k11 * k10
-            + m17 * l4 * l13 * u4 * u13 * k2 * k4 + m10 * l7 * l9 * u7 * u9 * k20 * k14
-            + m15 * l3 * l10 * u3 * u10 * k17 * k19
-            + m18 * l10 * l15 * u10 * u15 * k21 * k19
-            + m20 * l7 * l9 * u7 * u9 * k20 * k14 + m18 * l7 * l11 * u7 * u11 * k13 * k20
-            - m19 * l11 * u0 * u11 * k13 + m15 * l11 * l12 * u11 * u12 * k31 * k3
-            - m17 * l16 * u0 * u16 * k7 + m16 * l1 * l14 * u1 * u14 * k8 * k15
-            + m7 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l6 * l14 * u6 * u14 * k9 * k15
-            + m19 * l11 * l14 * u11 * u14 * k5 * k3
-            + m14 * l3 * l7 * u3 * u7 * k11 * k28)
-        + (-(m8 * l2 * u0 * u2 * k6) + m12 * l7 * l8 * u7 * u8 * k20 * k36
-            + m16 * l5 * l8 * u5 * u8 * k10 * k1 + 0.5 * m19 * l11 * l11 * u11 * u11
-            + m13 * l5 * l7 * u5 * u7 * k28 * k1 + m19 * l1 * l3 * u1 * u3 * k17 * k8
-            + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k9 * k7
-            + m20 * l2 * l12 * u2 * u12 * k6 * k30
-            + m14 * l3 * l14 * u3 * u14 * k17 * k15
-            + m10 * l6 * l10 * u6 * u10 * k9 * k19
-            + m16 * l4 * l13 * u4 * u13 * k33 * k25
-            + m15 * l6 * l15 * u6 * u15 * k9 * k21
-            + m20 * l7 * l15 * u7 * u15 * k28 * k32 + m20 * l1 * l6 * u1 * u6 * k24 * k12
-            + m18 * l6 * l8 * u6 * u8 * k9 * k36)
-        + (m17 * l4 * l11 * u4 * u11 * k13 * k25 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m16 * l6 * l14 * u6 * u14 * k24 * k5 - m20 * l4 * u0 * u4 * k25
-            + m11 * l3 * l10 * u3 * u10 * k17 * k19 + m10 * l4 * l9 * u4 * u9 * k23 * k4
-            + m17 * l9 * l16 * u9 * u16 * k7 * k14
-            + m18 * l9 * l17 * u9 * u17 * k23 * k22
-            + m15 * l9 * l10 * u9 * u10 * k23 * k26 + 0.5 * m12 * l8 * l8 * u8 * u8
-            + m16 * l5 * l16 * u5 * u16 * k1 * k37 + m14 * l4 * l9 * u4 * u9 * k23 * k4
-            + m12 * l9 * l10 * u9 * u10 * k23 * k26 + m10 * l5 * l6 * u5 * u6 * k1 * k24
-            + m17 * l1 * l13 * u1 * u13 * k2 * k12 + 0.5 * m4 * l3 * l3 * u3 * u3)
-        + (m18 * l14 * l17 * u14 * u17 * k22 * k5
-            + m18 * l11 * l12 * u11 * u12 * k31 * k3
-            + m16 * l11 * l14 * u11 * u14 * k5 * k3 - m12 * l1 * u0 * u1 * k8
-            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k10 * k28
-            + m15 * l3 * l5 * u3 * u5 * k11 * k1 + 0.5 * m14 * l2 * l2 * u2 * u2
-            + m11 * l3 * l4 * u3 * u4 * k11 * k4 + 0.5 * m16 * l9 * l9 * u9 * u9
-            - m17 * l5 * u0 * u5 * k29 + m11 * l3 * l5 * u3 * u5 * k11 * k1
-            + m11 * l3 * l7 * u3 * u7 * k11 * k28 + m19 * l6 * l19 * u6 * u19 * k24 * k34
-            + m19 * l1 * l7 * u1 * u7 * k20 * k8
-            + m17 * l14 * l15 * u14 * u15 * k5 * k32)
-        + (m19 * l9 * l19 * u9 * u19 * k23 * k34
-            + m18 * l10 * l18 * u10 * u18 * k27 * k26
-            + m20 * l4 * l14 * u4 * u14 * k25 * k15
-            + m11 * l9 * l11 * u9 * u11 * k13 * k14 + 0.5 * m20 * l20 * l20 * u20 * u20
-            + 0.5 * m14 * l13 * l13 * u13 * u13 + m15 * l4 * l8 * u4 * u8 * k25 * k36
-            + m19 * l3 * l11 * u3 * u11 * k13 * k17 + m12 * l1 * l8 * u1 * u8 * k8 * k36
-            + m20 * l13 * l16 * u13 * u16 * k33 * k7
-            + m20 * l10 * l13 * u10 * u13 * k2 * k26
-            + m14 * l6 * l12 * u6 * u12 * k9 * k30 + m9 * l6 * l7 * u6 * u7 * k9 * k20
-            + m12 * l2 * l5 * u2 * u5 * k0 * k1 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m20 * l3 * l6 * u3 * u6 * k11 * k24)
-        + (m17 * l7 * l8 * u7 * u8 * k20 * k36 + m5 * l3 * l5 * u3 * u5 * k17 * k29
-            + m20 * l3 * l17 * u3 * u17 * k11 * k22 + 0.5 * m17 * l15 * l15 * u15 * u15
-            + m6 * l2 * l3 * u2 * u3 * k11 * k0 + m12 * l2 * l3 * u2 * u3 * k6 * k17
-            + m17 * l3 * l4 * u3 * u4 * k17 * k25 + m17 * l1 * l3 * u1 * u3 * k17 * k8
-            + m17 * l1 * l4 * u1 * u4 * k8 * k25 + m15 * l3 * l8 * u3 * u8 * k17 * k36
-            + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k30 * k19
-            + m18 * l8 * l10 * u8 * u10 * k10 * k26 - m20 * l19 * u0 * u19 * k39
-            + m19 * l1 * l9 * u1 * u9 * k8 * k14 + m14 * l7 * l14 * u7 * u14 * k20 * k15)
-        + (m9 * l2 * l3 * u2 * u3 * k6 * k17 + m20 * l3 * l9 * u3 * u9 * k23 * k11
-            + m20 * l12 * l15 * u12 * u15 * k31 * k32
-            + m18 * l8 * l12 * u8 * u12 * k30 * k36
-            + m13 * l2 * l11 * u2 * u11 * k13 * k6
-            + m17 * l9 * l16 * u9 * u16 * k23 * k37 + m20 * l5 * l7 * u5 * u7 * k28 * k1
-            + m6 * l2 * l6 * u2 * u6 * k9 * k6 + m11 * l6 * l11 * u6 * u11 * k24 * k3
-            + m10 * l2 * l3 * u2 * u3 * k6 * k17 + m13 * l4 * l13 * u4 * u13 * k33 * k25
-            + m13 * l10 * l12 * u10 * u12 * k31 * k26
-            + m15 * l1 * l12 * u1 * u12 * k31 * k12 + 0.5 * m18 * l18 * l18 * u18 * u18
-            + m19 * l17 * l19 * u17 * u19 * k22 * k34
-            + m20 * l3 * l20 * u3 * u20 * k17 * k35)
-        + (m19 * l15 * l17 * u15 * u17 * k21 * k18 + m18 * l5 * l16 * u5 * u16 * k1 * k37
-            + m20 * l4 * l13 * u4 * u13 * k33 * k25 + m14 * l1 * l4 * u1 * u4 * k4 * k12
-            + m18 * l4 * l7 * u4 * u7 * k28 * k4 + m19 * l5 * l7 * u5 * u7 * k20 * k29
-            - m9 * l7 * u0 * u7 * k20 + m20 * l8 * l10 * u8 * u10 * k10 * k26
-            + m12 * l1 * l9 * u1 * u9 * k8 * k14 + m18 * l2 * l10 * u2 * u10 * k6 * k19
-            + m18 * l12 * l15 * u12 * u15 * k31 * k32 + 0.5 * m14 * l7 * l7 * u7 * u7
-            + m9 * l5 * l7 * u5 * u7 * k28 * k1 + m17 * l9 * l11 * u9 * u11 * k23 * k3
-            + m16 * l1 * l9 * u1 * u9 * k23 * k12 + m20 * l8 * l14 * u8 * u14 * k10 * k5)
-        + (m8 * l3 * l4 * u3 * u4 * k11 * k4 + m15 * l4 * l13 * u4 * u13 * k2 * k4
-            + m9 * l3 * l9 * u3 * u9 * k17 * k14 + m16 * l7 * l12 * u7 * u12 * k28 * k31
-            + m17 * l12 * l15 * u12 * u15 * k31 * k32
-            + m15 * l1 * l15 * u1 * u15 * k32 * k12
-            + m18 * l5 * l12 * u5 * u12 * k30 * k29
-            + m17 * l3 * l14 * u3 * u14 * k17 * k15
-            + m20 * l3 * l19 * u3 * u19 * k39 * k17
-            + m15 * l4 * l12 * u4 * u12 * k30 * k25
-            + m16 * l1 * l15 * u1 * u15 * k32 * k12
-            + m15 * l2 * l10 * u2 * u10 * k6 * k19 + m17 * l7 * l9 * u7 * u9 * k20 * k14
-            + m18 * l14 * l18 * u14 * u18 * k16 * k15
-            + m18 * l3 * l11 * u3 * u11 * k11 * k3
-            + m14 * l8 * l12 * u8 * u12 * k30 * k36)
-        + (m13 * l6 * l12 * u6 * u12 * k31 * k24 - m5 * l1 * u0 * u1 * k8
-            + m18 * l5 * l8 * u5 * u8 * k29 * k36 + m18 * l4 * l5 * u4 * u5 * k25 * k29
-            + m12 * l8 * l9 * u8 * u9 * k23 * k10 + m14 * l9 * l10 * u9 * u10 * k19 * k14
-            + m16 * l4 * l9 * u4 * u9 * k23 * k4 + m8 * l3 * l6 * u3 * u6 * k11 * k24
-            + m20 * l11 * l12 * u11 * u12 * k31 * k3 - m20 * l16 * u0 * u16 * k7
-            + m9 * l4 * l6 * u4 * u6 * k9 * k25 + m20 * l1 * l18 * u1 * u18 * k27 * k12
-            + m16 * l1 * l2 * u1 * u2 * k6 * k8 + m16 * l4 * l8 * u4 * u8 * k10 * k4
-            + m20 * l9 * l20 * u9 * u20 * k35 * k14
-            + m15 * l4 * l14 * u4 * u14 * k4 * k5)
-        + (m14 * l2 * l7 * u2 * u7 * k0 * k28 + m19 * l13 * l19 * u13 * u19 * k39 * k33
-            + m17 * l15 * l17 * u15 * u17 * k21 * k18
-            + m18 * l11 * l13 * u11 * u13 * k13 * k33
-            + m14 * l8 * l14 * u8 * u14 * k10 * k5 + m20 * l6 * l7 * u6 * u7 * k28 * k24
-            + m16 * l1 * l6 * u1 * u6 * k24 * k12 + m16 * l5 * l9 * u5 * u9 * k23 * k1
-            + m17 * l2 * l12 * u2 * u12 * k0 * k31
-            + m10 * l9 * l10 * u9 * u10 * k23 * k26 + m16 * l3 * l4 * u3 * u4 * k17 * k25
-            + m6 * l2 * l4 * u2 * u4 * k6 * k25 + m11 * l5 * l11 * u5 * u11 * k13 * k29
-            + m15 * l4 * l15 * u4 * u15 * k21 * k25
-            + m20 * l10 * l11 * u10 * u11 * k3 * k26 - m9 * l5 * u0 * u5 * k29)
-        + (m20 * l11 * l16 * u11 * u16 * k37 * k3 + m7 * l1 * l6 * u1 * u6 * k9 * k8
-            + m20 * l6 * l8 * u6 * u8 * k9 * k36 + 0.5 * m3 * l2 * l2 * u2 * u2
-            + m20 * l4 * l19 * u4 * u19 * k39 * k25 + m20 * l7 * l8 * u7 * u8 * k20 * k36
-            + m14 * l6 * l8 * u6 * u8 * k10 * k24 + m9 * l6 * l8 * u6 * u8 * k10 * k24
-            + m11 * l1 * l6 * u1 * u6 * k9 * k8 + m17 * l2 * l13 * u2 * u13 * k0 * k2
-            + m15 * l5 * l9 * u5 * u9 * k23 * k1 - m15 * l10 * u0 * u10 * k19
-            + m19 * l2 * l4 * u2 * u4 * k0 * k4 - m6 * l6 * u0 * u6 * k9
-            - m19 * l3 * u0 * u3 * k17 + 0.5 * m20 * l2 * l2 * u2 * u2)
-        + (m16 * l3 * l6 * u3 * u6 * k9 * k17 + m15 * l5 * l15 * u5 * u15 * k21 * k29
-            + m18 * l8 * l9 * u8 * u9 * k23 * k10 + m6 * l1 * l5 * u1 * u5 * k8 * k29
-            + m13 * l2 * l5 * u2 * u5 * k6 * k29 + m13 * l7 * l9 * u7 * u9 * k20 * k14
-            - m13 * l13 * u0 * u13 * k33 + m20 * l6 * l12 * u6 * u12 * k31 * k24
-            + m20 * l12 * l13 * u12 * u13 * k33 * k30
-            + m18 * l4 * l9 * u4 * u9 * k14 * k25
-            + m19 * l18 * l19 * u18 * u19 * k39 * k16
-            + m11 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l7 * l11 * u7 * u11 * k28 * k3
-            + m20 * l10 * l17 * u10 * u17 * k22 * k26
-            + m12 * l4 * l7 * u4 * u7 * k28 * k4 + m12 * l1 * l12 * u1 * u12 * k31 * k12)
-        + (m18 * l14 * l18 * u14 * u18 * k5 * k27
-            + m18 * l13 * l15 * u13 * u15 * k2 * k32 + m14 * l2 * l5 * u2 * u5 * k6 * k29
-            + m13 * l2 * l11 * u2 * u11 * k0 * k3
-            + m20 * l10 * l14 * u10 * u14 * k19 * k15
-            + m19 * l7 * l15 * u7 * u15 * k28 * k32
-            + m20 * l4 * l12 * u4 * u12 * k31 * k4
-            + m15 * l7 * l10 * u7 * u10 * k20 * k19 + 0.5 * m15 * l3 * l3 * u3 * u3
-            - m20 * l7 * u0 * u7 * k20 + m14 * l4 * l12 * u4 * u12 * k31 * k4
-            + m17 * l8 * l12 * u8 * u12 * k30 * k36
-            + m20 * l2 * l15 * u2 * u15 * k6 * k21
-            + m18 * l15 * l18 * u15 * u18 * k27 * k32
-            + m13 * l1 * l12 * u1 * u12 * k31 * k12 + m17 * l1 * l6 * u1 * u6 * k9 * k8)
-        + (m12 * l6 * l9 * u6 * u9 * k9 * k14 + m20 * l4 * l15 * u4 * u15 * k21 * k25
-            + m9 * l4 * l7 * u4 * u7 * k28 * k4 + m18 * l8 * l13 * u8 * u13 * k33 * k36
-            + m19 * l3 * l17 * u3 * u17 * k17 * k18 + m9 * l2 * l5 * u2 * u5 * k6 * k29
-            + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k13 * k20
-            + m10 * l9 * l10 * u9 * u10 * k19 * k14
-            + m14 * l13 * l14 * u13 * u14 * k33 * k15 + 0.5 * m7 * u0 * u0
-            + m18 * l15 * l18 * u15 * u18 * k21 * k16
-            + m19 * l9 * l16 * u9 * u16 * k7 * k14 + m7 * l2 * l5 * u2 * u5 * k6 * k29
-            + m20 * l5 * l9 * u5 * u9 * k23 * k1
-            + m17 * l10 * l12 * u10 * u12 * k31 * k26)
-        + (m11 * l4 * l9 * u4 * u9 * k23 * k4 + m19 * l7 * l10 * u7 * u10 * k20 * k19
-            + m15 * l4 * l6 * u4 * u6 * k9 * k25 + m20 * l5 * l10 * u5 * u10 * k1 * k26
-            + m16 * l1 * l7 * u1 * u7 * k20 * k8 + m10 * l3 * l5 * u3 * u5 * k11 * k1
-            + m17 * l6 * l8 * u6 * u8 * k10 * k24
-            + m18 * l13 * l17 * u13 * u17 * k33 * k18
-            + m16 * l9 * l11 * u9 * u11 * k13 * k14
-            + m15 * l2 * l10 * u2 * u10 * k0 * k26 + 0.5 * m5 * l2 * l2 * u2 * u2
-            - m12 * l7 * u0 * u7 * k20 + m20 * l1 * l8 * u1 * u8 * k8 * k36
-            + m14 * l1 * l13 * u1 * u13 * k33 * k8 + m18 * l6 * l11 * u6 * u11 * k24 * k3
-            + m18 * l4 * l6 * u4 * u6 * k9 * k25)
-        + (m19 * l14 * l18 * u14 * u18 * k5 * k27 + m9 * l5 * l7 * u5 * u7 * k20 * k29
-            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k23 * k24
-            + m20 * l15 * l19 * u15 * u19 * k39 * k21
-            + m19 * l5 * l8 * u5 * u8 * k29 * k36 + 0.5 * m16 * l10 * l10 * u10 * u10
-            + m17 * l9 * l10 * u9 * u10 * k23 * k26 - m20 * l20 * u0 * u20 * k35
-            + m20 * l6 * l15 * u6 * u15 * k24 * k32 + m19 * l1 * l2 * u1 * u2 * k0 * k12
-            + m16 * l3 * l9 * u3 * u9 * k23 * k11 + m17 * l4 * l8 * u4 * u8 * k10 * k4
-            + m15 * l11 * l13 * u11 * u13 * k2 * k3 + m9 * l1 * l6 * u1 * u6 * k24 * k12
-            + m20 * l16 * l17 * u16 * u17 * k22 * k37)
-        + (m19 * l5 * l17 * u5 * u17 * k18 * k29 + m15 * l10 * l14 * u10 * u14 * k5 * k26
-            + m10 * l1 * l3 * u1 * u3 * k17 * k8 + m9 * l1 * l7 * u1 * u7 * k28 * k12
-            + m19 * l3 * l8 * u3 * u8 * k17 * k36 + m20 * l8 * l20 * u8 * u20 * k10 * k38
-            + m17 * l1 * l3 * u1 * u3 * k11 * k12 - m13 * l6 * u0 * u6 * k9
-            + m7 * l1 * l4 * u1 * u4 * k8 * k25 + m19 * l4 * l9 * u4 * u9 * k14 * k25
-            + m14 * l11 * l14 * u11 * u14 * k13 * k15
-            + m12 * l4 * l11 * u4 * u11 * k13 * k25
-            + m12 * l4 * l10 * u4 * u10 * k19 * k25 + m20 * l1 * l3 * u1 * u3 * k17 * k8
-            + m11 * l5 * l8 * u5 * u8 * k29 * k36
-            + m20 * l16 * l19 * u16 * u19 * k37 * k34)
-        + (m18 * l9 * l16 * u9 * u16 * k23 * k37 - m18 * l18 * u0 * u18 * k16
-            + m14 * l10 * l14 * u10 * u14 * k5 * k26 + m16 * l4 * l7 * u4 * u7 * k28 * k4
-            + 0.5 * m15 * l6 * l6 * u6 * u6 + m20 * l4 * l7 * u4 * u7 * k28 * k4
-            + m20 * l1 * l15 * u1 * u15 * k21 * k8 + m14 * l1 * l14 * u1 * u14 * k5 * k12
-            - m20 * l3 * u0 * u3 * k17 + m15 * l6 * l11 * u6 * u11 * k24 * k3
-            + m12 * l11 * l12 * u11 * u12 * k31 * k3
-            + m16 * l9 * l10 * u9 * u10 * k19 * k14 + m14 * l1 * l5 * u1 * u5 * k8 * k29
-            + m13 * l3 * l6 * u3 * u6 * k11 * k24 + m14 * l8 * l11 * u8 * u11 * k13 * k36
-            + m15 * l13 * l15 * u13 * u15 * k33 * k21)
-        + (m20 * l7 * l12 * u7 * u12 * k20 * k30 + m11 * l5 * l9 * u5 * u9 * k23 * k1
-            + m15 * l6 * l12 * u6 * u12 * k31 * k24
-            + m20 * l3 * l19 * u3 * u19 * k11 * k34
-            + m13 * l5 * l12 * u5 * u12 * k1 * k31 + 0.5 * m13 * l6 * l6 * u6 * u6
-            + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k9 * k20
-            + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k7 * k29
-            - m14 * l11 * u0 * u11 * k13 + m20 * l14 * l18 * u14 * u18 * k5 * k27
-            + m11 * l3 * l7 * u3 * u7 * k20 * k17 + m15 * l3 * l13 * u3 * u13 * k11 * k2
-            + m18 * l2 * l12 * u2 * u12 * k6 * k30 + 0.5 * m9 * l7 * l7 * u7 * u7)
-        + (m8 * l5 * l8 * u5 * u8 * k10 * k1 + m16 * l13 * l14 * u13 * u14 * k2 * k5
-            + m20 * l10 * l17 * u10 * u17 * k19 * k18
-            + m16 * l5 * l13 * u5 * u13 * k33 * k29
-            + m12 * l7 * l11 * u7 * u11 * k13 * k20 + m6 * l1 * l4 * u1 * u4 * k8 * k25
-            - m9 * l3 * u0 * u3 * k17 + m20 * l10 * l18 * u10 * u18 * k19 * k16
-            + m20 * l9 * l10 * u9 * u10 * k19 * k14 + m13 * l4 * l8 * u4 * u8 * k10 * k4
-            - m19 * l9 * u0 * u9 * k14 + m20 * l11 * l14 * u11 * u14 * k5 * k3
-            + m10 * l3 * l7 * u3 * u7 * k20 * k17 + m20 * l7 * l19 * u7 * u19 * k39 * k20
-            + m17 * l11 * l15 * u11 * u15 * k13 * k21
-            + 0.5 * m20 * l11 * l11 * u11 * u11)
-        + (m20 * l4 * l20 * u4 * u20 * k4 * k38 + m4 * l1 * l2 * u1 * u2 * k6 * k8
-            + m16 * l5 * l7 * u5 * u7 * k28 * k1 + m18 * l7 * l18 * u7 * u18 * k28 * k27
-            + m15 * l10 * l11 * u10 * u11 * k13 * k19
-            + m10 * l1 * l9 * u1 * u9 * k8 * k14 + m19 * l7 * l16 * u7 * u16 * k28 * k37
-            + m11 * l3 * l6 * u3 * u6 * k9 * k17 + m15 * l1 * l2 * u1 * u2 * k0 * k12
-            + m11 * l5 * l11 * u5 * u11 * k1 * k3 - m11 * l2 * u0 * u2 * k6
-            + m13 * l6 * l13 * u6 * u13 * k9 * k33 + m18 * l1 * l17 * u1 * u17 * k8 * k18
-            + m14 * l1 * l11 * u1 * u11 * k3 * k12 + 0.5 * m14 * l9 * l9 * u9 * u9
-            + m19 * l8 * l18 * u8 * u18 * k16 * k36)
-        + (m19 * l6 * l12 * u6 * u12 * k31 * k24 - m7 * l6 * u0 * u6 * k9
-            + m16 * l1 * l2 * u1 * u2 * k0 * k12 + m19 * l1 * l3 * u1 * u3 * k11 * k12
-            + m6 * l5 * l6 * u5 * u6 * k9 * k29 + m19 * l1 * l4 * u1 * u4 * k4 * k12
-            + m19 * l2 * l7 * u2 * u7 * k0 * k28 + m17 * l2 * l4 * u2 * u4 * k6 * k25
-            + m17 * l4 * l15 * u4 * u15 * k21 * k25
-            + m19 * l13 * l17 * u13 * u17 * k33 * k18 + m8 * l4 * l8 * u4 * u8 * k10 * k4
-            + m16 * l9 * l16 * u9 * u16 * k7 * k14 - m10 * l4 * u0 * u4 * k25
-            + m19 * l5 * l15 * u5 * u15 * k1 * k32 + m10 * l2 * l10 * u2 * u10 * k6 * k19
-            + m19 * l11 * l19 * u11 * u19 * k34 * k3)
-        + (m15 * l2 * l13 * u2 * u13 * k33 * k6 + m15 * l1 * l2 * u1 * u2 * k6 * k8
-            + m14 * l5 * l9 * u5 * u9 * k23 * k1 + m11 * l5 * l7 * u5 * u7 * k20 * k29
-            + m19 * l15 * l18 * u15 * u18 * k21 * k16
-            + m16 * l8 * l10 * u8 * u10 * k19 * k36
-            + m20 * l17 * l18 * u17 * u18 * k22 * k27
-            + m16 * l4 * l12 * u4 * u12 * k31 * k4 + m16 * l2 * l11 * u2 * u11 * k13 * k6
-            + m20 * l3 * l15 * u3 * u15 * k11 * k32 + m17 * l5 * l14 * u5 * u14 * k1 * k5
-            + m16 * l3 * l6 * u3 * u6 * k11 * k24 + m14 * l7 * l11 * u7 * u11 * k13 * k20
-            + m16 * l14 * l16 * u14 * u16 * k37 * k5
-            + m10 * l6 * l7 * u6 * u7 * k28 * k24 + m18 * l3 * l7 * u3 * u7 * k20 * k17)
-        + (m16 * l1 * l16 * u1 * u16 * k37 * k12 + m18 * l12 * l14 * u12 * u14 * k31 * k5
-            + m13 * l1 * l6 * u1 * u6 * k9 * k8 + m20 * l15 * l16 * u15 * u16 * k37 * k32
-            + m19 * l4 * l12 * u4 * u12 * k30 * k25
-            + m15 * l2 * l11 * u2 * u11 * k13 * k6 + m9 * l3 * l6 * u3 * u6 * k9 * k17
-            + m17 * l5 * l13 * u5 * u13 * k1 * k2 + m11 * l2 * l6 * u2 * u6 * k0 * k24
-            + m14 * l5 * l8 * u5 * u8 * k10 * k1 + m11 * l5 * l6 * u5 * u6 * k9 * k29
-            + m5 * l2 * l5 * u2 * u5 * k6 * k29 + m14 * l3 * l14 * u3 * u14 * k11 * k5
-            + m14 * l8 * l10 * u8 * u10 * k19 * k36
-            + m17 * l1 * l10 * u1 * u10 * k12 * k26
-            + m20 * l2 * l20 * u2 * u20 * k6 * k35)
-        + (m20 * l8 * l13 * u8 * u13 * k33 * k36 + m18 * l3 * l13 * u3 * u13 * k11 * k2
-            + m14 * l2 * l4 * u2 * u4 * k6 * k25 + m10 * l5 * l7 * u5 * u7 * k28 * k1
-            + m16 * l1 * l4 * u1 * u4 * k8 * k25 + m20 * l5 * l15 * u5 * u15 * k21 * k29
-            + m17 * l7 * l14 * u7 * u14 * k28 * k5
-            + m18 * l5 * l18 * u5 * u18 * k16 * k29 + m18 * l1 * l4 * u1 * u4 * k4 * k12
-            + m19 * l2 * l14 * u2 * u14 * k0 * k5
-            + m16 * l14 * l15 * u14 * u15 * k21 * k15
-            + m20 * l4 * l17 * u4 * u17 * k18 * k25
-            + m20 * l18 * l20 * u18 * u20 * k38 * k27
-            + m14 * l6 * l13 * u6 * u13 * k2 * k24 + m4 * l1 * l3 * u1 * u3 * k11 * k12
-            + 0.5 * m12 * l10 * l10 * u10 * u10)
-        + (m20 * l7 * l18 * u7 * u18 * k28 * k27 - m5 * l3 * u0 * u3 * k17
-            + m19 * l2 * l11 * u2 * u11 * k13 * k6 + m12 * l4 * l10 * u4 * u10 * k4 * k26
-            + m16 * l1 * l13 * u1 * u13 * k2 * k12 + m12 * l5 * l6 * u5 * u6 * k1 * k24
-            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k11 * k0
-            + m20 * l4 * l15 * u4 * u15 * k4 * k32 + m19 * l8 * l9 * u8 * u9 * k14 * k36
-            + m16 * l2 * l4 * u2 * u4 * k6 * k25 + m16 * l8 * l16 * u8 * u16 * k7 * k36
-            + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k6 * k8
-            + m17 * l12 * l13 * u12 * u13 * k2 * k31
-            + m17 * l1 * l2 * u1 * u2 * k0 * k12)
-        + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k33 * k15
-            + m19 * l10 * l18 * u10 * u18 * k19 * k16 - m16 * l12 * u0 * u12 * k30
-            + m13 * l1 * l11 * u1 * u11 * k3 * k12 + m9 * l2 * l4 * u2 * u4 * k6 * k25
-            + m12 * l4 * l12 * u4 * u12 * k31 * k4 + m17 * l5 * l7 * u5 * u7 * k28 * k1
-            + m18 * l5 * l15 * u5 * u15 * k1 * k32 + m13 * l8 * l13 * u8 * u13 * k10 * k2
-            + m10 * l4 * l8 * u4 * u8 * k25 * k36
-            + m20 * l10 * l11 * u10 * u11 * k13 * k19
-            + m15 * l5 * l12 * u5 * u12 * k30 * k29
-            + m19 * l2 * l15 * u2 * u15 * k6 * k21
-            + m17 * l13 * l15 * u13 * u15 * k2 * k32
-            + m17 * l7 * l11 * u7 * u11 * k28 * k3)
-        + (m12 * l8 * l11 * u8 * u11 * k10 * k3 + m19 * l5 * l12 * u5 * u12 * k1 * k31
-            + m8 * l2 * l5 * u2 * u5 * k0 * k1 + m16 * l4 * l6 * u4 * u6 * k24 * k4
-            + m14 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l1 * l7 * u1 * u7 * k20 * k8
-            + m13 * l10 * l12 * u10 * u12 * k30 * k19
-            + m16 * l11 * l12 * u11 * u12 * k13 * k30
-            + m16 * l6 * l11 * u6 * u11 * k24 * k3 + m11 * l3 * l9 * u3 * u9 * k17 * k14
-            + m19 * l2 * l11 * u2 * u11 * k0 * k3 + m16 * l5 * l13 * u5 * u13 * k1 * k2
-            + m17 * l7 * l15 * u7 * u15 * k20 * k21 + m14 * l1 * l9 * u1 * u9 * k8 * k14
-            + m14 * l9 * l13 * u9 * u13 * k33 * k14
-            + m17 * l16 * l17 * u16 * u17 * k22 * k37)
-        + (m12 * l8 * l11 * u8 * u11 * k13 * k36 - m20 * l2 * u0 * u2 * k6
-            + m19 * l3 * l14 * u3 * u14 * k11 * k5 + m17 * l5 * l17 * u5 * u17 * k22 * k1
-            + m18 * l4 * l8 * u4 * u8 * k25 * k36 + m14 * l4 * l10 * u4 * u10 * k4 * k26
-            + m13 * l8 * l9 * u8 * u9 * k14 * k36 + m13 * l8 * l9 * u8 * u9 * k23 * k10
-            + m19 * l14 * l16 * u14 * u16 * k7 * k15 - m8 * l8 * u0 * u8 * k36
-            + m18 * l11 * l14 * u11 * u14 * k5 * k3
-            + m18 * l8 * l16 * u8 * u16 * k10 * k37 + m7 * l3 * l5 * u3 * u5 * k11 * k1
-            + m14 * l8 * l12 * u8 * u12 * k10 * k31 + m10 * l2 * l6 * u2 * u6 * k0 * k24
-            + m16 * l1 * l5 * u1 * u5 * k8 * k29)
-        + (m14 * l5 * l6 * u5 * u6 * k1 * k24 + m9 * l1 * l6 * u1 * u6 * k9 * k8
-            + m18 * l3 * l5 * u3 * u5 * k11 * k1 + m15 * l9 * l15 * u9 * u15 * k21 * k14
-            + m16 * l11 * l14 * u11 * u14 * k13 * k15
-            + m20 * l12 * l14 * u12 * u14 * k30 * k15 + m4 * l1 * l4 * u1 * u4 * k4 * k12
-            + m9 * l4 * l8 * u4 * u8 * k25 * k36
-            + m19 * l12 * l19 * u12 * u19 * k31 * k34
-            + m10 * l1 * l10 * u1 * u10 * k12 * k26 + m9 * l8 * l9 * u8 * u9 * k23 * k10
-            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k1 * k32
-            + m14 * l4 * l8 * u4 * u8 * k25 * k36 + m17 * l8 * l11 * u8 * u11 * k13 * k36
-            + m13 * l8 * l12 * u8 * u12 * k10 * k31)
-        + (m19 * l2 * l5 * u2 * u5 * k0 * k1 + m19 * l17 * l18 * u17 * u18 * k22 * k27
-            + m17 * l1 * l11 * u1 * u11 * k13 * k8
-            + m18 * l5 * l14 * u5 * u14 * k29 * k15 + m15 * l7 * l9 * u7 * u9 * k23 * k28
-            + m18 * l8 * l18 * u8 * u18 * k10 * k27 + m19 * l4 * l7 * u4 * u7 * k20 * k25
-            + m18 * l1 * l7 * u1 * u7 * k28 * k12 + m10 * l2 * l7 * u2 * u7 * k0 * k28
-            + m14 * l5 * l8 * u5 * u8 * k29 * k36 + 0.5 * m6 * l6 * l6 * u6 * u6
-            + m19 * l3 * l15 * u3 * u15 * k11 * k32 - m6 * l1 * u0 * u1 * k8
-            + 0.5 * m12 * l6 * l6 * u6 * u6 + 0.5 * m9 * l6 * l6 * u6 * u6
-            + m19 * l13 * l18 * u13 * u18 * k2 * k27)
-        + (m14 * l2 * l12 * u2 * u12 * k0 * k31 + m16 * l5 * l10 * u5 * u10 * k1 * k26
-            + m12 * l1 * l2 * u1 * u2 * k0 * k12 + m17 * l3 * l5 * u3 * u5 * k11 * k1
-            + m16 * l6 * l14 * u6 * u14 * k9 * k15 + 0.5 * m14 * l10 * l10 * u10 * u10
-            + m17 * l2 * l14 * u2 * u14 * k6 * k15 + m16 * l3 * l5 * u3 * u5 * k11 * k1
-            - m19 * l1 * u0 * u1 * k8 + m19 * l5 * l9 * u5 * u9 * k14 * k29
-            + m11 * l2 * l9 * u2 * u9 * k6 * k14 + m16 * l3 * l11 * u3 * u11 * k13 * k17
-            - m19 * l19 * u0 * u19 * k39 + m19 * l4 * l7 * u4 * u7 * k28 * k4
-            + m20 * l4 * l20 * u4 * u20 * k35 * k25 + m17 * l2 * l5 * u2 * u5 * k6 * k29)
-        + (m17 * l6 * l16 * u6 * u16 * k37 * k24 + m16 * l1 * l5 * u1 * u5 * k1 * k12
-            + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k20 * k17
-            + m19 * l3 * l4 * u3 * u4 * k17 * k25 + m9 * l5 * l6 * u5 * u6 * k9 * k29
-            + m19 * l13 * l15 * u13 * u15 * k33 * k21
-            + m16 * l9 * l10 * u9 * u10 * k23 * k26
-            + m18 * l3 * l16 * u3 * u16 * k11 * k37 + m20 * l2 * l4 * u2 * u4 * k6 * k25
-            + m16 * l1 * l9 * u1 * u9 * k8 * k14 + m15 * l4 * l7 * u4 * u7 * k20 * k25
-            + m12 * l4 * l7 * u4 * u7 * k20 * k25
-            + m19 * l11 * l14 * u11 * u14 * k13 * k15
-            + m12 * l4 * l5 * u4 * u5 * k25 * k29 + m19 * l3 * l4 * u3 * u4 * k11 * k4)
-        + (m16 * l5 * l15 * u5 * u15 * k21 * k29 + m15 * l3 * l9 * u3 * u9 * k23 * k11
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k4 * k12
-            + m17 * l6 * l9 * u6 * u9 * k23 * k24 + m18 * l6 * l11 * u6 * u11 * k9 * k13
-            + m18 * l5 * l9 * u5 * u9 * k23 * k1 + m19 * l1 * l17 * u1 * u17 * k22 * k12
-            + m18 * l4 * l9 * u4 * u9 * k23 * k4 + m15 * l6 * l14 * u6 * u14 * k24 * k5
-            + m16 * l5 * l14 * u5 * u14 * k1 * k5 + 0.5 * m20 * l4 * l4 * u4 * u4
-            + m14 * l2 * l14 * u2 * u14 * k6 * k15 + m15 * l2 * l6 * u2 * u6 * k0 * k24
-            + m5 * l2 * l4 * u2 * u4 * k6 * k25 + m17 * l4 * l15 * u4 * u15 * k4 * k32)
-        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k0 * k1
-            + m17 * l12 * l17 * u12 * u17 * k30 * k18
-            + m18 * l12 * l13 * u12 * u13 * k33 * k30 + m7 * l5 * l6 * u5 * u6 * k1 * k24
-            + m16 * l7 * l10 * u7 * u10 * k28 * k26
-            + m16 * l3 * l16 * u3 * u16 * k11 * k37
-            + m14 * l4 * l14 * u4 * u14 * k25 * k15
-            + m19 * l11 * l19 * u11 * u19 * k39 * k13
-            + m18 * l10 * l14 * u10 * u14 * k5 * k26
-            + m10 * l3 * l8 * u3 * u8 * k11 * k10 + 0.5 * m16 * l15 * l15 * u15 * u15
-            - m13 * l7 * u0 * u7 * k20 + m18 * l8 * l11 * u8 * u11 * k13 * k36
-            + m7 * l3 * l7 * u3 * u7 * k20 * k17 + m20 * l8 * l11 * u8 * u11 * k13 * k36)
-        + (m5 * l4 * l5 * u4 * u5 * k1 * k4 + m14 * l3 * l13 * u3 * u13 * k33 * k17
-            + 0.5 * m3 * u0 * u0 + 0.5 * m15 * l11 * l11 * u11 * u11
-            + m12 * l2 * l8 * u2 * u8 * k0 * k10 + m13 * l6 * l11 * u6 * u11 * k24 * k3
-            + m15 * l5 * l7 * u5 * u7 * k28 * k1 + m8 * l2 * l8 * u2 * u8 * k6 * k36
-            + m13 * l5 * l12 * u5 * u12 * k30 * k29 + m17 * l3 * l4 * u3 * u4 * k11 * k4
-            + m10 * l3 * l4 * u3 * u4 * k17 * k25 + m17 * l3 * l7 * u3 * u7 * k11 * k28
-            + m15 * l13 * l14 * u13 * u14 * k2 * k5 + m13 * l1 * l5 * u1 * u5 * k8 * k29
-            + m18 * l9 * l11 * u9 * u11 * k23 * k3 + m18 * l4 * l14 * u4 * u14 * k4 * k5)
-        + (m17 * l11 * l17 * u11 * u17 * k22 * k3 + m18 * l3 * l16 * u3 * u16 * k17 * k7
-            + m18 * l7 * l14 * u7 * u14 * k28 * k5 + m18 * l5 * l14 * u5 * u14 * k1 * k5
-            + m20 * l2 * l10 * u2 * u10 * k0 * k26 + m14 * l5 * l14 * u5 * u14 * k1 * k5
-            + m15 * l7 * l8 * u7 * u8 * k10 * k28
-            + m15 * l10 * l11 * u10 * u11 * k3 * k26
-            + m20 * l7 * l18 * u7 * u18 * k20 * k16 + m11 * l1 * l5 * u1 * u5 * k8 * k29
-            + m20 * l17 * l18 * u17 * u18 * k16 * k18
-            + m19 * l4 * l9 * u4 * u9 * k23 * k4 + m16 * l2 * l9 * u2 * u9 * k6 * k14
-            + m18 * l2 * l5 * u2 * u5 * k6 * k29 + m11 * l6 * l10 * u6 * u10 * k9 * k19
-            + m16 * l3 * l16 * u3 * u16 * k17 * k7)
-        + (m16 * l1 * l4 * u1 * u4 * k4 * k12 + m20 * l4 * l11 * u4 * u11 * k13 * k25
-            + m13 * l5 * l9 * u5 * u9 * k14 * k29 + m18 * l9 * l17 * u9 * u17 * k18 * k14
-            + m13 * l6 * l9 * u6 * u9 * k23 * k24
-            + m19 * l11 * l12 * u11 * u12 * k13 * k30
-            + m18 * l1 * l6 * u1 * u6 * k24 * k12 + m20 * l5 * l8 * u5 * u8 * k10 * k1
-            + m17 * l3 * l14 * u3 * u14 * k11 * k5 - m4 * l3 * u0 * u3 * k17
-            + m16 * l10 * l11 * u10 * u11 * k3 * k26 + m10 * l4 * l5 * u4 * u5 * k1 * k4
-            - m11 * l6 * u0 * u6 * k9 + 0.5 * m10 * l5 * l5 * u5 * u5
-            + m19 * l3 * l19 * u3 * u19 * k39 * k17
-            + m17 * l12 * l16 * u12 * u16 * k30 * k7)
-        + (m12 * l3 * l12 * u3 * u12 * k11 * k31 + m14 * l7 * l13 * u7 * u13 * k28 * k2
-            + m16 * l2 * l4 * u2 * u4 * k0 * k4 + m18 * l3 * l17 * u3 * u17 * k17 * k18
-            + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k9 * k6
-            + m14 * l3 * l8 * u3 * u8 * k17 * k36 - m15 * l4 * u0 * u4 * k25
-            + m18 * l2 * l17 * u2 * u17 * k6 * k18 + m15 * l2 * l5 * u2 * u5 * k6 * k29
-            + m13 * l3 * l4 * u3 * u4 * k11 * k4 + m17 * l3 * l10 * u3 * u10 * k17 * k19
-            - m11 * l3 * u0 * u3 * k17 + m13 * l1 * l9 * u1 * u9 * k23 * k12
-            + m16 * l10 * l11 * u10 * u11 * k13 * k19
-            + m18 * l9 * l12 * u9 * u12 * k23 * k31)
-        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k28 * k5
-            + m7 * l2 * l4 * u2 * u4 * k0 * k4 + m17 * l1 * l5 * u1 * u5 * k8 * k29
-            + m19 * l14 * l19 * u14 * u19 * k39 * k15
-            + m18 * l12 * l14 * u12 * u14 * k30 * k15 + 0.5 * m19 * l9 * l9 * u9 * u9
-            + m16 * l4 * l15 * u4 * u15 * k4 * k32 + m16 * l4 * l14 * u4 * u14 * k4 * k5
-            - m14 * l1 * u0 * u1 * k8 + m11 * l4 * l8 * u4 * u8 * k25 * k36
-            + m17 * l10 * l17 * u10 * u17 * k19 * k18 + 0.5 * m9 * u0 * u0
-            + m10 * l4 * l6 * u4 * u6 * k9 * k25 + m14 * l5 * l7 * u5 * u7 * k20 * k29
-            + m15 * l3 * l6 * u3 * u6 * k11 * k24)
-        + (m17 * l5 * l16 * u5 * u16 * k1 * k37 + m17 * l10 * l13 * u10 * u13 * k33 * k19
-            + m16 * l4 * l12 * u4 * u12 * k30 * k25 + 0.5 * m18 * l2 * l2 * u2 * u2
-            + m20 * l12 * l17 * u12 * u17 * k30 * k18 - m9 * l4 * u0 * u4 * k25
-            + m14 * l6 * l12 * u6 * u12 * k31 * k24 + m6 * l1 * l4 * u1 * u4 * k4 * k12
-            + m17 * l7 * l16 * u7 * u16 * k28 * k37 - m16 * l5 * u0 * u5 * k29
-            + m9 * l8 * l9 * u8 * u9 * k14 * k36 + m15 * l3 * l11 * u3 * u11 * k13 * k17
-            + m19 * l1 * l14 * u1 * u14 * k5 * k12
-            + m18 * l9 * l18 * u9 * u18 * k16 * k14 + m18 * l1 * l7 * u1 * u7 * k20 * k8
-            + m9 * l3 * l7 * u3 * u7 * k11 * k28)
-        + (m14 * l1 * l11 * u1 * u11 * k13 * k8 + m13 * l1 * l9 * u1 * u9 * k8 * k14
-            + m13 * l2 * l6 * u2 * u6 * k9 * k6 + m16 * l10 * l12 * u10 * u12 * k31 * k26
-            + m17 * l4 * l9 * u4 * u9 * k23 * k4
-            + m17 * l11 * l12 * u11 * u12 * k13 * k30
-            + m20 * l18 * l20 * u18 * u20 * k35 * k16
-            + m19 * l5 * l10 * u5 * u10 * k19 * k29 + m9 * l6 * l9 * u6 * u9 * k9 * k14
-            + m14 * l8 * l11 * u8 * u11 * k10 * k3
-            + m20 * l8 * l12 * u8 * u12 * k30 * k36 + m18 * l1 * l9 * u1 * u9 * k23 * k12
-            - m14 * l10 * u0 * u10 * k19 + m20 * l5 * l19 * u5 * u19 * k1 * k34
-            + m12 * l8 * l10 * u8 * u10 * k10 * k26
-            + m15 * l12 * l15 * u12 * u15 * k30 * k21)
-        + (m16 * l9 * l14 * u9 * u14 * k14 * k15 + m8 * l7 * l8 * u7 * u8 * k20 * k36
-            + m17 * l2 * l13 * u2 * u13 * k33 * k6 + m20 * l2 * l14 * u2 * u14 * k0 * k5
-            + 0.5 * m5 * l1 * l1 * u1 * u1 + m20 * l7 * l20 * u7 * u20 * k28 * k38
-            + m9 * l4 * l7 * u4 * u7 * k20 * k25 + m20 * l8 * l16 * u8 * u16 * k10 * k37
-            + m9 * l1 * l3 * u1 * u3 * k11 * k12
-            + m19 * l15 * l17 * u15 * u17 * k22 * k32 + m7 * l2 * l6 * u2 * u6 * k0 * k24
-            + 0.5 * m15 * l13 * l13 * u13 * u13 + m19 * l9 * l13 * u9 * u13 * k33 * k14
-            + m6 * l3 * l4 * u3 * u4 * k17 * k25 - m16 * l8 * u0 * u8 * k36
-            + m12 * l5 * l12 * u5 * u12 * k30 * k29)
-        + (m14 * l6 * l10 * u6 * u10 * k24 * k26 - m13 * l10 * u0 * u10 * k19
-            + m11 * l4 * l11 * u4 * u11 * k4 * k3
-            + m20 * l11 * l14 * u11 * u14 * k13 * k15
-            + m13 * l4 * l7 * u4 * u7 * k20 * k25 - m7 * l4 * u0 * u4 * k25
-            + m12 * l6 * l8 * u6 * u8 * k9 * k36 + m8 * l3 * l8 * u3 * u8 * k17 * k36
-            - m13 * l11 * u0 * u11 * k13 + m19 * l1 * l19 * u1 * u19 * k39 * k8
-            + m19 * l17 * l18 * u17 * u18 * k16 * k18 + 0.5 * m18 * l15 * l15 * u15 * u15
-            + m19 * l7 * l8 * u7 * u8 * k10 * k28 + m9 * l6 * l8 * u6 * u8 * k9 * k36
-            - m10 * l3 * u0 * u3 * k17 + m19 * l3 * l13 * u3 * u13 * k33 * k17)
-        + (-(m19 * l18 * u0 * u18 * k16) + 0.5 * m13 * l9 * l9 * u9 * u9
-            + m19 * l7 * l9 * u7 * u9 * k23 * k28 + m10 * l1 * l2 * u1 * u2 * k0 * k12
-            + m20 * l9 * l13 * u9 * u13 * k23 * k2 + m10 * l7 * l8 * u7 * u8 * k10 * k28
-            + m20 * l3 * l10 * u3 * u10 * k11 * k26
-            + m15 * l1 * l11 * u1 * u11 * k3 * k12
-            + m17 * l5 * l13 * u5 * u13 * k33 * k29 + m10 * l2 * l4 * u2 * u4 * k6 * k25
-            + m17 * l13 * l16 * u13 * u16 * k33 * k7
-            + m20 * l7 * l16 * u7 * u16 * k28 * k37 + m17 * l1 * l8 * u1 * u8 * k8 * k36
-            + m12 * l5 * l7 * u5 * u7 * k28 * k1 + m17 * l7 * l10 * u7 * u10 * k20 * k19
-            + m14 * l1 * l14 * u1 * u14 * k8 * k15)
-        + (m18 * l2 * l6 * u2 * u6 * k0 * k24 + m17 * l10 * l15 * u10 * u15 * k32 * k26
-            + m19 * l4 * l8 * u4 * u8 * k25 * k36 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k22 * k1
-            + m13 * l1 * l8 * u1 * u8 * k10 * k12 + m11 * l7 * l9 * u7 * u9 * k20 * k14
-            + m11 * l3 * l11 * u3 * u11 * k11 * k3 - m18 * l16 * u0 * u16 * k7
-            + m15 * l3 * l4 * u3 * u4 * k17 * k25 - m12 * l3 * u0 * u3 * k17
-            + m17 * l3 * l13 * u3 * u13 * k33 * k17
-            + m20 * l11 * l12 * u11 * u12 * k13 * k30 + m9 * l2 * l9 * u2 * u9 * k23 * k0
-            + m15 * l11 * l15 * u11 * u15 * k3 * k32)
-        + (m18 * l3 * l14 * u3 * u14 * k17 * k15 + m12 * l1 * l12 * u1 * u12 * k30 * k8
-            + m14 * l6 * l10 * u6 * u10 * k9 * k19 + m11 * l2 * l10 * u2 * u10 * k0 * k26
-            + m19 * l3 * l5 * u3 * u5 * k11 * k1 + m13 * l6 * l7 * u6 * u7 * k9 * k20
-            + m10 * l2 * l10 * u2 * u10 * k0 * k26 + m15 * l6 * l13 * u6 * u13 * k9 * k33
-            + m19 * l5 * l18 * u5 * u18 * k16 * k29 + m13 * l6 * l8 * u6 * u8 * k9 * k36
-            + m13 * l8 * l10 * u8 * u10 * k10 * k26
-            + m18 * l1 * l10 * u1 * u10 * k19 * k8 + m11 * l4 * l5 * u4 * u5 * k1 * k4
-            + m20 * l8 * l16 * u8 * u16 * k7 * k36
-            + m20 * l5 * l17 * u5 * u17 * k18 * k29
-            + m19 * l3 * l9 * u3 * u9 * k17 * k14)
-        + (m13 * l5 * l11 * u5 * u11 * k1 * k3 + m19 * l8 * l16 * u8 * u16 * k7 * k36
-            + m16 * l2 * l6 * u2 * u6 * k9 * k6 + m19 * l9 * l15 * u9 * u15 * k21 * k14
-            + m14 * l3 * l13 * u3 * u13 * k11 * k2 + m11 * l2 * l4 * u2 * u4 * k0 * k4
-            + m12 * l5 * l12 * u5 * u12 * k1 * k31
-            + m17 * l8 * l10 * u8 * u10 * k10 * k26
-            + m15 * l7 * l15 * u7 * u15 * k20 * k21
-            + m17 * l13 * l17 * u13 * u17 * k22 * k2
-            + m18 * l3 * l14 * u3 * u14 * k11 * k5 + m17 * l1 * l7 * u1 * u7 * k28 * k12
-            + m18 * l9 * l13 * u9 * u13 * k23 * k2
-            + m19 * l4 * l17 * u4 * u17 * k18 * k25
-            + m11 * l9 * l10 * u9 * u10 * k19 * k14 + m17 * l2 * l3 * u2 * u3 * k11 * k0)
-        + (m19 * l12 * l14 * u12 * u14 * k31 * k5 + m19 * l6 * l18 * u6 * u18 * k9 * k16
-            + m20 * l3 * l5 * u3 * u5 * k11 * k1 + m15 * l9 * l11 * u9 * u11 * k23 * k3
-            + 0.5 * m4 * l2 * l2 * u2 * u2 - m12 * l5 * u0 * u5 * k29
-            + m19 * l1 * l10 * u1 * u10 * k12 * k26 + m16 * l2 * l14 * u2 * u14 * k0 * k5
-            + m16 * l13 * l16 * u13 * u16 * k33 * k7 - m16 * l14 * u0 * u14 * k15
-            + m19 * l5 * l18 * u5 * u18 * k1 * k27
-            + m18 * l8 * l17 * u8 * u17 * k10 * k22
-            + m20 * l13 * l16 * u13 * u16 * k2 * k37
-            + m18 * l6 * l17 * u6 * u17 * k9 * k18 + 0.5 * m9 * l3 * l3 * u3 * u3
-            + m13 * l4 * l10 * u4 * u10 * k19 * k25)
-        + (m18 * l2 * l17 * u2 * u17 * k0 * k22 + m17 * l4 * l8 * u4 * u8 * k25 * k36
-            + m9 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l6 * l7 * u6 * u7 * k9 * k20
-            + m16 * l1 * l10 * u1 * u10 * k12 * k26 + m20 * l3 * l7 * u3 * u7 * k11 * k28
-            + m14 * l1 * l8 * u1 * u8 * k8 * k36 + m18 * l3 * l18 * u3 * u18 * k11 * k27
-            + m12 * l11 * l12 * u11 * u12 * k13 * k30
-            + m16 * l3 * l10 * u3 * u10 * k17 * k19 + m15 * l8 * l9 * u8 * u9 * k23 * k10
-            + m19 * l5 * l14 * u5 * u14 * k1 * k5 + m17 * l3 * l6 * u3 * u6 * k9 * k17
-            + m10 * l5 * l6 * u5 * u6 * k9 * k29 + m11 * l2 * l7 * u2 * u7 * k0 * k28
-            + m12 * l7 * l9 * u7 * u9 * k23 * k28)
-        + (-(m19 * l10 * u0 * u10 * k19) + m18 * l11 * l18 * u11 * u18 * k13 * k16
-            + m11 * l3 * l11 * u3 * u11 * k13 * k17 - m20 * l6 * u0 * u6 * k9
-            + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k20 * k36
-            + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k20
-            + m12 * l1 * l4 * u1 * u4 * k4 * k12 + m11 * l6 * l7 * u6 * u7 * k9 * k20
-            + m18 * l7 * l13 * u7 * u13 * k28 * k2
-            + m16 * l14 * l15 * u14 * u15 * k5 * k32
-            + m19 * l10 * l16 * u10 * u16 * k37 * k26 - m16 * l6 * u0 * u6 * k9
-            + m18 * l11 * l12 * u11 * u12 * k13 * k30
-            + m10 * l3 * l10 * u3 * u10 * k17 * k19)
-        + (m18 * l13 * l18 * u13 * u18 * k33 * k16
-            + m19 * l13 * l16 * u13 * u16 * k33 * k7
-            + m14 * l10 * l13 * u10 * u13 * k33 * k19
-            + m20 * l11 * l15 * u11 * u15 * k13 * k21
-            + m16 * l2 * l3 * u2 * u3 * k11 * k0 + m20 * l6 * l11 * u6 * u11 * k24 * k3
-            + m18 * l7 * l18 * u7 * u18 * k20 * k16 + 0.5 * m13 * l11 * l11 * u11 * u11
-            + m17 * l8 * l9 * u8 * u9 * k23 * k10 - m13 * l12 * u0 * u12 * k30
-            + m19 * l8 * l18 * u8 * u18 * k10 * k27
-            + m17 * l13 * l14 * u13 * u14 * k33 * k15 + 0.5 * m6 * l4 * l4 * u4 * u4
-            + m19 * l7 * l11 * u7 * u11 * k13 * k20 + 0.5 * m19 * l6 * l6 * u6 * u6
-            + m16 * l6 * l16 * u6 * u16 * k9 * k7)
-        + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k20 * k30
-            + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k33 * k15
-            - m14 * l9 * u0 * u9 * k14 + m11 * l1 * l2 * u1 * u2 * k0 * k12
-            + m15 * l7 * l8 * u7 * u8 * k20 * k36 + m18 * l4 * l17 * u4 * u17 * k22 * k4
-            + m17 * l10 * l12 * u10 * u12 * k30 * k19
-            + m17 * l1 * l15 * u1 * u15 * k32 * k12
-            + m19 * l1 * l12 * u1 * u12 * k30 * k8 + m14 * l5 * l7 * u5 * u7 * k28 * k1
-            + m15 * l5 * l9 * u5 * u9 * k14 * k29 + m17 * l7 * l15 * u7 * u15 * k28 * k32
-            - m18 * l8 * u0 * u8 * k36 + m17 * l2 * l9 * u2 * u9 * k6 * k14)
-        + (m11 * l5 * l6 * u5 * u6 * k1 * k24 + m17 * l15 * l16 * u15 * u16 * k21 * k7
-            + m6 * l1 * l6 * u1 * u6 * k9 * k8 + m16 * l2 * l15 * u2 * u15 * k0 * k32
-            + m20 * l1 * l19 * u1 * u19 * k34 * k12
-            + m19 * l8 * l16 * u8 * u16 * k10 * k37
-            + m16 * l10 * l13 * u10 * u13 * k33 * k19
-            + m12 * l3 * l4 * u3 * u4 * k17 * k25 + m9 * l5 * l8 * u5 * u8 * k29 * k36
-            + m20 * l8 * l13 * u8 * u13 * k10 * k2 + m6 * l3 * l4 * u3 * u4 * k11 * k4
-            + m20 * l3 * l11 * u3 * u11 * k13 * k17 + m10 * l5 * l7 * u5 * u7 * k20 * k29
-            + m19 * l4 * l19 * u4 * u19 * k39 * k25
-            + m12 * l6 * l12 * u6 * u12 * k9 * k30
-            + m19 * l7 * l18 * u7 * u18 * k28 * k27)
-        + (m19 * l3 * l7 * u3 * u7 * k11 * k28 + m17 * l2 * l14 * u2 * u14 * k0 * k5
-            + m17 * l4 * l14 * u4 * u14 * k4 * k5
-            + m20 * l16 * l17 * u16 * u17 * k7 * k18
-            + m20 * l16 * l18 * u16 * u18 * k37 * k27
-            + m19 * l1 * l15 * u1 * u15 * k21 * k8 + m16 * l1 * l13 * u1 * u13 * k33 * k8
-            + m18 * l6 * l9 * u6 * u9 * k23 * k24 + m11 * l2 * l6 * u2 * u6 * k9 * k6
-            + m18 * l4 * l14 * u4 * u14 * k25 * k15
-            + m12 * l3 * l12 * u3 * u12 * k17 * k30
-            + m19 * l9 * l19 * u9 * u19 * k39 * k14 + m18 * l7 * l8 * u7 * u8 * k10 * k28
-            + m20 * l1 * l4 * u1 * u4 * k8 * k25 - m4 * l2 * u0 * u2 * k6
-            + 0.5 * m17 * l7 * l7 * u7 * u7)
-        + (m15 * l7 * l13 * u7 * u13 * k28 * k2 + m17 * l5 * l8 * u5 * u8 * k29 * k36
-            + m20 * l8 * l19 * u8 * u19 * k39 * k36
-            + m16 * l13 * l16 * u13 * u16 * k2 * k37 + m7 * l3 * l6 * u3 * u6 * k11 * k24
-            + m15 * l13 * l15 * u13 * u15 * k2 * k32
-            + m17 * l5 * l14 * u5 * u14 * k29 * k15
-            + m18 * l16 * l17 * u16 * u17 * k22 * k37
-            + m16 * l3 * l12 * u3 * u12 * k11 * k31 - m17 * l10 * u0 * u10 * k19
-            + m20 * l6 * l15 * u6 * u15 * k9 * k21
-            + m20 * l13 * l18 * u13 * u18 * k2 * k27
-            + m15 * l8 * l10 * u8 * u10 * k10 * k26 - m17 * l15 * u0 * u15 * k21
-            + m19 * l13 * l16 * u13 * u16 * k2 * k37 + 0.5 * m12 * u0 * u0)
-        + (m7 * l4 * l6 * u4 * u6 * k9 * k25 - m15 * l9 * u0 * u9 * k14
-            + m20 * l4 * l7 * u4 * u7 * k20 * k25 + m20 * l3 * l7 * u3 * u7 * k20 * k17
-            + m17 * l6 * l12 * u6 * u12 * k31 * k24 - m19 * l12 * u0 * u12 * k30
-            + m19 * l6 * l9 * u6 * u9 * k23 * k24 - m13 * l1 * u0 * u1 * k8
-            + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k14 * k15
-            + m14 * l9 * l14 * u9 * u14 * k23 * k5 + m16 * l2 * l10 * u2 * u10 * k0 * k26
-            + m20 * l9 * l19 * u9 * u19 * k39 * k14
-            + m20 * l16 * l19 * u16 * u19 * k39 * k7
-            + m20 * l2 * l10 * u2 * u10 * k6 * k19
-            + m19 * l5 * l19 * u5 * u19 * k1 * k34)
-        + (m19 * l7 * l9 * u7 * u9 * k20 * k14 + m16 * l12 * l13 * u12 * u13 * k2 * k31
-            + m18 * l10 * l14 * u10 * u14 * k19 * k15
-            + m18 * l2 * l8 * u2 * u8 * k6 * k36 + 0.5 * m20 * l17 * l17 * u17 * u17
-            + m7 * l2 * l7 * u2 * u7 * k20 * k6 + m18 * l4 * l12 * u4 * u12 * k30 * k25
-            + m13 * l2 * l7 * u2 * u7 * k0 * k28 + m20 * l3 * l8 * u3 * u8 * k17 * k36
-            + m15 * l7 * l11 * u7 * u11 * k28 * k3
-            + m17 * l5 * l11 * u5 * u11 * k13 * k29
-            + m18 * l3 * l11 * u3 * u11 * k13 * k17
-            + m16 * l4 * l15 * u4 * u15 * k21 * k25
-            + m18 * l6 * l15 * u6 * u15 * k24 * k32 + 0.5 * m19 * l7 * l7 * u7 * u7
-            + 0.5 * m10 * l6 * l6 * u6 * u6)
-        + (m20 * l7 * l10 * u7 * u10 * k28 * k26 + m6 * l1 * l3 * u1 * u3 * k11 * k12
-            + m19 * l9 * l11 * u9 * u11 * k13 * k14 + m19 * l4 * l6 * u4 * u6 * k24 * k4
-            + m13 * l2 * l12 * u2 * u12 * k0 * k31
-            + m14 * l7 * l13 * u7 * u13 * k20 * k33 - m17 * l1 * u0 * u1 * k8
-            + m19 * l8 * l19 * u8 * u19 * k10 * k34 + m7 * l3 * l7 * u3 * u7 * k11 * k28
-            + m18 * l8 * l10 * u8 * u10 * k19 * k36
-            + m19 * l1 * l13 * u1 * u13 * k2 * k12 + m16 * l3 * l14 * u3 * u14 * k11 * k5
-            + m17 * l8 * l17 * u8 * u17 * k18 * k36
-            + m20 * l3 * l16 * u3 * u16 * k11 * k37 + m3 * l1 * l2 * u1 * u2 * k0 * k12
-            + m20 * l4 * l9 * u4 * u9 * k23 * k4)
-        + (m20 * l3 * l13 * u3 * u13 * k11 * k2 + m14 * l7 * l9 * u7 * u9 * k23 * k28
-            + m13 * l4 * l11 * u4 * u11 * k4 * k3 - m9 * l6 * u0 * u6 * k9
-            + m17 * l2 * l6 * u2 * u6 * k0 * k24 + m8 * l6 * l7 * u6 * u7 * k9 * k20
-            + m16 * l4 * l8 * u4 * u8 * k25 * k36 + m5 * l2 * l3 * u2 * u3 * k6 * k17
-            + m20 * l9 * l13 * u9 * u13 * k33 * k14 + m16 * l6 * l9 * u6 * u9 * k9 * k14
-            + m18 * l6 * l10 * u6 * u10 * k24 * k26
-            + m15 * l9 * l10 * u9 * u10 * k19 * k14
-            + m19 * l4 * l15 * u4 * u15 * k4 * k32 + 0.5 * m19 * l10 * l10 * u10 * u10
-            + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k29)
-        + (m19 * l6 * l13 * u6 * u13 * k2 * k24 + m9 * l3 * l5 * u3 * u5 * k17 * k29
-            + m5 * l2 * l4 * u2 * u4 * k0 * k4 + m14 * l3 * l8 * u3 * u8 * k11 * k10
-            + m4 * l2 * l3 * u2 * u3 * k6 * k17 + 0.5 * m15 * l15 * l15 * u15 * u15
-            + m20 * l6 * l16 * u6 * u16 * k9 * k7 + m10 * l5 * l8 * u5 * u8 * k10 * k1
-            + m19 * l11 * l12 * u11 * u12 * k31 * k3
-            + m18 * l11 * l16 * u11 * u16 * k37 * k3
-            + m19 * l7 * l13 * u7 * u13 * k28 * k2 + m4 * l2 * l4 * u2 * u4 * k0 * k4
-            + m18 * l1 * l18 * u1 * u18 * k27 * k12 + 0.5 * m17 * l12 * l12 * u12 * u12
-            + m20 * l14 * l16 * u14 * u16 * k7 * k15
-            + m20 * l8 * l18 * u8 * u18 * k10 * k27)
-        + (m10 * l5 * l10 * u5 * u10 * k19 * k29 + m8 * l2 * l3 * u2 * u3 * k6 * k17
-            + m14 * l5 * l12 * u5 * u12 * k30 * k29 + m17 * l3 * l6 * u3 * u6 * k11 * k24
-            + m11 * l1 * l3 * u1 * u3 * k17 * k8 + m20 * l6 * l17 * u6 * u17 * k9 * k18
-            + m19 * l9 * l12 * u9 * u12 * k30 * k14 + m20 * l3 * l5 * u3 * u5 * k17 * k29
-            + m16 * l15 * l16 * u15 * u16 * k37 * k32
-            + m13 * l6 * l9 * u6 * u9 * k9 * k14 + m20 * l9 * l16 * u9 * u16 * k23 * k37
-            + m7 * l1 * l3 * u1 * u3 * k17 * k8 + m15 * l11 * l14 * u11 * u14 * k13 * k15
-            + m20 * l4 * l5 * u4 * u5 * k1 * k4 + m13 * l9 * l12 * u9 * u12 * k30 * k14
-            + m6 * l1 * l2 * u1 * u2 * k6 * k8)
-        + (m18 * l5 * l13 * u5 * u13 * k33 * k29 + m15 * l9 * l15 * u9 * u15 * k23 * k32
-            + m13 * l3 * l7 * u3 * u7 * k11 * k28 + m18 * l1 * l11 * u1 * u11 * k3 * k12
-            + m12 * l4 * l6 * u4 * u6 * k24 * k4 + m19 * l5 * l9 * u5 * u9 * k23 * k1
-            + m16 * l12 * l14 * u12 * u14 * k30 * k15 + m8 * l5 * l7 * u5 * u7 * k28 * k1
-            + m13 * l9 * l11 * u9 * u11 * k13 * k14
-            + m12 * l3 * l10 * u3 * u10 * k17 * k19
-            + m17 * l3 * l11 * u3 * u11 * k11 * k3
-            + m16 * l5 * l12 * u5 * u12 * k30 * k29 - m14 * l3 * u0 * u3 * k17
-            + m14 * l6 * l13 * u6 * u13 * k9 * k33
-            + m20 * l13 * l15 * u13 * u15 * k33 * k21
-            + m11 * l5 * l9 * u5 * u9 * k14 * k29)
-        + (m19 * l1 * l14 * u1 * u14 * k8 * k15 + m19 * l5 * l16 * u5 * u16 * k1 * k37
-            - m11 * l9 * u0 * u9 * k14 + 0.5 * m20 * l8 * l8 * u8 * u8
-            - m8 * l1 * u0 * u1 * k8 + m20 * l7 * l19 * u7 * u19 * k28 * k34
-            - m13 * l2 * u0 * u2 * k6 + 0.5 * m16 * u0 * u0
-            + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k13 * k7
-            - m4 * l4 * u0 * u4 * k25 + m12 * l1 * l2 * u1 * u2 * k6 * k8
-            + m16 * l8 * l13 * u8 * u13 * k10 * k2 + m13 * l3 * l11 * u3 * u11 * k11 * k3
-            + m13 * l8 * l11 * u8 * u11 * k10 * k3 + 0.5 * m18 * l17 * l17 * u17 * u17)
-        + (m19 * l13 * l17 * u13 * u17 * k22 * k2 + m19 * l6 * l16 * u6 * u16 * k37 * k24
-            + m11 * l7 * l8 * u7 * u8 * k10 * k28 + m15 * l1 * l4 * u1 * u4 * k4 * k12
-            + m20 * l14 * l19 * u14 * u19 * k5 * k34 + m8 * l4 * l6 * u4 * u6 * k9 * k25
-            + m13 * l3 * l5 * u3 * u5 * k11 * k1 + 0.5 * m15 * l10 * l10 * u10 * u10
-            + 0.5 * m11 * l11 * l11 * u11 * u11 + 0.5 * m10 * l8 * l8 * u8 * u8
-            + m18 * l10 * l15 * u10 * u15 * k32 * k26
-            + m10 * l1 * l7 * u1 * u7 * k20 * k8 + m16 * l7 * l9 * u7 * u9 * k20 * k14
-            + m19 * l9 * l14 * u9 * u14 * k23 * k5
-            + m18 * l14 * l16 * u14 * u16 * k7 * k15
-            + m15 * l1 * l6 * u1 * u6 * k24 * k12)
-        + (m17 * l11 * l17 * u11 * u17 * k13 * k18
-            + m16 * l6 * l12 * u6 * u12 * k31 * k24 + m19 * l6 * l8 * u6 * u8 * k9 * k36
-            + m18 * l8 * l14 * u8 * u14 * k10 * k5 + m16 * l7 * l13 * u7 * u13 * k28 * k2
-            + m19 * l2 * l7 * u2 * u7 * k20 * k6 + m12 * l1 * l6 * u1 * u6 * k24 * k12
-            + m19 * l6 * l18 * u6 * u18 * k24 * k27
-            + m19 * l16 * l17 * u16 * u17 * k22 * k37
-            + m19 * l8 * l14 * u8 * u14 * k36 * k15
-            + m17 * l10 * l17 * u10 * u17 * k22 * k26
-            + m19 * l1 * l15 * u1 * u15 * k32 * k12
-            + m17 * l10 * l14 * u10 * u14 * k19 * k15
-            + m20 * l3 * l14 * u3 * u14 * k17 * k15 + m14 * l2 * l14 * u2 * u14 * k0 * k5
-            + m17 * l8 * l17 * u8 * u17 * k10 * k22)
-        + (m14 * l2 * l10 * u2 * u10 * k0 * k26 + m15 * l1 * l3 * u1 * u3 * k11 * k12
-            + m19 * l5 * l8 * u5 * u8 * k10 * k1 + m20 * l2 * l16 * u2 * u16 * k0 * k37
-            + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k6
-            + m17 * l11 * l15 * u11 * u15 * k3 * k32
-            + m14 * l5 * l11 * u5 * u11 * k1 * k3 + m11 * l5 * l10 * u5 * u10 * k1 * k26
-            + m17 * l5 * l7 * u5 * u7 * k20 * k29 + m13 * l4 * l9 * u4 * u9 * k14 * k25
-            + m20 * l13 * l14 * u13 * u14 * k2 * k5 + m10 * l2 * l8 * u2 * u8 * k6 * k36
-            + m18 * l10 * l18 * u10 * u18 * k19 * k16
-            + m16 * l3 * l12 * u3 * u12 * k17 * k30
-            + m15 * l8 * l9 * u8 * u9 * k14 * k36)
-        + (m8 * l6 * l8 * u6 * u8 * k10 * k24 - m17 * l12 * u0 * u12 * k30
-            + m12 * l1 * l10 * u1 * u10 * k19 * k8 + m17 * l2 * l7 * u2 * u7 * k20 * k6
-            + m14 * l1 * l12 * u1 * u12 * k30 * k8 + m11 * l1 * l7 * u1 * u7 * k20 * k8
-            + m19 * l12 * l17 * u12 * u17 * k22 * k31
-            + m20 * l4 * l19 * u4 * u19 * k4 * k34 + m11 * l4 * l5 * u4 * u5 * k25 * k29
-            - m7 * l3 * u0 * u3 * k17 + m19 * l12 * l14 * u12 * u14 * k30 * k15
-            + m13 * l9 * l11 * u9 * u11 * k23 * k3
-            + m20 * l1 * l10 * u1 * u10 * k12 * k26 - m16 * l15 * u0 * u15 * k21
-            + m18 * l11 * l14 * u11 * u14 * k13 * k15 + 0.5 * m13 * l5 * l5 * u5 * u5)
-        + (m19 * l10 * l16 * u10 * u16 * k7 * k19 + m16 * l9 * l13 * u9 * u13 * k23 * k2
-            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k2 * k4
-            + m19 * l4 * l12 * u4 * u12 * k31 * k4 + m18 * l6 * l7 * u6 * u7 * k9 * k20
-            + m15 * l6 * l12 * u6 * u12 * k9 * k30 + m15 * l2 * l7 * u2 * u7 * k20 * k6
-            + m13 * l8 * l10 * u8 * u10 * k19 * k36 + m18 * l3 * l4 * u3 * u4 * k17 * k25
-            + m9 * l5 * l9 * u5 * u9 * k14 * k29 + m11 * l1 * l11 * u1 * u11 * k13 * k8
-            - m6 * l3 * u0 * u3 * k17 + m13 * l5 * l7 * u5 * u7 * k20 * k29
-            + m18 * l1 * l15 * u1 * u15 * k32 * k12
-            + m12 * l9 * l12 * u9 * u12 * k23 * k31)
-        + (m17 * l7 * l11 * u7 * u11 * k13 * k20
-            + m17 * l12 * l17 * u12 * u17 * k22 * k31
-            + m12 * l9 * l10 * u9 * u10 * k19 * k14
-            + m18 * l1 * l13 * u1 * u13 * k33 * k8 - m14 * l13 * u0 * u13 * k33
-            + m19 * l3 * l7 * u3 * u7 * k20 * k17 + m12 * l3 * l8 * u3 * u8 * k17 * k36
-            + m18 * l9 * l13 * u9 * u13 * k33 * k14 + m20 * l5 * l8 * u5 * u8 * k29 * k36
-            + m8 * l4 * l7 * u4 * u7 * k28 * k4 + m13 * l2 * l3 * u2 * u3 * k6 * k17
-            + m8 * l2 * l5 * u2 * u5 * k6 * k29 + m20 * l11 * l20 * u11 * u20 * k38 * k3
-            + m18 * l7 * l12 * u7 * u12 * k20 * k30 + 0.5 * m0 * u0 * u0
-            + m19 * l9 * l10 * u9 * u10 * k23 * k26)
-        + (m18 * l12 * l18 * u12 * u18 * k30 * k16 - m16 * l3 * u0 * u3 * k17
-            + m18 * l3 * l7 * u3 * u7 * k11 * k28 - m11 * l5 * u0 * u5 * k29
-            + m18 * l3 * l6 * u3 * u6 * k11 * k24 + m15 * l7 * l14 * u7 * u14 * k28 * k5
-            + m18 * l6 * l17 * u6 * u17 * k22 * k24 + m14 * l3 * l6 * u3 * u6 * k11 * k24
-            + m17 * l2 * l7 * u2 * u7 * k0 * k28 + m17 * l5 * l11 * u5 * u11 * k1 * k3
-            + m19 * l7 * l17 * u7 * u17 * k22 * k28
-            + m17 * l11 * l14 * u11 * u14 * k13 * k15
-            + m16 * l6 * l10 * u6 * u10 * k24 * k26 + m16 * l6 * l8 * u6 * u8 * k9 * k36
-            + m19 * l5 * l13 * u5 * u13 * k33 * k29 + 0.5 * m16 * l1 * l1 * u1 * u1)
-        + (m15 * l4 * l11 * u4 * u11 * k4 * k3 + m19 * l6 * l10 * u6 * u10 * k24 * k26
-            + m19 * l13 * l15 * u13 * u15 * k2 * k32
-            + m20 * l3 * l8 * u3 * u8 * k11 * k10
-            + m20 * l10 * l16 * u10 * u16 * k37 * k26
-            + m8 * l5 * l7 * u5 * u7 * k20 * k29 + m16 * l6 * l10 * u6 * u10 * k9 * k19
-            + m19 * l5 * l11 * u5 * u11 * k13 * k29
-            + m20 * l10 * l20 * u10 * u20 * k38 * k26
-            + m17 * l1 * l15 * u1 * u15 * k21 * k8 + m13 * l2 * l3 * u2 * u3 * k11 * k0
-            + m20 * l1 * l12 * u1 * u12 * k30 * k8 + m16 * l7 * l14 * u7 * u14 * k28 * k5
-            + m19 * l5 * l15 * u5 * u15 * k21 * k29 + m14 * l4 * l14 * u4 * u14 * k4 * k5
-            - m9 * l9 * u0 * u9 * k14)
-        + (m14 * l10 * l12 * u10 * u12 * k31 * k26 - m13 * l8 * u0 * u8 * k36
-            + m18 * l6 * l12 * u6 * u12 * k9 * k30 + m8 * l1 * l6 * u1 * u6 * k24 * k12
-            + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k8 * k14
-            + m20 * l2 * l7 * u2 * u7 * k20 * k6 - m12 * l2 * u0 * u2 * k6
-            + m20 * l9 * l14 * u9 * u14 * k23 * k5 + m12 * l5 * l9 * u5 * u9 * k14 * k29
-            + m8 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l2 * l5 * u2 * u5 * k0 * k1
-            + m19 * l14 * l15 * u14 * u15 * k21 * k15
-            + m18 * l7 * l14 * u7 * u14 * k20 * k15 + m9 * l1 * l3 * u1 * u3 * k17 * k8
-            + m10 * l2 * l9 * u2 * u9 * k6 * k14)
-        + (-(m18 * l1 * u0 * u1 * k8) + m15 * l8 * l15 * u8 * u15 * k21 * k36
-            + m16 * l8 * l10 * u8 * u10 * k10 * k26 + m13 * l5 * l9 * u5 * u9 * k23 * k1
-            + m17 * l8 * l9 * u8 * u9 * k14 * k36 + m10 * l3 * l9 * u3 * u9 * k17 * k14
-            + m15 * l9 * l12 * u9 * u12 * k23 * k31 + m15 * l1 * l8 * u1 * u8 * k8 * k36
-            + m9 * l4 * l5 * u4 * u5 * k1 * k4 + m16 * l4 * l10 * u4 * u10 * k19 * k25
-            + m3 * l1 * l3 * u1 * u3 * k11 * k12 + m15 * l6 * l7 * u6 * u7 * k28 * k24
-            + m18 * l3 * l4 * u3 * u4 * k11 * k4 + m14 * l4 * l11 * u4 * u11 * k13 * k25
-            - m17 * l3 * u0 * u3 * k17 + m13 * l3 * l4 * u3 * u4 * k17 * k25)
-        + (m20 * l10 * l14 * u10 * u14 * k5 * k26 + m20 * l9 * l10 * u9 * u10 * k23 * k26
-            + m20 * l4 * l8 * u4 * u8 * k25 * k36
-            + m14 * l10 * l11 * u10 * u11 * k3 * k26
-            + m18 * l8 * l15 * u8 * u15 * k21 * k36
-            + m20 * l13 * l15 * u13 * u15 * k2 * k32
-            + m18 * l6 * l13 * u6 * u13 * k9 * k33 + m12 * l1 * l3 * u1 * u3 * k17 * k8
-            + m17 * l6 * l17 * u6 * u17 * k9 * k18 + m18 * l5 * l11 * u5 * u11 * k1 * k3
-            + m6 * l1 * l5 * u1 * u5 * k1 * k12 - m18 * l2 * u0 * u2 * k6
-            + m18 * l15 * l16 * u15 * u16 * k37 * k32
-            + m13 * l3 * l5 * u3 * u5 * k17 * k29 + m10 * l4 * l10 * u4 * u10 * k19 * k25
-            + m19 * l3 * l13 * u3 * u13 * k11 * k2)
-        + (m5 * l4 * l5 * u4 * u5 * k25 * k29 + m11 * l2 * l3 * u2 * u3 * k6 * k17
-            + m20 * l4 * l13 * u4 * u13 * k2 * k4 + m19 * l8 * l12 * u8 * u12 * k10 * k31
-            + m14 * l2 * l13 * u2 * u13 * k0 * k2 + m17 * l4 * l12 * u4 * u12 * k30 * k25
-            - m15 * l12 * u0 * u12 * k30 + m19 * l12 * l18 * u12 * u18 * k31 * k27
-            + m20 * l6 * l11 * u6 * u11 * k9 * k13
-            + m20 * l11 * l13 * u11 * u13 * k13 * k33
-            + m17 * l11 * l13 * u11 * u13 * k2 * k3 + m20 * l2 * l5 * u2 * u5 * k0 * k1
-            + m17 * l13 * l14 * u13 * u14 * k2 * k5 + m19 * l2 * l4 * u2 * u4 * k6 * k25
-            + m9 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l6 * l9 * u6 * u9 * k9 * k14)
-        + (m14 * l6 * l9 * u6 * u9 * k9 * k14 + m13 * l11 * l12 * u11 * u12 * k31 * k3
-            + m7 * l3 * l6 * u3 * u6 * k9 * k17 + m16 * l1 * l3 * u1 * u3 * k17 * k8
-            + m14 * l1 * l2 * u1 * u2 * k6 * k8 + m19 * l8 * l13 * u8 * u13 * k10 * k2
-            + m19 * l12 * l17 * u12 * u17 * k30 * k18
-            + m17 * l3 * l9 * u3 * u9 * k23 * k11 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m20 * l13 * l17 * u13 * u17 * k22 * k2
-            + m12 * l7 * l12 * u7 * u12 * k28 * k31 + m15 * l2 * l11 * u2 * u11 * k0 * k3
-            + m17 * l4 * l10 * u4 * u10 * k4 * k26 + m19 * l6 * l13 * u6 * u13 * k9 * k33
-            + m14 * l10 * l13 * u10 * u13 * k2 * k26 + m20 * l2 * l6 * u2 * u6 * k9 * k6)
-        + (m17 * l3 * l15 * u3 * u15 * k11 * k32 + m18 * l7 * l9 * u7 * u9 * k23 * k28
-            + m17 * l5 * l16 * u5 * u16 * k7 * k29 + m10 * l6 * l7 * u6 * u7 * k9 * k20
-            + m16 * l9 * l13 * u9 * u13 * k33 * k14
-            + m17 * l10 * l11 * u10 * u11 * k13 * k19
-            + m18 * l8 * l16 * u8 * u16 * k7 * k36 + m16 * l6 * l9 * u6 * u9 * k23 * k24
-            + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k16 * k14
-            - m6 * l4 * u0 * u4 * k25 + m13 * l3 * l12 * u3 * u12 * k17 * k30
-            + m15 * l3 * l13 * u3 * u13 * k33 * k17
-            + m19 * l3 * l12 * u3 * u12 * k11 * k31
-            + m19 * l9 * l15 * u9 * u15 * k23 * k32
-            + m20 * l1 * l13 * u1 * u13 * k33 * k8)
-        + (m18 * l9 * l10 * u9 * u10 * k19 * k14 + m19 * l11 * l18 * u11 * u18 * k3 * k27
-            + m19 * l5 * l10 * u5 * u10 * k1 * k26 - m18 * l14 * u0 * u14 * k15
-            + m20 * l11 * l17 * u11 * u17 * k22 * k3
-            + m20 * l3 * l4 * u3 * u4 * k17 * k25 + m18 * l1 * l16 * u1 * u16 * k37 * k12
-            + m19 * l2 * l5 * u2 * u5 * k6 * k29 + m19 * l3 * l12 * u3 * u12 * k17 * k30
-            + m8 * l3 * l6 * u3 * u6 * k9 * k17 + m20 * l18 * l19 * u18 * u19 * k34 * k27
-            - m14 * l12 * u0 * u12 * k30 + m12 * l7 * l11 * u7 * u11 * k28 * k3
-            + m17 * l3 * l12 * u3 * u12 * k11 * k31
-            + m19 * l7 * l15 * u7 * u15 * k20 * k21
-            + m16 * l4 * l7 * u4 * u7 * k20 * k25)
-        + (m16 * l3 * l13 * u3 * u13 * k33 * k17 + m18 * l1 * l5 * u1 * u5 * k1 * k12
-            + m18 * l3 * l8 * u3 * u8 * k11 * k10 + m20 * l3 * l11 * u3 * u11 * k11 * k3
-            - m14 * l5 * u0 * u5 * k29 - m20 * l14 * u0 * u14 * k15
-            + m13 * l3 * l8 * u3 * u8 * k17 * k36 + m17 * l1 * l14 * u1 * u14 * k8 * k15
-            + m16 * l4 * l11 * u4 * u11 * k4 * k3 + m19 * l5 * l12 * u5 * u12 * k30 * k29
-            + m20 * l11 * l13 * u11 * u13 * k2 * k3
-            + m19 * l2 * l19 * u2 * u19 * k0 * k34
-            + m20 * l10 * l16 * u10 * u16 * k7 * k19
-            + m20 * l6 * l12 * u6 * u12 * k9 * k30
-            + m20 * l7 * l12 * u7 * u12 * k28 * k31 + 0.5 * m14 * l5 * l5 * u5 * u5)
-        + (m20 * l2 * l8 * u2 * u8 * k6 * k36 + m15 * l3 * l5 * u3 * u5 * k17 * k29
-            + m15 * l10 * l14 * u10 * u14 * k19 * k15 + m14 * l2 * l5 * u2 * u5 * k0 * k1
-            + m13 * l4 * l10 * u4 * u10 * k4 * k26
-            + m19 * l16 * l18 * u16 * u18 * k7 * k16 + m18 * l1 * l4 * u1 * u4 * k8 * k25
-            - m19 * l16 * u0 * u16 * k7 + m18 * l5 * l10 * u5 * u10 * k19 * k29
-            + m11 * l7 * l10 * u7 * u10 * k20 * k19
-            + m16 * l11 * l16 * u11 * u16 * k37 * k3
-            + m20 * l3 * l18 * u3 * u18 * k17 * k16
-            + m17 * l1 * l16 * u1 * u16 * k37 * k12 + m11 * l3 * l5 * u3 * u5 * k17 * k29
-            + m17 * l2 * l8 * u2 * u8 * k6 * k36 - m15 * l5 * u0 * u5 * k29)
-        + (m20 * l2 * l19 * u2 * u19 * k0 * k34 + m12 * l2 * l12 * u2 * u12 * k6 * k30
-            + m17 * l2 * l10 * u2 * u10 * k6 * k19
-            + m20 * l9 * l12 * u9 * u12 * k23 * k31
-            + m17 * l8 * l11 * u8 * u11 * k10 * k3
-            + m18 * l12 * l16 * u12 * u16 * k37 * k31
-            + m17 * l2 * l12 * u2 * u12 * k6 * k30
-            + m15 * l3 * l15 * u3 * u15 * k11 * k32 + m9 * l7 * l8 * u7 * u8 * k10 * k28
-            + m20 * l15 * l18 * u15 * u18 * k27 * k32
-            + m14 * l5 * l12 * u5 * u12 * k1 * k31
-            + m20 * l9 * l15 * u9 * u15 * k23 * k32 + m14 * l4 * l13 * u4 * u13 * k2 * k4
-            + m20 * l7 * l17 * u7 * u17 * k22 * k28
-            + m18 * l7 * l12 * u7 * u12 * k28 * k31 + m8 * l2 * l4 * u2 * u4 * k6 * k25)
-        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k11 * k12
-            + m13 * l10 * l13 * u10 * u13 * k2 * k26
-            + m18 * l3 * l10 * u3 * u10 * k11 * k26
-            + m20 * l4 * l10 * u4 * u10 * k19 * k25 + 0.5 * m20 * l3 * l3 * u3 * u3
-            + m18 * l2 * l13 * u2 * u13 * k33 * k6
-            + m11 * l10 * l11 * u10 * u11 * k3 * k26
-            + m19 * l4 * l18 * u4 * u18 * k4 * k27
-            + m14 * l12 * l13 * u12 * u13 * k33 * k30 - m20 * l15 * u0 * u15 * k21
-            + m19 * l4 * l18 * u4 * u18 * k16 * k25
-            + m18 * l3 * l15 * u3 * u15 * k11 * k32
-            + m19 * l12 * l13 * u12 * u13 * k2 * k31
-            + m13 * l7 * l11 * u7 * u11 * k13 * k20
-            + m20 * l8 * l17 * u8 * u17 * k18 * k36)
-        + (m11 * l7 * l11 * u7 * u11 * k28 * k3 + m20 * l11 * l18 * u11 * u18 * k3 * k27
-            + m10 * l5 * l8 * u5 * u8 * k29 * k36 + m11 * l8 * l10 * u8 * u10 * k10 * k26
-            + 0.5 * m14 * u0 * u0 + m20 * l1 * l5 * u1 * u5 * k8 * k29
-            + m20 * l5 * l15 * u5 * u15 * k1 * k32
-            + m15 * l5 * l13 * u5 * u13 * k33 * k29
-            + m11 * l2 * l11 * u2 * u11 * k13 * k6 + m6 * l1 * l3 * u1 * u3 * k17 * k8
-            + m13 * l7 * l11 * u7 * u11 * k28 * k3 + m19 * l3 * l5 * u3 * u5 * k17 * k29
-            - m15 * l8 * u0 * u8 * k36 + 0.5 * m10 * l10 * l10 * u10 * u10
-            + m17 * l1 * l6 * u1 * u6 * k24 * k12
-            + m15 * l12 * l14 * u12 * u14 * k31 * k5)
-        + (m16 * l7 * l12 * u7 * u12 * k20 * k30 - m16 * l2 * u0 * u2 * k6
-            + m16 * l10 * l12 * u10 * u12 * k30 * k19 - m13 * l5 * u0 * u5 * k29
-            + m18 * l7 * l17 * u7 * u17 * k22 * k28
-            + m18 * l16 * l18 * u16 * u18 * k37 * k27
-            + m17 * l2 * l8 * u2 * u8 * k0 * k10 + m14 * l1 * l7 * u1 * u7 * k28 * k12
-            + m15 * l5 * l14 * u5 * u14 * k1 * k5
-            + m17 * l12 * l16 * u12 * u16 * k37 * k31 + m8 * l1 * l6 * u1 * u6 * k9 * k8
-            - m14 * l8 * u0 * u8 * k36 + m14 * l3 * l7 * u3 * u7 * k20 * k17
-            + m19 * l15 * l19 * u15 * u19 * k34 * k32 + m9 * l2 * l3 * u2 * u3 * k11 * k0
-            + m13 * l4 * l13 * u4 * u13 * k2 * k4)
-        + (m15 * l9 * l12 * u9 * u12 * k30 * k14 - m13 * l9 * u0 * u9 * k14
-            - m15 * l14 * u0 * u14 * k15 + m8 * l4 * l8 * u4 * u8 * k25 * k36
-            + m18 * l2 * l10 * u2 * u10 * k0 * k26
-            + m19 * l12 * l15 * u12 * u15 * k31 * k32
-            + m19 * l7 * l12 * u7 * u12 * k28 * k31 + m10 * l3 * l6 * u3 * u6 * k11 * k24
-            + m16 * l6 * l8 * u6 * u8 * k10 * k24
-            + m19 * l12 * l16 * u12 * u16 * k30 * k7
-            + m15 * l7 * l12 * u7 * u12 * k28 * k31
-            + m20 * l7 * l16 * u7 * u16 * k20 * k7
-            + m17 * l4 * l17 * u4 * u17 * k18 * k25
-            + m20 * l5 * l13 * u5 * u13 * k33 * k29
-            + m16 * l2 * l12 * u2 * u12 * k0 * k31
-            + m19 * l14 * l17 * u14 * u17 * k18 * k15)
-        + (m15 * l14 * l15 * u14 * u15 * k5 * k32 + m12 * l4 * l8 * u4 * u8 * k25 * k36
-            - m19 * l14 * u0 * u14 * k15 + m16 * l5 * l7 * u5 * u7 * k20 * k29
-            + m15 * l8 * l14 * u8 * u14 * k36 * k15
-            + m16 * l8 * l14 * u8 * u14 * k36 * k15
-            + m20 * l5 * l18 * u5 * u18 * k16 * k29
-            + m17 * l5 * l10 * u5 * u10 * k19 * k29
-            + m11 * l1 * l10 * u1 * u10 * k12 * k26 + m15 * l2 * l6 * u2 * u6 * k9 * k6
-            + m20 * l7 * l17 * u7 * u17 * k20 * k18 + m14 * l4 * l5 * u4 * u5 * k25 * k29
-            - m15 * l15 * u0 * u15 * k21 + m19 * l15 * l19 * u15 * u19 * k39 * k21
-            + m20 * l5 * l9 * u5 * u9 * k14 * k29 + m20 * l4 * l5 * u4 * u5 * k25 * k29)
-        + (-(m20 * l10 * u0 * u10 * k19) + m16 * l3 * l8 * u3 * u8 * k17 * k36
-            + m8 * l5 * l6 * u5 * u6 * k9 * k29 + m5 * l1 * l4 * u1 * u4 * k4 * k12
-            + m19 * l10 * l19 * u10 * u19 * k34 * k26
-            + m17 * l3 * l13 * u3 * u13 * k11 * k2
-            + m20 * l12 * l13 * u12 * u13 * k2 * k31 + m19 * l5 * l6 * u5 * u6 * k9 * k29
-            + m20 * l6 * l9 * u6 * u9 * k23 * k24 + m18 * l1 * l2 * u1 * u2 * k6 * k8
-            + m9 * l1 * l7 * u1 * u7 * k20 * k8 + m18 * l4 * l8 * u4 * u8 * k10 * k4
-            + m14 * l11 * l13 * u11 * u13 * k13 * k33 + m4 * l2 * l3 * u2 * u3 * k11 * k0
-            + m14 * l7 * l12 * u7 * u12 * k20 * k30 + m10 * l1 * l4 * u1 * u4 * k8 * k25)
-        + (m20 * l5 * l14 * u5 * u14 * k29 * k15 + m14 * l3 * l5 * u3 * u5 * k11 * k1
-            + m17 * l6 * l15 * u6 * u15 * k9 * k21 + m12 * l2 * l11 * u2 * u11 * k0 * k3
-            + m18 * l8 * l13 * u8 * u13 * k10 * k2 + m15 * l1 * l5 * u1 * u5 * k8 * k29
-            - m10 * l9 * u0 * u9 * k14 + m12 * l8 * l12 * u8 * u12 * k10 * k31
-            + m9 * l3 * l8 * u3 * u8 * k11 * k10 - m20 * l9 * u0 * u9 * k14
-            + m20 * l10 * l12 * u10 * u12 * k30 * k19 - m19 * l17 * u0 * u17 * k18
-            + m18 * l10 * l16 * u10 * u16 * k7 * k19
-            + m17 * l4 * l14 * u4 * u14 * k25 * k15 + m11 * l3 * l8 * u3 * u8 * k11 * k10
-            + m19 * l14 * l16 * u14 * u16 * k37 * k5)
-        + (m17 * l9 * l13 * u9 * u13 * k23 * k2 + m16 * l7 * l13 * u7 * u13 * k20 * k33
-            + m16 * l3 * l9 * u3 * u9 * k17 * k14 + m13 * l4 * l12 * u4 * u12 * k30 * k25
-            + m20 * l4 * l6 * u4 * u6 * k24 * k4 - m19 * l13 * u0 * u13 * k33
-            + m14 * l4 * l5 * u4 * u5 * k1 * k4 + m14 * l3 * l12 * u3 * u12 * k17 * k30
-            + m9 * l2 * l7 * u2 * u7 * k0 * k28 + m20 * l15 * l16 * u15 * u16 * k21 * k7
-            + m19 * l10 * l12 * u10 * u12 * k31 * k26
-            + m18 * l3 * l10 * u3 * u10 * k17 * k19 + m10 * l1 * l6 * u1 * u6 * k9 * k8
-            + m19 * l1 * l18 * u1 * u18 * k27 * k12
-            + m17 * l8 * l16 * u8 * u16 * k7 * k36 - m16 * l4 * u0 * u4 * k25)
-        + (m13 * l9 * l13 * u9 * u13 * k23 * k2 + 0.5 * m13 * l12 * l12 * u12 * u12
-            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k0 * k4
-            + m10 * l1 * l5 * u1 * u5 * k1 * k12 + m17 * l5 * l8 * u5 * u8 * k10 * k1
-            + m15 * l3 * l14 * u3 * u14 * k11 * k5 + m10 * l6 * l9 * u6 * u9 * k9 * k14
-            + m19 * l2 * l10 * u2 * u10 * k0 * k26
-            + m15 * l4 * l10 * u4 * u10 * k19 * k25 + m16 * l4 * l5 * u4 * u5 * k1 * k4
-            + m20 * l3 * l6 * u3 * u6 * k9 * k17 + m12 * l2 * l4 * u2 * u4 * k0 * k4
-            + 0.5 * m12 * l3 * l3 * u3 * u3 - m10 * l5 * u0 * u5 * k29
-            + m11 * l1 * l5 * u1 * u5 * k1 * k12)
-        + (m11 * l4 * l10 * u4 * u10 * k4 * k26 + m16 * l11 * l16 * u11 * u16 * k13 * k7
-            + m20 * l2 * l12 * u2 * u12 * k0 * k31 + m10 * l4 * l6 * u4 * u6 * k24 * k4
-            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k23 * k0
-            + m15 * l4 * l8 * u4 * u8 * k10 * k4 + m17 * l6 * l14 * u6 * u14 * k24 * k5
-            + m17 * l6 * l11 * u6 * u11 * k24 * k3 + m11 * l1 * l6 * u1 * u6 * k24 * k12
-            + m16 * l6 * l7 * u6 * u7 * k9 * k20 + m17 * l7 * l13 * u7 * u13 * k28 * k2
-            + m20 * l19 * l20 * u19 * u20 * k39 * k35 + 0.5 * m19 * l19 * l19 * u19 * u19
-            + m12 * l4 * l5 * u4 * u5 * k1 * k4 + m9 * l1 * l4 * u1 * u4 * k8 * k25)
-        + (m17 * l4 * l11 * u4 * u11 * k4 * k3 + m20 * l5 * l6 * u5 * u6 * k9 * k29
-            + m16 * l7 * l11 * u7 * u11 * k28 * k3 + m16 * l3 * l7 * u3 * u7 * k11 * k28
-            + m20 * l17 * l20 * u17 * u20 * k35 * k18
-            + m17 * l8 * l12 * u8 * u12 * k10 * k31
-            + m16 * l7 * l14 * u7 * u14 * k20 * k15 - m12 * l11 * u0 * u11 * k13
-            - m11 * l7 * u0 * u7 * k20 + m14 * l5 * l9 * u5 * u9 * k14 * k29
-            + m16 * l1 * l10 * u1 * u10 * k19 * k8 - m7 * l2 * u0 * u2 * k6
-            + m16 * l9 * l16 * u9 * u16 * k23 * k37 - m15 * l3 * u0 * u3 * k17
-            + m11 * l4 * l7 * u4 * u7 * k20 * k25 + m12 * l3 * l11 * u3 * u11 * k11 * k3)
-        + (m9 * l6 * l7 * u6 * u7 * k28 * k24 + m17 * l8 * l16 * u8 * u16 * k10 * k37
-            + m5 * l3 * l4 * u3 * u4 * k17 * k25 + m20 * l1 * l2 * u1 * u2 * k0 * k12
-            + m9 * l5 * l6 * u5 * u6 * k1 * k24 + m19 * l10 * l14 * u10 * u14 * k19 * k15
-            + m15 * l10 * l15 * u10 * u15 * k21 * k19 - m18 * l15 * u0 * u15 * k21
-            + m11 * l1 * l8 * u1 * u8 * k8 * k36 + m20 * l6 * l17 * u6 * u17 * k22 * k24
-            + m12 * l5 * l6 * u5 * u6 * k9 * k29 + m18 * l7 * l15 * u7 * u15 * k28 * k32
-            + m12 * l1 * l10 * u1 * u10 * k12 * k26
-            + m20 * l9 * l18 * u9 * u18 * k16 * k14 - m15 * l1 * u0 * u1 * k8
-            + m12 * l7 * l12 * u7 * u12 * k20 * k30)
-        + (m15 * l1 * l14 * u1 * u14 * k5 * k12 + m8 * l3 * l7 * u3 * u7 * k11 * k28
-            + m14 * l12 * l13 * u12 * u13 * k2 * k31 + m16 * l4 * l6 * u4 * u6 * k9 * k25
-            + m10 * l4 * l8 * u4 * u8 * k10 * k4 + m19 * l7 * l16 * u7 * u16 * k20 * k7
-            + m18 * l8 * l11 * u8 * u11 * k10 * k3 + m16 * l3 * l11 * u3 * u11 * k11 * k3
-            - m10 * l1 * u0 * u1 * k8 + 0.5 * m18 * l8 * l8 * u8 * u8
-            + m17 * l2 * l10 * u2 * u10 * k0 * k26 + m17 * l2 * l15 * u2 * u15 * k0 * k32
-            + 0.5 * m20 * l1 * l1 * u1 * u1 + m15 * l7 * l12 * u7 * u12 * k20 * k30
-            + m11 * l2 * l5 * u2 * u5 * k0 * k1 + 0.5 * m16 * l2 * l2 * u2 * u2)
-        + (m9 * l4 * l5 * u4 * u5 * k25 * k29 + m19 * l16 * l19 * u16 * u19 * k37 * k34
-            + m20 * l11 * l16 * u11 * u16 * k13 * k7
-            + m11 * l4 * l11 * u4 * u11 * k13 * k25
-            + m19 * l13 * l14 * u13 * u14 * k2 * k5 + 0.5 * m17 * l6 * l6 * u6 * u6
-            + m20 * l11 * l17 * u11 * u17 * k13 * k18
-            + m8 * l4 * l7 * u4 * u7 * k20 * k25 + m8 * l1 * l3 * u1 * u3 * k11 * k12
-            + m11 * l5 * l10 * u5 * u10 * k19 * k29 + 0.5 * m9 * l9 * l9 * u9 * u9
-            + m19 * l15 * l18 * u15 * u18 * k27 * k32
-            + m20 * l8 * l19 * u8 * u19 * k10 * k34 + m18 * l2 * l4 * u2 * u4 * k0 * k4
-            + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k9 * k25)
-        + (m12 * l10 * l12 * u10 * u12 * k30 * k19 + m13 * l4 * l5 * u4 * u5 * k25 * k29
-            + m11 * l2 * l8 * u2 * u8 * k0 * k10 + m16 * l2 * l14 * u2 * u14 * k6 * k15
-            + m19 * l2 * l14 * u2 * u14 * k6 * k15 + m11 * l6 * l11 * u6 * u11 * k9 * k13
-            + m8 * l6 * l8 * u6 * u8 * k9 * k36 + m19 * l12 * l15 * u12 * u15 * k30 * k21
-            + 0.5 * m17 * l3 * l3 * u3 * u3 + m18 * l4 * l11 * u4 * u11 * k13 * k25
-            + m13 * l2 * l4 * u2 * u4 * k0 * k4 + m19 * l1 * l16 * u1 * u16 * k7 * k8
-            + m18 * l1 * l12 * u1 * u12 * k30 * k8
-            + m20 * l10 * l19 * u10 * u19 * k34 * k26 + m9 * l1 * l4 * u1 * u4 * k4 * k12
-            + m19 * l6 * l15 * u6 * u15 * k24 * k32)
-        + (m15 * l11 * l14 * u11 * u14 * k5 * k3 + m19 * l2 * l12 * u2 * u12 * k0 * k31
-            + m7 * l2 * l3 * u2 * u3 * k11 * k0 - m14 * l2 * u0 * u2 * k6
-            + m14 * l1 * l3 * u1 * u3 * k11 * k12 - m7 * l1 * u0 * u1 * k8
-            + m19 * l7 * l14 * u7 * u14 * k28 * k5 + 0.5 * m19 * l17 * l17 * u17 * u17
-            + m18 * l14 * l15 * u14 * u15 * k5 * k32 + m11 * l2 * l4 * u2 * u4 * k6 * k25
-            + 0.5 * m16 * l13 * l13 * u13 * u13 + 0.5 * m11 * l10 * l10 * u10 * u10
-            + m12 * l1 * l7 * u1 * u7 * k28 * k12 - m8 * l5 * u0 * u5 * k29
-            + m17 * l2 * l5 * u2 * u5 * k0 * k1 + m14 * l1 * l12 * u1 * u12 * k31 * k12)
-        + (m20 * l7 * l13 * u7 * u13 * k20 * k33 + m9 * l1 * l5 * u1 * u5 * k1 * k12
-            + m20 * l6 * l18 * u6 * u18 * k24 * k27
-            + m11 * l9 * l11 * u9 * u11 * k23 * k3
-            + m16 * l3 * l14 * u3 * u14 * k17 * k15 - m7 * l5 * u0 * u5 * k29
-            + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k17 * k29
-            + m14 * l1 * l5 * u1 * u5 * k1 * k12 + m18 * l5 * l7 * u5 * u7 * k28 * k1
-            + m13 * l3 * l12 * u3 * u12 * k11 * k31 + m10 * l1 * l5 * u1 * u5 * k8 * k29
-            + m12 * l5 * l11 * u5 * u11 * k13 * k29 + m10 * l7 * l8 * u7 * u8 * k20 * k36
-            + m14 * l9 * l14 * u9 * u14 * k14 * k15
-            + m20 * l7 * l20 * u7 * u20 * k20 * k35)
-        + (m9 * l2 * l9 * u2 * u9 * k6 * k14 + m19 * l2 * l17 * u2 * u17 * k6 * k18
-            + m17 * l9 * l17 * u9 * u17 * k18 * k14
-            + m18 * l6 * l16 * u6 * u16 * k37 * k24
-            + m14 * l12 * l14 * u12 * u14 * k31 * k5
-            + m12 * l6 * l10 * u6 * u10 * k9 * k19
-            + m15 * l12 * l13 * u12 * u13 * k33 * k30
-            + m14 * l3 * l4 * u3 * u4 * k17 * k25 + m14 * l6 * l8 * u6 * u8 * k9 * k36
-            + m19 * l7 * l19 * u7 * u19 * k39 * k20
-            + m20 * l17 * l20 * u17 * u20 * k22 * k38 + 0.5 * m15 * l1 * l1 * u1 * u1
-            + m13 * l6 * l7 * u6 * u7 * k28 * k24 + m13 * l1 * l3 * u1 * u3 * k17 * k8
-            + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k14 * k25)
-        + (m17 * l1 * l7 * u1 * u7 * k20 * k8 + 0.5 * m19 * l4 * l4 * u4 * u4
-            + m13 * l8 * l11 * u8 * u11 * k13 * k36
-            + m18 * l1 * l12 * u1 * u12 * k31 * k12 + m9 * l3 * l5 * u3 * u5 * k11 * k1
-            + m20 * l1 * l12 * u1 * u12 * k31 * k12 + m12 * l2 * l8 * u2 * u8 * k6 * k36
-            + m20 * l4 * l11 * u4 * u11 * k4 * k3
-            + m18 * l10 * l13 * u10 * u13 * k2 * k26
-            + m18 * l3 * l12 * u3 * u12 * k11 * k31
-            + m20 * l13 * l14 * u13 * u14 * k33 * k15
-            + m19 * l5 * l14 * u5 * u14 * k29 * k15
-            + m18 * l8 * l14 * u8 * u14 * k36 * k15 + m15 * l6 * l7 * u6 * u7 * k9 * k20
-            + m17 * l1 * l17 * u1 * u17 * k22 * k12
-            + m11 * l1 * l8 * u1 * u8 * k10 * k12)
-        + (m20 * l2 * l9 * u2 * u9 * k6 * k14 + m16 * l4 * l10 * u4 * u10 * k4 * k26
-            + m19 * l2 * l10 * u2 * u10 * k6 * k19 - m18 * l6 * u0 * u6 * k9
-            + m20 * l9 * l11 * u9 * u11 * k23 * k3
-            + m19 * l9 * l14 * u9 * u14 * k14 * k15 + m18 * l4 * l13 * u4 * u13 * k2 * k4
-            + m10 * l1 * l9 * u1 * u9 * k23 * k12 + m13 * l2 * l5 * u2 * u5 * k0 * k1
-            + m11 * l7 * l8 * u7 * u8 * k20 * k36 + 0.5 * m12 * l9 * l9 * u9 * u9
-            + 0.5 * m18 * u0 * u0 + m20 * l4 * l18 * u4 * u18 * k16 * k25
-            + m20 * l8 * l12 * u8 * u12 * k10 * k31
-            + m17 * l12 * l14 * u12 * u14 * k31 * k5
-            + m20 * l18 * l19 * u18 * u19 * k39 * k16)
-        + (m19 * l1 * l6 * u1 * u6 * k9 * k8 + m15 * l10 * l13 * u10 * u13 * k33 * k19
-            + m14 * l6 * l11 * u6 * u11 * k24 * k3 + m17 * l7 * l8 * u7 * u8 * k10 * k28
-            + m13 * l9 * l13 * u9 * u13 * k33 * k14 + 0.5 * m1 * u0 * u0
-            + m17 * l5 * l17 * u5 * u17 * k18 * k29
-            + m20 * l1 * l20 * u1 * u20 * k8 * k35 + m17 * l4 * l7 * u4 * u7 * k20 * k25
-            + m9 * l4 * l9 * u4 * u9 * k23 * k4 + 0.5 * m16 * l11 * l11 * u11 * u11
-            + m13 * l1 * l13 * u1 * u13 * k33 * k8
-            + m17 * l11 * l13 * u11 * u13 * k13 * k33
-            + m12 * l4 * l9 * u4 * u9 * k14 * k25 + m15 * l6 * l11 * u6 * u11 * k9 * k13
-            - m18 * l3 * u0 * u3 * k17)
-        + (m19 * l10 * l17 * u10 * u17 * k19 * k18 + m20 * l3 * l16 * u3 * u16 * k17 * k7
-            + m7 * l4 * l6 * u4 * u6 * k24 * k4 + m14 * l4 * l9 * u4 * u9 * k14 * k25
-            + m18 * l11 * l15 * u11 * u15 * k3 * k32
-            + m19 * l6 * l11 * u6 * u11 * k9 * k13 + m10 * l4 * l5 * u4 * u5 * k25 * k29
-            + m19 * l15 * l16 * u15 * u16 * k21 * k7
-            + m15 * l7 * l13 * u7 * u13 * k20 * k33
-            + m18 * l11 * l17 * u11 * u17 * k22 * k3
-            + m13 * l2 * l13 * u2 * u13 * k0 * k2 + m18 * l1 * l13 * u1 * u13 * k2 * k12
-            + m10 * l5 * l10 * u5 * u10 * k1 * k26
-            + m20 * l13 * l20 * u13 * u20 * k33 * k35 + 0.5 * m8 * l1 * l1 * u1 * u1
-            + m13 * l7 * l12 * u7 * u12 * k20 * k30)
-        + (m6 * l5 * l6 * u5 * u6 * k1 * k24 + 0.5 * m11 * l5 * l5 * u5 * u5
-            + m12 * l10 * l12 * u10 * u12 * k31 * k26
-            + m20 * l9 * l15 * u9 * u15 * k21 * k14 + 0.5 * m17 * l10 * l10 * u10 * u10
-            + m19 * l2 * l18 * u2 * u18 * k0 * k27 + m20 * l7 * l8 * u7 * u8 * k10 * k28
-            + m20 * l6 * l14 * u6 * u14 * k24 * k5 + m9 * l1 * l2 * u1 * u2 * k6 * k8
-            + m19 * l6 * l14 * u6 * u14 * k24 * k5 + m16 * l1 * l15 * u1 * u15 * k21 * k8
-            + m20 * l2 * l20 * u2 * u20 * k0 * k38 + m15 * l2 * l7 * u2 * u7 * k0 * k28
-            + m19 * l9 * l17 * u9 * u17 * k23 * k22 + 0.5 * m19 * l2 * l2 * u2 * u2
-            + m20 * l5 * l16 * u5 * u16 * k7 * k29)
-        + (m13 * l3 * l10 * u3 * u10 * k17 * k19 + m14 * l5 * l14 * u5 * u14 * k29 * k15
-            + m16 * l8 * l14 * u8 * u14 * k10 * k5 + 0.5 * m4 * u0 * u0
-            + m19 * l1 * l18 * u1 * u18 * k8 * k16 + m10 * l4 * l9 * u4 * u9 * k14 * k25
-            + m15 * l8 * l15 * u8 * u15 * k10 * k32
-            + m17 * l12 * l14 * u12 * u14 * k30 * k15
-            + m17 * l1 * l4 * u1 * u4 * k4 * k12 + m18 * l2 * l11 * u2 * u11 * k13 * k6
-            + m20 * l12 * l20 * u12 * u20 * k30 * k35
-            + m11 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l2 * l13 * u2 * u13 * k0 * k2
-            + m6 * l2 * l4 * u2 * u4 * k0 * k4 + m15 * l1 * l8 * u1 * u8 * k10 * k12
-            + m18 * l6 * l13 * u6 * u13 * k2 * k24)
-        + (m17 * l1 * l9 * u1 * u9 * k23 * k12 + m14 * l1 * l6 * u1 * u6 * k9 * k8
-            + m20 * l6 * l8 * u6 * u8 * k10 * k24 + m8 * l5 * l8 * u5 * u8 * k29 * k36
-            + m15 * l1 * l7 * u1 * u7 * k28 * k12 + m12 * l1 * l7 * u1 * u7 * k20 * k8
-            + m18 * l2 * l12 * u2 * u12 * k0 * k31 + m18 * l2 * l14 * u2 * u14 * k6 * k15
-            - m19 * l7 * u0 * u7 * k20 + m14 * l1 * l13 * u1 * u13 * k2 * k12
-            + m18 * l6 * l9 * u6 * u9 * k9 * k14 - m5 * l2 * u0 * u2 * k6
-            + m20 * l10 * l13 * u10 * u13 * k33 * k19
-            + m18 * l2 * l18 * u2 * u18 * k6 * k16 + m9 * l2 * l4 * u2 * u4 * k0 * k4
-            + m18 * l1 * l9 * u1 * u9 * k8 * k14)
-        + (-(m15 * l13 * u0 * u13 * k33) + m19 * l14 * l15 * u14 * u15 * k5 * k32
-            + m13 * l1 * l7 * u1 * u7 * k28 * k12 + m16 * l1 * l12 * u1 * u12 * k31 * k12
-            - m19 * l15 * u0 * u15 * k21 + m17 * l6 * l10 * u6 * u10 * k24 * k26
-            + m14 * l4 * l6 * u4 * u6 * k24 * k4 + m20 * l2 * l6 * u2 * u6 * k0 * k24
-            + m15 * l1 * l10 * u1 * u10 * k12 * k26 + m10 * l1 * l2 * u1 * u2 * k6 * k8
-            + m17 * l2 * l11 * u2 * u11 * k0 * k3 + m16 * l5 * l16 * u5 * u16 * k7 * k29
-            + m17 * l9 * l14 * u9 * u14 * k14 * k15
-            + m14 * l5 * l13 * u5 * u13 * k33 * k29
-            + m18 * l4 * l16 * u4 * u16 * k7 * k25 - m15 * l2 * u0 * u2 * k6)
-        + (m20 * l2 * l11 * u2 * u11 * k0 * k3 + m15 * l1 * l15 * u1 * u15 * k21 * k8
-            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k23 * k0
-            + m12 * l2 * l5 * u2 * u5 * k6 * k29 + m10 * l6 * l10 * u6 * u10 * k24 * k26
-            + m19 * l14 * l19 * u14 * u19 * k5 * k34
-            + m17 * l6 * l7 * u6 * u7 * k28 * k24 + m18 * l5 * l9 * u5 * u9 * k14 * k29
-            + m15 * l6 * l8 * u6 * u8 * k9 * k36 + m12 * l7 * l10 * u7 * u10 * k28 * k26
-            + m16 * l5 * l10 * u5 * u10 * k19 * k29
-            + m19 * l3 * l10 * u3 * u10 * k17 * k19
-            + m18 * l9 * l15 * u9 * u15 * k23 * k32
-            + m18 * l13 * l14 * u13 * u14 * k2 * k5 - m3 * l1 * u0 * u1 * k8)
-        + (m16 * l11 * l15 * u11 * u15 * k13 * k21 + m20 * l2 * l11 * u2 * u11 * k13 * k6
-            + m20 * l11 * l18 * u11 * u18 * k13 * k16 - m18 * l17 * u0 * u17 * k18
-            + m17 * l10 * l13 * u10 * u13 * k2 * k26
-            + m15 * l5 * l11 * u5 * u11 * k13 * k29 + 0.5 * m8 * l6 * l6 * u6 * u6
-            + m20 * l14 * l15 * u14 * u15 * k21 * k15
-            + m19 * l4 * l6 * u4 * u6 * k9 * k25 + m17 * l1 * l11 * u1 * u11 * k3 * k12
-            + m15 * l9 * l14 * u9 * u14 * k23 * k5 + m12 * l2 * l10 * u2 * u10 * k0 * k26
-            + 0.5 * m14 * l11 * l11 * u11 * u11 + m19 * l7 * l10 * u7 * u10 * k28 * k26
-            + m20 * l12 * l18 * u12 * u18 * k31 * k27 + 0.5 * m19 * l3 * l3 * u3 * u3)
-        + (m10 * l6 * l8 * u6 * u8 * k10 * k24 + m20 * l9 * l16 * u9 * u16 * k7 * k14
-            + m14 * l11 * l12 * u11 * u12 * k13 * k30
-            + m19 * l2 * l17 * u2 * u17 * k0 * k22 + m14 * l7 * l8 * u7 * u8 * k10 * k28
-            + m19 * l16 * l19 * u16 * u19 * k39 * k7
-            + m18 * l13 * l17 * u13 * u17 * k22 * k2
-            + m20 * l12 * l18 * u12 * u18 * k30 * k16
-            + m15 * l7 * l15 * u7 * u15 * k28 * k32
-            + m15 * l4 * l15 * u4 * u15 * k4 * k32 + m17 * l4 * l6 * u4 * u6 * k9 * k25
-            + m16 * l3 * l15 * u3 * u15 * k11 * k32 + 0.5 * m18 * l16 * l16 * u16 * u16
-            + m18 * l7 * l16 * u7 * u16 * k28 * k37
-            + m17 * l8 * l13 * u8 * u13 * k10 * k2
-            + m19 * l9 * l17 * u9 * u17 * k18 * k14)
-        + (m15 * l7 * l14 * u7 * u14 * k20 * k15 + m13 * l5 * l10 * u5 * u10 * k1 * k26
-            + m19 * l12 * l16 * u12 * u16 * k37 * k31
-            + m15 * l6 * l10 * u6 * u10 * k9 * k19 + m14 * l4 * l7 * u4 * u7 * k20 * k25
-            + m13 * l11 * l13 * u11 * u13 * k2 * k3
-            + m18 * l4 * l18 * u4 * u18 * k16 * k25 + m16 * l1 * l6 * u1 * u6 * k9 * k8
-            + m20 * l15 * l19 * u15 * u19 * k34 * k32
-            + m19 * l1 * l8 * u1 * u8 * k8 * k36
-            + m13 * l11 * l12 * u11 * u12 * k13 * k30
-            + m14 * l4 * l10 * u4 * u10 * k19 * k25
-            + m17 * l5 * l15 * u5 * u15 * k1 * k32
-            + m20 * l9 * l17 * u9 * u17 * k23 * k22
-            + m16 * l7 * l15 * u7 * u15 * k20 * k21 + m9 * l4 * l6 * u4 * u6 * k24 * k4)
-        + (m18 * l15 * l17 * u15 * u17 * k22 * k32 + m18 * l2 * l18 * u2 * u18 * k0 * k27
-            + m14 * l1 * l10 * u1 * u10 * k12 * k26
-            + m14 * l13 * l14 * u13 * u14 * k2 * k5 + m9 * l2 * l6 * u2 * u6 * k9 * k6
-            + m19 * l7 * l13 * u7 * u13 * k20 * k33 - m18 * l9 * u0 * u9 * k14
-            + m19 * l10 * l11 * u10 * u11 * k13 * k19
-            + m19 * l11 * l17 * u11 * u17 * k22 * k3
-            + m20 * l8 * l15 * u8 * u15 * k21 * k36 + m12 * l6 * l9 * u6 * u9 * k23 * k24
-            + m20 * l2 * l17 * u2 * u17 * k0 * k22
-            + m14 * l11 * l14 * u11 * u14 * k5 * k3
-            + m18 * l2 * l16 * u2 * u16 * k0 * k37 + m18 * l6 * l14 * u6 * u14 * k24 * k5
-            + m13 * l1 * l5 * u1 * u5 * k1 * k12)
-        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k37 * k4
-            + m20 * l12 * l19 * u12 * u19 * k31 * k34
-            + m20 * l12 * l19 * u12 * u19 * k39 * k30
-            + m8 * l3 * l5 * u3 * u5 * k17 * k29 + m19 * l11 * l15 * u11 * u15 * k3 * k32
-            - m11 * l4 * u0 * u4 * k25 + m19 * l1 * l12 * u1 * u12 * k31 * k12
-            + m16 * l4 * l13 * u4 * u13 * k2 * k4 + m6 * l3 * l5 * u3 * u5 * k11 * k1
-            + m14 * l9 * l12 * u9 * u12 * k23 * k31 + 0.5 * m18 * l1 * l1 * u1 * u1
-            + m13 * l1 * l2 * u1 * u2 * k6 * k8 + m15 * l4 * l5 * u4 * u5 * k1 * k4
-            + m14 * l1 * l2 * u1 * u2 * k0 * k12 + 0.5 * m7 * l6 * l6 * u6 * u6)
-        + (m19 * l4 * l5 * u4 * u5 * k1 * k4 + m18 * l12 * l15 * u12 * u15 * k30 * k21
-            + m15 * l2 * l9 * u2 * u9 * k23 * k0 + m20 * l7 * l11 * u7 * u11 * k13 * k20
-            + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k20 * k36
-            + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k9 * k35
-            + m15 * l10 * l13 * u10 * u13 * k2 * k26
-            + m10 * l1 * l3 * u1 * u3 * k11 * k12 + m9 * l2 * l8 * u2 * u8 * k0 * k10
-            + m19 * l4 * l13 * u4 * u13 * k33 * k25 + m14 * l4 * l7 * u4 * u7 * k28 * k4
-            + m15 * l1 * l4 * u1 * u4 * k8 * k25 - m19 * l8 * u0 * u8 * k36
-            + m15 * l2 * l9 * u2 * u9 * k6 * k14)
-        + (m18 * l8 * l12 * u8 * u12 * k10 * k31 + m19 * l5 * l13 * u5 * u13 * k1 * k2
-            + m16 * l13 * l15 * u13 * u15 * k2 * k32
-            + m20 * l5 * l12 * u5 * u12 * k1 * k31 + m17 * l9 * l14 * u9 * u14 * k23 * k5
-            + 0.5 * m15 * l5 * l5 * u5 * u5 + m14 * l3 * l9 * u3 * u9 * k17 * k14
-            + m13 * l8 * l13 * u8 * u13 * k33 * k36 + m11 * l4 * l9 * u4 * u9 * k14 * k25
-            + 0.5 * m14 * l14 * l14 * u14 * u14 + 0.5 * m20 * l10 * l10 * u10 * u10
-            + m17 * l6 * l14 * u6 * u14 * k9 * k15
-            + m16 * l9 * l12 * u9 * u12 * k30 * k14
-            + m12 * l9 * l11 * u9 * u11 * k13 * k14
-            + m14 * l9 * l12 * u9 * u12 * k30 * k14
-            + m12 * l2 * l11 * u2 * u11 * k13 * k6)
-        + (m19 * l12 * l13 * u12 * u13 * k33 * k30 + m15 * l5 * l13 * u5 * u13 * k1 * k2
-            + 0.5 * m7 * l4 * l4 * u4 * u4 + m16 * l9 * l11 * u9 * u11 * k23 * k3
-            + m17 * l2 * l9 * u2 * u9 * k23 * k0 + m15 * l2 * l4 * u2 * u4 * k6 * k25
-            - m16 * l9 * u0 * u9 * k14 + m11 * l7 * l10 * u7 * u10 * k28 * k26
-            + m14 * l3 * l11 * u3 * u11 * k11 * k3 + m12 * l3 * l9 * u3 * u9 * k23 * k11
-            + m16 * l2 * l16 * u2 * u16 * k6 * k7 + m13 * l4 * l6 * u4 * u6 * k9 * k25
+        + (-(m2 * l1 * u0 * u1 * k14) + m7 * l2 * l5 * u2 * u5 * k1 * k3
+            - m8 * l7 * u0 * u7 * k30 + m19 * l11 * l13 * u11 * u13 * k6 * k4
+            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k3 * k7
+            + m14 * l2 * l13 * u2 * u13 * k4 * k0 + m10 * l1 * l7 * u1 * u7 * k31 * k15
+            + m18 * l5 * l17 * u5 * u17 * k26 * k2 + m17 * l9 * l11 * u9 * u11 * k6 * k22
+            + m7 * l2 * l7 * u2 * u7 * k1 * k31 + m9 * l1 * l8 * u1 * u8 * k14 * k18
+            + m17 * l3 * l17 * u3 * u17 * k21 * k27
+            + m13 * l2 * l10 * u2 * u10 * k1 * k29 - m10 * l10 * u0 * u10 * k28
+            + m16 * l4 * l14 * u4 * u14 * k8 * k10)
+        + (m18 * l6 * l16 * u6 * u16 * k16 * k12 + m20 * l13 * l17 * u13 * u17 * k4 * k26
+            + m9 * l1 * l5 * u1 * u5 * k14 * k2 - m9 * l1 * u0 * u1 * k14
+            + m19 * l8 * l10 * u8 * u10 * k19 * k29
+            + m17 * l6 * l12 * u6 * u12 * k16 * k34 + m4 * l1 * l3 * u1 * u3 * k20 * k14
+            + m15 * l3 * l7 * u3 * u7 * k21 * k31 + m15 * l6 * l14 * u6 * u14 * k16 * k10
+            + m17 * l2 * l16 * u2 * u16 * k1 * k13 + 0.5 * m5 * l4 * l4 * u4 * u4
+            + m19 * l13 * l19 * u13 * u19 * k5 * k37
+            + m18 * l10 * l11 * u10 * u11 * k6 * k28
+            + m13 * l5 * l13 * u5 * u13 * k3 * k5 - m16 * l13 * u0 * u13 * k4
+            + m4 * l3 * l4 * u3 * u4 * k21 * k9)
+        + (m18 * l4 * l11 * u4 * u11 * k9 * k7 + m14 * l1 * l4 * u1 * u4 * k14 * k8
+            + m12 * l1 * l9 * u1 * u9 * k23 * k15 + m7 * l5 * l6 * u5 * u6 * k16 * k2
+            + m11 * l4 * l6 * u4 * u6 * k16 * k8 + m13 * l7 * l13 * u7 * u13 * k31 * k5
+            + m16 * l2 * l16 * u2 * u16 * k1 * k13 + m15 * l4 * l10 * u4 * u10 * k9 * k29
+            + m9 * l3 * l4 * u3 * u4 * k20 * k8 + m16 * l6 * l12 * u6 * u12 * k16 * k34
+            - m16 * l11 * u0 * u11 * k6 + m20 * l1 * l20 * u1 * u20 * k39 * k15
+            - m17 * l4 * u0 * u4 * k8 + m14 * l2 * l12 * u2 * u12 * k0 * k34
+            + m5 * l2 * l5 * u2 * u5 * k1 * k3 + m7 * l4 * l7 * u4 * u7 * k30 * k8)
+        + (m16 * l13 * l15 * u13 * u15 * k4 * k32 + m12 * l2 * l7 * u2 * u7 * k1 * k31
+            + m20 * l3 * l14 * u3 * u14 * k21 * k11 + m15 * l6 * l8 * u6 * u8 * k19 * k17
+            + m18 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l9 * l11 * u9 * u11 * k23 * k7
+            - m18 * l10 * u0 * u10 * k28 + m20 * l8 * l14 * u8 * u14 * k18 * k10
+            + m20 * l7 * l10 * u7 * u10 * k30 * k28
+            + m18 * l4 * l17 * u4 * u17 * k26 * k8 + m15 * l5 * l10 * u5 * u10 * k3 * k29
+            + m9 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l4 * l10 * u4 * u10 * k9 * k29
+            + m15 * l11 * l15 * u11 * u15 * k6 * k32
+            + m14 * l5 * l11 * u5 * u11 * k6 * k2 - m20 * l1 * u0 * u1 * k14)
+        + (m20 * l3 * l10 * u3 * u10 * k20 * k28 + m20 * l1 * l16 * u1 * u16 * k13 * k15
+            + m12 * l1 * l11 * u1 * u11 * k6 * k14 + m17 * l1 * l8 * u1 * u8 * k19 * k15
+            + m15 * l4 * l5 * u4 * u5 * k8 * k2 + m18 * l2 * l14 * u2 * u14 * k1 * k11
+            - m1 * l1 * u0 * u1 * k14 + m19 * l6 * l17 * u6 * u17 * k27 * k17
+            + m19 * l8 * l15 * u8 * u15 * k19 * k33
+            + m15 * l13 * l14 * u13 * u14 * k4 * k10 + m13 * l4 * l6 * u4 * u6 * k17 * k9
+            + m20 * l2 * l13 * u2 * u13 * k1 * k5 + m20 * l2 * l18 * u2 * u18 * k0 * k24
+            + m17 * l4 * l10 * u4 * u10 * k28 * k8
+            + m20 * l19 * l20 * u19 * u20 * k37 * k39
+            + m19 * l8 * l10 * u8 * u10 * k28 * k18)
+        + (m12 * l6 * l11 * u6 * u11 * k17 * k7 + m17 * l11 * l16 * u11 * u16 * k13 * k7
+            + m16 * l10 * l15 * u10 * u15 * k33 * k29
+            + m17 * l15 * l17 * u15 * u17 * k27 * k33
+            + m14 * l2 * l11 * u2 * u11 * k1 * k7 + m11 * l3 * l4 * u3 * u4 * k20 * k8
+            + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k34 * k14
+            + m19 * l10 * l12 * u10 * u12 * k34 * k28
+            + m19 * l16 * l17 * u16 * u17 * k12 * k26
+            + m14 * l1 * l8 * u1 * u8 * k19 * k15
+            + m16 * l14 * l16 * u14 * u16 * k12 * k10
+            + m19 * l2 * l16 * u2 * u16 * k1 * k13 + m12 * l2 * l9 * u2 * u9 * k0 * k22
+            - m10 * l7 * u0 * u7 * k30 + m15 * l5 * l7 * u5 * u7 * k30 * k2)
+        + (m2 * l1 * l2 * u1 * u2 * k0 * k14 + 0.5 * m17 * l8 * l8 * u8 * u8
+            + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k24
+            + m20 * l1 * l7 * u1 * u7 * k31 * k15 + m19 * l3 * l16 * u3 * u16 * k20 * k12
+            + m8 * l7 * l8 * u7 * u8 * k19 * k31 + m15 * l2 * l14 * u2 * u14 * k0 * k10
+            + m18 * l5 * l18 * u5 * u18 * k3 * k25 + m7 * l1 * l5 * u1 * u5 * k14 * k2
+            + m18 * l12 * l16 * u12 * u16 * k34 * k12
+            + m20 * l17 * l19 * u17 * u19 * k27 * k37
+            + m20 * l1 * l2 * u1 * u2 * k0 * k14 + 0.5 * m15 * l4 * l4 * u4 * u4
+            + m19 * l2 * l6 * u2 * u6 * k1 * k17
+            + m14 * l10 * l12 * u10 * u12 * k34 * k28)
+        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k1 * k27
+            + m14 * l7 * l12 * u7 * u12 * k31 * k35 + 0.5 * m11 * l4 * l4 * u4 * u4
+            + m20 * l9 * l18 * u9 * u18 * k23 * k25 + m15 * l2 * l8 * u2 * u8 * k0 * k18
+            - m5 * l5 * u0 * u5 * k2 + m14 * l3 * l6 * u3 * u6 * k16 * k20
+            + m17 * l4 * l16 * u4 * u16 * k12 * k8 + m16 * l8 * l13 * u8 * u13 * k4 * k18
+            + m12 * l2 * l6 * u2 * u6 * k16 * k0 + m20 * l5 * l6 * u5 * u6 * k3 * k17
+            + m13 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l4 * l8 * u4 * u8 * k19 * k9
+            - m12 * l4 * u0 * u4 * k8 + m20 * l11 * l19 * u11 * u19 * k37 * k7)
+        + (m19 * l6 * l10 * u6 * u10 * k16 * k28 + m6 * l4 * l6 * u4 * u6 * k17 * k9
+            + m16 * l3 * l4 * u3 * u4 * k21 * k9 + m13 * l5 * l13 * u5 * u13 * k4 * k2
+            + m19 * l11 * l15 * u11 * u15 * k6 * k32
+            + m12 * l8 * l12 * u8 * u12 * k34 * k18
+            + m12 * l8 * l10 * u8 * u10 * k28 * k18 + m14 * l2 * l4 * u2 * u4 * k1 * k9
+            + m13 * l2 * l8 * u2 * u8 * k0 * k18 + m13 * l5 * l6 * u5 * u6 * k16 * k2
+            + m11 * l9 * l10 * u9 * u10 * k23 * k29 + m14 * l7 * l9 * u7 * u9 * k30 * k22
+            - m18 * l12 * u0 * u12 * k34 + m20 * l3 * l20 * u3 * u20 * k21 * k39
+            + m19 * l6 * l7 * u6 * u7 * k16 * k30
+            + m18 * l1 * l14 * u1 * u14 * k11 * k15)
+        + (m20 * l1 * l5 * u1 * u5 * k3 * k15 + m19 * l8 * l9 * u8 * u9 * k23 * k19
+            + m19 * l8 * l19 * u8 * u19 * k36 * k18 + m8 * l2 * l3 * u2 * u3 * k21 * k1
+            + m7 * l5 * l7 * u5 * u7 * k30 * k2 + m20 * l7 * l14 * u7 * u14 * k30 * k10
+            + m16 * l9 * l12 * u9 * u12 * k23 * k35
+            + m16 * l1 * l14 * u1 * u14 * k11 * k15
+            + m14 * l1 * l10 * u1 * u10 * k28 * k14 + m19 * l1 * l5 * u1 * u5 * k3 * k15
+            + m20 * l2 * l15 * u2 * u15 * k1 * k33 + m11 * l2 * l3 * u2 * u3 * k21 * k1
+            + 0.5 * m15 * l2 * l2 * u2 * u2 + m14 * l4 * l8 * u4 * u8 * k19 * k9
+            + m6 * l1 * l2 * u1 * u2 * k1 * k15 + m20 * l8 * l20 * u8 * u20 * k38 * k18)
+        + (m18 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l5 * l20 * u5 * u20 * k38 * k2
+            + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k14 * k8
+            + m18 * l13 * l16 * u13 * u16 * k5 * k13
+            + m19 * l8 * l13 * u8 * u13 * k4 * k18 - m12 * l6 * u0 * u6 * k16
+            + m11 * l2 * l11 * u2 * u11 * k1 * k7 - m17 * l11 * u0 * u11 * k6
+            + m19 * l4 * l15 * u4 * u15 * k32 * k8 + m15 * l2 * l14 * u2 * u14 * k1 * k11
+            + m17 * l13 * l15 * u13 * u15 * k4 * k32 + 0.5 * m7 * l3 * l3 * u3 * u3
+            + m20 * l7 * l13 * u7 * u13 * k31 * k5
+            + m18 * l9 * l15 * u9 * u15 * k32 * k22
+            + m16 * l10 * l16 * u10 * u16 * k13 * k29)
+        + (m16 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m13 * l7 * l7 * u7 * u7
+            + m17 * l5 * l9 * u5 * u9 * k22 * k2 + m20 * l13 * l18 * u13 * u18 * k4 * k24
+            + m5 * l1 * l3 * u1 * u3 * k20 * k14 + m17 * l3 * l16 * u3 * u16 * k21 * k13
+            + m10 * l7 * l10 * u7 * u10 * k30 * k28
+            + m14 * l9 * l11 * u9 * u11 * k23 * k7 + m12 * l1 * l6 * u1 * u6 * k16 * k14
+            + m11 * l1 * l4 * u1 * u4 * k14 * k8 + m16 * l8 * l9 * u8 * u9 * k22 * k18
+            + m17 * l1 * l12 * u1 * u12 * k35 * k15
+            + m15 * l3 * l10 * u3 * u10 * k21 * k29
+            + m20 * l1 * l19 * u1 * u19 * k36 * k14 + m4 * l3 * l4 * u3 * u4 * k20 * k8
+            + m18 * l4 * l12 * u4 * u12 * k35 * k9)
+        + (m20 * l1 * l11 * u1 * u11 * k7 * k15 + m16 * l4 * l16 * u4 * u16 * k13 * k9
+            + m12 * l6 * l8 * u6 * u8 * k19 * k17 + m18 * l9 * l18 * u9 * u18 * k23 * k25
+            + m8 * l1 * l7 * u1 * u7 * k30 * k14 + m13 * l8 * l12 * u8 * u12 * k34 * k18
+            - m15 * l11 * u0 * u11 * k6 + m15 * l1 * l9 * u1 * u9 * k23 * k15
+            + m11 * l6 * l7 * u6 * u7 * k31 * k17 + 0.5 * m7 * l2 * l2 * u2 * u2
+            + m14 * l2 * l9 * u2 * u9 * k0 * k22 - m18 * l13 * u0 * u13 * k4
+            + m14 * l5 * l10 * u5 * u10 * k28 * k2
+            + m18 * l11 * l17 * u11 * u17 * k6 * k26
+            + m15 * l1 * l13 * u1 * u13 * k5 * k15 + m14 * l2 * l7 * u2 * u7 * k30 * k0)
+        + (m13 * l3 * l6 * u3 * u6 * k16 * k20 + 0.5 * m9 * l1 * l1 * u1 * u1
+            + m19 * l1 * l17 * u1 * u17 * k14 * k26
+            + m20 * l17 * l19 * u17 * u19 * k36 * k26
+            + m19 * l3 * l16 * u3 * u16 * k21 * k13
+            + m17 * l14 * l16 * u14 * u16 * k12 * k10 + m17 * l4 * l5 * u4 * u5 * k8 * k2
+            + m8 * l3 * l8 * u3 * u8 * k21 * k19
+            + m17 * l10 * l16 * u10 * u16 * k12 * k28 + m3 * l1 * l2 * u1 * u2 * k0 * k14
+            + m19 * l4 * l16 * u4 * u16 * k13 * k9 + 0.5 * m14 * l6 * l6 * u6 * u6
+            + 0.5 * m12 * l11 * l11 * u11 * u11 + m18 * l17 * l18 * u17 * u18 * k24 * k26
+            + 0.5 * m14 * l1 * l1 * u1 * u1 + m11 * l7 * l11 * u7 * u11 * k6 * k30)
+        + (m14 * l6 * l14 * u6 * u14 * k16 * k10 + m20 * l5 * l13 * u5 * u13 * k3 * k5
+            + m18 * l10 * l13 * u10 * u13 * k4 * k28 + m13 * l2 * l9 * u2 * u9 * k23 * k1
+            + m8 * l2 * l7 * u2 * u7 * k1 * k31 + m7 * l4 * l5 * u4 * u5 * k8 * k2
+            + m20 * l2 * l5 * u2 * u5 * k0 * k2 + m5 * l1 * l5 * u1 * u5 * k14 * k2
+            - m8 * l3 * u0 * u3 * k20 + 0.5 * m16 * l4 * l4 * u4 * u4
+            + m15 * l11 * l13 * u11 * u13 * k6 * k4
+            + m16 * l12 * l14 * u12 * u14 * k35 * k11
+            + m15 * l2 * l15 * u2 * u15 * k0 * k32 + m20 * l8 * l11 * u8 * u11 * k19 * k7
+            + 0.5 * m13 * l1 * l1 * u1 * u1 + m14 * l2 * l10 * u2 * u10 * k0 * k28)
+        + (m9 * l3 * l4 * u3 * u4 * k21 * k9 + m13 * l9 * l10 * u9 * u10 * k28 * k22
+            + m20 * l10 * l15 * u10 * u15 * k32 * k28
+            + m19 * l3 * l6 * u3 * u6 * k16 * k20 - m18 * l7 * u0 * u7 * k30
+            + m19 * l17 * l19 * u17 * u19 * k36 * k26
+            + m19 * l3 * l6 * u3 * u6 * k21 * k17 + m15 * l8 * l11 * u8 * u11 * k19 * k7
+            + m15 * l8 * l12 * u8 * u12 * k34 * k18 + m18 * l1 * l5 * u1 * u5 * k14 * k2
+            + m10 * l2 * l7 * u2 * u7 * k30 * k0 + m12 * l1 * l11 * u1 * u11 * k7 * k15
+            + m8 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l3 * l9 * u3 * u9 * k23 * k21
+            - m12 * l8 * u0 * u8 * k18 + m18 * l10 * l11 * u10 * u11 * k7 * k29)
+        + (m20 * l1 * l11 * u1 * u11 * k6 * k14 + m18 * l16 * l18 * u16 * u18 * k12 * k24
             + m19 * l11 * l16 * u11 * u16 * k13 * k7
-            + m20 * l11 * l19 * u11 * u19 * k39 * k13
-            + m17 * l5 * l10 * u5 * u10 * k1 * k26 + m16 * l3 * l5 * u3 * u5 * k17 * k29)
-        + (m17 * l7 * l9 * u7 * u9 * k23 * k28 + m20 * l12 * l14 * u12 * u14 * k31 * k5
-            + m10 * l3 * l7 * u3 * u7 * k11 * k28 + m4 * l2 * l4 * u2 * u4 * k6 * k25
-            - m13 * l4 * u0 * u4 * k25 + m16 * l8 * l16 * u8 * u16 * k10 * k37
-            + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k7 * k35
-            + m17 * l3 * l11 * u3 * u11 * k13 * k17
-            + m17 * l16 * l17 * u16 * u17 * k7 * k18 + 0.5 * m17 * l1 * l1 * u1 * u1
-            + m15 * l8 * l14 * u8 * u14 * k10 * k5 + m13 * l3 * l8 * u3 * u8 * k11 * k10
-            + m11 * l4 * l10 * u4 * u10 * k19 * k25 + m11 * l5 * l7 * u5 * u7 * k28 * k1
-            + m19 * l10 * l15 * u10 * u15 * k32 * k26)
-        + (m19 * l2 * l13 * u2 * u13 * k0 * k2 + m20 * l7 * l11 * u7 * u11 * k28 * k3
-            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k10 * k24
-            + m20 * l4 * l8 * u4 * u8 * k10 * k4 + m19 * l9 * l18 * u9 * u18 * k23 * k27
-            + m14 * l2 * l8 * u2 * u8 * k0 * k10 - m10 * l6 * u0 * u6 * k9
-            + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k8 * k15
-            + m19 * l1 * l11 * u1 * u11 * k3 * k12
-            + m19 * l3 * l17 * u3 * u17 * k11 * k22 + m12 * l4 * l6 * u4 * u6 * k9 * k25
-            + m16 * l4 * l16 * u4 * u16 * k7 * k25
-            + m19 * l8 * l15 * u8 * u15 * k21 * k36
-            + m17 * l9 * l13 * u9 * u13 * k33 * k14)
-        + (m15 * l6 * l10 * u6 * u10 * k24 * k26 + m18 * l9 * l11 * u9 * u11 * k13 * k14
-            + m19 * l5 * l19 * u5 * u19 * k39 * k29 + m15 * l3 * l7 * u3 * u7 * k20 * k17
-            + m19 * l10 * l13 * u10 * u13 * k2 * k26 + m13 * l4 * l9 * u4 * u9 * k23 * k4
-            + m20 * l5 * l11 * u5 * u11 * k13 * k29 + m17 * l4 * l9 * u4 * u9 * k14 * k25
-            + m16 * l15 * l16 * u15 * u16 * k21 * k7 + 0.5 * m17 * l5 * l5 * u5 * u5
-            + m19 * l1 * l4 * u1 * u4 * k8 * k25 + m18 * l1 * l3 * u1 * u3 * k11 * k12
-            + 0.5 * m8 * l3 * l3 * u3 * u3 + m12 * l3 * l7 * u3 * u7 * k11 * k28
-            + m9 * l2 * l6 * u2 * u6 * k0 * k24 + m15 * l5 * l11 * u5 * u11 * k1 * k3)
-        + (m13 * l6 * l11 * u6 * u11 * k9 * k13 + m17 * l9 * l12 * u9 * u12 * k23 * k31
-            + m15 * l4 * l14 * u4 * u14 * k25 * k15
-            + m20 * l10 * l20 * u10 * u20 * k19 * k35
-            + m14 * l3 * l5 * u3 * u5 * k17 * k29 + m16 * l5 * l9 * u5 * u9 * k14 * k29
-            + m17 * l5 * l12 * u5 * u12 * k1 * k31 + 0.5 * m18 * l14 * l14 * u14 * u14
-            + m14 * l8 * l9 * u8 * u9 * k14 * k36 + m14 * l9 * l11 * u9 * u11 * k13 * k14
-            + m16 * l1 * l8 * u1 * u8 * k8 * k36 + m10 * l8 * l9 * u8 * u9 * k23 * k10
-            + m13 * l3 * l10 * u3 * u10 * k11 * k26
-            + m18 * l6 * l12 * u6 * u12 * k31 * k24 + m17 * l3 * l8 * u3 * u8 * k11 * k10
+            + m17 * l7 * l16 * u7 * u16 * k30 * k12 + m9 * l3 * l6 * u3 * u6 * k21 * k17
+            + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k4 * k14
+            - m2 * l2 * u0 * u2 * k0 + m15 * l1 * l6 * u1 * u6 * k16 * k14
+            + m15 * l9 * l13 * u9 * u13 * k4 * k22 + m20 * l4 * l10 * u4 * u10 * k9 * k29
+            + m13 * l3 * l13 * u3 * u13 * k21 * k5 + m5 * l1 * l5 * u1 * u5 * k3 * k15
+            + m17 * l1 * l12 * u1 * u12 * k34 * k14 + m20 * l1 * l9 * u1 * u9 * k14 * k22
+            + m13 * l3 * l9 * u3 * u9 * k20 * k22)
+        + (m11 * l2 * l9 * u2 * u9 * k23 * k1 + m6 * l4 * l5 * u4 * u5 * k3 * k9
+            + m15 * l4 * l12 * u4 * u12 * k35 * k9
+            + m10 * l3 * l10 * u3 * u10 * k21 * k29
+            + m19 * l6 * l12 * u6 * u12 * k16 * k34 + m8 * l6 * l7 * u6 * u7 * k31 * k17
+            + m13 * l7 * l12 * u7 * u12 * k31 * k35 + m8 * l5 * l6 * u5 * u6 * k3 * k17
+            + m16 * l2 * l13 * u2 * u13 * k4 * k0 + m19 * l7 * l18 * u7 * u18 * k30 * k24
+            + m14 * l3 * l11 * u3 * u11 * k6 * k20 + m16 * l2 * l15 * u2 * u15 * k0 * k32
+            + m17 * l8 * l10 * u8 * u10 * k28 * k18
+            + m17 * l8 * l15 * u8 * u15 * k19 * k33 + m10 * l3 * l6 * u3 * u6 * k16 * k20
+            + m20 * l2 * l17 * u2 * u17 * k0 * k26)
+        + (m20 * l8 * l9 * u8 * u9 * k23 * k19 + m20 * l14 * l20 * u14 * u20 * k11 * k39
+            + m13 * l7 * l13 * u7 * u13 * k30 * k4 + 0.5 * m6 * l1 * l1 * u1 * u1
+            + m20 * l12 * l20 * u12 * u20 * k35 * k39
+            + m20 * l15 * l17 * u15 * u17 * k32 * k26
+            + m15 * l2 * l3 * u2 * u3 * k21 * k1 + m19 * l1 * l2 * u1 * u2 * k0 * k14
+            + m10 * l7 * l10 * u7 * u10 * k31 * k29
+            + m18 * l2 * l16 * u2 * u16 * k0 * k12 + m15 * l2 * l12 * u2 * u12 * k1 * k35
+            + m6 * l4 * l6 * u4 * u6 * k16 * k8 + 0.5 * m18 * l9 * l9 * u9 * u9
+            + m16 * l12 * l15 * u12 * u15 * k35 * k33
+            + m18 * l14 * l17 * u14 * u17 * k26 * k10
+            + m17 * l6 * l10 * u6 * u10 * k16 * k28)
+        + (m17 * l14 * l16 * u14 * u16 * k13 * k11 + m13 * l5 * l6 * u5 * u6 * k3 * k17
+            + m20 * l3 * l4 * u3 * u4 * k21 * k9 + m18 * l6 * l8 * u6 * u8 * k19 * k17
+            + m8 * l4 * l5 * u4 * u5 * k8 * k2 + m6 * l4 * l5 * u4 * u5 * k8 * k2
+            + m10 * l2 * l8 * u2 * u8 * k1 * k19 + m15 * l3 * l6 * u3 * u6 * k16 * k20
+            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k35 * k29
+            + m16 * l12 * l16 * u12 * u16 * k13 * k35
+            + m17 * l6 * l13 * u6 * u13 * k16 * k4 + m6 * l3 * l6 * u3 * u6 * k16 * k20
+            + m15 * l3 * l14 * u3 * u14 * k20 * k10
+            + m17 * l9 * l12 * u9 * u12 * k34 * k22
+            + m19 * l9 * l16 * u9 * u16 * k23 * k13)
+        + (m16 * l5 * l11 * u5 * u11 * k3 * k7 + m19 * l11 * l17 * u11 * u17 * k6 * k26
+            + m19 * l3 * l11 * u3 * u11 * k21 * k7 - m11 * l8 * u0 * u8 * k18
+            + m20 * l14 * l15 * u14 * u15 * k11 * k33
+            + m18 * l5 * l8 * u5 * u8 * k19 * k3 + m18 * l2 * l9 * u2 * u9 * k0 * k22
+            + m15 * l4 * l9 * u4 * u9 * k22 * k8 - m20 * l17 * u0 * u17 * k26
+            + m20 * l1 * l8 * u1 * u8 * k19 * k15 + m10 * l1 * l4 * u1 * u4 * k9 * k15
+            + m7 * l6 * l7 * u6 * u7 * k16 * k30 + m13 * l10 * l13 * u10 * u13 * k4 * k28
+            + m20 * l6 * l13 * u6 * u13 * k5 * k17 + m16 * l1 * l7 * u1 * u7 * k31 * k15
+            + m13 * l1 * l8 * u1 * u8 * k14 * k18)
+        + (m15 * l5 * l12 * u5 * u12 * k3 * k35 + m20 * l8 * l17 * u8 * u17 * k19 * k27
+            - m20 * l11 * u0 * u11 * k6 + m15 * l4 * l7 * u4 * u7 * k31 * k9
+            + m20 * l1 * l10 * u1 * u10 * k28 * k14 + m20 * l4 * l6 * u4 * u6 * k16 * k8
+            + m20 * l6 * l19 * u6 * u19 * k36 * k16
+            + m20 * l13 * l20 * u13 * u20 * k5 * k39 + m8 * l1 * l4 * u1 * u4 * k9 * k15
+            + m15 * l5 * l14 * u5 * u14 * k2 * k10 + m11 * l4 * l7 * u4 * u7 * k31 * k9
+            + 0.5 * m6 * l2 * l2 * u2 * u2 + m17 * l13 * l17 * u13 * u17 * k4 * k26
+            + m14 * l5 * l6 * u5 * u6 * k16 * k2 + m15 * l8 * l13 * u8 * u13 * k19 * k5
+            + m17 * l4 * l6 * u4 * u6 * k17 * k9)
+        + (m18 * l13 * l16 * u13 * u16 * k4 * k12 + m19 * l2 * l19 * u2 * u19 * k36 * k0
+            + m12 * l5 * l10 * u5 * u10 * k3 * k29
+            + m13 * l9 * l12 * u9 * u12 * k23 * k35
+            + m18 * l13 * l18 * u13 * u18 * k5 * k25 + m10 * l5 * l9 * u5 * u9 * k22 * k2
+            + m13 * l2 * l4 * u2 * u4 * k0 * k8 + m10 * l3 * l5 * u3 * u5 * k20 * k2
+            + m10 * l3 * l8 * u3 * u8 * k20 * k18 + m16 * l8 * l9 * u8 * u9 * k23 * k19
+            + m3 * l2 * l3 * u2 * u3 * k0 * k20 + m17 * l11 * l14 * u11 * u14 * k11 * k7
+            + m20 * l5 * l18 * u5 * u18 * k3 * k25
+            + m20 * l3 * l15 * u3 * u15 * k20 * k32 + m16 * l2 * l11 * u2 * u11 * k1 * k7
+            + m8 * l1 * l5 * u1 * u5 * k3 * k15)
+        + (m20 * l5 * l12 * u5 * u12 * k34 * k2 + m20 * l7 * l14 * u7 * u14 * k31 * k11
+            + m17 * l3 * l17 * u3 * u17 * k20 * k26 + m16 * l6 * l7 * u6 * u7 * k31 * k17
+            + m15 * l10 * l15 * u10 * u15 * k33 * k29
+            + m20 * l16 * l18 * u16 * u18 * k12 * k24
+            + m19 * l6 * l11 * u6 * u11 * k17 * k7 + m14 * l2 * l6 * u2 * u6 * k1 * k17
+            + m12 * l4 * l9 * u4 * u9 * k23 * k9 + m14 * l2 * l11 * u2 * u11 * k6 * k0
+            - m17 * l9 * u0 * u9 * k22 + m16 * l5 * l6 * u5 * u6 * k3 * k17
+            + m19 * l8 * l14 * u8 * u14 * k19 * k11 + m10 * l8 * l9 * u8 * u9 * k22 * k18
+            + m12 * l4 * l11 * u4 * u11 * k9 * k7 + 0.5 * m16 * l5 * l5 * u5 * u5)
+        + (m18 * l15 * l16 * u15 * u16 * k32 * k12
+            + m19 * l10 * l13 * u10 * u13 * k4 * k28
+            + m13 * l9 * l10 * u9 * u10 * k23 * k29 + 0.5 * m18 * l10 * l10 * u10 * u10
+            + m19 * l2 * l15 * u2 * u15 * k1 * k33
+            + m13 * l6 * l10 * u6 * u10 * k17 * k29
+            + m15 * l3 * l12 * u3 * u12 * k20 * k34
+            + m18 * l7 * l10 * u7 * u10 * k31 * k29 + m13 * l7 * l9 * u7 * u9 * k23 * k31
+            + m16 * l10 * l13 * u10 * u13 * k5 * k29 + m5 * l1 * l3 * u1 * u3 * k21 * k15
+            + m18 * l17 * l18 * u17 * u18 * k27 * k25
+            + m16 * l3 * l10 * u3 * u10 * k21 * k29
+            + m16 * l7 * l10 * u7 * u10 * k30 * k28 + m19 * l2 * l9 * u2 * u9 * k23 * k1
+            + m18 * l9 * l14 * u9 * u14 * k23 * k11)
+        + (m13 * l3 * l13 * u3 * u13 * k4 * k20 + m15 * l6 * l9 * u6 * u9 * k23 * k17
+            + m19 * l3 * l19 * u3 * u19 * k21 * k37 + m12 * l5 * l7 * u5 * u7 * k30 * k2
+            - m11 * l10 * u0 * u10 * k28 + m6 * l3 * l5 * u3 * u5 * k20 * k2
+            + m20 * l6 * l10 * u6 * u10 * k16 * k28 + m17 * l2 * l11 * u2 * u11 * k6 * k0
+            + m18 * l4 * l6 * u4 * u6 * k17 * k9 + m8 * l3 * l5 * u3 * u5 * k21 * k3
+            + m16 * l7 * l16 * u7 * u16 * k30 * k12 + m11 * l6 * l8 * u6 * u8 * k16 * k18
+            + m20 * l15 * l20 * u15 * u20 * k39 * k33 + m10 * l2 * l4 * u2 * u4 * k1 * k9
+            + m16 * l3 * l13 * u3 * u13 * k21 * k5 + m20 * l1 * l3 * u1 * u3 * k21 * k15)
+        + (m20 * l1 * l17 * u1 * u17 * k27 * k15
+            + m19 * l12 * l18 * u12 * u18 * k34 * k24
+            + m15 * l3 * l4 * u3 * u4 * k21 * k9 - m16 * l1 * u0 * u1 * k14
+            + m19 * l2 * l16 * u2 * u16 * k0 * k12 + m17 * l1 * l2 * u1 * u2 * k0 * k14
+            + m18 * l1 * l8 * u1 * u8 * k14 * k18 + m18 * l7 * l8 * u7 * u8 * k30 * k18
+            + m17 * l7 * l12 * u7 * u12 * k30 * k34
+            + m15 * l7 * l11 * u7 * u11 * k6 * k30 - m16 * l10 * u0 * u10 * k28
+            + m18 * l2 * l3 * u2 * u3 * k0 * k20 + 0.5 * m3 * l3 * l3 * u3 * u3
+            + m9 * l5 * l8 * u5 * u8 * k19 * k3 + m7 * l2 * l6 * u2 * u6 * k16 * k0
+            + 0.5 * m16 * l6 * l6 * u6 * u6)
+        + (-(m19 * l6 * u0 * u6 * k16) + m20 * l1 * l18 * u1 * u18 * k14 * k24
+            + m5 * l1 * l2 * u1 * u2 * k1 * k15 - m15 * l7 * u0 * u7 * k30
+            + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k20 * k22
+            + m18 * l7 * l11 * u7 * u11 * k31 * k7 + m15 * l2 * l12 * u2 * u12 * k0 * k34
+            + m14 * l2 * l8 * u2 * u8 * k0 * k18 + m20 * l6 * l14 * u6 * u14 * k16 * k10
+            + m14 * l5 * l13 * u5 * u13 * k3 * k5 + m9 * l4 * l9 * u4 * u9 * k22 * k8
+            + m18 * l15 * l17 * u15 * u17 * k32 * k26
+            + m11 * l3 * l8 * u3 * u8 * k20 * k18 + m6 * l2 * l3 * u2 * u3 * k0 * k20
+            + m20 * l5 * l19 * u5 * u19 * k36 * k2)
+        + (m17 * l10 * l11 * u10 * u11 * k7 * k29 + m13 * l1 * l4 * u1 * u4 * k9 * k15
+            + m20 * l3 * l12 * u3 * u12 * k20 * k34 - m8 * l6 * u0 * u6 * k16
+            + m16 * l2 * l8 * u2 * u8 * k0 * k18 + m18 * l5 * l6 * u5 * u6 * k3 * k17
+            + m15 * l1 * l9 * u1 * u9 * k14 * k22 + m20 * l2 * l8 * u2 * u8 * k1 * k19
+            - m20 * l5 * u0 * u5 * k2 + m13 * l2 * l9 * u2 * u9 * k0 * k22
+            + m18 * l9 * l12 * u9 * u12 * k34 * k22 + m10 * l5 * l9 * u5 * u9 * k23 * k3
+            + m19 * l4 * l11 * u4 * u11 * k6 * k8 + m7 * l2 * l4 * u2 * u4 * k0 * k8
+            + m17 * l7 * l13 * u7 * u13 * k30 * k4
+            + m18 * l6 * l10 * u6 * u10 * k16 * k28)
+        + (-(m9 * l8 * u0 * u8 * k18) + m19 * l6 * l19 * u6 * u19 * k36 * k16
+            + m17 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m2 * u0 * u0
+            + m18 * l1 * l11 * u1 * u11 * k6 * k14 - m17 * l17 * u0 * u17 * k26
+            + m17 * l4 * l5 * u4 * u5 * k3 * k9 + m18 * l3 * l13 * u3 * u13 * k4 * k20
+            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k21 * k9
+            + m8 * l1 * l2 * u1 * u2 * k0 * k14 + m20 * l14 * l20 * u14 * u20 * k38 * k10
+            + m15 * l3 * l12 * u3 * u12 * k21 * k35
+            + m15 * l9 * l13 * u9 * u13 * k23 * k5
+            + m18 * l9 * l16 * u9 * u16 * k12 * k22 + m9 * l4 * l8 * u4 * u8 * k19 * k9)
+        + (m13 * l1 * l11 * u1 * u11 * k6 * k14 + m12 * l9 * l11 * u9 * u11 * k23 * k7
+            + m18 * l3 * l6 * u3 * u6 * k16 * k20 + m18 * l6 * l14 * u6 * u14 * k16 * k10
+            + m15 * l2 * l5 * u2 * u5 * k1 * k3 + m19 * l8 * l11 * u8 * u11 * k19 * k7
+            + m16 * l10 * l14 * u10 * u14 * k11 * k29
+            + m19 * l8 * l11 * u8 * u11 * k6 * k18 + m17 * l4 * l16 * u4 * u16 * k13 * k9
+            + m14 * l10 * l14 * u10 * u14 * k28 * k10
+            + m17 * l6 * l9 * u6 * u9 * k16 * k22 + m15 * l2 * l13 * u2 * u13 * k1 * k5
+            + m18 * l11 * l15 * u11 * u15 * k6 * k32 + 0.5 * m17 * l2 * l2 * u2 * u2
+            + m11 * l3 * l6 * u3 * u6 * k21 * k17
+            + m20 * l9 * l20 * u9 * u20 * k23 * k39)
+        + (m10 * l4 * l10 * u4 * u10 * k9 * k29 + m13 * l12 * l13 * u12 * u13 * k4 * k34
+            + m18 * l1 * l17 * u1 * u17 * k27 * k15
+            + m19 * l7 * l14 * u7 * u14 * k30 * k10
+            + m19 * l4 * l10 * u4 * u10 * k28 * k8 + 0.5 * m18 * l13 * l13 * u13 * u13
+            + m10 * l3 * l9 * u3 * u9 * k23 * k21 + m19 * l2 * l3 * u2 * u3 * k0 * k20
+            + 0.5 * m20 * l19 * l19 * u19 * u19 + m17 * l7 * l10 * u7 * u10 * k31 * k29
+            + m17 * l5 * l12 * u5 * u12 * k34 * k2 + m15 * l8 * l13 * u8 * u13 * k4 * k18
+            + m14 * l6 * l11 * u6 * u11 * k16 * k6 + m7 * l3 * l4 * u3 * u4 * k20 * k8
+            + m16 * l8 * l15 * u8 * u15 * k19 * k33
+            + m16 * l1 * l16 * u1 * u16 * k12 * k14)
+        + (m8 * l2 * l4 * u2 * u4 * k1 * k9 + m16 * l2 * l10 * u2 * u10 * k0 * k28
+            + m13 * l5 * l11 * u5 * u11 * k6 * k2 + m17 * l5 * l15 * u5 * u15 * k32 * k2
+            + m19 * l1 * l10 * u1 * u10 * k28 * k14 + m16 * l7 * l9 * u7 * u9 * k23 * k31
+            + m19 * l4 * l5 * u4 * u5 * k8 * k2 + m12 * l8 * l9 * u8 * u9 * k22 * k18
+            + m17 * l6 * l8 * u6 * u8 * k16 * k18 + m11 * l4 * l6 * u4 * u6 * k17 * k9
+            + m13 * l4 * l11 * u4 * u11 * k6 * k8 + m19 * l5 * l11 * u5 * u11 * k3 * k7
+            + 0.5 * m16 * l8 * l8 * u8 * u8 - m3 * l2 * u0 * u2 * k0
+            + m11 * l3 * l10 * u3 * u10 * k21 * k29
+            + m19 * l10 * l17 * u10 * u17 * k27 * k29)
+        + (m17 * l7 * l12 * u7 * u12 * k31 * k35 + m16 * l9 * l15 * u9 * u15 * k23 * k33
+            + m19 * l8 * l12 * u8 * u12 * k34 * k18 + m19 * l1 * l8 * u1 * u8 * k19 * k15
+            + m20 * l12 * l16 * u12 * u16 * k34 * k12
+            + m16 * l1 * l11 * u1 * u11 * k7 * k15 + m10 * l6 * l8 * u6 * u8 * k16 * k18
+            + m20 * l2 * l3 * u2 * u3 * k0 * k20 + m14 * l4 * l13 * u4 * u13 * k4 * k8
+            + m16 * l8 * l11 * u8 * u11 * k19 * k7
+            + m18 * l16 * l17 * u16 * u17 * k12 * k26 - m20 * l13 * u0 * u13 * k4
+            + m5 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l4 * l15 * u4 * u15 * k32 * k8
+            + m18 * l2 * l13 * u2 * u13 * k1 * k5 + m17 * l5 * l9 * u5 * u9 * k23 * k3)
+        + (m16 * l6 * l16 * u6 * u16 * k13 * k17 + m20 * l13 * l19 * u13 * u19 * k36 * k4
+            + m15 * l4 * l11 * u4 * u11 * k6 * k8 + m12 * l2 * l7 * u2 * u7 * k30 * k0
+            + m20 * l11 * l15 * u11 * u15 * k7 * k33 + m17 * l2 * l3 * u2 * u3 * k0 * k20
+            + m12 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l6 * l10 * u6 * u10 * k17 * k29
+            + m13 * l1 * l12 * u1 * u12 * k34 * k14
+            + m15 * l11 * l12 * u11 * u12 * k6 * k34
+            + m19 * l6 * l17 * u6 * u17 * k16 * k26
+            + m18 * l10 * l12 * u10 * u12 * k35 * k29
+            + m20 * l2 * l13 * u2 * u13 * k4 * k0 + 0.5 * m20 * l9 * l9 * u9 * u9
+            + m10 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l9 * l12 * u9 * u12 * k34 * k22)
+        + (-(m16 * l7 * u0 * u7 * k30) + m15 * l5 * l6 * u5 * u6 * k3 * k17
+            + m16 * l6 * l11 * u6 * u11 * k16 * k6 + m10 * l6 * l9 * u6 * u9 * k23 * k17
+            + m17 * l3 * l9 * u3 * u9 * k20 * k22 + m20 * l1 * l17 * u1 * u17 * k14 * k26
+            + m12 * l2 * l4 * u2 * u4 * k0 * k8 + m20 * l9 * l11 * u9 * u11 * k6 * k22
+            + m18 * l1 * l6 * u1 * u6 * k16 * k14 + m17 * l1 * l16 * u1 * u16 * k12 * k14
+            + m15 * l5 * l6 * u5 * u6 * k16 * k2 + m19 * l2 * l3 * u2 * u3 * k21 * k1
+            + m19 * l11 * l13 * u11 * u13 * k5 * k7
+            + m17 * l2 * l17 * u2 * u17 * k0 * k26 + m9 * l2 * l5 * u2 * u5 * k1 * k3
+            + 0.5 * m18 * l12 * l12 * u12 * u12)
+        + (m19 * l4 * l11 * u4 * u11 * k9 * k7 + m12 * l1 * l5 * u1 * u5 * k14 * k2
+            + m17 * l4 * l12 * u4 * u12 * k35 * k9 + m14 * l4 * l12 * u4 * u12 * k34 * k8
+            + m15 * l3 * l8 * u3 * u8 * k21 * k19 + m14 * l4 * l11 * u4 * u11 * k9 * k7
+            + m14 * l6 * l9 * u6 * u9 * k23 * k17 + m14 * l7 * l10 * u7 * u10 * k31 * k29
+            + m6 * l2 * l6 * u2 * u6 * k1 * k17 + m16 * l5 * l6 * u5 * u6 * k16 * k2
+            + m13 * l3 * l11 * u3 * u11 * k6 * k20 + m18 * l5 * l10 * u5 * u10 * k3 * k29
+            + m13 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l8 * l9 * u8 * u9 * k22 * k18
+            + m17 * l14 * l17 * u14 * u17 * k27 * k11
+            + m12 * l3 * l6 * u3 * u6 * k16 * k20)
+        + (m8 * l4 * l6 * u4 * u6 * k17 * k9 + m20 * l5 * l16 * u5 * u16 * k3 * k13
+            + m18 * l5 * l12 * u5 * u12 * k3 * k35 + m11 * l8 * l11 * u8 * u11 * k19 * k7
+            + m19 * l1 * l9 * u1 * u9 * k23 * k15 + m19 * l7 * l8 * u7 * u8 * k30 * k18
+            + m14 * l12 * l14 * u12 * u14 * k34 * k10
+            + m17 * l3 * l7 * u3 * u7 * k30 * k20 + m8 * l2 * l6 * u2 * u6 * k16 * k0
+            + m17 * l1 * l17 * u1 * u17 * k14 * k26 + 0.5 * m12 * l7 * l7 * u7 * u7
+            + m12 * l5 * l9 * u5 * u9 * k23 * k3 + m18 * l6 * l18 * u6 * u18 * k16 * k24
+            + m18 * l3 * l12 * u3 * u12 * k20 * k34
+            + m19 * l1 * l19 * u1 * u19 * k37 * k15 + 0.5 * m10 * l9 * l9 * u9 * u9)
+        + (m19 * l4 * l19 * u4 * u19 * k9 * k37 + m16 * l11 * l13 * u11 * u13 * k5 * k7
+            + m20 * l8 * l18 * u8 * u18 * k24 * k18
+            + m12 * l10 * l11 * u10 * u11 * k7 * k29 + 0.5 * m17 * l17 * l17 * u17 * u17
+            + m16 * l10 * l15 * u10 * u15 * k32 * k28
+            + m20 * l6 * l19 * u6 * u19 * k17 * k37 - m10 * l8 * u0 * u8 * k18
+            + m14 * l1 * l3 * u1 * u3 * k20 * k14 + m17 * l7 * l14 * u7 * u14 * k30 * k10
+            + m19 * l6 * l8 * u6 * u8 * k19 * k17 + m10 * l2 * l5 * u2 * u5 * k1 * k3
+            - m4 * l1 * u0 * u1 * k14 + m11 * l2 * l7 * u2 * u7 * k30 * k0
+            + m15 * l4 * l6 * u4 * u6 * k17 * k9
+            + m13 * l12 * l13 * u12 * u13 * k5 * k35)
+        + (m18 * l7 * l10 * u7 * u10 * k30 * k28 - m18 * l5 * u0 * u5 * k2
+            + m13 * l2 * l10 * u2 * u10 * k0 * k28 + m20 * l2 * l19 * u2 * u19 * k36 * k0
+            + m16 * l1 * l3 * u1 * u3 * k21 * k15
+            + m18 * l14 * l16 * u14 * u16 * k13 * k11
+            + m19 * l2 * l8 * u2 * u8 * k0 * k18 + m12 * l6 * l12 * u6 * u12 * k35 * k17
+            + m14 * l8 * l14 * u8 * u14 * k18 * k10
+            + m14 * l8 * l10 * u8 * u10 * k19 * k29 - m17 * l7 * u0 * u7 * k30
+            + m12 * l3 * l5 * u3 * u5 * k21 * k3 + m20 * l6 * l20 * u6 * u20 * k17 * k39
+            + m6 * l2 * l5 * u2 * u5 * k0 * k2 + m17 * l10 * l16 * u10 * u16 * k13 * k29
+            + m8 * l2 * l8 * u2 * u8 * k1 * k19)
+        + (m14 * l2 * l6 * u2 * u6 * k16 * k0 + m14 * l11 * l13 * u11 * u13 * k5 * k7
+            + m18 * l9 * l10 * u9 * u10 * k23 * k29 + m18 * l1 * l3 * u1 * u3 * k20 * k14
+            + m14 * l8 * l13 * u8 * u13 * k4 * k18 + m17 * l5 * l6 * u5 * u6 * k16 * k2
+            + m9 * l1 * l9 * u1 * u9 * k14 * k22 + m20 * l5 * l20 * u5 * u20 * k3 * k39
+            + m16 * l3 * l7 * u3 * u7 * k30 * k20
+            + m11 * l10 * l11 * u10 * u11 * k6 * k28 + m18 * l4 * l5 * u4 * u5 * k3 * k9
+            + m15 * l1 * l14 * u1 * u14 * k14 * k10 + m5 * l3 * l4 * u3 * u4 * k21 * k9
+            + m17 * l1 * l9 * u1 * u9 * k14 * k22 + m16 * l11 * l13 * u11 * u13 * k6 * k4
+            + m18 * l3 * l5 * u3 * u5 * k20 * k2)
+        + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k30 * k0
+            + m20 * l6 * l13 * u6 * u13 * k16 * k4
+            + m17 * l10 * l14 * u10 * u14 * k11 * k29
+            + m14 * l2 * l3 * u2 * u3 * k0 * k20 + m20 * l1 * l14 * u1 * u14 * k14 * k10
+            + 0.5 * m12 * l12 * l12 * u12 * u12 + m17 * l2 * l15 * u2 * u15 * k0 * k32
+            + m19 * l8 * l17 * u8 * u17 * k19 * k27
+            + m19 * l13 * l18 * u13 * u18 * k4 * k24
+            + m13 * l7 * l10 * u7 * u10 * k30 * k28
+            + m20 * l3 * l18 * u3 * u18 * k21 * k25
+            + m17 * l4 * l17 * u4 * u17 * k27 * k9 + m15 * l5 * l8 * u5 * u8 * k19 * k3
+            + m13 * l2 * l12 * u2 * u12 * k0 * k34 + m19 * l1 * l5 * u1 * u5 * k14 * k2)
+        + (m9 * l3 * l9 * u3 * u9 * k23 * k21 + m14 * l3 * l4 * u3 * u4 * k21 * k9
+            + m19 * l8 * l17 * u8 * u17 * k26 * k18
+            + m16 * l12 * l13 * u12 * u13 * k4 * k34
+            + m17 * l9 * l10 * u9 * u10 * k28 * k22 + m13 * l2 * l6 * u2 * u6 * k1 * k17
+            + m12 * l6 * l11 * u6 * u11 * k16 * k6 + m13 * l1 * l6 * u1 * u6 * k17 * k15
+            + m20 * l1 * l7 * u1 * u7 * k30 * k14
+            + m20 * l15 * l20 * u15 * u20 * k32 * k38 + 0.5 * m15 * u0 * u0
+            + m5 * l2 * l3 * u2 * u3 * k21 * k1 + m12 * l2 * l3 * u2 * u3 * k21 * k1
+            + m15 * l8 * l12 * u8 * u12 * k19 * k35
+            + m18 * l3 * l17 * u3 * u17 * k21 * k27 + 0.5 * m15 * l8 * l8 * u8 * u8)
+        + (m13 * l10 * l11 * u10 * u11 * k7 * k29 + 0.5 * m9 * l4 * l4 * u4 * u4
+            + m20 * l1 * l9 * u1 * u9 * k23 * k15 + m19 * l7 * l19 * u7 * u19 * k31 * k37
+            + m13 * l1 * l7 * u1 * u7 * k30 * k14 + 0.5 * m8 * l2 * l2 * u2 * u2
+            + m15 * l1 * l7 * u1 * u7 * k30 * k14 + m11 * l1 * l2 * u1 * u2 * k0 * k14
+            + m19 * l6 * l15 * u6 * u15 * k16 * k32
+            + m16 * l6 * l15 * u6 * u15 * k17 * k33
+            + m15 * l3 * l15 * u3 * u15 * k20 * k32 - m12 * l9 * u0 * u9 * k22
+            - m18 * l11 * u0 * u11 * k6 + m20 * l10 * l19 * u10 * u19 * k36 * k28
+            + m18 * l8 * l15 * u8 * u15 * k19 * k33 + m9 * l2 * l8 * u2 * u8 * k0 * k18)
+        + (m20 * l14 * l19 * u14 * u19 * k36 * k10
+            + m14 * l7 * l10 * u7 * u10 * k30 * k28
+            + m15 * l8 * l11 * u8 * u11 * k6 * k18
+            + m14 * l10 * l11 * u10 * u11 * k6 * k28
+            + m13 * l5 * l10 * u5 * u10 * k28 * k2 + m18 * l4 * l10 * u4 * u10 * k28 * k8
+            + m13 * l4 * l8 * u4 * u8 * k8 * k18 + m16 * l4 * l11 * u4 * u11 * k6 * k8
+            + m20 * l4 * l18 * u4 * u18 * k9 * k25
+            + m12 * l7 * l10 * u7 * u10 * k30 * k28 + m11 * l3 * l9 * u3 * u9 * k23 * k21
+            + m15 * l10 * l12 * u10 * u12 * k35 * k29
+            + m18 * l4 * l10 * u4 * u10 * k9 * k29 + m8 * l2 * l6 * u2 * u6 * k1 * k17
+            + m17 * l8 * l14 * u8 * u14 * k18 * k10 + m17 * l4 * l7 * u4 * u7 * k31 * k9)
+        + (m14 * l9 * l10 * u9 * u10 * k23 * k29 + m10 * l2 * l3 * u2 * u3 * k21 * k1
+            + m19 * l3 * l15 * u3 * u15 * k20 * k32
+            + m17 * l6 * l17 * u6 * u17 * k27 * k17
+            + m18 * l3 * l18 * u3 * u18 * k20 * k24 + m18 * l3 * l8 * u3 * u8 * k20 * k18
+            + m14 * l7 * l8 * u7 * u8 * k30 * k18 + 0.5 * m5 * u0 * u0
+            + m18 * l2 * l15 * u2 * u15 * k0 * k32
+            + m20 * l6 * l18 * u6 * u18 * k16 * k24 + 0.5 * m18 * l6 * l6 * u6 * u6
+            + 0.5 * m2 * l1 * l1 * u1 * u1 + m13 * l4 * l5 * u4 * u5 * k3 * k9
+            + m20 * l12 * l16 * u12 * u16 * k13 * k35
+            + m14 * l9 * l13 * u9 * u13 * k23 * k5 + m10 * l1 * l8 * u1 * u8 * k19 * k15)
+        + (m12 * l6 * l7 * u6 * u7 * k16 * k30 + m13 * l3 * l9 * u3 * u9 * k23 * k21
+            + m19 * l10 * l15 * u10 * u15 * k32 * k28
+            + m19 * l10 * l14 * u10 * u14 * k11 * k29
+            + m16 * l7 * l15 * u7 * u15 * k31 * k33 + m15 * l2 * l8 * u2 * u8 * k1 * k19
+            + m17 * l14 * l17 * u14 * u17 * k26 * k10 + 0.5 * m17 * l9 * l9 * u9 * u9
+            + m19 * l10 * l19 * u10 * u19 * k36 * k28
+            + m10 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l1 * l15 * u1 * u15 * k33 * k15
+            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k1 * k9
+            + m19 * l6 * l16 * u6 * u16 * k16 * k12 + m3 * l1 * l3 * u1 * u3 * k20 * k14
+            + m17 * l8 * l13 * u8 * u13 * k4 * k18)
+        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k31 * k13
+            + m15 * l7 * l9 * u7 * u9 * k30 * k22 + m19 * l5 * l7 * u5 * u7 * k31 * k3
+            + m19 * l3 * l18 * u3 * u18 * k20 * k24 - m20 * l8 * u0 * u8 * k18
+            - m15 * l6 * u0 * u6 * k16 + m16 * l4 * l5 * u4 * u5 * k8 * k2
+            + m12 * l6 * l10 * u6 * u10 * k17 * k29 + 0.5 * m15 * l7 * l7 * u7 * u7
+            + m18 * l2 * l4 * u2 * u4 * k0 * k8 + m16 * l1 * l11 * u1 * u11 * k6 * k14
+            + m11 * l2 * l8 * u2 * u8 * k0 * k18 + m19 * l7 * l17 * u7 * u17 * k30 * k26
+            + m16 * l8 * l15 * u8 * u15 * k32 * k18 + m12 * l5 * l8 * u5 * u8 * k19 * k3)
+        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k17 * k15
+            + m19 * l11 * l18 * u11 * u18 * k6 * k24 + m7 * l1 * l4 * u1 * u4 * k9 * k15
+            + m11 * l6 * l9 * u6 * u9 * k16 * k22 + m8 * l3 * l7 * u3 * u7 * k30 * k20
+            + 0.5 * m14 * l3 * l3 * u3 * u3 + m19 * l1 * l13 * u1 * u13 * k4 * k14
+            + m17 * l12 * l15 * u12 * u15 * k34 * k32
+            + m19 * l15 * l16 * u15 * u16 * k13 * k33
+            + m18 * l11 * l16 * u11 * u16 * k6 * k12
+            + m19 * l6 * l7 * u6 * u7 * k31 * k17 - m5 * l4 * u0 * u4 * k8
+            + m20 * l12 * l17 * u12 * u17 * k27 * k35 + 0.5 * m17 * l16 * l16 * u16 * u16
+            + m20 * l5 * l17 * u5 * u17 * k27 * k3)
+        + (m15 * l6 * l15 * u6 * u15 * k17 * k33 + m19 * l1 * l11 * u1 * u11 * k6 * k14
+            + m16 * l6 * l13 * u6 * u13 * k5 * k17
+            + m15 * l12 * l14 * u12 * u14 * k34 * k10
+            + m15 * l3 * l9 * u3 * u9 * k20 * k22 + m16 * l3 * l15 * u3 * u15 * k20 * k32
+            + m9 * l7 * l8 * u7 * u8 * k30 * k18 + m20 * l1 * l16 * u1 * u16 * k12 * k14
+            + m15 * l6 * l9 * u6 * u9 * k16 * k22
+            + m20 * l14 * l17 * u14 * u17 * k26 * k10
+            + m20 * l8 * l10 * u8 * u10 * k28 * k18
+            + m14 * l6 * l14 * u6 * u14 * k17 * k11 + m20 * l1 * l4 * u1 * u4 * k9 * k15
+            + m17 * l12 * l13 * u12 * u13 * k4 * k34
+            + m16 * l11 * l15 * u11 * u15 * k7 * k33
+            + m14 * l3 * l9 * u3 * u9 * k23 * k21)
+        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k31 * k29
+            + m16 * l12 * l16 * u12 * u16 * k34 * k12
+            + m17 * l13 * l16 * u13 * u16 * k5 * k13
+            + m19 * l4 * l16 * u4 * u16 * k12 * k8 + m11 * l5 * l8 * u5 * u8 * k19 * k3
+            + m16 * l2 * l8 * u2 * u8 * k1 * k19 - m13 * l3 * u0 * u3 * k20
+            + m20 * l4 * l16 * u4 * u16 * k12 * k8 + m9 * l3 * l8 * u3 * u8 * k20 * k18
+            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k1 * k7
+            + m17 * l8 * l14 * u8 * u14 * k19 * k11 + m16 * l2 * l5 * u2 * u5 * k0 * k2
+            + m13 * l4 * l7 * u4 * u7 * k31 * k9
+            + m19 * l12 * l19 * u12 * u19 * k36 * k34)
+        + (m17 * l1 * l14 * u1 * u14 * k11 * k15 + m19 * l5 * l17 * u5 * u17 * k27 * k3
+            + m12 * l3 * l6 * u3 * u6 * k21 * k17 + m8 * l2 * l7 * u2 * u7 * k30 * k0
+            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k13 * k25
+            + m18 * l5 * l13 * u5 * u13 * k3 * k5 + m11 * l7 * l9 * u7 * u9 * k23 * k31
+            + m12 * l3 * l10 * u3 * u10 * k21 * k29 + m20 * l2 * l9 * u2 * u9 * k23 * k1
+            + m12 * l2 * l10 * u2 * u10 * k0 * k28
+            + m17 * l10 * l15 * u10 * u15 * k32 * k28 + 0.5 * m12 * l5 * l5 * u5 * u5
+            + m12 * l5 * l10 * u5 * u10 * k28 * k2 - m8 * l4 * u0 * u4 * k8
+            + m7 * l5 * l7 * u5 * u7 * k31 * k3)
+        + (m18 * l7 * l15 * u7 * u15 * k30 * k32 - m12 * l12 * u0 * u12 * k34
+            + m19 * l3 * l9 * u3 * u9 * k23 * k21 + m16 * l6 * l13 * u6 * u13 * k16 * k4
+            - m20 * l12 * u0 * u12 * k34 + m17 * l6 * l11 * u6 * u11 * k16 * k6
+            + m14 * l3 * l10 * u3 * u10 * k20 * k28 + m13 * l2 * l13 * u2 * u13 * k4 * k0
+            + m11 * l2 * l10 * u2 * u10 * k0 * k28
+            + m14 * l11 * l12 * u11 * u12 * k35 * k7 + 0.5 * m6 * l3 * l3 * u3 * u3
+            + m16 * l2 * l7 * u2 * u7 * k1 * k31 + 0.5 * m5 * l5 * l5 * u5 * u5
+            + m17 * l6 * l7 * u6 * u7 * k16 * k30 + m16 * l1 * l12 * u1 * u12 * k34 * k14
+            + m16 * l12 * l15 * u12 * u15 * k34 * k32)
+        + (m18 * l8 * l17 * u8 * u17 * k26 * k18 + m12 * l7 * l9 * u7 * u9 * k30 * k22
+            + m17 * l11 * l12 * u11 * u12 * k35 * k7
+            + m20 * l2 * l18 * u2 * u18 * k1 * k25 + m18 * l5 * l16 * u5 * u16 * k12 * k2
+            + 0.5 * m13 * l8 * l8 * u8 * u8 + 0.5 * m11 * l3 * l3 * u3 * u3
+            + m12 * l3 * l9 * u3 * u9 * k20 * k22 + m17 * l3 * l16 * u3 * u16 * k20 * k12
+            + m17 * l9 * l15 * u9 * u15 * k23 * k33
+            + m19 * l3 * l14 * u3 * u14 * k20 * k10
+            + m13 * l10 * l11 * u10 * u11 * k6 * k28 + 0.5 * m11 * l8 * l8 * u8 * u8
+            + m7 * l3 * l5 * u3 * u5 * k20 * k2 + m19 * l2 * l9 * u2 * u9 * k0 * k22
+            + m12 * l2 * l12 * u2 * u12 * k1 * k35)
+        + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k0 * k20
+            + m15 * l5 * l15 * u5 * u15 * k3 * k33 + m15 * l6 * l13 * u6 * u13 * k5 * k17
+            - m17 * l8 * u0 * u8 * k18 - m17 * l13 * u0 * u13 * k4
+            + m14 * l2 * l3 * u2 * u3 * k21 * k1 + m10 * l2 * l5 * u2 * u5 * k0 * k2
+            + m13 * l1 * l13 * u1 * u13 * k5 * k15 + m18 * l4 * l7 * u4 * u7 * k30 * k8
+            + m9 * l1 * l9 * u1 * u9 * k23 * k15 + m17 * l9 * l17 * u9 * u17 * k23 * k27
+            + m18 * l2 * l7 * u2 * u7 * k1 * k31 + 0.5 * m11 * l2 * l2 * u2 * u2
+            + m15 * l2 * l3 * u2 * u3 * k0 * k20 + m14 * l5 * l10 * u5 * u10 * k3 * k29)
+        + (m14 * l8 * l9 * u8 * u9 * k23 * k19 + m13 * l6 * l12 * u6 * u12 * k16 * k34
+            + m12 * l4 * l8 * u4 * u8 * k19 * k9 + 0.5 * m20 * l7 * l7 * u7 * u7
+            + m15 * l1 * l5 * u1 * u5 * k3 * k15 + m19 * l9 * l13 * u9 * u13 * k23 * k5
+            + m12 * l9 * l12 * u9 * u12 * k34 * k22
+            + m19 * l3 * l10 * u3 * u10 * k21 * k29
+            + m20 * l6 * l16 * u6 * u16 * k13 * k17
+            + m18 * l1 * l15 * u1 * u15 * k32 * k14 + m18 * l5 * l6 * u5 * u6 * k16 * k2
+            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k19 * k35
+            + m7 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l15 * l17 * u15 * u17 * k27 * k33
+            + m13 * l1 * l10 * u1 * u10 * k15 * k29)
+        + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k2 * k18
+            + m19 * l9 * l12 * u9 * u12 * k23 * k35 - m14 * l4 * u0 * u4 * k8
+            + m13 * l4 * l12 * u4 * u12 * k35 * k9 + m19 * l2 * l12 * u2 * u12 * k0 * k34
+            + m18 * l7 * l9 * u7 * u9 * k30 * k22 + m20 * l3 * l12 * u3 * u12 * k21 * k35
+            + m17 * l2 * l16 * u2 * u16 * k0 * k12
+            + m20 * l9 * l19 * u9 * u19 * k23 * k37 + m16 * l4 * l9 * u4 * u9 * k22 * k8
+            + m17 * l2 * l6 * u2 * u6 * k16 * k0 + m15 * l3 * l11 * u3 * u11 * k21 * k7
+            + m19 * l10 * l11 * u10 * u11 * k7 * k29 + m8 * l1 * l8 * u1 * u8 * k14 * k18
+            + m8 * l1 * l5 * u1 * u5 * k14 * k2)
+        + (m17 * l7 * l17 * u7 * u17 * k30 * k26 - m7 * l7 * u0 * u7 * k30
+            + m18 * l2 * l6 * u2 * u6 * k16 * k0
+            + m16 * l10 * l14 * u10 * u14 * k28 * k10
+            + m16 * l3 * l8 * u3 * u8 * k21 * k19 - m19 * l2 * u0 * u2 * k0
+            + m9 * l5 * l9 * u5 * u9 * k23 * k3 + m16 * l6 * l15 * u6 * u15 * k16 * k32
+            + m12 * l2 * l6 * u2 * u6 * k1 * k17 + m16 * l5 * l14 * u5 * u14 * k2 * k10
+            + m19 * l4 * l14 * u4 * u14 * k8 * k10 + 0.5 * m17 * l11 * l11 * u11 * u11
+            + m16 * l11 * l12 * u11 * u12 * k35 * k7 + 0.5 * m11 * l9 * l9 * u9 * u9
+            + m17 * l3 * l12 * u3 * u12 * k20 * k34 + m18 * l2 * l3 * u2 * u3 * k21 * k1)
+        + (m18 * l12 * l17 * u12 * u17 * k27 * k35
+            + m19 * l9 * l10 * u9 * u10 * k28 * k22
+            + m15 * l1 * l11 * u1 * u11 * k6 * k14 + m13 * l7 * l8 * u7 * u8 * k19 * k31
+            + m8 * l3 * l4 * u3 * u4 * k20 * k8 + m16 * l8 * l11 * u8 * u11 * k6 * k18
+            + m11 * l8 * l10 * u8 * u10 * k28 * k18 + m13 * l2 * l8 * u2 * u8 * k1 * k19
+            + m16 * l2 * l7 * u2 * u7 * k30 * k0 + 0.5 * m12 * l2 * l2 * u2 * u2
+            - m19 * l4 * u0 * u4 * k8 + m19 * l18 * l19 * u18 * u19 * k37 * k25
+            + m18 * l13 * l15 * u13 * u15 * k4 * k32
+            + m19 * l2 * l13 * u2 * u13 * k4 * k0 + m6 * l1 * l6 * u1 * u6 * k17 * k15
+            + m18 * l9 * l14 * u9 * u14 * k22 * k10)
+        + (m20 * l4 * l12 * u4 * u12 * k34 * k8 + 0.5 * m13 * l13 * l13 * u13 * u13
+            + m18 * l10 * l12 * u10 * u12 * k34 * k28
+            + m16 * l5 * l11 * u5 * u11 * k6 * k2
+            + m18 * l12 * l18 * u12 * u18 * k35 * k25
+            + m20 * l1 * l6 * u1 * u6 * k16 * k14 + m18 * l6 * l18 * u6 * u18 * k17 * k25
+            + m20 * l4 * l16 * u4 * u16 * k13 * k9
+            + m20 * l14 * l16 * u14 * u16 * k13 * k11
+            + m18 * l4 * l15 * u4 * u15 * k9 * k33 + m8 * l1 * l2 * u1 * u2 * k1 * k15
+            + m19 * l6 * l9 * u6 * u9 * k16 * k22 + m12 * l6 * l7 * u6 * u7 * k31 * k17
+            - m11 * l11 * u0 * u11 * k6 + m20 * l16 * l20 * u16 * u20 * k13 * k39
+            + m18 * l5 * l11 * u5 * u11 * k6 * k2)
+        + (m7 * l6 * l7 * u6 * u7 * k31 * k17 + m10 * l1 * l6 * u1 * u6 * k17 * k15
+            + m11 * l1 * l10 * u1 * u10 * k28 * k14
+            + m18 * l12 * l17 * u12 * u17 * k34 * k26
+            + m13 * l1 * l2 * u1 * u2 * k1 * k15 + m7 * l1 * l5 * u1 * u5 * k3 * k15
+            + m18 * l6 * l15 * u6 * u15 * k16 * k32
+            + m17 * l3 * l15 * u3 * u15 * k20 * k32 + m17 * l3 * l8 * u3 * u8 * k20 * k18
+            + m19 * l7 * l11 * u7 * u11 * k31 * k7 + m10 * l1 * l8 * u1 * u8 * k14 * k18
+            + m16 * l2 * l3 * u2 * u3 * k0 * k20 - m19 * l5 * u0 * u5 * k2
+            - m17 * l6 * u0 * u6 * k16 + m3 * l2 * l3 * u2 * u3 * k21 * k1
+            + m19 * l4 * l17 * u4 * u17 * k27 * k9)
+        + (-(m14 * l6 * u0 * u6 * k16) + m20 * l5 * l14 * u5 * u14 * k3 * k11
+            + m10 * l3 * l4 * u3 * u4 * k21 * k9
+            + m18 * l10 * l17 * u10 * u17 * k28 * k26
+            + m14 * l1 * l6 * u1 * u6 * k17 * k15 + m18 * l5 * l15 * u5 * u15 * k32 * k2
+            + m14 * l3 * l10 * u3 * u10 * k21 * k29
+            + m15 * l1 * l10 * u1 * u10 * k28 * k14
+            + m18 * l1 * l18 * u1 * u18 * k14 * k24 + m19 * l5 * l6 * u5 * u6 * k3 * k17
+            + m14 * l3 * l12 * u3 * u12 * k21 * k35 + m18 * l2 * l8 * u2 * u8 * k1 * k19
+            + m17 * l8 * l15 * u8 * u15 * k32 * k18 + 0.5 * m19 * l18 * l18 * u18 * u18
+            + m11 * l1 * l11 * u1 * u11 * k7 * k15 + m14 * l6 * l7 * u6 * u7 * k31 * k17)
+        + (m12 * l1 * l5 * u1 * u5 * k3 * k15 + m12 * l3 * l8 * u3 * u8 * k21 * k19
+            + m17 * l4 * l13 * u4 * u13 * k5 * k9 + m10 * l7 * l9 * u7 * u9 * k30 * k22
+            + m15 * l3 * l10 * u3 * u10 * k20 * k28
+            + m18 * l10 * l15 * u10 * u15 * k32 * k28
+            + m20 * l7 * l9 * u7 * u9 * k30 * k22 + m18 * l7 * l11 * u7 * u11 * k6 * k30
+            - m19 * l11 * u0 * u11 * k6 + m15 * l11 * l12 * u11 * u12 * k35 * k7
+            - m17 * l16 * u0 * u16 * k12 + m16 * l1 * l14 * u1 * u14 * k14 * k10
+            + m7 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l6 * l14 * u6 * u14 * k16 * k10
+            + m19 * l11 * l14 * u11 * u14 * k11 * k7
+            + m14 * l3 * l7 * u3 * u7 * k21 * k31)
+        + (-(m8 * l2 * u0 * u2 * k0) + m12 * l7 * l8 * u7 * u8 * k30 * k18
+            + m16 * l5 * l8 * u5 * u8 * k19 * k3 + 0.5 * m19 * l11 * l11 * u11 * u11
+            + m13 * l5 * l7 * u5 * u7 * k31 * k3 + m19 * l1 * l3 * u1 * u3 * k20 * k14
+            + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k16 * k12
+            + m20 * l2 * l12 * u2 * u12 * k0 * k34
+            + m14 * l3 * l14 * u3 * u14 * k20 * k10
+            + m10 * l6 * l10 * u6 * u10 * k16 * k28 + m16 * l4 * l13 * u4 * u13 * k4 * k8
+            + m15 * l6 * l15 * u6 * u15 * k16 * k32
+            + m20 * l7 * l15 * u7 * u15 * k31 * k33 + m20 * l1 * l6 * u1 * u6 * k17 * k15
+            + m18 * l6 * l8 * u6 * u8 * k16 * k18)
+        + (m17 * l4 * l11 * u4 * u11 * k6 * k8 + 0.5 * m10 * l7 * l7 * u7 * u7
+            + m16 * l6 * l14 * u6 * u14 * k17 * k11 - m20 * l4 * u0 * u4 * k8
+            + m11 * l3 * l10 * u3 * u10 * k20 * k28 + m10 * l4 * l9 * u4 * u9 * k23 * k9
+            + m17 * l9 * l16 * u9 * u16 * k12 * k22
+            + m18 * l9 * l17 * u9 * u17 * k23 * k27
+            + m15 * l9 * l10 * u9 * u10 * k23 * k29 + 0.5 * m12 * l8 * l8 * u8 * u8
+            + m16 * l5 * l16 * u5 * u16 * k3 * k13 + m14 * l4 * l9 * u4 * u9 * k23 * k9
+            + m12 * l9 * l10 * u9 * u10 * k23 * k29 + m10 * l5 * l6 * u5 * u6 * k3 * k17
+            + m17 * l1 * l13 * u1 * u13 * k5 * k15 + 0.5 * m4 * l3 * l3 * u3 * u3)
+        + (m18 * l14 * l17 * u14 * u17 * k27 * k11
+            + m18 * l11 * l12 * u11 * u12 * k35 * k7
+            + m16 * l11 * l14 * u11 * u14 * k11 * k7 - m12 * l1 * u0 * u1 * k14
+            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k19 * k31
+            + m15 * l3 * l5 * u3 * u5 * k21 * k3 + 0.5 * m14 * l2 * l2 * u2 * u2
+            + m11 * l3 * l4 * u3 * u4 * k21 * k9 + 0.5 * m16 * l9 * l9 * u9 * u9
+            - m17 * l5 * u0 * u5 * k2 + m11 * l3 * l5 * u3 * u5 * k21 * k3
+            + m11 * l3 * l7 * u3 * u7 * k21 * k31 + m19 * l6 * l19 * u6 * u19 * k17 * k37
+            + m19 * l1 * l7 * u1 * u7 * k30 * k14
+            + m17 * l14 * l15 * u14 * u15 * k11 * k33)
+        + (m19 * l9 * l19 * u9 * u19 * k23 * k37
+            + m18 * l10 * l18 * u10 * u18 * k25 * k29
+            + m20 * l4 * l14 * u4 * u14 * k8 * k10 + m11 * l9 * l11 * u9 * u11 * k6 * k22
+            + 0.5 * m20 * l20 * l20 * u20 * u20 + 0.5 * m14 * l13 * l13 * u13 * u13
+            + m15 * l4 * l8 * u4 * u8 * k8 * k18 + m19 * l3 * l11 * u3 * u11 * k6 * k20
+            + m12 * l1 * l8 * u1 * u8 * k14 * k18
+            + m20 * l13 * l16 * u13 * u16 * k4 * k12
+            + m20 * l10 * l13 * u10 * u13 * k5 * k29
+            + m14 * l6 * l12 * u6 * u12 * k16 * k34 + m9 * l6 * l7 * u6 * u7 * k16 * k30
+            + m12 * l2 * l5 * u2 * u5 * k1 * k3 + 0.5 * m7 * l7 * l7 * u7 * u7
+            + m20 * l3 * l6 * u3 * u6 * k21 * k17)
+        + (m17 * l7 * l8 * u7 * u8 * k30 * k18 + m5 * l3 * l5 * u3 * u5 * k20 * k2
+            + m20 * l3 * l17 * u3 * u17 * k21 * k27 + 0.5 * m17 * l15 * l15 * u15 * u15
+            + m6 * l2 * l3 * u2 * u3 * k21 * k1 + m12 * l2 * l3 * u2 * u3 * k0 * k20
+            + m17 * l3 * l4 * u3 * u4 * k20 * k8 + m17 * l1 * l3 * u1 * u3 * k20 * k14
+            + m17 * l1 * l4 * u1 * u4 * k14 * k8 + m15 * l3 * l8 * u3 * u8 * k20 * k18
+            + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k34 * k28
+            + m18 * l8 * l10 * u8 * u10 * k19 * k29 - m20 * l19 * u0 * u19 * k36
+            + m19 * l1 * l9 * u1 * u9 * k14 * k22
+            + m14 * l7 * l14 * u7 * u14 * k30 * k10)
+        + (m9 * l2 * l3 * u2 * u3 * k0 * k20 + m20 * l3 * l9 * u3 * u9 * k23 * k21
+            + m20 * l12 * l15 * u12 * u15 * k35 * k33
+            + m18 * l8 * l12 * u8 * u12 * k34 * k18 + m13 * l2 * l11 * u2 * u11 * k6 * k0
+            + m17 * l9 * l16 * u9 * u16 * k23 * k13 + m20 * l5 * l7 * u5 * u7 * k31 * k3
+            + m6 * l2 * l6 * u2 * u6 * k16 * k0 + m11 * l6 * l11 * u6 * u11 * k17 * k7
+            + m10 * l2 * l3 * u2 * u3 * k0 * k20 + m13 * l4 * l13 * u4 * u13 * k4 * k8
+            + m13 * l10 * l12 * u10 * u12 * k35 * k29
+            + m15 * l1 * l12 * u1 * u12 * k35 * k15 + 0.5 * m18 * l18 * l18 * u18 * u18
+            + m19 * l17 * l19 * u17 * u19 * k27 * k37
+            + m20 * l3 * l20 * u3 * u20 * k20 * k38)
+        + (m19 * l15 * l17 * u15 * u17 * k32 * k26 + m18 * l5 * l16 * u5 * u16 * k3 * k13
+            + m20 * l4 * l13 * u4 * u13 * k4 * k8 + m14 * l1 * l4 * u1 * u4 * k9 * k15
+            + m18 * l4 * l7 * u4 * u7 * k31 * k9 + m19 * l5 * l7 * u5 * u7 * k30 * k2
+            - m9 * l7 * u0 * u7 * k30 + m20 * l8 * l10 * u8 * u10 * k19 * k29
+            + m12 * l1 * l9 * u1 * u9 * k14 * k22 + m18 * l2 * l10 * u2 * u10 * k0 * k28
+            + m18 * l12 * l15 * u12 * u15 * k35 * k33 + 0.5 * m14 * l7 * l7 * u7 * u7
+            + m9 * l5 * l7 * u5 * u7 * k31 * k3 + m17 * l9 * l11 * u9 * u11 * k23 * k7
+            + m16 * l1 * l9 * u1 * u9 * k23 * k15
+            + m20 * l8 * l14 * u8 * u14 * k19 * k11)
+        + (m8 * l3 * l4 * u3 * u4 * k21 * k9 + m15 * l4 * l13 * u4 * u13 * k5 * k9
+            + m9 * l3 * l9 * u3 * u9 * k20 * k22 + m16 * l7 * l12 * u7 * u12 * k31 * k35
+            + m17 * l12 * l15 * u12 * u15 * k35 * k33
+            + m15 * l1 * l15 * u1 * u15 * k33 * k15
+            + m18 * l5 * l12 * u5 * u12 * k34 * k2
+            + m17 * l3 * l14 * u3 * u14 * k20 * k10
+            + m20 * l3 * l19 * u3 * u19 * k36 * k20
+            + m15 * l4 * l12 * u4 * u12 * k34 * k8
+            + m16 * l1 * l15 * u1 * u15 * k33 * k15
+            + m15 * l2 * l10 * u2 * u10 * k0 * k28 + m17 * l7 * l9 * u7 * u9 * k30 * k22
+            + m18 * l14 * l18 * u14 * u18 * k24 * k10
+            + m18 * l3 * l11 * u3 * u11 * k21 * k7
+            + m14 * l8 * l12 * u8 * u12 * k34 * k18)
+        + (m13 * l6 * l12 * u6 * u12 * k35 * k17 - m5 * l1 * u0 * u1 * k14
+            + m18 * l5 * l8 * u5 * u8 * k2 * k18 + m18 * l4 * l5 * u4 * u5 * k8 * k2
+            + m12 * l8 * l9 * u8 * u9 * k23 * k19 + m14 * l9 * l10 * u9 * u10 * k28 * k22
+            + m16 * l4 * l9 * u4 * u9 * k23 * k9 + m8 * l3 * l6 * u3 * u6 * k21 * k17
+            + m20 * l11 * l12 * u11 * u12 * k35 * k7 - m20 * l16 * u0 * u16 * k12
+            + m9 * l4 * l6 * u4 * u6 * k16 * k8 + m20 * l1 * l18 * u1 * u18 * k25 * k15
+            + m16 * l1 * l2 * u1 * u2 * k0 * k14 + m16 * l4 * l8 * u4 * u8 * k19 * k9
+            + m20 * l9 * l20 * u9 * u20 * k38 * k22
+            + m15 * l4 * l14 * u4 * u14 * k9 * k11)
+        + (m14 * l2 * l7 * u2 * u7 * k1 * k31 + m19 * l13 * l19 * u13 * u19 * k36 * k4
+            + m17 * l15 * l17 * u15 * u17 * k32 * k26
+            + m18 * l11 * l13 * u11 * u13 * k6 * k4
+            + m14 * l8 * l14 * u8 * u14 * k19 * k11 + m20 * l6 * l7 * u6 * u7 * k31 * k17
+            + m16 * l1 * l6 * u1 * u6 * k17 * k15 + m16 * l5 * l9 * u5 * u9 * k23 * k3
+            + m17 * l2 * l12 * u2 * u12 * k1 * k35
+            + m10 * l9 * l10 * u9 * u10 * k23 * k29 + m16 * l3 * l4 * u3 * u4 * k20 * k8
+            + m6 * l2 * l4 * u2 * u4 * k0 * k8 + m11 * l5 * l11 * u5 * u11 * k6 * k2
+            + m15 * l4 * l15 * u4 * u15 * k32 * k8
+            + m20 * l10 * l11 * u10 * u11 * k7 * k29 - m9 * l5 * u0 * u5 * k2)
+        + (m20 * l11 * l16 * u11 * u16 * k13 * k7 + m7 * l1 * l6 * u1 * u6 * k16 * k14
+            + m20 * l6 * l8 * u6 * u8 * k16 * k18 + 0.5 * m3 * l2 * l2 * u2 * u2
+            + m20 * l4 * l19 * u4 * u19 * k36 * k8 + m20 * l7 * l8 * u7 * u8 * k30 * k18
+            + m14 * l6 * l8 * u6 * u8 * k19 * k17 + m9 * l6 * l8 * u6 * u8 * k19 * k17
+            + m11 * l1 * l6 * u1 * u6 * k16 * k14 + m17 * l2 * l13 * u2 * u13 * k1 * k5
+            + m15 * l5 * l9 * u5 * u9 * k23 * k3 - m15 * l10 * u0 * u10 * k28
+            + m19 * l2 * l4 * u2 * u4 * k1 * k9 - m6 * l6 * u0 * u6 * k16
+            - m19 * l3 * u0 * u3 * k20 + 0.5 * m20 * l2 * l2 * u2 * u2)
+        + (m16 * l3 * l6 * u3 * u6 * k16 * k20 + m15 * l5 * l15 * u5 * u15 * k32 * k2
+            + m18 * l8 * l9 * u8 * u9 * k23 * k19 + m6 * l1 * l5 * u1 * u5 * k14 * k2
+            + m13 * l2 * l5 * u2 * u5 * k0 * k2 + m13 * l7 * l9 * u7 * u9 * k30 * k22
+            - m13 * l13 * u0 * u13 * k4 + m20 * l6 * l12 * u6 * u12 * k35 * k17
+            + m20 * l12 * l13 * u12 * u13 * k4 * k34 + m18 * l4 * l9 * u4 * u9 * k22 * k8
+            + m19 * l18 * l19 * u18 * u19 * k36 * k24
+            + m11 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l7 * l11 * u7 * u11 * k31 * k7
+            + m20 * l10 * l17 * u10 * u17 * k27 * k29
+            + m12 * l4 * l7 * u4 * u7 * k31 * k9 + m12 * l1 * l12 * u1 * u12 * k35 * k15)
+        + (m18 * l14 * l18 * u14 * u18 * k11 * k25
+            + m18 * l13 * l15 * u13 * u15 * k5 * k33 + m14 * l2 * l5 * u2 * u5 * k0 * k2
+            + m13 * l2 * l11 * u2 * u11 * k1 * k7
+            + m20 * l10 * l14 * u10 * u14 * k28 * k10
+            + m19 * l7 * l15 * u7 * u15 * k31 * k33
+            + m20 * l4 * l12 * u4 * u12 * k35 * k9
+            + m15 * l7 * l10 * u7 * u10 * k30 * k28 + 0.5 * m15 * l3 * l3 * u3 * u3
+            - m20 * l7 * u0 * u7 * k30 + m14 * l4 * l12 * u4 * u12 * k35 * k9
+            + m17 * l8 * l12 * u8 * u12 * k34 * k18
+            + m20 * l2 * l15 * u2 * u15 * k0 * k32
+            + m18 * l15 * l18 * u15 * u18 * k25 * k33
+            + m13 * l1 * l12 * u1 * u12 * k35 * k15
+            + m17 * l1 * l6 * u1 * u6 * k16 * k14)
+        + (m12 * l6 * l9 * u6 * u9 * k16 * k22 + m20 * l4 * l15 * u4 * u15 * k32 * k8
+            + m9 * l4 * l7 * u4 * u7 * k31 * k9 + m18 * l8 * l13 * u8 * u13 * k4 * k18
+            + m19 * l3 * l17 * u3 * u17 * k20 * k26 + m9 * l2 * l5 * u2 * u5 * k0 * k2
+            + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k6 * k30
+            + m10 * l9 * l10 * u9 * u10 * k28 * k22
+            + m14 * l13 * l14 * u13 * u14 * k4 * k10 + 0.5 * m7 * u0 * u0
+            + m18 * l15 * l18 * u15 * u18 * k32 * k24
+            + m19 * l9 * l16 * u9 * u16 * k12 * k22 + m7 * l2 * l5 * u2 * u5 * k0 * k2
+            + m20 * l5 * l9 * u5 * u9 * k23 * k3
+            + m17 * l10 * l12 * u10 * u12 * k35 * k29)
+        + (m11 * l4 * l9 * u4 * u9 * k23 * k9 + m19 * l7 * l10 * u7 * u10 * k30 * k28
+            + m15 * l4 * l6 * u4 * u6 * k16 * k8 + m20 * l5 * l10 * u5 * u10 * k3 * k29
+            + m16 * l1 * l7 * u1 * u7 * k30 * k14 + m10 * l3 * l5 * u3 * u5 * k21 * k3
+            + m17 * l6 * l8 * u6 * u8 * k19 * k17
+            + m18 * l13 * l17 * u13 * u17 * k4 * k26
+            + m16 * l9 * l11 * u9 * u11 * k6 * k22 + m15 * l2 * l10 * u2 * u10 * k1 * k29
+            + 0.5 * m5 * l2 * l2 * u2 * u2 - m12 * l7 * u0 * u7 * k30
+            + m20 * l1 * l8 * u1 * u8 * k14 * k18 + m14 * l1 * l13 * u1 * u13 * k4 * k14
+            + m18 * l6 * l11 * u6 * u11 * k17 * k7 + m18 * l4 * l6 * u4 * u6 * k16 * k8)
+        + (m19 * l14 * l18 * u14 * u18 * k11 * k25 + m9 * l5 * l7 * u5 * u7 * k30 * k2
+            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k23 * k17
+            + m20 * l15 * l19 * u15 * u19 * k36 * k32
+            + m19 * l5 * l8 * u5 * u8 * k2 * k18 + 0.5 * m16 * l10 * l10 * u10 * u10
+            + m17 * l9 * l10 * u9 * u10 * k23 * k29 - m20 * l20 * u0 * u20 * k38
+            + m20 * l6 * l15 * u6 * u15 * k17 * k33 + m19 * l1 * l2 * u1 * u2 * k1 * k15
+            + m16 * l3 * l9 * u3 * u9 * k23 * k21 + m17 * l4 * l8 * u4 * u8 * k19 * k9
+            + m15 * l11 * l13 * u11 * u13 * k5 * k7 + m9 * l1 * l6 * u1 * u6 * k17 * k15
+            + m20 * l16 * l17 * u16 * u17 * k27 * k13)
+        + (m19 * l5 * l17 * u5 * u17 * k26 * k2 + m15 * l10 * l14 * u10 * u14 * k11 * k29
+            + m10 * l1 * l3 * u1 * u3 * k20 * k14 + m9 * l1 * l7 * u1 * u7 * k31 * k15
+            + m19 * l3 * l8 * u3 * u8 * k20 * k18 + m20 * l8 * l20 * u8 * u20 * k19 * k39
+            + m17 * l1 * l3 * u1 * u3 * k21 * k15 - m13 * l6 * u0 * u6 * k16
+            + m7 * l1 * l4 * u1 * u4 * k14 * k8 + m19 * l4 * l9 * u4 * u9 * k22 * k8
+            + m14 * l11 * l14 * u11 * u14 * k6 * k10
+            + m12 * l4 * l11 * u4 * u11 * k6 * k8 + m12 * l4 * l10 * u4 * u10 * k28 * k8
+            + m20 * l1 * l3 * u1 * u3 * k20 * k14 + m11 * l5 * l8 * u5 * u8 * k2 * k18
+            + m20 * l16 * l19 * u16 * u19 * k13 * k37)
+        + (m18 * l9 * l16 * u9 * u16 * k23 * k13 - m18 * l18 * u0 * u18 * k24
+            + m14 * l10 * l14 * u10 * u14 * k11 * k29
+            + m16 * l4 * l7 * u4 * u7 * k31 * k9 + 0.5 * m15 * l6 * l6 * u6 * u6
+            + m20 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l1 * l15 * u1 * u15 * k32 * k14
+            + m14 * l1 * l14 * u1 * u14 * k11 * k15 - m20 * l3 * u0 * u3 * k20
+            + m15 * l6 * l11 * u6 * u11 * k17 * k7
+            + m12 * l11 * l12 * u11 * u12 * k35 * k7
+            + m16 * l9 * l10 * u9 * u10 * k28 * k22 + m14 * l1 * l5 * u1 * u5 * k14 * k2
+            + m13 * l3 * l6 * u3 * u6 * k21 * k17 + m14 * l8 * l11 * u8 * u11 * k6 * k18
+            + m15 * l13 * l15 * u13 * u15 * k4 * k32)
+        + (m20 * l7 * l12 * u7 * u12 * k30 * k34 + m11 * l5 * l9 * u5 * u9 * k23 * k3
+            + m15 * l6 * l12 * u6 * u12 * k35 * k17
+            + m20 * l3 * l19 * u3 * u19 * k21 * k37
+            + m13 * l5 * l12 * u5 * u12 * k3 * k35 + 0.5 * m13 * l6 * l6 * u6 * u6
+            + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k16 * k30
+            + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k12 * k2
+            - m14 * l11 * u0 * u11 * k6 + m20 * l14 * l18 * u14 * u18 * k11 * k25
+            + m11 * l3 * l7 * u3 * u7 * k30 * k20 + m15 * l3 * l13 * u3 * u13 * k21 * k5
+            + m18 * l2 * l12 * u2 * u12 * k0 * k34 + 0.5 * m9 * l7 * l7 * u7 * u7)
+        + (m8 * l5 * l8 * u5 * u8 * k19 * k3 + m16 * l13 * l14 * u13 * u14 * k5 * k11
+            + m20 * l10 * l17 * u10 * u17 * k28 * k26
+            + m16 * l5 * l13 * u5 * u13 * k4 * k2 + m12 * l7 * l11 * u7 * u11 * k6 * k30
+            + m6 * l1 * l4 * u1 * u4 * k14 * k8 - m9 * l3 * u0 * u3 * k20
+            + m20 * l10 * l18 * u10 * u18 * k28 * k24
+            + m20 * l9 * l10 * u9 * u10 * k28 * k22 + m13 * l4 * l8 * u4 * u8 * k19 * k9
+            - m19 * l9 * u0 * u9 * k22 + m20 * l11 * l14 * u11 * u14 * k11 * k7
+            + m10 * l3 * l7 * u3 * u7 * k30 * k20 + m20 * l7 * l19 * u7 * u19 * k36 * k30
+            + m17 * l11 * l15 * u11 * u15 * k6 * k32 + 0.5 * m20 * l11 * l11 * u11 * u11)
+        + (m20 * l4 * l20 * u4 * u20 * k9 * k39 + m4 * l1 * l2 * u1 * u2 * k0 * k14
+            + m16 * l5 * l7 * u5 * u7 * k31 * k3 + m18 * l7 * l18 * u7 * u18 * k31 * k25
+            + m15 * l10 * l11 * u10 * u11 * k6 * k28
+            + m10 * l1 * l9 * u1 * u9 * k14 * k22 + m19 * l7 * l16 * u7 * u16 * k31 * k13
+            + m11 * l3 * l6 * u3 * u6 * k16 * k20 + m15 * l1 * l2 * u1 * u2 * k1 * k15
+            + m11 * l5 * l11 * u5 * u11 * k3 * k7 - m11 * l2 * u0 * u2 * k0
+            + m13 * l6 * l13 * u6 * u13 * k16 * k4
+            + m18 * l1 * l17 * u1 * u17 * k14 * k26
+            + m14 * l1 * l11 * u1 * u11 * k7 * k15 + 0.5 * m14 * l9 * l9 * u9 * u9
+            + m19 * l8 * l18 * u8 * u18 * k24 * k18)
+        + (m19 * l6 * l12 * u6 * u12 * k35 * k17 - m7 * l6 * u0 * u6 * k16
+            + m16 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l1 * l3 * u1 * u3 * k21 * k15
+            + m6 * l5 * l6 * u5 * u6 * k16 * k2 + m19 * l1 * l4 * u1 * u4 * k9 * k15
+            + m19 * l2 * l7 * u2 * u7 * k1 * k31 + m17 * l2 * l4 * u2 * u4 * k0 * k8
+            + m17 * l4 * l15 * u4 * u15 * k32 * k8
+            + m19 * l13 * l17 * u13 * u17 * k4 * k26 + m8 * l4 * l8 * u4 * u8 * k19 * k9
+            + m16 * l9 * l16 * u9 * u16 * k12 * k22 - m10 * l4 * u0 * u4 * k8
+            + m19 * l5 * l15 * u5 * u15 * k3 * k33 + m10 * l2 * l10 * u2 * u10 * k0 * k28
+            + m19 * l11 * l19 * u11 * u19 * k37 * k7)
+        + (m15 * l2 * l13 * u2 * u13 * k4 * k0 + m15 * l1 * l2 * u1 * u2 * k0 * k14
+            + m14 * l5 * l9 * u5 * u9 * k23 * k3 + m11 * l5 * l7 * u5 * u7 * k30 * k2
+            + m19 * l15 * l18 * u15 * u18 * k32 * k24
+            + m16 * l8 * l10 * u8 * u10 * k28 * k18
+            + m20 * l17 * l18 * u17 * u18 * k27 * k25
+            + m16 * l4 * l12 * u4 * u12 * k35 * k9 + m16 * l2 * l11 * u2 * u11 * k6 * k0
+            + m20 * l3 * l15 * u3 * u15 * k21 * k33
+            + m17 * l5 * l14 * u5 * u14 * k3 * k11 + m16 * l3 * l6 * u3 * u6 * k21 * k17
+            + m14 * l7 * l11 * u7 * u11 * k6 * k30
+            + m16 * l14 * l16 * u14 * u16 * k13 * k11
+            + m10 * l6 * l7 * u6 * u7 * k31 * k17 + m18 * l3 * l7 * u3 * u7 * k30 * k20)
+        + (m16 * l1 * l16 * u1 * u16 * k13 * k15
+            + m18 * l12 * l14 * u12 * u14 * k35 * k11
+            + m13 * l1 * l6 * u1 * u6 * k16 * k14
+            + m20 * l15 * l16 * u15 * u16 * k13 * k33
+            + m19 * l4 * l12 * u4 * u12 * k34 * k8 + m15 * l2 * l11 * u2 * u11 * k6 * k0
+            + m9 * l3 * l6 * u3 * u6 * k16 * k20 + m17 * l5 * l13 * u5 * u13 * k3 * k5
+            + m11 * l2 * l6 * u2 * u6 * k1 * k17 + m14 * l5 * l8 * u5 * u8 * k19 * k3
+            + m11 * l5 * l6 * u5 * u6 * k16 * k2 + m5 * l2 * l5 * u2 * u5 * k0 * k2
+            + m14 * l3 * l14 * u3 * u14 * k21 * k11
+            + m14 * l8 * l10 * u8 * u10 * k28 * k18
+            + m17 * l1 * l10 * u1 * u10 * k15 * k29
+            + m20 * l2 * l20 * u2 * u20 * k0 * k38)
+        + (m20 * l8 * l13 * u8 * u13 * k4 * k18 + m18 * l3 * l13 * u3 * u13 * k21 * k5
+            + m14 * l2 * l4 * u2 * u4 * k0 * k8 + m10 * l5 * l7 * u5 * u7 * k31 * k3
+            + m16 * l1 * l4 * u1 * u4 * k14 * k8 + m20 * l5 * l15 * u5 * u15 * k32 * k2
+            + m17 * l7 * l14 * u7 * u14 * k31 * k11
+            + m18 * l5 * l18 * u5 * u18 * k24 * k2 + m18 * l1 * l4 * u1 * u4 * k9 * k15
+            + m19 * l2 * l14 * u2 * u14 * k1 * k11
+            + m16 * l14 * l15 * u14 * u15 * k32 * k10
+            + m20 * l4 * l17 * u4 * u17 * k26 * k8
+            + m20 * l18 * l20 * u18 * u20 * k39 * k25
+            + m14 * l6 * l13 * u6 * u13 * k5 * k17 + m4 * l1 * l3 * u1 * u3 * k21 * k15
+            + 0.5 * m12 * l10 * l10 * u10 * u10)
+        + (m20 * l7 * l18 * u7 * u18 * k31 * k25 - m5 * l3 * u0 * u3 * k20
+            + m19 * l2 * l11 * u2 * u11 * k6 * k0 + m12 * l4 * l10 * u4 * u10 * k9 * k29
+            + m16 * l1 * l13 * u1 * u13 * k5 * k15 + m12 * l5 * l6 * u5 * u6 * k3 * k17
+            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k21 * k1
+            + m20 * l4 * l15 * u4 * u15 * k9 * k33 + m19 * l8 * l9 * u8 * u9 * k22 * k18
+            + m16 * l2 * l4 * u2 * u4 * k0 * k8 + m16 * l8 * l16 * u8 * u16 * k12 * k18
+            + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k0 * k14
+            + m17 * l12 * l13 * u12 * u13 * k5 * k35
+            + m17 * l1 * l2 * u1 * u2 * k1 * k15)
+        + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k4 * k10
+            + m19 * l10 * l18 * u10 * u18 * k28 * k24 - m16 * l12 * u0 * u12 * k34
+            + m13 * l1 * l11 * u1 * u11 * k7 * k15 + m9 * l2 * l4 * u2 * u4 * k0 * k8
+            + m12 * l4 * l12 * u4 * u12 * k35 * k9 + m17 * l5 * l7 * u5 * u7 * k31 * k3
+            + m18 * l5 * l15 * u5 * u15 * k3 * k33 + m13 * l8 * l13 * u8 * u13 * k19 * k5
+            + m10 * l4 * l8 * u4 * u8 * k8 * k18 + m20 * l10 * l11 * u10 * u11 * k6 * k28
+            + m15 * l5 * l12 * u5 * u12 * k34 * k2 + m19 * l2 * l15 * u2 * u15 * k0 * k32
+            + m17 * l13 * l15 * u13 * u15 * k5 * k33
+            + m17 * l7 * l11 * u7 * u11 * k31 * k7)
+        + (m12 * l8 * l11 * u8 * u11 * k19 * k7 + m19 * l5 * l12 * u5 * u12 * k3 * k35
+            + m8 * l2 * l5 * u2 * u5 * k1 * k3 + m16 * l4 * l6 * u4 * u6 * k17 * k9
+            + m14 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l1 * l7 * u1 * u7 * k30 * k14
+            + m13 * l10 * l12 * u10 * u12 * k34 * k28
+            + m16 * l11 * l12 * u11 * u12 * k6 * k34
+            + m16 * l6 * l11 * u6 * u11 * k17 * k7 + m11 * l3 * l9 * u3 * u9 * k20 * k22
+            + m19 * l2 * l11 * u2 * u11 * k1 * k7 + m16 * l5 * l13 * u5 * u13 * k3 * k5
+            + m17 * l7 * l15 * u7 * u15 * k30 * k32 + m14 * l1 * l9 * u1 * u9 * k14 * k22
+            + m14 * l9 * l13 * u9 * u13 * k4 * k22
+            + m17 * l16 * l17 * u16 * u17 * k27 * k13)
+        + (m12 * l8 * l11 * u8 * u11 * k6 * k18 - m20 * l2 * u0 * u2 * k0
+            + m19 * l3 * l14 * u3 * u14 * k21 * k11
+            + m17 * l5 * l17 * u5 * u17 * k27 * k3 + m18 * l4 * l8 * u4 * u8 * k8 * k18
+            + m14 * l4 * l10 * u4 * u10 * k9 * k29 + m13 * l8 * l9 * u8 * u9 * k22 * k18
+            + m13 * l8 * l9 * u8 * u9 * k23 * k19
+            + m19 * l14 * l16 * u14 * u16 * k12 * k10 - m8 * l8 * u0 * u8 * k18
+            + m18 * l11 * l14 * u11 * u14 * k11 * k7
+            + m18 * l8 * l16 * u8 * u16 * k19 * k13 + m7 * l3 * l5 * u3 * u5 * k21 * k3
+            + m14 * l8 * l12 * u8 * u12 * k19 * k35 + m10 * l2 * l6 * u2 * u6 * k1 * k17
+            + m16 * l1 * l5 * u1 * u5 * k14 * k2)
+        + (m14 * l5 * l6 * u5 * u6 * k3 * k17 + m9 * l1 * l6 * u1 * u6 * k16 * k14
+            + m18 * l3 * l5 * u3 * u5 * k21 * k3 + m15 * l9 * l15 * u9 * u15 * k32 * k22
+            + m16 * l11 * l14 * u11 * u14 * k6 * k10
+            + m20 * l12 * l14 * u12 * u14 * k34 * k10 + m4 * l1 * l4 * u1 * u4 * k9 * k15
+            + m9 * l4 * l8 * u4 * u8 * k8 * k18 + m19 * l12 * l19 * u12 * u19 * k35 * k37
+            + m10 * l1 * l10 * u1 * u10 * k15 * k29 + m9 * l8 * l9 * u8 * u9 * k23 * k19
+            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k3 * k33
+            + m14 * l4 * l8 * u4 * u8 * k8 * k18 + m17 * l8 * l11 * u8 * u11 * k6 * k18
+            + m13 * l8 * l12 * u8 * u12 * k19 * k35)
+        + (m19 * l2 * l5 * u2 * u5 * k1 * k3 + m19 * l17 * l18 * u17 * u18 * k27 * k25
+            + m17 * l1 * l11 * u1 * u11 * k6 * k14 + m18 * l5 * l14 * u5 * u14 * k2 * k10
+            + m15 * l7 * l9 * u7 * u9 * k23 * k31 + m18 * l8 * l18 * u8 * u18 * k19 * k25
+            + m19 * l4 * l7 * u4 * u7 * k30 * k8 + m18 * l1 * l7 * u1 * u7 * k31 * k15
+            + m10 * l2 * l7 * u2 * u7 * k1 * k31 + m14 * l5 * l8 * u5 * u8 * k2 * k18
+            + 0.5 * m6 * l6 * l6 * u6 * u6 + m19 * l3 * l15 * u3 * u15 * k21 * k33
+            - m6 * l1 * u0 * u1 * k14 + 0.5 * m12 * l6 * l6 * u6 * u6
+            + 0.5 * m9 * l6 * l6 * u6 * u6 + m19 * l13 * l18 * u13 * u18 * k5 * k25)
+        + (m14 * l2 * l12 * u2 * u12 * k1 * k35 + m16 * l5 * l10 * u5 * u10 * k3 * k29
+            + m12 * l1 * l2 * u1 * u2 * k1 * k15 + m17 * l3 * l5 * u3 * u5 * k21 * k3
+            + m16 * l6 * l14 * u6 * u14 * k16 * k10 + 0.5 * m14 * l10 * l10 * u10 * u10
+            + m17 * l2 * l14 * u2 * u14 * k0 * k10 + m16 * l3 * l5 * u3 * u5 * k21 * k3
+            - m19 * l1 * u0 * u1 * k14 + m19 * l5 * l9 * u5 * u9 * k22 * k2
+            + m11 * l2 * l9 * u2 * u9 * k0 * k22 + m16 * l3 * l11 * u3 * u11 * k6 * k20
+            - m19 * l19 * u0 * u19 * k36 + m19 * l4 * l7 * u4 * u7 * k31 * k9
+            + m20 * l4 * l20 * u4 * u20 * k38 * k8 + m17 * l2 * l5 * u2 * u5 * k0 * k2)
+        + (m17 * l6 * l16 * u6 * u16 * k13 * k17 + m16 * l1 * l5 * u1 * u5 * k3 * k15
+            + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k30 * k20
+            + m19 * l3 * l4 * u3 * u4 * k20 * k8 + m9 * l5 * l6 * u5 * u6 * k16 * k2
+            + m19 * l13 * l15 * u13 * u15 * k4 * k32
+            + m16 * l9 * l10 * u9 * u10 * k23 * k29
+            + m18 * l3 * l16 * u3 * u16 * k21 * k13 + m20 * l2 * l4 * u2 * u4 * k0 * k8
+            + m16 * l1 * l9 * u1 * u9 * k14 * k22 + m15 * l4 * l7 * u4 * u7 * k30 * k8
+            + m12 * l4 * l7 * u4 * u7 * k30 * k8 + m19 * l11 * l14 * u11 * u14 * k6 * k10
+            + m12 * l4 * l5 * u4 * u5 * k8 * k2 + m19 * l3 * l4 * u3 * u4 * k21 * k9)
+        + (m16 * l5 * l15 * u5 * u15 * k32 * k2 + m15 * l3 * l9 * u3 * u9 * k23 * k21
+            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k9 * k15
+            + m17 * l6 * l9 * u6 * u9 * k23 * k17 + m18 * l6 * l11 * u6 * u11 * k16 * k6
+            + m18 * l5 * l9 * u5 * u9 * k23 * k3 + m19 * l1 * l17 * u1 * u17 * k27 * k15
+            + m18 * l4 * l9 * u4 * u9 * k23 * k9 + m15 * l6 * l14 * u6 * u14 * k17 * k11
+            + m16 * l5 * l14 * u5 * u14 * k3 * k11 + 0.5 * m20 * l4 * l4 * u4 * u4
+            + m14 * l2 * l14 * u2 * u14 * k0 * k10 + m15 * l2 * l6 * u2 * u6 * k1 * k17
+            + m5 * l2 * l4 * u2 * u4 * k0 * k8 + m17 * l4 * l15 * u4 * u15 * k9 * k33)
+        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k1 * k3
+            + m17 * l12 * l17 * u12 * u17 * k34 * k26
+            + m18 * l12 * l13 * u12 * u13 * k4 * k34 + m7 * l5 * l6 * u5 * u6 * k3 * k17
+            + m16 * l7 * l10 * u7 * u10 * k31 * k29
+            + m16 * l3 * l16 * u3 * u16 * k21 * k13
+            + m14 * l4 * l14 * u4 * u14 * k8 * k10
+            + m19 * l11 * l19 * u11 * u19 * k36 * k6
+            + m18 * l10 * l14 * u10 * u14 * k11 * k29
+            + m10 * l3 * l8 * u3 * u8 * k21 * k19 + 0.5 * m16 * l15 * l15 * u15 * u15
+            - m13 * l7 * u0 * u7 * k30 + m18 * l8 * l11 * u8 * u11 * k6 * k18
+            + m7 * l3 * l7 * u3 * u7 * k30 * k20 + m20 * l8 * l11 * u8 * u11 * k6 * k18)
+        + (m5 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l3 * l13 * u3 * u13 * k4 * k20
+            + 0.5 * m3 * u0 * u0 + 0.5 * m15 * l11 * l11 * u11 * u11
+            + m12 * l2 * l8 * u2 * u8 * k1 * k19 + m13 * l6 * l11 * u6 * u11 * k17 * k7
+            + m15 * l5 * l7 * u5 * u7 * k31 * k3 + m8 * l2 * l8 * u2 * u8 * k0 * k18
+            + m13 * l5 * l12 * u5 * u12 * k34 * k2 + m17 * l3 * l4 * u3 * u4 * k21 * k9
+            + m10 * l3 * l4 * u3 * u4 * k20 * k8 + m17 * l3 * l7 * u3 * u7 * k21 * k31
+            + m15 * l13 * l14 * u13 * u14 * k5 * k11 + m13 * l1 * l5 * u1 * u5 * k14 * k2
+            + m18 * l9 * l11 * u9 * u11 * k23 * k7
+            + m18 * l4 * l14 * u4 * u14 * k9 * k11)
+        + (m17 * l11 * l17 * u11 * u17 * k27 * k7 + m18 * l3 * l16 * u3 * u16 * k20 * k12
+            + m18 * l7 * l14 * u7 * u14 * k31 * k11
+            + m18 * l5 * l14 * u5 * u14 * k3 * k11 + m20 * l2 * l10 * u2 * u10 * k1 * k29
+            + m14 * l5 * l14 * u5 * u14 * k3 * k11 + m15 * l7 * l8 * u7 * u8 * k19 * k31
+            + m15 * l10 * l11 * u10 * u11 * k7 * k29
+            + m20 * l7 * l18 * u7 * u18 * k30 * k24 + m11 * l1 * l5 * u1 * u5 * k14 * k2
+            + m20 * l17 * l18 * u17 * u18 * k24 * k26
+            + m19 * l4 * l9 * u4 * u9 * k23 * k9 + m16 * l2 * l9 * u2 * u9 * k0 * k22
+            + m18 * l2 * l5 * u2 * u5 * k0 * k2 + m11 * l6 * l10 * u6 * u10 * k16 * k28
+            + m16 * l3 * l16 * u3 * u16 * k20 * k12)
+        + (m16 * l1 * l4 * u1 * u4 * k9 * k15 + m20 * l4 * l11 * u4 * u11 * k6 * k8
+            + m13 * l5 * l9 * u5 * u9 * k22 * k2 + m18 * l9 * l17 * u9 * u17 * k26 * k22
+            + m13 * l6 * l9 * u6 * u9 * k23 * k17
+            + m19 * l11 * l12 * u11 * u12 * k6 * k34
+            + m18 * l1 * l6 * u1 * u6 * k17 * k15 + m20 * l5 * l8 * u5 * u8 * k19 * k3
+            + m17 * l3 * l14 * u3 * u14 * k21 * k11 - m4 * l3 * u0 * u3 * k20
+            + m16 * l10 * l11 * u10 * u11 * k7 * k29 + m10 * l4 * l5 * u4 * u5 * k3 * k9
+            - m11 * l6 * u0 * u6 * k16 + 0.5 * m10 * l5 * l5 * u5 * u5
+            + m19 * l3 * l19 * u3 * u19 * k36 * k20
+            + m17 * l12 * l16 * u12 * u16 * k34 * k12)
+        + (m12 * l3 * l12 * u3 * u12 * k21 * k35 + m14 * l7 * l13 * u7 * u13 * k31 * k5
+            + m16 * l2 * l4 * u2 * u4 * k1 * k9 + m18 * l3 * l17 * u3 * u17 * k20 * k26
+            + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k16 * k0
+            + m14 * l3 * l8 * u3 * u8 * k20 * k18 - m15 * l4 * u0 * u4 * k8
+            + m18 * l2 * l17 * u2 * u17 * k0 * k26 + m15 * l2 * l5 * u2 * u5 * k0 * k2
+            + m13 * l3 * l4 * u3 * u4 * k21 * k9 + m17 * l3 * l10 * u3 * u10 * k20 * k28
+            - m11 * l3 * u0 * u3 * k20 + m13 * l1 * l9 * u1 * u9 * k23 * k15
+            + m16 * l10 * l11 * u10 * u11 * k6 * k28
+            + m18 * l9 * l12 * u9 * u12 * k23 * k35)
+        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k31 * k11
+            + m7 * l2 * l4 * u2 * u4 * k1 * k9 + m17 * l1 * l5 * u1 * u5 * k14 * k2
+            + m19 * l14 * l19 * u14 * u19 * k36 * k10
+            + m18 * l12 * l14 * u12 * u14 * k34 * k10 + 0.5 * m19 * l9 * l9 * u9 * u9
+            + m16 * l4 * l15 * u4 * u15 * k9 * k33 + m16 * l4 * l14 * u4 * u14 * k9 * k11
+            - m14 * l1 * u0 * u1 * k14 + m11 * l4 * l8 * u4 * u8 * k8 * k18
+            + m17 * l10 * l17 * u10 * u17 * k28 * k26 + 0.5 * m9 * u0 * u0
+            + m10 * l4 * l6 * u4 * u6 * k16 * k8 + m14 * l5 * l7 * u5 * u7 * k30 * k2
+            + m15 * l3 * l6 * u3 * u6 * k21 * k17)
+        + (m17 * l5 * l16 * u5 * u16 * k3 * k13 + m17 * l10 * l13 * u10 * u13 * k4 * k28
+            + m16 * l4 * l12 * u4 * u12 * k34 * k8 + 0.5 * m18 * l2 * l2 * u2 * u2
+            + m20 * l12 * l17 * u12 * u17 * k34 * k26 - m9 * l4 * u0 * u4 * k8
+            + m14 * l6 * l12 * u6 * u12 * k35 * k17 + m6 * l1 * l4 * u1 * u4 * k9 * k15
+            + m17 * l7 * l16 * u7 * u16 * k31 * k13 - m16 * l5 * u0 * u5 * k2
+            + m9 * l8 * l9 * u8 * u9 * k22 * k18 + m15 * l3 * l11 * u3 * u11 * k6 * k20
+            + m19 * l1 * l14 * u1 * u14 * k11 * k15
+            + m18 * l9 * l18 * u9 * u18 * k24 * k22 + m18 * l1 * l7 * u1 * u7 * k30 * k14
+            + m9 * l3 * l7 * u3 * u7 * k21 * k31)
+        + (m14 * l1 * l11 * u1 * u11 * k6 * k14 + m13 * l1 * l9 * u1 * u9 * k14 * k22
+            + m13 * l2 * l6 * u2 * u6 * k16 * k0
+            + m16 * l10 * l12 * u10 * u12 * k35 * k29
+            + m17 * l4 * l9 * u4 * u9 * k23 * k9 + m17 * l11 * l12 * u11 * u12 * k6 * k34
+            + m20 * l18 * l20 * u18 * u20 * k38 * k24
+            + m19 * l5 * l10 * u5 * u10 * k28 * k2 + m9 * l6 * l9 * u6 * u9 * k16 * k22
+            + m14 * l8 * l11 * u8 * u11 * k19 * k7
+            + m20 * l8 * l12 * u8 * u12 * k34 * k18 + m18 * l1 * l9 * u1 * u9 * k23 * k15
+            - m14 * l10 * u0 * u10 * k28 + m20 * l5 * l19 * u5 * u19 * k3 * k37
+            + m12 * l8 * l10 * u8 * u10 * k19 * k29
+            + m15 * l12 * l15 * u12 * u15 * k34 * k32)
+        + (m16 * l9 * l14 * u9 * u14 * k22 * k10 + m8 * l7 * l8 * u7 * u8 * k30 * k18
+            + m17 * l2 * l13 * u2 * u13 * k4 * k0 + m20 * l2 * l14 * u2 * u14 * k1 * k11
+            + 0.5 * m5 * l1 * l1 * u1 * u1 + m20 * l7 * l20 * u7 * u20 * k31 * k39
+            + m9 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l8 * l16 * u8 * u16 * k19 * k13
+            + m9 * l1 * l3 * u1 * u3 * k21 * k15
+            + m19 * l15 * l17 * u15 * u17 * k27 * k33 + m7 * l2 * l6 * u2 * u6 * k1 * k17
+            + 0.5 * m15 * l13 * l13 * u13 * u13 + m19 * l9 * l13 * u9 * u13 * k4 * k22
+            + m6 * l3 * l4 * u3 * u4 * k20 * k8 - m16 * l8 * u0 * u8 * k18
+            + m12 * l5 * l12 * u5 * u12 * k34 * k2)
+        + (m14 * l6 * l10 * u6 * u10 * k17 * k29 - m13 * l10 * u0 * u10 * k28
+            + m11 * l4 * l11 * u4 * u11 * k9 * k7
+            + m20 * l11 * l14 * u11 * u14 * k6 * k10 + m13 * l4 * l7 * u4 * u7 * k30 * k8
+            - m7 * l4 * u0 * u4 * k8 + m12 * l6 * l8 * u6 * u8 * k16 * k18
+            + m8 * l3 * l8 * u3 * u8 * k20 * k18 - m13 * l11 * u0 * u11 * k6
+            + m19 * l1 * l19 * u1 * u19 * k36 * k14
+            + m19 * l17 * l18 * u17 * u18 * k24 * k26 + 0.5 * m18 * l15 * l15 * u15 * u15
+            + m19 * l7 * l8 * u7 * u8 * k19 * k31 + m9 * l6 * l8 * u6 * u8 * k16 * k18
+            - m10 * l3 * u0 * u3 * k20 + m19 * l3 * l13 * u3 * u13 * k4 * k20)
+        + (-(m19 * l18 * u0 * u18 * k24) + 0.5 * m13 * l9 * l9 * u9 * u9
+            + m19 * l7 * l9 * u7 * u9 * k23 * k31 + m10 * l1 * l2 * u1 * u2 * k1 * k15
+            + m20 * l9 * l13 * u9 * u13 * k23 * k5 + m10 * l7 * l8 * u7 * u8 * k19 * k31
+            + m20 * l3 * l10 * u3 * u10 * k21 * k29
+            + m15 * l1 * l11 * u1 * u11 * k7 * k15 + m17 * l5 * l13 * u5 * u13 * k4 * k2
+            + m10 * l2 * l4 * u2 * u4 * k0 * k8 + m17 * l13 * l16 * u13 * u16 * k4 * k12
+            + m20 * l7 * l16 * u7 * u16 * k31 * k13 + m17 * l1 * l8 * u1 * u8 * k14 * k18
+            + m12 * l5 * l7 * u5 * u7 * k31 * k3 + m17 * l7 * l10 * u7 * u10 * k30 * k28
+            + m14 * l1 * l14 * u1 * u14 * k14 * k10)
+        + (m18 * l2 * l6 * u2 * u6 * k1 * k17 + m17 * l10 * l15 * u10 * u15 * k33 * k29
+            + m19 * l4 * l8 * u4 * u8 * k8 * k18 + 0.5 * m4 * l4 * l4 * u4 * u4
+            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k27 * k3
+            + m13 * l1 * l8 * u1 * u8 * k19 * k15 + m11 * l7 * l9 * u7 * u9 * k30 * k22
+            + m11 * l3 * l11 * u3 * u11 * k21 * k7 - m18 * l16 * u0 * u16 * k12
+            + m15 * l3 * l4 * u3 * u4 * k20 * k8 - m12 * l3 * u0 * u3 * k20
+            + m17 * l3 * l13 * u3 * u13 * k4 * k20
+            + m20 * l11 * l12 * u11 * u12 * k6 * k34 + m9 * l2 * l9 * u2 * u9 * k23 * k1
+            + m15 * l11 * l15 * u11 * u15 * k7 * k33)
+        + (m18 * l3 * l14 * u3 * u14 * k20 * k10 + m12 * l1 * l12 * u1 * u12 * k34 * k14
+            + m14 * l6 * l10 * u6 * u10 * k16 * k28
+            + m11 * l2 * l10 * u2 * u10 * k1 * k29 + m19 * l3 * l5 * u3 * u5 * k21 * k3
+            + m13 * l6 * l7 * u6 * u7 * k16 * k30 + m10 * l2 * l10 * u2 * u10 * k1 * k29
+            + m15 * l6 * l13 * u6 * u13 * k16 * k4 + m19 * l5 * l18 * u5 * u18 * k24 * k2
+            + m13 * l6 * l8 * u6 * u8 * k16 * k18 + m13 * l8 * l10 * u8 * u10 * k19 * k29
+            + m18 * l1 * l10 * u1 * u10 * k28 * k14 + m11 * l4 * l5 * u4 * u5 * k3 * k9
+            + m20 * l8 * l16 * u8 * u16 * k12 * k18
+            + m20 * l5 * l17 * u5 * u17 * k26 * k2 + m19 * l3 * l9 * u3 * u9 * k20 * k22)
+        + (m13 * l5 * l11 * u5 * u11 * k3 * k7 + m19 * l8 * l16 * u8 * u16 * k12 * k18
+            + m16 * l2 * l6 * u2 * u6 * k16 * k0 + m19 * l9 * l15 * u9 * u15 * k32 * k22
+            + m14 * l3 * l13 * u3 * u13 * k21 * k5 + m11 * l2 * l4 * u2 * u4 * k1 * k9
+            + m12 * l5 * l12 * u5 * u12 * k3 * k35
+            + m17 * l8 * l10 * u8 * u10 * k19 * k29
+            + m15 * l7 * l15 * u7 * u15 * k30 * k32
+            + m17 * l13 * l17 * u13 * u17 * k27 * k5
+            + m18 * l3 * l14 * u3 * u14 * k21 * k11 + m17 * l1 * l7 * u1 * u7 * k31 * k15
+            + m18 * l9 * l13 * u9 * u13 * k23 * k5 + m19 * l4 * l17 * u4 * u17 * k26 * k8
+            + m11 * l9 * l10 * u9 * u10 * k28 * k22 + m17 * l2 * l3 * u2 * u3 * k21 * k1)
+        + (m19 * l12 * l14 * u12 * u14 * k35 * k11
+            + m19 * l6 * l18 * u6 * u18 * k16 * k24 + m20 * l3 * l5 * u3 * u5 * k21 * k3
+            + m15 * l9 * l11 * u9 * u11 * k23 * k7 + 0.5 * m4 * l2 * l2 * u2 * u2
+            - m12 * l5 * u0 * u5 * k2 + m19 * l1 * l10 * u1 * u10 * k15 * k29
+            + m16 * l2 * l14 * u2 * u14 * k1 * k11
+            + m16 * l13 * l16 * u13 * u16 * k4 * k12 - m16 * l14 * u0 * u14 * k10
+            + m19 * l5 * l18 * u5 * u18 * k3 * k25
+            + m18 * l8 * l17 * u8 * u17 * k19 * k27
+            + m20 * l13 * l16 * u13 * u16 * k5 * k13
+            + m18 * l6 * l17 * u6 * u17 * k16 * k26 + 0.5 * m9 * l3 * l3 * u3 * u3
+            + m13 * l4 * l10 * u4 * u10 * k28 * k8)
+        + (m18 * l2 * l17 * u2 * u17 * k1 * k27 + m17 * l4 * l8 * u4 * u8 * k8 * k18
+            + m9 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l6 * l7 * u6 * u7 * k16 * k30
+            + m16 * l1 * l10 * u1 * u10 * k15 * k29 + m20 * l3 * l7 * u3 * u7 * k21 * k31
+            + m14 * l1 * l8 * u1 * u8 * k14 * k18 + m18 * l3 * l18 * u3 * u18 * k21 * k25
+            + m12 * l11 * l12 * u11 * u12 * k6 * k34
+            + m16 * l3 * l10 * u3 * u10 * k20 * k28 + m15 * l8 * l9 * u8 * u9 * k23 * k19
+            + m19 * l5 * l14 * u5 * u14 * k3 * k11 + m17 * l3 * l6 * u3 * u6 * k16 * k20
+            + m10 * l5 * l6 * u5 * u6 * k16 * k2 + m11 * l2 * l7 * u2 * u7 * k1 * k31
+            + m12 * l7 * l9 * u7 * u9 * k23 * k31)
+        + (-(m19 * l10 * u0 * u10 * k28) + m18 * l11 * l18 * u11 * u18 * k6 * k24
+            + m11 * l3 * l11 * u3 * u11 * k6 * k20 - m20 * l6 * u0 * u6 * k16
+            + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k30 * k18
+            + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k30
+            + m12 * l1 * l4 * u1 * u4 * k9 * k15 + m11 * l6 * l7 * u6 * u7 * k16 * k30
+            + m18 * l7 * l13 * u7 * u13 * k31 * k5
+            + m16 * l14 * l15 * u14 * u15 * k11 * k33
+            + m19 * l10 * l16 * u10 * u16 * k13 * k29 - m16 * l6 * u0 * u6 * k16
+            + m18 * l11 * l12 * u11 * u12 * k6 * k34
+            + m10 * l3 * l10 * u3 * u10 * k20 * k28)
+        + (m18 * l13 * l18 * u13 * u18 * k4 * k24
+            + m19 * l13 * l16 * u13 * u16 * k4 * k12
+            + m14 * l10 * l13 * u10 * u13 * k4 * k28
+            + m20 * l11 * l15 * u11 * u15 * k6 * k32 + m16 * l2 * l3 * u2 * u3 * k21 * k1
+            + m20 * l6 * l11 * u6 * u11 * k17 * k7
+            + m18 * l7 * l18 * u7 * u18 * k30 * k24 + 0.5 * m13 * l11 * l11 * u11 * u11
+            + m17 * l8 * l9 * u8 * u9 * k23 * k19 - m13 * l12 * u0 * u12 * k34
+            + m19 * l8 * l18 * u8 * u18 * k19 * k25
+            + m17 * l13 * l14 * u13 * u14 * k4 * k10 + 0.5 * m6 * l4 * l4 * u4 * u4
+            + m19 * l7 * l11 * u7 * u11 * k6 * k30 + 0.5 * m19 * l6 * l6 * u6 * u6
+            + m16 * l6 * l16 * u6 * u16 * k16 * k12)
+        + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k30 * k34
+            + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k4 * k10
+            - m14 * l9 * u0 * u9 * k22 + m11 * l1 * l2 * u1 * u2 * k1 * k15
+            + m15 * l7 * l8 * u7 * u8 * k30 * k18 + m18 * l4 * l17 * u4 * u17 * k27 * k9
+            + m17 * l10 * l12 * u10 * u12 * k34 * k28
+            + m17 * l1 * l15 * u1 * u15 * k33 * k15
+            + m19 * l1 * l12 * u1 * u12 * k34 * k14 + m14 * l5 * l7 * u5 * u7 * k31 * k3
+            + m15 * l5 * l9 * u5 * u9 * k22 * k2 + m17 * l7 * l15 * u7 * u15 * k31 * k33
+            - m18 * l8 * u0 * u8 * k18 + m17 * l2 * l9 * u2 * u9 * k0 * k22)
+        + (m11 * l5 * l6 * u5 * u6 * k3 * k17 + m17 * l15 * l16 * u15 * u16 * k32 * k12
+            + m6 * l1 * l6 * u1 * u6 * k16 * k14 + m16 * l2 * l15 * u2 * u15 * k1 * k33
+            + m20 * l1 * l19 * u1 * u19 * k37 * k15
+            + m19 * l8 * l16 * u8 * u16 * k19 * k13
+            + m16 * l10 * l13 * u10 * u13 * k4 * k28 + m12 * l3 * l4 * u3 * u4 * k20 * k8
+            + m9 * l5 * l8 * u5 * u8 * k2 * k18 + m20 * l8 * l13 * u8 * u13 * k19 * k5
+            + m6 * l3 * l4 * u3 * u4 * k21 * k9 + m20 * l3 * l11 * u3 * u11 * k6 * k20
+            + m10 * l5 * l7 * u5 * u7 * k30 * k2 + m19 * l4 * l19 * u4 * u19 * k36 * k8
+            + m12 * l6 * l12 * u6 * u12 * k16 * k34
+            + m19 * l7 * l18 * u7 * u18 * k31 * k25)
+        + (m19 * l3 * l7 * u3 * u7 * k21 * k31 + m17 * l2 * l14 * u2 * u14 * k1 * k11
+            + m17 * l4 * l14 * u4 * u14 * k9 * k11
+            + m20 * l16 * l17 * u16 * u17 * k12 * k26
+            + m20 * l16 * l18 * u16 * u18 * k13 * k25
+            + m19 * l1 * l15 * u1 * u15 * k32 * k14
+            + m16 * l1 * l13 * u1 * u13 * k4 * k14 + m18 * l6 * l9 * u6 * u9 * k23 * k17
+            + m11 * l2 * l6 * u2 * u6 * k16 * k0 + m18 * l4 * l14 * u4 * u14 * k8 * k10
+            + m12 * l3 * l12 * u3 * u12 * k20 * k34
+            + m19 * l9 * l19 * u9 * u19 * k36 * k22 + m18 * l7 * l8 * u7 * u8 * k19 * k31
+            + m20 * l1 * l4 * u1 * u4 * k14 * k8 - m4 * l2 * u0 * u2 * k0
+            + 0.5 * m17 * l7 * l7 * u7 * u7)
+        + (m15 * l7 * l13 * u7 * u13 * k31 * k5 + m17 * l5 * l8 * u5 * u8 * k2 * k18
+            + m20 * l8 * l19 * u8 * u19 * k36 * k18
+            + m16 * l13 * l16 * u13 * u16 * k5 * k13 + m7 * l3 * l6 * u3 * u6 * k21 * k17
+            + m15 * l13 * l15 * u13 * u15 * k5 * k33
+            + m17 * l5 * l14 * u5 * u14 * k2 * k10
+            + m18 * l16 * l17 * u16 * u17 * k27 * k13
+            + m16 * l3 * l12 * u3 * u12 * k21 * k35 - m17 * l10 * u0 * u10 * k28
+            + m20 * l6 * l15 * u6 * u15 * k16 * k32
+            + m20 * l13 * l18 * u13 * u18 * k5 * k25
+            + m15 * l8 * l10 * u8 * u10 * k19 * k29 - m17 * l15 * u0 * u15 * k32
+            + m19 * l13 * l16 * u13 * u16 * k5 * k13 + 0.5 * m12 * u0 * u0)
+        + (m7 * l4 * l6 * u4 * u6 * k16 * k8 - m15 * l9 * u0 * u9 * k22
+            + m20 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l3 * l7 * u3 * u7 * k30 * k20
+            + m17 * l6 * l12 * u6 * u12 * k35 * k17 - m19 * l12 * u0 * u12 * k34
+            + m19 * l6 * l9 * u6 * u9 * k23 * k17 - m13 * l1 * u0 * u1 * k14
+            + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k22 * k10
+            + m14 * l9 * l14 * u9 * u14 * k23 * k11
+            + m16 * l2 * l10 * u2 * u10 * k1 * k29
+            + m20 * l9 * l19 * u9 * u19 * k36 * k22
+            + m20 * l16 * l19 * u16 * u19 * k36 * k12
+            + m20 * l2 * l10 * u2 * u10 * k0 * k28
+            + m19 * l5 * l19 * u5 * u19 * k3 * k37)
+        + (m19 * l7 * l9 * u7 * u9 * k30 * k22 + m16 * l12 * l13 * u12 * u13 * k5 * k35
+            + m18 * l10 * l14 * u10 * u14 * k28 * k10
+            + m18 * l2 * l8 * u2 * u8 * k0 * k18 + 0.5 * m20 * l17 * l17 * u17 * u17
+            + m7 * l2 * l7 * u2 * u7 * k30 * k0 + m18 * l4 * l12 * u4 * u12 * k34 * k8
+            + m13 * l2 * l7 * u2 * u7 * k1 * k31 + m20 * l3 * l8 * u3 * u8 * k20 * k18
+            + m15 * l7 * l11 * u7 * u11 * k31 * k7 + m17 * l5 * l11 * u5 * u11 * k6 * k2
+            + m18 * l3 * l11 * u3 * u11 * k6 * k20 + m16 * l4 * l15 * u4 * u15 * k32 * k8
+            + m18 * l6 * l15 * u6 * u15 * k17 * k33 + 0.5 * m19 * l7 * l7 * u7 * u7
+            + 0.5 * m10 * l6 * l6 * u6 * u6)
+        + (m20 * l7 * l10 * u7 * u10 * k31 * k29 + m6 * l1 * l3 * u1 * u3 * k21 * k15
+            + m19 * l9 * l11 * u9 * u11 * k6 * k22 + m19 * l4 * l6 * u4 * u6 * k17 * k9
+            + m13 * l2 * l12 * u2 * u12 * k1 * k35 + m14 * l7 * l13 * u7 * u13 * k30 * k4
+            - m17 * l1 * u0 * u1 * k14 + m19 * l8 * l19 * u8 * u19 * k19 * k37
+            + m7 * l3 * l7 * u3 * u7 * k21 * k31 + m18 * l8 * l10 * u8 * u10 * k28 * k18
+            + m19 * l1 * l13 * u1 * u13 * k5 * k15
+            + m16 * l3 * l14 * u3 * u14 * k21 * k11
+            + m17 * l8 * l17 * u8 * u17 * k26 * k18
+            + m20 * l3 * l16 * u3 * u16 * k21 * k13 + m3 * l1 * l2 * u1 * u2 * k1 * k15
+            + m20 * l4 * l9 * u4 * u9 * k23 * k9)
+        + (m20 * l3 * l13 * u3 * u13 * k21 * k5 + m14 * l7 * l9 * u7 * u9 * k23 * k31
+            + m13 * l4 * l11 * u4 * u11 * k9 * k7 - m9 * l6 * u0 * u6 * k16
+            + m17 * l2 * l6 * u2 * u6 * k1 * k17 + m8 * l6 * l7 * u6 * u7 * k16 * k30
+            + m16 * l4 * l8 * u4 * u8 * k8 * k18 + m5 * l2 * l3 * u2 * u3 * k0 * k20
+            + m20 * l9 * l13 * u9 * u13 * k4 * k22 + m16 * l6 * l9 * u6 * u9 * k16 * k22
+            + m18 * l6 * l10 * u6 * u10 * k17 * k29
+            + m15 * l9 * l10 * u9 * u10 * k28 * k22
+            + m19 * l4 * l15 * u4 * u15 * k9 * k33 + 0.5 * m19 * l10 * l10 * u10 * u10
+            + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k2)
+        + (m19 * l6 * l13 * u6 * u13 * k5 * k17 + m9 * l3 * l5 * u3 * u5 * k20 * k2
+            + m5 * l2 * l4 * u2 * u4 * k1 * k9 + m14 * l3 * l8 * u3 * u8 * k21 * k19
+            + m4 * l2 * l3 * u2 * u3 * k0 * k20 + 0.5 * m15 * l15 * l15 * u15 * u15
+            + m20 * l6 * l16 * u6 * u16 * k16 * k12 + m10 * l5 * l8 * u5 * u8 * k19 * k3
+            + m19 * l11 * l12 * u11 * u12 * k35 * k7
+            + m18 * l11 * l16 * u11 * u16 * k13 * k7
+            + m19 * l7 * l13 * u7 * u13 * k31 * k5 + m4 * l2 * l4 * u2 * u4 * k1 * k9
+            + m18 * l1 * l18 * u1 * u18 * k25 * k15 + 0.5 * m17 * l12 * l12 * u12 * u12
+            + m20 * l14 * l16 * u14 * u16 * k12 * k10
+            + m20 * l8 * l18 * u8 * u18 * k19 * k25)
+        + (m10 * l5 * l10 * u5 * u10 * k28 * k2 + m8 * l2 * l3 * u2 * u3 * k0 * k20
+            + m14 * l5 * l12 * u5 * u12 * k34 * k2 + m17 * l3 * l6 * u3 * u6 * k21 * k17
+            + m11 * l1 * l3 * u1 * u3 * k20 * k14 + m20 * l6 * l17 * u6 * u17 * k16 * k26
+            + m19 * l9 * l12 * u9 * u12 * k34 * k22 + m20 * l3 * l5 * u3 * u5 * k20 * k2
+            + m16 * l15 * l16 * u15 * u16 * k13 * k33
+            + m13 * l6 * l9 * u6 * u9 * k16 * k22 + m20 * l9 * l16 * u9 * u16 * k23 * k13
+            + m7 * l1 * l3 * u1 * u3 * k20 * k14 + m15 * l11 * l14 * u11 * u14 * k6 * k10
+            + m20 * l4 * l5 * u4 * u5 * k3 * k9 + m13 * l9 * l12 * u9 * u12 * k34 * k22
+            + m6 * l1 * l2 * u1 * u2 * k0 * k14)
+        + (m18 * l5 * l13 * u5 * u13 * k4 * k2 + m15 * l9 * l15 * u9 * u15 * k23 * k33
+            + m13 * l3 * l7 * u3 * u7 * k21 * k31 + m18 * l1 * l11 * u1 * u11 * k7 * k15
+            + m12 * l4 * l6 * u4 * u6 * k17 * k9 + m19 * l5 * l9 * u5 * u9 * k23 * k3
+            + m16 * l12 * l14 * u12 * u14 * k34 * k10 + m8 * l5 * l7 * u5 * u7 * k31 * k3
+            + m13 * l9 * l11 * u9 * u11 * k6 * k22
+            + m12 * l3 * l10 * u3 * u10 * k20 * k28
+            + m17 * l3 * l11 * u3 * u11 * k21 * k7 + m16 * l5 * l12 * u5 * u12 * k34 * k2
+            - m14 * l3 * u0 * u3 * k20 + m14 * l6 * l13 * u6 * u13 * k16 * k4
+            + m20 * l13 * l15 * u13 * u15 * k4 * k32
+            + m11 * l5 * l9 * u5 * u9 * k22 * k2)
+        + (m19 * l1 * l14 * u1 * u14 * k14 * k10 + m19 * l5 * l16 * u5 * u16 * k3 * k13
+            - m11 * l9 * u0 * u9 * k22 + 0.5 * m20 * l8 * l8 * u8 * u8
+            - m8 * l1 * u0 * u1 * k14 + m20 * l7 * l19 * u7 * u19 * k31 * k37
+            - m13 * l2 * u0 * u2 * k0 + 0.5 * m16 * u0 * u0
+            + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k6 * k12
+            - m4 * l4 * u0 * u4 * k8 + m12 * l1 * l2 * u1 * u2 * k0 * k14
+            + m16 * l8 * l13 * u8 * u13 * k19 * k5 + m13 * l3 * l11 * u3 * u11 * k21 * k7
+            + m13 * l8 * l11 * u8 * u11 * k19 * k7 + 0.5 * m18 * l17 * l17 * u17 * u17)
+        + (m19 * l13 * l17 * u13 * u17 * k27 * k5 + m19 * l6 * l16 * u6 * u16 * k13 * k17
+            + m11 * l7 * l8 * u7 * u8 * k19 * k31 + m15 * l1 * l4 * u1 * u4 * k9 * k15
+            + m20 * l14 * l19 * u14 * u19 * k11 * k37 + m8 * l4 * l6 * u4 * u6 * k16 * k8
+            + m13 * l3 * l5 * u3 * u5 * k21 * k3 + 0.5 * m15 * l10 * l10 * u10 * u10
+            + 0.5 * m11 * l11 * l11 * u11 * u11 + 0.5 * m10 * l8 * l8 * u8 * u8
+            + m18 * l10 * l15 * u10 * u15 * k33 * k29
+            + m10 * l1 * l7 * u1 * u7 * k30 * k14 + m16 * l7 * l9 * u7 * u9 * k30 * k22
+            + m19 * l9 * l14 * u9 * u14 * k23 * k11
+            + m18 * l14 * l16 * u14 * u16 * k12 * k10
+            + m15 * l1 * l6 * u1 * u6 * k17 * k15)
+        + (m17 * l11 * l17 * u11 * u17 * k6 * k26 + m16 * l6 * l12 * u6 * u12 * k35 * k17
+            + m19 * l6 * l8 * u6 * u8 * k16 * k18 + m18 * l8 * l14 * u8 * u14 * k19 * k11
+            + m16 * l7 * l13 * u7 * u13 * k31 * k5 + m19 * l2 * l7 * u2 * u7 * k30 * k0
+            + m12 * l1 * l6 * u1 * u6 * k17 * k15 + m19 * l6 * l18 * u6 * u18 * k17 * k25
+            + m19 * l16 * l17 * u16 * u17 * k27 * k13
+            + m19 * l8 * l14 * u8 * u14 * k18 * k10
+            + m17 * l10 * l17 * u10 * u17 * k27 * k29
+            + m19 * l1 * l15 * u1 * u15 * k33 * k15
+            + m17 * l10 * l14 * u10 * u14 * k28 * k10
+            + m20 * l3 * l14 * u3 * u14 * k20 * k10
+            + m14 * l2 * l14 * u2 * u14 * k1 * k11
+            + m17 * l8 * l17 * u8 * u17 * k19 * k27)
+        + (m14 * l2 * l10 * u2 * u10 * k1 * k29 + m15 * l1 * l3 * u1 * u3 * k21 * k15
+            + m19 * l5 * l8 * u5 * u8 * k19 * k3 + m20 * l2 * l16 * u2 * u16 * k1 * k13
+            + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k0
+            + m17 * l11 * l15 * u11 * u15 * k7 * k33
+            + m14 * l5 * l11 * u5 * u11 * k3 * k7 + m11 * l5 * l10 * u5 * u10 * k3 * k29
+            + m17 * l5 * l7 * u5 * u7 * k30 * k2 + m13 * l4 * l9 * u4 * u9 * k22 * k8
+            + m20 * l13 * l14 * u13 * u14 * k5 * k11 + m10 * l2 * l8 * u2 * u8 * k0 * k18
+            + m18 * l10 * l18 * u10 * u18 * k28 * k24
+            + m16 * l3 * l12 * u3 * u12 * k20 * k34
+            + m15 * l8 * l9 * u8 * u9 * k22 * k18)
+        + (m8 * l6 * l8 * u6 * u8 * k19 * k17 - m17 * l12 * u0 * u12 * k34
+            + m12 * l1 * l10 * u1 * u10 * k28 * k14 + m17 * l2 * l7 * u2 * u7 * k30 * k0
+            + m14 * l1 * l12 * u1 * u12 * k34 * k14 + m11 * l1 * l7 * u1 * u7 * k30 * k14
+            + m19 * l12 * l17 * u12 * u17 * k27 * k35
+            + m20 * l4 * l19 * u4 * u19 * k9 * k37 + m11 * l4 * l5 * u4 * u5 * k8 * k2
+            - m7 * l3 * u0 * u3 * k20 + m19 * l12 * l14 * u12 * u14 * k34 * k10
+            + m13 * l9 * l11 * u9 * u11 * k23 * k7
+            + m20 * l1 * l10 * u1 * u10 * k15 * k29 - m16 * l15 * u0 * u15 * k32
+            + m18 * l11 * l14 * u11 * u14 * k6 * k10 + 0.5 * m13 * l5 * l5 * u5 * u5)
+        + (m19 * l10 * l16 * u10 * u16 * k12 * k28 + m16 * l9 * l13 * u9 * u13 * k23 * k5
+            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k5 * k9
+            + m19 * l4 * l12 * u4 * u12 * k35 * k9 + m18 * l6 * l7 * u6 * u7 * k16 * k30
+            + m15 * l6 * l12 * u6 * u12 * k16 * k34 + m15 * l2 * l7 * u2 * u7 * k30 * k0
+            + m13 * l8 * l10 * u8 * u10 * k28 * k18 + m18 * l3 * l4 * u3 * u4 * k20 * k8
+            + m9 * l5 * l9 * u5 * u9 * k22 * k2 + m11 * l1 * l11 * u1 * u11 * k6 * k14
+            - m6 * l3 * u0 * u3 * k20 + m13 * l5 * l7 * u5 * u7 * k30 * k2
+            + m18 * l1 * l15 * u1 * u15 * k33 * k15
+            + m12 * l9 * l12 * u9 * u12 * k23 * k35)
+        + (m17 * l7 * l11 * u7 * u11 * k6 * k30 + m17 * l12 * l17 * u12 * u17 * k27 * k35
+            + m12 * l9 * l10 * u9 * u10 * k28 * k22
+            + m18 * l1 * l13 * u1 * u13 * k4 * k14 - m14 * l13 * u0 * u13 * k4
+            + m19 * l3 * l7 * u3 * u7 * k30 * k20 + m12 * l3 * l8 * u3 * u8 * k20 * k18
+            + m18 * l9 * l13 * u9 * u13 * k4 * k22 + m20 * l5 * l8 * u5 * u8 * k2 * k18
+            + m8 * l4 * l7 * u4 * u7 * k31 * k9 + m13 * l2 * l3 * u2 * u3 * k0 * k20
+            + m8 * l2 * l5 * u2 * u5 * k0 * k2 + m20 * l11 * l20 * u11 * u20 * k39 * k7
+            + m18 * l7 * l12 * u7 * u12 * k30 * k34 + 0.5 * m0 * u0 * u0
+            + m19 * l9 * l10 * u9 * u10 * k23 * k29)
+        + (m18 * l12 * l18 * u12 * u18 * k34 * k24 - m16 * l3 * u0 * u3 * k20
+            + m18 * l3 * l7 * u3 * u7 * k21 * k31 - m11 * l5 * u0 * u5 * k2
+            + m18 * l3 * l6 * u3 * u6 * k21 * k17 + m15 * l7 * l14 * u7 * u14 * k31 * k11
+            + m18 * l6 * l17 * u6 * u17 * k27 * k17 + m14 * l3 * l6 * u3 * u6 * k21 * k17
+            + m17 * l2 * l7 * u2 * u7 * k1 * k31 + m17 * l5 * l11 * u5 * u11 * k3 * k7
+            + m19 * l7 * l17 * u7 * u17 * k27 * k31
+            + m17 * l11 * l14 * u11 * u14 * k6 * k10
+            + m16 * l6 * l10 * u6 * u10 * k17 * k29 + m16 * l6 * l8 * u6 * u8 * k16 * k18
+            + m19 * l5 * l13 * u5 * u13 * k4 * k2 + 0.5 * m16 * l1 * l1 * u1 * u1)
+        + (m15 * l4 * l11 * u4 * u11 * k9 * k7 + m19 * l6 * l10 * u6 * u10 * k17 * k29
+            + m19 * l13 * l15 * u13 * u15 * k5 * k33
+            + m20 * l3 * l8 * u3 * u8 * k21 * k19
+            + m20 * l10 * l16 * u10 * u16 * k13 * k29 + m8 * l5 * l7 * u5 * u7 * k30 * k2
+            + m16 * l6 * l10 * u6 * u10 * k16 * k28 + m19 * l5 * l11 * u5 * u11 * k6 * k2
+            + m20 * l10 * l20 * u10 * u20 * k39 * k29
+            + m17 * l1 * l15 * u1 * u15 * k32 * k14 + m13 * l2 * l3 * u2 * u3 * k21 * k1
+            + m20 * l1 * l12 * u1 * u12 * k34 * k14
+            + m16 * l7 * l14 * u7 * u14 * k31 * k11
+            + m19 * l5 * l15 * u5 * u15 * k32 * k2 + m14 * l4 * l14 * u4 * u14 * k9 * k11
+            - m9 * l9 * u0 * u9 * k22)
+        + (m14 * l10 * l12 * u10 * u12 * k35 * k29 - m13 * l8 * u0 * u8 * k18
+            + m18 * l6 * l12 * u6 * u12 * k16 * k34 + m8 * l1 * l6 * u1 * u6 * k17 * k15
+            + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k14 * k22
+            + m20 * l2 * l7 * u2 * u7 * k30 * k0 - m12 * l2 * u0 * u2 * k0
+            + m20 * l9 * l14 * u9 * u14 * k23 * k11 + m12 * l5 * l9 * u5 * u9 * k22 * k2
+            + m8 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l2 * l5 * u2 * u5 * k1 * k3
+            + m19 * l14 * l15 * u14 * u15 * k32 * k10
+            + m18 * l7 * l14 * u7 * u14 * k30 * k10 + m9 * l1 * l3 * u1 * u3 * k20 * k14
+            + m10 * l2 * l9 * u2 * u9 * k0 * k22)
+        + (-(m18 * l1 * u0 * u1 * k14) + m15 * l8 * l15 * u8 * u15 * k32 * k18
+            + m16 * l8 * l10 * u8 * u10 * k19 * k29 + m13 * l5 * l9 * u5 * u9 * k23 * k3
+            + m17 * l8 * l9 * u8 * u9 * k22 * k18 + m10 * l3 * l9 * u3 * u9 * k20 * k22
+            + m15 * l9 * l12 * u9 * u12 * k23 * k35 + m15 * l1 * l8 * u1 * u8 * k14 * k18
+            + m9 * l4 * l5 * u4 * u5 * k3 * k9 + m16 * l4 * l10 * u4 * u10 * k28 * k8
+            + m3 * l1 * l3 * u1 * u3 * k21 * k15 + m15 * l6 * l7 * u6 * u7 * k31 * k17
+            + m18 * l3 * l4 * u3 * u4 * k21 * k9 + m14 * l4 * l11 * u4 * u11 * k6 * k8
+            - m17 * l3 * u0 * u3 * k20 + m13 * l3 * l4 * u3 * u4 * k20 * k8)
+        + (m20 * l10 * l14 * u10 * u14 * k11 * k29
+            + m20 * l9 * l10 * u9 * u10 * k23 * k29 + m20 * l4 * l8 * u4 * u8 * k8 * k18
+            + m14 * l10 * l11 * u10 * u11 * k7 * k29
+            + m18 * l8 * l15 * u8 * u15 * k32 * k18
+            + m20 * l13 * l15 * u13 * u15 * k5 * k33
+            + m18 * l6 * l13 * u6 * u13 * k16 * k4 + m12 * l1 * l3 * u1 * u3 * k20 * k14
+            + m17 * l6 * l17 * u6 * u17 * k16 * k26 + m18 * l5 * l11 * u5 * u11 * k3 * k7
+            + m6 * l1 * l5 * u1 * u5 * k3 * k15 - m18 * l2 * u0 * u2 * k0
+            + m18 * l15 * l16 * u15 * u16 * k13 * k33
+            + m13 * l3 * l5 * u3 * u5 * k20 * k2 + m10 * l4 * l10 * u4 * u10 * k28 * k8
+            + m19 * l3 * l13 * u3 * u13 * k21 * k5)
+        + (m5 * l4 * l5 * u4 * u5 * k8 * k2 + m11 * l2 * l3 * u2 * u3 * k0 * k20
+            + m20 * l4 * l13 * u4 * u13 * k5 * k9 + m19 * l8 * l12 * u8 * u12 * k19 * k35
+            + m14 * l2 * l13 * u2 * u13 * k1 * k5 + m17 * l4 * l12 * u4 * u12 * k34 * k8
+            - m15 * l12 * u0 * u12 * k34 + m19 * l12 * l18 * u12 * u18 * k35 * k25
+            + m20 * l6 * l11 * u6 * u11 * k16 * k6
+            + m20 * l11 * l13 * u11 * u13 * k6 * k4
+            + m17 * l11 * l13 * u11 * u13 * k5 * k7 + m20 * l2 * l5 * u2 * u5 * k1 * k3
+            + m17 * l13 * l14 * u13 * u14 * k5 * k11 + m19 * l2 * l4 * u2 * u4 * k0 * k8
+            + m9 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l6 * l9 * u6 * u9 * k16 * k22)
+        + (m14 * l6 * l9 * u6 * u9 * k16 * k22 + m13 * l11 * l12 * u11 * u12 * k35 * k7
+            + m7 * l3 * l6 * u3 * u6 * k16 * k20 + m16 * l1 * l3 * u1 * u3 * k20 * k14
+            + m14 * l1 * l2 * u1 * u2 * k0 * k14 + m19 * l8 * l13 * u8 * u13 * k19 * k5
+            + m19 * l12 * l17 * u12 * u17 * k34 * k26
+            + m17 * l3 * l9 * u3 * u9 * k23 * k21 + 0.5 * m8 * l8 * l8 * u8 * u8
+            + m20 * l13 * l17 * u13 * u17 * k27 * k5
+            + m12 * l7 * l12 * u7 * u12 * k31 * k35 + m15 * l2 * l11 * u2 * u11 * k1 * k7
+            + m17 * l4 * l10 * u4 * u10 * k9 * k29 + m19 * l6 * l13 * u6 * u13 * k16 * k4
+            + m14 * l10 * l13 * u10 * u13 * k5 * k29
+            + m20 * l2 * l6 * u2 * u6 * k16 * k0)
+        + (m17 * l3 * l15 * u3 * u15 * k21 * k33 + m18 * l7 * l9 * u7 * u9 * k23 * k31
+            + m17 * l5 * l16 * u5 * u16 * k12 * k2 + m10 * l6 * l7 * u6 * u7 * k16 * k30
+            + m16 * l9 * l13 * u9 * u13 * k4 * k22
+            + m17 * l10 * l11 * u10 * u11 * k6 * k28
+            + m18 * l8 * l16 * u8 * u16 * k12 * k18 + m16 * l6 * l9 * u6 * u9 * k23 * k17
+            + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k24 * k22
+            - m6 * l4 * u0 * u4 * k8 + m13 * l3 * l12 * u3 * u12 * k20 * k34
+            + m15 * l3 * l13 * u3 * u13 * k4 * k20
+            + m19 * l3 * l12 * u3 * u12 * k21 * k35
+            + m19 * l9 * l15 * u9 * u15 * k23 * k33
+            + m20 * l1 * l13 * u1 * u13 * k4 * k14)
+        + (m18 * l9 * l10 * u9 * u10 * k28 * k22 + m19 * l11 * l18 * u11 * u18 * k7 * k25
+            + m19 * l5 * l10 * u5 * u10 * k3 * k29 - m18 * l14 * u0 * u14 * k10
+            + m20 * l11 * l17 * u11 * u17 * k27 * k7 + m20 * l3 * l4 * u3 * u4 * k20 * k8
+            + m18 * l1 * l16 * u1 * u16 * k13 * k15 + m19 * l2 * l5 * u2 * u5 * k0 * k2
+            + m19 * l3 * l12 * u3 * u12 * k20 * k34 + m8 * l3 * l6 * u3 * u6 * k16 * k20
+            + m20 * l18 * l19 * u18 * u19 * k37 * k25 - m14 * l12 * u0 * u12 * k34
+            + m12 * l7 * l11 * u7 * u11 * k31 * k7
+            + m17 * l3 * l12 * u3 * u12 * k21 * k35
+            + m19 * l7 * l15 * u7 * u15 * k30 * k32 + m16 * l4 * l7 * u4 * u7 * k30 * k8)
+        + (m16 * l3 * l13 * u3 * u13 * k4 * k20 + m18 * l1 * l5 * u1 * u5 * k3 * k15
+            + m18 * l3 * l8 * u3 * u8 * k21 * k19 + m20 * l3 * l11 * u3 * u11 * k21 * k7
+            - m14 * l5 * u0 * u5 * k2 - m20 * l14 * u0 * u14 * k10
+            + m13 * l3 * l8 * u3 * u8 * k20 * k18 + m17 * l1 * l14 * u1 * u14 * k14 * k10
+            + m16 * l4 * l11 * u4 * u11 * k9 * k7 + m19 * l5 * l12 * u5 * u12 * k34 * k2
+            + m20 * l11 * l13 * u11 * u13 * k5 * k7
+            + m19 * l2 * l19 * u2 * u19 * k1 * k37
+            + m20 * l10 * l16 * u10 * u16 * k12 * k28
+            + m20 * l6 * l12 * u6 * u12 * k16 * k34
+            + m20 * l7 * l12 * u7 * u12 * k31 * k35 + 0.5 * m14 * l5 * l5 * u5 * u5)
+        + (m20 * l2 * l8 * u2 * u8 * k0 * k18 + m15 * l3 * l5 * u3 * u5 * k20 * k2
+            + m15 * l10 * l14 * u10 * u14 * k28 * k10 + m14 * l2 * l5 * u2 * u5 * k1 * k3
+            + m13 * l4 * l10 * u4 * u10 * k9 * k29
+            + m19 * l16 * l18 * u16 * u18 * k12 * k24
+            + m18 * l1 * l4 * u1 * u4 * k14 * k8 - m19 * l16 * u0 * u16 * k12
+            + m18 * l5 * l10 * u5 * u10 * k28 * k2
+            + m11 * l7 * l10 * u7 * u10 * k30 * k28
+            + m16 * l11 * l16 * u11 * u16 * k13 * k7
+            + m20 * l3 * l18 * u3 * u18 * k20 * k24
+            + m17 * l1 * l16 * u1 * u16 * k13 * k15 + m11 * l3 * l5 * u3 * u5 * k20 * k2
+            + m17 * l2 * l8 * u2 * u8 * k0 * k18 - m15 * l5 * u0 * u5 * k2)
+        + (m20 * l2 * l19 * u2 * u19 * k1 * k37 + m12 * l2 * l12 * u2 * u12 * k0 * k34
+            + m17 * l2 * l10 * u2 * u10 * k0 * k28
+            + m20 * l9 * l12 * u9 * u12 * k23 * k35
+            + m17 * l8 * l11 * u8 * u11 * k19 * k7
+            + m18 * l12 * l16 * u12 * u16 * k13 * k35
+            + m17 * l2 * l12 * u2 * u12 * k0 * k34
+            + m15 * l3 * l15 * u3 * u15 * k21 * k33 + m9 * l7 * l8 * u7 * u8 * k19 * k31
+            + m20 * l15 * l18 * u15 * u18 * k25 * k33
+            + m14 * l5 * l12 * u5 * u12 * k3 * k35
+            + m20 * l9 * l15 * u9 * u15 * k23 * k33 + m14 * l4 * l13 * u4 * u13 * k5 * k9
+            + m20 * l7 * l17 * u7 * u17 * k27 * k31
+            + m18 * l7 * l12 * u7 * u12 * k31 * k35 + m8 * l2 * l4 * u2 * u4 * k0 * k8)
+        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k21 * k15
+            + m13 * l10 * l13 * u10 * u13 * k5 * k29
+            + m18 * l3 * l10 * u3 * u10 * k21 * k29
+            + m20 * l4 * l10 * u4 * u10 * k28 * k8 + 0.5 * m20 * l3 * l3 * u3 * u3
+            + m18 * l2 * l13 * u2 * u13 * k4 * k0
+            + m11 * l10 * l11 * u10 * u11 * k7 * k29
+            + m19 * l4 * l18 * u4 * u18 * k9 * k25
+            + m14 * l12 * l13 * u12 * u13 * k4 * k34 - m20 * l15 * u0 * u15 * k32
+            + m19 * l4 * l18 * u4 * u18 * k24 * k8
+            + m18 * l3 * l15 * u3 * u15 * k21 * k33
+            + m19 * l12 * l13 * u12 * u13 * k5 * k35
+            + m13 * l7 * l11 * u7 * u11 * k6 * k30
+            + m20 * l8 * l17 * u8 * u17 * k26 * k18)
+        + (m11 * l7 * l11 * u7 * u11 * k31 * k7 + m20 * l11 * l18 * u11 * u18 * k7 * k25
+            + m10 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l8 * l10 * u8 * u10 * k19 * k29
+            + 0.5 * m14 * u0 * u0 + m20 * l1 * l5 * u1 * u5 * k14 * k2
+            + m20 * l5 * l15 * u5 * u15 * k3 * k33 + m15 * l5 * l13 * u5 * u13 * k4 * k2
+            + m11 * l2 * l11 * u2 * u11 * k6 * k0 + m6 * l1 * l3 * u1 * u3 * k20 * k14
+            + m13 * l7 * l11 * u7 * u11 * k31 * k7 + m19 * l3 * l5 * u3 * u5 * k20 * k2
+            - m15 * l8 * u0 * u8 * k18 + 0.5 * m10 * l10 * l10 * u10 * u10
+            + m17 * l1 * l6 * u1 * u6 * k17 * k15
+            + m15 * l12 * l14 * u12 * u14 * k35 * k11)
+        + (m16 * l7 * l12 * u7 * u12 * k30 * k34 - m16 * l2 * u0 * u2 * k0
+            + m16 * l10 * l12 * u10 * u12 * k34 * k28 - m13 * l5 * u0 * u5 * k2
+            + m18 * l7 * l17 * u7 * u17 * k27 * k31
+            + m18 * l16 * l18 * u16 * u18 * k13 * k25
+            + m17 * l2 * l8 * u2 * u8 * k1 * k19 + m14 * l1 * l7 * u1 * u7 * k31 * k15
+            + m15 * l5 * l14 * u5 * u14 * k3 * k11
+            + m17 * l12 * l16 * u12 * u16 * k13 * k35
+            + m8 * l1 * l6 * u1 * u6 * k16 * k14 - m14 * l8 * u0 * u8 * k18
+            + m14 * l3 * l7 * u3 * u7 * k30 * k20
+            + m19 * l15 * l19 * u15 * u19 * k37 * k33 + m9 * l2 * l3 * u2 * u3 * k21 * k1
+            + m13 * l4 * l13 * u4 * u13 * k5 * k9)
+        + (m15 * l9 * l12 * u9 * u12 * k34 * k22 - m13 * l9 * u0 * u9 * k22
+            - m15 * l14 * u0 * u14 * k10 + m8 * l4 * l8 * u4 * u8 * k8 * k18
+            + m18 * l2 * l10 * u2 * u10 * k1 * k29
+            + m19 * l12 * l15 * u12 * u15 * k35 * k33
+            + m19 * l7 * l12 * u7 * u12 * k31 * k35 + m10 * l3 * l6 * u3 * u6 * k21 * k17
+            + m16 * l6 * l8 * u6 * u8 * k19 * k17
+            + m19 * l12 * l16 * u12 * u16 * k34 * k12
+            + m15 * l7 * l12 * u7 * u12 * k31 * k35
+            + m20 * l7 * l16 * u7 * u16 * k30 * k12
+            + m17 * l4 * l17 * u4 * u17 * k26 * k8 + m20 * l5 * l13 * u5 * u13 * k4 * k2
+            + m16 * l2 * l12 * u2 * u12 * k1 * k35
+            + m19 * l14 * l17 * u14 * u17 * k26 * k10)
+        + (m15 * l14 * l15 * u14 * u15 * k11 * k33 + m12 * l4 * l8 * u4 * u8 * k8 * k18
+            - m19 * l14 * u0 * u14 * k10 + m16 * l5 * l7 * u5 * u7 * k30 * k2
+            + m15 * l8 * l14 * u8 * u14 * k18 * k10
+            + m16 * l8 * l14 * u8 * u14 * k18 * k10
+            + m20 * l5 * l18 * u5 * u18 * k24 * k2 + m17 * l5 * l10 * u5 * u10 * k28 * k2
+            + m11 * l1 * l10 * u1 * u10 * k15 * k29 + m15 * l2 * l6 * u2 * u6 * k16 * k0
+            + m20 * l7 * l17 * u7 * u17 * k30 * k26 + m14 * l4 * l5 * u4 * u5 * k8 * k2
+            - m15 * l15 * u0 * u15 * k32 + m19 * l15 * l19 * u15 * u19 * k36 * k32
+            + m20 * l5 * l9 * u5 * u9 * k22 * k2 + m20 * l4 * l5 * u4 * u5 * k8 * k2)
+        + (-(m20 * l10 * u0 * u10 * k28) + m16 * l3 * l8 * u3 * u8 * k20 * k18
+            + m8 * l5 * l6 * u5 * u6 * k16 * k2 + m5 * l1 * l4 * u1 * u4 * k9 * k15
+            + m19 * l10 * l19 * u10 * u19 * k37 * k29
+            + m17 * l3 * l13 * u3 * u13 * k21 * k5
+            + m20 * l12 * l13 * u12 * u13 * k5 * k35 + m19 * l5 * l6 * u5 * u6 * k16 * k2
+            + m20 * l6 * l9 * u6 * u9 * k23 * k17 + m18 * l1 * l2 * u1 * u2 * k0 * k14
+            + m9 * l1 * l7 * u1 * u7 * k30 * k14 + m18 * l4 * l8 * u4 * u8 * k19 * k9
+            + m14 * l11 * l13 * u11 * u13 * k6 * k4 + m4 * l2 * l3 * u2 * u3 * k21 * k1
+            + m14 * l7 * l12 * u7 * u12 * k30 * k34 + m10 * l1 * l4 * u1 * u4 * k14 * k8)
+        + (m20 * l5 * l14 * u5 * u14 * k2 * k10 + m14 * l3 * l5 * u3 * u5 * k21 * k3
+            + m17 * l6 * l15 * u6 * u15 * k16 * k32 + m12 * l2 * l11 * u2 * u11 * k1 * k7
+            + m18 * l8 * l13 * u8 * u13 * k19 * k5 + m15 * l1 * l5 * u1 * u5 * k14 * k2
+            - m10 * l9 * u0 * u9 * k22 + m12 * l8 * l12 * u8 * u12 * k19 * k35
+            + m9 * l3 * l8 * u3 * u8 * k21 * k19 - m20 * l9 * u0 * u9 * k22
+            + m20 * l10 * l12 * u10 * u12 * k34 * k28 - m19 * l17 * u0 * u17 * k26
+            + m18 * l10 * l16 * u10 * u16 * k12 * k28
+            + m17 * l4 * l14 * u4 * u14 * k8 * k10 + m11 * l3 * l8 * u3 * u8 * k21 * k19
+            + m19 * l14 * l16 * u14 * u16 * k13 * k11)
+        + (m17 * l9 * l13 * u9 * u13 * k23 * k5 + m16 * l7 * l13 * u7 * u13 * k30 * k4
+            + m16 * l3 * l9 * u3 * u9 * k20 * k22 + m13 * l4 * l12 * u4 * u12 * k34 * k8
+            + m20 * l4 * l6 * u4 * u6 * k17 * k9 - m19 * l13 * u0 * u13 * k4
+            + m14 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l3 * l12 * u3 * u12 * k20 * k34
+            + m9 * l2 * l7 * u2 * u7 * k1 * k31 + m20 * l15 * l16 * u15 * u16 * k32 * k12
+            + m19 * l10 * l12 * u10 * u12 * k35 * k29
+            + m18 * l3 * l10 * u3 * u10 * k20 * k28 + m10 * l1 * l6 * u1 * u6 * k16 * k14
+            + m19 * l1 * l18 * u1 * u18 * k25 * k15
+            + m17 * l8 * l16 * u8 * u16 * k12 * k18 - m16 * l4 * u0 * u4 * k8)
+        + (m13 * l9 * l13 * u9 * u13 * k23 * k5 + 0.5 * m13 * l12 * l12 * u12 * u12
+            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k1 * k9
+            + m10 * l1 * l5 * u1 * u5 * k3 * k15 + m17 * l5 * l8 * u5 * u8 * k19 * k3
+            + m15 * l3 * l14 * u3 * u14 * k21 * k11 + m10 * l6 * l9 * u6 * u9 * k16 * k22
+            + m19 * l2 * l10 * u2 * u10 * k1 * k29 + m15 * l4 * l10 * u4 * u10 * k28 * k8
+            + m16 * l4 * l5 * u4 * u5 * k3 * k9 + m20 * l3 * l6 * u3 * u6 * k16 * k20
+            + m12 * l2 * l4 * u2 * u4 * k1 * k9 + 0.5 * m12 * l3 * l3 * u3 * u3
+            - m10 * l5 * u0 * u5 * k2 + m11 * l1 * l5 * u1 * u5 * k3 * k15)
+        + (m11 * l4 * l10 * u4 * u10 * k9 * k29 + m16 * l11 * l16 * u11 * u16 * k6 * k12
+            + m20 * l2 * l12 * u2 * u12 * k1 * k35 + m10 * l4 * l6 * u4 * u6 * k17 * k9
+            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k23 * k1
+            + m15 * l4 * l8 * u4 * u8 * k19 * k9 + m17 * l6 * l14 * u6 * u14 * k17 * k11
+            + m17 * l6 * l11 * u6 * u11 * k17 * k7 + m11 * l1 * l6 * u1 * u6 * k17 * k15
+            + m16 * l6 * l7 * u6 * u7 * k16 * k30 + m17 * l7 * l13 * u7 * u13 * k31 * k5
+            + m20 * l19 * l20 * u19 * u20 * k36 * k38 + 0.5 * m19 * l19 * l19 * u19 * u19
+            + m12 * l4 * l5 * u4 * u5 * k3 * k9 + m9 * l1 * l4 * u1 * u4 * k14 * k8)
+        + (m17 * l4 * l11 * u4 * u11 * k9 * k7 + m20 * l5 * l6 * u5 * u6 * k16 * k2
+            + m16 * l7 * l11 * u7 * u11 * k31 * k7 + m16 * l3 * l7 * u3 * u7 * k21 * k31
+            + m20 * l17 * l20 * u17 * u20 * k38 * k26
+            + m17 * l8 * l12 * u8 * u12 * k19 * k35
+            + m16 * l7 * l14 * u7 * u14 * k30 * k10 - m12 * l11 * u0 * u11 * k6
+            - m11 * l7 * u0 * u7 * k30 + m14 * l5 * l9 * u5 * u9 * k22 * k2
+            + m16 * l1 * l10 * u1 * u10 * k28 * k14 - m7 * l2 * u0 * u2 * k0
+            + m16 * l9 * l16 * u9 * u16 * k23 * k13 - m15 * l3 * u0 * u3 * k20
+            + m11 * l4 * l7 * u4 * u7 * k30 * k8 + m12 * l3 * l11 * u3 * u11 * k21 * k7)
+        + (m9 * l6 * l7 * u6 * u7 * k31 * k17 + m17 * l8 * l16 * u8 * u16 * k19 * k13
+            + m5 * l3 * l4 * u3 * u4 * k20 * k8 + m20 * l1 * l2 * u1 * u2 * k1 * k15
+            + m9 * l5 * l6 * u5 * u6 * k3 * k17 + m19 * l10 * l14 * u10 * u14 * k28 * k10
+            + m15 * l10 * l15 * u10 * u15 * k32 * k28 - m18 * l15 * u0 * u15 * k32
+            + m11 * l1 * l8 * u1 * u8 * k14 * k18 + m20 * l6 * l17 * u6 * u17 * k27 * k17
+            + m12 * l5 * l6 * u5 * u6 * k16 * k2 + m18 * l7 * l15 * u7 * u15 * k31 * k33
+            + m12 * l1 * l10 * u1 * u10 * k15 * k29
+            + m20 * l9 * l18 * u9 * u18 * k24 * k22 - m15 * l1 * u0 * u1 * k14
+            + m12 * l7 * l12 * u7 * u12 * k30 * k34)
+        + (m15 * l1 * l14 * u1 * u14 * k11 * k15 + m8 * l3 * l7 * u3 * u7 * k21 * k31
+            + m14 * l12 * l13 * u12 * u13 * k5 * k35 + m16 * l4 * l6 * u4 * u6 * k16 * k8
+            + m10 * l4 * l8 * u4 * u8 * k19 * k9 + m19 * l7 * l16 * u7 * u16 * k30 * k12
+            + m18 * l8 * l11 * u8 * u11 * k19 * k7 + m16 * l3 * l11 * u3 * u11 * k21 * k7
+            - m10 * l1 * u0 * u1 * k14 + 0.5 * m18 * l8 * l8 * u8 * u8
+            + m17 * l2 * l10 * u2 * u10 * k1 * k29 + m17 * l2 * l15 * u2 * u15 * k1 * k33
+            + 0.5 * m20 * l1 * l1 * u1 * u1 + m15 * l7 * l12 * u7 * u12 * k30 * k34
+            + m11 * l2 * l5 * u2 * u5 * k1 * k3 + 0.5 * m16 * l2 * l2 * u2 * u2)
+        + (m9 * l4 * l5 * u4 * u5 * k8 * k2 + m19 * l16 * l19 * u16 * u19 * k13 * k37
+            + m20 * l11 * l16 * u11 * u16 * k6 * k12
+            + m11 * l4 * l11 * u4 * u11 * k6 * k8
+            + m19 * l13 * l14 * u13 * u14 * k5 * k11 + 0.5 * m17 * l6 * l6 * u6 * u6
+            + m20 * l11 * l17 * u11 * u17 * k6 * k26 + m8 * l4 * l7 * u4 * u7 * k30 * k8
+            + m8 * l1 * l3 * u1 * u3 * k21 * k15 + m11 * l5 * l10 * u5 * u10 * k28 * k2
+            + 0.5 * m9 * l9 * l9 * u9 * u9 + m19 * l15 * l18 * u15 * u18 * k25 * k33
+            + m20 * l8 * l19 * u8 * u19 * k19 * k37 + m18 * l2 * l4 * u2 * u4 * k1 * k9
+            + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k16 * k8)
+        + (m12 * l10 * l12 * u10 * u12 * k34 * k28 + m13 * l4 * l5 * u4 * u5 * k8 * k2
+            + m11 * l2 * l8 * u2 * u8 * k1 * k19 + m16 * l2 * l14 * u2 * u14 * k0 * k10
+            + m19 * l2 * l14 * u2 * u14 * k0 * k10 + m11 * l6 * l11 * u6 * u11 * k16 * k6
+            + m8 * l6 * l8 * u6 * u8 * k16 * k18
+            + m19 * l12 * l15 * u12 * u15 * k34 * k32 + 0.5 * m17 * l3 * l3 * u3 * u3
+            + m18 * l4 * l11 * u4 * u11 * k6 * k8 + m13 * l2 * l4 * u2 * u4 * k1 * k9
+            + m19 * l1 * l16 * u1 * u16 * k12 * k14
+            + m18 * l1 * l12 * u1 * u12 * k34 * k14
+            + m20 * l10 * l19 * u10 * u19 * k37 * k29 + m9 * l1 * l4 * u1 * u4 * k9 * k15
+            + m19 * l6 * l15 * u6 * u15 * k17 * k33)
+        + (m15 * l11 * l14 * u11 * u14 * k11 * k7 + m19 * l2 * l12 * u2 * u12 * k1 * k35
+            + m7 * l2 * l3 * u2 * u3 * k21 * k1 - m14 * l2 * u0 * u2 * k0
+            + m14 * l1 * l3 * u1 * u3 * k21 * k15 - m7 * l1 * u0 * u1 * k14
+            + m19 * l7 * l14 * u7 * u14 * k31 * k11 + 0.5 * m19 * l17 * l17 * u17 * u17
+            + m18 * l14 * l15 * u14 * u15 * k11 * k33 + m11 * l2 * l4 * u2 * u4 * k0 * k8
+            + 0.5 * m16 * l13 * l13 * u13 * u13 + 0.5 * m11 * l10 * l10 * u10 * u10
+            + m12 * l1 * l7 * u1 * u7 * k31 * k15 - m8 * l5 * u0 * u5 * k2
+            + m17 * l2 * l5 * u2 * u5 * k1 * k3 + m14 * l1 * l12 * u1 * u12 * k35 * k15)
+        + (m20 * l7 * l13 * u7 * u13 * k30 * k4 + m9 * l1 * l5 * u1 * u5 * k3 * k15
+            + m20 * l6 * l18 * u6 * u18 * k17 * k25
+            + m11 * l9 * l11 * u9 * u11 * k23 * k7
+            + m16 * l3 * l14 * u3 * u14 * k20 * k10 - m7 * l5 * u0 * u5 * k2
+            + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k20 * k2
+            + m14 * l1 * l5 * u1 * u5 * k3 * k15 + m18 * l5 * l7 * u5 * u7 * k31 * k3
+            + m13 * l3 * l12 * u3 * u12 * k21 * k35 + m10 * l1 * l5 * u1 * u5 * k14 * k2
+            + m12 * l5 * l11 * u5 * u11 * k6 * k2 + m10 * l7 * l8 * u7 * u8 * k30 * k18
+            + m14 * l9 * l14 * u9 * u14 * k22 * k10
+            + m20 * l7 * l20 * u7 * u20 * k30 * k38)
+        + (m9 * l2 * l9 * u2 * u9 * k0 * k22 + m19 * l2 * l17 * u2 * u17 * k0 * k26
+            + m17 * l9 * l17 * u9 * u17 * k26 * k22
+            + m18 * l6 * l16 * u6 * u16 * k13 * k17
+            + m14 * l12 * l14 * u12 * u14 * k35 * k11
+            + m12 * l6 * l10 * u6 * u10 * k16 * k28
+            + m15 * l12 * l13 * u12 * u13 * k4 * k34 + m14 * l3 * l4 * u3 * u4 * k20 * k8
+            + m14 * l6 * l8 * u6 * u8 * k16 * k18 + m19 * l7 * l19 * u7 * u19 * k36 * k30
+            + m20 * l17 * l20 * u17 * u20 * k27 * k39 + 0.5 * m15 * l1 * l1 * u1 * u1
+            + m13 * l6 * l7 * u6 * u7 * k31 * k17 + m13 * l1 * l3 * u1 * u3 * k20 * k14
+            + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k22 * k8)
+        + (m17 * l1 * l7 * u1 * u7 * k30 * k14 + 0.5 * m19 * l4 * l4 * u4 * u4
+            + m13 * l8 * l11 * u8 * u11 * k6 * k18
+            + m18 * l1 * l12 * u1 * u12 * k35 * k15 + m9 * l3 * l5 * u3 * u5 * k21 * k3
+            + m20 * l1 * l12 * u1 * u12 * k35 * k15 + m12 * l2 * l8 * u2 * u8 * k0 * k18
+            + m20 * l4 * l11 * u4 * u11 * k9 * k7
+            + m18 * l10 * l13 * u10 * u13 * k5 * k29
+            + m18 * l3 * l12 * u3 * u12 * k21 * k35
+            + m20 * l13 * l14 * u13 * u14 * k4 * k10
+            + m19 * l5 * l14 * u5 * u14 * k2 * k10
+            + m18 * l8 * l14 * u8 * u14 * k18 * k10 + m15 * l6 * l7 * u6 * u7 * k16 * k30
+            + m17 * l1 * l17 * u1 * u17 * k27 * k15
+            + m11 * l1 * l8 * u1 * u8 * k19 * k15)
+        + (m20 * l2 * l9 * u2 * u9 * k0 * k22 + m16 * l4 * l10 * u4 * u10 * k9 * k29
+            + m19 * l2 * l10 * u2 * u10 * k0 * k28 - m18 * l6 * u0 * u6 * k16
+            + m20 * l9 * l11 * u9 * u11 * k23 * k7
+            + m19 * l9 * l14 * u9 * u14 * k22 * k10 + m18 * l4 * l13 * u4 * u13 * k5 * k9
+            + m10 * l1 * l9 * u1 * u9 * k23 * k15 + m13 * l2 * l5 * u2 * u5 * k1 * k3
+            + m11 * l7 * l8 * u7 * u8 * k30 * k18 + 0.5 * m12 * l9 * l9 * u9 * u9
+            + 0.5 * m18 * u0 * u0 + m20 * l4 * l18 * u4 * u18 * k24 * k8
+            + m20 * l8 * l12 * u8 * u12 * k19 * k35
+            + m17 * l12 * l14 * u12 * u14 * k35 * k11
+            + m20 * l18 * l19 * u18 * u19 * k36 * k24)
+        + (m19 * l1 * l6 * u1 * u6 * k16 * k14 + m15 * l10 * l13 * u10 * u13 * k4 * k28
+            + m14 * l6 * l11 * u6 * u11 * k17 * k7 + m17 * l7 * l8 * u7 * u8 * k19 * k31
+            + m13 * l9 * l13 * u9 * u13 * k4 * k22 + 0.5 * m1 * u0 * u0
+            + m17 * l5 * l17 * u5 * u17 * k26 * k2
+            + m20 * l1 * l20 * u1 * u20 * k14 * k38 + m17 * l4 * l7 * u4 * u7 * k30 * k8
+            + m9 * l4 * l9 * u4 * u9 * k23 * k9 + 0.5 * m16 * l11 * l11 * u11 * u11
+            + m13 * l1 * l13 * u1 * u13 * k4 * k14
+            + m17 * l11 * l13 * u11 * u13 * k6 * k4 + m12 * l4 * l9 * u4 * u9 * k22 * k8
+            + m15 * l6 * l11 * u6 * u11 * k16 * k6 - m18 * l3 * u0 * u3 * k20)
+        + (m19 * l10 * l17 * u10 * u17 * k28 * k26
+            + m20 * l3 * l16 * u3 * u16 * k20 * k12 + m7 * l4 * l6 * u4 * u6 * k17 * k9
+            + m14 * l4 * l9 * u4 * u9 * k22 * k8 + m18 * l11 * l15 * u11 * u15 * k7 * k33
+            + m19 * l6 * l11 * u6 * u11 * k16 * k6 + m10 * l4 * l5 * u4 * u5 * k8 * k2
+            + m19 * l15 * l16 * u15 * u16 * k32 * k12
+            + m15 * l7 * l13 * u7 * u13 * k30 * k4
+            + m18 * l11 * l17 * u11 * u17 * k27 * k7
+            + m13 * l2 * l13 * u2 * u13 * k1 * k5 + m18 * l1 * l13 * u1 * u13 * k5 * k15
+            + m10 * l5 * l10 * u5 * u10 * k3 * k29
+            + m20 * l13 * l20 * u13 * u20 * k4 * k38 + 0.5 * m8 * l1 * l1 * u1 * u1
+            + m13 * l7 * l12 * u7 * u12 * k30 * k34)
+        + (m6 * l5 * l6 * u5 * u6 * k3 * k17 + 0.5 * m11 * l5 * l5 * u5 * u5
+            + m12 * l10 * l12 * u10 * u12 * k35 * k29
+            + m20 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m17 * l10 * l10 * u10 * u10
+            + m19 * l2 * l18 * u2 * u18 * k1 * k25 + m20 * l7 * l8 * u7 * u8 * k19 * k31
+            + m20 * l6 * l14 * u6 * u14 * k17 * k11 + m9 * l1 * l2 * u1 * u2 * k0 * k14
+            + m19 * l6 * l14 * u6 * u14 * k17 * k11
+            + m16 * l1 * l15 * u1 * u15 * k32 * k14
+            + m20 * l2 * l20 * u2 * u20 * k1 * k39 + m15 * l2 * l7 * u2 * u7 * k1 * k31
+            + m19 * l9 * l17 * u9 * u17 * k23 * k27 + 0.5 * m19 * l2 * l2 * u2 * u2
+            + m20 * l5 * l16 * u5 * u16 * k12 * k2)
+        + (m13 * l3 * l10 * u3 * u10 * k20 * k28 + m14 * l5 * l14 * u5 * u14 * k2 * k10
+            + m16 * l8 * l14 * u8 * u14 * k19 * k11 + 0.5 * m4 * u0 * u0
+            + m19 * l1 * l18 * u1 * u18 * k14 * k24 + m10 * l4 * l9 * u4 * u9 * k22 * k8
+            + m15 * l8 * l15 * u8 * u15 * k19 * k33
+            + m17 * l12 * l14 * u12 * u14 * k34 * k10
+            + m17 * l1 * l4 * u1 * u4 * k9 * k15 + m18 * l2 * l11 * u2 * u11 * k6 * k0
+            + m20 * l12 * l20 * u12 * u20 * k34 * k38
+            + m11 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l2 * l13 * u2 * u13 * k1 * k5
+            + m6 * l2 * l4 * u2 * u4 * k1 * k9 + m15 * l1 * l8 * u1 * u8 * k19 * k15
+            + m18 * l6 * l13 * u6 * u13 * k5 * k17)
+        + (m17 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l1 * l6 * u1 * u6 * k16 * k14
+            + m20 * l6 * l8 * u6 * u8 * k19 * k17 + m8 * l5 * l8 * u5 * u8 * k2 * k18
+            + m15 * l1 * l7 * u1 * u7 * k31 * k15 + m12 * l1 * l7 * u1 * u7 * k30 * k14
+            + m18 * l2 * l12 * u2 * u12 * k1 * k35 + m18 * l2 * l14 * u2 * u14 * k0 * k10
+            - m19 * l7 * u0 * u7 * k30 + m14 * l1 * l13 * u1 * u13 * k5 * k15
+            + m18 * l6 * l9 * u6 * u9 * k16 * k22 - m5 * l2 * u0 * u2 * k0
+            + m20 * l10 * l13 * u10 * u13 * k4 * k28
+            + m18 * l2 * l18 * u2 * u18 * k0 * k24 + m9 * l2 * l4 * u2 * u4 * k1 * k9
+            + m18 * l1 * l9 * u1 * u9 * k14 * k22)
+        + (-(m15 * l13 * u0 * u13 * k4) + m19 * l14 * l15 * u14 * u15 * k11 * k33
+            + m13 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l1 * l12 * u1 * u12 * k35 * k15
+            - m19 * l15 * u0 * u15 * k32 + m17 * l6 * l10 * u6 * u10 * k17 * k29
+            + m14 * l4 * l6 * u4 * u6 * k17 * k9 + m20 * l2 * l6 * u2 * u6 * k1 * k17
+            + m15 * l1 * l10 * u1 * u10 * k15 * k29 + m10 * l1 * l2 * u1 * u2 * k0 * k14
+            + m17 * l2 * l11 * u2 * u11 * k1 * k7 + m16 * l5 * l16 * u5 * u16 * k12 * k2
+            + m17 * l9 * l14 * u9 * u14 * k22 * k10 + m14 * l5 * l13 * u5 * u13 * k4 * k2
+            + m18 * l4 * l16 * u4 * u16 * k12 * k8 - m15 * l2 * u0 * u2 * k0)
+        + (m20 * l2 * l11 * u2 * u11 * k1 * k7 + m15 * l1 * l15 * u1 * u15 * k32 * k14
+            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k23 * k1
+            + m12 * l2 * l5 * u2 * u5 * k0 * k2 + m10 * l6 * l10 * u6 * u10 * k17 * k29
+            + m19 * l14 * l19 * u14 * u19 * k11 * k37
+            + m17 * l6 * l7 * u6 * u7 * k31 * k17 + m18 * l5 * l9 * u5 * u9 * k22 * k2
+            + m15 * l6 * l8 * u6 * u8 * k16 * k18 + m12 * l7 * l10 * u7 * u10 * k31 * k29
+            + m16 * l5 * l10 * u5 * u10 * k28 * k2
+            + m19 * l3 * l10 * u3 * u10 * k20 * k28
+            + m18 * l9 * l15 * u9 * u15 * k23 * k33
+            + m18 * l13 * l14 * u13 * u14 * k5 * k11 - m3 * l1 * u0 * u1 * k14)
+        + (m16 * l11 * l15 * u11 * u15 * k6 * k32 + m20 * l2 * l11 * u2 * u11 * k6 * k0
+            + m20 * l11 * l18 * u11 * u18 * k6 * k24 - m18 * l17 * u0 * u17 * k26
+            + m17 * l10 * l13 * u10 * u13 * k5 * k29
+            + m15 * l5 * l11 * u5 * u11 * k6 * k2 + 0.5 * m8 * l6 * l6 * u6 * u6
+            + m20 * l14 * l15 * u14 * u15 * k32 * k10
+            + m19 * l4 * l6 * u4 * u6 * k16 * k8 + m17 * l1 * l11 * u1 * u11 * k7 * k15
+            + m15 * l9 * l14 * u9 * u14 * k23 * k11
+            + m12 * l2 * l10 * u2 * u10 * k1 * k29 + 0.5 * m14 * l11 * l11 * u11 * u11
+            + m19 * l7 * l10 * u7 * u10 * k31 * k29
+            + m20 * l12 * l18 * u12 * u18 * k35 * k25 + 0.5 * m19 * l3 * l3 * u3 * u3)
+        + (m10 * l6 * l8 * u6 * u8 * k19 * k17 + m20 * l9 * l16 * u9 * u16 * k12 * k22
+            + m14 * l11 * l12 * u11 * u12 * k6 * k34
+            + m19 * l2 * l17 * u2 * u17 * k1 * k27 + m14 * l7 * l8 * u7 * u8 * k19 * k31
+            + m19 * l16 * l19 * u16 * u19 * k36 * k12
+            + m18 * l13 * l17 * u13 * u17 * k27 * k5
+            + m20 * l12 * l18 * u12 * u18 * k34 * k24
+            + m15 * l7 * l15 * u7 * u15 * k31 * k33
+            + m15 * l4 * l15 * u4 * u15 * k9 * k33 + m17 * l4 * l6 * u4 * u6 * k16 * k8
+            + m16 * l3 * l15 * u3 * u15 * k21 * k33 + 0.5 * m18 * l16 * l16 * u16 * u16
+            + m18 * l7 * l16 * u7 * u16 * k31 * k13
+            + m17 * l8 * l13 * u8 * u13 * k19 * k5
+            + m19 * l9 * l17 * u9 * u17 * k26 * k22)
+        + (m15 * l7 * l14 * u7 * u14 * k30 * k10 + m13 * l5 * l10 * u5 * u10 * k3 * k29
+            + m19 * l12 * l16 * u12 * u16 * k13 * k35
+            + m15 * l6 * l10 * u6 * u10 * k16 * k28 + m14 * l4 * l7 * u4 * u7 * k30 * k8
+            + m13 * l11 * l13 * u11 * u13 * k5 * k7
+            + m18 * l4 * l18 * u4 * u18 * k24 * k8 + m16 * l1 * l6 * u1 * u6 * k16 * k14
+            + m20 * l15 * l19 * u15 * u19 * k37 * k33
+            + m19 * l1 * l8 * u1 * u8 * k14 * k18
+            + m13 * l11 * l12 * u11 * u12 * k6 * k34
+            + m14 * l4 * l10 * u4 * u10 * k28 * k8 + m17 * l5 * l15 * u5 * u15 * k3 * k33
+            + m20 * l9 * l17 * u9 * u17 * k23 * k27
+            + m16 * l7 * l15 * u7 * u15 * k30 * k32 + m9 * l4 * l6 * u4 * u6 * k17 * k9)
+        + (m18 * l15 * l17 * u15 * u17 * k27 * k33 + m18 * l2 * l18 * u2 * u18 * k1 * k25
+            + m14 * l1 * l10 * u1 * u10 * k15 * k29
+            + m14 * l13 * l14 * u13 * u14 * k5 * k11 + m9 * l2 * l6 * u2 * u6 * k16 * k0
+            + m19 * l7 * l13 * u7 * u13 * k30 * k4 - m18 * l9 * u0 * u9 * k22
+            + m19 * l10 * l11 * u10 * u11 * k6 * k28
+            + m19 * l11 * l17 * u11 * u17 * k27 * k7
+            + m20 * l8 * l15 * u8 * u15 * k32 * k18 + m12 * l6 * l9 * u6 * u9 * k23 * k17
+            + m20 * l2 * l17 * u2 * u17 * k1 * k27
+            + m14 * l11 * l14 * u11 * u14 * k11 * k7
+            + m18 * l2 * l16 * u2 * u16 * k1 * k13
+            + m18 * l6 * l14 * u6 * u14 * k17 * k11 + m13 * l1 * l5 * u1 * u5 * k3 * k15)
+        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k13 * k9
+            + m20 * l12 * l19 * u12 * u19 * k35 * k37
+            + m20 * l12 * l19 * u12 * u19 * k36 * k34 + m8 * l3 * l5 * u3 * u5 * k20 * k2
+            + m19 * l11 * l15 * u11 * u15 * k7 * k33 - m11 * l4 * u0 * u4 * k8
+            + m19 * l1 * l12 * u1 * u12 * k35 * k15 + m16 * l4 * l13 * u4 * u13 * k5 * k9
+            + m6 * l3 * l5 * u3 * u5 * k21 * k3 + m14 * l9 * l12 * u9 * u12 * k23 * k35
+            + 0.5 * m18 * l1 * l1 * u1 * u1 + m13 * l1 * l2 * u1 * u2 * k0 * k14
+            + m15 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l1 * l2 * u1 * u2 * k1 * k15
+            + 0.5 * m7 * l6 * l6 * u6 * u6)
+        + (m19 * l4 * l5 * u4 * u5 * k3 * k9 + m18 * l12 * l15 * u12 * u15 * k34 * k32
+            + m15 * l2 * l9 * u2 * u9 * k23 * k1 + m20 * l7 * l11 * u7 * u11 * k6 * k30
+            + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k30 * k18
+            + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k16 * k38
+            + m15 * l10 * l13 * u10 * u13 * k5 * k29
+            + m10 * l1 * l3 * u1 * u3 * k21 * k15 + m9 * l2 * l8 * u2 * u8 * k1 * k19
+            + m19 * l4 * l13 * u4 * u13 * k4 * k8 + m14 * l4 * l7 * u4 * u7 * k31 * k9
+            + m15 * l1 * l4 * u1 * u4 * k14 * k8 - m19 * l8 * u0 * u8 * k18
+            + m15 * l2 * l9 * u2 * u9 * k0 * k22)
+        + (m18 * l8 * l12 * u8 * u12 * k19 * k35 + m19 * l5 * l13 * u5 * u13 * k3 * k5
+            + m16 * l13 * l15 * u13 * u15 * k5 * k33
+            + m20 * l5 * l12 * u5 * u12 * k3 * k35
+            + m17 * l9 * l14 * u9 * u14 * k23 * k11 + 0.5 * m15 * l5 * l5 * u5 * u5
+            + m14 * l3 * l9 * u3 * u9 * k20 * k22 + m13 * l8 * l13 * u8 * u13 * k4 * k18
+            + m11 * l4 * l9 * u4 * u9 * k22 * k8 + 0.5 * m14 * l14 * l14 * u14 * u14
+            + 0.5 * m20 * l10 * l10 * u10 * u10 + m17 * l6 * l14 * u6 * u14 * k16 * k10
+            + m16 * l9 * l12 * u9 * u12 * k34 * k22
+            + m12 * l9 * l11 * u9 * u11 * k6 * k22
+            + m14 * l9 * l12 * u9 * u12 * k34 * k22
+            + m12 * l2 * l11 * u2 * u11 * k6 * k0)
+        + (m19 * l12 * l13 * u12 * u13 * k4 * k34 + m15 * l5 * l13 * u5 * u13 * k3 * k5
+            + 0.5 * m7 * l4 * l4 * u4 * u4 + m16 * l9 * l11 * u9 * u11 * k23 * k7
+            + m17 * l2 * l9 * u2 * u9 * k23 * k1 + m15 * l2 * l4 * u2 * u4 * k0 * k8
+            - m16 * l9 * u0 * u9 * k22 + m11 * l7 * l10 * u7 * u10 * k31 * k29
+            + m14 * l3 * l11 * u3 * u11 * k21 * k7 + m12 * l3 * l9 * u3 * u9 * k23 * k21
+            + m16 * l2 * l16 * u2 * u16 * k0 * k12 + m13 * l4 * l6 * u4 * u6 * k16 * k8
+            + m19 * l11 * l16 * u11 * u16 * k6 * k12
+            + m20 * l11 * l19 * u11 * u19 * k36 * k6
+            + m17 * l5 * l10 * u5 * u10 * k3 * k29 + m16 * l3 * l5 * u3 * u5 * k20 * k2)
+        + (m17 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l12 * l14 * u12 * u14 * k35 * k11
+            + m10 * l3 * l7 * u3 * u7 * k21 * k31 + m4 * l2 * l4 * u2 * u4 * k0 * k8
+            - m13 * l4 * u0 * u4 * k8 + m16 * l8 * l16 * u8 * u16 * k19 * k13
+            + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k12 * k38
+            + m17 * l3 * l11 * u3 * u11 * k6 * k20
+            + m17 * l16 * l17 * u16 * u17 * k12 * k26 + 0.5 * m17 * l1 * l1 * u1 * u1
+            + m15 * l8 * l14 * u8 * u14 * k19 * k11 + m13 * l3 * l8 * u3 * u8 * k21 * k19
+            + m11 * l4 * l10 * u4 * u10 * k28 * k8 + m11 * l5 * l7 * u5 * u7 * k31 * k3
+            + m19 * l10 * l15 * u10 * u15 * k33 * k29)
+        + (m19 * l2 * l13 * u2 * u13 * k1 * k5 + m20 * l7 * l11 * u7 * u11 * k31 * k7
+            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k19 * k17
+            + m20 * l4 * l8 * u4 * u8 * k19 * k9 + m19 * l9 * l18 * u9 * u18 * k23 * k25
+            + m14 * l2 * l8 * u2 * u8 * k1 * k19 - m10 * l6 * u0 * u6 * k16
+            + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k14 * k10
+            + m19 * l1 * l11 * u1 * u11 * k7 * k15
+            + m19 * l3 * l17 * u3 * u17 * k21 * k27 + m12 * l4 * l6 * u4 * u6 * k16 * k8
+            + m16 * l4 * l16 * u4 * u16 * k12 * k8
+            + m19 * l8 * l15 * u8 * u15 * k32 * k18
+            + m17 * l9 * l13 * u9 * u13 * k4 * k22)
+        + (m15 * l6 * l10 * u6 * u10 * k17 * k29 + m18 * l9 * l11 * u9 * u11 * k6 * k22
+            + m19 * l5 * l19 * u5 * u19 * k36 * k2 + m15 * l3 * l7 * u3 * u7 * k30 * k20
+            + m19 * l10 * l13 * u10 * u13 * k5 * k29 + m13 * l4 * l9 * u4 * u9 * k23 * k9
+            + m20 * l5 * l11 * u5 * u11 * k6 * k2 + m17 * l4 * l9 * u4 * u9 * k22 * k8
+            + m16 * l15 * l16 * u15 * u16 * k32 * k12 + 0.5 * m17 * l5 * l5 * u5 * u5
+            + m19 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l1 * l3 * u1 * u3 * k21 * k15
+            + 0.5 * m8 * l3 * l3 * u3 * u3 + m12 * l3 * l7 * u3 * u7 * k21 * k31
+            + m9 * l2 * l6 * u2 * u6 * k1 * k17 + m15 * l5 * l11 * u5 * u11 * k3 * k7)
+        + (m13 * l6 * l11 * u6 * u11 * k16 * k6 + m17 * l9 * l12 * u9 * u12 * k23 * k35
+            + m15 * l4 * l14 * u4 * u14 * k8 * k10
+            + m20 * l10 * l20 * u10 * u20 * k28 * k38
+            + m14 * l3 * l5 * u3 * u5 * k20 * k2 + m16 * l5 * l9 * u5 * u9 * k22 * k2
+            + m17 * l5 * l12 * u5 * u12 * k3 * k35 + 0.5 * m18 * l14 * l14 * u14 * u14
+            + m14 * l8 * l9 * u8 * u9 * k22 * k18 + m14 * l9 * l11 * u9 * u11 * k6 * k22
+            + m16 * l1 * l8 * u1 * u8 * k14 * k18 + m10 * l8 * l9 * u8 * u9 * k23 * k19
+            + m13 * l3 * l10 * u3 * u10 * k21 * k29
+            + m18 * l6 * l12 * u6 * u12 * k35 * k17 + m17 * l3 * l8 * u3 * u8 * k21 * k19
             + 0.5 * m14 * l4 * l4 * u4 * u4)
-        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k11 * k12
-            + m12 * l3 * l7 * u3 * u7 * k20 * k17
-            + m19 * l14 * l18 * u14 * u18 * k16 * k15
-            + m12 * l1 * l8 * u1 * u8 * k10 * k12 + m20 * l8 * l15 * u8 * u15 * k10 * k32
-            + m17 * l4 * l13 * u4 * u13 * k33 * k25
-            + m19 * l1 * l16 * u1 * u16 * k37 * k12 + m20 * l3 * l9 * u3 * u9 * k17 * k14
-            + m7 * l1 * l6 * u1 * u6 * k24 * k12
-            + m17 * l15 * l16 * u15 * u16 * k37 * k32 + m7 * l1 * l7 * u1 * u7 * k20 * k8
-            + m16 * l5 * l12 * u5 * u12 * k1 * k31 + m7 * l4 * l5 * u4 * u5 * k1 * k4
-            + 0.5 * m19 * l8 * l8 * u8 * u8 + m2 * l1 * l2 * u1 * u2 * k0 * k12)
-        + (m12 * l7 * l8 * u7 * u8 * k10 * k28 + m18 * l6 * l7 * u6 * u7 * k28 * k24
-            + m17 * l5 * l6 * u5 * u6 * k1 * k24 + 0.5 * m8 * l4 * l4 * u4 * u4
-            + m19 * l1 * l7 * u1 * u7 * k28 * k12 + m17 * l7 * l17 * u7 * u17 * k22 * k28
-            + m12 * l3 * l5 * u3 * u5 * k17 * k29 + m11 * l8 * l9 * u8 * u9 * k14 * k36
-            + m18 * l8 * l18 * u8 * u18 * k16 * k36
-            + m20 * l4 * l17 * u4 * u17 * k22 * k4 + m17 * l6 * l13 * u6 * u13 * k2 * k24
-            + m17 * l14 * l15 * u14 * u15 * k21 * k15
-            + m13 * l7 * l10 * u7 * u10 * k28 * k26
-            + m18 * l11 * l18 * u11 * u18 * k3 * k27 + m9 * l3 * l7 * u3 * u7 * k20 * k17
-            + m15 * l9 * l14 * u9 * u14 * k14 * k15)
-        + (m5 * l3 * l5 * u3 * u5 * k11 * k1 + m11 * l8 * l11 * u8 * u11 * k13 * k36
-            + m13 * l6 * l10 * u6 * u10 * k9 * k19
-            + m20 * l15 * l18 * u15 * u18 * k21 * k16
-            + m12 * l4 * l12 * u4 * u12 * k30 * k25 - m3 * l3 * u0 * u3 * k17
-            + m20 * l2 * l16 * u2 * u16 * k6 * k7 + m11 * l6 * l8 * u6 * u8 * k10 * k24
-            + m15 * l2 * l15 * u2 * u15 * k0 * k32
-            + m18 * l10 * l16 * u10 * u16 * k37 * k26
-            + m20 * l7 * l9 * u7 * u9 * k23 * k28 + m18 * l2 * l15 * u2 * u15 * k0 * k32
-            + m14 * l8 * l13 * u8 * u13 * k10 * k2 + m16 * l2 * l6 * u2 * u6 * k0 * k24
-            + m20 * l5 * l7 * u5 * u7 * k20 * k29
-            + m12 * l10 * l11 * u10 * u11 * k13 * k19)
+        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k21 * k15
+            + m12 * l3 * l7 * u3 * u7 * k30 * k20
+            + m19 * l14 * l18 * u14 * u18 * k24 * k10
+            + m12 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l8 * l15 * u8 * u15 * k19 * k33
+            + m17 * l4 * l13 * u4 * u13 * k4 * k8 + m19 * l1 * l16 * u1 * u16 * k13 * k15
+            + m20 * l3 * l9 * u3 * u9 * k20 * k22 + m7 * l1 * l6 * u1 * u6 * k17 * k15
+            + m17 * l15 * l16 * u15 * u16 * k13 * k33
+            + m7 * l1 * l7 * u1 * u7 * k30 * k14 + m16 * l5 * l12 * u5 * u12 * k3 * k35
+            + m7 * l4 * l5 * u4 * u5 * k3 * k9 + 0.5 * m19 * l8 * l8 * u8 * u8
+            + m2 * l1 * l2 * u1 * u2 * k1 * k15)
+        + (m12 * l7 * l8 * u7 * u8 * k19 * k31 + m18 * l6 * l7 * u6 * u7 * k31 * k17
+            + m17 * l5 * l6 * u5 * u6 * k3 * k17 + 0.5 * m8 * l4 * l4 * u4 * u4
+            + m19 * l1 * l7 * u1 * u7 * k31 * k15 + m17 * l7 * l17 * u7 * u17 * k27 * k31
+            + m12 * l3 * l5 * u3 * u5 * k20 * k2 + m11 * l8 * l9 * u8 * u9 * k22 * k18
+            + m18 * l8 * l18 * u8 * u18 * k24 * k18
+            + m20 * l4 * l17 * u4 * u17 * k27 * k9 + m17 * l6 * l13 * u6 * u13 * k5 * k17
+            + m17 * l14 * l15 * u14 * u15 * k32 * k10
+            + m13 * l7 * l10 * u7 * u10 * k31 * k29
+            + m18 * l11 * l18 * u11 * u18 * k7 * k25 + m9 * l3 * l7 * u3 * u7 * k30 * k20
+            + m15 * l9 * l14 * u9 * u14 * k22 * k10)
+        + (m5 * l3 * l5 * u3 * u5 * k21 * k3 + m11 * l8 * l11 * u8 * u11 * k6 * k18
+            + m13 * l6 * l10 * u6 * u10 * k16 * k28
+            + m20 * l15 * l18 * u15 * u18 * k32 * k24
+            + m12 * l4 * l12 * u4 * u12 * k34 * k8 - m3 * l3 * u0 * u3 * k20
+            + m20 * l2 * l16 * u2 * u16 * k0 * k12 + m11 * l6 * l8 * u6 * u8 * k19 * k17
+            + m15 * l2 * l15 * u2 * u15 * k1 * k33
+            + m18 * l10 * l16 * u10 * u16 * k13 * k29
+            + m20 * l7 * l9 * u7 * u9 * k23 * k31 + m18 * l2 * l15 * u2 * u15 * k1 * k33
+            + m14 * l8 * l13 * u8 * u13 * k19 * k5 + m16 * l2 * l6 * u2 * u6 * k1 * k17
+            + m20 * l5 * l7 * u5 * u7 * k30 * k2
+            + m12 * l10 * l11 * u10 * u11 * k6 * k28)
         + (0.5 * m19 * l14 * l14 * u14 * u14 + 0.5 * m16 * l12 * l12 * u12 * u12
-            + m18 * l7 * l16 * u7 * u16 * k20 * k7
-            + m20 * l3 * l13 * u3 * u13 * k33 * k17 + m18 * l2 * l9 * u2 * u9 * k23 * k0
-            + m16 * l8 * l12 * u8 * u12 * k30 * k36 + m15 * l1 * l3 * u1 * u3 * k17 * k8
-            + m20 * l2 * l4 * u2 * u4 * k0 * k4 + m11 * l8 * l9 * u8 * u9 * k23 * k10
-            + m20 * l8 * l9 * u8 * u9 * k14 * k36 + m10 * l8 * l10 * u8 * u10 * k10 * k26
-            + m18 * l2 * l7 * u2 * u7 * k20 * k6
-            + m20 * l14 * l17 * u14 * u17 * k22 * k5);
-    out[1] = (m13 * l9 * g * k14 + m19 * l17 * g * k18 + m5 * l3 * g * k17
-        + m17 * l5 * g * k29 + m17 * l8 * g * k36 + m15 * l1 * g * k8
-        + m19 * l18 * g * k16 + m11 * l7 * g * k20 + m17 * l12 * g * k30
-        + m7 * l4 * g * k25 + m18 * l2 * g * k6 + m9 * l4 * g * k25 + m15 * l4 * g * k25
-        + m14 * l4 * g * k25 + m9 * l3 * g * k17 + m11 * l6 * g * k9)
-        + (m15 * l15 * g * k21 + m6 * l5 * g * k29 + m15 * l12 * g * k30
-            + m16 * l9 * g * k14 + m16 * l4 * g * k25 + m15 * l6 * g * k9
-            + m12 * l9 * g * k14 + m17 * l11 * g * k13 + m20 * l10 * g * k19
-            + m14 * l6 * g * k9 + m8 * l1 * g * k8 + m13 * l12 * g * k30
-            + m16 * l2 * g * k6 + m13 * l13 * g * k33 + m15 * l2 * g * k6
-            + m14 * l7 * g * k20)
-        + (m20 * l3 * g * k17 + m19 * l1 * g * k8 + m20 * l17 * g * k18
-            + m4 * l4 * g * k25 + m19 * l11 * g * k13 + m12 * l2 * g * k6
-            + m16 * l14 * g * k15 + m18 * l16 * g * k7 + m20 * l11 * g * k13
-            + m13 * l3 * g * k17 + m20 * l16 * g * k7 + m7 * l5 * g * k29
-            + m17 * l6 * g * k9 + m18 * l13 * g * k33 + m12 * l12 * g * k30
-            + m10 * l8 * g * k36)
-        + (m18 * l17 * g * k18 + m12 * l11 * g * k13 + m15 * l3 * g * k17
-            + m20 * l8 * g * k36 + m9 * l2 * g * k6 + m11 * l9 * g * k14
-            + m7 * l1 * g * k8 + m12 * l6 * g * k9 + m14 * l12 * g * k30
-            + m10 * l7 * g * k20 + m20 * l13 * g * k33 + m15 * l8 * g * k36
-            + m20 * l2 * g * k6 + m19 * l8 * g * k36 + m17 * l17 * g * k18
-            + m5 * l4 * g * k25)
-        + (m15 * l14 * g * k15 + m7 * l3 * g * k17 + m15 * l13 * g * k33
-            + m19 * l9 * g * k14 + m8 * l8 * g * k36 + m12 * l8 * g * k36
-            + m19 * l19 * g * k39 + m17 * l16 * g * k7 + m13 * l6 * g * k9
-            + m19 * l4 * g * k25 + m8 * l5 * g * k29 + m18 * l8 * g * k36
-            + m14 * l13 * g * k33 + m16 * l3 * g * k17 + m19 * l15 * g * k21
-            + m17 * l1 * g * k8)
-        + (m18 * l10 * g * k19 + m13 * l2 * g * k6 + m20 * l7 * g * k20
-            + m18 * l12 * g * k30 + m17 * l9 * g * k14 + m10 * l6 * g * k9
-            + m14 * l8 * g * k36 + m8 * l7 * g * k20 + m17 * l4 * g * k25
-            + m12 * l10 * g * k19 + m18 * l18 * g * k16 + m13 * l11 * g * k13
-            + m15 * l5 * g * k29 + m4 * l2 * g * k6 + m16 * l10 * g * k19
-            + m12 * l1 * g * k8)
-        + (m20 * l9 * g * k14 + m7 * l2 * g * k6 + m13 * l4 * g * k25
-            + m14 * l9 * g * k14 + m12 * l7 * g * k20 + m10 * l9 * g * k14
-            + m20 * l5 * g * k29 + m16 * l7 * g * k20 + m18 * l9 * g * k14
-            + m18 * l6 * g * k9 + m19 * l5 * g * k29 + m14 * l10 * g * k19
-            + m8 * l6 * g * k9 + m16 * l1 * g * k8 + m4 * l1 * g * k8
-            + m10 * l5 * g * k29)
-        + (m9 * l1 * g * k8 + m13 * l1 * g * k8 + m13 * l7 * g * k20 + m18 * l4 * g * k25
-            + m16 * l13 * g * k33 + m16 * l11 * g * k13 + m13 * l8 * g * k36
-            + m6 * l6 * g * k9 + m14 * l1 * g * k8 + m19 * l3 * g * k17
-            + m8 * l4 * g * k25 + m20 * l4 * g * k25 + m14 * l11 * g * k13
-            + m11 * l8 * g * k36 + m8 * l3 * g * k17 + m16 * l5 * g * k29)
-        + (m17 * l15 * g * k21 + m17 * l10 * g * k19 + m15 * l7 * g * k20
-            + m6 * l1 * g * k8 + m5 * l2 * g * k6 + m19 * l12 * g * k30
-            + m19 * l13 * g * k33 + m15 * l11 * g * k13 + m18 * l7 * g * k20
-            + m10 * l4 * g * k25 + m3 * l1 * g * k8 + m6 * l4 * g * k25
-            + m2 * l1 * g * k8 + m18 * l11 * g * k13 + m18 * l1 * g * k8
-            + m3 * l3 * g * k17)
-        + (m16 * l8 * g * k36 + m15 * l9 * g * k14 + m10 * l10 * g * k19
-            + m19 * l2 * g * k6 + m1 * l1 * g * k8 + m20 * l12 * g * k30
-            + m6 * l3 * g * k17 + m14 * l14 * g * k15 + m17 * l14 * g * k15
-            + m16 * l16 * g * k7 + m12 * l3 * g * k17 + m6 * l2 * g * k6
-            + m12 * l5 * g * k29 + m19 * l14 * g * k15 + m11 * l5 * g * k29
-            + m20 * l6 * g * k9)
-        + (m20 * l18 * g * k16 + m17 * l13 * g * k33 + m19 * l6 * g * k9
-            + m13 * l5 * g * k29 + m10 * l2 * g * k6 + m11 * l2 * g * k6
-            + m18 * l5 * g * k29 + m2 * l2 * g * k6 + m10 * l3 * g * k17
-            + m9 * l9 * g * k14 + m4 * l3 * g * k17 + m11 * l1 * g * k8
-            + m13 * l10 * g * k19 + m9 * l8 * g * k36 + m11 * l10 * g * k19
-            + m16 * l12 * g * k30)
-        + (m20 * l15 * g * k21 + m16 * l6 * g * k9 + m9 * l5 * g * k29
-            + m12 * l4 * g * k25 + m8 * l2 * g * k6 + m20 * l19 * g * k39
-            + m19 * l7 * g * k20 + m11 * l3 * g * k17 + m18 * l14 * g * k15
-            + m17 * l3 * g * k17 + m16 * l15 * g * k21 + m11 * l11 * g * k13
-            + m10 * l1 * g * k8 + m19 * l10 * g * k19 + m18 * l3 * g * k17
-            + m14 * l3 * g * k17)
-        + (m7 * l6 * g * k9 + m7 * l7 * g * k20 + m11 * l4 * g * k25 + m9 * l7 * g * k20
-            + m14 * l2 * g * k6 + m20 * l1 * g * k8 + m20 * l20 * g * k35
-            + m17 * l7 * g * k20 + m5 * l5 * g * k29 + m5 * l1 * g * k8
-            + m3 * l2 * g * k6 + m17 * l2 * g * k6 + m20 * l14 * g * k15
-            + m19 * l16 * g * k7 + m15 * l10 * g * k19 + m14 * l5 * g * k29)
-        + (m18 * l15 * g * k21 + m9 * l6 * g * k9);
+            + m18 * l7 * l16 * u7 * u16 * k30 * k12
+            + m20 * l3 * l13 * u3 * u13 * k4 * k20 + m18 * l2 * l9 * u2 * u9 * k23 * k1
+            + m16 * l8 * l12 * u8 * u12 * k34 * k18 + m15 * l1 * l3 * u1 * u3 * k20 * k14
+            + m20 * l2 * l4 * u2 * u4 * k1 * k9 + m11 * l8 * l9 * u8 * u9 * k23 * k19
+            + m20 * l8 * l9 * u8 * u9 * k22 * k18 + m10 * l8 * l10 * u8 * u10 * k19 * k29
+            + m18 * l2 * l7 * u2 * u7 * k30 * k0
+            + m20 * l14 * l17 * u14 * u17 * k27 * k11);
+    out[1] = (m13 * l9 * g * k22 + m19 * l17 * g * k26 + m5 * l3 * g * k20
+        + m17 * l5 * g * k2 + m17 * l8 * g * k18 + m15 * l1 * g * k14
+        + m19 * l18 * g * k24 + m11 * l7 * g * k30 + m17 * l12 * g * k34
+        + m7 * l4 * g * k8 + m18 * l2 * g * k0 + m9 * l4 * g * k8 + m15 * l4 * g * k8
+        + m14 * l4 * g * k8 + m9 * l3 * g * k20 + m11 * l6 * g * k16)
+        + (m15 * l15 * g * k32 + m6 * l5 * g * k2 + m15 * l12 * g * k34
+            + m16 * l9 * g * k22 + m16 * l4 * g * k8 + m15 * l6 * g * k16
+            + m12 * l9 * g * k22 + m17 * l11 * g * k6 + m20 * l10 * g * k28
+            + m14 * l6 * g * k16 + m8 * l1 * g * k14 + m13 * l12 * g * k34
+            + m16 * l2 * g * k0 + m13 * l13 * g * k4 + m15 * l2 * g * k0
+            + m14 * l7 * g * k30)
+        + (m20 * l3 * g * k20 + m19 * l1 * g * k14 + m20 * l17 * g * k26
+            + m4 * l4 * g * k8 + m19 * l11 * g * k6 + m12 * l2 * g * k0
+            + m16 * l14 * g * k10 + m18 * l16 * g * k12 + m20 * l11 * g * k6
+            + m13 * l3 * g * k20 + m20 * l16 * g * k12 + m7 * l5 * g * k2
+            + m17 * l6 * g * k16 + m18 * l13 * g * k4 + m12 * l12 * g * k34
+            + m10 * l8 * g * k18)
+        + (m18 * l17 * g * k26 + m12 * l11 * g * k6 + m15 * l3 * g * k20
+            + m20 * l8 * g * k18 + m9 * l2 * g * k0 + m11 * l9 * g * k22
+            + m7 * l1 * g * k14 + m12 * l6 * g * k16 + m14 * l12 * g * k34
+            + m10 * l7 * g * k30 + m20 * l13 * g * k4 + m15 * l8 * g * k18
+            + m20 * l2 * g * k0 + m19 * l8 * g * k18 + m17 * l17 * g * k26
+            + m5 * l4 * g * k8)
+        + (m15 * l14 * g * k10 + m7 * l3 * g * k20 + m15 * l13 * g * k4
+            + m19 * l9 * g * k22 + m8 * l8 * g * k18 + m12 * l8 * g * k18
+            + m19 * l19 * g * k36 + m17 * l16 * g * k12 + m13 * l6 * g * k16
+            + m19 * l4 * g * k8 + m8 * l5 * g * k2 + m18 * l8 * g * k18
+            + m14 * l13 * g * k4 + m16 * l3 * g * k20 + m19 * l15 * g * k32
+            + m17 * l1 * g * k14)
+        + (m18 * l10 * g * k28 + m13 * l2 * g * k0 + m20 * l7 * g * k30
+            + m18 * l12 * g * k34 + m17 * l9 * g * k22 + m10 * l6 * g * k16
+            + m14 * l8 * g * k18 + m8 * l7 * g * k30 + m17 * l4 * g * k8
+            + m12 * l10 * g * k28 + m18 * l18 * g * k24 + m13 * l11 * g * k6
+            + m15 * l5 * g * k2 + m4 * l2 * g * k0 + m16 * l10 * g * k28
+            + m12 * l1 * g * k14)
+        + (m20 * l9 * g * k22 + m7 * l2 * g * k0 + m13 * l4 * g * k8 + m14 * l9 * g * k22
+            + m12 * l7 * g * k30 + m10 * l9 * g * k22 + m20 * l5 * g * k2
+            + m16 * l7 * g * k30 + m18 * l9 * g * k22 + m18 * l6 * g * k16
+            + m19 * l5 * g * k2 + m14 * l10 * g * k28 + m8 * l6 * g * k16
+            + m16 * l1 * g * k14 + m4 * l1 * g * k14 + m10 * l5 * g * k2)
+        + (m9 * l1 * g * k14 + m13 * l1 * g * k14 + m13 * l7 * g * k30
+            + m18 * l4 * g * k8 + m16 * l13 * g * k4 + m16 * l11 * g * k6
+            + m13 * l8 * g * k18 + m6 * l6 * g * k16 + m14 * l1 * g * k14
+            + m19 * l3 * g * k20 + m8 * l4 * g * k8 + m20 * l4 * g * k8
+            + m14 * l11 * g * k6 + m11 * l8 * g * k18 + m8 * l3 * g * k20
+            + m16 * l5 * g * k2)
+        + (m17 * l15 * g * k32 + m17 * l10 * g * k28 + m15 * l7 * g * k30
+            + m6 * l1 * g * k14 + m5 * l2 * g * k0 + m19 * l12 * g * k34
+            + m19 * l13 * g * k4 + m15 * l11 * g * k6 + m18 * l7 * g * k30
+            + m10 * l4 * g * k8 + m3 * l1 * g * k14 + m6 * l4 * g * k8
+            + m2 * l1 * g * k14 + m18 * l11 * g * k6 + m18 * l1 * g * k14
+            + m3 * l3 * g * k20)
+        + (m16 * l8 * g * k18 + m15 * l9 * g * k22 + m10 * l10 * g * k28
+            + m19 * l2 * g * k0 + m1 * l1 * g * k14 + m20 * l12 * g * k34
+            + m6 * l3 * g * k20 + m14 * l14 * g * k10 + m17 * l14 * g * k10
+            + m16 * l16 * g * k12 + m12 * l3 * g * k20 + m6 * l2 * g * k0
+            + m12 * l5 * g * k2 + m19 * l14 * g * k10 + m11 * l5 * g * k2
+            + m20 * l6 * g * k16)
+        + (m20 * l18 * g * k24 + m17 * l13 * g * k4 + m19 * l6 * g * k16
+            + m13 * l5 * g * k2 + m10 * l2 * g * k0 + m11 * l2 * g * k0
+            + m18 * l5 * g * k2 + m2 * l2 * g * k0 + m10 * l3 * g * k20
+            + m9 * l9 * g * k22 + m4 * l3 * g * k20 + m11 * l1 * g * k14
+            + m13 * l10 * g * k28 + m9 * l8 * g * k18 + m11 * l10 * g * k28
+            + m16 * l12 * g * k34)
+        + (m20 * l15 * g * k32 + m16 * l6 * g * k16 + m9 * l5 * g * k2
+            + m12 * l4 * g * k8 + m8 * l2 * g * k0 + m20 * l19 * g * k36
+            + m19 * l7 * g * k30 + m11 * l3 * g * k20 + m18 * l14 * g * k10
+            + m17 * l3 * g * k20 + m16 * l15 * g * k32 + m11 * l11 * g * k6
+            + m10 * l1 * g * k14 + m19 * l10 * g * k28 + m18 * l3 * g * k20
+            + m14 * l3 * g * k20)
+        + (m7 * l6 * g * k16 + m7 * l7 * g * k30 + m11 * l4 * g * k8 + m9 * l7 * g * k30
+            + m14 * l2 * g * k0 + m20 * l1 * g * k14 + m20 * l20 * g * k38
+            + m17 * l7 * g * k30 + m5 * l5 * g * k2 + m5 * l1 * g * k14
+            + m3 * l2 * g * k0 + m17 * l2 * g * k0 + m20 * l14 * g * k10
+            + m19 * l16 * g * k12 + m15 * l10 * g * k28 + m14 * l5 * g * k2)
+        + (m18 * l15 * g * k32 + m9 * l6 * g * k16);
     check_finite(out, "energy")
 }
 
@@ -5196,7 +5133,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 21362;
+pub const U_DOT_OPS: usize = 21342;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,13 +2,13 @@
 // Model `pendulum_cart_3`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 51 adds, 130 muls, 10 divs, 3 cos, 3 sin (197 total)
+//   u_dot (incl. LDL^T solve): 51 adds, 130 muls, 10 divs, 3 sincos (194 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 28 adds, 132 muls, 0 divs, 3 cos, 3 sin (166 total)
+//   energy: 28 adds, 132 muls, 0 divs, 3 sincos (163 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_3";
@@ -121,49 +121,45 @@ pub fn linear_system(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = ::libm::sin(q1);
-    let k1 = m1 + m2 + m3;
-    let k2 = -(l1 * k0 * k1);
-    let k3 = ::libm::sin(q2);
-    let k4 = m2 + m3;
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = -(m3 * l3 * k6);
-    let k8 = ::libm::cos(q2);
-    let k9 = ::libm::cos(q1);
-    let k10 = l1 * l2 * (k8 * k9 + k3 * k0) * k4;
-    let k11 = ::libm::cos(q3);
-    let k12 = m3 * l1 * l3 * (k6 * k0 + k11 * k9);
-    let k13 = m3 * l2 * l3 * (k11 * k8 + k3 * k6);
-    let k14 = k3 * k9 - k8 * k0;
-    let k15 = -(k11 * k0) + k6 * k9;
-    let k16 = -(k11 * k3) + k8 * k6;
+    let (k0, k1) = ::libm::sincos(q1);
+    let k2 = m1 + m2 + m3;
+    let k3 = -(l1 * k0 * k2);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 + m3;
+    let k7 = -(l2 * k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = -(m3 * l3 * k8);
+    let k11 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
+    let k12 = m3 * l1 * l3 * (k8 * k0 + k9 * k1);
+    let k13 = m3 * l2 * l3 * (k9 * k5 + k4 * k8);
+    let k14 = k4 * k1 - k5 * k0;
+    let k15 = -(k9 * k0) + k8 * k1;
+    let k16 = -(k9 * k4) + k5 * k8;
     t_matrix[0][0] = m0 + m1 + m2 + m3;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k7;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = l1 * l1 * k1;
-    t_matrix[1][2] = k10;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k10;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * l1 * k2;
+    t_matrix[1][2] = k11;
     t_matrix[1][3] = k12;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k10;
-    t_matrix[2][2] = l2 * l2 * k4;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k11;
+    t_matrix[2][2] = l2 * l2 * k6;
     t_matrix[2][3] = k13;
-    t_matrix[3][0] = k7;
+    t_matrix[3][0] = k10;
     t_matrix[3][1] = k12;
     t_matrix[3][2] = k13;
     t_matrix[3][3] = m3 * l3 * l3;
-    rhs[0] = F + m3 * l3 * u3 * u3 * k11 + m2 * l1 * u1 * u1 * k9
-        + m1 * l1 * u1 * u1 * k9 + m3 * l1 * u1 * u1 * k9 + m2 * l2 * u2 * u2 * k8
-        + m3 * l2 * u2 * u2 * k8;
+    rhs[0] = F + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
+        + m3 * l1 * u1 * u1 * k1 + m2 * l2 * u2 * u2 * k5 + m3 * l2 * u2 * u2 * k5;
     rhs[1] = l1
-        * (-(m2 * g * k9) - m1 * g * k9 + m3 * l2 * u2 * u2 * k14
-            + m2 * l2 * u2 * u2 * k14 + m3 * l3 * u3 * u3 * k15 - m3 * g * k9);
+        * (-(m2 * g * k1) - m1 * g * k1 + m3 * l2 * u2 * u2 * k14
+            + m2 * l2 * u2 * u2 * k14 + m3 * l3 * u3 * u3 * k15 - m3 * g * k1);
     rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k14) - m2 * g * k8 + m3 * l3 * u3 * u3 * k16
-            - m2 * l1 * u1 * u1 * k14 - m3 * g * k8);
-    rhs[3] = -(m3 * l3 * (g * k11 + l2 * u2 * u2 * k16 + l1 * u1 * u1 * k15));
+        * (-(m3 * l1 * u1 * u1 * k14) - m2 * g * k5 + m3 * l3 * u3 * u3 * k16
+            - m2 * l1 * u1 * u1 * k14 - m3 * g * k5);
+    rhs[3] = -(m3 * l3 * (g * k9 + l2 * u2 * u2 * k16 + l1 * u1 * u1 * k15));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -417,26 +413,23 @@ pub fn energy(
     let l2 = p[5];
     let l3 = p[6];
     let g = p[7];
-    let k0 = ::libm::sin(q1);
-    let k1 = ::libm::sin(q2);
-    let k2 = ::libm::sin(q3);
-    let k3 = ::libm::cos(q3);
-    let k4 = ::libm::cos(q2);
-    let k5 = ::libm::cos(q1);
+    let (k0, k1) = ::libm::sincos(q1);
+    let (k2, k3) = ::libm::sincos(q2);
+    let (k4, k5) = ::libm::sincos(q3);
     out[0] = (-(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
-        + m2 * l1 * l2 * u1 * u2 * k1 * k0 + m3 * l1 * l2 * u1 * u2 * k1 * k0
-        - m2 * l2 * u0 * u2 * k1 + m3 * l2 * l3 * u2 * u3 * k1 * k2
-        + 0.5 * m3 * l3 * l3 * u3 * u3 + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k1
-        + 0.5 * m2 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k2 * k0
-        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k3 * k4
+        + m2 * l1 * l2 * u1 * u2 * k2 * k0 + m3 * l1 * l2 * u1 * u2 * k2 * k0
+        - m2 * l2 * u0 * u2 * k2 + m3 * l2 * l3 * u2 * u3 * k2 * k4
+        + 0.5 * m3 * l3 * l3 * u3 * u3 + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k2
+        + 0.5 * m2 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k4 * k0
+        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k5 * k3
         + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m1 * l1 * l1 * u1 * u1
         + 0.5 * m3 * u0 * u0)
-        + (m3 * l1 * l2 * u1 * u2 * k4 * k5 + 0.5 * m0 * u0 * u0
-            + m3 * l1 * l3 * u1 * u3 * k3 * k5 + 0.5 * m1 * u0 * u0
+        + (m3 * l1 * l2 * u1 * u2 * k3 * k1 + 0.5 * m0 * u0 * u0
+            + m3 * l1 * l3 * u1 * u3 * k5 * k1 + 0.5 * m1 * u0 * u0
             - m3 * l1 * u0 * u1 * k0 + 0.5 * m3 * l1 * l1 * u1 * u1
-            + m2 * l1 * l2 * u1 * u2 * k4 * k5 - m3 * l3 * u0 * u3 * k2);
-    out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k2 + m1 * l1 * g * k0
-        + m2 * l2 * g * k1 + m3 * l2 * g * k1;
+            + m2 * l1 * l2 * u1 * u2 * k3 * k1 - m3 * l3 * u0 * u3 * k4);
+    out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k4 + m1 * l1 * g * k0
+        + m2 * l2 * g * k2 + m3 * l2 * g * k2;
     check_finite(out, "energy")
 }
 
@@ -490,7 +483,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 197;
+pub const U_DOT_OPS: usize = 194;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,13 +2,13 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 165 adds, 421 muls, 21 divs, 5 cos, 5 sin (617 total)
+//   u_dot (incl. LDL^T solve): 165 adds, 421 muls, 21 divs, 5 sincos (612 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 89 adds, 438 muls, 0 divs, 5 cos, 5 sin (537 total)
+//   energy: 89 adds, 438 muls, 0 divs, 5 sincos (532 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_5";
@@ -149,109 +149,104 @@ pub fn linear_system(
     let g = p[11];
     let F = w[0];
     let k0 = m1 + m2 + m3 + m4 + m5;
-    let k1 = ::libm::sin(q1);
-    let k2 = -(l1 * k0 * k1);
-    let k3 = m2 + m3 + m4 + m5;
-    let k4 = ::libm::sin(q2);
-    let k5 = -(l2 * k3 * k4);
-    let k6 = ::libm::sin(q3);
-    let k7 = m3 + m4 + m5;
-    let k8 = -(l3 * k6 * k7);
-    let k9 = m4 + m5;
-    let k10 = ::libm::sin(q4);
-    let k11 = -(l4 * k9 * k10);
-    let k12 = ::libm::sin(q5);
-    let k13 = -(m5 * l5 * k12);
-    let k14 = ::libm::cos(q2);
-    let k15 = ::libm::cos(q1);
-    let k16 = l1 * l2 * (k14 * k15 + k4 * k1) * k3;
-    let k17 = ::libm::cos(q3);
-    let k18 = l1 * l3 * (k6 * k1 + k17 * k15) * k7;
-    let k19 = ::libm::cos(q4);
-    let k20 = l1 * l4 * k9 * (k19 * k15 + k1 * k10);
-    let k21 = ::libm::cos(q5);
-    let k22 = m5 * l1 * l5 * (k21 * k15 + k1 * k12);
-    let k23 = l2 * l3 * (k17 * k14 + k4 * k6) * k7;
-    let k24 = l2 * l4 * k9 * (k4 * k10 + k14 * k19);
-    let k25 = m5 * l2 * l5 * (k14 * k21 + k4 * k12);
-    let k26 = l3 * l4 * k9 * (k17 * k19 + k6 * k10);
-    let k27 = m5 * l3 * l5 * (k6 * k12 + k17 * k21);
-    let k28 = m5 * l4 * l5 * (k21 * k19 + k10 * k12);
-    let k29 = k4 * k15 - k14 * k1;
-    let k30 = k10 * k15 - k19 * k1;
-    let k31 = -(k21 * k1) + k12 * k15;
-    let k32 = -(k17 * k1) + k6 * k15;
-    let k33 = -(k17 * k4) + k14 * k6;
-    let k34 = -(k4 * k21) + k14 * k12;
-    let k35 = k14 * k10 - k4 * k19;
-    let k36 = k17 * k10 - k6 * k19;
-    let k37 = k17 * k12 - k21 * k6;
-    let k38 = -(k21 * k10) + k19 * k12;
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(l1 * k0 * k1);
+    let k4 = m2 + m3 + m4 + m5;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(l2 * k4 * k5);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = m3 + m4 + m5;
+    let k11 = -(l3 * k8 * k10);
+    let k12 = m4 + m5;
+    let (k13, k14) = ::libm::sincos(q4);
+    let k15 = -(l4 * k12 * k13);
+    let (k16, k17) = ::libm::sincos(q5);
+    let k18 = -(m5 * l5 * k16);
+    let k19 = l1 * l2 * (k6 * k2 + k5 * k1) * k4;
+    let k20 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
+    let k21 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
+    let k22 = m5 * l1 * l5 * (k17 * k2 + k1 * k16);
+    let k23 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
+    let k24 = l2 * l4 * k12 * (k5 * k13 + k6 * k14);
+    let k25 = m5 * l2 * l5 * (k6 * k17 + k5 * k16);
+    let k26 = l3 * l4 * k12 * (k9 * k14 + k8 * k13);
+    let k27 = m5 * l3 * l5 * (k8 * k16 + k9 * k17);
+    let k28 = m5 * l4 * l5 * (k17 * k14 + k13 * k16);
+    let k29 = k5 * k2 - k6 * k1;
+    let k30 = k13 * k2 - k14 * k1;
+    let k31 = -(k17 * k1) + k16 * k2;
+    let k32 = -(k9 * k1) + k8 * k2;
+    let k33 = -(k9 * k5) + k6 * k8;
+    let k34 = -(k5 * k17) + k6 * k16;
+    let k35 = k6 * k13 - k5 * k14;
+    let k36 = k9 * k13 - k8 * k14;
+    let k37 = k9 * k16 - k17 * k8;
+    let k38 = -(k17 * k13) + k14 * k16;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k13;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = k3;
+    t_matrix[0][2] = k7;
+    t_matrix[0][3] = k11;
+    t_matrix[0][4] = k15;
+    t_matrix[0][5] = k18;
+    t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k16;
-    t_matrix[1][3] = k18;
-    t_matrix[1][4] = k20;
+    t_matrix[1][2] = k19;
+    t_matrix[1][3] = k20;
+    t_matrix[1][4] = k21;
     t_matrix[1][5] = k22;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k16;
-    t_matrix[2][2] = l2 * l2 * k3;
+    t_matrix[2][0] = k7;
+    t_matrix[2][1] = k19;
+    t_matrix[2][2] = l2 * l2 * k4;
     t_matrix[2][3] = k23;
     t_matrix[2][4] = k24;
     t_matrix[2][5] = k25;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k18;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k20;
     t_matrix[3][2] = k23;
-    t_matrix[3][3] = l3 * l3 * k7;
+    t_matrix[3][3] = l3 * l3 * k10;
     t_matrix[3][4] = k26;
     t_matrix[3][5] = k27;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k20;
+    t_matrix[4][0] = k15;
+    t_matrix[4][1] = k21;
     t_matrix[4][2] = k24;
     t_matrix[4][3] = k26;
-    t_matrix[4][4] = l4 * l4 * k9;
+    t_matrix[4][4] = l4 * l4 * k12;
     t_matrix[4][5] = k28;
-    t_matrix[5][0] = k13;
+    t_matrix[5][0] = k18;
     t_matrix[5][1] = k22;
     t_matrix[5][2] = k25;
     t_matrix[5][3] = k27;
     t_matrix[5][4] = k28;
     t_matrix[5][5] = m5 * l5 * l5;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k19 + m3 * l3 * u3 * u3 * k17
-        + m2 * l1 * u1 * u1 * k15 + m1 * l1 * u1 * u1 * k15 + m5 * l1 * u1 * u1 * k15
-        + m5 * l4 * u4 * u4 * k19 + m3 * l1 * u1 * u1 * k15 + m5 * l2 * u2 * u2 * k14
-        + m4 * l3 * u3 * u3 * k17 + m4 * l1 * u1 * u1 * k15 + m4 * l2 * u2 * u2 * k14
-        + m5 * l5 * u5 * u5 * k21 + m2 * l2 * u2 * u2 * k14 + m3 * l2 * u2 * u2 * k14
-        + m5 * l3 * u3 * u3 * k17;
+    rhs[0] = F + m4 * l4 * u4 * u4 * k14 + m3 * l3 * u3 * u3 * k9
+        + m2 * l1 * u1 * u1 * k2 + m1 * l1 * u1 * u1 * k2 + m5 * l1 * u1 * u1 * k2
+        + m5 * l4 * u4 * u4 * k14 + m3 * l1 * u1 * u1 * k2 + m5 * l2 * u2 * u2 * k6
+        + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k2 + m4 * l2 * u2 * u2 * k6
+        + m5 * l5 * u5 * u5 * k17 + m2 * l2 * u2 * u2 * k6 + m3 * l2 * u2 * u2 * k6
+        + m5 * l3 * u3 * u3 * k9;
     rhs[1] = l1
         * (m5 * l2 * u2 * u2 * k29 + m4 * l2 * u2 * u2 * k29 + m5 * l4 * u4 * u4 * k30
-            + m5 * l5 * u5 * u5 * k31 - m2 * g * k15 - m4 * g * k15
-            + m4 * l4 * u4 * u4 * k30 - m1 * g * k15 + m5 * l3 * u3 * u3 * k32
+            + m5 * l5 * u5 * u5 * k31 - m2 * g * k2 - m4 * g * k2
+            + m4 * l4 * u4 * u4 * k30 - m1 * g * k2 + m5 * l3 * u3 * u3 * k32
             + m3 * l2 * u2 * u2 * k29 + m2 * l2 * u2 * u2 * k29 + m3 * l3 * u3 * u3 * k32
-            + m4 * l3 * u3 * u3 * k32 - m3 * g * k15 - m5 * g * k15);
+            + m4 * l3 * u3 * u3 * k32 - m3 * g * k2 - m5 * g * k2);
     rhs[2] = l2
         * (-(m3 * l1 * u1 * u1 * k29) + m5 * l3 * u3 * u3 * k33 - m5 * l1 * u1 * u1 * k29
-            - m2 * g * k14 + m3 * l3 * u3 * u3 * k33 - m5 * g * k14 - m4 * g * k14
+            - m2 * g * k6 + m3 * l3 * u3 * u3 * k33 - m5 * g * k6 - m4 * g * k6
             + m5 * l5 * u5 * u5 * k34 + m5 * l4 * u4 * u4 * k35 + m4 * l3 * u3 * u3 * k33
-            - m4 * l1 * u1 * u1 * k29 - m2 * l1 * u1 * u1 * k29 - m3 * g * k14
+            - m4 * l1 * u1 * u1 * k29 - m2 * l1 * u1 * u1 * k29 - m3 * g * k6
             + m4 * l4 * u4 * u4 * k35);
     rhs[3] = l3
-        * (-(m4 * g * k17) - m4 * l2 * u2 * u2 * k33 + m5 * l4 * u4 * u4 * k36
+        * (-(m4 * g * k9) - m4 * l2 * u2 * u2 * k33 + m5 * l4 * u4 * u4 * k36
             - m3 * l2 * u2 * u2 * k33 - m4 * l1 * u1 * u1 * k32 - m5 * l2 * u2 * u2 * k33
-            + m5 * l5 * u5 * u5 * k37 - m3 * l1 * u1 * u1 * k32 - m3 * g * k17
-            + m4 * l4 * u4 * u4 * k36 - m5 * g * k17 - m5 * l1 * u1 * u1 * k32);
+            + m5 * l5 * u5 * u5 * k37 - m3 * l1 * u1 * u1 * k32 - m3 * g * k9
+            + m4 * l4 * u4 * u4 * k36 - m5 * g * k9 - m5 * l1 * u1 * u1 * k32);
     rhs[4] = l4
         * (-(m4 * l2 * u2 * u2 * k35) - m4 * l1 * u1 * u1 * k30 - m5 * l1 * u1 * u1 * k30
-            - m5 * l2 * u2 * u2 * k35 + m5 * l5 * u5 * u5 * k38 - m5 * g * k19
-            - m5 * l3 * u3 * u3 * k36 - m4 * l3 * u3 * u3 * k36 - m4 * g * k19);
+            - m5 * l2 * u2 * u2 * k35 + m5 * l5 * u5 * u5 * k38 - m5 * g * k14
+            - m5 * l3 * u3 * u3 * k36 - m4 * l3 * u3 * u3 * k36 - m4 * g * k14);
     rhs[5] = -(m5 * l5
-        * (l1 * u1 * u1 * k31 + g * k21 + l3 * u3 * u3 * k37 + l2 * u2 * u2 * k34
+        * (l1 * u1 * u1 * k31 + g * k17 + l3 * u3 * u3 * k37 + l2 * u2 * u2 * k34
             + l4 * u4 * u4 * k38));
 }
 
@@ -518,58 +513,53 @@ pub fn energy(
     let l4 = p[9];
     let l5 = p[10];
     let g = p[11];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::cos(q1);
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::sin(q3);
-    let k4 = ::libm::cos(q3);
-    let k5 = ::libm::cos(q4);
-    let k6 = ::libm::cos(q5);
-    let k7 = ::libm::sin(q2);
-    let k8 = ::libm::sin(q5);
-    let k9 = ::libm::sin(q4);
-    out[0] = (m4 * l1 * l2 * u1 * u2 * k0 * k1 - m2 * l1 * u0 * u1 * k2
-        + m4 * l1 * l3 * u1 * u3 * k3 * k2 + 0.5 * m5 * l4 * l4 * u4 * u4
-        + m4 * l3 * l4 * u3 * u4 * k4 * k5 + m5 * l2 * l5 * u2 * u5 * k0 * k6
-        - m1 * l1 * u0 * u1 * k2 + m2 * l1 * l2 * u1 * u2 * k7 * k2
-        - m5 * l5 * u0 * u5 * k8 + m4 * l1 * l4 * u1 * u4 * k2 * k9
-        + m5 * l1 * l3 * u1 * u3 * k3 * k2 + m4 * l3 * l4 * u3 * u4 * k3 * k9
-        + m3 * l1 * l2 * u1 * u2 * k7 * k2 + m5 * l1 * l5 * u1 * u5 * k2 * k8
-        - m2 * l2 * u0 * u2 * k7 + m5 * l1 * l5 * u1 * u5 * k6 * k1)
-        + (m3 * l2 * l3 * u2 * u3 * k7 * k3 + m5 * l1 * l3 * u1 * u3 * k4 * k1
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m5 * l1 * l2 * u1 * u2 * k0 * k1
-            + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k7
-            + m5 * l1 * l4 * u1 * u4 * k2 * k9 - m4 * l1 * u0 * u1 * k2
-            + m5 * l3 * l4 * u3 * u4 * k4 * k5 + 0.5 * m5 * l3 * l3 * u3 * u3
-            + m5 * l2 * l3 * u2 * u3 * k4 * k0 + 0.5 * m5 * u0 * u0
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let (k4, k5) = ::libm::sincos(q3);
+    let (k6, k7) = ::libm::sincos(q4);
+    let (k8, k9) = ::libm::sincos(q5);
+    out[0] = (m4 * l1 * l2 * u1 * u2 * k1 * k3 - m2 * l1 * u0 * u1 * k2
+        + m4 * l1 * l3 * u1 * u3 * k4 * k2 + 0.5 * m5 * l4 * l4 * u4 * u4
+        + m4 * l3 * l4 * u3 * u4 * k5 * k7 + m5 * l2 * l5 * u2 * u5 * k1 * k9
+        - m1 * l1 * u0 * u1 * k2 + m2 * l1 * l2 * u1 * u2 * k0 * k2
+        - m5 * l5 * u0 * u5 * k8 + m4 * l1 * l4 * u1 * u4 * k2 * k6
+        + m5 * l1 * l3 * u1 * u3 * k4 * k2 + m4 * l3 * l4 * u3 * u4 * k4 * k6
+        + m3 * l1 * l2 * u1 * u2 * k0 * k2 + m5 * l1 * l5 * u1 * u5 * k2 * k8
+        - m2 * l2 * u0 * u2 * k0 + m5 * l1 * l5 * u1 * u5 * k9 * k3)
+        + (m3 * l2 * l3 * u2 * u3 * k0 * k4 + m5 * l1 * l3 * u1 * u3 * k5 * k3
+            + 0.5 * m3 * l3 * l3 * u3 * u3 + m5 * l1 * l2 * u1 * u2 * k1 * k3
+            + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k0
+            + m5 * l1 * l4 * u1 * u4 * k2 * k6 - m4 * l1 * u0 * u1 * k2
+            + m5 * l3 * l4 * u3 * u4 * k5 * k7 + 0.5 * m5 * l3 * l3 * u3 * u3
+            + m5 * l2 * l3 * u2 * u3 * k5 * k1 + 0.5 * m5 * u0 * u0
             + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m4 * l1 * l1 * u1 * u1
-            + m3 * l1 * l3 * u1 * u3 * k3 * k2 + 0.5 * m2 * l2 * l2 * u2 * u2)
-        + (-(m5 * l4 * u0 * u4 * k9) + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m3 * l2 * l3 * u2 * u3 * k4 * k0 + 0.5 * m4 * l3 * l3 * u3 * u3
-            + m5 * l3 * l5 * u3 * u5 * k3 * k8 - m5 * l1 * u0 * u1 * k2
+            + m3 * l1 * l3 * u1 * u3 * k4 * k2 + 0.5 * m2 * l2 * l2 * u2 * u2)
+        + (-(m5 * l4 * u0 * u4 * k6) + 0.5 * m5 * l5 * l5 * u5 * u5
+            + m3 * l2 * l3 * u2 * u3 * k5 * k1 + 0.5 * m4 * l3 * l3 * u3 * u3
+            + m5 * l3 * l5 * u3 * u5 * k4 * k8 - m5 * l1 * u0 * u1 * k2
             + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m5 * l2 * l2 * u2 * u2
-            + m4 * l1 * l2 * u1 * u2 * k7 * k2 + m5 * l2 * l5 * u2 * u5 * k7 * k8
-            + m4 * l1 * l3 * u1 * u3 * k4 * k1 - m5 * l3 * u0 * u3 * k3
-            + m5 * l1 * l2 * u1 * u2 * k7 * k2 + m4 * l1 * l4 * u1 * u4 * k5 * k1
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m5 * l2 * l4 * u2 * u4 * k7 * k9)
-        + (m5 * l4 * l5 * u4 * u5 * k6 * k5 + 0.5 * m3 * u0 * u0 - m4 * l3 * u0 * u3 * k3
+            + m4 * l1 * l2 * u1 * u2 * k0 * k2 + m5 * l2 * l5 * u2 * u5 * k0 * k8
+            + m4 * l1 * l3 * u1 * u3 * k5 * k3 - m5 * l3 * u0 * u3 * k4
+            + m5 * l1 * l2 * u1 * u2 * k0 * k2 + m4 * l1 * l4 * u1 * u4 * k7 * k3
+            + 0.5 * m1 * l1 * l1 * u1 * u1 + m5 * l2 * l4 * u2 * u4 * k0 * k6)
+        + (m5 * l4 * l5 * u4 * u5 * k9 * k7 + 0.5 * m3 * u0 * u0 - m4 * l3 * u0 * u3 * k4
             + 0.5 * m5 * l1 * l1 * u1 * u1 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m4 * l2 * l2 * u2 * u2 - m4 * l2 * u0 * u2 * k7
-            + m3 * l1 * l2 * u1 * u2 * k0 * k1 + m5 * l2 * l3 * u2 * u3 * k7 * k3
-            + m5 * l2 * l4 * u2 * u4 * k0 * k5 + m4 * l2 * l3 * u2 * u3 * k7 * k3
-            + m4 * l2 * l4 * u2 * u4 * k0 * k5 - m4 * l4 * u0 * u4 * k9
-            + 0.5 * m0 * u0 * u0 + m3 * l1 * l3 * u1 * u3 * k4 * k1
-            + m5 * l4 * l5 * u4 * u5 * k9 * k8)
-        + (m5 * l1 * l4 * u1 * u4 * k5 * k1 + m4 * l2 * l3 * u2 * u3 * k4 * k0
-            + m5 * l3 * l4 * u3 * u4 * k3 * k9 + 0.5 * m1 * u0 * u0 + 0.5 * m4 * u0 * u0
-            - m5 * l2 * u0 * u2 * k7 - m3 * l1 * u0 * u1 * k2
-            + m4 * l2 * l4 * u2 * u4 * k7 * k9 + 0.5 * m3 * l1 * l1 * u1 * u1
-            + m2 * l1 * l2 * u1 * u2 * k0 * k1 + m5 * l3 * l5 * u3 * u5 * k4 * k6
-            - m3 * l3 * u0 * u3 * k3);
-    out[1] = m5 * l3 * g * k3 + m4 * l4 * g * k9 + m5 * l4 * g * k9 + m4 * l2 * g * k7
-        + m4 * l1 * g * k2 + m5 * l2 * g * k7 + m3 * l1 * g * k2 + m2 * l1 * g * k2
-        + m3 * l3 * g * k3 + m1 * l1 * g * k2 + m2 * l2 * g * k7 + m4 * l3 * g * k3
-        + m5 * l5 * g * k8 + m5 * l1 * g * k2 + m3 * l2 * g * k7;
+            + 0.5 * m4 * l2 * l2 * u2 * u2 - m4 * l2 * u0 * u2 * k0
+            + m3 * l1 * l2 * u1 * u2 * k1 * k3 + m5 * l2 * l3 * u2 * u3 * k0 * k4
+            + m5 * l2 * l4 * u2 * u4 * k1 * k7 + m4 * l2 * l3 * u2 * u3 * k0 * k4
+            + m4 * l2 * l4 * u2 * u4 * k1 * k7 - m4 * l4 * u0 * u4 * k6
+            + 0.5 * m0 * u0 * u0 + m3 * l1 * l3 * u1 * u3 * k5 * k3
+            + m5 * l4 * l5 * u4 * u5 * k6 * k8)
+        + (m5 * l1 * l4 * u1 * u4 * k7 * k3 + m4 * l2 * l3 * u2 * u3 * k5 * k1
+            + m5 * l3 * l4 * u3 * u4 * k4 * k6 + 0.5 * m1 * u0 * u0 + 0.5 * m4 * u0 * u0
+            - m5 * l2 * u0 * u2 * k0 - m3 * l1 * u0 * u1 * k2
+            + m4 * l2 * l4 * u2 * u4 * k0 * k6 + 0.5 * m3 * l1 * l1 * u1 * u1
+            + m2 * l1 * l2 * u1 * u2 * k1 * k3 + m5 * l3 * l5 * u3 * u5 * k5 * k9
+            - m3 * l3 * u0 * u3 * k4);
+    out[1] = m5 * l3 * g * k4 + m4 * l4 * g * k6 + m5 * l4 * g * k6 + m4 * l2 * g * k0
+        + m4 * l1 * g * k2 + m5 * l2 * g * k0 + m3 * l1 * g * k2 + m2 * l1 * g * k2
+        + m3 * l3 * g * k4 + m1 * l1 * g * k2 + m2 * l2 * g * k0 + m4 * l3 * g * k4
+        + m5 * l5 * g * k8 + m5 * l1 * g * k2 + m3 * l2 * g * k0;
     check_finite(out, "energy")
 }
 
@@ -623,7 +613,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 617;
+pub const U_DOT_OPS: usize = 612;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

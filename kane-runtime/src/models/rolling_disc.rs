@@ -2,14 +2,15 @@
 // Model `rolling_disc`: Uniform thin disc rolling without slip on a plane (yaw q1, lean q2, spin q3)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 39 adds, 225 muls, 7 divs, 2 cos, 2 sin (275 total)
-//   constraint_forces: 61 adds, 570 muls, 5 divs, 2 cos, 2 sin (640 total)
-//   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 cos, 1 sin (4 total)
+//   u_dot: 39 adds, 225 muls, 7 divs, 2 sincos (273 total)
+//   u_dot_corrected: 51 adds, 273 muls, 7 divs, 2 sincos (333 total)
+//   constraint_forces: 61 adds, 570 muls, 5 divs, 2 sincos (638 total)
+//   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 sincos (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 2 adds, 4 muls, 0 divs, 1 cos, 1 sin (8 total)
+//   residual_velocity: 2 adds, 4 muls, 0 divs, 1 sincos (7 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 10 adds, 57 muls, 0 divs, 2 cos, 2 sin (71 total)
-//   linearize (Jacobians, before the elimination): 247 adds, 1087 muls, 36 divs, 2 cos, 2 sin (1374 total)
+//   energy: 10 adds, 57 muls, 0 divs, 2 sincos (69 total)
+//   linearize (Jacobians, before the elimination): 247 adds, 1087 muls, 36 divs, 2 sincos (1372 total)
 
 /// Model name.
 pub const NAME: &str = "rolling_disc";
@@ -128,46 +129,125 @@ pub fn u_dot(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q2);
-    let k2 = u3 + 5.0 * u1 * k1;
-    let k3 = ::libm::sin(q1);
-    let k4 = ::libm::cos(q1);
-    let k5 = 1.0 + 5.0 * k1 * k1;
-    let k6 = (m * r * r * k1 * k3 * k3 + m * r * r * k1 * k4 * k4 + 0.5 * m * r * r * k1)
+    let (k0, k1) = ::libm::sincos(q2);
+    let k2 = u3 + 5.0 * u1 * k0;
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = 1.0 + 5.0 * k0 * k0;
+    let k6 = (m * r * r * k0 * k3 * k3 + m * r * r * k0 * k4 * k4 + 0.5 * m * r * r * k0)
         / (0.25 * m * r * r * k5);
     let k7 = r * k4;
     let k8 = r * k3;
     let k9 = m * r * r;
-    let k10 = m * r * r * k0 * k3 * k4;
+    let k10 = m * r * r * k1 * k3 * k4;
     let k11 = (-k10 + k10) / (1.25 * k9);
-    let k12 = m * r * r * k0 * k11 * k3 * k4;
-    let k13 = -(-(m * r * r * k6 * k1 * k4 * k4) - m * r * r * k6 * k1 * k3 * k3
-        - 0.5 * m * r * r * k6 * k1 + m * k7 * k7 + m * k8 * k8 + 0.5 * k9) - k12 + k12;
-    let k14 = m * r * r * u1 * u3 * k1 * k3 * k13 * k4;
-    let k15 = 4.0 * g * k1 + 2.0 * r * u1 * u3 * k0 + 5.0 * r * u1 * u1 * k0 * k1;
+    let k12 = m * r * r * k1 * k11 * k3 * k4;
+    let k13 = -(-(m * r * r * k6 * k0 * k4 * k4) - m * r * r * k6 * k0 * k3 * k3
+        - 0.5 * m * r * r * k6 * k0 + m * k7 * k7 + m * k8 * k8 + 0.5 * k9) - k12 + k12;
+    let k14 = m * r * r * u1 * u3 * k0 * k3 * k13 * k4;
+    let k15 = 4.0 * g * k0 + 2.0 * r * u1 * u3 * k1 + 5.0 * r * u1 * u1 * k1 * k0;
     let k16 = m * r * r * u1 * u3 * k3 * k4;
-    let k17 = m * r * r * u1 * u3 * k6 * k1 * k3 * k4;
-    let k18 = -(m * r * r * u1 * u3 * k0 * k11 * k4 * k4) - 0.25 * m * r * k15 * k11
+    let k17 = m * r * r * u1 * u3 * k6 * k0 * k3 * k4;
+    let k18 = -(m * r * r * u1 * u3 * k1 * k11 * k4 * k4) - 0.25 * m * r * k15 * k11
         - (m * r * r * k3
-            * (u2 * u2 * k1 * k4 + 2.0 * u1 * u2 * k0 * k3 + u1 * u1 * k1 * k4)
-            + 0.5 * m * r * r * u1 * u2 * k0 + k16 - 0.5 * m * r * r * u2 * k6 * k0 * k2
+            * (u2 * u2 * k0 * k4 + 2.0 * u1 * u2 * k1 * k3 + u1 * u1 * k0 * k4)
+            + 0.5 * m * r * r * u1 * u2 * k1 + k16 - 0.5 * m * r * r * u2 * k6 * k1 * k2
             - k16
             - m * r * r
-                * (u1 * u1 * k1 * k3 + u2 * u2 * k1 * k3 - 2.0 * u1 * u2 * k0 * k4) * k4
-            - k17 + k17) - m * r * r * u1 * u3 * k0 * k11 * k3 * k3;
-    let k19 = m * r * r * k0 * k18 * k3 * k4;
+                * (u1 * u1 * k0 * k3 + u2 * u2 * k0 * k3 - 2.0 * u1 * u2 * k1 * k4) * k4
+            - k17 + k17) - m * r * r * u1 * u3 * k1 * k11 * k3 * k3;
+    let k19 = m * r * r * k1 * k18 * k3 * k4;
     let k20 = -k13;
-    out[0] = -(-(0.5 * m * r * r * u2 * k0 * k2 * k13) + k14
-        + m * r * r * k1 * k18 * k3 * k3 + m * r * r * k1 * k18 * k4 * k4
-        + 0.5 * m * r * r * k1 * k18 - k14) / -(0.25 * m * r * r * k5 * k13);
-    out[1] = -(m * r * r * u1 * u3 * k0 * k13 * k4 * k4 + k19
-        + m * r * r * u1 * u3 * k0 * k3 * k3 * k13 - k19 + 0.25 * m * r * k15 * k13)
+    out[0] = -(-(0.5 * m * r * r * u2 * k1 * k2 * k13) + k14
+        + m * r * r * k0 * k18 * k3 * k3 + m * r * r * k0 * k18 * k4 * k4
+        + 0.5 * m * r * r * k0 * k18 - k14) / -(0.25 * m * r * r * k5 * k13);
+    out[1] = -(m * r * r * u1 * u3 * k1 * k13 * k4 * k4 + k19
+        + m * r * r * u1 * u3 * k1 * k3 * k3 * k13 - k19 + 0.25 * m * r * k15 * k13)
         / -(1.25 * m * r * r * k13);
     out[2] = k18 / k20;
     out[3] = (r * k18 * k4 + r * u1 * u3 * k3 * k13) / k20;
     out[4] = (r * k18 * k3 - r * u1 * u3 * k13 * k4) / k20;
     check_finite(out, "u_dot")
+}
+
+/// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
+/// instead of `= 0` ([`u_dot`] is `shift = 0`). Baumgarte stabilization chooses `shift` from the
+/// constraint residuals so that drift decays instead of growing; `u'` is affine in `shift`.
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+/// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, non_snake_case, clippy::all)]
+pub fn u_dot_corrected(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    shift: &[f64; N_VELOCITY_CONSTRAINTS],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let q1 = q[0];
+    let q2 = q[1];
+    let u1 = u[0];
+    let u2 = u[1];
+    let u3 = u[2];
+    let m = p[0];
+    let r = p[1];
+    let g = p[2];
+    let shift_0 = shift[0];
+    let shift_1 = shift[1];
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = m * r * r * k1 * k2 * k3;
+    let k5 = m * r * r;
+    let k6 = (-k4 + k4) / (1.25 * k5);
+    let k7 = 4.0 * g * k0 + 2.0 * r * u1 * u3 * k1 + 5.0 * r * u1 * u1 * k1 * k0;
+    let k8 = m * r * r * u1 * u3 * k2 * k3;
+    let k9 = 1.0 + 5.0 * k0 * k0;
+    let k10 = (m * r * r * k0 * k2 * k2 + m * r * r * k0 * k3 * k3
+        + 0.5 * m * r * r * k0) / (0.25 * m * r * r * k9);
+    let k11 = u3 + 5.0 * u1 * k0;
+    let k12 = m * r * r * u1 * u3 * k10 * k0 * k2 * k3;
+    let k13 = m * r * r * k2
+        * (u2 * u2 * k0 * k3 + 2.0 * u1 * u2 * k1 * k2 + u1 * u1 * k0 * k3)
+        + 0.5 * m * r * r * u1 * u2 * k1 + m * r * shift_1 * k2 + k8
+        - 0.5 * m * r * r * u2 * k10 * k1 * k11 - m * r * shift_1 * k10 * k0 * k2
+        - m * r * shift_0 * k10 * k0 * k3 + m * r * shift_0 * k3 - k8
+        - m * r * r * (u1 * u1 * k0 * k2 + u2 * u2 * k0 * k2 - 2.0 * u1 * u2 * k1 * k3)
+            * k3 - k12 + k12;
+    let k14 = -(m * r * r * u1 * u3 * k1 * k6 * k3 * k3) - 0.25 * m * r * k7 * k6
+        + m * r * shift_0 * k1 * k6 * k2 - m * r * r * u1 * u3 * k1 * k6 * k2 * k2
+        - m * r * shift_1 * k1 * k6 * k3 - k13;
+    let k15 = r * k3;
+    let k16 = r * k2;
+    let k17 = m * r * r * k1 * k6 * k2 * k3;
+    let k18 = -(-(m * r * r * k10 * k0 * k3 * k3) - m * r * r * k10 * k0 * k2 * k2
+        - 0.5 * m * r * r * k10 * k0 + m * k15 * k15 + m * k16 * k16 + 0.5 * k5) - k17
+        + k17;
+    let k19 = m * r * r * u1 * u3 * k0 * k2 * k18 * k3;
+    let k20 = m * r * r * k1 * k2 * k14 * k3;
+    let k21 = -k18;
+    out[0] = -(m * r * r * k0 * k14 * k3 * k3 - m * r * shift_0 * k0 * k18 * k3
+        - m * r * shift_1 * k0 * k2 * k18 - 0.5 * m * r * r * u2 * k1 * k11 * k18
+        + m * r * r * k0 * k2 * k2 * k14 + k19 + 0.5 * m * r * r * k0 * k14 - k19)
+        / -(0.25 * m * r * r * k9 * k18);
+    out[1] = -(m * r * r * u1 * u3 * k1 * k18 * k3 * k3
+        + m * r * r * u1 * u3 * k1 * k2 * k2 * k18 + m * r * shift_1 * k1 * k18 * k3
+        - k20 + 0.25 * m * r * k7 * k18 - m * r * shift_0 * k1 * k2 * k18 + k20)
+        / -(1.25 * m * r * r * k18);
+    out[2] = k14 / k21;
+    out[3] = (r * k14 * k3 - shift_0 * k18 + r * u1 * u3 * k2 * k18) / k21;
+    out[4] = (-(shift_1 * k18) + r * k2 * k14 - r * u1 * u3 * k18 * k3) / k21;
+    check_finite(out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -210,10 +290,8 @@ pub fn constraint_forces(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::sin(q2);
-    let k1 = ::libm::cos(q2);
-    let k2 = ::libm::sin(q1);
-    let k3 = ::libm::cos(q1);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
     let k4 = m * r * r * k1 * k2 * k3;
     let k5 = m * r * r;
     let k6 = (-k4 + k4) / (1.25 * k5);
@@ -308,12 +386,13 @@ pub fn constraint_matrix(
 ) -> Result<(), EvalError> {
     let q1 = q[0];
     let r = p[1];
+    let (k0, k1) = ::libm::sincos(q1);
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = r * ::libm::cos(q1);
+    out[2] = r * k1;
     out[3] = 0.0;
     out[4] = 0.0;
-    out[5] = r * ::libm::sin(q1);
+    out[5] = r * k0;
     check_finite(out, "constraint_matrix")
 }
 
@@ -363,8 +442,9 @@ pub fn residual_velocity(
     let u4 = u[3];
     let u5 = u[4];
     let r = p[1];
-    out[0] = u4 - r * u3 * ::libm::cos(q1);
-    out[1] = u5 - r * u3 * ::libm::sin(q1);
+    let (k0, k1) = ::libm::sincos(q1);
+    out[0] = u4 - r * u3 * k1;
+    out[1] = u5 - r * u3 * k0;
     check_finite(out, "residual_velocity")
 }
 
@@ -424,16 +504,14 @@ pub fn energy(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::cos(q1);
-    let k2 = ::libm::sin(q2);
-    let k3 = ::libm::sin(q1);
-    out[0] = -(m * r * u2 * u5 * k0 * k1) + 0.625 * m * r * r * u2 * u2
-        + m * r * u1 * u5 * k2 * k3 + 0.625 * m * r * r * u1 * u1 * k2 * k2
-        + m * r * u2 * u4 * k0 * k3 + m * r * u1 * u4 * k2 * k1 + 0.5 * m * u5 * u5
-        + 0.5 * m * u4 * u4 + 0.5 * m * r * r * u1 * u3 * k2 + 0.25 * m * r * r * u3 * u3
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    out[0] = -(m * r * u2 * u5 * k1 * k3) + 0.625 * m * r * r * u2 * u2
+        + m * r * u1 * u5 * k0 * k2 + 0.625 * m * r * r * u1 * u1 * k0 * k0
+        + m * r * u2 * u4 * k1 * k2 + m * r * u1 * u4 * k0 * k3 + 0.5 * m * u5 * u5
+        + 0.5 * m * u4 * u4 + 0.5 * m * r * r * u1 * u3 * k0 + 0.25 * m * r * r * u3 * u3
         + 0.125 * m * r * r * u1 * u1;
-    out[1] = m * r * g * k0;
+    out[1] = m * r * g * k1;
     check_finite(out, "energy")
 }
 
@@ -531,171 +609,169 @@ fn linearize_jacobians(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = ::libm::cos(q2);
-    let k1 = ::libm::sin(q1);
-    let k2 = ::libm::cos(q1);
-    let k3 = m * r * r * k0 * k1 * k2;
-    let k4 = m * r * r;
-    let k5 = 1.25 * k4;
-    let k6 = (-k3 + k3) / k5;
-    let k7 = m * r * r * k0 * k6 * k2 * k2;
-    let k8 = -(m * r * r * k0 * k6 * k1 * k1);
-    let k9 = m * r * r * k0 * k1 * k1;
-    let k10 = -k9;
-    let k11 = m * r * r * k0 * k2 * k2;
-    let k12 = (k10 - (k10 + k11) + k11) / k5;
-    let k13 = m * r * r * k0 * k1 * k12 * k2;
-    let k14 = ::libm::sin(q2);
-    let k15 = m * r * r * k14 * k1 * k2;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = m * r * r * k1 * k2 * k3;
+    let k5 = m * r * r;
+    let k6 = 1.25 * k5;
+    let k7 = (-k4 + k4) / k6;
+    let k8 = m * r * r * k1 * k7 * k3 * k3;
+    let k9 = -(m * r * r * k1 * k7 * k2 * k2);
+    let k10 = m * r * r * k1 * k2 * k2;
+    let k11 = -k10;
+    let k12 = m * r * r * k1 * k3 * k3;
+    let k13 = (k11 - (k11 + k12) + k12) / k6;
+    let k14 = m * r * r * k1 * k2 * k13 * k3;
+    let k15 = m * r * r * k0 * k2 * k3;
     let k16 = -k15;
-    let k17 = 1.0 + 5.0 * k14 * k14;
+    let k17 = 1.0 + 5.0 * k0 * k0;
     let k18 = 0.25 * m * r * r * k17;
     let k19 = (k15 + k15 + k16 + k16) / k18;
-    let k20 = (m * r * r * k14 * k1 * k1 + m * r * r * k14 * k2 * k2
-        + 0.5 * m * r * r * k14) / k18;
-    let k21 = m * r * r * k20 * k14 * k1 * k2;
+    let k20 = (m * r * r * k0 * k2 * k2 + m * r * r * k0 * k3 * k3
+        + 0.5 * m * r * r * k0) / k18;
+    let k21 = m * r * r * k20 * k0 * k2 * k3;
     let k22 = -k21;
-    let k23 = m * r * r * k1 * k2;
+    let k23 = m * r * r * k2 * k3;
     let k24 = -k23;
-    let k25 = k7 + k8 + k13 - (k7 + k8 + k13)
-        - (-(0.5 * m * r * r * k19 * k14) - (m * r * r * k19 * k14 * k2 * k2 + k22 + k22)
-            + k23 + k23 - (k21 + k21 + m * r * r * k19 * k14 * k1 * k1) + k24 + k24);
-    let k26 = u3 + 5.0 * u1 * k14;
-    let k27 = 4.0 * g * k14 + 2.0 * r * u1 * u3 * k0 + 5.0 * r * u1 * u1 * k0 * k14;
-    let k28 = u2 * u2 * k14 * k2 + 2.0 * u1 * u2 * k0 * k1 + u1 * u1 * k14 * k2;
-    let k29 = m * r * r * u1 * u3 * k1 * k2;
-    let k30 = u1 * u1 * k14 * k1;
-    let k31 = u2 * u2 * k14 * k1;
-    let k32 = u1 * u2 * k0 * k2;
+    let k25 = k8 + k9 + k14 - (k8 + k9 + k14)
+        - (-(0.5 * m * r * r * k19 * k0) - (m * r * r * k19 * k0 * k3 * k3 + k22 + k22)
+            + k23 + k23 - (k21 + k21 + m * r * r * k19 * k0 * k2 * k2) + k24 + k24);
+    let k26 = u3 + 5.0 * u1 * k0;
+    let k27 = 4.0 * g * k0 + 2.0 * r * u1 * u3 * k1 + 5.0 * r * u1 * u1 * k1 * k0;
+    let k28 = u2 * u2 * k0 * k3 + 2.0 * u1 * u2 * k1 * k2 + u1 * u1 * k0 * k3;
+    let k29 = m * r * r * u1 * u3 * k2 * k3;
+    let k30 = u1 * u1 * k0 * k2;
+    let k31 = u2 * u2 * k0 * k2;
+    let k32 = u1 * u2 * k1 * k3;
     let k33 = k30 + k31 - 2.0 * k32;
-    let k34 = m * r * r * u1 * u3 * k20 * k14 * k1 * k2;
-    let k35 = -(m * r * r * u1 * u3 * k0 * k6 * k2 * k2) - 0.25 * m * r * k27 * k6
-        - (m * r * r * k1 * k28 + 0.5 * m * r * r * u1 * u2 * k0 + k29
-            - 0.5 * m * r * r * u2 * k20 * k0 * k26 - k29 - m * r * r * k33 * k2 - k34
-            + k34) - m * r * r * u1 * u3 * k0 * k6 * k1 * k1;
-    let k36 = m * r * r * k14 * k35 * k1 * k2;
+    let k34 = m * r * r * u1 * u3 * k20 * k0 * k2 * k3;
+    let k35 = -(m * r * r * u1 * u3 * k1 * k7 * k3 * k3) - 0.25 * m * r * k27 * k7
+        - (m * r * r * k2 * k28 + 0.5 * m * r * r * u1 * u2 * k1 + k29
+            - 0.5 * m * r * r * u2 * k20 * k1 * k26 - k29 - m * r * r * k33 * k3 - k34
+            + k34) - m * r * r * u1 * u3 * k1 * k7 * k2 * k2;
+    let k36 = m * r * r * k0 * k35 * k2 * k3;
     let k37 = -k36;
-    let k38 = r * k2;
-    let k39 = r * k1;
-    let k40 = m * r * r * k0 * k6 * k1 * k2;
-    let k41 = -(-(m * r * r * k20 * k14 * k2 * k2) - m * r * r * k20 * k14 * k1 * k1
-        - 0.5 * m * r * r * k20 * k14 + m * k38 * k38 + m * k39 * k39 + 0.5 * k4) - k40
+    let k38 = r * k3;
+    let k39 = r * k2;
+    let k40 = m * r * r * k1 * k7 * k2 * k3;
+    let k41 = -(-(m * r * r * k20 * k0 * k3 * k3) - m * r * r * k20 * k0 * k2 * k2
+        - 0.5 * m * r * r * k20 * k0 + m * k38 * k38 + m * k39 * k39 + 0.5 * k5) - k40
         + k40;
-    let k42 = -(m * r * r * u1 * u3 * k14 * k1 * k1 * k41);
-    let k43 = m * r * r * u1 * u3 * k0 * k6 * k1 * k2;
+    let k42 = -(m * r * r * u1 * u3 * k0 * k2 * k2 * k41);
+    let k43 = m * r * r * u1 * u3 * k1 * k7 * k2 * k3;
     let k44 = -k43;
-    let k45 = -(m * r * r * u1 * u3 * k0 * k12 * k2 * k2 + k44 + k44);
-    let k46 = -(0.25 * m * r * k27 * k12);
-    let k47 = -(m * r * r * u1 * u3 * k0 * k1 * k1 * k12 + k43 + k43);
-    let k48 = m * r * r * u1 * u3 * k20 * k14 * k2 * k2;
-    let k49 = -(m * r * r * u1 * u3 * k20 * k14 * k1 * k1);
-    let k50 = m * r * r * u1 * u3 * k19 * k14 * k1 * k2;
-    let k51 = m * r * r * k28 * k2;
-    let k52 = -(m * r * r * u1 * u3 * k1 * k1);
-    let k53 = m * r * r * u1 * u3 * k2 * k2;
-    let k54 = -(-(k48 + k49 + k50) + k48 + k51 - 0.5 * m * r * r * u2 * k0 * k19 * k26
-        + k49 + k52 + m * r * r * (2.0 * k32 - k30 - k31) * k1 + k53 - (k52 + k53)
-        - (k51 - m * r * r * k1 * k33) + k50);
+    let k45 = -(m * r * r * u1 * u3 * k1 * k13 * k3 * k3 + k44 + k44);
+    let k46 = -(0.25 * m * r * k27 * k13);
+    let k47 = -(m * r * r * u1 * u3 * k1 * k2 * k2 * k13 + k43 + k43);
+    let k48 = m * r * r * u1 * u3 * k20 * k0 * k3 * k3;
+    let k49 = -(m * r * r * u1 * u3 * k20 * k0 * k2 * k2);
+    let k50 = m * r * r * u1 * u3 * k19 * k0 * k2 * k3;
+    let k51 = m * r * r * k28 * k3;
+    let k52 = -(m * r * r * u1 * u3 * k2 * k2);
+    let k53 = m * r * r * u1 * u3 * k3 * k3;
+    let k54 = -(-(k48 + k49 + k50) + k48 + k51 - 0.5 * m * r * r * u2 * k1 * k19 * k26
+        + k49 + k52 + m * r * r * (2.0 * k32 - k30 - k31) * k2 + k53 - (k52 + k53)
+        - (k51 - m * r * r * k2 * k33) + k50);
     let k55 = k45 + k46 + k47 + k54;
-    let k56 = m * r * r * u1 * u3 * k14 * k41 * k2 * k2;
-    let k57 = m * r * r * u1 * u3 * k25 * k14 * k1 * k2;
-    let k58 = m * r * r * u1 * u3 * k14 * k1 * k41 * k2;
+    let k56 = m * r * r * u1 * u3 * k0 * k41 * k3 * k3;
+    let k57 = m * r * r * u1 * u3 * k25 * k0 * k2 * k3;
+    let k58 = m * r * r * u1 * u3 * k0 * k2 * k41 * k3;
     let k59 = -(0.25 * m * r * r * k17 * k41);
-    let k60 = -(-(0.5 * m * r * r * u2 * k0 * k26 * k41) + k58
-        + m * r * r * k14 * k35 * k1 * k1 + m * r * r * k14 * k35 * k2 * k2
-        + 0.5 * m * r * r * k14 * k35 - k58) / k59;
-    let k61 = (-(-(0.5 * m * r * r * u2 * k0 * k25 * k26) + k37 + k37 + k42 + k36 + k36
-        + m * r * r * k14 * k55 * k1 * k1 + k56 + k57 - (k42 + k56 + k57)
-        + 0.5 * m * r * r * k14 * k55 + m * r * r * k14 * k55 * k2 * k2)
+    let k60 = -(-(0.5 * m * r * r * u2 * k1 * k26 * k41) + k58
+        + m * r * r * k0 * k35 * k2 * k2 + m * r * r * k0 * k35 * k3 * k3
+        + 0.5 * m * r * r * k0 * k35 - k58) / k59;
+    let k61 = (-(-(0.5 * m * r * r * u2 * k1 * k25 * k26) + k37 + k37 + k42 + k36 + k36
+        + m * r * r * k0 * k55 * k2 * k2 + k56 + k57 - (k42 + k56 + k57)
+        + 0.5 * m * r * r * k0 * k55 + m * r * r * k0 * k55 * k3 * k3)
         + 0.25 * m * r * r * k17 * k25 * k60) / k59;
-    let k62 = -(m * r * r * k14 * k6 * k1 * k2);
-    let k63 = (k15 + k16) / k5;
-    let k64 = m * r * r * k0 * k63 * k1 * k2;
-    let k65 = k0 * k14;
+    let k62 = -(m * r * r * k0 * k7 * k2 * k3);
+    let k63 = (k15 + k16) / k6;
+    let k64 = m * r * r * k1 * k63 * k2 * k3;
+    let k65 = k1 * k0;
     let k66 = k65 + k65;
-    let k67 = (k9 - 1.25 * m * r * r * k20 * k66 + k11 + 0.5 * m * r * r * k0) / k18;
+    let k67 = (k10 - 1.25 * m * r * r * k20 * k66 + k12 + 0.5 * m * r * r * k1) / k18;
     let k68 = -(k62 + k64)
-        - (-(0.5 * (m * r * r * k67 * k14 + m * r * r * k20 * k0))
-            - (m * r * r * k20 * k0 * k1 * k1 + m * r * r * k67 * k14 * k1 * k1)
-            - (m * r * r * k67 * k14 * k2 * k2 + m * r * r * k20 * k0 * k2 * k2)) + k62
+        - (-(0.5 * (m * r * r * k67 * k0 + m * r * r * k20 * k1))
+            - (m * r * r * k20 * k1 * k2 * k2 + m * r * r * k67 * k0 * k2 * k2)
+            - (m * r * r * k67 * k0 * k3 * k3 + m * r * r * k20 * k1 * k3 * k3)) + k62
         + k64;
-    let k69 = m * r * r * u1 * u3 * k0 * k1 * k41 * k2;
-    let k70 = m * r * r * k0 * k35 * k1 * k1;
-    let k71 = m * r * r * k0 * k35 * k2 * k2;
-    let k72 = m * r * r * u1 * u3 * k14 * k68 * k1 * k2;
-    let k73 = m * r * r * u1 * u3 * k20 * k0 * k1 * k2;
-    let k74 = m * r * r * u1 * u3 * k67 * k14 * k1 * k2;
+    let k69 = m * r * r * u1 * u3 * k1 * k2 * k41 * k3;
+    let k70 = m * r * r * k1 * k35 * k2 * k2;
+    let k71 = m * r * r * k1 * k35 * k3 * k3;
+    let k72 = m * r * r * u1 * u3 * k0 * k68 * k2 * k3;
+    let k73 = m * r * r * u1 * u3 * k20 * k1 * k2 * k3;
+    let k74 = m * r * r * u1 * u3 * k67 * k0 * k2 * k3;
     let k75 = -(k73 + k74
-        + m * r * r * k1
-            * (u1 * u1 * k0 * k2 - 2.0 * u1 * u2 * k14 * k1 + u2 * u2 * k0 * k2)
+        + m * r * r * k2
+            * (u1 * u1 * k1 * k3 - 2.0 * u1 * u2 * k0 * k2 + u2 * u2 * k1 * k3)
         - (k73 + k74)
         - 0.5
-            * (5.0 * m * r * r * u1 * u2 * k20 * k0 * k0
-                + m * r * r * u2 * k0 * k67 * k26 - m * r * r * u2 * k20 * k14 * k26)
-        - m * r * r * (2.0 * u1 * u2 * k14 * k2 + u2 * u2 * k0 * k1 + u1 * u1 * k0 * k1)
-            * k2 - 0.5 * m * r * r * u1 * u2 * k14);
-    let k76 = -(-(m * r * r * u1 * u3 * k14 * k6 * k2 * k2)
-        + m * r * r * u1 * u3 * k0 * k63 * k2 * k2);
-    let k77 = -(-(m * r * r * u1 * u3 * k14 * k6 * k1 * k1)
-        + m * r * r * u1 * u3 * k0 * k63 * k1 * k1);
-    let k78 = 5.0 * (r * u1 * u1 * k0 * k0 - r * u1 * u1 * k14 * k14) + 4.0 * g * k0
-        - 2.0 * r * u1 * u3 * k14;
-    let k79 = -(0.25 * (m * r * k6 * k78 + m * r * k27 * k63));
+            * (5.0 * m * r * r * u1 * u2 * k20 * k1 * k1
+                + m * r * r * u2 * k1 * k67 * k26 - m * r * r * u2 * k20 * k0 * k26)
+        - m * r * r * (2.0 * u1 * u2 * k0 * k3 + u2 * u2 * k1 * k2 + u1 * u1 * k1 * k2)
+            * k3 - 0.5 * m * r * r * u1 * u2 * k0);
+    let k76 = -(-(m * r * r * u1 * u3 * k0 * k7 * k3 * k3)
+        + m * r * r * u1 * u3 * k1 * k63 * k3 * k3);
+    let k77 = -(-(m * r * r * u1 * u3 * k0 * k7 * k2 * k2)
+        + m * r * r * u1 * u3 * k1 * k63 * k2 * k2);
+    let k78 = 5.0 * (r * u1 * u1 * k1 * k1 - r * u1 * u1 * k0 * k0) + 4.0 * g * k1
+        - 2.0 * r * u1 * u3 * k0;
+    let k79 = -(0.25 * (m * r * k7 * k78 + m * r * k27 * k63));
     let k80 = k75 + k76 + k77 + k79;
     let k81 = 0.25 * k60 * (m * r * r * k17 * k68 + 5.0 * m * r * r * k66 * k41)
         - (k69 + k70 + k71 - (k69 + k72)
-            + 0.5 * (m * r * r * k0 * k35 + m * r * r * k14 * k80)
+            + 0.5 * (m * r * r * k1 * k35 + m * r * r * k0 * k80)
             - 0.5
-                * (m * r * r * u2 * k0 * k26 * k68
-                    + 5.0 * m * r * r * u1 * u2 * k0 * k0 * k41
-                    - m * r * r * u2 * k14 * k26 * k41) + k72
-            + m * r * r * k14 * k1 * k1 * k80 + m * r * r * k14 * k2 * k2 * k80);
-    let k82 = m * r * r * u3 * k1 * k2;
-    let k83 = m * r * r * u3 * k20 * k14 * k1 * k2;
-    let k84 = u1 * k14 * k1;
-    let k85 = u1 * k14 * k2;
-    let k86 = r * u1 * k0 * k14;
-    let k87 = 2.0 * r * u3 * k0 + 5.0 * (k86 + k86);
-    let k88 = -(k82 + k83 - k83 - 2.5 * m * r * r * u2 * k20 * k0 * k14
-        - m * r * r * (k84 + k84 - 2.0 * u2 * k0 * k2) * k2 - k82
-        + m * r * r * k1 * (k85 + k85 + 2.0 * u2 * k0 * k1) + 0.5 * m * r * r * u2 * k0)
-        - m * r * r * u3 * k0 * k6 * k1 * k1 - 0.25 * m * r * k87 * k6
-        - m * r * r * u3 * k0 * k6 * k2 * k2;
-    let k89 = m * r * r * u3 * k14 * k1 * k41 * k2;
-    let k90 = u2 * k14 * k1;
-    let k91 = u2 * k14 * k2;
-    let k92 = 0.5 * m * r * r * u1 * k0
-        - m * r * r * (-(2.0 * u1 * k0 * k2) + k90 + k90) * k2
-        + m * r * r * (2.0 * u1 * k0 * k1 + k91 + k91) * k1
-        - 0.5 * m * r * r * k20 * k0 * k26;
-    let k93 = m * r * r * u1 * k1 * k2;
-    let k94 = m * r * r * u1 * k20 * k14 * k1 * k2;
-    let k95 = -(m * r * r * u1 * k0 * k6 * k2 * k2) - 0.5 * m * r * r * u1 * k0 * k6
-        - (k93 - k94 + k94 - k93 - 0.5 * m * r * r * u2 * k20 * k0)
-        - m * r * r * u1 * k0 * k6 * k1 * k1;
-    let k96 = m * r * r * u1 * k14 * k1 * k41 * k2;
+                * (m * r * r * u2 * k1 * k26 * k68
+                    + 5.0 * m * r * r * u1 * u2 * k1 * k1 * k41
+                    - m * r * r * u2 * k0 * k26 * k41) + k72
+            + m * r * r * k0 * k2 * k2 * k80 + m * r * r * k0 * k3 * k3 * k80);
+    let k82 = m * r * r * u3 * k2 * k3;
+    let k83 = m * r * r * u3 * k20 * k0 * k2 * k3;
+    let k84 = u1 * k0 * k2;
+    let k85 = u1 * k0 * k3;
+    let k86 = r * u1 * k1 * k0;
+    let k87 = 2.0 * r * u3 * k1 + 5.0 * (k86 + k86);
+    let k88 = -(k82 + k83 - k83 - 2.5 * m * r * r * u2 * k20 * k1 * k0
+        - m * r * r * (k84 + k84 - 2.0 * u2 * k1 * k3) * k3 - k82
+        + m * r * r * k2 * (k85 + k85 + 2.0 * u2 * k1 * k2) + 0.5 * m * r * r * u2 * k1)
+        - m * r * r * u3 * k1 * k7 * k2 * k2 - 0.25 * m * r * k87 * k7
+        - m * r * r * u3 * k1 * k7 * k3 * k3;
+    let k89 = m * r * r * u3 * k0 * k2 * k41 * k3;
+    let k90 = u2 * k0 * k2;
+    let k91 = u2 * k0 * k3;
+    let k92 = 0.5 * m * r * r * u1 * k1
+        - m * r * r * (-(2.0 * u1 * k1 * k3) + k90 + k90) * k3
+        + m * r * r * (2.0 * u1 * k1 * k2 + k91 + k91) * k2
+        - 0.5 * m * r * r * k20 * k1 * k26;
+    let k93 = m * r * r * u1 * k2 * k3;
+    let k94 = m * r * r * u1 * k20 * k0 * k2 * k3;
+    let k95 = -(m * r * r * u1 * k1 * k7 * k3 * k3) - 0.5 * m * r * r * u1 * k1 * k7
+        - (k93 - k94 + k94 - k93 - 0.5 * m * r * r * u2 * k20 * k1)
+        - m * r * r * u1 * k1 * k7 * k2 * k2;
+    let k96 = m * r * r * u1 * k0 * k2 * k41 * k3;
     let k97 = -k70;
-    let k98 = m * r * r * k0 * k55 * k1 * k2;
+    let k98 = m * r * r * k1 * k55 * k2 * k3;
     let k99 = -k69;
-    let k100 = m * r * r * k0 * k35 * k1 * k2;
+    let k100 = m * r * r * k1 * k35 * k2 * k3;
     let k101 = -(1.25 * m * r * r * k41);
-    let k102 = -(m * r * r * u1 * u3 * k0 * k41 * k2 * k2 + k100
-        + m * r * r * u1 * u3 * k0 * k1 * k1 * k41 - k100 + 0.25 * m * r * k27 * k41)
+    let k102 = -(m * r * r * u1 * u3 * k1 * k41 * k3 * k3 + k100
+        + m * r * r * u1 * u3 * k1 * k2 * k2 * k41 - k100 + 0.25 * m * r * k27 * k41)
         / k101;
-    let k103 = (-(k97 + m * r * r * u1 * u3 * k0 * k25 * k2 * k2 + k69 + k69
+    let k103 = (-(k97 + m * r * r * u1 * u3 * k1 * k25 * k3 * k3 + k69 + k69
         + 0.25 * m * r * k25 * k27 - (k97 + k71 + k98) + k71
-        + m * r * r * u1 * u3 * k0 * k25 * k1 * k1 + k98 + k99 + k99)
+        + m * r * r * u1 * u3 * k1 * k25 * k2 * k2 + k98 + k99 + k99)
         + 1.25 * m * r * r * k102 * k25) / k101;
-    let k104 = m * r * r * k0 * k1 * k2 * k80;
-    let k105 = m * r * r * k0 * k88 * k1 * k2;
-    let k106 = m * r * r * k0 * k92 * k1 * k2;
-    let k107 = m * r * r * k0 * k95 * k1 * k2;
+    let k104 = m * r * r * k1 * k2 * k3 * k80;
+    let k105 = m * r * r * k1 * k88 * k2 * k3;
+    let k106 = m * r * r * k1 * k92 * k2 * k3;
+    let k107 = m * r * r * k1 * k95 * k2 * k3;
     let k108 = -k41;
     let k109 = k35 / k108;
-    let k110 = r * u1 * u3 * k41 * k2;
-    let k111 = r * k35 * k1;
-    let k112 = r * k35 * k2;
-    let k113 = r * u1 * u3 * k1 * k41;
+    let k110 = r * u1 * u3 * k41 * k3;
+    let k111 = r * k35 * k2;
+    let k112 = r * k35 * k3;
+    let k113 = r * u1 * u3 * k2 * k41;
     let k114 = (k112 + k113) / k108;
     let k115 = (k111 - k110) / k108;
     out[0] = 0.0;
@@ -753,29 +829,28 @@ fn linearize_jacobians(
     out[52] = 0.0;
     out[53] = 0.0;
     out[54] = 0.0;
-    out[55] = -(m * r * r * k14 * k88 * k2 * k2 + k89 + 0.5 * m * r * r * k14 * k88
-        + m * r * r * k14 * k88 * k1 * k1 - k89 - 2.5 * m * r * r * u2 * k0 * k14 * k41)
+    out[55] = -(m * r * r * k0 * k88 * k3 * k3 + k89 + 0.5 * m * r * r * k0 * k88
+        + m * r * r * k0 * k88 * k2 * k2 - k89 - 2.5 * m * r * r * u2 * k1 * k0 * k41)
         / k59;
-    out[56] = -(-(0.5 * m * r * r * k92 * k14) - 0.5 * m * r * r * k0 * k26 * k41
-        - m * r * r * k92 * k14 * k1 * k1 - m * r * r * k92 * k14 * k2 * k2) / k59;
-    out[57] = -(m * r * r * k14 * k95 * k1 * k1 - 0.5 * m * r * r * u2 * k0 * k41
-        + m * r * r * k14 * k95 * k2 * k2 - k96 + k96 + 0.5 * m * r * r * k14 * k95)
-        / k59;
+    out[56] = -(-(0.5 * m * r * r * k92 * k0) - 0.5 * m * r * r * k1 * k26 * k41
+        - m * r * r * k92 * k0 * k2 * k2 - m * r * r * k92 * k0 * k3 * k3) / k59;
+    out[57] = -(m * r * r * k0 * k95 * k2 * k2 - 0.5 * m * r * r * u2 * k1 * k41
+        + m * r * r * k0 * k95 * k3 * k3 - k96 + k96 + 0.5 * m * r * r * k0 * k95) / k59;
     out[58] = 0.0;
     out[59] = 0.0;
     out[60] = k103;
-    out[61] = (-(k37 + m * r * r * u1 * u3 * k0 * k68 * k2 * k2 + k42
+    out[61] = (-(k37 + m * r * r * u1 * u3 * k1 * k68 * k3 * k3 + k42
         + 0.25 * (m * r * k41 * k78 + m * r * k27 * k68) + k104 - (k37 + k104)
-        + m * r * r * u1 * u3 * k0 * k68 * k1 * k1 - k56)
+        + m * r * r * u1 * u3 * k1 * k68 * k2 * k2 - k56)
         + 1.25 * m * r * r * k102 * k68) / k101;
     out[62] = 0.0;
     out[63] = 0.0;
     out[64] = 0.0;
-    out[65] = -(0.25 * m * r * k87 * k41 - k105 + m * r * r * u3 * k0 * k41 * k2 * k2
-        + k105 + m * r * r * u3 * k0 * k1 * k1 * k41) / k101;
+    out[65] = -(0.25 * m * r * k87 * k41 - k105 + m * r * r * u3 * k1 * k41 * k3 * k3
+        + k105 + m * r * r * u3 * k1 * k2 * k2 * k41) / k101;
     out[66] = -(-k106 + k106) / k101;
-    out[67] = -(-k107 + 0.5 * m * r * r * u1 * k0 * k41 + k107
-        + m * r * r * u1 * k0 * k41 * k2 * k2 + m * r * r * u1 * k0 * k1 * k1 * k41)
+    out[67] = -(-k107 + 0.5 * m * r * r * u1 * k1 * k41 + k107
+        + m * r * r * u1 * k1 * k41 * k3 * k3 + m * r * r * u1 * k1 * k2 * k2 * k41)
         / k101;
     out[68] = 0.0;
     out[69] = 0.0;
@@ -789,28 +864,28 @@ fn linearize_jacobians(
     out[77] = k95 / k108;
     out[78] = 0.0;
     out[79] = 0.0;
-    out[80] = (k110 - k111 + k25 * k114 + r * k55 * k2 + r * u1 * u3 * k25 * k1) / k108;
-    out[81] = (k68 * k114 + r * u1 * u3 * k68 * k1 + r * k2 * k80) / k108;
+    out[80] = (k110 - k111 + k25 * k114 + r * k55 * k3 + r * u1 * u3 * k25 * k2) / k108;
+    out[81] = (k68 * k114 + r * u1 * u3 * k68 * k2 + r * k3 * k80) / k108;
     out[82] = 0.0;
     out[83] = 0.0;
     out[84] = 0.0;
-    out[85] = (r * u3 * k1 * k41 + r * k88 * k2) / k108;
-    out[86] = -(r * k92 * k2) / k108;
-    out[87] = (r * u1 * k1 * k41 + r * k95 * k2) / k108;
+    out[85] = (r * u3 * k2 * k41 + r * k88 * k3) / k108;
+    out[86] = -(r * k92 * k3) / k108;
+    out[87] = (r * u1 * k2 * k41 + r * k95 * k3) / k108;
     out[88] = 0.0;
     out[89] = 0.0;
-    out[90] = (k112 - (r * u1 * u3 * k25 * k2 - k113) + r * k55 * k1 + k25 * k115)
+    out[90] = (k112 - (r * u1 * u3 * k25 * k3 - k113) + r * k55 * k2 + k25 * k115)
         / k108;
-    out[91] = (k68 * k115 - r * u1 * u3 * k68 * k2 + r * k1 * k80) / k108;
+    out[91] = (k68 * k115 - r * u1 * u3 * k68 * k3 + r * k2 * k80) / k108;
     out[92] = 0.0;
     out[93] = 0.0;
     out[94] = 0.0;
-    out[95] = (-(r * u3 * k41 * k2) + r * k88 * k1) / k108;
-    out[96] = -(r * k92 * k1) / k108;
-    out[97] = (r * k95 * k1 - r * u1 * k41 * k2) / k108;
+    out[95] = (-(r * u3 * k41 * k3) + r * k88 * k2) / k108;
+    out[96] = -(r * k92 * k2) / k108;
+    out[97] = (r * k95 * k2 - r * u1 * k41 * k3) / k108;
     out[98] = 0.0;
     out[99] = 0.0;
-    out[100] = r * u3 * k1;
+    out[100] = r * u3 * k2;
     out[101] = 0.0;
     out[102] = 0.0;
     out[103] = 0.0;
@@ -820,7 +895,7 @@ fn linearize_jacobians(
     out[107] = -k38;
     out[108] = 1.0;
     out[109] = 0.0;
-    out[110] = -(r * u3 * k2);
+    out[110] = -(r * u3 * k3);
     out[111] = 0.0;
     out[112] = 0.0;
     out[113] = 0.0;
@@ -852,7 +927,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 1374 operations before the elimination.
+/// The Jacobian body costs 1372 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -1001,7 +1076,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 275;
+pub const U_DOT_OPS: usize = 273;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
@@ -1270,6 +1345,26 @@ impl crate::Model for Model {
             fixed(u, "u")?,
             fixed(p, "p")?,
             fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
     }

@@ -1,0 +1,70 @@
+//! Constraint drift and its remedies, side by side: long runs of the constrained scenarios
+//! (Example 3, the four-bar through its toggles, the rolling disc, the sleigh) at DOPRI5 rtol
+//! 1e-8, atol 1e-10, with no stabilization, projection after every step, and Baumgarte's
+//! stabilization at two gains. Per run: the worst configuration and velocity residuals over
+//! the samples, the worst relative energy error (where the model defines one:
+//! Example 3's spring is not among the loads the energy covers), right-hand-side
+//! calls, projections and the wall time (best of 3).
+//!
+//! `cargo run --release -p kane-examples --bin drift [t_end]` (default 100 s); prints a
+//! markdown table and writes `out/drift.json`.
+
+use kane_examples::scenarios::scenarios;
+use kane_runtime::{Method, Record, Simulation, Stabilization, simulate};
+use std::time::Instant;
+
+fn worst(rows: &[Vec<f64>]) -> f64 {
+    rows.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn energy_error(rec: &Record) -> f64 {
+    if rec.energy.first().is_none_or(|e| e.is_empty()) {
+        return f64::NAN;
+    }
+    let total: Vec<f64> = rec.energy.iter().map(|e| e.iter().sum()).collect();
+    let Some(e0) = total.first() else { return f64::NAN };
+    let scale = rec.energy[0].iter().fold(0.0f64, |m, x| m.max(x.abs())).max(e0.abs());
+    total.iter().fold(0.0f64, |m, e| m.max((e - e0).abs())) / scale
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let t_end: f64 = match std::env::args().nth(1) {
+        Some(s) => s.parse().map_err(|_| format!("t_end must be a number of seconds, got `{s}`"))?,
+        None => 100.0,
+    };
+    let remedies = [
+        ("none", Stabilization::None),
+        ("projection", Stabilization::Projection),
+        ("baumgarte 10/s", Stabilization::Baumgarte { alpha: 10.0, beta: 10.0 }),
+        ("baumgarte 40/s", Stabilization::Baumgarte { alpha: 40.0, beta: 40.0 }),
+    ];
+    println!("| scenario ({t_end} s) | remedy | worst position residual | worst velocity residual | worst relative energy error | rhs calls | projections | wall time |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut json = Vec::new();
+    for sc in scenarios()? {
+        if !["paper_ex3", "four_bar", "rolling_disc", "sleigh"].contains(&sc.name) {
+            continue;
+        }
+        for (label, stabilization) in remedies {
+            let s = Simulation { t_end, samples: 1001, method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 }, stabilization, ..sc.sim.clone() };
+            let mut best = f64::INFINITY;
+            let mut rec = None;
+            for _ in 0..3 {
+                let t = Instant::now();
+                rec = Some(simulate(sc.model.as_ref(), &s, &|_, _| {})?);
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            let rec = rec.expect("three runs");
+            let (rp, rv, de) = (worst(&rec.residual_position), worst(&rec.residual_velocity), energy_error(&rec));
+            let rp_s = if sc.model.n_position_constraints() == 0 { "—".to_string() } else { format!("{rp:.1e}") };
+            let de_s = if sc.model.has_energy() { format!("{de:.1e}") } else { "—".to_string() };
+            println!("| {} | {label} | {rp_s} | {rv:.1e} | {de_s} | {} | {} | {:.2} ms |", sc.name, rec.rhs_calls, rec.projections, best * 1e3);
+            json.push(serde_json::json!({"scenario": sc.name, "t_end": t_end, "remedy": label, "worst_position_residual": rp, "worst_velocity_residual": rv,
+                "worst_relative_energy_error": if de.is_nan() { serde_json::Value::Null } else { serde_json::json!(de) }, "rhs_calls": rec.rhs_calls, "projections": rec.projections, "wall_seconds": best}));
+        }
+    }
+    let out = kane_examples::workspace_root().join("out");
+    std::fs::create_dir_all(&out)?;
+    std::fs::write(out.join("drift.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    Ok(())
+}
