@@ -92,13 +92,32 @@ fn baumgarte_inputs_are_checked() {
     assert!(err.contains("non-negative") && err.contains("alpha -1"), "{err}");
     sim.stabilization = kane_runtime::Stabilization::Baumgarte { alpha: 5.0, beta: 5.0 };
     assert!(simulate(ex3, &sim, &|_, _| {}).is_ok());
-    let err = simulate(&paper_ex3_numeric::Model, &sim, &|_, _| {}).unwrap_err().to_string();
+    let err = simulate(&WithoutCorrection(ex3), &sim, &|_, _| {}).unwrap_err().to_string();
     assert!(err.contains("without `u_dot_corrected`") && err.contains("paper_ex3"), "{err}");
 }
 
-/// Generated like every model, without `u_dot_corrected` (see `kane_sym::generate::bench_models`).
-#[path = "../examples/benches/models/paper_ex3_numeric.rs"]
-mod paper_ex3_numeric;
+/// A model as generated without `Options::stabilization`: everything but `u_dot_corrected`.
+struct WithoutCorrection(&'static dyn kane_runtime::Model);
+
+#[rustfmt::skip]
+impl kane_runtime::Model for WithoutCorrection {
+    fn name(&self) -> &'static str { self.0.name() }
+    fn coordinates(&self) -> &'static [&'static str] { self.0.coordinates() }
+    fn speeds(&self) -> &'static [&'static str] { self.0.speeds() }
+    fn n_independent(&self) -> usize { self.0.n_independent() }
+    fn parameters(&self) -> &'static [&'static str] { self.0.parameters() }
+    fn inputs(&self) -> &'static [&'static str] { self.0.inputs() }
+    fn n_position_constraints(&self) -> usize { self.0.n_position_constraints() }
+    fn has_constraint_forces(&self) -> bool { self.0.has_constraint_forces() }
+    fn uses(&self, o: kane_runtime::Output) -> kane_runtime::Uses { self.0.uses(o) }
+    fn q_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.q_dot(t, q, u, p, w, out) }
+    fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.u_dot(t, q, u, p, w, out) }
+    fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], ud: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_forces(t, q, u, ud, p, w, out) }
+    fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.constraint_matrix(t, q, p, w, out) }
+    fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_position(t, q, p, w, out) }
+    fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.residual_velocity(t, q, u, p, w, out) }
+    fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), kane_runtime::EvalError> { self.0.position_jacobian(t, q, p, w, out) }
+}
 
 /// The benchmark bicycle at 5 m/s (between the weave and capsize speeds, so self-stable by the
 /// linear theory) recovers from a lean-rate kick on the nonlinear model, and conserves energy

@@ -90,12 +90,16 @@ proptest! {
     /// the rate is `shift` (same bound), and `shift = 0` gives `u_dot` to rounding (1e-12 of
     /// the rate scale: the two are separately emitted roundings of the same closed form).
     #[test]
-    fn accelerations_keep_the_velocity_constraints(k in 0usize..4, q in proptest::collection::vec(-1.0f64..1.0, 8), u in proptest::collection::vec(-1.0f64..1.0, 8),
+    fn accelerations_keep_the_velocity_constraints(k in 0usize..7, q in proptest::collection::vec(-1.0f64..1.0, 8), u in proptest::collection::vec(-1.0f64..1.0, 8),
                                                    shift in proptest::collection::vec(-1.0f64..1.0, 8), shifted in any::<bool>()) {
         let (m, p): (&dyn Model, Vec<f64>) = match k {
             0 => (&models::chaplygin_sleigh::Model, vec![1.3, 0.7, 0.4]),
             1 => (&models::rolling_disc::Model, vec![1.3, 0.7, 9.81]),
             2 => (&models::paper_ex2::Model, vec![1.3]),
+            // The numeric variants: `u_dot_corrected` by the shifted right-hand side.
+            3 => (&chaplygin_sleigh_numeric::Model, vec![1.3, 0.7, 0.4]),
+            4 => (&rolling_disc_numeric::Model, vec![1.3, 0.7, 9.81]),
+            5 => (&paper_ex2_numeric::Model, vec![1.3]),
             _ => (&models::whipple_bicycle::Model, kane_examples::bicycle::benchmark_parameters().unwrap().to_vec()),
         };
         let (nq, nu) = (m.nq(), m.nu());
@@ -105,7 +109,7 @@ proptest! {
             q0[3] *= 0.5;
             q0[5] *= 0.5;
         }
-        if m.name() == "rolling_disc" {
+        if m.name().starts_with("rolling_disc") {
             q0[1] *= 0.8;
         }
         let w = vec![0.0; m.inputs().len()];
@@ -142,3 +146,14 @@ proptest! {
         }
     }
 }
+
+/// Benchmark-only numeric variants, generated like every model (`kane_sym::generate::bench_models`).
+#[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
+#[allow(dead_code)]
+mod chaplygin_sleigh_numeric;
+#[path = "../examples/benches/models/rolling_disc_numeric.rs"]
+#[allow(dead_code)]
+mod rolling_disc_numeric;
+#[path = "../examples/benches/models/paper_ex2_numeric.rs"]
+#[allow(dead_code)]
+mod paper_ex2_numeric;

@@ -181,16 +181,22 @@ fn ldlt_solve_matches_general_lu() {
 /// The benchmark-only numeric variants of the constrained models (generated like every model;
 /// see `kane_sym::generate::bench_models`).
 #[path = "../examples/benches/models/paper_ex1_numeric.rs"]
+#[allow(dead_code)]
 mod paper_ex1_numeric;
 #[path = "../examples/benches/models/paper_ex2_numeric.rs"]
+#[allow(dead_code)]
 mod paper_ex2_numeric;
 #[path = "../examples/benches/models/paper_ex3_numeric.rs"]
+#[allow(dead_code)]
 mod paper_ex3_numeric;
 #[path = "../examples/benches/models/four_bar_numeric.rs"]
+#[allow(dead_code)]
 mod four_bar_numeric;
 #[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
+#[allow(dead_code)]
 mod chaplygin_sleigh_numeric;
 #[path = "../examples/benches/models/rolling_disc_numeric.rs"]
+#[allow(dead_code)]
 mod rolling_disc_numeric;
 
 /// The emitted reduced solve of a constrained `T u' = rhs` (u_D' from the rows `A1 = [-A I]`,

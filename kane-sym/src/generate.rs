@@ -314,7 +314,9 @@ pub fn bench_models() -> Vec<BenchModel> {
         } else {
             (Inversion::Symbolic, "symbolic", "`u'` in closed form (symbolic elimination), not solved numerically")
         };
-        out.push(BenchModel { module: format!("{zoo}_{suffix}"), zoo: zoo.to_string(), what: format!("`{zoo}` with {what}."), options: Options { inversion, ..base() } });
+        // With `u_dot_corrected`, as in kane-runtime: the numeric variants are where its
+        // shifted-right-hand-side form is emitted, and the tests include them.
+        out.push(BenchModel { module: format!("{zoo}_{suffix}"), zoo: zoo.to_string(), what: format!("`{zoo}` with {what}."), options: Options { inversion, stabilization: true, ..base() } });
     }
     for zoo in ["pendulum_cart_10", "whipple_bicycle"] {
         let scene = bench_scene(zoo).expect("defined above");

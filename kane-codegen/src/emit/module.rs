@@ -832,6 +832,8 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
         let wc = format_ident!("{}_INPUTS", fname.to_uppercase());
         quote!(#rt::Output::#variant => #rt::Uses { parameters: &#pc, inputs: &#wc },)
     });
+    // Not generated: the arguments go unread.
+    let fc_attr = if has_fc { quote!() } else { quote!(#[allow(unused_variables)]) };
     let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
     let energy_items = if eqs.energy.is_some() {
         quote! {
@@ -903,6 +905,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 u_dot(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
             }
+            #fc_attr
             fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 #fc_body
             }
