@@ -9,7 +9,7 @@
 //!   (partitioned, through its toggle positions), `bicycle` (the benchmark bicycle at 5 m/s
 //!   after a lean-rate kick): against DOPRI5 at rtol 1e-14, atol 1e-16, the tightest f64 run
 //!   (no analytic solution; the reference is f64, so errors below ~1e-12 are not resolved).
-//!   Error: the largest absolute difference over the final q and u.
+//!   Error: the largest absolute difference over the final q and u. `rolling_disc` likewise.
 //!
 //! Writes `out/work-precision/<scenario>.json` and `.svg`; prints markdown tables.
 //! `cargo run --release -p kane-examples --bin work-precision [scenario ...]`
