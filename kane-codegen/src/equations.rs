@@ -23,14 +23,14 @@ pub enum Accelerations {
     },
 }
 
-/// How `u_dot_corrected` (u' with the acceleration-level constraints shifted by `delta`) is
+/// How `u_dot_corrected` (u' with the acceleration-level constraints shifted by `shift`) is
 /// given, when it is wanted.
 #[derive(Clone, Debug)]
 pub enum Corrected {
     /// Closed forms over the [`VarKind::Correction`](crate::VarKind::Correction) variables, one
     /// per speed (for an [`Accelerations::Explicit`] `u'`).
     Explicit(Vec<NodeId>),
-    /// `T u' = rhs + [delta; 0]`: the generated code shifts the first `n - p` entries of the
+    /// `T u' = rhs + [shift; 0]`: the generated code shifts the first `n - p` entries of the
     /// right-hand side of `linear_system` (for an [`Accelerations::Linear`] `u'`).
     ShiftedRhs,
 }
@@ -58,9 +58,9 @@ pub struct Equations {
     pub q_dot: Vec<NodeId>,
     /// `u'`.
     pub u_dot: Accelerations,
-    /// Emit `u_dot_corrected(.., delta, out)`: `u'` with the acceleration-level constraints
-    /// `u_D' - A u_I' - A' u_I - B' = delta` instead of `= 0`. Baumgarte stabilization drives
-    /// `delta` from the constraint residuals; `None` where it is not wanted (or there are no
+    /// Emit `u_dot_corrected(.., shift, out)`: `u'` with the acceleration-level constraints
+    /// `u_D' - A u_I' - A' u_I - B' = shift` instead of `= 0`. Baumgarte stabilization drives
+    /// `shift` from the constraint residuals; `None` where it is not wanted (or there are no
     /// constraints).
     pub u_dot_corrected: Option<Corrected>,
     /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed, written in

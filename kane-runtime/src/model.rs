@@ -123,10 +123,10 @@ pub trait Model {
     fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
 
     /// `u'` with the acceleration-level constraints shifted, `u_D' - A u_I' - A' u_I - B' =
-    /// delta` (one entry per dependent speed; `delta = 0` gives [`Model::u_dot`]): what
+    /// shift` (one entry per dependent speed; `shift = 0` gives [`Model::u_dot`]): what
     /// Baumgarte stabilization integrates. Generated on request (`Options::stabilization`).
     #[allow(clippy::too_many_arguments)]
-    fn u_dot_corrected(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _delta: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
+    fn u_dot_corrected(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _shift: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
         Err(EvalError::NotGenerated { output: "u_dot_corrected" })
     }
 

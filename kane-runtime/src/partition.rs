@@ -82,6 +82,28 @@ impl Partitioned {
         }
     }
 
+    /// Speeds' rates `out` from `eval(member, u in its order, its out)` in the partition of the
+    /// step, mapped back to the caller's speed order.
+    #[allow(clippy::too_many_arguments)]
+    fn accelerations(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+        eval: impl Fn(&dyn Model, &[f64], &mut [f64]) -> Result<(), EvalError>,
+    ) -> Result<(), EvalError> {
+        self.check("u", u)?;
+        self.check("out", out)?;
+        let k = self.current(t, q, p, w);
+        let mut v = vec![0.0; out.len()];
+        eval(self.members[k], &self.to_member(k, u), &mut v)?;
+        self.from_member(k, &v, out);
+        Ok(())
+    }
+
     fn check(&self, what: &'static str, s: &[f64]) -> Result<(), EvalError> {
         if s.len() != self.members[0].nu() {
             return Err(EvalError::Dimension { argument: what, expected: self.members[0].nu(), found: s.len() });
@@ -129,23 +151,11 @@ impl Model for Partitioned {
         self.members[k].q_dot(t, q, &self.to_member(k, u), p, w, out)
     }
     fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
-        self.check("u", u)?;
-        self.check("out", out)?;
-        let k = self.current(t, q, p, w);
-        let mut v = vec![0.0; out.len()];
-        self.members[k].u_dot(t, q, &self.to_member(k, u), p, w, &mut v)?;
-        self.from_member(k, &v, out);
-        Ok(())
+        self.accelerations(t, q, u, p, w, out, |m, u, v| m.u_dot(t, q, u, p, w, v))
     }
     /// Baumgarte's shift is formed in the partition of the step, from its own residuals.
     fn u_dot_baumgarte(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
-        self.check("u", u)?;
-        self.check("out", out)?;
-        let k = self.current(t, q, p, w);
-        let mut v = vec![0.0; out.len()];
-        self.members[k].u_dot_baumgarte(t, q, &self.to_member(k, u), p, w, alpha, beta, &mut v)?;
-        self.from_member(k, &v, out);
-        Ok(())
+        self.accelerations(t, q, u, p, w, out, |m, u, v| m.u_dot_baumgarte(t, q, u, p, w, alpha, beta, v))
     }
     fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
         self.check("u", u)?;

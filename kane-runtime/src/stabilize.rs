@@ -53,16 +53,9 @@ pub fn project(model: &dyn Model, t: f64, x: &mut [f64], p: &[f64], w: &[f64]) -
             if f.iter().all(|r| r.abs() <= 4.0 * f64::EPSILON * scale) {
                 break;
             }
-            // (J J^T) y = f, then dq = -J^T y.
-            let mut m = vec![vec![0.0; npos]; npos];
-            for i in 0..npos {
-                for j in 0..npos {
-                    m[i][j] = (0..nq).map(|k| jac[i * nq + k] * jac[j * nq + k]).sum();
-                }
-            }
-            let Some(y) = solve_dense(m, f.clone()) else { break };
-            for k in 0..nq {
-                q[k] -= (0..npos).map(|i| jac[i * nq + k] * y[i]).sum::<f64>();
+            let Some(dq) = min_norm(&jac, nq, &f) else { break };
+            for (qk, d) in q.iter_mut().zip(dq) {
+                *qk -= d;
             }
             moved = true;
         }
@@ -80,7 +73,16 @@ pub fn project(model: &dyn Model, t: f64, x: &mut [f64], p: &[f64], w: &[f64]) -
     moved
 }
 
-/// Gaussian elimination with partial pivoting for the small normal equations of a projection.
+/// The minimal-norm `x` with `J x = f`: `J^T (J J^T)^-1 f`, for `J` row-major with `cols`
+/// columns and one row per entry of `f`; `None` where `J J^T` is singular.
+fn min_norm(j: &[f64], cols: usize, f: &[f64]) -> Option<Vec<f64>> {
+    let rows = f.len();
+    let m = (0..rows).map(|a| (0..rows).map(|b| (0..cols).map(|k| j[a * cols + k] * j[b * cols + k]).sum()).collect()).collect();
+    let y = solve_dense(m, f.to_vec())?;
+    Some((0..cols).map(|k| (0..rows).map(|a| j[a * cols + k] * y[a]).sum()).collect())
+}
+
+/// Gaussian elimination with partial pivoting for the small normal equations of [`min_norm`].
 fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
     for k in 0..n {
@@ -106,10 +108,10 @@ fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 }
 
 /// `u'` under Baumgarte stabilization with gains `alpha`, `beta` (see
-/// [`Stabilization::Baumgarte`]): the shift `delta = -2 alpha e_v - beta^2 J_D^+ f` from the
+/// [`Stabilization::Baumgarte`]): the shift `-2 alpha e_v - beta^2 J_D^+ f` from the
 /// generated residuals, the generated position Jacobian and `q' = C u + D` (whose columns `C_D`
 /// it reads off by evaluating `q'` at unit dependent speeds: `q'` is affine in `u`), then the
-/// generated [`Model::u_dot_corrected`]. On the constraints `delta = 0` and this is `u_dot`.
+/// generated [`Model::u_dot_corrected`]. On the constraints the shift is zero and this is `u_dot`.
 ///
 /// # Errors
 /// [`EvalError::NotGenerated`] when the model has no `u_dot_corrected`; [`EvalError::Singular`]
@@ -122,10 +124,10 @@ pub fn baumgarte_u_dot<M: Model + ?Sized>(model: &M, t: f64, q: &[f64], u: &[f64
     if nd == 0 {
         return model.u_dot(t, q, u, p, w, out);
     }
-    let mut delta = vec![0.0; nd];
-    model.residual_velocity(t, q, u, p, w, &mut delta)?;
-    for d in delta.iter_mut() {
-        *d *= -2.0 * alpha;
+    let mut shift = vec![0.0; nd];
+    model.residual_velocity(t, q, u, p, w, &mut shift)?;
+    for s in shift.iter_mut() {
+        *s *= -2.0 * alpha;
     }
     if npos > 0 && beta != 0.0 {
         let mut f = vec![0.0; npos];
@@ -146,13 +148,11 @@ pub fn baumgarte_u_dot<M: Model + ?Sized>(model: &M, t: f64, q: &[f64], u: &[f64
                     jd[i * nd + k] = (0..nq).map(|j| jac[i * nq + j] * (col[j] - base[j])).sum();
                 }
             }
-            // h = J_D^T (J_D J_D^T)^-1 f.
-            let m: Vec<Vec<f64>> = (0..npos).map(|i| (0..npos).map(|j| (0..nd).map(|k| jd[i * nd + k] * jd[j * nd + k]).sum()).collect()).collect();
-            let y = solve_dense(m, f).ok_or(EvalError::Singular { pivot: 0 })?;
-            for k in 0..nd {
-                delta[k] -= beta * beta * (0..npos).map(|i| jd[i * nd + k] * y[i]).sum::<f64>();
+            let h = min_norm(&jd, nd, &f).ok_or(EvalError::Singular { pivot: 0 })?;
+            for (s, h) in shift.iter_mut().zip(h) {
+                *s -= beta * beta * h;
             }
         }
     }
-    model.u_dot_corrected(t, q, u, p, w, &delta, out)
+    model.u_dot_corrected(t, q, u, p, w, &shift, out)
 }

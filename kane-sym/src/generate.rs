@@ -37,7 +37,7 @@ pub struct Options {
     /// Emit kinetic and potential energy, where the model defines them.
     pub energy: bool,
     /// Emit `u_dot_corrected` (u' with the acceleration-level constraints shifted by a
-    /// caller's `delta`), which Baumgarte stabilization integrates; models without constraints
+    /// caller's `shift`), which Baumgarte stabilization integrates; models without constraints
     /// have nothing to shift and skip it.
     pub stabilization: bool,
     /// Code generation settings.

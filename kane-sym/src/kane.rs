@@ -605,7 +605,7 @@ impl KaneEquations {
     }
 
     /// [`KaneEquations::solve_for`], with `u'` also for shifted acceleration-level
-    /// constraints when `corrected` is set: `u_D' - A u_I' - A' u_I - B' = delta`, `delta` the
+    /// constraints when `corrected` is set: `u_D' - A u_I' - A' u_I - B' = shift`, `shift` the
     /// symbols [`KaneEquations::correction_symbol`] (what Baumgarte stabilization needs; the
     /// generated `u_dot_corrected`). Without constraints there is nothing to shift and
     /// `corrected` is ignored.
@@ -613,10 +613,10 @@ impl KaneEquations {
         crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected))
     }
 
-    /// The shift `delta_k` of the `k`-th acceleration-level constraint in
+    /// The shift `shift_k` of the `k`-th acceleration-level constraint in
     /// [`KaneEquations::solve_outputs`].
     pub fn correction_symbol(&self, k: usize) -> Symbol {
-        self.symbols.intermediate(&format!("delta_{k}"))
+        self.symbols.intermediate(&format!("shift_{k}"))
     }
 
     fn solve_at_level(&self, how: Inversion, constraint_forces: bool, corrected: bool) -> Result<Solution> {
@@ -689,13 +689,13 @@ impl KaneEquations {
         let corr = matmul(&a2q, &e_b1);
         let a2fl = matmul(&a2, &fl.iter().map(|x| vec![x.clone()]).collect::<Vec<_>>());
         let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&a2fl[i][0] - &corr[i][0]))]).collect();
-        // With shifted constraints b1 becomes b1 + delta: the same elimination on a second
-        // right-hand side, r - (A2 Q)_D delta.
-        let delta: Vec<Atom> = (0..if corrected { n - p } else { 0 }).map(|k| Atom::var(self.correction_symbol(k))).collect();
+        // With shifted constraints b1 becomes b1 + shift: the same elimination on a second
+        // right-hand side, r - (A2 Q)_D shift.
+        let shift: Vec<Atom> = (0..if corrected { n - p } else { 0 }).map(|k| Atom::var(self.correction_symbol(k))).collect();
         let mut rc: Vec<Atom> = if corrected {
             let mut e_d = vec![vec![Atom::num(0)]; n];
             for k in 0..n - p {
-                e_d[p + k][0] = delta[k].clone();
+                e_d[p + k][0] = shift[k].clone();
             }
             let cd = matmul(&a2q, &e_d);
             (0..p).map(|i| simplify(&(&r[i][0] - &cd[i][0]))).collect()
@@ -755,7 +755,7 @@ impl KaneEquations {
         };
         let ud = back_substitute(&r, &b1);
         let u_dot_corrected = corrected.then(|| {
-            let b1c: Vec<Atom> = b1.iter().zip(&delta).map(|(b, d)| b + d).collect();
+            let b1c: Vec<Atom> = b1.iter().zip(&shift).map(|(b, d)| b + d).collect();
             back_substitute(&rc, &b1c)
         });
         // F^c = Q u' - (F - L) with the closed-form u': forces on unconstrained speeds cancel
