@@ -328,3 +328,79 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
     }
 }
 
+
+/// A run of `model` and its final `[q; u]`.
+fn final_state(model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
+    let rec = simulate(model, sim, &|_, _| {}).unwrap();
+    rec.q.last().unwrap().iter().chain(rec.u.last().unwrap()).copied().collect()
+}
+
+/// The final state of `sim` by `tests/reference/trajectory.py`: the independent formulation
+/// `formulation` (hand-written in `tests/reference/`) integrated in 30-digit decimal
+/// arithmetic by extrapolation of order 16; checks the script's own error estimate.
+fn decimal_final_state(formulation: &str, model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
+    let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
+    let doc = serde_json::json!({
+        "model": formulation, "t0": sim.t0, "t_end": sim.t_end,
+        "q": named(model.coordinates(), &sim.q0), "u": named(model.speeds(), &sim.u0),
+        "params": named(model.parameters(), &sim.params), "inputs": named(model.inputs(), &sim.inputs),
+        "tol": "1e-20", "digits": 30,
+    });
+    let out = kane_tests::run_reference("trajectory.py", &doc);
+    // The reference must be far below the errors it measures (1e-8 and up, below).
+    assert!(out["error_estimate"].as_f64().unwrap() < 1e-14, "decimal reference not converged: {out}");
+    let value = |g: &str, n: &str| out[g][n].as_str().unwrap().parse::<f64>().unwrap();
+    model.coordinates().iter().map(|n| value("q", n)).chain(model.speeds().iter().map(|n| value("u", n))).collect()
+}
+
+/// RK4 on kane's generated `u'` converges at fourth order to a trajectory computed without
+/// kane: a formulation written by hand (d'Alembert's principle for the double pendulum on a
+/// free cart; Lagrange multipliers on three angles for the four-bar, whose kane model is
+/// Kane's full-order `T u' = rhs` with `A'`, `B'`) integrated in decimal arithmetic. Halving
+/// the step must divide the final-state error by 2^4 = 16, up to the next term of the error
+/// expansion (`O(h)` relative). At dt = 0.02 that term is still large (measured ratio 34 for
+/// the pendulum), from 0.01 on the ratios are 15.3-15.9 (errors 7e-6 down to 1.4e-8), so
+/// the band is 16 ± 25%. A model whose `u'` differed from the independent one by `d` would
+/// stall at an error ~`d` and the ratio would fall towards 1; a first-order slip in the
+/// integrator would give 2. The reference's own error estimate must be below 1e-14, a
+/// millionth of the smallest error measured.
+#[test]
+fn rk4_converges_at_fourth_order_to_an_independent_decimal_trajectory() {
+    let pendulum = models::by_name("pendulum_cart_2").unwrap();
+    let four_bar = models::by_name("four_bar").unwrap();
+    let (la, lb, lc, ln, m1, m2, g) = (1.0f64, 2.2, 1.8, 2.5, 1.0, 0.7, 9.81);
+    // A consistent four-bar start: q1 given, q3 and q2 closing the loop, the crank turning.
+    let q1: f64 = 0.8;
+    let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
+    let d = (ax * ax + ay * ay).sqrt();
+    let q3 = ay.atan2(ax) + ((lc * lc + d * d - lb * lb) / (2.0 * lc * d)).acos();
+    let q2 = (lc * q3.sin() - la * q1.sin()).atan2(ln + lc * q3.cos() - la * q1.cos());
+    // Velocities: u1 = 1 and (u2, u3) from the two velocity constraints.
+    let (det, w) = (lb * lc * (q3 - q2).sin(), 1.0);
+    let u2 = la * lc * (q1 - q3).sin() * w / det;
+    let u3 = la * lb * (q1 - q2).sin() * w / det;
+    let base = |params: Vec<f64>, inputs: Vec<f64>, q0: Vec<f64>, u0: Vec<f64>| Simulation {
+        params, inputs, q0, u0, t0: 0.0, t_end: 1.0, samples: 2, method: Method::Rk4 { dt: 0.1 }, stabilization: kane_runtime::Stabilization::None,
+    };
+    let cases = [
+        ("pendulum_cart_2", pendulum, base(vec![1.0, 0.5, 0.7, 1.0, 0.8, 9.81], vec![0.0], vec![0.0, -0.3, 0.9], vec![0.0, 0.5, -0.4])),
+        ("four_bar", four_bar, base(vec![la, lb, lc, ln, m1, m2, g], vec![], vec![q1, q2, q3], vec![w, u2, u3])),
+    ];
+    for (formulation, model, sim) in cases {
+        let reference = decimal_final_state(formulation, model, &sim);
+        let errors: Vec<f64> = [0.01, 0.005, 0.0025]
+            .iter()
+            .map(|&dt| {
+                let x = final_state(model, &Simulation { method: Method::Rk4 { dt }, ..sim.clone() });
+                x.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+            })
+            .collect();
+        let ratios = [errors[0] / errors[1], errors[1] / errors[2]];
+        eprintln!("{formulation}: RK4 errors at dt 0.01, 0.005, 0.0025: {errors:?}, ratios {ratios:?}");
+        // The smallest error must be far above f64 rounding (~1e-15) for the ratio to mean anything.
+        assert!(errors[2] > 1e-12, "{formulation}: errors {errors:?} too small to measure an order");
+        for r in ratios {
+            assert!((12.0..20.0).contains(&r), "{formulation}: error ratio {r} per halving, expected 16 (errors {errors:?})");
+        }
+    }
+}

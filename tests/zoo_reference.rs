@@ -138,9 +138,13 @@ fn chaplygin_sleigh_matches_lagrange_multipliers() {
     compare_with_reference("chaplygin_sleigh", &sleigh_cases(100, &mut Rng(0xC0FFEE)), "zoo_reference.py", 1e-12);
 }
 
+/// Component-wise while the disc (p = 3) is in closed form, norm-wise if `Inversion::Auto`
+/// solves it numerically (its constraint force on `u2` is zero exactly; a solve leaves ~1e-14
+/// there, 4e-12 of the component-wise measure's 1e-3 floor, measured with the solve).
 #[test]
 fn rolling_disc_matches_newton_euler() {
-    compare_with_reference("rolling_disc", &disc_cases(100, &mut Rng(0xD15C)), "zoo_reference.py", 1e-12);
+    let metric = if 3 <= kane_sym::Inversion::AUTO_MAX_DOF { Metric::Componentwise } else { Metric::Normwise };
+    compare_with_reference_by("rolling_disc", &disc_cases(100, &mut Rng(0xD15C)), "zoo_reference.py", 1e-12, metric);
 }
 
 
@@ -178,8 +182,8 @@ fn ldlt_solve_matches_general_lu() {
     check!(p20);
 }
 
-/// The benchmark-only numeric variants of the constrained models (generated like every model;
-/// see `kane_sym::generate::bench_models`).
+/// The benchmark-only numeric variants of the constrained models solved in closed form by
+/// default (generated like every model; see `kane_sym::generate::bench_models`).
 #[path = "../examples/benches/models/paper_ex1_numeric.rs"]
 #[allow(dead_code)]
 mod paper_ex1_numeric;
@@ -198,6 +202,9 @@ mod chaplygin_sleigh_numeric;
 #[path = "../examples/benches/models/rolling_disc_numeric.rs"]
 #[allow(dead_code)]
 mod rolling_disc_numeric;
+#[path = "../examples/benches/models/whipple_bicycle_numeric.rs"]
+#[allow(dead_code)]
+mod whipple_bicycle_numeric;
 
 /// The emitted reduced solve of a constrained `T u' = rhs` (u_D' from the rows `A1 = [-A I]`,
 /// u_I' from the p x p `A2 Q A2^T` by LDL^T) against a general partial-pivoting LU of the same
@@ -243,4 +250,5 @@ fn reduced_solve_matches_general_lu() {
     check!(four_bar_numeric);
     check!(chaplygin_sleigh_numeric);
     check!(rolling_disc_numeric);
+    check!(whipple_bicycle_numeric);
 }

@@ -15,6 +15,70 @@ pub struct Scenario {
     pub sim: Simulation,
     /// Error of a run; `None`: against the reference run.
     pub exact: Option<Box<dyn Fn(&Record) -> f64>>,
+    /// The independent formulation (`tests/reference/trajectory.py`'s model name) whose
+    /// high-precision trajectory is the reference, with the local tolerance that run needs;
+    /// `None`: kane's own tightest f64 run.
+    pub independent: Option<(&'static str, f64)>,
+}
+
+/// A final state computed independently of kane, in decimal arithmetic.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    /// `[q; u]` at the end time, rounded to f64.
+    pub state: Vec<f64>,
+    /// The reference's own estimated error (its distance from a run at 1000 times its
+    /// tolerance: an upper bound).
+    pub error_estimate: f64,
+    /// How it was computed.
+    pub how: String,
+}
+
+/// Integrate `sc`'s motion with `tests/reference/trajectory.py`: the independent formulation
+/// named by `sc.independent`, Gragg-Bulirsch-Stoer extrapolation of order 16 at its local
+/// tolerance, in decimal arithmetic with ten digits more than the tolerance resolves. Needs
+/// `python3` (standard library only).
+pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
+    use std::io::Write;
+    let (model, tol) = sc.independent.ok_or_else(|| format!("scenario {} has no independent formulation", sc.name))?;
+    let digits = (-tol.log10()).ceil() as u32 + 10;
+    let m = sc.model.as_ref();
+    let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
+    let s = &sc.sim;
+    let doc = serde_json::json!({
+        "model": model, "t0": s.t0, "t_end": s.t_end,
+        "q": named(m.coordinates(), &s.q0), "u": named(m.speeds(), &s.u0),
+        "params": named(m.parameters(), &s.params), "inputs": named(m.inputs(), &s.inputs),
+        "tol": format!("{tol:e}"), "order": 16, "digits": digits,
+    });
+    let script = crate::workspace_root().join("tests/reference/trajectory.py");
+    let mut child = std::process::Command::new("python3")
+        .arg(&script)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("python3 (needed for the decimal reference): {e}"))?;
+    child.stdin.take().expect("piped").write_all(doc.to_string().as_bytes()).map_err(|e| e.to_string())?;
+    let out = child.wait_with_output().map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!("{}: {}", script.display(), String::from_utf8_lossy(&out.stderr)));
+    }
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).map_err(|e| e.to_string())?;
+    let value = |group: &str, name: &str| -> Result<f64, String> {
+        v[group][name].as_str().and_then(|x| x.parse().ok()).ok_or_else(|| format!("reference lacks {group}.{name}"))
+    };
+    let mut state = Vec::new();
+    for n in m.coordinates() {
+        state.push(value("q", n)?);
+    }
+    for n in m.speeds() {
+        state.push(value("u", n)?);
+    }
+    Ok(Reference {
+        state,
+        error_estimate: v["error_estimate"].as_f64().unwrap_or(f64::NAN),
+        how: format!("{model} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps", v["steps"]),
+    })
 }
 
 fn sim(params: Vec<f64>, inputs: Vec<f64>, q0: Vec<f64>, u0: Vec<f64>, t_end: f64) -> Simulation {
@@ -48,6 +112,7 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
             let (q, u) = (rec.q.last().expect("end"), rec.u.last().expect("end"));
             (u[0] * q[2].cos() + u[2] * q[2].sin() - exact).abs()
         })),
+        independent: None,
     });
     // Example 3 on its ellipse (the paper's parameters and start).
     let (a3, b3, c3, x03) = (1.0, 2.0, 1.0, 0.5);
@@ -60,6 +125,9 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
         model: Box::new(models::paper_ex3::Model),
         sim: sim(vec![1.0, 2.0, a3, b3, c3, x03], vec![], vec![x, y], vec![u1, -a3 * (x - x03) / (b3 * y) * u1], 10.0),
         exact: None,
+        // Passing through the toggle position y = 0 of its one partition amplifies local errors
+        // by about 1e10 (the decimal runs at 1e-26 and 1e-30 differ by 4e-16), hence 1e-30.
+        independent: Some(("paper_ex3", 1e-30)),
     });
     // Double pendulum on a free cart.
     out.push(Scenario {
@@ -68,17 +136,18 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
         model: Box::new(models::pendulum_cart_2::Model),
         sim: sim(vec![1.0, 0.5, 0.7, 1.0, 0.8, 9.81], vec![0.0], vec![0.0, -0.3, 0.9], vec![0.0, 0.5, -0.4], 5.0),
         exact: None,
+        independent: Some(("pendulum_cart_2", 1e-22)),
     });
     // Four-bar through its toggle positions (partitioned).
     let fb = Partitioned::new(models::FOUR_BAR_PARTITIONS)?;
     let fb_p: Vec<f64> = fb.parameters().iter().map(|n| match *n { "la" => 1.0, "lb" => 2.2, "lc" => 1.8, "ln" => 2.5, "g" => 9.81, _ => 1.0 }).collect();
     let (q, u) = consistent(&fb, &fb_p, &[], vec![0.8, 0.3, 1.4], vec![2.0, 0.0, 0.0]);
-    out.push(Scenario { name: "four_bar", title: "Four-bar (5 s, toggles): final-state error against wall time", model: Box::new(fb), sim: sim(fb_p, vec![], q, u, 5.0), exact: None });
+    out.push(Scenario { name: "four_bar", title: "Four-bar (5 s, toggles): final-state error against wall time", model: Box::new(fb), sim: sim(fb_p, vec![], q, u, 5.0), exact: None, independent: Some(("four_bar", 1e-22)) });
     // The rolling disc, leaning and rolling in a circle-ish path.
     let disc = models::rolling_disc::Model;
     let dp = vec![1.3, 0.7, 9.81];
     let (q, u) = consistent(&disc, &dp, &[], vec![0.3, 0.4, 0.0, 0.0, 0.0], vec![0.6, -0.5, 4.0, 0.0, 0.0]);
-    out.push(Scenario { name: "rolling_disc", title: "Rolling disc (5 s): final-state error against wall time", model: Box::new(disc), sim: sim(dp, vec![], q, u, 5.0), exact: None });
+    out.push(Scenario { name: "rolling_disc", title: "Rolling disc (5 s): final-state error against wall time", model: Box::new(disc), sim: sim(dp, vec![], q, u, 5.0), exact: None, independent: Some(("rolling_disc", 1e-22)) });
     // The benchmark bicycle at 5 m/s after a lean-rate kick.
     let bike = models::whipple_bicycle::Model;
     let bp = crate::bicycle::benchmark_parameters()?.to_vec();
@@ -86,6 +155,6 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
     u0[0] = 0.5;
     u0[2] = -5.0 / 0.3;
     let (q, u) = consistent(&bike, &bp, &[0.0; 3], vec![0.0; bike.nq()], u0);
-    out.push(Scenario { name: "bicycle", title: "Benchmark bicycle at 5 m/s (3 s): final-state error against wall time", model: Box::new(bike), sim: sim(bp, vec![0.0; 3], q, u, 3.0), exact: None });
+    out.push(Scenario { name: "bicycle", title: "Benchmark bicycle at 5 m/s (3 s): final-state error against wall time", model: Box::new(bike), sim: sim(bp, vec![0.0; 3], q, u, 3.0), exact: None, independent: None });
     Ok(out)
 }

@@ -353,5 +353,18 @@ pub fn refresh_bench_models(dir: &Path) -> Result<Vec<PathBuf>> {
     }
     index.push_str("];\n");
     write(dir.join("mod.rs"), &index)?;
+    // A variant no longer in the list (a renamed one: `Inversion::AUTO_MAX_DOF` decides
+    // which inversion is the "other" one) would stay behind, unreferenced: remove the
+    // generated files that `mod.rs` no longer names, and only those.
+    let kept: std::collections::BTreeSet<String> = models.iter().map(|m| format!("{}.rs", m.module)).chain(["mod.rs".to_string()]).collect();
+    for entry in std::fs::read_dir(dir).map_err(|e| KaneError::Io(format!("{}: {e}", dir.display())))? {
+        let path = entry.map_err(|e| KaneError::Io(format!("{}: {e}", dir.display())))?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        let generated = std::fs::read_to_string(&path).is_ok_and(|text| text.starts_with("// @generated"));
+        if name.ends_with(".rs") && !kept.contains(&name) && generated {
+            std::fs::remove_file(&path).map_err(|e| KaneError::Io(format!("{}: {e}", path.display())))?;
+            changed.push(path);
+        }
+    }
     Ok(changed)
 }

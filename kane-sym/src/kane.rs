@@ -67,8 +67,9 @@ pub struct KaneEquations {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Inversion {
     /// Closed form by symbolic inversion when there are at most [`Inversion::AUTO_MAX_DOF`]
-    /// degrees of freedom, else numeric: the inverse of a dense `p × p` matrix has `p!`-term
-    /// cofactors, so past three the closed form grows faster than it saves.
+    /// degrees of freedom, else numeric (the generated reduced `p × p` LDLᵀ solve): the
+    /// inverse of a dense `p × p` matrix has `p!`-term cofactors, so past three the closed
+    /// form grows faster than it saves (BENCHMARKS.md, "Closed form or numeric solve").
     #[default]
     Auto,
     /// Always invert symbolically (closed-form `u'`).
@@ -78,7 +79,11 @@ pub enum Inversion {
 }
 
 impl Inversion {
-    /// The largest number of degrees of freedom `Auto` inverts symbolically.
+    /// The largest number of degrees of freedom `Auto` inverts symbolically. Measured up to
+    /// `p = 3` the two forms are within about ±25% of each other, in an order that changes
+    /// between machines (the bicycle's closed form was 27% faster on one, level on another;
+    /// the double pendulum's numeric solve 11% faster on one, 6% slower on the other), and
+    /// the closed form is the one people can read; from `p = 4` the solve is ahead.
     pub const AUTO_MAX_DOF: usize = 3;
     /// The largest number of degrees of freedom `Symbolic` accepts under
     /// [`Simplification::Full`](crate::Simplification::Full): the fully substituted closed

@@ -51,20 +51,16 @@ def pendulum_cart(c, n):
     l = [None] + [num(c["params"][f"l{i}"]) for i in range(1, n + 1)]
     g, F = num(c["params"]["g"]), num(c["inputs"]["F"])
     N = n + 1
+    sq, cq = [None] + [sin(x) for x in q[1:]], [None] + [cos(x) for x in q[1:]]
+    zero = (D(0), D(0))
     # Partial velocities of mass i (2D): d v_i / d u_r.
-    def vr(i, r):
-        if r == 0:
-            return (D(1), D(0))
-        if r <= i:
-            return (-l[r] * sin(q[r]), l[r] * cos(q[r]))
-        return (D(0), D(0))
+    vr = [[(D(1), D(0)) if r == 0 else (-l[r] * sq[r], l[r] * cq[r]) if r <= i else zero for r in range(N)] for i in range(N)]
     # Acceleration of mass i with u' = 0: the centripetal terms.
-    def a0(i):
-        return (-sum(l[k] * cos(q[k]) * u[k] ** 2 for k in range(1, i + 1)), -sum(l[k] * sin(q[k]) * u[k] ** 2 for k in range(1, i + 1)))
-    M = [[sum(m[i] * (vr(i, r)[0] * vr(i, s)[0] + vr(i, r)[1] * vr(i, s)[1]) for i in range(N)) for s in range(N)] for r in range(N)]
+    a0 = [(-sum(l[k] * cq[k] * u[k] ** 2 for k in range(1, i + 1)), -sum(l[k] * sq[k] * u[k] ** 2 for k in range(1, i + 1))) for i in range(N)]
+    M = [[sum(m[i] * (vr[i][r][0] * vr[i][s][0] + vr[i][r][1] * vr[i][s][1]) for i in range(N)) for s in range(N)] for r in range(N)]
     # Active forces: F on the cart along x, gravity -m_i g along y.
-    Fg = [sum((F if i == 0 else D(0)) * vr(i, r)[0] - m[i] * g * vr(i, r)[1] for i in range(N)) for r in range(N)]
-    L = [sum(m[i] * (a0(i)[0] * vr(i, r)[0] + a0(i)[1] * vr(i, r)[1]) for i in range(N)) for r in range(N)]
+    Fg = [sum((F if i == 0 else D(0)) * vr[i][r][0] - m[i] * g * vr[i][r][1] for i in range(N)) for r in range(N)]
+    L = [sum(m[i] * (a0[i][0] * vr[i][r][0] + a0[i][1] * vr[i][r][1]) for i in range(N)) for r in range(N)]
     ud = solve(M, [Fg[r] - L[r] for r in range(N)])
     qd = {f"q{i}": u[i] for i in range(N)}
     return qd, {f"u{i}": ud[i] for i in range(N)}, {f"u{i}": D(0) for i in range(N)}

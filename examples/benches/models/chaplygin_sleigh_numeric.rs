@@ -2,8 +2,8 @@
 // Model `chaplygin_sleigh_numeric`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 24 muls, 7 divs, 1 sincos (46 total)
-//   u_dot_corrected: 15 adds, 24 muls, 7 divs, 1 sincos (47 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 27 muls, 6 divs, 1 sincos (48 total)
+//   u_dot_corrected: 15 adds, 27 muls, 6 divs, 1 sincos (49 total)
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
@@ -172,6 +172,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -182,12 +183,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -198,7 +200,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -420,7 +422,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 46;
+pub const U_DOT_OPS: usize = 48;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,8 +2,8 @@
 // Model `four_bar_numeric`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 170 muls, 8 divs, 3 sincos (228 total)
-//   u_dot_corrected: 49 adds, 170 muls, 8 divs, 3 sincos (230 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 171 muls, 8 divs, 3 sincos (229 total)
+//   u_dot_corrected: 49 adds, 171 muls, 8 divs, 3 sincos (231 total)
 //   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
 //   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
@@ -200,6 +200,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -210,12 +211,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -226,7 +228,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -497,7 +499,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 228;
+pub const U_DOT_OPS: usize = 229;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,8 +2,8 @@
 // Model `paper_ex1_numeric`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 42 muls, 6 divs, 1 sincos (67 total)
-//   u_dot_corrected: 19 adds, 42 muls, 6 divs, 1 sincos (68 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 45 muls, 5 divs, 1 sincos (69 total)
+//   u_dot_corrected: 19 adds, 45 muls, 5 divs, 1 sincos (70 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -179,6 +179,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -189,12 +190,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -205,7 +207,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -434,7 +436,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 67;
+pub const U_DOT_OPS: usize = 69;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,8 +2,8 @@
 // Model `paper_ex2_numeric`: Paper Example 2: particle with the nonholonomic constraint y' = z x' + alpha(t)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 13 adds, 15 muls, 3 divs (31 total)
-//   u_dot_corrected: 14 adds, 15 muls, 3 divs (32 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 13 adds, 18 muls, 2 divs (33 total)
+//   u_dot_corrected: 14 adds, 18 muls, 2 divs (34 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 1 muls, 0 divs (3 total)
@@ -173,6 +173,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -183,12 +184,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -199,7 +201,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -420,7 +422,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 31;
+pub const U_DOT_OPS: usize = 33;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

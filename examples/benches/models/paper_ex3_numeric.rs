@@ -2,8 +2,8 @@
 // Model `paper_ex3_numeric`: Paper Example 3: particle on an elliptic wire with a spring to the origin (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 8 adds, 18 muls, 5 divs (31 total)
-//   u_dot_corrected: 9 adds, 18 muls, 5 divs (32 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 8 adds, 19 muls, 5 divs (32 total)
+//   u_dot_corrected: 9 adds, 19 muls, 5 divs (33 total)
 //   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
 //   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
@@ -167,6 +167,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -177,12 +178,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -193,7 +195,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -436,7 +438,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 31;
+pub const U_DOT_OPS: usize = 32;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,8 +2,8 @@
 // Model `rolling_disc_numeric`: Uniform thin disc rolling without slip on a plane (yaw q1, lean q2, spin q3)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 107 muls, 6 divs, 2 sincos (159 total)
-//   u_dot_corrected: 46 adds, 107 muls, 6 divs, 2 sincos (161 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 113 muls, 3 divs, 2 sincos (162 total)
+//   u_dot_corrected: 46 adds, 113 muls, 3 divs, 2 sincos (164 total)
 //   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 sincos (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 4 muls, 0 divs, 1 sincos (7 total)
@@ -201,6 +201,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -211,12 +212,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -227,7 +229,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -462,7 +464,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 159;
+pub const U_DOT_OPS: usize = 162;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,8 +2,8 @@
 // Model `whipple_bicycle_numeric`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7059 muls, 714 divs, 2 pow, 7 sincos, 1 sqrt (10123 total)
-//   u_dot_corrected: 2345 adds, 7059 muls, 714 divs, 2 pow, 7 sincos, 1 sqrt (10128 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7065 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (10126 total)
+//   u_dot_corrected: 2345 adds, 7065 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (10131 total)
 //   constraint_matrix: 241 adds, 523 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (838 total)
 //   residual_position: 25 adds, 58 muls, 2 divs, 4 sincos, 1 sqrt (90 total)
 //   residual_velocity: 255 adds, 537 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (866 total)
@@ -1964,6 +1964,7 @@ fn solve_spd<const N: usize>(
     }
     let tiny = scale * (N as f64) * f64::EPSILON;
     let mut ld = [0.0; N];
+    let mut inv = [0.0; N];
     for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
@@ -1974,12 +1975,13 @@ fn solve_spd<const N: usize>(
             return Err(EvalError::Singular { pivot: j });
         }
         a[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in (j + 1)..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * ld[k];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inv[j];
         }
     }
     for i in 0..N {
@@ -1990,7 +1992,7 @@ fn solve_spd<const N: usize>(
         b[i] = s;
     }
     for i in 0..N {
-        b[i] /= a[i][i];
+        b[i] *= inv[i];
     }
     for i in (0..N).rev() {
         let mut s = b[i];
@@ -2698,7 +2700,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 10123;
+pub const U_DOT_OPS: usize = 10126;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -6,15 +6,20 @@
 //! - `sleigh`: the Chaplygin sleigh through theta = 90° (partitioned model), against the
 //!   closed-form forward speed v(t) = V tanh(kappa t + atanh(v0 / V)).
 //! - `paper_ex3`, `double_pendulum` (`pendulum_cart_2` with the cart free), `four_bar`
-//!   (partitioned, through its toggle positions), `bicycle` (the benchmark bicycle at 5 m/s
-//!   after a lean-rate kick): against DOPRI5 at rtol 1e-14, atol 1e-16, the tightest f64 run
-//!   (no analytic solution; the reference is f64, so errors below ~1e-12 are not resolved).
-//!   Error: the largest absolute difference over the final q and u. `rolling_disc` likewise.
+//!   (partitioned, through its toggle positions), `rolling_disc`: against an independent
+//!   formulation of the same model (`tests/reference/`: the paper's closed form, d'Alembert,
+//!   Lagrange multipliers, Newton-Euler) integrated in decimal arithmetic by
+//!   `tests/reference/trajectory.py` (Gragg-Bulirsch-Stoer, order 16, local tolerance 1e-22,
+//!   Example 3 1e-30), which also estimates its own error. Error: the largest absolute difference over the
+//!   final q and u.
+//! - `bicycle` (the benchmark bicycle at 5 m/s after a lean-rate kick): no independent
+//!   formulation, so against DOPRI5 at rtol 1e-14, atol 1e-16 in f64; errors below ~1e-12
+//!   are not resolved there.
 //!
 //! Writes `out/work-precision/<scenario>.json` and `.svg`; prints markdown tables.
 //! `cargo run --release -p kane-examples --bin work-precision [scenario ...]`
 
-use kane_examples::scenarios::scenarios;
+use kane_examples::scenarios::{decimal_reference, scenarios};
 use kane_runtime::{Method, Record, Simulation, simulate};
 use std::time::Instant;
 
@@ -30,11 +35,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if !wanted.is_empty() && !wanted.iter().any(|w| w == sc.name) {
             continue;
         }
-        let reference = match &sc.exact {
-            Some(_) => None,
-            None => {
-                let s = Simulation { method: Method::Dopri5 { rtol: 1e-14, atol: 1e-16 }, ..sc.sim.clone() };
-                Some(final_state(&simulate(sc.model.as_ref(), &s, &|_, _| {})?))
+        // The reference: the exact solution, else the independent formulation integrated in
+        // decimal arithmetic, else (the bicycle) kane's own tightest f64 run.
+        let tightest = || -> Result<Vec<f64>, Box<dyn std::error::Error>> {
+            let s = Simulation { method: Method::Dopri5 { rtol: 1e-14, atol: 1e-16 }, ..sc.sim.clone() };
+            Ok(final_state(&simulate(sc.model.as_ref(), &s, &|_, _| {})?))
+        };
+        let reference: Option<Vec<f64>> = match (&sc.exact, sc.independent) {
+            (Some(_), _) => {
+                println!("\nreference of {}: its exact solution", sc.name);
+                None
+            }
+            (None, Some(_)) => {
+                let r = decimal_reference(&sc)?;
+                let f64_error = tightest()?.iter().zip(&r.state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                println!("\nreference of {}: {}; estimated error {:.1e}; DOPRI5 at rtol 1e-14 in f64 is {f64_error:.1e} from it", sc.name, r.how, r.error_estimate);
+                Some(r.state)
+            }
+            (None, None) => {
+                println!("\nreference of {}: DOPRI5 at rtol 1e-14, atol 1e-16 in f64 (no independent formulation)", sc.name);
+                Some(tightest()?)
             }
         };
         let error = |rec: &Record| -> f64 {

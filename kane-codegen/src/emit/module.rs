@@ -416,16 +416,16 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             });
             let mut c = f.body.counts.clone();
             // LDL^T of size n as emitted: per column j, j products l*d, j multiply-adds for the
-            // pivot, (n-1-j) * j multiply-adds and one division per subdiagonal entry; solves:
-            // n(n-1)/2 multiply-adds forward and back, n divisions by the pivots.
+            // pivot, one reciprocal of it, (n-1-j) * j multiply-adds and one product by the
+            // reciprocal per subdiagonal entry; solves: n(n-1)/2 multiply-adds forward and
+            // back, n products by the reciprocals.
             let ldlt = |n: usize| {
-                let (mut muls, mut adds, mut divs) = (0, 0, 0);
+                let (mut muls, mut adds) = (0, 0);
                 for j in 0..n {
-                    muls += j + j + (n - 1 - j) * j;
+                    muls += j + j + (n - 1 - j) * j + (n - 1 - j);
                     adds += j + (n - 1 - j) * j;
-                    divs += n - 1 - j;
                 }
-                (muls + n * (n - 1), adds + n * (n - 1), divs + n)
+                (muls + n * (n - 1) + n, adds + n * (n - 1), n)
             };
             items.extend(spd_solve_fn(&ty));
             if spd {
@@ -695,6 +695,8 @@ fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
             }
             let tiny = scale * (N as #ty) * #ty::EPSILON;
             let mut ld = [0.0; N];
+            // One division per pivot: the column and the solve multiply by its reciprocal.
+            let mut inv = [0.0; N];
             for j in 0..N {
                 // l[j][k] d[k] for k < j, then the pivot d[j].
                 let mut d = a[j][j];
@@ -706,10 +708,11 @@ fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
                     return Err(EvalError::Singular { pivot: j });
                 }
                 a[j][j] = d;
+                inv[j] = 1.0 / d;
                 for i in (j + 1)..N {
                     let mut s = a[i][j];
                     for k in 0..j { s -= a[i][k] * ld[k]; }
-                    a[i][j] = s / d;
+                    a[i][j] = s * inv[j];
                 }
             }
             for i in 0..N {
@@ -717,7 +720,7 @@ fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
                 for k in 0..i { s -= a[i][k] * b[k]; }
                 b[i] = s;
             }
-            for i in 0..N { b[i] /= a[i][i]; }
+            for i in 0..N { b[i] *= inv[i]; }
             for i in (0..N).rev() {
                 let mut s = b[i];
                 for k in (i + 1)..N { s -= a[k][i] * b[k]; }
