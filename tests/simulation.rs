@@ -335,22 +335,14 @@ fn final_state(model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
     rec.q.last().unwrap().iter().chain(rec.u.last().unwrap()).copied().collect()
 }
 
-/// The final state of `sim` by `tests/reference/trajectory.py`: the independent formulation
-/// `formulation` (hand-written in `tests/reference/`) integrated in 30-digit decimal
-/// arithmetic by extrapolation of order 16; checks the script's own error estimate.
+/// The final state of `sim` by `tests/reference/trajectory.py` (the independent formulation
+/// `formulation`, hand-written in `tests/reference/`, integrated in decimal arithmetic by
+/// extrapolation of order 16 at local tolerance 1e-20); checks the script's own error estimate.
 fn decimal_final_state(formulation: &str, model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
-    let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
-    let doc = serde_json::json!({
-        "model": formulation, "t0": sim.t0, "t_end": sim.t_end,
-        "q": named(model.coordinates(), &sim.q0), "u": named(model.speeds(), &sim.u0),
-        "params": named(model.parameters(), &sim.params), "inputs": named(model.inputs(), &sim.inputs),
-        "tol": "1e-20", "digits": 30,
-    });
-    let out = kane_tests::run_reference("trajectory.py", &doc);
+    let r = kane_examples::scenarios::decimal_trajectory(formulation, 1e-20, model, sim).unwrap();
     // The reference must be far below the errors it measures (1e-8 and up, below).
-    assert!(out["error_estimate"].as_f64().unwrap() < 1e-14, "decimal reference not converged: {out}");
-    let value = |g: &str, n: &str| out[g][n].as_str().unwrap().parse::<f64>().unwrap();
-    model.coordinates().iter().map(|n| value("q", n)).chain(model.speeds().iter().map(|n| value("u", n))).collect()
+    assert!(r.error_estimate < 1e-14, "decimal reference not converged: {}, estimated error {:e}", r.how, r.error_estimate);
+    r.state
 }
 
 /// RK4 on kane's generated `u'` converges at fourth order to a trajectory computed without

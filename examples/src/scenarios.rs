@@ -34,18 +34,23 @@ pub struct Reference {
 }
 
 /// Integrate `sc`'s motion with `tests/reference/trajectory.py`: the independent formulation
-/// named by `sc.independent`, Gragg-Bulirsch-Stoer extrapolation of order 16 at its local
-/// tolerance, in decimal arithmetic with ten digits more than the tolerance resolves. Needs
-/// `python3` (standard library only).
+/// and local tolerance named by `sc.independent` ([`decimal_trajectory`]).
 pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
+    let (formulation, tol) = sc.independent.ok_or_else(|| format!("scenario {} has no independent formulation", sc.name))?;
+    decimal_trajectory(formulation, tol, sc.model.as_ref(), &sc.sim)
+}
+
+/// The final state of `sim` (its start, parameters, inputs and end time; `model` names them)
+/// by `tests/reference/trajectory.py`: the independent formulation `formulation` of
+/// `tests/reference/` integrated by Gragg-Bulirsch-Stoer extrapolation of order 16 at local
+/// tolerance `tol`, in decimal arithmetic with ten digits more than the tolerance resolves.
+/// Needs `python3` (standard library only).
+pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simulation) -> Result<Reference, String> {
     use std::io::Write;
-    let (model, tol) = sc.independent.ok_or_else(|| format!("scenario {} has no independent formulation", sc.name))?;
     let digits = (-tol.log10()).ceil() as u32 + 10;
-    let m = sc.model.as_ref();
     let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
-    let s = &sc.sim;
     let doc = serde_json::json!({
-        "model": model, "t0": s.t0, "t_end": s.t_end,
+        "model": formulation, "t0": s.t0, "t_end": s.t_end,
         "q": named(m.coordinates(), &s.q0), "u": named(m.speeds(), &s.u0),
         "params": named(m.parameters(), &s.params), "inputs": named(m.inputs(), &s.inputs),
         "tol": format!("{tol:e}"), "order": 16, "digits": digits,
@@ -77,7 +82,7 @@ pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
     Ok(Reference {
         state,
         error_estimate: v["error_estimate"].as_f64().unwrap_or(f64::NAN),
-        how: format!("{model} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps", v["steps"]),
+        how: format!("{formulation} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps", v["steps"]),
     })
 }
 
