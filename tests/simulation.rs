@@ -282,10 +282,7 @@ fn chaplygin_sleigh_passes_ninety_degrees_and_follows_its_closed_form() {
 fn four_bar_passes_its_toggle_positions_conserving_energy() {
     let (la, lb, lc, ln, m1, m2, g) = (1.0f64, 1.2, 1.5, 2.0, 1.0, 0.7, 9.81);
     let q1: f64 = 1.4;
-    let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
-    let d = (ax * ax + ay * ay).sqrt();
-    let q3 = ay.atan2(ax) + ((lc * lc + d * d - lb * lb) / (2.0 * lc * d)).acos();
-    let q2 = (lc * q3.sin() - la * q1.sin()).atan2(ln + lc * q3.cos() - la * q1.cos());
+    let (q2, q3) = four_bar_closure(la, lb, lc, ln, q1);
     let params = vec![la, lb, lc, ln, m1, m2, g];
     let energy = |q: &[f64], u: &[f64]| {
         let (v1x, v1y) = (-la * q[0].sin() * u[0], la * q[0].cos() * u[0]);
@@ -329,6 +326,16 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
 }
 
 
+/// The coupler and rocker angles `(q2, q3)` that close the four-bar's loop at crank angle
+/// `q1` (the rocker's upper branch).
+fn four_bar_closure(la: f64, lb: f64, lc: f64, ln: f64, q1: f64) -> (f64, f64) {
+    let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
+    let d = (ax * ax + ay * ay).sqrt();
+    let q3 = ay.atan2(ax) + ((lc * lc + d * d - lb * lb) / (2.0 * lc * d)).acos();
+    let q2 = (lc * q3.sin() - la * q1.sin()).atan2(ln + lc * q3.cos() - la * q1.cos());
+    (q2, q3)
+}
+
 /// A run of `model` and its final `[q; u]`.
 fn final_state(model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
     let rec = simulate(model, sim, &|_, _| {}).unwrap();
@@ -363,10 +370,7 @@ fn rk4_converges_at_fourth_order_to_an_independent_decimal_trajectory() {
     let (la, lb, lc, ln, m1, m2, g) = (1.0f64, 2.2, 1.8, 2.5, 1.0, 0.7, 9.81);
     // A consistent four-bar start: q1 given, q3 and q2 closing the loop, the crank turning.
     let q1: f64 = 0.8;
-    let (ax, ay) = (la * q1.cos() - ln, la * q1.sin());
-    let d = (ax * ax + ay * ay).sqrt();
-    let q3 = ay.atan2(ax) + ((lc * lc + d * d - lb * lb) / (2.0 * lc * d)).acos();
-    let q2 = (lc * q3.sin() - la * q1.sin()).atan2(ln + lc * q3.cos() - la * q1.cos());
+    let (q2, q3) = four_bar_closure(la, lb, lc, ln, q1);
     // Velocities: u1 = 1 and (u2, u3) from the two velocity constraints.
     let (det, w) = (lb * lc * (q3 - q2).sin(), 1.0);
     let u2 = la * lc * (q1 - q3).sin() * w / det;
