@@ -51,6 +51,12 @@ const ZOO: [&str; 12] =
 const SCENES: [&str; 3] = ["pendulum_cart_5", "pendulum_cart_10", "whipple_bicycle"];
 const SWEEP: std::ops::RangeInclusive<usize> = 1..=40;
 
+/// The chain lengths criterion also times (ten samples each, with confidence intervals): the
+/// ones BENCHMARKS.md tabulates. The summary times every n of [`SWEEP`]; with all 40 under
+/// criterion as well, the whole `cargo bench -p kane-examples` took 26 min on a 2-core machine
+/// (2026-12-16), against issue 4's 20.
+const CRITERION_SWEEP: [usize; 11] = [1, 2, 5, 10, 12, 15, 20, 25, 30, 35, 40];
+
 fn scene_options(name: &str) -> Options {
     Options { scene: bench_scene(name).expect("a benchmark scene"), constraint_forces: false, ..Options::default() }
 }
@@ -84,7 +90,7 @@ fn derive(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("derive_sweep");
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    for n in SWEEP {
+    for n in CRITERION_SWEEP {
         let name = format!("pendulum_cart_{n}");
         g.bench_function(n.to_string(), |b| b.iter(|| std::hint::black_box(run(&name, &Options::default()))));
     }

@@ -73,6 +73,87 @@ fn arithmetic_rate() -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// What one division and one call of each libm function the generated code can emit cost on
+/// this machine, in ns: eight independent operations per iteration (as in
+/// [`arithmetic_rate`], so these are throughputs, the cheapest each can be), best of 5 runs.
+/// A call's figure includes the adds that consume its result. Arguments stay in 0.3..2.3,
+/// where the angles of the benchmark states are.
+fn op_costs() -> (f64, std::collections::BTreeMap<&'static str, f64>) {
+    fn per_op(f: impl Fn(f64) -> f64) -> f64 {
+        let n = 1_000_000usize;
+        (0..5)
+            .map(|_| {
+                let mut x = std::hint::black_box([0.3f64, 0.55, 0.8, 1.05, 1.3, 1.55, 1.8, 2.05]);
+                let mut acc = [0.0f64; 8];
+                let t = std::time::Instant::now();
+                for _ in 0..n {
+                    for (a, x) in acc.iter_mut().zip(x.iter_mut()) {
+                        *a += f(*x);
+                        *x += 2.5e-7;
+                    }
+                }
+                std::hint::black_box(acc);
+                t.elapsed().as_secs_f64() * 1e9 / (8 * n) as f64
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+    let div = {
+        let n = 20_000_000usize;
+        let m = std::hint::black_box(1.000_000_1f64);
+        (0..5)
+            .map(|_| {
+                let mut a = std::hint::black_box([1.0f64, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7]);
+                let t = std::time::Instant::now();
+                for _ in 0..n {
+                    for x in a.iter_mut() {
+                        *x = m / *x;
+                    }
+                }
+                std::hint::black_box(a);
+                t.elapsed().as_secs_f64() * 1e9 / (8 * n) as f64
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let calls = [
+        ("sincos", per_op(|x| {
+            let (s, c) = libm::sincos(x);
+            s + c
+        })),
+        ("sin", per_op(libm::sin)),
+        ("cos", per_op(libm::cos)),
+        ("tan", per_op(libm::tan)),
+        ("exp", per_op(libm::exp)),
+        ("log", per_op(libm::log)),
+        ("sqrt", per_op(libm::sqrt)),
+        ("pow", per_op(|x| libm::pow(x, 1.5))),
+    ];
+    (div, calls.into_iter().collect())
+}
+
+/// The operation counts of a model's `u'` as its generated file's header prints them
+/// (`//   u_dot: 5 adds, 20 muls, 3 divs, 1 sincos (29 total)`): adds + muls, divisions,
+/// and calls by function. The file is the committed one the model was compiled from.
+fn header_counts(name: &str) -> Option<(usize, usize, Vec<(String, usize)>)> {
+    let root = kane_examples::workspace_root();
+    let text = [kane_examples::COMMITTED_DIR, kane_sym::generate::BENCH_MODELS_DIR]
+        .iter()
+        .find_map(|d| std::fs::read_to_string(root.join(d).join(format!("{name}.rs"))).ok())?;
+    let line = text.lines().find(|l| l.starts_with("//   u_dot:") || l.starts_with("//   u_dot ("))?;
+    let list = line.split_once("): ").or_else(|| line.split_once(": "))?.1;
+    let list = list.split(" (").next()?;
+    let (mut arith, mut divs, mut calls) = (0, 0, Vec::new());
+    for item in list.split(", ") {
+        let (k, what) = item.split_once(' ')?;
+        let k: usize = k.parse().ok()?;
+        match what {
+            "adds" | "muls" => arith += k,
+            "divs" => divs += k,
+            f => calls.push((f.to_string(), k)),
+        }
+    }
+    Some((arith, divs, calls))
+}
+
 /// ns per call of `f`: batches doubled until one takes 50 ms, then the best of 5 batches.
 fn best_ns(mut f: impl FnMut()) -> f64 {
     let mut n = 1usize;
@@ -131,6 +212,7 @@ fn direct_chain_ns() -> serde_json::Map<String, serde_json::Value> {
 fn write_summary() {
     let mut rows = serde_json::Map::new();
     let rate = arithmetic_rate();
+    let (div_ns, call_ns) = op_costs();
     for model in every_model() {
         let (q, u, p, w) = state(model);
         let mut out = vec![0.0; model.nu()];
@@ -139,15 +221,34 @@ fn write_summary() {
         });
         let ops = model.u_dot_ops();
         let floor = ops.map(|o| o as f64 / rate);
+        // Every operation at the add/mul rate is the plain floor; pricing divisions and libm
+        // calls at their own measured costs gives the floor by class.
+        let counts = header_counts(model.name());
+        if let (Some((arith, divs, calls)), Some(o)) = (&counts, ops) {
+            assert_eq!(arith + divs + calls.iter().map(|c| c.1).sum::<usize>(), o, "{}: header and U_DOT_OPS disagree", model.name());
+        }
+        let by_class = counts.map(|(arith, divs, calls)| {
+            arith as f64 / rate + divs as f64 * div_ns + calls.iter().map(|(f, k)| *k as f64 * call_ns[f.as_str()]).sum::<f64>()
+        });
         rows.insert(
             model.name().to_string(),
             serde_json::json!({"ns_per_call": best, "speeds": model.nu(), "independent": model.n_independent(), "ops": ops, "u_dot": out,
-                "floor_ns": floor, "times_floor": floor.map(|f| best / f)}),
+                "floor_ns": floor, "times_floor": floor.map(|f| best / f),
+                "floor_by_class_ns": by_class, "times_floor_by_class": by_class.map(|f| best / f)}),
         );
-        eprintln!("{:32} {:>12.1} ns {:>8} ops  {:>6.2} x floor", model.name(), best, ops.unwrap_or(0), floor.map_or(f64::NAN, |f| best / f));
+        eprintln!(
+            "{:32} {:>12.1} ns {:>8} ops  {:>6.2} x floor  {:>6.2} x floor by class",
+            model.name(),
+            best,
+            ops.unwrap_or(0),
+            floor.map_or(f64::NAN, |f| best / f),
+            by_class.map_or(f64::NAN, |f| best / f)
+        );
     }
     let doc = serde_json::json!({"bench": "u_dot", "unit": "ns per call, best of 5 batches",
         "arithmetic_rate_ops_per_ns": rate, "floor": "ops / arithmetic_rate (scalar f64 add and mul; divisions and libm calls cost more, so the floor is optimistic)",
+        "division_ns": div_ns, "call_ns": call_ns,
+        "floor_by_class": "(adds + muls) / arithmetic_rate + divisions * division_ns + sum of calls * call_ns (each a throughput: still a lower bound)",
         "models": rows.clone(), "direct_ns_per_call": direct_chain_ns()});
     let dir = kane_examples::workspace_root().join("target/bench-summary");
     std::fs::create_dir_all(&dir).expect("target is writable");
@@ -156,7 +257,7 @@ fn write_summary() {
     let chain = |k: &str| -> Vec<(f64, f64)> {
         (1..=20).filter_map(|n| rows.get(&format!("pendulum_cart_{n}")).and_then(|r| r[k].as_f64()).map(|v| (n as f64, v))).collect()
     };
-    kane_examples::plot::loglog(&dir.join("u_dot_chain.svg"), "pendulum_cart_<n>: one call of u'", "n (links)", "ns", &[("ns per call", chain("ns_per_call")), ("floor (ops at the arithmetic rate)", chain("floor_ns"))])
+    kane_examples::plot::loglog(&dir.join("u_dot_chain.svg"), "pendulum_cart_<n>: one call of u'", "n (links)", "ns", &[("ns per call", chain("ns_per_call")), ("floor (ops at the arithmetic rate)", chain("floor_ns")), ("floor by class", chain("floor_by_class_ns"))])
         .expect("plot");
     eprintln!("summary: {}", path.display());
 }

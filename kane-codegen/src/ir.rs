@@ -112,14 +112,14 @@ pub struct Graph {
 }
 
 /// FNV-1a, so canonical keys are the same in every process and on every platform.
-fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
+pub(crate) fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
     for b in bytes {
         h ^= *b as u64;
         h = h.wrapping_mul(0x100000001b3);
     }
     h
 }
-const FNV_OFFSET: u64 = 0xcbf29ce484222325;
+pub(crate) const FNV_OFFSET: u64 = 0xcbf29ce484222325;
 
 impl Graph {
     /// An empty graph.
@@ -146,6 +146,20 @@ impl Graph {
             VarKind::Input => format!("w{}", var.index),
             VarKind::Correction => format!("shift{}", var.index),
         }
+    }
+
+    /// An empty graph that names variables as `other` does (for passes that rebuild a graph).
+    pub(crate) fn with_names_of(other: &Graph) -> Self {
+        Graph { names: other.names.clone(), ..Graph::default() }
+    }
+
+    /// `node` interned as given: the children of a sum or product are put in canonical order
+    /// but neither flattened nor folded, so a pass can nest products on purpose.
+    pub(crate) fn intern_as_is(&mut self, mut node: Node) -> NodeId {
+        if let Node::Add(xs) | Node::Mul(xs) = &mut node {
+            xs.sort_by_key(|id| self.canonical_rank(*id));
+        }
+        self.intern(node)
     }
 
     /// All nodes, in creation order (children always precede parents).

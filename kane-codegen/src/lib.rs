@@ -2,7 +2,8 @@
 //!
 //! Turns kane's equation IR ([`Equations`] over a hash-consed [`Graph`]) into a standalone Rust
 //! module: plain functions with named, documented inputs that write into caller-provided arrays,
-//! with common subexpressions bound once, exact literals rounded correctly, and nothing but
+//! with common subexpressions bound once (factor pairs that several products share
+//! included), exact literals rounded correctly, and nothing but
 //! `core` and `libm` underneath, so the result builds in `#![no_std]` firmware.
 //!
 //! This crate knows nothing of Symbolica: `kane-sym` lowers its symbolic results into the IR.
@@ -13,6 +14,7 @@ mod derivative;
 mod emit;
 mod equations;
 mod ir;
+mod products;
 mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};

@@ -2,8 +2,8 @@
 // Model `chaplygin_sleigh_numeric`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 27 muls, 6 divs, 1 sincos (48 total)
-//   u_dot_corrected: 15 adds, 27 muls, 6 divs, 1 sincos (49 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 14 adds, 24 muls, 6 divs, 1 sincos (45 total)
+//   u_dot_corrected: 15 adds, 24 muls, 6 divs, 1 sincos (46 total)
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
@@ -109,17 +109,18 @@ pub fn linear_system(
     let I = p[1];
     let a = p[2];
     let (k0, k1) = ::libm::sincos(theta);
+    let k2 = m * a;
     t_matrix[0][0] = -k0 / k1;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = 1.0;
     t_matrix[1][0] = m;
     t_matrix[1][1] = 0.0;
     t_matrix[1][2] = m * k0 / k1;
-    t_matrix[2][0] = -(m * a * k0);
-    t_matrix[2][1] = I + m * a * a;
-    t_matrix[2][2] = m * a * k1;
+    t_matrix[2][0] = -(k2 * k0);
+    t_matrix[2][1] = I + a * k2;
+    t_matrix[2][2] = k1 * k2;
     rhs[0] = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    rhs[1] = m * a * u3 * u3 / k1;
+    rhs[1] = u3 * u3 * k2 / k1;
     rhs[2] = 0.0;
 }
 
@@ -422,7 +423,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 48;
+pub const U_DOT_OPS: usize = 45;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,11 +2,11 @@
 // Model `four_bar_numeric`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 171 muls, 8 divs, 3 sincos (229 total)
-//   u_dot_corrected: 49 adds, 171 muls, 8 divs, 3 sincos (231 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 47 adds, 92 muls, 8 divs, 3 sincos (150 total)
+//   u_dot_corrected: 49 adds, 92 muls, 8 divs, 3 sincos (152 total)
+//   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
 
 /// Model name.
@@ -119,36 +119,50 @@ pub fn linear_system(
     let k4 = k0 * k3;
     let k5 = k1 * k2;
     let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k1 * k6 - k7 * k0;
-    let k9 = k6 * k3 - k7 * k2;
-    let k10 = k7 * k3 + k6 * k2;
-    t_matrix[0][0] = la * (-k4 + k5) / (lb * k8);
+    let k8 = k1 * k6;
+    let k9 = k7 * k0;
+    let k10 = k8 - k9;
+    let k11 = lb * k10;
+    let k12 = k7 * k2;
+    let k13 = k6 * k3 - k12;
+    let k14 = lc * k10;
+    let k15 = k7 * k3 + k6 * k2;
+    let k16 = m2 * k15;
+    let k17 = u1 * k6;
+    let k18 = k9 * k2;
+    let k19 = u1 * k0;
+    let k20 = k7 * k4;
+    let k21 = k1 * k20;
+    let k22 = u2 * k0;
+    let k23 = k8 * k2;
+    let k24 = k6 * k4;
+    let k25 = u3 * k6;
+    let k26 = la * u1;
+    let k27 = k8 * k3;
+    let k28 = k27 * k7;
+    let k29 = m2 * k13;
+    let k30 = u1 * k26 * k29;
+    let k31 = u2 * lb * u2 * k29;
+    let k32 = m1 * g;
+    let k33 = m2 * g;
+    t_matrix[0][0] = la * (-k4 + k5) / k11;
     t_matrix[0][1] = 1.0;
     t_matrix[0][2] = 0.0;
-    t_matrix[1][0] = -(la * k9) / (lc * k8);
+    t_matrix[1][0] = -(la * k13) / k14;
     t_matrix[1][1] = 0.0;
     t_matrix[1][2] = 1.0;
     t_matrix[2][0] = la * la
-        * (-(m1 * k7 * k0) + m2 * k10 * k0 * k3 - m2 * k1 * k10 * k2 - m2 * k7 * k0
-            + m2 * k1 * k6 + m1 * k1 * k6) / k8;
-    t_matrix[2][1] = la * lb * m2 * (-k5 + k1 * k10 * k6 - k7 * k10 * k0 + k4) / k8;
+        * (-(m1 * k9) + m1 * k8 - k5 * k16 - m2 * k9 + m2 * k8 + k16 * k4) / k10;
+    t_matrix[2][1] = la * lb * m2 * (-k5 + k8 * k15 + k4 - k15 * k9) / k10;
     t_matrix[2][2] = 0.0;
-    rhs[0] = -(la * u1
-        * (-(u2 * k1 * k6 * k0 * k2) - u1 * k6 * k0 * k0 * k3 + u3 * k7 * k2
-            - u3 * k6 * k3 + u1 * k6 * k3 - u2 * k7 * k2 - u1 * k7 * k0 * k0 * k2
-            + u2 * k6 * k0 * k0 * k3 + u2 * k7 * k0 * k0 * k2 + u2 * k1 * k7 * k0 * k3
-            - u1 * k1 * k7 * k0 * k3 + u1 * k1 * k6 * k0 * k2)) / (lb * k8 * k8);
-    rhs[1] = -(la * u1
-        * (-(u3 * k1 * k6 * k6 * k2) + u2 * k0 * k3 + u3 * k1 * k2
-            + u1 * k1 * k7 * k6 * k3 - u2 * k1 * k2 - u3 * k1 * k7 * k6 * k3
-            - u3 * k6 * k6 * k0 * k3 + u1 * k6 * k6 * k0 * k3 - u1 * k0 * k3
-            - u1 * k7 * k6 * k0 * k2 + u1 * k1 * k6 * k6 * k2 + u3 * k7 * k6 * k0 * k2))
-        / (lc * k8 * k8);
+    rhs[0] = -((-(k0 * k17 * k4) - k18 * k19 + u3 * k12 - u1 * k21 - u2 * k12 - k22 * k23
+        + k24 * k22 + u2 * k21 + k17 * k3 - k3 * k25 + k22 * k18 + k23 * k19) * k26)
+        / (k10 * k11);
+    rhs[1] = -((k18 * k25 - u2 * k5 + u2 * k4 + k23 * k17 + u1 * k28 - u1 * k4 + u3 * k5
+        + k24 * k17 - k24 * k25 - u3 * k28 - k18 * k17 - k23 * k25) * k26) / (k10 * k14);
     rhs[2] = -(la
-        * (-(lb * m2 * u2 * u2 * k1 * k6 * k9) - la * m2 * u1 * u1 * k1 * k2 * k9
-            - m1 * g * k7 * k0 * k3 + m1 * g * k1 * k6 * k3 - m2 * g * k1 * k7 * k2
-            + m2 * g * k1 * k6 * k3 + la * m2 * u1 * u1 * k0 * k3 * k9
-            + lb * m2 * u2 * u2 * k7 * k0 * k9)) / k8;
+        * (-(k5 * k30) - k8 * k31 + k27 * k32 + k30 * k4 - k7 * k5 * k33 - k20 * k32
+            + k31 * k9 + k27 * k33)) / k10;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -345,10 +359,12 @@ pub fn constraint_matrix(
     let lc = p[2];
     let (k0, k1) = ::libm::sincos(q3);
     let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = k1 * k4 - k5 * k0;
-    out[0] = -(la * k1 * k2 - la * k0 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k2) + la * k4 * k3) / (lc * k6);
+    let k4 = la * k3;
+    let k5 = la * k2;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k1 * k6 - k7 * k0;
+    out[0] = -(-(k0 * k4) + k1 * k5) / (lb * k8);
+    out[1] = (k6 * k4 - k7 * k5) / (lc * k8);
     check_finite(out, "constraint_matrix")
 }
 
@@ -415,14 +431,19 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k0 - k1 * k2;
-    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
-        + lb * u2 * k3 * k0) / (lb * k6);
-    out[1] = (lc * u3 * k3 * k0 - lc * u3 * k1 * k2 - la * u1 * k0 * k5
-        + la * u1 * k1 * k4) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let k4 = k1 * k2;
+    let k5 = lb * u2;
+    let k6 = la * u1;
+    let (k7, k8) = ::libm::sincos(q1);
+    let k9 = k6 * k8;
+    let k10 = k3 * k0;
+    let k11 = k6 * k7;
+    let k12 = k4 - k10;
+    let k13 = lc * u3;
+    out[0] = (k4 * k5 - k0 * k9 - k5 * k10 + k1 * k11) / (lb * k12);
+    out[1] = (-(k2 * k9) + k3 * k11 - k10 * k13 + k4 * k13) / (lc * k12);
     check_finite(out, "residual_velocity")
 }
 
@@ -499,7 +520,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 229;
+pub const U_DOT_OPS: usize = 150;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

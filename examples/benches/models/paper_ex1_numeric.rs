@@ -2,8 +2,8 @@
 // Model `paper_ex1_numeric`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 45 muls, 5 divs, 1 sincos (69 total)
-//   u_dot_corrected: 19 adds, 45 muls, 5 divs, 1 sincos (70 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 18 adds, 35 muls, 5 divs, 1 sincos (59 total)
+//   u_dot_corrected: 19 adds, 35 muls, 5 divs, 1 sincos (60 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -114,7 +114,11 @@ pub fn linear_system(
     let F_theta = w[1];
     let F_phi = w[2];
     let (k0, k1) = ::libm::sincos(phi);
-    let k2 = r * k0;
+    let k2 = m * k0;
+    let k3 = u3 * k2;
+    let k4 = u2 * k2;
+    let k5 = r * k0;
+    let k6 = m * u2 * k1;
     t_matrix[0][0] = -phi;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = 1.0;
@@ -125,9 +129,9 @@ pub fn linear_system(
     t_matrix[2][1] = m;
     t_matrix[2][2] = 0.0;
     rhs[0] = -(u1 * u3) / r;
-    rhs[1] = (F_phi * r * phi * k0 - m * phi * u1 * u3 * k0 + m * u2 * u2 * k0
-        - m * phi * u2 * u2 * k1 + F_r * r * k0 + m * u3 * u3 * k0) / k2;
-    rhs[2] = (-(m * u1 * u2 * k0) + F_theta * r * k0 + m * u2 * u3 * k1) / k2;
+    rhs[1] = (u3 * k3 + u2 * k4 - phi * u1 * k3 + F_r * k5 - phi * u2 * k6
+        + F_phi * phi * k5) / k5;
+    rhs[2] = (-(u1 * k4) + F_theta * k5 + u3 * k6) / k5;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -436,7 +440,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 69;
+pub const U_DOT_OPS: usize = 59;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

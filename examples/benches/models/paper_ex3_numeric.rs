@@ -2,11 +2,11 @@
 // Model `paper_ex3_numeric`: Paper Example 3: particle on an elliptic wire with a spring to the origin (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 8 adds, 19 muls, 5 divs (32 total)
-//   u_dot_corrected: 9 adds, 19 muls, 5 divs (33 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 8 adds, 17 muls, 5 divs (30 total)
+//   u_dot_corrected: 9 adds, 17 muls, 5 divs (31 total)
 //   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
-//   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
+//   residual_velocity: 2 adds, 5 muls, 1 divs (8 total)
 //   position_jacobian: 3 adds, 2 muls, 0 divs (5 total)
 
 /// Model name.
@@ -108,13 +108,13 @@ pub fn linear_system(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = x - x0;
+    let k0 = a * (x - x0);
     let k1 = b * y;
-    t_matrix[0][0] = a * k0 / k1;
+    t_matrix[0][0] = k0 / k1;
     t_matrix[0][1] = 1.0;
     t_matrix[1][0] = m;
-    t_matrix[1][1] = -(m * a * k0) / k1;
-    rhs[0] = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
+    t_matrix[1][1] = -(m * k0) / k1;
+    rhs[0] = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k1);
     rhs[1] = -(K * (-(a * x) + b * x + a * x0)) / b;
 }
 
@@ -367,7 +367,9 @@ pub fn residual_velocity(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    out[0] = (b * y * u2 + a * x * u1 - a * x0 * u1) / (b * y);
+    let k0 = b * y;
+    let k1 = a * u1;
+    out[0] = (u2 * k0 - x0 * k1 + x * k1) / k0;
     check_finite(out, "residual_velocity")
 }
 
@@ -438,7 +440,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 32;
+pub const U_DOT_OPS: usize = 30;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_10_scene`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 519 adds, 967 muls, 11 divs, 10 sincos (1507 total)
+//   u_dot (incl. LDL^T solve): 519 adds, 877 muls, 11 divs, 10 sincos (1417 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -234,51 +234,61 @@ pub fn linear_system(
     let k72 = 2.0 * (k25 * k22 + k24 * k21);
     let k73 = k22 * k28 + k27 * k21;
     let k74 = k27 * k24 + k25 * k28;
-    let k75 = -(k13 * k0) + k12 * k1;
-    let k76 = k9 * k1 - k10 * k0;
-    let k77 = -(k19 * k0) + k18 * k1;
-    let k78 = k27 * k1 - k0 * k28;
-    let k79 = k24 * k1 - k25 * k0;
-    let k80 = -(k22 * k0) + k21 * k1;
-    let k81 = k3 * k1 - k4 * k0;
-    let k82 = -(k16 * k0) + k15 * k1;
-    let k83 = -(k7 * k0) + k6 * k1;
-    let k84 = -(k3 * k28) + k4 * k27;
-    let k85 = -(k22 * k3) + k4 * k21;
-    let k86 = -(k3 * k13) + k4 * k12;
-    let k87 = k4 * k9 - k3 * k10;
-    let k88 = k4 * k24 - k25 * k3;
-    let k89 = -(k7 * k3) + k4 * k6;
-    let k90 = -(k3 * k16) + k4 * k15;
-    let k91 = k4 * k18 - k19 * k3;
-    let k92 = k7 * k9 - k6 * k10;
-    let k93 = -(k6 * k28) + k7 * k27;
-    let k94 = k7 * k12 - k13 * k6;
-    let k95 = k7 * k18 - k19 * k6;
-    let k96 = k7 * k15 - k6 * k16;
-    let k97 = k7 * k21 - k22 * k6;
-    let k98 = k7 * k24 - k25 * k6;
-    let k99 = -(k9 * k28) + k10 * k27;
-    let k100 = -(k19 * k9) + k18 * k10;
-    let k101 = k15 * k10 - k16 * k9;
-    let k102 = -(k13 * k9) + k10 * k12;
-    let k103 = k10 * k21 - k22 * k9;
-    let k104 = k10 * k24 - k25 * k9;
-    let k105 = k13 * k24 - k25 * k12;
-    let k106 = -(k16 * k12) + k15 * k13;
-    let k107 = -(k19 * k12) + k18 * k13;
-    let k108 = k13 * k27 - k12 * k28;
-    let k109 = -(k22 * k12) + k13 * k21;
-    let k110 = -(k15 * k28) + k16 * k27;
-    let k111 = -(k25 * k15) + k16 * k24;
-    let k112 = k16 * k21 - k22 * k15;
-    let k113 = -(k15 * k19) + k18 * k16;
-    let k114 = -(k18 * k28) + k19 * k27;
-    let k115 = -(k25 * k18) + k19 * k24;
-    let k116 = k19 * k21 - k22 * k18;
-    let k117 = k22 * k27 - k21 * k28;
-    let k118 = -(k25 * k21) + k22 * k24;
-    let k119 = -(k24 * k28) + k25 * k27;
+    let k75 = u6 * u6;
+    let k76 = u4 * u4;
+    let k77 = u10 * u10;
+    let k78 = u1 * u1;
+    let k79 = u5 * u5;
+    let k80 = u9 * u9;
+    let k81 = u7 * u7;
+    let k82 = u8 * u8;
+    let k83 = u3 * u3;
+    let k84 = u2 * u2;
+    let k85 = k24 * k1 - k25 * k0;
+    let k86 = -(k13 * k0) + k12 * k1;
+    let k87 = -(k16 * k0) + k15 * k1;
+    let k88 = -(k7 * k0) + k6 * k1;
+    let k89 = k27 * k1 - k0 * k28;
+    let k90 = -(k19 * k0) + k18 * k1;
+    let k91 = -(k22 * k0) + k21 * k1;
+    let k92 = k9 * k1 - k10 * k0;
+    let k93 = k3 * k1 - k4 * k0;
+    let k94 = -(k7 * k3) + k4 * k6;
+    let k95 = -(k3 * k28) + k4 * k27;
+    let k96 = k4 * k24 - k25 * k3;
+    let k97 = -(k3 * k16) + k4 * k15;
+    let k98 = k4 * k18 - k19 * k3;
+    let k99 = -(k22 * k3) + k4 * k21;
+    let k100 = -(k3 * k13) + k4 * k12;
+    let k101 = k4 * k9 - k3 * k10;
+    let k102 = k7 * k12 - k13 * k6;
+    let k103 = k7 * k9 - k6 * k10;
+    let k104 = -(k6 * k28) + k7 * k27;
+    let k105 = k7 * k24 - k25 * k6;
+    let k106 = k7 * k15 - k6 * k16;
+    let k107 = k7 * k21 - k22 * k6;
+    let k108 = k7 * k18 - k19 * k6;
+    let k109 = -(k9 * k28) + k10 * k27;
+    let k110 = k10 * k24 - k25 * k9;
+    let k111 = -(k13 * k9) + k10 * k12;
+    let k112 = k15 * k10 - k16 * k9;
+    let k113 = k10 * k21 - k22 * k9;
+    let k114 = -(k19 * k9) + k18 * k10;
+    let k115 = k13 * k27 - k12 * k28;
+    let k116 = -(k22 * k12) + k13 * k21;
+    let k117 = -(k16 * k12) + k15 * k13;
+    let k118 = -(k19 * k12) + k18 * k13;
+    let k119 = k13 * k24 - k25 * k12;
+    let k120 = k16 * k21 - k22 * k15;
+    let k121 = -(k15 * k19) + k18 * k16;
+    let k122 = -(k15 * k28) + k16 * k27;
+    let k123 = -(k25 * k15) + k16 * k24;
+    let k124 = -(k25 * k18) + k19 * k24;
+    let k125 = k19 * k21 - k22 * k18;
+    let k126 = -(k18 * k28) + k19 * k27;
+    let k127 = -(k25 * k21) + k22 * k24;
+    let k128 = k22 * k27 - k21 * k28;
+    let k129 = -(k24 * k28) + k25 * k27;
     t_matrix[0][0] = 11.0;
     t_matrix[0][1] = k2;
     t_matrix[0][2] = k5;
@@ -400,41 +410,38 @@ pub fn linear_system(
     t_matrix[10][8] = k73;
     t_matrix[10][9] = k74;
     t_matrix[10][10] = 1.0;
-    rhs[0] = 6.0 * u5 * u5 * k13 + 3.0 * u8 * u8 * k22 + u10 * u10 * k28
-        + 10.0 * u1 * u1 * k1 + 4.0 * u7 * u7 * k19 + 9.0 * u2 * u2 * k4
-        + 5.0 * u6 * u6 * k16 + 8.0 * u3 * u3 * k7 + 2.0 * u9 * u9 * k25
-        + 7.0 * u4 * u4 * k10;
-    rhs[1] = 6.0 * u5 * u5 * k75 + 7.0 * u4 * u4 * k76 + 4.0 * u7 * u7 * k77
-        + u10 * u10 * k78 + 2.0 * u9 * u9 * k79 + 3.0 * u8 * u8 * k80
-        + 9.0 * u2 * u2 * k81 + 5.0 * u6 * u6 * k82 - 98.1 * k1 + 8.0 * u3 * u3 * k83;
-    rhs[2] = -(9.0 * u1 * u1 * k81) + u10 * u10 * k84 + 3.0 * u8 * u8 * k85
-        + 6.0 * u5 * u5 * k86 + 7.0 * u4 * u4 * k87 + 2.0 * u9 * u9 * k88
-        + 8.0 * u3 * u3 * k89 + 5.0 * u6 * u6 * k90 - 88.29 * k4 + 4.0 * u7 * u7 * k91;
-    rhs[3] = -(78.48 * k7) - 8.0 * u2 * u2 * k89 + 7.0 * u4 * u4 * k92 + u10 * u10 * k93
-        + 6.0 * u5 * u5 * k94 + 4.0 * u7 * u7 * k95 + 5.0 * u6 * u6 * k96
-        + 3.0 * u8 * u8 * k97 - 8.0 * u1 * u1 * k83 + 2.0 * u9 * u9 * k98;
-    rhs[4] = u10 * u10 * k99 + 4.0 * u7 * u7 * k100 + 5.0 * u6 * u6 * k101
-        - 7.0 * u3 * u3 * k92 + 6.0 * u5 * u5 * k102 - 7.0 * u2 * u2 * k87
-        - 7.0 * u1 * u1 * k76 - 68.67 * k10 + 3.0 * u8 * u8 * k103
-        + 2.0 * u9 * u9 * k104;
-    rhs[5] = 2.0 * u9 * u9 * k105 + 5.0 * u6 * u6 * k106 + 4.0 * u7 * u7 * k107
-        - 6.0 * u4 * u4 * k102 - 6.0 * u2 * u2 * k86 + u10 * u10 * k108
-        - 6.0 * u3 * u3 * k94 - 58.86 * k13 - 6.0 * u1 * u1 * k75 + 3.0 * u8 * u8 * k109;
-    rhs[6] = u10 * u10 * k110 - 5.0 * u5 * u5 * k106 - 5.0 * u4 * u4 * k101
-        + 2.0 * u9 * u9 * k111 - 5.0 * u1 * u1 * k82 + 3.0 * u8 * u8 * k112
-        - 5.0 * u2 * u2 * k90 - 49.05 * k16 - 5.0 * u3 * u3 * k96 + 4.0 * u7 * u7 * k113;
-    rhs[7] = -(4.0 * u2 * u2 * k91) - 4.0 * u4 * u4 * k100 - 4.0 * u6 * u6 * k113
-        - 39.24 * k19 - 4.0 * u3 * u3 * k95 - 4.0 * u1 * u1 * k77 + u10 * u10 * k114
-        - 4.0 * u5 * u5 * k107 + 2.0 * u9 * u9 * k115 + 3.0 * u8 * u8 * k116;
-    rhs[8] = u10 * u10 * k117 - 3.0 * u1 * u1 * k80 - 29.43 * k22 - 3.0 * u4 * u4 * k103
-        - 3.0 * u3 * u3 * k97 - 3.0 * u5 * u5 * k109 - 3.0 * u7 * u7 * k116
-        - 3.0 * u2 * u2 * k85 + 2.0 * u9 * u9 * k118 - 3.0 * u6 * u6 * k112;
-    rhs[9] = -(2.0 * u4 * u4 * k104) - 2.0 * u3 * u3 * k98 - 2.0 * u5 * u5 * k105
-        - 2.0 * u1 * u1 * k79 - 2.0 * u6 * u6 * k111 - 19.62 * k25 - 2.0 * u8 * u8 * k118
-        + u10 * u10 * k119 - 2.0 * u7 * u7 * k115 - 2.0 * u2 * u2 * k88;
-    rhs[10] = -(u5 * u5 * k108) - u2 * u2 * k84 - u3 * u3 * k93 - u6 * u6 * k110
-        - u7 * u7 * k114 - u1 * u1 * k78 - u8 * u8 * k117 - u9 * u9 * k119
-        - u4 * u4 * k99 - 9.81 * k28;
+    rhs[0] = 5.0 * k16 * k75 + 7.0 * k10 * k76 + k77 * k28 + 10.0 * k78 * k1
+        + 6.0 * k13 * k79 + 2.0 * k25 * k80 + 4.0 * k81 * k19 + 3.0 * k22 * k82
+        + 8.0 * k7 * k83 + 9.0 * k84 * k4;
+    rhs[1] = 2.0 * k85 * k80 + 6.0 * k86 * k79 + 5.0 * k87 * k75 + 8.0 * k83 * k88
+        + k89 * k77 + 4.0 * k90 * k81 + 3.0 * k82 * k91 + 7.0 * k92 * k76
+        + 9.0 * k84 * k93 - 98.1 * k1;
+    rhs[2] = -(9.0 * k78 * k93) + 8.0 * k83 * k94 + k95 * k77 + 2.0 * k80 * k96
+        + 5.0 * k97 * k75 + 4.0 * k81 * k98 + 3.0 * k99 * k82 + 6.0 * k79 * k100
+        + 7.0 * k101 * k76 - 88.29 * k4;
+    rhs[3] = -(8.0 * k84 * k94) - 78.48 * k7 + 6.0 * k102 * k79 + 7.0 * k103 * k76
+        - 8.0 * k88 * k78 + k104 * k77 + 2.0 * k105 * k80 + 5.0 * k106 * k75
+        + 3.0 * k82 * k107 + 4.0 * k108 * k81;
+    rhs[4] = k77 * k109 - 7.0 * k84 * k101 + 2.0 * k110 * k80 - 7.0 * k92 * k78
+        + 6.0 * k111 * k79 + 5.0 * k112 * k75 - 7.0 * k103 * k83 + 3.0 * k82 * k113
+        + 4.0 * k81 * k114 - 68.67 * k10;
+    rhs[5] = k115 * k77 - 6.0 * k83 * k102 + 3.0 * k116 * k82 - 6.0 * k111 * k76
+        + 5.0 * k117 * k75 - 6.0 * k84 * k100 - 6.0 * k86 * k78 + 4.0 * k81 * k118
+        - 58.86 * k13 + 2.0 * k119 * k80;
+    rhs[6] = 3.0 * k82 * k120 + 4.0 * k121 * k81 - 5.0 * k87 * k78 + k122 * k77
+        - 5.0 * k112 * k76 - 5.0 * k106 * k83 - 5.0 * k84 * k97 - 49.05 * k16
+        - 5.0 * k117 * k79 + 2.0 * k80 * k123;
+    rhs[7] = -(4.0 * k84 * k98) - 4.0 * k108 * k83 + 2.0 * k124 * k80 - 4.0 * k90 * k78
+        - 39.24 * k19 - 4.0 * k114 * k76 - 4.0 * k121 * k75 + 3.0 * k125 * k82
+        - 4.0 * k118 * k79 + k77 * k126;
+    rhs[8] = -(29.43 * k22) - 3.0 * k83 * k107 - 3.0 * k84 * k99 - 3.0 * k91 * k78
+        - 3.0 * k116 * k79 + 2.0 * k80 * k127 - 3.0 * k125 * k81 - 3.0 * k113 * k76
+        + k128 * k77 - 3.0 * k75 * k120;
+    rhs[9] = -(2.0 * k81 * k124) - 2.0 * k82 * k127 - 2.0 * k85 * k78 - 2.0 * k119 * k79
+        + k77 * k129 - 19.62 * k25 - 2.0 * k123 * k75 - 2.0 * k110 * k76
+        - 2.0 * k84 * k96 - 2.0 * k105 * k83;
+    rhs[10] = -(k84 * k95) - k128 * k82 - k115 * k79 - k122 * k75 - k89 * k78
+        - k80 * k129 - k81 * k126 - k104 * k83 - k109 * k76 - 9.81 * k28;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -649,7 +656,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1507;
+pub const U_DOT_OPS: usize = 1417;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_1_numeric`: Planar 1-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5 adds, 18 muls, 2 divs, 1 sincos (26 total)
+//   u_dot (incl. LDL^T solve): 5 adds, 14 muls, 2 divs, 1 sincos (22 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -106,13 +106,15 @@ pub fn linear_system(
     let g = p[3];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = -(m1 * l1 * k0);
+    let k2 = m1 * l1;
+    let k3 = -(k0 * k2);
+    let k4 = k2 * k1;
     t_matrix[0][0] = m0 + m1;
-    t_matrix[0][1] = k2;
-    t_matrix[1][0] = k2;
-    t_matrix[1][1] = m1 * l1 * l1;
-    rhs[0] = F + m1 * l1 * u1 * u1 * k1;
-    rhs[1] = -(m1 * l1 * g * k1);
+    t_matrix[0][1] = k3;
+    t_matrix[1][0] = k3;
+    t_matrix[1][1] = l1 * k2;
+    rhs[0] = F + u1 * u1 * k4;
+    rhs[1] = -(g * k4);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -327,7 +329,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 26;
+pub const U_DOT_OPS: usize = 22;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_3_symbolic`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 60 adds, 194 muls, 10 divs, 3 sincos (267 total)
+//   u_dot: 60 adds, 103 muls, 10 divs, 3 sincos (176 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -128,52 +128,65 @@ pub fn u_dot(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = F + m3 * l3 * u3 * u3 * k1 + m2 * l1 * u1 * u1 * k3 + m1 * l1 * u1 * u1 * k3
-        + m3 * l1 * u1 * u1 * k3 + m2 * l2 * u2 * u2 * k5 + m3 * l2 * u2 * u2 * k5;
-    let k7 = m2 + m3;
+    let k0 = l2 * (m2 + m3);
+    let (k1, k2) = ::libm::sincos(q2);
+    let k3 = k0 * k1;
+    let k4 = l1 * (m1 + m2 + m3);
+    let (k5, k6) = ::libm::sincos(q1);
+    let k7 = k4 * k5;
     let k8 = m0 + m1 + m2 + m3;
-    let k9 = -(l2 * k4 * k7) / k8;
-    let k10 = -(l1 * l2 * (k5 * k3 + k4 * k2) * k7);
-    let k11 = m1 + m2 + m3;
-    let k12 = -(l1 * k2 * k11) / k8;
-    let k13 = k10 - l2 * k4 * k7 * k12;
-    let k14 = -(l1 * k2 * k11 * k12) - l1 * l1 * k11;
-    let k15 = -k14;
-    let k16 = -(-(l1 * k2 * k11 * k9) + k10) / k15;
-    let k17 = -(l2 * k4 * k7 * k9) - l2 * l2 * k7 - k13 * k16;
-    let k18 = -(m3 * l2 * l3 * (k1 * k5 + k4 * k0));
-    let k19 = -(m3 * l3 * k0) / k8;
-    let k20 = -(m3 * l1 * l3 * (k0 * k2 + k1 * k3));
-    let k21 = -(k20 - l1 * k19 * k2 * k11) / k15;
-    let k22 = -(k18 - l2 * k19 * k4 * k7 - k21 * k13) / -k17;
-    let k23 = -(m3 * l3 * k0 * k12) + k20;
-    let k24 = k18 - k23 * k16 - m3 * l3 * k0 * k9;
-    let k25 = -(k22 * k24) - m3 * l3 * l3 - m3 * l3 * k19 * k0 - k21 * k23;
-    let k26 = k4 * k3 - k5 * k2;
-    let k27 = -(k1 * k2) + k0 * k3;
-    let k28 = l1
-        * (-(m3 * l2 * u2 * u2 * k26) + m1 * g * k3 + m2 * g * k3
-            - m3 * l3 * u3 * u3 * k27 - m2 * l2 * u2 * u2 * k26 + m3 * g * k3)
-        + k6 * k12;
-    let k29 = -(k1 * k4) + k5 * k0;
-    let k30 = -(k28 * k16)
-        + l2
-            * (-(m3 * l3 * u3 * u3 * k29) + m2 * l1 * u1 * u1 * k26
-                + m3 * l1 * u1 * u1 * k26 + m3 * g * k5 + m2 * g * k5) + k6 * k9;
-    let k31 = -(k30 * k22) + m3 * l3 * (g * k1 + l2 * u2 * u2 * k29 + l1 * u1 * u1 * k27)
-        - k28 * k21 + k6 * k19;
-    out[0] = (-(k6 * k17 * k14 * k25) + l1 * k30 * k13 * k2 * k11 * k25
-        - l2 * k30 * k4 * k14 * k7 * k25 - l1 * k13 * k2 * k31 * k11 * k24
-        + l1 * k17 * k2 * k31 * k11 * k23 - m3 * l3 * k17 * k0 * k14 * k31
-        + l2 * k4 * k14 * k31 * k7 * k24 - l1 * k17 * k28 * k2 * k11 * k25)
-        / -(k17 * k8 * k14 * k25);
-    out[1] = (k17 * k31 * k23 - k17 * k28 * k25 - k13 * k31 * k24 + k30 * k13 * k25)
-        / -(k17 * k14 * k25);
-    out[2] = (k30 * k25 - k31 * k24) / (k17 * k25);
-    out[3] = -k31 / -k25;
+    let k9 = -k7 / k8;
+    let k10 = -(l1 * k4) - k9 * k7;
+    let k11 = k3 * k10;
+    let k12 = -(l1 * (k2 * k6 + k1 * k5) * k0);
+    let k13 = -k3 / k8;
+    let k14 = -k10;
+    let k15 = -(k12 - k13 * k7) / k14;
+    let (k16, k17) = ::libm::sincos(q3);
+    let k18 = m3 * l3;
+    let k19 = u3 * u3 * k18;
+    let k20 = l1 * u1 * u1;
+    let k21 = k20 * k6;
+    let k22 = u2 * l2 * u2;
+    let k23 = m3 * k22;
+    let k24 = m2 * k22;
+    let k25 = F + k17 * k19 + m3 * k21 + m1 * k21 + k2 * k23 + m2 * k21 + k2 * k24;
+    let k26 = k1 * k6 - k2 * k5;
+    let k27 = g * k6;
+    let k28 = -(k17 * k5) + k16 * k6;
+    let k29 = k25 * k9
+        + l1 * (-(k23 * k26) + m1 * k27 + m3 * k27 + m2 * k27 - k28 * k19 - k26 * k24);
+    let k30 = g * k2;
+    let k31 = k20 * k26;
+    let k32 = -(k17 * k1) + k2 * k16;
+    let k33 = -(k15 * k29) + k25 * k13
+        + l2 * (m3 * k30 + m2 * k31 + m2 * k30 - k19 * k32 + m3 * k31);
+    let k34 = k18 * k16;
+    let k35 = -k34 / k8;
+    let k36 = -(l1 * (k16 * k5 + k17 * k6) * k18);
+    let k37 = -(-(k35 * k7) + k36) / k14;
+    let k38 = k12 - k3 * k9;
+    let k39 = -(l2 * (k17 * k2 + k1 * k16) * k18);
+    let k40 = -(k15 * k38) - l2 * k0 - k3 * k13;
+    let k41 = -(-(k37 * k38) + k39 - k3 * k35) / -k40;
+    let k42 = -(k33 * k41) - k37 * k29 + k18 * (g * k17 + k20 * k28 + k22 * k32)
+        + k25 * k35;
+    let k43 = -(k34 * k9) + k36;
+    let k44 = -(k15 * k43) - k34 * k13 + k39;
+    let k45 = k42 * k44;
+    let k46 = k42 * k40;
+    let k47 = k43 * k46;
+    let k48 = k38 * k7;
+    let k49 = -(k44 * k41) - l3 * k18 - k34 * k35 - k37 * k43;
+    let k50 = k49 * k40;
+    let k51 = k50 * k10;
+    let k52 = k49 * k33;
+    let k53 = k29 * k50;
+    out[0] = (k11 * k45 + k47 * k7 - k48 * k45 - k51 * k25 - k52 * k11 - k34 * k46 * k10
+        - k53 * k7 + k48 * k52) / -(k51 * k8);
+    out[1] = (k47 - k53 + k38 * k52 - k38 * k45) / -k51;
+    out[2] = (k52 - k45) / k50;
+    out[3] = -k42 / -k49;
     check_finite(out, "u_dot")
 }
 
@@ -301,7 +314,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 267;
+pub const U_DOT_OPS: usize = 176;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,11 +2,11 @@
 // Model `rolling_disc_numeric`: Uniform thin disc rolling without slip on a plane (yaw q1, lean q2, spin q3)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 113 muls, 3 divs, 2 sincos (162 total)
-//   u_dot_corrected: 46 adds, 113 muls, 3 divs, 2 sincos (164 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 88 muls, 3 divs, 2 sincos (137 total)
+//   u_dot_corrected: 46 adds, 88 muls, 3 divs, 2 sincos (139 total)
 //   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 sincos (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 2 adds, 4 muls, 0 divs, 1 sincos (7 total)
+//   residual_velocity: 2 adds, 3 muls, 0 divs, 1 sincos (6 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
@@ -118,8 +118,15 @@ pub fn linear_system(
     let g = p[2];
     let (k0, k1) = ::libm::sincos(q1);
     let (k2, k3) = ::libm::sincos(q2);
-    let k4 = m * r * r * k2;
-    let k5 = m * r * r;
+    let k4 = m * r;
+    let k5 = r * k4;
+    let k6 = k2 * k4;
+    let k7 = r * k6;
+    let k8 = k3 * k4;
+    let k9 = r * u1;
+    let k10 = u3 * k9;
+    let k11 = u1 * k2;
+    let k12 = u2 * k8;
     t_matrix[0][0] = 0.0;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = -(r * k1);
@@ -130,26 +137,26 @@ pub fn linear_system(
     t_matrix[1][2] = -(r * k0);
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
-    t_matrix[2][0] = m * r * r * (0.25 + 1.25 * k2 * k2);
+    t_matrix[2][0] = (0.25 + 1.25 * k2 * k2) * k5;
     t_matrix[2][1] = 0.0;
-    t_matrix[2][2] = 0.5 * k4;
-    t_matrix[2][3] = m * r * k2 * k1;
-    t_matrix[2][4] = m * r * k2 * k0;
+    t_matrix[2][2] = 0.5 * k7;
+    t_matrix[2][3] = k6 * k1;
+    t_matrix[2][4] = k6 * k0;
     t_matrix[3][0] = 0.0;
     t_matrix[3][1] = 1.25 * k5;
     t_matrix[3][2] = 0.0;
-    t_matrix[3][3] = m * r * k3 * k0;
-    t_matrix[3][4] = -(m * r * k3 * k1);
-    t_matrix[4][0] = 1.5 * k4;
+    t_matrix[3][3] = k0 * k8;
+    t_matrix[3][4] = -(k8 * k1);
+    t_matrix[4][0] = 1.5 * k7;
     t_matrix[4][1] = 0.0;
     t_matrix[4][2] = 0.5 * k5;
-    t_matrix[4][3] = m * r * k1;
-    t_matrix[4][4] = m * r * k0;
-    rhs[0] = -(r * u1 * u3 * k0);
-    rhs[1] = r * u1 * u3 * k1;
-    rhs[2] = m * r * r * u2 * k3 * (-(0.5 * u3) - 2.5 * u1 * k2);
-    rhs[3] = m * r * (g * k2 + 1.25 * r * u1 * u1 * k3 * k2 + 0.5 * r * u1 * u3 * k3);
-    rhs[4] = -(2.5 * m * r * r * u1 * u2 * k3);
+    t_matrix[4][3] = k4 * k1;
+    t_matrix[4][4] = k0 * k4;
+    rhs[0] = -(k0 * k10);
+    rhs[1] = k10 * k1;
+    rhs[2] = r * (-(0.5 * u3) - 2.5 * k11) * k12;
+    rhs[3] = k4 * (1.25 * k3 * k9 * k11 + g * k2 + 0.5 * k3 * k10);
+    rhs[4] = -(2.5 * k9 * k12);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -400,9 +407,10 @@ pub fn residual_velocity(
     let u4 = u[3];
     let u5 = u[4];
     let r = p[1];
-    let (k0, k1) = ::libm::sincos(q1);
-    out[0] = u4 - r * u3 * k1;
-    out[1] = u5 - r * u3 * k0;
+    let k0 = r * u3;
+    let (k1, k2) = ::libm::sincos(q1);
+    out[0] = u4 - k0 * k2;
+    out[1] = u5 - k1 * k0;
     check_finite(out, "residual_velocity")
 }
 
@@ -464,7 +472,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 162;
+pub const U_DOT_OPS: usize = 137;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

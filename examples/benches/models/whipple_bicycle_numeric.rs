@@ -2,12 +2,12 @@
 // Model `whipple_bicycle_numeric`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 7065 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (10126 total)
-//   u_dot_corrected: 2345 adds, 7065 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (10131 total)
-//   constraint_matrix: 241 adds, 523 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (838 total)
-//   residual_position: 25 adds, 58 muls, 2 divs, 4 sincos, 1 sqrt (90 total)
-//   residual_velocity: 255 adds, 537 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (866 total)
-//   position_jacobian: 59 adds, 161 muls, 9 divs, 4 sincos, 1 sqrt (234 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 3150 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6211 total)
+//   u_dot_corrected: 2345 adds, 3150 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6216 total)
+//   constraint_matrix: 241 adds, 355 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (670 total)
+//   residual_position: 25 adds, 35 muls, 2 divs, 4 sincos, 1 sqrt (67 total)
+//   residual_velocity: 255 adds, 369 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (698 total)
+//   position_jacobian: 59 adds, 89 muls, 9 divs, 4 sincos, 1 sqrt (162 total)
 
 /// Model name.
 pub const NAME: &str = "whipple_bicycle_numeric";
@@ -203,1716 +203,1797 @@ pub fn linear_system(
     let T_phi = w[0];
     let T_delta = w[1];
     let T_thetaR = w[2];
-    let (k0, k1) = ::libm::sincos(psi);
-    let (k2, k3) = ::libm::sincos(theta);
+    let (k0, k1) = ::libm::sincos(thetaF);
+    let (k2, k3) = ::libm::sincos(lambda);
     let (k4, k5) = ::libm::sincos(delta);
-    let (k6, k7) = ::libm::sincos(thetaF);
-    let (k8, k9) = ::libm::sincos(lambda);
-    let k10 = k5 * k6 * k9 + k8 * k7;
-    let k11 = k3 * k10;
-    let k12 = k8 * k5 * k6;
-    let k13 = k9 * k7;
-    let k14 = -k12 + k13;
-    let k15 = k11 + k14 * k2;
-    let (k16, k17) = ::libm::sincos(phi);
-    let k18 = k17 * k6 * k4;
-    let k19 = k10 * k2;
-    let k20 = -k19 + k14 * k3;
-    let k21 = k18 - k16 * k20;
-    let k22 = k1 * k15 - k21 * k0;
-    let k23 = k8 * k2;
-    let k24 = k9 * k3;
-    let k25 = k23 - k24;
-    let k26 = k6 * k9 + k8 * k5 * k7;
-    let k27 = -(k8 * k6) + k5 * k9 * k7;
-    let k28 = k26 * k3 + k27 * k2;
-    let k29 = -(k28 * k17) + k16 * k7 * k4;
-    let k30 = k25 * k29 * k4;
-    let k31 = k5 * k16;
-    let k32 = k9 * k2 + k8 * k3;
-    let k33 = k32 * k17 * k4;
-    let k34 = k31 + k17 * k9 * k2 * k4 + k8 * k17 * k3 * k4;
-    let k35 = -k34;
-    let k36 = k31 + k33 + k35;
-    let k37 = k3 * k27 - k26 * k2;
-    let k38 = k36 * k37;
-    let k39 = -k30 + k38;
-    let k40 = k34 * k34;
-    let k41 = -k40;
-    let k42 = 1.0 + k41;
-    let k43 = ::libm::sqrt(k42);
-    let k44 = k5 * k17;
-    let k45 = k44 - k32 * k16 * k4;
-    let k46 = -(k45 * k0) + k25 * k1 * k4;
-    let k47 = k24 - k23;
-    let k48 = c * k8 + rF * k9;
-    let k49 = -(k8 * k48);
-    let k50 = wheelbase + c + k49;
-    let k51 = -k50;
-    let k52 = wheelbase + k51;
-    let k53 = k9 * k48;
-    let k54 = -k53;
-    let k55 = rF + k54;
-    let k56 = -(k8 * k52) + k9 * k55;
-    let k57 = k8 * k55;
-    let k58 = k9 * k52;
-    let k59 = k57 + k58;
-    let k60 = k32 * k59;
-    let k61 = k47 * k56 * k5 + k60;
-    let k62 = k32 * k1;
-    let k63 = k62 + k47 * k16 * k0;
-    let k64 = k17 * k4;
-    let k65 = k32 * k5 * k16 + k64;
-    let k66 = k65 * k0;
-    let k67 = -k66 + k47 * k5 * k1;
-    let k68 = k9 * k3 * k48;
-    let k69 = rR * k3;
+    let k6 = k2 * k5;
+    let k7 = k0 * k3 + k6 * k1;
+    let (k8, k9) = ::libm::sincos(theta);
+    let k10 = k5 * k3;
+    let k11 = -(k2 * k0) + k1 * k10;
+    let k12 = -(k7 * k8) + k9 * k11;
+    let (k13, k14) = ::libm::sincos(psi);
+    let (k15, k16) = ::libm::sincos(phi);
+    let k17 = k11 * k8 + k9 * k7;
+    let k18 = k1 * k4;
+    let k19 = k15 * k17 + k16 * k18;
+    let k20 = k12 * k13 + k14 * k19;
+    let k21 = k2 * k1 + k0 * k10;
+    let k22 = k21 * k8;
+    let k23 = k6 * k0;
+    let k24 = k3 * k1;
+    let k25 = -k23 + k24;
+    let k26 = -k22 + k9 * k25;
+    let k27 = k16 * k26;
+    let k28 = k0 * k4;
+    let k29 = k15 * k28;
+    let k30 = k27 + k29;
+    let k31 = k16 * k28;
+    let k32 = -(k15 * k26) + k31;
+    let k33 = k9 * k21;
+    let k34 = k33 + k8 * k25;
+    let k35 = k14 * k32 + k34 * k13;
+    let k36 = k15 * k18 - k16 * k17;
+    let k37 = k20 * k30 - k35 * k36;
+    let (k38, k39) = ::libm::sincos(thetaR);
+    let k40 = k9 * k38 + k39 * k8;
+    let k41 = k15 * k14;
+    let k42 = k39 * k9;
+    let k43 = k38 * k8;
+    let k44 = k42 - k43;
+    let k45 = k41 * k44;
+    let k46 = -k45;
+    let k47 = k40 * k13;
+    let k48 = k46 + k47;
+    let k49 = k40 * k48;
+    let k50 = k44 * k13 + k41 * k40;
+    let k51 = k44 * k50;
+    let k52 = k15 * k51;
+    let k53 = k44 * k40;
+    let k54 = k53 - k53;
+    let k55 = k16 * k54;
+    let k56 = k16 * k14;
+    let k57 = k55 * k56;
+    let k58 = k15 * k13;
+    let k59 = k15 * k49 + k52 - k57 - k58;
+    let k60 = rR * k59;
+    let k61 = k14 * k9 - k58 * k8;
+    let k62 = c * k2 + rF * k3;
+    let k63 = k3 * k62;
+    let k64 = -k63;
+    let k65 = rR + k64;
+    let k66 = k15 * k65;
+    let k67 = k61 * k66;
+    let k68 = rR * k15;
+    let k69 = k14 * k68;
     let k70 = -k69;
-    let k71 = wheelbase + c;
-    let k72 = k2 * k71;
-    let k73 = k8 * k48 * k2;
-    let k74 = -k73;
-    let k75 = k68 + k70 + k72 + k74;
-    let k76 = k15 * k36;
-    let k77 = k16 * k6 * k4;
-    let k78 = k17 * k20;
-    let k79 = k77 + k78;
-    let k80 = -k76 + k25 * k79 * k4;
-    let k81 = k17 * k7 * k4 + k28 * k16;
-    let k82 = -(k81 * k0) + k1 * k37;
-    let k83 = k15 * k29 - k79 * k37;
-    let k84 = -(rR * k17 * k0);
-    let k85 = rF * k22 * k39 / k43 + k46 * k61 - k25 * k59 * k63 * k4
-        - k25 * k56 * k67 * k4 - k17 * k75 * k0 + rF * k80 * k82 / k43
-        + rF * k83 * k46 / k43 + k84;
-    let k86 = k1 * k65;
-    let k87 = k47 * k5 * k0 + k86;
-    let k88 = -(k25 * k56 * k87 * k4);
-    let k89 = k25 * k4 * k0 + k1 * k45;
-    let k90 = k89 * k61;
-    let k91 = k47 * k16 * k1;
-    let k92 = k32 * k0;
-    let k93 = -k91 + k92;
-    let k94 = -(k25 * k59 * k93 * k4);
-    let k95 = rR * k17 * k1;
-    let k96 = rF * k89 * k83 / k43;
-    let k97 = k1 * k21 + k15 * k0;
-    let k98 = rF * k97 * k39 / k43;
-    let k99 = k17 * k1 * k75;
-    let k100 = k37 * k0 + k1 * k81;
-    let k101 = rF * k100 * k80 / k43;
-    let k102 = k88 + k90 + k94 + k95 + k96 + k98 + k99 + k101;
-    let (k103, k104) = ::libm::sincos(thetaR);
-    let k105 = k104 * k3;
-    let k106 = k103 * k2;
-    let k107 = k105 - k106;
-    let k108 = k3 * k103 + k104 * k2;
-    let k109 = -(k16 * k108 * k0) + k107 * k1;
-    let k110 = k107 * k108;
-    let k111 = k110 - k110;
-    let k112 = k1 * k108;
-    let k113 = k107 * k16 * k0;
-    let k114 = k112 + k113;
-    let k115 = k107 * k16 * k109 - k16 * k1 + k17 * k17 * k111 * k0 + k16 * k114 * k108;
-    let k116 = k107 * k0 + k16 * k1 * k108;
-    let k117 = k107 * k16 * k116;
-    let k118 = k16 * k0;
-    let k119 = k108 * k0;
-    let k120 = k107 * k16 * k1;
-    let k121 = -k120;
-    let k122 = k119 + k121;
-    let k123 = k17 * k17 * k111 * k1;
-    let k124 = k117 - k118 + k16 * k108 * k122 - k123;
-    let k125 = k16 * k4;
-    let k126 = k32 * k5 * k17;
-    let k127 = k125 - k126;
-    let k128 = k56 * k127;
-    let k129 = k59 * k47 * k17;
-    let k130 = k128 + k129;
-    let k131 = k130 * k46;
-    let k132 = k1 * k2 + k16 * k3 * k0;
-    let k133 = -(k16 * k50 * k132);
-    let k134 = k3 * k71;
-    let k135 = rR * k2;
-    let k136 = k134 + k135 - k8 * k3 * k48 - k9 * k48 * k2;
-    let k137 = -(k17 * k17 * k136 * k0);
-    let k138 = k31 + k33;
-    let k139 = k31 - k138 + k33 + k35;
-    let k140 = -(k138 * k56 * k67);
-    let k141 = -(k138 * k59 * k63);
-    let k142 = -k36 + k31 + k33;
-    let k143 = k1 * k3 - k16 * k2 * k0;
-    let k144 = rR + k54;
-    let k145 = k16 * k143 * k144;
-    let k146 = -(rR * k16 * k1);
-    let k147 = k131 + k133 + k137 + rF * k22 * k139 * k29 / k43 + k140 + k141
-        + rF * k142 * k82 * k79 / k43 + k145 + k146;
-    let k148 = k2 * k0;
-    let k149 = k16 * k1 * k3;
-    let k150 = k148 - k149;
-    let k151 = -(k16 * k50 * k150);
-    let k152 = rF * k142 * k100 * k79;
-    let k153 = -(k138 * k59 * k93);
-    let k154 = k17 * k17 * k1 * k136;
-    let k155 = rF * k97 * k139 * k29;
-    let k156 = k89 * k130;
-    let k157 = k16 * k1 * k2 + k3 * k0;
-    let k158 = k16 * k144 * k157;
-    let k159 = k138 * k56 * k87;
-    let k160 = -k159;
-    let k161 = rR * k16 * k0;
-    let k162 = -k161;
-    let k163 = k151 + k152 / k43 + k153 + k154 + k155 / k43 + k156 + k158 + k160 + k162;
-    let k164 = rR * k115 * k0 - rR * k1 * k124 - k147 * k0 + k1 * k163;
-    let k165 = rF * k47 * k34 * k4;
-    let k166 = ::libm::pow(k42, 1.5);
-    let k167 = k8 * k8 * k3;
-    let k168 = k8 * k5 * k9 * k2;
-    let k169 = k5 * k9 * k9 * k3;
-    let k170 = k8 * k9 * k2;
-    let k171 = k8 * k5 * k9 * k3;
-    let k172 = k9 * k9 * k2;
-    let k173 = k8 * k8 * k5 * k2;
-    let k174 = k8 * k9 * k3;
-    let k175 = -k174;
-    let k176 = -(2.0 * k165) / k43 - k135 + k165 / k166
-        + (-k167 + k168 - k169 - k170) * k52 + -(rF * k47 * k34 * k40 * k4) / k166
-        - (k171 - k172 - k173 + k175) * k55 - k134 + k32 * k48;
-    let k177 = 1.0 - (k108 * k108 + k107 * k107);
-    let k178 = -(k85 * k0) + k102 * k1;
-    let k179 = rR * k17 * k177 * k0 * k0 + rR * k17 * k1 * k1 * k177 - k178;
-    let k180 = -(rR * k124 * k0) - rR * k1 * k115 + k163 * k0 + k1 * k147;
-    let k181 = k107 * k116;
-    let k182 = k108 * k122;
-    let k183 = k181 + k182;
-    let k184 = -(k50 * k150);
-    let k185 = -(k7 * k79) + k6 * k29;
-    let k186 = rF * k185 * k89 * k4 / k43;
-    let k187 = -(k59 * k93 * k5);
-    let k188 = k56 * k89 * k4;
-    let k189 = k6 * k36 * k4;
-    let k190 = k5 * k79 - k189;
-    let k191 = rF * k190 * k100 / k43;
-    let k192 = k5 * k29;
-    let k193 = k7 * k36 * k4;
-    let k194 = -k192 + k193;
-    let k195 = rF * k194 * k97 / k43;
-    let k196 = k144 * k157;
-    let k197 = -(k56 * k5 * k87);
-    let k198 = k184 + k186 + k187 + k188 + k191 + k195 + k196 + k197;
-    let k199 = k107 * k109;
-    let k200 = k114 * k108;
-    let k201 = k199 + k200;
-    let k202 = -(k59 * k5 * k63);
-    let k203 = -(k50 * k132);
-    let k204 = -(k56 * k5 * k67);
-    let k205 = k56 * k46 * k4;
-    let k206 = k143 * k144;
-    let k207 = rF * k185 * k46 * k4 / k43 + rF * k194 * k22 / k43 + k202 + k203 + k204
-        + rF * k190 * k82 / k43 + k205 + k206;
-    let k208 = -(rR * k1 * k183) + k1 * k198 + rR * k201 * k0 - k207 * k0;
-    let k209 = -(k208 * k180) + k1 * k164 * k207 - rR * k183 * k164 * k0
-        - rR * k1 * k164 * k201 + k164 * k198 * k0;
-    let k210 = k44 - k16 * k9 * k2 * k4 - k8 * k16 * k3 * k4;
-    let k211 = rF * k34 * k210;
-    let k212 = rR * k16;
-    let k213 = -(rF * k34 * k210 * k40) / k166
-        - (-(k8 * k5 * k16 * k9 * k2) - k8 * k17 * k4 - k8 * k8 * k5 * k16 * k3
-            + k8 * k16 * k9 * k2 - k16 * k9 * k9 * k3) * k55
-        + (k8 * k8 * k16 * k2 + k17 * k9 * k4 + k8 * k5 * k16 * k9 * k3
-            - k8 * k16 * k9 * k3 + k5 * k16 * k9 * k9 * k2) * k52 + -(2.0 * k211) / k43
-        - rR * k16 * k3 - k25 * k16 * k48 + k211 / k166 + k16 * k2 * k71 + k212;
-    let k214 = -((k85 * k1 + k102 * k0) * k17 * k164 * k176) - k17 * k176 * k179 * k180
-        + k209 * k213;
-    let k215 = k100 * k79 - k97 * k29;
-    let k216 = -(k22 * k29) + k82 * k79;
-    let k217 = k1 * k215 - k216 * k0;
-    let k218 = k114 * k108 * k164 + k107 * k109 * k164 - k208 * k115;
-    let k219 = k1 * k216 * k164 - k217 * k180 + k164 * k215 * k0;
-    let k220 = k214 * k115 * k217 + k218 * k213 * k219 - k17 * k115 * k176 * k219 * k179
-        + k17 * k17 * k164 * k176 * k177 * k219 * k0;
-    let k221 = k17 * k164 * k176 * k219;
-    let k222 = k7 * k29 + k6 * k79;
-    let k223 = k59 * k46 + -(rF * k22 * k6 * k36) / k43 + rF * k222 * k46 / k43
-        + -(rF * k7 * k82 * k36) / k43;
-    let k224 = rF * k89 * k222 / k43 + k59 * k89 + -(rF * k97 * k6 * k36) / k43
-        + -(rF * k7 * k100 * k36) / k43;
-    let k225 = -(k223 * k0) + k1 * k224;
-    let k226 = -k125;
-    let k227 = k226 + k8 * k5 * k17 * k3 + k5 * k17 * k9 * k2;
-    let k228 = rF * k227;
-    let k229 = -(rF * k227 * k34 * k34) / k166 + k57 + k228 / k166 + -(2.0 * k228) / k43
-        + k58;
-    let k230 = k17 * k225 * k176 * k180 - (k224 * k0 + k1 * k223) * k17 * k164 * k176
-        + k34 * k229 * k209;
-    let k231 = k115 * k217 * k230 + k17 * k225 * k115 * k176 * k219
-        + k34 * k218 * k229 * k219;
-    let k232 = k1 * k183 - k201 * k0;
-    let k233 = -(k232 * k180) + k1 * k164 * k201 + k183 * k164 * k0;
-    let k234 = -(rR * k232 * k115 * k219) + rR * k115 * k217 * k233 - k164 * k201 * k219;
-    let k235 = k164 * k219;
-    let k236 = -(k208 * k124) + k107 * k164 * k116 + k108 * k164 * k122;
-    let k237 = k213 * k219 * k236 - k17 * k176 * k124 * k219 * k179
-        - k17 * k17 * k1 * k164 * k176 * k177 * k219 + k214 * k217 * k124;
-    let k238 = k34 * k229 * k219 * k236 + k17 * k225 * k176 * k124 * k219
-        + k217 * k124 * k230;
-    let k239 = rR * k217 * k124 * k233 - k183 * k164 * k219 - rR * k232 * k124 * k219;
-    let k240 = rR * k17 * k17 * k1 * k1 * k176 * k177 * k219 + k208 * k213 * k219
-        - k214 * k217 - k17 * k176 * k219 * k178
-        + rR * k17 * k17 * k176 * k177 * k219 * k0 * k0;
-    let k241 = -(k17 * k225 * k176 * k219) - k217 * k230 + k34 * k208 * k229 * k219;
-    let k242 = -(k201 * k219 * k0) + k1 * k183 * k219 - k217 * k233;
-    let k243 = k17 * k176;
-    let k244 = rF * k17 * k176 * k219;
-    let k245 = rR + zB;
-    let k246 = k3 * k245;
-    let k247 = xB * k2;
-    let k248 = rR - k246 + k247;
-    let k249 = xH + k51;
-    let k250 = zH + k53;
-    let k251 = k9 * k249 - k8 * k250;
-    let k252 = k8 * k249;
-    let k253 = k9 * k250;
-    let k254 = k252 + k253;
-    let k255 = k32 * k251 - k47 * k5 * k254;
-    let k256 = k25 * k254 * k4 * k4;
-    let k257 = rR + k255 * k5 + k256 + k68 + k70 + k72 + k74;
-    let k258 = k25 * k56 * k4 * k4;
-    let k259 = rR - k258 + k68 + k70 + k72 + k74 + k5 * k61;
-    let k260 = -(k25 * k59 * k47) + k32 * k61 + k32 * k25 * k56 * k5;
-    let k261 = -(k25 * k47 * k251) + k32 * k255 - k32 * k25 * k5 * k254;
-    let k262 = -(rR * mR * k17 * k0) - mB * k17 * k0 * k248 - mH * k17 * k257 * k0
-        - mF * k17 * k259 * k0 + mF * k260 * k16 * k4 * k0 + mH * k16 * k4 * k0 * k261;
-    let k263 = IBxz * k3;
-    let k264 = mF * k17 * k1 * k259 - mH * k16 * k1 * k4 * k261
-        - mF * k260 * k16 * k1 * k4 + mB * k17 * k1 * k248 + mH * k17 * k1 * k257
-        + rR * mR * k17 * k1;
-    let k265 = k8 * k9;
-    let k266 = k8 * k5 * k9;
-    let k267 = k265 - k266;
-    let k268 = k8 * k8 * k5 + k9 * k9;
-    let k269 = k267 * k3 + k268 * k2;
-    let k270 = k5 * k9 * k9 + k8 * k8;
-    let k271 = k266 - k265;
-    let k272 = k270 * k3 - k2 * k271;
-    let k273 = IBxz * k2;
-    let k274 = IHxz * k8;
-    let k275 = IHxx * k9 - k274;
-    let k276 = IHxz * k9;
-    let k277 = -(IHzz * k8) + k276;
-    let k278 = k3 * k50;
-    let k279 = k144 * k2;
-    let k280 = k47 * k5 * k251 + k278 + k32 * k254 * k4 * k4 + k32 * k5 * k5 * k254
-        + k279;
-    let k281 = k278 - k32 * k56 * k5 * k5 + k59 * k47 * k5 - k32 * k56 * k4 * k4 + k279;
-    let k282 = IFyy * k25 * k5 + k275 * k272 + k269 * k277 - mH * k280 * k261
-        + IFxx * k47 * k5 - mF * k281 * k260 + IHyy * k25 * k5;
-    let k283 = IBzz * k3 - k273;
-    let k284 = -(k16 * k3 * k50);
-    let k285 = -(k16 * k144 * k2);
-    let k286 = k32 * k130 * k4 + k284 + k32 * k138 * k56 * k5 - k138 * k59 * k47 + k285;
-    let k287 = rR * k17 * k2;
-    let k288 = -(k8 * k17 * k3 * k48);
-    let k289 = k17 * k3 * k71;
-    let k290 = -(k17 * k9 * k48 * k2);
-    let k291 = k5 * k130;
-    let k292 = -(k138 * k56 * k4);
-    let k293 = k287 + k288 + k289 + k290 + k291 + k292;
-    let k294 = -(k254 * k127);
-    let k295 = k47 * k17 * k251;
-    let k296 = k294 + k295;
-    let k297 = k5 * k296;
-    let k298 = k138 * k254 * k4;
-    let k299 = k287 + k288 + k289 + k290 + k297 + k298;
-    let k300 = k8 * k16 * k4;
-    let k301 = k3 * k268 - k267 * k2;
-    let k302 = -k300 + k17 * k301;
-    let k303 = k270 * k2 + k3 * k271;
-    let k304 = k16 * k9 * k4;
-    let k305 = -(k303 * k17) + k304;
-    let k306 = IHzz * k302 + IHxz * k305;
-    let k307 = IHxx * k305 + IHxz * k302;
-    let k308 = k284 + k32 * k296 * k4 - k32 * k138 * k5 * k254 - k138 * k47 * k251
-        + k285;
-    let k309 = k263 - IBxx * k2;
-    let k310 = k245 * k2 + xB * k3;
-    let k311 = k17 * k283 * k2 + mF * k260 * k286 * k4 + mF * k259 * k293
-        + mH * k257 * k299 + k306 * k269 + IHyy * k138 * k25 * k4 + k307 * k272
-        + IFxx * k47 * k5 * k127 + mH * k308 * k4 * k261 + IFxx * k32 * k47 * k17
-        + k17 * k3 * k309 + mB * k17 * k310 * k248 + IFyy * k138 * k25 * k4;
-    let k312 = (rR * rF * k220 * k262 / k43
-        + rF * (k263 + IBzz * k2) * k17 * k164 * k176 * k219 * k2 / k43
-        + IRxx * rF * k17 * k164 * k176 * k219 * k2 * k2 / k43
-        + rF * IFxx * k32 * k32 * k17 * k164 * k176 * k219 / k43
-        + IFyy * k25 * k214 * k164 * k4 + rR * rF * k264 * k237 / k43
-        + rF * k17 * k269 * (IHzz * k269 + IHxz * k272) * k164 * k176 * k219 / k43
-        + rF * (IBxx * k3 + k273) * k17 * k3 * k164 * k176 * k219 / k43
-        + rF * IFxx * k47 * k47 * k5 * k5 * k17 * k164 * k176 * k219 / k43
-        + -(rF * k164 * k213 * k282 * k219 * k4) / k43
-        + rF * mF * k260 * k260 * k17 * k164 * k176 * k219 * k4 * k4 / k43
-        + rR * rR * mR * rF * k17 * k164 * k176 * k219 / k43
-        + rF * k17 * (IHxx * k272 + IHxz * k269) * k272 * k164 * k176 * k219 / k43
-        + mB * rF * k17 * k164 * k176 * k219 * k248 * k248 / k43
-        + IHyy * rF * k25 * k25 * k17 * k164 * k176 * k219 * k4 * k4 / k43
-        + IRxx * rF * k17 * k3 * k3 * k164 * k176 * k219 / k43)
-        + (rF * IFyy * k25 * k25 * k17 * k164 * k176 * k219 * k4 * k4 / k43
-            + mH * rF * k17 * k164 * k176 * k257 * k257 * k219 / k43
-            + rF * k240 * k311 / k43
-            + rF * mF * k17 * k259 * k259 * k164 * k176 * k219 / k43
-            + mH * rF * k17 * k164 * k176 * k219 * k4 * k4 * k261 * k261 / k43);
-    let k313 = rF * k17 * k164 * k176 * k219;
-    let k314 = mF * k59 + mH * k251;
-    let k315 = k9 * k144;
-    let k316 = k8 * k50;
-    let k317 = k315 - k56 + k316;
-    let k318 = k315 + k252 + k316 + k253;
-    let k319 = -(mF * k59 * k317) + k9 * k277 + k8 * k275 - mH * k318 * k251;
-    let k320 = k276 + IHxx * k8;
-    let k321 = -(k8 * k16 * k50 * k4);
-    let k322 = -(k16 * k9 * k144 * k4);
-    let k323 = -(rR * k25 * k16 * k4);
-    let k324 = k5 * k17 * k136;
-    let k325 = k321 + k294 + k322 + k295 + k323 + k324;
-    let k326 = k321 + k322 + k128 + k129 + k323 + k324;
-    let k327 = k306 * k9 + mH * k251 * k325 + k307 * k8 + mF * k326 * k59
-        + IFxx * k47 * k17;
-    let k328 = k274 + IHzz * k9;
-    let k329 = mB * (k143 * k245 - xB * k132)
-        + mH * (k5 * k67 * k254 + k203 - k5 * k251 * k63 - k46 * k254 * k4 + k206)
-        + mF * (k202 + k203 + k204 + k205 + k206);
-    let k330 = mR + mB + mH + mF;
-    let k331 = mF * (k131 + k133 + k137 + k140 + k141 + k145 + k146) - rR * mR * k16 * k1
-        + mB * (-(k17 * k17 * k310 * k0) + k16 * k143 * k245 - xB * k16 * k132 + k146)
-        + mH
-            * (k133 + k137 + k138 * k67 * k254 - k138 * k251 * k63 + k145 + k146
-                + k296 * k46);
-    let k332 = mH
-        * (-(k93 * k5 * k251) + k184 - k89 * k254 * k4 + k196 + k5 * k87 * k254)
-        + mF * (k184 + k187 + k188 + k196 + k197) + mB * (k245 * k157 - xB * k150);
-    let k333 = mF * (k151 + k153 + k154 + k156 + k158 + k160 + k162)
-        + mB * (k16 * k245 * k157 - xB * k16 * k150 + k162 + k17 * k17 * k310 * k1)
-        + mH
-            * (k151 - k138 * k93 * k251 + k138 * k87 * k254 + k296 * k89 + k154 + k158
-                + k162) - rR * mR * k16 * k0;
-    let k334 = -(k16 * k50 * k2);
-    let k335 = k16 * k3 * k144;
-    let k336 = -k212;
-    let k337 = k334 + k335 + k138 * k47 * k5 * k254 + k336 - k32 * k138 * k251
-        + k25 * k296 * k4;
-    let k338 = k3 * k144;
-    let k339 = -(k50 * k2);
-    let k340 = -k247;
-    let k341 = k246 - rR + k340;
-    let k342 = -(k32 * k138 * k59) + k334 + k335 + k25 * k130 * k4
-        - k138 * k47 * k56 * k5 + k336;
-    let k343 = -(mF * k281 * k286)
-        + mH * k337 * (k338 + k339 - k256 + k47 * k5 * k5 * k254 - k32 * k5 * k251)
-        + mB * k16 * k341 * (k246 + k340) - mH * k280 * k308 + mB * k16 * k310 * k310
-        + k275 * k305 * k4 + IFyy * k138 * k5 + IHyy * k138 * k5 + IByy * k16
-        + IFxx * k127 * k4
-        + mF * k342 * (k258 + k338 - k47 * k56 * k5 * k5 + k339 - k32 * k59 * k5)
-        + IRyy * k16 + k302 * k277 * k4;
-    let k344 = k17 * k136;
-    let k345 = k291 + k292 + k344;
-    let k346 = k344 + k297 + k298;
-    let k347 = (mF * k342 * k342 + IFxx * k47 * k47 * k17 * k17
-        + mB * k16 * k16 * k341 * k341 + mF * k293 * k345 + IFxx * k127 * k127
-        + IByy * k16 * k16 - k17 * k17 * k2 * k309 + mF * k286 * k286 + mH * k346 * k299
-        + IRxx * k17 * k17 * k3 * k3 + k307 * k305 + k306 * k302 + IFyy * k138 * k138
-        + IRyy * k16 * k16 + IRxx * k17 * k17 * k2 * k2 + k17 * k17 * k3 * k283)
-        + (mH * k337 * k337 + mB * k16 * k16 * k310 * k310 + mH * k308 * k308
-            + IHyy * k138 * k138 + mB * k17 * k17 * k310 * k310
-            + rR * rR * mR * k16 * k16);
-    let k348 = (rF * mF * k17 * k259 * k293 * k164 * k176 * k219 / k43
-        + IFyy * k138 * k214 * k164
-        + rF * IFyy * k138 * k25 * k17 * k164 * k176 * k219 * k4 / k43
-        + rF * k17 * k17 * k283 * k164 * k176 * k219 * k2 / k43
-        + rF * IFxx * k32 * k47 * k17 * k17 * k164 * k176 * k219 / k43
-        + rR * rF * k237 * k333 / k43
-        + rF * IFxx * k47 * k5 * k17 * k164 * k176 * k219 * k127 / k43
-        + rF * k307 * k17 * k272 * k164 * k176 * k219 / k43
-        + -(rF * k164 * k213 * k219 * k343) / k43
-        + mH * rF * k17 * k164 * k176 * k257 * k219 * k299 / k43
-        + rF * mF * k260 * k286 * k17 * k164 * k176 * k219 * k4 / k43
-        + rF * k306 * k17 * k269 * k164 * k176 * k219 / k43 + rR * rF * k220 * k331 / k43
-        + rF * k17 * k17 * k3 * k164 * k176 * k219 * k309 / k43
-        + mB * rF * k17 * k17 * k310 * k164 * k176 * k219 * k248 / k43
-        + rF * k240 * k347 / k43)
-        + (IHyy * rF * k138 * k25 * k17 * k164 * k176 * k219 * k4 / k43
-            + mH * rF * k17 * k308 * k164 * k176 * k219 * k4 * k261 / k43);
-    let k349 = rR - k8 * k59 * k5 - k56 * k5 * k5 * k9 - k56 * k9 * k4 * k4 + k54;
-    let k350 = wheelbase + c - k8 * k56 * k4 * k4 + k49 + k59 * k5 * k9
-        - k8 * k56 * k5 * k5;
-    let k351 = rR - k8 * k5 * k251 + k54 + k9 * k254 * k4 * k4 + k5 * k5 * k9 * k254;
-    let k352 = wheelbase + c + k8 * k5 * k5 * k254 + k49 + k8 * k254 * k4 * k4
-        + k5 * k9 * k251;
-    let k353 = IRyy + IByy + mB * k245 * k245 + mF * k349 * k349 + k275 * k9 * k4 * k4
-        + mF * k350 * k350 + IFyy * k5 * k5 + IFxx * k4 * k4 + IHyy * k5 * k5
-        + mH * k351 * k351 - k8 * k277 * k4 * k4 + xB * xB * mB + mH * k352 * k352;
-    let k354 = k43
-        * (rR * rF * k237 * k332 / k43
-            + rF * IFyy * k25 * k5 * k17 * k164 * k176 * k219 * k4 / k43
-            + IHyy * rF * k25 * k5 * k17 * k164 * k176 * k219 * k4 / k43
-            + IFyy * k5 * k214 * k164
-            + rF * k17 * k269 * k164 * k176 * k219 * k277 * k4 / k43
-            + rR * rF * k220 * k329 / k43
-            + -(rF * mF * k281 * k260 * k17 * k164 * k176 * k219 * k4) / k43
-            + rF * IFxx * k47 * k5 * k17 * k164 * k176 * k219 * k4 / k43
-            + rF * k240 * k343 / k43
-            + -(mH * rF * k17 * k280 * k164 * k176 * k219 * k4 * k261) / k43
-            + rF * k275 * k17 * k272 * k164 * k176 * k219 * k4 / k43
-            + -(rF * k353 * k164 * k213 * k219) / k43);
-    let k355 = rR * rF * k231 * k262 / k43 + rF * k241 * k311 / k43
-        + mH * rF * k32 * k17 * k251 * k164 * k176 * k219 * k4 * k4 * k261 / k43
-        + rF * k17 * k269 * k164 * k176 * k219 * k328 / k43
-        + rF * mF * k59 * k5 * k17 * k259 * k164 * k176 * k219 / k43
-        + mH * rF * k5 * k17 * k251 * k164 * k176 * k257 * k219 / k43
-        + rR * rF * k264 * k238 / k43
-        + -(rF * k34 * k229 * k164 * k282 * k219 * k4) / k43
-        + rF * IFxx * k32 * k17 * k164 * k176 * k219 / k43
-        + rF * mF * k32 * k260 * k59 * k17 * k164 * k176 * k219 * k4 * k4 / k43
-        + rF * k17 * k272 * k164 * k176 * k219 * k320 / k43
-        + IFyy * k25 * k164 * k230 * k4;
-    let k356 = k43
-        * (-(rF * k34 * k353 * k229 * k164 * k219) / k43
-            + rF * k17 * k9 * k164 * k176 * k219 * k277 * k4 / k43
-            + rF * k8 * k275 * k17 * k164 * k176 * k219 * k4 / k43
-            + -(mH * rF * k17 * k318 * k251 * k164 * k176 * k219 * k4) / k43
-            + -(rF * mF * k59 * k17 * k164 * k176 * k219 * k317 * k4) / k43
-            + rF * k241 * k343 / k43 + rR * rF * k332 * k238 / k43
-            + rR * rF * k329 * k231 / k43 + IFyy * k5 * k164 * k230) / k313;
-    let k357 = rF * k164 * k219;
-    let k358 = -k119 + k120;
-    let k359 = k123 - k117 + k16 * k108 * k358 + k118;
-    let k360 = rR * k359;
-    let k361 = k91 - k92;
-    let k362 = -(k138 * k59 * k361);
-    let k363 = -k148 + k149;
-    let k364 = -(k16 * k50 * k363);
-    let k365 = rR * k124;
-    let k366 = k360 - k163
-        - (k161 + -k152 / k43 + k362 - k154 + k159 - k158 + k364 - k156 + -k155 / k43)
-        + k365;
-    let k367 = k108 * k358;
-    let k368 = k367 - k181;
-    let k369 = k151 + k153 - k365 + k362 + k364 - k360;
-    let k370 = -(k1 * k217 * k164 * k369) + k366 * k217 * k180 * k0;
-    let k371 = k367 + k182;
-    let k372 = k1 * k164 * k164 * k368 + k371 * k164 * k180 * k0
-        + k232 * k366 * k180 * k0 + k1 * k183 * k164 * k164 - k232 * k1 * k164 * k369;
-    let k373 = k107 * k16 * k1 * k108;
-    let k374 = k373 - k0 + k181 + 2.0 * k16 * k111 * k1 - k373 + k182;
-    let k375 = k107 * k16 * k108 * k0;
-    let k376 = k199 + k200 - 2.0 * k16 * k111 * k0 - k1 + k375 - k375;
-    let k377 = k59 * k47 * k16 - k56 * k65;
-    let k378 = -k210 / k43 + k45 / k43 + -(k34 * k34 * k210) / k166
-        + k138 * k34 * k210 / k166;
-    let k379 = -(k138 * k34 * k210 * k29) / k166 + -(k45 * k29) / k43 + k81 * k36 / k43
-        + k378 * k29 + -(k138 * k81) / k43;
-    let k380 = k45 * k79 / k43 - k378 * k79 + k138 * k34 * k210 * k79 / k166
-        + -(k21 * k36) / k43 + k138 * k21 / k43;
-    let k381 = k16 * k17 * k1 * k144 * k2 + -(rF * k1 * k139 * k79 * k29) / k43
-        - k56 * k45 * k87 + k17 * k144 * k157 - 2.0 * k16 * k17 * k1 * k136 - k89 * k377
-        + k138 * k56 * k1 * k127 + k138 * k59 * k47 * k17 * k1
-        + k16 * k17 * k1 * k3 * k50 - k17 * k50 * k150
-        + -(rF * k142 * k1 * k79 * k29) / k43 - k138 * k1 * k130 - k59 * k93 * k45 + k84
-        + rF * k97 * k379 + rF * k100 * k380;
-    let k382 = -(k138 * k56 * k127 * k0) - k16 * k17 * k144 * k2 * k0
-        + rF * k142 * k79 * k29 * k0 / k43 - k95 + rF * k22 * k379 + k138 * k130 * k0
-        + k17 * k143 * k144 - k59 * k45 * k63 - k56 * k45 * k67 - k377 * k46
-        - k138 * k59 * k47 * k17 * k0 + 2.0 * k16 * k17 * k136 * k0 - k17 * k50 * k132
-        + rF * k380 * k82 + rF * k139 * k79 * k29 * k0 / k43 - k16 * k17 * k3 * k50 * k0;
-    let k383 = -(rR * k17 * k1 * k374) + rR * k376 * k17 * k0 + k1 * k381 - k382 * k0;
-    let k384 = -(rR * k17 * k374 * k0) - rR * k376 * k17 * k1 + k381 * k0 + k1 * k382;
-    let k385 = k1 * k1 + k0 * k0;
-    let k386 = -(k232 * k164 * k384) + k232 * k383 * k180
-        + k17 * k385 * k111 * k164 * k180;
-    let k387 = -(k22 * k34 * k210 * k29) / k166 + -(k22 * k81) / k43
-        + k34 * k210 * k82 * k79 / k166 + k82 * k21 / k43;
-    let k388 = -(k97 * k34 * k210 * k29) / k166 + k100 * k21 / k43 + -(k97 * k81) / k43
-        + k34 * k100 * k210 * k79 / k166;
-    let k389 = -(k387 * k0) + k1 * k388;
-    let k390 = -(k389 * k164 * k180) + -(k217 * k164 * k384) / k43
-        + k217 * k383 * k180 / k43 + k1 * k164 * k164 * k387 + k164 * k164 * k388 * k0;
-    let k391 = -(k227 * k97 * k34 * k29) / k166 + k227 * k34 * k100 * k79 / k166
-        + k89 * k7 * k79 / k43 + -(k6 * k89 * k29) / k43 + k138 * k6 * k100 / k43
-        + -(k138 * k97 * k7) / k43;
-    let k392 = k66 + k25 * k5 * k1;
-    let k393 = k226 + k126;
-    let k394 = -(k227 * k34 * k34) / k166 + -k227 / k43 + k227 * k138 * k34 / k166
-        + k393 / k43;
-    let k395 = k138 * k138 * k6 / k43 - k394 * k79 + k393 * k79 / k43
-        + k227 * k138 * k34 * k79 / k166 + -(k138 * k6 * k36) / k43;
-    let k396 = k138 * k7 * k36 / k43 + k394 * k29 + -(k393 * k29) / k43
-        + -(k227 * k138 * k34 * k29) / k166 + -(k138 * k138 * k7) / k43;
-    let k397 = k392 * k130 + rF * k395 * k82 - k56 * k393 * k67
-        + rF * k6 * k139 * k29 * k46 / k43 + rF * k22 * k396 - k59 * k393 * k63
-        + rF * k142 * k7 * k79 * k46 / k43;
-    let k398 = k25 * k5 * k0 - k86;
-    let k399 = rF * k97 * k396 + rF * k6 * k89 * k139 * k29 / k43 + rF * k395 * k100
-        - k59 * k93 * k393 + k130 * k398 - k56 * k393 * k87
-        + rF * k142 * k89 * k7 * k79 / k43;
-    let k400 = k1 * k397 + k399 * k0;
-    let k401 = -(k397 * k0) + k1 * k399;
-    let k402 = -(k6 * k29 * k46) / k43 + k227 * k34 * k82 * k79 / k166
-        + k7 * k79 * k46 / k43 + k138 * k6 * k82 / k43 + -(k22 * k227 * k34 * k29) / k166
-        + -(k22 * k138 * k7) / k43;
-    let k403 = -(k402 * k0) + k1 * k391;
-    let k404 = k391 * k164 * k164 * k0 + -(k400 * k217 * k164) / k43
-        + k217 * k401 * k180 / k43 + k402 * k1 * k164 * k164 - k164 * k403 * k180;
-    let k405 = k404 * k217 * k233;
-    let k406 = -(k400 * k164) + k401 * k180;
-    let k407 = k232 * k217 * k219 * k406;
-    let k408 = k164 * k403 * k219 * k233;
-    let k409 = -k405 + k407 / k43 + -(k217 * k401 * k219 * k233) / k43 + k408
-        + k232 * k401 * k219 * k219 / k43;
-    let k410 = -k105 + k106;
-    let k411 = k16 * k410 * k0;
-    let k412 = k411 - k112;
-    let k413 = k16 * k114 + k16 * k412;
-    let k414 = k16 * k1 * k410 + k119;
-    let k415 = k16 * k122 - k16 * k414;
-    let k416 = k413 * k0 - k1 * k415;
-    let k417 = -k414 + k119 + k121;
-    let k418 = k1 * k417;
-    let k419 = k411 + k113;
-    let k420 = k419 * k0;
-    let k421 = k418 - k420;
-    let k422 = k413 * k1 + k415 * k0;
-    let k423 = k180 * k416 + k164 * k422;
-    let k424 = k419 * k1 * k164 * k164;
-    let k425 = k164 * k164 * k417 * k0;
-    let k426 = rR * k232 * k164 * k422 + k424 + k425 - k164 * k421 * k180
-        + rR * k232 * k180 * k416;
-    let k427 = k12 - k13;
-    let k428 = k2 * k427 - k11;
-    let k429 = k3 * k427 + k19;
-    let k430 = k16 * k429 + k18;
-    let k431 = k1 * k428 + k430 * k0;
-    let k432 = k17 * k429;
-    let k433 = k432 - k77;
-    let k434 = k142 * k431 * k79 + k142 * k82 * k29 + k139 * k82 * k29
-        + k22 * k139 * k433;
-    let k435 = -(k430 * k1) + k428 * k0;
-    let k436 = k97 * k139 * k433 + k139 * k100 * k29 + k142 * k435 * k79
-        + k142 * k100 * k29;
-    let k437 = k1 * k434 + k436 * k0;
-    let k438 = -(k22 * k433) + k431 * k79;
-    let k439 = -(k97 * k433) + k435 * k79;
-    let k440 = k1 * k439 - k438 * k0;
-    let k441 = k1 * k436 - k434 * k0;
-    let k442 = -(rF * k217 * k164 * k437) / k43 + k1 * k164 * k164 * k438
-        - k440 * k164 * k180 + k164 * k164 * k439 * k0 + rF * k441 * k217 * k180 / k43;
-    let k443 = k442 * k217 * k233;
-    let k444 = k440 * k164 * k219 * k233;
-    let k445 = -(k164 * k437) + k441 * k180;
-    let k446 = rF * k445 * k232 * k217 * k219;
-    let k447 = -k443 + rF * k441 * k232 * k219 * k219 / k43 + k444 + k446 / k43
-        + -(rF * k441 * k217 * k219 * k233) / k43;
-    let k448 = -(k16 * k1 * k37) + k28 * k0;
-    let k449 = k20 * k0 + k16 * k1 * k15;
-    let k450 = k25 * k16 * k1 + k92;
-    let k451 = k41 / k166 + k138 * k34 / k166;
-    let k452 = k47 * k79 * k4 / k43 - k47 * k79 * k451 * k4
-        + k138 * k47 * k34 * k79 * k4 / k166 + -(k138 * k15) / k43 + k76 / k43;
-    let k453 = k69 - k72 - k68 + k73;
-    let k454 = k47 * k0 + k32 * k16 * k1;
-    let k455 = -k38;
-    let k456 = k47 * k451 * k29 * k4 + -(k47 * k29 * k4) / k43 + k455 / k43
-        + k138 * k37 / k43 + -(k138 * k47 * k34 * k29 * k4) / k166;
-    let k457 = k60 - k25 * k56 * k5;
-    let k458 = -(rF * k142 * k448 * k79) / k43 + rF * k449 * k139 * k29 / k43
-        + k138 * k56 * k5 * k450 + k16 * k363 * k144 - k47 * k56 * k17 * k87 * k4
-        - k59 * k47 * k93 * k17 * k4 + rF * k17 * k452 * k100 + k17 * k17 * k1 * k453
-        + k93 * k130 * k4 - k16 * k50 * k157 - k138 * k59 * k454 + rF * k97 * k17 * k456
-        - k17 * k457 * k89;
-    let k459 = -(k32 * k16 * k0) + k47 * k1;
-    let k460 = -(k16 * k15 * k0) + k1 * k20;
-    let k461 = -k62 + k25 * k16 * k0;
-    let k462 = k16 * k37 * k0 + k28 * k1;
-    let k463 = -(k138 * k59 * k459) - k17 * k457 * k46 + rF * k22 * k17 * k456
-        + rF * k460 * k139 * k29 / k43 - k59 * k47 * k17 * k63 * k4
-        + rF * k17 * k452 * k82 - k138 * k56 * k5 * k461 - k16 * k50 * k143
-        - k17 * k17 * k453 * k0 + k130 * k63 * k4 - k16 * k132 * k144
-        + -(rF * k142 * k462 * k79) / k43 - k47 * k56 * k17 * k67 * k4;
-    let k464 = rR * k413 * k107 * k0 - rR * k107 * k1 * k415 + k1 * k458 - k463 * k0;
-    let k465 = k22 * k17 * k37 / k43 + -(k17 * k15 * k82) / k43
-        + k47 * k17 * k34 * k82 * k79 * k4 / k166 + -(k462 * k79) / k43
-        + -(k460 * k29) / k43 + -(k22 * k47 * k17 * k34 * k29 * k4) / k166;
-    let k466 = -(rR * k413 * k107 * k1) + k463 * k1 - rR * k107 * k415 * k0 + k458 * k0;
-    let k467 = -(k17 * k15 * k100) / k43 + -(k449 * k29) / k43
-        + -(k47 * k97 * k17 * k34 * k29 * k4) / k166 + -(k448 * k79) / k43
-        + k47 * k17 * k34 * k100 * k79 * k4 / k166 + k97 * k17 * k37 / k43;
-    let k468 = -(k465 * k0) + k1 * k467;
-    let k469 = k1 * k164 * k164 * k465 + -(k466 * k217 * k164) / k43 - k164 * k468 * k180
-        + k464 * k217 * k180 / k43 + k467 * k164 * k164 * k0;
-    let k470 = k419 * k107 * k1 * k164 * k164 + k232 * k464 * k180
-        + k107 * k164 * k164 * k417 * k0 - k232 * k466 * k164
-        - k107 * k164 * k421 * k180;
-    let k471 = u_psi
-        * (-(rR * k366 * k115 * k217 * k219 * k233 * k0)
-            - rR * k232 * k164 * k219 * k219 * k359
-            + rR * k217 * k164 * k219 * k359 * k233 - k164 * k164 * k368 * k219 * k219
-            - rR * k370 * k115 * k217 * k233 + rR * k115 * k217 * k372 * k219
-            + rR * k115 * k371 * k164 * k219 * k219 * k0
-            + rR * k232 * k366 * k115 * k219 * k219 * k0) / k43
+    let k71 = k2 * k62;
+    let k72 = -k71;
+    let k73 = wheelbase + c + k72;
+    let k74 = k15 * k73;
+    let k75 = k14 * k8 + k9 * k58;
+    let k76 = -(k74 * k75);
+    let k77 = k3 * k9;
+    let k78 = k2 * k8;
+    let k79 = k77 - k78;
+    let k80 = k3 * k8 + k2 * k9;
+    let k81 = k80 * k14;
+    let k82 = k79 * k58 + k81;
+    let k83 = rF + k64;
+    let k84 = k2 * k83;
+    let k85 = -k73;
+    let k86 = wheelbase + k85;
+    let k87 = k3 * k86;
+    let k88 = k84 + k87;
+    let k89 = k5 * k15;
+    let k90 = k80 * k4;
+    let k91 = k90 * k16;
+    let k92 = k89 + k91;
+    let k93 = k88 * k92;
+    let k94 = -(k82 * k93);
+    let k95 = k16 * k8;
+    let k96 = k3 * k4;
+    let k97 = k2 * k4;
+    let k98 = k16 * k9;
+    let k99 = k89 + k95 * k96 + k97 * k98;
+    let k100 = -k99;
+    let k101 = k89 + k91 + k100 - k92;
+    let k102 = k101 * k36;
+    let k103 = -(k32 * k13) + k14 * k34;
+    let k104 = rF * k103;
+    let k105 = k99 * k99;
+    let k106 = -k105;
+    let k107 = 1.0 + k106;
+    let k108 = ::libm::sqrt(k107);
+    let k109 = k79 * k16;
+    let k110 = k88 * k109;
+    let k111 = -(k2 * k86) + k3 * k83;
+    let k112 = k15 * k4;
+    let k113 = k80 * k5;
+    let k114 = k16 * k113;
+    let k115 = k112 - k114;
+    let k116 = k111 * k115;
+    let k117 = k110 + k116;
+    let k118 = k78 - k77;
+    let k119 = k118 * k4;
+    let k120 = k119 * k14;
+    let k121 = k5 * k16;
+    let k122 = -(k90 * k15) + k121;
+    let k123 = k120 - k122 * k13;
+    let k124 = k117 * k123;
+    let k125 = k89 + k91 + k100;
+    let k126 = k89 - k125 + k91;
+    let k127 = rF * k30;
+    let k128 = k126 * k127;
+    let k129 = k14 * k12 - k19 * k13;
+    let k130 = k16 * k4;
+    let k131 = k15 * k113 + k130;
+    let k132 = k131 * k13;
+    let k133 = k79 * k5;
+    let k134 = -k132 + k14 * k133;
+    let k135 = k111 * k134;
+    let k136 = -(k135 * k92);
+    let k137 = wheelbase + c;
+    let k138 = k9 * k137;
+    let k139 = rR * k8;
+    let k140 = -(k63 * k8) + k138 - k71 * k9 + k139;
+    let k141 = k16 * k140;
+    let k142 = k16 * k13;
+    let k143 = -(k141 * k142);
+    let k144 = k67 + k70 + k76 + k94 + k102 * k104 / k108 + k124 + k128 * k129 / k108
+        + k136 + k143;
+    let k145 = k128 * k20;
+    let k146 = k8 * k13;
+    let k147 = k41 * k9;
+    let k148 = k146 - k147;
+    let k149 = -(k148 * k74);
+    let k150 = k119 * k13;
+    let k151 = k150 + k122 * k14;
+    let k152 = k151 * k117;
+    let k153 = k41 * k79;
+    let k154 = k80 * k13;
+    let k155 = -k153 + k154;
+    let k156 = -(k155 * k93);
+    let k157 = k41 * k8 + k9 * k13;
+    let k158 = k157 * k66;
+    let k159 = rF * k35;
+    let k160 = k102 * k159;
+    let k161 = k141 * k56;
+    let k162 = k14 * k131;
+    let k163 = k162 + k133 * k13;
+    let k164 = k111 * k163;
+    let k165 = k92 * k164;
+    let k166 = -k165;
+    let k167 = k68 * k13;
+    let k168 = -k167;
+    let k169 = k145 / k108 + k149 + k152 + k156 + k158 + k160 / k108 + k161 + k166
+        + k168;
+    let k170 = -(k40 * k58) + k44 * k14;
+    let k171 = k44 * k170;
+    let k172 = k14 * k40;
+    let k173 = k44 * k58;
+    let k174 = k172 + k173;
+    let k175 = k40 * k174;
+    let k176 = k15 * k171 + k15 * k175 - k41 + k55 * k142;
+    let k177 = rR * k176;
+    let k178 = -(k14 * k60) - k144 * k13 + k14 * k169 + k177 * k13;
+    let k179 = k178 * k13;
+    let k180 = k178 * k14;
+    let k181 = -(k103 * k36) + k30 * k129;
+    let k182 = k14 * k144 + k169 * k13 - k60 * k13 - k14 * k177;
+    let k183 = k14 * k37 - k181 * k13;
+    let k184 = k182 * k183;
+    let k185 = k37 * k179 + k180 * k181 - k184;
+    let k186 = k15 * k8;
+    let k187 = k3 * k10;
+    let k188 = k2 * k10;
+    let k189 = k15 * k9;
+    let k190 = k2 * k2;
+    let k191 = k2 * k3;
+    let k192 = k118 * k62;
+    let k193 = k3 * k3;
+    let k194 = k6 * k2;
+    let k195 = -(k96 * k186) + k121 - k97 * k189;
+    let k196 = rF * k99;
+    let k197 = k195 * k196;
+    let k198 = ::libm::pow(k107, 1.5);
+    let k199 = k105 * k196;
+    let k200 = -(k9 * k68)
+        + (k186 * k187 + k188 * k189 + k186 * k190 + k96 * k16 - k191 * k189) * k86
+        + k186 * k137 - k192 * k15
+        - (-(k193 * k189) - k16 * k97 + k186 * k191 - k186 * k188 - k194 * k189) * k83
+        + k197 / k198 + -(k195 * k199) / k198 + -(2.0 * k197) / k108 + k68;
+    let k201 = k185 * k200;
+    let k202 = k157 * k65;
+    let k203 = k111 * k4;
+    let k204 = k151 * k203;
+    let k205 = k125 * k28;
+    let k206 = -k205 + k5 * k30;
+    let k207 = rF * k20;
+    let k208 = k206 * k207 / k108;
+    let k209 = k88 * k155;
+    let k210 = -(k5 * k209);
+    let k211 = rF * k4;
+    let k212 = k0 * k36;
+    let k213 = k1 * k30;
+    let k214 = k211 * (k212 - k213);
+    let k215 = k151 * k214 / k108;
+    let k216 = k125 * k18;
+    let k217 = k5 * k36;
+    let k218 = k216 - k217;
+    let k219 = k218 * k159 / k108;
+    let k220 = k111 * k5;
+    let k221 = -(k220 * k163);
+    let k222 = -(k148 * k73);
+    let k223 = k202 + k204 + k208 + k210 + k215 + k219 + k221 + k222;
+    let k224 = k171 + k175;
+    let k225 = k224 * k13;
+    let k226 = k88 * k82;
+    let k227 = -(k5 * k226);
+    let k228 = k61 * k65;
+    let k229 = k203 * k123;
+    let k230 = -(k220 * k134);
+    let k231 = -(k73 * k75);
+    let k232 = rF * k129;
+    let k233 = k227 + k214 * k123 / k108 + k228 + k229 + k104 * k218 / k108 + k230 + k231
+        + k206 * k232 / k108;
+    let k234 = k51 + k49;
+    let k235 = rR * k234;
+    let k236 = k14 * k223 + rR * k225 - k233 * k13 - k14 * k235;
+    let k237 = k176 * k236;
+    let k238 = -k237 + k178 * k171 + k178 * k175;
+    let k239 = 1.0 - (k40 * k40 + k44 * k44);
+    let k240 = rR * k56;
+    let k241 = k14 * k240;
+    let k242 = k239 * k241;
+    let k243 = -(k119 * k209);
+    let k244 = k63 * k9;
+    let k245 = rR * k9;
+    let k246 = -k245;
+    let k247 = k71 * k8;
+    let k248 = -k247;
+    let k249 = k8 * k137;
+    let k250 = k244 + k246 + k248 + k249;
+    let k251 = k250 * k56;
+    let k252 = k80 * k88;
+    let k253 = k252 + k79 * k220;
+    let k254 = k151 * k253;
+    let k255 = rF * k151;
+    let k256 = -(k30 * k12) + k36 * k34;
+    let k257 = k255 * k256 / k108;
+    let k258 = -(k119 * k164);
+    let k259 = k119 * k36;
+    let k260 = k125 * k12;
+    let k261 = -k259 + k260;
+    let k262 = k261 * k159 / k108;
+    let k263 = k125 * k34;
+    let k264 = -k263 + k119 * k30;
+    let k265 = k264 * k207 / k108;
+    let k266 = k240 + k243 + k251 + k254 + k257 + k258 + k262 + k265;
+    let k267 = rF * k123;
+    let k268 = rR * k142;
+    let k269 = -k268;
+    let k270 = k267 * k256 / k108 + k253 * k123 + k104 * k261 / k108 - k142 * k250 + k269
+        - k119 * k135 - k119 * k226 + k264 * k232 / k108;
+    let k271 = k266 * k14 - k270 * k13;
+    let k272 = k239 * k13;
+    let k273 = k272 * k268;
+    let k274 = k242 - k271 + k273;
+    let k275 = k9 * k188;
+    let k276 = k9 * k191;
+    let k277 = -k276;
+    let k278 = k193 * k8;
+    let k279 = k194 * k8;
+    let k280 = k9 * k187;
+    let k281 = k190 * k9;
+    let k282 = k191 * k8;
+    let k283 = k188 * k8;
+    let k284 = k79 * k4;
+    let k285 = k196 * k284;
+    let k286 = k80 * k62;
+    let k287 = -k139 - k83 * (k275 + k277 - k278 - k279)
+        + (-k280 - k281 - k282 + k283) * k86 + -(k199 * k284) / k198 + k285 / k198 - k138
+        + -(2.0 * k285) / k108 + k286;
+    let k288 = k16 * k287;
+    let k289 = k185 * k288;
+    let k290 = k274 * k289;
+    let k291 = k176 * k290;
+    let k292 = k180 * k224;
+    let k293 = k236 * k182;
+    let k294 = -(k235 * k179) - rR * k292 - k293 + k233 * k180 + k223 * k179;
+    let k295 = k182 * k288;
+    let k296 = k274 * k295;
+    let k297 = k178 * k288;
+    let k298 = k294 * k200 - k296 - k297 * (k14 * k270 + k266 * k13);
+    let k299 = k298 * k183;
+    let k300 = k176 * k299;
+    let k301 = k178 * k185;
+    let k302 = k301 * k288;
+    let k303 = k142 * k302;
+    let k304 = k201 * k238 - k291 + k300 + k303 * k239;
+    let k305 = rF * k1;
+    let k306 = k125 * k305;
+    let k307 = rF * k0;
+    let k308 = k125 * k307;
+    let k309 = k1 * k36 + k0 * k30;
+    let k310 = -(k20 * k306) / k108 + k151 * k88 + -(k35 * k308) / k108
+        + k255 * k309 / k108;
+    let k311 = -(k306 * k129) / k108 + -(k103 * k308) / k108 + k88 * k123
+        + k267 * k309 / k108;
+    let k312 = k310 * k14 - k311 * k13;
+    let k313 = k312 * k289;
+    let k314 = -k112;
+    let k315 = k314 + k6 * k98 + k95 * k10;
+    let k316 = rF * k315;
+    let k317 = k315 * k99;
+    let k318 = k317 * k196;
+    let k319 = (k316 / k198 + k84 + -k318 / k198 + k87 + -(2.0 * k316) / k108) * k99;
+    let k320 = k185 * k319;
+    let k321 = k295 * k312;
+    let k322 = k321 + k294 * k319 - k297 * (k310 * k13 + k14 * k311);
+    let k323 = k183 * k322;
+    let k324 = k176 * k323;
+    let k325 = k176 * k313 + k320 * k238 + k324;
+    let k326 = k14 * k234;
+    let k327 = k326 - k225;
+    let k328 = k182 * k327;
+    let k329 = k292 - k328 + k179 * k234;
+    let k330 = k183 * k329;
+    let k331 = k330 * k177;
+    let k332 = k327 * k185;
+    let k333 = k331 - k177 * k332 - k301 * k224;
+    let k334 = k59 * k290;
+    let k335 = k56 * k302;
+    let k336 = k236 * k59;
+    let k337 = k178 * k49 - k336 + k178 * k51;
+    let k338 = k59 * k299;
+    let k339 = -k334 - k239 * k335 + k201 * k337 + k338;
+    let k340 = k323 * k59;
+    let k341 = k320 * k337 + k340 + k59 * k313;
+    let k342 = k330 * k60;
+    let k343 = -(k60 * k332) - k301 * k234 + k342;
+    let k344 = -(k271 * k289) + k242 * k289 + k273 * k289 - k299 + k236 * k201;
+    let k345 = -k313 - k323 + k236 * k320;
+    let k346 = k326 * k185 - k225 * k185 - k330;
+    let k347 = rR * k346;
+    let k348 = rF * k289;
+    let k349 = rR * k329;
+    let k350 = rF * k185;
+    let k351 = rR * rF;
+    let k352 = k339 * k351;
+    let k353 = k119 * k203;
+    let k354 = rR + k244 + k246 + k248 + k249 - k353 + k5 * k253;
+    let k355 = mF * k354;
+    let k356 = rR * mR;
+    let k357 = k88 * k79;
+    let k358 = k118 * k220;
+    let k359 = -(k118 * k357) + k80 * k358 + k80 * k253;
+    let k360 = mF * k359;
+    let k361 = k360 * k4;
+    let k362 = k41 * k361;
+    let k363 = xH + k85;
+    let k364 = k2 * k363;
+    let k365 = zH + k63;
+    let k366 = k3 * k365;
+    let k367 = k364 + k366;
+    let k368 = k367 * k4;
+    let k369 = k119 * k368;
+    let k370 = k3 * k363 - k2 * k365;
+    let k371 = -(k133 * k367) + k80 * k370;
+    let k372 = rR + k369 + k244 + k5 * k371 + k246 + k248 + k249;
+    let k373 = mH * k372;
+    let k374 = k79 * k370;
+    let k375 = -(k118 * k374) - k118 * k113 * k367 + k80 * k371;
+    let k376 = mH * k375;
+    let k377 = k376 * k4;
+    let k378 = rR + zB;
+    let k379 = k9 * k378;
+    let k380 = xB * k8;
+    let k381 = rR - k379 + k380;
+    let k382 = mB * k381;
+    let k383 = k355 * k56 + k356 * k56 - k362 + k56 * k373 - k41 * k377 + k56 * k382;
+    let k384 = k301 * k200;
+    let k385 = IFxx * k133;
+    let k386 = IHxz * k2;
+    let k387 = IHxx * k3 - k386;
+    let k388 = k188 - k191;
+    let k389 = k190 + k187;
+    let k390 = -(k388 * k8) + k9 * k389;
+    let k391 = k387 * k390;
+    let k392 = IHxz * k3;
+    let k393 = -(IHzz * k2) + k392;
+    let k394 = k194 + k193;
+    let k395 = -k188 + k191;
+    let k396 = k394 * k8 + k9 * k395;
+    let k397 = k118 * k5;
+    let k398 = k9 * k73;
+    let k399 = k65 * k8;
+    let k400 = k5 * k367;
+    let k401 = k398 + k399 + k370 * k133 + k113 * k400 + k90 * k368;
+    let k402 = k88 * k133;
+    let k403 = k398 - k90 * k203 + k402 - k220 * k113 + k399;
+    let k404 = (k385 + k391 + k393 * k396 + IFyy * k397 - k376 * k401 + IHyy * k397
+        - k360 * k403) * k211;
+    let k405 = rF * k302;
+    let k406 = k405 * k4;
+    let k407 = IRxx * k9;
+    let k408 = k405 * k9;
+    let k409 = k118 * k406;
+    let k410 = IHyy * k119;
+    let k411 = IFxx * k405;
+    let k412 = k411 * k133;
+    let k413 = IFyy * k119;
+    let k414 = rF * k344;
+    let k415 = IBxz * k8;
+    let k416 = IBzz * k9 - k415;
+    let k417 = k95 * k416;
+    let k418 = IFxx * k115;
+    let k419 = k410 * k92;
+    let k420 = k378 * k8 + xB * k9;
+    let k421 = k16 * k420;
+    let k422 = IFyy * k92;
+    let k423 = k119 * k422;
+    let k424 = k15 * k97;
+    let k425 = -(k395 * k8) + k9 * k394;
+    let k426 = -k424 + k16 * k425;
+    let k427 = k389 * k8 + k9 * k388;
+    let k428 = k96 * k15;
+    let k429 = -(k427 * k16) + k428;
+    let k430 = IHxz * k426 + IHxx * k429;
+    let k431 = -(k63 * k95);
+    let k432 = -(k71 * k98);
+    let k433 = rR * k95;
+    let k434 = k98 * k137;
+    let k435 = -(k203 * k92);
+    let k436 = k5 * k117;
+    let k437 = k431 + k432 + k433 + k434 + k435 + k436;
+    let k438 = k437 * k355;
+    let k439 = k92 * k367;
+    let k440 = k109 * k370;
+    let k441 = -(k115 * k367);
+    let k442 = k440 + k441;
+    let k443 = k73 * k189;
+    let k444 = -k443;
+    let k445 = k370 * k92;
+    let k446 = k186 * k65;
+    let k447 = -k446;
+    let k448 = -(k439 * k113) + k90 * k442 + k444 - k79 * k445 + k447;
+    let k449 = k220 * k92;
+    let k450 = k79 * k93;
+    let k451 = k90 * k117 + k444 + k80 * k449 - k450 + k447;
+    let k452 = IFxx * k109;
+    let k453 = k368 * k92;
+    let k454 = k5 * k442;
+    let k455 = k431 + k432 + k433 + k434 + k453 + k454;
+    let k456 = k455 * k373;
+    let k457 = IHxz * k429 + IHzz * k426;
+    let k458 = IBxz * k9;
+    let k459 = k458 - IBxx * k8;
+    let k460 = k98 * k459;
+    let k461 = k417 + k133 * k418 + k419 + k421 * k382 + k423 + k430 * k390 + k438
+        + k448 * k377 + k451 * k361 + k80 * k452 + k456 + k396 * k457 + k460;
+    let k462 = k405 * k382;
+    let k463 = k361 * k58;
+    let k464 = -(k355 * k142) - k142 * k382 + k463 + k377 * k58 - k142 * k373
+        - k142 * k356;
+    let k465 = k304 * k351;
+    let k466 = k405 * k396;
+    let k467 = IFyy * k178;
+    let k468 = k467 * k298;
+    let k469 = k80 * k411;
+    let k470 = IRxx * k8;
+    let k471 = k405 * k8;
+    let k472 = k405 * k390;
+    let k473 = ((k352 * k383 / k108 + -(k384 * k404) / k108 + k359 * k406 * k361 / k108
+        + k407 * k408 / k108 + k409 * k410 / k108 + k355 * k405 * k354 / k108
+        + rR * k405 * k356 / k108 + k412 * k79 * k5 / k108 + k375 * k406 * k377 / k108
+        + k409 * k413 / k108 + k414 * k461 / k108 + k462 * k381 / k108
+        + k464 * k465 / k108 + (IHxz * k390 + IHzz * k396) * k466 / k108 + k119 * k468
+        + (IBxx * k9 + k415) * k408 / k108)
+        + (k80 * k469 / k108 + k405 * k372 * k373 / k108 + k470 * k471 / k108
+            + k472 * (IHxz * k396 + IHxx * k390) / k108
+            + (k458 + IBzz * k8) * k471 / k108)) * k108;
+    let k474 = k386 + IHzz * k3;
+    let k475 = k474 * k302;
+    let k476 = mF * k88;
+    let k477 = mH * k370;
+    let k478 = k476 + k477;
+    let k479 = rR * k478;
+    let k480 = k151 * k479;
+    let k481 = k392 + IHxx * k2;
+    let k482 = k302 * k481;
+    let k483 = IFxx * k302;
+    let k484 = k476 * k302;
+    let k485 = k90 * k4;
+    let k486 = k302 * k477;
+    let k487 = k2 * k387;
+    let k488 = k3 * k65;
+    let k489 = k2 * k73;
+    let k490 = k476 * (k488 - k111 + k489);
+    let k491 = (k488 + k364 + k489 + k366) * k477;
+    let k492 = (k3 * k393 + k487 - k490 - k491) * k4;
+    let k493 = -(k97 * k74);
+    let k494 = -(k119 * k68);
+    let k495 = -(k96 * k66);
+    let k496 = k5 * k141;
+    let k497 = k476 * (k493 + k110 + k494 + k495 + k116 + k496);
+    let k498 = k477 * (k493 + k494 + k440 + k441 + k495 + k496);
+    let k499 = k3 * k457;
+    let k500 = k2 * k430;
+    let k501 = k497 + k498 + k499 + k452 + k500;
+    let k502 = k479 * k123;
+    let k503 = k61 * k378;
+    let k504 = k5 * k370;
+    let k505 = mB * (-(xB * k75) + k503) + mF * (k227 + k228 + k229 + k230 + k231)
+        + mH * (k400 * k134 + k228 - k368 * k123 + k231 - k82 * k504);
+    let k506 = mR + mB + mH + mF;
+    let k507 = rR * k506;
+    let k508 = k377 * k302;
+    let k509 = xB * k15;
+    let k510 = mF * (k67 + k70 + k76 + k94 + k124 + k136 + k143) - mR * k69
+        + mH * (k67 + k70 - k82 * k445 + k442 * k123 + k76 + k439 * k134 + k143)
+        + mB * (k70 + k15 * k503 - k142 * k421 - k75 * k509);
+    let k511 = k157 * k378;
+    let k512 = -(mR * k167) + mB * (k15 * k511 + k421 * k56 + k168 - k148 * k509)
+        + mF * (k149 + k152 + k156 + k158 + k161 + k166 + k168)
+        + mH * (k149 + k151 * k442 + k158 + k439 * k163 - k445 * k155 + k161 + k168);
+    let k513 = mB * (-(xB * k148) + k511) + mF * (k202 + k204 + k210 + k221 + k222)
+        + mH * (k202 - k504 * k155 + k400 * k163 - k151 * k368 + k222);
+    let k514 = rF * k301;
+    let k515 = k200 * k514;
+    let k516 = k189 * k65;
+    let k517 = -k68;
+    let k518 = -(k186 * k73);
+    let k519 = k439 * k133 + k516 - k80 * k445 + k119 * k442 + k517 + k518;
+    let k520 = mH * k519;
+    let k521 = k9 * k65;
+    let k522 = -(k73 * k8);
+    let k523 = mB * k15;
+    let k524 = -k380;
+    let k525 = k379 - rR + k524;
+    let k526 = k523 * k525;
+    let k527 = k420 * k523;
+    let k528 = k527 * k420;
+    let k529 = mH * k448;
+    let k530 = k393 * k4;
+    let k531 = -(k80 * k93) + k516 - k449 * k79 + k517 + k119 * k117 + k518;
+    let k532 = mF * k531;
+    let k533 = IByy * k15;
+    let k534 = k387 * k4;
+    let k535 = IHyy * k5;
+    let k536 = mF * k451;
+    let k537 = IRyy * k15;
+    let k538 = k520 * (k521 + k522 - k369 - k113 * k370 + k400 * k133)
+        + k526 * (k379 + k524) + k528 - k401 * k529 + k530 * k426
+        + k532 * (k521 + k353 - k220 * k133 + k522 - k88 * k113) + k418 * k4 + k533
+        + k534 * k429 + k535 * k92 + k5 * k422 - k403 * k536 + k537;
+    let k539 = k376 * k406;
+    let k540 = k360 * k406;
+    let k541 = k95 * k16;
+    let k542 = mH * (k141 + k453 + k454);
+    let k543 = k356 * k68;
+    let k544 = IHyy * k92;
+    let k545 = k16 * k98;
+    let k546 = mF * (k141 + k435 + k436);
+    let k547 = mB * k421;
+    let k548 = (k470 * k541 + k15 * k526 * k525 + k455 * k542 + k15 * k543 + k418 * k115
+        + k15 * k537 + k544 * k92 - k541 * k459 + k416 * k545 + k407 * k545 + k426 * k457
+        + k520 * k519 + k429 * k430 + k437 * k546 + k422 * k92 + k531 * k532)
+        + (k79 * k16 * k452 + k451 * k536 + k547 * k16 * k420 + k448 * k529 + k15 * k533
+            + k15 * k528);
+    let k549 = ((k421 * k462 / k108 + -(k515 * k538) / k108 + k405 * k438 / k108
+        + k109 * k469 / k108 + k352 * k512 / k108 + k465 * k510 / k108
+        + k405 * k423 / k108 + k466 * k457 / k108 + k405 * k456 / k108
+        + k448 * k539 / k108 + k451 * k540 / k108 + k472 * k430 / k108
+        + k414 * k548 / k108 + k405 * k417 / k108 + k412 * k115 / k108
+        + k405 * k460 / k108) + (k468 * k92 + k405 * k419 / k108)) * k108 / k405;
+    let k550 = k405 * k5;
+    let k551 = rR - k6 * k88 - k96 * k203 - k220 * k10 + k64;
+    let k552 = mF * k551;
+    let k553 = wheelbase + c + k6 * k400 + k97 * k368 + k72 + k370 * k10;
+    let k554 = mH * k553;
+    let k555 = wheelbase + c - k203 * k97 + k72 + k88 * k10 - k6 * k220;
+    let k556 = mF * k555;
+    let k557 = xB * mB;
+    let k558 = mB * k378;
+    let k559 = rR + k96 * k368 - k6 * k370 + k400 * k10 + k64;
+    let k560 = mH * k559;
+    let k561 = IFxx * k4;
+    let k562 = IRyy + IByy + k552 * k551 - k97 * k530 + k553 * k554 + k556 * k555
+        + xB * k557 + k558 * k378 + IFyy * k5 * k5 + k560 * k559 + k534 * k96 + k535 * k5
+        + k4 * k561;
+    let k563 = k406 * k393;
+    let k564 = IFyy * k108;
+    let k565 = k341 * k351;
+    let k566 = k90 * k406;
+    let k567 = k325 * k351;
+    let k568 = rF * k345;
+    let k569 = k467 * k322;
+    let k570 = k301 * k319;
+    let k571 = k319 * k514;
+    let k572 = rR * k108;
+    let k573 = rF * k346;
+    let k574 = k349 * k467;
+    let k575 = k343 * k351;
+    let k576 = k346 * k351;
+    let k577 = k333 * k351;
+    let k578 = u_psi * k288;
+    let k579 = k119 * k88;
+    let k580 = k153 - k154;
+    let k581 = -(k579 * k580 + k240 + k251 + k254 + k257 + k258 + k262 + k265) + k240
+        + k243 + k251 + k254 + k257 + k258 + k262 + k265;
+    let k582 = k581 * k13;
+    let k583 = k185 * k302;
+    let k584 = k582 * k583;
+    let k585 = k147 - k146;
+    let k586 = -(k585 * k74);
+    let k587 = -(k580 * k93);
+    let k588 = k40 * (-k47 + k45);
+    let k589 = k57 - k52 + k58 + k15 * k588;
+    let k590 = rR * k589;
+    let k591 = (k60
+        - (-k161 + -k160 / k108 + k165 - k158 - k152 + -k145 / k108 + k586 + k167 + k587)
+        + k590 - k169) * k13;
+    let k592 = k591 * k185;
+    let k593 = k178 * k178;
+    let k594 = k585 * k73;
+    let k595 = k588 - k51;
+    let k596 = rR * k595;
+    let k597 = k88 * k5;
+    let k598 = k597 * k580;
+    let k599 = k202 + k204 + k208 + k215 + k235 + k594 + k219 + k221 + k596 + k598
+        - k223;
+    let k600 = k179 * k599;
+    let k601 = k236 * k178;
+    let k602 = k593 * k44;
+    let k603 = k593 * k588 - k176 * k600 - k601 * k589 + k237 * k591 - k50 * k602;
+    let k604 = k185 * k185;
+    let k605 = k200 * k604;
+    let k606 = k178 * k239;
+    let k607 = k606 * k583;
+    let k608 = -k590 + k149 + k156 + k586 + k587 - k60;
+    let k609 = k180 * k608;
+    let k610 = -(k609 * k183) + k591 * k184;
+    let k611 = k301 * k299;
+    let k612 = k609 * k288;
+    let k613 = k593 * k14;
+    let k614 = k178 * k182;
+    let k615 = k599 * k13;
+    let k616 = k223 * k613 + k591 * k293
+        - (k202 + k204 + k208 + k215 + k594 + k219 + k221 + k598) * k613 - k596 * k613
+        - k614 * k615 - k601 * k14 * k608 - k235 * k613;
+    let k617 = k614 * k288;
+    let k618 = -(k274 * k612) + k616 * k200 - k581 * k288 * k613 - k617 * k582
+        + k591 * k296;
+    let k619 = k185 * k183;
+    let k620 = k176 * k619;
+    let k621 = k274 * k583;
+    let k622 = k620 * k298;
+    let k623 = -k42 + k43;
+    let k624 = k623 * k58;
+    let k625 = k624 - k172;
+    let k626 = k15 * k625 + k15 * k174;
+    let k627 = k47 + k41 * k623;
+    let k628 = -(k15 * k627) + k15 * k48;
+    let k629 = k626 * k13 - k14 * k628;
+    let k630 = k629 * k185;
+    let k631 = k630 * k290;
+    let k632 = k14 * k626 + k628 * k13;
+    let k633 = k274 * k297;
+    let k634 = k46 - k627 + k47;
+    let k635 = k634 * k14;
+    let k636 = k624 + k173;
+    let k637 = k636 * k13;
+    let k638 = -k635 + k637;
+    let k639 = k636 * k613;
+    let k640 = k593 * k13;
+    let k641 = k634 * k640;
+    let k642 = k629 * k293 - k638 * k614 - k639 - k641 + k601 * k632;
+    let k643 = k629 * k296 + k632 * k633 + k200 * k642;
+    let k644 = k177 * k619;
+    let k645 = k178 * k638;
+    let k646 = k236 * k629;
+    let k647 = -(k645 * k177) + k177 * k646 + k593 * k174 - k601 * k626 + k593 * k625;
+    let k648 = k629 * k644;
+    let k649 = k632 * k178;
+    let k650 = k629 * k182 + k649;
+    let k651 = k650 * k183;
+    let k652 = k299 * k651;
+    let k653 = u_thetaR * k44;
+    let k654 = k288 * k653;
+    let k655 = k287 * k185;
+    let k656 = k302 * k655;
+    let k657 = k606 * k656;
+    let k658 = k15 * k142;
+    let k659 = rF * k195;
+    let k660 = k16 * k284;
+    let k661 = k659 * k660;
+    let k662 = k119 * k15;
+    let k663 = k195 * k99;
+    let k664 = k663 * k196;
+    let k665 = k660 * k664;
+    let k666 = k105 * k105;
+    let k667 = ::libm::pow(k107, 2.5);
+    let k668 = k662 * k196;
+    let k669 = -k283;
+    let k670 = k661 / k198 + -(k662 * k199) / k198 + -(2.0 * k661) / k108 + k189 * k137
+        + -(5.0 * k665) / k198 + -(3.0 * k661 * k666) / k667 + 3.0 * k665 / k667
+        + k668 / k198 + k8 * k68 - k15 * k83 * (k278 - k275 + k276 + k279)
+        + k15 * (k281 + k280 + k282 + k669) * k86 - k15 * k286 + -(2.0 * k668) / k108;
+    let k671 = k301 * k185;
+    let k672 = k671 * k200;
+    let k673 = k670 * k672;
+    let k674 = k30 * k99;
+    let k675 = k195 * k674;
+    let k676 = k36 * k99;
+    let k677 = k195 * k676;
+    let k678 = -(k103 * k19) / k108 + k129 * k675 / k198 + -(k103 * k677) / k198
+        + k129 * k32 / k108;
+    let k679 = -(k35 * k677) / k198 + -(k35 * k19) / k108 + k20 * k32 / k108
+        + k20 * k675 / k198;
+    let k680 = -(k678 * k13) + k14 * k679;
+    let k681 = k680 * k302;
+    let k682 = k681 * k298;
+    let k683 = k659 * k195;
+    let k684 = rF * k666 / k198;
+    let k685 = k99 * k196;
+    let k686 = -k685 / k198;
+    let k687 = 2.0 * k685 / k108;
+    let k688 = k195 * k664;
+    let k689 = rR * k98;
+    let k690 = k683 / k198 + k684 + k686 - k192 * k16
+        - (k95 * k191 - k98 * k193 - k194 * k98 + k424 - k95 * k188) * k83
+        + -(2.0 * k683) / k108 + k687 + rR * k16 + -(3.0 * k666 * k683) / k667
+        + -(5.0 * k688) / k198 - k689 + k95 * k137
+        + (k98 * k188 - k191 * k98 - k428 + k95 * k187 + k95 * k190) * k86
+        + 3.0 * k688 / k667;
+    let k691 = k690 * k583;
+    let k692 = k16 * k16 * k656;
+    let k693 = k53 * k58;
+    let k694 = -k693 + k171 + k693 - k14 - 2.0 * k54 * k58 + k175;
+    let k695 = k692 * k694;
+    let k696 = k14 * k127;
+    let k697 = k677 * k34 / k198 + k19 * k34 / k108 + -(k32 * k12) / k108
+        + -(k675 * k12) / k198;
+    let k698 = k14 * k92;
+    let k699 = -(k663 * k99) / k198 + -k195 / k108 + k122 / k108 + k663 * k92 / k198;
+    let k700 = k119 * k675 / k198 - k699 * k34 + k119 * k32 / k108;
+    let k701 = k79 * k579;
+    let k702 = rF * k36;
+    let k703 = k14 * k702;
+    let k704 = -(k119 * k19) / k108 + k699 * k12 + -(k119 * k677) / k198;
+    let k705 = rF * k256;
+    let k706 = k116 * k120 + -(k696 * k261) / k108 + k697 * k255 + k70 - k698 * k253
+        + k207 * k700 + k56 * k701 + -(k264 * k703) / k108 - k41 * k250 + k704 * k159
+        + -(k705 * k698) / k108;
+    let k707 = k14 * k706;
+    let k708 = k69 * k239;
+    let k709 = k702 * k13;
+    let k710 = k92 * k13;
+    let k711 = k127 * k13;
+    let k712 = k264 * k709 / k108 + k232 * k700 + k250 * k58 - k142 * k701 + k253 * k710
+        + k705 * k710 / k108 + k267 * k697 + k104 * k704 - k150 * k116 + k167
+        + k711 * k261 / k108;
+    let k713 = -(k712 * k13);
+    let k714 = k707 + k14 * k708 + k167 * k272 + k713;
+    let k715 = k16 * k656;
+    let k716 = k714 * k715;
+    let k717 = k53 * k41;
+    let k718 = -k717 - k13 + k717 + k51 + k49 + 2.0 * k41 * k54;
+    let k719 = -(k111 * k131) + k15 * k357;
+    let k720 = k32 * k92 / k108 + -(k125 * k32) / k108 + k675 * k92 / k198 - k699 * k30
+        + k122 * k30 / k108;
+    let k721 = -(k19 * k92) / k108 + k125 * k19 / k108 + k699 * k36
+        + -(k122 * k36) / k108 + -(k677 * k92) / k198;
+    let k722 = k16 * k73;
+    let k723 = k36 * k13;
+    let k724 = -(k142 * k446) - k122 * k226 - k719 * k123 - k122 * k135 + k16 * k228
+        + k102 * k711 / k108 + k720 * k232 + k104 * k721 - k240 - k710 * k116
+        - k75 * k722 - k142 * k443 - k450 * k142 + k128 * k723 / k108 + k117 * k710
+        + 2.0 * k140 * k658;
+    let k725 = k15 * k56;
+    let k726 = k14 * k36;
+    let k727 = k159 * k721 - k151 * k719 + k698 * k116 - 2.0 * k725 * k140 + k202 * k16
+        + k56 * k443 + k269 - k122 * k164 - k698 * k117 + -(k102 * k696) / k108
+        + k446 * k56 + k450 * k56 + k207 * k720 - k122 * k209 + -(k726 * k128) / k108
+        - k148 * k722;
+    let k728 = -(k718 * k240) + k694 * k268 - k724 * k13 + k727 * k14;
+    let k729 = k288 * k728;
+    let k730 = k16 * k728;
+    let k731 = k176 * k655;
+    let k732 = k731 * k290;
+    let k733 = -(k718 * k268) - k240 * k694 + k727 * k13 + k724 * k14;
+    let k734 = k733 * k178;
+    let k735 = k678 * k613 + -(k734 * k183) / k108 + k679 * k640 - k614 * k680
+        + k728 * k184 / k108;
+    let k736 = k735 * k288;
+    let k737 = k5 * k675 / k198 - k28 * k699 + k5 * k32 / k108;
+    let k738 = (-(k1 * k675) / k198 + k0 * k19 / k108 + -(k1 * k32) / k108
+        + k677 * k0 / k198) * k211;
+    let k739 = k220 * k115;
+    let k740 = -(k5 * k677) / k198 + k18 * k699 + -(k5 * k19) / k108;
+    let k741 = k398 * k56 + -(k206 * k703) / k108 + k737 * k207 + k151 * k738
+        + k14 * k739 + k402 * k56 + k740 * k159 + -(k698 * k214) / k108
+        + -(k696 * k218) / k108 + k56 * k399 - k203 * k698;
+    let k742 = k710 * k214 / k108 - k142 * k399 - k739 * k13 + k711 * k218 / k108
+        + k206 * k709 / k108 + k123 * k738 + k737 * k232 - k142 * k402 - k398 * k142
+        + k740 * k104 + k203 * k710;
+    let k743 = k54 * k13 * k268 + k14 * k741 + k54 * k241 - k742 * k13;
+    let k744 = k176 * k178;
+    let k745 = k40 * k602;
+    let k746 = k142 * k745;
+    let k747 = k16 * k694;
+    let k748 = (-(k743 * k744) + k237 * k728 + k746 - k601 * k747 - k746) * k289;
+    let k749 = k287 * k288;
+    let k750 = k16 * k749;
+    let k751 = k274 * k750;
+    let k752 = k750 * k614;
+    let k753 = k178 * k294;
+    let k754 = k753 * k670;
+    let k755 = k288
+        * (-(k733 * k601) + k742 * k613 - k743 * k614 + k741 * k640 + k293 * k728);
+    let k756 = k690 * k288;
+    let k757 = k182 * k728;
+    let k758 = k593 * k750;
+    let k759 = -(k751 * k734) + k752 * k714 - k754 * k200 + k755 * k200 + k756 * k753
+        + k751 * k757 - k758 * (k14 * k712 + k706 * k13);
+    let k760 = k299 * k302;
+    let k761 = u_thetaF * k288;
+    let k762 = k176 * k761;
+    let k763 = rF * k619;
+    let k764 = k593 * k288;
+    let k765 = k23 - k24;
+    let k766 = k765 * k8 - k33;
+    let k767 = k9 * k765 + k22;
+    let k768 = k15 * k767 + k31;
+    let k769 = k14 * k766 + k768 * k13;
+    let k770 = -k260;
+    let k771 = k770 + k259;
+    let k772 = k16 * k767;
+    let k773 = -k29 + k772;
+    let k774 = k773 * k34 - k30 * k766;
+    let k775 = -(k119 * k773) + k125 * k766;
+    let k776 = k264 * k769 + k129 * k261 + k771 * k129 + k774 * k123 + k103 * k775;
+    let k777 = k766 * k13 - k14 * k768;
+    let k778 = k20 * k261 + k20 * k771 + k35 * k775 + k151 * k774 + k777 * k264;
+    let k779 = k126 * k30;
+    let k780 = k35 * k773;
+    let k781 = k126 * k36;
+    let k782 = k777 * k779 + k102 * k20 + k780 * k101 + k20 * k781;
+    let k783 = k103 * k773;
+    let k784 = k129 * k781 + k102 * k129 + k783 * k101 + k769 * k779;
+    let k785 = k14 * k782 - k784 * k13;
+    let k786 = k782 * k13 + k14 * k784;
+    let k787 = -(k776 * k13) + k14 * k778;
+    let k788 = k205 + k5 * k773;
+    let k789 = -k216 + k217;
+    let k790 = k27 + k772;
+    let k791 = k28 * k790;
+    let k792 = -(k103 * k788) + k206 * k769 + k129 * k218 + k129 * k789 + k791 * k123;
+    let k793 = k20 * k218 + k777 * k206 + k151 * k791 + k20 * k789 - k35 * k788;
+    let k794 = -(k792 * k13) + k793 * k14;
+    let k795 = k293 * k785 + k792 * k613 - k794 * k614 - k601 * k786 + k793 * k640;
+    let k796 = -(k764 * (k776 * k14 + k778 * k13)) + k296 * k785 - k633 * k786
+        + k617 * k787 + k200 * k795;
+    let k797 = k763 * k796;
+    let k798 = rF * (k236 * k785 - k178 * k794);
+    let k799 = rF * k785;
+    let k800 = k185 * k799;
+    let k801 = k769 * k30 - k783;
+    let k802 = k777 * k30 - k780;
+    let k803 = -(k801 * k13) + k802 * k14;
+    let k804 = k178 * k786;
+    let k805 = k799 * k184 / k108 + k801 * k613 - k614 * k803
+        + -(rF * k804 * k183) / k108 + k802 * k640;
+    let k806 = k805 * k299;
+    let k807 = k301 * k803;
+    let k808 = k807 * k298;
+    let k809 = k405 * k185;
+    let k810 = k787 * k809;
+    let k811 = k619 * k799;
+    let k812 = k797 / k108 + k605 * k798 / k108 + k800 * k290 / k108 - k806 + k808
+        + k810 / k108 + -(k811 * k298) / k108;
+    let k813 = u_theta * k16;
+    let k814 = k211 * k99;
+    let k815 = k79 * k660;
+    let k816 = k814 * k815 * k99;
+    let k817 = k815 * k211;
+    let k818 = k80 * k814;
+    let k819 = 3.0 * k816 / k667 + (k275 + k277 + k187 * k8 + k190 * k8) * k86
+        + k817 / k198 + -k818 / k198 + -(5.0 * k816) / k198
+        - (k282 - k9 * k193 - k9 * k194 + k669) * k83 + -(3.0 * k666 * k817) / k667
+        + -(2.0 * k817) / k108 + k246 + k249 + 2.0 * k818 / k108 - k192
+        + k105 * k818 / k198;
+    let k820 = k819 * k672;
+    let k821 = k201 * k655;
+    let k822 = rR * k44;
+    let k823 = k12 * k58 + k14 * k17;
+    let k824 = rF * k823;
+    let k825 = k14 * k26 - k34 * k58;
+    let k826 = rF * k825;
+    let k827 = k82 * k4;
+    let k828 = k5 * k220;
+    let k829 = k118 * k58 - k81;
+    let k830 = k674 * k284;
+    let k831 = k676 * k284;
+    let k832 = k16
+        * (-(k830 * k1) / k198 + k0 * k831 / k198 + -(k0 * k12) / k108 + k1 * k34 / k108)
+        * k211;
+    let k833 = k16 * k232;
+    let k834 = k106 / k198 + k99 * k92 / k198;
+    let k835 = k834 * k284;
+    let k836 = k830 * k5 / k198 + -(k5 * k34) / k108 - k835 * k28;
+    let k837 = -(k80 * k58) + k79 * k14;
+    let k838 = k835 * k18 + -(k5 * k831) / k198 + k5 * k12 / k108;
+    let k839 = k16 * k104;
+    let k840 = -(k206 * k824) / k108 - k61 * k73 + k826 * k218 / k108
+        + k827 * k214 / k108 - k828 * k829 - k75 * k65 + k832 * k123 + k203 * k827
+        + k833 * k836 - k837 * k597 + k838 * k839;
+    let k841 = k118 * k41 + k154;
+    let k842 = k16 * k159;
+    let k843 = -(k41 * k12) + k13 * k17;
+    let k844 = rF * k843;
+    let k845 = k41 * k34 + k26 * k13;
+    let k846 = rF * k845;
+    let k847 = k155 * k4;
+    let k848 = k79 * k13 + k80 * k41;
+    let k849 = k16 * k207;
+    let k850 = k151 * k832 + k828 * k841 + k838 * k842 - k157 * k73
+        + -(k206 * k844) / k108 + k846 * k218 / k108 + k203 * k847 - k597 * k848
+        + k847 * k214 / k108 + k849 * k836 + k585 * k65;
+    let k851 = k637 * k822 - k840 * k13 - k635 * k822 + k14 * k850;
+    let k852 = k44 * k626;
+    let k853 = -(k34 * k92) / k108 + k30 * k284 / k108 + k830 * k92 / k198 + k263 / k108
+        - k835 * k30;
+    let k854 = (k247 + k245 - k244 - k249) * k16;
+    let k855 = k12 * k92 / k108 + k835 * k36 + k770 / k108 + -(k831 * k92) / k198
+        + -(k36 * k284) / k108;
+    let k856 = k16 * (-k358 + k252);
+    let k857 = -(k61 * k74) - k837 * k93 + k833 * k853 - k226 * k660 - k449 * k829
+        + k117 * k827 + -(k823 * k128) / k108 - k75 * k66 - k142 * k854 - k660 * k135
+        + k855 * k839 + k102 * k826 / k108 - k856 * k123;
+    let k858 = k849 * k853 - k660 * k164 - k660 * k209 + k585 * k66 - k157 * k74
+        + k449 * k841 - k848 * k93 + k102 * k846 / k108 + k56 * k854
+        + -(k128 * k843) / k108 - k151 * k856 + k847 * k117 + k855 * k842;
+    let k859 = k822 * k628;
+    let k860 = k822 * k626;
+    let k861 = -(k857 * k13) + k858 * k14 - k14 * k859 + k860 * k13;
+    let k862 = -(k851 * k744) + k625 * k602 - k601 * k852 + k237 * k861 + k174 * k602;
+    let k863 = k301 * k287;
+    let k864 = k863 * k299;
+    let k865 = k660 * k674;
+    let k866 = k16 * k34;
+    let k867 = k16 * k12;
+    let k868 = k660 * k676;
+    let k869 = -(k823 * k30) / k108 + k865 * k129 / k198 + -(k129 * k866) / k108
+        + k103 * k867 / k108 + -(k36 * k825) / k108 + -(k103 * k868) / k198;
+    let k870 = -(k35 * k868) / k198 + -(k20 * k866) / k108 + -(k845 * k36) / k108
+        + k35 * k867 / k108 + k20 * k865 / k198 + -(k30 * k843) / k108;
+    let k871 = -(k869 * k13) + k870 * k14;
+    let k872 = k858 * k13 + k14 * k857 - k14 * k860 - k859 * k13;
+    let k873 = k178 * k872;
+    let k874 = -(k614 * k871) + -(k873 * k183) / k108 + k861 * k184 / k108 + k869 * k613
+        + k870 * k640;
+    let k875 = k874 * k287;
+    let k876 = k30 * k17 / k108 + -(k865 * k12) / k198 + k36 * k26 / k108
+        + k868 * k34 / k198;
+    let k877 = k660 * k834;
+    let k878 = -(k90 * k36) / k108 + -(k125 * k17) / k108 + -(k119 * k868) / k198
+        + k119 * k867 / k108 + k877 * k12;
+    let k879 = k119 * k220;
+    let k880 = k211 * k256;
+    let k881 = -(k80 * k220) + k357;
+    let k882 = k119 * k865 / k198 + -(k119 * k866) / k108 + -(k125 * k26) / k108
+        - k877 * k34 + k90 * k30 / k108;
+    let k883 = k267 * k876 - k90 * k226 + k878 * k104 - k837 * k579
+        + -(k264 * k824) / k108 + k826 * k261 / k108 - k879 * k829 + k880 * k82 / k108
+        - k142 * k140 + k881 * k123 + k253 * k827 + k882 * k232 - k90 * k135;
+    let k884 = k841 * k879 + k140 * k56 + k847 * k253 + k878 * k159 + k151 * k881
+        - k90 * k209 + -(k264 * k844) / k108 - k848 * k579 + k846 * k261 / k108
+        + k880 * k155 / k108 - k90 * k164 + k882 * k207 + k876 * k255;
+    let k885 = -(k883 * k13) + k14 * k884;
+    let k886 = k176 * k656;
+    let k887 = k852 * k656;
+    let k888 = k861 * k287;
+    let k889 = k863 * k871;
+    let k890 = k889 * k298;
+    let k891 = k287 * k671;
+    let k892 = k891 * k670;
+    let k893 = k287 * k753;
+    let k894 = k287
+        * (-(k822 * k639) + k861 * k293 + k840 * k613 - k601 * k872 + k640 * k850
+            - k641 * k822 - k614 * k851);
+    let k895 = k614 * k749;
+    let k896 = k861 * k182;
+    let k897 = k274 * k749;
+    let k898 = k593 * k749;
+    let k899 = k753 * k819;
+    let k900 = k670 * k893 + k894 * k200 + k885 * k895 + k896 * k897
+        - (k883 * k14 + k884 * k13) * k898 - k899 * k200 - k873 * k897;
+    let k901 = k315 * k674;
+    let k902 = k0 * k92;
+    let k903 = k114 + k314;
+    let k904 = -(k99 * k317) / k198 + k903 / k108 + k317 * k92 / k198 + -k315 / k108;
+    let k905 = k901 * k92 / k198 + k902 * k92 / k108 - k904 * k30 + k903 * k30 / k108
+        + -(k125 * k902) / k108;
+    let k906 = k151 * k307;
+    let k907 = k1 * k92;
+    let k908 = k315 * k676;
+    let k909 = -(k903 * k36) / k108 + k904 * k36 + k125 * k907 / k108
+        + -(k907 * k92) / k108 + -(k908 * k92) / k198;
+    let k910 = k397 * k13 - k162;
+    let k911 = k151 * k305;
+    let k912 = k905 * k207 - k903 * k209 + k102 * k906 / k108 + k909 * k159 + k117 * k910
+        + k911 * k779 / k108 - k903 * k164;
+    let k913 = k123 * k305;
+    let k914 = k307 * k123;
+    let k915 = k14 * k397 + k132;
+    let k916 = k779 * k913 / k108 + k909 * k104 + k102 * k914 / k108 - k903 * k135
+        + k915 * k117 - k903 * k226 + k905 * k232;
+    let k917 = k14 * k912 - k916 * k13;
+    let k918 = k5 * k196;
+    let k919 = k814 * k317;
+    let k920 = k315 * k211;
+    let k921 = k666 * k315;
+    let k922 = k79
+        * (-(k5 * k199) / k198 + k96 * k86 + -(2.0 * k918) / k108 + 3.0 * k919 / k667
+            + k920 / k198 + -(5.0 * k919) / k198 + k97 * k83 + -(2.0 * k920) / k108
+            + -(3.0 * k211 * k921) / k667 + k918 / k198);
+    let k923 = k672 * k922;
+    let k924 = k659 * k315;
+    let k925 = k195 * k318;
+    let k926 = k6 * k189 + k186 * k10 + k130;
+    let k927 = k926 * k196;
+    let k928 = -(3.0 * k659 * k921) / k667 + k195 * k84 + k195 * k87 + k924 / k198
+        + -(2.0 * k924) / k108 + 3.0 * k925 / k667 + k926 * k199 / k198
+        + 2.0 * k927 / k108 + -k927 / k198 + -(5.0 * k925) / k198;
+    let k929 = k928 * k891;
+    let k930 = k20 * k901 / k198 + k20 * k902 / k108 + -(k151 * k212) / k108
+        + -(k35 * k908) / k198 + -(k35 * k907) / k108 + k151 * k213 / k108;
+    let k931 = k213 * k123 / k108 + -(k212 * k123) / k108 + -(k103 * k908) / k198
+        + k129 * k901 / k198 + -(k103 * k907) / k108 + k902 * k129 / k108;
+    let k932 = k14 * k930 - k931 * k13;
+    let k933 = k916 * k14 + k912 * k13;
+    let k934 = k178 * k933;
+    let k935 = -(k932 * k614) + -(k934 * k183) / k108 + k640 * k930 + k931 * k613
+        + k917 * k184 / k108;
+    let k936 = k935 * k287;
+    let k937 = k287 * k917;
+    let k938 = k932 * k863;
+    let k939 = k938 * k298;
+    let k940 = k182 * k917;
+    let k941 = k5 * k125;
+    let k942 = -(k5 * k907) / k108 + k1 * k941 / k108 + -(k5 * k908) / k198 + k904 * k18
+        + k36 * k4 / k108;
+    let k943 = k5 * k212 / k108 + k28 * k908 / k198 + -(k5 * k213) / k108
+        + -(k18 * k901) / k198;
+    let k944 = k226 * k4;
+    let k945 = k5 * k902 / k108 + k5 * k901 / k198 + -(k0 * k941) / k108
+        + -(k30 * k4) / k108 - k904 * k28;
+    let k946 = k915 * k203 + k942 * k104 + k267 * k943 + k944 + k945 * k232 + k203 * k134
+        + k206 * k913 / k108 + k915 * k214 / k108 + k218 * k914 / k108;
+    let k947 = k209 * k4;
+    let k948 = k911 * k206 / k108 + k943 * k255 + k203 * k163 + k207 * k945 + k203 * k910
+        + k906 * k218 / k108 + k942 * k159 + k947 + k910 * k214 / k108;
+    let k949 = -(k946 * k13) + k14 * k948;
+    let k950 = k287
+        * (-(k614 * k949) + k946 * k613 - k601 * k933 + k293 * k917 + k948 * k640);
+    let k951 = k907 * k34 / k108 + -(k901 * k12) / k198 + k119 * k212 / k108
+        + -(k119 * k213) / k108 + k34 * k908 / k198 + -(k902 * k12) / k108;
+    let k952 = k119 * k125;
+    let k953 = -(k904 * k34) + k30 * k397 / k108 + k119 * k901 / k198
+        + -(k0 * k952) / k108 + k119 * k902 / k108;
+    let k954 = k1 * k952 / k108 + k904 * k12 + -(k119 * k907) / k108
+        + -(k119 * k908) / k198 + -(k397 * k36) / k108;
+    let k955 = k906 * k261 / k108 - k358 * k163 + k951 * k255 + k705 * k910 / k108
+        - k397 * k209 + k253 * k910 + k953 * k207 + k954 * k159 + k911 * k264 / k108;
+    let k956 = k953 * k232 + k915 * k705 / k108 - k226 * k397 + k951 * k267 - k358 * k134
+        + k954 * k104 + k261 * k914 / k108 + k915 * k253 + k264 * k913 / k108;
+    let k957 = k14 * k955 - k956 * k13;
+    let k958 = k753 * k922;
+    let k959 = k940 * k897 + k200 * k950 + k957 * k895 - k958 * k200
+        - (k956 * k14 + k955 * k13) * k898 - k934 * k897 + k928 * k893;
+    let k960 = k236 * k917 - k178 * k949;
+    let k961 = k201 * k960;
+    let k962 = u_delta * k16;
+    let k963 = k578
+        * (-(k176 * k584) + k592 * k291 + k603 * k605 + k56 * k607 - k610 * k300
+            + k611 * k589 + k618 * k620 - k621 * k589 - k622 * k591) / k108
+        + (k177 * k631 + k643 * k644 + k647 * k605 - k648 * k298 + k626 * k611
+            - k652 * k177 - k621 * k626) * k654 / k108
         + u_phi
-            * (rR * k232 * k115 * k383 * k219 * k219 / k43
-                + rR * k115 * k217 * k386 * k219 / k43 - rR * k115 * k217 * k390 * k233
-                + rR * k17 * k385 * k111 * k115 * k164 * k219 * k219 / k43
-                + -(k17 * k111 * k164 * k164 * k219 * k219 * k0) / k43
-                + rR * k376 * k17 * k217 * k164 * k219 * k233 / k43
-                + -(rR * k376 * k17 * k232 * k164 * k219 * k219) / k43
-                + rR * k389 * k115 * k164 * k219 * k233
-                + -(rR * k115 * k217 * k383 * k219 * k233) / k43)
-        + rR * u_delta * k115 * k409
-        + u_thetaR * k107
-            * (-(rR * k413 * k232 * k164 * k219 * k219)
-                + rR * rR * k232 * k115 * k219 * k219 * k416
-                - rR * k115 * k164 * k421 * k219 * k219
-                - rR * rR * k423 * k115 * k217 * k217 * k233
-                - rR * rR * k115 * k217 * k219 * k416 * k233
-                - k419 * k164 * k164 * k219 * k219
-                + rR * k413 * k217 * k164 * k219 * k233 + rR * k115 * k217 * k219 * k426)
-            / k43 + rR * u_thetaF * k447 * k115 / k43
-        + u_theta
-            * (-(rR * k464 * k115 * k217 * k219 * k233) / k43
-                + -(k419 * k107 * k164 * k164 * k219 * k219) / k43
-                - rR * k469 * k115 * k217 * k233
-                + -(rR * k413 * k107 * k232 * k164 * k219 * k219) / k43
-                + rR * k413 * k107 * k217 * k164 * k219 * k233 / k43
-                + rR * k232 * k464 * k115 * k219 * k219 / k43
-                + rR * k115 * k217 * k470 * k219 / k43
-                + -(rR * k107 * k115 * k164 * k421 * k219 * k219) / k43
-                + rR * k115 * k164 * k468 * k219 * k233);
-    let k472 = k78 + k432;
-    let k473 = -(k435 * k36) + k89 * k472 - k97 * k36;
-    let k474 = k472 * k46 - k22 * k36 - k431 * k36;
-    let k475 = k473 * k1 - k474 * k0;
-    let k476 = rF * k475 * k17 * k7 * k164 * k176 * k219 * k219;
-    let k477 = k5 * k433 + k189;
-    let k478 = k192 - k193;
-    let k479 = -(k22 * k477) + k194 * k82 + k190 * k431 + k478 * k82
-        + k6 * k472 * k46 * k4;
-    let k480 = -(k97 * k477) + k190 * k435 + k194 * k100 + k100 * k478
-        + k6 * k89 * k472 * k4;
-    let k481 = -(k479 * k0) + k480 * k1;
-    let k482 = k479 * k1 * k164 * k164 - k208 * k164 * k437 + k441 * k208 * k180
-        + k480 * k164 * k164 * k0 - k164 * k481 * k180;
-    let k483 = -(k17 * k7 * k164 * k164 * k176 * (k473 * k0 + k1 * k474))
-        - k441 * k17 * k225 * k176 * k180 + k482 * k34 * k229
-        + k475 * k17 * k7 * k164 * k176 * k180 + k17 * k225 * k164 * k176 * k437;
-    let k484 = rF * k217 * k483 * k219;
-    let k485 = k441 * k208 - k164 * k481;
-    let k486 = k442 * k217 * k230;
-    let k487 = k440 * k164 * k219 * k230;
-    let k488 = k476 / k43 + -(rF * k441 * k217 * k219 * k230) / k43 + k484 / k43
-        + rF * k34 * k229 * k219 * k219 * k485 / k43
-        + -(rF * k441 * k17 * k225 * k176 * k219 * k219) / k43 - k486 + k487;
-    let k489 = k107 * k17 * k108 * k164 * k164 * k0;
-    let k490 = k6 * k81 / k43 + -(k34 * k7 * k210 * k79) / k166 + -(k7 * k21) / k43
-        + k6 * k34 * k210 * k29 / k166;
-    let k491 = -(k5 * k81) / k43 + -(k5 * k34 * k210 * k29) / k166 + k378 * k7 * k4;
-    let k492 = k5 * k21 / k43 - k378 * k6 * k4 + k5 * k34 * k210 * k79 / k166;
-    let k493 = rF * k490 * k46 * k4 + rF * k190 * k29 * k0 / k43
-        + rF * k194 * k79 * k0 / k43 + rF * k22 * k491 + rF * k138 * k185 * k4 * k0 / k43
-        + rF * k492 * k82 - k17 * k144 * k2 * k0 - k17 * k3 * k50 * k0
-        + k138 * k56 * k4 * k0 - k59 * k47 * k5 * k17 * k0 - k56 * k5 * k127 * k0;
-    let k494 = rF * k89 * k490 * k4 + k17 * k1 * k3 * k50 + rF * k97 * k491
-        + k56 * k5 * k1 * k127 - k138 * k56 * k1 * k4 + -(rF * k190 * k1 * k29) / k43
-        + -(rF * k194 * k1 * k79) / k43 + k59 * k47 * k5 * k17 * k1
-        + k17 * k1 * k144 * k2 + -(rF * k138 * k185 * k1 * k4) / k43 + rF * k492 * k100;
-    let k495 = rR * k17 * k111 * k0 * k0 - k493 * k0 + k494 * k1
-        + rR * k17 * k111 * k1 * k1;
-    let k496 = -k489 - k376 * k17 * k208 * k164 + k489 - k115 * k495 * k164
-        + k208 * k115 * k383;
-    let k497 = k6 * k34 * k210 * k79 / k166 + k34 * k7 * k210 * k29 / k166
-        + k6 * k21 / k43 + k7 * k81 / k43;
-    let k498 = -(rF * k378 * k7 * k82) + k138 * k59 * k0 + rF * k497 * k46
-        + -(rF * k6 * k79 * k36 * k0) / k43 + -(rF * k7 * k29 * k36 * k0) / k43
-        + rF * k138 * k222 * k0 / k43 - rF * k22 * k378 * k6;
-    let k499 = rF * k1 * k7 * k29 * k36 / k43 + -(rF * k138 * k1 * k222) / k43
-        + rF * k497 * k89 - k138 * k59 * k1 - rF * k378 * k7 * k100
-        + rF * k6 * k1 * k79 * k36 / k43 - rF * k378 * k97 * k6;
-    let k500 = k5 * k16 * k9 * k2 + k8 * k5 * k16 * k3 + k64;
-    let k501 = rF * k500 * k34;
-    let k502 = rF * k227 * k210;
-    let k503 = ::libm::pow(k42, 2.5);
-    let k504 = rF * k227 * k34 * k34 * k210;
-    let k505 = -k501 / k166 + -(2.0 * k502) / k43
-        + -(3.0 * rF * k227 * k210 * k40 * k40) / k503 + 3.0 * k504 / k503 + k502 / k166
-        + 2.0 * k501 / k43 + k9 * k210 * k52 + rF * k500 * k34 * k40 / k166
-        + k8 * k55 * k210 + -(5.0 * k504) / k166;
-    let k506 = rF * k47 * k17 * k210 * k4;
-    let k507 = rF * k47 * k17 * k34 * k34 * k210 * k4;
-    let k508 = -k168;
-    let k509 = rF * k25 * k16 * k34 * k4;
-    let k510 = k506 / k166 + k16 * k3 * k71 + -(rF * k25 * k16 * k34 * k40 * k4) / k166
-        + -(3.0 * rF * k47 * k17 * k210 * k40 * k40 * k4) / k503 - k32 * k16 * k48
-        + 3.0 * k507 / k503 + (k169 + k508 + k170 + k167) * k16 * k52
-        - k16 * k55 * (k174 + k172 - k171 + k173) + -(5.0 * k507) / k166
-        + -(2.0 * k509) / k43 + -(2.0 * k506) / k43 + rR * k16 * k2 + k509 / k166;
-    let k511 = k499 * k1 - k498 * k0;
-    let k512 = k494 * k164 * k164 * k0 + k208 * k383 * k180 + k1 * k164 * k164 * k493
-        - k208 * k164 * k384 - k495 * k164 * k180;
-    let k513 = -(k17 * k17 * k164 * k164 * k176 * k176 * (k1 * k498 + k499 * k0))
-        + k17 * k505 * k164 * k209 * k176 - k510 * k34 * k229 * k164 * k209
-        + k511 * k17 * k17 * k164 * k176 * k176 * k180
-        + k17 * k17 * k225 * k164 * k176 * k176 * k384 + k17 * k512 * k34 * k229 * k176
-        - k17 * k17 * k225 * k383 * k176 * k176 * k180;
-    let k514 = k17 * k17;
-    let k515 = u_phi
-        * (k376 * k17 * k17 * k217 * k164 * k176 * k219 * k230 / k43
-            + k496 * k17 * k34 * k229 * k176 * k219 * k219 / k43
-            + -(k17 * k115 * k217 * k383 * k176 * k219 * k230) / k43
-            + k115 * k217 * k219 * k513 / k43
-            + k17 * k389 * k115 * k164 * k176 * k219 * k230
-            + k17 * k505 * k218 * k164 * k176 * k219 * k219 / k43
-            + -(k17 * k17 * k225 * k115 * k383 * k176 * k176 * k219 * k219) / k43
-            - k17 * k115 * k217 * k390 * k176 * k230
-            + -(k510 * k34 * k218 * k229 * k164 * k219 * k219) / k43
-            + k511 * k17 * k17 * k115 * k164 * k176 * k176 * k219 * k219 / k43
-            + k376 * k514 * k17 * k225 * k164 * k176 * k176 * k219 * k219 / k43);
-    let k516 = k59 * k63 * k4;
-    let k517 = -(k227 * k34 * k7 * k79 * k4) / k166 + k5 * k6 * k29 / k43
-        + k227 * k6 * k34 * k29 * k4 / k166 + -(k5 * k7 * k79) / k43;
-    let k518 = -(k79 * k4) / k43 - k394 * k6 * k4 + -(k5 * k6 * k36) / k43
-        + k227 * k5 * k34 * k79 / k166 + k138 * k5 * k6 / k43;
-    let k519 = k394 * k7 * k4 + k29 * k4 / k43 + k5 * k7 * k36 / k43
-        + -(k227 * k5 * k34 * k29) / k166 + -(k138 * k5 * k7) / k43;
-    let k520 = rF * k194 * k6 * k46 / k43 + k516 + rF * k517 * k46 + k56 * k67 * k4
-        + rF * k185 * k392 * k4 / k43 + rF * k190 * k7 * k46 / k43 + rF * k518 * k82
-        + k56 * k392 * k4 + rF * k22 * k519;
-    let k521 = k59 * k93 * k4;
-    let k522 = k56 * k87 * k4 + rF * k190 * k89 * k7 / k43 + rF * k89 * k517
-        + rF * k194 * k6 * k89 / k43 + k56 * k398 * k4 + rF * k185 * k398 * k4 / k43
-        + k521 + rF * k97 * k519 + rF * k518 * k100;
-    let k523 = -(k520 * k0) + k1 * k522;
-    let k524 = -(k523 * k164) + k208 * k401;
-    let k525 = k138 * k6 * k6 / k43 + k227 * k6 * k34 * k79 / k166
-        + k227 * k34 * k7 * k29 / k166 + k138 * k7 * k7 / k43;
-    let k526 = rF * k89 * k525 + -(rF * k6 * k6 * k89 * k36) / k43
-        + -(rF * k89 * k7 * k7 * k36) / k43 - rF * k394 * k97 * k6
-        + rF * k222 * k398 / k43 + k59 * k398 - rF * k394 * k7 * k100;
-    let k527 = k59 * k392 - rF * k394 * k7 * k82 - rF * k394 * k22 * k6
-        + -(rF * k6 * k6 * k46 * k36) / k43 + rF * k222 * k392 / k43 + rF * k525 * k46
-        + -(rF * k7 * k7 * k46 * k36) / k43;
-    let k528 = k526 * k1 - k527 * k0;
-    let k529 = -(k400 * k208 * k164) + k522 * k164 * k164 * k0 - k523 * k164 * k180
-        + k208 * k401 * k180 + k1 * k520 * k164 * k164;
-    let k530 = rF * k227 * k227;
-    let k531 = rF * k34 * k34;
-    let k532 = -k531 / k166;
-    let k533 = 2.0 * k531 / k43;
-    let k534 = rF * k40 * k40 / k166;
-    let k535 = rF * k227 * k227 * k34 * k34;
-    let k536 = k227 * k9 * k52 + k530 / k166 + k532 + -(2.0 * k530) / k43 + k533 + k534
-        + 3.0 * k535 / k503 + -(3.0 * rF * k227 * k227 * k40 * k40) / k503
-        + -(5.0 * k535) / k166 + k227 * k8 * k55;
-    let k537 = rF * k227 * k34 * k34 * k4;
-    let k538 = rF * k227 * k4;
-    let k539 = rF * k5 * k34;
-    let k540 = -(5.0 * k537) / k166 + -(3.0 * rF * k227 * k40 * k40 * k4) / k503
-        + 3.0 * k537 / k503 + -(rF * k5 * k34 * k40) / k166 + -(2.0 * k538) / k43
-        + k538 / k166 + -(2.0 * k539) / k43 + k539 / k166 + k9 * k4 * k52
-        + k8 * k55 * k4;
-    let k541 = k529 * k34 * k229 * k176 + k400 * k17 * k225 * k164 * k176 * k176
-        + k17 * k164 * k176 * k176 * k528 * k180 + k536 * k164 * k209 * k176
-        - k47 * k34 * k229 * k164 * k209 * k540
-        - k17 * k164 * k164 * k176 * k176 * (k1 * k527 + k526 * k0)
-        - k17 * k225 * k401 * k176 * k176 * k180;
-    let k542 = -k418 + k420;
-    let k543 = k114 * k164 * k164 + rR * k208 * k115 * k416 - k413 * k208 * k164
-        - rR * k115 * k164 * k542 + k412 * k164 * k164;
-    let k544 = -k425 - k424 + k208 * k164 * k422 + k208 * k180 * k416
-        - k164 * k542 * k180;
-    let k545 = -(k17 * k225 * k176 * k180 * k416) + k34 * k229 * k544
-        - k17 * k225 * k164 * k176 * k422;
-    let k546 = k50 * k363;
-    let k547 = k59 * k5 * k361;
-    let k548 = rR * k183 + k186 + k188 + k191 + k195 + k196 - k198 + k546 + rR * k368
-        + k197 + k547;
-    let k549 = k208 * k366 * k180 * k0 - k1 * k208 * k164 * k369
-        - rR * k1 * k183 * k164 * k164 - k548 * k164 * k180 * k0
-        - k1 * (k186 + k188 + k191 + k195 + k196 + k546 + k197 + k547) * k164 * k164
-        + k1 * k164 * k164 * k198 - rR * k1 * k164 * k164 * k368;
-    let k550 = k34 * k229 * k549 - k17 * k366 * k225 * k176 * k180 * k0
-        + k17 * k1 * k225 * k164 * k176 * k369;
-    let k551 = -(k548 * k115 * k164 * k0) + k108 * k358 * k164 * k164
-        - k107 * k164 * k164 * k116 - k208 * k164 * k359 + k208 * k366 * k115 * k0;
-    let k552 = -(k7 * k37) / k43 + k47 * k6 * k34 * k79 * k4 / k166 + -(k6 * k15) / k43
-        + k47 * k34 * k7 * k29 * k4 / k166;
-    let k553 = -(rF * k47 * k97 * k17 * k6 * k451 * k4)
-        - rF * k47 * k17 * k7 * k100 * k451 * k4 + rF * k7 * k448 * k36 / k43
-        + rF * k17 * k89 * k552 + k521 + rF * k93 * k222 * k4 / k43
-        + -(rF * k6 * k449 * k36) / k43;
-    let k554 = -(rF * k6 * k460 * k36) / k43 + rF * k17 * k552 * k46 + k516
-        + rF * k462 * k7 * k36 / k43 - rF * k47 * k17 * k7 * k82 * k451 * k4
-        + rF * k222 * k63 * k4 / k43 - rF * k22 * k47 * k17 * k6 * k451 * k4;
-    let k555 = k553 * k1 - k554 * k0;
-    let k556 = rF * k32 * k34 * k4;
-    let k557 = rF * k47 * k47 * k17 * k4 * k4;
-    let k558 = rF * k47 * k47 * k17 * k34 * k34 * k4 * k4;
-    let k559 = 2.0 * k556 / k43
-        - k55 * (-(k8 * k8 * k5 * k3) + k508 + k170 - k9 * k9 * k3) + -(2.0 * k557) / k43
-        + 3.0 * k558 / k503 + -(5.0 * k558) / k166
-        + -(3.0 * rF * k47 * k47 * k17 * k40 * k40 * k4 * k4) / k503 + -k556 / k166 + k70
-        + k72 - k25 * k48 + rF * k32 * k34 * k40 * k4 / k166 + k557 / k166
-        + (k8 * k8 * k2 + k5 * k9 * k9 * k2 + k171 + k175) * k52;
-    let k560 = -(k6 * k37) / k43 + k47 * k6 * k34 * k29 * k4 / k166
-        + -(k47 * k34 * k7 * k79 * k4) / k166 + k15 * k7 / k43;
-    let k561 = -(k47 * k5 * k34 * k29 * k4) / k166 + k47 * k7 * k451 * k4 * k4
-        + k5 * k37 / k43;
-    let k562 = -(k47 * k6 * k451 * k4 * k4) + -(k5 * k15) / k43
-        + k47 * k5 * k34 * k79 * k4 / k166;
-    let k563 = k56 * k5 * k5 * k450 + rF * k194 * k449 / k43 - k50 * k157
-        - k59 * k5 * k454 + k363 * k144 + rF * k560 * k17 * k89 * k4
-        + k56 * k93 * k4 * k4 + -(rF * k190 * k448) / k43 + rF * k97 * k17 * k561
-        + rF * k17 * k100 * k562 + rF * k93 * k185 * k4 * k4 / k43;
-    let k564 = -(rF * k190 * k462) / k43 - k132 * k144 + rF * k194 * k460 / k43
-        + rF * k17 * k562 * k82 + rF * k560 * k17 * k46 * k4 + rF * k22 * k17 * k561
-        - k59 * k5 * k459 + k56 * k63 * k4 * k4 - k50 * k143 - k56 * k5 * k5 * k461
-        + rF * k185 * k63 * k4 * k4 / k43;
-    let k565 = k1 * k563 - rR * k107 * k1 * k417 - k564 * k0 + rR * k419 * k107 * k0;
-    let k566 = -(rR * k107 * k164 * k164 * k417 * k0) - k164 * k565 * k180
-        + k563 * k164 * k164 * k0 + k564 * k1 * k164 * k164 - k466 * k208 * k164
-        - rR * k419 * k107 * k1 * k164 * k164 + k208 * k464 * k180;
-    let k567 = k47 * k17 * k164 * k209 * k176 * k540
-        + k17 * k164 * k555 * k176 * k176 * k180 - k34 * k229 * k164 * k209 * k559
-        + k566 * k34 * k229 * k176 + k17 * k466 * k225 * k164 * k176 * k176
-        - k17 * k164 * k164 * k176 * k176 * (k553 * k0 + k1 * k554)
-        - k17 * k464 * k225 * k176 * k176 * k180;
-    let k568 = k208 * k464 * k115 - k413 * k107 * k208 * k164 - k115 * k164 * k565
-        + k107 * k412 * k164 * k164 + k107 * k114 * k164 * k164;
-    let k569 = u_theta * k17
-        * (k413 * k107 * k17 * k225 * k164 * k176 * k176 * k219 * k219 / k43
-            + k47 * k17 * k218 * k164 * k176 * k540 * k219 * k219 / k43
-            - k469 * k115 * k217 * k176 * k230
-            + -(k464 * k115 * k217 * k176 * k219 * k230) / k43
-            + k17 * k115 * k164 * k555 * k176 * k176 * k219 * k219 / k43
-            + -(k17 * k464 * k225 * k115 * k176 * k176 * k219 * k219) / k43
-            + k115 * k217 * k567 * k219 / k43
-            + k413 * k107 * k217 * k164 * k176 * k219 * k230 / k43
-            + k568 * k34 * k229 * k176 * k219 * k219 / k43
-            + k115 * k164 * k468 * k176 * k219 * k230
-            + -(k34 * k218 * k229 * k164 * k219 * k219 * k559) / k43);
-    let k570 = u_thetaF * k488 * k17 * k115 * k176 / k43 + k515
-        + u_delta * k17
-            * (k524 * k34 * k115 * k229 * k176 * k219 * k219 / k43
-                + k17 * k115 * k164 * k176 * k176 * k219 * k219 * k528 / k43
-                + k541 * k115 * k217 * k219 / k43
-                + -(k47 * k34 * k218 * k229 * k164 * k540 * k219 * k219) / k43
-                - k404 * k115 * k217 * k176 * k230
-                + -(k17 * k225 * k115 * k401 * k176 * k176 * k219 * k219) / k43
-                + -(k115 * k217 * k401 * k176 * k219 * k230) / k43
-                + k536 * k218 * k164 * k176 * k219 * k219 / k43
-                + k115 * k164 * k403 * k176 * k219 * k230)
-        + u_thetaR * k107 * k17
-            * (-(rR * k423 * k115 * k217 * k217 * k230) + k34 * k229 * k543 * k219 * k219
-                + k413 * k17 * k225 * k164 * k176 * k219 * k219
-                + rR * k115 * k217 * k219 * k545
-                - rR * k17 * k225 * k115 * k176 * k219 * k219 * k416
-                - rR * k115 * k217 * k219 * k230 * k416
-                + k413 * k217 * k164 * k219 * k230) * k176 / k43
-        + u_psi * k17
-            * (k115 * k217 * k219 * k550 + k17 * k225 * k164 * k176 * k219 * k219 * k359
-                + k34 * k229 * k551 * k219 * k219 - k370 * k115 * k217 * k230
-                - k17 * k366 * k225 * k115 * k176 * k219 * k219 * k0
-                + k217 * k164 * k219 * k230 * k359
-                - k366 * k115 * k217 * k219 * k230 * k0) * k176 / k43 + k569;
-    let k571 = rF * k210 * k210;
-    let k572 = rF * k34 * k34 * k210 * k210;
-    let k573 = k532 + rR * k17 + -(2.0 * k571) / k43
-        + -(3.0 * rF * k210 * k210 * k40 * k40) / k503 + k533 + k571 / k166 + k534
-        + -(5.0 * k572) / k166 - k25 * k17 * k48 + 3.0 * k572 / k503 + k17 * k2 * k71
-        + (k5 * k17 * k9 * k9 * k2 + k8 * k5 * k17 * k9 * k3 + k8 * k8 * k17 * k2
-            - k8 * k17 * k9 * k3 - k304) * k52
-        - k55
-            * (-(k8 * k8 * k5 * k17 * k3) + k300 + k8 * k17 * k9 * k2
-                - k8 * k5 * k17 * k9 * k2 - k17 * k9 * k9 * k3) - rR * k17 * k3;
-    let k574 = -(k25 * k81 * k4) / k43 + k378 * k37
-        + -(k25 * k34 * k210 * k29 * k4) / k166;
-    let k575 = k25 * k21 * k4 / k43 - k378 * k15 + k25 * k34 * k210 * k79 * k4 / k166;
-    let k576 = k15 * k81 / k43 + -(k34 * k210 * k79 * k37) / k166
-        + k34 * k15 * k210 * k29 / k166 + -(k21 * k37) / k43;
-    let k577 = k25 * k56 * k1 * k127 * k4 + rF * k97 * k574
-        + k25 * k59 * k47 * k17 * k1 * k4 + -(rF * k138 * k1 * k83) / k43
-        - k16 * k1 * k75 + rF * k575 * k100 + rF * k89 * k576
-        + -(rF * k1 * k80 * k29) / k43 + k146 + -(rF * k1 * k79 * k39) / k43
-        - k138 * k1 * k61;
-    let k578 = k161 + rF * k576 * k46 + rF * k80 * k29 * k0 / k43
-        - k25 * k59 * k47 * k17 * k4 * k0 - k25 * k56 * k127 * k4 * k0 + k16 * k75 * k0
-        + k138 * k61 * k0 + rF * k22 * k574 + rF * k79 * k39 * k0 / k43
-        + rF * k138 * k83 * k0 / k43 + rF * k575 * k82;
-    let k579 = -(k578 * k0);
-    let k580 = k577 * k1;
-    let k581 = k579 + rR * k16 * k177 * k0 * k0 + k580 + rR * k16 * k1 * k1 * k177;
-    let k582 = k573 * k17 * k164 * k209 * k176 - k510 * k164 * k209 * k213
-        - k17 * k17 * (k577 * k0 + k1 * k578) * k164 * k164 * k176 * k176
-        + k17 * k512 * k176 * k213 + k17 * k17 * k383 * k176 * k176 * k179 * k180
-        + k17 * k17 * k164 * k176 * k176 * k180 * k581
-        - k17 * k17 * k164 * k176 * k176 * k384 * k179;
-    let k583 = -(k17 * k214 * k115 * k217 * k383 * k176 * k219) / k43
-        + -(k16 * k17 * k17 * k164 * k164 * k176 * k176 * k177 * k219 * k219 * k0) / k43
-        + -(k510 * k218 * k164 * k213 * k219 * k219) / k43
-        + k376 * k17 * k17 * k214 * k217 * k164 * k176 * k219 / k43
-        + k496 * k17 * k176 * k213 * k219 * k219 / k43
-        + k17 * k17 * k115 * k383 * k176 * k176 * k219 * k219 * k179 / k43
-        - k17 * k214 * k115 * k217 * k390 * k176
-        + -(k376 * k514 * k17 * k164 * k176 * k176 * k219 * k219 * k179) / k43
-        + k573 * k17 * k218 * k164 * k176 * k219 * k219 / k43
-        + k115 * k217 * k582 * k219 / k43
-        + k17 * k17 * k115 * k164 * k176 * k176 * k219 * k219 * k581 / k43
-        + k17 * k214 * k389 * k115 * k164 * k176 * k219;
-    let k584 = -(k138 * k6 * k37) / k43 + k138 * k15 * k7 / k43
-        + -(k25 * k7 * k79 * k4) / k43 + k25 * k6 * k29 * k4 / k43
-        + -(k227 * k34 * k79 * k37) / k166 + k227 * k34 * k15 * k29 / k166;
-    let k585 = -(k394 * k15) + -(k25 * k6 * k36 * k4) / k43 + k138 * k25 * k6 * k4 / k43
-        + k227 * k25 * k34 * k79 * k4 / k166 + k25 * k5 * k79 / k43;
-    let k586 = k25 * k7 * k36 * k4 / k43 + -(k227 * k25 * k34 * k29 * k4) / k166
-        + k394 * k37 + -(k25 * k5 * k29) / k43 + -(k138 * k25 * k7 * k4) / k43;
-    let k587 = rF * k83 * k398 / k43 + rF * k6 * k89 * k39 / k43 + rF * k584 * k89
-        - k25 * k59 * k93 * k5 + rF * k585 * k100 + rF * k89 * k7 * k80 / k43
-        + k398 * k61 - k25 * k56 * k5 * k87 + rF * k586 * k97;
-    let k588 = rF * k83 * k392 / k43 + rF * k6 * k46 * k39 / k43 + rF * k22 * k586
-        - k25 * k59 * k5 * k63 + rF * k7 * k80 * k46 / k43 + k392 * k61
-        - k25 * k56 * k5 * k67 + rF * k585 * k82 + rF * k584 * k46;
-    let k589 = k1 * k587 - k588 * k0;
-    let k590 = k505 * k164 * k209 * k176 + k17 * k164 * k589 * k176 * k176 * k180
-        - k17 * (k588 * k1 + k587 * k0) * k164 * k164 * k176 * k176 + k529 * k176 * k213
-        - k47 * k164 * k209 * k213 * k540 + k17 * k401 * k176 * k176 * k179 * k180
-        - k400 * k17 * k164 * k176 * k176 * k179;
-    let k591 = k88 + k90 + k94 + k95 + k96 + k98
-        - (k88 + k90 + k25 * k59 * k361 * k4 + k95 + k96 + k98 + k99 + k101) + k99
-        + k101;
-    let k592 = -(k591 * k17 * k164 * k176 * k180 * k0)
-        - k17 * k1 * k164 * k176 * k369 * k179 + k213 * k549
-        + k17 * k366 * k176 * k179 * k180 * k0 - k591 * k17 * k1 * k164 * k164 * k176;
-    let k593 = -(k25 * k47 * k17 * k34 * k29 * k4 * k4) / k166 + -(k28 * k36) / k43
-        + -(k32 * k29 * k4) / k43 + k25 * k17 * k37 * k4 / k43
-        + k47 * k17 * k451 * k37 * k4;
-    let k594 = k59 * k47 - k32 * k56 * k5;
-    let k595 = -(k47 * k17 * k15 * k451 * k4) + -(k25 * k17 * k15 * k4) / k43
-        + -(k20 * k36) / k43 + k32 * k79 * k4 / k43
-        + k25 * k47 * k17 * k34 * k79 * k4 * k4 / k166;
-    let k596 = k47 * k17 * k34 * k15 * k29 * k4 / k166
-        + -(k47 * k17 * k34 * k79 * k37 * k4) / k166 + k20 * k29 / k43 + k28 * k79 / k43;
-    let k597 = -(rF * k462 * k80) / k43 - k25 * k56 * k5 * k461 * k4 + rF * k22 * k593
-        - k17 * k136 * k0 + k63 * k61 * k4 - k32 * k59 * k63 * k4 + k594 * k46
-        + rF * k83 * k63 * k4 / k43 + rF * k460 * k39 / k43 - k25 * k59 * k459 * k4
-        - k32 * k56 * k67 * k4 + rF * k595 * k82 + rF * k596 * k46;
-    let k598 = k17 * k1 * k136 + k25 * k56 * k5 * k450 * k4 - k32 * k59 * k93 * k4
-        + -(rF * k80 * k448) / k43 + k594 * k89 + k93 * k61 * k4 + rF * k97 * k593
-        + rF * k93 * k83 * k4 / k43 - k25 * k59 * k4 * k454 + rF * k595 * k100
-        + rF * k449 * k39 / k43 + rF * k89 * k596 - k32 * k56 * k87 * k4;
-    let k599 = -(k597 * k0) + k1 * k598;
-    let k600 = k566 * k176 * k213 - k17 * k466 * k164 * k176 * k176 * k179
-        - k164 * k209 * k213 * k559
-        - k17 * (k1 * k597 + k598 * k0) * k164 * k164 * k176 * k176
-        + k17 * k464 * k176 * k176 * k179 * k180 + k510 * k164 * k209 * k176
-        + k17 * k599 * k164 * k176 * k176 * k180;
-    let k601 = u_theta * k17
-        * (-(k214 * k464 * k115 * k217 * k176 * k219) / k43
-            + -(k218 * k164 * k213 * k219 * k219 * k559) / k43
-            + k17 * k464 * k115 * k176 * k176 * k219 * k219 * k179 / k43
-            - k469 * k214 * k115 * k217 * k176
-            + k413 * k107 * k214 * k217 * k164 * k176 * k219 / k43
-            + k17 * k599 * k115 * k164 * k176 * k176 * k219 * k219 / k43
-            + k568 * k176 * k213 * k219 * k219 / k43
-            + -(k413 * k107 * k17 * k164 * k176 * k176 * k219 * k219 * k179) / k43
-            + k214 * k115 * k164 * k468 * k176 * k219
-            + k510 * k218 * k164 * k176 * k219 * k219 / k43
-            + k600 * k115 * k217 * k219 / k43);
-    let k602 = k442 * k214 * k217;
-    let k603 = k36 * k428 - k25 * k433 * k4;
-    let k604 = -(k79 * k428) + k15 * k433;
-    let k605 = k455 + k30;
-    let k606 = k22 * k603 + k431 * k80 + k604 * k46 + k82 * k39 + k82 * k605;
-    let k607 = k89 * k604 + k97 * k603 + k100 * k605 + k80 * k435 + k100 * k39;
-    let k608 = k1 * k607 - k606 * k0;
-    let k609 = -(k17 * k164 * k164 * k176 * (k1 * k606 + k607 * k0)) + k482 * k213
-        + k608 * k17 * k164 * k176 * k180 + k441 * k17 * k176 * k179 * k180
-        - k17 * k164 * k176 * k437 * k179;
-    let k610 = rF * k217 * k219 * k609;
-    let k611 = rF * k608 * k17 * k164 * k176 * k219 * k219;
-    let k612 = k214 * k440 * k164 * k219;
-    let k613 = -(rF * k441 * k214 * k217 * k219) / k43
-        + rF * k441 * k17 * k176 * k219 * k219 * k179 / k43 - k602 + k610 / k43
-        + rF * k213 * k219 * k219 * k485 / k43 + k611 / k43 + k612;
-    let k614 = k17 * k164 * k176 * k422 * k179 + k213 * k544
-        + k17 * k176 * k179 * k180 * k416;
-    let k615 = u_phi * k583
-        + u_delta * k17
-            * (k524 * k115 * k176 * k213 * k219 * k219 / k43
-                - k404 * k214 * k115 * k217 * k176
-                + -(k214 * k115 * k217 * k401 * k176 * k219) / k43
-                + k17 * k115 * k164 * k589 * k176 * k176 * k219 * k219 / k43
-                + k17 * k115 * k401 * k176 * k176 * k219 * k219 * k179 / k43
-                + k590 * k115 * k217 * k219 / k43
-                + k214 * k115 * k164 * k403 * k176 * k219
-                + -(k47 * k218 * k164 * k213 * k540 * k219 * k219) / k43
-                + k505 * k218 * k164 * k176 * k219 * k219 / k43)
-        + u_psi
-            * (k17 * k366 * k115 * k176 * k219 * k219 * k179 * k0
-                - k214 * k366 * k115 * k217 * k219 * k0 + k551 * k213 * k219 * k219
-                - k370 * k214 * k115 * k217 + k115 * k217 * k219 * k592
-                + k214 * k217 * k164 * k219 * k359
-                - k17 * k164 * k176 * k219 * k219 * k179 * k359
-                - k591 * k17 * k115 * k164 * k176 * k219 * k219 * k0
-                + k17 * k17 * k1 * k164 * k164 * k176 * k177 * k219 * k219) * k17 * k176
-            / k43 + k601 + u_thetaF * k17 * k613 * k115 * k176 / k43
-        + u_thetaR * k107 * k17 * k176
-            * (rR * k17 * k115 * k176 * k219 * k219 * k179 * k416
-                - rR * k423 * k214 * k115 * k217 * k217
-                - k413 * k17 * k164 * k176 * k219 * k219 * k179
-                - rR * k214 * k115 * k217 * k219 * k416 + k213 * k543 * k219 * k219
-                + k413 * k214 * k217 * k164 * k219 + rR * k115 * k217 * k219 * k614)
-            / k43;
-    let k616 = k17 * k17 * k164 * k164 * k176 * k176 * k219 * k219;
-    let k617 = u_theta
-        * (rR * k164 * k468 * k124 * k219 * k233
-            + -(rR * k107 * k164 * k124 * k421 * k219 * k219) / k43
-            + -(rR * k464 * k217 * k124 * k219 * k233) / k43
-            + -(k107 * k164 * k164 * k417 * k219 * k219) / k43
-            + rR * k107 * k217 * k164 * k219 * k415 * k233 / k43
-            + -(rR * k107 * k232 * k164 * k219 * k219 * k415) / k43
-            + rR * k217 * k470 * k124 * k219 / k43 - rR * k469 * k217 * k124 * k233
-            + rR * k232 * k464 * k124 * k219 * k219 / k43)
-        + u_phi
-            * (-(rR * k217 * k383 * k124 * k219 * k233) / k43
-                + rR * k17 * k385 * k111 * k164 * k124 * k219 * k219 / k43
-                + k17 * k111 * k1 * k164 * k164 * k219 * k219 / k43
-                - rR * k217 * k390 * k124 * k233 + rR * k389 * k164 * k124 * k219 * k233
-                + rR * k232 * k383 * k124 * k219 * k219 / k43
-                + rR * k17 * k217 * k164 * k374 * k219 * k233 / k43
-                + rR * k217 * k386 * k124 * k219 / k43
-                + -(rR * k17 * k232 * k164 * k374 * k219 * k219) / k43)
-        + u_thetaR * k107
-            * (-(rR * rR * k217 * k124 * k219 * k416 * k233)
-                + rR * rR * k232 * k124 * k219 * k219 * k416
-                - rR * rR * k423 * k217 * k217 * k124 * k233
-                - rR * k164 * k124 * k421 * k219 * k219
-                + rR * k217 * k164 * k219 * k415 * k233
-                - rR * k232 * k164 * k219 * k219 * k415
-                - k164 * k164 * k417 * k219 * k219 + rR * k217 * k124 * k219 * k426)
-            / k43
-        + u_psi
-            * (-(k164 * k164 * k201 * k219 * k219)
-                - rR * k366 * k217 * k124 * k219 * k233 * k0
-                + rR * k232 * k366 * k124 * k219 * k219 * k0
-                - rR * k370 * k217 * k124 * k233 + rR * k217 * k372 * k124 * k219
-                + rR * k371 * k164 * k124 * k219 * k219 * k0
-                + rR * k115 * k217 * k164 * k219 * k233
-                - rR * k232 * k115 * k164 * k219 * k219) / k43
-        + rR * u_thetaF * k447 * k124 / k43 + rR * u_delta * k409 * k124;
-    let k618 = -(k164 * k164 * k414) - rR * k164 * k542 * k124 - k208 * k164 * k415
-        + rR * k208 * k124 * k416 + k164 * k164 * k122;
-    let k619 = k107 * k109 * k164 * k164 - k208 * k115 * k164 - k548 * k164 * k124 * k0
-        + k208 * k366 * k124 * k0 + k114 * k108 * k164 * k164;
-    let k620 = k107 * k17 * k1 * k108 * k164 * k164;
-    let k621 = k620 - k17 * k208 * k164 * k374 + k208 * k383 * k124 - k620
-        - k495 * k164 * k124;
-    let k622 = k17 * k621 * k176 * k213 * k219 * k219 / k43
-        + k217 * k582 * k124 * k219 / k43
-        + k17 * k17 * k383 * k176 * k176 * k124 * k219 * k219 * k179 / k43
-        + k16 * k17 * k17 * k1 * k164 * k164 * k176 * k176 * k177 * k219 * k219 / k43
-        - k17 * k214 * k217 * k390 * k176 * k124
-        + k17 * k17 * k214 * k217 * k164 * k176 * k374 * k219 / k43
-        + k17 * k17 * k164 * k176 * k176 * k124 * k219 * k219 * k581 / k43
-        + -(k17 * k214 * k217 * k383 * k176 * k124 * k219) / k43
-        + -(k514 * k17 * k164 * k176 * k176 * k374 * k219 * k219 * k179) / k43
-        + -(k510 * k164 * k213 * k219 * k219 * k236) / k43
-        + k573 * k17 * k164 * k176 * k219 * k219 * k236 / k43
-        + k17 * k214 * k389 * k164 * k176 * k124 * k219;
-    let k623 = -(k107 * k164 * k164 * k414) + k208 * k464 * k124
-        + k107 * k164 * k164 * k122 - k107 * k208 * k164 * k415 - k164 * k124 * k565;
-    let k624 = u_theta * k17
-        * (k17 * k464 * k176 * k176 * k124 * k219 * k219 * k179 / k43
-            + k176 * k213 * k623 * k219 * k219 / k43
-            + k107 * k214 * k217 * k164 * k176 * k219 * k415 / k43
-            + -(k107 * k17 * k164 * k176 * k176 * k219 * k219 * k179 * k415) / k43
-            + k510 * k164 * k176 * k219 * k219 * k236 / k43
-            + -(k214 * k464 * k217 * k176 * k124 * k219) / k43
-            + -(k164 * k213 * k219 * k219 * k236 * k559) / k43
-            - k469 * k214 * k217 * k176 * k124 + k600 * k217 * k124 * k219 / k43
-            + k17 * k599 * k164 * k176 * k176 * k124 * k219 * k219 / k43
-            + k214 * k164 * k468 * k176 * k124 * k219);
-    let k625 = u_thetaR * k107 * k17 * k176
-        * (k214 * k217 * k164 * k219 * k415 + rR * k217 * k124 * k219 * k614
-            + k213 * k219 * k219 * k618 - k17 * k164 * k176 * k219 * k219 * k179 * k415
-            - rR * k214 * k217 * k124 * k219 * k416
-            + rR * k17 * k176 * k124 * k219 * k219 * k179 * k416
-            - rR * k423 * k214 * k217 * k217 * k124) / k43
-        + u_psi * k17
-            * (k217 * k124 * k219 * k592 - k214 * k366 * k217 * k124 * k219 * k0
-                + k214 * k115 * k217 * k164 * k219 - k370 * k214 * k217 * k124
-                + k17 * k17 * k164 * k164 * k176 * k177 * k219 * k219 * k0
-                - k591 * k17 * k164 * k176 * k124 * k219 * k219 * k0
-                + k619 * k213 * k219 * k219
-                + k17 * k366 * k176 * k124 * k219 * k219 * k179 * k0
-                - k17 * k115 * k164 * k176 * k219 * k219 * k179) * k176 / k43
-        + u_phi * k622 + u_thetaF * k17 * k613 * k176 * k124 / k43
-        + u_delta * k17
-            * (k17 * k164 * k589 * k176 * k176 * k124 * k219 * k219 / k43
-                + -(k47 * k164 * k213 * k540 * k219 * k219 * k236) / k43
-                + k505 * k164 * k176 * k219 * k219 * k236 / k43
-                + k524 * k176 * k213 * k124 * k219 * k219 / k43
-                + k214 * k164 * k403 * k176 * k124 * k219
-                - k404 * k214 * k217 * k176 * k124
-                + k17 * k401 * k176 * k176 * k124 * k219 * k219 * k179 / k43
-                + -(k214 * k217 * k401 * k176 * k124 * k219) / k43
-                + k590 * k217 * k124 * k219 / k43) + k624;
-    let k626 = u_theta * k17
-        * (k217 * k567 * k124 * k219 / k43
-            + -(k17 * k464 * k225 * k176 * k176 * k124 * k219 * k219) / k43
-            + k47 * k17 * k164 * k176 * k540 * k219 * k219 * k236 / k43
-            - k469 * k217 * k176 * k124 * k230
-            + k34 * k229 * k176 * k623 * k219 * k219 / k43
-            + k164 * k468 * k176 * k124 * k219 * k230
-            + -(k34 * k229 * k164 * k219 * k219 * k236 * k559) / k43
-            + -(k464 * k217 * k176 * k124 * k219 * k230) / k43
-            + k107 * k217 * k164 * k176 * k219 * k230 * k415 / k43
-            + k17 * k164 * k555 * k176 * k176 * k124 * k219 * k219 / k43
-            + k107 * k17 * k225 * k164 * k176 * k176 * k219 * k219 * k415 / k43);
-    let k627 = u_phi
-        * (-(k17 * k17 * k225 * k383 * k176 * k176 * k124 * k219 * k219) / k43
-            + k17 * k34 * k621 * k229 * k176 * k219 * k219 / k43
-            + k17 * k17 * k217 * k164 * k176 * k374 * k219 * k230 / k43
-            + k217 * k124 * k219 * k513 / k43
-            + -(k510 * k34 * k229 * k164 * k219 * k219 * k236) / k43
-            + -(k17 * k217 * k383 * k176 * k124 * k219 * k230) / k43
-            + k511 * k17 * k17 * k164 * k176 * k176 * k124 * k219 * k219 / k43
-            + k17 * k505 * k164 * k176 * k219 * k219 * k236 / k43
-            + k17 * k389 * k164 * k176 * k124 * k219 * k230
-            + k514 * k17 * k225 * k164 * k176 * k176 * k374 * k219 * k219 / k43
-            - k17 * k217 * k390 * k176 * k124 * k230);
-    let k628 = k626
-        + u_delta * k17
-            * (k17 * k164 * k176 * k176 * k124 * k219 * k219 * k528 / k43
-                - k404 * k217 * k176 * k124 * k230
-                + -(k47 * k34 * k229 * k164 * k540 * k219 * k219 * k236) / k43
-                + k536 * k164 * k176 * k219 * k219 * k236 / k43
-                + k524 * k34 * k229 * k176 * k124 * k219 * k219 / k43
-                + -(k17 * k225 * k401 * k176 * k176 * k124 * k219 * k219) / k43
-                + k164 * k403 * k176 * k124 * k219 * k230
-                + -(k217 * k401 * k176 * k124 * k219 * k230) / k43
-                + k541 * k217 * k124 * k219 / k43)
-        + u_thetaF * k488 * k17 * k176 * k124 / k43 + k627
-        + u_psi * k17
-            * (k619 * k34 * k229 * k219 * k219 - k366 * k217 * k124 * k219 * k230 * k0
-                + k17 * k225 * k115 * k164 * k176 * k219 * k219
-                + k217 * k124 * k219 * k550 + k115 * k217 * k164 * k219 * k230
-                - k370 * k217 * k124 * k230
-                - k17 * k366 * k225 * k176 * k124 * k219 * k219 * k0) * k176 / k43
-        + u_thetaR * k107 * k17 * k176
-            * (k217 * k164 * k219 * k230 * k415 - rR * k217 * k124 * k219 * k230 * k416
-                + k17 * k225 * k164 * k176 * k219 * k219 * k415
-                - rR * k17 * k225 * k176 * k124 * k219 * k219 * k416
-                + rR * k217 * k124 * k219 * k545 - rR * k423 * k217 * k217 * k124 * k230
-                + k34 * k229 * k219 * k219 * k618) / k43;
-    let k629 = u_thetaF * k17
-        * (-k476 / k43 + k486 + rF * k34 * k229 * k164 * k481 * k219 * k219 / k43
-            + -k484 / k43 - k487 + -(rF * k241 * k441 * k219) / k43) * k176 / k43
-        + u_delta * k17
-            * (k34 * k523 * k229 * k164 * k176 * k219 * k219 / k43
-                + k536 * k208 * k164 * k176 * k219 * k219 / k43
-                - k164 * k403 * k176 * k219 * k230
-                + -(k17 * k164 * k176 * k176 * k219 * k219 * k528) / k43
-                + -(k47 * k34 * k208 * k229 * k164 * k540 * k219 * k219) / k43
-                + -(k241 * k401 * k176 * k219) / k43 + k404 * k217 * k176 * k230
-                + -(k541 * k217 * k219) / k43)
-        + u_phi
-            * (k17 * k34 * k495 * k229 * k164 * k176 * k219 * k219 / k43
-                - k17 * k389 * k164 * k176 * k219 * k230
-                + -(k241 * k17 * k383 * k176 * k219) / k43
-                + -(k510 * k34 * k208 * k229 * k164 * k219 * k219) / k43
-                + k17 * k505 * k208 * k164 * k176 * k219 * k219 / k43
-                + -(k511 * k17 * k17 * k164 * k176 * k176 * k219 * k219) / k43
-                + -(k217 * k219 * k513) / k43 + k17 * k217 * k390 * k176 * k230)
-        + u_psi * k17 * k176
-            * (-(k217 * k219 * k550) - k241 * k366 * k219 * k0
-                + k548 * k34 * k229 * k164 * k219 * k219 * k0 + k370 * k217 * k230) / k43
-        + u_theta * k17
-            * (-(k164 * k468 * k176 * k219 * k230) + -(k217 * k567 * k219) / k43
-                + k469 * k217 * k176 * k230
-                + -(k34 * k208 * k229 * k164 * k219 * k219 * k559) / k43
-                + -(k241 * k464 * k176 * k219) / k43
-                + k47 * k17 * k208 * k164 * k176 * k540 * k219 * k219 / k43
-                + k34 * k229 * k164 * k176 * k565 * k219 * k219 / k43
-                + -(k17 * k164 * k555 * k176 * k176 * k219 * k219) / k43)
-        + rR * u_thetaR * k107 * k17 * k176
-            * (k423 * k217 * k217 * k230 - k217 * k219 * k545 - k241 * k219 * k416
-                + k34 * k229 * k164 * k542 * k219 * k219) / k43;
-    let k630 = k17 * k214 * k217 * k390 * k176
-        + -(rR * k16 * k17 * k17 * k164 * k176 * k176 * k177 * k219 * k219 * k0 * k0)
-            / k43 + k17 * k495 * k164 * k176 * k213 * k219 * k219 / k43
-        - k17 * k214 * k389 * k164 * k176 * k219
-        + -(k17 * k17 * k164 * k176 * k176 * (k579 + k580) * k219 * k219) / k43
-        + -(k217 * k582 * k219) / k43
-        + -(rR * k16 * k17 * k17 * k1 * k1 * k164 * k176 * k176 * k177 * k219 * k219)
-            / k43 + -(k510 * k208 * k164 * k213 * k219 * k219) / k43
-        + k573 * k17 * k208 * k164 * k176 * k219 * k219 / k43
-        + -(k240 * k17 * k383 * k176 * k219) / k43;
-    let k631 = u_thetaF
-        * (-k611 / k43 + k602 + -(rF * k240 * k441 * k219) / k43 - k612 + -k610 / k43
-            + rF * k164 * k213 * k481 * k219 * k219 / k43) * k17 * k176 / k43
-        + rR * u_thetaR * k107 * k17
-            * (k164 * k542 * k213 * k219 * k219 + k423 * k214 * k217 * k217
-                - k217 * k219 * k614 - k240 * k219 * k416) * k176 / k43
-        + u_delta * k17
-            * (-(k47 * k208 * k164 * k213 * k540 * k219 * k219) / k43
-                - k214 * k164 * k403 * k176 * k219
-                + k523 * k164 * k176 * k213 * k219 * k219 / k43
-                + k505 * k208 * k164 * k176 * k219 * k219 / k43
-                + -(k17 * k164 * k589 * k176 * k176 * k219 * k219) / k43
-                + k404 * k214 * k217 * k176 + -(k240 * k401 * k176 * k219) / k43
-                + -(k590 * k217 * k219) / k43)
-        + u_theta * k17
-            * (-(k208 * k164 * k213 * k219 * k219 * k559) / k43
-                + -(k240 * k464 * k176 * k219) / k43
-                + k510 * k208 * k164 * k176 * k219 * k219 / k43
-                + k469 * k214 * k217 * k176
-                + k164 * k176 * k213 * k565 * k219 * k219 / k43
-                + -(k17 * k599 * k164 * k176 * k176 * k219 * k219) / k43
-                - k214 * k164 * k468 * k176 * k219 + -(k600 * k217 * k219) / k43)
-        + u_phi * k630
-        + u_psi
-            * (k548 * k164 * k213 * k219 * k219 * k0 + k370 * k214 * k217
-                - k217 * k219 * k592 - k240 * k366 * k219 * k0
-                + k591 * k17 * k164 * k176 * k219 * k219 * k0) * k17 * k176 / k43;
-    let k632 = rR * u_thetaR * k17 * k17
-        * (u_thetaF * (-k444 + -k446 / k43 + -(rF * k441 * k242 * k219) / k43 + k443)
-            / k43
-            + u_psi
-                * (-(k183 * k164 * k219 * k219 * k0) - k164 * k368 * k219 * k219 * k0
-                    - k217 * k372 * k219 - k366 * k242 * k219 * k0 + k370 * k217 * k233)
-                / k43
-            + u_delta * (k405 + -k407 / k43 - k408 + -(k401 * k242 * k219) / k43)
-            + u_theta
-                * (-(k419 * k107 * k164 * k219 * k219 * k0) / k43 + k469 * k217 * k233
-                    + -(k464 * k242 * k219) / k43 - k164 * k468 * k219 * k233
-                    + k107 * k1 * k164 * k417 * k219 * k219 / k43
-                    + -(k217 * k470 * k219) / k43)
-            + u_thetaR * k107
-                * (rR * k423 * k217 * k217 * k233 - k217 * k219 * k426
-                    - k419 * k164 * k219 * k219 * k0 + k1 * k164 * k417 * k219 * k219
-                    - rR * k242 * k219 * k416) / k43
+            * (-(k657 * k658) / k108 + -(k673 * k238) / k108 + k682 * k176
+                + k691 * k238 / k108 + -(k274 * k695) / k108 + k176 * k716 / k108
+                + -(k622 * k729) / k108 + k730 * k732 / k108 - k736 * k300
+                + k748 * k201 / k108 + k759 * k620 / k108 + k747 * k760 / k108)
+        + k762 * k812 / k108
+        + k813
+            * (-(k820 * k238) / k108 + k821 * k862 / k108 + k864 * k852 / k108
+                - k875 * k300 + k885 * k886 / k108 + -(k274 * k887) / k108
+                + -(k622 * k888) / k108 + k176 * k890 + k892 * k238 / k108
+                + k900 * k620 / k108 + k732 * k861 / k108)
+        + (k732 * k917 / k108 + -(k238 * k923) / k108 + k929 * k238 / k108 - k936 * k300
+            + -(k622 * k937) / k108 + k176 * k939 + k959 * k620 / k108
+            + k961 * k731 / k108 + k957 * k886 / k108) * k962;
+    let k964 = k863 * k323;
+    let k965 = k922 * k583;
+    let k966 = k889 * k322;
+    let k967 = k749 * k312;
+    let k968 = k211 * k309;
+    let k969 = k20 * k305;
+    let k970 = k35 * k307;
+    let k971 = k16
+        * (k831 * k1 / k198 + -(k1 * k12) / k108 + k830 * k0 / k198
+            + -(k0 * k34) / k108);
+    let k972 = k306 * k843 / k108 + k155 * k968 / k108 + k947 + -(k308 * k845) / k108
+        - k877 * k969 - k877 * k970 + k971 * k255;
+    let k973 = k129 * k305;
+    let k974 = k103 * k307;
+    let k975 = -(k877 * k973) + k944 + k82 * k968 / k108 + k267 * k971
+        + -(k308 * k825) / k108 + k823 * k306 / k108 - k877 * k974;
+    let k976 = k972 * k14 - k975 * k13;
+    let k977 = k958 * k288 + k894 * k319 - k967 * k896 + k976 * k895 - k899 * k319
+        - k898 * (k972 * k13 + k975 * k14) + k873 * k967;
+    let k978 = k320 * k655;
+    let k979 = k620 * k322;
+    let k980 = k313 * k731;
+    let k981 = k671 * k319;
+    let k982 = k981 * k238;
+    let k983 = k938 * k322;
+    let k984 = k315 * k318;
+    let k985 = k316 * k315;
+    let k986 = k684 + k686 + k315 * k87 + -(5.0 * k984) / k198 + k687 + 3.0 * k984 / k667
+        + -(3.0 * k316 * k921) / k667 + k985 / k198 + -(2.0 * k985) / k108 + k315 * k84;
+    let k987 = k986 * k891;
+    let k988 = k320 * k960;
+    let k989 = k306 * k1;
+    let k990 = k907 * k1 / k108 + k0 * k901 / k198 + k1 * k908 / k198 + k0 * k902 / k108;
+    let k991 = rF * k309;
+    let k992 = k0 * k308;
+    let k993 = -(k151 * k989) / k108 + k990 * k255 - k904 * k970 + k88 * k910
+        + k991 * k910 / k108 - k904 * k969 + -(k151 * k992) / k108;
+    let k994 = k267 * k990 + k915 * k88 - k904 * k973 + -(k992 * k123) / k108
+        + -(k989 * k123) / k108 - k904 * k974 + k915 * k991 / k108;
+    let k995 = k14 * k993 - k994 * k13;
+    let k996 = -((k993 * k13 + k14 * k994) * k898) + k995 * k895 + k986 * k893
+        - k958 * k319 + k319 * k950 - k940 * k967 + k967 * k934;
+    let k997 = k323 * k301;
+    let k998 = k312 * k583;
+    let k999 = k323 * k651;
+    let k1000 = k297 * k312;
+    let k1001 = -(k629 * k321) + k319 * k642 - k632 * k1000;
+    let k1002 = k313 * k630;
+    let k1003 = k319 * k604;
+    let k1004 = k807 * k322;
+    let k1005 = k323 * k805;
+    let k1006 = -(k769 * k125) - k103 * k125 + k790 * k123;
+    let k1007 = k151 * k790 - k35 * k125 - k777 * k125;
+    let k1008 = (-(k1006 * k13) + k14 * k1007) * k1;
+    let k1009 = k809 * k1008;
+    let k1010 = k617 * k1008 - k321 * k785 + k1000 * k786 + k319 * k795
+        - k1 * k764 * (k1007 * k13 + k1006 * k14);
+    let k1011 = k763 * k1010;
+    let k1012 = k1004 - k1005 + -(k811 * k322) / k108 + k1009 / k108 + k1011 / k108
+        + -(k800 * k313) / k108 + k1003 * k798 / k108;
+    let k1013 = k612 * k312 - k321 * k591 + k616 * k319;
+    let k1014 = k592 * k313;
+    let k1015 = k681 * k322;
+    let k1016 = k750 * k312;
+    let k1017 = k1 * k19 / k108 + k0 * k675 / k198 + k0 * k32 / k108 + k677 * k1 / k198;
+    let k1018 = k308 * k30;
+    let k1019 = k93 * k13 - k699 * k973 + -(k723 * k306) / k108 - k974 * k699
+        + k991 * k710 / k108 + k267 * k1017 + -(k1018 * k13) / k108;
+    let k1020 = -(k969 * k699) + -(k698 * k991) / k108 + k726 * k306 / k108 - k14 * k93
+        + k255 * k1017 + k14 * k1018 / k108 - k970 * k699;
+    let k1021 = -(k1019 * k13) + k14 * k1020;
+    let k1022 = k928 * k288;
+    let k1023 = -(k1016 * k757) - k754 * k319 + k755 * k319 + k1016 * k734 + k752 * k1021
+        - (k1020 * k13 + k14 * k1019) * k758 + k753 * k1022;
+    let k1024 = k323 * k302;
+    let k1025 = k715 * k1021;
+    let k1026 = k928 * k583;
+    let k1027 = u_delta
+        * (k813
+            * (k852 * k964 / k108 + k238 * k965 / k108 + k176 * k966 + k887 * k312 / k108
+                + k977 * k620 / k108 - k875 * k324 + k976 * k886 / k108
+                + k978 * k862 / k108 + -(k979 * k888) / k108 + -(k861 * k980) / k108
+                + -(k982 * k819) / k108)
+            + k962
+                * (k176 * k983 + k987 * k238 / k108 + -(k917 * k980) / k108
+                    + k988 * k731 / k108 + k995 * k886 / k108 + -(k982 * k922) / k108
+                    + k996 * k620 / k108 - k936 * k324 + -(k979 * k937) / k108)
+            + (k626 * k997 + k626 * k998 - k177 * k999 + k1001 * k644 - k1002 * k177
+                + k1003 * k647 - k648 * k322) * k654 / k108 + k762 * k1012 / k108
+            + k578
+                * (k997 * k589 + k589 * k998 + k620 * k1013 - k610 * k324 - k979 * k591
+                    - k1014 * k176 + k603 * k1003) / k108
             + u_phi
-                * (-(k389 * k164 * k219 * k233) + k217 * k390 * k233
-                    + -(k17 * k111 * k1 * k1 * k164 * k219 * k219) / k43
-                    + -(k217 * k386 * k219) / k43
-                    + -(k17 * k111 * k164 * k219 * k219 * k0 * k0) / k43
-                    + -(k383 * k242 * k219) / k43)) * k176 * k176;
-    let k633 = rR * u_thetaR * k17 * k17
-        * (u_phi * (-(k390 * k233) + k386 * k219 / k43)
-            + u_thetaR * k107 * (k219 * k426 - rR * k423 * k217 * k233) / k43
-            + u_thetaF * (rF * k445 * k232 * k219 / k43 - k442 * k233) / k43
-            + u_psi * (k372 * k219 - k370 * k233) / k43
-            + u_theta * (-(k469 * k233) + k470 * k219 / k43)
-            + u_delta * (-(k404 * k233) + k232 * k219 * k406 / k43)) * k176 * k176;
-    let k634 = u_phi
-        * (rR * u_thetaR * k107 * k17 * (-(k423 * k214 * k217) + k219 * k614) * k176
-            / k43 + u_delta * k17 * (k590 * k219 / k43 - k404 * k214 * k176)
-            + u_phi * (k582 * k219 / k43 - k17 * k214 * k390 * k176)
-            + u_theta * k17 * (k600 * k219 / k43 - k469 * k214 * k176)
-            + u_psi * k17 * k176 * (k219 * k592 - k370 * k214) / k43
-            + u_thetaF * k17 * (rF * k219 * k609 / k43 - k442 * k214) * k176 / k43)
-        + k633
+                * (k1015 * k176 + -(k979 * k729) / k108 + -(k730 * k980) / k108
+                    + k1023 * k620 / k108 + k748 * k320 / k108 + k1024 * k747 / k108
+                    + k176 * k1025 / k108 + k312 * k695 / k108 - k736 * k324
+                    + k1026 * k238 / k108 + -(k982 * k670) / k108));
+    let k1028 = rR * k629;
+    let k1029 = -k637 + k635;
+    let k1030 = k1029 * k614;
+    let k1031 = k641 + k1028 * k328 - k1030 + rR * k327 * k649 + k639;
+    let k1032 = k327 * k604;
+    let k1033 = k177 * k1032;
+    let k1034 = k1029 * k671;
+    let k1035 = k1034 * k177;
+    let k1036 = rR * k330;
+    let k1037 = k1036 * k651;
+    let k1038 = k178 * k671;
+    let k1039 = k1038 * k636;
+    let k1040 = k301 * k1036;
+    let k1041 = k327 * k671;
+    let k1042 = rR * k1041;
+    let k1043 = k55 * (k14 * k14 + k13 * k13);
+    let k1044 = k671 * k1043;
+    let k1045 = k301 * k329;
+    let k1046 = k1045 * k680;
+    let k1047 = k644 * k329;
+    let k1048 = k328 * k728 + k614 * k1043 - k327 * k734;
+    let k1049 = k54 * k142;
+    let k1050 = (k182 * k785 - k804) * k327;
+    let k1051 = k763 * k1050;
+    let k1052 = k1045 * k803;
+    let k1053 = k330 * k805;
+    let k1054 = u_thetaF
+        * (k1032 * k799 / k108 + -(k811 * k329) / k108 + k1051 / k108 + k1052 - k1053);
+    let k1055 = k1045 * k871;
+    let k1056 = k44 * k639 + k861 * k328 - k873 * k327 - k1030 * k44 + k641 * k44;
+    let k1057 = k330 * k301;
+    let k1058 = k588 + k49;
+    let k1059 = -(k327 * k609) + k591 * k328 + k595 * k613 + k234 * k613
+        + k614 * k1058 * k13;
+    let k1060 = k671 * k13;
+    let k1061 = k1060 * k1058;
+    let k1062 = k940 - k934;
+    let k1063 = k619 * k327 * k1062;
+    let k1064 = k932 * k1045;
+    let k1065 = k330 * k935;
+    let k1066 = u_delta
+        * (k1063 / k108 + k1064 + -(k619 * k917 * k329) / k108 - k1065
+            + k1032 * k917 / k108);
+    let k1067 = u_thetaR * k750;
+    let k1068 = u_phi * k963 + k1027
+        + ((k644 * k1031 + k1028 * k1033 - k1035 - k177 * k1037 - k1039 + k626 * k1040
+            - k648 * k349 - k1042 * k626) * k653 / k108
+            + u_phi
+                * (-(k735 * k331) + -(k1042 * k747) / k108 + k177 * k1044 / k108
+                    + k177 * k1046 + -(k1047 * k728) / k108 + k644 * k1048 / k108
+                    + -(k1038 * k1049) / k108 + k1040 * k747 / k108
+                    + k728 * k1033 / k108) + k1054 * k177 / k108
+            + u_theta
+                * (-(k861 * k1047) / k108 + -(k1035 * k44) / k108
+                    + -(k860 * k1041) / k108 - k331 * k874 + k1055 * k177
+                    + k1056 * k644 / k108 + k861 * k1033 / k108 + -(k44 * k1039) / k108
+                    + k860 * k1057 / k108)
+            + u_psi
+                * (k1059 * k644 + k177 * k1061 - k591 * k1047 - k331 * k610
+                    - k1042 * k589 - k1038 * k595 + k591 * k1033 + k1040 * k589) / k108
+            + k177 * k1066) * k1067;
+    let k1069 = k178 * k715;
+    let k1070 = k60 * k619;
+    let k1071 = k1070 * k329;
+    let k1072 = k60 * k1032;
+    let k1073 = k1034 * k60;
+    let k1074 = k629 * k1070;
+    let k1075 = k634 * k1038;
+    let k1076 = k718 * k16;
+    let k1077 = k54 * k56;
+    let k1078 = k59 * k761;
+    let k1079 = k59 * k619;
+    let k1080 = k336 * k591 - k59 * k600 + k170 * k602 - k601 * k176 + k593 * k175;
+    let k1081 = k1079 * k298;
+    let k1082 = -(k601 * k628) + k60 * k646 - k593 * k627 - k645 * k60 + k593 * k48;
+    let k1083 = k59 * k655;
+    let k1084 = k59 * k656;
+    let k1085 = k1083 * k290;
+    let k1086 = k44 * k628;
+    let k1087 = k1086 * k656;
+    let k1088 = k178 * k59;
+    let k1089 = -(k601 * k1086) + k336 * k861 - k627 * k602 - k1088 * k851 + k48 * k602;
+    let k1090 = k56 * k745;
+    let k1091 = (-(k601 * k1076) + k1090 - k1088 * k743 + k336 * k728 - k1090) * k289;
+    let k1092 = k718 * k692;
+    let k1093 = k1078 * k812 / k108
+        + k578
+            * (k1079 * k618 - k610 * k338 - k584 * k59 + k605 * k1080 - k1081 * k591
+                + k301 * k300 + k592 * k334 - k176 * k621 + k142 * k607) / k108
+        + (-(k652 * k60) + k605 * k1082 - k1074 * k298 + k643 * k1070 - k621 * k628
+            + k611 * k628 + k60 * k631) * k654 / k108
+        + (k1079 * k959 / k108 + k59 * k939 + k929 * k337 / k108 + -(k923 * k337) / k108
+            + k1083 * k961 / k108 + -(k1081 * k937) / k108 - k936 * k338
+            + k957 * k1084 / k108 + k1085 * k917 / k108) * k962
+        + k813
+            * (k864 * k1086 / k108 - k875 * k338 + k885 * k1084 / k108 + k59 * k890
+                + -(k1081 * k888) / k108 + -(k274 * k1087) / k108 + k1079 * k900 / k108
+                + k892 * k337 / k108 + k821 * k1089 / k108 + k861 * k1085 / k108
+                + -(k820 * k337) / k108)
+        + u_phi
+            * (k59 * k716 / k108 + k730 * k1085 / k108 + k682 * k59
+                + -(k1081 * k729) / k108 + k201 * k1091 / k108 + k1079 * k759 / k108
+                + k691 * k337 / k108 - k736 * k338 + k725 * k657 / k108
+                + -(k274 * k1092) / k108 + k1076 * k760 / k108 + -(k673 * k337) / k108);
+    let k1094 = k1079 * k322;
+    let k1095 = k313 * k1083;
+    let k1096 = k981 * k337;
+    let k1097 = u_delta
+        * (k578
+            * (k1003 * k1080 + k1079 * k1013 + k176 * k998 - k610 * k340 - k1014 * k59
+                + k301 * k324 - k591 * k1094) / k108
+            + u_phi
+                * (k320 * k1091 / k108 - k736 * k340 + k1079 * k1023 / k108 + k1015 * k59
+                    + -(k730 * k1095) / k108 + k1024 * k1076 / k108 + k1026 * k337 / k108
+                    + k1092 * k312 / k108 + -(k670 * k1096) / k108
+                    + -(k1094 * k729) / k108 + k1025 * k59 / k108)
+            + (k988 * k1083 / k108 - k340 * k936 + k1079 * k996 / k108
+                + -(k1096 * k922) / k108 + -(k1095 * k917) / k108 + k987 * k337 / k108
+                + -(k937 * k1094) / k108 + k983 * k59 + k1084 * k995 / k108) * k962
+            + (-(k1002 * k60) + k1001 * k1070 + k997 * k628 + k1003 * k1082 + k628 * k998
+                - k1074 * k322 - k60 * k999) * k654 / k108 + k1012 * k1078 / k108
+            + (k1086 * k964 / k108 + -(k819 * k1096) / k108 + k59 * k966
+                + k1079 * k977 / k108 + -(k1095 * k861) / k108 + k1084 * k976 / k108
+                + k965 * k337 / k108 - k875 * k340 + k978 * k1089 / k108
+                + k1087 * k312 / k108 + -(k888 * k1094) / k108) * k813);
+    let k1098 = k1067
+        * (u_psi
+            * (k331 * k301 + k60 * k1061 - k177 * k1041 - k1071 * k591 - k610 * k342
+                + k591 * k1072 - k1038 * k224 + k1059 * k1070) / k108
+            + k1054 * k60 / k108
+            + (-k1073 - k1074 * k349 + k1040 * k628 + k1031 * k1070 - k60 * k1037
+                + k1028 * k1072 - k1042 * k628 - k1075) * k653 / k108 + k60 * k1066
+            + u_theta
+                * (k861 * k1072 / k108 + k859 * k1057 / k108 + -(k1075 * k44) / k108
+                    - k874 * k342 + -(k859 * k1041) / k108 + -(k1071 * k861) / k108
+                    + k1055 * k60 + -(k44 * k1073) / k108 + k1056 * k1070 / k108)
+            + u_phi
+                * (-(k1042 * k1076) / k108 + k1076 * k1040 / k108 + k1038 * k1077 / k108
+                    - k735 * k342 + -(k1071 * k728) / k108 + k1072 * k728 / k108
+                    + k1044 * k60 / k108 + k60 * k1046 + k1048 * k1070 / k108))
+        + u_phi * k1093 + k1097;
+    let k1099 = k185 * k346;
+    let k1100 = k635 * k671;
+    let k1101 = k1060 * k636;
+    let k1102 = rR * k1067;
+    let k1103 = rF * k794;
+    let k1104 = k287 * k981;
+    let k1105 = k917 * k655;
+    let k1106 = k236 * k981;
+    let k1107 = k743 * k583;
+    let k1108 = k728 * k289;
+    let k1109 = u_thetaR * k822 * k288;
+    let k1110 = k861 * k655;
+    let k1111 = k287 * k672;
+    let k1112 = (-(k959 * k619) / k108 + k236 * k929 / k108 + -(k1105 * k344) / k108
+        + -(k957 * k656) / k108 + k299 * k936 + -(k236 * k923) / k108 - k939
+        + k1111 * k949 / k108) * k962
+        + u_phi
+            * (k200 * k1107 / k108 + -(k142 * k239 * k656 * k167) / k108 - k682
+                + -(k1108 * k344) / k108 + -(k56 * k656 * k708) / k108
+                + -(k236 * k673) / k108 + -(k715 * (k707 + k713)) / k108
+                + -(k759 * k619) / k108 + k236 * k691 / k108 + k736 * k299)
+        + (-k810 / k108 + k1103 * k672 / k108 + -(k800 * k344) / k108 + k806 - k808
+            + -k797 / k108) * k761 / k108
+        + k578 * (-(k592 * k344) + k584 + k610 * k299 - k619 * k618 + k615 * k672) / k108
+        + (-(k1110 * k344) / k108 + k236 * k892 / k108 + k875 * k299
+            + k1111 * k851 / k108 + -(k236 * k820) / k108 + -(k619 * k900) / k108 - k890
+            + -(k656 * k885) / k108) * k813
+        + (k652 + k638 * k672 - k630 * k344 - k619 * k643) * k1109 / k108;
+    let k1113 = (u_theta
+        * (-(k1099 * k861) / k108 + k44 * k1100 / k108 + -(k1056 * k619) / k108 - k1055
+            + -(k44 * k1101) / k108 + k330 * k874)
+        + u_thetaF * (-k1051 / k108 + -(k800 * k346) / k108 + k1053 - k1052) / k108
+        + u_psi
+            * (-(k1060 * k234) + k330 * k610 - k1060 * k595 - k592 * k346 - k1059 * k619)
+            / k108 + k653 * (-k1101 + k1100 + k1037 - k347 * k630 - k619 * k1031) / k108
+        + u_delta * (-(k1099 * k917) / k108 + -k1063 / k108 - k1064 + k1065)
+        + u_phi
+            * (-(k619 * k1048) / k108 + k735 * k330 + -(k1060 * k1049) / k108
+                + -(k1077 * k14 * k671) / k108 + -(k1099 * k728) / k108 - k1046)) * k1102
         + u_delta
-            * (u_psi * k17 * (k219 * k550 - k370 * k230) * k176 / k43
-                + rR * u_thetaR * k107 * k17 * (k219 * k545 - k423 * k217 * k230) * k176
-                    / k43 + u_phi * (k219 * k513 / k43 - k17 * k390 * k176 * k230)
-                + u_thetaF * (rF * k483 * k219 / k43 - k442 * k230) * k17 * k176 / k43
-                + u_delta * (k541 * k219 / k43 - k404 * k176 * k230) * k17
-                + u_theta * k17 * (k567 * k219 / k43 - k469 * k176 * k230));
-    let k635 = IRyy * u_phi * u_psi * k17;
-    let k636 = u_theta * k5;
-    let k637 = u_psi * k138;
-    let k638 = u_phi * k25 * k4;
-    let k639 = k636 + k637 + k638;
-    let k640 = u_phi * k3 - u_psi * k17 * k2;
-    let k641 = u_phi * k2 + u_psi * k17 * k3;
-    let k642 = u_delta * k9 * k639 + u_phi * u_psi * k17 * k9 * k4
-        - u_theta * k271 * k640 - u_theta * k270 * k641 + u_phi * u_psi * k303 * k16;
-    let k643 = u_theta * k268 * k640 - u_theta * k267 * k641 - u_phi * u_psi * k16 * k301
-        - u_phi * u_psi * k8 * k17 * k4 - u_delta * k8 * k639;
-    let k644 = IHxz * k642 + IHzz * k643;
-    let k645 = u_psi * k79 + u_delta * k7 + u_phi * k15 + u_theta * k6 * k4;
-    let k646 = u_theta * k4;
-    let k647 = u_phi * k47 * k5 + u_psi * k127 + k646;
-    let k648 = u_phi * k32;
-    let k649 = u_psi * k47 * k17;
-    let k650 = u_delta + k648 + k649;
-    let k651 = k6 * k647 + k7 * k650;
-    let k652 = -(IFyy * k645) + IFxx * k651;
-    let k653 = u_thetaF + k636 + k637 + k638;
-    let k654 = IBzz * k641 + IBxz * k640;
-    let k655 = -(k654 * k640);
-    let k656 = u_theta * k9 * k4 + u_delta * k8 + u_psi * k305 + u_phi * k272;
-    let k657 = u_delta * k9 - u_theta * k8 * k4 + u_psi * k302 + u_phi * k269;
-    let k658 = IHxx * k656 + IHxz * k657;
-    let k659 = k8 * k658;
-    let k660 = IHzz * k657 + IHxz * k656;
-    let k661 = k9 * k660;
-    let k662 = k659 - IHyy * k650 + k661;
-    let k663 = u_psi * k16;
-    let k664 = u_theta + k663;
-    let k665 = -(k664 * k664 * k245);
-    let k666 = -(k245 * k640) + xB * k641;
-    let k667 = k666 * k640;
-    let k668 = -(2.0 * rR * u_phi * u_psi * k17 * k2);
-    let k669 = u_phi * u_phi + u_psi * u_psi * k16 * k16;
-    let k670 = rR * k3 * k669;
-    let k671 = -(xB * u_phi * u_psi * k17);
-    let k672 = IByy * u_phi * u_psi * k17;
-    let k673 = -(k6 * k650) + k7 * k647;
-    let k674 = u_theta * k7 * k4 + u_phi * k37 - u_delta * k6 + u_psi * k29;
-    let k675 = -(IFxx * k673) + IFyy * k674;
-    let k676 = -(k664 * k664 * k144);
-    let k677 = -(k8 * k48 * k641) + k9 * k48 * k640 - rR * k640 + k641 * k71;
-    let k678 = k677 * k640;
-    let k679 = -(u_phi * u_psi * k17 * k50);
-    let k680 = -k646 + u_psi * k393 + u_phi * k25 * k5;
-    let k681 = -(k647 * k254) + k251 * k650;
-    let k682 = k648 + k649;
-    let k683 = u_delta * k680 * k254 - k251 * k639 * k639 - k681 * k650
-        + u_phi * u_psi * k45 * k254 + u_theta * k254 * k682 * k4;
-    let k684 = -(u_phi * u_psi * k45 * k251) - k639 * k639 * k254
-        - u_theta * k251 * k682 * k4 + k647 * k681 - u_delta * k251 * k680;
-    let k685 = -(u_phi * u_psi * (k65 * k254 + k47 * k16 * k251));
-    let k686 = k639 * k254 * k650;
-    let k687 = -(u_delta * k639 * k254);
-    let k688 = u_phi * k47 - u_psi * k32 * k17;
-    let k689 = -k648 + u_psi * k25 * k17;
-    let k690 = u_theta * (k251 * k688 - k689 * k5 * k254);
-    let k691 = k647 * k251 * k639;
-    let k692 = k685 + k686 + k687 + k690 + k691;
-    let k693 = IHxx * k642 + IHxz * k643;
-    let k694 = k645 * k673 - k674 * k651;
-    let k695 = IBxx * k640 + IBxz * k641;
-    let k696 = k695 * k641;
-    let k697 = k56 * k647 + k59 * k650;
-    let k698 = k59 * k639 * k639 + u_delta * k56 * k680 + k697 * k650
-        + u_phi * u_psi * k56 * k45 + u_theta * k56 * k682 * k4;
-    let k699 = -(u_delta * k59 * k680) - u_phi * u_psi * k59 * k45 + k56 * k639 * k639
-        + k647 * k697 - u_theta * k59 * k682 * k4;
-    let k700 = u_delta * k56 * k639;
-    let k701 = -(k56 * k639 * k650);
-    let k702 = -(u_phi * u_psi * k377);
-    let k703 = k59 * k647 * k639;
-    let k704 = u_theta * (k59 * k688 + k689 * k56 * k5);
-    let k705 = k700 + k701 + k702 + k703 + k704;
-    let k706 = -(k8 * k660) + k9 * k658;
-    let k707 = k706 * k650 - k647 * (k659 + k661);
-    let k708 = k104 * k641 + k103 * k640;
-    let k709 = u_phi * k107 - u_psi * k17 * k108;
-    let k710 = -(IRxx * k708 * k709);
-    let k711 = -(k641 * k666);
-    let k712 = -(rR * k669 * k2);
-    let k713 = -(xB * k664 * k664);
-    let k714 = u_phi * u_psi * k17 * k245;
-    let k715 = -(2.0 * rR * u_phi * u_psi * k17 * k3);
-    let k716 = -(k677 * k641);
-    let k717 = -(k50 * k664 * k664);
-    let k718 = u_phi * u_psi * k17 * k144;
-    let k719 = u_thetaF * k674 * k6 + u_delta * k639 - u_theta * k5 * k9 * k641
-        + u_phi * u_psi * k17 * k4 - u_theta * k8 * k5 * k640 - u_thetaF * k645 * k7
-        + u_phi * u_psi * k32 * k5 * k16;
-    let k720 = -(k641 * k103) + k104 * k640;
-    let k721 = u_psi * k107 * k17 + u_phi * k108;
-    let k722 = IRxx * k720 * k721;
-    let k723 = -(u_delta * k647) + u_theta * k9 * k641 * k4
-        - u_phi * u_psi * k32 * k16 * k4 + u_phi * u_psi * k5 * k17
-        + u_theta * k8 * k640 * k4;
-    let k724 = (k635 - k8 * k644 * k4 + k7 * k652 * k653 * k4 + k655 + k662 * k639 * k4
-        - xB * mB * (k665 + k667 + k668 + k670 + k671) + k672 + k6 * k653 * k675 * k4
-        - mH
-            * (k676 + k678 + k679 + k668 - k8 * k683 * k5 + k670 + k9 * k684
-                + k8 * k692 * k4) * k352 + g * xB * mB * k17 * k3 + k9 * k693 * k4
-        + g * mB * k17 * k245 * k2 + IFxx * k694 * k5 + k696
-        - mF * k350
-            * (k8 * k5 * k698 + k9 * k699 + k676 + k678 + k679 + k705 * k8 * k4 + k668
-                + k670) + k707 * k5)
-        + (k710 + mB * (k711 + k712 + k713 + k714 + k715) * k245
-            + g * mF * k17 * k349 * k2
-            + mH * k351
-                * (-(k692 * k9 * k4) + k683 * k5 * k9 + k716 + k8 * k684 + k717 + k712
-                    + k718 + k715)
-            + mF
-                * (-(k5 * k9 * k698) + k716 + k8 * k699 + k717 - k705 * k9 * k4 + k712
-                    + k718 + k715) * k349 + IFxx * k719 * k4 + g * mH * k17 * k3 * k352
-            + k722 + g * mF * k17 * k350 * k3 + IHyy * k5 * k723
-            + g * mH * k17 * k351 * k2 + IFyy * k5 * k723);
-    let k725 = -(u_phi * u_psi * k16 * k3);
-    let k726 = u_theta * k640;
-    let k727 = k725 + k726 + u_thetaR * k104 * k709 + u_thetaR * k721 * k103;
-    let k728 = u_thetaR + u_theta + k663;
-    let k729 = IRyy * k709 - IRxx * k720;
-    let k730 = -(u_phi * u_psi * k16 * k136);
-    let k731 = -(rR * u_psi * u_psi * k16 * k17);
-    let k732 = k664 * k641 * k144;
-    let k733 = k50 * k664 * k640;
-    let k734 = u_theta * (-(k9 * k48 * k641) - k8 * k48 * k640 + rR * k641 + k640 * k71);
-    let k735 = -(k698 * k4) + k730 + k731 + k732 + k733 + k734 + k705 * k5;
-    let k736 = k716 + k717 + k718;
-    let k737 = -(k736 * k2);
-    let k738 = rR * u_phi * u_phi;
-    let k739 = rR * u_psi * u_psi * k16 * k16;
-    let k740 = k676 + k678 + k679;
-    let k741 = k3 * k740;
-    let k742 = -(k32 * k683 * k5) + k47 * k684 + k737 + k32 * k692 * k4 + k738 + k739
-        + k741;
-    let k743 = IHyy * k647 - k706;
-    let k744 = k711 + k713 + k714;
-    let k745 = k665 + k667 + k671;
-    let k746 = k683 * k4 + k692 * k5 + k730 + k731 + k732 + k733 + k734;
-    let k747 = -(2.0 * rR * u_phi * u_psi * k17);
-    let k748 = k3 * k736;
-    let k749 = k2 * k740;
-    let k750 = -(IRyy * k721) + IRxx * k708;
-    let k751 = u_thetaF * k645 * k6 + u_theta * k9 * k640 - u_theta * k8 * k641
-        - u_phi * u_psi * k47 * k16 + u_thetaF * k674 * k7;
-    let k752 = k737 + k738 + k32 * k705 * k4 + k32 * k5 * k698 + k739 + k741
-        + k47 * k699;
-    let k753 = k725 + k726;
-    let k754 = u_phi * u_psi * k16 * k2;
-    let k755 = -(u_theta * k641);
-    let k756 = k754 + k755;
-    let k757 = -(IByy * k664 * k641) + IBxz * k753 + IBxx * k756 + k664 * k654;
-    let k758 = IBzz * k753 + IByy * k664 * k640 + IBxz * k756 - k695 * k664;
-    let k759 = u_thetaR * k709 * k103 + k754 - u_thetaR * k104 * k721 + k755;
-    let k760 = k664 * k245 * k641;
-    let k761 = -(u_phi * u_psi * k16 * k310);
-    let k762 = xB * k664 * k640;
-    let k763 = u_theta * (xB * k640 + k245 * k641);
-    let k764 = k760 + k731 + k761 + k762 + k763;
-    let k765 = (k305 * k693 + IRxx * k17 * k3 * k727
-        + IRxx * (-(k708 * k709) + k720 * k721) * k16 + IFxx * k719 * k127
-        + k107 * k17 * k728 * k729 + k16 * (k655 + k672 + k696) + mF * k735 * k345
-        + IRyy * u_phi * u_psi * k16 * k17 + k662 * k639 * k127 + IFxx * k138 * k694
-        + mH * k308 * k742 + k47 * k17 * k639 * k743 + IFyy * k138 * k723
-        - mB * k16 * k310 * (k738 - k744 * k2 + k739 + k745 * k3) + mH * k346 * k746
-        + k652 * k653 * k29)
-        + (mF * k342
-            * (k747 + k705 * k25 * k4 - k47 * k5 * k698 + k32 * k699 + k748 + k749)
-            - k17 * k108 * k728 * k750 + IFxx * k47 * k17 * k751
-            + mB * k16 * (k747 + k745 * k2 + k744 * k3) * k341 + k138 * k707
-            + mF * k752 * k286 + k79 * k653 * k675 + IHyy * k138 * k723 - k757 * k17 * k2
-            + k17 * k3 * k758 + k644 * k302 - IRxx * k17 * k759 * k2
-            + mH * k337
-                * (k747 + k32 * k684 + k683 * k47 * k5 + k748 + k25 * k692 * k4 + k749)
-            + 2.0 * rR * rR * mR * u_phi * u_psi * k16 * k17 + mB * k17 * k310 * k764);
-    let k766 = g * mH * k16 * k299 + g * mH * k17 * k308 + g * mF * k16 * k293
-        + g * mF * k286 * k17 - k765;
-    let k767 = rF
-        * ((k758 * k2 + mB * k764 * k248 + k272 * k693 + IFxx * k694 * k25 * k4
-            + IFxx * k47 * k5 * k719 + k652 * k653 * k37 + k644 * k269 + k757 * k3
-            - rR * rR * mR * u_psi * u_psi * k16 * k17 + k15 * k653 * k675
-            + k25 * k707 * k4 + k32 * k639 * k743 + IFyy * k25 * k723 * k4
-            + mH * k742 * k4 * k261 + k47 * k5 * k662 * k639 + mF * k260 * k752 * k4)
-            + (mF * k259 * k735 + k108 * k728 * k729 + IRxx * k3 * k759
-                + IFxx * k32 * k751 + IHyy * k25 * k723 * k4 + k107 * k728 * k750
-                + mH * k257 * k746 + IRxx * k2 * k727)) * k17 * k164 * k176 * k219;
-    let k768 = -(rR * k16 * k1 * k669);
-    let k769 = -(rR * u_psi * u_psi * k16 * k17 * k17 * k1);
-    let k770 = -(2.0 * rR * u_phi * u_psi * k17 * k0);
-    let k771 = k736 * k157;
-    let k772 = k730 + k732 + k733 + k734;
-    let k773 = k772 * k17 * k1;
-    let k774 = k150 * k740;
-    let k775 = k760 + k761 + k762 + k763;
-    let k776 = mH
-        * (k768 + k769 + k770 + k692 * k89 + k771 + k773 + k774 + k683 * k87
-            + k93 * k684)
-        + mB * (k768 + k769 + k745 * k150 + k770 + k744 * k157 + k17 * k1 * k775)
+            * ((k1005 + -(k345 * k800) / k108 + -k1009 / k108 + k981 * k1103 / k108
+                - k1004 + -k1011 / k108) * k761 / k108
+                + (k323 * k936 - k983 + k236 * k987 / k108 + k1104 * k949 / k108
+                    + -(k345 * k1105) / k108 + -(k1106 * k922) / k108
+                    + -(k656 * k995) / k108 + -(k619 * k996) / k108) * k962
+                + u_phi
+                    * (-k1015 + -(k619 * k1023) / k108 + k319 * k1107 / k108
+                        + k323 * k736 + -(k345 * k1108) / k108 + -(k670 * k1106) / k108
+                        + -k1025 / k108 + k236 * k1026 / k108)
+                + k578 * (-(k592 * k345) + k981 * k615 + k610 * k323 - k619 * k1013)
+                    / k108
+                + (-(k345 * k630) + k638 * k981 - k1001 * k619 + k999) * k1109 / k108
+                + k813
+                    * (-(k345 * k1110) / k108 + k1104 * k851 / k108 - k966
+                        + -(k977 * k619) / k108 + -(k656 * k976) / k108
+                        + -(k819 * k1106) / k108 + k236 * k965 / k108 + k323 * k875))
+        + u_phi * k1112;
+    let k1114 = k107
+        * (u_delta
+            * ((k350 * k1010 / k108 - k805 * k322) * k761 / k108
+                + (-(k936 * k322) + k185 * k996 / k108) * k962
+                + u_phi * (-(k736 * k322) + k1023 * k185 / k108)
+                + k578 * (-(k610 * k322) + k185 * k1013) / k108
+                + k813 * (-(k875 * k322) + k977 * k185 / k108)
+                + k1109 * (-(k650 * k323) + k1001 * k185) / k108)
+            + (u_delta * (k332 * k1062 / k108 - k935 * k329)
+                + u_psi * (k1059 * k185 - k610 * k329) / k108
+                + u_theta * (k1056 * k185 / k108 - k874 * k329)
+                + u_phi * (-(k735 * k329) + k185 * k1048 / k108)
+                + (-(k650 * k1036) + k185 * k1031) * k653 / k108
+                + u_thetaF * (k350 * k1050 / k108 - k805 * k329) / k108) * k1102
+            + u_phi
+                * ((-(k805 * k298) + k796 * k350 / k108) * k761 / k108
+                    + (k643 * k185 - k650 * k299) * k1109 / k108
+                    + u_phi * (-(k736 * k298) + k759 * k185 / k108)
+                    + (-(k936 * k298) + k959 * k185 / k108) * k962
+                    + (-(k875 * k298) + k185 * k900 / k108) * k813
+                    + k578 * (-(k610 * k298) + k185 * k618) / k108))
+        / (k405 * k16 * k655);
+    let k1115 = g * mF;
+    let k1116 = u_phi * u_psi;
+    let k1117 = k16 * k1116;
+    let k1118 = u_phi * k8 + u_psi * k98;
+    let k1119 = u_theta * k1118;
+    let k1120 = u_theta * k4;
+    let k1121 = u_psi * k115 + u_phi * k133 + k1120;
+    let k1122 = k15 * k1116;
+    let k1123 = u_phi * k9 - u_psi * k95;
+    let k1124 = u_theta * k1123;
+    let k1125 = k5 * k1117 + k96 * k1119 - u_delta * k1121 - k90 * k1122 + k97 * k1124;
+    let k1126 = u_theta * k5;
+    let k1127 = u_psi * k92;
+    let k1128 = u_phi * k119;
+    let k1129 = k1126 + k1127 + k1128;
+    let k1130 = u_delta * k1129;
+    let k1131 = -(u_delta * k0) + u_psi * k36 + u_theta * k18 + u_phi * k12;
+    let k1132 = u_thetaF * k0;
+    let k1133 = u_thetaF * k1;
+    let k1134 = u_psi * k30 + u_delta * k1 + u_phi * k34 + u_theta * k28;
+    let k1135 = k1130 + k113 * k1122 + k1131 * k1132 + k1117 * k4 - k1133 * k1134
+        - k6 * k1124 - k1119 * k10;
+    let k1136 = -(k189 * k1116);
+    let k1137 = u_thetaR * k39;
+    let k1138 = u_psi * k16;
+    let k1139 = u_phi * k44 - k1138 * k40;
+    let k1140 = k44 * k1138 + u_phi * k40;
+    let k1141 = u_thetaR * k38;
+    let k1142 = k1136 + k1124 + k1137 * k1139 + k1140 * k1141;
+    let k1143 = u_phi * k80;
+    let k1144 = k79 * k1138;
+    let k1145 = u_delta + k1143 + k1144;
+    let k1146 = k0 * k1121 + k1145 * k1;
+    let k1147 = u_thetaF + k1126 + k1127 + k1128;
+    let k1148 = (-(IFyy * k1134) + IFxx * k1146) * k1147;
+    let k1149 = rR * k1117;
+    let k1150 = -(2.0 * k1149);
+    let k1151 = u_psi * k15;
+    let k1152 = u_theta + k1151;
+    let k1153 = k1152 * k1152;
+    let k1154 = -(k1153 * k378);
+    let k1155 = -(k1123 * k378) + xB * k1118;
+    let k1156 = k1155 * k1123;
+    let k1157 = -(xB * k1117);
+    let k1158 = k1154 + k1156 + k1157;
+    let k1159 = k378 * k1117;
+    let k1160 = -(k1155 * k1118);
+    let k1161 = -(xB * k1153);
+    let k1162 = k1159 + k1160 + k1161;
+    let k1163 = IByy * k1117;
+    let k1164 = IBxz * k1118 + IBxx * k1123;
+    let k1165 = k1118 * k1164;
+    let k1166 = IBzz * k1118 + IBxz * k1123;
+    let k1167 = -(k1123 * k1166);
+    let k1168 = u_delta * k3 + u_psi * k426 + u_phi * k396 - u_theta * k97;
+    let k1169 = u_phi * k390 + u_psi * k429 + u_delta * k2 + u_theta * k96;
+    let k1170 = IHxz * k1168 + IHxx * k1169;
+    let k1171 = IHzz * k1168 + IHxz * k1169;
+    let k1172 = k3 * k1170 - k2 * k1171;
+    let k1173 = k1129 * (IHyy * k1121 - k1172);
+    let k1174 = u_phi * k79 - k80 * k1138;
+    let k1175 = -k1143 + k118 * k1138;
+    let k1176 = u_theta * (k370 * k1174 - k1175 * k400);
+    let k1177 = -(k1130 * k367);
+    let k1178 = k1129 * k1121;
+    let k1179 = k370 * k1178;
+    let k1180 = k1129 * k1145;
+    let k1181 = k1180 * k367;
+    let k1182 = -((k131 * k367 + k15 * k374) * k1116);
+    let k1183 = k1176 + k1177 + k1179 + k1181 + k1182;
+    let k1184 = u_delta * (u_phi * k397 - k1120 + u_psi * k903);
+    let k1185 = k1145 * k370 - k1121 * k367;
+    let k1186 = k122 * k1116;
+    let k1187 = k1129 * k1129;
+    let k1188 = u_theta * (k1143 + k1144);
+    let k1189 = k1184 * k367 - k1145 * k1185 + k1186 * k367 - k370 * k1187
+        + k1188 * k368;
+    let k1190 = -(k1153 * k65);
+    let k1191 = k63 * k1123 - rR * k1123 - k71 * k1118 + k1118 * k137;
+    let k1192 = k1123 * k1191;
+    let k1193 = -(k73 * k1117);
+    let k1194 = k1190 + k1192 + k1193;
+    let k1195 = k9 * k1194;
+    let k1196 = u_phi * u_phi;
+    let k1197 = rR * k1196;
+    let k1198 = u_psi * k1151;
+    let k1199 = k1198 * k68;
+    let k1200 = -(k1153 * k73);
+    let k1201 = -(k1118 * k1191);
+    let k1202 = k65 * k1117;
+    let k1203 = k1200 + k1201 + k1202;
+    let k1204 = -(k1203 * k8);
+    let k1205 = k1188 * k4;
+    let k1206 = -(k370 * k1186) + k1185 * k1121 - k370 * k1205 - k1184 * k370
+        - k1187 * k367;
+    let k1207 = k90 * k1183 - k113 * k1189 + k1195 + k1197 + k1199 + k1204 + k79 * k1206;
+    let k1208 = k1 * k1121 - k0 * k1145;
+    let k1209 = IFxx * k1208;
+    let k1210 = (IFyy * k1131 - k1209) * k1147;
+    let k1211 = k186 * k1116;
+    let k1212 = -k1119;
+    let k1213 = k1211 + k1212;
+    let k1214 = k1123 * k1152;
+    let k1215 = k1136 + k1124;
+    let k1216 = -(k1152 * k1164) + IBxz * k1213 + IByy * k1214 + IBzz * k1215;
+    let k1217 = k1130 * k3 + k427 * k1122 + k96 * k1117 - k1124 * k388 - k1119 * k389;
+    let k1218 = -(k1119 * k395) + k394 * k1124 - k2 * k1130 - k425 * k1122 - k97 * k1117;
+    let k1219 = IHxx * k1217 + IHxz * k1218;
+    let k1220 = k1194 * k8;
+    let k1221 = k88 * k1145 + k111 * k1121;
+    let k1222 = k1145 * k1221 + k88 * k1187 + k111 * k1184 + k111 * k1186 + k203 * k1188;
+    let k1223 = k9 * k1203;
+    let k1224 = -(k88 * k1205) + k111 * k1187 + k1121 * k1221 - k88 * k1184
+        - k88 * k1186;
+    let k1225 = k88 * k1178;
+    let k1226 = k1130 * k111;
+    let k1227 = -(k719 * k1116);
+    let k1228 = -(k111 * k1180);
+    let k1229 = u_theta * (k220 * k1175 + k88 * k1174);
+    let k1230 = k1225 + k1226 + k1227 + k1228 + k1229;
+    let k1231 = k1118 * k1152;
+    let k1232 = k65 * k1231;
+    let k1233 = -(k1122 * k140);
+    let k1234 = k1214 * k73;
+    let k1235 = u_psi * k1138;
+    let k1236 = k1235 * k68;
+    let k1237 = -k1236;
+    let k1238 = u_theta * (-(k63 * k1118) + rR * k1118 - k71 * k1123 + k1123 * k137);
+    let k1239 = k1232 + k5 * k1183 + k1189 * k4 + k1233 + k1234 + k1237 + k1238;
+    let k1240 = u_theta * (xB * k1123 + k1118 * k378);
+    let k1241 = -(k420 * k1122);
+    let k1242 = xB * k1214;
+    let k1243 = k378 * k1231;
+    let k1244 = k1240 + k1241 + k1242 + k1237 + k1243;
+    let k1245 = k1146 * k1131;
+    let k1246 = IFxx * (-k1245 + k1208 * k1134);
+    let k1247 = k39 * k1118 + k1123 * k38;
+    let k1248 = -(IRyy * k1140) + IRxx * k1247;
+    let k1249 = u_thetaR + u_theta + k1151;
+    let k1250 = k40 * k1249;
+    let k1251 = -(k79 * k1122) + k1133 * k1131 + k3 * k1124 + k1134 * k1132 - k2 * k1119;
+    let k1252 = k2 * k1170;
+    let k1253 = k3 * k1171;
+    let k1254 = (-(IHyy * k1145) + k1252 + k1253) * k1129;
+    let k1255 = k1145 * k1172 - (k1252 + k1253) * k1121;
+    let k1256 = k39 * k1123 - k1118 * k38;
+    let k1257 = IRxx * k1256;
+    let k1258 = IRyy * k1139 - k1257;
+    let k1259 = k44 * k1249;
+    let k1260 = k79 * k1224 + k1195 + k1197 + k1199 + k113 * k1222 + k1204 + k90 * k1230;
+    let k1261 = IBxx * k1213 + IBxz * k1215 - IByy * k1231 + k1166 * k1152;
+    let k1262 = k1232 + k1233 + k5 * k1230 + k1234 + k1237 + k1238 - k1222 * k4;
+    let k1263 = IHzz * k1218 + IHxz * k1217;
+    let k1264 = k1139 * k1247;
+    let k1265 = -(k1140 * k1137) + k1211 + k1212 + k1141 * k1139;
+    let k1266 = (k1125 * k422 + k1135 * k418 + IRxx * k1142 * k98 + k36 * k1148
+        + k526 * (k1150 + k1158 * k8 + k9 * k1162) + (k1163 + k1165 + k1167) * k15
+        + 2.0 * k543 * k1117 + k109 * k1173 + k1117 * k537 + k1207 * k529 + k1210 * k30
+        + k1216 * k98 + k429 * k1219
+        + (k1220 - k1222 * k133 + k1223 + k1150 + k80 * k1224 + k119 * k1230) * k532
+        + k542 * k1239 + k547 * k1244)
+        + (-(k527 * (k1197 + k1158 * k9 + k1199 - k1162 * k8))
+            + k520 * (k1220 + k1223 + k1189 * k133 + k80 * k1206 + k1150 + k119 * k1183)
+            + k1246 * k92 - k16 * k1248 * k1250 + k1251 * k452 + k1125 * k544
+            + k1254 * k115 + k1255 * k92 + k1258 * k16 * k1259 + k1260 * k536
+            - k95 * k1261 + k546 * k1262 + k1263 * k426
+            + IRxx * k15 * (k1140 * k1256 - k1264) - IRxx * k95 * k1265);
+    let k1267 = g * k16;
+    let k1268 = k437 * k15 * k1115 - k1266 + k1267 * k529 + g * mH * k455 * k15
+        + k1267 * k536;
+    let k1269 = g * k405;
+    let k1270 = k1269 * k15;
+    let k1271 = k15 * k1198 + k1196;
+    let k1272 = rR * k1271;
+    let k1273 = -(k1272 * k8);
+    let k1274 = -(2.0 * k689 * k1116);
+    let k1275 = g * k98;
+    let k1276 = IFyy * k1125;
+    let k1277 = -(IRxx * k1264);
+    let k1278 = k1140 * k1257;
+    let k1279 = IRyy * k1117;
+    let k1280 = k9 * k1272;
+    let k1281 = -(2.0 * k433 * k1116);
+    let k1282 = g * k95;
+    let k1283 = (k552
+        * (k1273 + k1200 + k1274 + k1201 + k2 * k1224 - k1222 * k10 + k1202
+            - k96 * k1230) + k1275 * k554 + k5 * k1276 + k1277 + k1278 + k1279
+        - k556
+            * (k3 * k1224 + k1190 + k6 * k1222 + k97 * k1230 + k1192 + k1193 + k1280
+                + k1281) + k560 * k1282 + k535 * k1125 + k1163 + k95 * k551 * k1115
+        + k98 * k1115 * k555 + k558 * k1282 + k1165 + k1254 * k4
+        - (k97 * k1183 + k1190 - k6 * k1189 + k1206 * k3 + k1192 + k1193 + k1280 + k1281)
+            * k554)
+        + (k558 * (k1159 + k1273 + k1160 + k1274 + k1161) + k5 * k1255 + k5 * k1246
+            + k1135 * k561 - k97 * k1263 + k1167 + k18 * k1148
+            - (k1154 + k1156 + k1157 + k1280 + k1281) * k557 + k1210 * k28
+            + k560
+                * (k1273 + k1200 - k96 * k1183 + k1274 + k2 * k1206 + k1201 + k1202
+                    + k1189 * k10) + k1275 * k557 + k96 * k1219);
+    let k1284 = IFxx * k1251;
+    let k1285 = -(k69 * k1271);
+    let k1286 = -(k56 * k1236);
+    let k1287 = k1240 + k1241 + k1242 + k1243;
+    let k1288 = -(2.0 * k1116 * k268);
+    let k1289 = k157 * k1203;
+    let k1290 = k1232 + k1233 + k1234 + k1238;
+    let k1291 = k56 * k1290;
+    let k1292 = k148 * k1194;
+    let k1293 = mB * (k1285 + k1158 * k148 + k157 * k1162 + k1286 + k1287 * k56 + k1288)
+        + k356 * (-(2.0 * k142 * k1116) - k725 * k1235 - k41 * k1271)
         + mF
-            * (k768 + k705 * k89 + k769 + k770 - k698 * k87 + k771 + k773 + k774
-                + k93 * k699)
-        + rR * mR
-            * (-(2.0 * u_phi * u_psi * k17 * k0) - u_psi * u_psi * k16 * k17 * k17 * k1
-                - k16 * k1 * k669);
-    let k777 = IFxx * k645 * k673 - IFxx * k674 * k651 + IFyy * k723;
-    let k778 = rR * k16 * k669 * k0;
-    let k779 = -(2.0 * rR * u_phi * u_psi * k17 * k1);
-    let k780 = rR * u_psi * u_psi * k16 * k17 * k17 * k0;
-    let k781 = k132 * k740;
-    let k782 = k143 * k736;
-    let k783 = -(k772 * k17 * k0);
-    let k784 = mB * (k778 + k779 + k780 + k744 * k143 - k17 * k775 * k0 + k745 * k132)
-        + mF
-            * (k705 * k46 + k778 + k781 + k779 + k780 + k782 - k67 * k698 + k63 * k699
-                + k783)
-        + rR * mR
-            * (k16 * k669 * k0 - 2.0 * u_phi * u_psi * k17 * k1
-                + u_psi * u_psi * k16 * k17 * k17 * k0)
+            * (k151 * k1230 + k1289 + k1291 + k1285 + k1292 + k1286 + k1224 * k155
+                + k1288 - k1222 * k163)
         + mH
-            * (k778 + k781 + k779 + k683 * k67 + k780 + k692 * k46 + k782 + k684 * k63
-                + k783);
-    let k785 = g * rR * mR * rF * k16 * k17 * k164 * k176 * k219 / k43
-        + g * rF * mF * k16 * k17 * k259 * k164 * k176 * k219 / k43
-        + rF * k724 * k164 * k213 * k219 / k43
-        + g * rF * mF * k260 * k17 * k17 * k164 * k176 * k219 * k4 / k43
-        + rF * T_phi * k17 * k164 * k176 * k219 / k43
-        + g * mH * rF * k16 * k17 * k164 * k176 * k257 * k219 / k43
-        + rF * k766 * k240 / k43
-        + g * mB * rF * k16 * k17 * k164 * k176 * k219 * k248 / k43 + -k767 / k43
-        + -(rR * rF * k776 * k237) / k43
-        + g * mH * rF * k17 * k17 * k164 * k176 * k219 * k4 * k261 / k43
-        - k214 * k164 * k777 + -(rR * rF * k220 * k784) / k43;
-    let k786 = -(k9 * k736 * k4);
-    let k787 = k772 * k5;
-    let k788 = k8 * k740 * k4;
-    let k789 = -(2.0 * rR * u_phi * u_psi * k25 * k17 * k4);
-    let k790 = rR * k32 * k669 * k4;
-    let k791 = -(rR * u_psi * u_psi * k5 * k16 * k17);
-    let k792 = rF * k17 * k164 * k176 * k219
-        * (k8 * k693 - k706 * k639 + IHyy * k647 * k639 + IFxx * k751
-            + mF * k59
-                * (k786 + k700 + k787 + k701 + k788 + k789 + k790 + k702 + k703 + k704
-                    + k791)
-            + mH
-                * (k786 + k685 + k686 + k687 + k690 + k787 + k788 + k789 + k790 + k691
-                    + k791) * k251 - k6 * k652 * k653 + k644 * k9 + k7 * k653 * k675);
-    t_matrix[0][0] = -(rR * k220) / k221;
-    t_matrix[0][1] = -(rR * k231) / k221;
-    t_matrix[0][2] = -(rR * k234) / k235;
+            * (k1289 + k1291 + k1285 + k1292 + k1286 + k1189 * k163 + k151 * k1183
+                + k1206 * k155 + k1288);
+    let k1294 = k178 * (k1209 * k1134 - IFxx * k1245 + k1276);
+    let k1295 = -(2.0 * k240 * k1116);
+    let k1296 = k167 * k1271;
+    let k1297 = k142 * k1236;
+    let k1298 = -(k142 * k1290);
+    let k1299 = k61 * k1203;
+    let k1300 = k1194 * k75;
+    let k1301 = mB * (k1295 + k1158 * k75 + k1296 + k1297 - k142 * k1287 + k61 * k1162)
+        + mF
+            * (k1295 - k1222 * k134 + k1298 + k82 * k1224 + k1299 + k1300 + k1230 * k123
+                + k1296 + k1297)
+        + (-(2.0 * k56 * k1116) + k1235 * k658 + k1271 * k58) * k356
+        + mH
+            * (k1295 + k1298 + k1299 + k1183 * k123 + k1300 + k1296 + k1206 * k82 + k1297
+                + k1189 * k134);
+    let k1302 = k414 * k1268 / k108 + k540 * k1267 / k108 + mR * k1269 * k68 / k108
+        + k355 * k1270 / k108 + k1270 * k373 / k108 + k515 * k1283 / k108
+        + -(k405
+            * ((k373 * k1239 + k1248 * k1259 + k9 * k1261 + k1135 * k385 + k1207 * k377
+                + k1258 * k1250 + k119 * k1246 + k1254 * k133 + k1148 * k12 + k1210 * k34
+                + k407 * k1265 + k390 * k1219 + k119 * k1255 + k1260 * k361
+                + k382 * k1244 + k1263 * k396)
+                + (k119 * k1276 + k1125 * k410 + k1216 * k8 + k355 * k1262 - k356 * k1236
+                    + k80 * k1284 + k80 * k1173 + k470 * k1142))) / k108
+        + k539 * k1267 / k108 + -(k1293 * k352) / k108 + k1270 * k382 / k108
+        + T_phi * k405 / k108 - k298 * k1294 + -(k465 * k1301) / k108;
+    let k1303 = k1269 * k92;
+    let k1304 = -(k96 * k1203);
+    let k1305 = -(k5 * k1236);
+    let k1306 = -(2.0 * k119 * k1149);
+    let k1307 = k5 * k1290;
+    let k1308 = k97 * k1194;
+    let k1309 = k90 * k1272;
+    let k1310 = -(k405
+        * (k1284 - k1129 * k1172 + k1210 * k1 - k0 * k1148
+            + (k1176 + k1177 + k1179 + k1304 + k1181 + k1305 + k1306 + k1307 + k1308
+                + k1182 + k1309) * k477 + IHyy * k1178 + k2 * k1219 + k3 * k1263
+            + k476
+                * (k1225 + k1226 + k1304 + k1227 + k1305 + k1306 + k1228 + k1307 + k1308
+                    + k1229 + k1309)));
+    t_matrix[0][0] = -(rR * k304) / k302;
+    t_matrix[0][1] = -(rR * k325) / k302;
+    t_matrix[0][2] = -(rR * k333) / k301;
     t_matrix[0][3] = 1.0;
     t_matrix[0][4] = 0.0;
     t_matrix[0][5] = 0.0;
     t_matrix[0][6] = 0.0;
     t_matrix[0][7] = 0.0;
-    t_matrix[1][0] = -(rR * k237) / k221;
-    t_matrix[1][1] = -(rR * k238) / k221;
-    t_matrix[1][2] = -(rR * k239) / k235;
+    t_matrix[1][0] = -(rR * k339) / k302;
+    t_matrix[1][1] = -(rR * k341) / k302;
+    t_matrix[1][2] = -(rR * k343) / k301;
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
     t_matrix[1][5] = 0.0;
     t_matrix[1][6] = 0.0;
     t_matrix[1][7] = 0.0;
-    t_matrix[2][0] = -k240 / k221;
-    t_matrix[2][1] = -k241 / k221;
-    t_matrix[2][2] = -(rR * k242) / k235;
+    t_matrix[2][0] = -k344 / k302;
+    t_matrix[2][1] = -k345 / k302;
+    t_matrix[2][2] = -k347 / k301;
     t_matrix[2][3] = 0.0;
     t_matrix[2][4] = 0.0;
     t_matrix[2][5] = 1.0;
     t_matrix[2][6] = 0.0;
     t_matrix[2][7] = 0.0;
-    t_matrix[3][0] = k213 / k243;
-    t_matrix[3][1] = k34 * k229 / k243;
+    t_matrix[3][0] = k200 / k288;
+    t_matrix[3][1] = k319 / k288;
     t_matrix[3][2] = 0.0;
     t_matrix[3][3] = 0.0;
     t_matrix[3][4] = 0.0;
     t_matrix[3][5] = 0.0;
     t_matrix[3][6] = 1.0;
     t_matrix[3][7] = 0.0;
-    t_matrix[4][0] = -(k214 * k43) / k244;
-    t_matrix[4][1] = -(k43 * k230) / k244;
-    t_matrix[4][2] = -(rR * k43 * k233) / (rF * k219);
+    t_matrix[4][0] = -(k298 * k108) / k348;
+    t_matrix[4][1] = -(k322 * k108) / k348;
+    t_matrix[4][2] = -(k349 * k108) / k350;
     t_matrix[4][3] = 0.0;
     t_matrix[4][4] = 0.0;
     t_matrix[4][5] = 0.0;
     t_matrix[4][6] = 0.0;
     t_matrix[4][7] = 1.0;
-    t_matrix[5][0] = k312 * k43 / k313;
-    t_matrix[5][1] = (rR * k89 * k237 * k314 - k164 * k213 * k319 * k219 * k4
-        + k17 * k272 * k164 * k176 * k219 * k320
-        + mH * k32 * k17 * k251 * k164 * k176 * k219 * k4 * k4 * k261 + k240 * k327
-        + k17 * k269 * k164 * k176 * k219 * k328 + rR * k220 * k314 * k46
-        + IFxx * k32 * k17 * k164 * k176 * k219
-        + mF * k59 * k5 * k17 * k259 * k164 * k176 * k219
-        + mF * k32 * k260 * k59 * k17 * k164 * k176 * k219 * k4 * k4
-        + mH * k5 * k17 * k251 * k164 * k176 * k257 * k219) / k221;
-    t_matrix[5][2] = IRyy * (k240 * k16 - k164 * k213 * k219) / k221;
-    t_matrix[5][3] = (mH * k16 * k17 * k164 * k176 * k219 * k4 * k0 * k261
-        + mF * k260 * k16 * k17 * k164 * k176 * k219 * k4 * k0
-        - mF * k17 * k17 * k259 * k164 * k176 * k219 * k0 - k164 * k213 * k329 * k219
-        - mB * k17 * k17 * k164 * k176 * k219 * k0 * k248 + rR * k220 * k330
-        - mH * k17 * k17 * k164 * k176 * k257 * k219 * k0 + k240 * k331
-        - rR * mR * k17 * k17 * k164 * k176 * k219 * k0) / k221;
-    t_matrix[5][4] = (mB * k17 * k17 * k1 * k164 * k176 * k219 * k248
-        - mF * k260 * k16 * k17 * k1 * k164 * k176 * k219 * k4
-        - k164 * k213 * k219 * k332 + mF * k17 * k17 * k1 * k259 * k164 * k176 * k219
-        + rR * k237 * k330 + k240 * k333
-        + mH * k17 * k17 * k1 * k164 * k176 * k257 * k219
-        + rR * mR * k17 * k17 * k1 * k164 * k176 * k219
-        - mH * k16 * k17 * k1 * k164 * k176 * k219 * k4 * k261) / k221;
-    t_matrix[5][5] = k43 * k348 / k313;
-    t_matrix[5][6] = k354 / k313;
-    t_matrix[5][7] = IFyy * k43
-        * (rF * k25 * k17 * k164 * k176 * k219 * k4 / k43
-            + -(rF * k5 * k164 * k213 * k219) / k43 + k214 * k164
-            + rF * k240 * k138 / k43) / k313;
-    t_matrix[6][0] = k355 * k43 / k313;
-    t_matrix[6][1] = (mF * k59 * k59 * k17 * k164 * k176 * k219
-        + k8 * k17 * k164 * k176 * k219 * k320 + rR * k314 * k46 * k231
-        + IFxx * k17 * k164 * k176 * k219 + k241 * k327
-        + mH * k17 * k251 * k251 * k164 * k176 * k219 + rR * k89 * k314 * k238
-        + k17 * k9 * k164 * k176 * k219 * k328 - k34 * k229 * k164 * k319 * k219 * k4)
-        / k221;
-    t_matrix[6][2] = IRyy * (-(k34 * k229 * k164 * k219) + k241 * k16) / k221;
-    t_matrix[6][3] = (k241 * k331 + mH * k17 * k251 * k164 * k176 * k219 * k46
-        - k34 * k229 * k164 * k329 * k219 + mF * k59 * k17 * k164 * k176 * k219 * k46
-        + rR * k231 * k330) / k221;
-    t_matrix[6][4] = (mH * k17 * k89 * k251 * k164 * k176 * k219
-        - k34 * k229 * k164 * k219 * k332 + k241 * k333
-        + mF * k59 * k17 * k89 * k164 * k176 * k219 + rR * k238 * k330) / k221;
-    t_matrix[6][5] = k43
-        * (rR * rF * k331 * k231 / k43 + rF * k306 * k17 * k9 * k164 * k176 * k219 / k43
-            + IFyy * k138 * k164 * k230
-            + rF * mF * k326 * k59 * k17 * k164 * k176 * k219 / k43
-            + rF * IFxx * k47 * k17 * k17 * k164 * k176 * k219 / k43
-            + mH * rF * k17 * k251 * k164 * k176 * k219 * k325 / k43
-            + rR * rF * k238 * k333 / k43
-            + rF * k307 * k8 * k17 * k164 * k176 * k219 / k43 + rF * k241 * k347 / k43
-            + -(rF * k34 * k229 * k164 * k219 * k343) / k43) / k313;
-    t_matrix[6][6] = k356;
-    t_matrix[6][7] = IFyy * k43
-        * (-(rF * k5 * k34 * k229 * k164 * k219) / k43 + rF * k241 * k138 / k43
-            + k164 * k230) / k313;
-    t_matrix[7][0] = rR
-        * (rF * k264 * k239 / k43 + rF * k311 * k242 / k43 + rF * k234 * k262 / k43
-            + IFyy * k25 * k164 * k233 * k4) * k43 / k357;
-    t_matrix[7][1] = rR * (k314 * k234 * k46 + k89 * k314 * k239 + k242 * k327) / k235;
-    t_matrix[7][2] = IRyy * (rR * k16 * k242 + k235) / k235;
-    t_matrix[7][3] = rR * (k242 * k331 + k234 * k330) / k235;
-    t_matrix[7][4] = rR * (k239 * k330 + k242 * k333) / k235;
-    t_matrix[7][5] = k43
-        * (rR * rF * k347 * k242 / k43 + rR * IFyy * k138 * k164 * k233
-            + IRyy * rF * k16 * k164 * k219 / k43 + rR * rF * k239 * k333 / k43
-            + rR * rF * k234 * k331 / k43) / k357;
-    t_matrix[7][6] = k43
-        * (IRyy * rF * k164 * k219 / k43 + rR * IFyy * k5 * k164 * k233
-            + rR * rF * k242 * k343 / k43 + rR * rF * k234 * k329 / k43
-            + rR * rF * k239 * k332 / k43) / k357;
-    t_matrix[7][7] = rR * IFyy * k43 * (rF * k138 * k242 / k43 + k164 * k233) / k357;
-    rhs[0] = rR * k43
-        * (u_thetaR * k17 * k17 * k471 * k176 * k176 + u_delta * k570 + u_phi * k615)
-        / k616;
-    rhs[1] = rR
-        * (u_thetaR * k617 * k17 * k17 * k176 * k176 + u_phi * k625 + u_delta * k628)
-        * k43 / k616;
-    rhs[2] = k43 * (u_delta * k629 + u_phi * k631 + k632) / k616;
+    t_matrix[5][0] = k473 / k405;
+    t_matrix[5][1] = (k475 * k396 + k480 * k339 + k390 * k482 + k80 * k483
+        + k484 * k5 * k354 + k375 * k485 * k486 + k484 * k485 * k359 - k384 * k492
+        + k501 * k344 + k304 * k502 + k5 * k486 * k372) / k302;
+    t_matrix[5][2] = IRyy * (-k384 + k15 * k344) / k302;
+    t_matrix[5][3] = (-(k303 * k373) - k303 * k382 - k355 * k303 - k384 * k505
+        - k303 * k356 + k304 * k507 + k508 * k58 + k510 * k344 + k463 * k302) / k302;
+    t_matrix[5][4] = (k382 * k335 - k41 * k508 + k507 * k339 - k362 * k302 + k356 * k335
+        + k512 * k344 + k355 * k335 - k384 * k513 + k335 * k373) / k302;
+    t_matrix[5][5] = k549;
+    t_matrix[5][6] = (-(k540 * k403) / k108 + k550 * k410 / k108 + -(k539 * k401) / k108
+        + k391 * k406 / k108 + k538 * k414 / k108 + -(k515 * k562) / k108
+        + k352 * k513 / k108 + k5 * k411 * k284 / k108 + k550 * k413 / k108
+        + k505 * k465 / k108 + k5 * k468 + k563 * k396 / k108) * k108 / k405;
+    t_matrix[5][7] = k564
+        * (k119 * k405 / k108 + -(k515 * k5) / k108 + k178 * k298 + k414 * k92 / k108)
+        / k405;
+    t_matrix[6][0] = (k565 * k383 / k108 + k375 * k566 * k477 / k108 + k464 * k567 / k108
+        + k472 * k481 / k108 + k476 * k566 * k359 / k108 + k461 * k568 / k108
+        + k550 * k476 * k354 / k108 + k466 * k474 / k108 + k550 * k372 * k477 / k108
+        + k119 * k569 + k469 / k108 + -(k404 * k570) / k108) * k108 / k405;
+    t_matrix[6][1] = (k341 * k480 + k345 * k501 + k475 * k3 + k486 * k370 - k492 * k570
+        + k325 * k502 + k484 * k88 + k483 + k2 * k482) / k302;
+    t_matrix[6][2] = IRyy * (-k570 + k345 * k15) / k302;
+    t_matrix[6][3] = (k486 * k123 + k345 * k510 + k325 * k507 + k484 * k123
+        - k505 * k570) / k302;
+    t_matrix[6][4] = (-(k513 * k570) + k345 * k512 + k341 * k507 + k151 * k484
+        + k151 * k486) / k302;
+    t_matrix[6][5] = (k405 * k500 / k108 + k405 * k498 / k108 + k109 * k411 / k108
+        + k510 * k567 / k108 + k548 * k568 / k108 + k565 * k512 / k108
+        + k405 * k497 / k108 + k569 * k92 + -(k538 * k571) / k108 + k405 * k499 / k108)
+        * k108 / k405;
+    t_matrix[6][6] = (-(k406 * k490) / k108 + -(k562 * k571) / k108 + k487 * k406 / k108
+        + k5 * k569 + k505 * k567 / k108 + -(k491 * k406) / k108 + k538 * k568 / k108
+        + k565 * k513 / k108 + k563 * k3 / k108) * k108 / k405;
+    t_matrix[6][7] = k564 * (k178 * k322 + k568 * k92 / k108 + -(k571 * k5) / k108)
+        / k405;
+    t_matrix[7][0] = k572
+        * (rF * k464 * k333 / k108 + rF * k383 * k343 / k108 + k119 * k467 * k329
+            + k461 * k573 / k108) / k514;
+    t_matrix[7][1] = rR * (k151 * k478 * k343 + k333 * k478 * k123 + k501 * k346) / k301;
+    t_matrix[7][2] = IRyy * (k301 + k346 * k68) / k301;
+    t_matrix[7][3] = rR * (k333 * k506 + k346 * k510) / k301;
+    t_matrix[7][4] = rR * (k343 * k506 + k346 * k512) / k301;
+    t_matrix[7][5] = (k574 * k92 + k514 * k537 / k108 + k575 * k512 / k108
+        + k548 * k576 / k108 + k577 * k510 / k108) * k108 / k514;
+    t_matrix[7][6] = (k575 * k513 / k108 + k574 * k5 + IRyy * k514 / k108
+        + k538 * k576 / k108 + k577 * k505 / k108) * k108 / k514;
+    t_matrix[7][7] = IFyy * (k178 * k329 + k573 * k92 / k108) * k572 / k514;
+    rhs[0] = k572 * k1068 / k1069;
+    rhs[1] = k572 * k1098 / k1069;
+    rhs[2] = k1113 * k108 / k1069;
     rhs[3] = (u_delta
-        * (u_delta * k17 * (k47 * k34 * k229 * k540 - k536 * k176)
-            + u_phi * (-(k17 * k505 * k176) + k510 * k34 * k229)
-            + u_theta * k17 * (k34 * k229 * k559 - k47 * k17 * k176 * k540))
+        * ((k319 * k922 - k986 * k287) * k962 + (k819 * k319 - k288 * k922) * k813
+            + u_phi * (-k1022 + k670 * k319))
         + u_phi
-            * (u_phi * (k510 * k213 - k573 * k17 * k176)
-                + u_theta * k17 * (k213 * k559 - k510 * k176)
-                + u_delta * k17 * (k47 * k213 * k540 - k505 * k176)))
-        / (k17 * k17 * k176 * k176);
-    rhs[4] = k42 * k634 / (rF * k17 * k17 * k164 * k176 * k176 * k219 * k219);
-    rhs[5] = k43 * k785 / k313;
-    rhs[6] = (-(rR * rF * k231 * k784) / k43
-        + g * mH * rF * k138 * k17 * k251 * k164 * k176 * k219 / k43 + -k792 / k43
-        - k164 * k230 * k777 + rF * T_delta * k17 * k164 * k176 * k219 / k43
-        + g * rF * mF * k138 * k59 * k17 * k164 * k176 * k219 / k43
-        + rF * k34 * k724 * k229 * k164 * k219 / k43 + -(rR * rF * k776 * k238) / k43
-        + rF * k766 * k241 / k43) * k43 / k313;
-    rhs[7] = (-(rR * rF * k234 * k784) / k43 - rR * k164 * k777 * k233
-        + rF * T_thetaR * k164 * k219 / k43
-        + -(rF * k164 * k219 * (k635 + k710 + k722)) / k43 + rR * rF * k766 * k242 / k43
-        + -(rR * rF * k776 * k239) / k43) * k43 / k357;
+            * (u_phi * (k670 * k200 - k756) + (-(k287 * k670) + k819 * k200) * k813
+                + (-(k928 * k287) + k200 * k922) * k962)) / k750;
+    rhs[4] = k1114;
+    rhs[5] = k1302 * k108 / k405;
+    rhs[6] = (-(k565 * k1293) / k108 + k571 * k1283 / k108 + k1303 * k477 / k108
+        + k568 * k1268 / k108 - k1294 * k322 + k476 * k1303 / k108
+        + -(k1301 * k567) / k108 + T_delta * k405 / k108 + k1310 / k108) * k108 / k405;
+    rhs[7] = (-(k577 * k1301) / k108 + -(k1293 * k575) / k108 + T_thetaR * k514 / k108
+        + -((k1277 + k1278 + k1279) * k514) / k108 + k576 * k1268 / k108 - k349 * k1294)
+        * k108 / k514;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -2125,188 +2206,218 @@ pub fn constraint_matrix(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(psi);
-    let (k2, k3) = ::libm::sincos(lambda);
-    let (k4, k5) = ::libm::sincos(theta);
-    let (k6, k7) = ::libm::sincos(delta);
-    let k8 = k2 * k4 * k6 - k3 * k5 * k6;
-    let (k9, k10) = ::libm::sincos(phi);
-    let k11 = k2 * k5 * k6 + k3 * k4 * k6;
-    let k12 = k7 * k10;
-    let k13 = -(k9 * k11) + k12;
-    let k14 = k1 * k8 - k13 * k0;
-    let (k15, k16) = ::libm::sincos(thetaF);
-    let k17 = -(k2 * k15) + k7 * k3 * k16;
-    let k18 = -(k15 * k3) - k2 * k7 * k16;
-    let k19 = k5 * k17 + k18 * k4;
-    let k20 = k7 * k15 * k3 + k2 * k16;
-    let k21 = -(k2 * k7 * k15) + k3 * k16;
-    let k22 = -(k20 * k4) + k21 * k5;
-    let k23 = k9 * k15 * k6 + k10 * k22;
-    let k24 = k7 * k9;
-    let k25 = k24 + k10 * k3 * k4 * k6 + k2 * k10 * k5 * k6;
-    let k26 = k25 * k25;
-    let k27 = 1.0 - k26;
-    let k28 = ::libm::sqrt(k27);
-    let k29 = k5 * k20 + k21 * k4;
-    let k30 = k18 * k5 - k17 * k4;
-    let k31 = k10 * k30 + k9 * k16 * k6;
-    let k32 = -(rF * k19 * k23) / k28 + rF * k29 * k31 / k28;
-    let k33 = -(rF * k3) - c * k2;
-    let k34 = wheelbase + c;
-    let k35 = -(k3 * k5 * k33) + k2 * k33 * k4 - rR * k5 + k4 * k34;
-    let k36 = k2 * k33;
-    let k37 = wheelbase - (wheelbase + c + k36);
-    let k38 = k3 * k33;
-    let k39 = -rF - k38;
-    let k40 = k37 * k2 + k3 * k39;
-    let k41 = -(k2 * k7 * k4) + k7 * k3 * k5;
-    let k42 = k3 * k4 + k2 * k5;
-    let k43 = -(k2 * k39) + k37 * k3;
-    let k44 = -(k40 * k41) + k42 * k43;
-    let k45 = -(k7 * k3 * k4) - k2 * k7 * k5;
-    let k46 = -(k45 * k9) + k10 * k6;
-    let k47 = -(k46 * k0) + k1 * k41;
-    let k48 = k10 * k15 * k6 - k9 * k22;
-    let k49 = k1 * k29 - k48 * k0;
-    let k50 = k24 + k10 * k11;
-    let k51 = -(rF * k25) / k28 + rF * k50 / k28;
-    let k52 = -(rF * k8 * k31) / k28 + k51 * k19;
-    let k53 = k3 * k5 - k2 * k4;
-    let k54 = k42 * k1 + k53 * k9 * k0;
-    let k55 = -(k9 * k30) + k10 * k16 * k6;
-    let k56 = -(k55 * k0) + k1 * k19;
-    let k57 = rF * k23 * k8 / k28 - k51 * k29;
-    let k58 = -(rR * k10 * k0);
-    let k59 = k14 * k32 - k10 * k35 * k0 + k14 * k44 + k47 * k40 * k8 + k49 * k52
-        - k43 * k8 * k54 + k56 * k57 + k58;
-    let k60 = k41 * k0 + k1 * k46;
-    let k61 = k1 * k55 + k19 * k0;
-    let k62 = rR * k10 * k1;
-    let k63 = -(k53 * k9 * k1) + k42 * k0;
-    let k64 = k1 * k48 + k29 * k0;
-    let k65 = k13 * k1 + k8 * k0;
-    let k66 = k10 * k35 * k1 + k60 * k40 * k8 + k61 * k57 + k62 - k63 * k43 * k8
-        + k52 * k64 + k65 * k32 + k65 * k44;
-    let k67 = -(-(k59 * k0) + k1 * k66);
-    let (k68, k69) = ::libm::sincos(thetaR);
-    let k70 = k5 * k68;
-    let k71 = k69 * k4;
-    let k72 = k70 + k71;
-    let k73 = k69 * k5 - k68 * k4;
-    let k74 = -(rR * k72 * k72) - rR * k73 * k73;
-    let k75 = -(k10 * k74 * k0) + k58;
-    let k76 = -(k75 * k0);
-    let k77 = k62 + k10 * k1 * k74;
-    let k78 = k1 * k77;
-    let k79 = k67 + k76 + k78;
-    let k80 = -k70 - k71;
-    let k81 = -(rR * k73 * k10 * k72) - rR * k73 * k10 * k80;
-    let k82 = k73 * k1 + k9 * k80 * k0;
-    let k83 = k1 * k72 + k73 * k9 * k0;
-    let k84 = -(rR * k9 * k1);
-    let k85 = -(k81 * k10 * k0) + rR * k73 * k9 * k82 + rR * k9 * k83 * k72 + k84;
-    let k86 = k72 * k0 - k73 * k9 * k1;
-    let k87 = k73 * k0 - k9 * k1 * k80;
-    let k88 = -(rR * k9 * k0);
-    let k89 = rR * k9 * k72 * k86 + k81 * k10 * k1 + rR * k73 * k9 * k87 + k88;
-    let k90 = k9 * k6;
-    let k91 = k53 * k10 * k43 - k40 * (k45 * k10 + k90);
-    let k92 = rF * k50 * k23 / k28 - k51 * k23;
-    let k93 = k4 * k0 - k9 * k1 * k5;
-    let k94 = -(k2 * k9 * k33) - k9 * k34;
-    let k95 = rR * k9;
-    let k96 = k9 * k3 * k33 + k95;
-    let k97 = k9 * k1 * k4 + k5 * k0;
-    let k98 = rR * k10 * k4;
-    let k99 = k10 * k5 * k34;
-    let k100 = k98 + k99 + k10 * k3 * k33 * k4 + k2 * k10 * k5 * k33;
-    let k101 = -(rF * k50 * k31) / k28 + k51 * k31;
-    let k102 = k65 * k91 + k60 * k50 * k40 + k61 * k92 + k93 * k94 - k50 * k63 * k43
-        + k96 * k97 + k10 * k1 * k100 + k64 * k101 + k88;
-    let k103 = k1 * k5 - k9 * k4 * k0;
-    let k104 = k1 * k4 + k9 * k5 * k0;
-    let k105 = -(k10 * k100 * k0) - k50 * k43 * k54 + k103 * k96 + k104 * k94
-        + k50 * k47 * k40 + k56 * k92 + k49 * k101 + k14 * k91 + k84;
-    let k106 = -(k1 * k89) + k1 * k102 - k0 * k105 + k85 * k0;
-    let k107 = k1 * k105 + k102 * k0 - k85 * k1 - k89 * k0;
-    let k108 = rR * k83 * k72;
-    let k109 = rR * k73 * k82;
-    let k110 = k108 + k109;
-    let k111 = k0 * k110;
-    let k112 = k51 * k16 * k6 + -(rF * k7 * k31) / k28;
-    let k113 = rF * k7 * k23 / k28 - k15 * k51 * k6;
-    let k114 = rF * k15 * k31 * k6 / k28 + -(rF * k16 * k23 * k6) / k28;
-    let k115 = rR + k38;
-    let k116 = -k34 - k36;
-    let k117 = k60 * k7 * k40 + k64 * k112 + k61 * k113 + k65 * k114 + k115 * k97
-        - k63 * k7 * k43 + k116 * k93 - k65 * k40 * k6;
-    let k118 = k49 * k112 + k14 * k114 + k56 * k113 + k7 * k47 * k40 + k115 * k103
-        - k7 * k43 * k54 - k14 * k40 * k6 + k116 * k104;
-    let k119 = rR * k72 * k86;
-    let k120 = rR * k73 * k87;
-    let k121 = k119 + k120;
-    let k122 = k1 * k121;
-    let k123 = k111 + k1 * k117 - k118 * k0 - k122;
-    let k124 = k1 * k110;
-    let k125 = k121 * k0;
-    let k126 = -(k107 * k123) / k106 + k1 * k118 - k124 + k117 * k0 - k125;
-    let k127 = k12 - k9 * k3 * k4 * k6 - k2 * k9 * k5 * k6;
-    let k128 = ::libm::pow(k27, 1.5);
-    let k129 = rF * k25 * k127;
-    let k130 = -(rF * k25 * k127 * k26) / k128 + -(2.0 * k129) / k28
-        + (-(k2 * k7 * k9 * k3 * k4) - k2 * k10 * k6 - k2 * k2 * k7 * k9 * k5
-            + k2 * k9 * k3 * k4 - k9 * k3 * k3 * k5) * k39 - rR * k9 * k5
-        + k33 * (-(k9 * k3 * k5) + k2 * k9 * k4)
-        + k37
-            * (k2 * k2 * k9 * k4 + k10 * k3 * k6 + k2 * k7 * k9 * k3 * k5
-                - k2 * k9 * k3 * k5 + k7 * k9 * k3 * k3 * k4) + k129 / k128
-        + k9 * k4 * k34 + k95;
-    let k131 = k10 * k3 * k5 * k6 - k2 * k10 * k4 * k6;
-    let k132 = rF * k25 * k131;
-    let k133 = k37
-        * (k2 * k7 * k10 * k3 * k4 - k2 * k2 * k10 * k5 - k7 * k10 * k3 * k3 * k5
-            - k2 * k10 * k3 * k4) + -(rF * k25 * k26 * k131) / k128 + -(2.0 * k132) / k28
-        + (-(k2 * k10 * k5) - k10 * k3 * k4) * k33 + k132 / k128
-        + (-(k10 * k3 * k3 * k4) + k2 * k7 * k10 * k3 * k5 - k2 * k10 * k3 * k5
-            - k2 * k2 * k7 * k10 * k4) * k39 - k98 - k99;
-    let k134 = k1 * k75 + -(k79 * k107) / k106 - (k66 * k0 + k59 * k1) + k77 * k0
-        + k126 * k130 / k133;
-    let k135 = -(rF * k64 * k31) / k28 + rF * k61 * k23 / k28;
-    let k136 = rF * k56 * k23 / k28 + -(rF * k49 * k31) / k28;
-    let k137 = k1 * k135 - k136 * k0;
-    let k138 = -(k107 * k137) / k106 + k135 * k0 + k1 * k136;
-    let k139 = k106 * k138;
-    let k140 = k108 + k109 + -(k85 * k123) / k106;
-    let k141 = rF * k15 * k23 / k28 + rF * k16 * k31 / k28;
-    let k142 = k65 * k141 - k51 * k16 * k61 + k65 * k43 - k64 * k15 * k51;
-    let k143 = k14 * k141 + k14 * k43 - k49 * k15 * k51 - k56 * k51 * k16;
-    let k144 = k1 * k142 - k143 * k0;
-    let k145 = -k90 + k2 * k7 * k10 * k5 + k7 * k10 * k3 * k4;
-    let k146 = rF * k145 * k25;
-    let k147 = (-(k2 * k7 * k9) - k2 * k10 * k3 * k4 * k6 - k2 * k2 * k10 * k5 * k6)
-        * k39 + k146 / k128 + -(rF * k145 * k25 * k26) / k128 + -(2.0 * k146) / k28
-        + k37 * (k10 * k3 * k3 * k4 * k6 + k7 * k9 * k3 + k2 * k10 * k3 * k5 * k6);
-    let k148 = k147 * k126 / k133 - (k142 * k0 + k1 * k143) + k107 * k144 / k106;
-    let k149 = -k111;
-    let k150 = k149 + k122;
-    let k151 = -(k107 * k150) / k106 + k124 + k125;
-    let k152 = k119 + k120 + -(k89 * k123) / k106;
-    out[0] = -(k79 * k85) / k106 + k85 * k134 * k137 / k139 - k75 + k140 * k130 / k133;
-    out[1] = k85 * k144 / k106 + k147 * k140 / k133 + k85 * k148 * k137 / k139;
-    out[2] = -k110 + -(k85 * k150) / k106 + k85 * k151 * k137 / k139;
-    out[3] = -(k79 * k89) / k106 - k77 + k89 * k134 * k137 / k139 + k152 * k130 / k133;
-    out[4] = k89 * k144 / k106 + k152 * k147 / k133 + k89 * k148 * k137 / k139;
-    out[5] = -(k150 * k89) / k106 + k151 * k89 * k137 / k139 - k121;
-    out[6] = (k67 + -(k134 * k137) / k138 + k76 + k78 + k123 * k130 / k133) / k106;
-    out[7] = (-k144 + k147 * k123 / k133 + -(k148 * k137) / k138) / k106;
-    out[8] = (k149 + -(k151 * k137) / k138 + k122) / k106;
-    out[9] = -k130 / k133;
-    out[10] = -k147 / k133;
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(psi);
+    let k4 = k1 * k2;
+    let (k5, k6) = ::libm::sincos(theta);
+    let (k7, k8) = ::libm::sincos(thetaR);
+    let k9 = k6 * k7;
+    let k10 = k8 * k5;
+    let k11 = k9 + k10;
+    let k12 = k8 * k6 - k7 * k5;
+    let k13 = rR * k12;
+    let k14 = k1 * k13;
+    let k15 = -k9 - k10;
+    let k16 = -(k11 * k14) - k15 * k14;
+    let k17 = rR * k0;
+    let k18 = -(k3 * k17);
+    let k19 = k12 * k17;
+    let k20 = k0 * k2;
+    let k21 = k15 * k20 + k12 * k3;
+    let k22 = k3 * k11 + k12 * k20;
+    let k23 = k11 * k17;
+    let k24 = -(k4 * k16) + k18 + k19 * k21 + k22 * k23;
+    let (k25, k26) = ::libm::sincos(thetaF);
+    let (k27, k28) = ::libm::sincos(delta);
+    let k29 = k1 * k27;
+    let (k30, k31) = ::libm::sincos(lambda);
+    let k32 = k28 * k31;
+    let k33 = -(k30 * k25) + k26 * k32;
+    let k34 = k30 * k28;
+    let k35 = -(k25 * k31) - k34 * k26;
+    let k36 = -(k33 * k5) + k35 * k6;
+    let k37 = k26 * k29 - k0 * k36;
+    let k38 = k35 * k5 + k6 * k33;
+    let k39 = k37 * k3 + k38 * k2;
+    let k40 = k30 * k26 + k25 * k32;
+    let k41 = -(k34 * k25) + k31 * k26;
+    let k42 = -(k40 * k5) + k6 * k41;
+    let k43 = k0 * k27;
+    let k44 = k1 * k42 + k43 * k25;
+    let k45 = rF * k44;
+    let k46 = k28 * k0;
+    let k47 = k30 * k6;
+    let k48 = k47 * k29;
+    let k49 = k31 * k5;
+    let k50 = k49 * k29;
+    let k51 = k46 + k48 + k50;
+    let k52 = k51 * k51;
+    let k53 = 1.0 - k52;
+    let k54 = ::libm::sqrt(k53);
+    let k55 = k43 * k26 + k1 * k36;
+    let k56 = rF * k55;
+    let k57 = k25 * k29 - k0 * k42;
+    let k58 = k6 * k40 + k5 * k41;
+    let k59 = k3 * k57 + k58 * k2;
+    let k60 = k39 * k45 / k54 + -(k56 * k59) / k54;
+    let k61 = -(k37 * k2) + k3 * k38;
+    let k62 = k3 * k58 - k57 * k2;
+    let k63 = k45 * k61 / k54 + -(k56 * k62) / k54;
+    let k64 = k3 * k60 - k63 * k2;
+    let k65 = k30 * k5;
+    let k66 = k31 * k6;
+    let k67 = k65 * k27 - k66 * k27;
+    let k68 = rF * k51;
+    let k69 = k47 * k27 + k49 * k27;
+    let k70 = k1 * k69 + k46;
+    let k71 = -k68 / k54 + rF * k70 / k54;
+    let k72 = -(k67 * k56) / k54 + k71 * k38;
+    let k73 = k66 - k65;
+    let k74 = k49 + k47;
+    let k75 = -(rF * k31) - c * k30;
+    let k76 = k31 * k75;
+    let k77 = -rF - k76;
+    let k78 = k30 * k75;
+    let k79 = wheelbase - (wheelbase + c + k78);
+    let k80 = -(k30 * k77) + k79 * k31;
+    let k81 = (k73 * k20 + k74 * k3) * k80;
+    let k82 = -(rR * k4);
+    let k83 = -(k38 * k45) / k54 + k58 * k56 / k54;
+    let k84 = k28 * k1;
+    let k85 = -(k0 * k69) + k84;
+    let k86 = k3 * k67 - k85 * k2;
+    let k87 = -(k71 * k58) + k67 * k45 / k54;
+    let k88 = -(k65 * k28) + k6 * k32;
+    let k89 = k79 * k30 + k31 * k77;
+    let k90 = -(k88 * k89) + k74 * k80;
+    let k91 = wheelbase + c;
+    let k92 = k5 * k91;
+    let k93 = k65 * k75 - k66 * k75 - rR * k6 + k92;
+    let k94 = -(k49 * k28) - k28 * k47;
+    let k95 = -(k0 * k94) + k29;
+    let k96 = (k88 * k3 - k95 * k2) * k89;
+    let k97 = k72 * k62 - k67 * k81 + k82 + k83 * k86 + k87 * k61 + k90 * k86 - k93 * k4
+        + k67 * k96;
+    let k98 = k0 * k3;
+    let k99 = k80 * (-(k98 * k73) + k74 * k2);
+    let k100 = k67 * k2 + k3 * k85;
+    let k101 = k1 * k3;
+    let k102 = rR * k101;
+    let k103 = (k88 * k2 + k95 * k3) * k89;
+    let k104 = -(k99 * k67) + k83 * k100 + k102 + k103 * k67 + k90 * k100 + k93 * k101
+        + k87 * k39 + k72 * k59;
+    let k105 = -(-(k97 * k2) + k3 * k104);
+    let k106 = rR * k11;
+    let k107 = -(k106 * k11) - k12 * k13;
+    let k108 = -(k4 * k107) + k82;
+    let k109 = -(k108 * k2);
+    let k110 = k107 * k101 + k102;
+    let k111 = k110 * k3;
+    let k112 = k105 + k109 + k111;
+    let k113 = k30 * k0;
+    let k114 = -(k113 * k75) - k0 * k91;
+    let k115 = k5 * k2 - k98 * k6;
+    let k116 = k0 * k31;
+    let k117 = k116 * k75 + k17;
+    let k118 = k98 * k5 + k6 * k2;
+    let k119 = -((k43 + k1 * k94) * k89) + k73 * k1 * k80;
+    let k120 = k71 * k55 + -(k56 * k70) / k54;
+    let k121 = rR * k1 * k5;
+    let k122 = k1 * k6 * k91;
+    let k123 = k1 * k47;
+    let k124 = k49 * k1;
+    let k125 = k121 + k122 + k123 * k75 + k124 * k75;
+    let k126 = k45 * k70 / k54 - k44 * k71;
+    let k127 = -(k17 * k2);
+    let k128 = k114 * k115 + k117 * k118 + k119 * k100 + k120 * k59 + k103 * k70
+        + k101 * k125 + k39 * k126 - k99 * k70 + k127;
+    let k129 = k12 * k2 - k98 * k15;
+    let k130 = -(k98 * k12) + k11 * k2;
+    let k131 = k101 * k16 + k19 * k129 + k130 * k23 + k127;
+    let k132 = k3 * k5 + k6 * k20;
+    let k133 = k3 * k6 - k20 * k5;
+    let k134 = k18 - k4 * k125 - k81 * k70 + k120 * k62 + k114 * k132 + k61 * k126
+        + k86 * k119 + k96 * k70 + k133 * k117;
+    let k135 = k128 * k2 - k131 * k2 - k3 * k24 + k134 * k3;
+    let k136 = k24 * k2 - k134 * k2 - k3 * k131 + k3 * k128;
+    let k137 = k129 * k13;
+    let k138 = k106 * k130;
+    let k139 = k137 + k138;
+    let k140 = k139 * k2;
+    let k141 = k21 * k13;
+    let k142 = k106 * k22;
+    let k143 = k141 + k142;
+    let k144 = k3 * k143;
+    let k145 = k89 * k27;
+    let k146 = rR + k76;
+    let k147 = -(k26 * k45 * k27) / k54 + k25 * k56 * k27 / k54;
+    let k148 = k71 * k26;
+    let k149 = k148 * k27 + -(k28 * k56) / k54;
+    let k150 = k71 * k25;
+    let k151 = k28 * k45 / k54 - k150 * k27;
+    let k152 = -k91 - k78;
+    let k153 = -(k145 * k86) + k146 * k133 + k86 * k147 + k149 * k62 + k151 * k61
+        + k132 * k152 + k28 * k96 - k28 * k81;
+    let k154 = k28 * k103 - k145 * k100 + k147 * k100 + k115 * k152 + k151 * k39
+        + k149 * k59 - k28 * k99 + k146 * k118;
+    let k155 = k3 * k139;
+    let k156 = k143 * k2;
+    let k157 = -(k153 * k2) + k154 * k3 - k155 + k156;
+    let k158 = -k140 - k144 + -(k157 * k135) / k136 + k3 * k153 + k154 * k2;
+    let k159 = k68 * k52;
+    let k160 = -(k43 * k47) + k84 - k43 * k49;
+    let k161 = ::libm::pow(k53, 1.5);
+    let k162 = k34 * k0;
+    let k163 = k68 * k160;
+    let k164 = k0 * k32;
+    let k165 = -(k6 * k17) + (k65 * k0 - k0 * k66) * k75 + -(k159 * k160) / k161
+        + (-(k49 * k162) - k30 * k29 + k49 * k113 - k116 * k66 - k47 * k162) * k77
+        + -(2.0 * k163) / k54 + k163 / k161
+        + k79 * (-(k116 * k47) + k31 * k29 + k164 * k47 + k65 * k113 + k49 * k164) + k17
+        + k0 * k92;
+    let k166 = k66 * k29 - k65 * k29;
+    let k167 = k68 * k166;
+    let k168 = (-k124 - k123) * k75
+        + k79 * (k34 * k124 - k30 * k124 - k1 * k66 * k32 - k30 * k123)
+        + (k123 * k32 - k34 * k65 * k1 - k31 * k124 - k31 * k123) * k77
+        + -(2.0 * k167) / k54 + -(k159 * k166) / k161 + k167 / k161 - k121 - k122;
+    let k169 = -(k112 * k135) / k136 + k158 * k165 / k168 + k110 * k2
+        - (k97 * k3 + k104 * k2) + k3 * k108;
+    let k170 = k64 * k169;
+    let k171 = -(k64 * k135) / k136 + k60 * k2 + k63 * k3;
+    let k172 = k136 * k171;
+    let k173 = k141 + k142 + -(k24 * k157) / k136;
+    let k174 = k28 * k123 - k43 + k28 * k124;
+    let k175 = k174 * k68;
+    let k176 = (-(k30 * k48) - k162 - k30 * k50) * k77
+        + k79 * (k31 * k50 + k164 + k31 * k48) + -(k159 * k174) / k161 + k175 / k161
+        + -(2.0 * k175) / k54;
+    let k177 = k25 * k45 / k54 + k26 * k56 / k54;
+    let k178 = k177 * k86 - k150 * k62 - k148 * k61 + k86 * k80;
+    let k179 = k80 * k100 + k177 * k100 - k148 * k39 - k150 * k59;
+    let k180 = -(k178 * k2) + k3 * k179;
+    let k181 = k176 * k158 / k168 + k180 * k135 / k136 - (k3 * k178 + k179 * k2);
+    let k182 = k181 * k64;
+    let k183 = -k156;
+    let k184 = k183 + k155;
+    let k185 = -(k184 * k135) / k136 + k140 + k144;
+    let k186 = k185 * k64;
+    let k187 = k137 + k138 + -(k157 * k131) / k136;
+    out[0] = k24 * k170 / k172 - k108 + k173 * k165 / k168 + -(k112 * k24) / k136;
+    out[1] = k182 * k24 / k172 + k173 * k176 / k168 + k24 * k180 / k136;
+    out[2] = k24 * k186 / k172 + -(k24 * k184) / k136 - k143;
+    out[3] = k170 * k131 / k172 + -(k112 * k131) / k136 + k187 * k165 / k168 - k110;
+    out[4] = k176 * k187 / k168 + k182 * k131 / k172 + k180 * k131 / k136;
+    out[5] = -(k184 * k131) / k136 + k186 * k131 / k172 - k139;
+    out[6] = (k105 + k109 + k157 * k165 / k168 + -k170 / k171 + k111) / k136;
+    out[7] = (-k182 / k171 + k176 * k157 / k168 - k180) / k136;
+    out[8] = (-k186 / k171 + k183 + k155) / k136;
+    out[9] = -k165 / k168;
+    out[10] = -k176 / k168;
     out[11] = 0.0;
-    out[12] = k134 / k138;
-    out[13] = k148 / k138;
-    out[14] = k151 / k138;
+    out[12] = k169 / k171;
+    out[13] = k181 / k171;
+    out[14] = k185 / k171;
     check_finite(out, "constraint_matrix")
 }
 
@@ -2336,20 +2447,30 @@ pub fn residual_position(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(delta);
-    let (k2, k3) = ::libm::sincos(phi);
-    let (k4, k5) = ::libm::sincos(lambda);
-    let (k6, k7) = ::libm::sincos(theta);
-    let k8 = k1 * k2 + k3 * k5 * k6 * k0 + k4 * k3 * k7 * k0;
-    let k9 = ::libm::sqrt(1.0 - k8 * k8);
-    let k10 = -(rF * k5) - c * k4;
-    out[0] = -(rF * k8 * k8) / k9 + rR * k3 * k7 - rR * k3
-        + k10 * (-(k4 * k3 * k6) + k3 * k5 * k7)
-        + (k3 * k5 * k5 * k7 - k4 * k2 * k0 + k4 * k1 * k3 * k5 * k6 - k4 * k3 * k5 * k6
-            + k4 * k4 * k1 * k3 * k7) * (-rF - k5 * k10) + rF / k9
-        + (wheelbase - (wheelbase + c + k4 * k10))
-            * (-(k1 * k3 * k5 * k5 * k6) + k4 * k3 * k5 * k7 - k4 * k1 * k3 * k5 * k7
-                - k4 * k4 * k3 * k6 + k2 * k5 * k0) - k3 * k6 * (wheelbase + c);
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(lambda);
+    let (k4, k5) = ::libm::sincos(theta);
+    let k6 = k3 * k5;
+    let k7 = k1 * k6;
+    let k8 = k2 * k1;
+    let k9 = k8 * k4;
+    let k10 = -(rF * k3) - c * k2;
+    let k11 = rR * k1;
+    let k12 = k1 * k4;
+    let k13 = k12 * k3;
+    let (k14, k15) = ::libm::sincos(delta);
+    let k16 = k15 * k3;
+    let k17 = k6 * k8;
+    let k18 = k0 * k14;
+    let k19 = k5 * k8;
+    let k20 = k15 * k0 + k19 * k14 + k13 * k14;
+    let k21 = k20 * k20;
+    let k22 = ::libm::sqrt(1.0 - k21);
+    out[0] = (k7 - k9) * k10 + k11 * k5
+        + (wheelbase - (wheelbase + c + k2 * k10))
+            * (-(k13 * k16) + k17 - k2 * k9 - k17 * k15 + k18 * k3) - k11
+        - k12 * (wheelbase + c) + -(rF * k21) / k22 + rF / k22
+        + (k9 * k16 - k3 * k9 + k3 * k7 + k2 * k15 * k19 - k2 * k18) * (-rF - k3 * k10);
     check_finite(out, "residual_position")
 }
 
@@ -2395,192 +2516,217 @@ pub fn residual_velocity(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(thetaR);
-    let (k2, k3) = ::libm::sincos(theta);
-    let k4 = k1 * k3 - k0 * k2;
-    let (k5, k6) = ::libm::sincos(phi);
-    let k7 = k3 * k0;
-    let k8 = k1 * k2;
-    let k9 = k7 + k8;
-    let k10 = -k7 - k8;
-    let k11 = -(rR * k4 * k6 * k9) - rR * k4 * k6 * k10;
-    let (k12, k13) = ::libm::sincos(psi);
-    let k14 = k4 * k13 + k5 * k10 * k12;
-    let k15 = k13 * k9 + k4 * k5 * k12;
-    let k16 = -(rR * k5 * k13);
-    let k17 = -(k11 * k6 * k12) + rR * k4 * k5 * k14 + rR * k5 * k15 * k9 + k16;
-    let (k18, k19) = ::libm::sincos(lambda);
-    let (k20, k21) = ::libm::sincos(delta);
-    let k22 = k18 * k3 * k20 + k19 * k2 * k20;
-    let k23 = k21 * k6;
-    let k24 = -(k5 * k22) + k23;
-    let k25 = k18 * k2 * k20 - k19 * k3 * k20;
-    let k26 = k24 * k13 + k25 * k12;
-    let (k27, k28) = ::libm::sincos(thetaF);
-    let k29 = k21 * k27 * k19 + k18 * k28;
-    let k30 = -(k18 * k21 * k27) + k19 * k28;
-    let k31 = -(k29 * k2) + k30 * k3;
-    let k32 = k5 * k27 * k20 + k6 * k31;
-    let k33 = k21 * k5;
-    let k34 = k33 + k6 * k19 * k2 * k20 + k18 * k6 * k3 * k20;
-    let k35 = k34 * k34;
-    let k36 = 1.0 - k35;
-    let k37 = ::libm::sqrt(k36);
-    let k38 = -(k27 * k19) - k18 * k21 * k28;
-    let k39 = -(k18 * k27) + k21 * k19 * k28;
-    let k40 = k38 * k3 - k39 * k2;
-    let k41 = k6 * k40 + k5 * k28 * k20;
-    let k42 = rF * k27 * k32 / k37 + rF * k28 * k41 / k37;
-    let k43 = k33 + k6 * k22;
-    let k44 = -(rF * k34) / k37 + rF * k43 / k37;
-    let k45 = -(k5 * k40) + k6 * k28 * k20;
-    let k46 = k3 * k39 + k38 * k2;
-    let k47 = k13 * k45 + k46 * k12;
-    let k48 = -(rF * k19) - c * k18;
-    let k49 = k19 * k48;
-    let k50 = -rF - k49;
-    let k51 = k18 * k48;
-    let k52 = wheelbase - (wheelbase + c + k51);
-    let k53 = -(k18 * k50) + k52 * k19;
-    let k54 = k6 * k27 * k20 - k5 * k31;
-    let k55 = k3 * k29 + k30 * k2;
-    let k56 = k13 * k54 + k55 * k12;
-    let k57 = k26 * k42 - k44 * k28 * k47 + k26 * k53 - k56 * k27 * k44;
-    let k58 = k13 * k25 - k24 * k12;
-    let k59 = k13 * k55 - k54 * k12;
-    let k60 = -(k45 * k12) + k13 * k46;
-    let k61 = k58 * k42 + k58 * k53 - k59 * k27 * k44 - k60 * k44 * k28;
-    let k62 = k13 * k57 - k61 * k12;
-    let k63 = k9 * k12 - k4 * k5 * k13;
-    let k64 = k4 * k12 - k5 * k13 * k10;
-    let k65 = -(rR * k5 * k12);
-    let k66 = rR * k5 * k9 * k63 + k11 * k6 * k13 + rR * k4 * k5 * k64 + k65;
-    let k67 = k19 * k3 - k18 * k2;
-    let k68 = k52 * k18 + k19 * k50;
-    let k69 = -(k21 * k19 * k2) - k18 * k21 * k3;
-    let k70 = k5 * k20;
-    let k71 = k67 * k6 * k53 - k68 * (k69 * k6 + k70);
-    let k72 = -(k18 * k21 * k2) + k21 * k19 * k3;
-    let k73 = -(k69 * k5) + k6 * k20;
-    let k74 = k72 * k12 + k13 * k73;
-    let k75 = rF * k43 * k32 / k37 - k44 * k32;
-    let k76 = k2 * k12 - k5 * k13 * k3;
-    let k77 = wheelbase + c;
-    let k78 = -(k18 * k5 * k48) - k5 * k77;
-    let k79 = k19 * k2 + k18 * k3;
-    let k80 = -(k67 * k5 * k13) + k79 * k12;
-    let k81 = rR * k5;
-    let k82 = k5 * k19 * k48 + k81;
-    let k83 = k5 * k13 * k2 + k3 * k12;
-    let k84 = rR * k6 * k2;
-    let k85 = k6 * k3 * k77;
-    let k86 = k84 + k85 + k6 * k19 * k48 * k2 + k18 * k6 * k3 * k48;
-    let k87 = -(rF * k43 * k41) / k37 + k44 * k41;
-    let k88 = k26 * k71 + k74 * k43 * k68 + k47 * k75 + k76 * k78 - k43 * k80 * k53
-        + k82 * k83 + k6 * k13 * k86 + k56 * k87 + k65;
-    let k89 = k79 * k13 + k67 * k5 * k12;
-    let k90 = k13 * k3 - k5 * k2 * k12;
-    let k91 = k13 * k2 + k5 * k3 * k12;
-    let k92 = -(k73 * k12) + k13 * k72;
-    let k93 = -(k6 * k86 * k12) - k43 * k53 * k89 + k90 * k82 + k91 * k78
-        + k43 * k92 * k68 + k60 * k75 + k59 * k87 + k58 * k71 + k16;
-    let k94 = -(k13 * k66) + k13 * k88 - k12 * k93 + k17 * k12;
-    let k95 = -k70 + k18 * k21 * k6 * k3 + k21 * k6 * k19 * k2;
-    let k96 = rF * k95 * k34;
-    let k97 = ::libm::pow(k36, 1.5);
-    let k98 = (-(k18 * k21 * k5) - k18 * k6 * k19 * k2 * k20 - k18 * k18 * k6 * k3 * k20)
-        * k50 + k96 / k97 + -(rF * k95 * k34 * k35) / k97 + -(2.0 * k96) / k37
-        + k52 * (k6 * k19 * k19 * k2 * k20 + k21 * k5 * k19 + k18 * k6 * k19 * k3 * k20);
-    let k99 = rR * k15 * k9;
-    let k100 = rR * k4 * k14;
-    let k101 = k99 + k100;
-    let k102 = k12 * k101;
-    let k103 = k44 * k28 * k20 + -(rF * k21 * k41) / k37;
-    let k104 = rF * k21 * k32 / k37 - k27 * k44 * k20;
-    let k105 = rF * k27 * k41 * k20 / k37 + -(rF * k28 * k32 * k20) / k37;
-    let k106 = rR + k49;
-    let k107 = -k77 - k51;
-    let k108 = k74 * k21 * k68 + k56 * k103 + k47 * k104 + k26 * k105 + k106 * k83
-        - k80 * k21 * k53 + k107 * k76 - k26 * k68 * k20;
-    let k109 = k59 * k103 + k58 * k105 + k60 * k104 + k21 * k92 * k68 + k106 * k90
-        - k21 * k53 * k89 - k58 * k68 * k20 + k107 * k91;
-    let k110 = rR * k9 * k63;
-    let k111 = rR * k4 * k64;
-    let k112 = k110 + k111;
-    let k113 = k13 * k112;
-    let k114 = k102 + k13 * k108 - k109 * k12 - k113;
-    let k115 = k99 + k100 + -(k17 * k114) / k94;
-    let k116 = k6 * k19 * k3 * k20 - k18 * k6 * k2 * k20;
-    let k117 = rF * k34 * k116;
-    let k118 = k52
-        * (k18 * k21 * k6 * k19 * k2 - k18 * k18 * k6 * k3 - k21 * k6 * k19 * k19 * k3
-            - k18 * k6 * k19 * k2) + -(rF * k34 * k35 * k116) / k97 + -(2.0 * k117) / k37
-        + (-(k18 * k6 * k3) - k6 * k19 * k2) * k48 + k117 / k97
-        + (-(k6 * k19 * k19 * k2) + k18 * k21 * k6 * k19 * k3 - k18 * k6 * k19 * k3
-            - k18 * k18 * k21 * k6 * k2) * k50 - k84 - k85;
-    let k119 = k13 * k93 + k88 * k12 - k17 * k13 - k66 * k12;
-    let k120 = k13 * k101;
-    let k121 = k112 * k12;
-    let k122 = -(k119 * k114) / k94 + k13 * k109 - k120 + k108 * k12 - k121;
-    let k123 = k98 * k122 / k118 - (k57 * k12 + k13 * k61) + k119 * k62 / k94;
-    let k124 = -(rF * k56 * k41) / k37 + rF * k47 * k32 / k37;
-    let k125 = rF * k60 * k32 / k37 + -(rF * k59 * k41) / k37;
-    let k126 = k13 * k124 - k125 * k12;
-    let k127 = -(k119 * k126) / k94 + k124 * k12 + k13 * k125;
-    let k128 = k94 * k127;
-    let k129 = -k102;
-    let k130 = k129 + k113;
-    let k131 = -(k119 * k130) / k94 + k120 + k121;
-    let k132 = -(rF * k46 * k32) / k37 + rF * k55 * k41 / k37;
-    let k133 = -(k19 * k3 * k48) + k18 * k48 * k2 - rR * k3 + k2 * k77;
-    let k134 = -(k68 * k72) + k79 * k53;
-    let k135 = -(rF * k25 * k41) / k37 + k44 * k46;
-    let k136 = rF * k32 * k25 / k37 - k44 * k55;
-    let k137 = -(rR * k6 * k12);
-    let k138 = k58 * k132 - k6 * k133 * k12 + k58 * k134 + k92 * k68 * k25 + k59 * k135
-        - k53 * k25 * k89 + k60 * k136 + k137;
-    let k139 = rR * k6 * k13;
-    let k140 = k6 * k133 * k13 + k74 * k68 * k25 + k47 * k136 + k139 - k80 * k53 * k25
-        + k135 * k56 + k26 * k132 + k26 * k134;
-    let k141 = -(-(k138 * k12) + k13 * k140);
-    let k142 = -(rR * k9 * k9) - rR * k4 * k4;
-    let k143 = -(k6 * k142 * k12) + k137;
-    let k144 = -(k143 * k12);
-    let k145 = k139 + k6 * k13 * k142;
-    let k146 = k13 * k145;
-    let k147 = k141 + k144 + k146;
-    let k148 = k23 - k5 * k19 * k2 * k20 - k18 * k5 * k3 * k20;
-    let k149 = rF * k34 * k148;
-    let k150 = -(rF * k34 * k148 * k35) / k97 + -(2.0 * k149) / k37
-        + (-(k18 * k21 * k5 * k19 * k2) - k18 * k6 * k20 - k18 * k18 * k21 * k5 * k3
-            + k18 * k5 * k19 * k2 - k5 * k19 * k19 * k3) * k50 - rR * k5 * k3
-        + k48 * (-(k5 * k19 * k3) + k18 * k5 * k2)
-        + k52
-            * (k18 * k18 * k5 * k2 + k6 * k19 * k20 + k18 * k21 * k5 * k19 * k3
-                - k18 * k5 * k19 * k3 + k21 * k5 * k19 * k19 * k2) + k149 / k97
-        + k5 * k2 * k77 + k81;
-    let k151 = k13 * k143 + -(k147 * k119) / k94 - (k140 * k12 + k138 * k13) + k145 * k12
-        + k122 * k150 / k118;
-    let k152 = k110 + k111 + -(k66 * k114) / k94;
-    out[0] = u_x
-        - u_delta * (k17 * k62 / k94 + k98 * k115 / k118 + k17 * k123 * k126 / k128)
-        - u_thetaR * (-k101 + -(k17 * k130) / k94 + k17 * k131 * k126 / k128)
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(psi);
+    let k4 = k1 * k2;
+    let (k5, k6) = ::libm::sincos(theta);
+    let (k7, k8) = ::libm::sincos(thetaR);
+    let k9 = k6 * k7;
+    let k10 = k8 * k5;
+    let k11 = k9 + k10;
+    let k12 = k8 * k6 - k7 * k5;
+    let k13 = rR * k12;
+    let k14 = k1 * k13;
+    let k15 = -k9 - k10;
+    let k16 = -(k11 * k14) - k15 * k14;
+    let k17 = rR * k0;
+    let k18 = -(k3 * k17);
+    let k19 = k12 * k17;
+    let k20 = k0 * k2;
+    let k21 = k15 * k20 + k12 * k3;
+    let k22 = k3 * k11 + k12 * k20;
+    let k23 = k11 * k17;
+    let k24 = -(k4 * k16) + k18 + k19 * k21 + k22 * k23;
+    let k25 = k21 * k13;
+    let k26 = rR * k11;
+    let k27 = k26 * k22;
+    let k28 = k25 + k27;
+    let k29 = k28 * k2;
+    let k30 = -k29;
+    let k31 = k0 * k3;
+    let k32 = k12 * k2 - k31 * k15;
+    let k33 = k32 * k13;
+    let k34 = -(k31 * k12) + k11 * k2;
+    let k35 = k26 * k34;
+    let k36 = k33 + k35;
+    let k37 = k3 * k36;
+    let k38 = k30 + k37;
+    let (k39, k40) = ::libm::sincos(lambda);
+    let k41 = k39 * k0;
+    let k42 = -(rF * k40) - c * k39;
+    let k43 = wheelbase + c;
+    let k44 = -(k41 * k42) - k0 * k43;
+    let k45 = k5 * k2 - k31 * k6;
+    let k46 = k0 * k40;
+    let k47 = k46 * k42 + k17;
+    let k48 = k31 * k5 + k6 * k2;
+    let (k49, k50) = ::libm::sincos(delta);
+    let k51 = k0 * k49;
+    let k52 = k40 * k5;
+    let k53 = k39 * k6;
+    let k54 = -(k52 * k50) - k50 * k53;
+    let k55 = k39 * k42;
+    let k56 = wheelbase - (wheelbase + c + k55);
+    let k57 = k40 * k42;
+    let k58 = -rF - k57;
+    let k59 = k56 * k39 + k40 * k58;
+    let k60 = k40 * k6;
+    let k61 = k39 * k5;
+    let k62 = k60 - k61;
+    let k63 = -(k39 * k58) + k56 * k40;
+    let k64 = -((k51 + k1 * k54) * k59) + k62 * k1 * k63;
+    let k65 = k61 * k49 - k60 * k49;
+    let k66 = k53 * k49 + k52 * k49;
+    let k67 = k50 * k1;
+    let k68 = -(k0 * k66) + k67;
+    let k69 = k65 * k2 + k3 * k68;
+    let k70 = k50 * k0;
+    let k71 = k1 * k49;
+    let k72 = k53 * k71;
+    let k73 = k52 * k71;
+    let k74 = k70 + k72 + k73;
+    let k75 = rF * k74;
+    let k76 = k74 * k74;
+    let k77 = 1.0 - k76;
+    let k78 = ::libm::sqrt(k77);
+    let k79 = k1 * k66 + k70;
+    let k80 = -k75 / k78 + rF * k79 / k78;
+    let (k81, k82) = ::libm::sincos(thetaF);
+    let k83 = k50 * k40;
+    let k84 = -(k39 * k81) + k82 * k83;
+    let k85 = k39 * k50;
+    let k86 = -(k81 * k40) - k85 * k82;
+    let k87 = -(k84 * k5) + k86 * k6;
+    let k88 = k51 * k82 + k1 * k87;
+    let k89 = rF * k88;
+    let k90 = k80 * k88 + -(k89 * k79) / k78;
+    let k91 = k39 * k82 + k81 * k83;
+    let k92 = -(k85 * k81) + k40 * k82;
+    let k93 = -(k91 * k5) + k6 * k92;
+    let k94 = k81 * k71 - k0 * k93;
+    let k95 = k6 * k91 + k5 * k92;
+    let k96 = k3 * k94 + k95 * k2;
+    let k97 = -(k61 * k50) + k6 * k83;
+    let k98 = -(k0 * k54) + k71;
+    let k99 = (k97 * k2 + k98 * k3) * k59;
+    let k100 = k1 * k3;
+    let k101 = rR * k1 * k5;
+    let k102 = k1 * k6 * k43;
+    let k103 = k1 * k53;
+    let k104 = k52 * k1;
+    let k105 = k101 + k102 + k103 * k42 + k104 * k42;
+    let k106 = k82 * k71 - k0 * k87;
+    let k107 = k86 * k5 + k6 * k84;
+    let k108 = k106 * k3 + k107 * k2;
+    let k109 = k1 * k93 + k51 * k81;
+    let k110 = rF * k109;
+    let k111 = k110 * k79 / k78 - k109 * k80;
+    let k112 = k52 + k53;
+    let k113 = k63 * (-(k31 * k62) + k112 * k2);
+    let k114 = -(k17 * k2);
+    let k115 = k44 * k45 + k47 * k48 + k64 * k69 + k90 * k96 + k99 * k79 + k100 * k105
+        + k108 * k111 - k113 * k79 + k114;
+    let k116 = k100 * k16 + k19 * k32 + k34 * k23 + k114;
+    let k117 = (k62 * k20 + k112 * k3) * k63;
+    let k118 = k3 * k95 - k94 * k2;
+    let k119 = k3 * k5 + k6 * k20;
+    let k120 = -(k106 * k2) + k3 * k107;
+    let k121 = k3 * k65 - k68 * k2;
+    let k122 = (k97 * k3 - k98 * k2) * k59;
+    let k123 = k3 * k6 - k20 * k5;
+    let k124 = k18 - k4 * k105 - k117 * k79 + k90 * k118 + k44 * k119 + k120 * k111
+        + k121 * k64 + k122 * k79 + k123 * k47;
+    let k125 = k115 * k2 - k116 * k2 - k3 * k24 + k124 * k3;
+    let k126 = k24 * k2 - k124 * k2 - k3 * k116 + k3 * k115;
+    let k127 = k36 * k2;
+    let k128 = k3 * k28;
+    let k129 = -(k38 * k125) / k126 + k127 + k128;
+    let k130 = k108 * k110 / k78 + -(k89 * k96) / k78;
+    let k131 = k110 * k120 / k78 + -(k89 * k118) / k78;
+    let k132 = k3 * k130 - k131 * k2;
+    let k133 = k129 * k132;
+    let k134 = -(k132 * k125) / k126 + k130 * k2 + k131 * k3;
+    let k135 = k126 * k134;
+    let k136 = k85 * k0;
+    let k137 = k0 * k83;
+    let k138 = k75 * k76;
+    let k139 = k50 * k103 - k51 + k50 * k104;
+    let k140 = ::libm::pow(k77, 1.5);
+    let k141 = k139 * k75;
+    let k142 = (-(k39 * k72) - k136 - k39 * k73) * k58
+        + k56 * (k40 * k73 + k137 + k40 * k72) + -(k138 * k139) / k140 + k141 / k140
+        + -(2.0 * k141) / k78;
+    let k143 = k59 * k49;
+    let k144 = rR + k57;
+    let k145 = -(k82 * k110 * k49) / k78 + k81 * k89 * k49 / k78;
+    let k146 = k80 * k82;
+    let k147 = k146 * k49 + -(k50 * k89) / k78;
+    let k148 = k80 * k81;
+    let k149 = k50 * k110 / k78 - k148 * k49;
+    let k150 = -k43 - k55;
+    let k151 = -(k143 * k121) + k144 * k123 + k121 * k145 + k147 * k118 + k149 * k120
+        + k119 * k150 + k50 * k122 - k50 * k117;
+    let k152 = k50 * k99 - k143 * k69 + k145 * k69 + k45 * k150 + k149 * k108
+        + k147 * k96 - k50 * k113 + k144 * k48;
+    let k153 = -(k151 * k2) + k152 * k3 - k37 + k29;
+    let k154 = -k127 - k128 + -(k153 * k125) / k126 + k3 * k151 + k152 * k2;
+    let k155 = k60 * k71 - k61 * k71;
+    let k156 = k75 * k155;
+    let k157 = (-k104 - k103) * k42
+        + k56 * (k85 * k104 - k39 * k104 - k1 * k60 * k83 - k39 * k103)
+        + (k103 * k83 - k85 * k61 * k1 - k40 * k104 - k40 * k103) * k58
+        + -(2.0 * k156) / k78 + -(k138 * k155) / k140 + k156 / k140 - k101 - k102;
+    let k158 = k81 * k110 / k78 + k82 * k89 / k78;
+    let k159 = k158 * k121 - k148 * k118 - k146 * k120 + k121 * k63;
+    let k160 = k63 * k69 + k158 * k69 - k146 * k108 - k148 * k96;
+    let k161 = -(k159 * k2) + k3 * k160;
+    let k162 = k142 * k154 / k157 + k161 * k125 / k126 - (k3 * k159 + k160 * k2);
+    let k163 = k162 * k132;
+    let k164 = k25 + k27 + -(k24 * k153) / k126;
+    let k165 = -(k65 * k89) / k78 + k80 * k107;
+    let k166 = -(rR * k4);
+    let k167 = -(k107 * k110) / k78 + k95 * k89 / k78;
+    let k168 = -(k80 * k95) + k65 * k110 / k78;
+    let k169 = -(k97 * k59) + k112 * k63;
+    let k170 = k5 * k43;
+    let k171 = k61 * k42 - k60 * k42 - rR * k6 + k170;
+    let k172 = k165 * k118 - k65 * k117 + k166 + k167 * k121 + k168 * k120 + k169 * k121
+        - k171 * k4 + k65 * k122;
+    let k173 = rR * k100;
+    let k174 = -(k113 * k65) + k167 * k69 + k173 + k99 * k65 + k169 * k69 + k171 * k100
+        + k168 * k108 + k165 * k96;
+    let k175 = -(-(k172 * k2) + k3 * k174);
+    let k176 = -(k26 * k11) - k12 * k13;
+    let k177 = -(k4 * k176) + k166;
+    let k178 = -(k177 * k2);
+    let k179 = k176 * k100 + k173;
+    let k180 = k179 * k3;
+    let k181 = k175 + k178 + k180;
+    let k182 = -(k51 * k53) + k67 - k51 * k52;
+    let k183 = k75 * k182;
+    let k184 = -(k6 * k17) + (k61 * k0 - k0 * k60) * k42 + -(k138 * k182) / k140
+        + (-(k52 * k136) - k39 * k71 + k52 * k41 - k46 * k60 - k53 * k136) * k58
+        + -(2.0 * k183) / k78 + k183 / k140
+        + k56 * (-(k46 * k53) + k40 * k71 + k137 * k53 + k61 * k41 + k52 * k137) + k17
+        + k0 * k170;
+    let k185 = -(k181 * k125) / k126 + k154 * k184 / k157 + k179 * k2
+        - (k172 * k3 + k174 * k2) + k3 * k177;
+    let k186 = k132 * k185;
+    let k187 = k33 + k35 + -(k153 * k116) / k126;
+    out[0] = u_x - u_thetaR * (k24 * k133 / k135 + -(k24 * k38) / k126 - k28)
+        - u_delta * (k163 * k24 / k135 + k164 * k142 / k157 + k24 * k161 / k126)
+        - u_phi * (k24 * k186 / k135 - k177 + k164 * k184 / k157 + -(k181 * k24) / k126);
+    out[1] = u_y - u_thetaR * (-(k38 * k116) / k126 + k133 * k116 / k135 - k36)
         - u_phi
-            * (-(k147 * k17) / k94 + k17 * k151 * k126 / k128 - k143
-                + k115 * k150 / k118);
-    out[1] = u_y
-        - u_delta * (k66 * k62 / k94 + k152 * k98 / k118 + k66 * k123 * k126 / k128)
-        - u_phi
-            * (-(k147 * k66) / k94 - k145 + k66 * k151 * k126 / k128
-                + k152 * k150 / k118)
-        - u_thetaR * (-(k130 * k66) / k94 + k131 * k66 * k126 / k128 - k112);
-    out[2] = u_psi + -(u_thetaR * (k129 + -(k131 * k126) / k127 + k113)) / k94
-        + -(u_phi * (k141 + -(k151 * k126) / k127 + k144 + k146 + k114 * k150 / k118))
-            / k94
-        + -(u_delta * (-k62 + k98 * k114 / k118 + -(k123 * k126) / k127)) / k94;
-    out[3] = u_theta + u_delta * k98 / k118 + u_phi * k150 / k118;
-    out[4] = u_thetaF + -(u_thetaR * k131) / k127 + -(u_phi * k151) / k127
-        + -(u_delta * k123) / k127;
+            * (k186 * k116 / k135 + -(k181 * k116) / k126 + k187 * k184 / k157 - k179)
+        - u_delta * (k142 * k187 / k157 + k163 * k116 / k135 + k161 * k116 / k126);
+    out[2] = u_psi
+        + -(u_phi * (k175 + k178 + k153 * k184 / k157 + -k186 / k134 + k180)) / k126
+        + -(u_delta * (-k163 / k134 + k142 * k153 / k157 - k161)) / k126
+        + -(u_thetaR * (-k133 / k134 + k30 + k37)) / k126;
+    out[3] = u_theta + u_phi * k184 / k157 + u_delta * k142 / k157;
+    out[4] = u_thetaF + -(u_delta * k162) / k134 + -(u_thetaR * k129) / k134
+        + -(u_phi * k185) / k134;
     check_finite(out, "residual_velocity")
 }
 
@@ -2609,51 +2755,62 @@ pub fn position_jacobian(
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(delta);
+    let (k0, k1) = ::libm::sincos(theta);
     let (k2, k3) = ::libm::sincos(phi);
-    let (k4, k5) = ::libm::sincos(lambda);
-    let (k6, k7) = ::libm::sincos(theta);
-    let k8 = k1 * k2 + k3 * k5 * k6 * k0 + k4 * k3 * k7 * k0;
-    let k9 = ::libm::sqrt(1.0 - k8 * k8);
-    let k10 = 1.0 / (2.0 * k9);
-    let k11 = k1 * k3 - k2 * k5 * k6 * k0 - k4 * k2 * k7 * k0;
-    let k12 = k8 * k11;
-    let k13 = k12 + k12;
-    let k14 = rF / k9;
-    let k15 = rF * k8 * k11;
-    let k16 = -(rF * k8 * k8) / k9;
-    let k17 = -(rF * k5) - c * k4;
-    let k18 = -rF - k5 * k17;
-    let k19 = wheelbase - (wheelbase + c + k4 * k17);
-    let k20 = wheelbase + c;
-    let k21 = k3 * k5 * k7 * k0 - k4 * k3 * k6 * k0;
-    let k22 = rF * k8 * k21;
-    let k23 = k8 * k21;
-    let k24 = k23 + k23;
-    let k25 = -(k2 * k0) + k4 * k1 * k3 * k7 + k1 * k3 * k5 * k6;
-    let k26 = k25 * k8;
-    let k27 = k26 + k26;
-    let k28 = rF * k25 * k8;
+    let k4 = rR * k2;
+    let (k5, k6) = ::libm::sincos(lambda);
+    let k7 = k5 * k3;
+    let (k8, k9) = ::libm::sincos(delta);
+    let k10 = k7 * k8;
+    let k11 = k6 * k0;
+    let k12 = k11 * k3;
+    let k13 = k10 * k1 + k9 * k2 + k12 * k8;
+    let k14 = k5 * k2;
+    let k15 = k11 * k2;
+    let k16 = -(k14 * k1 * k8) + k9 * k3 - k15 * k8;
+    let k17 = k13 * k16;
+    let k18 = k17 + k17;
+    let k19 = ::libm::sqrt(1.0 - k13 * k13);
+    let k20 = 1.0 / (2.0 * k19);
+    let k21 = k20 * (rF / k19);
+    let k22 = k6 * k1;
+    let k23 = k2 * k22;
+    let k24 = k14 * k0;
+    let k25 = -(rF * k6) - c * k5;
+    let k26 = wheelbase - (wheelbase + c + k5 * k25);
+    let k27 = k3 * k8;
+    let k28 = k9 * k14;
+    let k29 = k9 * k6;
+    let k30 = wheelbase + c;
+    let k31 = k5 * k1;
+    let k32 = -rF - k6 * k25;
+    let k33 = rF * k13;
+    let k34 = k33 * k16;
+    let k35 = k20 * (-(k33 * k13) / k19);
+    let k36 = k9 * k7;
+    let k37 = k6 * k12;
+    let k38 = -(k10 * k0) + k22 * k27;
+    let k39 = k38 * k13;
+    let k40 = k39 + k39;
+    let k41 = k33 * k38;
+    let k42 = -(k2 * k8) + k36 * k1 + k9 * k12;
+    let k43 = k13 * k42;
+    let k44 = k43 + k43;
+    let k45 = k33 * k42;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
-    out[3] = k10 * k13 * k14 / k9 + (-(k15 + k15) + k10 * k16 * k13) / k9
-        + (-(k4 * k1 * k2 * k5 * k6) - k4 * k3 * k0 - k4 * k4 * k1 * k2 * k7
-            + k4 * k2 * k5 * k6 - k2 * k5 * k5 * k7) * k18 - rR * k2 * k7
-        + k17 * (-(k2 * k5 * k7) + k4 * k2 * k6)
-        + k19
-            * (k4 * k4 * k2 * k6 + k3 * k5 * k0 + k4 * k1 * k2 * k5 * k7
-                - k4 * k2 * k5 * k7 + k1 * k2 * k5 * k5 * k6) + k2 * k6 * k20 + rR * k2;
-    out[4] = (-(k22 + k22) + k10 * k16 * k24) / k9 + k10 * k24 * k14 / k9
-        + k19
-            * (k4 * k1 * k3 * k5 * k6 - k4 * k4 * k3 * k7 - k1 * k3 * k5 * k5 * k7
-                - k4 * k3 * k5 * k6) + (-(k4 * k3 * k7) - k3 * k5 * k6) * k17
-        + (-(k3 * k5 * k5 * k6) + k4 * k1 * k3 * k5 * k7 - k4 * k3 * k5 * k7
-            - k4 * k4 * k1 * k3 * k6) * k18 - rR * k3 * k6 - k3 * k7 * k20;
-    out[5] = (-(k4 * k1 * k2) - k4 * k3 * k5 * k6 * k0 - k4 * k4 * k3 * k7 * k0) * k18
-        + k10 * k14 * k27 / k9
-        + k19 * (k3 * k5 * k5 * k6 * k0 + k1 * k2 * k5 + k4 * k3 * k5 * k7 * k0)
-        + (k10 * k16 * k27 - (k28 + k28)) / k9;
+    out[3] = -(k1 * k4) + k18 * k21 / k19 + (-k23 + k24) * k25
+        + k26 * (-(k14 * k22) + k5 * k24 + k6 * k27 + k22 * k28 + k15 * k29)
+        + k2 * k0 * k30 + k4
+        + (-(k31 * k28) - k6 * k23 + k11 * k14 - k11 * k28 - k10) * k32
+        + (-(k34 + k34) + k35 * k18) / k19;
+    out[4] = k32 * (-(k36 * k5 * k0) - k37 + k36 * k22 - k22 * k7)
+        + (-k12 - k1 * k7) * k25 + (k35 * k40 - (k41 + k41)) / k19
+        + k26 * (k36 * k11 - k11 * k7 - k3 * k22 * k29 - k31 * k7) + k21 * k40 / k19
+        - rR * k3 * k0 - k3 * k1 * k30;
+    out[5] = (-k28 - k10 * k11 - k10 * k31) * k32 + k21 * k44 / k19
+        + (-(k45 + k45) + k35 * k44) / k19 + k26 * (k10 * k22 + k8 * k37 + k2 * k29);
     out[6] = 0.0;
     out[7] = 0.0;
     check_finite(out, "position_jacobian")
@@ -2700,7 +2857,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 10126;
+pub const U_DOT_OPS: usize = 6211;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

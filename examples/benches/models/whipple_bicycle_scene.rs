@@ -2,11 +2,11 @@
 // Model `whipple_bicycle_scene`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 2568 adds, 4329 muls, 858 divs, 2 pow, 7 sincos, 1 sqrt (7765 total)
-//   constraint_matrix: 239 adds, 525 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (838 total)
-//   residual_position: 23 adds, 57 muls, 2 divs, 4 sincos, 1 sqrt (87 total)
-//   residual_velocity: 253 adds, 539 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (866 total)
-//   position_jacobian: 54 adds, 157 muls, 9 divs, 4 sincos, 1 sqrt (225 total)
+//   u_dot: 2568 adds, 3149 muls, 858 divs, 2 pow, 7 sincos, 1 sqrt (6585 total)
+//   constraint_matrix: 239 adds, 387 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (700 total)
+//   residual_position: 23 adds, 36 muls, 2 divs, 4 sincos, 1 sqrt (66 total)
+//   residual_velocity: 253 adds, 401 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (728 total)
+//   position_jacobian: 54 adds, 89 muls, 9 divs, 4 sincos, 1 sqrt (157 total)
 
 /// Model name.
 pub const NAME: &str = "whipple_bicycle_scene";
@@ -162,1697 +162,1738 @@ pub fn u_dot(
     let lambda = p[0];
     let T_phi = w[0];
     let T_delta = w[1];
-    let (k0, k1) = ::libm::sincos(lambda);
-    let k2 = -(0.35 * k1) - 0.08 * k0;
-    let k3 = k0 * k2;
-    let k4 = -(1.1 + k3);
-    let k5 = 1.02 + k4;
-    let k6 = k1 * k2;
-    let k7 = -k6;
-    let k8 = -0.35 + k7;
-    let k9 = k5 * k1 - k0 * k8;
-    let (k10, k11) = ::libm::sincos(theta);
-    let k12 = k1 * k11 - k0 * k10;
-    let (k13, k14) = ::libm::sincos(delta);
-    let k15 = k0 * k10 * k13;
-    let k16 = k1 * k11 * k13;
-    let k17 = k15 - k16;
-    let k18 = k9 * k12 * k17;
-    let k19 = k0 * k11 * k13 + k1 * k10 * k13;
-    let k20 = k5 * k0 + k1 * k8;
-    let k21 = k0 * k14 * k10;
-    let k22 = k14 * k1 * k11;
-    let k23 = -k21 + k22;
-    let k24 = k1 * k10;
-    let k25 = k0 * k11;
-    let k26 = k24 + k25;
-    let k27 = -(k20 * k23) + k26 * k9;
-    let k28 = k19 * k27;
-    let k29 = k14 * k1 * k10;
-    let k30 = k0 * k14 * k11;
-    let k31 = -k29 - k30;
-    let k32 = k31 * k20 * k17;
-    let k33 = -k18 + k28 + k32;
-    let (k34, k35) = ::libm::sincos(phi);
-    let k36 = 29.43 * k33 * k35;
-    let (k37, k38) = ::libm::sincos(psi);
-    let k39 = k35 * k38;
-    let k40 = 0.3 * k39;
-    let (k41, k42) = ::libm::sincos(thetaR);
-    let k43 = k42 * k11;
-    let k44 = k41 * k10;
-    let k45 = k43 - k44;
-    let k46 = k11 * k41;
-    let k47 = k42 * k10;
-    let k48 = k46 + k47;
-    let k49 = -(0.3 * k45 * k45) - 0.3 * k48 * k48;
-    let k50 = k35 * k38 * k49;
-    let k51 = k40 + k50;
-    let k52 = k38 * k51;
-    let k53 = k35 * k37;
-    let k54 = -(0.3 * k53);
-    let k55 = -(k35 * k49 * k37) + k54;
-    let k56 = -(k55 * k37);
-    let k57 = k14 * k35;
-    let k58 = -(k34 * k19) + k57;
-    let k59 = k38 * k17 - k58 * k37;
-    let (k60, k61) = ::libm::sincos(thetaF);
-    let k62 = k14 * k60 * k1;
-    let k63 = k0 * k61;
-    let k64 = k62 + k63;
-    let k65 = k11 * k64;
-    let k66 = k0 * k14 * k60;
-    let k67 = k1 * k61;
-    let k68 = -k66 + k67;
-    let k69 = k68 * k10;
-    let k70 = k65 + k69;
-    let k71 = k35 * k60 * k13;
-    let k72 = -(k64 * k10) + k68 * k11;
-    let k73 = k71 - k34 * k72;
-    let k74 = k38 * k70 - k73 * k37;
-    let k75 = -(k0 * k60) + k14 * k1 * k61;
-    let k76 = k11 * k75;
-    let k77 = -(k60 * k1) - k0 * k14 * k61;
-    let k78 = k77 * k10;
-    let k79 = k76 + k78;
-    let k80 = k14 * k34;
-    let k81 = k35 * k1 * k10 * k13;
-    let k82 = k0 * k35 * k11 * k13;
-    let k83 = k80 + k81 + k82;
-    let k84 = k83 * k83;
-    let k85 = 1.0 - k84;
-    let k86 = ::libm::sqrt(k85);
-    let k87 = k35 * k19;
-    let k88 = k80 + k87;
-    let k89 = -(0.35 * k83) / k86 + 0.35 * k88 / k86;
-    let k90 = k79 * k89;
-    let k91 = k77 * k11 - k75 * k10;
-    let k92 = k35 * k91;
-    let k93 = k34 * k61 * k13;
-    let k94 = k92 + k93;
-    let k95 = k17 * k94;
-    let k96 = k90 + -(0.35 * k95) / k86;
-    let k97 = k35 * k13;
-    let k98 = -(k31 * k34) + k97;
-    let k99 = -(k98 * k37) + k38 * k23;
-    let k100 = -(k34 * k91) + k35 * k61 * k13;
-    let k101 = -(k100 * k37) + k38 * k79;
-    let k102 = k34 * k60 * k13;
-    let k103 = k35 * k72;
-    let k104 = k102 + k103;
-    let k105 = -(k70 * k89) + 0.35 * k104 * k17 / k86;
-    let k106 = -(0.35 * k79 * k104) / k86 + 0.35 * k70 * k94 / k86;
-    let k107 = -(k1 * k11 * k2);
-    let k108 = -(0.3 * k11);
-    let k109 = k0 * k2 * k10;
-    let k110 = 1.1 * k10;
-    let k111 = k107 + k108 + k109 + k110;
-    let k112 = k26 * k38 + k12 * k34 * k37;
-    let k113 = k59 * k27 + k74 * k96 + k54 + k99 * k20 * k17 + k101 * k105 + k106 * k59
-        - k35 * k37 * k111 - k9 * k17 * k112;
-    let k114 = k38 * k73;
-    let k115 = k70 * k37;
-    let k116 = k114 + k115;
-    let k117 = k12 * k34 * k38;
-    let k118 = k26 * k37;
-    let k119 = -k117 + k118;
-    let k120 = k35 * k38 * k111;
-    let k121 = k58 * k38;
-    let k122 = k17 * k37;
-    let k123 = k121 + k122;
-    let k124 = k38 * k100;
-    let k125 = k79 * k37;
-    let k126 = k124 + k125;
-    let k127 = k23 * k37;
-    let k128 = k38 * k98;
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(lambda);
+    let k4 = -(0.35 * k3) - 0.08 * k2;
+    let k5 = k2 * k4;
+    let k6 = -(1.1 + k5);
+    let k7 = 1.02 + k6;
+    let k8 = k3 * k4;
+    let k9 = -k8;
+    let k10 = -0.35 + k9;
+    let k11 = k7 * k2 + k3 * k10;
+    let (k12, k13) = ::libm::sincos(delta);
+    let k14 = k2 * k12;
+    let (k15, k16) = ::libm::sincos(theta);
+    let k17 = k14 * k15;
+    let k18 = k3 * k12;
+    let k19 = k18 * k16;
+    let k20 = k17 - k19;
+    let k21 = k11 * k20;
+    let k22 = k13 * k3;
+    let k23 = k22 * k15;
+    let k24 = k2 * k13;
+    let k25 = k24 * k16;
+    let k26 = -k23 - k25;
+    let k27 = k21 * k26;
+    let k28 = k7 * k3 - k2 * k10;
+    let k29 = k3 * k16 - k2 * k15;
+    let k30 = k28 * k29;
+    let k31 = k30 * k20;
+    let k32 = k14 * k16;
+    let k33 = k18 * k15;
+    let k34 = k32 + k33;
+    let k35 = k3 * k15;
+    let k36 = k2 * k16;
+    let k37 = k35 + k36;
+    let k38 = k24 * k15;
+    let k39 = k16 * k22;
+    let k40 = -k38 + k39;
+    let k41 = k37 * k28 - k11 * k40;
+    let k42 = k34 * k41;
+    let k43 = k27 - k31 + k42;
+    let k44 = 29.43 * k1 * k43;
+    let k45 = k5 * k15;
+    let k46 = -(0.3 * k16);
+    let k47 = -(k8 * k16);
+    let k48 = -0.7 + k9;
+    let k49 = 0.9 + k6;
+    let k50 = k3 * k48 + k2 * k49;
+    let k51 = k50 * k12;
+    let k52 = k20 * k51;
+    let k53 = k3 * k49 - k2 * k48;
+    let k54 = k37 * k53 - k40 * k50;
+    let k55 = k13 * k54;
+    let k56 = 1.1 * k15;
+    let k57 = 0.3 + k45 + k46 + k47 + k52 + k55 + k56;
+    let k58 = 39.24 * k0 * k57;
+    let k59 = k13 * k41;
+    let k60 = k11 * k12;
+    let k61 = k20 * k60;
+    let k62 = 0.3 + k45 + k46 + k47 + k59 + k61 + k56;
+    let k63 = 29.43 * k0 * k62;
+    let k64 = k0 * k15;
+    let k65 = k13 * k1;
+    let k66 = k0 * k16;
+    let k67 = -(k18 * k64) + k65 - k14 * k66;
+    let k68 = k13 * k0;
+    let k69 = k1 * k15;
+    let k70 = k69 * k18;
+    let k71 = k1 * k16;
+    let k72 = k14 * k71;
+    let k73 = k68 + k70 + k72;
+    let k74 = k67 * k73;
+    let k75 = k73 * k73;
+    let k76 = 1.0 - k75;
+    let k77 = ::libm::pow(k76, 1.5);
+    let k78 = 0.3 * k0;
+    let k79 = k3 * k66;
+    let k80 = k2 * k64;
+    let k81 = -(0.3 * k66);
+    let k82 = k2 * k66;
+    let k83 = k82 * k3;
+    let k84 = k82 * k22;
+    let k85 = k64 * k3;
+    let k86 = ::libm::sqrt(k76);
+    let k87 = k2 * k85;
+    let k88 = -(k22 * k80);
+    let k89 = k73 * k75;
+    let k90 = 0.35 * k74 / k77 + k78 + k4 * (-k79 + k80) + k81
+        + k7 * (-k83 + k84 + k85 * k22 + k2 * k80 + k18 * k1) + -(0.7 * k74) / k86
+        + (k87 - k1 * k14 - k3 * k79 - k24 * k82 + k88) * k10 + -(0.35 * k89 * k67) / k77
+        + 1.1 * k64;
+    let (k91, k92) = ::libm::sincos(psi);
+    let k93 = k1 * k91;
+    let (k94, k95) = ::libm::sincos(thetaR);
+    let k96 = k95 * k16;
+    let k97 = k94 * k15;
+    let k98 = k96 - k97;
+    let k99 = k98 * k1;
+    let k100 = k16 * k94;
+    let k101 = k95 * k15;
+    let k102 = -k100 - k101;
+    let k103 = k100 + k101;
+    let k104 = -(0.3 * k99 * k102) - 0.3 * k99 * k103;
+    let k105 = k0 * k91;
+    let k106 = k92 * k103 + k98 * k105;
+    let k107 = k103 * k106;
+    let k108 = k98 * k0;
+    let k109 = k102 * k105 + k98 * k92;
+    let k110 = k0 * k92;
+    let k111 = -(0.3 * k110);
+    let k112 = -(k93 * k104) + 0.3 * k0 * k107 + 0.3 * k108 * k109 + k111;
+    let k113 = k64 * k92;
+    let k114 = k16 * k91;
+    let k115 = k113 + k114;
+    let k116 = 0.3 + k8;
+    let k117 = k115 * k116;
+    let k118 = k1 * k12;
+    let k119 = -(k0 * k26) + k118;
+    let k120 = k92 * k119;
+    let k121 = k40 * k91;
+    let k122 = k120 + k121;
+    let k123 = k13 * k11;
+    let k124 = k122 * k123;
+    let (k125, k126) = ::libm::sincos(thetaF);
+    let k127 = k2 * k126;
+    let k128 = k125 * k22;
     let k129 = k127 + k128;
-    let k130 = k116 * k96 - k9 * k119 * k17 + k40 + k120 + k123 * k106 + k105 * k126
-        + k129 * k20 * k17 + k123 * k27;
-    let k131 = k38 * k130;
-    let k132 = -(-(k113 * k37) + k131);
-    let k133 = k52 + k56 + k132;
-    let k134 = k38 * k48 + k45 * k34 * k37;
-    let k135 = -k46 - k47;
-    let k136 = -(0.3 * k45 * k35 * k135) - 0.3 * k45 * k35 * k48;
-    let k137 = k45 * k38 + k34 * k135 * k37;
-    let k138 = k34 * k38;
-    let k139 = -(0.3 * k138);
-    let k140 = 0.3 * k34 * k134 * k48 - k136 * k35 * k37 + 0.3 * k45 * k34 * k137 + k139;
-    let k141 = k35 * k1 * k2 * k10;
-    let k142 = k35 * k10;
-    let k143 = 0.3 * k142;
-    let k144 = k35 * k11;
-    let k145 = 1.1 * k144;
-    let k146 = k0 * k35 * k11 * k2;
-    let k147 = k141 + k143 + k145 + k146;
-    let k148 = -(k35 * k147 * k37);
-    let k149 = k88 * k99 * k20;
-    let k150 = k9 * k12 * k35;
-    let k151 = k31 * k35;
-    let k152 = k34 * k13;
-    let k153 = k151 + k152;
-    let k154 = -(k20 * k153);
-    let k155 = k150 + k154;
-    let k156 = k59 * k155;
-    let k157 = -(k0 * k34 * k2) - 1.1 * k34;
-    let k158 = k38 * k10;
-    let k159 = k34 * k11 * k37;
-    let k160 = k158 + k159;
-    let k161 = k157 * k160;
-    let k162 = -(k104 * k89) + 0.35 * k88 * k104 / k86;
-    let k163 = 0.3 * k34;
-    let k164 = k163 + k34 * k1 * k2;
-    let k165 = k38 * k11 - k34 * k10 * k37;
-    let k166 = k164 * k165;
-    let k167 = -(k9 * k88 * k112);
-    let k168 = k88 * k94;
-    let k169 = k89 * k94;
-    let k170 = -(0.35 * k168) / k86 + k169;
-    let k171 = k148 + k149 + k156 + k161 + k101 * k162 + k166 + k167 + k74 * k170 + k139;
-    let k172 = k45 * k37;
-    let k173 = k34 * k38 * k135;
-    let k174 = k172 - k173;
-    let k175 = k48 * k37;
-    let k176 = k45 * k34 * k38;
-    let k177 = k175 - k176;
-    let k178 = k34 * k37;
-    let k179 = -(0.3 * k178);
-    let k180 = k136 * k35 * k38;
-    let k181 = 0.3 * k45 * k34 * k174 + 0.3 * k34 * k48 * k177 + k179 + k180;
-    let k182 = k181 * k37;
-    let k183 = k123 * k155;
-    let k184 = k10 * k37;
-    let k185 = k34 * k38 * k11;
-    let k186 = k184 - k185;
-    let k187 = k157 * k186;
-    let k188 = k34 * k38 * k10;
-    let k189 = k11 * k37;
-    let k190 = k188 + k189;
-    let k191 = k164 * k190;
-    let k192 = k129 * k88 * k20;
-    let k193 = k35 * k38 * k147;
-    let k194 = -(k9 * k88 * k119);
-    let k195 = k183 + k187 + k116 * k170 + k191 + k192 + k126 * k162 + k193 + k194
-        + k179;
-    let k196 = k195 * k37;
-    let k197 = -(k38 * k140) + k38 * k171 - k182 + k196;
-    let k198 = -(k38 * k181);
-    let k199 = k195 * k38;
-    let k200 = -(k171 * k37) + k198 + k140 * k37 + k199;
-    let k201 = k51 * k37;
-    let k202 = 0.3 * k45 * k137;
-    let k203 = 0.3 * k134 * k48;
-    let k204 = k202 + k203;
-    let k205 = k38 * k204;
-    let k206 = -(0.35 * k61 * k104 * k13) / k86 + 0.35 * k60 * k94 * k13 / k86;
-    let k207 = -(k60 * k89 * k13);
-    let k208 = 0.35 * k14 * k104 / k86 + k207;
-    let k209 = 0.3 + k6;
-    let k210 = k209 * k190;
-    let k211 = k129 * k14 * k20;
-    let k212 = -(k9 * k119 * k14);
-    let k213 = -k3;
-    let k214 = -1.1 + k213;
-    let k215 = k214 * k186;
-    let k216 = k61 * k89 * k13;
-    let k217 = k14 * k94;
-    let k218 = k216 + -(0.35 * k217) / k86;
-    let k219 = -(k123 * k20 * k13);
-    let k220 = k123 * k206 + k126 * k208 + k210 + k211 + k212 + k215 + k116 * k218
-        + k219;
-    let k221 = k220 * k37;
-    let k222 = k214 * k160;
-    let k223 = -(k59 * k20 * k13);
-    let k224 = k14 * k99 * k20;
-    let k225 = -(k9 * k14 * k112);
-    let k226 = k165 * k209;
-    let k227 = k222 + k206 * k59 + k101 * k208 + k223 + k224 + k225 + k226 + k74 * k218;
-    let k228 = k204 * k37;
-    let k229 = 0.3 * k48 * k177;
-    let k230 = 0.3 * k45 * k174;
-    let k231 = k229 + k230;
-    let k232 = k38 * k231;
-    let k233 = -k232;
-    let k234 = k38 * k220;
-    let k235 = k228 + k233 + k234 - k227 * k37;
-    let k236 = k231 * k37;
-    let k237 = -k236;
-    let k238 = -k205 + k221 + k227 * k38 + -(k197 * k235) / k200 + k237;
-    let k239 = k0 * k14 * k34 * k1 * k11;
-    let k240 = k0 * k34 * k1 * k11;
-    let k241 = k34 * k11;
-    let k242 = -(0.3 * k241);
-    let k243 = k57 - k34 * k1 * k10 * k13 - k0 * k34 * k11 * k13;
-    let k244 = ::libm::pow(k85, 1.5);
-    let k245 = k83 * k243;
-    let k246 = -(k0 * k14 * k34 * k1 * k10);
-    let k247 = k0 * k34 * k1 * k10;
-    let k248 = k34 * k10;
-    let k249 = k5
-        * (k0 * k0 * k34 * k10 + k35 * k1 * k13 + k239 - k240
-            + k14 * k34 * k1 * k1 * k10) + k163 + k242
-        + -(0.35 * k83 * k243 * k84) / k244 + -(0.7 * k245) / k86 + 0.35 * k245 / k244
-        + k2 * (-(k34 * k1 * k11) + k0 * k34 * k10)
-        + (k246 - k0 * k35 * k13 - k0 * k0 * k14 * k34 * k11 + k247
-            - k34 * k1 * k1 * k11) * k8 + 1.1 * k248;
-    let k250 = k0 * k14 * k35 * k1 * k11;
-    let k251 = -(k0 * k35 * k1 * k11);
-    let k252 = k35 * k1 * k11 * k13 - k0 * k35 * k10 * k13;
-    let k253 = k83 * k252;
-    let k254 = k0 * k14 * k35 * k1 * k10;
-    let k255 = k0 * k35 * k1 * k10;
-    let k256 = -(0.3 * k142) + k2 * (-(k0 * k35 * k11) - k35 * k1 * k10)
-        + k8 * (-(k35 * k1 * k1 * k10) + k250 + k251 - k0 * k0 * k14 * k35 * k10)
-        + 0.35 * k253 / k244 + -(0.7 * k253) / k86
-        + k5 * (k254 - k0 * k0 * k35 * k11 - k14 * k35 * k1 * k1 * k11 - k255)
-        - 1.1 * k144 + -(0.35 * k83 * k84 * k252) / k244;
-    let k257 = k130 * k37;
-    let k258 = -(k133 * k197) / k200 + k38 * k55 + k201 + k238 * k249 / k256
-        - (k38 * k113 + k257);
-    let k259 = 0.35 * k101 * k104 / k86 + -(0.35 * k74 * k94) / k86;
-    let k260 = -(0.35 * k116 * k94) / k86 + 0.35 * k126 * k104 / k86;
-    let k261 = k260 * k37;
-    let k262 = k260 * k38;
-    let k263 = k262 - k259 * k37;
-    let k264 = k38 * k259 + k261 + -(k197 * k263) / k200;
-    let k265 = k258 / k264;
-    let k266 = k52 + k56 + k235 * k249 / k256 + k132 + -(k258 * k263) / k264;
-    let k267 = k266 / k200;
-    let k268 = -k249 / k256;
-    let k269 = 0.28 * k265 + 0.28 * k88 * k267 + 0.28 * k14 * k268 + 0.28 * k17;
-    let k270 = -k228;
-    let k271 = k232 + k270;
-    let k272 = k205 + k236 + -(k271 * k197) / k200;
-    let k273 = k272 / k264;
-    let k274 = -0.7 + k7;
-    let k275 = 0.9 + k4;
-    let k276 = k1 * k274 + k0 * k275;
-    let k277 = k17 * k276 * k13;
-    let k278 = k1 * k275 - k0 * k274;
-    let k279 = k26 * k278 - k23 * k276;
-    let k280 = k279 * k14;
-    let k281 = 1.2 + 4.0 * k277 + 4.0 * k280 + 4.0 * k111;
-    let k282 = k35 * k281 * k38;
-    let k283 = 0.6 * k11;
-    let k284 = 0.3 * k10;
-    let k285 = 25.5 + 85.0 * (k283 + k284);
-    let k286 = k35 * k38 * k285;
-    let k287 = k14 * k27;
-    let k288 = k20 * k17 * k13;
-    let k289 = 0.9 + 3.0 * k111 + 3.0 * k287 + 3.0 * k288;
-    let k290 = k35 * k38 * k289;
-    let k291 = k229 + k230 + -(k181 * k235) / k200;
-    let k292 = k200 * k264;
-    let k293 = k291 * k249 / k256 + -(k181 * k133) / k200 + k181 * k258 * k263 / k292
-        - k51;
-    let k294 = k279 * k19;
-    let k295 = k12 * k278 * k17;
-    let k296 = k31 * k17 * k276;
-    let k297 = 4.0 * k294 - 4.0 * k295 + 4.0 * k296;
-    let k298 = -(k34 * k38 * k297);
-    let k299 = 0.6 * k39;
-    let k300 = 3.0 * k28 + 3.0 * k32 - 3.0 * k18;
-    let k301 = -(k34 * k38 * k300);
-    let k302 = 3.0 * (k210 + k211 + k212 + k215 + k219)
-        + 4.0 * (k210 - k123 * k276 * k13 + k129 * k14 * k276 + k215 - k119 * k14 * k278)
-        + 85.0 * (-(0.3 * k186) - 0.6 * k190);
-    let k303 = k26 * k278 * k17;
-    let k304 = k17 * k23 * k276;
-    let k305 = k279 * k17;
-    let k306 = -(4.0 * k303) + 4.0 * k304 + 4.0 * k305;
-    let k307 = k306 * k37;
-    let k308 = k20 * k17 * k23;
-    let k309 = k17 * k27;
-    let k310 = k26 * k9 * k17;
-    let k311 = 3.0 * k308 + 3.0 * k309 - 3.0 * k310;
-    let k312 = k311 * k37;
-    let k313 = 0.3 * k144;
-    let k314 = -(0.6 * k142) + k313;
-    let k315 = -(k276 * k153);
-    let k316 = k12 * k35 * k278;
-    let k317 = k315 + k316;
-    let k318 = -(0.6 * k178) + 3.0 * (k183 + k187 + k191 + k192 + k193 + k194 + k179)
-        + 85.0 * (k35 * k38 * k314 - 0.6 * k34 * k190 + k179 - 0.3 * k34 * k186)
-        + 4.0
-            * (k187 + k191 + k317 * k123 + k129 * k88 * k276 - k88 * k119 * k278 + k193
-                + k179);
-    let k319 = k282 + k286 + k290 + 94.0 * k293 + k298 + k299 + k301 + k302 * k268 + k307
-        + k312 + k267 * k318;
-    let k320 = k181 * k272 * k263 / k292 - k231 + -(k271 * k181) / k200;
-    let k321 = -(25.5 * k248) - 51.0 * k241 - 25.5 * k34;
-    let k322 = -(0.3 * k248);
-    let k323 = -(0.3 * k34);
-    let k324 = k164 * k10;
-    let k325 = -k324;
-    let k326 = k11 * k157;
-    let k327 = k317 * k19;
-    let k328 = k88 * k12 * k278;
-    let k329 = k88 * k31 * k276;
-    let k330 = k325 + k326 + k327 - k328 + k329;
-    let k331 = 4.0 * k327 + 4.0 * k329 + 4.0 * k326 - 4.0 * k328 - 4.0 * k324;
-    let k332 = k88 * k276 * k13;
-    let k333 = k317 * k14;
-    let k334 = 4.0 * k332 + 4.0 * k333 + 4.0 * k147;
-    let k335 = k141 + k332 + k333 + k143 + k145 + k146;
-    let k336 = 2.8 * k144 - 2.4 * k142;
-    let k337 = k0 * k34 * k13;
-    let k338 = k0 * k0 * k14 + k1 * k1;
-    let k339 = k0 * k1 - k0 * k14 * k1;
-    let k340 = k339 * k10;
-    let k341 = k11 * k338 - k340;
-    let k342 = -k337 + k35 * k341;
-    let k343 = k339 * k11;
-    let k344 = k14 * k1 * k1 + k0 * k0;
-    let k345 = k343 - k344 * k10;
-    let k346 = k34 * k1 * k13;
-    let k347 = k35 * k345 + k346;
-    let k348 = 0.00708 * k342 - 0.00756 * k347;
-    let k349 = k155 * k19;
-    let k350 = k9 * k88 * k12;
-    let k351 = k88 * k31 * k20;
-    let k352 = k349 + k325 - k350 + k326 + k351;
-    let k353 = -(3.0 * k350) + 3.0 * k349 + 3.0 * k326 - 3.0 * k324 + 3.0 * k351;
-    let k354 = k26 * k88 * k278;
-    let k355 = k88 * k23 * k276;
-    let k356 = k317 * k17;
-    let k357 = k11 * k164;
-    let k358 = k157 * k10;
-    let k359 = -k354 + k355 + k356 + k357 + k358 + k323;
-    let k360 = 4.0 * k355 + 4.0 * k358 - 1.2 * k34 + 4.0 * k356 - 4.0 * k354
-        + 4.0 * k357;
-    let k361 = 2.4 * k144 - 9.2 * k142;
-    let k362 = 51.0 * k248 - 25.5 * k241;
-    let k363 = k242 + 0.6 * k248;
-    let k364 = -(0.00756 * k342) + 0.05892 * k347;
-    let k365 = k14 * k155;
-    let k366 = k88 * k20 * k13;
-    let k367 = k141 + k143 + k365 + k145 + k366 + k146;
-    let k368 = 3.0 * k365 + 3.0 * k366 + 3.0 * k147;
-    let k369 = k88 * k20 * k23;
-    let k370 = k155 * k17;
-    let k371 = k26 * k9 * k88;
-    let k372 = k369 + k370 + k357 + k358 + k323 - k371;
-    let k373 = -(0.9 * k34) - 3.0 * k371 + 3.0 * k358 + 3.0 * k357 + 3.0 * k369
-        + 3.0 * k370;
-    let k374 = (0.1405 * k12 * k12 * k35 * k35 + 11.3 * k34 * k34
-        + k321 * (k322 - 0.6 * k241 + k323) + 0.1405 * k153 * k153 + k330 * k331
-        + k334 * k335 + 0.0603 * k35 * k35 * k11 * k11 + k35 * k11 * k336 + k342 * k348
-        + k352 * k353 + 0.34 * k88 * k88 + k359 * k360 - k361 * k35 * k10
-        + 85.0 * k314 * k314 + k362 * k363 + k347 * k364)
-        + (k367 * k368 + 0.0603 * k35 * k35 * k10 * k10 + k372 * k373);
-    let k375 = 0.34 * k88 * k17;
-    let k376 = 85.0 * (-(0.3 * k34 * k160) - 0.6 * k34 * k165 - k35 * k314 * k37 + k139)
-        + 4.0
-            * (k148 + k161 + k317 * k59 - k88 * k278 * k112 + k166 + k88 * k99 * k276
-                + k139) + 3.0 * (k148 + k149 + k156 + k161 + k166 + k167 + k139)
-        - 0.6 * k138;
-    let k377 = -(k235 * k140) / k200;
-    let k378 = k202 + k377 + k203;
-    let k379 = -k55;
-    let k380 = -(k133 * k140) / k200;
-    let k381 = k258 * k140 * k263 / k292;
-    let k382 = k378 * k249 / k256 + k379 + k380 + k381;
-    let k383 = 0.1405 * k26 * k12 * k35;
-    let k384 = k344 * k11 + k340;
-    let k385 = k364 * k384;
-    let k386 = k297 * k330;
-    let k387 = k314 * k285;
-    let k388 = k372 * k311;
-    let k389 = k361 * k11;
-    let k390 = 0.1405 * k23 * k153;
-    let k391 = k306 * k359;
-    let k392 = k367 * k289;
-    let k393 = k336 * k10;
-    let k394 = k281 * k335;
-    let k395 = k343 + k338 * k10;
-    let k396 = k395 * k348;
-    let k397 = k352 * k300;
-    let k398 = k11 * k214;
-    let k399 = -(k209 * k10);
-    let k400 = -(k12 * k14 * k278) - k19 * k276 * k13 + k398 + k31 * k14 * k276 + k399;
-    let k401 = k31 * k14 * k20 + k398 - k9 * k12 * k14 + k399 - k20 * k19 * k13;
-    let k402 = k214 * k10;
-    let k403 = k11 * k209;
-    let k404 = -(k26 * k9 * k14) + k402 + k403 - k288 + k14 * k20 * k23;
-    let k405 = k402 + k403 - k277 + k14 * k23 * k276 - k26 * k14 * k278;
-    let k406 = k0 * k13;
-    let k407 = k1 * k13;
-    let k408 = -(0.00708 * k406) - 0.00756 * k407;
-    let k409 = 0.00756 * k406 + 0.05892 * k407;
-    let k410 = k400 * k331 + k321 * (-(0.3 * k10) - 0.6 * k11) + k401 * k353
-        + 0.34 * k88 * k14 + 0.1405 * k13 * k153 + k373 * k404 + k360 * k405
-        + k408 * k342 + 11.12 * k34 + k347 * k409 + k362 * (k108 + 0.6 * k10);
-    let k411 = (k267 * k374 + k375 + k376 * k382 + k383 + k385 + k386 + k387 + k388
-        + k389 + k390 + k391 + k318 * k293 + k392 + k393 + k394 + k396)
-        + (k397 + 0.28 * k88 * k265 + k268 * k410);
-    let k412 = -(k272 * k263) / k264 + k232 + k270;
-    let k413 = k412 / k200;
-    let k414 = -k204;
-    let k415 = -(k271 * k140) / k200;
-    let k416 = k272 * k140 * k263 / k292;
-    let k417 = k414 + k415 + k416;
-    let k418 = -(k35 * k285 * k37);
-    let k419 = -(k35 * k289 * k37);
-    let k420 = -(k35 * k281 * k37);
-    let k421 = k38 * k311;
-    let k422 = -(0.6 * k53);
-    let k423 = k306 * k38;
-    let k424 = 3.0 * (k222 + k223 + k224 + k225 + k226)
-        + 4.0
-            * (-(k59 * k276 * k13) + k222 + k14 * k99 * k276 + k226 - k14 * k278 * k112)
-        + 85.0 * (-(0.3 * k160) - 0.6 * k165);
-    let k425 = k34 * k297 * k37;
-    let k426 = k34 * k300 * k37;
-    let k427 = k418 + k419 + k420 + k421 + k422 + k423 + k424 * k268 + 94.0 * k382 + k425
-        + k267 * k376 + k426;
-    let k428 = k269 * k273 + k319 * k320 + k411 * k413 + 0.12 * k267 * k34 + 0.12 * k268
-        + k417 * k427;
-    let k429 = u_theta * k61 * k13 - u_delta * k60 + u_phi * k79 + u_psi * k94;
-    let k430 = u_delta + u_phi * k26 + u_psi * k12 * k35;
-    let k431 = u_theta * k13;
-    let k432 = u_phi * k23 + u_psi * k153 + k431;
-    let k433 = 0.1405 * k61 * k430 + 0.1405 * k60 * k432;
-    let k434 = -(k429 * k433);
-    let k435 = u_psi * k104 + u_delta * k61 + u_phi * k70 + u_theta * k60 * k13;
-    let k436 = -(0.1405 * k60 * k430) + 0.1405 * k61 * k432;
-    let k437 = k435 * k436;
-    let k438 = u_phi * k10;
-    let k439 = u_psi * k35 * k11;
-    let k440 = k438 + k439;
-    let k441 = u_phi * k11 - u_psi * k35 * k10;
-    let k442 = u_theta * k1 * k440 * k13 - u_phi * u_psi * k34 * k19
-        + u_phi * u_psi * k14 * k35 - u_delta * k432 + u_theta * k0 * k441 * k13;
-    let k443 = k434 + k437 + 0.28 * k442;
-    let k444 = u_theta * k1 * k13 + u_delta * k0 + u_psi * k347 + u_phi * k384;
-    let k445 = u_delta * k1 - u_theta * k0 * k13 + u_psi * k342 + u_phi * k395;
-    let k446 = -(0.00756 * k444) + 0.00708 * k445;
-    let k447 = 0.05892 * k444 - 0.00756 * k445;
-    let k448 = -(k446 * k0) + k447 * k1;
-    let k449 = k0 * k447 + k446 * k1;
-    let k450 = k448 * k430 - k449 * k432;
-    let k451 = u_theta * k14;
-    let k452 = u_phi * k17;
-    let k453 = u_psi * k88;
-    let k454 = k451 + k452 + k453;
-    let k455 = -(k448 * k454);
-    let k456 = 0.06 * k454 * k432;
-    let k457 = k455 + k456;
-    let k458 = u_thetaF * k435 * k60 + u_theta * k1 * k441 - u_theta * k0 * k440
-        + u_thetaF * k61 * k429 - u_phi * u_psi * k12 * k34;
-    let k459 = u_phi * u_psi * k35;
-    let k460 = 2.4 * k440 + 9.2 * k441;
-    let k461 = k460 * k440;
-    let k462 = 2.8 * k440 + 2.4 * k441;
-    let k463 = -(k462 * k441);
-    let k464 = u_theta * k338 * k441 - u_theta * k339 * k440 - u_phi * u_psi * k34 * k341
-        - u_delta * k0 * k454 - u_phi * u_psi * k0 * k35 * k13;
-    let k465 = -(u_phi * u_psi * k34 * k345) + u_theta * k339 * k441
-        + u_phi * u_psi * k35 * k1 * k13 - u_theta * k344 * k440 + u_delta * k1 * k454;
-    let k466 = -(0.00756 * k464) + 0.05892 * k465;
-    let k467 = u_phi * u_psi * k34 * k10;
-    let k468 = u_phi * k45 + u_psi * k35 * k135;
-    let k469 = u_psi * k45 * k35 + u_phi * k48;
-    let k470 = -(u_theta * k440);
-    let k471 = k467 + u_thetaR * k468 * k41 - u_thetaR * k42 * k469 + k470;
-    let k472 = -(u_phi * u_psi * k34 * k11);
-    let k473 = u_theta * k441;
-    let k474 = k472 + k473 + u_thetaR * k469 * k41 + u_thetaR * k468 * k42;
-    let k475 = -(u_delta * k454 * k276);
-    let k476 = u_phi * (-(u_psi * k12 * k34 * k278) - u_psi * k98 * k276);
-    let k477 = k21 - k22;
-    let k478 = u_psi * k477 * k35 + u_phi * k31;
-    let k479 = -k25 - k24;
-    let k480 = u_psi * k35 * k479 + u_phi * k12;
-    let k481 = u_theta * (-(k478 * k276) + k480 * k278);
-    let k482 = k454 * k276 * k430;
-    let k483 = k278 * k454 * k432;
-    let k484 = k475 + k476 + k481 + k482 + k483;
-    let k485 = -(0.3 * k441) - k1 * k2 * k441 + 1.1 * k440 + k0 * k2 * k440;
-    let k486 = -(k485 * k440);
-    let k487 = u_psi * k34;
-    let k488 = u_theta + k487;
-    let k489 = -(k0 * k2 * k488) - 1.1 * k488;
-    let k490 = k488 * k489;
-    let k491 = u_psi * k35;
-    let k492 = u_phi * (0.3 * k491 + u_psi * k35 * k1 * k2);
-    let k493 = k486 + k490 + k492;
-    let k494 = k493 * k11;
-    let k495 = -(0.6 * k459);
-    let k496 = u_phi * (-(1.1 * k491) - u_psi * k0 * k35 * k2);
-    let k497 = 0.3 * k488 + k1 * k2 * k488;
-    let k498 = -(k497 * k488);
-    let k499 = k485 * k441;
-    let k500 = k496 + k498 + k499;
-    let k501 = k500 * k10;
-    let k502 = -k152;
-    let k503 = k29 + k30;
-    let k504 = k502 + k503 * k35;
-    let k505 = -k431 + u_phi * k477 + u_psi * k504;
-    let k506 = -(k432 * k276) + k278 * k430;
-    let k507 = -k15 + k16;
-    let k508 = u_phi * k19 + u_psi * k35 * k507;
-    let k509 = -(u_delta * k278 * k505) - k454 * k454 * k276 + k506 * k432
-        - u_theta * k278 * k508 - u_phi * u_psi * k58 * k278;
-    let k510 = -(k278 * k454 * k454) - k506 * k430 + u_delta * k505 * k276
-        + u_theta * k276 * k508 + u_phi * u_psi * k58 * k276;
-    let k511 = k17 * k484 + k494 + k495 + k501 + k26 * k509 + k510 * k23;
-    let k512 = u_thetaR + u_theta + k487;
-    let k513 = 0.0603 * k42 * k440 + 0.0603 * k41 * k441;
-    let k514 = -(0.12 * k512 * k469) + k512 * k513;
-    let k515 = u_thetaF * k60 * k429 - u_theta * k14 * k1 * k440
-        + u_phi * u_psi * k35 * k13 - u_phi * u_psi * k31 * k34 + u_delta * k454
-        - u_theta * k0 * k14 * k441 - u_thetaF * k435 * k61;
-    let k516 = k9 * k430 - k20 * k432;
-    let k517 = -(u_theta * k9 * k508) + k516 * k432 - u_phi * u_psi * k9 * k58
-        - k20 * k454 * k454 - u_delta * k9 * k505;
-    let k518 = 0.3 * u_psi * u_psi * k34 * k34;
-    let k519 = -(k9 * k454 * k454) + u_delta * k20 * k505 - k516 * k430
-        + u_phi * u_psi * k58 * k20 + u_theta * k20 * k508;
-    let k520 = k500 * k11;
-    let k521 = -(k493 * k10);
-    let k522 = -(u_delta * k20 * k454);
-    let k523 = u_theta * (-(k478 * k20) + k9 * k480);
-    let k524 = u_phi * (-(u_psi * k9 * k12 * k34) - u_psi * k20 * k98);
-    let k525 = k9 * k454 * k432;
-    let k526 = k20 * k454 * k430;
-    let k527 = k522 + k523 + k524 + k525 + k526;
-    let k528 = 0.3 * u_phi * u_phi;
-    let k529 = k12 * k517 + k518 + k31 * k519 + k520 + k521 + k19 * k527 + k528;
-    let k530 = k497 * k440;
-    let k531 = u_psi * k34 * k10;
-    let k532 = u_psi * k34 * k11;
-    let k533 = u_phi
-        * (-(0.3 * k531) - u_psi * k0 * k34 * k11 * k2 - 1.1 * k532
-            - u_psi * k34 * k1 * k2 * k10);
-    let k534 = -k439 - k438;
-    let k535 = u_theta * (1.1 * k441 + k0 * k2 * k441 - k1 * k2 * k534 - 0.3 * k534);
-    let k536 = -(k441 * k489);
-    let k537 = u_psi * u_psi * k34 * k35;
-    let k538 = -(0.3 * k537);
-    let k539 = k530 + k510 * k13 + k533 + k14 * k484 + k535 + k536 + k538;
-    let k540 = k17 * k527 + k26 * k517 + k494 + k495 + k501 + k519 * k23;
-    let k541 = 0.0603 * k42 * k441 - 0.0603 * k440 * k41;
-    let k542 = 0.12 * k468 * k512 - k512 * k541;
-    let k543 = k434 + k437;
-    let k544 = k488 * k440;
-    let k545 = k467 + k470;
-    let k546 = k472 + k473;
-    let k547 = -(11.0 * k544) + 9.2 * k545 + 2.4 * k546 + k488 * k462;
-    let k548 = u_thetaF + k451 + k452 + k453;
-    let k549 = 0.28 * k429 * k548 - k436 * k548;
-    let k550 = k530 + k533 + k14 * k527 + k519 * k13 + k535 + k536 + k538;
-    let k551 = k488 * k441;
-    let k552 = 2.8 * k546 + 2.4 * k545 + 11.0 * k551 - k460 * k488;
-    let k553 = k541 * k469;
-    let k554 = -(k468 * k513);
-    let k555 = -(0.00756 * k465) + 0.00708 * k464;
-    let k556 = k31 * k510 + k518 + k520 + k521 + k528 + k19 * k484 + k12 * k509;
-    let k557 = 0.3 * k551;
-    let k558 = u_theta * (0.6 * k534 + 0.3 * k441);
-    let k559 = -(0.6 * k544);
-    let k560 = u_phi * (-(0.3 * k532) + 0.6 * k531);
-    let k561 = k557 + k558 + k559 + k538 + k560;
-    let k562 = -(0.06 * k454 * k430) + k449 * k454;
-    let k563 = k433 * k548 - 0.28 * k435 * k548;
-    let k564 = 0.6 * k441 + 0.3 * k440;
-    let k565 = -(k564 * k440);
-    let k566 = k488 * k488;
-    let k567 = -(0.3 * k566);
-    let k568 = k565 + k567 + k495;
-    let k569 = 0.6 * k566;
-    let k570 = -(0.3 * k459);
-    let k571 = k564 * k441;
-    let k572 = k569 + k570 + k571;
-    let k573 = (k88 * k450 + k12 * k35 * k457 + 0.1405 * k12 * k35 * k458
-        + k34 * (11.0 * k459 + k461 + k463) + k347 * k466 - 0.0603 * k35 * k471 * k10
-        + 0.0603 * k35 * k11 * k474 + k360 * k511 + k35 * k135 * k514
-        + 0.1405 * k515 * k153 + k529 * k353 + k539 * k334 + k540 * k373
-        + k542 * k45 * k35 + k88 * k543 + 0.48 * u_phi * u_psi * k34 * k35)
-        + (-(k547 * k35 * k10) + k104 * k549 + 0.34 * k88 * k442 + k550 * k368
-            + k552 * k35 * k11 + k34 * (k553 + k554) + k555 * k342 + k556 * k331
-            + 85.0 * k561 * k314 + k562 * k153 + k563 * k94
-            + k321 * (k495 + k11 * k568 + k572 * k10)
-            + k362 * (k11 * k572 + k518 + k528 - k568 * k10));
-    let k574 = 29.43 * k35 * k352 + 39.24 * k34 * k335 + 833.85 * k35 * k363
-        + 833.85 * k34 * k314 + 29.43 * k367 * k34 - k573 + 39.24 * k35 * k330;
-    let k575 = k518 + k528;
-    let k576 = k34 * k575 * k37;
-    let k577 = -(0.6 * u_phi * u_psi * k35 * k38);
-    let k578 = 0.3 * u_psi * u_psi * k34 * k35 * k35 * k37;
-    let k579 = k557 + k558 + k559 + k560;
-    let k580 = k530 + k533 + k535 + k536;
-    let k581 = -(k35 * k37 * k580);
-    let k582 = k500 * k160;
-    let k583 = k493 * k165;
-    let k584 = 2.0 * (k576 + k577 + k578)
-        + 85.0 * (k572 * k160 + k576 + k577 + k165 * k568 + k578 - k35 * k579 * k37)
+    let k130 = k24 * k125;
+    let k131 = k3 * k126;
+    let k132 = -k130 + k131;
+    let k133 = -(k129 * k15) + k16 * k132;
+    let k134 = k125 * k12;
+    let k135 = k1 * k134;
+    let k136 = -(k0 * k133) + k135;
+    let k137 = k92 * k136;
+    let k138 = k16 * k129;
+    let k139 = k15 * k132;
+    let k140 = k138 + k139;
+    let k141 = k140 * k91;
+    let k142 = k137 + k141;
+    let k143 = k126 * k12;
+    let k144 = k1 * k34;
+    let k145 = k68 + k144;
+    let k146 = 0.35 * k145 / k86 + -(0.35 * k73) / k86;
+    let k147 = k143 * k146;
+    let k148 = k0 * k143;
+    let k149 = -(k2 * k125) + k126 * k22;
+    let k150 = -(k125 * k3) - k24 * k126;
+    let k151 = -(k149 * k15) + k150 * k16;
+    let k152 = k1 * k151;
+    let k153 = k148 + k152;
+    let k154 = k13 * k153;
+    let k155 = k147 + -(0.35 * k154) / k86;
+    let k156 = k15 * k91;
+    let k157 = k92 * k66;
+    let k158 = k156 - k157;
+    let k159 = -k5;
+    let k160 = -1.1 + k159;
+    let k161 = k158 * k160;
+    let k162 = k1 * k133;
+    let k163 = k0 * k134;
+    let k164 = k162 + k163;
+    let k165 = -(0.35 * k143 * k164) / k86 + 0.35 * k153 * k134 / k86;
+    let k166 = k20 * k91;
+    let k167 = k65 - k0 * k34;
+    let k168 = k167 * k92;
+    let k169 = k166 + k168;
+    let k170 = -(k134 * k146);
+    let k171 = k170 + 0.35 * k13 * k164 / k86;
+    let k172 = k150 * k15;
+    let k173 = k16 * k149;
+    let k174 = k172 + k173;
+    let k175 = k174 * k91;
+    let k176 = -(k0 * k151) + k1 * k143;
+    let k177 = k176 * k92;
+    let k178 = k175 + k177;
+    let k179 = k110 * k29;
+    let k180 = k37 * k91;
+    let k181 = -k179 + k180;
+    let k182 = k28 * k181;
+    let k183 = -(k13 * k182);
+    let k184 = -(k60 * k169);
+    let k185 = k117 + k124 + k142 * k155 + k161 + k165 * k169 + k171 * k178 + k183
+        + k184;
+    let k186 = k185 * k92;
+    let k187 = k92 * k40 - k119 * k91;
+    let k188 = k123 * k187;
+    let k189 = -(k136 * k91) + k92 * k140;
+    let k190 = k92 * k15;
+    let k191 = k66 * k91;
+    let k192 = k190 + k191;
+    let k193 = k160 * k192;
+    let k194 = k92 * k16 - k64 * k91;
+    let k195 = k194 * k116;
+    let k196 = -(k167 * k91) + k92 * k20;
+    let k197 = -(k60 * k196);
+    let k198 = k29 * k105 + k37 * k92;
+    let k199 = k28 * k198;
+    let k200 = -(k13 * k199);
+    let k201 = k92 * k174 - k176 * k91;
+    let k202 = k188 + k189 * k155 + k193 + k195 + k197 + k200 + k201 * k171
+        + k165 * k196;
+    let k203 = 0.3 * k98 * k109;
+    let k204 = 0.3 * k107;
+    let k205 = k203 + k204;
+    let k206 = k205 * k91;
+    let k207 = k110 * k98;
+    let k208 = k103 * k91;
+    let k209 = -k207 + k208;
+    let k210 = k103 * k209;
+    let k211 = 0.3 * k210;
+    let k212 = k98 * k91;
+    let k213 = k110 * k102;
+    let k214 = k212 - k213;
+    let k215 = 0.3 * k98 * k214;
+    let k216 = k211 + k215;
+    let k217 = k92 * k216;
+    let k218 = -k217;
+    let k219 = k186 - k202 * k91 + k206 + k218;
+    let k220 = k112 * k219;
+    let k221 = k69 * k8;
+    let k222 = 0.3 * k69;
+    let k223 = k5 * k71;
+    let k224 = 1.1 * k71;
+    let k225 = k221 + k222 + k223 + k224;
+    let k226 = -(k93 * k225);
+    let k227 = 0.35 * k164 * k145 / k86 - k164 * k146;
+    let k228 = k11 * k145;
+    let k229 = k187 * k228;
+    let k230 = -(k199 * k145);
+    let k231 = -(k0 * k5) - 1.1 * k0;
+    let k232 = k231 * k192;
+    let k233 = k153 * k145;
+    let k234 = k153 * k146;
+    let k235 = -(0.35 * k233) / k86 + k234;
+    let k236 = k78 + k8 * k0;
+    let k237 = k194 * k236;
+    let k238 = k30 * k1;
+    let k239 = k0 * k12;
+    let k240 = k1 * k26;
+    let k241 = k239 + k240;
+    let k242 = -(k11 * k241);
+    let k243 = k238 + k242;
+    let k244 = k243 * k196;
+    let k245 = k226 + k201 * k227 + k229 + k230 + k232 + k235 * k189 + k237 + k244
+        + k111;
+    let k246 = k1 * k92;
+    let k247 = k246 * k104;
+    let k248 = -(0.3 * k105);
+    let k249 = k247 + 0.3 * k108 * k214 + 0.3 * k0 * k210 + k248;
+    let k250 = -(k249 * k92);
+    let k251 = k122 * k228;
+    let k252 = -(k145 * k182);
+    let k253 = k115 * k236;
+    let k254 = k246 * k225;
+    let k255 = k231 * k158;
+    let k256 = k243 * k169;
+    let k257 = k251 + k252 + k253 + k178 * k227 + k248 + k254 + k255 + k235 * k142
+        + k256;
+    let k258 = k257 * k92;
+    let k259 = -(k245 * k91) + k112 * k91 + k250 + k258;
+    let k260 = -k220 / k259;
+    let k261 = k260 + k203 + k204;
+    let k262 = k18 * k71 - k69 * k14;
+    let k263 = k73 * k262;
+    let k264 = k69 * k3;
+    let k265 = k2 * k71;
+    let k266 = k69 * k2;
+    let k267 = k266 * k22;
+    let k268 = k3 * k266;
+    let k269 = k3 * k71;
+    let k270 = k22 * k265;
+    let k271 = -(k3 * k265);
+    let k272 = -(0.3 * k69) + 0.35 * k263 / k77 + k4 * (-k264 - k265)
+        + k7 * (k267 - k268 - k2 * k265 - k22 * k269) + -(0.35 * k89 * k262) / k77
+        + -(0.7 * k263) / k86 - 1.1 * k71 + (k270 - k24 * k266 + k271 - k3 * k264) * k10;
+    let k273 = -(0.3 * k93);
+    let k274 = -(0.3 * k98 * k98) - 0.3 * k103 * k103;
+    let k275 = k273 - k93 * k274;
+    let k276 = k185 * k91;
+    let k277 = k205 * k92;
+    let k278 = k257 * k91;
+    let k279 = k249 * k91;
+    let k280 = -(k112 * k92) + k92 * k245 + k278 - k279;
+    let k281 = k219 * k280;
+    let k282 = k216 * k91;
+    let k283 = -k282;
+    let k284 = k276 - k277 + -k281 / k259 + k92 * k202 + k283;
+    let k285 = 0.35 * k164 * k20 / k86 - k146 * k140;
+    let k286 = 0.35 * k153 * k140 / k86 + -(0.35 * k174 * k164) / k86;
+    let k287 = 0.3 * k246;
+    let k288 = k174 * k146;
+    let k289 = k153 * k20;
+    let k290 = k288 + -(0.35 * k289) / k86;
+    let k291 = k45 + k46 + k47 + k56;
+    let k292 = k291 * k246;
+    let k293 = k285 * k178 + k286 * k169 - k20 * k182 + k287 + k122 * k21 + k142 * k290
+        + k292 + k169 * k41;
+    let k294 = k92 * k293;
+    let k295 = k196 * k41 - k199 * k20 + k286 * k196 + k273 + k21 * k187 + k201 * k285
+        + k189 * k290 - k291 * k93;
+    let k296 = -(k294 - k295 * k91);
+    let k297 = k246 * k274;
+    let k298 = k287 + k297;
+    let k299 = k298 * k92;
+    let k300 = -(k275 * k91);
+    let k301 = k296 + k299 + k300;
+    let k302 = k301 * k280;
+    let k303 = k293 * k91;
+    let k304 = k298 * k91;
+    let k305 = k275 * k92 + k90 * k284 / k272 + -k302 / k259 - (k303 + k92 * k295)
+        + k304;
+    let k306 = -(0.35 * k189 * k153) / k86 + 0.35 * k201 * k164 / k86;
+    let k307 = -(0.35 * k142 * k153) / k86 + 0.35 * k178 * k164 / k86;
+    let k308 = k307 * k92;
+    let k309 = -(k306 * k91) + k308;
+    let k310 = k112 * k309;
+    let k311 = k305 * k310;
+    let k312 = k309 * k280;
+    let k313 = k307 * k91;
+    let k314 = -k312 / k259 + k313 + k92 * k306;
+    let k315 = k259 * k314;
+    let k316 = k311 / k315;
+    let k317 = k112 * k301;
+    let k318 = -k317 / k259;
+    let k319 = -k275;
+    let k320 = k90 * k261 / k272 + k316 + k318 + k319;
+    let k321 = u_psi * k0;
+    let k322 = 0.3 * u_psi * k0 * k321;
+    let k323 = 0.3 * u_phi * u_phi;
+    let k324 = k322 + k323;
+    let k325 = k324 * k105;
+    let k326 = u_psi * k1;
+    let k327 = u_delta + u_phi * k37 + k29 * k326;
+    let k328 = u_theta * k13;
+    let k329 = u_psi * k145;
+    let k330 = u_phi * k20;
+    let k331 = k328 + k329 + k330;
+    let k332 = k327 * k331;
+    let k333 = k332 * k50;
+    let k334 = u_phi * (-(k29 * k321 * k53) - u_psi * k119 * k50);
+    let k335 = u_theta * k12;
+    let k336 = u_psi * k241 + u_phi * k40 + k335;
+    let k337 = k336 * k331;
+    let k338 = k53 * k337;
+    let k339 = u_delta * k331;
+    let k340 = -(k339 * k50);
+    let k341 = -k39 + k38;
+    let k342 = k326 * k341 + u_phi * k26;
+    let k343 = -k36 - k35;
+    let k344 = u_phi * k29 + k343 * k326;
+    let k345 = u_theta * (-(k342 * k50) + k344 * k53);
+    let k346 = k333 + k334 + k338 + k340 + k345;
+    let k347 = u_psi * k66;
+    let k348 = k8 * k64;
+    let k349 = u_psi * k64;
+    let k350 = u_phi * (-(k5 * k347) - u_psi * k348 - 0.3 * k349 - 1.1 * k347);
+    let k351 = u_phi * k16 - u_psi * k69;
+    let k352 = u_phi * k15;
+    let k353 = u_psi * k71;
+    let k354 = -k352 - k353;
+    let k355 = u_theta * (1.1 * k351 + k351 * k5 - k8 * k354 - 0.3 * k354);
+    let k356 = u_theta + k321;
+    let k357 = -(k5 * k356) - 1.1 * k356;
+    let k358 = -(k351 * k357);
+    let k359 = 0.3 * k356 + k8 * k356;
+    let k360 = k352 + k353;
+    let k361 = k359 * k360;
+    let k362 = k350 + k355 + k358 + k361;
+    let k363 = -(k362 * k93);
+    let k364 = u_phi * u_psi;
+    let k365 = -(0.6 * k246 * k364);
+    let k366 = -(k336 * k50) + k327 * k53;
+    let k367 = k331 * k331;
+    let k368 = -k17 + k19;
+    let k369 = u_theta * (k326 * k368 + u_phi * k34);
+    let k370 = k25 + k23;
+    let k371 = -k239;
+    let k372 = k370 * k1 + k371;
+    let k373 = u_delta * (-k335 + u_phi * k341 + u_psi * k372);
+    let k374 = k167 * k364;
+    let k375 = k336 * k366 - k367 * k50 - k369 * k53 - k53 * k373 - k53 * k374;
+    let k376 = k326 * k321;
+    let k377 = 0.3 * k93 * k376;
+    let k378 = -(k327 * k366) + k374 * k50 + k373 * k50 - k53 * k367 + k369 * k50;
+    let k379 = u_phi * (k8 * k326 + 0.3 * k326);
+    let k380 = k356 * k357;
+    let k381 = k360 * k5 + 1.1 * k360 - 0.3 * k351 - k8 * k351;
+    let k382 = -(k360 * k381);
+    let k383 = k379 + k380 + k382;
+    let k384 = k194 * k383;
+    let k385 = k351 * k381;
+    let k386 = u_phi * (-(1.1 * k326) - k326 * k5);
+    let k387 = -(k359 * k356);
+    let k388 = k385 + k386 + k387;
+    let k389 = k388 * k192;
+    let k390 = -(k11 * k336) + k28 * k327;
+    let k391 = k11 * k374 + k369 * k11 - k28 * k367 - k327 * k390 + k11 * k373;
+    let k392 = -(k28 * k373) + k390 * k336 - k28 * k374 - k369 * k28 - k11 * k367;
+    let k393 = k11 * k119;
+    let k394 = u_phi * (-(u_psi * k393) - k30 * k321);
+    let k395 = -(k339 * k11);
+    let k396 = k28 * k337;
+    let k397 = k332 * k11;
+    let k398 = u_theta * (-(k342 * k11) + k28 * k344);
+    let k399 = k394 + k395 + k396 + k397 + k398;
+    let k400 = k356 * k356;
+    let k401 = -(0.3 * k400);
+    let k402 = k1 * k364;
+    let k403 = -(0.6 * k402);
+    let k404 = 0.6 * k351 + 0.3 * k360;
+    let k405 = -(k360 * k404);
+    let k406 = k401 + k403 + k405;
+    let k407 = 0.6 * k400;
+    let k408 = k351 * k404;
+    let k409 = -(0.3 * k402);
+    let k410 = k407 + k408 + k409;
+    let k411 = u_theta * (0.3 * k351 + 0.6 * k354);
+    let k412 = k360 * k356;
+    let k413 = -(0.6 * k412);
+    let k414 = u_phi * (0.6 * k349 - 0.3 * k347);
+    let k415 = k351 * k356;
+    let k416 = 0.3 * k415;
+    let k417 = k411 + k413 + k414 + k416;
+    let k418 = 4.0
+        * (k325 + k346 * k196 + k363 + k365 + k375 * k198 + k377 + k378 * k187 + k384
+            + k389)
         + 3.0
-            * (k99 * k519 + k581 + k59 * k527 + k576 + k582 + k517 * k112 + k577 + k583
-                + k578)
-        + 4.0
-            * (k581 + k576 + k582 + k59 * k484 + k509 * k112 + k577 + k583 + k578
-                + k99 * k510);
-    let k585 = k9 * k59;
-    let k586 = 3.0 * k585;
-    let k587 = 4.0 * k59 * k278;
-    let k588 = k586 + k587;
-    let k589 = 0.35 * k61 * k94 / k86 + 0.35 * k60 * k104 / k86;
-    let k590 = -(k101 * k61 * k89) - k74 * k60 * k89 + k585 + k59 * k589;
-    let k591 = k9 * k123;
-    let k592 = -(k116 * k60 * k89) - k61 * k126 * k89 + k591 + k123 * k589;
-    let k593 = k38 * k592;
-    let k594 = -(k590 * k37) + k593;
-    let k595 = k502 + k0 * k14 * k35 * k11 + k14 * k35 * k1 * k10;
-    let k596 = k595 * k83;
-    let k597 = -(k0 * k35 * k1 * k10 * k13);
-    let k598 = k0 * k35 * k1 * k11 * k13;
-    let k599 = -(0.35 * k595 * k83 * k84) / k244 + -(0.7 * k596) / k86
-        + k8 * (-(k0 * k14 * k34) + k597 - k0 * k0 * k35 * k11 * k13)
-        + 0.35 * k596 / k244 + k5 * (k35 * k1 * k1 * k10 * k13 + k14 * k34 * k1 + k598);
-    let k600 = k592 * k37;
-    let k601 = k599 * k238 / k256 + k594 * k197 / k200 - (k590 * k38 + k600);
-    let k602 = k181 * k594 / k200 + k599 * k291 / k256 + k601 * k181 * k263 / k292;
-    let k603 = k318 * k413 + 94.0 * k320;
-    let k604 = 0.12 + k413 * k410 + 0.28 * k14 * k273 + k302 * k320 + k417 * k424;
-    let k605 = -k599 / k256;
-    let k606 = k0 * k157 * k13;
-    let k607 = -(0.3 * k34 * k17);
-    let k608 = k14 * k147;
-    let k609 = -(k1 * k164 * k13);
-    let k610 = 3.0 * k9 * (k606 + k150 + k607 + k608 + k609 + k154);
-    let k611 = 4.0 * k278 * (k315 + k606 + k607 + k608 + k609 + k316);
-    let k612 = k0 * k364;
-    let k613 = 0.1405 * k12 * k35;
-    let k614 = k1 * k348;
-    let k615 = k610 + k611 + k612 + k613 + k614;
-    let k616 = k318 * k320 + k413 * k374 + k417 * k376 + 0.12 * k34 + 0.28 * k88 * k273;
-    let k617 = -(k601 * k263) / k264 - k594 + k599 * k235 / k256;
-    let k618 = k617 / k200;
-    let k619 = 0.28 * k273 + 0.28 * k88 * k413;
-    let k620 = k601 / k264;
-    let k621 = 3.0 * k591;
-    let k622 = 4.0 * k123 * k278;
-    let k623 = k621 + k622;
-    let k624 = k375 + k383 + k385 + k386 + k387 + k388 + k389 + k390 + k391 + k392 + k393
-        + k394 + k396 + k397;
-    let k625 = k413 * k376 + 94.0 * k417;
-    let k626 = k282 + k286 + k290 + k298 + k299 + k301 + k307 + k312;
-    let k627 = k418 + k419 + k420 + k421 + k422 + k423 + k425 + k426;
-    let k628 = -k295 + k294 + k296;
-    let k629 = 0.3 + k107 + k288 + k108 + k109 + k287 + k110;
-    let k630 = 0.3 + k283 + k284;
-    let k631 = k408 * k395;
-    let k632 = 0.1405 * k23 * k13;
-    let k633 = k306 * k405;
-    let k634 = k409 * k384;
-    let k635 = k300 * k401;
-    let k636 = k311 * k404;
-    let k637 = k297 * k400;
-    let k638 = 0.34 * k14 * k17;
-    let k639 = k631 + k632 + k633 + k634 + k635 + k636 + k637 + k638;
-    let k640 = 0.3 + k107 + k108 + k280 + k277 + k109 + k110;
-    let k641 = k0 * k14 * k14 * k276;
-    let k642 = k0 * k276 * k13 * k13;
-    let k643 = k14 * k1 * k278;
-    let k644 = -1.1 + k213 - k641 - k642 - k643;
-    let k645 = -(4.0 * k641) - 4.0 * k642 + 4.0 * k214 - 4.0 * k643;
-    let k646 = k0 * k14 * k278;
-    let k647 = k14 * k14 * k1 * k276;
-    let k648 = k1 * k276 * k13 * k13;
-    let k649 = 0.3 - k646 + k6 + k647 + k648;
-    let k650 = 4.0 * k209 - 4.0 * k646 + 4.0 * k648 + 4.0 * k647;
-    let k651 = k9 * k0 * k14;
-    let k652 = k14 * k14 * k1 * k20;
-    let k653 = k1 * k20 * k13 * k13;
-    let k654 = -(3.0 * k651) + 3.0 * k652 + 3.0 * k209 + 3.0 * k653;
-    let k655 = 0.3 + k6 + k653 - k651 + k652;
-    let k656 = k9 * k14 * k1;
-    let k657 = k0 * k14 * k14 * k20;
-    let k658 = k0 * k20 * k13 * k13;
-    let k659 = -1.1 + k213 - k656 - k657 - k658;
-    let k660 = 3.0 * k214 - 3.0 * k657 - 3.0 * k656 - 3.0 * k658;
-    let k661 = 49.37 + k644 * k645 + k1 * k409 * k13 + 0.34 * k14 * k14 + k649 * k650
-        + k654 * k655 + k659 * k660 + 0.1405 * k13 * k13 - k408 * k0 * k13;
-    let k662 = k424 * k382 + k631 + k267 * k410 + 0.28 * k14 * k265 + k632 + k633
-        + k661 * k268 + k634 + k635 + k636 + k637 + k293 * k302 + k638;
-    let k663 = (0.18 + k427 * k382 + k297 * k628 + k319 * k293
-        + k384 * (-(0.00756 * k395) + 0.05892 * k384) + k267 * k624
-        + k11 * (2.4 * k10 + 9.2 * k11) + k627 * k382 + 0.1405 * k23 * k23 + k293 * k626
-        + (2.4 * k11 + 2.8 * k10) * k10 + 0.1405 * k26 * k26
-        + (-k303 + k305 + k304) * k306 + k265 * k269 + 0.0603 * k11 * k11 + k629 * k289)
-        + (k285 * k630 + 0.0603 * k10 * k10 + k33 * k300 + (k308 - k310 + k309) * k311
-            + k639 * k268 + k281 * k640 + (-(0.00756 * k384) + 0.00708 * k395) * k395
-            + 0.34 * k17 * k17 + k267 * k411 + 0.28 * k265 * k17 + k662 * k268);
-    let k664 = (k413 * k624 + k604 * k268 + 0.28 * k17 * k273 + k293 * k603 + k625 * k382
-        + k626 * k320 + k619 * k265 + k616 * k267 + k417 * k627) / k663;
-    let k665 = k297 * k19 * k278;
-    let k666 = k9 * k311 * k17;
-    let k667 = k306 * k278 * k17;
-    let k668 = -(0.00756 * k0) + 0.00708 * k1;
-    let k669 = k395 * k668;
-    let k670 = k0 * k214 * k13;
-    let k671 = -(k1 * k209 * k13);
-    let k672 = 3.0 * k9 * (k670 - k20 * k13 + k671);
-    let k673 = k408 * k1;
-    let k674 = k0 * k409;
-    let k675 = 4.0 * k278 * (k670 + k671 - k276 * k13);
-    let k676 = k672 + k673 + k674 + k675;
-    let k677 = 0.1405 * k26;
-    let k678 = k594 * k140 / k200;
-    let k679 = k601 * k140 * k263 / k292;
-    let k680 = k678 + k599 * k378 / k256 + k679;
-    let k681 = k14 * k281 * k278;
-    let k682 = 0.05892 * k0 - 0.00756 * k1;
-    let k683 = k682 * k384;
-    let k684 = k9 * k300 * k19;
-    let k685 = k9 * k14 * k289;
-    let k686 = (k588 * k382 + k665 + k666 + k267 * k615 + k667 + k669 + k620 * k269
-        + k676 * k268 + k319 * k602 + k677 + k680 * k427 + k411 * k618 + k681 + k683
-        + k662 * k605 + k684) + (k623 * k293 + k685);
-    let k687 = 0.28 * k88 * k618 + 0.28 * k620 + 0.28 * k14 * k605;
-    let k688 = 94.0 * k680 + k618 * k376 + k586 + k424 * k605 + k587;
-    let k689 = k602 * k302 + k672 + k673 + k674 + k661 * k605 + k675 + k424 * k680
-        + 0.28 * k14 * k620 + k618 * k410;
-    let k690 = k610 + k611 + k612 + k618 * k374 + k613 + k614 + 0.28 * k88 * k620
-        + k680 * k376 + k318 * k602 + k410 * k605;
-    let k691 = k318 * k618 + k621 + k302 * k605 + 94.0 * k602 + k622;
-    let k692 = ((k689 * k268 + k688 * k382 + k624 * k618 + k639 * k605 + k665 + k666
-        + k667 + k265 * k687 + k669 + k677 + k681 + k683 + k267 * k690 + k680 * k627
-        + k684 + 0.28 * k17 * k620) + (k685 + k602 * k626 + k691 * k293)) / k663;
-    let k693 = 0.1405 + k620 * k687 + k615 * k618 + k0 * k682 + k680 * k688 + k689 * k605
-        + k588 * k680 + k676 * k605 + 4.0 * k278 * k278 + k623 * k602 + 3.0 * k9 * k9
-        + k1 * k668 + k690 * k618 - k692 * k686 + k691 * k602;
-    let k694 = (k417 * k588 + k602 * k603 + k604 * k605 + k413 * k615 + k616 * k618
-        + k619 * k620 + k623 * k320 - k664 * k686 + k625 * k680) / k693;
-    let k695 = -(0.6 * u_phi * u_psi * k35 * k17);
-    let k696 = -(0.3 * u_psi * u_psi * k14 * k34 * k35);
-    let k697 = -(k493 * k1 * k13);
-    let k698 = k19 * k575;
-    let k699 = k14 * k580;
-    let k700 = k500 * k0 * k13;
-    let k701 = -(4.0
-        * (k475 + k695 + k696 + k476 + k697 + k481 + k698 + k699 + k482 + k700 + k483)
-        * k278
-        + 3.0 * k9
-            * (k522 + k695 + k523 + k524 + k696 + k697 + k525 + k698 + k699 + k700
-                + k526) + k61 * k549 + k0 * k466 + k455 + k1 * k555 + 0.1405 * k458
-        - k60 * k563 + k456);
-    let k702 = -k78 - k76;
-    let k703 = k702 * k34 * k37 + k38 * k91;
-    let k704 = -k69 - k65;
-    let k705 = k34 * k704 * k37 + k38 * k72;
-    let k706 = 0.35 * k703 * k104 / k86 + -(0.35 * k74 * k702 * k35) / k86
-        + -(0.35 * k74 * k83 * k252 * k94) / k244
-        + 0.35 * k101 * k83 * k104 * k252 / k244 + -(0.35 * k705 * k94) / k86
-        + 0.35 * k101 * k35 * k704 / k86;
-    let k707 = -(k702 * k34 * k38) + k37 * k91;
-    let k708 = -(k34 * k38 * k704) + k72 * k37;
-    let k709 = -(0.35 * k116 * k83 * k252 * k94) / k244
-        + -(0.35 * k702 * k116 * k35) / k86 + 0.35 * k83 * k126 * k104 * k252 / k244
-        + 0.35 * k104 * k707 / k86 + -(0.35 * k708 * k94) / k86
-        + 0.35 * k35 * k126 * k704 / k86;
-    let k710 = -(k706 * k37) + k709 * k38;
-    let k711 = -k43 + k44;
-    let k712 = -(0.3 * k45 * k35 * k711) - 0.3 * k45 * k45 * k35;
-    let k713 = k135 * k37 - k34 * k38 * k711;
-    let k714 = k712 * k35 * k38 + 0.3 * k45 * k34 * k177 + 0.3 * k45 * k34 * k713;
-    let k715 = -(k38 * k714);
-    let k716 = -k159 - k158;
-    let k717 = k34 * k479 * k37 + k12 * k38;
-    let k718 = -(k477 * k35 * k20) + k9 * k35 * k479;
-    let k719 = k477 * k34 * k37 + k31 * k38;
-    let k720 = -(1.1 * k142) + k35 * k1 * k11 * k2 - k0 * k35 * k2 * k10 + k313;
-    let k721 = k34 * k507 * k37 + k38 * k19;
-    let k722 = -(0.35 * k83 * k83 * k252) / k244 + 0.35 * k88 * k83 * k252 / k244
-        + 0.35 * k35 * k507 / k86 + -(0.35 * k252) / k86;
-    let k723 = -(k35 * k89 * k704) - k104 * k722 + 0.35 * k35 * k104 * k507 / k86
-        + 0.35 * k88 * k35 * k704 / k86 + 0.35 * k88 * k83 * k104 * k252 / k244;
-    let k724 = -(0.35 * k35 * k94 * k507) / k86 + k722 * k94
-        + -(0.35 * k88 * k83 * k252 * k94) / k244 + k702 * k35 * k89
-        + -(0.35 * k88 * k702 * k35) / k86;
-    let k725 = k164 * k716 - k9 * k88 * k717 + k59 * k718 - k9 * k35 * k112 * k507
-        + k157 * k165 + k88 * k20 * k719 + k703 * k162 + k170 * k705
-        + k35 * k99 * k20 * k507 - k35 * k720 * k37 + k155 * k721 + k101 * k723
-        + k74 * k724;
-    let k726 = -(k34 * k479 * k38) + k12 * k37;
-    let k727 = -(k34 * k38 * k507) + k19 * k37;
-    let k728 = -k184 + k185;
-    let k729 = k31 * k37 - k477 * k34 * k38;
-    let k730 = -(k9 * k119 * k35 * k507) + k129 * k35 * k20 * k507 - k9 * k88 * k726
-        + k35 * k38 * k720 + k155 * k727 + k123 * k718 + k116 * k724 + k164 * k728
-        + k162 * k707 + k126 * k723 + k157 * k190 + k170 * k708 + k88 * k729 * k20;
-    let k731 = k34 * k711 * k37 + k38 * k135;
-    let k732 = 0.3 * k45 * k34 * k134 + 0.3 * k45 * k34 * k731 - k712 * k35 * k37;
-    let k733 = k732 * k37;
-    let k734 = k715 - k725 * k37 + k730 * k38 + k733;
-    let k735 = k200 * k200;
-    let k736 = 0.3 * k45 * k134;
-    let k737 = 0.3 * k45 * k731;
-    let k738 = k736 + k737;
-    let k739 = k38 * k738;
-    let k740 = -(k714 * k37);
-    let k741 = -(k38 * k732);
-    let k742 = k38 * k725 + k740 + k730 * k37 + k741;
-    let k743 = 0.3 * k45 * k177;
-    let k744 = 0.3 * k45 * k713;
-    let k745 = k743 + k744;
-    let k746 = k745 * k37;
-    let k747 = k738 * k37;
-    let k748 = -k747;
-    let k749 = k745 * k38;
-    let k750 = k748 + k749;
-    let k751 = -(k750 * k197) / k200;
-    let k752 = k739 + -(k271 * k742) / k200 + k271 * k734 * k197 / k735 + k746 + k751;
-    let k753 = k200 * k200 * k264;
-    let k754 = -k745;
-    let k755 = -(k197 * k710) / k200 + k709 * k37 + -(k742 * k263) / k200
-        + k734 * k197 * k263 / k735 + k38 * k706;
-    let k756 = k200 * k264 * k264;
-    let k757 = -(k271 * k714) / k200;
-    let k758 = -(k181 * k750) / k200;
-    let k759 = k272 * k714 * k263 / k292;
-    let k760 = k715 + k733;
-    let k761 = k740 + k741;
-    let k762 = k760 * k271 * k197 / k735 + k739 + k746 + -(k271 * k761) / k200 + k751;
-    let k763 = k760 * k197 * k263 / k735 + -(k761 * k263) / k200;
-    let k764 = -k114 - k115;
-    let k765 = -k124 - k125;
-    let k766 = -(0.35 * k764 * k94) / k86 + 0.35 * k104 * k765 / k86;
-    let k767 = -k261 - k766 * k37;
-    let k768 = -k172 + k173;
-    let k769 = 0.3 * k45 * k768;
-    let k770 = -k175 + k176;
-    let k771 = 0.3 * k48 * k770;
-    let k772 = k769 + k771;
-    let k773 = k772 * k37;
-    let k774 = -k773;
-    let k775 = k774 + k237;
-    let k776 = k772 * k38;
-    let k777 = 0.3 * k178;
-    let k778 = 0.3 * k34 * k48 * k770 + k777 - k180 + 0.3 * k45 * k34 * k768;
-    let k779 = k117 - k118;
-    let k780 = -k121 - k122;
-    let k781 = -k127 - k128;
-    let k782 = -k189 - k188;
-    let k783 = k162 * k765 - k9 * k88 * k779 - k193 + k777 + k155 * k780 + k157 * k728
-        + k170 * k764 + k88 * k20 * k781 + k164 * k782;
-    let k784 = k778 * k37 - k196 - k783 * k37 + k182;
-    let k785 = k198 + k38 * k783 + k199 - k38 * k778;
-    let k786 = -(k775 * k197) / k200 + k776 + k271 * k784 * k197 / k735
-        + -(k271 * k785) / k200 + k232;
-    let k787 = -(k785 * k263) / k200 + k262 + k784 * k197 * k263 / k735 + k38 * k766
-        + -(k767 * k197) / k200;
-    let k788 = k66 - k67;
-    let k789 = -k62 - k63;
-    let k790 = k11 * k788 - k789 * k10;
-    let k791 = -k102;
-    let k792 = k35 * k790 + k791;
-    let k793 = k10 * k788 + k11 * k789;
-    let k794 = -k71 - k34 * k790;
-    let k795 = k793 * k37 + k38 * k794;
-    let k796 = -(0.35 * k116 * k792) / k86 + 0.35 * k795 * k104 / k86;
-    let k797 = k793 * k38 - k794 * k37;
-    let k798 = -(0.35 * k74 * k792) / k86 + 0.35 * k797 * k104 / k86;
-    let k799 = k796 * k38 - k798 * k37;
-    let k800 = -(0.35 * k88 * k792) / k86 + k792 * k89;
-    let k801 = 0.35 * k168 / k86 - k169;
-    let k802 = k74 * k800 + k101 * k801 + k797 * k162 + k101 * k170;
-    let k803 = k116 * k800 + k126 * k801 + k170 * k126 + k795 * k162;
-    let k804 = -(k802 * k37) + k803 * k38;
-    let k805 = k803 * k37 + k38 * k802;
-    let k806 = k38 * k798 + k796 * k37 + k804 * k197 * k263 / k735
-        + -(k805 * k263) / k200 + -(k197 * k799) / k200;
-    let k807 = k271 * k804 * k197 / k735 + -(k271 * k805) / k200;
-    let k808 = k0 * k11 * k61 * k13 + k1 * k61 * k10 * k13;
-    let k809 = k14 * k34 * k61 + k35 * k808;
-    let k810 = -(0.35 * k595 * k83 * k83) / k244 + 0.35 * k88 * k595 * k83 / k244
-        + 0.35 * k504 / k86 + -(0.35 * k595) / k86;
-    let k811 = -(0.35 * k88 * k809) / k86 + k810 * k94
-        + -(0.35 * k88 * k595 * k83 * k94) / k244 + -(0.35 * k504 * k94) / k86
-        + k809 * k89;
-    let k812 = k0 * k60 * k10 * k13 - k60 * k1 * k11 * k13;
-    let k813 = k60 * k1 * k10 * k13 + k0 * k60 * k11 * k13;
-    let k814 = k14 * k35 * k60 - k813 * k34;
-    let k815 = k812 * k37 + k38 * k814;
-    let k816 = -k97;
-    let k817 = -(k503 * k34) + k816;
-    let k818 = k477 * k37 + k38 * k817;
-    let k819 = k14 * k34 * k60 + k813 * k35;
-    let k820 = 0.35 * k88 * k819 / k86 - k819 * k89 - k104 * k810
-        + 0.35 * k88 * k595 * k83 * k104 / k244 + 0.35 * k504 * k104 / k86;
-    let k821 = -(k34 * k808) + k14 * k35 * k61;
-    let k822 = k0 * k61 * k10 * k13 - k1 * k11 * k61 * k13;
-    let k823 = k38 * k821 + k822 * k37;
-    let k824 = k811 * k116 + k170 * k815 + k818 * k155 + k129 * k20 * k504 + k126 * k820
-        - k9 * k119 * k504 + k823 * k162;
-    let k825 = k38 * k812 - k814 * k37;
-    let k826 = k822 * k38 - k821 * k37;
-    let k827 = -(k817 * k37) + k477 * k38;
-    let k828 = k170 * k825 - k9 * k504 * k112 + k826 * k162 + k811 * k74
-        + k99 * k20 * k504 + k101 * k820 + k155 * k827;
-    let k829 = k38 * k824 - k828 * k37;
-    let k830 = -(0.35 * k116 * k809) / k86 + 0.35 * k819 * k126 / k86
-        + 0.35 * k823 * k104 / k86 + 0.35 * k595 * k83 * k126 * k104 / k244
-        + -(0.35 * k815 * k94) / k86 + -(0.35 * k595 * k116 * k83 * k94) / k244;
-    let k831 = -(0.35 * k825 * k94) / k86 + -(0.35 * k74 * k595 * k83 * k94) / k244
-        + 0.35 * k101 * k595 * k83 * k104 / k244 + 0.35 * k826 * k104 / k86
-        + -(0.35 * k74 * k809) / k86 + 0.35 * k101 * k819 / k86;
-    let k832 = k830 * k38 - k831 * k37;
-    let k833 = k38 * k828 + k824 * k37;
-    let k834 = k830 * k37 + -(k832 * k197) / k200 + k829 * k197 * k263 / k735
-        + -(k833 * k263) / k200 + k38 * k831;
-    let k835 = -(k833 * k271) / k200 + k271 * k829 * k197 / k735;
-    let k836 = 0.3 * k45 * k34 * k135 + 0.3 * k45 * k34 * k48;
-    let k837 = -(k136 * k34 * k38) + k54 - 0.3 * k45 * k34 * k35 * k38 * k135
-        + 0.3 * k35 * k48 * k177 - 0.3 * k45 * k34 * k35 * k38 * k48 + k35 * k38 * k836
-        + 0.3 * k45 * k35 * k174;
-    let k838 = 0.3 * k45 * k35 * k135 * k37;
-    let k839 = 0.3 * k45 * k35 * k48 * k37;
-    let k840 = k838 + k839;
-    let k841 = k840 * k37;
-    let k842 = -k841;
-    let k843 = -(0.3 * k45 * k35 * k38 * k135);
-    let k844 = -(0.3 * k45 * k35 * k38 * k48);
-    let k845 = k843 + k844;
-    let k846 = k38 * k845;
-    let k847 = k842 + k846;
-    let k848 = k502 - k151;
-    let k849 = k322 - 1.1 * k241 - k0 * k34 * k11 * k2 - k34 * k1 * k2 * k10;
-    let k850 = -(0.35 * k243) / k86 + -(0.35 * k83 * k83 * k243) / k244
-        + 0.35 * k88 * k83 * k243 / k244 + 0.35 * k58 / k86;
-    let k851 = k850 * k94 + -(0.35 * k88 * k83 * k243 * k94) / k244
-        + -(0.35 * k58 * k94) / k86 + k89 * k100 + -(0.35 * k88 * k100) / k86;
-    let k852 = -k93 - k92;
-    let k853 = 0.35 * k58 * k104 / k86 - k73 * k89 - k850 * k104
-        + 0.35 * k88 * k83 * k243 * k104 / k244 + 0.35 * k88 * k73 / k86;
-    let k854 = -(k9 * k12 * k34) - k20 * k98;
-    let k855 = -(k0 * k35 * k2) - 1.1 * k35;
-    let k856 = -k80;
-    let k857 = k856 - k87;
-    let k858 = 0.3 * k35;
-    let k859 = k858 + k35 * k1 * k2;
-    let k860 = -k103 + k791;
-    let k861 = -(0.3 * k39);
-    let k862 = (-(k88 * k20 * k848 * k37) - k35 * k849 * k37 + k74 * k851
-        + k35 * k11 * k157 * k37 - k162 * k852 * k37 - k9 * k88 * k12 * k35 * k37
-        - k35 * k164 * k10 * k37 + k101 * k853 + k58 * k99 * k20 + k59 * k854
-        - k9 * k58 * k112 + k160 * k855 + k34 * k147 * k37 - k155 * k857 * k37
-        + k859 * k165 - k170 * k860 * k37) + (k861);
-    let k863 = (k170 * k38 * k860 + k35 * k38 * k849 + k129 * k58 * k20
-        + k9 * k88 * k12 * k35 * k38 + k116 * k851 + k88 * k38 * k20 * k848
-        + k38 * k162 * k852 + k186 * k855 + k54 + k853 * k126 - k34 * k38 * k147
-        - k9 * k58 * k119 + k38 * k155 * k857 + k35 * k38 * k164 * k10 + k123 * k854
-        + k859 * k190) + (-(k35 * k38 * k11 * k157));
-    let k864 = 0.3 * k45 * k34 * k35 * k48 * k37 + 0.3 * k45 * k34 * k35 * k135 * k37
-        + 0.3 * k45 * k35 * k137 + k136 * k34 * k37 - k35 * k836 * k37 + k861
-        + 0.3 * k35 * k134 * k48;
-    let k865 = -(k837 * k38) - k37 * k862 + k863 * k38 + k864 * k37;
-    let k866 = -(0.35 * k38 * k860 * k94) / k86 + -(0.35 * k116 * k100) / k86
-        + 0.35 * k38 * k104 * k852 / k86 + -(0.35 * k116 * k83 * k243 * k94) / k244
-        + 0.35 * k83 * k126 * k243 * k104 / k244 + 0.35 * k126 * k73 / k86;
-    let k867 = -(0.35 * k104 * k852 * k37) / k86 + -(0.35 * k74 * k100) / k86
-        + 0.35 * k860 * k94 * k37 / k86 + 0.35 * k101 * k73 / k86
-        + -(0.35 * k74 * k83 * k243 * k94) / k244
-        + 0.35 * k101 * k83 * k243 * k104 / k244;
-    let k868 = k38 * k866 - k867 * k37;
-    let k869 = -(k38 * k864) - k837 * k37 + k38 * k862 + k863 * k37;
-    let k870 = -(k197 * k868) / k200 + k865 * k197 * k263 / k735 + -(k869 * k263) / k200
-        + k38 * k867 + k866 * k37;
-    let k871 = k38 * k840;
-    let k872 = k845 * k37;
-    let k873 = k271 * k865 * k197 / k735 + k871 + k872 + -(k847 * k197) / k200
-        + -(k271 * k869) / k200;
-    let k874 = u_thetaR
-        * (u_theta
-            * (k181 * k272 * k710 / k292 + k271 * k181 * k734 / k735
-                + k181 * k263 * k752 / k292 + -(k181 * k272 * k734 * k263) / k753 + k754
-                + -(k181 * k755 * k272 * k263) / k756 + k757 + k758 + k759)
-            + u_thetaR
-                * (k760 * k271 * k181 / k735 + k754 + -(k760 * k181 * k272 * k263) / k753
-                    + k181 * k762 * k263 / k292 + k757 + k758
-                    + -(k181 * k763 * k272 * k263) / k756 + k759)
-            + u_psi
-                * (k414 + k767 * k181 * k272 / k292 + k181 * k786 * k263 / k292 + k415
-                    + -(k181 * k272 * k787 * k263) / k756 + k271 * k181 * k784 / k735
-                    + -(k181 * k272 * k784 * k263) / k753 + k416 + -(k181 * k775) / k200)
-            + u_thetaF
-                * (k181 * k272 * k799 / k292 + k271 * k181 * k804 / k735
-                    + -(k181 * k804 * k272 * k263) / k753
-                    + -(k806 * k181 * k272 * k263) / k756 + k181 * k807 * k263 / k292)
+            * (k325 + k187 * k391 + k363 + k365 + k198 * k392 + k399 * k196 + k377 + k384
+                + k389) + 2.0 * (k325 + k365 + k377)
+        + 85.0 * (k325 + k365 + k194 * k406 + k377 + k410 * k192 - k93 * k417);
+    let k419 = -(k320 * k418);
+    let k420 = k305 * k309;
+    let k421 = k296 + -k420 / k314 + k299 + k300 + k219 * k90 / k272;
+    let k422 = k421 / k259;
+    let k423 = k81 + 0.6 * k64;
+    let k424 = -(k50 * k241);
+    let k425 = k29 * k1;
+    let k426 = k425 * k53;
+    let k427 = k424 + k426;
+    let k428 = k13 * k427;
+    let k429 = k51 * k145;
+    let k430 = k221 + k428 + k222 + k223 + k224 + k429;
+    let k431 = 0.0603 * k95 * k351 - 0.0603 * k360 * k94;
+    let k432 = u_thetaR + u_theta + k321;
+    let k433 = u_phi * k98 + k326 * k102;
+    let k434 = -(k431 * k432) + 0.12 * k432 * k433;
+    let k435 = 2.4 * k351 + 2.8 * k360;
+    let k436 = k64 * k364;
+    let k437 = u_theta * k360;
+    let k438 = -k437;
+    let k439 = k436 + k438;
+    let k440 = -(k66 * k364);
+    let k441 = u_theta * k351;
+    let k442 = k440 + k441;
+    let k443 = k435 * k356 - 11.0 * k412 + 9.2 * k439 + 2.4 * k442;
+    let k444 = k34 * k427;
+    let k445 = k231 * k16;
+    let k446 = k236 * k15;
+    let k447 = k53 * k145;
+    let k448 = k447 * k29;
+    let k449 = k145 * k50;
+    let k450 = k449 * k26;
+    let k451 = 4.0 * k444 + 4.0 * k445 - 4.0 * k446 - 4.0 * k448 + 4.0 * k450;
+    let k452 = -(k383 * k15);
+    let k453 = k16 * k388;
+    let k454 = k452 + k378 * k26 + k29 * k375 + k453 + k34 * k346 + k322 + k323;
+    let k455 = 0.3 * k71;
+    let k456 = -(0.6 * k69) + k455;
+    let k457 = -(0.3 * k376);
+    let k458 = k411 + k413 + k457 + k414 + k416;
+    let k459 = 0.1405 * k126 * k336 - 0.1405 * k125 * k327;
+    let k460 = u_thetaF + k328 + k329 + k330;
+    let k461 = u_phi * k174 - u_delta * k125 + u_psi * k153 + u_theta * k143;
+    let k462 = -(k459 * k460) + 0.28 * k460 * k461;
+    let k463 = k2 * k2 + k3 * k22;
+    let k464 = -(k2 * k22) + k2 * k3;
+    let k465 = k16 * k464;
+    let k466 = -(k463 * k15) + k465;
+    let k467 = k18 * k0;
+    let k468 = k466 * k1 + k467;
+    let k469 = k24 * k2 + k3 * k3;
+    let k470 = k464 * k15;
+    let k471 = -k470 + k16 * k469;
+    let k472 = k0 * k364;
+    let k473 = -(k437 * k464) + k469 * k441 - k471 * k472 - k2 * k339 - k14 * k402;
+    let k474 = k339 * k3 + k18 * k402 + k441 * k464 - k466 * k472 - k437 * k463;
+    let k475 = -(0.00756 * k473) + 0.05892 * k474;
+    let k476 = u_thetaF * k125;
+    let k477 = u_thetaF * k126;
+    let k478 = u_psi * k164 + u_delta * k126 + u_phi * k140 + u_theta * k134;
+    let k479 = k339 - k472 * k26 + k461 * k476 + k402 * k12 - k477 * k478 - k24 * k441
+        - k437 * k22;
+    let k480 = k459 * k478;
+    let k481 = 0.1405 * k125 * k336 + 0.1405 * k327 * k126;
+    let k482 = -(k481 * k461);
+    let k483 = k480 + k482;
+    let k484 = k40 * k228;
+    let k485 = k243 * k20;
+    let k486 = k231 * k15;
+    let k487 = k16 * k236;
+    let k488 = k28 * k145;
+    let k489 = k37 * k488;
+    let k490 = -(0.9 * k0) + 3.0 * k484 + 3.0 * k485 + 3.0 * k486 + 3.0 * k487
+        - 3.0 * k489;
+    let k491 = k388 * k15;
+    let k492 = k16 * k383;
+    let k493 = k20 * k399 + k403 + k37 * k392 + k491 + k40 * k391 + k492;
+    let k494 = u_thetaR * k433;
+    let k495 = k98 * k326 + u_phi * k103;
+    let k496 = u_thetaR * k495;
+    let k497 = k494 * k95 + k440 + k94 * k496 + k441;
+    let k498 = 0.0603 * k351 * k94 + 0.0603 * k95 * k360;
+    let k499 = -(0.12 * k495 * k432) + k498 * k432;
+    let k500 = k20 * k346 + k403 + k491 + k378 * k40 + k492 + k37 * k375;
+    let k501 = k37 * k447;
+    let k502 = k40 * k449;
+    let k503 = k20 * k427;
+    let k504 = 4.0 * k487 - 1.2 * k0 - 4.0 * k501 + 4.0 * k502 + 4.0 * k486 + 4.0 * k503;
+    let k505 = 2.4 * k360 + 9.2 * k351;
+    let k506 = k360 * k505;
+    let k507 = -(k435 * k351);
+    let k508 = k378 * k12 + k350 + k13 * k346 + k355 + k457 + k358 + k361;
+    let k509 = 4.0 * k429 + 4.0 * k225 + 4.0 * k428;
+    let k510 = 51.0 * k64 - 25.5 * k66;
+    let k511 = k436 + k438 + k494 * k94 - k95 * k496;
+    let k512 = 2.8 * k442 + 2.4 * k439 + 11.0 * k415 - k356 * k505;
+    let k513 = k13 * k402 - k34 * k472 - u_delta * k336 + k18 * k437 + k14 * k441;
+    let k514 = k26 * k228;
+    let k515 = k30 * k145;
+    let k516 = k34 * k243;
+    let k517 = -(3.0 * k446) + 3.0 * k514 + 3.0 * k445 - 3.0 * k515 + 3.0 * k516;
+    let k518 = k34 * k399 + k452 + k391 * k26 + k29 * k392 + k453 + k322 + k323;
+    let k519 = k0 * k14;
+    let k520 = -k519 + k1 * k471;
+    let k521 = k469 * k15 + k465;
+    let k522 = u_delta * k3 + u_psi * k520 + u_phi * k521 - u_theta * k14;
+    let k523 = k470 + k16 * k463;
+    let k524 = u_phi * k523 + u_delta * k2 + u_theta * k18 + u_psi * k468;
+    let k525 = -(0.00756 * k522) + 0.05892 * k524;
+    let k526 = -(0.00756 * k524) + 0.00708 * k522;
+    let k527 = k525 * k3 - k2 * k526;
+    let k528 = k2 * k525 + k3 * k526;
+    let k529 = k527 * k327 - k336 * k528;
+    let k530 = 0.06 * k337;
+    let k531 = -(k527 * k331);
+    let k532 = k530 + k531;
+    let k533 = k495 * k431;
+    let k534 = -(k498 * k433);
+    let k535 = 0.00708 * k473 - 0.00756 * k474;
+    let k536 = -(25.5 * k64) - 51.0 * k66 - 25.5 * k0;
+    let k537 = k331 * k528 - 0.06 * k332;
+    let k538 = -(0.28 * k460 * k478) + k481 * k460;
+    let k539 = k145 * k60;
+    let k540 = k13 * k243;
+    let k541 = 3.0 * k539 + 3.0 * k540 + 3.0 * k225;
+    let k542 = k350 + k13 * k399 + k391 * k12 + k355 + k457 + k358 + k361;
+    let k543 = -(k29 * k472) + k477 * k461 + k3 * k441 + k478 * k476 - k2 * k437;
+    let k544 = (k99 * k434 - k443 * k69 + k451 * k454 + 85.0 * k456 * k458 + k462 * k164
+        + k468 * k475 + 0.1405 * k479 * k241 + k145 * k483 + k490 * k493
+        + 0.0603 * k497 * k71 + k1 * k499 * k102 + k500 * k504
+        + (k506 + k507 + 11.0 * k402) * k0 + k508 * k509
+        + k510 * (-(k406 * k15) + k16 * k410 + k322 + k323) - 0.0603 * k511 * k69)
+        + (k512 * k71 + 0.34 * k145 * k513 + k517 * k518 + k529 * k145 + k425 * k532
+            + k0 * (k533 + k534) + k520 * k535 + k536 * (k403 + k15 * k410 + k16 * k406)
+            + k537 * k241 + k153 * k538 + k541 * k542 + 0.48 * k0 * k402
+            + 0.1405 * k425 * k543);
+    let k545 = -k446;
+    let k546 = -k448 + k545 + k445 + k450 + k444;
+    let k547 = k545 + k445 + k516 + k514 - k515;
+    let k548 = k221 + k540 + k222 + k223 + k224 + k539;
+    let k549 = 833.85 * k1 * k423 + 39.24 * k0 * k430 - k544 + 39.24 * k1 * k546
+        + 833.85 * k0 * k456 + 29.43 * k1 * k547 + 29.43 * k548 * k0;
+    let k550 = k422 * k549;
+    let k551 = k53 * k20;
+    let k552 = k29 * k551;
+    let k553 = k20 * k50;
+    let k554 = k553 * k26;
+    let k555 = k54 * k34;
+    let k556 = -(4.0 * k552) + 4.0 * k554 + 4.0 * k555;
+    let k557 = 0.9 + 3.0 * k291 + 3.0 * k61 + 3.0 * k59;
+    let k558 = 3.0 * k42 + 3.0 * k27 - 3.0 * k31;
+    let k559 = k37 * k551;
+    let k560 = k553 * k40;
+    let k561 = k54 * k20;
+    let k562 = -(4.0 * k559) + 4.0 * k560 + 4.0 * k561;
+    let k563 = 0.6 * k16;
+    let k564 = 0.3 * k15;
+    let k565 = 25.5 + 85.0 * (k563 + k564);
+    let k566 = k40 * k21;
+    let k567 = k28 * k20;
+    let k568 = k37 * k567;
+    let k569 = k20 * k41;
+    let k570 = 3.0 * k566 - 3.0 * k568 + 3.0 * k569;
+    let k571 = 1.2 + 4.0 * k291 + 4.0 * k55 + 4.0 * k52;
+    let k572 = -((k174 * k538 + 0.1405 * k37 * k543 + k454 * k556 + k20 * k483
+        + k443 * k16 + k557 * k542 + k40 * k537 + k518 * k558 + 0.34 * k20 * k513
+        + k37 * k532 + k562 * k500 + k565 * k458 + k512 * k15 + k475 * k523 + k570 * k493
+        - 0.18 * k376)
+        + (0.0603 * k511 * k16 + k521 * k535 + 0.1405 * k479 * k40 + k462 * k140
+            + 0.0603 * k497 * k15 + k571 * k508 + k98 * k499 + k529 * k20
+            + k103 * k434));
+    let k573 = -k205;
+    let k574 = -k206;
+    let k575 = k574 + k217;
+    let k576 = k575 * k280;
+    let k577 = k282 + k277 + -k576 / k259;
+    let k578 = k310 * k577;
+    let k579 = k578 / k315;
+    let k580 = k112 * k575;
+    let k581 = -k580 / k259;
+    let k582 = k573 + k579 + k581;
+    let k583 = k28 * k196;
+    let k584 = 3.0 * k583;
+    let k585 = 4.0 * k53 * k196;
+    let k586 = k584 + k585;
+    let k587 = k309 * k577;
+    let k588 = -k587 / k314 + k574 + k217;
+    let k589 = k588 / k259;
+    let k590 = k577 / k314;
+    let k591 = 0.28 * k589 * k145 + 0.28 * k590;
+    let k592 = k14 * k269;
+    let k593 = k371 + k24 * k71 + k69 * k22;
+    let k594 = k593 * k73;
+    let k595 = -(k14 * k264);
+    let k596 = k7 * (k18 * k264 + k0 * k22 + k592) + 0.35 * k594 / k77
+        + -(0.7 * k594) / k86 + -(0.35 * k89 * k593) / k77
+        + k10 * (-(k14 * k265) + k595 - k24 * k0);
+    let k597 = k125 * k146;
+    let k598 = k126 * k146;
+    let k599 = 0.35 * k153 * k126 / k86 + 0.35 * k125 * k164 / k86;
+    let k600 = k583 - k189 * k597 - k598 * k201 + k599 * k196;
+    let k601 = k28 * k169;
+    let k602 = k599 * k169 + k601 - k598 * k178 - k142 * k597;
+    let k603 = k602 * k91;
+    let k604 = k602 * k92;
+    let k605 = -(k600 * k91) + k604;
+    let k606 = k605 * k280;
+    let k607 = k596 * k284 / k272 - (k600 * k92 + k603) + k606 / k259;
+    let k608 = k607 / k314;
+    let k609 = -k596 / k272;
+    let k610 = k249 * k575;
+    let k611 = k249 * k309;
+    let k612 = k611 * k577;
+    let k613 = -k216 + -k610 / k259 + k612 / k315;
+    let k614 = k13 * k53;
+    let k615 = k13 * k50;
+    let k616 = 4.0 * (k117 - k614 * k181 - k51 * k169 + k161 + k122 * k615)
+        + 85.0 * (-(0.3 * k158) - 0.6 * k115) + 3.0 * (k117 + k124 + k161 + k183 + k184);
+    let k617 = k160 * k15;
+    let k618 = k16 * k116;
+    let k619 = k28 * k13;
+    let k620 = -k61 + k617 + k618 - k37 * k619 + k123 * k40;
+    let k621 = -(k37 * k614) + k40 * k615 + k617 - k52 + k618;
+    let k622 = -(0.00708 * k14) - 0.00756 * k18;
+    let k623 = k16 * k160;
+    let k624 = -(k116 * k15);
+    let k625 = k615 * k26 + k623 + k624 - k29 * k614 - k34 * k51;
+    let k626 = 0.00756 * k14 + 0.05892 * k18;
+    let k627 = k30 * k13;
+    let k628 = -k627 + k623 - k34 * k60 + k624 + k123 * k26;
+    let k629 = k536 * (-(0.3 * k15) - 0.6 * k16) + 0.1405 * k241 * k12 + k490 * k620
+        + k621 * k504 + k622 * k520 + k451 * k625 + 11.12 * k0 + k510 * (k46 + 0.6 * k15)
+        + k468 * k626 + k517 * k628 + 0.34 * k13 * k145;
+    let k630 = 85.0 * (-(0.3 * k192) - 0.6 * k194)
+        + 4.0 * (k193 + k195 - k51 * k196 - k198 * k614 + k615 * k187)
+        + 3.0 * (k188 + k193 + k195 + k197 + k200);
+    let k631 = 0.12 + k613 * k616 + 0.28 * k13 * k590 + k589 * k629 + k630 * k582;
+    let k632 = 4.0 * k53 * k169;
+    let k633 = 3.0 * k601;
+    let k634 = k632 + k633;
+    let k635 = k310 * k607;
+    let k636 = k635 / k315;
+    let k637 = k112 * k605;
+    let k638 = k637 / k259;
+    let k639 = k636 + k596 * k261 / k272 + k638;
+    let k640 = 4.0
+        * (k226 - k447 * k198 + k232 + k449 * k187 + k237 + k427 * k196 + k111)
+        - 0.6 * k110 + 3.0 * (k226 + k229 + k230 + k232 + k237 + k244 + k111)
+        + 85.0 * (-(k93 * k456) - 0.6 * k0 * k194 - 0.3 * k0 * k192 + k111);
+    let k641 = k640 * k589 + 94.0 * k582;
+    let k642 = k249 * k605;
+    let k643 = k611 * k607;
+    let k644 = k249 * k219;
+    let k645 = -k644 / k259 + k211 + k215;
+    let k646 = k642 / k259 + k643 / k315 + k596 * k645 / k272;
+    let k647 = -(0.6 * k105)
+        + 85.0 * (k456 * k246 - 0.6 * k0 * k115 + k248 - 0.3 * k0 * k158)
+        + 3.0 * (k251 + k252 + k253 + k248 + k254 + k255 + k256)
+        + 4.0 * (-(k447 * k181) + k253 + k122 * k449 + k427 * k169 + k248 + k254 + k255);
+    let k648 = k589 * k647 + 94.0 * k613;
+    let k649 = k570 * k91;
+    let k650 = -k90 / k272;
+    let k651 = k562 * k91;
+    let k652 = 0.6 * k246;
+    let k653 = -(k110 * k556);
+    let k654 = k565 * k246;
+    let k655 = k305 * k611;
+    let k656 = k249 * k301;
+    let k657 = k655 / k315 - k298 + -k656 / k259 + k645 * k90 / k272;
+    let k658 = k571 * k246;
+    let k659 = -(k110 * k558);
+    let k660 = k557 * k246;
+    let k661 = k649 + k422 * k647 + k616 * k650 + k651 + k652 + k653 + k654 + 94.0 * k657
+        + k658 + k659 + k660;
+    let k662 = k34 * k53 * k556;
+    let k663 = k28 * k34 * k558;
+    let k664 = k562 * k551;
+    let k665 = -(k571 * k93);
+    let k666 = -(k93 * k565);
+    let k667 = k570 * k92;
+    let k668 = k562 * k92;
+    let k669 = k556 * k105;
+    let k670 = -(k93 * k557);
+    let k671 = -(0.6 * k93);
+    let k672 = k558 * k105;
+    let k673 = k665 + k666 + k667 + k668 + k669 + k670 + k671 + k630 * k650 + 94.0 * k320
+        + k672 + k640 * k422;
+    let k674 = k571 * k614;
+    let k675 = k24 * k615;
+    let k676 = k14 * k51;
+    let k677 = k53 * k22;
+    let k678 = -(4.0 * k675) - 4.0 * k676 - 4.0 * k677 + 4.0 * k160;
+    let k679 = -1.1 + k159 - k675 - k677 - k676;
+    let k680 = k14 * k60;
+    let k681 = k28 * k22;
+    let k682 = k24 * k123;
+    let k683 = -(3.0 * k680) + 3.0 * k160 - 3.0 * k681 - 3.0 * k682;
+    let k684 = -1.1 - k680 + k159 - k681 - k682;
+    let k685 = k615 * k22;
+    let k686 = k18 * k51;
+    let k687 = k24 * k53;
+    let k688 = 0.3 + k8 + k685 + k686 - k687;
+    let k689 = -(4.0 * k687) + 4.0 * k116 + 4.0 * k686 + 4.0 * k685;
+    let k690 = k18 * k60;
+    let k691 = k24 * k28;
+    let k692 = k123 * k22;
+    let k693 = 0.3 + k690 + k8 - k691 + k692;
+    let k694 = 3.0 * k116 + 3.0 * k692 - 3.0 * k691 + 3.0 * k690;
+    let k695 = 49.37 + k678 * k679 + k683 * k684 + 0.34 * k13 * k13 + k688 * k689
+        - k622 * k14 + k693 * k694 + 0.1405 * k12 * k12 + k18 * k626;
+    let k696 = k622 * k521;
+    let k697 = 0.1405 * k40 * k12;
+    let k698 = k562 * k621;
+    let k699 = k625 * k556;
+    let k700 = k558 * k628;
+    let k701 = k305 / k314;
+    let k702 = k626 * k523;
+    let k703 = 0.34 * k13 * k20;
+    let k704 = k570 * k620;
+    let k705 = k695 * k650 + k696 + k422 * k629 + k697 + k698 + k699 + k700
+        + 0.28 * k701 * k13 + k616 * k657 + k702 + k703 + k630 * k320 + k704;
+    let k706 = k570 * k567;
+    let k707 = 0.1405 * k37;
+    let k708 = k557 * k619;
+    let k709 = -(0.00756 * k2) + 0.00708 * k3;
+    let k710 = k709 * k521;
+    let k711 = k14 * k160;
+    let k712 = -(k18 * k116);
+    let k713 = 4.0 * (k711 + k712 - k51) * k53;
+    let k714 = k622 * k3;
+    let k715 = k2 * k626;
+    let k716 = 3.0 * k28 * (-k60 + k711 + k712);
+    let k717 = k713 + k714 + k715 + k716;
+    let k718 = 0.1405 * k425;
+    let k719 = -(0.3 * k0 * k20);
+    let k720 = -(k18 * k236);
+    let k721 = k13 * k225;
+    let k722 = k231 * k14;
+    let k723 = 3.0 * k28 * (k238 + k719 + k720 + k721 + k722 + k242);
+    let k724 = -(0.00756 * k520) + 0.05892 * k468;
+    let k725 = k2 * k724;
+    let k726 = 0.00708 * k520 - 0.00756 * k468;
+    let k727 = k3 * k726;
+    let k728 = 4.0 * (k719 + k424 + k720 + k721 + k722 + k426) * k53;
+    let k729 = k718 + k723 + k725 + k727 + k728;
+    let k730 = 0.28 * k13 * k650 + 0.28 * k701 + 0.28 * k20 + 0.28 * k422 * k145;
+    let k731 = 0.05892 * k2 - 0.00756 * k3;
+    let k732 = k731 * k523;
+    let k733 = 2.8 * k71 - 2.4 * k69;
+    let k734 = 2.4 * k71 - 9.2 * k69;
+    let k735 = -(0.3 * k64);
+    let k736 = -(0.3 * k0);
+    let k737 = -k489 + k487 + k484 + k485 + k486 + k736;
+    let k738 = k487 + k486 + k503 + k502 - k501 + k736;
+    let k739 = (k733 * k71 - k69 * k734 + 11.3 * k0 * k0
+        + k536 * (k735 - 0.6 * k66 + k736) + k451 * k546 + k724 * k468
+        + 0.1405 * k241 * k241 + 0.0603 * k1 * k16 * k71 + 0.0603 * k69 * k1 * k15
+        + k490 * k737 + k509 * k430 + 0.34 * k145 * k145 + 0.1405 * k29 * k425 * k1
+        + k738 * k504 + 85.0 * k456 * k456 + k510 * k423)
+        + (k517 * k547 + k520 * k726 + k548 * k541);
+    let k740 = k456 * k565;
+    let k741 = k570 * k737;
+    let k742 = k734 * k16;
+    let k743 = k547 * k558;
+    let k744 = k548 * k557;
+    let k745 = k724 * k523;
+    let k746 = k733 * k15;
+    let k747 = k571 * k430;
+    let k748 = 0.34 * k20 * k145;
+    let k749 = 0.1405 * k40 * k241;
+    let k750 = k521 * k726;
+    let k751 = k562 * k738;
+    let k752 = 0.1405 * k37 * k425;
+    let k753 = k556 * k546;
+    let k754 = (k422 * k739 + k740 + k741 + k742 + k743 + k647 * k657 + k640 * k320
+        + k744 + k745 + k746 + k747 + k650 * k629 + k748 + k749 + 0.28 * k701 * k145
+        + k750) + (k751 + k752 + k753);
+    let k755 = k309 * k607;
+    let k756 = -k605 + k596 * k219 / k272 + -k755 / k314;
+    let k757 = k756 / k259;
+    let k758 = (k661 * k646 + k662 + k320 * k586 + k663 + k664 + k639 * k673 + k674
+        + k705 * k609 + k706 + k634 * k657 + k707 + k708 + k710 + k650 * k717
+        + k422 * k729 + k730 * k608) + (k732 + k754 * k757);
+    let k759 = k740 + k741 + k742 + k743 + k744 + k745 + k746 + k747 + k748 + k749 + k750
+        + k751 + k752 + k753;
+    let k760 = k665 + k666 + k667 + k668 + k669 + k670 + k671 + k672;
+    let k761 = 0.28 * k590 * k145 + k613 * k647 + k589 * k739 + k640 * k582 + 0.12 * k0;
+    let k762 = k649 + k651 + k652 + k653 + k654 + k658 + k659 + k660;
+    let k763 = k554 + k555 - k552;
+    let k764 = 0.3 + k563 + k564;
+    let k765 = k696 + k697 + k698 + k699 + k700 + k702 + k703 + k704;
+    let k766 = (0.18 + k557 * k62 + k571 * k57 + k762 * k657
+        + k16 * (2.4 * k15 + 9.2 * k16) + k422 * k759 + k661 * k657 + k558 * k43
+        + k521 * (0.00708 * k521 - 0.00756 * k523) + 0.1405 * k40 * k40
+        + (2.4 * k16 + 2.8 * k15) * k15 + 0.1405 * k37 * k37 + k754 * k422
+        + (-(0.00756 * k521) + 0.05892 * k523) * k523 + k701 * k730 + k760 * k320)
+        + (0.0603 * k16 * k16 + k562 * (k561 - k559 + k560) + k763 * k556 + k565 * k764
+            + 0.0603 * k15 * k15 + k673 * k320 + 0.28 * k701 * k20 + k765 * k650
+            + 0.34 * k20 * k20 + k705 * k650 + k570 * (k569 - k568 + k566));
+    let k767 = (k631 * k650 + k759 * k589 + k701 * k591 + k641 * k320 + k648 * k657
+        + 0.28 * k590 * k20 + k760 * k582 + k761 * k422 + k613 * k762) / k766;
+    let k768 = k584 + k640 * k757 + 94.0 * k639 + k585 + k630 * k609;
+    let k769 = k646 * k647 + k757 * k739 + k639 * k640 + k718 + k723 + k725 + k727
+        + 0.28 * k145 * k608 + k609 * k629 + k728;
+    let k770 = 0.28 * k13 * k609 + 0.28 * k145 * k757 + 0.28 * k608;
+    let k771 = k757 * k647 + k632 + k633 + k609 * k616 + 94.0 * k646;
+    let k772 = k646 * k616 + k713 + k639 * k630 + k757 * k629 + k714 + k715 + k609 * k695
+        + 0.28 * k13 * k608 + k716;
+    let k773 = ((k646 * k762 + k662 + k768 * k320 + k663 + k664 + k422 * k769 + k674
+        + k706 + k701 * k770 + k759 * k757 + 0.28 * k20 * k608 + k707 + k708 + k710
+        + k765 * k609 + k771 * k657) + (k650 * k772 + k760 * k639 + k732)) / k766;
+    let k774 = 0.1405 - k758 * k773 + k646 * k771 + k639 * k768 + k2 * k731 + k770 * k608
+        + k769 * k757 + 4.0 * k53 * k53 + k646 * k634 + k609 * k772 + 3.0 * k28 * k28
+        + k729 * k757 + k3 * k709 + k609 * k717 + k639 * k586;
+    let k775 = (k582 * k586 + k591 * k608 + k609 * k631 + k613 * k634 + k639 * k641
+        + k646 * k648 - k758 * k767 + k761 * k757 + k729 * k589) / k774;
+    let k776 = -k96 + k97;
+    let k777 = -(0.3 * k99 * k776) - 0.3 * k99 * k98;
+    let k778 = k776 * k105 + k92 * k102;
+    let k779 = -(k93 * k777) + 0.3 * k108 * k778 + 0.3 * k108 * k106;
+    let k780 = k779 * k91;
+    let k781 = k343 * k105 + k29 * k92;
+    let k782 = k105 * k368 + k92 * k34;
+    let k783 = -k139 - k138;
+    let k784 = k1 * k783;
+    let k785 = k1 * k368;
+    let k786 = k73 * k145;
+    let k787 = 0.35 * k785 / k86 + 0.35 * k786 * k262 / k77 + -(0.35 * k262) / k86
+        + -(0.35 * k75 * k262) / k77;
+    let k788 = k164 * k73;
+    let k789 = k788 * k262;
+    let k790 = 0.35 * k784 * k145 / k86 + 0.35 * k164 * k785 / k86 - k784 * k146
+        - k164 * k787 + 0.35 * k789 * k145 / k77;
+    let k791 = -k172 - k173;
+    let k792 = k92 * k151 + k791 * k105;
+    let k793 = k28 * k1 * k343 - k1 * k11 * k341;
+    let k794 = k341 * k105 + k92 * k26;
+    let k795 = k791 * k1;
+    let k796 = k153 * k73;
+    let k797 = k796 * k262;
+    let k798 = k146 * k795 + -(0.35 * k145 * k797) / k77 + -(0.35 * k145 * k795) / k86
+        + k153 * k787 + -(0.35 * k153 * k785) / k86;
+    let k799 = k11 * k187;
+    let k800 = k92 * k133 + k783 * k105;
+    let k801 = -(1.1 * k69) - k69 * k5 + k455 + k8 * k71;
+    let k802 = -k191 - k190;
+    let k803 = -(k781 * k488) + k782 * k243 + k201 * k790 + k792 * k227 + k793 * k196
+        + k794 * k228 + k189 * k798 + k785 * k799 + k231 * k194 + k235 * k800
+        - k199 * k785 - k93 * k801 + k236 * k802;
+    let k804 = k122 * k11;
+    let k805 = k26 * k91 - k110 * k341;
+    let k806 = -(k791 * k110) + k151 * k91;
+    let k807 = k29 * k91 - k110 * k343;
+    let k808 = -k156 + k157;
+    let k809 = -(k110 * k368) + k34 * k91;
+    let k810 = -(k110 * k783) + k133 * k91;
+    let k811 = k804 * k785 + k231 * k115 + k805 * k228 + k793 * k169 + k227 * k806
+        - k807 * k488 + k142 * k798 + k808 * k236 + k809 * k243 + k246 * k801
+        - k785 * k182 + k178 * k790 + k235 * k810;
+    let k812 = -(k110 * k776) + k102 * k91;
+    let k813 = 0.3 * k108 * k209 + k777 * k246 + 0.3 * k108 * k812;
+    let k814 = -(k92 * k813);
+    let k815 = k780 - k803 * k91 + k92 * k811 + k814;
+    let k816 = k259 * k259;
+    let k817 = -(0.35 * k142 * k795) / k86 + 0.35 * k164 * k806 / k86
+        + -(0.35 * k142 * k797) / k77 + -(0.35 * k153 * k810) / k86
+        + 0.35 * k178 * k784 / k86 + 0.35 * k789 * k178 / k77;
+    let k818 = 0.35 * k789 * k201 / k77 + -(0.35 * k189 * k797) / k77
+        + -(0.35 * k189 * k795) / k86 + 0.35 * k164 * k792 / k86
+        + -(0.35 * k153 * k800) / k86 + 0.35 * k201 * k784 / k86;
+    let k819 = -(k818 * k91) + k92 * k817;
+    let k820 = -(k779 * k92);
+    let k821 = -(k813 * k91);
+    let k822 = k820 + k811 * k91 + k821 + k803 * k92;
+    let k823 = k815 * k312 / k816 + k91 * k817 + k92 * k818 + -(k819 * k280) / k259
+        + -(k822 * k309) / k259;
+    let k824 = k315 * k314;
+    let k825 = -(k779 * k301) / k259;
+    let k826 = -(k18 * k66) + k14 * k64;
+    let k827 = k826 * k73;
+    let k828 = k67 * k262;
+    let k829 = k75 * k828;
+    let k830 = ::libm::pow(k76, 2.5);
+    let k831 = k75 * k75;
+    let k832 = -(0.7 * k827) / k86 + -(1.75 * k829) / k77
+        + k10 * (k83 + k24 * k80 + k85 * k3 - k84) + 0.35 * k827 / k77
+        + k7 * (k87 + k79 * k22 + k2 * k82 + k88) + -(0.35 * k89 * k826) / k77
+        + 1.1 * k66 + 1.05 * k829 / k830 + -(1.05 * k831 * k828) / k830 + 0.3 * k64
+        + 0.35 * k828 / k77 + -(0.7 * k828) / k86 + k4 * (k85 + k82);
+    let k833 = 0.35 * k784 * k20 / k86 - k146 * k133 + 0.35 * k789 * k20 / k77
+        + 0.35 * k34 * k164 / k86 - k140 * k787;
+    let k834 = k8 * k15 + k564 + k16 * k5 + 1.1 * k16;
+    let k835 = -(0.35 * k174 * k784) / k86 + 0.35 * k140 * k797 / k77
+        + -(0.35 * k789 * k174) / k77 + 0.35 * k140 * k795 / k86
+        + 0.35 * k153 * k133 / k86 + -(0.35 * k151 * k164) / k86;
+    let k836 = -(0.35 * k153 * k34) / k86 + -(0.35 * k20 * k795) / k86
+        + -(0.35 * k20 * k797) / k77 + k151 * k146 + k174 * k787;
+    let k837 = k30 - k11 * k26;
+    let k838 = k34 * k799 + k782 * k41 + k285 * k792 + k800 * k290 + k201 * k833
+        - k34 * k199 - k93 * k834 + k782 * k286 + k794 * k21 + k196 * k835 - k781 * k567
+        + k189 * k836 + k196 * k837;
+    let k839 = k142 * k836 + k837 * k169 + k285 * k806 - k807 * k567 + k810 * k290
+        + k809 * k41 + k178 * k833 - k34 * k182 + k835 * k169 + k34 * k804 + k834 * k246
+        + k21 * k805 + k809 * k286;
+    let k840 = 0.3 * k98 * k778;
+    let k841 = 0.3 * k98 * k106;
+    let k842 = k840 + k841;
+    let k843 = k842 * k91;
+    let k844 = 0.3 * k98 * k812;
+    let k845 = 0.3 * k98 * k209;
+    let k846 = k844 + k845;
+    let k847 = k92 * k846;
+    let k848 = -k847;
+    let k849 = 0.35 * k134 * k795 / k86 + -(0.35 * k143 * k784) / k86
+        + -(0.35 * k789 * k143) / k77 + 0.35 * k134 * k797 / k77;
+    let k850 = -(k134 * k787) + 0.35 * k13 * k784 / k86 + 0.35 * k789 * k13 / k77;
+    let k851 = -(0.35 * k13 * k795) / k86 + k143 * k787 + -(0.35 * k13 * k797) / k77;
+    let k852 = k123 * k805 + k810 * k155 + k115 * k160 + k165 * k809 + k171 * k806
+        - k807 * k619 + k849 * k169 - k809 * k60 + k808 * k116 + k178 * k850
+        + k142 * k851;
+    let k853 = k171 * k792 + k800 * k155 - k781 * k619 + k194 * k160 + k189 * k851
+        + k201 * k850 - k782 * k60 + k116 * k802 + k794 * k123 + k196 * k849
+        + k165 * k782;
+    let k854 = k843 + k848 + k92 * k852 - k853 * k91;
+    let k855 = k92 * k842;
+    let k856 = -k855;
+    let k857 = k846 * k91;
+    let k858 = -k857;
+    let k859 = -(k854 * k280) / k259 + k852 * k91 + -(k822 * k219) / k259 + k856
+        + k815 * k281 / k816 + k858 + k853 * k92;
+    let k860 = -k70;
+    let k861 = -k72;
+    let k862 = k860 + k861;
+    let k863 = k862 * k73;
+    let k864 = k262 * k262;
+    let k865 = k4 * (-k269 + k266);
+    let k866 = 1.1 * k69;
+    let k867 = k75 * k864;
+    let k868 = -(k24 * k265);
+    let k869 = -k267;
+    let k870 = -(k3 * k269);
+    let k871 = -(0.3 * k71);
+    let k872 = k2 * k266;
+    let k873 = k264 * k22;
+    let k874 = -(0.7 * k863) / k86 + -(1.05 * k831 * k864) / k830 + k865
+        + 0.35 * k864 / k77 + k866 + -(1.75 * k867) / k77
+        + (k868 + k869 + k268 + k870) * k10 + 0.35 * k863 / k77 + k871
+        + 1.05 * k867 / k830 + -(0.35 * k89 * k862) / k77
+        + k7 * (k270 + k872 + k873 + k271) + -(0.7 * k864) / k86;
+    let k875 = k874 * k90;
+    let k876 = k272 * k272;
+    let k877 = k839 * k92 - k838 * k91;
+    let k878 = k832 * k284 / k272 + k815 * k302 / k816 - (k92 * k838 + k839 * k91)
+        + k859 * k90 / k272 + -(k875 * k284) / k876 + k877 * k280 / k259
+        + -(k822 * k301) / k259;
+    let k879 = k259 * k315;
+    let k880 = k305 * k112;
+    let k881 = k779 * k420 / k315;
+    let k882 = -(k779 * k219) / k259;
+    let k883 = k815 * k220 / k816 + -(k112 * k854) / k259 + k882 + k840 + k841;
+    let k884 = -k137 - k141;
+    let k885 = -k177 - k175;
+    let k886 = -(0.35 * k153 * k884) / k86 + 0.35 * k164 * k885 / k86;
+    let k887 = -k313 - k886 * k91;
+    let k888 = k213 - k212;
+    let k889 = 0.3 * k105;
+    let k890 = k103 * (-k208 + k207);
+    let k891 = 0.3 * k108 * k888 + k889 + 0.3 * k0 * k890 - k247;
+    let k892 = -k114 - k113;
+    let k893 = -k121 - k120;
+    let k894 = -k168 - k166;
+    let k895 = k179 - k180;
+    let k896 = k892 * k236 + k893 * k228 + k894 * k243 + k235 * k884 + k231 * k808 + k889
+        - k254 + k227 * k885 - k895 * k488;
+    let k897 = k279 + k891 * k91 - k896 * k91 - k278;
+    let k898 = -k304;
+    let k899 = -(0.3 * k246);
+    let k900 = -k292 + k894 * k286 + k894 * k41 + k285 * k885 + k21 * k893 + k884 * k290
+        - k567 * k895 + k899;
+    let k901 = -(-k303 - k900 * k91);
+    let k902 = -k297 + k899;
+    let k903 = -(k902 * k91);
+    let k904 = k898 + k901 + k903;
+    let k905 = 0.3 * k890;
+    let k906 = 0.3 * k98 * k888;
+    let k907 = k905 + k906;
+    let k908 = k907 * k91;
+    let k909 = k171 * k885 + k808 * k160 + k884 * k155 + k892 * k116 - k894 * k60
+        + k894 * k165 + k123 * k893 - k619 * k895;
+    let k910 = k282 + k908 - k276 - k909 * k91;
+    let k911 = -(k891 * k219) / k259 + k897 * k220 / k816 + -(k112 * k910) / k259 + k905
+        + k906;
+    let k912 = -(k891 * k92) + k92 * k896 + k250 + k258;
+    let k913 = k907 * k92;
+    let k914 = -(k910 * k280) / k259 + -(k219 * k912) / k259 + k897 * k281 / k816 + k186
+        - k913 + k92 * k909 + k218;
+    let k915 = -(k280 * k904) / k259 + -(k301 * k912) / k259 + k897 * k302 / k816
+        - (k294 + k900 * k92) + k914 * k90 / k272 + k299 + k92 * k902;
+    let k916 = -(k887 * k280) / k259 + k897 * k312 / k816 + k308 + k92 * k886
+        + -(k309 * k912) / k259;
+    let k917 = k843 + k848;
+    let k918 = k780 + k814;
+    let k919 = -(k112 * k917) / k259 + k882 + k840 + k841 + k220 * k918 / k816;
+    let k920 = k820 + k821;
+    let k921 = k312 * k918 / k816 + -(k309 * k920) / k259;
+    let k922 = -(k917 * k280) / k259 + -(k219 * k920) / k259 + k856 + k858
+        + k281 * k918 / k816;
+    let k923 = -(k301 * k920) / k259 + k922 * k90 / k272 + k302 * k918 / k816;
+    let k924 = k108 * k103;
+    let k925 = k108 * k102;
+    let k926 = 0.3 * k924 + 0.3 * k925;
+    let k927 = k246 * k926 - 0.3 * k925 * k246 + 0.3 * k99 * k214 + k273
+        + 0.3 * k1 * k210 - k110 * k104 - 0.3 * k924 * k246;
+    let k928 = 0.3 * k93 * k924 + k105 * k104 - k93 * k926 + 0.3 * k99 * k109
+        + 0.3 * k1 * k107 + 0.3 * k93 * k925 + k899;
+    let k929 = -k163;
+    let k930 = k929 - k162;
+    let k931 = k930 * k92;
+    let k932 = 0.3 * k1;
+    let k933 = k8 * k1 + k932;
+    let k934 = 0.35 * k167 / k86 + -(0.35 * k67) / k86 + -(0.35 * k67 * k75) / k77
+        + 0.35 * k786 * k67 / k77;
+    let k935 = k796 * k67;
+    let k936 = k176 * k146 + -(0.35 * k176 * k145) / k86 + -(0.35 * k167 * k153) / k86
+        + k153 * k934 + -(0.35 * k145 * k935) / k77;
+    let k937 = k69 * k92;
+    let k938 = k231 * k71;
+    let k939 = k67 * k788;
+    let k940 = -(k146 * k136) + 0.35 * k939 * k145 / k77 + 0.35 * k145 * k136 / k86
+        + 0.35 * k167 * k164 / k86 - k164 * k934;
+    let k941 = -k348 + k735 - 1.1 * k66 - k5 * k66;
+    let k942 = k371 - k240;
+    let k943 = k92 * k942;
+    let k944 = -(k1 * k5) - 1.1 * k1;
+    let k945 = -k393 - k30 * k0;
+    let k946 = -k68;
+    let k947 = k946 - k144;
+    let k948 = k92 * k947;
+    let k949 = -k152 - k148;
+    let k950 = k949 * k92;
+    let k951 = (k235 * k931 + k515 * k246 + k167 * k804 + k933 * k115 + k142 * k936
+        + k937 * k236 - k92 * k938 + k178 * k940 + k273 + k246 * k941 - k110 * k225
+        + k943 * k228 + k158 * k944 + k945 * k169 + k948 * k243 + k950 * k227)
+        + (-(k167 * k182));
+    let k952 = k947 * k91;
+    let k953 = k69 * k91;
+    let k954 = k942 * k91;
+    let k955 = k930 * k91;
+    let k956 = k949 * k91;
+    let k957 = (-(k515 * k93) + k945 * k196 - k243 * k952 + k201 * k940 + k192 * k944
+        + k105 * k225 + k938 * k91 + k167 * k799 - k953 * k236 + k933 * k194
+        + k189 * k936 - k93 * k941 - k954 * k228 - k235 * k955 + k899 - k956 * k227)
+        + (-(k167 * k199));
+    let k958 = -(k927 * k91) - k92 * k928 + k951 * k91 + k92 * k957;
+    let k959 = -(k92 * k927) + k928 * k91 + k92 * k951 - k957 * k91;
+    let k960 = -(0.35 * k189 * k176) / k86 + 0.35 * k201 * k136 / k86
+        + 0.35 * k153 * k955 / k86 + -(0.35 * k956 * k164) / k86
+        + 0.35 * k201 * k939 / k77 + -(0.35 * k189 * k935) / k77;
+    let k961 = 0.35 * k178 * k136 / k86 + -(0.35 * k142 * k176) / k86
+        + 0.35 * k950 * k164 / k86 + -(0.35 * k142 * k935) / k77
+        + -(0.35 * k153 * k931) / k86 + 0.35 * k178 * k939 / k77;
+    let k962 = -(k960 * k91) + k92 * k961;
+    let k963 = -(k309 * k958) / k259 + k959 * k312 / k816 + -(k962 * k280) / k259
+        + k961 * k91 + k92 * k960;
+    let k964 = k98 * k102;
+    let k965 = 0.3 * k93 * k964;
+    let k966 = k98 * k103;
+    let k967 = 0.3 * k966 * k93;
+    let k968 = k965 + k967;
+    let k969 = k968 * k91;
+    let k970 = -(0.3 * k246 * k964);
+    let k971 = -(0.3 * k966 * k246);
+    let k972 = k970 + k971;
+    let k973 = k92 * k972;
+    let k974 = 0.35 * k13 * k136 / k86 - k134 * k934 + 0.35 * k13 * k939 / k77;
+    let k975 = k143 * k934 + -(0.35 * k13 * k935) / k77 + -(0.35 * k13 * k176) / k86;
+    let k976 = -(0.35 * k143 * k939) / k77 + -(0.35 * k143 * k136) / k86
+        + 0.35 * k134 * k935 / k77 + 0.35 * k176 * k134 / k86;
+    let k977 = k71 * k160;
+    let k978 = k943 * k123 + k974 * k178 + k142 * k975 + k627 * k246 + k976 * k169
+        + k931 * k155 - k948 * k60 + k937 * k116 + k171 * k950 - k92 * k977
+        + k948 * k165;
+    let k979 = k201 * k974 - k953 * k116 - k955 * k155 - k93 * k627 + k60 * k952
+        + k189 * k975 + k976 * k196 - k956 * k171 + k977 * k91 - k165 * k952
+        - k123 * k954;
+    let k980 = k969 - k973 + k92 * k978 - k979 * k91;
+    let k981 = k965 + -(k980 * k112) / k259 + k967 + -(k219 * k928) / k259
+        + k959 * k220 / k816;
+    let k982 = k832 * k90;
+    let k983 = k274 * k105 + k889;
+    let k984 = k174 * k934 + -(0.35 * k20 * k935) / k77 + -(0.35 * k176 * k20) / k86;
+    let k985 = 0.35 * k176 * k140 / k86 + -(0.35 * k174 * k939) / k77
+        + -(0.35 * k174 * k136) / k86 + 0.35 * k140 * k935 / k77;
+    let k986 = -(k934 * k140) + 0.35 * k939 * k20 / k77 + 0.35 * k20 * k136 / k86;
+    let k987 = k189 * k984 + k985 * k196 - k954 * k21 - k93 * k31 + k889 - k952 * k41
+        + k291 * k105 - k286 * k952 - k955 * k290 - k956 * k285 + k201 * k986;
+    let k988 = k948 * k286 + k246 * k31 + k142 * k984 + k950 * k285 + k931 * k290
+        + k986 * k178 + k948 * k41 + k943 * k21 - k291 * k110 + k985 * k169 + k111;
+    let k989 = -(-(k987 * k91) + k92 * k988);
+    let k990 = -(k110 * k274) + k111;
+    let k991 = k92 * k990;
+    let k992 = -(k983 * k91);
+    let k993 = k989 + k991 + k992;
+    let k994 = k92 * k968;
+    let k995 = k972 * k91;
+    let k996 = k959 * k281 / k816 - k994 + k979 * k92 + k978 * k91 - k995
+        + -(k219 * k958) / k259 + -(k980 * k280) / k259;
+    let k997 = -k467;
+    let k998 = k860 + k946 + k861;
+    let k999 = k998 * k73;
+    let k1000 = 0.35 * k999 / k77;
+    let k1001 = k67 * k67;
+    let k1002 = k1001 * k75;
+    let k1003 = -(0.35 * k89 * k998) / k77;
+    let k1004 = -(0.7 * k999) / k86;
+    let k1005 = k7 * (k270 + k872 + k997 + k873 + k271) + k865 + k1000 + k866
+        + 1.05 * k1002 / k830 + (k868 + k869 + k519 + k268 + k870) * k10
+        + -(1.75 * k1002) / k77 + k932 + k871 + -(1.05 * k1001 * k831) / k830
+        + -(0.7 * k1001) / k86 + 0.35 * k1001 / k77 + k1003 + k1004;
+    let k1006 = k92 * k983 + -(k301 * k958) / k259 + -(k993 * k280) / k259
+        + -(k982 * k284) / k876 + k996 * k90 / k272 - (k92 * k987 + k988 * k91)
+        + k959 * k302 / k816 + k990 * k91 + k1005 * k284 / k272;
+    let k1007 = k593 * k788;
+    let k1008 = k125 * k17 - k125 * k19;
+    let k1009 = k32 * k125 + k125 * k33;
+    let k1010 = k13 * k125;
+    let k1011 = -(k0 * k1009) + k1 * k1010;
+    let k1012 = k92 * k1008 - k1011 * k91;
+    let k1013 = k796 * k593;
+    let k1014 = k126 * k33 + k32 * k126;
+    let k1015 = k13 * k126;
+    let k1016 = k1 * k1014 + k0 * k1015;
+    let k1017 = k1 * k1009 + k0 * k1010;
+    let k1018 = k126 * k17 - k126 * k19;
+    let k1019 = k1 * k1015 - k0 * k1014;
+    let k1020 = k92 * k1018 - k1019 * k91;
+    let k1021 = 0.35 * k201 * k1007 / k77 + -(0.35 * k1012 * k153) / k86
+        + -(0.35 * k189 * k1013) / k77 + -(0.35 * k189 * k1016) / k86
+        + 0.35 * k201 * k1017 / k86 + 0.35 * k164 * k1020 / k86;
+    let k1022 = k92 * k1019 + k1018 * k91;
+    let k1023 = k1008 * k91 + k1011 * k92;
+    let k1024 = 0.35 * k178 * k1007 / k77 + -(0.35 * k142 * k1013) / k77
+        + 0.35 * k164 * k1022 / k86 + -(0.35 * k142 * k1016) / k86
+        + 0.35 * k1017 * k178 / k86 + -(0.35 * k153 * k1023) / k86;
+    let k1025 = -(k1021 * k91) + k1024 * k92;
+    let k1026 = k593 * k262;
+    let k1027 = -(k24 * k69) + k71 * k22;
+    let k1028 = k73 * k1027;
+    let k1029 = k831 * k593;
+    let k1030 = k593 * k75;
+    let k1031 = k262 * k1030;
+    let k1032 = -(0.7 * k1026) / k86 + -(0.7 * k1028) / k86
+        + -(1.05 * k1029 * k262) / k830 + 0.35 * k1026 / k77 + 0.35 * k1028 / k77
+        + (k14 * k266 - k592) * k10 + k7 * (k18 * k269 + k595) + -(1.75 * k1031) / k77
+        + -(0.35 * k89 * k1027) / k77 + 1.05 * k1031 / k830;
+    let k1033 = k1032 * k90;
+    let k1034 = 0.35 * k134 * k1013 / k77 + -(0.35 * k164 * k1015) / k86
+        + -(0.35 * k143 * k1007) / k77 + 0.35 * k153 * k1010 / k86
+        + 0.35 * k1016 * k134 / k86 + -(0.35 * k143 * k1017) / k86;
+    let k1035 = -k118;
+    let k1036 = k1035 - k370 * k0;
+    let k1037 = -(k1036 * k91) + k92 * k341;
+    let k1038 = 0.35 * k593 * k786 / k77 + 0.35 * k372 / k86 + -(0.35 * k1030) / k77
+        + -(0.35 * k593) / k86;
+    let k1039 = -(k13 * k597) + 0.35 * k13 * k1007 / k77 + -(0.35 * k164 * k12) / k86
+        + 0.35 * k13 * k1017 / k86 - k134 * k1038;
+    let k1040 = k598 * k13 + 0.35 * k153 * k12 / k86 + -(0.35 * k13 * k1013) / k77
+        + k143 * k1038 + -(0.35 * k1016 * k13) / k86;
+    let k1041 = k196 * k1034 + k171 * k1020 - k1037 * k60 + k165 * k1037 + k201 * k1039
+        + k189 * k1040 + k199 * k12 + k1012 * k155 - k60 * k187;
+    let k1042 = k92 * k1036 + k341 * k91;
+    let k1043 = k178 * k1039 + k155 * k1023 + k165 * k1042 - k122 * k60 + k169 * k1034
+        - k60 * k1042 + k182 * k12 + k171 * k1022 + k142 * k1040;
+    let k1044 = -(k1041 * k91) + k92 * k1043;
+    let k1045 = -(0.35 * k372 * k153) / k86 + -(0.35 * k1016 * k145) / k86
+        + -(0.35 * k1013 * k145) / k77 + k1016 * k146 + k153 * k1038;
+    let k1046 = 0.35 * k145 * k1007 / k77 + 0.35 * k372 * k164 / k86 - k164 * k1038
+        + 0.35 * k1017 * k145 / k86 - k1017 * k146;
+    let k1047 = k227 * k1022 + k235 * k1023 + k142 * k1045 + k1046 * k178 - k372 * k182
+        + k372 * k804 + k243 * k1042;
+    let k1048 = k243 * k1037 + k372 * k799 + k235 * k1012 + k189 * k1045 + k201 * k1046
+        - k372 * k199 + k1020 * k227;
+    let k1049 = k92 * k1047 - k1048 * k91;
+    let k1050 = -(k1044 * k112) / k259 + k1049 * k220 / k816;
+    let k1051 = 0.35 * k1016 * k140 / k86 + 0.35 * k153 * k1008 / k86
+        + -(0.35 * k164 * k1018) / k86 + -(0.35 * k174 * k1017) / k86
+        + -(0.35 * k174 * k1007) / k77 + 0.35 * k1013 * k140 / k77;
+    let k1052 = -(0.35 * k1013 * k20) / k77 + -(0.35 * k153 * k341) / k86 + k174 * k1038
+        + k146 * k1018 + -(0.35 * k1016 * k20) / k86;
+    let k1053 = 0.35 * k164 * k341 / k86 + 0.35 * k1017 * k20 / k86 - k146 * k1008
+        + 0.35 * k20 * k1007 / k77 - k140 * k1038;
+    let k1054 = -(k341 * k182) + k1051 * k169 + k285 * k1022 + k142 * k1052
+        + k290 * k1023 + k804 * k341 + k178 * k1053 + k286 * k1042 + k1042 * k41;
+    let k1055 = k196 * k1051 + k286 * k1037 + k285 * k1020 + k201 * k1053 + k1012 * k290
+        - k199 * k341 + k341 * k799 + k1037 * k41 + k189 * k1052;
+    let k1056 = -(k1055 * k91) + k92 * k1054;
+    let k1057 = k1048 * k92 + k1047 * k91;
+    let k1058 = k593 * k67;
+    let k1059 = k67 * k1030;
+    let k1060 = -(k64 * k22) - k24 * k66 + k1035;
+    let k1061 = k73 * k1060;
+    let k1062 = k7 * (k1 * k22 - k14 * k79 - k18 * k85) + -(0.7 * k1058) / k86
+        + -(1.05 * k67 * k1029) / k830 + -(1.75 * k1059) / k77
+        + -(0.35 * k89 * k1060) / k77 + 0.35 * k1058 / k77
+        + k10 * (k14 * k82 - k24 * k1 + k85 * k14) + 1.05 * k1059 / k830
+        + -(0.7 * k1061) / k86 + 0.35 * k1061 / k77;
+    let k1063 = k1062 * k284 / k272;
+    let k1064 = k92 * k1041 + k1049 * k281 / k816 + -(k1057 * k219) / k259 + k1043 * k91
+        + -(k1044 * k280) / k259;
+    let k1065 = k1049 * k302 / k816 - (k1054 * k91 + k92 * k1055) + k1056 * k280 / k259
+        + -(k1033 * k284) / k876 + -(k1057 * k301) / k259 + k1063 + k1064 * k90 / k272;
+    let k1066 = k1062 * k261 / k272;
+    let k1067 = k92 * k1021 + -(k1025 * k280) / k259 + k1024 * k91 + k1049 * k312 / k816
+        + -(k1057 * k309) / k259;
+    let k1068 = -k127 - k128;
+    let k1069 = k130 - k131;
+    let k1070 = -(k1068 * k15) + k16 * k1069;
+    let k1071 = k1070 * k1 + k929;
+    let k1072 = k146 * k1071 + -(0.35 * k145 * k1071) / k86;
+    let k1073 = 0.35 * k233 / k86 - k234;
+    let k1074 = k1068 * k16 + k1069 * k15;
+    let k1075 = -k135 - k1070 * k0;
+    let k1076 = k1074 * k92 - k1075 * k91;
+    let k1077 = k189 * k1072 + k235 * k201 + k201 * k1073 + k1076 * k227;
+    let k1078 = k92 * k1075 + k1074 * k91;
+    let k1079 = k142 * k1072 + k178 * k1073 + k235 * k178 + k227 * k1078;
+    let k1080 = -(k1077 * k91) + k92 * k1079;
+    let k1081 = -(0.35 * k142 * k1071) / k86 + 0.35 * k164 * k1078 / k86;
+    let k1082 = -(0.35 * k189 * k1071) / k86 + 0.35 * k1076 * k164 / k86;
+    let k1083 = k92 * k1081 - k1082 * k91;
+    let k1084 = k1074 * k146 + -(0.35 * k20 * k1071) / k86;
+    let k1085 = -(0.35 * k1074 * k164) / k86 + 0.35 * k140 * k1071 / k86;
+    let k1086 = 0.35 * k289 / k86 - k288;
+    let k1087 = k189 * k1084 + k1085 * k196 + k201 * k1086 + k1076 * k285 + k201 * k290;
+    let k1088 = k1086 * k178 + k1085 * k169 + k178 * k290 + k285 * k1078 + k142 * k1084;
+    let k1089 = -(k1087 * k91) + k92 * k1088;
+    let k1090 = k1077 * k92 + k1079 * k91;
+    let k1091 = k170 + -(0.35 * k13 * k1071) / k86;
+    let k1092 = 0.35 * k134 * k164 / k86 + 0.35 * k134 * k1071 / k86;
+    let k1093 = -k147 + 0.35 * k154 / k86;
+    let k1094 = k142 * k1091 + k1092 * k169 + k178 * k1093 + k178 * k155 + k171 * k1078;
+    let k1095 = k189 * k1091 + k201 * k155 + k201 * k1093 + k171 * k1076 + k1092 * k196;
+    let k1096 = k92 * k1094 - k1095 * k91;
+    let k1097 = -(k1096 * k280) / k259 + -(k219 * k1090) / k259 + k1080 * k281 / k816
+        + k1095 * k92 + k1094 * k91;
+    let k1098 = k1089 * k280 / k259 + k1080 * k302 / k816 + -(k301 * k1090) / k259
+        + k90 * k1097 / k272 - (k92 * k1087 + k1088 * k91);
+    let k1099 = k1080 * k220 / k816 + -(k112 * k1096) / k259;
+    let k1100 = k1080 * k312 / k816 + k92 * k1082 + k1081 * k91 + -(k309 * k1090) / k259
+        + -(k1083 * k280) / k259;
+    let k1101 = u_theta
+        * (-(k311 * k823) / k824 + k825 + k310 * k878 / k315 + k112 * k877 / k259
+            + k317 * k815 / k816 + -(k875 * k261) / k876 + -(k311 * k815) / k879
+            + k880 * k819 / k315 + k832 * k261 / k272 + k881 + k883 * k90 / k272)
+        + u_psi
+            * (k880 * k887 / k315 + -(k311 * k897) / k879 + -(k112 * k904) / k259
+                + -(k891 * k301) / k259 - k902 + k911 * k90 / k272 + k891 * k420 / k315
+                + k915 * k310 / k315 + -(k311 * k916) / k824 + k897 * k317 / k816)
+        + u_thetaR
+            * (k825 + k919 * k90 / k272 + -(k311 * k921) / k824 + k317 * k918 / k816
+                + -(k311 * k918) / k879 + k310 * k923 / k315 + k881)
+        + u_phi
+            * (-(k311 * k963) / k824 + k959 * k317 / k816 + k981 * k90 / k272
+                + -(k982 * k261) / k876 + k310 * k1006 / k315 + k1005 * k261 / k272
+                + k928 * k420 / k315 + -(k311 * k959) / k879 + k962 * k880 / k315
+                + -(k928 * k301) / k259 - k983 + -(k112 * k993) / k259)
+        + u_delta
+            * (k880 * k1025 / k315 + -(k1033 * k261) / k876 + k1050 * k90 / k272
+                + k310 * k1065 / k315 + k112 * k1056 / k259 + k1049 * k317 / k816 + k1066
+                + -(k311 * k1049) / k879 + -(k311 * k1067) / k824)
+        + u_thetaF
+            * (-(k311 * k1080) / k879 + k880 * k1083 / k315 + k310 * k1098 / k315
+                + k1099 * k90 / k272 + k112 * k1089 / k259 + k317 * k1080 / k816
+                + -(k311 * k1100) / k824);
+    let k1102 = u_phi * k1101;
+    let k1103 = -k969;
+    let k1104 = k973 + k1103;
+    let k1105 = k112 * k577;
+    let k1106 = -(k1104 * k280) / k259 + -(k575 * k958) / k259 + k994 + k995
+        + k959 * k576 / k816;
+    let k1107 = -k843;
+    let k1108 = k1107 + k847;
+    let k1109 = -(k112 * k1108) / k259;
+    let k1110 = -(k280 * k1108) / k259;
+    let k1111 = k855 + k857 + -(k575 * k822) / k259 + k815 * k576 / k816 + k1110;
+    let k1112 = -k842;
+    let k1113 = -(k779 * k575) / k259;
+    let k1114 = k779 * k587 / k315;
+    let k1115 = k1049 * k576 / k816 + -(k1057 * k575) / k259;
+    let k1116 = -(k575 * k1090) / k259 + k1080 * k576 / k816;
+    let k1117 = -k908;
+    let k1118 = k1117 + k283;
+    let k1119 = -(k575 * k912) / k259 + k897 * k576 / k816 + -(k1118 * k280) / k259
+        + k217 + k913;
+    let k1120 = k855 + k857 + k576 * k918 / k816 + -(k575 * k920) / k259 + k1110;
+    let k1121 = u_thetaR
+        * (u_phi
+            * (-(k963 * k578) / k824 + -(k959 * k578) / k879 + k959 * k580 / k816
+                + -(k112 * k1104) / k259 + k962 * k1105 / k315 - k968
+                + -(k575 * k928) / k259 + k1106 * k310 / k315 + k587 * k928 / k315)
+            + u_theta
+                * (k1109 + -(k578 * k815) / k879 + k580 * k815 / k816
+                    + k310 * k1111 / k315 + k1112 + -(k578 * k823) / k824
+                    + k819 * k1105 / k315 + k1113 + k1114)
             + u_delta
-                * (k271 * k181 * k829 / k735 + -(k181 * k272 * k834 * k263) / k756
-                    + -(k181 * k829 * k272 * k263) / k753 + k181 * k832 * k272 / k292
-                    + k181 * k835 * k263 / k292)
-            + u_phi
-                * (k837 * k272 * k263 / k292 + -(k181 * k847) / k200
-                    + -(k865 * k181 * k272 * k263) / k753 + k181 * k272 * k868 / k292
-                    + -(k837 * k271) / k200 + -(k870 * k181 * k272 * k263) / k756
-                    + k181 * k873 * k263 / k292 + k271 * k865 * k181 / k735 - k845));
-    let k875 = k243 * k252;
-    let k876 = -(k34 * k1 * k11 * k13) + k0 * k34 * k10 * k13;
-    let k877 = ::libm::pow(k85, 2.5);
-    let k878 = k83 * k83 * k243 * k252;
-    let k879 = k876 * k83;
-    let k880 = (k0 * k34 * k11 + k34 * k1 * k10) * k2
-        + (k240 + k34 * k1 * k1 * k10 + k0 * k0 * k14 * k34 * k10 - k239) * k8
-        + 1.1 * k241 + -(0.7 * k875) / k86 + -(0.35 * k876 * k83 * k84) / k244
-        + -(1.05 * k243 * k84 * k84 * k252) / k877 + 0.3 * k248 + 1.05 * k878 / k877
-        + 0.35 * k879 / k244 + -(1.75 * k878) / k244 + -(0.7 * k879) / k86
-        + k5 * (k246 + k14 * k34 * k1 * k1 * k11 + k247 + k0 * k0 * k34 * k11)
-        + 0.35 * k875 / k244;
-    let k881 = -(k133 * k714) / k200;
-    let k882 = -k749;
-    let k883 = 0.35 * k14 * k35 * k704 / k86 + 0.35 * k14 * k83 * k104 * k252 / k244
-        - k60 * k722 * k13;
-    let k884 = -(0.35 * k14 * k83 * k252 * k94) / k244 + -(0.35 * k702 * k14 * k35) / k86
-        + k61 * k722 * k13;
-    let k885 = -(0.35 * k35 * k61 * k704 * k13) / k86
-        + 0.35 * k702 * k35 * k60 * k13 / k86
-        + 0.35 * k60 * k83 * k252 * k94 * k13 / k244
-        + -(0.35 * k83 * k61 * k104 * k252 * k13) / k244;
-    let k886 = k209 * k728 + k729 * k14 * k20 - k20 * k727 * k13 + k208 * k707
-        - k9 * k14 * k726 + k126 * k883 + k116 * k884 + k885 * k123 + k206 * k727
-        + k214 * k190 + k708 * k218;
-    let k887 = k101 * k883 - k20 * k721 * k13 + k74 * k884 - k9 * k14 * k717
-        + k206 * k721 + k14 * k20 * k719 + k165 * k214 + k705 * k218 + k885 * k59
-        + k209 * k716 + k703 * k208;
-    let k888 = k882 + k38 * k886 + k747 - k887 * k37;
-    let k889 = -(k714 * k235) / k200;
-    let k890 = -(k181 * k888) / k200 + k743 + k889 + k744 + k181 * k734 * k235 / k735;
-    let k891 = -(0.35 * k104 * k91) / k86 + -(0.35 * k83 * k79 * k104 * k252) / k244
-        + 0.35 * k72 * k94 / k86 + 0.35 * k702 * k35 * k70 / k86
-        + 0.35 * k83 * k70 * k252 * k94 / k244 + -(0.35 * k35 * k79 * k704) / k86;
-    let k892 = 0.35 * k19 * k104 / k86 + 0.35 * k35 * k17 * k704 / k86
-        + 0.35 * k83 * k104 * k252 * k17 / k244 - k70 * k722 - k72 * k89;
-    let k893 = k9 * k12 - k31 * k20;
-    let k894 = k79 * k722 + -(0.35 * k702 * k35 * k17) / k86 + k89 * k91
-        + -(0.35 * k19 * k94) / k86 + -(0.35 * k83 * k252 * k17 * k94) / k244;
-    let k895 = k1 * k2 * k10 + k0 * k11 * k2 + k284 + 1.1 * k11;
-    let k896 = k729 * k20 * k17 + k727 * k27 + k129 * k20 * k19 + k123 * k891
-        + k126 * k892 + k105 * k707 + k123 * k893 + k708 * k96 + k116 * k894
-        - k9 * k119 * k19 - k9 * k17 * k726 + k106 * k727 + k35 * k38 * k895;
-    let k897 = k74 * k894 + k99 * k20 * k19 + k705 * k96 + k59 * k893 - k9 * k717 * k17
-        + k20 * k719 * k17 + k721 * k27 + k105 * k703 - k35 * k895 * k37 + k59 * k891
-        + k101 * k892 - k9 * k19 * k112 + k106 * k721;
-    let k898 = k38 * k896 - k897 * k37;
-    let k899 = k252 * k252;
-    let k900 = k83 * k83 * k252 * k252;
-    let k901 = -(k0 * k0 * k14 * k35 * k11);
-    let k902 = -k254;
-    let k903 = -(k35 * k1 * k1 * k11);
-    let k904 = k2 * (-(k35 * k1 * k11) + k0 * k35 * k10);
-    let k905 = 1.1 * k142;
-    let k906 = -k82;
-    let k907 = -k81;
-    let k908 = k906 + k907;
-    let k909 = k14 * k35 * k1 * k1 * k10;
-    let k910 = k0 * k0 * k35 * k10;
-    let k911 = k83 * k908;
-    let k912 = -(0.3 * k144);
-    let k913 = 0.35 * k899 / k244 + -(1.75 * k900) / k244
-        + k8 * (k901 + k255 + k902 + k903) + k904 + k905 + -(0.7 * k899) / k86
-        + -(0.35 * k83 * k908 * k84) / k244 + k5 * (k909 + k250 + k910 + k251)
-        + 0.35 * k911 / k244 + -(0.7 * k911) / k86
-        + -(1.05 * k84 * k84 * k252 * k252) / k877 + 1.05 * k900 / k877 + k912;
-    let k914 = k256 * k256;
-    let k915 = -k739;
-    let k916 = -k746;
-    let k917 = k887 * k38 + -(k197 * k888) / k200 + k915 + k734 * k197 * k235 / k735
-        + -(k235 * k742) / k200 + k916 + k886 * k37;
-    let k918 = -(k913 * k238 * k249) / k914 + k238 * k880 / k256
-        + k133 * k734 * k197 / k735 + -(k133 * k742) / k200 + k917 * k249 / k256
-        + k898 * k197 / k200 - (k897 * k38 + k896 * k37);
-    let k919 = k258 * k714 * k263 / k292;
-    let k920 = k793 * k89 + -(0.35 * k792 * k17) / k86;
-    let k921 = 0.35 * k95 / k86 - k90;
-    let k922 = 0.35 * k792 * k70 / k86 + -(0.35 * k793 * k104) / k86;
-    let k923 = k105 * k797 + k101 * k96 + k74 * k920 + k101 * k921 + k59 * k922;
-    let k924 = k126 * k96 + k123 * k922 + k105 * k795 + k920 * k116 + k921 * k126;
-    let k925 = -(k923 * k37) + k38 * k924;
-    let k926 = -(0.35 * k14 * k792) / k86 + k207;
-    let k927 = 0.35 * k60 * k792 * k13 / k86 + 0.35 * k60 * k104 * k13 / k86;
-    let k928 = 0.35 * k217 / k86 - k216;
-    let k929 = k74 * k926 + k797 * k208 + k101 * k218 + k59 * k927 + k101 * k928;
-    let k930 = k123 * k927 + k116 * k926 + k795 * k208 + k126 * k218 + k126 * k928;
-    let k931 = -(k37 * k929) + k38 * k930;
-    let k932 = k38 * k929 + -(k805 * k235) / k200 + -(k931 * k197) / k200
-        + k804 * k197 * k235 / k735 + k930 * k37;
-    let k933 = k932 * k249 / k256 + k197 * k925 / k200 + k804 * k133 * k197 / k735
-        + -(k805 * k133) / k200 - (k38 * k923 + k924 * k37);
-    let k934 = -(k931 * k181) / k200 + k181 * k804 * k235 / k735;
-    let k935 = -(k70 * k810) + 0.35 * k595 * k83 * k104 * k17 / k244
-        + 0.35 * k477 * k104 / k86 + 0.35 * k819 * k17 / k86 - k89 * k812;
-    let k936 = k79 * k810 + -(0.35 * k477 * k94) / k86 + -(0.35 * k809 * k17) / k86
-        + k822 * k89 + -(0.35 * k595 * k83 * k17 * k94) / k244;
-    let k937 = 0.35 * k595 * k83 * k70 * k94 / k244 + 0.35 * k70 * k809 / k86
-        + -(0.35 * k822 * k104) / k86 + -(0.35 * k819 * k79) / k86
-        + -(0.35 * k595 * k83 * k79 * k104) / k244 + 0.35 * k812 * k94 / k86;
-    let k938 = k126 * k935 + k129 * k477 * k20 + k116 * k936 + k823 * k105 + k815 * k96
-        + k818 * k27 + k937 * k123 + k106 * k818 - k9 * k477 * k119;
-    let k939 = k937 * k59 + k101 * k935 + k74 * k936 - k9 * k477 * k112 + k27 * k827
-        + k477 * k99 * k20 + k105 * k826 + k106 * k827 + k825 * k96;
-    let k940 = k38 * k938 - k939 * k37;
-    let k941 = -(k14 * k34 * k1 * k10) + k816 - k0 * k14 * k34 * k11;
-    let k942 = k83 * k941;
-    let k943 = k595 * k83 * k83 * k243;
-    let k944 = k595 * k243;
-    let k945 = -(0.7 * k942) / k86 + -(1.75 * k943) / k244
-        + (k0 * k34 * k1 * k10 * k13 - k0 * k14 * k35 + k0 * k0 * k34 * k11 * k13) * k8
-        + -(0.7 * k944) / k86 + 0.35 * k944 / k244
-        + -(1.05 * k595 * k243 * k84 * k84) / k877
-        + k5
-            * (-(k34 * k1 * k1 * k10 * k13) - k0 * k34 * k1 * k11 * k13 + k14 * k35 * k1)
-        + -(0.35 * k83 * k941 * k84) / k244 + 0.35 * k942 / k244 + 1.05 * k943 / k877;
-    let k946 = k945 * k291 / k256;
-    let k947 = k595 * k83 * k83 * k252;
-    let k948 = k595 * k252;
-    let k949 = -(k0 * k14 * k35 * k10) + k14 * k35 * k1 * k11;
-    let k950 = k949 * k83;
-    let k951 = 1.05 * k947 / k877 + k8 * (k0 * k0 * k35 * k10 * k13 - k598)
-        + -(0.7 * k948) / k86 + 0.35 * k948 / k244 + 0.35 * k950 / k244
-        + -(0.35 * k949 * k83 * k84) / k244 + -(1.75 * k947) / k244
-        + -(1.05 * k595 * k84 * k84 * k252) / k877 + -(0.7 * k950) / k86
-        + k5 * (k35 * k1 * k1 * k11 * k13 + k597);
-    let k952 = -(0.35 * k595 * k14 * k83 * k94) / k244 + -(0.35 * k14 * k809) / k86
-        + k14 * k61 * k89 + 0.35 * k94 * k13 / k86 + k61 * k810 * k13;
-    let k953 = -(0.35 * k104 * k13) / k86 - k60 * k810 * k13
-        + 0.35 * k595 * k14 * k83 * k104 / k244 - k14 * k60 * k89
-        + 0.35 * k14 * k819 / k86;
-    let k954 = 0.35 * k595 * k60 * k83 * k94 * k13 / k244 + 0.35 * k60 * k809 * k13 / k86
-        + -(0.35 * k595 * k83 * k61 * k104 * k13) / k244
-        + -(0.35 * k14 * k61 * k104) / k86 + -(0.35 * k61 * k819 * k13) / k86
-        + 0.35 * k14 * k60 * k94 / k86;
-    let k955 = k206 * k818 + k116 * k952 - k818 * k20 * k13 + k815 * k218
-        + k9 * k119 * k13 - k129 * k20 * k13 + k823 * k208 + k126 * k953 + k123 * k954;
-    let k956 = -(k20 * k827 * k13) + k206 * k827 + k9 * k112 * k13 + k101 * k953
-        + k826 * k208 + k74 * k952 + k954 * k59 - k99 * k20 * k13 + k825 * k218;
-    let k957 = k955 * k38 - k956 * k37;
-    let k958 = -(k181 * k957) / k200 + k181 * k829 * k235 / k735;
-    let k959 = k955 * k37 + -(k833 * k235) / k200 + -(k197 * k957) / k200 + k38 * k956
-        + k829 * k197 * k235 / k735;
-    let k960 = k945 * k238 / k256;
-    let k961 = -(k833 * k133) / k200 + k959 * k249 / k256 + k829 * k133 * k197 / k735
-        + -(k951 * k238 * k249) / k914 + k960 + k940 * k197 / k200
-        - (k38 * k939 + k37 * k938);
-    let k962 = -k201;
-    let k963 = -k50 + k861;
-    let k964 = -(k963 * k37);
-    let k965 = k780 * k27 + k106 * k780 - k9 * k779 * k17 + k20 * k17 * k781
-        + k105 * k765 + k96 * k764 - k120 + k861;
-    let k966 = -(-(k965 * k37) - k257);
-    let k967 = k962 + k964 + k966;
-    let k968 = -(k9 * k14 * k779) + k218 * k764 + k728 * k214 + k208 * k765
-        + k14 * k20 * k781 + k206 * k780 - k20 * k780 * k13 + k782 * k209;
-    let k969 = -k221 + k236 - k968 * k37 + k773;
-    let k970 = k202 + k181 * k784 * k235 / k735 + k377 + k203 + -(k181 * k969) / k200;
-    let k971 = k784 * k197 * k235 / k735 + k233 - k776 + k234 + k38 * k968
-        + -(k785 * k235) / k200 + -(k969 * k197) / k200;
-    let k972 = k52 + k971 * k249 / k256 + k963 * k38 + -(k967 * k197) / k200
-        - (k965 * k38 + k131) + k133 * k784 * k197 / k735 + -(k785 * k133) / k200;
-    let k973 = k882 + k747;
-    let k974 = -(k761 * k235) / k200 + k915 + k760 * k197 * k235 / k735 + k916
-        + -(k973 * k197) / k200;
-    let k975 = k760 * k133 * k197 / k735 + k974 * k249 / k256 + -(k761 * k133) / k200;
-    let k976 = k743 + k889 + k744 + k760 * k181 * k235 / k735 + -(k973 * k181) / k200;
-    let k977 = -(0.35 * k83 * k243 * k17 * k94) / k244 + k850 * k79
-        + -(0.35 * k17 * k100) / k86;
-    let k978 = 0.35 * k73 * k17 / k86 - k850 * k70
-        + 0.35 * k83 * k243 * k104 * k17 / k244;
-    let k979 = -(0.35 * k79 * k73) / k86 + 0.35 * k83 * k70 * k243 * k94 / k244
-        + 0.35 * k70 * k100 / k86 + -(0.35 * k83 * k243 * k79 * k104) / k244;
-    let k980 = -(k857 * k27 * k37) - k9 * k12 * k35 * k17 * k37 + k74 * k977
-        + k101 * k978 - k105 * k852 * k37 + k34 * k37 * k111 - k106 * k857 * k37
-        - k860 * k96 * k37 - k20 * k17 * k848 * k37 + k777 + k59 * k979;
-    let k981 = -(k34 * k38 * k111) + k116 * k977 + k123 * k979 + k978 * k126
-        + k38 * k20 * k17 * k848 + k9 * k12 * k35 * k38 * k17 + k38 * k857 * k27
-        + k38 * k860 * k96 + k38 * k105 * k852 + k38 * k106 * k857 + k139;
-    let k982 = -(-(k980 * k37) + k38 * k981);
-    let k983 = -(k34 * k38 * k49) + k139;
-    let k984 = k38 * k983;
-    let k985 = k777 + k34 * k49 * k37;
-    let k986 = -(k985 * k37);
-    let k987 = k982 + k984 + k986;
-    let k988 = k243 * k243;
-    let k989 = k906 + k856 + k907;
-    let k990 = k83 * k989;
-    let k991 = 0.35 * k990 / k244;
-    let k992 = k83 * k83 * k243 * k243;
-    let k993 = -(0.35 * k83 * k989 * k84) / k244;
-    let k994 = -k346;
-    let k995 = -(0.7 * k990) / k86;
-    let k996 = 0.35 * k988 / k244 + k904 + k991 + k905 + -(0.7 * k988) / k86
-        + 1.05 * k992 / k877 + k858 + -(1.75 * k992) / k244 + k993
-        + k5 * (k909 + k250 + k910 + k251 + k994) + k912 + k995
-        + -(1.05 * k243 * k243 * k84 * k84) / k877
-        + k8 * (k901 + k337 + k255 + k902 + k903);
-    let k997 = k850 * k61 * k13 + -(0.35 * k14 * k100) / k86
-        + -(0.35 * k14 * k83 * k243 * k94) / k244;
-    let k998 = -(0.35 * k83 * k61 * k243 * k104 * k13) / k244
-        + -(0.35 * k61 * k73 * k13) / k86 + 0.35 * k60 * k100 * k13 / k86
-        + 0.35 * k60 * k83 * k243 * k94 * k13 / k244;
-    let k999 = 0.35 * k14 * k73 / k86 - k850 * k60 * k13
-        + 0.35 * k14 * k83 * k243 * k104 / k244;
-    let k1000 = k997 * k74 + k20 * k857 * k13 * k37 - k14 * k20 * k848 * k37
-        - k9 * k12 * k14 * k35 * k37 - k206 * k857 * k37 + k998 * k59 - k208 * k852 * k37
-        + k35 * k11 * k214 * k37 - k35 * k209 * k10 * k37 + k101 * k999
-        - k218 * k860 * k37;
-    let k1001 = k14 * k38 * k20 * k848 + k38 * k218 * k860 + k206 * k38 * k857
-        - k38 * k20 * k857 * k13 + k997 * k116 - k35 * k38 * k11 * k214
-        + k9 * k12 * k14 * k35 * k38 + k35 * k38 * k209 * k10 + k123 * k998 + k999 * k126
-        + k38 * k208 * k852;
-    let k1002 = -(k1000 * k37) + k841 - k846 + k38 * k1001;
-    let k1003 = -k872 + k38 * k1000 - k871 + k865 * k197 * k235 / k735
-        + -(k869 * k235) / k200 + -(k1002 * k197) / k200 + k1001 * k37;
-    let k1004 = k865 * k133 * k197 / k735 - (k38 * k980 + k981 * k37)
-        + -(k987 * k197) / k200 + k38 * k985 + k238 * k996 / k256 + k983 * k37
-        + -(k869 * k133) / k200 + -(k238 * k880 * k249) / k914 + k1003 * k249 / k256;
-    let k1005 = -(k837 * k235) / k200 + -(k181 * k1002) / k200 + k843
-        + k865 * k181 * k235 / k735 + k844;
-    let k1006 = u_theta
-        * (k291 * k880 / k256 + k881 + -(k181 * k258 * k755 * k263) / k756
-            + -(k181 * k258 * k734 * k263) / k753 + k890 * k249 / k256
-            + k181 * k898 / k200 + k918 * k181 * k263 / k292 + k919
-            + k181 * k133 * k734 / k735 + -(k913 * k291 * k249) / k914
-            + k181 * k258 * k710 / k292)
-        + u_thetaF
-            * (k181 * k925 / k200 + -(k181 * k258 * k804 * k263) / k753
-                + k181 * k933 * k263 / k292 + k181 * k804 * k133 / k735
-                + -(k806 * k181 * k258 * k263) / k756 + k181 * k258 * k799 / k292
-                + k249 * k934 / k256)
-        + u_delta
-            * (k181 * k940 / k200 + k181 * k258 * k832 / k292 + k946
-                + -(k181 * k258 * k834 * k263) / k756 + -(k951 * k291 * k249) / k914
-                + -(k181 * k258 * k829 * k263) / k753 + k181 * k829 * k133 / k735
-                + k958 * k249 / k256 + k181 * k961 * k263 / k292)
-        + u_psi
-            * (-(k967 * k181) / k200 + k379 + k380 + k767 * k181 * k258 / k292
-                + k970 * k249 / k256 + k381 + -(k181 * k258 * k784 * k263) / k753
-                + k181 * k972 * k263 / k292 + -(k181 * k258 * k787 * k263) / k756
-                + k181 * k133 * k784 / k735)
-        + u_thetaR
-            * (k181 * k975 * k263 / k292 + -(k760 * k181 * k258 * k263) / k753 + k881
-                + k249 * k976 / k256 + k760 * k181 * k133 / k735 + k919
-                + -(k181 * k258 * k763 * k263) / k756)
-        + u_phi
-            * (k181 * k1004 * k263 / k292 + -(k181 * k987) / k200
-                + k181 * k258 * k868 / k292 + k837 * k258 * k263 / k292
-                + k1005 * k249 / k256 - k983 + k291 * k996 / k256
-                + -(k865 * k181 * k258 * k263) / k753
-                + -(k870 * k181 * k258 * k263) / k756 + -(k291 * k880 * k249) / k914
-                + k865 * k181 * k133 / k735 + -(k837 * k133) / k200);
-    let k1007 = u_phi * k1006;
-    let k1008 = k780 * k589 - k60 * k764 * k89 + k9 * k780 - k61 * k765 * k89;
-    let k1009 = -k600 - k1008 * k37;
-    let k1010 = k1009 * k197 / k200 - (k38 * k1008 + k593) + -(k594 * k784 * k197) / k735
-        + k785 * k594 / k200 + k971 * k599 / k256;
-    let k1011 = k599 * k974 / k256 + -(k760 * k594 * k197) / k735 + k761 * k594 / k200;
-    let k1012 = k594 * k714 / k200;
-    let k1013 = k601 * k714 * k263 / k292;
-    let k1014 = 0.35 * k61 * k809 / k86 + 0.35 * k595 * k83 * k61 * k94 / k244
-        + 0.35 * k60 * k819 / k86 + 0.35 * k595 * k60 * k83 * k104 / k244;
-    let k1015 = -(k74 * k60 * k810) - k61 * k826 * k89 + k9 * k827 - k101 * k61 * k810
-        + k589 * k827 - k60 * k825 * k89 + k59 * k1014;
-    let k1016 = -(k823 * k61 * k89) + k123 * k1014 - k61 * k126 * k810 + k9 * k818
-        - k60 * k815 * k89 - k116 * k60 * k810 + k818 * k589;
-    let k1017 = -(k1015 * k37) + k38 * k1016;
-    let k1018 = k595 * k595 * k83 * k83;
-    let k1019 = k595 * k595;
-    let k1020 = 1.05 * k1018 / k877 + k991 + -(1.75 * k1018) / k244 + 0.35 * k1019 / k244
-        + k5 * (k909 + k250 + k994) + -(1.05 * k595 * k595 * k84 * k84) / k877
-        + -(0.7 * k1019) / k86 + k993 + k995 + k8 * (k901 + k337 + k902);
-    let k1021 = -(k829 * k594 * k197) / k735 + k959 * k599 / k256 + k1017 * k197 / k200
-        + k833 * k594 / k200 + -(k599 * k951 * k238) / k914 + k238 * k1020 / k256
-        - (k38 * k1015 + k1016 * k37);
-    let k1022 = 0.35 * k83 * k61 * k243 * k94 / k244 + 0.35 * k60 * k73 / k86
-        + 0.35 * k60 * k83 * k243 * k104 / k244 + 0.35 * k61 * k100 / k86;
-    let k1023 = -(k60 * k38 * k860 * k89) + k9 * k38 * k857 + k38 * k857 * k589
-        + k123 * k1022 - k850 * k116 * k60 - k850 * k61 * k126 - k38 * k61 * k89 * k852;
-    let k1024 = -(k857 * k589 * k37) + k61 * k89 * k852 * k37 - k74 * k850 * k60
-        + k60 * k860 * k89 * k37 - k9 * k857 * k37 - k101 * k850 * k61 + k1022 * k59;
-    let k1025 = k38 * k1023 - k1024 * k37;
-    let k1026 = -(k865 * k594 * k197) / k735 - (k37 * k1023 + k38 * k1024)
-        + k599 * k1003 / k256 + k960 + -(k599 * k238 * k880) / k914 + k869 * k594 / k200
-        + k197 * k1025 / k200;
-    let k1027 = 0.35 * k61 * k104 / k86 + 0.35 * k792 * k61 / k86;
-    let k1028 = -(k61 * k797 * k89) + k59 * k1027 - k74 * k61 * k89;
-    let k1029 = -(k61 * k795 * k89) + k123 * k1027 - k116 * k61 * k89;
-    let k1030 = -(k1028 * k37) + k38 * k1029;
-    let k1031 = k805 * k594 / k200 + -(k804 * k594 * k197) / k735
-        - (k38 * k1028 + k1029 * k37) + k1030 * k197 / k200 + k932 * k599 / k256;
-    let k1032 = 0.35 * k702 * k35 * k61 / k86 + 0.35 * k35 * k60 * k704 / k86
-        + 0.35 * k83 * k61 * k252 * k94 / k244 + 0.35 * k60 * k83 * k104 * k252 / k244;
-    let k1033 = -(k61 * k703 * k89) - k101 * k61 * k722 - k74 * k60 * k722 + k721 * k589
-        - k60 * k705 * k89 + k9 * k721 + k59 * k1032;
-    let k1034 = -(k60 * k708 * k89) - k61 * k89 * k707 + k123 * k1032 - k116 * k60 * k722
-        + k589 * k727 + k9 * k727 - k61 * k126 * k722;
-    let k1035 = -(k1033 * k37) + k38 * k1034;
-    let k1036 = -(k1034 * k37 + k38 * k1033) + k917 * k599 / k256 + k1035 * k197 / k200
-        + -(k599 * k913 * k238) / k914 + k951 * k238 / k256 + k594 * k742 / k200
-        + -(k594 * k734 * k197) / k735;
-    let k1037 = u_psi
-        * (k678 + k181 * k1010 * k263 / k292 + -(k601 * k181 * k784 * k263) / k753
-            + k181 * k1009 / k200 + -(k181 * k594 * k784) / k735
-            + k767 * k601 * k181 / k292 + -(k601 * k181 * k787 * k263) / k756 + k679
-            + k970 * k599 / k256)
-        + u_thetaR
-            * (k599 * k976 / k256 + -(k601 * k181 * k763 * k263) / k756
-                + k181 * k1011 * k263 / k292 + k1012 + -(k760 * k181 * k594) / k735
-                + -(k760 * k601 * k181 * k263) / k753 + k1013)
-        + u_delta
-            * (k1021 * k181 * k263 / k292 + -(k601 * k181 * k829 * k263) / k753
-                + k601 * k181 * k832 / k292 + -(k601 * k181 * k834 * k263) / k756
-                + -(k599 * k951 * k291) / k914 + k599 * k958 / k256 + k291 * k1020 / k256
-                + k1017 * k181 / k200 + -(k181 * k829 * k594) / k735)
-        + u_phi
-            * (k599 * k1005 / k256 + k946 + k181 * k1026 * k263 / k292
-                + k837 * k594 / k200 + -(k870 * k601 * k181 * k263) / k756
-                + k837 * k601 * k263 / k292 + -(k865 * k181 * k594) / k735
-                + k601 * k181 * k868 / k292 + -(k601 * k865 * k181 * k263) / k753
-                + k181 * k1025 / k200 + -(k599 * k291 * k880) / k914)
-        + u_thetaF
-            * (k1031 * k181 * k263 / k292 + k181 * k1030 / k200
-                + k601 * k181 * k799 / k292 + -(k181 * k804 * k594) / k735
-                + -(k806 * k601 * k181 * k263) / k756 + k599 * k934 / k256
-                + -(k601 * k181 * k804 * k263) / k753)
-        + u_theta
-            * (k601 * k181 * k710 / k292 + -(k601 * k181 * k755 * k263) / k756 + k1012
-                + k951 * k291 / k256 + k1035 * k181 / k200 + -(k181 * k594 * k734) / k735
-                + k599 * k890 / k256 + -(k601 * k181 * k734 * k263) / k753 + k1013
-                + -(k599 * k913 * k291) / k914 + k181 * k1036 * k263 / k292);
-    let k1038 = u_delta * k1037;
-    let k1039 = k874 + k1007 + k1038;
-    let k1040 = -k945 / k256;
-    let k1041 = u_delta
-        * (u_phi * (k599 * k880 / k914 + k1040)
-            + u_delta * (k599 * k951 / k914 + -k1020 / k256)
-            + u_theta * (k599 * k913 / k914 + -k951 / k256));
-    let k1042 = u_phi
-        * (u_phi * (-k996 / k256 + k880 * k249 / k914)
-            + u_delta * (k1040 + k951 * k249 / k914)
-            + u_theta * (-k880 / k256 + k913 * k249 / k914));
-    let k1043 = k1041 + k1042;
-    let k1044 = k594 * k732 / k200;
-    let k1045 = -(k235 * k732) / k200;
-    let k1046 = k1045 + k734 * k235 * k140 / k735 + -(k888 * k140) / k200 + k736 + k737;
-    let k1047 = k601 * k732 * k263 / k292;
-    let k1048 = k829 * k235 * k140 / k735 + -(k140 * k957) / k200;
-    let k1049 = k945 * k378 / k256;
-    let k1050 = -(k1002 * k140) / k200 + k838 + k865 * k235 * k140 / k735
-        + -(k235 * k864) / k200 + k839;
-    let k1051 = -(k931 * k140) / k200 + k804 * k235 * k140 / k735;
-    let k1052 = k1045 + -(k973 * k140) / k200 + k736 + k737 + k760 * k235 * k140 / k735;
-    let k1053 = k784 * k235 * k140 / k735 + k769 + -(k969 * k140) / k200
-        + -(k778 * k235) / k200 + k771;
-    let k1054 = u_theta
-        * (-(k601 * k755 * k140 * k263) / k756 + k951 * k378 / k256 + k1044
-            + k1035 * k140 / k200 + k599 * k1046 / k256 + -(k594 * k734 * k140) / k735
-            + k1036 * k140 * k263 / k292 + -(k599 * k913 * k378) / k914 + k1047
-            + -(k601 * k734 * k140 * k263) / k753 + k601 * k140 * k710 / k292)
-        + u_delta
-            * (-(k829 * k594 * k140) / k735 + k599 * k1048 / k256
-                + -(k601 * k829 * k140 * k263) / k753 + k601 * k832 * k140 / k292
-                + k1021 * k140 * k263 / k292 + -(k599 * k951 * k378) / k914
-                + k378 * k1020 / k256 + -(k601 * k140 * k834 * k263) / k756
-                + k1017 * k140 / k200)
-        + u_phi
-            * (-(k865 * k594 * k140) / k735 + k1026 * k140 * k263 / k292
-                + k601 * k864 * k263 / k292 + k1049 + k1050 * k599 / k256
-                + k594 * k864 / k200 + -(k870 * k601 * k140 * k263) / k756
-                + -(k601 * k865 * k140 * k263) / k753 + k601 * k868 * k140 / k292
-                + k1025 * k140 / k200 + -(k599 * k378 * k880) / k914)
-        + u_thetaF
-            * (k601 * k799 * k140 / k292 + k1030 * k140 / k200
-                + -(k601 * k804 * k140 * k263) / k753 + k599 * k1051 / k256
-                + k1031 * k140 * k263 / k292 + -(k806 * k601 * k140 * k263) / k756
-                + -(k804 * k594 * k140) / k735)
-        + u_thetaR
-            * (k140 * k1011 * k263 / k292 + -(k760 * k601 * k140 * k263) / k753
-                + -(k760 * k594 * k140) / k735 + k1044
-                + -(k601 * k763 * k140 * k263) / k756 + k1047 + k599 * k1052 / k256)
-        + u_psi
-            * (k601 * k778 * k263 / k292 + k1009 * k140 / k200
-                + -(k594 * k784 * k140) / k735 + k594 * k778 / k200
-                + -(k601 * k787 * k140 * k263) / k756 + k1010 * k140 * k263 / k292
-                + k599 * k1053 / k256 + k767 * k601 * k140 / k292
-                + -(k601 * k784 * k140 * k263) / k753);
-    let k1055 = u_delta * k1054;
-    let k1056 = -(k750 * k140) / k200;
-    let k1057 = -(k271 * k732) / k200;
-    let k1058 = k272 * k732 * k263 / k292;
-    let k1059 = -k738;
-    let k1060 = u_thetaR
+                * (k1025 * k1105 / k315 + k1049 * k580 / k816 + -(k1067 * k578) / k824
+                    + k310 * k1115 / k315 + -(k1049 * k578) / k879)
+            + u_thetaF
+                * (k1083 * k1105 / k315 + -(k578 * k1080) / k879 + -(k578 * k1100) / k824
+                    + k580 * k1080 / k816 + k1116 * k310 / k315)
+            + u_psi
+                * (-k907 + k1119 * k310 / k315 + k891 * k587 / k315 + k897 * k580 / k816
+                    + -(k891 * k575) / k259 + -(k897 * k578) / k879
+                    + -(k578 * k916) / k824 + -(k112 * k1118) / k259
+                    + k887 * k1105 / k315)
+            + u_thetaR
+                * (k310 * k1120 / k315 + -(k578 * k918) / k879 + k1109
+                    + k580 * k918 / k816 + -(k578 * k921) / k824 + k1112 + k1113
+                    + k1114));
+    let k1122 = k605 * k920 / k259 + -(k606 * k918) / k816 + k596 * k922 / k272;
+    let k1123 = k779 * k605 / k259;
+    let k1124 = k779 * k755 / k315;
+    let k1125 = 0.35 * k125 * k1007 / k77 + 0.35 * k125 * k1017 / k86
+        + 0.35 * k1016 * k126 / k86 + 0.35 * k126 * k1013 / k77;
+    let k1126 = k189 * k125;
+    let k1127 = k201 * k126;
+    let k1128 = -(k598 * k1020) + k1125 * k196 - k1126 * k1038 - k1012 * k597
+        + k28 * k1037 - k1127 * k1038 + k599 * k1037;
+    let k1129 = k142 * k125;
+    let k1130 = k126 * k178;
+    let k1131 = -(k598 * k1022) + k28 * k1042 - k1129 * k1038 + k1125 * k169
+        - k1038 * k1130 - k597 * k1023 + k599 * k1042;
+    let k1132 = -(k1128 * k91) + k1131 * k92;
+    let k1133 = k593 * k593;
+    let k1134 = k593 * k1030;
+    let k1135 = -(0.7 * k1133) / k86 + k1000 + k7 * (k270 + k997 + k873)
+        + -(1.75 * k1134) / k77 + 0.35 * k1133 / k77 + 1.05 * k1134 / k830 + k1003
+        + -(1.05 * k593 * k1029) / k830 + k1004 + k10 * (k868 + k869 + k519);
+    let k1136 = k596 * k1032;
+    let k1137 = -(k92 * k1128 + k1131 * k91) + k1132 * k280 / k259 + k1135 * k284 / k272
+        + -(k1136 * k284) / k876 + k1057 * k605 / k259 + -(k1049 * k606) / k816
+        + k596 * k1064 / k272;
+    let k1138 = k112 * k607;
+    let k1139 = 0.35 * k125 * k784 / k86 + 0.35 * k789 * k125 / k77
+        + 0.35 * k126 * k797 / k77 + 0.35 * k126 * k795 / k86;
+    let k1140 = -(k1129 * k787) + k809 * k599 + k1139 * k169 - k598 * k806 + k28 * k809
+        - k810 * k597 - k1130 * k787;
+    let k1141 = -(k1126 * k787) + k28 * k782 + k599 * k782 - k1127 * k787 - k597 * k800
+        + k1139 * k196 - k598 * k792;
+    let k1142 = k92 * k1140 - k1141 * k91;
+    let k1143 = k596 * k874;
+    let k1144 = -(k1140 * k91 + k92 * k1141) + k596 * k859 / k272
+        + -(k1143 * k284) / k876 + k822 * k605 / k259 + k1032 * k284 / k272
+        + k1142 * k280 / k259 + -(k606 * k815) / k816;
+    let k1145 = -(k884 * k597) - k598 * k885 + k894 * k599 + k28 * k894;
+    let k1146 = -(k1145 * k91) - k603;
+    let k1147 = -(k604 + k92 * k1145) + k605 * k912 / k259 + -(k897 * k606) / k816
+        + k596 * k914 / k272 + k1146 * k280 / k259;
+    let k1148 = 0.35 * k125 * k136 / k86 + 0.35 * k125 * k939 / k77
+        + 0.35 * k176 * k126 / k86 + 0.35 * k126 * k935 / k77;
+    let k1149 = -(k1129 * k934) - k598 * k950 - k934 * k1130 - k597 * k931 + k948 * k599
+        + k1148 * k169 + k28 * k948;
+    let k1150 = -(k1127 * k934) - k1126 * k934 + k955 * k597 + k956 * k598 - k599 * k952
+        - k28 * k952 + k1148 * k196;
+    let k1151 = k92 * k1149 - k1150 * k91;
+    let k1152 = k596 * k832;
+    let k1153 = -(k1149 * k91 + k92 * k1150) + k1151 * k280 / k259 + k605 * k958 / k259
+        + -(k1152 * k284) / k876 + k596 * k996 / k272 + -(k959 * k606) / k816 + k1063;
+    let k1154 = 0.35 * k126 * k164 / k86 + 0.35 * k126 * k1071 / k86;
+    let k1155 = k1154 * k196 - k598 * k1076 - k598 * k189;
+    let k1156 = k1154 * k169 - k598 * k142 - k598 * k1078;
+    let k1157 = -(k1155 * k91) + k1156 * k92;
+    let k1158 = -(k1156 * k91 + k92 * k1155) + k1090 * k605 / k259 + k596 * k1097 / k272
+        + k1157 * k280 / k259 + -(k606 * k1080) / k816;
+    let k1159 = u_delta
         * (u_thetaR
-            * (k1056 + k760 * k271 * k140 / k735 + k762 * k140 * k263 / k292 + k1057
-                + -(k760 * k272 * k140 * k263) / k753
-                + -(k763 * k272 * k140 * k263) / k756 + k1058 + k1059)
-            + u_theta
-                * (k1056 + k1057 + -(k272 * k734 * k140 * k263) / k753
-                    + k140 * k263 * k752 / k292 + -(k755 * k272 * k140 * k263) / k756
-                    + k271 * k734 * k140 / k735 + k1058 + k272 * k140 * k710 / k292
-                    + k1059)
-            + u_psi
-                * (k767 * k272 * k140 / k292 + k140 * k786 * k263 / k292 - k772
-                    + -(k272 * k784 * k140 * k263) / k753 + k272 * k778 * k263 / k292
-                    + k271 * k784 * k140 / k735 + -(k272 * k787 * k140 * k263) / k756
-                    + -(k271 * k778) / k200 + -(k775 * k140) / k200)
+            * (k596 * k919 / k272 + k310 * k1122 / k315 + -(k635 * k921) / k824 + k1123
+                + k1124 + -(k635 * k918) / k879 + -(k637 * k918) / k816)
             + u_delta
-                * (-(k272 * k140 * k834 * k263) / k756 + k832 * k272 * k140 / k292
-                    + -(k829 * k272 * k140 * k263) / k753 + k835 * k140 * k263 / k292
-                    + k271 * k829 * k140 / k735)
-            + u_thetaF
-                * (k272 * k799 * k140 / k292 + k807 * k140 * k263 / k292
-                    + -(k806 * k272 * k140 * k263) / k756
-                    + -(k804 * k272 * k140 * k263) / k753 + k271 * k804 * k140 / k735)
-            + u_phi
-                * (-(k870 * k272 * k140 * k263) / k756 + k272 * k864 * k263 / k292
-                    + k873 * k140 * k263 / k292 + k271 * k865 * k140 / k735 - k840
-                    + -(k865 * k272 * k140 * k263) / k753 + -(k847 * k140) / k200
-                    + k272 * k868 * k140 / k292 + -(k271 * k864) / k200));
-    let k1061 = -(k133 * k732) / k200;
-    let k1062 = k258 * k732 * k263 / k292;
-    let k1063 = u_delta
-        * (k940 * k140 / k200 + -(k951 * k378 * k249) / k914 + k1049
-            + k249 * k1048 / k256 + k961 * k140 * k263 / k292 + k829 * k133 * k140 / k735
-            + -(k258 * k829 * k140 * k263) / k753 + k258 * k832 * k140 / k292
-            + -(k258 * k140 * k834 * k263) / k756)
-        + u_phi
-            * (k258 * k864 * k263 / k292 + -(k865 * k258 * k140 * k263) / k753
-                + k258 * k868 * k140 / k292 + -(k870 * k258 * k140 * k263) / k756
-                + k1004 * k140 * k263 / k292 - k985 + -(k987 * k140) / k200
-                + -(k378 * k880 * k249) / k914 + -(k133 * k864) / k200
-                + k378 * k996 / k256 + k865 * k133 * k140 / k735 + k1050 * k249 / k256)
-        + u_thetaR
-            * (-(k760 * k258 * k140 * k263) / k753 + k1052 * k249 / k256
-                + k975 * k140 * k263 / k292 + k1061 + k760 * k133 * k140 / k735
-                + -(k258 * k763 * k140 * k263) / k756 + k1062)
-        + u_psi
-            * (k133 * k784 * k140 / k735 + -(k258 * k787 * k140 * k263) / k756
-                + -(k967 * k140) / k200 + -(k258 * k784 * k140 * k263) / k753 - k963
-                + k767 * k258 * k140 / k292 + -(k133 * k778) / k200
-                + k972 * k140 * k263 / k292 + k1053 * k249 / k256
-                + k258 * k778 * k263 / k292)
-        + u_theta
-            * (-(k913 * k378 * k249) / k914 + k1061 + k258 * k140 * k710 / k292
-                + k898 * k140 / k200 + k1062 + k918 * k140 * k263 / k292
-                + -(k258 * k734 * k140 * k263) / k753 + k378 * k880 / k256
-                + k133 * k734 * k140 / k735 + k1046 * k249 / k256
-                + -(k258 * k755 * k140 * k263) / k756)
-        + u_thetaF
-            * (k140 * k925 / k200 + k258 * k799 * k140 / k292 + k804 * k133 * k140 / k735
-                + k1051 * k249 / k256 + -(k258 * k804 * k140 * k263) / k753
-                + -(k806 * k258 * k140 * k263) / k756 + k933 * k140 * k263 / k292);
-    let k1064 = u_phi * k1063;
-    let k1065 = k1055 + k1060 + k1064;
-    let k1066 = k264 * k264;
-    let k1067 = u_phi
-        * (u_phi * (k1004 / k264 + -(k870 * k258) / k1066)
-            + u_delta * (-(k258 * k834) / k1066 + k961 / k264)
-            + u_psi * (-(k258 * k787) / k1066 + k972 / k264)
-            + u_theta * (-(k258 * k755) / k1066 + k918 / k264)
-            + u_thetaF * (k933 / k264 + -(k806 * k258) / k1066)
-            + u_thetaR * (k975 / k264 + -(k258 * k763) / k1066));
-    let k1068 = u_thetaR
-        * (u_delta * (-(k272 * k834) / k1066 + k835 / k264)
-            + u_thetaR * (k762 / k264 + -(k763 * k272) / k1066)
-            + u_psi * (-(k272 * k787) / k1066 + k786 / k264)
-            + u_phi * (-(k870 * k272) / k1066 + k873 / k264)
-            + u_thetaF * (k807 / k264 + -(k806 * k272) / k1066)
-            + u_theta * (k752 / k264 + -(k755 * k272) / k1066));
-    let k1069 = u_delta
-        * (u_psi * (k1010 / k264 + -(k601 * k787) / k1066)
-            + u_thetaR * (k1011 / k264 + -(k601 * k763) / k1066)
-            + u_delta * (k1021 / k264 + -(k601 * k834) / k1066)
-            + u_theta * (k1036 / k264 + -(k601 * k755) / k1066)
-            + u_phi * (k1026 / k264 + -(k870 * k601) / k1066)
-            + u_thetaF * (-(k806 * k601) / k1066 + k1031 / k264));
-    let k1070 = k1067 + k1068 + k1069;
-    let k1071 = u_thetaR
-        * (u_delta
-            * (-(k829 * k412) / k735
-                + (-(k832 * k272) / k264 + -(k835 * k263) / k264
-                    + k272 * k834 * k263 / k1066) / k200)
-            + u_thetaR
-                * (-(k760 * k412) / k735
-                    + (-(k762 * k263) / k264 + k748 + k749 + k763 * k272 * k263 / k1066)
-                        / k200)
-            + u_thetaF
-                * (-(k804 * k412) / k735
-                    + (k806 * k272 * k263 / k1066 + -(k807 * k263) / k264
-                        + -(k272 * k799) / k264) / k200)
-            + u_phi
-                * ((k842 + k870 * k272 * k263 / k1066 + -(k272 * k868) / k264 + k846
-                    + -(k873 * k263) / k264) / k200 + -(k865 * k412) / k735)
-            + u_psi
-                * (-(k412 * k784) / k735
-                    + (k272 * k787 * k263 / k1066 + k774 + -(k786 * k263) / k264
-                        + -(k767 * k272) / k264 + k237) / k200)
+                * (k310 * k1137 / k315 + -(k1049 * k637) / k816 + k1135 * k261 / k272
+                    + -(k1136 * k261) / k876 + -(k1067 * k635) / k824
+                    + k112 * k1132 / k259 + k1025 * k1138 / k315 + -(k635 * k1049) / k879
+                    + k596 * k1050 / k272)
             + u_theta
-                * (-(k412 * k734) / k735
-                    + (-(k272 * k710) / k264 + k748 + k749 + k755 * k272 * k263 / k1066
-                        + -(k263 * k752) / k264) / k200));
-    let k1072 = k945 * k235 / k256;
-    let k1073 = u_theta
-        * ((-(k258 * k710) / k264 + k249 * k888 / k256 + k258 * k755 * k263 / k1066
-            + -(k918 * k263) / k264 + k880 * k235 / k256 - k898
-            + -(k913 * k235 * k249) / k914) / k200 + -(k266 * k734) / k735)
+                * (-(k635 * k823) / k824 + -(k815 * k637) / k816 + -(k635 * k815) / k879
+                    + k1032 * k261 / k272 + k112 * k1142 / k259 + k1123
+                    + k310 * k1144 / k315 + k819 * k1138 / k315 + k1124
+                    + k883 * k596 / k272 + -(k1143 * k261) / k876)
+            + u_psi
+                * (k887 * k1138 / k315 + -(k635 * k897) / k879 + -(k897 * k637) / k816
+                    + k596 * k911 / k272 + k1147 * k310 / k315 + k1146 * k112 / k259
+                    + k891 * k755 / k315 + k891 * k605 / k259 + -(k635 * k916) / k824)
+            + u_phi
+                * (-(k635 * k963) / k824 + k310 * k1153 / k315 + -(k635 * k959) / k879
+                    + k112 * k1151 / k259 + k928 * k755 / k315 + -(k959 * k637) / k816
+                    + -(k1152 * k261) / k876 + k928 * k605 / k259 + k1066
+                    + k596 * k981 / k272 + k962 * k1138 / k315)
+            + u_thetaF
+                * (k596 * k1099 / k272 + k112 * k1157 / k259 + -(k1080 * k637) / k816
+                    + -(k635 * k1100) / k824 + k1158 * k310 / k315
+                    + -(k635 * k1080) / k879 + k1083 * k1138 / k315));
+    let k1160 = k1102 + k1121 + k1159;
+    let k1161 = -k1062 / k272;
+    let k1162 = u_delta
+        * (u_delta * (k1136 / k876 + -k1135 / k272) + u_phi * (k1161 + k1152 / k876)
+            + u_theta * (k1143 / k876 + -k1032 / k272));
+    let k1163 = u_phi
+        * (u_phi * (-k1005 / k272 + k982 / k876) + u_delta * (k1033 / k876 + k1161)
+            + u_theta * (-k832 / k272 + k875 / k876));
+    let k1164 = k1162 + k1163;
+    let k1165 = k249 * k577;
+    let k1166 = -(k249 * k1108) / k259;
+    let k1167 = -k846;
+    let k1168 = -(k575 * k813) / k259;
+    let k1169 = k587 * k813 / k315;
+    let k1170 = u_thetaR
+        * (u_thetaF
+            * (-(k1080 * k612) / k879 + -(k1100 * k612) / k824 + k1083 * k1165 / k315
+                + k1080 * k610 / k816 + k1116 * k611 / k315)
+            + u_theta
+                * (k1166 + k1167 + -(k815 * k612) / k879 + k1168 + k815 * k610 / k816
+                    + k819 * k1165 / k315 + k1169 + -(k823 * k612) / k824
+                    + k1111 * k611 / k315)
+            + u_phi
+                * (-(k575 * k927) / k259 + -(k249 * k1104) / k259 + -(k959 * k612) / k879
+                    - k972 + k1106 * k611 / k315 + k959 * k610 / k816
+                    + -(k963 * k612) / k824 + k962 * k1165 / k315 + k587 * k927 / k315)
+            + u_thetaR
+                * (k918 * k610 / k816 + -(k612 * k918) / k879 + k1166 + k1167
+                    + -(k612 * k921) / k824 + k1168 + k611 * k1120 / k315 + k1169)
+            + u_delta
+                * (-(k1067 * k612) / k824 + -(k1049 * k612) / k879 + k1025 * k1165 / k315
+                    + k1049 * k610 / k816 + k1115 * k611 / k315)
+            + u_psi
+                * (k897 * k610 / k816 + k573 + k887 * k1165 / k315 + k1119 * k611 / k315
+                    + -(k897 * k612) / k879 + k579 + -(k249 * k1118) / k259 + k581
+                    + -(k612 * k916) / k824));
+    let k1171 = k249 * k607;
+    let k1172 = -(k249 * k1096) / k259 + k1080 * k644 / k816;
+    let k1173 = k1049 * k644 / k816 + -(k1044 * k249) / k259;
+    let k1174 = k959 * k644 / k816 + -(k219 * k927) / k259 + k970 + -(k980 * k249) / k259
+        + k971;
+    let k1175 = k1062 * k645 / k272;
+    let k1176 = k605 * k813 / k259;
+    let k1177 = k813 * k755 / k315;
+    let k1178 = -(k219 * k813) / k259;
+    let k1179 = k644 * k918 / k816 + k844 + k1178 + k845 + -(k249 * k917) / k259;
+    let k1180 = -(k249 * k910) / k259 + k897 * k644 / k816 + k260 + k203 + k204;
+    let k1181 = k844 + -(k249 * k854) / k259 + k1178 + k815 * k644 / k816 + k845;
+    let k1182 = u_delta
+        * (u_thetaF
+            * (-(k643 * k1100) / k824 + -(k643 * k1080) / k879 + k249 * k1157 / k259
+                + k1158 * k611 / k315 + k1083 * k1171 / k315 + k596 * k1172 / k272
+                + -(k642 * k1080) / k816)
+            + u_delta
+                * (k1171 * k1025 / k315 + k1135 * k645 / k272 + -(k645 * k1136) / k876
+                    + k596 * k1173 / k272 + -(k642 * k1049) / k816
+                    + -(k643 * k1049) / k879 + -(k1067 * k643) / k824
+                    + k611 * k1137 / k315 + k249 * k1132 / k259)
+            + u_phi
+                * (k611 * k1153 / k315 + k249 * k1151 / k259 + k596 * k1174 / k272
+                    + -(k643 * k959) / k879 + -(k642 * k959) / k816 + k1175
+                    + -(k643 * k963) / k824 + k962 * k1171 / k315
+                    + -(k645 * k1152) / k876 + k605 * k927 / k259 + k927 * k755 / k315)
+            + u_thetaR
+                * (-(k643 * k921) / k824 + k1176 + -(k643 * k918) / k879 + k1177
+                    + k596 * k1179 / k272 + k611 * k1122 / k315 + -(k642 * k918) / k816)
+            + u_psi
+                * (-(k642 * k897) / k816 + -(k897 * k643) / k879 + k1147 * k611 / k315
+                    + k636 + k596 * k1180 / k272 + k1146 * k249 / k259
+                    + -(k643 * k916) / k824 + k887 * k1171 / k315 + k638)
+            + u_theta
+                * (k645 * k1032 / k272 + -(k1143 * k645) / k876 + -(k642 * k815) / k816
+                    + k1176 + -(k643 * k815) / k879 + -(k643 * k823) / k824
+                    + k249 * k1142 / k259 + k611 * k1144 / k315 + k1177
+                    + k819 * k1171 / k315 + k596 * k1181 / k272));
+    let k1183 = k305 * k249;
+    let k1184 = k813 * k420 / k315;
+    let k1185 = -(k301 * k813) / k259;
+    let k1186 = u_phi
+        * (k1174 * k90 / k272 + k962 * k1183 / k315 + -(k655 * k959) / k879
+            + -(k249 * k993) / k259 + k959 * k656 / k816 + k927 * k420 / k315
+            + -(k301 * k927) / k259 - k990 + k611 * k1006 / k315 + -(k645 * k982) / k876
+            + -(k655 * k963) / k824 + k1005 * k645 / k272)
+        + u_thetaF
+            * (k1172 * k90 / k272 + k249 * k1089 / k259 + -(k655 * k1080) / k879
+                + -(k655 * k1100) / k824 + k611 * k1098 / k315 + k1080 * k656 / k816
+                + k1083 * k1183 / k315)
         + u_psi
-            * (-(k266 * k784) / k735
-                + (k962 + k964 + k258 * k787 * k263 / k1066 + k969 * k249 / k256 + k966
-                    + -(k972 * k263) / k264 + -(k767 * k258) / k264) / k200)
+            * (k915 * k611 / k315 + k897 * k656 / k816 + -(k249 * k904) / k259
+                + k887 * k1183 / k315 + k316 + k318 + -(k655 * k897) / k879
+                + -(k655 * k916) / k824 + k319 + k1180 * k90 / k272)
         + u_delta
-            * (-(k266 * k829) / k735
-                + (k258 * k834 * k263 / k1066 + k249 * k957 / k256 + k1072
-                    + -(k258 * k832) / k264 + -(k961 * k263) / k264 - k940
-                    + -(k951 * k235 * k249) / k914) / k200)
-        + u_thetaF
-            * (-(k266 * k804) / k735
-                + (k931 * k249 / k256 + -(k258 * k799) / k264
-                    + k806 * k258 * k263 / k1066 + -(k933 * k263) / k264 - k925) / k200)
+            * (k1049 * k656 / k816 + k1175 + k611 * k1065 / k315 + k1025 * k1183 / k315
+                + k249 * k1056 / k259 + -(k655 * k1049) / k879 + -(k1033 * k645) / k876
+                + k1173 * k90 / k272 + -(k655 * k1067) / k824)
         + u_thetaR
-            * ((k973 * k249 / k256 + -(k975 * k263) / k264 + k258 * k763 * k263 / k1066)
-                / k200 + -(k266 * k760) / k735)
-        + u_phi
-            * ((k996 * k235 / k256 + -(k880 * k235 * k249) / k914 + k982 + k984
-                + k870 * k258 * k263 / k1066 + -(k1004 * k263) / k264 + k986
-                + k1002 * k249 / k256 + -(k258 * k868) / k264) / k200
-                + -(k266 * k865) / k735);
-    let k1074 = u_phi * k1073;
-    let k1075 = u_delta
-        * (-(k617 * k829) / k735
-            + (-k1017 + -(k601 * k832) / k264 + k601 * k834 * k263 / k1066
-                + k599 * k957 / k256 + k1020 * k235 / k256 + -(k599 * k951 * k235) / k914
-                + -(k1021 * k263) / k264) / k200)
-        + u_psi
-            * ((-(k767 * k601) / k264 + k599 * k969 / k256 + -(k1010 * k263) / k264
-                + k601 * k787 * k263 / k1066 - k1009) / k200 + -(k617 * k784) / k735)
-        + u_thetaF
-            * (-(k617 * k804) / k735
-                + (-(k601 * k799) / k264 + -(k1031 * k263) / k264 + k599 * k931 / k256
-                    - k1030 + k806 * k601 * k263 / k1066) / k200)
-        + u_phi
-            * ((-(k1026 * k263) / k264 + k599 * k1002 / k256 - k1025 + k1072
-                + -(k599 * k880 * k235) / k914 + k870 * k601 * k263 / k1066
-                + -(k601 * k868) / k264) / k200 + -(k617 * k865) / k735)
-        + u_thetaR
-            * ((k601 * k763 * k263 / k1066 + -(k1011 * k263) / k264 + k599 * k973 / k256)
-                / k200 + -(k760 * k617) / k735)
+            * (-(k655 * k921) / k824 + k1184 + k923 * k611 / k315 + -(k655 * k918) / k879
+                + k1179 * k90 / k272 + k656 * k918 / k816 + k1185)
         + u_theta
-            * ((-(k1036 * k263) / k264 - k1035 + -(k601 * k710) / k264
-                + -(k599 * k913 * k235) / k914 + k599 * k888 / k256 + k951 * k235 / k256
-                + k601 * k755 * k263 / k1066) / k200 + -(k617 * k734) / k735);
-    let k1076 = u_delta * k1075;
-    let k1077 = k1071 + k1074 + k1076;
-    let k1078 = -(k691 * k1039 + k689 * k1043 + k1065 * k688 + k1070 * k687
-        + k690 * k1077);
-    let k1079 = 39.24 * k35 * k628;
-    let k1080 = -(k584 * k382);
-    let k1081 = -(0.6 * u_phi * u_psi * k35 * k11);
-    let k1082 = -(k575 * k10);
-    let k1083 = -(0.6 * u_phi * u_psi * k35 * k10);
-    let k1084 = k11 * k575;
-    let k1085 = ((-(k1 * k13 * k484) + k14 * k1 * k510 + k1081 + k0 * k509 + k1082 + k486
-        + k490 + k492) * k650 + 0.34 * k14 * k442
-        - 25.5 * (k569 + k570 + k571 + k1083 + k1084) + k553 + 0.1405 * k515 * k13
-        + k654
-            * (-(k1 * k13 * k527) + k1081 + k0 * k517 + k1082 + k14 * k1 * k519 + k486
-                + k490 + k492) + k562 * k13 + k14 * k450 + k61 * k563 * k13
-        + 11.12 * k459
-        + k645
-            * (k0 * k13 * k484 + k496 - k0 * k14 * k510 + k498 + k1 * k509 + k1083
-                + k1084 + k499) + k461 - k0 * k555 * k13 + k463
-        + (k1 * k517 + k496 + k498 + k1083 - k0 * k14 * k519 + k0 * k13 * k527 + k1084
-            + k499) * k660 + k554)
-        + (k60 * k13 * k549 + k1 * k466 * k13 + k14 * k543
-            - 51.0 * (k565 + k567 + k495 + k1081 + k1082));
-    let k1086 = 39.24 * k35 * k11 * k644 - 250.155 * k144 - 29.43 * k35 * k655 * k10
-        + 500.31 * k142 - 39.24 * k649 * k35 * k10 - k1085 + 29.43 * k35 * k659 * k11;
-    let k1087 = k1086 * k268;
-    let k1088 = 29.43 * k629 * k34;
-    let k1089 = k267 * k574;
-    let k1090 = 39.24 * k34 * k640;
-    let k1091 = -(k1039 * k319 + k662 * k1043 + k1070 * k269 + k411 * k1077
-        + k1065 * k427);
-    let k1092 = -(0.3 * u_psi * u_psi * k34 * k35 * k35 * k38);
-    let k1093 = -(0.6 * u_phi * u_psi * k35 * k37);
-    let k1094 = -(k34 * k38 * k575);
-    let k1095 = k493 * k190;
-    let k1096 = k35 * k38 * k580;
-    let k1097 = k500 * k186;
-    let k1098 = 85.0
-        * (k568 * k190 + k1092 + k35 * k38 * k579 + k1093 + k1094 + k572 * k186)
+            * (-(k875 * k645) / k876 + k815 * k656 / k816 + k1184 + k819 * k1183 / k315
+                + -(k655 * k823) / k824 + k645 * k832 / k272 + k611 * k878 / k315
+                + -(k655 * k815) / k879 + k249 * k877 / k259 + k1181 * k90 / k272
+                + k1185);
+    let k1187 = u_phi * k1186;
+    let k1188 = k1170 + k1182 + k1187;
+    let k1189 = k314 * k314;
+    let k1190 = u_thetaR
+        * (u_thetaR
+            * (-(k588 * k918) / k816
+                + (k1107 + k587 * k921 / k1189 + k847 + -(k309 * k1120) / k314) / k259)
+            + u_theta
+                * (-(k588 * k815) / k816
+                    + (-(k819 * k577) / k314 + -(k309 * k1111) / k314 + k1107 + k847
+                        + k587 * k823 / k1189) / k259)
+            + u_psi
+                * (-(k588 * k897) / k816
+                    + (-(k1119 * k309) / k314 + k587 * k916 / k1189
+                        + -(k887 * k577) / k314 + k1117 + k283) / k259)
+            + u_thetaF
+                * (-(k588 * k1080) / k816
+                    + (-(k1116 * k309) / k314 + k587 * k1100 / k1189
+                        + -(k1083 * k577) / k314) / k259)
+            + u_delta
+                * ((-(k309 * k1115) / k314 + -(k1025 * k577) / k314
+                    + k1067 * k587 / k1189) / k259 + -(k588 * k1049) / k816)
+            + u_phi
+                * (-(k588 * k959) / k816
+                    + (k587 * k963 / k1189 + k973 + -(k1106 * k309) / k314 + k1103
+                        + -(k962 * k577) / k314) / k259));
+    let k1191 = k1062 * k219 / k272;
+    let k1192 = u_delta
+        * (u_theta
+            * (-(k815 * k756) / k816
+                + (k823 * k755 / k1189 + -(k1143 * k219) / k876 + k596 * k854 / k272
+                    + k1032 * k219 / k272 + -(k819 * k607) / k314
+                    + -(k309 * k1144) / k314 - k1142) / k259)
+            + u_delta
+                * ((-(k309 * k1137) / k314 + -(k1025 * k607) / k314 + k1135 * k219 / k272
+                    + k1067 * k755 / k1189 + -(k219 * k1136) / k876 + k1044 * k596 / k272
+                    - k1132) / k259 + -(k1049 * k756) / k816)
+            + u_thetaF
+                * ((-(k1083 * k607) / k314 + k596 * k1096 / k272 - k1157
+                    + -(k1158 * k309) / k314 + k1100 * k755 / k1189) / k259
+                    + -(k1080 * k756) / k816)
+            + u_phi
+                * ((-(k309 * k1153) / k314 - k1151 + -(k962 * k607) / k314
+                    + k963 * k755 / k1189 + k1191 + -(k219 * k1152) / k876
+                    + k980 * k596 / k272) / k259 + -(k959 * k756) / k816)
+            + u_thetaR
+                * (-(k756 * k918) / k816
+                    + (k921 * k755 / k1189 + -(k309 * k1122) / k314 + k596 * k917 / k272)
+                        / k259)
+            + u_psi
+                * (-(k897 * k756) / k816
+                    + (k916 * k755 / k1189 + -(k1147 * k309) / k314 + k596 * k910 / k272
+                        - k1146 + -(k887 * k607) / k314) / k259));
+    let k1193 = u_thetaF
+        * ((-k1089 + -(k305 * k1083) / k314 + k1100 * k420 / k1189
+            + -(k309 * k1098) / k314 + k1096 * k90 / k272) / k259
+            + -(k421 * k1080) / k816)
+        + u_thetaR
+            * ((k420 * k921 / k1189 + -(k309 * k923) / k314 + k917 * k90 / k272) / k259
+                + -(k421 * k918) / k816)
+        + u_theta
+            * (-(k421 * k815) / k816
+                + (k219 * k832 / k272 + -(k875 * k219) / k876 + -(k305 * k819) / k314
+                    - k877 + -(k309 * k878) / k314 + k854 * k90 / k272
+                    + k823 * k420 / k1189) / k259)
+        + u_phi
+            * ((k1005 * k219 / k272 + -(k219 * k982) / k876 + k989
+                + -(k309 * k1006) / k314 + k991 + k963 * k420 / k1189
+                + -(k962 * k305) / k314 + k980 * k90 / k272 + k992) / k259
+                + -(k421 * k959) / k816)
+        + u_delta
+            * ((k1044 * k90 / k272 + k1067 * k420 / k1189 - k1056
+                + -(k305 * k1025) / k314 + k1191 + -(k309 * k1065) / k314
+                + -(k1033 * k219) / k876) / k259 + -(k421 * k1049) / k816)
+        + u_psi
+            * ((-(k887 * k305) / k314 + k898 + k901 + k916 * k420 / k1189
+                + k910 * k90 / k272 + k903 + -(k915 * k309) / k314) / k259
+                + -(k897 * k421) / k816);
+    let k1194 = u_phi * k1193;
+    let k1195 = k1190 + k1192 + k1194;
+    let k1196 = u_phi
+        * (u_delta * (-(k305 * k1067) / k1189 + k1065 / k314)
+            + u_thetaR * (-(k305 * k921) / k1189 + k923 / k314)
+            + u_psi * (-(k305 * k916) / k1189 + k915 / k314)
+            + u_phi * (k1006 / k314 + -(k305 * k963) / k1189)
+            + u_thetaF * (-(k305 * k1100) / k1189 + k1098 / k314)
+            + u_theta * (-(k305 * k823) / k1189 + k878 / k314));
+    let k1197 = u_thetaR
+        * (u_psi * (-(k577 * k916) / k1189 + k1119 / k314)
+            + u_delta * (-(k1067 * k577) / k1189 + k1115 / k314)
+            + u_thetaF * (k1116 / k314 + -(k1100 * k577) / k1189)
+            + u_thetaR * (-(k577 * k921) / k1189 + k1120 / k314)
+            + u_theta * (k1111 / k314 + -(k823 * k577) / k1189)
+            + u_phi * (-(k963 * k577) / k1189 + k1106 / k314));
+    let k1198 = u_delta
+        * (u_theta * (k1144 / k314 + -(k823 * k607) / k1189)
+            + u_delta * (-(k1067 * k607) / k1189 + k1137 / k314)
+            + u_phi * (-(k963 * k607) / k1189 + k1153 / k314)
+            + u_thetaF * (k1158 / k314 + -(k1100 * k607) / k1189)
+            + u_thetaR * (k1122 / k314 + -(k921 * k607) / k1189)
+            + u_psi * (k1147 / k314 + -(k916 * k607) / k1189));
+    let k1199 = k1196 + k1197 + k1198;
+    let k1200 = -(k673 * k1160 + k705 * k1164 + k661 * k1188 + k754 * k1195
+        + k730 * k1199);
+    let k1201 = k480 + 0.28 * k513 + k482;
+    let k1202 = -(k701 * k1201);
+    let k1203 = -(k324 * k15);
+    let k1204 = -(0.6 * k71 * k364);
+    let k1205 = -(0.6 * k69 * k364);
+    let k1206 = k16 * k324;
+    let k1207 = (k689
+        * (-(k18 * k346) + k378 * k22 + k379 + k2 * k375 + k380 + k1203 + k382 + k1204)
+        + 11.12 * k402 + k13 * k529 - 25.5 * (k407 + k408 + k1205 + k1206 + k409)
+        + k537 * k12 + k506
+        + (-(k24 * k391) + k1205 + k3 * k392 + k385 + k14 * k399 + k386 + k1206 + k387)
+            * k683 + k507
+        + k694
+            * (k379 + k2 * k392 - k18 * k399 + k380 + k1203 + k382 + k391 * k22 + k1204)
+        + k533 - k14 * k535 + 0.34 * k13 * k513 + k18 * k475 + 0.1405 * k479 * k12
+        + k143 * k538
+        + k678
+            * (-(k24 * k378) + k1205 + k385 + k386 + k1206 + k387 + k3 * k375
+                + k14 * k346))
+        + (k13 * k483 + k534 - 51.0 * (k401 + k403 + k405 + k1203 + k1204)
+            + k462 * k134);
+    let k1208 = -(39.24 * k69 * k688) - 29.43 * k69 * k693 - 250.155 * k71
+        + 39.24 * k71 * k679 + 500.31 * k69 - k1207 + 29.43 * k71 * k684;
+    let k1209 = k1208 * k650;
+    let k1210 = k158 * k388;
+    let k1211 = k362 * k246;
+    let k1212 = -(k110 * k324);
+    let k1213 = -(0.3 * k246 * k376);
+    let k1214 = -(0.6 * k93 * k364);
+    let k1215 = k115 * k383;
+    let k1216 = 3.0
+        * (k1210 + k1211 + k1212 + k181 * k392 + k1213 + k122 * k391 + k1214 + k1215
+            + k399 * k169) + 2.0 * (k1212 + k1213 + k1214)
         + 4.0
-            * (k1095 + k123 * k484 + k1092 + k1096 + k119 * k509 + k129 * k510 + k1093
-                + k1097 + k1094) + 2.0 * (k1092 + k1093 + k1094)
-        + 3.0
-            * (k1095 + k123 * k527 + k1092 + k1096 + k1093 + k1097 + k129 * k519 + k1094
-                + k119 * k517);
-    let k1099 = -(k293 * k1098);
-    let k1100 = -((k450 * k17 + k26 * k457 + k552 * k10 + k395 * k555 + k542 * k48
-        + 0.0603 * k474 * k10 + k297 * k556 + k561 * k285 + 0.0603 * k11 * k471
-        + k306 * k511 + k547 * k11 + k550 * k289 + k79 * k563 + 0.1405 * k26 * k458
-        + k45 * k514 + k562 * k23)
-        + (-(0.18 * k537) + k281 * k539 + k70 * k549 + k466 * k384 + 0.1405 * k515 * k23
-            + 0.34 * k17 * k442 + k529 * k300 + k540 * k311 + k543 * k17));
-    let k1101 = 833.85 * k34 * k630;
-    let k1102 = -(k443 * k265);
-    let k1103 = 5.886 * k34;
-    let k1104 = T_phi + k36 + k1079 + k1080 + k1087 + k1088 + k1089 + k1090 + k1091
-        + k1099 + k1100 + k1101 + k1102 + k1103;
-    let k1105 = -(k1104 * k692);
-    let k1106 = 39.24 * k88 * k278;
-    let k1107 = -(k602 * k1098);
-    let k1108 = 29.43 * k9 * k88;
-    let k1109 = -(k443 * k620);
-    let k1110 = -(k680 * k584);
-    let k1111 = k618 * k574;
-    let k1112 = k1086 * k605;
-    let k1113 = -(k443 * k273) + k413 * k574 - k417 * k584 - (k553 + 0.12 * k459 + k554)
-        - k694
-            * (T_delta + k701 + k1078 + k1105 + k1106 + k1107 + k1108 + k1109 + k1110
-                + k1111 + k1112) - k1104 * k664
-        - (k1039 * k603 + k1043 * k604 + k619 * k1070 + k625 * k1065 + k616 * k1077)
-        - k1098 * k320;
-    let k1114 = -(k428 * k692) + k417 * k688 + 0.12 * k34 * k618 + 0.12 * k605
-        + k691 * k320 + k687 * k273 + k413 * k690;
-    let k1115 = 0.12 - k664 * k428 + 0.12 * k34 * k413 + k603 * k320 + k619 * k273
-        + k616 * k413 - k1114 * k694 + k417 * k625;
-    let k1116 = T_delta + k701 + k1078 + k1105 + k1106 + k1107 + k1108 + k1109 + k1110
-        + -(k1113 * k1114) / k1115 + k1111 + k1112;
-    let k1117 = T_phi + k36 + -(k428 * k1113) / k1115 + k1079 + k1080 + k1087 + k1088
-        + k1089 + -(k686 * k1116) / k693 + k1090 + k1091 + k1099 + k1100 + k1101 + k1102
-        + k1103;
-    out[0] = k1117 / k663;
-    out[1] = k1116 / k693;
-    out[2] = k1113 / k1115;
-    out[3] = k417 * k1113 / k1115 + k1055 + k680 * k1116 / k693 + k1117 * k382 / k663
-        + k1060 + k1064;
-    out[4] = k874 + k1113 * k320 / k1115 + k1007 + k1117 * k293 / k663
-        + k602 * k1116 / k693 + k1038;
-    out[5] = k618 * k1116 / k693 + k267 * k1117 / k663 + k1071 + k1074 + k1076
-        + k413 * k1113 / k1115;
-    out[6] = k1117 * k268 / k663 + k1116 * k605 / k693 + k1041 + k1042;
-    out[7] = k620 * k1116 / k693 + k1117 * k265 / k663 + k1067 + k1068 + k1069
-        + k1113 * k273 / k1115;
+            * (k1210 + k122 * k378 + k346 * k169 + k1211 + k1212 + k1213 + k1214 + k1215
+                + k375 * k181)
+        + 85.0 * (k158 * k410 + k246 * k417 + k1212 + k115 * k406 + k1213 + k1214);
+    let k1217 = -(k1216 * k657);
+    let k1218 = 833.85 * k0 * k764;
+    let k1219 = 39.24 * k1 * k763;
+    let k1220 = 5.886 * k0;
+    let k1221 = T_phi + k44 + k58 + k63 + k419 + k550 + k572 + k1200 + k1202 + k1209
+        + k1217 + k1218 + k1219 + k1220;
+    let k1222 = -(k1221 * k773);
+    let k1223 = 29.43 * k488;
+    let k1224 = -(k646 * k1216);
+    let k1225 = k609 * k1208;
+    let k1226 = -(k1188 * k771 + k769 * k1195 + k770 * k1199 + k1164 * k772
+        + k768 * k1160);
+    let k1227 = -(k1201 * k608);
+    let k1228 = -(0.6 * k20 * k402);
+    let k1229 = k362 * k13;
+    let k1230 = k34 * k324;
+    let k1231 = -(0.3 * k13 * k376);
+    let k1232 = k14 * k388;
+    let k1233 = -(k18 * k383);
+    let k1234 = -(k530 + k3 * k535 - k125 * k538 + k531 + k462 * k126 + k2 * k475
+        + 4.0 * k53
+            * (k333 + k1228 + k1229 + k334 + k338 + k1230 + k1231 + k340 + k345 + k1232
+                + k1233)
+        + 3.0 * k28
+            * (k1228 + k1229 + k394 + k1230 + k1231 + k395 + k396 + k1232 + k1233 + k397
+                + k398) + 0.1405 * k543);
+    let k1235 = 39.24 * k447;
+    let k1236 = -(k639 * k418);
+    let k1237 = k757 * k549;
+    let k1238 = -(k533 + 0.12 * k402 + k534)
+        - k775
+            * (T_delta + k1222 + k1223 + k1224 + k1225 + k1226 + k1227 + k1234 + k1235
+                + k1236 + k1237) - k613 * k1216
+        - (k591 * k1199 + k1160 * k641 + k761 * k1195 + k1164 * k631 + k1188 * k648)
+        - k582 * k418 - k1221 * k767 + k589 * k549 - k590 * k1201;
+    let k1239 = k673 * k582 + 0.12 * k0 * k422 + k754 * k589 + 0.12 * k650 + k661 * k613
+        + k730 * k590;
+    let k1240 = k613 * k771 + 0.12 * k0 * k757 + k769 * k589 + k768 * k582 + 0.12 * k609
+        - k1239 * k773 + k770 * k590;
+    let k1241 = 0.12 - k1239 * k767 + 0.12 * k0 * k589 + k761 * k589 + k591 * k590
+        + k613 * k648 - k775 * k1240 + k582 * k641;
+    let k1242 = T_delta + k1222 + k1223 + -(k1238 * k1240) / k1241 + k1224 + k1225
+        + k1226 + k1227 + k1234 + k1235 + k1236 + k1237;
+    let k1243 = T_phi + k44 + k58 + k63 + k419 + k550 + k572 + -(k1238 * k1239) / k1241
+        + k1200 + k1202 + k1209 + -(k1242 * k758) / k774 + k1217 + k1218 + k1219 + k1220;
+    out[0] = k1243 / k766;
+    out[1] = k1242 / k774;
+    out[2] = k1238 / k1241;
+    out[3] = k1238 * k582 / k1241 + k1102 + k1121 + k1243 * k320 / k766
+        + k639 * k1242 / k774 + k1159;
+    out[4] = k1170 + k646 * k1242 / k774 + k1182 + k1187 + k1238 * k613 / k1241
+        + k1243 * k657 / k766;
+    out[5] = k1190 + k1238 * k589 / k1241 + k757 * k1242 / k774 + k1192
+        + k422 * k1243 / k766 + k1194;
+    out[6] = k1162 + k1243 * k650 / k766 + k1163 + k609 * k1242 / k774;
+    out[7] = k701 * k1243 / k766 + k1238 * k590 / k1241 + k1196 + k1242 * k608 / k774
+        + k1197 + k1198;
     check_finite(out, "u_dot")
 }
 
@@ -1897,191 +1938,210 @@ pub fn constraint_matrix(
     let thetaR = q[6];
     let thetaF = q[7];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(thetaR);
-    let (k2, k3) = ::libm::sincos(theta);
-    let k4 = k1 * k3 - k0 * k2;
-    let (k5, k6) = ::libm::sincos(psi);
-    let (k7, k8) = ::libm::sincos(phi);
-    let k9 = k3 * k0;
-    let k10 = k1 * k2;
-    let k11 = -k9 - k10;
-    let k12 = k4 * k6 + k7 * k11 * k5;
-    let k13 = 0.3 * k4 * k12;
-    let k14 = k9 + k10;
-    let k15 = k6 * k14 + k4 * k7 * k5;
-    let k16 = 0.3 * k15 * k14;
-    let k17 = k13 + k16;
-    let k18 = k17 * k5;
-    let k19 = k14 * k5 - k4 * k7 * k6;
-    let k20 = 0.3 * k14 * k19;
-    let k21 = k4 * k5 - k7 * k6 * k11;
-    let k22 = 0.3 * k4 * k21;
-    let k23 = k20 + k22;
-    let k24 = k6 * k23;
-    let (k25, k26) = ::libm::sincos(lambda);
-    let (k27, k28) = ::libm::sincos(delta);
-    let k29 = k25 * k3 * k27 + k26 * k2 * k27;
-    let k30 = k28 * k8;
-    let k31 = -(k7 * k29) + k30;
-    let k32 = k25 * k2 * k27 - k26 * k3 * k27;
-    let k33 = k31 * k6 + k32 * k5;
-    let (k34, k35) = ::libm::sincos(thetaF);
-    let k36 = k28 * k34 * k26 + k25 * k35;
-    let k37 = -(k25 * k28 * k34) + k26 * k35;
-    let k38 = -(k36 * k2) + k37 * k3;
-    let k39 = k7 * k34 * k27 + k8 * k38;
-    let k40 = k28 * k7;
-    let k41 = k40 + k8 * k26 * k2 * k27 + k25 * k8 * k3 * k27;
-    let k42 = k41 * k41;
-    let k43 = 1.0 - k42;
-    let k44 = ::libm::sqrt(k43);
-    let k45 = -(k34 * k26) - k25 * k28 * k35;
-    let k46 = -(k25 * k34) + k28 * k26 * k35;
-    let k47 = k45 * k3 - k46 * k2;
-    let k48 = k8 * k47 + k7 * k35 * k27;
-    let k49 = -(0.35 * k35 * k39 * k27) / k44 + 0.35 * k34 * k48 * k27 / k44;
-    let k50 = -(k7 * k47) + k8 * k35 * k27;
-    let k51 = k3 * k46 + k45 * k2;
-    let k52 = k6 * k50 + k51 * k5;
-    let k53 = k40 + k8 * k29;
-    let k54 = -(0.35 * k41) / k44 + 0.35 * k53 / k44;
-    let k55 = 0.35 * k28 * k39 / k44 - k34 * k54 * k27;
-    let k56 = -(0.35 * k26) - 0.08 * k25;
-    let k57 = k26 * k56;
-    let k58 = 0.3 + k57;
-    let k59 = k7 * k6 * k2 + k3 * k5;
-    let k60 = -(k25 * k28 * k2) + k28 * k26 * k3;
-    let k61 = -(k28 * k26 * k2) - k25 * k28 * k3;
-    let k62 = -(k61 * k7) + k8 * k27;
-    let k63 = k60 * k5 + k6 * k62;
-    let k64 = k25 * k56;
-    let k65 = 1.02 - (1.1 + k64);
-    let k66 = -0.35 - k57;
-    let k67 = k65 * k25 + k26 * k66;
-    let k68 = k65 * k26 - k25 * k66;
-    let k69 = k26 * k3 - k25 * k2;
-    let k70 = k26 * k2 + k25 * k3;
-    let k71 = -(k69 * k7 * k6) + k70 * k5;
-    let k72 = -1.1 - k64;
-    let k73 = k2 * k5 - k7 * k6 * k3;
-    let k74 = k8 * k34 * k27 - k7 * k38;
-    let k75 = k3 * k36 + k37 * k2;
-    let k76 = k6 * k74 + k75 * k5;
-    let k77 = k35 * k54 * k27 + -(0.35 * k28 * k48) / k44;
-    let k78 = k33 * k49 + k52 * k55 + k58 * k59 + k63 * k28 * k67 - k68 * k71 * k28
-        + k72 * k73 + k76 * k77 - k33 * k67 * k27;
-    let k79 = k6 * k2 + k7 * k3 * k5;
-    let k80 = k6 * k32 - k31 * k5;
-    let k81 = -(k50 * k5) + k6 * k51;
-    let k82 = -(k62 * k5) + k6 * k60;
-    let k83 = k70 * k6 + k69 * k7 * k5;
-    let k84 = k6 * k3 - k7 * k2 * k5;
-    let k85 = k6 * k75 - k74 * k5;
-    let k86 = k72 * k79 + k49 * k80 + k81 * k55 - k80 * k67 * k27 + k28 * k82 * k67
-        - k68 * k28 * k83 + k84 * k58 + k85 * k77;
-    let k87 = k18 - k24 + k6 * k78 - k86 * k5;
-    let k88 = -(0.3 * k4 * k8 * k11) - 0.3 * k4 * k8 * k14;
-    let k89 = -(0.3 * k7 * k6);
-    let k90 = 0.3 * k7 * k15 * k14 - k88 * k8 * k5 + 0.3 * k4 * k7 * k12 + k89;
-    let k91 = k8 * k2;
-    let k92 = k8 * k3;
-    let k93 = k8 * k26 * k56 * k2 + 0.3 * k91 + 1.1 * k92 + k25 * k8 * k3 * k56;
-    let k94 = k7 * k27;
-    let k95 = k68 * k69 * k8 - k67 * (k61 * k8 + k94);
-    let k96 = -(k25 * k7 * k56) - 1.1 * k7;
-    let k97 = -(k39 * k54) + 0.35 * k53 * k39 / k44;
-    let k98 = 0.3 * k7;
-    let k99 = k98 + k7 * k26 * k56;
-    let k100 = -(0.35 * k53 * k48) / k44 + k54 * k48;
-    let k101 = -(k8 * k93 * k5) + k53 * k82 * k67 + k80 * k95 + k96 * k79 + k81 * k97
-        + k99 * k84 - k68 * k53 * k83 + k85 * k100 + k89;
-    let k102 = -(0.3 * k7 * k5);
-    let k103 = 0.3 * k4 * k7 * k21 + 0.3 * k7 * k14 * k19 + k102 + k88 * k8 * k6;
-    let k104 = k33 * k95 + k96 * k73 + k76 * k100 + k99 * k59 + k63 * k53 * k67
-        + k52 * k97 + k8 * k6 * k93 - k68 * k53 * k71 + k102;
-    let k105 = -(k101 * k5) - k6 * k103 + k90 * k5 + k104 * k6;
-    let k106 = k13 + -(k87 * k90) / k105 + k16;
-    let k107 = k30 - k7 * k26 * k2 * k27 - k25 * k7 * k3 * k27;
-    let k108 = ::libm::pow(k43, 1.5);
-    let k109 = k41 * k107;
-    let k110 = k65
-        * (k25 * k25 * k7 * k2 + k8 * k26 * k27 + k25 * k28 * k7 * k26 * k3
-            - k25 * k7 * k26 * k3 + k28 * k7 * k26 * k26 * k2) + k98 - 0.3 * k7 * k3
-        + -(0.35 * k41 * k107 * k42) / k108 + -(0.7 * k109) / k44 + 0.35 * k109 / k108
-        + k56 * (-(k7 * k26 * k3) + k25 * k7 * k2)
-        + (-(k25 * k28 * k7 * k26 * k2) - k25 * k8 * k27 - k25 * k25 * k28 * k7 * k3
-            + k25 * k7 * k26 * k2 - k7 * k26 * k26 * k3) * k66 + 1.1 * k7 * k2;
-    let k111 = k8 * k26 * k3 * k27 - k25 * k8 * k2 * k27;
-    let k112 = k41 * k111;
-    let k113 = -(0.3 * k91) + k56 * (-(k25 * k8 * k3) - k8 * k26 * k2)
-        + k66
-            * (-(k8 * k26 * k26 * k2) + k25 * k28 * k8 * k26 * k3 - k25 * k8 * k26 * k3
-                - k25 * k25 * k28 * k8 * k2) + 0.35 * k112 / k108 + -(0.7 * k112) / k44
-        + k65
-            * (k25 * k28 * k8 * k26 * k2 - k25 * k25 * k8 * k3
-                - k28 * k8 * k26 * k26 * k3 - k25 * k8 * k26 * k2) - 1.1 * k92
-        + -(0.35 * k41 * k42 * k111) / k108;
-    let k114 = -(0.3 * k4 * k4) - 0.3 * k14 * k14;
-    let k115 = -(0.3 * k8 * k5);
-    let k116 = -(k8 * k114 * k5) + k115;
-    let k117 = 0.3 * k8 * k6;
-    let k118 = k117 + k8 * k6 * k114;
-    let k119 = k6 * k118;
-    let k120 = -(k116 * k5);
-    let k121 = -(k67 * k60) + k70 * k68;
-    let k122 = k51 * k54 + -(0.35 * k32 * k48) / k44;
-    let k123 = -(k75 * k54) + 0.35 * k39 * k32 / k44;
-    let k124 = -(0.35 * k51 * k39) / k44 + 0.35 * k75 * k48 / k44;
-    let k125 = -(k26 * k3 * k56) - 0.3 * k3 + k25 * k56 * k2 + 1.1 * k2;
-    let k126 = k80 * k121 + k85 * k122 + k115 + k82 * k67 * k32 + k81 * k123 + k124 * k80
-        - k8 * k5 * k125 - k68 * k32 * k83;
-    let k127 = k76 * k122 - k68 * k71 * k32 + k117 + k8 * k6 * k125 + k33 * k124
-        + k123 * k52 + k63 * k67 * k32 + k33 * k121;
-    let k128 = -(-(k126 * k5) + k6 * k127);
-    let k129 = k119 + k120 + k128;
-    let k130 = -(k6 * k90) + k6 * k101 - k103 * k5 + k104 * k5;
-    let k131 = k6 * k17;
-    let k132 = k23 * k5;
-    let k133 = -k131 + k78 * k5 + k86 * k6 + -(k130 * k87) / k105 - k132;
-    let k134 = -(k129 * k130) / k105 + k6 * k116 + k118 * k5 + k133 * k110 / k113
-        - (k6 * k126 + k127 * k5);
-    let k135 = -(0.35 * k76 * k48) / k44 + 0.35 * k52 * k39 / k44;
-    let k136 = 0.35 * k81 * k39 / k44 + -(0.35 * k85 * k48) / k44;
-    let k137 = k135 * k6 - k136 * k5;
-    let k138 = k6 * k136 + k135 * k5 + -(k130 * k137) / k105;
-    let k139 = k105 * k138;
-    let k140 = 0.35 * k35 * k48 / k44 + 0.35 * k34 * k39 / k44;
-    let k141 = -(k81 * k35 * k54) - k85 * k34 * k54 + k68 * k80 + k80 * k140;
-    let k142 = -(k76 * k34 * k54) - k35 * k52 * k54 + k68 * k33 + k33 * k140;
-    let k143 = -(k141 * k5) + k6 * k142;
-    let k144 = -k94 + k25 * k28 * k8 * k3 + k28 * k8 * k26 * k2;
-    let k145 = k144 * k41;
-    let k146 = -(0.35 * k144 * k41 * k42) / k108 + -(0.7 * k145) / k44
-        + k66
-            * (-(k25 * k28 * k7) - k25 * k8 * k26 * k2 * k27 - k25 * k25 * k8 * k3 * k27)
-        + 0.35 * k145 / k108
-        + k65 * (k8 * k26 * k26 * k2 * k27 + k28 * k7 * k26 + k25 * k8 * k26 * k3 * k27);
-    let k147 = k146 * k133 / k113 + k143 * k130 / k105 - (k141 * k6 + k142 * k5);
-    let k148 = -k18;
-    let k149 = k24 + k148;
-    let k150 = k131 + k132 + -(k149 * k130) / k105;
-    let k151 = k20 + k22 + -(k103 * k87) / k105;
-    out[0] = k106 * k110 / k113 - k116 + -(k129 * k90) / k105 + k134 * k90 * k137 / k139;
-    out[1] = k143 * k90 / k105 + k146 * k106 / k113 + k147 * k90 * k137 / k139;
-    out[2] = -k17 + -(k149 * k90) / k105 + k150 * k90 * k137 / k139;
-    out[3] = k151 * k110 / k113 + -(k103 * k129) / k105 + k103 * k134 * k137 / k139
-        - k118;
-    out[4] = k103 * k143 / k105 + k146 * k151 / k113 + k147 * k103 * k137 / k139;
-    out[5] = k103 * k150 * k137 / k139 - k23 + -(k149 * k103) / k105;
-    out[6] = (k119 + k120 + k87 * k110 / k113 + k128 + -(k134 * k137) / k138) / k105;
-    out[7] = (-(k147 * k137) / k138 - k143 + k146 * k87 / k113) / k105;
-    out[8] = (-(k150 * k137) / k138 + k24 + k148) / k105;
-    out[9] = -k110 / k113;
-    out[10] = -k146 / k113;
+    let (k0, k1) = ::libm::sincos(psi);
+    let (k2, k3) = ::libm::sincos(thetaF);
+    let (k4, k5) = ::libm::sincos(lambda);
+    let (k6, k7) = ::libm::sincos(delta);
+    let k8 = k4 * k7;
+    let k9 = -(k2 * k5) - k8 * k3;
+    let (k10, k11) = ::libm::sincos(theta);
+    let k12 = k7 * k5;
+    let k13 = -(k4 * k2) + k3 * k12;
+    let k14 = k9 * k10 + k11 * k13;
+    let (k15, k16) = ::libm::sincos(phi);
+    let k17 = k4 * k11;
+    let k18 = k5 * k10;
+    let k19 = k17 * k6 + k18 * k6;
+    let k20 = k7 * k15;
+    let k21 = k16 * k19 + k20;
+    let k22 = k16 * k6;
+    let k23 = k17 * k22;
+    let k24 = k18 * k22;
+    let k25 = k20 + k23 + k24;
+    let k26 = k25 * k25;
+    let k27 = 1.0 - k26;
+    let k28 = ::libm::sqrt(k27);
+    let k29 = 0.35 * k21 / k28 + -(0.35 * k25) / k28;
+    let k30 = k15 * k6;
+    let k31 = -(k13 * k10) + k9 * k11;
+    let k32 = k30 * k3 + k16 * k31;
+    let k33 = k4 * k10;
+    let k34 = k5 * k11;
+    let k35 = k33 * k6 - k34 * k6;
+    let k36 = k14 * k29 + -(0.35 * k32 * k35) / k28;
+    let k37 = k4 * k3 + k2 * k12;
+    let k38 = -(k8 * k2) + k5 * k3;
+    let k39 = -(k37 * k10) + k11 * k38;
+    let k40 = k2 * k22 - k15 * k39;
+    let k41 = k11 * k37 + k10 * k38;
+    let k42 = k1 * k40 + k41 * k0;
+    let k43 = k16 * k1;
+    let k44 = 0.3 * k43;
+    let k45 = -(k33 * k7) + k11 * k12;
+    let k46 = -(0.35 * k5) - 0.08 * k4;
+    let k47 = k4 * k46;
+    let k48 = 1.02 - (1.1 + k47);
+    let k49 = k5 * k46;
+    let k50 = -0.35 - k49;
+    let k51 = k48 * k4 + k5 * k50;
+    let k52 = k18 + k17;
+    let k53 = k48 * k5 - k4 * k50;
+    let k54 = -(k45 * k51) + k52 * k53;
+    let k55 = k7 * k16;
+    let k56 = -(k15 * k19) + k55;
+    let k57 = k35 * k0 + k1 * k56;
+    let k58 = k16 * k39 + k30 * k2;
+    let k59 = -(0.35 * k58 * k14) / k28 + 0.35 * k32 * k41 / k28;
+    let k60 = -(k18 * k7) - k7 * k17;
+    let k61 = -(k15 * k60) + k22;
+    let k62 = (k45 * k0 + k61 * k1) * k51;
+    let k63 = k3 * k22 - k15 * k31;
+    let k64 = k63 * k1 + k14 * k0;
+    let k65 = -(k29 * k41) + 0.35 * k58 * k35 / k28;
+    let k66 = k15 * k1;
+    let k67 = k34 - k33;
+    let k68 = k53 * (-(k66 * k67) + k52 * k0);
+    let k69 = -(0.3 * k11) - k46 * k34 + k33 * k46 + 1.1 * k10;
+    let k70 = k36 * k42 + k44 + k54 * k57 + k59 * k57 + k35 * k62 + k64 * k65 - k35 * k68
+        + k69 * k43;
+    let k71 = -(k63 * k0) + k1 * k14;
+    let k72 = k1 * k41 - k40 * k0;
+    let k73 = k16 * k0;
+    let k74 = -(0.3 * k73);
+    let k75 = k1 * k35 - k56 * k0;
+    let k76 = (k45 * k1 - k61 * k0) * k51;
+    let k77 = k15 * k0;
+    let k78 = k53 * (k67 * k77 + k52 * k1);
+    let k79 = k71 * k65 + k36 * k72 + k74 - k73 * k69 + k75 * k54 + k59 * k75 + k76 * k35
+        - k78 * k35;
+    let k80 = -(k1 * k70 - k79 * k0);
+    let (k81, k82) = ::libm::sincos(thetaR);
+    let k83 = k82 * k11 - k81 * k10;
+    let k84 = k11 * k81;
+    let k85 = k82 * k10;
+    let k86 = k84 + k85;
+    let k87 = -(0.3 * k83 * k83) - 0.3 * k86 * k86;
+    let k88 = k44 + k43 * k87;
+    let k89 = k88 * k1;
+    let k90 = k74 - k73 * k87;
+    let k91 = -(k90 * k0);
+    let k92 = k80 + k89 + k91;
+    let k93 = k83 * k16;
+    let k94 = -k84 - k85;
+    let k95 = -(0.3 * k93 * k94) - 0.3 * k93 * k86;
+    let k96 = k86 * (k1 * k86 + k83 * k77);
+    let k97 = k83 * (k94 * k77 + k83 * k1);
+    let k98 = -(0.3 * k66);
+    let k99 = -(k73 * k95) + 0.3 * k15 * k96 + 0.3 * k15 * k97 + k98;
+    let k100 = k86 * (-(k66 * k83) + k86 * k0);
+    let k101 = k83 * (k83 * k0 - k66 * k94);
+    let k102 = -(0.3 * k77);
+    let k103 = k43 * k95 + 0.3 * k15 * k100 + 0.3 * k15 * k101 + k102;
+    let k104 = k10 * k0 - k66 * k11;
+    let k105 = k4 * k15;
+    let k106 = -(1.1 * k15) - k105 * k46;
+    let k107 = k53 * k67 * k16 - (k30 + k16 * k60) * k51;
+    let k108 = k16 * k17;
+    let k109 = k16 * k10;
+    let k110 = k18 * k16;
+    let k111 = k16 * k11;
+    let k112 = k46 * k108 + 0.3 * k109 + k46 * k110 + 1.1 * k111;
+    let k113 = k32 * k29 + -(0.35 * k32 * k21) / k28;
+    let k114 = k66 * k10 + k11 * k0;
+    let k115 = 0.3 * k15;
+    let k116 = k15 * k5;
+    let k117 = k115 + k116 * k46;
+    let k118 = 0.35 * k58 * k21 / k28 - k58 * k29;
+    let k119 = k104 * k106 + k107 * k57 + k62 * k21 + k112 * k43 + k113 * k42 + k102
+        + k114 * k117 + k118 * k64 - k68 * k21;
+    let k120 = k1 * k11 - k77 * k10;
+    let k121 = k1 * k10 + k11 * k77;
+    let k122 = k118 * k71 - k78 * k21 + k120 * k117 + k106 * k121 + k76 * k21
+        + k113 * k72 - k112 * k73 + k107 * k75 + k98;
+    let k123 = -(k1 * k103) + k1 * k119 + k99 * k0 - k122 * k0;
+    let k124 = 0.35 * k58 * k71 / k28 + -(0.35 * k32 * k72) / k28;
+    let k125 = -(0.35 * k32 * k42) / k28 + 0.35 * k58 * k64 / k28;
+    let k126 = -(k124 * k0) + k1 * k125;
+    let k127 = 0.3 + k49;
+    let k128 = k51 * k6;
+    let k129 = k2 * k29;
+    let k130 = -(k129 * k6) + 0.35 * k58 * k7 / k28;
+    let k131 = -1.1 - k47;
+    let k132 = 0.35 * k2 * k32 * k6 / k28 + -(0.35 * k58 * k3 * k6) / k28;
+    let k133 = k3 * k29;
+    let k134 = -(0.35 * k7 * k32) / k28 + k133 * k6;
+    let k135 = k114 * k127 - k128 * k57 + k64 * k130 + k7 * k62 + k104 * k131
+        + k57 * k132 - k7 * k68 + k134 * k42;
+    let k136 = 0.3 * k97;
+    let k137 = 0.3 * k96;
+    let k138 = k136 + k137;
+    let k139 = k138 * k1;
+    let k140 = k75 * k132 + k134 * k72 - k75 * k128 + k7 * k76 + k121 * k131 + k71 * k130
+        - k7 * k78 + k120 * k127;
+    let k141 = -(k99 * k1) + k1 * k122 + k119 * k0 - k103 * k0;
+    let k142 = k138 * k0;
+    let k143 = 0.3 * k100;
+    let k144 = 0.3 * k101;
+    let k145 = k143 + k144;
+    let k146 = k1 * k145;
+    let k147 = k142 - k146 + k1 * k135 - k140 * k0;
+    let k148 = k145 * k0;
+    let k149 = k135 * k0 - k139 + k1 * k140 + -(k141 * k147) / k123 - k148;
+    let k150 = -(k30 * k17) + k55 - k30 * k18;
+    let k151 = k25 * k150;
+    let k152 = ::libm::pow(k27, 1.5);
+    let k153 = k15 * k12;
+    let k154 = k25 * k26;
+    let k155 = k8 * k15;
+    let k156 = 0.35 * k151 / k152 + k115 - 0.3 * k15 * k11
+        + k48 * (-(k116 * k17) + k5 * k22 + k153 * k17 + k33 * k105 + k18 * k153)
+        + -(0.35 * k150 * k154) / k152 + -(0.7 * k151) / k28
+        + (k33 * k15 - k15 * k34) * k46 + 1.1 * k15 * k10
+        + k50 * (-(k18 * k155) - k4 * k22 + k18 * k105 - k116 * k34 - k17 * k155);
+    let k157 = k34 * k22 - k33 * k22;
+    let k158 = k25 * k157;
+    let k159 = -(0.35 * k154 * k157) / k152 - 0.3 * k109
+        + k48 * (k8 * k110 - k4 * k110 - k16 * k34 * k12 - k4 * k108)
+        + (-k110 - k108) * k46
+        + (k108 * k12 - k8 * k33 * k16 - k5 * k110 - k5 * k108) * k50 - 1.1 * k111
+        + -(0.7 * k158) / k28 + 0.35 * k158 / k152;
+    let k160 = -(k70 * k0 + k1 * k79) + k90 * k1 + k149 * k156 / k159
+        + -(k92 * k141) / k123 + k88 * k0;
+    let k161 = k126 * k160;
+    let k162 = k124 * k1 + k125 * k0 + -(k126 * k141) / k123;
+    let k163 = k123 * k162;
+    let k164 = k136 + k137 + -(k99 * k147) / k123;
+    let k165 = 0.35 * k58 * k2 / k28 + 0.35 * k3 * k32 / k28;
+    let k166 = -(k64 * k133) + k165 * k57 - k129 * k42 + k53 * k57;
+    let k167 = -(k129 * k72) + k53 * k75 + k165 * k75 - k133 * k71;
+    let k168 = k166 * k1 - k167 * k0;
+    let k169 = k7 * k108 - k30 + k7 * k110;
+    let k170 = k169 * k25;
+    let k171 = 0.35 * k170 / k152 + k50 * (-(k4 * k23) - k155 - k4 * k24)
+        + -(0.7 * k170) / k28 + k48 * (k5 * k24 + k153 + k5 * k23)
+        + -(0.35 * k169 * k154) / k152;
+    let k172 = k141 * k168 / k123 + k149 * k171 / k159 - (k1 * k167 + k166 * k0);
+    let k173 = k126 * k172;
+    let k174 = -k142;
+    let k175 = k174 + k146;
+    let k176 = k148 + -(k175 * k141) / k123 + k139;
+    let k177 = k126 * k176;
+    let k178 = -(k103 * k147) / k123 + k143 + k144;
+    out[0] = -(k92 * k99) / k123 - k90 + k99 * k161 / k163 + k164 * k156 / k159;
+    out[1] = k99 * k168 / k123 + k164 * k171 / k159 + k99 * k173 / k163;
+    out[2] = k99 * k177 / k163 - k138 + -(k99 * k175) / k123;
+    out[3] = k161 * k103 / k163 - k88 + -(k92 * k103) / k123 + k178 * k156 / k159;
+    out[4] = k103 * k168 / k123 + k178 * k171 / k159 + k103 * k173 / k163;
+    out[5] = -k145 + -(k175 * k103) / k123 + k177 * k103 / k163;
+    out[6] = (k147 * k156 / k159 + -k161 / k162 + k80 + k89 + k91) / k123;
+    out[7] = (-k168 + k171 * k147 / k159 + -k173 / k162) / k123;
+    out[8] = (-k177 / k162 + k174 + k146) / k123;
+    out[9] = -k156 / k159;
+    out[10] = -k171 / k159;
     out[11] = 0.0;
-    out[12] = k134 / k138;
-    out[13] = k147 / k138;
-    out[14] = k150 / k138;
+    out[12] = k160 / k162;
+    out[13] = k172 / k162;
+    out[14] = k176 / k162;
     check_finite(out, "constraint_matrix")
 }
 
@@ -2109,20 +2169,27 @@ pub fn residual_position(
     let lambda = p[0];
     let (k0, k1) = ::libm::sincos(phi);
     let (k2, k3) = ::libm::sincos(theta);
-    let (k4, k5) = ::libm::sincos(lambda);
-    let k6 = -(0.35 * k5) - 0.08 * k4;
-    let (k7, k8) = ::libm::sincos(delta);
-    let k9 = k8 * k0 + k1 * k5 * k2 * k7 + k4 * k1 * k3 * k7;
-    let k10 = k9 * k9;
-    let k11 = ::libm::sqrt(1.0 - k10);
-    out[0] = -(1.1 * k1 * k2)
-        + (-0.35 - k5 * k6)
-            * (k1 * k5 * k5 * k3 - k4 * k0 * k7 + k4 * k8 * k1 * k5 * k2
-                - k4 * k1 * k5 * k2 + k4 * k4 * k8 * k1 * k3) + 0.35 / k11 - 0.3 * k1
-        + (1.02 - (1.1 + k4 * k6))
-            * (-(k8 * k1 * k5 * k5 * k2) + k4 * k1 * k5 * k3 - k4 * k8 * k1 * k5 * k3
-                - k4 * k4 * k1 * k2 + k0 * k5 * k7)
-        + k6 * (-(k4 * k1 * k2) + k1 * k5 * k3) + -(0.35 * k10) / k11 + 0.3 * k1 * k3;
+    let k4 = k1 * k2;
+    let (k5, k6) = ::libm::sincos(lambda);
+    let k7 = -(0.35 * k6) - 0.08 * k5;
+    let k8 = k5 * k1;
+    let k9 = k8 * k2;
+    let (k10, k11) = ::libm::sincos(delta);
+    let k12 = k11 * k6;
+    let k13 = k6 * k3;
+    let k14 = k1 * k13;
+    let k15 = k3 * k8;
+    let k16 = k0 * k10;
+    let k17 = k4 * k6;
+    let k18 = k13 * k8;
+    let k19 = k11 * k0 + k15 * k10 + k17 * k10;
+    let k20 = k19 * k19;
+    let k21 = ::libm::sqrt(1.0 - k20);
+    out[0] = -(1.1 * k4) - 0.3 * k1
+        + (-0.35 - k6 * k7) * (k9 * k12 - k6 * k9 + k6 * k14 + k5 * k11 * k15 - k5 * k16)
+        + (1.02 - (1.1 + k5 * k7))
+            * (-(k17 * k12) + k18 - k5 * k9 - k18 * k11 + k16 * k6) + k7 * (k14 - k9)
+        + 0.35 / k21 + 0.3 * k1 * k3 + -(0.35 * k20) / k21;
     check_finite(out, "residual_position")
 }
 
@@ -2164,194 +2231,206 @@ pub fn residual_velocity(
     let u_theta = u[6];
     let u_thetaF = u[7];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(thetaR);
-    let (k2, k3) = ::libm::sincos(theta);
-    let k4 = k1 * k3 - k0 * k2;
-    let (k5, k6) = ::libm::sincos(psi);
-    let (k7, k8) = ::libm::sincos(phi);
-    let k9 = k3 * k0;
-    let k10 = k1 * k2;
-    let k11 = -k9 - k10;
-    let k12 = k4 * k6 + k7 * k11 * k5;
-    let k13 = 0.3 * k4 * k12;
-    let k14 = k9 + k10;
-    let k15 = k6 * k14 + k4 * k7 * k5;
-    let k16 = 0.3 * k15 * k14;
-    let k17 = k13 + k16;
-    let k18 = k14 * k5 - k4 * k7 * k6;
-    let k19 = 0.3 * k14 * k18;
-    let k20 = k4 * k5 - k7 * k6 * k11;
-    let k21 = 0.3 * k4 * k20;
-    let k22 = k19 + k21;
-    let k23 = k6 * k22;
-    let k24 = k17 * k5;
-    let k25 = -k24;
-    let k26 = k23 + k25;
-    let k27 = -(0.3 * k4 * k8 * k11) - 0.3 * k4 * k8 * k14;
-    let k28 = -(0.3 * k7 * k6);
-    let k29 = 0.3 * k7 * k15 * k14 - k27 * k8 * k5 + 0.3 * k4 * k7 * k12 + k28;
-    let (k30, k31) = ::libm::sincos(lambda);
-    let k32 = -(0.35 * k31) - 0.08 * k30;
-    let k33 = k8 * k2;
-    let k34 = k8 * k3;
-    let k35 = k8 * k31 * k32 * k2 + 0.3 * k33 + 1.1 * k34 + k30 * k8 * k3 * k32;
-    let (k36, k37) = ::libm::sincos(delta);
-    let k38 = k37 * k7;
-    let k39 = k30 * k3 * k36 + k31 * k2 * k36;
-    let k40 = k38 + k8 * k39;
-    let k41 = -(k37 * k31 * k2) - k30 * k37 * k3;
-    let k42 = -(k41 * k7) + k8 * k36;
-    let k43 = -(k30 * k37 * k2) + k37 * k31 * k3;
-    let k44 = -(k42 * k5) + k6 * k43;
-    let k45 = k30 * k32;
-    let k46 = 1.02 - (1.1 + k45);
-    let k47 = k31 * k32;
-    let k48 = -0.35 - k47;
-    let k49 = k46 * k30 + k31 * k48;
-    let k50 = k30 * k2 * k36 - k31 * k3 * k36;
-    let k51 = k37 * k8;
-    let k52 = -(k7 * k39) + k51;
-    let k53 = k6 * k50 - k52 * k5;
-    let k54 = k46 * k31 - k30 * k48;
-    let k55 = k31 * k3 - k30 * k2;
-    let k56 = k7 * k36;
-    let k57 = k54 * k55 * k8 - k49 * (k41 * k8 + k56);
-    let k58 = -(k30 * k7 * k32) - 1.1 * k7;
-    let k59 = k6 * k2 + k7 * k3 * k5;
-    let (k60, k61) = ::libm::sincos(thetaF);
-    let k62 = -(k60 * k31) - k30 * k37 * k61;
-    let k63 = -(k30 * k60) + k37 * k31 * k61;
-    let k64 = k62 * k3 - k63 * k2;
-    let k65 = -(k7 * k64) + k8 * k61 * k36;
-    let k66 = k3 * k63 + k62 * k2;
-    let k67 = -(k65 * k5) + k6 * k66;
-    let k68 = k37 * k60 * k31 + k30 * k61;
-    let k69 = -(k30 * k37 * k60) + k31 * k61;
-    let k70 = -(k68 * k2) + k69 * k3;
-    let k71 = k7 * k60 * k36 + k8 * k70;
-    let k72 = k38 + k8 * k31 * k2 * k36 + k30 * k8 * k3 * k36;
-    let k73 = k72 * k72;
-    let k74 = 1.0 - k73;
-    let k75 = ::libm::sqrt(k74);
-    let k76 = -(0.35 * k72) / k75 + 0.35 * k40 / k75;
-    let k77 = -(k71 * k76) + 0.35 * k40 * k71 / k75;
-    let k78 = 0.3 * k7;
-    let k79 = k78 + k7 * k31 * k32;
-    let k80 = k6 * k3 - k7 * k2 * k5;
-    let k81 = k31 * k2 + k30 * k3;
-    let k82 = k81 * k6 + k55 * k7 * k5;
-    let k83 = k3 * k68 + k69 * k2;
-    let k84 = k8 * k60 * k36 - k7 * k70;
-    let k85 = k6 * k83 - k84 * k5;
-    let k86 = k8 * k64 + k7 * k61 * k36;
-    let k87 = -(0.35 * k40 * k86) / k75 + k76 * k86;
-    let k88 = -(k8 * k35 * k5) + k40 * k44 * k49 + k53 * k57 + k58 * k59 + k67 * k77
-        + k79 * k80 - k54 * k40 * k82 + k85 * k87 + k28;
-    let k89 = -(0.3 * k7 * k5);
-    let k90 = 0.3 * k4 * k7 * k20 + 0.3 * k7 * k14 * k18 + k89 + k27 * k8 * k6;
-    let k91 = k52 * k6 + k50 * k5;
-    let k92 = k2 * k5 - k7 * k6 * k3;
-    let k93 = k6 * k84 + k83 * k5;
-    let k94 = k7 * k6 * k2 + k3 * k5;
-    let k95 = k43 * k5 + k6 * k42;
-    let k96 = k6 * k65 + k66 * k5;
-    let k97 = -(k55 * k7 * k6) + k81 * k5;
-    let k98 = k91 * k57 + k58 * k92 + k93 * k87 + k79 * k94 + k95 * k40 * k49 + k96 * k77
-        + k8 * k6 * k35 - k54 * k40 * k97 + k89;
-    let k99 = -(k88 * k5) - k6 * k90 + k29 * k5 + k98 * k6;
-    let k100 = k6 * k17;
-    let k101 = k22 * k5;
-    let k102 = -(k6 * k29) + k6 * k88 - k90 * k5 + k98 * k5;
-    let k103 = k100 + k101 + -(k26 * k102) / k99;
-    let k104 = -(0.35 * k93 * k86) / k75 + 0.35 * k96 * k71 / k75;
-    let k105 = 0.35 * k67 * k71 / k75 + -(0.35 * k85 * k86) / k75;
-    let k106 = k104 * k6 - k105 * k5;
-    let k107 = k6 * k105 + k104 * k5 + -(k102 * k106) / k99;
-    let k108 = k99 * k107;
-    let k109 = -(0.35 * k61 * k71 * k36) / k75 + 0.35 * k60 * k86 * k36 / k75;
-    let k110 = 0.35 * k37 * k71 / k75 - k60 * k76 * k36;
-    let k111 = 0.3 + k47;
-    let k112 = -1.1 - k45;
-    let k113 = k61 * k76 * k36 + -(0.35 * k37 * k86) / k75;
-    let k114 = k91 * k109 + k96 * k110 + k111 * k94 + k95 * k37 * k49 - k54 * k97 * k37
-        + k112 * k92 + k93 * k113 - k91 * k49 * k36;
-    let k115 = k112 * k59 + k109 * k53 + k67 * k110 - k53 * k49 * k36 + k37 * k44 * k49
-        - k54 * k37 * k82 + k80 * k111 + k85 * k113;
-    let k116 = k24 - k23 + k6 * k114 - k115 * k5;
-    let k117 = k13 + -(k116 * k29) / k99 + k16;
-    let k118 = k51 - k7 * k31 * k2 * k36 - k30 * k7 * k3 * k36;
-    let k119 = ::libm::pow(k74, 1.5);
-    let k120 = k72 * k118;
-    let k121 = k46
-        * (k30 * k30 * k7 * k2 + k8 * k31 * k36 + k30 * k37 * k7 * k31 * k3
-            - k30 * k7 * k31 * k3 + k37 * k7 * k31 * k31 * k2) + k78 - 0.3 * k7 * k3
-        + -(0.35 * k72 * k118 * k73) / k119 + -(0.7 * k120) / k75 + 0.35 * k120 / k119
-        + k32 * (-(k7 * k31 * k3) + k30 * k7 * k2)
-        + (-(k30 * k37 * k7 * k31 * k2) - k30 * k8 * k36 - k30 * k30 * k37 * k7 * k3
-            + k30 * k7 * k31 * k2 - k7 * k31 * k31 * k3) * k48 + 1.1 * k7 * k2;
-    let k122 = k8 * k31 * k3 * k36 - k30 * k8 * k2 * k36;
-    let k123 = k72 * k122;
-    let k124 = -(0.3 * k33) + k32 * (-(k30 * k8 * k3) - k8 * k31 * k2)
-        + k48
-            * (-(k8 * k31 * k31 * k2) + k30 * k37 * k8 * k31 * k3 - k30 * k8 * k31 * k3
-                - k30 * k30 * k37 * k8 * k2) + 0.35 * k123 / k119 + -(0.7 * k123) / k75
-        + k46
-            * (k30 * k37 * k8 * k31 * k2 - k30 * k30 * k8 * k3
-                - k37 * k8 * k31 * k31 * k3 - k30 * k8 * k31 * k2) - 1.1 * k34
-        + -(0.35 * k72 * k73 * k122) / k119;
-    let k125 = -(0.3 * k4 * k4) - 0.3 * k14 * k14;
-    let k126 = -(0.3 * k8 * k5);
-    let k127 = -(k8 * k125 * k5) + k126;
-    let k128 = 0.3 * k8 * k6;
-    let k129 = k128 + k8 * k6 * k125;
-    let k130 = k6 * k129;
-    let k131 = -(k127 * k5);
-    let k132 = -(k49 * k43) + k81 * k54;
-    let k133 = k66 * k76 + -(0.35 * k50 * k86) / k75;
-    let k134 = -(k83 * k76) + 0.35 * k71 * k50 / k75;
-    let k135 = -(0.35 * k66 * k71) / k75 + 0.35 * k83 * k86 / k75;
-    let k136 = -(k31 * k3 * k32) - 0.3 * k3 + k30 * k32 * k2 + 1.1 * k2;
-    let k137 = k53 * k132 + k85 * k133 + k126 + k44 * k49 * k50 + k67 * k134 + k135 * k53
-        - k8 * k5 * k136 - k54 * k50 * k82;
-    let k138 = k93 * k133 - k54 * k97 * k50 + k128 + k8 * k6 * k136 + k91 * k135
-        + k134 * k96 + k95 * k49 * k50 + k91 * k132;
-    let k139 = -(-(k137 * k5) + k6 * k138);
-    let k140 = k130 + k131 + k139;
-    let k141 = -k100 + k114 * k5 + k115 * k6 + -(k102 * k116) / k99 - k101;
-    let k142 = -(k140 * k102) / k99 + k6 * k127 + k129 * k5 + k141 * k121 / k124
-        - (k6 * k137 + k138 * k5);
-    let k143 = 0.35 * k61 * k86 / k75 + 0.35 * k60 * k71 / k75;
-    let k144 = -(k67 * k61 * k76) - k85 * k60 * k76 + k54 * k53 + k53 * k143;
-    let k145 = -(k93 * k60 * k76) - k61 * k96 * k76 + k54 * k91 + k91 * k143;
-    let k146 = -(k144 * k5) + k6 * k145;
-    let k147 = -k56 + k30 * k37 * k8 * k3 + k37 * k8 * k31 * k2;
-    let k148 = k147 * k72;
-    let k149 = -(0.35 * k147 * k72 * k73) / k119 + -(0.7 * k148) / k75
-        + k48
-            * (-(k30 * k37 * k7) - k30 * k8 * k31 * k2 * k36 - k30 * k30 * k8 * k3 * k36)
-        + 0.35 * k148 / k119
-        + k46 * (k8 * k31 * k31 * k2 * k36 + k37 * k7 * k31 + k30 * k8 * k31 * k3 * k36);
-    let k150 = k149 * k141 / k124 + k146 * k102 / k99 - (k144 * k6 + k145 * k5);
-    let k151 = k19 + k21 + -(k90 * k116) / k99;
-    out[0] = u_x - u_thetaR * (-k17 + -(k26 * k29) / k99 + k103 * k29 * k106 / k108)
-        - u_phi
-            * (k117 * k121 / k124 - k127 + -(k140 * k29) / k99
-                + k142 * k29 * k106 / k108)
-        - u_delta * (k146 * k29 / k99 + k149 * k117 / k124 + k150 * k29 * k106 / k108);
-    out[1] = u_y
-        - u_phi
-            * (k151 * k121 / k124 + -(k90 * k140) / k99 + k90 * k142 * k106 / k108
-                - k129)
-        - u_thetaR * (k90 * k103 * k106 / k108 - k22 + -(k26 * k90) / k99)
-        - u_delta * (k90 * k146 / k99 + k149 * k151 / k124 + k150 * k90 * k106 / k108);
-    out[2] = u_psi
-        + -(u_delta * (-(k150 * k106) / k107 - k146 + k149 * k116 / k124)) / k99
-        + -(u_thetaR * (-(k103 * k106) / k107 + k23 + k25)) / k99
-        + -(u_phi * (k130 + k131 + k116 * k121 / k124 + k139 + -(k142 * k106) / k107))
-            / k99;
-    out[3] = u_theta + u_delta * k149 / k124 + u_phi * k121 / k124;
-    out[4] = u_thetaF + -(u_thetaR * k103) / k107 + -(u_phi * k142) / k107
-        + -(u_delta * k150) / k107;
+    let (k0, k1) = ::libm::sincos(phi);
+    let (k2, k3) = ::libm::sincos(psi);
+    let k4 = k1 * k2;
+    let (k5, k6) = ::libm::sincos(thetaR);
+    let (k7, k8) = ::libm::sincos(theta);
+    let k9 = k6 * k8 - k5 * k7;
+    let k10 = k9 * k1;
+    let k11 = k8 * k5;
+    let k12 = k6 * k7;
+    let k13 = -k11 - k12;
+    let k14 = k11 + k12;
+    let k15 = -(0.3 * k10 * k13) - 0.3 * k10 * k14;
+    let k16 = k0 * k2;
+    let k17 = k14 * (k3 * k14 + k9 * k16);
+    let k18 = k9 * (k13 * k16 + k9 * k3);
+    let k19 = k0 * k3;
+    let k20 = -(0.3 * k19);
+    let k21 = -(k4 * k15) + 0.3 * k0 * k17 + 0.3 * k0 * k18 + k20;
+    let (k22, k23) = ::libm::sincos(thetaF);
+    let (k24, k25) = ::libm::sincos(delta);
+    let k26 = k1 * k24;
+    let (k27, k28) = ::libm::sincos(lambda);
+    let k29 = k25 * k28;
+    let k30 = -(k27 * k22) + k23 * k29;
+    let k31 = k27 * k25;
+    let k32 = -(k22 * k28) - k31 * k23;
+    let k33 = -(k30 * k7) + k32 * k8;
+    let k34 = k23 * k26 - k0 * k33;
+    let k35 = k32 * k7 + k8 * k30;
+    let k36 = k34 * k3 + k35 * k2;
+    let k37 = k27 * k8;
+    let k38 = k28 * k7;
+    let k39 = k37 * k24 + k38 * k24;
+    let k40 = k25 * k0;
+    let k41 = k1 * k39 + k40;
+    let k42 = k37 * k26;
+    let k43 = k38 * k26;
+    let k44 = k40 + k42 + k43;
+    let k45 = k44 * k44;
+    let k46 = 1.0 - k45;
+    let k47 = ::libm::sqrt(k46);
+    let k48 = 0.35 * k41 / k47 + -(0.35 * k44) / k47;
+    let k49 = k23 * k48;
+    let k50 = k27 * k23 + k22 * k29;
+    let k51 = -(k31 * k22) + k28 * k23;
+    let k52 = -(k50 * k7) + k8 * k51;
+    let k53 = k0 * k24;
+    let k54 = k1 * k52 + k53 * k22;
+    let k55 = k53 * k23 + k1 * k33;
+    let k56 = 0.35 * k54 * k22 / k47 + 0.35 * k23 * k55 / k47;
+    let k57 = k27 * k7;
+    let k58 = k28 * k8;
+    let k59 = k57 * k24 - k58 * k24;
+    let k60 = k25 * k1;
+    let k61 = -(k0 * k39) + k60;
+    let k62 = k59 * k2 + k3 * k61;
+    let k63 = k22 * k48;
+    let k64 = k22 * k26 - k0 * k52;
+    let k65 = k8 * k50 + k7 * k51;
+    let k66 = k3 * k64 + k65 * k2;
+    let k67 = -(0.35 * k28) - 0.08 * k27;
+    let k68 = k27 * k67;
+    let k69 = 1.02 - (1.1 + k68);
+    let k70 = k28 * k67;
+    let k71 = -0.35 - k70;
+    let k72 = k69 * k28 - k27 * k71;
+    let k73 = -(k36 * k49) + k56 * k62 - k63 * k66 + k72 * k62;
+    let k74 = k3 * k65 - k64 * k2;
+    let k75 = k3 * k59 - k61 * k2;
+    let k76 = -(k34 * k2) + k3 * k35;
+    let k77 = -(k63 * k74) + k72 * k75 + k56 * k75 - k49 * k76;
+    let k78 = k73 * k3 - k77 * k2;
+    let k79 = k1 * k3;
+    let k80 = k14 * (-(k19 * k9) + k14 * k2);
+    let k81 = k9 * (k9 * k2 - k19 * k13);
+    let k82 = -(0.3 * k16);
+    let k83 = k79 * k15 + 0.3 * k0 * k80 + 0.3 * k0 * k81 + k82;
+    let k84 = k7 * k2 - k19 * k8;
+    let k85 = k27 * k0;
+    let k86 = -(1.1 * k0) - k85 * k67;
+    let k87 = k58 - k57;
+    let k88 = -(k38 * k25) - k25 * k37;
+    let k89 = k69 * k27 + k28 * k71;
+    let k90 = k72 * k87 * k1 - (k53 + k1 * k88) * k89;
+    let k91 = -(k57 * k25) + k8 * k29;
+    let k92 = -(k0 * k88) + k26;
+    let k93 = (k91 * k2 + k92 * k3) * k89;
+    let k94 = k1 * k37;
+    let k95 = k1 * k7;
+    let k96 = k38 * k1;
+    let k97 = k1 * k8;
+    let k98 = k67 * k94 + 0.3 * k95 + k67 * k96 + 1.1 * k97;
+    let k99 = k55 * k48 + -(0.35 * k55 * k41) / k47;
+    let k100 = k19 * k7 + k8 * k2;
+    let k101 = 0.3 * k0;
+    let k102 = k0 * k28;
+    let k103 = k101 + k102 * k67;
+    let k104 = 0.35 * k54 * k41 / k47 - k54 * k48;
+    let k105 = k38 + k37;
+    let k106 = k72 * (-(k19 * k87) + k105 * k2);
+    let k107 = k84 * k86 + k90 * k62 + k93 * k41 + k98 * k79 + k99 * k66 + k82
+        + k100 * k103 + k104 * k36 - k106 * k41;
+    let k108 = k72 * (k87 * k16 + k105 * k3);
+    let k109 = k3 * k8 - k16 * k7;
+    let k110 = k3 * k7 + k8 * k16;
+    let k111 = (k91 * k3 - k92 * k2) * k89;
+    let k112 = k104 * k76 - k108 * k41 + k109 * k103 + k86 * k110 + k111 * k41
+        + k99 * k74 - k98 * k4 + k90 * k75 + k20;
+    let k113 = -(k3 * k83) + k3 * k107 + k21 * k2 - k112 * k2;
+    let k114 = 0.3 * k18;
+    let k115 = 0.3 * k17;
+    let k116 = k114 + k115;
+    let k117 = k116 * k2;
+    let k118 = 0.3 * k80;
+    let k119 = 0.3 * k81;
+    let k120 = k118 + k119;
+    let k121 = k3 * k120;
+    let k122 = 0.3 + k70;
+    let k123 = k89 * k24;
+    let k124 = -(k63 * k24) + 0.35 * k54 * k25 / k47;
+    let k125 = -1.1 - k68;
+    let k126 = 0.35 * k22 * k55 * k24 / k47 + -(0.35 * k54 * k23 * k24) / k47;
+    let k127 = -(0.35 * k25 * k55) / k47 + k49 * k24;
+    let k128 = k100 * k122 - k123 * k62 + k36 * k124 + k25 * k93 + k84 * k125
+        + k62 * k126 - k25 * k106 + k127 * k66;
+    let k129 = k75 * k126 + k127 * k74 - k75 * k123 + k25 * k111 + k110 * k125
+        + k76 * k124 - k25 * k108 + k109 * k122;
+    let k130 = k117 - k121 + k3 * k128 - k129 * k2;
+    let k131 = k114 + k115 + -(k21 * k130) / k113;
+    let k132 = k25 * k94 - k53 + k25 * k96;
+    let k133 = k132 * k44;
+    let k134 = ::libm::pow(k46, 1.5);
+    let k135 = k31 * k0;
+    let k136 = k0 * k29;
+    let k137 = k44 * k45;
+    let k138 = 0.35 * k133 / k134 + k71 * (-(k27 * k42) - k135 - k27 * k43)
+        + -(0.7 * k133) / k47 + k69 * (k28 * k43 + k136 + k28 * k42)
+        + -(0.35 * k132 * k137) / k134;
+    let k139 = k58 * k26 - k57 * k26;
+    let k140 = k44 * k139;
+    let k141 = -(0.35 * k137 * k139) / k134 - 0.3 * k95
+        + k69 * (k31 * k96 - k27 * k96 - k1 * k58 * k29 - k27 * k94) + (-k96 - k94) * k67
+        + (k94 * k29 - k31 * k57 * k1 - k28 * k96 - k28 * k94) * k71 - 1.1 * k97
+        + -(0.7 * k140) / k47 + 0.35 * k140 / k134;
+    let k142 = 0.35 * k54 * k76 / k47 + -(0.35 * k55 * k74) / k47;
+    let k143 = -(0.35 * k55 * k66) / k47 + 0.35 * k54 * k36 / k47;
+    let k144 = -(k142 * k2) + k3 * k143;
+    let k145 = -(k21 * k3) + k3 * k112 + k107 * k2 - k83 * k2;
+    let k146 = k116 * k3;
+    let k147 = k120 * k2;
+    let k148 = k128 * k2 - k146 + k3 * k129 + -(k145 * k130) / k113 - k147;
+    let k149 = k145 * k78 / k113 + k148 * k138 / k141 - (k3 * k77 + k73 * k2);
+    let k150 = k144 * k149;
+    let k151 = k142 * k3 + k143 * k2 + -(k144 * k145) / k113;
+    let k152 = k113 * k151;
+    let k153 = -k117;
+    let k154 = k153 + k121;
+    let k155 = k147 + -(k154 * k145) / k113 + k146;
+    let k156 = k144 * k155;
+    let k157 = k35 * k48 + -(0.35 * k55 * k59) / k47;
+    let k158 = 0.3 * k79;
+    let k159 = -(k91 * k89) + k105 * k72;
+    let k160 = -(0.35 * k54 * k35) / k47 + 0.35 * k55 * k65 / k47;
+    let k161 = -(k48 * k65) + 0.35 * k54 * k59 / k47;
+    let k162 = -(0.3 * k8) - k67 * k58 + k57 * k67 + 1.1 * k7;
+    let k163 = k157 * k66 + k158 + k159 * k62 + k160 * k62 + k59 * k93 + k36 * k161
+        - k59 * k106 + k162 * k79;
+    let k164 = -(0.3 * k4);
+    let k165 = k76 * k161 + k157 * k74 + k164 - k4 * k162 + k75 * k159 + k160 * k75
+        + k111 * k59 - k108 * k59;
+    let k166 = -(k3 * k163 - k165 * k2);
+    let k167 = -(0.3 * k9 * k9) - 0.3 * k14 * k14;
+    let k168 = k158 + k79 * k167;
+    let k169 = k168 * k3;
+    let k170 = k164 - k4 * k167;
+    let k171 = -(k170 * k2);
+    let k172 = k166 + k169 + k171;
+    let k173 = -(k53 * k37) + k60 - k53 * k38;
+    let k174 = k44 * k173;
+    let k175 = 0.35 * k174 / k134 + k101 - 0.3 * k0 * k8
+        + k69 * (-(k102 * k37) + k28 * k26 + k136 * k37 + k57 * k85 + k38 * k136)
+        + -(0.35 * k173 * k137) / k134 + -(0.7 * k174) / k47
+        + (k57 * k0 - k0 * k58) * k67 + 1.1 * k0 * k7
+        + k71 * (-(k38 * k135) - k27 * k26 + k38 * k85 - k102 * k58 - k37 * k135);
+    let k176 = -(k163 * k2 + k3 * k165) + k170 * k3 + k148 * k175 / k141
+        + -(k172 * k145) / k113 + k168 * k2;
+    let k177 = k144 * k176;
+    let k178 = -(k83 * k130) / k113 + k118 + k119;
+    out[0] = u_x - u_delta * (k21 * k78 / k113 + k131 * k138 / k141 + k21 * k150 / k152)
+        - u_thetaR * (k21 * k156 / k152 - k116 + -(k21 * k154) / k113)
+        - u_phi * (-(k172 * k21) / k113 - k170 + k21 * k177 / k152 + k131 * k175 / k141);
+    out[1] = u_y - u_thetaR * (-k120 + -(k154 * k83) / k113 + k156 * k83 / k152)
+        - u_phi * (k177 * k83 / k152 - k168 + -(k172 * k83) / k113 + k178 * k175 / k141)
+        - u_delta * (k83 * k78 / k113 + k178 * k138 / k141 + k83 * k150 / k152);
+    out[2] = u_psi + -(u_thetaR * (-k156 / k151 + k153 + k121)) / k113
+        + -(u_phi * (k130 * k175 / k141 + -k177 / k151 + k166 + k169 + k171)) / k113
+        + -(u_delta * (-k78 + k138 * k130 / k141 + -k150 / k151)) / k113;
+    out[3] = u_theta + u_delta * k138 / k141 + u_phi * k175 / k141;
+    out[4] = u_thetaF + -(u_thetaR * k155) / k151 + -(u_phi * k176) / k151
+        + -(u_delta * k149) / k151;
     check_finite(out, "residual_velocity")
 }
 
@@ -2378,42 +2457,51 @@ pub fn position_jacobian(
     let lambda = p[0];
     let (k0, k1) = ::libm::sincos(lambda);
     let k2 = -(0.35 * k1) - 0.08 * k0;
-    let k3 = 1.02 - (1.1 + k0 * k2);
-    let (k4, k5) = ::libm::sincos(phi);
-    let (k6, k7) = ::libm::sincos(theta);
-    let (k8, k9) = ::libm::sincos(delta);
-    let k10 = k9 * k4 + k5 * k1 * k6 * k8 + k0 * k5 * k7 * k8;
-    let k11 = k10 * k10;
-    let k12 = ::libm::sqrt(1.0 - k11);
-    let k13 = 1.0 / (2.0 * k12);
-    let k14 = 0.35 / k12;
-    let k15 = k10 * (k9 * k5 - k4 * k1 * k6 * k8 - k0 * k4 * k7 * k8);
-    let k16 = k15 + k15;
-    let k17 = -(0.35 * k11) / k12;
-    let k18 = -0.35 - k1 * k2;
-    let k19 = k10 * (k5 * k1 * k7 * k8 - k0 * k5 * k6 * k8);
-    let k20 = k19 + k19;
-    let k21 = (-(k4 * k8) + k0 * k9 * k5 * k7 + k9 * k5 * k1 * k6) * k10;
-    let k22 = k21 + k21;
+    let k3 = -0.35 - k1 * k2;
+    let (k4, k5) = ::libm::sincos(theta);
+    let k6 = k0 * k5;
+    let (k7, k8) = ::libm::sincos(delta);
+    let (k9, k10) = ::libm::sincos(phi);
+    let k11 = k0 * k9;
+    let k12 = k8 * k11;
+    let k13 = k1 * k5;
+    let k14 = k9 * k13;
+    let k15 = k1 * k4;
+    let k16 = k0 * k10;
+    let k17 = k16 * k7;
+    let k18 = 1.02 - (1.1 + k0 * k2);
+    let k19 = k11 * k4;
+    let k20 = k10 * k7;
+    let k21 = k15 * k9;
+    let k22 = k8 * k1;
+    let k23 = k15 * k10;
+    let k24 = k17 * k5 + k8 * k9 + k23 * k7;
+    let k25 = k24 * (-(k11 * k5 * k7) + k8 * k10 - k21 * k7);
+    let k26 = k25 + k25;
+    let k27 = k24 * k24;
+    let k28 = ::libm::sqrt(1.0 - k27);
+    let k29 = 1.0 / (2.0 * k28);
+    let k30 = k29 * (0.35 / k28);
+    let k31 = -(0.35 * k27) / k28 * k29;
+    let k32 = k8 * k16;
+    let k33 = k1 * k23;
+    let k34 = (-(k17 * k4) + k13 * k20) * k24;
+    let k35 = k34 + k34;
+    let k36 = k24 * (-(k9 * k7) + k32 * k5 + k8 * k23);
+    let k37 = k36 + k36;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
-    out[3] = k3
-        * (k0 * k0 * k4 * k6 + k5 * k1 * k8 + k0 * k9 * k4 * k1 * k7 - k0 * k4 * k1 * k7
-            + k9 * k4 * k1 * k1 * k6) + 0.3 * k4 - 0.3 * k4 * k7 + k13 * k14 * k16 / k12
-        + (k13 * k16 * k17 - 0.35 * k16) / k12 + k2 * (-(k4 * k1 * k7) + k0 * k4 * k6)
-        + (-(k0 * k9 * k4 * k1 * k6) - k0 * k5 * k8 - k0 * k0 * k9 * k4 * k7
-            + k0 * k4 * k1 * k6 - k4 * k1 * k1 * k7) * k18 + 1.1 * k4 * k6;
-    out[4] = -(0.3 * k5 * k6) + k2 * (-(k0 * k5 * k7) - k5 * k1 * k6)
-        + k18
-            * (-(k5 * k1 * k1 * k6) + k0 * k9 * k5 * k1 * k7 - k0 * k5 * k1 * k7
-                - k0 * k0 * k9 * k5 * k6) + (-(0.35 * k20) + k13 * k20 * k17) / k12
-        + k3
-            * (k0 * k9 * k5 * k1 * k6 - k0 * k0 * k5 * k7 - k9 * k5 * k1 * k1 * k7
-                - k0 * k5 * k1 * k6) - 1.1 * k5 * k7 + k13 * k14 * k20 / k12;
-    out[5] = k18 * (-(k0 * k9 * k4) - k0 * k5 * k1 * k6 * k8 - k0 * k0 * k5 * k7 * k8)
-        + (k13 * k17 * k22 - 0.35 * k22) / k12 + k13 * k14 * k22 / k12
-        + k3 * (k5 * k1 * k1 * k6 * k8 + k9 * k4 * k1 + k0 * k5 * k1 * k7 * k8);
+    out[3] = k3 * (-(k6 * k12) - k1 * k14 + k15 * k11 - k15 * k12 - k17)
+        + k18 * (-(k11 * k13) + k0 * k19 + k1 * k20 + k13 * k12 + k21 * k22) + 0.3 * k9
+        - 0.3 * k9 * k5 + (-k14 + k19) * k2 + k26 * k30 / k28
+        + (-(0.35 * k26) + k26 * k31) / k28 + 1.1 * k9 * k4;
+    out[4] = -(0.3 * k10 * k4) + k3 * (-(k32 * k0 * k4) - k33 + k32 * k13 - k13 * k16)
+        + k2 * (-k23 - k5 * k16) + (k35 * k31 - 0.35 * k35) / k28
+        + k18 * (k32 * k15 - k15 * k16 - k10 * k13 * k22 - k6 * k16) + k35 * k30 / k28
+        - 1.1 * k10 * k5;
+    out[5] = k18 * (k17 * k13 + k7 * k33 + k9 * k22) + (-k12 - k17 * k15 - k17 * k6) * k3
+        + (k31 * k37 - 0.35 * k37) / k28 + k30 * k37 / k28;
     out[6] = 0.0;
     out[7] = 0.0;
     check_finite(out, "position_jacobian")
@@ -2457,7 +2545,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 7765;
+pub const U_DOT_OPS: usize = 6585;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -58,6 +58,9 @@ pub(crate) fn body(
     idents: &HashMap<Var, String>,
     prefix: &str,
 ) -> Result<Body, EmitError> {
+    // Factor pairs shared by several products are multiplied once (`products.rs`).
+    let (shared, roots) = crate::products::share_products(graph, roots);
+    let (graph, roots) = (&shared, &roots[..]);
     // Use counts over the sub-DAG the roots reach.
     let mut uses = vec![0usize; graph.nodes().len()];
     let mut reached = vec![false; graph.nodes().len()];

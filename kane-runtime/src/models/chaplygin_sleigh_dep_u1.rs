@@ -2,14 +2,14 @@
 // Model `chaplygin_sleigh_dep_u1`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 11 adds, 47 muls, 6 divs, 1 sincos (65 total)
-//   u_dot_corrected: 15 adds, 58 muls, 6 divs, 1 sincos (80 total)
-//   constraint_forces: 17 adds, 94 muls, 5 divs, 1 sincos (117 total)
+//   u_dot: 11 adds, 24 muls, 6 divs, 1 sincos (42 total)
+//   u_dot_corrected: 15 adds, 29 muls, 6 divs, 1 sincos (51 total)
+//   constraint_forces: 17 adds, 39 muls, 5 divs, 1 sincos (62 total)
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 5 adds, 22 muls, 0 divs, 1 sincos (28 total)
+//   energy: 5 adds, 18 muls, 0 divs, 1 sincos (24 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
@@ -119,17 +119,22 @@ pub fn u_dot(
     let I = p[1];
     let a = p[2];
     let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k1 / k0;
-    let k3 = I + m * a * a;
-    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
-    let k5 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
-    let k6 = -(u3 * u2) / (k0 * k0);
-    let k7 = m * a * k4 * k6 * k0 - m * a * u3 * u3 * k0 + m * k2 * k6
-        - m * a * u3 * u3 * k2 * k1;
-    out[0] = -(-(m * a * k5 * k6 * k0) - m * a * k1 * k7 + m * a * k2 * k0 * k7)
-        / (k5 * k3);
-    out[1] = -k7 / k5;
-    out[2] = (k5 * k6 - k2 * k7) / k5;
+    let k2 = m * a;
+    let k3 = k1 * k2;
+    let k4 = k2 * k0;
+    let k5 = u3 * u3;
+    let k6 = k1 / k0;
+    let k7 = k4 * k6;
+    let k8 = I + a * k2;
+    let k9 = (k3 - k7) / k8;
+    let k10 = -(u3 * u2) / (k0 * k0);
+    let k11 = k4 * k10;
+    let k12 = m * k6;
+    let k13 = -(k4 * k5) - k6 * k5 * k3 + k9 * k11 + k12 * k10;
+    let k14 = m + k7 * k9 + k6 * k12 - k3 * k9;
+    out[0] = -(-(k3 * k13) - k14 * k11 + k7 * k13) / (k8 * k14);
+    out[1] = -k13 / k14;
+    out[2] = (-(k6 * k13) + k10 * k14) / k14;
     check_finite(out, "u_dot")
 }
 
@@ -166,18 +171,25 @@ pub fn u_dot_corrected(
     let I = p[1];
     let a = p[2];
     let shift_0 = shift[0];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k1 / k0;
-    let k3 = I + m * a * a;
-    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
-    let k5 = -(u3 * u2) / (k0 * k0);
-    let k6 = m * shift_0 * k2 + m * a * k4 * k5 * k0 - m * a * u3 * u3 * k0 + m * k2 * k5
-        + m * a * shift_0 * k4 * k0 - m * a * u3 * u3 * k2 * k1;
-    let k7 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
-    out[0] = -(m * a * k2 * k6 * k0 - m * a * k1 * k6 - m * a * k7 * k5 * k0
-        - m * a * shift_0 * k7 * k0) / (k7 * k3);
-    out[1] = -k6 / k7;
-    out[2] = (k7 * k5 + shift_0 * k7 - k2 * k6) / k7;
+    let k0 = m * a;
+    let (k1, k2) = ::libm::sincos(theta);
+    let k3 = k0 * k1;
+    let k4 = k2 / k1;
+    let k5 = k3 * k4;
+    let k6 = k2 * k0;
+    let k7 = I + a * k0;
+    let k8 = (k6 - k5) / k7;
+    let k9 = m * k4;
+    let k10 = m + k5 * k8 + k4 * k9 - k6 * k8;
+    let k11 = k3 * k10;
+    let k12 = -(u3 * u2) / (k1 * k1);
+    let k13 = u3 * u3;
+    let k14 = k3 * k8;
+    let k15 = -(k3 * k13) - k4 * k13 * k6 + shift_0 * k9 + shift_0 * k14 + k9 * k12
+        + k14 * k12;
+    out[0] = -(-(k11 * k12) - k6 * k15 - shift_0 * k11 + k5 * k15) / (k7 * k10);
+    out[1] = -k15 / k10;
+    out[2] = (shift_0 * k10 + k12 * k10 - k4 * k15) / k10;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -218,21 +230,30 @@ pub fn constraint_forces(
     let I = p[1];
     let a = p[2];
     let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k1 / k0;
-    let k3 = I + m * a * a;
-    let k4 = (m * a * k1 - m * a * k2 * k0) / k3;
-    let k5 = m + m * k2 * k2 - m * a * k4 * k1 + m * a * k4 * k2 * k0;
+    let k2 = m * a;
+    let k3 = k2 * k0;
+    let k4 = u3 * u3;
+    let k5 = k3 * k4;
     let k6 = -(u3 * u2) / (k0 * k0);
-    let k7 = m * a * k4 * k6 * k0 - m * a * u3 * u3 * k0 + m * k2 * k6
-        - m * a * u3 * u3 * k2 * k1;
-    let k8 = k5 * k3;
+    let k7 = k1 * k2;
+    let k8 = k1 / k0;
+    let k9 = k3 * k8;
+    let k10 = I + a * k2;
+    let k11 = (k7 - k9) / k10;
+    let k12 = k4 * k7;
+    let k13 = m * k6;
+    let k14 = m * (-k5 + k3 * k6 * k11 - k8 * k12 + k8 * k13);
+    let k15 = m + k9 * k11 + m * k8 * k8 - k7 * k11;
+    let k16 = k15 * k10;
+    let k17 = a * k3;
+    let k18 = k15 * k17 * k13;
+    let k19 = k14 * k17;
+    let k20 = k8 * k19;
+    let k21 = k14 * k10;
     out[0] = 0.0;
-    out[1] = -(-(m * m * a * a * k1 * k5 * k6 * k0) - m * m * a * a * k1 * k1 * k7
-        + m * k3 * k7 + m * a * u3 * u3 * k5 * k3 * k0
-        + m * m * a * a * k2 * k1 * k0 * k7) / k8;
-    out[2] = (-(m * m * a * a * k1 * k0 * k7) + m * k5 * k6 * k3
-        - m * a * u3 * u3 * k1 * k5 * k3 - m * k2 * k3 * k7
-        + m * m * a * a * k2 * k0 * k0 * k7 - m * m * a * a * k5 * k6 * k0 * k0) / k8;
+    out[1] = -(-(a * k1 * k14 * k7) + k16 * k5 - k1 * k18 + k1 * k20 + k21) / k16;
+    out[2] = (-(k1 * k19) - k8 * k21 - k18 * k0 + k20 * k0 - k16 * k12 + k16 * k13)
+        / k16;
     check_finite(out, "constraint_forces")
 }
 
@@ -365,9 +386,10 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    out[0] = m * a * u3 * u2 * k1 + 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2
-        + 0.5 * m * u1 * u1 - m * a * u3 * u1 * k0 + 0.5 * m * a * a * u3 * u3;
+    let k0 = a * m * u3;
+    let (k1, k2) = ::libm::sincos(theta);
+    out[0] = 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 - u1 * k0 * k1
+        + u2 * k2 * k0 + 0.5 * a * u3 * k0;
     out[1] = 0.0;
     check_finite(out, "energy")
 }
@@ -422,7 +444,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 65;
+pub const U_DOT_OPS: usize = 42;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,15 +2,15 @@
 // Model `four_bar`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 46 adds, 177 muls, 7 divs, 3 sincos (233 total)
-//   u_dot_corrected: 56 adds, 216 muls, 7 divs, 3 sincos (282 total)
-//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 sincos (193 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   u_dot: 46 adds, 84 muls, 7 divs, 3 sincos (140 total)
+//   u_dot_corrected: 56 adds, 93 muls, 7 divs, 3 sincos (159 total)
+//   constraint_forces: 32 adds, 73 muls, 4 divs, 3 sincos (112 total)
+//   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
-//   linearize (Jacobians, before the elimination): 324 adds, 1011 muls, 55 divs, 3 sincos (1393 total)
+//   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
+//   linearize (Jacobians, before the elimination): 324 adds, 365 muls, 55 divs, 3 sincos (747 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar";
@@ -125,38 +125,53 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = k1 * k4 - k5 * k0;
-    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
-    let k8 = k4 * k3 - k5 * k2;
-    let k9 = g * k5 + la * u1 * u1 * k8;
-    let k10 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
-    let k11 = k5 * k3 + k4 * k2;
-    let k12 = -(la * u1
-        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
-            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
-            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
-            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
-    let k13 = m1 + m2;
-    let k14 = la * lb * m2 * k11 * k7;
-    let k15 = lb * lb * m2 * k7 * k7 + la * la * k13 + k14 + k14;
-    let k16 = la * k8 / (lc * k6);
-    let k17 = -(la * u1
-        * (-(u3 * k1 * k4 * k4 * k2) + u2 * k0 * k3 + u3 * k1 * k2
-            + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k2 - u3 * k1 * k5 * k4 * k3
-            - u3 * k4 * k4 * k0 * k3 + u1 * k4 * k4 * k0 * k3 - u1 * k0 * k3
-            - u1 * k5 * k4 * k0 * k2 + u1 * k1 * k4 * k4 * k2 + u3 * k5 * k4 * k0 * k2))
-        / (lc * k6 * k6);
-    let k18 = la * lb * m2 * k11 * k7 * k17;
-    out[0] = -(lb * m2 * k7 * k9 + la * k10 + la * lb * m2 * k11 * k12
-        + lb * lb * m2 * k7 * k12) / k15;
-    out[1] = (la * la * k13 * k12 - la * k7 * k10 - lb * m2 * k7 * k7 * k9
-        + la * lb * m2 * k11 * k7 * k12) / k15;
-    out[2] = (-(lb * lb * m2 * k16 * k7 * k12) + lb * lb * m2 * k7 * k7 * k17
-        - la * lb * m2 * k11 * k16 * k12 + la * la * k13 * k17 - lb * m2 * k16 * k7 * k9
-        - la * k16 * k10 + k18 + k18) / k15;
+    let k0 = lb * m2;
+    let (k1, k2) = ::libm::sincos(q3);
+    let (k3, k4) = ::libm::sincos(q2);
+    let k5 = k2 * k4;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k1 * k7;
+    let k9 = k5 * k8;
+    let k10 = k4 * k6;
+    let k11 = k10 * k1;
+    let k12 = k2 * k6;
+    let k13 = k12 * k3;
+    let k14 = u2 * k1;
+    let k15 = u1 * k3;
+    let k16 = k1 * k15;
+    let k17 = k3 * k8;
+    let k18 = k15 * k7;
+    let k19 = u3 * k3;
+    let k20 = k7 * k19;
+    let k21 = la * u1;
+    let k22 = k2 * k3 - k4 * k1;
+    let k23 = lb * k22;
+    let k24 = -((-(u1 * k9) + u3 * k10 - u1 * k1 * k11 - k13 * k14 - u2 * k10 + u2 * k9
+        - k16 * k8 + k17 * k14 + k18 - k20 + k14 * k11 + k16 * k12) * k21) / (k22 * k23);
+    let k25 = la * (k4 * k7 + k3 * k6);
+    let k26 = k0 * k24 * k25;
+    let k27 = k3 * k7 - k10;
+    let k28 = -(la * (-k8 + k12)) / k23;
+    let k29 = k0 * k28;
+    let k30 = (u1 * k21 * k27 + g * k4) * k29;
+    let k31 = g * k7;
+    let k32 = la * (-(u2 * u2 * k0 * k27) + m1 * k31 + m2 * k31);
+    let k33 = lb * k29;
+    let k34 = k24 * k33;
+    let k35 = la * la * (m1 + m2);
+    let k36 = k25 * k29;
+    let k37 = k28 * k33;
+    let k38 = k35 + k36 + k36 + k37;
+    let k39 = lc * k22;
+    let k40 = -(k21
+        * (-(u2 * k12) + u2 * k8 - k15 * k11 + k5 * k18 - u1 * k8 + k13 * k15 + u3 * k12
+            - k5 * k20 + k17 * k15 - k17 * k19 + k11 * k19 - k13 * k19)) / (k22 * k39);
+    let k41 = k40 * k36;
+    let k42 = la * k27 / k39;
+    out[0] = -(k26 + k30 + k32 + k34) / k38;
+    out[1] = (-(k32 * k28) - k30 * k28 + k24 * k35 + k24 * k36) / k38;
+    out[2] = (k40 * k37 + k41 + k41 - k26 * k42 - k42 * k30 - k42 * k32 - k42 * k34
+        + k40 * k35) / k38;
     check_finite(out, "u_dot")
 }
 
@@ -200,44 +215,59 @@ pub fn u_dot_corrected(
     let g = p[6];
     let shift_0 = shift[0];
     let shift_1 = shift[1];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = k1 * k4 - k5 * k0;
-    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
-    let k8 = k4 * k3 - k5 * k2;
-    let k9 = g * k5 + la * u1 * u1 * k8;
-    let k10 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k8;
-    let k11 = k5 * k3 + k4 * k2;
-    let k12 = -(la * u1
-        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
-            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
-            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
-            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
-    let k13 = m1 + m2;
-    let k14 = la * lb * m2 * k11 * k7;
-    let k15 = lb * lb * m2 * k7 * k7 + la * la * k13 + k14 + k14;
-    let k16 = la * k8 / (lc * k6);
-    let k17 = -(la * u1
-        * (-(u3 * k1 * k4 * k4 * k2) + u2 * k0 * k3 + u3 * k1 * k2
-            + u1 * k1 * k5 * k4 * k3 - u2 * k1 * k2 - u3 * k1 * k5 * k4 * k3
-            - u3 * k4 * k4 * k0 * k3 + u1 * k4 * k4 * k0 * k3 - u1 * k0 * k3
-            - u1 * k5 * k4 * k0 * k2 + u1 * k1 * k4 * k4 * k2 + u3 * k5 * k4 * k0 * k2))
-        / (lc * k6 * k6);
-    let k18 = la * lb * m2 * shift_1 * k11 * k7;
-    let k19 = la * lb * m2 * k11 * k7 * k17;
-    out[0] = -(lb * m2 * k7 * k9 + la * k10 + la * lb * m2 * k11 * k12
-        + lb * lb * m2 * shift_0 * k7 + la * lb * m2 * shift_0 * k11
-        + lb * lb * m2 * k7 * k12) / k15;
-    out[1] = (la * la * k13 * k12 - la * k7 * k10 - lb * m2 * k7 * k7 * k9
-        + la * lb * m2 * shift_0 * k11 * k7 + la * lb * m2 * k11 * k7 * k12
-        + la * la * shift_0 * k13) / k15;
-    out[2] = (la * la * shift_1 * k13 - lb * lb * m2 * k16 * k7 * k12
-        + lb * lb * m2 * k7 * k7 * k17 - la * lb * m2 * k11 * k16 * k12 + k18 + k18
-        + la * la * k13 * k17 - lb * m2 * k16 * k7 * k9
-        + lb * lb * m2 * shift_1 * k7 * k7 - la * k16 * k10
-        - lb * lb * m2 * shift_0 * k16 * k7 - la * lb * m2 * shift_0 * k11 * k16 + k19
-        + k19) / k15;
+    let k0 = lb * m2;
+    let (k1, k2) = ::libm::sincos(q3);
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k1 * k4;
+    let k6 = k2 * k3;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = k2 * k7 - k8 * k1;
+    let k10 = lb * k9;
+    let k11 = -(la * (-k5 + k6)) / k10;
+    let k12 = k0 * k11;
+    let k13 = lb * k12;
+    let k14 = shift_0 * k13;
+    let k15 = la * u1;
+    let k16 = k8 * k3;
+    let k17 = k7 * k4 - k16;
+    let k18 = (u1 * k15 * k17 + g * k8) * k12;
+    let k19 = g * k4;
+    let k20 = la * (-(u2 * u2 * k0 * k17) + m1 * k19 + m2 * k19);
+    let k21 = k2 * k8;
+    let k22 = k21 * k5;
+    let k23 = k16 * k1;
+    let k24 = k6 * k7;
+    let k25 = u2 * k1;
+    let k26 = u1 * k7;
+    let k27 = k1 * k26;
+    let k28 = k7 * k5;
+    let k29 = k26 * k4;
+    let k30 = u3 * k7;
+    let k31 = k4 * k30;
+    let k32 = -((-(u1 * k22) + u3 * k16 - u1 * k1 * k23 - k24 * k25 - u2 * k16 + u2 * k22
+        - k27 * k5 + k28 * k25 + k29 - k31 + k25 * k23 + k27 * k6) * k15) / (k9 * k10);
+    let k33 = k32 * k13;
+    let k34 = la * (k8 * k4 + k7 * k3);
+    let k35 = k0 * k34;
+    let k36 = shift_0 * k35;
+    let k37 = k35 * k32;
+    let k38 = la * la * (m1 + m2);
+    let k39 = k34 * k12;
+    let k40 = k11 * k13;
+    let k41 = k38 + k39 + k39 + k40;
+    let k42 = lc * k9;
+    let k43 = -(k15
+        * (-(u2 * k6) + u2 * k5 - k26 * k23 + k21 * k29 - u1 * k5 + k24 * k26 + u3 * k6
+            - k21 * k31 + k28 * k26 - k28 * k30 + k23 * k30 - k24 * k30)) / (k9 * k42);
+    let k44 = la * k17 / k42;
+    let k45 = k43 * k39;
+    let k46 = shift_1 * k39;
+    out[0] = -(k14 + k18 + k20 + k33 + k36 + k37) / k41;
+    out[1] = (shift_0 * k39 - k20 * k11 + shift_0 * k38 - k18 * k11 + k32 * k38
+        + k32 * k39) / k41;
+    out[2] = (shift_1 * k38 + k43 * k40 - k44 * k36 + k45 + k45 - k44 * k18 - k44 * k20
+        + shift_1 * k40 + k46 + k46 - k44 * k37 - k44 * k33 - k14 * k44 + k43 * k38)
+        / k41;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -284,30 +314,47 @@ pub fn constraint_forces(
     let g = p[6];
     let (k0, k1) = ::libm::sincos(q3);
     let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = k1 * k4 - k5 * k0;
-    let k7 = -(la * (-(k0 * k3) + k1 * k2)) / (lb * k6);
-    let k8 = m1 + m2;
-    let k9 = k4 * k3 - k5 * k2;
-    let k10 = g * k5 + la * u1 * u1 * k9;
-    let k11 = -(la * u1
-        * (-(u2 * k1 * k4 * k0 * k2) - u1 * k4 * k0 * k0 * k3 + u3 * k5 * k2
-            - u3 * k4 * k3 + u1 * k4 * k3 - u2 * k5 * k2 - u1 * k5 * k0 * k0 * k2
-            + u2 * k4 * k0 * k0 * k3 + u2 * k5 * k0 * k0 * k2 + u2 * k1 * k5 * k0 * k3
-            - u1 * k1 * k5 * k0 * k3 + u1 * k1 * k4 * k0 * k2)) / (lb * k6 * k6);
-    let k12 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k9;
-    let k13 = k5 * k3 + k4 * k2;
-    let k14 = la * lb * m2 * k13 * k7;
-    let k15 = lb * lb * m2 * k7 * k7 + la * la * k8 + k14 + k14;
-    out[0] = (-(la * la * lb * m2 * k7 * k8 * k10)
-        - la * la * lb * lb * m2 * k7 * k8 * k11 + la * lb * lb * m2 * k7 * k7 * k12
-        + la * la * lb * lb * m2 * m2 * k13 * k13 * k7 * k11
-        + la * la * lb * m2 * k13 * k7 * k12
-        - la * lb * lb * m2 * m2 * k13 * k7 * k7 * k10) / k15;
-    out[1] = -(la * la * lb * lb * m2 * m2 * k13 * k13 * k11
-        + la * la * lb * m2 * k13 * k12 - la * la * lb * lb * m2 * k8 * k11
-        - la * la * lb * m2 * k8 * k10 - la * lb * lb * m2 * m2 * k13 * k7 * k10
-        + la * lb * lb * m2 * k7 * k12) / k15;
+    let k4 = k1 * k2;
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = k5 * k0;
+    let k8 = k4 * k7;
+    let k9 = k0 * k3;
+    let k10 = k6 * k1 * k9;
+    let k11 = k9 * k7;
+    let k12 = k6 * k2;
+    let k13 = u2 * k12;
+    let k14 = k0 * k0;
+    let k15 = k5 * k3;
+    let k16 = la * u1;
+    let k17 = k1 * k5 - k6 * k0;
+    let k18 = lb * k17;
+    let k19 = -((u1 * k8 - u1 * k10 - u1 * k11 + u3 * k12 + u2 * k10 - k13 + k14 * k13
+        - u2 * k8 + u1 * k15 - u3 * k15 + u2 * k11 - u1 * k12 * k14) * k16)
+        / (k17 * k18);
+    let k20 = k6 * k3 + k5 * k2;
+    let k21 = la * k20;
+    let k22 = m2 * k20;
+    let k23 = lb * m2;
+    let k24 = la * k23;
+    let k25 = -(la * (-k9 + k4)) / k18;
+    let k26 = k24 * k25;
+    let k27 = lb * k26;
+    let k28 = k22 * k27;
+    let k29 = la * (m1 + m2);
+    let k30 = k15 - k12;
+    let k31 = g * k3;
+    let k32 = -(u2 * u2 * k23 * k30) + m1 * k31 + m2 * k31;
+    let k33 = k21 * k32;
+    let k34 = k32 * k27;
+    let k35 = u1 * k16 * k30 + g * k6;
+    let k36 = k35 * k29;
+    let k37 = k28 * k35;
+    let k38 = k20 * k26;
+    let k39 = lb * k23 * k25 * k25 + la * k29 + k38 + k38;
+    let k40 = lb * k19 * k24;
+    out[0] = (k19 * k21 * k28 - k19 * k29 * k27 + k33 * k26 + k25 * k34 - k26 * k36
+        - k25 * k37) / k39;
+    out[1] = -(-k37 - k40 * k29 - k24 * k36 + k34 + k24 * k33 + k21 * k22 * k40) / k39;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -341,10 +388,12 @@ pub fn constraint_matrix(
     let lc = p[2];
     let (k0, k1) = ::libm::sincos(q3);
     let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = k1 * k4 - k5 * k0;
-    out[0] = -(la * k1 * k2 - la * k0 * k3) / (lb * k6);
-    out[1] = (-(la * k5 * k2) + la * k4 * k3) / (lc * k6);
+    let k4 = la * k3;
+    let k5 = la * k2;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k1 * k6 - k7 * k0;
+    out[0] = -(-(k0 * k4) + k1 * k5) / (lb * k8);
+    out[1] = (k6 * k4 - k7 * k5) / (lc * k8);
     check_finite(out, "constraint_matrix")
 }
 
@@ -411,14 +460,19 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k0 - k1 * k2;
-    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
-        + lb * u2 * k3 * k0) / (lb * k6);
-    out[1] = (lc * u3 * k3 * k0 - lc * u3 * k1 * k2 - la * u1 * k0 * k5
-        + la * u1 * k1 * k4) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let k4 = k1 * k2;
+    let k5 = lb * u2;
+    let k6 = la * u1;
+    let (k7, k8) = ::libm::sincos(q1);
+    let k9 = k6 * k8;
+    let k10 = k3 * k0;
+    let k11 = k6 * k7;
+    let k12 = k4 - k10;
+    let k13 = lc * u3;
+    out[0] = (k4 * k5 - k0 * k9 - k5 * k10 + k1 * k11) / (lb * k12);
+    out[1] = (-(k2 * k9) + k3 * k11 - k10 * k13 + k4 * k13) / (lc * k12);
     check_finite(out, "residual_velocity")
 }
 
@@ -492,11 +546,18 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * (k1 * k3 + k0 * k2);
-    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
+    let k0 = lb * m2;
+    let k1 = lb * u2;
+    let k2 = la * u1;
+    let k3 = la * m1;
+    let (k4, k5) = ::libm::sincos(q2);
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = la * m2;
+    let k9 = u1 * k8;
+    let k10 = g * k6;
+    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
+        + 0.5 * k2 * k9;
+    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
     check_finite(out, "energy")
 }
 
@@ -596,197 +657,214 @@ fn linearize_jacobians(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k1 * k3;
-    let k5 = k0 * k2;
-    let k6 = k4 + k5;
-    let (k7, k8) = ::libm::sincos(q3);
-    let k9 = k7 * k2;
-    let k10 = k8 * k3;
-    let k11 = k8 * k0 - k1 * k7;
-    let k12 = lb * k11;
-    let k13 = -(la * (k9 + k10)) / k12;
-    let k14 = la * lb * m2 * k6 * k13;
-    let k15 = k7 * k3;
-    let k16 = -k15;
-    let k17 = k8 * k2;
-    let k18 = -(la * (k16 + k17)) / k12;
-    let k19 = lb * lb * m2 * k13 * k18;
-    let k20 = k0 * k3;
-    let k21 = k1 * k2;
-    let k22 = -k21;
-    let k23 = k20 + k22;
-    let k24 = la * lb * m2 * k18 * k23;
-    let k25 = k14 + k14 + k19 + k19 + k24 + k24;
-    let k26 = g * k1 + la * u1 * u1 * k23;
-    let k27 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k23;
-    let k28 = -(u2 * k8 * k0 * k7 * k2) - u1 * k0 * k7 * k7 * k3 + u3 * k1 * k2
-        - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k7 * k7 * k2
-        + u2 * k0 * k7 * k7 * k3 + u2 * k1 * k7 * k7 * k2 + u2 * k8 * k1 * k7 * k3
-        - u1 * k8 * k1 * k7 * k3 + u1 * k8 * k0 * k7 * k2;
-    let k29 = lb * k11 * k11;
-    let k30 = -(la * u1 * k28) / k29;
-    let k31 = m1 + m2;
-    let k32 = la * lb * m2 * k6 * k18;
-    let k33 = lb * lb * m2 * k18 * k18 + la * la * k31 + k32 + k32;
-    let k34 = -(lb * m2 * k18 * k26 + la * k27 + la * lb * m2 * k6 * k30
-        + lb * lb * m2 * k18 * k30) / k33;
-    let k35 = u2 * k8 * k1 * k7 * k2;
-    let k36 = -k35;
-    let k37 = u1 * k0 * k7 * k7 * k2;
-    let k38 = u1 * k8 * k1 * k7 * k2;
-    let k39 = u3 * k1 * k3;
-    let k40 = -(u1 * k1 * k7 * k7 * k3);
-    let k41 = u3 * k0 * k2;
-    let k42 = u1 * k8 * k0 * k7 * k3;
-    let k43 = u2 * k1 * k7 * k7 * k3;
-    let k44 = -(u2 * k0 * k7 * k7 * k2);
-    let k45 = u2 * k8 * k0 * k7 * k3;
-    let k46 = -k45;
-    let k47 = -(la * u1
-        * (k36 + k37 + k38 + k39 - u1 * k0 * k2 + k40 + k41 + k42 + k43 + k44
-            - u2 * k1 * k3 + k46)) / k29;
-    let k48 = -k5 - k4;
-    let k49 = -(lb * m2 * u2 * u2 * k48) - m2 * g * k2 - m1 * g * k2;
-    let k50 = k8 * k1;
-    let k51 = k0 * k7;
-    let k52 = k50 + k51;
-    let k53 = lb * k11 * k52;
-    let k54 = (-(la * u1
-        * (k36 + k37 + k38 - k39 - k41 + u2 * k0 * k2 + u1 * k1 * k3 + k40 + k42 + k43
-            + k44 + k46)) - (k53 + k53) * k30) / k29;
-    let k55 = la * u1 * u1 * k6 - g * k0;
-    let k56 = -(lb * k52 * k18) / k12;
-    let k57 = k21 - k20;
-    let k58 = la * lb * m2 * k6 * k56;
-    let k59 = la * lb * m2 * k18 * k57;
-    let k60 = lb * lb * m2 * k18 * k56;
-    let k61 = k58 + k58 + k59 + k59 + k60 + k60;
-    let k62 = -k51 - k50;
-    let k63 = (-(la * (-k10 - k9)) - lb * k18 * k62) / k12;
-    let k64 = la * lb * m2 * k6 * k63;
-    let k65 = lb * lb * m2 * k18 * k63;
-    let k66 = k64 + k64 + k65 + k65;
-    let k67 = lb * k11 * k62;
-    let k68 = -(la * u1
-        * (-(k40 + u1 * k8 * k8 * k1 * k3) + u2 * k8 * k8 * k1 * k3 + k45 + k45
-            - (u2 * k8 * k8 * k0 * k2 + k44) + u1 * k8 * k8 * k0 * k2 - k37 - (k38 + k38)
-            + k35 + k35 - (k42 + k42) - k43)) - k30 * (k67 + k67);
-    let k69 = k68 / k29;
-    let k70 = la * u1 * k23;
-    let k71 = k70 + k70;
-    let k72 = k8 * k0 * k7 * k2;
-    let k73 = k0 * k7 * k7 * k3;
-    let k74 = k8 * k1 * k7 * k3;
-    let k75 = k1 * k7 * k7 * k2;
-    let k76 = -(la * u1 * (k72 + k20 - k73 - k74 - k75) + la * k28) / k29;
-    let k77 = -(la * u1 * (k75 + k22 - k72 + k73 + k74)) / k29;
-    let k78 = lb * m2 * u2 * k23;
-    let k79 = k78 + k78;
-    let k80 = -(la * u1 * k57) / k29;
-    let k81 = lb * m2 * k13 * k18 * k26;
-    let k82 = (la * la * k31 * k30 - la * k18 * k27 - lb * m2 * k18 * k18 * k26
-        + la * lb * m2 * k6 * k18 * k30) / k33;
-    let k83 = lb * m2 * k18 * k26 * k56;
-    let k84 = lb * m2 * k18 * k63 * k26;
-    let k85 = -(u3 * k8 * k0 * k0 * k2) + u2 * k7 * k3 + u3 * k8 * k2
-        + u1 * k8 * k1 * k0 * k3 - u2 * k8 * k2 - u3 * k8 * k1 * k0 * k3
-        - u3 * k0 * k0 * k7 * k3 + u1 * k0 * k0 * k7 * k3 - u1 * k7 * k3
-        - u1 * k1 * k0 * k7 * k2 + u1 * k8 * k0 * k0 * k2 + u3 * k1 * k0 * k7 * k2;
-    let k86 = lc * k11 * k11;
-    let k87 = -(la * u1 * k85) / k86;
-    let k88 = la * lb * m2 * k6 * k13 * k87;
-    let k89 = lc * k11;
-    let k90 = la * k48 / k89;
-    let k91 = la * k23 / k89;
-    let k92 = lb * lb * m2 * k13 * k18 * k87;
-    let k93 = la * lb * m2 * k6 * k18 * k87;
-    let k94 = (-(lb * lb * m2 * k91 * k18 * k30) + lb * lb * m2 * k18 * k18 * k87
-        - la * lb * m2 * k6 * k91 * k30 + la * la * k31 * k87 - lb * m2 * k91 * k18 * k26
-        - la * k91 * k27 + k93 + k93) / k33;
-    let k95 = -(u1 * k0 * k0 * k7 * k2);
-    let k96 = u3 * k8 * k1 * k0 * k2;
-    let k97 = u2 * k7 * k2;
-    let k98 = u1 * k8 * k1 * k0 * k2;
-    let k99 = -k98;
-    let k100 = -(u3 * k8 * k0 * k0 * k3);
-    let k101 = u3 * k0 * k0 * k7 * k2;
-    let k102 = u3 * k1 * k0 * k7 * k3;
-    let k103 = u1 * k8 * k0 * k0 * k3;
-    let k104 = u2 * k8 * k3;
-    let k105 = u1 * k1 * k0 * k7 * k3;
-    let k106 = -k105;
-    let k107 = -(la * u1
-        * (k95 + k96 - k97 + k99 + k100 + k101 + k102 + k103 - k104 + k106 + u1 * k7 * k2
-            + u3 * k8 * k3)) / k86;
-    let k108 = la * lb * m2 * k107 * k6 * k18;
-    let k109 = la * lb * m2 * k18 * k87 * k23;
-    let k110 = k88 + k88
-        - (la * lb * m2 * k6 * k90 * k30 + la * lb * m2 * k6 * k91 * k47
-            + la * lb * m2 * k91 * k30 * k23) + k92 + k92 - k25 * k94 + k108 + k108
-        + k109 + k109
-        - (lb * m2 * k91 * k13 * k26 + la * lb * m2 * u1 * u1 * k48 * k91 * k18
-            + lb * m2 * k90 * k18 * k26)
-        - (lb * lb * m2 * k90 * k18 * k30 + lb * lb * m2 * k91 * k13 * k30
-            + lb * lb * m2 * k91 * k18 * k47) - (la * k90 * k27 + la * k91 * k49)
-        + lb * lb * m2 * k107 * k18 * k18 + la * la * k107 * k31;
-    let k111 = (la * k6 - lc * k52 * k91) / k89;
-    let k112 = lb * lb * m2 * k18 * k87 * k56;
-    let k113 = lc * k11 * k52;
-    let k114 = -(la * u1
-        * (u1 * k8 * k1 * k1 * k3 - k103 + k105 + k105 - (k95 + u1 * k1 * k1 * k7 * k2)
-            - (u3 * k8 * k1 * k1 * k3 + k100) + k98 + k98 - k101 - (k102 + k102)
-            - (k96 + k96) + u3 * k1 * k1 * k7 * k2)) - k87 * (k113 + k113);
-    let k115 = k114 / k86;
-    let k116 = la * lb * m2 * k18 * k87 * k57;
-    let k117 = la * lb * m2 * k6 * k115 * k18;
-    let k118 = la * lb * m2 * k6 * k87 * k56;
-    let k119 = -(lb * lb * m2 * k91 * k30 * k56 + lb * lb * m2 * k91 * k18 * k54
-        + lb * lb * m2 * k18 * k111 * k30) + k112 + k112
-        - (lb * m2 * k18 * k111 * k26 + lb * m2 * k91 * k26 * k56
-            + lb * m2 * k91 * k55 * k18) + lb * lb * m2 * k115 * k18 * k18 + k116 + k116
-        + k117 + k117 + la * la * k115 * k31 - k94 * k61
-        - (la * lb * m2 * k91 * k30 * k57 + la * lb * m2 * k6 * k91 * k54
-            + la * lb * m2 * k6 * k111 * k30) + k118 + k118
-        - (la * k111 * k27 - la * lb * m2 * u2 * u2 * k6 * k91);
-    let k120 = lc * k11 * k62;
-    let k121 = (-((k120 + k120) * k87)
-        - la * u1
-            * (k104 + k95 - u1 * k8 * k3 + k96 + k99 + k100 + k101 + k102 - u3 * k7 * k2
-                + k103 + k106 + k97)) / k86;
-    let k122 = la * lb * m2 * k6 * k121 * k18;
-    let k123 = -(lc * k91 * k62) / k89;
-    let k124 = la * lb * m2 * k6 * k63 * k87;
-    let k125 = lb * lb * m2 * k18 * k63 * k87;
-    let k126 = (lb * lb * m2 * k121 * k18 * k18 + k122 + k122 - la * k123 * k27
-        - (lb * m2 * k91 * k63 * k26 + lb * m2 * k123 * k18 * k26)
-        - (lb * lb * m2 * k91 * k30 * k63 + lb * lb * m2 * k91 * k69 * k18
-            + lb * lb * m2 * k123 * k18 * k30) + la * la * k121 * k31 - k66 * k94
-        - (la * lb * m2 * k6 * k123 * k30 + la * lb * m2 * k6 * k91 * k69) + k124 + k124
-        + k125 + k125) / k33;
-    let k127 = k8 * k1 * k0 * k3;
-    let k128 = k8 * k0 * k0 * k2;
-    let k129 = k1 * k0 * k7 * k2;
-    let k130 = k0 * k0 * k7 * k3;
-    let k131 = -(la * u1 * (k16 + k127 + k128 - k129 + k130) + la * k85) / k86;
-    let k132 = la * lb * m2 * k6 * k18 * k131;
-    let k133 = -(la * u1 * (-k17 + k15)) / k86;
-    let k134 = la * lb * m2 * k133 * k6 * k18;
-    let k135 = -(la * u1 * (k129 + k17 - k128 - k127 - k130)) / k86;
-    let k136 = la * lb * m2 * k135 * k6 * k18;
-    let k137 = la * u1 * k8 * k3;
-    let k138 = la * u1 * k7 * k2;
-    let k139 = lb * u2 * k8 * k1;
-    let k140 = (-(lb * u2 * k1 * k7) + la * u1 * k8 * k2 - la * u1 * k7 * k3
-        + lb * u2 * k8 * k0) / k12;
-    let k141 = lb * u2 * k0 * k7;
-    let k142 = la * u1 * k1 * k3;
-    let k143 = la * u1 * k0 * k2;
-    let k144 = (lc * u3 * k8 * k0 - lc * u3 * k1 * k7 - la * u1 * k0 * k3
-        + la * u1 * k1 * k2) / k89;
-    let k145 = lc * u3 * k0 * k7;
-    let k146 = lc * u3 * k8 * k1;
+    let k0 = la * u1;
+    let k1 = u1 * k0;
+    let k2 = lb * m2;
+    let (k3, k4) = ::libm::sincos(q3);
+    let (k5, k6) = ::libm::sincos(q1);
+    let k7 = k3 * k6;
+    let k8 = -k7;
+    let k9 = k4 * k5;
+    let (k10, k11) = ::libm::sincos(q2);
+    let k12 = k4 * k10;
+    let k13 = k11 * k3;
+    let k14 = k12 - k13;
+    let k15 = lb * k14;
+    let k16 = -(la * (k8 + k9)) / k15;
+    let k17 = k2 * k16;
+    let k18 = k10 * k5;
+    let k19 = k11 * k6;
+    let k20 = -k18 - k19;
+    let k21 = k1 * k17 * k20;
+    let k22 = m2 * g;
+    let k23 = m1 * g;
+    let k24 = u2 * u2;
+    let k25 = la * (-(k5 * k22) - k23 * k5 - k20 * k24 * k2);
+    let k26 = k3 * k5;
+    let k27 = k4 * k6;
+    let k28 = -(la * (k26 + k27)) / k15;
+    let k29 = k10 * k6;
+    let k30 = k11 * k5;
+    let k31 = -k30;
+    let k32 = k29 + k31;
+    let k33 = k1 * k32 + g * k11;
+    let k34 = k2 * k33;
+    let k35 = u2 * k13;
+    let k36 = k10 * k3;
+    let k37 = u1 * k36;
+    let k38 = u2 * k36;
+    let k39 = u1 * k10;
+    let k40 = k39 * k6;
+    let k41 = u3 * k10;
+    let k42 = k6 * k41;
+    let k43 = u1 * k13;
+    let k44 = k26 * k35 + k27 * k35 + u3 * k30 + k37 * k9 - u2 * k30 + k38 * k7 + k40
+        - k42 - k43 * k27 - k37 * k7 - k26 * k43 - k38 * k9;
+    let k45 = k14 * k15;
+    let k46 = -(k0 * k44) / k45;
+    let k47 = k2 * k46;
+    let k48 = lb * k47;
+    let k49 = la * (k19 + k18);
+    let k50 = k2 * k49;
+    let k51 = -(k38 * k26);
+    let k52 = k26 * k37;
+    let k53 = k38 * k27;
+    let k54 = -k53;
+    let k55 = k37 * k27;
+    let k56 = k9 * k35;
+    let k57 = -k56;
+    let k58 = k5 * k41;
+    let k59 = u3 * k19;
+    let k60 = k9 * k43;
+    let k61 = -(k43 * k7);
+    let k62 = k7 * k35;
+    let k63 = -(k0
+        * (k51 + k52 + k54 + k55 + k57 + k58 - u2 * k19 + k59 - k5 * k39 + k60 + k61
+            + k62)) / k45;
+    let k64 = lb * k17;
+    let k65 = la * k32;
+    let k66 = k47 * k65;
+    let k67 = k28 * k64;
+    let k68 = k65 * k17;
+    let k69 = k50 * k28;
+    let k70 = k67 + k67 + k68 + k68 + k69 + k69;
+    let k71 = k46 * k64;
+    let k72 = k2 * k32;
+    let k73 = la * (k22 * k6 + k23 * k6 - k24 * k72);
+    let k74 = k33 * k17;
+    let k75 = k50 * k46;
+    let k76 = la * la * (m1 + m2);
+    let k77 = k49 * k17;
+    let k78 = k16 * k64;
+    let k79 = k76 + k77 + k77 + k78;
+    let k80 = -(k71 + k73 + k74 + k75) / k79;
+    let k81 = k30 - k29;
+    let k82 = la * k81;
+    let k83 = k47 * k82;
+    let k84 = k4 * k11;
+    let k85 = k84 + k36;
+    let k86 = k85 * k15;
+    let k87 = (-((k86 + k86) * k46)
+        - k0
+            * (u1 * k19 + k51 + k52 + k54 + k55 + u2 * k18 - k59 - k58 + k57 + k60 + k61
+                + k62)) / k45;
+    let k88 = lb * k16;
+    let k89 = -(k85 * k88) / k15;
+    let k90 = (-(g * k10) + u1 * u1 * k49) * k17;
+    let k91 = k82 * k17;
+    let k92 = k89 * k64;
+    let k93 = k50 * k89;
+    let k94 = k91 + k91 + k92 + k92 + k93 + k93;
+    let k95 = u2 * k4;
+    let k96 = k11 * k27;
+    let k97 = u2 * k12;
+    let k98 = k9 * k39;
+    let k99 = -k36 - k84;
+    let k100 = k15 * k99;
+    let k101 = (-(k0
+        * (-(k55 + k55) - (k60 + k60) - k62 - k52 + k95 * k96 - (k51 + k9 * k97) + k53
+            + k53 + k98 * k4 - (u1 * k4 * k96 + k61) + k56 + k56)) - (k100 + k100) * k46)
+        / k45;
+    let k102 = (-(la * (-k27 - k26)) - k88 * k99) / k15;
+    let k103 = k102 * k64;
+    let k104 = k102 * k50;
+    let k105 = k103 + k103 + k104 + k104;
+    let k106 = k0 * k32;
+    let k107 = (k106 + k106) * k17;
+    let k108 = k9 * k36;
+    let k109 = k7 * k36;
+    let k110 = k13 * k27;
+    let k111 = k26 * k13;
+    let k112 = -(la * k44 + k0 * (k108 + k29 - k109 - k110 - k111)) / k45;
+    let k113 = u2 * k72;
+    let k114 = la * (k113 + k113);
+    let k115 = -(k0 * (k31 + k109 - k108 + k110 + k111)) / k45;
+    let k116 = -(k0 * k81) / k45;
+    let k117 = (k77 * k46 + k76 * k46 - k73 * k16 - k16 * k74) / k79;
+    let k118 = k28 * k74;
+    let k119 = k89 * k74;
+    let k120 = k102 * k74;
+    let k121 = k10 * k27;
+    let k122 = -(k121 * k41);
+    let k123 = k9 * k41;
+    let k124 = k11 * k123;
+    let k125 = k19 * k37;
+    let k126 = -k125;
+    let k127 = k39 * k121;
+    let k128 = k5 * k36;
+    let k129 = k128 * k41;
+    let k130 = u2 * k26;
+    let k131 = -(k39 * k128);
+    let k132 = u2 * k27;
+    let k133 = k98 * k11;
+    let k134 = -k133;
+    let k135 = u3 * k36;
+    let k136 = k19 * k135;
+    let k137 = lc * k14;
+    let k138 = k14 * k137;
+    let k139 = -((k122 + k124 + k126 + u1 * k26 + k127 + k129 - k130 + k131 - k132 + k134
+        + k136 + u3 * k27) * k0) / k138;
+    let k140 = la * k20 / k137;
+    let k141 = k65 / k137;
+    let k142 = k50 * k141;
+    let k143 = k141 * k64;
+    let k144 = -(u2 * k9) + u2 * k7 - u1 * k7 - k42 * k36 - k96 * k41 + k39 * k96
+        + u3 * k9 + k98 * k10 - k30 * k37 + k40 * k36 - k123 * k10 + k30 * k135;
+    let k145 = -(k144 * k0) / k138;
+    let k146 = k145 * k77;
+    let k147 = (-(k141 * k73) - k142 * k46 - k143 * k46 + k145 * k78 + k76 * k145
+        - k141 * k74 + k146 + k146) / k79;
+    let k148 = k141 * k48;
+    let k149 = k139 * k77;
+    let k150 = k68 * k145;
+    let k151 = k145 * k64;
+    let k152 = k28 * k151;
+    let k153 = k50 * k145;
+    let k154 = k153 * k28;
+    let k155 = k141 * k34;
+    let k156 = k137 * k85;
+    let k157 = u3 * k13;
+    let k158 = k11 * k96;
+    let k159 = (-((k156 + k156) * k145)
+        - (k30 * k157 - (k124 + k124) - (k30 * k43 + k131) - (k122 + u3 * k158)
+            + u1 * k158 - k127 + k125 + k125 + k133 + k133 - (k136 + k136) - k129) * k0)
+        / k138;
+    let k160 = k159 * k77;
+    let k161 = k153 * k89;
+    let k162 = lc * k141;
+    let k163 = (k49 - k85 * k162) / k137;
+    let k164 = k91 * k145;
+    let k165 = k89 * k151;
+    let k166 = k137 * k99;
+    let k167 = (-(k0
+        * (k122 + k124 - u3 * k26 + k126 + k127 + k129 + k131 + k134 + k132 + k130 + k136
+            - u1 * k27)) - (k166 + k166) * k145) / k138;
+    let k168 = k167 * k77;
+    let k169 = k102 * k151;
+    let k170 = k102 * k153;
+    let k171 = -(k162 * k99) / k137;
+    let k172 = k10 * k96;
+    let k173 = k29 * k36;
+    let k174 = k9 * k10 * k10;
+    let k175 = k30 * k36;
+    let k176 = -(la * k144 + k0 * (k8 + k172 + k173 + k174 - k175)) / k138;
+    let k177 = k176 * k77;
+    let k178 = -(k0 * (-k9 + k7)) / k138;
+    let k179 = k77 * k178;
+    let k180 = -((-k174 + k9 - k173 + k175 - k172) * k0) / k138;
+    let k181 = k180 * k77;
+    let k182 = lb * k11;
+    let k183 = lc * k4;
+    let k184 = k26 * k0;
+    let k185 = k0 * k27;
+    let k186 = lb * ((lb * k97 + k9 * k0 - lb * k35 - k0 * k7) / k15);
+    let k187 = lb * k38;
+    let k188 = k95 * k182;
+    let k189 = k18 * k0;
+    let k190 = k19 * k0;
+    let k191 = lc * k135;
+    let k192 = lc * ((k30 * k0 - lc * k157 - k0 * k29 + k183 * k41) / k137);
+    let k193 = u3 * k183 * k11;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -805,64 +883,58 @@ fn linearize_jacobians(
     out[15] = 0.0;
     out[16] = 0.0;
     out[17] = 1.0;
-    out[18] = (-(k25 * k34)
-        - (la * lb * m2 * k6 * k47 + lb * lb * m2 * k13 * k30 + la * k49
-            + la * lb * m2 * u1 * u1 * k48 * k18 + la * lb * m2 * k30 * k23
-            + lb * m2 * k13 * k26 + lb * lb * m2 * k18 * k47)) / k33;
-    out[19] = (-(lb * lb * m2 * k18 * k54 - la * lb * m2 * u2 * u2 * k6
-        + lb * m2 * k55 * k18 + lb * m2 * k26 * k56 + la * lb * m2 * k6 * k54
-        + lb * lb * m2 * k30 * k56 + la * lb * m2 * k30 * k57) - k34 * k61) / k33;
-    out[20] = (-(k66 * k34)
-        - (la * lb * m2 * k6 * k69 + lb * lb * m2 * k69 * k18 + lb * m2 * k63 * k26
-            + lb * lb * m2 * k30 * k63)) / k33;
-    out[21] = -(lb * m2 * k18 * k71 + la * lb * m2 * k76 * k6 + lb * lb * m2 * k76 * k18)
-        / k33;
-    out[22] = -(lb * lb * m2 * k77 * k18 + la * lb * m2 * k77 * k6 - la * k79) / k33;
-    out[23] = -(lb * lb * m2 * k80 * k18 + la * lb * m2 * k80 * k6) / k33;
-    out[24] = (la * lb * m2 * k6 * k13 * k30
-        - (la * lb * m2 * u1 * u1 * k48 * k18 * k18 + k81 + k81) - k25 * k82
-        + la * la * k31 * k47 + la * lb * m2 * k18 * k30 * k23
-        + la * lb * m2 * k6 * k18 * k47 - (la * k13 * k27 + la * k18 * k49)) / k33;
-    out[25] = (la * lb * m2 * k18 * k30 * k57 + la * lb * m2 * k6 * k18 * k54
-        - (la * k27 * k56 - la * lb * m2 * u2 * u2 * k6 * k18)
-        - (k83 + k83 + lb * m2 * k55 * k18 * k18) + la * la * k31 * k54 - k61 * k82
-        + la * lb * m2 * k6 * k30 * k56) / k33;
-    out[26] = (la * lb * m2 * k6 * k69 * k18 + la * la * k69 * k31 - la * k27 * k63
-        - (k84 + k84) + la * lb * m2 * k6 * k30 * k63 - k66 * k82) / k33;
-    out[27] = (-(lb * m2 * k18 * k18 * k71) + la * lb * m2 * k76 * k6 * k18
-        + la * la * k76 * k31) / k33;
-    out[28] = (la * la * k77 * k31 + la * lb * m2 * k77 * k6 * k18 + la * k18 * k79)
-        / k33;
-    out[29] = (la * la * k80 * k31 + la * lb * m2 * k80 * k6 * k18) / k33;
-    out[30] = k110 / k33;
-    out[31] = k119 / k33;
-    out[32] = k126;
-    out[33] = (-(la * lb * m2 * k76 * k6 * k91) - lb * lb * m2 * k76 * k91 * k18 + k132
-        + k132 + la * la * k31 * k131 + lb * lb * m2 * k18 * k18 * k131
-        - lb * m2 * k91 * k18 * k71) / k33;
-    out[34] = (-(lb * lb * m2 * k77 * k91 * k18) - la * lb * m2 * k77 * k6 * k91
-        + lb * lb * m2 * k133 * k18 * k18 + k134 + k134 + la * la * k133 * k31
-        + la * k91 * k79) / k33;
-    out[35] = (lb * lb * m2 * k135 * k18 * k18 - la * lb * m2 * k80 * k6 * k91
-        + la * la * k135 * k31 + k136 + k136 - lb * lb * m2 * k80 * k91 * k18) / k33;
-    out[36] = -(la * k2);
-    out[37] = -(lb * k0);
-    out[38] = lc * k7;
-    out[39] = la * k3;
-    out[40] = lb * k1;
-    out[41] = -(lc * k8);
-    out[42] = (k137 + k138) / k12;
-    out[43] = (k139 - lb * k140 * k52 + k141) / k12;
-    out[44] = (-(lb * k140 * k62) - k138 - k141 - k139 - k137) / k12;
-    out[45] = (la * k8 * k2 - la * k7 * k3) / k12;
-    out[46] = (-(lb * k1 * k7) + lb * k8 * k0) / k12;
+    out[18] = (-(k21 + k25 + k28 * k34 + k28 * k48 + k50 * k63 + k63 * k64 + k66)
+        - k70 * k80) / k79;
+    out[19] = (-(k83 + k50 * k87 + k48 * k89 + k87 * k64 + k89 * k34 + k90 - k50 * k24)
+        - k94 * k80) / k79;
+    out[20] = (-(k101 * k64 + k50 * k101 + k102 * k34 + k102 * k48) - k105 * k80) / k79;
+    out[21] = -(k107 + k112 * k50 + k112 * k64) / k79;
+    out[22] = -(-k114 + k50 * k115 + k115 * k64) / k79;
+    out[23] = -(k50 * k116 + k116 * k64) / k79;
+    out[24] = (-(k25 * k16 + k28 * k73) + k77 * k63 + k68 * k46 - k117 * k70
+        - (k21 * k16 + k118 + k118) + k76 * k63 + k28 * k75) / k79;
+    out[25] = (k89 * k75 - k117 * k94 - (k73 * k89 - k24 * k77)
+        - (k16 * k90 + k119 + k119) + k87 * k77 + k91 * k46 + k76 * k87) / k79;
+    out[26] = (-(k102 * k73) + k102 * k75 - k105 * k117 + k101 * k77 + k101 * k76
+        - (k120 + k120)) / k79;
+    out[27] = (-(k16 * k107) + k112 * k77 + k112 * k76) / k79;
+    out[28] = (k114 * k16 + k115 * k76 + k115 * k77) / k79;
+    out[29] = (k116 * k76 + k116 * k77) / k79;
+    out[30] = (k139 * k76 - (k140 * k75 + k141 * k66 + k142 * k63) - k147 * k70
+        - (k143 * k63 + k28 * k148 + k71 * k140) + k149 + k149 + k150 + k150 + k152
+        + k152 + k154 + k154 + k139 * k78 - (k25 * k141 + k73 * k140)
+        - (k140 * k74 + k28 * k155 + k21 * k141)) / k79;
+    out[31] = (k160 + k160 + k159 * k78 + k161 + k161
+        - (k143 * k87 + k163 * k71 + k148 * k89) - (k89 * k155 + k141 * k90 + k163 * k74)
+        - k147 * k94 + k164 + k164 - (-(k24 * k142) + k163 * k73)
+        - (k83 * k141 + k142 * k87 + k163 * k75) + k165 + k165 + k159 * k76) / k79;
+    out[32] = (k168 + k168 + k169 + k169 + k170 + k170
+        - (k101 * k143 + k171 * k71 + k102 * k148) - k147 * k105 + k167 * k78
+        + k76 * k167 - k171 * k73 - (k171 * k75 + k142 * k101)
+        - (k171 * k74 + k102 * k155)) / k79;
+    out[33] = (-(k112 * k142) + k176 * k76 - k141 * k107 - k112 * k143 + k176 * k78
+        + k177 + k177) / k79;
+    out[34] = (k179 + k179 + k76 * k178 - k115 * k142 + k141 * k114 - k115 * k143
+        + k178 * k78) / k79;
+    out[35] = (k180 * k76 - k116 * k143 + k180 * k78 - k116 * k142 + k181 + k181) / k79;
+    out[36] = -(la * k5);
+    out[37] = -(lb * k10);
+    out[38] = lc * k3;
+    out[39] = la * k6;
+    out[40] = k182;
+    out[41] = -k183;
+    out[42] = (k184 + k185) / k15;
+    out[43] = (-(k85 * k186) + k187 + k188) / k15;
+    out[44] = (-k187 - k188 - k186 * k99 - k185 - k184) / k15;
+    out[45] = (la * k9 - la * k7) / k15;
+    out[46] = (-(lb * k13) + lb * k12) / k15;
     out[47] = 0.0;
-    out[48] = (k142 + k143) / k89;
-    out[49] = (-k142 - lc * k144 * k52 + k145 - k143 + k146) / k89;
-    out[50] = (-k146 - lc * k144 * k62 - k145) / k89;
-    out[51] = (-(la * k0 * k3) + la * k1 * k2) / k89;
+    out[48] = (k189 + k190) / k137;
+    out[49] = (k191 - k85 * k192 - k190 - k189 + k193) / k137;
+    out[50] = (-k193 - k191 - k192 * k99) / k137;
+    out[51] = (la * k30 - la * k29) / k137;
     out[52] = 0.0;
-    out[53] = (lc * k8 * k0 - lc * k1 * k7) / k89;
+    out[53] = (-(lc * k13) + lc * k12) / k137;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -885,7 +957,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 1393 operations before the elimination.
+/// The Jacobian body costs 747 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -1034,7 +1106,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 233;
+pub const U_DOT_OPS: usize = 140;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,14 +2,14 @@
 // Model `four_bar_dep_u1_u2`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 49 adds, 206 muls, 7 divs, 3 sincos (265 total)
-//   u_dot_corrected: 61 adds, 268 muls, 7 divs, 3 sincos (339 total)
-//   constraint_forces: 48 adds, 253 muls, 6 divs, 3 sincos (310 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   u_dot: 49 adds, 91 muls, 7 divs, 3 sincos (150 total)
+//   u_dot_corrected: 61 adds, 103 muls, 7 divs, 3 sincos (174 total)
+//   constraint_forces: 48 adds, 105 muls, 6 divs, 3 sincos (162 total)
+//   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
+//   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u2";
@@ -124,42 +124,63 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k1 * k4;
-    let k7 = k0 * k5;
-    let k8 = k6 - k7;
-    let k9 = -(lc * u3
-        * (-(u3 * k0 * k2 * k4 * k5) + u1 * k3 * k0 + u3 * k3 * k0 * k4 * k4
-            - u3 * k3 * k0 + u3 * k3 * k1 * k4 * k5 + u2 * k0 * k2 * k4 * k5
-            + u3 * k1 * k2 * k4 * k4 + u2 * k1 * k2 - u2 * k1 * k2 * k4 * k4
-            - u2 * k3 * k1 * k4 * k5 - u2 * k3 * k0 * k4 * k4 - u1 * k1 * k2))
-        / (lb * k8 * k8);
-    let k10 = k1 * k5 + k0 * k4;
-    let k11 = lc * (-(k3 * k0) + k1 * k2) / (la * k8);
-    let k12 = k7 - k6;
-    let k13 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k12;
-    let k14 = m1 + m2;
-    let k15 = -(lc * u3
-        * (-(u3 * k1 * k0 * k2 * k4) + u2 * k3 * k4 + u1 * k2 * k5
-            - u1 * k3 * k1 * k0 * k5 - u1 * k3 * k0 * k0 * k4 + u3 * k0 * k0 * k2 * k5
-            - u1 * k0 * k0 * k2 * k5 + u3 * k3 * k0 * k0 * k4 - u2 * k2 * k5
-            - u3 * k3 * k4 + u1 * k1 * k0 * k2 * k4 + u3 * k3 * k1 * k0 * k5))
-        / (la * k8 * k8);
-    let k16 = lc * (-(k2 * k5) + k3 * k4) / (lb * k8);
-    let k17 = g * k1 + la * u1 * u1 * k12;
-    let k18 = la * lb * m2 * k16 * k10 * k11;
-    let k19 = lb * lb * m2 * k16 * k16 + la * la * k11 * k11 * k14 + k18 + k18;
-    out[0] = -(la * lb * m2 * k9 * k10 * k11 + la * k11 * k13 + la * la * k11 * k14 * k15
-        + lb * m2 * k16 * k17 + lb * lb * m2 * k9 * k16 + la * lb * m2 * k16 * k10 * k15)
-        / k19;
-    out[1] = -(-(la * lb * m2 * k16 * k10 * k11 * k15) + lb * lb * m2 * k9 * k16 * k11
-        + lb * m2 * k16 * k11 * k17 + la * k11 * k11 * k13
-        - lb * lb * m2 * k16 * k16 * k15 + la * lb * m2 * k9 * k10 * k11 * k11) / k19;
-    out[2] = (la * la * k9 * k11 * k11 * k14 - la * lb * m2 * k16 * k16 * k10 * k15
-        - la * la * k16 * k11 * k14 * k15 + la * lb * m2 * k9 * k16 * k10 * k11
-        - la * k16 * k11 * k13 - lb * m2 * k16 * k16 * k17) / k19;
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let k4 = k3 * k0;
+    let (k5, k6) = ::libm::sincos(q1);
+    let k7 = k3 * k5;
+    let k8 = k2 * k6;
+    let k9 = k7 - k8;
+    let k10 = la * k9;
+    let k11 = lc * (-(k1 * k2) + k4) / k10;
+    let k12 = la * k11;
+    let k13 = lb * m2;
+    let k14 = k8 - k7;
+    let k15 = g * k6;
+    let k16 = k12 * (-(u2 * u2 * k13 * k14) + m1 * k15 + m2 * k15);
+    let k17 = k0 * k6;
+    let k18 = k1 * k5;
+    let k19 = lb * k9;
+    let k20 = lc * (-k17 + k18) / k19;
+    let k21 = k20 * k13;
+    let k22 = (g * k3 + la * u1 * u1 * k14) * k21;
+    let k23 = k12 * la * (m1 + m2);
+    let k24 = k4 * k5;
+    let k25 = u1 * k2;
+    let k26 = k2 * k25;
+    let k27 = u2 * k18;
+    let k28 = k3 * k6;
+    let k29 = k1 * k25;
+    let k30 = u3 * k18;
+    let k31 = u3 * k2;
+    let k32 = k17 * k31;
+    let k33 = k1 * k31;
+    let k34 = k18 * k31;
+    let k35 = u2 * k17;
+    let k36 = lc * u3;
+    let k37 = -((u1 * k17 + k24 * k25 - k18 * k26 + k27 - k28 * k29 - k30 + k2 * k32
+        - k24 * k31 + k28 * k33 + k34 * k2 - k35 - k17 * k26) * k36) / (k10 * k9);
+    let k38 = k23 * k37;
+    let k39 = k2 * k5;
+    let k40 = k28 + k39;
+    let k41 = k40 * k12;
+    let k42 = k24 * k5;
+    let k43 = -((-(k39 * k27) - k33 + k29 - u2 * k42 + k35 * k39 - k5 * k32 - k28 * k27
+        - u1 * k4 + u3 * k42 + k34 * k5 + k28 * k30 + u2 * k4) * k36) / (k19 * k9);
+    let k44 = k13 * k41 * k43;
+    let k45 = k21 * k37;
+    let k46 = la * k40;
+    let k47 = k43 * k21;
+    let k48 = lb * k47;
+    let k49 = k11 * k23;
+    let k50 = k41 * k21;
+    let k51 = k49 + lb * k20 * k21 + k50 + k50;
+    let k52 = k20 * k45;
+    out[0] = -(k16 + k22 + k38 + k44 + k45 * k46 + k48) / k51;
+    out[1] = -(k11 * k44 - lb * k52 - k45 * k41 + k11 * k48 + k22 * k11 + k16 * k11)
+        / k51;
+    out[2] = (-(k52 * k46) - k20 * k38 - k16 * k20 + k49 * k43 - k22 * k20 + k47 * k41)
+        / k51;
     check_finite(out, "u_dot")
 }
 
@@ -203,49 +224,66 @@ pub fn u_dot_corrected(
     let g = p[6];
     let shift_0 = shift[0];
     let shift_1 = shift[1];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k4;
-    let k7 = k2 * k5;
-    let k8 = k6 - k7;
-    let k9 = lc * (-(k1 * k2) + k3 * k0) / (la * k8);
-    let k10 = m1 + m2;
-    let k11 = -(lc * u3
-        * (-(u3 * k2 * k0 * k4 * k5) + u1 * k1 * k2 + u3 * k1 * k2 * k4 * k4
-            - u3 * k1 * k2 + u3 * k1 * k3 * k4 * k5 + u2 * k2 * k0 * k4 * k5
-            + u3 * k3 * k0 * k4 * k4 + u2 * k3 * k0 - u2 * k3 * k0 * k4 * k4
-            - u2 * k1 * k3 * k4 * k5 - u2 * k1 * k2 * k4 * k4 - u1 * k3 * k0))
-        / (lb * k8 * k8);
-    let k12 = k3 * k5 + k2 * k4;
-    let k13 = k7 - k6;
-    let k14 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k13;
-    let k15 = -(lc * u3
-        * (-(u3 * k3 * k2 * k0 * k4) + u2 * k1 * k4 + u1 * k0 * k5
-            - u1 * k1 * k3 * k2 * k5 - u1 * k1 * k2 * k2 * k4 + u3 * k2 * k2 * k0 * k5
-            - u1 * k2 * k2 * k0 * k5 + u3 * k1 * k2 * k2 * k4 - u2 * k0 * k5
-            - u3 * k1 * k4 + u1 * k3 * k2 * k0 * k4 + u3 * k1 * k3 * k2 * k5))
-        / (la * k8 * k8);
-    let k16 = lc * (-(k0 * k5) + k1 * k4) / (lb * k8);
-    let k17 = g * k3 + la * u1 * u1 * k13;
-    let k18 = la * lb * m2 * k16 * k12 * k9;
-    let k19 = lb * lb * m2 * k16 * k16 + la * la * k9 * k9 * k10 + k18 + k18;
-    out[0] = -(la * la * shift_0 * k9 * k10 + la * lb * m2 * k11 * k12 * k9
-        + la * k9 * k14 + la * la * k9 * k10 * k15 + lb * lb * m2 * shift_1 * k16
-        + la * lb * m2 * shift_1 * k12 * k9 + lb * m2 * k16 * k17
-        + la * lb * m2 * shift_0 * k16 * k12 + lb * lb * m2 * k11 * k16
-        + la * lb * m2 * k16 * k12 * k15) / k19;
-    out[1] = -(-(la * lb * m2 * shift_0 * k16 * k12 * k9)
-        - la * lb * m2 * k16 * k12 * k9 * k15 + lb * lb * m2 * k11 * k16 * k9
-        + lb * m2 * k16 * k9 * k17 - lb * lb * m2 * shift_0 * k16 * k16
-        + lb * lb * m2 * shift_1 * k16 * k9 + la * lb * m2 * shift_1 * k12 * k9 * k9
-        + la * k9 * k9 * k14 - lb * lb * m2 * k16 * k16 * k15
-        + la * lb * m2 * k11 * k12 * k9 * k9) / k19;
-    out[2] = (la * la * k11 * k9 * k9 * k10 - la * lb * m2 * k16 * k16 * k12 * k15
-        - la * la * k16 * k9 * k10 * k15 - la * la * shift_0 * k16 * k9 * k10
-        + la * lb * m2 * k11 * k16 * k12 * k9 + la * la * shift_1 * k9 * k9 * k10
-        + la * lb * m2 * shift_1 * k16 * k12 * k9 - la * k16 * k9 * k14
-        - lb * m2 * k16 * k16 * k17 - la * lb * m2 * shift_0 * k16 * k16 * k12) / k19;
+    let k0 = lb * m2;
+    let (k1, k2) = ::libm::sincos(q2);
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k2 * k4;
+    let k6 = k1 * k3;
+    let k7 = k5 + k6;
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = k2 * k8;
+    let k11 = k2 * k3;
+    let k12 = k1 * k4;
+    let k13 = k11 - k12;
+    let k14 = la * k13;
+    let k15 = lc * (-(k9 * k1) + k10) / k14;
+    let k16 = la * k15;
+    let k17 = k7 * k16;
+    let k18 = k0 * k17;
+    let k19 = shift_1 * k18;
+    let k20 = k12 - k11;
+    let k21 = g * k4;
+    let k22 = k16 * (-(u2 * u2 * k0 * k20) + m1 * k21 + m2 * k21);
+    let k23 = k8 * k4;
+    let k24 = k9 * k3;
+    let k25 = lb * k13;
+    let k26 = lc * (-k23 + k24) / k25;
+    let k27 = k26 * k0;
+    let k28 = (g * k2 + la * u1 * u1 * k20) * k27;
+    let k29 = la * k7 * k27;
+    let k30 = k10 * k3;
+    let k31 = u1 * k1;
+    let k32 = k1 * k31;
+    let k33 = u2 * k24;
+    let k34 = k9 * k31;
+    let k35 = u3 * k24;
+    let k36 = u3 * k1;
+    let k37 = k23 * k36;
+    let k38 = k9 * k36;
+    let k39 = k24 * k36;
+    let k40 = u2 * k23;
+    let k41 = lc * u3;
+    let k42 = -((u1 * k23 + k30 * k31 - k24 * k32 + k33 - k5 * k34 - k35 + k1 * k37
+        - k30 * k36 + k5 * k38 + k39 * k1 - k40 - k23 * k32) * k41) / (k14 * k13);
+    let k43 = k16 * la * (m1 + m2);
+    let k44 = k30 * k3;
+    let k45 = -((-(k6 * k33) - k38 + k34 - u2 * k44 + k40 * k6 - k3 * k37 - k5 * k33
+        - u1 * k10 + u3 * k44 + k39 * k3 + k5 * k35 + u2 * k10) * k41) / (k25 * k13);
+    let k46 = lb * k27;
+    let k47 = k45 * k46;
+    let k48 = k18 * k45;
+    let k49 = shift_1 * k46;
+    let k50 = k15 * k43;
+    let k51 = k17 * k27;
+    let k52 = k26 * k46 + k50 + k51 + k51;
+    let k53 = shift_0 * k26;
+    let k54 = k26 * k42;
+    out[0] = -(k19 + k22 + k28 + shift_0 * k29 + k29 * k42 + k43 * k42 + k47
+        + shift_0 * k43 + k48 + k49) / k52;
+    out[1] = -(-(k53 * k46) + k15 * k47 + k15 * k48 + k15 * k49 + k19 * k15 - k54 * k46
+        - k51 * k42 - shift_0 * k51 + k28 * k15 + k22 * k15) / k52;
+    out[2] = (shift_1 * k50 - k22 * k26 - k53 * k43 + k50 * k45 + shift_1 * k51
+        - k28 * k26 - k54 * k43 + k45 * k51 - k54 * k29 - k53 * k29) / k52;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -292,48 +330,69 @@ pub fn constraint_forces(
     let m2 = p[5];
     let g = p[6];
     let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k1 * k4;
-    let k7 = k0 * k5;
-    let k8 = k6 - k7;
-    let k9 = -(lc * u3
-        * (-(u3 * k0 * k2 * k4 * k5) + u1 * k3 * k0 + u3 * k3 * k0 * k4 * k4
-            - u3 * k3 * k0 + u3 * k3 * k1 * k4 * k5 + u2 * k0 * k2 * k4 * k5
-            + u3 * k1 * k2 * k4 * k4 + u2 * k1 * k2 - u2 * k1 * k2 * k4 * k4
-            - u2 * k3 * k1 * k4 * k5 - u2 * k3 * k0 * k4 * k4 - u1 * k1 * k2))
-        / (lb * k8 * k8);
-    let k10 = lc * (-(k2 * k5) + k3 * k4) / (lb * k8);
-    let k11 = k1 * k5 + k0 * k4;
-    let k12 = lc * (-(k3 * k0) + k1 * k2) / (la * k8);
-    let k13 = m1 + m2;
-    let k14 = k7 - k6;
-    let k15 = g * k1 + la * u1 * u1 * k14;
-    let k16 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k14;
-    let k17 = -(lc * u3
-        * (-(u3 * k1 * k0 * k2 * k4) + u2 * k3 * k4 + u1 * k2 * k5
-            - u1 * k3 * k1 * k0 * k5 - u1 * k3 * k0 * k0 * k4 + u3 * k0 * k0 * k2 * k5
-            - u1 * k0 * k0 * k2 * k5 + u3 * k3 * k0 * k0 * k4 - u2 * k2 * k5
-            - u3 * k3 * k4 + u1 * k1 * k0 * k2 * k4 + u3 * k3 * k1 * k0 * k5))
-        / (la * k8 * k8);
-    let k18 = la * lb * m2 * k10 * k11 * k12;
-    let k19 = lb * lb * m2 * k10 * k10 + la * la * k12 * k12 * k13 + k18 + k18;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k1 * k3;
+    let k5 = k0 * k2;
+    let k6 = k4 + k5;
+    let (k7, k8) = ::libm::sincos(q3);
+    let k9 = k1 * k7;
+    let k10 = k1 * k2;
+    let k11 = k0 * k3;
+    let k12 = k10 - k11;
+    let k13 = la * k12;
+    let k14 = lc * (-(k8 * k0) + k9) / k13;
+    let k15 = lb * m2;
+    let k16 = la * k15;
+    let k17 = k14 * k16;
+    let k18 = la * k17;
+    let k19 = k6 * k18;
+    let k20 = m2 * k6;
+    let k21 = k19 * k20;
+    let k22 = k7 * k3;
+    let k23 = k8 * k2;
+    let k24 = lb * k12;
+    let k25 = lc * (-k22 + k23) / k24;
+    let k26 = lb * k25;
+    let k27 = u2 * k23;
+    let k28 = u3 * k0;
+    let k29 = k8 * k28;
+    let k30 = u1 * k0;
+    let k31 = k8 * k30;
+    let k32 = k9 * k2;
+    let k33 = k32 * k2;
+    let k34 = u2 * k22;
+    let k35 = k22 * k28;
+    let k36 = k23 * k28;
+    let k37 = u3 * k23;
+    let k38 = lc * u3;
+    let k39 = -((-(k5 * k27) - k29 + k31 - u2 * k33 + k34 * k5 - k2 * k35 - k4 * k27
+        - u1 * k9 + u3 * k33 + k36 * k2 + k4 * k37 + u2 * k9) * k38) / (k24 * k12);
+    let k40 = k26 * k39;
+    let k41 = m1 + m2;
+    let k42 = k41 * k18;
+    let k43 = k26 * k25;
+    let k44 = k43 * k16;
+    let k45 = k11 - k10;
+    let k46 = g * k3;
+    let k47 = -(u2 * u2 * k15 * k45) + m1 * k46 + m2 * k46;
+    let k48 = k19 * k47;
+    let k49 = k44 * k20;
+    let k50 = g * k1 + la * u1 * u1 * k45;
+    let k51 = k0 * k30;
+    let k52 = -((u1 * k22 + k32 * k30 - k23 * k51 + k27 - k4 * k31 - k37 + k0 * k35
+        - k32 * k28 + k4 * k29 + k36 * k0 - k34 - k22 * k51) * k38) / (k13 * k12);
+    let k53 = la * k41;
+    let k54 = k25 * k6 * k17;
+    let k55 = k54 + k54 + la * k14 * k14 * k53 + k15 * k43;
+    let k56 = k26 * k52;
+    let k57 = k26 * k17;
+    let k58 = k42 * k14;
+    let k59 = lb * k39;
     out[0] = 0.0;
-    out[1] = (la * la * lb * lb * m2 * m2 * k9 * k10 * k11 * k11 * k12
-        - la * la * lb * m2 * k10 * k12 * k13 * k15
-        + la * la * lb * m2 * k10 * k11 * k12 * k16
-        - la * la * lb * lb * m2 * m2 * k10 * k10 * k11 * k11 * k17
-        - la * lb * lb * m2 * m2 * k10 * k10 * k11 * k15
-        + la * lb * lb * m2 * k10 * k10 * k16
-        + la * la * lb * lb * m2 * k10 * k10 * k13 * k17
-        - la * la * lb * lb * m2 * k9 * k10 * k12 * k13) / k19;
-    out[2] = -(-(la * lb * lb * m2 * m2 * k10 * k11 * k12 * k15)
-        - la * la * lb * lb * m2 * m2 * k10 * k11 * k11 * k12 * k17
-        + la * la * lb * lb * m2 * m2 * k9 * k11 * k11 * k12 * k12
-        + la * lb * lb * m2 * k10 * k12 * k16 + la * la * lb * m2 * k11 * k12 * k12 * k16
-        - la * la * lb * lb * m2 * k9 * k12 * k12 * k13
-        + la * la * lb * lb * m2 * k10 * k12 * k13 * k17
-        - la * la * lb * m2 * k12 * k12 * k13 * k15) / k19;
+    out[1] = (k21 * k40 - k42 * k40 + k44 * k47 + k25 * k48 - k49 * k50
+        - la * k6 * k49 * k52 - k42 * k25 * k50 + k44 * k53 * k52) / k55;
+    out[2] = -(-(k56 * k21) + k47 * k57 - k58 * k50 - k20 * k57 * k50 + k42 * k56
+        + k14 * k21 * k59 - k58 * k59 + k48 * k14) / k55;
     check_finite(out, "constraint_forces")
 }
 
@@ -365,11 +424,13 @@ pub fn constraint_matrix(
     let lb = p[1];
     let lc = p[2];
     let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k4 - k2 * k5;
-    out[0] = (-(lc * k1 * k2) + lc * k3 * k0) / (la * k6);
-    out[1] = (-(lc * k0 * k5) + lc * k1 * k4) / (lb * k6);
+    let k2 = lc * k1;
+    let (k3, k4) = ::libm::sincos(q2);
+    let k5 = lc * k0;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k4 * k6 - k3 * k7;
+    out[0] = (-(k2 * k3) + k4 * k5) / (la * k8);
+    out[1] = (k2 * k6 - k5 * k7) / (lb * k8);
     check_finite(out, "constraint_matrix")
 }
 
@@ -436,14 +497,19 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k4 - k2 * k5;
-    out[0] = (lc * u3 * k1 * k2 - lc * u3 * k3 * k0 - la * u1 * k2 * k5
-        + la * u1 * k3 * k4) / (la * k6);
-    out[1] = (lc * u3 * k0 * k5 + lb * u2 * k3 * k4 - lc * u3 * k1 * k4
-        - lb * u2 * k2 * k5) / (lb * k6);
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q3);
+    let k4 = lc * u3;
+    let k5 = k2 * k4;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k1 * k6;
+    let k9 = la * u1;
+    let k10 = k0 * k7;
+    let k11 = k3 * k4;
+    let k12 = k8 - k10;
+    let k13 = lb * u2;
+    out[0] = (-(k1 * k5) + k8 * k9 - k9 * k10 + k0 * k11) / (la * k12);
+    out[1] = (k8 * k13 + k7 * k5 - k11 * k6 - k13 * k10) / (lb * k12);
     check_finite(out, "residual_velocity")
 }
 
@@ -517,11 +583,18 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + 0.5 * la * la * m2 * u1 * u1 + la * lb * m2 * u1 * u2 * (k1 * k3 + k0 * k2);
-    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
+    let k0 = lb * m2;
+    let k1 = lb * u2;
+    let k2 = la * u1;
+    let k3 = la * m1;
+    let (k4, k5) = ::libm::sincos(q2);
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = la * m2;
+    let k9 = u1 * k8;
+    let k10 = g * k6;
+    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
+        + 0.5 * k2 * k9;
+    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
     check_finite(out, "energy")
 }
 
@@ -575,7 +648,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 265;
+pub const U_DOT_OPS: usize = 150;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

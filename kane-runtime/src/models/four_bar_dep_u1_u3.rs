@@ -2,14 +2,14 @@
 // Model `four_bar_dep_u1_u3`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 47 adds, 177 muls, 7 divs, 3 sincos (234 total)
-//   u_dot_corrected: 57 adds, 216 muls, 7 divs, 3 sincos (283 total)
-//   constraint_forces: 32 adds, 154 muls, 4 divs, 3 sincos (193 total)
-//   constraint_matrix: 3 adds, 12 muls, 2 divs, 3 sincos (20 total)
+//   u_dot: 47 adds, 87 muls, 7 divs, 3 sincos (144 total)
+//   u_dot_corrected: 57 adds, 97 muls, 7 divs, 3 sincos (164 total)
+//   constraint_forces: 32 adds, 76 muls, 4 divs, 3 sincos (115 total)
+//   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
-//   residual_velocity: 7 adds, 28 muls, 2 divs, 3 sincos (40 total)
+//   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
-//   energy: 6 adds, 31 muls, 0 divs, 2 sincos (39 total)
+//   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar_dep_u1_u3";
@@ -124,39 +124,58 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = k1 * k2;
-    let k6 = k4 - k5;
-    let k7 = g * k1 + la * u1 * u1 * k6;
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = -(k8 * k3) + k9 * k2;
-    let k11 = lb * u2
-        * (-(u2 * k9 * k0 * k8 * k2) - u1 * k0 * k8 * k8 * k3 + u3 * k1 * k2
-            - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k8 * k8 * k2
-            + u2 * k0 * k8 * k8 * k3 + u2 * k1 * k8 * k8 * k2 + u2 * k9 * k1 * k8 * k3
-            - u1 * k9 * k1 * k8 * k3 + u1 * k9 * k0 * k8 * k2) / (la * k10 * k10);
-    let k12 = m1 + m2;
-    let k13 = -(lb * (k9 * k0 - k1 * k8)) / (la * k10);
-    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k6;
-    let k15 = k1 * k3 + k0 * k2;
-    let k16 = la * lb * m2 * k15 * k13;
-    let k17 = lb * lb * m2 + la * la * k12 * k13 * k13 + k16 + k16;
-    let k18 = lb * (k5 - k4) / (lc * k10);
-    let k19 = -(lb * u2
-        * (u2 * k9 * k0 * k2 * k2 - u1 * k9 * k0 - u3 * k9 * k0 * k2 * k2 + u3 * k9 * k0
-            - u3 * k9 * k1 * k2 * k3 - u2 * k1 * k8 + u2 * k1 * k8 * k2 * k2
-            - u2 * k0 * k8 * k2 * k3 + u2 * k9 * k1 * k2 * k3 + u1 * k1 * k8
-            - u3 * k1 * k8 * k2 * k2 + u3 * k0 * k8 * k2 * k3)) / (lc * k10 * k10);
-    let k20 = la * lb * m2 * k15 * k13 * k19;
-    out[0] = -(lb * m2 * k7 + la * la * k11 * k12 * k13 + la * k14 * k13
-        + la * lb * m2 * k11 * k15) / k17;
-    out[1] = (-(lb * m2 * k7 * k13) + la * lb * m2 * k11 * k15 * k13 + lb * lb * m2 * k11
-        - la * k14 * k13 * k13) / k17;
-    out[2] = (-(lb * m2 * k18 * k7) + lb * lb * m2 * k19 - la * k18 * k14 * k13
-        - la * la * k11 * k18 * k12 * k13 + la * la * k12 * k13 * k13 * k19 + k20 + k20
-        - la * lb * m2 * k11 * k15 * k18) / k17;
+    let k0 = lb * u2;
+    let (k1, k2) = ::libm::sincos(q3);
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k2 * k3;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k5 * k6;
+    let k9 = k8 * k1;
+    let k10 = k2 * k4;
+    let k11 = k7 * k1;
+    let k12 = u2 * k11;
+    let k13 = u1 * k11;
+    let k14 = k6 * k4;
+    let k15 = k14 * k1;
+    let k16 = k1 * k15;
+    let k17 = u2 * k3;
+    let k18 = k17 * k11;
+    let k19 = u3 * k3;
+    let k20 = -(k1 * k4) + k5;
+    let k21 = k20 * k20;
+    let k22 = k0
+        * (-(u2 * k9) + k10 * k12 - k1 * k3 * k13 - u1 * k16 + u2 * k16 + k1 * k18
+            + u1 * k14 - u3 * k14 - k13 * k10 - k7 * k17 + k7 * k19 + u1 * k9)
+        / (la * k21);
+    let k23 = k2 * k6;
+    let k24 = -(lb * (k23 - k11)) / (la * k20);
+    let k25 = la * k24;
+    let k26 = k25 * la * (m1 + m2);
+    let k27 = k22 * k26;
+    let k28 = lb * m2;
+    let k29 = k7 * k3;
+    let k30 = k14 - k29;
+    let k31 = k28 * (g * k7 + la * u1 * u1 * k30);
+    let k32 = g * k4;
+    let k33 = k25 * (-(u2 * u2 * k28 * k30) + m1 * k32 + m2 * k32);
+    let k34 = k7 * k4;
+    let k35 = k28 * (k34 + k6 * k3);
+    let k36 = k22 * k35;
+    let k37 = la * k36;
+    let k38 = k25 * k35;
+    let k39 = lb * k28;
+    let k40 = k26 * k24;
+    let k41 = k38 + k38 + k39 + k40;
+    let k42 = lb * (k29 - k14) / (lc * k20);
+    let k43 = k34 * k5;
+    let k44 = -(k0
+        * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
+            + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
+    let k45 = k38 * k44;
+    out[0] = -(k27 + k31 + k33 + k37) / k41;
+    out[1] = (-(k33 * k24) - k31 * k24 + k39 * k22 + k25 * k36) / k41;
+    out[2] = (-(k33 * k42) + k39 * k44 - k42 * k37 + k44 * k40 - k27 * k42 + k45 + k45
+        - k31 * k42) / k41;
     check_finite(out, "u_dot")
 }
 
@@ -200,44 +219,62 @@ pub fn u_dot_corrected(
     let g = p[6];
     let shift_0 = shift[0];
     let shift_1 = shift[1];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = k1 * k2;
-    let k6 = k4 - k5;
-    let k7 = g * k1 + la * u1 * u1 * k6;
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = -(k8 * k3) + k9 * k2;
-    let k11 = lb * u2
-        * (-(u2 * k9 * k0 * k8 * k2) - u1 * k0 * k8 * k8 * k3 + u3 * k1 * k2
-            - u3 * k0 * k3 + u1 * k0 * k3 - u2 * k1 * k2 - u1 * k1 * k8 * k8 * k2
-            + u2 * k0 * k8 * k8 * k3 + u2 * k1 * k8 * k8 * k2 + u2 * k9 * k1 * k8 * k3
-            - u1 * k9 * k1 * k8 * k3 + u1 * k9 * k0 * k8 * k2) / (la * k10 * k10);
-    let k12 = m1 + m2;
-    let k13 = -(lb * (k9 * k0 - k1 * k8)) / (la * k10);
-    let k14 = m1 * g * k3 + m2 * g * k3 - lb * m2 * u2 * u2 * k6;
-    let k15 = k1 * k3 + k0 * k2;
-    let k16 = la * lb * m2 * k15 * k13;
-    let k17 = lb * lb * m2 + la * la * k12 * k13 * k13 + k16 + k16;
-    let k18 = lb * (k5 - k4) / (lc * k10);
-    let k19 = la * lb * m2 * shift_1 * k15 * k13;
-    let k20 = -(lb * u2
-        * (u2 * k9 * k0 * k2 * k2 - u1 * k9 * k0 - u3 * k9 * k0 * k2 * k2 + u3 * k9 * k0
-            - u3 * k9 * k1 * k2 * k3 - u2 * k1 * k8 + u2 * k1 * k8 * k2 * k2
-            - u2 * k0 * k8 * k2 * k3 + u2 * k9 * k1 * k2 * k3 + u1 * k1 * k8
-            - u3 * k1 * k8 * k2 * k2 + u3 * k0 * k8 * k2 * k3)) / (lc * k10 * k10);
-    let k21 = la * lb * m2 * k15 * k13 * k20;
-    out[0] = -(lb * m2 * k7 + la * la * k11 * k12 * k13 + la * k14 * k13
-        + la * lb * m2 * shift_0 * k15 + la * la * shift_0 * k12 * k13
-        + la * lb * m2 * k11 * k15) / k17;
-    out[1] = (-(lb * m2 * k7 * k13) + lb * lb * m2 * shift_0
-        + la * lb * m2 * k11 * k15 * k13 + lb * lb * m2 * k11
-        + la * lb * m2 * shift_0 * k15 * k13 - la * k14 * k13 * k13) / k17;
-    out[2] = (-(lb * m2 * k18 * k7) + la * la * shift_1 * k12 * k13 * k13
-        - la * lb * m2 * shift_0 * k15 * k18 + lb * lb * m2 * shift_1 + k19 + k19
-        + lb * lb * m2 * k20 - la * k18 * k14 * k13 - la * la * k11 * k18 * k12 * k13
-        - la * la * shift_0 * k18 * k12 * k13 + la * la * k12 * k13 * k13 * k20 + k21
-        + k21 - la * lb * m2 * k11 * k15 * k18) / k17;
+    let k0 = lb * u2;
+    let (k1, k2) = ::libm::sincos(q3);
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k2 * k3;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k5 * k6;
+    let k9 = k8 * k1;
+    let k10 = k2 * k4;
+    let k11 = k7 * k1;
+    let k12 = u2 * k11;
+    let k13 = u1 * k11;
+    let k14 = k6 * k4;
+    let k15 = k14 * k1;
+    let k16 = k1 * k15;
+    let k17 = u2 * k3;
+    let k18 = k17 * k11;
+    let k19 = u3 * k3;
+    let k20 = -(k1 * k4) + k5;
+    let k21 = k20 * k20;
+    let k22 = k0
+        * (-(u2 * k9) + k10 * k12 - k1 * k3 * k13 - u1 * k16 + u2 * k16 + k1 * k18
+            + u1 * k14 - u3 * k14 - k13 * k10 - k7 * k17 + k7 * k19 + u1 * k9)
+        / (la * k21);
+    let k23 = k2 * k6;
+    let k24 = -(lb * (k23 - k11)) / (la * k20);
+    let k25 = la * k24;
+    let k26 = k25 * la * (m1 + m2);
+    let k27 = k22 * k26;
+    let k28 = lb * m2;
+    let k29 = k7 * k4;
+    let k30 = k28 * (k29 + k6 * k3);
+    let k31 = la * k30;
+    let k32 = k7 * k3;
+    let k33 = k14 - k32;
+    let k34 = k28 * (g * k7 + la * u1 * u1 * k33);
+    let k35 = shift_0 * k26;
+    let k36 = g * k4;
+    let k37 = k25 * (-(u2 * u2 * k28 * k33) + m1 * k36 + m2 * k36);
+    let k38 = k25 * k30;
+    let k39 = lb * k28;
+    let k40 = k26 * k24;
+    let k41 = k38 + k38 + k39 + k40;
+    let k42 = lb * (k32 - k14) / (lc * k20);
+    let k43 = k29 * k5;
+    let k44 = -(k0
+        * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
+            + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
+    let k45 = shift_1 * k38;
+    let k46 = k31 * k42;
+    let k47 = k38 * k44;
+    out[0] = -(k27 + shift_0 * k31 + k34 + k35 + k37 + k31 * k22) / k41;
+    out[1] = (-(k37 * k24) - k34 * k24 + shift_0 * k38 + k39 * k22 + shift_0 * k39
+        + k38 * k22) / k41;
+    out[2] = (-(k37 * k42) + k39 * k44 + k45 + k45 - shift_0 * k46 + shift_1 * k40
+        + k44 * k40 - k35 * k42 - k27 * k42 + k47 + k47 - k22 * k46 + shift_1 * k39
+        - k34 * k42) / k41;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -282,32 +319,50 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = -(k0 * k5) + k1 * k4;
-    let k7 = lb * u2
-        * (-(u2 * k1 * k2 * k0 * k4) - u1 * k2 * k0 * k0 * k5 + u3 * k3 * k4
-            - u3 * k2 * k5 + u1 * k2 * k5 - u2 * k3 * k4 - u1 * k3 * k0 * k0 * k4
-            + u2 * k2 * k0 * k0 * k5 + u2 * k3 * k0 * k0 * k4 + u2 * k1 * k3 * k0 * k5
-            - u1 * k1 * k3 * k0 * k5 + u1 * k1 * k2 * k0 * k4) / (la * k6 * k6);
-    let k8 = k3 * k5 + k2 * k4;
-    let k9 = -(lb * (k1 * k2 - k3 * k0)) / (la * k6);
-    let k10 = m1 + m2;
-    let k11 = k2 * k5 - k3 * k4;
-    let k12 = m1 * g * k5 + m2 * g * k5 - lb * m2 * u2 * u2 * k11;
-    let k13 = g * k3 + la * u1 * u1 * k11;
-    let k14 = la * lb * m2 * k8 * k9;
-    let k15 = lb * lb * m2 + la * la * k10 * k9 * k9 + k14 + k14;
-    out[0] = (la * la * lb * lb * m2 * m2 * k7 * k8 * k8 * k9
-        - la * la * lb * lb * m2 * k7 * k10 * k9 - la * lb * lb * m2 * k12 * k9
-        + la * la * lb * m2 * k10 * k13 * k9 * k9
-        + la * lb * lb * m2 * m2 * k8 * k13 * k9
-        - la * la * lb * m2 * k8 * k12 * k9 * k9) / k15;
-    out[1] = -(la * lb * lb * m2 * m2 * k8 * k13 - la * la * lb * m2 * k8 * k12 * k9
-        - la * lb * lb * m2 * k12 + la * la * lb * m2 * k10 * k13 * k9
-        - la * la * lb * lb * m2 * k7 * k10 + la * la * lb * lb * m2 * m2 * k7 * k8 * k8)
-        / k15;
+    let k0 = lb * m2;
+    let k1 = la * k0;
+    let (k2, k3) = ::libm::sincos(q3);
+    let (k4, k5) = ::libm::sincos(q2);
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k2 * k7;
+    let k9 = k3 * k6;
+    let k10 = -k8 + k9;
+    let k11 = la * k10;
+    let k12 = -(lb * (k3 * k4 - k5 * k2)) / k11;
+    let k13 = k1 * k12;
+    let k14 = la * k13;
+    let k15 = m1 + m2;
+    let k16 = k14 * k15;
+    let k17 = k4 * k7;
+    let k18 = k5 * k6;
+    let k19 = k17 - k18;
+    let k20 = g * k5 + la * u1 * u1 * k19;
+    let k21 = k16 * k20;
+    let k22 = k5 * k7 + k4 * k6;
+    let k23 = k22 * k14;
+    let k24 = lb * m2 * k22;
+    let k25 = k4 * k2;
+    let k26 = k9 * k25;
+    let k27 = k5 * k3 * k8;
+    let k28 = k8 * k25;
+    let k29 = u2 * k18;
+    let k30 = k2 * k2;
+    let k31 = lb * u2
+        * (u1 * k26 - u1 * k27 - u1 * k28 + u3 * k18 + u2 * k27 - k29 + k30 * k29
+            - u2 * k26 + u1 * k17 - u3 * k17 + u2 * k28 - u1 * k18 * k30) / (k11 * k10);
+    let k32 = g * k7;
+    let k33 = -(u2 * u2 * k0 * k19) + m1 * k32 + m2 * k32;
+    let k34 = k23 * k33;
+    let k35 = k24 * k20;
+    let k36 = lb * k33;
+    let k37 = k22 * k13;
+    let k38 = la * k15;
+    let k39 = k37 + k37 + lb * k0 + la * k38 * k12 * k12;
+    let k40 = k1 * k31;
+    out[0] = (k21 * k12 + k23 * k24 * k31 - lb * k16 * k31 - k34 * k12 + k35 * k13
+        - k36 * k13) / k39;
+    out[1] = -(-k34 + k35 * k1 + la * k40 * k22 * k24 + k21 - lb * k40 * k38 - k36 * k1)
+        / k39;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -339,12 +394,14 @@ pub fn constraint_matrix(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = -(k2 * k5) + k3 * k4;
-    out[0] = -(-(lb * k1 * k2) + lb * k3 * k0) / (la * k6);
-    out[1] = (-(lb * k0 * k5) + lb * k1 * k4) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let k4 = lb * k3;
+    let k5 = lb * k2;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = -(k0 * k7) + k1 * k6;
+    out[0] = -(-(k0 * k4) + k1 * k5) / (la * k8);
+    out[1] = (-(k5 * k7) + k6 * k4) / (lc * k8);
     check_finite(out, "constraint_matrix")
 }
 
@@ -411,14 +468,19 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = -(k2 * k5) + k3 * k4;
-    out[0] = (-(lb * u2 * k1 * k2) + la * u1 * k3 * k4 - la * u1 * k2 * k5
-        + lb * u2 * k3 * k0) / (la * k6);
-    out[1] = (lb * u2 * k0 * k5 - lc * u3 * k2 * k5 - lb * u2 * k1 * k4
-        + lc * u3 * k3 * k4) / (lc * k6);
+    let (k0, k1) = ::libm::sincos(q3);
+    let (k2, k3) = ::libm::sincos(q2);
+    let k4 = lb * u2;
+    let k5 = k3 * k4;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k1 * k6;
+    let k9 = la * u1;
+    let k10 = k4 * k2;
+    let k11 = k0 * k7;
+    let k12 = -k11 + k8;
+    let k13 = lc * u3;
+    out[0] = (-(k0 * k5) + k8 * k9 + k1 * k10 - k9 * k11) / (la * k12);
+    out[1] = (k7 * k10 + k8 * k13 - k5 * k6 - k13 * k11) / (lc * k12);
     check_finite(out, "residual_velocity")
 }
 
@@ -492,11 +554,18 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    out[0] = 0.5 * lb * lb * m2 * u2 * u2 + 0.5 * la * la * m1 * u1 * u1
-        + la * lb * m2 * u2 * u1 * (k1 * k3 + k0 * k2) + 0.5 * la * la * m2 * u1 * u1;
-    out[1] = la * m2 * g * k2 + lb * m2 * g * k0 + la * m1 * g * k2;
+    let k0 = lb * m2;
+    let k1 = lb * u2;
+    let k2 = la * u1;
+    let k3 = la * m1;
+    let (k4, k5) = ::libm::sincos(q2);
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = la * m2;
+    let k9 = u1 * k8;
+    let k10 = g * k6;
+    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
+        + 0.5 * k2 * k9;
+    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
     check_finite(out, "energy")
 }
 
@@ -550,7 +619,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 234;
+pub const U_DOT_OPS: usize = 144;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,9 +2,9 @@
 // Model `paper_ex1`: Paper Example 1: particle on r*phi = c in spherical coordinates (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 1 muls, 2 divs, 1 sin (4 total)
-//   u_dot: 11 adds, 32 muls, 7 divs, 1 sincos (51 total)
-//   u_dot_corrected: 13 adds, 35 muls, 7 divs, 1 sincos (56 total)
-//   constraint_forces: 9 adds, 23 muls, 5 divs, 1 sincos (38 total)
+//   u_dot: 11 adds, 22 muls, 7 divs, 1 sincos (41 total)
+//   u_dot_corrected: 13 adds, 24 muls, 7 divs, 1 sincos (45 total)
+//   constraint_forces: 9 adds, 17 muls, 5 divs, 1 sincos (32 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 1 adds, 1 muls, 0 divs (2 total)
 //   residual_velocity: 1 adds, 1 muls, 0 divs (2 total)
@@ -123,15 +123,20 @@ pub fn u_dot(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let k0 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let k1 = -(u1 * u3) / r;
-    let (k2, k3) = ::libm::sincos(phi);
-    let k4 = r * k2;
-    let k5 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / k4;
-    let k6 = m * (1.0 + phi * phi);
-    out[0] = -(-k0 + m * phi * k1 - phi * k5) / k6;
-    out[1] = (-(m * u1 * u2 * k2) + F_theta * r * k2 + m * u2 * u3 * k3) / k4 / m;
-    out[2] = (m * k1 + phi * phi * k5 + phi * k0) / k6;
+    let k0 = m * (-(u1 * u3) / r);
+    let (k1, k2) = ::libm::sincos(phi);
+    let k3 = m * u2;
+    let k4 = k2 * k3;
+    let k5 = r * k1;
+    let k6 = u1 * k1;
+    let k7 = m * u3;
+    let k8 = (-(u2 * k4) + F_phi * k5 - k6 * k7) / k5;
+    let k9 = (u2 * k3 + F_r * r + u3 * k7) / r;
+    let k10 = phi * phi;
+    let k11 = m * (1.0 + k10);
+    out[0] = -(phi * k0 - phi * k8 - k9) / k11;
+    out[1] = (u3 * k4 + F_theta * k5 - k6 * k3) / k5 / m;
+    out[2] = (k8 * k10 + phi * k9 + k0) / k11;
     check_finite(out, "u_dot")
 }
 
@@ -171,15 +176,21 @@ pub fn u_dot_corrected(
     let F_theta = w[1];
     let F_phi = w[2];
     let shift_0 = shift[0];
-    let k0 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let k1 = -(u1 * u3) / r;
+    let k0 = m * shift_0;
+    let k1 = m * (-(u1 * u3) / r);
     let (k2, k3) = ::libm::sincos(phi);
-    let k4 = r * k2;
-    let k5 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / k4;
-    let k6 = m * (1.0 + phi * phi);
-    out[0] = -(-k0 + m * phi * k1 + m * phi * shift_0 - phi * k5) / k6;
-    out[1] = (-(m * u1 * u2 * k2) + F_theta * r * k2 + m * u2 * u3 * k3) / k4 / m;
-    out[2] = (m * k1 + phi * phi * k5 + m * shift_0 + phi * k0) / k6;
+    let k4 = m * u2;
+    let k5 = k3 * k4;
+    let k6 = r * k2;
+    let k7 = u1 * k2;
+    let k8 = m * u3;
+    let k9 = (-(u2 * k5) + F_phi * k6 - k7 * k8) / k6;
+    let k10 = (u2 * k4 + F_r * r + u3 * k8) / r;
+    let k11 = phi * phi;
+    let k12 = m * (1.0 + k11);
+    out[0] = -(phi * k0 + phi * k1 - phi * k9 - k10) / k12;
+    out[1] = (u3 * k5 + F_theta * k6 - k7 * k4) / k6 / m;
+    out[2] = (k9 * k11 + phi * k10 + k1 + k0) / k12;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -221,14 +232,18 @@ pub fn constraint_forces(
     let m = p[0];
     let F_r = w[0];
     let F_phi = w[2];
-    let k0 = -(u1 * u3) / r;
-    let k1 = (m * u3 * u3 + m * u2 * u2 + F_r * r) / r;
-    let (k2, k3) = ::libm::sincos(phi);
-    let k4 = (-(m * u2 * u2 * k3) - m * u1 * u3 * k2 + F_phi * r * k2) / (r * k2);
-    let k5 = 1.0 + phi * phi;
-    out[0] = -(m * phi * k0 + phi * phi * k1 - phi * k4) / k5;
+    let k0 = m * (-(u1 * u3) / r);
+    let (k1, k2) = ::libm::sincos(phi);
+    let k3 = m * u3;
+    let k4 = r * k1;
+    let k5 = m * u2 * u2;
+    let k6 = (-(u1 * k1 * k3) + F_phi * k4 - k2 * k5) / k4;
+    let k7 = (F_r * r + k5 + u3 * k3) / r;
+    let k8 = phi * phi;
+    let k9 = 1.0 + k8;
+    out[0] = -(phi * k0 - phi * k6 + k7 * k8) / k9;
     out[1] = 0.0;
-    out[2] = (m * k0 - k4 + phi * k1) / k5;
+    out[2] = (-k6 + k0 + phi * k7) / k9;
     check_finite(out, "constraint_forces")
 }
 
@@ -420,7 +435,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 51;
+pub const U_DOT_OPS: usize = 41;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,9 +2,9 @@
 // Model `paper_ex2`: Paper Example 2: particle with the nonholonomic constraint y' = z x' + alpha(t)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 6 adds, 10 muls, 3 divs (19 total)
-//   u_dot_corrected: 8 adds, 13 muls, 3 divs (24 total)
-//   constraint_forces: 6 adds, 9 muls, 2 divs (17 total)
+//   u_dot: 6 adds, 8 muls, 3 divs (17 total)
+//   u_dot_corrected: 8 adds, 10 muls, 3 divs (21 total)
+//   constraint_forces: 6 adds, 7 muls, 2 divs (15 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 1 muls, 0 divs (3 total)
@@ -120,11 +120,12 @@ pub fn u_dot(
     let F_y = w[1];
     let F_z = w[2];
     let alpha_dot = w[4];
-    let k0 = alpha_dot + u1 * u2;
-    let k1 = m * (1.0 + z * z);
-    out[0] = -(-(F_y * z) - F_x + m * z * k0) / k1;
+    let k0 = F_y * z;
+    let k1 = m * (alpha_dot + u1 * u2);
+    let k2 = m * (1.0 + z * z);
+    out[0] = -(-k0 - F_x + z * k1) / k2;
     out[1] = F_z / m;
-    out[2] = (F_x * z + m * k0 + F_y * z * z) / k1;
+    out[2] = (F_x * z + k1 + z * k0) / k2;
     check_finite(out, "u_dot")
 }
 
@@ -163,11 +164,13 @@ pub fn u_dot_corrected(
     let F_z = w[2];
     let alpha_dot = w[4];
     let shift_0 = shift[0];
-    let k0 = alpha_dot + u1 * u2;
-    let k1 = m * (1.0 + z * z);
-    out[0] = -(-(F_y * z) - F_x + m * z * k0 + m * z * shift_0) / k1;
+    let k0 = F_y * z;
+    let k1 = m * shift_0;
+    let k2 = m * (alpha_dot + u1 * u2);
+    let k3 = m * (1.0 + z * z);
+    out[0] = -(-k0 - F_x + z * k1 + z * k2) / k3;
     out[1] = F_z / m;
-    out[2] = (F_x * z + m * k0 + F_y * z * z + m * shift_0) / k1;
+    out[2] = (F_x * z + k2 + z * k0 + k1) / k3;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -208,11 +211,12 @@ pub fn constraint_forces(
     let F_x = w[0];
     let F_y = w[1];
     let alpha_dot = w[4];
-    let k0 = alpha_dot + u1 * u2;
-    let k1 = 1.0 + z * z;
-    out[0] = -(-(F_y * z) + m * z * k0 + F_x * z * z) / k1;
+    let k0 = F_x * z;
+    let k1 = m * (alpha_dot + u1 * u2);
+    let k2 = 1.0 + z * z;
+    out[0] = -(-(F_y * z) + z * k0 + z * k1) / k2;
     out[1] = 0.0;
-    out[2] = (F_x * z + m * k0 - F_y) / k1;
+    out[2] = (k0 + k1 - F_y) / k2;
     check_finite(out, "constraint_forces")
 }
 
@@ -396,7 +400,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 19;
+pub const U_DOT_OPS: usize = 17;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

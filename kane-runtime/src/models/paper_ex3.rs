@@ -2,14 +2,14 @@
 // Model `paper_ex3`: Paper Example 3: particle on an elliptic wire with a spring to the origin (holonomic)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 8 adds, 22 muls, 4 divs (34 total)
-//   u_dot_corrected: 10 adds, 25 muls, 4 divs (39 total)
-//   constraint_forces: 8 adds, 21 muls, 4 divs (33 total)
+//   u_dot: 8 adds, 17 muls, 4 divs (29 total)
+//   u_dot_corrected: 10 adds, 20 muls, 4 divs (34 total)
+//   constraint_forces: 8 adds, 16 muls, 4 divs (28 total)
 //   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
-//   residual_velocity: 2 adds, 7 muls, 1 divs (10 total)
+//   residual_velocity: 2 adds, 5 muls, 1 divs (8 total)
 //   position_jacobian: 3 adds, 2 muls, 0 divs (5 total)
-//   linearize (Jacobians, before the elimination): 37 adds, 87 muls, 23 divs (147 total)
+//   linearize (Jacobians, before the elimination): 37 adds, 58 muls, 23 divs (118 total)
 
 /// Model name.
 pub const NAME: &str = "paper_ex3";
@@ -117,11 +117,14 @@ pub fn u_dot(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = -(a * (x - x0)) / (b * y);
-    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
-    let k2 = m * (1.0 + k0 * k0);
-    out[0] = -(K * y * k0 + m * k1 * k0 + K * x) / k2;
-    out[1] = (-(K * x * k0) - K * y * k0 * k0 + m * k1) / k2;
+    let k0 = b * y;
+    let k1 = -(a * (x - x0)) / k0;
+    let k2 = K * k1;
+    let k3 = y * k2;
+    let k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0));
+    let k5 = m * (1.0 + k1 * k1);
+    out[0] = -(k3 + k4 * k1 + K * x) / k5;
+    out[1] = (-(k3 * k1) + k4 - x * k2) / k5;
     check_finite(out, "u_dot")
 }
 
@@ -161,11 +164,15 @@ pub fn u_dot_corrected(
     let b = p[3];
     let x0 = p[5];
     let shift_0 = shift[0];
-    let k0 = -(a * (x - x0)) / (b * y);
-    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
-    let k2 = m * (1.0 + k0 * k0);
-    out[0] = -(K * y * k0 + m * shift_0 * k0 + m * k1 * k0 + K * x) / k2;
-    out[1] = (-(K * x * k0) - K * y * k0 * k0 + m * k1 + m * shift_0) / k2;
+    let k0 = b * y;
+    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0);
+    let k2 = -(a * (x - x0)) / k0;
+    let k3 = m * k2;
+    let k4 = K * k2;
+    let k5 = y * k4;
+    let k6 = m * (1.0 + k2 * k2);
+    out[0] = -(k1 * k3 + shift_0 * k3 + k5 + K * x) / k6;
+    out[1] = (-(k5 * k2) + m * k1 - x * k4 + m * shift_0) / k6;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -207,11 +214,14 @@ pub fn constraint_forces(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = -(a * (x - x0)) / (b * y);
-    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (b * y * y);
-    let k2 = 1.0 + k0 * k0;
-    out[0] = -(-(K * x * k0 * k0) + K * y * k0 + m * k1 * k0) / k2;
-    out[1] = (-(K * x * k0) + K * y + m * k1) / k2;
+    let k0 = b * y;
+    let k1 = -(a * (x - x0)) / k0;
+    let k2 = K * k1;
+    let k3 = x * k2;
+    let k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0));
+    let k5 = 1.0 + k1 * k1;
+    out[0] = -(y * k2 - k3 * k1 + k4 * k1) / k5;
+    out[1] = (K * y + k4 - k3) / k5;
     check_finite(out, "constraint_forces")
 }
 
@@ -299,7 +309,9 @@ pub fn residual_velocity(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    out[0] = (b * y * u2 + a * x * u1 - a * x0 * u1) / (b * y);
+    let k0 = b * y;
+    let k1 = a * u1;
+    out[0] = (u2 * k0 - x0 * k1 + x * k1) / k0;
     check_finite(out, "residual_velocity")
 }
 
@@ -425,29 +437,35 @@ fn linearize_jacobians(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = b * y;
-    let k1 = -a / k0;
-    let k2 = x0 * u2 - x * u2 + y * u1;
-    let k3 = b * y * y;
-    let k4 = -(a * u1 * k2) / k3;
-    let k5 = a * (x - x0);
-    let k6 = -k5 / k0;
-    let k7 = a * u1 * u2 / k3;
-    let k8 = m * (1.0 + k6 * k6);
-    let k9 = -(K * y * k6 + m * k4 * k6 + K * x) / k8;
-    let k10 = k1 * k6;
-    let k11 = k10 + k10;
-    let k12 = K * k6;
-    let k13 = -(b * k6) / k0;
-    let k14 = k0 + k0;
-    let k15 = (-(k4 * k14) - a * u1 * u1) / k3;
-    let k16 = k13 * k6;
-    let k17 = k16 + k16;
-    let k18 = -(a * k2 + a * y * u1) / k3;
-    let k19 = -(a * u1 * (x0 - x)) / k3;
-    let k20 = (-(K * x * k6) - K * y * k6 * k6 + m * k4) / k8;
-    let k21 = K * y * k1 * k6;
-    let k22 = K * y * k13 * k6;
+    let k0 = a * (x - x0);
+    let k1 = b * y;
+    let k2 = -k0 / k1;
+    let k3 = K * k2;
+    let k4 = y * k3;
+    let k5 = x0 * u2 - x * u2 + y * u1;
+    let k6 = a * u1;
+    let k7 = y * k1;
+    let k8 = -(k5 * k6) / k7;
+    let k9 = m * k2;
+    let k10 = K * x;
+    let k11 = m * (1.0 + k2 * k2);
+    let k12 = -(k4 + k8 * k9 + k10) / k11;
+    let k13 = -a / k1;
+    let k14 = k13 * k2;
+    let k15 = m * (k14 + k14);
+    let k16 = m * k8;
+    let k17 = u2 * k6 / k7;
+    let k18 = K * y;
+    let k19 = -(b * k2) / k1;
+    let k20 = k1 + k1;
+    let k21 = (-(k20 * k8) - u1 * k6) / k7;
+    let k22 = k19 * k2;
+    let k23 = m * (k22 + k22);
+    let k24 = -(y * k6 + a * k5) / k7;
+    let k25 = -((x0 - x) * k6) / k7;
+    let k26 = (-(k4 * k2) + k16 - x * k3) / k11;
+    let k27 = k13 * k4;
+    let k28 = k19 * k4;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -456,21 +474,20 @@ fn linearize_jacobians(
     out[5] = 0.0;
     out[6] = 0.0;
     out[7] = 1.0;
-    out[8] = (-(K + m * k1 * k4 + m * k6 * k7 + K * y * k1) - m * k9 * k11) / k8;
-    out[9] = (-(k12 + K * y * k13 + m * k6 * k15 + m * k4 * k13) - m * k17 * k9) / k8;
-    out[10] = -(m * k6 * k18) / k8;
-    out[11] = -(m * k6 * k19) / k8;
-    out[12] = (m * k7 - m * k20 * k11 - (k21 + k21) - (k12 + K * x * k1)) / k8;
-    out[13] = (-(m * k20 * k17) - (k22 + k22 + K * k6 * k6) + m * k15 - K * x * k13)
-        / k8;
-    out[14] = m * k18 / k8;
-    out[15] = m * k19 / k8;
-    out[16] = k5 + k5;
-    out[17] = k14;
-    out[18] = a * u1 / k0;
-    out[19] = (b * u2 - b * ((b * y * u2 + a * x * u1 - a * x0 * u1) / k0)) / k0;
-    out[20] = (-(a * x0) + a * x) / k0;
-    out[21] = k0 / k0;
+    out[8] = (-(k12 * k15) - (K + k13 * k16 + k17 * k9 + k13 * k18)) / k11;
+    out[9] = (-(k19 * k18 + k3 + k19 * k16 + k21 * k9) - k23 * k12) / k11;
+    out[10] = -(k24 * k9) / k11;
+    out[11] = -(k25 * k9) / k11;
+    out[12] = (-(k26 * k15) - (k27 + k27) + m * k17 - (k3 + k13 * k10)) / k11;
+    out[13] = (-(k19 * k10) - (k28 + k28 + k3 * k2) - k23 * k26 + m * k21) / k11;
+    out[14] = m * k24 / k11;
+    out[15] = m * k25 / k11;
+    out[16] = k0 + k0;
+    out[17] = k20;
+    out[18] = k6 / k1;
+    out[19] = (b * u2 - b * ((u2 * k1 - x0 * k6 + x * k6) / k1)) / k1;
+    out[20] = (-(a * x0) + a * x) / k1;
+    out[21] = k1 / k1;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -493,7 +510,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 147 operations before the elimination.
+/// The Jacobian body costs 118 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -636,7 +653,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 34;
+pub const U_DOT_OPS: usize = 29;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

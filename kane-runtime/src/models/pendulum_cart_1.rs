@@ -2,14 +2,14 @@
 // Model `pendulum_cart_1`: Planar 1-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 5 adds, 20 muls, 3 divs, 1 sincos (29 total)
+//   u_dot: 5 adds, 12 muls, 3 divs, 1 sincos (21 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 3 adds, 18 muls, 0 divs, 1 sin (22 total)
-//   linearize (Jacobians, before the elimination): 16 adds, 61 muls, 10 divs, 1 sincos (88 total)
+//   energy: 3 adds, 14 muls, 0 divs, 1 sin (18 total)
+//   linearize (Jacobians, before the elimination): 16 adds, 29 muls, 10 divs, 1 sincos (56 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_1";
@@ -116,13 +116,16 @@ pub fn u_dot(
     let g = p[3];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = F + m1 * l1 * u1 * u1 * k1;
-    let k3 = m0 + m1;
-    let k4 = -(m1 * l1 * k0) / k3;
-    let k5 = -(m1 * l1 * k4 * k0) - m1 * l1 * l1;
-    let k6 = m1 * l1 * g * k1 + k4 * k2;
-    out[0] = (-(k2 * k5) - m1 * l1 * k0 * k6) / -(k3 * k5);
-    out[1] = -k6 / -k5;
+    let k2 = m1 * l1;
+    let k3 = k0 * k2;
+    let k4 = k2 * k1;
+    let k5 = F + u1 * u1 * k4;
+    let k6 = m0 + m1;
+    let k7 = -k3 / k6;
+    let k8 = k5 * k7 + g * k4;
+    let k9 = -(l1 * k2) - k7 * k3;
+    out[0] = (-(k3 * k8) - k5 * k9) / -(k6 * k9);
+    out[1] = -k8 / -k9;
     check_finite(out, "u_dot")
 }
 
@@ -279,10 +282,11 @@ pub fn energy(
     let m1 = p[1];
     let l1 = p[2];
     let g = p[3];
-    let k0 = ::libm::sin(q1);
-    out[0] = -(m1 * l1 * u0 * u1 * k0) + 0.5 * m1 * l1 * l1 * u1 * u1
-        + 0.5 * m0 * u0 * u0 + 0.5 * m1 * u0 * u0;
-    out[1] = m1 * l1 * g * k0;
+    let k0 = u0 * u0;
+    let k1 = m1 * l1;
+    let k2 = ::libm::sin(q1) * k1;
+    out[0] = 0.5 * m1 * k0 - u0 * u1 * k2 + 0.5 * m0 * k0 + 0.5 * l1 * u1 * u1 * k1;
+    out[1] = g * k2;
     check_finite(out, "energy")
 }
 
@@ -377,20 +381,25 @@ fn linearize_jacobians(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m0 + m1;
-    let k3 = -(m1 * l1 * k0) / k2;
-    let k4 = F + m1 * l1 * u1 * u1 * k1;
-    let k5 = m1 * l1 * g * k1 + k3 * k4;
-    let k6 = -(m1 * l1 * k1) / k2;
-    let k7 = -(m1 * l1 * u1 * u1 * k3 * k0) - m1 * l1 * g * k0 + k4 * k6;
-    let k8 = -(m1 * l1 * k3 * k0);
-    let k9 = k8 - m1 * l1 * l1;
-    let k10 = m1 * l1 * k0 * k6 + m1 * l1 * k3 * k1;
-    let k11 = -(k2 * k9);
-    let k12 = m1 * l1 * u1 * k1;
-    let k13 = k12 + k12;
-    let k14 = -k9;
+    let k0 = m0 + m1;
+    let k1 = m1 * l1;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k1 * k3;
+    let k5 = -k4 / k0;
+    let k6 = k2 * k1;
+    let k7 = -k6 / k0;
+    let k8 = k5 * k6 + k7 * k4;
+    let k9 = u1 * u1;
+    let k10 = F + k9 * k4;
+    let k11 = k7 * k10 + g * k4;
+    let k12 = k7 * k6;
+    let k13 = -k12;
+    let k14 = -(l1 * k1) + k13;
+    let k15 = -(k0 * k14);
+    let k16 = k5 * k10 - k12 * k9 - g * k6;
+    let k17 = u1 * k4;
+    let k18 = k17 + k17;
+    let k19 = -k14;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -402,17 +411,16 @@ fn linearize_jacobians(
     out[8] = 1.0;
     out[9] = 0.0;
     out[10] = 0.0;
-    out[11] = (-(m1 * l1 * k5 * k1 + m1 * l1 * k7 * k0)
-        - (-(m1 * l1 * u1 * u1 * k0 * k9) - k10 * k4)
-        - (-(k4 * k9) - m1 * l1 * k0 * k5) / k11 * k2 * k10) / k11;
+    out[11] = (-(k0 * k8 * ((-(k6 * k11) - k14 * k10) / k15)) - (k16 * k6 + k11 * k4)
+        - (-(k14 * k9 * k6) - k8 * k10)) / k15;
     out[12] = 0.0;
-    out[13] = (-(k13 * k9) - m1 * l1 * k3 * k0 * k13) / k11;
-    out[14] = (k8 + k14) / k11;
+    out[13] = (-(k18 * k12) - k18 * k14) / k15;
+    out[14] = (k19 + k13) / k15;
     out[15] = 0.0;
-    out[16] = (-k7 - k10 * (-k5 / k14)) / k14;
+    out[16] = (-k16 - -k11 / k19 * k8) / k19;
     out[17] = 0.0;
-    out[18] = -(k3 * k13) / k14;
-    out[19] = -k3 / k14;
+    out[18] = -(k18 * k7) / k19;
+    out[19] = -k7 / k19;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -435,7 +443,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 88 operations before the elimination.
+/// The Jacobian body costs 56 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -584,7 +592,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 29;
+pub const U_DOT_OPS: usize = 21;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,13 +2,13 @@
 // Model `pendulum_cart_10`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 905 adds, 2457 muls, 11 divs, 10 sincos (3383 total)
+//   u_dot (incl. LDL^T solve): 905 adds, 1283 muls, 11 divs, 10 sincos (2209 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 504 adds, 2673 muls, 0 divs, 10 sincos (3187 total)
+//   energy: 504 adds, 699 muls, 0 divs, 10 sincos (1213 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_10";
@@ -217,125 +217,198 @@ pub fn linear_system(
     let l10 = p[20];
     let g = p[21];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k0 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
     let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(l1 * k0 * k1);
+    let k3 = -(k0 * k1);
     let (k4, k5) = ::libm::sincos(q2);
-    let k6 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k7 = -(l2 * k4 * k6);
-    let k8 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(l3 * k8 * k9);
+    let k6 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let k7 = -(k4 * k6);
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let k11 = -(k8 * k10);
     let (k12, k13) = ::libm::sincos(q4);
-    let k14 = m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k15 = -(l4 * k12 * k14);
-    let k16 = m5 + m6 + m7 + m8 + m9 + m10;
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(l5 * k16 * k17);
+    let k14 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let k15 = -(k12 * k14);
+    let (k16, k17) = ::libm::sincos(q5);
+    let k18 = l5 * (m5 + m6 + m7 + m8 + m9 + m10);
+    let k19 = -(k16 * k18);
     let (k20, k21) = ::libm::sincos(q6);
-    let k22 = m6 + m7 + m8 + m9 + m10;
-    let k23 = -(l6 * k20 * k22);
+    let k22 = l6 * (m6 + m7 + m8 + m9 + m10);
+    let k23 = -(k20 * k22);
     let (k24, k25) = ::libm::sincos(q7);
-    let k26 = m7 + m8 + m9 + m10;
-    let k27 = -(l7 * k24 * k26);
-    let k28 = m8 + m9 + m10;
+    let k26 = l7 * (m7 + m8 + m9 + m10);
+    let k27 = -(k24 * k26);
+    let k28 = l8 * (m8 + m9 + m10);
     let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(l8 * k28 * k29);
-    let k32 = m9 + m10;
+    let k31 = -(k28 * k29);
+    let k32 = l9 * (m9 + m10);
     let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(l9 * k32 * k33);
+    let k35 = -(k32 * k33);
     let (k36, k37) = ::libm::sincos(q10);
-    let k38 = -(m10 * l10 * k36);
-    let k39 = l1 * l2 * (k5 * k2 + k4 * k1) * k6;
-    let k40 = l1 * l3 * (k9 * k1 + k10 * k2) * k8;
-    let k41 = l1 * l4 * k14 * (k13 * k2 + k1 * k12);
-    let k42 = l1 * l5 * k16 * (k18 * k2 + k1 * k17);
-    let k43 = l1 * l6 * (k20 * k1 + k21 * k2) * k22;
-    let k44 = l1 * l7 * (k24 * k1 + k25 * k2) * k26;
-    let k45 = l1 * l8 * (k1 * k29 + k30 * k2) * k28;
-    let k46 = l1 * l9 * k32 * (k1 * k33 + k34 * k2);
-    let k47 = m10 * l1 * l10 * (k2 * k37 + k36 * k1);
-    let k48 = l2 * l3 * (k10 * k5 + k4 * k9) * k8;
-    let k49 = l2 * l4 * (k4 * k12 + k5 * k13) * k14;
-    let k50 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
-    let k51 = l2 * l6 * (k5 * k21 + k20 * k4) * k22;
-    let k52 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
-    let k53 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
-    let k54 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
-    let k55 = m10 * l2 * l10 * (k5 * k37 + k4 * k36);
-    let k56 = l3 * l4 * (k10 * k13 + k9 * k12) * k14;
-    let k57 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
-    let k58 = l3 * l6 * k22 * (k20 * k9 + k10 * k21);
-    let k59 = l3 * l7 * (k24 * k9 + k10 * k25) * k26;
-    let k60 = l3 * l8 * k28 * (k9 * k29 + k10 * k30);
-    let k61 = l3 * l9 * k32 * (k9 * k33 + k34 * k10);
-    let k62 = m10 * l3 * l10 * (k9 * k36 + k10 * k37);
-    let k63 = l4 * l5 * (k18 * k13 + k12 * k17) * k16;
-    let k64 = l4 * l6 * k22 * (k20 * k12 + k21 * k13);
-    let k65 = l4 * l7 * k26 * (k25 * k13 + k24 * k12);
-    let k66 = l4 * l8 * (k30 * k13 + k12 * k29) * k28;
-    let k67 = l4 * l9 * (k33 * k12 + k34 * k13) * k32;
-    let k68 = m10 * l4 * l10 * (k36 * k12 + k13 * k37);
-    let k69 = l5 * l6 * (k20 * k17 + k18 * k21) * k22;
-    let k70 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
-    let k71 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
-    let k72 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
-    let k73 = m10 * l5 * l10 * (k18 * k37 + k36 * k17);
-    let k74 = l6 * l7 * (k20 * k24 + k25 * k21) * k26;
-    let k75 = l6 * l8 * (k30 * k21 + k20 * k29) * k28;
-    let k76 = l6 * l9 * k32 * (k34 * k21 + k20 * k33);
-    let k77 = m10 * l6 * l10 * (k21 * k37 + k20 * k36);
-    let k78 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
-    let k79 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
-    let k80 = m10 * l7 * l10 * (k24 * k36 + k25 * k37);
-    let k81 = l8 * l9 * (k34 * k30 + k33 * k29) * k32;
-    let k82 = m10 * l8 * l10 * (k30 * k37 + k36 * k29);
-    let k83 = m10 * l9 * l10 * (k36 * k33 + k34 * k37);
-    let k84 = k4 * k2 - k5 * k1;
-    let k85 = -(k30 * k1) + k29 * k2;
-    let k86 = -(k18 * k1) + k17 * k2;
-    let k87 = -(k25 * k1) + k24 * k2;
-    let k88 = -(k21 * k1) + k20 * k2;
-    let k89 = k12 * k2 - k13 * k1;
-    let k90 = k36 * k2 - k1 * k37;
-    let k91 = k33 * k2 - k34 * k1;
-    let k92 = -(k10 * k1) + k9 * k2;
-    let k93 = k5 * k24 - k25 * k4;
-    let k94 = -(k4 * k18) + k5 * k17;
-    let k95 = -(k10 * k4) + k5 * k9;
-    let k96 = -(k4 * k21) + k5 * k20;
-    let k97 = -(k30 * k4) + k5 * k29;
-    let k98 = k5 * k12 - k4 * k13;
-    let k99 = k5 * k33 - k34 * k4;
-    let k100 = -(k4 * k37) + k5 * k36;
-    let k101 = k10 * k12 - k9 * k13;
-    let k102 = k10 * k29 - k30 * k9;
-    let k103 = k10 * k17 - k18 * k9;
-    let k104 = k10 * k24 - k25 * k9;
-    let k105 = k10 * k20 - k9 * k21;
-    let k106 = k10 * k33 - k34 * k9;
-    let k107 = -(k9 * k37) + k10 * k36;
-    let k108 = -(k18 * k12) + k13 * k17;
-    let k109 = k20 * k13 - k21 * k12;
-    let k110 = k13 * k33 - k34 * k12;
-    let k111 = k13 * k29 - k30 * k12;
-    let k112 = -(k12 * k37) + k13 * k36;
-    let k113 = -(k25 * k12) + k24 * k13;
-    let k114 = -(k30 * k17) + k18 * k29;
-    let k115 = -(k21 * k17) + k20 * k18;
-    let k116 = k18 * k36 - k17 * k37;
-    let k117 = -(k25 * k17) + k24 * k18;
-    let k118 = k18 * k33 - k34 * k17;
-    let k119 = k21 * k29 - k30 * k20;
-    let k120 = -(k20 * k37) + k21 * k36;
-    let k121 = -(k20 * k25) + k24 * k21;
-    let k122 = -(k34 * k20) + k21 * k33;
-    let k123 = k25 * k29 - k30 * k24;
-    let k124 = -(k24 * k37) + k25 * k36;
-    let k125 = -(k34 * k24) + k25 * k33;
-    let k126 = k30 * k36 - k29 * k37;
-    let k127 = -(k34 * k29) + k30 * k33;
-    let k128 = -(k33 * k37) + k34 * k36;
+    let k38 = m10 * l10;
+    let k39 = -(k36 * k38);
+    let k40 = l1 * (k5 * k2 + k4 * k1) * k6;
+    let k41 = l1 * (k8 * k1 + k9 * k2) * k10;
+    let k42 = l1 * (k13 * k2 + k1 * k12) * k14;
+    let k43 = l1 * k18 * (k17 * k2 + k1 * k16);
+    let k44 = l1 * (k20 * k1 + k21 * k2) * k22;
+    let k45 = l1 * (k24 * k1 + k25 * k2) * k26;
+    let k46 = l1 * k28 * (k1 * k29 + k30 * k2);
+    let k47 = l1 * k32 * (k1 * k33 + k34 * k2);
+    let k48 = l1 * (k2 * k37 + k36 * k1) * k38;
+    let k49 = l2 * (k9 * k5 + k4 * k8) * k10;
+    let k50 = l2 * (k4 * k12 + k5 * k13) * k14;
+    let k51 = l2 * (k5 * k17 + k4 * k16) * k18;
+    let k52 = l2 * (k5 * k21 + k20 * k4) * k22;
+    let k53 = l2 * (k5 * k25 + k24 * k4) * k26;
+    let k54 = l2 * k28 * (k4 * k29 + k5 * k30);
+    let k55 = l2 * (k34 * k5 + k4 * k33) * k32;
+    let k56 = l2 * (k5 * k37 + k4 * k36) * k38;
+    let k57 = l3 * (k9 * k13 + k8 * k12) * k14;
+    let k58 = l3 * (k8 * k16 + k9 * k17) * k18;
+    let k59 = l3 * (k20 * k8 + k9 * k21) * k22;
+    let k60 = l3 * (k24 * k8 + k9 * k25) * k26;
+    let k61 = l3 * k28 * (k8 * k29 + k9 * k30);
+    let k62 = l3 * k32 * (k8 * k33 + k34 * k9);
+    let k63 = l3 * (k8 * k36 + k9 * k37) * k38;
+    let k64 = l4 * (k17 * k13 + k12 * k16) * k18;
+    let k65 = l4 * (k20 * k12 + k21 * k13) * k22;
+    let k66 = l4 * (k25 * k13 + k24 * k12) * k26;
+    let k67 = l4 * (k30 * k13 + k12 * k29) * k28;
+    let k68 = l4 * (k33 * k12 + k34 * k13) * k32;
+    let k69 = l4 * k38 * (k36 * k12 + k13 * k37);
+    let k70 = l5 * (k20 * k16 + k17 * k21) * k22;
+    let k71 = l5 * k26 * (k25 * k17 + k24 * k16);
+    let k72 = l5 * k28 * (k30 * k17 + k16 * k29);
+    let k73 = l5 * k32 * (k33 * k16 + k34 * k17);
+    let k74 = l5 * k38 * (k17 * k37 + k36 * k16);
+    let k75 = l6 * (k20 * k24 + k25 * k21) * k26;
+    let k76 = l6 * (k30 * k21 + k20 * k29) * k28;
+    let k77 = l6 * k32 * (k34 * k21 + k20 * k33);
+    let k78 = l6 * k38 * (k21 * k37 + k20 * k36);
+    let k79 = l7 * k28 * (k30 * k25 + k24 * k29);
+    let k80 = l7 * k32 * (k24 * k33 + k34 * k25);
+    let k81 = l7 * (k24 * k36 + k25 * k37) * k38;
+    let k82 = l8 * (k34 * k30 + k33 * k29) * k32;
+    let k83 = l8 * k38 * (k30 * k37 + k36 * k29);
+    let k84 = l9 * (k36 * k33 + k34 * k37) * k38;
+    let k85 = l3 * u3 * u3;
+    let k86 = m9 * k85;
+    let k87 = l6 * u6 * u6;
+    let k88 = m7 * k87;
+    let k89 = u7 * l7 * u7;
+    let k90 = m7 * k89;
+    let k91 = l8 * u8 * u8;
+    let k92 = m8 * k91;
+    let k93 = u2 * l2 * u2;
+    let k94 = k5 * k93;
+    let k95 = l5 * u5 * u5;
+    let k96 = m5 * k95;
+    let k97 = m8 * k85;
+    let k98 = u10 * u10 * k38;
+    let k99 = l4 * u4 * u4;
+    let k100 = m4 * k99;
+    let k101 = m9 * k89;
+    let k102 = m9 * k87;
+    let k103 = m6 * k99;
+    let k104 = m7 * k99;
+    let k105 = m10 * k91;
+    let k106 = m5 * k85;
+    let k107 = l1 * u1 * u1;
+    let k108 = k107 * k2;
+    let k109 = m10 * k87;
+    let k110 = m3 * k85;
+    let k111 = m10 * k89;
+    let k112 = m6 * k87;
+    let k113 = m8 * k95;
+    let k114 = m10 * k85;
+    let k115 = m9 * k99;
+    let k116 = m8 * k87;
+    let k117 = m10 * k95;
+    let k118 = m9 * k95;
+    let k119 = l9 * u9 * u9;
+    let k120 = m9 * k119;
+    let k121 = m8 * k99;
+    let k122 = m7 * k85;
+    let k123 = m4 * k85;
+    let k124 = m6 * k85;
+    let k125 = m10 * k99;
+    let k126 = m8 * k89;
+    let k127 = m10 * k119;
+    let k128 = m7 * k95;
+    let k129 = m6 * k95;
+    let k130 = m5 * k99;
+    let k131 = m9 * k91;
+    let k132 = -(k9 * k1) + k8 * k2;
+    let k133 = -(k21 * k1) + k20 * k2;
+    let k134 = g * k2;
+    let k135 = -(k25 * k1) + k24 * k2;
+    let k136 = k4 * k2 - k5 * k1;
+    let k137 = k136 * k93;
+    let k138 = -(k30 * k1) + k29 * k2;
+    let k139 = k33 * k2 - k34 * k1;
+    let k140 = -(k17 * k1) + k16 * k2;
+    let k141 = k12 * k2 - k13 * k1;
+    let k142 = k36 * k2 - k1 * k37;
+    let k143 = k107 * k136;
+    let k144 = g * k5;
+    let k145 = -(k4 * k21) + k5 * k20;
+    let k146 = k5 * k12 - k4 * k13;
+    let k147 = -(k9 * k4) + k5 * k8;
+    let k148 = k5 * k24 - k25 * k4;
+    let k149 = -(k4 * k17) + k5 * k16;
+    let k150 = k5 * k33 - k34 * k4;
+    let k151 = -(k30 * k4) + k5 * k29;
+    let k152 = -(k4 * k37) + k5 * k36;
+    let k153 = k9 * k12 - k8 * k13;
+    let k154 = k93 * k147;
+    let k155 = k9 * k24 - k25 * k8;
+    let k156 = k107 * k132;
+    let k157 = k9 * k29 - k30 * k8;
+    let k158 = k9 * k20 - k8 * k21;
+    let k159 = k9 * k16 - k17 * k8;
+    let k160 = k9 * k33 - k34 * k8;
+    let k161 = -(k8 * k37) + k9 * k36;
+    let k162 = g * k9;
+    let k163 = g * k13;
+    let k164 = k13 * k29 - k30 * k12;
+    let k165 = k20 * k13 - k21 * k12;
+    let k166 = -(k17 * k12) + k13 * k16;
+    let k167 = -(k12 * k37) + k13 * k36;
+    let k168 = k146 * k93;
+    let k169 = k13 * k33 - k34 * k12;
+    let k170 = -(k25 * k12) + k24 * k13;
+    let k171 = k141 * k107;
+    let k172 = g * k17;
+    let k173 = -(k25 * k16) + k24 * k17;
+    let k174 = k140 * k107;
+    let k175 = k93 * k149;
+    let k176 = -(k30 * k16) + k17 * k29;
+    let k177 = k17 * k33 - k34 * k16;
+    let k178 = -(k21 * k16) + k20 * k17;
+    let k179 = k17 * k36 - k16 * k37;
+    let k180 = k133 * k107;
+    let k181 = -(k34 * k20) + k21 * k33;
+    let k182 = -(k20 * k25) + k24 * k21;
+    let k183 = k145 * k93;
+    let k184 = g * k21;
+    let k185 = k21 * k29 - k30 * k20;
+    let k186 = -(k20 * k37) + k21 * k36;
+    let k187 = k148 * k93;
+    let k188 = k135 * k107;
+    let k189 = -(k34 * k24) + k25 * k33;
+    let k190 = g * k25;
+    let k191 = k25 * k29 - k30 * k24;
+    let k192 = -(k24 * k37) + k25 * k36;
+    let k193 = g * k30;
+    let k194 = k30 * k36 - k29 * k37;
+    let k195 = k138 * k107;
+    let k196 = k151 * k93;
+    let k197 = -(k34 * k29) + k30 * k33;
+    let k198 = g * k34;
+    let k199 = k93 * k150;
+    let k200 = k139 * k107;
+    let k201 = -(k33 * k37) + k34 * k36;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
     t_matrix[0][1] = k3;
     t_matrix[0][2] = k7;
@@ -346,324 +419,229 @@ pub fn linear_system(
     t_matrix[0][7] = k27;
     t_matrix[0][8] = k31;
     t_matrix[0][9] = k35;
-    t_matrix[0][10] = k38;
+    t_matrix[0][10] = k39;
     t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k39;
-    t_matrix[1][3] = k40;
-    t_matrix[1][4] = k41;
-    t_matrix[1][5] = k42;
-    t_matrix[1][6] = k43;
-    t_matrix[1][7] = k44;
-    t_matrix[1][8] = k45;
-    t_matrix[1][9] = k46;
-    t_matrix[1][10] = k47;
+    t_matrix[1][1] = l1 * k0;
+    t_matrix[1][2] = k40;
+    t_matrix[1][3] = k41;
+    t_matrix[1][4] = k42;
+    t_matrix[1][5] = k43;
+    t_matrix[1][6] = k44;
+    t_matrix[1][7] = k45;
+    t_matrix[1][8] = k46;
+    t_matrix[1][9] = k47;
+    t_matrix[1][10] = k48;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k39;
-    t_matrix[2][2] = l2 * l2 * k6;
-    t_matrix[2][3] = k48;
-    t_matrix[2][4] = k49;
-    t_matrix[2][5] = k50;
-    t_matrix[2][6] = k51;
-    t_matrix[2][7] = k52;
-    t_matrix[2][8] = k53;
-    t_matrix[2][9] = k54;
-    t_matrix[2][10] = k55;
+    t_matrix[2][1] = k40;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k49;
+    t_matrix[2][4] = k50;
+    t_matrix[2][5] = k51;
+    t_matrix[2][6] = k52;
+    t_matrix[2][7] = k53;
+    t_matrix[2][8] = k54;
+    t_matrix[2][9] = k55;
+    t_matrix[2][10] = k56;
     t_matrix[3][0] = k11;
-    t_matrix[3][1] = k40;
-    t_matrix[3][2] = k48;
-    t_matrix[3][3] = l3 * l3 * k8;
-    t_matrix[3][4] = k56;
-    t_matrix[3][5] = k57;
-    t_matrix[3][6] = k58;
-    t_matrix[3][7] = k59;
-    t_matrix[3][8] = k60;
-    t_matrix[3][9] = k61;
-    t_matrix[3][10] = k62;
+    t_matrix[3][1] = k41;
+    t_matrix[3][2] = k49;
+    t_matrix[3][3] = l3 * k10;
+    t_matrix[3][4] = k57;
+    t_matrix[3][5] = k58;
+    t_matrix[3][6] = k59;
+    t_matrix[3][7] = k60;
+    t_matrix[3][8] = k61;
+    t_matrix[3][9] = k62;
+    t_matrix[3][10] = k63;
     t_matrix[4][0] = k15;
-    t_matrix[4][1] = k41;
-    t_matrix[4][2] = k49;
-    t_matrix[4][3] = k56;
-    t_matrix[4][4] = l4 * l4 * k14;
-    t_matrix[4][5] = k63;
-    t_matrix[4][6] = k64;
-    t_matrix[4][7] = k65;
-    t_matrix[4][8] = k66;
-    t_matrix[4][9] = k67;
-    t_matrix[4][10] = k68;
+    t_matrix[4][1] = k42;
+    t_matrix[4][2] = k50;
+    t_matrix[4][3] = k57;
+    t_matrix[4][4] = l4 * k14;
+    t_matrix[4][5] = k64;
+    t_matrix[4][6] = k65;
+    t_matrix[4][7] = k66;
+    t_matrix[4][8] = k67;
+    t_matrix[4][9] = k68;
+    t_matrix[4][10] = k69;
     t_matrix[5][0] = k19;
-    t_matrix[5][1] = k42;
-    t_matrix[5][2] = k50;
-    t_matrix[5][3] = k57;
-    t_matrix[5][4] = k63;
-    t_matrix[5][5] = l5 * l5 * k16;
-    t_matrix[5][6] = k69;
-    t_matrix[5][7] = k70;
-    t_matrix[5][8] = k71;
-    t_matrix[5][9] = k72;
-    t_matrix[5][10] = k73;
+    t_matrix[5][1] = k43;
+    t_matrix[5][2] = k51;
+    t_matrix[5][3] = k58;
+    t_matrix[5][4] = k64;
+    t_matrix[5][5] = l5 * k18;
+    t_matrix[5][6] = k70;
+    t_matrix[5][7] = k71;
+    t_matrix[5][8] = k72;
+    t_matrix[5][9] = k73;
+    t_matrix[5][10] = k74;
     t_matrix[6][0] = k23;
-    t_matrix[6][1] = k43;
-    t_matrix[6][2] = k51;
-    t_matrix[6][3] = k58;
-    t_matrix[6][4] = k64;
-    t_matrix[6][5] = k69;
-    t_matrix[6][6] = l6 * l6 * k22;
-    t_matrix[6][7] = k74;
-    t_matrix[6][8] = k75;
-    t_matrix[6][9] = k76;
-    t_matrix[6][10] = k77;
+    t_matrix[6][1] = k44;
+    t_matrix[6][2] = k52;
+    t_matrix[6][3] = k59;
+    t_matrix[6][4] = k65;
+    t_matrix[6][5] = k70;
+    t_matrix[6][6] = l6 * k22;
+    t_matrix[6][7] = k75;
+    t_matrix[6][8] = k76;
+    t_matrix[6][9] = k77;
+    t_matrix[6][10] = k78;
     t_matrix[7][0] = k27;
-    t_matrix[7][1] = k44;
-    t_matrix[7][2] = k52;
-    t_matrix[7][3] = k59;
-    t_matrix[7][4] = k65;
-    t_matrix[7][5] = k70;
-    t_matrix[7][6] = k74;
-    t_matrix[7][7] = l7 * l7 * k26;
-    t_matrix[7][8] = k78;
-    t_matrix[7][9] = k79;
-    t_matrix[7][10] = k80;
+    t_matrix[7][1] = k45;
+    t_matrix[7][2] = k53;
+    t_matrix[7][3] = k60;
+    t_matrix[7][4] = k66;
+    t_matrix[7][5] = k71;
+    t_matrix[7][6] = k75;
+    t_matrix[7][7] = l7 * k26;
+    t_matrix[7][8] = k79;
+    t_matrix[7][9] = k80;
+    t_matrix[7][10] = k81;
     t_matrix[8][0] = k31;
-    t_matrix[8][1] = k45;
-    t_matrix[8][2] = k53;
-    t_matrix[8][3] = k60;
-    t_matrix[8][4] = k66;
-    t_matrix[8][5] = k71;
-    t_matrix[8][6] = k75;
-    t_matrix[8][7] = k78;
-    t_matrix[8][8] = l8 * l8 * k28;
-    t_matrix[8][9] = k81;
-    t_matrix[8][10] = k82;
+    t_matrix[8][1] = k46;
+    t_matrix[8][2] = k54;
+    t_matrix[8][3] = k61;
+    t_matrix[8][4] = k67;
+    t_matrix[8][5] = k72;
+    t_matrix[8][6] = k76;
+    t_matrix[8][7] = k79;
+    t_matrix[8][8] = l8 * k28;
+    t_matrix[8][9] = k82;
+    t_matrix[8][10] = k83;
     t_matrix[9][0] = k35;
-    t_matrix[9][1] = k46;
-    t_matrix[9][2] = k54;
-    t_matrix[9][3] = k61;
-    t_matrix[9][4] = k67;
-    t_matrix[9][5] = k72;
-    t_matrix[9][6] = k76;
-    t_matrix[9][7] = k79;
-    t_matrix[9][8] = k81;
-    t_matrix[9][9] = l9 * l9 * k32;
-    t_matrix[9][10] = k83;
-    t_matrix[10][0] = k38;
-    t_matrix[10][1] = k47;
-    t_matrix[10][2] = k55;
-    t_matrix[10][3] = k62;
-    t_matrix[10][4] = k68;
-    t_matrix[10][5] = k73;
-    t_matrix[10][6] = k77;
-    t_matrix[10][7] = k80;
-    t_matrix[10][8] = k82;
-    t_matrix[10][9] = k83;
-    t_matrix[10][10] = m10 * l10 * l10;
-    rhs[0] = (F + m4 * l4 * u4 * u4 * k13 + m3 * l3 * u3 * u3 * k10
-        + m2 * l1 * u1 * u1 * k2 + m6 * l3 * u3 * u3 * k10 + m1 * l1 * u1 * u1 * k2
-        + m5 * l1 * u1 * u1 * k2 + m10 * l1 * u1 * u1 * k2 + m6 * l2 * u2 * u2 * k5
-        + m5 * l4 * u4 * u4 * k13 + m7 * l3 * u3 * u3 * k10 + m10 * l6 * u6 * u6 * k21
-        + m3 * l1 * u1 * u1 * k2 + m10 * l9 * u9 * u9 * k34 + m8 * l6 * u6 * u6 * k21
-        + m9 * l4 * u4 * u4 * k13)
-        + (m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30 + m8 * l2 * u2 * u2 * k5
-            + m10 * l2 * u2 * u2 * k5 + m8 * l3 * u3 * u3 * k10 + m5 * l2 * u2 * u2 * k5
-            + m8 * l1 * u1 * u1 * k2 + m7 * l7 * u7 * u7 * k25 + m7 * l5 * u5 * u5 * k18
-            + m7 * l1 * u1 * u1 * k2 + m4 * l3 * u3 * u3 * k10 + m4 * l1 * u1 * u1 * k2
-            + m8 * l7 * u7 * u7 * k25 + m7 * l4 * u4 * u4 * k13 + m7 * l6 * u6 * u6 * k21
-            + m6 * l4 * u4 * u4 * k13)
-        + (m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m10 * l5 * u5 * u5 * k18
-            + m10 * l7 * u7 * u7 * k25 + m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18
-            + m10 * l4 * u4 * u4 * k13 + m9 * l6 * u6 * u6 * k21
-            + m9 * l5 * u5 * u5 * k18 + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k21
-            + m9 * l3 * u3 * u3 * k10 + m8 * l4 * u4 * u4 * k13 + m8 * l8 * u8 * u8 * k30
-            + m9 * l1 * u1 * u1 * k2 + m6 * l1 * u1 * u1 * k2)
-        + (m3 * l2 * u2 * u2 * k5 + m9 * l9 * u9 * u9 * k34 + m10 * l8 * u8 * u8 * k30
-            + m10 * l3 * u3 * u3 * k10 + m9 * l7 * u7 * u7 * k25
-            + m5 * l3 * u3 * u3 * k10 + m10 * l10 * u10 * u10 * k37
-            + m7 * l2 * u2 * u2 * k5);
+    t_matrix[9][1] = k47;
+    t_matrix[9][2] = k55;
+    t_matrix[9][3] = k62;
+    t_matrix[9][4] = k68;
+    t_matrix[9][5] = k73;
+    t_matrix[9][6] = k77;
+    t_matrix[9][7] = k80;
+    t_matrix[9][8] = k82;
+    t_matrix[9][9] = l9 * k32;
+    t_matrix[9][10] = k84;
+    t_matrix[10][0] = k39;
+    t_matrix[10][1] = k48;
+    t_matrix[10][2] = k56;
+    t_matrix[10][3] = k63;
+    t_matrix[10][4] = k69;
+    t_matrix[10][5] = k74;
+    t_matrix[10][6] = k78;
+    t_matrix[10][7] = k81;
+    t_matrix[10][8] = k83;
+    t_matrix[10][9] = k84;
+    t_matrix[10][10] = l10 * k38;
+    rhs[0] = (F + k9 * k86 + k21 * k88 + k25 * k90 + k30 * k92 + m4 * k94 + k17 * k96
+        + k9 * k97 + k37 * k98 + k13 * k100 + k101 * k25 + k21 * k102 + k103 * k13
+        + k13 * k104 + k30 * k105 + k106 * k9)
+        + (m8 * k108 + k21 * k109 + m4 * k108 + m6 * k108 + k9 * k110 + m3 * k108
+            + m9 * k108 + k25 * k111 + m1 * k108 + k21 * k112 + k17 * k113 + k9 * k114
+            + k13 * k115 + k21 * k116 + k17 * k117 + m3 * k94)
+        + (k118 * k17 + m10 * k108 + m7 * k108 + m5 * k108 + k34 * k120 + m5 * k94
+            + k121 * k13 + k9 * k122 + m6 * k94 + k9 * k123 + m2 * k94 + m8 * k94
+            + k9 * k124 + k125 * k13 + k25 * k126 + k34 * k127)
+        + (k128 * k17 + k17 * k129 + m2 * k108 + m9 * k94 + k130 * k13 + m7 * k94
+            + k30 * k131 + m10 * k94);
     rhs[1] = l1
-        * ((m5 * l2 * u2 * u2 * k84 + m8 * l8 * u8 * u8 * k85 + m9 * l5 * u5 * u5 * k86
-            + m7 * l2 * u2 * u2 * k84 + m7 * l7 * u7 * u7 * k87
-            + m10 * l6 * u6 * u6 * k88 + m4 * l2 * u2 * u2 * k84
-            + m5 * l4 * u4 * u4 * k89 + m8 * l6 * u6 * u6 * k88
-            + m10 * l10 * u10 * u10 * k90 + m9 * l9 * u9 * u9 * k91 - m8 * g * k2
-            + m5 * l5 * u5 * u5 * k86 - m2 * g * k2 + m6 * l6 * u6 * u6 * k88
-            - m4 * g * k2)
-            + (m9 * l2 * u2 * u2 * k84 + m6 * l3 * u3 * u3 * k92
-                + m6 * l4 * u4 * u4 * k89 + m10 * l4 * u4 * u4 * k89
-                + m8 * l4 * u4 * u4 * k89 + m4 * l4 * u4 * u4 * k89
-                + m7 * l3 * u3 * u3 * k92 + m9 * l3 * u3 * u3 * k92 - m1 * g * k2
-                + m7 * l5 * u5 * u5 * k86 - m9 * g * k2 + m9 * l8 * u8 * u8 * k85
-                + m5 * l3 * u3 * u3 * k92 + m10 * l8 * u8 * u8 * k85
-                + m8 * l7 * u7 * u7 * k87 + m7 * l4 * u4 * u4 * k89)
-            + (m9 * l6 * u6 * u6 * k88 + m8 * l5 * u5 * u5 * k86
-                + m3 * l2 * u2 * u2 * k84 + m10 * l9 * u9 * u9 * k91
-                + m2 * l2 * u2 * u2 * k84 + m7 * l6 * u6 * u6 * k88 - m6 * g * k2
-                + m10 * l2 * u2 * u2 * k84 + m9 * l4 * u4 * u4 * k89
-                + m8 * l2 * u2 * u2 * k84 + m3 * l3 * u3 * u3 * k92
-                + m10 * l3 * u3 * u3 * k92 + m6 * l2 * u2 * u2 * k84 - m10 * g * k2
-                + m6 * l5 * u5 * u5 * k86 - m7 * g * k2)
-            + (m4 * l3 * u3 * u3 * k92 + m10 * l7 * u7 * u7 * k87 - m3 * g * k2
-                + m8 * l3 * u3 * u3 * k92 - m5 * g * k2 + m10 * l5 * u5 * u5 * k86
-                + m9 * l7 * u7 * u7 * k87));
+        * ((k114 * k132 + k133 * k102 - m5 * k134 + k135 * k126 + k123 * k132
+            + k135 * k111 - m10 * k134 + m9 * k137 - m3 * k134 + k138 * k131
+            + k139 * k120 - m7 * k134 + k128 * k140 + k141 * k121 + k97 * k132
+            + m3 * k137)
+            + (-(m1 * k134) + k141 * k115 + k122 * k132 + k139 * k127 + k138 * k92
+                + k141 * k100 + m4 * k137 + k96 * k140 + k124 * k132 + m7 * k137
+                + k141 * k103 + k141 * k125 + k86 * k132 + m5 * k137 + m10 * k137
+                + k133 * k88)
+            + (k118 * k140 + k141 * k130 + k135 * k90 + m6 * k137 + k140 * k113
+                + k142 * k98 + k141 * k104 - m4 * k134 + k133 * k109 - m8 * k134
+                + m2 * k137 + k138 * k105 - m6 * k134 - m2 * k134 + k133 * k116
+                + k101 * k135)
+            + (k106 * k132 + m8 * k137 + k140 * k129 + k133 * k112 + k117 * k140
+                - m9 * k134 + k110 * k132));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k84) - m6 * l1 * u1 * u1 * k84
-            + m9 * l7 * u7 * u7 * k93 + m10 * l5 * u5 * u5 * k94
-            + m7 * l7 * u7 * u7 * k93 + m6 * l3 * u3 * u3 * k95
-            + m10 * l3 * u3 * u3 * k95 + m5 * l3 * u3 * u3 * k95
-            - m5 * l1 * u1 * u1 * k84 - m2 * g * k5 + m3 * l3 * u3 * u3 * k95
-            + m7 * l6 * u6 * u6 * k96 + m6 * l6 * u6 * u6 * k96 + m8 * l8 * u8 * u8 * k97
-            - m5 * g * k5 + m10 * l7 * u7 * u7 * k93)
-            + (-(m4 * g * k5) + m9 * l5 * u5 * u5 * k94 + m8 * l3 * u3 * u3 * k95
-                + m5 * l5 * u5 * u5 * k94 + m8 * l6 * u6 * u6 * k96
-                + m7 * l5 * u5 * u5 * k94 + m8 * l4 * u4 * u4 * k98
-                + m5 * l4 * u4 * u4 * k98 + m4 * l3 * u3 * u3 * k95
-                - m7 * l1 * u1 * u1 * k84 + m7 * l4 * u4 * u4 * k98
-                - m4 * l1 * u1 * u1 * k84 - m9 * g * k5 + m10 * l9 * u9 * u9 * k99
-                + m10 * l10 * u10 * u10 * k100 + m8 * l7 * u7 * u7 * k93)
-            + (-(m7 * g * k5) - m9 * l1 * u1 * u1 * k84 - m10 * g * k5
-                + m9 * l8 * u8 * u8 * k97 - m8 * l1 * u1 * u1 * k84
-                + m6 * l4 * u4 * u4 * k98 + m10 * l6 * u6 * u6 * k96
-                + m9 * l3 * u3 * u3 * k95 + m10 * l8 * u8 * u8 * k97
-                + m9 * l6 * u6 * u6 * k96 - m8 * g * k5 + m9 * l4 * u4 * u4 * k98
-                + m8 * l5 * u5 * u5 * k94 + m9 * l9 * u9 * u9 * k99
-                - m10 * l1 * u1 * u1 * k84 - m6 * g * k5)
-            + (m10 * l4 * u4 * u4 * k98 + m7 * l3 * u3 * u3 * k95
-                - m2 * l1 * u1 * u1 * k84 + m6 * l5 * u5 * u5 * k94 - m3 * g * k5
-                + m4 * l4 * u4 * u4 * k98));
+        * ((-(m7 * k143) - m3 * k144 - m4 * k143 + k145 * k109 - m8 * k143 + k103 * k146
+            + k146 * k100 - m9 * k143 + k97 * k147 - m2 * k143 - m10 * k144 - m3 * k143
+            - m10 * k143 + k145 * k88 + k114 * k147 + k101 * k148)
+            + (k145 * k112 + k145 * k102 + k145 * k116 - m2 * k144 - m7 * k144
+                + k123 * k147 + k117 * k149 + k96 * k149 + k122 * k147 + k130 * k146
+                + k128 * k149 + k121 * k146 + k126 * k148 - m4 * k144 + k115 * k146
+                + k125 * k146)
+            + (k120 * k150 - m5 * k144 - m6 * k143 + k106 * k147 + k90 * k148
+                + k151 * k131 + k152 * k98 + k118 * k149 + k124 * k147 + k151 * k105
+                - m5 * k143 + k111 * k148 - m8 * k144 + k146 * k104 + k113 * k149
+                + k110 * k147)
+            + (-(m6 * k144) + k127 * k150 + k151 * k92 + k86 * k147 - m9 * k144
+                + k129 * k149));
     rhs[3] = l3
-        * ((-(m4 * g * k10) + m10 * l4 * u4 * u4 * k101 + m10 * l8 * u8 * u8 * k102
-            + m10 * l5 * u5 * u5 * k103 - m4 * l2 * u2 * u2 * k95
-            + m7 * l7 * u7 * u7 * k104 + m6 * l4 * u4 * u4 * k101
-            - m6 * l1 * u1 * u1 * k92 - m10 * l2 * u2 * u2 * k95 - m10 * g * k10
-            + m9 * l8 * u8 * u8 * k102 + m5 * l4 * u4 * u4 * k101
-            + m7 * l5 * u5 * u5 * k103 + m8 * l6 * u6 * u6 * k105
-            + m10 * l7 * u7 * u7 * k104 + m9 * l9 * u9 * u9 * k106)
-            + (-(m3 * l2 * u2 * u2 * k95) - m7 * l2 * u2 * u2 * k95
-                + m10 * l10 * u10 * u10 * k107 - m9 * l2 * u2 * u2 * k95 - m8 * g * k10
-                - m8 * l2 * u2 * u2 * k95 - m4 * l1 * u1 * u1 * k92
-                + m8 * l5 * u5 * u5 * k103 + m6 * l6 * u6 * u6 * k105
-                - m5 * l2 * u2 * u2 * k95 - m6 * g * k10 + m5 * l5 * u5 * u5 * k103
-                + m7 * l4 * u4 * u4 * k101 + m9 * l7 * u7 * u7 * k104
-                + m8 * l4 * u4 * u4 * k101 + m10 * l6 * u6 * u6 * k105)
-            + (-(m9 * l1 * u1 * u1 * k92) + m9 * l6 * u6 * u6 * k105
-                + m10 * l9 * u9 * u9 * k106 + m8 * l8 * u8 * u8 * k102
-                - m10 * l1 * u1 * u1 * k92 - m3 * l1 * u1 * u1 * k92 - m7 * g * k10
-                - m8 * l1 * u1 * u1 * k92 + m9 * l5 * u5 * u5 * k103 - m3 * g * k10
-                + m4 * l4 * u4 * u4 * k101 - m7 * l1 * u1 * u1 * k92
-                + m6 * l5 * u5 * u5 * k103 - m6 * l2 * u2 * u2 * k95
-                + m7 * l6 * u6 * u6 * k105 - m9 * g * k10)
-            + (m9 * l4 * u4 * u4 * k101 - m5 * g * k10 + m8 * l7 * u7 * u7 * k104
-                - m5 * l1 * u1 * u1 * k92));
+        * ((k121 * k153 - m10 * k154 + k155 * k126 - m7 * k154 + k103 * k153 - m4 * k156
+            + k157 * k131 - m8 * k156 + k125 * k153 - m10 * k156 + k158 * k109
+            + k118 * k159 + k158 * k88 + k117 * k159 + k120 * k160 - m5 * k154)
+            + (-(m7 * k156) + k153 * k115 - m6 * k154 + k158 * k102 + k161 * k98
+                - m6 * k162 + k96 * k159 + k159 * k113 - m4 * k154 - m4 * k162
+                + k158 * k116 - m8 * k162 - m9 * k154 - m5 * k162 + k153 * k100
+                + k101 * k155)
+            + (-(m7 * k162) - m10 * k162 + k157 * k92 + k155 * k90 + k128 * k159
+                + k157 * k105 - m9 * k156 - m3 * k162 - m3 * k154 - m3 * k156
+                + k160 * k127 + k130 * k153 + k155 * k111 + k159 * k129 - m9 * k162
+                + k153 * k104) + (k158 * k112 - m6 * k156 - m8 * k154 - m5 * k156));
     rhs[4] = l4
-        * ((-(m4 * l2 * u2 * u2 * k98) - m7 * g * k13 - m8 * g * k13
-            + m7 * l5 * u5 * u5 * k108 - m7 * l2 * u2 * u2 * k98 - m6 * g * k13
-            + m9 * l6 * u6 * u6 * k109 + m9 * l9 * u9 * u9 * k110
-            - m7 * l3 * u3 * u3 * k101 + m9 * l8 * u8 * u8 * k111
-            - m4 * l1 * u1 * u1 * k89 - m6 * l3 * u3 * u3 * k101
-            - m5 * l1 * u1 * u1 * k89 + m10 * l10 * u10 * u10 * k112
-            - m5 * l2 * u2 * u2 * k98 - m6 * l1 * u1 * u1 * k89)
-            + (-(m9 * l3 * u3 * u3 * k101) + m8 * l7 * u7 * u7 * k113 - m9 * g * k13
-                + m8 * l5 * u5 * u5 * k108 + m10 * l5 * u5 * u5 * k108
-                + m7 * l6 * u6 * u6 * k109 + m6 * l5 * u5 * u5 * k108
-                - m10 * l1 * u1 * u1 * k89 + m10 * l8 * u8 * u8 * k111
-                + m10 * l7 * u7 * u7 * k113 - m10 * g * k13 + m5 * l5 * u5 * u5 * k108
-                + m6 * l6 * u6 * u6 * k109 + m8 * l6 * u6 * u6 * k109
-                - m9 * l1 * u1 * u1 * k89 - m8 * l3 * u3 * u3 * k101)
-            + (-(m6 * l2 * u2 * u2 * k98) - m9 * l2 * u2 * u2 * k98
-                + m8 * l8 * u8 * u8 * k111 - m10 * l3 * u3 * u3 * k101
-                + m9 * l7 * u7 * u7 * k113 + m10 * l6 * u6 * u6 * k109
-                - m8 * l1 * u1 * u1 * k89 - m5 * g * k13 - m7 * l1 * u1 * u1 * k89
-                + m10 * l9 * u9 * u9 * k110 - m5 * l3 * u3 * u3 * k101
-                - m10 * l2 * u2 * u2 * k98 + m9 * l5 * u5 * u5 * k108
-                - m8 * l2 * u2 * u2 * k98 - m4 * l3 * u3 * u3 * k101
-                + m7 * l7 * u7 * u7 * k113) + (-(m4 * g * k13)));
+        * ((-(k106 * k153) - m8 * k163 + k164 * k105 + k165 * k88 + k128 * k166
+            - k124 * k153 + k166 * k113 + k167 * k98 - m10 * k168 + k165 * k112
+            - m9 * k163 - k153 * k114 + k169 * k127 + k165 * k109 + k120 * k169
+            + k101 * k170)
+            + (k165 * k102 - m8 * k168 - k123 * k153 + k165 * k116 - m6 * k168
+                - m5 * k163 - m4 * k168 - m5 * k168 - k153 * k86 + k164 * k131
+                - m8 * k171 - m6 * k171 - m10 * k171 + k118 * k166 + k166 * k96
+                - m9 * k168)
+            + (k170 * k90 - m6 * k163 + k170 * k111 - m5 * k171 - m7 * k168 - m7 * k163
+                + k92 * k164 - m4 * k171 - m7 * k171 + k166 * k117 - k97 * k153
+                + k170 * k126 - m4 * k163 - k153 * k122 - m10 * k163 - m9 * k171)
+            + (k166 * k129));
     rhs[5] = l5
-        * ((-(m9 * l1 * u1 * u1 * k86) + m9 * l8 * u8 * u8 * k114
-            + m7 * l6 * u6 * u6 * k115 - m5 * l2 * u2 * u2 * k94
-            + m9 * l6 * u6 * u6 * k115 - m5 * l4 * u4 * u4 * k108
-            + m10 * l10 * u10 * u10 * k116 - m8 * l4 * u4 * u4 * k108
-            - m9 * l3 * u3 * u3 * k103 - m7 * g * k18 + m10 * l8 * u8 * u8 * k114
-            - m6 * g * k18 + m9 * l7 * u7 * u7 * k117 + m10 * l6 * u6 * u6 * k115
-            - m6 * l1 * u1 * u1 * k86 - m5 * g * k18)
-            + (-(m6 * l3 * u3 * u3 * k103) - m8 * l1 * u1 * u1 * k86
-                - m10 * l1 * u1 * u1 * k86 + m7 * l7 * u7 * u7 * k117
-                - m7 * l2 * u2 * u2 * k94 - m8 * l2 * u2 * u2 * k94
-                - m10 * l2 * u2 * u2 * k94 + m9 * l9 * u9 * u9 * k118
-                - m6 * l4 * u4 * u4 * k108 - m9 * g * k18 - m8 * g * k18 - m10 * g * k18
-                + m8 * l8 * u8 * u8 * k114 - m5 * l1 * u1 * u1 * k86
-                + m8 * l6 * u6 * u6 * k115 - m9 * l4 * u4 * u4 * k108)
-            + (-(m10 * l3 * u3 * u3 * k103) - m7 * l1 * u1 * u1 * k86
-                - m5 * l3 * u3 * u3 * k103 + m6 * l6 * u6 * u6 * k115
-                + m10 * l9 * u9 * u9 * k118 + m8 * l7 * u7 * u7 * k117
-                - m6 * l2 * u2 * u2 * k94 - m7 * l3 * u3 * u3 * k103
-                - m9 * l2 * u2 * u2 * k94 + m10 * l7 * u7 * u7 * k117
-                - m10 * l4 * u4 * u4 * k108 - m7 * l4 * u4 * u4 * k108
-                - m8 * l3 * u3 * u3 * k103));
+        * ((-(m5 * k172) - k166 * k115 - k166 * k125 - k159 * k122 + k101 * k173
+            - m6 * k172 - k166 * k130 - m8 * k174 - k166 * k104 - m10 * k175
+            + k176 * k131 - k159 * k114 - m5 * k174 - k121 * k166 + k176 * k105
+            + k177 * k120)
+            + (-(m8 * k172) - k106 * k159 - m7 * k174 - m6 * k174 - k86 * k159
+                + k178 * k88 + k179 * k98 - k103 * k166 + k173 * k90 - k124 * k159
+                + k173 * k111 - m9 * k174 + k177 * k127 - m6 * k175 + k176 * k92
+                - m9 * k172)
+            + (k178 * k109 - m10 * k174 - m7 * k175 - m9 * k175 + k178 * k112 - m7 * k172
+                + k178 * k102 - k97 * k159 - m8 * k175 + k178 * k116 + k173 * k126
+                - m5 * k175 - m10 * k172));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k96) - m9 * l4 * u4 * u4 * k109
-            - m8 * l3 * u3 * u3 * k105 - m8 * l4 * u4 * u4 * k109
-            - m10 * l5 * u5 * u5 * k115 - m9 * l5 * u5 * u5 * k115
-            - m7 * l5 * u5 * u5 * k115 - m8 * l5 * u5 * u5 * k115
-            + m10 * l8 * u8 * u8 * k119 + m10 * l10 * u10 * u10 * k120 - m8 * g * k21
-            - m9 * l1 * u1 * u1 * k88 - m6 * l2 * u2 * u2 * k96
-            - m9 * l3 * u3 * u3 * k105 + m8 * l8 * u8 * u8 * k119
-            + m8 * l7 * u7 * u7 * k121)
-            + (-(m6 * l3 * u3 * u3 * k105) + m9 * l9 * u9 * u9 * k122
-                - m10 * l3 * u3 * u3 * k105 - m9 * l2 * u2 * u2 * k96
-                - m7 * l4 * u4 * u4 * k109 - m6 * l5 * u5 * u5 * k115
-                - m10 * l1 * u1 * u1 * k88 - m9 * g * k21 - m10 * g * k21
-                + m10 * l9 * u9 * u9 * k122 - m7 * l3 * u3 * u3 * k105
-                - m7 * l1 * u1 * u1 * k88 - m6 * l1 * u1 * u1 * k88
-                + m7 * l7 * u7 * u7 * k121 + m10 * l7 * u7 * u7 * k121
-                - m6 * l4 * u4 * u4 * k109)
-            + (-(m10 * l2 * u2 * u2 * k96) + m9 * l8 * u8 * u8 * k119
-                + m9 * l7 * u7 * u7 * k121 - m7 * g * k21 - m6 * g * k21
-                - m8 * l1 * u1 * u1 * k88 - m10 * l4 * u4 * u4 * k109
-                - m8 * l2 * u2 * u2 * k96));
+        * ((-(m10 * k180) - k121 * k165 + k120 * k181 - k178 * k113 + k101 * k182
+            - k118 * k178 - k165 * k104 - m6 * k183 - m7 * k183 - k158 * k97
+            - k103 * k165 - k125 * k165 - m9 * k183 + k182 * k111 - m7 * k180
+            - k128 * k178)
+            + (-(m9 * k184) - m6 * k180 - k178 * k129 + k181 * k127 - m10 * k184
+                - m8 * k183 + k182 * k126 - m9 * k180 - m6 * k184 + k105 * k185
+                + k182 * k90 - m10 * k183 - k117 * k178 + k92 * k185 - m8 * k184
+                - k115 * k165)
+            + (-(m7 * k184) + k131 * k185 - k158 * k86 - k158 * k114 - k158 * k122
+                - k158 * k124 + k186 * k98 - m8 * k180));
     rhs[7] = l7
-        * ((-(m7 * l5 * u5 * u5 * k117) - m10 * l1 * u1 * u1 * k87
-            - m8 * l3 * u3 * u3 * k104 - m10 * l6 * u6 * u6 * k121
-            - m8 * l5 * u5 * u5 * k117 - m7 * l2 * u2 * u2 * k93 - m10 * g * k25
-            + m10 * l8 * u8 * u8 * k123 - m9 * l3 * u3 * u3 * k104
-            - m7 * l1 * u1 * u1 * k87 - m7 * l4 * u4 * u4 * k113
-            - m8 * l4 * u4 * u4 * k113 + m8 * l8 * u8 * u8 * k123
-            - m10 * l3 * u3 * u3 * k104 + m10 * l10 * u10 * u10 * k124
-            - m9 * l5 * u5 * u5 * k117)
-            + (-(m9 * l2 * u2 * u2 * k93) - m9 * g * k25 - m9 * l4 * u4 * u4 * k113
-                - m10 * l5 * u5 * u5 * k117 - m8 * l2 * u2 * u2 * k93
-                - m10 * l2 * u2 * u2 * k93 - m7 * g * k25 - m8 * l6 * u6 * u6 * k121
-                - m7 * l3 * u3 * u3 * k104 - m8 * l1 * u1 * u1 * k87
-                - m9 * l6 * u6 * u6 * k121 - m10 * l4 * u4 * u4 * k113
-                + m9 * l9 * u9 * u9 * k125 + m9 * l8 * u8 * u8 * k123
-                - m7 * l6 * u6 * u6 * k121 - m9 * l1 * u1 * u1 * k87)
-            + (-(m8 * g * k25) + m10 * l9 * u9 * u9 * k125));
+        * ((-(k155 * k122) - k155 * k97 - k182 * k88 - k170 * k115 - k155 * k86
+            - m7 * k187 - m8 * k188 + k189 * k127 - k125 * k170 - m9 * k190 + k191 * k105
+            - k117 * k173 - k118 * k173 - m10 * k190 - m7 * k190 - m8 * k190)
+            + (-(m8 * k187) - k182 * k109 - m7 * k188 - k173 * k113 + k120 * k189
+                - m9 * k188 - k128 * k173 + k192 * k98 - k170 * k104 + k191 * k131
+                + k191 * k92 - k121 * k170 - m10 * k187 - k155 * k114 - k182 * k102
+                - k182 * k116) + (-(m9 * k187) - m10 * k188));
     rhs[8] = l8
-        * ((-(m10 * l7 * u7 * u7 * k123) - m9 * l5 * u5 * u5 * k114
-            - m10 * l3 * u3 * u3 * k102 - m9 * l2 * u2 * u2 * k97
-            - m8 * l3 * u3 * u3 * k102 - m8 * l1 * u1 * u1 * k85 - m9 * g * k30
-            - m8 * l2 * u2 * u2 * k97 - m8 * l4 * u4 * u4 * k111
-            + m10 * l10 * u10 * u10 * k126 - m10 * l5 * u5 * u5 * k114
-            - m8 * l6 * u6 * u6 * k119 + m9 * l9 * u9 * u9 * k127 - m10 * g * k30
-            - m9 * l4 * u4 * u4 * k111 - m10 * l6 * u6 * u6 * k119)
-            + (-(m9 * l7 * u7 * u7 * k123) - m9 * l3 * u3 * u3 * k102
-                - m8 * l5 * u5 * u5 * k114 - m9 * l1 * u1 * u1 * k85
-                - m9 * l6 * u6 * u6 * k119 - m10 * l4 * u4 * u4 * k111
-                - m10 * l2 * u2 * u2 * k97 - m8 * l7 * u7 * u7 * k123 - m8 * g * k30
-                + m10 * l9 * u9 * u9 * k127 - m10 * l1 * u1 * u1 * k85));
+        * ((-(k109 * k185) - m9 * k193 - k116 * k185 - k121 * k164 - k97 * k157
+            + k194 * k98 - m10 * k195 - k101 * k191 - m10 * k196 - k176 * k117
+            - k86 * k157 - k118 * k176 - m9 * k196 - k125 * k164 - m8 * k195
+            + k120 * k197)
+            + (-(m8 * k196) - k176 * k113 - m10 * k193 + k127 * k197 - m9 * k195
+                - k191 * k126 - k115 * k164 - k114 * k157 - k191 * k111 - k102 * k185
+                - m8 * k193));
     rhs[9] = l9
-        * ((-(m9 * g * k34) - m9 * l6 * u6 * u6 * k122 + m10 * l10 * u10 * u10 * k128
-            - m10 * l8 * u8 * u8 * k127 - m9 * l3 * u3 * u3 * k106
-            - m9 * l8 * u8 * u8 * k127 - m9 * l7 * u7 * u7 * k125
-            - m10 * l5 * u5 * u5 * k118 - m9 * l4 * u4 * u4 * k110 - m10 * g * k34
-            - m10 * l7 * u7 * u7 * k125 - m9 * l2 * u2 * u2 * k99
-            - m9 * l1 * u1 * u1 * k91 - m10 * l6 * u6 * u6 * k122
-            - m10 * l2 * u2 * u2 * k99 - m10 * l1 * u1 * u1 * k91)
-            + (-(m10 * l4 * u4 * u4 * k110) - m9 * l5 * u5 * u5 * k118
-                - m10 * l3 * u3 * u3 * k106));
-    rhs[10] = -(m10 * l10
-        * (l1 * u1 * u1 * k90 + l6 * u6 * u6 * k120 + l2 * u2 * u2 * k100
-            + l8 * u8 * u8 * k126 + l7 * u7 * u7 * k124 + l4 * u4 * u4 * k112
-            + l5 * u5 * u5 * k116 + l9 * u9 * u9 * k128 + g * k37
-            + l3 * u3 * u3 * k107));
+        * ((-(k181 * k109) - k177 * k117 - m10 * k198 - m10 * k199 - m10 * k200
+            - m9 * k199 - k160 * k86 - k101 * k189 - k197 * k105 - k181 * k102
+            - m9 * k200 - k197 * k131 - k118 * k177 - k189 * k111 - k169 * k115
+            - m9 * k198) + (k201 * k98 - k125 * k169 - k160 * k114));
+    rhs[10] = -(k38
+        * (k142 * k107 + k186 * k87 + k152 * k93 + k89 * k192 + k91 * k194 + k95 * k179
+            + k161 * k85 + k99 * k167 + g * k37 + k201 * k119));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -961,258 +939,219 @@ pub fn energy(
     let l9 = p[19];
     let l10 = p[20];
     let g = p[21];
-    let (k0, k1) = ::libm::sincos(q6);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    let (k6, k7) = ::libm::sincos(q4);
-    let (k8, k9) = ::libm::sincos(q1);
-    let (k10, k11) = ::libm::sincos(q7);
-    let (k12, k13) = ::libm::sincos(q9);
-    let (k14, k15) = ::libm::sincos(q5);
-    let (k16, k17) = ::libm::sincos(q10);
-    let (k18, k19) = ::libm::sincos(q8);
-    out[0] = (m10 * l2 * l6 * u2 * u6 * k0 * k2 + m7 * l3 * l4 * u3 * u4 * k5 * k7
-        + m8 * l1 * l3 * u1 * u3 * k4 * k8 + m9 * l2 * l7 * u2 * u7 * k10 * k2
-        + m7 * l1 * l2 * u1 * u2 * k2 * k8 + m9 * l6 * l9 * u6 * u9 * k13 * k1
-        + m8 * l4 * l5 * u4 * u5 * k15 * k7 + m7 * l1 * l7 * u1 * u7 * k11 * k9
-        + m10 * l1 * l10 * u1 * u10 * k16 * k8 + m9 * l7 * l9 * u7 * u9 * k10 * k12
-        + m6 * l3 * l6 * u3 * u6 * k5 * k1 + m10 * l4 * l7 * u4 * u7 * k11 * k7
-        + m8 * l1 * l8 * u1 * u8 * k19 * k9 + m4 * l1 * l2 * u1 * u2 * k3 * k9
-        - m9 * l2 * u0 * u2 * k2 - m6 * l2 * u0 * u2 * k2)
-        + (m10 * l8 * l10 * u8 * u10 * k16 * k18 + 0.5 * m10 * u0 * u0
-            - m2 * l1 * u0 * u1 * k8 + m7 * l2 * l5 * u2 * u5 * k3 * k15
-            - m8 * l7 * u0 * u7 * k10 + 0.5 * m8 * u0 * u0
-            + m10 * l1 * l7 * u1 * u7 * k11 * k9 + m7 * l2 * l7 * u2 * u7 * k3 * k11
-            + m9 * l1 * l8 * u1 * u8 * k8 * k18 - m10 * l10 * u0 * u10 * k16
-            + m9 * l1 * l5 * u1 * u5 * k8 * k14 - m9 * l1 * u0 * u1 * k8
-            + m4 * l1 * l3 * u1 * u3 * k4 * k8 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m4 * l3 * l4 * u3 * u4 * k5 * k7 + m7 * l5 * l6 * u5 * u6 * k0 * k14)
-        + (m9 * l3 * l4 * u3 * u4 * k4 * k6 + m5 * l2 * l5 * u2 * u5 * k3 * k15
-            + m7 * l4 * l7 * u4 * u7 * k10 * k6 + m9 * l1 * l2 * u1 * u2 * k3 * k9
-            - m1 * l1 * u0 * u1 * k8 - m10 * l7 * u0 * u7 * k10
-            + m2 * l1 * l2 * u1 * u2 * k2 * k8 + m8 * l7 * l8 * u7 * u8 * k19 * k11
-            + m7 * l1 * l5 * u1 * u5 * k8 * k14 - m5 * l5 * u0 * u5 * k14
-            + m6 * l4 * l6 * u4 * u6 * k1 * k7 + m8 * l2 * l3 * u2 * u3 * k5 * k3
-            + m7 * l5 * l7 * u5 * u7 * k10 * k14 + m6 * l1 * l2 * u1 * u2 * k3 * k9
-            + m4 * l1 * l4 * u1 * u4 * k8 * k6 + 0.5 * m7 * l3 * l3 * u3 * u3)
-        + (m5 * l1 * l3 * u1 * u3 * k4 * k8 + m10 * l7 * l10 * u7 * u10 * k10 * k16
-            + m4 * l3 * l4 * u3 * u4 * k4 * k6 + m8 * l1 * l7 * u1 * u7 * k10 * k8
-            + 0.5 * m7 * l2 * l2 * u2 * u2 + 0.5 * m9 * l1 * l1 * u1 * u1
-            + m8 * l3 * l8 * u3 * u8 * k5 * k19 + m3 * l1 * l2 * u1 * u2 * k2 * k8
-            + m8 * l2 * l7 * u2 * u7 * k3 * k11 + m7 * l4 * l5 * u4 * u5 * k6 * k14
-            + m5 * l1 * l5 * u1 * u5 * k8 * k14 - m8 * l3 * u0 * u3 * k4
-            + m9 * l3 * l4 * u3 * u4 * k5 * k7 + m10 * l2 * l7 * u2 * u7 * k10 * k2
-            + m8 * l1 * l4 * u1 * u4 * k8 * k6 + m9 * l3 * l6 * u3 * u6 * k5 * k1)
-        + (-(m2 * l2 * u0 * u2 * k2) + m5 * l1 * l5 * u1 * u5 * k15 * k9
-            + m6 * l4 * l5 * u4 * u5 * k15 * k7 + m10 * l3 * l10 * u3 * u10 * k5 * k17
-            + m8 * l6 * l7 * u6 * u7 * k11 * k1 + m8 * l5 * l6 * u5 * u6 * k15 * k1
-            + m10 * l3 * l6 * u3 * u6 * k0 * k4 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m10 * l7 * l10 * u7 * u10 * k11 * k17 + m6 * l4 * l6 * u4 * u6 * k0 * k6
-            + m8 * l4 * l5 * u4 * u5 * k6 * k14 + m6 * l4 * l5 * u4 * u5 * k6 * k14
-            + m10 * l2 * l8 * u2 * u8 * k3 * k19 + m6 * l3 * l6 * u3 * u6 * k0 * k4
-            + m10 * l1 * l4 * u1 * u4 * k7 * k9 + m7 * l6 * l7 * u6 * u7 * k0 * k10)
-        + (m8 * l1 * l4 * u1 * u4 * k7 * k9 + 0.5 * m6 * l2 * l2 * u2 * u2
-            + m10 * l5 * l9 * u5 * u9 * k12 * k14 + m10 * l3 * l5 * u3 * u5 * k4 * k14
-            + m10 * l3 * l8 * u3 * u8 * k4 * k18 + m3 * l2 * l3 * u2 * u3 * k2 * k4
-            + m8 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l8 * l9 * u8 * u9 * k12 * k18
-            + m5 * l1 * l3 * u1 * u3 * k5 * k9 + m6 * l3 * l5 * u3 * u5 * k4 * k14
-            + m8 * l3 * l5 * u3 * u5 * k5 * k15 + m10 * l2 * l4 * u2 * u4 * k3 * k7
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m9 * l5 * l8 * u5 * u8 * k19 * k15
-            + m7 * l2 * l6 * u2 * u6 * k0 * k2 + m5 * l1 * l2 * u1 * u2 * k3 * k9)
-        + (m9 * l4 * l9 * u4 * u9 * k12 * k6 + m6 * l2 * l3 * u2 * u3 * k2 * k4
-            - m8 * l6 * u0 * u6 * k0 + m10 * l5 * l9 * u5 * u9 * k13 * k15
-            + m7 * l2 * l4 * u2 * u4 * k2 * k6 - m9 * l8 * u0 * u8 * k18
-            + 0.5 * m2 * u0 * u0 + m8 * l1 * l2 * u1 * u2 * k2 * k8
-            + m9 * l4 * l8 * u4 * u8 * k19 * k7 + m10 * l4 * l10 * u4 * u10 * k7 * k17
-            + m10 * l3 * l9 * u3 * u9 * k13 * k5 + m7 * l3 * l4 * u3 * u4 * k4 * k6
-            + m8 * l2 * l4 * u2 * u4 * k3 * k7 - m3 * l2 * u0 * u2 * k2
-            + m10 * l6 * l8 * u6 * u8 * k0 * k18 + m5 * l1 * l4 * u1 * u4 * k8 * k6)
-        + (m10 * l4 * l7 * u4 * u7 * k10 * k6 + m10 * l6 * l9 * u6 * u9 * k13 * k1
-            + m9 * l2 * l5 * u2 * u5 * k3 * k15 + m6 * l2 * l6 * u2 * u6 * k3 * k1
-            + m8 * l4 * l6 * u4 * u6 * k1 * k7 + m8 * l2 * l6 * u2 * u6 * k0 * k2
-            + 0.5 * m10 * l9 * l9 * u9 * u9 - m10 * l8 * u0 * u8 * k18
-            + m10 * l2 * l5 * u2 * u5 * k3 * k15 - m4 * l1 * u0 * u1 * k8
-            + m6 * l2 * l5 * u2 * u5 * k2 * k14 + m8 * l2 * l8 * u2 * u8 * k3 * k19
-            + m9 * l1 * l9 * u1 * u9 * k8 * k12 + m5 * l3 * l4 * u3 * u4 * k5 * k7
-            + 0.5 * m5 * l3 * l3 * u3 * u3 + m9 * l3 * l9 * u3 * u9 * k13 * k5)
-        + (m5 * l2 * l3 * u2 * u3 * k5 * k3 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + 0.5 * m8 * l2 * l2 * u2 * u2 + m9 * l2 * l8 * u2 * u8 * k2 * k18
-            + m8 * l2 * l6 * u2 * u6 * k3 * k1 + m10 * l2 * l3 * u2 * u3 * k5 * k3
-            + 0.5 * m5 * u0 * u0 + 0.5 * m2 * l1 * l1 * u1 * u1
-            + m10 * l1 * l8 * u1 * u8 * k19 * k9 + m10 * l7 * l9 * u7 * u9 * k13 * k11
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k4 * k8
-            + 0.5 * m2 * l2 * l2 * u2 * u2 + m7 * l1 * l4 * u1 * u4 * k7 * k9
-            + m8 * l3 * l7 * u3 * u7 * k10 * k4 - m5 * l4 * u0 * u4 * k6)
-        + (m9 * l7 * l8 * u7 * u8 * k10 * k18 + 0.5 * m8 * l5 * l5 * u5 * u5
-            + m9 * l3 * l8 * u3 * u8 * k4 * k18 + m8 * l2 * l7 * u2 * u7 * k10 * k2
-            - m8 * l4 * u0 * u4 * k6 + m7 * l5 * l7 * u5 * u7 * k11 * k15
-            + 0.5 * m6 * l3 * l3 * u3 * u3 + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m7 * l3 * l5 * u3 * u5 * k4 * k14 + 0.5 * m10 * l1 * l1 * u1 * u1
-            + m7 * l2 * l3 * u2 * u3 * k2 * k4 + m10 * l2 * l5 * u2 * u5 * k2 * k14
-            + m9 * l1 * l9 * u1 * u9 * k13 * k9 + 0.5 * m10 * l4 * l4 * u4 * u4
-            + m7 * l4 * l7 * u4 * u7 * k11 * k7 + 0.5 * m8 * l7 * l7 * u7 * u7)
-        + (m8 * l1 * l8 * u1 * u8 * k8 * k18 + m8 * l1 * l5 * u1 * u5 * k8 * k14
-            - m7 * l7 * u0 * u7 * k10 + m9 * l5 * l9 * u5 * u9 * k13 * k15
-            + m8 * l3 * l4 * u3 * u4 * k4 * k6 + m6 * l1 * l6 * u1 * u6 * k1 * k9
-            + m8 * l1 * l2 * u1 * u2 * k3 * k9 + m7 * l6 * l7 * u6 * u7 * k11 * k1
-            + m10 * l1 * l6 * u1 * u6 * k1 * k9 + m7 * l1 * l5 * u1 * u5 * k15 * k9
-            + m10 * l1 * l8 * u1 * u8 * k8 * k18 + m3 * l2 * l3 * u2 * u3 * k5 * k3
-            + m10 * l3 * l4 * u3 * u4 * k5 * k7 + m10 * l7 * l9 * u7 * u9 * k10 * k12
-            + m7 * l1 * l2 * u1 * u2 * k3 * k9 - m8 * l2 * u0 * u2 * k2)
-        + (m10 * l6 * l10 * u6 * u10 * k0 * k16 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m10 * l4 * l9 * u4 * u9 * k13 * k7 + m10 * l5 * l6 * u5 * u6 * k15 * k1
-            + 0.5 * m4 * l3 * l3 * u3 * u3 + 0.5 * m6 * l5 * l5 * u5 * u5
-            + m9 * l6 * l7 * u6 * u7 * k0 * k10 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m5 * l3 * l5 * u3 * u5 * k4 * k14 + m6 * l2 * l3 * u2 * u3 * k5 * k3
-            + m9 * l2 * l3 * u2 * u3 * k2 * k4 + m6 * l2 * l6 * u2 * u6 * k0 * k2
-            + m10 * l2 * l3 * u2 * u3 * k2 * k4 - m9 * l7 * u0 * u7 * k10
-            + m9 * l5 * l7 * u5 * u7 * k11 * k15 + m8 * l3 * l4 * u3 * u4 * k5 * k7)
-        + (m9 * l3 * l9 * u3 * u9 * k4 * k12 - m5 * l1 * u0 * u1 * k8
-            + m8 * l3 * l6 * u3 * u6 * k5 * k1 + m9 * l4 * l6 * u4 * u6 * k0 * k6
-            + m10 * l9 * l10 * u9 * u10 * k13 * k17 + m6 * l2 * l4 * u2 * u4 * k2 * k6
-            - m9 * l5 * u0 * u5 * k14 + m7 * l1 * l6 * u1 * u6 * k0 * k8
-            + 0.5 * m3 * l2 * l2 * u2 * u2 + m9 * l6 * l8 * u6 * u8 * k19 * k1
-            - m6 * l6 * u0 * u6 * k0 + m6 * l1 * l5 * u1 * u5 * k8 * k14
-            + m9 * l4 * l7 * u4 * u7 * k11 * k7 + m9 * l2 * l5 * u2 * u5 * k2 * k14
-            + m10 * l9 * l10 * u9 * u10 * k16 * k12 + 0.5 * m7 * u0 * u0)
-        + (m7 * l2 * l5 * u2 * u5 * k2 * k14 + m10 * l3 * l5 * u3 * u5 * k5 * k15
-            + 0.5 * m5 * l2 * l2 * u2 * u2 + m9 * l5 * l7 * u5 * u7 * k10 * k14
-            + m9 * l1 * l6 * u1 * u6 * k1 * k9 + m10 * l1 * l3 * u1 * u3 * k4 * k8
-            + m9 * l1 * l7 * u1 * u7 * k11 * k9 + m7 * l1 * l4 * u1 * u4 * k8 * k6
-            + 0.5 * m9 * l7 * l7 * u7 * u7 + m8 * l5 * l8 * u5 * u8 * k19 * k15
-            + m6 * l1 * l4 * u1 * u4 * k8 * k6 - m9 * l3 * u0 * u3 * k4
-            + m10 * l3 * l7 * u3 * u7 * k10 * k4 + m4 * l1 * l2 * u1 * u2 * k2 * k8
-            + m10 * l1 * l9 * u1 * u9 * k8 * k12 - m7 * l6 * u0 * u6 * k0)
-        + (m6 * l5 * l6 * u5 * u6 * k0 * k14 + m8 * l4 * l8 * u4 * u8 * k19 * k7
-            - m10 * l4 * u0 * u4 * k6 + m10 * l2 * l10 * u2 * u10 * k2 * k16
-            + m10 * l6 * l7 * u6 * u7 * k11 * k1 + m9 * l3 * l6 * u3 * u6 * k0 * k4
-            + m5 * l2 * l5 * u2 * u5 * k2 * k14 + m10 * l5 * l7 * u5 * u7 * k11 * k15
-            + m4 * l1 * l3 * u1 * u3 * k5 * k9 - m5 * l3 * u0 * u3 * k4
-            + 0.5 * m9 * l8 * l8 * u8 * u8 + 0.5 * m7 * l1 * l1 * u1 * u1
-            + m5 * l1 * l2 * u1 * u2 * k2 * k8 + m9 * l2 * l4 * u2 * u4 * k2 * k6
-            + m10 * l4 * l8 * u4 * u8 * k6 * k18 + m8 * l2 * l5 * u2 * u5 * k3 * k15)
-        + (-(m8 * l8 * u0 * u8 * k18) + m7 * l3 * l5 * u3 * u5 * k5 * k15
-            + m10 * l2 * l6 * u2 * u6 * k3 * k1 + m9 * l1 * l6 * u1 * u6 * k0 * k8
-            + m4 * l1 * l4 * u1 * u4 * k7 * k9 + m9 * l4 * l8 * u4 * u8 * k6 * k18
-            + m10 * l1 * l10 * u1 * u10 * k9 * k17 + m9 * l8 * l9 * u8 * u9 * k13 * k19
-            + m10 * l2 * l7 * u2 * u7 * k3 * k11 + 0.5 * m6 * l6 * l6 * u6 * u6
-            - m6 * l1 * u0 * u1 * k8 + 0.5 * m9 * l6 * l6 * u6 * u6
-            + m9 * l5 * l6 * u5 * u6 * k0 * k14 + 0.5 * m1 * l1 * l1 * u1 * u1
-            + m5 * l2 * l4 * u2 * u4 * k2 * k6 + 0.5 * m10 * l2 * l2 * u2 * u2)
-        + (m6 * l2 * l5 * u2 * u5 * k3 * k15 + m7 * l5 * l6 * u5 * u6 * k15 * k1
-            + m10 * l3 * l8 * u3 * u8 * k5 * k19 + m7 * l3 * l7 * u3 * u7 * k10 * k4
-            + m5 * l4 * l5 * u4 * u5 * k15 * k7 + 0.5 * m3 * u0 * u0
-            + m8 * l2 * l8 * u2 * u8 * k2 * k18 + m10 * l3 * l4 * u3 * u4 * k4 * k6
-            - m4 * l3 * u0 * u3 * k4 + m10 * l4 * l5 * u4 * u5 * k15 * k7
-            + 0.5 * m10 * l5 * l5 * u5 * u5 + m7 * l2 * l4 * u2 * u4 * k3 * k7
-            + 0.5 * m9 * u0 * u0 + m10 * l4 * l6 * u4 * u6 * k0 * k6
-            - m9 * l4 * u0 * u4 * k6 + m6 * l1 * l4 * u1 * u4 * k7 * k9)
-        + (m9 * l8 * l9 * u8 * u9 * k12 * k18 + m9 * l3 * l7 * u3 * u7 * k5 * k11
-            + m9 * l6 * l9 * u6 * u9 * k0 * k12 + m8 * l7 * l8 * u7 * u8 * k10 * k18
-            + 0.5 * m5 * l1 * l1 * u1 * u1 + m9 * l4 * l7 * u4 * u7 * k10 * k6
-            + m9 * l1 * l3 * u1 * u3 * k5 * k9 + m7 * l2 * l6 * u2 * u6 * k3 * k1
-            + m6 * l3 * l4 * u3 * u4 * k4 * k6 - m7 * l4 * u0 * u4 * k6
-            + m8 * l3 * l8 * u3 * u8 * k4 * k18 + m9 * l6 * l8 * u6 * u8 * k0 * k18
-            - m10 * l3 * u0 * u3 * k4 + m10 * l1 * l2 * u1 * u2 * k3 * k9
-            + m10 * l7 * l8 * u7 * u8 * k19 * k11 + m10 * l2 * l4 * u2 * u4 * k2 * k6)
-        + (0.5 * m4 * l4 * l4 * u4 * u4 + 0.5 * m10 * l3 * l3 * u3 * u3
-            + m9 * l2 * l9 * u2 * u9 * k13 * k3 + m10 * l2 * l10 * u2 * u10 * k3 * k17
-            + 0.5 * m4 * l2 * l2 * u2 * u2 + 0.5 * m9 * l3 * l3 * u3 * u3
-            + m9 * l7 * l9 * u7 * u9 * k13 * k11 + m10 * l5 * l6 * u5 * u6 * k0 * k14
-            + 0.5 * m9 * l5 * l5 * u5 * u5 + m10 * l3 * l10 * u3 * u10 * k4 * k16
-            + 0.5 * m6 * l4 * l4 * u4 * u4 + m6 * l1 * l6 * u1 * u6 * k0 * k8
-            + m9 * l5 * l8 * u5 * u8 * k14 * k18 + m6 * l3 * l4 * u3 * u4 * k5 * k7
-            + m10 * l5 * l7 * u5 * u7 * k10 * k14 - m4 * l2 * u0 * u2 * k2)
-        + (m7 * l3 * l6 * u3 * u6 * k5 * k1 + m7 * l4 * l6 * u4 * u6 * k0 * k6
-            + m7 * l2 * l7 * u2 * u7 * k10 * k2 + 0.5 * m10 * l6 * l6 * u6 * u6
-            + m6 * l1 * l3 * u1 * u3 * k5 * k9 + m7 * l3 * l7 * u3 * u7 * k5 * k11
-            + m3 * l1 * l2 * u1 * u2 * k3 * k9 - m9 * l6 * u0 * u6 * k0
-            + m8 * l6 * l7 * u6 * u7 * k0 * k10 + m5 * l2 * l3 * u2 * u3 * k2 * k4
-            - m6 * l5 * u0 * u5 * k14 + m9 * l3 * l5 * u3 * u5 * k4 * k14
-            + m5 * l2 * l4 * u2 * u4 * k3 * k7 + m4 * l2 * l3 * u2 * u3 * k2 * k4
-            + m10 * l5 * l8 * u5 * u8 * k19 * k15 + m4 * l2 * l4 * u2 * u4 * k3 * k7)
-        + (m10 * l5 * l10 * u5 * u10 * k16 * k14 + m8 * l2 * l3 * u2 * u3 * k2 * k4
-            + m7 * l1 * l3 * u1 * u3 * k4 * k8 + m6 * l1 * l2 * u1 * u2 * k2 * k8
-            + m8 * l5 * l7 * u5 * u7 * k11 * k15 - m8 * l1 * u0 * u1 * k8
-            - m4 * l4 * u0 * u4 * k6 + m8 * l4 * l6 * u4 * u6 * k0 * k6
-            + 0.5 * m10 * l8 * l8 * u8 * u8 + m10 * l1 * l7 * u1 * u7 * k10 * k8
-            - m10 * l2 * u0 * u2 * k2 + m10 * l2 * l8 * u2 * u8 * k2 * k18
-            + m8 * l6 * l8 * u6 * u8 * k19 * k1 - m7 * l3 * u0 * u3 * k4
-            + m9 * l5 * l9 * u5 * u9 * k12 * k14 - m6 * l3 * u0 * u3 * k4)
-        + (m8 * l4 * l7 * u4 * u7 * k11 * k7 + m8 * l2 * l5 * u2 * u5 * k2 * k14
-            + 0.5 * m0 * u0 * u0 + m8 * l5 * l7 * u5 * u7 * k10 * k14
-            - m9 * l9 * u0 * u9 * k12 + m8 * l1 * l6 * u1 * u6 * k1 * k9
-            + m8 * l1 * l7 * u1 * u7 * k11 * k9 + m9 * l1 * l3 * u1 * u3 * k4 * k8
-            + m10 * l2 * l9 * u2 * u9 * k2 * k12 + m10 * l3 * l9 * u3 * u9 * k4 * k12
-            + m9 * l4 * l5 * u4 * u5 * k15 * k7 + m3 * l1 * l3 * u1 * u3 * k5 * k9
-            + m6 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l4 * l10 * u4 * u10 * k16 * k6
-            + m5 * l4 * l5 * u4 * u5 * k6 * k14 + m9 * l1 * l8 * u1 * u8 * k19 * k9)
-        + (m7 * l3 * l6 * u3 * u6 * k0 * k4 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m10 * l6 * l7 * u6 * u7 * k0 * k10 - m6 * l4 * u0 * u4 * k6
-            + m8 * l3 * l6 * u3 * u6 * k0 * k4 + m9 * l7 * l8 * u7 * u8 * k19 * k11
-            + m8 * l2 * l4 * u2 * u4 * k2 * k6 + 0.5 * m9 * l2 * l2 * u2 * u2
-            + m7 * l1 * l3 * u1 * u3 * k5 * k9 + m10 * l5 * l8 * u5 * u8 * k14 * k18
-            + m6 * l1 * l3 * u1 * u3 * k4 * k8 + 0.5 * m10 * l10 * l10 * u10 * u10
-            + m8 * l1 * l6 * u1 * u6 * k0 * k8 + m9 * l2 * l3 * u2 * u3 * k5 * k3
-            + m8 * l4 * l8 * u4 * u8 * k6 * k18 + m10 * l3 * l6 * u3 * u6 * k5 * k1)
-        + (m8 * l5 * l6 * u5 * u6 * k0 * k14 + m5 * l1 * l4 * u1 * u4 * k7 * k9
-            + m9 * l1 * l7 * u1 * u7 * k10 * k8 + m4 * l2 * l3 * u2 * u3 * k5 * k3
-            + m10 * l1 * l4 * u1 * u4 * k8 * k6 - m10 * l9 * u0 * u9 * k12
-            + m9 * l3 * l8 * u3 * u8 * k5 * k19 + m9 * l2 * l7 * u2 * u7 * k3 * k11
-            + m10 * l1 * l6 * u1 * u6 * k0 * k8 + 0.5 * m6 * u0 * u0
-            + m10 * l1 * l5 * u1 * u5 * k15 * k9 + m10 * l6 * l9 * u6 * u9 * k0 * k12
-            - m10 * l5 * u0 * u5 * k14 + m10 * l4 * l6 * u4 * u6 * k1 * k7
-            + m9 * l1 * l4 * u1 * u4 * k8 * k6 - m7 * l2 * u0 * u2 * k2)
-        + (m9 * l6 * l7 * u6 * u7 * k11 * k1 + m5 * l3 * l4 * u3 * u4 * k4 * k6
-            + m9 * l5 * l6 * u5 * u6 * k15 * k1 + m8 * l3 * l7 * u3 * u7 * k5 * k11
-            + m10 * l4 * l8 * u4 * u8 * k19 * k7 - m10 * l1 * u0 * u1 * k8
-            + m9 * l4 * l5 * u4 * u5 * k6 * k14 + m8 * l4 * l7 * u4 * u7 * k10 * k6
-            + m8 * l1 * l3 * u1 * u3 * k5 * k9 + 0.5 * m9 * l9 * l9 * u9 * u9
-            + m8 * l6 * l8 * u6 * u8 * k0 * k18 + m9 * l1 * l4 * u1 * u4 * k7 * k9
-            + m7 * l2 * l3 * u2 * u3 * k5 * k3 - m7 * l1 * u0 * u1 * k8
-            - m8 * l5 * u0 * u5 * k14 + m9 * l1 * l5 * u1 * u5 * k15 * k9)
-        + (-(m7 * l5 * u0 * u5 * k14) + m10 * l1 * l5 * u1 * u5 * k8 * k14
-            + m10 * l7 * l8 * u7 * u8 * k10 * k18 + m9 * l2 * l9 * u2 * u9 * k2 * k12
-            + m9 * l3 * l5 * u3 * u5 * k5 * k15 + m10 * l1 * l9 * u1 * u9 * k13 * k9
-            + 0.5 * m1 * u0 * u0 + m9 * l4 * l9 * u4 * u9 * k13 * k7
-            + m7 * l4 * l6 * u4 * u6 * k1 * k7 + m10 * l4 * l5 * u4 * u5 * k6 * k14
-            + m10 * l5 * l10 * u5 * u10 * k15 * k17 + 0.5 * m8 * l1 * l1 * u1 * u1
-            + m6 * l5 * l6 * u5 * u6 * k15 * k1 + m9 * l1 * l2 * u1 * u2 * k2 * k8
-            + 0.5 * m4 * u0 * u0 + m10 * l4 * l9 * u4 * u9 * k12 * k6)
-        + (m6 * l2 * l4 * u2 * u4 * k3 * k7 + m8 * l5 * l8 * u5 * u8 * k14 * k18
-            - m5 * l2 * u0 * u2 * k2 + m9 * l2 * l4 * u2 * u4 * k3 * k7
-            + m10 * l1 * l2 * u1 * u2 * k2 * k8 + m10 * l2 * l9 * u2 * u9 * k13 * k3
-            + m10 * l6 * l10 * u6 * u10 * k1 * k17 - m3 * l1 * u0 * u1 * k8
-            + 0.5 * m8 * l6 * l6 * u6 * u6 + m10 * l6 * l8 * u6 * u8 * k19 * k1
-            + m9 * l4 * l6 * u4 * u6 * k1 * k7 + m9 * l2 * l6 * u2 * u6 * k0 * k2
-            + m8 * l3 * l5 * u3 * u5 * k4 * k14 + m6 * l3 * l5 * u3 * u5 * k5 * k15
-            + 0.5 * m7 * l6 * l6 * u6 * u6 + 0.5 * m7 * l5 * l5 * u5 * u5)
-        + (m10 * l1 * l3 * u1 * u3 * k5 * k9 + m9 * l2 * l8 * u2 * u8 * k3 * k19
-            + 0.5 * m7 * l4 * l4 * u4 * u4 + m10 * l3 * l7 * u3 * u7 * k5 * k11
-            + m4 * l2 * l4 * u2 * u4 * k2 * k6 - m10 * l6 * u0 * u6 * k0
-            + 0.5 * m3 * l1 * l1 * u1 * u1 + 0.5 * m8 * l3 * l3 * u3 * u3
-            + m9 * l2 * l6 * u2 * u6 * k3 * k1 + m10 * l8 * l9 * u8 * u9 * k13 * k19
-            + m7 * l1 * l6 * u1 * u6 * k1 * k9 + m7 * l1 * l7 * u1 * u7 * k10 * k8
-            + m7 * l4 * l5 * u4 * u5 * k15 * k7 + m2 * l1 * l2 * u1 * u2 * k3 * k9
-            + 0.5 * m8 * l4 * l4 * u4 * u4 + m9 * l3 * l7 * u3 * u7 * k10 * k4)
-        + (m5 * l3 * l5 * u3 * u5 * k5 * k15 - m3 * l3 * u0 * u3 * k4
-            + m10 * l8 * l10 * u8 * u10 * k19 * k17);
-    out[1] = (m5 * l3 * g * k4 + m7 * l4 * g * k6 + m9 * l4 * g * k6 + m9 * l3 * g * k4
-        + m6 * l5 * g * k14 + m8 * l1 * g * k8 + m4 * l4 * g * k6 + m7 * l5 * g * k14
-        + m10 * l8 * g * k18 + m9 * l2 * g * k2 + m7 * l1 * g * k8 + m10 * l7 * g * k10
-        + m5 * l4 * g * k6 + m7 * l3 * g * k4 + m8 * l8 * g * k18 + m8 * l5 * g * k14)
-        + (m10 * l6 * g * k0 + m8 * l7 * g * k10 + m4 * l2 * g * k2 + m7 * l2 * g * k2
-            + m10 * l9 * g * k12 + m8 * l6 * g * k0 + m4 * l1 * g * k8
-            + m10 * l5 * g * k14 + m9 * l1 * g * k8 + m6 * l6 * g * k0 + m8 * l4 * g * k6
-            + m8 * l3 * g * k4 + m6 * l1 * g * k8 + m5 * l2 * g * k2 + m10 * l4 * g * k6
-            + m3 * l1 * g * k8)
-        + (m6 * l4 * g * k6 + m2 * l1 * g * k8 + m3 * l3 * g * k4 + m10 * l10 * g * k16
-            + m1 * l1 * g * k8 + m6 * l3 * g * k4 + m6 * l2 * g * k2 + m10 * l2 * g * k2
-            + m2 * l2 * g * k2 + m10 * l3 * g * k4 + m9 * l9 * g * k12 + m4 * l3 * g * k4
-            + m9 * l8 * g * k18 + m9 * l5 * g * k14 + m8 * l2 * g * k2
-            + m10 * l1 * g * k8)
-        + (m7 * l6 * g * k0 + m7 * l7 * g * k10 + m9 * l7 * g * k10 + m5 * l5 * g * k14
-            + m5 * l1 * g * k8 + m3 * l2 * g * k2 + m9 * l6 * g * k0);
+    let k0 = l1 * u1;
+    let k1 = u1 * l1 * k0;
+    let k2 = l5 * u5;
+    let (k3, k4) = ::libm::sincos(q5);
+    let k5 = k2 * k3;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = l2 * u2;
+    let k9 = k6 * k8;
+    let k10 = k5 * k9;
+    let k11 = k7 * k8;
+    let k12 = l9 * u9;
+    let (k13, k14) = ::libm::sincos(q9);
+    let k15 = k12 * k14;
+    let k16 = m9 * k15;
+    let (k17, k18) = ::libm::sincos(q7);
+    let k19 = l7 * u7;
+    let k20 = k18 * k19;
+    let k21 = m8 * k20;
+    let k22 = l6 * u6;
+    let (k23, k24) = ::libm::sincos(q6);
+    let k25 = k22 * k24;
+    let k26 = u0 * u0;
+    let k27 = m10 * l10;
+    let k28 = u10 * k27;
+    let (k29, k30) = ::libm::sincos(q10);
+    let k31 = k28 * k30;
+    let k32 = l4 * u4;
+    let (k33, k34) = ::libm::sincos(q4);
+    let k35 = k32 * k33;
+    let (k36, k37) = ::libm::sincos(q1);
+    let k38 = k0 * k36;
+    let k39 = k35 * k38;
+    let k40 = k28 * k29;
+    let (k41, k42) = ::libm::sincos(q3);
+    let k43 = l3 * u3;
+    let k44 = k41 * k43;
+    let k45 = m9 * k25;
+    let k46 = k42 * k43;
+    let k47 = u0 * k38;
+    let k48 = l7 * u7 * k19;
+    let k49 = m7 * k20;
+    let k50 = l8 * u8;
+    let k51 = u8 * l8 * k50;
+    let k52 = u0 * k44;
+    let k53 = k44 * k38;
+    let (k54, k55) = ::libm::sincos(q8);
+    let k56 = k55 * k50;
+    let k57 = m9 * k56;
+    let k58 = k50 * k54;
+    let k59 = k17 * k19;
+    let k60 = m10 * k59;
+    let k61 = k32 * k34;
+    let k62 = k46 * k61;
+    let k63 = k4 * k2;
+    let k64 = m9 * k63;
+    let k65 = k23 * k22;
+    let k66 = m9 * k65;
+    let k67 = k12 * k13;
+    let k68 = m9 * k67;
+    let k69 = m7 * k65;
+    let k70 = m6 * k65;
+    let k71 = m8 * k63;
+    let k72 = k0 * k37;
+    let k73 = k72 * k61;
+    let k74 = u0 * k9;
+    let k75 = m6 * k25;
+    let k76 = k72 * k46;
+    let k77 = m9 * k20;
+    let k78 = k11 * k46;
+    let k79 = k44 * k35;
+    let k80 = l5 * u5 * k2;
+    let k81 = l2 * u2 * k8;
+    let k82 = k35 * k9;
+    let k83 = m7 * k25;
+    let k84 = u6 * l6 * k22;
+    let k85 = k11 * k72;
+    let k86 = k9 * k38;
+    let k87 = m10 * k58;
+    let k88 = m10 * k25;
+    let k89 = m8 * k56;
+    let k90 = u0 * k35;
+    let k91 = u4 * l4 * k32;
+    let k92 = m8 * k59;
+    let k93 = m8 * k25;
+    let k94 = m8 * k44;
+    let k95 = m10 * k67;
+    let k96 = u3 * l3 * k43;
+    let k97 = m5 * k63;
+    let k98 = m8 * k58;
+    let k99 = m9 * k59;
+    let k100 = k44 * k9;
+    let k101 = m10 * k65;
+    let k102 = m7 * k59;
+    let k103 = m10 * k35;
+    let k104 = k5 * k38;
+    let k105 = m7 * k63;
+    let k106 = m8 * k65;
+    let k107 = m9 * k58;
+    let k108 = m10 * k20;
+    let k109 = k5 * k44;
+    let k110 = m10 * k15;
+    let k111 = m10 * k63;
+    let k112 = k11 * k61;
+    let k113 = k5 * k35;
+    let k114 = u0 * k5;
+    let k115 = u9 * l9 * k12;
+    let k116 = m6 * k63;
+    let k117 = m10 * k56;
+    let k118 = g * l1 * k36;
+    let k119 = g * l9 * k13;
+    let k120 = l6 * g * k23;
+    let k121 = g * l2 * k6;
+    let k122 = g * l4 * k33;
+    let k123 = g * l3 * k41;
+    let k124 = g * l5 * k3;
+    let k125 = k17 * l7 * g;
+    let k126 = l8 * g * k54;
+    out[0] = (0.5 * m10 * k1 + m9 * k10 + k11 * k16 + k21 * k25 + 0.5 * m3 * k26
+        + k31 * k20 + m5 * k39 + 0.5 * m1 * k26 + 0.5 * m7 * k26 + k40 * k44 + k45 * k46
+        - m6 * k47 + 0.5 * m7 * k48 + k49 * k11 + 0.5 * m10 * k51 - m7 * k52)
+        + (m9 * k53 + k57 * k11 + k58 * k60 + m4 * k62 + k11 * k64 + k66 * k38 - u0 * k68
+            + k69 * k59 + k9 * k70 + k71 * k72 + k72 * k45 + m8 * k73 - m7 * k74
+            + 0.5 * m9 * k48 + k75 * k46 + m3 * k76)
+        + (k77 * k46 + m4 * k78 + m4 * k79 + m7 * k76 + 0.5 * m5 * k80 + m8 * k76
+            + 0.5 * m10 * k81 + m5 * k10 + k5 * k70 + m4 * k73 + m9 * k82 + k83 * k20
+            - u0 * k40 - m8 * k74 + 0.5 * m8 * k84 + k56 * k77)
+        + (m8 * k85 + m3 * k86 + k44 * k87 + k72 * k88 + k57 * k63 + k89 * k61 + m6 * k53
+            - m7 * k90 + 0.5 * m9 * k91 + k92 * k38 + m2 * k85 + k93 * k61 + k40 * k38
+            + k35 * k68 + 0.5 * m4 * k81 + k94 * k58)
+        + (k9 * k95 + k44 * k69 + k46 * k31 + 0.5 * m4 * k91 + m6 * k73 + k72 * k75
+            + k87 * k9 + 0.5 * m10 * k96 + m9 * k39 + m7 * k73 + k72 * k97 + k38 * k98
+            + k72 * k89 + k66 * k35 + k44 * k99 + 0.5 * m10 * k80)
+        + (0.5 * m10 * k48 + m5 * k100 + k5 * k101 + k72 * k31 + k40 * k58 + m8 * k78
+            - u0 * k102 + k11 * k89 + k103 * k67 + k60 * k38 + k72 * k64 + 0.5 * m8 * k80
+            + m9 * k79 + 0.5 * m7 * k1 + m9 * k100 + 0.5 * m4 * k1)
+        + (k11 * k97 + k57 * k61 + 0.5 * m9 * k81 + 0.5 * m8 * k48 + m10 * k104
+            + k49 * k63 + k25 * k89 + 0.5 * m4 * k26 + k83 * k46 + m4 * k53
+            + 0.5 * m7 * k81 + m5 * k86 + k105 * k61 - m5 * k90 + k105 * k72 - m4 * k90)
+        + (k69 * k35 + 0.5 * m8 * k51 + k11 * k45 + m7 * k100 + 0.5 * m2 * k26 - m9 * k74
+            + k66 * k44 + k71 * k11 + k87 * k65 + m8 * k104 + k46 * k97 - m4 * k47
+            + k101 * k44 + k5 * k106 + k40 * k65 - u0 * k60)
+        + (-(u0 * k99) + k9 * k98 + 0.5 * m6 * k84 + m5 * k76 + k65 * k95 + k16 * k46
+            + 0.5 * m5 * k81 + k107 * k67 + k94 * k59 + m7 * k79 + k83 * k11 - m10 * k47
+            + 0.5 * m7 * k80 + m6 * k79 + 0.5 * m7 * k96 + k108 * k25)
+        + (-(m6 * k52) + k99 * k65 + m9 * k73 + k107 * k44 + m6 * k100 + k83 * k63
+            - u0 * k94 + m9 * k76 + m6 * k82 + m6 * k76 + m5 * k109 + k5 * k66
+            + k108 * k61 + m7 * k39 + m5 * k104 + m9 * k85)
+        + (k21 * k63 + k5 * k68 + k35 * k102 + k99 * k38 + k107 * k35 + k9 * k60
+            + k58 * k106 + k69 * k9 + k71 * k25 + m10 * k10 - u0 * k103 + k25 * k64
+            + 0.5 * m8 * k91 + m6 * k10 + k110 * k61 + k110 * k46)
+        + (k44 * k68 + k44 * k70 + k105 * k46 + m4 * k100 + k88 * k61 + k111 * k20
+            + m10 * k112 + m8 * k113 + k111 * k25 + m9 * k78 + k5 * k102 + k101 * k38
+            + k95 * k38 + k35 * k70 + k88 * k46 + m9 * k109)
+        + (k111 * k56 + m4 * k76 + k57 * k72 + 0.5 * m6 * k80 + m6 * k39 - u0 * k92
+            - u0 * k70 - m10 * k114 + k21 * k61 + m10 * k76 + 0.5 * l10 * u10 * k28
+            + 0.5 * m9 * k84 + k45 * k61 - m10 * k74 + k66 * k9 + m6 * k78)
+        + (k108 * k46 + 0.5 * m8 * k1 + k107 * k9 + m5 * k73 - u0 * k87 + k107 * k59
+            + m7 * k53 + k68 * k9 + 0.5 * m8 * k81 + k83 * k72 + 0.5 * m9 * k1
+            + m9 * k104 + k11 * k77 + k75 * k63 + k9 * k102 + k44 * k103)
+        + (m4 * k86 + k5 * k103 + 0.5 * m9 * k80 + k44 * k60 + m7 * k85 + k93 * k46
+            + k49 * k61 + 0.5 * m9 * k115 + k101 * k9 + k70 * k38 + k72 * k116
+            + k40 * k35 + 0.5 * m10 * k26 + 0.5 * m5 * k96 + k111 * k72 + 0.5 * m1 * k1)
+        + (k5 * k92 + k77 * k61 + k35 * k98 + k107 * k38 - m9 * k52 + m6 * k109
+            + k116 * k61 + m7 * k112 + k11 * k75 + k40 * k59 + 0.5 * m4 * k96 + m7 * k62
+            + k89 * k63 + k97 * k61 + m10 * k85 + 0.5 * m6 * k81)
+        + (k111 * k61 + k99 * k67 + 0.5 * m10 * k115 - m6 * k90 + 0.5 * m5 * k26
+            - u0 * k98 + k25 * k77 + m5 * k113 + m8 * k62 + m6 * k62 + k9 * k106
+            + 0.5 * m3 * k81 + k64 * k15 - u0 * k106 + m7 * k113 + 0.5 * m6 * k26)
+        + (m7 * k10 + m7 * k104 + k57 * k46 + m3 * k100 + k49 * k46 + m6 * k86
+            + k103 * k59 + m9 * k113 + m10 * k53 + k21 * k46 + m3 * k53 - m3 * k47
+            + k46 * k116 + 0.5 * m5 * k1 + m6 * k112 + m10 * k73)
+        + (m4 * k39 + m6 * k104 + k5 * k99 + k83 * k61 + m5 * k112 + k11 * k110
+            + k103 * k38 + k16 * k61 + k68 * k65 + 0.5 * m2 * k1 + m7 * k109
+            + 0.5 * m9 * k96 + m3 * k78 + 0.5 * m9 * k51 - m9 * k114 + k87 * k38)
+        + (-(u0 * k69) + m8 * k86 + 0.5 * m3 * k1 - m3 * k74 + k68 * k38 + 0.5 * m3 * k96
+            + k92 * k58 + m8 * k112 + m6 * k85 + k103 * k9 + m5 * k85 + k11 * k31
+            + 0.5 * m2 * k81 + 0.5 * m5 * k91 + k93 * k11 - m8 * k47)
+        + (m5 * k62 + k69 * k38 - u0 * k95 + k111 * k46 + m4 * k112 + m7 * k78 + k94 * k9
+            + k71 * k61 + k5 * k107 + m8 * k10 + k25 * k31 - m1 * k47 + k110 * k20
+            - u0 * k107 - m6 * k114 + k31 * k15)
+        + (k40 * k9 + k75 * k61 + k45 * k15 + 0.5 * m8 * k96 + k57 * k15 + k103 * k65
+            + k56 * k31 + k44 * k102 + k46 * k89 + 0.5 * m9 * k26 + k93 * k72 + k77 * k15
+            + m2 * k86 + k5 * k40 + k11 * k21 + k5 * k60)
+        + (k46 * k117 + m4 * k82 - m5 * k47 + 0.5 * m6 * k96 + k31 * k63 + k92 * k35
+            + m10 * k86 + k49 * k72 + k111 * k15 - m5 * k74 + m7 * k86 - m4 * k74
+            + m8 * k82 + m5 * k53 + k56 * k21 + k99 * k35)
+        + (k56 * k110 + m9 * k62 - m2 * k74 + 0.5 * m0 * k26 - m7 * k114 + 0.5 * m6 * k1
+            + m10 * k109 + k40 * k67 + k25 * k117 - m8 * k114 + k102 * k38 + k87 * k67
+            + m5 * k79 + k5 * k95 + k103 * k58 - m5 * k114)
+        + (k71 * k46 + k107 * k65 + 0.5 * m6 * k91 + k5 * k98 + k108 * k11 + k61 * k117
+            + k105 * k11 + k60 * k67 + 0.5 * m10 * k84 + k5 * k87 + k72 * k117 - m7 * k47
+            + k108 * k72 + m10 * k100 + k44 * k95 + m8 * k39)
+        + (-(m3 * k52) + m10 * k78 + m6 * k113 + k25 * k110 - m9 * k47 - u0 * k66
+            + k94 * k65 + k77 * k63 + k92 * k9 + k72 * k21 + k38 * k106 + k92 * k65
+            - m2 * k47 - m4 * k52 + m5 * k82 - m10 * k52)
+        + (k72 * k110 + m7 * k82 + k57 * k25 + k94 * k38 + 0.5 * m7 * k84 + k99 * k9
+            - m8 * k90 + m10 * k62 - m5 * k52 + m4 * k85 + k64 * k61 + m9 * k86
+            + k35 * k106 + 0.5 * m8 * k26 - u0 * k101 + k20 * k117)
+        + (k11 * k116 + k94 * k35 + m9 * k112 - m6 * k74 + k11 * k117 + k5 * k94
+            + k72 * k77 + k64 * k46 + m3 * k85 + 0.5 * m7 * k91 + 0.5 * m10 * k91
+            + k11 * k88 - m9 * k90 + k5 * k69 + k31 * k61 + k111 * k11)
+        + (m5 * k78 + k72 * k16 + k65 * k60);
+    out[1] = (m1 * k118 + m6 * k118 + m10 * k119 + m5 * k118 + m7 * k120 + m9 * k121
+        + m9 * k119 + m5 * k122 + m3 * k123 + m8 * k123 + m2 * k121 + m9 * k124
+        + m7 * k122 + m6 * k124 + m8 * k122 + m8 * k125)
+        + (m5 * k123 + m10 * k126 + m7 * k123 + m7 * k125 + m8 * k126 + m10 * k120
+            + m4 * k122 + m5 * k121 + m6 * k122 + m9 * k123 + m5 * k124 + m4 * k121
+            + m9 * k122 + m9 * k125 + m10 * k124 + m10 * k125)
+        + (m9 * k126 + m10 * k123 + g * k29 * k27 + m3 * k121 + m8 * k118 + m8 * k120
+            + m7 * k121 + m6 * k123 + m4 * k123 + m8 * k121 + m10 * k118 + m3 * k118
+            + m10 * k122 + m2 * k118 + m7 * k118 + m10 * k121)
+        + (m6 * k120 + m6 * k121 + m4 * k118 + m9 * k118 + m7 * k124 + m9 * k120
+            + m8 * k124);
     check_finite(out, "energy")
 }
 
@@ -1270,7 +1209,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 3383;
+pub const U_DOT_OPS: usize = 2209;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,14 +2,14 @@
 // Model `pendulum_cart_2`: Planar 2-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 23 adds, 77 muls, 6 divs, 2 sincos (108 total)
+//   u_dot: 23 adds, 45 muls, 6 divs, 2 sincos (76 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 12 adds, 57 muls, 0 divs, 2 sincos (71 total)
-//   linearize (Jacobians, before the elimination): 103 adds, 332 muls, 25 divs, 2 sincos (462 total)
+//   energy: 12 adds, 35 muls, 0 divs, 2 sincos (49 total)
+//   linearize (Jacobians, before the elimination): 103 adds, 164 muls, 25 divs, 2 sincos (294 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_2";
@@ -123,26 +123,34 @@ pub fn u_dot(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2;
-    let k3 = m0 + m1 + m2;
-    let k4 = -(l1 * k0 * k2) / k3;
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(m2 * l1 * l2 * (k6 * k1 + k5 * k0));
-    let k8 = -(m2 * l2 * k4 * k5) + k7;
-    let k9 = -(m2 * l2 * k5) / k3;
-    let k10 = -(l1 * l1 * k2) - l1 * k4 * k0 * k2;
-    let k11 = -(k7 - l1 * k9 * k0 * k2) / -k10;
-    let k12 = -(k8 * k11) - m2 * l2 * l2 - m2 * l2 * k5 * k9;
-    let k13 = F + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
-        + m2 * l2 * u2 * u2 * k6;
-    let k14 = k5 * k1 - k6 * k0;
-    let k15 = k4 * k13 + l1 * (m1 * g * k1 + m2 * g * k1 - m2 * l2 * u2 * u2 * k14);
-    let k16 = m2 * l2 * (l1 * u1 * u1 * k14 + g * k6) - k11 * k15 + k9 * k13;
-    out[0] = (l1 * k12 * k0 * k2 * k15 + k12 * k10 * k13 - l1 * k8 * k0 * k2 * k16
-        + m2 * l2 * k5 * k16 * k10) / (k12 * k3 * k10);
-    out[1] = (k12 * k15 - k8 * k16) / (k12 * k10);
-    out[2] = -k16 / -k12;
+    let k0 = l1 * (m1 + m2);
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = k0 * k1;
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m2 * l2;
+    let k7 = k4 * k6;
+    let k8 = m0 + m1 + m2;
+    let k9 = -k7 / k8;
+    let k10 = -k3 / k8;
+    let k11 = -(l1 * (k5 * k2 + k4 * k1) * k6);
+    let k12 = -(k10 * k7) + k11;
+    let k13 = -(k10 * k3) - l1 * k0;
+    let k14 = -(-(k9 * k3) + k11) / -k13;
+    let k15 = -(k9 * k7) - l2 * k6 - k12 * k14;
+    let k16 = u2 * u2 * k6;
+    let k17 = l1 * u1 * u1;
+    let k18 = m2 * k2;
+    let k19 = m1 * k2;
+    let k20 = F + k5 * k16 + k17 * k18 + k19 * k17;
+    let k21 = k4 * k2 - k5 * k1;
+    let k22 = k10 * k20 + l1 * (g * k19 + g * k18 - k16 * k21);
+    let k23 = k15 * k22;
+    let k24 = -(k22 * k14) + k9 * k20 + k6 * (k17 * k21 + g * k5);
+    let k25 = k24 * k12;
+    let k26 = k13 * k15;
+    out[0] = (k3 * k23 + k13 * k24 * k7 - k25 * k3 + k26 * k20) / (k26 * k8);
+    out[1] = (-k25 + k23) / k26;
+    out[2] = -k24 / -k15;
     check_finite(out, "u_dot")
 }
 
@@ -305,14 +313,21 @@ pub fn energy(
     let l1 = p[3];
     let l2 = p[4];
     let g = p[5];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    out[0] = -(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
-        + m2 * l1 * l2 * u1 * u2 * k2 * k0 - m2 * l2 * u0 * u2 * k2 + 0.5 * m2 * u0 * u0
-        + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m2 * l2 * l2 * u2 * u2
-        + 0.5 * m1 * l1 * l1 * u1 * u1 + 0.5 * m0 * u0 * u0 + 0.5 * m1 * u0 * u0
-        + m2 * l1 * l2 * u1 * u2 * k3 * k1;
-    out[1] = m2 * l1 * g * k0 + m1 * l1 * g * k0 + m2 * l2 * g * k2;
+    let k0 = u0 * u0;
+    let (k1, k2) = ::libm::sincos(q2);
+    let k3 = l1 * u1;
+    let k4 = m2 * l2;
+    let k5 = u2 * k4;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = u1 * l1 * k3;
+    let k9 = k1 * k5;
+    let k10 = k3 * k6;
+    let k11 = u0 * k10;
+    let k12 = g * l1 * k6;
+    out[0] = 0.5 * m1 * k0 + k2 * k3 * k5 * k7 + 0.5 * m2 * k0 + 0.5 * m1 * k8 + k9 * k10
+        + 0.5 * m2 * k8 - m1 * k11 + 0.5 * l2 * u2 * k5 + 0.5 * m0 * k0 - u0 * k9
+        - m2 * k11;
+    out[1] = m1 * k12 + g * k1 * k4 + m2 * k12;
     check_finite(out, "energy")
 }
 
@@ -413,63 +428,88 @@ fn linearize_jacobians(
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q2);
     let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = k1 * k2;
-    let k6 = k4 - k5;
-    let k7 = -(m2 * l1 * l2 * k6);
-    let k8 = m1 + m2;
-    let k9 = m0 + m1 + m2;
-    let k10 = -(l1 * k8 * k3) / k9;
-    let k11 = k7 - m2 * l2 * k10 * k0;
-    let k12 = k1 * k3;
-    let k13 = k0 * k2;
-    let k14 = k12 + k13;
-    let k15 = -(m2 * l1 * l2 * k14);
-    let k16 = -(m2 * l2 * k0) / k9;
-    let k17 = -(l1 * k2 * k8) / k9;
-    let k18 = -(l1 * l1 * k8) - l1 * k17 * k2 * k8;
-    let k19 = -k18;
-    let k20 = -(k15 - l1 * k16 * k2 * k8) / k19;
-    let k21 = -(m2 * l2 * k17 * k0) + k15;
-    let k22 = l1 * k17 * k8 * k3 + l1 * k10 * k2 * k8;
-    let k23 = (-(k7 - l1 * k16 * k8 * k3) - k20 * k22) / k19;
-    let k24 = k11 * k20 + k21 * k23;
-    let k25 = F + m2 * l1 * u1 * u1 * k3 + m1 * l1 * u1 * u1 * k3
-        + m2 * l2 * u2 * u2 * k1;
-    let k26 = k17 * k25 + l1 * (m1 * g * k3 + m2 * g * k3 - m2 * l2 * u2 * u2 * k6);
-    let k27 = m2 * l2 * (l1 * u1 * u1 * k6 + g * k1) - k20 * k26 + k16 * k25;
-    let k28 = -k13 - k12;
-    let k29 = -(m1 * l1 * u1 * u1 * k2) - m2 * l1 * u1 * u1 * k2;
-    let k30 = l1 * (-(m2 * g * k2) - m1 * g * k2 - m2 * l2 * u2 * u2 * k28) + k17 * k29
-        + k10 * k25;
-    let k31 = m2 * l1 * l2 * u1 * u1 * k28 - (k23 * k26 + k30 * k20) + k16 * k29;
-    let k32 = -(k21 * k20) - m2 * l2 * l2 - m2 * l2 * k0 * k16;
-    let k33 = k32 * k9 * k18;
-    let k34 = (l1 * k32 * k2 * k8 * k26 + k32 * k18 * k25 - l1 * k21 * k2 * k8 * k27
-        + m2 * l2 * k0 * k27 * k18) / k33;
-    let k35 = -(m2 * l2 * k1) / k9;
-    let k36 = -(m2 * l1 * l2 * (k5 - k4));
-    let k37 = -(-(l1 * k2 * k35 * k8) + k36) / k19;
-    let k38 = -(m2 * l1 * l2 * u2 * u2 * k14) - m2 * l2 * u2 * u2 * k17 * k0;
-    let k39 = k35 * k25 + m2 * l2 * (l1 * u1 * u1 * k14 - g * k0)
-        - (k37 * k26 + k38 * k20) - m2 * l2 * u2 * u2 * k0 * k16;
-    let k40 = -(m2 * l2 * k1 * k17) + k36;
-    let k41 = -(k37 * k21 + k20 * k40) - (m2 * l2 * k0 * k35 + m2 * l2 * k1 * k16);
-    let k42 = l1 * u1 * k6;
-    let k43 = m2 * l1 * u1 * k3;
-    let k44 = m1 * l1 * u1 * k3;
-    let k45 = k43 + k43 + k44 + k44;
-    let k46 = m2 * l2 * (k42 + k42) - k17 * k20 * k45 + k16 * k45;
-    let k47 = m2 * l2 * u2 * k1;
-    let k48 = k47 + k47;
-    let k49 = m2 * l2 * u2 * k6;
-    let k50 = k17 * k48 - l1 * (k49 + k49);
-    let k51 = -(k50 * k20) + k16 * k48;
-    let k52 = k32 * k18;
-    let k53 = k16 - k17 * k20;
-    let k54 = (k32 * k26 - k21 * k27) / k52;
-    let k55 = -k32;
-    let k56 = -k27 / k55;
+    let k4 = k0 * k2;
+    let k5 = k1 * k3;
+    let k6 = -k4 - k5;
+    let k7 = l1 * u1;
+    let k8 = u1 * k7;
+    let k9 = m2 * l2;
+    let k10 = l1 * k9;
+    let k11 = k0 * k3;
+    let k12 = k1 * k2;
+    let k13 = k11 - k12;
+    let k14 = -(k10 * k13);
+    let k15 = k0 * k9;
+    let k16 = m0 + m1 + m2;
+    let k17 = -k15 / k16;
+    let k18 = l1 * (m1 + m2);
+    let k19 = k18 * k3;
+    let k20 = -k19 / k16;
+    let k21 = k18 * k2;
+    let k22 = -k21 / k16;
+    let k23 = k20 * k21 + k22 * k19;
+    let k24 = k5 + k4;
+    let k25 = k24 * k10;
+    let k26 = -k25;
+    let k27 = -(k22 * k21) - l1 * k18;
+    let k28 = -k27;
+    let k29 = -(-(k17 * k21) + k26) / k28;
+    let k30 = (-(k14 - k17 * k19) - k23 * k29) / k28;
+    let k31 = m1 * k3;
+    let k32 = m2 * k3;
+    let k33 = u2 * u2;
+    let k34 = k33 * k9;
+    let k35 = k1 * k9;
+    let k36 = F + k8 * k32 + k33 * k35 + k8 * k31;
+    let k37 = l1 * (g * k31 + g * k32 - k13 * k34) + k36 * k22;
+    let k38 = k8 * k2;
+    let k39 = -(m2 * k38) - m1 * k38;
+    let k40 = g * k2;
+    let k41 = k39 * k22 + l1 * (-(m1 * k40) - k6 * k34 - m2 * k40) + k20 * k36;
+    let k42 = k6 * k8 * k9 - (k30 * k37 + k41 * k29) + k39 * k17;
+    let k43 = k27 * k15;
+    let k44 = -(k22 * k15) + k26;
+    let k45 = -(k17 * k15) - l2 * k9 - k44 * k29;
+    let k46 = k23 * k45;
+    let k47 = k14 - k20 * k15;
+    let k48 = k47 * k29 + k30 * k44;
+    let k49 = k27 * k48;
+    let k50 = k21 * k45;
+    let k51 = k9 * (k8 * k13 + g * k1) - k37 * k29 + k17 * k36;
+    let k52 = k27 * k45;
+    let k53 = k44 * k21;
+    let k54 = k52 * k16;
+    let k55 = (k37 * k50 + k43 * k51 + k52 * k36 - k53 * k51) / k54;
+    let k56 = k44 * k51;
+    let k57 = k21 * k51;
+    let k58 = k37 * k45;
+    let k59 = k37 * k48;
+    let k60 = -(k10 * (k12 - k11));
+    let k61 = -k35 / k16;
+    let k62 = -(k60 - k61 * k21) / k28;
+    let k63 = k60 - k35 * k22;
+    let k64 = -(k62 * k44 + k29 * k63) - (k17 * k35 + k61 * k15);
+    let k65 = k64 * k37;
+    let k66 = k33 * k15;
+    let k67 = -(k66 * k22) - k33 * k25;
+    let k68 = -(k17 * k66) - (k62 * k37 + k67 * k29) + k9 * (-(g * k0) + k24 * k8)
+        + k61 * k36;
+    let k69 = k27 * k64;
+    let k70 = k7 * k13;
+    let k71 = k31 * k7;
+    let k72 = k7 * k32;
+    let k73 = k71 + k71 + k72 + k72;
+    let k74 = k73 * k22;
+    let k75 = (k70 + k70) * k9 + k17 * k73 - k74 * k29;
+    let k76 = u2 * k35;
+    let k77 = k76 + k76;
+    let k78 = u2 * k9 * k13;
+    let k79 = k77 * k22 - l1 * (k78 + k78);
+    let k80 = -(k79 * k29) + k17 * k77;
+    let k81 = k17 - k22 * k29;
+    let k82 = (-k56 + k58) / k52;
+    let k83 = -k45;
+    let k84 = -k51 / k83;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -492,38 +532,29 @@ fn linearize_jacobians(
     out[19] = 1.0;
     out[20] = 0.0;
     out[21] = 0.0;
-    out[22] = (-(k24 * k18 * k25) - m2 * l2 * k0 * k27 * k22 - l1 * k2 * k24 * k8 * k26
-        + m2 * l2 * k0 * k31 * k18 - k32 * k25 * k22
-        - k34 * (-(k9 * k24 * k18) - k32 * k9 * k22) + l1 * k32 * k8 * k26 * k3
-        - (l1 * k21 * k2 * k8 * k31 + l1 * k21 * k8 * k27 * k3
-            + l1 * k2 * k11 * k8 * k27) + k32 * k18 * k29 + l1 * k30 * k32 * k2 * k8)
-        / k33;
-    out[23] = (m2 * l2 * k0 * k18 * k39 - m2 * l2 * u2 * u2 * k0 * k32 * k18
-        + k41 * k18 * k25 - k34 * k41 * k9 * k18 + m2 * l2 * k1 * k27 * k18
-        - (l1 * k2 * k8 * k27 * k40 + l1 * k21 * k2 * k8 * k39)
-        + l1 * k41 * k2 * k8 * k26 + l1 * k32 * k38 * k2 * k8) / k33;
+    out[22] = (k42 * k43 - (-(k46 * k16) - k16 * k49) * k55 + k41 * k50 - k46 * k36
+        + k39 * k52 - (k56 * k19 + k47 * k57 + k53 * k42) - k36 * k49 + k19 * k58
+        - k15 * k23 * k51 - k21 * k59) / k54;
+    out[23] = (k65 * k21 - (k57 * k63 + k53 * k68) + k67 * k50 + k43 * k68 + k36 * k69
+        - k16 * k55 * k69 + k27 * k35 * k51 - k33 * k43 * k45) / k54;
     out[24] = 0.0;
-    out[25] = (m2 * l2 * k0 * k46 * k18 - l1 * k21 * k2 * k46 * k8
-        + l1 * k17 * k32 * k2 * k8 * k45 + k32 * k18 * k45) / k33;
-    out[26] = (l1 * k50 * k32 * k2 * k8 + m2 * l2 * k0 * k51 * k18
-        - l1 * k51 * k21 * k2 * k8 + k32 * k18 * k48) / k33;
-    out[27] = (l1 * k17 * k32 * k2 * k8 + k52 + m2 * l2 * k53 * k0 * k18
-        - l1 * k53 * k21 * k2 * k8) / k33;
+    out[25] = (k43 * k75 - k53 * k75 + k73 * k52 + k74 * k50) / k54;
+    out[26] = (k79 * k50 + k80 * k43 + k77 * k52 - k53 * k80) / k54;
+    out[27] = (k52 + k22 * k50 + k43 * k81 - k53 * k81) / k54;
     out[28] = 0.0;
-    out[29] = (k30 * k32 - (-(k32 * k22) - k24 * k18) * k54 - (k11 * k27 + k21 * k31)
-        - k24 * k26) / k52;
-    out[30] = (k41 * k26 - (k21 * k39 + k27 * k40) - k41 * k18 * k54 + k32 * k38) / k52;
+    out[29] = (k41 * k45 - (-k46 - k49) * k82 - (k47 * k51 + k42 * k44) - k59) / k52;
+    out[30] = (-(k44 * k68 + k51 * k63) + k65 + k45 * k67 - k82 * k69) / k52;
     out[31] = 0.0;
-    out[32] = (k17 * k32 * k45 - k21 * k46) / k52;
-    out[33] = (-(k51 * k21) + k50 * k32) / k52;
-    out[34] = (k17 * k32 - k53 * k21) / k52;
+    out[32] = (k45 * k74 - k44 * k75) / k52;
+    out[33] = (-(k44 * k80) + k45 * k79) / k52;
+    out[34] = (k22 * k45 - k44 * k81) / k52;
     out[35] = 0.0;
-    out[36] = (-k31 - k56 * k24) / k55;
-    out[37] = (-k39 + k56 * k41) / k55;
+    out[36] = (-k42 - k48 * k84) / k83;
+    out[37] = (-k68 + k64 * k84) / k83;
     out[38] = 0.0;
-    out[39] = -k46 / k55;
-    out[40] = -k51 / k55;
-    out[41] = -k53 / k55;
+    out[39] = -k75 / k83;
+    out[40] = -k80 / k83;
+    out[41] = -k81 / k83;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -546,7 +577,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 462 operations before the elimination.
+/// The Jacobian body costs 294 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -695,7 +726,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 108;
+pub const U_DOT_OPS: usize = 76;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

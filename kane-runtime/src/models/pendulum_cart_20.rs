@@ -2,13 +2,13 @@
 // Model `pendulum_cart_20`: Planar 20-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5610 adds, 15712 muls, 21 divs, 20 sincos (21363 total)
+//   u_dot (incl. LDL^T solve): 5610 adds, 6968 muls, 21 divs, 20 sincos (12619 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 3309 adds, 18543 muls, 0 divs, 20 sincos (21872 total)
+//   energy: 3309 adds, 3928 muls, 0 divs, 20 sincos (7257 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_20";
@@ -327,452 +327,709 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-        + m15 + m16) + (m17 + m18 + m19 + m20);
-    let k3 = -(l1 * k0 * k2);
+    let k0 = l1
+        * ((m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+            + m15 + m16) + (m17 + m18 + m19 + m20));
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(k0 * k1);
     let (k4, k5) = ::libm::sincos(q2);
-    let k6 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-        + m16 + m17) + (m18 + m19 + m20);
-    let k7 = -(l2 * k4 * k6);
-    let k8 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-        + m17 + m18) + (m19 + m20);
+    let k6 = l2
+        * ((m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+            + m16 + m17) + (m18 + m19 + m20));
+    let k7 = -(k4 * k6);
+    let k8 = l3
+        * ((m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+            + m17 + m18) + (m19 + m20));
     let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(l3 * k8 * k9);
-    let k12 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-        + m17 + m18 + m19) + (m20);
+    let k11 = -(k8 * k9);
+    let k12 = l4
+        * ((m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+            + m18 + m19) + (m20));
     let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(l4 * k12 * k13);
-    let k16 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-        + m18 + m19 + m20;
+    let k15 = -(k12 * k13);
+    let k16 = l5
+        * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+            + m19 + m20);
     let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(l5 * k16 * k17);
-    let k20 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
-        + m19 + m20;
-    let (k21, k22) = ::libm::sincos(q6);
-    let k23 = -(l6 * k20 * k21);
+    let k19 = -(k16 * k17);
+    let (k20, k21) = ::libm::sincos(q6);
+    let k22 = l6
+        * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
+            + m20);
+    let k23 = -(k20 * k22);
     let (k24, k25) = ::libm::sincos(q7);
-    let k26 = m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
-        + m20;
-    let k27 = -(l7 * k24 * k26);
-    let k28 = m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(l8 * k28 * k29);
-    let k32 = m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(l9 * k32 * k33);
-    let k36 = m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k26 = l7
+        * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
+            + m20);
+    let k27 = -(k24 * k26);
+    let (k28, k29) = ::libm::sincos(q8);
+    let k30 = l8
+        * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k31 = -(k28 * k30);
+    let (k32, k33) = ::libm::sincos(q9);
+    let k34 = l9
+        * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k35 = -(k32 * k34);
+    let k36 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
     let (k37, k38) = ::libm::sincos(q10);
-    let k39 = -(l10 * k36 * k37);
+    let k39 = -(k36 * k37);
     let (k40, k41) = ::libm::sincos(q11);
-    let k42 = m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let k43 = -(l11 * k40 * k42);
-    let k44 = m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k42 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k43 = -(k40 * k42);
+    let k44 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
     let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(l12 * k44 * k45);
-    let k48 = m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20;
-    let (k49, k50) = ::libm::sincos(q13);
-    let k51 = -(l13 * k48 * k49);
-    let k52 = m14 + m15 + m16 + m17 + m18 + m19 + m20;
+    let k47 = -(k44 * k45);
+    let (k48, k49) = ::libm::sincos(q13);
+    let k50 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k51 = -(k48 * k50);
+    let k52 = l14 * (m14 + m15 + m16 + m17 + m18 + m19 + m20);
     let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(l14 * k52 * k53);
-    let k56 = m15 + m16 + m17 + m18 + m19 + m20;
+    let k55 = -(k52 * k53);
+    let k56 = l15 * (m15 + m16 + m17 + m18 + m19 + m20);
     let (k57, k58) = ::libm::sincos(q15);
-    let k59 = -(l15 * k56 * k57);
-    let k60 = m16 + m17 + m18 + m19 + m20;
+    let k59 = -(k56 * k57);
+    let k60 = l16 * (m16 + m17 + m18 + m19 + m20);
     let (k61, k62) = ::libm::sincos(q16);
-    let k63 = -(l16 * k60 * k61);
-    let (k64, k65) = ::libm::sincos(q17);
-    let k66 = m17 + m18 + m19 + m20;
-    let k67 = -(l17 * k64 * k66);
-    let k68 = m18 + m19 + m20;
+    let k63 = -(k60 * k61);
+    let k64 = l17 * (m17 + m18 + m19 + m20);
+    let (k65, k66) = ::libm::sincos(q17);
+    let k67 = -(k64 * k65);
+    let k68 = l18 * (m18 + m19 + m20);
     let (k69, k70) = ::libm::sincos(q18);
-    let k71 = -(l18 * k68 * k69);
+    let k71 = -(k68 * k69);
     let (k72, k73) = ::libm::sincos(q19);
-    let k74 = m19 + m20;
-    let k75 = -(l19 * k72 * k74);
-    let (k76, k77) = ::libm::sincos(q20);
-    let k78 = -(m20 * l20 * k76);
-    let k79 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
-    let k80 = l1 * l3 * (k9 * k0 + k10 * k1) * k8;
-    let k81 = l1 * l4 * k12 * (k14 * k1 + k0 * k13);
-    let k82 = l1 * l5 * k16 * (k18 * k1 + k0 * k17);
-    let k83 = l1 * l6 * k20 * (k21 * k0 + k22 * k1);
-    let k84 = l1 * l7 * (k24 * k0 + k25 * k1) * k26;
-    let k85 = l1 * l8 * k28 * (k0 * k29 + k30 * k1);
-    let k86 = l1 * l9 * k32 * (k0 * k33 + k34 * k1);
-    let k87 = l1 * l10 * (k1 * k38 + k37 * k0) * k36;
-    let k88 = l1 * l11 * (k40 * k0 + k41 * k1) * k42;
-    let k89 = l1 * l12 * k44 * (k46 * k1 + k45 * k0);
-    let k90 = l1 * l13 * k48 * (k50 * k1 + k49 * k0);
-    let k91 = l1 * l14 * k52 * (k54 * k1 + k0 * k53);
-    let k92 = l1 * l15 * (k57 * k0 + k58 * k1) * k56;
-    let k93 = l1 * l16 * k60 * (k61 * k0 + k62 * k1);
-    let k94 = l1 * l17 * (k0 * k64 + k65 * k1) * k66;
-    let k95 = l1 * l18 * k68 * (k0 * k69 + k70 * k1);
-    let k96 = l1 * l19 * (k72 * k0 + k73 * k1) * k74;
-    let k97 = m20 * l1 * l20 * (k0 * k76 + k77 * k1);
-    let k98 = l2 * l3 * (k10 * k5 + k4 * k9) * k8;
-    let k99 = l2 * l4 * k12 * (k4 * k13 + k5 * k14);
-    let k100 = l2 * l5 * (k5 * k18 + k4 * k17) * k16;
-    let k101 = l2 * l6 * k20 * (k5 * k22 + k21 * k4);
-    let k102 = l2 * l7 * (k5 * k25 + k24 * k4) * k26;
-    let k103 = l2 * l8 * k28 * (k4 * k29 + k5 * k30);
-    let k104 = l2 * l9 * (k34 * k5 + k4 * k33) * k32;
-    let k105 = l2 * l10 * k36 * (k5 * k38 + k4 * k37);
-    let k106 = l2 * l11 * (k40 * k4 + k5 * k41) * k42;
-    let k107 = l2 * l12 * k44 * (k4 * k45 + k5 * k46);
-    let k108 = l2 * l13 * (k49 * k4 + k5 * k50) * k48;
-    let k109 = l2 * l14 * (k4 * k53 + k5 * k54) * k52;
-    let k110 = l2 * l15 * k56 * (k5 * k58 + k4 * k57);
-    let k111 = l2 * l16 * k60 * (k5 * k62 + k4 * k61);
-    let k112 = l2 * l17 * (k4 * k64 + k5 * k65) * k66;
-    let k113 = l2 * l18 * (k5 * k70 + k4 * k69) * k68;
-    let k114 = l2 * l19 * (k5 * k73 + k72 * k4) * k74;
-    let k115 = m20 * l2 * l20 * (k4 * k76 + k5 * k77);
-    let k116 = l3 * l4 * (k10 * k14 + k9 * k13) * k12;
-    let k117 = l3 * l5 * k16 * (k9 * k17 + k10 * k18);
-    let k118 = l3 * l6 * k20 * (k21 * k9 + k10 * k22);
-    let k119 = l3 * l7 * (k24 * k9 + k10 * k25) * k26;
-    let k120 = l3 * l8 * k28 * (k9 * k29 + k10 * k30);
-    let k121 = l3 * l9 * k32 * (k9 * k33 + k34 * k10);
-    let k122 = l3 * l10 * k36 * (k9 * k37 + k10 * k38);
-    let k123 = l3 * l11 * k42 * (k40 * k9 + k10 * k41);
-    let k124 = l3 * l12 * k44 * (k9 * k45 + k10 * k46);
-    let k125 = l3 * l13 * k48 * (k49 * k9 + k10 * k50);
-    let k126 = l3 * l14 * k52 * (k9 * k53 + k10 * k54);
-    let k127 = l3 * l15 * (k10 * k58 + k9 * k57) * k56;
-    let k128 = l3 * l16 * k60 * (k10 * k62 + k9 * k61);
-    let k129 = l3 * l17 * (k9 * k64 + k10 * k65) * k66;
-    let k130 = l3 * l18 * k68 * (k9 * k69 + k10 * k70);
-    let k131 = l3 * l19 * (k10 * k73 + k72 * k9) * k74;
-    let k132 = m20 * l3 * l20 * (k10 * k77 + k9 * k76);
-    let k133 = l4 * l5 * (k18 * k14 + k13 * k17) * k16;
-    let k134 = l4 * l6 * k20 * (k21 * k13 + k22 * k14);
-    let k135 = l4 * l7 * (k25 * k14 + k24 * k13) * k26;
-    let k136 = l4 * l8 * (k30 * k14 + k13 * k29) * k28;
-    let k137 = l4 * l9 * k32 * (k33 * k13 + k34 * k14);
-    let k138 = l4 * l10 * k36 * (k37 * k13 + k14 * k38);
-    let k139 = l4 * l11 * (k40 * k13 + k14 * k41) * k42;
-    let k140 = l4 * l12 * k44 * (k46 * k14 + k45 * k13);
-    let k141 = l4 * l13 * (k49 * k13 + k50 * k14) * k48;
-    let k142 = l4 * l14 * k52 * (k14 * k54 + k13 * k53);
-    let k143 = l4 * l15 * (k57 * k13 + k14 * k58) * k56;
-    let k144 = l4 * l16 * k60 * (k62 * k14 + k61 * k13);
-    let k145 = l4 * l17 * (k64 * k13 + k65 * k14) * k66;
-    let k146 = l4 * l18 * k68 * (k69 * k13 + k14 * k70);
-    let k147 = l4 * l19 * (k14 * k73 + k72 * k13) * k74;
-    let k148 = m20 * l4 * l20 * (k76 * k13 + k14 * k77);
-    let k149 = l5 * l6 * k20 * (k21 * k17 + k18 * k22);
-    let k150 = l5 * l7 * k26 * (k25 * k18 + k24 * k17);
-    let k151 = l5 * l8 * k28 * (k30 * k18 + k17 * k29);
-    let k152 = l5 * l9 * k32 * (k33 * k17 + k34 * k18);
-    let k153 = l5 * l10 * k36 * (k18 * k38 + k37 * k17);
-    let k154 = l5 * l11 * k42 * (k40 * k17 + k18 * k41);
-    let k155 = l5 * l12 * k44 * (k45 * k17 + k18 * k46);
-    let k156 = l5 * l13 * k48 * (k18 * k50 + k49 * k17);
-    let k157 = l5 * l14 * (k17 * k53 + k18 * k54) * k52;
-    let k158 = l5 * l15 * k56 * (k57 * k17 + k18 * k58);
-    let k159 = l5 * l16 * k60 * (k61 * k17 + k18 * k62);
-    let k160 = l5 * l17 * (k65 * k18 + k64 * k17) * k66;
-    let k161 = l5 * l18 * k68 * (k69 * k17 + k18 * k70);
-    let k162 = l5 * l19 * k74 * (k18 * k73 + k72 * k17);
-    let k163 = m20 * l5 * l20 * (k18 * k77 + k76 * k17);
-    let k164 = l6 * l7 * (k21 * k24 + k25 * k22) * k26;
-    let k165 = l6 * l8 * (k30 * k22 + k21 * k29) * k28;
-    let k166 = l6 * l9 * k32 * (k34 * k22 + k21 * k33);
-    let k167 = l6 * l10 * k36 * (k22 * k38 + k21 * k37);
-    let k168 = l6 * l11 * k42 * (k22 * k41 + k21 * k40);
-    let k169 = l6 * l12 * k44 * (k46 * k22 + k21 * k45);
-    let k170 = l6 * l13 * (k50 * k22 + k21 * k49) * k48;
-    let k171 = l6 * l14 * (k22 * k54 + k21 * k53) * k52;
-    let k172 = l6 * l15 * k56 * (k21 * k57 + k22 * k58);
-    let k173 = l6 * l16 * k60 * (k21 * k61 + k62 * k22);
-    let k174 = l6 * l17 * (k65 * k22 + k21 * k64) * k66;
-    let k175 = l6 * l18 * (k21 * k69 + k22 * k70) * k68;
-    let k176 = l6 * l19 * (k72 * k21 + k22 * k73) * k74;
-    let k177 = m20 * l6 * l20 * (k22 * k77 + k21 * k76);
-    let k178 = l7 * l8 * k28 * (k30 * k25 + k24 * k29);
-    let k179 = l7 * l9 * k32 * (k24 * k33 + k34 * k25);
-    let k180 = l7 * l10 * k36 * (k24 * k37 + k25 * k38);
-    let k181 = l7 * l11 * (k40 * k24 + k25 * k41) * k42;
-    let k182 = l7 * l12 * k44 * (k24 * k45 + k25 * k46);
-    let k183 = l7 * l13 * k48 * (k24 * k49 + k25 * k50);
-    let k184 = l7 * l14 * (k25 * k54 + k24 * k53) * k52;
-    let k185 = l7 * l15 * k56 * (k25 * k58 + k24 * k57);
-    let k186 = l7 * l16 * k60 * (k25 * k62 + k24 * k61);
-    let k187 = l7 * l17 * (k65 * k25 + k24 * k64) * k66;
-    let k188 = l7 * l18 * (k24 * k69 + k25 * k70) * k68;
-    let k189 = l7 * l19 * (k72 * k24 + k25 * k73) * k74;
-    let k190 = m20 * l7 * l20 * (k25 * k77 + k24 * k76);
-    let k191 = l8 * l9 * k32 * (k34 * k30 + k33 * k29);
-    let k192 = l8 * l10 * k36 * (k30 * k38 + k37 * k29);
-    let k193 = l8 * l11 * k42 * (k40 * k29 + k30 * k41);
-    let k194 = l8 * l12 * k44 * (k45 * k29 + k30 * k46);
-    let k195 = l8 * l13 * k48 * (k49 * k29 + k30 * k50);
-    let k196 = l8 * l14 * k52 * (k30 * k54 + k29 * k53);
-    let k197 = l8 * l15 * k56 * (k30 * k58 + k57 * k29);
-    let k198 = l8 * l16 * k60 * (k30 * k62 + k61 * k29);
-    let k199 = l8 * l17 * (k30 * k65 + k64 * k29) * k66;
-    let k200 = l8 * l18 * k68 * (k69 * k29 + k30 * k70);
-    let k201 = l8 * l19 * (k30 * k73 + k72 * k29) * k74;
-    let k202 = m20 * l8 * l20 * (k30 * k77 + k76 * k29);
-    let k203 = l9 * l10 * (k37 * k33 + k34 * k38) * k36;
-    let k204 = l9 * l11 * (k34 * k41 + k40 * k33) * k42;
-    let k205 = l9 * l12 * k44 * (k45 * k33 + k34 * k46);
-    let k206 = l9 * l13 * k48 * (k34 * k50 + k49 * k33);
-    let k207 = l9 * l14 * (k34 * k54 + k33 * k53) * k52;
-    let k208 = l9 * l15 * (k34 * k58 + k57 * k33) * k56;
-    let k209 = l9 * l16 * k60 * (k34 * k62 + k61 * k33);
-    let k210 = l9 * l17 * (k34 * k65 + k64 * k33) * k66;
-    let k211 = l9 * l18 * k68 * (k34 * k70 + k69 * k33);
-    let k212 = l9 * l19 * (k72 * k33 + k34 * k73) * k74;
-    let k213 = m20 * l9 * l20 * (k76 * k33 + k34 * k77);
-    let k214 = l10 * l11 * (k40 * k37 + k41 * k38) * k42;
-    let k215 = l10 * l12 * k44 * (k45 * k37 + k46 * k38);
-    let k216 = l10 * l13 * k48 * (k50 * k38 + k49 * k37);
-    let k217 = l10 * l14 * k52 * (k37 * k53 + k54 * k38);
-    let k218 = l10 * l15 * k56 * (k58 * k38 + k57 * k37);
-    let k219 = l10 * l16 * k60 * (k61 * k37 + k62 * k38);
-    let k220 = l10 * l17 * (k37 * k64 + k65 * k38) * k66;
-    let k221 = l10 * l18 * (k70 * k38 + k37 * k69) * k68;
-    let k222 = l10 * l19 * k74 * (k73 * k38 + k72 * k37);
-    let k223 = m20 * l10 * l20 * (k37 * k76 + k77 * k38);
-    let k224 = l11 * l12 * k44 * (k46 * k41 + k40 * k45);
-    let k225 = l11 * l13 * k48 * (k40 * k49 + k50 * k41);
-    let k226 = l11 * l14 * (k54 * k41 + k40 * k53) * k52;
-    let k227 = l11 * l15 * k56 * (k41 * k58 + k40 * k57);
-    let k228 = l11 * l16 * k60 * (k40 * k61 + k62 * k41);
-    let k229 = l11 * l17 * (k65 * k41 + k40 * k64) * k66;
-    let k230 = l11 * l18 * (k40 * k69 + k41 * k70) * k68;
-    let k231 = l11 * l19 * (k72 * k40 + k73 * k41) * k74;
-    let k232 = m20 * l11 * l20 * (k77 * k41 + k40 * k76);
-    let k233 = l12 * l13 * k48 * (k49 * k45 + k50 * k46);
-    let k234 = l12 * l14 * k52 * (k45 * k53 + k46 * k54);
-    let k235 = l12 * l15 * k56 * (k46 * k58 + k45 * k57);
-    let k236 = l12 * l16 * k60 * (k62 * k46 + k45 * k61);
-    let k237 = l12 * l17 * (k45 * k64 + k65 * k46) * k66;
-    let k238 = l12 * l18 * k68 * (k46 * k70 + k45 * k69);
-    let k239 = l12 * l19 * (k72 * k45 + k46 * k73) * k74;
-    let k240 = m20 * l12 * l20 * (k46 * k77 + k45 * k76);
-    let k241 = l13 * l14 * (k49 * k53 + k50 * k54) * k52;
-    let k242 = l13 * l15 * k56 * (k49 * k57 + k50 * k58);
-    let k243 = l13 * l16 * k60 * (k50 * k62 + k49 * k61);
-    let k244 = l13 * l17 * (k49 * k64 + k65 * k50) * k66;
-    let k245 = l13 * l18 * k68 * (k50 * k70 + k49 * k69);
-    let k246 = l13 * l19 * (k50 * k73 + k72 * k49) * k74;
-    let k247 = m20 * l13 * l20 * (k49 * k76 + k50 * k77);
-    let k248 = l14 * l15 * k56 * (k57 * k53 + k54 * k58);
-    let k249 = l14 * l16 * k60 * (k61 * k53 + k62 * k54);
-    let k250 = l14 * l17 * (k65 * k54 + k64 * k53) * k66;
-    let k251 = l14 * l18 * k68 * (k54 * k70 + k69 * k53);
-    let k252 = l14 * l19 * (k72 * k53 + k54 * k73) * k74;
-    let k253 = m20 * l14 * l20 * (k54 * k77 + k76 * k53);
-    let k254 = l15 * l16 * k60 * (k62 * k58 + k57 * k61);
-    let k255 = l15 * l17 * (k65 * k58 + k57 * k64) * k66;
-    let k256 = l15 * l18 * k68 * (k70 * k58 + k57 * k69);
-    let k257 = l15 * l19 * (k72 * k57 + k73 * k58) * k74;
-    let k258 = m20 * l15 * l20 * (k77 * k58 + k57 * k76);
-    let k259 = l16 * l17 * (k65 * k62 + k61 * k64) * k66;
-    let k260 = l16 * l18 * (k62 * k70 + k61 * k69) * k68;
-    let k261 = l16 * l19 * (k62 * k73 + k72 * k61) * k74;
-    let k262 = m20 * l16 * l20 * (k62 * k77 + k61 * k76);
-    let k263 = l17 * l18 * (k65 * k70 + k69 * k64) * k68;
-    let k264 = l17 * l19 * (k65 * k73 + k72 * k64) * k74;
-    let k265 = m20 * l17 * l20 * (k65 * k77 + k76 * k64);
-    let k266 = l18 * l19 * (k73 * k70 + k72 * k69) * k74;
-    let k267 = m20 * l18 * l20 * (k77 * k70 + k76 * k69);
-    let k268 = m20 * l19 * l20 * (k72 * k76 + k73 * k77);
-    let k269 = -(k0 * k41) + k40 * k1;
-    let k270 = k4 * k1 - k5 * k0;
-    let k271 = -(k30 * k0) + k29 * k1;
-    let k272 = -(k18 * k0) + k17 * k1;
-    let k273 = -(k0 * k58) + k57 * k1;
-    let k274 = -(k10 * k0) + k9 * k1;
-    let k275 = k1 * k53 - k54 * k0;
-    let k276 = k37 * k1 - k0 * k38;
-    let k277 = k13 * k1 - k14 * k0;
-    let k278 = k49 * k1 - k50 * k0;
-    let k279 = -(k25 * k0) + k24 * k1;
-    let k280 = -(k22 * k0) + k21 * k1;
-    let k281 = k33 * k1 - k34 * k0;
-    let k282 = -(k62 * k0) + k61 * k1;
-    let k283 = -(k0 * k77) + k76 * k1;
-    let k284 = -(k0 * k70) + k69 * k1;
-    let k285 = k45 * k1 - k46 * k0;
-    let k286 = -(k73 * k0) + k72 * k1;
-    let k287 = k64 * k1 - k65 * k0;
-    let k288 = k5 * k61 - k4 * k62;
-    let k289 = k5 * k13 - k4 * k14;
-    let k290 = -(k4 * k38) + k5 * k37;
-    let k291 = -(k4 * k18) + k5 * k17;
-    let k292 = -(k65 * k4) + k5 * k64;
-    let k293 = -(k4 * k50) + k5 * k49;
-    let k294 = -(k4 * k46) + k5 * k45;
-    let k295 = k5 * k72 - k4 * k73;
-    let k296 = -(k4 * k22) + k5 * k21;
-    let k297 = k5 * k24 - k25 * k4;
-    let k298 = -(k4 * k41) + k5 * k40;
-    let k299 = k5 * k33 - k34 * k4;
-    let k300 = -(k10 * k4) + k5 * k9;
-    let k301 = k5 * k53 - k4 * k54;
-    let k302 = -(k30 * k4) + k5 * k29;
-    let k303 = k5 * k57 - k4 * k58;
-    let k304 = k5 * k69 - k4 * k70;
-    let k305 = k5 * k76 - k4 * k77;
-    let k306 = k10 * k72 - k9 * k73;
-    let k307 = -(k9 * k58) + k10 * k57;
-    let k308 = k10 * k40 - k9 * k41;
-    let k309 = -(k50 * k9) + k10 * k49;
-    let k310 = k10 * k13 - k9 * k14;
-    let k311 = k10 * k29 - k30 * k9;
-    let k312 = k10 * k17 - k18 * k9;
-    let k313 = k10 * k24 - k25 * k9;
-    let k314 = -(k9 * k46) + k10 * k45;
-    let k315 = -(k9 * k38) + k10 * k37;
-    let k316 = k10 * k21 - k9 * k22;
-    let k317 = k10 * k33 - k34 * k9;
-    let k318 = k10 * k53 - k9 * k54;
-    let k319 = k10 * k64 - k65 * k9;
-    let k320 = k10 * k69 - k9 * k70;
-    let k321 = -(k62 * k9) + k10 * k61;
-    let k322 = k10 * k76 - k9 * k77;
-    let k323 = k14 * k29 - k30 * k13;
-    let k324 = -(k13 * k41) + k40 * k14;
-    let k325 = k49 * k14 - k50 * k13;
-    let k326 = k21 * k14 - k22 * k13;
-    let k327 = -(k25 * k13) + k24 * k14;
-    let k328 = -(k13 * k38) + k14 * k37;
-    let k329 = -(k46 * k13) + k45 * k14;
-    let k330 = k57 * k14 - k13 * k58;
-    let k331 = k14 * k33 - k34 * k13;
-    let k332 = -(k65 * k13) + k14 * k64;
-    let k333 = -(k18 * k13) + k14 * k17;
-    let k334 = k72 * k14 - k73 * k13;
-    let k335 = k14 * k53 - k54 * k13;
-    let k336 = -(k13 * k70) + k14 * k69;
-    let k337 = k61 * k14 - k62 * k13;
-    let k338 = k14 * k76 - k77 * k13;
-    let k339 = k18 * k33 - k34 * k17;
-    let k340 = -(k30 * k17) + k18 * k29;
-    let k341 = -(k22 * k17) + k21 * k18;
-    let k342 = k18 * k37 - k17 * k38;
-    let k343 = k18 * k69 - k70 * k17;
-    let k344 = -(k50 * k17) + k49 * k18;
-    let k345 = k18 * k61 - k62 * k17;
-    let k346 = -(k41 * k17) + k40 * k18;
-    let k347 = k18 * k57 - k58 * k17;
-    let k348 = k18 * k45 - k46 * k17;
-    let k349 = -(k54 * k17) + k18 * k53;
-    let k350 = -(k25 * k17) + k24 * k18;
-    let k351 = k72 * k18 - k73 * k17;
-    let k352 = k18 * k64 - k65 * k17;
-    let k353 = k18 * k76 - k77 * k17;
-    let k354 = -(k34 * k21) + k22 * k33;
-    let k355 = k22 * k69 - k21 * k70;
-    let k356 = k22 * k29 - k30 * k21;
-    let k357 = k22 * k45 - k21 * k46;
-    let k358 = -(k21 * k41) + k40 * k22;
-    let k359 = -(k21 * k25) + k24 * k22;
-    let k360 = -(k21 * k58) + k22 * k57;
-    let k361 = k22 * k53 - k21 * k54;
-    let k362 = -(k21 * k38) + k22 * k37;
-    let k363 = k22 * k61 - k21 * k62;
-    let k364 = k22 * k64 - k21 * k65;
-    let k365 = k22 * k76 - k21 * k77;
-    let k366 = -(k21 * k50) + k49 * k22;
-    let k367 = -(k21 * k73) + k72 * k22;
-    let k368 = k25 * k29 - k30 * k24;
-    let k369 = k49 * k25 - k24 * k50;
-    let k370 = -(k24 * k38) + k25 * k37;
-    let k371 = k40 * k25 - k24 * k41;
-    let k372 = -(k34 * k24) + k25 * k33;
-    let k373 = -(k24 * k46) + k25 * k45;
-    let k374 = -(k24 * k54) + k25 * k53;
-    let k375 = k25 * k57 - k24 * k58;
-    let k376 = -(k24 * k70) + k25 * k69;
-    let k377 = -(k24 * k62) + k25 * k61;
-    let k378 = k25 * k76 - k24 * k77;
-    let k379 = k72 * k25 - k24 * k73;
-    let k380 = k25 * k64 - k24 * k65;
-    let k381 = -(k54 * k29) + k30 * k53;
-    let k382 = k30 * k37 - k29 * k38;
-    let k383 = -(k50 * k29) + k30 * k49;
-    let k384 = -(k46 * k29) + k30 * k45;
-    let k385 = -(k41 * k29) + k30 * k40;
-    let k386 = -(k34 * k29) + k30 * k33;
-    let k387 = -(k65 * k29) + k30 * k64;
-    let k388 = k30 * k76 - k77 * k29;
-    let k389 = k30 * k57 - k58 * k29;
-    let k390 = k30 * k61 - k62 * k29;
-    let k391 = k30 * k72 - k73 * k29;
-    let k392 = k30 * k69 - k70 * k29;
-    let k393 = -(k62 * k33) + k34 * k61;
-    let k394 = k34 * k45 - k46 * k33;
-    let k395 = -(k33 * k41) + k34 * k40;
-    let k396 = -(k33 * k58) + k34 * k57;
-    let k397 = -(k33 * k38) + k34 * k37;
-    let k398 = -(k50 * k33) + k34 * k49;
-    let k399 = k34 * k53 - k54 * k33;
-    let k400 = k34 * k64 - k65 * k33;
-    let k401 = -(k73 * k33) + k34 * k72;
-    let k402 = -(k33 * k70) + k34 * k69;
-    let k403 = -(k77 * k33) + k34 * k76;
-    let k404 = -(k50 * k37) + k49 * k38;
-    let k405 = -(k46 * k37) + k45 * k38;
-    let k406 = k61 * k38 - k62 * k37;
-    let k407 = -(k37 * k41) + k40 * k38;
-    let k408 = k69 * k38 - k37 * k70;
-    let k409 = k53 * k38 - k54 * k37;
-    let k410 = k72 * k38 - k37 * k73;
-    let k411 = -(k65 * k37) + k64 * k38;
-    let k412 = -(k37 * k58) + k57 * k38;
-    let k413 = k76 * k38 - k37 * k77;
-    let k414 = k41 * k53 - k40 * k54;
-    let k415 = k57 * k41 - k40 * k58;
-    let k416 = -(k40 * k73) + k72 * k41;
-    let k417 = k45 * k41 - k40 * k46;
-    let k418 = -(k40 * k62) + k61 * k41;
-    let k419 = -(k40 * k70) + k69 * k41;
-    let k420 = k76 * k41 - k40 * k77;
-    let k421 = k64 * k41 - k40 * k65;
-    let k422 = k49 * k41 - k40 * k50;
-    let k423 = -(k65 * k45) + k46 * k64;
-    let k424 = -(k45 * k70) + k46 * k69;
-    let k425 = -(k50 * k45) + k49 * k46;
-    let k426 = k46 * k57 - k45 * k58;
-    let k427 = k46 * k53 - k45 * k54;
-    let k428 = k46 * k61 - k62 * k45;
-    let k429 = -(k45 * k73) + k72 * k46;
-    let k430 = -(k45 * k77) + k46 * k76;
-    let k431 = k50 * k53 - k49 * k54;
-    let k432 = k50 * k61 - k49 * k62;
-    let k433 = k72 * k50 - k49 * k73;
-    let k434 = k50 * k57 - k49 * k58;
-    let k435 = k50 * k69 - k49 * k70;
-    let k436 = -(k49 * k65) + k50 * k64;
-    let k437 = k50 * k76 - k49 * k77;
-    let k438 = -(k58 * k53) + k57 * k54;
-    let k439 = -(k62 * k53) + k61 * k54;
-    let k440 = -(k70 * k53) + k54 * k69;
-    let k441 = -(k77 * k53) + k54 * k76;
-    let k442 = k54 * k64 - k65 * k53;
-    let k443 = -(k73 * k53) + k72 * k54;
-    let k444 = -(k62 * k57) + k61 * k58;
-    let k445 = -(k57 * k70) + k69 * k58;
-    let k446 = k64 * k58 - k65 * k57;
-    let k447 = -(k57 * k73) + k72 * k58;
-    let k448 = -(k57 * k77) + k76 * k58;
-    let k449 = k72 * k62 - k61 * k73;
-    let k450 = k62 * k76 - k61 * k77;
-    let k451 = -(k65 * k61) + k62 * k64;
-    let k452 = k62 * k69 - k61 * k70;
-    let k453 = -(k73 * k64) + k72 * k65;
-    let k454 = k65 * k69 - k64 * k70;
-    let k455 = k65 * k76 - k77 * k64;
-    let k456 = k76 * k70 - k69 * k77;
-    let k457 = k72 * k70 - k73 * k69;
-    let k458 = -(k72 * k77) + k73 * k76;
+    let k74 = l19 * (m19 + m20);
+    let k75 = -(k72 * k74);
+    let k76 = m20 * l20;
+    let (k77, k78) = ::libm::sincos(q20);
+    let k79 = -(k76 * k77);
+    let k80 = l1 * (k5 * k2 + k4 * k1) * k6;
+    let k81 = l1 * k8 * (k9 * k1 + k10 * k2);
+    let k82 = l1 * k12 * (k14 * k2 + k1 * k13);
+    let k83 = l1 * k16 * (k18 * k2 + k1 * k17);
+    let k84 = l1 * k22 * (k20 * k1 + k21 * k2);
+    let k85 = l1 * (k24 * k1 + k25 * k2) * k26;
+    let k86 = l1 * (k1 * k28 + k29 * k2) * k30;
+    let k87 = l1 * (k1 * k32 + k33 * k2) * k34;
+    let k88 = l1 * (k2 * k38 + k37 * k1) * k36;
+    let k89 = l1 * (k40 * k1 + k41 * k2) * k42;
+    let k90 = l1 * k44 * (k46 * k2 + k45 * k1);
+    let k91 = l1 * k50 * (k49 * k2 + k48 * k1);
+    let k92 = l1 * k52 * (k54 * k2 + k1 * k53);
+    let k93 = l1 * (k57 * k1 + k58 * k2) * k56;
+    let k94 = l1 * k60 * (k61 * k1 + k62 * k2);
+    let k95 = l1 * k64 * (k1 * k65 + k66 * k2);
+    let k96 = l1 * k68 * (k1 * k69 + k70 * k2);
+    let k97 = l1 * (k72 * k1 + k73 * k2) * k74;
+    let k98 = l1 * k76 * (k1 * k77 + k78 * k2);
+    let k99 = l2 * k8 * (k10 * k5 + k4 * k9);
+    let k100 = l2 * k12 * (k4 * k13 + k5 * k14);
+    let k101 = l2 * (k5 * k18 + k4 * k17) * k16;
+    let k102 = l2 * (k5 * k21 + k20 * k4) * k22;
+    let k103 = l2 * (k5 * k25 + k24 * k4) * k26;
+    let k104 = l2 * (k4 * k28 + k5 * k29) * k30;
+    let k105 = l2 * (k33 * k5 + k4 * k32) * k34;
+    let k106 = l2 * (k5 * k38 + k4 * k37) * k36;
+    let k107 = l2 * (k40 * k4 + k5 * k41) * k42;
+    let k108 = l2 * k44 * (k4 * k45 + k5 * k46);
+    let k109 = l2 * (k48 * k4 + k5 * k49) * k50;
+    let k110 = l2 * (k4 * k53 + k5 * k54) * k52;
+    let k111 = l2 * k56 * (k5 * k58 + k4 * k57);
+    let k112 = l2 * (k5 * k62 + k4 * k61) * k60;
+    let k113 = l2 * k64 * (k4 * k65 + k5 * k66);
+    let k114 = l2 * k68 * (k5 * k70 + k4 * k69);
+    let k115 = l2 * k74 * (k5 * k73 + k72 * k4);
+    let k116 = l2 * (k4 * k77 + k5 * k78) * k76;
+    let k117 = l3 * (k10 * k14 + k9 * k13) * k12;
+    let k118 = l3 * k16 * (k9 * k17 + k10 * k18);
+    let k119 = l3 * k22 * (k20 * k9 + k10 * k21);
+    let k120 = l3 * (k24 * k9 + k10 * k25) * k26;
+    let k121 = l3 * k30 * (k9 * k28 + k10 * k29);
+    let k122 = l3 * (k9 * k32 + k33 * k10) * k34;
+    let k123 = l3 * (k9 * k37 + k10 * k38) * k36;
+    let k124 = l3 * k42 * (k40 * k9 + k10 * k41);
+    let k125 = l3 * k44 * (k9 * k45 + k10 * k46);
+    let k126 = l3 * (k48 * k9 + k10 * k49) * k50;
+    let k127 = l3 * k52 * (k9 * k53 + k10 * k54);
+    let k128 = l3 * (k10 * k58 + k9 * k57) * k56;
+    let k129 = l3 * k60 * (k10 * k62 + k9 * k61);
+    let k130 = l3 * k64 * (k9 * k65 + k10 * k66);
+    let k131 = l3 * k68 * (k9 * k69 + k10 * k70);
+    let k132 = l3 * k74 * (k10 * k73 + k72 * k9);
+    let k133 = l3 * k76 * (k10 * k78 + k9 * k77);
+    let k134 = l4 * (k18 * k14 + k13 * k17) * k16;
+    let k135 = l4 * k22 * (k20 * k13 + k21 * k14);
+    let k136 = l4 * k26 * (k25 * k14 + k24 * k13);
+    let k137 = l4 * (k29 * k14 + k13 * k28) * k30;
+    let k138 = l4 * (k32 * k13 + k33 * k14) * k34;
+    let k139 = l4 * k36 * (k37 * k13 + k14 * k38);
+    let k140 = l4 * (k40 * k13 + k14 * k41) * k42;
+    let k141 = l4 * k44 * (k46 * k14 + k45 * k13);
+    let k142 = l4 * (k48 * k13 + k49 * k14) * k50;
+    let k143 = l4 * (k14 * k54 + k13 * k53) * k52;
+    let k144 = l4 * (k57 * k13 + k14 * k58) * k56;
+    let k145 = l4 * k60 * (k62 * k14 + k61 * k13);
+    let k146 = l4 * k64 * (k65 * k13 + k66 * k14);
+    let k147 = l4 * k68 * (k69 * k13 + k14 * k70);
+    let k148 = l4 * (k14 * k73 + k72 * k13) * k74;
+    let k149 = l4 * k76 * (k77 * k13 + k14 * k78);
+    let k150 = l5 * k22 * (k20 * k17 + k18 * k21);
+    let k151 = l5 * k26 * (k25 * k18 + k24 * k17);
+    let k152 = l5 * (k29 * k18 + k17 * k28) * k30;
+    let k153 = l5 * (k32 * k17 + k33 * k18) * k34;
+    let k154 = l5 * k36 * (k18 * k38 + k37 * k17);
+    let k155 = l5 * k42 * (k40 * k17 + k18 * k41);
+    let k156 = l5 * k44 * (k45 * k17 + k18 * k46);
+    let k157 = l5 * (k18 * k49 + k48 * k17) * k50;
+    let k158 = l5 * (k17 * k53 + k18 * k54) * k52;
+    let k159 = l5 * k56 * (k57 * k17 + k18 * k58);
+    let k160 = l5 * (k61 * k17 + k18 * k62) * k60;
+    let k161 = l5 * k64 * (k66 * k18 + k65 * k17);
+    let k162 = l5 * k68 * (k69 * k17 + k18 * k70);
+    let k163 = l5 * k74 * (k18 * k73 + k72 * k17);
+    let k164 = l5 * (k18 * k78 + k77 * k17) * k76;
+    let k165 = l6 * (k20 * k24 + k25 * k21) * k26;
+    let k166 = l6 * (k29 * k21 + k20 * k28) * k30;
+    let k167 = l6 * (k33 * k21 + k20 * k32) * k34;
+    let k168 = l6 * k36 * (k21 * k38 + k20 * k37);
+    let k169 = l6 * k42 * (k21 * k41 + k20 * k40);
+    let k170 = l6 * k44 * (k46 * k21 + k20 * k45);
+    let k171 = l6 * (k49 * k21 + k20 * k48) * k50;
+    let k172 = l6 * (k21 * k54 + k20 * k53) * k52;
+    let k173 = l6 * k56 * (k20 * k57 + k21 * k58);
+    let k174 = l6 * (k20 * k61 + k62 * k21) * k60;
+    let k175 = l6 * (k66 * k21 + k20 * k65) * k64;
+    let k176 = l6 * (k20 * k69 + k21 * k70) * k68;
+    let k177 = l6 * k74 * (k72 * k20 + k21 * k73);
+    let k178 = l6 * (k21 * k78 + k20 * k77) * k76;
+    let k179 = l7 * (k29 * k25 + k24 * k28) * k30;
+    let k180 = l7 * (k24 * k32 + k33 * k25) * k34;
+    let k181 = l7 * k36 * (k24 * k37 + k25 * k38);
+    let k182 = l7 * (k40 * k24 + k25 * k41) * k42;
+    let k183 = l7 * k44 * (k24 * k45 + k25 * k46);
+    let k184 = l7 * (k24 * k48 + k25 * k49) * k50;
+    let k185 = l7 * (k25 * k54 + k24 * k53) * k52;
+    let k186 = l7 * (k25 * k58 + k24 * k57) * k56;
+    let k187 = l7 * k60 * (k25 * k62 + k24 * k61);
+    let k188 = l7 * k64 * (k66 * k25 + k24 * k65);
+    let k189 = l7 * k68 * (k24 * k69 + k25 * k70);
+    let k190 = l7 * k74 * (k72 * k24 + k25 * k73);
+    let k191 = l7 * k76 * (k25 * k78 + k24 * k77);
+    let k192 = l8 * (k33 * k29 + k32 * k28) * k34;
+    let k193 = l8 * k36 * (k29 * k38 + k37 * k28);
+    let k194 = l8 * k42 * (k40 * k28 + k29 * k41);
+    let k195 = l8 * k44 * (k45 * k28 + k29 * k46);
+    let k196 = l8 * (k48 * k28 + k29 * k49) * k50;
+    let k197 = l8 * k52 * (k29 * k54 + k28 * k53);
+    let k198 = l8 * k56 * (k29 * k58 + k57 * k28);
+    let k199 = l8 * k60 * (k29 * k62 + k61 * k28);
+    let k200 = l8 * k64 * (k29 * k66 + k65 * k28);
+    let k201 = l8 * k68 * (k69 * k28 + k29 * k70);
+    let k202 = l8 * (k29 * k73 + k72 * k28) * k74;
+    let k203 = l8 * (k29 * k78 + k77 * k28) * k76;
+    let k204 = l9 * (k37 * k32 + k33 * k38) * k36;
+    let k205 = l9 * k42 * (k33 * k41 + k40 * k32);
+    let k206 = l9 * k44 * (k45 * k32 + k33 * k46);
+    let k207 = l9 * (k33 * k49 + k48 * k32) * k50;
+    let k208 = l9 * (k33 * k54 + k32 * k53) * k52;
+    let k209 = l9 * (k33 * k58 + k57 * k32) * k56;
+    let k210 = l9 * k60 * (k33 * k62 + k61 * k32);
+    let k211 = l9 * k64 * (k33 * k66 + k65 * k32);
+    let k212 = l9 * k68 * (k33 * k70 + k69 * k32);
+    let k213 = l9 * k74 * (k72 * k32 + k33 * k73);
+    let k214 = l9 * k76 * (k77 * k32 + k33 * k78);
+    let k215 = l10 * (k40 * k37 + k41 * k38) * k42;
+    let k216 = l10 * k44 * (k45 * k37 + k46 * k38);
+    let k217 = l10 * k50 * (k49 * k38 + k48 * k37);
+    let k218 = l10 * (k37 * k53 + k54 * k38) * k52;
+    let k219 = l10 * k56 * (k58 * k38 + k57 * k37);
+    let k220 = l10 * k60 * (k61 * k37 + k62 * k38);
+    let k221 = l10 * k64 * (k37 * k65 + k66 * k38);
+    let k222 = l10 * (k70 * k38 + k37 * k69) * k68;
+    let k223 = l10 * k74 * (k73 * k38 + k72 * k37);
+    let k224 = l10 * (k37 * k77 + k78 * k38) * k76;
+    let k225 = l11 * k44 * (k46 * k41 + k40 * k45);
+    let k226 = l11 * k50 * (k40 * k48 + k49 * k41);
+    let k227 = l11 * (k54 * k41 + k40 * k53) * k52;
+    let k228 = l11 * k56 * (k41 * k58 + k40 * k57);
+    let k229 = l11 * k60 * (k40 * k61 + k62 * k41);
+    let k230 = l11 * k64 * (k66 * k41 + k40 * k65);
+    let k231 = l11 * k68 * (k40 * k69 + k41 * k70);
+    let k232 = l11 * k74 * (k72 * k40 + k73 * k41);
+    let k233 = l11 * k76 * (k78 * k41 + k40 * k77);
+    let k234 = l12 * (k48 * k45 + k49 * k46) * k50;
+    let k235 = l12 * k52 * (k45 * k53 + k46 * k54);
+    let k236 = l12 * k56 * (k46 * k58 + k45 * k57);
+    let k237 = l12 * k60 * (k62 * k46 + k45 * k61);
+    let k238 = l12 * k64 * (k45 * k65 + k66 * k46);
+    let k239 = l12 * k68 * (k46 * k70 + k45 * k69);
+    let k240 = l12 * k74 * (k72 * k45 + k46 * k73);
+    let k241 = l12 * (k46 * k78 + k45 * k77) * k76;
+    let k242 = l13 * (k48 * k53 + k49 * k54) * k52;
+    let k243 = l13 * k56 * (k48 * k57 + k49 * k58);
+    let k244 = l13 * k60 * (k49 * k62 + k48 * k61);
+    let k245 = l13 * k64 * (k48 * k65 + k66 * k49);
+    let k246 = l13 * k68 * (k49 * k70 + k48 * k69);
+    let k247 = l13 * (k49 * k73 + k72 * k48) * k74;
+    let k248 = l13 * k76 * (k48 * k77 + k49 * k78);
+    let k249 = l14 * (k57 * k53 + k54 * k58) * k56;
+    let k250 = l14 * k60 * (k61 * k53 + k62 * k54);
+    let k251 = l14 * k64 * (k66 * k54 + k65 * k53);
+    let k252 = l14 * k68 * (k54 * k70 + k69 * k53);
+    let k253 = l14 * (k72 * k53 + k54 * k73) * k74;
+    let k254 = l14 * (k54 * k78 + k77 * k53) * k76;
+    let k255 = l15 * (k62 * k58 + k57 * k61) * k60;
+    let k256 = l15 * (k66 * k58 + k57 * k65) * k64;
+    let k257 = l15 * k68 * (k70 * k58 + k57 * k69);
+    let k258 = l15 * k74 * (k72 * k57 + k73 * k58);
+    let k259 = l15 * k76 * (k78 * k58 + k57 * k77);
+    let k260 = l16 * k64 * (k66 * k62 + k61 * k65);
+    let k261 = l16 * k68 * (k62 * k70 + k61 * k69);
+    let k262 = l16 * (k62 * k73 + k72 * k61) * k74;
+    let k263 = l16 * k76 * (k62 * k78 + k61 * k77);
+    let k264 = l17 * k68 * (k66 * k70 + k69 * k65);
+    let k265 = l17 * k74 * (k66 * k73 + k72 * k65);
+    let k266 = l17 * k76 * (k66 * k78 + k77 * k65);
+    let k267 = l18 * (k73 * k70 + k72 * k69) * k74;
+    let k268 = l18 * k76 * (k78 * k70 + k77 * k69);
+    let k269 = l19 * k76 * (k72 * k77 + k73 * k78);
+    let k270 = l17 * u17 * u17;
+    let k271 = m18 * k270;
+    let k272 = l3 * u3 * u3;
+    let k273 = m9 * k272;
+    let k274 = u11 * l11 * u11;
+    let k275 = m14 * k274;
+    let k276 = l6 * u6 * u6;
+    let k277 = m7 * k276;
+    let k278 = l1 * u1 * u1;
+    let k279 = k278 * k2;
+    let k280 = u7 * l7 * u7;
+    let k281 = m7 * k280;
+    let k282 = u16 * l16 * u16;
+    let k283 = m19 * k282;
+    let k284 = l8 * u8 * u8;
+    let k285 = m8 * k284;
+    let k286 = u2 * l2 * u2;
+    let k287 = k5 * k286;
+    let k288 = u13 * l13 * u13;
+    let k289 = m15 * k288;
+    let k290 = l18 * u18 * u18;
+    let k291 = m19 * k290;
+    let k292 = u14 * l14 * u14;
+    let k293 = m17 * k292;
+    let k294 = l5 * u5 * u5;
+    let k295 = m12 * k294;
+    let k296 = m19 * k276;
+    let k297 = u12 * l12 * u12;
+    let k298 = m19 * k297;
+    let k299 = l4 * u4 * u4;
+    let k300 = m20 * k299;
+    let k301 = m5 * k294;
+    let k302 = m15 * k294;
+    let k303 = l19 * u19 * u19;
+    let k304 = m20 * k303;
+    let k305 = m20 * k274;
+    let k306 = m20 * k272;
+    let k307 = m8 * k272;
+    let k308 = l9 * u9 * u9;
+    let k309 = m20 * k308;
+    let k310 = m4 * k299;
+    let k311 = m9 * k280;
+    let k312 = m9 * k276;
+    let k313 = m17 * k272;
+    let k314 = m13 * k284;
+    let k315 = m6 * k299;
+    let k316 = m14 * k308;
+    let k317 = m12 * k276;
+    let k318 = u10 * l10 * u10;
+    let k319 = m11 * k318;
+    let k320 = m7 * k299;
+    let k321 = m12 * k299;
+    let k322 = m15 * k284;
+    let k323 = m10 * k284;
+    let k324 = m5 * k272;
+    let k325 = m18 * k308;
+    let k326 = m12 * k280;
+    let k327 = l15 * u15 * u15;
+    let k328 = m18 * k327;
+    let k329 = m11 * k272;
+    let k330 = m17 * k276;
+    let k331 = m10 * k276;
+    let k332 = m15 * k297;
+    let k333 = m12 * k308;
+    let k334 = m17 * k297;
+    let k335 = m13 * k299;
+    let k336 = m14 * k297;
+    let k337 = m14 * k272;
+    let k338 = m20 * k290;
+    let k339 = m20 * k294;
+    let k340 = m13 * k318;
+    let k341 = m10 * k318;
+    let k342 = m17 * k280;
+    let k343 = m20 * k292;
+    let k344 = m3 * k272;
+    let k345 = m18 * k292;
+    let k346 = m12 * k274;
+    let k347 = m13 * k272;
+    let k348 = m17 * k318;
+    let k349 = m13 * k308;
+    let k350 = m16 * k284;
+    let k351 = m20 * k282;
+    let k352 = m19 * k299;
+    let k353 = m11 * k308;
+    let k354 = m14 * k294;
+    let k355 = m16 * k272;
+    let k356 = m17 * k308;
+    let k357 = m12 * k284;
+    let k358 = m19 * k280;
+    let k359 = m19 * k272;
+    let k360 = m12 * k318;
+    let k361 = m18 * k318;
+    let k362 = m19 * k284;
+    let k363 = m16 * k294;
+    let k364 = m14 * k299;
+    let k365 = m11 * k280;
+    let k366 = m10 * k280;
+    let k367 = m18 * k299;
+    let k368 = m11 * k284;
+    let k369 = m6 * k276;
+    let k370 = m17 * k299;
+    let k371 = m8 * k294;
+    let k372 = m19 * k294;
+    let k373 = m18 * k297;
+    let k374 = m10 * k272;
+    let k375 = m15 * k308;
+    let k376 = m16 * k276;
+    let k377 = m9 * k299;
+    let k378 = m19 * k303;
+    let k379 = m16 * k297;
+    let k380 = m13 * k288;
+    let k381 = m8 * k276;
+    let k382 = m11 * k294;
+    let k383 = m15 * k292;
+    let k384 = m18 * k284;
+    let k385 = m14 * k288;
+    let k386 = m20 * k297;
+    let k387 = m15 * k327;
+    let k388 = m17 * k282;
+    let k389 = m14 * k280;
+    let k390 = m16 * k288;
+    let k391 = m10 * k294;
+    let k392 = m20 * k327;
+    let k393 = m17 * k284;
+    let k394 = m19 * k292;
+    let k395 = m14 * k276;
+    let k396 = m17 * k288;
+    let k397 = m15 * k299;
+    let k398 = m20 * k288;
+    let k399 = m19 * k318;
+    let k400 = m20 * k270;
+    let k401 = m16 * k318;
+    let k402 = m9 * k294;
+    let k403 = m14 * k284;
+    let k404 = k76 * u20 * u20;
+    let k405 = m13 * k280;
+    let k406 = m18 * k288;
+    let k407 = m16 * k274;
+    let k408 = m12 * k272;
+    let k409 = m15 * k318;
+    let k410 = m17 * k327;
+    let k411 = m16 * k292;
+    let k412 = m20 * k284;
+    let k413 = m9 * k308;
+    let k414 = m13 * k274;
+    let k415 = m11 * k299;
+    let k416 = m8 * k299;
+    let k417 = m7 * k272;
+    let k418 = m4 * k272;
+    let k419 = m14 * k292;
+    let k420 = m18 * k282;
+    let k421 = m19 * k288;
+    let k422 = m6 * k272;
+    let k423 = m19 * k270;
+    let k424 = m19 * k327;
+    let k425 = m16 * k280;
+    let k426 = m19 * k308;
+    let k427 = m17 * k294;
+    let k428 = m10 * k299;
+    let k429 = m16 * k308;
+    let k430 = m15 * k274;
+    let k431 = m18 * k280;
+    let k432 = m11 * k274;
+    let k433 = m16 * k299;
+    let k434 = m20 * k318;
+    let k435 = m20 * k280;
+    let k436 = m8 * k280;
+    let k437 = m20 * k276;
+    let k438 = m10 * k308;
+    let k439 = m17 * k270;
+    let k440 = m18 * k276;
+    let k441 = m19 * k274;
+    let k442 = m18 * k272;
+    let k443 = m7 * k294;
+    let k444 = m18 * k294;
+    let k445 = m18 * k290;
+    let k446 = m15 * k272;
+    let k447 = m13 * k294;
+    let k448 = m18 * k274;
+    let k449 = m6 * k294;
+    let k450 = m13 * k276;
+    let k451 = m11 * k276;
+    let k452 = m12 * k297;
+    let k453 = m17 * k274;
+    let k454 = m16 * k327;
+    let k455 = m5 * k299;
+    let k456 = m15 * k280;
+    let k457 = m9 * k284;
+    let k458 = m15 * k276;
+    let k459 = m13 * k297;
+    let k460 = m16 * k282;
+    let k461 = m14 * k318;
+    let k462 = k48 * k2 - k49 * k1;
+    let k463 = -(k62 * k1) + k61 * k2;
+    let k464 = -(k10 * k1) + k9 * k2;
+    let k465 = g * k2;
+    let k466 = -(k29 * k1) + k28 * k2;
+    let k467 = k32 * k2 - k33 * k1;
+    let k468 = -(k25 * k1) + k24 * k2;
+    let k469 = -(k21 * k1) + k20 * k2;
+    let k470 = k13 * k2 - k14 * k1;
+    let k471 = -(k18 * k1) + k17 * k2;
+    let k472 = k45 * k2 - k46 * k1;
+    let k473 = k2 * k53 - k54 * k1;
+    let k474 = k4 * k2 - k5 * k1;
+    let k475 = k474 * k286;
+    let k476 = -(k1 * k58) + k57 * k2;
+    let k477 = -(k1 * k41) + k40 * k2;
+    let k478 = k37 * k2 - k1 * k38;
+    let k479 = -(k1 * k78) + k77 * k2;
+    let k480 = k65 * k2 - k66 * k1;
+    let k481 = -(k73 * k1) + k72 * k2;
+    let k482 = -(k1 * k70) + k69 * k2;
+    let k483 = k5 * k57 - k4 * k58;
+    let k484 = k278 * k474;
+    let k485 = -(k10 * k4) + k5 * k9;
+    let k486 = -(k4 * k46) + k5 * k45;
+    let k487 = g * k5;
+    let k488 = -(k4 * k41) + k5 * k40;
+    let k489 = k5 * k32 - k33 * k4;
+    let k490 = k5 * k69 - k4 * k70;
+    let k491 = -(k29 * k4) + k5 * k28;
+    let k492 = k5 * k13 - k4 * k14;
+    let k493 = k5 * k53 - k4 * k54;
+    let k494 = -(k4 * k21) + k5 * k20;
+    let k495 = k5 * k24 - k25 * k4;
+    let k496 = -(k4 * k18) + k5 * k17;
+    let k497 = -(k4 * k38) + k5 * k37;
+    let k498 = -(k66 * k4) + k5 * k65;
+    let k499 = -(k4 * k49) + k5 * k48;
+    let k500 = k5 * k61 - k4 * k62;
+    let k501 = k5 * k72 - k4 * k73;
+    let k502 = k5 * k77 - k4 * k78;
+    let k503 = -(k62 * k9) + k10 * k61;
+    let k504 = k10 * k13 - k9 * k14;
+    let k505 = k10 * k24 - k25 * k9;
+    let k506 = g * k10;
+    let k507 = k10 * k17 - k18 * k9;
+    let k508 = -(k9 * k46) + k10 * k45;
+    let k509 = k286 * k485;
+    let k510 = k10 * k40 - k9 * k41;
+    let k511 = k10 * k72 - k9 * k73;
+    let k512 = k278 * k464;
+    let k513 = k10 * k28 - k29 * k9;
+    let k514 = -(k49 * k9) + k10 * k48;
+    let k515 = k10 * k20 - k9 * k21;
+    let k516 = -(k9 * k58) + k10 * k57;
+    let k517 = k10 * k32 - k33 * k9;
+    let k518 = -(k9 * k38) + k10 * k37;
+    let k519 = k10 * k69 - k9 * k70;
+    let k520 = k10 * k53 - k9 * k54;
+    let k521 = k10 * k77 - k9 * k78;
+    let k522 = k10 * k65 - k66 * k9;
+    let k523 = -(k25 * k13) + k24 * k14;
+    let k524 = -(k18 * k13) + k14 * k17;
+    let k525 = g * k14;
+    let k526 = k470 * k278;
+    let k527 = -(k46 * k13) + k45 * k14;
+    let k528 = k20 * k14 - k21 * k13;
+    let k529 = k14 * k28 - k29 * k13;
+    let k530 = k492 * k286;
+    let k531 = -(k66 * k13) + k14 * k65;
+    let k532 = -(k13 * k41) + k40 * k14;
+    let k533 = k14 * k32 - k33 * k13;
+    let k534 = -(k13 * k38) + k14 * k37;
+    let k535 = k57 * k14 - k13 * k58;
+    let k536 = k61 * k14 - k62 * k13;
+    let k537 = k48 * k14 - k49 * k13;
+    let k538 = k14 * k77 - k78 * k13;
+    let k539 = k14 * k53 - k54 * k13;
+    let k540 = -(k13 * k70) + k14 * k69;
+    let k541 = k72 * k14 - k73 * k13;
+    let k542 = g * k18;
+    let k543 = -(k49 * k17) + k48 * k18;
+    let k544 = k18 * k65 - k66 * k17;
+    let k545 = k18 * k57 - k58 * k17;
+    let k546 = -(k54 * k17) + k18 * k53;
+    let k547 = k286 * k496;
+    let k548 = -(k41 * k17) + k40 * k18;
+    let k549 = k18 * k37 - k17 * k38;
+    let k550 = -(k21 * k17) + k20 * k18;
+    let k551 = k471 * k278;
+    let k552 = -(k29 * k17) + k18 * k28;
+    let k553 = k18 * k45 - k46 * k17;
+    let k554 = -(k25 * k17) + k24 * k18;
+    let k555 = k18 * k32 - k33 * k17;
+    let k556 = k18 * k61 - k62 * k17;
+    let k557 = k18 * k69 - k70 * k17;
+    let k558 = k18 * k77 - k78 * k17;
+    let k559 = k72 * k18 - k73 * k17;
+    let k560 = k469 * k278;
+    let k561 = -(k20 * k41) + k40 * k21;
+    let k562 = k21 * k53 - k20 * k54;
+    let k563 = -(k33 * k20) + k21 * k32;
+    let k564 = -(k20 * k49) + k48 * k21;
+    let k565 = -(k20 * k25) + k24 * k21;
+    let k566 = k21 * k65 - k20 * k66;
+    let k567 = k21 * k28 - k29 * k20;
+    let k568 = -(k20 * k58) + k21 * k57;
+    let k569 = k494 * k286;
+    let k570 = g * k21;
+    let k571 = -(k20 * k38) + k21 * k37;
+    let k572 = k21 * k69 - k20 * k70;
+    let k573 = k21 * k45 - k20 * k46;
+    let k574 = -(k20 * k73) + k72 * k21;
+    let k575 = k21 * k61 - k20 * k62;
+    let k576 = k21 * k77 - k20 * k78;
+    let k577 = -(k24 * k54) + k25 * k53;
+    let k578 = k25 * k57 - k24 * k58;
+    let k579 = g * k25;
+    let k580 = k40 * k25 - k24 * k41;
+    let k581 = -(k24 * k70) + k25 * k69;
+    let k582 = -(k33 * k24) + k25 * k32;
+    let k583 = -(k24 * k38) + k25 * k37;
+    let k584 = k25 * k28 - k29 * k24;
+    let k585 = k468 * k278;
+    let k586 = k48 * k25 - k24 * k49;
+    let k587 = k495 * k286;
+    let k588 = -(k24 * k46) + k25 * k45;
+    let k589 = k25 * k65 - k24 * k66;
+    let k590 = k25 * k77 - k24 * k78;
+    let k591 = k72 * k25 - k24 * k73;
+    let k592 = -(k24 * k62) + k25 * k61;
+    let k593 = -(k46 * k28) + k29 * k45;
+    let k594 = g * k29;
+    let k595 = -(k33 * k28) + k29 * k32;
+    let k596 = k466 * k278;
+    let k597 = k29 * k57 - k58 * k28;
+    let k598 = k491 * k286;
+    let k599 = k29 * k72 - k73 * k28;
+    let k600 = -(k66 * k28) + k29 * k65;
+    let k601 = -(k54 * k28) + k29 * k53;
+    let k602 = -(k41 * k28) + k29 * k40;
+    let k603 = k29 * k69 - k70 * k28;
+    let k604 = k29 * k37 - k28 * k38;
+    let k605 = k29 * k61 - k62 * k28;
+    let k606 = -(k49 * k28) + k29 * k48;
+    let k607 = k29 * k77 - k78 * k28;
+    let k608 = k286 * k489;
+    let k609 = -(k73 * k32) + k33 * k72;
+    let k610 = -(k32 * k41) + k33 * k40;
+    let k611 = -(k62 * k32) + k33 * k61;
+    let k612 = g * k33;
+    let k613 = k467 * k278;
+    let k614 = k33 * k45 - k46 * k32;
+    let k615 = k33 * k53 - k54 * k32;
+    let k616 = -(k78 * k32) + k33 * k77;
+    let k617 = -(k32 * k58) + k33 * k57;
+    let k618 = -(k32 * k70) + k33 * k69;
+    let k619 = -(k32 * k38) + k33 * k37;
+    let k620 = -(k49 * k32) + k33 * k48;
+    let k621 = k33 * k65 - k66 * k32;
+    let k622 = -(k37 * k58) + k57 * k38;
+    let k623 = k497 * k286;
+    let k624 = -(k46 * k37) + k45 * k38;
+    let k625 = g * k38;
+    let k626 = -(k37 * k41) + k40 * k38;
+    let k627 = k53 * k38 - k54 * k37;
+    let k628 = k478 * k278;
+    let k629 = -(k49 * k37) + k48 * k38;
+    let k630 = k69 * k38 - k37 * k70;
+    let k631 = k77 * k38 - k37 * k78;
+    let k632 = -(k66 * k37) + k65 * k38;
+    let k633 = k61 * k38 - k62 * k37;
+    let k634 = k72 * k38 - k37 * k73;
+    let k635 = k41 * k53 - k40 * k54;
+    let k636 = k45 * k41 - k40 * k46;
+    let k637 = k48 * k41 - k40 * k49;
+    let k638 = g * k41;
+    let k639 = k57 * k41 - k40 * k58;
+    let k640 = -(k40 * k70) + k69 * k41;
+    let k641 = k477 * k278;
+    let k642 = k488 * k286;
+    let k643 = k65 * k41 - k40 * k66;
+    let k644 = -(k40 * k62) + k61 * k41;
+    let k645 = -(k40 * k73) + k72 * k41;
+    let k646 = k77 * k41 - k40 * k78;
+    let k647 = g * k46;
+    let k648 = k46 * k61 - k62 * k45;
+    let k649 = -(k45 * k73) + k72 * k46;
+    let k650 = -(k66 * k45) + k46 * k65;
+    let k651 = -(k45 * k78) + k46 * k77;
+    let k652 = -(k49 * k45) + k48 * k46;
+    let k653 = k46 * k57 - k45 * k58;
+    let k654 = k46 * k53 - k45 * k54;
+    let k655 = k486 * k286;
+    let k656 = -(k45 * k70) + k46 * k69;
+    let k657 = k278 * k472;
+    let k658 = k462 * k278;
+    let k659 = k49 * k69 - k48 * k70;
+    let k660 = g * k49;
+    let k661 = -(k48 * k66) + k49 * k65;
+    let k662 = k49 * k53 - k48 * k54;
+    let k663 = k49 * k61 - k48 * k62;
+    let k664 = k499 * k286;
+    let k665 = k49 * k57 - k48 * k58;
+    let k666 = k72 * k49 - k48 * k73;
+    let k667 = k49 * k77 - k48 * k78;
+    let k668 = -(k70 * k53) + k54 * k69;
+    let k669 = -(k62 * k53) + k61 * k54;
+    let k670 = k54 * k65 - k66 * k53;
+    let k671 = k493 * k286;
+    let k672 = k473 * k278;
+    let k673 = g * k54;
+    let k674 = -(k73 * k53) + k72 * k54;
+    let k675 = -(k58 * k53) + k57 * k54;
+    let k676 = -(k78 * k53) + k54 * k77;
+    let k677 = k483 * k286;
+    let k678 = -(k62 * k57) + k61 * k58;
+    let k679 = g * k58;
+    let k680 = k476 * k278;
+    let k681 = -(k57 * k70) + k69 * k58;
+    let k682 = -(k57 * k73) + k72 * k58;
+    let k683 = -(k57 * k78) + k77 * k58;
+    let k684 = k65 * k58 - k66 * k57;
+    let k685 = g * k62;
+    let k686 = -(k66 * k61) + k62 * k65;
+    let k687 = k500 * k286;
+    let k688 = k62 * k69 - k61 * k70;
+    let k689 = k463 * k278;
+    let k690 = k72 * k62 - k61 * k73;
+    let k691 = k62 * k77 - k61 * k78;
+    let k692 = k498 * k286;
+    let k693 = g * k66;
+    let k694 = k66 * k77 - k78 * k65;
+    let k695 = k66 * k69 - k65 * k70;
+    let k696 = k278 * k480;
+    let k697 = -(k73 * k65) + k72 * k66;
+    let k698 = g * k70;
+    let k699 = k490 * k286;
+    let k700 = k72 * k70 - k73 * k69;
+    let k701 = k278 * k482;
+    let k702 = k77 * k70 - k69 * k78;
+    let k703 = k501 * k286;
+    let k704 = g * k73;
+    let k705 = -(k72 * k78) + k73 * k77;
+    let k706 = k481 * k278;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
     t_matrix[0][1] = k3;
@@ -794,1956 +1051,1200 @@ pub fn linear_system(
     t_matrix[0][17] = k67;
     t_matrix[0][18] = k71;
     t_matrix[0][19] = k75;
-    t_matrix[0][20] = k78;
+    t_matrix[0][20] = k79;
     t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * l1 * k2;
-    t_matrix[1][2] = k79;
-    t_matrix[1][3] = k80;
-    t_matrix[1][4] = k81;
-    t_matrix[1][5] = k82;
-    t_matrix[1][6] = k83;
-    t_matrix[1][7] = k84;
-    t_matrix[1][8] = k85;
-    t_matrix[1][9] = k86;
-    t_matrix[1][10] = k87;
-    t_matrix[1][11] = k88;
-    t_matrix[1][12] = k89;
-    t_matrix[1][13] = k90;
-    t_matrix[1][14] = k91;
-    t_matrix[1][15] = k92;
-    t_matrix[1][16] = k93;
-    t_matrix[1][17] = k94;
-    t_matrix[1][18] = k95;
-    t_matrix[1][19] = k96;
-    t_matrix[1][20] = k97;
+    t_matrix[1][1] = l1 * k0;
+    t_matrix[1][2] = k80;
+    t_matrix[1][3] = k81;
+    t_matrix[1][4] = k82;
+    t_matrix[1][5] = k83;
+    t_matrix[1][6] = k84;
+    t_matrix[1][7] = k85;
+    t_matrix[1][8] = k86;
+    t_matrix[1][9] = k87;
+    t_matrix[1][10] = k88;
+    t_matrix[1][11] = k89;
+    t_matrix[1][12] = k90;
+    t_matrix[1][13] = k91;
+    t_matrix[1][14] = k92;
+    t_matrix[1][15] = k93;
+    t_matrix[1][16] = k94;
+    t_matrix[1][17] = k95;
+    t_matrix[1][18] = k96;
+    t_matrix[1][19] = k97;
+    t_matrix[1][20] = k98;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k79;
-    t_matrix[2][2] = l2 * l2 * k6;
-    t_matrix[2][3] = k98;
-    t_matrix[2][4] = k99;
-    t_matrix[2][5] = k100;
-    t_matrix[2][6] = k101;
-    t_matrix[2][7] = k102;
-    t_matrix[2][8] = k103;
-    t_matrix[2][9] = k104;
-    t_matrix[2][10] = k105;
-    t_matrix[2][11] = k106;
-    t_matrix[2][12] = k107;
-    t_matrix[2][13] = k108;
-    t_matrix[2][14] = k109;
-    t_matrix[2][15] = k110;
-    t_matrix[2][16] = k111;
-    t_matrix[2][17] = k112;
-    t_matrix[2][18] = k113;
-    t_matrix[2][19] = k114;
-    t_matrix[2][20] = k115;
+    t_matrix[2][1] = k80;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k99;
+    t_matrix[2][4] = k100;
+    t_matrix[2][5] = k101;
+    t_matrix[2][6] = k102;
+    t_matrix[2][7] = k103;
+    t_matrix[2][8] = k104;
+    t_matrix[2][9] = k105;
+    t_matrix[2][10] = k106;
+    t_matrix[2][11] = k107;
+    t_matrix[2][12] = k108;
+    t_matrix[2][13] = k109;
+    t_matrix[2][14] = k110;
+    t_matrix[2][15] = k111;
+    t_matrix[2][16] = k112;
+    t_matrix[2][17] = k113;
+    t_matrix[2][18] = k114;
+    t_matrix[2][19] = k115;
+    t_matrix[2][20] = k116;
     t_matrix[3][0] = k11;
-    t_matrix[3][1] = k80;
-    t_matrix[3][2] = k98;
-    t_matrix[3][3] = l3 * l3 * k8;
-    t_matrix[3][4] = k116;
-    t_matrix[3][5] = k117;
-    t_matrix[3][6] = k118;
-    t_matrix[3][7] = k119;
-    t_matrix[3][8] = k120;
-    t_matrix[3][9] = k121;
-    t_matrix[3][10] = k122;
-    t_matrix[3][11] = k123;
-    t_matrix[3][12] = k124;
-    t_matrix[3][13] = k125;
-    t_matrix[3][14] = k126;
-    t_matrix[3][15] = k127;
-    t_matrix[3][16] = k128;
-    t_matrix[3][17] = k129;
-    t_matrix[3][18] = k130;
-    t_matrix[3][19] = k131;
-    t_matrix[3][20] = k132;
+    t_matrix[3][1] = k81;
+    t_matrix[3][2] = k99;
+    t_matrix[3][3] = l3 * k8;
+    t_matrix[3][4] = k117;
+    t_matrix[3][5] = k118;
+    t_matrix[3][6] = k119;
+    t_matrix[3][7] = k120;
+    t_matrix[3][8] = k121;
+    t_matrix[3][9] = k122;
+    t_matrix[3][10] = k123;
+    t_matrix[3][11] = k124;
+    t_matrix[3][12] = k125;
+    t_matrix[3][13] = k126;
+    t_matrix[3][14] = k127;
+    t_matrix[3][15] = k128;
+    t_matrix[3][16] = k129;
+    t_matrix[3][17] = k130;
+    t_matrix[3][18] = k131;
+    t_matrix[3][19] = k132;
+    t_matrix[3][20] = k133;
     t_matrix[4][0] = k15;
-    t_matrix[4][1] = k81;
-    t_matrix[4][2] = k99;
-    t_matrix[4][3] = k116;
-    t_matrix[4][4] = l4 * l4 * k12;
-    t_matrix[4][5] = k133;
-    t_matrix[4][6] = k134;
-    t_matrix[4][7] = k135;
-    t_matrix[4][8] = k136;
-    t_matrix[4][9] = k137;
-    t_matrix[4][10] = k138;
-    t_matrix[4][11] = k139;
-    t_matrix[4][12] = k140;
-    t_matrix[4][13] = k141;
-    t_matrix[4][14] = k142;
-    t_matrix[4][15] = k143;
-    t_matrix[4][16] = k144;
-    t_matrix[4][17] = k145;
-    t_matrix[4][18] = k146;
-    t_matrix[4][19] = k147;
-    t_matrix[4][20] = k148;
+    t_matrix[4][1] = k82;
+    t_matrix[4][2] = k100;
+    t_matrix[4][3] = k117;
+    t_matrix[4][4] = l4 * k12;
+    t_matrix[4][5] = k134;
+    t_matrix[4][6] = k135;
+    t_matrix[4][7] = k136;
+    t_matrix[4][8] = k137;
+    t_matrix[4][9] = k138;
+    t_matrix[4][10] = k139;
+    t_matrix[4][11] = k140;
+    t_matrix[4][12] = k141;
+    t_matrix[4][13] = k142;
+    t_matrix[4][14] = k143;
+    t_matrix[4][15] = k144;
+    t_matrix[4][16] = k145;
+    t_matrix[4][17] = k146;
+    t_matrix[4][18] = k147;
+    t_matrix[4][19] = k148;
+    t_matrix[4][20] = k149;
     t_matrix[5][0] = k19;
-    t_matrix[5][1] = k82;
-    t_matrix[5][2] = k100;
-    t_matrix[5][3] = k117;
-    t_matrix[5][4] = k133;
-    t_matrix[5][5] = l5 * l5 * k16;
-    t_matrix[5][6] = k149;
-    t_matrix[5][7] = k150;
-    t_matrix[5][8] = k151;
-    t_matrix[5][9] = k152;
-    t_matrix[5][10] = k153;
-    t_matrix[5][11] = k154;
-    t_matrix[5][12] = k155;
-    t_matrix[5][13] = k156;
-    t_matrix[5][14] = k157;
-    t_matrix[5][15] = k158;
-    t_matrix[5][16] = k159;
-    t_matrix[5][17] = k160;
-    t_matrix[5][18] = k161;
-    t_matrix[5][19] = k162;
-    t_matrix[5][20] = k163;
+    t_matrix[5][1] = k83;
+    t_matrix[5][2] = k101;
+    t_matrix[5][3] = k118;
+    t_matrix[5][4] = k134;
+    t_matrix[5][5] = l5 * k16;
+    t_matrix[5][6] = k150;
+    t_matrix[5][7] = k151;
+    t_matrix[5][8] = k152;
+    t_matrix[5][9] = k153;
+    t_matrix[5][10] = k154;
+    t_matrix[5][11] = k155;
+    t_matrix[5][12] = k156;
+    t_matrix[5][13] = k157;
+    t_matrix[5][14] = k158;
+    t_matrix[5][15] = k159;
+    t_matrix[5][16] = k160;
+    t_matrix[5][17] = k161;
+    t_matrix[5][18] = k162;
+    t_matrix[5][19] = k163;
+    t_matrix[5][20] = k164;
     t_matrix[6][0] = k23;
-    t_matrix[6][1] = k83;
-    t_matrix[6][2] = k101;
-    t_matrix[6][3] = k118;
-    t_matrix[6][4] = k134;
-    t_matrix[6][5] = k149;
-    t_matrix[6][6] = l6 * l6 * k20;
-    t_matrix[6][7] = k164;
-    t_matrix[6][8] = k165;
-    t_matrix[6][9] = k166;
-    t_matrix[6][10] = k167;
-    t_matrix[6][11] = k168;
-    t_matrix[6][12] = k169;
-    t_matrix[6][13] = k170;
-    t_matrix[6][14] = k171;
-    t_matrix[6][15] = k172;
-    t_matrix[6][16] = k173;
-    t_matrix[6][17] = k174;
-    t_matrix[6][18] = k175;
-    t_matrix[6][19] = k176;
-    t_matrix[6][20] = k177;
+    t_matrix[6][1] = k84;
+    t_matrix[6][2] = k102;
+    t_matrix[6][3] = k119;
+    t_matrix[6][4] = k135;
+    t_matrix[6][5] = k150;
+    t_matrix[6][6] = l6 * k22;
+    t_matrix[6][7] = k165;
+    t_matrix[6][8] = k166;
+    t_matrix[6][9] = k167;
+    t_matrix[6][10] = k168;
+    t_matrix[6][11] = k169;
+    t_matrix[6][12] = k170;
+    t_matrix[6][13] = k171;
+    t_matrix[6][14] = k172;
+    t_matrix[6][15] = k173;
+    t_matrix[6][16] = k174;
+    t_matrix[6][17] = k175;
+    t_matrix[6][18] = k176;
+    t_matrix[6][19] = k177;
+    t_matrix[6][20] = k178;
     t_matrix[7][0] = k27;
-    t_matrix[7][1] = k84;
-    t_matrix[7][2] = k102;
-    t_matrix[7][3] = k119;
-    t_matrix[7][4] = k135;
-    t_matrix[7][5] = k150;
-    t_matrix[7][6] = k164;
-    t_matrix[7][7] = l7 * l7 * k26;
-    t_matrix[7][8] = k178;
-    t_matrix[7][9] = k179;
-    t_matrix[7][10] = k180;
-    t_matrix[7][11] = k181;
-    t_matrix[7][12] = k182;
-    t_matrix[7][13] = k183;
-    t_matrix[7][14] = k184;
-    t_matrix[7][15] = k185;
-    t_matrix[7][16] = k186;
-    t_matrix[7][17] = k187;
-    t_matrix[7][18] = k188;
-    t_matrix[7][19] = k189;
-    t_matrix[7][20] = k190;
+    t_matrix[7][1] = k85;
+    t_matrix[7][2] = k103;
+    t_matrix[7][3] = k120;
+    t_matrix[7][4] = k136;
+    t_matrix[7][5] = k151;
+    t_matrix[7][6] = k165;
+    t_matrix[7][7] = l7 * k26;
+    t_matrix[7][8] = k179;
+    t_matrix[7][9] = k180;
+    t_matrix[7][10] = k181;
+    t_matrix[7][11] = k182;
+    t_matrix[7][12] = k183;
+    t_matrix[7][13] = k184;
+    t_matrix[7][14] = k185;
+    t_matrix[7][15] = k186;
+    t_matrix[7][16] = k187;
+    t_matrix[7][17] = k188;
+    t_matrix[7][18] = k189;
+    t_matrix[7][19] = k190;
+    t_matrix[7][20] = k191;
     t_matrix[8][0] = k31;
-    t_matrix[8][1] = k85;
-    t_matrix[8][2] = k103;
-    t_matrix[8][3] = k120;
-    t_matrix[8][4] = k136;
-    t_matrix[8][5] = k151;
-    t_matrix[8][6] = k165;
-    t_matrix[8][7] = k178;
-    t_matrix[8][8] = l8 * l8 * k28;
-    t_matrix[8][9] = k191;
-    t_matrix[8][10] = k192;
-    t_matrix[8][11] = k193;
-    t_matrix[8][12] = k194;
-    t_matrix[8][13] = k195;
-    t_matrix[8][14] = k196;
-    t_matrix[8][15] = k197;
-    t_matrix[8][16] = k198;
-    t_matrix[8][17] = k199;
-    t_matrix[8][18] = k200;
-    t_matrix[8][19] = k201;
-    t_matrix[8][20] = k202;
+    t_matrix[8][1] = k86;
+    t_matrix[8][2] = k104;
+    t_matrix[8][3] = k121;
+    t_matrix[8][4] = k137;
+    t_matrix[8][5] = k152;
+    t_matrix[8][6] = k166;
+    t_matrix[8][7] = k179;
+    t_matrix[8][8] = l8 * k30;
+    t_matrix[8][9] = k192;
+    t_matrix[8][10] = k193;
+    t_matrix[8][11] = k194;
+    t_matrix[8][12] = k195;
+    t_matrix[8][13] = k196;
+    t_matrix[8][14] = k197;
+    t_matrix[8][15] = k198;
+    t_matrix[8][16] = k199;
+    t_matrix[8][17] = k200;
+    t_matrix[8][18] = k201;
+    t_matrix[8][19] = k202;
+    t_matrix[8][20] = k203;
     t_matrix[9][0] = k35;
-    t_matrix[9][1] = k86;
-    t_matrix[9][2] = k104;
-    t_matrix[9][3] = k121;
-    t_matrix[9][4] = k137;
-    t_matrix[9][5] = k152;
-    t_matrix[9][6] = k166;
-    t_matrix[9][7] = k179;
-    t_matrix[9][8] = k191;
-    t_matrix[9][9] = l9 * l9 * k32;
-    t_matrix[9][10] = k203;
-    t_matrix[9][11] = k204;
-    t_matrix[9][12] = k205;
-    t_matrix[9][13] = k206;
-    t_matrix[9][14] = k207;
-    t_matrix[9][15] = k208;
-    t_matrix[9][16] = k209;
-    t_matrix[9][17] = k210;
-    t_matrix[9][18] = k211;
-    t_matrix[9][19] = k212;
-    t_matrix[9][20] = k213;
+    t_matrix[9][1] = k87;
+    t_matrix[9][2] = k105;
+    t_matrix[9][3] = k122;
+    t_matrix[9][4] = k138;
+    t_matrix[9][5] = k153;
+    t_matrix[9][6] = k167;
+    t_matrix[9][7] = k180;
+    t_matrix[9][8] = k192;
+    t_matrix[9][9] = l9 * k34;
+    t_matrix[9][10] = k204;
+    t_matrix[9][11] = k205;
+    t_matrix[9][12] = k206;
+    t_matrix[9][13] = k207;
+    t_matrix[9][14] = k208;
+    t_matrix[9][15] = k209;
+    t_matrix[9][16] = k210;
+    t_matrix[9][17] = k211;
+    t_matrix[9][18] = k212;
+    t_matrix[9][19] = k213;
+    t_matrix[9][20] = k214;
     t_matrix[10][0] = k39;
-    t_matrix[10][1] = k87;
-    t_matrix[10][2] = k105;
-    t_matrix[10][3] = k122;
-    t_matrix[10][4] = k138;
-    t_matrix[10][5] = k153;
-    t_matrix[10][6] = k167;
-    t_matrix[10][7] = k180;
-    t_matrix[10][8] = k192;
-    t_matrix[10][9] = k203;
-    t_matrix[10][10] = l10 * l10 * k36;
-    t_matrix[10][11] = k214;
-    t_matrix[10][12] = k215;
-    t_matrix[10][13] = k216;
-    t_matrix[10][14] = k217;
-    t_matrix[10][15] = k218;
-    t_matrix[10][16] = k219;
-    t_matrix[10][17] = k220;
-    t_matrix[10][18] = k221;
-    t_matrix[10][19] = k222;
-    t_matrix[10][20] = k223;
+    t_matrix[10][1] = k88;
+    t_matrix[10][2] = k106;
+    t_matrix[10][3] = k123;
+    t_matrix[10][4] = k139;
+    t_matrix[10][5] = k154;
+    t_matrix[10][6] = k168;
+    t_matrix[10][7] = k181;
+    t_matrix[10][8] = k193;
+    t_matrix[10][9] = k204;
+    t_matrix[10][10] = l10 * k36;
+    t_matrix[10][11] = k215;
+    t_matrix[10][12] = k216;
+    t_matrix[10][13] = k217;
+    t_matrix[10][14] = k218;
+    t_matrix[10][15] = k219;
+    t_matrix[10][16] = k220;
+    t_matrix[10][17] = k221;
+    t_matrix[10][18] = k222;
+    t_matrix[10][19] = k223;
+    t_matrix[10][20] = k224;
     t_matrix[11][0] = k43;
-    t_matrix[11][1] = k88;
-    t_matrix[11][2] = k106;
-    t_matrix[11][3] = k123;
-    t_matrix[11][4] = k139;
-    t_matrix[11][5] = k154;
-    t_matrix[11][6] = k168;
-    t_matrix[11][7] = k181;
-    t_matrix[11][8] = k193;
-    t_matrix[11][9] = k204;
-    t_matrix[11][10] = k214;
-    t_matrix[11][11] = l11 * l11 * k42;
-    t_matrix[11][12] = k224;
-    t_matrix[11][13] = k225;
-    t_matrix[11][14] = k226;
-    t_matrix[11][15] = k227;
-    t_matrix[11][16] = k228;
-    t_matrix[11][17] = k229;
-    t_matrix[11][18] = k230;
-    t_matrix[11][19] = k231;
-    t_matrix[11][20] = k232;
+    t_matrix[11][1] = k89;
+    t_matrix[11][2] = k107;
+    t_matrix[11][3] = k124;
+    t_matrix[11][4] = k140;
+    t_matrix[11][5] = k155;
+    t_matrix[11][6] = k169;
+    t_matrix[11][7] = k182;
+    t_matrix[11][8] = k194;
+    t_matrix[11][9] = k205;
+    t_matrix[11][10] = k215;
+    t_matrix[11][11] = l11 * k42;
+    t_matrix[11][12] = k225;
+    t_matrix[11][13] = k226;
+    t_matrix[11][14] = k227;
+    t_matrix[11][15] = k228;
+    t_matrix[11][16] = k229;
+    t_matrix[11][17] = k230;
+    t_matrix[11][18] = k231;
+    t_matrix[11][19] = k232;
+    t_matrix[11][20] = k233;
     t_matrix[12][0] = k47;
-    t_matrix[12][1] = k89;
-    t_matrix[12][2] = k107;
-    t_matrix[12][3] = k124;
-    t_matrix[12][4] = k140;
-    t_matrix[12][5] = k155;
-    t_matrix[12][6] = k169;
-    t_matrix[12][7] = k182;
-    t_matrix[12][8] = k194;
-    t_matrix[12][9] = k205;
-    t_matrix[12][10] = k215;
-    t_matrix[12][11] = k224;
-    t_matrix[12][12] = l12 * l12 * k44;
-    t_matrix[12][13] = k233;
-    t_matrix[12][14] = k234;
-    t_matrix[12][15] = k235;
-    t_matrix[12][16] = k236;
-    t_matrix[12][17] = k237;
-    t_matrix[12][18] = k238;
-    t_matrix[12][19] = k239;
-    t_matrix[12][20] = k240;
+    t_matrix[12][1] = k90;
+    t_matrix[12][2] = k108;
+    t_matrix[12][3] = k125;
+    t_matrix[12][4] = k141;
+    t_matrix[12][5] = k156;
+    t_matrix[12][6] = k170;
+    t_matrix[12][7] = k183;
+    t_matrix[12][8] = k195;
+    t_matrix[12][9] = k206;
+    t_matrix[12][10] = k216;
+    t_matrix[12][11] = k225;
+    t_matrix[12][12] = l12 * k44;
+    t_matrix[12][13] = k234;
+    t_matrix[12][14] = k235;
+    t_matrix[12][15] = k236;
+    t_matrix[12][16] = k237;
+    t_matrix[12][17] = k238;
+    t_matrix[12][18] = k239;
+    t_matrix[12][19] = k240;
+    t_matrix[12][20] = k241;
     t_matrix[13][0] = k51;
-    t_matrix[13][1] = k90;
-    t_matrix[13][2] = k108;
-    t_matrix[13][3] = k125;
-    t_matrix[13][4] = k141;
-    t_matrix[13][5] = k156;
-    t_matrix[13][6] = k170;
-    t_matrix[13][7] = k183;
-    t_matrix[13][8] = k195;
-    t_matrix[13][9] = k206;
-    t_matrix[13][10] = k216;
-    t_matrix[13][11] = k225;
-    t_matrix[13][12] = k233;
-    t_matrix[13][13] = l13 * l13 * k48;
-    t_matrix[13][14] = k241;
-    t_matrix[13][15] = k242;
-    t_matrix[13][16] = k243;
-    t_matrix[13][17] = k244;
-    t_matrix[13][18] = k245;
-    t_matrix[13][19] = k246;
-    t_matrix[13][20] = k247;
+    t_matrix[13][1] = k91;
+    t_matrix[13][2] = k109;
+    t_matrix[13][3] = k126;
+    t_matrix[13][4] = k142;
+    t_matrix[13][5] = k157;
+    t_matrix[13][6] = k171;
+    t_matrix[13][7] = k184;
+    t_matrix[13][8] = k196;
+    t_matrix[13][9] = k207;
+    t_matrix[13][10] = k217;
+    t_matrix[13][11] = k226;
+    t_matrix[13][12] = k234;
+    t_matrix[13][13] = l13 * k50;
+    t_matrix[13][14] = k242;
+    t_matrix[13][15] = k243;
+    t_matrix[13][16] = k244;
+    t_matrix[13][17] = k245;
+    t_matrix[13][18] = k246;
+    t_matrix[13][19] = k247;
+    t_matrix[13][20] = k248;
     t_matrix[14][0] = k55;
-    t_matrix[14][1] = k91;
-    t_matrix[14][2] = k109;
-    t_matrix[14][3] = k126;
-    t_matrix[14][4] = k142;
-    t_matrix[14][5] = k157;
-    t_matrix[14][6] = k171;
-    t_matrix[14][7] = k184;
-    t_matrix[14][8] = k196;
-    t_matrix[14][9] = k207;
-    t_matrix[14][10] = k217;
-    t_matrix[14][11] = k226;
-    t_matrix[14][12] = k234;
-    t_matrix[14][13] = k241;
-    t_matrix[14][14] = l14 * l14 * k52;
-    t_matrix[14][15] = k248;
-    t_matrix[14][16] = k249;
-    t_matrix[14][17] = k250;
-    t_matrix[14][18] = k251;
-    t_matrix[14][19] = k252;
-    t_matrix[14][20] = k253;
+    t_matrix[14][1] = k92;
+    t_matrix[14][2] = k110;
+    t_matrix[14][3] = k127;
+    t_matrix[14][4] = k143;
+    t_matrix[14][5] = k158;
+    t_matrix[14][6] = k172;
+    t_matrix[14][7] = k185;
+    t_matrix[14][8] = k197;
+    t_matrix[14][9] = k208;
+    t_matrix[14][10] = k218;
+    t_matrix[14][11] = k227;
+    t_matrix[14][12] = k235;
+    t_matrix[14][13] = k242;
+    t_matrix[14][14] = l14 * k52;
+    t_matrix[14][15] = k249;
+    t_matrix[14][16] = k250;
+    t_matrix[14][17] = k251;
+    t_matrix[14][18] = k252;
+    t_matrix[14][19] = k253;
+    t_matrix[14][20] = k254;
     t_matrix[15][0] = k59;
-    t_matrix[15][1] = k92;
-    t_matrix[15][2] = k110;
-    t_matrix[15][3] = k127;
-    t_matrix[15][4] = k143;
-    t_matrix[15][5] = k158;
-    t_matrix[15][6] = k172;
-    t_matrix[15][7] = k185;
-    t_matrix[15][8] = k197;
-    t_matrix[15][9] = k208;
-    t_matrix[15][10] = k218;
-    t_matrix[15][11] = k227;
-    t_matrix[15][12] = k235;
-    t_matrix[15][13] = k242;
-    t_matrix[15][14] = k248;
-    t_matrix[15][15] = l15 * l15 * k56;
-    t_matrix[15][16] = k254;
-    t_matrix[15][17] = k255;
-    t_matrix[15][18] = k256;
-    t_matrix[15][19] = k257;
-    t_matrix[15][20] = k258;
+    t_matrix[15][1] = k93;
+    t_matrix[15][2] = k111;
+    t_matrix[15][3] = k128;
+    t_matrix[15][4] = k144;
+    t_matrix[15][5] = k159;
+    t_matrix[15][6] = k173;
+    t_matrix[15][7] = k186;
+    t_matrix[15][8] = k198;
+    t_matrix[15][9] = k209;
+    t_matrix[15][10] = k219;
+    t_matrix[15][11] = k228;
+    t_matrix[15][12] = k236;
+    t_matrix[15][13] = k243;
+    t_matrix[15][14] = k249;
+    t_matrix[15][15] = l15 * k56;
+    t_matrix[15][16] = k255;
+    t_matrix[15][17] = k256;
+    t_matrix[15][18] = k257;
+    t_matrix[15][19] = k258;
+    t_matrix[15][20] = k259;
     t_matrix[16][0] = k63;
-    t_matrix[16][1] = k93;
-    t_matrix[16][2] = k111;
-    t_matrix[16][3] = k128;
-    t_matrix[16][4] = k144;
-    t_matrix[16][5] = k159;
-    t_matrix[16][6] = k173;
-    t_matrix[16][7] = k186;
-    t_matrix[16][8] = k198;
-    t_matrix[16][9] = k209;
-    t_matrix[16][10] = k219;
-    t_matrix[16][11] = k228;
-    t_matrix[16][12] = k236;
-    t_matrix[16][13] = k243;
-    t_matrix[16][14] = k249;
-    t_matrix[16][15] = k254;
-    t_matrix[16][16] = l16 * l16 * k60;
-    t_matrix[16][17] = k259;
-    t_matrix[16][18] = k260;
-    t_matrix[16][19] = k261;
-    t_matrix[16][20] = k262;
+    t_matrix[16][1] = k94;
+    t_matrix[16][2] = k112;
+    t_matrix[16][3] = k129;
+    t_matrix[16][4] = k145;
+    t_matrix[16][5] = k160;
+    t_matrix[16][6] = k174;
+    t_matrix[16][7] = k187;
+    t_matrix[16][8] = k199;
+    t_matrix[16][9] = k210;
+    t_matrix[16][10] = k220;
+    t_matrix[16][11] = k229;
+    t_matrix[16][12] = k237;
+    t_matrix[16][13] = k244;
+    t_matrix[16][14] = k250;
+    t_matrix[16][15] = k255;
+    t_matrix[16][16] = l16 * k60;
+    t_matrix[16][17] = k260;
+    t_matrix[16][18] = k261;
+    t_matrix[16][19] = k262;
+    t_matrix[16][20] = k263;
     t_matrix[17][0] = k67;
-    t_matrix[17][1] = k94;
-    t_matrix[17][2] = k112;
-    t_matrix[17][3] = k129;
-    t_matrix[17][4] = k145;
-    t_matrix[17][5] = k160;
-    t_matrix[17][6] = k174;
-    t_matrix[17][7] = k187;
-    t_matrix[17][8] = k199;
-    t_matrix[17][9] = k210;
-    t_matrix[17][10] = k220;
-    t_matrix[17][11] = k229;
-    t_matrix[17][12] = k237;
-    t_matrix[17][13] = k244;
-    t_matrix[17][14] = k250;
-    t_matrix[17][15] = k255;
-    t_matrix[17][16] = k259;
-    t_matrix[17][17] = l17 * l17 * k66;
-    t_matrix[17][18] = k263;
-    t_matrix[17][19] = k264;
-    t_matrix[17][20] = k265;
+    t_matrix[17][1] = k95;
+    t_matrix[17][2] = k113;
+    t_matrix[17][3] = k130;
+    t_matrix[17][4] = k146;
+    t_matrix[17][5] = k161;
+    t_matrix[17][6] = k175;
+    t_matrix[17][7] = k188;
+    t_matrix[17][8] = k200;
+    t_matrix[17][9] = k211;
+    t_matrix[17][10] = k221;
+    t_matrix[17][11] = k230;
+    t_matrix[17][12] = k238;
+    t_matrix[17][13] = k245;
+    t_matrix[17][14] = k251;
+    t_matrix[17][15] = k256;
+    t_matrix[17][16] = k260;
+    t_matrix[17][17] = l17 * k64;
+    t_matrix[17][18] = k264;
+    t_matrix[17][19] = k265;
+    t_matrix[17][20] = k266;
     t_matrix[18][0] = k71;
-    t_matrix[18][1] = k95;
-    t_matrix[18][2] = k113;
-    t_matrix[18][3] = k130;
-    t_matrix[18][4] = k146;
-    t_matrix[18][5] = k161;
-    t_matrix[18][6] = k175;
-    t_matrix[18][7] = k188;
-    t_matrix[18][8] = k200;
-    t_matrix[18][9] = k211;
-    t_matrix[18][10] = k221;
-    t_matrix[18][11] = k230;
-    t_matrix[18][12] = k238;
-    t_matrix[18][13] = k245;
-    t_matrix[18][14] = k251;
-    t_matrix[18][15] = k256;
-    t_matrix[18][16] = k260;
-    t_matrix[18][17] = k263;
-    t_matrix[18][18] = l18 * l18 * k68;
-    t_matrix[18][19] = k266;
-    t_matrix[18][20] = k267;
+    t_matrix[18][1] = k96;
+    t_matrix[18][2] = k114;
+    t_matrix[18][3] = k131;
+    t_matrix[18][4] = k147;
+    t_matrix[18][5] = k162;
+    t_matrix[18][6] = k176;
+    t_matrix[18][7] = k189;
+    t_matrix[18][8] = k201;
+    t_matrix[18][9] = k212;
+    t_matrix[18][10] = k222;
+    t_matrix[18][11] = k231;
+    t_matrix[18][12] = k239;
+    t_matrix[18][13] = k246;
+    t_matrix[18][14] = k252;
+    t_matrix[18][15] = k257;
+    t_matrix[18][16] = k261;
+    t_matrix[18][17] = k264;
+    t_matrix[18][18] = l18 * k68;
+    t_matrix[18][19] = k267;
+    t_matrix[18][20] = k268;
     t_matrix[19][0] = k75;
-    t_matrix[19][1] = k96;
-    t_matrix[19][2] = k114;
-    t_matrix[19][3] = k131;
-    t_matrix[19][4] = k147;
-    t_matrix[19][5] = k162;
-    t_matrix[19][6] = k176;
-    t_matrix[19][7] = k189;
-    t_matrix[19][8] = k201;
-    t_matrix[19][9] = k212;
-    t_matrix[19][10] = k222;
-    t_matrix[19][11] = k231;
-    t_matrix[19][12] = k239;
-    t_matrix[19][13] = k246;
-    t_matrix[19][14] = k252;
-    t_matrix[19][15] = k257;
-    t_matrix[19][16] = k261;
-    t_matrix[19][17] = k264;
-    t_matrix[19][18] = k266;
-    t_matrix[19][19] = l19 * l19 * k74;
-    t_matrix[19][20] = k268;
-    t_matrix[20][0] = k78;
-    t_matrix[20][1] = k97;
-    t_matrix[20][2] = k115;
-    t_matrix[20][3] = k132;
-    t_matrix[20][4] = k148;
-    t_matrix[20][5] = k163;
-    t_matrix[20][6] = k177;
-    t_matrix[20][7] = k190;
-    t_matrix[20][8] = k202;
-    t_matrix[20][9] = k213;
-    t_matrix[20][10] = k223;
-    t_matrix[20][11] = k232;
-    t_matrix[20][12] = k240;
-    t_matrix[20][13] = k247;
-    t_matrix[20][14] = k253;
-    t_matrix[20][15] = k258;
-    t_matrix[20][16] = k262;
-    t_matrix[20][17] = k265;
-    t_matrix[20][18] = k267;
-    t_matrix[20][19] = k268;
-    t_matrix[20][20] = m20 * l20 * l20;
-    rhs[0] = (F + m20 * l12 * u12 * u12 * k46 + m17 * l7 * u7 * u7 * k25
-        + m17 * l10 * u10 * u10 * k38 + m4 * l4 * u4 * u4 * k14
-        + m14 * l9 * u9 * u9 * k34 + m19 * l17 * u17 * u17 * k65
-        + m11 * l1 * u1 * u1 * k1 + m17 * l8 * u8 * u8 * k30 + m11 * l3 * u3 * u3 * k10
-        + m18 * l16 * u16 * u16 * k62 + m12 * l2 * u2 * u2 * k5
-        + m19 * l14 * u14 * u14 * k54 + m3 * l3 * u3 * u3 * k10
-        + m19 * l10 * u10 * u10 * k38 + m2 * l1 * u1 * u1 * k1)
-        + (m6 * l3 * u3 * u3 * k10 + m19 * l8 * u8 * u8 * k30 + m16 * l2 * u2 * u2 * k5
-            + m14 * l13 * u13 * u13 * k50 + m1 * l1 * u1 * u1 * k1
-            + m5 * l1 * u1 * u1 * k1 + m20 * l10 * u10 * u10 * k38
-            + m12 * l8 * u8 * u8 * k30 + m16 * l13 * u13 * u13 * k50
-            + m10 * l1 * u1 * u1 * k1 + m12 * l11 * u11 * u11 * k41
-            + m13 * l6 * u6 * u6 * k22 + m15 * l6 * u6 * u6 * k22
-            + m6 * l2 * u2 * u2 * k5 + m5 * l4 * u4 * u4 * k14
-            + m16 * l7 * u7 * u7 * k25)
-        + (m17 * l1 * u1 * u1 * k1 + m20 * l18 * u18 * u18 * k70
-            + m7 * l3 * u3 * u3 * k10 + m16 * l4 * u4 * u4 * k14
-            + m10 * l6 * u6 * u6 * k22 + m19 * l6 * u6 * u6 * k22
-            + m3 * l1 * u1 * u1 * k1 + m11 * l5 * u5 * u5 * k18
-            + m15 * l5 * u5 * u5 * k18 + m10 * l9 * u9 * u9 * k34
-            + m18 * l18 * u18 * u18 * k70 + m15 * l11 * u11 * u11 * k41
-            + m8 * l6 * u6 * u6 * k22 + m20 * l15 * u15 * u15 * k58
-            + m16 * l16 * u16 * u16 * k62 + m9 * l4 * u4 * u4 * k14)
-        + (m14 * l1 * u1 * u1 * k1 + m14 * l14 * u14 * u14 * k54
-            + m8 * l5 * u5 * u5 * k18 + m9 * l8 * u8 * u8 * k30
-            + m18 * l13 * u13 * u13 * k50 + m12 * l12 * u12 * u12 * k46
-            + m14 * l2 * u2 * u2 * k5 + m8 * l2 * u2 * u2 * k5 + m15 * l1 * u1 * u1 * k1
-            + m14 * l10 * u10 * u10 * k38 + m16 * l15 * u15 * u15 * k58
-            + m20 * l5 * u5 * u5 * k18 + m15 * l9 * u9 * u9 * k34
-            + m16 * l8 * u8 * u8 * k30 + m10 * l2 * u2 * u2 * k5
-            + m15 * l15 * u15 * u15 * k58)
-        + (m17 * l17 * u17 * u17 * k65 + m17 * l15 * u15 * u15 * k58
-            + m8 * l3 * u3 * u3 * k10 + m19 * l3 * u3 * u3 * k10 + m5 * l2 * u2 * u2 * k5
-            + m17 * l4 * u4 * u4 * k14 + m8 * l1 * u1 * u1 * k1
-            + m20 * l14 * u14 * u14 * k54 + m18 * l5 * u5 * u5 * k18
-            + m18 * l6 * u6 * u6 * k22 + m16 * l14 * u14 * u14 * k54
-            + m19 * l2 * u2 * u2 * k5 + m17 * l12 * u12 * u12 * k46
-            + m19 * l1 * u1 * u1 * k1 + m7 * l7 * u7 * u7 * k25
-            + m7 * l5 * u5 * u5 * k18)
-        + (m7 * l1 * u1 * u1 * k1 + m18 * l11 * u11 * u11 * k41
-            + m17 * l3 * u3 * u3 * k10 + m11 * l10 * u10 * u10 * k38
-            + m14 * l5 * u5 * u5 * k18 + m13 * l7 * u7 * u7 * k25
-            + m15 * l10 * u10 * u10 * k38 + m4 * l3 * u3 * u3 * k10
-            + m4 * l1 * u1 * u1 * k1 + m17 * l11 * u11 * u11 * k41
-            + m16 * l1 * u1 * u1 * k1 + m17 * l9 * u9 * u9 * k34
-            + m19 * l15 * u15 * u15 * k58 + m18 * l17 * u17 * u17 * k65
-            + m20 * l3 * u3 * u3 * k10 + m12 * l5 * u5 * u5 * k18)
-        + (m12 * l7 * u7 * u7 * k25 + m20 * l11 * u11 * u11 * k41
-            + m15 * l13 * u13 * u13 * k50 + m8 * l7 * u7 * u7 * k25
-            + m13 * l11 * u11 * u11 * k41 + m15 * l3 * u3 * u3 * k10
-            + m16 * l9 * u9 * u9 * k34 + m7 * l4 * u4 * u4 * k14
-            + m7 * l6 * u6 * u6 * k22 + m17 * l5 * u5 * u5 * k18
-            + m15 * l2 * u2 * u2 * k5 + m17 * l13 * u13 * u13 * k50
-            + m18 * l10 * u10 * u10 * k38 + m14 * l6 * u6 * u6 * k22
-            + m18 * l2 * u2 * u2 * k5 + m6 * l4 * u4 * u4 * k14)
-        + (m20 * l6 * u6 * u6 * k22 + m11 * l8 * u8 * u8 * k30 + m17 * l6 * u6 * u6 * k22
-            + m20 * l8 * u8 * u8 * k30 + m18 * l7 * u7 * u7 * k25
-            + m4 * l2 * u2 * u2 * k5 + m5 * l5 * u5 * u5 * k18 + m12 * l1 * u1 * u1 * k1
-            + m18 * l3 * u3 * u3 * k10 + m20 * l1 * u1 * u1 * k1
-            + m14 * l3 * u3 * u3 * k10 + m20 * l13 * u13 * u13 * k50
-            + m15 * l8 * u8 * u8 * k30 + m10 * l5 * u5 * u5 * k18
-            + m10 * l7 * u7 * u7 * k25 + m19 * l12 * u12 * u12 * k46)
-        + (m2 * l2 * u2 * u2 * k5 + m6 * l5 * u5 * u5 * k18 + m18 * l9 * u9 * u9 * k34
-            + m14 * l4 * u4 * u4 * k14 + m14 * l8 * u8 * u8 * k30
-            + m13 * l13 * u13 * u13 * k50 + m13 * l9 * u9 * u9 * k34
-            + m19 * l19 * u19 * u19 * k73 + m11 * l6 * u6 * u6 * k22
-            + m20 * l19 * u19 * u19 * k73 + m19 * l5 * u5 * u5 * k18
-            + m18 * l8 * u8 * u8 * k30 + m10 * l4 * u4 * u4 * k14
-            + m11 * l9 * u9 * u9 * k34 + m13 * l1 * u1 * u1 * k1
-            + m16 * l6 * u6 * u6 * k22)
-        + (m9 * l6 * u6 * u6 * k22 + m20 * l16 * u16 * u16 * k62
-            + m9 * l5 * u5 * u5 * k18 + m18 * l12 * u12 * u12 * k46
-            + m13 * l3 * u3 * u3 * k10 + m9 * l2 * u2 * u2 * k5 + m6 * l6 * u6 * u6 * k22
-            + m15 * l12 * u12 * u12 * k46 + m13 * l8 * u8 * u8 * k30
-            + m20 * l2 * u2 * u2 * k5 + m11 * l2 * u2 * u2 * k5
-            + m12 * l6 * u6 * u6 * k22 + m18 * l1 * u1 * u1 * k1
-            + m16 * l3 * u3 * u3 * k10 + m13 * l5 * u5 * u5 * k18
-            + m17 * l14 * u14 * u14 * k54)
-        + (m9 * l3 * u3 * u3 * k10 + m20 * l9 * u9 * u9 * k34 + m11 * l7 * u7 * u7 * k25
-            + m8 * l4 * u4 * u4 * k14 + m18 * l14 * u14 * u14 * k54
-            + m8 * l8 * u8 * u8 * k30 + m9 * l1 * u1 * u1 * k1
-            + m16 * l11 * u11 * u11 * k41 + m19 * l9 * u9 * u9 * k34
-            + m11 * l4 * u4 * u4 * k14 + m12 * l4 * u4 * u4 * k14
-            + m16 * l12 * u12 * u12 * k46 + m12 * l10 * u10 * u10 * k38
-            + m14 * l12 * u12 * u12 * k46 + m6 * l1 * u1 * u1 * k1
-            + m19 * l11 * u11 * u11 * k41)
-        + (m16 * l5 * u5 * u5 * k18 + m17 * l16 * u16 * u16 * k62
-            + m14 * l7 * u7 * u7 * k25 + m3 * l2 * u2 * u2 * k5
-            + m19 * l13 * u13 * u13 * k50 + m9 * l9 * u9 * u9 * k34
-            + m13 * l10 * u10 * u10 * k38 + m10 * l8 * u8 * u8 * k30
-            + m10 * l3 * u3 * u3 * k10 + m18 * l15 * u15 * u15 * k58
-            + m20 * l17 * u17 * u17 * k65 + m20 * l20 * u20 * u20 * k77
-            + m13 * l12 * u12 * u12 * k46 + m12 * l9 * u9 * u9 * k34
-            + m11 * l11 * u11 * u11 * k41 + m16 * l10 * u10 * u10 * k38)
-        + (m20 * l7 * u7 * u7 * k25 + m9 * l7 * u7 * u7 * k25 + m13 * l4 * u4 * u4 * k14
-            + m19 * l16 * u16 * u16 * k62 + m13 * l2 * u2 * u2 * k5
-            + m5 * l3 * u3 * u3 * k10 + m18 * l4 * u4 * u4 * k14
-            + m15 * l14 * u14 * u14 * k54 + m15 * l7 * u7 * u7 * k25
-            + m10 * l10 * u10 * u10 * k38 + m14 * l11 * u11 * u11 * k41
-            + m19 * l18 * u18 * u18 * k70 + m19 * l4 * u4 * u4 * k14
-            + m19 * l7 * u7 * u7 * k25 + m7 * l2 * u2 * u2 * k5
-            + m20 * l4 * u4 * u4 * k14)
-        + (m17 * l2 * u2 * u2 * k5 + m15 * l4 * u4 * u4 * k14
-            + m12 * l3 * u3 * u3 * k10);
+    t_matrix[19][1] = k97;
+    t_matrix[19][2] = k115;
+    t_matrix[19][3] = k132;
+    t_matrix[19][4] = k148;
+    t_matrix[19][5] = k163;
+    t_matrix[19][6] = k177;
+    t_matrix[19][7] = k190;
+    t_matrix[19][8] = k202;
+    t_matrix[19][9] = k213;
+    t_matrix[19][10] = k223;
+    t_matrix[19][11] = k232;
+    t_matrix[19][12] = k240;
+    t_matrix[19][13] = k247;
+    t_matrix[19][14] = k253;
+    t_matrix[19][15] = k258;
+    t_matrix[19][16] = k262;
+    t_matrix[19][17] = k265;
+    t_matrix[19][18] = k267;
+    t_matrix[19][19] = l19 * k74;
+    t_matrix[19][20] = k269;
+    t_matrix[20][0] = k79;
+    t_matrix[20][1] = k98;
+    t_matrix[20][2] = k116;
+    t_matrix[20][3] = k133;
+    t_matrix[20][4] = k149;
+    t_matrix[20][5] = k164;
+    t_matrix[20][6] = k178;
+    t_matrix[20][7] = k191;
+    t_matrix[20][8] = k203;
+    t_matrix[20][9] = k214;
+    t_matrix[20][10] = k224;
+    t_matrix[20][11] = k233;
+    t_matrix[20][12] = k241;
+    t_matrix[20][13] = k248;
+    t_matrix[20][14] = k254;
+    t_matrix[20][15] = k259;
+    t_matrix[20][16] = k263;
+    t_matrix[20][17] = k266;
+    t_matrix[20][18] = k268;
+    t_matrix[20][19] = k269;
+    t_matrix[20][20] = l20 * k76;
+    rhs[0] = (F + k66 * k271 + k10 * k273 + k275 * k41 + k21 * k277 + m20 * k279
+        + k25 * k281 + k283 * k62 + k29 * k285 + m4 * k287 + k49 * k289 + k291 * k70
+        + k54 * k293 + k295 * k18 + k296 * k21 + k298 * k46)
+        + (k14 * k300 + k18 * k301 + k18 * k302 + k73 * k304 + k305 * k41 + k10 * k306
+            + k10 * k307 + k33 * k309 + m17 * k287 + k14 * k310 + k311 * k25 + k21 * k312
+            + k10 * k313 + m15 * k279 + k29 * k314 + k315 * k14)
+        + (k33 * k316 + k21 * k317 + k319 * k38 + k14 * k320 + m12 * k287 + k14 * k321
+            + k29 * k322 + k29 * k323 + m11 * k279 + k324 * k10 + k33 * k325 + m8 * k279
+            + k25 * k326 + k328 * k58 + k10 * k329 + m13 * k279)
+        + (k21 * k330 + m17 * k279 + m18 * k287 + k21 * k331 + k332 * k46 + k33 * k333
+            + m4 * k279 + m6 * k279 + k46 * k334 + k335 * k14 + k46 * k336 + k10 * k337
+            + k70 * k338 + k18 * k339 + k340 * k38 + m14 * k287)
+        + (k341 * k38 + k342 * k25 + m19 * k279 + k343 * k54 + k10 * k344 + k345 * k54
+            + k346 * k41 + k10 * k347 + k348 * k38 + k33 * k349 + k29 * k350 + m3 * k279
+            + k351 * k62 + k14 * k352 + k33 * k353 + k354 * k18)
+        + (k10 * k355 + k33 * k356 + k29 * k357 + k25 * k358 + k10 * k359 + k360 * k38
+            + k361 * k38 + m9 * k279 + k29 * k362 + k18 * k363 + k14 * k364 + k365 * k25
+            + k25 * k366 + k367 * k14 + k29 * k368 + m15 * k287)
+        + (m1 * k279 + k21 * k369 + k14 * k370 + k18 * k371 + k372 * k18 + m16 * k279
+            + k46 * k373 + k10 * k374 + k33 * k375 + k376 * k21 + k14 * k377 + k378 * k73
+            + k46 * k379 + k49 * k380 + m18 * k279 + k21 * k381)
+        + (k18 * k382 + k54 * k383 + k384 * k29 + k385 * k49 + k46 * k386 + k387 * k58
+            + k62 * k388 + k25 * k389 + k390 * k49 + k18 * k391 + k58 * k392 + k29 * k393
+            + k394 * k54 + k21 * k395 + k49 * k396 + m3 * k287)
+        + (k397 * k14 + k398 * k49 + k399 * k38 + k66 * k400 + k401 * k38 + k402 * k18
+            + m19 * k287 + k403 * k29 + k404 * k78 + m10 * k279 + m14 * k279 + k405 * k25
+            + k49 * k406 + m12 * k279 + m7 * k279 + m11 * k287)
+        + (m5 * k279 + k407 * k41 + k10 * k408 + k409 * k38 + k410 * k58 + k54 * k411
+            + k29 * k412 + k33 * k413 + m5 * k287 + k41 * k414 + k14 * k415 + k416 * k14
+            + k10 * k417 + m6 * k287 + k10 * k418 + m2 * k287)
+        + (m16 * k287 + m8 * k287 + k54 * k419 + k62 * k420 + k49 * k421 + k10 * k422
+            + k423 * k66 + k58 * k424 + k25 * k425 + k33 * k426 + k18 * k427 + k428 * k14
+            + k33 * k429 + k430 * k41 + m13 * k287 + k25 * k431)
+        + (k432 * k41 + k14 * k433 + k434 * k38 + k25 * k435 + m20 * k287 + k25 * k436
+            + k21 * k437 + k33 * k438 + k66 * k439 + k440 * k21 + k441 * k41 + k10 * k442
+            + k443 * k18 + k444 * k18 + k445 * k70 + k10 * k446)
+        + (k18 * k447 + k448 * k41 + k18 * k449 + m2 * k279 + k21 * k450 + k21 * k451
+            + k46 * k452 + k453 * k41 + k454 * k58 + m9 * k287 + k455 * k14 + k456 * k25
+            + m7 * k287 + k29 * k457 + m10 * k287 + k21 * k458)
+        + (k459 * k46 + k62 * k460 + k461 * k38);
     rhs[1] = l1
-        * ((m14 * l11 * u11 * u11 * k269 + m5 * l2 * u2 * u2 * k270
-            + m8 * l8 * u8 * u8 * k271 + m18 * l2 * u2 * u2 * k270
-            + m9 * l5 * u5 * u5 * k272 + m18 * l15 * u15 * u15 * k273
-            + m7 * l2 * u2 * u2 * k270 + m11 * l3 * u3 * u3 * k274
-            + m14 * l14 * u14 * u14 * k275 + m13 * l10 * u10 * u10 * k276
-            + m15 * l4 * u4 * u4 * k277 + m13 * l3 * u3 * u3 * k274
-            + m20 * l13 * u13 * u13 * k278 + m7 * l7 * u7 * u7 * k279
-            + m10 * l6 * u6 * u6 * k280 + m15 * l6 * u6 * u6 * k280)
-            + (m14 * l9 * u9 * u9 * k281 + m4 * l2 * u2 * u2 * k270
-                + m19 * l16 * u16 * u16 * k282 + m12 * l5 * u5 * u5 * k272
-                + m14 * l2 * u2 * u2 * k270 + m16 * l2 * u2 * u2 * k270
-                + m18 * l16 * u16 * u16 * k282 - m13 * g * k1
-                + m17 * l16 * u16 * u16 * k282 + m5 * l4 * u4 * u4 * k277
-                + m8 * l6 * u6 * u6 * k280 + m10 * l10 * u10 * u10 * k276
-                + m20 * l20 * u20 * u20 * k283 - m12 * g * k1 + m19 * l9 * u9 * u9 * k281
-                + m17 * l14 * u14 * u14 * k275)
-            + (m11 * l11 * u11 * u11 * k269 + m9 * l9 * u9 * u9 * k281
-                + m20 * l16 * u16 * u16 * k282 - m8 * g * k1 + m11 * l7 * u7 * u7 * k279
-                + m19 * l10 * u10 * u10 * k276 + m19 * l18 * u18 * u18 * k284
-                + m17 * l7 * u7 * u7 * k279 + m15 * l10 * u10 * u10 * k276
-                + m20 * l10 * u10 * u10 * k276 - m11 * g * k1 + m18 * l6 * u6 * u6 * k280
-                + m5 * l5 * u5 * u5 * k272 + m12 * l2 * u2 * u2 * k270 - m2 * g * k1
-                + m19 * l5 * u5 * u5 * k272)
-            + (m16 * l14 * u14 * u14 * k275 + m14 * l12 * u12 * u12 * k285
-                + m19 * l19 * u19 * u19 * k286 + m19 * l4 * u4 * u4 * k277
-                + m15 * l11 * u11 * u11 * k269 + m14 * l5 * u5 * u5 * k272
-                + m16 * l15 * u15 * u15 * k273 + m6 * l6 * u6 * u6 * k280
-                + m20 * l9 * u9 * u9 * k281 - m4 * g * k1 + m20 * l14 * u14 * u14 * k275
-                + m9 * l2 * u2 * u2 * k270 + m17 * l4 * u4 * u4 * k277
-                + m6 * l3 * u3 * u3 * k274 + m17 * l3 * u3 * u3 * k274
-                + m11 * l8 * u8 * u8 * k271)
-            + (m6 * l4 * u4 * u4 * k277 + m15 * l2 * u2 * u2 * k270
-                + m16 * l6 * u6 * u6 * k280 - m15 * g * k1 + m12 * l7 * u7 * u7 * k279
-                + m13 * l6 * u6 * u6 * k280 + m10 * l4 * u4 * u4 * k277 - m18 * g * k1
-                + m13 * l7 * u7 * u7 * k279 + m12 * l4 * u4 * u4 * k277
-                + m15 * l8 * u8 * u8 * k271 + m8 * l4 * u4 * u4 * k277
-                + m18 * l12 * u12 * u12 * k285 + m4 * l4 * u4 * u4 * k277
-                + m14 * l7 * u7 * u7 * k279 + m20 * l5 * u5 * u5 * k272)
-            + (m7 * l3 * u3 * u3 * k274 + m20 * l15 * u15 * u15 * k273
-                + m13 * l4 * u4 * u4 * k277 + m20 * l19 * u19 * u19 * k286
-                + m15 * l3 * u3 * u3 * k274 + m18 * l14 * u14 * u14 * k275
-                + m18 * l11 * u11 * u11 * k269 + m9 * l3 * u3 * u3 * k274
-                + m13 * l8 * u8 * u8 * k271 - m1 * g * k1 + m13 * l12 * u12 * u12 * k285
-                - m14 * g * k1 + m11 * l5 * u5 * u5 * k272 + m19 * l17 * u17 * u17 * k287
-                + m19 * l12 * u12 * u12 * k285 + m7 * l5 * u5 * u5 * k272)
-            + (m18 * l4 * u4 * u4 * k277 - m9 * g * k1 + m15 * l7 * u7 * u7 * k279
-                + m18 * l7 * u7 * u7 * k279 + m16 * l5 * u5 * u5 * k272
-                + m12 * l8 * u8 * u8 * k271 + m17 * l17 * u17 * u17 * k287
-                + m20 * l3 * u3 * u3 * k274 + m9 * l8 * u8 * u8 * k271
-                + m17 * l12 * u12 * u12 * k285 + m5 * l3 * u3 * u3 * k274
-                + m10 * l8 * u8 * u8 * k271 + m18 * l9 * u9 * u9 * k281
-                + m16 * l9 * u9 * u9 * k281 + m8 * l7 * u7 * u7 * k279
-                + m20 * l2 * u2 * u2 * k270)
-            + (m12 * l6 * u6 * u6 * k280 + m11 * l9 * u9 * u9 * k281
-                + m7 * l4 * u4 * u4 * k277 + m13 * l5 * u5 * u5 * k272
-                + m11 * l4 * u4 * u4 * k277 + m20 * l6 * u6 * u6 * k280
-                + m9 * l6 * u6 * u6 * k280 + m17 * l9 * u9 * u9 * k281
-                + m16 * l12 * u12 * u12 * k285 + m8 * l5 * u5 * u5 * k272
-                + m3 * l2 * u2 * u2 * k270 + m14 * l13 * u13 * u13 * k278
-                + m15 * l15 * u15 * u15 * k273 + m10 * l9 * u9 * u9 * k281
-                + m19 * l6 * u6 * u6 * k280 + m2 * l2 * u2 * u2 * k270)
-            + (m17 * l10 * u10 * u10 * k276 + m15 * l12 * u12 * u12 * k285
-                + m16 * l3 * u3 * u3 * k274 + m11 * l2 * u2 * u2 * k270
-                + m18 * l13 * u13 * u13 * k278 + m18 * l5 * u5 * u5 * k272
-                + m13 * l13 * u13 * u13 * k278 + m20 * l4 * u4 * u4 * k277
-                + m13 * l2 * u2 * u2 * k270 + m19 * l2 * u2 * u2 * k270
-                + m16 * l13 * u13 * u13 * k278 + m7 * l6 * u6 * u6 * k280
-                + m20 * l7 * u7 * u7 * k279 + m12 * l9 * u9 * u9 * k281
-                + m12 * l12 * u12 * u12 * k285 + m17 * l15 * u15 * u15 * k273)
-            + (-(m19 * g * k1) + m20 * l11 * u11 * u11 * k269 - m16 * g * k1
-                + m15 * l13 * u13 * u13 * k278 + m18 * l17 * u17 * u17 * k287
-                + m17 * l5 * u5 * u5 * k272 + m17 * l2 * u2 * u2 * k270
-                + m16 * l4 * u4 * u4 * k277 + m16 * l8 * u8 * u8 * k271
-                + m14 * l10 * u10 * u10 * k276 + m19 * l7 * u7 * u7 * k279 - m6 * g * k1
-                + m17 * l8 * u8 * u8 * k271 + m16 * l11 * u11 * u11 * k269
-                + m20 * l18 * u18 * u18 * k284 + m10 * l2 * u2 * u2 * k270)
-            + (m18 * l8 * u8 * u8 * k271 + m20 * l17 * u17 * u17 * k287
-                + m17 * l6 * u6 * u6 * k280 + m17 * l13 * u13 * u13 * k278
-                + m16 * l10 * u10 * u10 * k276 + m9 * l4 * u4 * u4 * k277
-                + m14 * l8 * u8 * u8 * k271 + m14 * l4 * u4 * u4 * k277 - m20 * g * k1
-                + m15 * l14 * u14 * u14 * k275 + m18 * l10 * u10 * u10 * k276
-                + m14 * l6 * u6 * u6 * k280 + m8 * l2 * u2 * u2 * k270
-                + m15 * l5 * u5 * u5 * k272 + m16 * l7 * u7 * u7 * k279
-                + m12 * l10 * u10 * u10 * k276)
-            + (m3 * l3 * u3 * u3 * k274 + m13 * l9 * u9 * u9 * k281
-                + m19 * l14 * u14 * u14 * k275 + m10 * l3 * u3 * u3 * k274
-                + m11 * l6 * u6 * u6 * k280 + m6 * l2 * u2 * u2 * k270
-                + m19 * l13 * u13 * u13 * k278 + m18 * l3 * u3 * u3 * k274 - m10 * g * k1
-                + m6 * l5 * u5 * u5 * k272 + m19 * l11 * u11 * u11 * k269
-                + m19 * l3 * u3 * u3 * k274 - m7 * g * k1 + m14 * l3 * u3 * u3 * k274
-                + m4 * l3 * u3 * u3 * k274 + m10 * l7 * u7 * u7 * k279)
-            + (-(m3 * g * k1) - m17 * g * k1 + m19 * l15 * u15 * u15 * k273
-                + m8 * l3 * u3 * u3 * k274 - m5 * g * k1 + m13 * l11 * u11 * u11 * k269
-                + m11 * l10 * u10 * u10 * k276 + m17 * l11 * u11 * u11 * k269
-                + m16 * l16 * u16 * u16 * k282 + m19 * l8 * u8 * u8 * k271
-                + m12 * l11 * u11 * u11 * k269 + m10 * l5 * u5 * u5 * k272
-                + m12 * l3 * u3 * u3 * k274 + m15 * l9 * u9 * u9 * k281
-                + m9 * l7 * u7 * u7 * k279 + m20 * l12 * u12 * u12 * k285)
-            + (m18 * l18 * u18 * u18 * k284 + m20 * l8 * u8 * u8 * k271));
+        * ((k462 * k289 + k463 * k388 + k374 * k464 - m11 * k465 + k362 * k466
+            + k467 * k316 + k468 * k326 + k469 * k395 + k470 * k397 + k468 * k435
+            + k372 * k471 + k365 * k468 + k452 * k472 + k462 * k421 + k469 * k312
+            - m5 * k465)
+            + (k467 * k349 + k468 * k436 + k283 * k463 + k350 * k466 + k470 * k364
+                + k418 * k464 + k473 * k383 + k468 * k366 - m10 * k465 - m17 * k465
+                + k408 * k464 + m9 * k475 - m18 * k465 + k476 * k392 + k473 * k345
+                - m3 * k465)
+            + (k466 * k457 + k328 * k476 + k407 * k477 + k470 * k367 + k467 * k413
+                + k468 * k431 + k430 * k477 - m7 * k465 + k473 * k411 + k463 * k420
+                + k446 * k464 + k298 * k472 - m14 * k465 + k443 * k471 + k401 * k478
+                + k295 * k471)
+            + (k470 * k416 + k307 * k464 + k469 * k451 + k470 * k335 + k447 * k471
+                + m3 * k475 - m20 * k465 + k470 * k300 - m1 * k465 + m18 * k475
+                + k319 * k478 + m16 * k475 + k382 * k471 + k404 * k479 + k470 * k377
+                + k417 * k464)
+            + (k462 * k396 + k423 * k480 + k342 * k468 + k469 * k450 + k478 * k461
+                + k467 * k438 - m13 * k465 + k469 * k458 + k466 * k285 + k470 * k370
+                + k462 * k380 + k470 * k310 + k478 * k399 + m4 * k475 + m12 * k475
+                + k477 * k448)
+            + (k469 * k440 + k477 * k346 - m16 * k465 + k301 * k471 + k337 * k464
+                + k422 * k464 + m7 * k475 + k467 * k429 + k470 * k315 + k462 * k406
+                + k439 * k480 + k470 * k428 + k273 * k464 + m5 * k475 + m10 * k475
+                + k467 * k325)
+            + (k469 * k277 + k470 * k415 + k351 * k463 + k357 * k466 + k478 * k340
+                - m19 * k465 + k478 * k341 + k402 * k471 + k359 * k464 + k473 * k293
+                + k470 * k455 + k468 * k425 - m12 * k465 + k309 * k467 + k464 * k442
+                + k400 * k480)
+            + (k468 * k281 + m6 * k475 + k471 * k371 + k405 * k468 + m15 * k475
+                + m20 * k475 + m13 * k475 + k368 * k466 + k469 * k376 + k464 * k306
+                + k470 * k352 + k472 * k386 + k384 * k466 + k476 * k454 + k304 * k481
+                + k477 * k441)
+            + (k471 * k427 + k361 * k478 + k453 * k477 + k291 * k482 + k463 * k460
+                + k314 * k466 + k467 * k353 + k470 * k320 + k467 * k333 + k478 * k409
+                + k468 * k389 - m4 * k465 + k347 * k464 + k393 * k466 + k477 * k275
+                + k354 * k471)
+            + (k478 * k348 + k468 * k358 + k466 * k412 + k462 * k390 + k469 * k331
+                - m8 * k465 + m2 * k475 + k444 * k471 + k473 * k343 + m17 * k475
+                + k467 * k426 + k456 * k468 + k480 * k271 + k462 * k398 + k387 * k476
+                + k466 * k323)
+            + (k432 * k477 + k434 * k478 + k313 * k464 + k360 * k478 + k329 * k464
+                + k469 * k437 - m6 * k465 + m19 * k475 - m2 * k465 + k469 * k381
+                + k476 * k410 + k473 * k394 + k476 * k424 + k378 * k481 + k339 * k471
+                + k459 * k472)
+            + (k311 * k468 + k296 * k469 + k334 * k472 + k373 * k472 + k385 * k462
+                + k467 * k375 + k332 * k472 + k445 * k482 + k324 * k464 + k336 * k472
+                + k477 * k414 + k379 * k472 + m8 * k475 + k477 * k305 - m15 * k465
+                + k467 * k356)
+            + (k355 * k464 + k471 * k449 + k338 * k482 + k469 * k369 + k471 * k363
+                + k470 * k321 + k473 * k419 + k469 * k330 + k469 * k317 + k466 * k322
+                + k391 * k471 + m14 * k475 + m11 * k475 + k470 * k433 - m9 * k465
+                + k344 * k464) + (k403 * k466 + k471 * k302));
     rhs[2] = l2
-        * ((-(m3 * l1 * u1 * u1 * k270) + m18 * l16 * u16 * u16 * k288
-            + m17 * l4 * u4 * u4 * k289 - m6 * l1 * u1 * u1 * k270
-            + m11 * l10 * u10 * u10 * k290 + m18 * l5 * u5 * u5 * k291
-            + m18 * l17 * u17 * u17 * k292 + m13 * l13 * u13 * u13 * k293
-            + m20 * l12 * u12 * u12 * k294 + m20 * l19 * u19 * u19 * k295
-            + m15 * l6 * u6 * u6 * k296 + m12 * l10 * u10 * u10 * k290
-            + m9 * l7 * u7 * u7 * k297 + m10 * l5 * u5 * u5 * k291
-            - m20 * l1 * u1 * u1 * k270 + m19 * l11 * u11 * u11 * k298)
-            + (m16 * l9 * u9 * u9 * k299 + m7 * l7 * u7 * u7 * k297
-                + m20 * l9 * u9 * u9 * k299 - m13 * l1 * u1 * u1 * k270
-                + m6 * l3 * u3 * u3 * k300 + m14 * l9 * u9 * u9 * k299
-                + m16 * l14 * u14 * u14 * k301 + m20 * l3 * u3 * u3 * k300
-                + m11 * l11 * u11 * u11 * k298 + m10 * l3 * u3 * u3 * k300
-                + m5 * l3 * u3 * u3 * k300 + m18 * l13 * u13 * u13 * k293
-                - m5 * l1 * u1 * u1 * k270 + m20 * l6 * u6 * u6 * k296 - m2 * g * k5
-                + m3 * l3 * u3 * u3 * k300)
-            + (m19 * l8 * u8 * u8 * k302 + m17 * l13 * u13 * u13 * k293
-                + m20 * l10 * u10 * u10 * k290 + m17 * l10 * u10 * u10 * k290
-                + m13 * l11 * u11 * u11 * k298 - m12 * l1 * u1 * u1 * k270
-                + m7 * l6 * u6 * u6 * k296 + m17 * l14 * u14 * u14 * k301
-                + m19 * l3 * u3 * u3 * k300 - m16 * l1 * u1 * u1 * k270
-                + m6 * l6 * u6 * u6 * k296 + m8 * l8 * u8 * u8 * k302
-                + m12 * l3 * u3 * u3 * k300 + m19 * l13 * u13 * u13 * k293
-                + m19 * l5 * u5 * u5 * k291 + m17 * l16 * u16 * u16 * k288)
-            + (m11 * l4 * u4 * u4 * k289 + m11 * l6 * u6 * u6 * k296
-                + m16 * l11 * u11 * u11 * k298 - m5 * g * k5
-                + m15 * l11 * u11 * u11 * k298 + m10 * l7 * u7 * u7 * k297
-                + m16 * l7 * u7 * u7 * k297 + m11 * l8 * u8 * u8 * k302
-                + m19 * l19 * u19 * u19 * k295 - m16 * g * k5 + m16 * l6 * u6 * u6 * k296
-                - m4 * g * k5 - m14 * g * k5 + m13 * l5 * u5 * u5 * k291
-                + m17 * l11 * u11 * u11 * k298 + m18 * l14 * u14 * u14 * k301)
-            + (m12 * l9 * u9 * u9 * k299 + m15 * l5 * u5 * u5 * k291
-                + m9 * l5 * u5 * u5 * k291 + m15 * l10 * u10 * u10 * k290
-                + m20 * l16 * u16 * u16 * k288 - m19 * g * k5
-                + m16 * l15 * u15 * u15 * k303 - m11 * g * k5 + m8 * l3 * u3 * u3 * k300
-                + m16 * l8 * u8 * u8 * k302 + m14 * l12 * u12 * u12 * k294
-                + m12 * l7 * u7 * u7 * k297 + m20 * l11 * u11 * u11 * k298
-                + m13 * l12 * u12 * u12 * k294 + m5 * l5 * u5 * u5 * k291
-                + m8 * l6 * u6 * u6 * k296)
-            + (m7 * l5 * u5 * u5 * k291 + m13 * l3 * u3 * u3 * k300
-                + m12 * l5 * u5 * u5 * k291 - m17 * l1 * u1 * u1 * k270
-                + m17 * l17 * u17 * u17 * k292 + m15 * l13 * u13 * u13 * k293
-                + m8 * l4 * u4 * u4 * k289 + m18 * l3 * u3 * u3 * k300
-                + m13 * l8 * u8 * u8 * k302 + m19 * l15 * u15 * u15 * k303 - m17 * g * k5
-                + m12 * l6 * u6 * u6 * k296 + m5 * l4 * u4 * u4 * k289
-                + m19 * l4 * u4 * u4 * k289 + m12 * l8 * u8 * u8 * k302
-                + m15 * l12 * u12 * u12 * k294)
-            + (m14 * l7 * u7 * u7 * k297 + m16 * l16 * u16 * u16 * k288
-                + m12 * l4 * u4 * u4 * k289 + m20 * l4 * u4 * u4 * k289
-                + m12 * l11 * u11 * u11 * k298 + m4 * l3 * u3 * u3 * k300
-                + m15 * l9 * u9 * u9 * k299 + m11 * l5 * u5 * u5 * k291
-                + m11 * l7 * u7 * u7 * k297 + m16 * l10 * u10 * u10 * k290
-                - m7 * l1 * u1 * u1 * k270 + m7 * l4 * u4 * u4 * k289
-                - m4 * l1 * u1 * u1 * k270 + m19 * l10 * u10 * u10 * k290
-                + m18 * l15 * u15 * u15 * k303 + m20 * l5 * u5 * u5 * k291)
-            + (m17 * l7 * u7 * u7 * k297 + m14 * l14 * u14 * u14 * k301
-                + m19 * l12 * u12 * u12 * k294 + m20 * l7 * u7 * u7 * k297 - m9 * g * k5
-                + m18 * l9 * u9 * u9 * k299 + m14 * l3 * u3 * u3 * k300
-                + m10 * l9 * u9 * u9 * k299 + m14 * l5 * u5 * u5 * k291
-                + m20 * l17 * u17 * u17 * k292 + m10 * l10 * u10 * u10 * k290
-                + m8 * l7 * u7 * u7 * k297 + m19 * l16 * u16 * u16 * k288
-                + m15 * l3 * u3 * u3 * k300 + m19 * l18 * u18 * u18 * k304
-                - m15 * l1 * u1 * u1 * k270)
-            + (m14 * l8 * u8 * u8 * k302 + m13 * l4 * u4 * u4 * k289
-                - m19 * l1 * u1 * u1 * k270 + m20 * l14 * u14 * u14 * k301 - m7 * g * k5
-                - m9 * l1 * u1 * u1 * k270 + m18 * l8 * u8 * u8 * k302 - m10 * g * k5
-                + m9 * l8 * u8 * u8 * k302 + m13 * l6 * u6 * u6 * k296
-                + m18 * l7 * u7 * u7 * k297 + m13 * l7 * u7 * u7 * k297
-                + m18 * l6 * u6 * u6 * k296 + m11 * l3 * u3 * u3 * k300
-                - m18 * l1 * u1 * u1 * k270 + m16 * l13 * u13 * u13 * k293)
-            + (m15 * l15 * u15 * u15 * k303 - m14 * l1 * u1 * u1 * k270
-                - m8 * l1 * u1 * u1 * k270 + m15 * l7 * u7 * u7 * k297
-                + m12 * l12 * u12 * u12 * k294 + m6 * l4 * u4 * u4 * k289
-                + m14 * l11 * u11 * u11 * k298 + m14 * l4 * u4 * u4 * k289
-                + m10 * l6 * u6 * u6 * k296 + m19 * l14 * u14 * u14 * k301
-                + m14 * l13 * u13 * u13 * k293 + m15 * l8 * u8 * u8 * k302
-                + m9 * l3 * u3 * u3 * k300 + m14 * l6 * u6 * u6 * k296 - m13 * g * k5
-                + m10 * l8 * u8 * u8 * k302)
-            + (m18 * l18 * u18 * u18 * k304 + m20 * l13 * u13 * u13 * k293
-                + m13 * l10 * u10 * u10 * k290 + m19 * l9 * u9 * u9 * k299
-                + m17 * l6 * u6 * u6 * k296 + m20 * l8 * u8 * u8 * k302
-                + m9 * l6 * u6 * u6 * k296 + m19 * l17 * u17 * u17 * k292
-                + m15 * l4 * u4 * u4 * k289 + m13 * l9 * u9 * u9 * k299 - m8 * g * k5
-                - m18 * g * k5 + m9 * l4 * u4 * u4 * k289 + m15 * l14 * u14 * u14 * k301
-                + m16 * l4 * u4 * u4 * k289 + m16 * l3 * u3 * u3 * k300)
-            + (-(m20 * g * k5) + m8 * l5 * u5 * u5 * k291 + m17 * l3 * u3 * u3 * k300
-                + m18 * l11 * u11 * u11 * k298 + m19 * l7 * u7 * u7 * k297 - m12 * g * k5
-                + m9 * l9 * u9 * u9 * k299 + m16 * l5 * u5 * u5 * k291
-                + m14 * l10 * u10 * u10 * k290 - m11 * l1 * u1 * u1 * k270
-                + m17 * l5 * u5 * u5 * k291 + m17 * l9 * u9 * u9 * k299
-                + m17 * l15 * u15 * u15 * k303 - m10 * l1 * u1 * u1 * k270
-                + m18 * l10 * u10 * u10 * k290 - m6 * g * k5)
-            + (m10 * l4 * u4 * u4 * k289 - m15 * g * k5 + m7 * l3 * u3 * u3 * k300
-                + m16 * l12 * u12 * u12 * k294 + m18 * l12 * u12 * u12 * k294
-                + m17 * l8 * u8 * u8 * k302 + m17 * l12 * u12 * u12 * k294
-                + m18 * l4 * u4 * u4 * k289 + m20 * l18 * u18 * u18 * k304
-                - m2 * l1 * u1 * u1 * k270 + m11 * l9 * u9 * u9 * k299
-                + m19 * l6 * u6 * u6 * k296 + m6 * l5 * u5 * u5 * k291
-                + m20 * l20 * u20 * u20 * k305 - m3 * g * k5 + m4 * l4 * u4 * u4 * k289)
-            + (m20 * l15 * u15 * u15 * k303));
+        * ((k483 * k410 + k483 * k424 - m7 * k484 + k485 * k442 + k486 * k334
+            - m20 * k487 + k486 * k386 + k346 * k488 + k448 * k488 + k325 * k489
+            + k291 * k490 + k491 * k393 - m3 * k487 + k367 * k492 + k493 * k293
+            + k489 * k349)
+            + (k488 * k441 + k379 * k486 + k296 * k494 + k486 * k336 + k456 * k495
+                - m4 * k484 + k494 * k331 - m8 * k484 + k315 * k492 + k494 * k450
+                + k403 * k491 + k492 * k310 + k298 * k486 - m9 * k484 + k307 * k485
+                + k407 * k488)
+            + (k444 * k496 + k431 * k495 + k365 * k495 - m2 * k484 + k492 * k321
+                - m10 * k487 - m3 * k484 - m19 * k484 - m16 * k487 - m10 * k484
+                + k302 * k496 + k486 * k373 - m13 * k487 + k430 * k488 + k492 * k352
+                + k494 * k277)
+            + (k374 * k485 + k311 * k495 + k494 * k369 + k434 * k497 + k494 * k312
+                + k445 * k490 + k494 * k440 + k332 * k486 + k372 * k496 + k494 * k381
+                - m15 * k487 + k491 * k357 + k492 * k415 + k305 * k488 + k397 * k492
+                + k498 * k400)
+            + (-(m12 * k487) - m2 * k487 + k390 * k499 - m7 * k487 + k488 * k414
+                + k355 * k485 + k492 * k364 + k497 * k341 + k491 * k362 + k418 * k485
+                + k335 * k492 + k391 * k496 + k491 * k322 + k301 * k496 + k328 * k483
+                + k426 * k489)
+            + (k432 * k488 + k491 * k412 + k497 * k348 + k382 * k496 + k417 * k485
+                + k497 * k409 + k306 * k485 + k455 * k492 + k351 * k500 + k333 * k489
+                + k499 * k289 + k494 * k451 + k494 * k330 + k443 * k496 + k446 * k485
+                + k416 * k492)
+            + (k436 * k495 + k385 * k499 + k501 * k378 + k494 * k458 + k295 * k496
+                - m4 * k487 + k347 * k485 + k427 * k496 + k493 * k419 + k316 * k489
+                + k491 * k350 + k501 * k304 - m12 * k484 + k493 * k411 + k494 * k317
+                + k387 * k483)
+            + (k401 * k497 + k338 * k490 + k377 * k492 + k363 * k496 + k494 * k437
+                + k389 * k495 + k497 * k461 - m19 * k487 + k342 * k495 + k483 * k392
+                + k309 * k489 + k420 * k500 - m14 * k487 + k447 * k496 + k428 * k492
+                + k413 * k489)
+            + (k493 * k383 + k343 * k493 + k319 * k497 + k405 * k495 - m5 * k487
+                + k354 * k496 - m11 * k487 + k337 * k485 + k313 * k485 + k492 * k433
+                - m17 * k484 + k492 * k300 + k453 * k488 + k388 * k500 + k492 * k370
+                + k497 * k399)
+            + (k359 * k485 + k494 * k376 + k498 * k271 - m13 * k484 + k491 * k368
+                + k498 * k439 - m6 * k484 + k396 * k499 + k324 * k485 - m14 * k484
+                - m17 * k487 + k281 * k495 - m20 * k484 + k491 * k457 + k459 * k486
+                + k353 * k489)
+            + (k356 * k489 + k408 * k485 + k435 * k495 - m16 * k484 + k283 * k500
+                + k398 * k499 - m18 * k487 + k384 * k491 + k423 * k498 + k402 * k496
+                + k422 * k485 + k345 * k493 + k491 * k314 + k491 * k323 - m5 * k484
+                + k326 * k495)
+            + (k406 * k499 + k366 * k495 + k499 * k421 + k429 * k489 - m15 * k484
+                - m8 * k487 + k495 * k358 + k492 * k320 - m18 * k484 + k500 * k460
+                + k371 * k496 - m11 * k484 + k360 * k497 + k344 * k485 - m6 * k487
+                + k329 * k485)
+            + (k375 * k489 + k438 * k489 + k491 * k285 + k273 * k485 + k275 * k488
+                + k499 * k380 + k483 * k454 + k497 * k361 + k497 * k340 + k494 * k395
+                + k394 * k493 + k339 * k496 + k486 * k452 - m9 * k487 + k449 * k496
+                + k425 * k495) + (k404 * k502));
     rhs[3] = l3
-        * ((m20 * l19 * u19 * u19 * k306 + m16 * l15 * u15 * u15 * k307
-            + m11 * l11 * u11 * u11 * k308 + m16 * l13 * u13 * u13 * k309 - m4 * g * k10
-            + m10 * l4 * u4 * u4 * k310 + m10 * l8 * u8 * u8 * k311
-            + m10 * l5 * u5 * u5 * k312 - m14 * l2 * u2 * u2 * k300
-            + m19 * l11 * u11 * u11 * k308 - m13 * l2 * u2 * u2 * k300
-            + m11 * l8 * u8 * u8 * k311 + m12 * l5 * u5 * u5 * k312
-            - m4 * l2 * u2 * u2 * k300 + m15 * l13 * u13 * u13 * k309
-            + m7 * l7 * u7 * u7 * k313)
-            + (m16 * l12 * u12 * u12 * k314 - m17 * l2 * u2 * u2 * k300
-                + m11 * l5 * u5 * u5 * k312 + m6 * l4 * u4 * u4 * k310
-                + m14 * l4 * u4 * u4 * k310 + m13 * l8 * u8 * u8 * k311
-                + m11 * l10 * u10 * u10 * k315 - m6 * l1 * u1 * u1 * k274
-                - m10 * l2 * u2 * u2 * k300 - m10 * g * k10 + m9 * l8 * u8 * u8 * k311
-                + m5 * l4 * u4 * u4 * k310 + m7 * l5 * u5 * u5 * k312
-                + m8 * l6 * u6 * u6 * k316 - m20 * g * k10
-                + m14 * l13 * u13 * u13 * k309)
-            + (m15 * l11 * u11 * u11 * k308 + m19 * l6 * u6 * u6 * k316
-                + m18 * l4 * u4 * u4 * k310 + m17 * l10 * u10 * u10 * k315
-                + m10 * l7 * u7 * u7 * k313 - m12 * l2 * u2 * u2 * k300
-                - m15 * l1 * u1 * u1 * k274 + m17 * l5 * u5 * u5 * k312
-                + m9 * l9 * u9 * u9 * k317 - m14 * g * k10 + m17 * l14 * u14 * u14 * k318
-                + m12 * l9 * u9 * u9 * k317 + m19 * l10 * u10 * u10 * k315
-                + m20 * l17 * u17 * u17 * k319 - m3 * l2 * u2 * u2 * k300
-                - m7 * l2 * u2 * u2 * k300)
-            + (m19 * l13 * u13 * u13 * k309 + m13 * l4 * u4 * u4 * k310
-                + m10 * l10 * u10 * u10 * k315 + m18 * l18 * u18 * u18 * k320
-                + m12 * l4 * u4 * u4 * k310 + m20 * l7 * u7 * u7 * k313
-                - m9 * l2 * u2 * u2 * k300 + m13 * l5 * u5 * u5 * k312
-                + m14 * l10 * u10 * u10 * k315 + m17 * l15 * u15 * u15 * k307
-                - m15 * g * k10 - m8 * g * k10 + m19 * l15 * u15 * u15 * k307
-                - m11 * l1 * u1 * u1 * k274 - m18 * g * k10 + m16 * l6 * u6 * u6 * k316)
-            + (m20 * l16 * u16 * u16 * k321 - m8 * l2 * u2 * u2 * k300
-                + m13 * l10 * u10 * u10 * k315 + m12 * l8 * u8 * u8 * k311
-                - m16 * l2 * u2 * u2 * k300 + m19 * l14 * u14 * u14 * k318
-                + m15 * l8 * u8 * u8 * k311 + m14 * l8 * u8 * u8 * k311
-                - m4 * l1 * u1 * u1 * k274 + m8 * l5 * u5 * u5 * k312
-                + m6 * l6 * u6 * u6 * k316 + m19 * l8 * u8 * u8 * k311
-                + m11 * l7 * u7 * u7 * k313 + m19 * l5 * u5 * u5 * k312
-                + m20 * l13 * u13 * u13 * k309 + m15 * l9 * u9 * u9 * k317)
-            + (-(m5 * l2 * u2 * u2 * k300) - m19 * l1 * u1 * u1 * k274
-                - m14 * l1 * u1 * u1 * k274 - m6 * g * k10 - m19 * g * k10
-                + m12 * l12 * u12 * u12 * k314 + m5 * l5 * u5 * u5 * k312
-                + m15 * l4 * u4 * u4 * k310 + m18 * l6 * u6 * u6 * k316
-                + m17 * l6 * u6 * u6 * k316 + m18 * l17 * u17 * u17 * k319
-                + m20 * l8 * u8 * u8 * k311 + m17 * l17 * u17 * u17 * k319
-                - m18 * l1 * u1 * u1 * k274 + m16 * l16 * u16 * u16 * k321
-                + m16 * l5 * u5 * u5 * k312)
-            + (m7 * l4 * u4 * u4 * k310 - m18 * l2 * u2 * u2 * k300 - m11 * g * k10
-                + m11 * l9 * u9 * u9 * k317 + m18 * l14 * u14 * u14 * k318
-                + m9 * l7 * u7 * u7 * k313 + m15 * l12 * u12 * u12 * k314
-                + m18 * l5 * u5 * u5 * k312 + m17 * l4 * u4 * u4 * k310
-                + m20 * l6 * u6 * u6 * k316 - m17 * g * k10
-                + m13 * l12 * u12 * u12 * k314 + m20 * l12 * u12 * u12 * k314
-                + m18 * l13 * u13 * u13 * k309 + m18 * l9 * u9 * u9 * k317
-                + m20 * l4 * u4 * u4 * k310)
-            + (m8 * l4 * u4 * u4 * k310 + m17 * l9 * u9 * u9 * k317
-                + m10 * l6 * u6 * u6 * k316 - m16 * g * k10
-                + m15 * l14 * u14 * u14 * k318 + m15 * l15 * u15 * u15 * k307
-                + m13 * l13 * u13 * u13 * k309 + m18 * l16 * u16 * u16 * k321
-                + m15 * l5 * u5 * u5 * k312 - m20 * l2 * u2 * u2 * k300
-                - m11 * l2 * u2 * u2 * k300 + m18 * l8 * u8 * u8 * k311
-                - m9 * l1 * u1 * u1 * k274 + m16 * l7 * u7 * u7 * k313
-                + m9 * l6 * u6 * u6 * k316 - m20 * l1 * u1 * u1 * k274)
-            + (m15 * l10 * u10 * u10 * k315 + m10 * l9 * u9 * u9 * k317
-                + m20 * l20 * u20 * u20 * k322 - m12 * g * k10
-                + m20 * l9 * u9 * u9 * k317 + m17 * l11 * u11 * u11 * k308
-                + m14 * l12 * u12 * u12 * k314 + m11 * l4 * u4 * u4 * k310
-                + m19 * l7 * u7 * u7 * k313 + m15 * l6 * u6 * u6 * k316
-                + m19 * l12 * u12 * u12 * k314 + m20 * l15 * u15 * u15 * k307
-                + m17 * l7 * u7 * u7 * k313 + m20 * l18 * u18 * u18 * k320
-                + m16 * l8 * u8 * u8 * k311 + m16 * l14 * u14 * u14 * k318)
-            + (m17 * l13 * u13 * u13 * k309 + m14 * l9 * u9 * u9 * k317
-                + m8 * l8 * u8 * u8 * k311 - m16 * l1 * u1 * u1 * k274
-                - m15 * l2 * u2 * u2 * k300 - m10 * l1 * u1 * u1 * k274
-                + m19 * l16 * u16 * u16 * k321 + m20 * l14 * u14 * u14 * k318
-                + m12 * l11 * u11 * u11 * k308 + m16 * l9 * u9 * u9 * k317
-                + m18 * l10 * u10 * u10 * k315 + m16 * l10 * u10 * u10 * k315
-                + m12 * l7 * u7 * u7 * k313 - m13 * g * k10 - m3 * l1 * u1 * u1 * k274
-                + m19 * l17 * u17 * u17 * k319)
-            + (m12 * l6 * u6 * u6 * k316 + m13 * l6 * u6 * u6 * k316 - m7 * g * k10
-                + m14 * l14 * u14 * u14 * k318 + m15 * l7 * u7 * u7 * k313
-                + m18 * l15 * u15 * u15 * k307 + m20 * l10 * u10 * u10 * k315
-                - m12 * l1 * u1 * u1 * k274 + m20 * l5 * u5 * u5 * k312
-                + m19 * l19 * u19 * u19 * k306 - m8 * l1 * u1 * u1 * k274
-                + m9 * l5 * u5 * u5 * k312 + m13 * l7 * u7 * u7 * k313
-                + m14 * l6 * u6 * u6 * k316 + m11 * l6 * u6 * u6 * k316
-                + m16 * l11 * u11 * u11 * k308)
-            + (m17 * l8 * u8 * u8 * k311 - m17 * l1 * u1 * u1 * k274 - m3 * g * k10
-                + m16 * l4 * u4 * u4 * k310 - m13 * l1 * u1 * u1 * k274
-                - m19 * l2 * u2 * u2 * k300 + m14 * l7 * u7 * u7 * k313
-                + m18 * l12 * u12 * u12 * k314 + m4 * l4 * u4 * u4 * k310
-                + m19 * l9 * u9 * u9 * k317 + m19 * l4 * u4 * u4 * k310
-                + m18 * l11 * u11 * u11 * k308 + m19 * l18 * u18 * u18 * k320
-                - m7 * l1 * u1 * u1 * k274 + m6 * l5 * u5 * u5 * k312
-                + m17 * l16 * u16 * u16 * k321)
-            + (-(m6 * l2 * u2 * u2 * k300) + m7 * l6 * u6 * u6 * k316
-                + m14 * l11 * u11 * u11 * k308 + m18 * l7 * u7 * u7 * k313
-                + m13 * l11 * u11 * u11 * k308 - m9 * g * k10 + m9 * l4 * u4 * u4 * k310
-                + m12 * l10 * u10 * u10 * k315 + m13 * l9 * u9 * u9 * k317 - m5 * g * k10
-                + m20 * l11 * u11 * u11 * k308 + m17 * l12 * u12 * u12 * k314
-                + m14 * l5 * u5 * u5 * k312 + m8 * l7 * u7 * u7 * k313
-                - m5 * l1 * u1 * u1 * k274));
+        * ((k503 * k460 + k416 * k504 + k505 * k431 - m20 * k506 + k354 * k507
+            + k508 * k386 + k508 * k379 - m10 * k509 - m11 * k506 + k510 * k275
+            + k505 * k436 - m7 * k509 + k378 * k511 + k315 * k504 - m19 * k512
+            - m4 * k512)
+            + (k384 * k513 + k504 * k352 + k513 * k322 + k507 * k302 + k513 * k457
+                + k430 * k510 + k508 * k373 - m14 * k509 - m8 * k512 + k514 * k406
+                + k508 * k334 + k507 * k382 + k357 * k513 + k505 * k358 + k515 * k451
+                + k428 * k504)
+            + (k515 * k437 + k508 * k459 + k328 * k516 - m10 * k512 - m16 * k509
+                - m12 * k506 + k515 * k331 + k444 * k507 - m16 * k512 + k503 * k388
+                + k298 * k508 + k402 * k507 + k515 * k277 + k504 * k321 + k391 * k507
+                + k413 * k517)
+            + (k504 * k364 + k360 * k518 + k517 * k356 + k454 * k516 + k518 * k348
+                + k519 * k445 + k515 * k376 + k505 * k389 + k339 * k507 + k514 * k421
+                - m5 * k509 - m7 * k512 + k504 * k377 - m20 * k509 + k517 * k353
+                + k319 * k518)
+            + (-(m12 * k509) + k332 * k508 + k407 * k510 - m6 * k509 - m17 * k509
+                + k383 * k520 + k515 * k330 + k404 * k521 + k514 * k380 + k510 * k441
+                + k517 * k333 + k372 * k507 + k515 * k312 + k505 * k326 - m15 * k512
+                + k517 * k349)
+            + (k397 * k504 + k504 * k300 - m6 * k506 + k301 * k507 + k519 * k338
+                + k394 * k520 + k510 * k414 + k510 * k346 + k507 * k371 - m18 * k512
+                + k314 * k513 + k351 * k503 + k410 * k516 + k293 * k520 + k515 * k296
+                - m4 * k509)
+            + (-(m4 * k506) + k520 * k411 - m17 * k506 + k517 * k429 + k412 * k513
+                + k283 * k503 + k515 * k381 + k405 * k505 + k518 * k341 + k515 * k450
+                + k510 * k448 - m11 * k512 - m8 * k506 - m9 * k509 - m5 * k506
+                + k342 * k505)
+            + (k514 * k396 - m19 * k506 + k423 * k522 + k504 * k310 + k516 * k424
+                + k517 * k325 + k434 * k518 + k505 * k365 + k311 * k505 + k505 * k435
+                + k515 * k458 + k504 * k415 - m7 * k506 + k517 * k375 + k309 * k517
+                + k518 * k399)
+            + (k504 * k370 - m19 * k509 + k419 * k520 + k507 * k447 + k367 * k504
+                + k522 * k271 - m10 * k506 + k401 * k518 + k513 * k285 + k505 * k281
+                + k510 * k305 + k443 * k507 - m18 * k506 + k514 * k390 + k368 * k513
+                + k361 * k518)
+            + (k505 * k425 + k513 * k323 - m20 * k512 - m13 * k506 + k432 * k510
+                - m14 * k506 + k362 * k513 + k518 * k409 + k508 * k452 + k514 * k398
+                - m9 * k512 + k507 * k363 - m3 * k506 - m16 * k506 + k403 * k513
+                + k350 * k513)
+            + (k511 * k304 + k515 * k317 + k393 * k513 - m3 * k509 + k503 * k420
+                - m3 * k512 + k453 * k510 + k517 * k438 + k504 * k433 + k455 * k504
+                + k515 * k440 + k519 * k291 + k518 * k461 + k516 * k392 + k343 * k520
+                - m17 * k512)
+            + (k456 * k505 + k517 * k316 + k515 * k395 + k508 * k336 + k505 * k366
+                - m13 * k512 + k385 * k514 + k345 * k520 + k439 * k522 - m18 * k509
+                + k295 * k507 + k335 * k504 - m14 * k512 + k387 * k516 + k507 * k449
+                - m9 * k506)
+            + (-(m12 * k512) + k517 * k426 + k504 * k320 + k515 * k369 - m11 * k509
+                - m6 * k512 + k518 * k340 - m8 * k509 + k400 * k522 + k507 * k427
+                - m15 * k506 - m5 * k512 - m13 * k509 + k514 * k289 - m15 * k509));
     rhs[4] = l4
-        * ((m17 * l8 * u8 * u8 * k323 + m17 * l11 * u11 * u11 * k324
-            + m16 * l11 * u11 * u11 * k324 + m15 * l13 * u13 * u13 * k325
-            + m16 * l6 * u6 * u6 * k326 - m4 * l2 * u2 * u2 * k289
-            + m17 * l7 * u7 * u7 * k327 - m15 * g * k14 + m17 * l10 * u10 * u10 * k328
-            + m18 * l12 * u12 * u12 * k329 + m15 * l15 * u15 * u15 * k330
-            + m12 * l8 * u8 * u8 * k323 - m7 * g * k14 + m20 * l12 * u12 * u12 * k329
-            + m16 * l9 * u9 * u9 * k331 + m19 * l13 * u13 * u13 * k325)
-            + (m12 * l7 * u7 * u7 * k327 - m8 * g * k14 + m18 * l9 * u9 * u9 * k331
-                - m20 * l2 * u2 * u2 * k289 - m11 * l1 * u1 * u1 * k277
-                - m16 * l1 * u1 * u1 * k277 + m18 * l17 * u17 * u17 * k332
-                + m14 * l13 * u13 * u13 * k325 + m7 * l5 * u5 * u5 * k333
-                - m17 * l3 * u3 * u3 * k310 + m15 * l11 * u11 * u11 * k324
-                - m7 * l2 * u2 * u2 * k289 - m6 * g * k14 - m18 * g * k14
-                + m9 * l6 * u6 * u6 * k326 - m15 * l3 * u3 * u3 * k310)
-            + (m20 * l19 * u19 * u19 * k334 + m9 * l9 * u9 * u9 * k331
-                + m16 * l14 * u14 * u14 * k335 + m13 * l12 * u12 * u12 * k329
-                - m18 * l3 * u3 * u3 * k310 - m7 * l3 * u3 * u3 * k310
-                + m12 * l11 * u11 * u11 * k324 + m15 * l6 * u6 * u6 * k326
-                + m15 * l12 * u12 * u12 * k329 + m18 * l15 * u15 * u15 * k330
-                - m12 * l2 * u2 * u2 * k289 + m15 * l10 * u10 * u10 * k328
-                + m9 * l8 * u8 * u8 * k323 - m4 * l1 * u1 * u1 * k277 - m19 * g * k14
-                - m14 * l1 * u1 * u1 * k277)
-            + (m14 * l6 * u6 * u6 * k326 + m16 * l12 * u12 * u12 * k329
-                + m16 * l5 * u5 * u5 * k333 - m16 * g * k14
-                + m20 * l14 * u14 * u14 * k335 + m13 * l6 * u6 * u6 * k326
-                + m19 * l10 * u10 * u10 * k328 + m16 * l7 * u7 * u7 * k327
-                + m16 * l13 * u13 * u13 * k325 + m18 * l11 * u11 * u11 * k324
-                - m6 * l3 * u3 * u3 * k310 + m20 * l9 * u9 * u9 * k331
-                - m17 * l1 * u1 * u1 * k277 + m18 * l18 * u18 * u18 * k336
-                - m5 * l1 * u1 * u1 * k277 + m10 * l10 * u10 * u10 * k328)
-            + (-(m5 * l2 * u2 * u2 * k289) + m13 * l5 * u5 * u5 * k333
-                - m6 * l1 * u1 * u1 * k277 - m19 * l1 * u1 * u1 * k277
-                + m18 * l14 * u14 * u14 * k335 - m9 * l3 * u3 * u3 * k310
-                + m8 * l7 * u7 * u7 * k327 + m15 * l8 * u8 * u8 * k323
-                + m12 * l5 * u5 * u5 * k333 - m14 * l2 * u2 * u2 * k289
-                + m12 * l12 * u12 * u12 * k329 + m19 * l18 * u18 * u18 * k336
-                + m13 * l9 * u9 * u9 * k331 + m16 * l8 * u8 * u8 * k323
-                + m19 * l5 * u5 * u5 * k333 - m9 * g * k14)
-            + (m19 * l9 * u9 * u9 * k331 + m15 * l5 * u5 * u5 * k333
-                + m18 * l6 * u6 * u6 * k326 + m18 * l10 * u10 * u10 * k328
-                + m19 * l14 * u14 * u14 * k335 + m11 * l9 * u9 * u9 * k331
-                + m13 * l8 * u8 * u8 * k323 + m14 * l7 * u7 * u7 * k327
-                + m12 * l6 * u6 * u6 * k326 - m17 * l2 * u2 * u2 * k289
-                + m17 * l5 * u5 * u5 * k333 + m14 * l5 * u5 * u5 * k333
-                + m12 * l10 * u10 * u10 * k328 + m19 * l16 * u16 * u16 * k337
-                + m14 * l14 * u14 * u14 * k335 - m13 * l3 * u3 * u3 * k310)
-            + (m8 * l5 * u5 * u5 * k333 - m13 * l1 * u1 * u1 * k277
-                + m11 * l5 * u5 * u5 * k333 + m18 * l7 * u7 * u7 * k327
-                + m11 * l8 * u8 * u8 * k323 + m13 * l10 * u10 * u10 * k328
-                + m16 * l15 * u15 * u15 * k330 + m19 * l12 * u12 * u12 * k329
-                + m18 * l8 * u8 * u8 * k323 + m20 * l20 * u20 * u20 * k338
-                + m20 * l17 * u17 * u17 * k332 + m13 * l11 * u11 * u11 * k324
-                + m15 * l7 * u7 * u7 * k327 + m10 * l5 * u5 * u5 * k333
-                - m11 * l3 * u3 * u3 * k310 + m19 * l8 * u8 * u8 * k323)
-            + (-(m16 * l3 * u3 * u3 * k310) - m15 * l2 * u2 * u2 * k289
-                + m7 * l6 * u6 * u6 * k326 - m20 * l3 * u3 * u3 * k310
-                + m13 * l13 * u13 * u13 * k325 + m6 * l5 * u5 * u5 * k333
-                - m20 * l1 * u1 * u1 * k277 + m18 * l13 * u13 * u13 * k325
-                - m10 * l1 * u1 * u1 * k277 + m16 * l10 * u10 * u10 * k328
-                + m10 * l8 * u8 * u8 * k323 + m17 * l13 * u13 * u13 * k325
-                + m10 * l7 * u7 * u7 * k327 - m17 * g * k14 - m14 * l3 * u3 * u3 * k310
-                + m18 * l5 * u5 * u5 * k333)
-            + (-(m10 * g * k14) + m5 * l5 * u5 * u5 * k333 + m6 * l6 * u6 * u6 * k326
-                + m11 * l6 * u6 * u6 * k326 + m20 * l8 * u8 * u8 * k323
-                - m18 * l2 * u2 * u2 * k289 + m14 * l11 * u11 * u11 * k324
-                + m15 * l9 * u9 * u9 * k331 + m17 * l14 * u14 * u14 * k335
-                - m19 * l2 * u2 * u2 * k289 + m8 * l6 * u6 * u6 * k326
-                + m19 * l19 * u19 * u19 * k334 - m9 * l1 * u1 * u1 * k277
-                - m15 * l1 * u1 * u1 * k277 + m14 * l10 * u10 * u10 * k328
-                + m12 * l9 * u9 * u9 * k331)
-            + (-(m8 * l3 * u3 * u3 * k310) + m20 * l10 * u10 * u10 * k328
-                - m6 * l2 * u2 * u2 * k289 + m17 * l12 * u12 * u12 * k329
-                - m9 * l2 * u2 * u2 * k289 + m15 * l14 * u14 * u14 * k335
-                + m8 * l8 * u8 * u8 * k323 + m11 * l7 * u7 * u7 * k327
-                + m20 * l15 * u15 * u15 * k330 - m10 * l3 * u3 * u3 * k310
-                - m11 * l2 * u2 * u2 * k289 + m20 * l11 * u11 * u11 * k324
-                - m11 * g * k14 + m20 * l18 * u18 * u18 * k336
-                + m11 * l11 * u11 * u11 * k324 + m19 * l15 * u15 * u15 * k330)
-            + (m11 * l10 * u10 * u10 * k328 + m9 * l7 * u7 * u7 * k327
-                + m17 * l16 * u16 * u16 * k337 + m17 * l9 * u9 * u9 * k331
-                - m16 * l2 * u2 * u2 * k289 - m12 * l1 * u1 * u1 * k277
-                + m10 * l6 * u6 * u6 * k326 - m8 * l1 * u1 * u1 * k277
-                + m19 * l17 * u17 * u17 * k332 - m20 * g * k14
-                + m19 * l11 * u11 * u11 * k324 - m14 * g * k14 - m5 * g * k14
-                - m12 * g * k14 - m13 * l2 * u2 * u2 * k289 + m19 * l6 * u6 * u6 * k326)
-            + (m14 * l9 * u9 * u9 * k331 + m20 * l13 * u13 * u13 * k325
-                - m7 * l1 * u1 * u1 * k277 + m20 * l7 * u7 * u7 * k327
-                + m20 * l16 * u16 * u16 * k337 + m10 * l9 * u9 * u9 * k331
-                + m16 * l16 * u16 * u16 * k337 + m19 * l7 * u7 * u7 * k327
-                - m12 * l3 * u3 * u3 * k310 + m14 * l12 * u12 * u12 * k329
-                + m14 * l8 * u8 * u8 * k323 - m5 * l3 * u3 * u3 * k310 - m13 * g * k14
-                - m19 * l3 * u3 * u3 * k310 - m10 * l2 * u2 * u2 * k289
-                - m18 * l1 * u1 * u1 * k277)
-            + (m9 * l5 * u5 * u5 * k333 + m13 * l7 * u7 * u7 * k327
-                - m8 * l2 * u2 * u2 * k289 + m20 * l5 * u5 * u5 * k333
-                - m4 * l3 * u3 * u3 * k310 + m17 * l17 * u17 * u17 * k332
-                + m17 * l15 * u15 * u15 * k330 + m20 * l6 * u6 * u6 * k326
-                + m7 * l7 * u7 * u7 * k327 + m17 * l6 * u6 * u6 * k326
-                + m18 * l16 * u16 * u16 * k337 - m4 * g * k14));
+        * ((k523 * k431 - k324 * k504 + k524 * k339 - m8 * k525 - k347 * k504
+            - m20 * k526 + k527 * k386 - k355 * k504 + k376 * k528 - m12 * k525
+            + k529 * k323 + k527 * k332 + k528 * k277 - m15 * k525 - m12 * k530
+            + k531 * k400)
+            + (k532 * k414 + k443 * k524 - m14 * k525 - k422 * k504 - m18 * k526
+                - m13 * k526 + k524 * k371 + k429 * k533 + k527 * k379 - k408 * k504
+                + k534 * k341 + k524 * k427 - k504 * k359 - m10 * k530 + k328 * k535
+                + k528 * k369)
+            + (k533 * k375 + k523 * k435 - m9 * k525 + k535 * k424 + k354 * k524
+                + k295 * k524 - m20 * k530 - m14 * k530 - m13 * k530 - k504 * k374
+                + k533 * k438 + k351 * k536 + k528 * k331 + k524 * k363 + k314 * k529
+                + k384 * k529)
+            + (k536 * k460 + k528 * k330 - k504 * k442 + k362 * k529 + k412 * k529
+                - k329 * k504 + k413 * k533 + k311 * k523 + k357 * k529 + k528 * k312
+                + k537 * k289 + k405 * k523 + k532 * k432 + k350 * k529 - m18 * k530
+                + k524 * k382)
+            + (-(k337 * k504) + k528 * k437 + k527 * k373 - m8 * k530 - k504 * k306
+                + k528 * k317 - k418 * k504 + k533 * k349 + k532 * k305 + k393 * k529
+                + k528 * k381 - m17 * k530 + k537 * k421 + k360 * k534 + k535 * k410
+                + k456 * k523)
+            + (k404 * k538 + k539 * k419 - m19 * k526 + k444 * k524 + k409 * k534
+                + k319 * k534 - m20 * k525 - m6 * k530 + k385 * k537 + k528 * k451
+                + k527 * k336 + k535 * k454 - m5 * k525 + k528 * k395 - m4 * k530
+                + k533 * k426)
+            + (k535 * k392 + k340 * k534 + k461 * k534 + k540 * k445 - m17 * k525
+                + k539 * k343 - m5 * k530 - k504 * k273 + k529 * k457 + k524 * k447
+                + k527 * k334 - m8 * k526 + k537 * k396 + k527 * k452 + k403 * k529
+                + k309 * k533)
+            + (k348 * k534 + k523 * k358 - m6 * k526 - m11 * k525 + k540 * k338
+                + k532 * k448 - m19 * k525 - m10 * k526 + k524 * k302 + k537 * k380
+                + k536 * k388 + k283 * k536 + k387 * k535 + k533 * k325 - m14 * k526
+                + k345 * k539)
+            + (k539 * k293 + k532 * k441 - m16 * k530 + k378 * k541 + k402 * k524
+                + k440 * k528 + k368 * k529 + k537 * k406 + k532 * k430 + k524 * k301
+                + k353 * k533 - m9 * k530 - m16 * k526 + k523 * k281 + k539 * k394
+                - m17 * k526)
+            + (-(m18 * k525) + k523 * k425 + k533 * k333 + k434 * k534 + k533 * k356
+                - m6 * k525 + k523 * k366 + k304 * k541 + k531 * k439 - m5 * k526
+                + k532 * k275 + k296 * k528 - m7 * k530 + k539 * k411 + k533 * k316
+                - m7 * k525)
+            + (k523 * k389 + k423 * k531 + k365 * k523 + k527 * k298 - m11 * k526
+                + k285 * k529 + k531 * k271 + k529 * k322 - m11 * k530 - m4 * k526
+                + k532 * k407 - m7 * k526 + k524 * k391 + k539 * k383 - m13 * k525
+                - m12 * k526)
+            + (k528 * k450 + k390 * k537 + k536 * k420 - k307 * k504 + k398 * k537
+                + k527 * k459 + k523 * k436 + k523 * k326 + k540 * k291 + k401 * k534
+                + k399 * k534 - m19 * k530 - m4 * k525 - m16 * k525 + k532 * k346
+                - k313 * k504)
+            + (k532 * k453 + k372 * k524 - k504 * k417 - m15 * k526 + k528 * k458
+                + k342 * k523 - m10 * k525 - m9 * k526 + k361 * k534 - m15 * k530
+                - k446 * k504 + k524 * k449));
     rhs[5] = l5
-        * ((m20 * l9 * u9 * u9 * k339 + m16 * l9 * u9 * u9 * k339
-            - m9 * l1 * u1 * u1 * k272 + m9 * l8 * u8 * u8 * k340
-            + m7 * l6 * u6 * u6 * k341 + m17 * l6 * u6 * u6 * k341
-            + m11 * l10 * u10 * u10 * k342 + m19 * l18 * u18 * u18 * k343
-            - m5 * l2 * u2 * u2 * k291 + m19 * l6 * u6 * u6 * k341
-            + m13 * l13 * u13 * u13 * k344 + m17 * l8 * u8 * u8 * k340
-            - m19 * l3 * u3 * u3 * k312 + m9 * l6 * u6 * u6 * k341
-            + m17 * l16 * u16 * u16 * k345 - m5 * l4 * u4 * u4 * k333)
-            + (m20 * l16 * u16 * u16 * k345 - m20 * l3 * u3 * u3 * k312
-                + m10 * l10 * u10 * u10 * k342 - m8 * l4 * u4 * u4 * k333
-                - m17 * l2 * u2 * u2 * k291 + m20 * l6 * u6 * u6 * k341
-                + m17 * l11 * u11 * u11 * k346 - m9 * l3 * u3 * u3 * k312
-                + m18 * l11 * u11 * u11 * k346 + m19 * l15 * u15 * u15 * k347
-                - m12 * l4 * u4 * u4 * k333 + m12 * l10 * u10 * u10 * k342 - m7 * g * k18
-                + m18 * l8 * u8 * u8 * k340 - m14 * l2 * u2 * u2 * k291
-                + m14 * l9 * u9 * u9 * k339)
-            + (m13 * l12 * u12 * u12 * k348 + m15 * l14 * u14 * u14 * k349
-                + m20 * l8 * u8 * u8 * k340 + m10 * l8 * u8 * u8 * k340
-                + m13 * l10 * u10 * u10 * k342 - m20 * l1 * u1 * u1 * k272
-                + m17 * l9 * u9 * u9 * k339 + m16 * l7 * u7 * u7 * k350 - m6 * g * k18
-                + m9 * l7 * u7 * u7 * k350 + m17 * l12 * u12 * u12 * k348
-                - m14 * l4 * u4 * u4 * k333 - m13 * l2 * u2 * u2 * k291
-                + m10 * l6 * u6 * u6 * k341 + m12 * l12 * u12 * u12 * k348
-                - m13 * g * k18)
-            + (m14 * l13 * u13 * u13 * k344 + m20 * l12 * u12 * u12 * k348
-                + m17 * l7 * u7 * u7 * k350 - m20 * g * k18 + m12 * l6 * u6 * u6 * k341
-                + m17 * l10 * u10 * u10 * k342 - m6 * l1 * u1 * u1 * k272
-                - m17 * l4 * u4 * u4 * k333 - m11 * l2 * u2 * u2 * k291
-                + m14 * l14 * u14 * u14 * k349 + m11 * l7 * u7 * u7 * k350 - m5 * g * k18
-                + m15 * l7 * u7 * u7 * k350 - m16 * l1 * u1 * u1 * k272
-                - m6 * l3 * u3 * u3 * k312 + m18 * l12 * u12 * u12 * k348)
-            + (-(m8 * l1 * u1 * u1 * k272) + m16 * l8 * u8 * u8 * k340
-                + m14 * l6 * u6 * u6 * k341 - m10 * l1 * u1 * u1 * k272
-                + m12 * l8 * u8 * u8 * k340 + m17 * l15 * u15 * u15 * k347
-                - m12 * l1 * u1 * u1 * k272 - m20 * l4 * u4 * u4 * k333
-                + m16 * l13 * u13 * u13 * k344 + m19 * l19 * u19 * u19 * k351
-                + m18 * l17 * u17 * u17 * k352 + m15 * l12 * u12 * u12 * k348
-                - m19 * g * k18 + m16 * l15 * u15 * u15 * k347 - m14 * g * k18
-                + m18 * l16 * u16 * u16 * k345)
-            + (-(m16 * g * k18) + m20 * l13 * u13 * u13 * k344
-                + m18 * l13 * u13 * u13 * k344 + m18 * l6 * u6 * u6 * k341
-                + m20 * l20 * u20 * u20 * k353 + m14 * l8 * u8 * u8 * k340
-                - m16 * l3 * u3 * u3 * k312 + m7 * l7 * u7 * u7 * k350
-                - m7 * l2 * u2 * u2 * k291 - m14 * l1 * u1 * u1 * k272
-                + m11 * l8 * u8 * u8 * k340 + m16 * l11 * u11 * u11 * k346
-                + m20 * l17 * u17 * u17 * k352 - m8 * l2 * u2 * u2 * k291
-                + m18 * l7 * u7 * u7 * k350 + m20 * l18 * u18 * u18 * k343)
-            + (m15 * l13 * u13 * u13 * k344 - m15 * l2 * u2 * u2 * k291
-                - m15 * l4 * u4 * u4 * k333 - m10 * l2 * u2 * u2 * k291
-                - m17 * l3 * u3 * u3 * k312 + m19 * l11 * u11 * u11 * k346
-                + m17 * l17 * u17 * u17 * k352 - m13 * l3 * u3 * u3 * k312
-                + m9 * l9 * u9 * u9 * k339 - m15 * g * k18 - m6 * l4 * u4 * u4 * k333
-                - m16 * l4 * u4 * u4 * k333 - m9 * g * k18 + m20 * l19 * u19 * u19 * k351
-                - m12 * g * k18 + m14 * l11 * u11 * u11 * k346)
-            + (-(m8 * g * k18) - m11 * g * k18 - m19 * l2 * u2 * u2 * k291
-                + m19 * l12 * u12 * u12 * k348 - m10 * g * k18
-                + m16 * l16 * u16 * u16 * k345 + m13 * l7 * u7 * u7 * k350
-                + m8 * l8 * u8 * u8 * k340 - m11 * l4 * u4 * u4 * k333
-                + m19 * l14 * u14 * u14 * k349 - m18 * l2 * u2 * u2 * k291
-                + m19 * l9 * u9 * u9 * k339 - m5 * l1 * u1 * u1 * k272
-                + m18 * l18 * u18 * u18 * k343 + m17 * l14 * u14 * u14 * k349
-                + m8 * l6 * u6 * u6 * k341)
-            + (m15 * l11 * u11 * u11 * k346 + m11 * l11 * u11 * u11 * k346
-                + m19 * l17 * u17 * u17 * k352 - m19 * l4 * u4 * u4 * k333
-                - m17 * g * k18 + m12 * l11 * u11 * u11 * k346
-                + m20 * l15 * u15 * u15 * k347 + m13 * l9 * u9 * u9 * k339
-                - m12 * l3 * u3 * u3 * k312 + m13 * l8 * u8 * u8 * k340
-                - m9 * l4 * u4 * u4 * k333 + m18 * l9 * u9 * u9 * k339
-                - m10 * l3 * u3 * u3 * k312 + m18 * l14 * u14 * u14 * k349
-                - m15 * l1 * u1 * u1 * k272 - m7 * l1 * u1 * u1 * k272)
-            + (-(m5 * l3 * u3 * u3 * k312) - m18 * l3 * u3 * u3 * k312
-                + m13 * l6 * u6 * u6 * k341 - m17 * l1 * u1 * u1 * k272
-                - m19 * l1 * u1 * u1 * k272 + m19 * l16 * u16 * u16 * k345
-                + m6 * l6 * u6 * u6 * k341 + m20 * l14 * u14 * u14 * k349
-                + m10 * l9 * u9 * u9 * k339 + m20 * l11 * u11 * u11 * k346
-                + m16 * l10 * u10 * u10 * k342 + m15 * l8 * u8 * u8 * k340
-                - m20 * l2 * u2 * u2 * k291 + m8 * l7 * u7 * u7 * k350
-                - m13 * l1 * u1 * u1 * k272 + m19 * l8 * u8 * u8 * k340)
-            + (m14 * l12 * u12 * u12 * k348 + m17 * l13 * u13 * u13 * k344
-                - m6 * l2 * u2 * u2 * k291 + m11 * l6 * u6 * u6 * k341
-                - m11 * l1 * u1 * u1 * k272 + m20 * l10 * u10 * u10 * k342
-                - m18 * l1 * u1 * u1 * k272 + m12 * l9 * u9 * u9 * k339
-                + m12 * l7 * u7 * u7 * k350 - m7 * l3 * u3 * u3 * k312
-                - m9 * l2 * u2 * u2 * k291 - m16 * l2 * u2 * u2 * k291
-                + m20 * l7 * u7 * u7 * k350 + m16 * l6 * u6 * u6 * k341
-                + m15 * l9 * u9 * u9 * k339 - m14 * l3 * u3 * u3 * k312)
-            + (m15 * l15 * u15 * u15 * k347 + m19 * l13 * u13 * u13 * k344
-                - m12 * l2 * u2 * u2 * k291 - m11 * l3 * u3 * u3 * k312
-                + m19 * l7 * u7 * u7 * k350 + m16 * l12 * u12 * u12 * k348
-                - m18 * g * k18 + m14 * l10 * u10 * u10 * k342
-                + m15 * l10 * u10 * u10 * k342 + m16 * l14 * u14 * u14 * k349
-                - m15 * l3 * u3 * u3 * k312 + m10 * l7 * u7 * u7 * k350
-                - m18 * l4 * u4 * u4 * k333 + m14 * l7 * u7 * u7 * k350
-                - m13 * l4 * u4 * u4 * k333 + m18 * l10 * u10 * u10 * k342)
-            + (m18 * l15 * u15 * u15 * k347 - m10 * l4 * u4 * u4 * k333
-                + m15 * l6 * u6 * u6 * k341 - m7 * l4 * u4 * u4 * k333
-                + m19 * l10 * u10 * u10 * k342 - m8 * l3 * u3 * u3 * k312
-                + m11 * l9 * u9 * u9 * k339 + m13 * l11 * u11 * u11 * k346));
+        * ((-(m5 * k542) + k385 * k543 - k524 * k377 + k439 * k544 - k524 * k428
+            + k545 * k454 + k293 * k546 - k507 * k417 - m16 * k547 + k430 * k548
+            + k401 * k549 - m14 * k542 + k550 * k395 - m12 * k551 - k347 * k507
+            + k407 * k548)
+            + (k550 * k458 + k350 * k552 + k360 * k549 + k383 * k546 + k552 * k393
+                + k553 * k452 + k319 * k549 + k552 * k362 + k554 * k431 + k343 * k546
+                + k423 * k544 + k543 * k421 + k434 * k549 + k384 * k552 + k311 * k554
+                - k507 * k442)
+            + (-(m6 * k542) + k555 * k349 - k329 * k507 - k524 * k433 - k524 * k415
+                + k460 * k556 - k524 * k335 + k554 * k358 + k405 * k554 - k524 * k352
+                + k283 * k556 - m14 * k547 + k546 * k411 + k432 * k548 - k507 * k359
+                + k461 * k549)
+            + (-(k524 * k455) + k549 * k340 + k555 * k353 - m8 * k551 - k524 * k320
+                + k453 * k548 + k387 * k545 + k550 * k451 + k357 * k552 + k557 * k291
+                - k408 * k507 + k553 * k373 + k440 * k550 - m10 * k547 + k552 * k457
+                + k555 * k325)
+            + (-(m17 * k551) - k397 * k524 - k507 * k374 + k553 * k334 - m12 * k542
+                + k404 * k558 - k524 * k370 - m11 * k547 + k379 * k553 - k524 * k364
+                - m5 * k551 + k549 * k341 + k459 * k553 + k309 * k555 - m20 * k542
+                - k416 * k524)
+            + (-(k524 * k300) - m13 * k547 + k552 * k323 + k555 * k413 + k548 * k441
+                + k403 * k552 + k332 * k553 - k337 * k507 - m8 * k542 + k543 * k396
+                - m19 * k547 - k324 * k507 - m7 * k551 + k555 * k426 + k328 * k545
+                + k543 * k289)
+            + (-(m6 * k551) + k548 * k414 - k273 * k507 + k548 * k346 + k420 * k556
+                + k554 * k389 + k550 * k277 + k314 * k552 + k549 * k409 + k550 * k437
+                - k367 * k524 + k361 * k549 + k399 * k549 + k553 * k386 + k304 * k559
+                - k313 * k507)
+            + (-(m13 * k551) + k419 * k546 - k315 * k524 - m15 * k551 + k554 * k281
+                + k557 * k445 - m17 * k547 - m15 * k542 - k355 * k507 + k548 * k305
+                + k554 * k326 - m17 * k542 + k555 * k316 + k365 * k554 + k543 * k390
+                + k543 * k380)
+            + (-(k507 * k306) - k422 * k507 + k368 * k552 + k554 * k366 - k446 * k507
+                + k376 * k550 - m19 * k542 - m9 * k551 + k555 * k375 + k555 * k438
+                + k550 * k317 + k552 * k322 - m16 * k551 - m20 * k551 + k275 * k548
+                - m6 * k547)
+            + (-(m18 * k551) + k552 * k285 + k552 * k412 - m16 * k542 + k557 * k338
+                + k336 * k553 - m9 * k542 - m13 * k542 + k544 * k271 - m19 * k551
+                + k543 * k406 + k345 * k546 + k296 * k550 - m14 * k551 + k388 * k556
+                + k550 * k331)
+            + (-(m18 * k547) + k544 * k400 - m10 * k551 - m7 * k547 + k555 * k356
+                + k351 * k556 - m9 * k547 + k545 * k410 + k448 * k548 + k555 * k429
+                + k554 * k425 - m11 * k551 + k550 * k369 - m7 * k542 + k550 * k312
+                + k545 * k424)
+            + (k550 * k450 - k307 * k507 + k555 * k333 + k550 * k330 - m8 * k547
+                - m15 * k547 + k550 * k381 + k554 * k436 + k549 * k348 - k524 * k321
+                + k378 * k559 - m12 * k547 - m11 * k542 - m5 * k547 + k394 * k546
+                + k545 * k392)
+            + (k543 * k398 + k342 * k554 + k456 * k554 - m20 * k547 + k554 * k435
+                + k298 * k553 - m18 * k542 - m10 * k542));
     rhs[6] = l6
-        * ((-(m7 * l2 * u2 * u2 * k296) - m15 * l3 * u3 * u3 * k316
-            - m14 * l1 * u1 * u1 * k280 - m9 * l4 * u4 * u4 * k326
-            - m20 * l4 * u4 * u4 * k326 + m13 * l9 * u9 * u9 * k354
-            - m8 * l3 * u3 * u3 * k316 - m16 * l5 * u5 * u5 * k341
-            - m15 * l4 * u4 * u4 * k326 + m19 * l18 * u18 * u18 * k355 - m17 * g * k22
-            + m13 * l8 * u8 * u8 * k356 + m12 * l12 * u12 * u12 * k357
-            - m13 * l3 * u3 * u3 * k316 - m12 * l4 * u4 * u4 * k326
-            - m17 * l1 * u1 * u1 * k280)
-            + (-(m8 * l4 * u4 * u4 * k326) - m19 * l1 * u1 * u1 * k280
-                + m18 * l12 * u12 * u12 * k357 - m19 * l2 * u2 * u2 * k296
-                + m15 * l11 * u11 * u11 * k358 - m10 * l5 * u5 * u5 * k341
-                - m9 * l5 * u5 * u5 * k341 - m12 * g * k22 + m20 * l11 * u11 * u11 * k358
-                + m16 * l7 * u7 * u7 * k359 - m7 * l5 * u5 * u5 * k341
-                - m8 * l5 * u5 * u5 * k341 + m15 * l9 * u9 * u9 * k354
-                + m20 * l15 * u15 * u15 * k360 + m11 * l8 * u8 * u8 * k356
-                + m10 * l8 * u8 * u8 * k356)
-            + (m17 * l7 * u7 * u7 * k359 + m15 * l14 * u14 * u14 * k361
-                + m12 * l10 * u10 * u10 * k362 + m19 * l10 * u10 * u10 * k362
-                + m12 * l8 * u8 * u8 * k356 + m11 * l7 * u7 * u7 * k359
-                + m17 * l16 * u16 * u16 * k363 + m10 * l10 * u10 * u10 * k362
-                + m20 * l17 * u17 * u17 * k364 - m8 * g * k22 + m14 * l7 * u7 * u7 * k359
-                + m16 * l14 * u14 * u14 * k361 + m20 * l20 * u20 * u20 * k365
-                + m19 * l17 * u17 * u17 * k364 - m13 * g * k22
-                - m20 * l5 * u5 * u5 * k341)
-            + (m20 * l8 * u8 * u8 * k356 - m12 * l1 * u1 * u1 * k280
-                + m18 * l15 * u15 * u15 * k360 + m20 * l9 * u9 * u9 * k354
-                - m18 * l3 * u3 * u3 * k316 + m20 * l16 * u16 * u16 * k363
-                - m12 * l5 * u5 * u5 * k341 + m17 * l9 * u9 * u9 * k354
-                - m15 * l2 * u2 * u2 * k296 - m16 * l4 * u4 * u4 * k326 - m16 * g * k22
-                - m14 * g * k22 - m9 * l1 * u1 * u1 * k280 + m18 * l7 * u7 * u7 * k359
-                + m17 * l13 * u13 * u13 * k366 - m19 * l4 * u4 * u4 * k326)
-            + (m17 * l17 * u17 * u17 * k364 - m12 * l3 * u3 * u3 * k316
-                - m6 * l2 * u2 * u2 * k296 - m9 * l3 * u3 * u3 * k316
-                + m18 * l17 * u17 * u17 * k364 + m19 * l16 * u16 * u16 * k363
-                - m18 * l5 * u5 * u5 * k341 + m19 * l8 * u8 * u8 * k356
-                - m20 * l1 * u1 * u1 * k280 - m14 * l4 * u4 * u4 * k326
-                + m16 * l13 * u13 * u13 * k366 + m8 * l8 * u8 * u8 * k356
-                - m11 * l3 * u3 * u3 * k316 + m8 * l7 * u7 * u7 * k359
-                + m15 * l7 * u7 * u7 * k359 - m6 * l3 * u3 * u3 * k316)
-            + (m14 * l12 * u12 * u12 * k357 - m18 * l4 * u4 * u4 * k326
-                + m20 * l12 * u12 * u12 * k357 + m9 * l9 * u9 * u9 * k354
-                + m13 * l7 * u7 * u7 * k359 + m20 * l14 * u14 * u14 * k361
-                + m14 * l11 * u11 * u11 * k358 + m13 * l11 * u11 * u11 * k358
-                - m17 * l5 * u5 * u5 * k341 - m13 * l2 * u2 * u2 * k296
-                - m15 * l5 * u5 * u5 * k341 + m11 * l11 * u11 * u11 * k358
-                + m20 * l19 * u19 * u19 * k367 - m10 * l3 * u3 * u3 * k316
-                - m13 * l1 * u1 * u1 * k280 - m19 * g * k22)
-            + (-(m9 * l2 * u2 * u2 * k296) - m15 * g * k22 + m19 * l7 * u7 * u7 * k359
-                + m14 * l9 * u9 * u9 * k354 - m11 * g * k22 - m7 * l4 * u4 * u4 * k326
-                - m6 * l5 * u5 * u5 * k341 - m12 * l2 * u2 * u2 * k296
-                + m15 * l15 * u15 * u15 * k360 + m12 * l11 * u11 * u11 * k358
-                + m13 * l12 * u12 * u12 * k357 + m15 * l12 * u12 * u12 * k357
-                + m16 * l16 * u16 * u16 * k363 + m12 * l9 * u9 * u9 * k354
-                + m18 * l10 * u10 * u10 * k362 + m12 * l7 * u7 * u7 * k359)
-            + (m15 * l10 * u10 * u10 * k362 - m11 * l2 * u2 * u2 * k296
-                + m19 * l11 * u11 * u11 * k358 + m20 * l10 * u10 * u10 * k362
-                - m18 * l2 * u2 * u2 * k296 + m19 * l9 * u9 * u9 * k354
-                - m10 * l1 * u1 * u1 * k280 - m11 * l5 * u5 * u5 * k341
-                + m15 * l13 * u13 * u13 * k366 - m13 * l5 * u5 * u5 * k341
-                + m16 * l15 * u15 * u15 * k360 + m19 * l19 * u19 * u19 * k367
-                - m9 * g * k22 - m19 * l5 * u5 * u5 * k341 + m19 * l14 * u14 * u14 * k361
-                - m10 * g * k22)
-            + (-(m17 * l4 * u4 * u4 * k326) + m11 * l9 * u9 * u9 * k354
-                + m14 * l10 * u10 * u10 * k362 + m20 * l13 * u13 * u13 * k366
-                + m16 * l12 * u12 * u12 * k357 + m10 * l9 * u9 * u9 * k354
-                + m17 * l12 * u12 * u12 * k357 - m19 * l3 * u3 * u3 * k316
-                + m19 * l12 * u12 * u12 * k357 + m15 * l8 * u8 * u8 * k356
-                + m20 * l18 * u18 * u18 * k355 - m20 * g * k22 - m7 * l3 * u3 * u3 * k316
-                - m7 * l1 * u1 * u1 * k280 + m19 * l13 * u13 * u13 * k366
-                + m18 * l14 * u14 * u14 * k361)
-            + (m18 * l16 * u16 * u16 * k363 - m6 * l1 * u1 * u1 * k280
-                - m17 * l3 * u3 * u3 * k316 + m19 * l15 * u15 * u15 * k360
-                + m16 * l11 * u11 * u11 * k358 + m7 * l7 * u7 * u7 * k359
-                + m18 * l9 * u9 * u9 * k354 + m18 * l11 * u11 * u11 * k358
-                - m18 * l1 * u1 * u1 * k280 + m10 * l7 * u7 * u7 * k359
-                + m17 * l14 * u14 * u14 * k361 - m15 * l1 * u1 * u1 * k280
-                + m11 * l10 * u10 * u10 * k362 + m14 * l8 * u8 * u8 * k356
-                - m17 * l2 * u2 * u2 * k296 - m16 * l3 * u3 * u3 * k316)
-            + (m17 * l10 * u10 * u10 * k362 - m18 * g * k22 - m14 * l5 * u5 * u5 * k341
-                + m14 * l14 * u14 * u14 * k361 + m16 * l9 * u9 * u9 * k354
-                + m13 * l13 * u13 * u13 * k366 + m18 * l18 * u18 * u18 * k355
-                - m16 * l2 * u2 * u2 * k296 - m14 * l2 * u2 * u2 * k296
-                - m6 * l4 * u4 * u4 * k326 - m14 * l3 * u3 * u3 * k316
-                + m16 * l8 * u8 * u8 * k356 + m17 * l8 * u8 * u8 * k356
-                - m10 * l2 * u2 * u2 * k296 + m9 * l8 * u8 * u8 * k356
-                + m14 * l13 * u13 * u13 * k366)
-            + (m9 * l7 * u7 * u7 * k359 - m7 * g * k22 - m6 * g * k22
-                - m20 * l2 * u2 * u2 * k296 - m8 * l1 * u1 * u1 * k280
-                - m10 * l4 * u4 * u4 * k326 - m11 * l4 * u4 * u4 * k326
-                - m8 * l2 * u2 * u2 * k296 + m18 * l13 * u13 * u13 * k366
-                - m16 * l1 * u1 * u1 * k280 - m20 * l3 * u3 * u3 * k316
-                - m11 * l1 * u1 * u1 * k280 + m20 * l7 * u7 * u7 * k359
-                + m17 * l11 * u11 * u11 * k358 + m13 * l10 * u10 * u10 * k362
-                + m18 * l8 * u8 * u8 * k356)
-            + (m17 * l15 * u15 * u15 * k360 + m16 * l10 * u10 * u10 * k362
-                - m13 * l4 * u4 * u4 * k326));
+        * ((-(m15 * k560) - m16 * k560 + k561 * k430 - k515 * k347 - m10 * k560
+            + k562 * k419 - k515 * k442 - k416 * k528 + k309 * k563 + k413 * k563
+            - k550 * k371 + k564 * k396 - k295 * k550 + k311 * k565 + k566 * k271
+            + k432 * k561)
+            + (k412 * k567 + k384 * k567 - k402 * k550 - k528 * k320 + k410 * k568
+                - k550 * k447 - m18 * k569 - m6 * k569 + k423 * k566 - m19 * k570
+                - m19 * k569 - m7 * k569 + k568 * k392 - k515 * k307 - k315 * k528
+                - m17 * k569)
+            + (-(k515 * k313) - k397 * k528 - k428 * k528 - k335 * k528 - k515 * k306
+                + k361 * k571 - m9 * k569 - m17 * k560 + k325 * k563 + k565 * k366
+                + k565 * k435 - m15 * k570 + k563 * k375 - k372 * k550 - m7 * k560
+                + k387 * k568)
+            + (k328 * k568 + k566 * k439 - k528 * k433 - k367 * k528 + k562 * k293
+                + k572 * k338 + k571 * k348 + k398 * k564 + k319 * k571 + k573 * k373
+                - m17 * k570 + k568 * k424 + k561 * k441 - k443 * k550 - m20 * k569
+                + k563 * k316)
+            + (k403 * k567 - m11 * k569 - m12 * k560 - k550 * k302 - m19 * k560
+                + k378 * k574 + k314 * k567 + k336 * k573 - k528 * k300 + k283 * k575
+                - m13 * k570 + k564 * k289 - m12 * k569 + k362 * k567 - k515 * k329
+                + k429 * k563)
+            + (-(m11 * k570) + k562 * k383 + k573 * k452 - m12 * k570 + k345 * k562
+                + k565 * k358 + k561 * k346 - m9 * k570 - m6 * k560 + k563 * k349
+                + k456 * k565 - m13 * k569 - k550 * k449 + k565 * k431 + k572 * k445
+                + k385 * k564)
+            + (-(m16 * k569) - m15 * k569 - k528 * k321 - k339 * k550 + k561 * k414
+                + k562 * k394 + k563 * k356 - m18 * k570 - k364 * k528 + k390 * k564
+                + k573 * k334 + k565 * k365 - k515 * k337 + k562 * k411 + k401 * k571
+                + k563 * k438)
+            + (k353 * k563 - m10 * k570 + k459 * k573 - m8 * k569 + k565 * k436
+                - m9 * k560 - k444 * k550 + k453 * k561 - k415 * k528 + k576 * k404
+                + k565 * k326 - m6 * k570 - k528 * k352 + k323 * k567 + k342 * k565
+                + k565 * k389)
+            + (k565 * k281 - k528 * k370 - m16 * k570 - m10 * k569 - k550 * k382
+                + k350 * k567 + k561 * k305 - m20 * k560 + k304 * k574 - m14 * k560
+                - k391 * k550 - m20 * k570 + k565 * k425 + k285 * k567 + k571 * k399
+                + k561 * k275)
+            + (-(k515 * k446) - m18 * k560 - m8 * k570 + k571 * k409 - k515 * k355
+                + k333 * k563 + k322 * k567 + k360 * k571 + k563 * k426 + k388 * k575
+                + k332 * k573 - k377 * k528 - k515 * k359 - k354 * k550 + k564 * k380
+                + k571 * k461)
+            + (-(m14 * k569) - m7 * k570 - k550 * k427 + k562 * k343 + k566 * k400
+                - m14 * k570 + k457 * k567 - k515 * k273 + k572 * k291 + k561 * k448
+                + k298 * k573 + k460 * k575 - k550 * k363 + k571 * k341 + k571 * k340
+                + k405 * k565)
+            + (k357 * k567 - m13 * k560 - k515 * k408 + k393 * k567 + k573 * k386
+                - k515 * k374 - k515 * k417 - k515 * k422 + k564 * k406 + k379 * k573
+                + k407 * k561 - m11 * k560 + k434 * k571 + k368 * k567 + k454 * k568
+                + k564 * k421) + (k351 * k575 - m8 * k560 + k420 * k575));
     rhs[7] = l7
-        * ((m15 * l8 * u8 * u8 * k368 - m14 * l1 * u1 * u1 * k279
-            + m16 * l13 * u13 * u13 * k369 - m17 * l4 * u4 * u4 * k327
-            - m7 * l5 * u5 * u5 * k350 - m13 * g * k25 - m10 * l1 * u1 * u1 * k279
-            + m17 * l10 * u10 * u10 * k370 + m20 * l11 * u11 * u11 * k371
-            - m17 * l1 * u1 * u1 * k279 + m13 * l13 * u13 * u13 * k369
-            - m13 * l4 * u4 * u4 * k327 - m18 * l2 * u2 * u2 * k297
-            - m8 * l3 * u3 * u3 * k313 + m11 * l9 * u9 * u9 * k372
-            + m18 * l13 * u13 * u13 * k369)
-            + (m14 * l9 * u9 * u9 * k372 - m16 * l4 * u4 * u4 * k327
-                + m14 * l12 * u12 * u12 * k373 + m17 * l11 * u11 * u11 * k371
-                - m12 * l4 * u4 * u4 * k327 + m16 * l14 * u14 * u14 * k374
-                - m19 * l1 * u1 * u1 * k279 - m19 * l6 * u6 * u6 * k359
-                - m12 * l3 * u3 * u3 * k313 + m15 * l15 * u15 * u15 * k375
-                + m11 * l8 * u8 * u8 * k368 + m19 * l18 * u18 * u18 * k376
-                - m16 * l2 * u2 * u2 * k297 + m20 * l10 * u10 * u10 * k370
-                - m11 * l3 * u3 * u3 * k313 + m17 * l9 * u9 * u9 * k372)
-            + (-(m10 * l6 * u6 * u6 * k359) - m8 * l5 * u5 * u5 * k350
-                - m12 * l6 * u6 * u6 * k359 - m11 * g * k25
-                + m17 * l13 * u13 * u13 * k369 - m7 * l2 * u2 * u2 * k297
-                + m19 * l15 * u15 * u15 * k375 - m17 * l5 * u5 * u5 * k350
-                + m19 * l8 * u8 * u8 * k368 - m18 * l3 * u3 * u3 * k313
-                + m14 * l8 * u8 * u8 * k368 - m16 * l1 * u1 * u1 * k279 - m19 * g * k25
-                + m20 * l14 * u14 * u14 * k374 + m14 * l10 * u10 * u10 * k370
-                - m20 * l4 * u4 * u4 * k327)
-            + (-(m10 * g * k25) + m15 * l9 * u9 * u9 * k372 - m16 * l3 * u3 * u3 * k313
-                + m10 * l8 * u8 * u8 * k368 + m13 * l10 * u10 * u10 * k370
-                + m14 * l13 * u13 * u13 * k369 + m15 * l11 * u11 * u11 * k371
-                + m15 * l13 * u13 * u13 * k369 + m15 * l10 * u10 * u10 * k370
-                + m20 * l16 * u16 * u16 * k377 - m9 * l3 * u3 * u3 * k313
-                - m20 * l2 * u2 * u2 * k297 + m11 * l11 * u11 * u11 * k371
-                - m7 * l1 * u1 * u1 * k279 - m13 * l6 * u6 * u6 * k359
-                - m15 * l4 * u4 * u4 * k327)
-            + (m19 * l12 * u12 * u12 * k373 + m18 * l18 * u18 * u18 * k376
-                + m15 * l12 * u12 * u12 * k373 + m18 * l8 * u8 * u8 * k368
-                - m15 * l2 * u2 * u2 * k297 + m18 * l14 * u14 * u14 * k374
-                + m17 * l16 * u16 * u16 * k377 - m7 * l4 * u4 * u4 * k327
-                + m12 * l11 * u11 * u11 * k371 - m8 * l4 * u4 * u4 * k327
-                - m15 * l3 * u3 * u3 * k313 - m18 * g * k25
-                + m18 * l10 * u10 * u10 * k370 + m8 * l8 * u8 * u8 * k368
-                - m10 * l3 * u3 * u3 * k313 + m13 * l12 * u12 * u12 * k373)
-            + (-(m20 * l6 * u6 * u6 * k359) - m14 * l4 * u4 * u4 * k327
-                + m14 * l14 * u14 * u14 * k374 - m14 * l3 * u3 * u3 * k313
-                - m17 * l2 * u2 * u2 * k297 + m12 * l12 * u12 * u12 * k373
-                + m18 * l11 * u11 * u11 * k371 + m17 * l12 * u12 * u12 * k373
-                + m10 * l10 * u10 * u10 * k370 - m18 * l6 * u6 * u6 * k359
-                - m9 * l5 * u5 * u5 * k350 + m16 * l10 * u10 * u10 * k370
-                - m13 * l1 * u1 * u1 * k279 - m9 * l2 * u2 * u2 * k297
-                - m20 * l5 * u5 * u5 * k350 - m9 * g * k25)
-            + (m19 * l9 * u9 * u9 * k372 + m20 * l20 * u20 * u20 * k378
-                + m19 * l16 * u16 * u16 * k377 + m16 * l15 * u15 * u15 * k375
-                - m19 * l3 * u3 * u3 * k313 + m17 * l14 * u14 * u14 * k374
-                - m9 * l4 * u4 * u4 * k327 - m11 * l2 * u2 * u2 * k297
-                + m19 * l13 * u13 * u13 * k369 + m20 * l9 * u9 * u9 * k372
-                - m19 * l2 * u2 * u2 * k297 - m15 * g * k25 - m10 * l5 * u5 * u5 * k350
-                + m12 * l10 * u10 * u10 * k370 - m8 * l2 * u2 * u2 * k297
-                + m12 * l9 * u9 * u9 * k372)
-            + (-(m18 * l4 * u4 * u4 * k327) - m11 * l5 * u5 * u5 * k350
-                - m16 * l6 * u6 * u6 * k359 - m19 * l5 * u5 * u5 * k350
-                + m20 * l8 * u8 * u8 * k368 - m10 * l2 * u2 * u2 * k297
-                - m14 * l2 * u2 * u2 * k297 - m18 * l1 * u1 * u1 * k279 - m7 * g * k25
-                - m8 * l6 * u6 * u6 * k359 + m12 * l8 * u8 * u8 * k368 - m16 * g * k25
-                + m19 * l10 * u10 * u10 * k370 + m20 * l18 * u18 * u18 * k376
-                - m13 * l2 * u2 * u2 * k297 + m11 * l10 * u10 * u10 * k370)
-            + (m15 * l14 * u14 * u14 * k374 + m19 * l14 * u14 * u14 * k374
-                + m20 * l19 * u19 * u19 * k379 - m12 * g * k25 - m7 * l3 * u3 * u3 * k313
-                + m13 * l8 * u8 * u8 * k368 - m8 * l1 * u1 * u1 * k279 - m14 * g * k25
-                + m18 * l16 * u16 * u16 * k377 - m15 * l6 * u6 * u6 * k359
-                + m20 * l13 * u13 * u13 * k369 + m13 * l11 * u11 * u11 * k371
-                + m19 * l17 * u17 * u17 * k380 - m18 * l5 * u5 * u5 * k350
-                + m16 * l16 * u16 * u16 * k377 + m16 * l12 * u12 * u12 * k373)
-            + (-(m9 * l6 * u6 * u6 * k359) - m10 * l4 * u4 * u4 * k327
-                + m9 * l9 * u9 * u9 * k372 - m13 * l5 * u5 * u5 * k350
-                - m12 * l1 * u1 * u1 * k279 - m17 * l6 * u6 * u6 * k359
-                + m18 * l12 * u12 * u12 * k373 - m15 * l1 * u1 * u1 * k279
-                - m15 * l5 * u5 * u5 * k350 - m12 * l2 * u2 * u2 * k297
-                - m11 * l1 * u1 * u1 * k279 + m17 * l17 * u17 * u17 * k380
-                + m17 * l15 * u15 * u15 * k375 - m16 * l5 * u5 * u5 * k350
-                + m18 * l17 * u17 * u17 * k380 + m18 * l9 * u9 * u9 * k372)
-            + (m9 * l8 * u8 * u8 * k368 - m20 * g * k25 - m20 * l1 * u1 * u1 * k279
-                + m19 * l11 * u11 * u11 * k371 - m14 * l5 * u5 * u5 * k350
-                - m19 * l4 * u4 * u4 * k327 - m7 * l6 * u6 * u6 * k359
-                - m12 * l5 * u5 * u5 * k350 + m20 * l15 * u15 * u15 * k375
-                + m19 * l19 * u19 * u19 * k379 - m11 * l6 * u6 * u6 * k359
-                + m20 * l17 * u17 * u17 * k380 - m9 * l1 * u1 * u1 * k279
-                + m18 * l15 * u15 * u15 * k375 + m16 * l11 * u11 * u11 * k371
-                + m20 * l12 * u12 * u12 * k373)
-            + (-(m8 * g * k25) - m13 * l3 * u3 * u3 * k313 + m10 * l9 * u9 * u9 * k372
-                - m17 * l3 * u3 * u3 * k313 - m17 * g * k25 - m20 * l3 * u3 * u3 * k313
-                + m14 * l11 * u11 * u11 * k371 + m16 * l8 * u8 * u8 * k368
-                + m16 * l9 * u9 * u9 * k372 - m11 * l4 * u4 * u4 * k327
-                - m14 * l6 * u6 * u6 * k359 + m13 * l9 * u9 * u9 * k372
-                + m17 * l8 * u8 * u8 * k368));
+        * ((k383 * k577 + k578 * k454 - k505 * k417 - m17 * k579 + k580 * k441
+            - k505 * k442 + k581 * k338 + k582 * k375 - k505 * k307 + k583 * k340
+            + k403 * k584 - k505 * k408 - k565 * k458 - m16 * k585 + k385 * k586
+            - k397 * k523)
+            + (-(k523 * k352) - k372 * k554 + k584 * k412 + k350 * k584 - k565 * k277
+                + k401 * k583 + k309 * k582 - k554 * k447 - k523 * k377 - m16 * k579
+                - k523 * k433 - m13 * k587 + k580 * k432 - m12 * k579 + k434 * k583
+                - m18 * k585)
+            + (-(k505 * k273) - m14 * k585 - m20 * k587 - k565 * k317 + k588 * k373
+                - m13 * k579 - m7 * k587 + k584 * k362 - k523 * k364 - k523 * k321
+                - k523 * k300 - k339 * k554 + k583 * k341 + k584 * k322 + k588 * k386
+                - m8 * k585)
+            + (-(k444 * k554) + k390 * k586 + k423 * k589 - m11 * k579 - k554 * k302
+                + k582 * k426 + k588 * k452 - m16 * k587 + k590 * k404 + k588 * k334
+                + k582 * k438 + k582 * k429 - k565 * k376 - k428 * k523 - m9 * k579
+                - k354 * k554)
+            + (k580 * k305 - k505 * k347 + k584 * k323 - m12 * k587 + k419 * k577
+                - k391 * k554 + k461 * k583 - k565 * k395 - k402 * k554 - k565 * k437
+                - k565 * k330 - m15 * k579 + k582 * k325 + k580 * k414 - k565 * k450
+                + k298 * k588)
+            + (k586 * k380 + k304 * k591 - k565 * k451 + k360 * k583 - m19 * k585
+                + k398 * k586 + k578 * k387 - m10 * k579 - k523 * k370 - m7 * k579
+                - m18 * k587 + k583 * k348 + k582 * k356 - m12 * k585 - m8 * k579
+                + k420 * k592)
+            + (-(m8 * k587) + k580 * k275 - k565 * k331 + k379 * k588 + k592 * k460
+                + k580 * k346 + k378 * k591 - m7 * k585 + k582 * k349 - m15 * k587
+                - k505 * k359 - k554 * k371 + k328 * k578 + k399 * k583 + k582 * k316
+                + k413 * k582)
+            + (-(m11 * k587) + k396 * k586 - m9 * k585 + k459 * k588 + k384 * k584
+                - m15 * k585 + k589 * k400 - k443 * k554 + k361 * k583 - k355 * k505
+                - m11 * k585 - k554 * k363 - m19 * k587 - k329 * k505 - k523 * k320
+                - k505 * k337)
+            + (-(k554 * k382) - m19 * k579 + k283 * k592 - m14 * k587 + k584 * k393
+                + k586 * k289 + k580 * k407 - k523 * k415 - m17 * k585 - m18 * k579
+                + k578 * k410 + k584 * k457 + k411 * k577 + k406 * k586 + k353 * k582
+                + k580 * k448)
+            + (k586 * k421 - m20 * k585 + k584 * k357 - m20 * k579 - m13 * k585
+                + k583 * k409 + k584 * k285 + k293 * k577 + k582 * k333 + k319 * k583
+                - k416 * k523 + k584 * k368 + k445 * k581 - m10 * k587 + k394 * k577
+                + k291 * k581)
+            + (k314 * k584 + k580 * k430 + k345 * k577 - k296 * k565 - k505 * k374
+                + k589 * k271 - k505 * k313 + k578 * k392 + k589 * k439 - k335 * k523
+                - m17 * k587 - k565 * k440 - k295 * k554 - k565 * k312 - m14 * k579
+                + k336 * k588)
+            + (k351 * k592 + k343 * k577 + k332 * k588 - k565 * k381 - m9 * k587
+                - k505 * k306 + k388 * k592 + k578 * k424 + k580 * k453 - k505 * k446
+                - k554 * k427 - k367 * k523 - m10 * k585));
     rhs[8] = l8
-        * ((-(m20 * l6 * u6 * u6 * k356) - m12 * l1 * u1 * u1 * k271 - m18 * g * k30
-            - m14 * l4 * u4 * u4 * k323 - m15 * g * k30 - m14 * l6 * u6 * u6 * k356
-            + m16 * l14 * u14 * u14 * k381 - m11 * l3 * u3 * u3 * k311
-            + m18 * l14 * u14 * u14 * k381 + m19 * l10 * u10 * u10 * k382
-            + m16 * l13 * u13 * u13 * k383 + m13 * l12 * u12 * u12 * k384
-            + m12 * l11 * u11 * u11 * k385 + m20 * l11 * u11 * u11 * k385
-            + m14 * l11 * u11 * u11 * k385 + m15 * l12 * u12 * u12 * k384)
-            + (m13 * l13 * u13 * u13 * k383 + m18 * l9 * u9 * u9 * k386
-                - m12 * l4 * u4 * u4 * k323 + m19 * l17 * u17 * u17 * k387
-                - m13 * l1 * u1 * u1 * k271 + m15 * l13 * u13 * u13 * k383
-                - m10 * l7 * u7 * u7 * k368 - m20 * l3 * u3 * u3 * k311
-                + m20 * l20 * u20 * u20 * k388 - m20 * l5 * u5 * u5 * k340
-                - m20 * l4 * u4 * u4 * k323 + m19 * l14 * u14 * u14 * k381
-                - m15 * l1 * u1 * u1 * k271 - m13 * l7 * u7 * u7 * k368
-                - m13 * l5 * u5 * u5 * k340 - m9 * l5 * u5 * u5 * k340)
-            + (m20 * l15 * u15 * u15 * k389 + m16 * l16 * u16 * u16 * k390
-                - m16 * l3 * u3 * u3 * k311 + m20 * l16 * u16 * u16 * k390
-                - m20 * l1 * u1 * u1 * k271 + m14 * l12 * u12 * u12 * k384
-                + m17 * l13 * u13 * u13 * k383 + m15 * l14 * u14 * u14 * k381
-                + m19 * l9 * u9 * u9 * k386 + m20 * l12 * u12 * u12 * k384
-                - m19 * l2 * u2 * u2 * k302 + m18 * l11 * u11 * u11 * k385
-                - m19 * l7 * u7 * u7 * k368 + m19 * l19 * u19 * u19 * k391
-                - m10 * l3 * u3 * u3 * k311 - m12 * g * k30)
-            + (-(m14 * l1 * u1 * u1 * k271) - m19 * l4 * u4 * u4 * k323
-                + m16 * l15 * u15 * u15 * k389 + m17 * l14 * u14 * u14 * k381
-                - m12 * l7 * u7 * u7 * k368 - m18 * l6 * u6 * u6 * k356
-                - m9 * l2 * u2 * u2 * k302 - m17 * l5 * u5 * u5 * k340
-                - m8 * l3 * u3 * u3 * k311 - m14 * l5 * u5 * u5 * k340
-                + m14 * l9 * u9 * u9 * k386 + m12 * l12 * u12 * u12 * k384
-                + m19 * l18 * u18 * u18 * k392 - m8 * l1 * u1 * u1 * k271 - m9 * g * k30
-                - m19 * g * k30)
-            + (-(m16 * l7 * u7 * u7 * k368) - m8 * l2 * u2 * u2 * k302
-                + m19 * l16 * u16 * u16 * k390 + m18 * l13 * u13 * u13 * k383
-                + m12 * l10 * u10 * u10 * k382 - m17 * l2 * u2 * u2 * k302
-                - m17 * g * k30 + m14 * l13 * u13 * u13 * k383
-                + m19 * l15 * u15 * u15 * k389 - m13 * l6 * u6 * u6 * k356
-                - m19 * l6 * u6 * u6 * k356 - m15 * l2 * u2 * u2 * k302
-                - m8 * l4 * u4 * u4 * k323 + m15 * l15 * u15 * u15 * k389
-                + m10 * l10 * u10 * u10 * k382 + m14 * l14 * u14 * u14 * k381)
-            + (-(m14 * l2 * u2 * u2 * k302) + m11 * l11 * u11 * u11 * k385
-                - m10 * l5 * u5 * u5 * k340 - m18 * l3 * u3 * u3 * k311
-                - m17 * l4 * u4 * u4 * k323 + m18 * l12 * u12 * u12 * k384
-                - m8 * l6 * u6 * u6 * k356 - m14 * l3 * u3 * u3 * k311
-                - m16 * l6 * u6 * u6 * k356 + m16 * l12 * u12 * u12 * k384
-                + m17 * l17 * u17 * u17 * k387 - m11 * l6 * u6 * u6 * k356
-                - m13 * g * k30 - m18 * l5 * u5 * u5 * k340 - m13 * l4 * u4 * u4 * k323
-                + m20 * l17 * u17 * u17 * k387)
-            + (m17 * l15 * u15 * u15 * k389 + m9 * l9 * u9 * u9 * k386 - m10 * g * k30
-                - m12 * l6 * u6 * u6 * k356 - m15 * l4 * u4 * u4 * k323
-                + m17 * l11 * u11 * u11 * k385 - m9 * l4 * u4 * u4 * k323
-                + m13 * l9 * u9 * u9 * k386 - m10 * l6 * u6 * u6 * k356
-                - m20 * l7 * u7 * u7 * k368 + m18 * l10 * u10 * u10 * k382
-                + m15 * l11 * u11 * u11 * k385 - m16 * l2 * u2 * u2 * k302
-                - m11 * l2 * u2 * u2 * k302 - m11 * l7 * u7 * u7 * k368
-                - m9 * l7 * u7 * u7 * k368)
-            + (-(m18 * l4 * u4 * u4 * k323) + m18 * l17 * u17 * u17 * k387
-                - m9 * l3 * u3 * u3 * k311 + m17 * l16 * u16 * u16 * k390
-                - m12 * l3 * u3 * u3 * k311 + m20 * l10 * u10 * u10 * k382
-                - m18 * l7 * u7 * u7 * k368 + m15 * l10 * u10 * u10 * k382
-                + m11 * l10 * u10 * u10 * k382 - m17 * l1 * u1 * u1 * k271
-                + m19 * l13 * u13 * u13 * k383 - m8 * l5 * u5 * u5 * k340
-                + m13 * l11 * u11 * u11 * k385 + m18 * l15 * u15 * u15 * k389
-                - m15 * l5 * u5 * u5 * k340 - m19 * l3 * u3 * u3 * k311)
-            + (m11 * l9 * u9 * u9 * k386 - m15 * l3 * u3 * u3 * k311
-                - m15 * l6 * u6 * u6 * k356 - m11 * g * k30 - m19 * l5 * u5 * u5 * k340
-                - m13 * l3 * u3 * u3 * k311 + m16 * l11 * u11 * u11 * k385
-                + m12 * l9 * u9 * u9 * k386 + m20 * l18 * u18 * u18 * k392
-                - m11 * l5 * u5 * u5 * k340 - m16 * l1 * u1 * u1 * k271
-                - m16 * l5 * u5 * u5 * k340 + m16 * l9 * u9 * u9 * k386
-                - m17 * l7 * u7 * u7 * k368 - m9 * l1 * u1 * u1 * k271
-                - m14 * l7 * u7 * u7 * k368)
-            + (-(m18 * l1 * u1 * u1 * k271) - m19 * l1 * u1 * u1 * k271
-                - m9 * l6 * u6 * u6 * k356 - m11 * l4 * u4 * u4 * k323
-                - m10 * l4 * u4 * u4 * k323 - m18 * l2 * u2 * u2 * k302
-                - m17 * l3 * u3 * u3 * k311 - m16 * l4 * u4 * u4 * k323
-                + m15 * l9 * u9 * u9 * k386 + m19 * l11 * u11 * u11 * k385
-                + m14 * l10 * u10 * u10 * k382 - m15 * l7 * u7 * u7 * k368
-                - m10 * l2 * u2 * u2 * k302 + m18 * l18 * u18 * u18 * k392
-                + m13 * l10 * u10 * u10 * k382 - m8 * l7 * u7 * u7 * k368)
-            + (-(m8 * g * k30) + m19 * l12 * u12 * u12 * k384 - m12 * l2 * u2 * u2 * k302
-                - m14 * g * k30 + m20 * l19 * u19 * u19 * k391
-                + m20 * l9 * u9 * u9 * k386 + m10 * l9 * u9 * u9 * k386
-                - m13 * l2 * u2 * u2 * k302 - m20 * g * k30 - m17 * l6 * u6 * u6 * k356
-                - m12 * l5 * u5 * u5 * k340 - m16 * g * k30
-                + m20 * l13 * u13 * u13 * k383 + m16 * l10 * u10 * u10 * k382
-                + m17 * l12 * u12 * u12 * k384 - m20 * l2 * u2 * u2 * k302)
-            + (-(m10 * l1 * u1 * u1 * k271) + m18 * l16 * u16 * u16 * k390
-                + m17 * l9 * u9 * u9 * k386 + m20 * l14 * u14 * u14 * k381
-                - m11 * l1 * u1 * u1 * k271 + m17 * l10 * u10 * u10 * k382));
+        * ((-(k367 * k529) + k332 * k593 - k359 * k513 - k364 * k529 - k331 * k567
+            - m9 * k594 - k381 * k567 + k353 * k595 - k416 * k529 - m14 * k596
+            - m17 * k594 - m15 * k594 + k597 * k392 - m17 * k598 - k307 * k513
+            + k378 * k599)
+            + (-(k295 * k552) + k595 * k316 - m20 * k594 + k600 * k439 - k408 * k513
+                + k601 * k411 - k584 * k435 + k602 * k448 - m10 * k596 + k602 * k346
+                - m12 * k596 + k603 * k338 - k372 * k552 - k311 * k584 + k319 * k604
+                - k405 * k584)
+            + (k434 * k604 - k355 * k513 - m10 * k598 + k604 * k348 + k333 * k595
+                + k604 * k340 + k605 * k420 - m20 * k596 - m18 * k594 - k456 * k584
+                - k584 * k365 + k343 * k601 + k432 * k602 - m19 * k594 + k604 * k399
+                - m19 * k598)
+            + (-(m15 * k598) - k552 * k391 - k376 * k567 - m14 * k598 - k458 * k567
+                + k396 * k606 - m13 * k594 + k361 * k604 + k593 * k373 - k444 * k552
+                - m14 * k594 + k604 * k461 - k552 * k427 - k273 * k513 - k402 * k552
+                + k375 * k595)
+            + (-(m9 * k598) - k329 * k513 - k397 * k529 + k426 * k595 + k600 * k400
+                + k387 * k597 - k370 * k529 - k428 * k529 - k450 * k567 + k407 * k602
+                - k552 * k302 + k593 * k379 + k423 * k600 - k584 * k389 - m8 * k596
+                + k413 * k595)
+            + (k597 * k424 - m16 * k594 + k601 * k383 + k602 * k441 - k446 * k513
+                - m8 * k598 - k337 * k513 - k440 * k567 + k406 * k606 + k602 * k275
+                - k584 * k358 + k298 * k593 + k606 * k380 - k584 * k425 + k356 * k595
+                + k593 * k336)
+            + (-(k433 * k529) - k552 * k371 - k339 * k552 - m16 * k598 + k454 * k597
+                - m15 * k596 - m13 * k596 + k385 * k606 - k330 * k567 - k513 * k306
+                + k607 * k404 + k283 * k605 - k437 * k567 + k430 * k602 - k552 * k447
+                + k401 * k604)
+            + (-(k584 * k431) + k600 * k271 + k351 * k605 - k513 * k442 - m12 * k598
+                - k451 * k567 - m19 * k596 + k410 * k597 + k445 * k603 - k415 * k529
+                - m10 * k594 - k296 * k567 + k601 * k419 + k438 * k595 - m12 * k594
+                + k602 * k414)
+            + (k593 * k452 - k335 * k529 - k342 * k584 + k595 * k349 + k602 * k305
+                - m18 * k596 + k593 * k334 - m20 * k598 - m9 * k596 + k606 * k289
+                - k552 * k382 - k529 * k300 - m13 * k598 - k395 * k567 + k429 * k595
+                - k584 * k436)
+            + (-(k377 * k529) - k374 * k513 - m11 * k596 + k593 * k386 + k394 * k601
+                - k584 * k366 + k291 * k603 - k312 * k567 + k328 * k597 - k529 * k321
+                - k584 * k326 + k398 * k606 + k309 * k595 + k345 * k601 - k354 * k552
+                - k347 * k513)
+            + (k325 * k595 + k360 * k604 - k352 * k529 + k606 * k421 - m11 * k594
+                - m11 * k598 - m8 * k594 + k453 * k602 + k601 * k293 - k313 * k513
+                - k552 * k363 + k604 * k341 + k604 * k409 - k317 * k567 + k388 * k605
+                + k390 * k606)
+            + (k304 * k599 - m17 * k596 - m16 * k596 + k593 * k459 + k605 * k460
+                - m18 * k598));
     rhs[9] = l9
-        * ((-(m14 * g * k34) - m9 * g * k34 - m13 * l6 * u6 * u6 * k354
-            - m11 * l1 * u1 * u1 * k281 + m16 * l16 * u16 * u16 * k393
-            - m19 * l4 * u4 * u4 * k331 + m16 * l12 * u12 * u12 * k394 - m12 * g * k34
-            - m18 * l7 * u7 * u7 * k372 + m16 * l11 * u11 * u11 * k395
-            - m14 * l1 * u1 * u1 * k281 + m16 * l15 * u15 * u15 * k396 - m20 * g * k34
-            - m13 * l7 * u7 * u7 * k372 + m14 * l10 * u10 * u10 * k397
-            + m15 * l11 * u11 * u11 * k395)
-            + (-(m9 * l6 * u6 * u6 * k354) - m11 * l8 * u8 * u8 * k386
-                + m20 * l12 * u12 * u12 * k394 - m11 * l2 * u2 * u2 * k299
-                + m14 * l13 * u13 * u13 * k398 + m10 * l10 * u10 * u10 * k397
-                + m18 * l13 * u13 * u13 * k398 - m17 * l6 * u6 * u6 * k354
-                - m11 * l6 * u6 * u6 * k354 + m19 * l15 * u15 * u15 * k396
-                - m13 * g * k34 - m13 * l2 * u2 * u2 * k299 - m18 * l5 * u5 * u5 * k339
-                - m14 * l6 * u6 * u6 * k354 + m17 * l15 * u15 * u15 * k396
-                - m12 * l8 * u8 * u8 * k386)
-            + (m19 * l13 * u13 * u13 * k398 + m15 * l15 * u15 * u15 * k396
-                - m20 * l2 * u2 * u2 * k299 - m15 * l7 * u7 * u7 * k372
-                + m20 * l15 * u15 * u15 * k396 - m10 * l8 * u8 * u8 * k386
-                - m13 * l5 * u5 * u5 * k339 + m13 * l13 * u13 * u13 * k398
-                - m17 * l7 * u7 * u7 * k372 - m15 * l4 * u4 * u4 * k331
-                - m20 * l7 * u7 * u7 * k372 + m18 * l10 * u10 * u10 * k397
-                - m9 * l3 * u3 * u3 * k317 - m11 * g * k34 - m13 * l8 * u8 * u8 * k386
-                - m12 * l6 * u6 * u6 * k354)
-            + (-(m18 * l6 * u6 * u6 * k354) + m17 * l14 * u14 * u14 * k399
-                + m16 * l14 * u14 * u14 * k399 + m13 * l11 * u11 * u11 * k395
-                + m12 * l11 * u11 * u11 * k395 - m16 * l6 * u6 * u6 * k354
-                - m9 * l8 * u8 * u8 * k386 - m16 * l7 * u7 * u7 * k372
-                - m9 * l7 * u7 * u7 * k372 - m15 * l5 * u5 * u5 * k339
-                - m12 * l7 * u7 * u7 * k372 - m11 * l3 * u3 * u3 * k317
-                - m10 * l5 * u5 * u5 * k339 + m18 * l17 * u17 * u17 * k400
-                - m19 * l3 * u3 * u3 * k317 - m18 * l1 * u1 * u1 * k281)
-            + (-(m15 * l1 * u1 * u1 * k281) + m11 * l11 * u11 * u11 * k395
-                - m9 * l4 * u4 * u4 * k331 + m15 * l13 * u13 * u13 * k398
-                - m19 * l5 * u5 * u5 * k339 + m17 * l17 * u17 * u17 * k400
-                - m20 * l5 * u5 * u5 * k339 + m19 * l12 * u12 * u12 * k394
-                - m19 * l1 * u1 * u1 * k281 - m13 * l3 * u3 * u3 * k317
-                - m17 * l5 * u5 * u5 * k339 - m15 * l3 * u3 * u3 * k317
-                + m15 * l14 * u14 * u14 * k399 + m17 * l10 * u10 * u10 * k397
-                - m10 * g * k34 + m19 * l19 * u19 * u19 * k401)
-            + (m14 * l14 * u14 * u14 * k399 + m16 * l13 * u13 * u13 * k398
-                - m15 * l8 * u8 * u8 * k386 - m18 * g * k34
-                + m12 * l12 * u12 * u12 * k394 + m19 * l10 * u10 * u10 * k397
-                - m16 * l3 * u3 * u3 * k317 - m19 * l8 * u8 * u8 * k386
-                - m13 * l1 * u1 * u1 * k281 - m12 * l3 * u3 * u3 * k317
-                + m13 * l10 * u10 * u10 * k397 - m19 * g * k34 - m15 * g * k34
-                + m18 * l15 * u15 * u15 * k396 + m20 * l16 * u16 * u16 * k393
-                + m19 * l14 * u14 * u14 * k399)
-            + (-(m16 * l1 * u1 * u1 * k281) + m16 * l10 * u10 * u10 * k397
-                - m19 * l2 * u2 * u2 * k299 + m17 * l12 * u12 * u12 * k394
-                - m10 * l7 * u7 * u7 * k372 - m19 * l7 * u7 * u7 * k372
-                - m17 * l3 * u3 * u3 * k317 - m16 * l5 * u5 * u5 * k339
-                - m20 * l1 * u1 * u1 * k281 - m17 * l2 * u2 * u2 * k299
-                - m13 * l4 * u4 * u4 * k331 + m20 * l17 * u17 * u17 * k400
-                - m20 * l6 * u6 * u6 * k354 + m18 * l12 * u12 * u12 * k394
-                + m17 * l11 * u11 * u11 * k395 - m14 * l2 * u2 * u2 * k299)
-            + (-(m14 * l8 * u8 * u8 * k386) - m18 * l2 * u2 * u2 * k299
-                + m20 * l19 * u19 * u19 * k401 + m18 * l11 * u11 * u11 * k395
-                - m16 * l8 * u8 * u8 * k386 - m18 * l8 * u8 * u8 * k386
-                - m12 * l1 * u1 * u1 * k281 - m9 * l2 * u2 * u2 * k299
-                - m19 * l6 * u6 * u6 * k354 - m20 * l8 * u8 * u8 * k386
-                - m15 * l6 * u6 * u6 * k354 - m17 * l1 * u1 * u1 * k281
-                + m20 * l10 * u10 * u10 * k397 - m16 * l4 * u4 * u4 * k331
-                - m12 * l2 * u2 * u2 * k299 + m20 * l13 * u13 * u13 * k398)
-            + (-(m14 * l3 * u3 * u3 * k317) - m9 * l1 * u1 * u1 * k281
-                + m20 * l11 * u11 * u11 * k395 + m19 * l17 * u17 * u17 * k400
-                - m14 * l4 * u4 * u4 * k331 - m17 * l4 * u4 * u4 * k331
-                - m14 * l5 * u5 * u5 * k339 - m18 * l4 * u4 * u4 * k331
-                - m20 * l3 * u3 * u3 * k317 + m19 * l18 * u18 * u18 * k402
-                + m17 * l16 * u16 * u16 * k393 + m11 * l10 * u10 * u10 * k397
-                + m15 * l10 * u10 * u10 * k397 + m14 * l11 * u11 * u11 * k395
-                - m10 * l6 * u6 * u6 * k354 - m17 * g * k34)
-            + (-(m20 * l4 * u4 * u4 * k331) - m16 * l2 * u2 * u2 * k299
-                + m20 * l20 * u20 * u20 * k403 - m18 * l3 * u3 * u3 * k317
-                + m20 * l14 * u14 * u14 * k399 - m11 * l4 * u4 * u4 * k331
-                + m17 * l13 * u13 * u13 * k398 - m16 * g * k34
-                + m14 * l12 * u12 * u12 * k394 - m14 * l7 * u7 * u7 * k372
-                - m12 * l4 * u4 * u4 * k331 - m15 * l2 * u2 * u2 * k299
-                - m10 * l2 * u2 * u2 * k299 - m10 * l1 * u1 * u1 * k281
-                - m10 * l4 * u4 * u4 * k331 + m19 * l11 * u11 * u11 * k395)
-            + (-(m11 * l7 * u7 * u7 * k372) + m18 * l18 * u18 * u18 * k402
-                - m12 * l5 * u5 * u5 * k339 + m18 * l16 * u16 * u16 * k393
-                + m19 * l16 * u16 * u16 * k393 - m11 * l5 * u5 * u5 * k339
-                - m17 * l8 * u8 * u8 * k386 + m13 * l12 * u12 * u12 * k394
-                + m18 * l14 * u14 * u14 * k399 + m20 * l18 * u18 * u18 * k402
-                + m12 * l10 * u10 * u10 * k397 - m9 * l5 * u5 * u5 * k339
-                + m15 * l12 * u12 * u12 * k394 - m10 * l3 * u3 * u3 * k317));
+        * ((-(k440 * k563) - m13 * k608 - k314 * k595 - k555 * k427 + k304 * k609
+            + k407 * k610 + k351 * k611 - m11 * k612 - k405 * k582 - m14 * k613
+            - k563 * k458 - m12 * k613 - k367 * k533 - m12 * k608 + k459 * k614
+            - k563 * k450)
+            + (-(k563 * k330) + k615 * k411 - k563 * k437 - m19 * k613 + k610 * k305
+                - m17 * k613 - m14 * k612 - m16 * k613 - k582 * k326 - k355 * k517
+                - k403 * k595 - k533 * k364 - k533 * k300 - k347 * k517 - k533 * k352
+                - k563 * k331)
+            + (-(k533 * k321) - m17 * k608 + k283 * k611 + k404 * k616 - k555 * k339
+                - k376 * k563 + k275 * k610 - k444 * k555 - k582 * k358 + k379 * k614
+                - k296 * k563 + k617 * k424 - m16 * k608 - k555 * k391 + k618 * k445
+                - k295 * k555)
+            + (-(m10 * k612) + k361 * k619 + k409 * k619 - k412 * k595 - k446 * k517
+                - k372 * k555 - m12 * k612 - m10 * k608 - k555 * k363 + k390 * k620
+                + k460 * k611 - m20 * k608 - k335 * k533 + k618 * k338 - k408 * k517
+                + k453 * k610)
+            + (-(k517 * k442) - m10 * k613 - k582 * k435 + k615 * k383 - m19 * k608
+                + k328 * k617 - k384 * k595 + k615 * k394 + k334 * k614 - k329 * k517
+                + k378 * k609 - m20 * k612 - k350 * k595 - m9 * k608 + k620 * k406
+                + k434 * k619)
+            + (-(k517 * k273) + k388 * k611 + k615 * k293 - k563 * k451 - m13 * k612
+                - k555 * k302 - m14 * k608 + k420 * k611 + k423 * k621 - k337 * k517
+                + k620 * k421 + k430 * k610 - k311 * k582 + k432 * k610 - k555 * k382
+                - k368 * k595)
+            + (-(m15 * k613) + k454 * k617 - k595 * k323 - k393 * k595 + k336 * k614
+                + k340 * k619 + k621 * k400 + k610 * k414 + k332 * k614 - k595 * k322
+                - m18 * k613 - k582 * k389 - m20 * k613 - k563 * k312 + k620 * k396
+                + k398 * k620)
+            + (k614 * k386 + k399 * k619 - m9 * k613 + k619 * k348 - m13 * k613
+                - k397 * k533 + k619 * k341 - m18 * k608 + k461 * k619 - k533 * k415
+                + k620 * k289 - k533 * k370 - k563 * k395 - k595 * k457 + k387 * k617
+                - k402 * k555)
+            + (-(m19 * k612) + k620 * k380 + k319 * k619 + k610 * k346 + k610 * k441
+                - m18 * k612 + k385 * k620 + k615 * k419 + k360 * k619 - k582 * k425
+                - k582 * k431 + k448 * k610 - k354 * k555 - m16 * k612 + k617 * k392
+                + k621 * k271)
+            + (-(k582 * k366) - k357 * k595 + k614 * k373 - m11 * k608 - m11 * k613
+                - k533 * k377 - k313 * k517 + k401 * k619 - k533 * k433 + k298 * k614
+                - k362 * k595 - m9 * k612 - m15 * k608 - k517 * k359 + k343 * k615
+                - k517 * k306)
+            + (k410 * k617 - m17 * k612 - k365 * k582 - k428 * k533 - k517 * k374
+                + k439 * k621 - k342 * k582 + k345 * k615 - m15 * k612 - k456 * k582
+                - k555 * k447 + k452 * k614 + k618 * k291 - k563 * k317));
     rhs[10] = l10
-        * ((-(m18 * l7 * u7 * u7 * k370) - m19 * l4 * u4 * u4 * k328
-            - m10 * l1 * u1 * u1 * k276 - m17 * l3 * u3 * u3 * k315
-            + m19 * l13 * u13 * u13 * k404 - m19 * l6 * u6 * u6 * k362
-            - m16 * l4 * u4 * u4 * k328 - m19 * l2 * u2 * u2 * k290
-            - m14 * l1 * u1 * u1 * k276 - m15 * l5 * u5 * u5 * k342
-            + m16 * l12 * u12 * u12 * k405 - m10 * g * k38 - m16 * l7 * u7 * u7 * k370
-            + m16 * l16 * u16 * u16 * k406 + m15 * l11 * u11 * u11 * k407
-            - m18 * l5 * u5 * u5 * k342)
-            + (m17 * l12 * u12 * u12 * k405 + m20 * l18 * u18 * u18 * k408
-                + m19 * l14 * u14 * u14 * k409 + m13 * l13 * u13 * u13 * k404
-                - m20 * l3 * u3 * u3 * k315 - m10 * l4 * u4 * u4 * k328
-                - m15 * l1 * u1 * u1 * k276 - m13 * l8 * u8 * u8 * k382
-                - m13 * l3 * u3 * u3 * k315 - m15 * l7 * u7 * u7 * k370
-                + m16 * l11 * u11 * u11 * k407 - m18 * g * k38
-                + m17 * l11 * u11 * u11 * k407 + m17 * l14 * u14 * u14 * k409
-                - m12 * l1 * u1 * u1 * k276 - m19 * l5 * u5 * u5 * k342)
-            + (-(m10 * l8 * u8 * u8 * k382) + m20 * l19 * u19 * u19 * k410
-                - m16 * l9 * u9 * u9 * k397 - m17 * l4 * u4 * u4 * k328 - m15 * g * k38
-                - m12 * l6 * u6 * u6 * k362 - m20 * l8 * u8 * u8 * k382
-                - m11 * l2 * u2 * u2 * k290 + m19 * l18 * u18 * u18 * k408
-                - m11 * l9 * u9 * u9 * k397 - m12 * l4 * u4 * u4 * k328
-                - m11 * l8 * u8 * u8 * k382 - m10 * l5 * u5 * u5 * k342
-                + m19 * l17 * u17 * u17 * k411 - m18 * l8 * u8 * u8 * k382
-                + m19 * l15 * u15 * u15 * k412)
-            + (-(m17 * l9 * u9 * u9 * k397) + m18 * l11 * u11 * u11 * k407
-                - m19 * l7 * u7 * u7 * k370 - m19 * l3 * u3 * u3 * k315
-                - m15 * l9 * u9 * u9 * k397 - m16 * l1 * u1 * u1 * k276
-                - m20 * l7 * u7 * u7 * k370 - m14 * l9 * u9 * u9 * k397 - m20 * g * k38
-                - m13 * l7 * u7 * u7 * k370 - m14 * l2 * u2 * u2 * k290
-                + m19 * l16 * u16 * u16 * k406 - m20 * l1 * u1 * u1 * k276
-                - m11 * l6 * u6 * u6 * k362 - m16 * l8 * u8 * u8 * k382
-                + m13 * l11 * u11 * u11 * k407)
-            + (m17 * l17 * u17 * u17 * k411 - m14 * l7 * u7 * u7 * k370
-                - m14 * l8 * u8 * u8 * k382 - m18 * l6 * u6 * u6 * k362
-                - m17 * l2 * u2 * u2 * k290 - m12 * l9 * u9 * u9 * k397
-                - m20 * l6 * u6 * u6 * k362 - m10 * l3 * u3 * u3 * k315
-                - m10 * l7 * u7 * u7 * k370 - m16 * l5 * u5 * u5 * k342
-                - m15 * l3 * u3 * u3 * k315 - m11 * l1 * u1 * u1 * k276 - m17 * g * k38
-                - m14 * l3 * u3 * u3 * k315 - m13 * l9 * u9 * u9 * k397
-                - m17 * l7 * u7 * u7 * k370)
-            + (-(m10 * l2 * u2 * u2 * k290) - m11 * l7 * u7 * u7 * k370
-                + m19 * l19 * u19 * u19 * k410 + m20 * l11 * u11 * u11 * k407
-                + m14 * l11 * u11 * u11 * k407 + m17 * l13 * u13 * u13 * k404
-                - m15 * l6 * u6 * u6 * k362 - m18 * l3 * u3 * u3 * k315
-                + m18 * l12 * u12 * u12 * k405 - m17 * l1 * u1 * u1 * k276
-                - m20 * l4 * u4 * u4 * k328 + m20 * l16 * u16 * u16 * k406
-                + m12 * l11 * u11 * u11 * k407 - m13 * l4 * u4 * u4 * k328
-                - m14 * g * k38 + m15 * l14 * u14 * u14 * k409)
-            + (m19 * l11 * u11 * u11 * k407 + m15 * l15 * u15 * u15 * k412
-                + m18 * l14 * u14 * u14 * k409 + m14 * l14 * u14 * u14 * k409
-                + m18 * l17 * u17 * u17 * k411 - m14 * l6 * u6 * u6 * k362
-                + m20 * l15 * u15 * u15 * k412 + m11 * l11 * u11 * u11 * k407
-                - m13 * l1 * u1 * u1 * k276 + m19 * l12 * u12 * u12 * k405
-                - m12 * l5 * u5 * u5 * k342 - m20 * l2 * u2 * u2 * k290
-                + m15 * l12 * u12 * u12 * k405 + m18 * l15 * u15 * u15 * k412
-                - m13 * g * k38 - m12 * g * k38)
-            + (-(m12 * l3 * u3 * u3 * k315) - m11 * g * k38
-                + m20 * l17 * u17 * u17 * k411 + m12 * l12 * u12 * u12 * k405
-                - m16 * l2 * u2 * u2 * k290 + m18 * l18 * u18 * u18 * k408
-                + m16 * l13 * u13 * u13 * k404 + m20 * l14 * u14 * u14 * k409
-                + m18 * l13 * u13 * u13 * k404 - m15 * l2 * u2 * u2 * k290
-                - m19 * l1 * u1 * u1 * k276 + m15 * l13 * u13 * u13 * k404
-                - m13 * l2 * u2 * u2 * k290 - m10 * l9 * u9 * u9 * k397
-                - m14 * l4 * u4 * u4 * k328 + m18 * l16 * u16 * u16 * k406)
-            + (m14 * l13 * u13 * u13 * k404 + m16 * l14 * u14 * u14 * k409
-                - m13 * l6 * u6 * u6 * k362 + m20 * l20 * u20 * u20 * k413
-                - m14 * l5 * u5 * u5 * k342 + m14 * l12 * u12 * u12 * k405
-                - m11 * l4 * u4 * u4 * k328 - m15 * l4 * u4 * u4 * k328
-                - m17 * l6 * u6 * u6 * k362 - m16 * l3 * u3 * u3 * k315
-                - m18 * l4 * u4 * u4 * k328 - m20 * l9 * u9 * u9 * k397
-                - m19 * l8 * u8 * u8 * k382 + m20 * l13 * u13 * u13 * k404
-                + m13 * l12 * u12 * u12 * k405 - m15 * l8 * u8 * u8 * k382)
-            + (m16 * l15 * u15 * u15 * k412 - m10 * l6 * u6 * u6 * k362
-                + m20 * l12 * u12 * u12 * k405 - m18 * l9 * u9 * u9 * k397
-                - m19 * g * k38 + m17 * l15 * u15 * u15 * k412
-                - m18 * l1 * u1 * u1 * k276 - m12 * l7 * u7 * u7 * k370
-                + m17 * l16 * u16 * u16 * k406 - m12 * l2 * u2 * u2 * k290
-                - m16 * g * k38 - m19 * l9 * u9 * u9 * k397 - m11 * l5 * u5 * u5 * k342
-                - m12 * l8 * u8 * u8 * k382 - m18 * l2 * u2 * u2 * k290
-                - m11 * l3 * u3 * u3 * k315)
-            + (-(m20 * l5 * u5 * u5 * k342) - m17 * l8 * u8 * u8 * k382
-                - m16 * l6 * u6 * u6 * k362 - m17 * l5 * u5 * u5 * k342
-                - m13 * l5 * u5 * u5 * k342));
+        * ((-(k619 * k356) - k295 * k549 + k454 * k622 - k350 * k604 - m17 * k623
+            + k336 * k624 - k571 * k437 - m18 * k625 - k429 * k619 + k624 * k386
+            + k626 * k453 - k518 * k359 - m16 * k623 - k415 * k534 - k571 * k395
+            + k626 * k441)
+            + (k622 * k424 - k604 * k323 - m19 * k623 + k345 * k627 - k583 * k366
+                - m11 * k625 - k314 * k604 - k444 * k549 - k549 * k363 - m16 * k628
+                - k583 * k431 - k571 * k330 - m17 * k628 + k459 * k624 + k629 * k421
+                + k289 * k629)
+            + (-(k604 * k322) - k571 * k376 - k518 * k347 - m13 * k628 - k549 * k382
+                - k433 * k534 + k387 * k622 + k630 * k445 - k518 * k442 - k403 * k604
+                + k404 * k631 - m13 * k625 + k379 * k624 - m15 * k623 + k394 * k627
+                - k571 * k450)
+            + (k410 * k622 + k632 * k423 - k619 * k438 - k583 * k358 - m10 * k628
+                - m14 * k623 + k633 * k388 - k333 * k619 - k571 * k451 - k355 * k518
+                - k365 * k583 - k549 * k391 - k571 * k331 - k342 * k583 + k390 * k629
+                + k419 * k627)
+            + (-(k604 * k412) + k626 * k305 + k634 * k378 + k385 * k629 + k633 * k283
+                + k452 * k624 - k604 * k368 - k339 * k549 - k329 * k518 + k432 * k626
+                + k332 * k624 + k634 * k304 - k549 * k302 + k626 * k414 + k633 * k351
+                - m14 * k628)
+            + (-(m10 * k625) + k632 * k400 - k309 * k619 - k549 * k427 + k334 * k624
+                - k518 * k337 - m15 * k628 - k583 * k425 + k626 * k275 - k296 * k571
+                + k396 * k629 + k626 * k346 - k456 * k583 + k291 * k630 - k364 * k534
+                - m18 * k623)
+            + (-(m19 * k625) + k633 * k420 + k629 * k380 + k298 * k624 - k619 * k349
+                + k622 * k392 - k397 * k534 - k583 * k389 - k518 * k408 - k534 * k352
+                - k571 * k440 - k518 * k313 + k398 * k629 - m12 * k623 - k534 * k300
+                - k583 * k435)
+            + (k373 * k624 - k583 * k326 - m13 * k623 - k428 * k534 + k632 * k439
+                - m20 * k628 - m11 * k628 - k604 * k393 + k633 * k460 - m14 * k625
+                + k632 * k271 - k619 * k375 - k372 * k549 - m18 * k628 - k518 * k446
+                + k293 * k627)
+            + (-(m19 * k628) - m12 * k625 + k626 * k448 + k407 * k626 - k405 * k583
+                - m15 * k625 - k549 * k447 - m20 * k623 - k354 * k549 - k353 * k619
+                - m11 * k623 + k343 * k627 - m16 * k625 - k518 * k374 - k384 * k604
+                - m17 * k625)
+            + (-(k534 * k370) - m12 * k628 + k406 * k629 - k619 * k316 - k325 * k619
+                - k604 * k362 + k627 * k411 + k626 * k430 + k383 * k627 - k367 * k534
+                + k328 * k622 - k571 * k317 - k534 * k321 - m20 * k625 + k630 * k338
+                - k571 * k458)
+            + (-(k604 * k357) - k619 * k426 - k335 * k534 - k518 * k306 - m10 * k623));
     rhs[11] = l11
-        * ((m18 * l14 * u14 * u14 * k414 - m20 * l4 * u4 * u4 * k324
-            - m15 * l2 * u2 * u2 * k298 + m18 * l15 * u15 * u15 * k415
-            - m14 * l1 * u1 * u1 * k269 + m20 * l19 * u19 * u19 * k416
-            - m18 * l9 * u9 * u9 * k395 - m16 * l2 * u2 * u2 * k298
-            - m18 * l1 * u1 * u1 * k269 + m12 * l12 * u12 * u12 * k417
-            - m19 * l3 * u3 * u3 * k308 + m19 * l16 * u16 * u16 * k418 - m15 * g * k41
-            + m16 * l12 * u12 * u12 * k417 + m19 * l18 * u18 * u18 * k419
-            - m14 * l3 * u3 * u3 * k308)
-            + (m19 * l19 * u19 * u19 * k416 - m16 * l9 * u9 * u9 * k395
-                - m12 * l5 * u5 * u5 * k346 - m15 * l6 * u6 * u6 * k358
-                - m12 * l7 * u7 * u7 * k371 - m15 * l4 * u4 * u4 * k324
-                + m17 * l14 * u14 * u14 * k414 - m13 * l10 * u10 * u10 * k407
-                - m18 * l4 * u4 * u4 * k324 - m16 * l6 * u6 * u6 * k358
-                + m20 * l20 * u20 * u20 * k420 + m19 * l15 * u15 * u15 * k415
-                - m12 * l10 * u10 * u10 * k407 + m17 * l17 * u17 * u17 * k421
-                + m20 * l17 * u17 * u17 * k421 - m17 * l7 * u7 * u7 * k371)
-            + (-(m13 * g * k41) + m19 * l13 * u13 * u13 * k422
-                - m13 * l6 * u6 * u6 * k358 - m11 * g * k41
-                + m18 * l13 * u13 * u13 * k422 - m16 * l4 * u4 * u4 * k324
-                + m18 * l18 * u18 * u18 * k419 - m17 * l10 * u10 * u10 * k407
-                - m18 * g * k41 - m15 * l10 * u10 * u10 * k407
-                + m16 * l14 * u14 * u14 * k414 - m19 * l2 * u2 * u2 * k298
-                - m13 * l4 * u4 * u4 * k324 + m19 * l12 * u12 * u12 * k417
-                - m11 * l6 * u6 * u6 * k358 - m20 * l7 * u7 * u7 * k371)
-            + (-(m11 * l10 * u10 * u10 * k407) - m14 * l6 * u6 * u6 * k358
-                - m19 * l4 * u4 * u4 * k324 - m18 * l7 * u7 * u7 * k371
-                - m17 * l1 * u1 * u1 * k269 - m16 * l3 * u3 * u3 * k308
-                - m17 * l8 * u8 * u8 * k385 - m19 * g * k41 - m14 * l4 * u4 * u4 * k324
-                + m16 * l16 * u16 * u16 * k418 - m11 * l8 * u8 * u8 * k385
-                + m16 * l13 * u13 * u13 * k422 - m12 * l3 * u3 * u3 * k308
-                - m14 * l7 * u7 * u7 * k371 - m11 * l4 * u4 * u4 * k324
-                + m15 * l13 * u13 * u13 * k422)
-            + (-(m16 * l1 * u1 * u1 * k269) - m20 * l3 * u3 * u3 * k308
-                + m14 * l12 * u12 * u12 * k417 - m12 * l6 * u6 * u6 * k358
-                - m18 * l8 * u8 * u8 * k385 - m14 * l10 * u10 * u10 * k407
-                - m11 * l9 * u9 * u9 * k395 - m18 * l6 * u6 * u6 * k358
-                - m15 * l9 * u9 * u9 * k395 - m13 * l3 * u3 * u3 * k308
-                + m15 * l14 * u14 * u14 * k414 - m12 * l2 * u2 * u2 * k298
-                + m19 * l14 * u14 * u14 * k414 - m11 * l2 * u2 * u2 * k298
-                - m17 * l3 * u3 * u3 * k308 - m20 * l6 * u6 * u6 * k358)
-            + (-(m16 * g * k41) + m17 * l15 * u15 * u15 * k415
-                - m19 * l6 * u6 * u6 * k358 + m14 * l13 * u13 * u13 * k422
-                - m14 * l8 * u8 * u8 * k385 - m12 * l1 * u1 * u1 * k269
-                - m13 * l8 * u8 * u8 * k385 - m20 * l1 * u1 * u1 * k269
-                - m17 * l4 * u4 * u4 * k324 - m18 * l5 * u5 * u5 * k346
-                - m13 * l7 * u7 * u7 * k371 - m11 * l5 * u5 * u5 * k346
-                - m19 * l5 * u5 * u5 * k346 - m20 * l5 * u5 * u5 * k346
-                - m18 * l10 * u10 * u10 * k407 - m16 * l8 * u8 * u8 * k385)
-            + (m20 * l14 * u14 * u14 * k414 - m14 * g * k41
-                + m17 * l16 * u16 * u16 * k418 - m13 * l2 * u2 * u2 * k298
-                + m19 * l17 * u17 * u17 * k421 - m14 * l9 * u9 * u9 * k395
-                - m15 * l3 * u3 * u3 * k308 - m20 * l9 * u9 * u9 * k395
-                - m19 * l1 * u1 * u1 * k269 - m19 * l7 * u7 * u7 * k371
-                + m20 * l18 * u18 * u18 * k419 - m15 * l5 * u5 * u5 * k346
-                - m17 * l2 * u2 * u2 * k298 - m11 * l3 * u3 * u3 * k308
-                - m12 * l4 * u4 * u4 * k324 + m14 * l14 * u14 * u14 * k414)
-            + (m13 * l12 * u12 * u12 * k417 + m20 * l13 * u13 * u13 * k422
-                - m15 * l8 * u8 * u8 * k385 - m16 * l5 * u5 * u5 * k346
-                - m19 * l10 * u10 * u10 * k407 - m19 * l8 * u8 * u8 * k385
-                + m15 * l12 * u12 * u12 * k417 - m20 * l10 * u10 * u10 * k407
-                + m17 * l13 * u13 * u13 * k422 - m16 * l10 * u10 * u10 * k407
-                + m15 * l15 * u15 * u15 * k415 - m17 * l9 * u9 * u9 * k395
-                - m13 * l1 * u1 * u1 * k269 - m20 * l2 * u2 * u2 * k298
-                - m12 * l8 * u8 * u8 * k385 - m20 * l8 * u8 * u8 * k385)
-            + (-(m14 * l5 * u5 * u5 * k346) - m17 * l5 * u5 * u5 * k346
-                - m18 * l3 * u3 * u3 * k308 - m11 * l1 * u1 * u1 * k269 - m17 * g * k41
-                + m20 * l16 * u16 * u16 * k418 - m15 * l7 * u7 * u7 * k371
-                + m18 * l12 * u12 * u12 * k417 - m20 * g * k41
-                + m17 * l12 * u12 * u12 * k417 - m19 * l9 * u9 * u9 * k395
-                + m20 * l15 * u15 * u15 * k415 - m17 * l6 * u6 * u6 * k358
-                - m11 * l7 * u7 * u7 * k371 - m13 * l5 * u5 * u5 * k346
-                + m13 * l13 * u13 * u13 * k422)
-            + (m18 * l17 * u17 * u17 * k421 - m16 * l7 * u7 * u7 * k371 - m12 * g * k41
-                - m14 * l2 * u2 * u2 * k298 - m12 * l9 * u9 * u9 * k395
-                - m13 * l9 * u9 * u9 * k395 + m20 * l12 * u12 * u12 * k417
-                - m18 * l2 * u2 * u2 * k298 - m15 * l1 * u1 * u1 * k269
-                + m18 * l16 * u16 * u16 * k418 + m16 * l15 * u15 * u15 * k415));
+        * ((k635 * k411 - k329 * k510 - k580 * k365 - k580 * k425 - k401 * k626
+            - k626 * k461 + k298 * k636 + k406 * k637 - k403 * k602 - k382 * k548
+            - k602 * k412 + k459 * k636 - m12 * k638 - k532 * k367 - k333 * k610
+            + k328 * k639)
+            + (-(m17 * k638) - k548 * k363 - k295 * k548 - k548 * k427 + k445 * k640
+                + k387 * k639 - m14 * k638 - k405 * k580 - m18 * k638 - k561 * k450
+                - m19 * k641 + k332 * k636 - k580 * k358 - k561 * k317 + k635 * k345
+                - k434 * k626)
+            + (-(k357 * k602) - m16 * k642 - k361 * k626 - m17 * k642 - k532 * k352
+                + k439 * k643 + k644 * k460 - k447 * k548 - k353 * k610 - m16 * k641
+                - k532 * k364 - k548 * k302 + k644 * k420 - k532 * k415 - k510 * k306
+                - k399 * k626)
+            + (-(k580 * k389) - k313 * k510 + k379 * k636 + k304 * k645 + k636 * k386
+                - m12 * k641 - k444 * k548 - k296 * k561 - m12 * k642 - k368 * k602
+                - k532 * k321 - k354 * k548 - k580 * k342 + k637 * k421 - k580 * k431
+                - m20 * k638)
+            + (-(k580 * k435) - k532 * k335 - k319 * k626 - k561 * k395 + k639 * k392
+                + k452 * k636 - k355 * k510 - m14 * k641 - m15 * k641 + k378 * k645
+                + k635 * k419 - k376 * k561 + k338 * k640 + k404 * k646 - k309 * k610
+                - k446 * k510)
+            + (-(m13 * k641) + k390 * k637 - k337 * k510 - k610 * k349 - m11 * k641
+                - k510 * k359 - k532 * k370 + k336 * k636 + k643 * k271 + k423 * k643
+                + k351 * k644 - k602 * k393 + k635 * k293 - k626 * k409 - m16 * k638
+                + k635 * k394)
+            + (k636 * k373 - k408 * k510 + k637 * k380 - k561 * k458 - k532 * k300
+                - k372 * k548 - m11 * k642 - k350 * k602 - k602 * k362 - m17 * k641
+                + k644 * k388 - k561 * k437 - m20 * k641 - k561 * k330 - m14 * k642
+                + k398 * k637)
+            + (-(k384 * k602) + k637 * k289 - k561 * k451 + k334 * k636 - k360 * k626
+                + k396 * k637 - m11 * k638 - k339 * k548 + k410 * k639 - m19 * k638
+                - k610 * k426 - k510 * k442 - m13 * k638 - k602 * k322 + k454 * k639
+                - k561 * k440)
+            + (-(m15 * k642) - k610 * k375 - k626 * k348 - k532 * k433 - m18 * k641
+                - m15 * k638 - k580 * k456 + k385 * k637 - k532 * k397 - k314 * k602
+                - k347 * k510 + k639 * k424 - m13 * k642 + k635 * k343 - k610 * k316
+                - m19 * k642)
+            + (k291 * k640 - k610 * k356 - k325 * k610 + k283 * k644 - k580 * k326
+                + k635 * k383 - m18 * k642 - k429 * k610 + k400 * k643 - m20 * k642
+                - k626 * k340));
     rhs[12] = l12
-        * ((-(m14 * l10 * u10 * u10 * k405) + m19 * l17 * u17 * u17 * k423
-            - m19 * l8 * u8 * u8 * k384 - m13 * l8 * u8 * u8 * k384
-            - m16 * l5 * u5 * u5 * k348 + m20 * l18 * u18 * u18 * k424
-            + m19 * l13 * u13 * u13 * k425 - m19 * l5 * u5 * u5 * k348
-            - m14 * l8 * u8 * u8 * k384 - m14 * l11 * u11 * u11 * k417
-            + m17 * l17 * u17 * u17 * k423 + m18 * l13 * u13 * u13 * k425
-            - m18 * l10 * u10 * u10 * k405 - m18 * l8 * u8 * u8 * k384 - m14 * g * k46
-            - m12 * l10 * u10 * u10 * k405)
-            + (m15 * l15 * u15 * u15 * k426 - m12 * l7 * u7 * u7 * k373
-                - m12 * l8 * u8 * u8 * k384 - m14 * l2 * u2 * u2 * k294
-                - m18 * l1 * u1 * u1 * k285 - m13 * l2 * u2 * u2 * k294
-                + m16 * l15 * u15 * u15 * k426 + m13 * l13 * u13 * u13 * k425
-                - m18 * l4 * u4 * u4 * k329 - m18 * l5 * u5 * u5 * k348
-                + m20 * l15 * u15 * u15 * k426 - m15 * l2 * u2 * u2 * k294
-                - m14 * l5 * u5 * u5 * k348 + m16 * l14 * u14 * u14 * k427
-                + m15 * l13 * u13 * u13 * k425 - m15 * l6 * u6 * u6 * k357)
-            + (-(m19 * l10 * u10 * u10 * k405) - m13 * l5 * u5 * u5 * k348
-                - m16 * l7 * u7 * u7 * k373 - m12 * l4 * u4 * u4 * k329
-                - m18 * l9 * u9 * u9 * k394 - m17 * l1 * u1 * u1 * k285
-                - m20 * l1 * u1 * u1 * k285 - m20 * l11 * u11 * u11 * k417
-                + m19 * l16 * u16 * u16 * k428 - m17 * l10 * u10 * u10 * k405
-                - m18 * l7 * u7 * u7 * k373 - m13 * l9 * u9 * u9 * k394 - m12 * g * k46
-                - m12 * l5 * u5 * u5 * k348 - m17 * l8 * u8 * u8 * k384
-                - m19 * l11 * u11 * u11 * k417)
-            + (-(m16 * l9 * u9 * u9 * k394) - m15 * l4 * u4 * u4 * k329
-                - m12 * l9 * u9 * u9 * k394 - m18 * l11 * u11 * u11 * k417
-                + m20 * l14 * u14 * u14 * k427 + m19 * l18 * u18 * u18 * k424
-                + m20 * l16 * u16 * u16 * k428 - m13 * g * k46
-                + m18 * l16 * u16 * u16 * k428 - m14 * l4 * u4 * u4 * k329
-                - m17 * l11 * u11 * u11 * k417 - m19 * l2 * u2 * u2 * k294
-                - m17 * l5 * u5 * u5 * k348 + m17 * l13 * u13 * u13 * k425
-                - m15 * g * k46 - m16 * l6 * u6 * u6 * k357)
-            + (-(m16 * l4 * u4 * u4 * k329) - m12 * l2 * u2 * u2 * k294
-                - m15 * l5 * u5 * u5 * k348 - m13 * l3 * u3 * u3 * k314
-                - m17 * l6 * u6 * u6 * k357 + m15 * l14 * u14 * u14 * k427
-                - m20 * l6 * u6 * u6 * k357 - m16 * l10 * u10 * u10 * k405
-                - m15 * l3 * u3 * u3 * k314 - m20 * l3 * u3 * u3 * k314
-                - m17 * l3 * u3 * u3 * k314 - m12 * l1 * u1 * u1 * k285
-                + m18 * l18 * u18 * u18 * k424 - m20 * l9 * u9 * u9 * k394
-                + m18 * l17 * u17 * u17 * k423 - m16 * l8 * u8 * u8 * k384)
-            + (-(m16 * l3 * u3 * u3 * k314) - m15 * l10 * u10 * u10 * k405
-                - m20 * l7 * u7 * u7 * k373 + m20 * l17 * u17 * u17 * k423
-                - m20 * l8 * u8 * u8 * k384 - m16 * g * k46 - m19 * l7 * u7 * u7 * k373
-                - m13 * l6 * u6 * u6 * k357 - m19 * l9 * u9 * u9 * k394
-                - m19 * l1 * u1 * u1 * k285 - m14 * l6 * u6 * u6 * k357
-                - m14 * l1 * u1 * u1 * k285 - m17 * l2 * u2 * u2 * k294
-                - m20 * l10 * u10 * u10 * k405 - m17 * l7 * u7 * u7 * k373
-                + m18 * l15 * u15 * u15 * k426)
-            + (m14 * l13 * u13 * u13 * k425 - m16 * l11 * u11 * u11 * k417
-                - m20 * g * k46 + m19 * l19 * u19 * u19 * k429
-                - m20 * l2 * u2 * u2 * k294 - m19 * l6 * u6 * u6 * k357
-                - m15 * l1 * u1 * u1 * k285 - m13 * l1 * u1 * u1 * k285 - m18 * g * k46
-                - m12 * l3 * u3 * u3 * k314 - m13 * l4 * u4 * u4 * k329
-                + m17 * l14 * u14 * u14 * k427 - m13 * l7 * u7 * u7 * k373
-                + m19 * l15 * u15 * u15 * k426 - m14 * l7 * u7 * u7 * k373
-                - m18 * l2 * u2 * u2 * k294)
-            + (-(m15 * l8 * u8 * u8 * k384) + m17 * l16 * u16 * u16 * k428
-                + m20 * l20 * u20 * u20 * k430 - m19 * g * k46
-                - m20 * l5 * u5 * u5 * k348 - m12 * l11 * u11 * u11 * k417
-                + m14 * l14 * u14 * u14 * k427 - m15 * l9 * u9 * u9 * k394
-                - m12 * l6 * u6 * u6 * k357 - m13 * l11 * u11 * u11 * k417
-                + m16 * l16 * u16 * u16 * k428 + m17 * l15 * u15 * u15 * k426
-                - m17 * g * k46 + m20 * l19 * u19 * u19 * k429
-                + m20 * l13 * u13 * u13 * k425 + m16 * l13 * u13 * u13 * k425)
-            + (-(m18 * l3 * u3 * u3 * k314) - m16 * l1 * u1 * u1 * k285
-                - m20 * l4 * u4 * u4 * k329 - m13 * l10 * u10 * u10 * k405
-                - m17 * l9 * u9 * u9 * k394 + m18 * l14 * u14 * u14 * k427
-                - m17 * l4 * u4 * u4 * k329 - m14 * l9 * u9 * u9 * k394
-                - m19 * l3 * u3 * u3 * k314 - m16 * l2 * u2 * u2 * k294
-                - m14 * l3 * u3 * u3 * k314 - m18 * l6 * u6 * u6 * k357
-                - m15 * l11 * u11 * u11 * k417 - m15 * l7 * u7 * u7 * k373
-                + m19 * l14 * u14 * u14 * k427 - m19 * l4 * u4 * u4 * k329));
+        * ((-(k588 * k326) - m16 * k647 + k351 * k648 - k448 * k636 - k593 * k362
+            - k384 * k593 + k649 * k304 - k588 * k431 - k408 * k508 - k527 * k367
+            + k423 * k650 + k651 * k404 + k652 * k390 - k553 * k363 + k653 * k454
+            + k383 * k654)
+            + (-(m16 * k655) - k372 * k553 - k588 * k435 - k333 * k614 - k614 * k349
+                - k527 * k370 - k527 * k321 - k325 * k614 - m19 * k655 - k430 * k636
+                - k527 * k433 - k342 * k588 - k337 * k508 - k401 * k624 - m18 * k655
+                + k387 * k653)
+            + (-(k305 * k636) + k343 * k654 - k527 * k397 + k293 * k654 - k453 * k636
+                - k527 * k364 - k588 * k425 - m17 * k655 + k419 * k654 + k291 * k656
+                - k461 * k624 - k403 * k593 - k407 * k636 - m14 * k657 + k652 * k406
+                + k345 * k654)
+            + (-(k340 * k624) - k354 * k553 - m18 * k647 - k444 * k553 - k573 * k458
+                - k309 * k614 + k652 * k421 - k347 * k508 - k508 * k442 - k361 * k624
+                - k593 * k322 - k313 * k508 - m16 * k657 - k426 * k614 + k649 * k378
+                - k395 * k573)
+            + (-(k508 * k359) - k527 * k300 - k614 * k316 - k357 * k593 + k400 * k650
+                + k652 * k396 - k405 * k588 + k439 * k650 - m14 * k647 - m12 * k657
+                - m14 * k655 + k283 * k648 + k420 * k648 - k376 * k573 - k588 * k358
+                - m20 * k657)
+            + (k652 * k289 + k328 * k653 - k314 * k593 - m19 * k647 + k652 * k380
+                - k527 * k352 - k360 * k624 - m13 * k657 - k434 * k624 - k573 * k450
+                + k650 * k271 - k356 * k614 - m20 * k647 - k456 * k588 - k553 * k447
+                - k553 * k302)
+            + (k653 * k424 - k355 * k508 - k588 * k389 - k527 * k335 - k346 * k636
+                - k573 * k437 - k593 * k412 - m20 * k655 - k508 * k306 + k411 * k654
+                + k648 * k460 - m13 * k647 - k409 * k624 - m12 * k655 - k296 * k573
+                - m18 * k657)
+            + (k388 * k648 - m12 * k647 - k446 * k508 - m15 * k655 + k398 * k652
+                - m19 * k657 - m17 * k657 + k394 * k654 - k339 * k553 - k295 * k553
+                + k653 * k410 + k385 * k652 - k593 * k393 - k375 * k614 - k553 * k427
+                - k350 * k593)
+            + (-(m15 * k657) - m13 * k655 - k399 * k624 - k440 * k573 - k636 * k441
+                - k348 * k624 - m17 * k647 - k636 * k414 - k275 * k636 - k573 * k317
+                + k653 * k392 + k656 * k338 + k445 * k656 - k429 * k614 - k573 * k330
+                - m15 * k647));
     rhs[13] = l13
-        * ((-(m18 * l5 * u5 * u5 * k344) - m17 * l3 * u3 * u3 * k309
-            - m19 * l1 * u1 * u1 * k278 + m16 * l14 * u14 * u14 * k431
-            - m15 * l6 * u6 * u6 * k366 - m20 * l7 * u7 * u7 * k369
-            - m16 * l4 * u4 * u4 * k325 - m19 * l12 * u12 * u12 * k425
-            - m18 * l1 * u1 * u1 * k278 - m16 * l10 * u10 * u10 * k404
-            - m20 * l12 * u12 * u12 * k425 - m16 * l6 * u6 * u6 * k366
-            - m15 * l11 * u11 * u11 * k422 - m16 * l9 * u9 * u9 * k398
-            - m15 * l5 * u5 * u5 * k344 + m14 * l14 * u14 * u14 * k431)
-            + (-(m15 * l4 * u4 * u4 * k325) - m14 * l3 * u3 * u3 * k309
-                - m15 * l1 * u1 * u1 * k278 - m20 * l10 * u10 * u10 * k404
-                + m15 * l14 * u14 * u14 * k431 - m18 * l7 * u7 * u7 * k369
-                + m17 * l16 * u16 * u16 * k432 + m19 * l19 * u19 * u19 * k433
-                - m13 * l6 * u6 * u6 * k366 - m17 * l11 * u11 * u11 * k422
-                + m18 * l14 * u14 * u14 * k431 - m16 * l3 * u3 * u3 * k309
-                - m17 * l4 * u4 * u4 * k325 - m18 * l12 * u12 * u12 * k425
-                - m16 * l1 * u1 * u1 * k278 + m20 * l15 * u15 * u15 * k434)
-            + (-(m20 * l9 * u9 * u9 * k398) - m17 * l5 * u5 * u5 * k344
-                - m17 * l8 * u8 * u8 * k383 - m13 * l7 * u7 * u7 * k369
-                - m15 * l10 * u10 * u10 * k404 - m20 * l2 * u2 * u2 * k293
-                - m20 * l6 * u6 * u6 * k366 + m19 * l18 * u18 * u18 * k435
-                - m15 * l9 * u9 * u9 * k398 - m14 * l12 * u12 * u12 * k425
-                - m18 * l11 * u11 * u11 * k422 - m14 * l9 * u9 * u9 * k398
-                - m18 * l2 * u2 * u2 * k293 - m18 * l3 * u3 * u3 * k309
-                - m15 * l2 * u2 * u2 * k293 + m18 * l16 * u16 * u16 * k432)
-            + (-(m17 * l6 * u6 * u6 * k366) - m17 * l12 * u12 * u12 * k425
-                + m16 * l16 * u16 * u16 * k432 + m20 * l17 * u17 * u17 * k436
-                + m17 * l15 * u15 * u15 * k434 - m19 * l5 * u5 * u5 * k344
-                - m18 * l8 * u8 * u8 * k383 - m20 * g * k50
-                + m20 * l16 * u16 * u16 * k432 - m20 * l5 * u5 * u5 * k344
-                - m13 * l10 * u10 * u10 * k404 - m14 * l2 * u2 * u2 * k293
-                - m15 * l7 * u7 * u7 * k369 - m16 * l7 * u7 * u7 * k369
-                + m20 * l18 * u18 * u18 * k435 - m16 * l11 * u11 * u11 * k422)
-            + (-(m14 * l8 * u8 * u8 * k383) - m19 * l6 * u6 * u6 * k366
-                - m17 * l9 * u9 * u9 * k398 - m19 * l3 * u3 * u3 * k309
-                - m13 * l4 * u4 * u4 * k325 - m13 * l8 * u8 * u8 * k383
-                - m16 * l12 * u12 * u12 * k425 - m14 * l5 * u5 * u5 * k344
-                - m20 * l8 * u8 * u8 * k383 + m17 * l17 * u17 * u17 * k436
-                - m18 * l10 * u10 * u10 * k404 - m13 * l5 * u5 * u5 * k344
-                - m15 * l3 * u3 * u3 * k309 - m16 * g * k50 - m19 * l4 * u4 * u4 * k325
-                - m17 * l10 * u10 * u10 * k404)
-            + (m18 * l17 * u17 * u17 * k436 - m19 * l9 * u9 * u9 * k398
-                - m17 * l7 * u7 * u7 * k369 + m15 * l15 * u15 * u15 * k434
-                - m15 * l8 * u8 * u8 * k383 + m19 * l14 * u14 * u14 * k431
-                - m15 * l12 * u12 * u12 * k425 - m19 * l8 * u8 * u8 * k383
-                + m16 * l15 * u15 * u15 * k434 - m18 * l9 * u9 * u9 * k398
-                - m18 * g * k50 - m14 * l4 * u4 * u4 * k325 - m17 * g * k50
-                - m19 * g * k50 - m13 * g * k50 - m20 * l3 * u3 * u3 * k309)
-            + (m20 * l19 * u19 * u19 * k433 + m19 * l16 * u16 * u16 * k432
-                - m18 * l4 * u4 * u4 * k325 + m17 * l14 * u14 * u14 * k431
-                + m20 * l14 * u14 * u14 * k431 - m14 * l7 * u7 * u7 * k369
-                - m13 * l1 * u1 * u1 * k278 - m19 * l10 * u10 * u10 * k404
-                - m19 * l11 * u11 * u11 * k422 - m20 * l4 * u4 * u4 * k325
-                - m19 * l7 * u7 * u7 * k369 - m13 * l9 * u9 * u9 * k398
-                - m14 * l1 * u1 * u1 * k278 - m16 * l2 * u2 * u2 * k293
-                - m20 * l11 * u11 * u11 * k422 + m19 * l15 * u15 * u15 * k434)
-            + (-(m19 * l2 * u2 * u2 * k293) - m13 * l12 * u12 * u12 * k425
-                - m16 * l5 * u5 * u5 * k344 - m13 * l2 * u2 * u2 * k293
-                + m18 * l15 * u15 * u15 * k434 - m18 * l6 * u6 * u6 * k366
-                - m13 * l11 * u11 * u11 * k422 - m20 * l1 * u1 * u1 * k278
-                - m13 * l3 * u3 * u3 * k309 - m14 * l11 * u11 * u11 * k422
-                - m17 * l2 * u2 * u2 * k293 - m14 * l10 * u10 * u10 * k404
-                + m20 * l20 * u20 * u20 * k437 + m19 * l17 * u17 * u17 * k436
-                + m18 * l18 * u18 * u18 * k435 - m14 * l6 * u6 * u6 * k366)
-            + (-(m17 * l1 * u1 * u1 * k278) - m16 * l8 * u8 * u8 * k383 - m15 * g * k50
-                - m14 * g * k50));
+        * ((-(m13 * k658) - k543 * k339 + k291 * k659 - m17 * k660 - k620 * k375
+            - k537 * k300 - k399 * k629 - k537 * k433 + k661 * k271 - k620 * k325
+            - k564 * k395 - m20 * k658 - k305 * k637 - k456 * k586 + k662 * k343
+            - k461 * k629)
+            + (-(k409 * k629) - k537 * k370 - m14 * k660 + k338 * k659 - k652 * k373
+                - k367 * k537 + k351 * k663 - k393 * k606 - k441 * k637 - k453 * k637
+                - m14 * k658 - k543 * k372 - k514 * k347 - k275 * k637 + k662 * k394
+                - k543 * k363)
+            + (-(k652 * k459) - k564 * k450 - k543 * k444 - k620 * k429 + k663 * k460
+                - k314 * k606 - m19 * k658 - k431 * k586 - k564 * k437 - m15 * k664
+                - k586 * k358 - k606 * k322 - m16 * k664 - k350 * k606 - k514 * k359
+                - k543 * k302)
+            + (-(m16 * k660) - k340 * k629 - k448 * k637 - k652 * k334 - k389 * k586
+                - k425 * k586 - m13 * k664 - k620 * k316 - k514 * k442 - k637 * k414
+                - k514 * k337 - k430 * k637 - k403 * k606 - k652 * k336 - m17 * k658
+                - k537 * k364)
+            + (-(k543 * k427) - k620 * k426 - m14 * k664 + k392 * k665 + k328 * k665
+                + k663 * k420 + k661 * k400 - m13 * k660 - k296 * k564 - k376 * k564
+                - k405 * k586 - k361 * k629 + k662 * k419 + k662 * k293 - m20 * k660
+                - k362 * k606)
+            + (k666 * k378 - m15 * k658 - k434 * k629 - k564 * k440 + k665 * k424
+                - k652 * k379 - k564 * k458 - k652 * k332 - k620 * k349 + k663 * k388
+                + k345 * k662 + k283 * k663 - m18 * k658 + k423 * k661 - m19 * k664
+                - k342 * k586)
+            + (k662 * k383 - k407 * k637 - k514 * k313 - k620 * k356 - k309 * k620
+                + k445 * k659 - k543 * k354 - k514 * k446 - m19 * k660 + k666 * k304
+                - k401 * k629 - k543 * k447 + k410 * k665 - k348 * k629 - m16 * k658
+                - m17 * k664)
+            + (-(m18 * k660) - k537 * k352 + k454 * k665 + k661 * k439 - k514 * k306
+                - k652 * k386 - m20 * k664 - k384 * k606 + k662 * k411 + k387 * k665
+                - k435 * k586 - k537 * k397 + k404 * k667 - k514 * k355 - k652 * k298
+                - k412 * k606)
+            + (-(m15 * k660) - k564 * k330 - m18 * k664 - k537 * k335));
     rhs[14] = l14
-        * ((-(m19 * l10 * u10 * u10 * k409) - m20 * l8 * u8 * u8 * k381
-            - m14 * l5 * u5 * u5 * k349 - m20 * l12 * u12 * u12 * k427
-            - m16 * l12 * u12 * u12 * k427 - m19 * l5 * u5 * u5 * k349
-            + m20 * l15 * u15 * u15 * k438 - m15 * l10 * u10 * u10 * k409
-            - m16 * l3 * u3 * u3 * k318 + m18 * l16 * u16 * u16 * k439
-            - m16 * l6 * u6 * u6 * k361 - m16 * l7 * u7 * u7 * k374
-            + m20 * l18 * u18 * u18 * k440 - m16 * l11 * u11 * u11 * k414
-            - m18 * l11 * u11 * u11 * k414 - m20 * l3 * u3 * u3 * k318)
-            + (-(m17 * l12 * u12 * u12 * k427) - m14 * l13 * u13 * u13 * k431
-                - m17 * l3 * u3 * u3 * k318 - m19 * l8 * u8 * u8 * k381
-                - m20 * l1 * u1 * u1 * k275 - m20 * l10 * u10 * u10 * k409
-                - m19 * l13 * u13 * u13 * k431 + m16 * l16 * u16 * u16 * k439
-                + m20 * l20 * u20 * u20 * k441 + m19 * l18 * u18 * u18 * k440
-                + m20 * l16 * u16 * u16 * k439 - m15 * l8 * u8 * u8 * k381
-                - m14 * l10 * u10 * u10 * k409 - m18 * l12 * u12 * u12 * k427
-                - m19 * l9 * u9 * u9 * k399 - m18 * l6 * u6 * u6 * k361)
-            + (-(m16 * l13 * u13 * u13 * k431) + m19 * l17 * u17 * u17 * k442
-                - m19 * l12 * u12 * u12 * k427 - m18 * l8 * u8 * u8 * k381
-                - m20 * l7 * u7 * u7 * k374 - m19 * l3 * u3 * u3 * k318
-                - m16 * l9 * u9 * u9 * k399 - m16 * l2 * u2 * u2 * k301
-                - m18 * l5 * u5 * u5 * k349 - m15 * l13 * u13 * u13 * k431
-                + m16 * l15 * u15 * u15 * k438 - m17 * l7 * u7 * u7 * k374
-                + m17 * l17 * u17 * u17 * k442 - m18 * l10 * u10 * u10 * k409
-                - m15 * l1 * u1 * u1 * k275 - m17 * l11 * u11 * u11 * k414)
-            + (-(m16 * l5 * u5 * u5 * k349) - m16 * l8 * u8 * u8 * k381
-                - m15 * l11 * u11 * u11 * k414 - m19 * l11 * u11 * u11 * k414
-                - m17 * l1 * u1 * u1 * k275 + m18 * l18 * u18 * u18 * k440
-                - m15 * l6 * u6 * u6 * k361 + m19 * l16 * u16 * u16 * k439
-                - m14 * l9 * u9 * u9 * k399 - m17 * l4 * u4 * u4 * k335
-                - m20 * l9 * u9 * u9 * k399 - m14 * l11 * u11 * u11 * k414
-                - m16 * l10 * u10 * u10 * k409 - m20 * l4 * u4 * u4 * k335
-                - m17 * g * k54 - m15 * l4 * u4 * u4 * k335)
-            + (-(m18 * l1 * u1 * u1 * k275) - m20 * g * k54
-                + m18 * l17 * u17 * u17 * k442 + m15 * l15 * u15 * u15 * k438
-                - m18 * l7 * u7 * u7 * k374 - m19 * l4 * u4 * u4 * k335
-                - m14 * l4 * u4 * u4 * k335 - m18 * l4 * u4 * u4 * k335
-                - m15 * l3 * u3 * u3 * k318 - m14 * l8 * u8 * u8 * k381
-                + m18 * l15 * u15 * u15 * k438 - m19 * l6 * u6 * u6 * k361
-                - m15 * l7 * u7 * u7 * k374 - m14 * l2 * u2 * u2 * k301
-                - m15 * l12 * u12 * u12 * k427 - m17 * l13 * u13 * u13 * k431)
-            + (-(m19 * g * k54) + m19 * l19 * u19 * u19 * k443
-                - m19 * l2 * u2 * u2 * k301 - m14 * l7 * u7 * u7 * k374
-                - m14 * l3 * u3 * u3 * k318 - m20 * l13 * u13 * u13 * k431
-                - m15 * l2 * u2 * u2 * k301 - m17 * l5 * u5 * u5 * k349
-                - m20 * l2 * u2 * u2 * k301 - m15 * l5 * u5 * u5 * k349
-                + m17 * l15 * u15 * u15 * k438 - m20 * l11 * u11 * u11 * k414
-                - m20 * l6 * u6 * u6 * k361 - m17 * l9 * u9 * u9 * k399
-                - m14 * l1 * u1 * u1 * k275 + m20 * l19 * u19 * u19 * k443)
-            + (-(m18 * l9 * u9 * u9 * k399) - m16 * l1 * u1 * u1 * k275
-                + m19 * l15 * u15 * u15 * k438 - m14 * l12 * u12 * u12 * k427
-                - m17 * l6 * u6 * u6 * k361 - m18 * l2 * u2 * u2 * k301 - m16 * g * k54
-                - m18 * g * k54 + m17 * l16 * u16 * u16 * k439
-                - m20 * l5 * u5 * u5 * k349 - m16 * l4 * u4 * u4 * k335
-                - m14 * l6 * u6 * u6 * k361 - m15 * g * k54 - m15 * l9 * u9 * u9 * k399
-                - m17 * l8 * u8 * u8 * k381 - m17 * l10 * u10 * u10 * k409)
-            + (-(m18 * l13 * u13 * u13 * k431) + m20 * l17 * u17 * u17 * k442
-                - m19 * l7 * u7 * u7 * k374 - m19 * l1 * u1 * u1 * k275 - m14 * g * k54
-                - m18 * l3 * u3 * u3 * k318 - m17 * l2 * u2 * u2 * k301));
+        * ((k291 * k668 - k332 * k654 - k385 * k662 - k296 * k562 - k358 * k577
+            + k669 * k420 + k439 * k670 - k427 * k546 - m15 * k671 - k348 * k627
+            + k445 * k668 + k283 * k669 - m16 * k671 - k615 * k375 - k539 * k433
+            - k635 * k453)
+            + (-(k446 * k520) - k635 * k441 - k539 * k352 - m14 * k672 - k539 * k367
+                - k601 * k362 - k435 * k577 - k601 * k322 - m16 * k673 - k309 * k615
+                - k615 * k426 + k378 * k674 - m20 * k673 - k379 * k654 - k615 * k316
+                - k562 * k330)
+            + (-(k337 * k520) - k298 * k654 - m18 * k672 + k410 * k675 - k546 * k363
+                - k635 * k305 - m19 * k673 - k662 * k396 - k654 * k386 + k668 * k338
+                - k520 * k306 - m18 * k671 - k635 * k407 - m14 * k671 - k403 * k601
+                - m14 * k673)
+            + (-(k662 * k421) + k669 * k388 - k425 * k577 - k562 * k440 + k670 * k271
+                - k562 * k376 + k304 * k674 - k520 * k442 - k339 * k546 + k404 * k676
+                - m17 * k672 - k384 * k601 - k444 * k546 - k539 * k397 + k328 * k675
+                - k313 * k520)
+            + (-(k434 * k627) - k615 * k356 - k562 * k458 - m16 * k672 - k539 * k364
+                - k461 * k627 + k423 * k670 + k669 * k460 - k302 * k546 - k456 * k577
+                - k562 * k395 - k431 * k577 - k615 * k429 - k615 * k325 - k662 * k390
+                - m20 * k672)
+            + (k670 * k400 + k675 * k424 - m15 * k672 - k409 * k627 - k562 * k437
+                + k392 * k675 - k635 * k448 - k372 * k546 - k355 * k520 - k389 * k577
+                + k387 * k675 - m20 * k671 - k539 * k300 - k354 * k546 - k398 * k662
+                - m17 * k671)
+            + (-(m19 * k671) - k401 * k627 - k334 * k654 - k635 * k430 - m15 * k673
+                - k662 * k406 + k351 * k669 - k342 * k577 - k601 * k412 - k350 * k601
+                - k635 * k275 - k662 * k289 - k361 * k627 - k399 * k627 - k373 * k654
+                + k454 * k675)
+            + (-(m18 * k673) - k336 * k654 - k359 * k520 - k601 * k393 - m19 * k672
+                - m17 * k673 - k539 * k370));
     rhs[15] = l15
-        * ((-(m18 * l4 * u4 * u4 * k330) - m19 * l2 * u2 * u2 * k303
-            - m19 * l9 * u9 * u9 * k396 + m18 * l16 * u16 * u16 * k444
-            - m20 * l13 * u13 * u13 * k434 - m16 * l11 * u11 * u11 * k415
-            - m18 * l14 * u14 * u14 * k438 - m15 * l9 * u9 * u9 * k396
-            + m20 * l18 * u18 * u18 * k445 - m16 * g * k58 - m18 * g * k58
-            - m15 * g * k58 - m17 * l6 * u6 * u6 * k360 + m17 * l17 * u17 * u17 * k446
-            + m20 * l16 * u16 * u16 * k444 - m19 * l7 * u7 * u7 * k375)
-            + (-(m18 * l3 * u3 * u3 * k307) - m20 * l5 * u5 * u5 * k347
-                - m19 * l8 * u8 * u8 * k389 - m19 * l1 * u1 * u1 * k273
-                - m18 * l10 * u10 * u10 * k412 - m17 * l4 * u4 * u4 * k330
-                - m17 * l7 * u7 * u7 * k375 + m16 * l16 * u16 * u16 * k444
-                - m17 * l3 * u3 * u3 * k307 - m15 * l12 * u12 * u12 * k426
-                - m18 * l2 * u2 * u2 * k303 - m16 * l9 * u9 * u9 * k396
-                - m15 * l1 * u1 * u1 * k273 - m17 * l9 * u9 * u9 * k396
-                - m18 * l5 * u5 * u5 * k347 - m18 * l13 * u13 * u13 * k434)
-            + (-(m15 * l11 * u11 * u11 * k415) - m17 * l10 * u10 * u10 * k412
-                - m20 * l12 * u12 * u12 * k426 - m20 * l6 * u6 * u6 * k360
-                - m17 * l2 * u2 * u2 * k303 - m16 * l10 * u10 * u10 * k412
-                - m16 * l2 * u2 * u2 * k303 - m19 * l6 * u6 * u6 * k360
-                - m15 * l7 * u7 * u7 * k375 - m18 * l1 * u1 * u1 * k273
-                - m15 * l14 * u14 * u14 * k438 - m16 * l12 * u12 * u12 * k426
-                - m16 * l14 * u14 * u14 * k438 - m18 * l6 * u6 * u6 * k360
-                - m17 * l12 * u12 * u12 * k426 - m20 * l8 * u8 * u8 * k389)
-            + (-(m20 * g * k58) - m16 * l5 * u5 * u5 * k347
-                + m20 * l19 * u19 * u19 * k447 - m16 * l3 * u3 * u3 * k307
-                - m20 * l4 * u4 * u4 * k330 - m16 * l7 * u7 * u7 * k375
-                - m17 * l11 * u11 * u11 * k415 - m15 * l3 * u3 * u3 * k307
-                - m17 * l13 * u13 * u13 * k434 - m19 * l11 * u11 * u11 * k415
-                - m15 * l10 * u10 * u10 * k412 - m15 * l8 * u8 * u8 * k389
-                - m17 * l5 * u5 * u5 * k347 - m20 * l3 * u3 * u3 * k307
-                - m19 * l13 * u13 * u13 * k434 - m20 * l2 * u2 * u2 * k303)
-            + (-(m17 * l14 * u14 * u14 * k438) - m19 * l3 * u3 * u3 * k307
-                + m19 * l19 * u19 * u19 * k447 + m17 * l16 * u16 * u16 * k444
-                - m19 * l4 * u4 * u4 * k330 - m20 * l10 * u10 * u10 * k412
-                - m15 * l2 * u2 * u2 * k303 - m18 * l9 * u9 * u9 * k396
-                - m19 * l12 * u12 * u12 * k426 - m16 * l8 * u8 * u8 * k389
-                - m18 * l11 * u11 * u11 * k415 - m20 * l7 * u7 * u7 * k375
-                - m15 * l4 * u4 * u4 * k330 - m20 * l9 * u9 * u9 * k396
-                - m20 * l11 * u11 * u11 * k415 - m17 * g * k58)
-            + (m19 * l17 * u17 * u17 * k446 - m17 * l1 * u1 * u1 * k273
-                - m18 * l12 * u12 * u12 * k426 - m17 * l8 * u8 * u8 * k389
-                - m15 * l13 * u13 * u13 * k434 - m16 * l6 * u6 * u6 * k360
-                - m15 * l6 * u6 * u6 * k360 - m18 * l8 * u8 * u8 * k389
-                - m20 * l1 * u1 * u1 * k273 + m19 * l18 * u18 * u18 * k445
-                - m19 * g * k58 + m19 * l16 * u16 * u16 * k444
-                - m19 * l10 * u10 * u10 * k412 - m20 * l14 * u14 * u14 * k438
-                - m18 * l7 * u7 * u7 * k375 - m16 * l4 * u4 * u4 * k330)
-            + (-(m19 * l5 * u5 * u5 * k347) + m20 * l20 * u20 * u20 * k448
-                + m20 * l17 * u17 * u17 * k446 + m18 * l17 * u17 * u17 * k446
-                - m16 * l1 * u1 * u1 * k273 - m19 * l14 * u14 * u14 * k438
-                - m16 * l13 * u13 * u13 * k434 - m15 * l5 * u5 * u5 * k347
-                + m18 * l18 * u18 * u18 * k445));
+        * ((-(k545 * k363) - m15 * k677 + k678 * k460 - k440 * k568 - k578 * k342
+            - k597 * k322 - k653 * k373 - k401 * k622 - k665 * k421 - k345 * k675
+            - k456 * k578 - m18 * k679 + k420 * k678 - k545 * k339 - m19 * k679
+            - k411 * k675)
+            + (-(k516 * k359) - k361 * k622 - m17 * k677 - k578 * k358 - m15 * k680
+                - k309 * k617 - m18 * k680 + k338 * k681 + k682 * k304 - k343 * k675
+                - k430 * k639 - k568 * k458 - m19 * k677 - k535 * k397 - k375 * k617
+                + k683 * k404)
+            + (-(k535 * k300) - k325 * k617 - k622 * k348 - k393 * k597 - k356 * k617
+                - k578 * k431 - m16 * k680 + k684 * k439 - k453 * k639 - k617 * k426
+                - k350 * k597 - k639 * k441 - m20 * k679 - k545 * k372 - k516 * k442
+                - m20 * k677)
+            + (-(k376 * k568) - k399 * k622 - m17 * k680 - m20 * k680 - k568 * k437
+                + k423 * k684 - k597 * k412 - k653 * k379 + k283 * k678 + k351 * k678
+                - k407 * k639 - m15 * k679 - k653 * k298 - k578 * k425 - k665 * k289
+                + k684 * k400)
+            + (-(k355 * k516) - k293 * k675 - k409 * k622 - k535 * k367 + k291 * k681
+                - k545 * k444 - k434 * k622 - k429 * k617 - k383 * k675 - k384 * k597
+                - k535 * k433 - k516 * k306 - k545 * k427 - k332 * k653 - m18 * k677
+                + k684 * k271)
+            + (-(k296 * k568) - k653 * k334 - m16 * k679 - m16 * k677 - k362 * k597
+                - k653 * k386 - k535 * k370 - k406 * k665 - k446 * k516 - k313 * k516
+                - k568 * k330 - m17 * k679 + k445 * k681 - k578 * k435 - k390 * k665
+                - k396 * k665)
+            + (k378 * k682 - k535 * k352 - k398 * k665 - k448 * k639 - k545 * k302
+                - k639 * k305 - k394 * k675 + k388 * k678 - m19 * k680));
     rhs[16] = l16
-        * ((-(m19 * l15 * u15 * u15 * k444) - m16 * l11 * u11 * u11 * k418
-            - m16 * l6 * u6 * u6 * k363 - m17 * l5 * u5 * u5 * k345
-            - m20 * l1 * u1 * u1 * k282 - m18 * l8 * u8 * u8 * k390
-            - m16 * l3 * u3 * u3 * k321 - m18 * l15 * u15 * u15 * k444
-            - m18 * l1 * u1 * u1 * k282 - m17 * l11 * u11 * u11 * k418
-            + m19 * l19 * u19 * u19 * k449 - m16 * l10 * u10 * u10 * k406
-            - m20 * l5 * u5 * u5 * k345 - m17 * l8 * u8 * u8 * k390
-            - m17 * l3 * u3 * u3 * k321 - m16 * l14 * u14 * u14 * k439)
-            + (-(m20 * l2 * u2 * u2 * k288) - m20 * l14 * u14 * u14 * k439
-                - m19 * l12 * u12 * u12 * k428 - m18 * g * k62
-                - m16 * l15 * u15 * u15 * k444 + m20 * l20 * u20 * u20 * k450
-                - m16 * l4 * u4 * u4 * k337 - m17 * l7 * u7 * u7 * k377
-                - m19 * l4 * u4 * u4 * k337 - m19 * l14 * u14 * u14 * k439
-                - m16 * l13 * u13 * u13 * k432 - m16 * l5 * u5 * u5 * k345
-                - m17 * g * k62 - m18 * l3 * u3 * u3 * k321
-                - m20 * l15 * u15 * u15 * k444 - m18 * l2 * u2 * u2 * k288)
-            + (-(m16 * l9 * u9 * u9 * k393) - m20 * l9 * u9 * u9 * k393
-                - m18 * l7 * u7 * u7 * k377 - m19 * l2 * u2 * u2 * k288
-                - m19 * l10 * u10 * u10 * k406 - m17 * l15 * u15 * u15 * k444
-                - m16 * l7 * u7 * u7 * k377 - m19 * l7 * u7 * u7 * k377
-                + m18 * l17 * u17 * u17 * k451 - m20 * l6 * u6 * u6 * k363
-                - m18 * l12 * u12 * u12 * k428 + m20 * l18 * u18 * u18 * k452
-                - m18 * l14 * u14 * u14 * k439 + m17 * l17 * u17 * u17 * k451
-                - m17 * l6 * u6 * u6 * k363 - m19 * l5 * u5 * u5 * k345)
-            + (-(m20 * l8 * u8 * u8 * k390) + m20 * l17 * u17 * u17 * k451
-                - m20 * l4 * u4 * u4 * k337 - m16 * l2 * u2 * u2 * k288
-                - m20 * l13 * u13 * u13 * k432 - m17 * l2 * u2 * u2 * k288
-                - m16 * l1 * u1 * u1 * k282 - m18 * l13 * u13 * u13 * k432
-                - m18 * l5 * u5 * u5 * k345 - m17 * l14 * u14 * u14 * k439
-                - m19 * l6 * u6 * u6 * k363 - m20 * l11 * u11 * u11 * k418
-                - m20 * l3 * u3 * u3 * k321 + m19 * l18 * u18 * u18 * k452
-                - m16 * l8 * u8 * u8 * k390 - m20 * l12 * u12 * u12 * k428)
-            + (-(m17 * l1 * u1 * u1 * k282) - m18 * l9 * u9 * u9 * k393
-                - m19 * l3 * u3 * u3 * k321 - m19 * g * k62
-                + m18 * l18 * u18 * u18 * k452 - m20 * l7 * u7 * u7 * k377
-                - m19 * l13 * u13 * u13 * k432 - m17 * l9 * u9 * u9 * k393
-                - m19 * l1 * u1 * u1 * k282 + m19 * l17 * u17 * u17 * k451
-                - m19 * l11 * u11 * u11 * k418 - m20 * l10 * u10 * u10 * k406
-                - m18 * l11 * u11 * u11 * k418 - m16 * l12 * u12 * u12 * k428
-                - m17 * l10 * u10 * u10 * k406 + m20 * l19 * u19 * u19 * k449)
-            + (-(m18 * l4 * u4 * u4 * k337) - m19 * l9 * u9 * u9 * k393
-                - m19 * l8 * u8 * u8 * k390 - m17 * l4 * u4 * u4 * k337
-                - m17 * l13 * u13 * u13 * k432 - m18 * l6 * u6 * u6 * k363
-                - m20 * g * k62 - m16 * g * k62 - m18 * l10 * u10 * u10 * k406
-                - m17 * l12 * u12 * u12 * k428));
+        * ((-(k536 * k300) - k633 * k348 - k678 * k392 - k426 * k611 - k342 * k592
+            - k669 * k293 - m20 * k685 - k536 * k433 - k644 * k453 - k431 * k592
+            - k536 * k352 - k394 * k669 + k686 * k400 - k429 * k611 + k686 * k271
+            - k379 * k648)
+            + (-(k362 * k605) - k435 * k592 - k663 * k421 - k648 * k386 - k412 * k605
+                - k298 * k648 - k372 * k556 - k339 * k556 - k503 * k442 - m20 * k687
+                + k688 * k338 - k330 * k575 - k678 * k424 - m17 * k689 + k690 * k304
+                - m18 * k687)
+            + (-(k444 * k556) - k592 * k358 + k378 * k690 - k648 * k373 - k644 * k448
+                - k410 * k678 - m19 * k687 - k503 * k359 - k644 * k407 - m16 * k685
+                - m18 * k689 - k343 * k669 + k423 * k686 - k663 * k396 - k401 * k633
+                - m17 * k685)
+            + (k686 * k439 - m18 * k685 - k427 * k556 - k454 * k678 + k404 * k691
+                - k355 * k503 - k536 * k370 - k356 * k611 - m19 * k685 + k445 * k688
+                - m16 * k687 - m20 * k689 - k384 * k605 - k437 * k575 - k363 * k556
+                - m17 * k687)
+            + (-(k313 * k503) - k663 * k406 - m19 * k689 - k398 * k663 - k309 * k611
+                - k440 * k575 - k393 * k605 - k361 * k633 - k390 * k663 - m16 * k689
+                - k669 * k411 - k592 * k425 - k399 * k633 - k350 * k605 - k334 * k648
+                - k328 * k678)
+            + (-(k325 * k611) - k644 * k441 - k376 * k575 + k291 * k688 - k644 * k305
+                - k345 * k669 - k503 * k306 - k367 * k536 - k296 * k575 - k434 * k633));
     rhs[17] = l17
-        * ((-(m17 * l7 * u7 * u7 * k380) - m19 * l15 * u15 * u15 * k446
-            - m18 * l12 * u12 * u12 * k423 - m19 * l11 * u11 * u11 * k421
-            - m20 * l8 * u8 * u8 * k387 + m19 * l19 * u19 * u19 * k453
-            + m18 * l18 * u18 * u18 * k454 - m19 * l12 * u12 * u12 * k423
-            - m20 * l16 * u16 * u16 * k451 - m17 * l3 * u3 * u3 * k319
-            - m19 * l1 * u1 * u1 * k287 - m17 * l11 * u11 * u11 * k421
-            - m19 * l5 * u5 * u5 * k352 - m20 * l2 * u2 * u2 * k292
-            + m20 * l20 * u20 * u20 * k455 - m20 * l11 * u11 * u11 * k421)
-            + (-(m20 * l13 * u13 * u13 * k436) - m19 * l7 * u7 * u7 * k380
-                - m20 * g * k65 - m19 * l2 * u2 * u2 * k292 - m18 * l2 * u2 * u2 * k292
-                - m17 * l6 * u6 * u6 * k364 - m18 * l15 * u15 * u15 * k446
-                - m19 * l14 * u14 * u14 * k442 - m20 * l15 * u15 * u15 * k446
-                - m20 * l6 * u6 * u6 * k364 - m18 * l5 * u5 * u5 * k352
-                - m18 * l9 * u9 * u9 * k400 - m18 * l3 * u3 * u3 * k319
-                - m19 * l3 * u3 * u3 * k319 - m20 * l3 * u3 * u3 * k319
-                - m18 * l7 * u7 * u7 * k380)
-            + (-(m18 * l14 * u14 * u14 * k442) - m17 * l4 * u4 * u4 * k332
-                - m18 * l8 * u8 * u8 * k387 + m20 * l19 * u19 * u19 * k453
-                - m20 * l12 * u12 * u12 * k423 - m18 * l11 * u11 * u11 * k421
-                - m17 * l2 * u2 * u2 * k292 - m19 * l8 * u8 * u8 * k387
-                - m18 * l16 * u16 * u16 * k451 - m18 * l13 * u13 * u13 * k436
-                - m17 * l1 * u1 * u1 * k287 - m17 * l5 * u5 * u5 * k352
-                - m18 * l6 * u6 * u6 * k364 - m20 * l5 * u5 * u5 * k352 - m18 * g * k65
-                - m20 * l10 * u10 * u10 * k411)
-            + (-(m19 * l9 * u9 * u9 * k400) - m19 * l6 * u6 * u6 * k364
-                - m18 * l1 * u1 * u1 * k287 - m20 * l7 * u7 * u7 * k380
-                + m20 * l18 * u18 * u18 * k454 - m19 * g * k65
-                - m17 * l13 * u13 * u13 * k436 - m19 * l13 * u13 * u13 * k436
-                - m17 * l9 * u9 * u9 * k400 - m17 * g * k65 - m20 * l4 * u4 * u4 * k332
-                - m19 * l10 * u10 * u10 * k411 - m17 * l8 * u8 * u8 * k387
-                - m19 * l16 * u16 * u16 * k451 - m19 * l4 * u4 * u4 * k332
-                - m18 * l10 * u10 * u10 * k411)
-            + (-(m20 * l1 * u1 * u1 * k287) + m19 * l18 * u18 * u18 * k454
-                - m20 * l14 * u14 * u14 * k442 - m20 * l9 * u9 * u9 * k400
-                - m17 * l16 * u16 * u16 * k451 - m17 * l14 * u14 * u14 * k442
-                - m17 * l15 * u15 * u15 * k446 - m17 * l12 * u12 * u12 * k423
-                - m17 * l10 * u10 * u10 * k411 - m18 * l4 * u4 * u4 * k332));
+        * ((-(m17 * k692) - m20 * k693 - k531 * k300 - m20 * k692 + k404 * k694
+            - k661 * k421 + k695 * k445 - k345 * k670 - m18 * k696 - m19 * k692
+            - k373 * k650 - k444 * k544 - k684 * k424 - k384 * k600 - k394 * k670
+            - k313 * k522)
+            + (-(k339 * k544) - k670 * k293 - k632 * k361 + k695 * k338 - k309 * k621
+                - k372 * k544 - k440 * k566 - k356 * k621 - k650 * k386 - k661 * k406
+                - k296 * k566 - k589 * k431 - k410 * k684 - k600 * k412 - k686 * k388
+                - k441 * k643)
+            + (-(m18 * k692) - m19 * k693 - k359 * k522 + k304 * k697 - k589 * k358
+                - k325 * k621 - k531 * k370 - k342 * k589 - k686 * k351 - m17 * k696
+                - k566 * k330 - m17 * k693 - k686 * k283 - k522 * k306 - k328 * k684
+                - k661 * k396)
+            + (-(k589 * k435) - k531 * k352 - m18 * k693 - k632 * k399 - k298 * k650
+                - k426 * k621 - k544 * k427 - k305 * k643 - k522 * k442 - k566 * k437
+                - k367 * k531 - m20 * k696 - k434 * k632 - k600 * k362 - k632 * k348
+                - m19 * k696)
+            + (-(k453 * k643) - k398 * k661 - k448 * k643 + k378 * k697 - k684 * k392
+                - k343 * k670 - k686 * k420 - k334 * k650 + k695 * k291 - k600 * k393));
     rhs[18] = l18
-        * ((-(m20 * l8 * u8 * u8 * k392) - m18 * l10 * u10 * u10 * k408
-            - m19 * l3 * u3 * u3 * k320 - m20 * l9 * u9 * u9 * k402
-            - m18 * l12 * u12 * u12 * k424 - m20 * l6 * u6 * u6 * k355
-            - m20 * l2 * u2 * u2 * k304 - m19 * l6 * u6 * u6 * k355
-            - m19 * l16 * u16 * u16 * k452 - m18 * l4 * u4 * u4 * k336
-            - m20 * l7 * u7 * u7 * k376 - m18 * l14 * u14 * u14 * k440
-            - m19 * l14 * u14 * u14 * k440 - m19 * l8 * u8 * u8 * k392
-            - m18 * l3 * u3 * u3 * k320 + m20 * l20 * u20 * u20 * k456)
-            + (-(m19 * l5 * u5 * u5 * k343) - m18 * l8 * u8 * u8 * k392
-                - m18 * l1 * u1 * u1 * k284 - m18 * l11 * u11 * u11 * k419
-                + m20 * l19 * u19 * u19 * k457 - m19 * l9 * u9 * u9 * k402
-                - m19 * l15 * u15 * u15 * k445 - m20 * l10 * u10 * u10 * k408
-                - m20 * l4 * u4 * u4 * k336 - m18 * l2 * u2 * u2 * k304
-                + m19 * l19 * u19 * u19 * k457 - m19 * l10 * u10 * u10 * k408
-                - m20 * l12 * u12 * u12 * k424 - m18 * g * k70
-                - m20 * l3 * u3 * u3 * k320 - m19 * l7 * u7 * u7 * k376)
-            + (-(m18 * l6 * u6 * u6 * k355) - m18 * l15 * u15 * u15 * k445
-                - m18 * l7 * u7 * u7 * k376 - m20 * l14 * u14 * u14 * k440
-                - m18 * l17 * u17 * u17 * k454 - m19 * l17 * u17 * u17 * k454
-                - m19 * g * k70 - m18 * l9 * u9 * u9 * k402 - m20 * l5 * u5 * u5 * k343
-                - m20 * l15 * u15 * u15 * k445 - m20 * l13 * u13 * u13 * k435
-                - m20 * l17 * u17 * u17 * k454 - m18 * l13 * u13 * u13 * k435
-                - m18 * l16 * u16 * u16 * k452 - m19 * l2 * u2 * u2 * k304
-                - m19 * l13 * u13 * u13 * k435)
-            + (-(m18 * l5 * u5 * u5 * k343) - m20 * l1 * u1 * u1 * k284
-                - m20 * l16 * u16 * u16 * k452 - m19 * l12 * u12 * u12 * k424
-                - m20 * l11 * u11 * u11 * k419 - m20 * g * k70
-                - m19 * l11 * u11 * u11 * k419 - m19 * l4 * u4 * u4 * k336
-                - m19 * l1 * u1 * u1 * k284));
+        * ((-(k695 * k400) - k367 * k540 - m20 * k698 - m18 * k698 - k540 * k300
+            - k362 * k603 - k448 * k640 - k384 * k603 - k361 * k630 - m20 * k699
+            + k378 * k700 - k399 * k630 - k283 * k688 - k309 * k618 - k434 * k630
+            - k298 * k656)
+            + (-(k412 * k603) - k695 * k271 - k557 * k372 - k423 * k695 - k328 * k681
+                - k572 * k437 - k351 * k688 - k343 * k668 - k688 * k420 - k681 * k424
+                - k618 * k325 - k441 * k640 - m19 * k701 - k540 * k352 - k392 * k681
+                - m19 * k699)
+            + (-(k431 * k581) - k519 * k442 - k435 * k581 - k656 * k386 - k572 * k296
+                + k700 * k304 - k557 * k444 - k398 * k659 - k519 * k306 - k581 * k358
+                - k656 * k373 - k345 * k668 - m19 * k698 - k572 * k440 - m20 * k701
+                - k618 * k426)
+            + (-(m18 * k701) - m18 * k699 - k406 * k659 - k557 * k339 - k659 * k421
+                - k519 * k359 - k305 * k640 - k394 * k668 + k404 * k702));
     rhs[19] = l19
-        * ((-(m19 * l11 * u11 * u11 * k416) - m19 * l16 * u16 * u16 * k449
-            - m19 * l6 * u6 * u6 * k367 - m20 * g * k73 - m20 * l17 * u17 * u17 * k453
-            - m20 * l12 * u12 * u12 * k429 - m20 * l4 * u4 * u4 * k334
-            - m19 * l13 * u13 * u13 * k433 - m19 * l4 * u4 * u4 * k334
-            - m19 * l8 * u8 * u8 * k391 - m20 * l5 * u5 * u5 * k351
-            - m20 * l10 * u10 * u10 * k410 - m19 * g * k73 - m20 * l18 * u18 * u18 * k457
-            - m19 * l1 * u1 * u1 * k286 - m20 * l6 * u6 * u6 * k367)
-            + (-(m20 * l16 * u16 * u16 * k449) - m19 * l12 * u12 * u12 * k429
-                - m19 * l7 * u7 * u7 * k379 - m19 * l2 * u2 * u2 * k295
-                - m20 * l15 * u15 * u15 * k447 - m19 * l10 * u10 * u10 * k410
-                - m20 * l1 * u1 * u1 * k286 + m20 * l20 * u20 * u20 * k458
-                - m20 * l9 * u9 * u9 * k401 - m20 * l7 * u7 * u7 * k379
-                - m20 * l13 * u13 * u13 * k433 - m20 * l11 * u11 * u11 * k416
-                - m20 * l8 * u8 * u8 * k391 - m19 * l3 * u3 * u3 * k306
-                - m19 * l17 * u17 * u17 * k453 - m20 * l2 * u2 * u2 * k295)
-            + (-(m19 * l5 * u5 * u5 * k351) - m20 * l14 * u14 * u14 * k443
-                - m19 * l9 * u9 * u9 * k401 - m20 * l3 * u3 * u3 * k306
-                - m19 * l15 * u15 * u15 * k447 - m19 * l14 * u14 * u14 * k443
-                - m19 * l18 * u18 * u18 * k457));
-    rhs[20] = -(m20 * l20
-        * ((l8 * u8 * u8 * k388 + l2 * u2 * u2 * k305 + l17 * u17 * u17 * k455
-            + l11 * u11 * u11 * k420 + l19 * u19 * u19 * k458 + l10 * u10 * u10 * k413
-            + l13 * u13 * u13 * k437 + l9 * u9 * u9 * k403 + l5 * u5 * u5 * k353
-            + g * k77 + l4 * u4 * u4 * k338 + l3 * u3 * u3 * k322 + l1 * u1 * u1 * k283
-            + l15 * u15 * u15 * k448 + l6 * u6 * u6 * k365 + l18 * u18 * u18 * k456)
-            + (l12 * u12 * u12 * k430 + l16 * u16 * u16 * k450 + l7 * u7 * u7 * k378
-                + l14 * u14 * u14 * k441)));
+        * ((-(k645 * k441) - k666 * k421 - k700 * k338 - k435 * k591 - k309 * k609
+            - k394 * k674 - k283 * k690 - k666 * k398 - k634 * k399 - m19 * k703
+            - k649 * k298 - m20 * k704 - k362 * k599 - k682 * k392 - k437 * k574
+            + k404 * k705)
+            + (-(m20 * k706) - k400 * k697 - k343 * k674 - k682 * k424 - m19 * k704
+                - k541 * k352 - k511 * k359 - k339 * k559 - k511 * k306 - k599 * k412
+                - k358 * k591 - k423 * k697 - k649 * k386 - k372 * k559 - k351 * k690
+                - k426 * k609)
+            + (-(k541 * k300) - k434 * k634 - m20 * k703 - k291 * k700 - m19 * k706
+                - k296 * k574 - k645 * k305));
+    rhs[20] = -(k76
+        * ((k691 * k282 + k616 * k308 + k290 * k702 + k292 * k676 + k576 * k276
+            + k683 * k327 + k303 * k705 + k278 * k479 + g * k78 + k284 * k607
+            + k318 * k631 + k274 * k646 + k502 * k286 + k280 * k590 + k288 * k667
+            + k299 * k538) + (k651 * k297 + k294 * k558 + k272 * k521 + k694 * k270)));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -3101,1981 +2602,1020 @@ pub fn energy(
     let l19 = p[39];
     let l20 = p[40];
     let g = p[41];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q5);
-    let (k4, k5) = ::libm::sincos(q13);
-    let (k6, k7) = ::libm::sincos(q11);
-    let (k8, k9) = ::libm::sincos(q4);
-    let (k10, k11) = ::libm::sincos(q14);
-    let (k12, k13) = ::libm::sincos(q16);
-    let (k14, k15) = ::libm::sincos(q1);
-    let (k16, k17) = ::libm::sincos(q6);
-    let (k18, k19) = ::libm::sincos(q8);
-    let (k20, k21) = ::libm::sincos(q3);
-    let (k22, k23) = ::libm::sincos(q9);
-    let (k24, k25) = ::libm::sincos(q18);
-    let (k26, k27) = ::libm::sincos(q17);
-    let (k28, k29) = ::libm::sincos(q10);
-    let (k30, k31) = ::libm::sincos(q7);
-    let (k32, k33) = ::libm::sincos(q15);
-    let (k34, k35) = ::libm::sincos(q12);
-    let (k36, k37) = ::libm::sincos(q19);
-    let (k38, k39) = ::libm::sincos(q20);
-    out[0] = (m18 * l2 * l5 * u2 * u5 * k1 * k3 + m18 * l11 * l13 * u11 * u13 * k5 * k7
-        + m19 * l4 * l14 * u4 * u14 * k9 * k11 - m17 * l2 * u0 * u2 * k0
-        + 0.5 * m12 * l4 * l4 * u4 * u4 - m16 * l16 * u0 * u16 * k12
-        - m11 * l1 * u0 * u1 * k14 + m18 * l1 * l16 * u1 * u16 * k12 * k14
-        + m10 * l2 * l6 * u2 * u6 * k16 * k0 + m19 * l4 * l8 * u4 * u8 * k19 * k9
-        + m13 * l1 * l3 * u1 * u3 * k21 * k15 + m15 * l9 * l11 * u9 * u11 * k6 * k22
-        + m20 * l2 * l14 * u2 * u14 * k0 * k10 + m20 * l14 * l18 * u14 * u18 * k24 * k10
-        + m20 * l3 * l17 * u3 * u17 * k20 * k26 - m12 * l10 * u0 * u10 * k28)
-        + (m7 * l3 * l4 * u3 * u4 * k21 * k9 + m20 * l7 * l15 * u7 * u15 * k30 * k32
-            + m8 * l1 * l3 * u1 * u3 * k20 * k14 + m9 * l2 * l7 * u2 * u7 * k30 * k0
-            + m7 * l1 * l2 * u1 * u2 * k0 * k14 + m19 * l14 * l17 * u14 * u17 * k27 * k11
-            + m9 * l6 * l9 * u6 * u9 * k23 * k17 + m8 * l4 * l5 * u4 * u5 * k3 * k9
-            + m12 * l1 * l4 * u1 * u4 * k14 * k8 + m20 * l6 * l10 * u6 * u10 * k17 * k29
-            - m14 * l14 * u0 * u14 * k10 + m16 * l10 * l16 * u10 * u16 * k12 * k28
-            + m19 * l3 * l18 * u3 * u18 * k21 * k25 + m7 * l1 * l7 * u1 * u7 * k31 * k15
-            + m19 * l2 * l18 * u2 * u18 * k0 * k24 + m18 * l5 * l7 * u5 * u7 * k30 * k2)
-        + (m19 * l2 * l8 * u2 * u8 * k1 * k19 + m16 * l2 * l12 * u2 * u12 * k0 * k34
-            + m20 * l4 * l14 * u4 * u14 * k9 * k11
-            + m18 * l3 * l15 * u3 * u15 * k20 * k32
-            + m17 * l3 * l10 * u3 * u10 * k21 * k29
-            + m19 * l10 * l18 * u10 * u18 * k25 * k29
-            + m16 * l9 * l14 * u9 * u14 * k23 * k11
-            + m10 * l1 * l10 * u1 * u10 * k28 * k14 + m9 * l7 * l9 * u7 * u9 * k30 * k22
-            + m20 * l1 * l13 * u1 * u13 * k5 * k15
-            + m15 * l12 * l13 * u12 * u13 * k5 * k35
-            + m17 * l1 * l10 * u1 * u10 * k28 * k14
-            + m13 * l1 * l10 * u1 * u10 * k28 * k14 + m20 * l2 * l7 * u2 * u7 * k1 * k31
-            + m13 * l6 * l13 * u6 * u13 * k5 * k17
-            + m20 * l10 * l15 * u10 * u15 * k33 * k29)
-        + (m11 * l1 * l3 * u1 * u3 * k21 * k15 + m6 * l3 * l6 * u3 * u6 * k21 * k17
-            + m18 * l7 * l13 * u7 * u13 * k30 * k4
-            + m17 * l6 * l15 * u6 * u15 * k17 * k33 + m17 * l1 * l5 * u1 * u5 * k3 * k15
-            + m15 * l4 * l13 * u4 * u13 * k4 * k8 + m20 * l1 * l14 * u1 * u14 * k11 * k15
-            + m18 * l1 * l10 * u1 * u10 * k15 * k29
-            + m20 * l10 * l18 * u10 * u18 * k25 * k29
-            + m19 * l3 * l8 * u3 * u8 * k21 * k19 + m20 * l5 * l11 * u5 * u11 * k3 * k7
-            + 0.5 * m16 * l16 * l16 * u16 * u16 + m18 * l10 * l17 * u10 * u17 * k27 * k29
-            + m15 * l14 * l15 * u14 * u15 * k32 * k10 + m11 * l2 * l5 * u2 * u5 * k0 * k2
-            + 0.5 * m20 * u0 * u0)
-        + (m10 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l13 * l19 * u13 * u19 * k5 * k37
-            + m20 * l11 * l20 * u11 * u20 * k6 * k38
-            + m20 * l12 * l15 * u12 * u15 * k34 * k32
-            + m15 * l5 * l8 * u5 * u8 * k2 * k18 + m12 * l2 * l9 * u2 * u9 * k23 * k1
-            + m12 * l3 * l11 * u3 * u11 * k6 * k20
-            + m18 * l13 * l14 * u13 * u14 * k4 * k10 + m8 * l1 * l8 * u1 * u8 * k19 * k15
-            + m18 * l4 * l18 * u4 * u18 * k9 * k25
-            + m18 * l12 * l13 * u12 * u13 * k5 * k35 + m4 * l1 * l2 * u1 * u2 * k1 * k15
-            + m13 * l11 * l13 * u11 * u13 * k6 * k4
-            + m15 * l1 * l13 * u1 * u13 * k4 * k14 - m9 * l2 * u0 * u2 * k0
-            + m15 * l12 * l15 * u12 * u15 * k35 * k33)
-        + (m18 * l14 * l15 * u14 * u15 * k32 * k10 + m20 * l5 * l10 * u5 * u10 * k28 * k2
-            - m18 * l4 * u0 * u4 * k8 + m20 * l9 * l17 * u9 * u17 * k26 * k22
-            + m16 * l1 * l8 * u1 * u8 * k19 * k15 + m16 * l2 * l9 * u2 * u9 * k23 * k1
-            + m18 * l4 * l13 * u4 * u13 * k4 * k8 - m17 * l14 * u0 * u14 * k10
-            + m15 * l5 * l10 * u5 * u10 * k28 * k2 - m6 * l2 * u0 * u2 * k0
-            + m15 * l4 * l9 * u4 * u9 * k23 * k9 + m18 * l7 * l17 * u7 * u17 * k30 * k26
-            + m10 * l8 * l10 * u8 * u10 * k28 * k18
-            + m15 * l8 * l10 * u8 * u10 * k28 * k18 + m13 * l5 * l8 * u5 * u8 * k19 * k3
-            + 0.5 * m10 * u0 * u0)
-        + (-(m2 * l1 * u0 * u1 * k14) + m7 * l2 * l5 * u2 * u5 * k1 * k3
-            - m8 * l7 * u0 * u7 * k30 + m19 * l11 * l13 * u11 * u13 * k6 * k4
-            + 0.5 * m8 * u0 * u0 + m12 * l5 * l11 * u5 * u11 * k3 * k7
-            + m14 * l2 * l13 * u2 * u13 * k4 * k0 + m10 * l1 * l7 * u1 * u7 * k31 * k15
-            + m18 * l5 * l17 * u5 * u17 * k26 * k2 + m17 * l9 * l11 * u9 * u11 * k6 * k22
-            + m7 * l2 * l7 * u2 * u7 * k1 * k31 + m9 * l1 * l8 * u1 * u8 * k14 * k18
-            + m17 * l3 * l17 * u3 * u17 * k21 * k27
-            + m13 * l2 * l10 * u2 * u10 * k1 * k29 - m10 * l10 * u0 * u10 * k28
-            + m16 * l4 * l14 * u4 * u14 * k8 * k10)
-        + (m18 * l6 * l16 * u6 * u16 * k16 * k12 + m20 * l13 * l17 * u13 * u17 * k4 * k26
-            + m9 * l1 * l5 * u1 * u5 * k14 * k2 - m9 * l1 * u0 * u1 * k14
-            + m19 * l8 * l10 * u8 * u10 * k19 * k29
-            + m17 * l6 * l12 * u6 * u12 * k16 * k34 + m4 * l1 * l3 * u1 * u3 * k20 * k14
-            + m15 * l3 * l7 * u3 * u7 * k21 * k31 + m15 * l6 * l14 * u6 * u14 * k16 * k10
-            + m17 * l2 * l16 * u2 * u16 * k1 * k13 + 0.5 * m5 * l4 * l4 * u4 * u4
-            + m19 * l13 * l19 * u13 * u19 * k5 * k37
-            + m18 * l10 * l11 * u10 * u11 * k6 * k28
-            + m13 * l5 * l13 * u5 * u13 * k3 * k5 - m16 * l13 * u0 * u13 * k4
-            + m4 * l3 * l4 * u3 * u4 * k21 * k9)
-        + (m18 * l4 * l11 * u4 * u11 * k9 * k7 + m14 * l1 * l4 * u1 * u4 * k14 * k8
-            + m12 * l1 * l9 * u1 * u9 * k23 * k15 + m7 * l5 * l6 * u5 * u6 * k16 * k2
-            + m11 * l4 * l6 * u4 * u6 * k16 * k8 + m13 * l7 * l13 * u7 * u13 * k31 * k5
-            + m16 * l2 * l16 * u2 * u16 * k1 * k13 + m15 * l4 * l10 * u4 * u10 * k9 * k29
-            + m9 * l3 * l4 * u3 * u4 * k20 * k8 + m16 * l6 * l12 * u6 * u12 * k16 * k34
-            - m16 * l11 * u0 * u11 * k6 + m20 * l1 * l20 * u1 * u20 * k39 * k15
-            - m17 * l4 * u0 * u4 * k8 + m14 * l2 * l12 * u2 * u12 * k0 * k34
-            + m5 * l2 * l5 * u2 * u5 * k1 * k3 + m7 * l4 * l7 * u4 * u7 * k30 * k8)
-        + (m16 * l13 * l15 * u13 * u15 * k4 * k32 + m12 * l2 * l7 * u2 * u7 * k1 * k31
-            + m20 * l3 * l14 * u3 * u14 * k21 * k11 + m15 * l6 * l8 * u6 * u8 * k19 * k17
-            + m18 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l9 * l11 * u9 * u11 * k23 * k7
-            - m18 * l10 * u0 * u10 * k28 + m20 * l8 * l14 * u8 * u14 * k18 * k10
-            + m20 * l7 * l10 * u7 * u10 * k30 * k28
-            + m18 * l4 * l17 * u4 * u17 * k26 * k8 + m15 * l5 * l10 * u5 * u10 * k3 * k29
-            + m9 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l4 * l10 * u4 * u10 * k9 * k29
-            + m15 * l11 * l15 * u11 * u15 * k6 * k32
-            + m14 * l5 * l11 * u5 * u11 * k6 * k2 - m20 * l1 * u0 * u1 * k14)
-        + (m20 * l3 * l10 * u3 * u10 * k20 * k28 + m20 * l1 * l16 * u1 * u16 * k13 * k15
-            + m12 * l1 * l11 * u1 * u11 * k6 * k14 + m17 * l1 * l8 * u1 * u8 * k19 * k15
-            + m15 * l4 * l5 * u4 * u5 * k8 * k2 + m18 * l2 * l14 * u2 * u14 * k1 * k11
-            - m1 * l1 * u0 * u1 * k14 + m19 * l6 * l17 * u6 * u17 * k27 * k17
-            + m19 * l8 * l15 * u8 * u15 * k19 * k33
-            + m15 * l13 * l14 * u13 * u14 * k4 * k10 + m13 * l4 * l6 * u4 * u6 * k17 * k9
-            + m20 * l2 * l13 * u2 * u13 * k1 * k5 + m20 * l2 * l18 * u2 * u18 * k0 * k24
-            + m17 * l4 * l10 * u4 * u10 * k28 * k8
-            + m20 * l19 * l20 * u19 * u20 * k37 * k39
-            + m19 * l8 * l10 * u8 * u10 * k28 * k18)
-        + (m12 * l6 * l11 * u6 * u11 * k17 * k7 + m17 * l11 * l16 * u11 * u16 * k13 * k7
-            + m16 * l10 * l15 * u10 * u15 * k33 * k29
-            + m17 * l15 * l17 * u15 * u17 * k27 * k33
-            + m14 * l2 * l11 * u2 * u11 * k1 * k7 + m11 * l3 * l4 * u3 * u4 * k20 * k8
-            + 0.5 * m20 * l16 * l16 * u16 * u16 + m15 * l1 * l12 * u1 * u12 * k34 * k14
-            + m19 * l10 * l12 * u10 * u12 * k34 * k28
-            + m19 * l16 * l17 * u16 * u17 * k12 * k26
-            + m14 * l1 * l8 * u1 * u8 * k19 * k15
-            + m16 * l14 * l16 * u14 * u16 * k12 * k10
-            + m19 * l2 * l16 * u2 * u16 * k1 * k13 + m12 * l2 * l9 * u2 * u9 * k0 * k22
-            - m10 * l7 * u0 * u7 * k30 + m15 * l5 * l7 * u5 * u7 * k30 * k2)
-        + (m2 * l1 * l2 * u1 * u2 * k0 * k14 + 0.5 * m17 * l8 * l8 * u8 * u8
-            + 0.5 * m20 * l15 * l15 * u15 * u15 - m20 * l18 * u0 * u18 * k24
-            + m20 * l1 * l7 * u1 * u7 * k31 * k15 + m19 * l3 * l16 * u3 * u16 * k20 * k12
-            + m8 * l7 * l8 * u7 * u8 * k19 * k31 + m15 * l2 * l14 * u2 * u14 * k0 * k10
-            + m18 * l5 * l18 * u5 * u18 * k3 * k25 + m7 * l1 * l5 * u1 * u5 * k14 * k2
-            + m18 * l12 * l16 * u12 * u16 * k34 * k12
-            + m20 * l17 * l19 * u17 * u19 * k27 * k37
-            + m20 * l1 * l2 * u1 * u2 * k0 * k14 + 0.5 * m15 * l4 * l4 * u4 * u4
-            + m19 * l2 * l6 * u2 * u6 * k1 * k17
-            + m14 * l10 * l12 * u10 * u12 * k34 * k28)
-        + (0.5 * m13 * u0 * u0 + m17 * l2 * l17 * u2 * u17 * k1 * k27
-            + m14 * l7 * l12 * u7 * u12 * k31 * k35 + 0.5 * m11 * l4 * l4 * u4 * u4
-            + m20 * l9 * l18 * u9 * u18 * k23 * k25 + m15 * l2 * l8 * u2 * u8 * k0 * k18
-            - m5 * l5 * u0 * u5 * k2 + m14 * l3 * l6 * u3 * u6 * k16 * k20
-            + m17 * l4 * l16 * u4 * u16 * k12 * k8 + m16 * l8 * l13 * u8 * u13 * k4 * k18
-            + m12 * l2 * l6 * u2 * u6 * k16 * k0 + m20 * l5 * l6 * u5 * u6 * k3 * k17
-            + m13 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l4 * l8 * u4 * u8 * k19 * k9
-            - m12 * l4 * u0 * u4 * k8 + m20 * l11 * l19 * u11 * u19 * k37 * k7)
-        + (m19 * l6 * l10 * u6 * u10 * k16 * k28 + m6 * l4 * l6 * u4 * u6 * k17 * k9
-            + m16 * l3 * l4 * u3 * u4 * k21 * k9 + m13 * l5 * l13 * u5 * u13 * k4 * k2
-            + m19 * l11 * l15 * u11 * u15 * k6 * k32
-            + m12 * l8 * l12 * u8 * u12 * k34 * k18
-            + m12 * l8 * l10 * u8 * u10 * k28 * k18 + m14 * l2 * l4 * u2 * u4 * k1 * k9
-            + m13 * l2 * l8 * u2 * u8 * k0 * k18 + m13 * l5 * l6 * u5 * u6 * k16 * k2
-            + m11 * l9 * l10 * u9 * u10 * k23 * k29 + m14 * l7 * l9 * u7 * u9 * k30 * k22
-            - m18 * l12 * u0 * u12 * k34 + m20 * l3 * l20 * u3 * u20 * k21 * k39
-            + m19 * l6 * l7 * u6 * u7 * k16 * k30
-            + m18 * l1 * l14 * u1 * u14 * k11 * k15)
-        + (m20 * l1 * l5 * u1 * u5 * k3 * k15 + m19 * l8 * l9 * u8 * u9 * k23 * k19
-            + m19 * l8 * l19 * u8 * u19 * k36 * k18 + m8 * l2 * l3 * u2 * u3 * k21 * k1
-            + m7 * l5 * l7 * u5 * u7 * k30 * k2 + m20 * l7 * l14 * u7 * u14 * k30 * k10
-            + m16 * l9 * l12 * u9 * u12 * k23 * k35
-            + m16 * l1 * l14 * u1 * u14 * k11 * k15
-            + m14 * l1 * l10 * u1 * u10 * k28 * k14 + m19 * l1 * l5 * u1 * u5 * k3 * k15
-            + m20 * l2 * l15 * u2 * u15 * k1 * k33 + m11 * l2 * l3 * u2 * u3 * k21 * k1
-            + 0.5 * m15 * l2 * l2 * u2 * u2 + m14 * l4 * l8 * u4 * u8 * k19 * k9
-            + m6 * l1 * l2 * u1 * u2 * k1 * k15 + m20 * l8 * l20 * u8 * u20 * k38 * k18)
-        + (m18 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l5 * l20 * u5 * u20 * k38 * k2
-            + 0.5 * m16 * l14 * l14 * u14 * u14 + m4 * l1 * l4 * u1 * u4 * k14 * k8
-            + m18 * l13 * l16 * u13 * u16 * k5 * k13
-            + m19 * l8 * l13 * u8 * u13 * k4 * k18 - m12 * l6 * u0 * u6 * k16
-            + m11 * l2 * l11 * u2 * u11 * k1 * k7 - m17 * l11 * u0 * u11 * k6
-            + m19 * l4 * l15 * u4 * u15 * k32 * k8 + m15 * l2 * l14 * u2 * u14 * k1 * k11
-            + m17 * l13 * l15 * u13 * u15 * k4 * k32 + 0.5 * m7 * l3 * l3 * u3 * u3
-            + m20 * l7 * l13 * u7 * u13 * k31 * k5
-            + m18 * l9 * l15 * u9 * u15 * k32 * k22
-            + m16 * l10 * l16 * u10 * u16 * k13 * k29)
-        + (m16 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m13 * l7 * l7 * u7 * u7
-            + m17 * l5 * l9 * u5 * u9 * k22 * k2 + m20 * l13 * l18 * u13 * u18 * k4 * k24
-            + m5 * l1 * l3 * u1 * u3 * k20 * k14 + m17 * l3 * l16 * u3 * u16 * k21 * k13
-            + m10 * l7 * l10 * u7 * u10 * k30 * k28
-            + m14 * l9 * l11 * u9 * u11 * k23 * k7 + m12 * l1 * l6 * u1 * u6 * k16 * k14
-            + m11 * l1 * l4 * u1 * u4 * k14 * k8 + m16 * l8 * l9 * u8 * u9 * k22 * k18
-            + m17 * l1 * l12 * u1 * u12 * k35 * k15
-            + m15 * l3 * l10 * u3 * u10 * k21 * k29
-            + m20 * l1 * l19 * u1 * u19 * k36 * k14 + m4 * l3 * l4 * u3 * u4 * k20 * k8
-            + m18 * l4 * l12 * u4 * u12 * k35 * k9)
-        + (m20 * l1 * l11 * u1 * u11 * k7 * k15 + m16 * l4 * l16 * u4 * u16 * k13 * k9
-            + m12 * l6 * l8 * u6 * u8 * k19 * k17 + m18 * l9 * l18 * u9 * u18 * k23 * k25
-            + m8 * l1 * l7 * u1 * u7 * k30 * k14 + m13 * l8 * l12 * u8 * u12 * k34 * k18
-            - m15 * l11 * u0 * u11 * k6 + m15 * l1 * l9 * u1 * u9 * k23 * k15
-            + m11 * l6 * l7 * u6 * u7 * k31 * k17 + 0.5 * m7 * l2 * l2 * u2 * u2
-            + m14 * l2 * l9 * u2 * u9 * k0 * k22 - m18 * l13 * u0 * u13 * k4
-            + m14 * l5 * l10 * u5 * u10 * k28 * k2
-            + m18 * l11 * l17 * u11 * u17 * k6 * k26
-            + m15 * l1 * l13 * u1 * u13 * k5 * k15 + m14 * l2 * l7 * u2 * u7 * k30 * k0)
-        + (m13 * l3 * l6 * u3 * u6 * k16 * k20 + 0.5 * m9 * l1 * l1 * u1 * u1
-            + m19 * l1 * l17 * u1 * u17 * k14 * k26
-            + m20 * l17 * l19 * u17 * u19 * k36 * k26
-            + m19 * l3 * l16 * u3 * u16 * k21 * k13
-            + m17 * l14 * l16 * u14 * u16 * k12 * k10 + m17 * l4 * l5 * u4 * u5 * k8 * k2
-            + m8 * l3 * l8 * u3 * u8 * k21 * k19
-            + m17 * l10 * l16 * u10 * u16 * k12 * k28 + m3 * l1 * l2 * u1 * u2 * k0 * k14
-            + m19 * l4 * l16 * u4 * u16 * k13 * k9 + 0.5 * m14 * l6 * l6 * u6 * u6
-            + 0.5 * m12 * l11 * l11 * u11 * u11 + m18 * l17 * l18 * u17 * u18 * k24 * k26
-            + 0.5 * m14 * l1 * l1 * u1 * u1 + m11 * l7 * l11 * u7 * u11 * k6 * k30)
-        + (m14 * l6 * l14 * u6 * u14 * k16 * k10 + m20 * l5 * l13 * u5 * u13 * k3 * k5
-            + m18 * l10 * l13 * u10 * u13 * k4 * k28 + m13 * l2 * l9 * u2 * u9 * k23 * k1
-            + m8 * l2 * l7 * u2 * u7 * k1 * k31 + m7 * l4 * l5 * u4 * u5 * k8 * k2
-            + m20 * l2 * l5 * u2 * u5 * k0 * k2 + m5 * l1 * l5 * u1 * u5 * k14 * k2
-            - m8 * l3 * u0 * u3 * k20 + 0.5 * m16 * l4 * l4 * u4 * u4
-            + m15 * l11 * l13 * u11 * u13 * k6 * k4
-            + m16 * l12 * l14 * u12 * u14 * k35 * k11
-            + m15 * l2 * l15 * u2 * u15 * k0 * k32 + m20 * l8 * l11 * u8 * u11 * k19 * k7
-            + 0.5 * m13 * l1 * l1 * u1 * u1 + m14 * l2 * l10 * u2 * u10 * k0 * k28)
-        + (m9 * l3 * l4 * u3 * u4 * k21 * k9 + m13 * l9 * l10 * u9 * u10 * k28 * k22
-            + m20 * l10 * l15 * u10 * u15 * k32 * k28
-            + m19 * l3 * l6 * u3 * u6 * k16 * k20 - m18 * l7 * u0 * u7 * k30
-            + m19 * l17 * l19 * u17 * u19 * k36 * k26
-            + m19 * l3 * l6 * u3 * u6 * k21 * k17 + m15 * l8 * l11 * u8 * u11 * k19 * k7
-            + m15 * l8 * l12 * u8 * u12 * k34 * k18 + m18 * l1 * l5 * u1 * u5 * k14 * k2
-            + m10 * l2 * l7 * u2 * u7 * k30 * k0 + m12 * l1 * l11 * u1 * u11 * k7 * k15
-            + m8 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l3 * l9 * u3 * u9 * k23 * k21
-            - m12 * l8 * u0 * u8 * k18 + m18 * l10 * l11 * u10 * u11 * k7 * k29)
-        + (m20 * l1 * l11 * u1 * u11 * k6 * k14 + m18 * l16 * l18 * u16 * u18 * k12 * k24
-            + m19 * l11 * l16 * u11 * u16 * k13 * k7
-            + m17 * l7 * l16 * u7 * u16 * k30 * k12 + m9 * l3 * l6 * u3 * u6 * k21 * k17
-            + 0.5 * m20 * l14 * l14 * u14 * u14 + m17 * l1 * l13 * u1 * u13 * k4 * k14
-            - m2 * l2 * u0 * u2 * k0 + m15 * l1 * l6 * u1 * u6 * k16 * k14
-            + m15 * l9 * l13 * u9 * u13 * k4 * k22 + m20 * l4 * l10 * u4 * u10 * k9 * k29
-            + m13 * l3 * l13 * u3 * u13 * k21 * k5 + m5 * l1 * l5 * u1 * u5 * k3 * k15
-            + m17 * l1 * l12 * u1 * u12 * k34 * k14 + m20 * l1 * l9 * u1 * u9 * k14 * k22
-            + m13 * l3 * l9 * u3 * u9 * k20 * k22)
-        + (m11 * l2 * l9 * u2 * u9 * k23 * k1 + m6 * l4 * l5 * u4 * u5 * k3 * k9
-            + m15 * l4 * l12 * u4 * u12 * k35 * k9
-            + m10 * l3 * l10 * u3 * u10 * k21 * k29
-            + m19 * l6 * l12 * u6 * u12 * k16 * k34 + m8 * l6 * l7 * u6 * u7 * k31 * k17
-            + m13 * l7 * l12 * u7 * u12 * k31 * k35 + m8 * l5 * l6 * u5 * u6 * k3 * k17
-            + m16 * l2 * l13 * u2 * u13 * k4 * k0 + m19 * l7 * l18 * u7 * u18 * k30 * k24
-            + m14 * l3 * l11 * u3 * u11 * k6 * k20 + m16 * l2 * l15 * u2 * u15 * k0 * k32
-            + m17 * l8 * l10 * u8 * u10 * k28 * k18
-            + m17 * l8 * l15 * u8 * u15 * k19 * k33 + m10 * l3 * l6 * u3 * u6 * k16 * k20
-            + m20 * l2 * l17 * u2 * u17 * k0 * k26)
-        + (m20 * l8 * l9 * u8 * u9 * k23 * k19 + m20 * l14 * l20 * u14 * u20 * k11 * k39
-            + m13 * l7 * l13 * u7 * u13 * k30 * k4 + 0.5 * m6 * l1 * l1 * u1 * u1
-            + m20 * l12 * l20 * u12 * u20 * k35 * k39
-            + m20 * l15 * l17 * u15 * u17 * k32 * k26
-            + m15 * l2 * l3 * u2 * u3 * k21 * k1 + m19 * l1 * l2 * u1 * u2 * k0 * k14
-            + m10 * l7 * l10 * u7 * u10 * k31 * k29
-            + m18 * l2 * l16 * u2 * u16 * k0 * k12 + m15 * l2 * l12 * u2 * u12 * k1 * k35
-            + m6 * l4 * l6 * u4 * u6 * k16 * k8 + 0.5 * m18 * l9 * l9 * u9 * u9
-            + m16 * l12 * l15 * u12 * u15 * k35 * k33
-            + m18 * l14 * l17 * u14 * u17 * k26 * k10
-            + m17 * l6 * l10 * u6 * u10 * k16 * k28)
-        + (m17 * l14 * l16 * u14 * u16 * k13 * k11 + m13 * l5 * l6 * u5 * u6 * k3 * k17
-            + m20 * l3 * l4 * u3 * u4 * k21 * k9 + m18 * l6 * l8 * u6 * u8 * k19 * k17
-            + m8 * l4 * l5 * u4 * u5 * k8 * k2 + m6 * l4 * l5 * u4 * u5 * k8 * k2
-            + m10 * l2 * l8 * u2 * u8 * k1 * k19 + m15 * l3 * l6 * u3 * u6 * k16 * k20
-            + 0.5 * m18 * l3 * l3 * u3 * u3 + m20 * l10 * l12 * u10 * u12 * k35 * k29
-            + m16 * l12 * l16 * u12 * u16 * k13 * k35
-            + m17 * l6 * l13 * u6 * u13 * k16 * k4 + m6 * l3 * l6 * u3 * u6 * k16 * k20
-            + m15 * l3 * l14 * u3 * u14 * k20 * k10
-            + m17 * l9 * l12 * u9 * u12 * k34 * k22
-            + m19 * l9 * l16 * u9 * u16 * k23 * k13)
-        + (m16 * l5 * l11 * u5 * u11 * k3 * k7 + m19 * l11 * l17 * u11 * u17 * k6 * k26
-            + m19 * l3 * l11 * u3 * u11 * k21 * k7 - m11 * l8 * u0 * u8 * k18
-            + m20 * l14 * l15 * u14 * u15 * k11 * k33
-            + m18 * l5 * l8 * u5 * u8 * k19 * k3 + m18 * l2 * l9 * u2 * u9 * k0 * k22
-            + m15 * l4 * l9 * u4 * u9 * k22 * k8 - m20 * l17 * u0 * u17 * k26
-            + m20 * l1 * l8 * u1 * u8 * k19 * k15 + m10 * l1 * l4 * u1 * u4 * k9 * k15
-            + m7 * l6 * l7 * u6 * u7 * k16 * k30 + m13 * l10 * l13 * u10 * u13 * k4 * k28
-            + m20 * l6 * l13 * u6 * u13 * k5 * k17 + m16 * l1 * l7 * u1 * u7 * k31 * k15
-            + m13 * l1 * l8 * u1 * u8 * k14 * k18)
-        + (m15 * l5 * l12 * u5 * u12 * k3 * k35 + m20 * l8 * l17 * u8 * u17 * k19 * k27
-            - m20 * l11 * u0 * u11 * k6 + m15 * l4 * l7 * u4 * u7 * k31 * k9
-            + m20 * l1 * l10 * u1 * u10 * k28 * k14 + m20 * l4 * l6 * u4 * u6 * k16 * k8
-            + m20 * l6 * l19 * u6 * u19 * k36 * k16
-            + m20 * l13 * l20 * u13 * u20 * k5 * k39 + m8 * l1 * l4 * u1 * u4 * k9 * k15
-            + m15 * l5 * l14 * u5 * u14 * k2 * k10 + m11 * l4 * l7 * u4 * u7 * k31 * k9
-            + 0.5 * m6 * l2 * l2 * u2 * u2 + m17 * l13 * l17 * u13 * u17 * k4 * k26
-            + m14 * l5 * l6 * u5 * u6 * k16 * k2 + m15 * l8 * l13 * u8 * u13 * k19 * k5
-            + m17 * l4 * l6 * u4 * u6 * k17 * k9)
-        + (m18 * l13 * l16 * u13 * u16 * k4 * k12 + m19 * l2 * l19 * u2 * u19 * k36 * k0
-            + m12 * l5 * l10 * u5 * u10 * k3 * k29
-            + m13 * l9 * l12 * u9 * u12 * k23 * k35
-            + m18 * l13 * l18 * u13 * u18 * k5 * k25 + m10 * l5 * l9 * u5 * u9 * k22 * k2
-            + m13 * l2 * l4 * u2 * u4 * k0 * k8 + m10 * l3 * l5 * u3 * u5 * k20 * k2
-            + m10 * l3 * l8 * u3 * u8 * k20 * k18 + m16 * l8 * l9 * u8 * u9 * k23 * k19
-            + m3 * l2 * l3 * u2 * u3 * k0 * k20 + m17 * l11 * l14 * u11 * u14 * k11 * k7
-            + m20 * l5 * l18 * u5 * u18 * k3 * k25
-            + m20 * l3 * l15 * u3 * u15 * k20 * k32 + m16 * l2 * l11 * u2 * u11 * k1 * k7
-            + m8 * l1 * l5 * u1 * u5 * k3 * k15)
-        + (m20 * l5 * l12 * u5 * u12 * k34 * k2 + m20 * l7 * l14 * u7 * u14 * k31 * k11
-            + m17 * l3 * l17 * u3 * u17 * k20 * k26 + m16 * l6 * l7 * u6 * u7 * k31 * k17
-            + m15 * l10 * l15 * u10 * u15 * k33 * k29
-            + m20 * l16 * l18 * u16 * u18 * k12 * k24
-            + m19 * l6 * l11 * u6 * u11 * k17 * k7 + m14 * l2 * l6 * u2 * u6 * k1 * k17
-            + m12 * l4 * l9 * u4 * u9 * k23 * k9 + m14 * l2 * l11 * u2 * u11 * k6 * k0
-            - m17 * l9 * u0 * u9 * k22 + m16 * l5 * l6 * u5 * u6 * k3 * k17
-            + m19 * l8 * l14 * u8 * u14 * k19 * k11 + m10 * l8 * l9 * u8 * u9 * k22 * k18
-            + m12 * l4 * l11 * u4 * u11 * k9 * k7 + 0.5 * m16 * l5 * l5 * u5 * u5)
-        + (m18 * l15 * l16 * u15 * u16 * k32 * k12
-            + m19 * l10 * l13 * u10 * u13 * k4 * k28
-            + m13 * l9 * l10 * u9 * u10 * k23 * k29 + 0.5 * m18 * l10 * l10 * u10 * u10
-            + m19 * l2 * l15 * u2 * u15 * k1 * k33
-            + m13 * l6 * l10 * u6 * u10 * k17 * k29
-            + m15 * l3 * l12 * u3 * u12 * k20 * k34
-            + m18 * l7 * l10 * u7 * u10 * k31 * k29 + m13 * l7 * l9 * u7 * u9 * k23 * k31
-            + m16 * l10 * l13 * u10 * u13 * k5 * k29 + m5 * l1 * l3 * u1 * u3 * k21 * k15
-            + m18 * l17 * l18 * u17 * u18 * k27 * k25
-            + m16 * l3 * l10 * u3 * u10 * k21 * k29
-            + m16 * l7 * l10 * u7 * u10 * k30 * k28 + m19 * l2 * l9 * u2 * u9 * k23 * k1
-            + m18 * l9 * l14 * u9 * u14 * k23 * k11)
-        + (m13 * l3 * l13 * u3 * u13 * k4 * k20 + m15 * l6 * l9 * u6 * u9 * k23 * k17
-            + m19 * l3 * l19 * u3 * u19 * k21 * k37 + m12 * l5 * l7 * u5 * u7 * k30 * k2
-            - m11 * l10 * u0 * u10 * k28 + m6 * l3 * l5 * u3 * u5 * k20 * k2
-            + m20 * l6 * l10 * u6 * u10 * k16 * k28 + m17 * l2 * l11 * u2 * u11 * k6 * k0
-            + m18 * l4 * l6 * u4 * u6 * k17 * k9 + m8 * l3 * l5 * u3 * u5 * k21 * k3
-            + m16 * l7 * l16 * u7 * u16 * k30 * k12 + m11 * l6 * l8 * u6 * u8 * k16 * k18
-            + m20 * l15 * l20 * u15 * u20 * k39 * k33 + m10 * l2 * l4 * u2 * u4 * k1 * k9
-            + m16 * l3 * l13 * u3 * u13 * k21 * k5 + m20 * l1 * l3 * u1 * u3 * k21 * k15)
-        + (m20 * l1 * l17 * u1 * u17 * k27 * k15
-            + m19 * l12 * l18 * u12 * u18 * k34 * k24
-            + m15 * l3 * l4 * u3 * u4 * k21 * k9 - m16 * l1 * u0 * u1 * k14
-            + m19 * l2 * l16 * u2 * u16 * k0 * k12 + m17 * l1 * l2 * u1 * u2 * k0 * k14
-            + m18 * l1 * l8 * u1 * u8 * k14 * k18 + m18 * l7 * l8 * u7 * u8 * k30 * k18
-            + m17 * l7 * l12 * u7 * u12 * k30 * k34
-            + m15 * l7 * l11 * u7 * u11 * k6 * k30 - m16 * l10 * u0 * u10 * k28
-            + m18 * l2 * l3 * u2 * u3 * k0 * k20 + 0.5 * m3 * l3 * l3 * u3 * u3
-            + m9 * l5 * l8 * u5 * u8 * k19 * k3 + m7 * l2 * l6 * u2 * u6 * k16 * k0
-            + 0.5 * m16 * l6 * l6 * u6 * u6)
-        + (-(m19 * l6 * u0 * u6 * k16) + m20 * l1 * l18 * u1 * u18 * k14 * k24
-            + m5 * l1 * l2 * u1 * u2 * k1 * k15 - m15 * l7 * u0 * u7 * k30
-            + 0.5 * m14 * l8 * l8 * u8 * u8 + m18 * l3 * l9 * u3 * u9 * k20 * k22
-            + m18 * l7 * l11 * u7 * u11 * k31 * k7 + m15 * l2 * l12 * u2 * u12 * k0 * k34
-            + m14 * l2 * l8 * u2 * u8 * k0 * k18 + m20 * l6 * l14 * u6 * u14 * k16 * k10
-            + m14 * l5 * l13 * u5 * u13 * k3 * k5 + m9 * l4 * l9 * u4 * u9 * k22 * k8
-            + m18 * l15 * l17 * u15 * u17 * k32 * k26
-            + m11 * l3 * l8 * u3 * u8 * k20 * k18 + m6 * l2 * l3 * u2 * u3 * k0 * k20
-            + m20 * l5 * l19 * u5 * u19 * k36 * k2)
-        + (m17 * l10 * l11 * u10 * u11 * k7 * k29 + m13 * l1 * l4 * u1 * u4 * k9 * k15
-            + m20 * l3 * l12 * u3 * u12 * k20 * k34 - m8 * l6 * u0 * u6 * k16
-            + m16 * l2 * l8 * u2 * u8 * k0 * k18 + m18 * l5 * l6 * u5 * u6 * k3 * k17
-            + m15 * l1 * l9 * u1 * u9 * k14 * k22 + m20 * l2 * l8 * u2 * u8 * k1 * k19
-            - m20 * l5 * u0 * u5 * k2 + m13 * l2 * l9 * u2 * u9 * k0 * k22
-            + m18 * l9 * l12 * u9 * u12 * k34 * k22 + m10 * l5 * l9 * u5 * u9 * k23 * k3
-            + m19 * l4 * l11 * u4 * u11 * k6 * k8 + m7 * l2 * l4 * u2 * u4 * k0 * k8
-            + m17 * l7 * l13 * u7 * u13 * k30 * k4
-            + m18 * l6 * l10 * u6 * u10 * k16 * k28)
-        + (-(m9 * l8 * u0 * u8 * k18) + m19 * l6 * l19 * u6 * u19 * k36 * k16
-            + m17 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m2 * u0 * u0
-            + m18 * l1 * l11 * u1 * u11 * k6 * k14 - m17 * l17 * u0 * u17 * k26
-            + m17 * l4 * l5 * u4 * u5 * k3 * k9 + m18 * l3 * l13 * u3 * u13 * k4 * k20
-            + 0.5 * m15 * l12 * l12 * u12 * u12 + m12 * l3 * l4 * u3 * u4 * k21 * k9
-            + m8 * l1 * l2 * u1 * u2 * k0 * k14 + m20 * l14 * l20 * u14 * u20 * k38 * k10
-            + m15 * l3 * l12 * u3 * u12 * k21 * k35
-            + m15 * l9 * l13 * u9 * u13 * k23 * k5
-            + m18 * l9 * l16 * u9 * u16 * k12 * k22 + m9 * l4 * l8 * u4 * u8 * k19 * k9)
-        + (m13 * l1 * l11 * u1 * u11 * k6 * k14 + m12 * l9 * l11 * u9 * u11 * k23 * k7
-            + m18 * l3 * l6 * u3 * u6 * k16 * k20 + m18 * l6 * l14 * u6 * u14 * k16 * k10
-            + m15 * l2 * l5 * u2 * u5 * k1 * k3 + m19 * l8 * l11 * u8 * u11 * k19 * k7
-            + m16 * l10 * l14 * u10 * u14 * k11 * k29
-            + m19 * l8 * l11 * u8 * u11 * k6 * k18 + m17 * l4 * l16 * u4 * u16 * k13 * k9
-            + m14 * l10 * l14 * u10 * u14 * k28 * k10
-            + m17 * l6 * l9 * u6 * u9 * k16 * k22 + m15 * l2 * l13 * u2 * u13 * k1 * k5
-            + m18 * l11 * l15 * u11 * u15 * k6 * k32 + 0.5 * m17 * l2 * l2 * u2 * u2
-            + m11 * l3 * l6 * u3 * u6 * k21 * k17
-            + m20 * l9 * l20 * u9 * u20 * k23 * k39)
-        + (m10 * l4 * l10 * u4 * u10 * k9 * k29 + m13 * l12 * l13 * u12 * u13 * k4 * k34
-            + m18 * l1 * l17 * u1 * u17 * k27 * k15
-            + m19 * l7 * l14 * u7 * u14 * k30 * k10
-            + m19 * l4 * l10 * u4 * u10 * k28 * k8 + 0.5 * m18 * l13 * l13 * u13 * u13
-            + m10 * l3 * l9 * u3 * u9 * k23 * k21 + m19 * l2 * l3 * u2 * u3 * k0 * k20
-            + 0.5 * m20 * l19 * l19 * u19 * u19 + m17 * l7 * l10 * u7 * u10 * k31 * k29
-            + m17 * l5 * l12 * u5 * u12 * k34 * k2 + m15 * l8 * l13 * u8 * u13 * k4 * k18
-            + m14 * l6 * l11 * u6 * u11 * k16 * k6 + m7 * l3 * l4 * u3 * u4 * k20 * k8
-            + m16 * l8 * l15 * u8 * u15 * k19 * k33
-            + m16 * l1 * l16 * u1 * u16 * k12 * k14)
-        + (m8 * l2 * l4 * u2 * u4 * k1 * k9 + m16 * l2 * l10 * u2 * u10 * k0 * k28
-            + m13 * l5 * l11 * u5 * u11 * k6 * k2 + m17 * l5 * l15 * u5 * u15 * k32 * k2
-            + m19 * l1 * l10 * u1 * u10 * k28 * k14 + m16 * l7 * l9 * u7 * u9 * k23 * k31
-            + m19 * l4 * l5 * u4 * u5 * k8 * k2 + m12 * l8 * l9 * u8 * u9 * k22 * k18
-            + m17 * l6 * l8 * u6 * u8 * k16 * k18 + m11 * l4 * l6 * u4 * u6 * k17 * k9
-            + m13 * l4 * l11 * u4 * u11 * k6 * k8 + m19 * l5 * l11 * u5 * u11 * k3 * k7
-            + 0.5 * m16 * l8 * l8 * u8 * u8 - m3 * l2 * u0 * u2 * k0
-            + m11 * l3 * l10 * u3 * u10 * k21 * k29
-            + m19 * l10 * l17 * u10 * u17 * k27 * k29)
-        + (m17 * l7 * l12 * u7 * u12 * k31 * k35 + m16 * l9 * l15 * u9 * u15 * k23 * k33
-            + m19 * l8 * l12 * u8 * u12 * k34 * k18 + m19 * l1 * l8 * u1 * u8 * k19 * k15
-            + m20 * l12 * l16 * u12 * u16 * k34 * k12
-            + m16 * l1 * l11 * u1 * u11 * k7 * k15 + m10 * l6 * l8 * u6 * u8 * k16 * k18
-            + m20 * l2 * l3 * u2 * u3 * k0 * k20 + m14 * l4 * l13 * u4 * u13 * k4 * k8
-            + m16 * l8 * l11 * u8 * u11 * k19 * k7
-            + m18 * l16 * l17 * u16 * u17 * k12 * k26 - m20 * l13 * u0 * u13 * k4
-            + m5 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l4 * l15 * u4 * u15 * k32 * k8
-            + m18 * l2 * l13 * u2 * u13 * k1 * k5 + m17 * l5 * l9 * u5 * u9 * k23 * k3)
-        + (m16 * l6 * l16 * u6 * u16 * k13 * k17 + m20 * l13 * l19 * u13 * u19 * k36 * k4
-            + m15 * l4 * l11 * u4 * u11 * k6 * k8 + m12 * l2 * l7 * u2 * u7 * k30 * k0
-            + m20 * l11 * l15 * u11 * u15 * k7 * k33 + m17 * l2 * l3 * u2 * u3 * k0 * k20
-            + m12 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l6 * l10 * u6 * u10 * k17 * k29
-            + m13 * l1 * l12 * u1 * u12 * k34 * k14
-            + m15 * l11 * l12 * u11 * u12 * k6 * k34
-            + m19 * l6 * l17 * u6 * u17 * k16 * k26
-            + m18 * l10 * l12 * u10 * u12 * k35 * k29
-            + m20 * l2 * l13 * u2 * u13 * k4 * k0 + 0.5 * m20 * l9 * l9 * u9 * u9
-            + m10 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l9 * l12 * u9 * u12 * k34 * k22)
-        + (-(m16 * l7 * u0 * u7 * k30) + m15 * l5 * l6 * u5 * u6 * k3 * k17
-            + m16 * l6 * l11 * u6 * u11 * k16 * k6 + m10 * l6 * l9 * u6 * u9 * k23 * k17
-            + m17 * l3 * l9 * u3 * u9 * k20 * k22 + m20 * l1 * l17 * u1 * u17 * k14 * k26
-            + m12 * l2 * l4 * u2 * u4 * k0 * k8 + m20 * l9 * l11 * u9 * u11 * k6 * k22
-            + m18 * l1 * l6 * u1 * u6 * k16 * k14 + m17 * l1 * l16 * u1 * u16 * k12 * k14
-            + m15 * l5 * l6 * u5 * u6 * k16 * k2 + m19 * l2 * l3 * u2 * u3 * k21 * k1
-            + m19 * l11 * l13 * u11 * u13 * k5 * k7
-            + m17 * l2 * l17 * u2 * u17 * k0 * k26 + m9 * l2 * l5 * u2 * u5 * k1 * k3
-            + 0.5 * m18 * l12 * l12 * u12 * u12)
-        + (m19 * l4 * l11 * u4 * u11 * k9 * k7 + m12 * l1 * l5 * u1 * u5 * k14 * k2
-            + m17 * l4 * l12 * u4 * u12 * k35 * k9 + m14 * l4 * l12 * u4 * u12 * k34 * k8
-            + m15 * l3 * l8 * u3 * u8 * k21 * k19 + m14 * l4 * l11 * u4 * u11 * k9 * k7
-            + m14 * l6 * l9 * u6 * u9 * k23 * k17 + m14 * l7 * l10 * u7 * u10 * k31 * k29
-            + m6 * l2 * l6 * u2 * u6 * k1 * k17 + m16 * l5 * l6 * u5 * u6 * k16 * k2
-            + m13 * l3 * l11 * u3 * u11 * k6 * k20 + m18 * l5 * l10 * u5 * u10 * k3 * k29
-            + m13 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l8 * l9 * u8 * u9 * k22 * k18
-            + m17 * l14 * l17 * u14 * u17 * k27 * k11
-            + m12 * l3 * l6 * u3 * u6 * k16 * k20)
-        + (m8 * l4 * l6 * u4 * u6 * k17 * k9 + m20 * l5 * l16 * u5 * u16 * k3 * k13
-            + m18 * l5 * l12 * u5 * u12 * k3 * k35 + m11 * l8 * l11 * u8 * u11 * k19 * k7
-            + m19 * l1 * l9 * u1 * u9 * k23 * k15 + m19 * l7 * l8 * u7 * u8 * k30 * k18
-            + m14 * l12 * l14 * u12 * u14 * k34 * k10
-            + m17 * l3 * l7 * u3 * u7 * k30 * k20 + m8 * l2 * l6 * u2 * u6 * k16 * k0
-            + m17 * l1 * l17 * u1 * u17 * k14 * k26 + 0.5 * m12 * l7 * l7 * u7 * u7
-            + m12 * l5 * l9 * u5 * u9 * k23 * k3 + m18 * l6 * l18 * u6 * u18 * k16 * k24
-            + m18 * l3 * l12 * u3 * u12 * k20 * k34
-            + m19 * l1 * l19 * u1 * u19 * k37 * k15 + 0.5 * m10 * l9 * l9 * u9 * u9)
-        + (m19 * l4 * l19 * u4 * u19 * k9 * k37 + m16 * l11 * l13 * u11 * u13 * k5 * k7
-            + m20 * l8 * l18 * u8 * u18 * k24 * k18
-            + m12 * l10 * l11 * u10 * u11 * k7 * k29 + 0.5 * m17 * l17 * l17 * u17 * u17
-            + m16 * l10 * l15 * u10 * u15 * k32 * k28
-            + m20 * l6 * l19 * u6 * u19 * k17 * k37 - m10 * l8 * u0 * u8 * k18
-            + m14 * l1 * l3 * u1 * u3 * k20 * k14 + m17 * l7 * l14 * u7 * u14 * k30 * k10
-            + m19 * l6 * l8 * u6 * u8 * k19 * k17 + m10 * l2 * l5 * u2 * u5 * k1 * k3
-            - m4 * l1 * u0 * u1 * k14 + m11 * l2 * l7 * u2 * u7 * k30 * k0
-            + m15 * l4 * l6 * u4 * u6 * k17 * k9
-            + m13 * l12 * l13 * u12 * u13 * k5 * k35)
-        + (m18 * l7 * l10 * u7 * u10 * k30 * k28 - m18 * l5 * u0 * u5 * k2
-            + m13 * l2 * l10 * u2 * u10 * k0 * k28 + m20 * l2 * l19 * u2 * u19 * k36 * k0
-            + m16 * l1 * l3 * u1 * u3 * k21 * k15
-            + m18 * l14 * l16 * u14 * u16 * k13 * k11
-            + m19 * l2 * l8 * u2 * u8 * k0 * k18 + m12 * l6 * l12 * u6 * u12 * k35 * k17
-            + m14 * l8 * l14 * u8 * u14 * k18 * k10
-            + m14 * l8 * l10 * u8 * u10 * k19 * k29 - m17 * l7 * u0 * u7 * k30
-            + m12 * l3 * l5 * u3 * u5 * k21 * k3 + m20 * l6 * l20 * u6 * u20 * k17 * k39
-            + m6 * l2 * l5 * u2 * u5 * k0 * k2 + m17 * l10 * l16 * u10 * u16 * k13 * k29
-            + m8 * l2 * l8 * u2 * u8 * k1 * k19)
-        + (m14 * l2 * l6 * u2 * u6 * k16 * k0 + m14 * l11 * l13 * u11 * u13 * k5 * k7
-            + m18 * l9 * l10 * u9 * u10 * k23 * k29 + m18 * l1 * l3 * u1 * u3 * k20 * k14
-            + m14 * l8 * l13 * u8 * u13 * k4 * k18 + m17 * l5 * l6 * u5 * u6 * k16 * k2
-            + m9 * l1 * l9 * u1 * u9 * k14 * k22 + m20 * l5 * l20 * u5 * u20 * k3 * k39
-            + m16 * l3 * l7 * u3 * u7 * k30 * k20
-            + m11 * l10 * l11 * u10 * u11 * k6 * k28 + m18 * l4 * l5 * u4 * u5 * k3 * k9
-            + m15 * l1 * l14 * u1 * u14 * k14 * k10 + m5 * l3 * l4 * u3 * u4 * k21 * k9
-            + m17 * l1 * l9 * u1 * u9 * k14 * k22 + m16 * l11 * l13 * u11 * u13 * k6 * k4
-            + m18 * l3 * l5 * u3 * u5 * k20 * k2)
-        + (0.5 * m5 * l3 * l3 * u3 * u3 + m13 * l2 * l7 * u2 * u7 * k30 * k0
-            + m20 * l6 * l13 * u6 * u13 * k16 * k4
-            + m17 * l10 * l14 * u10 * u14 * k11 * k29
-            + m14 * l2 * l3 * u2 * u3 * k0 * k20 + m20 * l1 * l14 * u1 * u14 * k14 * k10
-            + 0.5 * m12 * l12 * l12 * u12 * u12 + m17 * l2 * l15 * u2 * u15 * k0 * k32
-            + m19 * l8 * l17 * u8 * u17 * k19 * k27
-            + m19 * l13 * l18 * u13 * u18 * k4 * k24
-            + m13 * l7 * l10 * u7 * u10 * k30 * k28
-            + m20 * l3 * l18 * u3 * u18 * k21 * k25
-            + m17 * l4 * l17 * u4 * u17 * k27 * k9 + m15 * l5 * l8 * u5 * u8 * k19 * k3
-            + m13 * l2 * l12 * u2 * u12 * k0 * k34 + m19 * l1 * l5 * u1 * u5 * k14 * k2)
-        + (m9 * l3 * l9 * u3 * u9 * k23 * k21 + m14 * l3 * l4 * u3 * u4 * k21 * k9
-            + m19 * l8 * l17 * u8 * u17 * k26 * k18
-            + m16 * l12 * l13 * u12 * u13 * k4 * k34
-            + m17 * l9 * l10 * u9 * u10 * k28 * k22 + m13 * l2 * l6 * u2 * u6 * k1 * k17
-            + m12 * l6 * l11 * u6 * u11 * k16 * k6 + m13 * l1 * l6 * u1 * u6 * k17 * k15
-            + m20 * l1 * l7 * u1 * u7 * k30 * k14
-            + m20 * l15 * l20 * u15 * u20 * k32 * k38 + 0.5 * m15 * u0 * u0
-            + m5 * l2 * l3 * u2 * u3 * k21 * k1 + m12 * l2 * l3 * u2 * u3 * k21 * k1
-            + m15 * l8 * l12 * u8 * u12 * k19 * k35
-            + m18 * l3 * l17 * u3 * u17 * k21 * k27 + 0.5 * m15 * l8 * l8 * u8 * u8)
-        + (m13 * l10 * l11 * u10 * u11 * k7 * k29 + 0.5 * m9 * l4 * l4 * u4 * u4
-            + m20 * l1 * l9 * u1 * u9 * k23 * k15 + m19 * l7 * l19 * u7 * u19 * k31 * k37
-            + m13 * l1 * l7 * u1 * u7 * k30 * k14 + 0.5 * m8 * l2 * l2 * u2 * u2
-            + m15 * l1 * l7 * u1 * u7 * k30 * k14 + m11 * l1 * l2 * u1 * u2 * k0 * k14
-            + m19 * l6 * l15 * u6 * u15 * k16 * k32
-            + m16 * l6 * l15 * u6 * u15 * k17 * k33
-            + m15 * l3 * l15 * u3 * u15 * k20 * k32 - m12 * l9 * u0 * u9 * k22
-            - m18 * l11 * u0 * u11 * k6 + m20 * l10 * l19 * u10 * u19 * k36 * k28
-            + m18 * l8 * l15 * u8 * u15 * k19 * k33 + m9 * l2 * l8 * u2 * u8 * k0 * k18)
-        + (m20 * l14 * l19 * u14 * u19 * k36 * k10
-            + m14 * l7 * l10 * u7 * u10 * k30 * k28
-            + m15 * l8 * l11 * u8 * u11 * k6 * k18
-            + m14 * l10 * l11 * u10 * u11 * k6 * k28
-            + m13 * l5 * l10 * u5 * u10 * k28 * k2 + m18 * l4 * l10 * u4 * u10 * k28 * k8
-            + m13 * l4 * l8 * u4 * u8 * k8 * k18 + m16 * l4 * l11 * u4 * u11 * k6 * k8
-            + m20 * l4 * l18 * u4 * u18 * k9 * k25
-            + m12 * l7 * l10 * u7 * u10 * k30 * k28 + m11 * l3 * l9 * u3 * u9 * k23 * k21
-            + m15 * l10 * l12 * u10 * u12 * k35 * k29
-            + m18 * l4 * l10 * u4 * u10 * k9 * k29 + m8 * l2 * l6 * u2 * u6 * k1 * k17
-            + m17 * l8 * l14 * u8 * u14 * k18 * k10 + m17 * l4 * l7 * u4 * u7 * k31 * k9)
-        + (m14 * l9 * l10 * u9 * u10 * k23 * k29 + m10 * l2 * l3 * u2 * u3 * k21 * k1
-            + m19 * l3 * l15 * u3 * u15 * k20 * k32
-            + m17 * l6 * l17 * u6 * u17 * k27 * k17
-            + m18 * l3 * l18 * u3 * u18 * k20 * k24 + m18 * l3 * l8 * u3 * u8 * k20 * k18
-            + m14 * l7 * l8 * u7 * u8 * k30 * k18 + 0.5 * m5 * u0 * u0
-            + m18 * l2 * l15 * u2 * u15 * k0 * k32
-            + m20 * l6 * l18 * u6 * u18 * k16 * k24 + 0.5 * m18 * l6 * l6 * u6 * u6
-            + 0.5 * m2 * l1 * l1 * u1 * u1 + m13 * l4 * l5 * u4 * u5 * k3 * k9
-            + m20 * l12 * l16 * u12 * u16 * k13 * k35
-            + m14 * l9 * l13 * u9 * u13 * k23 * k5 + m10 * l1 * l8 * u1 * u8 * k19 * k15)
-        + (m12 * l6 * l7 * u6 * u7 * k16 * k30 + m13 * l3 * l9 * u3 * u9 * k23 * k21
-            + m19 * l10 * l15 * u10 * u15 * k32 * k28
-            + m19 * l10 * l14 * u10 * u14 * k11 * k29
-            + m16 * l7 * l15 * u7 * u15 * k31 * k33 + m15 * l2 * l8 * u2 * u8 * k1 * k19
-            + m17 * l14 * l17 * u14 * u17 * k26 * k10 + 0.5 * m17 * l9 * l9 * u9 * u9
-            + m19 * l10 * l19 * u10 * u19 * k36 * k28
-            + m10 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l1 * l15 * u1 * u15 * k33 * k15
-            + 0.5 * m4 * l1 * l1 * u1 * u1 + m17 * l2 * l4 * u2 * u4 * k1 * k9
-            + m19 * l6 * l16 * u6 * u16 * k16 * k12 + m3 * l1 * l3 * u1 * u3 * k20 * k14
-            + m17 * l8 * l13 * u8 * u13 * k4 * k18)
-        + (0.5 * m2 * l2 * l2 * u2 * u2 + m16 * l7 * l16 * u7 * u16 * k31 * k13
-            + m15 * l7 * l9 * u7 * u9 * k30 * k22 + m19 * l5 * l7 * u5 * u7 * k31 * k3
-            + m19 * l3 * l18 * u3 * u18 * k20 * k24 - m20 * l8 * u0 * u8 * k18
-            - m15 * l6 * u0 * u6 * k16 + m16 * l4 * l5 * u4 * u5 * k8 * k2
-            + m12 * l6 * l10 * u6 * u10 * k17 * k29 + 0.5 * m15 * l7 * l7 * u7 * u7
-            + m18 * l2 * l4 * u2 * u4 * k0 * k8 + m16 * l1 * l11 * u1 * u11 * k6 * k14
-            + m11 * l2 * l8 * u2 * u8 * k0 * k18 + m19 * l7 * l17 * u7 * u17 * k30 * k26
-            + m16 * l8 * l15 * u8 * u15 * k32 * k18 + m12 * l5 * l8 * u5 * u8 * k19 * k3)
-        + (0.5 * m11 * l7 * l7 * u7 * u7 + m19 * l1 * l6 * u1 * u6 * k17 * k15
-            + m19 * l11 * l18 * u11 * u18 * k6 * k24 + m7 * l1 * l4 * u1 * u4 * k9 * k15
-            + m11 * l6 * l9 * u6 * u9 * k16 * k22 + m8 * l3 * l7 * u3 * u7 * k30 * k20
-            + 0.5 * m14 * l3 * l3 * u3 * u3 + m19 * l1 * l13 * u1 * u13 * k4 * k14
-            + m17 * l12 * l15 * u12 * u15 * k34 * k32
-            + m19 * l15 * l16 * u15 * u16 * k13 * k33
-            + m18 * l11 * l16 * u11 * u16 * k6 * k12
-            + m19 * l6 * l7 * u6 * u7 * k31 * k17 - m5 * l4 * u0 * u4 * k8
-            + m20 * l12 * l17 * u12 * u17 * k27 * k35 + 0.5 * m17 * l16 * l16 * u16 * u16
-            + m20 * l5 * l17 * u5 * u17 * k27 * k3)
-        + (m15 * l6 * l15 * u6 * u15 * k17 * k33 + m19 * l1 * l11 * u1 * u11 * k6 * k14
-            + m16 * l6 * l13 * u6 * u13 * k5 * k17
-            + m15 * l12 * l14 * u12 * u14 * k34 * k10
-            + m15 * l3 * l9 * u3 * u9 * k20 * k22 + m16 * l3 * l15 * u3 * u15 * k20 * k32
-            + m9 * l7 * l8 * u7 * u8 * k30 * k18 + m20 * l1 * l16 * u1 * u16 * k12 * k14
-            + m15 * l6 * l9 * u6 * u9 * k16 * k22
-            + m20 * l14 * l17 * u14 * u17 * k26 * k10
-            + m20 * l8 * l10 * u8 * u10 * k28 * k18
-            + m14 * l6 * l14 * u6 * u14 * k17 * k11 + m20 * l1 * l4 * u1 * u4 * k9 * k15
-            + m17 * l12 * l13 * u12 * u13 * k4 * k34
-            + m16 * l11 * l15 * u11 * u15 * k7 * k33
-            + m14 * l3 * l9 * u3 * u9 * k23 * k21)
-        + (0.5 * m8 * l5 * l5 * u5 * u5 + m15 * l7 * l10 * u7 * u10 * k31 * k29
-            + m16 * l12 * l16 * u12 * u16 * k34 * k12
-            + m17 * l13 * l16 * u13 * u16 * k5 * k13
-            + m19 * l4 * l16 * u4 * u16 * k12 * k8 + m11 * l5 * l8 * u5 * u8 * k19 * k3
-            + m16 * l2 * l8 * u2 * u8 * k1 * k19 - m13 * l3 * u0 * u3 * k20
-            + m20 * l4 * l16 * u4 * u16 * k12 * k8 + m9 * l3 * l8 * u3 * u8 * k20 * k18
-            + 0.5 * m20 * l6 * l6 * u6 * u6 + m18 * l2 * l11 * u2 * u11 * k1 * k7
-            + m17 * l8 * l14 * u8 * u14 * k19 * k11 + m16 * l2 * l5 * u2 * u5 * k0 * k2
-            + m13 * l4 * l7 * u4 * u7 * k31 * k9
-            + m19 * l12 * l19 * u12 * u19 * k36 * k34)
-        + (m17 * l1 * l14 * u1 * u14 * k11 * k15 + m19 * l5 * l17 * u5 * u17 * k27 * k3
-            + m12 * l3 * l6 * u3 * u6 * k21 * k17 + m8 * l2 * l7 * u2 * u7 * k30 * k0
-            + 0.5 * m17 * l14 * l14 * u14 * u14 + m19 * l16 * l18 * u16 * u18 * k13 * k25
-            + m18 * l5 * l13 * u5 * u13 * k3 * k5 + m11 * l7 * l9 * u7 * u9 * k23 * k31
-            + m12 * l3 * l10 * u3 * u10 * k21 * k29 + m20 * l2 * l9 * u2 * u9 * k23 * k1
-            + m12 * l2 * l10 * u2 * u10 * k0 * k28
-            + m17 * l10 * l15 * u10 * u15 * k32 * k28 + 0.5 * m12 * l5 * l5 * u5 * u5
-            + m12 * l5 * l10 * u5 * u10 * k28 * k2 - m8 * l4 * u0 * u4 * k8
-            + m7 * l5 * l7 * u5 * u7 * k31 * k3)
-        + (m18 * l7 * l15 * u7 * u15 * k30 * k32 - m12 * l12 * u0 * u12 * k34
-            + m19 * l3 * l9 * u3 * u9 * k23 * k21 + m16 * l6 * l13 * u6 * u13 * k16 * k4
-            - m20 * l12 * u0 * u12 * k34 + m17 * l6 * l11 * u6 * u11 * k16 * k6
-            + m14 * l3 * l10 * u3 * u10 * k20 * k28 + m13 * l2 * l13 * u2 * u13 * k4 * k0
-            + m11 * l2 * l10 * u2 * u10 * k0 * k28
-            + m14 * l11 * l12 * u11 * u12 * k35 * k7 + 0.5 * m6 * l3 * l3 * u3 * u3
-            + m16 * l2 * l7 * u2 * u7 * k1 * k31 + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m17 * l6 * l7 * u6 * u7 * k16 * k30 + m16 * l1 * l12 * u1 * u12 * k34 * k14
-            + m16 * l12 * l15 * u12 * u15 * k34 * k32)
-        + (m18 * l8 * l17 * u8 * u17 * k26 * k18 + m12 * l7 * l9 * u7 * u9 * k30 * k22
-            + m17 * l11 * l12 * u11 * u12 * k35 * k7
-            + m20 * l2 * l18 * u2 * u18 * k1 * k25 + m18 * l5 * l16 * u5 * u16 * k12 * k2
-            + 0.5 * m13 * l8 * l8 * u8 * u8 + 0.5 * m11 * l3 * l3 * u3 * u3
-            + m12 * l3 * l9 * u3 * u9 * k20 * k22 + m17 * l3 * l16 * u3 * u16 * k20 * k12
-            + m17 * l9 * l15 * u9 * u15 * k23 * k33
-            + m19 * l3 * l14 * u3 * u14 * k20 * k10
-            + m13 * l10 * l11 * u10 * u11 * k6 * k28 + 0.5 * m11 * l8 * l8 * u8 * u8
-            + m7 * l3 * l5 * u3 * u5 * k20 * k2 + m19 * l2 * l9 * u2 * u9 * k0 * k22
-            + m12 * l2 * l12 * u2 * u12 * k1 * k35)
-        + (0.5 * m10 * l1 * l1 * u1 * u1 + m7 * l2 * l3 * u2 * u3 * k0 * k20
-            + m15 * l5 * l15 * u5 * u15 * k3 * k33 + m15 * l6 * l13 * u6 * u13 * k5 * k17
-            - m17 * l8 * u0 * u8 * k18 - m17 * l13 * u0 * u13 * k4
-            + m14 * l2 * l3 * u2 * u3 * k21 * k1 + m10 * l2 * l5 * u2 * u5 * k0 * k2
-            + m13 * l1 * l13 * u1 * u13 * k5 * k15 + m18 * l4 * l7 * u4 * u7 * k30 * k8
-            + m9 * l1 * l9 * u1 * u9 * k23 * k15 + m17 * l9 * l17 * u9 * u17 * k23 * k27
-            + m18 * l2 * l7 * u2 * u7 * k1 * k31 + 0.5 * m11 * l2 * l2 * u2 * u2
-            + m15 * l2 * l3 * u2 * u3 * k0 * k20 + m14 * l5 * l10 * u5 * u10 * k3 * k29)
-        + (m14 * l8 * l9 * u8 * u9 * k23 * k19 + m13 * l6 * l12 * u6 * u12 * k16 * k34
-            + m12 * l4 * l8 * u4 * u8 * k19 * k9 + 0.5 * m20 * l7 * l7 * u7 * u7
-            + m15 * l1 * l5 * u1 * u5 * k3 * k15 + m19 * l9 * l13 * u9 * u13 * k23 * k5
-            + m12 * l9 * l12 * u9 * u12 * k34 * k22
-            + m19 * l3 * l10 * u3 * u10 * k21 * k29
-            + m20 * l6 * l16 * u6 * u16 * k13 * k17
-            + m18 * l1 * l15 * u1 * u15 * k32 * k14 + m18 * l5 * l6 * u5 * u6 * k16 * k2
-            + 0.5 * m10 * l4 * l4 * u4 * u4 + m16 * l8 * l12 * u8 * u12 * k19 * k35
-            + m7 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l15 * l17 * u15 * u17 * k27 * k33
-            + m13 * l1 * l10 * u1 * u10 * k15 * k29)
-        + (0.5 * m8 * l7 * l7 * u7 * u7 + m16 * l5 * l8 * u5 * u8 * k2 * k18
-            + m19 * l9 * l12 * u9 * u12 * k23 * k35 - m14 * l4 * u0 * u4 * k8
-            + m13 * l4 * l12 * u4 * u12 * k35 * k9 + m19 * l2 * l12 * u2 * u12 * k0 * k34
-            + m18 * l7 * l9 * u7 * u9 * k30 * k22 + m20 * l3 * l12 * u3 * u12 * k21 * k35
-            + m17 * l2 * l16 * u2 * u16 * k0 * k12
-            + m20 * l9 * l19 * u9 * u19 * k23 * k37 + m16 * l4 * l9 * u4 * u9 * k22 * k8
-            + m17 * l2 * l6 * u2 * u6 * k16 * k0 + m15 * l3 * l11 * u3 * u11 * k21 * k7
-            + m19 * l10 * l11 * u10 * u11 * k7 * k29 + m8 * l1 * l8 * u1 * u8 * k14 * k18
-            + m8 * l1 * l5 * u1 * u5 * k14 * k2)
-        + (m17 * l7 * l17 * u7 * u17 * k30 * k26 - m7 * l7 * u0 * u7 * k30
-            + m18 * l2 * l6 * u2 * u6 * k16 * k0
-            + m16 * l10 * l14 * u10 * u14 * k28 * k10
-            + m16 * l3 * l8 * u3 * u8 * k21 * k19 - m19 * l2 * u0 * u2 * k0
-            + m9 * l5 * l9 * u5 * u9 * k23 * k3 + m16 * l6 * l15 * u6 * u15 * k16 * k32
-            + m12 * l2 * l6 * u2 * u6 * k1 * k17 + m16 * l5 * l14 * u5 * u14 * k2 * k10
-            + m19 * l4 * l14 * u4 * u14 * k8 * k10 + 0.5 * m17 * l11 * l11 * u11 * u11
-            + m16 * l11 * l12 * u11 * u12 * k35 * k7 + 0.5 * m11 * l9 * l9 * u9 * u9
-            + m17 * l3 * l12 * u3 * u12 * k20 * k34 + m18 * l2 * l3 * u2 * u3 * k21 * k1)
-        + (m18 * l12 * l17 * u12 * u17 * k27 * k35
-            + m19 * l9 * l10 * u9 * u10 * k28 * k22
-            + m15 * l1 * l11 * u1 * u11 * k6 * k14 + m13 * l7 * l8 * u7 * u8 * k19 * k31
-            + m8 * l3 * l4 * u3 * u4 * k20 * k8 + m16 * l8 * l11 * u8 * u11 * k6 * k18
-            + m11 * l8 * l10 * u8 * u10 * k28 * k18 + m13 * l2 * l8 * u2 * u8 * k1 * k19
-            + m16 * l2 * l7 * u2 * u7 * k30 * k0 + 0.5 * m12 * l2 * l2 * u2 * u2
-            - m19 * l4 * u0 * u4 * k8 + m19 * l18 * l19 * u18 * u19 * k37 * k25
-            + m18 * l13 * l15 * u13 * u15 * k4 * k32
-            + m19 * l2 * l13 * u2 * u13 * k4 * k0 + m6 * l1 * l6 * u1 * u6 * k17 * k15
-            + m18 * l9 * l14 * u9 * u14 * k22 * k10)
-        + (m20 * l4 * l12 * u4 * u12 * k34 * k8 + 0.5 * m13 * l13 * l13 * u13 * u13
-            + m18 * l10 * l12 * u10 * u12 * k34 * k28
-            + m16 * l5 * l11 * u5 * u11 * k6 * k2
-            + m18 * l12 * l18 * u12 * u18 * k35 * k25
-            + m20 * l1 * l6 * u1 * u6 * k16 * k14 + m18 * l6 * l18 * u6 * u18 * k17 * k25
-            + m20 * l4 * l16 * u4 * u16 * k13 * k9
-            + m20 * l14 * l16 * u14 * u16 * k13 * k11
-            + m18 * l4 * l15 * u4 * u15 * k9 * k33 + m8 * l1 * l2 * u1 * u2 * k1 * k15
-            + m19 * l6 * l9 * u6 * u9 * k16 * k22 + m12 * l6 * l7 * u6 * u7 * k31 * k17
-            - m11 * l11 * u0 * u11 * k6 + m20 * l16 * l20 * u16 * u20 * k13 * k39
-            + m18 * l5 * l11 * u5 * u11 * k6 * k2)
-        + (m7 * l6 * l7 * u6 * u7 * k31 * k17 + m10 * l1 * l6 * u1 * u6 * k17 * k15
-            + m11 * l1 * l10 * u1 * u10 * k28 * k14
-            + m18 * l12 * l17 * u12 * u17 * k34 * k26
-            + m13 * l1 * l2 * u1 * u2 * k1 * k15 + m7 * l1 * l5 * u1 * u5 * k3 * k15
-            + m18 * l6 * l15 * u6 * u15 * k16 * k32
-            + m17 * l3 * l15 * u3 * u15 * k20 * k32 + m17 * l3 * l8 * u3 * u8 * k20 * k18
-            + m19 * l7 * l11 * u7 * u11 * k31 * k7 + m10 * l1 * l8 * u1 * u8 * k14 * k18
-            + m16 * l2 * l3 * u2 * u3 * k0 * k20 - m19 * l5 * u0 * u5 * k2
-            - m17 * l6 * u0 * u6 * k16 + m3 * l2 * l3 * u2 * u3 * k21 * k1
-            + m19 * l4 * l17 * u4 * u17 * k27 * k9)
-        + (-(m14 * l6 * u0 * u6 * k16) + m20 * l5 * l14 * u5 * u14 * k3 * k11
-            + m10 * l3 * l4 * u3 * u4 * k21 * k9
-            + m18 * l10 * l17 * u10 * u17 * k28 * k26
-            + m14 * l1 * l6 * u1 * u6 * k17 * k15 + m18 * l5 * l15 * u5 * u15 * k32 * k2
-            + m14 * l3 * l10 * u3 * u10 * k21 * k29
-            + m15 * l1 * l10 * u1 * u10 * k28 * k14
-            + m18 * l1 * l18 * u1 * u18 * k14 * k24 + m19 * l5 * l6 * u5 * u6 * k3 * k17
-            + m14 * l3 * l12 * u3 * u12 * k21 * k35 + m18 * l2 * l8 * u2 * u8 * k1 * k19
-            + m17 * l8 * l15 * u8 * u15 * k32 * k18 + 0.5 * m19 * l18 * l18 * u18 * u18
-            + m11 * l1 * l11 * u1 * u11 * k7 * k15 + m14 * l6 * l7 * u6 * u7 * k31 * k17)
-        + (m12 * l1 * l5 * u1 * u5 * k3 * k15 + m12 * l3 * l8 * u3 * u8 * k21 * k19
-            + m17 * l4 * l13 * u4 * u13 * k5 * k9 + m10 * l7 * l9 * u7 * u9 * k30 * k22
-            + m15 * l3 * l10 * u3 * u10 * k20 * k28
-            + m18 * l10 * l15 * u10 * u15 * k32 * k28
-            + m20 * l7 * l9 * u7 * u9 * k30 * k22 + m18 * l7 * l11 * u7 * u11 * k6 * k30
-            - m19 * l11 * u0 * u11 * k6 + m15 * l11 * l12 * u11 * u12 * k35 * k7
-            - m17 * l16 * u0 * u16 * k12 + m16 * l1 * l14 * u1 * u14 * k14 * k10
-            + m7 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l6 * l14 * u6 * u14 * k16 * k10
-            + m19 * l11 * l14 * u11 * u14 * k11 * k7
-            + m14 * l3 * l7 * u3 * u7 * k21 * k31)
-        + (-(m8 * l2 * u0 * u2 * k0) + m12 * l7 * l8 * u7 * u8 * k30 * k18
-            + m16 * l5 * l8 * u5 * u8 * k19 * k3 + 0.5 * m19 * l11 * l11 * u11 * u11
-            + m13 * l5 * l7 * u5 * u7 * k31 * k3 + m19 * l1 * l3 * u1 * u3 * k20 * k14
-            + 0.5 * m20 * l18 * l18 * u18 * u18 + m17 * l6 * l16 * u6 * u16 * k16 * k12
-            + m20 * l2 * l12 * u2 * u12 * k0 * k34
-            + m14 * l3 * l14 * u3 * u14 * k20 * k10
-            + m10 * l6 * l10 * u6 * u10 * k16 * k28 + m16 * l4 * l13 * u4 * u13 * k4 * k8
-            + m15 * l6 * l15 * u6 * u15 * k16 * k32
-            + m20 * l7 * l15 * u7 * u15 * k31 * k33 + m20 * l1 * l6 * u1 * u6 * k17 * k15
-            + m18 * l6 * l8 * u6 * u8 * k16 * k18)
-        + (m17 * l4 * l11 * u4 * u11 * k6 * k8 + 0.5 * m10 * l7 * l7 * u7 * u7
-            + m16 * l6 * l14 * u6 * u14 * k17 * k11 - m20 * l4 * u0 * u4 * k8
-            + m11 * l3 * l10 * u3 * u10 * k20 * k28 + m10 * l4 * l9 * u4 * u9 * k23 * k9
-            + m17 * l9 * l16 * u9 * u16 * k12 * k22
-            + m18 * l9 * l17 * u9 * u17 * k23 * k27
-            + m15 * l9 * l10 * u9 * u10 * k23 * k29 + 0.5 * m12 * l8 * l8 * u8 * u8
-            + m16 * l5 * l16 * u5 * u16 * k3 * k13 + m14 * l4 * l9 * u4 * u9 * k23 * k9
-            + m12 * l9 * l10 * u9 * u10 * k23 * k29 + m10 * l5 * l6 * u5 * u6 * k3 * k17
-            + m17 * l1 * l13 * u1 * u13 * k5 * k15 + 0.5 * m4 * l3 * l3 * u3 * u3)
-        + (m18 * l14 * l17 * u14 * u17 * k27 * k11
-            + m18 * l11 * l12 * u11 * u12 * k35 * k7
-            + m16 * l11 * l14 * u11 * u14 * k11 * k7 - m12 * l1 * u0 * u1 * k14
-            + 0.5 * m6 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k19 * k31
-            + m15 * l3 * l5 * u3 * u5 * k21 * k3 + 0.5 * m14 * l2 * l2 * u2 * u2
-            + m11 * l3 * l4 * u3 * u4 * k21 * k9 + 0.5 * m16 * l9 * l9 * u9 * u9
-            - m17 * l5 * u0 * u5 * k2 + m11 * l3 * l5 * u3 * u5 * k21 * k3
-            + m11 * l3 * l7 * u3 * u7 * k21 * k31 + m19 * l6 * l19 * u6 * u19 * k17 * k37
-            + m19 * l1 * l7 * u1 * u7 * k30 * k14
-            + m17 * l14 * l15 * u14 * u15 * k11 * k33)
-        + (m19 * l9 * l19 * u9 * u19 * k23 * k37
-            + m18 * l10 * l18 * u10 * u18 * k25 * k29
-            + m20 * l4 * l14 * u4 * u14 * k8 * k10 + m11 * l9 * l11 * u9 * u11 * k6 * k22
-            + 0.5 * m20 * l20 * l20 * u20 * u20 + 0.5 * m14 * l13 * l13 * u13 * u13
-            + m15 * l4 * l8 * u4 * u8 * k8 * k18 + m19 * l3 * l11 * u3 * u11 * k6 * k20
-            + m12 * l1 * l8 * u1 * u8 * k14 * k18
-            + m20 * l13 * l16 * u13 * u16 * k4 * k12
-            + m20 * l10 * l13 * u10 * u13 * k5 * k29
-            + m14 * l6 * l12 * u6 * u12 * k16 * k34 + m9 * l6 * l7 * u6 * u7 * k16 * k30
-            + m12 * l2 * l5 * u2 * u5 * k1 * k3 + 0.5 * m7 * l7 * l7 * u7 * u7
-            + m20 * l3 * l6 * u3 * u6 * k21 * k17)
-        + (m17 * l7 * l8 * u7 * u8 * k30 * k18 + m5 * l3 * l5 * u3 * u5 * k20 * k2
-            + m20 * l3 * l17 * u3 * u17 * k21 * k27 + 0.5 * m17 * l15 * l15 * u15 * u15
-            + m6 * l2 * l3 * u2 * u3 * k21 * k1 + m12 * l2 * l3 * u2 * u3 * k0 * k20
-            + m17 * l3 * l4 * u3 * u4 * k20 * k8 + m17 * l1 * l3 * u1 * u3 * k20 * k14
-            + m17 * l1 * l4 * u1 * u4 * k14 * k8 + m15 * l3 * l8 * u3 * u8 * k20 * k18
-            + 0.5 * m16 * l3 * l3 * u3 * u3 + m15 * l10 * l12 * u10 * u12 * k34 * k28
-            + m18 * l8 * l10 * u8 * u10 * k19 * k29 - m20 * l19 * u0 * u19 * k36
-            + m19 * l1 * l9 * u1 * u9 * k14 * k22
-            + m14 * l7 * l14 * u7 * u14 * k30 * k10)
-        + (m9 * l2 * l3 * u2 * u3 * k0 * k20 + m20 * l3 * l9 * u3 * u9 * k23 * k21
-            + m20 * l12 * l15 * u12 * u15 * k35 * k33
-            + m18 * l8 * l12 * u8 * u12 * k34 * k18 + m13 * l2 * l11 * u2 * u11 * k6 * k0
-            + m17 * l9 * l16 * u9 * u16 * k23 * k13 + m20 * l5 * l7 * u5 * u7 * k31 * k3
-            + m6 * l2 * l6 * u2 * u6 * k16 * k0 + m11 * l6 * l11 * u6 * u11 * k17 * k7
-            + m10 * l2 * l3 * u2 * u3 * k0 * k20 + m13 * l4 * l13 * u4 * u13 * k4 * k8
-            + m13 * l10 * l12 * u10 * u12 * k35 * k29
-            + m15 * l1 * l12 * u1 * u12 * k35 * k15 + 0.5 * m18 * l18 * l18 * u18 * u18
-            + m19 * l17 * l19 * u17 * u19 * k27 * k37
-            + m20 * l3 * l20 * u3 * u20 * k20 * k38)
-        + (m19 * l15 * l17 * u15 * u17 * k32 * k26 + m18 * l5 * l16 * u5 * u16 * k3 * k13
-            + m20 * l4 * l13 * u4 * u13 * k4 * k8 + m14 * l1 * l4 * u1 * u4 * k9 * k15
-            + m18 * l4 * l7 * u4 * u7 * k31 * k9 + m19 * l5 * l7 * u5 * u7 * k30 * k2
-            - m9 * l7 * u0 * u7 * k30 + m20 * l8 * l10 * u8 * u10 * k19 * k29
-            + m12 * l1 * l9 * u1 * u9 * k14 * k22 + m18 * l2 * l10 * u2 * u10 * k0 * k28
-            + m18 * l12 * l15 * u12 * u15 * k35 * k33 + 0.5 * m14 * l7 * l7 * u7 * u7
-            + m9 * l5 * l7 * u5 * u7 * k31 * k3 + m17 * l9 * l11 * u9 * u11 * k23 * k7
-            + m16 * l1 * l9 * u1 * u9 * k23 * k15
-            + m20 * l8 * l14 * u8 * u14 * k19 * k11)
-        + (m8 * l3 * l4 * u3 * u4 * k21 * k9 + m15 * l4 * l13 * u4 * u13 * k5 * k9
-            + m9 * l3 * l9 * u3 * u9 * k20 * k22 + m16 * l7 * l12 * u7 * u12 * k31 * k35
-            + m17 * l12 * l15 * u12 * u15 * k35 * k33
-            + m15 * l1 * l15 * u1 * u15 * k33 * k15
-            + m18 * l5 * l12 * u5 * u12 * k34 * k2
-            + m17 * l3 * l14 * u3 * u14 * k20 * k10
-            + m20 * l3 * l19 * u3 * u19 * k36 * k20
-            + m15 * l4 * l12 * u4 * u12 * k34 * k8
-            + m16 * l1 * l15 * u1 * u15 * k33 * k15
-            + m15 * l2 * l10 * u2 * u10 * k0 * k28 + m17 * l7 * l9 * u7 * u9 * k30 * k22
-            + m18 * l14 * l18 * u14 * u18 * k24 * k10
-            + m18 * l3 * l11 * u3 * u11 * k21 * k7
-            + m14 * l8 * l12 * u8 * u12 * k34 * k18)
-        + (m13 * l6 * l12 * u6 * u12 * k35 * k17 - m5 * l1 * u0 * u1 * k14
-            + m18 * l5 * l8 * u5 * u8 * k2 * k18 + m18 * l4 * l5 * u4 * u5 * k8 * k2
-            + m12 * l8 * l9 * u8 * u9 * k23 * k19 + m14 * l9 * l10 * u9 * u10 * k28 * k22
-            + m16 * l4 * l9 * u4 * u9 * k23 * k9 + m8 * l3 * l6 * u3 * u6 * k21 * k17
-            + m20 * l11 * l12 * u11 * u12 * k35 * k7 - m20 * l16 * u0 * u16 * k12
-            + m9 * l4 * l6 * u4 * u6 * k16 * k8 + m20 * l1 * l18 * u1 * u18 * k25 * k15
-            + m16 * l1 * l2 * u1 * u2 * k0 * k14 + m16 * l4 * l8 * u4 * u8 * k19 * k9
-            + m20 * l9 * l20 * u9 * u20 * k38 * k22
-            + m15 * l4 * l14 * u4 * u14 * k9 * k11)
-        + (m14 * l2 * l7 * u2 * u7 * k1 * k31 + m19 * l13 * l19 * u13 * u19 * k36 * k4
-            + m17 * l15 * l17 * u15 * u17 * k32 * k26
-            + m18 * l11 * l13 * u11 * u13 * k6 * k4
-            + m14 * l8 * l14 * u8 * u14 * k19 * k11 + m20 * l6 * l7 * u6 * u7 * k31 * k17
-            + m16 * l1 * l6 * u1 * u6 * k17 * k15 + m16 * l5 * l9 * u5 * u9 * k23 * k3
-            + m17 * l2 * l12 * u2 * u12 * k1 * k35
-            + m10 * l9 * l10 * u9 * u10 * k23 * k29 + m16 * l3 * l4 * u3 * u4 * k20 * k8
-            + m6 * l2 * l4 * u2 * u4 * k0 * k8 + m11 * l5 * l11 * u5 * u11 * k6 * k2
-            + m15 * l4 * l15 * u4 * u15 * k32 * k8
-            + m20 * l10 * l11 * u10 * u11 * k7 * k29 - m9 * l5 * u0 * u5 * k2)
-        + (m20 * l11 * l16 * u11 * u16 * k13 * k7 + m7 * l1 * l6 * u1 * u6 * k16 * k14
-            + m20 * l6 * l8 * u6 * u8 * k16 * k18 + 0.5 * m3 * l2 * l2 * u2 * u2
-            + m20 * l4 * l19 * u4 * u19 * k36 * k8 + m20 * l7 * l8 * u7 * u8 * k30 * k18
-            + m14 * l6 * l8 * u6 * u8 * k19 * k17 + m9 * l6 * l8 * u6 * u8 * k19 * k17
-            + m11 * l1 * l6 * u1 * u6 * k16 * k14 + m17 * l2 * l13 * u2 * u13 * k1 * k5
-            + m15 * l5 * l9 * u5 * u9 * k23 * k3 - m15 * l10 * u0 * u10 * k28
-            + m19 * l2 * l4 * u2 * u4 * k1 * k9 - m6 * l6 * u0 * u6 * k16
-            - m19 * l3 * u0 * u3 * k20 + 0.5 * m20 * l2 * l2 * u2 * u2)
-        + (m16 * l3 * l6 * u3 * u6 * k16 * k20 + m15 * l5 * l15 * u5 * u15 * k32 * k2
-            + m18 * l8 * l9 * u8 * u9 * k23 * k19 + m6 * l1 * l5 * u1 * u5 * k14 * k2
-            + m13 * l2 * l5 * u2 * u5 * k0 * k2 + m13 * l7 * l9 * u7 * u9 * k30 * k22
-            - m13 * l13 * u0 * u13 * k4 + m20 * l6 * l12 * u6 * u12 * k35 * k17
-            + m20 * l12 * l13 * u12 * u13 * k4 * k34 + m18 * l4 * l9 * u4 * u9 * k22 * k8
-            + m19 * l18 * l19 * u18 * u19 * k36 * k24
-            + m11 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l7 * l11 * u7 * u11 * k31 * k7
-            + m20 * l10 * l17 * u10 * u17 * k27 * k29
-            + m12 * l4 * l7 * u4 * u7 * k31 * k9 + m12 * l1 * l12 * u1 * u12 * k35 * k15)
-        + (m18 * l14 * l18 * u14 * u18 * k11 * k25
-            + m18 * l13 * l15 * u13 * u15 * k5 * k33 + m14 * l2 * l5 * u2 * u5 * k0 * k2
-            + m13 * l2 * l11 * u2 * u11 * k1 * k7
-            + m20 * l10 * l14 * u10 * u14 * k28 * k10
-            + m19 * l7 * l15 * u7 * u15 * k31 * k33
-            + m20 * l4 * l12 * u4 * u12 * k35 * k9
-            + m15 * l7 * l10 * u7 * u10 * k30 * k28 + 0.5 * m15 * l3 * l3 * u3 * u3
-            - m20 * l7 * u0 * u7 * k30 + m14 * l4 * l12 * u4 * u12 * k35 * k9
-            + m17 * l8 * l12 * u8 * u12 * k34 * k18
-            + m20 * l2 * l15 * u2 * u15 * k0 * k32
-            + m18 * l15 * l18 * u15 * u18 * k25 * k33
-            + m13 * l1 * l12 * u1 * u12 * k35 * k15
-            + m17 * l1 * l6 * u1 * u6 * k16 * k14)
-        + (m12 * l6 * l9 * u6 * u9 * k16 * k22 + m20 * l4 * l15 * u4 * u15 * k32 * k8
-            + m9 * l4 * l7 * u4 * u7 * k31 * k9 + m18 * l8 * l13 * u8 * u13 * k4 * k18
-            + m19 * l3 * l17 * u3 * u17 * k20 * k26 + m9 * l2 * l5 * u2 * u5 * k0 * k2
-            + 0.5 * m20 * l12 * l12 * u12 * u12 + m16 * l7 * l11 * u7 * u11 * k6 * k30
-            + m10 * l9 * l10 * u9 * u10 * k28 * k22
-            + m14 * l13 * l14 * u13 * u14 * k4 * k10 + 0.5 * m7 * u0 * u0
-            + m18 * l15 * l18 * u15 * u18 * k32 * k24
-            + m19 * l9 * l16 * u9 * u16 * k12 * k22 + m7 * l2 * l5 * u2 * u5 * k0 * k2
-            + m20 * l5 * l9 * u5 * u9 * k23 * k3
-            + m17 * l10 * l12 * u10 * u12 * k35 * k29)
-        + (m11 * l4 * l9 * u4 * u9 * k23 * k9 + m19 * l7 * l10 * u7 * u10 * k30 * k28
-            + m15 * l4 * l6 * u4 * u6 * k16 * k8 + m20 * l5 * l10 * u5 * u10 * k3 * k29
-            + m16 * l1 * l7 * u1 * u7 * k30 * k14 + m10 * l3 * l5 * u3 * u5 * k21 * k3
-            + m17 * l6 * l8 * u6 * u8 * k19 * k17
-            + m18 * l13 * l17 * u13 * u17 * k4 * k26
-            + m16 * l9 * l11 * u9 * u11 * k6 * k22 + m15 * l2 * l10 * u2 * u10 * k1 * k29
-            + 0.5 * m5 * l2 * l2 * u2 * u2 - m12 * l7 * u0 * u7 * k30
-            + m20 * l1 * l8 * u1 * u8 * k14 * k18 + m14 * l1 * l13 * u1 * u13 * k4 * k14
-            + m18 * l6 * l11 * u6 * u11 * k17 * k7 + m18 * l4 * l6 * u4 * u6 * k16 * k8)
-        + (m19 * l14 * l18 * u14 * u18 * k11 * k25 + m9 * l5 * l7 * u5 * u7 * k30 * k2
-            + 0.5 * m19 * u0 * u0 + m11 * l6 * l9 * u6 * u9 * k23 * k17
-            + m20 * l15 * l19 * u15 * u19 * k36 * k32
-            + m19 * l5 * l8 * u5 * u8 * k2 * k18 + 0.5 * m16 * l10 * l10 * u10 * u10
-            + m17 * l9 * l10 * u9 * u10 * k23 * k29 - m20 * l20 * u0 * u20 * k38
-            + m20 * l6 * l15 * u6 * u15 * k17 * k33 + m19 * l1 * l2 * u1 * u2 * k1 * k15
-            + m16 * l3 * l9 * u3 * u9 * k23 * k21 + m17 * l4 * l8 * u4 * u8 * k19 * k9
-            + m15 * l11 * l13 * u11 * u13 * k5 * k7 + m9 * l1 * l6 * u1 * u6 * k17 * k15
-            + m20 * l16 * l17 * u16 * u17 * k27 * k13)
-        + (m19 * l5 * l17 * u5 * u17 * k26 * k2 + m15 * l10 * l14 * u10 * u14 * k11 * k29
-            + m10 * l1 * l3 * u1 * u3 * k20 * k14 + m9 * l1 * l7 * u1 * u7 * k31 * k15
-            + m19 * l3 * l8 * u3 * u8 * k20 * k18 + m20 * l8 * l20 * u8 * u20 * k19 * k39
-            + m17 * l1 * l3 * u1 * u3 * k21 * k15 - m13 * l6 * u0 * u6 * k16
-            + m7 * l1 * l4 * u1 * u4 * k14 * k8 + m19 * l4 * l9 * u4 * u9 * k22 * k8
-            + m14 * l11 * l14 * u11 * u14 * k6 * k10
-            + m12 * l4 * l11 * u4 * u11 * k6 * k8 + m12 * l4 * l10 * u4 * u10 * k28 * k8
-            + m20 * l1 * l3 * u1 * u3 * k20 * k14 + m11 * l5 * l8 * u5 * u8 * k2 * k18
-            + m20 * l16 * l19 * u16 * u19 * k13 * k37)
-        + (m18 * l9 * l16 * u9 * u16 * k23 * k13 - m18 * l18 * u0 * u18 * k24
-            + m14 * l10 * l14 * u10 * u14 * k11 * k29
-            + m16 * l4 * l7 * u4 * u7 * k31 * k9 + 0.5 * m15 * l6 * l6 * u6 * u6
-            + m20 * l4 * l7 * u4 * u7 * k31 * k9 + m20 * l1 * l15 * u1 * u15 * k32 * k14
-            + m14 * l1 * l14 * u1 * u14 * k11 * k15 - m20 * l3 * u0 * u3 * k20
-            + m15 * l6 * l11 * u6 * u11 * k17 * k7
-            + m12 * l11 * l12 * u11 * u12 * k35 * k7
-            + m16 * l9 * l10 * u9 * u10 * k28 * k22 + m14 * l1 * l5 * u1 * u5 * k14 * k2
-            + m13 * l3 * l6 * u3 * u6 * k21 * k17 + m14 * l8 * l11 * u8 * u11 * k6 * k18
-            + m15 * l13 * l15 * u13 * u15 * k4 * k32)
-        + (m20 * l7 * l12 * u7 * u12 * k30 * k34 + m11 * l5 * l9 * u5 * u9 * k23 * k3
-            + m15 * l6 * l12 * u6 * u12 * k35 * k17
-            + m20 * l3 * l19 * u3 * u19 * k21 * k37
-            + m13 * l5 * l12 * u5 * u12 * k3 * k35 + 0.5 * m13 * l6 * l6 * u6 * u6
-            + 0.5 * m11 * l1 * l1 * u1 * u1 + m14 * l6 * l7 * u6 * u7 * k16 * k30
-            + 0.5 * m19 * l13 * l13 * u13 * u13 + m19 * l5 * l16 * u5 * u16 * k12 * k2
-            - m14 * l11 * u0 * u11 * k6 + m20 * l14 * l18 * u14 * u18 * k11 * k25
-            + m11 * l3 * l7 * u3 * u7 * k30 * k20 + m15 * l3 * l13 * u3 * u13 * k21 * k5
-            + m18 * l2 * l12 * u2 * u12 * k0 * k34 + 0.5 * m9 * l7 * l7 * u7 * u7)
-        + (m8 * l5 * l8 * u5 * u8 * k19 * k3 + m16 * l13 * l14 * u13 * u14 * k5 * k11
-            + m20 * l10 * l17 * u10 * u17 * k28 * k26
-            + m16 * l5 * l13 * u5 * u13 * k4 * k2 + m12 * l7 * l11 * u7 * u11 * k6 * k30
-            + m6 * l1 * l4 * u1 * u4 * k14 * k8 - m9 * l3 * u0 * u3 * k20
-            + m20 * l10 * l18 * u10 * u18 * k28 * k24
-            + m20 * l9 * l10 * u9 * u10 * k28 * k22 + m13 * l4 * l8 * u4 * u8 * k19 * k9
-            - m19 * l9 * u0 * u9 * k22 + m20 * l11 * l14 * u11 * u14 * k11 * k7
-            + m10 * l3 * l7 * u3 * u7 * k30 * k20 + m20 * l7 * l19 * u7 * u19 * k36 * k30
-            + m17 * l11 * l15 * u11 * u15 * k6 * k32 + 0.5 * m20 * l11 * l11 * u11 * u11)
-        + (m20 * l4 * l20 * u4 * u20 * k9 * k39 + m4 * l1 * l2 * u1 * u2 * k0 * k14
-            + m16 * l5 * l7 * u5 * u7 * k31 * k3 + m18 * l7 * l18 * u7 * u18 * k31 * k25
-            + m15 * l10 * l11 * u10 * u11 * k6 * k28
-            + m10 * l1 * l9 * u1 * u9 * k14 * k22 + m19 * l7 * l16 * u7 * u16 * k31 * k13
-            + m11 * l3 * l6 * u3 * u6 * k16 * k20 + m15 * l1 * l2 * u1 * u2 * k1 * k15
-            + m11 * l5 * l11 * u5 * u11 * k3 * k7 - m11 * l2 * u0 * u2 * k0
-            + m13 * l6 * l13 * u6 * u13 * k16 * k4
-            + m18 * l1 * l17 * u1 * u17 * k14 * k26
-            + m14 * l1 * l11 * u1 * u11 * k7 * k15 + 0.5 * m14 * l9 * l9 * u9 * u9
-            + m19 * l8 * l18 * u8 * u18 * k24 * k18)
-        + (m19 * l6 * l12 * u6 * u12 * k35 * k17 - m7 * l6 * u0 * u6 * k16
-            + m16 * l1 * l2 * u1 * u2 * k1 * k15 + m19 * l1 * l3 * u1 * u3 * k21 * k15
-            + m6 * l5 * l6 * u5 * u6 * k16 * k2 + m19 * l1 * l4 * u1 * u4 * k9 * k15
-            + m19 * l2 * l7 * u2 * u7 * k1 * k31 + m17 * l2 * l4 * u2 * u4 * k0 * k8
-            + m17 * l4 * l15 * u4 * u15 * k32 * k8
-            + m19 * l13 * l17 * u13 * u17 * k4 * k26 + m8 * l4 * l8 * u4 * u8 * k19 * k9
-            + m16 * l9 * l16 * u9 * u16 * k12 * k22 - m10 * l4 * u0 * u4 * k8
-            + m19 * l5 * l15 * u5 * u15 * k3 * k33 + m10 * l2 * l10 * u2 * u10 * k0 * k28
-            + m19 * l11 * l19 * u11 * u19 * k37 * k7)
-        + (m15 * l2 * l13 * u2 * u13 * k4 * k0 + m15 * l1 * l2 * u1 * u2 * k0 * k14
-            + m14 * l5 * l9 * u5 * u9 * k23 * k3 + m11 * l5 * l7 * u5 * u7 * k30 * k2
-            + m19 * l15 * l18 * u15 * u18 * k32 * k24
-            + m16 * l8 * l10 * u8 * u10 * k28 * k18
-            + m20 * l17 * l18 * u17 * u18 * k27 * k25
-            + m16 * l4 * l12 * u4 * u12 * k35 * k9 + m16 * l2 * l11 * u2 * u11 * k6 * k0
-            + m20 * l3 * l15 * u3 * u15 * k21 * k33
-            + m17 * l5 * l14 * u5 * u14 * k3 * k11 + m16 * l3 * l6 * u3 * u6 * k21 * k17
-            + m14 * l7 * l11 * u7 * u11 * k6 * k30
-            + m16 * l14 * l16 * u14 * u16 * k13 * k11
-            + m10 * l6 * l7 * u6 * u7 * k31 * k17 + m18 * l3 * l7 * u3 * u7 * k30 * k20)
-        + (m16 * l1 * l16 * u1 * u16 * k13 * k15
-            + m18 * l12 * l14 * u12 * u14 * k35 * k11
-            + m13 * l1 * l6 * u1 * u6 * k16 * k14
-            + m20 * l15 * l16 * u15 * u16 * k13 * k33
-            + m19 * l4 * l12 * u4 * u12 * k34 * k8 + m15 * l2 * l11 * u2 * u11 * k6 * k0
-            + m9 * l3 * l6 * u3 * u6 * k16 * k20 + m17 * l5 * l13 * u5 * u13 * k3 * k5
-            + m11 * l2 * l6 * u2 * u6 * k1 * k17 + m14 * l5 * l8 * u5 * u8 * k19 * k3
-            + m11 * l5 * l6 * u5 * u6 * k16 * k2 + m5 * l2 * l5 * u2 * u5 * k0 * k2
-            + m14 * l3 * l14 * u3 * u14 * k21 * k11
-            + m14 * l8 * l10 * u8 * u10 * k28 * k18
-            + m17 * l1 * l10 * u1 * u10 * k15 * k29
-            + m20 * l2 * l20 * u2 * u20 * k0 * k38)
-        + (m20 * l8 * l13 * u8 * u13 * k4 * k18 + m18 * l3 * l13 * u3 * u13 * k21 * k5
-            + m14 * l2 * l4 * u2 * u4 * k0 * k8 + m10 * l5 * l7 * u5 * u7 * k31 * k3
-            + m16 * l1 * l4 * u1 * u4 * k14 * k8 + m20 * l5 * l15 * u5 * u15 * k32 * k2
-            + m17 * l7 * l14 * u7 * u14 * k31 * k11
-            + m18 * l5 * l18 * u5 * u18 * k24 * k2 + m18 * l1 * l4 * u1 * u4 * k9 * k15
-            + m19 * l2 * l14 * u2 * u14 * k1 * k11
-            + m16 * l14 * l15 * u14 * u15 * k32 * k10
-            + m20 * l4 * l17 * u4 * u17 * k26 * k8
-            + m20 * l18 * l20 * u18 * u20 * k39 * k25
-            + m14 * l6 * l13 * u6 * u13 * k5 * k17 + m4 * l1 * l3 * u1 * u3 * k21 * k15
-            + 0.5 * m12 * l10 * l10 * u10 * u10)
-        + (m20 * l7 * l18 * u7 * u18 * k31 * k25 - m5 * l3 * u0 * u3 * k20
-            + m19 * l2 * l11 * u2 * u11 * k6 * k0 + m12 * l4 * l10 * u4 * u10 * k9 * k29
-            + m16 * l1 * l13 * u1 * u13 * k5 * k15 + m12 * l5 * l6 * u5 * u6 * k3 * k17
-            + 0.5 * m9 * l8 * l8 * u8 * u8 + m20 * l2 * l3 * u2 * u3 * k21 * k1
-            + m20 * l4 * l15 * u4 * u15 * k9 * k33 + m19 * l8 * l9 * u8 * u9 * k22 * k18
-            + m16 * l2 * l4 * u2 * u4 * k0 * k8 + m16 * l8 * l16 * u8 * u16 * k12 * k18
-            + 0.5 * m7 * l1 * l1 * u1 * u1 + m5 * l1 * l2 * u1 * u2 * k0 * k14
-            + m17 * l12 * l13 * u12 * u13 * k5 * k35
-            + m17 * l1 * l2 * u1 * u2 * k1 * k15)
-        + (0.5 * m14 * l12 * l12 * u12 * u12 + m19 * l13 * l14 * u13 * u14 * k4 * k10
-            + m19 * l10 * l18 * u10 * u18 * k28 * k24 - m16 * l12 * u0 * u12 * k34
-            + m13 * l1 * l11 * u1 * u11 * k7 * k15 + m9 * l2 * l4 * u2 * u4 * k0 * k8
-            + m12 * l4 * l12 * u4 * u12 * k35 * k9 + m17 * l5 * l7 * u5 * u7 * k31 * k3
-            + m18 * l5 * l15 * u5 * u15 * k3 * k33 + m13 * l8 * l13 * u8 * u13 * k19 * k5
-            + m10 * l4 * l8 * u4 * u8 * k8 * k18 + m20 * l10 * l11 * u10 * u11 * k6 * k28
-            + m15 * l5 * l12 * u5 * u12 * k34 * k2 + m19 * l2 * l15 * u2 * u15 * k0 * k32
-            + m17 * l13 * l15 * u13 * u15 * k5 * k33
-            + m17 * l7 * l11 * u7 * u11 * k31 * k7)
-        + (m12 * l8 * l11 * u8 * u11 * k19 * k7 + m19 * l5 * l12 * u5 * u12 * k3 * k35
-            + m8 * l2 * l5 * u2 * u5 * k1 * k3 + m16 * l4 * l6 * u4 * u6 * k17 * k9
-            + m14 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l1 * l7 * u1 * u7 * k30 * k14
-            + m13 * l10 * l12 * u10 * u12 * k34 * k28
-            + m16 * l11 * l12 * u11 * u12 * k6 * k34
-            + m16 * l6 * l11 * u6 * u11 * k17 * k7 + m11 * l3 * l9 * u3 * u9 * k20 * k22
-            + m19 * l2 * l11 * u2 * u11 * k1 * k7 + m16 * l5 * l13 * u5 * u13 * k3 * k5
-            + m17 * l7 * l15 * u7 * u15 * k30 * k32 + m14 * l1 * l9 * u1 * u9 * k14 * k22
-            + m14 * l9 * l13 * u9 * u13 * k4 * k22
-            + m17 * l16 * l17 * u16 * u17 * k27 * k13)
-        + (m12 * l8 * l11 * u8 * u11 * k6 * k18 - m20 * l2 * u0 * u2 * k0
-            + m19 * l3 * l14 * u3 * u14 * k21 * k11
-            + m17 * l5 * l17 * u5 * u17 * k27 * k3 + m18 * l4 * l8 * u4 * u8 * k8 * k18
-            + m14 * l4 * l10 * u4 * u10 * k9 * k29 + m13 * l8 * l9 * u8 * u9 * k22 * k18
-            + m13 * l8 * l9 * u8 * u9 * k23 * k19
-            + m19 * l14 * l16 * u14 * u16 * k12 * k10 - m8 * l8 * u0 * u8 * k18
-            + m18 * l11 * l14 * u11 * u14 * k11 * k7
-            + m18 * l8 * l16 * u8 * u16 * k19 * k13 + m7 * l3 * l5 * u3 * u5 * k21 * k3
-            + m14 * l8 * l12 * u8 * u12 * k19 * k35 + m10 * l2 * l6 * u2 * u6 * k1 * k17
-            + m16 * l1 * l5 * u1 * u5 * k14 * k2)
-        + (m14 * l5 * l6 * u5 * u6 * k3 * k17 + m9 * l1 * l6 * u1 * u6 * k16 * k14
-            + m18 * l3 * l5 * u3 * u5 * k21 * k3 + m15 * l9 * l15 * u9 * u15 * k32 * k22
-            + m16 * l11 * l14 * u11 * u14 * k6 * k10
-            + m20 * l12 * l14 * u12 * u14 * k34 * k10 + m4 * l1 * l4 * u1 * u4 * k9 * k15
-            + m9 * l4 * l8 * u4 * u8 * k8 * k18 + m19 * l12 * l19 * u12 * u19 * k35 * k37
-            + m10 * l1 * l10 * u1 * u10 * k15 * k29 + m9 * l8 * l9 * u8 * u9 * k23 * k19
-            + 0.5 * m11 * l6 * l6 * u6 * u6 + m16 * l5 * l15 * u5 * u15 * k3 * k33
-            + m14 * l4 * l8 * u4 * u8 * k8 * k18 + m17 * l8 * l11 * u8 * u11 * k6 * k18
-            + m13 * l8 * l12 * u8 * u12 * k19 * k35)
-        + (m19 * l2 * l5 * u2 * u5 * k1 * k3 + m19 * l17 * l18 * u17 * u18 * k27 * k25
-            + m17 * l1 * l11 * u1 * u11 * k6 * k14 + m18 * l5 * l14 * u5 * u14 * k2 * k10
-            + m15 * l7 * l9 * u7 * u9 * k23 * k31 + m18 * l8 * l18 * u8 * u18 * k19 * k25
-            + m19 * l4 * l7 * u4 * u7 * k30 * k8 + m18 * l1 * l7 * u1 * u7 * k31 * k15
-            + m10 * l2 * l7 * u2 * u7 * k1 * k31 + m14 * l5 * l8 * u5 * u8 * k2 * k18
-            + 0.5 * m6 * l6 * l6 * u6 * u6 + m19 * l3 * l15 * u3 * u15 * k21 * k33
-            - m6 * l1 * u0 * u1 * k14 + 0.5 * m12 * l6 * l6 * u6 * u6
-            + 0.5 * m9 * l6 * l6 * u6 * u6 + m19 * l13 * l18 * u13 * u18 * k5 * k25)
-        + (m14 * l2 * l12 * u2 * u12 * k1 * k35 + m16 * l5 * l10 * u5 * u10 * k3 * k29
-            + m12 * l1 * l2 * u1 * u2 * k1 * k15 + m17 * l3 * l5 * u3 * u5 * k21 * k3
-            + m16 * l6 * l14 * u6 * u14 * k16 * k10 + 0.5 * m14 * l10 * l10 * u10 * u10
-            + m17 * l2 * l14 * u2 * u14 * k0 * k10 + m16 * l3 * l5 * u3 * u5 * k21 * k3
-            - m19 * l1 * u0 * u1 * k14 + m19 * l5 * l9 * u5 * u9 * k22 * k2
-            + m11 * l2 * l9 * u2 * u9 * k0 * k22 + m16 * l3 * l11 * u3 * u11 * k6 * k20
-            - m19 * l19 * u0 * u19 * k36 + m19 * l4 * l7 * u4 * u7 * k31 * k9
-            + m20 * l4 * l20 * u4 * u20 * k38 * k8 + m17 * l2 * l5 * u2 * u5 * k0 * k2)
-        + (m17 * l6 * l16 * u6 * u16 * k13 * k17 + m16 * l1 * l5 * u1 * u5 * k3 * k15
-            + 0.5 * m11 * u0 * u0 + m13 * l3 * l7 * u3 * u7 * k30 * k20
-            + m19 * l3 * l4 * u3 * u4 * k20 * k8 + m9 * l5 * l6 * u5 * u6 * k16 * k2
-            + m19 * l13 * l15 * u13 * u15 * k4 * k32
-            + m16 * l9 * l10 * u9 * u10 * k23 * k29
-            + m18 * l3 * l16 * u3 * u16 * k21 * k13 + m20 * l2 * l4 * u2 * u4 * k0 * k8
-            + m16 * l1 * l9 * u1 * u9 * k14 * k22 + m15 * l4 * l7 * u4 * u7 * k30 * k8
-            + m12 * l4 * l7 * u4 * u7 * k30 * k8 + m19 * l11 * l14 * u11 * u14 * k6 * k10
-            + m12 * l4 * l5 * u4 * u5 * k8 * k2 + m19 * l3 * l4 * u3 * u4 * k21 * k9)
-        + (m16 * l5 * l15 * u5 * u15 * k32 * k2 + m15 * l3 * l9 * u3 * u9 * k23 * k21
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m11 * l1 * l4 * u1 * u4 * k9 * k15
-            + m17 * l6 * l9 * u6 * u9 * k23 * k17 + m18 * l6 * l11 * u6 * u11 * k16 * k6
-            + m18 * l5 * l9 * u5 * u9 * k23 * k3 + m19 * l1 * l17 * u1 * u17 * k27 * k15
-            + m18 * l4 * l9 * u4 * u9 * k23 * k9 + m15 * l6 * l14 * u6 * u14 * k17 * k11
-            + m16 * l5 * l14 * u5 * u14 * k3 * k11 + 0.5 * m20 * l4 * l4 * u4 * u4
-            + m14 * l2 * l14 * u2 * u14 * k0 * k10 + m15 * l2 * l6 * u2 * u6 * k1 * k17
-            + m5 * l2 * l4 * u2 * u4 * k0 * k8 + m17 * l4 * l15 * u4 * u15 * k9 * k33)
-        + (0.5 * m10 * l2 * l2 * u2 * u2 + m6 * l2 * l5 * u2 * u5 * k1 * k3
-            + m17 * l12 * l17 * u12 * u17 * k34 * k26
-            + m18 * l12 * l13 * u12 * u13 * k4 * k34 + m7 * l5 * l6 * u5 * u6 * k3 * k17
-            + m16 * l7 * l10 * u7 * u10 * k31 * k29
-            + m16 * l3 * l16 * u3 * u16 * k21 * k13
-            + m14 * l4 * l14 * u4 * u14 * k8 * k10
-            + m19 * l11 * l19 * u11 * u19 * k36 * k6
-            + m18 * l10 * l14 * u10 * u14 * k11 * k29
-            + m10 * l3 * l8 * u3 * u8 * k21 * k19 + 0.5 * m16 * l15 * l15 * u15 * u15
-            - m13 * l7 * u0 * u7 * k30 + m18 * l8 * l11 * u8 * u11 * k6 * k18
-            + m7 * l3 * l7 * u3 * u7 * k30 * k20 + m20 * l8 * l11 * u8 * u11 * k6 * k18)
-        + (m5 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l3 * l13 * u3 * u13 * k4 * k20
-            + 0.5 * m3 * u0 * u0 + 0.5 * m15 * l11 * l11 * u11 * u11
-            + m12 * l2 * l8 * u2 * u8 * k1 * k19 + m13 * l6 * l11 * u6 * u11 * k17 * k7
-            + m15 * l5 * l7 * u5 * u7 * k31 * k3 + m8 * l2 * l8 * u2 * u8 * k0 * k18
-            + m13 * l5 * l12 * u5 * u12 * k34 * k2 + m17 * l3 * l4 * u3 * u4 * k21 * k9
-            + m10 * l3 * l4 * u3 * u4 * k20 * k8 + m17 * l3 * l7 * u3 * u7 * k21 * k31
-            + m15 * l13 * l14 * u13 * u14 * k5 * k11 + m13 * l1 * l5 * u1 * u5 * k14 * k2
-            + m18 * l9 * l11 * u9 * u11 * k23 * k7
-            + m18 * l4 * l14 * u4 * u14 * k9 * k11)
-        + (m17 * l11 * l17 * u11 * u17 * k27 * k7 + m18 * l3 * l16 * u3 * u16 * k20 * k12
-            + m18 * l7 * l14 * u7 * u14 * k31 * k11
-            + m18 * l5 * l14 * u5 * u14 * k3 * k11 + m20 * l2 * l10 * u2 * u10 * k1 * k29
-            + m14 * l5 * l14 * u5 * u14 * k3 * k11 + m15 * l7 * l8 * u7 * u8 * k19 * k31
-            + m15 * l10 * l11 * u10 * u11 * k7 * k29
-            + m20 * l7 * l18 * u7 * u18 * k30 * k24 + m11 * l1 * l5 * u1 * u5 * k14 * k2
-            + m20 * l17 * l18 * u17 * u18 * k24 * k26
-            + m19 * l4 * l9 * u4 * u9 * k23 * k9 + m16 * l2 * l9 * u2 * u9 * k0 * k22
-            + m18 * l2 * l5 * u2 * u5 * k0 * k2 + m11 * l6 * l10 * u6 * u10 * k16 * k28
-            + m16 * l3 * l16 * u3 * u16 * k20 * k12)
-        + (m16 * l1 * l4 * u1 * u4 * k9 * k15 + m20 * l4 * l11 * u4 * u11 * k6 * k8
-            + m13 * l5 * l9 * u5 * u9 * k22 * k2 + m18 * l9 * l17 * u9 * u17 * k26 * k22
-            + m13 * l6 * l9 * u6 * u9 * k23 * k17
-            + m19 * l11 * l12 * u11 * u12 * k6 * k34
-            + m18 * l1 * l6 * u1 * u6 * k17 * k15 + m20 * l5 * l8 * u5 * u8 * k19 * k3
-            + m17 * l3 * l14 * u3 * u14 * k21 * k11 - m4 * l3 * u0 * u3 * k20
-            + m16 * l10 * l11 * u10 * u11 * k7 * k29 + m10 * l4 * l5 * u4 * u5 * k3 * k9
-            - m11 * l6 * u0 * u6 * k16 + 0.5 * m10 * l5 * l5 * u5 * u5
-            + m19 * l3 * l19 * u3 * u19 * k36 * k20
-            + m17 * l12 * l16 * u12 * u16 * k34 * k12)
-        + (m12 * l3 * l12 * u3 * u12 * k21 * k35 + m14 * l7 * l13 * u7 * u13 * k31 * k5
-            + m16 * l2 * l4 * u2 * u4 * k1 * k9 + m18 * l3 * l17 * u3 * u17 * k20 * k26
-            + 0.5 * m13 * l4 * l4 * u4 * u4 + m19 * l2 * l6 * u2 * u6 * k16 * k0
-            + m14 * l3 * l8 * u3 * u8 * k20 * k18 - m15 * l4 * u0 * u4 * k8
-            + m18 * l2 * l17 * u2 * u17 * k0 * k26 + m15 * l2 * l5 * u2 * u5 * k0 * k2
-            + m13 * l3 * l4 * u3 * u4 * k21 * k9 + m17 * l3 * l10 * u3 * u10 * k20 * k28
-            - m11 * l3 * u0 * u3 * k20 + m13 * l1 * l9 * u1 * u9 * k23 * k15
-            + m16 * l10 * l11 * u10 * u11 * k6 * k28
-            + m18 * l9 * l12 * u9 * u12 * k23 * k35)
-        + (0.5 * m17 * l13 * l13 * u13 * u13 + m14 * l7 * l14 * u7 * u14 * k31 * k11
-            + m7 * l2 * l4 * u2 * u4 * k1 * k9 + m17 * l1 * l5 * u1 * u5 * k14 * k2
-            + m19 * l14 * l19 * u14 * u19 * k36 * k10
-            + m18 * l12 * l14 * u12 * u14 * k34 * k10 + 0.5 * m19 * l9 * l9 * u9 * u9
-            + m16 * l4 * l15 * u4 * u15 * k9 * k33 + m16 * l4 * l14 * u4 * u14 * k9 * k11
-            - m14 * l1 * u0 * u1 * k14 + m11 * l4 * l8 * u4 * u8 * k8 * k18
-            + m17 * l10 * l17 * u10 * u17 * k28 * k26 + 0.5 * m9 * u0 * u0
-            + m10 * l4 * l6 * u4 * u6 * k16 * k8 + m14 * l5 * l7 * u5 * u7 * k30 * k2
-            + m15 * l3 * l6 * u3 * u6 * k21 * k17)
-        + (m17 * l5 * l16 * u5 * u16 * k3 * k13 + m17 * l10 * l13 * u10 * u13 * k4 * k28
-            + m16 * l4 * l12 * u4 * u12 * k34 * k8 + 0.5 * m18 * l2 * l2 * u2 * u2
-            + m20 * l12 * l17 * u12 * u17 * k34 * k26 - m9 * l4 * u0 * u4 * k8
-            + m14 * l6 * l12 * u6 * u12 * k35 * k17 + m6 * l1 * l4 * u1 * u4 * k9 * k15
-            + m17 * l7 * l16 * u7 * u16 * k31 * k13 - m16 * l5 * u0 * u5 * k2
-            + m9 * l8 * l9 * u8 * u9 * k22 * k18 + m15 * l3 * l11 * u3 * u11 * k6 * k20
-            + m19 * l1 * l14 * u1 * u14 * k11 * k15
-            + m18 * l9 * l18 * u9 * u18 * k24 * k22 + m18 * l1 * l7 * u1 * u7 * k30 * k14
-            + m9 * l3 * l7 * u3 * u7 * k21 * k31)
-        + (m14 * l1 * l11 * u1 * u11 * k6 * k14 + m13 * l1 * l9 * u1 * u9 * k14 * k22
-            + m13 * l2 * l6 * u2 * u6 * k16 * k0
-            + m16 * l10 * l12 * u10 * u12 * k35 * k29
-            + m17 * l4 * l9 * u4 * u9 * k23 * k9 + m17 * l11 * l12 * u11 * u12 * k6 * k34
-            + m20 * l18 * l20 * u18 * u20 * k38 * k24
-            + m19 * l5 * l10 * u5 * u10 * k28 * k2 + m9 * l6 * l9 * u6 * u9 * k16 * k22
-            + m14 * l8 * l11 * u8 * u11 * k19 * k7
-            + m20 * l8 * l12 * u8 * u12 * k34 * k18 + m18 * l1 * l9 * u1 * u9 * k23 * k15
-            - m14 * l10 * u0 * u10 * k28 + m20 * l5 * l19 * u5 * u19 * k3 * k37
-            + m12 * l8 * l10 * u8 * u10 * k19 * k29
-            + m15 * l12 * l15 * u12 * u15 * k34 * k32)
-        + (m16 * l9 * l14 * u9 * u14 * k22 * k10 + m8 * l7 * l8 * u7 * u8 * k30 * k18
-            + m17 * l2 * l13 * u2 * u13 * k4 * k0 + m20 * l2 * l14 * u2 * u14 * k1 * k11
-            + 0.5 * m5 * l1 * l1 * u1 * u1 + m20 * l7 * l20 * u7 * u20 * k31 * k39
-            + m9 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l8 * l16 * u8 * u16 * k19 * k13
-            + m9 * l1 * l3 * u1 * u3 * k21 * k15
-            + m19 * l15 * l17 * u15 * u17 * k27 * k33 + m7 * l2 * l6 * u2 * u6 * k1 * k17
-            + 0.5 * m15 * l13 * l13 * u13 * u13 + m19 * l9 * l13 * u9 * u13 * k4 * k22
-            + m6 * l3 * l4 * u3 * u4 * k20 * k8 - m16 * l8 * u0 * u8 * k18
-            + m12 * l5 * l12 * u5 * u12 * k34 * k2)
-        + (m14 * l6 * l10 * u6 * u10 * k17 * k29 - m13 * l10 * u0 * u10 * k28
-            + m11 * l4 * l11 * u4 * u11 * k9 * k7
-            + m20 * l11 * l14 * u11 * u14 * k6 * k10 + m13 * l4 * l7 * u4 * u7 * k30 * k8
-            - m7 * l4 * u0 * u4 * k8 + m12 * l6 * l8 * u6 * u8 * k16 * k18
-            + m8 * l3 * l8 * u3 * u8 * k20 * k18 - m13 * l11 * u0 * u11 * k6
-            + m19 * l1 * l19 * u1 * u19 * k36 * k14
-            + m19 * l17 * l18 * u17 * u18 * k24 * k26 + 0.5 * m18 * l15 * l15 * u15 * u15
-            + m19 * l7 * l8 * u7 * u8 * k19 * k31 + m9 * l6 * l8 * u6 * u8 * k16 * k18
-            - m10 * l3 * u0 * u3 * k20 + m19 * l3 * l13 * u3 * u13 * k4 * k20)
-        + (-(m19 * l18 * u0 * u18 * k24) + 0.5 * m13 * l9 * l9 * u9 * u9
-            + m19 * l7 * l9 * u7 * u9 * k23 * k31 + m10 * l1 * l2 * u1 * u2 * k1 * k15
-            + m20 * l9 * l13 * u9 * u13 * k23 * k5 + m10 * l7 * l8 * u7 * u8 * k19 * k31
-            + m20 * l3 * l10 * u3 * u10 * k21 * k29
-            + m15 * l1 * l11 * u1 * u11 * k7 * k15 + m17 * l5 * l13 * u5 * u13 * k4 * k2
-            + m10 * l2 * l4 * u2 * u4 * k0 * k8 + m17 * l13 * l16 * u13 * u16 * k4 * k12
-            + m20 * l7 * l16 * u7 * u16 * k31 * k13 + m17 * l1 * l8 * u1 * u8 * k14 * k18
-            + m12 * l5 * l7 * u5 * u7 * k31 * k3 + m17 * l7 * l10 * u7 * u10 * k30 * k28
-            + m14 * l1 * l14 * u1 * u14 * k14 * k10)
-        + (m18 * l2 * l6 * u2 * u6 * k1 * k17 + m17 * l10 * l15 * u10 * u15 * k33 * k29
-            + m19 * l4 * l8 * u4 * u8 * k8 * k18 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m10 * l3 * l3 * u3 * u3 + m18 * l5 * l17 * u5 * u17 * k27 * k3
-            + m13 * l1 * l8 * u1 * u8 * k19 * k15 + m11 * l7 * l9 * u7 * u9 * k30 * k22
-            + m11 * l3 * l11 * u3 * u11 * k21 * k7 - m18 * l16 * u0 * u16 * k12
-            + m15 * l3 * l4 * u3 * u4 * k20 * k8 - m12 * l3 * u0 * u3 * k20
-            + m17 * l3 * l13 * u3 * u13 * k4 * k20
-            + m20 * l11 * l12 * u11 * u12 * k6 * k34 + m9 * l2 * l9 * u2 * u9 * k23 * k1
-            + m15 * l11 * l15 * u11 * u15 * k7 * k33)
-        + (m18 * l3 * l14 * u3 * u14 * k20 * k10 + m12 * l1 * l12 * u1 * u12 * k34 * k14
-            + m14 * l6 * l10 * u6 * u10 * k16 * k28
-            + m11 * l2 * l10 * u2 * u10 * k1 * k29 + m19 * l3 * l5 * u3 * u5 * k21 * k3
-            + m13 * l6 * l7 * u6 * u7 * k16 * k30 + m10 * l2 * l10 * u2 * u10 * k1 * k29
-            + m15 * l6 * l13 * u6 * u13 * k16 * k4 + m19 * l5 * l18 * u5 * u18 * k24 * k2
-            + m13 * l6 * l8 * u6 * u8 * k16 * k18 + m13 * l8 * l10 * u8 * u10 * k19 * k29
-            + m18 * l1 * l10 * u1 * u10 * k28 * k14 + m11 * l4 * l5 * u4 * u5 * k3 * k9
-            + m20 * l8 * l16 * u8 * u16 * k12 * k18
-            + m20 * l5 * l17 * u5 * u17 * k26 * k2 + m19 * l3 * l9 * u3 * u9 * k20 * k22)
-        + (m13 * l5 * l11 * u5 * u11 * k3 * k7 + m19 * l8 * l16 * u8 * u16 * k12 * k18
-            + m16 * l2 * l6 * u2 * u6 * k16 * k0 + m19 * l9 * l15 * u9 * u15 * k32 * k22
-            + m14 * l3 * l13 * u3 * u13 * k21 * k5 + m11 * l2 * l4 * u2 * u4 * k1 * k9
-            + m12 * l5 * l12 * u5 * u12 * k3 * k35
-            + m17 * l8 * l10 * u8 * u10 * k19 * k29
-            + m15 * l7 * l15 * u7 * u15 * k30 * k32
-            + m17 * l13 * l17 * u13 * u17 * k27 * k5
-            + m18 * l3 * l14 * u3 * u14 * k21 * k11 + m17 * l1 * l7 * u1 * u7 * k31 * k15
-            + m18 * l9 * l13 * u9 * u13 * k23 * k5 + m19 * l4 * l17 * u4 * u17 * k26 * k8
-            + m11 * l9 * l10 * u9 * u10 * k28 * k22 + m17 * l2 * l3 * u2 * u3 * k21 * k1)
-        + (m19 * l12 * l14 * u12 * u14 * k35 * k11
-            + m19 * l6 * l18 * u6 * u18 * k16 * k24 + m20 * l3 * l5 * u3 * u5 * k21 * k3
-            + m15 * l9 * l11 * u9 * u11 * k23 * k7 + 0.5 * m4 * l2 * l2 * u2 * u2
-            - m12 * l5 * u0 * u5 * k2 + m19 * l1 * l10 * u1 * u10 * k15 * k29
-            + m16 * l2 * l14 * u2 * u14 * k1 * k11
-            + m16 * l13 * l16 * u13 * u16 * k4 * k12 - m16 * l14 * u0 * u14 * k10
-            + m19 * l5 * l18 * u5 * u18 * k3 * k25
-            + m18 * l8 * l17 * u8 * u17 * k19 * k27
-            + m20 * l13 * l16 * u13 * u16 * k5 * k13
-            + m18 * l6 * l17 * u6 * u17 * k16 * k26 + 0.5 * m9 * l3 * l3 * u3 * u3
-            + m13 * l4 * l10 * u4 * u10 * k28 * k8)
-        + (m18 * l2 * l17 * u2 * u17 * k1 * k27 + m17 * l4 * l8 * u4 * u8 * k8 * k18
-            + m9 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l6 * l7 * u6 * u7 * k16 * k30
-            + m16 * l1 * l10 * u1 * u10 * k15 * k29 + m20 * l3 * l7 * u3 * u7 * k21 * k31
-            + m14 * l1 * l8 * u1 * u8 * k14 * k18 + m18 * l3 * l18 * u3 * u18 * k21 * k25
-            + m12 * l11 * l12 * u11 * u12 * k6 * k34
-            + m16 * l3 * l10 * u3 * u10 * k20 * k28 + m15 * l8 * l9 * u8 * u9 * k23 * k19
-            + m19 * l5 * l14 * u5 * u14 * k3 * k11 + m17 * l3 * l6 * u3 * u6 * k16 * k20
-            + m10 * l5 * l6 * u5 * u6 * k16 * k2 + m11 * l2 * l7 * u2 * u7 * k1 * k31
-            + m12 * l7 * l9 * u7 * u9 * k23 * k31)
-        + (-(m19 * l10 * u0 * u10 * k28) + m18 * l11 * l18 * u11 * u18 * k6 * k24
-            + m11 * l3 * l11 * u3 * u11 * k6 * k20 - m20 * l6 * u0 * u6 * k16
-            + 0.5 * m13 * l2 * l2 * u2 * u2 + m13 * l7 * l8 * u7 * u8 * k30 * k18
-            + 0.5 * m9 * l5 * l5 * u5 * u5 - m14 * l7 * u0 * u7 * k30
-            + m12 * l1 * l4 * u1 * u4 * k9 * k15 + m11 * l6 * l7 * u6 * u7 * k16 * k30
-            + m18 * l7 * l13 * u7 * u13 * k31 * k5
-            + m16 * l14 * l15 * u14 * u15 * k11 * k33
-            + m19 * l10 * l16 * u10 * u16 * k13 * k29 - m16 * l6 * u0 * u6 * k16
-            + m18 * l11 * l12 * u11 * u12 * k6 * k34
-            + m10 * l3 * l10 * u3 * u10 * k20 * k28)
-        + (m18 * l13 * l18 * u13 * u18 * k4 * k24
-            + m19 * l13 * l16 * u13 * u16 * k4 * k12
-            + m14 * l10 * l13 * u10 * u13 * k4 * k28
-            + m20 * l11 * l15 * u11 * u15 * k6 * k32 + m16 * l2 * l3 * u2 * u3 * k21 * k1
-            + m20 * l6 * l11 * u6 * u11 * k17 * k7
-            + m18 * l7 * l18 * u7 * u18 * k30 * k24 + 0.5 * m13 * l11 * l11 * u11 * u11
-            + m17 * l8 * l9 * u8 * u9 * k23 * k19 - m13 * l12 * u0 * u12 * k34
-            + m19 * l8 * l18 * u8 * u18 * k19 * k25
-            + m17 * l13 * l14 * u13 * u14 * k4 * k10 + 0.5 * m6 * l4 * l4 * u4 * u4
-            + m19 * l7 * l11 * u7 * u11 * k6 * k30 + 0.5 * m19 * l6 * l6 * u6 * u6
-            + m16 * l6 * l16 * u6 * u16 * k16 * k12)
-        + (0.5 * m19 * l5 * l5 * u5 * u5 + m19 * l7 * l12 * u7 * u12 * k30 * k34
-            + 0.5 * m16 * l7 * l7 * u7 * u7 + m16 * l13 * l14 * u13 * u14 * k4 * k10
-            - m14 * l9 * u0 * u9 * k22 + m11 * l1 * l2 * u1 * u2 * k1 * k15
-            + m15 * l7 * l8 * u7 * u8 * k30 * k18 + m18 * l4 * l17 * u4 * u17 * k27 * k9
-            + m17 * l10 * l12 * u10 * u12 * k34 * k28
-            + m17 * l1 * l15 * u1 * u15 * k33 * k15
-            + m19 * l1 * l12 * u1 * u12 * k34 * k14 + m14 * l5 * l7 * u5 * u7 * k31 * k3
-            + m15 * l5 * l9 * u5 * u9 * k22 * k2 + m17 * l7 * l15 * u7 * u15 * k31 * k33
-            - m18 * l8 * u0 * u8 * k18 + m17 * l2 * l9 * u2 * u9 * k0 * k22)
-        + (m11 * l5 * l6 * u5 * u6 * k3 * k17 + m17 * l15 * l16 * u15 * u16 * k32 * k12
-            + m6 * l1 * l6 * u1 * u6 * k16 * k14 + m16 * l2 * l15 * u2 * u15 * k1 * k33
-            + m20 * l1 * l19 * u1 * u19 * k37 * k15
-            + m19 * l8 * l16 * u8 * u16 * k19 * k13
-            + m16 * l10 * l13 * u10 * u13 * k4 * k28 + m12 * l3 * l4 * u3 * u4 * k20 * k8
-            + m9 * l5 * l8 * u5 * u8 * k2 * k18 + m20 * l8 * l13 * u8 * u13 * k19 * k5
-            + m6 * l3 * l4 * u3 * u4 * k21 * k9 + m20 * l3 * l11 * u3 * u11 * k6 * k20
-            + m10 * l5 * l7 * u5 * u7 * k30 * k2 + m19 * l4 * l19 * u4 * u19 * k36 * k8
-            + m12 * l6 * l12 * u6 * u12 * k16 * k34
-            + m19 * l7 * l18 * u7 * u18 * k31 * k25)
-        + (m19 * l3 * l7 * u3 * u7 * k21 * k31 + m17 * l2 * l14 * u2 * u14 * k1 * k11
-            + m17 * l4 * l14 * u4 * u14 * k9 * k11
-            + m20 * l16 * l17 * u16 * u17 * k12 * k26
-            + m20 * l16 * l18 * u16 * u18 * k13 * k25
-            + m19 * l1 * l15 * u1 * u15 * k32 * k14
-            + m16 * l1 * l13 * u1 * u13 * k4 * k14 + m18 * l6 * l9 * u6 * u9 * k23 * k17
-            + m11 * l2 * l6 * u2 * u6 * k16 * k0 + m18 * l4 * l14 * u4 * u14 * k8 * k10
-            + m12 * l3 * l12 * u3 * u12 * k20 * k34
-            + m19 * l9 * l19 * u9 * u19 * k36 * k22 + m18 * l7 * l8 * u7 * u8 * k19 * k31
-            + m20 * l1 * l4 * u1 * u4 * k14 * k8 - m4 * l2 * u0 * u2 * k0
-            + 0.5 * m17 * l7 * l7 * u7 * u7)
-        + (m15 * l7 * l13 * u7 * u13 * k31 * k5 + m17 * l5 * l8 * u5 * u8 * k2 * k18
-            + m20 * l8 * l19 * u8 * u19 * k36 * k18
-            + m16 * l13 * l16 * u13 * u16 * k5 * k13 + m7 * l3 * l6 * u3 * u6 * k21 * k17
-            + m15 * l13 * l15 * u13 * u15 * k5 * k33
-            + m17 * l5 * l14 * u5 * u14 * k2 * k10
-            + m18 * l16 * l17 * u16 * u17 * k27 * k13
-            + m16 * l3 * l12 * u3 * u12 * k21 * k35 - m17 * l10 * u0 * u10 * k28
-            + m20 * l6 * l15 * u6 * u15 * k16 * k32
-            + m20 * l13 * l18 * u13 * u18 * k5 * k25
-            + m15 * l8 * l10 * u8 * u10 * k19 * k29 - m17 * l15 * u0 * u15 * k32
-            + m19 * l13 * l16 * u13 * u16 * k5 * k13 + 0.5 * m12 * u0 * u0)
-        + (m7 * l4 * l6 * u4 * u6 * k16 * k8 - m15 * l9 * u0 * u9 * k22
-            + m20 * l4 * l7 * u4 * u7 * k30 * k8 + m20 * l3 * l7 * u3 * u7 * k30 * k20
-            + m17 * l6 * l12 * u6 * u12 * k35 * k17 - m19 * l12 * u0 * u12 * k34
-            + m19 * l6 * l9 * u6 * u9 * k23 * k17 - m13 * l1 * u0 * u1 * k14
-            + 0.5 * m20 * l5 * l5 * u5 * u5 + m20 * l9 * l14 * u9 * u14 * k22 * k10
-            + m14 * l9 * l14 * u9 * u14 * k23 * k11
-            + m16 * l2 * l10 * u2 * u10 * k1 * k29
-            + m20 * l9 * l19 * u9 * u19 * k36 * k22
-            + m20 * l16 * l19 * u16 * u19 * k36 * k12
-            + m20 * l2 * l10 * u2 * u10 * k0 * k28
-            + m19 * l5 * l19 * u5 * u19 * k3 * k37)
-        + (m19 * l7 * l9 * u7 * u9 * k30 * k22 + m16 * l12 * l13 * u12 * u13 * k5 * k35
-            + m18 * l10 * l14 * u10 * u14 * k28 * k10
-            + m18 * l2 * l8 * u2 * u8 * k0 * k18 + 0.5 * m20 * l17 * l17 * u17 * u17
-            + m7 * l2 * l7 * u2 * u7 * k30 * k0 + m18 * l4 * l12 * u4 * u12 * k34 * k8
-            + m13 * l2 * l7 * u2 * u7 * k1 * k31 + m20 * l3 * l8 * u3 * u8 * k20 * k18
-            + m15 * l7 * l11 * u7 * u11 * k31 * k7 + m17 * l5 * l11 * u5 * u11 * k6 * k2
-            + m18 * l3 * l11 * u3 * u11 * k6 * k20 + m16 * l4 * l15 * u4 * u15 * k32 * k8
-            + m18 * l6 * l15 * u6 * u15 * k17 * k33 + 0.5 * m19 * l7 * l7 * u7 * u7
-            + 0.5 * m10 * l6 * l6 * u6 * u6)
-        + (m20 * l7 * l10 * u7 * u10 * k31 * k29 + m6 * l1 * l3 * u1 * u3 * k21 * k15
-            + m19 * l9 * l11 * u9 * u11 * k6 * k22 + m19 * l4 * l6 * u4 * u6 * k17 * k9
-            + m13 * l2 * l12 * u2 * u12 * k1 * k35 + m14 * l7 * l13 * u7 * u13 * k30 * k4
-            - m17 * l1 * u0 * u1 * k14 + m19 * l8 * l19 * u8 * u19 * k19 * k37
-            + m7 * l3 * l7 * u3 * u7 * k21 * k31 + m18 * l8 * l10 * u8 * u10 * k28 * k18
-            + m19 * l1 * l13 * u1 * u13 * k5 * k15
-            + m16 * l3 * l14 * u3 * u14 * k21 * k11
-            + m17 * l8 * l17 * u8 * u17 * k26 * k18
-            + m20 * l3 * l16 * u3 * u16 * k21 * k13 + m3 * l1 * l2 * u1 * u2 * k1 * k15
-            + m20 * l4 * l9 * u4 * u9 * k23 * k9)
-        + (m20 * l3 * l13 * u3 * u13 * k21 * k5 + m14 * l7 * l9 * u7 * u9 * k23 * k31
-            + m13 * l4 * l11 * u4 * u11 * k9 * k7 - m9 * l6 * u0 * u6 * k16
-            + m17 * l2 * l6 * u2 * u6 * k1 * k17 + m8 * l6 * l7 * u6 * u7 * k16 * k30
-            + m16 * l4 * l8 * u4 * u8 * k8 * k18 + m5 * l2 * l3 * u2 * u3 * k0 * k20
-            + m20 * l9 * l13 * u9 * u13 * k4 * k22 + m16 * l6 * l9 * u6 * u9 * k16 * k22
-            + m18 * l6 * l10 * u6 * u10 * k17 * k29
-            + m15 * l9 * l10 * u9 * u10 * k28 * k22
-            + m19 * l4 * l15 * u4 * u15 * k9 * k33 + 0.5 * m19 * l10 * l10 * u10 * u10
-            + 0.5 * m19 * l1 * l1 * u1 * u1 - m6 * l5 * u0 * u5 * k2)
-        + (m19 * l6 * l13 * u6 * u13 * k5 * k17 + m9 * l3 * l5 * u3 * u5 * k20 * k2
-            + m5 * l2 * l4 * u2 * u4 * k1 * k9 + m14 * l3 * l8 * u3 * u8 * k21 * k19
-            + m4 * l2 * l3 * u2 * u3 * k0 * k20 + 0.5 * m15 * l15 * l15 * u15 * u15
-            + m20 * l6 * l16 * u6 * u16 * k16 * k12 + m10 * l5 * l8 * u5 * u8 * k19 * k3
-            + m19 * l11 * l12 * u11 * u12 * k35 * k7
-            + m18 * l11 * l16 * u11 * u16 * k13 * k7
-            + m19 * l7 * l13 * u7 * u13 * k31 * k5 + m4 * l2 * l4 * u2 * u4 * k1 * k9
-            + m18 * l1 * l18 * u1 * u18 * k25 * k15 + 0.5 * m17 * l12 * l12 * u12 * u12
-            + m20 * l14 * l16 * u14 * u16 * k12 * k10
-            + m20 * l8 * l18 * u8 * u18 * k19 * k25)
-        + (m10 * l5 * l10 * u5 * u10 * k28 * k2 + m8 * l2 * l3 * u2 * u3 * k0 * k20
-            + m14 * l5 * l12 * u5 * u12 * k34 * k2 + m17 * l3 * l6 * u3 * u6 * k21 * k17
-            + m11 * l1 * l3 * u1 * u3 * k20 * k14 + m20 * l6 * l17 * u6 * u17 * k16 * k26
-            + m19 * l9 * l12 * u9 * u12 * k34 * k22 + m20 * l3 * l5 * u3 * u5 * k20 * k2
-            + m16 * l15 * l16 * u15 * u16 * k13 * k33
-            + m13 * l6 * l9 * u6 * u9 * k16 * k22 + m20 * l9 * l16 * u9 * u16 * k23 * k13
-            + m7 * l1 * l3 * u1 * u3 * k20 * k14 + m15 * l11 * l14 * u11 * u14 * k6 * k10
-            + m20 * l4 * l5 * u4 * u5 * k3 * k9 + m13 * l9 * l12 * u9 * u12 * k34 * k22
-            + m6 * l1 * l2 * u1 * u2 * k0 * k14)
-        + (m18 * l5 * l13 * u5 * u13 * k4 * k2 + m15 * l9 * l15 * u9 * u15 * k23 * k33
-            + m13 * l3 * l7 * u3 * u7 * k21 * k31 + m18 * l1 * l11 * u1 * u11 * k7 * k15
-            + m12 * l4 * l6 * u4 * u6 * k17 * k9 + m19 * l5 * l9 * u5 * u9 * k23 * k3
-            + m16 * l12 * l14 * u12 * u14 * k34 * k10 + m8 * l5 * l7 * u5 * u7 * k31 * k3
-            + m13 * l9 * l11 * u9 * u11 * k6 * k22
-            + m12 * l3 * l10 * u3 * u10 * k20 * k28
-            + m17 * l3 * l11 * u3 * u11 * k21 * k7 + m16 * l5 * l12 * u5 * u12 * k34 * k2
-            - m14 * l3 * u0 * u3 * k20 + m14 * l6 * l13 * u6 * u13 * k16 * k4
-            + m20 * l13 * l15 * u13 * u15 * k4 * k32
-            + m11 * l5 * l9 * u5 * u9 * k22 * k2)
-        + (m19 * l1 * l14 * u1 * u14 * k14 * k10 + m19 * l5 * l16 * u5 * u16 * k3 * k13
-            - m11 * l9 * u0 * u9 * k22 + 0.5 * m20 * l8 * l8 * u8 * u8
-            - m8 * l1 * u0 * u1 * k14 + m20 * l7 * l19 * u7 * u19 * k31 * k37
-            - m13 * l2 * u0 * u2 * k0 + 0.5 * m16 * u0 * u0
-            + 0.5 * m18 * l4 * l4 * u4 * u4 + m17 * l11 * l16 * u11 * u16 * k6 * k12
-            - m4 * l4 * u0 * u4 * k8 + m12 * l1 * l2 * u1 * u2 * k0 * k14
-            + m16 * l8 * l13 * u8 * u13 * k19 * k5 + m13 * l3 * l11 * u3 * u11 * k21 * k7
-            + m13 * l8 * l11 * u8 * u11 * k19 * k7 + 0.5 * m18 * l17 * l17 * u17 * u17)
-        + (m19 * l13 * l17 * u13 * u17 * k27 * k5 + m19 * l6 * l16 * u6 * u16 * k13 * k17
-            + m11 * l7 * l8 * u7 * u8 * k19 * k31 + m15 * l1 * l4 * u1 * u4 * k9 * k15
-            + m20 * l14 * l19 * u14 * u19 * k11 * k37 + m8 * l4 * l6 * u4 * u6 * k16 * k8
-            + m13 * l3 * l5 * u3 * u5 * k21 * k3 + 0.5 * m15 * l10 * l10 * u10 * u10
-            + 0.5 * m11 * l11 * l11 * u11 * u11 + 0.5 * m10 * l8 * l8 * u8 * u8
-            + m18 * l10 * l15 * u10 * u15 * k33 * k29
-            + m10 * l1 * l7 * u1 * u7 * k30 * k14 + m16 * l7 * l9 * u7 * u9 * k30 * k22
-            + m19 * l9 * l14 * u9 * u14 * k23 * k11
-            + m18 * l14 * l16 * u14 * u16 * k12 * k10
-            + m15 * l1 * l6 * u1 * u6 * k17 * k15)
-        + (m17 * l11 * l17 * u11 * u17 * k6 * k26 + m16 * l6 * l12 * u6 * u12 * k35 * k17
-            + m19 * l6 * l8 * u6 * u8 * k16 * k18 + m18 * l8 * l14 * u8 * u14 * k19 * k11
-            + m16 * l7 * l13 * u7 * u13 * k31 * k5 + m19 * l2 * l7 * u2 * u7 * k30 * k0
-            + m12 * l1 * l6 * u1 * u6 * k17 * k15 + m19 * l6 * l18 * u6 * u18 * k17 * k25
-            + m19 * l16 * l17 * u16 * u17 * k27 * k13
-            + m19 * l8 * l14 * u8 * u14 * k18 * k10
-            + m17 * l10 * l17 * u10 * u17 * k27 * k29
-            + m19 * l1 * l15 * u1 * u15 * k33 * k15
-            + m17 * l10 * l14 * u10 * u14 * k28 * k10
-            + m20 * l3 * l14 * u3 * u14 * k20 * k10
-            + m14 * l2 * l14 * u2 * u14 * k1 * k11
-            + m17 * l8 * l17 * u8 * u17 * k19 * k27)
-        + (m14 * l2 * l10 * u2 * u10 * k1 * k29 + m15 * l1 * l3 * u1 * u3 * k21 * k15
-            + m19 * l5 * l8 * u5 * u8 * k19 * k3 + m20 * l2 * l16 * u2 * u16 * k1 * k13
-            + 0.5 * m18 * l5 * l5 * u5 * u5 - m10 * l2 * u0 * u2 * k0
-            + m17 * l11 * l15 * u11 * u15 * k7 * k33
-            + m14 * l5 * l11 * u5 * u11 * k3 * k7 + m11 * l5 * l10 * u5 * u10 * k3 * k29
-            + m17 * l5 * l7 * u5 * u7 * k30 * k2 + m13 * l4 * l9 * u4 * u9 * k22 * k8
-            + m20 * l13 * l14 * u13 * u14 * k5 * k11 + m10 * l2 * l8 * u2 * u8 * k0 * k18
-            + m18 * l10 * l18 * u10 * u18 * k28 * k24
-            + m16 * l3 * l12 * u3 * u12 * k20 * k34
-            + m15 * l8 * l9 * u8 * u9 * k22 * k18)
-        + (m8 * l6 * l8 * u6 * u8 * k19 * k17 - m17 * l12 * u0 * u12 * k34
-            + m12 * l1 * l10 * u1 * u10 * k28 * k14 + m17 * l2 * l7 * u2 * u7 * k30 * k0
-            + m14 * l1 * l12 * u1 * u12 * k34 * k14 + m11 * l1 * l7 * u1 * u7 * k30 * k14
-            + m19 * l12 * l17 * u12 * u17 * k27 * k35
-            + m20 * l4 * l19 * u4 * u19 * k9 * k37 + m11 * l4 * l5 * u4 * u5 * k8 * k2
-            - m7 * l3 * u0 * u3 * k20 + m19 * l12 * l14 * u12 * u14 * k34 * k10
-            + m13 * l9 * l11 * u9 * u11 * k23 * k7
-            + m20 * l1 * l10 * u1 * u10 * k15 * k29 - m16 * l15 * u0 * u15 * k32
-            + m18 * l11 * l14 * u11 * u14 * k6 * k10 + 0.5 * m13 * l5 * l5 * u5 * u5)
-        + (m19 * l10 * l16 * u10 * u16 * k12 * k28 + m16 * l9 * l13 * u9 * u13 * k23 * k5
-            + 0.5 * m17 * l4 * l4 * u4 * u4 + m19 * l4 * l13 * u4 * u13 * k5 * k9
-            + m19 * l4 * l12 * u4 * u12 * k35 * k9 + m18 * l6 * l7 * u6 * u7 * k16 * k30
-            + m15 * l6 * l12 * u6 * u12 * k16 * k34 + m15 * l2 * l7 * u2 * u7 * k30 * k0
-            + m13 * l8 * l10 * u8 * u10 * k28 * k18 + m18 * l3 * l4 * u3 * u4 * k20 * k8
-            + m9 * l5 * l9 * u5 * u9 * k22 * k2 + m11 * l1 * l11 * u1 * u11 * k6 * k14
-            - m6 * l3 * u0 * u3 * k20 + m13 * l5 * l7 * u5 * u7 * k30 * k2
-            + m18 * l1 * l15 * u1 * u15 * k33 * k15
-            + m12 * l9 * l12 * u9 * u12 * k23 * k35)
-        + (m17 * l7 * l11 * u7 * u11 * k6 * k30 + m17 * l12 * l17 * u12 * u17 * k27 * k35
-            + m12 * l9 * l10 * u9 * u10 * k28 * k22
-            + m18 * l1 * l13 * u1 * u13 * k4 * k14 - m14 * l13 * u0 * u13 * k4
-            + m19 * l3 * l7 * u3 * u7 * k30 * k20 + m12 * l3 * l8 * u3 * u8 * k20 * k18
-            + m18 * l9 * l13 * u9 * u13 * k4 * k22 + m20 * l5 * l8 * u5 * u8 * k2 * k18
-            + m8 * l4 * l7 * u4 * u7 * k31 * k9 + m13 * l2 * l3 * u2 * u3 * k0 * k20
-            + m8 * l2 * l5 * u2 * u5 * k0 * k2 + m20 * l11 * l20 * u11 * u20 * k39 * k7
-            + m18 * l7 * l12 * u7 * u12 * k30 * k34 + 0.5 * m0 * u0 * u0
-            + m19 * l9 * l10 * u9 * u10 * k23 * k29)
-        + (m18 * l12 * l18 * u12 * u18 * k34 * k24 - m16 * l3 * u0 * u3 * k20
-            + m18 * l3 * l7 * u3 * u7 * k21 * k31 - m11 * l5 * u0 * u5 * k2
-            + m18 * l3 * l6 * u3 * u6 * k21 * k17 + m15 * l7 * l14 * u7 * u14 * k31 * k11
-            + m18 * l6 * l17 * u6 * u17 * k27 * k17 + m14 * l3 * l6 * u3 * u6 * k21 * k17
-            + m17 * l2 * l7 * u2 * u7 * k1 * k31 + m17 * l5 * l11 * u5 * u11 * k3 * k7
-            + m19 * l7 * l17 * u7 * u17 * k27 * k31
-            + m17 * l11 * l14 * u11 * u14 * k6 * k10
-            + m16 * l6 * l10 * u6 * u10 * k17 * k29 + m16 * l6 * l8 * u6 * u8 * k16 * k18
-            + m19 * l5 * l13 * u5 * u13 * k4 * k2 + 0.5 * m16 * l1 * l1 * u1 * u1)
-        + (m15 * l4 * l11 * u4 * u11 * k9 * k7 + m19 * l6 * l10 * u6 * u10 * k17 * k29
-            + m19 * l13 * l15 * u13 * u15 * k5 * k33
-            + m20 * l3 * l8 * u3 * u8 * k21 * k19
-            + m20 * l10 * l16 * u10 * u16 * k13 * k29 + m8 * l5 * l7 * u5 * u7 * k30 * k2
-            + m16 * l6 * l10 * u6 * u10 * k16 * k28 + m19 * l5 * l11 * u5 * u11 * k6 * k2
-            + m20 * l10 * l20 * u10 * u20 * k39 * k29
-            + m17 * l1 * l15 * u1 * u15 * k32 * k14 + m13 * l2 * l3 * u2 * u3 * k21 * k1
-            + m20 * l1 * l12 * u1 * u12 * k34 * k14
-            + m16 * l7 * l14 * u7 * u14 * k31 * k11
-            + m19 * l5 * l15 * u5 * u15 * k32 * k2 + m14 * l4 * l14 * u4 * u14 * k9 * k11
-            - m9 * l9 * u0 * u9 * k22)
-        + (m14 * l10 * l12 * u10 * u12 * k35 * k29 - m13 * l8 * u0 * u8 * k18
-            + m18 * l6 * l12 * u6 * u12 * k16 * k34 + m8 * l1 * l6 * u1 * u6 * k17 * k15
-            + 0.5 * m19 * l12 * l12 * u12 * u12 + m11 * l1 * l9 * u1 * u9 * k14 * k22
-            + m20 * l2 * l7 * u2 * u7 * k30 * k0 - m12 * l2 * u0 * u2 * k0
-            + m20 * l9 * l14 * u9 * u14 * k23 * k11 + m12 * l5 * l9 * u5 * u9 * k22 * k2
-            + m8 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l2 * l5 * u2 * u5 * k1 * k3
-            + m19 * l14 * l15 * u14 * u15 * k32 * k10
-            + m18 * l7 * l14 * u7 * u14 * k30 * k10 + m9 * l1 * l3 * u1 * u3 * k20 * k14
-            + m10 * l2 * l9 * u2 * u9 * k0 * k22)
-        + (-(m18 * l1 * u0 * u1 * k14) + m15 * l8 * l15 * u8 * u15 * k32 * k18
-            + m16 * l8 * l10 * u8 * u10 * k19 * k29 + m13 * l5 * l9 * u5 * u9 * k23 * k3
-            + m17 * l8 * l9 * u8 * u9 * k22 * k18 + m10 * l3 * l9 * u3 * u9 * k20 * k22
-            + m15 * l9 * l12 * u9 * u12 * k23 * k35 + m15 * l1 * l8 * u1 * u8 * k14 * k18
-            + m9 * l4 * l5 * u4 * u5 * k3 * k9 + m16 * l4 * l10 * u4 * u10 * k28 * k8
-            + m3 * l1 * l3 * u1 * u3 * k21 * k15 + m15 * l6 * l7 * u6 * u7 * k31 * k17
-            + m18 * l3 * l4 * u3 * u4 * k21 * k9 + m14 * l4 * l11 * u4 * u11 * k6 * k8
-            - m17 * l3 * u0 * u3 * k20 + m13 * l3 * l4 * u3 * u4 * k20 * k8)
-        + (m20 * l10 * l14 * u10 * u14 * k11 * k29
-            + m20 * l9 * l10 * u9 * u10 * k23 * k29 + m20 * l4 * l8 * u4 * u8 * k8 * k18
-            + m14 * l10 * l11 * u10 * u11 * k7 * k29
-            + m18 * l8 * l15 * u8 * u15 * k32 * k18
-            + m20 * l13 * l15 * u13 * u15 * k5 * k33
-            + m18 * l6 * l13 * u6 * u13 * k16 * k4 + m12 * l1 * l3 * u1 * u3 * k20 * k14
-            + m17 * l6 * l17 * u6 * u17 * k16 * k26 + m18 * l5 * l11 * u5 * u11 * k3 * k7
-            + m6 * l1 * l5 * u1 * u5 * k3 * k15 - m18 * l2 * u0 * u2 * k0
-            + m18 * l15 * l16 * u15 * u16 * k13 * k33
-            + m13 * l3 * l5 * u3 * u5 * k20 * k2 + m10 * l4 * l10 * u4 * u10 * k28 * k8
-            + m19 * l3 * l13 * u3 * u13 * k21 * k5)
-        + (m5 * l4 * l5 * u4 * u5 * k8 * k2 + m11 * l2 * l3 * u2 * u3 * k0 * k20
-            + m20 * l4 * l13 * u4 * u13 * k5 * k9 + m19 * l8 * l12 * u8 * u12 * k19 * k35
-            + m14 * l2 * l13 * u2 * u13 * k1 * k5 + m17 * l4 * l12 * u4 * u12 * k34 * k8
-            - m15 * l12 * u0 * u12 * k34 + m19 * l12 * l18 * u12 * u18 * k35 * k25
-            + m20 * l6 * l11 * u6 * u11 * k16 * k6
-            + m20 * l11 * l13 * u11 * u13 * k6 * k4
-            + m17 * l11 * l13 * u11 * u13 * k5 * k7 + m20 * l2 * l5 * u2 * u5 * k1 * k3
-            + m17 * l13 * l14 * u13 * u14 * k5 * k11 + m19 * l2 * l4 * u2 * u4 * k0 * k8
-            + m9 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l6 * l9 * u6 * u9 * k16 * k22)
-        + (m14 * l6 * l9 * u6 * u9 * k16 * k22 + m13 * l11 * l12 * u11 * u12 * k35 * k7
-            + m7 * l3 * l6 * u3 * u6 * k16 * k20 + m16 * l1 * l3 * u1 * u3 * k20 * k14
-            + m14 * l1 * l2 * u1 * u2 * k0 * k14 + m19 * l8 * l13 * u8 * u13 * k19 * k5
-            + m19 * l12 * l17 * u12 * u17 * k34 * k26
-            + m17 * l3 * l9 * u3 * u9 * k23 * k21 + 0.5 * m8 * l8 * l8 * u8 * u8
-            + m20 * l13 * l17 * u13 * u17 * k27 * k5
-            + m12 * l7 * l12 * u7 * u12 * k31 * k35 + m15 * l2 * l11 * u2 * u11 * k1 * k7
-            + m17 * l4 * l10 * u4 * u10 * k9 * k29 + m19 * l6 * l13 * u6 * u13 * k16 * k4
-            + m14 * l10 * l13 * u10 * u13 * k5 * k29
-            + m20 * l2 * l6 * u2 * u6 * k16 * k0)
-        + (m17 * l3 * l15 * u3 * u15 * k21 * k33 + m18 * l7 * l9 * u7 * u9 * k23 * k31
-            + m17 * l5 * l16 * u5 * u16 * k12 * k2 + m10 * l6 * l7 * u6 * u7 * k16 * k30
-            + m16 * l9 * l13 * u9 * u13 * k4 * k22
-            + m17 * l10 * l11 * u10 * u11 * k6 * k28
-            + m18 * l8 * l16 * u8 * u16 * k12 * k18 + m16 * l6 * l9 * u6 * u9 * k23 * k17
-            + 0.5 * m15 * l9 * l9 * u9 * u9 + m19 * l9 * l18 * u9 * u18 * k24 * k22
-            - m6 * l4 * u0 * u4 * k8 + m13 * l3 * l12 * u3 * u12 * k20 * k34
-            + m15 * l3 * l13 * u3 * u13 * k4 * k20
-            + m19 * l3 * l12 * u3 * u12 * k21 * k35
-            + m19 * l9 * l15 * u9 * u15 * k23 * k33
-            + m20 * l1 * l13 * u1 * u13 * k4 * k14)
-        + (m18 * l9 * l10 * u9 * u10 * k28 * k22 + m19 * l11 * l18 * u11 * u18 * k7 * k25
-            + m19 * l5 * l10 * u5 * u10 * k3 * k29 - m18 * l14 * u0 * u14 * k10
-            + m20 * l11 * l17 * u11 * u17 * k27 * k7 + m20 * l3 * l4 * u3 * u4 * k20 * k8
-            + m18 * l1 * l16 * u1 * u16 * k13 * k15 + m19 * l2 * l5 * u2 * u5 * k0 * k2
-            + m19 * l3 * l12 * u3 * u12 * k20 * k34 + m8 * l3 * l6 * u3 * u6 * k16 * k20
-            + m20 * l18 * l19 * u18 * u19 * k37 * k25 - m14 * l12 * u0 * u12 * k34
-            + m12 * l7 * l11 * u7 * u11 * k31 * k7
-            + m17 * l3 * l12 * u3 * u12 * k21 * k35
-            + m19 * l7 * l15 * u7 * u15 * k30 * k32 + m16 * l4 * l7 * u4 * u7 * k30 * k8)
-        + (m16 * l3 * l13 * u3 * u13 * k4 * k20 + m18 * l1 * l5 * u1 * u5 * k3 * k15
-            + m18 * l3 * l8 * u3 * u8 * k21 * k19 + m20 * l3 * l11 * u3 * u11 * k21 * k7
-            - m14 * l5 * u0 * u5 * k2 - m20 * l14 * u0 * u14 * k10
-            + m13 * l3 * l8 * u3 * u8 * k20 * k18 + m17 * l1 * l14 * u1 * u14 * k14 * k10
-            + m16 * l4 * l11 * u4 * u11 * k9 * k7 + m19 * l5 * l12 * u5 * u12 * k34 * k2
-            + m20 * l11 * l13 * u11 * u13 * k5 * k7
-            + m19 * l2 * l19 * u2 * u19 * k1 * k37
-            + m20 * l10 * l16 * u10 * u16 * k12 * k28
-            + m20 * l6 * l12 * u6 * u12 * k16 * k34
-            + m20 * l7 * l12 * u7 * u12 * k31 * k35 + 0.5 * m14 * l5 * l5 * u5 * u5)
-        + (m20 * l2 * l8 * u2 * u8 * k0 * k18 + m15 * l3 * l5 * u3 * u5 * k20 * k2
-            + m15 * l10 * l14 * u10 * u14 * k28 * k10 + m14 * l2 * l5 * u2 * u5 * k1 * k3
-            + m13 * l4 * l10 * u4 * u10 * k9 * k29
-            + m19 * l16 * l18 * u16 * u18 * k12 * k24
-            + m18 * l1 * l4 * u1 * u4 * k14 * k8 - m19 * l16 * u0 * u16 * k12
-            + m18 * l5 * l10 * u5 * u10 * k28 * k2
-            + m11 * l7 * l10 * u7 * u10 * k30 * k28
-            + m16 * l11 * l16 * u11 * u16 * k13 * k7
-            + m20 * l3 * l18 * u3 * u18 * k20 * k24
-            + m17 * l1 * l16 * u1 * u16 * k13 * k15 + m11 * l3 * l5 * u3 * u5 * k20 * k2
-            + m17 * l2 * l8 * u2 * u8 * k0 * k18 - m15 * l5 * u0 * u5 * k2)
-        + (m20 * l2 * l19 * u2 * u19 * k1 * k37 + m12 * l2 * l12 * u2 * u12 * k0 * k34
-            + m17 * l2 * l10 * u2 * u10 * k0 * k28
-            + m20 * l9 * l12 * u9 * u12 * k23 * k35
-            + m17 * l8 * l11 * u8 * u11 * k19 * k7
-            + m18 * l12 * l16 * u12 * u16 * k13 * k35
-            + m17 * l2 * l12 * u2 * u12 * k0 * k34
-            + m15 * l3 * l15 * u3 * u15 * k21 * k33 + m9 * l7 * l8 * u7 * u8 * k19 * k31
-            + m20 * l15 * l18 * u15 * u18 * k25 * k33
-            + m14 * l5 * l12 * u5 * u12 * k3 * k35
-            + m20 * l9 * l15 * u9 * u15 * k23 * k33 + m14 * l4 * l13 * u4 * u13 * k5 * k9
-            + m20 * l7 * l17 * u7 * u17 * k27 * k31
-            + m18 * l7 * l12 * u7 * u12 * k31 * k35 + m8 * l2 * l4 * u2 * u4 * k0 * k8)
-        + (0.5 * m9 * l2 * l2 * u2 * u2 + m7 * l1 * l3 * u1 * u3 * k21 * k15
-            + m13 * l10 * l13 * u10 * u13 * k5 * k29
-            + m18 * l3 * l10 * u3 * u10 * k21 * k29
-            + m20 * l4 * l10 * u4 * u10 * k28 * k8 + 0.5 * m20 * l3 * l3 * u3 * u3
-            + m18 * l2 * l13 * u2 * u13 * k4 * k0
-            + m11 * l10 * l11 * u10 * u11 * k7 * k29
-            + m19 * l4 * l18 * u4 * u18 * k9 * k25
-            + m14 * l12 * l13 * u12 * u13 * k4 * k34 - m20 * l15 * u0 * u15 * k32
-            + m19 * l4 * l18 * u4 * u18 * k24 * k8
-            + m18 * l3 * l15 * u3 * u15 * k21 * k33
-            + m19 * l12 * l13 * u12 * u13 * k5 * k35
-            + m13 * l7 * l11 * u7 * u11 * k6 * k30
-            + m20 * l8 * l17 * u8 * u17 * k26 * k18)
-        + (m11 * l7 * l11 * u7 * u11 * k31 * k7 + m20 * l11 * l18 * u11 * u18 * k7 * k25
-            + m10 * l5 * l8 * u5 * u8 * k2 * k18 + m11 * l8 * l10 * u8 * u10 * k19 * k29
-            + 0.5 * m14 * u0 * u0 + m20 * l1 * l5 * u1 * u5 * k14 * k2
-            + m20 * l5 * l15 * u5 * u15 * k3 * k33 + m15 * l5 * l13 * u5 * u13 * k4 * k2
-            + m11 * l2 * l11 * u2 * u11 * k6 * k0 + m6 * l1 * l3 * u1 * u3 * k20 * k14
-            + m13 * l7 * l11 * u7 * u11 * k31 * k7 + m19 * l3 * l5 * u3 * u5 * k20 * k2
-            - m15 * l8 * u0 * u8 * k18 + 0.5 * m10 * l10 * l10 * u10 * u10
-            + m17 * l1 * l6 * u1 * u6 * k17 * k15
-            + m15 * l12 * l14 * u12 * u14 * k35 * k11)
-        + (m16 * l7 * l12 * u7 * u12 * k30 * k34 - m16 * l2 * u0 * u2 * k0
-            + m16 * l10 * l12 * u10 * u12 * k34 * k28 - m13 * l5 * u0 * u5 * k2
-            + m18 * l7 * l17 * u7 * u17 * k27 * k31
-            + m18 * l16 * l18 * u16 * u18 * k13 * k25
-            + m17 * l2 * l8 * u2 * u8 * k1 * k19 + m14 * l1 * l7 * u1 * u7 * k31 * k15
-            + m15 * l5 * l14 * u5 * u14 * k3 * k11
-            + m17 * l12 * l16 * u12 * u16 * k13 * k35
-            + m8 * l1 * l6 * u1 * u6 * k16 * k14 - m14 * l8 * u0 * u8 * k18
-            + m14 * l3 * l7 * u3 * u7 * k30 * k20
-            + m19 * l15 * l19 * u15 * u19 * k37 * k33 + m9 * l2 * l3 * u2 * u3 * k21 * k1
-            + m13 * l4 * l13 * u4 * u13 * k5 * k9)
-        + (m15 * l9 * l12 * u9 * u12 * k34 * k22 - m13 * l9 * u0 * u9 * k22
-            - m15 * l14 * u0 * u14 * k10 + m8 * l4 * l8 * u4 * u8 * k8 * k18
-            + m18 * l2 * l10 * u2 * u10 * k1 * k29
-            + m19 * l12 * l15 * u12 * u15 * k35 * k33
-            + m19 * l7 * l12 * u7 * u12 * k31 * k35 + m10 * l3 * l6 * u3 * u6 * k21 * k17
-            + m16 * l6 * l8 * u6 * u8 * k19 * k17
-            + m19 * l12 * l16 * u12 * u16 * k34 * k12
-            + m15 * l7 * l12 * u7 * u12 * k31 * k35
-            + m20 * l7 * l16 * u7 * u16 * k30 * k12
-            + m17 * l4 * l17 * u4 * u17 * k26 * k8 + m20 * l5 * l13 * u5 * u13 * k4 * k2
-            + m16 * l2 * l12 * u2 * u12 * k1 * k35
-            + m19 * l14 * l17 * u14 * u17 * k26 * k10)
-        + (m15 * l14 * l15 * u14 * u15 * k11 * k33 + m12 * l4 * l8 * u4 * u8 * k8 * k18
-            - m19 * l14 * u0 * u14 * k10 + m16 * l5 * l7 * u5 * u7 * k30 * k2
-            + m15 * l8 * l14 * u8 * u14 * k18 * k10
-            + m16 * l8 * l14 * u8 * u14 * k18 * k10
-            + m20 * l5 * l18 * u5 * u18 * k24 * k2 + m17 * l5 * l10 * u5 * u10 * k28 * k2
-            + m11 * l1 * l10 * u1 * u10 * k15 * k29 + m15 * l2 * l6 * u2 * u6 * k16 * k0
-            + m20 * l7 * l17 * u7 * u17 * k30 * k26 + m14 * l4 * l5 * u4 * u5 * k8 * k2
-            - m15 * l15 * u0 * u15 * k32 + m19 * l15 * l19 * u15 * u19 * k36 * k32
-            + m20 * l5 * l9 * u5 * u9 * k22 * k2 + m20 * l4 * l5 * u4 * u5 * k8 * k2)
-        + (-(m20 * l10 * u0 * u10 * k28) + m16 * l3 * l8 * u3 * u8 * k20 * k18
-            + m8 * l5 * l6 * u5 * u6 * k16 * k2 + m5 * l1 * l4 * u1 * u4 * k9 * k15
-            + m19 * l10 * l19 * u10 * u19 * k37 * k29
-            + m17 * l3 * l13 * u3 * u13 * k21 * k5
-            + m20 * l12 * l13 * u12 * u13 * k5 * k35 + m19 * l5 * l6 * u5 * u6 * k16 * k2
-            + m20 * l6 * l9 * u6 * u9 * k23 * k17 + m18 * l1 * l2 * u1 * u2 * k0 * k14
-            + m9 * l1 * l7 * u1 * u7 * k30 * k14 + m18 * l4 * l8 * u4 * u8 * k19 * k9
-            + m14 * l11 * l13 * u11 * u13 * k6 * k4 + m4 * l2 * l3 * u2 * u3 * k21 * k1
-            + m14 * l7 * l12 * u7 * u12 * k30 * k34 + m10 * l1 * l4 * u1 * u4 * k14 * k8)
-        + (m20 * l5 * l14 * u5 * u14 * k2 * k10 + m14 * l3 * l5 * u3 * u5 * k21 * k3
-            + m17 * l6 * l15 * u6 * u15 * k16 * k32 + m12 * l2 * l11 * u2 * u11 * k1 * k7
-            + m18 * l8 * l13 * u8 * u13 * k19 * k5 + m15 * l1 * l5 * u1 * u5 * k14 * k2
-            - m10 * l9 * u0 * u9 * k22 + m12 * l8 * l12 * u8 * u12 * k19 * k35
-            + m9 * l3 * l8 * u3 * u8 * k21 * k19 - m20 * l9 * u0 * u9 * k22
-            + m20 * l10 * l12 * u10 * u12 * k34 * k28 - m19 * l17 * u0 * u17 * k26
-            + m18 * l10 * l16 * u10 * u16 * k12 * k28
-            + m17 * l4 * l14 * u4 * u14 * k8 * k10 + m11 * l3 * l8 * u3 * u8 * k21 * k19
-            + m19 * l14 * l16 * u14 * u16 * k13 * k11)
-        + (m17 * l9 * l13 * u9 * u13 * k23 * k5 + m16 * l7 * l13 * u7 * u13 * k30 * k4
-            + m16 * l3 * l9 * u3 * u9 * k20 * k22 + m13 * l4 * l12 * u4 * u12 * k34 * k8
-            + m20 * l4 * l6 * u4 * u6 * k17 * k9 - m19 * l13 * u0 * u13 * k4
-            + m14 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l3 * l12 * u3 * u12 * k20 * k34
-            + m9 * l2 * l7 * u2 * u7 * k1 * k31 + m20 * l15 * l16 * u15 * u16 * k32 * k12
-            + m19 * l10 * l12 * u10 * u12 * k35 * k29
-            + m18 * l3 * l10 * u3 * u10 * k20 * k28 + m10 * l1 * l6 * u1 * u6 * k16 * k14
-            + m19 * l1 * l18 * u1 * u18 * k25 * k15
-            + m17 * l8 * l16 * u8 * u16 * k12 * k18 - m16 * l4 * u0 * u4 * k8)
-        + (m13 * l9 * l13 * u9 * u13 * k23 * k5 + 0.5 * m13 * l12 * l12 * u12 * u12
-            + 0.5 * m6 * u0 * u0 + m15 * l2 * l4 * u2 * u4 * k1 * k9
-            + m10 * l1 * l5 * u1 * u5 * k3 * k15 + m17 * l5 * l8 * u5 * u8 * k19 * k3
-            + m15 * l3 * l14 * u3 * u14 * k21 * k11 + m10 * l6 * l9 * u6 * u9 * k16 * k22
-            + m19 * l2 * l10 * u2 * u10 * k1 * k29 + m15 * l4 * l10 * u4 * u10 * k28 * k8
-            + m16 * l4 * l5 * u4 * u5 * k3 * k9 + m20 * l3 * l6 * u3 * u6 * k16 * k20
-            + m12 * l2 * l4 * u2 * u4 * k1 * k9 + 0.5 * m12 * l3 * l3 * u3 * u3
-            - m10 * l5 * u0 * u5 * k2 + m11 * l1 * l5 * u1 * u5 * k3 * k15)
-        + (m11 * l4 * l10 * u4 * u10 * k9 * k29 + m16 * l11 * l16 * u11 * u16 * k6 * k12
-            + m20 * l2 * l12 * u2 * u12 * k1 * k35 + m10 * l4 * l6 * u4 * u6 * k17 * k9
-            + 0.5 * m19 * l16 * l16 * u16 * u16 + m14 * l2 * l9 * u2 * u9 * k23 * k1
-            + m15 * l4 * l8 * u4 * u8 * k19 * k9 + m17 * l6 * l14 * u6 * u14 * k17 * k11
-            + m17 * l6 * l11 * u6 * u11 * k17 * k7 + m11 * l1 * l6 * u1 * u6 * k17 * k15
-            + m16 * l6 * l7 * u6 * u7 * k16 * k30 + m17 * l7 * l13 * u7 * u13 * k31 * k5
-            + m20 * l19 * l20 * u19 * u20 * k36 * k38 + 0.5 * m19 * l19 * l19 * u19 * u19
-            + m12 * l4 * l5 * u4 * u5 * k3 * k9 + m9 * l1 * l4 * u1 * u4 * k14 * k8)
-        + (m17 * l4 * l11 * u4 * u11 * k9 * k7 + m20 * l5 * l6 * u5 * u6 * k16 * k2
-            + m16 * l7 * l11 * u7 * u11 * k31 * k7 + m16 * l3 * l7 * u3 * u7 * k21 * k31
-            + m20 * l17 * l20 * u17 * u20 * k38 * k26
-            + m17 * l8 * l12 * u8 * u12 * k19 * k35
-            + m16 * l7 * l14 * u7 * u14 * k30 * k10 - m12 * l11 * u0 * u11 * k6
-            - m11 * l7 * u0 * u7 * k30 + m14 * l5 * l9 * u5 * u9 * k22 * k2
-            + m16 * l1 * l10 * u1 * u10 * k28 * k14 - m7 * l2 * u0 * u2 * k0
-            + m16 * l9 * l16 * u9 * u16 * k23 * k13 - m15 * l3 * u0 * u3 * k20
-            + m11 * l4 * l7 * u4 * u7 * k30 * k8 + m12 * l3 * l11 * u3 * u11 * k21 * k7)
-        + (m9 * l6 * l7 * u6 * u7 * k31 * k17 + m17 * l8 * l16 * u8 * u16 * k19 * k13
-            + m5 * l3 * l4 * u3 * u4 * k20 * k8 + m20 * l1 * l2 * u1 * u2 * k1 * k15
-            + m9 * l5 * l6 * u5 * u6 * k3 * k17 + m19 * l10 * l14 * u10 * u14 * k28 * k10
-            + m15 * l10 * l15 * u10 * u15 * k32 * k28 - m18 * l15 * u0 * u15 * k32
-            + m11 * l1 * l8 * u1 * u8 * k14 * k18 + m20 * l6 * l17 * u6 * u17 * k27 * k17
-            + m12 * l5 * l6 * u5 * u6 * k16 * k2 + m18 * l7 * l15 * u7 * u15 * k31 * k33
-            + m12 * l1 * l10 * u1 * u10 * k15 * k29
-            + m20 * l9 * l18 * u9 * u18 * k24 * k22 - m15 * l1 * u0 * u1 * k14
-            + m12 * l7 * l12 * u7 * u12 * k30 * k34)
-        + (m15 * l1 * l14 * u1 * u14 * k11 * k15 + m8 * l3 * l7 * u3 * u7 * k21 * k31
-            + m14 * l12 * l13 * u12 * u13 * k5 * k35 + m16 * l4 * l6 * u4 * u6 * k16 * k8
-            + m10 * l4 * l8 * u4 * u8 * k19 * k9 + m19 * l7 * l16 * u7 * u16 * k30 * k12
-            + m18 * l8 * l11 * u8 * u11 * k19 * k7 + m16 * l3 * l11 * u3 * u11 * k21 * k7
-            - m10 * l1 * u0 * u1 * k14 + 0.5 * m18 * l8 * l8 * u8 * u8
-            + m17 * l2 * l10 * u2 * u10 * k1 * k29 + m17 * l2 * l15 * u2 * u15 * k1 * k33
-            + 0.5 * m20 * l1 * l1 * u1 * u1 + m15 * l7 * l12 * u7 * u12 * k30 * k34
-            + m11 * l2 * l5 * u2 * u5 * k1 * k3 + 0.5 * m16 * l2 * l2 * u2 * u2)
-        + (m9 * l4 * l5 * u4 * u5 * k8 * k2 + m19 * l16 * l19 * u16 * u19 * k13 * k37
-            + m20 * l11 * l16 * u11 * u16 * k6 * k12
-            + m11 * l4 * l11 * u4 * u11 * k6 * k8
-            + m19 * l13 * l14 * u13 * u14 * k5 * k11 + 0.5 * m17 * l6 * l6 * u6 * u6
-            + m20 * l11 * l17 * u11 * u17 * k6 * k26 + m8 * l4 * l7 * u4 * u7 * k30 * k8
-            + m8 * l1 * l3 * u1 * u3 * k21 * k15 + m11 * l5 * l10 * u5 * u10 * k28 * k2
-            + 0.5 * m9 * l9 * l9 * u9 * u9 + m19 * l15 * l18 * u15 * u18 * k25 * k33
-            + m20 * l8 * l19 * u8 * u19 * k19 * k37 + m18 * l2 * l4 * u2 * u4 * k1 * k9
-            + 0.5 * m18 * l7 * l7 * u7 * u7 + m14 * l4 * l6 * u4 * u6 * k16 * k8)
-        + (m12 * l10 * l12 * u10 * u12 * k34 * k28 + m13 * l4 * l5 * u4 * u5 * k8 * k2
-            + m11 * l2 * l8 * u2 * u8 * k1 * k19 + m16 * l2 * l14 * u2 * u14 * k0 * k10
-            + m19 * l2 * l14 * u2 * u14 * k0 * k10 + m11 * l6 * l11 * u6 * u11 * k16 * k6
-            + m8 * l6 * l8 * u6 * u8 * k16 * k18
-            + m19 * l12 * l15 * u12 * u15 * k34 * k32 + 0.5 * m17 * l3 * l3 * u3 * u3
-            + m18 * l4 * l11 * u4 * u11 * k6 * k8 + m13 * l2 * l4 * u2 * u4 * k1 * k9
-            + m19 * l1 * l16 * u1 * u16 * k12 * k14
-            + m18 * l1 * l12 * u1 * u12 * k34 * k14
-            + m20 * l10 * l19 * u10 * u19 * k37 * k29 + m9 * l1 * l4 * u1 * u4 * k9 * k15
-            + m19 * l6 * l15 * u6 * u15 * k17 * k33)
-        + (m15 * l11 * l14 * u11 * u14 * k11 * k7 + m19 * l2 * l12 * u2 * u12 * k1 * k35
-            + m7 * l2 * l3 * u2 * u3 * k21 * k1 - m14 * l2 * u0 * u2 * k0
-            + m14 * l1 * l3 * u1 * u3 * k21 * k15 - m7 * l1 * u0 * u1 * k14
-            + m19 * l7 * l14 * u7 * u14 * k31 * k11 + 0.5 * m19 * l17 * l17 * u17 * u17
-            + m18 * l14 * l15 * u14 * u15 * k11 * k33 + m11 * l2 * l4 * u2 * u4 * k0 * k8
-            + 0.5 * m16 * l13 * l13 * u13 * u13 + 0.5 * m11 * l10 * l10 * u10 * u10
-            + m12 * l1 * l7 * u1 * u7 * k31 * k15 - m8 * l5 * u0 * u5 * k2
-            + m17 * l2 * l5 * u2 * u5 * k1 * k3 + m14 * l1 * l12 * u1 * u12 * k35 * k15)
-        + (m20 * l7 * l13 * u7 * u13 * k30 * k4 + m9 * l1 * l5 * u1 * u5 * k3 * k15
-            + m20 * l6 * l18 * u6 * u18 * k17 * k25
-            + m11 * l9 * l11 * u9 * u11 * k23 * k7
-            + m16 * l3 * l14 * u3 * u14 * k20 * k10 - m7 * l5 * u0 * u5 * k2
-            + 0.5 * m12 * l1 * l1 * u1 * u1 + m17 * l3 * l5 * u3 * u5 * k20 * k2
-            + m14 * l1 * l5 * u1 * u5 * k3 * k15 + m18 * l5 * l7 * u5 * u7 * k31 * k3
-            + m13 * l3 * l12 * u3 * u12 * k21 * k35 + m10 * l1 * l5 * u1 * u5 * k14 * k2
-            + m12 * l5 * l11 * u5 * u11 * k6 * k2 + m10 * l7 * l8 * u7 * u8 * k30 * k18
-            + m14 * l9 * l14 * u9 * u14 * k22 * k10
-            + m20 * l7 * l20 * u7 * u20 * k30 * k38)
-        + (m9 * l2 * l9 * u2 * u9 * k0 * k22 + m19 * l2 * l17 * u2 * u17 * k0 * k26
-            + m17 * l9 * l17 * u9 * u17 * k26 * k22
-            + m18 * l6 * l16 * u6 * u16 * k13 * k17
-            + m14 * l12 * l14 * u12 * u14 * k35 * k11
-            + m12 * l6 * l10 * u6 * u10 * k16 * k28
-            + m15 * l12 * l13 * u12 * u13 * k4 * k34 + m14 * l3 * l4 * u3 * u4 * k20 * k8
-            + m14 * l6 * l8 * u6 * u8 * k16 * k18 + m19 * l7 * l19 * u7 * u19 * k36 * k30
-            + m20 * l17 * l20 * u17 * u20 * k27 * k39 + 0.5 * m15 * l1 * l1 * u1 * u1
-            + m13 * l6 * l7 * u6 * u7 * k31 * k17 + m13 * l1 * l3 * u1 * u3 * k20 * k14
-            + 0.5 * m13 * l10 * l10 * u10 * u10 + m20 * l4 * l9 * u4 * u9 * k22 * k8)
-        + (m17 * l1 * l7 * u1 * u7 * k30 * k14 + 0.5 * m19 * l4 * l4 * u4 * u4
-            + m13 * l8 * l11 * u8 * u11 * k6 * k18
-            + m18 * l1 * l12 * u1 * u12 * k35 * k15 + m9 * l3 * l5 * u3 * u5 * k21 * k3
-            + m20 * l1 * l12 * u1 * u12 * k35 * k15 + m12 * l2 * l8 * u2 * u8 * k0 * k18
-            + m20 * l4 * l11 * u4 * u11 * k9 * k7
-            + m18 * l10 * l13 * u10 * u13 * k5 * k29
-            + m18 * l3 * l12 * u3 * u12 * k21 * k35
-            + m20 * l13 * l14 * u13 * u14 * k4 * k10
-            + m19 * l5 * l14 * u5 * u14 * k2 * k10
-            + m18 * l8 * l14 * u8 * u14 * k18 * k10 + m15 * l6 * l7 * u6 * u7 * k16 * k30
-            + m17 * l1 * l17 * u1 * u17 * k27 * k15
-            + m11 * l1 * l8 * u1 * u8 * k19 * k15)
-        + (m20 * l2 * l9 * u2 * u9 * k0 * k22 + m16 * l4 * l10 * u4 * u10 * k9 * k29
-            + m19 * l2 * l10 * u2 * u10 * k0 * k28 - m18 * l6 * u0 * u6 * k16
-            + m20 * l9 * l11 * u9 * u11 * k23 * k7
-            + m19 * l9 * l14 * u9 * u14 * k22 * k10 + m18 * l4 * l13 * u4 * u13 * k5 * k9
-            + m10 * l1 * l9 * u1 * u9 * k23 * k15 + m13 * l2 * l5 * u2 * u5 * k1 * k3
-            + m11 * l7 * l8 * u7 * u8 * k30 * k18 + 0.5 * m12 * l9 * l9 * u9 * u9
-            + 0.5 * m18 * u0 * u0 + m20 * l4 * l18 * u4 * u18 * k24 * k8
-            + m20 * l8 * l12 * u8 * u12 * k19 * k35
-            + m17 * l12 * l14 * u12 * u14 * k35 * k11
-            + m20 * l18 * l19 * u18 * u19 * k36 * k24)
-        + (m19 * l1 * l6 * u1 * u6 * k16 * k14 + m15 * l10 * l13 * u10 * u13 * k4 * k28
-            + m14 * l6 * l11 * u6 * u11 * k17 * k7 + m17 * l7 * l8 * u7 * u8 * k19 * k31
-            + m13 * l9 * l13 * u9 * u13 * k4 * k22 + 0.5 * m1 * u0 * u0
-            + m17 * l5 * l17 * u5 * u17 * k26 * k2
-            + m20 * l1 * l20 * u1 * u20 * k14 * k38 + m17 * l4 * l7 * u4 * u7 * k30 * k8
-            + m9 * l4 * l9 * u4 * u9 * k23 * k9 + 0.5 * m16 * l11 * l11 * u11 * u11
-            + m13 * l1 * l13 * u1 * u13 * k4 * k14
-            + m17 * l11 * l13 * u11 * u13 * k6 * k4 + m12 * l4 * l9 * u4 * u9 * k22 * k8
-            + m15 * l6 * l11 * u6 * u11 * k16 * k6 - m18 * l3 * u0 * u3 * k20)
-        + (m19 * l10 * l17 * u10 * u17 * k28 * k26
-            + m20 * l3 * l16 * u3 * u16 * k20 * k12 + m7 * l4 * l6 * u4 * u6 * k17 * k9
-            + m14 * l4 * l9 * u4 * u9 * k22 * k8 + m18 * l11 * l15 * u11 * u15 * k7 * k33
-            + m19 * l6 * l11 * u6 * u11 * k16 * k6 + m10 * l4 * l5 * u4 * u5 * k8 * k2
-            + m19 * l15 * l16 * u15 * u16 * k32 * k12
-            + m15 * l7 * l13 * u7 * u13 * k30 * k4
-            + m18 * l11 * l17 * u11 * u17 * k27 * k7
-            + m13 * l2 * l13 * u2 * u13 * k1 * k5 + m18 * l1 * l13 * u1 * u13 * k5 * k15
-            + m10 * l5 * l10 * u5 * u10 * k3 * k29
-            + m20 * l13 * l20 * u13 * u20 * k4 * k38 + 0.5 * m8 * l1 * l1 * u1 * u1
-            + m13 * l7 * l12 * u7 * u12 * k30 * k34)
-        + (m6 * l5 * l6 * u5 * u6 * k3 * k17 + 0.5 * m11 * l5 * l5 * u5 * u5
-            + m12 * l10 * l12 * u10 * u12 * k35 * k29
-            + m20 * l9 * l15 * u9 * u15 * k32 * k22 + 0.5 * m17 * l10 * l10 * u10 * u10
-            + m19 * l2 * l18 * u2 * u18 * k1 * k25 + m20 * l7 * l8 * u7 * u8 * k19 * k31
-            + m20 * l6 * l14 * u6 * u14 * k17 * k11 + m9 * l1 * l2 * u1 * u2 * k0 * k14
-            + m19 * l6 * l14 * u6 * u14 * k17 * k11
-            + m16 * l1 * l15 * u1 * u15 * k32 * k14
-            + m20 * l2 * l20 * u2 * u20 * k1 * k39 + m15 * l2 * l7 * u2 * u7 * k1 * k31
-            + m19 * l9 * l17 * u9 * u17 * k23 * k27 + 0.5 * m19 * l2 * l2 * u2 * u2
-            + m20 * l5 * l16 * u5 * u16 * k12 * k2)
-        + (m13 * l3 * l10 * u3 * u10 * k20 * k28 + m14 * l5 * l14 * u5 * u14 * k2 * k10
-            + m16 * l8 * l14 * u8 * u14 * k19 * k11 + 0.5 * m4 * u0 * u0
-            + m19 * l1 * l18 * u1 * u18 * k14 * k24 + m10 * l4 * l9 * u4 * u9 * k22 * k8
-            + m15 * l8 * l15 * u8 * u15 * k19 * k33
-            + m17 * l12 * l14 * u12 * u14 * k34 * k10
-            + m17 * l1 * l4 * u1 * u4 * k9 * k15 + m18 * l2 * l11 * u2 * u11 * k6 * k0
-            + m20 * l12 * l20 * u12 * u20 * k34 * k38
-            + m11 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l2 * l13 * u2 * u13 * k1 * k5
-            + m6 * l2 * l4 * u2 * u4 * k1 * k9 + m15 * l1 * l8 * u1 * u8 * k19 * k15
-            + m18 * l6 * l13 * u6 * u13 * k5 * k17)
-        + (m17 * l1 * l9 * u1 * u9 * k23 * k15 + m14 * l1 * l6 * u1 * u6 * k16 * k14
-            + m20 * l6 * l8 * u6 * u8 * k19 * k17 + m8 * l5 * l8 * u5 * u8 * k2 * k18
-            + m15 * l1 * l7 * u1 * u7 * k31 * k15 + m12 * l1 * l7 * u1 * u7 * k30 * k14
-            + m18 * l2 * l12 * u2 * u12 * k1 * k35 + m18 * l2 * l14 * u2 * u14 * k0 * k10
-            - m19 * l7 * u0 * u7 * k30 + m14 * l1 * l13 * u1 * u13 * k5 * k15
-            + m18 * l6 * l9 * u6 * u9 * k16 * k22 - m5 * l2 * u0 * u2 * k0
-            + m20 * l10 * l13 * u10 * u13 * k4 * k28
-            + m18 * l2 * l18 * u2 * u18 * k0 * k24 + m9 * l2 * l4 * u2 * u4 * k1 * k9
-            + m18 * l1 * l9 * u1 * u9 * k14 * k22)
-        + (-(m15 * l13 * u0 * u13 * k4) + m19 * l14 * l15 * u14 * u15 * k11 * k33
-            + m13 * l1 * l7 * u1 * u7 * k31 * k15 + m16 * l1 * l12 * u1 * u12 * k35 * k15
-            - m19 * l15 * u0 * u15 * k32 + m17 * l6 * l10 * u6 * u10 * k17 * k29
-            + m14 * l4 * l6 * u4 * u6 * k17 * k9 + m20 * l2 * l6 * u2 * u6 * k1 * k17
-            + m15 * l1 * l10 * u1 * u10 * k15 * k29 + m10 * l1 * l2 * u1 * u2 * k0 * k14
-            + m17 * l2 * l11 * u2 * u11 * k1 * k7 + m16 * l5 * l16 * u5 * u16 * k12 * k2
-            + m17 * l9 * l14 * u9 * u14 * k22 * k10 + m14 * l5 * l13 * u5 * u13 * k4 * k2
-            + m18 * l4 * l16 * u4 * u16 * k12 * k8 - m15 * l2 * u0 * u2 * k0)
-        + (m20 * l2 * l11 * u2 * u11 * k1 * k7 + m15 * l1 * l15 * u1 * u15 * k32 * k14
-            + 0.5 * m13 * l3 * l3 * u3 * u3 + m10 * l2 * l9 * u2 * u9 * k23 * k1
-            + m12 * l2 * l5 * u2 * u5 * k0 * k2 + m10 * l6 * l10 * u6 * u10 * k17 * k29
-            + m19 * l14 * l19 * u14 * u19 * k11 * k37
-            + m17 * l6 * l7 * u6 * u7 * k31 * k17 + m18 * l5 * l9 * u5 * u9 * k22 * k2
-            + m15 * l6 * l8 * u6 * u8 * k16 * k18 + m12 * l7 * l10 * u7 * u10 * k31 * k29
-            + m16 * l5 * l10 * u5 * u10 * k28 * k2
-            + m19 * l3 * l10 * u3 * u10 * k20 * k28
-            + m18 * l9 * l15 * u9 * u15 * k23 * k33
-            + m18 * l13 * l14 * u13 * u14 * k5 * k11 - m3 * l1 * u0 * u1 * k14)
-        + (m16 * l11 * l15 * u11 * u15 * k6 * k32 + m20 * l2 * l11 * u2 * u11 * k6 * k0
-            + m20 * l11 * l18 * u11 * u18 * k6 * k24 - m18 * l17 * u0 * u17 * k26
-            + m17 * l10 * l13 * u10 * u13 * k5 * k29
-            + m15 * l5 * l11 * u5 * u11 * k6 * k2 + 0.5 * m8 * l6 * l6 * u6 * u6
-            + m20 * l14 * l15 * u14 * u15 * k32 * k10
-            + m19 * l4 * l6 * u4 * u6 * k16 * k8 + m17 * l1 * l11 * u1 * u11 * k7 * k15
-            + m15 * l9 * l14 * u9 * u14 * k23 * k11
-            + m12 * l2 * l10 * u2 * u10 * k1 * k29 + 0.5 * m14 * l11 * l11 * u11 * u11
-            + m19 * l7 * l10 * u7 * u10 * k31 * k29
-            + m20 * l12 * l18 * u12 * u18 * k35 * k25 + 0.5 * m19 * l3 * l3 * u3 * u3)
-        + (m10 * l6 * l8 * u6 * u8 * k19 * k17 + m20 * l9 * l16 * u9 * u16 * k12 * k22
-            + m14 * l11 * l12 * u11 * u12 * k6 * k34
-            + m19 * l2 * l17 * u2 * u17 * k1 * k27 + m14 * l7 * l8 * u7 * u8 * k19 * k31
-            + m19 * l16 * l19 * u16 * u19 * k36 * k12
-            + m18 * l13 * l17 * u13 * u17 * k27 * k5
-            + m20 * l12 * l18 * u12 * u18 * k34 * k24
-            + m15 * l7 * l15 * u7 * u15 * k31 * k33
-            + m15 * l4 * l15 * u4 * u15 * k9 * k33 + m17 * l4 * l6 * u4 * u6 * k16 * k8
-            + m16 * l3 * l15 * u3 * u15 * k21 * k33 + 0.5 * m18 * l16 * l16 * u16 * u16
-            + m18 * l7 * l16 * u7 * u16 * k31 * k13
-            + m17 * l8 * l13 * u8 * u13 * k19 * k5
-            + m19 * l9 * l17 * u9 * u17 * k26 * k22)
-        + (m15 * l7 * l14 * u7 * u14 * k30 * k10 + m13 * l5 * l10 * u5 * u10 * k3 * k29
-            + m19 * l12 * l16 * u12 * u16 * k13 * k35
-            + m15 * l6 * l10 * u6 * u10 * k16 * k28 + m14 * l4 * l7 * u4 * u7 * k30 * k8
-            + m13 * l11 * l13 * u11 * u13 * k5 * k7
-            + m18 * l4 * l18 * u4 * u18 * k24 * k8 + m16 * l1 * l6 * u1 * u6 * k16 * k14
-            + m20 * l15 * l19 * u15 * u19 * k37 * k33
-            + m19 * l1 * l8 * u1 * u8 * k14 * k18
-            + m13 * l11 * l12 * u11 * u12 * k6 * k34
-            + m14 * l4 * l10 * u4 * u10 * k28 * k8 + m17 * l5 * l15 * u5 * u15 * k3 * k33
-            + m20 * l9 * l17 * u9 * u17 * k23 * k27
-            + m16 * l7 * l15 * u7 * u15 * k30 * k32 + m9 * l4 * l6 * u4 * u6 * k17 * k9)
-        + (m18 * l15 * l17 * u15 * u17 * k27 * k33 + m18 * l2 * l18 * u2 * u18 * k1 * k25
-            + m14 * l1 * l10 * u1 * u10 * k15 * k29
-            + m14 * l13 * l14 * u13 * u14 * k5 * k11 + m9 * l2 * l6 * u2 * u6 * k16 * k0
-            + m19 * l7 * l13 * u7 * u13 * k30 * k4 - m18 * l9 * u0 * u9 * k22
-            + m19 * l10 * l11 * u10 * u11 * k6 * k28
-            + m19 * l11 * l17 * u11 * u17 * k27 * k7
-            + m20 * l8 * l15 * u8 * u15 * k32 * k18 + m12 * l6 * l9 * u6 * u9 * k23 * k17
-            + m20 * l2 * l17 * u2 * u17 * k1 * k27
-            + m14 * l11 * l14 * u11 * u14 * k11 * k7
-            + m18 * l2 * l16 * u2 * u16 * k1 * k13
-            + m18 * l6 * l14 * u6 * u14 * k17 * k11 + m13 * l1 * l5 * u1 * u5 * k3 * k15)
-        + (0.5 * m19 * l15 * l15 * u15 * u15 + m18 * l4 * l16 * u4 * u16 * k13 * k9
-            + m20 * l12 * l19 * u12 * u19 * k35 * k37
-            + m20 * l12 * l19 * u12 * u19 * k36 * k34 + m8 * l3 * l5 * u3 * u5 * k20 * k2
-            + m19 * l11 * l15 * u11 * u15 * k7 * k33 - m11 * l4 * u0 * u4 * k8
-            + m19 * l1 * l12 * u1 * u12 * k35 * k15 + m16 * l4 * l13 * u4 * u13 * k5 * k9
-            + m6 * l3 * l5 * u3 * u5 * k21 * k3 + m14 * l9 * l12 * u9 * u12 * k23 * k35
-            + 0.5 * m18 * l1 * l1 * u1 * u1 + m13 * l1 * l2 * u1 * u2 * k0 * k14
-            + m15 * l4 * l5 * u4 * u5 * k3 * k9 + m14 * l1 * l2 * u1 * u2 * k1 * k15
-            + 0.5 * m7 * l6 * l6 * u6 * u6)
-        + (m19 * l4 * l5 * u4 * u5 * k3 * k9 + m18 * l12 * l15 * u12 * u15 * k34 * k32
-            + m15 * l2 * l9 * u2 * u9 * k23 * k1 + m20 * l7 * l11 * u7 * u11 * k6 * k30
-            + 0.5 * m7 * l5 * l5 * u5 * u5 + m16 * l7 * l8 * u7 * u8 * k30 * k18
-            + 0.5 * m20 * l13 * l13 * u13 * u13 + m20 * l6 * l20 * u6 * u20 * k16 * k38
-            + m15 * l10 * l13 * u10 * u13 * k5 * k29
-            + m10 * l1 * l3 * u1 * u3 * k21 * k15 + m9 * l2 * l8 * u2 * u8 * k1 * k19
-            + m19 * l4 * l13 * u4 * u13 * k4 * k8 + m14 * l4 * l7 * u4 * u7 * k31 * k9
-            + m15 * l1 * l4 * u1 * u4 * k14 * k8 - m19 * l8 * u0 * u8 * k18
-            + m15 * l2 * l9 * u2 * u9 * k0 * k22)
-        + (m18 * l8 * l12 * u8 * u12 * k19 * k35 + m19 * l5 * l13 * u5 * u13 * k3 * k5
-            + m16 * l13 * l15 * u13 * u15 * k5 * k33
-            + m20 * l5 * l12 * u5 * u12 * k3 * k35
-            + m17 * l9 * l14 * u9 * u14 * k23 * k11 + 0.5 * m15 * l5 * l5 * u5 * u5
-            + m14 * l3 * l9 * u3 * u9 * k20 * k22 + m13 * l8 * l13 * u8 * u13 * k4 * k18
-            + m11 * l4 * l9 * u4 * u9 * k22 * k8 + 0.5 * m14 * l14 * l14 * u14 * u14
-            + 0.5 * m20 * l10 * l10 * u10 * u10 + m17 * l6 * l14 * u6 * u14 * k16 * k10
-            + m16 * l9 * l12 * u9 * u12 * k34 * k22
-            + m12 * l9 * l11 * u9 * u11 * k6 * k22
-            + m14 * l9 * l12 * u9 * u12 * k34 * k22
-            + m12 * l2 * l11 * u2 * u11 * k6 * k0)
-        + (m19 * l12 * l13 * u12 * u13 * k4 * k34 + m15 * l5 * l13 * u5 * u13 * k3 * k5
-            + 0.5 * m7 * l4 * l4 * u4 * u4 + m16 * l9 * l11 * u9 * u11 * k23 * k7
-            + m17 * l2 * l9 * u2 * u9 * k23 * k1 + m15 * l2 * l4 * u2 * u4 * k0 * k8
-            - m16 * l9 * u0 * u9 * k22 + m11 * l7 * l10 * u7 * u10 * k31 * k29
-            + m14 * l3 * l11 * u3 * u11 * k21 * k7 + m12 * l3 * l9 * u3 * u9 * k23 * k21
-            + m16 * l2 * l16 * u2 * u16 * k0 * k12 + m13 * l4 * l6 * u4 * u6 * k16 * k8
-            + m19 * l11 * l16 * u11 * u16 * k6 * k12
-            + m20 * l11 * l19 * u11 * u19 * k36 * k6
-            + m17 * l5 * l10 * u5 * u10 * k3 * k29 + m16 * l3 * l5 * u3 * u5 * k20 * k2)
-        + (m17 * l7 * l9 * u7 * u9 * k23 * k31 + m20 * l12 * l14 * u12 * u14 * k35 * k11
-            + m10 * l3 * l7 * u3 * u7 * k21 * k31 + m4 * l2 * l4 * u2 * u4 * k0 * k8
-            - m13 * l4 * u0 * u4 * k8 + m16 * l8 * l16 * u8 * u16 * k19 * k13
-            + 0.5 * m17 * u0 * u0 + m20 * l16 * l20 * u16 * u20 * k12 * k38
-            + m17 * l3 * l11 * u3 * u11 * k6 * k20
-            + m17 * l16 * l17 * u16 * u17 * k12 * k26 + 0.5 * m17 * l1 * l1 * u1 * u1
-            + m15 * l8 * l14 * u8 * u14 * k19 * k11 + m13 * l3 * l8 * u3 * u8 * k21 * k19
-            + m11 * l4 * l10 * u4 * u10 * k28 * k8 + m11 * l5 * l7 * u5 * u7 * k31 * k3
-            + m19 * l10 * l15 * u10 * u15 * k33 * k29)
-        + (m19 * l2 * l13 * u2 * u13 * k1 * k5 + m20 * l7 * l11 * u7 * u11 * k31 * k7
-            + 0.5 * m15 * l14 * l14 * u14 * u14 + m13 * l6 * l8 * u6 * u8 * k19 * k17
-            + m20 * l4 * l8 * u4 * u8 * k19 * k9 + m19 * l9 * l18 * u9 * u18 * k23 * k25
-            + m14 * l2 * l8 * u2 * u8 * k1 * k19 - m10 * l6 * u0 * u6 * k16
-            + 0.5 * m3 * l1 * l1 * u1 * u1 + m18 * l1 * l14 * u1 * u14 * k14 * k10
-            + m19 * l1 * l11 * u1 * u11 * k7 * k15
-            + m19 * l3 * l17 * u3 * u17 * k21 * k27 + m12 * l4 * l6 * u4 * u6 * k16 * k8
-            + m16 * l4 * l16 * u4 * u16 * k12 * k8
-            + m19 * l8 * l15 * u8 * u15 * k32 * k18
-            + m17 * l9 * l13 * u9 * u13 * k4 * k22)
-        + (m15 * l6 * l10 * u6 * u10 * k17 * k29 + m18 * l9 * l11 * u9 * u11 * k6 * k22
-            + m19 * l5 * l19 * u5 * u19 * k36 * k2 + m15 * l3 * l7 * u3 * u7 * k30 * k20
-            + m19 * l10 * l13 * u10 * u13 * k5 * k29 + m13 * l4 * l9 * u4 * u9 * k23 * k9
-            + m20 * l5 * l11 * u5 * u11 * k6 * k2 + m17 * l4 * l9 * u4 * u9 * k22 * k8
-            + m16 * l15 * l16 * u15 * u16 * k32 * k12 + 0.5 * m17 * l5 * l5 * u5 * u5
-            + m19 * l1 * l4 * u1 * u4 * k14 * k8 + m18 * l1 * l3 * u1 * u3 * k21 * k15
-            + 0.5 * m8 * l3 * l3 * u3 * u3 + m12 * l3 * l7 * u3 * u7 * k21 * k31
-            + m9 * l2 * l6 * u2 * u6 * k1 * k17 + m15 * l5 * l11 * u5 * u11 * k3 * k7)
-        + (m13 * l6 * l11 * u6 * u11 * k16 * k6 + m17 * l9 * l12 * u9 * u12 * k23 * k35
-            + m15 * l4 * l14 * u4 * u14 * k8 * k10
-            + m20 * l10 * l20 * u10 * u20 * k28 * k38
-            + m14 * l3 * l5 * u3 * u5 * k20 * k2 + m16 * l5 * l9 * u5 * u9 * k22 * k2
-            + m17 * l5 * l12 * u5 * u12 * k3 * k35 + 0.5 * m18 * l14 * l14 * u14 * u14
-            + m14 * l8 * l9 * u8 * u9 * k22 * k18 + m14 * l9 * l11 * u9 * u11 * k6 * k22
-            + m16 * l1 * l8 * u1 * u8 * k14 * k18 + m10 * l8 * l9 * u8 * u9 * k23 * k19
-            + m13 * l3 * l10 * u3 * u10 * k21 * k29
-            + m18 * l6 * l12 * u6 * u12 * k35 * k17 + m17 * l3 * l8 * u3 * u8 * k21 * k19
-            + 0.5 * m14 * l4 * l4 * u4 * u4)
-        + (0.5 * m18 * l11 * l11 * u11 * u11 + m12 * l1 * l3 * u1 * u3 * k21 * k15
-            + m12 * l3 * l7 * u3 * u7 * k30 * k20
-            + m19 * l14 * l18 * u14 * u18 * k24 * k10
-            + m12 * l1 * l8 * u1 * u8 * k19 * k15 + m20 * l8 * l15 * u8 * u15 * k19 * k33
-            + m17 * l4 * l13 * u4 * u13 * k4 * k8 + m19 * l1 * l16 * u1 * u16 * k13 * k15
-            + m20 * l3 * l9 * u3 * u9 * k20 * k22 + m7 * l1 * l6 * u1 * u6 * k17 * k15
-            + m17 * l15 * l16 * u15 * u16 * k13 * k33
-            + m7 * l1 * l7 * u1 * u7 * k30 * k14 + m16 * l5 * l12 * u5 * u12 * k3 * k35
-            + m7 * l4 * l5 * u4 * u5 * k3 * k9 + 0.5 * m19 * l8 * l8 * u8 * u8
-            + m2 * l1 * l2 * u1 * u2 * k1 * k15)
-        + (m12 * l7 * l8 * u7 * u8 * k19 * k31 + m18 * l6 * l7 * u6 * u7 * k31 * k17
-            + m17 * l5 * l6 * u5 * u6 * k3 * k17 + 0.5 * m8 * l4 * l4 * u4 * u4
-            + m19 * l1 * l7 * u1 * u7 * k31 * k15 + m17 * l7 * l17 * u7 * u17 * k27 * k31
-            + m12 * l3 * l5 * u3 * u5 * k20 * k2 + m11 * l8 * l9 * u8 * u9 * k22 * k18
-            + m18 * l8 * l18 * u8 * u18 * k24 * k18
-            + m20 * l4 * l17 * u4 * u17 * k27 * k9 + m17 * l6 * l13 * u6 * u13 * k5 * k17
-            + m17 * l14 * l15 * u14 * u15 * k32 * k10
-            + m13 * l7 * l10 * u7 * u10 * k31 * k29
-            + m18 * l11 * l18 * u11 * u18 * k7 * k25 + m9 * l3 * l7 * u3 * u7 * k30 * k20
-            + m15 * l9 * l14 * u9 * u14 * k22 * k10)
-        + (m5 * l3 * l5 * u3 * u5 * k21 * k3 + m11 * l8 * l11 * u8 * u11 * k6 * k18
-            + m13 * l6 * l10 * u6 * u10 * k16 * k28
-            + m20 * l15 * l18 * u15 * u18 * k32 * k24
-            + m12 * l4 * l12 * u4 * u12 * k34 * k8 - m3 * l3 * u0 * u3 * k20
-            + m20 * l2 * l16 * u2 * u16 * k0 * k12 + m11 * l6 * l8 * u6 * u8 * k19 * k17
-            + m15 * l2 * l15 * u2 * u15 * k1 * k33
-            + m18 * l10 * l16 * u10 * u16 * k13 * k29
-            + m20 * l7 * l9 * u7 * u9 * k23 * k31 + m18 * l2 * l15 * u2 * u15 * k1 * k33
-            + m14 * l8 * l13 * u8 * u13 * k19 * k5 + m16 * l2 * l6 * u2 * u6 * k1 * k17
-            + m20 * l5 * l7 * u5 * u7 * k30 * k2
-            + m12 * l10 * l11 * u10 * u11 * k6 * k28)
-        + (0.5 * m19 * l14 * l14 * u14 * u14 + 0.5 * m16 * l12 * l12 * u12 * u12
-            + m18 * l7 * l16 * u7 * u16 * k30 * k12
-            + m20 * l3 * l13 * u3 * u13 * k4 * k20 + m18 * l2 * l9 * u2 * u9 * k23 * k1
-            + m16 * l8 * l12 * u8 * u12 * k34 * k18 + m15 * l1 * l3 * u1 * u3 * k20 * k14
-            + m20 * l2 * l4 * u2 * u4 * k1 * k9 + m11 * l8 * l9 * u8 * u9 * k23 * k19
-            + m20 * l8 * l9 * u8 * u9 * k22 * k18 + m10 * l8 * l10 * u8 * u10 * k19 * k29
-            + m18 * l2 * l7 * u2 * u7 * k30 * k0
-            + m20 * l14 * l17 * u14 * u17 * k27 * k11);
-    out[1] = (m13 * l9 * g * k22 + m19 * l17 * g * k26 + m5 * l3 * g * k20
-        + m17 * l5 * g * k2 + m17 * l8 * g * k18 + m15 * l1 * g * k14
-        + m19 * l18 * g * k24 + m11 * l7 * g * k30 + m17 * l12 * g * k34
-        + m7 * l4 * g * k8 + m18 * l2 * g * k0 + m9 * l4 * g * k8 + m15 * l4 * g * k8
-        + m14 * l4 * g * k8 + m9 * l3 * g * k20 + m11 * l6 * g * k16)
-        + (m15 * l15 * g * k32 + m6 * l5 * g * k2 + m15 * l12 * g * k34
-            + m16 * l9 * g * k22 + m16 * l4 * g * k8 + m15 * l6 * g * k16
-            + m12 * l9 * g * k22 + m17 * l11 * g * k6 + m20 * l10 * g * k28
-            + m14 * l6 * g * k16 + m8 * l1 * g * k14 + m13 * l12 * g * k34
-            + m16 * l2 * g * k0 + m13 * l13 * g * k4 + m15 * l2 * g * k0
-            + m14 * l7 * g * k30)
-        + (m20 * l3 * g * k20 + m19 * l1 * g * k14 + m20 * l17 * g * k26
-            + m4 * l4 * g * k8 + m19 * l11 * g * k6 + m12 * l2 * g * k0
-            + m16 * l14 * g * k10 + m18 * l16 * g * k12 + m20 * l11 * g * k6
-            + m13 * l3 * g * k20 + m20 * l16 * g * k12 + m7 * l5 * g * k2
-            + m17 * l6 * g * k16 + m18 * l13 * g * k4 + m12 * l12 * g * k34
-            + m10 * l8 * g * k18)
-        + (m18 * l17 * g * k26 + m12 * l11 * g * k6 + m15 * l3 * g * k20
-            + m20 * l8 * g * k18 + m9 * l2 * g * k0 + m11 * l9 * g * k22
-            + m7 * l1 * g * k14 + m12 * l6 * g * k16 + m14 * l12 * g * k34
-            + m10 * l7 * g * k30 + m20 * l13 * g * k4 + m15 * l8 * g * k18
-            + m20 * l2 * g * k0 + m19 * l8 * g * k18 + m17 * l17 * g * k26
-            + m5 * l4 * g * k8)
-        + (m15 * l14 * g * k10 + m7 * l3 * g * k20 + m15 * l13 * g * k4
-            + m19 * l9 * g * k22 + m8 * l8 * g * k18 + m12 * l8 * g * k18
-            + m19 * l19 * g * k36 + m17 * l16 * g * k12 + m13 * l6 * g * k16
-            + m19 * l4 * g * k8 + m8 * l5 * g * k2 + m18 * l8 * g * k18
-            + m14 * l13 * g * k4 + m16 * l3 * g * k20 + m19 * l15 * g * k32
-            + m17 * l1 * g * k14)
-        + (m18 * l10 * g * k28 + m13 * l2 * g * k0 + m20 * l7 * g * k30
-            + m18 * l12 * g * k34 + m17 * l9 * g * k22 + m10 * l6 * g * k16
-            + m14 * l8 * g * k18 + m8 * l7 * g * k30 + m17 * l4 * g * k8
-            + m12 * l10 * g * k28 + m18 * l18 * g * k24 + m13 * l11 * g * k6
-            + m15 * l5 * g * k2 + m4 * l2 * g * k0 + m16 * l10 * g * k28
-            + m12 * l1 * g * k14)
-        + (m20 * l9 * g * k22 + m7 * l2 * g * k0 + m13 * l4 * g * k8 + m14 * l9 * g * k22
-            + m12 * l7 * g * k30 + m10 * l9 * g * k22 + m20 * l5 * g * k2
-            + m16 * l7 * g * k30 + m18 * l9 * g * k22 + m18 * l6 * g * k16
-            + m19 * l5 * g * k2 + m14 * l10 * g * k28 + m8 * l6 * g * k16
-            + m16 * l1 * g * k14 + m4 * l1 * g * k14 + m10 * l5 * g * k2)
-        + (m9 * l1 * g * k14 + m13 * l1 * g * k14 + m13 * l7 * g * k30
-            + m18 * l4 * g * k8 + m16 * l13 * g * k4 + m16 * l11 * g * k6
-            + m13 * l8 * g * k18 + m6 * l6 * g * k16 + m14 * l1 * g * k14
-            + m19 * l3 * g * k20 + m8 * l4 * g * k8 + m20 * l4 * g * k8
-            + m14 * l11 * g * k6 + m11 * l8 * g * k18 + m8 * l3 * g * k20
-            + m16 * l5 * g * k2)
-        + (m17 * l15 * g * k32 + m17 * l10 * g * k28 + m15 * l7 * g * k30
-            + m6 * l1 * g * k14 + m5 * l2 * g * k0 + m19 * l12 * g * k34
-            + m19 * l13 * g * k4 + m15 * l11 * g * k6 + m18 * l7 * g * k30
-            + m10 * l4 * g * k8 + m3 * l1 * g * k14 + m6 * l4 * g * k8
-            + m2 * l1 * g * k14 + m18 * l11 * g * k6 + m18 * l1 * g * k14
-            + m3 * l3 * g * k20)
-        + (m16 * l8 * g * k18 + m15 * l9 * g * k22 + m10 * l10 * g * k28
-            + m19 * l2 * g * k0 + m1 * l1 * g * k14 + m20 * l12 * g * k34
-            + m6 * l3 * g * k20 + m14 * l14 * g * k10 + m17 * l14 * g * k10
-            + m16 * l16 * g * k12 + m12 * l3 * g * k20 + m6 * l2 * g * k0
-            + m12 * l5 * g * k2 + m19 * l14 * g * k10 + m11 * l5 * g * k2
-            + m20 * l6 * g * k16)
-        + (m20 * l18 * g * k24 + m17 * l13 * g * k4 + m19 * l6 * g * k16
-            + m13 * l5 * g * k2 + m10 * l2 * g * k0 + m11 * l2 * g * k0
-            + m18 * l5 * g * k2 + m2 * l2 * g * k0 + m10 * l3 * g * k20
-            + m9 * l9 * g * k22 + m4 * l3 * g * k20 + m11 * l1 * g * k14
-            + m13 * l10 * g * k28 + m9 * l8 * g * k18 + m11 * l10 * g * k28
-            + m16 * l12 * g * k34)
-        + (m20 * l15 * g * k32 + m16 * l6 * g * k16 + m9 * l5 * g * k2
-            + m12 * l4 * g * k8 + m8 * l2 * g * k0 + m20 * l19 * g * k36
-            + m19 * l7 * g * k30 + m11 * l3 * g * k20 + m18 * l14 * g * k10
-            + m17 * l3 * g * k20 + m16 * l15 * g * k32 + m11 * l11 * g * k6
-            + m10 * l1 * g * k14 + m19 * l10 * g * k28 + m18 * l3 * g * k20
-            + m14 * l3 * g * k20)
-        + (m7 * l6 * g * k16 + m7 * l7 * g * k30 + m11 * l4 * g * k8 + m9 * l7 * g * k30
-            + m14 * l2 * g * k0 + m20 * l1 * g * k14 + m20 * l20 * g * k38
-            + m17 * l7 * g * k30 + m5 * l5 * g * k2 + m5 * l1 * g * k14
-            + m3 * l2 * g * k0 + m17 * l2 * g * k0 + m20 * l14 * g * k10
-            + m19 * l16 * g * k12 + m15 * l10 * g * k28 + m14 * l5 * g * k2)
-        + (m18 * l15 * g * k32 + m9 * l6 * g * k16);
+    let (k0, k1) = ::libm::sincos(q3);
+    let k2 = l3 * u3;
+    let k3 = k0 * k2;
+    let k4 = l9 * u9;
+    let (k5, k6) = ::libm::sincos(q9);
+    let k7 = k4 * k5;
+    let k8 = m14 * k7;
+    let (k9, k10) = ::libm::sincos(q11);
+    let k11 = l11 * u11;
+    let k12 = k9 * k11;
+    let (k13, k14) = ::libm::sincos(q12);
+    let k15 = l12 * u12;
+    let k16 = k13 * k15;
+    let k17 = m19 * k16;
+    let k18 = l1 * u1;
+    let k19 = u1 * l1 * k18;
+    let k20 = l17 * u17;
+    let (k21, k22) = ::libm::sincos(q17);
+    let k23 = k20 * k21;
+    let k24 = m18 * k16;
+    let (k25, k26) = ::libm::sincos(q14);
+    let k27 = l14 * u14;
+    let k28 = k26 * k27;
+    let k29 = m19 * k28;
+    let (k30, k31) = ::libm::sincos(q19);
+    let k32 = l19 * u19;
+    let k33 = k31 * k32;
+    let k34 = l6 * u6;
+    let (k35, k36) = ::libm::sincos(q6);
+    let k37 = k34 * k36;
+    let k38 = l4 * u4;
+    let (k39, k40) = ::libm::sincos(q4);
+    let k41 = k38 * k40;
+    let k42 = k37 * k41;
+    let k43 = l5 * u5;
+    let (k44, k45) = ::libm::sincos(q5);
+    let k46 = k43 * k44;
+    let (k47, k48) = ::libm::sincos(q2);
+    let k49 = l2 * u2;
+    let k50 = k47 * k49;
+    let k51 = k46 * k50;
+    let k52 = m20 * k33;
+    let k53 = k4 * k6;
+    let k54 = m20 * k41;
+    let (k55, k56) = ::libm::sincos(q15);
+    let k57 = l15 * u15;
+    let k58 = k56 * k57;
+    let k59 = k10 * k11;
+    let k60 = m20 * k59;
+    let k61 = k48 * k49;
+    let (k62, k63) = ::libm::sincos(q1);
+    let k64 = k18 * k63;
+    let k65 = k45 * k43;
+    let k66 = k64 * k65;
+    let (k67, k68) = ::libm::sincos(q16);
+    let k69 = l16 * u16;
+    let k70 = k67 * k69;
+    let k71 = m19 * k70;
+    let k72 = u3 * l3 * k2;
+    let (k73, k74) = ::libm::sincos(q8);
+    let k75 = l8 * u8;
+    let k76 = k74 * k75;
+    let k77 = k76 * k61;
+    let k78 = l10 * u10;
+    let (k79, k80) = ::libm::sincos(q10);
+    let k81 = k78 * k80;
+    let k82 = k68 * k69;
+    let k83 = m18 * k82;
+    let k84 = u8 * l8 * k75;
+    let k85 = k41 * k53;
+    let k86 = k38 * k39;
+    let k87 = m14 * k12;
+    let k88 = k75 * k73;
+    let k89 = k30 * k32;
+    let k90 = m20 * k89;
+    let (k91, k92) = ::libm::sincos(q7);
+    let k93 = l7 * u7;
+    let k94 = k92 * k93;
+    let k95 = m8 * k94;
+    let k96 = u0 * u0;
+    let k97 = m13 * k7;
+    let k98 = k91 * k93;
+    let k99 = m16 * k98;
+    let k100 = m17 * k59;
+    let k101 = k1 * k2;
+    let k102 = k101 * k53;
+    let k103 = m17 * k37;
+    let k104 = m20 * l20;
+    let k105 = u20 * k104;
+    let (k106, k107) = ::libm::sincos(q20);
+    let k108 = k105 * k107;
+    let k109 = k18 * k62;
+    let k110 = k86 * k109;
+    let k111 = m15 * k98;
+    let (k112, k113) = ::libm::sincos(q13);
+    let k114 = l13 * u13;
+    let k115 = k112 * k114;
+    let k116 = m13 * k115;
+    let k117 = m15 * k28;
+    let k118 = k14 * k15;
+    let k119 = m17 * k118;
+    let k120 = u9 * l9 * k4;
+    let k121 = m14 * k81;
+    let k122 = m15 * k12;
+    let k123 = k35 * k34;
+    let k124 = m20 * k123;
+    let k125 = m17 * k12;
+    let k126 = k101 * k41;
+    let k127 = m14 * k123;
+    let k128 = u0 * k109;
+    let k129 = k25 * k27;
+    let k130 = m17 * k129;
+    let k131 = m20 * k23;
+    let k132 = u4 * l4 * k38;
+    let k133 = m11 * k59;
+    let k134 = m20 * k12;
+    let k135 = l5 * u5 * k43;
+    let k136 = k64 * k53;
+    let k137 = m16 * k59;
+    let k138 = m17 * k28;
+    let k139 = l7 * u7 * k93;
+    let k140 = m12 * k12;
+    let k141 = k76 * k101;
+    let k142 = m20 * k86;
+    let k143 = k55 * k57;
+    let k144 = l18 * u18;
+    let (k145, k146) = ::libm::sincos(q18);
+    let k147 = k144 * k145;
+    let k148 = m20 * k147;
+    let k149 = m7 * k94;
+    let k150 = m13 * k12;
+    let k151 = m13 * k118;
+    let k152 = m20 * k70;
+    let k153 = m19 * k53;
+    let k154 = k20 * k22;
+    let k155 = k76 * k65;
+    let k156 = m16 * k7;
+    let k157 = m20 * k81;
+    let k158 = u0 * k50;
+    let k159 = m18 * k123;
+    let k160 = m18 * k7;
+    let k161 = u0 * k3;
+    let k162 = m11 * k7;
+    let k163 = u10 * l10 * k78;
+    let k164 = m18 * k94;
+    let k165 = m17 * k143;
+    let k166 = k113 * k114;
+    let k167 = m19 * k166;
+    let k168 = k50 * k109;
+    let k169 = m12 * k98;
+    let k170 = m17 * k115;
+    let k171 = k79 * k78;
+    let k172 = m15 * k123;
+    let k173 = m19 * k147;
+    let k174 = m17 * k123;
+    let k175 = k3 * k109;
+    let k176 = m11 * k98;
+    let k177 = m17 * k7;
+    let k178 = m10 * k98;
+    let k179 = k101 * k65;
+    let k180 = m19 * k37;
+    let k181 = m19 * k58;
+    let k182 = m11 * k123;
+    let k183 = m20 * k82;
+    let k184 = m18 * k70;
+    let k185 = m14 * k16;
+    let k186 = m15 * k118;
+    let k187 = m9 * k123;
+    let k188 = m11 * k81;
+    let k189 = m16 * k58;
+    let k190 = m9 * k7;
+    let k191 = m15 * k94;
+    let k192 = m12 * k171;
+    let k193 = m7 * k123;
+    let k194 = m14 * k171;
+    let k195 = m19 * k33;
+    let k196 = m13 * k59;
+    let k197 = m19 * k82;
+    let k198 = m20 * k28;
+    let k199 = m15 * k53;
+    let k200 = l11 * u11 * k11;
+    let k201 = m11 * k94;
+    let k202 = m19 * k123;
+    let k203 = m12 * k7;
+    let k204 = m16 * k12;
+    let k205 = k76 * k64;
+    let k206 = m15 * k143;
+    let k207 = m15 * k115;
+    let k208 = m16 * k118;
+    let k209 = m20 * k115;
+    let k210 = m16 * k28;
+    let k211 = m6 * k123;
+    let k212 = k46 * k109;
+    let k213 = m16 * k94;
+    let k214 = m14 * k94;
+    let k215 = m18 * k143;
+    let k216 = k64 * k41;
+    let k217 = m12 * k16;
+    let k218 = m20 * k94;
+    let k219 = m18 * k3;
+    let k220 = k64 * k101;
+    let k221 = m9 * k94;
+    let k222 = k61 * k101;
+    let k223 = m13 * k16;
+    let k224 = k41 * k65;
+    let k225 = k46 * k3;
+    let k226 = k3 * k86;
+    let k227 = m20 * k129;
+    let k228 = k3 * k50;
+    let k229 = m17 * k70;
+    let k230 = m19 * k118;
+    let k231 = k61 * k64;
+    let k232 = k61 * k53;
+    let k233 = m13 * k98;
+    let k234 = k144 * k146;
+    let k235 = m19 * k81;
+    let k236 = m19 * k86;
+    let k237 = m19 * k88;
+    let k238 = l2 * u2 * k49;
+    let k239 = u12 * l12 * k15;
+    let k240 = m16 * k143;
+    let k241 = m20 * k154;
+    let k242 = k88 * k109;
+    let k243 = m18 * k81;
+    let k244 = m17 * k94;
+    let k245 = k105 * k106;
+    let k246 = m19 * k98;
+    let k247 = k76 * k41;
+    let k248 = k86 * k50;
+    let k249 = k46 * k88;
+    let k250 = m16 * k123;
+    let k251 = m12 * k123;
+    let k252 = m11 * k171;
+    let k253 = k61 * k41;
+    let k254 = m19 * k115;
+    let k255 = m14 * k98;
+    let k256 = m15 * k7;
+    let k257 = m19 * k7;
+    let k258 = m16 * k81;
+    let k259 = k46 * k86;
+    let k260 = u6 * l6 * k34;
+    let k261 = m16 * k82;
+    let k262 = m15 * k171;
+    let k263 = m14 * k129;
+    let k264 = m18 * k98;
+    let k265 = m20 * k98;
+    let k266 = m20 * k143;
+    let k267 = m14 * k166;
+    let k268 = m10 * k81;
+    let k269 = k37 * k53;
+    let k270 = m12 * k81;
+    let k271 = m12 * k59;
+    let k272 = m14 * k37;
+    let k273 = m18 * k166;
+    let k274 = k88 * k50;
+    let k275 = m12 * k94;
+    let k276 = m15 * k16;
+    let k277 = m19 * k143;
+    let k278 = m17 * k81;
+    let k279 = m16 * k88;
+    let k280 = m19 * k154;
+    let k281 = u0 * k86;
+    let k282 = u0 * k46;
+    let k283 = m20 * k118;
+    let k284 = m14 * k59;
+    let k285 = m19 * k171;
+    let k286 = m12 * k118;
+    let k287 = m8 * k98;
+    let k288 = m13 * k123;
+    let k289 = m17 * k98;
+    let k290 = m18 * k171;
+    let k291 = u13 * l13 * k114;
+    let k292 = m20 * k166;
+    let k293 = m19 * k23;
+    let k294 = m14 * k118;
+    let k295 = m19 * k89;
+    let k296 = m15 * k59;
+    let k297 = m16 * k129;
+    let k298 = m18 * k115;
+    let k299 = k64 * k37;
+    let k300 = m18 * k12;
+    let k301 = m20 * k234;
+    let k302 = m18 * k23;
+    let k303 = m10 * k7;
+    let k304 = m18 * k118;
+    let k305 = u0 * k88;
+    let k306 = m16 * k16;
+    let k307 = l16 * u16 * k69;
+    let k308 = k61 * k65;
+    let k309 = m18 * k147;
+    let k310 = k37 * k65;
+    let k311 = m18 * k37;
+    let k312 = m17 * k23;
+    let k313 = m20 * k16;
+    let k314 = m16 * k166;
+    let k315 = k76 * k53;
+    let k316 = m18 * k58;
+    let k317 = m14 * k115;
+    let k318 = m18 * k129;
+    let k319 = m15 * k129;
+    let k320 = m20 * k171;
+    let k321 = m16 * k171;
+    let k322 = m9 * k98;
+    let k323 = m10 * k171;
+    let k324 = m19 * k59;
+    let k325 = m18 * k154;
+    let k326 = m18 * k28;
+    let k327 = m20 * k58;
+    let k328 = k3 * k88;
+    let k329 = m10 * k123;
+    let k330 = m7 * k98;
+    let k331 = m17 * k166;
+    let k332 = m14 * k28;
+    let k333 = l14 * u14 * k27;
+    let k334 = m17 * k82;
+    let k335 = m15 * k58;
+    let k336 = m19 * k234;
+    let k337 = k86 * k88;
+    let k338 = m10 * k94;
+    let k339 = m17 * k154;
+    let k340 = m17 * k58;
+    let k341 = k37 * k101;
+    let k342 = m17 * k16;
+    let k343 = m19 * k129;
+    let k344 = m18 * k234;
+    let k345 = k76 * k37;
+    let k346 = m15 * k81;
+    let k347 = k61 * k37;
+    let k348 = m20 * k7;
+    let k349 = u18 * l18 * k144;
+    let k350 = m13 * k171;
+    let k351 = u15 * l15 * k57;
+    let k352 = m8 * k123;
+    let k353 = m19 * k94;
+    let k354 = m15 * k166;
+    let k355 = m16 * k70;
+    let k356 = m13 * k94;
+    let k357 = m11 * k12;
+    let k358 = m13 * k81;
+    let k359 = m18 * k59;
+    let k360 = m16 * k115;
+    let k361 = m13 * k166;
+    let k362 = m19 * k12;
+    let k363 = m17 * k171;
+    let k364 = k53 * k65;
+    let k365 = l17 * u17 * k20;
+    let k366 = l19 * u19 * k32;
+    let k367 = k21 * l17 * g;
+    let k368 = g * l9 * k5;
+    let k369 = l14 * g * k25;
+    let k370 = g * l4 * k39;
+    let k371 = l13 * g * k112;
+    let k372 = k9 * l11 * g;
+    let k373 = g * l1 * k62;
+    let k374 = l8 * g * k73;
+    let k375 = g * l3 * k0;
+    let k376 = g * l2 * k47;
+    let k377 = l15 * g * k55;
+    let k378 = l6 * g * k35;
+    let k379 = g * l16 * k67;
+    let k380 = g * l10 * k79;
+    let k381 = k91 * l7 * g;
+    let k382 = g * l5 * k44;
+    let k383 = l12 * g * k13;
+    let k384 = k30 * l19 * g;
+    let k385 = g * l18 * k145;
+    out[0] = (k3 * k8 + k12 * k17 + 0.5 * m10 * k19 + k23 * k24 + k29 * k33 + m9 * k42
+        + m9 * k51 + k52 * k53 + k54 * k58 + k60 * k61 + m17 * k66 - u0 * k71
+        + 0.5 * m17 * k72 + m9 * k77 + k81 * k83 + 0.5 * m19 * k84)
+        + (m16 * k85 + k86 * k87 + k88 * k90 + k95 * k37 + 0.5 * m3 * k96 + k46 * k97
+            + k99 * k7 + k58 * k100 + m13 * k102 + k61 * k103 + k108 * k65 + m5 * k110
+            + k61 * k108 + k111 * k115 - u0 * k116 + m14 * k51)
+        + (k76 * k117 + k64 * k119 + 0.5 * m1 * k96 + 0.5 * m16 * k120 + 0.5 * m7 * k96
+            + k121 * k101 + k98 * k122 + k124 * k70 + k86 * k125 + m19 * k126
+            + k86 * k127 - m6 * k128 + k3 * k130 + k88 * k131 + 0.5 * m17 * k132
+            + k61 * k133)
+        + (k46 * k134 + 0.5 * m19 * k135 + m20 * k136 + k137 * k41 + k138 * k94
+            + m12 * k110 + 0.5 * m7 * k139 + k3 * k140 + m19 * k141 + k142 * k115
+            + k99 * k143 + k50 * k148 + k149 * k61 + k150 * k109 + k151 * k41
+            + m13 * k66)
+        + (k50 * k152 + k41 * k153 + 0.5 * m10 * k84 + k54 * k154 + m12 * k141
+            + m9 * k155 + k156 * k70 + k76 * k157 - m16 * k158 + k108 * k154
+            + k129 * k127 + k159 * k143 + 0.5 * m18 * k135 + k50 * k160 - m7 * k161
+            + k54 * k118)
+        + (k162 * k109 + 0.5 * m14 * k163 + k164 * k81 + k165 * k7 + k167 * k94
+            + m16 * k168 + k12 * k169 + k170 * k171 + k172 * k171 - u0 * k173 + k70 * k17
+            + k174 * k143 + m9 * k175 + k86 * k176 + k86 * k177 + k124 * k88)
+        + (k88 * k178 + m5 * k179 + k118 * k180 + k181 * k154 + m4 * k126 + k3 * k182
+            + k183 * k65 + k86 * k184 + m15 * k155 + k76 * k103 + k185 * k109
+            + k53 * k186 + k187 * k109 + k188 * k53 + k81 * k189 + 0.5 * m16 * k139)
+        + (k125 * k98 - u0 * k190 + k61 * k191 + k192 * k3 + k193 * k98 + k46 * k194
+            + k58 * k195 + k76 * k196 + k123 * k169 + 0.5 * m16 * k19 + k76 * k197
+            + k198 * k59 + k46 * k156 + k64 * k199 + 0.5 * m13 * k200 + k201 * k37)
+        + (k202 * k88 + k12 * k203 + k204 * k50 + m13 * k205 + k206 * k7 + k207 * k171
+            + k61 * k208 + 0.5 * m19 * k120 + k209 * k88 + k210 * k81 + k50 * k211
+            + k46 * k152 + k127 * k50 + k202 * k171 + m15 * k212 + k28 * k213)
+        + (k166 * k214 + k46 * k215 + m8 * k216 + k217 * k3 - m7 * k158 + k164 * k118
+            + k218 * k64 + 0.5 * m9 * k139 + k171 * k219 + m13 * k168 + m3 * k220
+            + k221 * k101 + m4 * k222 + k3 * k223 + m15 * k224 + m13 * k225)
+        + (m4 * k226 + k23 * k227 + k204 * k115 + k223 * k88 + k159 * k115 + m10 * k141
+            + m16 * k228 + m7 * k220 + k109 * k229 + k230 * k65 + m11 * k231 + m9 * k232
+            + k127 * k115 - u0 * k152 + k109 * k233 + m7 * k42)
+        + (k133 * k53 + k82 * k189 + k83 * k234 + m17 * k220 + k235 * k101 + k198 * k53
+            + 0.5 * m5 * k135 + m8 * k220 + k160 * k115 + k23 * k236 + k230 * k154
+            + k46 * k174 + k237 * k147 + 0.5 * m10 * k238 + k46 * k125 + k162 * k3)
+        + (0.5 * m18 * k239 + m5 * k51 + k240 * k123 + k118 * k241 + m20 * k242
+            + k46 * k211 + m4 * k216 + k61 * k243 + m19 * k179 + k244 * k53 + k16 * k127
+            + k86 * k24 + k89 * k245 + k59 * k186 + k246 * k70 + k118 * k195)
+        + (k17 * k115 - u0 * k209 + m17 * k247 + k246 * k7 + m9 * k248 + m11 * k249
+            + k50 * k250 + m15 * k247 + k98 * k229 + m16 * k77 + k137 * k76 + k46 * k236
+            + k171 * k229 + k251 * k88 + k123 * k252 + m19 * k175)
+        + (k166 * k153 + m13 * k253 + 0.5 * m17 * k96 + k162 * k12 + k3 * k254
+            + k3 * k255 + k256 * k109 + k257 * k171 + k258 * k59 + k192 * k86
+            + k101 * k100 - m8 * k158 + m11 * k77 + k208 * k41 + k218 * k59 + k61 * k186)
+        + (k122 * k115 + m10 * k259 + 0.5 * m8 * k260 + k3 * k233 + m12 * k249
+            + k76 * k221 + k50 * k227 + k101 * k197 + k261 * k53 + k262 * k86
+            + k50 * k255 - u0 * k185 + k86 * k263 + m8 * k231 + k46 * k264 - u0 * k265)
+        + (0.5 * m15 * k96 - u0 * k266 + m19 * k247 + k64 * k267 + k123 * k219
+            + k235 * k166 + m3 * k168 + m12 * k222 + k267 * k53 + k50 * k111
+            + k109 * k134 + k268 * k65 + k142 * k70 + m13 * k269 + k270 * k101
+            + k46 * k217)
+        + (k160 * k143 + k81 * k195 + m5 * k224 + k134 * k115 - u0 * k165 + k240 * k50
+            + k271 * k65 + k272 * k118 + k99 * k70 + 0.5 * m18 * k96 + k273 * k234
+            + m8 * k274 + k37 * k275 + m8 * k247 + k147 * k134 + m18 * k216)
+        + (k89 * k124 + k276 * k115 + k3 * k277 + k61 * k278 + k234 * k195 + k108 * k33
+            + k279 * k12 + k59 * k199 + m6 * k175 + k280 * k64 - m7 * k281
+            + 0.5 * m9 * k132 - m20 * k282 + k283 * k33 + k272 * k166 + k284 * k41)
+        + (m16 * k136 - u0 * k236 + k86 * k194 + m10 * k247 - u0 * k285 + k50 * k131
+            + k286 * k37 + k64 * k83 + k46 * k176 + m16 * k216 + m17 * k136 + k287 * k109
+            + k86 * k288 + m2 * k231 + k289 * k109 + k46 * k290)
+        + (k290 * k109 + m17 * k141 - m13 * k281 + 0.5 * m15 * k291 + k180 * k65
+            + k208 * k65 + k88 * k264 + k292 * k59 + m16 * k175 + k293 * k50 + k59 * k294
+            + k71 * k115 + k202 * k115 + k295 * k12 + k207 * k86 + k28 * k296)
+        + (k297 * k50 + k88 * k203 + k246 * k171 + k298 * k86 + m13 * k299 - u0 * k99
+            + m14 * k247 + k82 * k119 + k86 * k190 + m17 * k253 + k3 * k116 + k256 * k50
+            + 0.5 * m4 * k238 + k235 * k41 + k166 * k180 - u0 * k300)
+        + (k46 * k229 + k301 * k154 + k149 * k37 + k46 * k124 + k76 * k275 + k98 * k227
+            + k61 * k138 + k302 * k98 + k50 * k303 + k268 * k101 + k279 * k50
+            + k304 * k101 + k99 * k12 - m10 * k305 + k7 * k111 + k3 * k306)
+        + (k50 * k177 + k213 * k59 + m13 * k226 + k3 * k193 + 0.5 * m20 * k307
+            + m9 * k308 + k61 * k294 + k121 * k65 + k88 * k142 + m16 * k308 + k243 * k53
+            + k117 * k101 + k61 * k153 + k254 * k109 + k309 * k50 + k41 * k108)
+        + (m18 * k66 + 0.5 * m4 * k132 + m17 * k85 + m6 * k216 + k24 * k98 + m13 * k231
+            + k199 * k65 + m15 * k310 + k61 * k271 + m17 * k231 + k151 * k53
+            + 0.5 * m10 * k72 + k61 * k164 + k64 * k311 + k279 * k7 + k28 * k267)
+        + (k143 * k312 + k195 * k41 + k76 * k271 + k50 * k313 + k213 * k53
+            + 0.5 * m20 * k96 + k314 * k65 + k167 * k101 + k201 * k65 + k7 * k219
+            + m9 * k110 + m7 * k216 + k64 * k258 + k294 * k94 + m12 * k315 + k166 * k199)
+        + (k257 * k109 + 0.5 * m20 * k291 + k37 * k117 + k197 * k41 + 0.5 * m12 * k19
+            + k123 * k111 + k64 * k316 + k58 * k241 + k187 * k86 + k3 * k266 + k61 * k117
+            + 0.5 * m11 * k163 + k3 * k317 + k124 * k98 + m8 * k66 + k99 * k109)
+        + (k59 * k275 + k89 * k236 + k76 * k283 + k46 * k99 + k129 * k122 + m10 * k274
+            + k118 * k157 + k86 * k182 + k167 * k65 + k118 * k275 - u0 * k293
+            + m13 * k224 + k50 * k318 + k240 * k115 + k273 * k65 + k188 * k65)
+        + (k218 * k37 + k46 * k319 + k82 * k180 + k46 * k320 + k46 * k256 + k88 * k177
+            + k171 * k277 - u0 * k279 + m11 * k126 + k16 * k111 + m17 * k228 + k86 * k170
+            + k50 * k236 + k162 * k123 + k159 * k16 + k304 * k53)
+        + (0.5 * m14 * k72 + k76 * k301 + k321 * k115 + k103 * k154 + k12 * k257
+            + k214 * k53 + k304 * k59 + k3 * k322 + k117 * k58 + k165 * k88 + k28 * k294
+            + k46 * k323 + k166 * k324 + k189 * k118 + k325 * k59 + k215 * k86)
+        + (k273 * k53 + 0.5 * m10 * k135 + k81 * k326 + k52 * k59 + k3 * k71 + k327 * k82
+            + k37 * k199 + k88 * k318 - u0 * k215 + 0.5 * m10 * k139 + k117 * k41
+            + 0.5 * m18 * k291 + m11 * k328 + m5 * k228 + k46 * k329 + k311 * k41)
+        + (k123 * k312 + k16 * k169 + k46 * k300 + m6 * k224 - m12 * k305 + m17 * k77
+            + k214 * k41 + m12 * k175 + m8 * k222 - u0 * k330 + k331 * k65 + k61 * k326
+            + 0.5 * m18 * k132 + m20 * k228 + k64 * k157 + k166 * k316)
+        + (k332 * k53 + k289 * k7 + k50 * k312 + k167 * k41 + m13 * k212 + k302 * k115
+            + k64 * k164 + k261 * k65 + m12 * k231 + k203 * k109 + k64 * k271
+            + 0.5 * m19 * k333 + k286 * k76 + k3 * k313 + k287 * k3 + k278 * k41)
+        + (m17 * k222 + k58 * k292 + k243 * k59 + k254 * k171 + k138 * k65 + m16 * k226
+            + k256 * k115 + m8 * k225 + k123 * k313 - m18 * k305 + k50 * k288
+            + k170 * k109 + k81 * k311 - m15 * k161 + k235 * k154 + k187 * k88)
+        + (k332 * k101 + k297 * k123 + k206 * k109 + k156 * k86 + m13 * k42 + k131 * k171
+            + k285 * k109 + k76 * k267 + k118 * k100 + k151 * k59 + 0.5 * m16 * k307
+            + k334 * k154 + k335 * k101 + k178 * k109 + 0.5 * m19 * k139 + k125 * k143)
+        + (k8 * k12 + k81 * k316 + k124 * k171 + k336 * k154 + 0.5 * m8 * k135
+            + k183 * k64 + k61 * k275 + m14 * k249 + k88 * k125 + k50 * k306 - u0 * k204
+            + m9 * k337 + 0.5 * m14 * k96 + k61 * k83 + k338 * k53 + k83 * k101)
+        + (k37 * k196 - u0 * k160 + m19 * k216 + k123 * k176 + k295 * k7 + k24 * k88
+            + k170 * k7 + k101 * k181 + k50 * k134 + k46 * k289 + k64 * k273 + k12 * k176
+            + k61 * k273 + k339 * k65 + 0.5 * m10 * k163 + k61 * k340)
+        + (-(u0 * k302) + k109 * k169 + m9 * k226 + m10 * k308 + k7 * k90 + k82 * k108
+            + k319 * k109 + k147 * k313 + k156 * k123 + k331 * k41 + k181 * k65
+            + 0.5 * m7 * k19 + m14 * k259 - u0 * k319 + k256 * k171 + k3 * k236)
+        + (k76 * k334 + k218 * k53 + k159 * k147 + k143 * k134 + 0.5 * m14 * k291
+            + m13 * k242 + k46 * k202 + k12 * k116 + k198 * k154 + k213 * k65 + m9 * k228
+            + k285 * k50 + k290 * k50 - u0 * k318 + k277 * k115 + k156 * k129)
+        + (k76 * k121 + k311 * k94 + 0.5 * m4 * k19 - u0 * k297 + k50 * k252 + m17 * k242
+            + 0.5 * m14 * k132 + m15 * k141 + k336 * k101 + k147 * k142 + k59 * k195
+            - m13 * k305 + m8 * k205 + k204 * k70 + m15 * k341 + m14 * k77)
+        + (-(u0 * k276) + k119 * k53 + m10 * k299 + 0.5 * m13 * k139 + m14 * k225
+            + m12 * k205 + k50 * k257 + k3 * k265 + k327 * k61 + k255 * k109 + m6 * k66
+            + k86 * k342 - u0 * k192 - m11 * k158 + k246 * k115 + m20 * k66)
+        + (k129 * k277 + k246 * k12 - u0 * k122 + k28 * k214 + k3 * k97 + k76 * k54
+            + k23 * k219 + k86 * k229 + k157 * k53 + k142 * k7 + k196 * k65 + k125 * k7
+            + k70 * k134 + k61 * k325 + m12 * k179 + k86 * k160)
+        + (0.5 * m9 * k238 + m10 * k205 + 0.5 * m8 * k139 + k326 * k65 + m14 * k168
+            + k16 * k318 + m15 * k231 + k129 * k87 + k323 * k88 + m15 * k51 + k334 * k166
+            + k109 * k111 + m17 * k226 + m10 * k212 + 0.5 * m16 * k238 + k46 * k162)
+        + (m9 * k136 + k98 * k342 + k164 * k234 + k3 * k297 + k332 * k65 + k52 * k76
+            + k149 * k65 + k7 * k252 + k101 * k186 + k16 * k122 - m19 * k161
+            + 0.5 * m4 * k96 + k215 * k88 + k3 * k343 + k64 * k121 + m14 * k126)
+        + (k290 * k98 + k29 * k118 + m7 * k308 + 0.5 * m13 * k96 + k159 * k70
+            + k70 * k313 + k88 * k227 + m14 * k224 + k70 * k318 + k202 * k70 + m16 * k212
+            + k3 * k257 + k174 * k50 + k3 * k127 + k223 * k50 + k344 * k65)
+        + (k54 * k65 + m9 * k85 + k88 * k229 + k61 * k311 + m19 * k220 + k297 * k109
+            + m8 * k341 + k46 * k172 + k81 * k230 + k133 * k41 + k174 * k98 + k331 * k101
+            + k150 * k3 + m11 * k232 + k64 * k108 + k101 * k108)
+        + (k137 * k64 + k133 * k65 - u0 * k227 + m4 * k175 + k12 * k233 - m11 * k305
+            + m9 * k345 + m12 * k77 + 0.5 * m14 * k260 + k37 * k208 - u0 * k298
+            + k61 * k324 + 0.5 * m18 * k163 + k61 * k214 + k50 * k116 + k29 * k166)
+        + (k82 * k208 + k195 * k65 + 0.5 * m7 * k238 - u0 * k125 + m5 * k168
+            + k325 * k101 + k196 * k41 + m9 * k224 + k316 * k154 + k46 * k206 - m5 * k281
+            + m15 * k220 + k198 * k33 + k159 * k171 - m4 * k281 + k193 * k86)
+        + (k185 * k50 + m15 * k126 + 0.5 * m18 * k84 + 0.5 * m8 * k84 + k295 * k109
+            + k346 * k94 + k218 * k58 + k152 * k143 + 0.5 * m18 * k238 + k298 * k50
+            + k185 * k86 + 0.5 * m11 * k19 + k327 * k65 + k157 * k33 + m16 * k341
+            + 0.5 * m20 * k238)
+        + (m13 * k274 + m19 * k205 + m16 * k42 - u0 * k223 + k76 * k181 + m7 * k228
+            + m13 * k347 + k98 * k348 + k123 * k318 + 0.5 * m2 * k96 + 0.5 * m20 * k349
+            + k52 * k65 + k109 * k350 + m18 * k248 - m9 * k158 + k187 * k3)
+        + (m11 * k310 + k29 * k58 + k298 * k109 + k61 * k346 + k196 * k101 + k272 * k28
+            + k237 * k171 + k46 * k185 + 0.5 * m17 * k351 + k138 * k41 + m8 * k212
+            + k3 * k246 + k188 * k101 + 0.5 * m20 * k163 + k335 * k61 + k70 * k312)
+        + (k327 * k101 + k88 * k170 + m20 * k155 + k71 * k50 + k188 * k64
+            + 0.5 * m11 * k72 - m4 * k128 + k314 * k53 + m10 * k42 + k240 * k86
+            + k46 * k233 - m16 * k161 + k142 * k12 + k329 * k3 + m16 * k141
+            + 0.5 * m15 * k135)
+        + (k46 * k245 + m17 * k212 + k46 * k352 + k261 * k41 + k160 * k98 + k86 * k99
+            + k3 * k172 - u0 * k178 - u0 * k322 + k346 * k41 - m20 * k128 + k76 * k353
+            + 0.5 * m6 * k260 + m13 * k248 + m5 * k220 + k123 * k303)
+        + (k58 * k138 + m14 * k216 + k295 * k171 + k319 * k50 + m8 * k141 + k223 * k109
+            + 0.5 * m5 * k238 + k46 * k285 + m13 * k77 + k88 * k320 + k215 * k115
+            + k70 * k321 + k278 * k65 + k94 * k296 + k279 * k70 + k81 * k138)
+        + (m7 * k226 + k354 * k101 + k88 * k252 + k213 * k58 + k188 * k41 + k64 * k336
+            + k166 * k195 + k118 * k83 + k87 * k115 + k46 * k227 + m11 * k269
+            + k88 * k169 - m10 * k128 + k278 * k154 + k198 * k234 + k3 * k240)
+        + (k129 * k173 + k61 * k267 + k23 * k134 + k88 * k236 + k54 * k81 + k23 * k17
+            + k131 * k115 + 0.5 * m7 * k135 + k323 * k50 + k50 * k320 + k16 * k279
+            + m6 * k226 + k76 * k151 + k7 * k288 + k210 * k41 + k272 * k41)
+        + (k138 * k154 + m19 * k155 + k82 * k138 + k142 * k171 + k98 * k252 + k151 * k81
+            + k251 * k7 + k218 * k154 + k64 * k180 + 0.5 * m7 * k72 + 0.5 * m14 * k239
+            + k50 * k194 + k338 * k37 + k173 * k115 - m6 * k161 + k322 * k123)
+        + (m19 * k66 + m9 * k216 + k37 * k133 + m14 * k102 + k64 * k301 + k258 * k41
+            + k244 * k61 + k286 * k53 - m18 * k128 + k76 * k278 + k129 * k142
+            + k109 * k342 + m10 * k347 + k37 * k268 + k235 * k61 + k16 * k233)
+        + (k100 * k154 + m17 * k249 + k46 * k122 + k3 * k342 + k355 * k123 + k29 * k154
+            + k302 * k88 + k70 * k342 + k60 * k64 + k356 * k53 - u0 * k257 + k294 * k65
+            + m10 * k155 + m13 * k155 + 0.5 * m18 * k72 + m12 * k126)
+        + (0.5 * m16 * k200 + m6 * k228 + k29 * k41 + k147 * k245 - u0 * k194
+            + k178 * k171 + k23 * k313 + m9 * k220 + k98 * k152 + k76 * k294 + m6 * k248
+            + m10 * k341 + k46 * k71 + k355 * k50 + k37 * k241 + k16 * k290)
+        + (k130 * k143 + k267 * k41 + m17 * k216 + k156 * k50 + k64 * k153 + k46 * k24
+            + k23 * k318 + k191 * k41 + k76 * k208 + k329 * k86 + k109 * k122
+            + k355 * k109 + k235 * k64 + 0.5 * m20 * k72 + k3 * k227 + k298 * k147)
+        + (k280 * k41 + m6 * k220 + k357 * k88 + k16 * k251 + m11 * k175 + m5 * k225
+            + k256 * k3 - m13 * k282 + k16 * k219 + k171 * k312 + k7 * k134 + m18 * k179
+            + k334 * k94 + k159 * k109 + k16 * k8 + k46 * k187)
+        + (k121 * k166 - m17 * k128 + k46 * k262 - m14 * k305 + k338 * k41 + k109 * k219
+            + k88 * k148 + k82 * k258 + m7 * k110 + m13 * k126 + k8 * k115 + k237 * k12
+            + k129 * k276 + k272 * k65 + k237 * k109 + m20 * k205)
+        + (k336 * k81 + m15 * k308 + k109 * k130 + k46 * k348 + m7 * k224 + k103 * k41
+            + k46 * k87 + k46 * k343 - m15 * k128 + k58 * k153 + k61 * k213 + m5 * k212
+            + k294 * k41 + k267 * k59 + k64 * k29 + m9 * k231)
+        + (k37 * k358 + 0.5 * m12 * k260 + k124 * k143 - u0 * k148 + k246 * k86
+            + k354 * k76 + m16 * k269 + m18 * k274 + k95 * k65 - m9 * k305 + k16 * k227
+            + m18 * k222 + k46 * k190 - u0 * k321 + m14 * k222 + m17 * k248)
+        + (k327 * k64 + k86 * k330 + k23 * k300 + k46 * k255 + k322 * k109 + k276 * k109
+            + m9 * k274 + k268 * k53 + k50 * k97 + 0.5 * m13 * k72 + k88 * k152
+            + m9 * k247 + k280 * k65 + k16 * k116 + k64 * k314 + k358 * k65)
+        + (k46 * k265 + k359 * k76 + k46 * k203 + k295 * k16 + k289 * k171 + m19 * k228
+            + m17 * k175 + k258 * k101 + k58 * k186 + k284 * k61 + m11 * k136
+            + m20 * k168 + k354 * k64 + m15 * k259 + k171 * k122 + k58 * k346)
+        + (k3 * k142 + k129 * k245 + k50 * k178 + k3 * k124 + k272 * k81 + k88 * k352
+            + k360 * k50 - m12 * k161 + 0.5 * m15 * k238 + k109 * k90 + m11 * k110
+            + k151 * k101 + m16 * k179 + k262 * k109 + m13 * k179 + k137 * k61)
+        + (k59 * k311 + k210 * k118 + 0.5 * m15 * k260 - u0 * k184 + k61 * k316
+            - u0 * k219 + k172 * k50 + m11 * k247 + 0.5 * m17 * k200 + 0.5 * m17 * k135
+            + k173 * k7 + k7 * k194 + k7 * k130 + k87 * k98 + m17 * k126 + k193 * k50)
+        + (k129 * k202 + k86 * k306 + m12 * k102 + m12 * k232 + k88 * k130 + m11 * k337
+            + m18 * k308 + k41 * k361 + k164 * k101 + m15 * k168 + m13 * k136
+            + m13 * k228 - u0 * k250 + k61 * k361 + m10 * k51 + k58 * k296)
+        + (k153 * k33 + k270 * k65 + k147 * k227 + k64 * k213 + k46 * k173 + k171 * k227
+            + m13 * k249 + m16 * k224 + k46 * k246 + k46 * k184 + k61 * k334 + k241 * k53
+            + k286 * k41 + k46 * k298 + k210 * k101 + k302 * k7)
+        + (k98 * k130 + k64 * k340 + k256 * k88 + k184 * k171 + k235 * k65
+            + 0.5 * m8 * k132 + k230 * k41 + m12 * k253 + k251 * k171 + 0.5 * m18 * k139
+            + m11 * k228 + m6 * k51 + k88 * k312 + k70 * k236 + k129 * k71 + k271 * k41)
+        + (m11 * k42 + k166 * k294 + k362 * k171 - u0 * k169 + k64 * k133 + k245 * k115
+            - u0 * k124 + k123 * k148 - u0 * k317 + m15 * k42 + k317 * k88 + k207 * k109
+            + k166 * k301 + k101 * k138 + k86 * k300 + k28 * k273)
+        + (k171 * k342 + m11 * k205 + m16 * k220 + k3 * k350 + k297 * k12 + k261 * k37
+            + k64 * k117 + k237 * k70 + k82 * k311 + 0.5 * m17 * k291 + k82 * k103
+            + m20 * k231 + k86 * k172 + m12 * k328 + k118 * k311 + k46 * k363)
+        + (k192 * k88 + k118 * k324 + m20 * k77 + m10 * k337 + k156 * k12 + k3 * k190
+            + m13 * k222 + k198 * k76 + k7 * k227 + k234 * k324 + k98 * k134 + k3 * k211
+            + k61 * k230 + k52 * k64 + k28 * k164 + m13 * k310)
+        + (k358 * k53 + k109 * k250 + k37 * k189 + k272 * k59 + m4 * k228
+            + 0.5 * m13 * k260 - m18 * k158 + k76 * k243 + k344 * k53 + k129 * k194
+            + m9 * k66 + k263 * k98 + k186 * k65 + k8 * k88 + k103 * k58 + k322 * k88)
+        + (k76 * k311 + k76 * k273 - u0 * k323 + m10 * k253 + k294 * k101 + k203 * k171
+            + k12 * k97 + k41 * k186 + m16 * k259 + k81 * k133 + k28 * k304 + k147 * k24
+            + k28 * k316 - u0 * k229 + k123 * k245 + k241 * k65)
+        + (0.5 * m11 * k120 + k342 * k115 + k173 * k171 + m8 * k259 + k50 * k264
+            + m10 * k226 + k124 * k50 + k81 * k180 + k52 * k37 + k60 * k53 + m12 * k220
+            + k46 * k250 + k206 * k50 + m19 * k231 + k323 * k86 + k64 * k243)
+        + (k300 * k50 + k46 * k182 + k3 * k134 + k46 * k160 + k335 * k64 + k59 * k214
+            + m13 * k141 - m17 * k282 + k159 * k50 + k208 * k59 + m14 * k232
+            + k173 * k109 + k82 * k278 + k101 * k316 + m9 * k222 + k46 * k330)
+        + (m17 * k274 + k156 * k115 + k59 * k241 + k172 * k143 + k202 * k86 + k46 * k209
+            + m14 * k212 + k94 * k324 + k89 * k202 + k323 * k3 + k293 * k12
+            + 0.5 * m19 * k349 + k88 * k233 + k329 * k109 + k332 * k41 + k303 * k109)
+        + (k76 * k186 + k171 * k134 + k180 * k33 + k86 * k211 - m19 * k128 + m16 * k364
+            + k3 * k125 + k3 * k355 + k198 * k94 + k76 * k230 + k88 * k116 + m11 * k299
+            + k245 * k109 + k76 * k268 + k7 * k116 + k219 * k115)
+        + (k237 * k23 + m9 * k225 + k41 * k199 + 0.5 * m15 * k163 + k276 * k88
+            + k12 * k312 + k130 * k115 + m19 * k222 + k3 * k293 + k3 * k173 - u0 * k87
+            + k86 * k321 - m11 * k161 + k334 * k101 + m15 * k228 + k143 * k122)
+        + (m10 * k224 - u0 * k90 + m11 * k141 + m17 * k308 + k109 * k312 + k301 * k53
+            + k3 * k321 + m4 * k220 + k3 * k176 + k76 * k133 + k130 * k171 + k61 * k258
+            + m12 * k347 + k194 * k115 + 0.5 * m13 * k84 + k86 * k252)
+        + (k301 * k65 + m17 * k205 + k7 * k312 + k12 * k194 + k3 * k203 + k37 * k151
+            + 0.5 * m6 * k135 + m17 * k102 - m20 * k161 + k218 * k101 + 0.5 * m18 * k351
+            + k64 * k361 + m18 * k51 + k127 * k98 + k129 * k219 + k3 * k122)
+        + (k46 * k177 + 0.5 * m18 * k200 + 0.5 * m12 * k239 + m16 * k51 + k320 * k109
+            + k131 * k109 + k331 * k61 + k147 * k236 - u0 * k182 + k292 * k33 + m6 * k110
+            - m10 * k281 + k334 * k65 + k50 * k176 - u0 * k287 + m18 * k315)
+        + (k12 * k306 + m18 * k247 + k164 * k41 - u0 * k211 - u0 * k289 + k156 * k143
+            + k279 * k98 + k142 * k143 - m10 * k282 + k202 * k98 + k23 * k148
+            + k82 * k292 + m20 * k225 + k160 * k109 + m8 * k299 + k70 * k277)
+        + (-(u0 * k254) + 0.5 * m20 * k260 + 0.5 * m11 * k132 + m18 * k212 + k166 * k230
+            + k46 * k237 + k95 * k41 + k276 * k143 + k185 * k98 + m11 * k364 + k86 * k297
+            + k176 * k109 + k46 * k293 + k360 * k109 + m11 * k248 + k174 * k115)
+        + (k16 * k203 + k86 * k97 + m10 * k220 + m18 * k259 + k243 * k234 + k244 * k76
+            + m11 * k212 + k103 * k81 + k244 * k64 - m12 * k128 + k129 * k246
+            + k109 * k116 + k61 * k29 + k325 * k81 + m10 * k110 + k58 * k180)
+        + (m9 * k205 + k61 * k121 + 0.5 * m9 * k260 + k261 * k101 + k88 * k255
+            + k98 * k318 + k12 * k170 + m20 * k310 + m18 * k126 + m11 * k259 + m16 * k248
+            - m19 * k282 + k183 * k76 + k320 * k7 + k334 * k41 + 0.5 * m18 * k349)
+        + (k137 * k53 + m7 * k179 + k16 * k134 + k300 * k88 + k346 * k65 - u0 * k176
+            + k83 * k53 + k59 * k153 + k359 * k64 + k88 * k172 + k81 * k197 - m10 * k158
+            + k170 * k143 + k286 * k101 + m6 * k341 + k3 * k276)
+        + (k290 * k115 + k3 * k245 + 0.5 * m12 * k139 + m18 * k253 + 0.5 * m18 * k307
+            + k123 * k122 + m16 * k345 + m7 * k66 + k187 * k50 + k245 * k70 + k118 * k197
+            + k279 * k143 + k217 * k88 + k89 * k313 + k147 * k160 + k174 * k109)
+        + (k166 * k157 + k150 * k86 + k3 * k152 + k217 * k86 + k275 * k53 + k317 * k98
+            + k297 * k143 + m6 * k222 + k81 * k100 + k338 * k101 + 0.5 * m13 * k291
+            + 0.5 * m20 * k139 + k273 * k59 + m13 * k232 + k363 * k109 + k174 * k3)
+        + (k162 * k86 + k217 * k109 + k251 * k50 + k166 * k119 + k127 * k12 + k101 * k353
+            + k64 * k278 + k309 * k109 + k64 * k270 + 0.5 * m8 * k19 + k23 * k245
+            + k214 * k65 + k37 * k296 + k37 * k100 + m13 * k175 + k329 * k171)
+        + (m9 * k341 - u0 * k170 + k3 * k250 + k61 * k332 + k129 * k206 + k61 * k181
+            + m18 * k136 + k206 * k115 + k159 * k7 + k98 * k321 + k262 * k3 + k76 * k356
+            + k173 * k70 + m5 * k216 + 0.5 * m18 * k120 + k272 * k61)
+        + (m18 * k102 + k101 * k214 - u0 * k350 + k181 * k94 + k318 * k171
+            + 0.5 * m16 * k291 + 0.5 * m15 * k351 + k61 * k119 + m11 * k345 + k61 * k180
+            + k98 * k350 + k284 * k64 + k76 * k258 + m13 * k216 + k16 * k87 + k16 * k172)
+        + (k359 * k53 + k118 * k301 + k8 * k123 + m18 * k168 + k164 * k65
+            + 0.5 * m19 * k365 + 0.5 * m16 * k84 + k343 * k115 + k24 * k50 + k201 * k101
+            + m16 * k222 + 0.5 * m19 * k163 + k162 * k98 - u0 * k131 + k357 * k86
+            + k3 * k206)
+        + (k180 * k234 + m13 * k247 + k184 * k115 + 0.5 * m14 * k135 + k86 * k302
+            + k86 * k178 + k7 * k306 + k76 * k138 + k37 * k314 + k272 * k53 + k306 * k115
+            + k183 * k37 + k335 * k41 + k16 * k317 + k192 * k16 + 0.5 * l20 * u20 * k105)
+        + (k327 * k76 + k230 * k234 + m7 * k175 + k123 * k233 + k190 * k50
+            + 0.5 * m8 * k238 + k61 * k353 + m13 * k328 + 0.5 * m9 * k19 + k297 * k115
+            + k340 * k53 + k61 * k54 + m9 * k212 + k201 * k76 + k61 * k221 + k61 * k314)
+        + (k28 * k121 + k23 * k290 + m17 * k364 - m14 * k161 + k50 * k330 + k300 * k115
+            + m4 * k168 + k344 * k59 + k64 * k344 + 0.5 * m13 * k120 + m18 * k232
+            + 0.5 * m12 * k135 + k61 * k199 + m12 * k310 + 0.5 * m9 * k135 + k109 * k264)
+        + (k58 * k108 + k237 * k50 + k240 * k70 + m14 * k328 + k23 * k142 + k29 * k94
+            + 0.5 * m19 * k260 + m12 * k224 + k46 * k257 + k46 * k297 + k3 * k178
+            + k64 * k324 + m7 * k231 + 0.5 * m11 * k238 + k278 * k94 + k8 * k50)
+        + (0.5 * m20 * k200 + m10 * k85 + k16 * k97 + 0.5 * m12 * k200 + 0.5 * m16 * k260
+            + k317 * k50 + m11 * k274 + k257 * k115 + m9 * k141 + k167 * k76
+            + k284 * k101 + k320 * k98 + 0.5 * m17 * k239 + k129 * k279 + k198 * k118
+            + m12 * k228)
+        + (k86 * k318 + k149 * k41 + k61 * k241 + 0.5 * m9 * k120 + m14 * k253
+            + k89 * k320 + k118 * k361 + k46 * k342 + k165 * k50 + k94 * k361
+            + k86 * k279 + k50 * k219 + k202 * k23 + m11 * k168 + k309 * k88
+            + k329 * k50)
+        + (m14 * k315 + k7 * k17 + k143 * k342 + k211 * k109 + k354 * k37 + k358 * k59
+            + k303 * k171 + 0.5 * m13 * k163 + m20 * k179 + k64 * k196 + k28 * k186
+            + k101 * k301 + k37 * k283 + k29 * k65 + k331 * k94 + k50 * k277)
+        + (k340 * k65 + m12 * k242 + m20 * k269 + k258 * k37 + 0.5 * m12 * k84
+            + k276 * k7 + k61 * k304 + k61 * k292 + m11 * k253 + k60 * k58 + k295 * k115
+            + k300 * k143 + k335 * k76 + k140 * k109 + k246 * k50 + k76 * k214)
+        + (k46 * k159 + k86 * k8 + k319 * k3 + 0.5 * m10 * k96 + k198 * k166 + k235 * k76
+            - u0 * k207 + m14 * k308 + k314 * k118 + k109 * k318 + k101 * k153
+            + 0.5 * m5 * k72 + k298 * k88 + k71 * k12 + k218 * k166 + m12 * k226)
+        + (k166 * k181 - u0 * k357 + k98 * k131 + m11 * k242 + k215 * k147 + m11 * k102
+            + k293 * k171 + k3 * k202 + k210 * k53 + k7 * k148 + m19 * k168
+            + 0.5 * m1 * k19 + m12 * k341 + k166 * k311 - m8 * k305 + m11 * k224)
+        + (m15 * k222 + k129 * k134 + k37 * k356 + k71 * k109 - u0 * k288 + k46 * k287
+            + k283 * k53 + k221 * k41 + k81 * k186 + k143 * k219 - m9 * k161 + m6 * k299
+            - u0 * k159 + k64 * k353 + k344 * k101 + k81 * k275)
+        + (k316 * k65 + k16 * k140 + k258 * k65 + m6 * k225 - u0 * k177 + k60 * k65
+            + k192 * k50 + m7 * k253 + k64 * k103 + m15 * k66 + k273 * k154 - u0 * k203
+            + k320 * k143 + m20 * k51 + k61 * k268 + k103 * k101)
+        + (k304 * k234 + k143 * k313 + k340 * k154 + k125 * k171 + k174 * k70
+            + k52 * k101 - m15 * k305 + k335 * k37 + k23 * k184 + k3 * k229 + k204 * k143
+            + k198 * k101 + 0.5 * m19 * k72 + k65 * k361 + k166 * k191
+            + 0.5 * m15 * k139)
+        + (k207 * k50 + k261 * k64 + k206 * k88 + k159 * k86 + k129 * k99 + k76 * k358
+            - m17 * k158 + k46 * k17 + 0.5 * m16 * k333 + k59 * k180 + k61 * k196
+            + k88 * k182 + k28 * k108 + 0.5 * m4 * k72 + k81 * k153 - m17 * k161)
+        + (k280 * k61 + 0.5 * m12 * k132 + 0.5 * m17 * k139 + k311 * k65 + m7 * k126
+            + k76 * k326 + k147 * k17 + m10 * k77 + k76 * k340 + k339 * k101 - u0 * k111
+            + m14 * k274 + m20 * k328 + m12 * k168 + k109 * k148 + k208 * k53)
+        + (k52 * k58 + k164 * k154 + k3 * k111 + k64 * k208 - m17 * k305 + k326 * k101
+            - u0 * k206 + k237 * k7 - m13 * k158 + m15 * k249 - m18 * k282
+            + 0.5 * m14 * k19 + m16 * k110 + k64 * k275 + k131 * k7 + m10 * k231)
+        + (k152 * k171 + 0.5 * m6 * k238 + k81 * k108 + 0.5 * m14 * k84 + k316 * k53
+            + k59 * k83 + k213 * k118 + k227 * k115 + k3 * k185 + k83 * k65 + m17 * k110
+            + k109 * k277 + k322 * k7 + 0.5 * m10 * k120 + k131 * k70 + m13 * k341)
+        + (k276 * k171 + k363 * k50 + k267 * k65 + k12 * k245 + m18 * k364 + k159 * k23
+            + k153 * k65 + m8 * k310 - m6 * k281 + k166 * k278 + k147 * k290
+            + k109 * k306 + k338 * k65 + m17 * k337 + k46 * k276 + 0.5 * m20 * k19)
+        + (k94 * k100 + k50 * k17 + m15 * k347 + k82 * k153 + k52 * k82 + k64 * k332
+            + k129 * k229 + k302 * k143 + k7 * k318 + k276 * k50 + 0.5 * m5 * k96
+            + k331 * k53 + k289 * k143 + k88 * k176 + k37 * k221 + k98 * k170)
+        + (k16 * k236 + k76 * k191 + k81 * k214 + 0.5 * m13 * k132 + k275 * k65
+            + m5 * k259 + 0.5 * m14 * k238 + k263 * k50 + k119 * k154 + m8 * k126
+            + k50 * k125 + m15 * k274 + m20 * k222 + k50 * k203 + k50 * k350 + m12 * k85)
+        + (m11 * k85 + k88 * k97 + k70 * k227 + k61 * k189 + k83 * k94 + k192 * k109
+            + k46 * k362 + k82 * k213 + k119 * k41 + k12 * k318 + k82 * k340
+            + k295 * k129 + k123 * k321 + k46 * k312 + k152 * k7 + k234 * k108)
+        + (0.5 * m19 * k366 + m6 * k126 + k295 * k147 + k50 * k352 + k89 * k246
+            + k336 * k94 + k109 * k288 + k64 * k358 + k318 * k115 + k54 * k53
+            + 0.5 * m3 * k238 + 0.5 * m19 * k351 + k3 * k170 + k360 * k3 + k99 * k115
+            + k86 * k312)
+        + (k236 * k171 + k272 * k94 + k270 * k53 + k142 * k123 - u0 * k150
+            + 0.5 * m17 * k307 - u0 * k352 + k218 * k61 + k86 * k289 - u0 * k360
+            + k201 * k81 + k159 * k98 + k81 * k117 - u0 * k309 + k325 * k41 + k76 * k324)
+        + (k133 * k94 + k46 * k142 + m7 * k259 + k61 * k195 + k118 * k108 + k201 * k53
+            + m9 * k102 + k94 * k157 + 0.5 * m6 * k96 + k81 * k324 + k346 * k101
+            + m14 * k242 + k162 * k88 - m14 * k281 + m7 * k51 + k348 * k115)
+        + (m5 * k66 + m7 * k212 + k103 * k94 + k46 * k306 + m16 * k102 + k46 * k360
+            + k263 * k115 + k166 * k283 + m20 * k249 + k88 * k350 - u0 * k262
+            + 0.5 * m15 * k239 + k50 * k229 - u0 * k174 + k143 * k348 + k71 * k7)
+        + (k54 * k37 + k86 * k130 + k76 * k180 + k94 * k199 + k289 * k50
+            + 0.5 * m17 * k163 + m16 * k155 + k76 * k336 + 0.5 * m18 * k333 + k86 * k206
+            + k331 * k76 + k101 * k271 + k76 * k332 + k129 * k293 + k29 * k101
+            + k261 * k76)
+        + (m3 * k228 + k101 * k361 + k12 * k342 + k129 * k342 - m16 * k128 + k89 * k277
+            + m11 * k66 + k266 * k109 + k86 * k203 + k94 * k186 + k46 * k192 + k46 * k111
+            + k184 * k98 + k149 * k101 - u0 * k355 + k50 * k130)
+        + (m6 * k168 + k3 * k148 + k246 * k23 + 0.5 * m18 * k365 + k81 * k301
+            + k166 * k83 + k201 * k41 + k54 * k234 + k86 * k219 + k167 * k64 + m20 * k345
+            + m11 * k155 - u0 * k127 + k101 * k133 + k319 * k171 + k109 * k227)
+        + (-(u0 * k363) + m11 * k220 + k273 * k101 + k354 * k58 + k64 * k191 + k86 * k303
+            + k118 * k340 + k360 * k123 + m8 * k249 + k217 * k50 - m13 * k161
+            + k306 * k70 + 0.5 * m11 * k200 + k37 * k271 + m9 * k259 + m10 * k175)
+        + (k50 * k90 + k356 * k41 + 0.5 * m20 * k351 + k37 * k270 + k182 * k12
+            + k64 * k283 + k202 * k50 + k295 * k50 + k95 * k101 + k88 * k321 + k88 * k111
+            + k317 * k109 + k50 * k87 + k198 * k81 + k58 * k301 + k319 * k88)
+        + (m14 * k141 + k94 * k153 + k98 * k116 + k174 * k7 + k355 * k86 + k285 * k3
+            + 0.5 * m16 * k239 + m3 * k175 + 0.5 * m13 * k135 + m17 * k328 + k218 * k33
+            + k76 * k164 + k325 * k53 + 0.5 * m19 * k239 + m10 * k328 + m10 * k136)
+        + (-(m3 * k128) + k70 * k219 + k312 * k115 + k61 * k358 + k46 * k309
+            + k246 * k109 + k343 * k12 + 0.5 * m5 * k19 + k94 * k195 - m14 * k128
+            + k202 * k147 + k46 * k116 + k53 * k361 + m6 * k253 + k251 * k109
+            + k64 * k186)
+        + (m16 * k232 + k101 * k199 + k64 * k230 + m10 * k216 + k37 * k346 + k16 * k246
+            + m8 * k242 + k88 * k134 + k12 * k321 + k156 * k3 + m4 * k110 + m18 * k220
+            + m19 * k225 + k234 * k311 + k82 * k157 - u0 * k142)
+        + (k76 * k270 + k147 * k302 + k64 * k326 + k89 * k142 + k86 * k245 - u0 * k277
+            - m8 * k161 + k237 * k129 + k81 * k304 + k3 * k289 + k284 * k65 + k103 * k166
+            + k7 * k277 + k118 * k271 + m13 * k85 + k81 * k296)
+        + (m6 * k212 + k46 * k322 + k50 * k342 + k297 * k70 + k189 * k65 - m17 * k281
+            + m5 * k253 + k76 * k241 + k76 * k29 - m18 * k281 + k23 * k277 + k16 * k245
+            + m13 * k315 + k137 * k82 + k208 * k101 + 0.5 * m11 * k139)
+        + (k100 * k53 + k123 * k227 + k3 * k90 + k86 * k233 - m12 * k158 + k54 * k82
+            + m6 * k310 + k336 * k41 + k123 * k306 + k273 * k41 + m10 * k102 + k59 * k138
+            + k188 * k37 + k16 * k142 + k89 * k148 + m15 * k205)
+        + (m17 * k259 + k46 * k302 - u0 * k172 + k304 * k154 + 0.5 * m20 * k365
+            + k209 * k143 + 0.5 * m19 * k132 + m19 * k224 + k82 * k283 + k190 * k123
+            + k266 * k50 + 0.5 * m13 * k19 + k123 * k134 + k89 * k237 + k215 * k109
+            + m10 * k310)
+        + (k76 * k213 + m8 * k328 + k327 * k53 + 0.5 * m2 * k19 + k109 * k236
+            + k16 * k184 + k17 * k171 + m14 * k179 + m9 * k299 + m5 * k308 + k185 * k88
+            - u0 * k295 + k61 * k344 + m7 * k225 + k109 * k313 + k363 * k7)
+        + (0.5 * m9 * k72 + k272 * k101 + k236 * k115 + k46 * k204 + k46 * k240
+            + 0.5 * m12 * k238 + m20 * k341 + k118 * k356 + k304 * k41 + k61 * k296
+            + m13 * k110 + k138 * k53 + k28 * k180 + k82 * k324 + m3 * k222 + k311 * k53)
+        + (k64 * k356 + k326 * k53 + k172 * k115 + k362 * k50 + k64 * k100
+            + 0.5 * m9 * k84 + k195 * k154 + 0.5 * m15 * k333 + m7 * k341 - u0 * k237
+            + m12 * k247 + k46 * k165 + k7 * k169 + k336 * k65 + m12 * k269 + k357 * k3)
+        + (m8 * k179 + k88 * k219 + k261 * k61 - m9 * k282 + k123 * k194 - u0 * k193
+            + m8 * k168 + k278 * k101 + k182 * k50 + k148 * k143 + m14 * k155
+            + k76 * k344 + k210 * k59 + k191 * k58 + k3 * k252 + k124 * k115)
+        + (k280 * k76 + k166 * k197 + k300 * k98 + k198 * k61 + 0.5 * m19 * k307
+            - u0 * k313 + m12 * k345 + m16 * k299 + m11 * k226 + 0.5 * m3 * k19
+            + m14 * k248 + k59 * k361 + m14 * k226 + m20 * k232 + k197 * k94
+            + k188 * k61)
+        + (k37 * k153 + k218 * k65 - m3 * k158 + k326 * k41 - u0 * k24 + k174 * k171
+            + k190 * k109 + k60 * k76 + k89 * k227 + k118 * k153 + m12 * k136
+            + k314 * k59 + k59 * k332 + k184 * k7 + k298 * k98 + 0.5 * m3 * k72)
+        + (m15 * k242 + k101 * k195 + k344 * k41 + k237 * k115 + k201 * k64 + k58 * k283
+            + k287 * k88 + m11 * k315 + k245 * k171 + m8 * k253 + m12 * k274 + k137 * k65
+            + k117 * k65 + k198 * k37 - m11 * k282 + k12 * k277)
+        + (k202 * k7 + k290 * k12 + k64 * k294 - m20 * k158 + k198 * k65
+            + 0.5 * m13 * k238 + k172 * k109 + k314 * k41 + k64 * k197 + k240 * k109
+            + k137 * k37 - u0 * k306 + k263 * k109 + k254 * k50 + m8 * k347
+            + k143 * k321)
+        + (k121 * k53 + k198 * k64 + 0.5 * m13 * k239 + k290 * k7 + k357 * k50
+            + m20 * k315 + m11 * k341 + k64 * k138 - u0 * k246 + k191 * k65 + m17 * k155
+            + k123 * k350 + k46 * k355 + k362 * k3 + m6 * k231 - u0 * k134)
+        + (k89 * k134 + m5 * k231 + m18 * k155 - m16 * k281 + k29 * k59 + k354 * k65
+            + m13 * k220 + k234 * k153 + m12 * k42 + 0.5 * m2 * k238 - u0 * k256
+            + 0.5 * m5 * k132 - m16 * k282 + k123 * k116 + 0.5 * m14 * k139 + m7 * k310)
+        + (m12 * k212 + k82 * k241 - m15 * k282 - u0 * k8 + k61 * k157 + k243 * k65
+            + m20 * k364 + m15 * k110 + k76 * k304 + k101 * k311 + k103 * k65
+            + k76 * k100 - m11 * k128 + k64 * k189 + k28 * k199 + m12 * k308)
+        + (k3 * k177 + m18 * k77 + k196 * k53 + k117 * k94 - m8 * k128 + k166 * k340
+            + k121 * k59 + k190 * k88 + m18 * k110 + k46 * k263 + m15 * k299 + m5 * k126
+            + k343 * k109 + k46 * k169 + k340 * k41 + m10 * k364)
+        + (k314 * k58 + k323 * k109 + k213 * k101 + k61 * k151 + k46 * k279 + k140 * k171
+            + k101 * k324 + k193 * k109 + k12 * k173 - u0 * k303 + m4 * k253 + m17 * k315
+            + k223 * k86 + m7 * k222 + k86 * k122 + 0.5 * m18 * k19)
+        + (0.5 * m11 * k260 + 0.5 * m14 * k333 + m6 * k42 + k124 * k23 + m16 * k247
+            + k52 * k61 + k166 * k100 - u0 * k290 + 0.5 * m20 * k120 + k137 * k101
+            + k325 * k234 + k152 * k115 + m15 * k345 + k46 * k313 + k243 * k41
+            + k86 * k255)
+        + (m8 * k42 + m8 * k51 + k174 * k86 + m18 * k337 + k3 * k165 + m8 * k77
+            + m15 * k248 - m1 * k128 + k244 * k41 + k59 * k108 + 0.5 * m19 * k238
+            + k98 * k312 + k46 * k90 + k171 * k116 + 0.5 * m20 * k135 + k3 * k352)
+        + (m16 * k310 + k76 * k195 + k50 * k122 + k103 * k118 - m6 * k282 - u0 * k343
+            + k37 * k157 + k171 * k169 + m19 * k308 + k208 * k81 + k147 * k277
+            + m7 * k347 + k235 * k94 + m16 * k253 + k8 * k109 + k94 * k301)
+        + (k101 * k157 + k353 * k154 + k286 * k65 + m15 * k253 + 0.5 * m8 * k72
+            + k147 * k184 + k263 * k88 + k265 * k50 + m16 * k225 + k210 * k61
+            + k356 * k65 + k99 * k123 + k64 * k292 + k16 * k263 + k86 * k140
+            + k241 * k33)
+        + (k157 * k65 + m14 * k364 - m15 * k158 + k204 * k86 + k16 * k194
+            + 0.5 * m16 * k135 + 0.5 * m19 * k96 + m8 * k155 + k37 * k186 + k278 * k53
+            + k359 * k61 + k76 * k346 + k142 * k109 + k8 * k98 + k37 * k108 + k3 * k194)
+        + (k210 * k76 + k3 * k330 + k363 * k143 + k124 * k109 + k278 * k118 - m12 * k281
+            + 0.5 * m9 * k96 + k183 * k101 + k243 * k101 + k88 * k348 + k293 * k115
+            + k267 * k101 + m18 * k231 + k353 * k41 + k210 * k65 + m8 * k175)
+        + (k221 * k53 + m13 * k337 - m14 * k158 - u0 * k130 + k181 * k41 + m6 * k308
+            + k156 * k109 + m15 * k175 + m13 * k345 + k184 * k143 + k117 * k166
+            + k353 * k65 + 0.5 * m16 * k132 + m2 * k168 + k7 * k122 + k283 * k101)
+        + (m16 * k315 + k245 * k7 + k142 * k50 + k24 * k7 + k98 * k90 + k180 * k154
+            + k317 * k86 + k61 * k95 + k29 * k234 + k61 * k356 + k46 * k277 - u0 * k348
+            + k46 * k252 + m19 * k212 - m15 * k281 + k46 * k178)
+        + (k46 * k130 + m15 * k216 + m20 * k274 + k279 * k123 + k244 * k65 + k86 * k363
+            + k46 * k131 + k16 * k321 + k147 * k318 + m20 * k347 + k354 * k61 + m4 * k248
+            - m5 * k128 + 0.5 * m6 * k72 + k89 * k131 - u0 * k97)
+        + (m9 * k364 - m20 * k305 + k88 * k87 + k147 * k219 + 0.5 * m19 * k19
+            + k189 * k53 + k166 * k108 + k86 * k350 + k109 * k17 + k213 * k81
+            + k46 * k207 + k210 * k58 + k119 * k94 + m12 * k51 + k202 * k12 + m12 * k66)
+        + (m14 * k66 + m14 * k337 + k7 * k233 + k64 * k195 + k287 * k86 + k86 * k169
+            + k210 * k64 + k3 * k312 + k46 * k254 + m10 * k168 + k149 * k64 + k129 * k257
+            + m12 * k337 + m20 * k141 + k143 * k318 + m18 * k242)
+        + (k338 * k76 - u0 * k252 + m14 * k85 + 0.5 * m14 * k120 + k60 * k101
+            + k270 * k118 - m5 * k158 + k7 * k342 + k58 * k157 + k184 * k109 + k108 * k53
+            + 0.5 * m12 * k163 + m14 * k231 + k99 * k50 + m16 * k126 + 0.5 * m17 * k365)
+        + (k218 * k82 + 0.5 * m17 * k19 + m7 * k168 + k339 * k64 + k12 * k288 + k54 * k94
+            + k86 * k116 + 0.5 * m16 * k163 + k50 * k233 + 0.5 * m16 * k351 + k143 * k229
+            + k90 * k143 + k54 * k101 + m13 * k364 - m4 * k158 - m13 * k128)
+        + (k301 * k33 + 0.5 * m12 * k120 + k64 * k151 + k3 * k87 + k71 * k171 + m19 * k77
+            + m16 * k347 + k324 * k41 + k119 * k65 + k3 * k209 + k24 * k109 + k234 * k181
+            + k357 * k109 + k237 * k16 + m8 * k248 + m5 * k175)
+        + (m9 * k310 + m10 * k242 + k76 * k95 + k61 * k283 + k3 * k17 + k46 * k266
+            + m9 * k315 + m15 * k337 + m17 * k51 + k166 * k241 + k46 * k288 + m18 * k141
+            + k151 * k65 + k326 * k154 + k198 * k82 + k86 * k276)
+        + (m12 * k216 + m11 * k308 + m15 * k179 + k322 * k86 + 0.5 * m17 * k84
+            + k295 * k70 + k70 * k148 + k166 * k304 + m12 * k155 + 0.5 * m20 * k333
+            + k362 * k109 + k3 * k131 + k143 * k111 + k262 * k50 + k81 * k294
+            + k166 * k138)
+        + (k339 * k76 + m9 * k126 + 0.5 * m19 * k291 - u0 * k263 - m2 * k158
+            + 0.5 * m0 * k96 + k166 * k186 + k3 * k279 + m14 * k136 - m7 * k282
+            + k184 * k50 + k271 * k53 + k209 * k109 + k338 * k81 + k280 * k101
+            + k210 * k82)
+        + (0.5 * m6 * k19 + m10 * k225 + k198 * k41 + k76 * k296 + k319 * k115
+            + m11 * k225 + k76 * k325 + k256 * k86 + k343 * k50 + k61 * k100
+            + k202 * k143 - u0 * k362 - m8 * k282 + k209 * k98 - u0 * k240
+            + 0.5 * m17 * k238)
+        + (k59 * k316 + k7 * k236 + 0.5 * m15 * k84 + k150 * k50 + k330 * k109
+            + k83 * k41 + k234 * k316 + k3 * k320 - m19 * k158 + k97 * k109 + k76 * k189
+            + k59 * k283 + k3 * k99 + m10 * k269 + k329 * k88 + k164 * k166)
+        + (k147 * k300 + k46 * k8 + m5 * k226 + k324 * k154 + m15 * k77 + k171 * k111
+            + m12 * k259 + k230 * k94 + k12 * k236 + m11 * k222 + k270 * k41 + k46 * k295
+            + k12 * k219 + k46 * k303 + k98 * k148 + k121 * k41)
+        + (k16 * k350 + k129 * k17 + k215 * k98 + k207 * k88 + k3 * k169 - u0 * k156
+            + k64 * k334 + k87 * k109 + k23 * k257 + k46 * k170 + k157 * k154
+            + m20 * k175 + k180 * k94 + k76 * k314 + k98 * k306 + k129 * k312)
+        + (k86 * k290 + k12 * k252 + k159 * k88 + k98 * k194 + k306 * k143 - m5 * k282
+            + k246 * k88 + k272 * k76 + k340 * k101 + k197 * k154 + k64 * k214
+            + k189 * k101 + k98 * k219 + k82 * k100 + k76 * k316 + k109 * k177)
+        + (k129 * k306 - m11 * k281 + k325 * k65 + k3 * k251 + k340 * k94 + k16 * k202
+            + k64 * k304 + k23 * k173 + 0.5 * m6 * k132 + k265 * k88 + m13 * k259
+            + k76 * k83 + k296 * k41 + k127 * k109 + k339 * k53 + k245 * k143)
+        + (k283 * k65 + m12 * k225 + k338 * k61 + k197 * k234 + k12 * k350 + k159 * k12
+            - u0 * k251 + k174 * k129 + k54 * k59 - u0 * k17 + k292 * k53 + k143 * k227
+            + k178 * k7 + 0.5 * m15 * k200 + k101 * k296 + k50 * k169)
+        + (k16 * k277 + k46 * k317 + m8 * k308 + m10 * k249 + k339 * k41
+            + 0.5 * m10 * k260 + k197 * k65 + m9 * k269 + k210 * k166 + k300 * k109
+            + k131 * k143 + k292 * k101 + k360 * k86 + m9 * k249 - m14 * k282
+            + k266 * k98)
+        + (k109 * k321 + k23 * k342 + 0.5 * m14 * k200 + k118 * k138 - m7 * k128
+            + m11 * k179 + k290 * k143 + k338 * k64 + m10 * k228 + k59 * k157
+            + k50 * k170 + k244 * k101 + k3 * k303 + k174 * k88 + k182 * k109
+            + k309 * k86)
+        + (m16 * k66 + m18 * k205 + k37 * k361 + k167 * k154 + k58 * k311 + k76 * k119
+            + k64 * k296 + m8 * k110 + k180 * k41 - m3 * k161 + k88 * k313 + m10 * k222
+            + k46 * k223 + k101 * k275 + m6 * k347 + k88 * k122)
+        + (k213 * k166 + 0.5 * m17 * k333 + k129 * k172 + m15 * k328 + m6 * k259
+            + m14 * k220 + k46 * k150 - u0 * k140 + m18 * k249 + k118 * k181 + k29 * k81
+            + k46 * k357 + k86 * k264 - m9 * k128 + k213 * k41 + m14 * k110)
+        + (k46 * k318 + 0.5 * m12 * k96 + k61 * k197 + 0.5 * m20 * k84 - u0 * k187
+            + k204 * k109 + k3 * k288 + m14 * k175 + k103 * k53 + k64 * k181 + k81 * k361
+            + k50 * k140 + k46 * k251 + k37 * k292 + 0.5 * m18 * k260 + k24 * k115)
+        + (k61 * k336 + k165 * k109 + m9 * k242 - u0 * k162 + m20 * k220 + m20 * k102
+            + k46 * k219 + k61 * k270 + k295 * k23 + k124 * k7 + k101 * k180
+            + k229 * k115 + k221 * k65 + k207 * k3 + k287 * k50 + k171 * k313)
+        + (m20 * k308 + m12 * k299 + 0.5 * m11 * k135 + k50 * k321 + k272 * k64
+            + m16 * k231 + k363 * k88 - u0 * k202 + k64 * k95 + m10 * k66 + k88 * k184
+            + k268 * k41 + k223 * k12 + k37 * k301 + k88 * k160 - m12 * k282)
+        + (k28 * k153 + m17 * k179 + k7 * k350 + k58 * k199 + k98 * k313 + k7 * k313
+            + k109 * k352 + k287 * k123 + k331 * k64 + m11 * k51 - m2 * k128 + m10 * k345
+            + 0.5 * m15 * k132 + k58 * k324 + k109 * k194 + k50 * k245)
+        + (-(m4 * k161) + m5 * k248 + m14 * k228 + m18 * k224 + k262 * k88 + k76 * k361
+            - m10 * k161 + k309 * k98 + 0.5 * m15 * k120 + k119 * k101 + k37 * k213
+            + k311 * k154 + k41 * k100 + k327 * k37 + m10 * k179 + k12 * k229)
+        + (m12 * k364 + k148 * k171 + k82 * k301 + k88 * k277 + m15 * k226 - u0 * k312
+            + k88 * k140 + m7 * k248 + m17 * k224 + k258 * k53 + m7 * k299 + k336 * k166
+            + k165 * k86 + m9 * k328 + k129 * k8 + k184 * k12)
+        + (k189 * k41 + k302 * k109 - u0 * k342 + k81 * k356 + k164 * k59 + k292 * k65
+            + k254 * k12 + k166 * k346 + k319 * k7 + k88 * k342 + 0.5 * m20 * k239
+            + m11 * k347 + 0.5 * m11 * k84 + k236 * k143 + k172 * k7 + k82 * k316)
+        + (k244 * k154 + k123 * k342 + 0.5 * m7 * k260 + k279 * k109 + k284 * k53
+            + 0.5 * m16 * k96 + k162 * k50 + k46 * k148 + k118 * k316 + k286 * k61
+            + k322 * k50 + k29 * k82 + k59 * k301 + m16 * k205 + k60 * k37
+            + 0.5 * m12 * k72)
+        + (k218 * k118 + 0.5 * m20 * k132 + k16 * k288 + k129 * k321 + k300 * k7
+            + m18 * k85 + k358 * k41 + k166 * k296 + m8 * k337 - m8 * k281
+            + 0.5 * m16 * k72 + m10 * k126 + k88 * k245 + m14 * k205 + k302 * k50
+            + k188 * k76)
+        + (k90 * k115 - m5 * k161 + m13 * k51 + m9 * k179 + k61 * k301 + k331 * k154
+            + k293 * k109 + k129 * k111 + k98 * k245 + k81 * k181 + 0.5 * m20 * k366
+            + m4 * k231 + k319 * k86 + k286 * k64 + k241 * k101 + k246 * k147)
+        + (k64 * k325 + k201 * k61 + m9 * k168 + m17 * k168 + k7 * k229 + m8 * k226
+            + k86 * k111 + k88 * k194 + k148 * k115 + k334 * k53 + k304 * k65
+            + k86 * k352 + k50 * k348 + k76 * k292 + k343 * k171 + k59 * k356)
+        + (0.5 * m8 * k96 + k209 * k50 + k354 * k41 + 0.5 * m15 * k72 - u0 * k329
+            + k174 * k12 + m8 * k228 + k167 * k61 + k237 * k3 + k127 * k88 + k198 * k58
+            + k320 * k115 + k86 * k250 + k23 * k71 + k296 * k65 + k88 * k303)
+        + (k81 * k314 + k109 * k348 + k359 * k101 + k83 * k154 + k24 * k143 + k125 * k109
+            - u0 * k233 + k88 * k288 + k150 * k88 + k54 * k166 + m17 * k232 + k355 * k115
+            + m13 * k308 + k81 * k340 + k273 * k81 + k7 * k321)
+        + (k335 * k65 + k210 * k37 + k81 * k271 + k324 * k65 + m12 * k248 + m9 * k253
+            + m17 * k225 + 0.5 * m17 * k120 - m6 * k158 + 0.5 * m17 * k260 + k316 * k94
+            + 0.5 * m11 * k96 + k266 * k88 + k64 * k346 + k64 * k221 + k189 * k59)
+        + (k284 * k76 - u0 * k245 + k359 * k65 + k142 * k98 + 0.5 * m15 * k19
+            + m11 * k216 + k82 * k195 + m9 * k347 + k76 * k199 + k54 * k64 + k215 * k50
+            + k41 * k275 + k358 * k101 + k46 * k127 + k86 * k251 + k88 * k289)
+        + (k82 * k314 + k109 * k252 + k183 * k61 + m20 * k299 + k37 * k138 + k251 * k12
+            + k64 * k268 - u0 * k217 + k3 * k204 - u0 * k320 + k101 * k230 + k3 * k363
+            + k314 * k101 + k279 * k115 + m10 * k248 + k246 * k143)
+        + (m20 * k212 + m3 * k231 + m6 * k179 + m10 * k232 + k152 * k109
+            + 0.5 * m7 * k132 + k50 * k173 + k3 * k263 + k12 * k130 + k294 * k53
+            + k54 * k33 + k46 * k140 + k183 * k53 + k339 * k61 + m10 * k315
+            + k154 * k153)
+        + (k82 * k181 + k265 * k109 + k313 * k115 + k326 * k234 + 0.5 * m10 * k132
+            + k46 * k321 + m15 * k225 + k89 * k152 + k295 * k3 + k76 * k153 + k28 * k83
+            + k191 * k101 + k204 * k123 + m19 * k51 - u0 * k255 + k359 * k41)
+        + (k206 * k171 + m8 * k345 + k101 * k356 - u0 * k264 + k164 * k53 - m9 * k281
+            + k202 * k109 + k129 * k236 + k3 * k348 + k46 * k350 + k28 * k311
+            + k46 * k193 + k37 * k191 + k81 * k199 + k24 * k12 + m5 * k222)
+        + (k60 * k82 + k218 * k76 + k76 * k108 + k94 * k108 + m8 * k224 + k326 * k59
+            + k290 * k88 + 0.5 * m19 * k200 + m19 * k253 + k64 * k241 + k123 * k178
+            + k316 * k41 + k100 * k65);
+    out[1] = (m18 * k367 + m18 * k368 + m18 * k369 + m12 * k370 + m15 * k371 + m14 * k372
+        + m20 * k367 + m1 * k373 + m19 * k374 + m18 * k371 + m13 * k370 + m12 * k375
+        + m16 * k376 + m17 * k370 + m6 * k373 + m12 * k368)
+        + (m10 * k368 + m18 * k377 + m20 * k372 + m5 * k373 + m7 * k378 + m17 * k373
+            + m9 * k376 + m19 * k379 + m18 * k378 + m9 * k368 + m18 * k380 + m15 * k369
+            + m14 * k370 + m15 * k374 + m5 * k370 + m3 * k375)
+        + (m16 * k373 + m20 * k381 + m16 * k380 + m13 * k375 + m14 * k378 + m8 * k375
+            + m2 * k376 + m9 * k382 + m7 * k370 + m6 * k382 + m20 * k374 + m13 * k383
+            + m12 * k380 + m19 * k382 + m8 * k370 + m15 * k383)
+        + (m20 * k368 + m19 * k376 + m20 * k384 + m8 * k381 + m13 * k380 + m18 * k379
+            + m20 * k380 + m11 * k380 + m5 * k375 + m10 * k374 + m17 * k382 + m11 * k374
+            + m15 * k372 + m11 * k381 + m11 * k373 + m12 * k372)
+        + (m20 * k385 + m12 * k382 + m7 * k375 + m11 * k372 + m7 * k381 + m8 * k374
+            + m10 * k378 + m4 * k370 + m19 * k380 + m17 * k371 + m19 * k385 + m18 * k381
+            + m19 * k373 + m15 * k373 + m13 * k382 + m5 * k376)
+        + (m20 * k370 + m20 * k369 + m10 * k380 + m16 * k381 + m6 * k370 + m15 * k368
+            + m11 * k378 + m16 * k368 + m15 * k380 + m14 * k381 + m9 * k375 + m5 * k382
+            + m14 * k368 + m20 * k373 + m4 * k376 + m11 * k382)
+        + (m15 * k381 + m19 * k371 + m9 * k370 + m13 * k374 + m16 * k372 + m14 * k369
+            + m16 * k383 + m9 * k381 + m15 * k375 + m18 * k383 + m19 * k375 + m16 * k369
+            + m17 * k374 + m16 * k379 + m10 * k382 + m17 * k378)
+        + (m12 * k381 + m19 * k377 + m10 * k381 + m16 * k375 + m12 * k376 + m17 * k372
+            + m9 * k374 + m19 * k384 + m15 * k376 + m10 * k375 + m14 * k382 + m20 * k371
+            + m15 * k377 + m16 * k377 + m17 * k368 + m19 * k368)
+        + (m15 * k378 + m11 * k376 + m20 * k379 + m15 * k370 + m3 * k376 + m16 * k378
+            + m19 * k369 + m19 * k370 + m19 * k367 + m15 * k382 + m14 * k371 + m14 * k376
+            + m11 * k375 + m19 * k383 + m18 * k370 + m19 * k378)
+        + (m17 * k377 + m16 * k371 + m8 * k373 + m18 * k373 + m18 * k385 + m14 * k383
+            + m20 * k378 + m17 * k380 + m8 * k378 + m20 * k377 + m18 * k372 + m20 * k382
+            + m12 * k383 + m12 * k373 + m13 * k372 + m13 * k373)
+        + (m16 * k382 + m20 * k383 + m13 * k378 + m17 * k381 + m20 * k376 + m18 * k375
+            + m17 * k367 + m19 * k381 + m17 * k376 + m16 * k374 + m13 * k381 + m16 * k370
+            + m12 * k378 + m7 * k376 + m6 * k375 + m18 * k374)
+        + (g * k104 * k106 + m17 * k375 + m13 * k368 + m4 * k375 + m8 * k376 + m13 * k376
+            + m18 * k382 + m10 * k373 + m3 * k373 + m10 * k370 + m14 * k373 + m2 * k373
+            + m11 * k368 + m11 * k370 + m7 * k373 + m17 * k379)
+        + (m20 * k375 + m12 * k374 + m10 * k376 + m6 * k378 + m6 * k376 + m14 * k375
+            + m13 * k371 + m18 * k376 + m14 * k380 + m4 * k373 + m19 * k372 + m9 * k373
+            + m17 * k383 + m7 * k382 + m14 * k374 + m9 * k378)
+        + (m17 * k369 + m8 * k382);
     check_finite(out, "energy")
 }
 
@@ -5135,7 +3675,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 21363;
+pub const U_DOT_OPS: usize = 12619;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,13 +2,13 @@
 // Model `pendulum_cart_3`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 51 adds, 140 muls, 4 divs, 3 sincos (198 total)
+//   u_dot (incl. LDL^T solve): 51 adds, 100 muls, 4 divs, 3 sincos (158 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 28 adds, 132 muls, 0 divs, 3 sincos (163 total)
+//   energy: 28 adds, 65 muls, 0 divs, 3 sincos (96 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_3";
@@ -121,45 +121,50 @@ pub fn linear_system(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3;
-    let k3 = -(l1 * k0 * k2);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = m2 + m3;
-    let k7 = -(l2 * k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = -(m3 * l3 * k8);
-    let k11 = l1 * l2 * (k5 * k1 + k4 * k0) * k6;
-    let k12 = m3 * l1 * l3 * (k8 * k0 + k9 * k1);
-    let k13 = m3 * l2 * l3 * (k9 * k5 + k4 * k8);
-    let k14 = k4 * k1 - k5 * k0;
-    let k15 = -(k9 * k0) + k8 * k1;
-    let k16 = -(k9 * k4) + k5 * k8;
+    let k0 = l1 * (m1 + m2 + m3);
+    let (k1, k2) = ::libm::sincos(q1);
+    let k3 = -(k0 * k1);
+    let k4 = l2 * (m2 + m3);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = -(k4 * k5);
+    let k8 = m3 * l3;
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(k8 * k9);
+    let k12 = l1 * (k6 * k2 + k5 * k1) * k4;
+    let k13 = l1 * (k9 * k1 + k10 * k2) * k8;
+    let k14 = l2 * (k10 * k6 + k5 * k9) * k8;
+    let k15 = u3 * u3 * k8;
+    let k16 = l1 * u1 * u1;
+    let k17 = k16 * k2;
+    let k18 = u2 * l2 * u2;
+    let k19 = m3 * k18;
+    let k20 = m2 * k18;
+    let k21 = k5 * k2 - k6 * k1;
+    let k22 = g * k2;
+    let k23 = -(k10 * k1) + k9 * k2;
+    let k24 = g * k6;
+    let k25 = k16 * k21;
+    let k26 = -(k10 * k5) + k6 * k9;
     t_matrix[0][0] = m0 + m1 + m2 + m3;
     t_matrix[0][1] = k3;
     t_matrix[0][2] = k7;
-    t_matrix[0][3] = k10;
+    t_matrix[0][3] = k11;
     t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * l1 * k2;
-    t_matrix[1][2] = k11;
-    t_matrix[1][3] = k12;
+    t_matrix[1][1] = l1 * k0;
+    t_matrix[1][2] = k12;
+    t_matrix[1][3] = k13;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k11;
-    t_matrix[2][2] = l2 * l2 * k6;
-    t_matrix[2][3] = k13;
-    t_matrix[3][0] = k10;
-    t_matrix[3][1] = k12;
-    t_matrix[3][2] = k13;
-    t_matrix[3][3] = m3 * l3 * l3;
-    rhs[0] = F + m3 * l3 * u3 * u3 * k9 + m2 * l1 * u1 * u1 * k1 + m1 * l1 * u1 * u1 * k1
-        + m3 * l1 * u1 * u1 * k1 + m2 * l2 * u2 * u2 * k5 + m3 * l2 * u2 * u2 * k5;
-    rhs[1] = l1
-        * (-(m2 * g * k1) - m1 * g * k1 + m3 * l2 * u2 * u2 * k14
-            + m2 * l2 * u2 * u2 * k14 + m3 * l3 * u3 * u3 * k15 - m3 * g * k1);
-    rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k14) - m2 * g * k5 + m3 * l3 * u3 * u3 * k16
-            - m2 * l1 * u1 * u1 * k14 - m3 * g * k5);
-    rhs[3] = -(m3 * l3 * (g * k9 + l2 * u2 * u2 * k16 + l1 * u1 * u1 * k15));
+    t_matrix[2][1] = k12;
+    t_matrix[2][2] = l2 * k4;
+    t_matrix[2][3] = k14;
+    t_matrix[3][0] = k11;
+    t_matrix[3][1] = k13;
+    t_matrix[3][2] = k14;
+    t_matrix[3][3] = l3 * k8;
+    rhs[0] = F + k10 * k15 + m3 * k17 + m1 * k17 + k6 * k19 + m2 * k17 + k6 * k20;
+    rhs[1] = l1 * (k19 * k21 - m3 * k22 - m1 * k22 - m2 * k22 + k23 * k15 + k21 * k20);
+    rhs[2] = l2 * (-(m3 * k24) - m2 * k25 - m3 * k25 - m2 * k24 + k15 * k26);
+    rhs[3] = -(k8 * (g * k10 + k16 * k23 + k18 * k26));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -415,23 +420,37 @@ pub fn energy(
     let l2 = p[5];
     let l3 = p[6];
     let g = p[7];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    out[0] = (-(m2 * l1 * u0 * u1 * k0) - m1 * l1 * u0 * u1 * k0
-        + m2 * l1 * l2 * u1 * u2 * k2 * k0 + m3 * l1 * l2 * u1 * u2 * k2 * k0
-        - m2 * l2 * u0 * u2 * k2 + m3 * l2 * l3 * u2 * u3 * k2 * k4
-        + 0.5 * m3 * l3 * l3 * u3 * u3 + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k2
-        + 0.5 * m2 * l1 * l1 * u1 * u1 + m3 * l1 * l3 * u1 * u3 * k4 * k0
-        + 0.5 * m2 * l2 * l2 * u2 * u2 + m3 * l2 * l3 * u2 * u3 * k5 * k3
-        + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m1 * l1 * l1 * u1 * u1
-        + 0.5 * m3 * u0 * u0)
-        + (m3 * l1 * l2 * u1 * u2 * k3 * k1 + 0.5 * m0 * u0 * u0
-            + m3 * l1 * l3 * u1 * u3 * k5 * k1 + 0.5 * m1 * u0 * u0
-            - m3 * l1 * u0 * u1 * k0 + 0.5 * m3 * l1 * l1 * u1 * u1
-            + m2 * l1 * l2 * u1 * u2 * k3 * k1 - m3 * l3 * u0 * u3 * k4);
-    out[1] = m3 * l1 * g * k0 + m2 * l1 * g * k0 + m3 * l3 * g * k4 + m1 * l1 * g * k0
-        + m2 * l2 * g * k2 + m3 * l2 * g * k2;
+    let k0 = u0 * u0;
+    let (k1, k2) = ::libm::sincos(q2);
+    let k3 = l2 * u2;
+    let k4 = k1 * k3;
+    let k5 = l1 * u1;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k5 * k6;
+    let k9 = k4 * k8;
+    let k10 = k2 * k3;
+    let k11 = k5 * k7;
+    let k12 = k10 * k11;
+    let k13 = m3 * l3;
+    let k14 = u3 * k13;
+    let (k15, k16) = ::libm::sincos(q3);
+    let k17 = k14 * k15;
+    let k18 = m3 * l2;
+    let k19 = u2 * k3;
+    let k20 = m2 * l2;
+    let k21 = k16 * k14;
+    let k22 = u1 * l1 * k5;
+    let k23 = u0 * k8;
+    let k24 = u0 * k4;
+    let k25 = g * l1 * k6;
+    let k26 = g * k1;
+    out[0] = (0.5 * m3 * k0 + 0.5 * m1 * k0 + m3 * k9 + m2 * k12 + 0.5 * l3 * u3 * k14
+        + k17 * k8 + 0.5 * k18 * k19 - u0 * k17 + 0.5 * k20 * k19 + k10 * k21
+        + 0.5 * m2 * k0 + 0.5 * m1 * k22 + k11 * k21 - m3 * k23 + k17 * k4
+        + 0.5 * m2 * k22)
+        + (0.5 * m3 * k22 - m3 * k24 - m1 * k23 + m2 * k9 - m2 * k24 + 0.5 * m0 * k0
+            - m2 * k23 + m3 * k12);
+    out[1] = m1 * k25 + g * k13 * k15 + k26 * k20 + m3 * k25 + m2 * k25 + k26 * k18;
     check_finite(out, "energy")
 }
 
@@ -485,7 +504,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 198;
+pub const U_DOT_OPS: usize = 158;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,13 +2,13 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 165 adds, 442 muls, 6 divs, 5 sincos (618 total)
+//   u_dot (incl. LDL^T solve): 165 adds, 278 muls, 6 divs, 5 sincos (454 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
-//   energy: 89 adds, 438 muls, 0 divs, 5 sincos (532 total)
+//   energy: 89 adds, 160 muls, 0 divs, 5 sincos (254 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_5";
@@ -148,106 +148,117 @@ pub fn linear_system(
     let l5 = p[10];
     let g = p[11];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5;
+    let k0 = l1 * (m1 + m2 + m3 + m4 + m5);
     let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(l1 * k0 * k1);
-    let k4 = m2 + m3 + m4 + m5;
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(l2 * k4 * k5);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = m3 + m4 + m5;
-    let k11 = -(l3 * k8 * k10);
-    let k12 = m4 + m5;
+    let k3 = -(k0 * k1);
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = l2 * (m2 + m3 + m4 + m5);
+    let k7 = -(k4 * k6);
+    let k8 = l3 * (m3 + m4 + m5);
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = -(k8 * k9);
+    let k12 = l4 * (m4 + m5);
     let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(l4 * k12 * k13);
-    let (k16, k17) = ::libm::sincos(q5);
-    let k18 = -(m5 * l5 * k16);
-    let k19 = l1 * l2 * (k6 * k2 + k5 * k1) * k4;
-    let k20 = l1 * l3 * (k8 * k1 + k9 * k2) * k10;
-    let k21 = l1 * l4 * k12 * (k14 * k2 + k1 * k13);
-    let k22 = m5 * l1 * l5 * (k17 * k2 + k1 * k16);
-    let k23 = l2 * l3 * (k9 * k6 + k5 * k8) * k10;
-    let k24 = l2 * l4 * k12 * (k5 * k13 + k6 * k14);
-    let k25 = m5 * l2 * l5 * (k6 * k17 + k5 * k16);
-    let k26 = l3 * l4 * k12 * (k9 * k14 + k8 * k13);
-    let k27 = m5 * l3 * l5 * (k8 * k16 + k9 * k17);
-    let k28 = m5 * l4 * l5 * (k17 * k14 + k13 * k16);
-    let k29 = k5 * k2 - k6 * k1;
-    let k30 = k13 * k2 - k14 * k1;
-    let k31 = -(k17 * k1) + k16 * k2;
-    let k32 = -(k9 * k1) + k8 * k2;
-    let k33 = -(k9 * k5) + k6 * k8;
-    let k34 = -(k5 * k17) + k6 * k16;
-    let k35 = k6 * k13 - k5 * k14;
-    let k36 = k9 * k13 - k8 * k14;
-    let k37 = k9 * k16 - k17 * k8;
-    let k38 = -(k17 * k13) + k14 * k16;
+    let k15 = -(k12 * k13);
+    let k16 = m5 * l5;
+    let (k17, k18) = ::libm::sincos(q5);
+    let k19 = -(k16 * k17);
+    let k20 = l1 * (k5 * k2 + k4 * k1) * k6;
+    let k21 = l1 * k8 * (k9 * k1 + k10 * k2);
+    let k22 = l1 * k12 * (k14 * k2 + k1 * k13);
+    let k23 = l1 * k16 * (k18 * k2 + k1 * k17);
+    let k24 = l2 * k8 * (k10 * k5 + k4 * k9);
+    let k25 = l2 * k12 * (k4 * k13 + k5 * k14);
+    let k26 = l2 * (k5 * k18 + k4 * k17) * k16;
+    let k27 = l3 * (k10 * k14 + k9 * k13) * k12;
+    let k28 = l3 * k16 * (k9 * k17 + k10 * k18);
+    let k29 = l4 * (k18 * k14 + k13 * k17) * k16;
+    let k30 = l4 * u4 * u4;
+    let k31 = m4 * k30;
+    let k32 = l3 * u3 * u3;
+    let k33 = m5 * k32;
+    let k34 = k16 * u5 * u5;
+    let k35 = l1 * u1 * u1;
+    let k36 = k35 * k2;
+    let k37 = m3 * k32;
+    let k38 = u2 * l2 * u2;
+    let k39 = m4 * k38;
+    let k40 = m4 * k32;
+    let k41 = m3 * k38;
+    let k42 = m5 * k38;
+    let k43 = m2 * k38;
+    let k44 = m5 * k30;
+    let k45 = -(k18 * k1) + k17 * k2;
+    let k46 = k4 * k2 - k5 * k1;
+    let k47 = g * k2;
+    let k48 = -(k10 * k1) + k9 * k2;
+    let k49 = k13 * k2 - k14 * k1;
+    let k50 = g * k5;
+    let k51 = k35 * k46;
+    let k52 = k5 * k13 - k4 * k14;
+    let k53 = -(k10 * k4) + k5 * k9;
+    let k54 = -(k4 * k18) + k5 * k17;
+    let k55 = k35 * k48;
+    let k56 = g * k10;
+    let k57 = k10 * k17 - k18 * k9;
+    let k58 = k10 * k13 - k9 * k14;
+    let k59 = g * k14;
+    let k60 = -(k18 * k13) + k14 * k17;
+    let k61 = k49 * k35;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5;
     t_matrix[0][1] = k3;
     t_matrix[0][2] = k7;
     t_matrix[0][3] = k11;
     t_matrix[0][4] = k15;
-    t_matrix[0][5] = k18;
+    t_matrix[0][5] = k19;
     t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * l1 * k0;
-    t_matrix[1][2] = k19;
-    t_matrix[1][3] = k20;
-    t_matrix[1][4] = k21;
-    t_matrix[1][5] = k22;
+    t_matrix[1][1] = l1 * k0;
+    t_matrix[1][2] = k20;
+    t_matrix[1][3] = k21;
+    t_matrix[1][4] = k22;
+    t_matrix[1][5] = k23;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k19;
-    t_matrix[2][2] = l2 * l2 * k4;
-    t_matrix[2][3] = k23;
-    t_matrix[2][4] = k24;
-    t_matrix[2][5] = k25;
+    t_matrix[2][1] = k20;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k24;
+    t_matrix[2][4] = k25;
+    t_matrix[2][5] = k26;
     t_matrix[3][0] = k11;
-    t_matrix[3][1] = k20;
-    t_matrix[3][2] = k23;
-    t_matrix[3][3] = l3 * l3 * k10;
-    t_matrix[3][4] = k26;
-    t_matrix[3][5] = k27;
+    t_matrix[3][1] = k21;
+    t_matrix[3][2] = k24;
+    t_matrix[3][3] = l3 * k8;
+    t_matrix[3][4] = k27;
+    t_matrix[3][5] = k28;
     t_matrix[4][0] = k15;
-    t_matrix[4][1] = k21;
-    t_matrix[4][2] = k24;
-    t_matrix[4][3] = k26;
-    t_matrix[4][4] = l4 * l4 * k12;
-    t_matrix[4][5] = k28;
-    t_matrix[5][0] = k18;
-    t_matrix[5][1] = k22;
-    t_matrix[5][2] = k25;
-    t_matrix[5][3] = k27;
-    t_matrix[5][4] = k28;
-    t_matrix[5][5] = m5 * l5 * l5;
-    rhs[0] = F + m4 * l4 * u4 * u4 * k14 + m3 * l3 * u3 * u3 * k9
-        + m2 * l1 * u1 * u1 * k2 + m1 * l1 * u1 * u1 * k2 + m5 * l1 * u1 * u1 * k2
-        + m5 * l4 * u4 * u4 * k14 + m3 * l1 * u1 * u1 * k2 + m5 * l2 * u2 * u2 * k6
-        + m4 * l3 * u3 * u3 * k9 + m4 * l1 * u1 * u1 * k2 + m4 * l2 * u2 * u2 * k6
-        + m5 * l5 * u5 * u5 * k17 + m2 * l2 * u2 * u2 * k6 + m3 * l2 * u2 * u2 * k6
-        + m5 * l3 * u3 * u3 * k9;
+    t_matrix[4][1] = k22;
+    t_matrix[4][2] = k25;
+    t_matrix[4][3] = k27;
+    t_matrix[4][4] = l4 * k12;
+    t_matrix[4][5] = k29;
+    t_matrix[5][0] = k19;
+    t_matrix[5][1] = k23;
+    t_matrix[5][2] = k26;
+    t_matrix[5][3] = k28;
+    t_matrix[5][4] = k29;
+    t_matrix[5][5] = l5 * k16;
+    rhs[0] = F + k14 * k31 + k33 * k10 + k18 * k34 + m4 * k36 + k10 * k37 + k5 * k39
+        + m3 * k36 + m1 * k36 + m5 * k36 + k10 * k40 + k5 * k41 + m2 * k36 + k5 * k42
+        + k5 * k43 + k44 * k14;
     rhs[1] = l1
-        * (m5 * l2 * u2 * u2 * k29 + m4 * l2 * u2 * u2 * k29 + m5 * l4 * u4 * u4 * k30
-            + m5 * l5 * u5 * u5 * k31 - m2 * g * k2 - m4 * g * k2
-            + m4 * l4 * u4 * u4 * k30 - m1 * g * k2 + m5 * l3 * u3 * u3 * k32
-            + m3 * l2 * u2 * u2 * k29 + m2 * l2 * u2 * u2 * k29 + m3 * l3 * u3 * u3 * k32
-            + m4 * l3 * u3 * u3 * k32 - m3 * g * k2 - m5 * g * k2);
+        * (k45 * k34 + k41 * k46 - m5 * k47 + k40 * k48 - m3 * k47 - m1 * k47 + k49 * k31
+            + k49 * k44 + k42 * k46 - m4 * k47 + k39 * k46 - m2 * k47 + k33 * k48
+            + k46 * k43 + k37 * k48);
     rhs[2] = l2
-        * (-(m3 * l1 * u1 * u1 * k29) + m5 * l3 * u3 * u3 * k33 - m5 * l1 * u1 * u1 * k29
-            - m2 * g * k6 + m3 * l3 * u3 * u3 * k33 - m5 * g * k6 - m4 * g * k6
-            + m5 * l5 * u5 * u5 * k34 + m5 * l4 * u4 * u4 * k35 + m4 * l3 * u3 * u3 * k33
-            - m4 * l1 * u1 * u1 * k29 - m2 * l1 * u1 * u1 * k29 - m3 * g * k6
-            + m4 * l4 * u4 * u4 * k35);
+        * (-(m3 * k50) - m4 * k51 + k52 * k31 - m2 * k51 - m3 * k51 - m2 * k50
+            + k40 * k53 + k44 * k52 - m4 * k50 + k34 * k54 - m5 * k50 + k33 * k53
+            - m5 * k51 + k37 * k53);
     rhs[3] = l3
-        * (-(m4 * g * k9) - m4 * l2 * u2 * u2 * k33 + m5 * l4 * u4 * u4 * k36
-            - m3 * l2 * u2 * u2 * k33 - m4 * l1 * u1 * u1 * k32 - m5 * l2 * u2 * u2 * k33
-            + m5 * l5 * u5 * u5 * k37 - m3 * l1 * u1 * u1 * k32 - m3 * g * k9
-            + m4 * l4 * u4 * u4 * k36 - m5 * g * k9 - m5 * l1 * u1 * u1 * k32);
+        * (-(m4 * k55) - k42 * k53 - k41 * k53 - m4 * k56 + k57 * k34 - m5 * k56
+            + k58 * k31 - m3 * k56 - k39 * k53 - m3 * k55 + k44 * k58 - m5 * k55);
     rhs[4] = l4
-        * (-(m4 * l2 * u2 * u2 * k35) - m4 * l1 * u1 * u1 * k30 - m5 * l1 * u1 * u1 * k30
-            - m5 * l2 * u2 * u2 * k35 + m5 * l5 * u5 * u5 * k38 - m5 * g * k14
-            - m5 * l3 * u3 * u3 * k36 - m4 * l3 * u3 * u3 * k36 - m4 * g * k14);
-    rhs[5] = -(m5 * l5
-        * (l1 * u1 * u1 * k31 + g * k17 + l3 * u3 * u3 * k37 + l2 * u2 * u2 * k34
-            + l4 * u4 * u4 * k38));
+        * (-(k33 * k58) - k42 * k52 - k40 * k58 - m5 * k59 + k60 * k34 - m5 * k61
+            - k39 * k52 - m4 * k61 - m4 * k59);
+    rhs[5] = -((g * k18 + k32 * k57 + k38 * k54 + k45 * k35 + k30 * k60) * k16);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -515,53 +526,69 @@ pub fn energy(
     let l4 = p[9];
     let l5 = p[10];
     let g = p[11];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let (k4, k5) = ::libm::sincos(q3);
-    let (k6, k7) = ::libm::sincos(q4);
-    let (k8, k9) = ::libm::sincos(q5);
-    out[0] = (m4 * l1 * l2 * u1 * u2 * k1 * k3 - m2 * l1 * u0 * u1 * k2
-        + m4 * l1 * l3 * u1 * u3 * k4 * k2 + 0.5 * m5 * l4 * l4 * u4 * u4
-        + m4 * l3 * l4 * u3 * u4 * k5 * k7 + m5 * l2 * l5 * u2 * u5 * k1 * k9
-        - m1 * l1 * u0 * u1 * k2 + m2 * l1 * l2 * u1 * u2 * k0 * k2
-        - m5 * l5 * u0 * u5 * k8 + m4 * l1 * l4 * u1 * u4 * k2 * k6
-        + m5 * l1 * l3 * u1 * u3 * k4 * k2 + m4 * l3 * l4 * u3 * u4 * k4 * k6
-        + m3 * l1 * l2 * u1 * u2 * k0 * k2 + m5 * l1 * l5 * u1 * u5 * k2 * k8
-        - m2 * l2 * u0 * u2 * k0 + m5 * l1 * l5 * u1 * u5 * k9 * k3)
-        + (m3 * l2 * l3 * u2 * u3 * k0 * k4 + m5 * l1 * l3 * u1 * u3 * k5 * k3
-            + 0.5 * m3 * l3 * l3 * u3 * u3 + m5 * l1 * l2 * u1 * u2 * k1 * k3
-            + 0.5 * m2 * u0 * u0 - m3 * l2 * u0 * u2 * k0
-            + m5 * l1 * l4 * u1 * u4 * k2 * k6 - m4 * l1 * u0 * u1 * k2
-            + m5 * l3 * l4 * u3 * u4 * k5 * k7 + 0.5 * m5 * l3 * l3 * u3 * u3
-            + m5 * l2 * l3 * u2 * u3 * k5 * k1 + 0.5 * m5 * u0 * u0
-            + 0.5 * m2 * l1 * l1 * u1 * u1 + 0.5 * m4 * l1 * l1 * u1 * u1
-            + m3 * l1 * l3 * u1 * u3 * k4 * k2 + 0.5 * m2 * l2 * l2 * u2 * u2)
-        + (-(m5 * l4 * u0 * u4 * k6) + 0.5 * m5 * l5 * l5 * u5 * u5
-            + m3 * l2 * l3 * u2 * u3 * k5 * k1 + 0.5 * m4 * l3 * l3 * u3 * u3
-            + m5 * l3 * l5 * u3 * u5 * k4 * k8 - m5 * l1 * u0 * u1 * k2
-            + 0.5 * m3 * l2 * l2 * u2 * u2 + 0.5 * m5 * l2 * l2 * u2 * u2
-            + m4 * l1 * l2 * u1 * u2 * k0 * k2 + m5 * l2 * l5 * u2 * u5 * k0 * k8
-            + m4 * l1 * l3 * u1 * u3 * k5 * k3 - m5 * l3 * u0 * u3 * k4
-            + m5 * l1 * l2 * u1 * u2 * k0 * k2 + m4 * l1 * l4 * u1 * u4 * k7 * k3
-            + 0.5 * m1 * l1 * l1 * u1 * u1 + m5 * l2 * l4 * u2 * u4 * k0 * k6)
-        + (m5 * l4 * l5 * u4 * u5 * k9 * k7 + 0.5 * m3 * u0 * u0 - m4 * l3 * u0 * u3 * k4
-            + 0.5 * m5 * l1 * l1 * u1 * u1 + 0.5 * m4 * l4 * l4 * u4 * u4
-            + 0.5 * m4 * l2 * l2 * u2 * u2 - m4 * l2 * u0 * u2 * k0
-            + m3 * l1 * l2 * u1 * u2 * k1 * k3 + m5 * l2 * l3 * u2 * u3 * k0 * k4
-            + m5 * l2 * l4 * u2 * u4 * k1 * k7 + m4 * l2 * l3 * u2 * u3 * k0 * k4
-            + m4 * l2 * l4 * u2 * u4 * k1 * k7 - m4 * l4 * u0 * u4 * k6
-            + 0.5 * m0 * u0 * u0 + m3 * l1 * l3 * u1 * u3 * k5 * k3
-            + m5 * l4 * l5 * u4 * u5 * k6 * k8)
-        + (m5 * l1 * l4 * u1 * u4 * k7 * k3 + m4 * l2 * l3 * u2 * u3 * k5 * k1
-            + m5 * l3 * l4 * u3 * u4 * k4 * k6 + 0.5 * m1 * u0 * u0 + 0.5 * m4 * u0 * u0
-            - m5 * l2 * u0 * u2 * k0 - m3 * l1 * u0 * u1 * k2
-            + m4 * l2 * l4 * u2 * u4 * k0 * k6 + 0.5 * m3 * l1 * l1 * u1 * u1
-            + m2 * l1 * l2 * u1 * u2 * k1 * k3 + m5 * l3 * l5 * u3 * u5 * k5 * k9
-            - m3 * l3 * u0 * u3 * k4);
-    out[1] = m5 * l3 * g * k4 + m4 * l4 * g * k6 + m5 * l4 * g * k6 + m4 * l2 * g * k0
-        + m4 * l1 * g * k2 + m5 * l2 * g * k0 + m3 * l1 * g * k2 + m2 * l1 * g * k2
-        + m3 * l3 * g * k4 + m1 * l1 * g * k2 + m2 * l2 * g * k0 + m4 * l3 * g * k4
-        + m5 * l5 * g * k8 + m5 * l1 * g * k2 + m3 * l2 * g * k0;
+    let k0 = u0 * u0;
+    let k1 = l4 * u4;
+    let k2 = u4 * k1;
+    let k3 = m5 * l4;
+    let k4 = l1 * u1;
+    let (k5, k6) = ::libm::sincos(q1);
+    let k7 = k4 * k6;
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = l3 * u3;
+    let k11 = k9 * k10;
+    let k12 = k7 * k11;
+    let (k13, k14) = ::libm::sincos(q2);
+    let k15 = l2 * u2;
+    let k16 = k14 * k15;
+    let k17 = k16 * k11;
+    let k18 = k8 * k10;
+    let k19 = m4 * k18;
+    let k20 = k4 * k5;
+    let k21 = m5 * l5;
+    let k22 = u5 * k21;
+    let k23 = k13 * k15;
+    let k24 = k23 * k20;
+    let (k25, k26) = ::libm::sincos(q4);
+    let k27 = k1 * k25;
+    let k28 = m4 * k27;
+    let k29 = k16 * k7;
+    let k30 = m5 * k27;
+    let k31 = l2 * u2 * k15;
+    let k32 = m5 * k18;
+    let (k33, k34) = ::libm::sincos(q5);
+    let k35 = k22 * k33;
+    let k36 = u1 * l1 * k4;
+    let k37 = k1 * k26;
+    let k38 = m4 * k37;
+    let k39 = u0 * k20;
+    let k40 = m5 * k37;
+    let k41 = m3 * k18;
+    let k42 = k34 * k22;
+    let k43 = u3 * l3 * k10;
+    let k44 = u0 * k23;
+    let k45 = m4 * l4;
+    let k46 = g * l1 * k5;
+    let k47 = g * l3 * k8;
+    let k48 = g * l2 * k13;
+    let k49 = g * k25;
+    out[0] = (0.5 * m3 * k0 + 0.5 * m1 * k0 + 0.5 * k2 * k3 + m3 * k12 + m4 * k17
+        + k19 * k20 - u0 * k19 + 0.5 * l5 * u5 * k22 + m3 * k24 + k23 * k28 + m2 * k29
+        + k30 * k23 + 0.5 * m4 * k31 + k32 * k20 - u0 * k32 + k23 * k35)
+        + (0.5 * m4 * k36 + 0.5 * m4 * k0 + m5 * k24 + k38 * k7 + 0.5 * m2 * k0
+            + k20 * k28 + k32 * k27 - m4 * k39 + m5 * k12 + 0.5 * m5 * k31 + k11 * k40
+            + k30 * k20 + m4 * k12 + k20 * k35 + k38 * k11 - u0 * k41)
+        + (k41 * k20 - u0 * k30 + m4 * k24 + k42 * k37 + 0.5 * m5 * k43 - u0 * k28
+            + 0.5 * m1 * k36 + 0.5 * m4 * k43 + k27 * k19 + 0.5 * m5 * k0
+            + 0.5 * m3 * k31 - u0 * k35 + k32 * k23 + k16 * k40 - m3 * k39
+            + 0.5 * m5 * k36)
+        + (k16 * k42 + 0.5 * m2 * k36 + m3 * k17 + 0.5 * m3 * k36 - m3 * k44
+            + 0.5 * m3 * k43 + m5 * k29 + 0.5 * m2 * k31 - m1 * k39 + m2 * k24
+            + k19 * k23 + k41 * k23 - m5 * k39 + 0.5 * k45 * k2 - m5 * k44 - m4 * k44)
+        + (k42 * k11 - m2 * k44 + 0.5 * m0 * k0 + k7 * k40 + k7 * k42 - m2 * k39
+            + k27 * k35 + m4 * k29 + m3 * k29 + k18 * k35 + k38 * k16 + m5 * k17);
+    out[1] = m1 * k46 + m5 * k46 + m3 * k47 + m2 * k48 + m5 * k47 + m5 * k48 + m4 * k48
+        + g * k21 * k33 + m3 * k48 + k45 * k49 + m4 * k47 + m3 * k46 + m2 * k46
+        + k3 * k49 + m4 * k46;
     check_finite(out, "energy")
 }
 
@@ -615,7 +642,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 618;
+pub const U_DOT_OPS: usize = 454;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
