@@ -44,8 +44,8 @@ impl Hasher for PairHasher {
 type PairMap<V> = HashMap<Pair, V, BuildHasherDefault<PairHasher>>;
 
 /// `roots` of `graph` rebuilt in a new graph in which every factor pair shared by two or more
-/// products (`m1*l1*u1` and `m1*l1*k0` become `p*u1` and `p*k0` with `p = m1*l1`: four
-/// multiplications become three). Only nodes the roots reach are copied.
+/// products is one node (`m1*l1*u1` and `m1*l1*k0` become `p*u1` and `p*k0` with
+/// `p = m1*l1`: four multiplications become three). Only nodes the roots reach are copied.
 pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
     let n = graph.nodes().len();
     let mut reached = vec![false; n];
@@ -69,7 +69,8 @@ pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<Nod
     let mut count: PairMap<usize> = PairMap::default();
     let mut holders: PairMap<Vec<usize>> = PairMap::default();
     // (products holding the pair, the pair's canonical key, the pair): popped most frequent
-    // first; an entry whose count is no longer current is skipped.
+    // first, ties by key; an entry whose count is no longer current is dropped or re-queued
+    // (below).
     let mut heap: BinaryHeap<(usize, u64, Pair)> = BinaryHeap::new();
     let pair_key = |keys: &[u64], (a, b): Pair| {
         let (x, y) = (keys[a as usize].min(keys[b as usize]), keys[a as usize].max(keys[b as usize]));
