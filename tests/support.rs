@@ -26,8 +26,6 @@ fn sym_name(a: &Atom) -> String {
 
 use kane_examples::eval::{evaluate, parse_cases};
 use serde_json::Value;
-use std::io::Write;
-use std::process::{Command, Stdio};
 
 /// A small deterministic generator (xorshift), so failures reproduce.
 pub struct Rng(pub u64);
@@ -48,18 +46,7 @@ impl Rng {
 
 /// Run a reference script of `tests/reference/` on `{"model": .., "cases": [..]}`.
 pub fn run_reference(script: &str, doc: &Value) -> Value {
-    let path = format!("{}/reference/{script}", env!("CARGO_MANIFEST_DIR"));
-    let mut child = Command::new("python3")
-        .arg(&path)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python3 is needed for the high-precision reference");
-    child.stdin.take().unwrap().write_all(doc.to_string().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "reference {script} failed: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
+    kane_examples::scenarios::run_reference(script, doc).unwrap_or_else(|e| panic!("reference {script} failed: {e}"))
 }
 
 /// How an output vector's error is measured.

@@ -46,7 +46,6 @@ pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
 /// tolerance `tol`, in decimal arithmetic with ten digits more than the tolerance resolves.
 /// Needs `python3` (standard library only).
 pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simulation) -> Result<Reference, String> {
-    use std::io::Write;
     let digits = (-tol.log10()).ceil() as u32 + 10;
     let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
     let doc = serde_json::json!({
@@ -55,20 +54,7 @@ pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simula
         "params": named(m.parameters(), &s.params), "inputs": named(m.inputs(), &s.inputs),
         "tol": format!("{tol:e}"), "order": 16, "digits": digits,
     });
-    let script = crate::workspace_root().join("tests/reference/trajectory.py");
-    let mut child = std::process::Command::new("python3")
-        .arg(&script)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .map_err(|e| format!("python3 (needed for the decimal reference): {e}"))?;
-    child.stdin.take().expect("piped").write_all(doc.to_string().as_bytes()).map_err(|e| e.to_string())?;
-    let out = child.wait_with_output().map_err(|e| e.to_string())?;
-    if !out.status.success() {
-        return Err(format!("{}: {}", script.display(), String::from_utf8_lossy(&out.stderr)));
-    }
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).map_err(|e| e.to_string())?;
+    let v = run_reference("trajectory.py", &doc)?;
     let value = |group: &str, name: &str| -> Result<f64, String> {
         v[group][name].as_str().and_then(|x| x.parse().ok()).ok_or_else(|| format!("reference lacks {group}.{name}"))
     };
@@ -84,6 +70,26 @@ pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simula
         error_estimate: v["error_estimate"].as_f64().unwrap_or(f64::NAN),
         how: format!("{formulation} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps", v["steps"]),
     })
+}
+
+/// Run the Python script `script` of `tests/reference/` (standard library only) on the JSON
+/// `doc` given on its standard input, and parse the JSON it prints.
+pub fn run_reference(script: &str, doc: &serde_json::Value) -> Result<serde_json::Value, String> {
+    use std::io::Write;
+    let path = crate::workspace_root().join("tests/reference").join(script);
+    let mut child = std::process::Command::new("python3")
+        .arg(&path)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("python3 (needed for the high-precision references): {e}"))?;
+    child.stdin.take().expect("piped").write_all(doc.to_string().as_bytes()).map_err(|e| e.to_string())?;
+    let out = child.wait_with_output().map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!("{}: {}", path.display(), String::from_utf8_lossy(&out.stderr)));
+    }
+    serde_json::from_slice(&out.stdout).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn sim(params: Vec<f64>, inputs: Vec<f64>, q0: Vec<f64>, u0: Vec<f64>, t_end: f64) -> Simulation {
