@@ -1,6 +1,7 @@
 //! Reference frames: orientation relative to a parent by a direction cosine matrix, angular
 //! velocity relative to the parent, and re-expression of vectors between frames.
 
+use crate::arith::{Arith, batch};
 use crate::error::{KaneError, Result};
 use crate::simplify::simplify;
 use crate::vector::Vector;
@@ -75,13 +76,12 @@ fn simple_dcm(axis: Axis, angle: &Atom) -> [[Atom; 3]; 3] {
 }
 
 fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let mut s = Atom::num(0);
-            for k in 0..3 {
-                s = s + &a[i][k] * &b[k][j];
-            }
-            s
+    batch(|ar| {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let products: Vec<Atom> = (0..3).map(|k| ar.mul(&a[i][k], &b[k][j])).filter(|p| !p.is_zero()).collect();
+                ar.sum(&products)
+            })
         })
     })
 }
@@ -151,16 +151,13 @@ impl Frames {
         let axes: Vec<Option<Axis>> = bf.iter().chain(&bt).map(|&i| self.data[i].rotation.as_ref().map(|r| r.0)).collect();
         if let Some(Some(axis)) = axes.first() {
             if axes.iter().all(|a| *a == Some(*axis)) {
-                let sum = |path: &[usize]| path.iter().fold(Atom::num(0), |a, &i| a + &self.data[i].rotation.as_ref().expect("checked").1);
+                let angles = |path: &[usize]| path.iter().map(|&i| self.data[i].rotation.as_ref().expect("checked").1.clone()).collect::<Vec<_>>();
+                let net = |plus: &[usize], minus: &[usize]| batch(|ar| ar.sub(&ar.sum(&angles(plus)), &ar.sum(&angles(minus))));
                 // Always compose from the later-created frame towards the earlier one and
                 // transpose otherwise: no angle is ever negated (Symbolica does not identify
                 // sin(-x) with -sin(x)), and cos(q2 - q1) is always written the same way.
                 let forward = bt.is_empty() || (!bf.is_empty() && bf[0] > bt[0]);
-                return if forward {
-                    simple_dcm(*axis, &(sum(&bf) - sum(&bt)))
-                } else {
-                    transpose(&simple_dcm(*axis, &(sum(&bt) - sum(&bf))))
-                };
+                return if forward { simple_dcm(*axis, &net(&bf, &bt)) } else { transpose(&simple_dcm(*axis, &net(&bt, &bf))) };
             }
         }
         let up = |path: &[usize]| {
@@ -179,39 +176,48 @@ impl Frames {
 
     /// Re-express `v` entirely in `frame`.
     pub fn express(&self, v: &Vector, frame: Frame) -> Vector {
+        batch(|ar| self.express_in(ar, v, frame))
+    }
+
+    /// [`Frames::express`] inside a batch of arithmetic.
+    fn express_in(&self, ar: &Arith<'_>, v: &Vector, frame: Frame) -> Vector {
         // Gather every product first and add once (an n-way merge, not repeated
         // re-normalization of a growing sum); zero entries of the DCMs are skipped.
         let mut terms: [Vec<Atom>; 3] = Default::default();
-        for (f, c) in &v.terms {
-            if *f == frame.0 {
-                for i in 0..3 {
-                    if !c[i].is_zero() {
-                        terms[i].push(c[i].clone());
+        {
+            for (f, c) in &v.terms {
+                if *f == frame.0 {
+                    for i in 0..3 {
+                        if !c[i].is_zero() {
+                            terms[i].push(c[i].clone());
+                        }
                     }
-                }
-            } else {
-                let m = self.dcm(Frame(*f), frame);
-                for i in 0..3 {
-                    if c[i].is_zero() {
-                        continue;
-                    }
-                    for j in 0..3 {
-                        if !m[i][j].is_zero() {
-                            terms[j].push(&c[i] * &m[i][j]);
+                } else {
+                    let m = self.dcm(Frame(*f), frame);
+                    for i in 0..3 {
+                        if c[i].is_zero() {
+                            continue;
+                        }
+                        for j in 0..3 {
+                            if !m[i][j].is_zero() {
+                                terms[j].push(ar.mul(&c[i], &m[i][j]));
+                            }
                         }
                     }
                 }
             }
+            Vector::from_components(frame, terms.map(|t| ar.sum(&t)))
         }
-        Vector::from_components(frame, terms.map(|t| Atom::add_many(t.iter())))
     }
 
     /// `a · b`.
     pub fn dot(&self, a: &Vector, b: &Vector) -> Atom {
         let Some(frame) = a.terms.first().map(|t| Frame(t.0)) else { return Atom::num(0) };
-        let (x, y) = (self.express(a, frame), self.express(b, frame));
-        let (cx, cy) = (x.components(frame), y.components(frame));
-        Atom::add_many((0..3).filter(|&i| !cx[i].is_zero() && !cy[i].is_zero()).map(|i| &cx[i] * &cy[i]).collect::<Vec<_>>().iter())
+        batch(|ar| {
+            let (x, y) = (self.express_in(ar, a, frame), self.express_in(ar, b, frame));
+            let (cx, cy) = (x.components_in(ar, frame), y.components_in(ar, frame));
+            ar.sum(&(0..3).map(|i| ar.mul(&cx[i], &cy[i])).filter(|p| !p.is_zero()).collect::<Vec<_>>())
+        })
     }
 
     /// `a × b`, expressed in the frame of `a`'s first term.
@@ -220,12 +226,13 @@ impl Frames {
         if b.is_zero() {
             return Vector::zero();
         }
-        let (x, y) = (self.express(a, frame), self.express(b, frame));
-        let (p, q) = (x.components(frame), y.components(frame));
-        Vector::from_components(
-            frame,
-            [&(&p[1] * &q[2]) - &(&p[2] * &q[1]), &(&p[2] * &q[0]) - &(&p[0] * &q[2]), &(&p[0] * &q[1]) - &(&p[1] * &q[0])],
-        )
+        let c = batch(|ar| {
+            let (x, y) = (self.express_in(ar, a, frame), self.express_in(ar, b, frame));
+            let (p, q) = (x.components_in(ar, frame), y.components_in(ar, frame));
+            let minor = |i: usize, j: usize| ar.sub(&ar.mul(&p[i], &q[j]), &ar.mul(&p[j], &q[i]));
+            [minor(1, 2), minor(2, 0), minor(0, 1)]
+        });
+        Vector::from_components(frame, c)
     }
 
     /// Angular velocity of `f` in `base` (sum of the relative angular velocities on the path).

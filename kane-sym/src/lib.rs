@@ -19,6 +19,8 @@
 #![warn(missing_docs)]
 
 pub mod allowance;
+mod arith;
+mod coefficients;
 mod error;
 mod frame;
 pub mod generate;

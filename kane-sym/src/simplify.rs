@@ -54,7 +54,9 @@ fn full(expr: &Atom) -> Atom {
         // A polynomial in coordinates, speeds, parameters and sines and cosines: expanding is
         // canonical once cosine powers are reduced, and skips the multivariate GCDs of
         // `together`/`cancel` (most of a long chain's derivation time).
-        return reduce_cos_powers(expr.expand().as_view()).expand();
+        let expanded = expr.expand();
+        // Expanding again only matters where cosine powers were rewritten.
+        return if has_cos_power(expanded.as_view()) { reduce_cos_powers(expanded.as_view()).expand() } else { expanded };
     }
     let t = expr.together();
     let reduced = reduce_cos_powers(t.as_view());

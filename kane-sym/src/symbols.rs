@@ -190,16 +190,21 @@ impl Symbols {
     /// kinematic equations), `u'` kept as the acceleration symbols when `with_accelerations`,
     /// prescribed functions differentiated into their next derivative.
     pub(crate) fn dt(&self, expr: &Atom, q_dot: &[Atom], with_accelerations: bool) -> Result<Atom> {
-        let mut out = expr.derivative(self.time);
+        // Chain rule: one (partial derivative, rate) pair per symbol that `expr` holds; the
+        // products and the sum are formed in one workspace batch.
+        let mut pairs: Vec<(Atom, Atom)> = Vec::new();
+        if expr.contains_symbol(self.time) {
+            pairs.push((expr.derivative(self.time), Atom::num(1)));
+        }
         for ((_, q), qd) in self.coordinates.iter().zip(q_dot) {
             if expr.contains_symbol(*q) {
-                out = &out + &(&expr.derivative(*q) * qd);
+                pairs.push((expr.derivative(*q), qd.clone()));
             }
         }
         if with_accelerations {
             for ((_, u), ud) in self.speeds.iter().zip(&self.speed_rates) {
                 if expr.contains_symbol(*u) {
-                    out = &out + &(&expr.derivative(*u) * &Atom::var(*ud));
+                    pairs.push((expr.derivative(*u), Atom::var(*ud)));
                 }
             }
         }
@@ -213,10 +218,10 @@ impl Symbols {
                             k + 1
                         ))
                     })?;
-                    out = &out + &(&expr.derivative(*s) * &Atom::var(*next));
+                    pairs.push((expr.derivative(*s), Atom::var(*next)));
                 }
             }
         }
-        Ok(out)
+        Ok(crate::arith::batch(|ar| pairs.iter().fold(Atom::num(0), |acc, (d, rate)| ar.add(&acc, &ar.mul(d, rate)))))
     }
 }

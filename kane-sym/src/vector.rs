@@ -1,6 +1,7 @@
 //! Vectors as sums of components in frames' bases, kept in the frames they were written in
 //! until an operation needs a common frame (as sympy.physics.vector does).
 
+use crate::arith::{Arith, batch};
 use crate::frame::{Axis, Frame};
 use std::ops::{Add, Mul, Neg, Sub};
 use symbolica::atom::Atom;
@@ -40,11 +41,16 @@ impl Vector {
     /// The components in `frame` of the terms written in `frame` (others are ignored; use
     /// [`Frames::express`](crate::Frames::express) first).
     pub fn components(&self, frame: Frame) -> [Atom; 3] {
+        batch(|ar| self.components_in(ar, frame))
+    }
+
+    /// [`Vector::components`] inside a batch of arithmetic.
+    pub(crate) fn components_in(&self, ar: &Arith<'_>, frame: Frame) -> [Atom; 3] {
         let mut out = [Atom::num(0), Atom::num(0), Atom::num(0)];
         for (f, c) in &self.terms {
             if *f == frame.0 {
                 for i in 0..3 {
-                    out[i] = &out[i] + &c[i];
+                    out[i] = ar.add(&out[i], &c[i]);
                 }
             }
         }
@@ -71,15 +77,17 @@ impl Vector {
 impl Add for Vector {
     type Output = Vector;
     fn add(mut self, o: Vector) -> Vector {
-        for (f, c) in o.terms {
-            if let Some((_, mine)) = self.terms.iter_mut().find(|(g, _)| *g == f) {
-                for i in 0..3 {
-                    mine[i] = &mine[i] + &c[i];
+        batch(|ar| {
+            for (f, c) in o.terms {
+                if let Some((_, mine)) = self.terms.iter_mut().find(|(g, _)| *g == f) {
+                    for i in 0..3 {
+                        mine[i] = ar.add(&mine[i], &c[i]);
+                    }
+                } else {
+                    self.terms.push((f, c));
                 }
-            } else {
-                self.terms.push((f, c));
             }
-        }
+        });
         self.compact()
     }
 }
@@ -87,7 +95,7 @@ impl Add for Vector {
 impl Neg for Vector {
     type Output = Vector;
     fn neg(self) -> Vector {
-        self.map(|x| -x)
+        batch(|ar| self.map(|x| ar.neg(x)))
     }
 }
 
@@ -101,7 +109,7 @@ impl Sub for Vector {
 impl Mul<&Atom> for Vector {
     type Output = Vector;
     fn mul(self, s: &Atom) -> Vector {
-        self.map(|x| x * s)
+        batch(|ar| self.map(|x| ar.mul(x, s)))
     }
 }
 
@@ -115,6 +123,6 @@ impl Add for &Vector {
 impl Mul<&Atom> for &Vector {
     type Output = Vector;
     fn mul(self, s: &Atom) -> Vector {
-        self.map(|x| x * s)
+        batch(|ar| self.map(|x| ar.mul(x, s)))
     }
 }

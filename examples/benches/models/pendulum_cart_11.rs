@@ -2,7 +2,7 @@
 // Model `pendulum_cart_11`: Planar 11-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1155 adds, 1604 muls, 12 divs, 11 sincos (2782 total)
+//   u_dot (incl. LDL^T solve): 715 adds, 1208 muls, 12 divs, 11 sincos (1946 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -227,521 +227,358 @@ pub fn linear_system(
     let g = p[23];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let k3 = -(k0 * k2);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let k7 = -(k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let k11 = -(k8 * k10);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10 + m11);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10 + m11);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11);
-    let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = m11 * l11;
-    let k43 = -(k40 * k42);
-    let k44 = l1 * (k5 * k1 + k4 * k0) * k6;
-    let k45 = l1 * (k8 * k0 + k9 * k1) * k10;
-    let k46 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k47 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k48 = l1 * k22 * (k20 * k0 + k21 * k1);
-    let k49 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k50 = l1 * k28 * (k0 * k29 + k30 * k1);
-    let k51 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k52 = l1 * (k1 * k37 + k36 * k0) * k38;
-    let k53 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k54 = l2 * (k9 * k5 + k4 * k8) * k10;
-    let k55 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k56 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k57 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k58 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k59 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k60 = l2 * (k34 * k5 + k4 * k33) * k32;
-    let k61 = l2 * (k5 * k37 + k4 * k36) * k38;
-    let k62 = l2 * (k40 * k4 + k5 * k41) * k42;
-    let k63 = l3 * (k9 * k14 + k8 * k13) * k12;
-    let k64 = l3 * k16 * (k8 * k17 + k9 * k18);
-    let k65 = l3 * k22 * (k20 * k8 + k9 * k21);
-    let k66 = l3 * (k24 * k8 + k9 * k25) * k26;
-    let k67 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k68 = l3 * k32 * (k8 * k33 + k34 * k9);
-    let k69 = l3 * (k8 * k36 + k9 * k37) * k38;
-    let k70 = l3 * k42 * (k40 * k8 + k9 * k41);
-    let k71 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k72 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k73 = l4 * k26 * (k25 * k14 + k24 * k13);
-    let k74 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k75 = l4 * k32 * (k33 * k13 + k34 * k14);
-    let k76 = l4 * k38 * (k36 * k13 + k14 * k37);
-    let k77 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k78 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k79 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k80 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k81 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k82 = l5 * (k18 * k37 + k36 * k17) * k38;
-    let k83 = l5 * k42 * (k40 * k17 + k18 * k41);
-    let k84 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k85 = l6 * k28 * (k30 * k21 + k20 * k29);
-    let k86 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k87 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k88 = l6 * k42 * (k21 * k41 + k20 * k40);
-    let k89 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k90 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k91 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k92 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k93 = l8 * k32 * (k34 * k30 + k33 * k29);
-    let k94 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k95 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k96 = l9 * (k36 * k33 + k34 * k37) * k38;
-    let k97 = l9 * (k34 * k41 + k40 * k33) * k42;
-    let k98 = l10 * (k40 * k36 + k41 * k37) * k42;
-    let k99 = l3 * u3 * u3;
-    let k100 = m9 * k99;
-    let k101 = l6 * u6 * u6;
-    let k102 = m7 * k101;
-    let k103 = u7 * l7 * u7;
-    let k104 = m7 * k103;
-    let k105 = l8 * u8 * u8;
-    let k106 = m8 * k105;
-    let k107 = u2 * l2 * u2;
-    let k108 = k5 * k107;
-    let k109 = l5 * u5 * u5;
-    let k110 = m5 * k109;
-    let k111 = m8 * k99;
-    let k112 = l4 * u4 * u4;
-    let k113 = m4 * k112;
-    let k114 = m9 * k103;
-    let k115 = m9 * k101;
-    let k116 = m6 * k112;
-    let k117 = u10 * l10 * u10;
-    let k118 = m11 * k117;
-    let k119 = m7 * k112;
-    let k120 = m10 * k105;
-    let k121 = l1 * u1 * u1;
-    let k122 = k121 * k1;
-    let k123 = m5 * k99;
-    let k124 = m11 * k99;
-    let k125 = m10 * k101;
-    let k126 = m10 * k117;
-    let k127 = m3 * k99;
-    let k128 = l9 * u9 * u9;
-    let k129 = m11 * k128;
-    let k130 = m11 * k103;
-    let k131 = m10 * k103;
-    let k132 = m11 * k105;
-    let k133 = m6 * k101;
-    let k134 = m8 * k109;
-    let k135 = m10 * k99;
-    let k136 = m9 * k112;
-    let k137 = m8 * k101;
-    let k138 = m11 * k109;
-    let k139 = m10 * k109;
-    let k140 = m9 * k109;
-    let k141 = m9 * k128;
-    let k142 = m11 * k112;
-    let k143 = m8 * k112;
-    let k144 = m7 * k99;
-    let k145 = m4 * k99;
-    let k146 = m6 * k99;
-    let k147 = m10 * k112;
-    let k148 = m8 * k103;
-    let k149 = m10 * k128;
-    let k150 = m7 * k109;
-    let k151 = m6 * k109;
-    let k152 = m11 * k101;
-    let k153 = u11 * u11 * k42;
-    let k154 = m5 * k112;
-    let k155 = m9 * k105;
-    let k156 = -(k9 * k0) + k8 * k1;
-    let k157 = g * k1;
-    let k158 = -(k25 * k0) + k24 * k1;
-    let k159 = -(k21 * k0) + k20 * k1;
-    let k160 = k4 * k1 - k5 * k0;
-    let k161 = k160 * k107;
-    let k162 = -(k30 * k0) + k29 * k1;
-    let k163 = k33 * k1 - k34 * k0;
-    let k164 = -(k18 * k0) + k17 * k1;
-    let k165 = k13 * k1 - k14 * k0;
-    let k166 = k36 * k1 - k0 * k37;
-    let k167 = -(k0 * k41) + k40 * k1;
-    let k168 = k121 * k160;
-    let k169 = g * k5;
-    let k170 = -(k4 * k21) + k5 * k20;
-    let k171 = k5 * k13 - k4 * k14;
-    let k172 = -(k9 * k4) + k5 * k8;
-    let k173 = k5 * k24 - k25 * k4;
-    let k174 = -(k4 * k37) + k5 * k36;
-    let k175 = -(k4 * k18) + k5 * k17;
-    let k176 = k5 * k33 - k34 * k4;
-    let k177 = -(k30 * k4) + k5 * k29;
-    let k178 = -(k4 * k41) + k5 * k40;
-    let k179 = k9 * k13 - k8 * k14;
-    let k180 = k107 * k172;
-    let k181 = g * k9;
-    let k182 = k9 * k24 - k25 * k8;
-    let k183 = k121 * k156;
-    let k184 = k9 * k29 - k30 * k8;
-    let k185 = k9 * k17 - k18 * k8;
-    let k186 = k9 * k20 - k8 * k21;
-    let k187 = k9 * k40 - k8 * k41;
-    let k188 = k9 * k33 - k34 * k8;
-    let k189 = -(k8 * k37) + k9 * k36;
-    let k190 = g * k14;
-    let k191 = k14 * k29 - k30 * k13;
-    let k192 = k20 * k14 - k21 * k13;
-    let k193 = -(k18 * k13) + k14 * k17;
-    let k194 = -(k13 * k37) + k14 * k36;
-    let k195 = k171 * k107;
-    let k196 = k14 * k33 - k34 * k13;
-    let k197 = -(k25 * k13) + k24 * k14;
-    let k198 = k165 * k121;
-    let k199 = -(k13 * k41) + k40 * k14;
-    let k200 = g * k18;
-    let k201 = k18 * k36 - k17 * k37;
-    let k202 = -(k25 * k17) + k24 * k18;
-    let k203 = k18 * k33 - k34 * k17;
-    let k204 = k164 * k121;
-    let k205 = -(k21 * k17) + k20 * k18;
-    let k206 = k107 * k175;
-    let k207 = -(k30 * k17) + k18 * k29;
-    let k208 = -(k41 * k17) + k40 * k18;
-    let k209 = -(k20 * k41) + k40 * k21;
-    let k210 = k159 * k121;
-    let k211 = -(k34 * k20) + k21 * k33;
-    let k212 = -(k20 * k25) + k24 * k21;
-    let k213 = k170 * k107;
-    let k214 = -(k20 * k37) + k21 * k36;
-    let k215 = g * k21;
-    let k216 = k21 * k29 - k30 * k20;
-    let k217 = k173 * k107;
-    let k218 = -(k24 * k37) + k25 * k36;
-    let k219 = k158 * k121;
-    let k220 = g * k25;
-    let k221 = -(k34 * k24) + k25 * k33;
-    let k222 = k25 * k29 - k30 * k24;
-    let k223 = k40 * k25 - k24 * k41;
-    let k224 = g * k30;
-    let k225 = -(k34 * k29) + k30 * k33;
-    let k226 = k162 * k121;
-    let k227 = k30 * k36 - k29 * k37;
-    let k228 = k177 * k107;
-    let k229 = -(k41 * k29) + k30 * k40;
-    let k230 = g * k34;
-    let k231 = k107 * k176;
-    let k232 = k163 * k121;
-    let k233 = -(k33 * k37) + k34 * k36;
-    let k234 = -(k33 * k41) + k34 * k40;
-    let k235 = g * k37;
-    let k236 = k166 * k121;
-    let k237 = -(k36 * k41) + k40 * k37;
-    let k238 = k174 * k107;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let k13 = l3 * k12;
+    let k14 = -(k10 * k13);
+    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
+    let (k16, k17) = ::libm::sincos(q4);
+    let k18 = -(k15 * k16);
+    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11);
+    let (k20, k21) = ::libm::sincos(q5);
+    let k22 = -(k19 * k20);
+    let (k23, k24) = ::libm::sincos(q6);
+    let k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11);
+    let k26 = -(k23 * k25);
+    let (k27, k28) = ::libm::sincos(q7);
+    let k29 = l7 * (m7 + m8 + m9 + m10 + m11);
+    let k30 = -(k27 * k29);
+    let k31 = l8 * (m8 + m9 + m10 + m11);
+    let (k32, k33) = ::libm::sincos(q8);
+    let k34 = -(k31 * k32);
+    let k35 = l9 * (m9 + m10 + m11);
+    let (k36, k37) = ::libm::sincos(q9);
+    let k38 = -(k35 * k36);
+    let (k39, k40) = ::libm::sincos(q10);
+    let k41 = l10 * (m10 + m11);
+    let k42 = -(k39 * k41);
+    let (k43, k44) = ::libm::sincos(q11);
+    let k45 = m11 * l11;
+    let k46 = -(k43 * k45);
+    let k47 = l1 * (k6 * k1 + k5 * k0) * k8;
+    let k48 = l1 * (k10 * k0 + k11 * k1) * k13;
+    let k49 = l1 * k15 * (k17 * k1 + k0 * k16);
+    let k50 = l1 * k19 * (k21 * k1 + k0 * k20);
+    let k51 = l1 * k25 * (k23 * k0 + k24 * k1);
+    let k52 = l1 * (k27 * k0 + k28 * k1) * k29;
+    let k53 = l1 * k31 * (k0 * k32 + k33 * k1);
+    let k54 = l1 * k35 * (k0 * k36 + k37 * k1);
+    let k55 = l1 * (k1 * k40 + k39 * k0) * k41;
+    let k56 = l1 * (k43 * k0 + k44 * k1) * k45;
+    let k57 = l2 * (k11 * k6 + k5 * k10) * k13;
+    let k58 = l2 * k15 * (k5 * k16 + k6 * k17);
+    let k59 = l2 * (k6 * k21 + k5 * k20) * k19;
+    let k60 = l2 * (k6 * k24 + k23 * k5) * k25;
+    let k61 = l2 * (k6 * k28 + k27 * k5) * k29;
+    let k62 = l2 * k31 * (k5 * k32 + k6 * k33);
+    let k63 = l2 * (k37 * k6 + k5 * k36) * k35;
+    let k64 = l2 * (k6 * k40 + k5 * k39) * k41;
+    let k65 = l2 * (k43 * k5 + k6 * k44) * k45;
+    let k66 = l3 * (k11 * k17 + k10 * k16) * k15;
+    let k67 = l3 * k19 * (k10 * k20 + k11 * k21);
+    let k68 = l3 * k25 * (k23 * k10 + k11 * k24);
+    let k69 = l3 * (k27 * k10 + k11 * k28) * k29;
+    let k70 = l3 * k31 * (k10 * k32 + k11 * k33);
+    let k71 = l3 * k35 * (k10 * k36 + k37 * k11);
+    let k72 = l3 * (k10 * k39 + k11 * k40) * k41;
+    let k73 = l3 * k45 * (k43 * k10 + k11 * k44);
+    let k74 = l4 * (k21 * k17 + k16 * k20) * k19;
+    let k75 = l4 * k25 * (k23 * k16 + k24 * k17);
+    let k76 = l4 * k29 * (k28 * k17 + k27 * k16);
+    let k77 = l4 * (k33 * k17 + k16 * k32) * k31;
+    let k78 = l4 * k35 * (k36 * k16 + k37 * k17);
+    let k79 = l4 * k41 * (k39 * k16 + k17 * k40);
+    let k80 = l4 * (k43 * k16 + k17 * k44) * k45;
+    let k81 = l5 * k25 * (k23 * k20 + k21 * k24);
+    let k82 = l5 * k29 * (k28 * k21 + k27 * k20);
+    let k83 = l5 * k31 * (k33 * k21 + k20 * k32);
+    let k84 = l5 * k35 * (k36 * k20 + k37 * k21);
+    let k85 = l5 * (k21 * k40 + k39 * k20) * k41;
+    let k86 = l5 * k45 * (k43 * k20 + k21 * k44);
+    let k87 = l6 * (k23 * k27 + k28 * k24) * k29;
+    let k88 = l6 * k31 * (k33 * k24 + k23 * k32);
+    let k89 = l6 * k35 * (k37 * k24 + k23 * k36);
+    let k90 = l6 * k41 * (k24 * k40 + k23 * k39);
+    let k91 = l6 * k45 * (k24 * k44 + k23 * k43);
+    let k92 = l7 * k31 * (k33 * k28 + k27 * k32);
+    let k93 = l7 * k35 * (k27 * k36 + k37 * k28);
+    let k94 = l7 * (k27 * k39 + k28 * k40) * k41;
+    let k95 = l7 * (k43 * k27 + k28 * k44) * k45;
+    let k96 = l8 * k35 * (k37 * k33 + k36 * k32);
+    let k97 = l8 * k41 * (k33 * k40 + k39 * k32);
+    let k98 = l8 * k45 * (k43 * k32 + k33 * k44);
+    let k99 = l9 * k41;
+    let k100 = (k39 * k36 + k37 * k40) * k99;
+    let k101 = l9 * k45;
+    let k102 = k101 * (k37 * k44 + k43 * k36);
+    let k103 = l10 * k45;
+    let k104 = (k43 * k39 + k44 * k40) * k103;
+    let k105 = u2 * l2 * u2;
+    let k106 = k7 * k105;
+    let k107 = u10 * u10;
+    let k108 = k107 * k41;
+    let k109 = u5 * u5;
+    let k110 = k19 * k109;
+    let k111 = l1 * u1 * u1;
+    let k112 = u7 * u7;
+    let k113 = k112 * k29;
+    let k114 = u9 * u9;
+    let k115 = k35 * k114;
+    let k116 = u6 * u6;
+    let k117 = k25 * k116;
+    let k118 = u4 * u4;
+    let k119 = k15 * k118;
+    let k120 = u8 * u8;
+    let k121 = k31 * k120;
+    let k122 = l3 * u3 * u3;
+    let k123 = k122 * k12;
+    let k124 = u11 * u11 * k45;
+    let k125 = k5 * k1 - k6 * k0;
+    let k126 = k36 * k1 - k37 * k0;
+    let k127 = -(k24 * k0) + k23 * k1;
+    let k128 = -(k33 * k0) + k32 * k1;
+    let k129 = k16 * k1 - k17 * k0;
+    let k130 = -(k0 * k44) + k43 * k1;
+    let k131 = -(k21 * k0) + k20 * k1;
+    let k132 = k39 * k1 - k0 * k40;
+    let k133 = -(k28 * k0) + k27 * k1;
+    let k134 = -(k11 * k0) + k10 * k1;
+    let k135 = -(k33 * k5) + k6 * k32;
+    let k136 = k6 * k27 - k28 * k5;
+    let k137 = -(k5 * k44) + k6 * k43;
+    let k138 = -(k5 * k40) + k6 * k39;
+    let k139 = k6 * k36 - k37 * k5;
+    let k140 = -(k5 * k21) + k6 * k20;
+    let k141 = -(k5 * k24) + k6 * k23;
+    let k142 = -(k11 * k5) + k6 * k10;
+    let k143 = k6 * k16 - k5 * k17;
+    let k144 = k11 * k32 - k33 * k10;
+    let k145 = k11 * k27 - k28 * k10;
+    let k146 = k11 * k43 - k10 * k44;
+    let k147 = k11 * k23 - k10 * k24;
+    let k148 = -(k10 * k40) + k11 * k39;
+    let k149 = k11 * k20 - k21 * k10;
+    let k150 = k11 * k36 - k37 * k10;
+    let k151 = k11 * k16 - k10 * k17;
+    let k152 = -(k28 * k16) + k27 * k17;
+    let k153 = -(k16 * k44) + k43 * k17;
+    let k154 = k17 * k36 - k37 * k16;
+    let k155 = k23 * k17 - k24 * k16;
+    let k156 = k17 * k32 - k33 * k16;
+    let k157 = -(k16 * k40) + k17 * k39;
+    let k158 = -(k21 * k16) + k17 * k20;
+    let k159 = -(k28 * k20) + k27 * k21;
+    let k160 = l4 * k118;
+    let k161 = k21 * k39 - k20 * k40;
+    let k162 = k21 * k36 - k37 * k20;
+    let k163 = -(k24 * k20) + k23 * k21;
+    let k164 = -(k44 * k20) + k43 * k21;
+    let k165 = -(k33 * k20) + k21 * k32;
+    let k166 = l5 * k109;
+    let k167 = -(k23 * k44) + k43 * k24;
+    let k168 = k24 * k32 - k33 * k23;
+    let k169 = -(k23 * k28) + k27 * k24;
+    let k170 = -(k37 * k23) + k24 * k36;
+    let k171 = -(k23 * k40) + k24 * k39;
+    let k172 = l6 * k116;
+    let k173 = -(k27 * k40) + k28 * k39;
+    let k174 = -(k37 * k27) + k28 * k36;
+    let k175 = k28 * k32 - k33 * k27;
+    let k176 = k43 * k28 - k27 * k44;
+    let k177 = -(k44 * k32) + k33 * k43;
+    let k178 = -(k37 * k32) + k33 * k36;
+    let k179 = l7 * k112;
+    let k180 = k33 * k39 - k32 * k40;
+    let k181 = -(k36 * k44) + k37 * k43;
+    let k182 = -(k36 * k40) + k37 * k39;
+    let k183 = l8 * k120;
+    let k184 = -(k39 * k44) + k43 * k40;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k44;
-    t_matrix[1][3] = k45;
-    t_matrix[1][4] = k46;
-    t_matrix[1][5] = k47;
-    t_matrix[1][6] = k48;
-    t_matrix[1][7] = k49;
-    t_matrix[1][8] = k50;
-    t_matrix[1][9] = k51;
-    t_matrix[1][10] = k52;
-    t_matrix[1][11] = k53;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k44;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k54;
-    t_matrix[2][4] = k55;
-    t_matrix[2][5] = k56;
-    t_matrix[2][6] = k57;
-    t_matrix[2][7] = k58;
-    t_matrix[2][8] = k59;
-    t_matrix[2][9] = k60;
-    t_matrix[2][10] = k61;
-    t_matrix[2][11] = k62;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k45;
-    t_matrix[3][2] = k54;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k63;
-    t_matrix[3][5] = k64;
-    t_matrix[3][6] = k65;
-    t_matrix[3][7] = k66;
-    t_matrix[3][8] = k67;
-    t_matrix[3][9] = k68;
-    t_matrix[3][10] = k69;
-    t_matrix[3][11] = k70;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k46;
-    t_matrix[4][2] = k55;
-    t_matrix[4][3] = k63;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k71;
-    t_matrix[4][6] = k72;
-    t_matrix[4][7] = k73;
-    t_matrix[4][8] = k74;
-    t_matrix[4][9] = k75;
-    t_matrix[4][10] = k76;
-    t_matrix[4][11] = k77;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k47;
-    t_matrix[5][2] = k56;
-    t_matrix[5][3] = k64;
-    t_matrix[5][4] = k71;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k78;
-    t_matrix[5][7] = k79;
-    t_matrix[5][8] = k80;
-    t_matrix[5][9] = k81;
-    t_matrix[5][10] = k82;
-    t_matrix[5][11] = k83;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k48;
-    t_matrix[6][2] = k57;
-    t_matrix[6][3] = k65;
-    t_matrix[6][4] = k72;
-    t_matrix[6][5] = k78;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k84;
-    t_matrix[6][8] = k85;
-    t_matrix[6][9] = k86;
-    t_matrix[6][10] = k87;
-    t_matrix[6][11] = k88;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k49;
-    t_matrix[7][2] = k58;
-    t_matrix[7][3] = k66;
-    t_matrix[7][4] = k73;
-    t_matrix[7][5] = k79;
-    t_matrix[7][6] = k84;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k89;
-    t_matrix[7][9] = k90;
-    t_matrix[7][10] = k91;
-    t_matrix[7][11] = k92;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k50;
-    t_matrix[8][2] = k59;
-    t_matrix[8][3] = k67;
-    t_matrix[8][4] = k74;
-    t_matrix[8][5] = k80;
-    t_matrix[8][6] = k85;
-    t_matrix[8][7] = k89;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k93;
-    t_matrix[8][10] = k94;
-    t_matrix[8][11] = k95;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k51;
-    t_matrix[9][2] = k60;
-    t_matrix[9][3] = k68;
-    t_matrix[9][4] = k75;
-    t_matrix[9][5] = k81;
-    t_matrix[9][6] = k86;
-    t_matrix[9][7] = k90;
-    t_matrix[9][8] = k93;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k96;
-    t_matrix[9][11] = k97;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k52;
-    t_matrix[10][2] = k61;
-    t_matrix[10][3] = k69;
-    t_matrix[10][4] = k76;
-    t_matrix[10][5] = k82;
-    t_matrix[10][6] = k87;
-    t_matrix[10][7] = k91;
-    t_matrix[10][8] = k94;
-    t_matrix[10][9] = k96;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k98;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k53;
-    t_matrix[11][2] = k62;
-    t_matrix[11][3] = k70;
-    t_matrix[11][4] = k77;
-    t_matrix[11][5] = k83;
-    t_matrix[11][6] = k88;
-    t_matrix[11][7] = k92;
-    t_matrix[11][8] = k95;
-    t_matrix[11][9] = k97;
-    t_matrix[11][10] = k98;
-    t_matrix[11][11] = l11 * k42;
-    rhs[0] = (F + k9 * k100 + k21 * k102 + k25 * k104 + k30 * k106 + m4 * k108
-        + k18 * k110 + k9 * k111 + k14 * k113 + k114 * k25 + k21 * k115 + k116 * k14
-        + k118 * k37 + k14 * k119 + k30 * k120 + m11 * k122)
-        + (k123 * k9 + m8 * k122 + k9 * k124 + k21 * k125 + m4 * k122 + m6 * k122
-            + k126 * k37 + k9 * k127 + m3 * k122 + k34 * k129 + m9 * k122 + k130 * k25
-            + k25 * k131 + k30 * k132 + m1 * k122 + k21 * k133)
-        + (k18 * k134 + k9 * k135 + k14 * k136 + k21 * k137 + k18 * k138 + k18 * k139
-            + m3 * k108 + k140 * k18 + m10 * k122 + m7 * k122 + m11 * k108 + m5 * k122
-            + k34 * k141 + m5 * k108 + k14 * k142 + k143 * k14)
-        + (k9 * k144 + m6 * k108 + k9 * k145 + m2 * k108 + m8 * k108 + k9 * k146
-            + k147 * k14 + k25 * k148 + k34 * k149 + k150 * k18 + k18 * k151 + m2 * k122
-            + k21 * k152 + k153 * k41 + m9 * k108 + k154 * k14)
-        + (m7 * k108 + k30 * k155 + m10 * k108);
-    rhs[1] = l1
-        * ((k135 * k156 - m11 * k157 + k130 * k158 + k159 * k115 - m5 * k157
-            + k158 * k148 + k145 * k156 + k158 * k131 - m10 * k157 + m9 * k161
-            - m3 * k157 + k162 * k155 + k163 * k141 - m7 * k157 + k150 * k164
-            + k165 * k143)
-            + (k111 * k156 + k159 * k152 + m3 * k161 - m1 * k157 + k118 * k166
-                + k138 * k164 + k165 * k136 + k144 * k156 + k163 * k149 + k162 * k106
-                + k165 * k113 + m4 * k161 + k110 * k164 + k146 * k156 + m7 * k161
-                + k165 * k116)
-            + (k165 * k147 + k100 * k156 + m5 * k161 + m10 * k161 + k159 * k102
-                + k165 * k142 + k166 * k126 + k140 * k164 + k153 * k167 + k165 * k154
-                + k158 * k104 + m6 * k161 + k164 * k134 + k132 * k162 + k163 * k129
-                + k165 * k119)
-            + (-(m4 * k157) + k159 * k125 - m8 * k157 + m2 * k161 + k162 * k120
-                + k124 * k156 - m6 * k157 - m2 * k157 + k159 * k137 + k114 * k158
-                + k123 * k156 + m8 * k161 + k164 * k151 + k159 * k133 + k139 * k164
-                + m11 * k161) + (-(m9 * k157) + k127 * k156));
-    rhs[2] = l2
-        * ((-(m7 * k168) - m3 * k169 - m4 * k168 + k170 * k125 - m8 * k168 + k116 * k171
-            + k171 * k113 - m9 * k168 + k111 * k172 + k130 * k173 - m2 * k168
-            - m10 * k169 - m3 * k168 - m10 * k168 + k170 * k102 + k135 * k172)
-            + (k114 * k173 + k170 * k133 + k170 * k115 + k170 * k137 + k171 * k142
-                - m2 * k169 - m7 * k169 + k174 * k126 + k145 * k172 + k139 * k175
-                + k110 * k175 + k138 * k175 + k144 * k172 + k154 * k171 + k170 * k152
-                + k150 * k175)
-            + (k143 * k171 + k148 * k173 - m4 * k169 + k136 * k171 + k147 * k171
-                + k141 * k176 + k118 * k174 - m5 * k169 - m11 * k169 + k177 * k132
-                - m6 * k168 + k123 * k172 + k104 * k173 + k177 * k155 + k129 * k176
-                + k140 * k175)
-            + (k146 * k172 + k177 * k120 - m5 * k168 + k131 * k173 - m8 * k169
-                + k153 * k178 + k171 * k119 + k134 * k175 - m11 * k168 + k127 * k172
-                - m6 * k169 + k124 * k172 + k149 * k176 + k177 * k106 + k100 * k172
-                - m9 * k169) + (k151 * k175));
-    rhs[3] = l3
-        * ((k143 * k179 - m10 * k180 - m11 * k181 + k182 * k148 - m7 * k180 + k116 * k179
-            - m4 * k183 + k184 * k155 - m8 * k183 + k185 * k138 + k186 * k152
-            + k147 * k179 - m10 * k183 + k153 * k187 + k186 * k125 + k140 * k185)
-            + (k186 * k102 + k139 * k185 + k141 * k188 - m5 * k180 - m7 * k183
-                + k179 * k136 + k188 * k129 + k118 * k189 - m6 * k180 + k186 * k115
-                - m6 * k181 + k110 * k185 + k185 * k134 - m4 * k180 - m4 * k181
-                + k186 * k137)
-            + (k189 * k126 - m11 * k183 - m8 * k181 - m9 * k180 - m5 * k181 + k179 * k113
-                + k182 * k130 + k114 * k182 + k179 * k142 - m7 * k181 - m10 * k181
-                + k184 * k106 + k182 * k104 + k150 * k185 + k132 * k184 + k184 * k120)
-            + (-(m9 * k183) - m3 * k181 - m3 * k180 - m3 * k183 + k188 * k149
-                + k154 * k179 + k182 * k131 + k185 * k151 - m9 * k181 + k179 * k119
-                + k186 * k133 - m11 * k180 - m6 * k183 - m8 * k180 - m5 * k183));
-    rhs[4] = l4
-        * ((-(k123 * k179) - m8 * k190 + k191 * k120 + k192 * k102 + k150 * k193
-            - k146 * k179 + k193 * k134 + k194 * k126 - m10 * k195 + k192 * k133
-            - m9 * k190 - k179 * k135 + k196 * k149 + k192 * k125 - k124 * k179
-            + k141 * k196)
-            + (k114 * k197 + k192 * k115 + k193 * k138 - m8 * k195 - k145 * k179
-                + k192 * k137 + k118 * k194 - m6 * k195 + k192 * k152 - m5 * k190
-                - m4 * k195 - m5 * k195 - k179 * k100 + k191 * k155 - m8 * k198
-                - m6 * k198)
-            + (-(m11 * k190) - m10 * k198 + k140 * k193 + k132 * k191 + k193 * k110
-                + k129 * k196 - m9 * k195 + k197 * k104 - m6 * k190 + k197 * k131
-                - m5 * k198 - m7 * k195 - m7 * k190 + k130 * k197 - m11 * k198
-                + k106 * k191)
-            + (k199 * k153 - m11 * k195 - m4 * k198 - m7 * k198 + k193 * k139
-                - k111 * k179 + k197 * k148 - m4 * k190 - k179 * k144 - m10 * k190
-                - m9 * k198 + k193 * k151));
-    rhs[5] = l5
-        * ((-(m5 * k200) - k193 * k136 - k193 * k147 - k185 * k144 + k118 * k201
-            + k114 * k202 - m6 * k200 - k124 * k185 - k193 * k142 - k193 * k154
-            + k203 * k129 - m8 * k204 - k193 * k119 + k205 * k152 - m10 * k206
-            + k207 * k155)
-            + (-(k185 * k135) - m11 * k206 - m5 * k204 + k201 * k126 - k143 * k193
-                + k207 * k120 + k203 * k141 - m8 * k200 - k123 * k185 - m7 * k204
-                - m6 * k204 - k100 * k185 + k205 * k102 - k116 * k193 + k202 * k104
-                + k130 * k202)
-            + (-(k146 * k185) + k132 * k207 + k202 * k131 - m9 * k204 + k203 * k149
-                - m6 * k206 + k207 * k106 - m9 * k200 + k205 * k125 - m10 * k204
-                - m7 * k206 - m9 * k206 - m11 * k204 + k205 * k133 - m7 * k200
-                + k205 * k115)
-            + (-(k111 * k185) - m8 * k206 + k205 * k137 + k202 * k148 + k153 * k208
-                - m11 * k200 - m5 * k206 - m10 * k200));
-    rhs[6] = l6
-        * ((k153 * k209 - m10 * k210 - k143 * k192 + k141 * k211 - k205 * k134
-            + k114 * k212 - k140 * k205 - k192 * k119 - m6 * k213 - m7 * k213
-            - k186 * k111 - k116 * k192 - k147 * k192 - m9 * k213 + k212 * k131
-            - m7 * k210)
-            + (k118 * k214 - k150 * k205 - m11 * k213 - k186 * k124 - m11 * k215
-                - m9 * k215 - m6 * k210 - k205 * k151 + k212 * k130 + k211 * k149
-                + k129 * k211 - m10 * k215 - m8 * k213 + k212 * k148 - m9 * k210
-                - k142 * k192)
-            + (-(m6 * k215) + k120 * k216 + k212 * k104 - m10 * k213 - k205 * k138
-                - k139 * k205 + k106 * k216 - m8 * k215 - k136 * k192 - m7 * k215
-                + k155 * k216 - k186 * k100 + k214 * k126 - k186 * k135 - k186 * k144
-                - k186 * k146) + (-(m11 * k210) + k132 * k216 - m8 * k210));
-    rhs[7] = l7
-        * ((-(k182 * k144) - k182 * k111 - k212 * k102 - k197 * k136 - k182 * k100
-            - m7 * k217 + k218 * k126 - m8 * k219 - m11 * k220 + k221 * k149
-            - k147 * k197 - m9 * k220 + k222 * k120 - k139 * k202 - k140 * k202
-            - k212 * k152)
-            + (-(m10 * k220) - m7 * k220 - m8 * k220 - m8 * k217 - k212 * k125
-                - m7 * k219 - k202 * k134 + k141 * k221 - m11 * k217 - m9 * k219
-                - k150 * k202 - m11 * k219 - k124 * k182 - k197 * k119 - k202 * k138
-                - k197 * k142)
-            + (k222 * k155 + k129 * k221 + k222 * k106 + k118 * k218 - k143 * k197
-                + k222 * k132 - m10 * k217 - k182 * k135 - k212 * k115 + k223 * k153
-                - k212 * k137 - m9 * k217 - m10 * k219));
-    rhs[8] = l8
-        * ((-(k125 * k216) - m9 * k224 - k137 * k216 + k129 * k225 - k143 * k191
-            - k111 * k184 - m10 * k226 - k114 * k222 + k118 * k227 - m10 * k228
-            - k222 * k130 - k207 * k139 - k100 * k184 - k140 * k207 - m9 * k228
-            - k124 * k184)
-            + (-(k147 * k191) - m8 * k226 + k141 * k225 - m8 * k228 - k207 * k134
-                + k153 * k229 - k152 * k216 - k142 * k191 - m10 * k224 + k149 * k225
-                - m9 * k226 - k207 * k138 - k222 * k148 - k136 * k191 - k135 * k184
-                - m11 * k226)
-            + (-(k222 * k131) - k115 * k216 - m11 * k224 - m11 * k228 - m8 * k224
-                + k227 * k126));
-    rhs[9] = l9
-        * ((-(m11 * k230) - k211 * k125 - k203 * k139 - m10 * k230 - m10 * k231
-            - m10 * k232 - k124 * k188 - m9 * k231 - k188 * k100 - k211 * k152
-            - k114 * k221 - k203 * k138 - k132 * k225 - k225 * k120 - k211 * k115
-            - m9 * k232)
-            + (k233 * k126 - k196 * k142 - k225 * k155 - k140 * k203 + k118 * k233
-                + k153 * k234 - k221 * k131 - m11 * k231 - m11 * k232 - k196 * k136
-                - m9 * k230 - k130 * k221 - k147 * k196 - k188 * k135));
-    rhs[10] = l10
-        * ((-(k142 * k194) - k227 * k120 - k218 * k131 - m11 * k235 - k201 * k138
-            - k233 * k149 - m10 * k236 - k214 * k152 - k130 * k218 - k201 * k139
-            - k214 * k125 - k227 * k132 - k124 * k189 - m10 * k235 + k153 * k237
-            - k147 * k194)
-            + (-(m11 * k236) - k129 * k233 - m11 * k238 - k189 * k135 - m10 * k238));
-    rhs[11] = -((k167 * k121 + k178 * k107 + k209 * k101 + k234 * k128 + k117 * k237
-        + k223 * k103 + k99 * k187 + k199 * k112 + k105 * k229 + g * k41 + k109 * k208)
-        * k42);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k18;
+    t_matrix[0][5] = k22;
+    t_matrix[0][6] = k26;
+    t_matrix[0][7] = k30;
+    t_matrix[0][8] = k34;
+    t_matrix[0][9] = k38;
+    t_matrix[0][10] = k42;
+    t_matrix[0][11] = k46;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k47;
+    t_matrix[1][3] = k48;
+    t_matrix[1][4] = k49;
+    t_matrix[1][5] = k50;
+    t_matrix[1][6] = k51;
+    t_matrix[1][7] = k52;
+    t_matrix[1][8] = k53;
+    t_matrix[1][9] = k54;
+    t_matrix[1][10] = k55;
+    t_matrix[1][11] = k56;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k47;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k57;
+    t_matrix[2][4] = k58;
+    t_matrix[2][5] = k59;
+    t_matrix[2][6] = k60;
+    t_matrix[2][7] = k61;
+    t_matrix[2][8] = k62;
+    t_matrix[2][9] = k63;
+    t_matrix[2][10] = k64;
+    t_matrix[2][11] = k65;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k48;
+    t_matrix[3][2] = k57;
+    t_matrix[3][3] = l3 * k13;
+    t_matrix[3][4] = k66;
+    t_matrix[3][5] = k67;
+    t_matrix[3][6] = k68;
+    t_matrix[3][7] = k69;
+    t_matrix[3][8] = k70;
+    t_matrix[3][9] = k71;
+    t_matrix[3][10] = k72;
+    t_matrix[3][11] = k73;
+    t_matrix[4][0] = k18;
+    t_matrix[4][1] = k49;
+    t_matrix[4][2] = k58;
+    t_matrix[4][3] = k66;
+    t_matrix[4][4] = l4 * k15;
+    t_matrix[4][5] = k74;
+    t_matrix[4][6] = k75;
+    t_matrix[4][7] = k76;
+    t_matrix[4][8] = k77;
+    t_matrix[4][9] = k78;
+    t_matrix[4][10] = k79;
+    t_matrix[4][11] = k80;
+    t_matrix[5][0] = k22;
+    t_matrix[5][1] = k50;
+    t_matrix[5][2] = k59;
+    t_matrix[5][3] = k67;
+    t_matrix[5][4] = k74;
+    t_matrix[5][5] = l5 * k19;
+    t_matrix[5][6] = k81;
+    t_matrix[5][7] = k82;
+    t_matrix[5][8] = k83;
+    t_matrix[5][9] = k84;
+    t_matrix[5][10] = k85;
+    t_matrix[5][11] = k86;
+    t_matrix[6][0] = k26;
+    t_matrix[6][1] = k51;
+    t_matrix[6][2] = k60;
+    t_matrix[6][3] = k68;
+    t_matrix[6][4] = k75;
+    t_matrix[6][5] = k81;
+    t_matrix[6][6] = l6 * k25;
+    t_matrix[6][7] = k87;
+    t_matrix[6][8] = k88;
+    t_matrix[6][9] = k89;
+    t_matrix[6][10] = k90;
+    t_matrix[6][11] = k91;
+    t_matrix[7][0] = k30;
+    t_matrix[7][1] = k52;
+    t_matrix[7][2] = k61;
+    t_matrix[7][3] = k69;
+    t_matrix[7][4] = k76;
+    t_matrix[7][5] = k82;
+    t_matrix[7][6] = k87;
+    t_matrix[7][7] = l7 * k29;
+    t_matrix[7][8] = k92;
+    t_matrix[7][9] = k93;
+    t_matrix[7][10] = k94;
+    t_matrix[7][11] = k95;
+    t_matrix[8][0] = k34;
+    t_matrix[8][1] = k53;
+    t_matrix[8][2] = k62;
+    t_matrix[8][3] = k70;
+    t_matrix[8][4] = k77;
+    t_matrix[8][5] = k83;
+    t_matrix[8][6] = k88;
+    t_matrix[8][7] = k92;
+    t_matrix[8][8] = l8 * k31;
+    t_matrix[8][9] = k96;
+    t_matrix[8][10] = k97;
+    t_matrix[8][11] = k98;
+    t_matrix[9][0] = k38;
+    t_matrix[9][1] = k54;
+    t_matrix[9][2] = k63;
+    t_matrix[9][3] = k71;
+    t_matrix[9][4] = k78;
+    t_matrix[9][5] = k84;
+    t_matrix[9][6] = k89;
+    t_matrix[9][7] = k93;
+    t_matrix[9][8] = k96;
+    t_matrix[9][9] = l9 * k35;
+    t_matrix[9][10] = k100;
+    t_matrix[9][11] = k102;
+    t_matrix[10][0] = k42;
+    t_matrix[10][1] = k55;
+    t_matrix[10][2] = k64;
+    t_matrix[10][3] = k72;
+    t_matrix[10][4] = k79;
+    t_matrix[10][5] = k85;
+    t_matrix[10][6] = k90;
+    t_matrix[10][7] = k94;
+    t_matrix[10][8] = k97;
+    t_matrix[10][9] = k100;
+    t_matrix[10][10] = l10 * k41;
+    t_matrix[10][11] = k104;
+    t_matrix[11][0] = k46;
+    t_matrix[11][1] = k56;
+    t_matrix[11][2] = k65;
+    t_matrix[11][3] = k73;
+    t_matrix[11][4] = k80;
+    t_matrix[11][5] = k86;
+    t_matrix[11][6] = k91;
+    t_matrix[11][7] = k95;
+    t_matrix[11][8] = k98;
+    t_matrix[11][9] = k102;
+    t_matrix[11][10] = k104;
+    t_matrix[11][11] = l11 * k45;
+    rhs[0] = F + k6 * k106 + k108 * k40 + k110 * k21 + k2 * k111 * k1 + k28 * k113
+        + k37 * k115 + k117 * k24 + k17 * k119 + k33 * k121 + k11 * k123 + k124 * k44;
+    rhs[1] = l1 * k106 * k125 + l1 * k126 * k115 + l1 * k117 * k127 + l1 * k121 * k128
+        - g * k1 * k3 + l1 * k129 * k119 + l1 * k124 * k130 + l1 * k110 * k131
+        + l1 * k108 * k132 + l1 * k133 * k113 + l1 * k123 * k134;
+    rhs[2] = l2 * k135 * k121 + l2 * k113 * k136 - g * k6 * k8 + l2 * k124 * k137
+        + l2 * k108 * k138 + l2 * k115 * k139 + l2 * k110 * k140 - k111 * k8 * k125
+        + l2 * k117 * k141 + l2 * k123 * k142 + l2 * k143 * k119;
+    rhs[3] = l3 * k121 * k144 + l3 * k145 * k113 + l3 * k124 * k146 + l3 * k147 * k117
+        + l3 * k108 * k148 + l3 * k110 * k149 + l3 * k150 * k115 + l3 * k151 * k119
+        - k13 * k105 * k142 - g * k11 * k13 - k13 * k111 * k134;
+    rhs[4] = l4 * k152 * k113 + l4 * k153 * k124 + l4 * k115 * k154 + l4 * k117 * k155
+        + l4 * k121 * k156 + l4 * k108 * k157 - k122 * k151 * k15 + l4 * k110 * k158
+        - k143 * k15 * k105 - g * k17 * k15 - k129 * k15 * k111;
+    rhs[5] = -(k19 * k131 * k111) + l5 * k159 * k113 - k19 * k105 * k140
+        - k160 * k158 * k19 + l5 * k108 * k161 + l5 * k162 * k115 - k122 * k149 * k19
+        - g * k21 * k19 + l5 * k117 * k163 + l5 * k124 * k164 + l5 * k121 * k165;
+    rhs[6] = -(k166 * k25 * k163) + l6 * k124 * k167 - k147 * k122 * k25
+        + l6 * k121 * k168 - k25 * k160 * k155 - k25 * k127 * k111 + l6 * k169 * k113
+        - k25 * k141 * k105 - g * k25 * k24 + l6 * k115 * k170 + l6 * k108 * k171;
+    rhs[7] = -(k133 * k29 * k111) - k166 * k159 * k29 - k169 * k172 * k29
+        - k160 * k152 * k29 - g * k28 * k29 + l7 * k108 * k173 - k29 * k136 * k105
+        - k145 * k122 * k29 + l7 * k174 * k115 + l7 * k175 * k121 + l7 * k176 * k124;
+    rhs[8] = -(k31 * k135 * k105) + l8 * k124 * k177 - g * k31 * k33 - k31 * k160 * k156
+        + l8 * k115 * k178 - k31 * k166 * k165 - k31 * k175 * k179 - k31 * k128 * k111
+        - k31 * k122 * k144 + l8 * k108 * k180 - k31 * k172 * k168;
+    rhs[9] = l9 * k124 * k181 + l9 * k108 * k182 - g * k37 * k35 - k35 * k105 * k139
+        - k122 * k35 * k150 - k35 * k160 * k154 - k166 * k35 * k162 - k35 * k126 * k111
+        - k35 * k172 * k170 - k35 * k179 * k174 - k183 * k35 * k178;
+    rhs[10] = -(g * k41 * k40) - k160 * k157 * k41 + l10 * k124 * k184
+        - k171 * k172 * k41 - k132 * k41 * k111 - k166 * k161 * k41 - k183 * k180 * k41
+        - k179 * k173 * k41 - k114 * k182 * k99 - k138 * k41 * k105 - k148 * k122 * k41;
+    rhs[11] = -(g * k45 * k44) - k114 * k181 * k101 - k176 * k179 * k45
+        - k153 * k160 * k45 - k130 * k111 * k45 - k122 * k146 * k45 - k167 * k172 * k45
+        - k183 * k177 * k45 - k166 * k164 * k45 - k137 * k45 * k105 - k103 * k184 * k107;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -958,7 +795,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 2782;
+pub const U_DOT_OPS: usize = 1946;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

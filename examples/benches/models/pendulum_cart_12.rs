@@ -2,7 +2,7 @@
 // Model `pendulum_cart_12`: Planar 12-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1446 adds, 1972 muls, 13 divs, 12 sincos (3443 total)
+//   u_dot (incl. LDL^T solve): 874 adds, 1455 muls, 13 divs, 12 sincos (2354 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -238,624 +238,419 @@ pub fn linear_system(
     let g = p[25];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let k3 = -(k0 * k2);
-    let k4 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let k8 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let k20 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k21, k22) = ::libm::sincos(q6);
-    let k23 = -(k20 * k21);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10 + m11 + m12);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let k36 = l10 * (m10 + m11 + m12);
-    let (k37, k38) = ::libm::sincos(q10);
-    let k39 = -(k36 * k37);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12);
-    let k43 = -(k40 * k42);
-    let (k44, k45) = ::libm::sincos(q12);
-    let k46 = m12 * l12;
-    let k47 = -(k44 * k46);
-    let k48 = l1 * (k6 * k1 + k5 * k0) * k4;
-    let k49 = l1 * k8 * (k9 * k0 + k10 * k1);
-    let k50 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k51 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k52 = l1 * k20 * (k21 * k0 + k22 * k1);
-    let k53 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k54 = l1 * k28 * (k0 * k29 + k30 * k1);
-    let k55 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k56 = l1 * (k1 * k38 + k37 * k0) * k36;
-    let k57 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k58 = l1 * (k45 * k1 + k44 * k0) * k46;
-    let k59 = l2 * (k10 * k6 + k5 * k9) * k8;
-    let k60 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k61 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k62 = l2 * k20 * (k6 * k22 + k21 * k5);
-    let k63 = l2 * (k6 * k25 + k24 * k5) * k26;
-    let k64 = l2 * k28 * (k5 * k29 + k6 * k30);
-    let k65 = l2 * (k34 * k6 + k5 * k33) * k32;
-    let k66 = l2 * (k6 * k38 + k5 * k37) * k36;
-    let k67 = l2 * (k40 * k5 + k6 * k41) * k42;
-    let k68 = l2 * (k5 * k44 + k6 * k45) * k46;
-    let k69 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k70 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k71 = l3 * k20 * (k21 * k9 + k10 * k22);
-    let k72 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k73 = l3 * k28 * (k9 * k29 + k10 * k30);
-    let k74 = l3 * k32 * (k9 * k33 + k34 * k10);
-    let k75 = l3 * (k9 * k37 + k10 * k38) * k36;
-    let k76 = l3 * k42 * (k40 * k9 + k10 * k41);
-    let k77 = l3 * (k9 * k44 + k10 * k45) * k46;
-    let k78 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k79 = l4 * k20 * (k21 * k13 + k22 * k14);
-    let k80 = l4 * (k25 * k14 + k24 * k13) * k26;
-    let k81 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k82 = l4 * k32 * (k33 * k13 + k34 * k14);
-    let k83 = l4 * k36 * (k37 * k13 + k14 * k38);
-    let k84 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k85 = l4 * (k45 * k14 + k44 * k13) * k46;
-    let k86 = l5 * k20 * (k21 * k17 + k18 * k22);
-    let k87 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k88 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k89 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k90 = l5 * k36 * (k18 * k38 + k37 * k17);
-    let k91 = l5 * k42 * (k40 * k17 + k18 * k41);
-    let k92 = l5 * (k44 * k17 + k18 * k45) * k46;
-    let k93 = l6 * (k21 * k24 + k25 * k22) * k26;
-    let k94 = l6 * (k30 * k22 + k21 * k29) * k28;
-    let k95 = l6 * k32 * (k34 * k22 + k21 * k33);
-    let k96 = l6 * k36 * (k22 * k38 + k21 * k37);
-    let k97 = l6 * k42 * (k22 * k41 + k21 * k40);
-    let k98 = l6 * k46 * (k45 * k22 + k21 * k44);
-    let k99 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k100 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k101 = l7 * k36 * (k24 * k37 + k25 * k38);
-    let k102 = l7 * k42 * (k40 * k24 + k25 * k41);
-    let k103 = l7 * (k24 * k44 + k25 * k45) * k46;
-    let k104 = l8 * (k34 * k30 + k33 * k29) * k32;
-    let k105 = l8 * k36 * (k30 * k38 + k37 * k29);
-    let k106 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k107 = l8 * (k44 * k29 + k30 * k45) * k46;
-    let k108 = l9 * (k37 * k33 + k34 * k38) * k36;
-    let k109 = l9 * k42 * (k34 * k41 + k40 * k33);
-    let k110 = l9 * (k44 * k33 + k34 * k45) * k46;
-    let k111 = l10 * (k40 * k37 + k41 * k38) * k42;
-    let k112 = l10 * (k44 * k37 + k45 * k38) * k46;
-    let k113 = l11 * (k45 * k41 + k40 * k44) * k46;
-    let k114 = l3 * u3 * u3;
-    let k115 = m9 * k114;
-    let k116 = l6 * u6 * u6;
-    let k117 = m7 * k116;
-    let k118 = u7 * l7 * u7;
-    let k119 = m7 * k118;
-    let k120 = l8 * u8 * u8;
-    let k121 = m8 * k120;
-    let k122 = u2 * l2 * u2;
-    let k123 = k6 * k122;
-    let k124 = l5 * u5 * u5;
-    let k125 = m12 * k124;
-    let k126 = m5 * k124;
-    let k127 = m8 * k114;
-    let k128 = l4 * u4 * u4;
-    let k129 = m4 * k128;
-    let k130 = m9 * k118;
-    let k131 = m9 * k116;
-    let k132 = m6 * k128;
-    let k133 = m12 * k116;
-    let k134 = u10 * l10 * u10;
-    let k135 = m11 * k134;
-    let k136 = m7 * k128;
-    let k137 = m12 * k128;
-    let k138 = m10 * k120;
-    let k139 = l1 * u1 * u1;
-    let k140 = k139 * k1;
-    let k141 = m5 * k114;
-    let k142 = m12 * k118;
-    let k143 = m11 * k114;
-    let k144 = m10 * k116;
-    let k145 = l9 * u9 * u9;
-    let k146 = m12 * k145;
-    let k147 = m10 * k134;
-    let k148 = m3 * k114;
-    let k149 = u11 * l11 * u11;
-    let k150 = m12 * k149;
-    let k151 = m11 * k145;
-    let k152 = m12 * k120;
-    let k153 = m12 * k134;
-    let k154 = m11 * k118;
-    let k155 = m10 * k118;
-    let k156 = m11 * k120;
-    let k157 = m6 * k116;
-    let k158 = m8 * k124;
-    let k159 = m10 * k114;
-    let k160 = m9 * k128;
-    let k161 = m8 * k116;
-    let k162 = m11 * k124;
-    let k163 = m10 * k124;
-    let k164 = u12 * u12 * k46;
-    let k165 = m9 * k124;
-    let k166 = m12 * k114;
-    let k167 = m9 * k145;
-    let k168 = m11 * k128;
-    let k169 = m8 * k128;
-    let k170 = m7 * k114;
-    let k171 = m4 * k114;
-    let k172 = m6 * k114;
-    let k173 = m10 * k128;
-    let k174 = m11 * k149;
-    let k175 = m8 * k118;
-    let k176 = m10 * k145;
-    let k177 = m7 * k124;
-    let k178 = m6 * k124;
-    let k179 = m11 * k116;
-    let k180 = m5 * k128;
-    let k181 = m9 * k120;
-    let k182 = -(k10 * k0) + k9 * k1;
-    let k183 = g * k1;
-    let k184 = -(k25 * k0) + k24 * k1;
-    let k185 = -(k22 * k0) + k21 * k1;
-    let k186 = k5 * k1 - k6 * k0;
-    let k187 = k186 * k122;
-    let k188 = -(k30 * k0) + k29 * k1;
-    let k189 = k33 * k1 - k34 * k0;
-    let k190 = -(k18 * k0) + k17 * k1;
-    let k191 = k13 * k1 - k14 * k0;
-    let k192 = k37 * k1 - k0 * k38;
-    let k193 = -(k0 * k41) + k40 * k1;
-    let k194 = k44 * k1 - k45 * k0;
-    let k195 = k139 * k186;
-    let k196 = -(k5 * k41) + k6 * k40;
-    let k197 = g * k6;
-    let k198 = -(k5 * k22) + k6 * k21;
-    let k199 = k6 * k13 - k5 * k14;
-    let k200 = -(k10 * k5) + k6 * k9;
-    let k201 = k6 * k24 - k25 * k5;
-    let k202 = -(k30 * k5) + k6 * k29;
-    let k203 = -(k5 * k38) + k6 * k37;
-    let k204 = -(k5 * k18) + k6 * k17;
-    let k205 = k6 * k33 - k34 * k5;
-    let k206 = -(k5 * k45) + k6 * k44;
-    let k207 = k10 * k13 - k9 * k14;
-    let k208 = k122 * k200;
-    let k209 = g * k10;
-    let k210 = k10 * k24 - k25 * k9;
-    let k211 = k139 * k182;
-    let k212 = k10 * k29 - k30 * k9;
-    let k213 = k10 * k17 - k18 * k9;
-    let k214 = k10 * k21 - k9 * k22;
-    let k215 = k10 * k33 - k34 * k9;
-    let k216 = -(k9 * k38) + k10 * k37;
-    let k217 = -(k9 * k45) + k10 * k44;
-    let k218 = k10 * k40 - k9 * k41;
-    let k219 = g * k14;
-    let k220 = k14 * k29 - k30 * k13;
-    let k221 = k21 * k14 - k22 * k13;
-    let k222 = k199 * k122;
-    let k223 = -(k18 * k13) + k14 * k17;
-    let k224 = -(k13 * k38) + k14 * k37;
-    let k225 = k14 * k33 - k34 * k13;
-    let k226 = -(k25 * k13) + k24 * k14;
-    let k227 = -(k13 * k41) + k40 * k14;
-    let k228 = -(k45 * k13) + k44 * k14;
-    let k229 = k191 * k139;
-    let k230 = g * k18;
-    let k231 = k190 * k139;
-    let k232 = k18 * k37 - k17 * k38;
-    let k233 = -(k25 * k17) + k24 * k18;
-    let k234 = -(k41 * k17) + k40 * k18;
-    let k235 = k18 * k33 - k34 * k17;
-    let k236 = -(k22 * k17) + k21 * k18;
-    let k237 = -(k30 * k17) + k18 * k29;
-    let k238 = k122 * k204;
-    let k239 = k18 * k44 - k45 * k17;
-    let k240 = k185 * k139;
-    let k241 = -(k34 * k21) + k22 * k33;
-    let k242 = -(k21 * k25) + k24 * k22;
-    let k243 = -(k21 * k41) + k40 * k22;
-    let k244 = k198 * k122;
-    let k245 = -(k21 * k38) + k22 * k37;
-    let k246 = k22 * k44 - k21 * k45;
-    let k247 = g * k22;
-    let k248 = k22 * k29 - k30 * k21;
-    let k249 = k40 * k25 - k24 * k41;
-    let k250 = g * k25;
-    let k251 = k201 * k122;
-    let k252 = -(k24 * k38) + k25 * k37;
-    let k253 = k184 * k139;
-    let k254 = -(k34 * k24) + k25 * k33;
-    let k255 = k25 * k29 - k30 * k24;
-    let k256 = -(k24 * k45) + k25 * k44;
-    let k257 = g * k30;
-    let k258 = -(k34 * k29) + k30 * k33;
-    let k259 = k188 * k139;
-    let k260 = -(k41 * k29) + k30 * k40;
-    let k261 = k30 * k37 - k29 * k38;
-    let k262 = k202 * k122;
-    let k263 = -(k45 * k29) + k30 * k44;
-    let k264 = g * k34;
-    let k265 = k189 * k139;
-    let k266 = k122 * k205;
-    let k267 = -(k33 * k41) + k34 * k40;
-    let k268 = k34 * k44 - k45 * k33;
-    let k269 = -(k33 * k38) + k34 * k37;
-    let k270 = -(k45 * k37) + k44 * k38;
-    let k271 = g * k38;
-    let k272 = k192 * k139;
-    let k273 = -(k37 * k41) + k40 * k38;
-    let k274 = k203 * k122;
-    let k275 = g * k41;
-    let k276 = k193 * k139;
-    let k277 = k44 * k41 - k40 * k45;
-    let k278 = k196 * k122;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (k16, k17) = ::libm::sincos(q4);
+    let k18 = -(k15 * k16);
+    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (k20, k21) = ::libm::sincos(q5);
+    let k22 = -(k19 * k20);
+    let k23 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (k24, k25) = ::libm::sincos(q6);
+    let k26 = -(k23 * k24);
+    let (k27, k28) = ::libm::sincos(q7);
+    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12);
+    let k30 = -(k27 * k29);
+    let k31 = l8 * (m8 + m9 + m10 + m11 + m12);
+    let (k32, k33) = ::libm::sincos(q8);
+    let k34 = -(k31 * k32);
+    let k35 = l9 * (m9 + m10 + m11 + m12);
+    let (k36, k37) = ::libm::sincos(q9);
+    let k38 = -(k35 * k36);
+    let k39 = l10 * (m10 + m11 + m12);
+    let (k40, k41) = ::libm::sincos(q10);
+    let k42 = -(k39 * k40);
+    let (k43, k44) = ::libm::sincos(q11);
+    let k45 = l11 * (m11 + m12);
+    let k46 = -(k43 * k45);
+    let (k47, k48) = ::libm::sincos(q12);
+    let k49 = m12 * l12;
+    let k50 = -(k47 * k49);
+    let k51 = l1 * (k8 * k1 + k7 * k0) * k6;
+    let k52 = l1 * k11 * (k12 * k0 + k13 * k1);
+    let k53 = l1 * k15 * (k17 * k1 + k0 * k16);
+    let k54 = l1 * k19 * (k21 * k1 + k0 * k20);
+    let k55 = l1 * k23 * (k24 * k0 + k25 * k1);
+    let k56 = l1 * (k27 * k0 + k28 * k1) * k29;
+    let k57 = l1 * k31 * (k0 * k32 + k33 * k1);
+    let k58 = l1 * k35 * (k0 * k36 + k37 * k1);
+    let k59 = l1 * (k1 * k41 + k40 * k0) * k39;
+    let k60 = l1 * (k43 * k0 + k44 * k1) * k45;
+    let k61 = l1 * (k48 * k1 + k47 * k0) * k49;
+    let k62 = l2 * (k13 * k8 + k7 * k12) * k11;
+    let k63 = l2 * k15 * (k7 * k16 + k8 * k17);
+    let k64 = l2 * (k8 * k21 + k7 * k20) * k19;
+    let k65 = l2 * k23 * (k8 * k25 + k24 * k7);
+    let k66 = l2 * (k8 * k28 + k27 * k7) * k29;
+    let k67 = l2 * k31 * (k7 * k32 + k8 * k33);
+    let k68 = l2 * (k37 * k8 + k7 * k36) * k35;
+    let k69 = l2 * (k8 * k41 + k7 * k40) * k39;
+    let k70 = l2 * (k43 * k7 + k8 * k44) * k45;
+    let k71 = l2 * (k7 * k47 + k8 * k48) * k49;
+    let k72 = l3 * (k13 * k17 + k12 * k16) * k15;
+    let k73 = l3 * k19 * (k12 * k20 + k13 * k21);
+    let k74 = l3 * k23 * (k24 * k12 + k13 * k25);
+    let k75 = l3 * (k27 * k12 + k13 * k28) * k29;
+    let k76 = l3 * k31 * (k12 * k32 + k13 * k33);
+    let k77 = l3 * k35 * (k12 * k36 + k37 * k13);
+    let k78 = l3 * (k12 * k40 + k13 * k41) * k39;
+    let k79 = l3 * k45 * (k43 * k12 + k13 * k44);
+    let k80 = l3 * (k12 * k47 + k13 * k48) * k49;
+    let k81 = l4 * (k21 * k17 + k16 * k20) * k19;
+    let k82 = l4 * k23 * (k24 * k16 + k25 * k17);
+    let k83 = l4 * (k28 * k17 + k27 * k16) * k29;
+    let k84 = l4 * (k33 * k17 + k16 * k32) * k31;
+    let k85 = l4 * k35 * (k36 * k16 + k37 * k17);
+    let k86 = l4 * k39 * (k40 * k16 + k17 * k41);
+    let k87 = l4 * (k43 * k16 + k17 * k44) * k45;
+    let k88 = l4 * (k48 * k17 + k47 * k16) * k49;
+    let k89 = l5 * k23 * (k24 * k20 + k21 * k25);
+    let k90 = l5 * k29 * (k28 * k21 + k27 * k20);
+    let k91 = l5 * k31 * (k33 * k21 + k20 * k32);
+    let k92 = l5 * k35 * (k36 * k20 + k37 * k21);
+    let k93 = l5 * k39 * (k21 * k41 + k40 * k20);
+    let k94 = l5 * k45 * (k43 * k20 + k21 * k44);
+    let k95 = l5 * (k47 * k20 + k21 * k48) * k49;
+    let k96 = l6 * (k24 * k27 + k28 * k25) * k29;
+    let k97 = l6 * (k33 * k25 + k24 * k32) * k31;
+    let k98 = l6 * k35 * (k37 * k25 + k24 * k36);
+    let k99 = l6 * k39 * (k25 * k41 + k24 * k40);
+    let k100 = l6 * k45 * (k25 * k44 + k24 * k43);
+    let k101 = l6 * k49 * (k48 * k25 + k24 * k47);
+    let k102 = l7 * k31 * (k33 * k28 + k27 * k32);
+    let k103 = l7 * k35 * (k27 * k36 + k37 * k28);
+    let k104 = l7 * k39 * (k27 * k40 + k28 * k41);
+    let k105 = l7 * k45 * (k43 * k27 + k28 * k44);
+    let k106 = l7 * (k27 * k47 + k28 * k48) * k49;
+    let k107 = l8 * (k37 * k33 + k36 * k32) * k35;
+    let k108 = l8 * k39 * (k33 * k41 + k40 * k32);
+    let k109 = l8 * k45 * (k43 * k32 + k33 * k44);
+    let k110 = l8 * (k47 * k32 + k33 * k48) * k49;
+    let k111 = l9 * (k40 * k36 + k37 * k41) * k39;
+    let k112 = l9 * k45 * (k37 * k44 + k43 * k36);
+    let k113 = l9 * (k47 * k36 + k37 * k48) * k49;
+    let k114 = l10 * (k43 * k40 + k44 * k41) * k45;
+    let k115 = l10 * (k47 * k40 + k48 * k41) * k49;
+    let k116 = l11 * k49;
+    let k117 = k116 * (k48 * k44 + k43 * k47);
+    let k118 = u10 * u10;
+    let k119 = k39 * k118;
+    let k120 = u11 * u11;
+    let k121 = k120 * k45;
+    let k122 = u8 * u8;
+    let k123 = k31 * k122;
+    let k124 = u7 * u7;
+    let k125 = k124 * k29;
+    let k126 = u4 * u4;
+    let k127 = k15 * k126;
+    let k128 = l3 * u3 * u3;
+    let k129 = k128 * k10;
+    let k130 = u2 * l2 * u2;
+    let k131 = k5 * k130;
+    let k132 = u12 * u12 * k49;
+    let k133 = u6 * u6;
+    let k134 = k23 * k133;
+    let k135 = l1 * u1 * u1;
+    let k136 = u5 * u5;
+    let k137 = k19 * k136;
+    let k138 = u9 * u9;
+    let k139 = k35 * k138;
+    let k140 = -(k21 * k0) + k20 * k1;
+    let k141 = -(k0 * k44) + k43 * k1;
+    let k142 = -(k25 * k0) + k24 * k1;
+    let k143 = k16 * k1 - k17 * k0;
+    let k144 = k47 * k1 - k48 * k0;
+    let k145 = -(k28 * k0) + k27 * k1;
+    let k146 = -(k33 * k0) + k32 * k1;
+    let k147 = -(k13 * k0) + k12 * k1;
+    let k148 = k36 * k1 - k37 * k0;
+    let k149 = k7 * k1 - k8 * k0;
+    let k150 = k40 * k1 - k0 * k41;
+    let k151 = -(k7 * k44) + k8 * k43;
+    let k152 = -(k33 * k7) + k8 * k32;
+    let k153 = -(k7 * k25) + k8 * k24;
+    let k154 = -(k7 * k21) + k8 * k20;
+    let k155 = k8 * k36 - k37 * k7;
+    let k156 = -(k13 * k7) + k8 * k12;
+    let k157 = k8 * k16 - k7 * k17;
+    let k158 = k8 * k27 - k28 * k7;
+    let k159 = -(k7 * k48) + k8 * k47;
+    let k160 = -(k7 * k41) + k8 * k40;
+    let k161 = k13 * k32 - k33 * k12;
+    let k162 = k13 * k36 - k37 * k12;
+    let k163 = -(k12 * k41) + k13 * k40;
+    let k164 = k13 * k43 - k12 * k44;
+    let k165 = k13 * k20 - k21 * k12;
+    let k166 = k13 * k16 - k12 * k17;
+    let k167 = k13 * k24 - k12 * k25;
+    let k168 = k13 * k27 - k28 * k12;
+    let k169 = -(k12 * k48) + k13 * k47;
+    let k170 = -(k28 * k16) + k27 * k17;
+    let k171 = k17 * k36 - k37 * k16;
+    let k172 = -(k16 * k44) + k43 * k17;
+    let k173 = k24 * k17 - k25 * k16;
+    let k174 = -(k21 * k16) + k17 * k20;
+    let k175 = k17 * k32 - k33 * k16;
+    let k176 = -(k48 * k16) + k47 * k17;
+    let k177 = -(k16 * k41) + k17 * k40;
+    let k178 = k21 * k47 - k48 * k20;
+    let k179 = -(k28 * k20) + k27 * k21;
+    let k180 = k21 * k40 - k20 * k41;
+    let k181 = k21 * k36 - k37 * k20;
+    let k182 = -(k44 * k20) + k43 * k21;
+    let k183 = l4 * k126;
+    let k184 = -(k33 * k20) + k21 * k32;
+    let k185 = -(k25 * k20) + k24 * k21;
+    let k186 = -(k37 * k24) + k25 * k36;
+    let k187 = -(k24 * k28) + k27 * k25;
+    let k188 = -(k24 * k41) + k25 * k40;
+    let k189 = l5 * k136;
+    let k190 = -(k24 * k44) + k43 * k25;
+    let k191 = k25 * k47 - k24 * k48;
+    let k192 = k25 * k32 - k33 * k24;
+    let k193 = k43 * k28 - k27 * k44;
+    let k194 = -(k27 * k41) + k28 * k40;
+    let k195 = -(k37 * k27) + k28 * k36;
+    let k196 = l6 * k133;
+    let k197 = -(k27 * k48) + k28 * k47;
+    let k198 = k28 * k32 - k33 * k27;
+    let k199 = k33 * k40 - k32 * k41;
+    let k200 = l7 * k124;
+    let k201 = -(k37 * k32) + k33 * k36;
+    let k202 = -(k48 * k32) + k33 * k47;
+    let k203 = -(k44 * k32) + k33 * k43;
+    let k204 = -(k36 * k44) + k37 * k43;
+    let k205 = k37 * k47 - k48 * k36;
+    let k206 = -(k36 * k41) + k37 * k40;
+    let k207 = l8 * k122;
+    let k208 = -(k48 * k40) + k47 * k41;
+    let k209 = l9 * k138;
+    let k210 = -(k40 * k44) + k43 * k41;
+    let k211 = l10 * k118;
+    let k212 = k47 * k44 - k43 * k48;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k48;
-    t_matrix[1][3] = k49;
-    t_matrix[1][4] = k50;
-    t_matrix[1][5] = k51;
-    t_matrix[1][6] = k52;
-    t_matrix[1][7] = k53;
-    t_matrix[1][8] = k54;
-    t_matrix[1][9] = k55;
-    t_matrix[1][10] = k56;
-    t_matrix[1][11] = k57;
-    t_matrix[1][12] = k58;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k48;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k59;
-    t_matrix[2][4] = k60;
-    t_matrix[2][5] = k61;
-    t_matrix[2][6] = k62;
-    t_matrix[2][7] = k63;
-    t_matrix[2][8] = k64;
-    t_matrix[2][9] = k65;
-    t_matrix[2][10] = k66;
-    t_matrix[2][11] = k67;
-    t_matrix[2][12] = k68;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k49;
-    t_matrix[3][2] = k59;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k69;
-    t_matrix[3][5] = k70;
-    t_matrix[3][6] = k71;
-    t_matrix[3][7] = k72;
-    t_matrix[3][8] = k73;
-    t_matrix[3][9] = k74;
-    t_matrix[3][10] = k75;
-    t_matrix[3][11] = k76;
-    t_matrix[3][12] = k77;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k50;
-    t_matrix[4][2] = k60;
-    t_matrix[4][3] = k69;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k78;
-    t_matrix[4][6] = k79;
-    t_matrix[4][7] = k80;
-    t_matrix[4][8] = k81;
-    t_matrix[4][9] = k82;
-    t_matrix[4][10] = k83;
-    t_matrix[4][11] = k84;
-    t_matrix[4][12] = k85;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k51;
-    t_matrix[5][2] = k61;
-    t_matrix[5][3] = k70;
-    t_matrix[5][4] = k78;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k86;
-    t_matrix[5][7] = k87;
-    t_matrix[5][8] = k88;
-    t_matrix[5][9] = k89;
-    t_matrix[5][10] = k90;
-    t_matrix[5][11] = k91;
-    t_matrix[5][12] = k92;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k52;
-    t_matrix[6][2] = k62;
-    t_matrix[6][3] = k71;
-    t_matrix[6][4] = k79;
-    t_matrix[6][5] = k86;
-    t_matrix[6][6] = l6 * k20;
-    t_matrix[6][7] = k93;
-    t_matrix[6][8] = k94;
-    t_matrix[6][9] = k95;
-    t_matrix[6][10] = k96;
-    t_matrix[6][11] = k97;
-    t_matrix[6][12] = k98;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k53;
-    t_matrix[7][2] = k63;
-    t_matrix[7][3] = k72;
-    t_matrix[7][4] = k80;
-    t_matrix[7][5] = k87;
-    t_matrix[7][6] = k93;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k99;
-    t_matrix[7][9] = k100;
-    t_matrix[7][10] = k101;
-    t_matrix[7][11] = k102;
-    t_matrix[7][12] = k103;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k54;
-    t_matrix[8][2] = k64;
-    t_matrix[8][3] = k73;
-    t_matrix[8][4] = k81;
-    t_matrix[8][5] = k88;
-    t_matrix[8][6] = k94;
-    t_matrix[8][7] = k99;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k104;
-    t_matrix[8][10] = k105;
-    t_matrix[8][11] = k106;
-    t_matrix[8][12] = k107;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k55;
-    t_matrix[9][2] = k65;
-    t_matrix[9][3] = k74;
-    t_matrix[9][4] = k82;
-    t_matrix[9][5] = k89;
-    t_matrix[9][6] = k95;
-    t_matrix[9][7] = k100;
-    t_matrix[9][8] = k104;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k108;
-    t_matrix[9][11] = k109;
-    t_matrix[9][12] = k110;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k56;
-    t_matrix[10][2] = k66;
-    t_matrix[10][3] = k75;
-    t_matrix[10][4] = k83;
-    t_matrix[10][5] = k90;
-    t_matrix[10][6] = k96;
-    t_matrix[10][7] = k101;
-    t_matrix[10][8] = k105;
-    t_matrix[10][9] = k108;
-    t_matrix[10][10] = l10 * k36;
-    t_matrix[10][11] = k111;
-    t_matrix[10][12] = k112;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k57;
-    t_matrix[11][2] = k67;
-    t_matrix[11][3] = k76;
-    t_matrix[11][4] = k84;
-    t_matrix[11][5] = k91;
-    t_matrix[11][6] = k97;
-    t_matrix[11][7] = k102;
-    t_matrix[11][8] = k106;
-    t_matrix[11][9] = k109;
-    t_matrix[11][10] = k111;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k113;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k58;
-    t_matrix[12][2] = k68;
-    t_matrix[12][3] = k77;
-    t_matrix[12][4] = k85;
-    t_matrix[12][5] = k92;
-    t_matrix[12][6] = k98;
-    t_matrix[12][7] = k103;
-    t_matrix[12][8] = k107;
-    t_matrix[12][9] = k110;
-    t_matrix[12][10] = k112;
-    t_matrix[12][11] = k113;
-    t_matrix[12][12] = l12 * k46;
-    rhs[0] = (F + k10 * k115 + k22 * k117 + k25 * k119 + k30 * k121 + m4 * k123
-        + k125 * k18 + k18 * k126 + k10 * k127 + k14 * k129 + k130 * k25 + k22 * k131
-        + k132 * k14 + k22 * k133 + k135 * k38 + k14 * k136)
-        + (m12 * k123 + k14 * k137 + k30 * k138 + m11 * k140 + k141 * k10 + m8 * k140
-            + k25 * k142 + k10 * k143 + k22 * k144 + k34 * k146 + m4 * k140 + m6 * k140
-            + k147 * k38 + k10 * k148 + k150 * k41 + m3 * k140)
-        + (k34 * k151 + k30 * k152 + k153 * k38 + m9 * k140 + k154 * k25 + k25 * k155
-            + k30 * k156 + m1 * k140 + k22 * k157 + k18 * k158 + k10 * k159 + k14 * k160
-            + k22 * k161 + k18 * k162 + k18 * k163 + k45 * k164)
-        + (m3 * k123 + k165 * k18 + m10 * k140 + m12 * k140 + m7 * k140 + m11 * k123
-            + m5 * k140 + k10 * k166 + k34 * k167 + m5 * k123 + k14 * k168 + k169 * k14
-            + k10 * k170 + m6 * k123 + k10 * k171 + m2 * k123)
-        + (m8 * k123 + k10 * k172 + k173 * k14 + k174 * k41 + k25 * k175 + k34 * k176
-            + k177 * k18 + k18 * k178 + m2 * k140 + k22 * k179 + m9 * k123 + k180 * k14
-            + m7 * k123 + k30 * k181 + m10 * k123);
-    rhs[1] = l1
-        * ((k159 * k182 - m11 * k183 + k184 * k142 + k154 * k184 + k185 * k131
-            - m5 * k183 + k184 * k175 + k171 * k182 + k184 * k155 - m10 * k183
-            + k166 * k182 + m9 * k187 - m3 * k183 + k188 * k181 + k189 * k167
-            - m7 * k183)
-            + (k177 * k190 + k125 * k190 + k191 * k169 + k127 * k182 + k185 * k179
-                + m3 * k187 - m1 * k183 + k135 * k192 + k162 * k190 + k191 * k160
-                + k170 * k182 + k189 * k176 + k188 * k121 + k191 * k129 + m4 * k187
-                + m12 * k187)
-            + (k193 * k150 + k126 * k190 + k172 * k182 + m7 * k187 + k191 * k132
-                + k191 * k173 + k115 * k182 + m5 * k187 + m10 * k187 + k185 * k117
-                + k191 * k168 + k152 * k188 + k192 * k147 + k165 * k190 + k191 * k180
-                - m12 * k183)
-            + (k184 * k119 + m6 * k187 + k190 * k158 + k156 * k188 + k189 * k151
-                + k191 * k136 + k189 * k146 - m4 * k183 + k164 * k194 + k185 * k144
-                - m8 * k183 + m2 * k187 + k188 * k138 + k174 * k193 + k153 * k192
-                + k143 * k182)
-            + (-(m6 * k183) - m2 * k183 + k185 * k161 + k130 * k184 + k141 * k182
-                + m8 * k187 + k190 * k178 + k185 * k157 + k191 * k137 + k185 * k133
-                + k163 * k190 + m11 * k187 - m9 * k183 + k148 * k182));
-    rhs[2] = l2
-        * ((-(m7 * k195) + k150 * k196 - m3 * k197 - m4 * k195 + k198 * k144 - m8 * k195
-            + k132 * k199 + k199 * k129 - m9 * k195 + k127 * k200 + k154 * k201
-            - m2 * k195 + k199 * k137 - m10 * k197 - m3 * k195 - m10 * k195)
-            + (k198 * k117 + k159 * k200 + k130 * k201 + k198 * k157 + k198 * k131
-                + k198 * k161 + k202 * k152 + k199 * k168 - m12 * k197 - m2 * k197
-                - m7 * k197 + k203 * k147 + k171 * k200 + k163 * k204 + k126 * k204
-                + k174 * k196)
-            + (k162 * k204 + k170 * k200 + k180 * k199 + k146 * k205 + k198 * k179
-                + k206 * k164 + k177 * k204 + k169 * k199 + k175 * k201 + k125 * k204
-                - m4 * k197 - m12 * k195 + k198 * k133 + k160 * k199 + k173 * k199
-                + k167 * k205)
-            + (k135 * k203 - m5 * k197 - m11 * k197 + k202 * k156 - m6 * k195
-                + k141 * k200 + k119 * k201 + k202 * k181 + k151 * k205 + k166 * k200
-                + k165 * k204 + k172 * k200 + k202 * k138 - m5 * k195 + k142 * k201
-                + k155 * k201)
-            + (-(m8 * k197) + k199 * k136 + k158 * k204 - m11 * k195 + k153 * k203
-                + k148 * k200 - m6 * k197 + k143 * k200 + k176 * k205 + k202 * k121
-                + k115 * k200 - m9 * k197 + k178 * k204));
-    rhs[3] = l3
-        * ((k169 * k207 - m10 * k208 - m11 * k209 + k210 * k175 - m7 * k208 + k132 * k207
-            - m4 * k211 + k212 * k181 - m8 * k211 + k213 * k162 + k152 * k212
-            + k214 * k179 + k173 * k207 - m10 * k211 - m12 * k209 + k214 * k144)
-            + (k165 * k213 + k214 * k117 + k207 * k137 + k163 * k213 + k167 * k215
-                + k153 * k216 - m5 * k208 - m7 * k211 + k207 * k160 + k215 * k151
-                + k135 * k216 - m12 * k208 - m6 * k208 + k215 * k146 + k214 * k131
-                + k210 * k142)
-            + (k217 * k164 - m6 * k209 + k126 * k213 + k218 * k150 + k213 * k158
-                - m4 * k208 - m4 * k209 + k214 * k161 + k216 * k147 - m11 * k211
-                - m8 * k209 - m9 * k208 - m5 * k209 + k207 * k129 + k210 * k154
-                + k130 * k210)
-            + (k207 * k168 - m7 * k209 - m10 * k209 + k212 * k121 + k210 * k119
-                + k177 * k213 + k156 * k212 + k212 * k138 + k174 * k218 - m9 * k211
-                - m3 * k209 + k214 * k133 - m3 * k208 - m3 * k211 + k215 * k176
-                + k180 * k207)
-            + (k210 * k155 + k125 * k213 + k213 * k178 - m9 * k209 - m12 * k211
-                + k207 * k136 + k214 * k157 - m11 * k208 - m6 * k211 - m8 * k208
-                - m5 * k211));
-    rhs[4] = l4
-        * ((-(k141 * k207) - m8 * k219 - m12 * k219 + k220 * k138 + k221 * k117
-            - m12 * k222 + k177 * k223 - k172 * k207 + k223 * k158 - k166 * k207
-            + k224 * k147 - m10 * k222 + k221 * k157 - m9 * k219 + k125 * k223
-            - k207 * k159)
-            + (k225 * k176 + k221 * k144 - k143 * k207 + k167 * k225 + k130 * k226
-                + k152 * k220 + k221 * k131 + k227 * k174 + k223 * k162 - m8 * k222
-                + k221 * k133 - k171 * k207 + k221 * k161 + k153 * k224 + k228 * k164
-                + k135 * k224)
-            + (-(m6 * k222) + k221 * k179 - m5 * k219 - m4 * k222 - m5 * k222
-                - k207 * k115 + k220 * k181 - m8 * k229 - m6 * k229 - m11 * k219
-                - m10 * k229 + k165 * k223 + k156 * k220 + k223 * k126 + k151 * k225
-                - m9 * k222)
-            + (k226 * k119 + k225 * k146 - m6 * k219 + k226 * k155 - m5 * k229
-                - m7 * k222 - m7 * k219 + k154 * k226 - m11 * k229 + k121 * k220
-                - m11 * k222 - m4 * k229 - m7 * k229 + k223 * k163 - m12 * k229
-                - k127 * k207)
-            + (k226 * k175 + k226 * k142 - m4 * k219 + k227 * k150 - k207 * k170
-                - m10 * k219 - m9 * k229 + k223 * k178));
-    rhs[5] = l5
-        * ((-(m5 * k230) - k223 * k160 - k223 * k173 - k213 * k170 - m12 * k231
-            + k153 * k232 + k135 * k232 + k130 * k233 - m6 * k230 - k143 * k213
-            - k223 * k168 + k174 * k234 - k223 * k180 + k235 * k151 - m8 * k231
-            - k223 * k136)
-            + (k236 * k179 + k152 * k237 - k166 * k213 - m10 * k238 + k237 * k181
-                - k213 * k159 - m12 * k230 - m11 * k238 - m5 * k231 + k232 * k147
-                - k169 * k223 + k237 * k138 + k235 * k167 - m8 * k230 - k141 * k213
-                - m7 * k231)
-            + (-(m6 * k231) - k115 * k213 + k234 * k150 + k236 * k117 - k132 * k223
-                + k233 * k119 + k233 * k142 + k154 * k233 - k172 * k213 + k156 * k237
-                + k233 * k155 - m9 * k231 + k235 * k176 + k236 * k133 - m6 * k238
-                + k237 * k121)
-            + (k239 * k164 - m9 * k230 + k236 * k144 - m10 * k231 - m7 * k238 - m9 * k238
-                - m11 * k231 + k236 * k157 - m7 * k230 + k236 * k131 - k127 * k213
-                + k235 * k146 - m8 * k238 + k236 * k161 + k233 * k175 - k223 * k137)
-            + (-(m12 * k238) - m11 * k230 - m5 * k238 - m10 * k230));
-    rhs[6] = l6
-        * ((-(m10 * k240) - k169 * k221 + k167 * k241 - k236 * k158 - k125 * k236
-            + k130 * k242 + k174 * k243 - k165 * k236 - k221 * k136 - m6 * k244
-            - m7 * k244 - k214 * k127 - k132 * k221 - k173 * k221 - m9 * k244
-            + k242 * k155)
-            + (-(m7 * k240) + k135 * k245 - k177 * k236 - m11 * k244 - m12 * k240
-                - m12 * k244 + k164 * k246 - k214 * k143 - m11 * k247 - m12 * k247
-                + k243 * k150 - m9 * k247 - m6 * k240 - k236 * k178 - k221 * k137
-                + k242 * k154)
-            + (k241 * k176 + k151 * k241 - m10 * k247 - m8 * k244 + k242 * k175
-                - m9 * k240 - k168 * k221 + k242 * k142 - m6 * k247 + k138 * k248
-                + k242 * k119 - m10 * k244 - k236 * k162 - k163 * k236 + k121 * k248
-                - m8 * k247)
-            + (k146 * k241 + k153 * k245 - k160 * k221 - m7 * k247 + k181 * k248
-                - k214 * k115 + k245 * k147 + k152 * k248 - k214 * k166 - k214 * k159
-                - k214 * k170 - k214 * k172 - m11 * k240 + k156 * k248 - m8 * k240));
-    rhs[7] = l7
-        * ((-(k210 * k170) - k210 * k127 - k210 * k166 - k242 * k117 - k226 * k160
-            + k249 * k174 - m12 * k250 - k210 * k115 - k242 * k133 - m7 * k251
-            - k226 * k137 + k252 * k147 - m8 * k253 - m11 * k250 + k254 * k176
-            - k173 * k226)
-            + (-(m9 * k250) + k255 * k138 - m12 * k251 - k163 * k233 - k165 * k233
-                + k256 * k164 - k242 * k179 + k153 * k252 - m10 * k250 - m7 * k250
-                - m12 * k253 - m8 * k250 - m8 * k251 - k242 * k144 + k249 * k150
-                - m7 * k253)
-            + (-(k233 * k158) + k167 * k254 - m11 * k251 - m9 * k253 - k177 * k233
-                - m11 * k253 - k143 * k210 - k226 * k136 - k233 * k162 - k226 * k168
-                + k255 * k181 + k151 * k254 + k255 * k152 + k255 * k121 + k254 * k146
-                + k135 * k252)
-            + (-(k169 * k226) + k255 * k156 - m10 * k251 - k210 * k159 - k125 * k233
-                - k242 * k131 - k242 * k161 - m9 * k251 - m10 * k253));
-    rhs[8] = l8
-        * ((-(k144 * k248) - m9 * k257 - k161 * k248 + k151 * k258 - k169 * k220
-            - k127 * k212 - k125 * k237 - k166 * k212 - m10 * k259 + k260 * k150
-            - m12 * k259 - k130 * k255 + k135 * k261 - m10 * k262 + k146 * k258
-            - k255 * k154)
-            + (k174 * k260 - k237 * k163 - k115 * k212 - k165 * k237 - m9 * k262
-                - k143 * k212 - k173 * k220 - m8 * k259 + k167 * k258 - m8 * k262
-                - k237 * k158 - m12 * k262 - k179 * k248 - k168 * k220 - m10 * k257
-                + k176 * k258)
-            + (-(m12 * k257) - m9 * k259 - k237 * k162 - k255 * k175 - k160 * k220
-                - k159 * k212 - m11 * k259 - k255 * k155 - k131 * k248 - k220 * k137
-                - k255 * k142 + k153 * k261 - m11 * k257 - m11 * k262 - m8 * k257
-                + k261 * k147) + (-(k133 * k248) + k263 * k164));
-    rhs[9] = l9
-        * ((-(m11 * k264) - m12 * k265 - m12 * k266 - k254 * k142 - k241 * k144
-            - k225 * k137 - k235 * k163 - k125 * k235 - m10 * k264 - m12 * k264
-            - m10 * k266 - k166 * k215 - m10 * k265 - k143 * k215 - m9 * k266
-            - k215 * k115)
-            + (-(k241 * k179) - k130 * k254 + k174 * k267 - k235 * k162 - k156 * k258
-                - k258 * k138 + k164 * k268 - k241 * k131 - m9 * k265 + k269 * k147
-                - k225 * k168 - k258 * k181 - k165 * k235 + k135 * k269 + k267 * k150
-                + k153 * k269)
-            + (-(k254 * k155) - k152 * k258 - m11 * k266 - m11 * k265 - k225 * k160
-                - m9 * k264 - k154 * k254 - k173 * k225 - k215 * k159 - k241 * k133));
-    rhs[10] = l10
-        * ((-(k125 * k232) - k168 * k224 - k261 * k138 - k252 * k155 + k164 * k270
-            - m11 * k271 - k232 * k162 - k269 * k176 - m10 * k272 - k146 * k269
-            - k245 * k179 - k154 * k252 - k232 * k163 - k245 * k144 - k261 * k156
-            - k143 * k216)
-            + (k174 * k273 - m10 * k271 + k273 * k150 - k216 * k166 - m12 * k274
-                - k252 * k142 - k173 * k224 - m11 * k272 - m12 * k271 - k151 * k269
-                - m11 * k274 - k216 * k159 - m12 * k272 - k245 * k133 - k224 * k137
-                - k261 * k152) + (-(m10 * k274)));
-    rhs[11] = l11
-        * ((-(k143 * k218) - k249 * k154 - k162 * k234 - m12 * k275 - k146 * k267
-            - k125 * k234 - k243 * k133 - k152 * k260 - k151 * k267 - k227 * k168
-            - m12 * k276 + k164 * k277 - m12 * k278 - k156 * k260 - k227 * k137
-            - k135 * k273)
-            + (-(m11 * k276) - k166 * k218 - m11 * k278 - k243 * k179 - k153 * k273
-                - m11 * k275 - k249 * k142));
-    rhs[12] = -((k206 * k122 + k149 * k277 + k118 * k256 + k228 * k128 + k139 * k194
-        + k124 * k239 + k134 * k270 + k114 * k217 + k145 * k268 + g * k45 + k120 * k263
-        + k116 * k246) * k46);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k18;
+    t_matrix[0][5] = k22;
+    t_matrix[0][6] = k26;
+    t_matrix[0][7] = k30;
+    t_matrix[0][8] = k34;
+    t_matrix[0][9] = k38;
+    t_matrix[0][10] = k42;
+    t_matrix[0][11] = k46;
+    t_matrix[0][12] = k50;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k51;
+    t_matrix[1][3] = k52;
+    t_matrix[1][4] = k53;
+    t_matrix[1][5] = k54;
+    t_matrix[1][6] = k55;
+    t_matrix[1][7] = k56;
+    t_matrix[1][8] = k57;
+    t_matrix[1][9] = k58;
+    t_matrix[1][10] = k59;
+    t_matrix[1][11] = k60;
+    t_matrix[1][12] = k61;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k51;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k62;
+    t_matrix[2][4] = k63;
+    t_matrix[2][5] = k64;
+    t_matrix[2][6] = k65;
+    t_matrix[2][7] = k66;
+    t_matrix[2][8] = k67;
+    t_matrix[2][9] = k68;
+    t_matrix[2][10] = k69;
+    t_matrix[2][11] = k70;
+    t_matrix[2][12] = k71;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k52;
+    t_matrix[3][2] = k62;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k72;
+    t_matrix[3][5] = k73;
+    t_matrix[3][6] = k74;
+    t_matrix[3][7] = k75;
+    t_matrix[3][8] = k76;
+    t_matrix[3][9] = k77;
+    t_matrix[3][10] = k78;
+    t_matrix[3][11] = k79;
+    t_matrix[3][12] = k80;
+    t_matrix[4][0] = k18;
+    t_matrix[4][1] = k53;
+    t_matrix[4][2] = k63;
+    t_matrix[4][3] = k72;
+    t_matrix[4][4] = l4 * k15;
+    t_matrix[4][5] = k81;
+    t_matrix[4][6] = k82;
+    t_matrix[4][7] = k83;
+    t_matrix[4][8] = k84;
+    t_matrix[4][9] = k85;
+    t_matrix[4][10] = k86;
+    t_matrix[4][11] = k87;
+    t_matrix[4][12] = k88;
+    t_matrix[5][0] = k22;
+    t_matrix[5][1] = k54;
+    t_matrix[5][2] = k64;
+    t_matrix[5][3] = k73;
+    t_matrix[5][4] = k81;
+    t_matrix[5][5] = l5 * k19;
+    t_matrix[5][6] = k89;
+    t_matrix[5][7] = k90;
+    t_matrix[5][8] = k91;
+    t_matrix[5][9] = k92;
+    t_matrix[5][10] = k93;
+    t_matrix[5][11] = k94;
+    t_matrix[5][12] = k95;
+    t_matrix[6][0] = k26;
+    t_matrix[6][1] = k55;
+    t_matrix[6][2] = k65;
+    t_matrix[6][3] = k74;
+    t_matrix[6][4] = k82;
+    t_matrix[6][5] = k89;
+    t_matrix[6][6] = l6 * k23;
+    t_matrix[6][7] = k96;
+    t_matrix[6][8] = k97;
+    t_matrix[6][9] = k98;
+    t_matrix[6][10] = k99;
+    t_matrix[6][11] = k100;
+    t_matrix[6][12] = k101;
+    t_matrix[7][0] = k30;
+    t_matrix[7][1] = k56;
+    t_matrix[7][2] = k66;
+    t_matrix[7][3] = k75;
+    t_matrix[7][4] = k83;
+    t_matrix[7][5] = k90;
+    t_matrix[7][6] = k96;
+    t_matrix[7][7] = l7 * k29;
+    t_matrix[7][8] = k102;
+    t_matrix[7][9] = k103;
+    t_matrix[7][10] = k104;
+    t_matrix[7][11] = k105;
+    t_matrix[7][12] = k106;
+    t_matrix[8][0] = k34;
+    t_matrix[8][1] = k57;
+    t_matrix[8][2] = k67;
+    t_matrix[8][3] = k76;
+    t_matrix[8][4] = k84;
+    t_matrix[8][5] = k91;
+    t_matrix[8][6] = k97;
+    t_matrix[8][7] = k102;
+    t_matrix[8][8] = l8 * k31;
+    t_matrix[8][9] = k107;
+    t_matrix[8][10] = k108;
+    t_matrix[8][11] = k109;
+    t_matrix[8][12] = k110;
+    t_matrix[9][0] = k38;
+    t_matrix[9][1] = k58;
+    t_matrix[9][2] = k68;
+    t_matrix[9][3] = k77;
+    t_matrix[9][4] = k85;
+    t_matrix[9][5] = k92;
+    t_matrix[9][6] = k98;
+    t_matrix[9][7] = k103;
+    t_matrix[9][8] = k107;
+    t_matrix[9][9] = l9 * k35;
+    t_matrix[9][10] = k111;
+    t_matrix[9][11] = k112;
+    t_matrix[9][12] = k113;
+    t_matrix[10][0] = k42;
+    t_matrix[10][1] = k59;
+    t_matrix[10][2] = k69;
+    t_matrix[10][3] = k78;
+    t_matrix[10][4] = k86;
+    t_matrix[10][5] = k93;
+    t_matrix[10][6] = k99;
+    t_matrix[10][7] = k104;
+    t_matrix[10][8] = k108;
+    t_matrix[10][9] = k111;
+    t_matrix[10][10] = l10 * k39;
+    t_matrix[10][11] = k114;
+    t_matrix[10][12] = k115;
+    t_matrix[11][0] = k46;
+    t_matrix[11][1] = k60;
+    t_matrix[11][2] = k70;
+    t_matrix[11][3] = k79;
+    t_matrix[11][4] = k87;
+    t_matrix[11][5] = k94;
+    t_matrix[11][6] = k100;
+    t_matrix[11][7] = k105;
+    t_matrix[11][8] = k109;
+    t_matrix[11][9] = k112;
+    t_matrix[11][10] = k114;
+    t_matrix[11][11] = l11 * k45;
+    t_matrix[11][12] = k117;
+    t_matrix[12][0] = k50;
+    t_matrix[12][1] = k61;
+    t_matrix[12][2] = k71;
+    t_matrix[12][3] = k80;
+    t_matrix[12][4] = k88;
+    t_matrix[12][5] = k95;
+    t_matrix[12][6] = k101;
+    t_matrix[12][7] = k106;
+    t_matrix[12][8] = k110;
+    t_matrix[12][9] = k113;
+    t_matrix[12][10] = k115;
+    t_matrix[12][11] = k117;
+    t_matrix[12][12] = l12 * k49;
+    rhs[0] = F + k119 * k41 + k44 * k121 + k33 * k123 + k125 * k28 + k17 * k127
+        + k13 * k129 + k131 * k8 + k48 * k132 + k134 * k25 + k2 * k135 * k1 + k21 * k137
+        + k37 * k139;
+    rhs[1] = l1 * k137 * k140 + l1 * k141 * k121 + l1 * k134 * k142 + l1 * k143 * k127
+        + l1 * k132 * k144 + l1 * k125 * k145 - g * k3 * k1 + l1 * k146 * k123
+        + l1 * k147 * k129 + l1 * k148 * k139 + l1 * k131 * k149 + l1 * k150 * k119;
+    rhs[2] = l2 * k151 * k121 + l2 * k152 * k123 - g * k8 * k6 + l2 * k134 * k153
+        - k6 * k135 * k149 + l2 * k137 * k154 + l2 * k139 * k155 + l2 * k129 * k156
+        + l2 * k157 * k127 + l2 * k125 * k158 + l2 * k159 * k132 + l2 * k160 * k119;
+    rhs[3] = -(k11 * k130 * k156) + l3 * k161 * k123 + l3 * k162 * k139
+        + l3 * k163 * k119 + l3 * k164 * k121 + l3 * k165 * k137 + l3 * k166 * k127
+        + l3 * k167 * k134 - g * k13 * k11 + l3 * k125 * k168 + l3 * k169 * k132
+        - k11 * k135 * k147;
+    rhs[4] = -(k128 * k166 * k15) + l4 * k125 * k170 - g * k17 * k15 - k143 * k15 * k135
+        + l4 * k171 * k139 + l4 * k172 * k121 + l4 * k134 * k173 + l4 * k174 * k137
+        + l4 * k123 * k175 + l4 * k176 * k132 + l4 * k119 * k177 - k157 * k15 * k130;
+    rhs[5] = l5 * k178 * k132 + l5 * k125 * k179 - g * k21 * k19 + l5 * k180 * k119
+        + l5 * k181 * k139 + l5 * k182 * k121 - k183 * k174 * k19 + l5 * k184 * k123
+        - k140 * k135 * k19 + l5 * k134 * k185 - k128 * k165 * k19 - k19 * k130 * k154;
+    rhs[6] = l6 * k186 * k139 - g * k23 * k25 + l6 * k125 * k187 + l6 * k188 * k119
+        - k167 * k23 * k128 - k23 * k153 * k130 - k189 * k23 * k185 + l6 * k190 * k121
+        + l6 * k132 * k191 - k23 * k183 * k173 + l6 * k123 * k192 - k23 * k142 * k135;
+    rhs[7] = l7 * k193 * k121 - k183 * k170 * k29 - k158 * k29 * k130 + l7 * k194 * k119
+        + l7 * k195 * k139 - k187 * k196 * k29 + l7 * k197 * k132 - k168 * k128 * k29
+        + l7 * k198 * k123 - g * k28 * k29 - k145 * k135 * k29 - k189 * k179 * k29;
+    rhs[8] = -(k31 * k146 * k135) - k31 * k183 * k175 - k31 * k128 * k161
+        + l8 * k199 * k119 - k31 * k198 * k200 + l8 * k139 * k201 - k31 * k152 * k130
+        - g * k31 * k33 - k189 * k31 * k184 + l8 * k202 * k132 + l8 * k203 * k121
+        - k31 * k196 * k192;
+    rhs[9] = l9 * k204 * k121 - k196 * k35 * k186 - k35 * k200 * k195 - k183 * k35 * k171
+        - k128 * k162 * k35 - k189 * k181 * k35 - g * k37 * k35 + l9 * k132 * k205
+        + l9 * k206 * k119 - k148 * k35 * k135 - k207 * k35 * k201 - k35 * k130 * k155;
+    rhs[10] = -(k163 * k128 * k39) - k160 * k39 * k130 - k188 * k196 * k39
+        - k189 * k39 * k180 - k39 * k200 * k194 + l10 * k132 * k208 - k39 * k206 * k209
+        - k183 * k39 * k177 + l10 * k210 * k121 - k207 * k199 * k39 - k150 * k39 * k135
+        - g * k39 * k41;
+    rhs[11] = -(k190 * k196 * k45) - k193 * k200 * k45 - k141 * k45 * k135
+        - k210 * k45 * k211 - k189 * k45 * k182 + l11 * k132 * k212 - k128 * k164 * k45
+        - k207 * k45 * k203 - g * k45 * k44 - k172 * k183 * k45 - k45 * k204 * k209
+        - k45 * k151 * k130;
+    rhs[12] = -(k200 * k197 * k49) - k176 * k183 * k49 - k159 * k49 * k130
+        - k120 * k116 * k212 - k208 * k49 * k211 - k189 * k178 * k49 - k209 * k205 * k49
+        - k128 * k169 * k49 - k135 * k144 * k49 - g * k48 * k49 - k196 * k191 * k49
+        - k207 * k202 * k49;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1073,7 +868,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 3443;
+pub const U_DOT_OPS: usize = 2354;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_13`: Planar 13-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 1781 adds, 2390 muls, 14 divs, 13 sincos (4198 total)
+//   u_dot (incl. LDL^T solve): 1053 adds, 1727 muls, 14 divs, 13 sincos (2807 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -249,743 +249,486 @@ pub fn linear_system(
     let g = p[27];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let k3 = -(k0 * k2);
-    let k4 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let k8 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let k27 = -(k24 * k26);
-    let (k28, k29) = ::libm::sincos(q8);
-    let k30 = l8 * (m8 + m9 + m10 + m11 + m12 + m13);
-    let k31 = -(k28 * k30);
-    let k32 = l9 * (m9 + m10 + m11 + m12 + m13);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11 + m12 + m13);
-    let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13);
-    let k43 = -(k40 * k42);
-    let (k44, k45) = ::libm::sincos(q12);
-    let k46 = l12 * (m12 + m13);
-    let k47 = -(k44 * k46);
-    let k48 = m13 * l13;
-    let (k49, k50) = ::libm::sincos(q13);
-    let k51 = -(k48 * k49);
-    let k52 = l1 * k4 * (k6 * k1 + k5 * k0);
-    let k53 = l1 * (k9 * k0 + k10 * k1) * k8;
-    let k54 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k55 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k56 = l1 * k22 * (k20 * k0 + k21 * k1);
-    let k57 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k58 = l1 * (k0 * k28 + k29 * k1) * k30;
-    let k59 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k60 = l1 * (k1 * k37 + k36 * k0) * k38;
-    let k61 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k62 = l1 * k46 * (k45 * k1 + k44 * k0);
-    let k63 = l1 * k48 * (k50 * k1 + k49 * k0);
-    let k64 = l2 * (k10 * k6 + k5 * k9) * k8;
-    let k65 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k66 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k67 = l2 * (k6 * k21 + k20 * k5) * k22;
-    let k68 = l2 * (k6 * k25 + k24 * k5) * k26;
-    let k69 = l2 * (k5 * k28 + k6 * k29) * k30;
-    let k70 = l2 * (k34 * k6 + k5 * k33) * k32;
-    let k71 = l2 * (k6 * k37 + k5 * k36) * k38;
-    let k72 = l2 * (k40 * k5 + k6 * k41) * k42;
-    let k73 = l2 * k46 * (k5 * k44 + k6 * k45);
-    let k74 = l2 * (k49 * k5 + k6 * k50) * k48;
-    let k75 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k76 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k77 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k78 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k79 = l3 * k30 * (k9 * k28 + k10 * k29);
-    let k80 = l3 * k32 * (k9 * k33 + k34 * k10);
-    let k81 = l3 * (k9 * k36 + k10 * k37) * k38;
-    let k82 = l3 * k42 * (k40 * k9 + k10 * k41);
-    let k83 = l3 * k46 * (k9 * k44 + k10 * k45);
-    let k84 = l3 * k48 * (k49 * k9 + k10 * k50);
-    let k85 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k86 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k87 = l4 * k26 * (k25 * k14 + k24 * k13);
-    let k88 = l4 * (k29 * k14 + k13 * k28) * k30;
-    let k89 = l4 * k32 * (k33 * k13 + k34 * k14);
-    let k90 = l4 * (k36 * k13 + k14 * k37) * k38;
-    let k91 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k92 = l4 * k46 * (k45 * k14 + k44 * k13);
-    let k93 = l4 * (k49 * k13 + k50 * k14) * k48;
-    let k94 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k95 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k96 = l5 * (k29 * k18 + k17 * k28) * k30;
-    let k97 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k98 = l5 * (k18 * k37 + k36 * k17) * k38;
-    let k99 = l5 * k42 * (k40 * k17 + k18 * k41);
-    let k100 = l5 * k46 * (k44 * k17 + k18 * k45);
-    let k101 = l5 * k48 * (k18 * k50 + k49 * k17);
-    let k102 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k103 = l6 * (k29 * k21 + k20 * k28) * k30;
-    let k104 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k105 = l6 * (k21 * k37 + k20 * k36) * k38;
-    let k106 = l6 * k42 * (k21 * k41 + k20 * k40);
-    let k107 = l6 * k46 * (k45 * k21 + k20 * k44);
-    let k108 = l6 * (k50 * k21 + k20 * k49) * k48;
-    let k109 = l7 * (k29 * k25 + k24 * k28) * k30;
-    let k110 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k111 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k112 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k113 = l7 * (k24 * k44 + k25 * k45) * k46;
-    let k114 = l7 * k48 * (k24 * k49 + k25 * k50);
-    let k115 = l8 * (k34 * k29 + k33 * k28) * k32;
-    let k116 = l8 * (k29 * k37 + k36 * k28) * k38;
-    let k117 = l8 * k42 * (k40 * k28 + k29 * k41);
-    let k118 = l8 * (k44 * k28 + k29 * k45) * k46;
-    let k119 = l8 * k48 * (k49 * k28 + k29 * k50);
-    let k120 = l9 * (k36 * k33 + k34 * k37) * k38;
-    let k121 = l9 * k42 * (k34 * k41 + k40 * k33);
-    let k122 = l9 * k46 * (k44 * k33 + k34 * k45);
-    let k123 = l9 * k48 * (k34 * k50 + k49 * k33);
-    let k124 = l10 * (k40 * k36 + k41 * k37) * k42;
-    let k125 = l10 * (k44 * k36 + k45 * k37) * k46;
-    let k126 = l10 * k48 * (k50 * k37 + k49 * k36);
-    let k127 = l11 * k46 * (k45 * k41 + k40 * k44);
-    let k128 = l11 * k48 * (k40 * k49 + k50 * k41);
-    let k129 = l12 * k48 * (k49 * k44 + k50 * k45);
-    let k130 = l3 * u3 * u3;
-    let k131 = m9 * k130;
-    let k132 = l6 * u6 * u6;
-    let k133 = m7 * k132;
-    let k134 = u7 * l7 * u7;
-    let k135 = m7 * k134;
-    let k136 = l8 * u8 * u8;
-    let k137 = m8 * k136;
-    let k138 = u2 * l2 * u2;
-    let k139 = k6 * k138;
-    let k140 = l5 * u5 * u5;
-    let k141 = m12 * k140;
-    let k142 = m5 * k140;
-    let k143 = m8 * k130;
-    let k144 = l4 * u4 * u4;
-    let k145 = m4 * k144;
-    let k146 = m9 * k134;
-    let k147 = m9 * k132;
-    let k148 = m13 * k136;
-    let k149 = m6 * k144;
-    let k150 = m12 * k132;
-    let k151 = u10 * l10 * u10;
-    let k152 = m11 * k151;
-    let k153 = m7 * k144;
-    let k154 = m12 * k144;
-    let k155 = m10 * k136;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let (k16, k17) = ::libm::sincos(q4);
+    let k18 = -(k15 * k16);
+    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let (k20, k21) = ::libm::sincos(q5);
+    let k22 = -(k19 * k20);
+    let (k23, k24) = ::libm::sincos(q6);
+    let k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let k26 = -(k23 * k25);
+    let (k27, k28) = ::libm::sincos(q7);
+    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let k30 = -(k27 * k29);
+    let (k31, k32) = ::libm::sincos(q8);
+    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13);
+    let k34 = -(k31 * k33);
+    let k35 = l9 * (m9 + m10 + m11 + m12 + m13);
+    let (k36, k37) = ::libm::sincos(q9);
+    let k38 = -(k35 * k36);
+    let (k39, k40) = ::libm::sincos(q10);
+    let k41 = l10 * (m10 + m11 + m12 + m13);
+    let k42 = -(k39 * k41);
+    let (k43, k44) = ::libm::sincos(q11);
+    let k45 = l11 * (m11 + m12 + m13);
+    let k46 = -(k43 * k45);
+    let (k47, k48) = ::libm::sincos(q12);
+    let k49 = l12 * (m12 + m13);
+    let k50 = -(k47 * k49);
+    let k51 = m13 * l13;
+    let (k52, k53) = ::libm::sincos(q13);
+    let k54 = -(k51 * k52);
+    let k55 = l1 * k6 * (k8 * k1 + k7 * k0);
+    let k56 = l1 * (k12 * k0 + k13 * k1) * k11;
+    let k57 = l1 * k15 * (k17 * k1 + k0 * k16);
+    let k58 = l1 * k19 * (k21 * k1 + k0 * k20);
+    let k59 = l1 * k25 * (k23 * k0 + k24 * k1);
+    let k60 = l1 * (k27 * k0 + k28 * k1) * k29;
+    let k61 = l1 * (k0 * k31 + k32 * k1) * k33;
+    let k62 = l1 * k35 * (k0 * k36 + k37 * k1);
+    let k63 = l1 * (k1 * k40 + k39 * k0) * k41;
+    let k64 = l1 * (k43 * k0 + k44 * k1) * k45;
+    let k65 = l1 * k49 * (k48 * k1 + k47 * k0);
+    let k66 = l1 * k51 * (k53 * k1 + k52 * k0);
+    let k67 = l2 * (k13 * k8 + k7 * k12) * k11;
+    let k68 = l2 * k15 * (k7 * k16 + k8 * k17);
+    let k69 = l2 * (k8 * k21 + k7 * k20) * k19;
+    let k70 = l2 * (k8 * k24 + k23 * k7) * k25;
+    let k71 = l2 * (k8 * k28 + k27 * k7) * k29;
+    let k72 = l2 * (k7 * k31 + k8 * k32) * k33;
+    let k73 = l2 * (k37 * k8 + k7 * k36) * k35;
+    let k74 = l2 * (k8 * k40 + k7 * k39) * k41;
+    let k75 = l2 * (k43 * k7 + k8 * k44) * k45;
+    let k76 = l2 * k49 * (k7 * k47 + k8 * k48);
+    let k77 = l2 * (k52 * k7 + k8 * k53) * k51;
+    let k78 = l3 * (k13 * k17 + k12 * k16) * k15;
+    let k79 = l3 * k19 * (k12 * k20 + k13 * k21);
+    let k80 = l3 * k25 * (k23 * k12 + k13 * k24);
+    let k81 = l3 * (k27 * k12 + k13 * k28) * k29;
+    let k82 = l3 * k33 * (k12 * k31 + k13 * k32);
+    let k83 = l3 * k35 * (k12 * k36 + k37 * k13);
+    let k84 = l3 * (k12 * k39 + k13 * k40) * k41;
+    let k85 = l3 * k45 * (k43 * k12 + k13 * k44);
+    let k86 = l3 * k49 * (k12 * k47 + k13 * k48);
+    let k87 = l3 * k51 * (k52 * k12 + k13 * k53);
+    let k88 = l4 * (k21 * k17 + k16 * k20) * k19;
+    let k89 = l4 * k25 * (k23 * k16 + k24 * k17);
+    let k90 = l4 * k29 * (k28 * k17 + k27 * k16);
+    let k91 = l4 * (k32 * k17 + k16 * k31) * k33;
+    let k92 = l4 * k35 * (k36 * k16 + k37 * k17);
+    let k93 = l4 * (k39 * k16 + k17 * k40) * k41;
+    let k94 = l4 * (k43 * k16 + k17 * k44) * k45;
+    let k95 = l4 * k49 * (k48 * k17 + k47 * k16);
+    let k96 = l4 * (k52 * k16 + k53 * k17) * k51;
+    let k97 = l5 * k25 * (k23 * k20 + k21 * k24);
+    let k98 = l5 * k29 * (k28 * k21 + k27 * k20);
+    let k99 = l5 * (k32 * k21 + k20 * k31) * k33;
+    let k100 = l5 * k35 * (k36 * k20 + k37 * k21);
+    let k101 = l5 * (k21 * k40 + k39 * k20) * k41;
+    let k102 = l5 * k45 * (k43 * k20 + k21 * k44);
+    let k103 = l5 * k49 * (k47 * k20 + k21 * k48);
+    let k104 = l5 * k51 * (k21 * k53 + k52 * k20);
+    let k105 = l6 * (k23 * k27 + k28 * k24) * k29;
+    let k106 = l6 * (k32 * k24 + k23 * k31) * k33;
+    let k107 = l6 * k35 * (k37 * k24 + k23 * k36);
+    let k108 = l6 * (k24 * k40 + k23 * k39) * k41;
+    let k109 = l6 * k45 * (k24 * k44 + k23 * k43);
+    let k110 = l6 * k49 * (k48 * k24 + k23 * k47);
+    let k111 = l6 * (k53 * k24 + k23 * k52) * k51;
+    let k112 = l7 * (k32 * k28 + k27 * k31) * k33;
+    let k113 = l7 * k35 * (k27 * k36 + k37 * k28);
+    let k114 = l7 * (k27 * k39 + k28 * k40) * k41;
+    let k115 = l7 * (k43 * k27 + k28 * k44) * k45;
+    let k116 = l7 * (k27 * k47 + k28 * k48) * k49;
+    let k117 = l7 * k51 * (k27 * k52 + k28 * k53);
+    let k118 = l8 * (k37 * k32 + k36 * k31) * k35;
+    let k119 = l8 * (k32 * k40 + k39 * k31) * k41;
+    let k120 = l8 * k45 * (k43 * k31 + k32 * k44);
+    let k121 = l8 * (k47 * k31 + k32 * k48) * k49;
+    let k122 = l8 * k51 * (k52 * k31 + k32 * k53);
+    let k123 = l9 * (k39 * k36 + k37 * k40) * k41;
+    let k124 = l9 * k45 * (k37 * k44 + k43 * k36);
+    let k125 = l9 * k49 * (k47 * k36 + k37 * k48);
+    let k126 = l9 * k51 * (k37 * k53 + k52 * k36);
+    let k127 = l10 * (k43 * k39 + k44 * k40) * k45;
+    let k128 = l10 * (k47 * k39 + k48 * k40) * k49;
+    let k129 = l10 * k51 * (k53 * k40 + k52 * k39);
+    let k130 = l11 * k49 * (k48 * k44 + k43 * k47);
+    let k131 = l11 * k51 * (k43 * k52 + k53 * k44);
+    let k132 = l12 * k51 * (k52 * k47 + k53 * k48);
+    let k133 = u6 * u6;
+    let k134 = k25 * k133;
+    let k135 = l3 * u3 * u3;
+    let k136 = k135 * k10;
+    let k137 = u4 * u4;
+    let k138 = k15 * k137;
+    let k139 = u2 * l2 * u2;
+    let k140 = k139 * k5;
+    let k141 = u8 * u8;
+    let k142 = k141 * k33;
+    let k143 = u5 * u5;
+    let k144 = k19 * k143;
+    let k145 = u12 * u12;
+    let k146 = k49 * k145;
+    let k147 = u9 * u9;
+    let k148 = k35 * k147;
+    let k149 = u10 * u10;
+    let k150 = k149 * k41;
+    let k151 = u7 * u7;
+    let k152 = k151 * k29;
+    let k153 = u11 * u11;
+    let k154 = k153 * k45;
+    let k155 = u13 * u13 * k51;
     let k156 = l1 * u1 * u1;
-    let k157 = k156 * k1;
-    let k158 = m5 * k130;
-    let k159 = m12 * k134;
-    let k160 = m11 * k130;
-    let k161 = m10 * k132;
-    let k162 = l9 * u9 * u9;
-    let k163 = m12 * k162;
-    let k164 = m13 * k144;
-    let k165 = m13 * k151;
-    let k166 = m10 * k151;
-    let k167 = m3 * k130;
-    let k168 = u11 * l11 * u11;
-    let k169 = m12 * k168;
-    let k170 = m13 * k130;
-    let k171 = m13 * k162;
-    let k172 = m11 * k162;
-    let k173 = m12 * k136;
-    let k174 = m12 * k151;
-    let k175 = m11 * k134;
-    let k176 = m10 * k134;
-    let k177 = m11 * k136;
-    let k178 = m6 * k132;
-    let k179 = m8 * k140;
-    let k180 = m10 * k130;
-    let k181 = m9 * k144;
-    let k182 = m8 * k132;
-    let k183 = m11 * k140;
-    let k184 = m10 * k140;
-    let k185 = m9 * k140;
-    let k186 = m13 * k134;
-    let k187 = m12 * k130;
-    let k188 = m9 * k162;
-    let k189 = m13 * k168;
-    let k190 = m11 * k144;
-    let k191 = m8 * k144;
-    let k192 = m7 * k130;
-    let k193 = m4 * k130;
-    let k194 = m6 * k130;
-    let k195 = m10 * k144;
-    let k196 = m11 * k168;
-    let k197 = m8 * k134;
-    let k198 = m10 * k162;
-    let k199 = m7 * k140;
-    let k200 = m13 * k140;
-    let k201 = m6 * k140;
-    let k202 = m13 * k132;
-    let k203 = m11 * k132;
-    let k204 = u12 * l12 * u12;
-    let k205 = m12 * k204;
-    let k206 = u13 * u13 * k48;
-    let k207 = m5 * k144;
-    let k208 = m9 * k136;
-    let k209 = m13 * k204;
-    let k210 = -(k10 * k0) + k9 * k1;
-    let k211 = g * k1;
-    let k212 = -(k25 * k0) + k24 * k1;
-    let k213 = k44 * k1 - k45 * k0;
-    let k214 = -(k21 * k0) + k20 * k1;
-    let k215 = k33 * k1 - k34 * k0;
-    let k216 = k5 * k1 - k6 * k0;
-    let k217 = k216 * k138;
-    let k218 = -(k29 * k0) + k28 * k1;
-    let k219 = -(k18 * k0) + k17 * k1;
-    let k220 = k13 * k1 - k14 * k0;
-    let k221 = k36 * k1 - k0 * k37;
-    let k222 = -(k0 * k41) + k40 * k1;
-    let k223 = k49 * k1 - k50 * k0;
-    let k224 = k156 * k216;
-    let k225 = -(k5 * k41) + k6 * k40;
-    let k226 = g * k6;
-    let k227 = k6 * k33 - k34 * k5;
-    let k228 = -(k5 * k21) + k6 * k20;
-    let k229 = k6 * k13 - k5 * k14;
-    let k230 = -(k10 * k5) + k6 * k9;
-    let k231 = k6 * k24 - k25 * k5;
-    let k232 = -(k29 * k5) + k6 * k28;
-    let k233 = -(k5 * k37) + k6 * k36;
-    let k234 = -(k5 * k18) + k6 * k17;
-    let k235 = -(k5 * k50) + k6 * k49;
-    let k236 = -(k5 * k45) + k6 * k44;
-    let k237 = k10 * k13 - k9 * k14;
-    let k238 = k138 * k230;
-    let k239 = g * k10;
-    let k240 = k10 * k24 - k25 * k9;
-    let k241 = k156 * k210;
-    let k242 = k10 * k28 - k29 * k9;
-    let k243 = k10 * k17 - k18 * k9;
-    let k244 = k10 * k20 - k9 * k21;
-    let k245 = -(k9 * k45) + k10 * k44;
-    let k246 = k10 * k33 - k34 * k9;
-    let k247 = -(k9 * k37) + k10 * k36;
-    let k248 = -(k50 * k9) + k10 * k49;
-    let k249 = k10 * k40 - k9 * k41;
-    let k250 = g * k14;
-    let k251 = k14 * k28 - k29 * k13;
-    let k252 = k20 * k14 - k21 * k13;
-    let k253 = k229 * k138;
-    let k254 = -(k13 * k41) + k40 * k14;
-    let k255 = -(k18 * k13) + k14 * k17;
-    let k256 = k220 * k156;
-    let k257 = -(k13 * k37) + k14 * k36;
-    let k258 = k14 * k33 - k34 * k13;
-    let k259 = -(k25 * k13) + k24 * k14;
-    let k260 = -(k45 * k13) + k44 * k14;
-    let k261 = k49 * k14 - k50 * k13;
-    let k262 = g * k18;
-    let k263 = k219 * k156;
-    let k264 = k18 * k36 - k17 * k37;
-    let k265 = k18 * k44 - k45 * k17;
-    let k266 = -(k25 * k17) + k24 * k18;
-    let k267 = k18 * k33 - k34 * k17;
-    let k268 = -(k41 * k17) + k40 * k18;
-    let k269 = -(k21 * k17) + k20 * k18;
-    let k270 = -(k29 * k17) + k18 * k28;
-    let k271 = k138 * k234;
-    let k272 = -(k50 * k17) + k49 * k18;
-    let k273 = k214 * k156;
-    let k274 = -(k20 * k50) + k49 * k21;
-    let k275 = -(k34 * k20) + k21 * k33;
-    let k276 = -(k20 * k25) + k24 * k21;
-    let k277 = -(k20 * k41) + k40 * k21;
-    let k278 = k228 * k138;
-    let k279 = -(k20 * k37) + k21 * k36;
-    let k280 = k21 * k28 - k29 * k20;
-    let k281 = g * k21;
-    let k282 = k21 * k44 - k20 * k45;
-    let k283 = -(k24 * k37) + k25 * k36;
-    let k284 = k231 * k138;
-    let k285 = k40 * k25 - k24 * k41;
-    let k286 = g * k25;
-    let k287 = k49 * k25 - k24 * k50;
-    let k288 = k212 * k156;
-    let k289 = -(k24 * k45) + k25 * k44;
-    let k290 = -(k34 * k24) + k25 * k33;
-    let k291 = k25 * k28 - k29 * k24;
-    let k292 = g * k29;
-    let k293 = -(k34 * k28) + k29 * k33;
-    let k294 = k218 * k156;
-    let k295 = -(k41 * k28) + k29 * k40;
-    let k296 = k29 * k36 - k28 * k37;
-    let k297 = k232 * k138;
-    let k298 = -(k50 * k28) + k29 * k49;
-    let k299 = -(k45 * k28) + k29 * k44;
-    let k300 = k138 * k227;
-    let k301 = g * k34;
-    let k302 = k215 * k156;
-    let k303 = k34 * k44 - k45 * k33;
-    let k304 = -(k33 * k41) + k34 * k40;
-    let k305 = -(k33 * k37) + k34 * k36;
-    let k306 = -(k50 * k33) + k34 * k49;
-    let k307 = g * k37;
-    let k308 = -(k45 * k36) + k44 * k37;
-    let k309 = k221 * k156;
-    let k310 = -(k36 * k41) + k40 * k37;
-    let k311 = k233 * k138;
-    let k312 = -(k50 * k36) + k49 * k37;
-    let k313 = k44 * k41 - k40 * k45;
-    let k314 = g * k41;
-    let k315 = k49 * k41 - k40 * k50;
-    let k316 = k222 * k156;
-    let k317 = k225 * k138;
-    let k318 = k156 * k213;
-    let k319 = g * k45;
-    let k320 = k236 * k138;
-    let k321 = -(k50 * k44) + k49 * k45;
+    let k157 = k52 * k1 - k53 * k0;
+    let k158 = -(k24 * k0) + k23 * k1;
+    let k159 = k36 * k1 - k37 * k0;
+    let k160 = k16 * k1 - k17 * k0;
+    let k161 = -(k13 * k0) + k12 * k1;
+    let k162 = -(k0 * k44) + k43 * k1;
+    let k163 = k47 * k1 - k48 * k0;
+    let k164 = -(k28 * k0) + k27 * k1;
+    let k165 = k7 * k1 - k8 * k0;
+    let k166 = -(k32 * k0) + k31 * k1;
+    let k167 = -(k21 * k0) + k20 * k1;
+    let k168 = k39 * k1 - k0 * k40;
+    let k169 = k8 * k16 - k7 * k17;
+    let k170 = -(k13 * k7) + k8 * k12;
+    let k171 = -(k7 * k24) + k8 * k23;
+    let k172 = -(k32 * k7) + k8 * k31;
+    let k173 = -(k7 * k48) + k8 * k47;
+    let k174 = -(k7 * k44) + k8 * k43;
+    let k175 = -(k7 * k21) + k8 * k20;
+    let k176 = -(k7 * k53) + k8 * k52;
+    let k177 = k8 * k27 - k28 * k7;
+    let k178 = k8 * k36 - k37 * k7;
+    let k179 = -(k7 * k40) + k8 * k39;
+    let k180 = k13 * k31 - k32 * k12;
+    let k181 = k13 * k43 - k12 * k44;
+    let k182 = k13 * k23 - k12 * k24;
+    let k183 = k13 * k16 - k12 * k17;
+    let k184 = k13 * k20 - k21 * k12;
+    let k185 = -(k12 * k48) + k13 * k47;
+    let k186 = k13 * k27 - k28 * k12;
+    let k187 = k13 * k36 - k37 * k12;
+    let k188 = -(k12 * k40) + k13 * k39;
+    let k189 = -(k53 * k12) + k13 * k52;
+    let k190 = -(k16 * k44) + k43 * k17;
+    let k191 = -(k28 * k16) + k27 * k17;
+    let k192 = -(k48 * k16) + k47 * k17;
+    let k193 = k23 * k17 - k24 * k16;
+    let k194 = k52 * k17 - k53 * k16;
+    let k195 = k17 * k31 - k32 * k16;
+    let k196 = -(k16 * k40) + k17 * k39;
+    let k197 = -(k21 * k16) + k17 * k20;
+    let k198 = k17 * k36 - k37 * k16;
+    let k199 = -(k32 * k20) + k21 * k31;
+    let k200 = l4 * k137;
+    let k201 = -(k53 * k20) + k52 * k21;
+    let k202 = k21 * k47 - k48 * k20;
+    let k203 = k21 * k39 - k20 * k40;
+    let k204 = -(k28 * k20) + k27 * k21;
+    let k205 = k21 * k36 - k37 * k20;
+    let k206 = -(k44 * k20) + k43 * k21;
+    let k207 = -(k24 * k20) + k23 * k21;
+    let k208 = -(k23 * k40) + k24 * k39;
+    let k209 = -(k37 * k23) + k24 * k36;
+    let k210 = k24 * k31 - k32 * k23;
+    let k211 = l5 * k143;
+    let k212 = k24 * k47 - k23 * k48;
+    let k213 = -(k23 * k28) + k27 * k24;
+    let k214 = -(k23 * k44) + k43 * k24;
+    let k215 = -(k23 * k53) + k52 * k24;
+    let k216 = k43 * k28 - k27 * k44;
+    let k217 = k52 * k28 - k27 * k53;
+    let k218 = k28 * k31 - k32 * k27;
+    let k219 = -(k37 * k27) + k28 * k36;
+    let k220 = -(k27 * k40) + k28 * k39;
+    let k221 = l6 * k133;
+    let k222 = -(k27 * k48) + k28 * k47;
+    let k223 = -(k48 * k31) + k32 * k47;
+    let k224 = -(k53 * k31) + k32 * k52;
+    let k225 = l7 * k151;
+    let k226 = -(k37 * k31) + k32 * k36;
+    let k227 = k32 * k39 - k31 * k40;
+    let k228 = -(k44 * k31) + k32 * k43;
+    let k229 = k37 * k47 - k48 * k36;
+    let k230 = -(k36 * k44) + k37 * k43;
+    let k231 = l8 * k141;
+    let k232 = -(k36 * k40) + k37 * k39;
+    let k233 = -(k53 * k36) + k37 * k52;
+    let k234 = l9 * k147;
+    let k235 = -(k39 * k44) + k43 * k40;
+    let k236 = -(k48 * k39) + k47 * k40;
+    let k237 = -(k53 * k39) + k52 * k40;
+    let k238 = l11 * (k52 * k44 - k43 * k53);
+    let k239 = l10 * k149;
+    let k240 = l11 * (k47 * k44 - k43 * k48);
+    let k241 = l12 * (-(k53 * k47) + k52 * k48);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k52;
-    t_matrix[1][3] = k53;
-    t_matrix[1][4] = k54;
-    t_matrix[1][5] = k55;
-    t_matrix[1][6] = k56;
-    t_matrix[1][7] = k57;
-    t_matrix[1][8] = k58;
-    t_matrix[1][9] = k59;
-    t_matrix[1][10] = k60;
-    t_matrix[1][11] = k61;
-    t_matrix[1][12] = k62;
-    t_matrix[1][13] = k63;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k52;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k64;
-    t_matrix[2][4] = k65;
-    t_matrix[2][5] = k66;
-    t_matrix[2][6] = k67;
-    t_matrix[2][7] = k68;
-    t_matrix[2][8] = k69;
-    t_matrix[2][9] = k70;
-    t_matrix[2][10] = k71;
-    t_matrix[2][11] = k72;
-    t_matrix[2][12] = k73;
-    t_matrix[2][13] = k74;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k53;
-    t_matrix[3][2] = k64;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k75;
-    t_matrix[3][5] = k76;
-    t_matrix[3][6] = k77;
-    t_matrix[3][7] = k78;
-    t_matrix[3][8] = k79;
-    t_matrix[3][9] = k80;
-    t_matrix[3][10] = k81;
-    t_matrix[3][11] = k82;
-    t_matrix[3][12] = k83;
-    t_matrix[3][13] = k84;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k54;
-    t_matrix[4][2] = k65;
-    t_matrix[4][3] = k75;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k85;
-    t_matrix[4][6] = k86;
-    t_matrix[4][7] = k87;
-    t_matrix[4][8] = k88;
-    t_matrix[4][9] = k89;
-    t_matrix[4][10] = k90;
-    t_matrix[4][11] = k91;
-    t_matrix[4][12] = k92;
-    t_matrix[4][13] = k93;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k55;
-    t_matrix[5][2] = k66;
-    t_matrix[5][3] = k76;
-    t_matrix[5][4] = k85;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k94;
-    t_matrix[5][7] = k95;
-    t_matrix[5][8] = k96;
-    t_matrix[5][9] = k97;
-    t_matrix[5][10] = k98;
-    t_matrix[5][11] = k99;
-    t_matrix[5][12] = k100;
-    t_matrix[5][13] = k101;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k56;
-    t_matrix[6][2] = k67;
-    t_matrix[6][3] = k77;
-    t_matrix[6][4] = k86;
-    t_matrix[6][5] = k94;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k102;
-    t_matrix[6][8] = k103;
-    t_matrix[6][9] = k104;
-    t_matrix[6][10] = k105;
-    t_matrix[6][11] = k106;
-    t_matrix[6][12] = k107;
-    t_matrix[6][13] = k108;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k57;
-    t_matrix[7][2] = k68;
-    t_matrix[7][3] = k78;
-    t_matrix[7][4] = k87;
-    t_matrix[7][5] = k95;
-    t_matrix[7][6] = k102;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k109;
-    t_matrix[7][9] = k110;
-    t_matrix[7][10] = k111;
-    t_matrix[7][11] = k112;
-    t_matrix[7][12] = k113;
-    t_matrix[7][13] = k114;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k58;
-    t_matrix[8][2] = k69;
-    t_matrix[8][3] = k79;
-    t_matrix[8][4] = k88;
-    t_matrix[8][5] = k96;
-    t_matrix[8][6] = k103;
-    t_matrix[8][7] = k109;
-    t_matrix[8][8] = l8 * k30;
-    t_matrix[8][9] = k115;
-    t_matrix[8][10] = k116;
-    t_matrix[8][11] = k117;
-    t_matrix[8][12] = k118;
-    t_matrix[8][13] = k119;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k59;
-    t_matrix[9][2] = k70;
-    t_matrix[9][3] = k80;
-    t_matrix[9][4] = k89;
-    t_matrix[9][5] = k97;
-    t_matrix[9][6] = k104;
-    t_matrix[9][7] = k110;
-    t_matrix[9][8] = k115;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k120;
-    t_matrix[9][11] = k121;
-    t_matrix[9][12] = k122;
-    t_matrix[9][13] = k123;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k60;
-    t_matrix[10][2] = k71;
-    t_matrix[10][3] = k81;
-    t_matrix[10][4] = k90;
-    t_matrix[10][5] = k98;
-    t_matrix[10][6] = k105;
-    t_matrix[10][7] = k111;
-    t_matrix[10][8] = k116;
-    t_matrix[10][9] = k120;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k124;
-    t_matrix[10][12] = k125;
-    t_matrix[10][13] = k126;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k61;
-    t_matrix[11][2] = k72;
-    t_matrix[11][3] = k82;
-    t_matrix[11][4] = k91;
-    t_matrix[11][5] = k99;
-    t_matrix[11][6] = k106;
-    t_matrix[11][7] = k112;
-    t_matrix[11][8] = k117;
-    t_matrix[11][9] = k121;
-    t_matrix[11][10] = k124;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k127;
-    t_matrix[11][13] = k128;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k62;
-    t_matrix[12][2] = k73;
-    t_matrix[12][3] = k83;
-    t_matrix[12][4] = k92;
-    t_matrix[12][5] = k100;
-    t_matrix[12][6] = k107;
-    t_matrix[12][7] = k113;
-    t_matrix[12][8] = k118;
-    t_matrix[12][9] = k122;
-    t_matrix[12][10] = k125;
-    t_matrix[12][11] = k127;
-    t_matrix[12][12] = l12 * k46;
-    t_matrix[12][13] = k129;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k63;
-    t_matrix[13][2] = k74;
-    t_matrix[13][3] = k84;
-    t_matrix[13][4] = k93;
-    t_matrix[13][5] = k101;
-    t_matrix[13][6] = k108;
-    t_matrix[13][7] = k114;
-    t_matrix[13][8] = k119;
-    t_matrix[13][9] = k123;
-    t_matrix[13][10] = k126;
-    t_matrix[13][11] = k128;
-    t_matrix[13][12] = k129;
-    t_matrix[13][13] = l13 * k48;
-    rhs[0] = (F + k10 * k131 + k21 * k133 + k25 * k135 + k29 * k137 + m4 * k139
-        + k141 * k18 + k18 * k142 + k10 * k143 + k14 * k145 + k146 * k25 + k21 * k147
-        + k29 * k148 + k149 * k14 + k21 * k150 + k152 * k37)
-        + (k14 * k153 + m12 * k139 + k14 * k154 + k29 * k155 + m11 * k157 + k158 * k10
-            + m8 * k157 + k25 * k159 + k10 * k160 + m13 * k157 + k21 * k161 + k34 * k163
-            + m4 * k157 + m6 * k157 + k164 * k14 + k165 * k37)
-        + (k166 * k37 + k10 * k167 + k169 * k41 + k10 * k170 + k34 * k171 + m3 * k157
-            + k34 * k172 + k29 * k173 + k174 * k37 + m9 * k157 + k175 * k25 + k25 * k176
-            + k29 * k177 + m1 * k157 + k21 * k178 + k18 * k179)
-        + (k10 * k180 + k14 * k181 + k21 * k182 + k18 * k183 + k18 * k184 + m3 * k139
-            + k185 * k18 + m10 * k157 + k186 * k25 + m12 * k157 + m7 * k157 + m11 * k139
-            + m5 * k157 + k10 * k187 + k34 * k188 + m5 * k139)
-        + (k41 * k189 + k14 * k190 + k191 * k14 + k10 * k192 + m6 * k139 + k10 * k193
-            + m2 * k139 + m8 * k139 + k10 * k194 + k195 * k14 + m13 * k139 + k196 * k41
-            + k25 * k197 + k34 * k198 + k199 * k18 + k18 * k200)
-        + (k18 * k201 + m2 * k157 + k21 * k202 + k21 * k203 + k45 * k205 + k206 * k50
-            + m9 * k139 + k207 * k14 + m7 * k139 + k29 * k208 + m10 * k139 + k209 * k45);
-    rhs[1] = l1
-        * ((k180 * k210 - m11 * k211 + k212 * k159 + k175 * k212 + k205 * k213
-            + k214 * k147 - m5 * k211 + k215 * k171 + k212 * k197 + k193 * k210
-            + k212 * k176 - m10 * k211 + k187 * k210 + m9 * k217 - m3 * k211
-            + k218 * k208)
-            + (k215 * k188 - m7 * k211 + k199 * k219 + k141 * k219 + k220 * k191
-                + k143 * k210 + k214 * k203 + k220 * k164 + k200 * k219 + m3 * k217
-                - m1 * k211 + k152 * k221 + k183 * k219 + k220 * k181 + k192 * k210
-                + k214 * k202)
-            + (k215 * k198 - m13 * k211 + k218 * k137 + k220 * k145 + m4 * k217
-                + m12 * k217 + k222 * k169 + k142 * k219 + k194 * k210 + m7 * k217
-                + k220 * k149 + k220 * k195 + k131 * k210 + m5 * k217 + m10 * k217
-                + k214 * k133)
-            + (k220 * k190 + k173 * k218 + k221 * k165 + k221 * k166 + k185 * k219
-                + k220 * k207 - m12 * k211 + k212 * k135 + m6 * k217 + k219 * k179
-                + k186 * k212 + k223 * k206 + m13 * k217 + k177 * k218 + k148 * k218
-                + k215 * k172)
-            + (k220 * k153 + k215 * k163 - m4 * k211 + k170 * k210 + k214 * k161
-                - m8 * k211 + m2 * k217 + k218 * k155 + k196 * k222 + k174 * k221
-                + k160 * k210 - m6 * k211 - m2 * k211 + k214 * k182 + k209 * k213
-                + k146 * k212)
-            + (k158 * k210 + k222 * k189 + m8 * k217 + k219 * k201 + k214 * k178
-                + k220 * k154 + k214 * k150 + k184 * k219 + m11 * k217 - m9 * k211
-                + k167 * k210));
-    rhs[2] = l2
-        * ((-(m7 * k224) + k169 * k225 - m3 * k226 + k227 * k171 - m4 * k224
-            + k228 * k161 - m8 * k224 + k149 * k229 + k228 * k202 + k229 * k145
-            - m9 * k224 + k143 * k230 + k175 * k231 - m2 * k224 + k229 * k154
-            - m10 * k226)
-            + (-(m3 * k224) - m10 * k224 - m13 * k226 + k228 * k133 + k180 * k230
-                + k146 * k231 + k228 * k178 + k228 * k147 + k228 * k182 + k232 * k173
-                + k229 * k190 - m12 * k226 - m2 * k226 - m7 * k226 + k225 * k189
-                + k233 * k166)
-            + (k193 * k230 + k164 * k229 + k184 * k234 + k142 * k234 + k196 * k225
-                + k183 * k234 + k192 * k230 + k207 * k229 + k163 * k227 + k228 * k203
-                + k199 * k234 + k191 * k229 + k197 * k231 + k141 * k234 - m4 * k226
-                + k170 * k230)
-            + (-(m12 * k224) + k228 * k150 + k181 * k229 + k200 * k234 + k195 * k229
-                + k188 * k227 + k152 * k233 + k186 * k231 - m5 * k226 + k206 * k235
-                - m11 * k226 - m13 * k224 + k232 * k177 - m6 * k224 + k158 * k230
-                + k135 * k231)
-            + (k232 * k208 + k209 * k236 + k172 * k227 + k187 * k230 + k185 * k234
-                + k194 * k230 + k232 * k148 + k232 * k155 - m5 * k224 + k159 * k231
-                + k176 * k231 - m8 * k226 + k229 * k153 + k179 * k234 - m11 * k224
-                + k174 * k233)
-            + (k167 * k230 - m6 * k226 + k160 * k230 + k198 * k227 + k232 * k137
-                + k131 * k230 + k233 * k165 + k236 * k205 - m9 * k226 + k201 * k234));
-    rhs[3] = l3
-        * ((k191 * k237 - m10 * k238 - m11 * k239 + k240 * k197 - m7 * k238 + k149 * k237
-            - m4 * k241 + k242 * k208 - m8 * k241 + k243 * k183 + k173 * k242
-            + k244 * k203 + k195 * k237 + k245 * k209 - m10 * k241 - m12 * k239)
-            + (k244 * k161 + k185 * k243 + k244 * k133 + k237 * k154 + k184 * k243
-                + k188 * k246 + k174 * k247 - m5 * k238 - m7 * k241 + k237 * k181
-                + k246 * k172 + k152 * k247 - m12 * k238 - m6 * k238 + k246 * k163
-                + k248 * k206)
-            + (k244 * k147 + k240 * k159 + k246 * k171 - m6 * k239 + k142 * k243
-                + k249 * k189 + k249 * k169 + k243 * k179 + k148 * k242 - m4 * k238
-                - m4 * k239 + k244 * k182 + k186 * k240 + k247 * k166 + k244 * k202
-                - m11 * k241)
-            + (-(m8 * k239) - m9 * k238 - m5 * k239 + k237 * k145 + k240 * k175
-                + k146 * k240 + k237 * k190 - m7 * k239 + k243 * k200 - m10 * k239
-                + k242 * k137 + k240 * k135 + k199 * k243 + k177 * k242 + k242 * k155
-                - m13 * k239)
-            + (k196 * k249 + k245 * k205 - m9 * k241 - m3 * k239 + k244 * k150
-                - m3 * k238 - m3 * k241 + k246 * k198 + k207 * k237 + k240 * k176
-                - m13 * k241 + k141 * k243 + k164 * k237 + k243 * k201 - m9 * k239
-                - m12 * k241)
-            + (k237 * k153 + k244 * k178 - m11 * k238 - m6 * k241 + k247 * k165
-                - m8 * k238 - m5 * k241 - m13 * k238));
-    rhs[4] = l4
-        * ((-(k158 * k237) - m8 * k250 - k170 * k237 - m12 * k250 + k251 * k155
-            + k252 * k133 - m12 * k253 + k254 * k189 + k199 * k255 - k194 * k237
-            - m13 * k256 + k255 * k179 - k187 * k237 + k257 * k166 - m10 * k253
-            + k252 * k178)
-            + (-(m9 * k250) + k141 * k255 - m13 * k253 - k237 * k180 + k258 * k198
-                + k252 * k161 + k148 * k251 - k160 * k237 + k188 * k258 + k146 * k259
-                + k173 * k251 + k252 * k147 + k186 * k259 + k254 * k196 + k255 * k183
-                - m8 * k253)
-            + (k252 * k150 - k193 * k237 + k258 * k171 + k252 * k182 + k174 * k257
-                + k152 * k257 - m6 * k253 + k252 * k203 - m5 * k250 - m4 * k253
-                + k165 * k257 - m5 * k253 - k237 * k131 + k251 * k208 + k255 * k200
-                - m8 * k256)
-            + (k260 * k205 - m6 * k256 - m11 * k250 - m10 * k256 + k185 * k255
-                + k177 * k251 + k255 * k142 + k172 * k258 - m9 * k253 + k259 * k135
-                + k258 * k163 - m6 * k250 + k259 * k176 - m5 * k256 - m7 * k253
-                + k261 * k206)
-            + (-(m7 * k250) + k175 * k259 - m11 * k256 + k137 * k251 - m11 * k253
-                - m4 * k256 - m7 * k256 + k255 * k184 - m13 * k250 - m12 * k256
-                + k252 * k202 - k143 * k237 + k260 * k209 + k259 * k197 + k259 * k159
-                - m4 * k250)
-            + (k254 * k169 - k237 * k192 - m10 * k250 - m9 * k256 + k255 * k201));
-    rhs[5] = l5
-        * ((-(m5 * k262) - k255 * k181 - k255 * k195 - k243 * k192 - m12 * k263
-            - k170 * k243 + k174 * k264 + k265 * k205 + k152 * k264 + k146 * k266
-            - m6 * k262 + k267 * k171 - k160 * k243 - k255 * k190 - k255 * k164
-            + k186 * k266)
-            + (k196 * k268 - k255 * k207 + k264 * k165 + k267 * k172 - m8 * k263
-                - k255 * k153 + k269 * k203 + k173 * k270 - k187 * k243 - m10 * k271
-                + k270 * k208 - k243 * k180 - m12 * k262 - m11 * k271 - m5 * k263
-                + k264 * k166)
-            + (k209 * k265 - k191 * k255 - m13 * k271 + k270 * k155 + k267 * k188
-                - m8 * k262 - k158 * k243 - m7 * k263 - m6 * k263 + k268 * k189
-                - k131 * k243 + k268 * k169 + k269 * k133 + k148 * k270 + k272 * k206
-                - m13 * k263)
-            + (-(k149 * k255) + k266 * k135 + k266 * k159 + k175 * k266 - k194 * k243
-                + k177 * k270 + k266 * k176 - m9 * k263 + k267 * k198 + k269 * k150
-                - m6 * k271 + k270 * k137 - m9 * k262 - m13 * k262 + k269 * k161
-                - m10 * k263)
-            + (-(m7 * k271) - m9 * k271 - m11 * k263 + k269 * k178 - m7 * k262
-                + k269 * k147 + k269 * k202 - k143 * k243 + k267 * k163 - m8 * k271
-                + k269 * k182 + k266 * k197 - k255 * k154 - m12 * k271 - m11 * k262
-                - m5 * k271) + (-(m10 * k262)));
-    rhs[6] = l6
-        * ((-(k244 * k170) - m10 * k273 - k191 * k252 + k274 * k206 + k188 * k275
-            - k269 * k179 - k141 * k269 + k146 * k276 + k196 * k277 - k185 * k269
-            - k252 * k153 - k269 * k200 - m6 * k278 - m7 * k278 - k244 * k143
-            - k149 * k252)
-            + (-(k195 * k252) - k164 * k252 - m9 * k278 + k276 * k176 - m7 * k273
-                + k152 * k279 - k199 * k269 - m11 * k278 - m12 * k273 + k148 * k280
-                - m13 * k281 - m12 * k278 - k244 * k160 - m11 * k281 + k282 * k205
-                - m12 * k281)
-            + (k277 * k169 - m9 * k281 - m6 * k273 + k275 * k171 - m13 * k278
-                - k269 * k201 - k252 * k154 + k277 * k189 + k276 * k175 + k275 * k198
-                + k172 * k275 - m10 * k281 + k209 * k282 - m8 * k278 + k276 * k197
-                - m9 * k273)
-            + (-(k190 * k252) + k276 * k159 - m6 * k281 + k155 * k280 + k276 * k135
-                - m10 * k278 - k269 * k183 - k184 * k269 + k137 * k280 - m8 * k281
-                + k163 * k275 + k174 * k279 - k181 * k252 - m7 * k281 + k208 * k280
-                - k244 * k131)
-            + (k279 * k166 + k279 * k165 + k186 * k276 + k173 * k280 - m13 * k273
-                - k244 * k187 - k244 * k180 - k244 * k192 - k244 * k194 - m11 * k273
-                + k177 * k280 - m8 * k273));
-    rhs[7] = l7
-        * ((-(k240 * k192) - k240 * k143 + k283 * k165 - k240 * k187 - k276 * k133
-            - k266 * k200 - k259 * k181 - m13 * k284 + k285 * k196 - m12 * k286
-            - k240 * k131 - k276 * k150 - m13 * k286 - m7 * k284 + k206 * k287
-            - k259 * k154)
-            + (k283 * k166 - m8 * k288 - m11 * k286 + k289 * k205 + k290 * k198
-                - k195 * k259 - m9 * k286 - k240 * k170 + k291 * k155 - m12 * k284
-                - k184 * k266 - k185 * k266 + k285 * k189 - k276 * k202 - k276 * k203
-                + k174 * k283)
-            + (-(m10 * k286) - m7 * k286 - m12 * k288 - m8 * k286 - m8 * k284
-                - k276 * k161 + k285 * k169 - m7 * k288 + k290 * k171 - k266 * k179
-                + k188 * k290 - m11 * k284 - m9 * k288 + k209 * k289 - k199 * k266
-                - m11 * k288)
-            + (-(k160 * k240) - k259 * k153 - k266 * k183 - k259 * k190 + k291 * k208
-                + k172 * k290 + k291 * k173 - m13 * k288 + k291 * k137 + k290 * k163
-                + k152 * k283 - k191 * k259 + k291 * k177 - m10 * k284 + k148 * k291
-                - k240 * k180)
-            + (-(k164 * k259) - k141 * k266 - k276 * k147 - k276 * k182 - m9 * k284
-                - m10 * k288));
-    rhs[8] = l8
-        * ((-(k161 * k280) - m9 * k292 - k182 * k280 + k172 * k293 - k191 * k251
-            - k143 * k242 - k141 * k270 - k187 * k242 - m10 * k294 + k295 * k169
-            - m12 * k294 - k146 * k291 + k152 * k296 - k186 * k291 - m10 * k297
-            + k163 * k293)
-            + (k296 * k165 - k291 * k175 + k196 * k295 - k270 * k184 - m13 * k292
-                - k131 * k242 - k185 * k270 - m9 * k297 - k160 * k242 - k195 * k251
-                - k202 * k280 - m8 * k294 + k188 * k293 - m8 * k297 + k206 * k298
-                - k270 * k179)
-            + (-(m13 * k294) - k270 * k200 - m12 * k297 - k203 * k280 - k190 * k251
-                - m10 * k292 + k198 * k293 - m12 * k292 + k295 * k189 + k299 * k205
-                - k164 * k251 + k293 * k171 - m9 * k294 - k270 * k183 - m13 * k297
-                - k291 * k197)
-            + (-(k181 * k251) - k180 * k242 - m11 * k294 - k291 * k176 - k147 * k280
-                - k251 * k154 - k291 * k159 - k170 * k242 + k174 * k296 - m11 * k292
-                - m11 * k297 - m8 * k292 + k296 * k166 - k150 * k280 + k299 * k209));
-    rhs[9] = l9
-        * ((-(m13 * k300) - k148 * k293 - m11 * k301 - k186 * k290 - m12 * k302
-            - m12 * k300 + k209 * k303 - k275 * k202 - k290 * k159 - k170 * k246
-            - k275 * k161 - k258 * k154 - k267 * k184 - k141 * k267 - m10 * k301
-            - m12 * k301)
-            + (-(m10 * k300) - k164 * k258 - k187 * k246 - m10 * k302 - k160 * k246
-                - m9 * k300 - k246 * k131 - k275 * k203 - m13 * k301 - k146 * k290
-                + k196 * k304 - k267 * k183 - k177 * k293 - k293 * k155 + k165 * k305
-                + k304 * k189)
-            + (-(k275 * k147) - m9 * k302 - m13 * k302 + k305 * k166 - k258 * k190
-                - k293 * k208 - k185 * k267 + k152 * k305 + k304 * k169 + k174 * k305
-                - k290 * k176 - k173 * k293 - m11 * k300 - m11 * k302 - k258 * k181
-                - m9 * k301)
-            + (-(k175 * k290) - k195 * k258 - k246 * k180 + k306 * k206 - k267 * k200
-                + k205 * k303 - k275 * k150));
-    rhs[10] = l10
-        * ((-(k141 * k264) - k190 * k257 - k296 * k155 - k283 * k176 - m11 * k307
-            - k148 * k296 + k209 * k308 - k247 * k170 - m13 * k309 - k264 * k183
-            - m13 * k307 - k279 * k202 - k305 * k198 - m10 * k309 - k163 * k305
-            - k279 * k203)
-            + (-(k175 * k283) - k264 * k184 - k279 * k161 + k205 * k308 - k296 * k177
-                - k160 * k247 + k196 * k310 + k310 * k189 - m10 * k307 + k310 * k169
-                - k305 * k171 - k247 * k187 - m12 * k311 - k283 * k159 - m13 * k311
-                - k195 * k257)
-            + (-(m11 * k309) - m12 * k307 - k186 * k283 - k264 * k200 - k172 * k305
-                - m11 * k311 + k206 * k312 - k247 * k180 - m12 * k309 - k279 * k150
-                - k257 * k154 - k296 * k173 - k164 * k257 - m10 * k311));
-    rhs[11] = l11
-        * ((-(k160 * k249) - k285 * k175 - k183 * k268 + k209 * k313 - m12 * k314
-            - k163 * k304 - k141 * k268 - k186 * k285 + k206 * k315 - k277 * k202
-            - k277 * k150 - k173 * k295 - k200 * k268 - k172 * k304 - k254 * k190
-            - m12 * k316)
-            + (-(m12 * k317) - k177 * k295 - k254 * k154 - k254 * k164 - k152 * k310
-                + k205 * k313 - m13 * k316 - k304 * k171 - m11 * k316 - k187 * k249
-                - m11 * k317 - k277 * k203 - k174 * k310 - m11 * k314 - m13 * k314
-                - k148 * k295)
-            + (-(k170 * k249) - m13 * k317 - k285 * k159 - k310 * k165));
-    rhs[12] = l12
-        * ((-(k289 * k159) - k187 * k245 - k163 * k303 - k303 * k171 - k260 * k154
-            - k165 * k308 - k170 * k245 - k173 * k299 - k186 * k289 - m12 * k318
-            - k148 * k299 - k174 * k308 - m13 * k318 - k282 * k202 - k265 * k200
-            - k260 * k164)
-            + (-(k169 * k313) - m13 * k319 - m12 * k320 - m12 * k319 + k321 * k206
-                - k141 * k265 - m13 * k320 - k313 * k189 - k282 * k150));
-    rhs[13] = -(k48
-        * (k134 * k287 + k306 * k162 + k272 * k140 + k321 * k204 + k136 * k298
-            + k144 * k261 + k151 * k312 + k274 * k132 + k235 * k138 + k223 * k156
-            + k168 * k315 + g * k50 + k248 * k130));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k18;
+    t_matrix[0][5] = k22;
+    t_matrix[0][6] = k26;
+    t_matrix[0][7] = k30;
+    t_matrix[0][8] = k34;
+    t_matrix[0][9] = k38;
+    t_matrix[0][10] = k42;
+    t_matrix[0][11] = k46;
+    t_matrix[0][12] = k50;
+    t_matrix[0][13] = k54;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k55;
+    t_matrix[1][3] = k56;
+    t_matrix[1][4] = k57;
+    t_matrix[1][5] = k58;
+    t_matrix[1][6] = k59;
+    t_matrix[1][7] = k60;
+    t_matrix[1][8] = k61;
+    t_matrix[1][9] = k62;
+    t_matrix[1][10] = k63;
+    t_matrix[1][11] = k64;
+    t_matrix[1][12] = k65;
+    t_matrix[1][13] = k66;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k55;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k67;
+    t_matrix[2][4] = k68;
+    t_matrix[2][5] = k69;
+    t_matrix[2][6] = k70;
+    t_matrix[2][7] = k71;
+    t_matrix[2][8] = k72;
+    t_matrix[2][9] = k73;
+    t_matrix[2][10] = k74;
+    t_matrix[2][11] = k75;
+    t_matrix[2][12] = k76;
+    t_matrix[2][13] = k77;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k56;
+    t_matrix[3][2] = k67;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k78;
+    t_matrix[3][5] = k79;
+    t_matrix[3][6] = k80;
+    t_matrix[3][7] = k81;
+    t_matrix[3][8] = k82;
+    t_matrix[3][9] = k83;
+    t_matrix[3][10] = k84;
+    t_matrix[3][11] = k85;
+    t_matrix[3][12] = k86;
+    t_matrix[3][13] = k87;
+    t_matrix[4][0] = k18;
+    t_matrix[4][1] = k57;
+    t_matrix[4][2] = k68;
+    t_matrix[4][3] = k78;
+    t_matrix[4][4] = l4 * k15;
+    t_matrix[4][5] = k88;
+    t_matrix[4][6] = k89;
+    t_matrix[4][7] = k90;
+    t_matrix[4][8] = k91;
+    t_matrix[4][9] = k92;
+    t_matrix[4][10] = k93;
+    t_matrix[4][11] = k94;
+    t_matrix[4][12] = k95;
+    t_matrix[4][13] = k96;
+    t_matrix[5][0] = k22;
+    t_matrix[5][1] = k58;
+    t_matrix[5][2] = k69;
+    t_matrix[5][3] = k79;
+    t_matrix[5][4] = k88;
+    t_matrix[5][5] = l5 * k19;
+    t_matrix[5][6] = k97;
+    t_matrix[5][7] = k98;
+    t_matrix[5][8] = k99;
+    t_matrix[5][9] = k100;
+    t_matrix[5][10] = k101;
+    t_matrix[5][11] = k102;
+    t_matrix[5][12] = k103;
+    t_matrix[5][13] = k104;
+    t_matrix[6][0] = k26;
+    t_matrix[6][1] = k59;
+    t_matrix[6][2] = k70;
+    t_matrix[6][3] = k80;
+    t_matrix[6][4] = k89;
+    t_matrix[6][5] = k97;
+    t_matrix[6][6] = l6 * k25;
+    t_matrix[6][7] = k105;
+    t_matrix[6][8] = k106;
+    t_matrix[6][9] = k107;
+    t_matrix[6][10] = k108;
+    t_matrix[6][11] = k109;
+    t_matrix[6][12] = k110;
+    t_matrix[6][13] = k111;
+    t_matrix[7][0] = k30;
+    t_matrix[7][1] = k60;
+    t_matrix[7][2] = k71;
+    t_matrix[7][3] = k81;
+    t_matrix[7][4] = k90;
+    t_matrix[7][5] = k98;
+    t_matrix[7][6] = k105;
+    t_matrix[7][7] = l7 * k29;
+    t_matrix[7][8] = k112;
+    t_matrix[7][9] = k113;
+    t_matrix[7][10] = k114;
+    t_matrix[7][11] = k115;
+    t_matrix[7][12] = k116;
+    t_matrix[7][13] = k117;
+    t_matrix[8][0] = k34;
+    t_matrix[8][1] = k61;
+    t_matrix[8][2] = k72;
+    t_matrix[8][3] = k82;
+    t_matrix[8][4] = k91;
+    t_matrix[8][5] = k99;
+    t_matrix[8][6] = k106;
+    t_matrix[8][7] = k112;
+    t_matrix[8][8] = l8 * k33;
+    t_matrix[8][9] = k118;
+    t_matrix[8][10] = k119;
+    t_matrix[8][11] = k120;
+    t_matrix[8][12] = k121;
+    t_matrix[8][13] = k122;
+    t_matrix[9][0] = k38;
+    t_matrix[9][1] = k62;
+    t_matrix[9][2] = k73;
+    t_matrix[9][3] = k83;
+    t_matrix[9][4] = k92;
+    t_matrix[9][5] = k100;
+    t_matrix[9][6] = k107;
+    t_matrix[9][7] = k113;
+    t_matrix[9][8] = k118;
+    t_matrix[9][9] = l9 * k35;
+    t_matrix[9][10] = k123;
+    t_matrix[9][11] = k124;
+    t_matrix[9][12] = k125;
+    t_matrix[9][13] = k126;
+    t_matrix[10][0] = k42;
+    t_matrix[10][1] = k63;
+    t_matrix[10][2] = k74;
+    t_matrix[10][3] = k84;
+    t_matrix[10][4] = k93;
+    t_matrix[10][5] = k101;
+    t_matrix[10][6] = k108;
+    t_matrix[10][7] = k114;
+    t_matrix[10][8] = k119;
+    t_matrix[10][9] = k123;
+    t_matrix[10][10] = l10 * k41;
+    t_matrix[10][11] = k127;
+    t_matrix[10][12] = k128;
+    t_matrix[10][13] = k129;
+    t_matrix[11][0] = k46;
+    t_matrix[11][1] = k64;
+    t_matrix[11][2] = k75;
+    t_matrix[11][3] = k85;
+    t_matrix[11][4] = k94;
+    t_matrix[11][5] = k102;
+    t_matrix[11][6] = k109;
+    t_matrix[11][7] = k115;
+    t_matrix[11][8] = k120;
+    t_matrix[11][9] = k124;
+    t_matrix[11][10] = k127;
+    t_matrix[11][11] = l11 * k45;
+    t_matrix[11][12] = k130;
+    t_matrix[11][13] = k131;
+    t_matrix[12][0] = k50;
+    t_matrix[12][1] = k65;
+    t_matrix[12][2] = k76;
+    t_matrix[12][3] = k86;
+    t_matrix[12][4] = k95;
+    t_matrix[12][5] = k103;
+    t_matrix[12][6] = k110;
+    t_matrix[12][7] = k116;
+    t_matrix[12][8] = k121;
+    t_matrix[12][9] = k125;
+    t_matrix[12][10] = k128;
+    t_matrix[12][11] = k130;
+    t_matrix[12][12] = l12 * k49;
+    t_matrix[12][13] = k132;
+    t_matrix[13][0] = k54;
+    t_matrix[13][1] = k66;
+    t_matrix[13][2] = k77;
+    t_matrix[13][3] = k87;
+    t_matrix[13][4] = k96;
+    t_matrix[13][5] = k104;
+    t_matrix[13][6] = k111;
+    t_matrix[13][7] = k117;
+    t_matrix[13][8] = k122;
+    t_matrix[13][9] = k126;
+    t_matrix[13][10] = k129;
+    t_matrix[13][11] = k131;
+    t_matrix[13][12] = k132;
+    t_matrix[13][13] = l13 * k51;
+    rhs[0] = F + k24 * k134 + k13 * k136 + k138 * k17 + k8 * k140 + k32 * k142
+        + k21 * k144 + k146 * k48 + k37 * k148 + k150 * k40 + k152 * k28 + k154 * k44
+        + k155 * k53 + k2 * k156 * k1;
+    rhs[1] = l1 * k157 * k155 + l1 * k158 * k134 + l1 * k159 * k148 + l1 * k160 * k138
+        - g * k1 * k3 + l1 * k136 * k161 + l1 * k162 * k154 + l1 * k146 * k163
+        + l1 * k164 * k152 + l1 * k140 * k165 + l1 * k142 * k166 + l1 * k144 * k167
+        + l1 * k168 * k150;
+    rhs[2] = l2 * k138 * k169 - g * k8 * k6 - k6 * k156 * k165 + l2 * k136 * k170
+        + l2 * k171 * k134 + l2 * k172 * k142 + l2 * k146 * k173 + l2 * k154 * k174
+        + l2 * k144 * k175 + l2 * k155 * k176 + l2 * k152 * k177 + l2 * k148 * k178
+        + l2 * k179 * k150;
+    rhs[3] = -(k11 * k156 * k161) + l3 * k142 * k180 + l3 * k181 * k154
+        + l3 * k182 * k134 - k11 * k139 * k170 + l3 * k138 * k183 + l3 * k144 * k184
+        - g * k13 * k11 + l3 * k185 * k146 + l3 * k186 * k152 + l3 * k187 * k148
+        + l3 * k188 * k150 + l3 * k189 * k155;
+    rhs[4] = -(g * k15 * k17) + l4 * k190 * k154 + l4 * k152 * k191 + l4 * k192 * k146
+        + l4 * k134 * k193 - k160 * k15 * k156 - k15 * k169 * k139 + l4 * k194 * k155
+        - k135 * k15 * k183 + l4 * k142 * k195 + l4 * k196 * k150 + l4 * k197 * k144
+        + l4 * k198 * k148;
+    rhs[5] = -(k19 * k167 * k156) + l5 * k199 * k142 - k19 * k200 * k197
+        - k19 * k135 * k184 + l5 * k201 * k155 + l5 * k146 * k202 + l5 * k203 * k150
+        - g * k19 * k21 - k19 * k139 * k175 + l5 * k152 * k204 + l5 * k205 * k148
+        + l5 * k206 * k154 + l5 * k134 * k207;
+    rhs[6] = -(k182 * k135 * k25) + l6 * k208 * k150 + l6 * k209 * k148
+        + l6 * k142 * k210 - k25 * k200 * k193 - k25 * k171 * k139 - k211 * k25 * k207
+        + l6 * k146 * k212 + l6 * k213 * k152 + l6 * k214 * k154 - k25 * k158 * k156
+        - g * k25 * k24 + l6 * k215 * k155;
+    rhs[7] = -(g * k28 * k29) + l7 * k216 * k154 + l7 * k155 * k217 - k200 * k191 * k29
+        + l7 * k218 * k142 - k186 * k135 * k29 - k211 * k204 * k29 - k164 * k29 * k156
+        + l7 * k219 * k148 + l7 * k220 * k150 - k29 * k177 * k139 - k213 * k221 * k29
+        + l7 * k146 * k222;
+    rhs[8] = l8 * k146 * k223 - k211 * k199 * k33 + l8 * k155 * k224 - k200 * k195 * k33
+        - g * k32 * k33 - k218 * k225 * k33 + l8 * k148 * k226 + l8 * k227 * k150
+        - k221 * k33 * k210 - k135 * k180 * k33 - k172 * k33 * k139 - k166 * k156 * k33
+        + l8 * k228 * k154;
+    rhs[9] = -(k221 * k35 * k209) - k211 * k205 * k35 + l9 * k146 * k229
+        - k225 * k219 * k35 + l9 * k230 * k154 - k200 * k35 * k198 - k135 * k187 * k35
+        - k231 * k35 * k226 - k159 * k35 * k156 + l9 * k232 * k150 + l9 * k233 * k155
+        - k35 * k139 * k178 - g * k37 * k35;
+    rhs[10] = -(k168 * k156 * k41) - k188 * k135 * k41 - k231 * k227 * k41
+        - k225 * k220 * k41 - k232 * k234 * k41 + l10 * k235 * k154 - k179 * k139 * k41
+        - k208 * k221 * k41 - g * k41 * k40 - k200 * k196 * k41 + l10 * k146 * k236
+        + l10 * k155 * k237 - k211 * k203 * k41;
+    rhs[11] = k155 * k238 - k135 * k181 * k45 - k162 * k45 * k156 - k231 * k228 * k45
+        - k214 * k221 * k45 - k235 * k45 * k239 - k230 * k45 * k234 - k45 * k174 * k139
+        - k216 * k225 * k45 - k211 * k206 * k45 - g * k45 * k44 + k146 * k240
+        - k190 * k200 * k45;
+    rhs[12] = -(k231 * k223 * k49) - k153 * k49 * k240 - k211 * k49 * k202
+        - k221 * k49 * k212 - k225 * k49 * k222 - k192 * k200 * k49 + k155 * k241
+        - k173 * k49 * k139 - k49 * k156 * k163 - g * k48 * k49 - k135 * k185 * k49
+        - k49 * k234 * k229 - k49 * k236 * k239;
+    rhs[13] = -(k51 * k215 * k221) - k51 * k176 * k139 - k51 * k145 * k241
+        - k201 * k211 * k51 - k51 * k231 * k224 - g * k51 * k53 - k189 * k51 * k135
+        - k51 * k157 * k156 - k51 * k233 * k234 - k51 * k237 * k239 - k51 * k200 * k194
+        - k153 * k51 * k238 - k51 * k225 * k217;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1203,7 +946,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 4198;
+pub const U_DOT_OPS: usize = 2807;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_14`: Planar 14-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 2163 adds, 2861 muls, 15 divs, 14 sincos (5053 total)
+//   u_dot (incl. LDL^T solve): 1253 adds, 2028 muls, 15 divs, 14 sincos (3310 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -260,869 +260,551 @@ pub fn linear_system(
     let g = p[29];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1
-        * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let k3 = -(k0 * k2);
-    let k4 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let k11 = -(k8 * k10);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k17, k18) = ::libm::sincos(q5);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k13 = l3 * k12;
+    let k14 = -(k10 * k13);
+    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let k16 = l4 * k15;
+    let (k17, k18) = ::libm::sincos(q4);
     let k19 = -(k16 * k17);
-    let k20 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k21, k22) = ::libm::sincos(q6);
+    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let (k21, k22) = ::libm::sincos(q5);
     let k23 = -(k20 * k21);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let k27 = -(k24 * k26);
-    let (k28, k29) = ::libm::sincos(q8);
-    let k30 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let k24 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let (k25, k26) = ::libm::sincos(q6);
+    let k27 = -(k24 * k25);
+    let (k28, k29) = ::libm::sincos(q7);
+    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
     let k31 = -(k28 * k30);
-    let k32 = l9 * (m9 + m10 + m11 + m12 + m13 + m14);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let k36 = l10 * (m10 + m11 + m12 + m13 + m14);
-    let (k37, k38) = ::libm::sincos(q10);
+    let (k32, k33) = ::libm::sincos(q8);
+    let k34 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let k35 = -(k32 * k34);
+    let k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14);
+    let (k37, k38) = ::libm::sincos(q9);
     let k39 = -(k36 * k37);
-    let k40 = l11 * (m11 + m12 + m13 + m14);
-    let (k41, k42) = ::libm::sincos(q11);
+    let k40 = l10 * (m10 + m11 + m12 + m13 + m14);
+    let (k41, k42) = ::libm::sincos(q10);
     let k43 = -(k40 * k41);
-    let (k44, k45) = ::libm::sincos(q12);
-    let k46 = l12 * (m12 + m13 + m14);
-    let k47 = -(k44 * k46);
-    let (k48, k49) = ::libm::sincos(q13);
-    let k50 = l13 * (m13 + m14);
+    let k44 = l11 * (m11 + m12 + m13 + m14);
+    let (k45, k46) = ::libm::sincos(q11);
+    let k47 = -(k44 * k45);
+    let (k48, k49) = ::libm::sincos(q12);
+    let k50 = l12 * (m12 + m13 + m14);
     let k51 = -(k48 * k50);
-    let k52 = m14 * l14;
-    let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(k52 * k53);
-    let k56 = l1 * (k6 * k1 + k5 * k0) * k4;
-    let k57 = l1 * (k8 * k0 + k9 * k1) * k10;
-    let k58 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k59 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k60 = l1 * k20 * (k21 * k0 + k22 * k1);
-    let k61 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k62 = l1 * (k0 * k28 + k29 * k1) * k30;
-    let k63 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k64 = l1 * k36 * (k1 * k38 + k37 * k0);
-    let k65 = l1 * (k41 * k0 + k42 * k1) * k40;
-    let k66 = l1 * k46 * (k45 * k1 + k44 * k0);
-    let k67 = l1 * k50 * (k49 * k1 + k48 * k0);
-    let k68 = l1 * k52 * (k54 * k1 + k0 * k53);
-    let k69 = l2 * (k9 * k6 + k5 * k8) * k10;
-    let k70 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k71 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k72 = l2 * k20 * (k6 * k22 + k21 * k5);
-    let k73 = l2 * (k6 * k25 + k24 * k5) * k26;
-    let k74 = l2 * (k5 * k28 + k6 * k29) * k30;
-    let k75 = l2 * (k34 * k6 + k5 * k33) * k32;
-    let k76 = l2 * k36 * (k6 * k38 + k5 * k37);
-    let k77 = l2 * (k41 * k5 + k6 * k42) * k40;
-    let k78 = l2 * (k5 * k44 + k6 * k45) * k46;
-    let k79 = l2 * (k48 * k5 + k6 * k49) * k50;
-    let k80 = l2 * (k5 * k53 + k6 * k54) * k52;
-    let k81 = l3 * k12 * (k9 * k14 + k8 * k13);
-    let k82 = l3 * k16 * (k8 * k17 + k9 * k18);
-    let k83 = l3 * k20 * (k21 * k8 + k9 * k22);
-    let k84 = l3 * (k24 * k8 + k9 * k25) * k26;
-    let k85 = l3 * k30 * (k8 * k28 + k9 * k29);
-    let k86 = l3 * k32 * (k8 * k33 + k34 * k9);
-    let k87 = l3 * k36 * (k8 * k37 + k9 * k38);
-    let k88 = l3 * k40 * (k41 * k8 + k9 * k42);
-    let k89 = l3 * k46 * (k8 * k44 + k9 * k45);
-    let k90 = l3 * k50 * (k48 * k8 + k9 * k49);
-    let k91 = l3 * k52 * (k8 * k53 + k9 * k54);
-    let k92 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k93 = l4 * k20 * (k21 * k13 + k22 * k14);
-    let k94 = l4 * (k25 * k14 + k24 * k13) * k26;
-    let k95 = l4 * (k29 * k14 + k13 * k28) * k30;
-    let k96 = l4 * k32 * (k33 * k13 + k34 * k14);
-    let k97 = l4 * k36 * (k37 * k13 + k14 * k38);
-    let k98 = l4 * k40 * (k41 * k13 + k14 * k42);
-    let k99 = l4 * (k45 * k14 + k44 * k13) * k46;
-    let k100 = l4 * (k48 * k13 + k49 * k14) * k50;
-    let k101 = l4 * k52 * (k14 * k54 + k13 * k53);
-    let k102 = l5 * k20 * (k21 * k17 + k18 * k22);
-    let k103 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k104 = l5 * (k29 * k18 + k17 * k28) * k30;
-    let k105 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k106 = l5 * k36 * (k18 * k38 + k37 * k17);
-    let k107 = l5 * k40 * (k41 * k17 + k18 * k42);
-    let k108 = l5 * k46 * (k44 * k17 + k18 * k45);
-    let k109 = l5 * (k18 * k49 + k48 * k17) * k50;
-    let k110 = l5 * k52 * (k17 * k53 + k18 * k54);
-    let k111 = l6 * (k21 * k24 + k25 * k22) * k26;
-    let k112 = l6 * (k29 * k22 + k21 * k28) * k30;
-    let k113 = l6 * k32 * (k34 * k22 + k21 * k33);
-    let k114 = l6 * k36 * (k22 * k38 + k21 * k37);
-    let k115 = l6 * k40 * (k22 * k42 + k21 * k41);
-    let k116 = l6 * k46 * (k45 * k22 + k21 * k44);
-    let k117 = l6 * (k49 * k22 + k21 * k48) * k50;
-    let k118 = l6 * (k22 * k54 + k21 * k53) * k52;
-    let k119 = l7 * (k29 * k25 + k24 * k28) * k30;
-    let k120 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k121 = l7 * k36 * (k24 * k37 + k25 * k38);
-    let k122 = l7 * k40 * (k41 * k24 + k25 * k42);
-    let k123 = l7 * (k24 * k44 + k25 * k45) * k46;
-    let k124 = l7 * (k24 * k48 + k25 * k49) * k50;
-    let k125 = l7 * (k25 * k54 + k24 * k53) * k52;
-    let k126 = l8 * (k34 * k29 + k33 * k28) * k32;
-    let k127 = l8 * k36 * (k29 * k38 + k37 * k28);
-    let k128 = l8 * k40 * (k41 * k28 + k29 * k42);
-    let k129 = l8 * (k44 * k28 + k29 * k45) * k46;
-    let k130 = l8 * k50 * (k48 * k28 + k29 * k49);
-    let k131 = l8 * k52 * (k29 * k54 + k28 * k53);
-    let k132 = l9 * (k37 * k33 + k34 * k38) * k36;
-    let k133 = l9 * k40 * (k34 * k42 + k41 * k33);
-    let k134 = l9 * k46 * (k44 * k33 + k34 * k45);
-    let k135 = l9 * k50 * (k34 * k49 + k48 * k33);
-    let k136 = l9 * (k34 * k54 + k33 * k53) * k52;
-    let k137 = l10 * (k41 * k37 + k42 * k38) * k40;
-    let k138 = l10 * (k44 * k37 + k45 * k38) * k46;
-    let k139 = l10 * k50 * (k49 * k38 + k48 * k37);
-    let k140 = l10 * k52 * (k37 * k53 + k54 * k38);
-    let k141 = l11 * k46 * (k45 * k42 + k41 * k44);
-    let k142 = l11 * k50 * (k41 * k48 + k49 * k42);
-    let k143 = l11 * (k54 * k42 + k41 * k53) * k52;
-    let k144 = l12 * k50 * (k48 * k44 + k49 * k45);
-    let k145 = l12 * k52 * (k44 * k53 + k45 * k54);
-    let k146 = l13 * k52 * (k48 * k53 + k49 * k54);
-    let k147 = l3 * u3 * u3;
-    let k148 = m9 * k147;
-    let k149 = u11 * l11 * u11;
-    let k150 = m14 * k149;
-    let k151 = l6 * u6 * u6;
-    let k152 = m7 * k151;
-    let k153 = u7 * l7 * u7;
-    let k154 = m7 * k153;
-    let k155 = l8 * u8 * u8;
-    let k156 = m8 * k155;
-    let k157 = u2 * l2 * u2;
-    let k158 = k6 * k157;
-    let k159 = l5 * u5 * u5;
-    let k160 = m12 * k159;
-    let k161 = m5 * k159;
-    let k162 = m8 * k147;
-    let k163 = l4 * u4 * u4;
-    let k164 = m4 * k163;
-    let k165 = m9 * k153;
-    let k166 = m9 * k151;
-    let k167 = m13 * k155;
-    let k168 = m6 * k163;
-    let k169 = l9 * u9 * u9;
-    let k170 = m14 * k169;
-    let k171 = m12 * k151;
-    let k172 = u10 * l10 * u10;
-    let k173 = m11 * k172;
-    let k174 = m7 * k163;
-    let k175 = m12 * k163;
-    let k176 = m10 * k155;
-    let k177 = l1 * u1 * u1;
-    let k178 = k177 * k1;
-    let k179 = m5 * k147;
-    let k180 = m12 * k153;
-    let k181 = m11 * k147;
-    let k182 = m10 * k151;
-    let k183 = m12 * k169;
-    let k184 = m13 * k163;
-    let k185 = u12 * l12 * u12;
-    let k186 = m14 * k185;
-    let k187 = m14 * k147;
-    let k188 = u14 * u14 * k52;
-    let k189 = m13 * k172;
-    let k190 = m10 * k172;
-    let k191 = m3 * k147;
-    let k192 = m12 * k149;
-    let k193 = m13 * k147;
-    let k194 = m13 * k169;
-    let k195 = m11 * k169;
-    let k196 = m14 * k159;
-    let k197 = m12 * k155;
-    let k198 = m12 * k172;
-    let k199 = m14 * k163;
-    let k200 = m11 * k153;
-    let k201 = m10 * k153;
-    let k202 = m11 * k155;
-    let k203 = m6 * k151;
-    let k204 = m8 * k159;
-    let k205 = m10 * k147;
-    let k206 = m9 * k163;
-    let k207 = u13 * l13 * u13;
-    let k208 = m13 * k207;
-    let k209 = m8 * k151;
-    let k210 = m11 * k159;
-    let k211 = m14 * k207;
-    let k212 = m14 * k153;
-    let k213 = m10 * k159;
-    let k214 = m14 * k151;
-    let k215 = m9 * k159;
-    let k216 = m14 * k155;
-    let k217 = m13 * k153;
-    let k218 = m12 * k147;
-    let k219 = m9 * k169;
-    let k220 = m13 * k149;
-    let k221 = m11 * k163;
-    let k222 = m8 * k163;
-    let k223 = m7 * k147;
-    let k224 = m4 * k147;
-    let k225 = m6 * k147;
-    let k226 = m10 * k163;
-    let k227 = m11 * k149;
-    let k228 = m8 * k153;
-    let k229 = m10 * k169;
-    let k230 = m7 * k159;
-    let k231 = m13 * k159;
-    let k232 = m6 * k159;
-    let k233 = m13 * k151;
-    let k234 = m11 * k151;
-    let k235 = m12 * k185;
-    let k236 = m5 * k163;
-    let k237 = m9 * k155;
-    let k238 = m13 * k185;
-    let k239 = m14 * k172;
-    let k240 = -(k9 * k0) + k8 * k1;
-    let k241 = g * k1;
-    let k242 = k33 * k1 - k34 * k0;
-    let k243 = -(k25 * k0) + k24 * k1;
-    let k244 = -(k22 * k0) + k21 * k1;
-    let k245 = k44 * k1 - k45 * k0;
-    let k246 = k13 * k1 - k14 * k0;
-    let k247 = k5 * k1 - k6 * k0;
-    let k248 = k247 * k157;
-    let k249 = -(k29 * k0) + k28 * k1;
-    let k250 = -(k18 * k0) + k17 * k1;
-    let k251 = k37 * k1 - k0 * k38;
-    let k252 = k48 * k1 - k49 * k0;
-    let k253 = -(k0 * k42) + k41 * k1;
-    let k254 = k1 * k53 - k54 * k0;
-    let k255 = k177 * k247;
-    let k256 = -(k5 * k42) + k6 * k41;
-    let k257 = g * k6;
-    let k258 = k6 * k33 - k34 * k5;
-    let k259 = -(k5 * k45) + k6 * k44;
-    let k260 = -(k5 * k22) + k6 * k21;
-    let k261 = k6 * k13 - k5 * k14;
-    let k262 = -(k29 * k5) + k6 * k28;
-    let k263 = -(k9 * k5) + k6 * k8;
-    let k264 = k6 * k24 - k25 * k5;
-    let k265 = -(k5 * k38) + k6 * k37;
-    let k266 = -(k5 * k18) + k6 * k17;
-    let k267 = -(k5 * k49) + k6 * k48;
-    let k268 = k6 * k53 - k5 * k54;
-    let k269 = k9 * k13 - k8 * k14;
-    let k270 = k9 * k17 - k18 * k8;
-    let k271 = k157 * k263;
-    let k272 = g * k9;
-    let k273 = k9 * k41 - k8 * k42;
-    let k274 = k9 * k24 - k25 * k8;
-    let k275 = k177 * k240;
-    let k276 = k9 * k28 - k29 * k8;
-    let k277 = k9 * k21 - k8 * k22;
-    let k278 = -(k8 * k45) + k9 * k44;
-    let k279 = k9 * k33 - k34 * k8;
-    let k280 = -(k8 * k38) + k9 * k37;
-    let k281 = -(k49 * k8) + k9 * k48;
-    let k282 = k9 * k53 - k8 * k54;
-    let k283 = g * k14;
-    let k284 = k14 * k28 - k29 * k13;
-    let k285 = k21 * k14 - k22 * k13;
-    let k286 = k261 * k157;
-    let k287 = -(k13 * k42) + k41 * k14;
-    let k288 = -(k18 * k13) + k14 * k17;
-    let k289 = k246 * k177;
-    let k290 = -(k13 * k38) + k14 * k37;
-    let k291 = k14 * k33 - k34 * k13;
-    let k292 = -(k25 * k13) + k24 * k14;
-    let k293 = k48 * k14 - k49 * k13;
-    let k294 = -(k45 * k13) + k44 * k14;
-    let k295 = k14 * k53 - k54 * k13;
-    let k296 = g * k18;
-    let k297 = -(k49 * k17) + k48 * k18;
-    let k298 = -(k22 * k17) + k21 * k18;
-    let k299 = k250 * k177;
-    let k300 = k18 * k37 - k17 * k38;
-    let k301 = k18 * k44 - k45 * k17;
-    let k302 = -(k25 * k17) + k24 * k18;
-    let k303 = k18 * k33 - k34 * k17;
-    let k304 = k157 * k266;
-    let k305 = -(k42 * k17) + k41 * k18;
-    let k306 = -(k29 * k17) + k18 * k28;
-    let k307 = -(k54 * k17) + k18 * k53;
-    let k308 = k22 * k53 - k21 * k54;
-    let k309 = k244 * k177;
-    let k310 = -(k34 * k21) + k22 * k33;
-    let k311 = -(k21 * k25) + k24 * k22;
-    let k312 = -(k21 * k42) + k41 * k22;
-    let k313 = k260 * k157;
-    let k314 = -(k21 * k38) + k22 * k37;
-    let k315 = k22 * k28 - k29 * k21;
-    let k316 = k22 * k44 - k21 * k45;
-    let k317 = g * k22;
-    let k318 = -(k21 * k49) + k48 * k22;
-    let k319 = -(k24 * k38) + k25 * k37;
-    let k320 = k25 * k28 - k29 * k24;
-    let k321 = k48 * k25 - k24 * k49;
-    let k322 = k264 * k157;
-    let k323 = k41 * k25 - k24 * k42;
-    let k324 = g * k25;
-    let k325 = k243 * k177;
-    let k326 = -(k24 * k45) + k25 * k44;
-    let k327 = -(k24 * k54) + k25 * k53;
-    let k328 = -(k34 * k24) + k25 * k33;
-    let k329 = g * k29;
-    let k330 = -(k34 * k28) + k29 * k33;
-    let k331 = k249 * k177;
-    let k332 = -(k42 * k28) + k29 * k41;
-    let k333 = k29 * k37 - k28 * k38;
-    let k334 = k262 * k157;
-    let k335 = -(k49 * k28) + k29 * k48;
-    let k336 = -(k45 * k28) + k29 * k44;
-    let k337 = -(k54 * k28) + k29 * k53;
-    let k338 = k157 * k258;
-    let k339 = g * k34;
-    let k340 = k242 * k177;
-    let k341 = k34 * k44 - k45 * k33;
-    let k342 = -(k33 * k42) + k34 * k41;
-    let k343 = -(k33 * k38) + k34 * k37;
-    let k344 = -(k49 * k33) + k34 * k48;
-    let k345 = k34 * k53 - k54 * k33;
-    let k346 = -(k45 * k37) + k44 * k38;
-    let k347 = g * k38;
-    let k348 = k251 * k177;
-    let k349 = k265 * k157;
-    let k350 = -(k49 * k37) + k48 * k38;
-    let k351 = -(k37 * k42) + k41 * k38;
-    let k352 = k53 * k38 - k54 * k37;
-    let k353 = k44 * k42 - k41 * k45;
-    let k354 = g * k42;
-    let k355 = k253 * k177;
-    let k356 = k256 * k157;
-    let k357 = k48 * k42 - k41 * k49;
-    let k358 = k42 * k53 - k41 * k54;
-    let k359 = k177 * k245;
-    let k360 = g * k45;
-    let k361 = k259 * k157;
-    let k362 = -(k49 * k44) + k48 * k45;
-    let k363 = k45 * k53 - k44 * k54;
-    let k364 = k252 * k177;
-    let k365 = g * k49;
-    let k366 = k267 * k157;
-    let k367 = k49 * k53 - k48 * k54;
+    let (k52, k53) = ::libm::sincos(q13);
+    let k54 = l13 * (m13 + m14);
+    let k55 = -(k52 * k54);
+    let k56 = m14 * l14;
+    let (k57, k58) = ::libm::sincos(q14);
+    let k59 = -(k56 * k57);
+    let k60 = l1 * (k8 * k1 + k7 * k0) * k6;
+    let k61 = l1 * (k10 * k0 + k11 * k1) * k13;
+    let k62 = l1 * k16 * (k18 * k1 + k0 * k17);
+    let k63 = l1 * k20 * (k22 * k1 + k0 * k21);
+    let k64 = l1 * k24 * (k25 * k0 + k26 * k1);
+    let k65 = l1 * (k28 * k0 + k29 * k1) * k30;
+    let k66 = l1 * (k0 * k32 + k33 * k1) * k34;
+    let k67 = l1 * k36 * (k0 * k37 + k38 * k1);
+    let k68 = l1 * k40 * (k1 * k42 + k41 * k0);
+    let k69 = l1 * (k45 * k0 + k46 * k1) * k44;
+    let k70 = l1 * k50 * (k49 * k1 + k48 * k0);
+    let k71 = l1 * k54 * (k53 * k1 + k52 * k0);
+    let k72 = l1 * k56 * (k58 * k1 + k0 * k57);
+    let k73 = l2 * (k11 * k8 + k7 * k10) * k13;
+    let k74 = l2 * k16 * (k7 * k17 + k8 * k18);
+    let k75 = l2 * (k8 * k22 + k7 * k21) * k20;
+    let k76 = l2 * k24 * (k8 * k26 + k25 * k7);
+    let k77 = l2 * (k8 * k29 + k28 * k7) * k30;
+    let k78 = l2 * (k7 * k32 + k8 * k33) * k34;
+    let k79 = l2 * (k38 * k8 + k7 * k37) * k36;
+    let k80 = l2 * k40 * (k8 * k42 + k7 * k41);
+    let k81 = l2 * (k45 * k7 + k8 * k46) * k44;
+    let k82 = l2 * (k7 * k48 + k8 * k49) * k50;
+    let k83 = l2 * (k52 * k7 + k8 * k53) * k54;
+    let k84 = l2 * (k7 * k57 + k8 * k58) * k56;
+    let k85 = l3 * k16 * (k11 * k18 + k10 * k17);
+    let k86 = l3 * k20 * (k10 * k21 + k11 * k22);
+    let k87 = l3 * k24 * (k25 * k10 + k11 * k26);
+    let k88 = l3 * (k28 * k10 + k11 * k29) * k30;
+    let k89 = l3 * k34 * (k10 * k32 + k11 * k33);
+    let k90 = l3 * k36 * (k10 * k37 + k38 * k11);
+    let k91 = l3 * k40 * (k10 * k41 + k11 * k42);
+    let k92 = l3 * k44 * (k45 * k10 + k11 * k46);
+    let k93 = l3 * k50 * (k10 * k48 + k11 * k49);
+    let k94 = l3 * k54 * (k52 * k10 + k11 * k53);
+    let k95 = l3 * k56 * (k10 * k57 + k11 * k58);
+    let k96 = l4 * (k22 * k18 + k17 * k21) * k20;
+    let k97 = l4 * k24 * (k25 * k17 + k26 * k18);
+    let k98 = l4 * (k29 * k18 + k28 * k17) * k30;
+    let k99 = l4 * (k33 * k18 + k17 * k32) * k34;
+    let k100 = l4 * k36 * (k37 * k17 + k38 * k18);
+    let k101 = l4 * k40 * (k41 * k17 + k18 * k42);
+    let k102 = l4 * k44 * (k45 * k17 + k18 * k46);
+    let k103 = l4 * (k49 * k18 + k48 * k17) * k50;
+    let k104 = l4 * (k52 * k17 + k53 * k18) * k54;
+    let k105 = l4 * k56 * (k18 * k58 + k17 * k57);
+    let k106 = l5 * k24 * (k25 * k21 + k22 * k26);
+    let k107 = l5 * k30 * (k29 * k22 + k28 * k21);
+    let k108 = l5 * (k33 * k22 + k21 * k32) * k34;
+    let k109 = l5 * k36 * (k37 * k21 + k38 * k22);
+    let k110 = l5 * k40 * (k22 * k42 + k41 * k21);
+    let k111 = l5 * k44 * (k45 * k21 + k22 * k46);
+    let k112 = l5 * k50 * (k48 * k21 + k22 * k49);
+    let k113 = l5 * (k22 * k53 + k52 * k21) * k54;
+    let k114 = l5 * k56 * (k21 * k57 + k22 * k58);
+    let k115 = l6 * (k25 * k28 + k29 * k26) * k30;
+    let k116 = l6 * (k33 * k26 + k25 * k32) * k34;
+    let k117 = l6 * k36 * (k38 * k26 + k25 * k37);
+    let k118 = l6 * k40 * (k26 * k42 + k25 * k41);
+    let k119 = l6 * k44 * (k26 * k46 + k25 * k45);
+    let k120 = l6 * k50 * (k49 * k26 + k25 * k48);
+    let k121 = l6 * (k53 * k26 + k25 * k52) * k54;
+    let k122 = l6 * (k26 * k58 + k25 * k57) * k56;
+    let k123 = l7 * (k33 * k29 + k28 * k32) * k34;
+    let k124 = l7 * k36 * (k28 * k37 + k38 * k29);
+    let k125 = l7 * k40 * (k28 * k41 + k29 * k42);
+    let k126 = l7 * k44 * (k45 * k28 + k29 * k46);
+    let k127 = l7 * (k28 * k48 + k29 * k49) * k50;
+    let k128 = l7 * (k28 * k52 + k29 * k53) * k54;
+    let k129 = l7 * (k29 * k58 + k28 * k57) * k56;
+    let k130 = l8 * (k38 * k33 + k37 * k32) * k36;
+    let k131 = l8 * k40 * (k33 * k42 + k41 * k32);
+    let k132 = l8 * k44 * (k45 * k32 + k33 * k46);
+    let k133 = l8 * (k48 * k32 + k33 * k49) * k50;
+    let k134 = l8 * k54 * (k52 * k32 + k33 * k53);
+    let k135 = l8 * k56 * (k33 * k58 + k32 * k57);
+    let k136 = l9 * (k41 * k37 + k38 * k42) * k40;
+    let k137 = l9 * k44 * (k38 * k46 + k45 * k37);
+    let k138 = l9 * k50 * (k48 * k37 + k38 * k49);
+    let k139 = l9 * k54 * (k38 * k53 + k52 * k37);
+    let k140 = l9 * (k38 * k58 + k37 * k57) * k56;
+    let k141 = l10 * (k45 * k41 + k46 * k42) * k44;
+    let k142 = l10 * (k48 * k41 + k49 * k42) * k50;
+    let k143 = l10 * k54 * (k53 * k42 + k52 * k41);
+    let k144 = l10 * k56 * (k41 * k57 + k58 * k42);
+    let k145 = l11 * k50 * (k49 * k46 + k45 * k48);
+    let k146 = l11 * k54 * (k45 * k52 + k53 * k46);
+    let k147 = l11 * (k58 * k46 + k45 * k57) * k56;
+    let k148 = l12 * k54 * (k52 * k48 + k53 * k49);
+    let k149 = l12 * k56 * (k48 * k57 + k49 * k58);
+    let k150 = l13 * k56 * (k52 * k57 + k53 * k58);
+    let k151 = l4 * u4 * u4;
+    let k152 = k151 * k15;
+    let k153 = u5 * u5;
+    let k154 = k20 * k153;
+    let k155 = l3 * u3 * u3;
+    let k156 = k155 * k12;
+    let k157 = u14 * u14 * k56;
+    let k158 = u9 * u9;
+    let k159 = k36 * k158;
+    let k160 = u13 * u13;
+    let k161 = k160 * k54;
+    let k162 = u7 * u7;
+    let k163 = k162 * k30;
+    let k164 = l1 * u1 * u1;
+    let k165 = u11 * u11;
+    let k166 = k165 * k44;
+    let k167 = u10 * u10;
+    let k168 = k40 * k167;
+    let k169 = u8 * u8;
+    let k170 = k169 * k34;
+    let k171 = u2 * l2 * u2;
+    let k172 = k5 * k171;
+    let k173 = u12 * u12;
+    let k174 = k50 * k173;
+    let k175 = u6 * u6;
+    let k176 = k24 * k175;
+    let k177 = -(k29 * k0) + k28 * k1;
+    let k178 = k52 * k1 - k53 * k0;
+    let k179 = -(k33 * k0) + k32 * k1;
+    let k180 = -(k22 * k0) + k21 * k1;
+    let k181 = k1 * k57 - k58 * k0;
+    let k182 = k7 * k1 - k8 * k0;
+    let k183 = k37 * k1 - k38 * k0;
+    let k184 = -(k0 * k46) + k45 * k1;
+    let k185 = k48 * k1 - k49 * k0;
+    let k186 = -(k26 * k0) + k25 * k1;
+    let k187 = k17 * k1 - k18 * k0;
+    let k188 = k41 * k1 - k0 * k42;
+    let k189 = -(k11 * k0) + k10 * k1;
+    let k190 = -(k7 * k49) + k8 * k48;
+    let k191 = -(k7 * k53) + k8 * k52;
+    let k192 = -(k33 * k7) + k8 * k32;
+    let k193 = k8 * k37 - k38 * k7;
+    let k194 = -(k7 * k22) + k8 * k21;
+    let k195 = k8 * k17 - k7 * k18;
+    let k196 = -(k7 * k42) + k8 * k41;
+    let k197 = k8 * k28 - k29 * k7;
+    let k198 = -(k11 * k7) + k8 * k10;
+    let k199 = -(k7 * k46) + k8 * k45;
+    let k200 = -(k7 * k26) + k8 * k25;
+    let k201 = k8 * k57 - k7 * k58;
+    let k202 = -(k10 * k49) + k11 * k48;
+    let k203 = k11 * k17 - k10 * k18;
+    let k204 = k11 * k28 - k29 * k10;
+    let k205 = -(k53 * k10) + k11 * k52;
+    let k206 = k11 * k25 - k10 * k26;
+    let k207 = -(k10 * k42) + k11 * k41;
+    let k208 = k11 * k57 - k10 * k58;
+    let k209 = k11 * k21 - k22 * k10;
+    let k210 = k11 * k45 - k10 * k46;
+    let k211 = k11 * k32 - k33 * k10;
+    let k212 = k11 * k37 - k38 * k10;
+    let k213 = -(k17 * k46) + k45 * k18;
+    let k214 = k25 * k18 - k26 * k17;
+    let k215 = k18 * k37 - k38 * k17;
+    let k216 = -(k22 * k17) + k18 * k21;
+    let k217 = -(k29 * k17) + k28 * k18;
+    let k218 = k18 * k32 - k33 * k17;
+    let k219 = -(k49 * k17) + k48 * k18;
+    let k220 = k18 * k57 - k58 * k17;
+    let k221 = -(k17 * k42) + k18 * k41;
+    let k222 = k52 * k18 - k53 * k17;
+    let k223 = -(k29 * k21) + k28 * k22;
+    let k224 = -(k46 * k21) + k45 * k22;
+    let k225 = k22 * k41 - k21 * k42;
+    let k226 = -(k58 * k21) + k22 * k57;
+    let k227 = -(k26 * k21) + k25 * k22;
+    let k228 = -(k33 * k21) + k22 * k32;
+    let k229 = -(k53 * k21) + k52 * k22;
+    let k230 = k22 * k37 - k38 * k21;
+    let k231 = k22 * k48 - k49 * k21;
+    let k232 = l5 * k153;
+    let k233 = -(k38 * k25) + k26 * k37;
+    let k234 = -(k25 * k46) + k45 * k26;
+    let k235 = -(k25 * k42) + k26 * k41;
+    let k236 = -(k25 * k29) + k28 * k26;
+    let k237 = k26 * k32 - k33 * k25;
+    let k238 = k26 * k48 - k25 * k49;
+    let k239 = k26 * k57 - k25 * k58;
+    let k240 = -(k25 * k53) + k52 * k26;
+    let k241 = -(k28 * k58) + k29 * k57;
+    let k242 = k52 * k29 - k28 * k53;
+    let k243 = -(k28 * k49) + k29 * k48;
+    let k244 = -(k28 * k42) + k29 * k41;
+    let k245 = k45 * k29 - k28 * k46;
+    let k246 = k29 * k32 - k33 * k28;
+    let k247 = -(k38 * k28) + k29 * k37;
+    let k248 = l6 * k175;
+    let k249 = -(k58 * k32) + k33 * k57;
+    let k250 = k33 * k41 - k32 * k42;
+    let k251 = -(k46 * k32) + k33 * k45;
+    let k252 = -(k49 * k32) + k33 * k48;
+    let k253 = -(k53 * k32) + k33 * k52;
+    let k254 = l7 * k162;
+    let k255 = -(k38 * k32) + k33 * k37;
+    let k256 = -(k53 * k37) + k38 * k52;
+    let k257 = k38 * k48 - k49 * k37;
+    let k258 = -(k37 * k46) + k38 * k45;
+    let k259 = l8 * k169;
+    let k260 = k38 * k57 - k58 * k37;
+    let k261 = -(k37 * k42) + k38 * k41;
+    let k262 = -(k41 * k46) + k45 * k42;
+    let k263 = k57 * k42 - k58 * k41;
+    let k264 = l9 * k158;
+    let k265 = -(k53 * k41) + k52 * k42;
+    let k266 = -(k49 * k41) + k48 * k42;
+    let k267 = k52 * k46 - k45 * k53;
+    let k268 = k48 * k46 - k45 * k49;
+    let k269 = k46 * k57 - k45 * k58;
+    let k270 = l10 * k167;
+    let k271 = l12 * (k49 * k57 - k48 * k58);
+    let k272 = l12 * (-(k53 * k48) + k52 * k49);
+    let k273 = l11 * k165;
+    let k274 = l13 * (k53 * k57 - k52 * k58);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k56;
-    t_matrix[1][3] = k57;
-    t_matrix[1][4] = k58;
-    t_matrix[1][5] = k59;
-    t_matrix[1][6] = k60;
-    t_matrix[1][7] = k61;
-    t_matrix[1][8] = k62;
-    t_matrix[1][9] = k63;
-    t_matrix[1][10] = k64;
-    t_matrix[1][11] = k65;
-    t_matrix[1][12] = k66;
-    t_matrix[1][13] = k67;
-    t_matrix[1][14] = k68;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k56;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k69;
-    t_matrix[2][4] = k70;
-    t_matrix[2][5] = k71;
-    t_matrix[2][6] = k72;
-    t_matrix[2][7] = k73;
-    t_matrix[2][8] = k74;
-    t_matrix[2][9] = k75;
-    t_matrix[2][10] = k76;
-    t_matrix[2][11] = k77;
-    t_matrix[2][12] = k78;
-    t_matrix[2][13] = k79;
-    t_matrix[2][14] = k80;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k57;
-    t_matrix[3][2] = k69;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k81;
-    t_matrix[3][5] = k82;
-    t_matrix[3][6] = k83;
-    t_matrix[3][7] = k84;
-    t_matrix[3][8] = k85;
-    t_matrix[3][9] = k86;
-    t_matrix[3][10] = k87;
-    t_matrix[3][11] = k88;
-    t_matrix[3][12] = k89;
-    t_matrix[3][13] = k90;
-    t_matrix[3][14] = k91;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k58;
-    t_matrix[4][2] = k70;
-    t_matrix[4][3] = k81;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k92;
-    t_matrix[4][6] = k93;
-    t_matrix[4][7] = k94;
-    t_matrix[4][8] = k95;
-    t_matrix[4][9] = k96;
-    t_matrix[4][10] = k97;
-    t_matrix[4][11] = k98;
-    t_matrix[4][12] = k99;
-    t_matrix[4][13] = k100;
-    t_matrix[4][14] = k101;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k59;
-    t_matrix[5][2] = k71;
-    t_matrix[5][3] = k82;
-    t_matrix[5][4] = k92;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k102;
-    t_matrix[5][7] = k103;
-    t_matrix[5][8] = k104;
-    t_matrix[5][9] = k105;
-    t_matrix[5][10] = k106;
-    t_matrix[5][11] = k107;
-    t_matrix[5][12] = k108;
-    t_matrix[5][13] = k109;
-    t_matrix[5][14] = k110;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k60;
-    t_matrix[6][2] = k72;
-    t_matrix[6][3] = k83;
-    t_matrix[6][4] = k93;
-    t_matrix[6][5] = k102;
-    t_matrix[6][6] = l6 * k20;
-    t_matrix[6][7] = k111;
-    t_matrix[6][8] = k112;
-    t_matrix[6][9] = k113;
-    t_matrix[6][10] = k114;
-    t_matrix[6][11] = k115;
-    t_matrix[6][12] = k116;
-    t_matrix[6][13] = k117;
-    t_matrix[6][14] = k118;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k61;
-    t_matrix[7][2] = k73;
-    t_matrix[7][3] = k84;
-    t_matrix[7][4] = k94;
-    t_matrix[7][5] = k103;
-    t_matrix[7][6] = k111;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k119;
-    t_matrix[7][9] = k120;
-    t_matrix[7][10] = k121;
-    t_matrix[7][11] = k122;
-    t_matrix[7][12] = k123;
-    t_matrix[7][13] = k124;
-    t_matrix[7][14] = k125;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k62;
-    t_matrix[8][2] = k74;
-    t_matrix[8][3] = k85;
-    t_matrix[8][4] = k95;
-    t_matrix[8][5] = k104;
-    t_matrix[8][6] = k112;
-    t_matrix[8][7] = k119;
-    t_matrix[8][8] = l8 * k30;
-    t_matrix[8][9] = k126;
-    t_matrix[8][10] = k127;
-    t_matrix[8][11] = k128;
-    t_matrix[8][12] = k129;
-    t_matrix[8][13] = k130;
-    t_matrix[8][14] = k131;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k63;
-    t_matrix[9][2] = k75;
-    t_matrix[9][3] = k86;
-    t_matrix[9][4] = k96;
-    t_matrix[9][5] = k105;
-    t_matrix[9][6] = k113;
-    t_matrix[9][7] = k120;
-    t_matrix[9][8] = k126;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k132;
-    t_matrix[9][11] = k133;
-    t_matrix[9][12] = k134;
-    t_matrix[9][13] = k135;
-    t_matrix[9][14] = k136;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k64;
-    t_matrix[10][2] = k76;
-    t_matrix[10][3] = k87;
-    t_matrix[10][4] = k97;
-    t_matrix[10][5] = k106;
-    t_matrix[10][6] = k114;
-    t_matrix[10][7] = k121;
-    t_matrix[10][8] = k127;
-    t_matrix[10][9] = k132;
-    t_matrix[10][10] = l10 * k36;
-    t_matrix[10][11] = k137;
-    t_matrix[10][12] = k138;
-    t_matrix[10][13] = k139;
-    t_matrix[10][14] = k140;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k65;
-    t_matrix[11][2] = k77;
-    t_matrix[11][3] = k88;
-    t_matrix[11][4] = k98;
-    t_matrix[11][5] = k107;
-    t_matrix[11][6] = k115;
-    t_matrix[11][7] = k122;
-    t_matrix[11][8] = k128;
-    t_matrix[11][9] = k133;
-    t_matrix[11][10] = k137;
-    t_matrix[11][11] = l11 * k40;
-    t_matrix[11][12] = k141;
-    t_matrix[11][13] = k142;
-    t_matrix[11][14] = k143;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k66;
-    t_matrix[12][2] = k78;
-    t_matrix[12][3] = k89;
-    t_matrix[12][4] = k99;
-    t_matrix[12][5] = k108;
-    t_matrix[12][6] = k116;
-    t_matrix[12][7] = k123;
-    t_matrix[12][8] = k129;
-    t_matrix[12][9] = k134;
-    t_matrix[12][10] = k138;
-    t_matrix[12][11] = k141;
-    t_matrix[12][12] = l12 * k46;
-    t_matrix[12][13] = k144;
-    t_matrix[12][14] = k145;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k67;
-    t_matrix[13][2] = k79;
-    t_matrix[13][3] = k90;
-    t_matrix[13][4] = k100;
-    t_matrix[13][5] = k109;
-    t_matrix[13][6] = k117;
-    t_matrix[13][7] = k124;
-    t_matrix[13][8] = k130;
-    t_matrix[13][9] = k135;
-    t_matrix[13][10] = k139;
-    t_matrix[13][11] = k142;
-    t_matrix[13][12] = k144;
-    t_matrix[13][13] = l13 * k50;
-    t_matrix[13][14] = k146;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k68;
-    t_matrix[14][2] = k80;
-    t_matrix[14][3] = k91;
-    t_matrix[14][4] = k101;
-    t_matrix[14][5] = k110;
-    t_matrix[14][6] = k118;
-    t_matrix[14][7] = k125;
-    t_matrix[14][8] = k131;
-    t_matrix[14][9] = k136;
-    t_matrix[14][10] = k140;
-    t_matrix[14][11] = k143;
-    t_matrix[14][12] = k145;
-    t_matrix[14][13] = k146;
-    t_matrix[14][14] = l14 * k52;
-    rhs[0] = (F + k9 * k148 + k150 * k42 + k22 * k152 + k25 * k154 + k29 * k156
-        + m4 * k158 + k160 * k18 + k18 * k161 + k9 * k162 + k14 * k164 + k165 * k25
-        + k22 * k166 + k29 * k167 + k168 * k14 + k34 * k170)
-        + (k22 * k171 + k173 * k38 + k14 * k174 + m12 * k158 + k14 * k175 + k29 * k176
-            + m11 * k178 + k179 * k9 + m8 * k178 + k25 * k180 + k9 * k181 + m13 * k178
-            + k22 * k182 + k34 * k183 + m4 * k178 + m6 * k178)
-        + (k184 * k14 + k45 * k186 + k9 * k187 + k54 * k188 + k189 * k38 + m14 * k158
-            + k190 * k38 + k9 * k191 + k192 * k42 + k9 * k193 + k34 * k194 + m3 * k178
-            + k34 * k195 + k196 * k18 + k29 * k197 + k198 * k38)
-        + (m9 * k178 + k14 * k199 + k200 * k25 + k25 * k201 + k29 * k202 + m1 * k178
-            + k22 * k203 + k18 * k204 + k9 * k205 + k14 * k206 + k49 * k208 + k22 * k209
-            + k18 * k210 + k211 * k49 + k25 * k212 + k18 * k213)
-        + (k22 * k214 + m3 * k158 + k215 * k18 + k216 * k29 + m10 * k178 + m14 * k178
-            + k217 * k25 + m12 * k178 + m7 * k178 + m11 * k158 + m5 * k178 + k9 * k218
-            + k34 * k219 + m5 * k158 + k42 * k220 + k14 * k221)
-        + (k222 * k14 + k9 * k223 + m6 * k158 + k9 * k224 + m2 * k158 + m8 * k158
-            + k9 * k225 + k226 * k14 + m13 * k158 + k227 * k42 + k25 * k228 + k34 * k229
-            + k230 * k18 + k18 * k231 + k18 * k232 + m2 * k178)
-        + (k22 * k233 + k22 * k234 + k45 * k235 + m9 * k158 + k236 * k14 + m7 * k158
-            + k29 * k237 + m10 * k158 + k238 * k45 + k239 * k38);
-    rhs[1] = l1
-        * ((k205 * k240 - m11 * k241 + k242 * k170 + k243 * k180 + k244 * k214
-            + k200 * k243 + k235 * k245 + k244 * k166 - m5 * k241 + k242 * k194
-            + k243 * k228 + k246 * k199 + k224 * k240 + k243 * k201 - m10 * k241
-            + k218 * k240)
-            + (m9 * k248 - m3 * k241 + k249 * k237 + k242 * k219 - m7 * k241 - m14 * k241
-                + k230 * k250 + k160 * k250 + k246 * k222 + k162 * k240 + k244 * k234
-                + k246 * k184 + k231 * k250 + m3 * k248 - m1 * k241 + k173 * k251)
-            + (k210 * k250 + k246 * k206 + k223 * k240 + k244 * k233 + k251 * k239
-                + k242 * k229 - m13 * k241 + k249 * k156 + k252 * k208 + k246 * k164
-                + m4 * k248 + m12 * k248 + k253 * k192 + k161 * k250 + k187 * k240
-                + k225 * k240)
-            + (m7 * k248 + k246 * k168 + k246 * k226 + k148 * k240 + m5 * k248
-                + m10 * k248 + k244 * k152 + k246 * k221 + k197 * k249 + k251 * k189
-                + k251 * k190 + k215 * k250 + k246 * k236 - m12 * k241 + k243 * k154
-                + m6 * k248)
-            + (k250 * k204 + k217 * k243 + m13 * k248 + k202 * k249 + k167 * k249
-                + k242 * k195 + k246 * k174 + k242 * k183 + k243 * k212 - m4 * k241
-                + k193 * k240 + k253 * k150 + k196 * k250 + k244 * k182 - m8 * k241
-                + m2 * k248)
-            + (k249 * k176 + k227 * k253 + k198 * k251 + k181 * k240 - m6 * k241
-                - m2 * k241 + k244 * k209 + k238 * k245 + k165 * k243 + k211 * k252
-                + k179 * k240 + k186 * k245 + k254 * k188 + k253 * k220 + m8 * k248
-                + k250 * k232)
-            + (k244 * k203 + k246 * k175 + k244 * k171 + k213 * k250 + m14 * k248
-                + m11 * k248 - m9 * k241 + k191 * k240 + k216 * k249));
-    rhs[2] = l2
-        * ((-(m7 * k255) + k192 * k256 - m3 * k257 + k258 * k194 + k259 * k186
-            - m4 * k255 + k260 * k182 - m8 * k255 + k168 * k261 + k260 * k233
-            + k216 * k262 + k261 * k164 - m9 * k255 + k162 * k263 + k200 * k264
-            - m2 * k255)
-            + (k261 * k175 - m10 * k257 - m3 * k255 - m10 * k255 - m13 * k257
-                + k260 * k152 + k205 * k263 + k165 * k264 + k260 * k203 + k260 * k166
-                + k260 * k209 + k262 * k197 + k261 * k221 - m12 * k257 - m2 * k257
-                - m7 * k257)
-            + (k256 * k220 + k261 * k199 + k265 * k190 + k224 * k263 + k184 * k261
-                + k213 * k266 + k161 * k266 + k227 * k256 + k210 * k266 + k223 * k263
-                + k236 * k261 + k183 * k258 + k260 * k234 + k230 * k266 + k222 * k261
-                + k228 * k264)
-            + (k211 * k267 + k160 * k266 - m4 * k257 + k193 * k263 + k170 * k258
-                - m12 * k255 + k260 * k171 + k206 * k261 + k212 * k264 + k265 * k239
-                - m14 * k257 + k231 * k266 + k226 * k261 + k219 * k258 + k173 * k265
-                + k217 * k264)
-            + (-(m5 * k257) + k196 * k266 + k268 * k188 - m11 * k257 + k187 * k263
-                - m13 * k255 + k262 * k202 - m6 * k255 + k179 * k263 - m14 * k255
-                + k154 * k264 + k262 * k237 + k238 * k259 + k195 * k258 + k218 * k263
-                + k215 * k266)
-            + (k225 * k263 + k262 * k167 + k262 * k176 - m5 * k255 + k180 * k264
-                + k201 * k264 - m8 * k257 + k261 * k174 + k204 * k266 - m11 * k255
-                + k198 * k265 + k191 * k263 - m6 * k257 + k181 * k263 + k229 * k258
-                + k262 * k156)
-            + (k148 * k263 + k150 * k256 + k267 * k208 + k265 * k189 + k260 * k214
-                + k259 * k235 - m9 * k257 + k232 * k266));
-    rhs[3] = l3
-        * ((k222 * k269 + k196 * k270 - m10 * k271 - m11 * k272 + k273 * k150
-            + k274 * k228 - m7 * k271 + k168 * k269 - m4 * k275 + k276 * k237
-            - m14 * k271 - m8 * k275 + k270 * k210 + k197 * k276 + k277 * k234
-            + k226 * k269)
-            + (k278 * k238 - m10 * k275 - m12 * k272 + k277 * k182 + k215 * k270
-                + k277 * k152 + k269 * k175 + k213 * k270 + k219 * k279 + k269 * k199
-                + k198 * k280 + k274 * k212 - m5 * k271 - m7 * k275 + k269 * k206
-                + k279 * k195)
-            + (k173 * k280 - m12 * k271 - m6 * k271 + k281 * k208 + k279 * k183
-                + k277 * k166 + k274 * k180 + k279 * k194 + k188 * k282 - m6 * k272
-                + k161 * k270 + k273 * k220 + k273 * k192 + k270 * k204 + k167 * k276
-                - m4 * k271)
-            + (-(m4 * k272) + k277 * k209 + k217 * k274 + k280 * k190 + k277 * k233
-                - m11 * k275 - m8 * k272 - m9 * k271 - m5 * k272 + k269 * k164
-                + k274 * k200 + k165 * k274 + k269 * k221 - m7 * k272 + k270 * k231
-                - m10 * k272)
-            + (k276 * k156 + k274 * k154 + k230 * k270 + k202 * k276 + k276 * k176
-                - m13 * k272 + k227 * k273 - m14 * k272 + k278 * k235 - m9 * k275
-                - m3 * k272 + k216 * k276 + k277 * k171 - m3 * k271 - m3 * k275
-                + k279 * k229)
-            + (k236 * k269 + k280 * k239 + k279 * k170 + k277 * k214 + k278 * k186
-                + k274 * k201 - m13 * k275 + k211 * k281 + k160 * k270 + k184 * k269
-                - m14 * k275 + k270 * k232 - m9 * k272 - m12 * k275 + k269 * k174
-                + k277 * k203)
-            + (-(m11 * k271) - m6 * k275 + k280 * k189 - m8 * k271 - m5 * k275
-                - m13 * k271));
-    rhs[4] = l4
-        * ((-(k179 * k269) - m8 * k283 - k193 * k269 - m12 * k283 + k284 * k176
-            + k285 * k152 - m12 * k286 + k287 * k220 + k230 * k288 - m14 * k283
-            - k225 * k269 - m13 * k289 + k288 * k204 - k218 * k269 + k290 * k190
-            - m10 * k286)
-            + (k285 * k203 - m9 * k283 + k196 * k288 + k160 * k288 - m14 * k286
-                - m13 * k286 - k269 * k205 + k291 * k229 + k285 * k182 + k167 * k284
-                - k181 * k269 + k219 * k291 + k165 * k292 + k197 * k284 + k285 * k166
-                + k217 * k292)
-            + (k287 * k227 + k288 * k210 - k187 * k269 - m8 * k286 + k285 * k171
-                - k224 * k269 + k291 * k194 + k285 * k209 + k198 * k290 + k173 * k290
-                - m6 * k286 + k211 * k293 + k285 * k234 + k294 * k186 - m5 * k283
-                + k285 * k214)
-            + (-(m4 * k286) + k189 * k290 + k239 * k290 - m5 * k286 - k269 * k148
-                + k284 * k237 + k288 * k231 - m8 * k289 + k294 * k235 + k216 * k284
-                - m6 * k289 - m11 * k283 - m10 * k289 + k293 * k208 - m14 * k289
-                + k215 * k288)
-            + (k202 * k284 + k288 * k161 + k195 * k291 - m9 * k286 + k292 * k154
-                + k291 * k183 - m6 * k283 + k292 * k201 + k295 * k188 - m5 * k289
-                + k287 * k150 - m7 * k286 + k291 * k170 - m7 * k283 + k292 * k212
-                + k200 * k292)
-            + (-(m11 * k289) + k156 * k284 - m11 * k286 - m4 * k289 - m7 * k289
-                + k288 * k213 - m13 * k283 - m12 * k289 + k285 * k233 - k162 * k269
-                + k294 * k238 + k292 * k228 + k292 * k180 - m4 * k283 + k287 * k192
-                - k269 * k223) + (-(m10 * k283) - m9 * k289 + k288 * k232));
-    rhs[5] = l5
-        * ((-(m5 * k296) + k211 * k297 - k288 * k206 - k288 * k226 - k270 * k223
-            - m14 * k296 + k298 * k214 - m12 * k299 - k193 * k270 + k198 * k300
-            + k301 * k235 + k173 * k300 + k165 * k302 - m6 * k296 + k303 * k194
-            - k181 * k270)
-            + (-(k288 * k221) - k288 * k184 + k217 * k302 - m14 * k304 + k227 * k305
-                + k239 * k300 - k288 * k236 + k300 * k189 + k303 * k195 - m8 * k299
-                - k288 * k174 + k298 * k234 + k197 * k306 - k218 * k270 - m10 * k304
-                + k306 * k237)
-            + (-(k270 * k205) - m12 * k296 - m11 * k304 - k288 * k199 - m5 * k299
-                + k300 * k190 + k238 * k301 - k222 * k288 - m13 * k304 + k306 * k176
-                + k303 * k219 + k216 * k306 - k187 * k270 + k188 * k307 - m8 * k296
-                - k179 * k270)
-            + (-(m7 * k299) - m6 * k299 + k305 * k220 - k148 * k270 + k305 * k192
-                + k302 * k212 + k298 * k152 + k167 * k306 - m13 * k299 - k168 * k288
-                + k302 * k154 + k302 * k180 + k303 * k170 + k200 * k302 + k297 * k208
-                - k225 * k270)
-            + (k202 * k306 + k302 * k201 - m9 * k299 + k303 * k229 + k298 * k171
-                + k150 * k305 - m6 * k304 + k306 * k156 + k186 * k301 - m9 * k296
-                - m13 * k296 - m14 * k299 + k298 * k182 - m10 * k299 - m7 * k304
-                - m9 * k304)
-            + (-(m11 * k299) + k298 * k203 - m7 * k296 + k298 * k166 + k298 * k233
-                - k162 * k270 + k303 * k183 - m8 * k304 + k298 * k209 + k302 * k228
-                - k288 * k175 - m12 * k304 - m11 * k296 - m5 * k304 - m10 * k296));
-    rhs[6] = l6
-        * ((k308 * k188 - k277 * k193 - m10 * k309 - k222 * k285 + k219 * k310
-            - k298 * k204 - k160 * k298 + k165 * k311 + k227 * k312 - k215 * k298
-            - k285 * k174 - k298 * k231 - m6 * k313 - m7 * k313 - k277 * k162
-            - k168 * k285)
-            + (-(k226 * k285) - k184 * k285 - m9 * k313 + k311 * k201 - m7 * k309
-                + k173 * k314 - k230 * k298 + k310 * k170 + k216 * k315 - m11 * k313
-                - m12 * k309 + k167 * k315 + k186 * k316 - m13 * k317 - m12 * k313
-                - k277 * k181)
-            + (-(m11 * k317) + k316 * k235 - m12 * k317 + k312 * k192 - m9 * k317
-                - m6 * k309 + k310 * k194 - m13 * k313 - k298 * k232 + k211 * k318
-                - k285 * k175 + k312 * k220 - k199 * k285 + k311 * k200 - k277 * k187
-                + k310 * k229)
-            + (k195 * k310 - m10 * k317 + k238 * k316 - m8 * k313 + k311 * k228
-                - m9 * k309 - k221 * k285 + k311 * k180 - m6 * k317 + k176 * k315
-                + k311 * k212 + k311 * k154 - m10 * k313 - k298 * k210 - m14 * k309
-                - k213 * k298)
-            + (k156 * k315 + k312 * k150 - m8 * k317 + k183 * k310 + k198 * k314
-                - k206 * k285 - k196 * k298 + k318 * k208 + k314 * k239 - m14 * k313
-                - m7 * k317 - m14 * k317 + k237 * k315 - k277 * k148 + k314 * k190
-                + k314 * k189)
-            + (k217 * k311 + k197 * k315 - m13 * k309 - k277 * k218 - k277 * k205
-                - k277 * k223 - k277 * k225 - m11 * k309 + k202 * k315 - m8 * k309));
-    rhs[7] = l7
-        * ((-(k274 * k223) - k274 * k162 + k319 * k189 + k216 * k320 - k274 * k218
-            + k211 * k321 - k311 * k152 - k302 * k231 - k292 * k206 - m13 * k322
-            + k323 * k227 - m12 * k324 - k274 * k148 - m14 * k325 - k311 * k171
-            - m13 * k324)
-            + (-(m7 * k322) - k292 * k199 - k292 * k175 + k319 * k190 - m8 * k325
-                - m11 * k324 + k326 * k235 + k188 * k327 + k328 * k229 - k226 * k292
-                - m9 * k324 - k196 * k302 - k274 * k193 + k320 * k176 - m12 * k322
-                - k213 * k302)
-            + (k239 * k319 - k311 * k214 - k215 * k302 + k323 * k220 - k311 * k233
-                + k321 * k208 - k311 * k234 + k198 * k319 - m10 * k324 - m7 * k324
-                - m12 * k325 - m8 * k324 - m8 * k322 + k323 * k150 - k311 * k182
-                + k323 * k192)
-            + (-(m7 * k325) + k328 * k194 - k302 * k204 + k328 * k170 + k219 * k328
-                - m11 * k322 - m9 * k325 + k238 * k326 - k230 * k302 - m11 * k325
-                - k181 * k274 - k292 * k174 - k274 * k187 - k302 * k210 - m14 * k322
-                - k292 * k221)
-            + (k320 * k237 + k195 * k328 + k320 * k197 - m13 * k325 + k320 * k156
-                + k328 * k183 + k173 * k319 - k222 * k292 + k320 * k202 - m10 * k322
-                + k167 * k320 - k274 * k205 - k184 * k292 - k160 * k302 - k311 * k166
-                - m14 * k324) + (k186 * k326 - k311 * k209 - m9 * k322 - m10 * k325));
-    rhs[8] = l8
-        * ((-(k199 * k284) - k182 * k315 - m9 * k329 - k209 * k315 + k195 * k330
-            - k222 * k284 - m14 * k331 - k162 * k276 - k160 * k306 + k330 * k170
-            - k218 * k276 - m10 * k331 + k332 * k192 - m12 * k331 - k165 * k320
-            + k173 * k333)
-            + (-(k217 * k320) - m10 * k334 + k183 * k330 + k333 * k189 - k320 * k200
-                + k227 * k332 - k306 * k213 - m14 * k334 - m13 * k329 - m14 * k329
-                + k333 * k239 - k148 * k276 - k215 * k306 - m9 * k334 - k181 * k276
-                - k226 * k284)
-            + (-(k233 * k315) - k320 * k212 - m8 * k331 + k219 * k330 - m8 * k334
-                - k187 * k276 + k332 * k150 + k335 * k208 + k336 * k186 - k306 * k204
-                - m13 * k331 + k211 * k335 - k306 * k231 - m12 * k334 - k234 * k315
-                - k221 * k284)
-            + (-(m10 * k329) + k229 * k330 - m12 * k329 + k332 * k220 + k336 * k235
-                - k184 * k284 + k330 * k194 - m9 * k331 - k306 * k210 - m13 * k334
-                - k214 * k315 - k320 * k228 - k206 * k284 - k205 * k276 - m11 * k331
-                - k320 * k201)
-            + (-(k166 * k315) - k284 * k175 - k320 * k180 - k196 * k306 - k193 * k276
-                + k198 * k333 - m11 * k329 - m11 * k334 - m8 * k329 + k333 * k190
-                - k171 * k315 + k337 * k188 + k336 * k238));
-    rhs[9] = l9
-        * ((-(m13 * k338) - k167 * k330 - m11 * k339 - k217 * k328 - m14 * k340
-            - m12 * k340 - m12 * k338 + k238 * k341 - k310 * k233 - m14 * k339
-            - k328 * k180 - k216 * k330 - k291 * k199 - k193 * k279 - k310 * k182
-            - k291 * k175)
-            + (k150 * k342 - k303 * k213 - k160 * k303 - m10 * k339 - m12 * k339
-                - m10 * k338 - k184 * k291 - k218 * k279 - m10 * k340 - k181 * k279
-                - m9 * k338 - k279 * k148 - k310 * k234 - m13 * k339 - m14 * k338
-                - k187 * k279)
-            + (-(k165 * k328) + k227 * k342 - k303 * k210 - k202 * k330 - k330 * k176
-                + k186 * k341 + k189 * k343 + k342 * k220 - k328 * k212 - k310 * k166
-                - m9 * k340 - m13 * k340 + k343 * k190 + k239 * k343 - k291 * k221
-                - k310 * k214)
-            + (-(k330 * k237) - k215 * k303 + k344 * k208 + k173 * k343 + k342 * k192
-                + k345 * k188 + k211 * k344 + k198 * k343 - k196 * k303 - k328 * k201
-                - k197 * k330 - m11 * k338 - m11 * k340 - k291 * k206 - m9 * k339
-                - k200 * k328)
-            + (-(k226 * k291) - k279 * k205 - k303 * k231 + k235 * k341 - k310 * k171));
-    rhs[10] = l10
-        * ((-(k160 * k300) + k186 * k346 - k221 * k290 - k314 * k214 - k333 * k176
-            - k319 * k201 - m11 * k347 - k167 * k333 + k238 * k346 - k280 * k193
-            - m13 * k348 - k300 * k210 - k216 * k333 - m13 * k347 - k314 * k233
-            - k343 * k229)
-            + (-(m10 * k348) - m14 * k349 - k183 * k343 - k314 * k234 - k200 * k319
-                - k300 * k213 - k314 * k182 + k211 * k350 + k235 * k346 - k333 * k202
-                - k181 * k280 + k227 * k351 + k351 * k220 - m14 * k348 - m10 * k347
-                - k280 * k187)
-            + (k351 * k150 + k351 * k192 - k199 * k290 + k350 * k208 + k188 * k352
-                - k343 * k194 - k319 * k212 - k280 * k218 - m12 * k349 - k319 * k180
-                - m13 * k349 - k226 * k290 - m11 * k348 - m14 * k347 - m12 * k347
-                - k217 * k319)
-            + (-(k300 * k231) - k196 * k300 - k195 * k343 - m11 * k349 - k280 * k205
-                - m12 * k348 - k343 * k170 - k314 * k171 - k290 * k175 - k333 * k197
-                - k184 * k290 - m10 * k349));
-    rhs[11] = l11
-        * ((-(k181 * k273) - k323 * k200 - k351 * k239 - k216 * k332 - k210 * k305
-            + k238 * k353 - m12 * k354 - k183 * k342 - k160 * k305 - m14 * k354
-            - k217 * k323 - k312 * k233 - k312 * k171 - k197 * k332 - k231 * k305
-            - k195 * k342)
-            + (-(k287 * k199) - k287 * k221 - k323 * k212 - m12 * k355 - m12 * k356
-                - k202 * k332 - k287 * k175 - k196 * k305 - k287 * k184 - k173 * k351
-                - k312 * k214 + k235 * k353 - m14 * k355 - m13 * k355 - k187 * k273
-                - k342 * k194)
-            + (-(m11 * k355) + k186 * k353 - k218 * k273 + k357 * k208 - m11 * k356
-                - m14 * k356 - k312 * k234 - k198 * k351 - m11 * k354 - m13 * k354
-                + k358 * k188 + k211 * k357 - k167 * k332 - k193 * k273 - m13 * k356
-                - k342 * k170) + (-(k323 * k180) - k351 * k189));
-    rhs[12] = l12
-        * ((-(k326 * k180) - k218 * k278 - k183 * k341 - k341 * k194 - k294 * k175
-            - k187 * k278 - k294 * k199 - k239 * k346 - k216 * k336 - m14 * k359
-            - k189 * k346 - k196 * k301 - k193 * k278 - k214 * k316 - k341 * k170
-            - k197 * k336)
-            + (-(k217 * k326) - m14 * k360 - m12 * k359 - m14 * k361 - k167 * k336
-                + k362 * k208 - k198 * k346 - m13 * k359 - k316 * k233 - k301 * k231
-                - k326 * k212 - k294 * k184 - k192 * k353 - m13 * k360 - m12 * k361
-                - m12 * k360)
-            + (k188 * k363 - k160 * k301 + k211 * k362 - m13 * k361 - k353 * k220
-                - k150 * k353 - k316 * k171));
-    rhs[13] = l13
-        * ((-(m13 * k364) - k318 * k214 - k239 * k350 - m14 * k365 - m14 * k364
-            - k281 * k193 - k150 * k357 - k362 * k238 - k318 * k233 - k167 * k335
-            - k189 * k350 - k212 * k321 - m13 * k366 - k344 * k170 - k357 * k220
-            - k281 * k187)
-            + (-(k216 * k335) - k362 * k186 - k293 * k199 - m14 * k366 - m13 * k365
-                - k217 * k321 - k344 * k194 + k367 * k188 - k297 * k196 - k297 * k231
-                - k293 * k184));
-    rhs[14] = -(k52
-        * (k254 * k177 + k308 * k151 + k295 * k163 + k358 * k149 + g * k54 + k153 * k327
-            + k185 * k363 + k159 * k307 + k155 * k337 + k172 * k352 + k367 * k207
-            + k345 * k169 + k147 * k282 + k268 * k157));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k23;
+    t_matrix[0][6] = k27;
+    t_matrix[0][7] = k31;
+    t_matrix[0][8] = k35;
+    t_matrix[0][9] = k39;
+    t_matrix[0][10] = k43;
+    t_matrix[0][11] = k47;
+    t_matrix[0][12] = k51;
+    t_matrix[0][13] = k55;
+    t_matrix[0][14] = k59;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k60;
+    t_matrix[1][3] = k61;
+    t_matrix[1][4] = k62;
+    t_matrix[1][5] = k63;
+    t_matrix[1][6] = k64;
+    t_matrix[1][7] = k65;
+    t_matrix[1][8] = k66;
+    t_matrix[1][9] = k67;
+    t_matrix[1][10] = k68;
+    t_matrix[1][11] = k69;
+    t_matrix[1][12] = k70;
+    t_matrix[1][13] = k71;
+    t_matrix[1][14] = k72;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k60;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k73;
+    t_matrix[2][4] = k74;
+    t_matrix[2][5] = k75;
+    t_matrix[2][6] = k76;
+    t_matrix[2][7] = k77;
+    t_matrix[2][8] = k78;
+    t_matrix[2][9] = k79;
+    t_matrix[2][10] = k80;
+    t_matrix[2][11] = k81;
+    t_matrix[2][12] = k82;
+    t_matrix[2][13] = k83;
+    t_matrix[2][14] = k84;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k61;
+    t_matrix[3][2] = k73;
+    t_matrix[3][3] = l3 * k13;
+    t_matrix[3][4] = k85;
+    t_matrix[3][5] = k86;
+    t_matrix[3][6] = k87;
+    t_matrix[3][7] = k88;
+    t_matrix[3][8] = k89;
+    t_matrix[3][9] = k90;
+    t_matrix[3][10] = k91;
+    t_matrix[3][11] = k92;
+    t_matrix[3][12] = k93;
+    t_matrix[3][13] = k94;
+    t_matrix[3][14] = k95;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k62;
+    t_matrix[4][2] = k74;
+    t_matrix[4][3] = k85;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k96;
+    t_matrix[4][6] = k97;
+    t_matrix[4][7] = k98;
+    t_matrix[4][8] = k99;
+    t_matrix[4][9] = k100;
+    t_matrix[4][10] = k101;
+    t_matrix[4][11] = k102;
+    t_matrix[4][12] = k103;
+    t_matrix[4][13] = k104;
+    t_matrix[4][14] = k105;
+    t_matrix[5][0] = k23;
+    t_matrix[5][1] = k63;
+    t_matrix[5][2] = k75;
+    t_matrix[5][3] = k86;
+    t_matrix[5][4] = k96;
+    t_matrix[5][5] = l5 * k20;
+    t_matrix[5][6] = k106;
+    t_matrix[5][7] = k107;
+    t_matrix[5][8] = k108;
+    t_matrix[5][9] = k109;
+    t_matrix[5][10] = k110;
+    t_matrix[5][11] = k111;
+    t_matrix[5][12] = k112;
+    t_matrix[5][13] = k113;
+    t_matrix[5][14] = k114;
+    t_matrix[6][0] = k27;
+    t_matrix[6][1] = k64;
+    t_matrix[6][2] = k76;
+    t_matrix[6][3] = k87;
+    t_matrix[6][4] = k97;
+    t_matrix[6][5] = k106;
+    t_matrix[6][6] = l6 * k24;
+    t_matrix[6][7] = k115;
+    t_matrix[6][8] = k116;
+    t_matrix[6][9] = k117;
+    t_matrix[6][10] = k118;
+    t_matrix[6][11] = k119;
+    t_matrix[6][12] = k120;
+    t_matrix[6][13] = k121;
+    t_matrix[6][14] = k122;
+    t_matrix[7][0] = k31;
+    t_matrix[7][1] = k65;
+    t_matrix[7][2] = k77;
+    t_matrix[7][3] = k88;
+    t_matrix[7][4] = k98;
+    t_matrix[7][5] = k107;
+    t_matrix[7][6] = k115;
+    t_matrix[7][7] = l7 * k30;
+    t_matrix[7][8] = k123;
+    t_matrix[7][9] = k124;
+    t_matrix[7][10] = k125;
+    t_matrix[7][11] = k126;
+    t_matrix[7][12] = k127;
+    t_matrix[7][13] = k128;
+    t_matrix[7][14] = k129;
+    t_matrix[8][0] = k35;
+    t_matrix[8][1] = k66;
+    t_matrix[8][2] = k78;
+    t_matrix[8][3] = k89;
+    t_matrix[8][4] = k99;
+    t_matrix[8][5] = k108;
+    t_matrix[8][6] = k116;
+    t_matrix[8][7] = k123;
+    t_matrix[8][8] = l8 * k34;
+    t_matrix[8][9] = k130;
+    t_matrix[8][10] = k131;
+    t_matrix[8][11] = k132;
+    t_matrix[8][12] = k133;
+    t_matrix[8][13] = k134;
+    t_matrix[8][14] = k135;
+    t_matrix[9][0] = k39;
+    t_matrix[9][1] = k67;
+    t_matrix[9][2] = k79;
+    t_matrix[9][3] = k90;
+    t_matrix[9][4] = k100;
+    t_matrix[9][5] = k109;
+    t_matrix[9][6] = k117;
+    t_matrix[9][7] = k124;
+    t_matrix[9][8] = k130;
+    t_matrix[9][9] = l9 * k36;
+    t_matrix[9][10] = k136;
+    t_matrix[9][11] = k137;
+    t_matrix[9][12] = k138;
+    t_matrix[9][13] = k139;
+    t_matrix[9][14] = k140;
+    t_matrix[10][0] = k43;
+    t_matrix[10][1] = k68;
+    t_matrix[10][2] = k80;
+    t_matrix[10][3] = k91;
+    t_matrix[10][4] = k101;
+    t_matrix[10][5] = k110;
+    t_matrix[10][6] = k118;
+    t_matrix[10][7] = k125;
+    t_matrix[10][8] = k131;
+    t_matrix[10][9] = k136;
+    t_matrix[10][10] = l10 * k40;
+    t_matrix[10][11] = k141;
+    t_matrix[10][12] = k142;
+    t_matrix[10][13] = k143;
+    t_matrix[10][14] = k144;
+    t_matrix[11][0] = k47;
+    t_matrix[11][1] = k69;
+    t_matrix[11][2] = k81;
+    t_matrix[11][3] = k92;
+    t_matrix[11][4] = k102;
+    t_matrix[11][5] = k111;
+    t_matrix[11][6] = k119;
+    t_matrix[11][7] = k126;
+    t_matrix[11][8] = k132;
+    t_matrix[11][9] = k137;
+    t_matrix[11][10] = k141;
+    t_matrix[11][11] = l11 * k44;
+    t_matrix[11][12] = k145;
+    t_matrix[11][13] = k146;
+    t_matrix[11][14] = k147;
+    t_matrix[12][0] = k51;
+    t_matrix[12][1] = k70;
+    t_matrix[12][2] = k82;
+    t_matrix[12][3] = k93;
+    t_matrix[12][4] = k103;
+    t_matrix[12][5] = k112;
+    t_matrix[12][6] = k120;
+    t_matrix[12][7] = k127;
+    t_matrix[12][8] = k133;
+    t_matrix[12][9] = k138;
+    t_matrix[12][10] = k142;
+    t_matrix[12][11] = k145;
+    t_matrix[12][12] = l12 * k50;
+    t_matrix[12][13] = k148;
+    t_matrix[12][14] = k149;
+    t_matrix[13][0] = k55;
+    t_matrix[13][1] = k71;
+    t_matrix[13][2] = k83;
+    t_matrix[13][3] = k94;
+    t_matrix[13][4] = k104;
+    t_matrix[13][5] = k113;
+    t_matrix[13][6] = k121;
+    t_matrix[13][7] = k128;
+    t_matrix[13][8] = k134;
+    t_matrix[13][9] = k139;
+    t_matrix[13][10] = k143;
+    t_matrix[13][11] = k146;
+    t_matrix[13][12] = k148;
+    t_matrix[13][13] = l13 * k54;
+    t_matrix[13][14] = k150;
+    t_matrix[14][0] = k59;
+    t_matrix[14][1] = k72;
+    t_matrix[14][2] = k84;
+    t_matrix[14][3] = k95;
+    t_matrix[14][4] = k105;
+    t_matrix[14][5] = k114;
+    t_matrix[14][6] = k122;
+    t_matrix[14][7] = k129;
+    t_matrix[14][8] = k135;
+    t_matrix[14][9] = k140;
+    t_matrix[14][10] = k144;
+    t_matrix[14][11] = k147;
+    t_matrix[14][12] = k149;
+    t_matrix[14][13] = k150;
+    t_matrix[14][14] = l14 * k56;
+    rhs[0] = F + k18 * k152 + k154 * k22 + k11 * k156 + k58 * k157 + k38 * k159
+        + k53 * k161 + k29 * k163 + k2 * k164 * k1 + k166 * k46 + k168 * k42 + k33 * k170
+        + k8 * k172 + k174 * k49 + k176 * k26;
+    rhs[1] = l1 * k177 * k163 + l1 * k178 * k161 + l1 * k170 * k179 + l1 * k154 * k180
+        + l1 * k181 * k157 + l1 * k172 * k182 - g * k3 * k1 + l1 * k183 * k159
+        + l1 * k184 * k166 + l1 * k174 * k185 + l1 * k186 * k176 + l1 * k187 * k152
+        + l1 * k188 * k168 + l1 * k156 * k189;
+    rhs[2] = l2 * k174 * k190 + l2 * k161 * k191 + l2 * k192 * k170 - k6 * k164 * k182
+        + l2 * k159 * k193 + l2 * k154 * k194 + l2 * k195 * k152 + l2 * k196 * k168
+        - g * k8 * k6 + l2 * k197 * k163 + l2 * k156 * k198 + l2 * k166 * k199
+        + l2 * k200 * k176 + l2 * k201 * k157;
+    rhs[3] = l3 * k174 * k202 - k13 * k164 * k189 + l3 * k203 * k152 - g * k11 * k13
+        + l3 * k204 * k163 + l3 * k205 * k161 + l3 * k206 * k176 + l3 * k207 * k168
+        + l3 * k157 * k208 + l3 * k154 * k209 - k13 * k171 * k198 + l3 * k210 * k166
+        + l3 * k170 * k211 + l3 * k212 * k159;
+    rhs[4] = -(g * k16 * k18) - k187 * k16 * k164 + l4 * k213 * k166 + l4 * k176 * k214
+        + l4 * k215 * k159 - k16 * k195 * k171 + l4 * k154 * k216 - k155 * k16 * k203
+        + l4 * k217 * k163 + l4 * k170 * k218 + l4 * k219 * k174 + l4 * k220 * k157
+        + l4 * k221 * k168 + l4 * k222 * k161;
+    rhs[5] = -(g * k22 * k20) - k151 * k216 * k20 + l5 * k223 * k163 + l5 * k224 * k166
+        + l5 * k225 * k168 - k20 * k180 * k164 - k155 * k20 * k209 + l5 * k157 * k226
+        - k20 * k171 * k194 + l5 * k176 * k227 + l5 * k228 * k170 + l5 * k229 * k161
+        + l5 * k230 * k159 + l5 * k174 * k231;
+    rhs[6] = -(k24 * k151 * k214) - k232 * k24 * k227 + l6 * k233 * k159
+        + l6 * k234 * k166 + l6 * k235 * k168 + l6 * k236 * k163 - k24 * k200 * k171
+        + l6 * k170 * k237 + l6 * k174 * k238 + l6 * k239 * k157 - g * k24 * k26
+        - k206 * k24 * k155 + l6 * k240 * k161 - k24 * k186 * k164;
+    rhs[7] = -(k177 * k164 * k30) - k151 * k217 * k30 - k232 * k223 * k30
+        - k197 * k171 * k30 - k204 * k155 * k30 - g * k29 * k30 + l7 * k157 * k241
+        + l7 * k161 * k242 + l7 * k174 * k243 + l7 * k244 * k168 + l7 * k245 * k166
+        + l7 * k246 * k170 + l7 * k247 * k159 - k236 * k248 * k30;
+    rhs[8] = -(k155 * k211 * k34) - k192 * k34 * k171 + l8 * k249 * k157
+        + l8 * k250 * k168 + l8 * k251 * k166 + l8 * k174 * k252 - g * k33 * k34
+        - k151 * k34 * k218 + l8 * k161 * k253 - k246 * k254 * k34 + l8 * k159 * k255
+        - k179 * k164 * k34 - k232 * k228 * k34 - k248 * k34 * k237;
+    rhs[9] = l9 * k256 * k161 + l9 * k174 * k257 + l9 * k258 * k166 - k183 * k36 * k164
+        - k36 * k171 * k193 - k155 * k212 * k36 - k232 * k230 * k36 - k151 * k36 * k215
+        - k259 * k36 * k255 - k248 * k36 * k233 + l9 * k260 * k157 - g * k38 * k36
+        + l9 * k261 * k168 - k254 * k247 * k36;
+    rhs[10] = -(g * k40 * k42) - k40 * k207 * k155 - k40 * k259 * k250
+        + l10 * k262 * k166 + l10 * k157 * k263 - k40 * k261 * k264 - k40 * k254 * k244
+        - k40 * k188 * k164 - k40 * k235 * k248 - k40 * k151 * k221 + l10 * k161 * k265
+        - k40 * k196 * k171 + l10 * k174 * k266 - k40 * k232 * k225;
+    rhs[11] = -(k213 * k44 * k151) + l11 * k161 * k267 - k44 * k259 * k251
+        - k232 * k44 * k224 + l11 * k174 * k268 - k44 * k184 * k164 + l11 * k269 * k157
+        - k44 * k262 * k270 - k44 * k234 * k248 - k44 * k155 * k210 - g * k44 * k46
+        - k245 * k44 * k254 - k44 * k199 * k171 - k44 * k258 * k264;
+    rhs[12] = -(k50 * k266 * k270) - k254 * k243 * k50 - k50 * k164 * k185
+        - g * k49 * k50 + k157 * k271 - k232 * k231 * k50 - k190 * k50 * k171
+        + k161 * k272 - k155 * k202 * k50 - k248 * k238 * k50 - k259 * k252 * k50
+        - k50 * k264 * k257 - k219 * k151 * k50 - k50 * k268 * k273;
+    rhs[13] = -(k254 * k54 * k242) - k229 * k232 * k54 - k54 * k265 * k270
+        - g * k53 * k54 - k205 * k155 * k54 - k54 * k173 * k272 - k256 * k54 * k264
+        - k178 * k54 * k164 - k151 * k222 * k54 - k240 * k248 * k54 + k274 * k157
+        - k259 * k54 * k253 - k54 * k191 * k171 - k54 * k267 * k273;
+    rhs[14] = -(k160 * k56 * k274) - k56 * k254 * k241 - k56 * k263 * k270
+        - k239 * k56 * k248 - k155 * k56 * k208 - k181 * k56 * k164 - k56 * k260 * k264
+        - k269 * k56 * k273 - k232 * k56 * k226 - k220 * k151 * k56 - g * k56 * k58
+        - k56 * k271 * k173 - k259 * k56 * k249 - k56 * k201 * k171;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1340,7 +1022,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 5053;
+pub const U_DOT_OPS: usize = 3310;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_15`: Planar 15-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 2595 adds, 3388 muls, 16 divs, 15 sincos (6014 total)
+//   u_dot (incl. LDL^T solve): 1475 adds, 2358 muls, 16 divs, 15 sincos (3864 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -271,1012 +271,622 @@ pub fn linear_system(
     let g = p[31];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1
-        * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-            + m15);
-    let k3 = -(k0 * k2);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2
-        * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k7 = -(k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3
-        * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k11 = -(k8 * k10);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let (k17, k18) = ::libm::sincos(q5);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k13 = l3 * k12;
+    let k14 = -(k10 * k13);
+    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let k16 = l4 * k15;
+    let (k17, k18) = ::libm::sincos(q4);
     let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let (k21, k22) = ::libm::sincos(q5);
+    let k23 = -(k20 * k21);
+    let (k24, k25) = ::libm::sincos(q6);
+    let k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
     let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let (k32, k33) = ::libm::sincos(q9);
-    let k34 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k35 = -(k32 * k34);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11 + m12 + m13 + m14 + m15);
+    let (k28, k29) = ::libm::sincos(q7);
+    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let k31 = -(k28 * k30);
+    let k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let (k33, k34) = ::libm::sincos(q8);
+    let k35 = -(k32 * k33);
+    let (k36, k37) = ::libm::sincos(q9);
+    let k38 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15);
     let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13 + m14 + m15);
+    let (k40, k41) = ::libm::sincos(q10);
+    let k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15);
     let k43 = -(k40 * k42);
-    let (k44, k45) = ::libm::sincos(q12);
-    let k46 = l12 * (m12 + m13 + m14 + m15);
+    let (k44, k45) = ::libm::sincos(q11);
+    let k46 = l11 * (m11 + m12 + m13 + m14 + m15);
     let k47 = -(k44 * k46);
-    let (k48, k49) = ::libm::sincos(q13);
-    let k50 = l13 * (m13 + m14 + m15);
+    let (k48, k49) = ::libm::sincos(q12);
+    let k50 = l12 * (m12 + m13 + m14 + m15);
     let k51 = -(k48 * k50);
-    let k52 = l14 * (m14 + m15);
-    let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(k52 * k53);
-    let (k56, k57) = ::libm::sincos(q15);
-    let k58 = m15 * l15;
-    let k59 = -(k56 * k58);
-    let k60 = l1 * (k5 * k1 + k4 * k0) * k6;
-    let k61 = l1 * (k8 * k0 + k9 * k1) * k10;
-    let k62 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k63 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k64 = l1 * (k20 * k0 + k21 * k1) * k22;
-    let k65 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k66 = l1 * k28 * (k0 * k29 + k30 * k1);
-    let k67 = l1 * (k0 * k32 + k33 * k1) * k34;
-    let k68 = l1 * (k1 * k37 + k36 * k0) * k38;
-    let k69 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k70 = l1 * k46 * (k45 * k1 + k44 * k0);
-    let k71 = l1 * k50 * (k49 * k1 + k48 * k0);
-    let k72 = l1 * k52 * (k54 * k1 + k0 * k53);
-    let k73 = l1 * (k56 * k0 + k57 * k1) * k58;
-    let k74 = l2 * (k9 * k5 + k4 * k8) * k10;
-    let k75 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k76 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k77 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k78 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k79 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k80 = l2 * (k33 * k5 + k4 * k32) * k34;
-    let k81 = l2 * (k5 * k37 + k4 * k36) * k38;
-    let k82 = l2 * (k40 * k4 + k5 * k41) * k42;
-    let k83 = l2 * k46 * (k4 * k44 + k5 * k45);
-    let k84 = l2 * (k48 * k4 + k5 * k49) * k50;
-    let k85 = l2 * k52 * (k4 * k53 + k5 * k54);
-    let k86 = l2 * k58 * (k5 * k57 + k4 * k56);
-    let k87 = l3 * k12 * (k9 * k14 + k8 * k13);
-    let k88 = l3 * k16 * (k8 * k17 + k9 * k18);
-    let k89 = l3 * k22 * (k20 * k8 + k9 * k21);
-    let k90 = l3 * (k24 * k8 + k9 * k25) * k26;
-    let k91 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k92 = l3 * k34 * (k8 * k32 + k33 * k9);
-    let k93 = l3 * (k8 * k36 + k9 * k37) * k38;
-    let k94 = l3 * k42 * (k40 * k8 + k9 * k41);
-    let k95 = l3 * k46 * (k8 * k44 + k9 * k45);
-    let k96 = l3 * k50 * (k48 * k8 + k9 * k49);
-    let k97 = l3 * k52 * (k8 * k53 + k9 * k54);
-    let k98 = l3 * (k9 * k57 + k8 * k56) * k58;
-    let k99 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k100 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k101 = l4 * (k25 * k14 + k24 * k13) * k26;
-    let k102 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k103 = l4 * (k32 * k13 + k33 * k14) * k34;
-    let k104 = l4 * k38 * (k36 * k13 + k14 * k37);
-    let k105 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k106 = l4 * (k45 * k14 + k44 * k13) * k46;
-    let k107 = l4 * (k48 * k13 + k49 * k14) * k50;
-    let k108 = l4 * k52 * (k14 * k54 + k13 * k53);
-    let k109 = l4 * (k56 * k13 + k14 * k57) * k58;
-    let k110 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k111 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k112 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k113 = l5 * (k32 * k17 + k33 * k18) * k34;
-    let k114 = l5 * k38 * (k18 * k37 + k36 * k17);
-    let k115 = l5 * k42 * (k40 * k17 + k18 * k41);
-    let k116 = l5 * k46 * (k44 * k17 + k18 * k45);
-    let k117 = l5 * (k18 * k49 + k48 * k17) * k50;
-    let k118 = l5 * k52 * (k17 * k53 + k18 * k54);
-    let k119 = l5 * k58 * (k56 * k17 + k18 * k57);
-    let k120 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k121 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k122 = l6 * k34 * (k33 * k21 + k20 * k32);
-    let k123 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k124 = l6 * k42 * (k21 * k41 + k20 * k40);
-    let k125 = l6 * k46 * (k45 * k21 + k20 * k44);
-    let k126 = l6 * (k49 * k21 + k20 * k48) * k50;
-    let k127 = l6 * k52 * (k21 * k54 + k20 * k53);
-    let k128 = l6 * k58 * (k20 * k56 + k21 * k57);
-    let k129 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k130 = l7 * k34 * (k24 * k32 + k33 * k25);
-    let k131 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k132 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k133 = l7 * (k24 * k44 + k25 * k45) * k46;
-    let k134 = l7 * (k24 * k48 + k25 * k49) * k50;
-    let k135 = l7 * k52 * (k25 * k54 + k24 * k53);
-    let k136 = l7 * (k25 * k57 + k24 * k56) * k58;
-    let k137 = l8 * (k33 * k30 + k32 * k29) * k34;
-    let k138 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k139 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k140 = l8 * (k44 * k29 + k30 * k45) * k46;
-    let k141 = l8 * k50 * (k48 * k29 + k30 * k49);
-    let k142 = l8 * k52 * (k30 * k54 + k29 * k53);
-    let k143 = l8 * k58 * (k30 * k57 + k56 * k29);
-    let k144 = l9 * (k36 * k32 + k33 * k37) * k38;
-    let k145 = l9 * k42 * (k33 * k41 + k40 * k32);
-    let k146 = l9 * k46 * (k44 * k32 + k33 * k45);
-    let k147 = l9 * k50 * (k33 * k49 + k48 * k32);
-    let k148 = l9 * k52 * (k33 * k54 + k32 * k53);
-    let k149 = l9 * (k33 * k57 + k56 * k32) * k58;
-    let k150 = l10 * (k40 * k36 + k41 * k37) * k42;
-    let k151 = l10 * (k44 * k36 + k45 * k37) * k46;
-    let k152 = l10 * k50 * (k49 * k37 + k48 * k36);
-    let k153 = l10 * k52 * (k36 * k53 + k54 * k37);
-    let k154 = l10 * k58 * (k57 * k37 + k56 * k36);
-    let k155 = l11 * k46 * (k45 * k41 + k40 * k44);
-    let k156 = l11 * k50 * (k40 * k48 + k49 * k41);
-    let k157 = l11 * k52 * (k54 * k41 + k40 * k53);
-    let k158 = l11 * k58 * (k41 * k57 + k40 * k56);
-    let k159 = l12 * k50 * (k48 * k44 + k49 * k45);
-    let k160 = l12 * k52 * (k44 * k53 + k45 * k54);
-    let k161 = l12 * (k45 * k57 + k44 * k56) * k58;
-    let k162 = l13 * k52 * (k48 * k53 + k49 * k54);
-    let k163 = l13 * k58 * (k48 * k56 + k49 * k57);
-    let k164 = l14 * (k56 * k53 + k54 * k57) * k58;
-    let k165 = l3 * u3 * u3;
-    let k166 = m9 * k165;
-    let k167 = u11 * l11 * u11;
-    let k168 = m14 * k167;
-    let k169 = l6 * u6 * u6;
-    let k170 = m7 * k169;
-    let k171 = u7 * l7 * u7;
-    let k172 = m7 * k171;
-    let k173 = l8 * u8 * u8;
-    let k174 = m8 * k173;
-    let k175 = u2 * l2 * u2;
-    let k176 = k5 * k175;
-    let k177 = u13 * l13 * u13;
-    let k178 = m15 * k177;
-    let k179 = l5 * u5 * u5;
-    let k180 = m12 * k179;
-    let k181 = m5 * k179;
-    let k182 = m15 * k179;
-    let k183 = m8 * k165;
-    let k184 = l4 * u4 * u4;
-    let k185 = m4 * k184;
-    let k186 = m9 * k171;
-    let k187 = m9 * k169;
-    let k188 = l1 * u1 * u1;
-    let k189 = k188 * k1;
-    let k190 = m13 * k173;
-    let k191 = m6 * k184;
-    let k192 = l9 * u9 * u9;
-    let k193 = m14 * k192;
-    let k194 = m12 * k169;
-    let k195 = u10 * l10 * u10;
-    let k196 = m11 * k195;
-    let k197 = m7 * k184;
-    let k198 = m12 * k184;
-    let k199 = m15 * k173;
-    let k200 = m10 * k173;
-    let k201 = m5 * k165;
-    let k202 = m12 * k171;
-    let k203 = m11 * k165;
-    let k204 = m10 * k169;
-    let k205 = u12 * l12 * u12;
-    let k206 = m15 * k205;
-    let k207 = m12 * k192;
-    let k208 = m13 * k184;
-    let k209 = m14 * k205;
-    let k210 = m14 * k165;
-    let k211 = m13 * k195;
-    let k212 = m10 * k195;
-    let k213 = m3 * k165;
-    let k214 = m12 * k167;
-    let k215 = m13 * k165;
-    let k216 = m13 * k192;
-    let k217 = m11 * k192;
-    let k218 = m14 * k179;
-    let k219 = m12 * k173;
-    let k220 = m12 * k195;
-    let k221 = m14 * k184;
-    let k222 = m11 * k171;
-    let k223 = m10 * k171;
-    let k224 = m11 * k173;
-    let k225 = m6 * k169;
-    let k226 = m8 * k179;
-    let k227 = m10 * k165;
-    let k228 = m15 * k192;
-    let k229 = m9 * k184;
-    let k230 = m13 * k177;
-    let k231 = u15 * u15 * k58;
-    let k232 = m8 * k169;
-    let k233 = m11 * k179;
-    let k234 = u14 * l14 * u14;
-    let k235 = m15 * k234;
-    let k236 = m14 * k177;
-    let k237 = m14 * k171;
-    let k238 = m10 * k179;
-    let k239 = m14 * k169;
-    let k240 = m15 * k184;
-    let k241 = m9 * k179;
-    let k242 = m14 * k173;
-    let k243 = m13 * k171;
-    let k244 = m12 * k165;
-    let k245 = m15 * k195;
-    let k246 = m9 * k192;
-    let k247 = m13 * k167;
-    let k248 = m11 * k184;
-    let k249 = m8 * k184;
-    let k250 = m7 * k165;
-    let k251 = m4 * k165;
-    let k252 = m14 * k234;
-    let k253 = m6 * k165;
-    let k254 = m10 * k184;
-    let k255 = m15 * k167;
-    let k256 = m11 * k167;
-    let k257 = m8 * k171;
-    let k258 = m10 * k192;
-    let k259 = m7 * k179;
-    let k260 = m15 * k165;
-    let k261 = m13 * k179;
-    let k262 = m6 * k179;
-    let k263 = m13 * k169;
-    let k264 = m11 * k169;
-    let k265 = m12 * k205;
-    let k266 = m5 * k184;
-    let k267 = m15 * k171;
-    let k268 = m9 * k173;
-    let k269 = m15 * k169;
-    let k270 = m13 * k205;
-    let k271 = m14 * k195;
-    let k272 = k48 * k1 - k49 * k0;
-    let k273 = -(k9 * k0) + k8 * k1;
-    let k274 = g * k1;
-    let k275 = k32 * k1 - k33 * k0;
-    let k276 = -(k25 * k0) + k24 * k1;
-    let k277 = -(k21 * k0) + k20 * k1;
-    let k278 = k13 * k1 - k14 * k0;
-    let k279 = k44 * k1 - k45 * k0;
-    let k280 = k1 * k53 - k54 * k0;
-    let k281 = k4 * k1 - k5 * k0;
-    let k282 = k281 * k175;
-    let k283 = -(k30 * k0) + k29 * k1;
-    let k284 = -(k0 * k41) + k40 * k1;
-    let k285 = -(k18 * k0) + k17 * k1;
-    let k286 = k36 * k1 - k0 * k37;
-    let k287 = -(k0 * k57) + k56 * k1;
-    let k288 = k188 * k281;
-    let k289 = -(k4 * k41) + k5 * k40;
-    let k290 = g * k5;
-    let k291 = k5 * k32 - k33 * k4;
-    let k292 = -(k4 * k45) + k5 * k44;
-    let k293 = k5 * k24 - k25 * k4;
-    let k294 = -(k4 * k21) + k5 * k20;
-    let k295 = k5 * k13 - k4 * k14;
-    let k296 = -(k30 * k4) + k5 * k29;
-    let k297 = -(k9 * k4) + k5 * k8;
-    let k298 = k5 * k56 - k4 * k57;
-    let k299 = -(k4 * k18) + k5 * k17;
-    let k300 = -(k4 * k37) + k5 * k36;
-    let k301 = -(k4 * k49) + k5 * k48;
-    let k302 = k5 * k53 - k4 * k54;
-    let k303 = k9 * k13 - k8 * k14;
-    let k304 = k9 * k17 - k18 * k8;
-    let k305 = k175 * k297;
-    let k306 = g * k9;
-    let k307 = k9 * k40 - k8 * k41;
-    let k308 = k9 * k24 - k25 * k8;
-    let k309 = k188 * k273;
-    let k310 = k9 * k29 - k30 * k8;
-    let k311 = k9 * k20 - k8 * k21;
-    let k312 = -(k8 * k45) + k9 * k44;
-    let k313 = k9 * k32 - k33 * k8;
-    let k314 = -(k8 * k37) + k9 * k36;
-    let k315 = k9 * k53 - k8 * k54;
-    let k316 = -(k49 * k8) + k9 * k48;
-    let k317 = -(k8 * k57) + k9 * k56;
-    let k318 = g * k14;
-    let k319 = k14 * k29 - k30 * k13;
-    let k320 = -(k45 * k13) + k44 * k14;
-    let k321 = k20 * k14 - k21 * k13;
-    let k322 = k295 * k175;
-    let k323 = -(k13 * k41) + k40 * k14;
-    let k324 = -(k18 * k13) + k14 * k17;
-    let k325 = k278 * k188;
-    let k326 = -(k13 * k37) + k14 * k36;
-    let k327 = k14 * k32 - k33 * k13;
-    let k328 = -(k25 * k13) + k24 * k14;
-    let k329 = k48 * k14 - k49 * k13;
-    let k330 = k14 * k53 - k54 * k13;
-    let k331 = k56 * k14 - k13 * k57;
-    let k332 = g * k18;
-    let k333 = -(k49 * k17) + k48 * k18;
-    let k334 = -(k41 * k17) + k40 * k18;
-    let k335 = -(k21 * k17) + k20 * k18;
-    let k336 = k285 * k188;
-    let k337 = k18 * k36 - k17 * k37;
-    let k338 = -(k54 * k17) + k18 * k53;
-    let k339 = k18 * k44 - k45 * k17;
-    let k340 = -(k25 * k17) + k24 * k18;
-    let k341 = k18 * k32 - k33 * k17;
-    let k342 = k175 * k299;
-    let k343 = -(k30 * k17) + k18 * k29;
-    let k344 = k18 * k56 - k57 * k17;
-    let k345 = k277 * k188;
-    let k346 = -(k20 * k41) + k40 * k21;
-    let k347 = k21 * k53 - k20 * k54;
-    let k348 = -(k33 * k20) + k21 * k32;
-    let k349 = -(k20 * k25) + k24 * k21;
-    let k350 = k294 * k175;
-    let k351 = g * k21;
-    let k352 = -(k20 * k37) + k21 * k36;
-    let k353 = k21 * k29 - k30 * k20;
-    let k354 = k21 * k44 - k20 * k45;
-    let k355 = -(k20 * k57) + k21 * k56;
-    let k356 = -(k20 * k49) + k48 * k21;
-    let k357 = -(k24 * k54) + k25 * k53;
-    let k358 = -(k33 * k24) + k25 * k32;
-    let k359 = -(k24 * k37) + k25 * k36;
-    let k360 = k25 * k29 - k30 * k24;
-    let k361 = k48 * k25 - k24 * k49;
-    let k362 = k293 * k175;
-    let k363 = k40 * k25 - k24 * k41;
-    let k364 = g * k25;
-    let k365 = k276 * k188;
-    let k366 = k25 * k56 - k24 * k57;
-    let k367 = -(k24 * k45) + k25 * k44;
-    let k368 = -(k45 * k29) + k30 * k44;
-    let k369 = g * k30;
-    let k370 = -(k33 * k29) + k30 * k32;
-    let k371 = k283 * k188;
-    let k372 = -(k41 * k29) + k30 * k40;
-    let k373 = k30 * k36 - k29 * k37;
-    let k374 = k296 * k175;
-    let k375 = -(k54 * k29) + k30 * k53;
-    let k376 = -(k49 * k29) + k30 * k48;
-    let k377 = k30 * k56 - k57 * k29;
-    let k378 = k175 * k291;
-    let k379 = g * k33;
-    let k380 = k275 * k188;
-    let k381 = k33 * k44 - k45 * k32;
-    let k382 = -(k32 * k41) + k33 * k40;
-    let k383 = -(k32 * k37) + k33 * k36;
-    let k384 = k33 * k53 - k54 * k32;
-    let k385 = -(k49 * k32) + k33 * k48;
-    let k386 = -(k32 * k57) + k33 * k56;
-    let k387 = -(k45 * k36) + k44 * k37;
-    let k388 = g * k37;
-    let k389 = -(k49 * k36) + k48 * k37;
-    let k390 = k286 * k188;
-    let k391 = k300 * k175;
-    let k392 = -(k36 * k57) + k56 * k37;
-    let k393 = k53 * k37 - k54 * k36;
-    let k394 = -(k36 * k41) + k40 * k37;
-    let k395 = k44 * k41 - k40 * k45;
-    let k396 = g * k41;
-    let k397 = k56 * k41 - k40 * k57;
-    let k398 = k284 * k188;
-    let k399 = k289 * k175;
-    let k400 = k41 * k53 - k40 * k54;
-    let k401 = k48 * k41 - k40 * k49;
-    let k402 = k45 * k53 - k44 * k54;
-    let k403 = k45 * k56 - k44 * k57;
-    let k404 = k188 * k279;
-    let k405 = g * k45;
-    let k406 = k292 * k175;
-    let k407 = -(k49 * k44) + k48 * k45;
-    let k408 = k272 * k188;
-    let k409 = g * k49;
-    let k410 = k301 * k175;
-    let k411 = k49 * k53 - k48 * k54;
-    let k412 = k49 * k56 - k48 * k57;
-    let k413 = k302 * k175;
-    let k414 = -(k57 * k53) + k56 * k54;
-    let k415 = k280 * k188;
-    let k416 = g * k54;
+    let (k52, k53) = ::libm::sincos(q13);
+    let k54 = l13 * (m13 + m14 + m15);
+    let k55 = -(k52 * k54);
+    let k56 = l14 * (m14 + m15);
+    let (k57, k58) = ::libm::sincos(q14);
+    let k59 = -(k56 * k57);
+    let (k60, k61) = ::libm::sincos(q15);
+    let k62 = m15 * l15;
+    let k63 = -(k60 * k62);
+    let k64 = l1 * (k6 * k1 + k5 * k0) * k8;
+    let k65 = l1 * (k10 * k0 + k11 * k1) * k13;
+    let k66 = l1 * k16 * (k18 * k1 + k0 * k17);
+    let k67 = l1 * k20 * (k22 * k1 + k0 * k21);
+    let k68 = l1 * (k24 * k0 + k25 * k1) * k26;
+    let k69 = l1 * (k28 * k0 + k29 * k1) * k30;
+    let k70 = l1 * k32 * (k0 * k33 + k34 * k1);
+    let k71 = l1 * (k0 * k36 + k37 * k1) * k38;
+    let k72 = l1 * (k1 * k41 + k40 * k0) * k42;
+    let k73 = l1 * (k44 * k0 + k45 * k1) * k46;
+    let k74 = l1 * k50 * (k49 * k1 + k48 * k0);
+    let k75 = l1 * k54 * (k53 * k1 + k52 * k0);
+    let k76 = l1 * k56 * (k58 * k1 + k0 * k57);
+    let k77 = l1 * (k60 * k0 + k61 * k1) * k62;
+    let k78 = l2 * (k11 * k6 + k5 * k10) * k13;
+    let k79 = l2 * k16 * (k5 * k17 + k6 * k18);
+    let k80 = l2 * (k6 * k22 + k5 * k21) * k20;
+    let k81 = l2 * (k6 * k25 + k24 * k5) * k26;
+    let k82 = l2 * (k6 * k29 + k28 * k5) * k30;
+    let k83 = l2 * k32 * (k5 * k33 + k6 * k34);
+    let k84 = l2 * (k37 * k6 + k5 * k36) * k38;
+    let k85 = l2 * (k6 * k41 + k5 * k40) * k42;
+    let k86 = l2 * (k44 * k5 + k6 * k45) * k46;
+    let k87 = l2 * k50 * (k5 * k48 + k6 * k49);
+    let k88 = l2 * (k52 * k5 + k6 * k53) * k54;
+    let k89 = l2 * k56 * (k5 * k57 + k6 * k58);
+    let k90 = l2 * k62 * (k6 * k61 + k5 * k60);
+    let k91 = l3 * k16 * (k11 * k18 + k10 * k17);
+    let k92 = l3 * k20 * (k10 * k21 + k11 * k22);
+    let k93 = l3 * k26 * (k24 * k10 + k11 * k25);
+    let k94 = l3 * (k28 * k10 + k11 * k29) * k30;
+    let k95 = l3 * k32 * (k10 * k33 + k11 * k34);
+    let k96 = l3 * k38 * (k10 * k36 + k37 * k11);
+    let k97 = l3 * (k10 * k40 + k11 * k41) * k42;
+    let k98 = l3 * k46 * (k44 * k10 + k11 * k45);
+    let k99 = l3 * k50 * (k10 * k48 + k11 * k49);
+    let k100 = l3 * k54 * (k52 * k10 + k11 * k53);
+    let k101 = l3 * k56 * (k10 * k57 + k11 * k58);
+    let k102 = l3 * (k11 * k61 + k10 * k60) * k62;
+    let k103 = l4 * (k22 * k18 + k17 * k21) * k20;
+    let k104 = l4 * k26 * (k24 * k17 + k25 * k18);
+    let k105 = l4 * (k29 * k18 + k28 * k17) * k30;
+    let k106 = l4 * (k34 * k18 + k17 * k33) * k32;
+    let k107 = l4 * (k36 * k17 + k37 * k18) * k38;
+    let k108 = l4 * k42 * (k40 * k17 + k18 * k41);
+    let k109 = l4 * (k44 * k17 + k18 * k45) * k46;
+    let k110 = l4 * (k49 * k18 + k48 * k17) * k50;
+    let k111 = l4 * (k52 * k17 + k53 * k18) * k54;
+    let k112 = l4 * k56 * (k18 * k58 + k17 * k57);
+    let k113 = l4 * (k60 * k17 + k18 * k61) * k62;
+    let k114 = l5 * k26 * (k24 * k21 + k22 * k25);
+    let k115 = l5 * k30 * (k29 * k22 + k28 * k21);
+    let k116 = l5 * k32 * (k34 * k22 + k21 * k33);
+    let k117 = l5 * (k36 * k21 + k37 * k22) * k38;
+    let k118 = l5 * k42 * (k22 * k41 + k40 * k21);
+    let k119 = l5 * k46 * (k44 * k21 + k22 * k45);
+    let k120 = l5 * k50 * (k48 * k21 + k22 * k49);
+    let k121 = l5 * (k22 * k53 + k52 * k21) * k54;
+    let k122 = l5 * k56 * (k21 * k57 + k22 * k58);
+    let k123 = l5 * k62 * (k60 * k21 + k22 * k61);
+    let k124 = l6 * (k24 * k28 + k29 * k25) * k30;
+    let k125 = l6 * (k34 * k25 + k24 * k33) * k32;
+    let k126 = l6 * k38 * (k37 * k25 + k24 * k36);
+    let k127 = l6 * k42 * (k25 * k41 + k24 * k40);
+    let k128 = l6 * k46 * (k25 * k45 + k24 * k44);
+    let k129 = l6 * k50 * (k49 * k25 + k24 * k48);
+    let k130 = l6 * (k53 * k25 + k24 * k52) * k54;
+    let k131 = l6 * k56 * (k25 * k58 + k24 * k57);
+    let k132 = l6 * k62 * (k24 * k60 + k25 * k61);
+    let k133 = l7 * k32 * (k34 * k29 + k28 * k33);
+    let k134 = l7 * k38 * (k28 * k36 + k37 * k29);
+    let k135 = l7 * (k28 * k40 + k29 * k41) * k42;
+    let k136 = l7 * (k44 * k28 + k29 * k45) * k46;
+    let k137 = l7 * (k28 * k48 + k29 * k49) * k50;
+    let k138 = l7 * (k28 * k52 + k29 * k53) * k54;
+    let k139 = l7 * k56 * (k29 * k58 + k28 * k57);
+    let k140 = l7 * (k29 * k61 + k28 * k60) * k62;
+    let k141 = l8 * (k37 * k34 + k36 * k33) * k38;
+    let k142 = l8 * k42 * (k34 * k41 + k40 * k33);
+    let k143 = l8 * k46 * (k44 * k33 + k34 * k45);
+    let k144 = l8 * (k48 * k33 + k34 * k49) * k50;
+    let k145 = l8 * k54 * (k52 * k33 + k34 * k53);
+    let k146 = l8 * k56 * (k34 * k58 + k33 * k57);
+    let k147 = l8 * k62 * (k34 * k61 + k60 * k33);
+    let k148 = l9 * (k40 * k36 + k37 * k41) * k42;
+    let k149 = l9 * k46 * (k37 * k45 + k44 * k36);
+    let k150 = l9 * k50 * (k48 * k36 + k37 * k49);
+    let k151 = l9 * k54 * (k37 * k53 + k52 * k36);
+    let k152 = l9 * k56 * (k37 * k58 + k36 * k57);
+    let k153 = l9 * (k37 * k61 + k60 * k36) * k62;
+    let k154 = l10 * (k44 * k40 + k45 * k41) * k46;
+    let k155 = l10 * (k48 * k40 + k49 * k41) * k50;
+    let k156 = l10 * k54 * (k53 * k41 + k52 * k40);
+    let k157 = l10 * k56 * (k40 * k57 + k58 * k41);
+    let k158 = l10 * k62 * (k61 * k41 + k60 * k40);
+    let k159 = l11 * k50 * (k49 * k45 + k44 * k48);
+    let k160 = l11 * k54 * (k44 * k52 + k53 * k45);
+    let k161 = l11 * k56 * (k58 * k45 + k44 * k57);
+    let k162 = l11 * k62 * (k45 * k61 + k44 * k60);
+    let k163 = l12 * k54 * (k52 * k48 + k53 * k49);
+    let k164 = l12 * k56 * (k48 * k57 + k49 * k58);
+    let k165 = l12 * (k49 * k61 + k48 * k60) * k62;
+    let k166 = l13 * k56 * (k52 * k57 + k53 * k58);
+    let k167 = l13 * k62 * (k52 * k60 + k53 * k61);
+    let k168 = l14 * k62;
+    let k169 = (k60 * k57 + k58 * k61) * k168;
+    let k170 = u11 * u11;
+    let k171 = k170 * k46;
+    let k172 = l3 * u3 * u3;
+    let k173 = k172 * k12;
+    let k174 = u10 * u10;
+    let k175 = k174 * k42;
+    let k176 = l4 * u4 * u4;
+    let k177 = k15 * k176;
+    let k178 = u7 * u7;
+    let k179 = k178 * k30;
+    let k180 = u2 * l2 * u2;
+    let k181 = k7 * k180;
+    let k182 = u5 * u5;
+    let k183 = k20 * k182;
+    let k184 = u15 * u15 * k62;
+    let k185 = u8 * u8;
+    let k186 = k32 * k185;
+    let k187 = u13 * u13;
+    let k188 = k187 * k54;
+    let k189 = u6 * u6;
+    let k190 = k26 * k189;
+    let k191 = l1 * u1 * u1;
+    let k192 = u14 * u14;
+    let k193 = k56 * k192;
+    let k194 = u12 * u12;
+    let k195 = k50 * k194;
+    let k196 = u9 * u9;
+    let k197 = k196 * k38;
+    let k198 = k40 * k1 - k0 * k41;
+    let k199 = k36 * k1 - k37 * k0;
+    let k200 = k48 * k1 - k49 * k0;
+    let k201 = k5 * k1 - k6 * k0;
+    let k202 = -(k11 * k0) + k10 * k1;
+    let k203 = -(k0 * k61) + k60 * k1;
+    let k204 = -(k29 * k0) + k28 * k1;
+    let k205 = -(k34 * k0) + k33 * k1;
+    let k206 = k17 * k1 - k18 * k0;
+    let k207 = k52 * k1 - k53 * k0;
+    let k208 = -(k22 * k0) + k21 * k1;
+    let k209 = -(k0 * k45) + k44 * k1;
+    let k210 = k1 * k57 - k58 * k0;
+    let k211 = -(k25 * k0) + k24 * k1;
+    let k212 = k6 * k60 - k5 * k61;
+    let k213 = -(k5 * k41) + k6 * k40;
+    let k214 = k6 * k36 - k37 * k5;
+    let k215 = -(k5 * k49) + k6 * k48;
+    let k216 = -(k5 * k25) + k6 * k24;
+    let k217 = -(k5 * k45) + k6 * k44;
+    let k218 = k6 * k28 - k29 * k5;
+    let k219 = k6 * k57 - k5 * k58;
+    let k220 = -(k34 * k5) + k6 * k33;
+    let k221 = -(k5 * k53) + k6 * k52;
+    let k222 = k6 * k17 - k5 * k18;
+    let k223 = -(k5 * k22) + k6 * k21;
+    let k224 = -(k11 * k5) + k6 * k10;
+    let k225 = k11 * k36 - k37 * k10;
+    let k226 = k11 * k33 - k34 * k10;
+    let k227 = -(k10 * k49) + k11 * k48;
+    let k228 = k11 * k57 - k10 * k58;
+    let k229 = k11 * k44 - k10 * k45;
+    let k230 = k11 * k17 - k10 * k18;
+    let k231 = k11 * k24 - k10 * k25;
+    let k232 = -(k10 * k61) + k11 * k60;
+    let k233 = -(k10 * k41) + k11 * k40;
+    let k234 = k11 * k28 - k29 * k10;
+    let k235 = -(k53 * k10) + k11 * k52;
+    let k236 = k11 * k21 - k22 * k10;
+    let k237 = k52 * k18 - k53 * k17;
+    let k238 = k60 * k18 - k17 * k61;
+    let k239 = k18 * k36 - k37 * k17;
+    let k240 = -(k22 * k17) + k18 * k21;
+    let k241 = k24 * k18 - k25 * k17;
+    let k242 = k18 * k33 - k34 * k17;
+    let k243 = k18 * k57 - k58 * k17;
+    let k244 = -(k29 * k17) + k28 * k18;
+    let k245 = -(k17 * k41) + k18 * k40;
+    let k246 = -(k49 * k17) + k48 * k18;
+    let k247 = -(k17 * k45) + k44 * k18;
+    let k248 = -(k29 * k21) + k28 * k22;
+    let k249 = -(k25 * k21) + k24 * k22;
+    let k250 = k22 * k48 - k49 * k21;
+    let k251 = -(k53 * k21) + k52 * k22;
+    let k252 = k22 * k60 - k61 * k21;
+    let k253 = k22 * k36 - k37 * k21;
+    let k254 = -(k34 * k21) + k22 * k33;
+    let k255 = k22 * k40 - k21 * k41;
+    let k256 = -(k58 * k21) + k22 * k57;
+    let k257 = -(k45 * k21) + k44 * k22;
+    let k258 = -(k24 * k45) + k44 * k25;
+    let k259 = l5 * k182;
+    let k260 = -(k24 * k53) + k52 * k25;
+    let k261 = k25 * k48 - k24 * k49;
+    let k262 = k25 * k33 - k34 * k24;
+    let k263 = -(k37 * k24) + k25 * k36;
+    let k264 = -(k24 * k29) + k28 * k25;
+    let k265 = -(k24 * k41) + k25 * k40;
+    let k266 = k25 * k57 - k24 * k58;
+    let k267 = -(k24 * k61) + k25 * k60;
+    let k268 = k52 * k29 - k28 * k53;
+    let k269 = -(k28 * k49) + k29 * k48;
+    let k270 = k44 * k29 - k28 * k45;
+    let k271 = -(k28 * k41) + k29 * k40;
+    let k272 = -(k28 * k58) + k29 * k57;
+    let k273 = k29 * k33 - k34 * k28;
+    let k274 = k29 * k60 - k28 * k61;
+    let k275 = -(k37 * k28) + k29 * k36;
+    let k276 = l6 * k189;
+    let k277 = l7 * k178;
+    let k278 = -(k58 * k33) + k34 * k57;
+    let k279 = -(k53 * k33) + k34 * k52;
+    let k280 = -(k37 * k33) + k34 * k36;
+    let k281 = -(k49 * k33) + k34 * k48;
+    let k282 = k34 * k40 - k33 * k41;
+    let k283 = k34 * k60 - k61 * k33;
+    let k284 = -(k45 * k33) + k34 * k44;
+    let k285 = k37 * k57 - k58 * k36;
+    let k286 = -(k36 * k41) + k37 * k40;
+    let k287 = -(k36 * k45) + k37 * k44;
+    let k288 = -(k53 * k36) + k37 * k52;
+    let k289 = l8 * k185;
+    let k290 = k37 * k48 - k49 * k36;
+    let k291 = -(k36 * k61) + k37 * k60;
+    let k292 = -(k40 * k61) + k60 * k41;
+    let k293 = -(k49 * k40) + k48 * k41;
+    let k294 = l9 * k196;
+    let k295 = -(k53 * k40) + k52 * k41;
+    let k296 = -(k40 * k45) + k44 * k41;
+    let k297 = k57 * k41 - k58 * k40;
+    let k298 = l10 * k174;
+    let k299 = k52 * k45 - k44 * k53;
+    let k300 = k45 * k57 - k44 * k58;
+    let k301 = k60 * k45 - k44 * k61;
+    let k302 = k48 * k45 - k44 * k49;
+    let k303 = k49 * k60 - k48 * k61;
+    let k304 = -(k53 * k48) + k52 * k49;
+    let k305 = k49 * k57 - k48 * k58;
+    let k306 = l11 * k170;
+    let k307 = l12 * k194;
+    let k308 = l13 * (k53 * k60 - k52 * k61);
+    let k309 = l13 * (k53 * k57 - k52 * k58);
+    let k310 = -(k61 * k57) + k60 * k58;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k60;
-    t_matrix[1][3] = k61;
-    t_matrix[1][4] = k62;
-    t_matrix[1][5] = k63;
-    t_matrix[1][6] = k64;
-    t_matrix[1][7] = k65;
-    t_matrix[1][8] = k66;
-    t_matrix[1][9] = k67;
-    t_matrix[1][10] = k68;
-    t_matrix[1][11] = k69;
-    t_matrix[1][12] = k70;
-    t_matrix[1][13] = k71;
-    t_matrix[1][14] = k72;
-    t_matrix[1][15] = k73;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k60;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k74;
-    t_matrix[2][4] = k75;
-    t_matrix[2][5] = k76;
-    t_matrix[2][6] = k77;
-    t_matrix[2][7] = k78;
-    t_matrix[2][8] = k79;
-    t_matrix[2][9] = k80;
-    t_matrix[2][10] = k81;
-    t_matrix[2][11] = k82;
-    t_matrix[2][12] = k83;
-    t_matrix[2][13] = k84;
-    t_matrix[2][14] = k85;
-    t_matrix[2][15] = k86;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k61;
-    t_matrix[3][2] = k74;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k87;
-    t_matrix[3][5] = k88;
-    t_matrix[3][6] = k89;
-    t_matrix[3][7] = k90;
-    t_matrix[3][8] = k91;
-    t_matrix[3][9] = k92;
-    t_matrix[3][10] = k93;
-    t_matrix[3][11] = k94;
-    t_matrix[3][12] = k95;
-    t_matrix[3][13] = k96;
-    t_matrix[3][14] = k97;
-    t_matrix[3][15] = k98;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k62;
-    t_matrix[4][2] = k75;
-    t_matrix[4][3] = k87;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k99;
-    t_matrix[4][6] = k100;
-    t_matrix[4][7] = k101;
-    t_matrix[4][8] = k102;
-    t_matrix[4][9] = k103;
-    t_matrix[4][10] = k104;
-    t_matrix[4][11] = k105;
-    t_matrix[4][12] = k106;
-    t_matrix[4][13] = k107;
-    t_matrix[4][14] = k108;
-    t_matrix[4][15] = k109;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k63;
-    t_matrix[5][2] = k76;
-    t_matrix[5][3] = k88;
-    t_matrix[5][4] = k99;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k110;
-    t_matrix[5][7] = k111;
-    t_matrix[5][8] = k112;
-    t_matrix[5][9] = k113;
-    t_matrix[5][10] = k114;
-    t_matrix[5][11] = k115;
-    t_matrix[5][12] = k116;
-    t_matrix[5][13] = k117;
-    t_matrix[5][14] = k118;
-    t_matrix[5][15] = k119;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k64;
-    t_matrix[6][2] = k77;
-    t_matrix[6][3] = k89;
-    t_matrix[6][4] = k100;
-    t_matrix[6][5] = k110;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k120;
-    t_matrix[6][8] = k121;
-    t_matrix[6][9] = k122;
-    t_matrix[6][10] = k123;
-    t_matrix[6][11] = k124;
-    t_matrix[6][12] = k125;
-    t_matrix[6][13] = k126;
-    t_matrix[6][14] = k127;
-    t_matrix[6][15] = k128;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k65;
-    t_matrix[7][2] = k78;
-    t_matrix[7][3] = k90;
-    t_matrix[7][4] = k101;
-    t_matrix[7][5] = k111;
-    t_matrix[7][6] = k120;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k129;
-    t_matrix[7][9] = k130;
-    t_matrix[7][10] = k131;
-    t_matrix[7][11] = k132;
-    t_matrix[7][12] = k133;
-    t_matrix[7][13] = k134;
-    t_matrix[7][14] = k135;
-    t_matrix[7][15] = k136;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k66;
-    t_matrix[8][2] = k79;
-    t_matrix[8][3] = k91;
-    t_matrix[8][4] = k102;
-    t_matrix[8][5] = k112;
-    t_matrix[8][6] = k121;
-    t_matrix[8][7] = k129;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k137;
-    t_matrix[8][10] = k138;
-    t_matrix[8][11] = k139;
-    t_matrix[8][12] = k140;
-    t_matrix[8][13] = k141;
-    t_matrix[8][14] = k142;
-    t_matrix[8][15] = k143;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k67;
-    t_matrix[9][2] = k80;
-    t_matrix[9][3] = k92;
-    t_matrix[9][4] = k103;
-    t_matrix[9][5] = k113;
-    t_matrix[9][6] = k122;
-    t_matrix[9][7] = k130;
-    t_matrix[9][8] = k137;
-    t_matrix[9][9] = l9 * k34;
-    t_matrix[9][10] = k144;
-    t_matrix[9][11] = k145;
-    t_matrix[9][12] = k146;
-    t_matrix[9][13] = k147;
-    t_matrix[9][14] = k148;
-    t_matrix[9][15] = k149;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k68;
-    t_matrix[10][2] = k81;
-    t_matrix[10][3] = k93;
-    t_matrix[10][4] = k104;
-    t_matrix[10][5] = k114;
-    t_matrix[10][6] = k123;
-    t_matrix[10][7] = k131;
-    t_matrix[10][8] = k138;
-    t_matrix[10][9] = k144;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k150;
-    t_matrix[10][12] = k151;
-    t_matrix[10][13] = k152;
-    t_matrix[10][14] = k153;
-    t_matrix[10][15] = k154;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k69;
-    t_matrix[11][2] = k82;
-    t_matrix[11][3] = k94;
-    t_matrix[11][4] = k105;
-    t_matrix[11][5] = k115;
-    t_matrix[11][6] = k124;
-    t_matrix[11][7] = k132;
-    t_matrix[11][8] = k139;
-    t_matrix[11][9] = k145;
-    t_matrix[11][10] = k150;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k155;
-    t_matrix[11][13] = k156;
-    t_matrix[11][14] = k157;
-    t_matrix[11][15] = k158;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k70;
-    t_matrix[12][2] = k83;
-    t_matrix[12][3] = k95;
-    t_matrix[12][4] = k106;
-    t_matrix[12][5] = k116;
-    t_matrix[12][6] = k125;
-    t_matrix[12][7] = k133;
-    t_matrix[12][8] = k140;
-    t_matrix[12][9] = k146;
-    t_matrix[12][10] = k151;
-    t_matrix[12][11] = k155;
-    t_matrix[12][12] = l12 * k46;
-    t_matrix[12][13] = k159;
-    t_matrix[12][14] = k160;
-    t_matrix[12][15] = k161;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k71;
-    t_matrix[13][2] = k84;
-    t_matrix[13][3] = k96;
-    t_matrix[13][4] = k107;
-    t_matrix[13][5] = k117;
-    t_matrix[13][6] = k126;
-    t_matrix[13][7] = k134;
-    t_matrix[13][8] = k141;
-    t_matrix[13][9] = k147;
-    t_matrix[13][10] = k152;
-    t_matrix[13][11] = k156;
-    t_matrix[13][12] = k159;
-    t_matrix[13][13] = l13 * k50;
-    t_matrix[13][14] = k162;
-    t_matrix[13][15] = k163;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k72;
-    t_matrix[14][2] = k85;
-    t_matrix[14][3] = k97;
-    t_matrix[14][4] = k108;
-    t_matrix[14][5] = k118;
-    t_matrix[14][6] = k127;
-    t_matrix[14][7] = k135;
-    t_matrix[14][8] = k142;
-    t_matrix[14][9] = k148;
-    t_matrix[14][10] = k153;
-    t_matrix[14][11] = k157;
-    t_matrix[14][12] = k160;
-    t_matrix[14][13] = k162;
-    t_matrix[14][14] = l14 * k52;
-    t_matrix[14][15] = k164;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k73;
-    t_matrix[15][2] = k86;
-    t_matrix[15][3] = k98;
-    t_matrix[15][4] = k109;
-    t_matrix[15][5] = k119;
-    t_matrix[15][6] = k128;
-    t_matrix[15][7] = k136;
-    t_matrix[15][8] = k143;
-    t_matrix[15][9] = k149;
-    t_matrix[15][10] = k154;
-    t_matrix[15][11] = k158;
-    t_matrix[15][12] = k161;
-    t_matrix[15][13] = k163;
-    t_matrix[15][14] = k164;
-    t_matrix[15][15] = l15 * k58;
-    rhs[0] = (F + k9 * k166 + k168 * k41 + k21 * k170 + k25 * k172 + k30 * k174
-        + m4 * k176 + k49 * k178 + k180 * k18 + k18 * k181 + k18 * k182 + k9 * k183
-        + k14 * k185 + k186 * k25 + k21 * k187 + m15 * k189)
-        + (k30 * k190 + k191 * k14 + k33 * k193 + k21 * k194 + k196 * k37 + k14 * k197
-            + m12 * k176 + k14 * k198 + k30 * k199 + k30 * k200 + m11 * k189 + k201 * k9
-            + m8 * k189 + k25 * k202 + k9 * k203 + m13 * k189)
-        + (k21 * k204 + k206 * k45 + k33 * k207 + m4 * k189 + m6 * k189 + k208 * k14
-            + k45 * k209 + k9 * k210 + k211 * k37 + m14 * k176 + k212 * k37 + k9 * k213
-            + k214 * k41 + k9 * k215 + k33 * k216 + m3 * k189)
-        + (k33 * k217 + k218 * k18 + k30 * k219 + k220 * k37 + m9 * k189 + k14 * k221
-            + k222 * k25 + k25 * k223 + k30 * k224 + m15 * k176 + m1 * k189 + k21 * k225
-            + k18 * k226 + k9 * k227 + k33 * k228 + k14 * k229)
-        + (k49 * k230 + k231 * k57 + k21 * k232 + k18 * k233 + k54 * k235 + k236 * k49
-            + k25 * k237 + k18 * k238 + k21 * k239 + m3 * k176 + k240 * k14 + k241 * k18
-            + k242 * k30 + m10 * k189 + m14 * k189 + k243 * k25)
-        + (m12 * k189 + m7 * k189 + m11 * k176 + m5 * k189 + k9 * k244 + k245 * k37
-            + k33 * k246 + m5 * k176 + k41 * k247 + k14 * k248 + k249 * k14 + k9 * k250
-            + m6 * k176 + k9 * k251 + m2 * k176 + m8 * k176)
-        + (k54 * k252 + k9 * k253 + k254 * k14 + k255 * k41 + m13 * k176 + k256 * k41
-            + k25 * k257 + k33 * k258 + k259 * k18 + k9 * k260 + k18 * k261 + k18 * k262
-            + m2 * k189 + k21 * k263 + k21 * k264 + k45 * k265)
-        + (m9 * k176 + k266 * k14 + k267 * k25 + m7 * k176 + k30 * k268 + m10 * k176
-            + k21 * k269 + k270 * k45 + k271 * k37);
-    rhs[1] = l1
-        * ((k272 * k178 + k227 * k273 - m11 * k274 + k275 * k193 + k276 * k202
-            + k277 * k239 + k278 * k240 + k222 * k276 + k265 * k279 + k277 * k187
-            - m5 * k274 + k275 * k216 + k276 * k257 + k278 * k221 + k251 * k273
-            + k280 * k235)
-            + (k276 * k223 - m10 * k274 + k244 * k273 + m9 * k282 - m3 * k274
-                + k283 * k268 + k275 * k246 + k255 * k284 - m7 * k274 + k260 * k273
-                - m14 * k274 + k259 * k285 + k180 * k285 + k278 * k249 + k183 * k273
-                + k277 * k264)
-            + (k278 * k208 + k261 * k285 + m3 * k282 - m1 * k274 + k196 * k286
-                + k233 * k285 + k278 * k229 + k250 * k273 + k277 * k263 + k286 * k271
-                + k275 * k258 - m13 * k274 + k277 * k269 + k283 * k174 + k272 * k230
-                + k278 * k185)
-            + (m4 * k282 + m12 * k282 + k284 * k214 + k181 * k285 + k210 * k273
-                + k253 * k273 + m7 * k282 + k278 * k191 + k278 * k254 + k166 * k273
-                + m5 * k282 + m10 * k282 + k277 * k170 + k278 * k248 + k219 * k283
-                + k286 * k211)
-            + (k286 * k212 + k241 * k285 + k278 * k266 - m12 * k274 + k276 * k172
-                + m6 * k282 + k285 * k226 + k243 * k276 + m15 * k282 + m13 * k282
-                + k224 * k283 + k190 * k283 + k275 * k217 + k278 * k197 + k275 * k207
-                + k286 * k245)
-            + (k276 * k237 - m4 * k274 + k215 * k273 + k287 * k231 + k284 * k168
-                + k218 * k285 + k277 * k204 - m8 * k274 + m2 * k282 + k267 * k276
-                + k283 * k200 + k256 * k284 + k220 * k286 + k203 * k273 - m6 * k274
-                - m2 * k274)
-            + (k277 * k232 + k270 * k279 + k186 * k276 + k236 * k272 + k275 * k228
-                + k206 * k279 + k201 * k273 + k209 * k279 + k284 * k247 + m8 * k282
-                - m15 * k274 + k285 * k262 + k277 * k225 + k278 * k198 + k280 * k252
-                + k277 * k194)
-            + (k283 * k199 + k238 * k285 + m14 * k282 + m11 * k282 - m9 * k274
-                + k213 * k273 + k242 * k283 + k285 * k182));
-    rhs[2] = l2
-        * ((-(m7 * k288) + k214 * k289 - m3 * k290 + k291 * k216 + k292 * k209
-            + k267 * k293 - m4 * k288 + k294 * k204 - m8 * k288 + k191 * k295
-            + k294 * k263 + k242 * k296 + k295 * k185 - m9 * k288 + k183 * k297
-            + k298 * k231)
-            + (k222 * k293 - m2 * k288 + k295 * k198 - m10 * k290 - m3 * k288
-                - m10 * k288 + k182 * k299 - m13 * k290 + k255 * k289 + k294 * k170
-                + k227 * k297 + k186 * k293 + k294 * k225 + k294 * k187 + k206 * k292
-                + k294 * k232)
-            + (-(m15 * k290) + k296 * k219 + k295 * k248 + k240 * k295 - m12 * k290
-                - m2 * k290 - m7 * k290 + k289 * k247 + k295 * k221 + k300 * k212
-                + k251 * k297 + k208 * k295 + k238 * k299 + k296 * k199 + k181 * k299
-                + k256 * k289)
-            + (k233 * k299 + k250 * k297 + k300 * k245 + k266 * k295 + k207 * k291
-                + k301 * k178 + k294 * k264 + k259 * k299 + k260 * k297 + k249 * k295
-                + k257 * k293 + k236 * k301 + k294 * k269 + k180 * k299 - m4 * k290
-                + k215 * k297)
-            + (k302 * k252 + k193 * k291 - m12 * k288 + k294 * k194 + k229 * k295
-                + k237 * k293 + k300 * k271 - m14 * k290 + k261 * k299 + k254 * k295
-                + k246 * k291 + k302 * k235 + k196 * k300 + k243 * k293 - m5 * k290
-                + k218 * k299)
-            + (-(m11 * k290) + k210 * k297 - m13 * k288 + k296 * k224 - m6 * k288
-                + k201 * k297 - m14 * k288 + k172 * k293 + k296 * k268 + k270 * k292
-                + k217 * k291 + k244 * k297 + k241 * k299 + k253 * k297 + k296 * k190
-                + k296 * k200)
-            + (-(m5 * k288) + k202 * k293 + k223 * k293 - m15 * k288 - m8 * k290
-                + k295 * k197 + k226 * k299 - m11 * k288 + k220 * k300 + k213 * k297
-                - m6 * k290 + k203 * k297 + k228 * k291 + k258 * k291 + k296 * k174
-                + k166 * k297)
-            + (k168 * k289 + k301 * k230 + k300 * k211 + k294 * k239 + k292 * k265
-                - m9 * k290 + k262 * k299));
-    rhs[3] = l3
-        * ((k249 * k303 + k218 * k304 - m10 * k305 - m11 * k306 + k307 * k168
-            + k308 * k257 - m7 * k305 + k191 * k303 - m4 * k309 + k310 * k199
-            + k304 * k182 + k310 * k268 + k255 * k307 - m14 * k305 - m8 * k309
-            + k304 * k233)
-            + (k219 * k310 + k311 * k264 + k254 * k303 + k312 * k270 - m10 * k309
-                - m12 * k306 + k311 * k204 + k241 * k304 + k311 * k170 + k303 * k198
-                + k238 * k304 + k246 * k313 + k303 * k221 + k220 * k314 + k308 * k237
-                - m5 * k305)
-            + (-(m7 * k309) + k303 * k229 + k313 * k217 + k196 * k314 - m12 * k305
-                + k206 * k312 - m6 * k305 + k235 * k315 + k316 * k230 + k313 * k207
-                + k311 * k187 + k308 * k202 - m15 * k309 + k313 * k216 + k240 * k303
-                - m6 * k306)
-            + (k181 * k304 + k307 * k247 + k307 * k214 + k304 * k226 + k190 * k310
-                + k317 * k231 - m4 * k305 - m4 * k306 + k311 * k232 + k243 * k308
-                + k314 * k212 + k311 * k263 - m11 * k309 - m8 * k306 - m9 * k305
-                - m5 * k306)
-            + (k303 * k185 + k308 * k222 + k186 * k308 + k311 * k269 + k303 * k248
-                - m7 * k306 + k313 * k228 + k252 * k315 + k304 * k261 - m10 * k306
-                + k310 * k174 + k308 * k172 + k259 * k304 + k224 * k310 + k310 * k200
-                - m13 * k306)
-            + (k256 * k307 - m14 * k306 + k314 * k245 + k312 * k265 - m9 * k309
-                - m3 * k306 + k242 * k310 + k311 * k194 - m3 * k305 - m3 * k309
-                + k313 * k258 + k266 * k303 + k314 * k271 + k267 * k308 + k313 * k193
-                + k311 * k239)
-            + (k312 * k209 + k308 * k223 - m13 * k309 + k236 * k316 + k180 * k304
-                + k208 * k303 - m14 * k309 + k304 * k262 - m9 * k306 - m12 * k309
-                + k303 * k197 + k311 * k225 - m11 * k305 - m6 * k309 + k314 * k211
-                - m8 * k305)
-            + (-(m15 * k306) - m5 * k309 - m13 * k305 + k316 * k178 - m15 * k305));
-    rhs[4] = l4
-        * ((-(k201 * k303) - m8 * k318 - k215 * k303 - m12 * k318 + k319 * k200
-            + k320 * k206 + k321 * k170 - m15 * k318 - m12 * k322 + k323 * k247
-            + k259 * k324 - m14 * k318 - k253 * k303 - m13 * k325 + k324 * k226
-            - k244 * k303)
-            + (k326 * k212 - m10 * k322 + k321 * k225 + k327 * k228 - m9 * k318
-                + k218 * k324 + k180 * k324 - m14 * k322 - m13 * k322 - k303 * k227
-                + k327 * k258 + k321 * k204 + k190 * k319 - k203 * k303 + k246 * k327
-                + k186 * k328)
-            + (k219 * k319 + k321 * k187 + k329 * k178 + k243 * k328 + k323 * k256
-                + k324 * k233 - k210 * k303 - m8 * k322 + k321 * k194 - k251 * k303
-                + k327 * k216 + k321 * k232 + k220 * k326 + k267 * k328 + k330 * k252
-                + k245 * k326)
-            + (k196 * k326 - m6 * k322 + k236 * k329 + k321 * k264 + k320 * k209
-                - m5 * k318 + k321 * k239 - m4 * k322 + k211 * k326 + k271 * k326
-                - m5 * k322 - k303 * k166 + k319 * k268 + k324 * k261 - m8 * k325
-                + k320 * k265)
-            + (k242 * k319 - m6 * k325 - m11 * k318 + k331 * k231 - m10 * k325
-                + k324 * k182 + k329 * k230 - m14 * k325 + k241 * k324 + k224 * k319
-                + k323 * k255 + k324 * k181 + k217 * k327 - m9 * k322 + k328 * k172
-                + k327 * k207)
-            + (-(m6 * k318) + k328 * k223 - m5 * k325 + k323 * k168 - m7 * k322
-                + k327 * k193 - m7 * k318 + k328 * k237 + k222 * k328 - m11 * k325
-                + k174 * k319 + k319 * k199 - m11 * k322 - m4 * k325 - m7 * k325
-                + k324 * k238)
-            + (k330 * k235 - m13 * k318 - m12 * k325 + k321 * k263 - k183 * k303
-                + k320 * k270 + k328 * k257 + k328 * k202 - m4 * k318 + k323 * k214
-                - k303 * k250 - m15 * k325 + k321 * k269 - m10 * k318 - m9 * k325
-                - m15 * k322) + (-(k260 * k303) + k324 * k262));
-    rhs[5] = l5
-        * ((-(m5 * k332) + k236 * k333 - k324 * k229 - k324 * k254 - k304 * k250
-            + k255 * k334 - m14 * k332 + k335 * k239 - m12 * k336 - k215 * k304
-            + k335 * k269 + k220 * k337 + k235 * k338 + k339 * k265 + k196 * k337
-            + k186 * k340)
-            + (-(m6 * k332) + k341 * k216 - k203 * k304 - k324 * k248 - k324 * k208
-                + k243 * k340 - m14 * k342 + k256 * k334 + k271 * k337 - k324 * k266
-                + k337 * k211 + k341 * k217 - m8 * k336 - k324 * k197 + k335 * k264
-                + k219 * k343)
-            + (-(k244 * k304) - m10 * k342 + k343 * k268 - k240 * k324 - k304 * k227
-                - m12 * k332 - m11 * k342 - k324 * k221 - m5 * k336 + k337 * k212
-                + k270 * k339 - k249 * k324 - m13 * k342 + k343 * k200 + k341 * k246
-                + k242 * k343)
-            + (k206 * k339 - k210 * k304 - m8 * k332 - k201 * k304 - m7 * k336
-                + k333 * k178 - m6 * k336 + k334 * k247 - k166 * k304 + k334 * k214
-                + k340 * k237 + k344 * k231 + k335 * k170 + k190 * k343 + k337 * k245
-                - m13 * k336)
-            + (k252 * k338 - k191 * k324 - m15 * k336 + k340 * k172 - m15 * k332
-                + k340 * k202 + k341 * k193 + k222 * k340 + k333 * k230 - k253 * k304
-                + k224 * k343 + k340 * k223 - k260 * k304 - m9 * k336 + k341 * k228
-                + k341 * k258)
-            + (k335 * k194 + k343 * k199 + k168 * k334 - m6 * k342 + k343 * k174
-                + k209 * k339 - m9 * k332 - m13 * k332 - m14 * k336 + k335 * k204
-                - m10 * k336 - m7 * k342 - m9 * k342 - m11 * k336 + k335 * k225
-                - m7 * k332)
-            + (k335 * k187 + k335 * k263 - k183 * k304 + k341 * k207 - m8 * k342
-                - m15 * k342 + k335 * k232 + k340 * k257 - k324 * k198 - m12 * k342
-                - m11 * k332 - m5 * k342 + k267 * k340 - m10 * k332));
-    rhs[6] = l6
-        * ((-(m15 * k345) + k346 * k255 - k311 * k215 - m10 * k345 + k347 * k252
-            - k249 * k321 + k246 * k348 - k335 * k226 - k180 * k335 + k186 * k349
-            + k256 * k346 - k241 * k335 - k321 * k197 - k335 * k261 - m6 * k350
-            - m7 * k350)
-            + (-(k311 * k183) - k191 * k321 - k240 * k321 - k254 * k321 - k208 * k321
-                - m9 * k350 + k349 * k223 - m15 * k351 + k348 * k228 - m7 * k345
-                + k196 * k352 - k259 * k335 + k348 * k193 + k242 * k353 - m11 * k350
-                - m12 * k345)
-            + (-(k335 * k182) + k190 * k353 + k209 * k354 + k231 * k355 - m13 * k351
-                + k356 * k178 - m12 * k350 - k311 * k203 - m11 * k351 + k347 * k235
-                + k354 * k265 - m12 * k351 + k346 * k214 - m9 * k351 - m6 * k345
-                + k348 * k216)
-            + (k267 * k349 - m13 * k350 - k335 * k262 + k236 * k356 - m15 * k350
-                - k321 * k198 + k346 * k247 - k221 * k321 + k349 * k222 - k311 * k210
-                + k348 * k258 + k217 * k348 - m10 * k351 + k270 * k354 - m8 * k350
-                + k349 * k257)
-            + (-(m9 * k345) - k248 * k321 + k349 * k202 - m6 * k351 + k200 * k353
-                + k349 * k237 + k349 * k172 - m10 * k350 - k335 * k233 - m14 * k345
-                - k238 * k335 + k174 * k353 + k346 * k168 - k311 * k260 - m8 * k351
-                + k352 * k245)
-            + (k207 * k348 + k199 * k353 + k220 * k352 + k206 * k354 - k229 * k321
-                - k218 * k335 + k356 * k230 + k352 * k271 - m14 * k350 - m7 * k351
-                - m14 * k351 + k268 * k353 - k311 * k166 + k352 * k212 + k352 * k211
-                + k243 * k349)
-            + (k219 * k353 - m13 * k345 - k311 * k244 - k311 * k227 - k311 * k250
-                - k311 * k253 - m11 * k345 + k224 * k353 - m8 * k345));
-    rhs[7] = l7
-        * ((k235 * k357 - k308 * k250 + k358 * k228 - k308 * k183 + k359 * k211
-            + k242 * k360 - k308 * k244 - k349 * k269 + k236 * k361 - k240 * k328
-            - k349 * k170 - k340 * k261 - k328 * k229 - m13 * k362 + k363 * k256
-            - m12 * k364)
-            + (-(k308 * k166) - m14 * k365 - k349 * k194 - m13 * k364 - m7 * k362
-                - k328 * k221 - k328 * k198 + k359 * k212 + k366 * k231 + k360 * k199
-                - m8 * k365 - m11 * k364 - k340 * k182 + k367 * k265 + k358 * k258
-                - k254 * k328)
-            + (-(m9 * k364) - k218 * k340 - k308 * k215 + k360 * k200 - m12 * k362
-                + k252 * k357 - k238 * k340 + k271 * k359 - k349 * k239 - k241 * k340
-                - m15 * k364 + k363 * k247 - k349 * k263 + k361 * k230 - k349 * k264
-                + k220 * k359)
-            + (-(m10 * k364) - m7 * k364 - m12 * k365 - m8 * k364 - m8 * k362
-                + k363 * k168 - k349 * k204 + k363 * k214 - m7 * k365 + k358 * k216
-                - m15 * k362 - k340 * k226 + k358 * k193 + k246 * k358 - m11 * k362
-                - m9 * k365)
-            + (k270 * k367 - m15 * k365 - k259 * k340 - m11 * k365 - k203 * k308
-                - k328 * k197 - k308 * k210 - k340 * k233 - m14 * k362 + k361 * k178
-                - k328 * k248 + k360 * k268 + k217 * k358 + k360 * k219 - m13 * k365
-                + k359 * k245)
-            + (k360 * k174 + k358 * k207 + k196 * k359 - k249 * k328 + k360 * k224
-                - m10 * k362 + k190 * k360 + k363 * k255 - k308 * k227 - k208 * k328
-                - k180 * k340 - k349 * k187 - m14 * k364 + k209 * k367 + k206 * k367
-                - k349 * k232) + (-(m9 * k362) - k308 * k260 - m10 * k365));
-    rhs[8] = l8
-        * ((k206 * k368 - k221 * k319 - k204 * k353 - m9 * k369 - k232 * k353
-            + k217 * k370 - k249 * k319 - m14 * k371 - m15 * k369 - k183 * k310
-            - k180 * k343 + k370 * k193 - k244 * k310 - m10 * k371 + k372 * k214
-            - m12 * k371)
-            + (-(k186 * k360) + k196 * k373 - k243 * k360 - m10 * k374 + k207 * k370
-                + k373 * k211 - k267 * k360 - k360 * k222 + k256 * k372 - m15 * k374
-                - k343 * k238 - m14 * k374 - k269 * k353 - m13 * k369 - m14 * k369
-                + k373 * k271)
-            + (-(k166 * k310) - k241 * k343 + k228 * k370 - m9 * k374 - k203 * k310
-                - k240 * k319 - k254 * k319 - k263 * k353 - k343 * k182 - k360 * k237
-                - m8 * k371 + k246 * k370 + k375 * k235 - k260 * k310 - m8 * k374
-                - k210 * k310)
-            + (k372 * k168 + k376 * k230 + k368 * k209 - k343 * k226 - m15 * k371
-                - m13 * k371 + k236 * k376 + k377 * k231 + k255 * k372 - k343 * k261
-                - m12 * k374 - k264 * k353 - k248 * k319 - m10 * k369 + k375 * k252
-                + k258 * k370)
-            + (-(m12 * k369) + k372 * k247 + k368 * k265 - k208 * k319 + k370 * k216
-                - m9 * k371 + k376 * k178 - k343 * k233 - m13 * k374 - k239 * k353
-                - k360 * k257 - k229 * k319 - k227 * k310 - m11 * k371 - k360 * k223
-                - k187 * k353)
-            + (-(k319 * k198) - k360 * k202 - k218 * k343 - k215 * k310 + k220 * k373
-                - m11 * k369 - m11 * k374 - m8 * k369 + k373 * k212 + k373 * k245
-                - k194 * k353 + k368 * k270));
-    rhs[9] = l9
-        * ((-(m13 * k378) - k190 * k370 - m11 * k379 - k243 * k358 - m14 * k380
-            - k348 * k269 - m12 * k380 - m12 * k378 + k270 * k381 - k348 * k263
-            - m14 * k379 - k358 * k202 - k242 * k370 - k327 * k221 - k215 * k313
-            - k348 * k204)
-            + (-(k327 * k198) + k168 * k382 - k341 * k238 - k180 * k341 - m10 * k379
-                + k245 * k383 - k260 * k313 - m12 * k379 - m10 * k378 - k208 * k327
-                - k244 * k313 - m10 * k380 + k384 * k235 - k203 * k313 - m9 * k378
-                - k313 * k166)
-            + (-(k348 * k264) - m13 * k379 - k341 * k182 - m14 * k378 - k210 * k313
-                + k255 * k382 - k186 * k358 + k256 * k382 - k341 * k233 - k224 * k370
-                - m15 * k380 - k370 * k200 + k209 * k381 + k211 * k383 + k382 * k247
-                + k206 * k381)
-            + (-(k370 * k199) - k358 * k237 - k348 * k187 - m9 * k380 - m13 * k380
-                - k240 * k327 + k383 * k212 + k271 * k383 - k327 * k248 + k385 * k178
-                - k348 * k239 - k370 * k268 - k241 * k341 + k385 * k230 + k196 * k383
-                + k382 * k214)
-            + (k236 * k385 + k384 * k252 + k220 * k383 - k218 * k341 - k358 * k223
-                - k219 * k370 - m11 * k378 - m11 * k380 - k327 * k229 - m9 * k379
-                - m15 * k378 + k231 * k386 - k222 * k358 - k254 * k327 - k313 * k227
-                - m15 * k379)
-            + (-(k267 * k358) - k341 * k261 + k265 * k381 - k348 * k194));
-    rhs[10] = l10
-        * ((-(k180 * k337) + k209 * k387 - k248 * k326 - k352 * k239 - k373 * k200
-            - k359 * k223 - m11 * k388 - k190 * k373 + k270 * k387 + k178 * k389
-            - k373 * k199 - k314 * k215 - m13 * k390 - k337 * k233 - k242 * k373
-            - m13 * k388)
-            + (-(m15 * k391) + k392 * k231 - k352 * k263 - k383 * k258 - m10 * k390
-                - m14 * k391 - k207 * k383 - k352 * k264 - k222 * k359 - k337 * k238
-                - k352 * k204 + k252 * k393 + k236 * k389 + k265 * k387 - k373 * k224
-                - k203 * k314)
-            + (k256 * k394 + k206 * k387 - k337 * k182 + k394 * k247 - m14 * k390
-                - m10 * k388 - k314 * k210 - m15 * k390 + k394 * k168 + k394 * k214
-                - k267 * k359 - k221 * k326 + k389 * k230 - k383 * k216 - k240 * k326
-                - k359 * k237)
-            + (-(k314 * k244) - m12 * k391 - k359 * k202 - m13 * k391 - k254 * k326
-                - m11 * k390 - m14 * k388 - k383 * k228 - k314 * k260 - m12 * k388
-                - k243 * k359 - m15 * k388 - k337 * k261 - k218 * k337 - k217 * k383
-                - m11 * k391)
-            + (-(k314 * k227) - m12 * k390 - k383 * k193 + k394 * k255 + k235 * k393
-                - k352 * k194 - k326 * k198 - k352 * k269 - k373 * k219 - k208 * k326
-                - m10 * k391));
-    rhs[11] = l11
-        * ((-(k203 * k307) - k363 * k222 - k394 * k271 - k242 * k372 - k233 * k334
-            + k270 * k395 - m12 * k396 - k207 * k382 - k180 * k334 + k397 * k231
-            - m14 * k396 - k243 * k363 - k346 * k263 + k206 * k395 - k346 * k194
-            - k219 * k372)
-            + (-(k261 * k334) - k217 * k382 - k323 * k221 - k334 * k182 - k323 * k248
-                - k363 * k237 - m12 * k398 - m12 * k399 - k224 * k372 - k323 * k198
-                - k218 * k334 - k323 * k208 - k196 * k394 - k346 * k239 + k265 * k395
-                - m14 * k398)
-            + (-(m15 * k398) + k400 * k252 - k260 * k307 - m13 * k398 - k210 * k307
-                - k382 * k216 - m11 * k398 + k209 * k395 - k394 * k245 - k244 * k307
-                + k401 * k230 - k346 * k269 - m11 * k399 - m14 * k399 + k401 * k178
-                - k346 * k264)
-            + (-(k220 * k394) - m11 * k396 - m13 * k396 - k372 * k199 - m15 * k399
-                - k382 * k228 - m15 * k396 - k363 * k267 + k236 * k401 - k323 * k240
-                - k190 * k372 - k215 * k307 - m13 * k399 - k382 * k193 - k363 * k202
-                + k400 * k235) + (-(k394 * k211)));
-    rhs[12] = l12
-        * ((-(k367 * k202) - k244 * k312 + k235 * k402 - k207 * k381 - k381 * k216
-            - k320 * k198 - k255 * k395 + k403 * k231 - k210 * k312 - k320 * k240
-            - k320 * k221 + k252 * k402 - k271 * k387 - k242 * k368 - m14 * k404
-            - k211 * k387)
-            + (-(k218 * k339) - k354 * k269 - k215 * k312 - k368 * k199 - k239 * k354
-                - k381 * k193 - k219 * k368 - k243 * k367 - m14 * k405 - m12 * k404
-                - m14 * k406 + k407 * k178 - k190 * k368 + k407 * k230 - k220 * k387
-                - m13 * k404)
-            + (-(k354 * k263) - k267 * k367 - k339 * k261 - k339 * k182 - k367 * k237
-                - k320 * k208 - k214 * k395 - m13 * k405 - k245 * k387 - m12 * k406
-                - m12 * k405 - k260 * k312 - m15 * k406 - k180 * k339 + k236 * k407
-                - k228 * k381)
-            + (-(m15 * k404) - m13 * k406 - k395 * k247 - k168 * k395 - k354 * k194
-                - m15 * k405));
-    rhs[13] = l13
-        * ((-(m13 * k408) - k385 * k228 - k356 * k239 - k267 * k361 - k271 * k389
-            - k245 * k389 - m14 * k409 - m14 * k408 - k316 * k215 - k168 * k401
-            - k407 * k270 - k356 * k263 - k190 * k376 - m15 * k410 - k376 * k199
-            - k333 * k182)
-            + (-(k211 * k389) - k237 * k361 - m13 * k410 - k385 * k193 - k401 * k247
-                - k316 * k210 - k255 * k401 - k242 * k376 - k407 * k209 - k329 * k221
-                - m14 * k410 - m13 * k409 - k243 * k361 + k411 * k252 - m15 * k408
-                - k356 * k269)
-            + (-(k407 * k206) - k385 * k216 + k411 * k235 - k333 * k218 - k316 * k260
-                - k333 * k261 - k329 * k240 + k231 * k412 - m15 * k409 - k329 * k208));
-    rhs[14] = l14
-        * ((-(k206 * k402) - k236 * k411 - m15 * k413 - k384 * k228 + k231 * k414
-            - k260 * k315 - m14 * k415 - k375 * k199 - k384 * k193 - k210 * k315
-            - m14 * k413 - k242 * k375 - m14 * k416 - k330 * k240 - k347 * k269
-            - k330 * k221)
-            + (-(k271 * k393) - k182 * k338 - k267 * k357 - k347 * k239 - m15 * k415
-                - k245 * k393 - k237 * k357 - k218 * k338 - k400 * k255 - m15 * k416
-                - k400 * k168 - k411 * k178 - k209 * k402));
-    rhs[15] = -((k192 * k386 + k165 * k317 + k169 * k355 + k167 * k397 + g * k57
-        + k205 * k403 + k287 * k188 + k177 * k412 + k195 * k392 + k179 * k344
-        + k331 * k184 + k298 * k175 + k173 * k377 + k234 * k414 + k171 * k366) * k58);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k23;
+    t_matrix[0][6] = k27;
+    t_matrix[0][7] = k31;
+    t_matrix[0][8] = k35;
+    t_matrix[0][9] = k39;
+    t_matrix[0][10] = k43;
+    t_matrix[0][11] = k47;
+    t_matrix[0][12] = k51;
+    t_matrix[0][13] = k55;
+    t_matrix[0][14] = k59;
+    t_matrix[0][15] = k63;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k64;
+    t_matrix[1][3] = k65;
+    t_matrix[1][4] = k66;
+    t_matrix[1][5] = k67;
+    t_matrix[1][6] = k68;
+    t_matrix[1][7] = k69;
+    t_matrix[1][8] = k70;
+    t_matrix[1][9] = k71;
+    t_matrix[1][10] = k72;
+    t_matrix[1][11] = k73;
+    t_matrix[1][12] = k74;
+    t_matrix[1][13] = k75;
+    t_matrix[1][14] = k76;
+    t_matrix[1][15] = k77;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k64;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k78;
+    t_matrix[2][4] = k79;
+    t_matrix[2][5] = k80;
+    t_matrix[2][6] = k81;
+    t_matrix[2][7] = k82;
+    t_matrix[2][8] = k83;
+    t_matrix[2][9] = k84;
+    t_matrix[2][10] = k85;
+    t_matrix[2][11] = k86;
+    t_matrix[2][12] = k87;
+    t_matrix[2][13] = k88;
+    t_matrix[2][14] = k89;
+    t_matrix[2][15] = k90;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k65;
+    t_matrix[3][2] = k78;
+    t_matrix[3][3] = l3 * k13;
+    t_matrix[3][4] = k91;
+    t_matrix[3][5] = k92;
+    t_matrix[3][6] = k93;
+    t_matrix[3][7] = k94;
+    t_matrix[3][8] = k95;
+    t_matrix[3][9] = k96;
+    t_matrix[3][10] = k97;
+    t_matrix[3][11] = k98;
+    t_matrix[3][12] = k99;
+    t_matrix[3][13] = k100;
+    t_matrix[3][14] = k101;
+    t_matrix[3][15] = k102;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k66;
+    t_matrix[4][2] = k79;
+    t_matrix[4][3] = k91;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k103;
+    t_matrix[4][6] = k104;
+    t_matrix[4][7] = k105;
+    t_matrix[4][8] = k106;
+    t_matrix[4][9] = k107;
+    t_matrix[4][10] = k108;
+    t_matrix[4][11] = k109;
+    t_matrix[4][12] = k110;
+    t_matrix[4][13] = k111;
+    t_matrix[4][14] = k112;
+    t_matrix[4][15] = k113;
+    t_matrix[5][0] = k23;
+    t_matrix[5][1] = k67;
+    t_matrix[5][2] = k80;
+    t_matrix[5][3] = k92;
+    t_matrix[5][4] = k103;
+    t_matrix[5][5] = l5 * k20;
+    t_matrix[5][6] = k114;
+    t_matrix[5][7] = k115;
+    t_matrix[5][8] = k116;
+    t_matrix[5][9] = k117;
+    t_matrix[5][10] = k118;
+    t_matrix[5][11] = k119;
+    t_matrix[5][12] = k120;
+    t_matrix[5][13] = k121;
+    t_matrix[5][14] = k122;
+    t_matrix[5][15] = k123;
+    t_matrix[6][0] = k27;
+    t_matrix[6][1] = k68;
+    t_matrix[6][2] = k81;
+    t_matrix[6][3] = k93;
+    t_matrix[6][4] = k104;
+    t_matrix[6][5] = k114;
+    t_matrix[6][6] = l6 * k26;
+    t_matrix[6][7] = k124;
+    t_matrix[6][8] = k125;
+    t_matrix[6][9] = k126;
+    t_matrix[6][10] = k127;
+    t_matrix[6][11] = k128;
+    t_matrix[6][12] = k129;
+    t_matrix[6][13] = k130;
+    t_matrix[6][14] = k131;
+    t_matrix[6][15] = k132;
+    t_matrix[7][0] = k31;
+    t_matrix[7][1] = k69;
+    t_matrix[7][2] = k82;
+    t_matrix[7][3] = k94;
+    t_matrix[7][4] = k105;
+    t_matrix[7][5] = k115;
+    t_matrix[7][6] = k124;
+    t_matrix[7][7] = l7 * k30;
+    t_matrix[7][8] = k133;
+    t_matrix[7][9] = k134;
+    t_matrix[7][10] = k135;
+    t_matrix[7][11] = k136;
+    t_matrix[7][12] = k137;
+    t_matrix[7][13] = k138;
+    t_matrix[7][14] = k139;
+    t_matrix[7][15] = k140;
+    t_matrix[8][0] = k35;
+    t_matrix[8][1] = k70;
+    t_matrix[8][2] = k83;
+    t_matrix[8][3] = k95;
+    t_matrix[8][4] = k106;
+    t_matrix[8][5] = k116;
+    t_matrix[8][6] = k125;
+    t_matrix[8][7] = k133;
+    t_matrix[8][8] = l8 * k32;
+    t_matrix[8][9] = k141;
+    t_matrix[8][10] = k142;
+    t_matrix[8][11] = k143;
+    t_matrix[8][12] = k144;
+    t_matrix[8][13] = k145;
+    t_matrix[8][14] = k146;
+    t_matrix[8][15] = k147;
+    t_matrix[9][0] = k39;
+    t_matrix[9][1] = k71;
+    t_matrix[9][2] = k84;
+    t_matrix[9][3] = k96;
+    t_matrix[9][4] = k107;
+    t_matrix[9][5] = k117;
+    t_matrix[9][6] = k126;
+    t_matrix[9][7] = k134;
+    t_matrix[9][8] = k141;
+    t_matrix[9][9] = l9 * k38;
+    t_matrix[9][10] = k148;
+    t_matrix[9][11] = k149;
+    t_matrix[9][12] = k150;
+    t_matrix[9][13] = k151;
+    t_matrix[9][14] = k152;
+    t_matrix[9][15] = k153;
+    t_matrix[10][0] = k43;
+    t_matrix[10][1] = k72;
+    t_matrix[10][2] = k85;
+    t_matrix[10][3] = k97;
+    t_matrix[10][4] = k108;
+    t_matrix[10][5] = k118;
+    t_matrix[10][6] = k127;
+    t_matrix[10][7] = k135;
+    t_matrix[10][8] = k142;
+    t_matrix[10][9] = k148;
+    t_matrix[10][10] = l10 * k42;
+    t_matrix[10][11] = k154;
+    t_matrix[10][12] = k155;
+    t_matrix[10][13] = k156;
+    t_matrix[10][14] = k157;
+    t_matrix[10][15] = k158;
+    t_matrix[11][0] = k47;
+    t_matrix[11][1] = k73;
+    t_matrix[11][2] = k86;
+    t_matrix[11][3] = k98;
+    t_matrix[11][4] = k109;
+    t_matrix[11][5] = k119;
+    t_matrix[11][6] = k128;
+    t_matrix[11][7] = k136;
+    t_matrix[11][8] = k143;
+    t_matrix[11][9] = k149;
+    t_matrix[11][10] = k154;
+    t_matrix[11][11] = l11 * k46;
+    t_matrix[11][12] = k159;
+    t_matrix[11][13] = k160;
+    t_matrix[11][14] = k161;
+    t_matrix[11][15] = k162;
+    t_matrix[12][0] = k51;
+    t_matrix[12][1] = k74;
+    t_matrix[12][2] = k87;
+    t_matrix[12][3] = k99;
+    t_matrix[12][4] = k110;
+    t_matrix[12][5] = k120;
+    t_matrix[12][6] = k129;
+    t_matrix[12][7] = k137;
+    t_matrix[12][8] = k144;
+    t_matrix[12][9] = k150;
+    t_matrix[12][10] = k155;
+    t_matrix[12][11] = k159;
+    t_matrix[12][12] = l12 * k50;
+    t_matrix[12][13] = k163;
+    t_matrix[12][14] = k164;
+    t_matrix[12][15] = k165;
+    t_matrix[13][0] = k55;
+    t_matrix[13][1] = k75;
+    t_matrix[13][2] = k88;
+    t_matrix[13][3] = k100;
+    t_matrix[13][4] = k111;
+    t_matrix[13][5] = k121;
+    t_matrix[13][6] = k130;
+    t_matrix[13][7] = k138;
+    t_matrix[13][8] = k145;
+    t_matrix[13][9] = k151;
+    t_matrix[13][10] = k156;
+    t_matrix[13][11] = k160;
+    t_matrix[13][12] = k163;
+    t_matrix[13][13] = l13 * k54;
+    t_matrix[13][14] = k166;
+    t_matrix[13][15] = k167;
+    t_matrix[14][0] = k59;
+    t_matrix[14][1] = k76;
+    t_matrix[14][2] = k89;
+    t_matrix[14][3] = k101;
+    t_matrix[14][4] = k112;
+    t_matrix[14][5] = k122;
+    t_matrix[14][6] = k131;
+    t_matrix[14][7] = k139;
+    t_matrix[14][8] = k146;
+    t_matrix[14][9] = k152;
+    t_matrix[14][10] = k157;
+    t_matrix[14][11] = k161;
+    t_matrix[14][12] = k164;
+    t_matrix[14][13] = k166;
+    t_matrix[14][14] = l14 * k56;
+    t_matrix[14][15] = k169;
+    t_matrix[15][0] = k63;
+    t_matrix[15][1] = k77;
+    t_matrix[15][2] = k90;
+    t_matrix[15][3] = k102;
+    t_matrix[15][4] = k113;
+    t_matrix[15][5] = k123;
+    t_matrix[15][6] = k132;
+    t_matrix[15][7] = k140;
+    t_matrix[15][8] = k147;
+    t_matrix[15][9] = k153;
+    t_matrix[15][10] = k158;
+    t_matrix[15][11] = k162;
+    t_matrix[15][12] = k165;
+    t_matrix[15][13] = k167;
+    t_matrix[15][14] = k169;
+    t_matrix[15][15] = l15 * k62;
+    rhs[0] = F + k171 * k45 + k11 * k173 + k175 * k41 + k18 * k177 + k179 * k29
+        + k6 * k181 + k183 * k22 + k184 * k61 + k34 * k186 + k53 * k188 + k190 * k25
+        + k2 * k191 * k1 + k193 * k58 + k49 * k195 + k37 * k197;
+    rhs[1] = l1 * k198 * k175 + l1 * k197 * k199 + l1 * k195 * k200 + l1 * k181 * k201
+        - g * k3 * k1 + l1 * k173 * k202 + l1 * k203 * k184 + l1 * k204 * k179
+        + l1 * k186 * k205 + l1 * k206 * k177 + l1 * k207 * k188 + l1 * k183 * k208
+        + l1 * k171 * k209 + l1 * k210 * k193 + l1 * k211 * k190;
+    rhs[2] = l2 * k212 * k184 + l2 * k213 * k175 + l2 * k197 * k214 - g * k6 * k8
+        - k191 * k8 * k201 + l2 * k215 * k195 + l2 * k216 * k190 + l2 * k171 * k217
+        + l2 * k179 * k218 + l2 * k193 * k219 + l2 * k220 * k186 + l2 * k188 * k221
+        + l2 * k222 * k177 + l2 * k183 * k223 + l2 * k173 * k224;
+    rhs[3] = -(g * k11 * k13) + l3 * k197 * k225 + l3 * k186 * k226 + l3 * k227 * k195
+        + l3 * k193 * k228 - k13 * k180 * k224 - k13 * k191 * k202 + l3 * k171 * k229
+        + l3 * k230 * k177 + l3 * k231 * k190 + l3 * k232 * k184 + l3 * k233 * k175
+        + l3 * k234 * k179 + l3 * k235 * k188 + l3 * k183 * k236;
+    rhs[4] = -(k206 * k16 * k191) + l4 * k237 * k188 + l4 * k238 * k184
+        + l4 * k197 * k239 + l4 * k183 * k240 + l4 * k190 * k241 + l4 * k186 * k242
+        - g * k16 * k18 + l4 * k243 * k193 + l4 * k179 * k244 + l4 * k175 * k245
+        - k16 * k172 * k230 + l4 * k246 * k195 - k16 * k222 * k180 + l4 * k247 * k171;
+    rhs[5] = l5 * k179 * k248 + l5 * k190 * k249 + l5 * k250 * k195 + l5 * k251 * k188
+        + l5 * k252 * k184 - k172 * k20 * k236 + l5 * k197 * k253 + l5 * k254 * k186
+        - k20 * k180 * k223 + l5 * k175 * k255 + l5 * k193 * k256 + l5 * k171 * k257
+        - k176 * k240 * k20 - k20 * k208 * k191 - g * k22 * k20;
+    rhs[6] = -(k216 * k26 * k180) + l6 * k171 * k258 - k259 * k26 * k249
+        - k231 * k172 * k26 + l6 * k260 * k188 - g * k26 * k25 + l6 * k261 * k195
+        + l6 * k186 * k262 - k211 * k26 * k191 + l6 * k197 * k263 + l6 * k264 * k179
+        + l6 * k265 * k175 + l6 * k266 * k193 - k176 * k26 * k241 + l6 * k184 * k267;
+    rhs[7] = l7 * k188 * k268 + l7 * k269 * k195 - k234 * k172 * k30 - g * k29 * k30
+        + l7 * k270 * k171 - k204 * k191 * k30 + l7 * k175 * k271 - k30 * k218 * k180
+        + l7 * k193 * k272 - k176 * k244 * k30 + l7 * k273 * k186 + l7 * k274 * k184
+        + l7 * k197 * k275 - k259 * k248 * k30 - k264 * k276 * k30;
+    rhs[8] = -(k32 * k273 * k277) - k32 * k172 * k226 + l8 * k193 * k278
+        + l8 * k188 * k279 - g * k32 * k34 - k32 * k276 * k262 - k32 * k176 * k242
+        + l8 * k197 * k280 - k259 * k32 * k254 - k32 * k205 * k191 + l8 * k281 * k195
+        - k32 * k220 * k180 + l8 * k282 * k175 + l8 * k283 * k184 + l8 * k171 * k284;
+    rhs[9] = -(k199 * k191 * k38) + l9 * k193 * k285 - k259 * k253 * k38
+        + l9 * k175 * k286 - k277 * k275 * k38 + l9 * k171 * k287 + l9 * k288 * k188
+        - k289 * k38 * k280 - k172 * k225 * k38 - k38 * k180 * k214 + l9 * k195 * k290
+        - k176 * k239 * k38 - g * k37 * k38 + l9 * k184 * k291 - k276 * k263 * k38;
+    rhs[10] = l10 * k292 * k184 + l10 * k195 * k293 - k265 * k276 * k42
+        - k42 * k286 * k294 - k289 * k282 * k42 - g * k42 * k41 - k259 * k255 * k42
+        - k277 * k271 * k42 + l10 * k188 * k295 + l10 * k171 * k296 - k233 * k172 * k42
+        - k213 * k42 * k180 - k176 * k42 * k245 - k198 * k42 * k191 + l10 * k193 * k297;
+    rhs[11] = -(g * k46 * k45) - k296 * k46 * k298 + l11 * k188 * k299
+        - k46 * k217 * k180 - k270 * k277 * k46 - k209 * k46 * k191 - k259 * k46 * k257
+        - k258 * k276 * k46 + l11 * k300 * k193 - k172 * k229 * k46 - k287 * k46 * k294
+        - k289 * k284 * k46 - k247 * k176 * k46 + l11 * k301 * k184 + l11 * k302 * k195;
+    rhs[12] = -(k289 * k281 * k50) + l12 * k303 * k184 + l12 * k304 * k188
+        + l12 * k193 * k305 - k50 * k191 * k200 - k50 * k293 * k298 - k215 * k50 * k180
+        - k172 * k227 * k50 - k259 * k250 * k50 - k246 * k176 * k50 - k277 * k269 * k50
+        - k50 * k302 * k306 - k50 * k294 * k290 - k276 * k50 * k261 - g * k49 * k50;
+    rhs[13] = -(k54 * k299 * k306) - k304 * k54 * k307 - k288 * k54 * k294
+        - k289 * k54 * k279 - k176 * k237 * k54 - k251 * k259 * k54 - k54 * k295 * k298
+        - k235 * k172 * k54 + k184 * k308 - k54 * k221 * k180 - k207 * k54 * k191
+        + k193 * k309 - g * k53 * k54 - k54 * k277 * k268 - k260 * k276 * k54;
+    rhs[14] = -(k56 * k219 * k180) - k56 * k259 * k256 - k56 * k210 * k191
+        - k56 * k285 * k294 + l14 * k184 * k310 - k56 * k243 * k176 - g * k56 * k58
+        - k56 * k172 * k228 - k56 * k277 * k272 - k56 * k307 * k305 - k56 * k187 * k309
+        - k56 * k266 * k276 - k56 * k289 * k278 - k56 * k297 * k298 - k300 * k56 * k306;
+    rhs[15] = -(k172 * k62 * k232) - k168 * k192 * k310 - k276 * k62 * k267
+        - k238 * k176 * k62 - k62 * k294 * k291 - k62 * k301 * k306 - k289 * k283 * k62
+        - k62 * k292 * k298 - k187 * k62 * k308 - g * k62 * k61 - k203 * k62 * k191
+        - k259 * k252 * k62 - k303 * k62 * k307 - k212 * k62 * k180 - k274 * k277 * k62;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1494,7 +1104,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 6014;
+pub const U_DOT_OPS: usize = 3864;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

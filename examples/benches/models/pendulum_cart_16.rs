@@ -2,7 +2,7 @@
 // Model `pendulum_cart_16`: Planar 16-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 3080 adds, 3974 muls, 17 divs, 16 sincos (7087 total)
+//   u_dot (incl. LDL^T solve): 1720 adds, 2719 muls, 17 divs, 16 sincos (4472 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -282,1165 +282,702 @@ pub fn linear_system(
     let g = p[33];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1
-        * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16);
-    let k3 = -(k0 * k2);
-    let k4 = l2
-        * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let k8 = l3
-        * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4
-        * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k17, k18) = ::libm::sincos(q5);
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let k16 = l4 * k15;
+    let (k17, k18) = ::libm::sincos(q4);
     let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (k21, k22) = ::libm::sincos(q5);
+    let k23 = -(k20 * k21);
+    let (k24, k25) = ::libm::sincos(q6);
+    let k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
     let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k33, k34) = ::libm::sincos(q9);
+    let (k28, k29) = ::libm::sincos(q7);
+    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let k31 = -(k28 * k30);
+    let k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (k33, k34) = ::libm::sincos(q8);
     let k35 = -(k32 * k33);
-    let k36 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k37, k38) = ::libm::sincos(q10);
+    let k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (k37, k38) = ::libm::sincos(q9);
     let k39 = -(k36 * k37);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13 + m14 + m15 + m16);
-    let k43 = -(k40 * k42);
-    let k44 = l12 * (m12 + m13 + m14 + m15 + m16);
-    let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(k44 * k45);
-    let k48 = l13 * (m13 + m14 + m15 + m16);
-    let (k49, k50) = ::libm::sincos(q13);
+    let k40 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (k41, k42) = ::libm::sincos(q10);
+    let k43 = -(k40 * k41);
+    let (k44, k45) = ::libm::sincos(q11);
+    let k46 = l11 * (m11 + m12 + m13 + m14 + m15 + m16);
+    let k47 = -(k44 * k46);
+    let k48 = l12 * (m12 + m13 + m14 + m15 + m16);
+    let (k49, k50) = ::libm::sincos(q12);
     let k51 = -(k48 * k49);
-    let k52 = l14 * (m14 + m15 + m16);
-    let (k53, k54) = ::libm::sincos(q14);
+    let k52 = l13 * (m13 + m14 + m15 + m16);
+    let (k53, k54) = ::libm::sincos(q13);
     let k55 = -(k52 * k53);
-    let k56 = l15 * (m15 + m16);
-    let (k57, k58) = ::libm::sincos(q15);
+    let k56 = l14 * (m14 + m15 + m16);
+    let (k57, k58) = ::libm::sincos(q14);
     let k59 = -(k56 * k57);
-    let (k60, k61) = ::libm::sincos(q16);
-    let k62 = m16 * l16;
-    let k63 = -(k60 * k62);
-    let k64 = l1 * k4 * (k6 * k1 + k5 * k0);
-    let k65 = l1 * k8 * (k9 * k0 + k10 * k1);
-    let k66 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k67 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k68 = l1 * (k20 * k0 + k21 * k1) * k22;
-    let k69 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k70 = l1 * (k0 * k29 + k30 * k1) * k28;
-    let k71 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k72 = l1 * (k1 * k38 + k37 * k0) * k36;
-    let k73 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k74 = l1 * k44 * (k46 * k1 + k45 * k0);
-    let k75 = l1 * k48 * (k50 * k1 + k49 * k0);
-    let k76 = l1 * k52 * (k54 * k1 + k0 * k53);
-    let k77 = l1 * (k57 * k0 + k58 * k1) * k56;
-    let k78 = l1 * (k60 * k0 + k61 * k1) * k62;
-    let k79 = l2 * (k10 * k6 + k5 * k9) * k8;
-    let k80 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k81 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k82 = l2 * (k6 * k21 + k20 * k5) * k22;
-    let k83 = l2 * (k6 * k25 + k24 * k5) * k26;
-    let k84 = l2 * k28 * (k5 * k29 + k6 * k30);
-    let k85 = l2 * (k34 * k6 + k5 * k33) * k32;
-    let k86 = l2 * (k6 * k38 + k5 * k37) * k36;
-    let k87 = l2 * (k40 * k5 + k6 * k41) * k42;
-    let k88 = l2 * k44 * (k5 * k45 + k6 * k46);
-    let k89 = l2 * (k49 * k5 + k6 * k50) * k48;
-    let k90 = l2 * (k5 * k53 + k6 * k54) * k52;
-    let k91 = l2 * k56 * (k6 * k58 + k5 * k57);
-    let k92 = l2 * (k6 * k61 + k5 * k60) * k62;
-    let k93 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k94 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k95 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k96 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k97 = l3 * k28 * (k9 * k29 + k10 * k30);
-    let k98 = l3 * k32 * (k9 * k33 + k34 * k10);
-    let k99 = l3 * (k9 * k37 + k10 * k38) * k36;
-    let k100 = l3 * (k40 * k9 + k10 * k41) * k42;
-    let k101 = l3 * k44 * (k9 * k45 + k10 * k46);
-    let k102 = l3 * k48 * (k49 * k9 + k10 * k50);
-    let k103 = l3 * k52 * (k9 * k53 + k10 * k54);
-    let k104 = l3 * k56 * (k10 * k58 + k9 * k57);
-    let k105 = l3 * k62 * (k10 * k61 + k9 * k60);
-    let k106 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k107 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k108 = l4 * (k25 * k14 + k24 * k13) * k26;
-    let k109 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k110 = l4 * (k33 * k13 + k34 * k14) * k32;
-    let k111 = l4 * k36 * (k37 * k13 + k14 * k38);
-    let k112 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k113 = l4 * k44 * (k46 * k14 + k45 * k13);
-    let k114 = l4 * (k49 * k13 + k50 * k14) * k48;
-    let k115 = l4 * k52 * (k14 * k54 + k13 * k53);
-    let k116 = l4 * (k57 * k13 + k14 * k58) * k56;
-    let k117 = l4 * k62 * (k61 * k14 + k60 * k13);
-    let k118 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k119 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k120 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k121 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k122 = l5 * k36 * (k18 * k38 + k37 * k17);
-    let k123 = l5 * (k40 * k17 + k18 * k41) * k42;
-    let k124 = l5 * k44 * (k45 * k17 + k18 * k46);
-    let k125 = l5 * k48 * (k18 * k50 + k49 * k17);
-    let k126 = l5 * k52 * (k17 * k53 + k18 * k54);
-    let k127 = l5 * k56 * (k57 * k17 + k18 * k58);
-    let k128 = l5 * (k60 * k17 + k18 * k61) * k62;
-    let k129 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k130 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k131 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k132 = l6 * k36 * (k21 * k38 + k20 * k37);
-    let k133 = l6 * (k21 * k41 + k20 * k40) * k42;
-    let k134 = l6 * k44 * (k46 * k21 + k20 * k45);
-    let k135 = l6 * (k50 * k21 + k20 * k49) * k48;
-    let k136 = l6 * (k21 * k54 + k20 * k53) * k52;
-    let k137 = l6 * k56 * (k20 * k57 + k21 * k58);
-    let k138 = l6 * (k20 * k60 + k61 * k21) * k62;
-    let k139 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k140 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k141 = l7 * k36 * (k24 * k37 + k25 * k38);
-    let k142 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k143 = l7 * k44 * (k24 * k45 + k25 * k46);
-    let k144 = l7 * k48 * (k24 * k49 + k25 * k50);
-    let k145 = l7 * (k25 * k54 + k24 * k53) * k52;
-    let k146 = l7 * k56 * (k25 * k58 + k24 * k57);
-    let k147 = l7 * (k25 * k61 + k24 * k60) * k62;
-    let k148 = l8 * (k34 * k30 + k33 * k29) * k32;
-    let k149 = l8 * k36 * (k30 * k38 + k37 * k29);
-    let k150 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k151 = l8 * k44 * (k45 * k29 + k30 * k46);
-    let k152 = l8 * k48 * (k49 * k29 + k30 * k50);
-    let k153 = l8 * k52 * (k30 * k54 + k29 * k53);
-    let k154 = l8 * k56 * (k30 * k58 + k57 * k29);
-    let k155 = l8 * (k30 * k61 + k60 * k29) * k62;
-    let k156 = l9 * (k37 * k33 + k34 * k38) * k36;
-    let k157 = l9 * (k34 * k41 + k40 * k33) * k42;
-    let k158 = l9 * k44 * (k45 * k33 + k34 * k46);
-    let k159 = l9 * k48 * (k34 * k50 + k49 * k33);
-    let k160 = l9 * (k34 * k54 + k33 * k53) * k52;
-    let k161 = l9 * (k34 * k58 + k57 * k33) * k56;
-    let k162 = l9 * (k34 * k61 + k60 * k33) * k62;
-    let k163 = l10 * (k40 * k37 + k41 * k38) * k42;
-    let k164 = l10 * k44 * (k45 * k37 + k46 * k38);
-    let k165 = l10 * k48 * (k50 * k38 + k49 * k37);
-    let k166 = l10 * k52 * (k37 * k53 + k54 * k38);
-    let k167 = l10 * k56 * (k58 * k38 + k57 * k37);
-    let k168 = l10 * k62 * (k60 * k37 + k61 * k38);
-    let k169 = l11 * k44 * (k46 * k41 + k40 * k45);
-    let k170 = l11 * k48 * (k40 * k49 + k50 * k41);
-    let k171 = l11 * (k54 * k41 + k40 * k53) * k52;
-    let k172 = l11 * k56 * (k41 * k58 + k40 * k57);
-    let k173 = l11 * k62 * (k40 * k60 + k61 * k41);
-    let k174 = l12 * k48 * (k49 * k45 + k50 * k46);
-    let k175 = l12 * k52 * (k45 * k53 + k46 * k54);
-    let k176 = l12 * k56 * (k46 * k58 + k45 * k57);
-    let k177 = l12 * k62 * (k61 * k46 + k45 * k60);
-    let k178 = l13 * k52 * (k49 * k53 + k50 * k54);
-    let k179 = l13 * k56 * (k49 * k57 + k50 * k58);
-    let k180 = l13 * k62 * (k50 * k61 + k49 * k60);
-    let k181 = l14 * k56 * (k57 * k53 + k54 * k58);
-    let k182 = l14 * (k60 * k53 + k61 * k54) * k62;
-    let k183 = l15 * (k61 * k58 + k57 * k60) * k62;
-    let k184 = l3 * u3 * u3;
-    let k185 = m9 * k184;
-    let k186 = u11 * l11 * u11;
-    let k187 = m14 * k186;
-    let k188 = l6 * u6 * u6;
-    let k189 = m7 * k188;
-    let k190 = u7 * l7 * u7;
-    let k191 = m7 * k190;
-    let k192 = l8 * u8 * u8;
-    let k193 = m8 * k192;
-    let k194 = u2 * l2 * u2;
-    let k195 = k6 * k194;
-    let k196 = u13 * l13 * u13;
-    let k197 = m15 * k196;
-    let k198 = l5 * u5 * u5;
-    let k199 = m12 * k198;
-    let k200 = m5 * k198;
-    let k201 = m15 * k198;
-    let k202 = m8 * k184;
-    let k203 = l4 * u4 * u4;
-    let k204 = m4 * k203;
-    let k205 = m9 * k190;
-    let k206 = m9 * k188;
-    let k207 = l1 * u1 * u1;
-    let k208 = k207 * k1;
-    let k209 = m13 * k192;
-    let k210 = m6 * k203;
-    let k211 = l9 * u9 * u9;
-    let k212 = m14 * k211;
-    let k213 = m12 * k188;
-    let k214 = u10 * l10 * u10;
-    let k215 = m11 * k214;
-    let k216 = m7 * k203;
-    let k217 = m12 * k203;
-    let k218 = m15 * k192;
-    let k219 = m10 * k192;
-    let k220 = m5 * k184;
-    let k221 = m12 * k190;
-    let k222 = m11 * k184;
-    let k223 = m10 * k188;
-    let k224 = u12 * l12 * u12;
-    let k225 = m15 * k224;
-    let k226 = m12 * k211;
-    let k227 = m13 * k203;
-    let k228 = m14 * k224;
-    let k229 = m14 * k184;
-    let k230 = m13 * k214;
-    let k231 = m10 * k214;
-    let k232 = m3 * k184;
-    let k233 = m12 * k186;
-    let k234 = m13 * k184;
-    let k235 = m13 * k211;
-    let k236 = m16 * k192;
-    let k237 = m11 * k211;
-    let k238 = m14 * k198;
-    let k239 = m16 * k184;
-    let k240 = m12 * k192;
-    let k241 = m12 * k214;
-    let k242 = m16 * k198;
-    let k243 = m14 * k203;
-    let k244 = m11 * k190;
-    let k245 = m10 * k190;
-    let k246 = m11 * k192;
-    let k247 = m6 * k188;
-    let k248 = m8 * k198;
-    let k249 = m10 * k184;
-    let k250 = m15 * k211;
-    let k251 = m16 * k188;
-    let k252 = m9 * k203;
-    let k253 = m16 * k224;
-    let k254 = m13 * k196;
-    let k255 = m8 * k188;
-    let k256 = m11 * k198;
-    let k257 = u14 * l14 * u14;
-    let k258 = m15 * k257;
-    let k259 = m14 * k196;
-    let k260 = l15 * u15 * u15;
-    let k261 = m15 * k260;
-    let k262 = m14 * k190;
-    let k263 = m16 * k196;
-    let k264 = m10 * k198;
-    let k265 = m14 * k188;
-    let k266 = m15 * k203;
-    let k267 = m16 * k214;
-    let k268 = m9 * k198;
-    let k269 = m14 * k192;
-    let k270 = m13 * k190;
-    let k271 = m16 * k186;
-    let k272 = m12 * k184;
-    let k273 = m15 * k214;
-    let k274 = m16 * k257;
-    let k275 = m9 * k211;
-    let k276 = m13 * k186;
-    let k277 = m11 * k203;
-    let k278 = m8 * k203;
-    let k279 = m7 * k184;
-    let k280 = m4 * k184;
-    let k281 = m14 * k257;
-    let k282 = m6 * k184;
-    let k283 = m16 * k190;
-    let k284 = m10 * k203;
-    let k285 = m16 * k211;
-    let k286 = m15 * k186;
-    let k287 = m11 * k186;
-    let k288 = u16 * u16 * k62;
-    let k289 = m16 * k203;
-    let k290 = m8 * k190;
-    let k291 = m10 * k211;
-    let k292 = m7 * k198;
-    let k293 = m15 * k184;
-    let k294 = m13 * k198;
-    let k295 = m6 * k198;
-    let k296 = m13 * k188;
-    let k297 = m11 * k188;
-    let k298 = m12 * k224;
-    let k299 = m16 * k260;
-    let k300 = m5 * k203;
-    let k301 = m15 * k190;
-    let k302 = m9 * k192;
-    let k303 = m15 * k188;
-    let k304 = m13 * k224;
-    let k305 = m14 * k214;
-    let k306 = k49 * k1 - k50 * k0;
-    let k307 = -(k10 * k0) + k9 * k1;
-    let k308 = g * k1;
-    let k309 = k33 * k1 - k34 * k0;
-    let k310 = -(k25 * k0) + k24 * k1;
-    let k311 = -(k21 * k0) + k20 * k1;
-    let k312 = k13 * k1 - k14 * k0;
-    let k313 = k45 * k1 - k46 * k0;
-    let k314 = -(k30 * k0) + k29 * k1;
-    let k315 = k1 * k53 - k54 * k0;
-    let k316 = k5 * k1 - k6 * k0;
-    let k317 = k316 * k194;
-    let k318 = -(k0 * k41) + k40 * k1;
-    let k319 = -(k18 * k0) + k17 * k1;
-    let k320 = k37 * k1 - k0 * k38;
-    let k321 = -(k61 * k0) + k60 * k1;
-    let k322 = -(k0 * k58) + k57 * k1;
-    let k323 = k207 * k316;
-    let k324 = -(k5 * k41) + k6 * k40;
-    let k325 = g * k6;
-    let k326 = k6 * k33 - k34 * k5;
-    let k327 = -(k5 * k46) + k6 * k45;
-    let k328 = k6 * k24 - k25 * k5;
-    let k329 = -(k5 * k21) + k6 * k20;
-    let k330 = k6 * k13 - k5 * k14;
-    let k331 = -(k30 * k5) + k6 * k29;
-    let k332 = -(k10 * k5) + k6 * k9;
-    let k333 = -(k5 * k18) + k6 * k17;
-    let k334 = -(k5 * k50) + k6 * k49;
-    let k335 = -(k5 * k38) + k6 * k37;
-    let k336 = k6 * k53 - k5 * k54;
-    let k337 = k6 * k57 - k5 * k58;
-    let k338 = k6 * k60 - k5 * k61;
-    let k339 = k10 * k13 - k9 * k14;
-    let k340 = k10 * k17 - k18 * k9;
-    let k341 = -(k9 * k46) + k10 * k45;
-    let k342 = k194 * k332;
-    let k343 = g * k10;
-    let k344 = k10 * k40 - k9 * k41;
-    let k345 = k10 * k24 - k25 * k9;
-    let k346 = k207 * k307;
-    let k347 = k10 * k29 - k30 * k9;
-    let k348 = k10 * k20 - k9 * k21;
-    let k349 = -(k61 * k9) + k10 * k60;
-    let k350 = k10 * k33 - k34 * k9;
-    let k351 = -(k9 * k38) + k10 * k37;
-    let k352 = -(k9 * k58) + k10 * k57;
-    let k353 = k10 * k53 - k9 * k54;
-    let k354 = -(k50 * k9) + k10 * k49;
-    let k355 = g * k14;
-    let k356 = k20 * k14 - k21 * k13;
-    let k357 = k14 * k29 - k30 * k13;
-    let k358 = -(k46 * k13) + k45 * k14;
-    let k359 = k330 * k194;
-    let k360 = -(k13 * k41) + k40 * k14;
-    let k361 = -(k18 * k13) + k14 * k17;
-    let k362 = k312 * k207;
-    let k363 = k14 * k33 - k34 * k13;
-    let k364 = -(k13 * k38) + k14 * k37;
-    let k365 = -(k25 * k13) + k24 * k14;
-    let k366 = k49 * k14 - k50 * k13;
-    let k367 = k14 * k53 - k54 * k13;
-    let k368 = k57 * k14 - k13 * k58;
-    let k369 = k60 * k14 - k61 * k13;
-    let k370 = g * k18;
-    let k371 = -(k50 * k17) + k49 * k18;
-    let k372 = k18 * k57 - k58 * k17;
-    let k373 = k194 * k333;
-    let k374 = -(k41 * k17) + k40 * k18;
-    let k375 = k18 * k37 - k17 * k38;
-    let k376 = -(k21 * k17) + k20 * k18;
-    let k377 = k319 * k207;
-    let k378 = -(k30 * k17) + k18 * k29;
-    let k379 = -(k54 * k17) + k18 * k53;
-    let k380 = k18 * k45 - k46 * k17;
-    let k381 = -(k25 * k17) + k24 * k18;
-    let k382 = k18 * k33 - k34 * k17;
-    let k383 = k18 * k60 - k61 * k17;
-    let k384 = k311 * k207;
-    let k385 = -(k20 * k41) + k40 * k21;
-    let k386 = k21 * k53 - k20 * k54;
-    let k387 = -(k34 * k20) + k21 * k33;
-    let k388 = -(k20 * k25) + k24 * k21;
-    let k389 = k329 * k194;
-    let k390 = g * k21;
-    let k391 = -(k20 * k58) + k21 * k57;
-    let k392 = -(k20 * k38) + k21 * k37;
-    let k393 = k21 * k29 - k30 * k20;
-    let k394 = k21 * k45 - k20 * k46;
-    let k395 = -(k20 * k50) + k49 * k21;
-    let k396 = k21 * k60 - k20 * k61;
-    let k397 = -(k24 * k54) + k25 * k53;
-    let k398 = k25 * k57 - k24 * k58;
-    let k399 = -(k34 * k24) + k25 * k33;
-    let k400 = -(k24 * k38) + k25 * k37;
-    let k401 = k25 * k29 - k30 * k24;
-    let k402 = k310 * k207;
-    let k403 = k49 * k25 - k24 * k50;
-    let k404 = g * k25;
-    let k405 = k328 * k194;
-    let k406 = k40 * k25 - k24 * k41;
-    let k407 = -(k24 * k46) + k25 * k45;
-    let k408 = -(k24 * k61) + k25 * k60;
-    let k409 = -(k46 * k29) + k30 * k45;
-    let k410 = g * k30;
-    let k411 = -(k34 * k29) + k30 * k33;
-    let k412 = k314 * k207;
-    let k413 = -(k54 * k29) + k30 * k53;
-    let k414 = -(k41 * k29) + k30 * k40;
-    let k415 = k30 * k37 - k29 * k38;
-    let k416 = k331 * k194;
-    let k417 = k30 * k57 - k58 * k29;
-    let k418 = -(k50 * k29) + k30 * k49;
-    let k419 = k30 * k60 - k61 * k29;
-    let k420 = k194 * k326;
-    let k421 = -(k33 * k41) + k34 * k40;
-    let k422 = g * k34;
-    let k423 = k309 * k207;
-    let k424 = k34 * k45 - k46 * k33;
-    let k425 = k34 * k53 - k54 * k33;
-    let k426 = -(k33 * k38) + k34 * k37;
-    let k427 = -(k50 * k33) + k34 * k49;
-    let k428 = -(k33 * k58) + k34 * k57;
-    let k429 = -(k61 * k33) + k34 * k60;
-    let k430 = -(k37 * k58) + k57 * k38;
-    let k431 = -(k46 * k37) + k45 * k38;
-    let k432 = k335 * k194;
-    let k433 = g * k38;
-    let k434 = k320 * k207;
-    let k435 = -(k50 * k37) + k49 * k38;
-    let k436 = k53 * k38 - k54 * k37;
-    let k437 = -(k37 * k41) + k40 * k38;
-    let k438 = k60 * k38 - k61 * k37;
-    let k439 = k41 * k53 - k40 * k54;
-    let k440 = k45 * k41 - k40 * k46;
-    let k441 = g * k41;
-    let k442 = k57 * k41 - k40 * k58;
-    let k443 = k324 * k194;
-    let k444 = k318 * k207;
-    let k445 = k49 * k41 - k40 * k50;
-    let k446 = -(k40 * k61) + k60 * k41;
-    let k447 = g * k46;
-    let k448 = -(k50 * k45) + k49 * k46;
-    let k449 = k46 * k57 - k45 * k58;
-    let k450 = k46 * k53 - k45 * k54;
-    let k451 = k327 * k194;
-    let k452 = k207 * k313;
-    let k453 = k46 * k60 - k61 * k45;
-    let k454 = k306 * k207;
-    let k455 = g * k50;
-    let k456 = k334 * k194;
-    let k457 = k50 * k60 - k49 * k61;
-    let k458 = k50 * k53 - k49 * k54;
-    let k459 = k50 * k57 - k49 * k58;
-    let k460 = k336 * k194;
-    let k461 = k315 * k207;
-    let k462 = g * k54;
-    let k463 = -(k61 * k53) + k60 * k54;
-    let k464 = -(k58 * k53) + k57 * k54;
-    let k465 = k337 * k194;
-    let k466 = k322 * k207;
-    let k467 = g * k58;
-    let k468 = -(k61 * k57) + k60 * k58;
+    let k60 = l15 * (m15 + m16);
+    let (k61, k62) = ::libm::sincos(q15);
+    let k63 = -(k60 * k61);
+    let (k64, k65) = ::libm::sincos(q16);
+    let k66 = m16 * l16;
+    let k67 = -(k64 * k66);
+    let k68 = l1 * k6 * (k8 * k1 + k7 * k0);
+    let k69 = l1 * k11 * (k12 * k0 + k13 * k1);
+    let k70 = l1 * k16 * (k18 * k1 + k0 * k17);
+    let k71 = l1 * k20 * (k22 * k1 + k0 * k21);
+    let k72 = l1 * (k24 * k0 + k25 * k1) * k26;
+    let k73 = l1 * (k28 * k0 + k29 * k1) * k30;
+    let k74 = l1 * (k0 * k33 + k34 * k1) * k32;
+    let k75 = l1 * k36 * (k0 * k37 + k38 * k1);
+    let k76 = l1 * (k1 * k42 + k41 * k0) * k40;
+    let k77 = l1 * (k44 * k0 + k45 * k1) * k46;
+    let k78 = l1 * k48 * (k50 * k1 + k49 * k0);
+    let k79 = l1 * k52 * (k54 * k1 + k53 * k0);
+    let k80 = l1 * k56 * (k58 * k1 + k0 * k57);
+    let k81 = l1 * (k61 * k0 + k62 * k1) * k60;
+    let k82 = l1 * (k64 * k0 + k65 * k1) * k66;
+    let k83 = l2 * (k13 * k8 + k7 * k12) * k11;
+    let k84 = l2 * k16 * (k7 * k17 + k8 * k18);
+    let k85 = l2 * (k8 * k22 + k7 * k21) * k20;
+    let k86 = l2 * (k8 * k25 + k24 * k7) * k26;
+    let k87 = l2 * (k8 * k29 + k28 * k7) * k30;
+    let k88 = l2 * k32 * (k7 * k33 + k8 * k34);
+    let k89 = l2 * (k38 * k8 + k7 * k37) * k36;
+    let k90 = l2 * (k8 * k42 + k7 * k41) * k40;
+    let k91 = l2 * (k44 * k7 + k8 * k45) * k46;
+    let k92 = l2 * k48 * (k7 * k49 + k8 * k50);
+    let k93 = l2 * (k53 * k7 + k8 * k54) * k52;
+    let k94 = l2 * (k7 * k57 + k8 * k58) * k56;
+    let k95 = l2 * k60 * (k8 * k62 + k7 * k61);
+    let k96 = l2 * (k8 * k65 + k7 * k64) * k66;
+    let k97 = l3 * (k13 * k18 + k12 * k17) * k16;
+    let k98 = l3 * k20 * (k12 * k21 + k13 * k22);
+    let k99 = l3 * k26 * (k24 * k12 + k13 * k25);
+    let k100 = l3 * (k28 * k12 + k13 * k29) * k30;
+    let k101 = l3 * k32 * (k12 * k33 + k13 * k34);
+    let k102 = l3 * k36 * (k12 * k37 + k38 * k13);
+    let k103 = l3 * (k12 * k41 + k13 * k42) * k40;
+    let k104 = l3 * (k44 * k12 + k13 * k45) * k46;
+    let k105 = l3 * k48 * (k12 * k49 + k13 * k50);
+    let k106 = l3 * k52 * (k53 * k12 + k13 * k54);
+    let k107 = l3 * k56 * (k12 * k57 + k13 * k58);
+    let k108 = l3 * k60 * (k13 * k62 + k12 * k61);
+    let k109 = l3 * k66 * (k13 * k65 + k12 * k64);
+    let k110 = l4 * (k22 * k18 + k17 * k21) * k20;
+    let k111 = l4 * k26 * (k24 * k17 + k25 * k18);
+    let k112 = l4 * (k29 * k18 + k28 * k17) * k30;
+    let k113 = l4 * (k34 * k18 + k17 * k33) * k32;
+    let k114 = l4 * (k37 * k17 + k38 * k18) * k36;
+    let k115 = l4 * k40 * (k41 * k17 + k18 * k42);
+    let k116 = l4 * (k44 * k17 + k18 * k45) * k46;
+    let k117 = l4 * k48 * (k50 * k18 + k49 * k17);
+    let k118 = l4 * (k53 * k17 + k54 * k18) * k52;
+    let k119 = l4 * k56 * (k18 * k58 + k17 * k57);
+    let k120 = l4 * (k61 * k17 + k18 * k62) * k60;
+    let k121 = l4 * k66 * (k65 * k18 + k64 * k17);
+    let k122 = l5 * k26 * (k24 * k21 + k22 * k25);
+    let k123 = l5 * k30 * (k29 * k22 + k28 * k21);
+    let k124 = l5 * k32 * (k34 * k22 + k21 * k33);
+    let k125 = l5 * k36 * (k37 * k21 + k38 * k22);
+    let k126 = l5 * k40 * (k22 * k42 + k41 * k21);
+    let k127 = l5 * (k44 * k21 + k22 * k45) * k46;
+    let k128 = l5 * k48 * (k49 * k21 + k22 * k50);
+    let k129 = l5 * k52 * (k22 * k54 + k53 * k21);
+    let k130 = l5 * k56 * (k21 * k57 + k22 * k58);
+    let k131 = l5 * k60 * (k61 * k21 + k22 * k62);
+    let k132 = l5 * (k64 * k21 + k22 * k65) * k66;
+    let k133 = l6 * (k24 * k28 + k29 * k25) * k30;
+    let k134 = l6 * (k34 * k25 + k24 * k33) * k32;
+    let k135 = l6 * k36 * (k38 * k25 + k24 * k37);
+    let k136 = l6 * k40 * (k25 * k42 + k24 * k41);
+    let k137 = l6 * (k25 * k45 + k24 * k44) * k46;
+    let k138 = l6 * k48 * (k50 * k25 + k24 * k49);
+    let k139 = l6 * (k54 * k25 + k24 * k53) * k52;
+    let k140 = l6 * (k25 * k58 + k24 * k57) * k56;
+    let k141 = l6 * k60 * (k24 * k61 + k25 * k62);
+    let k142 = l6 * (k24 * k64 + k65 * k25) * k66;
+    let k143 = l7 * k32 * (k34 * k29 + k28 * k33);
+    let k144 = l7 * k36 * (k28 * k37 + k38 * k29);
+    let k145 = l7 * k40 * (k28 * k41 + k29 * k42);
+    let k146 = l7 * (k44 * k28 + k29 * k45) * k46;
+    let k147 = l7 * k48 * (k28 * k49 + k29 * k50);
+    let k148 = l7 * k52 * (k28 * k53 + k29 * k54);
+    let k149 = l7 * (k29 * k58 + k28 * k57) * k56;
+    let k150 = l7 * k60 * (k29 * k62 + k28 * k61);
+    let k151 = l7 * (k29 * k65 + k28 * k64) * k66;
+    let k152 = l8 * (k38 * k34 + k37 * k33) * k36;
+    let k153 = l8 * k40 * (k34 * k42 + k41 * k33);
+    let k154 = l8 * k46 * (k44 * k33 + k34 * k45);
+    let k155 = l8 * k48 * (k49 * k33 + k34 * k50);
+    let k156 = l8 * k52 * (k53 * k33 + k34 * k54);
+    let k157 = l8 * k56 * (k34 * k58 + k33 * k57);
+    let k158 = l8 * k60 * (k34 * k62 + k61 * k33);
+    let k159 = l8 * (k34 * k65 + k64 * k33) * k66;
+    let k160 = l9 * (k41 * k37 + k38 * k42) * k40;
+    let k161 = l9 * (k38 * k45 + k44 * k37) * k46;
+    let k162 = l9 * k48 * (k49 * k37 + k38 * k50);
+    let k163 = l9 * k52 * (k38 * k54 + k53 * k37);
+    let k164 = l9 * (k38 * k58 + k37 * k57) * k56;
+    let k165 = l9 * (k38 * k62 + k61 * k37) * k60;
+    let k166 = l9 * (k38 * k65 + k64 * k37) * k66;
+    let k167 = l10 * (k44 * k41 + k45 * k42) * k46;
+    let k168 = l10 * k48 * (k49 * k41 + k50 * k42);
+    let k169 = l10 * k52 * (k54 * k42 + k53 * k41);
+    let k170 = l10 * k56 * (k41 * k57 + k58 * k42);
+    let k171 = l10 * k60 * (k62 * k42 + k61 * k41);
+    let k172 = l10 * k66 * (k64 * k41 + k65 * k42);
+    let k173 = l11 * k48 * (k50 * k45 + k44 * k49);
+    let k174 = l11 * k52 * (k44 * k53 + k54 * k45);
+    let k175 = l11 * (k58 * k45 + k44 * k57) * k56;
+    let k176 = l11 * k60 * (k45 * k62 + k44 * k61);
+    let k177 = l11 * k66 * (k44 * k64 + k65 * k45);
+    let k178 = l12 * k52 * (k53 * k49 + k54 * k50);
+    let k179 = l12 * k56 * (k49 * k57 + k50 * k58);
+    let k180 = l12 * k60 * (k50 * k62 + k49 * k61);
+    let k181 = l12 * k66 * (k65 * k50 + k49 * k64);
+    let k182 = l13 * k56 * (k53 * k57 + k54 * k58);
+    let k183 = l13 * k60 * (k53 * k61 + k54 * k62);
+    let k184 = l13 * k66 * (k54 * k65 + k53 * k64);
+    let k185 = l14 * k60 * (k61 * k57 + k58 * k62);
+    let k186 = l14 * (k64 * k57 + k65 * k58) * k66;
+    let k187 = l15 * (k65 * k62 + k61 * k64) * k66;
+    let k188 = u8 * u8;
+    let k189 = k188 * k32;
+    let k190 = l1 * u1 * u1;
+    let k191 = u12 * u12;
+    let k192 = k48 * k191;
+    let k193 = u2 * l2 * u2;
+    let k194 = k5 * k193;
+    let k195 = u7 * u7;
+    let k196 = k195 * k30;
+    let k197 = u14 * u14;
+    let k198 = k197 * k56;
+    let k199 = u13 * u13;
+    let k200 = k52 * k199;
+    let k201 = u15 * u15;
+    let k202 = k60 * k201;
+    let k203 = u9 * u9;
+    let k204 = k203 * k36;
+    let k205 = u5 * u5;
+    let k206 = k20 * k205;
+    let k207 = u10 * u10;
+    let k208 = k40 * k207;
+    let k209 = u11 * u11;
+    let k210 = k209 * k46;
+    let k211 = u16 * u16 * k66;
+    let k212 = l3 * u3 * u3;
+    let k213 = k212 * k10;
+    let k214 = l4 * u4 * u4;
+    let k215 = k214 * k15;
+    let k216 = u6 * u6;
+    let k217 = k26 * k216;
+    let k218 = -(k65 * k0) + k64 * k1;
+    let k219 = k17 * k1 - k18 * k0;
+    let k220 = -(k25 * k0) + k24 * k1;
+    let k221 = k37 * k1 - k38 * k0;
+    let k222 = -(k29 * k0) + k28 * k1;
+    let k223 = k49 * k1 - k50 * k0;
+    let k224 = -(k13 * k0) + k12 * k1;
+    let k225 = k41 * k1 - k0 * k42;
+    let k226 = k7 * k1 - k8 * k0;
+    let k227 = -(k34 * k0) + k33 * k1;
+    let k228 = -(k0 * k45) + k44 * k1;
+    let k229 = -(k0 * k62) + k61 * k1;
+    let k230 = k1 * k57 - k58 * k0;
+    let k231 = k53 * k1 - k54 * k0;
+    let k232 = -(k22 * k0) + k21 * k1;
+    let k233 = -(k13 * k7) + k8 * k12;
+    let k234 = -(k7 * k45) + k8 * k44;
+    let k235 = -(k7 * k42) + k8 * k41;
+    let k236 = -(k7 * k22) + k8 * k21;
+    let k237 = k8 * k57 - k7 * k58;
+    let k238 = -(k7 * k50) + k8 * k49;
+    let k239 = k8 * k28 - k29 * k7;
+    let k240 = k8 * k64 - k7 * k65;
+    let k241 = k8 * k37 - k38 * k7;
+    let k242 = k8 * k17 - k7 * k18;
+    let k243 = -(k7 * k54) + k8 * k53;
+    let k244 = -(k7 * k25) + k8 * k24;
+    let k245 = k8 * k61 - k7 * k62;
+    let k246 = -(k34 * k7) + k8 * k33;
+    let k247 = k13 * k21 - k22 * k12;
+    let k248 = k13 * k24 - k12 * k25;
+    let k249 = -(k12 * k50) + k13 * k49;
+    let k250 = -(k12 * k42) + k13 * k41;
+    let k251 = k13 * k37 - k38 * k12;
+    let k252 = k13 * k33 - k34 * k12;
+    let k253 = k13 * k28 - k29 * k12;
+    let k254 = -(k65 * k12) + k13 * k64;
+    let k255 = -(k12 * k62) + k13 * k61;
+    let k256 = k13 * k57 - k12 * k58;
+    let k257 = -(k54 * k12) + k13 * k53;
+    let k258 = k13 * k17 - k12 * k18;
+    let k259 = k13 * k44 - k12 * k45;
+    let k260 = -(k22 * k17) + k18 * k21;
+    let k261 = -(k17 * k42) + k18 * k41;
+    let k262 = -(k29 * k17) + k28 * k18;
+    let k263 = k18 * k37 - k38 * k17;
+    let k264 = k18 * k57 - k58 * k17;
+    let k265 = k18 * k33 - k34 * k17;
+    let k266 = k61 * k18 - k17 * k62;
+    let k267 = -(k50 * k17) + k49 * k18;
+    let k268 = k64 * k18 - k65 * k17;
+    let k269 = k53 * k18 - k54 * k17;
+    let k270 = -(k17 * k45) + k44 * k18;
+    let k271 = k24 * k18 - k25 * k17;
+    let k272 = -(k45 * k21) + k44 * k22;
+    let k273 = k22 * k64 - k65 * k21;
+    let k274 = -(k58 * k21) + k22 * k57;
+    let k275 = k22 * k41 - k21 * k42;
+    let k276 = k22 * k37 - k38 * k21;
+    let k277 = k22 * k49 - k50 * k21;
+    let k278 = -(k29 * k21) + k28 * k22;
+    let k279 = -(k25 * k21) + k24 * k22;
+    let k280 = -(k34 * k21) + k22 * k33;
+    let k281 = k22 * k61 - k62 * k21;
+    let k282 = -(k54 * k21) + k53 * k22;
+    let k283 = -(k24 * k62) + k25 * k61;
+    let k284 = l5 * k205;
+    let k285 = -(k24 * k29) + k28 * k25;
+    let k286 = k25 * k57 - k24 * k58;
+    let k287 = -(k38 * k24) + k25 * k37;
+    let k288 = k25 * k64 - k24 * k65;
+    let k289 = -(k24 * k45) + k44 * k25;
+    let k290 = -(k24 * k54) + k53 * k25;
+    let k291 = k25 * k49 - k24 * k50;
+    let k292 = k25 * k33 - k34 * k24;
+    let k293 = -(k24 * k42) + k25 * k41;
+    let k294 = -(k28 * k50) + k29 * k49;
+    let k295 = k44 * k29 - k28 * k45;
+    let k296 = -(k28 * k58) + k29 * k57;
+    let k297 = -(k28 * k65) + k29 * k64;
+    let k298 = -(k38 * k28) + k29 * k37;
+    let k299 = -(k28 * k42) + k29 * k41;
+    let k300 = k29 * k33 - k34 * k28;
+    let k301 = k29 * k61 - k28 * k62;
+    let k302 = k53 * k29 - k28 * k54;
+    let k303 = l6 * k216;
+    let k304 = l7 * k195;
+    let k305 = -(k54 * k33) + k34 * k53;
+    let k306 = k34 * k61 - k62 * k33;
+    let k307 = k34 * k41 - k33 * k42;
+    let k308 = k34 * k64 - k65 * k33;
+    let k309 = -(k50 * k33) + k34 * k49;
+    let k310 = -(k38 * k33) + k34 * k37;
+    let k311 = -(k58 * k33) + k34 * k57;
+    let k312 = -(k45 * k33) + k34 * k44;
+    let k313 = k38 * k49 - k50 * k37;
+    let k314 = -(k37 * k45) + k38 * k44;
+    let k315 = -(k37 * k42) + k38 * k41;
+    let k316 = l8 * k188;
+    let k317 = -(k65 * k37) + k38 * k64;
+    let k318 = k38 * k57 - k58 * k37;
+    let k319 = -(k37 * k62) + k38 * k61;
+    let k320 = -(k54 * k37) + k38 * k53;
+    let k321 = -(k41 * k62) + k61 * k42;
+    let k322 = -(k50 * k41) + k49 * k42;
+    let k323 = k64 * k42 - k65 * k41;
+    let k324 = l9 * k203;
+    let k325 = -(k54 * k41) + k53 * k42;
+    let k326 = k57 * k42 - k58 * k41;
+    let k327 = -(k41 * k45) + k44 * k42;
+    let k328 = k45 * k57 - k44 * k58;
+    let k329 = l10 * k207;
+    let k330 = k61 * k45 - k44 * k62;
+    let k331 = k49 * k45 - k44 * k50;
+    let k332 = -(k44 * k65) + k64 * k45;
+    let k333 = k53 * k45 - k44 * k54;
+    let k334 = k50 * k57 - k49 * k58;
+    let k335 = k50 * k61 - k49 * k62;
+    let k336 = k50 * k64 - k65 * k49;
+    let k337 = -(k54 * k49) + k53 * k50;
+    let k338 = l11 * k209;
+    let k339 = k54 * k61 - k53 * k62;
+    let k340 = k54 * k64 - k53 * k65;
+    let k341 = k54 * k57 - k53 * k58;
+    let k342 = l12 * k191;
+    let k343 = -(k62 * k57) + k61 * k58;
+    let k344 = l13 * k199;
+    let k345 = -(k65 * k57) + k64 * k58;
+    let k346 = l15 * (-(k65 * k61) + k64 * k62);
+    let k347 = l14 * k197;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16);
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[0][16] = k63;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k64;
-    t_matrix[1][3] = k65;
-    t_matrix[1][4] = k66;
-    t_matrix[1][5] = k67;
-    t_matrix[1][6] = k68;
-    t_matrix[1][7] = k69;
-    t_matrix[1][8] = k70;
-    t_matrix[1][9] = k71;
-    t_matrix[1][10] = k72;
-    t_matrix[1][11] = k73;
-    t_matrix[1][12] = k74;
-    t_matrix[1][13] = k75;
-    t_matrix[1][14] = k76;
-    t_matrix[1][15] = k77;
-    t_matrix[1][16] = k78;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k64;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k79;
-    t_matrix[2][4] = k80;
-    t_matrix[2][5] = k81;
-    t_matrix[2][6] = k82;
-    t_matrix[2][7] = k83;
-    t_matrix[2][8] = k84;
-    t_matrix[2][9] = k85;
-    t_matrix[2][10] = k86;
-    t_matrix[2][11] = k87;
-    t_matrix[2][12] = k88;
-    t_matrix[2][13] = k89;
-    t_matrix[2][14] = k90;
-    t_matrix[2][15] = k91;
-    t_matrix[2][16] = k92;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k65;
-    t_matrix[3][2] = k79;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k93;
-    t_matrix[3][5] = k94;
-    t_matrix[3][6] = k95;
-    t_matrix[3][7] = k96;
-    t_matrix[3][8] = k97;
-    t_matrix[3][9] = k98;
-    t_matrix[3][10] = k99;
-    t_matrix[3][11] = k100;
-    t_matrix[3][12] = k101;
-    t_matrix[3][13] = k102;
-    t_matrix[3][14] = k103;
-    t_matrix[3][15] = k104;
-    t_matrix[3][16] = k105;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k66;
-    t_matrix[4][2] = k80;
-    t_matrix[4][3] = k93;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k106;
-    t_matrix[4][6] = k107;
-    t_matrix[4][7] = k108;
-    t_matrix[4][8] = k109;
-    t_matrix[4][9] = k110;
-    t_matrix[4][10] = k111;
-    t_matrix[4][11] = k112;
-    t_matrix[4][12] = k113;
-    t_matrix[4][13] = k114;
-    t_matrix[4][14] = k115;
-    t_matrix[4][15] = k116;
-    t_matrix[4][16] = k117;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k67;
-    t_matrix[5][2] = k81;
-    t_matrix[5][3] = k94;
-    t_matrix[5][4] = k106;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k118;
-    t_matrix[5][7] = k119;
-    t_matrix[5][8] = k120;
-    t_matrix[5][9] = k121;
-    t_matrix[5][10] = k122;
-    t_matrix[5][11] = k123;
-    t_matrix[5][12] = k124;
-    t_matrix[5][13] = k125;
-    t_matrix[5][14] = k126;
-    t_matrix[5][15] = k127;
-    t_matrix[5][16] = k128;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k68;
-    t_matrix[6][2] = k82;
-    t_matrix[6][3] = k95;
-    t_matrix[6][4] = k107;
-    t_matrix[6][5] = k118;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k129;
-    t_matrix[6][8] = k130;
-    t_matrix[6][9] = k131;
-    t_matrix[6][10] = k132;
-    t_matrix[6][11] = k133;
-    t_matrix[6][12] = k134;
-    t_matrix[6][13] = k135;
-    t_matrix[6][14] = k136;
-    t_matrix[6][15] = k137;
-    t_matrix[6][16] = k138;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k69;
-    t_matrix[7][2] = k83;
-    t_matrix[7][3] = k96;
-    t_matrix[7][4] = k108;
-    t_matrix[7][5] = k119;
-    t_matrix[7][6] = k129;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k139;
-    t_matrix[7][9] = k140;
-    t_matrix[7][10] = k141;
-    t_matrix[7][11] = k142;
-    t_matrix[7][12] = k143;
-    t_matrix[7][13] = k144;
-    t_matrix[7][14] = k145;
-    t_matrix[7][15] = k146;
-    t_matrix[7][16] = k147;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k70;
-    t_matrix[8][2] = k84;
-    t_matrix[8][3] = k97;
-    t_matrix[8][4] = k109;
-    t_matrix[8][5] = k120;
-    t_matrix[8][6] = k130;
-    t_matrix[8][7] = k139;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k148;
-    t_matrix[8][10] = k149;
-    t_matrix[8][11] = k150;
-    t_matrix[8][12] = k151;
-    t_matrix[8][13] = k152;
-    t_matrix[8][14] = k153;
-    t_matrix[8][15] = k154;
-    t_matrix[8][16] = k155;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k71;
-    t_matrix[9][2] = k85;
-    t_matrix[9][3] = k98;
-    t_matrix[9][4] = k110;
-    t_matrix[9][5] = k121;
-    t_matrix[9][6] = k131;
-    t_matrix[9][7] = k140;
-    t_matrix[9][8] = k148;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k156;
-    t_matrix[9][11] = k157;
-    t_matrix[9][12] = k158;
-    t_matrix[9][13] = k159;
-    t_matrix[9][14] = k160;
-    t_matrix[9][15] = k161;
-    t_matrix[9][16] = k162;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k72;
-    t_matrix[10][2] = k86;
-    t_matrix[10][3] = k99;
-    t_matrix[10][4] = k111;
-    t_matrix[10][5] = k122;
-    t_matrix[10][6] = k132;
-    t_matrix[10][7] = k141;
-    t_matrix[10][8] = k149;
-    t_matrix[10][9] = k156;
-    t_matrix[10][10] = l10 * k36;
-    t_matrix[10][11] = k163;
-    t_matrix[10][12] = k164;
-    t_matrix[10][13] = k165;
-    t_matrix[10][14] = k166;
-    t_matrix[10][15] = k167;
-    t_matrix[10][16] = k168;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k73;
-    t_matrix[11][2] = k87;
-    t_matrix[11][3] = k100;
-    t_matrix[11][4] = k112;
-    t_matrix[11][5] = k123;
-    t_matrix[11][6] = k133;
-    t_matrix[11][7] = k142;
-    t_matrix[11][8] = k150;
-    t_matrix[11][9] = k157;
-    t_matrix[11][10] = k163;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k169;
-    t_matrix[11][13] = k170;
-    t_matrix[11][14] = k171;
-    t_matrix[11][15] = k172;
-    t_matrix[11][16] = k173;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k74;
-    t_matrix[12][2] = k88;
-    t_matrix[12][3] = k101;
-    t_matrix[12][4] = k113;
-    t_matrix[12][5] = k124;
-    t_matrix[12][6] = k134;
-    t_matrix[12][7] = k143;
-    t_matrix[12][8] = k151;
-    t_matrix[12][9] = k158;
-    t_matrix[12][10] = k164;
-    t_matrix[12][11] = k169;
-    t_matrix[12][12] = l12 * k44;
-    t_matrix[12][13] = k174;
-    t_matrix[12][14] = k175;
-    t_matrix[12][15] = k176;
-    t_matrix[12][16] = k177;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k75;
-    t_matrix[13][2] = k89;
-    t_matrix[13][3] = k102;
-    t_matrix[13][4] = k114;
-    t_matrix[13][5] = k125;
-    t_matrix[13][6] = k135;
-    t_matrix[13][7] = k144;
-    t_matrix[13][8] = k152;
-    t_matrix[13][9] = k159;
-    t_matrix[13][10] = k165;
-    t_matrix[13][11] = k170;
-    t_matrix[13][12] = k174;
-    t_matrix[13][13] = l13 * k48;
-    t_matrix[13][14] = k178;
-    t_matrix[13][15] = k179;
-    t_matrix[13][16] = k180;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k76;
-    t_matrix[14][2] = k90;
-    t_matrix[14][3] = k103;
-    t_matrix[14][4] = k115;
-    t_matrix[14][5] = k126;
-    t_matrix[14][6] = k136;
-    t_matrix[14][7] = k145;
-    t_matrix[14][8] = k153;
-    t_matrix[14][9] = k160;
-    t_matrix[14][10] = k166;
-    t_matrix[14][11] = k171;
-    t_matrix[14][12] = k175;
-    t_matrix[14][13] = k178;
-    t_matrix[14][14] = l14 * k52;
-    t_matrix[14][15] = k181;
-    t_matrix[14][16] = k182;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k77;
-    t_matrix[15][2] = k91;
-    t_matrix[15][3] = k104;
-    t_matrix[15][4] = k116;
-    t_matrix[15][5] = k127;
-    t_matrix[15][6] = k137;
-    t_matrix[15][7] = k146;
-    t_matrix[15][8] = k154;
-    t_matrix[15][9] = k161;
-    t_matrix[15][10] = k167;
-    t_matrix[15][11] = k172;
-    t_matrix[15][12] = k176;
-    t_matrix[15][13] = k179;
-    t_matrix[15][14] = k181;
-    t_matrix[15][15] = l15 * k56;
-    t_matrix[15][16] = k183;
-    t_matrix[16][0] = k63;
-    t_matrix[16][1] = k78;
-    t_matrix[16][2] = k92;
-    t_matrix[16][3] = k105;
-    t_matrix[16][4] = k117;
-    t_matrix[16][5] = k128;
-    t_matrix[16][6] = k138;
-    t_matrix[16][7] = k147;
-    t_matrix[16][8] = k155;
-    t_matrix[16][9] = k162;
-    t_matrix[16][10] = k168;
-    t_matrix[16][11] = k173;
-    t_matrix[16][12] = k177;
-    t_matrix[16][13] = k180;
-    t_matrix[16][14] = k182;
-    t_matrix[16][15] = k183;
-    t_matrix[16][16] = l16 * k62;
-    rhs[0] = (F + k10 * k185 + k187 * k41 + k21 * k189 + k25 * k191 + k30 * k193
-        + m4 * k195 + k50 * k197 + k199 * k18 + k18 * k200 + k18 * k201 + k10 * k202
-        + k14 * k204 + k205 * k25 + k21 * k206 + m15 * k208)
-        + (k30 * k209 + k210 * k14 + k34 * k212 + k21 * k213 + k215 * k38 + k14 * k216
-            + m12 * k195 + k14 * k217 + k30 * k218 + k30 * k219 + m11 * k208 + k220 * k10
-            + m8 * k208 + k25 * k221 + k10 * k222 + m13 * k208)
-        + (k21 * k223 + k225 * k46 + k34 * k226 + m4 * k208 + m6 * k208 + k227 * k14
-            + k46 * k228 + k10 * k229 + k230 * k38 + m14 * k195 + k231 * k38 + k10 * k232
-            + k233 * k41 + k10 * k234 + k34 * k235 + k30 * k236)
-        + (m3 * k208 + k34 * k237 + k238 * k18 + k10 * k239 + k30 * k240 + k241 * k38
-            + m9 * k208 + k18 * k242 + k14 * k243 + k244 * k25 + k25 * k245 + k30 * k246
-            + m15 * k195 + m1 * k208 + k21 * k247 + k18 * k248)
-        + (m16 * k208 + k10 * k249 + k34 * k250 + k251 * k21 + k14 * k252 + k46 * k253
-            + k50 * k254 + k21 * k255 + k18 * k256 + k54 * k258 + k259 * k50 + k261 * k58
-            + k25 * k262 + k263 * k50 + k18 * k264 + k21 * k265)
-        + (m3 * k195 + k266 * k14 + k267 * k38 + k268 * k18 + k269 * k30 + m10 * k208
-            + m14 * k208 + k270 * k25 + m12 * k208 + m7 * k208 + m11 * k195 + m5 * k208
-            + k271 * k41 + k10 * k272 + k273 * k38 + k54 * k274)
-        + (k34 * k275 + m5 * k195 + k41 * k276 + k14 * k277 + k278 * k14 + k10 * k279
-            + m6 * k195 + k10 * k280 + m2 * k195 + m16 * k195 + m8 * k195 + k54 * k281
-            + k10 * k282 + k25 * k283 + k284 * k14 + k34 * k285)
-        + (k286 * k41 + m13 * k195 + k287 * k41 + k61 * k288 + k14 * k289 + k25 * k290
-            + k34 * k291 + k292 * k18 + k10 * k293 + k18 * k294 + k18 * k295 + m2 * k208
-            + k21 * k296 + k21 * k297 + k46 * k298 + k299 * k58)
-        + (m9 * k195 + k300 * k14 + k301 * k25 + m7 * k195 + k30 * k302 + m10 * k195
-            + k21 * k303 + k304 * k46 + k305 * k38);
-    rhs[1] = l1
-        * ((k306 * k197 + k249 * k307 - m11 * k308 + k309 * k212 + k310 * k221
-            + k311 * k265 + k312 * k266 + k244 * k310 + k298 * k313 + k311 * k206
-            - m5 * k308 + k309 * k235 + k310 * k290 + k236 * k314 + k312 * k243
-            + k280 * k307)
-            + (k315 * k258 + k310 * k245 - m10 * k308 + k272 * k307 + m9 * k317
-                - m3 * k308 + k314 * k302 + k271 * k318 + k309 * k275 + k286 * k318
-                - m7 * k308 + k315 * k274 + k293 * k307 - m14 * k308 + k292 * k319
-                + k267 * k320)
-            + (k199 * k319 + k312 * k278 + k202 * k307 + k311 * k297 + k312 * k227
-                + k294 * k319 + m3 * k317 - m1 * k308 + k215 * k320 + m16 * k317
-                + k256 * k319 + k312 * k252 + k279 * k307 + k311 * k296 + k320 * k305
-                + k309 * k291)
-            + (-(m13 * k308) + k311 * k303 + k314 * k193 + k306 * k254 + k312 * k204
-                + m4 * k317 + m12 * k317 + k318 * k233 - m16 * k308 + k200 * k319
-                + k229 * k307 + k282 * k307 + m7 * k317 + k309 * k285 + k312 * k210
-                + k312 * k284)
-            + (k185 * k307 + m5 * k317 + m10 * k317 + k311 * k189 + k312 * k277
-                + k240 * k314 + k320 * k230 + k320 * k231 + k268 * k319 + k312 * k300
-                + k310 * k283 - m12 * k308 + k310 * k191 + m6 * k317 + k319 * k248
-                + k270 * k310)
-            + (m15 * k317 + m13 * k317 + k246 * k314 + k311 * k251 + k321 * k288
-                + k322 * k299 + k209 * k314 + k309 * k237 + k312 * k216 + k309 * k226
-                + k320 * k273 + k310 * k262 - m4 * k308 + k234 * k307 + k318 * k187
-                + k238 * k319)
-            + (k306 * k263 + k311 * k223 - m8 * k308 + m2 * k317 + k301 * k310
-                + k261 * k322 + k314 * k219 + k287 * k318 + k241 * k320 + k222 * k307
-                - m6 * k308 - m2 * k308 + k311 * k255 + k304 * k313 + k205 * k310
-                + k259 * k306)
-            + (k309 * k250 + k225 * k313 + k220 * k307 + k228 * k313 + k318 * k276
-                + k253 * k313 + m8 * k317 - m15 * k308 + k239 * k307 + k319 * k295
-                + k311 * k247 + k319 * k242 + k312 * k217 + k315 * k281 + k311 * k213
-                + k314 * k218)
-            + (k264 * k319 + m14 * k317 + m11 * k317 + k312 * k289 - m9 * k308
-                + k232 * k307 + k269 * k314 + k319 * k201));
-    rhs[2] = l2
-        * ((-(m7 * k323) + k233 * k324 - m3 * k325 + k326 * k235 + k253 * k327
-            + k327 * k228 + k301 * k328 - m4 * k323 + k329 * k223 - m8 * k323
-            + k210 * k330 + k329 * k296 + k269 * k331 + k330 * k204 - m9 * k323
-            + k202 * k332)
-            + (k271 * k324 + k244 * k328 - m2 * k323 + k330 * k217 - m10 * k325
-                - m3 * k323 - m16 * k325 - m10 * k323 + k201 * k333 - m13 * k325
-                + k286 * k324 + k329 * k189 + k249 * k332 + k205 * k328 + k329 * k247
-                + k329 * k206)
-            + (k225 * k327 + k329 * k255 - m15 * k325 + k331 * k240 + k330 * k277
-                + k266 * k330 - m12 * k325 - m2 * k325 + k263 * k334 - m7 * k325
-                + k324 * k276 + k239 * k332 + k330 * k243 + k335 * k231 + k280 * k332
-                + k227 * k330)
-            + (k264 * k333 + k331 * k218 + k200 * k333 + k287 * k324 + k256 * k333
-                + k279 * k332 + k335 * k273 + k300 * k330 + k226 * k326 + k334 * k197
-                + k329 * k297 + k292 * k333 + k293 * k332 + k278 * k330 + k290 * k328
-                + k259 * k334)
-            + (k329 * k303 + k199 * k333 - m4 * k325 + k234 * k332 + k336 * k281
-                + k212 * k326 + k331 * k236 - m12 * k323 + k336 * k274 + k329 * k213
-                + k261 * k337 + k267 * k335 + k252 * k330 + k242 * k333 + k262 * k328
-                + k335 * k305)
-            + (-(m14 * k325) + k294 * k333 + k284 * k330 + k275 * k326 + k336 * k258
-                + k215 * k335 + k270 * k328 - m5 * k325 + k238 * k333 - m11 * k325
-                + k229 * k332 + k330 * k289 + k338 * k288 + k329 * k251 - m13 * k323
-                + k331 * k246)
-            + (-(m6 * k323) + k220 * k332 - m14 * k323 + k191 * k328 + k331 * k302
-                + k304 * k327 + k237 * k326 + k272 * k332 - m16 * k323 + k268 * k333
-                + k282 * k332 + k331 * k209 + k331 * k219 - m5 * k323 + k221 * k328
-                + k245 * k328)
-            + (k285 * k326 - m15 * k323 - m8 * k325 + k330 * k216 + k248 * k333
-                - m11 * k323 + k241 * k335 + k232 * k332 - m6 * k325 + k222 * k332
-                + k250 * k326 + k291 * k326 + k331 * k193 + k185 * k332 + k187 * k324
-                + k334 * k254)
-            + (k337 * k299 + k335 * k230 + k329 * k265 + k327 * k298 - m9 * k325
-                + k295 * k333 + k283 * k328));
-    rhs[3] = l3
-        * ((k278 * k339 + k238 * k340 + k341 * k253 - m10 * k342 - m11 * k343
-            + k344 * k187 + k345 * k290 - m7 * k342 + k210 * k339 - m4 * k346
-            + k347 * k218 + k340 * k201 + k347 * k302 + k286 * k344 - m14 * k342
-            - m8 * k346)
-            + (k340 * k256 + k240 * k347 + k348 * k297 + k284 * k339 + k341 * k304
-                - m10 * k346 - m16 * k342 - m12 * k343 + k348 * k223 - m16 * k346
-                + k349 * k288 + k268 * k340 + k348 * k189 + k339 * k217 + k264 * k340
-                + k275 * k350)
-            + (k339 * k243 + k241 * k351 + k299 * k352 + k348 * k251 + k345 * k262
-                - m5 * k342 - m7 * k346 + k339 * k252 + k350 * k237 + k215 * k351
-                - m12 * k342 + k225 * k341 + k271 * k344 - m6 * k342 + k258 * k353
-                + k354 * k254)
-            + (k350 * k226 + k348 * k206 + k345 * k221 - m15 * k346 + k350 * k235
-                + k266 * k339 - m6 * k343 + k200 * k340 + k344 * k276 + k344 * k233
-                + k340 * k248 + k209 * k347 - m4 * k342 - m4 * k343 + k353 * k274
-                + k350 * k285)
-            + (k348 * k255 + k270 * k345 + k351 * k231 + k348 * k296 - m11 * k346
-                - m8 * k343 - m9 * k342 - m5 * k343 + k339 * k204 + k345 * k244
-                + k205 * k345 + k348 * k303 + k339 * k277 - m7 * k343 + k350 * k250
-                + k281 * k353)
-            + (k340 * k294 - m10 * k343 + k267 * k351 + k347 * k193 + k345 * k191
-                + k292 * k340 + k354 * k263 + k246 * k347 + k345 * k283 + k347 * k219
-                - m13 * k343 + k287 * k344 - m14 * k343 + k351 * k273 + k341 * k298
-                - m9 * k346)
-            + (k340 * k242 - m3 * k343 - m16 * k343 + k269 * k347 + k236 * k347
-                + k348 * k213 - m3 * k342 - m3 * k346 + k350 * k291 + k339 * k289
-                + k300 * k339 + k351 * k305 + k301 * k345 + k350 * k212 + k348 * k265
-                + k341 * k228)
-            + (k345 * k245 - m13 * k346 + k259 * k354 + k199 * k340 + k227 * k339
-                - m14 * k346 + k261 * k352 + k340 * k295 - m9 * k343 - m12 * k346
-                + k339 * k216 + k348 * k247 - m11 * k342 - m6 * k346 + k351 * k230
-                - m8 * k342)
-            + (-(m15 * k343) - m5 * k346 - m13 * k342 + k354 * k197 - m15 * k342));
-    rhs[4] = l4
-        * ((-(k220 * k339) - m8 * k355 - k234 * k339 - k239 * k339 + k251 * k356
-            - m12 * k355 + k357 * k219 + k358 * k225 + k356 * k189 - m15 * k355
-            - m12 * k359 + k360 * k276 + k292 * k361 - m14 * k355 - k282 * k339
-            - m13 * k362)
-            + (k361 * k248 + k285 * k363 + k358 * k253 - k272 * k339 + k364 * k231
-                - m10 * k359 + k356 * k247 + k363 * k250 - m9 * k355 + k238 * k361
-                + k199 * k361 - m14 * k359 - m13 * k359 - k339 * k249 + k363 * k291
-                + k356 * k223)
-            + (k361 * k242 + k209 * k357 - k222 * k339 + k275 * k363 + k205 * k365
-                + k240 * k357 + k356 * k206 + k366 * k197 + k270 * k365 + k360 * k287
-                + k236 * k357 + k361 * k256 - k229 * k339 - m8 * k359 + k356 * k213
-                - k280 * k339)
-            + (k363 * k235 + k356 * k255 + k241 * k364 + k301 * k365 + k367 * k281
-                + k273 * k364 + k215 * k364 - m6 * k359 + k259 * k366 + k356 * k297
-                + k358 * k228 + k368 * k299 - m5 * k355 + k356 * k265 - m4 * k359
-                + k230 * k364)
-            + (k305 * k364 - m5 * k359 - k339 * k185 + k357 * k302 + k361 * k294
-                - m8 * k362 + k358 * k298 + k269 * k357 - m6 * k362 - m11 * k355
-                - m10 * k362 + k361 * k201 + k366 * k254 + k261 * k368 - m14 * k362
-                - m16 * k359)
-            + (k268 * k361 + k246 * k357 + k360 * k286 + k361 * k200 + k237 * k363
-                - m9 * k359 - m16 * k362 + k365 * k191 + k369 * k288 + k365 * k283
-                + k363 * k226 - m6 * k355 + k365 * k245 - m5 * k362 + k360 * k187
-                - m7 * k359)
-            + (k367 * k274 + k363 * k212 - m7 * k355 + k365 * k262 + k244 * k365
-                - m11 * k362 + k193 * k357 + k357 * k218 - m11 * k359 - m4 * k362
-                + k360 * k271 - m7 * k362 + k361 * k264 + k367 * k258 - m13 * k355
-                - m12 * k362)
-            + (k356 * k296 + k263 * k366 - k202 * k339 + k358 * k304 + k365 * k290
-                + k365 * k221 + k267 * k364 - m4 * k355 - m16 * k355 + k360 * k233
-                - k339 * k279 - m15 * k362 + k356 * k303 - m10 * k355 - m9 * k362
-                - m15 * k359) + (-(k293 * k339) + k361 * k295));
-    rhs[5] = l5
-        * ((-(m5 * k370) + k259 * k371 - k361 * k252 - k361 * k284 + k372 * k299
-            - k340 * k279 - m16 * k373 + k286 * k374 + k267 * k375 - m14 * k370
-            + k376 * k265 - m12 * k377 - k234 * k340 + k271 * k374 + k376 * k303
-            + k236 * k378)
-            + (k241 * k375 + k258 * k379 + k380 * k298 + k215 * k375 + k205 * k381
-                - m6 * k370 + k382 * k235 - k222 * k340 - k361 * k289 - k361 * k277
-                - k361 * k227 + k270 * k381 - m14 * k373 + k379 * k274 + k287 * k374
-                + k305 * k375)
-            + (-(k361 * k300) + k375 * k230 + k382 * k237 - m8 * k377 - k361 * k216
-                + k261 * k372 + k376 * k297 + k240 * k378 - k272 * k340 - m10 * k373
-                + k378 * k302 - k266 * k361 - k340 * k249 - m12 * k370 - m11 * k373
-                + k253 * k380)
-            + (-(k361 * k243) - m5 * k377 + k375 * k231 + k304 * k380 - k278 * k361
-                - m13 * k373 + k378 * k219 + k382 * k275 + k269 * k378 + k225 * k380
-                - k229 * k340 - m8 * k370 - k220 * k340 - m7 * k377 + k371 * k197
-                - m6 * k377)
-            + (k374 * k276 - k185 * k340 + k374 * k233 + k381 * k262 + k376 * k189
-                + k209 * k378 + k288 * k383 + k375 * k273 - m13 * k377 + k281 * k379
-                - k210 * k361 - m15 * k377 + k381 * k191 - m15 * k370 - k239 * k340
-                + k381 * k221)
-            + (k382 * k212 + k244 * k381 + k371 * k263 + k371 * k254 - k282 * k340
-                + k246 * k378 + k381 * k245 - k293 * k340 + k251 * k376 - m9 * k377
-                + k382 * k250 + k382 * k291 + k376 * k213 + k378 * k218 - m16 * k377
-                + k187 * k374)
-            + (-(m6 * k373) + k378 * k193 - m16 * k370 + k228 * k380 - m9 * k370
-                - m13 * k370 - m14 * k377 + k376 * k223 - m10 * k377 - m7 * k373
-                - m9 * k373 + k382 * k285 + k381 * k283 - m11 * k377 + k376 * k247
-                - m7 * k370)
-            + (k376 * k206 + k376 * k296 - k202 * k340 + k382 * k226 - m8 * k373
-                - m15 * k373 + k376 * k255 + k381 * k290 - k361 * k217 - m12 * k373
-                - m11 * k370 - m5 * k373 + k301 * k381 - m10 * k370));
-    rhs[6] = l6
-        * ((-(m15 * k384) - m16 * k384 + k385 * k286 - k348 * k234 - m10 * k384
-            + k386 * k281 - k278 * k356 + k275 * k387 - k376 * k248 - k199 * k376
-            + k205 * k388 + k287 * k385 - k268 * k376 - k356 * k216 - k376 * k294
-            - m6 * k389)
-            + (-(m7 * k389) - k348 * k202 - k210 * k356 - k266 * k356 - k284 * k356
-                - k227 * k356 - m9 * k389 + k388 * k245 - m15 * k390 + k387 * k250
-                - m7 * k384 + k261 * k391 - k356 * k289 + k215 * k392 - k292 * k376
-                + k387 * k212)
-            + (k269 * k393 - m11 * k389 - m12 * k384 - k376 * k201 + k209 * k393
-                + k228 * k394 - m13 * k390 + k395 * k197 - m12 * k389 - k348 * k222
-                + k285 * k387 - m11 * k390 + k386 * k258 + k394 * k298 - m12 * k390
-                + k385 * k233)
-            + (-(m9 * k390) - m6 * k384 + k387 * k235 + k301 * k388 - m13 * k389
-                - k376 * k295 + k259 * k395 - m16 * k389 - m15 * k389 + k288 * k396
-                - k356 * k217 + k385 * k276 - k243 * k356 + k263 * k395 + k388 * k244
-                - k348 * k229)
-            + (k386 * k274 + k267 * k392 + k387 * k291 + k237 * k387 - m10 * k390
-                + k304 * k394 - m8 * k389 + k388 * k290 - m9 * k384 - k277 * k356
-                + k388 * k221 - m6 * k390 + k219 * k393 + k388 * k262 + k388 * k191
-                - m16 * k390)
-            + (-(m10 * k389) - k376 * k256 + k236 * k393 - m14 * k384 - k264 * k376
-                + k388 * k283 + k193 * k393 + k385 * k187 - k348 * k293 - m8 * k390
-                + k392 * k273 - k348 * k239 + k226 * k387 + k218 * k393 + k241 * k392
-                + k225 * k394)
-            + (-(k252 * k356) - k238 * k376 + k395 * k254 + k392 * k305 - m14 * k389
-                - m7 * k390 - m14 * k390 + k302 * k393 - k348 * k185 - k376 * k242
-                + k392 * k231 + k392 * k230 + k270 * k388 + k240 * k393 - m13 * k384
-                - k348 * k272)
-            + (-(k348 * k249) - k348 * k279 - k348 * k282 + k253 * k394 + k271 * k385
-                - m11 * k384 + k246 * k393 + k299 * k391 - m8 * k384));
-    rhs[7] = l7
-        * ((k258 * k397 + k398 * k299 - k345 * k279 + k399 * k250 - k345 * k202
-            + k400 * k230 + k269 * k401 - k345 * k272 - k388 * k303 - m16 * k402
-            + k259 * k403 - k266 * k365 + k236 * k401 - k388 * k189 + k267 * k400
-            - k381 * k294)
-            + (-(k365 * k252) - m16 * k404 - k365 * k289 - m13 * k405 + k406 * k287
-                - m12 * k404 - k345 * k185 - m14 * k402 - k388 * k213 - m13 * k404
-                - m7 * k405 - k365 * k243 - k365 * k217 + k400 * k231 + k401 * k218
-                - m8 * k402)
-            + (k263 * k403 - m11 * k404 - k381 * k201 + k407 * k298 - m16 * k405
-                + k399 * k291 + k399 * k285 - k388 * k251 - k284 * k365 - m9 * k404
-                - k238 * k381 - k345 * k234 + k401 * k219 - m12 * k405 + k281 * k397
-                - k264 * k381)
-            + (k305 * k400 - k388 * k265 - k268 * k381 - m15 * k404 + k406 * k276
-                - k388 * k296 + k403 * k254 - k388 * k297 + k241 * k400 + k398 * k261
-                - m10 * k404 - m7 * k404 + k408 * k288 - m12 * k402 - m8 * k404
-                - m8 * k405)
-            + (k406 * k187 - k388 * k223 + k253 * k407 + k406 * k233 - m7 * k402
-                + k399 * k235 - m15 * k405 - k381 * k248 + k399 * k212 + k275 * k399
-                - m11 * k405 - m9 * k402 + k304 * k407 - m15 * k402 - k292 * k381
-                - k239 * k345)
-            + (-(m11 * k402) - k381 * k242 - k222 * k345 - k365 * k216 - k345 * k229
-                - k381 * k256 - m14 * k405 + k403 * k197 + k406 * k271 - k365 * k277
-                + k401 * k302 + k274 * k397 + k237 * k399 + k401 * k240 - m13 * k402
-                + k400 * k273)
-            + (k401 * k193 + k399 * k226 + k215 * k400 - k278 * k365 + k401 * k246
-                - m10 * k405 + k209 * k401 + k406 * k286 - k345 * k249 - k227 * k365
-                - k199 * k381 - k388 * k206 - m14 * k404 + k228 * k407 + k225 * k407
-                - k388 * k255) + (-(m9 * k405) - k345 * k293 - m10 * k402));
-    rhs[8] = l8
-        * ((k225 * k409 - k243 * k357 - k223 * k393 - m9 * k410 - k255 * k393
-            + k237 * k411 - k278 * k357 - m14 * k412 - m15 * k410 - k202 * k347
-            - k199 * k378 + k411 * k212 - k272 * k347 + k413 * k274 - m10 * k412
-            + k414 * k233)
-            + (-(m12 * k412) - k205 * k401 + k215 * k415 - k270 * k401 - k239 * k347
-                - m10 * k416 + k226 * k411 + k415 * k230 - k301 * k401 - k401 * k244
-                + k287 * k414 - m15 * k416 - k378 * k264 - k251 * k393 - m14 * k416
-                - k303 * k393)
-            + (-(m13 * k410) - m14 * k410 + k415 * k305 - k185 * k347 - k268 * k378
-                + k250 * k411 - m9 * k416 - k222 * k347 - k266 * k357 + k261 * k417
-                - k284 * k357 - k296 * k393 + k271 * k414 - k378 * k201 + k409 * k253
-                - k401 * k262)
-            + (-(m8 * k412) + k275 * k411 - m16 * k410 + k413 * k258 - k293 * k347
-                - m8 * k416 - k229 * k347 + k414 * k187 + k418 * k254 - k401 * k283
-                + k409 * k228 - k289 * k357 - k378 * k248 - m16 * k416 + k299 * k417
-                - m15 * k412)
-            + (-(m13 * k412) + k259 * k418 + k286 * k414 - k378 * k294 + k267 * k415
-                - m12 * k416 + k419 * k288 - k297 * k393 - k277 * k357 - m10 * k410
-                + k413 * k281 + k291 * k411 - m12 * k410 + k414 * k276 + k409 * k298
-                - k227 * k357)
-            + (k411 * k235 - m9 * k412 + k418 * k197 - k378 * k256 - m13 * k416
-                - k265 * k393 + k285 * k411 - k401 * k290 - k252 * k357 - k249 * k347
-                - m11 * k412 - k401 * k245 - k206 * k393 - k357 * k217 - k401 * k221
-                - k238 * k378)
-            + (-(k234 * k347) + k241 * k415 - m11 * k410 - m11 * k416 - m8 * k410
-                - k378 * k242 + k415 * k231 + k415 * k273 - k213 * k393 + k263 * k418
-                - m16 * k412 + k409 * k304));
-    rhs[9] = l9
-        * ((-(m13 * k420) - k209 * k411 + k271 * k421 - m11 * k422 - k270 * k399
-            - m14 * k423 - k387 * k303 - m12 * k423 - m12 * k420 + k304 * k424
-            - k387 * k296 + k425 * k274 - m14 * k422 - m16 * k423 - k399 * k221
-            - k239 * k350)
-            + (-(k269 * k411) - k363 * k243 - k234 * k350 - k387 * k223 - k363 * k217
-                - k251 * k387 + k187 * k421 + k253 * k424 - m16 * k420 - k382 * k264
-                - k199 * k382 - m10 * k422 + k273 * k426 - k293 * k350 - m12 * k422
-                - m10 * k420)
-            + (-(k382 * k242) + k263 * k427 - k227 * k363 - k272 * k350 - m10 * k423
-                + k425 * k258 - k222 * k350 - k236 * k411 - m9 * k420 - k350 * k185
-                - k387 * k297 - m13 * k422 - k382 * k201 - m14 * k420 - k229 * k350
-                + k286 * k421)
-            + (-(k205 * k399) + k287 * k421 - k382 * k256 - k246 * k411 - m15 * k423
-                + k299 * k428 - k411 * k219 + k228 * k424 + k230 * k426 + k421 * k276
-                + k225 * k424 - k411 * k218 - k399 * k262 - k387 * k206 - m9 * k423
-                - m13 * k423)
-            + (-(k266 * k363) + k429 * k288 + k426 * k231 + k305 * k426 - k363 * k277
-                + k427 * k197 - k387 * k265 - k411 * k302 + k261 * k428 - k268 * k382
-                + k427 * k254 + k215 * k426 + k421 * k233 + k259 * k427 + k425 * k281
-                + k241 * k426)
-            + (-(k399 * k283) - k238 * k382 - m16 * k422 - k399 * k245 - k240 * k411
-                - m11 * k420 - m11 * k423 - k363 * k252 + k267 * k426 - k363 * k289
-                - m9 * k422 - m15 * k420 - k244 * k399 - k284 * k363 - k350 * k249
-                - m15 * k422)
-            + (-(k301 * k399) - k382 * k294 + k298 * k424 - k387 * k213));
-    rhs[10] = l10
-        * ((-(k199 * k375) + k299 * k430 - k236 * k415 + k228 * k431 - k285 * k426
-            - m16 * k432 - k277 * k364 - k392 * k265 - k415 * k219 - k400 * k245
-            - m11 * k433 - k209 * k415 - k375 * k242 - m16 * k434 + k304 * k431
-            + k197 * k435)
-            + (-(k415 * k218) - k392 * k251 - k351 * k234 - m13 * k434 - k375 * k256
-                - k289 * k364 + k261 * k430 - k269 * k415 - m13 * k433 + k253 * k431
-                - m15 * k432 - k392 * k296 - k426 * k291 - m10 * k434 - m14 * k432
-                - k226 * k426)
-            + (-(k392 * k297) - k239 * k351 - k244 * k400 - k375 * k264 - k392 * k223
-                + k263 * k435 + k281 * k436 + k259 * k435 + k298 * k431 - k415 * k246
-                - k222 * k351 + k287 * k437 + k225 * k431 - k375 * k201 + k437 * k276
-                - m14 * k434)
-            + (-(m10 * k433) + k438 * k288 - k351 * k229 - m15 * k434 - k400 * k283
-                + k437 * k187 + k437 * k233 - k301 * k400 - k243 * k364 + k435 * k254
-                - k426 * k235 - k266 * k364 - k400 * k262 - k351 * k272 - m12 * k432
-                - k400 * k221)
-            + (-(m13 * k432) - k284 * k364 - m11 * k434 - m14 * k433 - k426 * k250
-                - k351 * k293 - m12 * k433 + k271 * k437 - k270 * k400 - m15 * k433
-                - k375 * k294 - k238 * k375 - k237 * k426 - m11 * k432 - m16 * k433
-                - k351 * k249)
-            + (-(m12 * k434) - k426 * k212 + k436 * k274 + k437 * k286 + k258 * k436
-                - k392 * k213 - k364 * k217 - k392 * k303 - k415 * k240 - k227 * k364
-                - m10 * k432));
-    rhs[11] = l11
-        * ((k439 * k274 - k222 * k344 - k406 * k244 - k406 * k283 - k267 * k437
-            - k437 * k305 - k269 * k414 - k256 * k374 + k304 * k440 - m12 * k441
-            - k226 * k421 - k374 * k242 - k199 * k374 + k261 * k442 - m14 * k441
-            - k270 * k406)
-            + (-(k385 * k296) + k225 * k440 - k385 * k213 - k240 * k414 - m16 * k443
-                - k294 * k374 - k237 * k421 - m16 * k444 - k360 * k243 - k374 * k201
-                - k360 * k277 - k406 * k262 + k253 * k440 - m12 * k444 - m12 * k443
-                - k246 * k414)
-            + (-(k360 * k217) - k238 * k374 - k360 * k227 - k215 * k437 - k385 * k265
-                + k298 * k440 - k239 * k344 - m14 * k444 - m15 * k444 + k439 * k281
-                - k251 * k385 - k293 * k344 - m13 * k444 + k263 * k445 - k229 * k344
-                - k421 * k235)
-            + (-(m11 * k444) + k228 * k440 - k437 * k273 - m16 * k441 - k272 * k344
-                + k445 * k254 - k385 * k303 - m11 * k443 - k236 * k414 + k446 * k288
-                - m14 * k443 + k445 * k197 - k385 * k297 - k241 * k437 - m11 * k441
-                - m13 * k441)
-            + (-(k414 * k218) + k299 * k442 - m15 * k443 - k421 * k250 - k360 * k289
-                - m15 * k441 - k406 * k301 + k259 * k445 - k360 * k266 - k209 * k414
-                - k234 * k344 - m13 * k443 - k421 * k212 - k406 * k221 + k439 * k258
-                - k285 * k421) + (-(k437 * k230)));
-    rhs[12] = l12
-        * ((-(k407 * k221) - m16 * k447 - k272 * k341 + k448 * k263 - k380 * k242
-            + k449 * k299 + k258 * k450 - m16 * k451 - k226 * k424 - k424 * k235
-            - k358 * k217 - k286 * k440 - k358 * k289 - k229 * k341 - k267 * k431
-            + k261 * k449)
-            + (-(k358 * k266) - k358 * k243 - k407 * k283 + k281 * k450 - k305 * k431
-                - k269 * k409 - k271 * k440 - m14 * k452 - k230 * k431 - k238 * k380
-                - k394 * k303 - k234 * k341 - k409 * k218 + k453 * k288 - m16 * k452
-                - k265 * k394)
-            + (-(k424 * k212) - k240 * k409 - k270 * k407 - m14 * k447 - m12 * k452
-                - m14 * k451 - k251 * k394 + k448 * k197 - k209 * k409 + k448 * k254
-                - k241 * k431 - m13 * k452 - k394 * k296 - k301 * k407 - k380 * k294
-                - k380 * k201)
-            + (-(k239 * k341) - k407 * k262 - k358 * k227 - k233 * k440 + k274 * k450
-                - m13 * k447 - k273 * k431 - m12 * k451 - m12 * k447 - k293 * k341
-                - m15 * k451 - k199 * k380 + k259 * k448 - k250 * k424 - k236 * k409
-                - m15 * k452)
-            + (-(m13 * k451) - k440 * k276 - k187 * k440 - k394 * k213 - k285 * k424
-                - m15 * k447));
-    rhs[13] = l13
-        * ((-(m13 * k454) - k427 * k250 - k366 * k289 - k395 * k265 - k301 * k403
-            - k305 * k435 - k273 * k435 - m14 * k455 - m14 * k454 - k354 * k234
-            - k187 * k445 - k371 * k242 - k448 * k304 - k395 * k296 - k427 * k285
-            - k209 * k418)
-            + (-(m15 * k456) - k418 * k218 + k457 * k288 - m16 * k456 - k236 * k418
-                - k371 * k201 - m16 * k455 - k230 * k435 - k262 * k403 - k283 * k403
-                - m13 * k456 - k427 * k212 - k445 * k276 - k354 * k229 - k286 * k445
-                - k269 * k418)
-            + (-(k448 * k228) - k366 * k243 - m14 * k456 - m13 * k455 - k251 * k395
-                - k270 * k403 + k458 * k281 - m15 * k454 - k448 * k253 - k395 * k303
-                - k448 * k225 - k427 * k235 + k458 * k258 - k271 * k445 - k371 * k238
-                - k354 * k293)
-            + (-(k267 * k435) - k371 * k294 - m16 * k454 + k299 * k459 + k458 * k274
-                + k261 * k459 - k366 * k266 - k354 * k239 - m15 * k455 - k366 * k227));
-    rhs[14] = l14
-        * ((-(k225 * k450) - k259 * k458 - m15 * k460 - m16 * k460 - k425 * k250
-            - k367 * k289 - k293 * k353 - m14 * k461 - k413 * k218 - m16 * k462
-            - k253 * k450 - k425 * k212 - k229 * k353 - k379 * k242 - k439 * k271
-            - m14 * k460)
-            + (-(k269 * k413) - m14 * k462 - k283 * k397 - k386 * k251 - k367 * k266
-                - k386 * k303 - m16 * k461 - k367 * k243 - k305 * k436 - k201 * k379
-                - k301 * k397 - k386 * k265 - k425 * k285 - k458 * k263 - m15 * k461
-                - k273 * k436)
-            + (k463 * k288 - k239 * k353 - k262 * k397 + k261 * k464 - k238 * k379
-                - k267 * k436 - k439 * k286 - m15 * k462 - k236 * k413 - k439 * k187
-                - k458 * k197 + k299 * k464 - k228 * k450));
-    rhs[15] = l15
-        * ((-(k372 * k242) - m15 * k465 - k417 * k218 - k267 * k430 - k301 * k398
-            - k274 * k464 - m15 * k466 - k286 * k442 - k391 * k303 - k368 * k266
-            - k250 * k428 - m16 * k466 - k236 * k417 - k251 * k391 - k449 * k253
-            - k271 * k442)
-            + (-(m15 * k467) - k398 * k283 - k459 * k197 - k239 * k352 - k273 * k430
-                - k285 * k428 - k258 * k464 - k368 * k289 - k225 * k449 + k468 * k288
-                - m16 * k467 - m16 * k465 - k293 * k352 - k263 * k459 - k372 * k201));
-    rhs[16] = -((k468 * k260 + k214 * k438 + k321 * k207 + k338 * k194 + k186 * k446
-        + k211 * k429 + g * k61 + k192 * k419 + k224 * k453 + k257 * k463 + k198 * k383
-        + k203 * k369 + k457 * k196 + k188 * k396 + k190 * k408 + k184 * k349) * k62);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k23;
+    t_matrix[0][6] = k27;
+    t_matrix[0][7] = k31;
+    t_matrix[0][8] = k35;
+    t_matrix[0][9] = k39;
+    t_matrix[0][10] = k43;
+    t_matrix[0][11] = k47;
+    t_matrix[0][12] = k51;
+    t_matrix[0][13] = k55;
+    t_matrix[0][14] = k59;
+    t_matrix[0][15] = k63;
+    t_matrix[0][16] = k67;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k68;
+    t_matrix[1][3] = k69;
+    t_matrix[1][4] = k70;
+    t_matrix[1][5] = k71;
+    t_matrix[1][6] = k72;
+    t_matrix[1][7] = k73;
+    t_matrix[1][8] = k74;
+    t_matrix[1][9] = k75;
+    t_matrix[1][10] = k76;
+    t_matrix[1][11] = k77;
+    t_matrix[1][12] = k78;
+    t_matrix[1][13] = k79;
+    t_matrix[1][14] = k80;
+    t_matrix[1][15] = k81;
+    t_matrix[1][16] = k82;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k68;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k83;
+    t_matrix[2][4] = k84;
+    t_matrix[2][5] = k85;
+    t_matrix[2][6] = k86;
+    t_matrix[2][7] = k87;
+    t_matrix[2][8] = k88;
+    t_matrix[2][9] = k89;
+    t_matrix[2][10] = k90;
+    t_matrix[2][11] = k91;
+    t_matrix[2][12] = k92;
+    t_matrix[2][13] = k93;
+    t_matrix[2][14] = k94;
+    t_matrix[2][15] = k95;
+    t_matrix[2][16] = k96;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k69;
+    t_matrix[3][2] = k83;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k97;
+    t_matrix[3][5] = k98;
+    t_matrix[3][6] = k99;
+    t_matrix[3][7] = k100;
+    t_matrix[3][8] = k101;
+    t_matrix[3][9] = k102;
+    t_matrix[3][10] = k103;
+    t_matrix[3][11] = k104;
+    t_matrix[3][12] = k105;
+    t_matrix[3][13] = k106;
+    t_matrix[3][14] = k107;
+    t_matrix[3][15] = k108;
+    t_matrix[3][16] = k109;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k70;
+    t_matrix[4][2] = k84;
+    t_matrix[4][3] = k97;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k110;
+    t_matrix[4][6] = k111;
+    t_matrix[4][7] = k112;
+    t_matrix[4][8] = k113;
+    t_matrix[4][9] = k114;
+    t_matrix[4][10] = k115;
+    t_matrix[4][11] = k116;
+    t_matrix[4][12] = k117;
+    t_matrix[4][13] = k118;
+    t_matrix[4][14] = k119;
+    t_matrix[4][15] = k120;
+    t_matrix[4][16] = k121;
+    t_matrix[5][0] = k23;
+    t_matrix[5][1] = k71;
+    t_matrix[5][2] = k85;
+    t_matrix[5][3] = k98;
+    t_matrix[5][4] = k110;
+    t_matrix[5][5] = l5 * k20;
+    t_matrix[5][6] = k122;
+    t_matrix[5][7] = k123;
+    t_matrix[5][8] = k124;
+    t_matrix[5][9] = k125;
+    t_matrix[5][10] = k126;
+    t_matrix[5][11] = k127;
+    t_matrix[5][12] = k128;
+    t_matrix[5][13] = k129;
+    t_matrix[5][14] = k130;
+    t_matrix[5][15] = k131;
+    t_matrix[5][16] = k132;
+    t_matrix[6][0] = k27;
+    t_matrix[6][1] = k72;
+    t_matrix[6][2] = k86;
+    t_matrix[6][3] = k99;
+    t_matrix[6][4] = k111;
+    t_matrix[6][5] = k122;
+    t_matrix[6][6] = l6 * k26;
+    t_matrix[6][7] = k133;
+    t_matrix[6][8] = k134;
+    t_matrix[6][9] = k135;
+    t_matrix[6][10] = k136;
+    t_matrix[6][11] = k137;
+    t_matrix[6][12] = k138;
+    t_matrix[6][13] = k139;
+    t_matrix[6][14] = k140;
+    t_matrix[6][15] = k141;
+    t_matrix[6][16] = k142;
+    t_matrix[7][0] = k31;
+    t_matrix[7][1] = k73;
+    t_matrix[7][2] = k87;
+    t_matrix[7][3] = k100;
+    t_matrix[7][4] = k112;
+    t_matrix[7][5] = k123;
+    t_matrix[7][6] = k133;
+    t_matrix[7][7] = l7 * k30;
+    t_matrix[7][8] = k143;
+    t_matrix[7][9] = k144;
+    t_matrix[7][10] = k145;
+    t_matrix[7][11] = k146;
+    t_matrix[7][12] = k147;
+    t_matrix[7][13] = k148;
+    t_matrix[7][14] = k149;
+    t_matrix[7][15] = k150;
+    t_matrix[7][16] = k151;
+    t_matrix[8][0] = k35;
+    t_matrix[8][1] = k74;
+    t_matrix[8][2] = k88;
+    t_matrix[8][3] = k101;
+    t_matrix[8][4] = k113;
+    t_matrix[8][5] = k124;
+    t_matrix[8][6] = k134;
+    t_matrix[8][7] = k143;
+    t_matrix[8][8] = l8 * k32;
+    t_matrix[8][9] = k152;
+    t_matrix[8][10] = k153;
+    t_matrix[8][11] = k154;
+    t_matrix[8][12] = k155;
+    t_matrix[8][13] = k156;
+    t_matrix[8][14] = k157;
+    t_matrix[8][15] = k158;
+    t_matrix[8][16] = k159;
+    t_matrix[9][0] = k39;
+    t_matrix[9][1] = k75;
+    t_matrix[9][2] = k89;
+    t_matrix[9][3] = k102;
+    t_matrix[9][4] = k114;
+    t_matrix[9][5] = k125;
+    t_matrix[9][6] = k135;
+    t_matrix[9][7] = k144;
+    t_matrix[9][8] = k152;
+    t_matrix[9][9] = l9 * k36;
+    t_matrix[9][10] = k160;
+    t_matrix[9][11] = k161;
+    t_matrix[9][12] = k162;
+    t_matrix[9][13] = k163;
+    t_matrix[9][14] = k164;
+    t_matrix[9][15] = k165;
+    t_matrix[9][16] = k166;
+    t_matrix[10][0] = k43;
+    t_matrix[10][1] = k76;
+    t_matrix[10][2] = k90;
+    t_matrix[10][3] = k103;
+    t_matrix[10][4] = k115;
+    t_matrix[10][5] = k126;
+    t_matrix[10][6] = k136;
+    t_matrix[10][7] = k145;
+    t_matrix[10][8] = k153;
+    t_matrix[10][9] = k160;
+    t_matrix[10][10] = l10 * k40;
+    t_matrix[10][11] = k167;
+    t_matrix[10][12] = k168;
+    t_matrix[10][13] = k169;
+    t_matrix[10][14] = k170;
+    t_matrix[10][15] = k171;
+    t_matrix[10][16] = k172;
+    t_matrix[11][0] = k47;
+    t_matrix[11][1] = k77;
+    t_matrix[11][2] = k91;
+    t_matrix[11][3] = k104;
+    t_matrix[11][4] = k116;
+    t_matrix[11][5] = k127;
+    t_matrix[11][6] = k137;
+    t_matrix[11][7] = k146;
+    t_matrix[11][8] = k154;
+    t_matrix[11][9] = k161;
+    t_matrix[11][10] = k167;
+    t_matrix[11][11] = l11 * k46;
+    t_matrix[11][12] = k173;
+    t_matrix[11][13] = k174;
+    t_matrix[11][14] = k175;
+    t_matrix[11][15] = k176;
+    t_matrix[11][16] = k177;
+    t_matrix[12][0] = k51;
+    t_matrix[12][1] = k78;
+    t_matrix[12][2] = k92;
+    t_matrix[12][3] = k105;
+    t_matrix[12][4] = k117;
+    t_matrix[12][5] = k128;
+    t_matrix[12][6] = k138;
+    t_matrix[12][7] = k147;
+    t_matrix[12][8] = k155;
+    t_matrix[12][9] = k162;
+    t_matrix[12][10] = k168;
+    t_matrix[12][11] = k173;
+    t_matrix[12][12] = l12 * k48;
+    t_matrix[12][13] = k178;
+    t_matrix[12][14] = k179;
+    t_matrix[12][15] = k180;
+    t_matrix[12][16] = k181;
+    t_matrix[13][0] = k55;
+    t_matrix[13][1] = k79;
+    t_matrix[13][2] = k93;
+    t_matrix[13][3] = k106;
+    t_matrix[13][4] = k118;
+    t_matrix[13][5] = k129;
+    t_matrix[13][6] = k139;
+    t_matrix[13][7] = k148;
+    t_matrix[13][8] = k156;
+    t_matrix[13][9] = k163;
+    t_matrix[13][10] = k169;
+    t_matrix[13][11] = k174;
+    t_matrix[13][12] = k178;
+    t_matrix[13][13] = l13 * k52;
+    t_matrix[13][14] = k182;
+    t_matrix[13][15] = k183;
+    t_matrix[13][16] = k184;
+    t_matrix[14][0] = k59;
+    t_matrix[14][1] = k80;
+    t_matrix[14][2] = k94;
+    t_matrix[14][3] = k107;
+    t_matrix[14][4] = k119;
+    t_matrix[14][5] = k130;
+    t_matrix[14][6] = k140;
+    t_matrix[14][7] = k149;
+    t_matrix[14][8] = k157;
+    t_matrix[14][9] = k164;
+    t_matrix[14][10] = k170;
+    t_matrix[14][11] = k175;
+    t_matrix[14][12] = k179;
+    t_matrix[14][13] = k182;
+    t_matrix[14][14] = l14 * k56;
+    t_matrix[14][15] = k185;
+    t_matrix[14][16] = k186;
+    t_matrix[15][0] = k63;
+    t_matrix[15][1] = k81;
+    t_matrix[15][2] = k95;
+    t_matrix[15][3] = k108;
+    t_matrix[15][4] = k120;
+    t_matrix[15][5] = k131;
+    t_matrix[15][6] = k141;
+    t_matrix[15][7] = k150;
+    t_matrix[15][8] = k158;
+    t_matrix[15][9] = k165;
+    t_matrix[15][10] = k171;
+    t_matrix[15][11] = k176;
+    t_matrix[15][12] = k180;
+    t_matrix[15][13] = k183;
+    t_matrix[15][14] = k185;
+    t_matrix[15][15] = l15 * k60;
+    t_matrix[15][16] = k187;
+    t_matrix[16][0] = k67;
+    t_matrix[16][1] = k82;
+    t_matrix[16][2] = k96;
+    t_matrix[16][3] = k109;
+    t_matrix[16][4] = k121;
+    t_matrix[16][5] = k132;
+    t_matrix[16][6] = k142;
+    t_matrix[16][7] = k151;
+    t_matrix[16][8] = k159;
+    t_matrix[16][9] = k166;
+    t_matrix[16][10] = k172;
+    t_matrix[16][11] = k177;
+    t_matrix[16][12] = k181;
+    t_matrix[16][13] = k184;
+    t_matrix[16][14] = k186;
+    t_matrix[16][15] = k187;
+    t_matrix[16][16] = l16 * k66;
+    rhs[0] = (F + k34 * k189 + k190 * k2 * k1 + k192 * k50 + k8 * k194 + k196 * k29
+        + k58 * k198 + k200 * k54 + k202 * k62 + k38 * k204 + k22 * k206 + k208 * k42
+        + k210 * k45 + k65 * k211 + k13 * k213 + k215 * k18) + (k217 * k25);
+    rhs[1] = l1 * k218 * k211 + l1 * k219 * k215 + l1 * k217 * k220 + l1 * k204 * k221
+        + l1 * k196 * k222 + l1 * k192 * k223 + l1 * k213 * k224 + l1 * k225 * k208
+        + l1 * k194 * k226 + l1 * k227 * k189 + l1 * k210 * k228 + l1 * k229 * k202
+        + l1 * k230 * k198 + l1 * k231 * k200 + l1 * k232 * k206 - g * k3 * k1;
+    rhs[2] = l2 * k213 * k233 - k6 * k190 * k226 + l2 * k210 * k234 + l2 * k235 * k208
+        + l2 * k206 * k236 + l2 * k237 * k198 + l2 * k192 * k238 + l2 * k196 * k239
+        + l2 * k240 * k211 + l2 * k204 * k241 + l2 * k215 * k242 + l2 * k200 * k243
+        + l2 * k217 * k244 + l2 * k245 * k202 + l2 * k246 * k189 - g * k8 * k6;
+    rhs[3] = l3 * k247 * k206 + l3 * k248 * k217 + l3 * k192 * k249 + l3 * k250 * k208
+        + l3 * k204 * k251 + l3 * k252 * k189 - k11 * k193 * k233 - k11 * k190 * k224
+        + l3 * k196 * k253 + l3 * k254 * k211 - g * k13 * k11 + l3 * k202 * k255
+        + l3 * k256 * k198 + l3 * k257 * k200 + l3 * k215 * k258 + l3 * k210 * k259;
+    rhs[4] = l4 * k260 * k206 + l4 * k261 * k208 + l4 * k196 * k262 - g * k18 * k16
+        + l4 * k204 * k263 + l4 * k264 * k198 + l4 * k189 * k265 - k212 * k258 * k16
+        + l4 * k266 * k202 + l4 * k192 * k267 + l4 * k268 * k211 - k219 * k16 * k190
+        + l4 * k269 * k200 - k242 * k16 * k193 + l4 * k210 * k270 + l4 * k217 * k271;
+    rhs[5] = l5 * k210 * k272 - k212 * k20 * k247 - k214 * k260 * k20 + l5 * k211 * k273
+        + l5 * k198 * k274 + l5 * k275 * k208 - k20 * k232 * k190 + l5 * k204 * k276
+        + l5 * k192 * k277 + l5 * k196 * k278 + l5 * k217 * k279 - g * k22 * k20
+        - k20 * k193 * k236 + l5 * k280 * k189 + l5 * k281 * k202 + l5 * k282 * k200;
+    rhs[6] = l6 * k202 * k283 - k284 * k26 * k279 - k220 * k26 * k190 + l6 * k196 * k285
+        + l6 * k286 * k198 + l6 * k204 * k287 - k248 * k212 * k26 + l6 * k211 * k288
+        + l6 * k210 * k289 - k214 * k26 * k271 - g * k25 * k26 - k244 * k26 * k193
+        + l6 * k290 * k200 + l6 * k192 * k291 + l6 * k189 * k292 + l6 * k293 * k208;
+    rhs[7] = l7 * k192 * k294 - k214 * k262 * k30 + l7 * k295 * k210 + l7 * k198 * k296
+        + l7 * k297 * k211 + l7 * k204 * k298 - k222 * k30 * k190 - k30 * k239 * k193
+        + l7 * k299 * k208 + l7 * k300 * k189 + l7 * k301 * k202 - k284 * k278 * k30
+        + l7 * k200 * k302 - k285 * k303 * k30 - k253 * k212 * k30 - g * k29 * k30;
+    rhs[8] = -(k300 * k304 * k32) - k32 * k227 * k190 - k212 * k32 * k252
+        + l8 * k200 * k305 - k303 * k32 * k292 + l8 * k202 * k306 + l8 * k307 * k208
+        + l8 * k308 * k211 + l8 * k192 * k309 + l8 * k204 * k310 + l8 * k311 * k198
+        - g * k34 * k32 - k246 * k32 * k193 + l8 * k210 * k312 - k284 * k280 * k32
+        - k214 * k32 * k265;
+    rhs[9] = -(k214 * k263 * k36) + l9 * k192 * k313 - k221 * k36 * k190
+        + l9 * k210 * k314 - g * k38 * k36 + l9 * k315 * k208 - k304 * k298 * k36
+        - k36 * k193 * k241 - k284 * k276 * k36 - k212 * k251 * k36 - k316 * k36 * k310
+        + l9 * k317 * k211 + l9 * k318 * k198 - k303 * k287 * k36 + l9 * k202 * k319
+        + l9 * k320 * k200;
+    rhs[10] = -(k293 * k303 * k40) - k214 * k40 * k261 - k284 * k40 * k275
+        - k40 * k304 * k299 + l10 * k202 * k321 + l10 * k192 * k322 - k250 * k212 * k40
+        - k235 * k40 * k193 - g * k40 * k42 + l10 * k323 * k211 - k40 * k315 * k324
+        - k225 * k40 * k190 - k316 * k307 * k40 + l10 * k200 * k325 + l10 * k198 * k326
+        + l10 * k210 * k327;
+    rhs[11] = -(k316 * k312 * k46) - k295 * k304 * k46 - k234 * k193 * k46
+        + l11 * k328 * k198 - g * k45 * k46 - k289 * k303 * k46 - k314 * k324 * k46
+        - k212 * k259 * k46 - k228 * k190 * k46 - k284 * k272 * k46 - k327 * k46 * k329
+        - k270 * k214 * k46 + l11 * k202 * k330 + l11 * k192 * k331 + l11 * k332 * k211
+        + l11 * k200 * k333;
+    rhs[12] = -(k48 * k303 * k291) - k48 * k316 * k309 - k48 * k238 * k193
+        - k48 * k322 * k329 - k48 * k304 * k294 - k284 * k48 * k277 - g * k48 * k50
+        - k48 * k324 * k313 - k48 * k267 * k214 + l12 * k198 * k334 + l12 * k335 * k202
+        + l12 * k336 * k211 + l12 * k337 * k200 - k48 * k212 * k249 - k48 * k190 * k223
+        - k48 * k331 * k338;
+    rhs[13] = l13 * k202 * k339 - k282 * k284 * k52 - g * k52 * k54 + l13 * k340 * k211
+        - k52 * k243 * k193 + l13 * k341 * k198 - k257 * k212 * k52 - k52 * k337 * k342
+        - k52 * k325 * k329 - k52 * k304 * k302 - k52 * k290 * k303 - k231 * k52 * k190
+        - k52 * k214 * k269 - k52 * k333 * k338 - k52 * k320 * k324 - k316 * k52 * k305;
+    rhs[14] = l14 * k202 * k343 - k316 * k311 * k56 - g * k58 * k56 - k318 * k56 * k324
+        - k212 * k56 * k256 - k284 * k56 * k274 - k56 * k326 * k329 - k341 * k344 * k56
+        - k237 * k56 * k193 - k56 * k342 * k334 + l14 * k345 * k211 - k230 * k56 * k190
+        - k264 * k214 * k56 - k286 * k303 * k56 - k304 * k56 * k296 - k328 * k56 * k338;
+    rhs[15] = -(k60 * k321 * k329) - k284 * k60 * k281 + k211 * k346 - k60 * k344 * k339
+        - k60 * k245 * k193 - k60 * k347 * k343 - k60 * k335 * k342 - k60 * k229 * k190
+        - k60 * k324 * k319 - k60 * k316 * k306 - k60 * k212 * k255 - k60 * k266 * k214
+        - g * k60 * k62 - k60 * k330 * k338 - k60 * k303 * k283 - k301 * k60 * k304;
+    rhs[16] = -(k345 * k66 * k347) - k332 * k66 * k338 - g * k65 * k66
+        - k316 * k66 * k308 - k304 * k66 * k297 - k323 * k66 * k329 - k66 * k324 * k317
+        - k66 * k201 * k346 - k284 * k66 * k273 - k66 * k342 * k336 - k212 * k66 * k254
+        - k218 * k66 * k190 - k66 * k240 * k193 - k303 * k66 * k288 - k214 * k268 * k66
+        - k344 * k66 * k340;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1658,7 +1195,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 7087;
+pub const U_DOT_OPS: usize = 4472;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_17`: Planar 17-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 3621 adds, 4622 muls, 18 divs, 17 sincos (8278 total)
+//   u_dot (incl. LDL^T solve): 1989 adds, 3110 muls, 18 divs, 17 sincos (5134 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -293,1333 +293,792 @@ pub fn linear_system(
     let g = p[35];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1
-        * ((m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-            + m15 + m16) + (m17));
-    let k3 = -(k0 * k2);
-    let k4 = l2
-        * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16 + m17);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3
-        * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-            + m17);
-    let k11 = -(k8 * k10);
-    let (k12, k13) = ::libm::sincos(q4);
-    let k14 = l4
-        * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k15 = -(k12 * k14);
-    let (k16, k17) = ::libm::sincos(q5);
-    let k18 = l5
-        * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k19 = -(k16 * k18);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k23 = -(k20 * k22);
-    let k24 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k25, k26) = ::libm::sincos(q7);
-    let k27 = -(k24 * k25);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k43 = -(k40 * k42);
-    let k44 = l12 * (m12 + m13 + m14 + m15 + m16 + m17);
-    let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(k44 * k45);
-    let (k48, k49) = ::libm::sincos(q13);
-    let k50 = l13 * (m13 + m14 + m15 + m16 + m17);
-    let k51 = -(k48 * k50);
-    let k52 = l14 * (m14 + m15 + m16 + m17);
-    let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(k52 * k53);
-    let (k56, k57) = ::libm::sincos(q15);
-    let k58 = l15 * (m15 + m16 + m17);
-    let k59 = -(k56 * k58);
-    let k60 = l16 * (m16 + m17);
-    let (k61, k62) = ::libm::sincos(q16);
-    let k63 = -(k60 * k61);
-    let k64 = m17 * l17;
-    let (k65, k66) = ::libm::sincos(q17);
-    let k67 = -(k64 * k65);
-    let k68 = l1 * k4 * (k6 * k1 + k5 * k0);
-    let k69 = l1 * (k8 * k0 + k9 * k1) * k10;
-    let k70 = l1 * (k13 * k1 + k0 * k12) * k14;
-    let k71 = l1 * k18 * (k17 * k1 + k0 * k16);
-    let k72 = l1 * (k20 * k0 + k21 * k1) * k22;
-    let k73 = l1 * (k25 * k0 + k26 * k1) * k24;
-    let k74 = l1 * (k0 * k29 + k30 * k1) * k28;
-    let k75 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k76 = l1 * (k1 * k37 + k36 * k0) * k38;
-    let k77 = l1 * (k40 * k0 + k41 * k1) * k42;
-    let k78 = l1 * k44 * (k46 * k1 + k45 * k0);
-    let k79 = l1 * k50 * (k49 * k1 + k48 * k0);
-    let k80 = l1 * k52 * (k54 * k1 + k0 * k53);
-    let k81 = l1 * (k56 * k0 + k57 * k1) * k58;
-    let k82 = l1 * k60 * (k61 * k0 + k62 * k1);
-    let k83 = l1 * k64 * (k0 * k65 + k66 * k1);
-    let k84 = l2 * (k9 * k6 + k5 * k8) * k10;
-    let k85 = l2 * (k5 * k12 + k6 * k13) * k14;
-    let k86 = l2 * (k6 * k17 + k5 * k16) * k18;
-    let k87 = l2 * (k6 * k21 + k20 * k5) * k22;
-    let k88 = l2 * (k6 * k26 + k25 * k5) * k24;
-    let k89 = l2 * k28 * (k5 * k29 + k6 * k30);
-    let k90 = l2 * (k34 * k6 + k5 * k33) * k32;
-    let k91 = l2 * (k6 * k37 + k5 * k36) * k38;
-    let k92 = l2 * (k40 * k5 + k6 * k41) * k42;
-    let k93 = l2 * k44 * (k5 * k45 + k6 * k46);
-    let k94 = l2 * (k48 * k5 + k6 * k49) * k50;
-    let k95 = l2 * (k5 * k53 + k6 * k54) * k52;
-    let k96 = l2 * k58 * (k6 * k57 + k5 * k56);
-    let k97 = l2 * k60 * (k6 * k62 + k5 * k61);
-    let k98 = l2 * k64 * (k5 * k65 + k6 * k66);
-    let k99 = l3 * (k9 * k13 + k8 * k12) * k14;
-    let k100 = l3 * (k8 * k16 + k9 * k17) * k18;
-    let k101 = l3 * k22 * (k20 * k8 + k9 * k21);
-    let k102 = l3 * k24 * (k25 * k8 + k9 * k26);
-    let k103 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k104 = l3 * k32 * (k8 * k33 + k34 * k9);
-    let k105 = l3 * (k8 * k36 + k9 * k37) * k38;
-    let k106 = l3 * k42 * (k40 * k8 + k9 * k41);
-    let k107 = l3 * k44 * (k8 * k45 + k9 * k46);
-    let k108 = l3 * (k48 * k8 + k9 * k49) * k50;
-    let k109 = l3 * k52 * (k8 * k53 + k9 * k54);
-    let k110 = l3 * (k9 * k57 + k8 * k56) * k58;
-    let k111 = l3 * k60 * (k9 * k62 + k8 * k61);
-    let k112 = l3 * k64 * (k8 * k65 + k9 * k66);
-    let k113 = l4 * (k17 * k13 + k12 * k16) * k18;
-    let k114 = l4 * k22 * (k20 * k12 + k21 * k13);
-    let k115 = l4 * k24 * (k26 * k13 + k25 * k12);
-    let k116 = l4 * (k30 * k13 + k12 * k29) * k28;
-    let k117 = l4 * (k33 * k12 + k34 * k13) * k32;
-    let k118 = l4 * k38 * (k36 * k12 + k13 * k37);
-    let k119 = l4 * (k40 * k12 + k13 * k41) * k42;
-    let k120 = l4 * k44 * (k46 * k13 + k45 * k12);
-    let k121 = l4 * (k48 * k12 + k49 * k13) * k50;
-    let k122 = l4 * k52 * (k13 * k54 + k12 * k53);
-    let k123 = l4 * (k56 * k12 + k13 * k57) * k58;
-    let k124 = l4 * k60 * (k62 * k13 + k61 * k12);
-    let k125 = l4 * k64 * (k65 * k12 + k66 * k13);
-    let k126 = l5 * k22 * (k20 * k16 + k17 * k21);
-    let k127 = l5 * k24 * (k26 * k17 + k25 * k16);
-    let k128 = l5 * k28 * (k30 * k17 + k16 * k29);
-    let k129 = l5 * k32 * (k33 * k16 + k34 * k17);
-    let k130 = l5 * k38 * (k17 * k37 + k36 * k16);
-    let k131 = l5 * k42 * (k40 * k16 + k17 * k41);
-    let k132 = l5 * k44 * (k45 * k16 + k17 * k46);
-    let k133 = l5 * (k17 * k49 + k48 * k16) * k50;
-    let k134 = l5 * k52 * (k16 * k53 + k17 * k54);
-    let k135 = l5 * k58 * (k56 * k16 + k17 * k57);
-    let k136 = l5 * k60 * (k61 * k16 + k17 * k62);
-    let k137 = l5 * k64 * (k66 * k17 + k65 * k16);
-    let k138 = l6 * k24 * (k20 * k25 + k26 * k21);
-    let k139 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k140 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k141 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k142 = l6 * k42 * (k21 * k41 + k20 * k40);
-    let k143 = l6 * k44 * (k46 * k21 + k20 * k45);
-    let k144 = l6 * (k49 * k21 + k20 * k48) * k50;
-    let k145 = l6 * (k21 * k54 + k20 * k53) * k52;
-    let k146 = l6 * (k20 * k56 + k21 * k57) * k58;
-    let k147 = l6 * k60 * (k20 * k61 + k62 * k21);
-    let k148 = l6 * k64 * (k66 * k21 + k20 * k65);
-    let k149 = l7 * k28 * (k30 * k26 + k25 * k29);
-    let k150 = l7 * k32 * (k25 * k33 + k34 * k26);
-    let k151 = l7 * (k25 * k36 + k26 * k37) * k38;
-    let k152 = l7 * (k40 * k25 + k26 * k41) * k42;
-    let k153 = l7 * k44 * (k25 * k45 + k26 * k46);
-    let k154 = l7 * (k25 * k48 + k26 * k49) * k50;
-    let k155 = l7 * (k26 * k54 + k25 * k53) * k52;
-    let k156 = l7 * (k26 * k57 + k25 * k56) * k58;
-    let k157 = l7 * k60 * (k26 * k62 + k25 * k61);
-    let k158 = l7 * k64 * (k66 * k26 + k25 * k65);
-    let k159 = l8 * (k34 * k30 + k33 * k29) * k32;
-    let k160 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k161 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k162 = l8 * k44 * (k45 * k29 + k30 * k46);
-    let k163 = l8 * (k48 * k29 + k30 * k49) * k50;
-    let k164 = l8 * k52 * (k30 * k54 + k29 * k53);
-    let k165 = l8 * k58 * (k30 * k57 + k56 * k29);
-    let k166 = l8 * k60 * (k30 * k62 + k61 * k29);
-    let k167 = l8 * k64 * (k30 * k66 + k65 * k29);
-    let k168 = l9 * (k36 * k33 + k34 * k37) * k38;
-    let k169 = l9 * k42 * (k34 * k41 + k40 * k33);
-    let k170 = l9 * k44 * (k45 * k33 + k34 * k46);
-    let k171 = l9 * (k34 * k49 + k48 * k33) * k50;
-    let k172 = l9 * (k34 * k54 + k33 * k53) * k52;
-    let k173 = l9 * (k34 * k57 + k56 * k33) * k58;
-    let k174 = l9 * k60 * (k34 * k62 + k61 * k33);
-    let k175 = l9 * k64 * (k34 * k66 + k65 * k33);
-    let k176 = l10 * (k40 * k36 + k41 * k37) * k42;
-    let k177 = l10 * k44 * (k45 * k36 + k46 * k37);
-    let k178 = l10 * k50 * (k49 * k37 + k48 * k36);
-    let k179 = l10 * k52 * (k36 * k53 + k54 * k37);
-    let k180 = l10 * k58 * (k57 * k37 + k56 * k36);
-    let k181 = l10 * k60 * (k61 * k36 + k62 * k37);
-    let k182 = l10 * k64 * (k36 * k65 + k66 * k37);
-    let k183 = l11 * k44 * (k46 * k41 + k40 * k45);
-    let k184 = l11 * k50 * (k40 * k48 + k49 * k41);
-    let k185 = l11 * (k54 * k41 + k40 * k53) * k52;
-    let k186 = l11 * (k41 * k57 + k40 * k56) * k58;
-    let k187 = l11 * k60 * (k40 * k61 + k62 * k41);
-    let k188 = l11 * k64 * (k66 * k41 + k40 * k65);
-    let k189 = l12 * (k48 * k45 + k49 * k46) * k50;
-    let k190 = l12 * k52 * (k45 * k53 + k46 * k54);
-    let k191 = l12 * (k46 * k57 + k45 * k56) * k58;
-    let k192 = l12 * k60 * (k62 * k46 + k45 * k61);
-    let k193 = l12 * k64 * (k45 * k65 + k66 * k46);
-    let k194 = l13 * k52 * (k48 * k53 + k49 * k54);
-    let k195 = l13 * k58 * (k48 * k56 + k49 * k57);
-    let k196 = l13 * k60 * (k49 * k62 + k48 * k61);
-    let k197 = l13 * k64 * (k48 * k65 + k66 * k49);
-    let k198 = l14 * (k56 * k53 + k54 * k57) * k58;
-    let k199 = l14 * k60 * (k61 * k53 + k62 * k54);
-    let k200 = l14 * k64 * (k66 * k54 + k65 * k53);
-    let k201 = l15 * k60 * (k62 * k57 + k56 * k61);
-    let k202 = l15 * k64 * (k66 * k57 + k56 * k65);
-    let k203 = l16 * k64 * (k66 * k62 + k61 * k65);
-    let k204 = l3 * u3 * u3;
-    let k205 = m9 * k204;
-    let k206 = u11 * l11 * u11;
-    let k207 = m14 * k206;
-    let k208 = l6 * u6 * u6;
-    let k209 = m7 * k208;
-    let k210 = u7 * l7 * u7;
-    let k211 = m7 * k210;
-    let k212 = l8 * u8 * u8;
-    let k213 = m8 * k212;
-    let k214 = u2 * l2 * u2;
-    let k215 = k6 * k214;
-    let k216 = u13 * l13 * u13;
-    let k217 = m15 * k216;
-    let k218 = u14 * l14 * u14;
-    let k219 = m17 * k218;
-    let k220 = l5 * u5 * u5;
-    let k221 = m12 * k220;
-    let k222 = m5 * k220;
-    let k223 = m15 * k220;
-    let k224 = m8 * k204;
-    let k225 = l4 * u4 * u4;
-    let k226 = m4 * k225;
-    let k227 = m9 * k210;
-    let k228 = m9 * k208;
-    let k229 = m17 * k204;
-    let k230 = l1 * u1 * u1;
-    let k231 = k230 * k1;
-    let k232 = m13 * k212;
-    let k233 = m6 * k225;
-    let k234 = l9 * u9 * u9;
-    let k235 = m14 * k234;
-    let k236 = m12 * k208;
-    let k237 = u10 * l10 * u10;
-    let k238 = m11 * k237;
-    let k239 = m7 * k225;
-    let k240 = m12 * k225;
-    let k241 = m15 * k212;
-    let k242 = m10 * k212;
-    let k243 = m5 * k204;
-    let k244 = m12 * k210;
-    let k245 = u17 * u17 * k64;
-    let k246 = m11 * k204;
-    let k247 = m17 * k208;
-    let k248 = m10 * k208;
-    let k249 = u12 * l12 * u12;
-    let k250 = m15 * k249;
-    let k251 = m12 * k234;
-    let k252 = m17 * k249;
-    let k253 = m13 * k225;
-    let k254 = m14 * k249;
-    let k255 = m14 * k204;
-    let k256 = m13 * k237;
-    let k257 = m10 * k237;
-    let k258 = m17 * k210;
-    let k259 = m3 * k204;
-    let k260 = m12 * k206;
-    let k261 = m13 * k204;
-    let k262 = m17 * k237;
-    let k263 = m13 * k234;
-    let k264 = m16 * k212;
-    let k265 = m11 * k234;
-    let k266 = m14 * k220;
-    let k267 = m16 * k204;
-    let k268 = m17 * k234;
-    let k269 = m12 * k212;
-    let k270 = m12 * k237;
-    let k271 = m16 * k220;
-    let k272 = m14 * k225;
-    let k273 = m11 * k210;
-    let k274 = m10 * k210;
-    let k275 = m11 * k212;
-    let k276 = m6 * k208;
-    let k277 = m17 * k225;
-    let k278 = m8 * k220;
-    let k279 = m10 * k204;
-    let k280 = m15 * k234;
-    let k281 = m16 * k208;
-    let k282 = m9 * k225;
-    let k283 = m16 * k249;
-    let k284 = m13 * k216;
-    let k285 = m8 * k208;
-    let k286 = m11 * k220;
-    let k287 = m15 * k218;
-    let k288 = m14 * k216;
-    let k289 = l15 * u15 * u15;
-    let k290 = m15 * k289;
-    let k291 = u16 * l16 * u16;
-    let k292 = m17 * k291;
-    let k293 = m14 * k210;
-    let k294 = m16 * k216;
-    let k295 = m10 * k220;
-    let k296 = m17 * k212;
-    let k297 = m14 * k208;
-    let k298 = m17 * k216;
-    let k299 = m15 * k225;
-    let k300 = m16 * k237;
-    let k301 = m9 * k220;
-    let k302 = m14 * k212;
-    let k303 = m13 * k210;
-    let k304 = m16 * k206;
-    let k305 = m12 * k204;
-    let k306 = m15 * k237;
-    let k307 = m17 * k289;
-    let k308 = m16 * k218;
-    let k309 = m9 * k234;
-    let k310 = m13 * k206;
-    let k311 = m11 * k225;
-    let k312 = m8 * k225;
-    let k313 = m7 * k204;
-    let k314 = m4 * k204;
-    let k315 = m14 * k218;
-    let k316 = m6 * k204;
-    let k317 = m16 * k210;
-    let k318 = m17 * k220;
-    let k319 = m10 * k225;
-    let k320 = m16 * k234;
-    let k321 = m15 * k206;
-    let k322 = m11 * k206;
-    let k323 = m16 * k225;
-    let k324 = m8 * k210;
-    let k325 = m10 * k234;
-    let k326 = m7 * k220;
-    let k327 = m15 * k204;
-    let k328 = m13 * k220;
-    let k329 = m6 * k220;
-    let k330 = m13 * k208;
-    let k331 = m11 * k208;
-    let k332 = m12 * k249;
-    let k333 = m17 * k206;
-    let k334 = m16 * k289;
-    let k335 = m5 * k225;
-    let k336 = m15 * k210;
-    let k337 = m9 * k212;
-    let k338 = m15 * k208;
-    let k339 = m13 * k249;
-    let k340 = m16 * k291;
-    let k341 = m14 * k237;
-    let k342 = k48 * k1 - k49 * k0;
-    let k343 = -(k62 * k0) + k61 * k1;
-    let k344 = -(k9 * k0) + k8 * k1;
-    let k345 = g * k1;
-    let k346 = k33 * k1 - k34 * k0;
-    let k347 = -(k26 * k0) + k25 * k1;
-    let k348 = -(k21 * k0) + k20 * k1;
-    let k349 = k12 * k1 - k13 * k0;
-    let k350 = k45 * k1 - k46 * k0;
-    let k351 = -(k30 * k0) + k29 * k1;
-    let k352 = k1 * k53 - k54 * k0;
-    let k353 = k5 * k1 - k6 * k0;
-    let k354 = k353 * k214;
-    let k355 = -(k0 * k41) + k40 * k1;
-    let k356 = -(k17 * k0) + k16 * k1;
-    let k357 = k36 * k1 - k0 * k37;
-    let k358 = k65 * k1 - k66 * k0;
-    let k359 = -(k0 * k57) + k56 * k1;
-    let k360 = k6 * k56 - k5 * k57;
-    let k361 = k230 * k353;
-    let k362 = -(k5 * k46) + k6 * k45;
-    let k363 = -(k5 * k41) + k6 * k40;
-    let k364 = -(k66 * k5) + k6 * k65;
-    let k365 = -(k30 * k5) + k6 * k29;
-    let k366 = g * k6;
-    let k367 = k6 * k53 - k5 * k54;
-    let k368 = k6 * k33 - k34 * k5;
-    let k369 = k6 * k25 - k26 * k5;
-    let k370 = -(k5 * k21) + k6 * k20;
-    let k371 = k6 * k12 - k5 * k13;
-    let k372 = -(k9 * k5) + k6 * k8;
-    let k373 = -(k5 * k17) + k6 * k16;
-    let k374 = -(k5 * k49) + k6 * k48;
-    let k375 = -(k5 * k37) + k6 * k36;
-    let k376 = k6 * k61 - k5 * k62;
-    let k377 = -(k62 * k8) + k9 * k61;
-    let k378 = k9 * k12 - k8 * k13;
-    let k379 = k9 * k65 - k66 * k8;
-    let k380 = k9 * k16 - k17 * k8;
-    let k381 = -(k8 * k46) + k9 * k45;
-    let k382 = k214 * k372;
-    let k383 = g * k9;
-    let k384 = k9 * k40 - k8 * k41;
-    let k385 = k9 * k25 - k26 * k8;
-    let k386 = k230 * k344;
-    let k387 = k9 * k29 - k30 * k8;
-    let k388 = k9 * k20 - k8 * k21;
-    let k389 = k9 * k33 - k34 * k8;
-    let k390 = -(k8 * k37) + k9 * k36;
-    let k391 = -(k8 * k57) + k9 * k56;
-    let k392 = k9 * k53 - k8 * k54;
-    let k393 = -(k49 * k8) + k9 * k48;
-    let k394 = g * k13;
-    let k395 = k20 * k13 - k21 * k12;
-    let k396 = k13 * k29 - k30 * k12;
-    let k397 = -(k46 * k12) + k45 * k13;
-    let k398 = k371 * k214;
-    let k399 = -(k12 * k41) + k40 * k13;
-    let k400 = -(k17 * k12) + k13 * k16;
-    let k401 = k349 * k230;
-    let k402 = k13 * k33 - k34 * k12;
-    let k403 = -(k12 * k37) + k13 * k36;
-    let k404 = k61 * k13 - k62 * k12;
-    let k405 = -(k26 * k12) + k25 * k13;
-    let k406 = k48 * k13 - k49 * k12;
-    let k407 = k56 * k13 - k12 * k57;
-    let k408 = k13 * k53 - k54 * k12;
-    let k409 = -(k66 * k12) + k13 * k65;
-    let k410 = g * k17;
-    let k411 = -(k49 * k16) + k48 * k17;
-    let k412 = k17 * k56 - k57 * k16;
-    let k413 = -(k54 * k16) + k17 * k53;
-    let k414 = k214 * k373;
-    let k415 = -(k41 * k16) + k40 * k17;
-    let k416 = k17 * k36 - k16 * k37;
-    let k417 = -(k21 * k16) + k20 * k17;
-    let k418 = k356 * k230;
-    let k419 = -(k30 * k16) + k17 * k29;
-    let k420 = k17 * k45 - k46 * k16;
-    let k421 = -(k26 * k16) + k25 * k17;
-    let k422 = k17 * k33 - k34 * k16;
-    let k423 = k17 * k61 - k62 * k16;
-    let k424 = k17 * k65 - k66 * k16;
-    let k425 = k348 * k230;
-    let k426 = -(k20 * k41) + k40 * k21;
-    let k427 = k21 * k53 - k20 * k54;
-    let k428 = -(k34 * k20) + k21 * k33;
-    let k429 = -(k20 * k49) + k48 * k21;
-    let k430 = -(k20 * k26) + k25 * k21;
-    let k431 = -(k20 * k57) + k21 * k56;
-    let k432 = k370 * k214;
-    let k433 = g * k21;
-    let k434 = -(k20 * k37) + k21 * k36;
-    let k435 = k21 * k29 - k30 * k20;
-    let k436 = k21 * k45 - k20 * k46;
-    let k437 = k21 * k65 - k20 * k66;
-    let k438 = k21 * k61 - k20 * k62;
-    let k439 = -(k25 * k54) + k26 * k53;
-    let k440 = k26 * k56 - k25 * k57;
-    let k441 = g * k26;
-    let k442 = -(k34 * k25) + k26 * k33;
-    let k443 = -(k25 * k37) + k26 * k36;
-    let k444 = k26 * k29 - k30 * k25;
-    let k445 = k347 * k230;
-    let k446 = k48 * k26 - k25 * k49;
-    let k447 = k26 * k65 - k25 * k66;
-    let k448 = k369 * k214;
-    let k449 = k40 * k26 - k25 * k41;
-    let k450 = -(k25 * k46) + k26 * k45;
-    let k451 = -(k25 * k62) + k26 * k61;
-    let k452 = -(k46 * k29) + k30 * k45;
-    let k453 = g * k30;
-    let k454 = -(k34 * k29) + k30 * k33;
-    let k455 = k351 * k230;
-    let k456 = k365 * k214;
-    let k457 = -(k54 * k29) + k30 * k53;
-    let k458 = -(k41 * k29) + k30 * k40;
-    let k459 = k30 * k36 - k29 * k37;
-    let k460 = -(k49 * k29) + k30 * k48;
-    let k461 = k30 * k56 - k57 * k29;
-    let k462 = -(k66 * k29) + k30 * k65;
-    let k463 = k30 * k61 - k62 * k29;
-    let k464 = k34 * k65 - k66 * k33;
-    let k465 = k214 * k368;
-    let k466 = -(k33 * k41) + k34 * k40;
-    let k467 = g * k34;
-    let k468 = k346 * k230;
-    let k469 = k34 * k45 - k46 * k33;
-    let k470 = k34 * k53 - k54 * k33;
-    let k471 = -(k33 * k37) + k34 * k36;
-    let k472 = -(k49 * k33) + k34 * k48;
-    let k473 = -(k62 * k33) + k34 * k61;
-    let k474 = -(k33 * k57) + k34 * k56;
-    let k475 = -(k36 * k57) + k56 * k37;
-    let k476 = k375 * k214;
-    let k477 = -(k46 * k36) + k45 * k37;
-    let k478 = -(k36 * k41) + k40 * k37;
-    let k479 = g * k37;
-    let k480 = k357 * k230;
-    let k481 = -(k49 * k36) + k48 * k37;
-    let k482 = -(k66 * k36) + k65 * k37;
-    let k483 = k61 * k37 - k62 * k36;
-    let k484 = k53 * k37 - k54 * k36;
-    let k485 = k41 * k53 - k40 * k54;
-    let k486 = k45 * k41 - k40 * k46;
-    let k487 = g * k41;
-    let k488 = k56 * k41 - k40 * k57;
-    let k489 = k363 * k214;
-    let k490 = -(k40 * k62) + k61 * k41;
-    let k491 = k355 * k230;
-    let k492 = k48 * k41 - k40 * k49;
-    let k493 = k65 * k41 - k40 * k66;
-    let k494 = g * k46;
-    let k495 = -(k49 * k45) + k48 * k46;
-    let k496 = k46 * k56 - k45 * k57;
-    let k497 = k46 * k53 - k45 * k54;
-    let k498 = k362 * k214;
-    let k499 = k230 * k350;
-    let k500 = -(k66 * k45) + k46 * k65;
-    let k501 = k46 * k61 - k62 * k45;
-    let k502 = k342 * k230;
-    let k503 = g * k49;
-    let k504 = -(k48 * k66) + k49 * k65;
-    let k505 = k49 * k61 - k48 * k62;
-    let k506 = k374 * k214;
-    let k507 = k49 * k53 - k48 * k54;
-    let k508 = k49 * k56 - k48 * k57;
-    let k509 = k367 * k214;
-    let k510 = k352 * k230;
-    let k511 = g * k54;
-    let k512 = -(k57 * k53) + k56 * k54;
-    let k513 = -(k62 * k53) + k61 * k54;
-    let k514 = k54 * k65 - k66 * k53;
-    let k515 = k360 * k214;
-    let k516 = -(k62 * k56) + k61 * k57;
-    let k517 = k65 * k57 - k66 * k56;
-    let k518 = k359 * k230;
-    let k519 = g * k57;
-    let k520 = k343 * k230;
-    let k521 = g * k62;
-    let k522 = -(k66 * k61) + k62 * k65;
-    let k523 = k376 * k214;
+    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16) + (m17);
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17;
+    let k13 = l3 * k12;
+    let k14 = -(k10 * k13);
+    let (k15, k16) = ::libm::sincos(q4);
+    let k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17;
+    let k18 = l4 * k17;
+    let k19 = -(k15 * k18);
+    let (k20, k21) = ::libm::sincos(q5);
+    let k22 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let k23 = l5 * k22;
+    let k24 = -(k20 * k23);
+    let (k25, k26) = ::libm::sincos(q6);
+    let k27 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let k28 = -(k25 * k27);
+    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (k30, k31) = ::libm::sincos(q7);
+    let k32 = -(k29 * k30);
+    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (k34, k35) = ::libm::sincos(q8);
+    let k36 = -(k33 * k34);
+    let k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (k38, k39) = ::libm::sincos(q9);
+    let k40 = -(k37 * k38);
+    let (k41, k42) = ::libm::sincos(q10);
+    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let k44 = -(k41 * k43);
+    let (k45, k46) = ::libm::sincos(q11);
+    let k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let k48 = -(k45 * k47);
+    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17);
+    let (k50, k51) = ::libm::sincos(q12);
+    let k52 = -(k49 * k50);
+    let (k53, k54) = ::libm::sincos(q13);
+    let k55 = l13 * (m13 + m14 + m15 + m16 + m17);
+    let k56 = -(k53 * k55);
+    let k57 = l14 * (m14 + m15 + m16 + m17);
+    let (k58, k59) = ::libm::sincos(q14);
+    let k60 = -(k57 * k58);
+    let (k61, k62) = ::libm::sincos(q15);
+    let k63 = l15 * (m15 + m16 + m17);
+    let k64 = -(k61 * k63);
+    let k65 = l16 * (m16 + m17);
+    let (k66, k67) = ::libm::sincos(q16);
+    let k68 = -(k65 * k66);
+    let k69 = m17 * l17;
+    let (k70, k71) = ::libm::sincos(q17);
+    let k72 = -(k69 * k70);
+    let k73 = l1 * k6 * (k8 * k1 + k7 * k0);
+    let k74 = l1 * (k10 * k0 + k11 * k1) * k13;
+    let k75 = l1 * (k16 * k1 + k0 * k15) * k18;
+    let k76 = l1 * k23 * (k21 * k1 + k0 * k20);
+    let k77 = l1 * (k25 * k0 + k26 * k1) * k27;
+    let k78 = l1 * (k30 * k0 + k31 * k1) * k29;
+    let k79 = l1 * (k0 * k34 + k35 * k1) * k33;
+    let k80 = l1 * k37 * (k0 * k38 + k39 * k1);
+    let k81 = l1 * (k1 * k42 + k41 * k0) * k43;
+    let k82 = l1 * (k45 * k0 + k46 * k1) * k47;
+    let k83 = l1 * k49 * (k51 * k1 + k50 * k0);
+    let k84 = l1 * k55 * (k54 * k1 + k53 * k0);
+    let k85 = l1 * k57 * (k59 * k1 + k0 * k58);
+    let k86 = l1 * (k61 * k0 + k62 * k1) * k63;
+    let k87 = l1 * k65 * (k66 * k0 + k67 * k1);
+    let k88 = l1 * k69 * (k0 * k70 + k71 * k1);
+    let k89 = l2 * (k11 * k8 + k7 * k10) * k13;
+    let k90 = l2 * (k7 * k15 + k8 * k16) * k18;
+    let k91 = l2 * (k8 * k21 + k7 * k20) * k23;
+    let k92 = l2 * (k8 * k26 + k25 * k7) * k27;
+    let k93 = l2 * (k8 * k31 + k30 * k7) * k29;
+    let k94 = l2 * k33 * (k7 * k34 + k8 * k35);
+    let k95 = l2 * (k39 * k8 + k7 * k38) * k37;
+    let k96 = l2 * (k8 * k42 + k7 * k41) * k43;
+    let k97 = l2 * (k45 * k7 + k8 * k46) * k47;
+    let k98 = l2 * k49 * (k7 * k50 + k8 * k51);
+    let k99 = l2 * (k53 * k7 + k8 * k54) * k55;
+    let k100 = l2 * (k7 * k58 + k8 * k59) * k57;
+    let k101 = l2 * k63 * (k8 * k62 + k7 * k61);
+    let k102 = l2 * k65 * (k8 * k67 + k7 * k66);
+    let k103 = l2 * k69 * (k7 * k70 + k8 * k71);
+    let k104 = l3 * (k11 * k16 + k10 * k15) * k18;
+    let k105 = l3 * (k10 * k20 + k11 * k21) * k23;
+    let k106 = l3 * k27 * (k25 * k10 + k11 * k26);
+    let k107 = l3 * k29 * (k30 * k10 + k11 * k31);
+    let k108 = l3 * k33 * (k10 * k34 + k11 * k35);
+    let k109 = l3 * k37 * (k10 * k38 + k39 * k11);
+    let k110 = l3 * (k10 * k41 + k11 * k42) * k43;
+    let k111 = l3 * k47 * (k45 * k10 + k11 * k46);
+    let k112 = l3 * k49 * (k10 * k50 + k11 * k51);
+    let k113 = l3 * (k53 * k10 + k11 * k54) * k55;
+    let k114 = l3 * k57 * (k10 * k58 + k11 * k59);
+    let k115 = l3 * (k11 * k62 + k10 * k61) * k63;
+    let k116 = l3 * k65 * (k11 * k67 + k10 * k66);
+    let k117 = l3 * k69 * (k10 * k70 + k11 * k71);
+    let k118 = l4 * (k21 * k16 + k15 * k20) * k23;
+    let k119 = l4 * k27 * (k25 * k15 + k26 * k16);
+    let k120 = l4 * k29 * (k31 * k16 + k30 * k15);
+    let k121 = l4 * (k35 * k16 + k15 * k34) * k33;
+    let k122 = l4 * (k38 * k15 + k39 * k16) * k37;
+    let k123 = l4 * k43 * (k41 * k15 + k16 * k42);
+    let k124 = l4 * (k45 * k15 + k16 * k46) * k47;
+    let k125 = l4 * k49 * (k51 * k16 + k50 * k15);
+    let k126 = l4 * (k53 * k15 + k54 * k16) * k55;
+    let k127 = l4 * k57 * (k16 * k59 + k15 * k58);
+    let k128 = l4 * (k61 * k15 + k16 * k62) * k63;
+    let k129 = l4 * k65 * (k67 * k16 + k66 * k15);
+    let k130 = l4 * k69 * (k70 * k15 + k71 * k16);
+    let k131 = l5 * k27 * (k25 * k20 + k21 * k26);
+    let k132 = l5 * k29 * (k31 * k21 + k30 * k20);
+    let k133 = l5 * k33 * (k35 * k21 + k20 * k34);
+    let k134 = l5 * k37 * (k38 * k20 + k39 * k21);
+    let k135 = l5 * k43 * (k21 * k42 + k41 * k20);
+    let k136 = l5 * k47 * (k45 * k20 + k21 * k46);
+    let k137 = l5 * k49 * (k50 * k20 + k21 * k51);
+    let k138 = l5 * (k21 * k54 + k53 * k20) * k55;
+    let k139 = l5 * k57 * (k20 * k58 + k21 * k59);
+    let k140 = l5 * k63 * (k61 * k20 + k21 * k62);
+    let k141 = l5 * k65 * (k66 * k20 + k21 * k67);
+    let k142 = l5 * k69 * (k71 * k21 + k70 * k20);
+    let k143 = l6 * k29 * (k25 * k30 + k31 * k26);
+    let k144 = l6 * (k35 * k26 + k25 * k34) * k33;
+    let k145 = l6 * k37 * (k39 * k26 + k25 * k38);
+    let k146 = l6 * k43 * (k26 * k42 + k25 * k41);
+    let k147 = l6 * k47 * (k26 * k46 + k25 * k45);
+    let k148 = l6 * k49 * (k51 * k26 + k25 * k50);
+    let k149 = l6 * (k54 * k26 + k25 * k53) * k55;
+    let k150 = l6 * (k26 * k59 + k25 * k58) * k57;
+    let k151 = l6 * (k25 * k61 + k26 * k62) * k63;
+    let k152 = l6 * k65 * (k25 * k66 + k67 * k26);
+    let k153 = l6 * k69 * (k71 * k26 + k25 * k70);
+    let k154 = l7 * k33 * (k35 * k31 + k30 * k34);
+    let k155 = l7 * k37 * (k30 * k38 + k39 * k31);
+    let k156 = l7 * (k30 * k41 + k31 * k42) * k43;
+    let k157 = l7 * (k45 * k30 + k31 * k46) * k47;
+    let k158 = l7 * k49 * (k30 * k50 + k31 * k51);
+    let k159 = l7 * (k30 * k53 + k31 * k54) * k55;
+    let k160 = l7 * (k31 * k59 + k30 * k58) * k57;
+    let k161 = l7 * (k31 * k62 + k30 * k61) * k63;
+    let k162 = l7 * k65 * (k31 * k67 + k30 * k66);
+    let k163 = l7 * k69 * (k71 * k31 + k30 * k70);
+    let k164 = l8 * (k39 * k35 + k38 * k34) * k37;
+    let k165 = l8 * k43 * (k35 * k42 + k41 * k34);
+    let k166 = l8 * k47 * (k45 * k34 + k35 * k46);
+    let k167 = l8 * k49 * (k50 * k34 + k35 * k51);
+    let k168 = l8 * (k53 * k34 + k35 * k54) * k55;
+    let k169 = l8 * k57 * (k35 * k59 + k34 * k58);
+    let k170 = l8 * k63 * (k35 * k62 + k61 * k34);
+    let k171 = l8 * k65 * (k35 * k67 + k66 * k34);
+    let k172 = l8 * k69 * (k35 * k71 + k70 * k34);
+    let k173 = l9 * (k41 * k38 + k39 * k42) * k43;
+    let k174 = l9 * k47 * (k39 * k46 + k45 * k38);
+    let k175 = l9 * k49 * (k50 * k38 + k39 * k51);
+    let k176 = l9 * (k39 * k54 + k53 * k38) * k55;
+    let k177 = l9 * (k39 * k59 + k38 * k58) * k57;
+    let k178 = l9 * (k39 * k62 + k61 * k38) * k63;
+    let k179 = l9 * k65 * (k39 * k67 + k66 * k38);
+    let k180 = l9 * k69 * (k39 * k71 + k70 * k38);
+    let k181 = l10 * (k45 * k41 + k46 * k42) * k47;
+    let k182 = l10 * k49 * (k50 * k41 + k51 * k42);
+    let k183 = l10 * k55 * (k54 * k42 + k53 * k41);
+    let k184 = l10 * k57 * (k41 * k58 + k59 * k42);
+    let k185 = l10 * k63 * (k62 * k42 + k61 * k41);
+    let k186 = l10 * k65 * (k66 * k41 + k67 * k42);
+    let k187 = l10 * k69 * (k41 * k70 + k71 * k42);
+    let k188 = l11 * k49 * (k51 * k46 + k45 * k50);
+    let k189 = l11 * k55 * (k45 * k53 + k54 * k46);
+    let k190 = l11 * (k59 * k46 + k45 * k58) * k57;
+    let k191 = l11 * (k46 * k62 + k45 * k61) * k63;
+    let k192 = l11 * k65 * (k45 * k66 + k67 * k46);
+    let k193 = l11 * k69 * (k71 * k46 + k45 * k70);
+    let k194 = l12 * (k53 * k50 + k54 * k51) * k55;
+    let k195 = l12 * k57 * (k50 * k58 + k51 * k59);
+    let k196 = l12 * (k51 * k62 + k50 * k61) * k63;
+    let k197 = l12 * k65 * (k67 * k51 + k50 * k66);
+    let k198 = l12 * k69 * (k50 * k70 + k71 * k51);
+    let k199 = l13 * k57 * (k53 * k58 + k54 * k59);
+    let k200 = l13 * k63 * (k53 * k61 + k54 * k62);
+    let k201 = l13 * k65 * (k54 * k67 + k53 * k66);
+    let k202 = l13 * k69 * (k53 * k70 + k71 * k54);
+    let k203 = l14 * (k61 * k58 + k59 * k62) * k63;
+    let k204 = l14 * k65 * (k66 * k58 + k67 * k59);
+    let k205 = l14 * k69 * (k71 * k59 + k70 * k58);
+    let k206 = l15 * k65 * (k67 * k62 + k61 * k66);
+    let k207 = l15 * k69 * (k71 * k62 + k61 * k70);
+    let k208 = l16 * k69 * (k71 * k67 + k66 * k70);
+    let k209 = u7 * u7;
+    let k210 = k29 * k209;
+    let k211 = u14 * u14;
+    let k212 = k211 * k57;
+    let k213 = u15 * u15;
+    let k214 = k63 * k213;
+    let k215 = u17 * u17 * k69;
+    let k216 = l1 * u1 * u1;
+    let k217 = u11 * u11;
+    let k218 = k217 * k47;
+    let k219 = u12 * u12;
+    let k220 = k49 * k219;
+    let k221 = l5 * u5 * u5;
+    let k222 = k221 * k22;
+    let k223 = l3 * u3 * u3;
+    let k224 = k223 * k12;
+    let k225 = u2 * l2 * u2;
+    let k226 = k5 * k225;
+    let k227 = u8 * u8;
+    let k228 = k227 * k33;
+    let k229 = u10 * u10;
+    let k230 = k229 * k43;
+    let k231 = u13 * u13;
+    let k232 = k231 * k55;
+    let k233 = u9 * u9;
+    let k234 = k233 * k37;
+    let k235 = u16 * u16;
+    let k236 = k65 * k235;
+    let k237 = u6 * u6;
+    let k238 = k27 * k237;
+    let k239 = l4 * u4 * u4;
+    let k240 = k239 * k17;
+    let k241 = k38 * k1 - k39 * k0;
+    let k242 = k50 * k1 - k51 * k0;
+    let k243 = -(k35 * k0) + k34 * k1;
+    let k244 = -(k11 * k0) + k10 * k1;
+    let k245 = -(k0 * k46) + k45 * k1;
+    let k246 = k15 * k1 - k16 * k0;
+    let k247 = -(k67 * k0) + k66 * k1;
+    let k248 = -(k0 * k62) + k61 * k1;
+    let k249 = -(k31 * k0) + k30 * k1;
+    let k250 = -(k21 * k0) + k20 * k1;
+    let k251 = k53 * k1 - k54 * k0;
+    let k252 = k41 * k1 - k0 * k42;
+    let k253 = -(k26 * k0) + k25 * k1;
+    let k254 = k7 * k1 - k8 * k0;
+    let k255 = k70 * k1 - k71 * k0;
+    let k256 = k1 * k58 - k59 * k0;
+    let k257 = -(k7 * k46) + k8 * k45;
+    let k258 = -(k35 * k7) + k8 * k34;
+    let k259 = -(k7 * k26) + k8 * k25;
+    let k260 = -(k7 * k54) + k8 * k53;
+    let k261 = -(k7 * k51) + k8 * k50;
+    let k262 = k8 * k38 - k39 * k7;
+    let k263 = k8 * k61 - k7 * k62;
+    let k264 = -(k7 * k42) + k8 * k41;
+    let k265 = -(k7 * k21) + k8 * k20;
+    let k266 = k8 * k58 - k7 * k59;
+    let k267 = k8 * k15 - k7 * k16;
+    let k268 = k8 * k30 - k31 * k7;
+    let k269 = -(k11 * k7) + k8 * k10;
+    let k270 = k8 * k66 - k7 * k67;
+    let k271 = -(k71 * k7) + k8 * k70;
+    let k272 = -(k67 * k10) + k11 * k66;
+    let k273 = k11 * k25 - k10 * k26;
+    let k274 = k11 * k58 - k10 * k59;
+    let k275 = k11 * k30 - k31 * k10;
+    let k276 = -(k54 * k10) + k11 * k53;
+    let k277 = k11 * k45 - k10 * k46;
+    let k278 = k11 * k34 - k35 * k10;
+    let k279 = k11 * k15 - k10 * k16;
+    let k280 = k11 * k70 - k71 * k10;
+    let k281 = k11 * k38 - k39 * k10;
+    let k282 = k11 * k20 - k21 * k10;
+    let k283 = -(k10 * k62) + k11 * k61;
+    let k284 = -(k10 * k51) + k11 * k50;
+    let k285 = -(k10 * k42) + k11 * k41;
+    let k286 = -(k51 * k15) + k50 * k16;
+    let k287 = k66 * k16 - k67 * k15;
+    let k288 = k16 * k34 - k35 * k15;
+    let k289 = -(k15 * k42) + k16 * k41;
+    let k290 = -(k21 * k15) + k16 * k20;
+    let k291 = -(k71 * k15) + k16 * k70;
+    let k292 = k16 * k58 - k59 * k15;
+    let k293 = -(k15 * k46) + k45 * k16;
+    let k294 = k53 * k16 - k54 * k15;
+    let k295 = k16 * k38 - k39 * k15;
+    let k296 = k61 * k16 - k15 * k62;
+    let k297 = -(k31 * k15) + k30 * k16;
+    let k298 = k25 * k16 - k26 * k15;
+    let k299 = -(k35 * k20) + k21 * k34;
+    let k300 = k21 * k38 - k39 * k20;
+    let k301 = -(k26 * k20) + k25 * k21;
+    let k302 = k21 * k70 - k71 * k20;
+    let k303 = k21 * k41 - k20 * k42;
+    let k304 = k21 * k66 - k67 * k20;
+    let k305 = -(k59 * k20) + k21 * k58;
+    let k306 = -(k46 * k20) + k45 * k21;
+    let k307 = k21 * k50 - k51 * k20;
+    let k308 = -(k31 * k20) + k30 * k21;
+    let k309 = k21 * k61 - k62 * k20;
+    let k310 = -(k54 * k20) + k53 * k21;
+    let k311 = -(k25 * k46) + k45 * k26;
+    let k312 = k26 * k66 - k25 * k67;
+    let k313 = k26 * k58 - k25 * k59;
+    let k314 = -(k39 * k25) + k26 * k38;
+    let k315 = k26 * k50 - k25 * k51;
+    let k316 = -(k25 * k54) + k53 * k26;
+    let k317 = -(k25 * k31) + k30 * k26;
+    let k318 = k26 * k34 - k35 * k25;
+    let k319 = -(k25 * k62) + k26 * k61;
+    let k320 = -(k25 * k42) + k26 * k41;
+    let k321 = k26 * k70 - k25 * k71;
+    let k322 = k31 * k34 - k35 * k30;
+    let k323 = l6 * k237;
+    let k324 = k31 * k61 - k30 * k62;
+    let k325 = k53 * k31 - k30 * k54;
+    let k326 = -(k30 * k67) + k31 * k66;
+    let k327 = k45 * k31 - k30 * k46;
+    let k328 = -(k30 * k59) + k31 * k58;
+    let k329 = -(k30 * k51) + k31 * k50;
+    let k330 = k31 * k70 - k30 * k71;
+    let k331 = -(k39 * k30) + k31 * k38;
+    let k332 = -(k30 * k42) + k31 * k41;
+    let k333 = k35 * k41 - k34 * k42;
+    let k334 = k35 * k66 - k67 * k34;
+    let k335 = -(k39 * k34) + k35 * k38;
+    let k336 = -(k54 * k34) + k35 * k53;
+    let k337 = k35 * k61 - k62 * k34;
+    let k338 = -(k46 * k34) + k35 * k45;
+    let k339 = -(k51 * k34) + k35 * k50;
+    let k340 = -(k71 * k34) + k35 * k70;
+    let k341 = -(k59 * k34) + k35 * k58;
+    let k342 = l7 * k209;
+    let k343 = -(k67 * k38) + k39 * k66;
+    let k344 = k39 * k70 - k71 * k38;
+    let k345 = -(k38 * k62) + k39 * k61;
+    let k346 = l8 * k227;
+    let k347 = -(k38 * k42) + k39 * k41;
+    let k348 = -(k54 * k38) + k39 * k53;
+    let k349 = -(k38 * k46) + k39 * k45;
+    let k350 = k39 * k58 - k59 * k38;
+    let k351 = k39 * k50 - k51 * k38;
+    let k352 = -(k41 * k62) + k61 * k42;
+    let k353 = k66 * k42 - k67 * k41;
+    let k354 = -(k71 * k41) + k70 * k42;
+    let k355 = -(k41 * k46) + k45 * k42;
+    let k356 = k58 * k42 - k59 * k41;
+    let k357 = -(k54 * k41) + k53 * k42;
+    let k358 = l9 * k233;
+    let k359 = -(k51 * k41) + k50 * k42;
+    let k360 = -(k45 * k67) + k66 * k46;
+    let k361 = k46 * k58 - k45 * k59;
+    let k362 = l10 * k229;
+    let k363 = k70 * k46 - k45 * k71;
+    let k364 = k61 * k46 - k45 * k62;
+    let k365 = k53 * k46 - k45 * k54;
+    let k366 = k50 * k46 - k45 * k51;
+    let k367 = -(k54 * k50) + k53 * k51;
+    let k368 = l11 * k217;
+    let k369 = k51 * k61 - k50 * k62;
+    let k370 = k51 * k58 - k50 * k59;
+    let k371 = k51 * k66 - k67 * k50;
+    let k372 = -(k71 * k50) + k51 * k70;
+    let k373 = l12 * k219;
+    let k374 = k54 * k66 - k53 * k67;
+    let k375 = -(k53 * k71) + k54 * k70;
+    let k376 = k54 * k61 - k53 * k62;
+    let k377 = k54 * k58 - k53 * k59;
+    let k378 = k59 * k70 - k71 * k58;
+    let k379 = -(k62 * k58) + k61 * k59;
+    let k380 = l13 * k231;
+    let k381 = -(k67 * k58) + k66 * k59;
+    let k382 = k70 * k62 - k71 * k61;
+    let k383 = l14 * k211;
+    let k384 = -(k67 * k61) + k66 * k62;
+    let k385 = l16 * (-(k71 * k66) + k67 * k70);
+    let k386 = l15 * k213;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17);
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[0][16] = k63;
-    t_matrix[0][17] = k67;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k68;
-    t_matrix[1][3] = k69;
-    t_matrix[1][4] = k70;
-    t_matrix[1][5] = k71;
-    t_matrix[1][6] = k72;
-    t_matrix[1][7] = k73;
-    t_matrix[1][8] = k74;
-    t_matrix[1][9] = k75;
-    t_matrix[1][10] = k76;
-    t_matrix[1][11] = k77;
-    t_matrix[1][12] = k78;
-    t_matrix[1][13] = k79;
-    t_matrix[1][14] = k80;
-    t_matrix[1][15] = k81;
-    t_matrix[1][16] = k82;
-    t_matrix[1][17] = k83;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k68;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k84;
-    t_matrix[2][4] = k85;
-    t_matrix[2][5] = k86;
-    t_matrix[2][6] = k87;
-    t_matrix[2][7] = k88;
-    t_matrix[2][8] = k89;
-    t_matrix[2][9] = k90;
-    t_matrix[2][10] = k91;
-    t_matrix[2][11] = k92;
-    t_matrix[2][12] = k93;
-    t_matrix[2][13] = k94;
-    t_matrix[2][14] = k95;
-    t_matrix[2][15] = k96;
-    t_matrix[2][16] = k97;
-    t_matrix[2][17] = k98;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k69;
-    t_matrix[3][2] = k84;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k99;
-    t_matrix[3][5] = k100;
-    t_matrix[3][6] = k101;
-    t_matrix[3][7] = k102;
-    t_matrix[3][8] = k103;
-    t_matrix[3][9] = k104;
-    t_matrix[3][10] = k105;
-    t_matrix[3][11] = k106;
-    t_matrix[3][12] = k107;
-    t_matrix[3][13] = k108;
-    t_matrix[3][14] = k109;
-    t_matrix[3][15] = k110;
-    t_matrix[3][16] = k111;
-    t_matrix[3][17] = k112;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k70;
-    t_matrix[4][2] = k85;
-    t_matrix[4][3] = k99;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k113;
-    t_matrix[4][6] = k114;
-    t_matrix[4][7] = k115;
-    t_matrix[4][8] = k116;
-    t_matrix[4][9] = k117;
-    t_matrix[4][10] = k118;
-    t_matrix[4][11] = k119;
-    t_matrix[4][12] = k120;
-    t_matrix[4][13] = k121;
-    t_matrix[4][14] = k122;
-    t_matrix[4][15] = k123;
-    t_matrix[4][16] = k124;
-    t_matrix[4][17] = k125;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k71;
-    t_matrix[5][2] = k86;
-    t_matrix[5][3] = k100;
-    t_matrix[5][4] = k113;
-    t_matrix[5][5] = l5 * k18;
-    t_matrix[5][6] = k126;
-    t_matrix[5][7] = k127;
-    t_matrix[5][8] = k128;
-    t_matrix[5][9] = k129;
-    t_matrix[5][10] = k130;
-    t_matrix[5][11] = k131;
-    t_matrix[5][12] = k132;
-    t_matrix[5][13] = k133;
-    t_matrix[5][14] = k134;
-    t_matrix[5][15] = k135;
-    t_matrix[5][16] = k136;
-    t_matrix[5][17] = k137;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k72;
-    t_matrix[6][2] = k87;
-    t_matrix[6][3] = k101;
-    t_matrix[6][4] = k114;
-    t_matrix[6][5] = k126;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k138;
-    t_matrix[6][8] = k139;
-    t_matrix[6][9] = k140;
-    t_matrix[6][10] = k141;
-    t_matrix[6][11] = k142;
-    t_matrix[6][12] = k143;
-    t_matrix[6][13] = k144;
-    t_matrix[6][14] = k145;
-    t_matrix[6][15] = k146;
-    t_matrix[6][16] = k147;
-    t_matrix[6][17] = k148;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k73;
-    t_matrix[7][2] = k88;
-    t_matrix[7][3] = k102;
-    t_matrix[7][4] = k115;
-    t_matrix[7][5] = k127;
-    t_matrix[7][6] = k138;
-    t_matrix[7][7] = l7 * k24;
-    t_matrix[7][8] = k149;
-    t_matrix[7][9] = k150;
-    t_matrix[7][10] = k151;
-    t_matrix[7][11] = k152;
-    t_matrix[7][12] = k153;
-    t_matrix[7][13] = k154;
-    t_matrix[7][14] = k155;
-    t_matrix[7][15] = k156;
-    t_matrix[7][16] = k157;
-    t_matrix[7][17] = k158;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k74;
-    t_matrix[8][2] = k89;
-    t_matrix[8][3] = k103;
-    t_matrix[8][4] = k116;
-    t_matrix[8][5] = k128;
-    t_matrix[8][6] = k139;
-    t_matrix[8][7] = k149;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k159;
-    t_matrix[8][10] = k160;
-    t_matrix[8][11] = k161;
-    t_matrix[8][12] = k162;
-    t_matrix[8][13] = k163;
-    t_matrix[8][14] = k164;
-    t_matrix[8][15] = k165;
-    t_matrix[8][16] = k166;
-    t_matrix[8][17] = k167;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k75;
-    t_matrix[9][2] = k90;
-    t_matrix[9][3] = k104;
-    t_matrix[9][4] = k117;
-    t_matrix[9][5] = k129;
-    t_matrix[9][6] = k140;
-    t_matrix[9][7] = k150;
-    t_matrix[9][8] = k159;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k168;
-    t_matrix[9][11] = k169;
-    t_matrix[9][12] = k170;
-    t_matrix[9][13] = k171;
-    t_matrix[9][14] = k172;
-    t_matrix[9][15] = k173;
-    t_matrix[9][16] = k174;
-    t_matrix[9][17] = k175;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k76;
-    t_matrix[10][2] = k91;
-    t_matrix[10][3] = k105;
-    t_matrix[10][4] = k118;
-    t_matrix[10][5] = k130;
-    t_matrix[10][6] = k141;
-    t_matrix[10][7] = k151;
-    t_matrix[10][8] = k160;
-    t_matrix[10][9] = k168;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k176;
-    t_matrix[10][12] = k177;
-    t_matrix[10][13] = k178;
-    t_matrix[10][14] = k179;
-    t_matrix[10][15] = k180;
-    t_matrix[10][16] = k181;
-    t_matrix[10][17] = k182;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k77;
-    t_matrix[11][2] = k92;
-    t_matrix[11][3] = k106;
-    t_matrix[11][4] = k119;
-    t_matrix[11][5] = k131;
-    t_matrix[11][6] = k142;
-    t_matrix[11][7] = k152;
-    t_matrix[11][8] = k161;
-    t_matrix[11][9] = k169;
-    t_matrix[11][10] = k176;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k183;
-    t_matrix[11][13] = k184;
-    t_matrix[11][14] = k185;
-    t_matrix[11][15] = k186;
-    t_matrix[11][16] = k187;
-    t_matrix[11][17] = k188;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k78;
-    t_matrix[12][2] = k93;
-    t_matrix[12][3] = k107;
-    t_matrix[12][4] = k120;
-    t_matrix[12][5] = k132;
-    t_matrix[12][6] = k143;
-    t_matrix[12][7] = k153;
-    t_matrix[12][8] = k162;
-    t_matrix[12][9] = k170;
-    t_matrix[12][10] = k177;
-    t_matrix[12][11] = k183;
-    t_matrix[12][12] = l12 * k44;
-    t_matrix[12][13] = k189;
-    t_matrix[12][14] = k190;
-    t_matrix[12][15] = k191;
-    t_matrix[12][16] = k192;
-    t_matrix[12][17] = k193;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k79;
-    t_matrix[13][2] = k94;
-    t_matrix[13][3] = k108;
-    t_matrix[13][4] = k121;
-    t_matrix[13][5] = k133;
-    t_matrix[13][6] = k144;
-    t_matrix[13][7] = k154;
-    t_matrix[13][8] = k163;
-    t_matrix[13][9] = k171;
-    t_matrix[13][10] = k178;
-    t_matrix[13][11] = k184;
-    t_matrix[13][12] = k189;
-    t_matrix[13][13] = l13 * k50;
-    t_matrix[13][14] = k194;
-    t_matrix[13][15] = k195;
-    t_matrix[13][16] = k196;
-    t_matrix[13][17] = k197;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k80;
-    t_matrix[14][2] = k95;
-    t_matrix[14][3] = k109;
-    t_matrix[14][4] = k122;
-    t_matrix[14][5] = k134;
-    t_matrix[14][6] = k145;
-    t_matrix[14][7] = k155;
-    t_matrix[14][8] = k164;
-    t_matrix[14][9] = k172;
-    t_matrix[14][10] = k179;
-    t_matrix[14][11] = k185;
-    t_matrix[14][12] = k190;
-    t_matrix[14][13] = k194;
-    t_matrix[14][14] = l14 * k52;
-    t_matrix[14][15] = k198;
-    t_matrix[14][16] = k199;
-    t_matrix[14][17] = k200;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k81;
-    t_matrix[15][2] = k96;
-    t_matrix[15][3] = k110;
-    t_matrix[15][4] = k123;
-    t_matrix[15][5] = k135;
-    t_matrix[15][6] = k146;
-    t_matrix[15][7] = k156;
-    t_matrix[15][8] = k165;
-    t_matrix[15][9] = k173;
-    t_matrix[15][10] = k180;
-    t_matrix[15][11] = k186;
-    t_matrix[15][12] = k191;
-    t_matrix[15][13] = k195;
-    t_matrix[15][14] = k198;
-    t_matrix[15][15] = l15 * k58;
-    t_matrix[15][16] = k201;
-    t_matrix[15][17] = k202;
-    t_matrix[16][0] = k63;
-    t_matrix[16][1] = k82;
-    t_matrix[16][2] = k97;
-    t_matrix[16][3] = k111;
-    t_matrix[16][4] = k124;
-    t_matrix[16][5] = k136;
-    t_matrix[16][6] = k147;
-    t_matrix[16][7] = k157;
-    t_matrix[16][8] = k166;
-    t_matrix[16][9] = k174;
-    t_matrix[16][10] = k181;
-    t_matrix[16][11] = k187;
-    t_matrix[16][12] = k192;
-    t_matrix[16][13] = k196;
-    t_matrix[16][14] = k199;
-    t_matrix[16][15] = k201;
-    t_matrix[16][16] = l16 * k60;
-    t_matrix[16][17] = k203;
-    t_matrix[17][0] = k67;
-    t_matrix[17][1] = k83;
-    t_matrix[17][2] = k98;
-    t_matrix[17][3] = k112;
-    t_matrix[17][4] = k125;
-    t_matrix[17][5] = k137;
-    t_matrix[17][6] = k148;
-    t_matrix[17][7] = k158;
-    t_matrix[17][8] = k167;
-    t_matrix[17][9] = k175;
-    t_matrix[17][10] = k182;
-    t_matrix[17][11] = k188;
-    t_matrix[17][12] = k193;
-    t_matrix[17][13] = k197;
-    t_matrix[17][14] = k200;
-    t_matrix[17][15] = k202;
-    t_matrix[17][16] = k203;
-    t_matrix[17][17] = l17 * k64;
-    rhs[0] = (F + k9 * k205 + k207 * k41 + k21 * k209 + k26 * k211 + k30 * k213
-        + m4 * k215 + k49 * k217 + k54 * k219 + k221 * k17 + k17 * k222 + k17 * k223
-        + k9 * k224 + m17 * k215 + k13 * k226 + k227 * k26)
-        + (k21 * k228 + k9 * k229 + m15 * k231 + k30 * k232 + k233 * k13 + k34 * k235
-            + k21 * k236 + k238 * k37 + k13 * k239 + m12 * k215 + k13 * k240 + k30 * k241
-            + k30 * k242 + m11 * k231 + k243 * k9 + m8 * k231)
-        + (k26 * k244 + k66 * k245 + k9 * k246 + m13 * k231 + k21 * k247 + m17 * k231
-            + k21 * k248 + k250 * k46 + k34 * k251 + m4 * k231 + m6 * k231 + k46 * k252
-            + k253 * k13 + k46 * k254 + k9 * k255 + k256 * k37)
-        + (m14 * k215 + k257 * k37 + k258 * k26 + k9 * k259 + k260 * k41 + k9 * k261
-            + k262 * k37 + k34 * k263 + k30 * k264 + m3 * k231 + k34 * k265 + k266 * k17
-            + k9 * k267 + k34 * k268 + k30 * k269 + k270 * k37)
-        + (m9 * k231 + k17 * k271 + k13 * k272 + k273 * k26 + k26 * k274 + k30 * k275
-            + m15 * k215 + m1 * k231 + k21 * k276 + k13 * k277 + k17 * k278 + m16 * k231
-            + k9 * k279 + k34 * k280 + k281 * k21 + k13 * k282)
-        + (k46 * k283 + k49 * k284 + k21 * k285 + k17 * k286 + k54 * k287 + k288 * k49
-            + k290 * k57 + k62 * k292 + k26 * k293 + k294 * k49 + k17 * k295 + k30 * k296
-            + k21 * k297 + k49 * k298 + m3 * k215 + k299 * k13)
-        + (k300 * k37 + k301 * k17 + k302 * k30 + m10 * k231 + m14 * k231 + k303 * k26
-            + m12 * k231 + m7 * k231 + m11 * k215 + m5 * k231 + k304 * k41 + k9 * k305
-            + k306 * k37 + k307 * k57 + k54 * k308 + k34 * k309)
-        + (m5 * k215 + k41 * k310 + k13 * k311 + k312 * k13 + k9 * k313 + m6 * k215
-            + k9 * k314 + m2 * k215 + m16 * k215 + m8 * k215 + k54 * k315 + k9 * k316
-            + k26 * k317 + k17 * k318 + k319 * k13 + k34 * k320)
-        + (k321 * k41 + m13 * k215 + k322 * k41 + k13 * k323 + k26 * k324 + k34 * k325
-            + k326 * k17 + k9 * k327 + k17 * k328 + k17 * k329 + m2 * k231 + k21 * k330
-            + k21 * k331 + k46 * k332 + k333 * k41 + k334 * k57)
-        + (m9 * k215 + k335 * k13 + k336 * k26 + m7 * k215 + k30 * k337 + m10 * k215
-            + k21 * k338 + k339 * k46 + k62 * k340 + k341 * k37);
-    rhs[1] = l1
-        * ((k342 * k217 + k343 * k292 + k279 * k344 - m11 * k345 + k346 * k235
-            + k347 * k244 + k348 * k297 + k349 * k299 + k273 * k347 + k332 * k350
-            + k348 * k228 - m5 * k345 + k346 * k263 + k347 * k324 + k264 * k351
-            + k349 * k272)
-            + (k314 * k344 + k352 * k287 + k347 * k274 - m10 * k345 - m17 * k345
-                + k305 * k344 + m9 * k354 - m3 * k345 + k351 * k337 + k304 * k355
-                + k346 * k309 + k321 * k355 - m7 * k345 + k352 * k308 + k327 * k344
-                - m14 * k345)
-            + (k326 * k356 + k300 * k357 + k221 * k356 + k349 * k312 + k224 * k344
-                + k348 * k331 + k349 * k253 + k328 * k356 + m3 * k354 - m1 * k345
-                + k238 * k357 + m16 * k354 + k286 * k356 + k349 * k282 + k313 * k344
-                + k342 * k298)
-            + (k258 * k347 + k348 * k330 + k357 * k341 + k346 * k325 - m13 * k345
-                + k348 * k338 + k351 * k213 + k349 * k277 + k342 * k284 + k349 * k226
-                + m4 * k354 + m12 * k354 + k355 * k260 - m16 * k345 + k222 * k356
-                + k255 * k344)
-            + (k316 * k344 + m7 * k354 + k346 * k320 + k349 * k233 + k349 * k319
-                + k205 * k344 + m5 * k354 + m10 * k354 + k348 * k209 + k349 * k311
-                + k269 * k351 + k357 * k256 + k357 * k257 + k301 * k356 + k352 * k219
-                + k349 * k335)
-            + (k347 * k317 - m12 * k345 + k347 * k211 + m6 * k354 + k356 * k278
-                + k303 * k347 + m15 * k354 + k245 * k358 + m13 * k354 + k275 * k351
-                + k348 * k281 + k359 * k334 + k356 * k318 + k333 * k355 + k343 * k340
-                + k232 * k351)
-            + (k346 * k265 + k349 * k239 + k346 * k251 + k357 * k306 + k347 * k293
-                - m4 * k345 + k261 * k344 + k296 * k351 + k355 * k207 + k266 * k356
-                + k357 * k262 + k342 * k294 + k348 * k248 - m8 * k345 + m2 * k354
-                + m17 * k354)
-            + (k336 * k347 + k290 * k359 + k351 * k242 + k322 * k355 + k229 * k344
-                + k270 * k357 + k246 * k344 - m6 * k345 - m2 * k345 + k348 * k285
-                + k359 * k307 + k339 * k350 + k227 * k347 + k252 * k350 + k288 * k342
-                + k346 * k280)
-            + (k250 * k350 + k243 * k344 + k254 * k350 + k355 * k310 + k283 * k350
-                + m8 * k354 - m15 * k345 + k346 * k268 + k267 * k344 + k356 * k329
-                + k348 * k276 + k356 * k271 + k349 * k240 + k352 * k315 + k348 * k247
-                + k348 * k236)
-            + (k351 * k241 + k295 * k356 + m14 * k354 + m11 * k354 + k349 * k323
-                - m9 * k345 + k259 * k344 + k302 * k351 + k356 * k223));
-    rhs[2] = l2
-        * ((k360 * k307 - m7 * k361 + k362 * k252 + k260 * k363 + k364 * k245
-            + k365 * k296 - m3 * k366 + k367 * k219 + k368 * k263 + k283 * k362
-            + k362 * k254 + k336 * k369 - m4 * k361 + k370 * k248 - m8 * k361
-            + k233 * k371)
-            + (k370 * k330 + k302 * k365 + k371 * k226 - m9 * k361 + k224 * k372
-                + k304 * k363 + k273 * k369 - m2 * k361 + k371 * k240 - m10 * k366
-                - m3 * k361 - m16 * k366 - m10 * k361 + k223 * k373 - m13 * k366
-                + k321 * k363)
-            + (k370 * k209 + k279 * k372 + k227 * k369 + k370 * k276 + k370 * k228
-                + k250 * k362 + k370 * k285 - m15 * k366 + k365 * k269 + k371 * k311
-                + k299 * k371 - m12 * k366 - m2 * k366 + k294 * k374 - m7 * k366
-                + k363 * k310)
-            + (k267 * k372 + k371 * k272 + k375 * k257 + k314 * k372 + k253 * k371
-                + k295 * k373 + k365 * k241 + k222 * k373 + k322 * k363 + k375 * k262
-                + k286 * k373 + k313 * k372 + k375 * k306 + k335 * k371 + k251 * k368
-                + k374 * k217)
-            + (k370 * k331 + k370 * k247 + k326 * k373 + k327 * k372 + k312 * k371
-                + k324 * k369 + k288 * k374 + k370 * k338 + k221 * k373 - m4 * k366
-                + k261 * k372 + k318 * k373 + k367 * k315 + k235 * k368 + k365 * k264
-                - m12 * k361)
-            + (k367 * k308 + k370 * k236 + k290 * k360 + k300 * k375 + k282 * k371
-                + k271 * k373 + k293 * k369 + k375 * k341 + k258 * k369 - m14 * k366
-                + k328 * k373 + k319 * k371 + k309 * k368 + k367 * k287 + k238 * k375
-                + k303 * k369)
-            + (-(m5 * k366) + k266 * k373 - m11 * k366 + k255 * k372 + k229 * k372
-                + k371 * k323 - m17 * k361 + k333 * k363 + k292 * k376 + k371 * k277
-                + k370 * k281 - m13 * k361 + k365 * k275 - m6 * k361 + k298 * k374
-                + k243 * k372)
-            + (-(m14 * k361) - m17 * k366 + k211 * k369 + k365 * k337 + k339 * k362
-                + k265 * k368 + k268 * k368 + k305 * k372 - m16 * k361 + k301 * k373
-                + k316 * k372 + k365 * k232 + k365 * k242 - m5 * k361 + k244 * k369
-                + k274 * k369)
-            + (k320 * k368 - m15 * k361 - m8 * k366 + k371 * k239 + k376 * k340
-                + k278 * k373 - m11 * k361 + k270 * k375 + k259 * k372 - m6 * k366
-                + k246 * k372 + k280 * k368 + k325 * k368 + k365 * k213 + k205 * k372
-                + k207 * k363)
-            + (k374 * k284 + k360 * k334 + k375 * k256 + k370 * k297 + k362 * k332
-                - m9 * k366 + k329 * k373 + k317 * k369));
-    rhs[3] = l3
-        * ((k377 * k340 + k312 * k378 + k245 * k379 + k266 * k380 + k381 * k283
-            - m10 * k382 - m11 * k383 + k384 * k207 + k385 * k324 - m7 * k382
-            + k233 * k378 - m4 * k386 + k387 * k241 + k380 * k223 + k387 * k337
-            + k321 * k384)
-            + (-(m14 * k382) - m8 * k386 + k381 * k252 + k380 * k286 + k269 * k387
-                + k388 * k331 + k319 * k378 + k381 * k339 - m10 * k386 - m16 * k382
-                - m12 * k383 + k388 * k248 - m16 * k386 + k377 * k292 + k301 * k380
-                + k388 * k209)
-            + (k378 * k240 + k295 * k380 + k309 * k389 + k378 * k272 + k270 * k390
-                + k389 * k268 + k334 * k391 + k390 * k262 + k388 * k281 + k385 * k293
-                - m5 * k382 - m7 * k386 + k378 * k282 + k389 * k265 + k238 * k390
-                - m12 * k382)
-            + (k250 * k381 + k304 * k384 - m6 * k382 - m17 * k382 + k287 * k392
-                + k388 * k247 + k393 * k284 + k389 * k251 + k388 * k228 + k385 * k244
-                - m15 * k386 + k389 * k263 + k299 * k378 - m6 * k383 + k222 * k380
-                + k384 * k310)
-            + (k384 * k260 + k380 * k278 + k232 * k387 + k307 * k391 + k219 * k392
-                - m4 * k382 - m4 * k383 + k392 * k308 - m17 * k383 + k389 * k320
-                + k388 * k285 + k303 * k385 + k390 * k257 + k388 * k330 - m11 * k386
-                - m8 * k383)
-            + (-(m9 * k382) - m5 * k383 + k258 * k385 + k393 * k298 + k378 * k226
-                + k385 * k273 + k227 * k385 + k388 * k338 + k378 * k311 - m7 * k383
-                + k389 * k280 + k378 * k277 + k315 * k392 + k380 * k328 - m10 * k383
-                + k300 * k390)
-            + (k387 * k213 + k385 * k211 + k326 * k380 + k393 * k294 + k275 * k387
-                + k385 * k317 + k387 * k242 - m13 * k383 + k322 * k384 - m14 * k383
-                + k390 * k306 + k381 * k332 - m9 * k386 + k380 * k271 - m3 * k383
-                - m16 * k383)
-            + (k302 * k387 + k264 * k387 + k388 * k236 + k296 * k387 - m3 * k382
-                - m3 * k386 + k333 * k384 + k389 * k325 + k378 * k323 + k335 * k378
-                + k390 * k341 - m17 * k386 + k336 * k385 + k389 * k235 + k388 * k297
-                + k381 * k254)
-            + (k385 * k274 - m13 * k386 + k288 * k393 + k221 * k380 + k253 * k378
-                - m14 * k386 + k290 * k391 + k380 * k329 - m9 * k383 - m12 * k386
-                + k378 * k239 + k388 * k276 - m11 * k382 - m6 * k386 + k390 * k256
-                - m8 * k382)
-            + (k380 * k318 - m15 * k383 - m5 * k386 - m13 * k382 + k393 * k217
-                - m15 * k382));
-    rhs[4] = l4
-        * ((-(k243 * k378) - m8 * k394 - k261 * k378 - k267 * k378 + k281 * k395
-            - m12 * k394 + k396 * k242 + k397 * k250 + k395 * k209 - m15 * k394
-            - m12 * k398 + k399 * k310 + k326 * k400 - m14 * k394 - k316 * k378
-            - m13 * k401)
-            + (k400 * k278 + k320 * k402 + k397 * k283 - k305 * k378 + k403 * k257
-                + k400 * k318 - m10 * k398 + k395 * k276 + k402 * k280 - m9 * k394
-                + k266 * k400 + k221 * k400 - m14 * k398 - m13 * k398 - k378 * k279
-                + k402 * k325)
-            + (k395 * k248 + k400 * k271 + k232 * k396 + k404 * k340 + k395 * k247
-                - k246 * k378 + k309 * k402 + k227 * k405 + k269 * k396 + k395 * k228
-                + k406 * k217 + k303 * k405 + k399 * k322 + k264 * k396 + k400 * k286
-                - k255 * k378)
-            + (-(m8 * k398) + k395 * k236 - k314 * k378 + k402 * k263 + k296 * k396
-                + k395 * k285 - m17 * k398 + k270 * k403 + k407 * k307 + k336 * k405
-                + k408 * k315 + k306 * k403 + k238 * k403 - m6 * k398 + k288 * k406
-                + k395 * k331)
-            + (k397 * k254 + k407 * k334 - m5 * k394 + k395 * k297 - m4 * k398
-                + k256 * k403 + k341 * k403 - m17 * k394 - m5 * k398 - k378 * k205
-                + k396 * k337 + k400 * k328 + k397 * k252 - m8 * k401 + k406 * k298
-                + k397 * k332)
-            + (k302 * k396 + k262 * k403 - m6 * k401 - m11 * k394 - m10 * k401
-                + k400 * k223 + k406 * k284 + k404 * k292 + k290 * k407 - m14 * k401
-                + k408 * k219 - m16 * k398 + k301 * k400 + k275 * k396 + k399 * k321
-                + k400 * k222)
-            + (k265 * k402 - m9 * k398 - m16 * k401 + k405 * k211 - m17 * k401
-                + k405 * k317 + k402 * k251 + k402 * k268 - m6 * k394 + k405 * k274
-                - m5 * k401 + k399 * k207 - m7 * k398 + k408 * k308 + k402 * k235
-                - m7 * k394)
-            + (k405 * k293 + k409 * k245 + k273 * k405 - m11 * k401 + k213 * k396
-                + k396 * k241 - m11 * k398 - m4 * k401 + k399 * k304 - m7 * k401
-                + k400 * k295 + k408 * k287 - m13 * k394 - m12 * k401 + k395 * k330
-                + k294 * k406)
-            + (-(k224 * k378) + k397 * k339 + k405 * k324 + k405 * k244 + k300 * k403
-                - m4 * k394 - m16 * k394 + k399 * k260 - k229 * k378 + k399 * k333
-                - k378 * k313 - m15 * k401 + k395 * k338 + k258 * k405 - m10 * k394
-                - m9 * k401) + (-(m15 * k398) - k327 * k378 + k400 * k329));
-    rhs[5] = l5
-        * ((-(m5 * k410) + k288 * k411 - k400 * k282 - k400 * k319 + k412 * k334
-            + k219 * k413 - k380 * k313 - m16 * k414 + k321 * k415 + k300 * k416
-            - m14 * k410 + k417 * k297 - m12 * k418 - k261 * k380 + k304 * k415
-            + k417 * k338)
-            + (k264 * k419 + k270 * k416 + k287 * k413 + k419 * k296 + k420 * k332
-                + k238 * k416 + k227 * k421 - m6 * k410 + k422 * k263 - k246 * k380
-                - k400 * k323 - k400 * k311 + k340 * k423 - k400 * k253 + k303 * k421
-                - m14 * k414)
-            + (k413 * k308 + k322 * k415 + k341 * k416 - k400 * k335 + k416 * k256
-                + k422 * k265 - m8 * k418 - k400 * k239 + k333 * k415 + k290 * k412
-                + k417 * k331 + k269 * k419 - k305 * k380 - m10 * k414 + k419 * k337
-                - m17 * k418)
-            + (-(k299 * k400) - k380 * k279 + k420 * k252 - m12 * k410 - k400 * k277
-                - m11 * k414 + k283 * k420 - k400 * k272 - m5 * k418 + k416 * k257
-                + k339 * k420 - k312 * k400 - m13 * k414 + k419 * k242 + k422 * k309
-                + k302 * k419)
-            + (k250 * k420 - k255 * k380 - m8 * k410 + k411 * k298 - k243 * k380
-                - m7 * k418 + k411 * k217 - m6 * k418 + k415 * k310 - k205 * k380
-                + k415 * k260 + k421 * k293 + k417 * k209 + k232 * k419 + k416 * k306
-                - k229 * k380)
-            + (-(m13 * k418) + k315 * k413 - k233 * k400 - m15 * k418 + k421 * k211
-                - m17 * k414 - m15 * k410 - k267 * k380 + k421 * k244 - m17 * k410
-                + k422 * k235 + k273 * k421 + k411 * k294 + k411 * k284 - k316 * k380
-                + k275 * k419)
-            + (k421 * k274 - k327 * k380 + k281 * k417 - m9 * k418 + k422 * k280
-                + k422 * k325 + k417 * k236 + k419 * k241 - m16 * k418 + k207 * k415
-                - m6 * k414 + k419 * k213 - m16 * k410 + k254 * k420 - m9 * k410
-                - m13 * k410)
-            + (-(m14 * k418) + k292 * k423 + k417 * k248 - m10 * k418 - m7 * k414
-                + k422 * k268 - m9 * k414 + k412 * k307 + k422 * k320 + k421 * k317
-                - m11 * k418 + k417 * k276 - m7 * k410 + k417 * k228 + k417 * k330
-                - k224 * k380)
-            + (k422 * k251 + k417 * k247 - m8 * k414 - m15 * k414 + k417 * k285
-                + k421 * k324 + k416 * k262 - k400 * k240 - m12 * k414 - m11 * k410
-                - m5 * k414 + k258 * k421 + k336 * k421 + k245 * k424 - m10 * k410));
-    rhs[6] = l6
-        * ((-(m15 * k425) - m16 * k425 + k426 * k321 - k388 * k261 - m10 * k425
-            + k427 * k315 - k312 * k395 + k309 * k428 - k417 * k278 + k429 * k298
-            - k221 * k417 + k227 * k430 + k322 * k426 - k301 * k417 - k395 * k239
-            + k307 * k431)
-            + (-(k417 * k328) - m6 * k432 - m7 * k432 - k388 * k224 - k233 * k395
-                - m17 * k432 - k388 * k229 - k299 * k395 - k319 * k395 - k253 * k395
-                - m9 * k432 - m17 * k425 + k430 * k274 - m15 * k433 + k428 * k280
-                - m7 * k425)
-            + (k290 * k431 - k395 * k323 + k427 * k219 + k434 * k262 + k238 * k434
-                - m17 * k433 - k326 * k417 + k428 * k235 + k302 * k435 - m11 * k432
-                - m12 * k425 - k417 * k223 + k232 * k435 + k254 * k436 - m13 * k433
-                + k429 * k217)
-            + (-(m12 * k432) - k388 * k246 + k320 * k428 - m11 * k433 + k427 * k287
-                + k436 * k332 - m12 * k433 + k426 * k260 - m9 * k433 - m6 * k425
-                + k428 * k263 + k336 * k430 - m13 * k432 - k417 * k329 + k288 * k429
-                - m16 * k432)
-            + (-(m15 * k432) - k395 * k240 + k426 * k310 + k428 * k268 - k272 * k395
-                + k294 * k429 + k436 * k252 + k430 * k273 - k388 * k255 + k427 * k308
-                + k300 * k434 + k428 * k325 + k265 * k428 - m10 * k433 + k339 * k436
-                - m8 * k432)
-            + (k430 * k324 - m9 * k425 + k333 * k426 - k311 * k395 + k430 * k244
-                - m6 * k433 + k242 * k435 + k258 * k430 + k430 * k293 + k430 * k211
-                - k395 * k277 - m16 * k433 - m10 * k432 - k417 * k286 + k264 * k435
-                - m14 * k425)
-            + (-(k295 * k417) + k437 * k245 + k430 * k317 + k213 * k435 + k426 * k207
-                - k388 * k327 - m8 * k433 + k434 * k306 - k388 * k267 + k251 * k428
-                + k241 * k435 + k270 * k434 + k292 * k438 + k250 * k436 - k282 * k395
-                - k266 * k417)
-            + (k429 * k284 + k434 * k341 - m14 * k432 - m7 * k433 - k417 * k318
-                - m14 * k433 + k337 * k435 - k388 * k205 + k340 * k438 - k417 * k271
-                + k434 * k257 + k434 * k256 + k303 * k430 + k269 * k435 - m13 * k425
-                - k388 * k305)
-            + (k296 * k435 - k388 * k279 - k388 * k313 - k388 * k316 + k283 * k436
-                + k304 * k426 - m11 * k425 + k275 * k435 + k334 * k431 - m8 * k425));
-    rhs[7] = l7
-        * ((k287 * k439 + k440 * k334 - k385 * k313 - m17 * k441 + k442 * k280
-            - k385 * k224 + k443 * k256 + k302 * k444 - k385 * k305 - k430 * k338
-            - m16 * k445 + k288 * k446 - k299 * k405 + k447 * k245 + k264 * k444
-            - k430 * k209)
-            + (k300 * k443 - k421 * k328 - k405 * k282 - m16 * k441 - k405 * k323
-                - m13 * k448 + k449 * k322 - m12 * k441 - k385 * k205 - m14 * k445
-                - k430 * k236 - m13 * k441 - m7 * k448 - k405 * k272 - k405 * k240
-                + k443 * k257)
-            + (k444 * k241 - m8 * k445 + k294 * k446 - m11 * k441 - k421 * k223
-                + k450 * k332 - m16 * k448 + k450 * k252 + k442 * k325 + k442 * k320
-                - k430 * k281 - k319 * k405 - m9 * k441 - k266 * k421 - k385 * k261
-                + k444 * k242)
-            + (-(m12 * k448) + k315 * k439 - k295 * k421 + k341 * k443 - k430 * k297
-                - k301 * k421 - k430 * k247 - m15 * k441 + k449 * k310 - k430 * k330
-                + k446 * k284 - k430 * k331 + k270 * k443 + k440 * k290 - m10 * k441
-                - k405 * k277)
-            + (-(m7 * k441) + k443 * k262 + k442 * k268 - m12 * k445 - m8 * k441
-                - m8 * k448 + k449 * k207 - k430 * k248 + k283 * k450 + k451 * k340
-                + k449 * k260 - m7 * k445 + k442 * k263 - m15 * k448 - k421 * k278
-                + k442 * k235)
-            + (k309 * k442 - m11 * k448 + k298 * k446 - m9 * k445 + k339 * k450
-                - m15 * k445 - k326 * k421 - k267 * k385 - m11 * k445 - k421 * k271
-                - k246 * k385 - k405 * k239 - k385 * k255 - k421 * k286 - m14 * k448
-                + k444 * k296)
-            + (k446 * k217 + k449 * k304 - k405 * k311 - m17 * k445 + k440 * k307
-                + k444 * k337 + k308 * k439 + k265 * k442 + k444 * k269 - m13 * k445
-                + k443 * k306 + k444 * k213 + k219 * k439 + k442 * k251 + k238 * k443
-                - k312 * k405)
-            + (k444 * k275 - m10 * k448 + k232 * k444 + k449 * k321 - k385 * k279
-                - k385 * k229 - k253 * k405 - m17 * k448 - k221 * k421 - k430 * k228
-                - m14 * k441 + k254 * k450 + k250 * k450 - k430 * k285 - m9 * k448
-                + k292 * k451) + (k449 * k333 - k385 * k327 - k421 * k318 - m10 * k445));
-    rhs[8] = l8
-        * ((k250 * k452 - k272 * k396 - k248 * k435 - m9 * k453 - k285 * k435
-            + k265 * k454 - k312 * k396 - m14 * k455 - m17 * k453 - m15 * k453
-            - m17 * k456 - k224 * k387 - k221 * k419 + k454 * k235 - k305 * k387
-            + k457 * k308)
-            + (-(m10 * k455) + k458 * k260 - m12 * k455 - k227 * k444 + k238 * k459
-                - k303 * k444 - k267 * k387 - m10 * k456 + k459 * k262 + k251 * k454
-                + k459 * k256 - k336 * k444 - k444 * k273 + k322 * k458 - m15 * k456
-                - k419 * k295)
-            + (-(k281 * k435) - m14 * k456 - k338 * k435 + k298 * k460 - m13 * k453
-                - m14 * k453 + k459 * k341 - k419 * k318 - k205 * k387 - k301 * k419
-                + k280 * k454 - m9 * k456 - k246 * k387 - k299 * k396 + k290 * k461
-                - k277 * k396)
-            + (-(k319 * k396) - k330 * k435 + k304 * k458 - k419 * k223 + k452 * k283
-                - k444 * k293 - m8 * k455 + k309 * k454 - m16 * k453 + k457 * k287
-                - k327 * k387 - m8 * k456 - k255 * k387 + k458 * k207 + k460 * k284
-                - k444 * k317)
-            + (k268 * k454 + k452 * k254 - k323 * k396 - k419 * k278 - m16 * k456
-                + k334 * k461 + k462 * k245 - m15 * k455 - m13 * k455 + k288 * k460
-                - k247 * k435 + k321 * k458 - k419 * k328 + k300 * k459 - m12 * k456
-                - k331 * k435)
-            + (k307 * k461 - k311 * k396 - m10 * k453 + k457 * k315 + k325 * k454
-                - m12 * k453 + k458 * k310 + k452 * k332 - k253 * k396 - k258 * k444
-                + k454 * k263 + k452 * k252 - m9 * k455 + k460 * k217 - k419 * k286
-                - m13 * k456)
-            + (-(k297 * k435) + k320 * k454 - k444 * k324 - k282 * k396 - k279 * k387
-                - m11 * k455 - k444 * k274 - k228 * k435 - k396 * k240 - k444 * k244
-                - k266 * k419 - k261 * k387 + k270 * k459 - m11 * k453 - m11 * k456
-                - m8 * k453)
-            + (k333 * k458 + k457 * k219 - k229 * k387 - k419 * k271 + k459 * k257
-                + k459 * k306 - k236 * k435 + k292 * k463 + k294 * k460 - m17 * k455
-                - m16 * k455 + k452 * k339 + k463 * k340));
-    rhs[9] = l9
-        * ((k245 * k464 - m13 * k465 - k232 * k454 - k422 * k318 + k304 * k466
-            - m11 * k467 - k303 * k442 - m14 * k468 - k428 * k338 - m12 * k468
-            - m12 * k465 + k339 * k469 - k428 * k330 - k428 * k247 + k470 * k308
-            - m17 * k468)
-            + (-(m14 * k467) - m16 * k468 - k442 * k244 - k267 * k389 - k302 * k454
-                - k402 * k272 - k261 * k389 - k428 * k248 - k402 * k240 - m17 * k465
-                - k281 * k428 + k207 * k466 + k283 * k469 - m16 * k465 - k422 * k295
-                - k221 * k422)
-            + (-(m10 * k467) + k306 * k471 - k327 * k389 - m12 * k467 - m10 * k465
-                - k422 * k271 + k294 * k472 + k340 * k473 - k253 * k402 - k305 * k389
-                + k333 * k466 - m10 * k468 + k470 * k287 + k252 * k469 - k246 * k389
-                - k264 * k454)
-            + (-(m9 * k465) - k389 * k205 + k292 * k473 + k470 * k219 - k428 * k331
-                - m13 * k467 - k422 * k223 - m14 * k465 - k255 * k389 + k321 * k466
-                - k227 * k442 + k322 * k466 - k422 * k286 - k275 * k454 - m15 * k468
-                + k334 * k474)
-            + (-(k454 * k242) - k296 * k454 + k254 * k469 + k256 * k471 + k466 * k310
-                + k250 * k469 - k454 * k241 - k442 * k293 - k428 * k228 + k472 * k298
-                - m9 * k468 + k471 * k262 - m13 * k468 - k299 * k402 + k471 * k257
-                + k341 * k471)
-            + (-(k402 * k311) + k472 * k217 - k402 * k277 - k428 * k297 - k454 * k337
-                + k290 * k474 - k301 * k422 + k472 * k284 + k238 * k471 + k466 * k260
-                + k288 * k472 + k470 * k315 + k270 * k471 - k442 * k317 - k266 * k422
-                - m16 * k467)
-            + (-(k442 * k274) - k269 * k454 - m11 * k465 - m11 * k468 - k402 * k282
-                - k229 * k389 + k300 * k471 - k402 * k323 - m9 * k467 - m15 * k465
-                + k307 * k474 - m17 * k467 - k273 * k442 - k319 * k402 - k389 * k279
-                - k258 * k442)
-            + (-(m15 * k467) - k336 * k442 - k422 * k328 + k332 * k469 - k428 * k236));
-    rhs[10] = l10
-        * ((-(k471 * k268) - k221 * k416 + k334 * k475 - k264 * k459 - m17 * k476
-            + k254 * k477 - k320 * k471 + k478 * k333 - m16 * k476 - k311 * k403
-            - k434 * k297 - k459 * k242 - k443 * k274 - m11 * k479 - k232 * k459
-            - k416 * k271)
-            + (-(m16 * k480) - k434 * k247 - m17 * k480 + k339 * k477 + k217 * k481
-                + k482 * k245 - k459 * k241 - k434 * k281 - k390 * k261 - m13 * k480
-                - k416 * k286 - k323 * k403 + k290 * k475 - k302 * k459 - m13 * k479
-                + k283 * k477)
-            + (-(m15 * k476) - k434 * k330 + k307 * k475 - k471 * k325 - m10 * k480
-                - m14 * k476 + k483 * k292 - k251 * k471 - k434 * k331 - k267 * k390
-                - k273 * k443 - k416 * k295 - k434 * k248 - k258 * k443 + k294 * k481
-                + k315 * k484)
-            + (k288 * k481 + k332 * k477 - k459 * k275 - k246 * k390 + k322 * k478
-                + k250 * k477 - k416 * k223 + k478 * k310 - m14 * k480 - m10 * k479
-                - k416 * k318 + k252 * k477 - k390 * k255 - m15 * k480 - k443 * k317
-                + k478 * k207)
-            + (k298 * k481 + k478 * k260 - k336 * k443 - k272 * k403 + k481 * k284
-                - k471 * k263 - k299 * k403 - k443 * k293 - k390 * k305 - k390 * k229
-                - m12 * k476 - k443 * k244 - m13 * k476 - k319 * k403 - m11 * k480
-                - k459 * k296)
-            + (k483 * k340 - m14 * k479 - k471 * k280 - k390 * k327 + k219 * k484
-                - m12 * k479 + k304 * k478 - k303 * k443 - m15 * k479 - k416 * k328
-                - k266 * k416 - k265 * k471 - m11 * k476 - m16 * k479 - k390 * k279
-                - m17 * k479)
-            + (-(k403 * k277) - m12 * k480 - k471 * k235 + k484 * k308 + k478 * k321
-                + k287 * k484 - k434 * k236 - k403 * k240 - k434 * k338 - k459 * k269
-                - k253 * k403 - m10 * k476));
-    rhs[11] = l11
-        * ((k485 * k308 - k246 * k384 - k449 * k273 - k449 * k317 - k300 * k478
-            - k478 * k341 - k302 * k458 - k286 * k415 + k339 * k486 - m12 * k487
-            - k251 * k466 - m17 * k487 - k415 * k271 - k221 * k415 - k415 * k318
-            + k290 * k488)
-            + (-(m14 * k487) - k303 * k449 - k426 * k330 + k250 * k486 - k426 * k236
-                - k269 * k458 - m16 * k489 - m17 * k489 + k490 * k340 - k328 * k415
-                - k265 * k466 - m16 * k491 - k399 * k272 - k415 * k223 - k399 * k311
-                - k449 * k293)
-            + (-(k229 * k384) + k283 * k486 - m12 * k491 - m12 * k489 - k275 * k458
-                - k399 * k240 - k266 * k415 - k449 * k258 - k399 * k253 - k238 * k478
-                - k426 * k297 + k332 * k486 - k267 * k384 - m14 * k491 - m15 * k491
-                + k485 * k315)
-            + (-(k281 * k426) - k327 * k384 - m13 * k491 + k294 * k492 - k255 * k384
-                - k466 * k263 - m11 * k491 - k399 * k277 + k254 * k486 - k458 * k296
-                + k485 * k219 + k245 * k493 - k478 * k306 - m16 * k487 - k305 * k384
-                + k492 * k284)
-            + (-(k426 * k338) - m11 * k489 - k264 * k458 - m17 * k491 + k490 * k292
-                - k426 * k247 - m14 * k489 + k492 * k217 - k426 * k331 + k252 * k486
-                - k270 * k478 + k298 * k492 - m11 * k487 + k307 * k488 - m13 * k487
-                - k458 * k241)
-            + (k334 * k488 - m15 * k489 - k466 * k280 - k478 * k262 - k399 * k323
-                - m15 * k487 - k449 * k336 + k288 * k492 - k399 * k299 - k232 * k458
-                - k261 * k384 - m13 * k489 - k466 * k235 - k466 * k268 - k449 * k244
-                + k485 * k287) + (-(k320 * k466) - k478 * k256));
-    rhs[12] = l12
-        * ((-(k450 * k244) - m16 * k494 - k305 * k381 + k495 * k294 - k420 * k271
-            + k496 * k334 + k287 * k497 - m16 * k498 - k251 * k469 - k469 * k263
-            - k397 * k277 - k397 * k240 - k321 * k486 - k397 * k323 - k258 * k450
-            - k255 * k381)
-            + (-(k300 * k477) + k290 * k496 - k397 * k299 + k219 * k497 - k333 * k486
-                - k397 * k272 - k450 * k317 - m17 * k498 + k315 * k497 - k341 * k477
-                - k302 * k452 - k304 * k486 - m14 * k499 - k256 * k477 - k266 * k420
-                - k436 * k338)
-            + (-(k261 * k381) - k452 * k241 - k229 * k381 - m16 * k499 - k297 * k436
-                - k469 * k235 - k269 * k452 + k495 * k298 - k303 * k450 - m14 * k494
-                - m12 * k499 - m14 * k498 - k281 * k436 + k495 * k217 - k232 * k452
-                + k495 * k284)
-            + (-(k270 * k477) - m13 * k499 - k436 * k330 - k268 * k469 - k336 * k450
-                - k420 * k328 - k420 * k223 + k245 * k500 - k267 * k381 - k450 * k293
-                - k397 * k253 - k260 * k486 + k308 * k497 + k501 * k340 - m13 * k494
-                - k306 * k477)
-            + (-(m12 * k498) + k292 * k501 - m12 * k494 - k327 * k381 - m15 * k498
-                - m17 * k499 - k221 * k420 + k496 * k307 + k288 * k495 - k452 * k296
-                - k280 * k469 - k420 * k318 - k264 * k452 - m15 * k499 - m13 * k498
-                - k262 * k477)
-            + (-(m17 * k494) - k486 * k310 - k207 * k486 - k436 * k236 - k320 * k469
-                - k436 * k247 - m15 * k494));
-    rhs[13] = l13
-        * ((-(m13 * k502) - m17 * k503 - k472 * k280 - k406 * k323 + k504 * k245
-            - k429 * k297 - k336 * k446 - k341 * k481 - k306 * k481 - k406 * k277
-            - m14 * k503 - k296 * k460 - k333 * k492 - m14 * k502 - k393 * k261
-            - k207 * k492)
-            + (-(k411 * k271) - k495 * k339 - k429 * k330 - k472 * k320 + k505 * k340
-                - k232 * k460 - m15 * k506 - k460 * k241 - m16 * k506 - k264 * k460
-                - k411 * k223 - m16 * k503 - k256 * k481 - k495 * k252 - k293 * k446
-                - k317 * k446)
-            + (-(m13 * k506) - k472 * k235 - k492 * k310 - k393 * k255 - k321 * k492
-                - k302 * k460 - k495 * k254 - m17 * k502 - k406 * k272 - k411 * k318
-                - m14 * k506 - m13 * k503 - k281 * k429 - k303 * k446 + k507 * k315
-                + k507 * k219)
-            + (-(m15 * k502) - k495 * k283 - k429 * k338 - k495 * k250 - k472 * k263
-                + k505 * k292 - k258 * k446 + k507 * k287 - k304 * k492 - k393 * k229
-                - k472 * k268 - k411 * k266 - k393 * k327 - k300 * k481 - k411 * k328
-                + k307 * k508)
-            + (-(k262 * k481) - m16 * k502 - m17 * k506 + k334 * k508 + k507 * k308
-                + k290 * k508 - k406 * k299 - k393 * k267 - m15 * k503 - k429 * k247
-                - k406 * k253));
-    rhs[14] = l14
-        * ((-(k250 * k497) - k288 * k507 - k318 * k413 - m15 * k509 - k262 * k484
-            - m16 * k509 - k470 * k280 - k408 * k323 - k485 * k333 - k327 * k392
-            - m14 * k510 - k457 * k241 - m16 * k511 - k283 * k497 - k470 * k235
-            - k427 * k247)
-            + (-(k255 * k392) + k307 * k512 - k413 * k271 - k507 * k298 - k485 * k304
-                - m14 * k509 - k302 * k457 - m14 * k511 + k513 * k292 - k317 * k439
-                - k427 * k281 - m17 * k510 - k408 * k299 - k229 * k392 - k470 * k268
-                - k427 * k338)
-            + (-(m16 * k510) - k408 * k272 - k341 * k484 + k513 * k340 - k223 * k413
-                - k336 * k439 - k427 * k297 - k470 * k320 - k507 * k294 - m15 * k510
-                + k245 * k514 - k306 * k484 - k267 * k392 - k293 * k439 + k290 * k512
-                - k266 * k413)
-            + (-(m17 * k509) - k300 * k484 - k252 * k497 - k485 * k321 - m15 * k511
-                - k258 * k439 - k264 * k457 - k485 * k207 - k507 * k217 + k334 * k512
-                - k254 * k497 - k457 * k296 - m17 * k511 - k408 * k277));
-    rhs[15] = l15
-        * ((-(k412 * k271) - m15 * k515 + k516 * k340 - k440 * k258 - k461 * k241
-            - k300 * k475 - k336 * k440 - k308 * k512 + k517 * k245 - m17 * k515
-            - m15 * k518 - k321 * k488 - k431 * k338 - k407 * k299 - k280 * k474
-            - k475 * k262)
-            + (-(k296 * k461) - k268 * k474 - m16 * k518 - k333 * k488 - k264 * k461
-                - k281 * k431 - m17 * k518 - k496 * k283 - k304 * k488 - m15 * k519
-                - k440 * k317 - k508 * k217 - k267 * k391 - k219 * k512 - k306 * k475
-                - k320 * k474)
-            + (-(k287 * k512) - k407 * k323 - k412 * k318 - k250 * k496 - k496 * k252
-                - m16 * k519 - m16 * k515 - k407 * k277 - k327 * k391 - k229 * k391
-                - k431 * k247 - m17 * k519 - k294 * k508 - k298 * k508 - k412 * k223
-                + k292 * k516));
-    rhs[16] = l16
-        * ((-(k483 * k262) - k258 * k451 - k513 * k219 - k404 * k323 - k490 * k333
-            - k320 * k473 - k283 * k501 - k247 * k438 - m17 * k520 - k307 * k516
-            - k490 * k304 - m16 * k521 - k505 * k298 - k300 * k483 - m17 * k521
-            - k318 * k423)
-            + (-(k334 * k516) + k522 * k245 - k267 * k377 - k404 * k277 - k268 * k473
-                - m16 * k523 - k271 * k423 - m17 * k523 - k229 * k377 - k296 * k463
-                - k294 * k505 - m16 * k520 - k513 * k308 - k451 * k317 - k264 * k463
-                - k252 * k501) + (-(k281 * k438)));
-    rhs[17] = -(k64
-        * ((k234 * k464 + k204 * k379 + k517 * k289 + k212 * k462 + k220 * k424
-            + k249 * k500 + k218 * k514 + k364 * k214 + k208 * k437 + k206 * k493
-            + k409 * k225 + k504 * k216 + k230 * k358 + k522 * k291 + g * k66
-            + k210 * k447) + (k237 * k482)));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k24;
+    t_matrix[0][6] = k28;
+    t_matrix[0][7] = k32;
+    t_matrix[0][8] = k36;
+    t_matrix[0][9] = k40;
+    t_matrix[0][10] = k44;
+    t_matrix[0][11] = k48;
+    t_matrix[0][12] = k52;
+    t_matrix[0][13] = k56;
+    t_matrix[0][14] = k60;
+    t_matrix[0][15] = k64;
+    t_matrix[0][16] = k68;
+    t_matrix[0][17] = k72;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k73;
+    t_matrix[1][3] = k74;
+    t_matrix[1][4] = k75;
+    t_matrix[1][5] = k76;
+    t_matrix[1][6] = k77;
+    t_matrix[1][7] = k78;
+    t_matrix[1][8] = k79;
+    t_matrix[1][9] = k80;
+    t_matrix[1][10] = k81;
+    t_matrix[1][11] = k82;
+    t_matrix[1][12] = k83;
+    t_matrix[1][13] = k84;
+    t_matrix[1][14] = k85;
+    t_matrix[1][15] = k86;
+    t_matrix[1][16] = k87;
+    t_matrix[1][17] = k88;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k73;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k89;
+    t_matrix[2][4] = k90;
+    t_matrix[2][5] = k91;
+    t_matrix[2][6] = k92;
+    t_matrix[2][7] = k93;
+    t_matrix[2][8] = k94;
+    t_matrix[2][9] = k95;
+    t_matrix[2][10] = k96;
+    t_matrix[2][11] = k97;
+    t_matrix[2][12] = k98;
+    t_matrix[2][13] = k99;
+    t_matrix[2][14] = k100;
+    t_matrix[2][15] = k101;
+    t_matrix[2][16] = k102;
+    t_matrix[2][17] = k103;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k74;
+    t_matrix[3][2] = k89;
+    t_matrix[3][3] = l3 * k13;
+    t_matrix[3][4] = k104;
+    t_matrix[3][5] = k105;
+    t_matrix[3][6] = k106;
+    t_matrix[3][7] = k107;
+    t_matrix[3][8] = k108;
+    t_matrix[3][9] = k109;
+    t_matrix[3][10] = k110;
+    t_matrix[3][11] = k111;
+    t_matrix[3][12] = k112;
+    t_matrix[3][13] = k113;
+    t_matrix[3][14] = k114;
+    t_matrix[3][15] = k115;
+    t_matrix[3][16] = k116;
+    t_matrix[3][17] = k117;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k75;
+    t_matrix[4][2] = k90;
+    t_matrix[4][3] = k104;
+    t_matrix[4][4] = l4 * k18;
+    t_matrix[4][5] = k118;
+    t_matrix[4][6] = k119;
+    t_matrix[4][7] = k120;
+    t_matrix[4][8] = k121;
+    t_matrix[4][9] = k122;
+    t_matrix[4][10] = k123;
+    t_matrix[4][11] = k124;
+    t_matrix[4][12] = k125;
+    t_matrix[4][13] = k126;
+    t_matrix[4][14] = k127;
+    t_matrix[4][15] = k128;
+    t_matrix[4][16] = k129;
+    t_matrix[4][17] = k130;
+    t_matrix[5][0] = k24;
+    t_matrix[5][1] = k76;
+    t_matrix[5][2] = k91;
+    t_matrix[5][3] = k105;
+    t_matrix[5][4] = k118;
+    t_matrix[5][5] = l5 * k23;
+    t_matrix[5][6] = k131;
+    t_matrix[5][7] = k132;
+    t_matrix[5][8] = k133;
+    t_matrix[5][9] = k134;
+    t_matrix[5][10] = k135;
+    t_matrix[5][11] = k136;
+    t_matrix[5][12] = k137;
+    t_matrix[5][13] = k138;
+    t_matrix[5][14] = k139;
+    t_matrix[5][15] = k140;
+    t_matrix[5][16] = k141;
+    t_matrix[5][17] = k142;
+    t_matrix[6][0] = k28;
+    t_matrix[6][1] = k77;
+    t_matrix[6][2] = k92;
+    t_matrix[6][3] = k106;
+    t_matrix[6][4] = k119;
+    t_matrix[6][5] = k131;
+    t_matrix[6][6] = l6 * k27;
+    t_matrix[6][7] = k143;
+    t_matrix[6][8] = k144;
+    t_matrix[6][9] = k145;
+    t_matrix[6][10] = k146;
+    t_matrix[6][11] = k147;
+    t_matrix[6][12] = k148;
+    t_matrix[6][13] = k149;
+    t_matrix[6][14] = k150;
+    t_matrix[6][15] = k151;
+    t_matrix[6][16] = k152;
+    t_matrix[6][17] = k153;
+    t_matrix[7][0] = k32;
+    t_matrix[7][1] = k78;
+    t_matrix[7][2] = k93;
+    t_matrix[7][3] = k107;
+    t_matrix[7][4] = k120;
+    t_matrix[7][5] = k132;
+    t_matrix[7][6] = k143;
+    t_matrix[7][7] = l7 * k29;
+    t_matrix[7][8] = k154;
+    t_matrix[7][9] = k155;
+    t_matrix[7][10] = k156;
+    t_matrix[7][11] = k157;
+    t_matrix[7][12] = k158;
+    t_matrix[7][13] = k159;
+    t_matrix[7][14] = k160;
+    t_matrix[7][15] = k161;
+    t_matrix[7][16] = k162;
+    t_matrix[7][17] = k163;
+    t_matrix[8][0] = k36;
+    t_matrix[8][1] = k79;
+    t_matrix[8][2] = k94;
+    t_matrix[8][3] = k108;
+    t_matrix[8][4] = k121;
+    t_matrix[8][5] = k133;
+    t_matrix[8][6] = k144;
+    t_matrix[8][7] = k154;
+    t_matrix[8][8] = l8 * k33;
+    t_matrix[8][9] = k164;
+    t_matrix[8][10] = k165;
+    t_matrix[8][11] = k166;
+    t_matrix[8][12] = k167;
+    t_matrix[8][13] = k168;
+    t_matrix[8][14] = k169;
+    t_matrix[8][15] = k170;
+    t_matrix[8][16] = k171;
+    t_matrix[8][17] = k172;
+    t_matrix[9][0] = k40;
+    t_matrix[9][1] = k80;
+    t_matrix[9][2] = k95;
+    t_matrix[9][3] = k109;
+    t_matrix[9][4] = k122;
+    t_matrix[9][5] = k134;
+    t_matrix[9][6] = k145;
+    t_matrix[9][7] = k155;
+    t_matrix[9][8] = k164;
+    t_matrix[9][9] = l9 * k37;
+    t_matrix[9][10] = k173;
+    t_matrix[9][11] = k174;
+    t_matrix[9][12] = k175;
+    t_matrix[9][13] = k176;
+    t_matrix[9][14] = k177;
+    t_matrix[9][15] = k178;
+    t_matrix[9][16] = k179;
+    t_matrix[9][17] = k180;
+    t_matrix[10][0] = k44;
+    t_matrix[10][1] = k81;
+    t_matrix[10][2] = k96;
+    t_matrix[10][3] = k110;
+    t_matrix[10][4] = k123;
+    t_matrix[10][5] = k135;
+    t_matrix[10][6] = k146;
+    t_matrix[10][7] = k156;
+    t_matrix[10][8] = k165;
+    t_matrix[10][9] = k173;
+    t_matrix[10][10] = l10 * k43;
+    t_matrix[10][11] = k181;
+    t_matrix[10][12] = k182;
+    t_matrix[10][13] = k183;
+    t_matrix[10][14] = k184;
+    t_matrix[10][15] = k185;
+    t_matrix[10][16] = k186;
+    t_matrix[10][17] = k187;
+    t_matrix[11][0] = k48;
+    t_matrix[11][1] = k82;
+    t_matrix[11][2] = k97;
+    t_matrix[11][3] = k111;
+    t_matrix[11][4] = k124;
+    t_matrix[11][5] = k136;
+    t_matrix[11][6] = k147;
+    t_matrix[11][7] = k157;
+    t_matrix[11][8] = k166;
+    t_matrix[11][9] = k174;
+    t_matrix[11][10] = k181;
+    t_matrix[11][11] = l11 * k47;
+    t_matrix[11][12] = k188;
+    t_matrix[11][13] = k189;
+    t_matrix[11][14] = k190;
+    t_matrix[11][15] = k191;
+    t_matrix[11][16] = k192;
+    t_matrix[11][17] = k193;
+    t_matrix[12][0] = k52;
+    t_matrix[12][1] = k83;
+    t_matrix[12][2] = k98;
+    t_matrix[12][3] = k112;
+    t_matrix[12][4] = k125;
+    t_matrix[12][5] = k137;
+    t_matrix[12][6] = k148;
+    t_matrix[12][7] = k158;
+    t_matrix[12][8] = k167;
+    t_matrix[12][9] = k175;
+    t_matrix[12][10] = k182;
+    t_matrix[12][11] = k188;
+    t_matrix[12][12] = l12 * k49;
+    t_matrix[12][13] = k194;
+    t_matrix[12][14] = k195;
+    t_matrix[12][15] = k196;
+    t_matrix[12][16] = k197;
+    t_matrix[12][17] = k198;
+    t_matrix[13][0] = k56;
+    t_matrix[13][1] = k84;
+    t_matrix[13][2] = k99;
+    t_matrix[13][3] = k113;
+    t_matrix[13][4] = k126;
+    t_matrix[13][5] = k138;
+    t_matrix[13][6] = k149;
+    t_matrix[13][7] = k159;
+    t_matrix[13][8] = k168;
+    t_matrix[13][9] = k176;
+    t_matrix[13][10] = k183;
+    t_matrix[13][11] = k189;
+    t_matrix[13][12] = k194;
+    t_matrix[13][13] = l13 * k55;
+    t_matrix[13][14] = k199;
+    t_matrix[13][15] = k200;
+    t_matrix[13][16] = k201;
+    t_matrix[13][17] = k202;
+    t_matrix[14][0] = k60;
+    t_matrix[14][1] = k85;
+    t_matrix[14][2] = k100;
+    t_matrix[14][3] = k114;
+    t_matrix[14][4] = k127;
+    t_matrix[14][5] = k139;
+    t_matrix[14][6] = k150;
+    t_matrix[14][7] = k160;
+    t_matrix[14][8] = k169;
+    t_matrix[14][9] = k177;
+    t_matrix[14][10] = k184;
+    t_matrix[14][11] = k190;
+    t_matrix[14][12] = k195;
+    t_matrix[14][13] = k199;
+    t_matrix[14][14] = l14 * k57;
+    t_matrix[14][15] = k203;
+    t_matrix[14][16] = k204;
+    t_matrix[14][17] = k205;
+    t_matrix[15][0] = k64;
+    t_matrix[15][1] = k86;
+    t_matrix[15][2] = k101;
+    t_matrix[15][3] = k115;
+    t_matrix[15][4] = k128;
+    t_matrix[15][5] = k140;
+    t_matrix[15][6] = k151;
+    t_matrix[15][7] = k161;
+    t_matrix[15][8] = k170;
+    t_matrix[15][9] = k178;
+    t_matrix[15][10] = k185;
+    t_matrix[15][11] = k191;
+    t_matrix[15][12] = k196;
+    t_matrix[15][13] = k200;
+    t_matrix[15][14] = k203;
+    t_matrix[15][15] = l15 * k63;
+    t_matrix[15][16] = k206;
+    t_matrix[15][17] = k207;
+    t_matrix[16][0] = k68;
+    t_matrix[16][1] = k87;
+    t_matrix[16][2] = k102;
+    t_matrix[16][3] = k116;
+    t_matrix[16][4] = k129;
+    t_matrix[16][5] = k141;
+    t_matrix[16][6] = k152;
+    t_matrix[16][7] = k162;
+    t_matrix[16][8] = k171;
+    t_matrix[16][9] = k179;
+    t_matrix[16][10] = k186;
+    t_matrix[16][11] = k192;
+    t_matrix[16][12] = k197;
+    t_matrix[16][13] = k201;
+    t_matrix[16][14] = k204;
+    t_matrix[16][15] = k206;
+    t_matrix[16][16] = l16 * k65;
+    t_matrix[16][17] = k208;
+    t_matrix[17][0] = k72;
+    t_matrix[17][1] = k88;
+    t_matrix[17][2] = k103;
+    t_matrix[17][3] = k117;
+    t_matrix[17][4] = k130;
+    t_matrix[17][5] = k142;
+    t_matrix[17][6] = k153;
+    t_matrix[17][7] = k163;
+    t_matrix[17][8] = k172;
+    t_matrix[17][9] = k180;
+    t_matrix[17][10] = k187;
+    t_matrix[17][11] = k193;
+    t_matrix[17][12] = k198;
+    t_matrix[17][13] = k202;
+    t_matrix[17][14] = k205;
+    t_matrix[17][15] = k207;
+    t_matrix[17][16] = k208;
+    t_matrix[17][17] = l17 * k69;
+    rhs[0] = (F + k31 * k210 + k212 * k59 + k214 * k62 + k71 * k215 + k216 * k1 * k2
+        + k218 * k46 + k220 * k51 + k222 * k21 + k11 * k224 + k8 * k226 + k35 * k228
+        + k230 * k42 + k54 * k232 + k39 * k234 + k67 * k236) + (k26 * k238 + k240 * k16);
+    rhs[1] = (l1 * k241 * k234 + l1 * k220 * k242 + l1 * k243 * k228 + l1 * k224 * k244
+        + l1 * k218 * k245 + l1 * k246 * k240 + l1 * k247 * k236 + l1 * k248 * k214
+        + l1 * k249 * k210 + l1 * k222 * k250 + l1 * k251 * k232 + l1 * k252 * k230
+        + l1 * k253 * k238 + l1 * k226 * k254 + l1 * k215 * k255 - g * k3 * k1)
+        + (l1 * k256 * k212);
+    rhs[2] = (l2 * k218 * k257 - k6 * k216 * k254 + l2 * k258 * k228 + l2 * k259 * k238
+        + l2 * k232 * k260 + l2 * k220 * k261 + l2 * k234 * k262 + l2 * k263 * k214
+        + l2 * k264 * k230 + l2 * k222 * k265 + l2 * k212 * k266 + l2 * k240 * k267
+        + l2 * k210 * k268 + l2 * k224 * k269 + l2 * k270 * k236 + l2 * k271 * k215)
+        + (-(g * k6 * k8));
+    rhs[3] = (-(k13 * k216 * k244) + l3 * k272 * k236 - g * k11 * k13 + l3 * k273 * k238
+        + l3 * k212 * k274 + l3 * k275 * k210 + l3 * k276 * k232 + l3 * k218 * k277
+        - k13 * k225 * k269 + l3 * k278 * k228 + l3 * k240 * k279 + l3 * k215 * k280
+        + l3 * k281 * k234 + l3 * k222 * k282 + l3 * k214 * k283 + l3 * k220 * k284)
+        + (l3 * k285 * k230);
+    rhs[4] = (l4 * k286 * k220 + l4 * k287 * k236 - k246 * k216 * k18 - g * k16 * k18
+        + l4 * k288 * k228 + l4 * k289 * k230 + l4 * k222 * k290 + l4 * k291 * k215
+        + l4 * k292 * k212 - k267 * k225 * k18 + l4 * k293 * k218 + l4 * k294 * k232
+        + l4 * k234 * k295 + l4 * k296 * k214 + l4 * k210 * k297 + l4 * k298 * k238)
+        + (-(k223 * k279 * k18));
+    rhs[5] = (l5 * k299 * k228 - k23 * k225 * k265 + l5 * k300 * k234 + l5 * k301 * k238
+        + l5 * k215 * k302 + l5 * k303 * k230 - k223 * k282 * k23 + l5 * k236 * k304
+        + l5 * k212 * k305 + l5 * k218 * k306 + l5 * k220 * k307 - k239 * k290 * k23
+        - g * k21 * k23 - k250 * k216 * k23 + l5 * k210 * k308 + l5 * k309 * k214)
+        + (l5 * k310 * k232);
+    rhs[6] = (-(k253 * k27 * k216) + l6 * k218 * k311 + l6 * k236 * k312
+        + l6 * k212 * k313 + l6 * k234 * k314 + l6 * k220 * k315 + l6 * k316 * k232
+        - k221 * k301 * k27 + l6 * k317 * k210 - g * k26 * k27 + l6 * k228 * k318
+        - k239 * k298 * k27 + l6 * k214 * k319 - k259 * k27 * k225 - k273 * k223 * k27
+        + l6 * k320 * k230) + (l6 * k321 * k215);
+    rhs[7] = (l7 * k322 * k228 - k317 * k29 * k323 - g * k29 * k31 + l7 * k324 * k214
+        + l7 * k232 * k325 + l7 * k326 * k236 + l7 * k327 * k218 + l7 * k212 * k328
+        - k221 * k29 * k308 + l7 * k220 * k329 - k275 * k223 * k29 + l7 * k330 * k215
+        + l7 * k234 * k331 - k29 * k268 * k225 + l7 * k332 * k230 - k29 * k249 * k216)
+        + (-(k29 * k239 * k297));
+    rhs[8] = (l8 * k333 * k230 - k223 * k33 * k278 - k323 * k33 * k318
+        - k258 * k33 * k225 - k33 * k243 * k216 + l8 * k334 * k236 + l8 * k234 * k335
+        - g * k35 * k33 + l8 * k232 * k336 - k221 * k299 * k33 + l8 * k214 * k337
+        + l8 * k218 * k338 - k239 * k33 * k288 + l8 * k220 * k339 + l8 * k340 * k215
+        + l8 * k212 * k341) + (-(k322 * k342 * k33));
+    rhs[9] = (-(k221 * k300 * k37) - k342 * k331 * k37 - k223 * k281 * k37
+        - g * k39 * k37 + l9 * k236 * k343 + l9 * k215 * k344 - k37 * k225 * k262
+        + l9 * k214 * k345 - k346 * k37 * k335 + l9 * k347 * k230 - k239 * k295 * k37
+        - k241 * k37 * k216 + l9 * k348 * k232 + l9 * k218 * k349 - k323 * k37 * k314
+        + l9 * k212 * k350) + (l9 * k220 * k351);
+    rhs[10] = (-(k285 * k223 * k43) + l10 * k214 * k352 - k342 * k43 * k332
+        + l10 * k353 * k236 + l10 * k354 * k215 + l10 * k355 * k218 - k320 * k323 * k43
+        - g * k43 * k42 - k239 * k43 * k289 - k252 * k43 * k216 - k264 * k43 * k225
+        + l10 * k212 * k356 - k221 * k303 * k43 + l10 * k232 * k357 - k43 * k347 * k358
+        + l10 * k220 * k359) + (-(k346 * k333 * k43));
+    rhs[11] = (l11 * k360 * k236 + l11 * k361 * k212 - k47 * k257 * k225
+        - k355 * k47 * k362 + l11 * k215 * k363 + l11 * k214 * k364 - k223 * k277 * k47
+        - k346 * k338 * k47 - k311 * k323 * k47 - k245 * k47 * k216 - k293 * k239 * k47
+        - k221 * k306 * k47 - g * k47 * k46 - k349 * k47 * k358 + l11 * k365 * k232
+        - k327 * k342 * k47) + (l11 * k220 * k366);
+    rhs[12] = (-(k49 * k346 * k339) + l12 * k367 * k232 - k49 * k261 * k225
+        - k49 * k366 * k368 - k49 * k323 * k315 + l12 * k369 * k214 - g * k49 * k51
+        - k49 * k286 * k239 - k221 * k49 * k307 - k49 * k216 * k242 - k49 * k342 * k329
+        + l12 * k212 * k370 + l12 * k236 * k371 - k49 * k359 * k362 - k49 * k358 * k351
+        + l12 * k215 * k372) + (-(k49 * k223 * k284));
+    rhs[13] = (-(g * k54 * k55) - k367 * k373 * k55 - k310 * k221 * k55
+        - k316 * k323 * k55 - k55 * k260 * k225 + l13 * k374 * k236 - k55 * k357 * k362
+        - k239 * k294 * k55 + l13 * k375 * k215 - k346 * k55 * k336 - k348 * k358 * k55
+        - k365 * k55 * k368 - k276 * k223 * k55 - k342 * k55 * k325 + l13 * k214 * k376
+        - k251 * k216 * k55) + (l13 * k212 * k377);
+    rhs[14] = (-(k292 * k239 * k57) - g * k59 * k57 - k266 * k57 * k225
+        - k373 * k57 * k370 + l14 * k215 * k378 - k346 * k341 * k57 - k221 * k57 * k305
+        - k342 * k57 * k328 - k350 * k57 * k358 - k223 * k57 * k274 + l14 * k214 * k379
+        - k361 * k57 * k368 - k313 * k323 * k57 - k256 * k57 * k216 - k57 * k356 * k362
+        - k377 * k380 * k57) + (l14 * k381 * k236);
+    rhs[15] = (-(k380 * k63 * k376) - k369 * k63 * k373 - k323 * k63 * k319
+        - k263 * k63 * k225 - k221 * k309 * k63 - k296 * k239 * k63 - k223 * k283 * k63
+        - g * k63 * k62 + l15 * k382 * k215 - k324 * k342 * k63 - k248 * k63 * k216
+        - k63 * k383 * k379 - k352 * k63 * k362 - k346 * k337 * k63 + l15 * k384 * k236
+        - k63 * k358 * k345) + (-(k364 * k63 * k368));
+    rhs[16] = (k215 * k385 - k65 * k223 * k272 - k65 * k381 * k383 - k65 * k342 * k326
+        - k65 * k373 * k371 - k65 * k247 * k216 - g * k65 * k67 - k65 * k239 * k287
+        - k65 * k346 * k334 - k65 * k384 * k386 - k65 * k270 * k225 - k65 * k358 * k343
+        - k65 * k353 * k362 - k221 * k65 * k304 - k65 * k360 * k368 - k65 * k380 * k374)
+        + (-(k65 * k323 * k312));
+    rhs[17] = (-(k69 * k382 * k386) - k69 * k368 * k363 - k69 * k221 * k302
+        - k69 * k378 * k383 - k69 * k223 * k280 - g * k69 * k71 - k69 * k354 * k362
+        - k69 * k375 * k380 - k69 * k291 * k239 - k69 * k358 * k344 - k69 * k323 * k321
+        - k69 * k346 * k340 - k69 * k235 * k385 - k69 * k330 * k342 - k69 * k373 * k372
+        - k69 * k271 * k225) + (-(k69 * k216 * k255));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1837,7 +1296,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 8278;
+pub const U_DOT_OPS: usize = 5134;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

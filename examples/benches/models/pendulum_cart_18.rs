@@ -2,7 +2,7 @@
 // Model `pendulum_cart_18`: Planar 18-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 4221 adds, 5335 muls, 19 divs, 18 sincos (9593 total)
+//   u_dot (incl. LDL^T solve): 2283 adds, 3532 muls, 19 divs, 18 sincos (5852 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -303,1515 +303,878 @@ pub fn linear_system(
     let l18 = p[36];
     let g = p[37];
     let F = w[0];
-    let k0 = l1
-        * ((m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-            + m15 + m16) + (m17 + m18));
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2
-        * ((m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16 + m17) + (m18));
-    let k7 = -(k4 * k6);
-    let k8 = l3
-        * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-            + m17 + m18);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let (k12, k13) = ::libm::sincos(q4);
-    let k14 = l4
-        * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-            + m18);
-    let k15 = -(k12 * k14);
-    let k16 = l5
-        * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6
+    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16) + (m17 + m18);
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17) + (m18);
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18;
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let (k15, k16) = ::libm::sincos(q4);
+    let k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18;
+    let k18 = l4 * k17;
+    let k19 = -(k15 * k18);
+    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18;
+    let k21 = l5 * k20;
+    let (k22, k23) = ::libm::sincos(q5);
+    let k24 = -(k21 * k22);
+    let (k25, k26) = ::libm::sincos(q6);
+    let k27 = l6
         * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k39 = -(k36 * k38);
-    let k40 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k41, k42) = ::libm::sincos(q11);
-    let k43 = -(k40 * k41);
-    let k44 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(k44 * k45);
-    let k48 = l13 * (m13 + m14 + m15 + m16 + m17 + m18);
-    let (k49, k50) = ::libm::sincos(q13);
-    let k51 = -(k48 * k49);
-    let (k52, k53) = ::libm::sincos(q14);
-    let k54 = l14 * (m14 + m15 + m16 + m17 + m18);
-    let k55 = -(k52 * k54);
-    let (k56, k57) = ::libm::sincos(q15);
-    let k58 = l15 * (m15 + m16 + m17 + m18);
-    let k59 = -(k56 * k58);
-    let k60 = l16 * (m16 + m17 + m18);
-    let (k61, k62) = ::libm::sincos(q16);
-    let k63 = -(k60 * k61);
-    let k64 = l17 * (m17 + m18);
-    let (k65, k66) = ::libm::sincos(q17);
-    let k67 = -(k64 * k65);
-    let k68 = m18 * l18;
-    let (k69, k70) = ::libm::sincos(q18);
-    let k71 = -(k68 * k69);
-    let k72 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k73 = l1 * k8 * (k9 * k1 + k10 * k2);
-    let k74 = l1 * k14 * (k13 * k2 + k1 * k12);
-    let k75 = l1 * k16 * (k18 * k2 + k1 * k17);
-    let k76 = l1 * (k20 * k1 + k21 * k2) * k22;
-    let k77 = l1 * (k24 * k1 + k25 * k2) * k26;
-    let k78 = l1 * k28 * (k1 * k29 + k30 * k2);
-    let k79 = l1 * k32 * (k1 * k33 + k34 * k2);
-    let k80 = l1 * (k2 * k37 + k36 * k1) * k38;
-    let k81 = l1 * k40 * (k41 * k1 + k42 * k2);
-    let k82 = l1 * k44 * (k46 * k2 + k45 * k1);
-    let k83 = l1 * k48 * (k50 * k2 + k49 * k1);
-    let k84 = l1 * k54 * (k53 * k2 + k1 * k52);
-    let k85 = l1 * (k56 * k1 + k57 * k2) * k58;
-    let k86 = l1 * k60 * (k61 * k1 + k62 * k2);
-    let k87 = l1 * (k1 * k65 + k66 * k2) * k64;
-    let k88 = l1 * k68 * (k1 * k69 + k70 * k2);
-    let k89 = l2 * (k10 * k5 + k4 * k9) * k8;
-    let k90 = l2 * (k4 * k12 + k5 * k13) * k14;
-    let k91 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k92 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k93 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k94 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k95 = l2 * (k34 * k5 + k4 * k33) * k32;
-    let k96 = l2 * (k5 * k37 + k4 * k36) * k38;
-    let k97 = l2 * k40 * (k41 * k4 + k5 * k42);
-    let k98 = l2 * k44 * (k4 * k45 + k5 * k46);
-    let k99 = l2 * k48 * (k49 * k4 + k5 * k50);
-    let k100 = l2 * (k4 * k52 + k5 * k53) * k54;
-    let k101 = l2 * k58 * (k5 * k57 + k4 * k56);
-    let k102 = l2 * (k5 * k62 + k4 * k61) * k60;
-    let k103 = l2 * k64 * (k4 * k65 + k5 * k66);
-    let k104 = l2 * k68 * (k5 * k70 + k4 * k69);
-    let k105 = l3 * (k10 * k13 + k9 * k12) * k14;
-    let k106 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k107 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k108 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k109 = l3 * k28 * (k9 * k29 + k10 * k30);
-    let k110 = l3 * k32 * (k9 * k33 + k34 * k10);
-    let k111 = l3 * (k9 * k36 + k10 * k37) * k38;
-    let k112 = l3 * k40 * (k41 * k9 + k10 * k42);
-    let k113 = l3 * k44 * (k9 * k45 + k10 * k46);
-    let k114 = l3 * k48 * (k49 * k9 + k10 * k50);
-    let k115 = l3 * (k9 * k52 + k10 * k53) * k54;
-    let k116 = l3 * (k10 * k57 + k9 * k56) * k58;
-    let k117 = l3 * k60 * (k10 * k62 + k9 * k61);
-    let k118 = l3 * k64 * (k9 * k65 + k10 * k66);
-    let k119 = l3 * k68 * (k9 * k69 + k10 * k70);
-    let k120 = l4 * (k18 * k13 + k12 * k17) * k16;
-    let k121 = l4 * k22 * (k20 * k12 + k21 * k13);
-    let k122 = l4 * (k25 * k13 + k24 * k12) * k26;
-    let k123 = l4 * (k30 * k13 + k12 * k29) * k28;
-    let k124 = l4 * k32 * (k33 * k12 + k34 * k13);
-    let k125 = l4 * k38 * (k36 * k12 + k13 * k37);
-    let k126 = l4 * k40 * (k41 * k12 + k13 * k42);
-    let k127 = l4 * k44 * (k46 * k13 + k45 * k12);
-    let k128 = l4 * k48 * (k49 * k12 + k50 * k13);
-    let k129 = l4 * (k13 * k53 + k12 * k52) * k54;
-    let k130 = l4 * (k56 * k12 + k13 * k57) * k58;
-    let k131 = l4 * k60 * (k62 * k13 + k61 * k12);
-    let k132 = l4 * (k65 * k12 + k66 * k13) * k64;
-    let k133 = l4 * k68 * (k69 * k12 + k13 * k70);
-    let k134 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k135 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k136 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k137 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k138 = l5 * (k18 * k37 + k36 * k17) * k38;
-    let k139 = l5 * k40 * (k41 * k17 + k18 * k42);
-    let k140 = l5 * k44 * (k45 * k17 + k18 * k46);
-    let k141 = l5 * k48 * (k18 * k50 + k49 * k17);
-    let k142 = l5 * (k17 * k52 + k18 * k53) * k54;
-    let k143 = l5 * k58 * (k56 * k17 + k18 * k57);
-    let k144 = l5 * (k61 * k17 + k18 * k62) * k60;
-    let k145 = l5 * (k66 * k18 + k65 * k17) * k64;
-    let k146 = l5 * k68 * (k69 * k17 + k18 * k70);
-    let k147 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k148 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k149 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k150 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k151 = l6 * k40 * (k21 * k42 + k20 * k41);
-    let k152 = l6 * k44 * (k46 * k21 + k20 * k45);
-    let k153 = l6 * (k50 * k21 + k20 * k49) * k48;
-    let k154 = l6 * (k21 * k53 + k20 * k52) * k54;
-    let k155 = l6 * (k20 * k56 + k21 * k57) * k58;
-    let k156 = l6 * (k20 * k61 + k62 * k21) * k60;
-    let k157 = l6 * (k66 * k21 + k20 * k65) * k64;
-    let k158 = l6 * (k20 * k69 + k21 * k70) * k68;
-    let k159 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k160 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k161 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k162 = l7 * k40 * (k41 * k24 + k25 * k42);
-    let k163 = l7 * k44 * (k24 * k45 + k25 * k46);
-    let k164 = l7 * k48 * (k24 * k49 + k25 * k50);
-    let k165 = l7 * (k25 * k53 + k24 * k52) * k54;
-    let k166 = l7 * (k25 * k57 + k24 * k56) * k58;
-    let k167 = l7 * k60 * (k25 * k62 + k24 * k61);
-    let k168 = l7 * (k66 * k25 + k24 * k65) * k64;
-    let k169 = l7 * (k24 * k69 + k25 * k70) * k68;
-    let k170 = l8 * k32 * (k34 * k30 + k33 * k29);
-    let k171 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k172 = l8 * k40 * (k41 * k29 + k30 * k42);
-    let k173 = l8 * (k45 * k29 + k30 * k46) * k44;
-    let k174 = l8 * k48 * (k49 * k29 + k30 * k50);
-    let k175 = l8 * (k30 * k53 + k29 * k52) * k54;
-    let k176 = l8 * (k30 * k57 + k56 * k29) * k58;
-    let k177 = l8 * k60 * (k30 * k62 + k61 * k29);
-    let k178 = l8 * (k30 * k66 + k65 * k29) * k64;
-    let k179 = l8 * k68 * (k69 * k29 + k30 * k70);
-    let k180 = l9 * (k36 * k33 + k34 * k37) * k38;
-    let k181 = l9 * k40 * (k34 * k42 + k41 * k33);
-    let k182 = l9 * k44 * (k45 * k33 + k34 * k46);
-    let k183 = l9 * k48 * (k34 * k50 + k49 * k33);
-    let k184 = l9 * (k34 * k53 + k33 * k52) * k54;
-    let k185 = l9 * (k34 * k57 + k56 * k33) * k58;
-    let k186 = l9 * k60 * (k34 * k62 + k61 * k33);
-    let k187 = l9 * k64 * (k34 * k66 + k65 * k33);
-    let k188 = l9 * k68 * (k34 * k70 + k69 * k33);
-    let k189 = l10 * k40 * (k41 * k36 + k42 * k37);
-    let k190 = l10 * k44 * (k45 * k36 + k46 * k37);
-    let k191 = l10 * k48 * (k50 * k37 + k49 * k36);
-    let k192 = l10 * (k36 * k52 + k53 * k37) * k54;
-    let k193 = l10 * k58 * (k57 * k37 + k56 * k36);
-    let k194 = l10 * k60 * (k61 * k36 + k62 * k37);
-    let k195 = l10 * k64 * (k36 * k65 + k66 * k37);
-    let k196 = l10 * (k70 * k37 + k36 * k69) * k68;
-    let k197 = l11 * k44 * (k46 * k42 + k41 * k45);
-    let k198 = l11 * k48 * (k41 * k49 + k50 * k42);
-    let k199 = l11 * (k53 * k42 + k41 * k52) * k54;
-    let k200 = l11 * (k42 * k57 + k41 * k56) * k58;
-    let k201 = l11 * k60 * (k41 * k61 + k62 * k42);
-    let k202 = l11 * k64 * (k66 * k42 + k41 * k65);
-    let k203 = l11 * k68 * (k41 * k69 + k42 * k70);
-    let k204 = l12 * k48 * (k49 * k45 + k50 * k46);
-    let k205 = l12 * (k45 * k52 + k46 * k53) * k54;
-    let k206 = l12 * (k46 * k57 + k45 * k56) * k58;
-    let k207 = l12 * k60 * (k62 * k46 + k45 * k61);
-    let k208 = l12 * k64 * (k45 * k65 + k66 * k46);
-    let k209 = l12 * k68 * (k46 * k70 + k45 * k69);
-    let k210 = l13 * (k49 * k52 + k50 * k53) * k54;
-    let k211 = l13 * (k49 * k56 + k50 * k57) * k58;
-    let k212 = l13 * k60 * (k50 * k62 + k49 * k61);
-    let k213 = l13 * k64 * (k49 * k65 + k66 * k50);
-    let k214 = l13 * k68 * (k50 * k70 + k49 * k69);
-    let k215 = l14 * (k56 * k52 + k53 * k57) * k58;
-    let k216 = l14 * k60 * (k61 * k52 + k62 * k53);
-    let k217 = l14 * k64 * (k66 * k53 + k65 * k52);
-    let k218 = l14 * k68 * (k53 * k70 + k69 * k52);
-    let k219 = l15 * (k62 * k57 + k56 * k61) * k60;
-    let k220 = l15 * (k66 * k57 + k56 * k65) * k64;
-    let k221 = l15 * k68 * (k70 * k57 + k56 * k69);
-    let k222 = l16 * k64 * (k66 * k62 + k61 * k65);
-    let k223 = l16 * k68 * (k62 * k70 + k61 * k69);
-    let k224 = l17 * k68 * (k66 * k70 + k69 * k65);
-    let k225 = l17 * u17 * u17;
-    let k226 = m18 * k225;
-    let k227 = l3 * u3 * u3;
-    let k228 = m9 * k227;
-    let k229 = u11 * l11 * u11;
-    let k230 = m14 * k229;
-    let k231 = l6 * u6 * u6;
-    let k232 = m7 * k231;
-    let k233 = u7 * l7 * u7;
-    let k234 = m7 * k233;
-    let k235 = l8 * u8 * u8;
-    let k236 = m8 * k235;
-    let k237 = u2 * l2 * u2;
-    let k238 = k5 * k237;
-    let k239 = u13 * l13 * u13;
-    let k240 = m15 * k239;
-    let k241 = u14 * l14 * u14;
-    let k242 = m17 * k241;
-    let k243 = l5 * u5 * u5;
-    let k244 = m12 * k243;
-    let k245 = m5 * k243;
-    let k246 = m15 * k243;
-    let k247 = m8 * k227;
-    let k248 = l4 * u4 * u4;
-    let k249 = m4 * k248;
-    let k250 = m9 * k233;
-    let k251 = m9 * k231;
-    let k252 = m17 * k227;
-    let k253 = l1 * u1 * u1;
-    let k254 = k253 * k2;
-    let k255 = m13 * k235;
-    let k256 = m6 * k248;
-    let k257 = l9 * u9 * u9;
-    let k258 = m14 * k257;
-    let k259 = m12 * k231;
-    let k260 = u10 * l10 * u10;
-    let k261 = m11 * k260;
-    let k262 = m7 * k248;
-    let k263 = m12 * k248;
-    let k264 = m15 * k235;
-    let k265 = m10 * k235;
-    let k266 = m5 * k227;
-    let k267 = m18 * k257;
-    let k268 = m12 * k233;
-    let k269 = l15 * u15 * u15;
-    let k270 = m18 * k269;
-    let k271 = m11 * k227;
-    let k272 = m17 * k231;
-    let k273 = m10 * k231;
-    let k274 = u12 * l12 * u12;
-    let k275 = m15 * k274;
-    let k276 = m12 * k257;
-    let k277 = m17 * k274;
-    let k278 = m13 * k248;
-    let k279 = m14 * k274;
-    let k280 = m14 * k227;
-    let k281 = m13 * k260;
-    let k282 = m10 * k260;
-    let k283 = m17 * k233;
-    let k284 = m3 * k227;
-    let k285 = m18 * k241;
-    let k286 = m12 * k229;
-    let k287 = m13 * k227;
-    let k288 = m17 * k260;
-    let k289 = m13 * k257;
-    let k290 = m16 * k235;
-    let k291 = m11 * k257;
-    let k292 = m14 * k243;
-    let k293 = m16 * k227;
-    let k294 = m17 * k257;
-    let k295 = m12 * k235;
-    let k296 = m12 * k260;
-    let k297 = m18 * k260;
-    let k298 = m16 * k243;
-    let k299 = m14 * k248;
-    let k300 = m11 * k233;
-    let k301 = m10 * k233;
-    let k302 = m18 * k248;
-    let k303 = m11 * k235;
-    let k304 = m6 * k231;
-    let k305 = m17 * k248;
-    let k306 = m8 * k243;
-    let k307 = m18 * k274;
-    let k308 = m10 * k227;
-    let k309 = m15 * k257;
-    let k310 = m16 * k231;
-    let k311 = m9 * k248;
-    let k312 = m16 * k274;
-    let k313 = m13 * k239;
-    let k314 = m8 * k231;
-    let k315 = m11 * k243;
-    let k316 = m15 * k241;
-    let k317 = m18 * k235;
-    let k318 = m14 * k239;
-    let k319 = m15 * k269;
-    let k320 = u16 * l16 * u16;
-    let k321 = m17 * k320;
-    let k322 = m14 * k233;
-    let k323 = m16 * k239;
-    let k324 = m10 * k243;
-    let k325 = m17 * k235;
-    let k326 = m14 * k231;
-    let k327 = m17 * k239;
-    let k328 = m15 * k248;
-    let k329 = m16 * k260;
-    let k330 = m9 * k243;
-    let k331 = m14 * k235;
-    let k332 = m13 * k233;
-    let k333 = m18 * k239;
-    let k334 = k68 * u18 * u18;
-    let k335 = m16 * k229;
-    let k336 = m12 * k227;
-    let k337 = m15 * k260;
-    let k338 = m17 * k269;
-    let k339 = m16 * k241;
-    let k340 = m9 * k257;
-    let k341 = m13 * k229;
-    let k342 = m11 * k248;
-    let k343 = m8 * k248;
-    let k344 = m7 * k227;
-    let k345 = m4 * k227;
-    let k346 = m14 * k241;
-    let k347 = m18 * k320;
-    let k348 = m6 * k227;
-    let k349 = m16 * k233;
-    let k350 = m17 * k243;
-    let k351 = m10 * k248;
-    let k352 = m16 * k257;
-    let k353 = m15 * k229;
-    let k354 = m18 * k233;
-    let k355 = m11 * k229;
-    let k356 = m16 * k248;
-    let k357 = m8 * k233;
-    let k358 = m10 * k257;
-    let k359 = m17 * k225;
-    let k360 = m18 * k231;
-    let k361 = m18 * k227;
-    let k362 = m7 * k243;
-    let k363 = m18 * k243;
-    let k364 = m15 * k227;
-    let k365 = m13 * k243;
-    let k366 = m18 * k229;
-    let k367 = m6 * k243;
-    let k368 = m13 * k231;
-    let k369 = m11 * k231;
-    let k370 = m12 * k274;
-    let k371 = m17 * k229;
-    let k372 = m16 * k269;
-    let k373 = m5 * k248;
-    let k374 = m15 * k233;
-    let k375 = m9 * k235;
-    let k376 = m15 * k231;
-    let k377 = m13 * k274;
-    let k378 = m16 * k320;
-    let k379 = m14 * k260;
-    let k380 = k49 * k2 - k50 * k1;
-    let k381 = -(k62 * k1) + k61 * k2;
-    let k382 = -(k10 * k1) + k9 * k2;
-    let k383 = g * k2;
-    let k384 = k33 * k2 - k34 * k1;
-    let k385 = -(k25 * k1) + k24 * k2;
-    let k386 = -(k21 * k1) + k20 * k2;
-    let k387 = k12 * k2 - k13 * k1;
-    let k388 = k45 * k2 - k46 * k1;
-    let k389 = -(k30 * k1) + k29 * k2;
-    let k390 = k2 * k52 - k53 * k1;
-    let k391 = k4 * k2 - k5 * k1;
-    let k392 = k391 * k237;
-    let k393 = -(k1 * k57) + k56 * k2;
-    let k394 = -(k1 * k42) + k41 * k2;
-    let k395 = -(k18 * k1) + k17 * k2;
-    let k396 = k36 * k2 - k1 * k37;
-    let k397 = k65 * k2 - k66 * k1;
-    let k398 = -(k1 * k70) + k69 * k2;
-    let k399 = k5 * k56 - k4 * k57;
-    let k400 = k253 * k391;
-    let k401 = -(k10 * k4) + k5 * k9;
-    let k402 = -(k4 * k46) + k5 * k45;
-    let k403 = k5 * k69 - k4 * k70;
-    let k404 = -(k4 * k42) + k5 * k41;
-    let k405 = k5 * k33 - k34 * k4;
-    let k406 = -(k30 * k4) + k5 * k29;
-    let k407 = g * k5;
-    let k408 = k5 * k12 - k4 * k13;
-    let k409 = k5 * k52 - k4 * k53;
-    let k410 = k5 * k24 - k25 * k4;
-    let k411 = -(k4 * k21) + k5 * k20;
-    let k412 = -(k4 * k18) + k5 * k17;
-    let k413 = -(k4 * k50) + k5 * k49;
-    let k414 = -(k4 * k37) + k5 * k36;
-    let k415 = k5 * k61 - k4 * k62;
-    let k416 = -(k66 * k4) + k5 * k65;
-    let k417 = -(k62 * k9) + k10 * k61;
-    let k418 = k10 * k12 - k9 * k13;
-    let k419 = k10 * k24 - k25 * k9;
-    let k420 = k10 * k17 - k18 * k9;
-    let k421 = -(k9 * k46) + k10 * k45;
-    let k422 = k237 * k401;
-    let k423 = g * k10;
-    let k424 = k10 * k41 - k9 * k42;
-    let k425 = k253 * k382;
-    let k426 = k10 * k29 - k30 * k9;
-    let k427 = -(k50 * k9) + k10 * k49;
-    let k428 = k10 * k20 - k9 * k21;
-    let k429 = -(k9 * k57) + k10 * k56;
-    let k430 = k10 * k33 - k34 * k9;
-    let k431 = -(k9 * k37) + k10 * k36;
-    let k432 = k10 * k52 - k9 * k53;
-    let k433 = k10 * k65 - k66 * k9;
-    let k434 = k10 * k69 - k9 * k70;
-    let k435 = -(k25 * k12) + k24 * k13;
-    let k436 = g * k13;
-    let k437 = k20 * k13 - k21 * k12;
-    let k438 = k13 * k29 - k30 * k12;
-    let k439 = -(k46 * k12) + k45 * k13;
-    let k440 = k408 * k237;
-    let k441 = -(k12 * k42) + k41 * k13;
-    let k442 = -(k18 * k12) + k13 * k17;
-    let k443 = k387 * k253;
-    let k444 = k13 * k33 - k34 * k12;
-    let k445 = -(k12 * k37) + k13 * k36;
-    let k446 = k56 * k13 - k12 * k57;
-    let k447 = k61 * k13 - k62 * k12;
-    let k448 = k49 * k13 - k50 * k12;
-    let k449 = k13 * k52 - k53 * k12;
-    let k450 = -(k66 * k12) + k13 * k65;
-    let k451 = -(k12 * k70) + k13 * k69;
-    let k452 = g * k18;
-    let k453 = -(k50 * k17) + k49 * k18;
-    let k454 = k18 * k65 - k66 * k17;
-    let k455 = k18 * k56 - k57 * k17;
-    let k456 = -(k53 * k17) + k18 * k52;
-    let k457 = k237 * k412;
-    let k458 = -(k42 * k17) + k41 * k18;
-    let k459 = k18 * k36 - k17 * k37;
-    let k460 = -(k21 * k17) + k20 * k18;
-    let k461 = k395 * k253;
-    let k462 = -(k30 * k17) + k18 * k29;
-    let k463 = k18 * k45 - k46 * k17;
-    let k464 = -(k25 * k17) + k24 * k18;
-    let k465 = k18 * k33 - k34 * k17;
-    let k466 = k18 * k61 - k62 * k17;
-    let k467 = k18 * k69 - k70 * k17;
-    let k468 = k386 * k253;
-    let k469 = -(k20 * k42) + k41 * k21;
-    let k470 = k21 * k69 - k20 * k70;
-    let k471 = k21 * k52 - k20 * k53;
-    let k472 = -(k34 * k20) + k21 * k33;
-    let k473 = -(k20 * k50) + k49 * k21;
-    let k474 = -(k20 * k25) + k24 * k21;
-    let k475 = k21 * k65 - k20 * k66;
-    let k476 = k21 * k29 - k30 * k20;
-    let k477 = -(k20 * k57) + k21 * k56;
-    let k478 = k411 * k237;
-    let k479 = -(k20 * k37) + k21 * k36;
-    let k480 = g * k21;
-    let k481 = k21 * k45 - k20 * k46;
-    let k482 = k21 * k61 - k20 * k62;
-    let k483 = -(k24 * k53) + k25 * k52;
-    let k484 = k25 * k56 - k24 * k57;
-    let k485 = g * k25;
-    let k486 = -(k34 * k24) + k25 * k33;
-    let k487 = -(k24 * k37) + k25 * k36;
-    let k488 = k25 * k29 - k30 * k24;
-    let k489 = k385 * k253;
-    let k490 = k49 * k25 - k24 * k50;
-    let k491 = k410 * k237;
-    let k492 = k41 * k25 - k24 * k42;
-    let k493 = -(k24 * k46) + k25 * k45;
-    let k494 = -(k24 * k62) + k25 * k61;
-    let k495 = -(k24 * k70) + k25 * k69;
-    let k496 = k25 * k65 - k24 * k66;
-    let k497 = k30 * k69 - k70 * k29;
-    let k498 = -(k46 * k29) + k30 * k45;
-    let k499 = g * k30;
-    let k500 = -(k34 * k29) + k30 * k33;
-    let k501 = k389 * k253;
-    let k502 = k406 * k237;
-    let k503 = -(k66 * k29) + k30 * k65;
-    let k504 = -(k53 * k29) + k30 * k52;
-    let k505 = -(k42 * k29) + k30 * k41;
-    let k506 = k30 * k36 - k29 * k37;
-    let k507 = k30 * k61 - k62 * k29;
-    let k508 = -(k50 * k29) + k30 * k49;
-    let k509 = k30 * k56 - k57 * k29;
-    let k510 = k237 * k405;
-    let k511 = -(k33 * k42) + k34 * k41;
-    let k512 = g * k34;
-    let k513 = k384 * k253;
-    let k514 = k34 * k45 - k46 * k33;
-    let k515 = k34 * k52 - k53 * k33;
-    let k516 = -(k33 * k37) + k34 * k36;
-    let k517 = -(k50 * k33) + k34 * k49;
-    let k518 = -(k62 * k33) + k34 * k61;
-    let k519 = -(k33 * k57) + k34 * k56;
-    let k520 = -(k33 * k70) + k34 * k69;
-    let k521 = k34 * k65 - k66 * k33;
-    let k522 = -(k36 * k57) + k56 * k37;
-    let k523 = k414 * k237;
-    let k524 = -(k46 * k36) + k45 * k37;
-    let k525 = g * k37;
-    let k526 = -(k36 * k42) + k41 * k37;
-    let k527 = k52 * k37 - k53 * k36;
-    let k528 = k396 * k253;
-    let k529 = -(k50 * k36) + k49 * k37;
-    let k530 = k61 * k37 - k62 * k36;
-    let k531 = k69 * k37 - k36 * k70;
-    let k532 = -(k66 * k36) + k65 * k37;
-    let k533 = k42 * k52 - k41 * k53;
-    let k534 = k49 * k42 - k41 * k50;
-    let k535 = k45 * k42 - k41 * k46;
-    let k536 = g * k42;
-    let k537 = k56 * k42 - k41 * k57;
-    let k538 = k404 * k237;
-    let k539 = k65 * k42 - k41 * k66;
-    let k540 = -(k41 * k62) + k61 * k42;
-    let k541 = k394 * k253;
-    let k542 = -(k41 * k70) + k69 * k42;
-    let k543 = g * k46;
-    let k544 = -(k50 * k45) + k49 * k46;
-    let k545 = k46 * k56 - k45 * k57;
-    let k546 = k46 * k52 - k45 * k53;
-    let k547 = k402 * k237;
-    let k548 = k253 * k388;
-    let k549 = -(k66 * k45) + k46 * k65;
-    let k550 = k46 * k61 - k62 * k45;
-    let k551 = -(k45 * k70) + k46 * k69;
-    let k552 = k380 * k253;
-    let k553 = g * k50;
-    let k554 = -(k49 * k66) + k50 * k65;
-    let k555 = k50 * k61 - k49 * k62;
-    let k556 = k50 * k69 - k49 * k70;
-    let k557 = k413 * k237;
-    let k558 = k50 * k56 - k49 * k57;
-    let k559 = k50 * k52 - k49 * k53;
-    let k560 = -(k70 * k52) + k53 * k69;
-    let k561 = -(k62 * k52) + k61 * k53;
-    let k562 = k53 * k65 - k66 * k52;
-    let k563 = k409 * k237;
-    let k564 = k390 * k253;
-    let k565 = g * k53;
-    let k566 = -(k57 * k52) + k56 * k53;
-    let k567 = k399 * k237;
-    let k568 = -(k62 * k56) + k61 * k57;
-    let k569 = g * k57;
-    let k570 = k393 * k253;
-    let k571 = k65 * k57 - k66 * k56;
-    let k572 = -(k56 * k70) + k69 * k57;
-    let k573 = k62 * k69 - k61 * k70;
-    let k574 = -(k66 * k61) + k62 * k65;
-    let k575 = k381 * k253;
-    let k576 = k415 * k237;
-    let k577 = g * k62;
-    let k578 = k416 * k237;
-    let k579 = k253 * k397;
-    let k580 = k66 * k69 - k65 * k70;
-    let k581 = g * k66;
+    let k28 = -(k25 * k27);
+    let (k29, k30) = ::libm::sincos(q7);
+    let k31 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let k32 = -(k29 * k31);
+    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (k34, k35) = ::libm::sincos(q8);
+    let k36 = -(k33 * k34);
+    let k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (k38, k39) = ::libm::sincos(q9);
+    let k40 = -(k37 * k38);
+    let (k41, k42) = ::libm::sincos(q10);
+    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let k44 = -(k41 * k43);
+    let k45 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (k46, k47) = ::libm::sincos(q11);
+    let k48 = -(k45 * k46);
+    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (k50, k51) = ::libm::sincos(q12);
+    let k52 = -(k49 * k50);
+    let k53 = l13 * (m13 + m14 + m15 + m16 + m17 + m18);
+    let (k54, k55) = ::libm::sincos(q13);
+    let k56 = -(k53 * k54);
+    let (k57, k58) = ::libm::sincos(q14);
+    let k59 = l14 * (m14 + m15 + m16 + m17 + m18);
+    let k60 = -(k57 * k59);
+    let (k61, k62) = ::libm::sincos(q15);
+    let k63 = l15 * (m15 + m16 + m17 + m18);
+    let k64 = -(k61 * k63);
+    let k65 = l16 * (m16 + m17 + m18);
+    let (k66, k67) = ::libm::sincos(q16);
+    let k68 = -(k65 * k66);
+    let k69 = l17 * (m17 + m18);
+    let (k70, k71) = ::libm::sincos(q17);
+    let k72 = -(k69 * k70);
+    let k73 = m18 * l18;
+    let (k74, k75) = ::libm::sincos(q18);
+    let k76 = -(k73 * k74);
+    let k77 = l1 * (k6 * k3 + k5 * k2) * k8;
+    let k78 = l1 * k11 * (k12 * k2 + k13 * k3);
+    let k79 = l1 * k18 * (k16 * k3 + k2 * k15);
+    let k80 = l1 * k21 * (k23 * k3 + k2 * k22);
+    let k81 = l1 * (k25 * k2 + k26 * k3) * k27;
+    let k82 = l1 * (k29 * k2 + k30 * k3) * k31;
+    let k83 = l1 * k33 * (k2 * k34 + k35 * k3);
+    let k84 = l1 * k37 * (k2 * k38 + k39 * k3);
+    let k85 = l1 * (k3 * k42 + k41 * k2) * k43;
+    let k86 = l1 * k45 * (k46 * k2 + k47 * k3);
+    let k87 = l1 * k49 * (k51 * k3 + k50 * k2);
+    let k88 = l1 * k53 * (k55 * k3 + k54 * k2);
+    let k89 = l1 * k59 * (k58 * k3 + k2 * k57);
+    let k90 = l1 * (k61 * k2 + k62 * k3) * k63;
+    let k91 = l1 * k65 * (k66 * k2 + k67 * k3);
+    let k92 = l1 * (k2 * k70 + k71 * k3) * k69;
+    let k93 = l1 * k73 * (k2 * k74 + k75 * k3);
+    let k94 = l2 * (k13 * k6 + k5 * k12) * k11;
+    let k95 = l2 * (k5 * k15 + k6 * k16) * k18;
+    let k96 = l2 * (k6 * k23 + k5 * k22) * k21;
+    let k97 = l2 * (k6 * k26 + k25 * k5) * k27;
+    let k98 = l2 * (k6 * k30 + k29 * k5) * k31;
+    let k99 = l2 * k33 * (k5 * k34 + k6 * k35);
+    let k100 = l2 * (k39 * k6 + k5 * k38) * k37;
+    let k101 = l2 * (k6 * k42 + k5 * k41) * k43;
+    let k102 = l2 * k45 * (k46 * k5 + k6 * k47);
+    let k103 = l2 * k49 * (k5 * k50 + k6 * k51);
+    let k104 = l2 * k53 * (k54 * k5 + k6 * k55);
+    let k105 = l2 * (k5 * k57 + k6 * k58) * k59;
+    let k106 = l2 * k63 * (k6 * k62 + k5 * k61);
+    let k107 = l2 * (k6 * k67 + k5 * k66) * k65;
+    let k108 = l2 * k69 * (k5 * k70 + k6 * k71);
+    let k109 = l2 * k73 * (k6 * k75 + k5 * k74);
+    let k110 = l3 * (k13 * k16 + k12 * k15) * k18;
+    let k111 = l3 * k21 * (k12 * k22 + k13 * k23);
+    let k112 = l3 * k27 * (k25 * k12 + k13 * k26);
+    let k113 = l3 * (k29 * k12 + k13 * k30) * k31;
+    let k114 = l3 * k33 * (k12 * k34 + k13 * k35);
+    let k115 = l3 * k37 * (k12 * k38 + k39 * k13);
+    let k116 = l3 * (k12 * k41 + k13 * k42) * k43;
+    let k117 = l3 * k45 * (k46 * k12 + k13 * k47);
+    let k118 = l3 * k49 * (k12 * k50 + k13 * k51);
+    let k119 = l3 * k53 * (k54 * k12 + k13 * k55);
+    let k120 = l3 * (k12 * k57 + k13 * k58) * k59;
+    let k121 = l3 * (k13 * k62 + k12 * k61) * k63;
+    let k122 = l3 * k65 * (k13 * k67 + k12 * k66);
+    let k123 = l3 * k69 * (k12 * k70 + k13 * k71);
+    let k124 = l3 * k73 * (k12 * k74 + k13 * k75);
+    let k125 = l4 * (k23 * k16 + k15 * k22) * k21;
+    let k126 = l4 * k27 * (k25 * k15 + k26 * k16);
+    let k127 = l4 * (k30 * k16 + k29 * k15) * k31;
+    let k128 = l4 * (k35 * k16 + k15 * k34) * k33;
+    let k129 = l4 * k37 * (k38 * k15 + k39 * k16);
+    let k130 = l4 * k43 * (k41 * k15 + k16 * k42);
+    let k131 = l4 * k45 * (k46 * k15 + k16 * k47);
+    let k132 = l4 * k49 * (k51 * k16 + k50 * k15);
+    let k133 = l4 * k53 * (k54 * k15 + k55 * k16);
+    let k134 = l4 * (k16 * k58 + k15 * k57) * k59;
+    let k135 = l4 * (k61 * k15 + k16 * k62) * k63;
+    let k136 = l4 * k65 * (k67 * k16 + k66 * k15);
+    let k137 = l4 * (k70 * k15 + k71 * k16) * k69;
+    let k138 = l4 * k73 * (k74 * k15 + k16 * k75);
+    let k139 = l5 * k27 * (k25 * k22 + k23 * k26);
+    let k140 = l5 * k31 * (k30 * k23 + k29 * k22);
+    let k141 = l5 * k33 * (k35 * k23 + k22 * k34);
+    let k142 = l5 * k37 * (k38 * k22 + k39 * k23);
+    let k143 = l5 * (k23 * k42 + k41 * k22) * k43;
+    let k144 = l5 * k45 * (k46 * k22 + k23 * k47);
+    let k145 = l5 * k49 * (k50 * k22 + k23 * k51);
+    let k146 = l5 * k53 * (k23 * k55 + k54 * k22);
+    let k147 = l5 * (k22 * k57 + k23 * k58) * k59;
+    let k148 = l5 * k63 * (k61 * k22 + k23 * k62);
+    let k149 = l5 * (k66 * k22 + k23 * k67) * k65;
+    let k150 = l5 * (k71 * k23 + k70 * k22) * k69;
+    let k151 = l5 * k73 * (k74 * k22 + k23 * k75);
+    let k152 = l6 * (k25 * k29 + k30 * k26) * k31;
+    let k153 = l6 * (k35 * k26 + k25 * k34) * k33;
+    let k154 = l6 * k37 * (k39 * k26 + k25 * k38);
+    let k155 = l6 * k43 * (k26 * k42 + k25 * k41);
+    let k156 = l6 * k45 * (k26 * k47 + k25 * k46);
+    let k157 = l6 * k49 * (k51 * k26 + k25 * k50);
+    let k158 = l6 * (k55 * k26 + k25 * k54) * k53;
+    let k159 = l6 * (k26 * k58 + k25 * k57) * k59;
+    let k160 = l6 * (k25 * k61 + k26 * k62) * k63;
+    let k161 = l6 * (k25 * k66 + k67 * k26) * k65;
+    let k162 = l6 * (k71 * k26 + k25 * k70) * k69;
+    let k163 = l6 * (k25 * k74 + k26 * k75) * k73;
+    let k164 = l7 * k33 * (k35 * k30 + k29 * k34);
+    let k165 = l7 * k37 * (k29 * k38 + k39 * k30);
+    let k166 = l7 * (k29 * k41 + k30 * k42) * k43;
+    let k167 = l7 * k45 * (k46 * k29 + k30 * k47);
+    let k168 = l7 * k49 * (k29 * k50 + k30 * k51);
+    let k169 = l7 * k53 * (k29 * k54 + k30 * k55);
+    let k170 = l7 * (k30 * k58 + k29 * k57) * k59;
+    let k171 = l7 * (k30 * k62 + k29 * k61) * k63;
+    let k172 = l7 * k65 * (k30 * k67 + k29 * k66);
+    let k173 = l7 * (k71 * k30 + k29 * k70) * k69;
+    let k174 = l7 * (k29 * k74 + k30 * k75) * k73;
+    let k175 = l8 * k37 * (k39 * k35 + k38 * k34);
+    let k176 = l8 * k43 * (k35 * k42 + k41 * k34);
+    let k177 = l8 * k45 * (k46 * k34 + k35 * k47);
+    let k178 = l8 * (k50 * k34 + k35 * k51) * k49;
+    let k179 = l8 * k53 * (k54 * k34 + k35 * k55);
+    let k180 = l8 * (k35 * k58 + k34 * k57) * k59;
+    let k181 = l8 * (k35 * k62 + k61 * k34) * k63;
+    let k182 = l8 * k65 * (k35 * k67 + k66 * k34);
+    let k183 = l8 * (k35 * k71 + k70 * k34) * k69;
+    let k184 = l8 * k73 * (k74 * k34 + k35 * k75);
+    let k185 = l9 * (k41 * k38 + k39 * k42) * k43;
+    let k186 = l9 * k45 * (k39 * k47 + k46 * k38);
+    let k187 = l9 * k49 * (k50 * k38 + k39 * k51);
+    let k188 = l9 * k53 * (k39 * k55 + k54 * k38);
+    let k189 = l9 * (k39 * k58 + k38 * k57) * k59;
+    let k190 = l9 * (k39 * k62 + k61 * k38) * k63;
+    let k191 = l9 * k65 * (k39 * k67 + k66 * k38);
+    let k192 = l9 * k69 * (k39 * k71 + k70 * k38);
+    let k193 = l9 * k73 * (k39 * k75 + k74 * k38);
+    let k194 = l10 * k45 * (k46 * k41 + k47 * k42);
+    let k195 = l10 * k49 * (k50 * k41 + k51 * k42);
+    let k196 = l10 * k53 * (k55 * k42 + k54 * k41);
+    let k197 = l10 * (k41 * k57 + k58 * k42) * k59;
+    let k198 = l10 * k63 * (k62 * k42 + k61 * k41);
+    let k199 = l10 * k65 * (k66 * k41 + k67 * k42);
+    let k200 = l10 * k69 * (k41 * k70 + k71 * k42);
+    let k201 = l10 * (k75 * k42 + k41 * k74) * k73;
+    let k202 = l11 * k49 * (k51 * k47 + k46 * k50);
+    let k203 = l11 * k53 * (k46 * k54 + k55 * k47);
+    let k204 = l11 * (k58 * k47 + k46 * k57) * k59;
+    let k205 = l11 * (k47 * k62 + k46 * k61) * k63;
+    let k206 = l11 * k65 * (k46 * k66 + k67 * k47);
+    let k207 = l11 * k69 * (k71 * k47 + k46 * k70);
+    let k208 = l11 * k73 * (k46 * k74 + k47 * k75);
+    let k209 = l12 * k53 * (k54 * k50 + k55 * k51);
+    let k210 = l12 * (k50 * k57 + k51 * k58) * k59;
+    let k211 = l12 * (k51 * k62 + k50 * k61) * k63;
+    let k212 = l12 * k65 * (k67 * k51 + k50 * k66);
+    let k213 = l12 * k69 * (k50 * k70 + k71 * k51);
+    let k214 = l12 * k73 * (k51 * k75 + k50 * k74);
+    let k215 = l13 * (k54 * k57 + k55 * k58) * k59;
+    let k216 = l13 * (k54 * k61 + k55 * k62) * k63;
+    let k217 = l13 * k65 * (k55 * k67 + k54 * k66);
+    let k218 = l13 * k69 * (k54 * k70 + k71 * k55);
+    let k219 = l13 * k73 * (k55 * k75 + k54 * k74);
+    let k220 = l14 * (k61 * k57 + k58 * k62) * k63;
+    let k221 = l14 * k65 * (k66 * k57 + k67 * k58);
+    let k222 = l14 * k69 * (k71 * k58 + k70 * k57);
+    let k223 = l14 * k73 * (k58 * k75 + k74 * k57);
+    let k224 = l15 * (k67 * k62 + k61 * k66) * k65;
+    let k225 = l15 * (k71 * k62 + k61 * k70) * k69;
+    let k226 = l15 * k73 * (k75 * k62 + k61 * k74);
+    let k227 = l16 * k69;
+    let k228 = k227 * (k71 * k67 + k66 * k70);
+    let k229 = l16 * k73 * (k67 * k75 + k66 * k74);
+    let k230 = l17 * k73 * (k71 * k75 + k74 * k70);
+    let k231 = l5 * u5 * u5;
+    let k232 = k231 * k20;
+    let k233 = l3 * u3 * u3;
+    let k234 = k233 * k10;
+    let k235 = u12 * u12;
+    let k236 = k49 * k235;
+    let k237 = u14 * u14;
+    let k238 = k237 * k59;
+    let k239 = u13 * u13;
+    let k240 = k53 * k239;
+    let k241 = l1 * u1 * u1;
+    let k242 = u10 * u10;
+    let k243 = k242 * k43;
+    let k244 = u16 * u16;
+    let k245 = k244 * k65;
+    let k246 = u2 * l2 * u2;
+    let k247 = k7 * k246;
+    let k248 = u9 * u9;
+    let k249 = k37 * k248;
+    let k250 = u8 * u8;
+    let k251 = k33 * k250;
+    let k252 = k73 * u18 * u18;
+    let k253 = l4 * u4 * u4;
+    let k254 = k253 * k17;
+    let k255 = u6 * u6;
+    let k256 = k27 * k255;
+    let k257 = u11 * u11;
+    let k258 = k257 * k45;
+    let k259 = u17 * u17;
+    let k260 = k259 * k69;
+    let k261 = u7 * u7;
+    let k262 = k261 * k31;
+    let k263 = u15 * u15;
+    let k264 = k63 * k263;
+    let k265 = k50 * k3 - k51 * k2;
+    let k266 = k41 * k3 - k2 * k42;
+    let k267 = k5 * k3 - k6 * k2;
+    let k268 = -(k67 * k2) + k66 * k3;
+    let k269 = k15 * k3 - k16 * k2;
+    let k270 = k3 * k57 - k58 * k2;
+    let k271 = k70 * k3 - k71 * k2;
+    let k272 = -(k35 * k2) + k34 * k3;
+    let k273 = -(k2 * k62) + k61 * k3;
+    let k274 = k38 * k3 - k39 * k2;
+    let k275 = -(k2 * k47) + k46 * k3;
+    let k276 = -(k2 * k75) + k74 * k3;
+    let k277 = -(k26 * k2) + k25 * k3;
+    let k278 = -(k30 * k2) + k29 * k3;
+    let k279 = -(k23 * k2) + k22 * k3;
+    let k280 = k54 * k3 - k55 * k2;
+    let k281 = -(k13 * k2) + k12 * k3;
+    let k282 = k6 * k57 - k5 * k58;
+    let k283 = k6 * k15 - k5 * k16;
+    let k284 = -(k5 * k51) + k6 * k50;
+    let k285 = k6 * k29 - k30 * k5;
+    let k286 = k6 * k66 - k5 * k67;
+    let k287 = k6 * k61 - k5 * k62;
+    let k288 = k6 * k74 - k5 * k75;
+    let k289 = -(k5 * k23) + k6 * k22;
+    let k290 = -(k71 * k5) + k6 * k70;
+    let k291 = -(k5 * k42) + k6 * k41;
+    let k292 = -(k5 * k55) + k6 * k54;
+    let k293 = -(k35 * k5) + k6 * k34;
+    let k294 = -(k13 * k5) + k6 * k12;
+    let k295 = -(k5 * k47) + k6 * k46;
+    let k296 = -(k5 * k26) + k6 * k25;
+    let k297 = k6 * k38 - k39 * k5;
+    let k298 = k13 * k22 - k23 * k12;
+    let k299 = k13 * k38 - k39 * k12;
+    let k300 = k13 * k15 - k12 * k16;
+    let k301 = -(k12 * k62) + k13 * k61;
+    let k302 = -(k67 * k12) + k13 * k66;
+    let k303 = k13 * k25 - k12 * k26;
+    let k304 = -(k12 * k51) + k13 * k50;
+    let k305 = k13 * k34 - k35 * k12;
+    let k306 = k13 * k29 - k30 * k12;
+    let k307 = k13 * k74 - k12 * k75;
+    let k308 = k13 * k70 - k71 * k12;
+    let k309 = k13 * k46 - k12 * k47;
+    let k310 = -(k55 * k12) + k13 * k54;
+    let k311 = k13 * k57 - k12 * k58;
+    let k312 = -(k12 * k42) + k13 * k41;
+    let k313 = k54 * k16 - k55 * k15;
+    let k314 = k16 * k38 - k39 * k15;
+    let k315 = -(k15 * k42) + k16 * k41;
+    let k316 = k25 * k16 - k26 * k15;
+    let k317 = k61 * k16 - k15 * k62;
+    let k318 = -(k23 * k15) + k16 * k22;
+    let k319 = -(k30 * k15) + k29 * k16;
+    let k320 = -(k15 * k75) + k16 * k74;
+    let k321 = k16 * k34 - k35 * k15;
+    let k322 = -(k71 * k15) + k16 * k70;
+    let k323 = k66 * k16 - k67 * k15;
+    let k324 = -(k15 * k47) + k46 * k16;
+    let k325 = k16 * k57 - k58 * k15;
+    let k326 = -(k51 * k15) + k50 * k16;
+    let k327 = -(k58 * k22) + k23 * k57;
+    let k328 = k23 * k41 - k22 * k42;
+    let k329 = k23 * k50 - k51 * k22;
+    let k330 = k23 * k74 - k75 * k22;
+    let k331 = -(k47 * k22) + k46 * k23;
+    let k332 = k23 * k70 - k71 * k22;
+    let k333 = -(k30 * k22) + k29 * k23;
+    let k334 = k23 * k38 - k39 * k22;
+    let k335 = k23 * k66 - k67 * k22;
+    let k336 = -(k55 * k22) + k54 * k23;
+    let k337 = -(k35 * k22) + k23 * k34;
+    let k338 = k23 * k61 - k62 * k22;
+    let k339 = -(k26 * k22) + k25 * k23;
+    let k340 = -(k25 * k62) + k26 * k61;
+    let k341 = -(k39 * k25) + k26 * k38;
+    let k342 = k26 * k50 - k25 * k51;
+    let k343 = -(k25 * k42) + k26 * k41;
+    let k344 = k26 * k70 - k25 * k71;
+    let k345 = k26 * k57 - k25 * k58;
+    let k346 = k26 * k74 - k25 * k75;
+    let k347 = k26 * k66 - k25 * k67;
+    let k348 = k26 * k34 - k35 * k25;
+    let k349 = -(k25 * k55) + k54 * k26;
+    let k350 = -(k25 * k47) + k46 * k26;
+    let k351 = -(k25 * k30) + k29 * k26;
+    let k352 = k54 * k30 - k29 * k55;
+    let k353 = k30 * k34 - k35 * k29;
+    let k354 = l6 * k255;
+    let k355 = -(k29 * k51) + k30 * k50;
+    let k356 = -(k29 * k67) + k30 * k66;
+    let k357 = -(k39 * k29) + k30 * k38;
+    let k358 = -(k29 * k42) + k30 * k41;
+    let k359 = -(k29 * k58) + k30 * k57;
+    let k360 = k46 * k30 - k29 * k47;
+    let k361 = k30 * k61 - k29 * k62;
+    let k362 = -(k29 * k75) + k30 * k74;
+    let k363 = k30 * k70 - k29 * k71;
+    let k364 = k35 * k74 - k75 * k34;
+    let k365 = -(k58 * k34) + k35 * k57;
+    let k366 = -(k71 * k34) + k35 * k70;
+    let k367 = -(k39 * k34) + k35 * k38;
+    let k368 = l7 * k261;
+    let k369 = -(k51 * k34) + k35 * k50;
+    let k370 = -(k47 * k34) + k35 * k46;
+    let k371 = k35 * k66 - k67 * k34;
+    let k372 = k35 * k61 - k62 * k34;
+    let k373 = -(k55 * k34) + k35 * k54;
+    let k374 = k35 * k41 - k34 * k42;
+    let k375 = -(k38 * k75) + k39 * k74;
+    let k376 = k39 * k70 - k71 * k38;
+    let k377 = -(k38 * k42) + k39 * k41;
+    let k378 = -(k55 * k38) + k39 * k54;
+    let k379 = k39 * k57 - k58 * k38;
+    let k380 = -(k38 * k47) + k39 * k46;
+    let k381 = -(k67 * k38) + k39 * k66;
+    let k382 = -(k38 * k62) + k39 * k61;
+    let k383 = k39 * k50 - k51 * k38;
+    let k384 = l8 * k250;
+    let k385 = l9 * k248;
+    let k386 = -(k51 * k41) + k50 * k42;
+    let k387 = -(k41 * k47) + k46 * k42;
+    let k388 = k74 * k42 - k41 * k75;
+    let k389 = k66 * k42 - k67 * k41;
+    let k390 = -(k55 * k41) + k54 * k42;
+    let k391 = -(k41 * k62) + k61 * k42;
+    let k392 = k57 * k42 - k58 * k41;
+    let k393 = -(k71 * k41) + k70 * k42;
+    let k394 = k50 * k47 - k46 * k51;
+    let k395 = k54 * k47 - k46 * k55;
+    let k396 = k47 * k57 - k46 * k58;
+    let k397 = k61 * k47 - k46 * k62;
+    let k398 = -(k46 * k67) + k66 * k47;
+    let k399 = l10 * k242;
+    let k400 = k70 * k47 - k46 * k71;
+    let k401 = -(k46 * k75) + k74 * k47;
+    let k402 = k51 * k57 - k50 * k58;
+    let k403 = k51 * k61 - k50 * k62;
+    let k404 = k51 * k66 - k67 * k50;
+    let k405 = -(k55 * k50) + k54 * k51;
+    let k406 = l11 * k257;
+    let k407 = -(k71 * k50) + k51 * k70;
+    let k408 = -(k50 * k75) + k51 * k74;
+    let k409 = k55 * k61 - k54 * k62;
+    let k410 = k55 * k74 - k54 * k75;
+    let k411 = k55 * k57 - k54 * k58;
+    let k412 = k55 * k66 - k54 * k67;
+    let k413 = -(k54 * k71) + k55 * k70;
+    let k414 = l12 * k235;
+    let k415 = -(k75 * k57) + k58 * k74;
+    let k416 = -(k62 * k57) + k61 * k58;
+    let k417 = l13 * k239;
+    let k418 = -(k67 * k57) + k66 * k58;
+    let k419 = k58 * k70 - k71 * k57;
+    let k420 = l14 * k237;
+    let k421 = k70 * k62 - k71 * k61;
+    let k422 = -(k61 * k75) + k74 * k62;
+    let k423 = -(k67 * k61) + k66 * k62;
+    let k424 = -(k71 * k66) + k67 * k70;
+    let k425 = l16 * (k67 * k74 - k66 * k75);
+    let k426 = l15 * k263;
+    let k427 = l17 * (k71 * k74 - k70 * k75);
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18);
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[0][16] = k63;
-    t_matrix[0][17] = k67;
-    t_matrix[0][18] = k71;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k72;
-    t_matrix[1][3] = k73;
-    t_matrix[1][4] = k74;
-    t_matrix[1][5] = k75;
-    t_matrix[1][6] = k76;
-    t_matrix[1][7] = k77;
-    t_matrix[1][8] = k78;
-    t_matrix[1][9] = k79;
-    t_matrix[1][10] = k80;
-    t_matrix[1][11] = k81;
-    t_matrix[1][12] = k82;
-    t_matrix[1][13] = k83;
-    t_matrix[1][14] = k84;
-    t_matrix[1][15] = k85;
-    t_matrix[1][16] = k86;
-    t_matrix[1][17] = k87;
-    t_matrix[1][18] = k88;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k72;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k89;
-    t_matrix[2][4] = k90;
-    t_matrix[2][5] = k91;
-    t_matrix[2][6] = k92;
-    t_matrix[2][7] = k93;
-    t_matrix[2][8] = k94;
-    t_matrix[2][9] = k95;
-    t_matrix[2][10] = k96;
-    t_matrix[2][11] = k97;
-    t_matrix[2][12] = k98;
-    t_matrix[2][13] = k99;
-    t_matrix[2][14] = k100;
-    t_matrix[2][15] = k101;
-    t_matrix[2][16] = k102;
-    t_matrix[2][17] = k103;
-    t_matrix[2][18] = k104;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k73;
-    t_matrix[3][2] = k89;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k105;
-    t_matrix[3][5] = k106;
-    t_matrix[3][6] = k107;
-    t_matrix[3][7] = k108;
-    t_matrix[3][8] = k109;
-    t_matrix[3][9] = k110;
-    t_matrix[3][10] = k111;
-    t_matrix[3][11] = k112;
-    t_matrix[3][12] = k113;
-    t_matrix[3][13] = k114;
-    t_matrix[3][14] = k115;
-    t_matrix[3][15] = k116;
-    t_matrix[3][16] = k117;
-    t_matrix[3][17] = k118;
-    t_matrix[3][18] = k119;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k74;
-    t_matrix[4][2] = k90;
-    t_matrix[4][3] = k105;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k120;
-    t_matrix[4][6] = k121;
-    t_matrix[4][7] = k122;
-    t_matrix[4][8] = k123;
-    t_matrix[4][9] = k124;
-    t_matrix[4][10] = k125;
-    t_matrix[4][11] = k126;
-    t_matrix[4][12] = k127;
-    t_matrix[4][13] = k128;
-    t_matrix[4][14] = k129;
-    t_matrix[4][15] = k130;
-    t_matrix[4][16] = k131;
-    t_matrix[4][17] = k132;
-    t_matrix[4][18] = k133;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k75;
-    t_matrix[5][2] = k91;
-    t_matrix[5][3] = k106;
-    t_matrix[5][4] = k120;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k134;
-    t_matrix[5][7] = k135;
-    t_matrix[5][8] = k136;
-    t_matrix[5][9] = k137;
-    t_matrix[5][10] = k138;
-    t_matrix[5][11] = k139;
-    t_matrix[5][12] = k140;
-    t_matrix[5][13] = k141;
-    t_matrix[5][14] = k142;
-    t_matrix[5][15] = k143;
-    t_matrix[5][16] = k144;
-    t_matrix[5][17] = k145;
-    t_matrix[5][18] = k146;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k76;
-    t_matrix[6][2] = k92;
-    t_matrix[6][3] = k107;
-    t_matrix[6][4] = k121;
-    t_matrix[6][5] = k134;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k147;
-    t_matrix[6][8] = k148;
-    t_matrix[6][9] = k149;
-    t_matrix[6][10] = k150;
-    t_matrix[6][11] = k151;
-    t_matrix[6][12] = k152;
-    t_matrix[6][13] = k153;
-    t_matrix[6][14] = k154;
-    t_matrix[6][15] = k155;
-    t_matrix[6][16] = k156;
-    t_matrix[6][17] = k157;
-    t_matrix[6][18] = k158;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k77;
-    t_matrix[7][2] = k93;
-    t_matrix[7][3] = k108;
-    t_matrix[7][4] = k122;
-    t_matrix[7][5] = k135;
-    t_matrix[7][6] = k147;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k159;
-    t_matrix[7][9] = k160;
-    t_matrix[7][10] = k161;
-    t_matrix[7][11] = k162;
-    t_matrix[7][12] = k163;
-    t_matrix[7][13] = k164;
-    t_matrix[7][14] = k165;
-    t_matrix[7][15] = k166;
-    t_matrix[7][16] = k167;
-    t_matrix[7][17] = k168;
-    t_matrix[7][18] = k169;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k78;
-    t_matrix[8][2] = k94;
-    t_matrix[8][3] = k109;
-    t_matrix[8][4] = k123;
-    t_matrix[8][5] = k136;
-    t_matrix[8][6] = k148;
-    t_matrix[8][7] = k159;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k170;
-    t_matrix[8][10] = k171;
-    t_matrix[8][11] = k172;
-    t_matrix[8][12] = k173;
-    t_matrix[8][13] = k174;
-    t_matrix[8][14] = k175;
-    t_matrix[8][15] = k176;
-    t_matrix[8][16] = k177;
-    t_matrix[8][17] = k178;
-    t_matrix[8][18] = k179;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k79;
-    t_matrix[9][2] = k95;
-    t_matrix[9][3] = k110;
-    t_matrix[9][4] = k124;
-    t_matrix[9][5] = k137;
-    t_matrix[9][6] = k149;
-    t_matrix[9][7] = k160;
-    t_matrix[9][8] = k170;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k180;
-    t_matrix[9][11] = k181;
-    t_matrix[9][12] = k182;
-    t_matrix[9][13] = k183;
-    t_matrix[9][14] = k184;
-    t_matrix[9][15] = k185;
-    t_matrix[9][16] = k186;
-    t_matrix[9][17] = k187;
-    t_matrix[9][18] = k188;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k80;
-    t_matrix[10][2] = k96;
-    t_matrix[10][3] = k111;
-    t_matrix[10][4] = k125;
-    t_matrix[10][5] = k138;
-    t_matrix[10][6] = k150;
-    t_matrix[10][7] = k161;
-    t_matrix[10][8] = k171;
-    t_matrix[10][9] = k180;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k189;
-    t_matrix[10][12] = k190;
-    t_matrix[10][13] = k191;
-    t_matrix[10][14] = k192;
-    t_matrix[10][15] = k193;
-    t_matrix[10][16] = k194;
-    t_matrix[10][17] = k195;
-    t_matrix[10][18] = k196;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k81;
-    t_matrix[11][2] = k97;
-    t_matrix[11][3] = k112;
-    t_matrix[11][4] = k126;
-    t_matrix[11][5] = k139;
-    t_matrix[11][6] = k151;
-    t_matrix[11][7] = k162;
-    t_matrix[11][8] = k172;
-    t_matrix[11][9] = k181;
-    t_matrix[11][10] = k189;
-    t_matrix[11][11] = l11 * k40;
-    t_matrix[11][12] = k197;
-    t_matrix[11][13] = k198;
-    t_matrix[11][14] = k199;
-    t_matrix[11][15] = k200;
-    t_matrix[11][16] = k201;
-    t_matrix[11][17] = k202;
-    t_matrix[11][18] = k203;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k82;
-    t_matrix[12][2] = k98;
-    t_matrix[12][3] = k113;
-    t_matrix[12][4] = k127;
-    t_matrix[12][5] = k140;
-    t_matrix[12][6] = k152;
-    t_matrix[12][7] = k163;
-    t_matrix[12][8] = k173;
-    t_matrix[12][9] = k182;
-    t_matrix[12][10] = k190;
-    t_matrix[12][11] = k197;
-    t_matrix[12][12] = l12 * k44;
-    t_matrix[12][13] = k204;
-    t_matrix[12][14] = k205;
-    t_matrix[12][15] = k206;
-    t_matrix[12][16] = k207;
-    t_matrix[12][17] = k208;
-    t_matrix[12][18] = k209;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k83;
-    t_matrix[13][2] = k99;
-    t_matrix[13][3] = k114;
-    t_matrix[13][4] = k128;
-    t_matrix[13][5] = k141;
-    t_matrix[13][6] = k153;
-    t_matrix[13][7] = k164;
-    t_matrix[13][8] = k174;
-    t_matrix[13][9] = k183;
-    t_matrix[13][10] = k191;
-    t_matrix[13][11] = k198;
-    t_matrix[13][12] = k204;
-    t_matrix[13][13] = l13 * k48;
-    t_matrix[13][14] = k210;
-    t_matrix[13][15] = k211;
-    t_matrix[13][16] = k212;
-    t_matrix[13][17] = k213;
-    t_matrix[13][18] = k214;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k84;
-    t_matrix[14][2] = k100;
-    t_matrix[14][3] = k115;
-    t_matrix[14][4] = k129;
-    t_matrix[14][5] = k142;
-    t_matrix[14][6] = k154;
-    t_matrix[14][7] = k165;
-    t_matrix[14][8] = k175;
-    t_matrix[14][9] = k184;
-    t_matrix[14][10] = k192;
-    t_matrix[14][11] = k199;
-    t_matrix[14][12] = k205;
-    t_matrix[14][13] = k210;
-    t_matrix[14][14] = l14 * k54;
-    t_matrix[14][15] = k215;
-    t_matrix[14][16] = k216;
-    t_matrix[14][17] = k217;
-    t_matrix[14][18] = k218;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k85;
-    t_matrix[15][2] = k101;
-    t_matrix[15][3] = k116;
-    t_matrix[15][4] = k130;
-    t_matrix[15][5] = k143;
-    t_matrix[15][6] = k155;
-    t_matrix[15][7] = k166;
-    t_matrix[15][8] = k176;
-    t_matrix[15][9] = k185;
-    t_matrix[15][10] = k193;
-    t_matrix[15][11] = k200;
-    t_matrix[15][12] = k206;
-    t_matrix[15][13] = k211;
-    t_matrix[15][14] = k215;
-    t_matrix[15][15] = l15 * k58;
-    t_matrix[15][16] = k219;
-    t_matrix[15][17] = k220;
-    t_matrix[15][18] = k221;
-    t_matrix[16][0] = k63;
-    t_matrix[16][1] = k86;
-    t_matrix[16][2] = k102;
-    t_matrix[16][3] = k117;
-    t_matrix[16][4] = k131;
-    t_matrix[16][5] = k144;
-    t_matrix[16][6] = k156;
-    t_matrix[16][7] = k167;
-    t_matrix[16][8] = k177;
-    t_matrix[16][9] = k186;
-    t_matrix[16][10] = k194;
-    t_matrix[16][11] = k201;
-    t_matrix[16][12] = k207;
-    t_matrix[16][13] = k212;
-    t_matrix[16][14] = k216;
-    t_matrix[16][15] = k219;
-    t_matrix[16][16] = l16 * k60;
-    t_matrix[16][17] = k222;
-    t_matrix[16][18] = k223;
-    t_matrix[17][0] = k67;
-    t_matrix[17][1] = k87;
-    t_matrix[17][2] = k103;
-    t_matrix[17][3] = k118;
-    t_matrix[17][4] = k132;
-    t_matrix[17][5] = k145;
-    t_matrix[17][6] = k157;
-    t_matrix[17][7] = k168;
-    t_matrix[17][8] = k178;
-    t_matrix[17][9] = k187;
-    t_matrix[17][10] = k195;
-    t_matrix[17][11] = k202;
-    t_matrix[17][12] = k208;
-    t_matrix[17][13] = k213;
-    t_matrix[17][14] = k217;
-    t_matrix[17][15] = k220;
-    t_matrix[17][16] = k222;
-    t_matrix[17][17] = l17 * k64;
-    t_matrix[17][18] = k224;
-    t_matrix[18][0] = k71;
-    t_matrix[18][1] = k88;
-    t_matrix[18][2] = k104;
-    t_matrix[18][3] = k119;
-    t_matrix[18][4] = k133;
-    t_matrix[18][5] = k146;
-    t_matrix[18][6] = k158;
-    t_matrix[18][7] = k169;
-    t_matrix[18][8] = k179;
-    t_matrix[18][9] = k188;
-    t_matrix[18][10] = k196;
-    t_matrix[18][11] = k203;
-    t_matrix[18][12] = k209;
-    t_matrix[18][13] = k214;
-    t_matrix[18][14] = k218;
-    t_matrix[18][15] = k221;
-    t_matrix[18][16] = k223;
-    t_matrix[18][17] = k224;
-    t_matrix[18][18] = l18 * k68;
-    rhs[0] = (F + k66 * k226 + k10 * k228 + k230 * k42 + k21 * k232 + k25 * k234
-        + k30 * k236 + m4 * k238 + k50 * k240 + k53 * k242 + k244 * k18 + k18 * k245
-        + k18 * k246 + k10 * k247 + m17 * k238 + k13 * k249)
-        + (k250 * k25 + k21 * k251 + k10 * k252 + m15 * k254 + k30 * k255 + k256 * k13
-            + k34 * k258 + k21 * k259 + k261 * k37 + k13 * k262 + m12 * k238 + k13 * k263
-            + k30 * k264 + k30 * k265 + m11 * k254 + k266 * k10)
-        + (k34 * k267 + m8 * k254 + k25 * k268 + k270 * k57 + k10 * k271 + m13 * k254
-            + k21 * k272 + m17 * k254 + m18 * k238 + k21 * k273 + k275 * k46 + k34 * k276
-            + m4 * k254 + m6 * k254 + k46 * k277 + k278 * k13)
-        + (k46 * k279 + k10 * k280 + k281 * k37 + m14 * k238 + k282 * k37 + k283 * k25
-            + k10 * k284 + k285 * k53 + k286 * k42 + k10 * k287 + k288 * k37 + k34 * k289
-            + k30 * k290 + m3 * k254 + k34 * k291 + k292 * k18)
-        + (k10 * k293 + k34 * k294 + k30 * k295 + k296 * k37 + k297 * k37 + m9 * k254
-            + k18 * k298 + k13 * k299 + k300 * k25 + k25 * k301 + k302 * k13 + k30 * k303
-            + m15 * k238 + m1 * k254 + k21 * k304 + k13 * k305)
-        + (k18 * k306 + m16 * k254 + k46 * k307 + k10 * k308 + k34 * k309 + k310 * k21
-            + k13 * k311 + k46 * k312 + k50 * k313 + m18 * k254 + k21 * k314 + k18 * k315
-            + k53 * k316 + k317 * k30 + k318 * k50 + k319 * k57)
-        + (k62 * k321 + k25 * k322 + k323 * k50 + k18 * k324 + k30 * k325 + k21 * k326
-            + k50 * k327 + m3 * k238 + k328 * k13 + k329 * k37 + k330 * k18 + k331 * k30
-            + m10 * k254 + m14 * k254 + k332 * k25 + k50 * k333)
-        + (m12 * k254 + k70 * k334 + m7 * k254 + m11 * k238 + m5 * k254 + k335 * k42
-            + k10 * k336 + k337 * k37 + k338 * k57 + k53 * k339 + k34 * k340 + m5 * k238
-            + k42 * k341 + k13 * k342 + k343 * k13 + k10 * k344)
-        + (m6 * k238 + k10 * k345 + m2 * k238 + m16 * k238 + m8 * k238 + k53 * k346
-            + k62 * k347 + k10 * k348 + k25 * k349 + k18 * k350 + k351 * k13 + k34 * k352
-            + k353 * k42 + m13 * k238 + k25 * k354 + k355 * k42)
-        + (k13 * k356 + k25 * k357 + k34 * k358 + k66 * k359 + k360 * k21 + k10 * k361
-            + k362 * k18 + k363 * k18 + k10 * k364 + k18 * k365 + k366 * k42 + k18 * k367
-            + m2 * k254 + k21 * k368 + k21 * k369 + k46 * k370)
-        + (k371 * k42 + k372 * k57 + m9 * k238 + k373 * k13 + k374 * k25 + m7 * k238
-            + k30 * k375 + m10 * k238 + k21 * k376 + k377 * k46 + k62 * k378
-            + k379 * k37);
-    rhs[1] = l1
-        * ((k380 * k240 + k381 * k321 + k308 * k382 - m11 * k383 + k384 * k258
-            + k385 * k268 + k386 * k326 + k387 * k328 + k300 * k385 + k370 * k388
-            + k386 * k251 - m5 * k383 + k384 * k289 + k385 * k357 + k290 * k389
-            + k387 * k299)
-            + (k345 * k382 + k390 * k316 + k385 * k301 - m10 * k383 - m17 * k383
-                + k336 * k382 + m9 * k392 - m18 * k383 + k390 * k285 - m3 * k383
-                + k389 * k375 + k270 * k393 + k335 * k394 + k387 * k302 + k384 * k340
-                + k385 * k354)
-            + (k353 * k394 - m7 * k383 + k390 * k339 + k381 * k347 + k364 * k382
-                - m14 * k383 + k362 * k395 + k329 * k396 + k244 * k395 + k387 * k343
-                + k247 * k382 + k386 * k369 + k387 * k278 + k365 * k395 + m3 * k392
-                - m1 * k383)
-            + (m18 * k392 + k261 * k396 + m16 * k392 + k315 * k395 + k387 * k311
-                + k344 * k382 + k380 * k327 + k283 * k385 + k386 * k368 + k396 * k379
-                + k384 * k358 - m13 * k383 + k386 * k376 + k389 * k236 + k387 * k305
-                + k380 * k313)
-            + (k387 * k249 + m4 * k392 + m12 * k392 + k394 * k366 + k386 * k360
-                + k394 * k286 - m16 * k383 + k245 * k395 + k280 * k382 + k348 * k382
-                + m7 * k392 + k384 * k352 + k387 * k256 + k380 * k333 + k359 * k397
-                + k387 * k351)
-            + (k228 * k382 + m5 * k392 + m10 * k392 + k384 * k267 + k386 * k232
-                + k387 * k342 + k295 * k389 + k396 * k281 + k396 * k282 + k330 * k395
-                + k390 * k242 + k387 * k373 + k385 * k349 - m12 * k383 + k382 * k361
-                + k385 * k234)
-            + (m6 * k392 + k395 * k306 + k332 * k385 + m15 * k392 + m13 * k392
-                + k303 * k389 + k386 * k310 + k317 * k389 + k393 * k372 + k395 * k350
-                + k297 * k396 + k371 * k394 + k381 * k378 + k255 * k389 + k384 * k291
-                + k387 * k262)
-            + (k384 * k276 + k396 * k337 + k385 * k322 - m4 * k383 + k287 * k382
-                + k325 * k389 + k394 * k230 + k292 * k395 + k396 * k288 + k380 * k323
-                + k386 * k273 - m8 * k383 + m2 * k392 + k363 * k395 + m17 * k392
-                + k374 * k385)
-            + (k397 * k226 + k319 * k393 + k389 * k265 + k355 * k394 + k252 * k382
-                + k296 * k396 + k271 * k382 - m6 * k383 - m2 * k383 + k386 * k314
-                + k393 * k338 + k377 * k388 + k250 * k385 + k277 * k388 + k307 * k388
-                + k318 * k380)
-            + (k384 * k309 + k275 * k388 + k266 * k382 + k279 * k388 + k394 * k341
-                + k312 * k388 + m8 * k392 - m15 * k383 + k384 * k294 + k293 * k382
-                + k395 * k367 + k386 * k304 + k395 * k298 + k387 * k263 + k390 * k346
-                + k386 * k272)
-            + (k386 * k259 + k389 * k264 + k398 * k334 + k324 * k395 + m14 * k392
-                + m11 * k392 + k387 * k356 - m9 * k383 + k284 * k382 + k331 * k389
-                + k395 * k246));
-    rhs[2] = l2
-        * ((k399 * k338 - m7 * k400 + k401 * k361 + k402 * k277 + k403 * k334
-            + k286 * k404 + k366 * k404 + k267 * k405 + k406 * k325 - m3 * k407
-            + k302 * k408 + k409 * k242 + k405 * k289 + k312 * k402 + k402 * k279
-            + k374 * k410)
-            + (-(m4 * k400) + k411 * k273 - m8 * k400 + k256 * k408 + k411 * k368
-                + k331 * k406 + k408 * k249 - m9 * k400 + k247 * k401 + k335 * k404
-                + k363 * k412 + k354 * k410 + k300 * k410 - m2 * k400 + k408 * k263
-                - m10 * k407)
-            + (-(m3 * k400) - m16 * k407 - m10 * k400 + k246 * k412 + k402 * k307
-                - m13 * k407 + k353 * k404 + k411 * k232 + k308 * k401 + k250 * k410
-                + k411 * k304 + k411 * k251 + k411 * k360 + k275 * k402 + k411 * k314
-                - m15 * k407)
-            + (k406 * k295 + k408 * k342 + k328 * k408 - m12 * k407 - m2 * k407
-                + k323 * k413 - m7 * k407 + k404 * k341 + k293 * k401 + k408 * k299
-                + k414 * k282 + k345 * k401 + k278 * k408 + k324 * k412 + k406 * k264
-                + k245 * k412)
-            + (k270 * k399 + k355 * k404 + k414 * k288 + k315 * k412 + k344 * k401
-                + k414 * k337 + k373 * k408 + k276 * k405 + k413 * k240 + k411 * k369
-                + k411 * k272 + k362 * k412 + k364 * k401 + k343 * k408 + k357 * k410
-                + k318 * k413)
-            + (k411 * k376 + k244 * k412 - m4 * k407 + k287 * k401 + k350 * k412
-                + k409 * k346 + k258 * k405 + k406 * k290 - m12 * k400 + k409 * k339
-                + k411 * k259 + k319 * k399 + k329 * k414 + k311 * k408 + k298 * k412
-                + k322 * k410)
-            + (k414 * k379 + k283 * k410 + k347 * k415 - m14 * k407 + k365 * k412
-                + k351 * k408 + k340 * k405 + k409 * k316 + k261 * k414 + k332 * k410
-                - m5 * k407 + k292 * k412 - m11 * k407 + k280 * k401 + k252 * k401
-                + k408 * k356)
-            + (-(m17 * k400) + k371 * k404 + k321 * k415 + k408 * k305 + k411 * k310
-                + k416 * k226 - m13 * k400 + k406 * k303 + k416 * k359 - m6 * k400
-                + k327 * k413 + k266 * k401 - m14 * k400 - m17 * k407 + k234 * k410
-                + k406 * k375)
-            + (k377 * k402 + k291 * k405 + k294 * k405 + k336 * k401 - m16 * k400
-                - m18 * k407 + k317 * k406 + k330 * k412 + k348 * k401 + k285 * k409
-                + k406 * k255 + k406 * k265 - m5 * k400 + k268 * k410 + k333 * k413
-                + k301 * k410)
-            + (k352 * k405 - m15 * k400 - m8 * k407 + k408 * k262 - m18 * k400
-                + k415 * k378 + k306 * k412 - m11 * k400 + k296 * k414 + k284 * k401
-                - m6 * k407 + k271 * k401 + k309 * k405 + k358 * k405 + k406 * k236
-                + k228 * k401)
-            + (k230 * k404 + k413 * k313 + k399 * k372 + k414 * k297 + k414 * k281
-                + k411 * k326 + k402 * k370 - m9 * k407 + k367 * k412 + k349 * k410));
-    rhs[3] = l3
-        * ((k417 * k378 + k343 * k418 + k419 * k354 + k292 * k420 + k421 * k312
-            - m10 * k422 - m11 * k423 + k424 * k230 + k419 * k357 - m7 * k422
-            + k256 * k418 - m4 * k425 + k317 * k426 + k426 * k264 + k420 * k246
-            + k426 * k375)
-            + (k353 * k424 + k421 * k307 - m14 * k422 - m8 * k425 + k427 * k333
-                + k421 * k277 + k420 * k315 + k295 * k426 + k428 * k369 + k351 * k418
-                + k421 * k377 + k270 * k429 - m10 * k425 - m16 * k422 - m12 * k423
-                + k428 * k273)
-            + (k363 * k420 - m16 * k425 + k417 * k321 + k330 * k420 + k428 * k232
-                + k418 * k263 + k324 * k420 + k340 * k430 + k418 * k299 + k296 * k431
-                + k430 * k294 + k372 * k429 + k431 * k288 + k428 * k310 + k419 * k322
-                - m5 * k422)
-            + (-(m7 * k425) + k418 * k311 + k430 * k291 + k261 * k431 - m12 * k422
-                + k275 * k421 + k335 * k424 - m6 * k422 - m17 * k422 + k316 * k432
-                + k428 * k272 + k427 * k313 + k430 * k276 + k428 * k251 + k419 * k268
-                - m15 * k425)
-            + (k430 * k289 + k328 * k418 - m6 * k423 + k245 * k420 + k424 * k341
-                + k424 * k286 + k420 * k306 - m18 * k425 + k255 * k426 + k338 * k429
-                + k242 * k432 - m4 * k422 - m4 * k423 + k432 * k339 - m17 * k423
-                + k430 * k352)
-            + (k428 * k314 + k332 * k419 + k431 * k282 + k428 * k368 + k424 * k366
-                - m11 * k425 - m8 * k423 - m9 * k422 - m5 * k423 + k283 * k419
-                + k427 * k327 + k418 * k249 + k430 * k267 + k419 * k300 + k250 * k419
-                + k428 * k376)
-            + (k418 * k342 - m7 * k423 + k430 * k309 + k418 * k305 + k346 * k432
-                + k420 * k365 + k302 * k418 + k433 * k226 - m10 * k423 + k329 * k431
-                + k426 * k236 + k419 * k234 + k362 * k420 - m18 * k423 + k427 * k323
-                + k303 * k426)
-            + (k297 * k431 + k419 * k349 + k426 * k265 - m13 * k423 + k355 * k424
-                - m14 * k423 + k431 * k337 + k421 * k370 - m9 * k425 + k420 * k298
-                - m3 * k423 - m16 * k423 + k331 * k426 + k290 * k426 + k428 * k259
-                + k325 * k426)
-            + (k434 * k334 - m3 * k422 + k417 * k347 - m3 * k425 + k371 * k424
-                + k430 * k358 + k418 * k356 + k373 * k418 + k428 * k360 + k431 * k379
-                - m17 * k425 + k374 * k419 + k430 * k258 + k428 * k326 + k421 * k279
-                + k419 * k301)
-            + (-(m13 * k425) + k318 * k427 + k285 * k432 + k359 * k433 - m18 * k422
-                + k244 * k420 + k278 * k418 - m14 * k425 + k319 * k429 + k420 * k367
-                - m9 * k423 - m12 * k425 + k418 * k262 + k428 * k304 - m11 * k422
-                - m6 * k425)
-            + (k431 * k281 - m8 * k422 + k420 * k350 - m15 * k423 - m5 * k425
-                - m13 * k422 + k427 * k240 - m15 * k422));
-    rhs[4] = l4
-        * ((k435 * k354 - k266 * k418 - m8 * k436 - k287 * k418 - k293 * k418
-            + k310 * k437 - m12 * k436 + k438 * k265 + k439 * k275 + k437 * k232
-            - m15 * k436 - m12 * k440 + k441 * k341 + k362 * k442 - m14 * k436
-            - k348 * k418)
-            + (-(m18 * k443) - m13 * k443 + k442 * k306 + k352 * k444 + k439 * k312
-                - k336 * k418 + k445 * k282 + k442 * k350 - m10 * k440 + k270 * k446
-                + k437 * k304 + k444 * k309 - m9 * k436 + k292 * k442 + k244 * k442
-                - m14 * k440)
-            + (-(m13 * k440) - k418 * k308 + k444 * k358 + k437 * k273 + k442 * k298
-                + k255 * k438 + k317 * k438 + k447 * k378 + k437 * k272 - k418 * k361
-                - k271 * k418 + k340 * k444 + k250 * k435 + k295 * k438 + k437 * k251
-                + k448 * k240)
-            + (k332 * k435 + k441 * k355 + k290 * k438 - m18 * k440 + k442 * k315
-                - k280 * k418 + k439 * k307 - m8 * k440 + k437 * k259 - k345 * k418
-                + k444 * k289 + k325 * k438 + k437 * k314 - m17 * k440 + k296 * k445
-                + k446 * k338)
-            + (k374 * k435 + k449 * k346 + k363 * k442 + k337 * k445 + k261 * k445
-                - m6 * k440 + k318 * k448 + k437 * k369 + k439 * k279 + k446 * k372
-                - m5 * k436 + k437 * k326 - m4 * k440 + k281 * k445 + k379 * k445
-                - m17 * k436)
-            + (-(m5 * k440) - k418 * k228 + k438 * k375 + k442 * k365 + k439 * k277
-                - m8 * k443 + k448 * k327 + k439 * k370 + k331 * k438 + k288 * k445
-                - m6 * k443 - m11 * k436 + k441 * k366 - m10 * k443 + k442 * k246
-                + k448 * k313)
-            + (k447 * k321 + k319 * k446 + k444 * k267 - m14 * k443 + k285 * k449
-                + k449 * k242 - m16 * k440 + k330 * k442 + k360 * k437 + k303 * k438
-                + k448 * k333 + k441 * k353 + k442 * k245 + k291 * k444 - m9 * k440
-                - m16 * k443)
-            + (k435 * k234 - m17 * k443 - m18 * k436 + k435 * k349 + k444 * k276
-                + k444 * k294 - m6 * k436 + k435 * k301 + k450 * k359 - m5 * k443
-                + k441 * k230 - m7 * k440 + k449 * k339 + k444 * k258 - m7 * k436
-                + k435 * k322)
-            + (k300 * k435 - m11 * k443 + k236 * k438 + k450 * k226 + k438 * k264
-                - m11 * k440 - m4 * k443 + k441 * k335 - m7 * k443 + k442 * k324
-                + k449 * k316 - m13 * k436 - m12 * k443 + k437 * k368 + k323 * k448
-                + k447 * k347)
-            + (-(k247 * k418) + k439 * k377 + k435 * k357 + k435 * k268 + k329 * k445
-                + k451 * k334 - m4 * k436 - m16 * k436 + k441 * k286 - k252 * k418
-                + k441 * k371 - k418 * k344 - m15 * k443 + k437 * k376 + k283 * k435
-                - m10 * k436)
-            + (-(m9 * k443) + k297 * k445 - m15 * k440 - k364 * k418 + k442 * k367));
-    rhs[5] = l5
-        * ((-(m5 * k452) + k318 * k453 - k442 * k311 + k359 * k454 - k442 * k351
-            + k455 * k372 + k242 * k456 - k420 * k344 - m16 * k457 + k353 * k458
-            + k329 * k459 - m14 * k452 + k460 * k326 - m12 * k461 - k287 * k420
-            + k335 * k458)
-            + (k460 * k376 + k290 * k462 + k296 * k459 + k316 * k456 + k462 * k325
-                + k463 * k370 + k261 * k459 + k464 * k354 + k317 * k462 + k250 * k464
-                - k420 * k361 - m6 * k452 + k465 * k289 - k271 * k420 - k442 * k356
-                - k442 * k342)
-            + (k378 * k466 - k442 * k278 + k332 * k464 - m14 * k457 + k456 * k339
-                + k355 * k458 + k379 * k459 - k442 * k373 + k459 * k281 + k465 * k291
-                - m8 * k461 - k442 * k262 + k371 * k458 + k319 * k455 + k460 * k369
-                + k295 * k462)
-            + (-(k336 * k420) + k463 * k307 + k360 * k460 - m10 * k457 + k462 * k375
-                + k465 * k267 - m17 * k461 - k328 * k442 - k420 * k308 + k463 * k277
-                - m12 * k452 - k442 * k305 - m11 * k457 + k312 * k463 - k442 * k299
-                - m5 * k461)
-            + (k459 * k282 + k377 * k463 - k343 * k442 - m13 * k457 + k462 * k265
-                + k465 * k340 + k331 * k462 + k275 * k463 - k280 * k420 - m8 * k452
-                + k453 * k327 - k266 * k420 - m7 * k461 + k270 * k455 + k453 * k240
-                - m6 * k461)
-            + (k458 * k341 - k228 * k420 + k458 * k286 + k347 * k466 + k464 * k322
-                + k460 * k232 + k255 * k462 + k459 * k337 - k302 * k442 + k297 * k459
-                - k252 * k420 - m13 * k461 + k346 * k456 - k256 * k442 - m15 * k461
-                + k464 * k234)
-            + (-(m17 * k457) - m15 * k452 - k293 * k420 + k464 * k268 - m17 * k452
-                + k465 * k258 + k300 * k464 + k453 * k323 + k453 * k313 - k348 * k420
-                + k303 * k462 + k464 * k301 - k364 * k420 + k310 * k460 - m9 * k461
-                + k465 * k309)
-            + (k465 * k358 + k460 * k259 + k462 * k264 - m16 * k461 + k230 * k458
-                - m6 * k457 - m18 * k461 + k462 * k236 - m16 * k452 + k279 * k463
-                - m9 * k452 - m13 * k452 + k454 * k226 + k467 * k334 + k453 * k333
-                + k285 * k456)
-            + (-(m14 * k461) + k321 * k466 + k460 * k273 - m18 * k457 - m10 * k461
-                - m7 * k457 + k465 * k294 - m9 * k457 + k455 * k338 + k366 * k458
-                + k465 * k352 + k464 * k349 - m11 * k461 + k460 * k304 - m7 * k452
-                + k460 * k251)
-            + (k460 * k368 - k247 * k420 + k465 * k276 + k460 * k272 - m8 * k457
-                - m15 * k457 + k460 * k314 + k464 * k357 + k459 * k288 - k442 * k263
-                - m12 * k457 - m11 * k452 - m5 * k457 + k283 * k464 + k374 * k464
-                - m18 * k452) + (-(m10 * k452)));
-    rhs[6] = l6
-        * ((-(m15 * k468) - m16 * k468 + k469 * k353 + k470 * k334 - k428 * k287
-            - m10 * k468 + k471 * k346 - k428 * k361 - k343 * k437 + k340 * k472
-            - k460 * k306 + k473 * k327 - k244 * k460 + k250 * k474 + k475 * k226
-            + k355 * k469)
-            + (k317 * k476 - k330 * k460 - k437 * k262 + k338 * k477 - k460 * k365
-                - m18 * k478 - m6 * k478 - m7 * k478 - k428 * k247 - k256 * k437
-                - m17 * k478 - k428 * k252 - k328 * k437 - k351 * k437 - k278 * k437
-                + k297 * k479)
-            + (-(m9 * k478) - m17 * k468 + k267 * k472 + k474 * k301 - m15 * k480
-                + k472 * k309 - m7 * k468 + k319 * k477 + k270 * k477 + k475 * k359
-                - k437 * k356 - k302 * k437 + k471 * k242 + k479 * k288 + k261 * k479
-                + k481 * k307)
-            + (-(m17 * k480) - k362 * k460 + k472 * k258 + k331 * k476 - m11 * k478
-                - m12 * k468 - k460 * k246 + k255 * k476 + k279 * k481 - m13 * k480
-                + k473 * k240 - m12 * k478 - k428 * k271 + k352 * k472 - m11 * k480
-                + k471 * k316)
-            + (k481 * k370 - m12 * k480 + k285 * k471 + k469 * k286 - m9 * k480
-                - m6 * k468 + k472 * k289 + k374 * k474 - m13 * k478 - k460 * k367
-                + k474 * k354 + k318 * k473 - m16 * k478 - m15 * k478 - k437 * k263
-                + k469 * k341)
-            + (k472 * k294 - m18 * k480 - k299 * k437 + k323 * k473 + k481 * k277
-                + k474 * k300 - k428 * k280 + k471 * k339 + k329 * k479 + k472 * k358
-                + k291 * k472 - m10 * k480 + k377 * k481 - m8 * k478 + k474 * k357
-                - m9 * k468)
-            + (-(k363 * k460) + k371 * k469 - k342 * k437 + k474 * k268 - m6 * k480
-                + k265 * k476 + k283 * k474 + k474 * k322 + k474 * k234 - k437 * k305
-                - m16 * k480 - m10 * k478 - k460 * k315 + k290 * k476 - m14 * k468
-                - k324 * k460)
-            + (k474 * k349 + k236 * k476 + k469 * k230 - k428 * k364 - m18 * k468
-                - m8 * k480 + k479 * k337 - k428 * k293 + k276 * k472 + k264 * k476
-                + k296 * k479 + k321 * k482 + k275 * k481 - k311 * k437 - k292 * k460
-                + k473 * k313)
-            + (k479 * k379 - m14 * k478 - m7 * k480 - k460 * k350 - m14 * k480
-                + k375 * k476 - k428 * k228 + k469 * k366 + k378 * k482 - k460 * k298
-                + k479 * k282 + k479 * k281 + k332 * k474 + k295 * k476 - m13 * k468
-                - k428 * k336)
-            + (k325 * k476 - k428 * k308 - k428 * k344 - k428 * k348 + k473 * k333
-                + k312 * k481 + k335 * k469 - m11 * k468 + k303 * k476 + k372 * k477
-                - m8 * k468 + k347 * k482));
-    rhs[7] = l7
-        * ((k316 * k483 + k484 * k372 - k419 * k344 - m17 * k485 - k419 * k361
-            + k486 * k309 - k419 * k247 + k487 * k281 + k331 * k488 - k419 * k336
-            - k474 * k376 - m16 * k489 + k318 * k490 - k328 * k435 + k290 * k488
-            - k474 * k232)
-            + (k329 * k487 - k464 * k365 - k435 * k311 - m16 * k485 - k435 * k356
-                - m13 * k491 + k492 * k355 - m12 * k485 - m18 * k489 - k419 * k228
-                - m14 * k489 - k474 * k259 + k493 * k307 - m13 * k485 - m7 * k491
-                - k435 * k299)
-            + (-(k435 * k263) + k487 * k282 + k488 * k264 - m8 * k489 - k363 * k464
-                + k323 * k490 - m11 * k485 - k464 * k246 + k493 * k370 - m16 * k491
-                + k493 * k277 + k486 * k358 + k486 * k352 - k474 * k310 - k351 * k435
-                - m9 * k485)
-            + (-(k292 * k464) - k419 * k287 + k488 * k265 - m12 * k491 + k346 * k483
-                - k324 * k464 + k379 * k487 - k474 * k326 - k330 * k464 - k474 * k272
-                - m15 * k485 + k486 * k267 + k492 * k341 - k474 * k368 + k490 * k313
-                - k474 * k369)
-            + (k296 * k487 + k484 * k319 - m10 * k485 - k435 * k305 - m7 * k485
-                - m18 * k491 + k487 * k288 + k486 * k294 - m12 * k489 - m8 * k485
-                + k347 * k494 - m8 * k491 + k492 * k230 - k474 * k273 + k312 * k493
-                + k494 * k378)
-            + (k492 * k286 - m7 * k489 + k486 * k289 - m15 * k491 - k464 * k306
-                + k270 * k484 + k495 * k334 + k486 * k258 + k340 * k486 - m11 * k491
-                + k327 * k490 - m9 * k489 + k377 * k493 + k317 * k488 - m15 * k489
-                - k362 * k464)
-            + (k297 * k487 - k293 * k419 - m11 * k489 - k464 * k298 - k271 * k419
-                - k435 * k262 - k419 * k280 - k464 * k315 - m14 * k491 + k488 * k325
-                + k490 * k240 + k492 * k335 - k435 * k342 - m17 * k489 - m18 * k485
-                + k484 * k338)
-            + (k488 * k375 + k339 * k483 + k333 * k490 + k291 * k486 + k492 * k366
-                + k488 * k295 - m13 * k489 + k487 * k337 + k488 * k236 + k242 * k483
-                + k486 * k276 + k261 * k487 - k343 * k435 + k488 * k303 - m10 * k491
-                + k255 * k488)
-            + (k492 * k353 + k285 * k483 - k419 * k308 + k496 * k226 - k419 * k252
-                + k496 * k359 - k278 * k435 - m17 * k491 - k474 * k360 - k244 * k464
-                - k474 * k251 - m14 * k485 + k279 * k493 + k275 * k493 - k474 * k314
-                - m9 * k491)
-            + (k321 * k494 + k492 * k371 - k419 * k364 - k464 * k350 - k302 * k435
-                - m10 * k489));
-    rhs[8] = l8
-        * ((k497 * k334 - k302 * k438 + k275 * k498 - k299 * k438 - k273 * k476
-            - m9 * k499 - k314 * k476 + k291 * k500 - k343 * k438 - m14 * k501
-            - m17 * k499 - m15 * k499 - m17 * k502 - k247 * k426 - k244 * k462
-            + k500 * k258)
-            + (k503 * k359 - k336 * k426 + k504 * k339 + k505 * k366 - m10 * k501
-                + k505 * k286 - m12 * k501 - k250 * k488 + k261 * k506 - k332 * k488
-                - k293 * k426 - m10 * k502 + k506 * k288 + k276 * k500 + k506 * k281
-                + k507 * k347)
-            + (-(m18 * k499) - k374 * k488 - k488 * k300 + k355 * k505 - m15 * k502
-                - k462 * k324 - k310 * k476 - m14 * k502 - k376 * k476 + k327 * k508
-                - m13 * k499 + k297 * k506 + k498 * k307 - k363 * k462 - m14 * k499
-                + k506 * k379)
-            + (-(k462 * k350) - k228 * k426 - k330 * k462 + k309 * k500 - m9 * k502
-                - k271 * k426 - k328 * k438 + k319 * k509 - k305 * k438 - k351 * k438
-                - k368 * k476 + k335 * k505 - k462 * k246 + k498 * k312 - k488 * k322
-                - m8 * k501)
-            + (k340 * k500 - m16 * k499 + k504 * k316 - k364 * k426 - m8 * k502
-                - k280 * k426 - k360 * k476 + k333 * k508 + k505 * k230 + k508 * k313
-                - k488 * k349 + k294 * k500 + k498 * k279 - k356 * k438 - k462 * k306
-                - m16 * k502)
-            + (k372 * k509 - m15 * k501 - m13 * k501 + k318 * k508 - k272 * k476
-                + k353 * k505 - k462 * k365 + k329 * k506 - k488 * k354 + k503 * k226
-                - k426 * k361 - m12 * k502 - k369 * k476 + k338 * k509 - k342 * k438
-                - m10 * k499)
-            + (k504 * k346 + k358 * k500 - m12 * k499 + k505 * k341 + k498 * k370
-                - k278 * k438 - k283 * k488 + k500 * k289 - m18 * k501 + k498 * k277
-                - m9 * k501 + k508 * k240 - k462 * k315 - m13 * k502 - k326 * k476
-                + k352 * k500)
-            + (-(k488 * k357) - k311 * k438 - k308 * k426 - m11 * k501 - k488 * k301
-                - k251 * k476 + k270 * k509 - k438 * k263 - k488 * k268 + k285 * k504
-                - k292 * k462 - k287 * k426 + k267 * k500 + k296 * k506 - m11 * k499
-                - m11 * k502)
-            + (-(m8 * k499) + k371 * k505 + k504 * k242 - k252 * k426 - k462 * k298
-                + k506 * k282 + k506 * k337 - k259 * k476 + k321 * k507 + k323 * k508
-                - m17 * k501 - m16 * k501 + k498 * k377 + k507 * k378 - m18 * k502));
-    rhs[9] = l9
-        * ((-(k360 * k472) - m13 * k510 - k255 * k500 - k465 * k350 + k335 * k511
-            - m11 * k512 - k332 * k486 - m14 * k513 - k472 * k376 - m12 * k513
-            - k302 * k444 - m12 * k510 + k377 * k514 - k472 * k368 - k472 * k272
-            + k515 * k339)
-            + (-(m17 * k513) - m14 * k512 - m16 * k513 - k486 * k268 - k293 * k430
-                - k331 * k500 - k444 * k299 - k287 * k430 - k472 * k273 - k444 * k263
-                - m17 * k510 - k310 * k472 + k230 * k511 - k363 * k465 + k312 * k514
-                - m16 * k510)
-            + (-(k465 * k324) - k244 * k465 - m10 * k512 + k297 * k516 + k337 * k516
-                - k364 * k430 - m12 * k512 - m10 * k510 - k465 * k298 + k323 * k517
-                + k378 * k518 - k278 * k444 - k336 * k430 + k371 * k511 - k430 * k361
-                - m10 * k513)
-            + (k515 * k316 + k270 * k519 - k317 * k500 + k277 * k514 - k271 * k430
-                - k290 * k500 - m9 * k510 + k517 * k333 - k430 * k228 + k321 * k518
-                + k515 * k242 - k472 * k369 - m13 * k512 - k465 * k246 - m14 * k510
-                + k347 * k518)
-            + (-(k280 * k430) + k353 * k511 - k250 * k486 + k355 * k511 - k465 * k315
-                - k303 * k500 - m15 * k513 + k372 * k519 - k500 * k265 - k325 * k500
-                + k279 * k514 + k281 * k516 + k511 * k341 + k275 * k514 - k500 * k264
-                - m18 * k513)
-            + (-(k486 * k322) - k472 * k251 + k517 * k327 - m9 * k513 + k516 * k288
-                - m13 * k513 - k328 * k444 + k516 * k282 - m18 * k510 + k379 * k516
-                - k444 * k342 + k517 * k240 - k444 * k305 - k472 * k326 - k500 * k375
-                + k319 * k519)
-            + (-(k330 * k465) + k517 * k313 + k261 * k516 + k511 * k286 - m18 * k512
-                + k318 * k517 + k515 * k346 + k296 * k516 - k486 * k349 + k520 * k334
-                - k486 * k354 + k366 * k511 - k292 * k465 - m16 * k512 + k521 * k226
-                - k486 * k301)
-            + (-(k295 * k500) + k514 * k307 - m11 * k510 - m11 * k513 - k444 * k311
-                - k252 * k430 + k329 * k516 - k444 * k356 - m9 * k512 - m15 * k510
-                + k338 * k519 - m17 * k512 - k300 * k486 - k351 * k444 - k430 * k308
-                + k359 * k521)
-            + (-(k283 * k486) + k285 * k515 - m15 * k512 - k374 * k486 - k465 * k365
-                + k370 * k514 - k472 * k259));
-    rhs[10] = l10
-        * ((-(k516 * k294) - k244 * k459 + k372 * k522 - k290 * k506 - m17 * k523
-            + k279 * k524 - m18 * k525 - k352 * k516 + k526 * k371 - m16 * k523
-            - k342 * k445 - k479 * k326 - k506 * k265 + k285 * k527 - k487 * k301
-            - m11 * k525)
-            + (-(k255 * k506) - k363 * k459 - k459 * k298 - m16 * k528 - k487 * k354
-                - k479 * k272 - m17 * k528 + k377 * k524 + k240 * k529 - k506 * k264
-                - k479 * k310 - k431 * k287 - m13 * k528 - k459 * k315 - k356 * k445
-                + k319 * k522)
-            + (-(k431 * k361) - k331 * k506 - m13 * k525 + k312 * k524 - m15 * k523
-                - k479 * k368 + k338 * k522 - k516 * k358 - m10 * k528 - m14 * k523
-                + k530 * k321 - k276 * k516 - k479 * k369 - k293 * k431 - k300 * k487
-                - k459 * k324)
-            + (-(k479 * k273) - k283 * k487 + k323 * k529 + k346 * k527 + k318 * k529
-                + k370 * k524 - k506 * k303 - k271 * k431 + k355 * k526 + k275 * k524
-                - k459 * k246 + k526 * k341 - m14 * k528 - m10 * k525 - k459 * k350
-                + k277 * k524)
-            + (-(k431 * k280) - m15 * k528 - k487 * k349 + k526 * k230 + k327 * k529
-                + k526 * k286 - k374 * k487 + k531 * k334 - k299 * k445 - m18 * k523
-                + k530 * k347 + k529 * k313 - k516 * k289 - k328 * k445 - k487 * k322
-                - k431 * k336)
-            + (-(k479 * k360) - k431 * k252 - m12 * k523 + k307 * k524 - k487 * k268
-                - m13 * k523 - k351 * k445 + k532 * k359 - m11 * k528 - k506 * k325
-                + k530 * k378 - m14 * k525 + k532 * k226 - k516 * k309 - m18 * k528
-                - k431 * k364)
-            + (k242 * k527 - m12 * k525 + k526 * k366 + k335 * k526 - k332 * k487
-                - m15 * k525 - k459 * k365 - k292 * k459 - k291 * k516 - m11 * k523
-                - m16 * k525 - k431 * k308 - k317 * k506 - m17 * k525 - k445 * k305
-                - m12 * k528)
-            + (k333 * k529 - k516 * k258 - k267 * k516 + k527 * k339 + k526 * k353
-                + k316 * k527 - k302 * k445 + k270 * k522 - k479 * k259 - k445 * k263
-                - k479 * k376 - k506 * k295 - k278 * k445 - m10 * k523));
-    rhs[11] = l11
-        * ((k533 * k339 - k271 * k424 - k492 * k300 - k492 * k349 - k329 * k526
-            - k526 * k379 + k333 * k534 - k331 * k505 - k315 * k458 + k377 * k535
-            - m12 * k536 - k441 * k302 - k276 * k511 + k270 * k537 - m17 * k536
-            - k458 * k298)
-            + (-(k244 * k458) - k458 * k350 + k319 * k537 - m14 * k536 - k332 * k492
-                - m18 * k536 - k469 * k368 + k275 * k535 - k469 * k259 + k533 * k285
-                - k295 * k505 - m16 * k538 - k297 * k526 - m17 * k538 + k359 * k539
-                + k540 * k378)
-            + (-(k365 * k458) - k291 * k511 - m16 * k541 - k441 * k299 - k458 * k246
-                + k540 * k347 - k441 * k342 - k492 * k322 - k252 * k424 + k312 * k535
-                - m12 * k541 - k363 * k458 - m12 * k538 - k303 * k505 - k441 * k263
-                - k292 * k458)
-            + (-(k492 * k283) - k492 * k354 + k542 * k334 - k441 * k278 - k261 * k526
-                - k469 * k326 + k370 * k535 - k293 * k424 - m14 * k541 - m15 * k541
-                + k533 * k346 - k310 * k469 - k364 * k424 - m13 * k541 + k323 * k534
-                - k280 * k424)
-            + (-(k511 * k289) - m11 * k541 - k441 * k305 + k279 * k535 + k539 * k226
-                - k505 * k325 + k533 * k242 - k526 * k337 - m16 * k536 + k535 * k307
-                - k336 * k424 + k534 * k313 - k469 * k376 - m11 * k538 - k290 * k505
-                - m17 * k541)
-            + (k540 * k321 - k469 * k272 - m14 * k538 - k317 * k505 + k534 * k240
-                - k469 * k369 + k277 * k535 - k296 * k526 + k327 * k534 - m11 * k536
-                + k338 * k537 - k424 * k361 - m13 * k536 - k505 * k264 + k372 * k537
-                - k469 * k360)
-            + (-(m15 * k538) - k511 * k309 - k526 * k288 - k441 * k356 - m18 * k541
-                - m15 * k536 - k492 * k374 + k318 * k534 - k441 * k328 - k255 * k505
-                - k287 * k424 - m13 * k538 - k511 * k258 - k511 * k294 - k267 * k511
-                - k492 * k268) + (k533 * k316 - m18 * k538 - k352 * k511 - k526 * k281));
-    rhs[12] = l12
-        * ((-(k493 * k268) - m16 * k543 - k366 * k535 - k317 * k498 - k493 * k354
-            - k336 * k421 - k439 * k302 + k544 * k323 - k463 * k298 + k545 * k372
-            + k316 * k546 - m16 * k547 - k276 * k514 - k514 * k289 - k439 * k305
-            - k439 * k263)
-            + (-(k267 * k514) - k353 * k535 - k439 * k356 - k283 * k493 - k280 * k421
-                - k329 * k524 - m18 * k547 + k319 * k545 - k439 * k328 + k242 * k546
-                - k371 * k535 - k439 * k299 - k493 * k349 - m17 * k547 + k346 * k546
-                - k379 * k524)
-            + (-(k331 * k498) - k335 * k535 - m14 * k548 + k544 * k333 + k285 * k546
-                - k281 * k524 - k292 * k463 - m18 * k543 - k363 * k463 - k481 * k376
-                - k287 * k421 - k421 * k361 - k297 * k524 - k498 * k264 - k252 * k421
-                - m16 * k548)
-            + (-(k326 * k481) - k514 * k258 - k295 * k498 + k544 * k327 - k332 * k493
-                + k359 * k549 - m14 * k543 - m12 * k548 - m14 * k547 + k347 * k550
-                - k310 * k481 + k544 * k240 + k270 * k545 - k255 * k498 + k544 * k313
-                - k296 * k524)
-            + (-(m13 * k548) - k481 * k368 + k549 * k226 - k294 * k514 + k551 * k334
-                - k374 * k493 - k463 * k365 - k463 * k246 - k293 * k421 - k493 * k322
-                - k439 * k278 - k286 * k535 + k339 * k546 + k550 * k378 - m13 * k543
-                - k337 * k524)
-            + (-(m12 * k547) - m18 * k548 + k321 * k550 - m12 * k543 - k364 * k421
-                - m15 * k547 - m17 * k548 - k244 * k463 + k545 * k338 + k318 * k544
-                - k498 * k325 - k309 * k514 - k463 * k350 - k290 * k498 - m15 * k548
-                - m13 * k547)
-            + (-(k360 * k481) - k288 * k524 - m17 * k543 - k535 * k341 - k230 * k535
-                - k481 * k259 - k352 * k514 - k481 * k272 - m15 * k543));
-    rhs[13] = l13
-        * ((-(m13 * k552) - m17 * k553 - k517 * k309 - k448 * k356 + k554 * k226
-            - k517 * k267 - k473 * k326 - k374 * k490 - k379 * k529 - k337 * k529
-            - k448 * k305 - m14 * k553 - k544 * k307 - k302 * k448 - k325 * k508
-            - k371 * k534)
-            + (-(m14 * k552) - k427 * k287 - k230 * k534 - k453 * k298 - k544 * k377
-                - k473 * k368 - k453 * k363 - k517 * k352 + k555 * k378 - k255 * k508
-                - k354 * k490 + k556 * k334 - m15 * k557 - k508 * k264 - m16 * k557
-                - k290 * k508)
-            + (-(k453 * k246) - m16 * k553 - k281 * k529 - k366 * k534 - k544 * k277
-                - k322 * k490 - k349 * k490 - m13 * k557 - k517 * k258 - k427 * k361
-                - k534 * k341 - k427 * k280 - k353 * k534 - k331 * k508 - k544 * k279
-                - m17 * k552)
-            + (-(k448 * k299) - k453 * k350 - m14 * k557 + k270 * k558 + k555 * k347
-                - m13 * k553 - k310 * k473 - k332 * k490 - k297 * k529 + k559 * k346
-                + k559 * k242 - m15 * k552 - k473 * k360 - k544 * k312 - k473 * k376
-                - k544 * k275)
-            + (-(k517 * k289) + k555 * k321 + k285 * k559 - m18 * k552 - k283 * k490
-                + k559 * k316 - k335 * k534 - k427 * k252 - k517 * k294 - k453 * k292
-                - k427 * k364 - k329 * k529 - k453 * k365 + k338 * k558 - k288 * k529
-                - m16 * k552)
-            + (-(m17 * k557) - m18 * k553 + k372 * k558 + k554 * k359 - k317 * k508
-                + k559 * k339 + k319 * k558 - k448 * k328 - k427 * k293 - m15 * k553
-                - k473 * k272 - m18 * k557 - k448 * k278));
-    rhs[14] = l14
-        * ((-(k275 * k546) - k318 * k559 + k560 * k334 + k561 * k347 + k359 * k562
-            - k350 * k456 - m15 * k563 - k288 * k527 - m16 * k563 - k515 * k309
-            - k449 * k356 - k533 * k371 - k364 * k432 - m14 * k564 - k449 * k302
-            - k504 * k264)
-            + (-(m16 * k565) - k312 * k546 - k515 * k258 - k471 * k272 - k280 * k432
-                - m18 * k564 + k338 * k566 - k456 * k298 - k559 * k327 - m18 * k563
-                - k533 * k335 - m14 * k563 - k331 * k504 - m14 * k565 + k561 * k321
-                - k349 * k483)
-            + (-(k471 * k360) + k562 * k226 - k471 * k310 - k432 * k361 - m17 * k564
-                - k317 * k504 - k363 * k456 - k449 * k328 + k270 * k566 - k252 * k432
-                - k515 * k294 - k471 * k376 - m16 * k564 - k449 * k299 - k379 * k527
-                + k561 * k378)
-            + (-(k246 * k456) - k374 * k483 - k471 * k326 - k354 * k483 - k515 * k352
-                - k515 * k267 - k559 * k323 - m15 * k564 - k337 * k527 - k533 * k366
-                - k293 * k432 - k322 * k483 + k319 * k566 - k292 * k456 - m17 * k563
-                - k329 * k527)
-            + (-(k277 * k546) - k533 * k353 - m15 * k565 - k559 * k333 - k283 * k483
-                - k290 * k504 - k533 * k230 - k559 * k240 - k297 * k527 - k307 * k546
-                + k372 * k566 - m18 * k565 - k279 * k546 - k504 * k325 - m17 * k565
-                - k449 * k305));
-    rhs[15] = l15
-        * ((-(k455 * k298) - m15 * k567 + k568 * k378 - k360 * k477 - k484 * k283
-            - k509 * k264 - k545 * k307 - k329 * k522 - k285 * k566 - k374 * k484
-            - m18 * k569 + k347 * k568 - k339 * k566 - k297 * k522 - m17 * k567
-            - m15 * k570)
-            + (-(m18 * k570) - k353 * k537 - k477 * k376 - k446 * k328 - k309 * k519
-                - k267 * k519 - k522 * k288 - k325 * k509 - k294 * k519 - k484 * k354
-                - m16 * k570 + k571 * k359 - k371 * k537 - k290 * k509 - k429 * k361
-                - k310 * k477)
-            + (-(m17 * k570) - k545 * k312 - k335 * k537 - m15 * k569 - k484 * k349
-                - k558 * k240 - k293 * k429 - k242 * k566 - k337 * k522 - k446 * k302
-                - k455 * k363 - k352 * k519 - k316 * k566 - k317 * k509 - k446 * k356
-                - k455 * k350)
-            + (-(k275 * k545) - m18 * k567 + k571 * k226 - k545 * k277 - m16 * k569
-                - m16 * k567 - k446 * k305 - k333 * k558 - k364 * k429 - k252 * k429
-                - k477 * k272 - m17 * k569 + k572 * k334 - k323 * k558 - k327 * k558
-                - k366 * k537) + (-(k455 * k246) + k321 * k568));
-    rhs[16] = l16
-        * ((-(k530 * k288) + k573 * k334 - k283 * k494 - k561 * k242 - k447 * k356
-            - k540 * k371 - k354 * k494 - k352 * k518 + k574 * k226 - k312 * k550
-            - k417 * k361 - k272 * k482 - m17 * k575 - m18 * k576 - k363 * k466
-            - k550 * k307)
-            + (-(k540 * k366) - k338 * k568 - k540 * k335 - m16 * k577 - m18 * k575
-                - k555 * k327 - k329 * k530 - m17 * k577 + k574 * k359 - m18 * k577
-                - k350 * k466 - k372 * k568 - k293 * k417 - k447 * k305 - k294 * k518
-                - m16 * k576)
-            + (-(k317 * k507) - k298 * k466 - m17 * k576 - k252 * k417 - k555 * k333
-                - k360 * k482 - k325 * k507 - k297 * k530 - k323 * k555 - m16 * k575
-                - k561 * k339 - k494 * k349 - k290 * k507 - k277 * k550 - k270 * k568
-                - k267 * k518) + (-(k310 * k482) - k285 * k561 - k302 * k447));
-    rhs[17] = l17
-        * ((-(m17 * k578) - k285 * k562 - m18 * k579 - k307 * k549 - k363 * k454
-            - k317 * k503 - k252 * k433 - k562 * k242 - k532 * k297 - k360 * k475
-            - k294 * k521 - k554 * k333 - k496 * k354 - k338 * k571 - k574 * k321
-            - m18 * k578)
-            + (k580 * k334 - k267 * k521 - k450 * k305 - k283 * k496 - m17 * k579
-                - k475 * k272 - m17 * k581 - k270 * k571 - k554 * k327 - m18 * k581
-                - k454 * k350 - k433 * k361 - k302 * k450 - k532 * k288 - k371 * k539
-                - k366 * k539) + (-(k574 * k347) - k277 * k549 - k503 * k325));
-    rhs[18] = -(k68
-        * ((k243 * k467 + k274 * k551 + k253 * k398 + k403 * k237 + g * k70 + k572 * k269
-            + k233 * k495 + k229 * k542 + k573 * k320 + k227 * k434 + k451 * k248
-            + k235 * k497 + k260 * k531 + k239 * k556 + k580 * k225 + k520 * k257)
-            + (k470 * k231 + k241 * k560)));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k24;
+    t_matrix[0][6] = k28;
+    t_matrix[0][7] = k32;
+    t_matrix[0][8] = k36;
+    t_matrix[0][9] = k40;
+    t_matrix[0][10] = k44;
+    t_matrix[0][11] = k48;
+    t_matrix[0][12] = k52;
+    t_matrix[0][13] = k56;
+    t_matrix[0][14] = k60;
+    t_matrix[0][15] = k64;
+    t_matrix[0][16] = k68;
+    t_matrix[0][17] = k72;
+    t_matrix[0][18] = k76;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k77;
+    t_matrix[1][3] = k78;
+    t_matrix[1][4] = k79;
+    t_matrix[1][5] = k80;
+    t_matrix[1][6] = k81;
+    t_matrix[1][7] = k82;
+    t_matrix[1][8] = k83;
+    t_matrix[1][9] = k84;
+    t_matrix[1][10] = k85;
+    t_matrix[1][11] = k86;
+    t_matrix[1][12] = k87;
+    t_matrix[1][13] = k88;
+    t_matrix[1][14] = k89;
+    t_matrix[1][15] = k90;
+    t_matrix[1][16] = k91;
+    t_matrix[1][17] = k92;
+    t_matrix[1][18] = k93;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k77;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k94;
+    t_matrix[2][4] = k95;
+    t_matrix[2][5] = k96;
+    t_matrix[2][6] = k97;
+    t_matrix[2][7] = k98;
+    t_matrix[2][8] = k99;
+    t_matrix[2][9] = k100;
+    t_matrix[2][10] = k101;
+    t_matrix[2][11] = k102;
+    t_matrix[2][12] = k103;
+    t_matrix[2][13] = k104;
+    t_matrix[2][14] = k105;
+    t_matrix[2][15] = k106;
+    t_matrix[2][16] = k107;
+    t_matrix[2][17] = k108;
+    t_matrix[2][18] = k109;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k78;
+    t_matrix[3][2] = k94;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k110;
+    t_matrix[3][5] = k111;
+    t_matrix[3][6] = k112;
+    t_matrix[3][7] = k113;
+    t_matrix[3][8] = k114;
+    t_matrix[3][9] = k115;
+    t_matrix[3][10] = k116;
+    t_matrix[3][11] = k117;
+    t_matrix[3][12] = k118;
+    t_matrix[3][13] = k119;
+    t_matrix[3][14] = k120;
+    t_matrix[3][15] = k121;
+    t_matrix[3][16] = k122;
+    t_matrix[3][17] = k123;
+    t_matrix[3][18] = k124;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k79;
+    t_matrix[4][2] = k95;
+    t_matrix[4][3] = k110;
+    t_matrix[4][4] = l4 * k18;
+    t_matrix[4][5] = k125;
+    t_matrix[4][6] = k126;
+    t_matrix[4][7] = k127;
+    t_matrix[4][8] = k128;
+    t_matrix[4][9] = k129;
+    t_matrix[4][10] = k130;
+    t_matrix[4][11] = k131;
+    t_matrix[4][12] = k132;
+    t_matrix[4][13] = k133;
+    t_matrix[4][14] = k134;
+    t_matrix[4][15] = k135;
+    t_matrix[4][16] = k136;
+    t_matrix[4][17] = k137;
+    t_matrix[4][18] = k138;
+    t_matrix[5][0] = k24;
+    t_matrix[5][1] = k80;
+    t_matrix[5][2] = k96;
+    t_matrix[5][3] = k111;
+    t_matrix[5][4] = k125;
+    t_matrix[5][5] = l5 * k21;
+    t_matrix[5][6] = k139;
+    t_matrix[5][7] = k140;
+    t_matrix[5][8] = k141;
+    t_matrix[5][9] = k142;
+    t_matrix[5][10] = k143;
+    t_matrix[5][11] = k144;
+    t_matrix[5][12] = k145;
+    t_matrix[5][13] = k146;
+    t_matrix[5][14] = k147;
+    t_matrix[5][15] = k148;
+    t_matrix[5][16] = k149;
+    t_matrix[5][17] = k150;
+    t_matrix[5][18] = k151;
+    t_matrix[6][0] = k28;
+    t_matrix[6][1] = k81;
+    t_matrix[6][2] = k97;
+    t_matrix[6][3] = k112;
+    t_matrix[6][4] = k126;
+    t_matrix[6][5] = k139;
+    t_matrix[6][6] = l6 * k27;
+    t_matrix[6][7] = k152;
+    t_matrix[6][8] = k153;
+    t_matrix[6][9] = k154;
+    t_matrix[6][10] = k155;
+    t_matrix[6][11] = k156;
+    t_matrix[6][12] = k157;
+    t_matrix[6][13] = k158;
+    t_matrix[6][14] = k159;
+    t_matrix[6][15] = k160;
+    t_matrix[6][16] = k161;
+    t_matrix[6][17] = k162;
+    t_matrix[6][18] = k163;
+    t_matrix[7][0] = k32;
+    t_matrix[7][1] = k82;
+    t_matrix[7][2] = k98;
+    t_matrix[7][3] = k113;
+    t_matrix[7][4] = k127;
+    t_matrix[7][5] = k140;
+    t_matrix[7][6] = k152;
+    t_matrix[7][7] = l7 * k31;
+    t_matrix[7][8] = k164;
+    t_matrix[7][9] = k165;
+    t_matrix[7][10] = k166;
+    t_matrix[7][11] = k167;
+    t_matrix[7][12] = k168;
+    t_matrix[7][13] = k169;
+    t_matrix[7][14] = k170;
+    t_matrix[7][15] = k171;
+    t_matrix[7][16] = k172;
+    t_matrix[7][17] = k173;
+    t_matrix[7][18] = k174;
+    t_matrix[8][0] = k36;
+    t_matrix[8][1] = k83;
+    t_matrix[8][2] = k99;
+    t_matrix[8][3] = k114;
+    t_matrix[8][4] = k128;
+    t_matrix[8][5] = k141;
+    t_matrix[8][6] = k153;
+    t_matrix[8][7] = k164;
+    t_matrix[8][8] = l8 * k33;
+    t_matrix[8][9] = k175;
+    t_matrix[8][10] = k176;
+    t_matrix[8][11] = k177;
+    t_matrix[8][12] = k178;
+    t_matrix[8][13] = k179;
+    t_matrix[8][14] = k180;
+    t_matrix[8][15] = k181;
+    t_matrix[8][16] = k182;
+    t_matrix[8][17] = k183;
+    t_matrix[8][18] = k184;
+    t_matrix[9][0] = k40;
+    t_matrix[9][1] = k84;
+    t_matrix[9][2] = k100;
+    t_matrix[9][3] = k115;
+    t_matrix[9][4] = k129;
+    t_matrix[9][5] = k142;
+    t_matrix[9][6] = k154;
+    t_matrix[9][7] = k165;
+    t_matrix[9][8] = k175;
+    t_matrix[9][9] = l9 * k37;
+    t_matrix[9][10] = k185;
+    t_matrix[9][11] = k186;
+    t_matrix[9][12] = k187;
+    t_matrix[9][13] = k188;
+    t_matrix[9][14] = k189;
+    t_matrix[9][15] = k190;
+    t_matrix[9][16] = k191;
+    t_matrix[9][17] = k192;
+    t_matrix[9][18] = k193;
+    t_matrix[10][0] = k44;
+    t_matrix[10][1] = k85;
+    t_matrix[10][2] = k101;
+    t_matrix[10][3] = k116;
+    t_matrix[10][4] = k130;
+    t_matrix[10][5] = k143;
+    t_matrix[10][6] = k155;
+    t_matrix[10][7] = k166;
+    t_matrix[10][8] = k176;
+    t_matrix[10][9] = k185;
+    t_matrix[10][10] = l10 * k43;
+    t_matrix[10][11] = k194;
+    t_matrix[10][12] = k195;
+    t_matrix[10][13] = k196;
+    t_matrix[10][14] = k197;
+    t_matrix[10][15] = k198;
+    t_matrix[10][16] = k199;
+    t_matrix[10][17] = k200;
+    t_matrix[10][18] = k201;
+    t_matrix[11][0] = k48;
+    t_matrix[11][1] = k86;
+    t_matrix[11][2] = k102;
+    t_matrix[11][3] = k117;
+    t_matrix[11][4] = k131;
+    t_matrix[11][5] = k144;
+    t_matrix[11][6] = k156;
+    t_matrix[11][7] = k167;
+    t_matrix[11][8] = k177;
+    t_matrix[11][9] = k186;
+    t_matrix[11][10] = k194;
+    t_matrix[11][11] = l11 * k45;
+    t_matrix[11][12] = k202;
+    t_matrix[11][13] = k203;
+    t_matrix[11][14] = k204;
+    t_matrix[11][15] = k205;
+    t_matrix[11][16] = k206;
+    t_matrix[11][17] = k207;
+    t_matrix[11][18] = k208;
+    t_matrix[12][0] = k52;
+    t_matrix[12][1] = k87;
+    t_matrix[12][2] = k103;
+    t_matrix[12][3] = k118;
+    t_matrix[12][4] = k132;
+    t_matrix[12][5] = k145;
+    t_matrix[12][6] = k157;
+    t_matrix[12][7] = k168;
+    t_matrix[12][8] = k178;
+    t_matrix[12][9] = k187;
+    t_matrix[12][10] = k195;
+    t_matrix[12][11] = k202;
+    t_matrix[12][12] = l12 * k49;
+    t_matrix[12][13] = k209;
+    t_matrix[12][14] = k210;
+    t_matrix[12][15] = k211;
+    t_matrix[12][16] = k212;
+    t_matrix[12][17] = k213;
+    t_matrix[12][18] = k214;
+    t_matrix[13][0] = k56;
+    t_matrix[13][1] = k88;
+    t_matrix[13][2] = k104;
+    t_matrix[13][3] = k119;
+    t_matrix[13][4] = k133;
+    t_matrix[13][5] = k146;
+    t_matrix[13][6] = k158;
+    t_matrix[13][7] = k169;
+    t_matrix[13][8] = k179;
+    t_matrix[13][9] = k188;
+    t_matrix[13][10] = k196;
+    t_matrix[13][11] = k203;
+    t_matrix[13][12] = k209;
+    t_matrix[13][13] = l13 * k53;
+    t_matrix[13][14] = k215;
+    t_matrix[13][15] = k216;
+    t_matrix[13][16] = k217;
+    t_matrix[13][17] = k218;
+    t_matrix[13][18] = k219;
+    t_matrix[14][0] = k60;
+    t_matrix[14][1] = k89;
+    t_matrix[14][2] = k105;
+    t_matrix[14][3] = k120;
+    t_matrix[14][4] = k134;
+    t_matrix[14][5] = k147;
+    t_matrix[14][6] = k159;
+    t_matrix[14][7] = k170;
+    t_matrix[14][8] = k180;
+    t_matrix[14][9] = k189;
+    t_matrix[14][10] = k197;
+    t_matrix[14][11] = k204;
+    t_matrix[14][12] = k210;
+    t_matrix[14][13] = k215;
+    t_matrix[14][14] = l14 * k59;
+    t_matrix[14][15] = k220;
+    t_matrix[14][16] = k221;
+    t_matrix[14][17] = k222;
+    t_matrix[14][18] = k223;
+    t_matrix[15][0] = k64;
+    t_matrix[15][1] = k90;
+    t_matrix[15][2] = k106;
+    t_matrix[15][3] = k121;
+    t_matrix[15][4] = k135;
+    t_matrix[15][5] = k148;
+    t_matrix[15][6] = k160;
+    t_matrix[15][7] = k171;
+    t_matrix[15][8] = k181;
+    t_matrix[15][9] = k190;
+    t_matrix[15][10] = k198;
+    t_matrix[15][11] = k205;
+    t_matrix[15][12] = k211;
+    t_matrix[15][13] = k216;
+    t_matrix[15][14] = k220;
+    t_matrix[15][15] = l15 * k63;
+    t_matrix[15][16] = k224;
+    t_matrix[15][17] = k225;
+    t_matrix[15][18] = k226;
+    t_matrix[16][0] = k68;
+    t_matrix[16][1] = k91;
+    t_matrix[16][2] = k107;
+    t_matrix[16][3] = k122;
+    t_matrix[16][4] = k136;
+    t_matrix[16][5] = k149;
+    t_matrix[16][6] = k161;
+    t_matrix[16][7] = k172;
+    t_matrix[16][8] = k182;
+    t_matrix[16][9] = k191;
+    t_matrix[16][10] = k199;
+    t_matrix[16][11] = k206;
+    t_matrix[16][12] = k212;
+    t_matrix[16][13] = k217;
+    t_matrix[16][14] = k221;
+    t_matrix[16][15] = k224;
+    t_matrix[16][16] = l16 * k65;
+    t_matrix[16][17] = k228;
+    t_matrix[16][18] = k229;
+    t_matrix[17][0] = k72;
+    t_matrix[17][1] = k92;
+    t_matrix[17][2] = k108;
+    t_matrix[17][3] = k123;
+    t_matrix[17][4] = k137;
+    t_matrix[17][5] = k150;
+    t_matrix[17][6] = k162;
+    t_matrix[17][7] = k173;
+    t_matrix[17][8] = k183;
+    t_matrix[17][9] = k192;
+    t_matrix[17][10] = k200;
+    t_matrix[17][11] = k207;
+    t_matrix[17][12] = k213;
+    t_matrix[17][13] = k218;
+    t_matrix[17][14] = k222;
+    t_matrix[17][15] = k225;
+    t_matrix[17][16] = k228;
+    t_matrix[17][17] = l17 * k69;
+    t_matrix[17][18] = k230;
+    t_matrix[18][0] = k76;
+    t_matrix[18][1] = k93;
+    t_matrix[18][2] = k109;
+    t_matrix[18][3] = k124;
+    t_matrix[18][4] = k138;
+    t_matrix[18][5] = k151;
+    t_matrix[18][6] = k163;
+    t_matrix[18][7] = k174;
+    t_matrix[18][8] = k184;
+    t_matrix[18][9] = k193;
+    t_matrix[18][10] = k201;
+    t_matrix[18][11] = k208;
+    t_matrix[18][12] = k214;
+    t_matrix[18][13] = k219;
+    t_matrix[18][14] = k223;
+    t_matrix[18][15] = k226;
+    t_matrix[18][16] = k229;
+    t_matrix[18][17] = k230;
+    t_matrix[18][18] = l18 * k73;
+    rhs[0] = (F + k232 * k23 + k13 * k234 + k51 * k236 + k238 * k58 + k55 * k240
+        + k0 * k241 * k3 + k243 * k42 + k245 * k67 + k6 * k247 + k39 * k249 + k35 * k251
+        + k75 * k252 + k254 * k16 + k26 * k256 + k258 * k47)
+        + (k71 * k260 + k30 * k262 + k264 * k62);
+    rhs[1] = (l1 * k236 * k265 + l1 * k266 * k243 + l1 * k247 * k267 + l1 * k245 * k268
+        + l1 * k269 * k254 + l1 * k270 * k238 + l1 * k271 * k260 + l1 * k272 * k251
+        + l1 * k273 * k264 + l1 * k274 * k249 + l1 * k275 * k258 - g * k1 * k3
+        + l1 * k276 * k252 + l1 * k277 * k256 + l1 * k278 * k262 + l1 * k232 * k279)
+        + (l1 * k280 * k240 + l1 * k281 * k234);
+    rhs[2] = (l2 * k238 * k282 - k241 * k8 * k267 + l2 * k254 * k283 + l2 * k284 * k236
+        + l2 * k262 * k285 + l2 * k245 * k286 + l2 * k287 * k264 + l2 * k288 * k252
+        + l2 * k232 * k289 + l2 * k290 * k260 + l2 * k291 * k243 + l2 * k240 * k292
+        - g * k6 * k8 + l2 * k293 * k251 + l2 * k294 * k234 + l2 * k258 * k295)
+        + (l2 * k296 * k256 + l2 * k249 * k297);
+    rhs[3] = (l3 * k232 * k298 + l3 * k249 * k299 + l3 * k254 * k300 - g * k13 * k11
+        + l3 * k264 * k301 + l3 * k245 * k302 + l3 * k303 * k256 + l3 * k304 * k236
+        - k11 * k241 * k281 + l3 * k305 * k251 + l3 * k306 * k262 + l3 * k307 * k252
+        + l3 * k308 * k260 - k11 * k246 * k294 + l3 * k309 * k258 + l3 * k310 * k240)
+        + (l3 * k238 * k311 + l3 * k312 * k243);
+    rhs[4] = (l4 * k313 * k240 - g * k16 * k18 + l4 * k249 * k314 + l4 * k243 * k315
+        + l4 * k316 * k256 + l4 * k317 * k264 + l4 * k232 * k318 - k283 * k18 * k246
+        + l4 * k319 * k262 + l4 * k320 * k252 + l4 * k251 * k321 - k269 * k241 * k18
+        + l4 * k322 * k260 - k233 * k300 * k18 + l4 * k245 * k323 + l4 * k324 * k258)
+        + (l4 * k325 * k238 + l4 * k326 * k236);
+    rhs[5] = (-(k21 * k279 * k241) + l5 * k238 * k327 + l5 * k328 * k243
+        + l5 * k329 * k236 + l5 * k330 * k252 + l5 * k331 * k258 + l5 * k332 * k260
+        + l5 * k333 * k262 + l5 * k249 * k334 + l5 * k245 * k335 + l5 * k336 * k240
+        - k21 * k233 * k298 - k21 * k253 * k318 + l5 * k337 * k251 + l5 * k338 * k264
+        + l5 * k339 * k256) + (-(k21 * k246 * k289) - g * k21 * k23);
+    rhs[6] = (l6 * k264 * k340 + l6 * k249 * k341 + l6 * k342 * k236 + l6 * k343 * k243
+        + l6 * k344 * k260 + l6 * k238 * k345 - k296 * k27 * k246 + l6 * k346 * k252
+        - k277 * k27 * k241 - k253 * k27 * k316 + l6 * k245 * k347 - k303 * k233 * k27
+        - k231 * k27 * k339 + l6 * k251 * k348 - g * k27 * k26 + l6 * k349 * k240)
+        + (l6 * k350 * k258 + l6 * k351 * k262);
+    rhs[7] = (l7 * k240 * k352 + l7 * k353 * k251 - k351 * k354 * k31 - k231 * k333 * k31
+        + l7 * k355 * k236 + l7 * k245 * k356 - k306 * k233 * k31 + l7 * k249 * k357
+        + l7 * k358 * k243 + l7 * k238 * k359 + l7 * k360 * k258 - k31 * k285 * k246
+        - k253 * k319 * k31 + l7 * k361 * k264 - k278 * k31 * k241 - g * k30 * k31)
+        + (l7 * k362 * k252 + l7 * k363 * k260);
+    rhs[8] = (-(k33 * k233 * k305) - k33 * k253 * k321 + l8 * k364 * k252
+        + l8 * k238 * k365 + l8 * k366 * k260 - g * k35 * k33 + l8 * k249 * k367
+        - k353 * k33 * k368 - k33 * k354 * k348 + l8 * k369 * k236 - k33 * k272 * k241
+        - k231 * k33 * k337 - k293 * k33 * k246 + l8 * k370 * k258 + l8 * k245 * k371
+        + l8 * k264 * k372) + (l8 * k240 * k373 + l8 * k374 * k243);
+    rhs[9] = (l9 * k375 * k252 - k233 * k37 * k299 - g * k39 * k37 - k253 * k37 * k314
+        - k37 * k368 * k357 + l9 * k376 * k260 + l9 * k377 * k243 + l9 * k378 * k240
+        + l9 * k238 * k379 - k274 * k37 * k241 + l9 * k380 * k258 + l9 * k245 * k381
+        - k37 * k246 * k297 + l9 * k264 * k382 + l9 * k236 * k383 - k37 * k354 * k341)
+        + (-(k231 * k334 * k37) - k384 * k37 * k367);
+    rhs[10] = (-(k266 * k241 * k43) - k377 * k385 * k43 + l10 * k236 * k386
+        - k253 * k315 * k43 + l10 * k387 * k258 + l10 * k388 * k252 - g * k43 * k42
+        + l10 * k245 * k389 + l10 * k240 * k390 - k384 * k374 * k43 - k312 * k233 * k43
+        + l10 * k264 * k391 - k343 * k354 * k43 - k368 * k358 * k43 + l10 * k238 * k392
+        + l10 * k393 * k260) + (-(k291 * k43 * k246) - k231 * k328 * k43);
+    rhs[11] = (l11 * k394 * k236 + l11 * k240 * k395 - k45 * k384 * k370
+        - k45 * k380 * k385 - k45 * k233 * k309 - k45 * k275 * k241 + l11 * k396 * k238
+        - k45 * k350 * k354 + l11 * k264 * k397 - k45 * k295 * k246 - k45 * k360 * k368
+        + l11 * k245 * k398 - k45 * k387 * k399 - g * k45 * k47 - k45 * k231 * k331
+        + l11 * k400 * k260) + (l11 * k401 * k252 - k45 * k324 * k253);
+    rhs[12] = (l12 * k238 * k402 - k49 * k385 * k383 + l12 * k403 * k264
+        - k49 * k368 * k355 + l12 * k245 * k404 - k49 * k386 * k399 - k49 * k354 * k342
+        + l12 * k405 * k240 - g * k49 * k51 - k233 * k49 * k304 - k231 * k49 * k329
+        - k49 * k241 * k265 - k49 * k394 * k406 - k326 * k253 * k49 - k49 * k284 * k246
+        + l12 * k407 * k260) + (-(k384 * k49 * k369) + l12 * k408 * k252);
+    rhs[13] = (-(k53 * k368 * k352) - g * k53 * k55 - k53 * k280 * k241
+        + l13 * k264 * k409 - k53 * k395 * k406 - k53 * k292 * k246 + l13 * k410 * k252
+        - k53 * k253 * k313 + l13 * k238 * k411 - k53 * k384 * k373 + l13 * k245 * k412
+        + l13 * k413 * k260 - k53 * k378 * k385 - k53 * k405 * k414 - k53 * k390 * k399
+        - k53 * k349 * k354) + (-(k53 * k310 * k233) - k53 * k336 * k231);
+    rhs[14] = (-(k325 * k253 * k59) + l14 * k415 * k252 - k368 * k359 * k59
+        + l14 * k264 * k416 - k270 * k241 * k59 - k384 * k365 * k59 - k379 * k385 * k59
+        - k396 * k406 * k59 - k411 * k417 * k59 - g * k58 * k59 + l14 * k245 * k418
+        - k345 * k354 * k59 - k233 * k311 * k59 - k392 * k59 * k399 + l14 * k419 * k260
+        - k231 * k327 * k59) + (-(k282 * k246 * k59) - k414 * k402 * k59);
+    rhs[15] = (-(k397 * k63 * k406) - k420 * k63 * k416 - k63 * k385 * k382
+        - k403 * k414 * k63 - k391 * k63 * k399 - k231 * k338 * k63 - k317 * k253 * k63
+        - k233 * k301 * k63 - k417 * k63 * k409 - k287 * k63 * k246 - k273 * k63 * k241
+        + l15 * k421 * k260 - k384 * k372 * k63 + l15 * k422 * k252 - k361 * k368 * k63
+        + l15 * k245 * k423) + (-(g * k63 * k62) - k354 * k63 * k340);
+    rhs[16] = (-(k65 * k417 * k412) - k233 * k65 * k302 - k65 * k385 * k381
+        - k65 * k354 * k347 - k268 * k65 * k241 + l16 * k424 * k260 - k389 * k65 * k399
+        - k231 * k65 * k335 - k65 * k368 * k356 - g * k65 * k67 + k425 * k252
+        - k253 * k65 * k323 - k65 * k423 * k426 - k384 * k65 * k371 - k65 * k414 * k404
+        - k398 * k65 * k406) + (-(k65 * k418 * k420) - k65 * k286 * k246);
+    rhs[17] = (-(k384 * k366 * k69) + k427 * k252 - k354 * k344 * k69 - k421 * k69 * k426
+        - k69 * k385 * k376 - k424 * k244 * k227 - k290 * k69 * k246 - k69 * k406 * k400
+        - k393 * k69 * k399 - k363 * k368 * k69 - k413 * k417 * k69 - k419 * k420 * k69
+        - k69 * k241 * k271 - k233 * k69 * k308 - g * k71 * k69 - k231 * k332 * k69)
+        + (-(k69 * k414 * k407) - k322 * k253 * k69);
+    rhs[18] = (-(k73 * k241 * k276) - k73 * k388 * k399 - k73 * k233 * k307
+        - k73 * k288 * k246 - k73 * k420 * k415 - k259 * k73 * k427 - k73 * k406 * k401
+        - k231 * k73 * k330 - g * k73 * k75 - k73 * k384 * k364 - k73 * k244 * k425
+        - k73 * k320 * k253 - k346 * k73 * k354 - k73 * k414 * k408 - k73 * k375 * k385
+        - k73 * k422 * k426) + (-(k73 * k368 * k362) - k73 * k417 * k410);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -2029,7 +1392,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 9593;
+pub const U_DOT_OPS: usize = 5852;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

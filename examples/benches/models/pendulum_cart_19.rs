@@ -2,7 +2,7 @@
 // Model `pendulum_cart_19`: Planar 19-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 4883 adds, 6116 muls, 20 divs, 19 sincos (11038 total)
+//   u_dot (incl. LDL^T solve): 2603 adds, 3988 muls, 20 divs, 19 sincos (6630 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -314,1710 +314,975 @@ pub fn linear_system(
     let l19 = p[38];
     let g = p[39];
     let F = w[0];
-    let k0 = l1
-        * ((m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-            + m15 + m16) + (m17 + m18 + m19));
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2
-        * ((m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16 + m17) + (m18 + m19));
-    let k7 = -(k4 * k6);
-    let k8 = l3
-        * ((m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-            + m17 + m18) + (m19));
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4
-        * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-            + m18 + m19);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5
-        * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
-            + m19);
-    let (k17, k18) = ::libm::sincos(q5);
+    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16) + (m17 + m18 + m19);
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17) + (m18 + m19);
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18) + (m19);
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18 + m19;
+    let k16 = l4 * k15;
+    let (k17, k18) = ::libm::sincos(q4);
     let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6
+    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18 + m19;
+    let k21 = l5 * k20;
+    let (k22, k23) = ::libm::sincos(q5);
+    let k24 = -(k21 * k22);
+    let (k25, k26) = ::libm::sincos(q6);
+    let k27 = l6
         * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
             + m19);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7
+    let k28 = -(k25 * k27);
+    let (k29, k30) = ::libm::sincos(q7);
+    let k31 = l7
         * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let (k32, k33) = ::libm::sincos(q9);
-    let k34 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k35 = -(k32 * k34);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k43 = -(k40 * k42);
-    let k44 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(k44 * k45);
-    let (k48, k49) = ::libm::sincos(q13);
-    let k50 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k51 = -(k48 * k50);
-    let k52 = l14 * (m14 + m15 + m16 + m17 + m18 + m19);
-    let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(k52 * k53);
-    let (k56, k57) = ::libm::sincos(q15);
-    let k58 = l15 * (m15 + m16 + m17 + m18 + m19);
-    let k59 = -(k56 * k58);
-    let k60 = l16 * (m16 + m17 + m18 + m19);
-    let (k61, k62) = ::libm::sincos(q16);
-    let k63 = -(k60 * k61);
-    let k64 = l17 * (m17 + m18 + m19);
-    let (k65, k66) = ::libm::sincos(q17);
-    let k67 = -(k64 * k65);
-    let k68 = l18 * (m18 + m19);
-    let (k69, k70) = ::libm::sincos(q18);
-    let k71 = -(k68 * k69);
-    let (k72, k73) = ::libm::sincos(q19);
-    let k74 = m19 * l19;
-    let k75 = -(k72 * k74);
-    let k76 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k77 = l1 * k8 * (k9 * k1 + k10 * k2);
-    let k78 = l1 * k12 * (k14 * k2 + k1 * k13);
-    let k79 = l1 * k16 * (k18 * k2 + k1 * k17);
-    let k80 = l1 * (k20 * k1 + k21 * k2) * k22;
-    let k81 = l1 * (k24 * k1 + k25 * k2) * k26;
-    let k82 = l1 * k28 * (k1 * k29 + k30 * k2);
-    let k83 = l1 * (k1 * k32 + k33 * k2) * k34;
-    let k84 = l1 * (k2 * k37 + k36 * k1) * k38;
-    let k85 = l1 * (k40 * k1 + k41 * k2) * k42;
-    let k86 = l1 * k44 * (k46 * k2 + k45 * k1);
-    let k87 = l1 * k50 * (k49 * k2 + k48 * k1);
-    let k88 = l1 * k52 * (k54 * k2 + k1 * k53);
-    let k89 = l1 * (k56 * k1 + k57 * k2) * k58;
-    let k90 = l1 * k60 * (k61 * k1 + k62 * k2);
-    let k91 = l1 * (k1 * k65 + k66 * k2) * k64;
-    let k92 = l1 * k68 * (k1 * k69 + k70 * k2);
-    let k93 = l1 * (k72 * k1 + k73 * k2) * k74;
-    let k94 = l2 * (k10 * k5 + k4 * k9) * k8;
-    let k95 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k96 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k97 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k98 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k99 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k100 = l2 * (k33 * k5 + k4 * k32) * k34;
-    let k101 = l2 * (k5 * k37 + k4 * k36) * k38;
-    let k102 = l2 * (k40 * k4 + k5 * k41) * k42;
-    let k103 = l2 * k44 * (k4 * k45 + k5 * k46);
-    let k104 = l2 * (k48 * k4 + k5 * k49) * k50;
-    let k105 = l2 * (k4 * k53 + k5 * k54) * k52;
-    let k106 = l2 * k58 * (k5 * k57 + k4 * k56);
-    let k107 = l2 * (k5 * k62 + k4 * k61) * k60;
-    let k108 = l2 * k64 * (k4 * k65 + k5 * k66);
-    let k109 = l2 * (k5 * k70 + k4 * k69) * k68;
-    let k110 = l2 * k74 * (k5 * k73 + k72 * k4);
-    let k111 = l3 * k12 * (k10 * k14 + k9 * k13);
-    let k112 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k113 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k114 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k115 = l3 * k28 * (k9 * k29 + k10 * k30);
-    let k116 = l3 * k34 * (k9 * k32 + k33 * k10);
-    let k117 = l3 * (k9 * k36 + k10 * k37) * k38;
-    let k118 = l3 * k42 * (k40 * k9 + k10 * k41);
-    let k119 = l3 * k44 * (k9 * k45 + k10 * k46);
-    let k120 = l3 * k50 * (k48 * k9 + k10 * k49);
-    let k121 = l3 * k52 * (k9 * k53 + k10 * k54);
-    let k122 = l3 * (k10 * k57 + k9 * k56) * k58;
-    let k123 = l3 * k60 * (k10 * k62 + k9 * k61);
-    let k124 = l3 * k64 * (k9 * k65 + k10 * k66);
-    let k125 = l3 * k68 * (k9 * k69 + k10 * k70);
-    let k126 = l3 * k74 * (k10 * k73 + k72 * k9);
-    let k127 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k128 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k129 = l4 * k26 * (k25 * k14 + k24 * k13);
-    let k130 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k131 = l4 * (k32 * k13 + k33 * k14) * k34;
-    let k132 = l4 * k38 * (k36 * k13 + k14 * k37);
-    let k133 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k134 = l4 * k44 * (k46 * k14 + k45 * k13);
-    let k135 = l4 * (k48 * k13 + k49 * k14) * k50;
-    let k136 = l4 * k52 * (k14 * k54 + k13 * k53);
-    let k137 = l4 * (k56 * k13 + k14 * k57) * k58;
-    let k138 = l4 * k60 * (k62 * k14 + k61 * k13);
-    let k139 = l4 * (k65 * k13 + k66 * k14) * k64;
-    let k140 = l4 * k68 * (k69 * k13 + k14 * k70);
-    let k141 = l4 * (k14 * k73 + k72 * k13) * k74;
-    let k142 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k143 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k144 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k145 = l5 * (k32 * k17 + k33 * k18) * k34;
-    let k146 = l5 * k38 * (k18 * k37 + k36 * k17);
-    let k147 = l5 * (k40 * k17 + k18 * k41) * k42;
-    let k148 = l5 * k44 * (k45 * k17 + k18 * k46);
-    let k149 = l5 * (k18 * k49 + k48 * k17) * k50;
-    let k150 = l5 * k52 * (k17 * k53 + k18 * k54);
-    let k151 = l5 * k58 * (k56 * k17 + k18 * k57);
-    let k152 = l5 * (k61 * k17 + k18 * k62) * k60;
-    let k153 = l5 * (k66 * k18 + k65 * k17) * k64;
-    let k154 = l5 * k68 * (k69 * k17 + k18 * k70);
-    let k155 = l5 * k74 * (k18 * k73 + k72 * k17);
-    let k156 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k157 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k158 = l6 * k34 * (k33 * k21 + k20 * k32);
-    let k159 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k160 = l6 * (k21 * k41 + k20 * k40) * k42;
-    let k161 = l6 * k44 * (k46 * k21 + k20 * k45);
-    let k162 = l6 * (k49 * k21 + k20 * k48) * k50;
-    let k163 = l6 * (k21 * k54 + k20 * k53) * k52;
-    let k164 = l6 * (k20 * k56 + k21 * k57) * k58;
-    let k165 = l6 * (k20 * k61 + k62 * k21) * k60;
-    let k166 = l6 * (k66 * k21 + k20 * k65) * k64;
-    let k167 = l6 * (k20 * k69 + k21 * k70) * k68;
-    let k168 = l6 * (k72 * k20 + k21 * k73) * k74;
-    let k169 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k170 = l7 * k34 * (k24 * k32 + k33 * k25);
-    let k171 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k172 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k173 = l7 * k44 * (k24 * k45 + k25 * k46);
-    let k174 = l7 * (k24 * k48 + k25 * k49) * k50;
-    let k175 = l7 * (k25 * k54 + k24 * k53) * k52;
-    let k176 = l7 * (k25 * k57 + k24 * k56) * k58;
-    let k177 = l7 * k60 * (k25 * k62 + k24 * k61);
-    let k178 = l7 * k64 * (k66 * k25 + k24 * k65);
-    let k179 = l7 * (k24 * k69 + k25 * k70) * k68;
-    let k180 = l7 * (k72 * k24 + k25 * k73) * k74;
-    let k181 = l8 * (k33 * k30 + k32 * k29) * k34;
-    let k182 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k183 = l8 * k42 * (k40 * k29 + k30 * k41);
-    let k184 = l8 * k44 * (k45 * k29 + k30 * k46);
-    let k185 = l8 * k50 * (k48 * k29 + k30 * k49);
-    let k186 = l8 * k52 * (k30 * k54 + k29 * k53);
-    let k187 = l8 * (k30 * k57 + k56 * k29) * k58;
-    let k188 = l8 * k60 * (k30 * k62 + k61 * k29);
-    let k189 = l8 * (k30 * k66 + k65 * k29) * k64;
-    let k190 = l8 * k68 * (k69 * k29 + k30 * k70);
-    let k191 = l8 * (k30 * k73 + k72 * k29) * k74;
-    let k192 = l9 * (k36 * k32 + k33 * k37) * k38;
-    let k193 = l9 * (k33 * k41 + k40 * k32) * k42;
-    let k194 = l9 * k44 * (k45 * k32 + k33 * k46);
-    let k195 = l9 * (k33 * k49 + k48 * k32) * k50;
-    let k196 = l9 * (k33 * k54 + k32 * k53) * k52;
-    let k197 = l9 * (k33 * k57 + k56 * k32) * k58;
-    let k198 = l9 * k60 * (k33 * k62 + k61 * k32);
-    let k199 = l9 * k64 * (k33 * k66 + k65 * k32);
-    let k200 = l9 * k68 * (k33 * k70 + k69 * k32);
-    let k201 = l9 * k74 * (k72 * k32 + k33 * k73);
-    let k202 = l10 * (k40 * k36 + k41 * k37) * k42;
-    let k203 = l10 * k44 * (k45 * k36 + k46 * k37);
-    let k204 = l10 * k50 * (k49 * k37 + k48 * k36);
-    let k205 = l10 * k52 * (k36 * k53 + k54 * k37);
-    let k206 = l10 * k58 * (k57 * k37 + k56 * k36);
-    let k207 = l10 * k60 * (k61 * k36 + k62 * k37);
-    let k208 = l10 * k64 * (k36 * k65 + k66 * k37);
-    let k209 = l10 * (k70 * k37 + k36 * k69) * k68;
-    let k210 = l10 * k74 * (k73 * k37 + k72 * k36);
-    let k211 = l11 * k44 * (k46 * k41 + k40 * k45);
-    let k212 = l11 * k50 * (k40 * k48 + k49 * k41);
-    let k213 = l11 * (k54 * k41 + k40 * k53) * k52;
-    let k214 = l11 * (k41 * k57 + k40 * k56) * k58;
-    let k215 = l11 * k60 * (k40 * k61 + k62 * k41);
-    let k216 = l11 * k64 * (k66 * k41 + k40 * k65);
-    let k217 = l11 * (k40 * k69 + k41 * k70) * k68;
-    let k218 = l11 * (k72 * k40 + k73 * k41) * k74;
-    let k219 = l12 * k50 * (k48 * k45 + k49 * k46);
-    let k220 = l12 * k52 * (k45 * k53 + k46 * k54);
-    let k221 = l12 * (k46 * k57 + k45 * k56) * k58;
-    let k222 = l12 * k60 * (k62 * k46 + k45 * k61);
-    let k223 = l12 * k64 * (k45 * k65 + k66 * k46);
-    let k224 = l12 * k68 * (k46 * k70 + k45 * k69);
-    let k225 = l12 * k74 * (k72 * k45 + k46 * k73);
-    let k226 = l13 * k52 * (k48 * k53 + k49 * k54);
-    let k227 = l13 * (k48 * k56 + k49 * k57) * k58;
-    let k228 = l13 * k60 * (k49 * k62 + k48 * k61);
-    let k229 = l13 * k64 * (k48 * k65 + k66 * k49);
-    let k230 = l13 * k68 * (k49 * k70 + k48 * k69);
-    let k231 = l13 * (k49 * k73 + k72 * k48) * k74;
-    let k232 = l14 * (k56 * k53 + k54 * k57) * k58;
-    let k233 = l14 * k60 * (k61 * k53 + k62 * k54);
-    let k234 = l14 * k64 * (k66 * k54 + k65 * k53);
-    let k235 = l14 * k68 * (k54 * k70 + k69 * k53);
-    let k236 = l14 * (k72 * k53 + k54 * k73) * k74;
-    let k237 = l15 * (k62 * k57 + k56 * k61) * k60;
-    let k238 = l15 * (k66 * k57 + k56 * k65) * k64;
-    let k239 = l15 * k68 * (k70 * k57 + k56 * k69);
-    let k240 = l15 * k74 * (k72 * k56 + k73 * k57);
-    let k241 = l16 * k64 * (k66 * k62 + k61 * k65);
-    let k242 = l16 * (k62 * k70 + k61 * k69) * k68;
-    let k243 = l16 * (k62 * k73 + k72 * k61) * k74;
-    let k244 = l17 * (k66 * k70 + k69 * k65) * k68;
-    let k245 = l17 * (k66 * k73 + k72 * k65) * k74;
-    let k246 = l18 * (k73 * k70 + k72 * k69) * k74;
-    let k247 = l17 * u17 * u17;
-    let k248 = m18 * k247;
-    let k249 = l3 * u3 * u3;
-    let k250 = m9 * k249;
-    let k251 = u11 * l11 * u11;
-    let k252 = m14 * k251;
-    let k253 = l6 * u6 * u6;
-    let k254 = m7 * k253;
-    let k255 = u7 * l7 * u7;
-    let k256 = m7 * k255;
-    let k257 = u16 * l16 * u16;
-    let k258 = m19 * k257;
-    let k259 = l8 * u8 * u8;
-    let k260 = m8 * k259;
-    let k261 = u2 * l2 * u2;
-    let k262 = k5 * k261;
-    let k263 = u13 * l13 * u13;
-    let k264 = m15 * k263;
-    let k265 = l18 * u18 * u18;
-    let k266 = m19 * k265;
-    let k267 = u14 * l14 * u14;
-    let k268 = m17 * k267;
-    let k269 = l5 * u5 * u5;
-    let k270 = m12 * k269;
-    let k271 = m19 * k253;
-    let k272 = u12 * l12 * u12;
-    let k273 = m19 * k272;
-    let k274 = m5 * k269;
-    let k275 = m15 * k269;
-    let k276 = m8 * k249;
-    let k277 = l4 * u4 * u4;
-    let k278 = m4 * k277;
-    let k279 = m9 * k255;
-    let k280 = m9 * k253;
-    let k281 = m17 * k249;
-    let k282 = l1 * u1 * u1;
-    let k283 = k282 * k2;
-    let k284 = m13 * k259;
-    let k285 = m6 * k277;
-    let k286 = l9 * u9 * u9;
-    let k287 = m14 * k286;
-    let k288 = m12 * k253;
-    let k289 = u10 * l10 * u10;
-    let k290 = m11 * k289;
-    let k291 = m7 * k277;
-    let k292 = m12 * k277;
-    let k293 = m15 * k259;
-    let k294 = m10 * k259;
-    let k295 = m5 * k249;
-    let k296 = m18 * k286;
-    let k297 = m12 * k255;
-    let k298 = l15 * u15 * u15;
-    let k299 = m18 * k298;
-    let k300 = m11 * k249;
-    let k301 = m17 * k253;
-    let k302 = m10 * k253;
-    let k303 = m15 * k272;
-    let k304 = m12 * k286;
-    let k305 = m17 * k272;
-    let k306 = m13 * k277;
-    let k307 = m14 * k272;
-    let k308 = m14 * k249;
-    let k309 = m13 * k289;
-    let k310 = m10 * k289;
-    let k311 = m17 * k255;
-    let k312 = m3 * k249;
-    let k313 = m18 * k267;
-    let k314 = m12 * k251;
-    let k315 = m13 * k249;
-    let k316 = m17 * k289;
-    let k317 = m13 * k286;
-    let k318 = m16 * k259;
-    let k319 = m19 * k277;
-    let k320 = m11 * k286;
-    let k321 = m14 * k269;
-    let k322 = m16 * k249;
-    let k323 = m17 * k286;
-    let k324 = m12 * k259;
-    let k325 = m19 * k255;
-    let k326 = m19 * k249;
-    let k327 = k74 * u19 * u19;
-    let k328 = m12 * k289;
-    let k329 = m18 * k289;
-    let k330 = m19 * k259;
-    let k331 = m16 * k269;
-    let k332 = m14 * k277;
-    let k333 = m11 * k255;
-    let k334 = m10 * k255;
-    let k335 = m18 * k277;
-    let k336 = m11 * k259;
-    let k337 = m6 * k253;
-    let k338 = m17 * k277;
-    let k339 = m8 * k269;
-    let k340 = m19 * k269;
-    let k341 = m18 * k272;
-    let k342 = m10 * k249;
-    let k343 = m15 * k286;
-    let k344 = m16 * k253;
-    let k345 = m9 * k277;
-    let k346 = m16 * k272;
-    let k347 = m13 * k263;
-    let k348 = m8 * k253;
-    let k349 = m11 * k269;
-    let k350 = m15 * k267;
-    let k351 = m18 * k259;
-    let k352 = m14 * k263;
-    let k353 = m15 * k298;
-    let k354 = m17 * k257;
-    let k355 = m14 * k255;
-    let k356 = m16 * k263;
-    let k357 = m10 * k269;
-    let k358 = m17 * k259;
-    let k359 = m19 * k267;
-    let k360 = m14 * k253;
-    let k361 = m17 * k263;
-    let k362 = m15 * k277;
-    let k363 = m19 * k289;
-    let k364 = m16 * k289;
-    let k365 = m9 * k269;
-    let k366 = m14 * k259;
-    let k367 = m13 * k255;
-    let k368 = m18 * k263;
-    let k369 = m16 * k251;
-    let k370 = m12 * k249;
-    let k371 = m15 * k289;
-    let k372 = m17 * k298;
-    let k373 = m16 * k267;
-    let k374 = m9 * k286;
-    let k375 = m13 * k251;
-    let k376 = m11 * k277;
-    let k377 = m8 * k277;
-    let k378 = m7 * k249;
-    let k379 = m4 * k249;
-    let k380 = m14 * k267;
-    let k381 = m18 * k257;
-    let k382 = m19 * k263;
-    let k383 = m6 * k249;
-    let k384 = m19 * k247;
-    let k385 = m19 * k298;
-    let k386 = m16 * k255;
-    let k387 = m19 * k286;
-    let k388 = m17 * k269;
-    let k389 = m10 * k277;
-    let k390 = m16 * k286;
-    let k391 = m15 * k251;
-    let k392 = m18 * k255;
-    let k393 = m11 * k251;
-    let k394 = m16 * k277;
-    let k395 = m8 * k255;
-    let k396 = m10 * k286;
-    let k397 = m17 * k247;
-    let k398 = m18 * k253;
-    let k399 = m19 * k251;
-    let k400 = m18 * k249;
-    let k401 = m7 * k269;
-    let k402 = m18 * k269;
-    let k403 = m18 * k265;
-    let k404 = m15 * k249;
-    let k405 = m13 * k269;
-    let k406 = m18 * k251;
-    let k407 = m6 * k269;
-    let k408 = m13 * k253;
-    let k409 = m11 * k253;
-    let k410 = m12 * k272;
-    let k411 = m17 * k251;
-    let k412 = m16 * k298;
-    let k413 = m5 * k277;
-    let k414 = m15 * k255;
-    let k415 = m9 * k259;
-    let k416 = m15 * k253;
-    let k417 = m13 * k272;
-    let k418 = m16 * k257;
-    let k419 = m14 * k289;
-    let k420 = k48 * k2 - k49 * k1;
-    let k421 = -(k62 * k1) + k61 * k2;
-    let k422 = -(k10 * k1) + k9 * k2;
-    let k423 = g * k2;
-    let k424 = -(k30 * k1) + k29 * k2;
-    let k425 = k32 * k2 - k33 * k1;
-    let k426 = -(k25 * k1) + k24 * k2;
-    let k427 = -(k21 * k1) + k20 * k2;
-    let k428 = k13 * k2 - k14 * k1;
-    let k429 = -(k18 * k1) + k17 * k2;
-    let k430 = k45 * k2 - k46 * k1;
-    let k431 = k2 * k53 - k54 * k1;
-    let k432 = k4 * k2 - k5 * k1;
-    let k433 = k432 * k261;
-    let k434 = -(k1 * k57) + k56 * k2;
-    let k435 = -(k1 * k41) + k40 * k2;
-    let k436 = k36 * k2 - k1 * k37;
-    let k437 = -(k73 * k1) + k72 * k2;
-    let k438 = k65 * k2 - k66 * k1;
-    let k439 = -(k1 * k70) + k69 * k2;
-    let k440 = k5 * k56 - k4 * k57;
-    let k441 = k282 * k432;
-    let k442 = -(k10 * k4) + k5 * k9;
-    let k443 = -(k4 * k46) + k5 * k45;
-    let k444 = -(k4 * k41) + k5 * k40;
-    let k445 = k5 * k32 - k33 * k4;
-    let k446 = k5 * k69 - k4 * k70;
-    let k447 = -(k30 * k4) + k5 * k29;
-    let k448 = g * k5;
-    let k449 = k5 * k13 - k4 * k14;
-    let k450 = k5 * k53 - k4 * k54;
-    let k451 = -(k4 * k21) + k5 * k20;
-    let k452 = k5 * k24 - k25 * k4;
-    let k453 = k5 * k72 - k4 * k73;
-    let k454 = -(k4 * k18) + k5 * k17;
-    let k455 = -(k4 * k49) + k5 * k48;
-    let k456 = -(k4 * k37) + k5 * k36;
-    let k457 = k5 * k61 - k4 * k62;
-    let k458 = -(k66 * k4) + k5 * k65;
-    let k459 = -(k62 * k9) + k10 * k61;
-    let k460 = k10 * k13 - k9 * k14;
-    let k461 = k10 * k24 - k25 * k9;
-    let k462 = k10 * k17 - k18 * k9;
-    let k463 = -(k9 * k46) + k10 * k45;
-    let k464 = k261 * k442;
-    let k465 = g * k10;
-    let k466 = k10 * k40 - k9 * k41;
-    let k467 = k282 * k422;
-    let k468 = k10 * k29 - k30 * k9;
-    let k469 = -(k49 * k9) + k10 * k48;
-    let k470 = k10 * k20 - k9 * k21;
-    let k471 = -(k9 * k57) + k10 * k56;
-    let k472 = k10 * k32 - k33 * k9;
-    let k473 = -(k9 * k37) + k10 * k36;
-    let k474 = k10 * k69 - k9 * k70;
-    let k475 = k10 * k53 - k9 * k54;
-    let k476 = k10 * k72 - k9 * k73;
-    let k477 = k10 * k65 - k66 * k9;
-    let k478 = -(k25 * k13) + k24 * k14;
-    let k479 = g * k14;
-    let k480 = k20 * k14 - k21 * k13;
-    let k481 = k14 * k29 - k30 * k13;
-    let k482 = -(k46 * k13) + k45 * k14;
-    let k483 = k449 * k261;
-    let k484 = -(k13 * k41) + k40 * k14;
-    let k485 = -(k18 * k13) + k14 * k17;
-    let k486 = k428 * k282;
-    let k487 = k14 * k32 - k33 * k13;
-    let k488 = -(k13 * k37) + k14 * k36;
-    let k489 = k56 * k14 - k13 * k57;
-    let k490 = k61 * k14 - k62 * k13;
-    let k491 = k48 * k14 - k49 * k13;
-    let k492 = k14 * k53 - k54 * k13;
-    let k493 = -(k13 * k70) + k14 * k69;
-    let k494 = -(k66 * k13) + k14 * k65;
-    let k495 = k72 * k14 - k73 * k13;
-    let k496 = g * k18;
-    let k497 = -(k49 * k17) + k48 * k18;
-    let k498 = k18 * k65 - k66 * k17;
-    let k499 = k18 * k56 - k57 * k17;
-    let k500 = -(k54 * k17) + k18 * k53;
-    let k501 = k261 * k454;
-    let k502 = -(k41 * k17) + k40 * k18;
-    let k503 = k18 * k36 - k17 * k37;
-    let k504 = -(k21 * k17) + k20 * k18;
-    let k505 = k429 * k282;
-    let k506 = -(k30 * k17) + k18 * k29;
-    let k507 = k18 * k45 - k46 * k17;
-    let k508 = -(k25 * k17) + k24 * k18;
-    let k509 = k18 * k32 - k33 * k17;
-    let k510 = k18 * k61 - k62 * k17;
-    let k511 = k18 * k69 - k70 * k17;
-    let k512 = k72 * k18 - k73 * k17;
-    let k513 = k427 * k282;
-    let k514 = -(k20 * k41) + k40 * k21;
-    let k515 = k21 * k53 - k20 * k54;
-    let k516 = -(k33 * k20) + k21 * k32;
-    let k517 = -(k20 * k49) + k48 * k21;
-    let k518 = -(k20 * k25) + k24 * k21;
-    let k519 = k21 * k65 - k20 * k66;
-    let k520 = k21 * k29 - k30 * k20;
-    let k521 = -(k20 * k57) + k21 * k56;
-    let k522 = k451 * k261;
-    let k523 = g * k21;
-    let k524 = -(k20 * k37) + k21 * k36;
-    let k525 = k21 * k45 - k20 * k46;
-    let k526 = k21 * k61 - k20 * k62;
-    let k527 = k21 * k69 - k20 * k70;
-    let k528 = -(k20 * k73) + k72 * k21;
-    let k529 = -(k24 * k54) + k25 * k53;
-    let k530 = k25 * k56 - k24 * k57;
-    let k531 = g * k25;
-    let k532 = k40 * k25 - k24 * k41;
-    let k533 = -(k33 * k24) + k25 * k32;
-    let k534 = -(k24 * k37) + k25 * k36;
-    let k535 = k25 * k29 - k30 * k24;
-    let k536 = k426 * k282;
-    let k537 = k48 * k25 - k24 * k49;
-    let k538 = k452 * k261;
-    let k539 = k72 * k25 - k24 * k73;
-    let k540 = -(k24 * k46) + k25 * k45;
-    let k541 = k25 * k65 - k24 * k66;
-    let k542 = -(k24 * k62) + k25 * k61;
-    let k543 = -(k24 * k70) + k25 * k69;
-    let k544 = -(k46 * k29) + k30 * k45;
-    let k545 = g * k30;
-    let k546 = -(k33 * k29) + k30 * k32;
-    let k547 = k424 * k282;
-    let k548 = k447 * k261;
-    let k549 = -(k66 * k29) + k30 * k65;
-    let k550 = -(k54 * k29) + k30 * k53;
-    let k551 = -(k41 * k29) + k30 * k40;
-    let k552 = k30 * k36 - k29 * k37;
-    let k553 = k30 * k61 - k62 * k29;
-    let k554 = -(k49 * k29) + k30 * k48;
-    let k555 = k30 * k56 - k57 * k29;
-    let k556 = k30 * k72 - k73 * k29;
-    let k557 = k30 * k69 - k70 * k29;
-    let k558 = k261 * k445;
-    let k559 = -(k32 * k41) + k33 * k40;
-    let k560 = g * k33;
-    let k561 = k425 * k282;
-    let k562 = k33 * k45 - k46 * k32;
-    let k563 = k33 * k53 - k54 * k32;
-    let k564 = -(k62 * k32) + k33 * k61;
-    let k565 = -(k32 * k57) + k33 * k56;
-    let k566 = -(k32 * k70) + k33 * k69;
-    let k567 = -(k32 * k37) + k33 * k36;
-    let k568 = -(k49 * k32) + k33 * k48;
-    let k569 = k33 * k65 - k66 * k32;
-    let k570 = -(k73 * k32) + k33 * k72;
-    let k571 = -(k36 * k57) + k56 * k37;
-    let k572 = k456 * k261;
-    let k573 = -(k46 * k36) + k45 * k37;
-    let k574 = g * k37;
-    let k575 = -(k36 * k41) + k40 * k37;
-    let k576 = k53 * k37 - k54 * k36;
-    let k577 = k436 * k282;
-    let k578 = -(k49 * k36) + k48 * k37;
-    let k579 = k69 * k37 - k36 * k70;
-    let k580 = -(k66 * k36) + k65 * k37;
-    let k581 = k61 * k37 - k62 * k36;
-    let k582 = k72 * k37 - k36 * k73;
-    let k583 = k41 * k53 - k40 * k54;
-    let k584 = k45 * k41 - k40 * k46;
-    let k585 = k48 * k41 - k40 * k49;
-    let k586 = g * k41;
-    let k587 = k56 * k41 - k40 * k57;
-    let k588 = -(k40 * k70) + k69 * k41;
-    let k589 = k435 * k282;
-    let k590 = k444 * k261;
-    let k591 = k65 * k41 - k40 * k66;
-    let k592 = -(k40 * k62) + k61 * k41;
-    let k593 = -(k40 * k73) + k72 * k41;
-    let k594 = g * k46;
-    let k595 = -(k66 * k45) + k46 * k65;
-    let k596 = -(k49 * k45) + k48 * k46;
-    let k597 = k46 * k56 - k45 * k57;
-    let k598 = k46 * k53 - k45 * k54;
-    let k599 = k443 * k261;
-    let k600 = -(k45 * k73) + k72 * k46;
-    let k601 = -(k45 * k70) + k46 * k69;
-    let k602 = k282 * k430;
-    let k603 = k46 * k61 - k62 * k45;
-    let k604 = k420 * k282;
-    let k605 = k49 * k69 - k48 * k70;
-    let k606 = g * k49;
-    let k607 = -(k48 * k66) + k49 * k65;
-    let k608 = k49 * k53 - k48 * k54;
-    let k609 = k49 * k61 - k48 * k62;
-    let k610 = k455 * k261;
-    let k611 = k72 * k49 - k48 * k73;
-    let k612 = k49 * k56 - k48 * k57;
-    let k613 = -(k70 * k53) + k54 * k69;
-    let k614 = -(k73 * k53) + k72 * k54;
-    let k615 = -(k62 * k53) + k61 * k54;
-    let k616 = k54 * k65 - k66 * k53;
-    let k617 = k450 * k261;
-    let k618 = k431 * k282;
-    let k619 = g * k54;
-    let k620 = -(k57 * k53) + k56 * k54;
-    let k621 = k440 * k261;
-    let k622 = -(k62 * k56) + k61 * k57;
-    let k623 = g * k57;
-    let k624 = -(k56 * k73) + k72 * k57;
-    let k625 = k434 * k282;
-    let k626 = k65 * k57 - k66 * k56;
-    let k627 = -(k56 * k70) + k69 * k57;
-    let k628 = -(k66 * k61) + k62 * k65;
-    let k629 = k421 * k282;
-    let k630 = k457 * k261;
-    let k631 = g * k62;
-    let k632 = k62 * k69 - k61 * k70;
-    let k633 = k72 * k62 - k61 * k73;
-    let k634 = k458 * k261;
-    let k635 = k66 * k69 - k65 * k70;
-    let k636 = k282 * k438;
-    let k637 = -(k73 * k65) + k72 * k66;
-    let k638 = g * k66;
-    let k639 = g * k70;
-    let k640 = k282 * k439;
-    let k641 = k446 * k261;
-    let k642 = k72 * k70 - k73 * k69;
+    let k32 = -(k29 * k31);
+    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let (k34, k35) = ::libm::sincos(q8);
+    let k36 = -(k33 * k34);
+    let (k37, k38) = ::libm::sincos(q9);
+    let k39 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let k40 = -(k37 * k39);
+    let (k41, k42) = ::libm::sincos(q10);
+    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let k44 = -(k41 * k43);
+    let (k45, k46) = ::libm::sincos(q11);
+    let k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let k48 = -(k45 * k47);
+    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let (k50, k51) = ::libm::sincos(q12);
+    let k52 = -(k49 * k50);
+    let (k53, k54) = ::libm::sincos(q13);
+    let k55 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let k56 = -(k53 * k55);
+    let k57 = l14 * (m14 + m15 + m16 + m17 + m18 + m19);
+    let (k58, k59) = ::libm::sincos(q14);
+    let k60 = -(k57 * k58);
+    let (k61, k62) = ::libm::sincos(q15);
+    let k63 = l15 * (m15 + m16 + m17 + m18 + m19);
+    let k64 = -(k61 * k63);
+    let k65 = l16 * (m16 + m17 + m18 + m19);
+    let (k66, k67) = ::libm::sincos(q16);
+    let k68 = -(k65 * k66);
+    let k69 = l17 * (m17 + m18 + m19);
+    let (k70, k71) = ::libm::sincos(q17);
+    let k72 = -(k69 * k70);
+    let k73 = l18 * (m18 + m19);
+    let (k74, k75) = ::libm::sincos(q18);
+    let k76 = -(k73 * k74);
+    let (k77, k78) = ::libm::sincos(q19);
+    let k79 = m19 * l19;
+    let k80 = -(k77 * k79);
+    let k81 = l1 * (k6 * k3 + k5 * k2) * k8;
+    let k82 = l1 * k11 * (k12 * k2 + k13 * k3);
+    let k83 = l1 * k16 * (k18 * k3 + k2 * k17);
+    let k84 = l1 * k21 * (k23 * k3 + k2 * k22);
+    let k85 = l1 * (k25 * k2 + k26 * k3) * k27;
+    let k86 = l1 * (k29 * k2 + k30 * k3) * k31;
+    let k87 = l1 * k33 * (k2 * k34 + k35 * k3);
+    let k88 = l1 * (k2 * k37 + k38 * k3) * k39;
+    let k89 = l1 * (k3 * k42 + k41 * k2) * k43;
+    let k90 = l1 * (k45 * k2 + k46 * k3) * k47;
+    let k91 = l1 * k49 * (k51 * k3 + k50 * k2);
+    let k92 = l1 * k55 * (k54 * k3 + k53 * k2);
+    let k93 = l1 * k57 * (k59 * k3 + k2 * k58);
+    let k94 = l1 * (k61 * k2 + k62 * k3) * k63;
+    let k95 = l1 * k65 * (k66 * k2 + k67 * k3);
+    let k96 = l1 * (k2 * k70 + k71 * k3) * k69;
+    let k97 = l1 * k73 * (k2 * k74 + k75 * k3);
+    let k98 = l1 * (k77 * k2 + k78 * k3) * k79;
+    let k99 = l2 * (k13 * k6 + k5 * k12) * k11;
+    let k100 = l2 * k16 * (k5 * k17 + k6 * k18);
+    let k101 = l2 * (k6 * k23 + k5 * k22) * k21;
+    let k102 = l2 * (k6 * k26 + k25 * k5) * k27;
+    let k103 = l2 * (k6 * k30 + k29 * k5) * k31;
+    let k104 = l2 * k33 * (k5 * k34 + k6 * k35);
+    let k105 = l2 * (k38 * k6 + k5 * k37) * k39;
+    let k106 = l2 * (k6 * k42 + k5 * k41) * k43;
+    let k107 = l2 * (k45 * k5 + k6 * k46) * k47;
+    let k108 = l2 * k49 * (k5 * k50 + k6 * k51);
+    let k109 = l2 * (k53 * k5 + k6 * k54) * k55;
+    let k110 = l2 * (k5 * k58 + k6 * k59) * k57;
+    let k111 = l2 * k63 * (k6 * k62 + k5 * k61);
+    let k112 = l2 * (k6 * k67 + k5 * k66) * k65;
+    let k113 = l2 * k69 * (k5 * k70 + k6 * k71);
+    let k114 = l2 * (k6 * k75 + k5 * k74) * k73;
+    let k115 = l2 * k79 * (k6 * k78 + k77 * k5);
+    let k116 = l3 * k16 * (k13 * k18 + k12 * k17);
+    let k117 = l3 * k21 * (k12 * k22 + k13 * k23);
+    let k118 = l3 * k27 * (k25 * k12 + k13 * k26);
+    let k119 = l3 * (k29 * k12 + k13 * k30) * k31;
+    let k120 = l3 * k33 * (k12 * k34 + k13 * k35);
+    let k121 = l3 * k39 * (k12 * k37 + k38 * k13);
+    let k122 = l3 * (k12 * k41 + k13 * k42) * k43;
+    let k123 = l3 * k47 * (k45 * k12 + k13 * k46);
+    let k124 = l3 * k49 * (k12 * k50 + k13 * k51);
+    let k125 = l3 * k55 * (k53 * k12 + k13 * k54);
+    let k126 = l3 * k57 * (k12 * k58 + k13 * k59);
+    let k127 = l3 * (k13 * k62 + k12 * k61) * k63;
+    let k128 = l3 * k65 * (k13 * k67 + k12 * k66);
+    let k129 = l3 * k69 * (k12 * k70 + k13 * k71);
+    let k130 = l3 * k73 * (k12 * k74 + k13 * k75);
+    let k131 = l3 * k79 * (k13 * k78 + k77 * k12);
+    let k132 = l4 * (k23 * k18 + k17 * k22) * k21;
+    let k133 = l4 * k27 * (k25 * k17 + k26 * k18);
+    let k134 = l4 * k31 * (k30 * k18 + k29 * k17);
+    let k135 = l4 * (k35 * k18 + k17 * k34) * k33;
+    let k136 = l4 * (k37 * k17 + k38 * k18) * k39;
+    let k137 = l4 * k43 * (k41 * k17 + k18 * k42);
+    let k138 = l4 * (k45 * k17 + k18 * k46) * k47;
+    let k139 = l4 * k49 * (k51 * k18 + k50 * k17);
+    let k140 = l4 * (k53 * k17 + k54 * k18) * k55;
+    let k141 = l4 * k57 * (k18 * k59 + k17 * k58);
+    let k142 = l4 * (k61 * k17 + k18 * k62) * k63;
+    let k143 = l4 * k65 * (k67 * k18 + k66 * k17);
+    let k144 = l4 * (k70 * k17 + k71 * k18) * k69;
+    let k145 = l4 * k73 * (k74 * k17 + k18 * k75);
+    let k146 = l4 * (k18 * k78 + k77 * k17) * k79;
+    let k147 = l5 * k27 * (k25 * k22 + k23 * k26);
+    let k148 = l5 * k31 * (k30 * k23 + k29 * k22);
+    let k149 = l5 * k33 * (k35 * k23 + k22 * k34);
+    let k150 = l5 * (k37 * k22 + k38 * k23) * k39;
+    let k151 = l5 * k43 * (k23 * k42 + k41 * k22);
+    let k152 = l5 * (k45 * k22 + k23 * k46) * k47;
+    let k153 = l5 * k49 * (k50 * k22 + k23 * k51);
+    let k154 = l5 * (k23 * k54 + k53 * k22) * k55;
+    let k155 = l5 * k57 * (k22 * k58 + k23 * k59);
+    let k156 = l5 * k63 * (k61 * k22 + k23 * k62);
+    let k157 = l5 * (k66 * k22 + k23 * k67) * k65;
+    let k158 = l5 * (k71 * k23 + k70 * k22) * k69;
+    let k159 = l5 * k73 * (k74 * k22 + k23 * k75);
+    let k160 = l5 * k79 * (k23 * k78 + k77 * k22);
+    let k161 = l6 * (k25 * k29 + k30 * k26) * k31;
+    let k162 = l6 * (k35 * k26 + k25 * k34) * k33;
+    let k163 = l6 * k39 * (k38 * k26 + k25 * k37);
+    let k164 = l6 * k43 * (k26 * k42 + k25 * k41);
+    let k165 = l6 * (k26 * k46 + k25 * k45) * k47;
+    let k166 = l6 * k49 * (k51 * k26 + k25 * k50);
+    let k167 = l6 * (k54 * k26 + k25 * k53) * k55;
+    let k168 = l6 * (k26 * k59 + k25 * k58) * k57;
+    let k169 = l6 * (k25 * k61 + k26 * k62) * k63;
+    let k170 = l6 * (k25 * k66 + k67 * k26) * k65;
+    let k171 = l6 * (k71 * k26 + k25 * k70) * k69;
+    let k172 = l6 * (k25 * k74 + k26 * k75) * k73;
+    let k173 = l6 * (k77 * k25 + k26 * k78) * k79;
+    let k174 = l7 * k33 * (k35 * k30 + k29 * k34);
+    let k175 = l7 * k39 * (k29 * k37 + k38 * k30);
+    let k176 = l7 * (k29 * k41 + k30 * k42) * k43;
+    let k177 = l7 * (k45 * k29 + k30 * k46) * k47;
+    let k178 = l7 * k49 * (k29 * k50 + k30 * k51);
+    let k179 = l7 * (k29 * k53 + k30 * k54) * k55;
+    let k180 = l7 * (k30 * k59 + k29 * k58) * k57;
+    let k181 = l7 * (k30 * k62 + k29 * k61) * k63;
+    let k182 = l7 * k65 * (k30 * k67 + k29 * k66);
+    let k183 = l7 * k69 * (k71 * k30 + k29 * k70);
+    let k184 = l7 * (k29 * k74 + k30 * k75) * k73;
+    let k185 = l7 * (k77 * k29 + k30 * k78) * k79;
+    let k186 = l8 * (k38 * k35 + k37 * k34) * k39;
+    let k187 = l8 * k43 * (k35 * k42 + k41 * k34);
+    let k188 = l8 * k47 * (k45 * k34 + k35 * k46);
+    let k189 = l8 * k49 * (k50 * k34 + k35 * k51);
+    let k190 = l8 * k55 * (k53 * k34 + k35 * k54);
+    let k191 = l8 * k57 * (k35 * k59 + k34 * k58);
+    let k192 = l8 * (k35 * k62 + k61 * k34) * k63;
+    let k193 = l8 * k65 * (k35 * k67 + k66 * k34);
+    let k194 = l8 * (k35 * k71 + k70 * k34) * k69;
+    let k195 = l8 * k73 * (k74 * k34 + k35 * k75);
+    let k196 = l8 * (k35 * k78 + k77 * k34) * k79;
+    let k197 = l9 * (k41 * k37 + k38 * k42) * k43;
+    let k198 = l9 * (k38 * k46 + k45 * k37) * k47;
+    let k199 = l9 * k49 * (k50 * k37 + k38 * k51);
+    let k200 = l9 * (k38 * k54 + k53 * k37) * k55;
+    let k201 = l9 * (k38 * k59 + k37 * k58) * k57;
+    let k202 = l9 * (k38 * k62 + k61 * k37) * k63;
+    let k203 = l9 * k65 * (k38 * k67 + k66 * k37);
+    let k204 = l9 * k69 * (k38 * k71 + k70 * k37);
+    let k205 = l9 * k73 * (k38 * k75 + k74 * k37);
+    let k206 = l9 * k79 * (k77 * k37 + k38 * k78);
+    let k207 = l10 * (k45 * k41 + k46 * k42) * k47;
+    let k208 = l10 * k49 * (k50 * k41 + k51 * k42);
+    let k209 = l10 * k55 * (k54 * k42 + k53 * k41);
+    let k210 = l10 * k57 * (k41 * k58 + k59 * k42);
+    let k211 = l10 * k63 * (k62 * k42 + k61 * k41);
+    let k212 = l10 * k65 * (k66 * k41 + k67 * k42);
+    let k213 = l10 * k69 * (k41 * k70 + k71 * k42);
+    let k214 = l10 * (k75 * k42 + k41 * k74) * k73;
+    let k215 = l10 * k79 * (k78 * k42 + k77 * k41);
+    let k216 = l11 * k49 * (k51 * k46 + k45 * k50);
+    let k217 = l11 * k55 * (k45 * k53 + k54 * k46);
+    let k218 = l11 * (k59 * k46 + k45 * k58) * k57;
+    let k219 = l11 * (k46 * k62 + k45 * k61) * k63;
+    let k220 = l11 * k65 * (k45 * k66 + k67 * k46);
+    let k221 = l11 * k69 * (k71 * k46 + k45 * k70);
+    let k222 = l11 * (k45 * k74 + k46 * k75) * k73;
+    let k223 = l11 * (k77 * k45 + k78 * k46) * k79;
+    let k224 = l12 * k55 * (k53 * k50 + k54 * k51);
+    let k225 = l12 * k57 * (k50 * k58 + k51 * k59);
+    let k226 = l12 * (k51 * k62 + k50 * k61) * k63;
+    let k227 = l12 * k65 * (k67 * k51 + k50 * k66);
+    let k228 = l12 * k69 * (k50 * k70 + k71 * k51);
+    let k229 = l12 * k73 * (k51 * k75 + k50 * k74);
+    let k230 = l12 * k79 * (k77 * k50 + k51 * k78);
+    let k231 = l13 * k57 * (k53 * k58 + k54 * k59);
+    let k232 = l13 * (k53 * k61 + k54 * k62) * k63;
+    let k233 = l13 * k65 * (k54 * k67 + k53 * k66);
+    let k234 = l13 * k69 * (k53 * k70 + k71 * k54);
+    let k235 = l13 * k73 * (k54 * k75 + k53 * k74);
+    let k236 = l13 * (k54 * k78 + k77 * k53) * k79;
+    let k237 = l14 * (k61 * k58 + k59 * k62) * k63;
+    let k238 = l14 * k65 * (k66 * k58 + k67 * k59);
+    let k239 = l14 * k69 * (k71 * k59 + k70 * k58);
+    let k240 = l14 * k73 * (k59 * k75 + k74 * k58);
+    let k241 = l14 * (k77 * k58 + k59 * k78) * k79;
+    let k242 = l15 * (k67 * k62 + k61 * k66) * k65;
+    let k243 = l15 * (k71 * k62 + k61 * k70) * k69;
+    let k244 = l15 * k73 * (k75 * k62 + k61 * k74);
+    let k245 = l15 * k79 * (k77 * k61 + k78 * k62);
+    let k246 = l16 * k69 * (k71 * k67 + k66 * k70);
+    let k247 = l16 * (k67 * k75 + k66 * k74) * k73;
+    let k248 = l16 * (k67 * k78 + k77 * k66) * k79;
+    let k249 = l17 * (k71 * k75 + k74 * k70) * k73;
+    let k250 = l17 * k79;
+    let k251 = k250 * (k71 * k78 + k77 * k70);
+    let k252 = l18 * (k78 * k75 + k77 * k74) * k79;
+    let k253 = u2 * l2 * u2;
+    let k254 = k7 * k253;
+    let k255 = u8 * u8;
+    let k256 = k33 * k255;
+    let k257 = u18 * u18;
+    let k258 = k73 * k257;
+    let k259 = u12 * u12;
+    let k260 = k49 * k259;
+    let k261 = u11 * u11;
+    let k262 = k261 * k47;
+    let k263 = u6 * u6;
+    let k264 = k27 * k263;
+    let k265 = l4 * u4 * u4;
+    let k266 = k265 * k15;
+    let k267 = u7 * u7;
+    let k268 = k267 * k31;
+    let k269 = u14 * u14;
+    let k270 = k57 * k269;
+    let k271 = u15 * u15;
+    let k272 = k63 * k271;
+    let k273 = l3 * u3 * u3;
+    let k274 = k273 * k10;
+    let k275 = k79 * u19 * u19;
+    let k276 = u17 * u17;
+    let k277 = k276 * k69;
+    let k278 = u10 * u10;
+    let k279 = k278 * k43;
+    let k280 = l5 * u5 * u5;
+    let k281 = k280 * k20;
+    let k282 = u9 * u9;
+    let k283 = k282 * k39;
+    let k284 = l1 * u1 * u1;
+    let k285 = u13 * u13;
+    let k286 = k285 * k55;
+    let k287 = u16 * u16;
+    let k288 = k65 * k287;
+    let k289 = k3 * k58 - k59 * k2;
+    let k290 = -(k78 * k2) + k77 * k3;
+    let k291 = k37 * k3 - k38 * k2;
+    let k292 = -(k13 * k2) + k12 * k3;
+    let k293 = -(k2 * k62) + k61 * k3;
+    let k294 = -(k67 * k2) + k66 * k3;
+    let k295 = k53 * k3 - k54 * k2;
+    let k296 = -(k2 * k75) + k74 * k3;
+    let k297 = k17 * k3 - k18 * k2;
+    let k298 = k41 * k3 - k2 * k42;
+    let k299 = k50 * k3 - k51 * k2;
+    let k300 = -(k26 * k2) + k25 * k3;
+    let k301 = -(k35 * k2) + k34 * k3;
+    let k302 = -(k30 * k2) + k29 * k3;
+    let k303 = -(k2 * k46) + k45 * k3;
+    let k304 = k5 * k3 - k6 * k2;
+    let k305 = k70 * k3 - k71 * k2;
+    let k306 = -(k23 * k2) + k22 * k3;
+    let k307 = -(k71 * k5) + k6 * k70;
+    let k308 = -(k5 * k26) + k6 * k25;
+    let k309 = k6 * k37 - k38 * k5;
+    let k310 = k6 * k77 - k5 * k78;
+    let k311 = -(k5 * k51) + k6 * k50;
+    let k312 = k6 * k74 - k5 * k75;
+    let k313 = -(k5 * k46) + k6 * k45;
+    let k314 = -(k35 * k5) + k6 * k34;
+    let k315 = k6 * k58 - k5 * k59;
+    let k316 = k6 * k29 - k30 * k5;
+    let k317 = -(k5 * k23) + k6 * k22;
+    let k318 = k6 * k17 - k5 * k18;
+    let k319 = k6 * k61 - k5 * k62;
+    let k320 = -(k13 * k5) + k6 * k12;
+    let k321 = -(k5 * k54) + k6 * k53;
+    let k322 = k6 * k66 - k5 * k67;
+    let k323 = -(k5 * k42) + k6 * k41;
+    let k324 = k13 * k17 - k12 * k18;
+    let k325 = k13 * k25 - k12 * k26;
+    let k326 = -(k12 * k62) + k13 * k61;
+    let k327 = k13 * k29 - k30 * k12;
+    let k328 = k13 * k70 - k71 * k12;
+    let k329 = -(k67 * k12) + k13 * k66;
+    let k330 = k13 * k45 - k12 * k46;
+    let k331 = k13 * k22 - k23 * k12;
+    let k332 = k13 * k77 - k12 * k78;
+    let k333 = -(k54 * k12) + k13 * k53;
+    let k334 = k13 * k34 - k35 * k12;
+    let k335 = k13 * k37 - k38 * k12;
+    let k336 = k13 * k58 - k12 * k59;
+    let k337 = -(k12 * k51) + k13 * k50;
+    let k338 = -(k12 * k42) + k13 * k41;
+    let k339 = k13 * k74 - k12 * k75;
+    let k340 = k25 * k18 - k26 * k17;
+    let k341 = k77 * k18 - k78 * k17;
+    let k342 = k66 * k18 - k67 * k17;
+    let k343 = k18 * k58 - k59 * k17;
+    let k344 = -(k17 * k42) + k18 * k41;
+    let k345 = -(k17 * k46) + k45 * k18;
+    let k346 = k53 * k18 - k54 * k17;
+    let k347 = k18 * k37 - k38 * k17;
+    let k348 = -(k71 * k17) + k18 * k70;
+    let k349 = -(k51 * k17) + k50 * k18;
+    let k350 = k61 * k18 - k17 * k62;
+    let k351 = -(k30 * k17) + k29 * k18;
+    let k352 = -(k17 * k75) + k18 * k74;
+    let k353 = k18 * k34 - k35 * k17;
+    let k354 = -(k23 * k17) + k18 * k22;
+    let k355 = k23 * k70 - k71 * k22;
+    let k356 = k77 * k23 - k78 * k22;
+    let k357 = k23 * k50 - k51 * k22;
+    let k358 = k23 * k61 - k62 * k22;
+    let k359 = k23 * k37 - k38 * k22;
+    let k360 = k23 * k74 - k75 * k22;
+    let k361 = -(k35 * k22) + k23 * k34;
+    let k362 = -(k46 * k22) + k45 * k23;
+    let k363 = k23 * k41 - k22 * k42;
+    let k364 = -(k59 * k22) + k23 * k58;
+    let k365 = k23 * k66 - k67 * k22;
+    let k366 = -(k26 * k22) + k25 * k23;
+    let k367 = -(k54 * k22) + k53 * k23;
+    let k368 = -(k30 * k22) + k29 * k23;
+    let k369 = -(k25 * k42) + k26 * k41;
+    let k370 = k26 * k58 - k25 * k59;
+    let k371 = -(k25 * k62) + k26 * k61;
+    let k372 = -(k25 * k30) + k29 * k26;
+    let k373 = -(k38 * k25) + k26 * k37;
+    let k374 = -(k25 * k78) + k77 * k26;
+    let k375 = k26 * k66 - k25 * k67;
+    let k376 = k26 * k74 - k25 * k75;
+    let k377 = k26 * k70 - k25 * k71;
+    let k378 = k26 * k34 - k35 * k25;
+    let k379 = -(k25 * k46) + k45 * k26;
+    let k380 = k26 * k50 - k25 * k51;
+    let k381 = -(k25 * k54) + k53 * k26;
+    let k382 = k30 * k70 - k29 * k71;
+    let k383 = k30 * k61 - k29 * k62;
+    let k384 = -(k29 * k59) + k30 * k58;
+    let k385 = k45 * k30 - k29 * k46;
+    let k386 = -(k29 * k67) + k30 * k66;
+    let k387 = k30 * k34 - k35 * k29;
+    let k388 = -(k38 * k29) + k30 * k37;
+    let k389 = k53 * k30 - k29 * k54;
+    let k390 = -(k29 * k75) + k30 * k74;
+    let k391 = k77 * k30 - k29 * k78;
+    let k392 = -(k29 * k42) + k30 * k41;
+    let k393 = -(k29 * k51) + k30 * k50;
+    let k394 = l6 * k263;
+    let k395 = k35 * k61 - k62 * k34;
+    let k396 = k35 * k66 - k67 * k34;
+    let k397 = l7 * k267;
+    let k398 = -(k54 * k34) + k35 * k53;
+    let k399 = k35 * k77 - k78 * k34;
+    let k400 = -(k59 * k34) + k35 * k58;
+    let k401 = -(k46 * k34) + k35 * k45;
+    let k402 = -(k38 * k34) + k35 * k37;
+    let k403 = k35 * k41 - k34 * k42;
+    let k404 = -(k71 * k34) + k35 * k70;
+    let k405 = -(k51 * k34) + k35 * k50;
+    let k406 = k35 * k74 - k75 * k34;
+    let k407 = -(k54 * k37) + k38 * k53;
+    let k408 = -(k37 * k75) + k38 * k74;
+    let k409 = -(k37 * k42) + k38 * k41;
+    let k410 = -(k67 * k37) + k38 * k66;
+    let k411 = -(k37 * k46) + k38 * k45;
+    let k412 = k38 * k50 - k51 * k37;
+    let k413 = k38 * k58 - k59 * k37;
+    let k414 = k38 * k70 - k71 * k37;
+    let k415 = l8 * k255;
+    let k416 = -(k37 * k62) + k38 * k61;
+    let k417 = -(k78 * k37) + k38 * k77;
+    let k418 = k66 * k42 - k67 * k41;
+    let k419 = -(k41 * k46) + k45 * k42;
+    let k420 = l9 * k282;
+    let k421 = k77 * k42 - k41 * k78;
+    let k422 = -(k71 * k41) + k70 * k42;
+    let k423 = k74 * k42 - k41 * k75;
+    let k424 = -(k51 * k41) + k50 * k42;
+    let k425 = -(k41 * k62) + k61 * k42;
+    let k426 = k58 * k42 - k59 * k41;
+    let k427 = -(k54 * k41) + k53 * k42;
+    let k428 = k53 * k46 - k45 * k54;
+    let k429 = -(k45 * k78) + k77 * k46;
+    let k430 = k70 * k46 - k45 * k71;
+    let k431 = -(k45 * k75) + k74 * k46;
+    let k432 = l10 * k278;
+    let k433 = -(k45 * k67) + k66 * k46;
+    let k434 = k61 * k46 - k45 * k62;
+    let k435 = k50 * k46 - k45 * k51;
+    let k436 = k46 * k58 - k45 * k59;
+    let k437 = k51 * k66 - k67 * k50;
+    let k438 = -(k50 * k78) + k77 * k51;
+    let k439 = -(k50 * k75) + k51 * k74;
+    let k440 = -(k71 * k50) + k51 * k70;
+    let k441 = k51 * k61 - k50 * k62;
+    let k442 = l11 * k261;
+    let k443 = -(k54 * k50) + k53 * k51;
+    let k444 = k51 * k58 - k50 * k59;
+    let k445 = k54 * k66 - k53 * k67;
+    let k446 = k54 * k58 - k53 * k59;
+    let k447 = k54 * k74 - k53 * k75;
+    let k448 = k77 * k54 - k53 * k78;
+    let k449 = k54 * k61 - k53 * k62;
+    let k450 = -(k53 * k71) + k54 * k70;
+    let k451 = l12 * k259;
+    let k452 = -(k67 * k58) + k66 * k59;
+    let k453 = l13 * k285;
+    let k454 = -(k75 * k58) + k59 * k74;
+    let k455 = k59 * k70 - k71 * k58;
+    let k456 = -(k78 * k58) + k77 * k59;
+    let k457 = -(k62 * k58) + k61 * k59;
+    let k458 = k70 * k62 - k71 * k61;
+    let k459 = l14 * k269;
+    let k460 = -(k61 * k78) + k77 * k62;
+    let k461 = -(k61 * k75) + k74 * k62;
+    let k462 = -(k67 * k61) + k66 * k62;
+    let k463 = -(k71 * k66) + k67 * k70;
+    let k464 = k67 * k74 - k66 * k75;
+    let k465 = l15 * k271;
+    let k466 = k77 * k67 - k66 * k78;
+    let k467 = l17 * (k71 * k74 - k70 * k75);
+    let k468 = -(k78 * k70) + k77 * k71;
+    let k469 = l16 * k287;
+    let k470 = l18 * (k77 * k75 - k78 * k74);
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19);
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[0][16] = k63;
-    t_matrix[0][17] = k67;
-    t_matrix[0][18] = k71;
-    t_matrix[0][19] = k75;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k76;
-    t_matrix[1][3] = k77;
-    t_matrix[1][4] = k78;
-    t_matrix[1][5] = k79;
-    t_matrix[1][6] = k80;
-    t_matrix[1][7] = k81;
-    t_matrix[1][8] = k82;
-    t_matrix[1][9] = k83;
-    t_matrix[1][10] = k84;
-    t_matrix[1][11] = k85;
-    t_matrix[1][12] = k86;
-    t_matrix[1][13] = k87;
-    t_matrix[1][14] = k88;
-    t_matrix[1][15] = k89;
-    t_matrix[1][16] = k90;
-    t_matrix[1][17] = k91;
-    t_matrix[1][18] = k92;
-    t_matrix[1][19] = k93;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k76;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k94;
-    t_matrix[2][4] = k95;
-    t_matrix[2][5] = k96;
-    t_matrix[2][6] = k97;
-    t_matrix[2][7] = k98;
-    t_matrix[2][8] = k99;
-    t_matrix[2][9] = k100;
-    t_matrix[2][10] = k101;
-    t_matrix[2][11] = k102;
-    t_matrix[2][12] = k103;
-    t_matrix[2][13] = k104;
-    t_matrix[2][14] = k105;
-    t_matrix[2][15] = k106;
-    t_matrix[2][16] = k107;
-    t_matrix[2][17] = k108;
-    t_matrix[2][18] = k109;
-    t_matrix[2][19] = k110;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k77;
-    t_matrix[3][2] = k94;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k111;
-    t_matrix[3][5] = k112;
-    t_matrix[3][6] = k113;
-    t_matrix[3][7] = k114;
-    t_matrix[3][8] = k115;
-    t_matrix[3][9] = k116;
-    t_matrix[3][10] = k117;
-    t_matrix[3][11] = k118;
-    t_matrix[3][12] = k119;
-    t_matrix[3][13] = k120;
-    t_matrix[3][14] = k121;
-    t_matrix[3][15] = k122;
-    t_matrix[3][16] = k123;
-    t_matrix[3][17] = k124;
-    t_matrix[3][18] = k125;
-    t_matrix[3][19] = k126;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k78;
-    t_matrix[4][2] = k95;
-    t_matrix[4][3] = k111;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k127;
-    t_matrix[4][6] = k128;
-    t_matrix[4][7] = k129;
-    t_matrix[4][8] = k130;
-    t_matrix[4][9] = k131;
-    t_matrix[4][10] = k132;
-    t_matrix[4][11] = k133;
-    t_matrix[4][12] = k134;
-    t_matrix[4][13] = k135;
-    t_matrix[4][14] = k136;
-    t_matrix[4][15] = k137;
-    t_matrix[4][16] = k138;
-    t_matrix[4][17] = k139;
-    t_matrix[4][18] = k140;
-    t_matrix[4][19] = k141;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k79;
-    t_matrix[5][2] = k96;
-    t_matrix[5][3] = k112;
-    t_matrix[5][4] = k127;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k142;
-    t_matrix[5][7] = k143;
-    t_matrix[5][8] = k144;
-    t_matrix[5][9] = k145;
-    t_matrix[5][10] = k146;
-    t_matrix[5][11] = k147;
-    t_matrix[5][12] = k148;
-    t_matrix[5][13] = k149;
-    t_matrix[5][14] = k150;
-    t_matrix[5][15] = k151;
-    t_matrix[5][16] = k152;
-    t_matrix[5][17] = k153;
-    t_matrix[5][18] = k154;
-    t_matrix[5][19] = k155;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k80;
-    t_matrix[6][2] = k97;
-    t_matrix[6][3] = k113;
-    t_matrix[6][4] = k128;
-    t_matrix[6][5] = k142;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k156;
-    t_matrix[6][8] = k157;
-    t_matrix[6][9] = k158;
-    t_matrix[6][10] = k159;
-    t_matrix[6][11] = k160;
-    t_matrix[6][12] = k161;
-    t_matrix[6][13] = k162;
-    t_matrix[6][14] = k163;
-    t_matrix[6][15] = k164;
-    t_matrix[6][16] = k165;
-    t_matrix[6][17] = k166;
-    t_matrix[6][18] = k167;
-    t_matrix[6][19] = k168;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k81;
-    t_matrix[7][2] = k98;
-    t_matrix[7][3] = k114;
-    t_matrix[7][4] = k129;
-    t_matrix[7][5] = k143;
-    t_matrix[7][6] = k156;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k169;
-    t_matrix[7][9] = k170;
-    t_matrix[7][10] = k171;
-    t_matrix[7][11] = k172;
-    t_matrix[7][12] = k173;
-    t_matrix[7][13] = k174;
-    t_matrix[7][14] = k175;
-    t_matrix[7][15] = k176;
-    t_matrix[7][16] = k177;
-    t_matrix[7][17] = k178;
-    t_matrix[7][18] = k179;
-    t_matrix[7][19] = k180;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k82;
-    t_matrix[8][2] = k99;
-    t_matrix[8][3] = k115;
-    t_matrix[8][4] = k130;
-    t_matrix[8][5] = k144;
-    t_matrix[8][6] = k157;
-    t_matrix[8][7] = k169;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k181;
-    t_matrix[8][10] = k182;
-    t_matrix[8][11] = k183;
-    t_matrix[8][12] = k184;
-    t_matrix[8][13] = k185;
-    t_matrix[8][14] = k186;
-    t_matrix[8][15] = k187;
-    t_matrix[8][16] = k188;
-    t_matrix[8][17] = k189;
-    t_matrix[8][18] = k190;
-    t_matrix[8][19] = k191;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k83;
-    t_matrix[9][2] = k100;
-    t_matrix[9][3] = k116;
-    t_matrix[9][4] = k131;
-    t_matrix[9][5] = k145;
-    t_matrix[9][6] = k158;
-    t_matrix[9][7] = k170;
-    t_matrix[9][8] = k181;
-    t_matrix[9][9] = l9 * k34;
-    t_matrix[9][10] = k192;
-    t_matrix[9][11] = k193;
-    t_matrix[9][12] = k194;
-    t_matrix[9][13] = k195;
-    t_matrix[9][14] = k196;
-    t_matrix[9][15] = k197;
-    t_matrix[9][16] = k198;
-    t_matrix[9][17] = k199;
-    t_matrix[9][18] = k200;
-    t_matrix[9][19] = k201;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k84;
-    t_matrix[10][2] = k101;
-    t_matrix[10][3] = k117;
-    t_matrix[10][4] = k132;
-    t_matrix[10][5] = k146;
-    t_matrix[10][6] = k159;
-    t_matrix[10][7] = k171;
-    t_matrix[10][8] = k182;
-    t_matrix[10][9] = k192;
-    t_matrix[10][10] = l10 * k38;
-    t_matrix[10][11] = k202;
-    t_matrix[10][12] = k203;
-    t_matrix[10][13] = k204;
-    t_matrix[10][14] = k205;
-    t_matrix[10][15] = k206;
-    t_matrix[10][16] = k207;
-    t_matrix[10][17] = k208;
-    t_matrix[10][18] = k209;
-    t_matrix[10][19] = k210;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k85;
-    t_matrix[11][2] = k102;
-    t_matrix[11][3] = k118;
-    t_matrix[11][4] = k133;
-    t_matrix[11][5] = k147;
-    t_matrix[11][6] = k160;
-    t_matrix[11][7] = k172;
-    t_matrix[11][8] = k183;
-    t_matrix[11][9] = k193;
-    t_matrix[11][10] = k202;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k211;
-    t_matrix[11][13] = k212;
-    t_matrix[11][14] = k213;
-    t_matrix[11][15] = k214;
-    t_matrix[11][16] = k215;
-    t_matrix[11][17] = k216;
-    t_matrix[11][18] = k217;
-    t_matrix[11][19] = k218;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k86;
-    t_matrix[12][2] = k103;
-    t_matrix[12][3] = k119;
-    t_matrix[12][4] = k134;
-    t_matrix[12][5] = k148;
-    t_matrix[12][6] = k161;
-    t_matrix[12][7] = k173;
-    t_matrix[12][8] = k184;
-    t_matrix[12][9] = k194;
-    t_matrix[12][10] = k203;
-    t_matrix[12][11] = k211;
-    t_matrix[12][12] = l12 * k44;
-    t_matrix[12][13] = k219;
-    t_matrix[12][14] = k220;
-    t_matrix[12][15] = k221;
-    t_matrix[12][16] = k222;
-    t_matrix[12][17] = k223;
-    t_matrix[12][18] = k224;
-    t_matrix[12][19] = k225;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k87;
-    t_matrix[13][2] = k104;
-    t_matrix[13][3] = k120;
-    t_matrix[13][4] = k135;
-    t_matrix[13][5] = k149;
-    t_matrix[13][6] = k162;
-    t_matrix[13][7] = k174;
-    t_matrix[13][8] = k185;
-    t_matrix[13][9] = k195;
-    t_matrix[13][10] = k204;
-    t_matrix[13][11] = k212;
-    t_matrix[13][12] = k219;
-    t_matrix[13][13] = l13 * k50;
-    t_matrix[13][14] = k226;
-    t_matrix[13][15] = k227;
-    t_matrix[13][16] = k228;
-    t_matrix[13][17] = k229;
-    t_matrix[13][18] = k230;
-    t_matrix[13][19] = k231;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k88;
-    t_matrix[14][2] = k105;
-    t_matrix[14][3] = k121;
-    t_matrix[14][4] = k136;
-    t_matrix[14][5] = k150;
-    t_matrix[14][6] = k163;
-    t_matrix[14][7] = k175;
-    t_matrix[14][8] = k186;
-    t_matrix[14][9] = k196;
-    t_matrix[14][10] = k205;
-    t_matrix[14][11] = k213;
-    t_matrix[14][12] = k220;
-    t_matrix[14][13] = k226;
-    t_matrix[14][14] = l14 * k52;
-    t_matrix[14][15] = k232;
-    t_matrix[14][16] = k233;
-    t_matrix[14][17] = k234;
-    t_matrix[14][18] = k235;
-    t_matrix[14][19] = k236;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k89;
-    t_matrix[15][2] = k106;
-    t_matrix[15][3] = k122;
-    t_matrix[15][4] = k137;
-    t_matrix[15][5] = k151;
-    t_matrix[15][6] = k164;
-    t_matrix[15][7] = k176;
-    t_matrix[15][8] = k187;
-    t_matrix[15][9] = k197;
-    t_matrix[15][10] = k206;
-    t_matrix[15][11] = k214;
-    t_matrix[15][12] = k221;
-    t_matrix[15][13] = k227;
-    t_matrix[15][14] = k232;
-    t_matrix[15][15] = l15 * k58;
-    t_matrix[15][16] = k237;
-    t_matrix[15][17] = k238;
-    t_matrix[15][18] = k239;
-    t_matrix[15][19] = k240;
-    t_matrix[16][0] = k63;
-    t_matrix[16][1] = k90;
-    t_matrix[16][2] = k107;
-    t_matrix[16][3] = k123;
-    t_matrix[16][4] = k138;
-    t_matrix[16][5] = k152;
-    t_matrix[16][6] = k165;
-    t_matrix[16][7] = k177;
-    t_matrix[16][8] = k188;
-    t_matrix[16][9] = k198;
-    t_matrix[16][10] = k207;
-    t_matrix[16][11] = k215;
-    t_matrix[16][12] = k222;
-    t_matrix[16][13] = k228;
-    t_matrix[16][14] = k233;
-    t_matrix[16][15] = k237;
-    t_matrix[16][16] = l16 * k60;
-    t_matrix[16][17] = k241;
-    t_matrix[16][18] = k242;
-    t_matrix[16][19] = k243;
-    t_matrix[17][0] = k67;
-    t_matrix[17][1] = k91;
-    t_matrix[17][2] = k108;
-    t_matrix[17][3] = k124;
-    t_matrix[17][4] = k139;
-    t_matrix[17][5] = k153;
-    t_matrix[17][6] = k166;
-    t_matrix[17][7] = k178;
-    t_matrix[17][8] = k189;
-    t_matrix[17][9] = k199;
-    t_matrix[17][10] = k208;
-    t_matrix[17][11] = k216;
-    t_matrix[17][12] = k223;
-    t_matrix[17][13] = k229;
-    t_matrix[17][14] = k234;
-    t_matrix[17][15] = k238;
-    t_matrix[17][16] = k241;
-    t_matrix[17][17] = l17 * k64;
-    t_matrix[17][18] = k244;
-    t_matrix[17][19] = k245;
-    t_matrix[18][0] = k71;
-    t_matrix[18][1] = k92;
-    t_matrix[18][2] = k109;
-    t_matrix[18][3] = k125;
-    t_matrix[18][4] = k140;
-    t_matrix[18][5] = k154;
-    t_matrix[18][6] = k167;
-    t_matrix[18][7] = k179;
-    t_matrix[18][8] = k190;
-    t_matrix[18][9] = k200;
-    t_matrix[18][10] = k209;
-    t_matrix[18][11] = k217;
-    t_matrix[18][12] = k224;
-    t_matrix[18][13] = k230;
-    t_matrix[18][14] = k235;
-    t_matrix[18][15] = k239;
-    t_matrix[18][16] = k242;
-    t_matrix[18][17] = k244;
-    t_matrix[18][18] = l18 * k68;
-    t_matrix[18][19] = k246;
-    t_matrix[19][0] = k75;
-    t_matrix[19][1] = k93;
-    t_matrix[19][2] = k110;
-    t_matrix[19][3] = k126;
-    t_matrix[19][4] = k141;
-    t_matrix[19][5] = k155;
-    t_matrix[19][6] = k168;
-    t_matrix[19][7] = k180;
-    t_matrix[19][8] = k191;
-    t_matrix[19][9] = k201;
-    t_matrix[19][10] = k210;
-    t_matrix[19][11] = k218;
-    t_matrix[19][12] = k225;
-    t_matrix[19][13] = k231;
-    t_matrix[19][14] = k236;
-    t_matrix[19][15] = k240;
-    t_matrix[19][16] = k243;
-    t_matrix[19][17] = k245;
-    t_matrix[19][18] = k246;
-    t_matrix[19][19] = l19 * k74;
-    rhs[0] = (F + k66 * k248 + k10 * k250 + k252 * k41 + k21 * k254 + k25 * k256
-        + k258 * k62 + k30 * k260 + m4 * k262 + k49 * k264 + k266 * k70 + k54 * k268
-        + k270 * k18 + k271 * k21 + k273 * k46 + k18 * k274)
-        + (k18 * k275 + k10 * k276 + m17 * k262 + k14 * k278 + k279 * k25 + k21 * k280
-            + k10 * k281 + m15 * k283 + k30 * k284 + k285 * k14 + k33 * k287 + k21 * k288
-            + k290 * k37 + k14 * k291 + m12 * k262 + k14 * k292)
-        + (k30 * k293 + k30 * k294 + m11 * k283 + k295 * k10 + k33 * k296 + m8 * k283
-            + k25 * k297 + k299 * k57 + k10 * k300 + m13 * k283 + k21 * k301 + m17 * k283
-            + m18 * k262 + k21 * k302 + k303 * k46 + k33 * k304)
-        + (m4 * k283 + m6 * k283 + k46 * k305 + k306 * k14 + k46 * k307 + k10 * k308
-            + k309 * k37 + m14 * k262 + k310 * k37 + k311 * k25 + m19 * k283 + k10 * k312
-            + k313 * k54 + k314 * k41 + k10 * k315 + k316 * k37)
-        + (k33 * k317 + k30 * k318 + m3 * k283 + k14 * k319 + k33 * k320 + k321 * k18
-            + k10 * k322 + k33 * k323 + k30 * k324 + k25 * k325 + k10 * k326 + k327 * k73
-            + k328 * k37 + k329 * k37 + m9 * k283 + k30 * k330)
-        + (k18 * k331 + k14 * k332 + k333 * k25 + k25 * k334 + k335 * k14 + k30 * k336
-            + m15 * k262 + m1 * k283 + k21 * k337 + k14 * k338 + k18 * k339 + k340 * k18
-            + m16 * k283 + k46 * k341 + k10 * k342 + k33 * k343)
-        + (k344 * k21 + k14 * k345 + k46 * k346 + k49 * k347 + m18 * k283 + k21 * k348
-            + k18 * k349 + k54 * k350 + k351 * k30 + k352 * k49 + k353 * k57 + k62 * k354
-            + k25 * k355 + k356 * k49 + k18 * k357 + k30 * k358)
-        + (k359 * k54 + k21 * k360 + k49 * k361 + m3 * k262 + k362 * k14 + k363 * k37
-            + k364 * k37 + k365 * k18 + m19 * k262 + k366 * k30 + m10 * k283 + m14 * k283
-            + k367 * k25 + k49 * k368 + m12 * k283 + m7 * k283)
-        + (m11 * k262 + m5 * k283 + k369 * k41 + k10 * k370 + k371 * k37 + k372 * k57
-            + k54 * k373 + k33 * k374 + m5 * k262 + k41 * k375 + k14 * k376 + k377 * k14
-            + k10 * k378 + m6 * k262 + k10 * k379 + m2 * k262)
-        + (m16 * k262 + m8 * k262 + k54 * k380 + k62 * k381 + k49 * k382 + k10 * k383
-            + k384 * k66 + k57 * k385 + k25 * k386 + k33 * k387 + k18 * k388 + k389 * k14
-            + k33 * k390 + k391 * k41 + m13 * k262 + k25 * k392)
-        + (k393 * k41 + k14 * k394 + k25 * k395 + k33 * k396 + k66 * k397 + k398 * k21
-            + k399 * k41 + k10 * k400 + k401 * k18 + k402 * k18 + k403 * k70 + k10 * k404
-            + k18 * k405 + k406 * k41 + k18 * k407 + m2 * k283)
-        + (k21 * k408 + k21 * k409 + k46 * k410 + k411 * k41 + k412 * k57 + m9 * k262
-            + k413 * k14 + k414 * k25 + m7 * k262 + k30 * k415 + m10 * k262 + k21 * k416
-            + k417 * k46 + k62 * k418 + k419 * k37);
-    rhs[1] = l1
-        * ((k420 * k264 + k421 * k354 + k342 * k422 - m11 * k423 + k330 * k424
-            + k425 * k287 + k426 * k297 + k427 * k360 + k428 * k362 + k340 * k429
-            + k333 * k426 + k410 * k430 + k420 * k382 + k427 * k280 - m5 * k423
-            + k425 * k317)
-            + (k426 * k395 + k258 * k421 + k318 * k424 + k428 * k332 + k379 * k422
-                + k431 * k350 + k426 * k334 - m10 * k423 - m17 * k423 + k370 * k422
-                + m9 * k433 - m18 * k423 + k431 * k313 - m3 * k423 + k424 * k415
-                + k299 * k434)
-            + (k369 * k435 + k428 * k335 + k425 * k374 + k426 * k392 + k391 * k435
-                - m7 * k423 + k431 * k373 + k421 * k381 + k404 * k422 + k273 * k430
-                - m14 * k423 + k401 * k429 + k364 * k436 + k270 * k429 + k428 * k377
-                + k276 * k422)
-            + (k427 * k409 + k428 * k306 + k405 * k429 + k327 * k437 + m3 * k433
-                - m1 * k423 + m18 * k433 + k290 * k436 + m16 * k433 + k349 * k429
-                + k428 * k345 + k378 * k422 + k420 * k361 + k384 * k438 + k311 * k426
-                + k427 * k408)
-            + (k436 * k419 + k425 * k396 - m13 * k423 + k427 * k416 + k424 * k260
-                + k428 * k338 + k420 * k347 + k428 * k278 + k436 * k363 + m4 * k433
-                + m12 * k433 + k435 * k406 + k427 * k398 + k435 * k314 - m16 * k423
-                + k274 * k429)
-            + (k308 * k422 + k383 * k422 + m7 * k433 + k425 * k390 + k428 * k285
-                + k420 * k368 + k397 * k438 + k428 * k389 + k250 * k422 + m5 * k433
-                + m10 * k433 + k425 * k296 + k427 * k254 + k428 * k376 + k324 * k424
-                + k436 * k309)
-            + (-(m19 * k423) + k436 * k310 + k365 * k429 + k326 * k422 + k431 * k268
-                + k428 * k413 + k426 * k386 - m12 * k423 + k422 * k400 + k426 * k256
-                + m6 * k433 + k429 * k339 + k367 * k426 + m15 * k433 + m13 * k433
-                + k336 * k424)
-            + (k427 * k344 + k428 * k319 + k351 * k424 + k434 * k412 + k435 * k399
-                + k429 * k388 + k329 * k436 + k411 * k435 + k266 * k439 + k421 * k418
-                + k284 * k424 + k425 * k320 + k428 * k291 + k425 * k304 + k436 * k371
-                + k426 * k355)
-            + (-(m4 * k423) + k315 * k422 + k358 * k424 + k435 * k252 + k321 * k429
-                + k436 * k316 + k426 * k325 + k420 * k356 + k427 * k302 - m8 * k423
-                + m2 * k433 + k402 * k429 + m17 * k433 + k425 * k387 + k414 * k426
-                + k438 * k248)
-            + (k353 * k434 + k424 * k294 + k393 * k435 + k281 * k422 + k328 * k436
-                + k300 * k422 - m6 * k423 + m19 * k433 - m2 * k423 + k427 * k348
-                + k434 * k372 + k431 * k359 + k434 * k385 + k417 * k430 + k279 * k426
-                + k271 * k427)
-            + (k305 * k430 + k341 * k430 + k352 * k420 + k425 * k343 + k303 * k430
-                + k403 * k439 + k295 * k422 + k307 * k430 + k435 * k375 + k346 * k430
-                + m8 * k433 - m15 * k423 + k425 * k323 + k322 * k422 + k429 * k407
-                + k427 * k337)
-            + (k429 * k331 + k428 * k292 + k431 * k380 + k427 * k301 + k427 * k288
-                + k424 * k293 + k357 * k429 + m14 * k433 + m11 * k433 + k428 * k394
-                - m9 * k423 + k312 * k422 + k366 * k424 + k429 * k275));
-    rhs[2] = l2
-        * ((k440 * k372 + k440 * k385 - m7 * k441 + k442 * k400 + k443 * k305
-            + k314 * k444 + k406 * k444 + k296 * k445 + k266 * k446 + k447 * k358
-            - m3 * k448 + k335 * k449 + k450 * k268 + k445 * k317 + k444 * k399
-            + k346 * k443)
-            + (k271 * k451 + k443 * k307 + k414 * k452 - m4 * k441 + k451 * k302
-                - m8 * k441 + k285 * k449 + k451 * k408 + k366 * k447 + k449 * k278
-                + k273 * k443 - m9 * k441 + k276 * k442 + k369 * k444 + k453 * k327
-                + k402 * k454)
-            + (k392 * k452 + k333 * k452 - m2 * k441 + k449 * k292 - m10 * k448
-                - m3 * k441 - m19 * k441 - m16 * k448 - m10 * k441 + k275 * k454
-                + k443 * k341 - m13 * k448 + k391 * k444 + k449 * k319 + k451 * k254
-                + k342 * k442)
-            + (k279 * k452 + k451 * k337 + k451 * k280 + k403 * k446 + k451 * k398
-                + k303 * k443 + k340 * k454 + k451 * k348 - m15 * k448 + k447 * k324
-                + k449 * k376 + k362 * k449 - m12 * k448 - m2 * k448 + k356 * k455
-                - m7 * k448)
-            + (k444 * k375 + k322 * k442 + k449 * k332 + k456 * k310 + k447 * k330
-                + k379 * k442 + k306 * k449 + k357 * k454 + k447 * k293 + k274 * k454
-                + k299 * k440 + k387 * k445 + k393 * k444 + k456 * k316 + k349 * k454
-                + k378 * k442)
-            + (k456 * k371 + k413 * k449 + k304 * k445 + k455 * k264 + k451 * k409
-                + k451 * k301 + k401 * k454 + k404 * k442 + k377 * k449 + k395 * k452
-                + k352 * k455 + k451 * k416 + k270 * k454 - m4 * k448 + k315 * k442
-                + k388 * k454)
-            + (k450 * k380 + k287 * k445 + k447 * k318 - m12 * k441 + k450 * k373
-                + k451 * k288 + k353 * k440 + k364 * k456 + k345 * k449 + k331 * k454
-                + k355 * k452 + k456 * k419 - m19 * k448 + k311 * k452 + k381 * k457
-                - m14 * k448)
-            + (k405 * k454 + k389 * k449 + k374 * k445 + k450 * k350 + k290 * k456
-                + k367 * k452 - m5 * k448 + k321 * k454 - m11 * k448 + k308 * k442
-                + k281 * k442 + k449 * k394 - m17 * k441 + k411 * k444 + k354 * k457
-                + k449 * k338)
-            + (k456 * k363 + k326 * k442 + k451 * k344 + k458 * k248 - m13 * k441
-                + k447 * k336 + k458 * k397 - m6 * k441 + k361 * k455 + k295 * k442
-                - m14 * k441 - m17 * k448 + k256 * k452 + k447 * k415 + k417 * k443
-                + k320 * k445)
-            + (k323 * k445 + k370 * k442 - m16 * k441 + k258 * k457 - m18 * k448
-                + k351 * k447 + k384 * k458 + k365 * k454 + k383 * k442 + k313 * k450
-                + k447 * k284 + k447 * k294 - m5 * k441 + k297 * k452 + k368 * k455
-                + k334 * k452)
-            + (k455 * k382 + k390 * k445 - m15 * k441 - m8 * k448 + k452 * k325
-                + k449 * k291 - m18 * k441 + k457 * k418 + k339 * k454 - m11 * k441
-                + k328 * k456 + k312 * k442 - m6 * k448 + k300 * k442 + k343 * k445
-                + k396 * k445)
-            + (k447 * k260 + k250 * k442 + k252 * k444 + k455 * k347 + k440 * k412
-                + k456 * k329 + k456 * k309 + k451 * k360 + k359 * k450 + k443 * k410
-                - m9 * k448 + k407 * k454 + k386 * k452));
-    rhs[3] = l3
-        * ((k459 * k418 + k377 * k460 + k461 * k392 + k321 * k462 + k463 * k346
-            - m10 * k464 - m11 * k465 + k466 * k252 + k461 * k395 - m7 * k464
-            + k285 * k460 - m19 * k467 - m4 * k467 + k351 * k468 + k460 * k319
-            + k468 * k293)
-            + (k462 * k275 + k468 * k415 + k391 * k466 + k463 * k341 - m14 * k464
-                - m8 * k467 + k469 * k368 + k463 * k305 + k462 * k349 + k324 * k468
-                + k461 * k325 + k470 * k409 + k389 * k460 + k463 * k417 + k299 * k471
-                - m10 * k467)
-            + (-(m16 * k464) - m12 * k465 + k470 * k302 + k402 * k462 - m16 * k467
-                + k459 * k354 + k273 * k463 + k365 * k462 + k470 * k254 + k460 * k292
-                + k357 * k462 + k374 * k472 + k460 * k332 + k328 * k473 + k472 * k323
-                + k412 * k471)
-            + (k473 * k316 + k474 * k403 + k470 * k344 + k461 * k355 + k469 * k382
-                - m5 * k464 - m7 * k467 + k460 * k345 + k472 * k320 + k290 * k473
-                - m12 * k464 + k303 * k463 + k369 * k466 - m6 * k464 - m17 * k464
-                + k350 * k475)
-            + (k327 * k476 + k470 * k301 + k469 * k347 + k466 * k399 + k472 * k304
-                + k340 * k462 + k470 * k280 + k461 * k297 - m15 * k467 + k472 * k317
-                + k362 * k460 - m6 * k465 + k274 * k462 + k359 * k475 + k466 * k375
-                + k466 * k314)
-            + (k462 * k339 - m18 * k467 + k284 * k468 + k372 * k471 + k268 * k475
-                + k470 * k271 - m4 * k464 - m4 * k465 + k475 * k373 - m17 * k465
-                + k472 * k390 + k258 * k459 + k470 * k348 + k367 * k461 + k473 * k310
-                + k470 * k408)
-            + (k466 * k406 - m11 * k467 - m8 * k465 - m9 * k464 - m5 * k465 + k311 * k461
-                + k469 * k361 - m19 * k465 + k384 * k477 + k460 * k278 + k471 * k385
-                + k472 * k296 + k461 * k333 + k279 * k461 + k470 * k416 + k460 * k376)
-            + (-(m7 * k465) + k472 * k343 + k473 * k363 + k460 * k338 - m19 * k464
-                + k380 * k475 + k462 * k405 + k335 * k460 + k477 * k248 - m10 * k465
-                + k364 * k473 + k468 * k260 + k461 * k256 + k401 * k462 - m18 * k465
-                + k469 * k356)
-            + (k336 * k468 + k329 * k473 + k461 * k386 + k468 * k294 - m13 * k465
-                + k393 * k466 - m14 * k465 + k330 * k468 + k473 * k371 + k463 * k410
-                - m9 * k467 + k462 * k331 - m3 * k465 - m16 * k465 + k366 * k468
-                + k318 * k468)
-            + (k470 * k288 + k358 * k468 - m3 * k464 + k459 * k381 - m3 * k467
-                + k411 * k466 + k472 * k396 + k460 * k394 + k413 * k460 + k470 * k398
-                + k474 * k266 + k473 * k419 - m17 * k467 + k414 * k461 + k472 * k287
-                + k470 * k360)
-            + (k463 * k307 + k461 * k334 - m13 * k467 + k352 * k469 + k313 * k475
-                + k397 * k477 - m18 * k464 + k270 * k462 + k306 * k460 - m14 * k467
-                + k353 * k471 + k462 * k407 - m9 * k465 - m12 * k467 + k472 * k387
-                + k460 * k291)
-            + (k470 * k337 - m11 * k464 - m6 * k467 + k473 * k309 - m8 * k464
-                + k462 * k388 - m15 * k465 - m5 * k467 - m13 * k464 + k469 * k264
-                - m15 * k464));
-    rhs[4] = l4
-        * ((k478 * k392 - k295 * k460 - m8 * k479 - k315 * k460 - k322 * k460
-            + k344 * k480 - m12 * k479 + k481 * k294 + k482 * k303 + k480 * k254
-            - m15 * k479 - m12 * k483 + k484 * k375 + k401 * k485 - m14 * k479
-            - k383 * k460)
-            + (-(m18 * k486) - m13 * k486 + k485 * k339 + k390 * k487 + k482 * k346
-                - k370 * k460 + k488 * k310 + k485 * k388 - k460 * k326 - m10 * k483
-                + k299 * k489 + k480 * k337 + k487 * k343 - m9 * k479 + k489 * k385
-                + k321 * k485)
-            + (k270 * k485 - m14 * k483 - m13 * k483 - k460 * k342 + k487 * k396
-                + k480 * k302 + k485 * k331 + k284 * k481 + k351 * k481 + k490 * k418
-                + k480 * k301 - k460 * k400 + k330 * k481 - k300 * k460 + k374 * k487
-                + k279 * k478)
-            + (k324 * k481 + k480 * k280 + k491 * k264 + k367 * k478 + k484 * k393
-                + k318 * k481 - m18 * k483 + k485 * k349 - k308 * k460 + k482 * k341
-                - m8 * k483 + k480 * k288 - k379 * k460 + k487 * k317 + k358 * k481
-                + k480 * k348)
-            + (-(m17 * k483) + k491 * k382 + k328 * k488 + k489 * k372 + k414 * k478
-                + k492 * k380 - m19 * k486 + k402 * k485 + k371 * k488 + k290 * k488
-                - m6 * k483 + k352 * k491 + k480 * k409 + k482 * k307 + k489 * k412
-                - m5 * k479)
-            + (k480 * k360 - m4 * k483 + k487 * k387 + k309 * k488 + k419 * k488
-                + k493 * k403 - m17 * k479 - m5 * k483 - k460 * k250 + k481 * k415
-                + k485 * k405 + k482 * k305 - m8 * k486 + k491 * k361 + k482 * k410
-                + k366 * k481)
-            + (k316 * k488 + k478 * k325 - m6 * k486 - m11 * k479 + k484 * k406
-                - m19 * k479 - m10 * k486 + k485 * k275 + k491 * k347 + k490 * k354
-                + k258 * k490 + k353 * k489 + k487 * k296 - m14 * k486 + k313 * k492
-                + k492 * k268)
-            + (k484 * k399 - m16 * k483 + k365 * k485 + k398 * k480 + k336 * k481
-                + k491 * k368 + k484 * k391 + k485 * k274 + k320 * k487 - m9 * k483
-                - m16 * k486 + k478 * k256 + k492 * k359 - m17 * k486 - m18 * k479
-                + k478 * k386)
-            + (k487 * k304 + k487 * k323 - m6 * k479 + k478 * k334 + k494 * k397
-                - m5 * k486 + k484 * k252 + k271 * k480 - m7 * k483 + k492 * k373
-                + k487 * k287 - m7 * k479 + k478 * k355 + k384 * k494 + k333 * k478
-                + k482 * k273)
-            + (-(m11 * k486) + k260 * k481 + k494 * k248 + k481 * k293 - m11 * k483
-                - m4 * k486 + k327 * k495 + k484 * k369 - m7 * k486 + k485 * k357
-                + k492 * k350 - m13 * k479 - m12 * k486 + k480 * k408 + k356 * k491
-                + k490 * k381)
-            + (-(k276 * k460) + k482 * k417 + k478 * k395 + k478 * k297 + k493 * k266
-                + k364 * k488 + k363 * k488 - m19 * k483 - m4 * k479 - m16 * k479
-                + k484 * k314 - k281 * k460 + k484 * k411 + k340 * k485 - k460 * k378
-                - m15 * k486)
-            + (k480 * k416 + k311 * k478 - m10 * k479 - m9 * k486 + k329 * k488
-                - m15 * k483 - k404 * k460 + k485 * k407));
-    rhs[5] = l5
-        * ((-(m5 * k496) + k352 * k497 - k485 * k345 + k397 * k498 - k485 * k389
-            + k499 * k412 + k268 * k500 - k462 * k378 - m16 * k501 + k391 * k502
-            + k364 * k503 - m14 * k496 + k504 * k360 - m12 * k505 - k315 * k462
-            + k369 * k502)
-            + (k504 * k416 + k318 * k506 + k328 * k503 + k350 * k500 + k506 * k358
-                + k507 * k410 + k290 * k503 + k506 * k330 + k508 * k392 + k384 * k498
-                + k497 * k382 + k351 * k506 + k279 * k508 - k462 * k400 - m6 * k496
-                + k509 * k317)
-            + (-(k300 * k462) - k485 * k394 - k485 * k376 + k418 * k510 - k485 * k306
-                + k508 * k325 + k367 * k508 - k485 * k319 + k258 * k510 - m14 * k501
-                + k500 * k373 + k393 * k502 - k462 * k326 + k419 * k503 - k485 * k413
-                + k503 * k309)
-            + (k509 * k320 - m8 * k505 - k485 * k291 + k411 * k502 + k353 * k499
-                + k504 * k409 + k324 * k506 + k511 * k266 - k370 * k462 + k507 * k341
-                + k398 * k504 - m10 * k501 + k506 * k415 + k509 * k296 - m17 * k505
-                - k362 * k485)
-            + (-(k462 * k342) + k507 * k305 - m12 * k496 - k485 * k338 - m11 * k501
-                + k346 * k507 - k485 * k332 - m5 * k505 + k503 * k310 + k417 * k507
-                - k377 * k485 - m13 * k501 + k506 * k294 + k509 * k374 + k502 * k399
-                + k366 * k506)
-            + (k303 * k507 - k308 * k462 - m8 * k496 + k497 * k361 - m19 * k501
-                - k295 * k462 - m7 * k505 + k509 * k387 + k299 * k499 + k497 * k264
-                - m6 * k505 + k502 * k375 - k250 * k462 + k502 * k314 + k381 * k510
-                + k508 * k355)
-            + (k504 * k254 + k284 * k506 + k503 * k371 - k335 * k485 + k329 * k503
-                + k363 * k503 - k281 * k462 - m13 * k505 + k380 * k500 - k285 * k485
-                - m15 * k505 + k508 * k256 + k511 * k403 - m17 * k501 - m15 * k496
-                - k322 * k462)
-            + (k508 * k297 - m17 * k496 + k509 * k287 + k333 * k508 + k497 * k356
-                + k497 * k347 - k383 * k462 + k336 * k506 + k508 * k334 - k404 * k462
-                + k344 * k504 - m19 * k496 - m9 * k505 + k509 * k343 + k509 * k396
-                + k504 * k288)
-            + (k506 * k293 - m16 * k505 + k252 * k502 - m6 * k501 + k327 * k512
-                - m18 * k505 + k506 * k260 - m16 * k496 + k307 * k507 - m9 * k496
-                - m13 * k496 + k498 * k248 - m19 * k505 + k497 * k368 + k313 * k500
-                + k271 * k504)
-            + (-(m14 * k505) + k354 * k510 + k504 * k302 - m18 * k501 - m10 * k505
-                - m7 * k501 + k509 * k323 - m9 * k501 + k499 * k372 + k406 * k502
-                + k509 * k390 + k508 * k386 - m11 * k505 + k504 * k337 - m7 * k496
-                + k504 * k280)
-            + (k499 * k385 + k504 * k408 - k276 * k462 + k509 * k304 + k504 * k301
-                - m8 * k501 - m15 * k501 + k504 * k348 + k508 * k395 + k503 * k316
-                - k485 * k292 - m12 * k501 - m11 * k496 - m5 * k501 + k359 * k500
-                + k311 * k508) + (k414 * k508 + k273 * k507 - m18 * k496 - m10 * k496));
-    rhs[6] = l6
-        * ((-(m15 * k513) - m16 * k513 + k514 * k391 - k470 * k315 - m10 * k513
-            + k515 * k380 - k470 * k400 - k377 * k480 + k374 * k516 - k504 * k339
-            + k517 * k361 - k270 * k504 + k279 * k518 + k519 * k248 + k393 * k514
-            + k351 * k520)
-            + (-(k365 * k504) - k480 * k291 + k372 * k521 - k504 * k405 - m18 * k522
-                - m6 * k522 + k384 * k519 - m19 * k523 - m19 * k522 - m7 * k522
-                - k470 * k276 - k285 * k480 - m17 * k522 - k470 * k281 - k362 * k480
-                - k389 * k480)
-            + (-(k306 * k480) + k329 * k524 - m9 * k522 - m17 * k513 + k296 * k516
-                + k518 * k334 - m15 * k523 + k516 * k343 - k340 * k504 - m7 * k513
-                + k353 * k521 + k299 * k521 + k519 * k397 - k480 * k394 - k335 * k480
-                + k515 * k268)
-            + (k524 * k316 + k290 * k524 + k525 * k341 - m17 * k523 + k521 * k385
-                + k514 * k399 - k401 * k504 + k516 * k287 + k366 * k520 - m11 * k522
-                - m12 * k513 - k504 * k275 - m19 * k513 + k284 * k520 + k307 * k525
-                + k258 * k526)
-            + (-(m13 * k523) + k517 * k264 - m12 * k522 + k330 * k520 - k470 * k300
-                + k390 * k516 - m11 * k523 + k515 * k350 + k525 * k410 - m12 * k523
-                + k313 * k515 + k518 * k325 + k514 * k314 - m9 * k523 - m6 * k513
-                + k516 * k317)
-            + (k414 * k518 - m13 * k522 - k504 * k407 + k518 * k392 + k527 * k403
-                + k352 * k517 - m16 * k522 - m15 * k522 - k480 * k292 + k514 * k375
-                + k515 * k359 + k516 * k323 - m18 * k523 - k332 * k480 + k356 * k517
-                + k525 * k305)
-            + (k518 * k333 - k470 * k308 + k515 * k373 + k364 * k524 + k516 * k396
-                + k320 * k516 - m10 * k523 + k417 * k525 - m8 * k522 + k518 * k395
-                - m9 * k513 - k402 * k504 + k411 * k514 - k376 * k480 + k518 * k297
-                - m6 * k523)
-            + (-(k480 * k319) + k294 * k520 + k311 * k518 + k518 * k355 + k518 * k256
-                - k480 * k338 - m16 * k523 - m10 * k522 - k504 * k349 + k318 * k520
-                + k327 * k528 - m14 * k513 - k357 * k504 + k518 * k386 + k260 * k520
-                + k524 * k363)
-            + (k514 * k252 - k470 * k404 - m18 * k513 - m8 * k523 + k524 * k371
-                - k470 * k322 + k304 * k516 + k293 * k520 + k328 * k524 + k516 * k387
-                + k354 * k526 + k303 * k525 - k345 * k480 - k470 * k326 - k321 * k504
-                + k517 * k347)
-            + (k524 * k419 - m14 * k522 - m7 * k523 - k504 * k388 - m14 * k523
-                + k415 * k520 - k470 * k250 + k527 * k266 + k514 * k406 + k273 * k525
-                + k418 * k526 - k504 * k331 + k524 * k310 + k524 * k309 + k367 * k518
-                + k324 * k520)
-            + (-(m13 * k513) - k470 * k370 + k358 * k520 - k470 * k342 - k470 * k378
-                - k470 * k383 + k517 * k368 + k346 * k525 + k369 * k514 - m11 * k513
-                + k336 * k520 + k412 * k521 + k517 * k382 - m8 * k513 + k381 * k526));
-    rhs[7] = l7
-        * ((k350 * k529 + k530 * k412 - k461 * k378 - m17 * k531 + k532 * k399
-            - k461 * k400 + k533 * k343 - k461 * k276 + k534 * k309 + k366 * k535
-            - k461 * k370 - k518 * k416 - m16 * k536 + k352 * k537 - k362 * k478
-            - k478 * k319)
-            + (-(k340 * k508) + k318 * k535 - k518 * k254 + k364 * k534 - k508 * k405
-                - k478 * k345 - m16 * k531 - k478 * k394 - m13 * k538 + k532 * k393
-                - m12 * k531 - m18 * k536 - k461 * k250 - m14 * k536 + k327 * k539
-                - k518 * k288)
-            + (k540 * k341 - m13 * k531 - m7 * k538 + k535 * k330 - k478 * k332
-                - k478 * k292 + k534 * k310 + k535 * k293 - m8 * k536 - k402 * k508
-                + k356 * k537 + k384 * k541 - m11 * k531 - k508 * k275 + k533 * k387
-                + k540 * k410)
-            + (-(m16 * k538) + k540 * k305 + k533 * k396 + k533 * k390 - k518 * k344
-                - k389 * k478 - m9 * k531 - k321 * k508 - k461 * k315 + k535 * k294
-                - m12 * k538 + k380 * k529 - k357 * k508 + k419 * k534 - k518 * k360
-                - k365 * k508)
-            + (-(k518 * k301) - m15 * k531 + k533 * k296 + k532 * k375 - k518 * k408
-                + k273 * k540 + k537 * k347 - k518 * k409 + k328 * k534 - m19 * k536
-                + k530 * k353 - m10 * k531 - k478 * k338 - m7 * k531 - m18 * k538
-                + k534 * k316)
-            + (k533 * k323 - m12 * k536 - m8 * k531 + k381 * k542 - m8 * k538
-                + k532 * k252 - k518 * k302 + k346 * k540 + k542 * k418 + k532 * k314
-                - m7 * k536 + k533 * k317 - m15 * k538 - k461 * k326 - k508 * k339
-                + k299 * k530)
-            + (k363 * k534 + k533 * k287 + k374 * k533 - m11 * k538 + k361 * k537
-                - m9 * k536 + k417 * k540 + k351 * k535 - m15 * k536 - k401 * k508
-                + k329 * k534 - k322 * k461 - m11 * k536 - k508 * k331 - m19 * k538
-                - k300 * k461)
-            + (-(k478 * k291) - k461 * k308 - k508 * k349 - m19 * k531 + k258 * k542
-                - m14 * k538 + k535 * k358 + k537 * k264 + k532 * k369 - k478 * k376
-                - m17 * k536 - m18 * k531 + k530 * k372 + k535 * k415 + k373 * k529
-                + k368 * k537)
-            + (k320 * k533 + k532 * k406 + k537 * k382 + k535 * k324 - m13 * k536
-                + k534 * k371 + k535 * k260 + k268 * k529 + k533 * k304 + k290 * k534
-                - k377 * k478 + k535 * k336 + k403 * k543 - m10 * k538 + k359 * k529
-                + k266 * k543)
-            + (k284 * k535 + k532 * k391 + k313 * k529 - k271 * k518 - k461 * k342
-                + k541 * k248 - k461 * k281 + k541 * k397 - k306 * k478 - m17 * k538
-                - k518 * k398 - k270 * k508 - k518 * k280 - m14 * k531 + k307 * k540
-                + k303 * k540)
-            + (-(k518 * k348) - m9 * k538 + k354 * k542 + k530 * k385 + k532 * k411
-                - k461 * k404 - k508 * k388 - k335 * k478 - m10 * k536));
-    rhs[8] = l8
-        * ((-(k335 * k481) + k303 * k544 - k326 * k468 - k332 * k481 - k302 * k520
-            - m9 * k545 - k348 * k520 + k320 * k546 - k377 * k481 - m14 * k547
-            - m17 * k545 - m15 * k545 - m17 * k548 - k276 * k468 - k270 * k506
-            + k546 * k287)
-            + (k549 * k397 - k370 * k468 + k550 * k373 + k551 * k406 - m10 * k547
-                + k551 * k314 - m12 * k547 - k340 * k506 - k279 * k535 + k290 * k552
-                - k367 * k535 - k322 * k468 - m10 * k548 + k552 * k316 + k304 * k546
-                + k552 * k309)
-            + (k553 * k381 - m18 * k545 - k414 * k535 - k535 * k333 + k393 * k551
-                - m19 * k545 + k552 * k363 - m19 * k548 - m15 * k548 - k506 * k357
-                - k344 * k520 - m14 * k548 - k416 * k520 + k361 * k554 - m13 * k545
-                + k329 * k552)
-            + (k544 * k341 - k402 * k506 - m14 * k545 + k552 * k419 - k506 * k388
-                - k250 * k468 - k365 * k506 + k343 * k546 - m9 * k548 - k300 * k468
-                - k362 * k481 + k387 * k546 + k353 * k555 - k338 * k481 - k389 * k481
-                - k408 * k520)
-            + (k369 * k551 - k506 * k275 + k544 * k346 + k384 * k549 - k535 * k355
-                - m8 * k547 + k374 * k546 + k555 * k385 - m16 * k545 + k550 * k350
-                + k551 * k399 - k404 * k468 - m8 * k548 - k308 * k468 - k398 * k520
-                + k368 * k554)
-            + (k551 * k252 - k535 * k325 + k273 * k544 + k554 * k347 - k535 * k386
-                + k323 * k546 + k544 * k307 - k394 * k481 - k506 * k339 - m16 * k548
-                + k412 * k555 - m15 * k547 - m13 * k547 + k352 * k554 - k301 * k520
-                + k258 * k553)
-            + (k327 * k556 + k391 * k551 - k506 * k405 + k364 * k552 - k535 * k392
-                + k549 * k248 - k468 * k400 - m12 * k548 - k409 * k520 - m19 * k547
-                + k372 * k555 + k403 * k557 - k376 * k481 - m10 * k545 - k271 * k520
-                + k550 * k380)
-            + (k396 * k546 - m12 * k545 + k551 * k375 + k544 * k410 - k306 * k481
-                - k311 * k535 + k546 * k317 - m18 * k547 + k544 * k305 - m9 * k547
-                + k554 * k264 - k506 * k349 - m13 * k548 - k360 * k520 + k390 * k546
-                - k535 * k395)
-            + (-(k345 * k481) - k342 * k468 - m11 * k547 + k359 * k550 - k535 * k334
-                + k266 * k557 - k280 * k520 + k299 * k555 - k481 * k292 - k535 * k297
-                + k313 * k550 - k321 * k506 - k315 * k468 + k296 * k546 + k328 * k552
-                - k319 * k481)
-            + (k554 * k382 - m11 * k545 - m11 * k548 - m8 * k545 + k411 * k551
-                + k550 * k268 - k281 * k468 - k506 * k331 + k552 * k310 + k552 * k371
-                - k288 * k520 + k354 * k553 + k356 * k554 - m17 * k547 - m16 * k547
-                + k544 * k417) + (k553 * k418 - m18 * k548));
-    rhs[9] = l9
-        * ((-(k398 * k516) - m13 * k558 - k284 * k546 - k509 * k388 + k369 * k559
-            - m11 * k560 - k367 * k533 - m14 * k561 - k516 * k416 - m12 * k561
-            - k335 * k487 - m12 * k558 + k417 * k562 - k516 * k408 - k516 * k301
-            + k563 * k373)
-            + (-(m19 * k561) - m17 * k561 - m14 * k560 - m16 * k561 - k533 * k297
-                - k322 * k472 - k366 * k546 - k487 * k332 - k315 * k472 - k487 * k319
-                - k516 * k302 - k487 * k292 - m17 * k558 + k258 * k564 - k344 * k516
-                + k252 * k559)
-            + (-(k402 * k509) - k533 * k325 + k346 * k562 - k271 * k516 + k565 * k385
-                - m16 * k558 - k509 * k357 + k566 * k403 - k270 * k509 - m10 * k560
-                + k329 * k567 + k371 * k567 - k404 * k472 - k340 * k509 - m12 * k560
-                - m10 * k558)
-            + (-(k509 * k331) + k356 * k568 + k418 * k564 - k306 * k487 - k370 * k472
-                + k411 * k559 - k472 * k400 - m10 * k561 + k563 * k350 - m19 * k558
-                + k299 * k565 - k351 * k546 + k563 * k359 + k305 * k562 - k300 * k472
-                - k318 * k546)
-            + (-(m9 * k558) + k568 * k368 - k472 * k250 + k354 * k564 + k563 * k268
-                - k516 * k409 - m13 * k560 - k509 * k275 - m14 * k558 + k381 * k564
-                + k384 * k569 - k308 * k472 + k568 * k382 + k391 * k559 - k279 * k533
-                + k393 * k559)
-            + (-(k509 * k349) - k336 * k546 - m15 * k561 + k412 * k565 - k546 * k294
-                - k358 * k546 + k307 * k562 + k309 * k567 + k559 * k375 + k303 * k562
-                - k546 * k293 - m18 * k561 - k533 * k355 - k516 * k280 + k568 * k361
-                + k363 * k567)
-            + (-(m9 * k561) + k567 * k316 - m13 * k561 - k362 * k487 + k567 * k310
-                - m18 * k558 + k419 * k567 - k487 * k376 + k568 * k264 - k487 * k338
-                - k516 * k360 - k546 * k415 + k353 * k565 - k365 * k509 - m19 * k560
-                + k568 * k347)
-            + (k290 * k567 + k559 * k314 + k559 * k399 - m18 * k560 + k352 * k568
-                + k563 * k380 + k328 * k567 + k327 * k570 - k533 * k386 - k533 * k392
-                + k406 * k559 - k321 * k509 - m16 * k560 + k569 * k248 - k533 * k334
-                - k324 * k546)
-            + (k562 * k341 - m11 * k558 - m11 * k561 - k487 * k345 - k281 * k472
-                + k364 * k567 - k487 * k394 + k273 * k562 - k330 * k546 - m9 * k560
-                - m15 * k558 - k472 * k326 + k372 * k565 - m17 * k560 - k333 * k533
-                - k389 * k487)
-            + (-(k472 * k342) + k397 * k569 - k311 * k533 + k313 * k563 - m15 * k560
-                - k414 * k533 - k509 * k405 + k410 * k562 + k566 * k266 - k516 * k288));
-    rhs[10] = l10
-        * ((-(k567 * k323) - k270 * k503 + k412 * k571 - k318 * k552 - m17 * k572
-            + k307 * k573 - m18 * k574 - k390 * k567 + k575 * k411 - k473 * k326
-            - m16 * k572 - k376 * k488 - k524 * k360 + k575 * k399 + k571 * k385
-            - k552 * k294)
-            + (-(m19 * k572) + k313 * k576 - k534 * k334 - m11 * k574 - k284 * k552
-                - k402 * k503 - k503 * k331 - m16 * k577 - k534 * k392 - k524 * k301
-                - m17 * k577 + k417 * k573 + k578 * k382 + k264 * k578 - k552 * k293
-                - k524 * k344)
-            + (-(k473 * k315) - m13 * k577 - k503 * k349 - k394 * k488 + k353 * k571
-                + k579 * k403 - k473 * k400 - k366 * k552 - m13 * k574 + k346 * k573
-                - m15 * k572 + k359 * k576 - k524 * k408 + k372 * k571 + k580 * k384
-                - k567 * k396)
-            + (-(k534 * k325) - m10 * k577 - m14 * k572 + k581 * k354 - k304 * k567
-                - k524 * k409 - k322 * k473 - k333 * k534 - k503 * k357 - k524 * k302
-                - k311 * k534 + k356 * k578 + k380 * k576 + k352 * k578 + k581 * k258
-                + k410 * k573)
-            + (-(k552 * k336) - k300 * k473 + k393 * k575 + k303 * k573 - k503 * k275
-                + k575 * k375 - m14 * k577 - m10 * k574 - k503 * k388 + k305 * k573
-                - k473 * k308 - m15 * k577 - k534 * k386 + k575 * k252 - k271 * k524
-                + k361 * k578)
-            + (k575 * k314 - k414 * k534 + k266 * k579 - k332 * k488 - m18 * k572
-                - m19 * k574 + k581 * k381 + k578 * k347 + k273 * k573 - k567 * k317
-                - k362 * k488 - k534 * k355 - k473 * k370 - k488 * k319 - k524 * k398
-                - k473 * k281)
-            + (-(m12 * k572) + k582 * k327 + k341 * k573 - k534 * k297 - m13 * k572
-                - k389 * k488 + k580 * k397 - m11 * k577 - k552 * k358 + k581 * k418
-                - m14 * k574 + k580 * k248 - k567 * k343 - k340 * k503 - m18 * k577
-                - k473 * k404)
-            + (k268 * k576 - m19 * k577 - m12 * k574 + k575 * k406 + k369 * k575
-                - k367 * k534 - m15 * k574 - k503 * k405 - k321 * k503 - k320 * k567
-                - m11 * k572 - m16 * k574 - k473 * k342 - k351 * k552 - m17 * k574
-                - k488 * k338)
-            + (-(m12 * k577) + k368 * k578 - k567 * k287 - k296 * k567 - k552 * k330
-                + k576 * k373 + k575 * k391 + k350 * k576 - k335 * k488 + k299 * k571
-                - k524 * k288 - k488 * k292 - k524 * k416 - k552 * k324 - k567 * k387
-                - k306 * k488) + (-(m10 * k572)));
-    rhs[11] = l11
-        * ((k583 * k373 - k300 * k466 - k532 * k333 - k532 * k386 - k364 * k575
-            - k575 * k419 + k273 * k584 + k368 * k585 - k366 * k551 - k349 * k502
-            + k417 * k584 - m12 * k586 - k484 * k335 - k304 * k559 + k299 * k587
-            - m17 * k586)
-            + (-(k502 * k331) - k270 * k502 - k502 * k388 + k403 * k588 + k353 * k587
-                - m14 * k586 - k367 * k532 - m18 * k586 - k514 * k408 - m19 * k589
-                + k303 * k584 - k532 * k325 - k514 * k288 + k583 * k313 - k324 * k551
-                - m16 * k590)
-            + (-(k329 * k575) - m17 * k590 - k484 * k319 + k397 * k591 + k592 * k418
-                - k405 * k502 - k320 * k559 - m16 * k589 - k484 * k332 - k502 * k275
-                + k592 * k381 - k484 * k376 - k363 * k575 - k532 * k355 - k281 * k466
-                + k346 * k584)
-            + (-(m12 * k589) - k402 * k502 - k271 * k514 - m12 * k590 - k336 * k551
-                - k484 * k292 - k321 * k502 - k532 * k311 + k585 * k382 - k532 * k392
-                - k484 * k306 - k290 * k575 - k514 * k360 + k410 * k584 + k327 * k593
-                - k322 * k466)
-            + (-(m14 * k589) - m15 * k589 + k583 * k380 - k344 * k514 - k404 * k466
-                - m13 * k589 + k356 * k585 - k308 * k466 - k559 * k317 - m11 * k589
-                - k466 * k326 - k484 * k338 + k307 * k584 + k591 * k248 + k384 * k591
-                - k551 * k358)
-            + (k583 * k268 - k575 * k371 - m16 * k586 + k583 * k359 + k584 * k341
-                - k370 * k466 + k585 * k347 - k514 * k416 - k340 * k502 - m11 * k590
-                - k318 * k551 - k551 * k330 - m17 * k589 + k592 * k354 - k514 * k301
-                - m14 * k590)
-            + (-(k351 * k551) + k585 * k264 - k514 * k409 + k305 * k584 - k328 * k575
-                + k361 * k585 - m11 * k586 + k372 * k587 - m19 * k586 - k559 * k387
-                - k466 * k400 - m13 * k586 - k551 * k293 + k412 * k587 - k514 * k398
-                - m15 * k590)
-            + (-(k559 * k343) - k575 * k316 - k484 * k394 - m18 * k589 - m15 * k586
-                - k532 * k414 + k352 * k585 - k484 * k362 - k284 * k551 - k315 * k466
-                + k587 * k385 - m13 * k590 - k559 * k287 - m19 * k590 + k266 * k588
-                - k559 * k323)
-            + (-(k296 * k559) + k258 * k592 - k532 * k297 + k583 * k350 - m18 * k590
-                - k390 * k559 - k575 * k309));
-    rhs[12] = l12
-        * ((-(k540 * k297) - m16 * k594 - k406 * k584 - k544 * k330 - k351 * k544
-            - k540 * k392 - k370 * k463 - k482 * k335 + k384 * k595 + k596 * k356
-            - k507 * k331 + k597 * k412 + k350 * k598 - m16 * k599 - k340 * k507
-            - k304 * k562)
-            + (-(k562 * k317) + k600 * k327 - k482 * k338 - k482 * k292 - k296 * k562
-                - m19 * k599 - k391 * k584 - k482 * k394 - k311 * k540 - k308 * k463
-                - k364 * k573 - m18 * k599 + k353 * k597 - k482 * k362 + k268 * k598
-                - k411 * k584)
-            + (-(k482 * k332) - k540 * k386 - m17 * k599 + k380 * k598 + k266 * k601
-                - k419 * k573 - k366 * k544 - k369 * k584 - m14 * k602 + k596 * k368
-                + k313 * k598 - k309 * k573 - k321 * k507 - m18 * k594 - k402 * k507
-                - k525 * k416)
-            + (k596 * k382 - k315 * k463 - k463 * k400 - k329 * k573 - k544 * k293
-                - k281 * k463 - m16 * k602 - k387 * k562 - k360 * k525 - k463 * k326
-                - k562 * k287 - k324 * k544 + k596 * k361 - k367 * k540 + k397 * k595
-                - m14 * k594)
-            + (-(m12 * k602) - m14 * k599 + k258 * k603 + k381 * k603 - k344 * k525
-                - k540 * k325 + k596 * k264 + k299 * k597 - k284 * k544 - m19 * k594
-                + k596 * k347 - k482 * k319 - k328 * k573 - m13 * k602 - k525 * k408
-                + k595 * k248)
-            + (-(k323 * k562) - k414 * k540 - k507 * k405 - k507 * k275 + k597 * k385
-                - k322 * k463 - k540 * k355 - k482 * k306 - k314 * k584 + k373 * k598
-                + k603 * k418 - m13 * k594 - k371 * k573 - m12 * k599 - k271 * k525
-                - m18 * k602)
-            + (k354 * k603 - m12 * k594 - k404 * k463 - m15 * k599 - m19 * k602
-                - m17 * k602 + k359 * k598 - k270 * k507 + k597 * k372 + k352 * k596
-                - k544 * k358 - k343 * k562 - k507 * k388 - k318 * k544 - m15 * k602
-                - m13 * k599)
-            + (-(k363 * k573) - k398 * k525 - k584 * k399 - k316 * k573 - m17 * k594
-                - k584 * k375 - k252 * k584 - k525 * k288 + k403 * k601 - k390 * k562
-                - k525 * k301 - m15 * k594));
-    rhs[13] = l13
-        * ((-(m13 * k604) + k266 * k605 - m17 * k606 - k568 * k343 - k363 * k578
-            - k491 * k394 + k607 * k248 - k568 * k296 - k517 * k360 - k414 * k537
-            - k419 * k578 - k371 * k578 - k491 * k338 - m14 * k606 - k596 * k341
-            - k335 * k491)
-            + (-(k358 * k554) - k399 * k585 - k411 * k585 - m14 * k604 - k497 * k340
-                - k469 * k315 - k252 * k585 + k608 * k359 - k497 * k331 - k596 * k417
-                - k517 * k408 - k497 * k402 - k568 * k390 + k609 * k418 - k284 * k554
-                - m19 * k604)
-            + (-(k392 * k537) - m15 * k610 - k537 * k325 - k554 * k293 - m16 * k610
-                - k318 * k554 - k469 * k326 - k497 * k275 - m16 * k606 - k309 * k578
-                - k406 * k585 - k596 * k305 - k355 * k537 - k386 * k537 - m13 * k610
-                - k568 * k287)
-            + (-(k469 * k400) - k585 * k375 - k469 * k308 - k391 * k585 - k366 * k554
-                + k611 * k327 - k596 * k307 - m17 * k604 - k491 * k332 - k497 * k388
-                - k568 * k387 - m14 * k610 + k299 * k612 + k609 * k381 - m13 * k606
-                - k271 * k517)
-            + (-(k344 * k517) - k367 * k537 - k329 * k578 + k608 * k380 + k608 * k268
-                - k330 * k554 - m15 * k604 - k517 * k398 + k612 * k385 - k596 * k346
-                - k517 * k416 - k596 * k303 - k568 * k317 + k609 * k354 + k313 * k608
-                + k258 * k609)
-            + (-(m18 * k604) + k384 * k607 - m19 * k610 - k311 * k537 + k608 * k350
-                - k369 * k585 - k469 * k281 - k568 * k323 + k403 * k605 - k497 * k321
-                - k469 * k404 - m19 * k606 - k364 * k578 - k497 * k405 + k372 * k612
-                - k316 * k578)
-            + (-(m16 * k604) - m17 * k610 - m18 * k606 - k491 * k319 + k412 * k612
-                + k607 * k397 - k351 * k554 + k608 * k373 + k353 * k612 - k491 * k362
-                - k469 * k322 - k596 * k273 - m15 * k606 - k517 * k301 - m18 * k610
-                - k491 * k306));
-    rhs[14] = l14
-        * ((k266 * k613 - k303 * k598 - k352 * k608 - k271 * k515 + k327 * k614
-            - k325 * k529 + k615 * k381 + k397 * k616 - k388 * k500 - m15 * k617
-            - k316 * k576 + k403 * k613 + k258 * k615 - m16 * k617 - k563 * k343
-            - k492 * k394)
-            + (-(k583 * k411) - k404 * k475 - k583 * k399 - k492 * k319 - m14 * k618
-                - k492 * k335 - k550 * k330 - k550 * k293 - m16 * k619 - k563 * k387
-                - k346 * k598 - k563 * k287 - k515 * k301 - k308 * k475 - k273 * k598
-                - m18 * k618)
-            + (k372 * k620 - k500 * k331 - m19 * k619 - k608 * k361 - m18 * k617
-                - k583 * k369 - m14 * k617 - k366 * k550 - m14 * k619 - k608 * k382
-                + k615 * k354 - k386 * k529 - k515 * k398 + k616 * k248 - k515 * k344
-                - k475 * k400)
-            + (-(m17 * k618) - k351 * k550 - k402 * k500 - k492 * k362 + k299 * k620
-                - k281 * k475 - k563 * k323 - k515 * k416 - m16 * k618 - k492 * k332
-                - k419 * k576 + k384 * k616 + k615 * k418 - k275 * k500 - k414 * k529
-                - k515 * k360)
-            + (-(k392 * k529) - k563 * k390 - k563 * k296 - k608 * k356 + k620 * k385
-                - m15 * k618 - k371 * k576 - k583 * k406 - k340 * k500 - k322 * k475
-                - k355 * k529 + k353 * k620 - k321 * k500 - m17 * k617 - m19 * k617
-                - k364 * k576)
-            + (-(k305 * k598) - k583 * k391 - m15 * k619 - k608 * k368 - k311 * k529
-                - k318 * k550 - k583 * k252 - k608 * k264 - k329 * k576 - k363 * k576
-                - k341 * k598 + k412 * k620 - m18 * k619 - k307 * k598 - k326 * k475
-                - k550 * k358) + (-(m19 * k618) - m17 * k619 - k492 * k338));
-    rhs[15] = l15
-        * ((-(k499 * k331) - m15 * k621 + k622 * k418 - k398 * k521 - k530 * k311
-            - k555 * k293 - k597 * k341 - k364 * k571 - k612 * k382 - k313 * k620
-            - k414 * k530 - m18 * k623 + k381 * k622 + k327 * k624 - m19 * k623
-            - k373 * k620)
-            + (-(k471 * k326) - k329 * k571 - m17 * k621 - k530 * k325 - m15 * k625
-                - m18 * k625 - k391 * k587 - k521 * k416 - m19 * k621 - k489 * k362
-                - k343 * k565 - k296 * k565 - k571 * k316 - k358 * k555 - k323 * k565
-                - k530 * k392)
-            + (-(m16 * k625) + k626 * k397 - k411 * k587 - k565 * k387 - k318 * k555
-                - k587 * k399 - k499 * k340 - k471 * k400 - k344 * k521 - k363 * k571
-                - m17 * k625 + k384 * k626 - k597 * k346 + k258 * k622 - k369 * k587
-                - m15 * k623)
-            + (-(k597 * k273) - k530 * k386 - k612 * k264 - k322 * k471 - k268 * k620
-                - k371 * k571 - k489 * k335 + k266 * k627 - k499 * k402 - k390 * k565
-                - k350 * k620 - k351 * k555 - k489 * k394 - k499 * k388 - k303 * k597
-                - m18 * k621)
-            + (k626 * k248 - k271 * k521 - k597 * k305 - m16 * k623 - m16 * k621
-                - k330 * k555 - k489 * k338 - k368 * k612 - k404 * k471 - k281 * k471
-                - k521 * k301 - m17 * k623 + k403 * k627 - k356 * k612 - k361 * k612
-                - k489 * k319)
-            + (-(k406 * k587) - k499 * k275 - k359 * k620 + k354 * k622 - m19 * k625));
-    rhs[16] = l16
-        * ((-(k581 * k316) - k387 * k564 - k311 * k542 - k615 * k268 - k490 * k394
-            - k592 * k411 - k392 * k542 - k490 * k319 - k359 * k615 - k390 * k564
-            + k628 * k248 - k346 * k603 - k330 * k553 - k609 * k382 - k273 * k603
-            - k340 * k510)
-            + (-(k459 * k400) - k301 * k526 - k622 * k385 - m17 * k629 - m18 * k630
-                - k402 * k510 - k542 * k325 - k603 * k341 - k592 * k406 - k372 * k622
-                - m19 * k630 - k459 * k326 - k592 * k369 - m16 * k631 - m18 * k629
-                + k384 * k628)
-            + (-(k609 * k361) - k364 * k581 - m17 * k631 + k628 * k397 - m18 * k631
-                - k388 * k510 - k412 * k622 - k322 * k459 - k490 * k338 - k323 * k564
-                - m19 * k631 + k403 * k632 - m16 * k630 - k351 * k553 - k331 * k510
-                - m17 * k630)
-            + (-(k281 * k459) - k609 * k368 - m19 * k629 - k398 * k526 - k358 * k553
-                - k329 * k581 - k356 * k609 - m16 * k629 - k615 * k373 - k542 * k386
-                - k363 * k581 - k318 * k553 - k305 * k603 - k299 * k622 - k296 * k564
-                - k592 * k399)
-            + (-(k344 * k526) + k266 * k632 - k313 * k615 + k327 * k633 - k335 * k490
-                - k271 * k526));
-    rhs[17] = l17
-        * ((-(m17 * k634) - k607 * k382 + k635 * k403 - k313 * k616 - m18 * k636
-            - m19 * k634 - k341 * k595 - k402 * k498 - k626 * k385 - k351 * k549
-            - k359 * k616 - k281 * k477 - k616 * k268 - k580 * k329 + k327 * k637
-            - k340 * k498)
-            + (-(k398 * k519) - k323 * k569 - k607 * k368 - k271 * k519 - k541 * k392
-                - k372 * k626 - k628 * k354 - k399 * k591 - m18 * k634 - m19 * k638
-                - k326 * k477 - k541 * k325 - k296 * k569 - k494 * k338 - k311 * k541
-                - m17 * k636)
-            + (-(k519 * k301) - m17 * k638 - k628 * k258 - k299 * k626 - k607 * k361
-                - k494 * k319 - m18 * k638 - k580 * k363 - k273 * k595 - k387 * k569
-                - k498 * k388 - k477 * k400 - k335 * k494 - k549 * k330 - k580 * k316
-                - m19 * k636)
-            + (-(k411 * k591) - k406 * k591 - k628 * k381 - k305 * k595 + k635 * k266
-                - k549 * k358));
-    rhs[18] = l18
-        * ((-(k335 * k493) - m18 * k639 - k330 * k557 - k406 * k588 - k351 * k557
-            - k329 * k579 - k363 * k579 - k258 * k632 - k273 * k601 - k635 * k248
-            - k511 * k340 - k384 * k635 - k299 * k627 - k632 * k381 - k627 * k385
-            - k566 * k296)
-            + (-(k399 * k588) - m19 * k640 - k493 * k319 - m19 * k641 - k392 * k543
-                - k474 * k400 - k527 * k271 - k511 * k402 + k327 * k642 - k543 * k325
-                - k601 * k341 - k313 * k613 - m19 * k639 - k527 * k398 - k566 * k387
-                - m18 * k640)
-            + (-(m18 * k641) - k368 * k605 - k605 * k382 - k474 * k326 - k359 * k613));
-    rhs[19] = -(((k267 * k614 + k624 * k298 + k255 * k539 + k437 * k282 + k286 * k570
-        + k249 * k476 + k277 * k495 + g * k73 + k265 * k642 + k453 * k261 + k611 * k263
-        + k289 * k582 + k253 * k528 + k633 * k257 + k251 * k593 + k600 * k272)
-        + (k637 * k247 + k259 * k556 + k269 * k512)) * k74);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k24;
+    t_matrix[0][6] = k28;
+    t_matrix[0][7] = k32;
+    t_matrix[0][8] = k36;
+    t_matrix[0][9] = k40;
+    t_matrix[0][10] = k44;
+    t_matrix[0][11] = k48;
+    t_matrix[0][12] = k52;
+    t_matrix[0][13] = k56;
+    t_matrix[0][14] = k60;
+    t_matrix[0][15] = k64;
+    t_matrix[0][16] = k68;
+    t_matrix[0][17] = k72;
+    t_matrix[0][18] = k76;
+    t_matrix[0][19] = k80;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k81;
+    t_matrix[1][3] = k82;
+    t_matrix[1][4] = k83;
+    t_matrix[1][5] = k84;
+    t_matrix[1][6] = k85;
+    t_matrix[1][7] = k86;
+    t_matrix[1][8] = k87;
+    t_matrix[1][9] = k88;
+    t_matrix[1][10] = k89;
+    t_matrix[1][11] = k90;
+    t_matrix[1][12] = k91;
+    t_matrix[1][13] = k92;
+    t_matrix[1][14] = k93;
+    t_matrix[1][15] = k94;
+    t_matrix[1][16] = k95;
+    t_matrix[1][17] = k96;
+    t_matrix[1][18] = k97;
+    t_matrix[1][19] = k98;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k81;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k99;
+    t_matrix[2][4] = k100;
+    t_matrix[2][5] = k101;
+    t_matrix[2][6] = k102;
+    t_matrix[2][7] = k103;
+    t_matrix[2][8] = k104;
+    t_matrix[2][9] = k105;
+    t_matrix[2][10] = k106;
+    t_matrix[2][11] = k107;
+    t_matrix[2][12] = k108;
+    t_matrix[2][13] = k109;
+    t_matrix[2][14] = k110;
+    t_matrix[2][15] = k111;
+    t_matrix[2][16] = k112;
+    t_matrix[2][17] = k113;
+    t_matrix[2][18] = k114;
+    t_matrix[2][19] = k115;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k82;
+    t_matrix[3][2] = k99;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k116;
+    t_matrix[3][5] = k117;
+    t_matrix[3][6] = k118;
+    t_matrix[3][7] = k119;
+    t_matrix[3][8] = k120;
+    t_matrix[3][9] = k121;
+    t_matrix[3][10] = k122;
+    t_matrix[3][11] = k123;
+    t_matrix[3][12] = k124;
+    t_matrix[3][13] = k125;
+    t_matrix[3][14] = k126;
+    t_matrix[3][15] = k127;
+    t_matrix[3][16] = k128;
+    t_matrix[3][17] = k129;
+    t_matrix[3][18] = k130;
+    t_matrix[3][19] = k131;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k83;
+    t_matrix[4][2] = k100;
+    t_matrix[4][3] = k116;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k132;
+    t_matrix[4][6] = k133;
+    t_matrix[4][7] = k134;
+    t_matrix[4][8] = k135;
+    t_matrix[4][9] = k136;
+    t_matrix[4][10] = k137;
+    t_matrix[4][11] = k138;
+    t_matrix[4][12] = k139;
+    t_matrix[4][13] = k140;
+    t_matrix[4][14] = k141;
+    t_matrix[4][15] = k142;
+    t_matrix[4][16] = k143;
+    t_matrix[4][17] = k144;
+    t_matrix[4][18] = k145;
+    t_matrix[4][19] = k146;
+    t_matrix[5][0] = k24;
+    t_matrix[5][1] = k84;
+    t_matrix[5][2] = k101;
+    t_matrix[5][3] = k117;
+    t_matrix[5][4] = k132;
+    t_matrix[5][5] = l5 * k21;
+    t_matrix[5][6] = k147;
+    t_matrix[5][7] = k148;
+    t_matrix[5][8] = k149;
+    t_matrix[5][9] = k150;
+    t_matrix[5][10] = k151;
+    t_matrix[5][11] = k152;
+    t_matrix[5][12] = k153;
+    t_matrix[5][13] = k154;
+    t_matrix[5][14] = k155;
+    t_matrix[5][15] = k156;
+    t_matrix[5][16] = k157;
+    t_matrix[5][17] = k158;
+    t_matrix[5][18] = k159;
+    t_matrix[5][19] = k160;
+    t_matrix[6][0] = k28;
+    t_matrix[6][1] = k85;
+    t_matrix[6][2] = k102;
+    t_matrix[6][3] = k118;
+    t_matrix[6][4] = k133;
+    t_matrix[6][5] = k147;
+    t_matrix[6][6] = l6 * k27;
+    t_matrix[6][7] = k161;
+    t_matrix[6][8] = k162;
+    t_matrix[6][9] = k163;
+    t_matrix[6][10] = k164;
+    t_matrix[6][11] = k165;
+    t_matrix[6][12] = k166;
+    t_matrix[6][13] = k167;
+    t_matrix[6][14] = k168;
+    t_matrix[6][15] = k169;
+    t_matrix[6][16] = k170;
+    t_matrix[6][17] = k171;
+    t_matrix[6][18] = k172;
+    t_matrix[6][19] = k173;
+    t_matrix[7][0] = k32;
+    t_matrix[7][1] = k86;
+    t_matrix[7][2] = k103;
+    t_matrix[7][3] = k119;
+    t_matrix[7][4] = k134;
+    t_matrix[7][5] = k148;
+    t_matrix[7][6] = k161;
+    t_matrix[7][7] = l7 * k31;
+    t_matrix[7][8] = k174;
+    t_matrix[7][9] = k175;
+    t_matrix[7][10] = k176;
+    t_matrix[7][11] = k177;
+    t_matrix[7][12] = k178;
+    t_matrix[7][13] = k179;
+    t_matrix[7][14] = k180;
+    t_matrix[7][15] = k181;
+    t_matrix[7][16] = k182;
+    t_matrix[7][17] = k183;
+    t_matrix[7][18] = k184;
+    t_matrix[7][19] = k185;
+    t_matrix[8][0] = k36;
+    t_matrix[8][1] = k87;
+    t_matrix[8][2] = k104;
+    t_matrix[8][3] = k120;
+    t_matrix[8][4] = k135;
+    t_matrix[8][5] = k149;
+    t_matrix[8][6] = k162;
+    t_matrix[8][7] = k174;
+    t_matrix[8][8] = l8 * k33;
+    t_matrix[8][9] = k186;
+    t_matrix[8][10] = k187;
+    t_matrix[8][11] = k188;
+    t_matrix[8][12] = k189;
+    t_matrix[8][13] = k190;
+    t_matrix[8][14] = k191;
+    t_matrix[8][15] = k192;
+    t_matrix[8][16] = k193;
+    t_matrix[8][17] = k194;
+    t_matrix[8][18] = k195;
+    t_matrix[8][19] = k196;
+    t_matrix[9][0] = k40;
+    t_matrix[9][1] = k88;
+    t_matrix[9][2] = k105;
+    t_matrix[9][3] = k121;
+    t_matrix[9][4] = k136;
+    t_matrix[9][5] = k150;
+    t_matrix[9][6] = k163;
+    t_matrix[9][7] = k175;
+    t_matrix[9][8] = k186;
+    t_matrix[9][9] = l9 * k39;
+    t_matrix[9][10] = k197;
+    t_matrix[9][11] = k198;
+    t_matrix[9][12] = k199;
+    t_matrix[9][13] = k200;
+    t_matrix[9][14] = k201;
+    t_matrix[9][15] = k202;
+    t_matrix[9][16] = k203;
+    t_matrix[9][17] = k204;
+    t_matrix[9][18] = k205;
+    t_matrix[9][19] = k206;
+    t_matrix[10][0] = k44;
+    t_matrix[10][1] = k89;
+    t_matrix[10][2] = k106;
+    t_matrix[10][3] = k122;
+    t_matrix[10][4] = k137;
+    t_matrix[10][5] = k151;
+    t_matrix[10][6] = k164;
+    t_matrix[10][7] = k176;
+    t_matrix[10][8] = k187;
+    t_matrix[10][9] = k197;
+    t_matrix[10][10] = l10 * k43;
+    t_matrix[10][11] = k207;
+    t_matrix[10][12] = k208;
+    t_matrix[10][13] = k209;
+    t_matrix[10][14] = k210;
+    t_matrix[10][15] = k211;
+    t_matrix[10][16] = k212;
+    t_matrix[10][17] = k213;
+    t_matrix[10][18] = k214;
+    t_matrix[10][19] = k215;
+    t_matrix[11][0] = k48;
+    t_matrix[11][1] = k90;
+    t_matrix[11][2] = k107;
+    t_matrix[11][3] = k123;
+    t_matrix[11][4] = k138;
+    t_matrix[11][5] = k152;
+    t_matrix[11][6] = k165;
+    t_matrix[11][7] = k177;
+    t_matrix[11][8] = k188;
+    t_matrix[11][9] = k198;
+    t_matrix[11][10] = k207;
+    t_matrix[11][11] = l11 * k47;
+    t_matrix[11][12] = k216;
+    t_matrix[11][13] = k217;
+    t_matrix[11][14] = k218;
+    t_matrix[11][15] = k219;
+    t_matrix[11][16] = k220;
+    t_matrix[11][17] = k221;
+    t_matrix[11][18] = k222;
+    t_matrix[11][19] = k223;
+    t_matrix[12][0] = k52;
+    t_matrix[12][1] = k91;
+    t_matrix[12][2] = k108;
+    t_matrix[12][3] = k124;
+    t_matrix[12][4] = k139;
+    t_matrix[12][5] = k153;
+    t_matrix[12][6] = k166;
+    t_matrix[12][7] = k178;
+    t_matrix[12][8] = k189;
+    t_matrix[12][9] = k199;
+    t_matrix[12][10] = k208;
+    t_matrix[12][11] = k216;
+    t_matrix[12][12] = l12 * k49;
+    t_matrix[12][13] = k224;
+    t_matrix[12][14] = k225;
+    t_matrix[12][15] = k226;
+    t_matrix[12][16] = k227;
+    t_matrix[12][17] = k228;
+    t_matrix[12][18] = k229;
+    t_matrix[12][19] = k230;
+    t_matrix[13][0] = k56;
+    t_matrix[13][1] = k92;
+    t_matrix[13][2] = k109;
+    t_matrix[13][3] = k125;
+    t_matrix[13][4] = k140;
+    t_matrix[13][5] = k154;
+    t_matrix[13][6] = k167;
+    t_matrix[13][7] = k179;
+    t_matrix[13][8] = k190;
+    t_matrix[13][9] = k200;
+    t_matrix[13][10] = k209;
+    t_matrix[13][11] = k217;
+    t_matrix[13][12] = k224;
+    t_matrix[13][13] = l13 * k55;
+    t_matrix[13][14] = k231;
+    t_matrix[13][15] = k232;
+    t_matrix[13][16] = k233;
+    t_matrix[13][17] = k234;
+    t_matrix[13][18] = k235;
+    t_matrix[13][19] = k236;
+    t_matrix[14][0] = k60;
+    t_matrix[14][1] = k93;
+    t_matrix[14][2] = k110;
+    t_matrix[14][3] = k126;
+    t_matrix[14][4] = k141;
+    t_matrix[14][5] = k155;
+    t_matrix[14][6] = k168;
+    t_matrix[14][7] = k180;
+    t_matrix[14][8] = k191;
+    t_matrix[14][9] = k201;
+    t_matrix[14][10] = k210;
+    t_matrix[14][11] = k218;
+    t_matrix[14][12] = k225;
+    t_matrix[14][13] = k231;
+    t_matrix[14][14] = l14 * k57;
+    t_matrix[14][15] = k237;
+    t_matrix[14][16] = k238;
+    t_matrix[14][17] = k239;
+    t_matrix[14][18] = k240;
+    t_matrix[14][19] = k241;
+    t_matrix[15][0] = k64;
+    t_matrix[15][1] = k94;
+    t_matrix[15][2] = k111;
+    t_matrix[15][3] = k127;
+    t_matrix[15][4] = k142;
+    t_matrix[15][5] = k156;
+    t_matrix[15][6] = k169;
+    t_matrix[15][7] = k181;
+    t_matrix[15][8] = k192;
+    t_matrix[15][9] = k202;
+    t_matrix[15][10] = k211;
+    t_matrix[15][11] = k219;
+    t_matrix[15][12] = k226;
+    t_matrix[15][13] = k232;
+    t_matrix[15][14] = k237;
+    t_matrix[15][15] = l15 * k63;
+    t_matrix[15][16] = k242;
+    t_matrix[15][17] = k243;
+    t_matrix[15][18] = k244;
+    t_matrix[15][19] = k245;
+    t_matrix[16][0] = k68;
+    t_matrix[16][1] = k95;
+    t_matrix[16][2] = k112;
+    t_matrix[16][3] = k128;
+    t_matrix[16][4] = k143;
+    t_matrix[16][5] = k157;
+    t_matrix[16][6] = k170;
+    t_matrix[16][7] = k182;
+    t_matrix[16][8] = k193;
+    t_matrix[16][9] = k203;
+    t_matrix[16][10] = k212;
+    t_matrix[16][11] = k220;
+    t_matrix[16][12] = k227;
+    t_matrix[16][13] = k233;
+    t_matrix[16][14] = k238;
+    t_matrix[16][15] = k242;
+    t_matrix[16][16] = l16 * k65;
+    t_matrix[16][17] = k246;
+    t_matrix[16][18] = k247;
+    t_matrix[16][19] = k248;
+    t_matrix[17][0] = k72;
+    t_matrix[17][1] = k96;
+    t_matrix[17][2] = k113;
+    t_matrix[17][3] = k129;
+    t_matrix[17][4] = k144;
+    t_matrix[17][5] = k158;
+    t_matrix[17][6] = k171;
+    t_matrix[17][7] = k183;
+    t_matrix[17][8] = k194;
+    t_matrix[17][9] = k204;
+    t_matrix[17][10] = k213;
+    t_matrix[17][11] = k221;
+    t_matrix[17][12] = k228;
+    t_matrix[17][13] = k234;
+    t_matrix[17][14] = k239;
+    t_matrix[17][15] = k243;
+    t_matrix[17][16] = k246;
+    t_matrix[17][17] = l17 * k69;
+    t_matrix[17][18] = k249;
+    t_matrix[17][19] = k251;
+    t_matrix[18][0] = k76;
+    t_matrix[18][1] = k97;
+    t_matrix[18][2] = k114;
+    t_matrix[18][3] = k130;
+    t_matrix[18][4] = k145;
+    t_matrix[18][5] = k159;
+    t_matrix[18][6] = k172;
+    t_matrix[18][7] = k184;
+    t_matrix[18][8] = k195;
+    t_matrix[18][9] = k205;
+    t_matrix[18][10] = k214;
+    t_matrix[18][11] = k222;
+    t_matrix[18][12] = k229;
+    t_matrix[18][13] = k235;
+    t_matrix[18][14] = k240;
+    t_matrix[18][15] = k244;
+    t_matrix[18][16] = k247;
+    t_matrix[18][17] = k249;
+    t_matrix[18][18] = l18 * k73;
+    t_matrix[18][19] = k252;
+    t_matrix[19][0] = k80;
+    t_matrix[19][1] = k98;
+    t_matrix[19][2] = k115;
+    t_matrix[19][3] = k131;
+    t_matrix[19][4] = k146;
+    t_matrix[19][5] = k160;
+    t_matrix[19][6] = k173;
+    t_matrix[19][7] = k185;
+    t_matrix[19][8] = k196;
+    t_matrix[19][9] = k206;
+    t_matrix[19][10] = k215;
+    t_matrix[19][11] = k223;
+    t_matrix[19][12] = k230;
+    t_matrix[19][13] = k236;
+    t_matrix[19][14] = k241;
+    t_matrix[19][15] = k245;
+    t_matrix[19][16] = k248;
+    t_matrix[19][17] = k251;
+    t_matrix[19][18] = k252;
+    t_matrix[19][19] = l19 * k79;
+    rhs[0] = (F + k6 * k254 + k35 * k256 + k75 * k258 + k51 * k260 + k262 * k46
+        + k26 * k264 + k266 * k18 + k30 * k268 + k270 * k59 + k62 * k272 + k13 * k274
+        + k275 * k78 + k71 * k277 + k279 * k42 + k23 * k281)
+        + (k38 * k283 + k284 * k0 * k3 + k54 * k286 + k67 * k288);
+    rhs[1] = (l1 * k289 * k270 + l1 * k275 * k290 + l1 * k291 * k283 + l1 * k274 * k292
+        + l1 * k293 * k272 + l1 * k294 * k288 + l1 * k295 * k286 + l1 * k296 * k258
+        + l1 * k297 * k266 + l1 * k298 * k279 - g * k1 * k3 + l1 * k260 * k299
+        + l1 * k300 * k264 + l1 * k301 * k256 + l1 * k302 * k268 + l1 * k303 * k262)
+        + (l1 * k254 * k304 + l1 * k277 * k305 + l1 * k306 * k281);
+    rhs[2] = (l2 * k307 * k277 + l2 * k308 * k264 + l2 * k283 * k309 + l2 * k310 * k275
+        + l2 * k311 * k260 - g * k6 * k8 + l2 * k258 * k312 + l2 * k262 * k313
+        + l2 * k314 * k256 + l2 * k270 * k315 + l2 * k268 * k316 + l2 * k281 * k317
+        + l2 * k266 * k318 + l2 * k319 * k272 + l2 * k274 * k320 - k284 * k304 * k8)
+        + (l2 * k286 * k321 + l2 * k288 * k322 + l2 * k323 * k279);
+    rhs[3] = (l3 * k266 * k324 + l3 * k325 * k264 - k11 * k253 * k320 + l3 * k326 * k272
+        - k11 * k284 * k292 + l3 * k327 * k268 + l3 * k277 * k328 + l3 * k288 * k329
+        + l3 * k330 * k262 + l3 * k331 * k281 + l3 * k275 * k332 + l3 * k333 * k286
+        + l3 * k334 * k256 + l3 * k335 * k283 + l3 * k270 * k336 + l3 * k337 * k260)
+        + (l3 * k338 * k279 + l3 * k339 * k258 - g * k13 * k11);
+    rhs[4] = (l4 * k340 * k264 + l4 * k275 * k341 - g * k16 * k18 + l4 * k342 * k288
+        + l4 * k343 * k270 + l4 * k344 * k279 + l4 * k345 * k262 + l4 * k346 * k286
+        + l4 * k347 * k283 + l4 * k348 * k277 - k16 * k318 * k253 - k16 * k273 * k324
+        + l4 * k349 * k260 + l4 * k350 * k272 + l4 * k351 * k268 + l4 * k352 * k258)
+        + (l4 * k256 * k353 + l4 * k354 * k281 - k297 * k16 * k284);
+    rhs[5] = (l5 * k355 * k277 + l5 * k275 * k356 - g * k23 * k21 + l5 * k357 * k260
+        - k265 * k354 * k21 + l5 * k358 * k272 + l5 * k359 * k283 + l5 * k360 * k258
+        - k306 * k284 * k21 - k273 * k331 * k21 + l5 * k361 * k256 + l5 * k362 * k262
+        - k21 * k253 * k317 + l5 * k363 * k279 + l5 * k270 * k364 + l5 * k288 * k365)
+        + (l5 * k366 * k264 + l5 * k367 * k286 + l5 * k368 * k268);
+    rhs[6] = (l6 * k369 * k279 - k280 * k27 * k366 - k265 * k27 * k340 + l6 * k270 * k370
+        - g * k26 * k27 + l6 * k371 * k272 + l6 * k372 * k268 + l6 * k373 * k283
+        + l6 * k275 * k374 + l6 * k288 * k375 + l6 * k376 * k258 + l6 * k377 * k277
+        - k300 * k27 * k284 + l6 * k256 * k378 + l6 * k379 * k262 - k308 * k27 * k253)
+        + (l6 * k380 * k260 - k325 * k273 * k27 + l6 * k381 * k286);
+    rhs[7] = (-(g * k30 * k31) - k280 * k31 * k368 + l7 * k382 * k277 + l7 * k383 * k272
+        + l7 * k270 * k384 + l7 * k385 * k262 + l7 * k288 * k386 + l7 * k387 * k256
+        + l7 * k388 * k283 - k327 * k273 * k31 + l7 * k286 * k389 + l7 * k390 * k258
+        - k302 * k31 * k284 + l7 * k275 * k391 + l7 * k392 * k279 - k265 * k351 * k31)
+        + (l7 * k393 * k260 - k372 * k394 * k31 - k31 * k316 * k253);
+    rhs[8] = (l8 * k395 * k272 - k280 * k33 * k361 - k33 * k394 * k378 + l8 * k288 * k396
+        - g * k35 * k33 - k33 * k387 * k397 + l8 * k286 * k398 - k314 * k33 * k253
+        - k33 * k265 * k353 + l8 * k275 * k399 - k33 * k301 * k284 + l8 * k270 * k400
+        - k33 * k273 * k334 + l8 * k401 * k262 + l8 * k283 * k402 + l8 * k403 * k279)
+        + (l8 * k404 * k277 + l8 * k405 * k260 + l8 * k406 * k258);
+    rhs[9] = (l9 * k407 * k286 + l9 * k408 * k258 - k291 * k284 * k39 - k273 * k335 * k39
+        + l9 * k409 * k279 - k394 * k373 * k39 + l9 * k288 * k410 - k397 * k388 * k39
+        + l9 * k411 * k262 - g * k38 * k39 - k265 * k347 * k39 + l9 * k260 * k412
+        - k280 * k359 * k39 + l9 * k270 * k413 + l9 * k277 * k414 - k39 * k253 * k309)
+        + (-(k415 * k39 * k402) + l9 * k416 * k272 + l9 * k275 * k417);
+    rhs[10] = (-(g * k43 * k42) + l10 * k418 * k288 + l10 * k419 * k262
+        - k369 * k394 * k43 - k43 * k409 * k420 - k298 * k43 * k284 + l10 * k421 * k275
+        + l10 * k422 * k277 + l10 * k423 * k258 - k397 * k392 * k43 - k280 * k363 * k43
+        + l10 * k260 * k424 - k338 * k273 * k43 - k265 * k43 * k344 + l10 * k425 * k272
+        + l10 * k270 * k426)
+        + (-(k415 * k403 * k43) + l10 * k286 * k427 - k323 * k43 * k253);
+    rhs[11] = (l11 * k286 * k428 + l11 * k275 * k429 - k411 * k420 * k47
+        - k345 * k265 * k47 + l11 * k277 * k430 - k313 * k47 * k253 - k303 * k284 * k47
+        - k379 * k394 * k47 - k415 * k401 * k47 - k280 * k362 * k47 - k385 * k397 * k47
+        + l11 * k431 * k258 - g * k46 * k47 - k419 * k47 * k432 + l11 * k433 * k288
+        + l11 * k434 * k272)
+        + (l11 * k260 * k435 + l11 * k436 * k270 - k273 * k330 * k47);
+    rhs[12] = (-(k49 * k415 * k405) - k49 * k420 * k412 - g * k49 * k51
+        - k49 * k397 * k393 + l12 * k288 * k437 + l12 * k438 * k275 - k49 * k349 * k265
+        + l12 * k439 * k258 + l12 * k277 * k440 + l12 * k441 * k272 - k49 * k435 * k442
+        - k49 * k394 * k380 + l12 * k443 * k286 - k49 * k424 * k432 + l12 * k270 * k444
+        - k49 * k280 * k357)
+        + (-(k49 * k273 * k337) - k49 * k311 * k253 - k49 * k284 * k299);
+    rhs[13] = (-(k55 * k428 * k442) - k333 * k273 * k55 + l13 * k288 * k445
+        - k415 * k55 * k398 - k407 * k55 * k420 - k55 * k321 * k253 - k397 * k55 * k389
+        + l13 * k270 * k446 + l13 * k258 * k447 + l13 * k448 * k275 - k295 * k55 * k284
+        - k265 * k346 * k55 - k55 * k427 * k432 + l13 * k449 * k272 - g * k54 * k55
+        + l13 * k450 * k277)
+        + (-(k443 * k55 * k451) - k367 * k280 * k55 - k381 * k394 * k55);
+    rhs[14] = (l14 * k288 * k452 - k446 * k453 * k57 - k415 * k400 * k57
+        - k57 * k451 * k444 - g * k59 * k57 - k273 * k57 * k336 - k57 * k426 * k432
+        - k370 * k394 * k57 - k436 * k57 * k442 - k343 * k265 * k57 - k315 * k57 * k253
+        - k280 * k57 * k364 + l14 * k454 * k258 + l14 * k455 * k277 + l14 * k275 * k456
+        - k413 * k57 * k420)
+        + (-(k289 * k57 * k284) + l14 * k272 * k457 - k397 * k57 * k384);
+    rhs[15] = (-(k350 * k265 * k63) - k420 * k416 * k63 - k280 * k358 * k63
+        + l15 * k458 * k277 - k459 * k63 * k457 - k273 * k326 * k63 - k394 * k371 * k63
+        - k319 * k63 * k253 - k441 * k451 * k63 + l15 * k275 * k460 + l15 * k461 * k258
+        - k425 * k63 * k432 - k383 * k397 * k63 - k293 * k284 * k63 - g * k63 * k62
+        + l15 * k288 * k462)
+        + (-(k453 * k63 * k449) - k434 * k63 * k442 - k415 * k395 * k63);
+    rhs[16] = (-(g * k65 * k67) - k65 * k322 * k253 - k265 * k65 * k342
+        - k65 * k397 * k386 - k65 * k294 * k284 - k65 * k452 * k459 - k273 * k65 * k329
+        - k65 * k453 * k445 - k65 * k420 * k410 - k415 * k65 * k396 + l16 * k463 * k277
+        + l16 * k464 * k258 - k65 * k462 * k465 - k280 * k65 * k365 - k433 * k65 * k442
+        - k418 * k65 * k432)
+        + (-(k65 * k451 * k437) + l16 * k275 * k466 - k65 * k394 * k375);
+    rhs[17] = (-(k348 * k265 * k69) - k450 * k453 * k69 + k467 * k258 - k394 * k377 * k69
+        + l17 * k275 * k468 - g * k71 * k69 - k280 * k69 * k355 - k69 * k455 * k459
+        - k382 * k397 * k69 - k307 * k69 * k253 - k463 * k469 * k69 - k422 * k69 * k432
+        - k69 * k420 * k414 - k458 * k69 * k465 - k69 * k451 * k440 - k69 * k442 * k430)
+        + (-(k273 * k69 * k328) - k69 * k284 * k305 - k415 * k404 * k69);
+    rhs[18] = (-(g * k73 * k75) - k73 * k312 * k253 - k453 * k73 * k447
+        - k276 * k73 * k467 - k469 * k73 * k464 - k73 * k459 * k454 + k275 * k470
+        - k352 * k265 * k73 - k397 * k73 * k390 - k408 * k73 * k420 - k415 * k73 * k406
+        - k73 * k461 * k465 - k273 * k339 * k73 - k423 * k73 * k432 - k73 * k284 * k296
+        - k73 * k451 * k439)
+        + (-(k280 * k360 * k73) - k73 * k442 * k431 - k376 * k394 * k73);
+    rhs[19] = (-(k79 * k429 * k442) - k79 * k470 * k257 - k280 * k356 * k79
+        - k469 * k466 * k79 - k276 * k250 * k468 - k438 * k79 * k451 - k394 * k79 * k374
+        - k265 * k79 * k341 - k421 * k79 * k432 - k79 * k420 * k417 - k273 * k332 * k79
+        - k448 * k453 * k79 - k397 * k79 * k391 - k79 * k290 * k284 - k459 * k79 * k456
+        - k460 * k79 * k465)
+        + (-(k415 * k399 * k79) - k310 * k79 * k253 - g * k78 * k79);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -2235,7 +1500,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 11038;
+pub const U_DOT_OPS: usize = 6630;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_2_numeric`: Planar 2-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 21 adds, 47 muls, 3 divs, 2 sincos (73 total)
+//   u_dot (incl. LDL^T solve): 19 adds, 42 muls, 3 divs, 2 sincos (66 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -118,24 +118,25 @@ pub fn linear_system(
     let (k4, k5) = ::libm::sincos(q2);
     let k6 = m2 * l2;
     let k7 = -(k4 * k6);
-    let k8 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k9 = u2 * u2 * k6;
-    let k10 = l1 * u1 * u1;
-    let k11 = m2 * k2;
-    let k12 = m1 * k2;
-    let k13 = k4 * k2 - k5 * k1;
+    let k8 = l1 * k6;
+    let k9 = (k5 * k2 + k4 * k1) * k8;
+    let k10 = u2 * u2;
+    let k11 = k5 * k6;
+    let k12 = k0 * k2;
+    let k13 = u1 * u1;
+    let k14 = k8 * (k4 * k2 - k5 * k1);
     t_matrix[0][0] = m0 + m1 + m2;
     t_matrix[0][1] = k3;
     t_matrix[0][2] = k7;
     t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k8;
+    t_matrix[1][2] = k9;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k8;
+    t_matrix[2][1] = k9;
     t_matrix[2][2] = l2 * k6;
-    rhs[0] = F + k5 * k9 + k10 * k11 + k12 * k10;
-    rhs[1] = l1 * (-(g * k11) - g * k12 + k9 * k13);
-    rhs[2] = -(k6 * (k10 * k13 + g * k5));
+    rhs[0] = F + k10 * k11 + k12 * k13;
+    rhs[1] = k10 * k14 - g * k12;
+    rhs[2] = -(k13 * k14) - g * k11;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -350,7 +351,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 73;
+pub const U_DOT_OPS: usize = 66;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_4`: Planar 4-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 98 adds, 176 muls, 5 divs, 4 sincos (283 total)
+//   u_dot (incl. LDL^T solve): 78 adds, 155 muls, 5 divs, 4 sincos (242 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -137,82 +137,69 @@ pub fn linear_system(
     let l4 = p[8];
     let g = p[9];
     let F = w[0];
-    let k0 = l1 * (m1 + m2 + m3 + m4);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4);
-    let k7 = -(k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4);
-    let k11 = -(k8 * k10);
-    let k12 = m4 * l4;
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k17 = l1 * (k8 * k1 + k9 * k2) * k10;
-    let k18 = l1 * k12 * (k14 * k2 + k1 * k13);
-    let k19 = l2 * (k9 * k5 + k4 * k8) * k10;
-    let k20 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k21 = l3 * k12 * (k9 * k14 + k8 * k13);
-    let k22 = l1 * u1 * u1;
-    let k23 = k22 * k2;
-    let k24 = l3 * u3 * u3;
-    let k25 = m3 * k24;
-    let k26 = u2 * l2 * u2;
-    let k27 = m4 * k26;
-    let k28 = k12 * u4 * u4;
-    let k29 = m4 * k24;
-    let k30 = m3 * k26;
-    let k31 = m2 * k26;
-    let k32 = k4 * k2 - k5 * k1;
-    let k33 = -(k9 * k1) + k8 * k2;
-    let k34 = g * k2;
-    let k35 = k13 * k2 - k14 * k1;
-    let k36 = g * k5;
-    let k37 = k22 * k32;
-    let k38 = -(k9 * k4) + k5 * k8;
-    let k39 = k5 * k13 - k4 * k14;
-    let k40 = k9 * k13 - k8 * k14;
-    let k41 = k22 * k33;
-    let k42 = g * k9;
+    let k0 = m1 + m2 + m3 + m4;
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = l2 * (m2 + m3 + m4);
+    let k8 = -(k5 * k7);
+    let (k9, k10) = ::libm::sincos(q3);
+    let k11 = l3 * (m3 + m4);
+    let k12 = -(k9 * k11);
+    let k13 = m4 * l4;
+    let (k14, k15) = ::libm::sincos(q4);
+    let k16 = -(k13 * k14);
+    let k17 = l1 * k7;
+    let k18 = k17 * (k6 * k3 + k5 * k2);
+    let k19 = l1 * (k9 * k2 + k10 * k3) * k11;
+    let k20 = l1 * k13 * (k15 * k3 + k2 * k14);
+    let k21 = l2 * k11;
+    let k22 = (k10 * k6 + k5 * k9) * k21;
+    let k23 = l2 * k13 * (k5 * k14 + k6 * k15);
+    let k24 = l3 * k13 * (k10 * k15 + k9 * k14);
+    let k25 = u2 * u2;
+    let k26 = k6 * k7;
+    let k27 = k13 * u4 * u4;
+    let k28 = u3 * u3;
+    let k29 = k10 * k11;
+    let k30 = l1 * u1 * u1;
+    let k31 = k14 * k3 - k15 * k2;
+    let k32 = (-(k10 * k2) + k9 * k3) * k11;
+    let k33 = k5 * k3 - k6 * k2;
+    let k34 = (-(k10 * k5) + k6 * k9) * k21;
+    let k35 = l2 * (k6 * k14 - k5 * k15);
+    let k36 = l3 * (k10 * k14 - k9 * k15);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k16;
-    t_matrix[1][3] = k17;
-    t_matrix[1][4] = k18;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k16;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k19;
-    t_matrix[2][4] = k20;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k17;
-    t_matrix[3][2] = k19;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k21;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k18;
-    t_matrix[4][2] = k20;
-    t_matrix[4][3] = k21;
-    t_matrix[4][4] = l4 * k12;
-    rhs[0] = F + m4 * k23 + k9 * k25 + k5 * k27 + m3 * k23 + m1 * k23 + k14 * k28
-        + k9 * k29 + k5 * k30 + m2 * k23 + k5 * k31;
-    rhs[1] = l1
-        * (k30 * k32 + k29 * k33 - m3 * k34 - m1 * k34 - m4 * k34 + k27 * k32 + k35 * k28
-            - m2 * k34 + k32 * k31 + k25 * k33);
-    rhs[2] = l2
-        * (-(m3 * k36) - m4 * k37 - m2 * k37 - m3 * k37 - m2 * k36 + k29 * k38 - m4 * k36
-            + k39 * k28 + k25 * k38);
-    rhs[3] = l3
-        * (k40 * k28 - m4 * k41 - k30 * k38 - m4 * k42 - m3 * k42 - k27 * k38
-            - m3 * k41);
-    rhs[4] = -(k12 * (k24 * k40 + k39 * k26 + k35 * k22 + g * k14));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k8;
+    t_matrix[0][3] = k12;
+    t_matrix[0][4] = k16;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k18;
+    t_matrix[1][3] = k19;
+    t_matrix[1][4] = k20;
+    t_matrix[2][0] = k8;
+    t_matrix[2][1] = k18;
+    t_matrix[2][2] = l2 * k7;
+    t_matrix[2][3] = k22;
+    t_matrix[2][4] = k23;
+    t_matrix[3][0] = k12;
+    t_matrix[3][1] = k19;
+    t_matrix[3][2] = k22;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k24;
+    t_matrix[4][0] = k16;
+    t_matrix[4][1] = k20;
+    t_matrix[4][2] = k23;
+    t_matrix[4][3] = k24;
+    t_matrix[4][4] = l4 * k13;
+    rhs[0] = F + k25 * k26 + k15 * k27 + k28 * k29 + k30 * k0 * k3;
+    rhs[1] = l1 * k31 * k27 + l1 * k28 * k32 + k25 * k17 * k33 - g * k1 * k3;
+    rhs[2] = k34 * k28 - k7 * k30 * k33 + k27 * k35 - g * k26;
+    rhs[3] = k27 * k36 - k30 * k32 - k25 * k34 - g * k29;
+    rhs[4] = -(g * k13 * k15) - k31 * k13 * k30 - k13 * k25 * k35 - k13 * k28 * k36;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -427,7 +414,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 283;
+pub const U_DOT_OPS: usize = 242;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

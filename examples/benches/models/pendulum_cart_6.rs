@@ -2,7 +2,7 @@
 // Model `pendulum_cart_6`: Planar 6-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 255 adds, 409 muls, 7 divs, 6 sincos (677 total)
+//   u_dot (incl. LDL^T solve): 185 adds, 347 muls, 7 divs, 6 sincos (545 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -156,159 +156,131 @@ pub fn linear_system(
     let g = p[13];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6);
-    let k3 = -(k0 * k2);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4 + m5 + m6);
-    let k7 = -(k4 * k6);
-    let k8 = l3 * (m3 + m4 + m5 + m6);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4 * (m4 + m5 + m6);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = m6 * l6;
-    let k23 = -(k20 * k22);
-    let k24 = l1 * (k5 * k1 + k4 * k0) * k6;
-    let k25 = l1 * k8 * (k9 * k0 + k10 * k1);
-    let k26 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k27 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k28 = l1 * (k20 * k0 + k21 * k1) * k22;
-    let k29 = l2 * k8 * (k10 * k5 + k4 * k9);
-    let k30 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k31 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k32 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k33 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k34 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k35 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k36 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k37 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k38 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k39 = k22 * u6 * u6;
-    let k40 = l5 * u5 * u5;
-    let k41 = m5 * k40;
-    let k42 = l4 * u4 * u4;
-    let k43 = m4 * k42;
-    let k44 = m6 * k42;
-    let k45 = l3 * u3 * u3;
-    let k46 = m5 * k45;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = l2 * (m2 + m3 + m4 + m5 + m6);
+    let k8 = -(k5 * k7);
+    let k9 = l3 * (m3 + m4 + m5 + m6);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = -(k9 * k10);
+    let k13 = l4 * (m4 + m5 + m6);
+    let (k14, k15) = ::libm::sincos(q4);
+    let k16 = -(k13 * k14);
+    let k17 = l5 * (m5 + m6);
+    let (k18, k19) = ::libm::sincos(q5);
+    let k20 = -(k17 * k18);
+    let (k21, k22) = ::libm::sincos(q6);
+    let k23 = m6 * l6;
+    let k24 = -(k21 * k23);
+    let k25 = l1 * (k6 * k1 + k5 * k0) * k7;
+    let k26 = l1 * k9 * (k10 * k0 + k11 * k1);
+    let k27 = l1 * k13 * (k15 * k1 + k0 * k14);
+    let k28 = l1 * k17 * (k19 * k1 + k0 * k18);
+    let k29 = l1 * (k21 * k0 + k22 * k1) * k23;
+    let k30 = l2 * k9 * (k11 * k6 + k5 * k10);
+    let k31 = l2 * k13 * (k5 * k14 + k6 * k15);
+    let k32 = l2 * (k6 * k19 + k5 * k18) * k17;
+    let k33 = l2 * (k6 * k22 + k21 * k5) * k23;
+    let k34 = l3 * (k11 * k15 + k10 * k14) * k13;
+    let k35 = l3 * k17 * (k10 * k18 + k11 * k19);
+    let k36 = l3 * k23 * (k21 * k10 + k11 * k22);
+    let k37 = l4 * k17;
+    let k38 = (k19 * k15 + k14 * k18) * k37;
+    let k39 = l4 * k23 * (k21 * k14 + k22 * k15);
+    let k40 = l5 * k23;
+    let k41 = k40 * (k21 * k18 + k19 * k22);
+    let k42 = k23 * u6 * u6;
+    let k43 = u3 * u3;
+    let k44 = k9 * k43;
+    let k45 = u5 * u5;
+    let k46 = k17 * k45;
     let k47 = l1 * u1 * u1;
-    let k48 = k47 * k1;
-    let k49 = m3 * k45;
-    let k50 = u2 * l2 * u2;
-    let k51 = m4 * k50;
-    let k52 = m4 * k45;
-    let k53 = m6 * k45;
-    let k54 = m3 * k50;
-    let k55 = m6 * k50;
-    let k56 = m6 * k40;
-    let k57 = m5 * k50;
-    let k58 = m2 * k50;
-    let k59 = m5 * k42;
-    let k60 = -(k21 * k0) + k20 * k1;
-    let k61 = k4 * k1 - k5 * k0;
-    let k62 = g * k1;
-    let k63 = -(k10 * k0) + k9 * k1;
-    let k64 = k13 * k1 - k14 * k0;
-    let k65 = -(k18 * k0) + k17 * k1;
-    let k66 = g * k5;
-    let k67 = k47 * k61;
-    let k68 = k5 * k13 - k4 * k14;
-    let k69 = -(k4 * k21) + k5 * k20;
-    let k70 = -(k10 * k4) + k5 * k9;
-    let k71 = -(k4 * k18) + k5 * k17;
-    let k72 = k10 * k13 - k9 * k14;
-    let k73 = k47 * k63;
-    let k74 = k10 * k20 - k9 * k21;
-    let k75 = g * k10;
-    let k76 = k10 * k17 - k18 * k9;
-    let k77 = g * k14;
-    let k78 = k64 * k47;
-    let k79 = -(k18 * k13) + k14 * k17;
-    let k80 = k20 * k14 - k21 * k13;
-    let k81 = g * k18;
-    let k82 = k65 * k47;
-    let k83 = -(k21 * k17) + k20 * k18;
+    let k48 = u2 * u2;
+    let k49 = k6 * k7;
+    let k50 = u4 * u4;
+    let k51 = k13 * k50;
+    let k52 = -(k11 * k0) + k10 * k1;
+    let k53 = k7 * (k5 * k1 - k6 * k0);
+    let k54 = -(k22 * k0) + k21 * k1;
+    let k55 = -(k19 * k0) + k18 * k1;
+    let k56 = k14 * k1 - k15 * k0;
+    let k57 = k6 * k14 - k5 * k15;
+    let k58 = -(k5 * k22) + k6 * k21;
+    let k59 = -(k11 * k5) + k6 * k10;
+    let k60 = -(k5 * k19) + k6 * k18;
+    let k61 = k11 * k21 - k10 * k22;
+    let k62 = k11 * k18 - k19 * k10;
+    let k63 = k11 * k14 - k10 * k15;
+    let k64 = l2 * k48;
+    let k65 = -(k19 * k14) + k15 * k18;
+    let k66 = l3 * k43;
+    let k67 = l4 * (k21 * k15 - k22 * k14);
+    let k68 = -(k22 * k18) + k21 * k19;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k24;
-    t_matrix[1][3] = k25;
-    t_matrix[1][4] = k26;
-    t_matrix[1][5] = k27;
-    t_matrix[1][6] = k28;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k24;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k29;
-    t_matrix[2][4] = k30;
-    t_matrix[2][5] = k31;
-    t_matrix[2][6] = k32;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k25;
-    t_matrix[3][2] = k29;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k33;
-    t_matrix[3][5] = k34;
-    t_matrix[3][6] = k35;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k26;
-    t_matrix[4][2] = k30;
-    t_matrix[4][3] = k33;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k36;
-    t_matrix[4][6] = k37;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k27;
-    t_matrix[5][2] = k31;
-    t_matrix[5][3] = k34;
-    t_matrix[5][4] = k36;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k38;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k28;
-    t_matrix[6][2] = k32;
-    t_matrix[6][3] = k35;
-    t_matrix[6][4] = k37;
-    t_matrix[6][5] = k38;
-    t_matrix[6][6] = l6 * k22;
-    rhs[0] = (F + k21 * k39 + k18 * k41 + k14 * k43 + k44 * k14 + k46 * k10 + m4 * k48
-        + m6 * k48 + k10 * k49 + k5 * k51 + m3 * k48 + m1 * k48 + m5 * k48 + k10 * k52
-        + k10 * k53 + k5 * k54)
-        + (k5 * k55 + k18 * k56 + m2 * k48 + k5 * k57 + k5 * k58 + k59 * k14);
-    rhs[1] = l1
-        * ((k60 * k39 + k54 * k61 - m5 * k62 + k52 * k63 - m3 * k62 - m1 * k62
-            + k55 * k61 + k64 * k43 + k41 * k65 + k53 * k63 + k64 * k44 + k64 * k59
-            + k57 * k61 - m4 * k62 + k51 * k61 - m6 * k62)
-            + (-(m2 * k62) + k46 * k63 + k65 * k56 + k61 * k58 + k49 * k63));
-    rhs[2] = l2
-        * ((-(m3 * k66) - m4 * k67 + k44 * k68 + k68 * k43 - m2 * k67 - m3 * k67
-            + k69 * k39 - m2 * k66 + k52 * k70 + k41 * k71 + k59 * k68 - m4 * k66
-            - m5 * k66 - m6 * k67 + k46 * k70 + k53 * k70)
-            + (-(m5 * k67) + k49 * k70 - m6 * k66 + k56 * k71));
-    rhs[3] = l3
-        * ((k44 * k72 - m4 * k73 - k55 * k70 + k74 * k39 - k57 * k70 - k54 * k70
-            - m6 * k75 + k41 * k76 - m4 * k75 - m5 * k75 + k72 * k43 - m3 * k75
-            - k51 * k70 - m3 * k73 + k59 * k72 + k76 * k56) + (-(m6 * k73) - m5 * k73));
-    rhs[4] = l4
-        * (-(k46 * k72) - k57 * k68 - k68 * k55 - k53 * k72 - k52 * k72 - m5 * k77
-            - m6 * k78 + k79 * k41 - m6 * k77 - m5 * k78 - k51 * k68 - m4 * k78
-            + k80 * k39 - m4 * k77 + k79 * k56);
-    rhs[5] = l5
-        * (-(m5 * k81) - m6 * k81 - k79 * k59 - k57 * k71 - m5 * k82 - k46 * k76
-            - m6 * k82 - k44 * k79 - k53 * k76 + k83 * k39 - k55 * k71);
-    rhs[6] = -((k40 * k83 + k74 * k45 + k69 * k50 + g * k21 + k60 * k47 + k42 * k80)
-        * k22);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k8;
+    t_matrix[0][3] = k12;
+    t_matrix[0][4] = k16;
+    t_matrix[0][5] = k20;
+    t_matrix[0][6] = k24;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k25;
+    t_matrix[1][3] = k26;
+    t_matrix[1][4] = k27;
+    t_matrix[1][5] = k28;
+    t_matrix[1][6] = k29;
+    t_matrix[2][0] = k8;
+    t_matrix[2][1] = k25;
+    t_matrix[2][2] = l2 * k7;
+    t_matrix[2][3] = k30;
+    t_matrix[2][4] = k31;
+    t_matrix[2][5] = k32;
+    t_matrix[2][6] = k33;
+    t_matrix[3][0] = k12;
+    t_matrix[3][1] = k26;
+    t_matrix[3][2] = k30;
+    t_matrix[3][3] = l3 * k9;
+    t_matrix[3][4] = k34;
+    t_matrix[3][5] = k35;
+    t_matrix[3][6] = k36;
+    t_matrix[4][0] = k16;
+    t_matrix[4][1] = k27;
+    t_matrix[4][2] = k31;
+    t_matrix[4][3] = k34;
+    t_matrix[4][4] = l4 * k13;
+    t_matrix[4][5] = k38;
+    t_matrix[4][6] = k39;
+    t_matrix[5][0] = k20;
+    t_matrix[5][1] = k28;
+    t_matrix[5][2] = k32;
+    t_matrix[5][3] = k35;
+    t_matrix[5][4] = k38;
+    t_matrix[5][5] = l5 * k17;
+    t_matrix[5][6] = k41;
+    t_matrix[6][0] = k24;
+    t_matrix[6][1] = k29;
+    t_matrix[6][2] = k33;
+    t_matrix[6][3] = k36;
+    t_matrix[6][4] = k39;
+    t_matrix[6][5] = k41;
+    t_matrix[6][6] = l6 * k23;
+    rhs[0] = F + k22 * k42 + k11 * k44 + k19 * k46 + k2 * k47 * k1 + k48 * k49
+        + k15 * k51;
+    rhs[1] = l1 * k44 * k52 + l1 * k48 * k53 + l1 * k54 * k42 - g * k3 * k1
+        + l1 * k46 * k55 + l1 * k56 * k51;
+    rhs[2] = l2 * k57 * k51 + l2 * k58 * k42 + l2 * k44 * k59 - k47 * k53 - g * k49
+        + l2 * k46 * k60;
+    rhs[3] = l3 * k61 * k42 + l3 * k46 * k62 - k9 * k47 * k52 + l3 * k63 * k51
+        - g * k9 * k11 - k9 * k64 * k59;
+    rhs[4] = -(g * k13 * k15) - k56 * k13 * k47 + l4 * k65 * k46 - k66 * k13 * k63
+        + k42 * k67 - k13 * k57 * k64;
+    rhs[5] = -(k17 * k55 * k47) - k65 * k37 * k50 - k17 * k64 * k60 - k17 * k66 * k62
+        - g * k17 * k19 + l5 * k68 * k42;
+    rhs[6] = -(g * k22 * k23) - k58 * k23 * k64 - k23 * k67 * k50 - k61 * k66 * k23
+        - k68 * k40 * k45 - k54 * k23 * k47;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -523,7 +495,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 677;
+pub const U_DOT_OPS: usize = 545;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_7`: Planar 7-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 371 adds, 572 muls, 8 divs, 7 sincos (958 total)
+//   u_dot (incl. LDL^T solve): 259 adds, 474 muls, 8 divs, 7 sincos (748 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -165,212 +165,166 @@ pub fn linear_system(
     let g = p[15];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7);
-    let k3 = -(k0 * k2);
-    let k4 = l2 * (m2 + m3 + m4 + m5 + m6 + m7);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let k8 = l3 * (m3 + m4 + m5 + m6 + m7);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4 * (m4 + m5 + m6 + m7);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7);
-    let k23 = -(k20 * k22);
-    let k24 = m7 * l7;
-    let (k25, k26) = ::libm::sincos(q7);
-    let k27 = -(k24 * k25);
-    let k28 = l1 * (k6 * k1 + k5 * k0) * k4;
-    let k29 = l1 * k8 * (k9 * k0 + k10 * k1);
-    let k30 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k31 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k32 = l1 * (k20 * k0 + k21 * k1) * k22;
-    let k33 = l1 * (k25 * k0 + k26 * k1) * k24;
-    let k34 = l2 * k8 * (k10 * k6 + k5 * k9);
-    let k35 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k36 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k37 = l2 * (k6 * k21 + k20 * k5) * k22;
-    let k38 = l2 * (k6 * k26 + k25 * k5) * k24;
-    let k39 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k40 = l3 * (k9 * k17 + k10 * k18) * k16;
-    let k41 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k42 = l3 * k24 * (k25 * k9 + k10 * k26);
-    let k43 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k44 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k45 = l4 * k24 * (k26 * k14 + k25 * k13);
-    let k46 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k47 = l5 * k24 * (k26 * k18 + k25 * k17);
-    let k48 = l6 * k24 * (k20 * k25 + k26 * k21);
-    let k49 = l6 * u6 * u6;
-    let k50 = m7 * k49;
-    let k51 = l5 * u5 * u5;
-    let k52 = m5 * k51;
-    let k53 = k24 * u7 * u7;
-    let k54 = l4 * u4 * u4;
-    let k55 = m4 * k54;
-    let k56 = m6 * k54;
-    let k57 = m7 * k54;
-    let k58 = l3 * u3 * u3;
-    let k59 = m5 * k58;
-    let k60 = l1 * u1 * u1;
-    let k61 = k60 * k1;
-    let k62 = m3 * k58;
-    let k63 = u2 * l2 * u2;
-    let k64 = m4 * k63;
-    let k65 = m6 * k49;
-    let k66 = m7 * k63;
-    let k67 = m7 * k58;
-    let k68 = m4 * k58;
-    let k69 = m6 * k58;
-    let k70 = m3 * k63;
-    let k71 = m7 * k51;
-    let k72 = m6 * k63;
-    let k73 = m6 * k51;
-    let k74 = m5 * k63;
-    let k75 = m2 * k63;
-    let k76 = m5 * k54;
-    let k77 = k5 * k1 - k6 * k0;
-    let k78 = g * k1;
-    let k79 = -(k10 * k0) + k9 * k1;
-    let k80 = -(k18 * k0) + k17 * k1;
-    let k81 = k13 * k1 - k14 * k0;
-    let k82 = -(k21 * k0) + k20 * k1;
-    let k83 = -(k26 * k0) + k25 * k1;
-    let k84 = k60 * k77;
-    let k85 = g * k6;
-    let k86 = k6 * k13 - k5 * k14;
-    let k87 = -(k5 * k21) + k6 * k20;
-    let k88 = -(k10 * k5) + k6 * k9;
-    let k89 = -(k5 * k18) + k6 * k17;
-    let k90 = k6 * k25 - k26 * k5;
-    let k91 = k10 * k13 - k9 * k14;
-    let k92 = k60 * k79;
-    let k93 = k10 * k20 - k9 * k21;
-    let k94 = g * k10;
-    let k95 = k10 * k17 - k18 * k9;
-    let k96 = k10 * k25 - k26 * k9;
-    let k97 = -(k26 * k13) + k25 * k14;
-    let k98 = k20 * k14 - k21 * k13;
-    let k99 = -(k18 * k13) + k14 * k17;
-    let k100 = g * k14;
-    let k101 = k81 * k60;
-    let k102 = g * k18;
-    let k103 = k80 * k60;
-    let k104 = -(k21 * k17) + k20 * k18;
-    let k105 = -(k26 * k17) + k25 * k18;
-    let k106 = k82 * k60;
-    let k107 = -(k20 * k26) + k25 * k21;
-    let k108 = g * k21;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let k10 = l3 * (m3 + m4 + m5 + m6 + m7);
+    let (k11, k12) = ::libm::sincos(q3);
+    let k13 = -(k10 * k11);
+    let k14 = l4 * (m4 + m5 + m6 + m7);
+    let (k15, k16) = ::libm::sincos(q4);
+    let k17 = -(k14 * k15);
+    let k18 = l5 * (m5 + m6 + m7);
+    let (k19, k20) = ::libm::sincos(q5);
+    let k21 = -(k18 * k19);
+    let (k22, k23) = ::libm::sincos(q6);
+    let k24 = l6 * (m6 + m7);
+    let k25 = -(k22 * k24);
+    let k26 = m7 * l7;
+    let (k27, k28) = ::libm::sincos(q7);
+    let k29 = -(k26 * k27);
+    let k30 = l1 * (k8 * k1 + k7 * k0) * k6;
+    let k31 = l1 * k10 * (k11 * k0 + k12 * k1);
+    let k32 = l1 * k14 * (k16 * k1 + k0 * k15);
+    let k33 = l1 * k18 * (k20 * k1 + k0 * k19);
+    let k34 = l1 * (k22 * k0 + k23 * k1) * k24;
+    let k35 = l1 * (k27 * k0 + k28 * k1) * k26;
+    let k36 = l2 * k10 * (k12 * k8 + k7 * k11);
+    let k37 = l2 * k14 * (k7 * k15 + k8 * k16);
+    let k38 = l2 * (k8 * k20 + k7 * k19) * k18;
+    let k39 = l2 * (k8 * k23 + k22 * k7) * k24;
+    let k40 = l2 * (k8 * k28 + k27 * k7) * k26;
+    let k41 = l3 * (k12 * k16 + k11 * k15) * k14;
+    let k42 = l3 * (k11 * k19 + k12 * k20) * k18;
+    let k43 = l3 * k24 * (k22 * k11 + k12 * k23);
+    let k44 = l3 * k26 * (k27 * k11 + k12 * k28);
+    let k45 = l4 * (k20 * k16 + k15 * k19) * k18;
+    let k46 = l4 * k24 * (k22 * k15 + k23 * k16);
+    let k47 = l4 * k26 * (k28 * k16 + k27 * k15);
+    let k48 = l5 * k24;
+    let k49 = k48 * (k22 * k19 + k20 * k23);
+    let k50 = l5 * k26 * (k28 * k20 + k27 * k19);
+    let k51 = l6 * k26;
+    let k52 = (k22 * k27 + k28 * k23) * k51;
+    let k53 = k26 * u7 * u7;
+    let k54 = u4 * u4;
+    let k55 = k14 * k54;
+    let k56 = u2 * l2 * u2;
+    let k57 = k5 * k56;
+    let k58 = l1 * u1 * u1;
+    let k59 = u6 * u6;
+    let k60 = k24 * k59;
+    let k61 = u3 * u3;
+    let k62 = k10 * k61;
+    let k63 = u5 * u5;
+    let k64 = k18 * k63;
+    let k65 = k7 * k1 - k8 * k0;
+    let k66 = -(k12 * k0) + k11 * k1;
+    let k67 = k15 * k1 - k16 * k0;
+    let k68 = -(k20 * k0) + k19 * k1;
+    let k69 = -(k23 * k0) + k22 * k1;
+    let k70 = -(k28 * k0) + k27 * k1;
+    let k71 = k8 * k27 - k28 * k7;
+    let k72 = -(k12 * k7) + k8 * k11;
+    let k73 = -(k7 * k23) + k8 * k22;
+    let k74 = k8 * k15 - k7 * k16;
+    let k75 = -(k7 * k20) + k8 * k19;
+    let k76 = k12 * k19 - k20 * k11;
+    let k77 = k12 * k22 - k11 * k23;
+    let k78 = k12 * k15 - k11 * k16;
+    let k79 = k12 * k27 - k28 * k11;
+    let k80 = k22 * k16 - k23 * k15;
+    let k81 = l3 * k61;
+    let k82 = -(k28 * k15) + k27 * k16;
+    let k83 = -(k20 * k15) + k16 * k19;
+    let k84 = l5 * (-(k28 * k19) + k27 * k20);
+    let k85 = -(k23 * k19) + k22 * k20;
+    let k86 = l4 * k54;
+    let k87 = -(k22 * k28) + k27 * k23;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k28;
-    t_matrix[1][3] = k29;
-    t_matrix[1][4] = k30;
-    t_matrix[1][5] = k31;
-    t_matrix[1][6] = k32;
-    t_matrix[1][7] = k33;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k28;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k34;
-    t_matrix[2][4] = k35;
-    t_matrix[2][5] = k36;
-    t_matrix[2][6] = k37;
-    t_matrix[2][7] = k38;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k29;
-    t_matrix[3][2] = k34;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k39;
-    t_matrix[3][5] = k40;
-    t_matrix[3][6] = k41;
-    t_matrix[3][7] = k42;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k30;
-    t_matrix[4][2] = k35;
-    t_matrix[4][3] = k39;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k43;
-    t_matrix[4][6] = k44;
-    t_matrix[4][7] = k45;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k31;
-    t_matrix[5][2] = k36;
-    t_matrix[5][3] = k40;
-    t_matrix[5][4] = k43;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k46;
-    t_matrix[5][7] = k47;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k32;
-    t_matrix[6][2] = k37;
-    t_matrix[6][3] = k41;
-    t_matrix[6][4] = k44;
-    t_matrix[6][5] = k46;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k48;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k33;
-    t_matrix[7][2] = k38;
-    t_matrix[7][3] = k42;
-    t_matrix[7][4] = k45;
-    t_matrix[7][5] = k47;
-    t_matrix[7][6] = k48;
-    t_matrix[7][7] = l7 * k24;
-    rhs[0] = (F + k21 * k50 + k18 * k52 + k26 * k53 + k14 * k55 + k56 * k14 + k14 * k57
-        + k59 * k10 + m4 * k61 + m6 * k61 + k10 * k62 + k6 * k64 + m3 * k61 + m1 * k61
-        + k21 * k65 + k6 * k66)
-        + (m7 * k61 + m5 * k61 + k10 * k67 + k10 * k68 + k10 * k69 + k6 * k70 + k71 * k18
-            + k6 * k72 + k18 * k73 + m2 * k61 + k6 * k74 + k6 * k75 + k76 * k14);
-    rhs[1] = l1
-        * ((k70 * k77 - m5 * k78 + k68 * k79 - m3 * k78 - m7 * k78 + k71 * k80 - m1 * k78
-            + k67 * k79 + k72 * k77 + k81 * k55 + k52 * k80 + k69 * k79 + k81 * k56
-            + k82 * k50 + k81 * k76 + k74 * k77)
-            + (k66 * k77 + k81 * k57 - m4 * k78 + k64 * k77 + k83 * k53 - m6 * k78
-                - m2 * k78 + k59 * k79 + k80 * k73 + k82 * k65 + k77 * k75 + k62 * k79));
-    rhs[2] = l2
-        * ((-(m7 * k84) - m3 * k85 - m4 * k84 + k56 * k86 + k86 * k55 - m2 * k84
-            - m3 * k84 + k87 * k50 + k87 * k65 - m2 * k85 - m7 * k85 + k68 * k88
-            + k52 * k89 + k67 * k88 + k76 * k86 + k71 * k89)
-            + (-(m4 * k85) - m5 * k85 - m6 * k84 + k59 * k88 + k69 * k88 - m5 * k84
-                + k86 * k57 + k62 * k88 - m6 * k85 + k53 * k90 + k73 * k89));
-    rhs[3] = l3
-        * ((k56 * k91 - m4 * k92 - k72 * k88 + k93 * k50 - m7 * k92 - k74 * k88
-            - k70 * k88 - m6 * k94 + k52 * k95 - m4 * k94 - m5 * k94 + k91 * k55
-            - m7 * k94 - k66 * k88 + k71 * k95 - m3 * k94)
-            + (-(k64 * k88) + k96 * k53 - m3 * k92 + k76 * k91 + k95 * k73 + k91 * k57
-                + k93 * k65 - m6 * k92 - m5 * k92));
-    rhs[4] = l4
-        * ((-(k59 * k91) + k97 * k53 - k74 * k86 - k86 * k72 + k98 * k50 + k71 * k99
-            - k69 * k91 + k98 * k65 - k86 * k66 - k68 * k91 - m5 * k100 - m6 * k101
-            + k99 * k52 - m6 * k100 - m5 * k101 - m7 * k100)
-            + (-(k64 * k86) - m4 * k101 - m7 * k101 - m4 * k100 - k91 * k67
-                + k99 * k73));
-    rhs[5] = l5
-        * ((-(m5 * k102) - k95 * k67 - m6 * k102 - k99 * k76 - k74 * k89 - k99 * k57
-            - m5 * k103 - k59 * k95 - m7 * k103 - m6 * k103 + k104 * k50 - k56 * k99
-            + k53 * k105 - k69 * k95 - k72 * k89 + k104 * k65)
-            + (-(m7 * k102) - k66 * k89));
-    rhs[6] = l6
-        * (-(k87 * k66) - k98 * k57 - k56 * k98 - m7 * k106 - k71 * k104 + k107 * k53
-            - m6 * k106 - k104 * k73 - m6 * k108 - m7 * k108 - k87 * k72 - k93 * k67
-            - k93 * k69);
-    rhs[7] = -(k24
-        * (g * k26 + k83 * k60 + k107 * k49 + k54 * k97 + k96 * k58 + k90 * k63
-            + k51 * k105));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k13;
+    t_matrix[0][4] = k17;
+    t_matrix[0][5] = k21;
+    t_matrix[0][6] = k25;
+    t_matrix[0][7] = k29;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k30;
+    t_matrix[1][3] = k31;
+    t_matrix[1][4] = k32;
+    t_matrix[1][5] = k33;
+    t_matrix[1][6] = k34;
+    t_matrix[1][7] = k35;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k30;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k36;
+    t_matrix[2][4] = k37;
+    t_matrix[2][5] = k38;
+    t_matrix[2][6] = k39;
+    t_matrix[2][7] = k40;
+    t_matrix[3][0] = k13;
+    t_matrix[3][1] = k31;
+    t_matrix[3][2] = k36;
+    t_matrix[3][3] = l3 * k10;
+    t_matrix[3][4] = k41;
+    t_matrix[3][5] = k42;
+    t_matrix[3][6] = k43;
+    t_matrix[3][7] = k44;
+    t_matrix[4][0] = k17;
+    t_matrix[4][1] = k32;
+    t_matrix[4][2] = k37;
+    t_matrix[4][3] = k41;
+    t_matrix[4][4] = l4 * k14;
+    t_matrix[4][5] = k45;
+    t_matrix[4][6] = k46;
+    t_matrix[4][7] = k47;
+    t_matrix[5][0] = k21;
+    t_matrix[5][1] = k33;
+    t_matrix[5][2] = k38;
+    t_matrix[5][3] = k42;
+    t_matrix[5][4] = k45;
+    t_matrix[5][5] = l5 * k18;
+    t_matrix[5][6] = k49;
+    t_matrix[5][7] = k50;
+    t_matrix[6][0] = k25;
+    t_matrix[6][1] = k34;
+    t_matrix[6][2] = k39;
+    t_matrix[6][3] = k43;
+    t_matrix[6][4] = k46;
+    t_matrix[6][5] = k49;
+    t_matrix[6][6] = l6 * k24;
+    t_matrix[6][7] = k52;
+    t_matrix[7][0] = k29;
+    t_matrix[7][1] = k35;
+    t_matrix[7][2] = k40;
+    t_matrix[7][3] = k44;
+    t_matrix[7][4] = k47;
+    t_matrix[7][5] = k50;
+    t_matrix[7][6] = k52;
+    t_matrix[7][7] = l7 * k26;
+    rhs[0] = F + k28 * k53 + k55 * k16 + k8 * k57 + k2 * k58 * k1 + k60 * k23 + k12 * k62
+        + k20 * k64;
+    rhs[1] = l1 * k57 * k65 + l1 * k62 * k66 + l1 * k67 * k55 + l1 * k68 * k64
+        - g * k1 * k3 + l1 * k60 * k69 + l1 * k70 * k53;
+    rhs[2] = -(g * k8 * k6) + l2 * k53 * k71 + l2 * k62 * k72 - k6 * k58 * k65
+        + l2 * k60 * k73 + l2 * k55 * k74 + l2 * k64 * k75;
+    rhs[3] = l3 * k76 * k64 + l3 * k77 * k60 + l3 * k55 * k78 + l3 * k79 * k53
+        - k10 * k58 * k66 - k10 * k56 * k72 - g * k10 * k12;
+    rhs[4] = -(k67 * k14 * k58) - k74 * k14 * k56 - g * k16 * k14 + l4 * k60 * k80
+        - k81 * k78 * k14 + l4 * k82 * k53 + l4 * k83 * k64;
+    rhs[5] = -(k81 * k76 * k18) + k53 * k84 - k18 * k56 * k75 - g * k20 * k18
+        + l5 * k60 * k85 - k86 * k83 * k18 - k68 * k58 * k18;
+    rhs[6] = -(g * k24 * k23) - k86 * k24 * k80 - k73 * k24 * k56 - k69 * k24 * k58
+        + l6 * k87 * k53 - k48 * k85 * k63 - k77 * k81 * k24;
+    rhs[7] = -(k26 * k70 * k58) - k26 * k84 * k63 - k79 * k81 * k26 - k26 * k86 * k82
+        - g * k26 * k28 - k26 * k71 * k56 - k87 * k59 * k51;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -587,7 +541,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 958;
+pub const U_DOT_OPS: usize = 748;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

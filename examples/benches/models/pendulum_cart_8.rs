@@ -2,7 +2,7 @@
 // Model `pendulum_cart_8`: Planar 8-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 516 adds, 770 muls, 9 divs, 8 sincos (1303 total)
+//   u_dot (incl. LDL^T solve): 348 adds, 622 muls, 9 divs, 8 sincos (987 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -183,272 +183,204 @@ pub fn linear_system(
     let l8 = p[16];
     let g = p[17];
     let F = w[0];
-    let k0 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let k4 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8);
-    let k11 = -(k8 * k10);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let k20 = l6 * (m6 + m7 + m8);
-    let (k21, k22) = ::libm::sincos(q6);
-    let k23 = -(k20 * k21);
-    let k24 = l7 * (m7 + m8);
-    let (k25, k26) = ::libm::sincos(q7);
-    let k27 = -(k24 * k25);
-    let k28 = m8 * l8;
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l1 * k4 * (k6 * k2 + k5 * k1);
-    let k33 = l1 * (k8 * k1 + k9 * k2) * k10;
-    let k34 = l1 * k12 * (k14 * k2 + k1 * k13);
-    let k35 = l1 * k16 * (k18 * k2 + k1 * k17);
-    let k36 = l1 * k20 * (k21 * k1 + k22 * k2);
-    let k37 = l1 * k24 * (k25 * k1 + k26 * k2);
-    let k38 = l1 * (k1 * k29 + k30 * k2) * k28;
-    let k39 = l2 * (k9 * k6 + k5 * k8) * k10;
-    let k40 = l2 * k12 * (k5 * k13 + k6 * k14);
-    let k41 = l2 * (k6 * k18 + k5 * k17) * k16;
-    let k42 = l2 * k20 * (k6 * k22 + k21 * k5);
-    let k43 = l2 * k24 * (k6 * k26 + k25 * k5);
-    let k44 = l2 * (k5 * k29 + k6 * k30) * k28;
-    let k45 = l3 * (k9 * k14 + k8 * k13) * k12;
-    let k46 = l3 * k16 * (k8 * k17 + k9 * k18);
-    let k47 = l3 * k20 * (k21 * k8 + k9 * k22);
-    let k48 = l3 * k24 * (k25 * k8 + k9 * k26);
-    let k49 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k50 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k51 = l4 * k20 * (k21 * k13 + k22 * k14);
-    let k52 = l4 * k24 * (k26 * k14 + k25 * k13);
-    let k53 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k54 = l5 * k20 * (k21 * k17 + k18 * k22);
-    let k55 = l5 * k24 * (k26 * k18 + k25 * k17);
-    let k56 = l5 * (k30 * k18 + k17 * k29) * k28;
-    let k57 = l6 * k24 * (k21 * k25 + k26 * k22);
-    let k58 = l6 * (k30 * k22 + k21 * k29) * k28;
-    let k59 = l7 * (k30 * k26 + k25 * k29) * k28;
-    let k60 = l6 * u6 * u6;
-    let k61 = m7 * k60;
-    let k62 = u7 * l7 * u7;
-    let k63 = m7 * k62;
-    let k64 = u2 * l2 * u2;
-    let k65 = k6 * k64;
-    let k66 = l5 * u5 * u5;
-    let k67 = m5 * k66;
-    let k68 = l3 * u3 * u3;
-    let k69 = m8 * k68;
-    let k70 = l4 * u4 * u4;
-    let k71 = m4 * k70;
-    let k72 = m6 * k70;
-    let k73 = m7 * k70;
-    let k74 = m5 * k68;
-    let k75 = l1 * u1 * u1;
-    let k76 = k75 * k2;
-    let k77 = u8 * u8 * k28;
-    let k78 = m3 * k68;
-    let k79 = m6 * k60;
-    let k80 = m8 * k66;
-    let k81 = m8 * k60;
-    let k82 = m8 * k70;
-    let k83 = m7 * k68;
-    let k84 = m4 * k68;
-    let k85 = m6 * k68;
-    let k86 = m8 * k62;
-    let k87 = m7 * k66;
-    let k88 = m6 * k66;
-    let k89 = m5 * k70;
-    let k90 = g * k2;
-    let k91 = -(k26 * k1) + k25 * k2;
-    let k92 = -(k9 * k1) + k8 * k2;
-    let k93 = -(k18 * k1) + k17 * k2;
-    let k94 = k13 * k2 - k14 * k1;
-    let k95 = k5 * k2 - k6 * k1;
-    let k96 = k95 * k64;
-    let k97 = -(k22 * k1) + k21 * k2;
-    let k98 = -(k30 * k1) + k29 * k2;
-    let k99 = k75 * k95;
-    let k100 = g * k6;
-    let k101 = k6 * k13 - k5 * k14;
-    let k102 = -(k9 * k5) + k6 * k8;
-    let k103 = -(k5 * k22) + k6 * k21;
-    let k104 = -(k5 * k18) + k6 * k17;
-    let k105 = k6 * k25 - k26 * k5;
-    let k106 = -(k30 * k5) + k6 * k29;
-    let k107 = k9 * k13 - k8 * k14;
-    let k108 = k9 * k25 - k26 * k8;
-    let k109 = k64 * k102;
-    let k110 = k75 * k92;
-    let k111 = k9 * k21 - k8 * k22;
-    let k112 = g * k9;
-    let k113 = k9 * k17 - k18 * k8;
-    let k114 = k9 * k29 - k30 * k8;
-    let k115 = g * k14;
-    let k116 = k21 * k14 - k22 * k13;
-    let k117 = -(k18 * k13) + k14 * k17;
-    let k118 = k14 * k29 - k30 * k13;
-    let k119 = k101 * k64;
-    let k120 = k94 * k75;
-    let k121 = -(k26 * k13) + k25 * k14;
-    let k122 = g * k18;
-    let k123 = k93 * k75;
-    let k124 = -(k30 * k17) + k18 * k29;
-    let k125 = -(k22 * k17) + k21 * k18;
-    let k126 = -(k26 * k17) + k25 * k18;
-    let k127 = k64 * k104;
-    let k128 = k22 * k29 - k30 * k21;
-    let k129 = k103 * k64;
-    let k130 = k97 * k75;
-    let k131 = -(k21 * k26) + k25 * k22;
-    let k132 = g * k22;
-    let k133 = k105 * k64;
-    let k134 = k26 * k29 - k30 * k25;
-    let k135 = k91 * k75;
-    let k136 = g * k26;
+    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let k6 = l2 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = -(k6 * k7);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8);
+    let k13 = -(k10 * k12);
+    let k14 = l4 * (m4 + m5 + m6 + m7 + m8);
+    let (k15, k16) = ::libm::sincos(q4);
+    let k17 = -(k14 * k15);
+    let k18 = l5 * (m5 + m6 + m7 + m8);
+    let (k19, k20) = ::libm::sincos(q5);
+    let k21 = -(k18 * k19);
+    let k22 = l6 * (m6 + m7 + m8);
+    let (k23, k24) = ::libm::sincos(q6);
+    let k25 = -(k22 * k23);
+    let k26 = l7 * (m7 + m8);
+    let (k27, k28) = ::libm::sincos(q7);
+    let k29 = -(k26 * k27);
+    let k30 = m8 * l8;
+    let (k31, k32) = ::libm::sincos(q8);
+    let k33 = -(k30 * k31);
+    let k34 = l1 * k6 * (k8 * k3 + k7 * k2);
+    let k35 = l1 * (k10 * k2 + k11 * k3) * k12;
+    let k36 = l1 * k14 * (k16 * k3 + k2 * k15);
+    let k37 = l1 * k18 * (k20 * k3 + k2 * k19);
+    let k38 = l1 * k22 * (k23 * k2 + k24 * k3);
+    let k39 = l1 * k26 * (k27 * k2 + k28 * k3);
+    let k40 = l1 * (k2 * k31 + k32 * k3) * k30;
+    let k41 = l2 * (k11 * k8 + k7 * k10) * k12;
+    let k42 = l2 * k14 * (k7 * k15 + k8 * k16);
+    let k43 = l2 * (k8 * k20 + k7 * k19) * k18;
+    let k44 = l2 * k22 * (k8 * k24 + k23 * k7);
+    let k45 = l2 * k26 * (k8 * k28 + k27 * k7);
+    let k46 = l2 * (k7 * k31 + k8 * k32) * k30;
+    let k47 = l3 * (k11 * k16 + k10 * k15) * k14;
+    let k48 = l3 * k18 * (k10 * k19 + k11 * k20);
+    let k49 = l3 * k22 * (k23 * k10 + k11 * k24);
+    let k50 = l3 * k26 * (k27 * k10 + k11 * k28);
+    let k51 = l3 * k30 * (k10 * k31 + k11 * k32);
+    let k52 = l4 * (k20 * k16 + k15 * k19) * k18;
+    let k53 = l4 * k22 * (k23 * k15 + k24 * k16);
+    let k54 = l4 * k26 * (k28 * k16 + k27 * k15);
+    let k55 = l4 * (k32 * k16 + k15 * k31) * k30;
+    let k56 = l5 * k22 * (k23 * k19 + k20 * k24);
+    let k57 = l5 * k26 * (k28 * k20 + k27 * k19);
+    let k58 = l5 * (k32 * k20 + k19 * k31) * k30;
+    let k59 = l6 * k26 * (k23 * k27 + k28 * k24);
+    let k60 = l6 * (k32 * k24 + k23 * k31) * k30;
+    let k61 = l7 * (k32 * k28 + k27 * k31) * k30;
+    let k62 = u4 * u4;
+    let k63 = k14 * k62;
+    let k64 = u8 * u8 * k30;
+    let k65 = u2 * l2 * u2;
+    let k66 = k5 * k65;
+    let k67 = l1 * u1 * u1;
+    let k68 = u6 * u6;
+    let k69 = k22 * k68;
+    let k70 = u3 * u3;
+    let k71 = k70 * k12;
+    let k72 = u5 * u5;
+    let k73 = k18 * k72;
+    let k74 = u7 * u7;
+    let k75 = k26 * k74;
+    let k76 = k15 * k3 - k16 * k2;
+    let k77 = -(k32 * k2) + k31 * k3;
+    let k78 = -(k20 * k2) + k19 * k3;
+    let k79 = k7 * k3 - k8 * k2;
+    let k80 = -(k11 * k2) + k10 * k3;
+    let k81 = -(k28 * k2) + k27 * k3;
+    let k82 = -(k24 * k2) + k23 * k3;
+    let k83 = -(k7 * k20) + k8 * k19;
+    let k84 = k8 * k15 - k7 * k16;
+    let k85 = -(k7 * k24) + k8 * k23;
+    let k86 = -(k32 * k7) + k8 * k31;
+    let k87 = k8 * k27 - k28 * k7;
+    let k88 = -(k11 * k7) + k8 * k10;
+    let k89 = k11 * k23 - k10 * k24;
+    let k90 = k11 * k31 - k32 * k10;
+    let k91 = k11 * k15 - k10 * k16;
+    let k92 = k11 * k19 - k20 * k10;
+    let k93 = k11 * k27 - k28 * k10;
+    let k94 = k23 * k16 - k24 * k15;
+    let k95 = -(k20 * k15) + k16 * k19;
+    let k96 = l3 * k70;
+    let k97 = -(k28 * k15) + k27 * k16;
+    let k98 = k16 * k31 - k32 * k15;
+    let k99 = l4 * k62;
+    let k100 = -(k32 * k19) + k20 * k31;
+    let k101 = -(k24 * k19) + k23 * k20;
+    let k102 = -(k28 * k19) + k27 * k20;
+    let k103 = l6 * (-(k23 * k28) + k27 * k24);
+    let k104 = l6 * (k24 * k31 - k32 * k23);
+    let k105 = l5 * k72;
+    let k106 = l7 * (k28 * k31 - k32 * k27);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k32;
-    t_matrix[1][3] = k33;
-    t_matrix[1][4] = k34;
-    t_matrix[1][5] = k35;
-    t_matrix[1][6] = k36;
-    t_matrix[1][7] = k37;
-    t_matrix[1][8] = k38;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k32;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k39;
-    t_matrix[2][4] = k40;
-    t_matrix[2][5] = k41;
-    t_matrix[2][6] = k42;
-    t_matrix[2][7] = k43;
-    t_matrix[2][8] = k44;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k33;
-    t_matrix[3][2] = k39;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k45;
-    t_matrix[3][5] = k46;
-    t_matrix[3][6] = k47;
-    t_matrix[3][7] = k48;
-    t_matrix[3][8] = k49;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k34;
-    t_matrix[4][2] = k40;
-    t_matrix[4][3] = k45;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k50;
-    t_matrix[4][6] = k51;
-    t_matrix[4][7] = k52;
-    t_matrix[4][8] = k53;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k35;
-    t_matrix[5][2] = k41;
-    t_matrix[5][3] = k46;
-    t_matrix[5][4] = k50;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k54;
-    t_matrix[5][7] = k55;
-    t_matrix[5][8] = k56;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k36;
-    t_matrix[6][2] = k42;
-    t_matrix[6][3] = k47;
-    t_matrix[6][4] = k51;
-    t_matrix[6][5] = k54;
-    t_matrix[6][6] = l6 * k20;
-    t_matrix[6][7] = k57;
-    t_matrix[6][8] = k58;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k37;
-    t_matrix[7][2] = k43;
-    t_matrix[7][3] = k48;
-    t_matrix[7][4] = k52;
-    t_matrix[7][5] = k55;
-    t_matrix[7][6] = k57;
-    t_matrix[7][7] = l7 * k24;
-    t_matrix[7][8] = k59;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k38;
-    t_matrix[8][2] = k44;
-    t_matrix[8][3] = k49;
-    t_matrix[8][4] = k53;
-    t_matrix[8][5] = k56;
-    t_matrix[8][6] = k58;
-    t_matrix[8][7] = k59;
-    t_matrix[8][8] = l8 * k28;
-    rhs[0] = (F + k22 * k61 + k26 * k63 + m4 * k65 + k18 * k67 + k9 * k69 + k14 * k71
-        + k72 * k14 + k14 * k73 + k74 * k9 + m8 * k76 + k30 * k77 + m4 * k76 + m6 * k76
-        + k9 * k78 + m3 * k76)
-        + (m1 * k76 + k22 * k79 + k18 * k80 + k22 * k81 + m3 * k65 + m7 * k76 + m5 * k76
-            + m5 * k65 + k82 * k14 + k9 * k83 + m6 * k65 + k9 * k84 + m2 * k65 + m8 * k65
-            + k9 * k85 + k26 * k86)
-        + (k87 * k18 + k18 * k88 + m2 * k76 + k89 * k14 + m7 * k65);
-    rhs[1] = l1
-        * ((-(m5 * k90) + k91 * k86 + k84 * k92 - m3 * k90 - m7 * k90 + k87 * k93
-            + k94 * k82 + k69 * k92 + m3 * k96 - m1 * k90 + k83 * k92 + k94 * k71
-            + m4 * k96 + k67 * k93 + k85 * k92 + m7 * k96)
-            + (k94 * k72 + m5 * k96 + k97 * k61 + k94 * k89 + k91 * k63 + m6 * k96
-                + k93 * k80 + k77 * k98 + k94 * k73 - m4 * k90 - m8 * k90 + m2 * k96
-                - m6 * k90 - m2 * k90 + k97 * k81 + k74 * k92)
-            + (m8 * k96 + k93 * k88 + k97 * k79 + k78 * k92));
-    rhs[2] = l2
-        * ((-(m7 * k99) - m3 * k100 - m4 * k99 - m8 * k99 + k72 * k101 + k101 * k71
-            + k69 * k102 - m2 * k99 - m3 * k99 + k103 * k61 + k103 * k79 + k103 * k81
-            - m2 * k100 - m7 * k100 + k84 * k102 + k67 * k104)
-            + (k83 * k102 + k89 * k101 + k87 * k104 + k82 * k101 + k86 * k105 - m4 * k100
-                + k106 * k77 - m5 * k100 - m6 * k99 + k74 * k102 + k63 * k105
-                + k85 * k102 - m5 * k99 - m8 * k100 + k101 * k73 + k80 * k104)
-            + (k78 * k102 - m6 * k100 + k88 * k104));
-    rhs[3] = l3
-        * ((k82 * k107 + k108 * k86 - m7 * k109 + k72 * k107 - m4 * k110 - m8 * k110
-            + k111 * k61 - m5 * k109 - m7 * k110 - m6 * k109 - m6 * k112 + k67 * k113
-            + k113 * k80 - m4 * k109 - m4 * k112 + k111 * k81)
-            + (-(m8 * k112) - m5 * k112 + k107 * k71 - m7 * k112 + k108 * k63
-                + k87 * k113 - m3 * k112 - m3 * k109 - m3 * k110 + k89 * k107
-                + k77 * k114 + k113 * k88 + k107 * k73 + k111 * k79 - m6 * k110
-                - m8 * k109) + (-(m5 * k110)));
-    rhs[4] = l4
-        * ((-(k74 * k107) - m8 * k115 + k116 * k61 + k87 * k117 - k85 * k107 + k117 * k80
-            + k77 * k118 + k116 * k79 - m8 * k119 - k84 * k107 + k116 * k81 - m6 * k119
-            - m5 * k115 - m4 * k119 - m5 * k119 - m8 * k120)
-            + (-(m6 * k120) + k117 * k67 + k121 * k63 - m6 * k115 - m5 * k120 - m7 * k119
-                - m7 * k115 - m4 * k120 - m7 * k120 - k69 * k107 + k121 * k86 - m4 * k115
-                - k107 * k83 + k117 * k88));
-    rhs[5] = l5
-        * ((-(m5 * k122) - k113 * k83 - m6 * k122 - k117 * k89 - m8 * k123 - k117 * k73
-            - m5 * k123 - k82 * k117 - m8 * k122 - k74 * k113 - m7 * k123 - m6 * k123
-            + k124 * k77 + k125 * k61 - k72 * k117 + k126 * k63)
-            + (-(k85 * k113) - m6 * k127 - m7 * k127 + k125 * k79 - m7 * k122
-                - k69 * k113 - m8 * k127 + k125 * k81 + k126 * k86 - m5 * k127));
-    rhs[6] = l6
-        * ((-(k82 * k116) - k125 * k80 + k77 * k128 - k116 * k73 - m6 * k129 - m7 * k129
-            - k111 * k69 - k72 * k116 - m7 * k130 - k87 * k125 - m6 * k130 - k125 * k88
-            - m8 * k129 + k131 * k86 - m6 * k132 + k131 * k63)
-            + (-(m8 * k132) - m7 * k132 - k111 * k83 - k111 * k85 - m8 * k130));
-    rhs[7] = l7
-        * (-(k108 * k83) - k108 * k69 - k131 * k61 - m7 * k133 + k134 * k77 - m8 * k135
-            - m7 * k136 - m8 * k136 - m8 * k133 - m7 * k135 - k126 * k80 - k87 * k126
-            - k121 * k73 - k82 * k121 - k131 * k81);
-    rhs[8] = -(k28
-        * (k68 * k114 + k62 * k134 + k60 * k128 + g * k30 + k66 * k124 + k98 * k75
-            + k70 * k118 + k106 * k64));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k13;
+    t_matrix[0][4] = k17;
+    t_matrix[0][5] = k21;
+    t_matrix[0][6] = k25;
+    t_matrix[0][7] = k29;
+    t_matrix[0][8] = k33;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k34;
+    t_matrix[1][3] = k35;
+    t_matrix[1][4] = k36;
+    t_matrix[1][5] = k37;
+    t_matrix[1][6] = k38;
+    t_matrix[1][7] = k39;
+    t_matrix[1][8] = k40;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k34;
+    t_matrix[2][2] = l2 * k6;
+    t_matrix[2][3] = k41;
+    t_matrix[2][4] = k42;
+    t_matrix[2][5] = k43;
+    t_matrix[2][6] = k44;
+    t_matrix[2][7] = k45;
+    t_matrix[2][8] = k46;
+    t_matrix[3][0] = k13;
+    t_matrix[3][1] = k35;
+    t_matrix[3][2] = k41;
+    t_matrix[3][3] = l3 * k12;
+    t_matrix[3][4] = k47;
+    t_matrix[3][5] = k48;
+    t_matrix[3][6] = k49;
+    t_matrix[3][7] = k50;
+    t_matrix[3][8] = k51;
+    t_matrix[4][0] = k17;
+    t_matrix[4][1] = k36;
+    t_matrix[4][2] = k42;
+    t_matrix[4][3] = k47;
+    t_matrix[4][4] = l4 * k14;
+    t_matrix[4][5] = k52;
+    t_matrix[4][6] = k53;
+    t_matrix[4][7] = k54;
+    t_matrix[4][8] = k55;
+    t_matrix[5][0] = k21;
+    t_matrix[5][1] = k37;
+    t_matrix[5][2] = k43;
+    t_matrix[5][3] = k48;
+    t_matrix[5][4] = k52;
+    t_matrix[5][5] = l5 * k18;
+    t_matrix[5][6] = k56;
+    t_matrix[5][7] = k57;
+    t_matrix[5][8] = k58;
+    t_matrix[6][0] = k25;
+    t_matrix[6][1] = k38;
+    t_matrix[6][2] = k44;
+    t_matrix[6][3] = k49;
+    t_matrix[6][4] = k53;
+    t_matrix[6][5] = k56;
+    t_matrix[6][6] = l6 * k22;
+    t_matrix[6][7] = k59;
+    t_matrix[6][8] = k60;
+    t_matrix[7][0] = k29;
+    t_matrix[7][1] = k39;
+    t_matrix[7][2] = k45;
+    t_matrix[7][3] = k50;
+    t_matrix[7][4] = k54;
+    t_matrix[7][5] = k57;
+    t_matrix[7][6] = k59;
+    t_matrix[7][7] = l7 * k26;
+    t_matrix[7][8] = k61;
+    t_matrix[8][0] = k33;
+    t_matrix[8][1] = k40;
+    t_matrix[8][2] = k46;
+    t_matrix[8][3] = k51;
+    t_matrix[8][4] = k55;
+    t_matrix[8][5] = k58;
+    t_matrix[8][6] = k60;
+    t_matrix[8][7] = k61;
+    t_matrix[8][8] = l8 * k30;
+    rhs[0] = F + k16 * k63 + k32 * k64 + k8 * k66 + k67 * k0 * k3 + k69 * k24 + k11 * k71
+        + k20 * k73 + k28 * k75;
+    rhs[1] = l1 * k76 * k63 - g * k1 * k3 + l1 * k64 * k77 + l1 * k78 * k73
+        + l1 * k79 * k66 + l1 * k71 * k80 + l1 * k81 * k75 + l1 * k69 * k82;
+    rhs[2] = l2 * k73 * k83 + l2 * k84 * k63 + l2 * k69 * k85 + l2 * k86 * k64
+        - k6 * k67 * k79 + l2 * k75 * k87 - g * k8 * k6 + l2 * k71 * k88;
+    rhs[3] = l3 * k89 * k69 - k12 * k65 * k88 - k12 * k67 * k80 - g * k11 * k12
+        + l3 * k64 * k90 + l3 * k91 * k63 + l3 * k92 * k73 + l3 * k93 * k75;
+    rhs[4] = l4 * k69 * k94 - g * k16 * k14 - k84 * k14 * k65 + l4 * k95 * k73
+        - k96 * k91 * k14 + l4 * k75 * k97 - k76 * k14 * k67 + l4 * k64 * k98;
+    rhs[5] = -(k18 * k65 * k83) - k99 * k95 * k18 - g * k20 * k18 + l5 * k100 * k64
+        + l5 * k69 * k101 + l5 * k75 * k102 - k96 * k92 * k18 - k18 * k78 * k67;
+    rhs[6] = k103 * k75 - k89 * k22 * k96 - k22 * k85 * k65 + k104 * k64 - g * k22 * k24
+        - k22 * k82 * k67 - k22 * k99 * k94 - k105 * k22 * k101;
+    rhs[7] = -(k26 * k103 * k68) + k64 * k106 - k26 * k99 * k97 - k26 * k93 * k96
+        - k26 * k105 * k102 - k26 * k81 * k67 - k26 * k87 * k65 - g * k26 * k28;
+    rhs[8] = -(k99 * k30 * k98) - k104 * k30 * k68 - k77 * k67 * k30 - k74 * k106 * k30
+        - k96 * k90 * k30 - k105 * k100 * k30 - k86 * k30 * k65 - g * k32 * k30;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -665,7 +597,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1303;
+pub const U_DOT_OPS: usize = 987;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_9`: Planar 9-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 693 adds, 1006 muls, 10 divs, 9 sincos (1718 total)
+//   u_dot (incl. LDL^T solve): 453 adds, 793 muls, 10 divs, 9 sincos (1265 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
@@ -205,341 +205,256 @@ pub fn linear_system(
     let g = p[19];
     let F = w[0];
     let (k0, k1) = ::libm::sincos(q1);
-    let k2 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9);
-    let k3 = -(k0 * k2);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9);
-    let k7 = -(k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9);
-    let k11 = -(k8 * k10);
-    let k12 = l4 * (m4 + m5 + m6 + m7 + m8 + m9);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5 * (m5 + m6 + m7 + m8 + m9);
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = m9 * l9;
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let k36 = l1 * (k5 * k1 + k4 * k0) * k6;
-    let k37 = l1 * (k8 * k0 + k9 * k1) * k10;
-    let k38 = l1 * k12 * (k14 * k1 + k0 * k13);
-    let k39 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k40 = l1 * k22 * (k20 * k0 + k21 * k1);
-    let k41 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k42 = l1 * k28 * (k0 * k29 + k30 * k1);
-    let k43 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k44 = l2 * (k9 * k5 + k4 * k8) * k10;
-    let k45 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k46 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k47 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k48 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k49 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k50 = l2 * (k34 * k5 + k4 * k33) * k32;
-    let k51 = l3 * k12 * (k9 * k14 + k8 * k13);
-    let k52 = l3 * k16 * (k8 * k17 + k9 * k18);
-    let k53 = l3 * k22 * (k20 * k8 + k9 * k21);
-    let k54 = l3 * (k24 * k8 + k9 * k25) * k26;
-    let k55 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k56 = l3 * k32 * (k8 * k33 + k34 * k9);
-    let k57 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k58 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k59 = l4 * (k25 * k14 + k24 * k13) * k26;
-    let k60 = l4 * (k30 * k14 + k13 * k29) * k28;
-    let k61 = l4 * (k33 * k13 + k34 * k14) * k32;
-    let k62 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k63 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k64 = l5 * k28 * (k30 * k18 + k17 * k29);
-    let k65 = l5 * k32 * (k33 * k17 + k34 * k18);
-    let k66 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k67 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k68 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k69 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k70 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k71 = l8 * (k34 * k30 + k33 * k29) * k32;
-    let k72 = l3 * u3 * u3;
-    let k73 = m9 * k72;
-    let k74 = l6 * u6 * u6;
-    let k75 = m7 * k74;
-    let k76 = u7 * l7 * u7;
-    let k77 = m7 * k76;
-    let k78 = l8 * u8 * u8;
-    let k79 = m8 * k78;
-    let k80 = u2 * l2 * u2;
-    let k81 = k5 * k80;
-    let k82 = l5 * u5 * u5;
-    let k83 = m5 * k82;
-    let k84 = m8 * k72;
-    let k85 = l4 * u4 * u4;
-    let k86 = m4 * k85;
-    let k87 = m9 * k76;
-    let k88 = m9 * k74;
-    let k89 = m6 * k85;
-    let k90 = m7 * k85;
-    let k91 = m5 * k72;
-    let k92 = l1 * u1 * u1;
-    let k93 = k92 * k1;
-    let k94 = m3 * k72;
-    let k95 = m6 * k74;
-    let k96 = m8 * k82;
-    let k97 = m9 * k85;
-    let k98 = m8 * k74;
-    let k99 = m9 * k82;
-    let k100 = m8 * k85;
-    let k101 = m7 * k72;
-    let k102 = m4 * k72;
-    let k103 = m6 * k72;
-    let k104 = m8 * k76;
-    let k105 = u9 * u9 * k32;
-    let k106 = m7 * k82;
-    let k107 = m6 * k82;
-    let k108 = m5 * k85;
-    let k109 = m9 * k78;
-    let k110 = -(k21 * k0) + k20 * k1;
-    let k111 = g * k1;
-    let k112 = -(k25 * k0) + k24 * k1;
-    let k113 = -(k9 * k0) + k8 * k1;
-    let k114 = k4 * k1 - k5 * k0;
-    let k115 = k114 * k80;
-    let k116 = -(k30 * k0) + k29 * k1;
-    let k117 = -(k18 * k0) + k17 * k1;
-    let k118 = k13 * k1 - k14 * k0;
-    let k119 = k33 * k1 - k34 * k0;
-    let k120 = k92 * k114;
-    let k121 = g * k5;
-    let k122 = k5 * k13 - k4 * k14;
-    let k123 = -(k9 * k4) + k5 * k8;
-    let k124 = -(k4 * k21) + k5 * k20;
-    let k125 = k5 * k24 - k25 * k4;
-    let k126 = k5 * k33 - k34 * k4;
-    let k127 = -(k4 * k18) + k5 * k17;
-    let k128 = -(k30 * k4) + k5 * k29;
-    let k129 = k9 * k13 - k8 * k14;
-    let k130 = k9 * k24 - k25 * k8;
-    let k131 = k80 * k123;
-    let k132 = k92 * k113;
-    let k133 = k9 * k29 - k30 * k8;
-    let k134 = k9 * k17 - k18 * k8;
-    let k135 = k9 * k20 - k8 * k21;
-    let k136 = g * k9;
-    let k137 = k9 * k33 - k34 * k8;
-    let k138 = g * k14;
-    let k139 = k20 * k14 - k21 * k13;
-    let k140 = -(k18 * k13) + k14 * k17;
-    let k141 = -(k25 * k13) + k24 * k14;
-    let k142 = k122 * k80;
-    let k143 = k14 * k33 - k34 * k13;
-    let k144 = k14 * k29 - k30 * k13;
-    let k145 = k118 * k92;
-    let k146 = g * k18;
-    let k147 = -(k25 * k17) + k24 * k18;
-    let k148 = k117 * k92;
-    let k149 = -(k30 * k17) + k18 * k29;
-    let k150 = -(k21 * k17) + k20 * k18;
-    let k151 = k80 * k127;
-    let k152 = k18 * k33 - k34 * k17;
-    let k153 = -(k20 * k25) + k24 * k21;
-    let k154 = k124 * k80;
-    let k155 = k110 * k92;
-    let k156 = -(k34 * k20) + k21 * k33;
-    let k157 = g * k21;
-    let k158 = k21 * k29 - k30 * k20;
-    let k159 = k125 * k80;
-    let k160 = k112 * k92;
-    let k161 = g * k25;
-    let k162 = k25 * k29 - k30 * k24;
-    let k163 = -(k34 * k24) + k25 * k33;
-    let k164 = g * k30;
-    let k165 = k128 * k80;
-    let k166 = k116 * k92;
-    let k167 = -(k34 * k29) + k30 * k33;
+    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k3 = l1 * k2;
+    let k4 = -(k0 * k3);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9);
+    let k13 = -(k10 * k12);
+    let k14 = l4 * (m4 + m5 + m6 + m7 + m8 + m9);
+    let (k15, k16) = ::libm::sincos(q4);
+    let k17 = -(k14 * k15);
+    let k18 = l5 * (m5 + m6 + m7 + m8 + m9);
+    let (k19, k20) = ::libm::sincos(q5);
+    let k21 = -(k18 * k19);
+    let (k22, k23) = ::libm::sincos(q6);
+    let k24 = l6 * (m6 + m7 + m8 + m9);
+    let k25 = -(k22 * k24);
+    let (k26, k27) = ::libm::sincos(q7);
+    let k28 = l7 * (m7 + m8 + m9);
+    let k29 = -(k26 * k28);
+    let k30 = l8 * (m8 + m9);
+    let (k31, k32) = ::libm::sincos(q8);
+    let k33 = -(k30 * k31);
+    let k34 = m9 * l9;
+    let (k35, k36) = ::libm::sincos(q9);
+    let k37 = -(k34 * k35);
+    let k38 = l1 * (k6 * k1 + k5 * k0) * k8;
+    let k39 = l1 * (k10 * k0 + k11 * k1) * k12;
+    let k40 = l1 * k14 * (k16 * k1 + k0 * k15);
+    let k41 = l1 * k18 * (k20 * k1 + k0 * k19);
+    let k42 = l1 * k24 * (k22 * k0 + k23 * k1);
+    let k43 = l1 * (k26 * k0 + k27 * k1) * k28;
+    let k44 = l1 * k30 * (k0 * k31 + k32 * k1);
+    let k45 = l1 * k34 * (k0 * k35 + k36 * k1);
+    let k46 = l2 * (k11 * k6 + k5 * k10) * k12;
+    let k47 = l2 * k14 * (k5 * k15 + k6 * k16);
+    let k48 = l2 * (k6 * k20 + k5 * k19) * k18;
+    let k49 = l2 * (k6 * k23 + k22 * k5) * k24;
+    let k50 = l2 * (k6 * k27 + k26 * k5) * k28;
+    let k51 = l2 * k30 * (k5 * k31 + k6 * k32);
+    let k52 = l2 * (k36 * k6 + k5 * k35) * k34;
+    let k53 = l3 * k14 * (k11 * k16 + k10 * k15);
+    let k54 = l3 * k18 * (k10 * k19 + k11 * k20);
+    let k55 = l3 * k24 * (k22 * k10 + k11 * k23);
+    let k56 = l3 * (k26 * k10 + k11 * k27) * k28;
+    let k57 = l3 * k30 * (k10 * k31 + k11 * k32);
+    let k58 = l3 * k34 * (k10 * k35 + k36 * k11);
+    let k59 = l4 * (k20 * k16 + k15 * k19) * k18;
+    let k60 = l4 * k24 * (k22 * k15 + k23 * k16);
+    let k61 = l4 * (k27 * k16 + k26 * k15) * k28;
+    let k62 = l4 * (k32 * k16 + k15 * k31) * k30;
+    let k63 = l4 * (k35 * k15 + k36 * k16) * k34;
+    let k64 = l5 * k24 * (k22 * k19 + k20 * k23);
+    let k65 = l5 * k28 * (k27 * k20 + k26 * k19);
+    let k66 = l5 * k30 * (k32 * k20 + k19 * k31);
+    let k67 = l5 * k34 * (k35 * k19 + k36 * k20);
+    let k68 = l6 * (k22 * k26 + k27 * k23) * k28;
+    let k69 = l6 * (k32 * k23 + k22 * k31) * k30;
+    let k70 = l6 * k34 * (k36 * k23 + k22 * k35);
+    let k71 = l7 * k30;
+    let k72 = k71 * (k32 * k27 + k26 * k31);
+    let k73 = l7 * k34 * (k26 * k35 + k36 * k27);
+    let k74 = l8 * (k36 * k32 + k35 * k31) * k34;
+    let k75 = l1 * u1 * u1;
+    let k76 = u3 * u3;
+    let k77 = k76 * k12;
+    let k78 = u7 * u7;
+    let k79 = k78 * k28;
+    let k80 = u9 * u9 * k34;
+    let k81 = u8 * u8;
+    let k82 = k30 * k81;
+    let k83 = u4 * u4;
+    let k84 = k14 * k83;
+    let k85 = u6 * u6;
+    let k86 = k24 * k85;
+    let k87 = u5 * u5;
+    let k88 = k18 * k87;
+    let k89 = u2 * l2 * u2;
+    let k90 = k7 * k89;
+    let k91 = -(k32 * k0) + k31 * k1;
+    let k92 = -(k27 * k0) + k26 * k1;
+    let k93 = -(k23 * k0) + k22 * k1;
+    let k94 = k15 * k1 - k16 * k0;
+    let k95 = -(k20 * k0) + k19 * k1;
+    let k96 = k5 * k1 - k6 * k0;
+    let k97 = k35 * k1 - k36 * k0;
+    let k98 = -(k11 * k0) + k10 * k1;
+    let k99 = -(k11 * k5) + k6 * k10;
+    let k100 = k6 * k15 - k5 * k16;
+    let k101 = -(k5 * k20) + k6 * k19;
+    let k102 = -(k32 * k5) + k6 * k31;
+    let k103 = k6 * k35 - k36 * k5;
+    let k104 = -(k5 * k23) + k6 * k22;
+    let k105 = k6 * k26 - k27 * k5;
+    let k106 = k11 * k26 - k27 * k10;
+    let k107 = k11 * k35 - k36 * k10;
+    let k108 = k11 * k15 - k10 * k16;
+    let k109 = k11 * k31 - k32 * k10;
+    let k110 = k11 * k22 - k10 * k23;
+    let k111 = k11 * k19 - k20 * k10;
+    let k112 = k16 * k35 - k36 * k15;
+    let k113 = k16 * k31 - k32 * k15;
+    let k114 = k22 * k16 - k23 * k15;
+    let k115 = -(k20 * k15) + k16 * k19;
+    let k116 = -(k27 * k15) + k26 * k16;
+    let k117 = l3 * k76;
+    let k118 = -(k32 * k19) + k20 * k31;
+    let k119 = -(k23 * k19) + k22 * k20;
+    let k120 = l4 * k83;
+    let k121 = -(k27 * k19) + k26 * k20;
+    let k122 = k20 * k35 - k36 * k19;
+    let k123 = -(k22 * k27) + k26 * k23;
+    let k124 = k23 * k31 - k32 * k22;
+    let k125 = l5 * k87;
+    let k126 = -(k36 * k22) + k23 * k35;
+    let k127 = l6 * k85;
+    let k128 = l7 * (-(k36 * k26) + k27 * k35);
+    let k129 = k27 * k31 - k32 * k26;
+    let k130 = l8 * (-(k36 * k31) + k32 * k35);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k2;
-    t_matrix[1][2] = k36;
-    t_matrix[1][3] = k37;
-    t_matrix[1][4] = k38;
-    t_matrix[1][5] = k39;
-    t_matrix[1][6] = k40;
-    t_matrix[1][7] = k41;
-    t_matrix[1][8] = k42;
-    t_matrix[1][9] = k43;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k36;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k44;
-    t_matrix[2][4] = k45;
-    t_matrix[2][5] = k46;
-    t_matrix[2][6] = k47;
-    t_matrix[2][7] = k48;
-    t_matrix[2][8] = k49;
-    t_matrix[2][9] = k50;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k37;
-    t_matrix[3][2] = k44;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k51;
-    t_matrix[3][5] = k52;
-    t_matrix[3][6] = k53;
-    t_matrix[3][7] = k54;
-    t_matrix[3][8] = k55;
-    t_matrix[3][9] = k56;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k38;
-    t_matrix[4][2] = k45;
-    t_matrix[4][3] = k51;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k57;
-    t_matrix[4][6] = k58;
-    t_matrix[4][7] = k59;
-    t_matrix[4][8] = k60;
-    t_matrix[4][9] = k61;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k39;
-    t_matrix[5][2] = k46;
-    t_matrix[5][3] = k52;
-    t_matrix[5][4] = k57;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k62;
-    t_matrix[5][7] = k63;
-    t_matrix[5][8] = k64;
-    t_matrix[5][9] = k65;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k40;
-    t_matrix[6][2] = k47;
-    t_matrix[6][3] = k53;
-    t_matrix[6][4] = k58;
-    t_matrix[6][5] = k62;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k66;
-    t_matrix[6][8] = k67;
-    t_matrix[6][9] = k68;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k41;
-    t_matrix[7][2] = k48;
-    t_matrix[7][3] = k54;
-    t_matrix[7][4] = k59;
-    t_matrix[7][5] = k63;
-    t_matrix[7][6] = k66;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k69;
-    t_matrix[7][9] = k70;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k42;
-    t_matrix[8][2] = k49;
-    t_matrix[8][3] = k55;
-    t_matrix[8][4] = k60;
-    t_matrix[8][5] = k64;
-    t_matrix[8][6] = k67;
-    t_matrix[8][7] = k69;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k71;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k43;
-    t_matrix[9][2] = k50;
-    t_matrix[9][3] = k56;
-    t_matrix[9][4] = k61;
-    t_matrix[9][5] = k65;
-    t_matrix[9][6] = k68;
-    t_matrix[9][7] = k70;
-    t_matrix[9][8] = k71;
-    t_matrix[9][9] = l9 * k32;
-    rhs[0] = (F + k9 * k73 + k21 * k75 + k25 * k77 + k30 * k79 + m4 * k81 + k18 * k83
-        + k9 * k84 + k14 * k86 + k87 * k25 + k21 * k88 + k89 * k14 + k14 * k90 + k91 * k9
-        + m8 * k93 + m4 * k93)
-        + (m6 * k93 + k9 * k94 + m3 * k93 + m9 * k93 + m1 * k93 + k21 * k95 + k18 * k96
-            + k14 * k97 + k21 * k98 + m3 * k81 + k99 * k18 + m7 * k93 + m5 * k93
-            + m5 * k81 + k100 * k14 + k9 * k101)
-        + (m6 * k81 + k9 * k102 + m2 * k81 + m8 * k81 + k9 * k103 + k25 * k104
-            + k34 * k105 + k106 * k18 + k18 * k107 + m2 * k93 + m9 * k81 + k108 * k14
-            + m7 * k81 + k30 * k109);
-    rhs[1] = l1
-        * ((k110 * k88 - m5 * k111 + k112 * k104 + k102 * k113 + m9 * k115 - m3 * k111
-            + k116 * k109 - m7 * k111 + k106 * k117 + k118 * k100 + k84 * k113
-            + m3 * k115 - m1 * k111 + k118 * k97 + k101 * k113 + k116 * k79)
-            + (k118 * k86 + m4 * k115 + k83 * k117 + k103 * k113 + m7 * k115 + k118 * k89
-                + k73 * k113 + m5 * k115 + k110 * k75 + k99 * k117 + k118 * k108
-                + k112 * k77 + m6 * k115 + k117 * k96 + k118 * k90 - m4 * k111)
-            + (-(m8 * k111) + m2 * k115 - m6 * k111 - m2 * k111 + k110 * k98 + k87 * k112
-                + k91 * k113 + m8 * k115 + k117 * k107 + k110 * k95 + k105 * k119
-                - m9 * k111 + k94 * k113));
-    rhs[2] = l2
-        * ((-(m7 * k120) - m3 * k121 - m4 * k120 - m8 * k120 + k89 * k122 + k122 * k86
-            - m9 * k120 + k84 * k123 - m2 * k120 - m3 * k120 + k124 * k75 + k87 * k125
-            + k124 * k95 + k124 * k88 + k124 * k98 - m2 * k121)
-            + (-(m7 * k121) + k105 * k126 + k102 * k123 + k83 * k127 + k101 * k123
-                + k108 * k122 + k106 * k127 + k100 * k122 + k104 * k125 - m4 * k121
-                + k97 * k122 - m5 * k121 - m6 * k120 + k91 * k123 + k77 * k125
-                + k128 * k109)
-            + (k99 * k127 + k103 * k123 - m5 * k120 - m8 * k121 + k122 * k90 + k96 * k127
-                + k94 * k123 - m6 * k121 + k128 * k79 + k73 * k123 - m9 * k121
-                + k107 * k127));
-    rhs[3] = l3
-        * ((k100 * k129 + k130 * k104 - m7 * k131 + k89 * k129 - m4 * k132 + k133 * k109
-            - m8 * k132 + k99 * k134 + k135 * k75 - m5 * k131 - m7 * k132 + k129 * k97
-            - m6 * k131 + k135 * k88 - m6 * k136 + k83 * k134)
-            + (k134 * k96 - m4 * k131 - m4 * k136 + k135 * k98 - m8 * k136 - m9 * k131
-                - m5 * k136 + k129 * k86 + k87 * k130 - m7 * k136 + k133 * k79
-                + k130 * k77 + k106 * k134 - m9 * k132 + k105 * k137 - m3 * k136)
-            + (-(m3 * k131) - m3 * k132 + k108 * k129 + k134 * k107 - m9 * k136
-                + k129 * k90 + k135 * k95 - m6 * k132 - m8 * k131 - m5 * k132));
-    rhs[4] = l4
-        * ((-(k91 * k129) - m8 * k138 + k139 * k75 + k106 * k140 - k103 * k129
-            + k140 * k96 + k139 * k95 - m9 * k138 + k87 * k141 + k139 * k88 - m8 * k142
-            - k102 * k129 + k139 * k98 + k105 * k143 - m6 * k142 - m5 * k138)
-            + (-(m4 * k142) - m5 * k142 - k129 * k73 + k144 * k109 - m8 * k145
-                - m6 * k145 + k99 * k140 + k140 * k83 - m9 * k142 + k141 * k77
-                - m6 * k138 - m5 * k145 - m7 * k142 - m7 * k138 + k79 * k144 - m4 * k145)
-            + (-(m7 * k145) - k84 * k129 + k141 * k104 - m4 * k138 - k129 * k101
-                - m9 * k145 + k140 * k107));
-    rhs[5] = l5
-        * ((-(m5 * k146) - k140 * k97 - k134 * k101 + k87 * k147 - m6 * k146
-            - k140 * k108 - m8 * k148 - k140 * k90 + k149 * k109 - m5 * k148
-            - k100 * k140 - m8 * k146 - k91 * k134 - m7 * k148 - m6 * k148 - k73 * k134)
-            + (k150 * k75 - k89 * k140 + k147 * k77 - k103 * k134 - m9 * k148 - m6 * k151
-                + k149 * k79 - m9 * k146 - m7 * k151 + k105 * k152 - m9 * k151
-                + k150 * k95 - m7 * k146 + k150 * k88 - k84 * k134 - m8 * k151)
-            + (k150 * k98 + k147 * k104 - m5 * k151));
-    rhs[6] = l6
-        * ((-(k100 * k139) - k150 * k96 + k87 * k153 - k99 * k150 - k139 * k90
-            - m6 * k154 - m7 * k154 - k135 * k84 - k89 * k139 - m9 * k154 - m7 * k155
-            - k106 * k150 + k105 * k156 - m9 * k157 - m6 * k155 - k150 * k107)
-            + (-(m8 * k154) + k153 * k104 - m9 * k155 - m6 * k157 + k153 * k77
-                + k79 * k158 - m8 * k157 - k97 * k139 - m7 * k157 + k109 * k158
-                - k135 * k73 - k135 * k101 - k135 * k103 - m8 * k155));
-    rhs[7] = l7
-        * ((-(k130 * k101) - k130 * k84 - k153 * k75 - k141 * k97 - k130 * k73
-            - m7 * k159 - m8 * k160 - m9 * k161 - k99 * k147 - m7 * k161 - m8 * k161
-            - m8 * k159 - m7 * k160 - k147 * k96 - m9 * k160 - k106 * k147)
-            + (-(k141 * k90) + k162 * k109 + k162 * k79 - k100 * k141 - k153 * k88
-                + k105 * k163 - k153 * k98 - m9 * k159));
-    rhs[8] = l8
-        * ((-(m9 * k164) - k98 * k158 - k100 * k144 - k84 * k133 - k87 * k162
-            - k73 * k133 - k99 * k149 - m9 * k165 - m8 * k166 - m8 * k165 - k149 * k96
-            + k105 * k167 - m9 * k166 - k162 * k104 - k97 * k144 - k88 * k158)
-            + (-(m8 * k164)));
-    rhs[9] = -(k32
-        * (k72 * k137 + k74 * k156 + k85 * k143 + k119 * k92 + g * k34 + k82 * k152
-            + k76 * k163 + k78 * k167 + k80 * k126));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k13;
+    t_matrix[0][4] = k17;
+    t_matrix[0][5] = k21;
+    t_matrix[0][6] = k25;
+    t_matrix[0][7] = k29;
+    t_matrix[0][8] = k33;
+    t_matrix[0][9] = k37;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k3;
+    t_matrix[1][2] = k38;
+    t_matrix[1][3] = k39;
+    t_matrix[1][4] = k40;
+    t_matrix[1][5] = k41;
+    t_matrix[1][6] = k42;
+    t_matrix[1][7] = k43;
+    t_matrix[1][8] = k44;
+    t_matrix[1][9] = k45;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k38;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k46;
+    t_matrix[2][4] = k47;
+    t_matrix[2][5] = k48;
+    t_matrix[2][6] = k49;
+    t_matrix[2][7] = k50;
+    t_matrix[2][8] = k51;
+    t_matrix[2][9] = k52;
+    t_matrix[3][0] = k13;
+    t_matrix[3][1] = k39;
+    t_matrix[3][2] = k46;
+    t_matrix[3][3] = l3 * k12;
+    t_matrix[3][4] = k53;
+    t_matrix[3][5] = k54;
+    t_matrix[3][6] = k55;
+    t_matrix[3][7] = k56;
+    t_matrix[3][8] = k57;
+    t_matrix[3][9] = k58;
+    t_matrix[4][0] = k17;
+    t_matrix[4][1] = k40;
+    t_matrix[4][2] = k47;
+    t_matrix[4][3] = k53;
+    t_matrix[4][4] = l4 * k14;
+    t_matrix[4][5] = k59;
+    t_matrix[4][6] = k60;
+    t_matrix[4][7] = k61;
+    t_matrix[4][8] = k62;
+    t_matrix[4][9] = k63;
+    t_matrix[5][0] = k21;
+    t_matrix[5][1] = k41;
+    t_matrix[5][2] = k48;
+    t_matrix[5][3] = k54;
+    t_matrix[5][4] = k59;
+    t_matrix[5][5] = l5 * k18;
+    t_matrix[5][6] = k64;
+    t_matrix[5][7] = k65;
+    t_matrix[5][8] = k66;
+    t_matrix[5][9] = k67;
+    t_matrix[6][0] = k25;
+    t_matrix[6][1] = k42;
+    t_matrix[6][2] = k49;
+    t_matrix[6][3] = k55;
+    t_matrix[6][4] = k60;
+    t_matrix[6][5] = k64;
+    t_matrix[6][6] = l6 * k24;
+    t_matrix[6][7] = k68;
+    t_matrix[6][8] = k69;
+    t_matrix[6][9] = k70;
+    t_matrix[7][0] = k29;
+    t_matrix[7][1] = k43;
+    t_matrix[7][2] = k50;
+    t_matrix[7][3] = k56;
+    t_matrix[7][4] = k61;
+    t_matrix[7][5] = k65;
+    t_matrix[7][6] = k68;
+    t_matrix[7][7] = l7 * k28;
+    t_matrix[7][8] = k72;
+    t_matrix[7][9] = k73;
+    t_matrix[8][0] = k33;
+    t_matrix[8][1] = k44;
+    t_matrix[8][2] = k51;
+    t_matrix[8][3] = k57;
+    t_matrix[8][4] = k62;
+    t_matrix[8][5] = k66;
+    t_matrix[8][6] = k69;
+    t_matrix[8][7] = k72;
+    t_matrix[8][8] = l8 * k30;
+    t_matrix[8][9] = k74;
+    t_matrix[9][0] = k37;
+    t_matrix[9][1] = k45;
+    t_matrix[9][2] = k52;
+    t_matrix[9][3] = k58;
+    t_matrix[9][4] = k63;
+    t_matrix[9][5] = k67;
+    t_matrix[9][6] = k70;
+    t_matrix[9][7] = k73;
+    t_matrix[9][8] = k74;
+    t_matrix[9][9] = l9 * k34;
+    rhs[0] = F + k75 * k2 * k1 + k11 * k77 + k27 * k79 + k36 * k80 + k32 * k82
+        + k16 * k84 + k23 * k86 + k20 * k88 + k6 * k90;
+    rhs[1] = l1 * k82 * k91 + l1 * k92 * k79 + l1 * k93 * k86 + l1 * k94 * k84
+        - g * k3 * k1 + l1 * k88 * k95 + l1 * k90 * k96 + l1 * k80 * k97
+        + l1 * k77 * k98;
+    rhs[2] = -(k75 * k96 * k8) + l2 * k77 * k99 + l2 * k100 * k84 + l2 * k88 * k101
+        - g * k6 * k8 + l2 * k102 * k82 + l2 * k80 * k103 + l2 * k104 * k86
+        + l2 * k105 * k79;
+    rhs[3] = l3 * k106 * k79 - k75 * k98 * k12 + l3 * k80 * k107 + l3 * k108 * k84
+        - g * k11 * k12 + l3 * k82 * k109 + l3 * k110 * k86 + l3 * k88 * k111
+        - k89 * k99 * k12;
+    rhs[4] = l4 * k80 * k112 - k14 * k100 * k89 - g * k14 * k16 + l4 * k82 * k113
+        - k94 * k14 * k75 + l4 * k114 * k86 + l4 * k115 * k88 + l4 * k116 * k79
+        - k14 * k117 * k108;
+    rhs[5] = l5 * k82 * k118 + l5 * k119 * k86 - k18 * k117 * k111 - k18 * k120 * k115
+        + l5 * k121 * k79 - g * k18 * k20 + l5 * k80 * k122 - k18 * k95 * k75
+        - k18 * k89 * k101;
+    rhs[6] = -(k24 * k120 * k114) - k24 * k93 * k75 - k110 * k24 * k117 + l6 * k123 * k79
+        + l6 * k82 * k124 - k24 * k104 * k89 - k125 * k24 * k119 + l6 * k80 * k126
+        - g * k24 * k23;
+    rhs[7] = -(k92 * k75 * k28) - k123 * k127 * k28 - g * k27 * k28 + k80 * k128
+        - k28 * k105 * k89 - k120 * k116 * k28 - k106 * k117 * k28 + l7 * k129 * k82
+        - k125 * k121 * k28;
+    rhs[8] = -(g * k32 * k30) - k102 * k30 * k89 - k30 * k91 * k75 + k80 * k130
+        - k120 * k30 * k113 - k125 * k30 * k118 - k30 * k127 * k124 - k129 * k78 * k71
+        - k117 * k30 * k109;
+    rhs[9] = -(k120 * k112 * k34) - k81 * k34 * k130 - k78 * k34 * k128
+        - k34 * k89 * k103 - k117 * k107 * k34 - k125 * k122 * k34 - k97 * k34 * k75
+        - g * k36 * k34 - k127 * k126 * k34;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -756,7 +671,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 1718;
+pub const U_DOT_OPS: usize = 1265;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

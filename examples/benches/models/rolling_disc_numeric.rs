@@ -2,8 +2,8 @@
 // Model `rolling_disc_numeric`: Uniform thin disc rolling without slip on a plane (yaw q1, lean q2, spin q3)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 88 muls, 3 divs, 2 sincos (137 total)
-//   u_dot_corrected: 46 adds, 88 muls, 3 divs, 2 sincos (139 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 44 adds, 86 muls, 3 divs, 2 sincos (135 total)
+//   u_dot_corrected: 46 adds, 86 muls, 3 divs, 2 sincos (137 total)
 //   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 sincos (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 3 muls, 0 divs, 1 sincos (6 total)
@@ -117,46 +117,49 @@ pub fn linear_system(
     let r = p[1];
     let g = p[2];
     let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = m * r;
-    let k5 = r * k4;
-    let k6 = k2 * k4;
+    let k2 = r * k1;
+    let k3 = r * k0;
+    let (k4, k5) = ::libm::sincos(q2);
+    let k6 = m * r;
     let k7 = r * k6;
-    let k8 = k3 * k4;
-    let k9 = r * u1;
-    let k10 = u3 * k9;
-    let k11 = u1 * k2;
-    let k12 = u2 * k8;
+    let k8 = k4 * k7;
+    let k9 = k4 * k6;
+    let k10 = k0 * k6;
+    let k11 = k6 * k1;
+    let k12 = u1 * u3;
+    let k13 = k5 * k7;
+    let k14 = u1 * k13;
+    let k15 = k4 * k14;
     t_matrix[0][0] = 0.0;
     t_matrix[0][1] = 0.0;
-    t_matrix[0][2] = -(r * k1);
+    t_matrix[0][2] = -k2;
     t_matrix[0][3] = 1.0;
     t_matrix[0][4] = 0.0;
     t_matrix[1][0] = 0.0;
     t_matrix[1][1] = 0.0;
-    t_matrix[1][2] = -(r * k0);
+    t_matrix[1][2] = -k3;
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
-    t_matrix[2][0] = (0.25 + 1.25 * k2 * k2) * k5;
+    t_matrix[2][0] = (0.25 + 1.25 * k4 * k4) * k7;
     t_matrix[2][1] = 0.0;
-    t_matrix[2][2] = 0.5 * k7;
-    t_matrix[2][3] = k6 * k1;
-    t_matrix[2][4] = k6 * k0;
+    t_matrix[2][2] = 0.5 * k8;
+    t_matrix[2][3] = k9 * k1;
+    t_matrix[2][4] = k9 * k0;
     t_matrix[3][0] = 0.0;
-    t_matrix[3][1] = 1.25 * k5;
+    t_matrix[3][1] = 1.25 * k7;
     t_matrix[3][2] = 0.0;
-    t_matrix[3][3] = k0 * k8;
-    t_matrix[3][4] = -(k8 * k1);
-    t_matrix[4][0] = 1.5 * k7;
+    t_matrix[3][3] = k5 * k10;
+    t_matrix[3][4] = -(k5 * k11);
+    t_matrix[4][0] = 1.5 * k8;
     t_matrix[4][1] = 0.0;
-    t_matrix[4][2] = 0.5 * k5;
-    t_matrix[4][3] = k4 * k1;
-    t_matrix[4][4] = k0 * k4;
-    rhs[0] = -(k0 * k10);
-    rhs[1] = k10 * k1;
-    rhs[2] = r * (-(0.5 * u3) - 2.5 * k11) * k12;
-    rhs[3] = k4 * (1.25 * k3 * k9 * k11 + g * k2 + 0.5 * k3 * k10);
-    rhs[4] = -(2.5 * k9 * k12);
+    t_matrix[4][2] = 0.5 * k7;
+    t_matrix[4][3] = k11;
+    t_matrix[4][4] = k10;
+    rhs[0] = -(k3 * k12);
+    rhs[1] = k12 * k2;
+    rhs[2] = -(0.5 * u2 * u3 * k13) - 2.5 * u2 * k15;
+    rhs[3] = g * k9 + 1.25 * u1 * k15 + 0.5 * u3 * k14;
+    rhs[4] = -(2.5 * u2 * k14);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -472,7 +475,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 137;
+pub const U_DOT_OPS: usize = 135;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

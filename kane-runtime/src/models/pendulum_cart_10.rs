@@ -2,7 +2,7 @@
 // Model `pendulum_cart_10`: Planar 10-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 905 adds, 1283 muls, 11 divs, 10 sincos (2209 total)
+//   u_dot (incl. LDL^T solve): 575 adds, 988 muls, 11 divs, 10 sincos (1584 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -217,431 +217,307 @@ pub fn linear_system(
     let l10 = p[20];
     let g = p[21];
     let F = w[0];
-    let k0 = l1 * (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let k7 = -(k4 * k6);
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let k11 = -(k8 * k10);
-    let (k12, k13) = ::libm::sincos(q4);
-    let k14 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let k15 = -(k12 * k14);
-    let (k16, k17) = ::libm::sincos(q5);
-    let k18 = l5 * (m5 + m6 + m7 + m8 + m9 + m10);
-    let k19 = -(k16 * k18);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6 * (m6 + m7 + m8 + m9 + m10);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7 * (m7 + m8 + m9 + m10);
-    let k27 = -(k24 * k26);
-    let k28 = l8 * (m8 + m9 + m10);
-    let (k29, k30) = ::libm::sincos(q8);
-    let k31 = -(k28 * k29);
-    let k32 = l9 * (m9 + m10);
-    let (k33, k34) = ::libm::sincos(q9);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q10);
-    let k38 = m10 * l10;
-    let k39 = -(k36 * k38);
-    let k40 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k41 = l1 * (k8 * k1 + k9 * k2) * k10;
-    let k42 = l1 * (k13 * k2 + k1 * k12) * k14;
-    let k43 = l1 * k18 * (k17 * k2 + k1 * k16);
-    let k44 = l1 * (k20 * k1 + k21 * k2) * k22;
-    let k45 = l1 * (k24 * k1 + k25 * k2) * k26;
-    let k46 = l1 * k28 * (k1 * k29 + k30 * k2);
-    let k47 = l1 * k32 * (k1 * k33 + k34 * k2);
-    let k48 = l1 * (k2 * k37 + k36 * k1) * k38;
-    let k49 = l2 * (k9 * k5 + k4 * k8) * k10;
-    let k50 = l2 * (k4 * k12 + k5 * k13) * k14;
-    let k51 = l2 * (k5 * k17 + k4 * k16) * k18;
-    let k52 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k53 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k54 = l2 * k28 * (k4 * k29 + k5 * k30);
-    let k55 = l2 * (k34 * k5 + k4 * k33) * k32;
-    let k56 = l2 * (k5 * k37 + k4 * k36) * k38;
-    let k57 = l3 * (k9 * k13 + k8 * k12) * k14;
-    let k58 = l3 * (k8 * k16 + k9 * k17) * k18;
-    let k59 = l3 * (k20 * k8 + k9 * k21) * k22;
-    let k60 = l3 * (k24 * k8 + k9 * k25) * k26;
-    let k61 = l3 * k28 * (k8 * k29 + k9 * k30);
-    let k62 = l3 * k32 * (k8 * k33 + k34 * k9);
-    let k63 = l3 * (k8 * k36 + k9 * k37) * k38;
-    let k64 = l4 * (k17 * k13 + k12 * k16) * k18;
-    let k65 = l4 * (k20 * k12 + k21 * k13) * k22;
-    let k66 = l4 * (k25 * k13 + k24 * k12) * k26;
-    let k67 = l4 * (k30 * k13 + k12 * k29) * k28;
-    let k68 = l4 * (k33 * k12 + k34 * k13) * k32;
-    let k69 = l4 * k38 * (k36 * k12 + k13 * k37);
-    let k70 = l5 * (k20 * k16 + k17 * k21) * k22;
-    let k71 = l5 * k26 * (k25 * k17 + k24 * k16);
-    let k72 = l5 * k28 * (k30 * k17 + k16 * k29);
-    let k73 = l5 * k32 * (k33 * k16 + k34 * k17);
-    let k74 = l5 * k38 * (k17 * k37 + k36 * k16);
-    let k75 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k76 = l6 * (k30 * k21 + k20 * k29) * k28;
-    let k77 = l6 * k32 * (k34 * k21 + k20 * k33);
-    let k78 = l6 * k38 * (k21 * k37 + k20 * k36);
-    let k79 = l7 * k28 * (k30 * k25 + k24 * k29);
-    let k80 = l7 * k32 * (k24 * k33 + k34 * k25);
-    let k81 = l7 * (k24 * k36 + k25 * k37) * k38;
-    let k82 = l8 * (k34 * k30 + k33 * k29) * k32;
-    let k83 = l8 * k38 * (k30 * k37 + k36 * k29);
-    let k84 = l9 * (k36 * k33 + k34 * k37) * k38;
-    let k85 = l3 * u3 * u3;
-    let k86 = m9 * k85;
-    let k87 = l6 * u6 * u6;
-    let k88 = m7 * k87;
-    let k89 = u7 * l7 * u7;
-    let k90 = m7 * k89;
-    let k91 = l8 * u8 * u8;
-    let k92 = m8 * k91;
-    let k93 = u2 * l2 * u2;
-    let k94 = k5 * k93;
-    let k95 = l5 * u5 * u5;
-    let k96 = m5 * k95;
-    let k97 = m8 * k85;
-    let k98 = u10 * u10 * k38;
-    let k99 = l4 * u4 * u4;
-    let k100 = m4 * k99;
-    let k101 = m9 * k89;
-    let k102 = m9 * k87;
-    let k103 = m6 * k99;
-    let k104 = m7 * k99;
-    let k105 = m10 * k91;
-    let k106 = m5 * k85;
+    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let k13 = -(k10 * k12);
+    let (k14, k15) = ::libm::sincos(q4);
+    let k16 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let k17 = -(k14 * k16);
+    let (k18, k19) = ::libm::sincos(q5);
+    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10);
+    let k21 = -(k18 * k20);
+    let (k22, k23) = ::libm::sincos(q6);
+    let k24 = l6 * (m6 + m7 + m8 + m9 + m10);
+    let k25 = -(k22 * k24);
+    let (k26, k27) = ::libm::sincos(q7);
+    let k28 = l7 * (m7 + m8 + m9 + m10);
+    let k29 = -(k26 * k28);
+    let k30 = l8 * (m8 + m9 + m10);
+    let (k31, k32) = ::libm::sincos(q8);
+    let k33 = -(k30 * k31);
+    let k34 = l9 * (m9 + m10);
+    let (k35, k36) = ::libm::sincos(q9);
+    let k37 = -(k34 * k35);
+    let (k38, k39) = ::libm::sincos(q10);
+    let k40 = m10 * l10;
+    let k41 = -(k38 * k40);
+    let k42 = l1 * (k6 * k3 + k5 * k2) * k8;
+    let k43 = l1 * (k10 * k2 + k11 * k3) * k12;
+    let k44 = l1 * (k15 * k3 + k2 * k14) * k16;
+    let k45 = l1 * k20 * (k19 * k3 + k2 * k18);
+    let k46 = l1 * (k22 * k2 + k23 * k3) * k24;
+    let k47 = l1 * (k26 * k2 + k27 * k3) * k28;
+    let k48 = l1 * k30 * (k2 * k31 + k32 * k3);
+    let k49 = l1 * k34 * (k2 * k35 + k36 * k3);
+    let k50 = l1 * (k3 * k39 + k38 * k2) * k40;
+    let k51 = l2 * (k11 * k6 + k5 * k10) * k12;
+    let k52 = l2 * (k5 * k14 + k6 * k15) * k16;
+    let k53 = l2 * (k6 * k19 + k5 * k18) * k20;
+    let k54 = l2 * (k6 * k23 + k22 * k5) * k24;
+    let k55 = l2 * (k6 * k27 + k26 * k5) * k28;
+    let k56 = l2 * k30 * (k5 * k31 + k6 * k32);
+    let k57 = l2 * (k36 * k6 + k5 * k35) * k34;
+    let k58 = l2 * (k6 * k39 + k5 * k38) * k40;
+    let k59 = l3 * (k11 * k15 + k10 * k14) * k16;
+    let k60 = l3 * (k10 * k18 + k11 * k19) * k20;
+    let k61 = l3 * (k22 * k10 + k11 * k23) * k24;
+    let k62 = l3 * (k26 * k10 + k11 * k27) * k28;
+    let k63 = l3 * k30 * (k10 * k31 + k11 * k32);
+    let k64 = l3 * k34 * (k10 * k35 + k36 * k11);
+    let k65 = l3 * (k10 * k38 + k11 * k39) * k40;
+    let k66 = l4 * (k19 * k15 + k14 * k18) * k20;
+    let k67 = l4 * (k22 * k14 + k23 * k15) * k24;
+    let k68 = l4 * (k27 * k15 + k26 * k14) * k28;
+    let k69 = l4 * (k32 * k15 + k14 * k31) * k30;
+    let k70 = l4 * (k35 * k14 + k36 * k15) * k34;
+    let k71 = l4 * k40 * (k38 * k14 + k15 * k39);
+    let k72 = l5 * (k22 * k18 + k19 * k23) * k24;
+    let k73 = l5 * k28 * (k27 * k19 + k26 * k18);
+    let k74 = l5 * k30 * (k32 * k19 + k18 * k31);
+    let k75 = l5 * k34 * (k35 * k18 + k36 * k19);
+    let k76 = l5 * k40 * (k19 * k39 + k38 * k18);
+    let k77 = l6 * (k22 * k26 + k27 * k23) * k28;
+    let k78 = l6 * (k32 * k23 + k22 * k31) * k30;
+    let k79 = l6 * k34 * (k36 * k23 + k22 * k35);
+    let k80 = l6 * k40 * (k23 * k39 + k22 * k38);
+    let k81 = l7 * k30 * (k32 * k27 + k26 * k31);
+    let k82 = l7 * k34 * (k26 * k35 + k36 * k27);
+    let k83 = l7 * (k26 * k38 + k27 * k39) * k40;
+    let k84 = l8 * k34;
+    let k85 = (k36 * k32 + k35 * k31) * k84;
+    let k86 = l8 * k40;
+    let k87 = (k32 * k39 + k38 * k31) * k86;
+    let k88 = l9 * k40;
+    let k89 = (k38 * k35 + k36 * k39) * k88;
+    let k90 = u10 * u10 * k40;
+    let k91 = u6 * u6;
+    let k92 = k91 * k24;
+    let k93 = u4 * u4;
+    let k94 = k16 * k93;
+    let k95 = u5 * u5;
+    let k96 = k20 * k95;
+    let k97 = u8 * u8;
+    let k98 = k30 * k97;
+    let k99 = u3 * u3;
+    let k100 = k99 * k12;
+    let k101 = u9 * u9;
+    let k102 = k101 * k34;
+    let k103 = u7 * u7;
+    let k104 = k103 * k28;
+    let k105 = u2 * l2 * u2;
+    let k106 = k7 * k105;
     let k107 = l1 * u1 * u1;
-    let k108 = k107 * k2;
-    let k109 = m10 * k87;
-    let k110 = m3 * k85;
-    let k111 = m10 * k89;
-    let k112 = m6 * k87;
-    let k113 = m8 * k95;
-    let k114 = m10 * k85;
-    let k115 = m9 * k99;
-    let k116 = m8 * k87;
-    let k117 = m10 * k95;
-    let k118 = m9 * k95;
-    let k119 = l9 * u9 * u9;
-    let k120 = m9 * k119;
-    let k121 = m8 * k99;
-    let k122 = m7 * k85;
-    let k123 = m4 * k85;
-    let k124 = m6 * k85;
-    let k125 = m10 * k99;
-    let k126 = m8 * k89;
-    let k127 = m10 * k119;
-    let k128 = m7 * k95;
-    let k129 = m6 * k95;
-    let k130 = m5 * k99;
-    let k131 = m9 * k91;
-    let k132 = -(k9 * k1) + k8 * k2;
-    let k133 = -(k21 * k1) + k20 * k2;
-    let k134 = g * k2;
-    let k135 = -(k25 * k1) + k24 * k2;
-    let k136 = k4 * k2 - k5 * k1;
-    let k137 = k136 * k93;
-    let k138 = -(k30 * k1) + k29 * k2;
-    let k139 = k33 * k2 - k34 * k1;
-    let k140 = -(k17 * k1) + k16 * k2;
-    let k141 = k12 * k2 - k13 * k1;
-    let k142 = k36 * k2 - k1 * k37;
-    let k143 = k107 * k136;
-    let k144 = g * k5;
-    let k145 = -(k4 * k21) + k5 * k20;
-    let k146 = k5 * k12 - k4 * k13;
-    let k147 = -(k9 * k4) + k5 * k8;
-    let k148 = k5 * k24 - k25 * k4;
-    let k149 = -(k4 * k17) + k5 * k16;
-    let k150 = k5 * k33 - k34 * k4;
-    let k151 = -(k30 * k4) + k5 * k29;
-    let k152 = -(k4 * k37) + k5 * k36;
-    let k153 = k9 * k12 - k8 * k13;
-    let k154 = k93 * k147;
-    let k155 = k9 * k24 - k25 * k8;
-    let k156 = k107 * k132;
-    let k157 = k9 * k29 - k30 * k8;
-    let k158 = k9 * k20 - k8 * k21;
-    let k159 = k9 * k16 - k17 * k8;
-    let k160 = k9 * k33 - k34 * k8;
-    let k161 = -(k8 * k37) + k9 * k36;
-    let k162 = g * k9;
-    let k163 = g * k13;
-    let k164 = k13 * k29 - k30 * k12;
-    let k165 = k20 * k13 - k21 * k12;
-    let k166 = -(k17 * k12) + k13 * k16;
-    let k167 = -(k12 * k37) + k13 * k36;
-    let k168 = k146 * k93;
-    let k169 = k13 * k33 - k34 * k12;
-    let k170 = -(k25 * k12) + k24 * k13;
-    let k171 = k141 * k107;
-    let k172 = g * k17;
-    let k173 = -(k25 * k16) + k24 * k17;
-    let k174 = k140 * k107;
-    let k175 = k93 * k149;
-    let k176 = -(k30 * k16) + k17 * k29;
-    let k177 = k17 * k33 - k34 * k16;
-    let k178 = -(k21 * k16) + k20 * k17;
-    let k179 = k17 * k36 - k16 * k37;
-    let k180 = k133 * k107;
-    let k181 = -(k34 * k20) + k21 * k33;
-    let k182 = -(k20 * k25) + k24 * k21;
-    let k183 = k145 * k93;
-    let k184 = g * k21;
-    let k185 = k21 * k29 - k30 * k20;
-    let k186 = -(k20 * k37) + k21 * k36;
-    let k187 = k148 * k93;
-    let k188 = k135 * k107;
-    let k189 = -(k34 * k24) + k25 * k33;
-    let k190 = g * k25;
-    let k191 = k25 * k29 - k30 * k24;
-    let k192 = -(k24 * k37) + k25 * k36;
-    let k193 = g * k30;
-    let k194 = k30 * k36 - k29 * k37;
-    let k195 = k138 * k107;
-    let k196 = k151 * k93;
-    let k197 = -(k34 * k29) + k30 * k33;
-    let k198 = g * k34;
-    let k199 = k93 * k150;
-    let k200 = k139 * k107;
-    let k201 = -(k33 * k37) + k34 * k36;
+    let k108 = -(k11 * k2) + k10 * k3;
+    let k109 = -(k19 * k2) + k18 * k3;
+    let k110 = -(k27 * k2) + k26 * k3;
+    let k111 = k35 * k3 - k36 * k2;
+    let k112 = k38 * k3 - k2 * k39;
+    let k113 = k14 * k3 - k15 * k2;
+    let k114 = k5 * k3 - k6 * k2;
+    let k115 = -(k32 * k2) + k31 * k3;
+    let k116 = -(k23 * k2) + k22 * k3;
+    let k117 = -(k11 * k5) + k6 * k10;
+    let k118 = k6 * k14 - k5 * k15;
+    let k119 = -(k32 * k5) + k6 * k31;
+    let k120 = -(k5 * k23) + k6 * k22;
+    let k121 = -(k5 * k19) + k6 * k18;
+    let k122 = k6 * k26 - k27 * k5;
+    let k123 = k6 * k35 - k36 * k5;
+    let k124 = -(k5 * k39) + k6 * k38;
+    let k125 = k11 * k18 - k19 * k10;
+    let k126 = k11 * k31 - k32 * k10;
+    let k127 = -(k10 * k39) + k11 * k38;
+    let k128 = k11 * k22 - k10 * k23;
+    let k129 = k11 * k26 - k27 * k10;
+    let k130 = k11 * k14 - k10 * k15;
+    let k131 = k11 * k35 - k36 * k10;
+    let k132 = -(k19 * k14) + k15 * k18;
+    let k133 = k15 * k31 - k32 * k14;
+    let k134 = k15 * k35 - k36 * k14;
+    let k135 = -(k27 * k14) + k26 * k15;
+    let k136 = k22 * k15 - k23 * k14;
+    let k137 = -(k14 * k39) + k15 * k38;
+    let k138 = l3 * k99;
+    let k139 = -(k32 * k18) + k19 * k31;
+    let k140 = k19 * k35 - k36 * k18;
+    let k141 = -(k27 * k18) + k26 * k19;
+    let k142 = -(k23 * k18) + k22 * k19;
+    let k143 = k19 * k38 - k18 * k39;
+    let k144 = l4 * k93;
+    let k145 = -(k22 * k27) + k26 * k23;
+    let k146 = k23 * k31 - k32 * k22;
+    let k147 = -(k36 * k22) + k23 * k35;
+    let k148 = l5 * k95;
+    let k149 = -(k22 * k39) + k23 * k38;
+    let k150 = l6 * k91;
+    let k151 = -(k26 * k39) + k27 * k38;
+    let k152 = -(k36 * k26) + k27 * k35;
+    let k153 = k27 * k31 - k32 * k26;
+    let k154 = -(k36 * k31) + k32 * k35;
+    let k155 = l7 * k103;
+    let k156 = k32 * k38 - k31 * k39;
+    let k157 = -(k35 * k39) + k36 * k38;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k40;
-    t_matrix[1][3] = k41;
-    t_matrix[1][4] = k42;
-    t_matrix[1][5] = k43;
-    t_matrix[1][6] = k44;
-    t_matrix[1][7] = k45;
-    t_matrix[1][8] = k46;
-    t_matrix[1][9] = k47;
-    t_matrix[1][10] = k48;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k40;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k49;
-    t_matrix[2][4] = k50;
-    t_matrix[2][5] = k51;
-    t_matrix[2][6] = k52;
-    t_matrix[2][7] = k53;
-    t_matrix[2][8] = k54;
-    t_matrix[2][9] = k55;
-    t_matrix[2][10] = k56;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k41;
-    t_matrix[3][2] = k49;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k57;
-    t_matrix[3][5] = k58;
-    t_matrix[3][6] = k59;
-    t_matrix[3][7] = k60;
-    t_matrix[3][8] = k61;
-    t_matrix[3][9] = k62;
-    t_matrix[3][10] = k63;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k42;
-    t_matrix[4][2] = k50;
-    t_matrix[4][3] = k57;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k64;
-    t_matrix[4][6] = k65;
-    t_matrix[4][7] = k66;
-    t_matrix[4][8] = k67;
-    t_matrix[4][9] = k68;
-    t_matrix[4][10] = k69;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k43;
-    t_matrix[5][2] = k51;
-    t_matrix[5][3] = k58;
-    t_matrix[5][4] = k64;
-    t_matrix[5][5] = l5 * k18;
-    t_matrix[5][6] = k70;
-    t_matrix[5][7] = k71;
-    t_matrix[5][8] = k72;
-    t_matrix[5][9] = k73;
-    t_matrix[5][10] = k74;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k44;
-    t_matrix[6][2] = k52;
-    t_matrix[6][3] = k59;
-    t_matrix[6][4] = k65;
-    t_matrix[6][5] = k70;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k75;
-    t_matrix[6][8] = k76;
-    t_matrix[6][9] = k77;
-    t_matrix[6][10] = k78;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k45;
-    t_matrix[7][2] = k53;
-    t_matrix[7][3] = k60;
-    t_matrix[7][4] = k66;
-    t_matrix[7][5] = k71;
-    t_matrix[7][6] = k75;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k79;
-    t_matrix[7][9] = k80;
-    t_matrix[7][10] = k81;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k46;
-    t_matrix[8][2] = k54;
-    t_matrix[8][3] = k61;
-    t_matrix[8][4] = k67;
-    t_matrix[8][5] = k72;
-    t_matrix[8][6] = k76;
-    t_matrix[8][7] = k79;
-    t_matrix[8][8] = l8 * k28;
-    t_matrix[8][9] = k82;
-    t_matrix[8][10] = k83;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k47;
-    t_matrix[9][2] = k55;
-    t_matrix[9][3] = k62;
-    t_matrix[9][4] = k68;
-    t_matrix[9][5] = k73;
-    t_matrix[9][6] = k77;
-    t_matrix[9][7] = k80;
-    t_matrix[9][8] = k82;
-    t_matrix[9][9] = l9 * k32;
-    t_matrix[9][10] = k84;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k48;
-    t_matrix[10][2] = k56;
-    t_matrix[10][3] = k63;
-    t_matrix[10][4] = k69;
-    t_matrix[10][5] = k74;
-    t_matrix[10][6] = k78;
-    t_matrix[10][7] = k81;
-    t_matrix[10][8] = k83;
-    t_matrix[10][9] = k84;
-    t_matrix[10][10] = l10 * k38;
-    rhs[0] = (F + k9 * k86 + k21 * k88 + k25 * k90 + k30 * k92 + m4 * k94 + k17 * k96
-        + k9 * k97 + k37 * k98 + k13 * k100 + k101 * k25 + k21 * k102 + k103 * k13
-        + k13 * k104 + k30 * k105 + k106 * k9)
-        + (m8 * k108 + k21 * k109 + m4 * k108 + m6 * k108 + k9 * k110 + m3 * k108
-            + m9 * k108 + k25 * k111 + m1 * k108 + k21 * k112 + k17 * k113 + k9 * k114
-            + k13 * k115 + k21 * k116 + k17 * k117 + m3 * k94)
-        + (k118 * k17 + m10 * k108 + m7 * k108 + m5 * k108 + k34 * k120 + m5 * k94
-            + k121 * k13 + k9 * k122 + m6 * k94 + k9 * k123 + m2 * k94 + m8 * k94
-            + k9 * k124 + k125 * k13 + k25 * k126 + k34 * k127)
-        + (k128 * k17 + k17 * k129 + m2 * k108 + m9 * k94 + k130 * k13 + m7 * k94
-            + k30 * k131 + m10 * k94);
-    rhs[1] = l1
-        * ((k114 * k132 + k133 * k102 - m5 * k134 + k135 * k126 + k123 * k132
-            + k135 * k111 - m10 * k134 + m9 * k137 - m3 * k134 + k138 * k131
-            + k139 * k120 - m7 * k134 + k128 * k140 + k141 * k121 + k97 * k132
-            + m3 * k137)
-            + (-(m1 * k134) + k141 * k115 + k122 * k132 + k139 * k127 + k138 * k92
-                + k141 * k100 + m4 * k137 + k96 * k140 + k124 * k132 + m7 * k137
-                + k141 * k103 + k141 * k125 + k86 * k132 + m5 * k137 + m10 * k137
-                + k133 * k88)
-            + (k118 * k140 + k141 * k130 + k135 * k90 + m6 * k137 + k140 * k113
-                + k142 * k98 + k141 * k104 - m4 * k134 + k133 * k109 - m8 * k134
-                + m2 * k137 + k138 * k105 - m6 * k134 - m2 * k134 + k133 * k116
-                + k101 * k135)
-            + (k106 * k132 + m8 * k137 + k140 * k129 + k133 * k112 + k117 * k140
-                - m9 * k134 + k110 * k132));
-    rhs[2] = l2
-        * ((-(m7 * k143) - m3 * k144 - m4 * k143 + k145 * k109 - m8 * k143 + k103 * k146
-            + k146 * k100 - m9 * k143 + k97 * k147 - m2 * k143 - m10 * k144 - m3 * k143
-            - m10 * k143 + k145 * k88 + k114 * k147 + k101 * k148)
-            + (k145 * k112 + k145 * k102 + k145 * k116 - m2 * k144 - m7 * k144
-                + k123 * k147 + k117 * k149 + k96 * k149 + k122 * k147 + k130 * k146
-                + k128 * k149 + k121 * k146 + k126 * k148 - m4 * k144 + k115 * k146
-                + k125 * k146)
-            + (k120 * k150 - m5 * k144 - m6 * k143 + k106 * k147 + k90 * k148
-                + k151 * k131 + k152 * k98 + k118 * k149 + k124 * k147 + k151 * k105
-                - m5 * k143 + k111 * k148 - m8 * k144 + k146 * k104 + k113 * k149
-                + k110 * k147)
-            + (-(m6 * k144) + k127 * k150 + k151 * k92 + k86 * k147 - m9 * k144
-                + k129 * k149));
-    rhs[3] = l3
-        * ((k121 * k153 - m10 * k154 + k155 * k126 - m7 * k154 + k103 * k153 - m4 * k156
-            + k157 * k131 - m8 * k156 + k125 * k153 - m10 * k156 + k158 * k109
-            + k118 * k159 + k158 * k88 + k117 * k159 + k120 * k160 - m5 * k154)
-            + (-(m7 * k156) + k153 * k115 - m6 * k154 + k158 * k102 + k161 * k98
-                - m6 * k162 + k96 * k159 + k159 * k113 - m4 * k154 - m4 * k162
-                + k158 * k116 - m8 * k162 - m9 * k154 - m5 * k162 + k153 * k100
-                + k101 * k155)
-            + (-(m7 * k162) - m10 * k162 + k157 * k92 + k155 * k90 + k128 * k159
-                + k157 * k105 - m9 * k156 - m3 * k162 - m3 * k154 - m3 * k156
-                + k160 * k127 + k130 * k153 + k155 * k111 + k159 * k129 - m9 * k162
-                + k153 * k104) + (k158 * k112 - m6 * k156 - m8 * k154 - m5 * k156));
-    rhs[4] = l4
-        * ((-(k106 * k153) - m8 * k163 + k164 * k105 + k165 * k88 + k128 * k166
-            - k124 * k153 + k166 * k113 + k167 * k98 - m10 * k168 + k165 * k112
-            - m9 * k163 - k153 * k114 + k169 * k127 + k165 * k109 + k120 * k169
-            + k101 * k170)
-            + (k165 * k102 - m8 * k168 - k123 * k153 + k165 * k116 - m6 * k168
-                - m5 * k163 - m4 * k168 - m5 * k168 - k153 * k86 + k164 * k131
-                - m8 * k171 - m6 * k171 - m10 * k171 + k118 * k166 + k166 * k96
-                - m9 * k168)
-            + (k170 * k90 - m6 * k163 + k170 * k111 - m5 * k171 - m7 * k168 - m7 * k163
-                + k92 * k164 - m4 * k171 - m7 * k171 + k166 * k117 - k97 * k153
-                + k170 * k126 - m4 * k163 - k153 * k122 - m10 * k163 - m9 * k171)
-            + (k166 * k129));
-    rhs[5] = l5
-        * ((-(m5 * k172) - k166 * k115 - k166 * k125 - k159 * k122 + k101 * k173
-            - m6 * k172 - k166 * k130 - m8 * k174 - k166 * k104 - m10 * k175
-            + k176 * k131 - k159 * k114 - m5 * k174 - k121 * k166 + k176 * k105
-            + k177 * k120)
-            + (-(m8 * k172) - k106 * k159 - m7 * k174 - m6 * k174 - k86 * k159
-                + k178 * k88 + k179 * k98 - k103 * k166 + k173 * k90 - k124 * k159
-                + k173 * k111 - m9 * k174 + k177 * k127 - m6 * k175 + k176 * k92
-                - m9 * k172)
-            + (k178 * k109 - m10 * k174 - m7 * k175 - m9 * k175 + k178 * k112 - m7 * k172
-                + k178 * k102 - k97 * k159 - m8 * k175 + k178 * k116 + k173 * k126
-                - m5 * k175 - m10 * k172));
-    rhs[6] = l6
-        * ((-(m10 * k180) - k121 * k165 + k120 * k181 - k178 * k113 + k101 * k182
-            - k118 * k178 - k165 * k104 - m6 * k183 - m7 * k183 - k158 * k97
-            - k103 * k165 - k125 * k165 - m9 * k183 + k182 * k111 - m7 * k180
-            - k128 * k178)
-            + (-(m9 * k184) - m6 * k180 - k178 * k129 + k181 * k127 - m10 * k184
-                - m8 * k183 + k182 * k126 - m9 * k180 - m6 * k184 + k105 * k185
-                + k182 * k90 - m10 * k183 - k117 * k178 + k92 * k185 - m8 * k184
-                - k115 * k165)
-            + (-(m7 * k184) + k131 * k185 - k158 * k86 - k158 * k114 - k158 * k122
-                - k158 * k124 + k186 * k98 - m8 * k180));
-    rhs[7] = l7
-        * ((-(k155 * k122) - k155 * k97 - k182 * k88 - k170 * k115 - k155 * k86
-            - m7 * k187 - m8 * k188 + k189 * k127 - k125 * k170 - m9 * k190 + k191 * k105
-            - k117 * k173 - k118 * k173 - m10 * k190 - m7 * k190 - m8 * k190)
-            + (-(m8 * k187) - k182 * k109 - m7 * k188 - k173 * k113 + k120 * k189
-                - m9 * k188 - k128 * k173 + k192 * k98 - k170 * k104 + k191 * k131
-                + k191 * k92 - k121 * k170 - m10 * k187 - k155 * k114 - k182 * k102
-                - k182 * k116) + (-(m9 * k187) - m10 * k188));
-    rhs[8] = l8
-        * ((-(k109 * k185) - m9 * k193 - k116 * k185 - k121 * k164 - k97 * k157
-            + k194 * k98 - m10 * k195 - k101 * k191 - m10 * k196 - k176 * k117
-            - k86 * k157 - k118 * k176 - m9 * k196 - k125 * k164 - m8 * k195
-            + k120 * k197)
-            + (-(m8 * k196) - k176 * k113 - m10 * k193 + k127 * k197 - m9 * k195
-                - k191 * k126 - k115 * k164 - k114 * k157 - k191 * k111 - k102 * k185
-                - m8 * k193));
-    rhs[9] = l9
-        * ((-(k181 * k109) - k177 * k117 - m10 * k198 - m10 * k199 - m10 * k200
-            - m9 * k199 - k160 * k86 - k101 * k189 - k197 * k105 - k181 * k102
-            - m9 * k200 - k197 * k131 - k118 * k177 - k189 * k111 - k169 * k115
-            - m9 * k198) + (k201 * k98 - k125 * k169 - k160 * k114));
-    rhs[10] = -(k38
-        * (k142 * k107 + k186 * k87 + k152 * k93 + k89 * k192 + k91 * k194 + k95 * k179
-            + k161 * k85 + k99 * k167 + g * k37 + k201 * k119));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k13;
+    t_matrix[0][4] = k17;
+    t_matrix[0][5] = k21;
+    t_matrix[0][6] = k25;
+    t_matrix[0][7] = k29;
+    t_matrix[0][8] = k33;
+    t_matrix[0][9] = k37;
+    t_matrix[0][10] = k41;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k42;
+    t_matrix[1][3] = k43;
+    t_matrix[1][4] = k44;
+    t_matrix[1][5] = k45;
+    t_matrix[1][6] = k46;
+    t_matrix[1][7] = k47;
+    t_matrix[1][8] = k48;
+    t_matrix[1][9] = k49;
+    t_matrix[1][10] = k50;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k42;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k51;
+    t_matrix[2][4] = k52;
+    t_matrix[2][5] = k53;
+    t_matrix[2][6] = k54;
+    t_matrix[2][7] = k55;
+    t_matrix[2][8] = k56;
+    t_matrix[2][9] = k57;
+    t_matrix[2][10] = k58;
+    t_matrix[3][0] = k13;
+    t_matrix[3][1] = k43;
+    t_matrix[3][2] = k51;
+    t_matrix[3][3] = l3 * k12;
+    t_matrix[3][4] = k59;
+    t_matrix[3][5] = k60;
+    t_matrix[3][6] = k61;
+    t_matrix[3][7] = k62;
+    t_matrix[3][8] = k63;
+    t_matrix[3][9] = k64;
+    t_matrix[3][10] = k65;
+    t_matrix[4][0] = k17;
+    t_matrix[4][1] = k44;
+    t_matrix[4][2] = k52;
+    t_matrix[4][3] = k59;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k66;
+    t_matrix[4][6] = k67;
+    t_matrix[4][7] = k68;
+    t_matrix[4][8] = k69;
+    t_matrix[4][9] = k70;
+    t_matrix[4][10] = k71;
+    t_matrix[5][0] = k21;
+    t_matrix[5][1] = k45;
+    t_matrix[5][2] = k53;
+    t_matrix[5][3] = k60;
+    t_matrix[5][4] = k66;
+    t_matrix[5][5] = l5 * k20;
+    t_matrix[5][6] = k72;
+    t_matrix[5][7] = k73;
+    t_matrix[5][8] = k74;
+    t_matrix[5][9] = k75;
+    t_matrix[5][10] = k76;
+    t_matrix[6][0] = k25;
+    t_matrix[6][1] = k46;
+    t_matrix[6][2] = k54;
+    t_matrix[6][3] = k61;
+    t_matrix[6][4] = k67;
+    t_matrix[6][5] = k72;
+    t_matrix[6][6] = l6 * k24;
+    t_matrix[6][7] = k77;
+    t_matrix[6][8] = k78;
+    t_matrix[6][9] = k79;
+    t_matrix[6][10] = k80;
+    t_matrix[7][0] = k29;
+    t_matrix[7][1] = k47;
+    t_matrix[7][2] = k55;
+    t_matrix[7][3] = k62;
+    t_matrix[7][4] = k68;
+    t_matrix[7][5] = k73;
+    t_matrix[7][6] = k77;
+    t_matrix[7][7] = l7 * k28;
+    t_matrix[7][8] = k81;
+    t_matrix[7][9] = k82;
+    t_matrix[7][10] = k83;
+    t_matrix[8][0] = k33;
+    t_matrix[8][1] = k48;
+    t_matrix[8][2] = k56;
+    t_matrix[8][3] = k63;
+    t_matrix[8][4] = k69;
+    t_matrix[8][5] = k74;
+    t_matrix[8][6] = k78;
+    t_matrix[8][7] = k81;
+    t_matrix[8][8] = l8 * k30;
+    t_matrix[8][9] = k85;
+    t_matrix[8][10] = k87;
+    t_matrix[9][0] = k37;
+    t_matrix[9][1] = k49;
+    t_matrix[9][2] = k57;
+    t_matrix[9][3] = k64;
+    t_matrix[9][4] = k70;
+    t_matrix[9][5] = k75;
+    t_matrix[9][6] = k79;
+    t_matrix[9][7] = k82;
+    t_matrix[9][8] = k85;
+    t_matrix[9][9] = l9 * k34;
+    t_matrix[9][10] = k89;
+    t_matrix[10][0] = k41;
+    t_matrix[10][1] = k50;
+    t_matrix[10][2] = k58;
+    t_matrix[10][3] = k65;
+    t_matrix[10][4] = k71;
+    t_matrix[10][5] = k76;
+    t_matrix[10][6] = k80;
+    t_matrix[10][7] = k83;
+    t_matrix[10][8] = k87;
+    t_matrix[10][9] = k89;
+    t_matrix[10][10] = l10 * k40;
+    rhs[0] = F + k39 * k90 + k92 * k23 + k94 * k15 + k19 * k96 + k32 * k98 + k11 * k100
+        + k36 * k102 + k104 * k27 + k6 * k106 + k0 * k107 * k3;
+    rhs[1] = l1 * k108 * k100 + l1 * k96 * k109 + l1 * k104 * k110 + l1 * k111 * k102
+        - g * k1 * k3 + l1 * k112 * k90 + l1 * k113 * k94 + l1 * k106 * k114
+        + l1 * k98 * k115 + l1 * k116 * k92;
+    rhs[2] = l2 * k117 * k100 - g * k6 * k8 + l2 * k94 * k118 + l2 * k119 * k98
+        + l2 * k120 * k92 + l2 * k96 * k121 - k107 * k114 * k8 + l2 * k104 * k122
+        + l2 * k102 * k123 + l2 * k124 * k90;
+    rhs[3] = l3 * k125 * k96 + l3 * k98 * k126 + l3 * k127 * k90 + l3 * k128 * k92
+        + l3 * k104 * k129 - k12 * k107 * k108 - k12 * k105 * k117 - g * k11 * k12
+        + l3 * k94 * k130 + l3 * k131 * k102;
+    rhs[4] = -(g * k15 * k16) + l4 * k132 * k96 + l4 * k98 * k133 - k118 * k16 * k105
+        + l4 * k134 * k102 + l4 * k104 * k135 + l4 * k92 * k136 + l4 * k137 * k90
+        - k113 * k107 * k16 - k138 * k130 * k16;
+    rhs[5] = -(k20 * k105 * k121) - k109 * k107 * k20 + l5 * k98 * k139
+        + l5 * k140 * k102 + l5 * k104 * k141 + l5 * k92 * k142 - g * k19 * k20
+        + l5 * k143 * k90 - k138 * k125 * k20 - k144 * k132 * k20;
+    rhs[6] = -(k120 * k105 * k24) - g * k23 * k24 + l6 * k104 * k145 + l6 * k98 * k146
+        + l6 * k147 * k102 - k148 * k142 * k24 - k128 * k138 * k24 - k144 * k136 * k24
+        + l6 * k149 * k90 - k116 * k107 * k24;
+    rhs[7] = -(k145 * k150 * k28) - k144 * k135 * k28 - k110 * k107 * k28
+        - k122 * k105 * k28 - k148 * k141 * k28 + l7 * k151 * k90 - g * k27 * k28
+        + l7 * k152 * k102 - k129 * k138 * k28 + l7 * k153 * k98;
+    rhs[8] = l8 * k102 * k154 - k148 * k30 * k139 - k153 * k30 * k155 + l8 * k156 * k90
+        - k30 * k150 * k146 - g * k32 * k30 - k30 * k115 * k107 - k138 * k30 * k126
+        - k119 * k30 * k105 - k144 * k30 * k133;
+    rhs[9] = -(k111 * k34 * k107) - g * k36 * k34 - k148 * k140 * k34 - k34 * k105 * k123
+        - k144 * k134 * k34 + l9 * k157 * k90 - k150 * k147 * k34 - k155 * k152 * k34
+        - k97 * k84 * k154 - k138 * k131 * k34;
+    rhs[10] = -(k127 * k138 * k40) - k144 * k40 * k137 - k124 * k40 * k105
+        - k112 * k40 * k107 - k148 * k143 * k40 - k88 * k101 * k157 - k155 * k151 * k40
+        - g * k40 * k39 - k156 * k97 * k86 - k149 * k150 * k40;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1209,7 +1085,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 2209;
+pub const U_DOT_OPS: usize = 1584;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

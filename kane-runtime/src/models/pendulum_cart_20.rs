@@ -2,7 +2,7 @@
 // Model `pendulum_cart_20`: Planar 20-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 5610 adds, 6968 muls, 21 divs, 20 sincos (12619 total)
+//   u_dot (incl. LDL^T solve): 2950 adds, 4478 muls, 21 divs, 20 sincos (7469 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -327,1924 +327,1083 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let k0 = l1
-        * ((m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
-            + m15 + m16) + (m17 + m18 + m19 + m20));
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2
-        * ((m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
-            + m16 + m17) + (m18 + m19 + m20));
-    let k7 = -(k4 * k6);
-    let k8 = l3
-        * ((m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-            + m17 + m18) + (m19 + m20));
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4
-        * ((m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-            + m18 + m19) + (m20));
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = l5
-        * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
-            + m19 + m20);
-    let (k17, k18) = ::libm::sincos(q5);
+    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+        + m15 + m16) + (m17 + m18 + m19 + m20);
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17) + (m18 + m19 + m20);
+    let k8 = l2 * k7;
+    let k9 = -(k5 * k8);
+    let k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18) + (m19 + m20);
+    let k11 = l3 * k10;
+    let (k12, k13) = ::libm::sincos(q3);
+    let k14 = -(k11 * k12);
+    let k15 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18 + m19) + (m20);
+    let k16 = l4 * k15;
+    let (k17, k18) = ::libm::sincos(q4);
     let k19 = -(k16 * k17);
-    let (k20, k21) = ::libm::sincos(q6);
-    let k22 = l6
-        * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
-            + m20);
-    let k23 = -(k20 * k22);
-    let (k24, k25) = ::libm::sincos(q7);
-    let k26 = l7
+    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+        + m18 + m19 + m20;
+    let k21 = l5 * k20;
+    let (k22, k23) = ::libm::sincos(q5);
+    let k24 = -(k21 * k22);
+    let (k25, k26) = ::libm::sincos(q6);
+    let k27 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+        + m19 + m20;
+    let k28 = l6 * k27;
+    let k29 = -(k25 * k28);
+    let (k30, k31) = ::libm::sincos(q7);
+    let k32 = l7
         * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
             + m20);
-    let k27 = -(k24 * k26);
-    let (k28, k29) = ::libm::sincos(q8);
-    let k30 = l8
+    let k33 = -(k30 * k32);
+    let (k34, k35) = ::libm::sincos(q8);
+    let k36 = l8
         * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k31 = -(k28 * k30);
-    let (k32, k33) = ::libm::sincos(q9);
-    let k34 = l9
+    let k37 = -(k34 * k36);
+    let (k38, k39) = ::libm::sincos(q9);
+    let k40 = l9
         * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k35 = -(k32 * k34);
-    let k36 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k37, k38) = ::libm::sincos(q10);
-    let k39 = -(k36 * k37);
-    let (k40, k41) = ::libm::sincos(q11);
-    let k42 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k43 = -(k40 * k42);
-    let k44 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k45, k46) = ::libm::sincos(q12);
-    let k47 = -(k44 * k45);
-    let (k48, k49) = ::libm::sincos(q13);
-    let k50 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k51 = -(k48 * k50);
-    let k52 = l14 * (m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k53, k54) = ::libm::sincos(q14);
-    let k55 = -(k52 * k53);
-    let k56 = l15 * (m15 + m16 + m17 + m18 + m19 + m20);
-    let (k57, k58) = ::libm::sincos(q15);
-    let k59 = -(k56 * k57);
-    let k60 = l16 * (m16 + m17 + m18 + m19 + m20);
-    let (k61, k62) = ::libm::sincos(q16);
-    let k63 = -(k60 * k61);
-    let k64 = l17 * (m17 + m18 + m19 + m20);
-    let (k65, k66) = ::libm::sincos(q17);
-    let k67 = -(k64 * k65);
-    let k68 = l18 * (m18 + m19 + m20);
-    let (k69, k70) = ::libm::sincos(q18);
-    let k71 = -(k68 * k69);
-    let (k72, k73) = ::libm::sincos(q19);
-    let k74 = l19 * (m19 + m20);
-    let k75 = -(k72 * k74);
-    let k76 = m20 * l20;
-    let (k77, k78) = ::libm::sincos(q20);
-    let k79 = -(k76 * k77);
-    let k80 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k81 = l1 * k8 * (k9 * k1 + k10 * k2);
-    let k82 = l1 * k12 * (k14 * k2 + k1 * k13);
-    let k83 = l1 * k16 * (k18 * k2 + k1 * k17);
-    let k84 = l1 * k22 * (k20 * k1 + k21 * k2);
-    let k85 = l1 * (k24 * k1 + k25 * k2) * k26;
-    let k86 = l1 * (k1 * k28 + k29 * k2) * k30;
-    let k87 = l1 * (k1 * k32 + k33 * k2) * k34;
-    let k88 = l1 * (k2 * k38 + k37 * k1) * k36;
-    let k89 = l1 * (k40 * k1 + k41 * k2) * k42;
-    let k90 = l1 * k44 * (k46 * k2 + k45 * k1);
-    let k91 = l1 * k50 * (k49 * k2 + k48 * k1);
-    let k92 = l1 * k52 * (k54 * k2 + k1 * k53);
-    let k93 = l1 * (k57 * k1 + k58 * k2) * k56;
-    let k94 = l1 * k60 * (k61 * k1 + k62 * k2);
-    let k95 = l1 * k64 * (k1 * k65 + k66 * k2);
-    let k96 = l1 * k68 * (k1 * k69 + k70 * k2);
-    let k97 = l1 * (k72 * k1 + k73 * k2) * k74;
-    let k98 = l1 * k76 * (k1 * k77 + k78 * k2);
-    let k99 = l2 * k8 * (k10 * k5 + k4 * k9);
-    let k100 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k101 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k102 = l2 * (k5 * k21 + k20 * k4) * k22;
-    let k103 = l2 * (k5 * k25 + k24 * k4) * k26;
-    let k104 = l2 * (k4 * k28 + k5 * k29) * k30;
-    let k105 = l2 * (k33 * k5 + k4 * k32) * k34;
-    let k106 = l2 * (k5 * k38 + k4 * k37) * k36;
-    let k107 = l2 * (k40 * k4 + k5 * k41) * k42;
-    let k108 = l2 * k44 * (k4 * k45 + k5 * k46);
-    let k109 = l2 * (k48 * k4 + k5 * k49) * k50;
-    let k110 = l2 * (k4 * k53 + k5 * k54) * k52;
-    let k111 = l2 * k56 * (k5 * k58 + k4 * k57);
-    let k112 = l2 * (k5 * k62 + k4 * k61) * k60;
-    let k113 = l2 * k64 * (k4 * k65 + k5 * k66);
-    let k114 = l2 * k68 * (k5 * k70 + k4 * k69);
-    let k115 = l2 * k74 * (k5 * k73 + k72 * k4);
-    let k116 = l2 * (k4 * k77 + k5 * k78) * k76;
-    let k117 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k118 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k119 = l3 * k22 * (k20 * k9 + k10 * k21);
-    let k120 = l3 * (k24 * k9 + k10 * k25) * k26;
-    let k121 = l3 * k30 * (k9 * k28 + k10 * k29);
-    let k122 = l3 * (k9 * k32 + k33 * k10) * k34;
-    let k123 = l3 * (k9 * k37 + k10 * k38) * k36;
-    let k124 = l3 * k42 * (k40 * k9 + k10 * k41);
-    let k125 = l3 * k44 * (k9 * k45 + k10 * k46);
-    let k126 = l3 * (k48 * k9 + k10 * k49) * k50;
-    let k127 = l3 * k52 * (k9 * k53 + k10 * k54);
-    let k128 = l3 * (k10 * k58 + k9 * k57) * k56;
-    let k129 = l3 * k60 * (k10 * k62 + k9 * k61);
-    let k130 = l3 * k64 * (k9 * k65 + k10 * k66);
-    let k131 = l3 * k68 * (k9 * k69 + k10 * k70);
-    let k132 = l3 * k74 * (k10 * k73 + k72 * k9);
-    let k133 = l3 * k76 * (k10 * k78 + k9 * k77);
-    let k134 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k135 = l4 * k22 * (k20 * k13 + k21 * k14);
-    let k136 = l4 * k26 * (k25 * k14 + k24 * k13);
-    let k137 = l4 * (k29 * k14 + k13 * k28) * k30;
-    let k138 = l4 * (k32 * k13 + k33 * k14) * k34;
-    let k139 = l4 * k36 * (k37 * k13 + k14 * k38);
-    let k140 = l4 * (k40 * k13 + k14 * k41) * k42;
-    let k141 = l4 * k44 * (k46 * k14 + k45 * k13);
-    let k142 = l4 * (k48 * k13 + k49 * k14) * k50;
-    let k143 = l4 * (k14 * k54 + k13 * k53) * k52;
-    let k144 = l4 * (k57 * k13 + k14 * k58) * k56;
-    let k145 = l4 * k60 * (k62 * k14 + k61 * k13);
-    let k146 = l4 * k64 * (k65 * k13 + k66 * k14);
-    let k147 = l4 * k68 * (k69 * k13 + k14 * k70);
-    let k148 = l4 * (k14 * k73 + k72 * k13) * k74;
-    let k149 = l4 * k76 * (k77 * k13 + k14 * k78);
-    let k150 = l5 * k22 * (k20 * k17 + k18 * k21);
-    let k151 = l5 * k26 * (k25 * k18 + k24 * k17);
-    let k152 = l5 * (k29 * k18 + k17 * k28) * k30;
-    let k153 = l5 * (k32 * k17 + k33 * k18) * k34;
-    let k154 = l5 * k36 * (k18 * k38 + k37 * k17);
-    let k155 = l5 * k42 * (k40 * k17 + k18 * k41);
-    let k156 = l5 * k44 * (k45 * k17 + k18 * k46);
-    let k157 = l5 * (k18 * k49 + k48 * k17) * k50;
-    let k158 = l5 * (k17 * k53 + k18 * k54) * k52;
-    let k159 = l5 * k56 * (k57 * k17 + k18 * k58);
-    let k160 = l5 * (k61 * k17 + k18 * k62) * k60;
-    let k161 = l5 * k64 * (k66 * k18 + k65 * k17);
-    let k162 = l5 * k68 * (k69 * k17 + k18 * k70);
-    let k163 = l5 * k74 * (k18 * k73 + k72 * k17);
-    let k164 = l5 * (k18 * k78 + k77 * k17) * k76;
-    let k165 = l6 * (k20 * k24 + k25 * k21) * k26;
-    let k166 = l6 * (k29 * k21 + k20 * k28) * k30;
-    let k167 = l6 * (k33 * k21 + k20 * k32) * k34;
-    let k168 = l6 * k36 * (k21 * k38 + k20 * k37);
-    let k169 = l6 * k42 * (k21 * k41 + k20 * k40);
-    let k170 = l6 * k44 * (k46 * k21 + k20 * k45);
-    let k171 = l6 * (k49 * k21 + k20 * k48) * k50;
-    let k172 = l6 * (k21 * k54 + k20 * k53) * k52;
-    let k173 = l6 * k56 * (k20 * k57 + k21 * k58);
-    let k174 = l6 * (k20 * k61 + k62 * k21) * k60;
-    let k175 = l6 * (k66 * k21 + k20 * k65) * k64;
-    let k176 = l6 * (k20 * k69 + k21 * k70) * k68;
-    let k177 = l6 * k74 * (k72 * k20 + k21 * k73);
-    let k178 = l6 * (k21 * k78 + k20 * k77) * k76;
-    let k179 = l7 * (k29 * k25 + k24 * k28) * k30;
-    let k180 = l7 * (k24 * k32 + k33 * k25) * k34;
-    let k181 = l7 * k36 * (k24 * k37 + k25 * k38);
-    let k182 = l7 * (k40 * k24 + k25 * k41) * k42;
-    let k183 = l7 * k44 * (k24 * k45 + k25 * k46);
-    let k184 = l7 * (k24 * k48 + k25 * k49) * k50;
-    let k185 = l7 * (k25 * k54 + k24 * k53) * k52;
-    let k186 = l7 * (k25 * k58 + k24 * k57) * k56;
-    let k187 = l7 * k60 * (k25 * k62 + k24 * k61);
-    let k188 = l7 * k64 * (k66 * k25 + k24 * k65);
-    let k189 = l7 * k68 * (k24 * k69 + k25 * k70);
-    let k190 = l7 * k74 * (k72 * k24 + k25 * k73);
-    let k191 = l7 * k76 * (k25 * k78 + k24 * k77);
-    let k192 = l8 * (k33 * k29 + k32 * k28) * k34;
-    let k193 = l8 * k36 * (k29 * k38 + k37 * k28);
-    let k194 = l8 * k42 * (k40 * k28 + k29 * k41);
-    let k195 = l8 * k44 * (k45 * k28 + k29 * k46);
-    let k196 = l8 * (k48 * k28 + k29 * k49) * k50;
-    let k197 = l8 * k52 * (k29 * k54 + k28 * k53);
-    let k198 = l8 * k56 * (k29 * k58 + k57 * k28);
-    let k199 = l8 * k60 * (k29 * k62 + k61 * k28);
-    let k200 = l8 * k64 * (k29 * k66 + k65 * k28);
-    let k201 = l8 * k68 * (k69 * k28 + k29 * k70);
-    let k202 = l8 * (k29 * k73 + k72 * k28) * k74;
-    let k203 = l8 * (k29 * k78 + k77 * k28) * k76;
-    let k204 = l9 * (k37 * k32 + k33 * k38) * k36;
-    let k205 = l9 * k42 * (k33 * k41 + k40 * k32);
-    let k206 = l9 * k44 * (k45 * k32 + k33 * k46);
-    let k207 = l9 * (k33 * k49 + k48 * k32) * k50;
-    let k208 = l9 * (k33 * k54 + k32 * k53) * k52;
-    let k209 = l9 * (k33 * k58 + k57 * k32) * k56;
-    let k210 = l9 * k60 * (k33 * k62 + k61 * k32);
-    let k211 = l9 * k64 * (k33 * k66 + k65 * k32);
-    let k212 = l9 * k68 * (k33 * k70 + k69 * k32);
-    let k213 = l9 * k74 * (k72 * k32 + k33 * k73);
-    let k214 = l9 * k76 * (k77 * k32 + k33 * k78);
-    let k215 = l10 * (k40 * k37 + k41 * k38) * k42;
-    let k216 = l10 * k44 * (k45 * k37 + k46 * k38);
-    let k217 = l10 * k50 * (k49 * k38 + k48 * k37);
-    let k218 = l10 * (k37 * k53 + k54 * k38) * k52;
-    let k219 = l10 * k56 * (k58 * k38 + k57 * k37);
-    let k220 = l10 * k60 * (k61 * k37 + k62 * k38);
-    let k221 = l10 * k64 * (k37 * k65 + k66 * k38);
-    let k222 = l10 * (k70 * k38 + k37 * k69) * k68;
-    let k223 = l10 * k74 * (k73 * k38 + k72 * k37);
-    let k224 = l10 * (k37 * k77 + k78 * k38) * k76;
-    let k225 = l11 * k44 * (k46 * k41 + k40 * k45);
-    let k226 = l11 * k50 * (k40 * k48 + k49 * k41);
-    let k227 = l11 * (k54 * k41 + k40 * k53) * k52;
-    let k228 = l11 * k56 * (k41 * k58 + k40 * k57);
-    let k229 = l11 * k60 * (k40 * k61 + k62 * k41);
-    let k230 = l11 * k64 * (k66 * k41 + k40 * k65);
-    let k231 = l11 * k68 * (k40 * k69 + k41 * k70);
-    let k232 = l11 * k74 * (k72 * k40 + k73 * k41);
-    let k233 = l11 * k76 * (k78 * k41 + k40 * k77);
-    let k234 = l12 * (k48 * k45 + k49 * k46) * k50;
-    let k235 = l12 * k52 * (k45 * k53 + k46 * k54);
-    let k236 = l12 * k56 * (k46 * k58 + k45 * k57);
-    let k237 = l12 * k60 * (k62 * k46 + k45 * k61);
-    let k238 = l12 * k64 * (k45 * k65 + k66 * k46);
-    let k239 = l12 * k68 * (k46 * k70 + k45 * k69);
-    let k240 = l12 * k74 * (k72 * k45 + k46 * k73);
-    let k241 = l12 * (k46 * k78 + k45 * k77) * k76;
-    let k242 = l13 * (k48 * k53 + k49 * k54) * k52;
-    let k243 = l13 * k56 * (k48 * k57 + k49 * k58);
-    let k244 = l13 * k60 * (k49 * k62 + k48 * k61);
-    let k245 = l13 * k64 * (k48 * k65 + k66 * k49);
-    let k246 = l13 * k68 * (k49 * k70 + k48 * k69);
-    let k247 = l13 * (k49 * k73 + k72 * k48) * k74;
-    let k248 = l13 * k76 * (k48 * k77 + k49 * k78);
-    let k249 = l14 * (k57 * k53 + k54 * k58) * k56;
-    let k250 = l14 * k60 * (k61 * k53 + k62 * k54);
-    let k251 = l14 * k64 * (k66 * k54 + k65 * k53);
-    let k252 = l14 * k68 * (k54 * k70 + k69 * k53);
-    let k253 = l14 * (k72 * k53 + k54 * k73) * k74;
-    let k254 = l14 * (k54 * k78 + k77 * k53) * k76;
-    let k255 = l15 * (k62 * k58 + k57 * k61) * k60;
-    let k256 = l15 * (k66 * k58 + k57 * k65) * k64;
-    let k257 = l15 * k68 * (k70 * k58 + k57 * k69);
-    let k258 = l15 * k74 * (k72 * k57 + k73 * k58);
-    let k259 = l15 * k76 * (k78 * k58 + k57 * k77);
-    let k260 = l16 * k64 * (k66 * k62 + k61 * k65);
-    let k261 = l16 * k68 * (k62 * k70 + k61 * k69);
-    let k262 = l16 * (k62 * k73 + k72 * k61) * k74;
-    let k263 = l16 * k76 * (k62 * k78 + k61 * k77);
-    let k264 = l17 * k68 * (k66 * k70 + k69 * k65);
-    let k265 = l17 * k74 * (k66 * k73 + k72 * k65);
-    let k266 = l17 * k76 * (k66 * k78 + k77 * k65);
-    let k267 = l18 * (k73 * k70 + k72 * k69) * k74;
-    let k268 = l18 * k76 * (k78 * k70 + k77 * k69);
-    let k269 = l19 * k76 * (k72 * k77 + k73 * k78);
-    let k270 = l17 * u17 * u17;
-    let k271 = m18 * k270;
-    let k272 = l3 * u3 * u3;
-    let k273 = m9 * k272;
-    let k274 = u11 * l11 * u11;
-    let k275 = m14 * k274;
-    let k276 = l6 * u6 * u6;
-    let k277 = m7 * k276;
-    let k278 = l1 * u1 * u1;
-    let k279 = k278 * k2;
-    let k280 = u7 * l7 * u7;
-    let k281 = m7 * k280;
-    let k282 = u16 * l16 * u16;
-    let k283 = m19 * k282;
-    let k284 = l8 * u8 * u8;
-    let k285 = m8 * k284;
-    let k286 = u2 * l2 * u2;
-    let k287 = k5 * k286;
-    let k288 = u13 * l13 * u13;
-    let k289 = m15 * k288;
-    let k290 = l18 * u18 * u18;
-    let k291 = m19 * k290;
-    let k292 = u14 * l14 * u14;
-    let k293 = m17 * k292;
-    let k294 = l5 * u5 * u5;
-    let k295 = m12 * k294;
-    let k296 = m19 * k276;
-    let k297 = u12 * l12 * u12;
-    let k298 = m19 * k297;
-    let k299 = l4 * u4 * u4;
-    let k300 = m20 * k299;
-    let k301 = m5 * k294;
-    let k302 = m15 * k294;
-    let k303 = l19 * u19 * u19;
-    let k304 = m20 * k303;
-    let k305 = m20 * k274;
-    let k306 = m20 * k272;
-    let k307 = m8 * k272;
-    let k308 = l9 * u9 * u9;
-    let k309 = m20 * k308;
-    let k310 = m4 * k299;
-    let k311 = m9 * k280;
-    let k312 = m9 * k276;
-    let k313 = m17 * k272;
-    let k314 = m13 * k284;
-    let k315 = m6 * k299;
-    let k316 = m14 * k308;
-    let k317 = m12 * k276;
-    let k318 = u10 * l10 * u10;
-    let k319 = m11 * k318;
-    let k320 = m7 * k299;
-    let k321 = m12 * k299;
-    let k322 = m15 * k284;
-    let k323 = m10 * k284;
-    let k324 = m5 * k272;
-    let k325 = m18 * k308;
-    let k326 = m12 * k280;
-    let k327 = l15 * u15 * u15;
-    let k328 = m18 * k327;
-    let k329 = m11 * k272;
-    let k330 = m17 * k276;
-    let k331 = m10 * k276;
-    let k332 = m15 * k297;
-    let k333 = m12 * k308;
-    let k334 = m17 * k297;
-    let k335 = m13 * k299;
-    let k336 = m14 * k297;
-    let k337 = m14 * k272;
-    let k338 = m20 * k290;
-    let k339 = m20 * k294;
-    let k340 = m13 * k318;
-    let k341 = m10 * k318;
-    let k342 = m17 * k280;
-    let k343 = m20 * k292;
-    let k344 = m3 * k272;
-    let k345 = m18 * k292;
-    let k346 = m12 * k274;
-    let k347 = m13 * k272;
-    let k348 = m17 * k318;
-    let k349 = m13 * k308;
-    let k350 = m16 * k284;
-    let k351 = m20 * k282;
-    let k352 = m19 * k299;
-    let k353 = m11 * k308;
-    let k354 = m14 * k294;
-    let k355 = m16 * k272;
-    let k356 = m17 * k308;
-    let k357 = m12 * k284;
-    let k358 = m19 * k280;
-    let k359 = m19 * k272;
-    let k360 = m12 * k318;
-    let k361 = m18 * k318;
-    let k362 = m19 * k284;
-    let k363 = m16 * k294;
-    let k364 = m14 * k299;
-    let k365 = m11 * k280;
-    let k366 = m10 * k280;
-    let k367 = m18 * k299;
-    let k368 = m11 * k284;
-    let k369 = m6 * k276;
-    let k370 = m17 * k299;
-    let k371 = m8 * k294;
-    let k372 = m19 * k294;
-    let k373 = m18 * k297;
-    let k374 = m10 * k272;
-    let k375 = m15 * k308;
-    let k376 = m16 * k276;
-    let k377 = m9 * k299;
-    let k378 = m19 * k303;
-    let k379 = m16 * k297;
-    let k380 = m13 * k288;
-    let k381 = m8 * k276;
-    let k382 = m11 * k294;
-    let k383 = m15 * k292;
-    let k384 = m18 * k284;
-    let k385 = m14 * k288;
-    let k386 = m20 * k297;
-    let k387 = m15 * k327;
-    let k388 = m17 * k282;
-    let k389 = m14 * k280;
-    let k390 = m16 * k288;
-    let k391 = m10 * k294;
-    let k392 = m20 * k327;
-    let k393 = m17 * k284;
-    let k394 = m19 * k292;
-    let k395 = m14 * k276;
-    let k396 = m17 * k288;
-    let k397 = m15 * k299;
-    let k398 = m20 * k288;
-    let k399 = m19 * k318;
-    let k400 = m20 * k270;
-    let k401 = m16 * k318;
-    let k402 = m9 * k294;
-    let k403 = m14 * k284;
-    let k404 = k76 * u20 * u20;
-    let k405 = m13 * k280;
-    let k406 = m18 * k288;
-    let k407 = m16 * k274;
-    let k408 = m12 * k272;
-    let k409 = m15 * k318;
-    let k410 = m17 * k327;
-    let k411 = m16 * k292;
-    let k412 = m20 * k284;
-    let k413 = m9 * k308;
-    let k414 = m13 * k274;
-    let k415 = m11 * k299;
-    let k416 = m8 * k299;
-    let k417 = m7 * k272;
-    let k418 = m4 * k272;
-    let k419 = m14 * k292;
-    let k420 = m18 * k282;
-    let k421 = m19 * k288;
-    let k422 = m6 * k272;
-    let k423 = m19 * k270;
-    let k424 = m19 * k327;
-    let k425 = m16 * k280;
-    let k426 = m19 * k308;
-    let k427 = m17 * k294;
-    let k428 = m10 * k299;
-    let k429 = m16 * k308;
-    let k430 = m15 * k274;
-    let k431 = m18 * k280;
-    let k432 = m11 * k274;
-    let k433 = m16 * k299;
-    let k434 = m20 * k318;
-    let k435 = m20 * k280;
-    let k436 = m8 * k280;
-    let k437 = m20 * k276;
-    let k438 = m10 * k308;
-    let k439 = m17 * k270;
-    let k440 = m18 * k276;
-    let k441 = m19 * k274;
-    let k442 = m18 * k272;
-    let k443 = m7 * k294;
-    let k444 = m18 * k294;
-    let k445 = m18 * k290;
-    let k446 = m15 * k272;
-    let k447 = m13 * k294;
-    let k448 = m18 * k274;
-    let k449 = m6 * k294;
-    let k450 = m13 * k276;
-    let k451 = m11 * k276;
-    let k452 = m12 * k297;
-    let k453 = m17 * k274;
-    let k454 = m16 * k327;
-    let k455 = m5 * k299;
-    let k456 = m15 * k280;
-    let k457 = m9 * k284;
-    let k458 = m15 * k276;
-    let k459 = m13 * k297;
-    let k460 = m16 * k282;
-    let k461 = m14 * k318;
-    let k462 = k48 * k2 - k49 * k1;
-    let k463 = -(k62 * k1) + k61 * k2;
-    let k464 = -(k10 * k1) + k9 * k2;
-    let k465 = g * k2;
-    let k466 = -(k29 * k1) + k28 * k2;
-    let k467 = k32 * k2 - k33 * k1;
-    let k468 = -(k25 * k1) + k24 * k2;
-    let k469 = -(k21 * k1) + k20 * k2;
-    let k470 = k13 * k2 - k14 * k1;
-    let k471 = -(k18 * k1) + k17 * k2;
-    let k472 = k45 * k2 - k46 * k1;
-    let k473 = k2 * k53 - k54 * k1;
-    let k474 = k4 * k2 - k5 * k1;
-    let k475 = k474 * k286;
-    let k476 = -(k1 * k58) + k57 * k2;
-    let k477 = -(k1 * k41) + k40 * k2;
-    let k478 = k37 * k2 - k1 * k38;
-    let k479 = -(k1 * k78) + k77 * k2;
-    let k480 = k65 * k2 - k66 * k1;
-    let k481 = -(k73 * k1) + k72 * k2;
-    let k482 = -(k1 * k70) + k69 * k2;
-    let k483 = k5 * k57 - k4 * k58;
-    let k484 = k278 * k474;
-    let k485 = -(k10 * k4) + k5 * k9;
-    let k486 = -(k4 * k46) + k5 * k45;
-    let k487 = g * k5;
-    let k488 = -(k4 * k41) + k5 * k40;
-    let k489 = k5 * k32 - k33 * k4;
-    let k490 = k5 * k69 - k4 * k70;
-    let k491 = -(k29 * k4) + k5 * k28;
-    let k492 = k5 * k13 - k4 * k14;
-    let k493 = k5 * k53 - k4 * k54;
-    let k494 = -(k4 * k21) + k5 * k20;
-    let k495 = k5 * k24 - k25 * k4;
-    let k496 = -(k4 * k18) + k5 * k17;
-    let k497 = -(k4 * k38) + k5 * k37;
-    let k498 = -(k66 * k4) + k5 * k65;
-    let k499 = -(k4 * k49) + k5 * k48;
-    let k500 = k5 * k61 - k4 * k62;
-    let k501 = k5 * k72 - k4 * k73;
-    let k502 = k5 * k77 - k4 * k78;
-    let k503 = -(k62 * k9) + k10 * k61;
-    let k504 = k10 * k13 - k9 * k14;
-    let k505 = k10 * k24 - k25 * k9;
-    let k506 = g * k10;
-    let k507 = k10 * k17 - k18 * k9;
-    let k508 = -(k9 * k46) + k10 * k45;
-    let k509 = k286 * k485;
-    let k510 = k10 * k40 - k9 * k41;
-    let k511 = k10 * k72 - k9 * k73;
-    let k512 = k278 * k464;
-    let k513 = k10 * k28 - k29 * k9;
-    let k514 = -(k49 * k9) + k10 * k48;
-    let k515 = k10 * k20 - k9 * k21;
-    let k516 = -(k9 * k58) + k10 * k57;
-    let k517 = k10 * k32 - k33 * k9;
-    let k518 = -(k9 * k38) + k10 * k37;
-    let k519 = k10 * k69 - k9 * k70;
-    let k520 = k10 * k53 - k9 * k54;
-    let k521 = k10 * k77 - k9 * k78;
-    let k522 = k10 * k65 - k66 * k9;
-    let k523 = -(k25 * k13) + k24 * k14;
-    let k524 = -(k18 * k13) + k14 * k17;
-    let k525 = g * k14;
-    let k526 = k470 * k278;
-    let k527 = -(k46 * k13) + k45 * k14;
-    let k528 = k20 * k14 - k21 * k13;
-    let k529 = k14 * k28 - k29 * k13;
-    let k530 = k492 * k286;
-    let k531 = -(k66 * k13) + k14 * k65;
-    let k532 = -(k13 * k41) + k40 * k14;
-    let k533 = k14 * k32 - k33 * k13;
-    let k534 = -(k13 * k38) + k14 * k37;
-    let k535 = k57 * k14 - k13 * k58;
-    let k536 = k61 * k14 - k62 * k13;
-    let k537 = k48 * k14 - k49 * k13;
-    let k538 = k14 * k77 - k78 * k13;
-    let k539 = k14 * k53 - k54 * k13;
-    let k540 = -(k13 * k70) + k14 * k69;
-    let k541 = k72 * k14 - k73 * k13;
-    let k542 = g * k18;
-    let k543 = -(k49 * k17) + k48 * k18;
-    let k544 = k18 * k65 - k66 * k17;
-    let k545 = k18 * k57 - k58 * k17;
-    let k546 = -(k54 * k17) + k18 * k53;
-    let k547 = k286 * k496;
-    let k548 = -(k41 * k17) + k40 * k18;
-    let k549 = k18 * k37 - k17 * k38;
-    let k550 = -(k21 * k17) + k20 * k18;
-    let k551 = k471 * k278;
-    let k552 = -(k29 * k17) + k18 * k28;
-    let k553 = k18 * k45 - k46 * k17;
-    let k554 = -(k25 * k17) + k24 * k18;
-    let k555 = k18 * k32 - k33 * k17;
-    let k556 = k18 * k61 - k62 * k17;
-    let k557 = k18 * k69 - k70 * k17;
-    let k558 = k18 * k77 - k78 * k17;
-    let k559 = k72 * k18 - k73 * k17;
-    let k560 = k469 * k278;
-    let k561 = -(k20 * k41) + k40 * k21;
-    let k562 = k21 * k53 - k20 * k54;
-    let k563 = -(k33 * k20) + k21 * k32;
-    let k564 = -(k20 * k49) + k48 * k21;
-    let k565 = -(k20 * k25) + k24 * k21;
-    let k566 = k21 * k65 - k20 * k66;
-    let k567 = k21 * k28 - k29 * k20;
-    let k568 = -(k20 * k58) + k21 * k57;
-    let k569 = k494 * k286;
-    let k570 = g * k21;
-    let k571 = -(k20 * k38) + k21 * k37;
-    let k572 = k21 * k69 - k20 * k70;
-    let k573 = k21 * k45 - k20 * k46;
-    let k574 = -(k20 * k73) + k72 * k21;
-    let k575 = k21 * k61 - k20 * k62;
-    let k576 = k21 * k77 - k20 * k78;
-    let k577 = -(k24 * k54) + k25 * k53;
-    let k578 = k25 * k57 - k24 * k58;
-    let k579 = g * k25;
-    let k580 = k40 * k25 - k24 * k41;
-    let k581 = -(k24 * k70) + k25 * k69;
-    let k582 = -(k33 * k24) + k25 * k32;
-    let k583 = -(k24 * k38) + k25 * k37;
-    let k584 = k25 * k28 - k29 * k24;
-    let k585 = k468 * k278;
-    let k586 = k48 * k25 - k24 * k49;
-    let k587 = k495 * k286;
-    let k588 = -(k24 * k46) + k25 * k45;
-    let k589 = k25 * k65 - k24 * k66;
-    let k590 = k25 * k77 - k24 * k78;
-    let k591 = k72 * k25 - k24 * k73;
-    let k592 = -(k24 * k62) + k25 * k61;
-    let k593 = -(k46 * k28) + k29 * k45;
-    let k594 = g * k29;
-    let k595 = -(k33 * k28) + k29 * k32;
-    let k596 = k466 * k278;
-    let k597 = k29 * k57 - k58 * k28;
-    let k598 = k491 * k286;
-    let k599 = k29 * k72 - k73 * k28;
-    let k600 = -(k66 * k28) + k29 * k65;
-    let k601 = -(k54 * k28) + k29 * k53;
-    let k602 = -(k41 * k28) + k29 * k40;
-    let k603 = k29 * k69 - k70 * k28;
-    let k604 = k29 * k37 - k28 * k38;
-    let k605 = k29 * k61 - k62 * k28;
-    let k606 = -(k49 * k28) + k29 * k48;
-    let k607 = k29 * k77 - k78 * k28;
-    let k608 = k286 * k489;
-    let k609 = -(k73 * k32) + k33 * k72;
-    let k610 = -(k32 * k41) + k33 * k40;
-    let k611 = -(k62 * k32) + k33 * k61;
-    let k612 = g * k33;
-    let k613 = k467 * k278;
-    let k614 = k33 * k45 - k46 * k32;
-    let k615 = k33 * k53 - k54 * k32;
-    let k616 = -(k78 * k32) + k33 * k77;
-    let k617 = -(k32 * k58) + k33 * k57;
-    let k618 = -(k32 * k70) + k33 * k69;
-    let k619 = -(k32 * k38) + k33 * k37;
-    let k620 = -(k49 * k32) + k33 * k48;
-    let k621 = k33 * k65 - k66 * k32;
-    let k622 = -(k37 * k58) + k57 * k38;
-    let k623 = k497 * k286;
-    let k624 = -(k46 * k37) + k45 * k38;
-    let k625 = g * k38;
-    let k626 = -(k37 * k41) + k40 * k38;
-    let k627 = k53 * k38 - k54 * k37;
-    let k628 = k478 * k278;
-    let k629 = -(k49 * k37) + k48 * k38;
-    let k630 = k69 * k38 - k37 * k70;
-    let k631 = k77 * k38 - k37 * k78;
-    let k632 = -(k66 * k37) + k65 * k38;
-    let k633 = k61 * k38 - k62 * k37;
-    let k634 = k72 * k38 - k37 * k73;
-    let k635 = k41 * k53 - k40 * k54;
-    let k636 = k45 * k41 - k40 * k46;
-    let k637 = k48 * k41 - k40 * k49;
-    let k638 = g * k41;
-    let k639 = k57 * k41 - k40 * k58;
-    let k640 = -(k40 * k70) + k69 * k41;
-    let k641 = k477 * k278;
-    let k642 = k488 * k286;
-    let k643 = k65 * k41 - k40 * k66;
-    let k644 = -(k40 * k62) + k61 * k41;
-    let k645 = -(k40 * k73) + k72 * k41;
-    let k646 = k77 * k41 - k40 * k78;
-    let k647 = g * k46;
-    let k648 = k46 * k61 - k62 * k45;
-    let k649 = -(k45 * k73) + k72 * k46;
-    let k650 = -(k66 * k45) + k46 * k65;
-    let k651 = -(k45 * k78) + k46 * k77;
-    let k652 = -(k49 * k45) + k48 * k46;
-    let k653 = k46 * k57 - k45 * k58;
-    let k654 = k46 * k53 - k45 * k54;
-    let k655 = k486 * k286;
-    let k656 = -(k45 * k70) + k46 * k69;
-    let k657 = k278 * k472;
-    let k658 = k462 * k278;
-    let k659 = k49 * k69 - k48 * k70;
-    let k660 = g * k49;
-    let k661 = -(k48 * k66) + k49 * k65;
-    let k662 = k49 * k53 - k48 * k54;
-    let k663 = k49 * k61 - k48 * k62;
-    let k664 = k499 * k286;
-    let k665 = k49 * k57 - k48 * k58;
-    let k666 = k72 * k49 - k48 * k73;
-    let k667 = k49 * k77 - k48 * k78;
-    let k668 = -(k70 * k53) + k54 * k69;
-    let k669 = -(k62 * k53) + k61 * k54;
-    let k670 = k54 * k65 - k66 * k53;
-    let k671 = k493 * k286;
-    let k672 = k473 * k278;
-    let k673 = g * k54;
-    let k674 = -(k73 * k53) + k72 * k54;
-    let k675 = -(k58 * k53) + k57 * k54;
-    let k676 = -(k78 * k53) + k54 * k77;
-    let k677 = k483 * k286;
-    let k678 = -(k62 * k57) + k61 * k58;
-    let k679 = g * k58;
-    let k680 = k476 * k278;
-    let k681 = -(k57 * k70) + k69 * k58;
-    let k682 = -(k57 * k73) + k72 * k58;
-    let k683 = -(k57 * k78) + k77 * k58;
-    let k684 = k65 * k58 - k66 * k57;
-    let k685 = g * k62;
-    let k686 = -(k66 * k61) + k62 * k65;
-    let k687 = k500 * k286;
-    let k688 = k62 * k69 - k61 * k70;
-    let k689 = k463 * k278;
-    let k690 = k72 * k62 - k61 * k73;
-    let k691 = k62 * k77 - k61 * k78;
-    let k692 = k498 * k286;
-    let k693 = g * k66;
-    let k694 = k66 * k77 - k78 * k65;
-    let k695 = k66 * k69 - k65 * k70;
-    let k696 = k278 * k480;
-    let k697 = -(k73 * k65) + k72 * k66;
-    let k698 = g * k70;
-    let k699 = k490 * k286;
-    let k700 = k72 * k70 - k73 * k69;
-    let k701 = k278 * k482;
-    let k702 = k77 * k70 - k69 * k78;
-    let k703 = k501 * k286;
-    let k704 = g * k73;
-    let k705 = -(k72 * k78) + k73 * k77;
-    let k706 = k481 * k278;
+    let k41 = -(k38 * k40);
+    let k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (k43, k44) = ::libm::sincos(q10);
+    let k45 = -(k42 * k43);
+    let (k46, k47) = ::libm::sincos(q11);
+    let k48 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k49 = -(k46 * k48);
+    let k50 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (k51, k52) = ::libm::sincos(q12);
+    let k53 = -(k50 * k51);
+    let (k54, k55) = ::libm::sincos(q13);
+    let k56 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let k57 = -(k54 * k56);
+    let k58 = l14 * (m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (k59, k60) = ::libm::sincos(q14);
+    let k61 = -(k58 * k59);
+    let k62 = l15 * (m15 + m16 + m17 + m18 + m19 + m20);
+    let (k63, k64) = ::libm::sincos(q15);
+    let k65 = -(k62 * k63);
+    let k66 = l16 * (m16 + m17 + m18 + m19 + m20);
+    let (k67, k68) = ::libm::sincos(q16);
+    let k69 = -(k66 * k67);
+    let k70 = l17 * (m17 + m18 + m19 + m20);
+    let (k71, k72) = ::libm::sincos(q17);
+    let k73 = -(k70 * k71);
+    let k74 = l18 * (m18 + m19 + m20);
+    let (k75, k76) = ::libm::sincos(q18);
+    let k77 = -(k74 * k75);
+    let (k78, k79) = ::libm::sincos(q19);
+    let k80 = l19 * (m19 + m20);
+    let k81 = -(k78 * k80);
+    let k82 = m20 * l20;
+    let (k83, k84) = ::libm::sincos(q20);
+    let k85 = -(k82 * k83);
+    let k86 = l1 * (k6 * k3 + k5 * k2) * k8;
+    let k87 = l1 * k11 * (k12 * k2 + k13 * k3);
+    let k88 = l1 * k16 * (k18 * k3 + k2 * k17);
+    let k89 = l1 * k21 * (k23 * k3 + k2 * k22);
+    let k90 = l1 * k28 * (k25 * k2 + k26 * k3);
+    let k91 = l1 * (k30 * k2 + k31 * k3) * k32;
+    let k92 = l1 * (k2 * k34 + k35 * k3) * k36;
+    let k93 = l1 * (k2 * k38 + k39 * k3) * k40;
+    let k94 = l1 * (k3 * k44 + k43 * k2) * k42;
+    let k95 = l1 * (k46 * k2 + k47 * k3) * k48;
+    let k96 = l1 * k50 * (k52 * k3 + k51 * k2);
+    let k97 = l1 * k56 * (k55 * k3 + k54 * k2);
+    let k98 = l1 * k58 * (k60 * k3 + k2 * k59);
+    let k99 = l1 * (k63 * k2 + k64 * k3) * k62;
+    let k100 = l1 * k66 * (k67 * k2 + k68 * k3);
+    let k101 = l1 * k70 * (k2 * k71 + k72 * k3);
+    let k102 = l1 * k74 * (k2 * k75 + k76 * k3);
+    let k103 = l1 * (k78 * k2 + k79 * k3) * k80;
+    let k104 = l1 * k82 * (k2 * k83 + k84 * k3);
+    let k105 = l2 * k11 * (k13 * k6 + k5 * k12);
+    let k106 = l2 * k16 * (k5 * k17 + k6 * k18);
+    let k107 = l2 * (k6 * k23 + k5 * k22) * k21;
+    let k108 = l2 * (k6 * k26 + k25 * k5) * k28;
+    let k109 = l2 * (k6 * k31 + k30 * k5) * k32;
+    let k110 = l2 * (k5 * k34 + k6 * k35) * k36;
+    let k111 = l2 * (k39 * k6 + k5 * k38) * k40;
+    let k112 = l2 * (k6 * k44 + k5 * k43) * k42;
+    let k113 = l2 * (k46 * k5 + k6 * k47) * k48;
+    let k114 = l2 * k50 * (k5 * k51 + k6 * k52);
+    let k115 = l2 * (k54 * k5 + k6 * k55) * k56;
+    let k116 = l2 * (k5 * k59 + k6 * k60) * k58;
+    let k117 = l2 * k62 * (k6 * k64 + k5 * k63);
+    let k118 = l2 * (k6 * k68 + k5 * k67) * k66;
+    let k119 = l2 * k70 * (k5 * k71 + k6 * k72);
+    let k120 = l2 * k74 * (k6 * k76 + k5 * k75);
+    let k121 = l2 * k80 * (k6 * k79 + k78 * k5);
+    let k122 = l2 * (k5 * k83 + k6 * k84) * k82;
+    let k123 = l3 * (k13 * k18 + k12 * k17) * k16;
+    let k124 = l3 * k21 * (k12 * k22 + k13 * k23);
+    let k125 = l3 * k28 * (k25 * k12 + k13 * k26);
+    let k126 = l3 * (k30 * k12 + k13 * k31) * k32;
+    let k127 = l3 * k36 * (k12 * k34 + k13 * k35);
+    let k128 = l3 * (k12 * k38 + k39 * k13) * k40;
+    let k129 = l3 * (k12 * k43 + k13 * k44) * k42;
+    let k130 = l3 * k48 * (k46 * k12 + k13 * k47);
+    let k131 = l3 * k50 * (k12 * k51 + k13 * k52);
+    let k132 = l3 * (k54 * k12 + k13 * k55) * k56;
+    let k133 = l3 * k58 * (k12 * k59 + k13 * k60);
+    let k134 = l3 * (k13 * k64 + k12 * k63) * k62;
+    let k135 = l3 * k66 * (k13 * k68 + k12 * k67);
+    let k136 = l3 * k70 * (k12 * k71 + k13 * k72);
+    let k137 = l3 * k74 * (k12 * k75 + k13 * k76);
+    let k138 = l3 * k80 * (k13 * k79 + k78 * k12);
+    let k139 = l3 * k82 * (k13 * k84 + k12 * k83);
+    let k140 = l4 * (k23 * k18 + k17 * k22) * k21;
+    let k141 = l4 * k28 * (k25 * k17 + k26 * k18);
+    let k142 = l4 * k32 * (k31 * k18 + k30 * k17);
+    let k143 = l4 * (k35 * k18 + k17 * k34) * k36;
+    let k144 = l4 * (k38 * k17 + k39 * k18) * k40;
+    let k145 = l4 * k42 * (k43 * k17 + k18 * k44);
+    let k146 = l4 * (k46 * k17 + k18 * k47) * k48;
+    let k147 = l4 * k50 * (k52 * k18 + k51 * k17);
+    let k148 = l4 * (k54 * k17 + k55 * k18) * k56;
+    let k149 = l4 * (k18 * k60 + k17 * k59) * k58;
+    let k150 = l4 * (k63 * k17 + k18 * k64) * k62;
+    let k151 = l4 * k66 * (k68 * k18 + k67 * k17);
+    let k152 = l4 * k70 * (k71 * k17 + k72 * k18);
+    let k153 = l4 * k74 * (k75 * k17 + k18 * k76);
+    let k154 = l4 * (k18 * k79 + k78 * k17) * k80;
+    let k155 = l4 * k82 * (k83 * k17 + k18 * k84);
+    let k156 = l5 * k28 * (k25 * k22 + k23 * k26);
+    let k157 = l5 * k32 * (k31 * k23 + k30 * k22);
+    let k158 = l5 * (k35 * k23 + k22 * k34) * k36;
+    let k159 = l5 * (k38 * k22 + k39 * k23) * k40;
+    let k160 = l5 * k42 * (k23 * k44 + k43 * k22);
+    let k161 = l5 * k48 * (k46 * k22 + k23 * k47);
+    let k162 = l5 * k50 * (k51 * k22 + k23 * k52);
+    let k163 = l5 * (k23 * k55 + k54 * k22) * k56;
+    let k164 = l5 * (k22 * k59 + k23 * k60) * k58;
+    let k165 = l5 * k62 * (k63 * k22 + k23 * k64);
+    let k166 = l5 * (k67 * k22 + k23 * k68) * k66;
+    let k167 = l5 * k70 * (k72 * k23 + k71 * k22);
+    let k168 = l5 * k74 * (k75 * k22 + k23 * k76);
+    let k169 = l5 * k80 * (k23 * k79 + k78 * k22);
+    let k170 = l5 * (k23 * k84 + k83 * k22) * k82;
+    let k171 = l6 * (k25 * k30 + k31 * k26) * k32;
+    let k172 = l6 * (k35 * k26 + k25 * k34) * k36;
+    let k173 = l6 * (k39 * k26 + k25 * k38) * k40;
+    let k174 = l6 * k42 * (k26 * k44 + k25 * k43);
+    let k175 = l6 * k48 * (k26 * k47 + k25 * k46);
+    let k176 = l6 * k50 * (k52 * k26 + k25 * k51);
+    let k177 = l6 * (k55 * k26 + k25 * k54) * k56;
+    let k178 = l6 * (k26 * k60 + k25 * k59) * k58;
+    let k179 = l6 * k62 * (k25 * k63 + k26 * k64);
+    let k180 = l6 * (k25 * k67 + k68 * k26) * k66;
+    let k181 = l6 * (k72 * k26 + k25 * k71) * k70;
+    let k182 = l6 * (k25 * k75 + k26 * k76) * k74;
+    let k183 = l6 * k80 * (k78 * k25 + k26 * k79);
+    let k184 = l6 * (k26 * k84 + k25 * k83) * k82;
+    let k185 = l7 * (k35 * k31 + k30 * k34) * k36;
+    let k186 = l7 * (k30 * k38 + k39 * k31) * k40;
+    let k187 = l7 * k42 * (k30 * k43 + k31 * k44);
+    let k188 = l7 * (k46 * k30 + k31 * k47) * k48;
+    let k189 = l7 * k50 * (k30 * k51 + k31 * k52);
+    let k190 = l7 * (k30 * k54 + k31 * k55) * k56;
+    let k191 = l7 * (k31 * k60 + k30 * k59) * k58;
+    let k192 = l7 * (k31 * k64 + k30 * k63) * k62;
+    let k193 = l7 * k66 * (k31 * k68 + k30 * k67);
+    let k194 = l7 * k70 * (k72 * k31 + k30 * k71);
+    let k195 = l7 * k74 * (k30 * k75 + k31 * k76);
+    let k196 = l7 * k80 * (k78 * k30 + k31 * k79);
+    let k197 = l7 * k82 * (k31 * k84 + k30 * k83);
+    let k198 = l8 * (k39 * k35 + k38 * k34) * k40;
+    let k199 = l8 * k42 * (k35 * k44 + k43 * k34);
+    let k200 = l8 * k48 * (k46 * k34 + k35 * k47);
+    let k201 = l8 * k50 * (k51 * k34 + k35 * k52);
+    let k202 = l8 * (k54 * k34 + k35 * k55) * k56;
+    let k203 = l8 * k58 * (k35 * k60 + k34 * k59);
+    let k204 = l8 * k62 * (k35 * k64 + k63 * k34);
+    let k205 = l8 * k66 * (k35 * k68 + k67 * k34);
+    let k206 = l8 * k70 * (k35 * k72 + k71 * k34);
+    let k207 = l8 * k74 * (k75 * k34 + k35 * k76);
+    let k208 = l8 * (k35 * k79 + k78 * k34) * k80;
+    let k209 = l8 * (k35 * k84 + k83 * k34) * k82;
+    let k210 = l9 * (k43 * k38 + k39 * k44) * k42;
+    let k211 = l9 * k48 * (k39 * k47 + k46 * k38);
+    let k212 = l9 * k50 * (k51 * k38 + k39 * k52);
+    let k213 = l9 * (k39 * k55 + k54 * k38) * k56;
+    let k214 = l9 * (k39 * k60 + k38 * k59) * k58;
+    let k215 = l9 * (k39 * k64 + k63 * k38) * k62;
+    let k216 = l9 * k66 * (k39 * k68 + k67 * k38);
+    let k217 = l9 * k70 * (k39 * k72 + k71 * k38);
+    let k218 = l9 * k74 * (k39 * k76 + k75 * k38);
+    let k219 = l9 * k80 * (k78 * k38 + k39 * k79);
+    let k220 = l9 * k82 * (k83 * k38 + k39 * k84);
+    let k221 = l10 * (k46 * k43 + k47 * k44) * k48;
+    let k222 = l10 * k50 * (k51 * k43 + k52 * k44);
+    let k223 = l10 * k56 * (k55 * k44 + k54 * k43);
+    let k224 = l10 * (k43 * k59 + k60 * k44) * k58;
+    let k225 = l10 * k62 * (k64 * k44 + k63 * k43);
+    let k226 = l10 * k66 * (k67 * k43 + k68 * k44);
+    let k227 = l10 * k70 * (k43 * k71 + k72 * k44);
+    let k228 = l10 * (k76 * k44 + k43 * k75) * k74;
+    let k229 = l10 * k80 * (k79 * k44 + k78 * k43);
+    let k230 = l10 * (k43 * k83 + k84 * k44) * k82;
+    let k231 = l11 * k50 * (k52 * k47 + k46 * k51);
+    let k232 = l11 * k56 * (k46 * k54 + k55 * k47);
+    let k233 = l11 * (k60 * k47 + k46 * k59) * k58;
+    let k234 = l11 * k62 * (k47 * k64 + k46 * k63);
+    let k235 = l11 * k66 * (k46 * k67 + k68 * k47);
+    let k236 = l11 * k70 * (k72 * k47 + k46 * k71);
+    let k237 = l11 * k74 * (k46 * k75 + k47 * k76);
+    let k238 = l11 * k80 * (k78 * k46 + k79 * k47);
+    let k239 = l11 * k82 * (k84 * k47 + k46 * k83);
+    let k240 = l12 * (k54 * k51 + k55 * k52) * k56;
+    let k241 = l12 * k58 * (k51 * k59 + k52 * k60);
+    let k242 = l12 * k62 * (k52 * k64 + k51 * k63);
+    let k243 = l12 * k66 * (k68 * k52 + k51 * k67);
+    let k244 = l12 * k70 * (k51 * k71 + k72 * k52);
+    let k245 = l12 * k74 * (k52 * k76 + k51 * k75);
+    let k246 = l12 * k80 * (k78 * k51 + k52 * k79);
+    let k247 = l12 * (k52 * k84 + k51 * k83) * k82;
+    let k248 = l13 * (k54 * k59 + k55 * k60) * k58;
+    let k249 = l13 * k62 * (k54 * k63 + k55 * k64);
+    let k250 = l13 * k66 * (k55 * k68 + k54 * k67);
+    let k251 = l13 * k70 * (k54 * k71 + k72 * k55);
+    let k252 = l13 * k74 * (k55 * k76 + k54 * k75);
+    let k253 = l13 * (k55 * k79 + k78 * k54) * k80;
+    let k254 = l13 * k82 * (k54 * k83 + k55 * k84);
+    let k255 = l14 * (k63 * k59 + k60 * k64) * k62;
+    let k256 = l14 * k66 * (k67 * k59 + k68 * k60);
+    let k257 = l14 * k70 * (k72 * k60 + k71 * k59);
+    let k258 = l14 * k74 * (k60 * k76 + k75 * k59);
+    let k259 = l14 * (k78 * k59 + k60 * k79) * k80;
+    let k260 = l14 * (k60 * k84 + k83 * k59) * k82;
+    let k261 = l15 * (k68 * k64 + k63 * k67) * k66;
+    let k262 = l15 * (k72 * k64 + k63 * k71) * k70;
+    let k263 = l15 * k74 * (k76 * k64 + k63 * k75);
+    let k264 = l15 * k80 * (k78 * k63 + k79 * k64);
+    let k265 = l15 * k82 * (k84 * k64 + k63 * k83);
+    let k266 = l16 * k70 * (k72 * k68 + k67 * k71);
+    let k267 = l16 * k74 * (k68 * k76 + k67 * k75);
+    let k268 = l16 * (k68 * k79 + k78 * k67) * k80;
+    let k269 = l16 * k82 * (k68 * k84 + k67 * k83);
+    let k270 = l17 * k74 * (k72 * k76 + k75 * k71);
+    let k271 = l17 * k80 * (k72 * k79 + k78 * k71);
+    let k272 = l17 * k82 * (k72 * k84 + k83 * k71);
+    let k273 = l18 * k80;
+    let k274 = (k79 * k76 + k78 * k75) * k273;
+    let k275 = l18 * k82 * (k84 * k76 + k83 * k75);
+    let k276 = l19 * k82;
+    let k277 = (k78 * k83 + k79 * k84) * k276;
+    let k278 = u15 * u15;
+    let k279 = k62 * k278;
+    let k280 = l1 * u1 * u1;
+    let k281 = l5 * u5 * u5;
+    let k282 = k281 * k20;
+    let k283 = u8 * u8;
+    let k284 = k283 * k36;
+    let k285 = u2 * l2 * u2;
+    let k286 = k7 * k285;
+    let k287 = u9 * u9;
+    let k288 = k287 * k40;
+    let k289 = u18 * u18;
+    let k290 = k74 * k289;
+    let k291 = u17 * u17;
+    let k292 = k291 * k70;
+    let k293 = l6 * u6 * u6;
+    let k294 = k27 * k293;
+    let k295 = u12 * u12;
+    let k296 = k50 * k295;
+    let k297 = u16 * u16;
+    let k298 = k66 * k297;
+    let k299 = l3 * u3 * u3;
+    let k300 = k299 * k10;
+    let k301 = u10 * u10;
+    let k302 = k42 * k301;
+    let k303 = k82 * u20 * u20;
+    let k304 = u13 * u13;
+    let k305 = k304 * k56;
+    let k306 = u7 * u7;
+    let k307 = k306 * k32;
+    let k308 = u14 * u14;
+    let k309 = k308 * k58;
+    let k310 = l4 * u4 * u4;
+    let k311 = k310 * k15;
+    let k312 = u19 * u19;
+    let k313 = k80 * k312;
+    let k314 = u11 * u11;
+    let k315 = k314 * k48;
+    let k316 = k3 * k59 - k60 * k2;
+    let k317 = k17 * k3 - k18 * k2;
+    let k318 = k51 * k3 - k52 * k2;
+    let k319 = -(k31 * k2) + k30 * k3;
+    let k320 = -(k26 * k2) + k25 * k3;
+    let k321 = -(k2 * k47) + k46 * k3;
+    let k322 = -(k35 * k2) + k34 * k3;
+    let k323 = -(k2 * k84) + k83 * k3;
+    let k324 = -(k13 * k2) + k12 * k3;
+    let k325 = -(k23 * k2) + k22 * k3;
+    let k326 = k71 * k3 - k72 * k2;
+    let k327 = k38 * k3 - k39 * k2;
+    let k328 = k5 * k3 - k6 * k2;
+    let k329 = -(k68 * k2) + k67 * k3;
+    let k330 = -(k79 * k2) + k78 * k3;
+    let k331 = -(k2 * k64) + k63 * k3;
+    let k332 = k43 * k3 - k2 * k44;
+    let k333 = k54 * k3 - k55 * k2;
+    let k334 = -(k2 * k76) + k75 * k3;
+    let k335 = k6 * k30 - k31 * k5;
+    let k336 = -(k72 * k5) + k6 * k71;
+    let k337 = -(k5 * k23) + k6 * k22;
+    let k338 = -(k5 * k26) + k6 * k25;
+    let k339 = k6 * k75 - k5 * k76;
+    let k340 = k6 * k59 - k5 * k60;
+    let k341 = -(k5 * k47) + k6 * k46;
+    let k342 = k6 * k63 - k5 * k64;
+    let k343 = k6 * k17 - k5 * k18;
+    let k344 = -(k5 * k44) + k6 * k43;
+    let k345 = k6 * k83 - k5 * k84;
+    let k346 = -(k13 * k5) + k6 * k12;
+    let k347 = -(k5 * k55) + k6 * k54;
+    let k348 = k6 * k78 - k5 * k79;
+    let k349 = k6 * k38 - k39 * k5;
+    let k350 = k6 * k67 - k5 * k68;
+    let k351 = -(k5 * k52) + k6 * k51;
+    let k352 = -(k35 * k5) + k6 * k34;
+    let k353 = k13 * k46 - k12 * k47;
+    let k354 = k13 * k71 - k72 * k12;
+    let k355 = k13 * k25 - k12 * k26;
+    let k356 = k13 * k78 - k12 * k79;
+    let k357 = k13 * k38 - k39 * k12;
+    let k358 = k13 * k59 - k12 * k60;
+    let k359 = k13 * k75 - k12 * k76;
+    let k360 = k13 * k22 - k23 * k12;
+    let k361 = k13 * k17 - k12 * k18;
+    let k362 = k13 * k30 - k31 * k12;
+    let k363 = k13 * k83 - k12 * k84;
+    let k364 = -(k12 * k64) + k13 * k63;
+    let k365 = -(k12 * k44) + k13 * k43;
+    let k366 = -(k55 * k12) + k13 * k54;
+    let k367 = -(k68 * k12) + k13 * k67;
+    let k368 = k13 * k34 - k35 * k12;
+    let k369 = -(k12 * k52) + k13 * k51;
+    let k370 = -(k23 * k17) + k18 * k22;
+    let k371 = -(k17 * k47) + k46 * k18;
+    let k372 = -(k31 * k17) + k30 * k18;
+    let k373 = -(k17 * k76) + k18 * k75;
+    let k374 = k18 * k83 - k84 * k17;
+    let k375 = k18 * k59 - k60 * k17;
+    let k376 = -(k72 * k17) + k18 * k71;
+    let k377 = k18 * k34 - k35 * k17;
+    let k378 = k18 * k38 - k39 * k17;
+    let k379 = -(k17 * k44) + k18 * k43;
+    let k380 = k25 * k18 - k26 * k17;
+    let k381 = k78 * k18 - k79 * k17;
+    let k382 = k54 * k18 - k55 * k17;
+    let k383 = k67 * k18 - k68 * k17;
+    let k384 = -(k52 * k17) + k51 * k18;
+    let k385 = k63 * k18 - k17 * k64;
+    let k386 = k23 * k43 - k22 * k44;
+    let k387 = k23 * k51 - k52 * k22;
+    let k388 = k23 * k83 - k84 * k22;
+    let k389 = -(k47 * k22) + k46 * k23;
+    let k390 = k23 * k38 - k39 * k22;
+    let k391 = k23 * k71 - k72 * k22;
+    let k392 = -(k60 * k22) + k23 * k59;
+    let k393 = -(k31 * k22) + k30 * k23;
+    let k394 = -(k55 * k22) + k54 * k23;
+    let k395 = -(k35 * k22) + k23 * k34;
+    let k396 = k78 * k23 - k79 * k22;
+    let k397 = k23 * k67 - k68 * k22;
+    let k398 = k23 * k63 - k64 * k22;
+    let k399 = k23 * k75 - k76 * k22;
+    let k400 = -(k26 * k22) + k25 * k23;
+    let k401 = k26 * k71 - k25 * k72;
+    let k402 = -(k25 * k64) + k26 * k63;
+    let k403 = -(k25 * k31) + k30 * k26;
+    let k404 = -(k25 * k44) + k26 * k43;
+    let k405 = -(k39 * k25) + k26 * k38;
+    let k406 = -(k25 * k55) + k54 * k26;
+    let k407 = k26 * k34 - k35 * k25;
+    let k408 = k26 * k83 - k25 * k84;
+    let k409 = k26 * k75 - k25 * k76;
+    let k410 = k26 * k59 - k25 * k60;
+    let k411 = -(k25 * k47) + k46 * k26;
+    let k412 = k26 * k51 - k25 * k52;
+    let k413 = -(k25 * k79) + k78 * k26;
+    let k414 = k26 * k67 - k25 * k68;
+    let k415 = -(k39 * k30) + k31 * k38;
+    let k416 = k31 * k83 - k30 * k84;
+    let k417 = k54 * k31 - k30 * k55;
+    let k418 = -(k30 * k44) + k31 * k43;
+    let k419 = -(k30 * k52) + k31 * k51;
+    let k420 = k78 * k31 - k30 * k79;
+    let k421 = -(k30 * k60) + k31 * k59;
+    let k422 = k31 * k63 - k30 * k64;
+    let k423 = k31 * k34 - k35 * k30;
+    let k424 = -(k30 * k68) + k31 * k67;
+    let k425 = k46 * k31 - k30 * k47;
+    let k426 = k31 * k71 - k30 * k72;
+    let k427 = -(k30 * k76) + k31 * k75;
+    let k428 = l7 * k306;
+    let k429 = k35 * k67 - k68 * k34;
+    let k430 = -(k47 * k34) + k35 * k46;
+    let k431 = k35 * k78 - k79 * k34;
+    let k432 = -(k39 * k34) + k35 * k38;
+    let k433 = -(k55 * k34) + k35 * k54;
+    let k434 = -(k72 * k34) + k35 * k71;
+    let k435 = k35 * k63 - k64 * k34;
+    let k436 = -(k52 * k34) + k35 * k51;
+    let k437 = k35 * k75 - k76 * k34;
+    let k438 = k35 * k43 - k34 * k44;
+    let k439 = k35 * k83 - k84 * k34;
+    let k440 = -(k60 * k34) + k35 * k59;
+    let k441 = -(k84 * k38) + k39 * k83;
+    let k442 = -(k68 * k38) + k39 * k67;
+    let k443 = -(k79 * k38) + k39 * k78;
+    let k444 = l8 * k283;
+    let k445 = -(k38 * k47) + k39 * k46;
+    let k446 = k39 * k51 - k52 * k38;
+    let k447 = k39 * k59 - k60 * k38;
+    let k448 = -(k38 * k44) + k39 * k43;
+    let k449 = k39 * k71 - k72 * k38;
+    let k450 = -(k55 * k38) + k39 * k54;
+    let k451 = -(k38 * k64) + k39 * k63;
+    let k452 = -(k38 * k76) + k39 * k75;
+    let k453 = -(k55 * k43) + k54 * k44;
+    let k454 = k59 * k44 - k60 * k43;
+    let k455 = k78 * k44 - k43 * k79;
+    let k456 = -(k43 * k47) + k46 * k44;
+    let k457 = -(k43 * k64) + k63 * k44;
+    let k458 = k75 * k44 - k43 * k76;
+    let k459 = -(k52 * k43) + k51 * k44;
+    let k460 = l9 * k287;
+    let k461 = k83 * k44 - k43 * k84;
+    let k462 = -(k72 * k43) + k71 * k44;
+    let k463 = k67 * k44 - k68 * k43;
+    let k464 = k54 * k47 - k46 * k55;
+    let k465 = k71 * k47 - k46 * k72;
+    let k466 = k51 * k47 - k46 * k52;
+    let k467 = k63 * k47 - k46 * k64;
+    let k468 = -(k46 * k79) + k78 * k47;
+    let k469 = -(k46 * k68) + k67 * k47;
+    let k470 = l10 * k301;
+    let k471 = k47 * k59 - k46 * k60;
+    let k472 = k83 * k47 - k46 * k84;
+    let k473 = -(k46 * k76) + k75 * k47;
+    let k474 = k52 * k63 - k51 * k64;
+    let k475 = -(k51 * k84) + k52 * k83;
+    let k476 = -(k51 * k79) + k78 * k52;
+    let k477 = -(k72 * k51) + k52 * k71;
+    let k478 = k52 * k59 - k51 * k60;
+    let k479 = l11 * k314;
+    let k480 = -(k55 * k51) + k54 * k52;
+    let k481 = -(k51 * k76) + k52 * k75;
+    let k482 = k52 * k67 - k68 * k51;
+    let k483 = k55 * k67 - k54 * k68;
+    let k484 = l12 * k295;
+    let k485 = k55 * k75 - k54 * k76;
+    let k486 = k55 * k63 - k54 * k64;
+    let k487 = -(k54 * k72) + k55 * k71;
+    let k488 = k78 * k55 - k54 * k79;
+    let k489 = k55 * k83 - k54 * k84;
+    let k490 = k55 * k59 - k54 * k60;
+    let k491 = l13 * k304;
+    let k492 = -(k79 * k59) + k78 * k60;
+    let k493 = -(k64 * k59) + k63 * k60;
+    let k494 = -(k84 * k59) + k60 * k83;
+    let k495 = -(k68 * k59) + k67 * k60;
+    let k496 = k60 * k71 - k72 * k59;
+    let k497 = -(k76 * k59) + k60 * k75;
+    let k498 = k71 * k64 - k72 * k63;
+    let k499 = l14 * k308;
+    let k500 = -(k63 * k76) + k75 * k64;
+    let k501 = -(k63 * k84) + k83 * k64;
+    let k502 = -(k63 * k79) + k78 * k64;
+    let k503 = -(k68 * k63) + k67 * k64;
+    let k504 = k68 * k83 - k67 * k84;
+    let k505 = k78 * k68 - k67 * k79;
+    let k506 = -(k72 * k67) + k68 * k71;
+    let k507 = k68 * k75 - k67 * k76;
+    let k508 = l15 * k278;
+    let k509 = l16 * k297;
+    let k510 = -(k79 * k71) + k78 * k72;
+    let k511 = k72 * k75 - k71 * k76;
+    let k512 = k72 * k83 - k84 * k71;
+    let k513 = k78 * k76 - k79 * k75;
+    let k514 = l18 * (k83 * k76 - k75 * k84);
+    let k515 = l17 * k291;
+    let k516 = -(k78 * k84) + k79 * k83;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[0][6] = k23;
-    t_matrix[0][7] = k27;
-    t_matrix[0][8] = k31;
-    t_matrix[0][9] = k35;
-    t_matrix[0][10] = k39;
-    t_matrix[0][11] = k43;
-    t_matrix[0][12] = k47;
-    t_matrix[0][13] = k51;
-    t_matrix[0][14] = k55;
-    t_matrix[0][15] = k59;
-    t_matrix[0][16] = k63;
-    t_matrix[0][17] = k67;
-    t_matrix[0][18] = k71;
-    t_matrix[0][19] = k75;
-    t_matrix[0][20] = k79;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k80;
-    t_matrix[1][3] = k81;
-    t_matrix[1][4] = k82;
-    t_matrix[1][5] = k83;
-    t_matrix[1][6] = k84;
-    t_matrix[1][7] = k85;
-    t_matrix[1][8] = k86;
-    t_matrix[1][9] = k87;
-    t_matrix[1][10] = k88;
-    t_matrix[1][11] = k89;
-    t_matrix[1][12] = k90;
-    t_matrix[1][13] = k91;
-    t_matrix[1][14] = k92;
-    t_matrix[1][15] = k93;
-    t_matrix[1][16] = k94;
-    t_matrix[1][17] = k95;
-    t_matrix[1][18] = k96;
-    t_matrix[1][19] = k97;
-    t_matrix[1][20] = k98;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k80;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k99;
-    t_matrix[2][4] = k100;
-    t_matrix[2][5] = k101;
-    t_matrix[2][6] = k102;
-    t_matrix[2][7] = k103;
-    t_matrix[2][8] = k104;
-    t_matrix[2][9] = k105;
-    t_matrix[2][10] = k106;
-    t_matrix[2][11] = k107;
-    t_matrix[2][12] = k108;
-    t_matrix[2][13] = k109;
-    t_matrix[2][14] = k110;
-    t_matrix[2][15] = k111;
-    t_matrix[2][16] = k112;
-    t_matrix[2][17] = k113;
-    t_matrix[2][18] = k114;
-    t_matrix[2][19] = k115;
-    t_matrix[2][20] = k116;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k81;
-    t_matrix[3][2] = k99;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k117;
-    t_matrix[3][5] = k118;
-    t_matrix[3][6] = k119;
-    t_matrix[3][7] = k120;
-    t_matrix[3][8] = k121;
-    t_matrix[3][9] = k122;
-    t_matrix[3][10] = k123;
-    t_matrix[3][11] = k124;
-    t_matrix[3][12] = k125;
-    t_matrix[3][13] = k126;
-    t_matrix[3][14] = k127;
-    t_matrix[3][15] = k128;
-    t_matrix[3][16] = k129;
-    t_matrix[3][17] = k130;
-    t_matrix[3][18] = k131;
-    t_matrix[3][19] = k132;
-    t_matrix[3][20] = k133;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k82;
-    t_matrix[4][2] = k100;
-    t_matrix[4][3] = k117;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k134;
-    t_matrix[4][6] = k135;
-    t_matrix[4][7] = k136;
-    t_matrix[4][8] = k137;
-    t_matrix[4][9] = k138;
-    t_matrix[4][10] = k139;
-    t_matrix[4][11] = k140;
-    t_matrix[4][12] = k141;
-    t_matrix[4][13] = k142;
-    t_matrix[4][14] = k143;
-    t_matrix[4][15] = k144;
-    t_matrix[4][16] = k145;
-    t_matrix[4][17] = k146;
-    t_matrix[4][18] = k147;
-    t_matrix[4][19] = k148;
-    t_matrix[4][20] = k149;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k83;
-    t_matrix[5][2] = k101;
-    t_matrix[5][3] = k118;
-    t_matrix[5][4] = k134;
-    t_matrix[5][5] = l5 * k16;
-    t_matrix[5][6] = k150;
-    t_matrix[5][7] = k151;
-    t_matrix[5][8] = k152;
-    t_matrix[5][9] = k153;
-    t_matrix[5][10] = k154;
-    t_matrix[5][11] = k155;
-    t_matrix[5][12] = k156;
-    t_matrix[5][13] = k157;
-    t_matrix[5][14] = k158;
-    t_matrix[5][15] = k159;
-    t_matrix[5][16] = k160;
-    t_matrix[5][17] = k161;
-    t_matrix[5][18] = k162;
-    t_matrix[5][19] = k163;
-    t_matrix[5][20] = k164;
-    t_matrix[6][0] = k23;
-    t_matrix[6][1] = k84;
-    t_matrix[6][2] = k102;
-    t_matrix[6][3] = k119;
-    t_matrix[6][4] = k135;
-    t_matrix[6][5] = k150;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k165;
-    t_matrix[6][8] = k166;
-    t_matrix[6][9] = k167;
-    t_matrix[6][10] = k168;
-    t_matrix[6][11] = k169;
-    t_matrix[6][12] = k170;
-    t_matrix[6][13] = k171;
-    t_matrix[6][14] = k172;
-    t_matrix[6][15] = k173;
-    t_matrix[6][16] = k174;
-    t_matrix[6][17] = k175;
-    t_matrix[6][18] = k176;
-    t_matrix[6][19] = k177;
-    t_matrix[6][20] = k178;
-    t_matrix[7][0] = k27;
-    t_matrix[7][1] = k85;
-    t_matrix[7][2] = k103;
-    t_matrix[7][3] = k120;
-    t_matrix[7][4] = k136;
-    t_matrix[7][5] = k151;
-    t_matrix[7][6] = k165;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k179;
-    t_matrix[7][9] = k180;
-    t_matrix[7][10] = k181;
-    t_matrix[7][11] = k182;
-    t_matrix[7][12] = k183;
-    t_matrix[7][13] = k184;
-    t_matrix[7][14] = k185;
-    t_matrix[7][15] = k186;
-    t_matrix[7][16] = k187;
-    t_matrix[7][17] = k188;
-    t_matrix[7][18] = k189;
-    t_matrix[7][19] = k190;
-    t_matrix[7][20] = k191;
-    t_matrix[8][0] = k31;
-    t_matrix[8][1] = k86;
-    t_matrix[8][2] = k104;
-    t_matrix[8][3] = k121;
-    t_matrix[8][4] = k137;
-    t_matrix[8][5] = k152;
-    t_matrix[8][6] = k166;
-    t_matrix[8][7] = k179;
-    t_matrix[8][8] = l8 * k30;
-    t_matrix[8][9] = k192;
-    t_matrix[8][10] = k193;
-    t_matrix[8][11] = k194;
-    t_matrix[8][12] = k195;
-    t_matrix[8][13] = k196;
-    t_matrix[8][14] = k197;
-    t_matrix[8][15] = k198;
-    t_matrix[8][16] = k199;
-    t_matrix[8][17] = k200;
-    t_matrix[8][18] = k201;
-    t_matrix[8][19] = k202;
-    t_matrix[8][20] = k203;
-    t_matrix[9][0] = k35;
-    t_matrix[9][1] = k87;
-    t_matrix[9][2] = k105;
-    t_matrix[9][3] = k122;
-    t_matrix[9][4] = k138;
-    t_matrix[9][5] = k153;
-    t_matrix[9][6] = k167;
-    t_matrix[9][7] = k180;
-    t_matrix[9][8] = k192;
-    t_matrix[9][9] = l9 * k34;
-    t_matrix[9][10] = k204;
-    t_matrix[9][11] = k205;
-    t_matrix[9][12] = k206;
-    t_matrix[9][13] = k207;
-    t_matrix[9][14] = k208;
-    t_matrix[9][15] = k209;
-    t_matrix[9][16] = k210;
-    t_matrix[9][17] = k211;
-    t_matrix[9][18] = k212;
-    t_matrix[9][19] = k213;
-    t_matrix[9][20] = k214;
-    t_matrix[10][0] = k39;
-    t_matrix[10][1] = k88;
-    t_matrix[10][2] = k106;
-    t_matrix[10][3] = k123;
-    t_matrix[10][4] = k139;
-    t_matrix[10][5] = k154;
-    t_matrix[10][6] = k168;
-    t_matrix[10][7] = k181;
-    t_matrix[10][8] = k193;
-    t_matrix[10][9] = k204;
-    t_matrix[10][10] = l10 * k36;
-    t_matrix[10][11] = k215;
-    t_matrix[10][12] = k216;
-    t_matrix[10][13] = k217;
-    t_matrix[10][14] = k218;
-    t_matrix[10][15] = k219;
-    t_matrix[10][16] = k220;
-    t_matrix[10][17] = k221;
-    t_matrix[10][18] = k222;
-    t_matrix[10][19] = k223;
-    t_matrix[10][20] = k224;
-    t_matrix[11][0] = k43;
-    t_matrix[11][1] = k89;
-    t_matrix[11][2] = k107;
-    t_matrix[11][3] = k124;
-    t_matrix[11][4] = k140;
-    t_matrix[11][5] = k155;
-    t_matrix[11][6] = k169;
-    t_matrix[11][7] = k182;
-    t_matrix[11][8] = k194;
-    t_matrix[11][9] = k205;
-    t_matrix[11][10] = k215;
-    t_matrix[11][11] = l11 * k42;
-    t_matrix[11][12] = k225;
-    t_matrix[11][13] = k226;
-    t_matrix[11][14] = k227;
-    t_matrix[11][15] = k228;
-    t_matrix[11][16] = k229;
-    t_matrix[11][17] = k230;
-    t_matrix[11][18] = k231;
-    t_matrix[11][19] = k232;
-    t_matrix[11][20] = k233;
-    t_matrix[12][0] = k47;
-    t_matrix[12][1] = k90;
-    t_matrix[12][2] = k108;
-    t_matrix[12][3] = k125;
-    t_matrix[12][4] = k141;
-    t_matrix[12][5] = k156;
-    t_matrix[12][6] = k170;
-    t_matrix[12][7] = k183;
-    t_matrix[12][8] = k195;
-    t_matrix[12][9] = k206;
-    t_matrix[12][10] = k216;
-    t_matrix[12][11] = k225;
-    t_matrix[12][12] = l12 * k44;
-    t_matrix[12][13] = k234;
-    t_matrix[12][14] = k235;
-    t_matrix[12][15] = k236;
-    t_matrix[12][16] = k237;
-    t_matrix[12][17] = k238;
-    t_matrix[12][18] = k239;
-    t_matrix[12][19] = k240;
-    t_matrix[12][20] = k241;
-    t_matrix[13][0] = k51;
-    t_matrix[13][1] = k91;
-    t_matrix[13][2] = k109;
-    t_matrix[13][3] = k126;
-    t_matrix[13][4] = k142;
-    t_matrix[13][5] = k157;
-    t_matrix[13][6] = k171;
-    t_matrix[13][7] = k184;
-    t_matrix[13][8] = k196;
-    t_matrix[13][9] = k207;
-    t_matrix[13][10] = k217;
-    t_matrix[13][11] = k226;
-    t_matrix[13][12] = k234;
-    t_matrix[13][13] = l13 * k50;
-    t_matrix[13][14] = k242;
-    t_matrix[13][15] = k243;
-    t_matrix[13][16] = k244;
-    t_matrix[13][17] = k245;
-    t_matrix[13][18] = k246;
-    t_matrix[13][19] = k247;
-    t_matrix[13][20] = k248;
-    t_matrix[14][0] = k55;
-    t_matrix[14][1] = k92;
-    t_matrix[14][2] = k110;
-    t_matrix[14][3] = k127;
-    t_matrix[14][4] = k143;
-    t_matrix[14][5] = k158;
-    t_matrix[14][6] = k172;
-    t_matrix[14][7] = k185;
-    t_matrix[14][8] = k197;
-    t_matrix[14][9] = k208;
-    t_matrix[14][10] = k218;
-    t_matrix[14][11] = k227;
-    t_matrix[14][12] = k235;
-    t_matrix[14][13] = k242;
-    t_matrix[14][14] = l14 * k52;
-    t_matrix[14][15] = k249;
-    t_matrix[14][16] = k250;
-    t_matrix[14][17] = k251;
-    t_matrix[14][18] = k252;
-    t_matrix[14][19] = k253;
-    t_matrix[14][20] = k254;
-    t_matrix[15][0] = k59;
-    t_matrix[15][1] = k93;
-    t_matrix[15][2] = k111;
-    t_matrix[15][3] = k128;
-    t_matrix[15][4] = k144;
-    t_matrix[15][5] = k159;
-    t_matrix[15][6] = k173;
-    t_matrix[15][7] = k186;
-    t_matrix[15][8] = k198;
-    t_matrix[15][9] = k209;
-    t_matrix[15][10] = k219;
-    t_matrix[15][11] = k228;
-    t_matrix[15][12] = k236;
-    t_matrix[15][13] = k243;
-    t_matrix[15][14] = k249;
-    t_matrix[15][15] = l15 * k56;
-    t_matrix[15][16] = k255;
-    t_matrix[15][17] = k256;
-    t_matrix[15][18] = k257;
-    t_matrix[15][19] = k258;
-    t_matrix[15][20] = k259;
-    t_matrix[16][0] = k63;
-    t_matrix[16][1] = k94;
-    t_matrix[16][2] = k112;
-    t_matrix[16][3] = k129;
-    t_matrix[16][4] = k145;
-    t_matrix[16][5] = k160;
-    t_matrix[16][6] = k174;
-    t_matrix[16][7] = k187;
-    t_matrix[16][8] = k199;
-    t_matrix[16][9] = k210;
-    t_matrix[16][10] = k220;
-    t_matrix[16][11] = k229;
-    t_matrix[16][12] = k237;
-    t_matrix[16][13] = k244;
-    t_matrix[16][14] = k250;
-    t_matrix[16][15] = k255;
-    t_matrix[16][16] = l16 * k60;
-    t_matrix[16][17] = k260;
-    t_matrix[16][18] = k261;
-    t_matrix[16][19] = k262;
-    t_matrix[16][20] = k263;
-    t_matrix[17][0] = k67;
-    t_matrix[17][1] = k95;
-    t_matrix[17][2] = k113;
-    t_matrix[17][3] = k130;
-    t_matrix[17][4] = k146;
-    t_matrix[17][5] = k161;
-    t_matrix[17][6] = k175;
-    t_matrix[17][7] = k188;
-    t_matrix[17][8] = k200;
-    t_matrix[17][9] = k211;
-    t_matrix[17][10] = k221;
-    t_matrix[17][11] = k230;
-    t_matrix[17][12] = k238;
-    t_matrix[17][13] = k245;
-    t_matrix[17][14] = k251;
-    t_matrix[17][15] = k256;
-    t_matrix[17][16] = k260;
-    t_matrix[17][17] = l17 * k64;
-    t_matrix[17][18] = k264;
-    t_matrix[17][19] = k265;
-    t_matrix[17][20] = k266;
-    t_matrix[18][0] = k71;
-    t_matrix[18][1] = k96;
-    t_matrix[18][2] = k114;
-    t_matrix[18][3] = k131;
-    t_matrix[18][4] = k147;
-    t_matrix[18][5] = k162;
-    t_matrix[18][6] = k176;
-    t_matrix[18][7] = k189;
-    t_matrix[18][8] = k201;
-    t_matrix[18][9] = k212;
-    t_matrix[18][10] = k222;
-    t_matrix[18][11] = k231;
-    t_matrix[18][12] = k239;
-    t_matrix[18][13] = k246;
-    t_matrix[18][14] = k252;
-    t_matrix[18][15] = k257;
-    t_matrix[18][16] = k261;
-    t_matrix[18][17] = k264;
-    t_matrix[18][18] = l18 * k68;
-    t_matrix[18][19] = k267;
-    t_matrix[18][20] = k268;
-    t_matrix[19][0] = k75;
-    t_matrix[19][1] = k97;
-    t_matrix[19][2] = k115;
-    t_matrix[19][3] = k132;
-    t_matrix[19][4] = k148;
-    t_matrix[19][5] = k163;
-    t_matrix[19][6] = k177;
-    t_matrix[19][7] = k190;
-    t_matrix[19][8] = k202;
-    t_matrix[19][9] = k213;
-    t_matrix[19][10] = k223;
-    t_matrix[19][11] = k232;
-    t_matrix[19][12] = k240;
-    t_matrix[19][13] = k247;
-    t_matrix[19][14] = k253;
-    t_matrix[19][15] = k258;
-    t_matrix[19][16] = k262;
-    t_matrix[19][17] = k265;
-    t_matrix[19][18] = k267;
-    t_matrix[19][19] = l19 * k74;
-    t_matrix[19][20] = k269;
-    t_matrix[20][0] = k79;
-    t_matrix[20][1] = k98;
-    t_matrix[20][2] = k116;
-    t_matrix[20][3] = k133;
-    t_matrix[20][4] = k149;
-    t_matrix[20][5] = k164;
-    t_matrix[20][6] = k178;
-    t_matrix[20][7] = k191;
-    t_matrix[20][8] = k203;
-    t_matrix[20][9] = k214;
-    t_matrix[20][10] = k224;
-    t_matrix[20][11] = k233;
-    t_matrix[20][12] = k241;
-    t_matrix[20][13] = k248;
-    t_matrix[20][14] = k254;
-    t_matrix[20][15] = k259;
-    t_matrix[20][16] = k263;
-    t_matrix[20][17] = k266;
-    t_matrix[20][18] = k268;
-    t_matrix[20][19] = k269;
-    t_matrix[20][20] = l20 * k76;
-    rhs[0] = (F + k66 * k271 + k10 * k273 + k275 * k41 + k21 * k277 + m20 * k279
-        + k25 * k281 + k283 * k62 + k29 * k285 + m4 * k287 + k49 * k289 + k291 * k70
-        + k54 * k293 + k295 * k18 + k296 * k21 + k298 * k46)
-        + (k14 * k300 + k18 * k301 + k18 * k302 + k73 * k304 + k305 * k41 + k10 * k306
-            + k10 * k307 + k33 * k309 + m17 * k287 + k14 * k310 + k311 * k25 + k21 * k312
-            + k10 * k313 + m15 * k279 + k29 * k314 + k315 * k14)
-        + (k33 * k316 + k21 * k317 + k319 * k38 + k14 * k320 + m12 * k287 + k14 * k321
-            + k29 * k322 + k29 * k323 + m11 * k279 + k324 * k10 + k33 * k325 + m8 * k279
-            + k25 * k326 + k328 * k58 + k10 * k329 + m13 * k279)
-        + (k21 * k330 + m17 * k279 + m18 * k287 + k21 * k331 + k332 * k46 + k33 * k333
-            + m4 * k279 + m6 * k279 + k46 * k334 + k335 * k14 + k46 * k336 + k10 * k337
-            + k70 * k338 + k18 * k339 + k340 * k38 + m14 * k287)
-        + (k341 * k38 + k342 * k25 + m19 * k279 + k343 * k54 + k10 * k344 + k345 * k54
-            + k346 * k41 + k10 * k347 + k348 * k38 + k33 * k349 + k29 * k350 + m3 * k279
-            + k351 * k62 + k14 * k352 + k33 * k353 + k354 * k18)
-        + (k10 * k355 + k33 * k356 + k29 * k357 + k25 * k358 + k10 * k359 + k360 * k38
-            + k361 * k38 + m9 * k279 + k29 * k362 + k18 * k363 + k14 * k364 + k365 * k25
-            + k25 * k366 + k367 * k14 + k29 * k368 + m15 * k287)
-        + (m1 * k279 + k21 * k369 + k14 * k370 + k18 * k371 + k372 * k18 + m16 * k279
-            + k46 * k373 + k10 * k374 + k33 * k375 + k376 * k21 + k14 * k377 + k378 * k73
-            + k46 * k379 + k49 * k380 + m18 * k279 + k21 * k381)
-        + (k18 * k382 + k54 * k383 + k384 * k29 + k385 * k49 + k46 * k386 + k387 * k58
-            + k62 * k388 + k25 * k389 + k390 * k49 + k18 * k391 + k58 * k392 + k29 * k393
-            + k394 * k54 + k21 * k395 + k49 * k396 + m3 * k287)
-        + (k397 * k14 + k398 * k49 + k399 * k38 + k66 * k400 + k401 * k38 + k402 * k18
-            + m19 * k287 + k403 * k29 + k404 * k78 + m10 * k279 + m14 * k279 + k405 * k25
-            + k49 * k406 + m12 * k279 + m7 * k279 + m11 * k287)
-        + (m5 * k279 + k407 * k41 + k10 * k408 + k409 * k38 + k410 * k58 + k54 * k411
-            + k29 * k412 + k33 * k413 + m5 * k287 + k41 * k414 + k14 * k415 + k416 * k14
-            + k10 * k417 + m6 * k287 + k10 * k418 + m2 * k287)
-        + (m16 * k287 + m8 * k287 + k54 * k419 + k62 * k420 + k49 * k421 + k10 * k422
-            + k423 * k66 + k58 * k424 + k25 * k425 + k33 * k426 + k18 * k427 + k428 * k14
-            + k33 * k429 + k430 * k41 + m13 * k287 + k25 * k431)
-        + (k432 * k41 + k14 * k433 + k434 * k38 + k25 * k435 + m20 * k287 + k25 * k436
-            + k21 * k437 + k33 * k438 + k66 * k439 + k440 * k21 + k441 * k41 + k10 * k442
-            + k443 * k18 + k444 * k18 + k445 * k70 + k10 * k446)
-        + (k18 * k447 + k448 * k41 + k18 * k449 + m2 * k279 + k21 * k450 + k21 * k451
-            + k46 * k452 + k453 * k41 + k454 * k58 + m9 * k287 + k455 * k14 + k456 * k25
-            + m7 * k287 + k29 * k457 + m10 * k287 + k21 * k458)
-        + (k459 * k46 + k62 * k460 + k461 * k38);
-    rhs[1] = l1
-        * ((k462 * k289 + k463 * k388 + k374 * k464 - m11 * k465 + k362 * k466
-            + k467 * k316 + k468 * k326 + k469 * k395 + k470 * k397 + k468 * k435
-            + k372 * k471 + k365 * k468 + k452 * k472 + k462 * k421 + k469 * k312
-            - m5 * k465)
-            + (k467 * k349 + k468 * k436 + k283 * k463 + k350 * k466 + k470 * k364
-                + k418 * k464 + k473 * k383 + k468 * k366 - m10 * k465 - m17 * k465
-                + k408 * k464 + m9 * k475 - m18 * k465 + k476 * k392 + k473 * k345
-                - m3 * k465)
-            + (k466 * k457 + k328 * k476 + k407 * k477 + k470 * k367 + k467 * k413
-                + k468 * k431 + k430 * k477 - m7 * k465 + k473 * k411 + k463 * k420
-                + k446 * k464 + k298 * k472 - m14 * k465 + k443 * k471 + k401 * k478
-                + k295 * k471)
-            + (k470 * k416 + k307 * k464 + k469 * k451 + k470 * k335 + k447 * k471
-                + m3 * k475 - m20 * k465 + k470 * k300 - m1 * k465 + m18 * k475
-                + k319 * k478 + m16 * k475 + k382 * k471 + k404 * k479 + k470 * k377
-                + k417 * k464)
-            + (k462 * k396 + k423 * k480 + k342 * k468 + k469 * k450 + k478 * k461
-                + k467 * k438 - m13 * k465 + k469 * k458 + k466 * k285 + k470 * k370
-                + k462 * k380 + k470 * k310 + k478 * k399 + m4 * k475 + m12 * k475
-                + k477 * k448)
-            + (k469 * k440 + k477 * k346 - m16 * k465 + k301 * k471 + k337 * k464
-                + k422 * k464 + m7 * k475 + k467 * k429 + k470 * k315 + k462 * k406
-                + k439 * k480 + k470 * k428 + k273 * k464 + m5 * k475 + m10 * k475
-                + k467 * k325)
-            + (k469 * k277 + k470 * k415 + k351 * k463 + k357 * k466 + k478 * k340
-                - m19 * k465 + k478 * k341 + k402 * k471 + k359 * k464 + k473 * k293
-                + k470 * k455 + k468 * k425 - m12 * k465 + k309 * k467 + k464 * k442
-                + k400 * k480)
-            + (k468 * k281 + m6 * k475 + k471 * k371 + k405 * k468 + m15 * k475
-                + m20 * k475 + m13 * k475 + k368 * k466 + k469 * k376 + k464 * k306
-                + k470 * k352 + k472 * k386 + k384 * k466 + k476 * k454 + k304 * k481
-                + k477 * k441)
-            + (k471 * k427 + k361 * k478 + k453 * k477 + k291 * k482 + k463 * k460
-                + k314 * k466 + k467 * k353 + k470 * k320 + k467 * k333 + k478 * k409
-                + k468 * k389 - m4 * k465 + k347 * k464 + k393 * k466 + k477 * k275
-                + k354 * k471)
-            + (k478 * k348 + k468 * k358 + k466 * k412 + k462 * k390 + k469 * k331
-                - m8 * k465 + m2 * k475 + k444 * k471 + k473 * k343 + m17 * k475
-                + k467 * k426 + k456 * k468 + k480 * k271 + k462 * k398 + k387 * k476
-                + k466 * k323)
-            + (k432 * k477 + k434 * k478 + k313 * k464 + k360 * k478 + k329 * k464
-                + k469 * k437 - m6 * k465 + m19 * k475 - m2 * k465 + k469 * k381
-                + k476 * k410 + k473 * k394 + k476 * k424 + k378 * k481 + k339 * k471
-                + k459 * k472)
-            + (k311 * k468 + k296 * k469 + k334 * k472 + k373 * k472 + k385 * k462
-                + k467 * k375 + k332 * k472 + k445 * k482 + k324 * k464 + k336 * k472
-                + k477 * k414 + k379 * k472 + m8 * k475 + k477 * k305 - m15 * k465
-                + k467 * k356)
-            + (k355 * k464 + k471 * k449 + k338 * k482 + k469 * k369 + k471 * k363
-                + k470 * k321 + k473 * k419 + k469 * k330 + k469 * k317 + k466 * k322
-                + k391 * k471 + m14 * k475 + m11 * k475 + k470 * k433 - m9 * k465
-                + k344 * k464) + (k403 * k466 + k471 * k302));
-    rhs[2] = l2
-        * ((k483 * k410 + k483 * k424 - m7 * k484 + k485 * k442 + k486 * k334
-            - m20 * k487 + k486 * k386 + k346 * k488 + k448 * k488 + k325 * k489
-            + k291 * k490 + k491 * k393 - m3 * k487 + k367 * k492 + k493 * k293
-            + k489 * k349)
-            + (k488 * k441 + k379 * k486 + k296 * k494 + k486 * k336 + k456 * k495
-                - m4 * k484 + k494 * k331 - m8 * k484 + k315 * k492 + k494 * k450
-                + k403 * k491 + k492 * k310 + k298 * k486 - m9 * k484 + k307 * k485
-                + k407 * k488)
-            + (k444 * k496 + k431 * k495 + k365 * k495 - m2 * k484 + k492 * k321
-                - m10 * k487 - m3 * k484 - m19 * k484 - m16 * k487 - m10 * k484
-                + k302 * k496 + k486 * k373 - m13 * k487 + k430 * k488 + k492 * k352
-                + k494 * k277)
-            + (k374 * k485 + k311 * k495 + k494 * k369 + k434 * k497 + k494 * k312
-                + k445 * k490 + k494 * k440 + k332 * k486 + k372 * k496 + k494 * k381
-                - m15 * k487 + k491 * k357 + k492 * k415 + k305 * k488 + k397 * k492
-                + k498 * k400)
-            + (-(m12 * k487) - m2 * k487 + k390 * k499 - m7 * k487 + k488 * k414
-                + k355 * k485 + k492 * k364 + k497 * k341 + k491 * k362 + k418 * k485
-                + k335 * k492 + k391 * k496 + k491 * k322 + k301 * k496 + k328 * k483
-                + k426 * k489)
-            + (k432 * k488 + k491 * k412 + k497 * k348 + k382 * k496 + k417 * k485
-                + k497 * k409 + k306 * k485 + k455 * k492 + k351 * k500 + k333 * k489
-                + k499 * k289 + k494 * k451 + k494 * k330 + k443 * k496 + k446 * k485
-                + k416 * k492)
-            + (k436 * k495 + k385 * k499 + k501 * k378 + k494 * k458 + k295 * k496
-                - m4 * k487 + k347 * k485 + k427 * k496 + k493 * k419 + k316 * k489
-                + k491 * k350 + k501 * k304 - m12 * k484 + k493 * k411 + k494 * k317
-                + k387 * k483)
-            + (k401 * k497 + k338 * k490 + k377 * k492 + k363 * k496 + k494 * k437
-                + k389 * k495 + k497 * k461 - m19 * k487 + k342 * k495 + k483 * k392
-                + k309 * k489 + k420 * k500 - m14 * k487 + k447 * k496 + k428 * k492
-                + k413 * k489)
-            + (k493 * k383 + k343 * k493 + k319 * k497 + k405 * k495 - m5 * k487
-                + k354 * k496 - m11 * k487 + k337 * k485 + k313 * k485 + k492 * k433
-                - m17 * k484 + k492 * k300 + k453 * k488 + k388 * k500 + k492 * k370
-                + k497 * k399)
-            + (k359 * k485 + k494 * k376 + k498 * k271 - m13 * k484 + k491 * k368
-                + k498 * k439 - m6 * k484 + k396 * k499 + k324 * k485 - m14 * k484
-                - m17 * k487 + k281 * k495 - m20 * k484 + k491 * k457 + k459 * k486
-                + k353 * k489)
-            + (k356 * k489 + k408 * k485 + k435 * k495 - m16 * k484 + k283 * k500
-                + k398 * k499 - m18 * k487 + k384 * k491 + k423 * k498 + k402 * k496
-                + k422 * k485 + k345 * k493 + k491 * k314 + k491 * k323 - m5 * k484
-                + k326 * k495)
-            + (k406 * k499 + k366 * k495 + k499 * k421 + k429 * k489 - m15 * k484
-                - m8 * k487 + k495 * k358 + k492 * k320 - m18 * k484 + k500 * k460
-                + k371 * k496 - m11 * k484 + k360 * k497 + k344 * k485 - m6 * k487
-                + k329 * k485)
-            + (k375 * k489 + k438 * k489 + k491 * k285 + k273 * k485 + k275 * k488
-                + k499 * k380 + k483 * k454 + k497 * k361 + k497 * k340 + k494 * k395
-                + k394 * k493 + k339 * k496 + k486 * k452 - m9 * k487 + k449 * k496
-                + k425 * k495) + (k404 * k502));
-    rhs[3] = l3
-        * ((k503 * k460 + k416 * k504 + k505 * k431 - m20 * k506 + k354 * k507
-            + k508 * k386 + k508 * k379 - m10 * k509 - m11 * k506 + k510 * k275
-            + k505 * k436 - m7 * k509 + k378 * k511 + k315 * k504 - m19 * k512
-            - m4 * k512)
-            + (k384 * k513 + k504 * k352 + k513 * k322 + k507 * k302 + k513 * k457
-                + k430 * k510 + k508 * k373 - m14 * k509 - m8 * k512 + k514 * k406
-                + k508 * k334 + k507 * k382 + k357 * k513 + k505 * k358 + k515 * k451
-                + k428 * k504)
-            + (k515 * k437 + k508 * k459 + k328 * k516 - m10 * k512 - m16 * k509
-                - m12 * k506 + k515 * k331 + k444 * k507 - m16 * k512 + k503 * k388
-                + k298 * k508 + k402 * k507 + k515 * k277 + k504 * k321 + k391 * k507
-                + k413 * k517)
-            + (k504 * k364 + k360 * k518 + k517 * k356 + k454 * k516 + k518 * k348
-                + k519 * k445 + k515 * k376 + k505 * k389 + k339 * k507 + k514 * k421
-                - m5 * k509 - m7 * k512 + k504 * k377 - m20 * k509 + k517 * k353
-                + k319 * k518)
-            + (-(m12 * k509) + k332 * k508 + k407 * k510 - m6 * k509 - m17 * k509
-                + k383 * k520 + k515 * k330 + k404 * k521 + k514 * k380 + k510 * k441
-                + k517 * k333 + k372 * k507 + k515 * k312 + k505 * k326 - m15 * k512
-                + k517 * k349)
-            + (k397 * k504 + k504 * k300 - m6 * k506 + k301 * k507 + k519 * k338
-                + k394 * k520 + k510 * k414 + k510 * k346 + k507 * k371 - m18 * k512
-                + k314 * k513 + k351 * k503 + k410 * k516 + k293 * k520 + k515 * k296
-                - m4 * k509)
-            + (-(m4 * k506) + k520 * k411 - m17 * k506 + k517 * k429 + k412 * k513
-                + k283 * k503 + k515 * k381 + k405 * k505 + k518 * k341 + k515 * k450
-                + k510 * k448 - m11 * k512 - m8 * k506 - m9 * k509 - m5 * k506
-                + k342 * k505)
-            + (k514 * k396 - m19 * k506 + k423 * k522 + k504 * k310 + k516 * k424
-                + k517 * k325 + k434 * k518 + k505 * k365 + k311 * k505 + k505 * k435
-                + k515 * k458 + k504 * k415 - m7 * k506 + k517 * k375 + k309 * k517
-                + k518 * k399)
-            + (k504 * k370 - m19 * k509 + k419 * k520 + k507 * k447 + k367 * k504
-                + k522 * k271 - m10 * k506 + k401 * k518 + k513 * k285 + k505 * k281
-                + k510 * k305 + k443 * k507 - m18 * k506 + k514 * k390 + k368 * k513
-                + k361 * k518)
-            + (k505 * k425 + k513 * k323 - m20 * k512 - m13 * k506 + k432 * k510
-                - m14 * k506 + k362 * k513 + k518 * k409 + k508 * k452 + k514 * k398
-                - m9 * k512 + k507 * k363 - m3 * k506 - m16 * k506 + k403 * k513
-                + k350 * k513)
-            + (k511 * k304 + k515 * k317 + k393 * k513 - m3 * k509 + k503 * k420
-                - m3 * k512 + k453 * k510 + k517 * k438 + k504 * k433 + k455 * k504
-                + k515 * k440 + k519 * k291 + k518 * k461 + k516 * k392 + k343 * k520
-                - m17 * k512)
-            + (k456 * k505 + k517 * k316 + k515 * k395 + k508 * k336 + k505 * k366
-                - m13 * k512 + k385 * k514 + k345 * k520 + k439 * k522 - m18 * k509
-                + k295 * k507 + k335 * k504 - m14 * k512 + k387 * k516 + k507 * k449
-                - m9 * k506)
-            + (-(m12 * k512) + k517 * k426 + k504 * k320 + k515 * k369 - m11 * k509
-                - m6 * k512 + k518 * k340 - m8 * k509 + k400 * k522 + k507 * k427
-                - m15 * k506 - m5 * k512 - m13 * k509 + k514 * k289 - m15 * k509));
-    rhs[4] = l4
-        * ((k523 * k431 - k324 * k504 + k524 * k339 - m8 * k525 - k347 * k504
-            - m20 * k526 + k527 * k386 - k355 * k504 + k376 * k528 - m12 * k525
-            + k529 * k323 + k527 * k332 + k528 * k277 - m15 * k525 - m12 * k530
-            + k531 * k400)
-            + (k532 * k414 + k443 * k524 - m14 * k525 - k422 * k504 - m18 * k526
-                - m13 * k526 + k524 * k371 + k429 * k533 + k527 * k379 - k408 * k504
-                + k534 * k341 + k524 * k427 - k504 * k359 - m10 * k530 + k328 * k535
-                + k528 * k369)
-            + (k533 * k375 + k523 * k435 - m9 * k525 + k535 * k424 + k354 * k524
-                + k295 * k524 - m20 * k530 - m14 * k530 - m13 * k530 - k504 * k374
-                + k533 * k438 + k351 * k536 + k528 * k331 + k524 * k363 + k314 * k529
-                + k384 * k529)
-            + (k536 * k460 + k528 * k330 - k504 * k442 + k362 * k529 + k412 * k529
-                - k329 * k504 + k413 * k533 + k311 * k523 + k357 * k529 + k528 * k312
-                + k537 * k289 + k405 * k523 + k532 * k432 + k350 * k529 - m18 * k530
-                + k524 * k382)
-            + (-(k337 * k504) + k528 * k437 + k527 * k373 - m8 * k530 - k504 * k306
-                + k528 * k317 - k418 * k504 + k533 * k349 + k532 * k305 + k393 * k529
-                + k528 * k381 - m17 * k530 + k537 * k421 + k360 * k534 + k535 * k410
-                + k456 * k523)
-            + (k404 * k538 + k539 * k419 - m19 * k526 + k444 * k524 + k409 * k534
-                + k319 * k534 - m20 * k525 - m6 * k530 + k385 * k537 + k528 * k451
-                + k527 * k336 + k535 * k454 - m5 * k525 + k528 * k395 - m4 * k530
-                + k533 * k426)
-            + (k535 * k392 + k340 * k534 + k461 * k534 + k540 * k445 - m17 * k525
-                + k539 * k343 - m5 * k530 - k504 * k273 + k529 * k457 + k524 * k447
-                + k527 * k334 - m8 * k526 + k537 * k396 + k527 * k452 + k403 * k529
-                + k309 * k533)
-            + (k348 * k534 + k523 * k358 - m6 * k526 - m11 * k525 + k540 * k338
-                + k532 * k448 - m19 * k525 - m10 * k526 + k524 * k302 + k537 * k380
-                + k536 * k388 + k283 * k536 + k387 * k535 + k533 * k325 - m14 * k526
-                + k345 * k539)
-            + (k539 * k293 + k532 * k441 - m16 * k530 + k378 * k541 + k402 * k524
-                + k440 * k528 + k368 * k529 + k537 * k406 + k532 * k430 + k524 * k301
-                + k353 * k533 - m9 * k530 - m16 * k526 + k523 * k281 + k539 * k394
-                - m17 * k526)
-            + (-(m18 * k525) + k523 * k425 + k533 * k333 + k434 * k534 + k533 * k356
-                - m6 * k525 + k523 * k366 + k304 * k541 + k531 * k439 - m5 * k526
-                + k532 * k275 + k296 * k528 - m7 * k530 + k539 * k411 + k533 * k316
-                - m7 * k525)
-            + (k523 * k389 + k423 * k531 + k365 * k523 + k527 * k298 - m11 * k526
-                + k285 * k529 + k531 * k271 + k529 * k322 - m11 * k530 - m4 * k526
-                + k532 * k407 - m7 * k526 + k524 * k391 + k539 * k383 - m13 * k525
-                - m12 * k526)
-            + (k528 * k450 + k390 * k537 + k536 * k420 - k307 * k504 + k398 * k537
-                + k527 * k459 + k523 * k436 + k523 * k326 + k540 * k291 + k401 * k534
-                + k399 * k534 - m19 * k530 - m4 * k525 - m16 * k525 + k532 * k346
-                - k313 * k504)
-            + (k532 * k453 + k372 * k524 - k504 * k417 - m15 * k526 + k528 * k458
-                + k342 * k523 - m10 * k525 - m9 * k526 + k361 * k534 - m15 * k530
-                - k446 * k504 + k524 * k449));
-    rhs[5] = l5
-        * ((-(m5 * k542) + k385 * k543 - k524 * k377 + k439 * k544 - k524 * k428
-            + k545 * k454 + k293 * k546 - k507 * k417 - m16 * k547 + k430 * k548
-            + k401 * k549 - m14 * k542 + k550 * k395 - m12 * k551 - k347 * k507
-            + k407 * k548)
-            + (k550 * k458 + k350 * k552 + k360 * k549 + k383 * k546 + k552 * k393
-                + k553 * k452 + k319 * k549 + k552 * k362 + k554 * k431 + k343 * k546
-                + k423 * k544 + k543 * k421 + k434 * k549 + k384 * k552 + k311 * k554
-                - k507 * k442)
-            + (-(m6 * k542) + k555 * k349 - k329 * k507 - k524 * k433 - k524 * k415
-                + k460 * k556 - k524 * k335 + k554 * k358 + k405 * k554 - k524 * k352
-                + k283 * k556 - m14 * k547 + k546 * k411 + k432 * k548 - k507 * k359
-                + k461 * k549)
-            + (-(k524 * k455) + k549 * k340 + k555 * k353 - m8 * k551 - k524 * k320
-                + k453 * k548 + k387 * k545 + k550 * k451 + k357 * k552 + k557 * k291
-                - k408 * k507 + k553 * k373 + k440 * k550 - m10 * k547 + k552 * k457
-                + k555 * k325)
-            + (-(m17 * k551) - k397 * k524 - k507 * k374 + k553 * k334 - m12 * k542
-                + k404 * k558 - k524 * k370 - m11 * k547 + k379 * k553 - k524 * k364
-                - m5 * k551 + k549 * k341 + k459 * k553 + k309 * k555 - m20 * k542
-                - k416 * k524)
-            + (-(k524 * k300) - m13 * k547 + k552 * k323 + k555 * k413 + k548 * k441
-                + k403 * k552 + k332 * k553 - k337 * k507 - m8 * k542 + k543 * k396
-                - m19 * k547 - k324 * k507 - m7 * k551 + k555 * k426 + k328 * k545
-                + k543 * k289)
-            + (-(m6 * k551) + k548 * k414 - k273 * k507 + k548 * k346 + k420 * k556
-                + k554 * k389 + k550 * k277 + k314 * k552 + k549 * k409 + k550 * k437
-                - k367 * k524 + k361 * k549 + k399 * k549 + k553 * k386 + k304 * k559
-                - k313 * k507)
-            + (-(m13 * k551) + k419 * k546 - k315 * k524 - m15 * k551 + k554 * k281
-                + k557 * k445 - m17 * k547 - m15 * k542 - k355 * k507 + k548 * k305
-                + k554 * k326 - m17 * k542 + k555 * k316 + k365 * k554 + k543 * k390
-                + k543 * k380)
-            + (-(k507 * k306) - k422 * k507 + k368 * k552 + k554 * k366 - k446 * k507
-                + k376 * k550 - m19 * k542 - m9 * k551 + k555 * k375 + k555 * k438
-                + k550 * k317 + k552 * k322 - m16 * k551 - m20 * k551 + k275 * k548
-                - m6 * k547)
-            + (-(m18 * k551) + k552 * k285 + k552 * k412 - m16 * k542 + k557 * k338
-                + k336 * k553 - m9 * k542 - m13 * k542 + k544 * k271 - m19 * k551
-                + k543 * k406 + k345 * k546 + k296 * k550 - m14 * k551 + k388 * k556
-                + k550 * k331)
-            + (-(m18 * k547) + k544 * k400 - m10 * k551 - m7 * k547 + k555 * k356
-                + k351 * k556 - m9 * k547 + k545 * k410 + k448 * k548 + k555 * k429
-                + k554 * k425 - m11 * k551 + k550 * k369 - m7 * k542 + k550 * k312
-                + k545 * k424)
-            + (k550 * k450 - k307 * k507 + k555 * k333 + k550 * k330 - m8 * k547
-                - m15 * k547 + k550 * k381 + k554 * k436 + k549 * k348 - k524 * k321
-                + k378 * k559 - m12 * k547 - m11 * k542 - m5 * k547 + k394 * k546
-                + k545 * k392)
-            + (k543 * k398 + k342 * k554 + k456 * k554 - m20 * k547 + k554 * k435
-                + k298 * k553 - m18 * k542 - m10 * k542));
-    rhs[6] = l6
-        * ((-(m15 * k560) - m16 * k560 + k561 * k430 - k515 * k347 - m10 * k560
-            + k562 * k419 - k515 * k442 - k416 * k528 + k309 * k563 + k413 * k563
-            - k550 * k371 + k564 * k396 - k295 * k550 + k311 * k565 + k566 * k271
-            + k432 * k561)
-            + (k412 * k567 + k384 * k567 - k402 * k550 - k528 * k320 + k410 * k568
-                - k550 * k447 - m18 * k569 - m6 * k569 + k423 * k566 - m19 * k570
-                - m19 * k569 - m7 * k569 + k568 * k392 - k515 * k307 - k315 * k528
-                - m17 * k569)
-            + (-(k515 * k313) - k397 * k528 - k428 * k528 - k335 * k528 - k515 * k306
-                + k361 * k571 - m9 * k569 - m17 * k560 + k325 * k563 + k565 * k366
-                + k565 * k435 - m15 * k570 + k563 * k375 - k372 * k550 - m7 * k560
-                + k387 * k568)
-            + (k328 * k568 + k566 * k439 - k528 * k433 - k367 * k528 + k562 * k293
-                + k572 * k338 + k571 * k348 + k398 * k564 + k319 * k571 + k573 * k373
-                - m17 * k570 + k568 * k424 + k561 * k441 - k443 * k550 - m20 * k569
-                + k563 * k316)
-            + (k403 * k567 - m11 * k569 - m12 * k560 - k550 * k302 - m19 * k560
-                + k378 * k574 + k314 * k567 + k336 * k573 - k528 * k300 + k283 * k575
-                - m13 * k570 + k564 * k289 - m12 * k569 + k362 * k567 - k515 * k329
-                + k429 * k563)
-            + (-(m11 * k570) + k562 * k383 + k573 * k452 - m12 * k570 + k345 * k562
-                + k565 * k358 + k561 * k346 - m9 * k570 - m6 * k560 + k563 * k349
-                + k456 * k565 - m13 * k569 - k550 * k449 + k565 * k431 + k572 * k445
-                + k385 * k564)
-            + (-(m16 * k569) - m15 * k569 - k528 * k321 - k339 * k550 + k561 * k414
-                + k562 * k394 + k563 * k356 - m18 * k570 - k364 * k528 + k390 * k564
-                + k573 * k334 + k565 * k365 - k515 * k337 + k562 * k411 + k401 * k571
-                + k563 * k438)
-            + (k353 * k563 - m10 * k570 + k459 * k573 - m8 * k569 + k565 * k436
-                - m9 * k560 - k444 * k550 + k453 * k561 - k415 * k528 + k576 * k404
-                + k565 * k326 - m6 * k570 - k528 * k352 + k323 * k567 + k342 * k565
-                + k565 * k389)
-            + (k565 * k281 - k528 * k370 - m16 * k570 - m10 * k569 - k550 * k382
-                + k350 * k567 + k561 * k305 - m20 * k560 + k304 * k574 - m14 * k560
-                - k391 * k550 - m20 * k570 + k565 * k425 + k285 * k567 + k571 * k399
-                + k561 * k275)
-            + (-(k515 * k446) - m18 * k560 - m8 * k570 + k571 * k409 - k515 * k355
-                + k333 * k563 + k322 * k567 + k360 * k571 + k563 * k426 + k388 * k575
-                + k332 * k573 - k377 * k528 - k515 * k359 - k354 * k550 + k564 * k380
-                + k571 * k461)
-            + (-(m14 * k569) - m7 * k570 - k550 * k427 + k562 * k343 + k566 * k400
-                - m14 * k570 + k457 * k567 - k515 * k273 + k572 * k291 + k561 * k448
-                + k298 * k573 + k460 * k575 - k550 * k363 + k571 * k341 + k571 * k340
-                + k405 * k565)
-            + (k357 * k567 - m13 * k560 - k515 * k408 + k393 * k567 + k573 * k386
-                - k515 * k374 - k515 * k417 - k515 * k422 + k564 * k406 + k379 * k573
-                + k407 * k561 - m11 * k560 + k434 * k571 + k368 * k567 + k454 * k568
-                + k564 * k421) + (k351 * k575 - m8 * k560 + k420 * k575));
-    rhs[7] = l7
-        * ((k383 * k577 + k578 * k454 - k505 * k417 - m17 * k579 + k580 * k441
-            - k505 * k442 + k581 * k338 + k582 * k375 - k505 * k307 + k583 * k340
-            + k403 * k584 - k505 * k408 - k565 * k458 - m16 * k585 + k385 * k586
-            - k397 * k523)
-            + (-(k523 * k352) - k372 * k554 + k584 * k412 + k350 * k584 - k565 * k277
-                + k401 * k583 + k309 * k582 - k554 * k447 - k523 * k377 - m16 * k579
-                - k523 * k433 - m13 * k587 + k580 * k432 - m12 * k579 + k434 * k583
-                - m18 * k585)
-            + (-(k505 * k273) - m14 * k585 - m20 * k587 - k565 * k317 + k588 * k373
-                - m13 * k579 - m7 * k587 + k584 * k362 - k523 * k364 - k523 * k321
-                - k523 * k300 - k339 * k554 + k583 * k341 + k584 * k322 + k588 * k386
-                - m8 * k585)
-            + (-(k444 * k554) + k390 * k586 + k423 * k589 - m11 * k579 - k554 * k302
-                + k582 * k426 + k588 * k452 - m16 * k587 + k590 * k404 + k588 * k334
-                + k582 * k438 + k582 * k429 - k565 * k376 - k428 * k523 - m9 * k579
-                - k354 * k554)
-            + (k580 * k305 - k505 * k347 + k584 * k323 - m12 * k587 + k419 * k577
-                - k391 * k554 + k461 * k583 - k565 * k395 - k402 * k554 - k565 * k437
-                - k565 * k330 - m15 * k579 + k582 * k325 + k580 * k414 - k565 * k450
-                + k298 * k588)
-            + (k586 * k380 + k304 * k591 - k565 * k451 + k360 * k583 - m19 * k585
-                + k398 * k586 + k578 * k387 - m10 * k579 - k523 * k370 - m7 * k579
-                - m18 * k587 + k583 * k348 + k582 * k356 - m12 * k585 - m8 * k579
-                + k420 * k592)
-            + (-(m8 * k587) + k580 * k275 - k565 * k331 + k379 * k588 + k592 * k460
-                + k580 * k346 + k378 * k591 - m7 * k585 + k582 * k349 - m15 * k587
-                - k505 * k359 - k554 * k371 + k328 * k578 + k399 * k583 + k582 * k316
-                + k413 * k582)
-            + (-(m11 * k587) + k396 * k586 - m9 * k585 + k459 * k588 + k384 * k584
-                - m15 * k585 + k589 * k400 - k443 * k554 + k361 * k583 - k355 * k505
-                - m11 * k585 - k554 * k363 - m19 * k587 - k329 * k505 - k523 * k320
-                - k505 * k337)
-            + (-(k554 * k382) - m19 * k579 + k283 * k592 - m14 * k587 + k584 * k393
-                + k586 * k289 + k580 * k407 - k523 * k415 - m17 * k585 - m18 * k579
-                + k578 * k410 + k584 * k457 + k411 * k577 + k406 * k586 + k353 * k582
-                + k580 * k448)
-            + (k586 * k421 - m20 * k585 + k584 * k357 - m20 * k579 - m13 * k585
-                + k583 * k409 + k584 * k285 + k293 * k577 + k582 * k333 + k319 * k583
-                - k416 * k523 + k584 * k368 + k445 * k581 - m10 * k587 + k394 * k577
-                + k291 * k581)
-            + (k314 * k584 + k580 * k430 + k345 * k577 - k296 * k565 - k505 * k374
-                + k589 * k271 - k505 * k313 + k578 * k392 + k589 * k439 - k335 * k523
-                - m17 * k587 - k565 * k440 - k295 * k554 - k565 * k312 - m14 * k579
-                + k336 * k588)
-            + (k351 * k592 + k343 * k577 + k332 * k588 - k565 * k381 - m9 * k587
-                - k505 * k306 + k388 * k592 + k578 * k424 + k580 * k453 - k505 * k446
-                - k554 * k427 - k367 * k523 - m10 * k585));
-    rhs[8] = l8
-        * ((-(k367 * k529) + k332 * k593 - k359 * k513 - k364 * k529 - k331 * k567
-            - m9 * k594 - k381 * k567 + k353 * k595 - k416 * k529 - m14 * k596
-            - m17 * k594 - m15 * k594 + k597 * k392 - m17 * k598 - k307 * k513
-            + k378 * k599)
-            + (-(k295 * k552) + k595 * k316 - m20 * k594 + k600 * k439 - k408 * k513
-                + k601 * k411 - k584 * k435 + k602 * k448 - m10 * k596 + k602 * k346
-                - m12 * k596 + k603 * k338 - k372 * k552 - k311 * k584 + k319 * k604
-                - k405 * k584)
-            + (k434 * k604 - k355 * k513 - m10 * k598 + k604 * k348 + k333 * k595
-                + k604 * k340 + k605 * k420 - m20 * k596 - m18 * k594 - k456 * k584
-                - k584 * k365 + k343 * k601 + k432 * k602 - m19 * k594 + k604 * k399
-                - m19 * k598)
-            + (-(m15 * k598) - k552 * k391 - k376 * k567 - m14 * k598 - k458 * k567
-                + k396 * k606 - m13 * k594 + k361 * k604 + k593 * k373 - k444 * k552
-                - m14 * k594 + k604 * k461 - k552 * k427 - k273 * k513 - k402 * k552
-                + k375 * k595)
-            + (-(m9 * k598) - k329 * k513 - k397 * k529 + k426 * k595 + k600 * k400
-                + k387 * k597 - k370 * k529 - k428 * k529 - k450 * k567 + k407 * k602
-                - k552 * k302 + k593 * k379 + k423 * k600 - k584 * k389 - m8 * k596
-                + k413 * k595)
-            + (k597 * k424 - m16 * k594 + k601 * k383 + k602 * k441 - k446 * k513
-                - m8 * k598 - k337 * k513 - k440 * k567 + k406 * k606 + k602 * k275
-                - k584 * k358 + k298 * k593 + k606 * k380 - k584 * k425 + k356 * k595
-                + k593 * k336)
-            + (-(k433 * k529) - k552 * k371 - k339 * k552 - m16 * k598 + k454 * k597
-                - m15 * k596 - m13 * k596 + k385 * k606 - k330 * k567 - k513 * k306
-                + k607 * k404 + k283 * k605 - k437 * k567 + k430 * k602 - k552 * k447
-                + k401 * k604)
-            + (-(k584 * k431) + k600 * k271 + k351 * k605 - k513 * k442 - m12 * k598
-                - k451 * k567 - m19 * k596 + k410 * k597 + k445 * k603 - k415 * k529
-                - m10 * k594 - k296 * k567 + k601 * k419 + k438 * k595 - m12 * k594
-                + k602 * k414)
-            + (k593 * k452 - k335 * k529 - k342 * k584 + k595 * k349 + k602 * k305
-                - m18 * k596 + k593 * k334 - m20 * k598 - m9 * k596 + k606 * k289
-                - k552 * k382 - k529 * k300 - m13 * k598 - k395 * k567 + k429 * k595
-                - k584 * k436)
-            + (-(k377 * k529) - k374 * k513 - m11 * k596 + k593 * k386 + k394 * k601
-                - k584 * k366 + k291 * k603 - k312 * k567 + k328 * k597 - k529 * k321
-                - k584 * k326 + k398 * k606 + k309 * k595 + k345 * k601 - k354 * k552
-                - k347 * k513)
-            + (k325 * k595 + k360 * k604 - k352 * k529 + k606 * k421 - m11 * k594
-                - m11 * k598 - m8 * k594 + k453 * k602 + k601 * k293 - k313 * k513
-                - k552 * k363 + k604 * k341 + k604 * k409 - k317 * k567 + k388 * k605
-                + k390 * k606)
-            + (k304 * k599 - m17 * k596 - m16 * k596 + k593 * k459 + k605 * k460
-                - m18 * k598));
-    rhs[9] = l9
-        * ((-(k440 * k563) - m13 * k608 - k314 * k595 - k555 * k427 + k304 * k609
-            + k407 * k610 + k351 * k611 - m11 * k612 - k405 * k582 - m14 * k613
-            - k563 * k458 - m12 * k613 - k367 * k533 - m12 * k608 + k459 * k614
-            - k563 * k450)
-            + (-(k563 * k330) + k615 * k411 - k563 * k437 - m19 * k613 + k610 * k305
-                - m17 * k613 - m14 * k612 - m16 * k613 - k582 * k326 - k355 * k517
-                - k403 * k595 - k533 * k364 - k533 * k300 - k347 * k517 - k533 * k352
-                - k563 * k331)
-            + (-(k533 * k321) - m17 * k608 + k283 * k611 + k404 * k616 - k555 * k339
-                - k376 * k563 + k275 * k610 - k444 * k555 - k582 * k358 + k379 * k614
-                - k296 * k563 + k617 * k424 - m16 * k608 - k555 * k391 + k618 * k445
-                - k295 * k555)
-            + (-(m10 * k612) + k361 * k619 + k409 * k619 - k412 * k595 - k446 * k517
-                - k372 * k555 - m12 * k612 - m10 * k608 - k555 * k363 + k390 * k620
-                + k460 * k611 - m20 * k608 - k335 * k533 + k618 * k338 - k408 * k517
-                + k453 * k610)
-            + (-(k517 * k442) - m10 * k613 - k582 * k435 + k615 * k383 - m19 * k608
-                + k328 * k617 - k384 * k595 + k615 * k394 + k334 * k614 - k329 * k517
-                + k378 * k609 - m20 * k612 - k350 * k595 - m9 * k608 + k620 * k406
-                + k434 * k619)
-            + (-(k517 * k273) + k388 * k611 + k615 * k293 - k563 * k451 - m13 * k612
-                - k555 * k302 - m14 * k608 + k420 * k611 + k423 * k621 - k337 * k517
-                + k620 * k421 + k430 * k610 - k311 * k582 + k432 * k610 - k555 * k382
-                - k368 * k595)
-            + (-(m15 * k613) + k454 * k617 - k595 * k323 - k393 * k595 + k336 * k614
-                + k340 * k619 + k621 * k400 + k610 * k414 + k332 * k614 - k595 * k322
-                - m18 * k613 - k582 * k389 - m20 * k613 - k563 * k312 + k620 * k396
-                + k398 * k620)
-            + (k614 * k386 + k399 * k619 - m9 * k613 + k619 * k348 - m13 * k613
-                - k397 * k533 + k619 * k341 - m18 * k608 + k461 * k619 - k533 * k415
-                + k620 * k289 - k533 * k370 - k563 * k395 - k595 * k457 + k387 * k617
-                - k402 * k555)
-            + (-(m19 * k612) + k620 * k380 + k319 * k619 + k610 * k346 + k610 * k441
-                - m18 * k612 + k385 * k620 + k615 * k419 + k360 * k619 - k582 * k425
-                - k582 * k431 + k448 * k610 - k354 * k555 - m16 * k612 + k617 * k392
-                + k621 * k271)
-            + (-(k582 * k366) - k357 * k595 + k614 * k373 - m11 * k608 - m11 * k613
-                - k533 * k377 - k313 * k517 + k401 * k619 - k533 * k433 + k298 * k614
-                - k362 * k595 - m9 * k612 - m15 * k608 - k517 * k359 + k343 * k615
-                - k517 * k306)
-            + (k410 * k617 - m17 * k612 - k365 * k582 - k428 * k533 - k517 * k374
-                + k439 * k621 - k342 * k582 + k345 * k615 - m15 * k612 - k456 * k582
-                - k555 * k447 + k452 * k614 + k618 * k291 - k563 * k317));
-    rhs[10] = l10
-        * ((-(k619 * k356) - k295 * k549 + k454 * k622 - k350 * k604 - m17 * k623
-            + k336 * k624 - k571 * k437 - m18 * k625 - k429 * k619 + k624 * k386
-            + k626 * k453 - k518 * k359 - m16 * k623 - k415 * k534 - k571 * k395
-            + k626 * k441)
-            + (k622 * k424 - k604 * k323 - m19 * k623 + k345 * k627 - k583 * k366
-                - m11 * k625 - k314 * k604 - k444 * k549 - k549 * k363 - m16 * k628
-                - k583 * k431 - k571 * k330 - m17 * k628 + k459 * k624 + k629 * k421
-                + k289 * k629)
-            + (-(k604 * k322) - k571 * k376 - k518 * k347 - m13 * k628 - k549 * k382
-                - k433 * k534 + k387 * k622 + k630 * k445 - k518 * k442 - k403 * k604
-                + k404 * k631 - m13 * k625 + k379 * k624 - m15 * k623 + k394 * k627
-                - k571 * k450)
-            + (k410 * k622 + k632 * k423 - k619 * k438 - k583 * k358 - m10 * k628
-                - m14 * k623 + k633 * k388 - k333 * k619 - k571 * k451 - k355 * k518
-                - k365 * k583 - k549 * k391 - k571 * k331 - k342 * k583 + k390 * k629
-                + k419 * k627)
-            + (-(k604 * k412) + k626 * k305 + k634 * k378 + k385 * k629 + k633 * k283
-                + k452 * k624 - k604 * k368 - k339 * k549 - k329 * k518 + k432 * k626
-                + k332 * k624 + k634 * k304 - k549 * k302 + k626 * k414 + k633 * k351
-                - m14 * k628)
-            + (-(m10 * k625) + k632 * k400 - k309 * k619 - k549 * k427 + k334 * k624
-                - k518 * k337 - m15 * k628 - k583 * k425 + k626 * k275 - k296 * k571
-                + k396 * k629 + k626 * k346 - k456 * k583 + k291 * k630 - k364 * k534
-                - m18 * k623)
-            + (-(m19 * k625) + k633 * k420 + k629 * k380 + k298 * k624 - k619 * k349
-                + k622 * k392 - k397 * k534 - k583 * k389 - k518 * k408 - k534 * k352
-                - k571 * k440 - k518 * k313 + k398 * k629 - m12 * k623 - k534 * k300
-                - k583 * k435)
-            + (k373 * k624 - k583 * k326 - m13 * k623 - k428 * k534 + k632 * k439
-                - m20 * k628 - m11 * k628 - k604 * k393 + k633 * k460 - m14 * k625
-                + k632 * k271 - k619 * k375 - k372 * k549 - m18 * k628 - k518 * k446
-                + k293 * k627)
-            + (-(m19 * k628) - m12 * k625 + k626 * k448 + k407 * k626 - k405 * k583
-                - m15 * k625 - k549 * k447 - m20 * k623 - k354 * k549 - k353 * k619
-                - m11 * k623 + k343 * k627 - m16 * k625 - k518 * k374 - k384 * k604
-                - m17 * k625)
-            + (-(k534 * k370) - m12 * k628 + k406 * k629 - k619 * k316 - k325 * k619
-                - k604 * k362 + k627 * k411 + k626 * k430 + k383 * k627 - k367 * k534
-                + k328 * k622 - k571 * k317 - k534 * k321 - m20 * k625 + k630 * k338
-                - k571 * k458)
-            + (-(k604 * k357) - k619 * k426 - k335 * k534 - k518 * k306 - m10 * k623));
-    rhs[11] = l11
-        * ((k635 * k411 - k329 * k510 - k580 * k365 - k580 * k425 - k401 * k626
-            - k626 * k461 + k298 * k636 + k406 * k637 - k403 * k602 - k382 * k548
-            - k602 * k412 + k459 * k636 - m12 * k638 - k532 * k367 - k333 * k610
-            + k328 * k639)
-            + (-(m17 * k638) - k548 * k363 - k295 * k548 - k548 * k427 + k445 * k640
-                + k387 * k639 - m14 * k638 - k405 * k580 - m18 * k638 - k561 * k450
-                - m19 * k641 + k332 * k636 - k580 * k358 - k561 * k317 + k635 * k345
-                - k434 * k626)
-            + (-(k357 * k602) - m16 * k642 - k361 * k626 - m17 * k642 - k532 * k352
-                + k439 * k643 + k644 * k460 - k447 * k548 - k353 * k610 - m16 * k641
-                - k532 * k364 - k548 * k302 + k644 * k420 - k532 * k415 - k510 * k306
-                - k399 * k626)
-            + (-(k580 * k389) - k313 * k510 + k379 * k636 + k304 * k645 + k636 * k386
-                - m12 * k641 - k444 * k548 - k296 * k561 - m12 * k642 - k368 * k602
-                - k532 * k321 - k354 * k548 - k580 * k342 + k637 * k421 - k580 * k431
-                - m20 * k638)
-            + (-(k580 * k435) - k532 * k335 - k319 * k626 - k561 * k395 + k639 * k392
-                + k452 * k636 - k355 * k510 - m14 * k641 - m15 * k641 + k378 * k645
-                + k635 * k419 - k376 * k561 + k338 * k640 + k404 * k646 - k309 * k610
-                - k446 * k510)
-            + (-(m13 * k641) + k390 * k637 - k337 * k510 - k610 * k349 - m11 * k641
-                - k510 * k359 - k532 * k370 + k336 * k636 + k643 * k271 + k423 * k643
-                + k351 * k644 - k602 * k393 + k635 * k293 - k626 * k409 - m16 * k638
-                + k635 * k394)
-            + (k636 * k373 - k408 * k510 + k637 * k380 - k561 * k458 - k532 * k300
-                - k372 * k548 - m11 * k642 - k350 * k602 - k602 * k362 - m17 * k641
-                + k644 * k388 - k561 * k437 - m20 * k641 - k561 * k330 - m14 * k642
-                + k398 * k637)
-            + (-(k384 * k602) + k637 * k289 - k561 * k451 + k334 * k636 - k360 * k626
-                + k396 * k637 - m11 * k638 - k339 * k548 + k410 * k639 - m19 * k638
-                - k610 * k426 - k510 * k442 - m13 * k638 - k602 * k322 + k454 * k639
-                - k561 * k440)
-            + (-(m15 * k642) - k610 * k375 - k626 * k348 - k532 * k433 - m18 * k641
-                - m15 * k638 - k580 * k456 + k385 * k637 - k532 * k397 - k314 * k602
-                - k347 * k510 + k639 * k424 - m13 * k642 + k635 * k343 - k610 * k316
-                - m19 * k642)
-            + (k291 * k640 - k610 * k356 - k325 * k610 + k283 * k644 - k580 * k326
-                + k635 * k383 - m18 * k642 - k429 * k610 + k400 * k643 - m20 * k642
-                - k626 * k340));
-    rhs[12] = l12
-        * ((-(k588 * k326) - m16 * k647 + k351 * k648 - k448 * k636 - k593 * k362
-            - k384 * k593 + k649 * k304 - k588 * k431 - k408 * k508 - k527 * k367
-            + k423 * k650 + k651 * k404 + k652 * k390 - k553 * k363 + k653 * k454
-            + k383 * k654)
-            + (-(m16 * k655) - k372 * k553 - k588 * k435 - k333 * k614 - k614 * k349
-                - k527 * k370 - k527 * k321 - k325 * k614 - m19 * k655 - k430 * k636
-                - k527 * k433 - k342 * k588 - k337 * k508 - k401 * k624 - m18 * k655
-                + k387 * k653)
-            + (-(k305 * k636) + k343 * k654 - k527 * k397 + k293 * k654 - k453 * k636
-                - k527 * k364 - k588 * k425 - m17 * k655 + k419 * k654 + k291 * k656
-                - k461 * k624 - k403 * k593 - k407 * k636 - m14 * k657 + k652 * k406
-                + k345 * k654)
-            + (-(k340 * k624) - k354 * k553 - m18 * k647 - k444 * k553 - k573 * k458
-                - k309 * k614 + k652 * k421 - k347 * k508 - k508 * k442 - k361 * k624
-                - k593 * k322 - k313 * k508 - m16 * k657 - k426 * k614 + k649 * k378
-                - k395 * k573)
-            + (-(k508 * k359) - k527 * k300 - k614 * k316 - k357 * k593 + k400 * k650
-                + k652 * k396 - k405 * k588 + k439 * k650 - m14 * k647 - m12 * k657
-                - m14 * k655 + k283 * k648 + k420 * k648 - k376 * k573 - k588 * k358
-                - m20 * k657)
-            + (k652 * k289 + k328 * k653 - k314 * k593 - m19 * k647 + k652 * k380
-                - k527 * k352 - k360 * k624 - m13 * k657 - k434 * k624 - k573 * k450
-                + k650 * k271 - k356 * k614 - m20 * k647 - k456 * k588 - k553 * k447
-                - k553 * k302)
-            + (k653 * k424 - k355 * k508 - k588 * k389 - k527 * k335 - k346 * k636
-                - k573 * k437 - k593 * k412 - m20 * k655 - k508 * k306 + k411 * k654
-                + k648 * k460 - m13 * k647 - k409 * k624 - m12 * k655 - k296 * k573
-                - m18 * k657)
-            + (k388 * k648 - m12 * k647 - k446 * k508 - m15 * k655 + k398 * k652
-                - m19 * k657 - m17 * k657 + k394 * k654 - k339 * k553 - k295 * k553
-                + k653 * k410 + k385 * k652 - k593 * k393 - k375 * k614 - k553 * k427
-                - k350 * k593)
-            + (-(m15 * k657) - m13 * k655 - k399 * k624 - k440 * k573 - k636 * k441
-                - k348 * k624 - m17 * k647 - k636 * k414 - k275 * k636 - k573 * k317
-                + k653 * k392 + k656 * k338 + k445 * k656 - k429 * k614 - k573 * k330
-                - m15 * k647));
-    rhs[13] = l13
-        * ((-(m13 * k658) - k543 * k339 + k291 * k659 - m17 * k660 - k620 * k375
-            - k537 * k300 - k399 * k629 - k537 * k433 + k661 * k271 - k620 * k325
-            - k564 * k395 - m20 * k658 - k305 * k637 - k456 * k586 + k662 * k343
-            - k461 * k629)
-            + (-(k409 * k629) - k537 * k370 - m14 * k660 + k338 * k659 - k652 * k373
-                - k367 * k537 + k351 * k663 - k393 * k606 - k441 * k637 - k453 * k637
-                - m14 * k658 - k543 * k372 - k514 * k347 - k275 * k637 + k662 * k394
-                - k543 * k363)
-            + (-(k652 * k459) - k564 * k450 - k543 * k444 - k620 * k429 + k663 * k460
-                - k314 * k606 - m19 * k658 - k431 * k586 - k564 * k437 - m15 * k664
-                - k586 * k358 - k606 * k322 - m16 * k664 - k350 * k606 - k514 * k359
-                - k543 * k302)
-            + (-(m16 * k660) - k340 * k629 - k448 * k637 - k652 * k334 - k389 * k586
-                - k425 * k586 - m13 * k664 - k620 * k316 - k514 * k442 - k637 * k414
-                - k514 * k337 - k430 * k637 - k403 * k606 - k652 * k336 - m17 * k658
-                - k537 * k364)
-            + (-(k543 * k427) - k620 * k426 - m14 * k664 + k392 * k665 + k328 * k665
-                + k663 * k420 + k661 * k400 - m13 * k660 - k296 * k564 - k376 * k564
-                - k405 * k586 - k361 * k629 + k662 * k419 + k662 * k293 - m20 * k660
-                - k362 * k606)
-            + (k666 * k378 - m15 * k658 - k434 * k629 - k564 * k440 + k665 * k424
-                - k652 * k379 - k564 * k458 - k652 * k332 - k620 * k349 + k663 * k388
-                + k345 * k662 + k283 * k663 - m18 * k658 + k423 * k661 - m19 * k664
-                - k342 * k586)
-            + (k662 * k383 - k407 * k637 - k514 * k313 - k620 * k356 - k309 * k620
-                + k445 * k659 - k543 * k354 - k514 * k446 - m19 * k660 + k666 * k304
-                - k401 * k629 - k543 * k447 + k410 * k665 - k348 * k629 - m16 * k658
-                - m17 * k664)
-            + (-(m18 * k660) - k537 * k352 + k454 * k665 + k661 * k439 - k514 * k306
-                - k652 * k386 - m20 * k664 - k384 * k606 + k662 * k411 + k387 * k665
-                - k435 * k586 - k537 * k397 + k404 * k667 - k514 * k355 - k652 * k298
-                - k412 * k606)
-            + (-(m15 * k660) - k564 * k330 - m18 * k664 - k537 * k335));
-    rhs[14] = l14
-        * ((k291 * k668 - k332 * k654 - k385 * k662 - k296 * k562 - k358 * k577
-            + k669 * k420 + k439 * k670 - k427 * k546 - m15 * k671 - k348 * k627
-            + k445 * k668 + k283 * k669 - m16 * k671 - k615 * k375 - k539 * k433
-            - k635 * k453)
-            + (-(k446 * k520) - k635 * k441 - k539 * k352 - m14 * k672 - k539 * k367
-                - k601 * k362 - k435 * k577 - k601 * k322 - m16 * k673 - k309 * k615
-                - k615 * k426 + k378 * k674 - m20 * k673 - k379 * k654 - k615 * k316
-                - k562 * k330)
-            + (-(k337 * k520) - k298 * k654 - m18 * k672 + k410 * k675 - k546 * k363
-                - k635 * k305 - m19 * k673 - k662 * k396 - k654 * k386 + k668 * k338
-                - k520 * k306 - m18 * k671 - k635 * k407 - m14 * k671 - k403 * k601
-                - m14 * k673)
-            + (-(k662 * k421) + k669 * k388 - k425 * k577 - k562 * k440 + k670 * k271
-                - k562 * k376 + k304 * k674 - k520 * k442 - k339 * k546 + k404 * k676
-                - m17 * k672 - k384 * k601 - k444 * k546 - k539 * k397 + k328 * k675
-                - k313 * k520)
-            + (-(k434 * k627) - k615 * k356 - k562 * k458 - m16 * k672 - k539 * k364
-                - k461 * k627 + k423 * k670 + k669 * k460 - k302 * k546 - k456 * k577
-                - k562 * k395 - k431 * k577 - k615 * k429 - k615 * k325 - k662 * k390
-                - m20 * k672)
-            + (k670 * k400 + k675 * k424 - m15 * k672 - k409 * k627 - k562 * k437
-                + k392 * k675 - k635 * k448 - k372 * k546 - k355 * k520 - k389 * k577
-                + k387 * k675 - m20 * k671 - k539 * k300 - k354 * k546 - k398 * k662
-                - m17 * k671)
-            + (-(m19 * k671) - k401 * k627 - k334 * k654 - k635 * k430 - m15 * k673
-                - k662 * k406 + k351 * k669 - k342 * k577 - k601 * k412 - k350 * k601
-                - k635 * k275 - k662 * k289 - k361 * k627 - k399 * k627 - k373 * k654
-                + k454 * k675)
-            + (-(m18 * k673) - k336 * k654 - k359 * k520 - k601 * k393 - m19 * k672
-                - m17 * k673 - k539 * k370));
-    rhs[15] = l15
-        * ((-(k545 * k363) - m15 * k677 + k678 * k460 - k440 * k568 - k578 * k342
-            - k597 * k322 - k653 * k373 - k401 * k622 - k665 * k421 - k345 * k675
-            - k456 * k578 - m18 * k679 + k420 * k678 - k545 * k339 - m19 * k679
-            - k411 * k675)
-            + (-(k516 * k359) - k361 * k622 - m17 * k677 - k578 * k358 - m15 * k680
-                - k309 * k617 - m18 * k680 + k338 * k681 + k682 * k304 - k343 * k675
-                - k430 * k639 - k568 * k458 - m19 * k677 - k535 * k397 - k375 * k617
-                + k683 * k404)
-            + (-(k535 * k300) - k325 * k617 - k622 * k348 - k393 * k597 - k356 * k617
-                - k578 * k431 - m16 * k680 + k684 * k439 - k453 * k639 - k617 * k426
-                - k350 * k597 - k639 * k441 - m20 * k679 - k545 * k372 - k516 * k442
-                - m20 * k677)
-            + (-(k376 * k568) - k399 * k622 - m17 * k680 - m20 * k680 - k568 * k437
-                + k423 * k684 - k597 * k412 - k653 * k379 + k283 * k678 + k351 * k678
-                - k407 * k639 - m15 * k679 - k653 * k298 - k578 * k425 - k665 * k289
-                + k684 * k400)
-            + (-(k355 * k516) - k293 * k675 - k409 * k622 - k535 * k367 + k291 * k681
-                - k545 * k444 - k434 * k622 - k429 * k617 - k383 * k675 - k384 * k597
-                - k535 * k433 - k516 * k306 - k545 * k427 - k332 * k653 - m18 * k677
-                + k684 * k271)
-            + (-(k296 * k568) - k653 * k334 - m16 * k679 - m16 * k677 - k362 * k597
-                - k653 * k386 - k535 * k370 - k406 * k665 - k446 * k516 - k313 * k516
-                - k568 * k330 - m17 * k679 + k445 * k681 - k578 * k435 - k390 * k665
-                - k396 * k665)
-            + (k378 * k682 - k535 * k352 - k398 * k665 - k448 * k639 - k545 * k302
-                - k639 * k305 - k394 * k675 + k388 * k678 - m19 * k680));
-    rhs[16] = l16
-        * ((-(k536 * k300) - k633 * k348 - k678 * k392 - k426 * k611 - k342 * k592
-            - k669 * k293 - m20 * k685 - k536 * k433 - k644 * k453 - k431 * k592
-            - k536 * k352 - k394 * k669 + k686 * k400 - k429 * k611 + k686 * k271
-            - k379 * k648)
-            + (-(k362 * k605) - k435 * k592 - k663 * k421 - k648 * k386 - k412 * k605
-                - k298 * k648 - k372 * k556 - k339 * k556 - k503 * k442 - m20 * k687
-                + k688 * k338 - k330 * k575 - k678 * k424 - m17 * k689 + k690 * k304
-                - m18 * k687)
-            + (-(k444 * k556) - k592 * k358 + k378 * k690 - k648 * k373 - k644 * k448
-                - k410 * k678 - m19 * k687 - k503 * k359 - k644 * k407 - m16 * k685
-                - m18 * k689 - k343 * k669 + k423 * k686 - k663 * k396 - k401 * k633
-                - m17 * k685)
-            + (k686 * k439 - m18 * k685 - k427 * k556 - k454 * k678 + k404 * k691
-                - k355 * k503 - k536 * k370 - k356 * k611 - m19 * k685 + k445 * k688
-                - m16 * k687 - m20 * k689 - k384 * k605 - k437 * k575 - k363 * k556
-                - m17 * k687)
-            + (-(k313 * k503) - k663 * k406 - m19 * k689 - k398 * k663 - k309 * k611
-                - k440 * k575 - k393 * k605 - k361 * k633 - k390 * k663 - m16 * k689
-                - k669 * k411 - k592 * k425 - k399 * k633 - k350 * k605 - k334 * k648
-                - k328 * k678)
-            + (-(k325 * k611) - k644 * k441 - k376 * k575 + k291 * k688 - k644 * k305
-                - k345 * k669 - k503 * k306 - k367 * k536 - k296 * k575 - k434 * k633));
-    rhs[17] = l17
-        * ((-(m17 * k692) - m20 * k693 - k531 * k300 - m20 * k692 + k404 * k694
-            - k661 * k421 + k695 * k445 - k345 * k670 - m18 * k696 - m19 * k692
-            - k373 * k650 - k444 * k544 - k684 * k424 - k384 * k600 - k394 * k670
-            - k313 * k522)
-            + (-(k339 * k544) - k670 * k293 - k632 * k361 + k695 * k338 - k309 * k621
-                - k372 * k544 - k440 * k566 - k356 * k621 - k650 * k386 - k661 * k406
-                - k296 * k566 - k589 * k431 - k410 * k684 - k600 * k412 - k686 * k388
-                - k441 * k643)
-            + (-(m18 * k692) - m19 * k693 - k359 * k522 + k304 * k697 - k589 * k358
-                - k325 * k621 - k531 * k370 - k342 * k589 - k686 * k351 - m17 * k696
-                - k566 * k330 - m17 * k693 - k686 * k283 - k522 * k306 - k328 * k684
-                - k661 * k396)
-            + (-(k589 * k435) - k531 * k352 - m18 * k693 - k632 * k399 - k298 * k650
-                - k426 * k621 - k544 * k427 - k305 * k643 - k522 * k442 - k566 * k437
-                - k367 * k531 - m20 * k696 - k434 * k632 - k600 * k362 - k632 * k348
-                - m19 * k696)
-            + (-(k453 * k643) - k398 * k661 - k448 * k643 + k378 * k697 - k684 * k392
-                - k343 * k670 - k686 * k420 - k334 * k650 + k695 * k291 - k600 * k393));
-    rhs[18] = l18
-        * ((-(k695 * k400) - k367 * k540 - m20 * k698 - m18 * k698 - k540 * k300
-            - k362 * k603 - k448 * k640 - k384 * k603 - k361 * k630 - m20 * k699
-            + k378 * k700 - k399 * k630 - k283 * k688 - k309 * k618 - k434 * k630
-            - k298 * k656)
-            + (-(k412 * k603) - k695 * k271 - k557 * k372 - k423 * k695 - k328 * k681
-                - k572 * k437 - k351 * k688 - k343 * k668 - k688 * k420 - k681 * k424
-                - k618 * k325 - k441 * k640 - m19 * k701 - k540 * k352 - k392 * k681
-                - m19 * k699)
-            + (-(k431 * k581) - k519 * k442 - k435 * k581 - k656 * k386 - k572 * k296
-                + k700 * k304 - k557 * k444 - k398 * k659 - k519 * k306 - k581 * k358
-                - k656 * k373 - k345 * k668 - m19 * k698 - k572 * k440 - m20 * k701
-                - k618 * k426)
-            + (-(m18 * k701) - m18 * k699 - k406 * k659 - k557 * k339 - k659 * k421
-                - k519 * k359 - k305 * k640 - k394 * k668 + k404 * k702));
-    rhs[19] = l19
-        * ((-(k645 * k441) - k666 * k421 - k700 * k338 - k435 * k591 - k309 * k609
-            - k394 * k674 - k283 * k690 - k666 * k398 - k634 * k399 - m19 * k703
-            - k649 * k298 - m20 * k704 - k362 * k599 - k682 * k392 - k437 * k574
-            + k404 * k705)
-            + (-(m20 * k706) - k400 * k697 - k343 * k674 - k682 * k424 - m19 * k704
-                - k541 * k352 - k511 * k359 - k339 * k559 - k511 * k306 - k599 * k412
-                - k358 * k591 - k423 * k697 - k649 * k386 - k372 * k559 - k351 * k690
-                - k426 * k609)
-            + (-(k541 * k300) - k434 * k634 - m20 * k703 - k291 * k700 - m19 * k706
-                - k296 * k574 - k645 * k305));
-    rhs[20] = -(k76
-        * ((k691 * k282 + k616 * k308 + k290 * k702 + k292 * k676 + k576 * k276
-            + k683 * k327 + k303 * k705 + k278 * k479 + g * k78 + k284 * k607
-            + k318 * k631 + k274 * k646 + k502 * k286 + k280 * k590 + k288 * k667
-            + k299 * k538) + (k651 * k297 + k294 * k558 + k272 * k521 + k694 * k270)));
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k9;
+    t_matrix[0][3] = k14;
+    t_matrix[0][4] = k19;
+    t_matrix[0][5] = k24;
+    t_matrix[0][6] = k29;
+    t_matrix[0][7] = k33;
+    t_matrix[0][8] = k37;
+    t_matrix[0][9] = k41;
+    t_matrix[0][10] = k45;
+    t_matrix[0][11] = k49;
+    t_matrix[0][12] = k53;
+    t_matrix[0][13] = k57;
+    t_matrix[0][14] = k61;
+    t_matrix[0][15] = k65;
+    t_matrix[0][16] = k69;
+    t_matrix[0][17] = k73;
+    t_matrix[0][18] = k77;
+    t_matrix[0][19] = k81;
+    t_matrix[0][20] = k85;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k86;
+    t_matrix[1][3] = k87;
+    t_matrix[1][4] = k88;
+    t_matrix[1][5] = k89;
+    t_matrix[1][6] = k90;
+    t_matrix[1][7] = k91;
+    t_matrix[1][8] = k92;
+    t_matrix[1][9] = k93;
+    t_matrix[1][10] = k94;
+    t_matrix[1][11] = k95;
+    t_matrix[1][12] = k96;
+    t_matrix[1][13] = k97;
+    t_matrix[1][14] = k98;
+    t_matrix[1][15] = k99;
+    t_matrix[1][16] = k100;
+    t_matrix[1][17] = k101;
+    t_matrix[1][18] = k102;
+    t_matrix[1][19] = k103;
+    t_matrix[1][20] = k104;
+    t_matrix[2][0] = k9;
+    t_matrix[2][1] = k86;
+    t_matrix[2][2] = l2 * k8;
+    t_matrix[2][3] = k105;
+    t_matrix[2][4] = k106;
+    t_matrix[2][5] = k107;
+    t_matrix[2][6] = k108;
+    t_matrix[2][7] = k109;
+    t_matrix[2][8] = k110;
+    t_matrix[2][9] = k111;
+    t_matrix[2][10] = k112;
+    t_matrix[2][11] = k113;
+    t_matrix[2][12] = k114;
+    t_matrix[2][13] = k115;
+    t_matrix[2][14] = k116;
+    t_matrix[2][15] = k117;
+    t_matrix[2][16] = k118;
+    t_matrix[2][17] = k119;
+    t_matrix[2][18] = k120;
+    t_matrix[2][19] = k121;
+    t_matrix[2][20] = k122;
+    t_matrix[3][0] = k14;
+    t_matrix[3][1] = k87;
+    t_matrix[3][2] = k105;
+    t_matrix[3][3] = l3 * k11;
+    t_matrix[3][4] = k123;
+    t_matrix[3][5] = k124;
+    t_matrix[3][6] = k125;
+    t_matrix[3][7] = k126;
+    t_matrix[3][8] = k127;
+    t_matrix[3][9] = k128;
+    t_matrix[3][10] = k129;
+    t_matrix[3][11] = k130;
+    t_matrix[3][12] = k131;
+    t_matrix[3][13] = k132;
+    t_matrix[3][14] = k133;
+    t_matrix[3][15] = k134;
+    t_matrix[3][16] = k135;
+    t_matrix[3][17] = k136;
+    t_matrix[3][18] = k137;
+    t_matrix[3][19] = k138;
+    t_matrix[3][20] = k139;
+    t_matrix[4][0] = k19;
+    t_matrix[4][1] = k88;
+    t_matrix[4][2] = k106;
+    t_matrix[4][3] = k123;
+    t_matrix[4][4] = l4 * k16;
+    t_matrix[4][5] = k140;
+    t_matrix[4][6] = k141;
+    t_matrix[4][7] = k142;
+    t_matrix[4][8] = k143;
+    t_matrix[4][9] = k144;
+    t_matrix[4][10] = k145;
+    t_matrix[4][11] = k146;
+    t_matrix[4][12] = k147;
+    t_matrix[4][13] = k148;
+    t_matrix[4][14] = k149;
+    t_matrix[4][15] = k150;
+    t_matrix[4][16] = k151;
+    t_matrix[4][17] = k152;
+    t_matrix[4][18] = k153;
+    t_matrix[4][19] = k154;
+    t_matrix[4][20] = k155;
+    t_matrix[5][0] = k24;
+    t_matrix[5][1] = k89;
+    t_matrix[5][2] = k107;
+    t_matrix[5][3] = k124;
+    t_matrix[5][4] = k140;
+    t_matrix[5][5] = l5 * k21;
+    t_matrix[5][6] = k156;
+    t_matrix[5][7] = k157;
+    t_matrix[5][8] = k158;
+    t_matrix[5][9] = k159;
+    t_matrix[5][10] = k160;
+    t_matrix[5][11] = k161;
+    t_matrix[5][12] = k162;
+    t_matrix[5][13] = k163;
+    t_matrix[5][14] = k164;
+    t_matrix[5][15] = k165;
+    t_matrix[5][16] = k166;
+    t_matrix[5][17] = k167;
+    t_matrix[5][18] = k168;
+    t_matrix[5][19] = k169;
+    t_matrix[5][20] = k170;
+    t_matrix[6][0] = k29;
+    t_matrix[6][1] = k90;
+    t_matrix[6][2] = k108;
+    t_matrix[6][3] = k125;
+    t_matrix[6][4] = k141;
+    t_matrix[6][5] = k156;
+    t_matrix[6][6] = l6 * k28;
+    t_matrix[6][7] = k171;
+    t_matrix[6][8] = k172;
+    t_matrix[6][9] = k173;
+    t_matrix[6][10] = k174;
+    t_matrix[6][11] = k175;
+    t_matrix[6][12] = k176;
+    t_matrix[6][13] = k177;
+    t_matrix[6][14] = k178;
+    t_matrix[6][15] = k179;
+    t_matrix[6][16] = k180;
+    t_matrix[6][17] = k181;
+    t_matrix[6][18] = k182;
+    t_matrix[6][19] = k183;
+    t_matrix[6][20] = k184;
+    t_matrix[7][0] = k33;
+    t_matrix[7][1] = k91;
+    t_matrix[7][2] = k109;
+    t_matrix[7][3] = k126;
+    t_matrix[7][4] = k142;
+    t_matrix[7][5] = k157;
+    t_matrix[7][6] = k171;
+    t_matrix[7][7] = l7 * k32;
+    t_matrix[7][8] = k185;
+    t_matrix[7][9] = k186;
+    t_matrix[7][10] = k187;
+    t_matrix[7][11] = k188;
+    t_matrix[7][12] = k189;
+    t_matrix[7][13] = k190;
+    t_matrix[7][14] = k191;
+    t_matrix[7][15] = k192;
+    t_matrix[7][16] = k193;
+    t_matrix[7][17] = k194;
+    t_matrix[7][18] = k195;
+    t_matrix[7][19] = k196;
+    t_matrix[7][20] = k197;
+    t_matrix[8][0] = k37;
+    t_matrix[8][1] = k92;
+    t_matrix[8][2] = k110;
+    t_matrix[8][3] = k127;
+    t_matrix[8][4] = k143;
+    t_matrix[8][5] = k158;
+    t_matrix[8][6] = k172;
+    t_matrix[8][7] = k185;
+    t_matrix[8][8] = l8 * k36;
+    t_matrix[8][9] = k198;
+    t_matrix[8][10] = k199;
+    t_matrix[8][11] = k200;
+    t_matrix[8][12] = k201;
+    t_matrix[8][13] = k202;
+    t_matrix[8][14] = k203;
+    t_matrix[8][15] = k204;
+    t_matrix[8][16] = k205;
+    t_matrix[8][17] = k206;
+    t_matrix[8][18] = k207;
+    t_matrix[8][19] = k208;
+    t_matrix[8][20] = k209;
+    t_matrix[9][0] = k41;
+    t_matrix[9][1] = k93;
+    t_matrix[9][2] = k111;
+    t_matrix[9][3] = k128;
+    t_matrix[9][4] = k144;
+    t_matrix[9][5] = k159;
+    t_matrix[9][6] = k173;
+    t_matrix[9][7] = k186;
+    t_matrix[9][8] = k198;
+    t_matrix[9][9] = l9 * k40;
+    t_matrix[9][10] = k210;
+    t_matrix[9][11] = k211;
+    t_matrix[9][12] = k212;
+    t_matrix[9][13] = k213;
+    t_matrix[9][14] = k214;
+    t_matrix[9][15] = k215;
+    t_matrix[9][16] = k216;
+    t_matrix[9][17] = k217;
+    t_matrix[9][18] = k218;
+    t_matrix[9][19] = k219;
+    t_matrix[9][20] = k220;
+    t_matrix[10][0] = k45;
+    t_matrix[10][1] = k94;
+    t_matrix[10][2] = k112;
+    t_matrix[10][3] = k129;
+    t_matrix[10][4] = k145;
+    t_matrix[10][5] = k160;
+    t_matrix[10][6] = k174;
+    t_matrix[10][7] = k187;
+    t_matrix[10][8] = k199;
+    t_matrix[10][9] = k210;
+    t_matrix[10][10] = l10 * k42;
+    t_matrix[10][11] = k221;
+    t_matrix[10][12] = k222;
+    t_matrix[10][13] = k223;
+    t_matrix[10][14] = k224;
+    t_matrix[10][15] = k225;
+    t_matrix[10][16] = k226;
+    t_matrix[10][17] = k227;
+    t_matrix[10][18] = k228;
+    t_matrix[10][19] = k229;
+    t_matrix[10][20] = k230;
+    t_matrix[11][0] = k49;
+    t_matrix[11][1] = k95;
+    t_matrix[11][2] = k113;
+    t_matrix[11][3] = k130;
+    t_matrix[11][4] = k146;
+    t_matrix[11][5] = k161;
+    t_matrix[11][6] = k175;
+    t_matrix[11][7] = k188;
+    t_matrix[11][8] = k200;
+    t_matrix[11][9] = k211;
+    t_matrix[11][10] = k221;
+    t_matrix[11][11] = l11 * k48;
+    t_matrix[11][12] = k231;
+    t_matrix[11][13] = k232;
+    t_matrix[11][14] = k233;
+    t_matrix[11][15] = k234;
+    t_matrix[11][16] = k235;
+    t_matrix[11][17] = k236;
+    t_matrix[11][18] = k237;
+    t_matrix[11][19] = k238;
+    t_matrix[11][20] = k239;
+    t_matrix[12][0] = k53;
+    t_matrix[12][1] = k96;
+    t_matrix[12][2] = k114;
+    t_matrix[12][3] = k131;
+    t_matrix[12][4] = k147;
+    t_matrix[12][5] = k162;
+    t_matrix[12][6] = k176;
+    t_matrix[12][7] = k189;
+    t_matrix[12][8] = k201;
+    t_matrix[12][9] = k212;
+    t_matrix[12][10] = k222;
+    t_matrix[12][11] = k231;
+    t_matrix[12][12] = l12 * k50;
+    t_matrix[12][13] = k240;
+    t_matrix[12][14] = k241;
+    t_matrix[12][15] = k242;
+    t_matrix[12][16] = k243;
+    t_matrix[12][17] = k244;
+    t_matrix[12][18] = k245;
+    t_matrix[12][19] = k246;
+    t_matrix[12][20] = k247;
+    t_matrix[13][0] = k57;
+    t_matrix[13][1] = k97;
+    t_matrix[13][2] = k115;
+    t_matrix[13][3] = k132;
+    t_matrix[13][4] = k148;
+    t_matrix[13][5] = k163;
+    t_matrix[13][6] = k177;
+    t_matrix[13][7] = k190;
+    t_matrix[13][8] = k202;
+    t_matrix[13][9] = k213;
+    t_matrix[13][10] = k223;
+    t_matrix[13][11] = k232;
+    t_matrix[13][12] = k240;
+    t_matrix[13][13] = l13 * k56;
+    t_matrix[13][14] = k248;
+    t_matrix[13][15] = k249;
+    t_matrix[13][16] = k250;
+    t_matrix[13][17] = k251;
+    t_matrix[13][18] = k252;
+    t_matrix[13][19] = k253;
+    t_matrix[13][20] = k254;
+    t_matrix[14][0] = k61;
+    t_matrix[14][1] = k98;
+    t_matrix[14][2] = k116;
+    t_matrix[14][3] = k133;
+    t_matrix[14][4] = k149;
+    t_matrix[14][5] = k164;
+    t_matrix[14][6] = k178;
+    t_matrix[14][7] = k191;
+    t_matrix[14][8] = k203;
+    t_matrix[14][9] = k214;
+    t_matrix[14][10] = k224;
+    t_matrix[14][11] = k233;
+    t_matrix[14][12] = k241;
+    t_matrix[14][13] = k248;
+    t_matrix[14][14] = l14 * k58;
+    t_matrix[14][15] = k255;
+    t_matrix[14][16] = k256;
+    t_matrix[14][17] = k257;
+    t_matrix[14][18] = k258;
+    t_matrix[14][19] = k259;
+    t_matrix[14][20] = k260;
+    t_matrix[15][0] = k65;
+    t_matrix[15][1] = k99;
+    t_matrix[15][2] = k117;
+    t_matrix[15][3] = k134;
+    t_matrix[15][4] = k150;
+    t_matrix[15][5] = k165;
+    t_matrix[15][6] = k179;
+    t_matrix[15][7] = k192;
+    t_matrix[15][8] = k204;
+    t_matrix[15][9] = k215;
+    t_matrix[15][10] = k225;
+    t_matrix[15][11] = k234;
+    t_matrix[15][12] = k242;
+    t_matrix[15][13] = k249;
+    t_matrix[15][14] = k255;
+    t_matrix[15][15] = l15 * k62;
+    t_matrix[15][16] = k261;
+    t_matrix[15][17] = k262;
+    t_matrix[15][18] = k263;
+    t_matrix[15][19] = k264;
+    t_matrix[15][20] = k265;
+    t_matrix[16][0] = k69;
+    t_matrix[16][1] = k100;
+    t_matrix[16][2] = k118;
+    t_matrix[16][3] = k135;
+    t_matrix[16][4] = k151;
+    t_matrix[16][5] = k166;
+    t_matrix[16][6] = k180;
+    t_matrix[16][7] = k193;
+    t_matrix[16][8] = k205;
+    t_matrix[16][9] = k216;
+    t_matrix[16][10] = k226;
+    t_matrix[16][11] = k235;
+    t_matrix[16][12] = k243;
+    t_matrix[16][13] = k250;
+    t_matrix[16][14] = k256;
+    t_matrix[16][15] = k261;
+    t_matrix[16][16] = l16 * k66;
+    t_matrix[16][17] = k266;
+    t_matrix[16][18] = k267;
+    t_matrix[16][19] = k268;
+    t_matrix[16][20] = k269;
+    t_matrix[17][0] = k73;
+    t_matrix[17][1] = k101;
+    t_matrix[17][2] = k119;
+    t_matrix[17][3] = k136;
+    t_matrix[17][4] = k152;
+    t_matrix[17][5] = k167;
+    t_matrix[17][6] = k181;
+    t_matrix[17][7] = k194;
+    t_matrix[17][8] = k206;
+    t_matrix[17][9] = k217;
+    t_matrix[17][10] = k227;
+    t_matrix[17][11] = k236;
+    t_matrix[17][12] = k244;
+    t_matrix[17][13] = k251;
+    t_matrix[17][14] = k257;
+    t_matrix[17][15] = k262;
+    t_matrix[17][16] = k266;
+    t_matrix[17][17] = l17 * k70;
+    t_matrix[17][18] = k270;
+    t_matrix[17][19] = k271;
+    t_matrix[17][20] = k272;
+    t_matrix[18][0] = k77;
+    t_matrix[18][1] = k102;
+    t_matrix[18][2] = k120;
+    t_matrix[18][3] = k137;
+    t_matrix[18][4] = k153;
+    t_matrix[18][5] = k168;
+    t_matrix[18][6] = k182;
+    t_matrix[18][7] = k195;
+    t_matrix[18][8] = k207;
+    t_matrix[18][9] = k218;
+    t_matrix[18][10] = k228;
+    t_matrix[18][11] = k237;
+    t_matrix[18][12] = k245;
+    t_matrix[18][13] = k252;
+    t_matrix[18][14] = k258;
+    t_matrix[18][15] = k263;
+    t_matrix[18][16] = k267;
+    t_matrix[18][17] = k270;
+    t_matrix[18][18] = l18 * k74;
+    t_matrix[18][19] = k274;
+    t_matrix[18][20] = k275;
+    t_matrix[19][0] = k81;
+    t_matrix[19][1] = k103;
+    t_matrix[19][2] = k121;
+    t_matrix[19][3] = k138;
+    t_matrix[19][4] = k154;
+    t_matrix[19][5] = k169;
+    t_matrix[19][6] = k183;
+    t_matrix[19][7] = k196;
+    t_matrix[19][8] = k208;
+    t_matrix[19][9] = k219;
+    t_matrix[19][10] = k229;
+    t_matrix[19][11] = k238;
+    t_matrix[19][12] = k246;
+    t_matrix[19][13] = k253;
+    t_matrix[19][14] = k259;
+    t_matrix[19][15] = k264;
+    t_matrix[19][16] = k268;
+    t_matrix[19][17] = k271;
+    t_matrix[19][18] = k274;
+    t_matrix[19][19] = l19 * k80;
+    t_matrix[19][20] = k277;
+    t_matrix[20][0] = k85;
+    t_matrix[20][1] = k104;
+    t_matrix[20][2] = k122;
+    t_matrix[20][3] = k139;
+    t_matrix[20][4] = k155;
+    t_matrix[20][5] = k170;
+    t_matrix[20][6] = k184;
+    t_matrix[20][7] = k197;
+    t_matrix[20][8] = k209;
+    t_matrix[20][9] = k220;
+    t_matrix[20][10] = k230;
+    t_matrix[20][11] = k239;
+    t_matrix[20][12] = k247;
+    t_matrix[20][13] = k254;
+    t_matrix[20][14] = k260;
+    t_matrix[20][15] = k265;
+    t_matrix[20][16] = k269;
+    t_matrix[20][17] = k272;
+    t_matrix[20][18] = k275;
+    t_matrix[20][19] = k277;
+    t_matrix[20][20] = l20 * k82;
+    rhs[0] = (F + k279 * k64 + k280 * k0 * k3 + k23 * k282 + k35 * k284 + k6 * k286
+        + k39 * k288 + k290 * k76 + k72 * k292 + k26 * k294 + k52 * k296 + k298 * k68
+        + k13 * k300 + k302 * k44 + k303 * k84 + k55 * k305)
+        + (k31 * k307 + k309 * k60 + k18 * k311 + k313 * k79 + k315 * k47);
+    rhs[1] = (l1 * k316 * k309 - g * k1 * k3 + l1 * k317 * k311 + l1 * k296 * k318
+        + l1 * k319 * k307 + l1 * k320 * k294 + l1 * k315 * k321 + l1 * k322 * k284
+        + l1 * k303 * k323 + l1 * k300 * k324 + l1 * k325 * k282 + l1 * k292 * k326
+        + l1 * k327 * k288 + l1 * k286 * k328 + l1 * k298 * k329 + l1 * k313 * k330)
+        + (l1 * k331 * k279 + l1 * k332 * k302 + l1 * k333 * k305 + l1 * k290 * k334);
+    rhs[2] = (-(k280 * k8 * k328) + l2 * k307 * k335 + l2 * k336 * k292
+        + l2 * k282 * k337 + l2 * k338 * k294 + l2 * k290 * k339 + l2 * k309 * k340
+        + l2 * k315 * k341 + l2 * k342 * k279 + l2 * k343 * k311 + l2 * k344 * k302
+        + l2 * k303 * k345 + l2 * k300 * k346 - g * k6 * k8 + l2 * k347 * k305
+        + l2 * k348 * k313)
+        + (l2 * k288 * k349 + l2 * k298 * k350 + l2 * k351 * k296 + l2 * k352 * k284);
+    rhs[3] = (l3 * k315 * k353 + l3 * k292 * k354 + l3 * k355 * k294 + l3 * k313 * k356
+        + l3 * k288 * k357 + l3 * k309 * k358 + l3 * k359 * k290 - g * k11 * k13
+        - k11 * k285 * k346 + l3 * k360 * k282 + l3 * k361 * k311 + l3 * k362 * k307
+        + l3 * k303 * k363 + l3 * k364 * k279 + l3 * k365 * k302 + l3 * k366 * k305)
+        + (l3 * k298 * k367 - k11 * k280 * k324 + l3 * k368 * k284 + l3 * k369 * k296);
+    rhs[4] = (l4 * k370 * k282 + l4 * k371 * k315 + l4 * k372 * k307 + l4 * k373 * k290
+        - k317 * k16 * k280 + l4 * k303 * k374 + l4 * k375 * k309 + l4 * k376 * k292
+        + l4 * k377 * k284 + l4 * k288 * k378 + l4 * k302 * k379 + l4 * k380 * k294
+        + l4 * k313 * k381 + l4 * k382 * k305 - k299 * k16 * k361 - g * k16 * k18)
+        + (l4 * k298 * k383 + l4 * k384 * k296 - k16 * k343 * k285 + l4 * k385 * k279);
+    rhs[5] = (l5 * k302 * k386 + l5 * k387 * k296 + l5 * k303 * k388 - k299 * k360 * k21
+        + l5 * k315 * k389 + l5 * k390 * k288 + l5 * k391 * k292 - k21 * k285 * k337
+        + l5 * k309 * k392 + l5 * k393 * k307 + l5 * k394 * k305 - g * k23 * k21
+        + l5 * k395 * k284 + l5 * k313 * k396 - k310 * k370 * k21 - k21 * k325 * k280)
+        + (l5 * k298 * k397 + l5 * k398 * k279 + l5 * k399 * k290 + l5 * k400 * k294);
+    rhs[6] = (-(k281 * k28 * k400) - k28 * k338 * k285 - g * k28 * k26
+        - k28 * k310 * k380 + l6 * k401 * k292 + l6 * k279 * k402 + l6 * k403 * k307
+        - k355 * k299 * k28 + l6 * k404 * k302 + l6 * k288 * k405 + l6 * k406 * k305
+        - k28 * k320 * k280 + l6 * k407 * k284 + l6 * k408 * k303 + l6 * k409 * k290
+        + l6 * k309 * k410)
+        + (l6 * k315 * k411 + l6 * k412 * k296 + l6 * k313 * k413 + l6 * k298 * k414);
+    rhs[7] = (l7 * k288 * k415 + l7 * k416 * k303 + l7 * k417 * k305 + l7 * k302 * k418
+        - k32 * k335 * k285 - k281 * k32 * k393 - k319 * k32 * k280 - k403 * k32 * k293
+        + l7 * k419 * k296 + l7 * k313 * k420 + l7 * k309 * k421 + l7 * k422 * k279
+        + l7 * k423 * k284 + l7 * k298 * k424 - g * k32 * k31 + l7 * k425 * k315)
+        + (-(k362 * k299 * k32) + l7 * k426 * k292 + l7 * k290 * k427
+            - k310 * k32 * k372);
+    rhs[8] = (-(k423 * k428 * k36) + l8 * k298 * k429 + l8 * k315 * k430
+        + l8 * k313 * k431 - k281 * k395 * k36 + l8 * k288 * k432 + l8 * k433 * k305
+        - k310 * k377 * k36 + l8 * k434 * k292 + l8 * k435 * k279 + l8 * k436 * k296
+        - g * k35 * k36 + l8 * k290 * k437 - k299 * k368 * k36 - k293 * k36 * k407
+        + l8 * k438 * k302)
+        + (l8 * k439 * k303 - k352 * k36 * k285 - k322 * k280 * k36 + l8 * k309 * k440);
+    rhs[9] = (l9 * k303 * k441 - k327 * k280 * k40 + l9 * k298 * k442 - k293 * k405 * k40
+        + l9 * k313 * k443 - k444 * k432 * k40 + l9 * k315 * k445 + l9 * k296 * k446
+        - k428 * k415 * k40 - g * k39 * k40 - k299 * k357 * k40 - k40 * k285 * k349
+        + l9 * k309 * k447 + l9 * k302 * k448 + l9 * k449 * k292 + l9 * k450 * k305)
+        + (-(k310 * k378 * k40) + l9 * k279 * k451 + l9 * k452 * k290
+            - k281 * k390 * k40);
+    rhs[10] = (-(k344 * k42 * k285) + l10 * k453 * k305 + l10 * k309 * k454
+        - k42 * k428 * k418 + l10 * k455 * k313 - k444 * k438 * k42 + l10 * k456 * k315
+        + l10 * k457 * k279 + l10 * k458 * k290 - k332 * k42 * k280 - k404 * k42 * k293
+        + l10 * k296 * k459 - k42 * k448 * k460 + l10 * k303 * k461 + l10 * k462 * k292
+        - k310 * k42 * k379)
+        + (-(g * k42 * k44) - k281 * k42 * k386 - k365 * k299 * k42 + l10 * k463 * k298);
+    rhs[11] = (-(k48 * k445 * k460) + l11 * k464 * k305 + l11 * k292 * k465
+        + l11 * k296 * k466 + l11 * k467 * k279 - g * k48 * k47 + l11 * k313 * k468
+        + l11 * k298 * k469 - k425 * k428 * k48 - k456 * k48 * k470 + l11 * k471 * k309
+        + l11 * k303 * k472 + l11 * k290 * k473 - k371 * k310 * k48 - k411 * k293 * k48
+        - k281 * k48 * k389)
+        + (-(k444 * k430 * k48) - k299 * k353 * k48 - k321 * k48 * k280
+            - k48 * k341 * k285);
+    rhs[12] = (-(k299 * k50 * k369) - k50 * k351 * k285 - k50 * k460 * k446
+        + l12 * k474 * k279 - k384 * k50 * k310 - k50 * k280 * k318 - g * k50 * k52
+        - k281 * k50 * k387 + l12 * k475 * k303 - k50 * k428 * k419 - k50 * k459 * k470
+        - k50 * k293 * k412 + l12 * k476 * k313 + l12 * k292 * k477 + l12 * k309 * k478
+        - k444 * k50 * k436)
+        + (-(k50 * k466 * k479) + l12 * k480 * k305 + l12 * k290 * k481
+            + l12 * k298 * k482);
+    rhs[13] = (-(g * k55 * k56) + l13 * k298 * k483 - k480 * k484 * k56
+        - k444 * k56 * k433 - k428 * k56 * k417 - k310 * k382 * k56 + l13 * k290 * k485
+        - k450 * k460 * k56 + l13 * k279 * k486 - k366 * k299 * k56 - k56 * k347 * k285
+        - k333 * k280 * k56 + l13 * k487 * k292 + l13 * k488 * k313 - k464 * k479 * k56
+        - k394 * k281 * k56)
+        + (l13 * k303 * k489 - k406 * k293 * k56 - k56 * k453 * k470
+            + l13 * k309 * k490);
+    rhs[14] = (-(k471 * k479 * k58) - g * k60 * k58 - k490 * k491 * k58
+        - k281 * k392 * k58 - k428 * k58 * k421 - k58 * k454 * k470 + l14 * k313 * k492
+        + l14 * k279 * k493 + l14 * k303 * k494 - k410 * k293 * k58 - k375 * k310 * k58
+        - k484 * k58 * k478 + l14 * k298 * k495 - k447 * k460 * k58 - k316 * k280 * k58
+        - k340 * k58 * k285)
+        + (l14 * k496 * k292 + l14 * k290 * k497 - k444 * k440 * k58
+            - k299 * k358 * k58);
+    rhs[15] = (-(k62 * k474 * k484) - k62 * k491 * k486 + l15 * k498 * k292
+        - k299 * k62 * k364 - g * k62 * k64 - k62 * k293 * k402 - k62 * k457 * k470
+        - k331 * k62 * k280 - k444 * k62 * k435 - k62 * k499 * k493 + l15 * k290 * k500
+        - k62 * k467 * k479 - k385 * k310 * k62 + l15 * k501 * k303 - k422 * k62 * k428
+        + l15 * k313 * k502)
+        + (l15 * k298 * k503 - k281 * k398 * k62 - k62 * k342 * k285
+            - k62 * k460 * k451);
+    rhs[16] = (-(k66 * k310 * k383) - k66 * k469 * k479 - k66 * k491 * k483
+        + l16 * k303 * k504 - k66 * k293 * k414 - k444 * k66 * k429 + l16 * k313 * k505
+        - k66 * k428 * k424 + l16 * k506 * k292 - k281 * k66 * k397 - k66 * k329 * k280
+        - k66 * k460 * k442 + l16 * k507 * k290 - k66 * k495 * k499 - g * k66 * k68
+        - k463 * k66 * k470)
+        + (-(k299 * k66 * k367) - k66 * k484 * k482 - k66 * k350 * k285
+            - k66 * k503 * k508);
+    rhs[17] = (-(k70 * k479 * k465) - k70 * k444 * k434 - k506 * k509 * k70
+        - k70 * k484 * k477 - k281 * k70 * k391 - k70 * k280 * k326 - k70 * k460 * k449
+        - k70 * k498 * k508 - k70 * k376 * k310 - k70 * k496 * k499 - k426 * k70 * k428
+        - k70 * k487 * k491 - k70 * k293 * k401 - k336 * k70 * k285 - k70 * k299 * k354
+        + l17 * k313 * k510)
+        + (l17 * k511 * k290 - g * k70 * k72 - k462 * k70 * k470 + l17 * k303 * k512);
+    rhs[18] = (-(k74 * k509 * k507) - k409 * k74 * k293 - k74 * k280 * k334
+        - k74 * k281 * k399 - k74 * k500 * k508 - k74 * k428 * k427 - k74 * k491 * k485
+        - k74 * k484 * k481 - k74 * k479 * k473 + l18 * k313 * k513 - k74 * k444 * k437
+        - k74 * k373 * k310 - k74 * k299 * k359 - k74 * k339 * k285 + k303 * k514
+        - k74 * k452 * k460)
+        + (-(k74 * k499 * k497) - k74 * k511 * k515 - g * k74 * k76 - k74 * k458 * k470);
+    rhs[19] = (-(k80 * k310 * k381) - k488 * k80 * k491 - k80 * k468 * k479
+        - k80 * k460 * k443 - k299 * k80 * k356 + l19 * k303 * k516 - k80 * k499 * k492
+        - k513 * k289 * k273 - k455 * k80 * k470 - g * k80 * k79 - k444 * k80 * k431
+        - k509 * k80 * k505 - k281 * k80 * k396 - k348 * k80 * k285 - k80 * k510 * k515
+        - k80 * k502 * k508)
+        + (-(k80 * k330 * k280) - k80 * k293 * k413 - k476 * k80 * k484
+            - k80 * k428 * k420);
+    rhs[20] = (-(k82 * k512 * k515) - k408 * k82 * k293 - k501 * k82 * k508
+        - k82 * k491 * k489 - k82 * k345 * k285 - k281 * k82 * k388 - k82 * k461 * k470
+        - g * k82 * k84 - k82 * k479 * k472 - k310 * k82 * k374 - k82 * k289 * k514
+        - k509 * k82 * k504 - k82 * k441 * k460 - k475 * k82 * k484 - k82 * k280 * k323
+        - k82 * k494 * k499)
+        + (-(k276 * k516 * k312) - k299 * k82 * k363 - k416 * k82 * k428
+            - k444 * k439 * k82);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -3675,7 +2834,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 12619;
+pub const U_DOT_OPS: usize = 7469;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_3`: Planar 3-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 51 adds, 100 muls, 4 divs, 3 sincos (158 total)
+//   u_dot (incl. LDL^T solve): 43 adds, 86 muls, 4 divs, 3 sincos (136 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -130,41 +130,41 @@ pub fn linear_system(
     let k8 = m3 * l3;
     let (k9, k10) = ::libm::sincos(q3);
     let k11 = -(k8 * k9);
-    let k12 = l1 * (k6 * k2 + k5 * k1) * k4;
-    let k13 = l1 * (k9 * k1 + k10 * k2) * k8;
-    let k14 = l2 * (k10 * k6 + k5 * k9) * k8;
-    let k15 = u3 * u3 * k8;
-    let k16 = l1 * u1 * u1;
-    let k17 = k16 * k2;
-    let k18 = u2 * l2 * u2;
-    let k19 = m3 * k18;
-    let k20 = m2 * k18;
-    let k21 = k5 * k2 - k6 * k1;
-    let k22 = g * k2;
-    let k23 = -(k10 * k1) + k9 * k2;
-    let k24 = g * k6;
-    let k25 = k16 * k21;
-    let k26 = -(k10 * k5) + k6 * k9;
+    let k12 = l1 * k4;
+    let k13 = (k6 * k2 + k5 * k1) * k12;
+    let k14 = l1 * k8;
+    let k15 = (k9 * k1 + k10 * k2) * k14;
+    let k16 = l2 * k8;
+    let k17 = (k10 * k6 + k5 * k9) * k16;
+    let k18 = k0 * k2;
+    let k19 = u1 * u1;
+    let k20 = u2 * u2;
+    let k21 = k6 * k4;
+    let k22 = k10 * k8;
+    let k23 = u3 * u3;
+    let k24 = k14 * (-(k10 * k1) + k9 * k2);
+    let k25 = k12 * (k5 * k2 - k6 * k1);
+    let k26 = k16 * (-(k10 * k5) + k6 * k9);
     t_matrix[0][0] = m0 + m1 + m2 + m3;
     t_matrix[0][1] = k3;
     t_matrix[0][2] = k7;
     t_matrix[0][3] = k11;
     t_matrix[1][0] = k3;
     t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k12;
-    t_matrix[1][3] = k13;
+    t_matrix[1][2] = k13;
+    t_matrix[1][3] = k15;
     t_matrix[2][0] = k7;
-    t_matrix[2][1] = k12;
+    t_matrix[2][1] = k13;
     t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k14;
+    t_matrix[2][3] = k17;
     t_matrix[3][0] = k11;
-    t_matrix[3][1] = k13;
-    t_matrix[3][2] = k14;
+    t_matrix[3][1] = k15;
+    t_matrix[3][2] = k17;
     t_matrix[3][3] = l3 * k8;
-    rhs[0] = F + k10 * k15 + m3 * k17 + m1 * k17 + k6 * k19 + m2 * k17 + k6 * k20;
-    rhs[1] = l1 * (k19 * k21 - m3 * k22 - m1 * k22 - m2 * k22 + k23 * k15 + k21 * k20);
-    rhs[2] = l2 * (-(m3 * k24) - m2 * k25 - m3 * k25 - m2 * k24 + k15 * k26);
-    rhs[3] = -(k8 * (g * k10 + k16 * k23 + k18 * k26));
+    rhs[0] = F + k18 * k19 + k20 * k21 + k22 * k23;
+    rhs[1] = k24 * k23 - g * k18 + k20 * k25;
+    rhs[2] = -(k25 * k19) - g * k21 + k23 * k26;
+    rhs[3] = -(k20 * k26) - g * k22 - k24 * k19;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -504,7 +504,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 158;
+pub const U_DOT_OPS: usize = 136;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,7 +2,7 @@
 // Model `pendulum_cart_5`: Planar 5-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 165 adds, 278 muls, 6 divs, 5 sincos (454 total)
+//   u_dot (incl. LDL^T solve): 125 adds, 242 muls, 6 divs, 5 sincos (378 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
@@ -148,117 +148,97 @@ pub fn linear_system(
     let l5 = p[10];
     let g = p[11];
     let F = w[0];
-    let k0 = l1 * (m1 + m2 + m3 + m4 + m5);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = l2 * (m2 + m3 + m4 + m5);
-    let k7 = -(k4 * k6);
-    let k8 = l3 * (m3 + m4 + m5);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l4 * (m4 + m5);
-    let (k13, k14) = ::libm::sincos(q4);
-    let k15 = -(k12 * k13);
-    let k16 = m5 * l5;
-    let (k17, k18) = ::libm::sincos(q5);
-    let k19 = -(k16 * k17);
-    let k20 = l1 * (k5 * k2 + k4 * k1) * k6;
-    let k21 = l1 * k8 * (k9 * k1 + k10 * k2);
-    let k22 = l1 * k12 * (k14 * k2 + k1 * k13);
-    let k23 = l1 * k16 * (k18 * k2 + k1 * k17);
-    let k24 = l2 * k8 * (k10 * k5 + k4 * k9);
-    let k25 = l2 * k12 * (k4 * k13 + k5 * k14);
-    let k26 = l2 * (k5 * k18 + k4 * k17) * k16;
-    let k27 = l3 * (k10 * k14 + k9 * k13) * k12;
-    let k28 = l3 * k16 * (k9 * k17 + k10 * k18);
-    let k29 = l4 * (k18 * k14 + k13 * k17) * k16;
-    let k30 = l4 * u4 * u4;
-    let k31 = m4 * k30;
-    let k32 = l3 * u3 * u3;
-    let k33 = m5 * k32;
-    let k34 = k16 * u5 * u5;
-    let k35 = l1 * u1 * u1;
-    let k36 = k35 * k2;
-    let k37 = m3 * k32;
-    let k38 = u2 * l2 * u2;
-    let k39 = m4 * k38;
-    let k40 = m4 * k32;
-    let k41 = m3 * k38;
-    let k42 = m5 * k38;
-    let k43 = m2 * k38;
-    let k44 = m5 * k30;
-    let k45 = -(k18 * k1) + k17 * k2;
-    let k46 = k4 * k2 - k5 * k1;
-    let k47 = g * k2;
-    let k48 = -(k10 * k1) + k9 * k2;
-    let k49 = k13 * k2 - k14 * k1;
-    let k50 = g * k5;
-    let k51 = k35 * k46;
-    let k52 = k5 * k13 - k4 * k14;
-    let k53 = -(k10 * k4) + k5 * k9;
-    let k54 = -(k4 * k18) + k5 * k17;
-    let k55 = k35 * k48;
-    let k56 = g * k10;
-    let k57 = k10 * k17 - k18 * k9;
-    let k58 = k10 * k13 - k9 * k14;
-    let k59 = g * k14;
-    let k60 = -(k18 * k13) + k14 * k17;
-    let k61 = k49 * k35;
+    let k0 = m1 + m2 + m3 + m4 + m5;
+    let k1 = l1 * k0;
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = -(k1 * k2);
+    let (k5, k6) = ::libm::sincos(q2);
+    let k7 = l2 * (m2 + m3 + m4 + m5);
+    let k8 = -(k5 * k7);
+    let k9 = l3 * (m3 + m4 + m5);
+    let (k10, k11) = ::libm::sincos(q3);
+    let k12 = -(k9 * k10);
+    let k13 = l4 * (m4 + m5);
+    let (k14, k15) = ::libm::sincos(q4);
+    let k16 = -(k13 * k14);
+    let k17 = m5 * l5;
+    let (k18, k19) = ::libm::sincos(q5);
+    let k20 = -(k17 * k18);
+    let k21 = l1 * (k6 * k3 + k5 * k2) * k7;
+    let k22 = l1 * k9 * (k10 * k2 + k11 * k3);
+    let k23 = l1 * k13 * (k15 * k3 + k2 * k14);
+    let k24 = l1 * k17 * (k19 * k3 + k2 * k18);
+    let k25 = l2 * k9 * (k11 * k6 + k5 * k10);
+    let k26 = l2 * k13 * (k5 * k14 + k6 * k15);
+    let k27 = l2 * (k6 * k19 + k5 * k18) * k17;
+    let k28 = l3 * (k11 * k15 + k10 * k14) * k13;
+    let k29 = l3 * k17 * (k10 * k18 + k11 * k19);
+    let k30 = l4 * k17;
+    let k31 = (k19 * k15 + k14 * k18) * k30;
+    let k32 = u2 * u2;
+    let k33 = k6 * k7;
+    let k34 = u3 * u3;
+    let k35 = k9 * k34;
+    let k36 = l1 * u1 * u1;
+    let k37 = k17 * u5 * u5;
+    let k38 = u4 * u4;
+    let k39 = k13 * k38;
+    let k40 = k7 * (k5 * k3 - k6 * k2);
+    let k41 = -(k19 * k2) + k18 * k3;
+    let k42 = -(k11 * k2) + k10 * k3;
+    let k43 = k14 * k3 - k15 * k2;
+    let k44 = -(k11 * k5) + k6 * k10;
+    let k45 = -(k5 * k19) + k6 * k18;
+    let k46 = k6 * k14 - k5 * k15;
+    let k47 = l3 * (k11 * k14 - k10 * k15);
+    let k48 = l3 * (k11 * k18 - k19 * k10);
+    let k49 = l2 * k32;
+    let k50 = -(k19 * k14) + k15 * k18;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[0][4] = k15;
-    t_matrix[0][5] = k19;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k20;
-    t_matrix[1][3] = k21;
-    t_matrix[1][4] = k22;
-    t_matrix[1][5] = k23;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k20;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k24;
-    t_matrix[2][4] = k25;
-    t_matrix[2][5] = k26;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k21;
-    t_matrix[3][2] = k24;
-    t_matrix[3][3] = l3 * k8;
-    t_matrix[3][4] = k27;
-    t_matrix[3][5] = k28;
-    t_matrix[4][0] = k15;
-    t_matrix[4][1] = k22;
-    t_matrix[4][2] = k25;
-    t_matrix[4][3] = k27;
-    t_matrix[4][4] = l4 * k12;
-    t_matrix[4][5] = k29;
-    t_matrix[5][0] = k19;
-    t_matrix[5][1] = k23;
-    t_matrix[5][2] = k26;
-    t_matrix[5][3] = k28;
-    t_matrix[5][4] = k29;
-    t_matrix[5][5] = l5 * k16;
-    rhs[0] = F + k14 * k31 + k33 * k10 + k18 * k34 + m4 * k36 + k10 * k37 + k5 * k39
-        + m3 * k36 + m1 * k36 + m5 * k36 + k10 * k40 + k5 * k41 + m2 * k36 + k5 * k42
-        + k5 * k43 + k44 * k14;
-    rhs[1] = l1
-        * (k45 * k34 + k41 * k46 - m5 * k47 + k40 * k48 - m3 * k47 - m1 * k47 + k49 * k31
-            + k49 * k44 + k42 * k46 - m4 * k47 + k39 * k46 - m2 * k47 + k33 * k48
-            + k46 * k43 + k37 * k48);
-    rhs[2] = l2
-        * (-(m3 * k50) - m4 * k51 + k52 * k31 - m2 * k51 - m3 * k51 - m2 * k50
-            + k40 * k53 + k44 * k52 - m4 * k50 + k34 * k54 - m5 * k50 + k33 * k53
-            - m5 * k51 + k37 * k53);
-    rhs[3] = l3
-        * (-(m4 * k55) - k42 * k53 - k41 * k53 - m4 * k56 + k57 * k34 - m5 * k56
-            + k58 * k31 - m3 * k56 - k39 * k53 - m3 * k55 + k44 * k58 - m5 * k55);
-    rhs[4] = l4
-        * (-(k33 * k58) - k42 * k52 - k40 * k58 - m5 * k59 + k60 * k34 - m5 * k61
-            - k39 * k52 - m4 * k61 - m4 * k59);
-    rhs[5] = -((g * k18 + k32 * k57 + k38 * k54 + k45 * k35 + k30 * k60) * k16);
+    t_matrix[0][1] = k4;
+    t_matrix[0][2] = k8;
+    t_matrix[0][3] = k12;
+    t_matrix[0][4] = k16;
+    t_matrix[0][5] = k20;
+    t_matrix[1][0] = k4;
+    t_matrix[1][1] = l1 * k1;
+    t_matrix[1][2] = k21;
+    t_matrix[1][3] = k22;
+    t_matrix[1][4] = k23;
+    t_matrix[1][5] = k24;
+    t_matrix[2][0] = k8;
+    t_matrix[2][1] = k21;
+    t_matrix[2][2] = l2 * k7;
+    t_matrix[2][3] = k25;
+    t_matrix[2][4] = k26;
+    t_matrix[2][5] = k27;
+    t_matrix[3][0] = k12;
+    t_matrix[3][1] = k22;
+    t_matrix[3][2] = k25;
+    t_matrix[3][3] = l3 * k9;
+    t_matrix[3][4] = k28;
+    t_matrix[3][5] = k29;
+    t_matrix[4][0] = k16;
+    t_matrix[4][1] = k23;
+    t_matrix[4][2] = k26;
+    t_matrix[4][3] = k28;
+    t_matrix[4][4] = l4 * k13;
+    t_matrix[4][5] = k31;
+    t_matrix[5][0] = k20;
+    t_matrix[5][1] = k24;
+    t_matrix[5][2] = k27;
+    t_matrix[5][3] = k29;
+    t_matrix[5][4] = k31;
+    t_matrix[5][5] = l5 * k17;
+    rhs[0] = F + k32 * k33 + k11 * k35 + k0 * k36 * k3 + k19 * k37 + k15 * k39;
+    rhs[1] = l1 * k32 * k40 - g * k1 * k3 + l1 * k41 * k37 + l1 * k42 * k35
+        + l1 * k43 * k39;
+    rhs[2] = -(k40 * k36) - g * k33 + l2 * k35 * k44 + l2 * k37 * k45 + l2 * k46 * k39;
+    rhs[3] = k39 * k47 - k9 * k36 * k42 + k48 * k37 - g * k11 * k9 - k9 * k49 * k44;
+    rhs[4] = -(k43 * k13 * k36) - g * k15 * k13 + l4 * k50 * k37 - k34 * k13 * k47
+        - k46 * k13 * k49;
+    rhs[5] = -(k17 * k49 * k45) - k17 * k41 * k36 - g * k17 * k19 - k50 * k38 * k30
+        - k17 * k34 * k48;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -642,7 +622,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 454;
+pub const U_DOT_OPS: usize = 378;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
