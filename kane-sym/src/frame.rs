@@ -184,30 +184,28 @@ impl Frames {
         // Gather every product first and add once (an n-way merge, not repeated
         // re-normalization of a growing sum); zero entries of the DCMs are skipped.
         let mut terms: [Vec<Atom>; 3] = Default::default();
-        {
-            for (f, c) in &v.terms {
-                if *f == frame.0 {
-                    for i in 0..3 {
-                        if !c[i].is_zero() {
-                            terms[i].push(c[i].clone());
-                        }
+        for (f, c) in &v.terms {
+            if *f == frame.0 {
+                for i in 0..3 {
+                    if !c[i].is_zero() {
+                        terms[i].push(c[i].clone());
                     }
-                } else {
-                    let m = self.dcm(Frame(*f), frame);
-                    for i in 0..3 {
-                        if c[i].is_zero() {
-                            continue;
-                        }
-                        for j in 0..3 {
-                            if !m[i][j].is_zero() {
-                                terms[j].push(ar.mul(&c[i], &m[i][j]));
-                            }
+                }
+            } else {
+                let m = self.dcm(Frame(*f), frame);
+                for i in 0..3 {
+                    if c[i].is_zero() {
+                        continue;
+                    }
+                    for j in 0..3 {
+                        if !m[i][j].is_zero() {
+                            terms[j].push(ar.mul(&c[i], &m[i][j]));
                         }
                     }
                 }
             }
-            Vector::from_components(frame, terms.map(|t| ar.sum(&t)))
         }
+        Vector::from_components(frame, terms.map(|t| ar.sum(&t)))
     }
 
     /// `a · b`.

@@ -829,10 +829,7 @@ impl KaneEquations {
         let fc = fc.into_iter().zip(&constraint_forces).map(|(c, f)| if is_zero(f) { Atom::num(0) } else { c }).collect();
         Ok(Solution { u_dot, constraint_forces, compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc, u_dot_corrected }), corrected })
     }
-}
 
-/// `e` with common factors pulled out of its sums (for code size, not for equality tests).
-impl KaneEquations {
     /// `e` (an expanded polynomial in the speeds, such as an entry of the rhs) as
     /// `sum over speed monomials m of m * collect(c_m)`.
     ///
@@ -856,6 +853,7 @@ impl KaneEquations {
     }
 }
 
+/// `e` with common factors pulled out of its sums (for code size, not for equality tests).
 fn factored(e: &Atom) -> Atom {
     if crate::simplify::level() == crate::Simplification::Structural {
         return e.clone();
