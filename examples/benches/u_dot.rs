@@ -52,25 +52,29 @@ fn every_model() -> impl Iterator<Item = &'static dyn Model> {
     kane_runtime::models::ALL.iter().chain(bench_models::ALL).copied()
 }
 
+/// ns per lane and iteration of `step` applied to eight independent lanes for `n`
+/// iterations, the best of 5 runs: a throughput, free of dependency stalls between lanes.
+fn lanes_ns<T: Copy>(n: usize, start: [T; 8], step: impl Fn(&mut T)) -> f64 {
+    (0..5)
+        .map(|_| {
+            let mut lanes = std::hint::black_box(start);
+            let t = std::time::Instant::now();
+            for _ in 0..n {
+                lanes.iter_mut().for_each(&step);
+            }
+            std::hint::black_box(lanes);
+            t.elapsed().as_secs_f64() * 1e9 / (8 * n) as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The machine's scalar f64 arithmetic rate in operations per nanosecond: eight independent
 /// multiply-add chains (no dependency stalls, no FMA contraction at the default target), the
 /// best of 5 runs. The floor of a generated function is its operation count at this rate.
 fn arithmetic_rate() -> f64 {
-    let n = 20_000_000usize;
     let (m, c) = (std::hint::black_box(1.000_000_1f64), std::hint::black_box(1e-9f64));
-    (0..5)
-        .map(|_| {
-            let mut a = std::hint::black_box([1.0f64; 8]);
-            let t = std::time::Instant::now();
-            for _ in 0..n {
-                for x in a.iter_mut() {
-                    *x = *x * m + c;
-                }
-            }
-            std::hint::black_box(a);
-            (16 * n) as f64 / (t.elapsed().as_secs_f64() * 1e9)
-        })
-        .fold(0.0, f64::max)
+    // Two operations (a multiply and an add) per lane and iteration.
+    2.0 / lanes_ns(20_000_000, [1.0f64; 8], |x| *x = *x * m + c)
 }
 
 /// What one division and one call of each libm function the generated code can emit cost on
@@ -79,41 +83,16 @@ fn arithmetic_rate() -> f64 {
 /// A call's figure includes the adds that consume its result. Arguments stay in 0.3..2.3,
 /// where the angles of the benchmark states are.
 fn op_costs() -> (f64, std::collections::BTreeMap<&'static str, f64>) {
+    // Each lane is (accumulated results, argument); generic so each function is called directly.
     fn per_op(f: impl Fn(f64) -> f64) -> f64 {
-        let n = 1_000_000usize;
-        (0..5)
-            .map(|_| {
-                let mut x = std::hint::black_box([0.3f64, 0.55, 0.8, 1.05, 1.3, 1.55, 1.8, 2.05]);
-                let mut acc = [0.0f64; 8];
-                let t = std::time::Instant::now();
-                for _ in 0..n {
-                    for (a, x) in acc.iter_mut().zip(x.iter_mut()) {
-                        *a += f(*x);
-                        *x += 2.5e-7;
-                    }
-                }
-                std::hint::black_box(acc);
-                t.elapsed().as_secs_f64() * 1e9 / (8 * n) as f64
-            })
-            .fold(f64::INFINITY, f64::min)
+        let start = [0.3f64, 0.55, 0.8, 1.05, 1.3, 1.55, 1.8, 2.05].map(|x| (0.0f64, x));
+        lanes_ns(1_000_000, start, |(acc, x): &mut (f64, f64)| {
+            *acc += f(*x);
+            *x += 2.5e-7;
+        })
     }
-    let div = {
-        let n = 20_000_000usize;
-        let m = std::hint::black_box(1.000_000_1f64);
-        (0..5)
-            .map(|_| {
-                let mut a = std::hint::black_box([1.0f64, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7]);
-                let t = std::time::Instant::now();
-                for _ in 0..n {
-                    for x in a.iter_mut() {
-                        *x = m / *x;
-                    }
-                }
-                std::hint::black_box(a);
-                t.elapsed().as_secs_f64() * 1e9 / (8 * n) as f64
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
+    let m = std::hint::black_box(1.000_000_1f64);
+    let div = lanes_ns(20_000_000, [1.0f64, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7], |x| *x = m / *x);
     let calls = [
         ("sincos", per_op(|x| {
             let (s, c) = libm::sincos(x);

@@ -11,16 +11,16 @@ use crate::arith::batch;
 use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomView, Symbol};
 
-/// For `expr = sum_k c_k x_k + r`, with `index` numbering the symbols `x_k`: the coefficients
-/// `c_k` (as many as `index` has entries) and the rest `r`.
+/// For `expr = sum_k c_k x_k + r`, with `index` numbering the symbols `x_k` from 0: the
+/// coefficients `c_k` (one per entry of `index`) and the rest `r`.
 ///
 /// Answers only when every term of `expr` (a sum, or a single term) holds at most one `x_k`,
 /// as a factor of its own with exponent 1, and no `x_k` anywhere else; the coefficients are then
 /// exactly what differentiating by `x_k` gives, and, when `expr` is expanded, already expanded.
 /// Otherwise (an `x_k` squared, inside a function or a nested sum, two in one term) it returns
 /// `None`.
-pub(crate) fn linear_coefficients(expr: &Atom, index: &HashMap<Symbol, usize>, n: usize) -> Option<(Vec<Atom>, Atom)> {
-    let mut coefficients = vec![Atom::num(0); n];
+pub(crate) fn linear_coefficients(expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<(Vec<Atom>, Atom)> {
+    let mut coefficients = vec![Atom::num(0); index.len()];
     let mut rest = Atom::num(0);
     for group in by_monomial(expr, index)? {
         match group.key[..] {
@@ -156,7 +156,7 @@ mod tests {
         ];
         for case in cases {
             let e = parse!(case).expand();
-            let (c, rest) = linear_coefficients(&e, &index, 3).expect("linear form");
+            let (c, rest) = linear_coefficients(&e, &index).expect("linear form");
             for k in 0..3 {
                 assert_eq!(c[k], e.derivative(s[k]).expand(), "{case}: coefficient {k}");
             }
@@ -199,7 +199,7 @@ mod tests {
             "x*(kane_coef_u1 + y)",
             "x/(1 + kane_coef_u3)",
         ] {
-            assert!(linear_coefficients(&parse!(case), &index, 3).is_none(), "{case}");
+            assert!(linear_coefficients(&parse!(case), &index).is_none(), "{case}");
         }
     }
 }

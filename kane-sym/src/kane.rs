@@ -190,7 +190,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         for (frame, c) in &v.terms {
             let mut columns: [Vec<Atom>; 3] = Default::default();
             for i in 0..3 {
-                columns[i] = match linear_coefficients(&c[i], &speed_index, n) {
+                columns[i] = match linear_coefficients(&c[i], &speed_index) {
                     Some((coefficients, _)) => coefficients,
                     None => (0..n).map(|k| simplify(&c[i].derivative(u_sym(k)))).collect(),
                 };
