@@ -2,25 +2,29 @@
 //!
 //! A function's outputs are the roots; every node they reach that is used more than once
 //! (and is not a bare variable or constant) becomes a `let` binding, in topological order.
-//! Everything else is printed inline, with only the parentheses precedence requires.
+//! Everything else is printed inline, with only the parentheses precedence requires. The
+//! expressions are `syn` trees (built by [`ast`](super::ast)), ready for `prettyplease`.
 
 use super::counts::OpCounts;
 use super::{Config, EmitError, MathBackend};
 use crate::ir::{Func, Graph, Node, NodeId, Var};
 use crate::rational::{Precision, Rational};
+use super::ast::{self, Op};
 use std::collections::HashMap;
+use syn::{Expr, Stmt};
 
 /// A function body: `let` bindings, then one expression per root.
 pub(crate) struct Body {
-    /// `(pattern, expression)`: a temporary's name, or `(s, c)` for a `sincos` pair.
-    pub lets: Vec<(String, String)>,
+    /// The temporaries, in order: `let k3 = ...;` (or `let (k4, k5) = sincos(..);`), or
+    /// `kk[3] = ...;` when they live in an array.
+    pub lets: Vec<Stmt>,
     /// The temporaries live in one array (`kk[i]`) rather than `let` bindings: bodies with
     /// more than [`MAX_LETS`] temporaries, whose thousands of nested `let` scopes overflow
     /// the compiler's stack.
     pub array: bool,
     /// Number of temporaries (a `sincos` pair binds two in one `let`).
     pub n_temps: usize,
-    pub roots: Vec<String>,
+    pub roots: Vec<Expr>,
     pub counts: OpCounts,
     pub vars: Vec<Var>,
 }
@@ -46,7 +50,7 @@ struct Printer<'a> {
     graph: &'a Graph,
     cfg: &'a Config,
     idents: &'a HashMap<Var, String>,
-    temps: HashMap<NodeId, String>,
+    temps: HashMap<NodeId, Expr>,
     counts: OpCounts,
 }
 
@@ -149,8 +153,19 @@ pub(crate) fn body(
     let mut n_temps = 0;
     let mut fresh = || {
         let name = if array { format!("{TEMP_ARRAY}[{n_temps}]") } else { format!("{prefix}{n_temps}") };
+        let e = if array { ast::index(ast::ident(TEMP_ARRAY), n_temps) } else { ast::ident(&name) };
         n_temps += 1;
-        name
+        (name, e)
+    };
+    // `let name = value;`, or `kk[i] = value;` for temporaries in the array.
+    let bind = |names: Vec<(String, Expr)>, value: Expr| -> Stmt {
+        if array {
+            let mut targets: Vec<Expr> = names.into_iter().map(|n| n.1).collect();
+            let target = if targets.len() == 1 { targets.remove(0) } else { ast::tuple(targets) };
+            ast::assign_stmt(target, value)
+        } else {
+            ast::let_stmt(&names.iter().map(|n| n.0.as_str()).collect::<Vec<_>>(), value)
+        }
     };
     for id in bound {
         if p.temps.contains_key(&id) {
@@ -162,15 +177,15 @@ pub(crate) fn body(
             let x = p.expr(x)?.0;
             *p.counts.calls.entry("sincos").or_default() += 1;
             let (s, c) = (fresh(), fresh());
-            p.temps.insert(sin, s.clone());
-            p.temps.insert(cos, c.clone());
-            lets.push((format!("({s}, {c})"), format!("{}({x})", p.sincos_name())));
+            p.temps.insert(sin, s.1.clone());
+            p.temps.insert(cos, c.1.clone());
+            lets.push(bind(vec![s, c], ast::call(p.sincos_path(), vec![x])));
             continue;
         }
-        let (text, _) = p.print_node(id)?;
+        let (value, _) = p.print_node(id)?;
         let name = fresh();
-        p.temps.insert(id, name.clone());
-        lets.push((name, text));
+        p.temps.insert(id, name.1.clone());
+        lets.push(bind(vec![name], value));
     }
     let mut out = Vec::new();
     for r in roots {
@@ -181,27 +196,32 @@ pub(crate) fn body(
 
 impl Printer<'_> {
     /// An operand: a temporary's name, or the node printed inline.
-    fn expr(&mut self, id: NodeId) -> Result<(String, u8), EmitError> {
+    fn expr(&mut self, id: NodeId) -> Result<(Expr, u8), EmitError> {
         if let Some(t) = self.temps.get(&id) {
             return Ok((t.clone(), ATOM));
         }
         self.print_node(id)
     }
 
-    fn literal(&self, r: Rational) -> Result<String, EmitError> {
+    /// `|r|` as a float literal.
+    fn literal(&self, r: Rational) -> Result<Expr, EmitError> {
         let v = r.abs().to_float(self.cfg.precision).map_err(|e| EmitError::Literal(format!("{r}: {e}")))?;
-        Ok(match self.cfg.precision {
+        let repr = match self.cfg.precision {
             Precision::F64 => format!("{v:?}"),
             Precision::F32 => format!("{:?}", v as f32),
-        })
+        };
+        if !v.is_finite() || (self.cfg.precision == Precision::F32 && !(v as f32).is_finite()) {
+            return Err(EmitError::Literal(format!("{r}: not finite as {repr}")));
+        }
+        Ok(ast::float(&repr))
     }
 
-    fn paren(s: (String, u8), min: u8) -> String {
-        if s.1 < min { format!("({})", s.0) } else { s.0 }
+    fn paren(s: (Expr, u8), min: u8) -> Expr {
+        if s.1 < min { ast::paren(s.0) } else { s.0 }
     }
 
     /// `|c| * x` printed without its sign; the caller places the sign.
-    fn scaled_magnitude(&mut self, c: Rational, x: NodeId) -> Result<(String, u8), EmitError> {
+    fn scaled_magnitude(&mut self, c: Rational, x: NodeId) -> Result<(Expr, u8), EmitError> {
         let inner = self.expr(x)?;
         if c.abs() == Rational::integer(1) {
             return Ok(inner);
@@ -210,102 +230,100 @@ impl Printer<'_> {
         let lit = self.literal(c)?;
         // A quotient on the right of `*` keeps its grouping.
         let min = if matches!(self.graph.node(x), Node::Div(..)) && !self.temps.contains_key(&x) { ATOM } else { PRODUCT };
-        Ok((format!("{lit} * {}", Self::paren(inner, min)), PRODUCT))
+        Ok((ast::binary(lit, Op::Mul, Self::paren(inner, min)), PRODUCT))
     }
 
-    fn call_name(&self, f: Func) -> String {
+    /// The path of the function computing `f`: `::libm::sin`, `::libm::sinf`, `f64::sin`.
+    fn call_path(&self, f: Func) -> Expr {
         let base = f.name();
         match (self.cfg.math, self.cfg.precision) {
-            (MathBackend::Libm, Precision::F64) => format!("::libm::{base}"),
-            (MathBackend::Libm, Precision::F32) => format!("::libm::{base}f"),
-            (MathBackend::Std, p) => format!("{}::{}", p.type_name(), if f == Func::Ln { "ln" } else { base }),
+            (MathBackend::Libm, Precision::F64) => ast::path(true, &["libm", base]),
+            (MathBackend::Libm, Precision::F32) => ast::path(true, &["libm", &format!("{base}f")]),
+            (MathBackend::Std, p) => ast::path(false, &[p.type_name(), if f == Func::Ln { "ln" } else { base }]),
         }
     }
 
     /// The function returning `(sin x, cos x)`.
-    fn sincos_name(&self) -> String {
+    fn sincos_path(&self) -> Expr {
         match (self.cfg.math, self.cfg.precision) {
-            (MathBackend::Libm, Precision::F64) => "::libm::sincos".to_string(),
-            (MathBackend::Libm, Precision::F32) => "::libm::sincosf".to_string(),
-            (MathBackend::Std, p) => format!("{}::sin_cos", p.type_name()),
+            (MathBackend::Libm, Precision::F64) => ast::path(true, &["libm", "sincos"]),
+            (MathBackend::Libm, Precision::F32) => ast::path(true, &["libm", "sincosf"]),
+            (MathBackend::Std, p) => ast::path(false, &[p.type_name(), "sin_cos"]),
         }
     }
 
     /// `t0 + t1 - t2 ...`: negative terms become subtractions.
-    fn sum(&mut self, terms: &[NodeId]) -> Result<String, EmitError> {
-        let mut s = String::new();
-        for (k, t) in terms.iter().enumerate() {
+    fn sum(&mut self, terms: &[NodeId]) -> Result<Expr, EmitError> {
+        let mut acc: Option<Expr> = None;
+        for t in terms {
             let (negative, body) = match self.graph.node(*t).clone() {
                 Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => (true, self.scaled_magnitude(c, x)?),
                 Node::Num(r) if r.is_negative() => (true, (self.literal(r)?, ATOM)),
                 _ => (false, self.expr(*t)?),
             };
-            if k > 0 {
-                self.counts.adds += 1;
-            }
-            match (k, negative) {
-                (0, false) => s.push_str(&body.0),
-                (0, true) => {
+            acc = Some(match (acc, negative) {
+                (None, false) => body.0,
+                (None, true) => {
                     self.counts.negs += 1;
-                    s.push('-');
-                    s.push_str(&Self::paren(body, UNARY));
+                    ast::neg(Self::paren(body, UNARY))
                 }
-                (_, false) => {
-                    s.push_str(" + ");
-                    s.push_str(&Self::paren(body, PRODUCT));
+                (Some(a), negative) => {
+                    self.counts.adds += 1;
+                    ast::binary(a, if negative { Op::Sub } else { Op::Add }, Self::paren(body, PRODUCT))
                 }
-                (_, true) => {
-                    s.push_str(" - ");
-                    s.push_str(&Self::paren(body, PRODUCT));
-                }
-            }
+            });
         }
-        Ok(s)
+        acc.ok_or_else(|| EmitError::Shape("a sum without terms".into()))
     }
 
-    fn print_node(&mut self, id: NodeId) -> Result<(String, u8), EmitError> {
+    fn print_node(&mut self, id: NodeId) -> Result<(Expr, u8), EmitError> {
         let node = self.graph.node(id).clone();
         Ok(match node {
             Node::Num(r) => {
                 let lit = self.literal(r)?;
-                if r.is_negative() { (format!("-{lit}"), UNARY) } else { (lit, ATOM) }
+                if r.is_negative() { (ast::neg(lit), UNARY) } else { (lit, ATOM) }
             }
-            Node::Var(v) => (self.idents[&v].clone(), ATOM),
+            Node::Var(v) => (ast::ident(&self.idents[&v]), ATOM),
             Node::Add(terms) => {
                 // Long sums print as parenthesized groups, so the left-nested chain a compiler
                 // builds from `a + b + c + ...` stays shallow.
                 if terms.len() <= MAX_CHAIN {
                     (self.sum(&terms)?, SUM)
                 } else {
-                    let mut s = String::new();
-                    for (k, chunk) in terms.chunks(MAX_CHAIN).enumerate() {
-                        if k > 0 {
-                            self.counts.adds += 1;
-                            s.push_str(" + ");
-                        }
-                        s.push('(');
-                        s.push_str(&self.sum(chunk)?);
-                        s.push(')');
+                    let mut acc: Option<Expr> = None;
+                    for chunk in terms.chunks(MAX_CHAIN) {
+                        let group = ast::paren(self.sum(chunk)?);
+                        acc = Some(match acc {
+                            None => group,
+                            Some(a) => {
+                                self.counts.adds += 1;
+                                ast::binary(a, Op::Add, group)
+                            }
+                        });
                     }
-                    (s, SUM)
+                    (acc.expect("a long sum has terms"), SUM)
                 }
             }
             Node::Mul(factors) => {
-                let mut parts = Vec::new();
+                let mut acc: Option<Expr> = None;
                 for (k, f) in factors.iter().enumerate() {
                     let e = self.expr(*f)?;
                     let is_div = matches!(self.graph.node(*f), Node::Div(..)) && !self.temps.contains_key(f);
                     let min = if k > 0 && is_div { ATOM } else { PRODUCT };
-                    parts.push(Self::paren(e, min));
+                    let part = Self::paren(e, min);
+                    acc = Some(match acc {
+                        None => part,
+                        Some(a) => ast::binary(a, Op::Mul, part),
+                    });
                 }
                 self.counts.muls += factors.len() - 1;
-                (parts.join(" * "), PRODUCT)
+                (acc.ok_or_else(|| EmitError::Shape("a product without factors".into()))?, PRODUCT)
             }
             Node::Scale(c, x) => {
                 let body = self.scaled_magnitude(c, x)?;
                 if c.is_negative() {
                     self.counts.negs += 1;
-                    (format!("-{}", Self::paren(body, UNARY)), UNARY)
+                    (ast::neg(Self::paren(body, UNARY)), UNARY)
                 } else {
                     body
                 }
@@ -314,24 +332,24 @@ impl Printer<'_> {
                 let a = self.expr(a)?;
                 let b = self.expr(b)?;
                 self.counts.divs += 1;
-                (format!("{} / {}", Self::paren(a, PRODUCT), Self::paren(b, UNARY)), PRODUCT)
+                (ast::binary(Self::paren(a, PRODUCT), Op::Div, Self::paren(b, UNARY)), PRODUCT)
             }
             Node::PowRational(x, e) => {
                 let x = self.expr(x)?;
                 let lit = self.literal(e)?;
                 *self.counts.calls.entry("pow").or_default() += 1;
-                let sign = if e.is_negative() { "-" } else { "" };
+                let exponent = if e.is_negative() { ast::neg(lit) } else { lit };
                 let f = match (self.cfg.math, self.cfg.precision) {
-                    (MathBackend::Libm, Precision::F64) => "::libm::pow".to_string(),
-                    (MathBackend::Libm, Precision::F32) => "::libm::powf".to_string(),
-                    (MathBackend::Std, p) => format!("{}::powf", p.type_name()),
+                    (MathBackend::Libm, Precision::F64) => ast::path(true, &["libm", "pow"]),
+                    (MathBackend::Libm, Precision::F32) => ast::path(true, &["libm", "powf"]),
+                    (MathBackend::Std, p) => ast::path(false, &[p.type_name(), "powf"]),
                 };
-                (format!("{f}({}, {sign}{lit})", x.0), ATOM)
+                (ast::call(f, vec![x.0, exponent]), ATOM)
             }
             Node::Call(f, x) => {
                 let x = self.expr(x)?;
                 *self.counts.calls.entry(f.name()).or_default() += 1;
-                (format!("{}({})", self.call_name(f), x.0), ATOM)
+                (ast::call(self.call_path(f), vec![x.0]), ATOM)
             }
         })
     }
@@ -355,8 +373,9 @@ mod tests {
         let root = g.mul([sa, ca, sb]);
         let idents: HashMap<Var, String> = [(a, "q1".to_string()), (b, "q2".to_string())].into();
         let body = body(&g, &[root], &crate::Config::new(), &idents, "k").unwrap();
-        assert_eq!(body.lets, vec![("(k0, k1)".to_string(), "::libm::sincos(q1)".to_string())]);
-        assert_eq!(body.roots, vec!["::libm::sin(q2) * k0 * k1".to_string()]);
+        let root = ast::assign_stmt(ast::ident("out"), body.roots[0].clone());
+        assert_eq!(ast::print(body.lets.clone()), "fn f() {\n    let (k0, k1) = ::libm::sincos(q1);\n}\n");
+        assert_eq!(ast::print(vec![root]), "fn f() {\n    out = ::libm::sin(q2) * k0 * k1;\n}\n");
         assert_eq!((body.n_temps, body.counts.calls.get("sincos"), body.counts.calls.get("sin")), (2, Some(&1), Some(&1)));
         assert_eq!(body.counts.calls.get("cos"), None);
     }
@@ -389,10 +408,12 @@ mod tests {
             let (p, s) = (g.mul([ca, cb]), g.add([ca, cb]));
             let idents: HashMap<Var, String> = [(a, "q1".to_string()), (b, "q2".to_string())].into();
             let body = body(&g, &[p, s], &crate::Config::new(), &idents, "k").unwrap();
-            (body.lets, body.roots)
+            let mut stmts = body.lets;
+            stmts.extend(body.roots.into_iter().map(|r| ast::assign_stmt(ast::ident("out"), r)));
+            (stmts.len(), ast::print(stmts))
         };
         let (forward, backward) = (print(false), print(true));
-        assert_eq!(forward.0.len(), 2, "{forward:?}");
+        assert_eq!(forward.0, 4, "two temporaries and two roots: {}", forward.1);
         assert_eq!(forward, backward);
     }
 }

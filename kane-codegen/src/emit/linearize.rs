@@ -22,6 +22,7 @@ pub(super) fn linearization(
     dep_q: &[usize],
     func: &dyn Fn(&crate::ir::Graph, &[NodeId]) -> Result<Function, EmitError>,
     idents: &std::collections::HashMap<Var, String>,
+    splices: &super::ast::Splices,
     ty: &Ident,
 ) -> Result<(TokenStream, OpCounts), EmitError> {
     let (nq, nu, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.inputs.len());
@@ -78,8 +79,8 @@ pub(super) fn linearization(
     }
     roots.extend(&t_entries);
     let n_jac = roots.len();
-    let f = func(&g, &roots)?;
-    let (lets, assign) = (f.lets(idents), f.assign("out"));
+    let mut f = func(&g, &roots)?;
+    let (lets, assign) = (f.lets(idents, splices), f.assign("out", splices));
     let (o_u, o_g) = (nq * nx, (nq + nu) * nx);
     let o_r = o_g + npos * nq;
     let o_t = o_r + nvel * nx;

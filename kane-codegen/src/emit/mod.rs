@@ -5,6 +5,7 @@
 //! `libm` for elementary functions, so it builds inside `#![no_std]` crates. The file has no
 //! inner attributes, so it can be `include!`d from `OUT_DIR` as well as used as a module file.
 
+mod ast;
 mod counts;
 mod expr;
 mod linearize;

@@ -1,6 +1,7 @@
 //! The generated module's layout: constants, functions, the optional `Model` impl.
 
 use super::counts::OpCounts;
+use super::ast::{self, Splices};
 use super::expr::{Body, body};
 use super::{Config, EmitError};
 use crate::equations::{Accelerations, Corrected, Equations};
@@ -51,17 +52,15 @@ fn space_items(src: &str) -> String {
     out
 }
 
-pub(super) fn parse(s: &str) -> TokenStream {
-    s.parse().expect("the printer emits valid Rust tokens")
-}
-
 /// Everything about one function body the template needs.
 pub(super) struct Function {
     pub(super) body: Body,
 }
 
 impl Function {
-    pub(super) fn lets(&self, idents: &HashMap<Var, String>) -> TokenStream {
+    /// The body's bindings: its variables read from the argument arrays, then its temporaries
+    /// (held in `splices`, see [`Splices`]).
+    pub(super) fn lets(&mut self, idents: &HashMap<Var, String>, splices: &Splices) -> TokenStream {
         let mut ts = TokenStream::new();
         for v in &self.body.vars {
             let name = format_ident!("{}", idents[v]);
@@ -80,29 +79,15 @@ impl Function {
             let arr = format_ident!("{}", super::expr::TEMP_ARRAY);
             let n = lit(self.body.n_temps);
             ts.extend(quote!(let mut #arr = [0.0; #n];));
-            for (name, expr) in &self.body.lets {
-                let (target, e) = (parse(name), parse(expr));
-                ts.extend(quote!(#target = #e;));
-            }
-        } else {
-            for (name, expr) in &self.body.lets {
-                let name = parse(name);
-                let e = parse(expr);
-                ts.extend(quote!(let #name = #e;));
-            }
         }
+        ts.extend(splices.hold(std::mem::take(&mut self.body.lets)));
         ts
     }
 
-    pub(super) fn assign(&self, target: &str) -> TokenStream {
-        let mut ts = TokenStream::new();
-        let target = format_ident!("{target}");
-        for (i, e) in self.body.roots.iter().enumerate() {
-            let e = parse(e);
-            let i = lit(i);
-            ts.extend(quote!(#target[#i] = #e;));
-        }
-        ts
+    /// `target[i] = root_i;` for every root, in order (held in `splices`).
+    pub(super) fn assign(&mut self, target: &str, splices: &Splices) -> TokenStream {
+        let roots = std::mem::take(&mut self.body.roots);
+        splices.hold(roots.into_iter().enumerate().map(|(i, e)| ast::assign_stmt(ast::index(ast::ident(target), i), e)).collect())
     }
 
     fn uses(&self, kind: VarKind) -> Vec<usize> {
@@ -226,7 +211,15 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     let func_in = |g: &crate::ir::Graph, roots: &[NodeId]| -> Result<Function, EmitError> { Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? }) };
     let func = |roots: &[NodeId]| func_in(g, roots);
     let ty = format_ident!("{}", cfg.precision.type_name());
-    let rt = cfg.runtime_path.as_deref().map(parse);
+    let rt = match cfg.runtime_path.as_deref() {
+        Some(path) => {
+            let p: syn::Path = syn::parse_str(path).map_err(|e| EmitError::BadName(format!("runtime path `{path}` is not a Rust path: {e}")))?;
+            Some(quote!(#p))
+        }
+        None => None,
+    };
+    // Function bodies, built as syntax trees and put in place after the rest is parsed.
+    let splices = Splices::default();
     let mut items = TokenStream::new();
     let mut counts: Vec<(&str, OpCounts)> = Vec::new();
 
@@ -309,8 +302,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     let errors_doc = "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular\nconfigurations (a toggle position, a division by a coordinate that is zero) or when an\ninput is not finite. Inputs are not otherwise checked: pass finite values.\n";
 
     // q' = C u + D
-    let f = func(&eqs.q_dot)?;
-    let (lets, assign) = (f.lets(&idents), f.assign("out"));
+    let mut f = func(&eqs.q_dot)?;
+    let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
     let d = docs(&format!(
         "Kinematic differential equations `q' = C(q, t) u + D(q, t)`.\n\n{}{args_doc}{errors_doc}",
         doc_list(eqs, &eqs.q_dot, &eqs.coordinates.iter().map(|c| format!("{c}'")).collect::<Vec<_>>())
@@ -335,8 +328,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             if roots.len() != nu {
                 return Err(EmitError::Shape(format!("{} accelerations for {nu} speeds", roots.len())));
             }
-            let f = func(roots)?;
-            let (lets, assign) = (f.lets(&idents), f.assign("out"));
+            let mut f = func(roots)?;
+            let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
             let d = docs(&format!(
                 "Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).\n\n{}{args_doc}{errors_doc}",
                 doc_list(eqs, roots, &udot_names)
@@ -359,19 +352,17 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             }
             let mut roots = t.clone();
             roots.extend(rhs);
-            let f = func(&roots)?;
-            let lets = f.lets(&idents);
-            let mut assign = TokenStream::new();
-            for (k, e) in f.body.roots.iter().enumerate() {
-                let e = parse(e);
-                assign.extend(if k < nu * nu {
-                    let (i, j) = (lit(k / nu), lit(k % nu));
-                    quote!(t_matrix[#i][#j] = #e;)
+            let mut f = func(&roots)?;
+            let lets = f.lets(&idents, &splices);
+            let sets = std::mem::take(&mut f.body.roots).into_iter().enumerate().map(|(k, e)| {
+                let target = if k < nu * nu {
+                    ast::index(ast::index(ast::ident("t_matrix"), k / nu), k % nu)
                 } else {
-                    let i = lit(k - nu * nu);
-                    quote!(rhs[#i] = #e;)
-                });
-            }
+                    ast::index(ast::ident("rhs"), k - nu * nu)
+                };
+                ast::assign_stmt(target, e)
+            });
+            let assign = splices.hold(sets.collect());
             let d = docs(&format!(
                 "The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.\n{args_doc}"
             ));
@@ -460,8 +451,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 if roots.len() != nu {
                     return Err(EmitError::Shape(format!("{} corrected accelerations for {nu} speeds", roots.len())));
                 }
-                let f = func(roots)?;
-                let (lets, assign) = (f.lets(&idents), f.assign("out"));
+                let mut f = func(roots)?;
+                let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
                 (quote! { #lets #assign }, f.body.counts.clone())
             }
             (Corrected::ShiftedRhs, Accelerations::Linear { .. }) => {
@@ -505,8 +496,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         if fc.len() != nu {
             return Err(EmitError::Shape(format!("{} constraint forces for {nu} speeds", fc.len())));
         }
-        let f = func(fc)?;
-        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let mut f = func(fc)?;
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
         let names: Vec<String> = eqs.speeds.iter().map(|s| format!("F^c_{s}")).collect();
         let d = docs(&format!(
             "Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has\na closed form it is already substituted and `u_dot` is not read; otherwise pass the\naccelerations from [`u_dot`].\n\n{}{args_doc}- `u_dot`: accelerations, in the order of [`SPEEDS`]\n{errors_doc}",
@@ -531,8 +522,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         if eqs.constraint_matrix.len() != nd * ni {
             return Err(EmitError::Shape(format!("A has {} entries for {nd} x {ni}", eqs.constraint_matrix.len())));
         }
-        let f = func(&eqs.constraint_matrix)?;
-        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let mut f = func(&eqs.constraint_matrix)?;
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
         let names: Vec<String> = (0..nd * ni).map(|k| format!("A[{}][{}]", k / ni.max(1), k % ni.max(1))).collect();
         let d = docs(&format!(
             "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed). Its entries grow without bound near a toggle position of this choice of\nindependent speeds; a runtime can switch to a better-conditioned partition.\n\n{}{args_doc}",
@@ -557,8 +548,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         ("residual_velocity", &eqs.residual_velocity, "Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.", true),
     ] {
         let n = roots.len();
-        let f = func(roots)?;
-        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let mut f = func(roots)?;
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
         let names: Vec<String> = (0..n).map(|i| format!("{fname}[{i}]")).collect();
         let d = docs(&format!("{what}\n\n{}{args_doc}", doc_list(eqs, roots, &names)));
         let ident = format_ident!("{fname}");
@@ -585,8 +576,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         for r in 0..eqs.residual_position.len() {
             roots.extend((0..nq).map(|i| d[i][r]));
         }
-        let f = func_in(&g, &roots)?;
-        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let mut f = func_in(&g, &roots)?;
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
         let d = docs(&format!(
             "`df/dq` of the configuration constraints, row-major (constraint, coordinate): exact\nderivatives of [`residual_position`], for projecting a state back onto the constraints.\n{args_doc}"
         ));
@@ -605,8 +596,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 
     // Energies.
     if let Some(e) = &eqs.energy {
-        let f = func(e)?;
-        let (lets, assign) = (f.lets(&idents), f.assign("out"));
+        let mut f = func(e)?;
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
         let d = docs(&format!(
             "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.\n\n{}{args_doc}{errors_doc}",
             doc_list(eqs, e, &["T".to_string(), "V".to_string()])
@@ -629,7 +620,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         items.extend(solve_fn(&ty));
     }
     if let Some(dep_q) = &eqs.linearization {
-        let (f, c) = super::linearize::linearization(eqs, dep_q, &func_in, &idents, &ty)?;
+        let (f, c) = super::linearize::linearization(eqs, dep_q, &func_in, &idents, &splices, &ty)?;
         items.extend(f);
         counts.push(("linearize (Jacobians, before the elimination)", c));
     }
@@ -664,7 +655,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         items.extend(model_impl(eqs, rt, &uses));
     }
 
-    let file: syn::File = syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
+    let mut file: syn::File = syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
+    splices.fill(&mut file).map_err(EmitError::Unsupported)?;
     let mut out = String::new();
     writeln!(out, "// @generated by `{}` (kane-codegen {}). Do not edit by hand.", cfg.command, env!("CARGO_PKG_VERSION")).unwrap();
     writeln!(out, "// Model `{}`: {}", eqs.name, eqs.title).unwrap();
