@@ -7,7 +7,7 @@
 //! its terms. [`linear_coefficients`] does that walk and declines (returns `None`) whenever
 //! the expression is not in that form, so callers fall back to differentiation.
 
-use crate::arith::batch;
+use crate::arith::Arith;
 use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomView, Symbol};
 
@@ -19,10 +19,10 @@ use symbolica::atom::{Atom, AtomView, Symbol};
 /// exactly what differentiating by `x_k` gives, and, when `expr` is expanded, already expanded.
 /// Otherwise (an `x_k` squared, inside a function or a nested sum, two in one term) it returns
 /// `None`.
-pub(crate) fn linear_coefficients(expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<(Vec<Atom>, Atom)> {
+pub(crate) fn linear_coefficients(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<(Vec<Atom>, Atom)> {
     let mut coefficients = vec![Atom::num(0); index.len()];
     let mut rest = Atom::num(0);
-    for group in by_monomial(expr, index)? {
+    for group in by_monomial(ar, expr, index)? {
         match group.key[..] {
             [] => rest = group.coefficient,
             [(k, 1)] => coefficients[k] = group.coefficient,
@@ -39,8 +39,8 @@ pub(crate) fn linear_coefficients(expr: &Atom, index: &HashMap<Symbol, usize>) -
 /// Answers only when every term holds the symbols as factors `x` or `x^k` (`k` a positive
 /// integer) and nowhere else (not inside a function, a nested sum or a denominator); `None`
 /// otherwise.
-pub(crate) fn monomial_coefficients(expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<(Atom, Atom)>> {
-    Some(by_monomial(expr, index)?.into_iter().map(|g| (g.monomial, g.coefficient)).collect())
+pub(crate) fn monomial_coefficients(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<(Atom, Atom)>> {
+    Some(by_monomial(ar, expr, index)?.into_iter().map(|g| (g.monomial, g.coefficient)).collect())
 }
 
 /// One monomial of [`by_monomial`]: `key` lists `(symbol number, exponent)` in increasing
@@ -53,7 +53,7 @@ struct Group {
 
 /// The terms of `expr` grouped by their monomial in the symbols of `index` (see
 /// [`monomial_coefficients`] for when it answers).
-fn by_monomial(expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<Group>> {
+fn by_monomial(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<Group>> {
     let view = expr.as_view();
     let terms: Vec<AtomView<'_>> = match view {
         AtomView::Add(a) => a.iter().collect(),
@@ -71,37 +71,35 @@ fn by_monomial(expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<Group>
             _ => None,
         }
     };
-    batch(|ar| {
-        let mut groups: Vec<(Vec<(usize, i64)>, Atom, Vec<Atom>)> = vec![];
-        let mut position: HashMap<Vec<(usize, i64)>, usize> = HashMap::new();
-        for term in terms {
-            let factors: Vec<AtomView<'_>> = match term {
-                AtomView::Mul(m) => m.iter().collect(),
-                _ => vec![term],
-            };
-            let (mut key, mut monomial, mut cofactor) = (vec![], Atom::num(1), Atom::num(1));
-            for factor in factors {
-                match power_of(factor) {
-                    Some(p) => {
-                        key.push(p);
-                        monomial = ar.mul(&monomial, &factor.to_owned());
-                    }
-                    None if holds_any(factor, index) => return None,
-                    None => cofactor = ar.mul(&cofactor, &factor.to_owned()),
+    let mut groups: Vec<(Vec<(usize, i64)>, Atom, Vec<Atom>)> = vec![];
+    let mut position: HashMap<Vec<(usize, i64)>, usize> = HashMap::new();
+    for term in terms {
+        let factors: Vec<AtomView<'_>> = match term {
+            AtomView::Mul(m) => m.iter().collect(),
+            _ => vec![term],
+        };
+        let (mut key, mut monomial, mut cofactor) = (vec![], Atom::num(1), Atom::num(1));
+        for factor in factors {
+            match power_of(factor) {
+                Some(p) => {
+                    key.push(p);
+                    monomial = ar.mul(&monomial, &factor.to_owned());
                 }
+                None if holds_any(factor, index) => return None,
+                None => cofactor = ar.mul(&cofactor, &factor.to_owned()),
             }
-            key.sort_unstable();
-            if key.windows(2).any(|w| w[0].0 == w[1].0) {
-                return None;
-            }
-            let at = *position.entry(key.clone()).or_insert_with(|| {
-                groups.push((key, monomial, vec![]));
-                groups.len() - 1
-            });
-            groups[at].2.push(cofactor);
         }
-        Some(groups.into_iter().map(|(key, monomial, cofactors)| Group { key, monomial, coefficient: ar.sum(&cofactors) }).collect())
-    })
+        key.sort_unstable();
+        if key.windows(2).any(|w| w[0].0 == w[1].0) {
+            return None;
+        }
+        let at = *position.entry(key.clone()).or_insert_with(|| {
+            groups.push((key, monomial, vec![]));
+            groups.len() - 1
+        });
+        groups[at].2.push(cofactor);
+    }
+    Some(groups.into_iter().map(|(key, monomial, cofactors)| Group { key, monomial, coefficient: ar.sum(&cofactors) }).collect())
 }
 
 fn positive_int(v: AtomView<'_>) -> Option<i64> {
@@ -132,6 +130,7 @@ fn holds_any(v: AtomView<'_>, index: &HashMap<Symbol, usize>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::arith::batch;
     use symbolica::atom::AtomCore;
     use symbolica::{parse, symbol};
 
@@ -156,7 +155,7 @@ mod tests {
         ];
         for case in cases {
             let e = parse!(case).expand();
-            let (c, rest) = linear_coefficients(&e, &index).expect("linear form");
+            let (c, rest) = batch(|ar| linear_coefficients(ar, &e, &index)).expect("linear form");
             for k in 0..3 {
                 assert_eq!(c[k], e.derivative(s[k]).expand(), "{case}: coefficient {k}");
             }
@@ -178,14 +177,14 @@ mod tests {
         ];
         for case in cases {
             let e = parse!(case).expand();
-            let groups = monomial_coefficients(&e, &index).expect("polynomial form");
+            let groups = batch(|ar| monomial_coefficients(ar, &e, &index)).expect("polynomial form");
             let keys: std::collections::HashSet<String> = groups.iter().map(|(m, _)| m.to_string()).collect();
             assert_eq!(keys.len(), groups.len(), "{case}: a monomial twice");
             let rebuilt = Atom::add_many(groups.iter().map(|(m, c)| m * c).collect::<Vec<_>>().iter());
             assert_eq!(rebuilt.expand(), e, "{case}");
         }
-        assert!(monomial_coefficients(&parse!("sin(kane_coef_u1)*x"), &index).is_none());
-        assert!(monomial_coefficients(&parse!("kane_coef_u1^(1/2)"), &index).is_none());
+        assert!(batch(|ar| monomial_coefficients(ar, &parse!("sin(kane_coef_u1)*x"), &index)).is_none());
+        assert!(batch(|ar| monomial_coefficients(ar, &parse!("kane_coef_u1^(1/2)"), &index)).is_none());
     }
 
     /// Anything not visibly linear is declined, never mis-read.
@@ -199,7 +198,7 @@ mod tests {
             "x*(kane_coef_u1 + y)",
             "x/(1 + kane_coef_u3)",
         ] {
-            assert!(linear_coefficients(&parse!(case), &index).is_none(), "{case}");
+            assert!(batch(|ar| linear_coefficients(ar, &parse!(case), &index)).is_none(), "{case}");
         }
     }
 }

@@ -127,11 +127,19 @@ impl Frames {
     /// `M` with `b_i = sum_j M[i][j] a_j` for `b` in frame `from` and `a` in frame `to`,
     /// composed through the nearest common ancestor so no needless trig products appear.
     pub fn dcm(&self, from: Frame, to: Frame) -> [[Atom; 3]; 3] {
-        let key = (from.0, to.0, crate::simplify::level());
+        let level = crate::simplify::level();
+        let key = (from.0, to.0, level);
         if let Some(m) = self.dcm_cache.borrow().get(&key) {
             return m.clone();
         }
-        let m = self.compose_dcm(from, to);
+        // The way back is the transpose: composing it would give the same atoms (each entry
+        // the same products, in Symbolica's canonical order) after as many sines, cosines and
+        // products.
+        let back = self.dcm_cache.borrow().get(&(to.0, from.0, level)).map(transpose);
+        let m = match back {
+            Some(m) => m,
+            None => self.compose_dcm(from, to),
+        };
         self.dcm_cache.borrow_mut().insert(key, m.clone());
         m
     }
@@ -210,12 +218,15 @@ impl Frames {
 
     /// `a · b`.
     pub fn dot(&self, a: &Vector, b: &Vector) -> Atom {
+        batch(|ar| self.dot_in(ar, a, b))
+    }
+
+    /// [`Frames::dot`] inside a batch of arithmetic.
+    pub(crate) fn dot_in(&self, ar: &Arith<'_>, a: &Vector, b: &Vector) -> Atom {
         let Some(frame) = a.terms.first().map(|t| Frame(t.0)) else { return Atom::num(0) };
-        batch(|ar| {
-            let (x, y) = (self.express_in(ar, a, frame), self.express_in(ar, b, frame));
-            let (cx, cy) = (x.components_in(ar, frame), y.components_in(ar, frame));
-            ar.sum(&(0..3).map(|i| ar.mul(&cx[i], &cy[i])).filter(|p| !p.is_zero()).collect::<Vec<_>>())
-        })
+        let (x, y) = (self.express_in(ar, a, frame), self.express_in(ar, b, frame));
+        let (cx, cy) = (x.components_in(ar, frame), y.components_in(ar, frame));
+        ar.sum(&(0..3).map(|i| ar.mul(&cx[i], &cy[i])).filter(|p| !p.is_zero()).collect::<Vec<_>>())
     }
 
     /// `a × b`, expressed in the frame of `a`'s first term.

@@ -15,6 +15,7 @@
 //! matrices, generalized active forces `F`, `Q` and `L` from accelerations (as the paper
 //! recommends, not from kinetic energy), then [`KaneEquations::solve`].
 
+use crate::arith::batch;
 use crate::coefficients::linear_coefficients;
 use crate::error::{KaneError, Result};
 use crate::frame::{Frame, Frames};
@@ -189,12 +190,14 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         let mut out = vec![Vector::zero(); n];
         for (frame, c) in &v.terms {
             let mut columns: [Vec<Atom>; 3] = Default::default();
-            for i in 0..3 {
-                columns[i] = match linear_coefficients(&c[i], &speed_index) {
-                    Some((coefficients, _)) => coefficients,
-                    None => (0..n).map(|k| simplify(&c[i].derivative(u_sym(k)))).collect(),
-                };
-            }
+            batch(|ar| {
+                for i in 0..3 {
+                    columns[i] = match linear_coefficients(ar, &c[i], &speed_index) {
+                        Some((coefficients, _)) => coefficients,
+                        None => (0..n).map(|k| simplify(&c[i].derivative(u_sym(k)))).collect(),
+                    };
+                }
+            });
             // `v` has one term per frame, so the partials' terms are `v`'s, in order.
             for (k, vk) in out.iter_mut().enumerate() {
                 let ck: [Atom; 3] = std::array::from_fn(|i| columns[i][k].clone());
@@ -243,38 +246,17 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         let vr = partials(&v, &ctx)?;
         // Acceleration without the u' terms: a = sum_s v_s u_s' + a_rem.
         let a_rem = dt_vector(&frames, &v, nf, &dt, false)?.map(simplify);
-        for r in 0..n {
-            if vr[r].is_zero() {
-                continue;
-            }
-            let mvr = &vr[r] * mass;
-            l[r].push(frames.dot(&mvr, &a_rem));
-            // Q is symmetric: each pair once.
-            for s in r..n {
-                if !vr[s].is_zero() {
-                    let d = frames.dot(&mvr, &vr[s]);
-                    if s != r {
-                        qm[s][r].push(d.clone());
-                    }
-                    qm[r][s].push(d);
-                }
-            }
-        }
-        if let Body::Rigid { frame, inertia, .. } = body {
-            let w = frames.ang_vel(*frame, nf).map(simplify);
-            let wr = partials(&w, &format!("the angular velocity of `{name}`"))?;
-            let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
-            let iw = dyadic_dot(&frames, inertia, &w);
-            let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
-            let iwr: Vec<Vector> = wr.iter().map(|w| dyadic_dot(&frames, inertia, w)).collect();
+        batch(|ar| {
             for r in 0..n {
-                if wr[r].is_zero() {
+                if vr[r].is_zero() {
                     continue;
                 }
-                l[r].push(frames.dot(&wr[r], &torque_rem));
+                let mvr = vr[r].map(|c| ar.mul(c, mass));
+                l[r].push(frames.dot_in(ar, &mvr, &a_rem));
+                // Q is symmetric: each pair once.
                 for s in r..n {
-                    if !wr[s].is_zero() {
-                        let d = frames.dot(&wr[r], &iwr[s]);
+                    if !vr[s].is_zero() {
+                        let d = frames.dot_in(ar, &mvr, &vr[s]);
                         if s != r {
                             qm[s][r].push(d.clone());
                         }
@@ -282,6 +264,31 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
                     }
                 }
             }
+        });
+        if let Body::Rigid { frame, inertia, .. } = body {
+            let w = frames.ang_vel(*frame, nf).map(simplify);
+            let wr = partials(&w, &format!("the angular velocity of `{name}`"))?;
+            let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
+            let iw = dyadic_dot(&frames, inertia, &w);
+            let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
+            let iwr: Vec<Vector> = wr.iter().map(|w| dyadic_dot(&frames, inertia, w)).collect();
+            batch(|ar| {
+                for r in 0..n {
+                    if wr[r].is_zero() {
+                        continue;
+                    }
+                    l[r].push(frames.dot_in(ar, &wr[r], &torque_rem));
+                    for s in r..n {
+                        if !wr[s].is_zero() {
+                            let d = frames.dot_in(ar, &wr[r], &iwr[s]);
+                            if s != r {
+                                qm[s][r].push(d.clone());
+                            }
+                            qm[r][s].push(d);
+                        }
+                    }
+                }
+            });
         }
     }
     let sum = |t: &Vec<Atom>| simplify(&Atom::add_many(t.iter()));
@@ -427,7 +434,7 @@ fn reference_configuration(sy: &Symbols) -> HashMap<Symbol, Atom> {
 fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vector {
     let c = frames.express(w, inertia.frame).components(inertia.frame);
     let m = &inertia.matrix;
-    let rows = crate::arith::batch(|ar| {
+    let rows = batch(|ar| {
         let row = |i: usize| ar.sum(&(0..3).map(|j| ar.mul(&m[i][j], &c[j])).filter(|p| !p.is_zero()).collect::<Vec<_>>());
         [row(0), row(1), row(2)]
     });
@@ -843,13 +850,13 @@ impl KaneEquations {
             return collect(e);
         }
         let index: HashMap<Symbol, usize> = (0..self.n_speeds()).map(|k| (self.symbols.speeds[self.order[k]].1, k)).collect();
-        match crate::coefficients::monomial_coefficients(e, &index) {
+        batch(|ar| match crate::coefficients::monomial_coefficients(ar, e, &index) {
             Some(groups) => {
-                let terms: Vec<Atom> = groups.iter().map(|(m, c)| m * &collect(c)).collect();
+                let terms: Vec<Atom> = groups.iter().map(|(m, c)| ar.mul(m, &collect(c))).collect();
                 Atom::add_many(terms.iter())
             }
             None => collect(e),
-        }
+        })
     }
 }
 
@@ -867,7 +874,7 @@ fn matmul(a: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
         .map(|row| {
             (0..m)
                 .map(|j| {
-                    crate::arith::batch(|ar| {
+                    batch(|ar| {
                         let products: Vec<Atom> = row.iter().zip(b).map(|(x, b_row)| ar.mul(x, &b_row[j])).filter(|p| !p.is_zero()).collect();
                         ar.sum(&products)
                     })
