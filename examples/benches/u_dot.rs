@@ -30,6 +30,9 @@ fn state(model: &dyn Model) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 
 fn u_dot(c: &mut Criterion) {
     let mut g = c.benchmark_group("u_dot");
+    // Calls take 15 ns .. 20 µs: 3 s of measurement is 10^5 .. 10^8 calls per model, enough
+    // for a stable estimate, and keeps the whole `cargo bench` of ~50 models inside 20 min.
+    g.warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
     for model in every_model() {
         let (q, u, p, w) = state(model);
         let mut out = vec![0.0; model.nu()];
