@@ -152,19 +152,21 @@ pub(crate) fn body(
     let array = bound.len() > MAX_LETS;
     let mut n_temps = 0;
     let mut fresh = || {
-        let name = if array { format!("{TEMP_ARRAY}[{n_temps}]") } else { format!("{prefix}{n_temps}") };
-        let e = if array { ast::index(ast::ident(TEMP_ARRAY), n_temps) } else { ast::ident(&name) };
         n_temps += 1;
-        (name, e)
+        n_temps - 1
     };
-    // `let name = value;`, or `kk[i] = value;` for temporaries in the array.
-    let bind = |names: Vec<(String, Expr)>, value: Expr| -> Stmt {
+    // Temporary `i`: `k3` (named by `prefix`), or `kk[3]` in the array.
+    let name = |i: usize| format!("{prefix}{i}");
+    let temp = |i: usize| if array { ast::index(ast::ident(TEMP_ARRAY), i) } else { ast::ident(&name(i)) };
+    // `let k3 = value;` / `let (k4, k5) = value;`, or `kk[3] = value;` / `(kk[4], kk[5]) = value;`.
+    let bind = |temps: &[usize], value: Expr| -> Stmt {
         if array {
-            let mut targets: Vec<Expr> = names.into_iter().map(|n| n.1).collect();
+            let mut targets: Vec<Expr> = temps.iter().map(|&i| temp(i)).collect();
             let target = if targets.len() == 1 { targets.remove(0) } else { ast::tuple(targets) };
             ast::assign_stmt(target, value)
         } else {
-            ast::let_stmt(&names.iter().map(|n| n.0.as_str()).collect::<Vec<_>>(), value)
+            let names: Vec<String> = temps.iter().map(|&i| name(i)).collect();
+            ast::let_stmt(&names.iter().map(String::as_str).collect::<Vec<_>>(), value)
         }
     };
     for id in bound {
@@ -177,15 +179,15 @@ pub(crate) fn body(
             let x = p.expr(x)?.0;
             *p.counts.calls.entry("sincos").or_default() += 1;
             let (s, c) = (fresh(), fresh());
-            p.temps.insert(sin, s.1.clone());
-            p.temps.insert(cos, c.1.clone());
-            lets.push(bind(vec![s, c], ast::call(p.sincos_path(), vec![x])));
+            p.temps.insert(sin, temp(s));
+            p.temps.insert(cos, temp(c));
+            lets.push(bind(&[s, c], ast::call(p.sincos_path(), vec![x])));
             continue;
         }
         let (value, _) = p.print_node(id)?;
-        let name = fresh();
-        p.temps.insert(id, name.1.clone());
-        lets.push(bind(vec![name], value));
+        let t = fresh();
+        p.temps.insert(id, temp(t));
+        lets.push(bind(&[t], value));
     }
     let mut out = Vec::new();
     for r in roots {

@@ -922,3 +922,50 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::Graph;
+
+    /// `x'' = -k x`, the smallest module.
+    fn oscillator() -> Equations {
+        let mut g = Graph::new();
+        let (x, v, k) = (Var { kind: VarKind::Coordinate, index: 0 }, Var { kind: VarKind::Speed, index: 0 }, Var { kind: VarKind::Parameter, index: 0 });
+        g.name_var(x, "x");
+        g.name_var(v, "v");
+        g.name_var(k, "k");
+        let (xn, vn, kn) = (g.var(x), g.var(v), g.var(k));
+        let kx = g.mul([kn, xn]);
+        let acc = g.neg(kx);
+        Equations {
+            name: "oscillator".into(),
+            title: "x'' = -k x".into(),
+            coordinates: vec!["x".into()],
+            speeds: vec!["v".into()],
+            n_independent: 1,
+            parameters: vec!["k".into()],
+            inputs: vec![],
+            graph: g,
+            q_dot: vec![vn],
+            u_dot: Accelerations::Explicit(vec![acc]),
+            u_dot_corrected: None,
+            constraint_forces: None,
+            constraint_matrix: vec![],
+            residual_position: vec![],
+            residual_velocity: vec![],
+            linearization: None,
+            energy: None,
+        }
+    }
+
+    /// A runtime path that is not a Rust path is an error naming it, not a panic.
+    #[test]
+    fn a_bad_runtime_path_is_an_error() {
+        let eqs = oscillator();
+        let err = emit(&eqs, Config::new().model_impl("kane runtime(")).unwrap_err();
+        assert!(matches!(&err, EmitError::BadName(m) if m.contains("`kane runtime(`")), "{err}");
+        let src = emit(&eqs, Config::new().model_impl("::kane_runtime")).unwrap();
+        assert!(src.contains("impl ::kane_runtime::Model for Model"), "{src}");
+    }
+}
