@@ -1,8 +1,9 @@
 """Side-by-side table of kane (target/bench-summary/u_dot.json) and its peers
 (target/bench-summary/peers.json), with the largest relative difference of the three
 formulations' accelerations at the shared state. Ratios are against kane's generated `u_dot`
-called directly (fixed-size arrays, what a controller links and what the peers' C/C++
-functions are), where the u' bench measured it. Prints Markdown."""
+(fixed-size arrays, what a controller links and what the peers' C/C++ functions are): the
+smaller of its direct call, where the u' bench measured one, and its call through the `Model`
+trait, which does the same work plus slice checks. Prints Markdown."""
 import json, pathlib, sys
 
 root = pathlib.Path(__file__).resolve().parents[2] / "target" / "bench-summary"
@@ -29,7 +30,12 @@ for n in sorted(by):
         continue
     d = max(rel(k["u_dot"], s["u_dot"]), rel(k["u_dot"], p["u_dot"]))
     dk = direct.get(f"pendulum_cart_{n}")
-    best = dk if dk else k["ns_per_call"]  # the generated function itself is what a C peer compares with
+    # The generated function itself is what a C peer compares with. The call through the
+    # `Model` trait does that function's work plus slice checks, so it bounds the direct call
+    # from above too; on this shared machine either figure can come from a slow moment (a
+    # direct figure above its own trait figure is one), so the smaller of the two is the
+    # estimate of the function's time.
+    best = min(dk, k["ns_per_call"]) if dk else k["ns_per_call"]
     print(f"| {n} | {k['ns_per_call']:.1f} | {f'{dk:.1f}' if dk else '—'} | {s['ns_per_call']:.1f} | {p['ns_per_call']:.1f} | {s['ns_per_call'] / best:.2f} | "
           f"{p['ns_per_call'] / best:.2f} | {s['derive_seconds']:.2f} | {d:.1e} |")
     if d > 1e-9:
