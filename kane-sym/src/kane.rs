@@ -251,7 +251,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
                 if vr[r].is_zero() {
                     continue;
                 }
-                let mvr = vr[r].map(|c| ar.mul(c, mass));
+                let mvr = vr[r].scaled_in(ar, mass);
                 l[r].push(frames.dot_in(ar, &mvr, &a_rem));
                 // Q is symmetric: each pair once.
                 for s in r..n {

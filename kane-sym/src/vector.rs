@@ -44,6 +44,11 @@ impl Vector {
         batch(|ar| self.components_in(ar, frame))
     }
 
+    /// `self * s` inside a batch of arithmetic.
+    pub(crate) fn scaled_in(&self, ar: &Arith<'_>, s: &Atom) -> Vector {
+        self.map(|x| ar.mul(x, s))
+    }
+
     /// [`Vector::components`] inside a batch of arithmetic.
     pub(crate) fn components_in(&self, ar: &Arith<'_>, frame: Frame) -> [Atom; 3] {
         let mut out = [Atom::num(0), Atom::num(0), Atom::num(0)];
@@ -109,7 +114,7 @@ impl Sub for Vector {
 impl Mul<&Atom> for Vector {
     type Output = Vector;
     fn mul(self, s: &Atom) -> Vector {
-        batch(|ar| self.map(|x| ar.mul(x, s)))
+        &self * s
     }
 }
 
@@ -123,6 +128,6 @@ impl Add for &Vector {
 impl Mul<&Atom> for &Vector {
     type Output = Vector;
     fn mul(self, s: &Atom) -> Vector {
-        batch(|ar| self.map(|x| ar.mul(x, s)))
+        batch(|ar| self.scaled_in(ar, s))
     }
 }
