@@ -312,7 +312,7 @@ pub fn bench_models() -> Vec<BenchModel> {
         let (inversion, suffix, what) = if closed_by_default {
             (Inversion::Numeric, "numeric", "`T u' = rhs` solved numerically, not in closed form")
         } else {
-            (Inversion::Symbolic, "symbolic", "`u'` in closed form (symbolic elimination), not solved numerically")
+            (Inversion::Symbolic, "symbolic", "`u'` in closed form (symbolic inversion), not solved numerically")
         };
         // With `u_dot_corrected`, as in kane-runtime: the numeric variants are where its
         // shifted-right-hand-side form is emitted, and the tests include them.

@@ -718,7 +718,15 @@ impl KaneEquations {
         };
         let a: Vec<Vec<Atom>> = (0..n - p).map(|k| (0..p).map(|s| name(format!("A_{k}_{s}"), &self.a[k][s])).collect()).collect();
         let b1: Vec<Atom> = (0..n - p).map(|k| name(format!("b1_{k}"), &rhs[k])).collect();
-        let qm: Vec<Vec<Atom>> = (0..n).map(|r| (0..n).map(|s| name(format!("Q_{r}_{s}"), &self.q[r][s])).collect()).collect();
+        // Q is symmetric by construction: one name per pair, so `A2 Q A2^T` cancels what it
+        // should (two names for one value would hide `x - x` from the simplifier).
+        let mut qm: Vec<Vec<Atom>> = vec![Vec::with_capacity(n); n];
+        for r in 0..n {
+            for s in 0..n {
+                let e = if s < r && self.q[r][s] == self.q[s][r] { qm[s][r].clone() } else { name(format!("Q_{r}_{s}"), &self.q[r][s]) };
+                qm[r].push(e);
+            }
+        }
         let fl: Vec<Atom> = (0..n).map(|r| name(format!("FL_{r}"), &(&self.f[r] - &self.l[r]))).collect();
         // A2 = [I A^T] over the names.
         let a2: Vec<Vec<Atom>> =
@@ -746,48 +754,134 @@ impl KaneEquations {
         } else {
             vec![]
         };
+        let r: Vec<Atom> = r.into_iter().map(|x| x[0].clone()).collect();
         // A2 Q A2^T is symmetric positive definite (Q is a Gram matrix of partial velocities),
-        // so elimination on the diagonal needs no pivoting; every new entry gets a name, so the
-        // closed form is a short straight-line program instead of an expanded quotient.
+        // so a zero diagonal entry means a speed that moves no mass.
         let mut m_r = m_r;
-        let mut r: Vec<Atom> = r.into_iter().map(|x| x[0].clone()).collect();
-        for k in 0..p {
-            if m_r[k][k].is_zero() {
-                return Err(KaneError::StructurallySingular(format!(
-                    "the reduced inertia matrix A2 Q A2^T has a zero pivot at independent speed {}: does every independent speed move some mass?",
-                    k + 1
-                )));
-            }
-            for i in k + 1..p {
-                if m_r[i][k].is_zero() {
-                    continue;
-                }
-                let f = name(format!("f_{i}_{k}"), &(&m_r[i][k] / &m_r[k][k]));
-                for j in k + 1..p {
-                    if !m_r[k][j].is_zero() {
-                        m_r[i][j] = name(format!("M_{i}_{j}_{k}"), &(&m_r[i][j] - &(&f * &m_r[k][j])));
+        if let Some(k) = (0..p).find(|&k| m_r[k][k].is_zero()) {
+            return Err(KaneError::StructurallySingular(format!(
+                "the reduced inertia matrix A2 Q A2^T has a zero pivot at independent speed {}: does every independent speed move some mass?",
+                k + 1
+            )));
+        }
+        // An off-diagonal entry can be zero only once the names are expanded (the sleigh's,
+        // where `A` is a tangent): tested on the values, it decouples the blocks exactly
+        // instead of to rounding.
+        if !structural && p > 1 {
+            let a2 = self.a2();
+            let a2q = matmul(&a2, &self.q);
+            for i in 0..p {
+                for j in i + 1..p {
+                    if m_r[i][j].is_zero() {
+                        continue;
+                    }
+                    let value = batch(|ar| ar.sum(&(0..n).map(|l| ar.mul(&a2q[i][l], &a2[j][l])).collect::<Vec<_>>()));
+                    if is_zero(&value) {
+                        m_r[i][j] = Atom::num(0);
+                        m_r[j][i] = Atom::num(0);
                     }
                 }
-                if !r[k].is_zero() {
-                    r[i] = name(format!("r_{i}_{k}"), &(&r[i] - &(&f * &r[k])));
-                }
-                if corrected && !rc[k].is_zero() {
-                    rc[i] = name(format!("rc_{i}_{k}"), &(&rc[i] - &(&f * &rc[k])));
-                }
-                m_r[i][k] = Atom::num(0);
             }
         }
-        let back_substitute = |r: &[Atom], b1: &[Atom]| -> Vec<Atom> {
-            let mut ud: Vec<Atom> = vec![Atom::num(0); p];
-            for k in (0..p).rev() {
-                let mut e = r[k].clone();
-                for j in k + 1..p {
-                    e = e - &m_r[k][j] * &ud[j];
+        let blocks = linsolve::coupled_blocks(&m_r);
+        let (ud_i, udc_i) = if blocks.iter().all(|b| b.len() <= linsolve::ADJUGATE_MAX) {
+            // Each coupled block (of at most `ADJUGATE_MAX` speeds) by its adjugate over one
+            // determinant, `u_I' = adj(M) r / det(M)` (the paper's Eq. 61 and its `1/a`): one
+            // division per output, none on another's path, and a closed form with one
+            // denominator. The cofactors and the determinant are named, so the determinant
+            // reuses the cofactors.
+            let mut adj: Vec<Vec<Atom>> = vec![vec![Atom::num(0); p]; p];
+            let mut det: Vec<Atom> = vec![Atom::num(1); p];
+            for block in &blocks {
+                // The upper triangle, mirrored (the matrix is symmetric), each entry named so
+                // the cofactors are short products of names.
+                let mut m: Vec<Vec<Atom>> = vec![vec![Atom::num(0); block.len()]; block.len()];
+                for a in 0..block.len() {
+                    for b in a..block.len() {
+                        let (i, j) = (block[a], block[b]);
+                        let e = if block.len() == 1 { m_r[i][j].clone() } else { name(format!("M_{i}_{j}"), &m_r[i][j]) };
+                        m[a][b] = e.clone();
+                        m[b][a] = e;
+                    }
                 }
-                let e = &e / &m_r[k][k];
-                ud[k] = simplify(&e);
+                let (c, d) = linsolve::adjugate(&m);
+                let mut named = vec![vec![Atom::num(0); block.len()]; block.len()];
+                for a in 0..block.len() {
+                    for b in a..block.len() {
+                        let e = if block.len() == 1 { c[a][b].clone() } else { name(format!("adj_{}_{}", block[a], block[b]), &c[a][b]) };
+                        named[a][b] = e.clone();
+                        named[b][a] = e;
+                    }
+                }
+                let d = if block.len() == 1 { d } else { name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named)) };
+                for (a, &i) in block.iter().enumerate() {
+                    det[i] = d.clone();
+                    for (b, &j) in block.iter().enumerate() {
+                        adj[i][j] = named[a][b].clone();
+                    }
+                }
             }
-            // u_D' = A u_I' + A' u_I + B' (the acceleration form of the constraints, Eq. 12).
+            let solve = |r: &[Atom]| -> Vec<Atom> {
+                (0..p)
+                    .map(|i| {
+                        let num = batch(|ar| {
+                            let products: Vec<Atom> =
+                                (0..p).filter(|&j| !adj[i][j].is_zero() && !r[j].is_zero()).map(|j| ar.mul(&adj[i][j], &r[j])).collect();
+                            ar.sum(&products)
+                        });
+                        simplify(&(&num / &det[i]))
+                    })
+                    .collect()
+            };
+            // A right-hand side entry of a coupled block feeds every output of the block: named,
+            // its terms are not multiplied out once per cofactor. Alone in its block it stays
+            // as it is, so `u_D' = A u_I' + b1` can still cancel across it.
+            let shared = |j: usize| blocks.iter().any(|b| b.len() > 1 && b.contains(&j));
+            let r: Vec<Atom> = r.iter().enumerate().map(|(j, e)| if shared(j) { name(format!("r_{j}"), e) } else { e.clone() }).collect();
+            let rc: Vec<Atom> =
+                rc.iter().enumerate().map(|(j, e)| if shared(j) { name(format!("rc_{j}"), e) } else { e.clone() }).collect();
+            (solve(&r), corrected.then(|| solve(&rc)))
+        } else {
+            // With a larger block (the double pendulum's, the bicycle's) the matrix is
+            // eliminated on its diagonal, which needs no pivoting for a positive definite
+            // matrix and skips the zero blocks; every new entry gets a name, so the closed form
+            // is a short straight-line program instead of an expanded quotient.
+            let mut r = r;
+            for k in 0..p {
+                for i in k + 1..p {
+                    if m_r[i][k].is_zero() {
+                        continue;
+                    }
+                    let f = name(format!("f_{i}_{k}"), &(&m_r[i][k] / &m_r[k][k]));
+                    for j in k + 1..p {
+                        if !m_r[k][j].is_zero() {
+                            m_r[i][j] = name(format!("M_{i}_{j}_{k}"), &(&m_r[i][j] - &(&f * &m_r[k][j])));
+                        }
+                    }
+                    if !r[k].is_zero() {
+                        r[i] = name(format!("r_{i}_{k}"), &(&r[i] - &(&f * &r[k])));
+                    }
+                    if corrected && !rc[k].is_zero() {
+                        rc[i] = name(format!("rc_{i}_{k}"), &(&rc[i] - &(&f * &rc[k])));
+                    }
+                    m_r[i][k] = Atom::num(0);
+                }
+            }
+            let back_substitute = |r: &[Atom]| -> Vec<Atom> {
+                let mut ud: Vec<Atom> = vec![Atom::num(0); p];
+                for k in (0..p).rev() {
+                    let mut e = r[k].clone();
+                    for j in k + 1..p {
+                        e = e - &m_r[k][j] * &ud[j];
+                    }
+                    ud[k] = simplify(&(&e / &m_r[k][k]));
+                }
+                ud
+            };
+            (back_substitute(&r), corrected.then(|| back_substitute(&rc)))
+        };
+        // u_D' = A u_I' + A' u_I + B' (the acceleration form of the constraints, Eq. 12).
+        let with_dependent = |mut ud: Vec<Atom>, b1: &[Atom]| -> Vec<Atom> {
             for k in 0..n - p {
                 let mut e = b1[k].clone();
                 for s in 0..p {
@@ -797,10 +891,10 @@ impl KaneEquations {
             }
             ud
         };
-        let ud = back_substitute(&r, &b1);
-        let u_dot_corrected = corrected.then(|| {
+        let ud = with_dependent(ud_i, &b1);
+        let u_dot_corrected = udc_i.map(|udc| {
             let b1c: Vec<Atom> = b1.iter().zip(&shift).map(|(b, d)| b + d).collect();
-            back_substitute(&rc, &b1c)
+            with_dependent(udc, &b1c)
         });
         // F^c = Q u' - (F - L) with the closed-form u': forces on unconstrained speeds cancel
         // to exact zeros.

@@ -46,7 +46,7 @@ pub mod rolling_disc_numeric;
 pub mod pendulum_cart_1_numeric;
 /// `pendulum_cart_2` with `T u' = rhs` solved numerically, not in closed form.
 pub mod pendulum_cart_2_numeric;
-/// `pendulum_cart_3` with `u'` in closed form (symbolic elimination), not solved numerically.
+/// `pendulum_cart_3` with `u'` in closed form (symbolic inversion), not solved numerically.
 pub mod pendulum_cart_3_symbolic;
 /// `whipple_bicycle` with `T u' = rhs` solved numerically, not in closed form.
 pub mod whipple_bicycle_numeric;

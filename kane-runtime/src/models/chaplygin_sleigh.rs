@@ -2,15 +2,15 @@
 // Model `chaplygin_sleigh`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 18 adds, 33 muls, 6 divs, 1 sincos (58 total)
-//   u_dot_corrected: 22 adds, 38 muls, 6 divs, 1 sincos (67 total)
-//   constraint_forces: 18 adds, 33 muls, 5 divs, 1 sincos (57 total)
+//   u_dot: 8 adds, 17 muls, 5 divs, 1 sincos (31 total)
+//   u_dot_corrected: 11 adds, 20 muls, 5 divs, 1 sincos (37 total)
+//   constraint_forces: 12 adds, 26 muls, 4 divs, 1 sincos (43 total)
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 5 adds, 18 muls, 0 divs, 1 sincos (24 total)
-//   linearize (Jacobians, before the elimination): 98 adds, 121 muls, 24 divs, 1 sincos (244 total)
+//   linearize (Jacobians, before the elimination): 34 adds, 50 muls, 21 divs, 1 sincos (106 total)
 
 /// Model name.
 pub const NAME: &str = "chaplygin_sleigh";
@@ -89,9 +89,9 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1'`: too large to print; see the code
-/// - `u3'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
+/// - `u1' = -(-m*a*u3^2*cos(theta) - m*a*u3^2*sin(theta)/cos(theta)*sin(theta) + m*sin(theta)/cos(theta)*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(m*(1 + (sin(theta)/cos(theta))^2))`
+/// - `u3' = -(m*a*cos(theta)*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(I + m*a^2)`
+/// - `u2' = (m*a*u3^2*(sin(theta)/cos(theta))^2*sin(theta) + m*a*u3^2*cos(theta)*sin(theta)/cos(theta) + m*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(m*(1 + (sin(theta)/cos(theta))^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -119,30 +119,18 @@ pub fn u_dot(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = m * a;
-    let k3 = k1 * k2;
-    let k4 = u3 * u3;
-    let k5 = k2 * k0;
-    let k6 = k0 / k1;
-    let k7 = k2 * k6;
-    let k8 = k1 * k7;
-    let k9 = m * (1.0 + k6 * k6);
-    let k10 = (-k5 + k8) / k9;
-    let k11 = -(I + a * k2) - k5 * k10 + k10 * k8;
-    let k12 = k4 * k11;
-    let k13 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    let k14 = k7 * k0;
-    let k15 = k10 * k4;
-    let k16 = m * k13;
-    let k17 = k6 * k16;
-    let k18 = -(k3 * k13) - k14 * k15 - k15 * k3 + k10 * k17;
-    let k19 = k14 * k12;
-    let k20 = k18 * k8;
-    let k21 = -(k11 * k9);
-    out[0] = -(k3 * k12 - k18 * k5 + k19 + k20 - k11 * k17) / k21;
-    out[1] = k18 / -k11;
-    out[2] = (-(k11 * k16) - k6 * k20 - k8 * k12 + k18 * k14 - k19 * k6) / k21;
+    let k0 = m * a;
+    let k1 = k0 * u3 * u3;
+    let (k2, k3) = ::libm::sincos(theta);
+    let k4 = k2 / k3;
+    let k5 = k1 * k4;
+    let k6 = k5 * k2;
+    let k7 = -(u1 * u3) / ((1.0 + k2) * (-1.0 + k2));
+    let k8 = m * k7;
+    let k9 = m * (1.0 + k4 * k4);
+    out[0] = -(-k6 - k1 * k3 + k4 * k8) / k9;
+    out[1] = -(k3 * k0 * k7) / (I + a * k0);
+    out[2] = (k3 * k5 + k6 * k4 + k8) / k9;
     check_finite(out, "u_dot")
 }
 
@@ -179,32 +167,20 @@ pub fn u_dot_corrected(
     let I = p[1];
     let a = p[2];
     let shift_0 = shift[0];
-    let k0 = m * a;
-    let (k1, k2) = ::libm::sincos(theta);
-    let k3 = k2 * k0;
-    let k4 = k1 / k2;
-    let k5 = k3 * k4;
-    let k6 = k0 * k1;
-    let k7 = 1.0 + k4 * k4;
-    let k8 = (-k6 + k5) / (m * k7);
-    let k9 = -(I + a * k0) + k5 * k8 - k6 * k8;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
+    let k3 = m * shift_0;
+    let k4 = m * a;
+    let k5 = u3 * u3;
+    let k6 = k5 * k2;
+    let k7 = k4 * k6 * k0;
+    let k8 = k1 * k4;
+    let k9 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
     let k10 = m * k9;
-    let k11 = -(u1 * u3) / ((1.0 + k1) * (-1.0 + k1));
-    let k12 = k4 * k11;
-    let k13 = m * k8;
-    let k14 = k6 * k4;
-    let k15 = u3 * u3;
-    let k16 = k8 * k15;
-    let k17 = k13 * k12 - k3 * k11 - shift_0 * k3 + shift_0 * k13 * k4 - k14 * k16
-        - k3 * k16;
-    let k18 = k15 * k9;
-    let k19 = k14 * k18;
-    let k20 = shift_0 * k10;
-    let k21 = k5 * k17;
-    let k22 = -(k10 * k7);
-    out[0] = -(-(k10 * k12) - k6 * k17 + k18 * k3 + k19 - k20 * k4 + k21) / k22;
-    out[1] = k17 / -k9;
-    out[2] = (-(k10 * k11) + k14 * k17 - k20 - k5 * k18 - k4 * k21 - k19 * k4) / k22;
+    let k11 = m * (1.0 + k2 * k2);
+    out[0] = -(k2 * k3 - k7 - k5 * k8 + k2 * k10) / k11;
+    out[1] = -(shift_0 * k8 + k8 * k9) / (I + a * k4);
+    out[2] = (k2 * k7 + k6 * k8 + k3 + k10) / k11;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -244,30 +220,25 @@ pub fn constraint_forces(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = m * a;
-    let (k1, k2) = ::libm::sincos(theta);
-    let k3 = k1 / k2;
-    let k4 = k0 * k3;
-    let k5 = k4 * k1;
-    let k6 = u3 * u3;
-    let k7 = k0 * k1;
-    let k8 = k2 * k4;
-    let k9 = 1.0 + k3 * k3;
-    let k10 = (-k7 + k8) / (m * k9);
-    let k11 = -(I + a * k0) - k7 * k10 + k10 * k8;
-    let k12 = k6 * k11;
-    let k13 = k2 * k0;
-    let k14 = -(u1 * u3) / ((1.0 + k1) * (-1.0 + k1));
-    let k15 = k10 * k6;
-    let k16 = m * k14;
-    let k17 = k3 * k16;
-    let k18 = -(k13 * k14) - k5 * k15 - k15 * k13 + k10 * k17;
-    let k19 = k18 * k5;
-    let k20 = k8 * k12;
-    let k21 = -(k11 * k9);
-    out[0] = -(k5 * k12 + k18 * k8 + k3 * k19 - k11 * k17 - k3 * k20) / k21;
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
+    let k3 = k2 * k2;
+    let k4 = m * a;
+    let k5 = k1 * k4;
+    let k6 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
+    let k7 = m * k6;
+    let k8 = k5 * k7 * a * k0;
+    let k9 = I + a * k4;
+    let k10 = k9 * k2;
+    let k11 = u3 * u3;
+    let k12 = k10 * k11;
+    let k13 = k12 * k5;
+    let k14 = k4 * k0;
+    let k15 = k9 * (1.0 + k3);
+    let k16 = k5 * k6 * k5;
+    out[0] = -(-(k3 * k8) + k2 * k13 + k10 * k7 - k12 * k14 - k8) / k15;
     out[1] = 0.0;
-    out[2] = (-(k11 * k16) + k18 * k13 - k20 + k7 * k12 + k19) / k21;
+    out[2] = (-(k3 * k16) - k16 + k9 * k7 + k13 - k14 * k11 * k9) / k15;
     check_finite(out, "constraint_forces")
 }
 
@@ -499,73 +470,37 @@ fn linearize_jacobians(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = m * a;
-    let (k1, k2) = ::libm::sincos(theta);
+    let (k0, k1) = ::libm::sincos(theta);
+    let k2 = k0 / k1;
     let k3 = k2 * k0;
-    let k4 = k1 / k2;
-    let k5 = k3 * k4;
-    let k6 = k0 * k1;
-    let k7 = 1.0 + k4 * k4;
-    let k8 = m * k7;
-    let k9 = (-k6 + k5) / k8;
-    let k10 = -(I + a * k0) + k5 * k9 - k6 * k9;
-    let k11 = m * k10;
-    let k12 = (k2 + k4 * k1) / k2;
-    let k13 = k12 * k4;
-    let k14 = k13 + k13;
-    let k15 = k6 * k4;
-    let k16 = k15 * k9;
-    let k17 = k12 * k3;
-    let k18 = m * k9;
-    let k19 = (-k15 + k17 - k18 * k14 - k3) / k8;
-    let k20 = k9 * k3;
-    let k21 = -k16 + k9 * k17 + k5 * k19 - (k20 + k6 * k19);
-    let k22 = m * k21;
-    let k23 = k11 * k14 + k7 * k22;
-    let k24 = 1.0 + k1;
-    let k25 = -1.0 + k1;
-    let k26 = k24 * k25;
-    let k27 = -(u1 * u3) / k26;
-    let k28 = k4 * k27;
-    let k29 = u3 * u3;
-    let k30 = k9 * k29;
-    let k31 = k18 * k28 - k3 * k27 - k15 * k30 - k3 * k30;
-    let k32 = k29 * k10;
-    let k33 = k31 * k5;
-    let k34 = k15 * k32;
-    let k35 = -(k11 * k7);
-    let k36 = k15 * k31;
-    let k37 = k21 * k29;
-    let k38 = k12 * k6;
-    let k39 = k5 * k32;
-    let k40 = k18 * k4;
-    let k41 = -((k2 * k24 + k2 * k25) * k27) / k26;
-    let k42 = k40 * k41;
-    let k43 = k19 * k29;
-    let k44 = -(k38 * k30 + k15 * k43 + k5 * k30);
-    let k45 = -(-(k6 * k30) + k43 * k3);
-    let k46 = m * k19 * k28;
-    let k47 = k12 * k18 * k27;
-    let k48 = -(k41 * k3 - k6 * k27);
-    let k49 = k42 + k44 + k45 + k46 + k47 + k48;
-    let k50 = k11 * k27;
-    let k51 = k11 * k4;
-    let k52 = -u3 / k26;
-    let k53 = k52 * k40 - k52 * k3;
-    let k54 = -u1 / k26;
-    let k55 = u3 * k20;
-    let k56 = u3 * k16;
-    let k57 = k54 * k40 - (k55 + k55) - k54 * k3 - (k56 + k56);
-    let k58 = u3 * k10;
-    let k59 = k58 * k15;
-    let k60 = k58 * k3;
-    let k61 = -k10;
-    let k62 = k5 * k4;
-    let k63 = k15 * k4;
-    let k64 = k12 * k34;
-    let k65 = k12 * k33;
-    let k66 = k58 * k5;
-    let k67 = k58 * k63;
+    let k4 = (k1 + k3) / k1;
+    let k5 = 1.0 + k0;
+    let k6 = -1.0 + k0;
+    let k7 = k5 * k6;
+    let k8 = -(u1 * u3) / k7;
+    let k9 = m * k8;
+    let k10 = m * a;
+    let k11 = u3 * k10;
+    let k12 = u3 * k11;
+    let k13 = k1 * k12;
+    let k14 = k13 * k2;
+    let k15 = k12 * k0;
+    let k16 = m * k2;
+    let k17 = -((k1 * k5 + k1 * k6) * k8) / k7;
+    let k18 = k4 * k2;
+    let k19 = m * (k18 + k18);
+    let k20 = k3 * k12;
+    let k21 = -k20;
+    let k22 = m * (1.0 + k2 * k2);
+    let k23 = -u3 / k7;
+    let k24 = k1 * k11;
+    let k25 = k11 * k3;
+    let k26 = -u1 / k7;
+    let k27 = k1 * k10;
+    let k28 = I + a * k10;
+    let k29 = k4 * k20;
+    let k30 = k24 * k2;
+    let k31 = k25 * k2;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -586,34 +521,30 @@ fn linearize_jacobians(
     out[17] = 0.0;
     out[18] = 0.0;
     out[19] = 0.0;
-    out[20] = (k23 * (-(-(k31 * k6) - k11 * k28 + k32 * k3 + k33 + k34) / k35)
-        - (-k36 + k3 * k37 - k32 * k6 + k32 * k38 + k39 + k31 * k17 + k5 * k49
-            - (k12 * k50 + k51 * k41 + k22 * k28) + k15 * k37 - (k49 * k6 + k31 * k3)))
-        / k35;
-    out[21] = -(-(k52 * k51) + k5 * k53 - k6 * k53) / k35;
-    out[22] = -(k5 * k57 - k6 * k57 - k54 * k51 + k59 + k59 + k60 + k60) / k35;
+    out[20] = (-(k4 * k9 - (k14 + k4 * k15) + k15 + k16 * k17)
+        - k19 * (-(-k13 + k16 * k8 + k21) / k22)) / k22;
+    out[21] = -(k16 * k23) / k22;
+    out[22] = -(-(k24 + k24) - (k25 + k25) + k26 * k16) / k22;
     out[23] = 0.0;
     out[24] = 0.0;
     out[25] = 0.0;
-    out[26] = (k21 * (k31 / k61) + k42 + k44 + k45 + k46 + k47 + k48) / k61;
-    out[27] = k53 / k61;
-    out[28] = k57 / k61;
+    out[26] = -(k17 * k27 - k10 * k8 * k0) / k28;
+    out[27] = -(k23 * k27) / k28;
+    out[28] = -(k26 * k27) / k28;
     out[29] = 0.0;
     out[30] = 0.0;
     out[31] = 0.0;
-    out[32] = (-(k32 * k17 + k5 * k37 - k34) + k31 * k38
-        + (k36 - k31 * k62 - k50 - k39 - k32 * k63) / k35 * k23
-        - (k37 * k63 + k32 * k62 + k64 + k64) + k33 - (k65 + k65 + k49 * k62 - k31 * k63)
-        + k15 * k49 - (k22 * k27 + k11 * k41)) / k35;
-    out[33] = (-(k11 * k52) - k62 * k53 + k15 * k53) / k35;
-    out[34] = (-(k66 + k66) - k62 * k57 + k15 * k57 - (k67 + k67) - k54 * k11) / k35;
+    out[32] = (k4 * k13 + k14 * k2 + k29 + k29 + m * k17
+        - k19 * ((k14 + k20 * k2 + k9) / k22) + k21) / k22;
+    out[33] = m * k23 / k22;
+    out[34] = (m * k26 + k30 + k30 + k31 + k31) / k22;
     out[35] = 0.0;
     out[36] = 0.0;
     out[37] = 0.0;
-    out[38] = (-(u1 * k1 - u2 * k2) / k2 * k1 - (u1 * k2 + u2 * k1)) / k2;
-    out[39] = -k1 / k2;
+    out[38] = (-(u1 * k0 - u2 * k1) / k1 * k0 - (u1 * k1 + u2 * k0)) / k1;
+    out[39] = -k0 / k1;
     out[40] = 0.0;
-    out[41] = k2 / k2;
+    out[41] = k1 / k1;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -636,7 +567,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 244 operations before the elimination.
+/// The Jacobian body costs 106 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -785,7 +716,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 58;
+pub const U_DOT_OPS: usize = 31;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,9 +2,9 @@
 // Model `chaplygin_sleigh_dep_u1`: Chaplygin sleigh: knife edge at P, mass centre a ahead of it
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 11 adds, 24 muls, 6 divs, 1 sincos (42 total)
-//   u_dot_corrected: 15 adds, 29 muls, 6 divs, 1 sincos (51 total)
-//   constraint_forces: 17 adds, 39 muls, 5 divs, 1 sincos (62 total)
+//   u_dot: 6 adds, 17 muls, 5 divs, 1 sincos (29 total)
+//   u_dot_corrected: 9 adds, 20 muls, 5 divs, 1 sincos (35 total)
+//   constraint_forces: 10 adds, 26 muls, 4 divs, 1 sincos (41 total)
 //   constraint_matrix: 0 adds, 0 muls, 1 divs, 1 sincos (2 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 1 adds, 2 muls, 1 divs, 1 sincos (5 total)
@@ -88,9 +88,9 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u3'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
-/// - `u1'`: too large to print; see the code
+/// - `u3' = m*a*(-(u3*u2)/sin(theta)^2)*sin(theta)/(I + m*a^2)`
+/// - `u2' = -(-m*a*u3^2*sin(theta) + m*cos(theta)/sin(theta)*(-(u3*u2)/sin(theta)^2) - m*a*u3^2*cos(theta)/sin(theta)*cos(theta))/(m*(1 + (cos(theta)/sin(theta))^2))`
+/// - `u1' = (m*a*u3^2*cos(theta)/sin(theta)*sin(theta) + m*(-(u3*u2)/sin(theta)^2) + m*a*u3^2*(cos(theta)/sin(theta))^2*cos(theta))/(m*(1 + (cos(theta)/sin(theta))^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -118,23 +118,18 @@ pub fn u_dot(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = m * a;
-    let k3 = k1 * k2;
-    let k4 = k2 * k0;
-    let k5 = u3 * u3;
-    let k6 = k1 / k0;
-    let k7 = k4 * k6;
-    let k8 = I + a * k2;
-    let k9 = (k3 - k7) / k8;
-    let k10 = -(u3 * u2) / (k0 * k0);
-    let k11 = k4 * k10;
-    let k12 = m * k6;
-    let k13 = -(k4 * k5) - k6 * k5 * k3 + k9 * k11 + k12 * k10;
-    let k14 = m + k7 * k9 + k6 * k12 - k3 * k9;
-    out[0] = -(-(k3 * k13) - k14 * k11 + k7 * k13) / (k8 * k14);
-    out[1] = -k13 / k14;
-    out[2] = (-(k6 * k13) + k10 * k14) / k14;
+    let k0 = m * a;
+    let (k1, k2) = ::libm::sincos(theta);
+    let k3 = -(u3 * u2) / (k1 * k1);
+    let k4 = k2 / k1;
+    let k5 = m * k3;
+    let k6 = k0 * u3 * u3;
+    let k7 = k6 * k4;
+    let k8 = k7 * k2;
+    let k9 = m * (1.0 + k4 * k4);
+    out[0] = k0 * k3 * k1 / (I + a * k0);
+    out[1] = -(k4 * k5 - k8 - k6 * k1) / k9;
+    out[2] = (k4 * k8 + k5 + k7 * k1) / k9;
     check_finite(out, "u_dot")
 }
 
@@ -174,22 +169,17 @@ pub fn u_dot_corrected(
     let k0 = m * a;
     let (k1, k2) = ::libm::sincos(theta);
     let k3 = k0 * k1;
-    let k4 = k2 / k1;
-    let k5 = k3 * k4;
-    let k6 = k2 * k0;
-    let k7 = I + a * k0;
-    let k8 = (k6 - k5) / k7;
+    let k4 = -(u3 * u2) / (k1 * k1);
+    let k5 = u3 * u3;
+    let k6 = k2 / k1;
+    let k7 = k6 * k5;
+    let k8 = k2 * k0 * k7;
     let k9 = m * k4;
-    let k10 = m + k5 * k8 + k4 * k9 - k6 * k8;
-    let k11 = k3 * k10;
-    let k12 = -(u3 * u2) / (k1 * k1);
-    let k13 = u3 * u3;
-    let k14 = k3 * k8;
-    let k15 = -(k3 * k13) - k4 * k13 * k6 + shift_0 * k9 + shift_0 * k14 + k9 * k12
-        + k14 * k12;
-    out[0] = -(-(k11 * k12) - k6 * k15 - shift_0 * k11 + k5 * k15) / (k7 * k10);
-    out[1] = -k15 / k10;
-    out[2] = (shift_0 * k10 + k12 * k10 - k4 * k15) / k10;
+    let k10 = m * shift_0;
+    let k11 = m * (1.0 + k6 * k6);
+    out[0] = -(-(k3 * k4) - shift_0 * k3) / (I + a * k0);
+    out[1] = -(-(k3 * k5) - k8 + k6 * k9 + k6 * k10) / k11;
+    out[2] = (k6 * k8 + k9 + k3 * k7 + k10) / k11;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -199,7 +189,7 @@ pub fn u_dot_corrected(
 ///
 /// - `F^c_u3 = 0`
 /// - `F^c_u2`: too large to print; see the code
-/// - `F^c_u1`: too large to print; see the code
+/// - `F^c_u1 = (-m*a*u3^2*cos(theta)*(I + m*a^2) - (-(u3*u2)/sin(theta)^2)*(-(m*a*sin(theta)))^2 + m*a*u3^2*cos(theta)/sin(theta)*(I + m*a^2)*sin(theta) + m*(-(u3*u2)/sin(theta)^2)*(I + m*a^2) - (cos(theta)/sin(theta))^2*(-(u3*u2)/sin(theta)^2)*(-(m*a*sin(theta)))^2)/((I + m*a^2)*(1 + (cos(theta)/sin(theta))^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -231,29 +221,24 @@ pub fn constraint_forces(
     let a = p[2];
     let (k0, k1) = ::libm::sincos(theta);
     let k2 = m * a;
-    let k3 = k2 * k0;
+    let k3 = k1 * k2;
     let k4 = u3 * u3;
-    let k5 = k3 * k4;
-    let k6 = -(u3 * u2) / (k0 * k0);
-    let k7 = k1 * k2;
-    let k8 = k1 / k0;
-    let k9 = k3 * k8;
-    let k10 = I + a * k2;
-    let k11 = (k7 - k9) / k10;
-    let k12 = k4 * k7;
-    let k13 = m * k6;
-    let k14 = m * (-k5 + k3 * k6 * k11 - k8 * k12 + k8 * k13);
-    let k15 = m + k9 * k11 + m * k8 * k8 - k7 * k11;
-    let k16 = k15 * k10;
-    let k17 = a * k3;
-    let k18 = k15 * k17 * k13;
-    let k19 = k14 * k17;
-    let k20 = k8 * k19;
-    let k21 = k14 * k10;
+    let k5 = k1 / k0;
+    let k6 = I + a * k2;
+    let k7 = k5 * k6;
+    let k8 = k4 * k7;
+    let k9 = k2 * k0;
+    let k10 = k9 * k8;
+    let k11 = -(u3 * u2) / (k0 * k0);
+    let k12 = m * k11;
+    let k13 = k9 * k1 * a * k12;
+    let k14 = k5 * k5;
+    let k15 = k6 * (1.0 + k14);
+    let k16 = -k9;
+    let k17 = k11 * k16 * k16;
     out[0] = 0.0;
-    out[1] = -(-(a * k1 * k14 * k7) + k16 * k5 - k1 * k18 + k1 * k20 + k21) / k16;
-    out[2] = (-(k1 * k19) - k8 * k21 - k18 * k0 + k20 * k0 - k16 * k12 + k16 * k13)
-        / k16;
+    out[1] = -(-(k3 * k8) + k5 * k10 - k13 - k14 * k13 + k12 * k7) / k15;
+    out[2] = (k6 * k12 + k10 - k14 * k17 - k4 * k6 * k3 - k17) / k15;
     check_finite(out, "constraint_forces")
 }
 
@@ -444,7 +429,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 42;
+pub const U_DOT_OPS: usize = 29;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

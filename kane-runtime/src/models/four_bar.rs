@@ -2,15 +2,15 @@
 // Model `four_bar`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 46 adds, 84 muls, 7 divs, 3 sincos (140 total)
-//   u_dot_corrected: 56 adds, 93 muls, 7 divs, 3 sincos (159 total)
-//   constraint_forces: 32 adds, 73 muls, 4 divs, 3 sincos (112 total)
+//   u_dot: 44 adds, 86 muls, 7 divs, 3 sincos (140 total)
+//   u_dot_corrected: 53 adds, 96 muls, 7 divs, 3 sincos (159 total)
+//   constraint_forces: 31 adds, 72 muls, 4 divs, 3 sincos (110 total)
 //   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
 //   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
 //   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
-//   linearize (Jacobians, before the elimination): 324 adds, 365 muls, 55 divs, 3 sincos (747 total)
+//   linearize (Jacobians, before the elimination): 306 adds, 376 muls, 55 divs, 3 sincos (740 total)
 
 /// Model name.
 pub const NAME: &str = "four_bar";
@@ -158,20 +158,19 @@ pub fn u_dot(
     let k32 = la * (-(u2 * u2 * k0 * k27) + m1 * k31 + m2 * k31);
     let k33 = lb * k29;
     let k34 = k24 * k33;
-    let k35 = la * la * (m1 + m2);
-    let k36 = k25 * k29;
+    let k35 = k25 * k29;
+    let k36 = la * la * (m1 + m2);
     let k37 = k28 * k33;
-    let k38 = k35 + k36 + k36 + k37;
+    let k38 = 2.0 * k35 + k36 + k37;
     let k39 = lc * k22;
     let k40 = -(k21
         * (-(u2 * k12) + u2 * k8 - k15 * k11 + k5 * k18 - u1 * k8 + k13 * k15 + u3 * k12
             - k5 * k20 + k17 * k15 - k17 * k19 + k11 * k19 - k13 * k19)) / (k22 * k39);
-    let k41 = k40 * k36;
-    let k42 = la * k27 / k39;
+    let k41 = la * k27 / k39;
     out[0] = -(k26 + k30 + k32 + k34) / k38;
-    out[1] = (-(k32 * k28) - k30 * k28 + k24 * k35 + k24 * k36) / k38;
-    out[2] = (k40 * k37 + k41 + k41 - k26 * k42 - k42 * k30 - k42 * k32 - k42 * k34
-        + k40 * k35) / k38;
+    out[1] = (-(k32 * k28) - k30 * k28 + k24 * k36 + k24 * k35) / k38;
+    out[2] = (2.0 * k40 * k35 + k40 * k37 - k26 * k41 - k41 * k30 - k41 * k32 - k41 * k34
+        + k40 * k36) / k38;
     check_finite(out, "u_dot")
 }
 
@@ -251,23 +250,21 @@ pub fn u_dot_corrected(
     let k35 = k0 * k34;
     let k36 = shift_0 * k35;
     let k37 = k35 * k32;
-    let k38 = la * la * (m1 + m2);
-    let k39 = k34 * k12;
+    let k38 = k34 * k12;
+    let k39 = la * la * (m1 + m2);
     let k40 = k11 * k13;
-    let k41 = k38 + k39 + k39 + k40;
+    let k41 = 2.0 * k38 + k39 + k40;
     let k42 = lc * k9;
     let k43 = -(k15
         * (-(u2 * k6) + u2 * k5 - k26 * k23 + k21 * k29 - u1 * k5 + k24 * k26 + u3 * k6
             - k21 * k31 + k28 * k26 - k28 * k30 + k23 * k30 - k24 * k30)) / (k9 * k42);
     let k44 = la * k17 / k42;
-    let k45 = k43 * k39;
-    let k46 = shift_1 * k39;
     out[0] = -(k14 + k18 + k20 + k33 + k36 + k37) / k41;
-    out[1] = (shift_0 * k39 - k20 * k11 + shift_0 * k38 - k18 * k11 + k32 * k38
-        + k32 * k39) / k41;
-    out[2] = (shift_1 * k38 + k43 * k40 - k44 * k36 + k45 + k45 - k44 * k18 - k44 * k20
-        + shift_1 * k40 + k46 + k46 - k44 * k37 - k44 * k33 - k14 * k44 + k43 * k38)
-        / k41;
+    out[1] = (shift_0 * k38 - k20 * k11 + shift_0 * k39 - k18 * k11 + k32 * k39
+        + k32 * k38) / k41;
+    out[2] = (2.0 * k43 * k38 + shift_1 * k39 + k43 * k40 - k44 * k36 - k44 * k18
+        - k44 * k20 + shift_1 * k40 - k44 * k37 - k44 * k33 + 2.0 * shift_1 * k38
+        - k14 * k44 + k43 * k39) / k41;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -331,30 +328,29 @@ pub fn constraint_forces(
     let k19 = -((u1 * k8 - u1 * k10 - u1 * k11 + u3 * k12 + u2 * k10 - k13 + k14 * k13
         - u2 * k8 + u1 * k15 - u3 * k15 + u2 * k11 - u1 * k12 * k14) * k16)
         / (k17 * k18);
-    let k20 = k6 * k3 + k5 * k2;
-    let k21 = la * k20;
-    let k22 = m2 * k20;
-    let k23 = lb * m2;
-    let k24 = la * k23;
-    let k25 = -(la * (-k9 + k4)) / k18;
-    let k26 = k24 * k25;
-    let k27 = lb * k26;
-    let k28 = k22 * k27;
-    let k29 = la * (m1 + m2);
-    let k30 = k15 - k12;
-    let k31 = g * k3;
-    let k32 = -(u2 * u2 * k23 * k30) + m1 * k31 + m2 * k31;
-    let k33 = k21 * k32;
-    let k34 = k32 * k27;
-    let k35 = u1 * k16 * k30 + g * k6;
-    let k36 = k35 * k29;
-    let k37 = k28 * k35;
-    let k38 = k20 * k26;
-    let k39 = lb * k23 * k25 * k25 + la * k29 + k38 + k38;
-    let k40 = lb * k19 * k24;
-    out[0] = (k19 * k21 * k28 - k19 * k29 * k27 + k33 * k26 + k25 * k34 - k26 * k36
-        - k25 * k37) / k39;
-    out[1] = -(-k37 - k40 * k29 - k24 * k36 + k34 + k24 * k33 + k21 * k22 * k40) / k39;
+    let k20 = la * (m1 + m2);
+    let k21 = k19 * k20;
+    let k22 = lb * m2;
+    let k23 = la * k22;
+    let k24 = -(la * (-k9 + k4)) / k18;
+    let k25 = k23 * k24;
+    let k26 = lb * k25;
+    let k27 = k15 - k12;
+    let k28 = g * k3;
+    let k29 = -(u2 * u2 * k22 * k27) + m1 * k28 + m2 * k28;
+    let k30 = k29 * k26;
+    let k31 = u1 * k16 * k27 + g * k6;
+    let k32 = k31 * k20;
+    let k33 = la * k29;
+    let k34 = k6 * k3 + k5 * k2;
+    let k35 = k34 * k25;
+    let k36 = k34 * k26 * m2 * k31;
+    let k37 = k34 * k23;
+    let k38 = k37 * k37 * k19;
+    let k39 = 2.0 * k35 + lb * k22 * k24 * k24 + la * k20;
+    out[0] = (-(k21 * k26) + k24 * k30 - k25 * k32 + k33 * k35 - k36 * k24 + k24 * k38)
+        / k39;
+    out[1] = -(-(k23 * k32) + k38 + k33 * k37 - k36 + k30 - lb * k23 * k21) / k39;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }
@@ -724,147 +720,132 @@ fn linearize_jacobians(
     let k64 = lb * k17;
     let k65 = la * k32;
     let k66 = k47 * k65;
-    let k67 = k28 * k64;
-    let k68 = k65 * k17;
-    let k69 = k50 * k28;
-    let k70 = k67 + k67 + k68 + k68 + k69 + k69;
-    let k71 = k46 * k64;
-    let k72 = k2 * k32;
-    let k73 = la * (k22 * k6 + k23 * k6 - k24 * k72);
-    let k74 = k33 * k17;
-    let k75 = k50 * k46;
-    let k76 = la * la * (m1 + m2);
-    let k77 = k49 * k17;
-    let k78 = k16 * k64;
-    let k79 = k76 + k77 + k77 + k78;
-    let k80 = -(k71 + k73 + k74 + k75) / k79;
-    let k81 = k30 - k29;
-    let k82 = la * k81;
-    let k83 = k47 * k82;
-    let k84 = k4 * k11;
-    let k85 = k84 + k36;
-    let k86 = k85 * k15;
-    let k87 = (-((k86 + k86) * k46)
+    let k67 = k46 * k64;
+    let k68 = k2 * k32;
+    let k69 = la * (k22 * k6 + k23 * k6 - k24 * k68);
+    let k70 = k33 * k17;
+    let k71 = k50 * k46;
+    let k72 = k49 * k17;
+    let k73 = la * la * (m1 + m2);
+    let k74 = k16 * k64;
+    let k75 = 2.0 * k72 + k73 + k74;
+    let k76 = -(k67 + k69 + k70 + k71) / k75;
+    let k77 = k28 * k64;
+    let k78 = k65 * k17;
+    let k79 = k77 + k77 + 2.0 * (k78 + k50 * k28);
+    let k80 = k30 - k29;
+    let k81 = la * k80;
+    let k82 = k47 * k81;
+    let k83 = k4 * k11;
+    let k84 = k83 + k36;
+    let k85 = k84 * k15;
+    let k86 = (-((k85 + k85) * k46)
         - k0
             * (u1 * k19 + k51 + k52 + k54 + k55 + u2 * k18 - k59 - k58 + k57 + k60 + k61
                 + k62)) / k45;
-    let k88 = lb * k16;
-    let k89 = -(k85 * k88) / k15;
-    let k90 = (-(g * k10) + u1 * u1 * k49) * k17;
-    let k91 = k82 * k17;
-    let k92 = k89 * k64;
-    let k93 = k50 * k89;
-    let k94 = k91 + k91 + k92 + k92 + k93 + k93;
-    let k95 = u2 * k4;
-    let k96 = k11 * k27;
-    let k97 = u2 * k12;
-    let k98 = k9 * k39;
-    let k99 = -k36 - k84;
-    let k100 = k15 * k99;
-    let k101 = (-(k0
-        * (-(k55 + k55) - (k60 + k60) - k62 - k52 + k95 * k96 - (k51 + k9 * k97) + k53
-            + k53 + k98 * k4 - (u1 * k4 * k96 + k61) + k56 + k56)) - (k100 + k100) * k46)
+    let k87 = lb * k16;
+    let k88 = -(k84 * k87) / k15;
+    let k89 = (-(g * k10) + u1 * u1 * k49) * k17;
+    let k90 = k81 * k17;
+    let k91 = k88 * k64;
+    let k92 = 2.0 * (k90 + k50 * k88) + k91 + k91;
+    let k93 = u2 * k4;
+    let k94 = k11 * k27;
+    let k95 = u2 * k12;
+    let k96 = k9 * k39;
+    let k97 = -k36 - k83;
+    let k98 = k15 * k97;
+    let k99 = (-(k0
+        * (-(k55 + k55) - (k60 + k60) - k62 - k52 + k93 * k94 - (k51 + k9 * k95) + k53
+            + k53 + k96 * k4 - (u1 * k4 * k94 + k61) + k56 + k56)) - (k98 + k98) * k46)
         / k45;
-    let k102 = (-(la * (-k27 - k26)) - k88 * k99) / k15;
-    let k103 = k102 * k64;
-    let k104 = k102 * k50;
-    let k105 = k103 + k103 + k104 + k104;
-    let k106 = k0 * k32;
-    let k107 = (k106 + k106) * k17;
-    let k108 = k9 * k36;
-    let k109 = k7 * k36;
-    let k110 = k13 * k27;
-    let k111 = k26 * k13;
-    let k112 = -(la * k44 + k0 * (k108 + k29 - k109 - k110 - k111)) / k45;
-    let k113 = u2 * k72;
-    let k114 = la * (k113 + k113);
-    let k115 = -(k0 * (k31 + k109 - k108 + k110 + k111)) / k45;
-    let k116 = -(k0 * k81) / k45;
-    let k117 = (k77 * k46 + k76 * k46 - k73 * k16 - k16 * k74) / k79;
-    let k118 = k28 * k74;
-    let k119 = k89 * k74;
-    let k120 = k102 * k74;
-    let k121 = k10 * k27;
-    let k122 = -(k121 * k41);
-    let k123 = k9 * k41;
-    let k124 = k11 * k123;
-    let k125 = k19 * k37;
-    let k126 = -k125;
-    let k127 = k39 * k121;
-    let k128 = k5 * k36;
-    let k129 = k128 * k41;
-    let k130 = u2 * k26;
-    let k131 = -(k39 * k128);
-    let k132 = u2 * k27;
-    let k133 = k98 * k11;
-    let k134 = -k133;
-    let k135 = u3 * k36;
-    let k136 = k19 * k135;
-    let k137 = lc * k14;
-    let k138 = k14 * k137;
-    let k139 = -((k122 + k124 + k126 + u1 * k26 + k127 + k129 - k130 + k131 - k132 + k134
-        + k136 + u3 * k27) * k0) / k138;
-    let k140 = la * k20 / k137;
-    let k141 = k65 / k137;
+    let k100 = (-(la * (-k27 - k26)) - k87 * k97) / k15;
+    let k101 = k100 * k64;
+    let k102 = 2.0 * k100 * k50 + k101 + k101;
+    let k103 = k0 * k32;
+    let k104 = (k103 + k103) * k17;
+    let k105 = k9 * k36;
+    let k106 = k7 * k36;
+    let k107 = k13 * k27;
+    let k108 = k26 * k13;
+    let k109 = -(la * k44 + k0 * (k105 + k29 - k106 - k107 - k108)) / k45;
+    let k110 = u2 * k68;
+    let k111 = la * (k110 + k110);
+    let k112 = -(k0 * (k31 + k106 - k105 + k107 + k108)) / k45;
+    let k113 = -(k0 * k80) / k45;
+    let k114 = k28 * k70;
+    let k115 = (k72 * k46 + k73 * k46 - k69 * k16 - k16 * k70) / k75;
+    let k116 = k88 * k70;
+    let k117 = k100 * k70;
+    let k118 = k10 * k27;
+    let k119 = -(k118 * k41);
+    let k120 = k9 * k41;
+    let k121 = k11 * k120;
+    let k122 = k19 * k37;
+    let k123 = -k122;
+    let k124 = k39 * k118;
+    let k125 = k5 * k36;
+    let k126 = k125 * k41;
+    let k127 = u2 * k26;
+    let k128 = -(k39 * k125);
+    let k129 = u2 * k27;
+    let k130 = k96 * k11;
+    let k131 = -k130;
+    let k132 = u3 * k36;
+    let k133 = k19 * k132;
+    let k134 = lc * k14;
+    let k135 = k14 * k134;
+    let k136 = -((k119 + k121 + k123 + u1 * k26 + k124 + k126 - k127 + k128 - k129 + k131
+        + k133 + u3 * k27) * k0) / k135;
+    let k137 = la * k20 / k134;
+    let k138 = k65 / k134;
+    let k139 = k50 * k138;
+    let k140 = -(u2 * k9) + u2 * k7 - u1 * k7 - k42 * k36 - k94 * k41 + k39 * k94
+        + u3 * k9 + k96 * k10 - k30 * k37 + k40 * k36 - k120 * k10 + k30 * k132;
+    let k141 = -(k140 * k0) / k135;
     let k142 = k50 * k141;
-    let k143 = k141 * k64;
-    let k144 = -(u2 * k9) + u2 * k7 - u1 * k7 - k42 * k36 - k96 * k41 + k39 * k96
-        + u3 * k9 + k98 * k10 - k30 * k37 + k40 * k36 - k123 * k10 + k30 * k135;
-    let k145 = -(k144 * k0) / k138;
-    let k146 = k145 * k77;
-    let k147 = (-(k141 * k73) - k142 * k46 - k143 * k46 + k145 * k78 + k76 * k145
-        - k141 * k74 + k146 + k146) / k79;
-    let k148 = k141 * k48;
-    let k149 = k139 * k77;
-    let k150 = k68 * k145;
-    let k151 = k145 * k64;
-    let k152 = k28 * k151;
-    let k153 = k50 * k145;
-    let k154 = k153 * k28;
-    let k155 = k141 * k34;
-    let k156 = k137 * k85;
-    let k157 = u3 * k13;
-    let k158 = k11 * k96;
-    let k159 = (-((k156 + k156) * k145)
-        - (k30 * k157 - (k124 + k124) - (k30 * k43 + k131) - (k122 + u3 * k158)
-            + u1 * k158 - k127 + k125 + k125 + k133 + k133 - (k136 + k136) - k129) * k0)
-        / k138;
-    let k160 = k159 * k77;
-    let k161 = k153 * k89;
-    let k162 = lc * k141;
-    let k163 = (k49 - k85 * k162) / k137;
-    let k164 = k91 * k145;
-    let k165 = k89 * k151;
-    let k166 = k137 * k99;
-    let k167 = (-(k0
-        * (k122 + k124 - u3 * k26 + k126 + k127 + k129 + k131 + k134 + k132 + k130 + k136
-            - u1 * k27)) - (k166 + k166) * k145) / k138;
-    let k168 = k167 * k77;
-    let k169 = k102 * k151;
-    let k170 = k102 * k153;
-    let k171 = -(k162 * k99) / k137;
-    let k172 = k10 * k96;
-    let k173 = k29 * k36;
-    let k174 = k9 * k10 * k10;
-    let k175 = k30 * k36;
-    let k176 = -(la * k144 + k0 * (k8 + k172 + k173 + k174 - k175)) / k138;
-    let k177 = k176 * k77;
-    let k178 = -(k0 * (-k9 + k7)) / k138;
-    let k179 = k77 * k178;
-    let k180 = -((-k174 + k9 - k173 + k175 - k172) * k0) / k138;
-    let k181 = k180 * k77;
-    let k182 = lb * k11;
-    let k183 = lc * k4;
-    let k184 = k26 * k0;
-    let k185 = k0 * k27;
-    let k186 = lb * ((lb * k97 + k9 * k0 - lb * k35 - k0 * k7) / k15);
-    let k187 = lb * k38;
-    let k188 = k95 * k182;
-    let k189 = k18 * k0;
-    let k190 = k19 * k0;
-    let k191 = lc * k135;
-    let k192 = lc * ((k30 * k0 - lc * k157 - k0 * k29 + k183 * k41) / k137);
-    let k193 = u3 * k183 * k11;
+    let k143 = k138 * k64;
+    let k144 = k138 * k48;
+    let k145 = k141 * k64;
+    let k146 = k28 * k145;
+    let k147 = (-(k138 * k69) - k139 * k46 - k143 * k46 + 2.0 * k141 * k72 + k141 * k74
+        + k73 * k141 - k138 * k70) / k75;
+    let k148 = k138 * k34;
+    let k149 = k134 * k84;
+    let k150 = u3 * k13;
+    let k151 = k11 * k94;
+    let k152 = (-((k149 + k149) * k141)
+        - (k30 * k150 - (k121 + k121) - (k30 * k43 + k128) - (k119 + u3 * k151)
+            + u1 * k151 - k124 + k122 + k122 + k130 + k130 - (k133 + k133) - k126) * k0)
+        / k135;
+    let k153 = lc * k138;
+    let k154 = (k49 - k84 * k153) / k134;
+    let k155 = k88 * k145;
+    let k156 = k100 * k145;
+    let k157 = k134 * k97;
+    let k158 = (-(k0
+        * (k119 + k121 - u3 * k26 + k123 + k124 + k126 + k128 + k131 + k129 + k127 + k133
+            - u1 * k27)) - (k157 + k157) * k141) / k135;
+    let k159 = -(k153 * k97) / k134;
+    let k160 = k10 * k94;
+    let k161 = k29 * k36;
+    let k162 = k9 * k10 * k10;
+    let k163 = k30 * k36;
+    let k164 = -(la * k140 + k0 * (k8 + k160 + k161 + k162 - k163)) / k135;
+    let k165 = -(k0 * (-k9 + k7)) / k135;
+    let k166 = -((-k162 + k9 - k161 + k163 - k160) * k0) / k135;
+    let k167 = lb * k11;
+    let k168 = lc * k4;
+    let k169 = k26 * k0;
+    let k170 = k0 * k27;
+    let k171 = lb * ((lb * k95 + k9 * k0 - lb * k35 - k0 * k7) / k15);
+    let k172 = lb * k38;
+    let k173 = k93 * k167;
+    let k174 = k18 * k0;
+    let k175 = k19 * k0;
+    let k176 = lc * k132;
+    let k177 = lc * ((k30 * k0 - lc * k150 - k0 * k29 + k168 * k41) / k134);
+    let k178 = u3 * k168 * k11;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -884,57 +865,59 @@ fn linearize_jacobians(
     out[16] = 0.0;
     out[17] = 1.0;
     out[18] = (-(k21 + k25 + k28 * k34 + k28 * k48 + k50 * k63 + k63 * k64 + k66)
-        - k70 * k80) / k79;
-    out[19] = (-(k83 + k50 * k87 + k48 * k89 + k87 * k64 + k89 * k34 + k90 - k50 * k24)
-        - k94 * k80) / k79;
-    out[20] = (-(k101 * k64 + k50 * k101 + k102 * k34 + k102 * k48) - k105 * k80) / k79;
-    out[21] = -(k107 + k112 * k50 + k112 * k64) / k79;
-    out[22] = -(-k114 + k50 * k115 + k115 * k64) / k79;
-    out[23] = -(k50 * k116 + k116 * k64) / k79;
-    out[24] = (-(k25 * k16 + k28 * k73) + k77 * k63 + k68 * k46 - k117 * k70
-        - (k21 * k16 + k118 + k118) + k76 * k63 + k28 * k75) / k79;
-    out[25] = (k89 * k75 - k117 * k94 - (k73 * k89 - k24 * k77)
-        - (k16 * k90 + k119 + k119) + k87 * k77 + k91 * k46 + k76 * k87) / k79;
-    out[26] = (-(k102 * k73) + k102 * k75 - k105 * k117 + k101 * k77 + k101 * k76
-        - (k120 + k120)) / k79;
-    out[27] = (-(k16 * k107) + k112 * k77 + k112 * k76) / k79;
-    out[28] = (k114 * k16 + k115 * k76 + k115 * k77) / k79;
-    out[29] = (k116 * k76 + k116 * k77) / k79;
-    out[30] = (k139 * k76 - (k140 * k75 + k141 * k66 + k142 * k63) - k147 * k70
-        - (k143 * k63 + k28 * k148 + k71 * k140) + k149 + k149 + k150 + k150 + k152
-        + k152 + k154 + k154 + k139 * k78 - (k25 * k141 + k73 * k140)
-        - (k140 * k74 + k28 * k155 + k21 * k141)) / k79;
-    out[31] = (k160 + k160 + k159 * k78 + k161 + k161
-        - (k143 * k87 + k163 * k71 + k148 * k89) - (k89 * k155 + k141 * k90 + k163 * k74)
-        - k147 * k94 + k164 + k164 - (-(k24 * k142) + k163 * k73)
-        - (k83 * k141 + k142 * k87 + k163 * k75) + k165 + k165 + k159 * k76) / k79;
-    out[32] = (k168 + k168 + k169 + k169 + k170 + k170
-        - (k101 * k143 + k171 * k71 + k102 * k148) - k147 * k105 + k167 * k78
-        + k76 * k167 - k171 * k73 - (k171 * k75 + k142 * k101)
-        - (k171 * k74 + k102 * k155)) / k79;
-    out[33] = (-(k112 * k142) + k176 * k76 - k141 * k107 - k112 * k143 + k176 * k78
-        + k177 + k177) / k79;
-    out[34] = (k179 + k179 + k76 * k178 - k115 * k142 + k141 * k114 - k115 * k143
-        + k178 * k78) / k79;
-    out[35] = (k180 * k76 - k116 * k143 + k180 * k78 - k116 * k142 + k181 + k181) / k79;
+        - k76 * k79) / k75;
+    out[19] = (-(k82 + k50 * k86 + k48 * k88 + k86 * k64 + k88 * k34 + k89 - k50 * k24)
+        - k76 * k92) / k75;
+    out[20] = (-(k99 * k64 + k50 * k99 + k100 * k34 + k100 * k48) - k102 * k76) / k75;
+    out[21] = -(k104 + k109 * k50 + k109 * k64) / k75;
+    out[22] = -(-k111 + k50 * k112 + k112 * k64) / k75;
+    out[23] = -(k50 * k113 + k113 * k64) / k75;
+    out[24] = (-(k25 * k16 + k28 * k69) + k72 * k63 + k78 * k46
+        - (k21 * k16 + k114 + k114) + k73 * k63 - k115 * k79 + k28 * k71) / k75;
+    out[25] = (k88 * k71 - (k69 * k88 - k24 * k72) - (k16 * k89 + k116 + k116)
+        + k86 * k72 + k90 * k46 - k92 * k115 + k73 * k86) / k75;
+    out[26] = (-(k100 * k69) - k102 * k115 + k100 * k71 + k99 * k72 + k99 * k73
+        - (k117 + k117)) / k75;
+    out[27] = (-(k16 * k104) + k109 * k72 + k109 * k73) / k75;
+    out[28] = (k111 * k16 + k112 * k73 + k112 * k72) / k75;
+    out[29] = (k113 * k73 + k113 * k72) / k75;
+    out[30] = (k136 * k73 - (k137 * k71 + k138 * k66 + k139 * k63)
+        + 2.0 * (k136 * k72 + k78 * k141 + k142 * k28)
+        - (k143 * k63 + k28 * k144 + k67 * k137) + k146 + k146 + k136 * k74
+        - (k25 * k138 + k69 * k137) - k147 * k79
+        - (k137 * k70 + k28 * k148 + k21 * k138)) / k75;
+    out[31] = (k152 * k74 - (k143 * k86 + k154 * k67 + k144 * k88)
+        - (k88 * k148 + k138 * k89 + k154 * k70) - (-(k24 * k139) + k154 * k69)
+        - (k82 * k138 + k139 * k86 + k154 * k71)
+        + 2.0 * (k152 * k72 + k142 * k88 + k90 * k141) + k155 + k155 - k147 * k92
+        + k152 * k73) / k75;
+    out[32] = (-(k102 * k147) + k156 + k156 + 2.0 * (k158 * k72 + k100 * k142)
+        - (k99 * k143 + k159 * k67 + k100 * k144) + k158 * k74 + k73 * k158 - k159 * k69
+        - (k159 * k71 + k139 * k99) - (k159 * k70 + k100 * k148)) / k75;
+    out[33] = (-(k109 * k139) + k164 * k73 - k138 * k104 + 2.0 * k164 * k72 - k109 * k143
+        + k164 * k74) / k75;
+    out[34] = (k73 * k165 - k112 * k139 + 2.0 * k72 * k165 + k138 * k111 - k112 * k143
+        + k165 * k74) / k75;
+    out[35] = (k166 * k73 - k113 * k143 + k166 * k74 + 2.0 * k166 * k72 - k113 * k139)
+        / k75;
     out[36] = -(la * k5);
     out[37] = -(lb * k10);
     out[38] = lc * k3;
     out[39] = la * k6;
-    out[40] = k182;
-    out[41] = -k183;
-    out[42] = (k184 + k185) / k15;
-    out[43] = (-(k85 * k186) + k187 + k188) / k15;
-    out[44] = (-k187 - k188 - k186 * k99 - k185 - k184) / k15;
+    out[40] = k167;
+    out[41] = -k168;
+    out[42] = (k169 + k170) / k15;
+    out[43] = (-(k84 * k171) + k172 + k173) / k15;
+    out[44] = (-k172 - k173 - k171 * k97 - k170 - k169) / k15;
     out[45] = (la * k9 - la * k7) / k15;
     out[46] = (-(lb * k13) + lb * k12) / k15;
     out[47] = 0.0;
-    out[48] = (k189 + k190) / k137;
-    out[49] = (k191 - k85 * k192 - k190 - k189 + k193) / k137;
-    out[50] = (-k193 - k191 - k192 * k99) / k137;
-    out[51] = (la * k30 - la * k29) / k137;
+    out[48] = (k174 + k175) / k134;
+    out[49] = (k176 - k84 * k177 - k175 - k174 + k178) / k134;
+    out[50] = (-k178 - k176 - k177 * k97) / k134;
+    out[51] = (la * k30 - la * k29) / k134;
     out[52] = 0.0;
-    out[53] = (-(lc * k13) + lc * k12) / k137;
+    out[53] = (-(lc * k13) + lc * k12) / k134;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -957,7 +940,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 747 operations before the elimination.
+/// The Jacobian body costs 740 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,

@@ -2,9 +2,9 @@
 // Model `four_bar_dep_u1_u2`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 49 adds, 91 muls, 7 divs, 3 sincos (150 total)
-//   u_dot_corrected: 61 adds, 103 muls, 7 divs, 3 sincos (174 total)
-//   constraint_forces: 48 adds, 105 muls, 6 divs, 3 sincos (162 total)
+//   u_dot: 48 adds, 92 muls, 7 divs, 3 sincos (150 total)
+//   u_dot_corrected: 60 adds, 104 muls, 7 divs, 3 sincos (174 total)
+//   constraint_forces: 47 adds, 107 muls, 6 divs, 3 sincos (163 total)
 //   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
 //   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
@@ -173,14 +173,13 @@ pub fn u_dot(
     let k47 = k43 * k21;
     let k48 = lb * k47;
     let k49 = k11 * k23;
-    let k50 = k41 * k21;
-    let k51 = k49 + lb * k20 * k21 + k50 + k50;
-    let k52 = k20 * k45;
-    out[0] = -(k16 + k22 + k38 + k44 + k45 * k46 + k48) / k51;
-    out[1] = -(k11 * k44 - lb * k52 - k45 * k41 + k11 * k48 + k22 * k11 + k16 * k11)
-        / k51;
-    out[2] = (-(k52 * k46) - k20 * k38 - k16 * k20 + k49 * k43 - k22 * k20 + k47 * k41)
-        / k51;
+    let k50 = k49 + lb * k20 * k21 + 2.0 * k41 * k21;
+    let k51 = k20 * k45;
+    out[0] = -(k16 + k22 + k38 + k44 + k45 * k46 + k48) / k50;
+    out[1] = -(k11 * k44 - lb * k51 - k45 * k41 + k11 * k48 + k22 * k11 + k16 * k11)
+        / k50;
+    out[2] = (-(k51 * k46) - k20 * k38 - k16 * k20 + k49 * k43 - k22 * k20 + k47 * k41)
+        / k50;
     check_finite(out, "u_dot")
 }
 
@@ -275,7 +274,7 @@ pub fn u_dot_corrected(
     let k49 = shift_1 * k46;
     let k50 = k15 * k43;
     let k51 = k17 * k27;
-    let k52 = k26 * k46 + k50 + k51 + k51;
+    let k52 = k26 * k46 + k50 + 2.0 * k51;
     let k53 = shift_0 * k26;
     let k54 = k26 * k42;
     out[0] = -(k19 + k22 + k28 + shift_0 * k29 + k29 * k42 + k43 * k42 + k47
@@ -329,70 +328,67 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
+    let (k0, k1) = ::libm::sincos(q3);
     let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k1 * k3;
-    let k5 = k0 * k2;
-    let k6 = k4 + k5;
-    let (k7, k8) = ::libm::sincos(q3);
-    let k9 = k1 * k7;
-    let k10 = k1 * k2;
-    let k11 = k0 * k3;
-    let k12 = k10 - k11;
-    let k13 = la * k12;
-    let k14 = lc * (-(k8 * k0) + k9) / k13;
-    let k15 = lb * m2;
-    let k16 = la * k15;
-    let k17 = k14 * k16;
-    let k18 = la * k17;
-    let k19 = k6 * k18;
-    let k20 = m2 * k6;
-    let k21 = k19 * k20;
-    let k22 = k7 * k3;
-    let k23 = k8 * k2;
-    let k24 = lb * k12;
-    let k25 = lc * (-k22 + k23) / k24;
-    let k26 = lb * k25;
-    let k27 = u2 * k23;
-    let k28 = u3 * k0;
-    let k29 = k8 * k28;
-    let k30 = u1 * k0;
-    let k31 = k8 * k30;
-    let k32 = k9 * k2;
-    let k33 = k32 * k2;
-    let k34 = u2 * k22;
-    let k35 = k22 * k28;
-    let k36 = k23 * k28;
-    let k37 = u3 * k23;
-    let k38 = lc * u3;
-    let k39 = -((-(k5 * k27) - k29 + k31 - u2 * k33 + k34 * k5 - k2 * k35 - k4 * k27
-        - u1 * k9 + u3 * k33 + k36 * k2 + k4 * k37 + u2 * k9) * k38) / (k24 * k12);
-    let k40 = k26 * k39;
-    let k41 = m1 + m2;
-    let k42 = k41 * k18;
-    let k43 = k26 * k25;
-    let k44 = k43 * k16;
-    let k45 = k11 - k10;
-    let k46 = g * k3;
-    let k47 = -(u2 * u2 * k15 * k45) + m1 * k46 + m2 * k46;
-    let k48 = k19 * k47;
-    let k49 = k44 * k20;
-    let k50 = g * k1 + la * u1 * u1 * k45;
-    let k51 = k0 * k30;
-    let k52 = -((u1 * k22 + k32 * k30 - k23 * k51 + k27 - k4 * k31 - k37 + k0 * k35
-        - k32 * k28 + k4 * k29 + k36 * k0 - k34 - k22 * k51) * k38) / (k13 * k12);
-    let k53 = la * k41;
-    let k54 = k25 * k6 * k17;
-    let k55 = k54 + k54 + la * k14 * k14 * k53 + k15 * k43;
-    let k56 = k26 * k52;
-    let k57 = k26 * k17;
-    let k58 = k42 * k14;
-    let k59 = lb * k39;
+    let k4 = k0 * k3;
+    let k5 = k1 * k2;
+    let (k6, k7) = ::libm::sincos(q2);
+    let k8 = k7 * k2;
+    let k9 = k6 * k3;
+    let k10 = k8 - k9;
+    let k11 = lb * k10;
+    let k12 = lc * (-k4 + k5) / k11;
+    let k13 = k7 * k3;
+    let k14 = k6 * k2;
+    let k15 = k13 + k14;
+    let k16 = k7 * k0;
+    let k17 = la * k10;
+    let k18 = lc * (-(k1 * k6) + k16) / k17;
+    let k19 = lb * m2;
+    let k20 = la * k19;
+    let k21 = k18 * k20;
+    let k22 = k15 * k21;
+    let k23 = k9 - k8;
+    let k24 = g * k3;
+    let k25 = -(u2 * u2 * k19 * k23) + m1 * k24 + m2 * k24;
+    let k26 = k22 * k25;
+    let k27 = lb * k12;
+    let k28 = k27 * k12;
+    let k29 = k28 * k20;
+    let k30 = u2 * k5;
+    let k31 = u3 * k6;
+    let k32 = k1 * k31;
+    let k33 = u1 * k6;
+    let k34 = k1 * k33;
+    let k35 = k16 * k2;
+    let k36 = k35 * k2;
+    let k37 = u2 * k4;
+    let k38 = k4 * k31;
+    let k39 = k5 * k31;
+    let k40 = u3 * k5;
+    let k41 = lc * u3;
+    let k42 = -((-(k14 * k30) - k32 + k34 - u2 * k36 + k37 * k14 - k2 * k38 - k13 * k30
+        - u1 * k16 + u3 * k36 + k39 * k2 + k13 * k40 + u2 * k16) * k41) / (k11 * k10);
+    let k43 = la * (m1 + m2);
+    let k44 = k43 * k21;
+    let k45 = k42 * k44;
+    let k46 = g * k7 + la * u1 * u1 * k23;
+    let k47 = m2 * k46;
+    let k48 = k44 * k46;
+    let k49 = k15 * k20;
+    let k50 = k49 * k49;
+    let k51 = k6 * k33;
+    let k52 = -((u1 * k4 + k35 * k33 - k5 * k51 + k30 - k13 * k34 - k40 + k6 * k38
+        - k35 * k31 + k13 * k32 + k39 * k6 - k37 - k4 * k51) * k41) / (k17 * k10);
+    let k53 = k50 * k18;
+    let k54 = k12 * k53;
+    let k55 = la * k18;
+    let k56 = k55 * k18 * k43 + 2.0 * k22 * k12 + k19 * k28;
     out[0] = 0.0;
-    out[1] = (k21 * k40 - k42 * k40 + k44 * k47 + k25 * k48 - k49 * k50
-        - la * k6 * k49 * k52 - k42 * k25 * k50 + k44 * k53 * k52) / k55;
-    out[2] = -(-(k56 * k21) + k47 * k57 - k58 * k50 - k20 * k57 * k50 + k42 * k56
-        + k14 * k21 * k59 - k58 * k59 + k48 * k14) / k55;
+    out[1] = (la * k12 * k26 + k29 * k25 - k27 * k45 - k29 * k15 * k47 - k12 * k48
+        - k12 * k12 * k50 * k52 + k42 * k54 + k29 * k43 * k52) / k56;
+    out[2] = -(k55 * k26 + k27 * k25 * k21 - k54 * k52 - k48 * k18 + k18 * k42 * k53
+        - lb * k18 * k45 + k27 * k44 * k52 - k27 * k22 * k47) / k56;
     check_finite(out, "constraint_forces")
 }
 

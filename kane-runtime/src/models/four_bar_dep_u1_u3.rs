@@ -2,9 +2,9 @@
 // Model `four_bar_dep_u1_u3`: Planar four-bar linkage: massless links, point masses at the two moving joints
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 47 adds, 87 muls, 7 divs, 3 sincos (144 total)
-//   u_dot_corrected: 57 adds, 97 muls, 7 divs, 3 sincos (164 total)
-//   constraint_forces: 32 adds, 76 muls, 4 divs, 3 sincos (115 total)
+//   u_dot: 45 adds, 89 muls, 7 divs, 3 sincos (144 total)
+//   u_dot_corrected: 54 adds, 100 muls, 7 divs, 3 sincos (164 total)
+//   constraint_forces: 31 adds, 75 muls, 4 divs, 3 sincos (113 total)
 //   constraint_matrix: 3 adds, 10 muls, 2 divs, 3 sincos (18 total)
 //   residual_position: 5 adds, 6 muls, 0 divs, 3 sincos (14 total)
 //   residual_velocity: 7 adds, 17 muls, 2 divs, 3 sincos (29 total)
@@ -162,20 +162,19 @@ pub fn u_dot(
     let k35 = k28 * (k34 + k6 * k3);
     let k36 = k22 * k35;
     let k37 = la * k36;
-    let k38 = k25 * k35;
-    let k39 = lb * k28;
+    let k38 = lb * k28;
+    let k39 = k25 * k35;
     let k40 = k26 * k24;
-    let k41 = k38 + k38 + k39 + k40;
+    let k41 = k38 + 2.0 * k39 + k40;
     let k42 = lb * (k29 - k14) / (lc * k20);
     let k43 = k34 * k5;
     let k44 = -(k0
         * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
             + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
-    let k45 = k38 * k44;
     out[0] = -(k27 + k31 + k33 + k37) / k41;
-    out[1] = (-(k33 * k24) - k31 * k24 + k39 * k22 + k25 * k36) / k41;
-    out[2] = (-(k33 * k42) + k39 * k44 - k42 * k37 + k44 * k40 - k27 * k42 + k45 + k45
-        - k31 * k42) / k41;
+    out[1] = (-(k33 * k24) - k31 * k24 + k38 * k22 + k25 * k36) / k41;
+    out[2] = (-(k33 * k42) + k38 * k44 - k42 * k37 + k44 * k40 - k27 * k42
+        + 2.0 * k39 * k44 - k31 * k42) / k41;
     check_finite(out, "u_dot")
 }
 
@@ -257,24 +256,22 @@ pub fn u_dot_corrected(
     let k35 = shift_0 * k26;
     let k36 = g * k4;
     let k37 = k25 * (-(u2 * u2 * k28 * k33) + m1 * k36 + m2 * k36);
-    let k38 = k25 * k30;
-    let k39 = lb * k28;
+    let k38 = lb * k28;
+    let k39 = k25 * k30;
     let k40 = k26 * k24;
-    let k41 = k38 + k38 + k39 + k40;
+    let k41 = k38 + 2.0 * k39 + k40;
     let k42 = lb * (k32 - k14) / (lc * k20);
     let k43 = k29 * k5;
     let k44 = -(k0
         * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
             + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
-    let k45 = shift_1 * k38;
-    let k46 = k31 * k42;
-    let k47 = k38 * k44;
+    let k45 = k31 * k42;
     out[0] = -(k27 + shift_0 * k31 + k34 + k35 + k37 + k31 * k22) / k41;
-    out[1] = (-(k37 * k24) - k34 * k24 + shift_0 * k38 + k39 * k22 + shift_0 * k39
-        + k38 * k22) / k41;
-    out[2] = (-(k37 * k42) + k39 * k44 + k45 + k45 - shift_0 * k46 + shift_1 * k40
-        + k44 * k40 - k35 * k42 - k27 * k42 + k47 + k47 - k22 * k46 + shift_1 * k39
-        - k34 * k42) / k41;
+    out[1] = (-(k37 * k24) - k34 * k24 + shift_0 * k39 + k38 * k22 + shift_0 * k38
+        + k39 * k22) / k41;
+    out[2] = (-(k37 * k42) + k38 * k44 - shift_0 * k45 + shift_1 * k40 + k44 * k40
+        - k35 * k42 + 2.0 * shift_1 * k39 - k27 * k42 - k22 * k45 + shift_1 * k38
+        + 2.0 * k39 * k44 - k34 * k42) / k41;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -319,50 +316,46 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * m2;
-    let k1 = la * k0;
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q2);
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k2 * k7;
-    let k9 = k3 * k6;
-    let k10 = -k8 + k9;
-    let k11 = la * k10;
-    let k12 = -(lb * (k3 * k4 - k5 * k2)) / k11;
-    let k13 = k1 * k12;
-    let k14 = la * k13;
-    let k15 = m1 + m2;
-    let k16 = k14 * k15;
-    let k17 = k4 * k7;
-    let k18 = k5 * k6;
-    let k19 = k17 - k18;
-    let k20 = g * k5 + la * u1 * u1 * k19;
-    let k21 = k16 * k20;
-    let k22 = k5 * k7 + k4 * k6;
-    let k23 = k22 * k14;
-    let k24 = lb * m2 * k22;
-    let k25 = k4 * k2;
-    let k26 = k9 * k25;
-    let k27 = k5 * k3 * k8;
-    let k28 = k8 * k25;
-    let k29 = u2 * k18;
-    let k30 = k2 * k2;
-    let k31 = lb * u2
-        * (u1 * k26 - u1 * k27 - u1 * k28 + u3 * k18 + u2 * k27 - k29 + k30 * k29
-            - u2 * k26 + u1 * k17 - u3 * k17 + u2 * k28 - u1 * k18 * k30) / (k11 * k10);
-    let k32 = g * k7;
-    let k33 = -(u2 * u2 * k0 * k19) + m1 * k32 + m2 * k32;
-    let k34 = k23 * k33;
-    let k35 = k24 * k20;
-    let k36 = lb * k33;
-    let k37 = k22 * k13;
-    let k38 = la * k15;
-    let k39 = k37 + k37 + lb * k0 + la * k38 * k12 * k12;
-    let k40 = k1 * k31;
-    out[0] = (k21 * k12 + k23 * k24 * k31 - lb * k16 * k31 - k34 * k12 + k35 * k13
-        - k36 * k13) / k39;
-    out[1] = -(-k34 + k35 * k1 + la * k40 * k22 * k24 + k21 - lb * k40 * k38 - k36 * k1)
-        / k39;
+    let (k0, k1) = ::libm::sincos(q2);
+    let (k2, k3) = ::libm::sincos(q1);
+    let k4 = k1 * k3 + k0 * k2;
+    let k5 = lb * m2;
+    let k6 = la * k5;
+    let k7 = k4 * k6;
+    let (k8, k9) = ::libm::sincos(q3);
+    let k10 = k9 * k2;
+    let k11 = k0 * k8;
+    let k12 = k10 * k11;
+    let k13 = k8 * k3;
+    let k14 = k1 * k9 * k13;
+    let k15 = k13 * k11;
+    let k16 = k1 * k2;
+    let k17 = u2 * k16;
+    let k18 = k8 * k8;
+    let k19 = k0 * k3;
+    let k20 = -k13 + k10;
+    let k21 = la * k20;
+    let k22 = lb * u2
+        * (u1 * k12 - u1 * k14 - u1 * k15 + u3 * k16 + u2 * k14 - k17 + k18 * k17
+            - u2 * k12 + u1 * k19 - u3 * k19 + u2 * k15 - u1 * k16 * k18) / (k21 * k20);
+    let k23 = k7 * k7 * k22;
+    let k24 = -(lb * (k9 * k0 - k1 * k8)) / k21;
+    let k25 = k6 * k24;
+    let k26 = la * (m1 + m2);
+    let k27 = k25 * k26;
+    let k28 = k19 - k16;
+    let k29 = g * k1 + la * u1 * u1 * k28;
+    let k30 = k27 * k29;
+    let k31 = g * k3;
+    let k32 = -(u2 * u2 * k5 * k28) + m1 * k31 + m2 * k31;
+    let k33 = k4 * k25;
+    let k34 = m2 * k29;
+    let k35 = la * k33 * k32;
+    let k36 = lb * k5 + la * k26 * k24 * k24 + 2.0 * k33;
+    let k37 = lb * k6;
+    out[0] = (k23 * k24 + k30 * k24 - lb * k32 * k25 + lb * k33 * k34 - k35 * k24
+        - lb * k27 * k22) / k36;
+    out[1] = -(-k35 - k37 * k26 * k22 + k30 + k23 + k4 * k37 * k34 - k37 * k32) / k36;
     out[2] = 0.0;
     check_finite(out, "constraint_forces")
 }

@@ -2,14 +2,14 @@
 // Model `pendulum_cart_1`: Planar 1-link pendulum on a cart (point masses at the link ends)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 5 adds, 12 muls, 3 divs, 1 sincos (21 total)
+//   u_dot: 5 adds, 16 muls, 2 divs, 1 sincos (24 total)
 //   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 3 adds, 14 muls, 0 divs, 1 sin (18 total)
-//   linearize (Jacobians, before the elimination): 16 adds, 29 muls, 10 divs, 1 sincos (56 total)
+//   linearize (Jacobians, before the elimination): 13 adds, 30 muls, 8 divs, 1 sincos (52 total)
 
 /// Model name.
 pub const NAME: &str = "pendulum_cart_1";
@@ -85,8 +85,8 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u0' = (-(F + m1*l1*u1^2*cos(q1))*(-m1*l1*(-(m1*l1*sin(q1))/(m0 + m1))*sin(q1) - m1*l1^2) - m1*l1*sin(q1)*(m1*l1*g*cos(q1) + (-(m1*l1*sin(q1))/(m0 + m1))*(F + m1*l1*u1^2*cos(q1))))/-((m0 + m1)*(-m1*l1*(-(m1*l1*sin(q1))/(m0 + m1))*sin(q1) - m1*l1^2))`
-/// - `u1' = -(m1*l1*g*cos(q1) + (-(m1*l1*sin(q1))/(m0 + m1))*(F + m1*l1*u1^2*cos(q1)))/-(-m1*l1*(-(m1*l1*sin(q1))/(m0 + m1))*sin(q1) - m1*l1^2)`
+/// - `u0' = (m1*l1^2*(F + m1*l1*u1^2*cos(q1)) - m1^2*l1^2*g*sin(q1)*cos(q1))/(-m1^2*l1^2*sin(q1)^2 + m1*l1^2*(m0 + m1))`
+/// - `u1' = (-m1*l1*g*(m0 + m1)*cos(q1) + m1*l1*sin(q1)*(F + m1*l1*u1^2*cos(q1)))/(-m1^2*l1^2*sin(q1)^2 + m1*l1^2*(m0 + m1))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -115,17 +115,16 @@ pub fn u_dot(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 * l1;
+    let k0 = m1 * l1;
+    let (k1, k2) = ::libm::sincos(q1);
     let k3 = k0 * k2;
-    let k4 = k2 * k1;
-    let k5 = F + u1 * u1 * k4;
-    let k6 = m0 + m1;
-    let k7 = -k3 / k6;
-    let k8 = k5 * k7 + g * k4;
-    let k9 = -(l1 * k2) - k7 * k3;
-    out[0] = (-(k3 * k8) - k5 * k9) / -(k6 * k9);
-    out[1] = -k8 / -k9;
+    let k4 = F + u1 * u1 * k3;
+    let k5 = l1 * k0;
+    let k6 = m1 * k5 * k1;
+    let k7 = m0 + m1;
+    let k8 = k7 * k5 - k6 * k1;
+    out[0] = (k4 * k5 - g * k6 * k2) / k8;
+    out[1] = (-(g * k7 * k3) + k4 * k1 * k0) / k8;
     check_finite(out, "u_dot")
 }
 
@@ -381,25 +380,24 @@ fn linearize_jacobians(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = m0 + m1;
-    let k1 = m1 * l1;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k1 * k3;
-    let k5 = -k4 / k0;
-    let k6 = k2 * k1;
-    let k7 = -k6 / k0;
-    let k8 = k5 * k6 + k7 * k4;
-    let k9 = u1 * u1;
-    let k10 = F + k9 * k4;
-    let k11 = k7 * k10 + g * k4;
-    let k12 = k7 * k6;
-    let k13 = -k12;
-    let k14 = -(l1 * k1) + k13;
-    let k15 = -(k0 * k14);
-    let k16 = k5 * k10 - k12 * k9 - g * k6;
-    let k17 = u1 * k4;
-    let k18 = k17 + k17;
-    let k19 = -k14;
+    let k0 = m1 * l1;
+    let k1 = l1 * k0;
+    let k2 = m1 * k1;
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k2 * k3;
+    let k6 = u1 * u1;
+    let k7 = k5 * k4;
+    let k8 = k7 + k7;
+    let k9 = k0 * k4;
+    let k10 = F + k6 * k9;
+    let k11 = g * k4;
+    let k12 = m0 + m1;
+    let k13 = k5 * k3;
+    let k14 = k12 * k1 - k13;
+    let k15 = u1 * k9;
+    let k16 = k15 + k15;
+    let k17 = g * k12;
+    let k18 = k3 * k0;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -411,16 +409,17 @@ fn linearize_jacobians(
     out[8] = 1.0;
     out[9] = 0.0;
     out[10] = 0.0;
-    out[11] = (-(k0 * k8 * ((-(k6 * k11) - k14 * k10) / k15)) - (k16 * k6 + k11 * k4)
-        - (-(k14 * k9 * k6) - k8 * k10)) / k15;
+    out[11] = (-(l1 * k5 * k6) + k8 * ((k10 * k1 - k5 * k11) / k14)
+        - (-(g * k13) + k2 * k11 * k4)) / k14;
     out[12] = 0.0;
-    out[13] = (-(k18 * k12) - k18 * k14) / k15;
-    out[14] = (k19 + k13) / k15;
+    out[13] = k16 * k1 / k14;
+    out[14] = k1 / k14;
     out[15] = 0.0;
-    out[16] = (-k16 - -k11 / k19 * k8) / k19;
+    out[16] = (-(k13 * k6) + k10 * k9 + k8 * ((-(k17 * k9) + k18 * k10) / k14)
+        + k17 * k18) / k14;
     out[17] = 0.0;
-    out[18] = -(k18 * k7) / k19;
-    out[19] = -k7 / k19;
+    out[18] = k16 * k18 / k14;
+    out[19] = k18 / k14;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -443,7 +442,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 56 operations before the elimination.
+/// The Jacobian body costs 52 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -592,7 +591,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 21;
+pub const U_DOT_OPS: usize = 24;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

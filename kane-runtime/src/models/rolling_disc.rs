@@ -2,15 +2,15 @@
 // Model `rolling_disc`: Uniform thin disc rolling without slip on a plane (yaw q1, lean q2, spin q3)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot: 39 adds, 96 muls, 7 divs, 2 sincos (144 total)
-//   u_dot_corrected: 51 adds, 113 muls, 7 divs, 2 sincos (173 total)
-//   constraint_forces: 61 adds, 182 muls, 5 divs, 2 sincos (250 total)
+//   u_dot: 27 adds, 81 muls, 5 divs, 2 sincos (115 total)
+//   u_dot_corrected: 35 adds, 91 muls, 5 divs, 2 sincos (133 total)
+//   constraint_forces: 39 adds, 133 muls, 3 divs, 2 sincos (177 total)
 //   constraint_matrix: 0 adds, 2 muls, 0 divs, 1 sincos (3 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 3 muls, 0 divs, 1 sincos (6 total)
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 10 adds, 37 muls, 0 divs, 2 sincos (49 total)
-//   linearize (Jacobians, before the elimination): 247 adds, 330 muls, 36 divs, 2 sincos (615 total)
+//   linearize (Jacobians, before the elimination): 144 adds, 258 muls, 28 divs, 2 sincos (432 total)
 
 /// Model name.
 pub const NAME: &str = "rolling_disc";
@@ -96,7 +96,7 @@ pub fn q_dot(
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
 /// - `u1'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
+/// - `u2' = -(-m*r^2*u1*u3*cos(q2)*cos(q1)^2 - m*r*(4*g*sin(q2) + 2*r*u1*u3*cos(q2) + 5*r*u1^2*cos(q2)*sin(q2))/4 - m*r^2*u1*u3*cos(q2)*sin(q1)^2)/((5/4)*m*r^2)`
 /// - `u3'`: too large to print; see the code
 /// - `u4'`: too large to print; see the code
 /// - `u5'`: too large to print; see the code
@@ -130,56 +130,41 @@ pub fn u_dot(
     let r = p[1];
     let g = p[2];
     let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = m * r;
-    let k6 = r * k5;
-    let k7 = k6 * k3;
-    let k8 = k4 * k7;
-    let k9 = k0 * k6;
-    let k10 = k6 * k2;
-    let k11 = k2 * k10;
-    let k12 = k11 * k0;
-    let k13 = (1.0 + 5.0 * k0 * k0) * k6;
-    let k14 = (0.5 * k9 + k8 + k12) / (0.25 * k13);
-    let k15 = r * k3;
-    let k16 = r * k2;
-    let k17 = k1 * k3;
-    let k18 = k17 * k10;
-    let k19 = (-k18 + k18) / (1.25 * k6);
-    let k20 = k19 * k18;
-    let k21 = -(-(k8 * k14) + 0.5 * k6 - k14 * k12 - 0.5 * k9 * k14 + m * k15 * k15
-        + m * k16 * k16) + k20 - k20;
-    let k22 = u2 * k1;
-    let k23 = k6 * k22;
-    let k24 = (u3 + 5.0 * u1 * k0) * k23;
-    let k25 = u1 * u3;
-    let k26 = k25 * k19;
-    let k27 = k1 * k11;
-    let k28 = k0 * k2;
-    let k29 = u1 * u1;
-    let k30 = u2 * u2;
-    let k31 = k25 * k10 * k3;
-    let k32 = k4 * k10;
-    let k33 = k25 * k14 * k32;
-    let k34 = r * k1;
-    let k35 = k5 * (4.0 * g * k0 + 2.0 * k25 * k34 + 5.0 * k0 * k29 * k34);
-    let k36 = k17 * k7;
-    let k37 = -(k26 * k27)
-        - (-((k28 * k29 + k30 * k28 - 2.0 * u1 * u2 * k17) * k7) - k31 - k33
-            + 0.5 * u1 * k23 + (2.0 * u1 * k2 * k22 + k30 * k4 + k4 * k29) * k10
-            - 0.5 * k14 * k24 + k31 + k33) - 0.25 * k19 * k35 - k26 * k36;
-    let k38 = k25 * k21;
-    let k39 = k38 * k32;
-    let k40 = k37 * k18;
-    let k41 = -k21;
-    out[0] = -(-(0.5 * k21 * k24) + 0.5 * k37 * k9 - k39 + k37 * k8 + k39 + k37 * k12)
-        / -(0.25 * k21 * k13);
-    out[1] = -(k27 * k38 + k40 + 0.25 * k21 * k35 + k36 * k38 - k40)
-        / -(1.25 * k6 * k21);
-    out[2] = k37 / k41;
-    out[3] = (k16 * k38 + k37 * k15) / k41;
-    out[4] = (k16 * k37 - k15 * k38) / k41;
+    let k2 = m * r;
+    let k3 = r * k2;
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k4;
+    let k7 = k0 * k6;
+    let k8 = k3 * k5;
+    let k9 = 0.5 * k0 * k3 + k4 * k7 + k0 * k5 * k8;
+    let k10 = u2 * k1;
+    let k11 = u1 * k10;
+    let k12 = u1 * u3;
+    let k13 = k12 * k5;
+    let k14 = k13 * k6;
+    let k15 = u1 * k0;
+    let k16 = u1 * k15;
+    let k17 = u2 * u2 * k0;
+    let k18 = 0.5 * k11 * k3 - k14 + k14 + (2.0 * k11 * k4 + k5 * k16 + k17 * k5) * k6
+        - (k4 * k16 - 2.0 * k11 * k5 + k17 * k4) * k8;
+    let k19 = r * k5;
+    let k20 = r * k4;
+    let k21 = 0.5 * k3 + m * k19 * k19 + m * k20 * k20;
+    let k22 = k13 * k7;
+    let k23 = -k22 + k22 + 0.5 * k3 * (u3 + 5.0 * k15) * k10;
+    let k24 = 1.0 + 5.0 * k0 * k0;
+    let k25 = 0.25 * k24 * k3 * k21 - k9 * k9;
+    let k26 = k1 * k12;
+    let k27 = k24 * k18;
+    let k28 = k9 * k23;
+    let k29 = r * k27;
+    out[0] = (k9 * k18 - k21 * k23) / k25;
+    out[1] = -(-(k1 * k13 * k8)
+        - 0.25 * (5.0 * r * k1 * k16 + 4.0 * g * k0 + 2.0 * r * k26) * k2
+        - k26 * k4 * k6) / (1.25 * k3);
+    out[2] = (-(0.25 * k27 * k3) + k28) / k25;
+    out[3] = (-(0.25 * k29 * k8) + k19 * k28 - k20 * k12 * k25) / k25;
+    out[4] = (r * k13 * k25 - 0.25 * k29 * k6 + k20 * k28) / k25;
     check_finite(out, "u_dot")
 }
 
@@ -219,64 +204,48 @@ pub fn u_dot_corrected(
     let g = p[2];
     let shift_0 = shift[0];
     let shift_1 = shift[1];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = m * r;
-    let k6 = r * k5;
-    let k7 = k6 * k3;
-    let k8 = k4 * k7;
-    let k9 = k1 * k3;
-    let k10 = k6 * k2;
-    let k11 = k9 * k10;
-    let k12 = (-k11 + k11) / (1.25 * k6);
-    let k13 = shift_1 * k5;
-    let k14 = k9 * k13;
-    let k15 = k9 * k7;
-    let k16 = u1 * u3;
-    let k17 = k1 * k2;
-    let k18 = shift_0 * k5;
-    let k19 = k17 * k18;
-    let k20 = k0 * k6;
-    let k21 = k0 * k2;
-    let k22 = k21 * k10;
-    let k23 = (1.0 + 5.0 * k0 * k0) * k6;
-    let k24 = (0.5 * k20 + k8 + k22) / (0.25 * k23);
-    let k25 = k21 * k13;
-    let k26 = k16 * k10;
-    let k27 = k26 * k3;
-    let k28 = k18 * k4;
-    let k29 = u1 * u1;
-    let k30 = u1 * u2;
-    let k31 = u2 * u2;
-    let k32 = k6 * u2 * k1;
-    let k33 = k26 * k4 * k24;
-    let k34 = (u3 + 5.0 * u1 * k0) * k32;
-    let k35 = r * k1;
-    let k36 = k5 * (4.0 * g * k0 + 2.0 * k16 * k35 + 5.0 * k0 * k29 * k35);
-    let k37 = -(k12 * k14) - k15 * k16 * k12 + k12 * k19
-        - (-(k24 * k25) - k27 - k28 * k24 - (k21 * k29 - 2.0 * k9 * k30 + k31 * k21) * k7
-            + 0.5 * u1 * k32 + k27 - k33 + k33 - 0.5 * k24 * k34
-            + (k31 * k4 + k4 * k29 + 2.0 * k17 * k30) * k10 + k18 * k3 + k2 * k13)
-        - k17 * k12 * k26 - 0.25 * k12 * k36;
-    let k38 = k12 * k11;
-    let k39 = r * k3;
-    let k40 = r * k2;
-    let k41 = k38
-        - (-(k22 * k24) - k8 * k24 + 0.5 * k6 - 0.5 * k20 * k24 + m * k39 * k39
-            + m * k40 * k40) - k38;
-    let k42 = k16 * k41;
-    let k43 = k42 * k10;
-    let k44 = k43 * k4;
-    let k45 = k37 * k11;
-    let k46 = -k41;
-    out[0] = -(k8 * k37 - k41 * k25 + 0.5 * k37 * k20 - 0.5 * k41 * k34 + k22 * k37 - k44
-        - k28 * k41 + k44) / -(0.25 * k41 * k23);
-    out[1] = -(k41 * k14 + k45 + 0.25 * k41 * k36 + k17 * k43 - k19 * k41 + k42 * k15
-        - k45) / -(1.25 * k6 * k41);
-    out[2] = k37 / k46;
-    out[3] = (-(shift_0 * k41) + k37 * k39 + k42 * k40) / k46;
-    out[4] = (k40 * k37 - shift_1 * k41 - k42 * k39) / k46;
+    let k0 = u1 * u3;
+    let k1 = m * r;
+    let k2 = r * k1;
+    let (k3, k4) = ::libm::sincos(q1);
+    let k5 = k2 * k3;
+    let k6 = k0 * k5;
+    let (k7, k8) = ::libm::sincos(q2);
+    let k9 = k7 * k4;
+    let k10 = k6 * k9;
+    let k11 = shift_0 * k1;
+    let k12 = u2 * k8;
+    let k13 = k7 * k3;
+    let k14 = shift_1 * k1;
+    let k15 = -k10 + k10 + k11 * k9 + 0.5 * k2 * (u3 + 5.0 * u1 * k7) * k12 + k13 * k14;
+    let k16 = r * k4;
+    let k17 = r * k3;
+    let k18 = 0.5 * k2 + m * k16 * k16 + m * k17 * k17;
+    let k19 = k6 * k4;
+    let k20 = u1 * k12;
+    let k21 = u1 * u1;
+    let k22 = u2 * u2;
+    let k23 = k2 * k4;
+    let k24 = -k19 + 0.5 * k20 * k2 + k19
+        - (k13 * k21 + k22 * k13 - 2.0 * k20 * k4) * k23 + k11 * k4
+        + k5 * (2.0 * k20 * k3 + k22 * k9 + k9 * k21) + k3 * k14;
+    let k25 = 0.5 * k7 * k2 + k9 * k23 + k13 * k5;
+    let k26 = 1.0 + 5.0 * k7 * k7;
+    let k27 = 0.25 * k26 * k2 * k18 - k25 * k25;
+    let k28 = k8 * k4;
+    let k29 = k8 * k3;
+    let k30 = r * k0;
+    let k31 = k15 * k25;
+    let k32 = k26 * k24;
+    let k33 = k30 * k27;
+    let k34 = r * k32;
+    out[0] = (-(k15 * k18) + k24 * k25) / k27;
+    out[1] = -(-(k28 * k14) + k29 * k11
+        - 0.25 * k1 * (4.0 * g * k7 + 5.0 * r * k8 * k7 * k21 + 2.0 * k8 * k30)
+        - k28 * k0 * k23 - k29 * k6) / (1.25 * k2);
+    out[2] = (k31 - 0.25 * k2 * k32) / k27;
+    out[3] = (shift_0 * k27 + k31 * k16 - k3 * k33 - 0.25 * k34 * k23) / k27;
+    out[4] = (k31 * k17 - 0.25 * k34 * k5 + k33 * k4 + shift_1 * k27) / k27;
     check_finite(out, "u_dot_corrected")
 }
 
@@ -321,89 +290,62 @@ pub fn constraint_forces(
     let r = p[1];
     let g = p[2];
     let (k0, k1) = ::libm::sincos(q2);
-    let k2 = u2 * k1;
-    let k3 = u1 * k2;
-    let k4 = 1.0 + 5.0 * k0 * k0;
-    let (k5, k6) = ::libm::sincos(q1);
-    let k7 = k1 * k6;
-    let k8 = m * r;
-    let k9 = r * k8;
-    let k10 = k9 * k5;
-    let k11 = k7 * k10;
-    let k12 = (-k11 + k11) / (1.25 * k9);
-    let k13 = k12 * k11;
-    let k14 = r * k6;
-    let k15 = k0 * k5;
-    let k16 = k15 * k10;
-    let k17 = k0 * k6;
-    let k18 = k17 * k6;
-    let k19 = (0.5 * k0 * k9 + k16 + k9 * k18) / (0.25 * k4 * k9);
-    let k20 = k9 * k19;
-    let k21 = r * k5;
-    let k22 = k13
-        - (0.5 * k9 + m * k14 * k14 - k20 * k18 + m * k21 * k21 - k16 * k19
-            - 0.5 * k20 * k0) - k13;
-    let k23 = k4 * k22;
-    let k24 = m * k9 * r * r;
-    let k25 = k23 * k24;
-    let k26 = k1 * k5;
-    let k27 = u1 * u3;
-    let k28 = k27 * k12;
-    let k29 = k9 * k6;
-    let k30 = r * k1;
-    let k31 = u1 * u1;
-    let k32 = 4.0 * g * k0 + 2.0 * k27 * k30 + 5.0 * k0 * k31 * k30;
-    let k33 = u2 * u2;
-    let k34 = k15 * k31 + k33 * k15 - 2.0 * u1 * u2 * k7;
-    let k35 = k27 * k10 * k6;
-    let k36 = (u3 + 5.0 * u1 * k0) * k2;
-    let k37 = k27 * k17;
-    let k38 = k19 * k10 * k37;
-    let k39 = 2.0 * k3 * k5 + k33 * k17 + k17 * k31;
-    let k40 = -(k26 * k28 * k10) - k28 * k7 * k29 - 0.25 * k12 * k8 * k32
-        - (-(k34 * k29) - k35 - 0.5 * k20 * k36 + 0.5 * k3 * k9 + k38 - k38 + k10 * k39
-            + k35);
-    let k41 = k40 * k0;
-    let k42 = k41 * k0;
-    let k43 = k15 * k37;
-    let k44 = k24 * k22;
-    let k45 = k43 * k44;
-    let k46 = k4 * k40;
-    let k47 = k41 * k18;
-    let k48 = k41 * k15;
-    let k49 = m * k24;
-    let k50 = r * k49;
-    let k51 = k50 * k5;
-    let k52 = k5 * k51;
-    let k53 = k27 * k23;
-    let k54 = k50 * k6;
-    let k55 = k22 * k51;
-    let k56 = k0 * k55;
-    let k57 = k27 * k18 * k56;
-    let k58 = k17 * k50;
-    let k59 = k1 * k7;
-    let k60 = k52 * k59 * k46;
-    let k61 = k49 * k32 * k23;
-    let k62 = k23 * k50;
-    let k63 = k59 * k53;
-    let k64 = k63 * k6;
-    let k65 = -(0.3125 * k25);
-    let k66 = k46 * k51;
-    let k67 = k66 * k59 * k6;
-    let k68 = k43 * k55;
+    let k2 = m * r;
+    let k3 = r * k2;
+    let k4 = k0 * k3;
+    let k5 = u1 * u3;
+    let (k6, k7) = ::libm::sincos(q1);
+    let k8 = k5 * k7;
+    let k9 = k8 * k6;
+    let k10 = k9 * k4;
+    let k11 = u1 * k0;
+    let k12 = u2 * k1;
+    let k13 = k10 + 0.5 * k3 * (u3 + 5.0 * k11) * k12 - k10;
+    let k14 = r * k7;
+    let k15 = r * k6;
+    let k16 = 0.5 * k3 + m * k14 * k14 + m * k15 * k15;
+    let k17 = k13 * k16;
+    let k18 = 0.5 * k4 + k4 * k6 * k6 + k4 * k7 * k7;
+    let k19 = k13 * k18;
+    let k20 = u1 * k12;
+    let k21 = k20 * k3;
+    let k22 = 1.0 + 5.0 * k0 * k0;
+    let k23 = 0.25 * k22 * k3 * k16 - k18 * k18;
+    let k24 = u1 * k11;
+    let k25 = u2 * u2 * k0;
+    let k26 = k6 * k24 - 2.0 * k20 * k7 + k25 * k6;
+    let k27 = k9 * k3;
+    let k28 = 2.0 * k20 * k6 + k7 * k24 + k25 * k7;
+    let k29 = -(k3 * k7 * k26) - k27 + 0.5 * k21 + k27 + k28 * k3 * k6;
+    let k30 = k29 * k18;
+    let k31 = m * k3;
+    let k32 = r * k31;
+    let k33 = k22 * r * k29;
+    let k34 = k32 * k7;
+    let k35 = k34 * k0;
+    let k36 = r * k5;
+    let k37 = k1 * k2;
+    let k38 = k6 * k37;
+    let k39 = k32 * k6;
+    let k40 = (5.0 * r * k1 * k24 + 4.0 * g * k0 + 2.0 * k1 * k36) * k31;
+    let k41 = k1 * k23;
+    let k42 = k32 * k23;
+    let k43 = r * m * k33;
+    let k44 = k1 * k39;
+    let k45 = k7 * k41;
+    let k46 = 1.25 * k3 * k23;
+    let k47 = k39 * k0;
+    let k48 = -(k37 * k7);
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = -(0.125 * k3 * k25 + 0.25 * k42 * k24 - 0.5 * k45 - 0.125 * k24 * k46
-        - 0.25 * k36 * k0 * k44 + 0.5 * k47 * k24 + 0.5 * k45 + 0.5 * k48 * k5 * k24)
-        / -(0.25 * k9 * k23);
-    out[3] = (-(0.25 * k26 * k1 * k52 * k53) - 1.25 * k54 * k47 - 1.25 * k57
-        + 0.625 * k36 * k58 * k22 + 1.25 * k57 + 0.3125 * k53 * k51 + 0.25 * k60
-        - 0.0625 * k26 * k61 + 0.3125 * k62 * k34 - 0.625 * k41 * k58 - 0.25 * k60
-        - 1.25 * k41 * k52 * k17 - 0.25 * k64 * k51 + 0.3125 * k54 * k46) / k65;
-    out[4] = (-(1.25 * k47 * k51) + 0.0625 * k7 * k61 + 0.25 * k67 - 0.3125 * k62 * k39
-        + 0.625 * k36 * k56 + 0.3125 * k66 + 1.25 * k68 - 1.25 * k52 * k48
-        - 0.625 * k42 * k51 + 0.25 * k54 * k64 - 0.3125 * k54 * k53 - 1.25 * k68
-        - 0.25 * k67 + 0.25 * k52 * k63) / k65;
+    out[2] = -(0.5 * k4 * k17 - 0.5 * k3 * k19 - 0.5 * k21 * k23 - 0.5 * k30 * k4
+        + 0.125 * k32 * k33) / k23;
+    out[3] = (-(1.25 * k35 * k17) + k36 * k6 * k23 * k38 * k38 - 1.25 * k5 * k39 * k23
+        + 0.25 * k40 * k6 * k41 - 1.25 * k42 * k26 - 0.3125 * k34 * k43 + k8 * k44 * k45
+        + 1.25 * k34 * k19 + 1.25 * k35 * k30) / k46;
+    out[4] = (1.25 * k42 * k8 + 1.25 * k42 * k28 - 1.25 * k47 * k17 + 1.25 * k30 * k47
+        - 0.3125 * k39 * k43 + 1.25 * k39 * k19 - r * k8 * k48 * k48 * k23
+        - k9 * k44 * k41 - 0.25 * k40 * k45) / k46;
     check_finite(out, "constraint_forces")
 }
 
@@ -662,174 +604,117 @@ fn linearize_jacobians(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
+    let (k0, k1) = ::libm::sincos(q2);
     let k2 = m * r;
     let k3 = r * k2;
-    let k4 = k3 * k0;
-    let k5 = k0 * k4;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k5 * k6;
-    let k9 = u1 * u3;
-    let k10 = k6 * k1;
-    let k11 = k3 * k1;
-    let k12 = k10 * k11;
-    let k13 = k6 * k3;
-    let k14 = (1.0 + 5.0 * k6 * k6) * k3;
-    let k15 = 0.25 * k14;
-    let k16 = (0.5 * k13 + k12 + k8) / k15;
-    let k17 = r * k1;
-    let k18 = r * k0;
-    let k19 = k7 * k1;
-    let k20 = k19 * k4;
-    let k21 = 1.25 * k3;
-    let k22 = (-k20 + k20) / k21;
-    let k23 = k22 * k20;
-    let k24 = -(-(k12 * k16) + 0.5 * k3 - k16 * k8 - 0.5 * k13 * k16 + m * k17 * k17
-        + m * k18 * k18) + k23 - k23;
-    let k25 = k9 * k24;
-    let k26 = -(k8 * k25);
-    let k27 = k7 * k3;
-    let k28 = u2 * k27;
-    let k29 = u1 * k6;
-    let k30 = u3 + 5.0 * k29;
-    let k31 = k28 * k30;
-    let k32 = k27 * k1 * k1;
-    let k33 = k22 * k32;
-    let k34 = k7 * k5;
-    let k35 = -(k22 * k34);
-    let k36 = -k34;
-    let k37 = (k36 + k32 - (k36 + k32)) / k21;
-    let k38 = k20 * k37;
-    let k39 = k10 * k4;
-    let k40 = -k39;
-    let k41 = (k40 + k40 + k39 + k39) / k15;
-    let k42 = k16 * k39;
-    let k43 = -k42;
-    let k44 = k4 * k1;
-    let k45 = -k44;
-    let k46 = k33 + k35 - (k33 + k35 + k38)
-        - (-(k12 * k41 + k43 + k43) + k45 + k45 - 0.5 * k13 * k41
-            - (k8 * k41 + k42 + k42) + k44 + k44) + k38;
-    let k47 = u1 * k7;
-    let k48 = r * k7;
-    let k49 = (4.0 * g * k6 + 5.0 * r * k47 * k29 + 2.0 * k9 * k48) * k2;
-    let k50 = k9 * k22;
-    let k51 = u2 * k0;
-    let k52 = k51 * k6;
-    let k53 = u2 * k52;
-    let k54 = u1 * k29;
-    let k55 = k0 * k54;
-    let k56 = u2 * k19;
-    let k57 = u1 * k56;
-    let k58 = k53 + k55 - 2.0 * k57;
-    let k59 = u1 * u1;
-    let k60 = u2 * k10;
-    let k61 = k10 * k59 + 2.0 * k51 * k47 + u2 * k60;
-    let k62 = k9 * k39;
-    let k63 = k16 * k62;
-    let k64 = k9 * k44;
-    let k65 = -(0.25 * k22 * k49) - k50 * k34
-        - (-(k58 * k11) + k61 * k4 - k63 - 0.5 * k31 * k16 + k64 + 0.5 * u1 * k28 + k63
-            - k64) - k50 * k32;
-    let k66 = k65 * k39;
-    let k67 = -k66;
-    let k68 = k62 * k46;
-    let k69 = k12 * k25;
-    let k70 = -(0.25 * k49 * k37);
-    let k71 = k9 * k37;
-    let k72 = k50 * k20;
-    let k73 = -k72;
-    let k74 = -(k71 * k32 + k73 + k73);
-    let k75 = -(k72 + k72 + k34 * k71);
-    let k76 = k9 * k16;
-    let k77 = k12 * k76;
-    let k78 = k61 * k11;
-    let k79 = k9 * k1 * k11;
-    let k80 = k41 * k62;
-    let k81 = -(k5 * k9);
-    let k82 = -(k76 * k8);
-    let k83 = -(k77 - (k78 - k58 * k4) + k79 + k80 + (2.0 * k57 - k53 - k55) * k4 + k78
-        + k81 + k82 - 0.5 * k31 * k41 - (k79 + k81) - (k77 + k80 + k82));
-    let k84 = k70 + k74 + k75 + k83;
-    let k85 = k25 * k39;
-    let k86 = -(0.25 * k24 * k14);
-    let k87 = -(-(0.5 * k31 * k24) + k12 * k65 + 0.5 * k13 * k65 - k85 + k85 + k8 * k65)
-        / k86;
-    let k88 = k7 * k6;
-    let k89 = k3 * (k88 + k88);
-    let k90 = (k40 + k39) / k21;
-    let k91 = k90 * k20;
-    let k92 = -(k22 * k39);
-    let k93 = (-(1.25 * k16 * k89) + k34 + 0.5 * k27 + k32) / k15;
-    let k94 = k16 * k27;
-    let k95 = k91 - (k91 + k92)
-        - (-(k34 * k16 + k93 * k8) - (k12 * k93 + k16 * k32) - 0.5 * (k13 * k93 + k94))
-        + k92;
-    let k96 = k9 * k90;
-    let k97 = -(k34 * k96 - k50 * k8);
-    let k98 = k93 * k62;
-    let k99 = k76 * k20;
-    let k100 = u2 * k13;
-    let k101 = k28 * k16;
-    let k102 = k47 * k0;
-    let k103 = k7 * k51;
-    let k104 = -(-(k98 + k99) + k98
-        - 0.5 * (k31 * k93 - k100 * k16 * k30 + 5.0 * k47 * k101)
-        + (-(2.0 * k51 * k29) + k19 * k59 + u2 * k56) * k4 - 0.5 * u1 * k100 + k99
-        - (2.0 * u1 * k60 + u1 * k102 + u2 * k103) * k11);
-    let k105 = r * k6;
-    let k106 = k2
-        * (5.0 * (u1 * k47 * k48 - k105 * k54) + 4.0 * g * k7 - 2.0 * k9 * k105);
-    let k107 = -(0.25 * (k106 * k22 + k49 * k90));
-    let k108 = -(-(k50 * k12) + k32 * k96);
-    let k109 = k97 + k104 + k107 + k108;
-    let k110 = k95 * k62;
-    let k111 = k20 * k25;
-    let k112 = k34 * k65;
-    let k113 = k32 * k65;
-    let k114 = k28 * k24;
-    let k115 = k30 * k24;
-    let k116 = k47 * k105;
-    let k117 = k2 * (5.0 * (k116 + k116) + 2.0 * u3 * k48);
-    let k118 = u3 * k22;
-    let k119 = u3 * k42;
-    let k120 = u3 * k44;
-    let k121 = u1 * k10;
-    let k122 = k0 * k29;
-    let k123 = -(0.25 * k22 * k117) - k118 * k32 - k118 * k34
-        - (-k119 - k120 + k120 + k119 + (k121 + k121 + 2.0 * k103) * k4
-            - (k122 + k122 - 2.0 * k56) * k11 + 0.5 * k28 - 2.5 * k6 * k101);
-    let k124 = u3 * k24;
-    let k125 = k124 * k39;
-    let k126 = -(0.5 * k94 * k30) + 0.5 * u1 * k27
-        - (-(2.0 * u1 * k19) + k52 + k52) * k11 + (2.0 * k102 + k60 + k60) * k4;
-    let k127 = u1 * k24;
-    let k128 = k127 * k39;
-    let k129 = u1 * k22;
-    let k130 = u1 * k44;
-    let k131 = u1 * k42;
-    let k132 = -(k129 * k32) - k34 * k129 - (k130 - 0.5 * k101 + k131 - k131 - k130)
-        - 0.5 * k129 * k27;
-    let k133 = k20 * k65;
-    let k134 = -(1.25 * k3 * k24);
-    let k135 = -(k34 * k25 - k133 + k133 + k32 * k25 + 0.25 * k49 * k24) / k134 * k3;
-    let k136 = -k111;
-    let k137 = -k112;
-    let k138 = k20 * k84;
-    let k139 = k9 * k46;
-    let k140 = k9 * k95;
-    let k141 = k20 * k109;
-    let k142 = k20 * k123;
-    let k143 = k126 * k20;
-    let k144 = k132 * k20;
-    let k145 = -k24;
-    let k146 = k65 / k145;
-    let k147 = k18 * k65;
-    let k148 = k17 * k25;
-    let k149 = k17 * k65;
-    let k150 = k18 * k25;
-    let k151 = (k149 + k150) / k145;
-    let k152 = (-k148 + k147) / k145;
+    let (k4, k5) = ::libm::sincos(q1);
+    let k6 = k3 * k4;
+    let k7 = k6 * k5;
+    let k8 = k0 * k7;
+    let k9 = -k8;
+    let k10 = k9 + k9 + k8 + k8;
+    let k11 = u2 * k4;
+    let k12 = u2 * k0;
+    let k13 = k11 * k12;
+    let k14 = u1 * k0;
+    let k15 = u1 * k14;
+    let k16 = k4 * k15;
+    let k17 = u2 * k5;
+    let k18 = u1 * k1;
+    let k19 = k17 * k18;
+    let k20 = k13 + k16 - 2.0 * k19;
+    let k21 = k3 * k5;
+    let k22 = k5 * k15 + 2.0 * k11 * k18 + k17 * k12;
+    let k23 = u1 * u3;
+    let k24 = k23 * k7;
+    let k25 = k1 * k3;
+    let k26 = u2 * k25;
+    let k27 = -(k20 * k21) + k22 * k6 + k24 + 0.5 * u1 * k26 - k24;
+    let k28 = k5 * k21;
+    let k29 = k4 * k6;
+    let k30 = 0.5 * k0 * k3 + k28 * k0 + k29 * k0;
+    let k31 = -(k29 * k23);
+    let k32 = k28 * k23;
+    let k33 = k22 * k21;
+    let k34 = k31 - (k31 + k32) + (-k13 - k16 + 2.0 * k19) * k6 + k32 + k33
+        - (-(k20 * k6) + k33);
+    let k35 = u3 * k14;
+    let k36 = k35 * k7;
+    let k37 = u3 + 5.0 * k14;
+    let k38 = k36 - k36 + 0.5 * k26 * k37;
+    let k39 = r * k5;
+    let k40 = r * k4;
+    let k41 = 0.5 * k3 + m * k39 * k39 + m * k40 * k40;
+    let k42 = 1.0 + 5.0 * k0 * k0;
+    let k43 = k42 * k3;
+    let k44 = -(k30 * k30) + 0.25 * k41 * k43;
+    let k45 = (k30 * k27 - k38 * k41) / k44;
+    let k46 = k10 * k30;
+    let k47 = -k7;
+    let k48 = k47 + k47 + k7 + k7;
+    let k49 = -(k46 + k46) + 0.25 * k48 * k43;
+    let k50 = k28 * k35;
+    let k51 = k29 * k35;
+    let k52 = -k51;
+    let k53 = k50 + k52 - (k50 + k52);
+    let k54 = k1 * k11;
+    let k55 = u1 * k18;
+    let k56 = k17 * k1;
+    let k57 = -(0.5 * u2 * k3 * k14) - (u2 * k54 + 2.0 * k17 * k14 + k55 * k4) * k21
+        + (-(2.0 * k11 * k14) + u2 * k56 + k55 * k5) * k6;
+    let k58 = k1 * k29;
+    let k59 = k25 * k5 * k5;
+    let k60 = k58 + 0.5 * k25 + k59;
+    let k61 = k1 * k24;
+    let k62 = -k61;
+    let k63 = k62 + 0.5 * (5.0 * k18 * k26 - k3 * k37 * k12) + k61;
+    let k64 = k30 * k60;
+    let k65 = k1 * k0;
+    let k66 = k65 + k65;
+    let k67 = k3 * k66;
+    let k68 = -(k64 + k64) + 1.25 * k41 * k67;
+    let k69 = u3 * k7;
+    let k70 = k0 * k69;
+    let k71 = -k70 + 2.5 * k12 * k25 + k70;
+    let k72 = k4 * k14;
+    let k73 = k14 * k5;
+    let k74 = 0.5 * k26;
+    let k75 = -((k72 + k72 - 2.0 * k56) * k21) + (k73 + k73 + 2.0 * k54) * k6 - k69 + k69
+        + k74;
+    let k76 = u1 * k25;
+    let k77 = k4 * k12;
+    let k78 = k12 * k5;
+    let k79 = 0.5 * k76 - (k77 + k77 - 2.0 * k18 * k5) * k21
+        + k6 * (k78 + k78 + 2.0 * k18 * k4);
+    let k80 = k37 * k25;
+    let k81 = u1 * k7;
+    let k82 = k81 - k81;
+    let k83 = k14 * k7;
+    let k84 = -k83 + k83 + k74;
+    let k85 = 1.25 * k3;
+    let k86 = r * k1;
+    let k87 = k14 * k86;
+    let k88 = k10 * k38;
+    let k89 = (-(0.25 * k27 * k43) + k30 * k38) / k44;
+    let k90 = k27 * k67;
+    let k91 = k38 * k60;
+    let k92 = k23 * k39;
+    let k93 = k44 * k92;
+    let k94 = k40 * k23;
+    let k95 = r * k6;
+    let k96 = k42 * k95;
+    let k97 = k96 * k27;
+    let k98 = k39 * k43;
+    let k99 = k40 * k30;
+    let k100 = k99 * k38;
+    let k101 = k30 * k39;
+    let k102 = k101 * k38;
+    let k103 = k27 * k98;
+    let k104 = k40 * k44;
+    let k105 = -(k23 * k104);
+    let k106 = (k102 - 0.25 * k103 + k105) / k44;
+    let k107 = (k93 + k100 - 0.25 * k97) / k44;
+    let k108 = u3 * k39;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -880,83 +765,81 @@ fn linearize_jacobians(
     out[47] = 0.0;
     out[48] = 0.0;
     out[49] = 1.0;
-    out[50] = (-(k26 - 0.5 * k31 * k46 + k67 + k67 + k66 + k66 - (k26 + k68 + k69) + k68
-        + k12 * k84 + 0.5 * k13 * k84 + k69 + k8 * k84) + 0.25 * k87 * k14 * k46) / k86;
-    out[51] = (0.25 * k87 * (5.0 * k24 * k89 + k95 * k14)
-        - (0.5 * (k27 * k65 + k13 * k109) - (k110 + k111) + k110 + k111 + k112
-            + k12 * k109 + k8 * k109 + k113
-            - 0.5 * (5.0 * k47 * k114 + k31 * k95 - k100 * k115))) / k86;
+    out[50] = (k10 * k27 + k30 * k34 - k45 * k49 - (k48 * k38 + k53 * k41)) / k44;
+    out[51] = (k30 * k57 + k27 * k60 - k63 * k41 - k68 * k45) / k44;
     out[52] = 0.0;
     out[53] = 0.0;
     out[54] = 0.0;
-    out[55] = -(k12 * k123 + k8 * k123 + 0.5 * k13 * k123 - k125 - 2.5 * k6 * k114
-        + k125) / k86;
-    out[56] = -(-(k12 * k126) - k126 * k8 - 0.5 * k126 * k13 - 0.5 * k115 * k27) / k86;
-    out[57] = -(-k128 - 0.5 * k114 + k128 + 0.5 * k132 * k13 + k132 * k8 + k132 * k12)
-        / k86;
+    out[55] = (-(k71 * k41) + k30 * k75) / k44;
+    out[56] = (k79 * k30 - 0.5 * k80 * k41) / k44;
+    out[57] = (k30 * k82 - k84 * k41) / k44;
     out[58] = 0.0;
     out[59] = 0.0;
-    out[60] = (1.25 * k135 * k46
-        - (k136 + k136 + k111 + k111 + k113 - (k113 + k137 + k138) + k139 * k32 + k137
-            + k34 * k139 + k138 + 0.25 * k49 * k46)) / k134;
-    out[61] = (-(k26 + 0.25 * (k106 * k24 + k95 * k49) + k67 + k140 * k32 - (k67 + k141)
-        - k69 + k141 + k34 * k140) + 1.25 * k95 * k135) / k134;
+    out[60] = -(-(k62 + k62) - (k61 + k61)) / k85;
+    out[61] = -(k50 + k51
+        - 0.25 * (5.0 * (k55 * k86 - r * k0 * k15) - 2.0 * r * k35 + 4.0 * g * k1) * k2)
+        / k85;
     out[62] = 0.0;
     out[63] = 0.0;
     out[64] = 0.0;
-    out[65] = -(0.25 * k117 * k24 - k142 + k142 + k34 * k124 + k32 * k124) / k134;
-    out[66] = -(k143 - k143) / k134;
-    out[67] = -(k32 * k127 + 0.5 * k127 * k27 + k34 * k127 + k144 - k144) / k134;
+    out[65] = -(-(u3 * k59) - 0.25 * (5.0 * (k87 + k87) + 2.0 * u3 * k86) * k2
+        - u3 * k58) / k85;
+    out[66] = 0.0;
+    out[67] = -(-(u1 * k59) - 0.5 * k76 - k29 * k18) / k85;
     out[68] = 0.0;
     out[69] = 0.0;
-    out[70] = (k70 + k74 + k75 + k146 * k46 + k83) / k145;
-    out[71] = (k97 + k146 * k95 + k104 + k107 + k108) / k145;
+    out[70] = (-(0.25 * k34 * k43) + k88 + k30 * k53 - k89 * k49) / k44;
+    out[71] = (-(0.25 * (5.0 * k90 + k57 * k43)) - k89 * k68 + k91 + k30 * k63) / k44;
     out[72] = 0.0;
     out[73] = 0.0;
     out[74] = 0.0;
-    out[75] = k123 / k145;
-    out[76] = -k126 / k145;
-    out[77] = k132 / k145;
+    out[75] = (k30 * k71 - 0.25 * k75 * k43) / k44;
+    out[76] = (0.5 * k30 * k80 - 0.25 * k79 * k43) / k44;
+    out[77] = (k30 * k84 - 0.25 * k82 * k43) / k44;
     out[78] = 0.0;
     out[79] = 0.0;
-    out[80] = (k84 * k17 + k18 * k139 - k147 + k148 + k151 * k46) / k145;
-    out[81] = (k17 * k109 + k95 * k151 + k18 * k140) / k145;
+    out[80] = (-(k93 + k94 * k49) - 0.25 * (-k97 + k34 * k98) - k100 - k106 * k49
+        + k101 * k53 + k88 * k39) / k44;
+    out[81] = (k101 * k63 - k68 * k94 + k91 * k39 - 0.25 * (k57 * k98 + 5.0 * k39 * k90)
+        - k68 * k106) / k44;
     out[82] = 0.0;
     out[83] = 0.0;
     out[84] = 0.0;
-    out[85] = (k18 * k124 + k17 * k123) / k145;
-    out[86] = -(k126 * k17) / k145;
-    out[87] = (k18 * k127 + k132 * k17) / k145;
+    out[85] = (-(u3 * k104) - 0.25 * k75 * k98 + k71 * k101) / k44;
+    out[86] = (0.5 * k101 * k80 - 0.25 * k79 * k98) / k44;
+    out[87] = (k101 * k84 - u1 * k104 - 0.25 * k82 * k98) / k44;
     out[88] = 0.0;
     out[89] = 0.0;
-    out[90] = (k152 * k46 + k149 + k18 * k84 - (k139 * k17 - k150)) / k145;
-    out[91] = (k18 * k109 + k152 * k95 - k17 * k140) / k145;
+    out[90] = (k92 * k49 - 0.25 * (k96 * k34 + k103) + k40 * k88 + k102 - k107 * k49
+        + k99 * k53 + k105) / k44;
+    out[91] = (k68 * k92 - 0.25 * (k96 * k57 + 5.0 * k95 * k66 * k27) - k107 * k68
+        + k99 * k63 + k40 * k91) / k44;
     out[92] = 0.0;
     out[93] = 0.0;
     out[94] = 0.0;
-    out[95] = (k18 * k123 - k17 * k124) / k145;
-    out[96] = -(k18 * k126) / k145;
-    out[97] = (-(k17 * k127) + k18 * k132) / k145;
+    out[95] = (-(0.25 * k96 * k75) + k99 * k71 + k44 * k108) / k44;
+    out[96] = (-(0.25 * k79 * k96) + 0.5 * k1 * k30 * k95 * k37) / k44;
+    out[97] = (-(0.25 * k96 * k82) + k99 * k84 + u1 * k44 * k39) / k44;
     out[98] = 0.0;
     out[99] = 0.0;
-    out[100] = u3 * k18;
+    out[100] = u3 * k40;
     out[101] = 0.0;
     out[102] = 0.0;
     out[103] = 0.0;
     out[104] = 0.0;
     out[105] = 0.0;
     out[106] = 0.0;
-    out[107] = -k17;
+    out[107] = -k39;
     out[108] = 1.0;
     out[109] = 0.0;
-    out[110] = -(u3 * k17);
+    out[110] = -k108;
     out[111] = 0.0;
     out[112] = 0.0;
     out[113] = 0.0;
     out[114] = 0.0;
     out[115] = 0.0;
     out[116] = 0.0;
-    out[117] = -k18;
+    out[117] = -k40;
     out[118] = 0.0;
     out[119] = 1.0;
 }
@@ -981,7 +864,7 @@ fn linearize_jacobians(
 /// # Errors
 /// [`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
-/// The Jacobian body costs 615 operations before the elimination.
+/// The Jacobian body costs 432 operations before the elimination.
 #[allow(clippy::all)]
 pub fn linearize(
     t: f64,
@@ -1130,7 +1013,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 144;
+pub const U_DOT_OPS: usize = 115;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
