@@ -788,32 +788,23 @@ impl KaneEquations {
             // Each coupled block (of at most `ADJUGATE_MAX` speeds) by its adjugate over one
             // determinant, `u_I' = adj(M) r / det(M)` (the paper's Eq. 61 and its `1/a`): one
             // division per output, none on another's path, and a closed form with one
-            // denominator. The cofactors and the determinant are named, so the determinant
-            // reuses the cofactors.
+            // denominator.
             let mut adj: Vec<Vec<Atom>> = vec![vec![Atom::num(0); p]; p];
             let mut det: Vec<Atom> = vec![Atom::num(1); p];
             for block in &blocks {
-                // The upper triangle, mirrored (the matrix is symmetric), each entry named so
-                // the cofactors are short products of names.
-                let mut m: Vec<Vec<Atom>> = vec![vec![Atom::num(0); block.len()]; block.len()];
-                for a in 0..block.len() {
-                    for b in a..block.len() {
-                        let (i, j) = (block[a], block[b]);
-                        let e = if block.len() == 1 { m_r[i][j].clone() } else { name(format!("M_{i}_{j}"), &m_r[i][j]) };
-                        m[a][b] = e.clone();
-                        m[b][a] = e;
-                    }
-                }
+                // The upper triangle, mirrored (the matrix and its adjugate are symmetric).
+                // In a coupled block every entry is named, so the cofactors are short
+                // products of names and the determinant reuses the cofactors.
+                let single = block.len() == 1;
+                let m = linsolve::mirrored(block.len(), |a, b| {
+                    let (i, j) = (block[a], block[b]);
+                    if single { m_r[i][j].clone() } else { name(format!("M_{i}_{j}"), &m_r[i][j]) }
+                });
                 let (c, d) = linsolve::adjugate(&m);
-                let mut named = vec![vec![Atom::num(0); block.len()]; block.len()];
-                for a in 0..block.len() {
-                    for b in a..block.len() {
-                        let e = if block.len() == 1 { c[a][b].clone() } else { name(format!("adj_{}_{}", block[a], block[b]), &c[a][b]) };
-                        named[a][b] = e.clone();
-                        named[b][a] = e;
-                    }
-                }
-                let d = if block.len() == 1 { d } else { name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named)) };
+                let named = linsolve::mirrored(block.len(), |a, b| {
+                    if single { c[a][b].clone() } else { name(format!("adj_{}_{}", block[a], block[b]), &c[a][b]) }
+                });
+                let d = if single { d } else { name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named)) };
                 for (a, &i) in block.iter().enumerate() {
                     det[i] = d.clone();
                     for (b, &j) in block.iter().enumerate() {

@@ -123,6 +123,20 @@ pub fn laplace_first_row(m: &[Vec<Atom>], adj: &[Vec<Atom>]) -> Atom {
     (0..m.len()).fold(Atom::num(0), |acc, j| acc + product(&m[0][j], &adj[j][0]))
 }
 
+/// The symmetric `n × n` matrix whose upper triangle is `entry(a, b)` (`a <= b`, called in
+/// row order), mirrored below the diagonal.
+pub fn mirrored(n: usize, mut entry: impl FnMut(usize, usize) -> Atom) -> Vec<Vec<Atom>> {
+    let mut m = vec![vec![Atom::num(0); n]; n];
+    for a in 0..n {
+        for b in a..n {
+            let e = entry(a, b);
+            m[b][a] = e.clone();
+            m[a][b] = e;
+        }
+    }
+    m
+}
+
 /// `a * b`, an exact zero when either is zero.
 fn product(a: &Atom, b: &Atom) -> Atom {
     if a.is_zero() || b.is_zero() { Atom::num(0) } else { a * b }
